@@ -1,0 +1,94 @@
+## Makefile.am -- granum, non-recursive.  Each module adds itself in its own
+## fragment mk/<module>.am (sources, headers, tests, man pages, benchmarks),
+## so that modules can be added without touching this file.
+
+ACLOCAL_AMFLAGS = -I m4
+
+AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_srcdir)/tools -I$(top_builddir) \
+	$(GSL_CFLAGS) $(LAPACKE_CFLAGS) $(HDF5_CFLAGS) $(ZLIB_CFLAGS) \
+	-DGN_PKGDATADIR='"$(pkgdatadir)"' -DGN_SRCDIR='"$(abs_top_srcdir)"'
+AM_CFLAGS = $(WARN_CFLAGS) $(SAN_CFLAGS)
+AM_LDFLAGS = $(SAN_CFLAGS)
+
+# ---- the library -----------------------------------------------------------
+lib_LTLIBRARIES = lib/libgranum.la
+lib_libgranum_la_SOURCES = lib/error.c lib/table.c
+lib_libgranum_la_LIBADD = $(GSL_LIBS) $(LAPACKE_LIBS) $(HDF5_LIBS) \
+	$(ZLIB_LIBS) $(SUNDIALS_LIBS) -lm
+lib_libgranum_la_LDFLAGS = -version-info 0:0:0 $(AM_LDFLAGS)
+
+granumincludedir = $(includedir)/granum
+granuminclude_HEADERS = lib/granum.h lib/gn_error.h lib/gn_common.h \
+	lib/gn_table.h
+noinst_HEADERS =
+
+pkgconfigdir = $(libdir)/pkgconfig
+pkgconfig_DATA = granum.pc
+
+# ---- the front command -----------------------------------------------------
+bin_PROGRAMS = tools/granum
+tools_granum_SOURCES = tools/granum.c tools/cli.c tools/cli.h \
+	tools/commands.def
+tools_granum_LDADD = lib/libgranum.la $(GSL_LIBS) -lm
+
+# ---- man pages, data -------------------------------------------------------
+dist_man1_MANS = man/granum.1
+dist_man3_MANS = man/libgranum.3
+dist_man5_MANS =
+nobase_dist_pkgdata_DATA =
+
+# ---- tests (TAP: every assertion is counted) -------------------------------
+TEST_EXTENSIONS = .sh
+LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
+SH_LOG_DRIVER = $(LOG_DRIVER)
+SH_LOG_COMPILER = $(SHELL)
+AM_TESTS_ENVIRONMENT = \
+	GRANUM='$(abs_top_builddir)/tools/granum'; export GRANUM; \
+	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
+	top_builddir='$(abs_top_builddir)'; export top_builddir; \
+	LMP='$(LMP)'; export LMP; \
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
+check_PROGRAMS =
+TESTS = tests/tools/front.sh tests/tools/manpages.sh
+EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md .ci/run \
+	tests/tap.h tests/tools/lib.sh $(TESTS)
+GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
+
+# ---- benchmarks (never part of make check) ---------------------------------
+GN_BENCHES =
+EXTRA_PROGRAMS =
+GN_BENCH_SH =
+.PHONY: bench demo
+bench: $(GN_BENCHES) tools/granum
+	@mkdir -p bench/out
+	@for b in $(GN_BENCHES); do \
+	  echo "== $$b"; ./$$b bench/out || exit 1; done
+	@for s in $(GN_BENCH_SH); do \
+	  echo "== $$s"; GRANUM=$(abs_top_builddir)/tools/granum \
+	  $(SHELL) $(srcdir)/$$s bench/out || exit 1; done
+CLEANFILES = $(GN_BENCHES)
+clean-local:
+	-rm -rf bench/out demo-out
+
+# ---- the demo: the main job on the bundled example -------------------------
+DEMO_STEPS =
+demo: tools/granum
+	@mkdir -p demo-out
+	@for s in $(DEMO_STEPS); do \
+	  GRANUM=$(abs_top_builddir)/tools/granum srcdir=$(abs_top_srcdir) \
+	  $(SHELL) $(srcdir)/$$s demo-out || exit 1; done
+	@echo "demo: tables written to demo-out/"
+
+# ---- modules ---------------------------------------------------------------
+include mk/tensor.am
+include mk/moduli.am
+include mk/poly.am
+include mk/jam.am
+include mk/snapshot.am
+include mk/io.am
+include mk/dem.am
+include mk/polar.am
+include mk/model.am
+EXTRA_DIST += mk/tensor.am mk/moduli.am mk/poly.am mk/jam.am \
+	mk/snapshot.am mk/io.am mk/dem.am mk/polar.am mk/model.am

@@ -1,0 +1,86 @@
+# configure.ac -- granum, a C toolkit for granular micro-macro mechanics
+AC_PREREQ([2.69])
+AC_INIT([granum], [0.1.0], [], [granum])
+AC_CONFIG_SRCDIR([lib/gn_error.h])
+AC_CONFIG_AUX_DIR([build-aux])
+AC_CONFIG_MACRO_DIR([m4])
+AC_CONFIG_HEADERS([config.h])
+AC_REQUIRE_AUX_FILE([tap-driver.sh])
+AM_INIT_AUTOMAKE([1.16 foreign subdir-objects -Wall -Wno-portability color-tests])
+AM_SILENT_RULES([yes])
+
+AC_PROG_CC
+AC_USE_SYSTEM_EXTENSIONS
+AM_PROG_AR
+LT_INIT
+PKG_PROG_PKG_CONFIG
+AC_PROG_AWK
+AC_PROG_SED
+
+# ---- dependencies (Debian package named in each message) -------------------
+PKG_CHECK_MODULES([GSL], [gsl >= 2.5], [],
+  [AC_MSG_ERROR([GSL (>= 2.5) not found: install the Debian package libgsl-dev])])
+PKG_CHECK_MODULES([LAPACKE], [lapacke], [],
+  [AC_CHECK_HEADER([lapacke.h], [],
+     [AC_MSG_ERROR([LAPACKE not found: install the Debian package liblapacke-dev])])
+   AC_CHECK_LIB([lapacke], [LAPACKE_dsyevr], [LAPACKE_LIBS="-llapacke -llapack"],
+     [AC_MSG_ERROR([LAPACKE not found: install the Debian package liblapacke-dev])], [-llapack])])
+PKG_CHECK_MODULES([HDF5], [hdf5], [],
+  [PKG_CHECK_MODULES([HDF5], [hdf5-serial], [],
+     [AC_MSG_ERROR([HDF5 not found: install the Debian package libhdf5-dev])])])
+PKG_CHECK_MODULES([ZLIB], [zlib], [],
+  [AC_MSG_ERROR([zlib not found: install the Debian package zlib1g-dev])])
+
+# SUNDIALS ships no .pc file in Debian: look for the header and the libraries.
+save_LIBS=$LIBS
+AC_CHECK_HEADER([cvode/cvode.h], [],
+  [AC_MSG_ERROR([SUNDIALS CVODE headers not found: install the Debian package libsundials-dev])])
+AC_CHECK_HEADER([nvector/nvector_serial.h], [],
+  [AC_MSG_ERROR([SUNDIALS serial N_Vector not found: install the Debian package libsundials-dev])])
+AC_CHECK_LIB([sundials_nvecserial], [N_VNew_Serial], [],
+  [AC_MSG_ERROR([libsundials_nvecserial not found: install the Debian package libsundials-dev])])
+AC_CHECK_LIB([sundials_cvode], [CVodeCreate], [],
+  [AC_MSG_ERROR([libsundials_cvode not found: install the Debian package libsundials-dev])])
+LIBS=$save_LIBS
+SUNDIALS_LIBS="-lsundials_cvode -lsundials_nvecserial"
+AC_SUBST([SUNDIALS_LIBS])
+
+AC_CHECK_LIB([m], [cos])
+
+# Optional programs: gnuplot (charts in make bench / reports), python3 with numpy
+# (peer of the parser benchmark), lmp (LAMMPS interop test).
+AC_PATH_PROG([GNUPLOT], [gnuplot], [])
+AC_PATH_PROG([LMP], [lmp], [])
+
+# ---- compiler switches -----------------------------------------------------
+WARN_CFLAGS="-std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter"
+AC_ARG_ENABLE([werror],
+  [AS_HELP_STRING([--enable-werror], [treat compiler warnings as errors (CI)])],
+  [], [enable_werror=no])
+AS_IF([test "x$enable_werror" = xyes], [WARN_CFLAGS="$WARN_CFLAGS -Werror"])
+AC_SUBST([WARN_CFLAGS])
+
+SAN_CFLAGS=""
+AC_ARG_ENABLE([asan],
+  [AS_HELP_STRING([--enable-asan], [build with AddressSanitizer])],
+  [], [enable_asan=no])
+AC_ARG_ENABLE([ubsan],
+  [AS_HELP_STRING([--enable-ubsan], [build with UndefinedBehaviorSanitizer (abort on error)])],
+  [], [enable_ubsan=no])
+AS_IF([test "x$enable_asan" = xyes],
+  [SAN_CFLAGS="$SAN_CFLAGS -fsanitize=address -fno-omit-frame-pointer"])
+AS_IF([test "x$enable_ubsan" = xyes],
+  [SAN_CFLAGS="$SAN_CFLAGS -fsanitize=undefined -fno-sanitize-recover=undefined"])
+AS_IF([test -n "$SAN_CFLAGS"], [SAN_CFLAGS="$SAN_CFLAGS -g -O1"])
+AC_SUBST([SAN_CFLAGS])
+
+AC_CONFIG_FILES([Makefile granum.pc])
+AC_OUTPUT
+
+AC_MSG_NOTICE([
+  granum $PACKAGE_VERSION
+  prefix:     $prefix
+  CFLAGS:     $CFLAGS $WARN_CFLAGS $SAN_CFLAGS
+  gnuplot:    ${GNUPLOT:-no (charts skipped)}
+  lmp:        ${LMP:-no (LAMMPS interop test skipped)}
+])

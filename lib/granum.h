@@ -1,0 +1,9 @@
+/* granum.h -- umbrella header of libgranum: includes every public module. */
+#ifndef GRANUM_H
+#define GRANUM_H
+
+#include "gn_common.h"
+#include "gn_error.h"
+#include "gn_table.h"
+
+#endif /* GRANUM_H */

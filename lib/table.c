@@ -1,0 +1,601 @@
+/* table.c -- text table writer and streaming reader (see gn_table.h). */
+#include <config.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "gn_table.h"
+
+/* ------------------------------------------------------------------ writer */
+
+struct gn_table_writer {
+  FILE *fp;
+  char *path;     /* final name, NULL for stdout */
+  char *tmppath;  /* temporary name while writing */
+  gn_table_format fmt;
+  int digits;
+  int header;
+  int nblocks;
+  int ncell;      /* cells written in the current row */
+  int failed;
+};
+
+int
+gn_table_writer_open(gn_table_writer **wp, const char *path,
+                     gn_table_format fmt, gn_errctx *e)
+{
+  *wp = NULL;
+  gn_table_writer *w = calloc(1, sizeof *w);
+  if (!w)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  w->fmt = fmt;
+  w->digits = 17;
+  w->header = 1;
+  if (!path || strcmp(path, "-") == 0) {
+    w->fp = stdout;
+  } else {
+    size_t n = strlen(path);
+    w->path = malloc(n + 1);
+    w->tmppath = malloc(n + 16);
+    if (!w->path || !w->tmppath) {
+      free(w->path);
+      free(w->tmppath);
+      free(w);
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    }
+    memcpy(w->path, path, n + 1);
+    snprintf(w->tmppath, n + 16, "%s.tmpXXXXXX", path);
+    int fd = mkstemp(w->tmppath);
+    if (fd < 0 || !(w->fp = fdopen(fd, "w"))) {
+      int err = errno;
+      if (fd >= 0) {
+        close(fd);
+        unlink(w->tmppath);
+      }
+      free(w->path);
+      free(w->tmppath);
+      free(w);
+      return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
+                          strerror(err));
+    }
+  }
+  *wp = w;
+  return GN_OK;
+}
+
+void
+gn_table_writer_set_precision(gn_table_writer *w, int digits)
+{
+  if (digits < 1)
+    digits = 1;
+  if (digits > 17)
+    digits = 17;
+  w->digits = digits;
+}
+
+void
+gn_table_writer_set_header(gn_table_writer *w, int header)
+{
+  w->header = header != 0;
+}
+
+FILE *
+gn_table_writer_stream(gn_table_writer *w)
+{
+  return w->fp;
+}
+
+static int
+check(gn_table_writer *w, int rc)
+{
+  if (rc < 0)
+    w->failed = 1;
+  return w->failed ? GN_EIO : GN_OK;
+}
+
+int
+gn_table_comment(gn_table_writer *w, const char *fmt, ...)
+{
+  if (!w->header)
+    return GN_OK;
+  va_list ap;
+  int rc = fputs("# ", w->fp);
+  va_start(ap, fmt);
+  if (rc >= 0)
+    rc = vfprintf(w->fp, fmt, ap);
+  va_end(ap);
+  if (rc >= 0)
+    rc = fputc('\n', w->fp);
+  return check(w, rc);
+}
+
+static char
+sep(const gn_table_writer *w)
+{
+  return w->fmt == GN_TABLE_CSV ? ',' : '\t';
+}
+
+int
+gn_table_columns(gn_table_writer *w, size_t n, const char *const *names)
+{
+  if (!w->header)
+    return GN_OK;
+  int rc = 0;
+  for (size_t k = 0; k < n && rc >= 0; k++) {
+    if (k)
+      rc = fputc(sep(w), w->fp);
+    if (rc >= 0)
+      rc = fputs(names[k], w->fp);
+  }
+  if (rc >= 0)
+    rc = fputc('\n', w->fp);
+  return check(w, rc);
+}
+
+int
+gn_table_block(gn_table_writer *w, const char *fmt, ...)
+{
+  int rc = 0;
+  if (w->nblocks++ > 0)
+    rc = fputs("\n\n", w->fp);
+  if (rc >= 0 && w->header) {
+    va_list ap;
+    rc = fputs("# block: ", w->fp);
+    va_start(ap, fmt);
+    if (rc >= 0)
+      rc = vfprintf(w->fp, fmt, ap);
+    va_end(ap);
+    if (rc >= 0)
+      rc = fputc('\n', w->fp);
+  }
+  return check(w, rc);
+}
+
+static int
+begin_cell(gn_table_writer *w)
+{
+  int rc = 0;
+  if (w->ncell++ > 0)
+    rc = fputc(sep(w), w->fp);
+  return rc;
+}
+
+int
+gn_table_cell_double(gn_table_writer *w, double v)
+{
+  int rc = begin_cell(w);
+  if (rc >= 0) {
+    if (isnan(v))
+      rc = fputs("nan", w->fp);
+    else if (isinf(v))
+      rc = fputs(v > 0 ? "inf" : "-inf", w->fp);
+    else
+      rc = fprintf(w->fp, "%.*g", w->digits, v);
+  }
+  return check(w, rc);
+}
+
+int
+gn_table_cell_long(gn_table_writer *w, long v)
+{
+  int rc = begin_cell(w);
+  if (rc >= 0)
+    rc = fprintf(w->fp, "%ld", v);
+  return check(w, rc);
+}
+
+int
+gn_table_cell_str(gn_table_writer *w, const char *s)
+{
+  int rc = begin_cell(w);
+  if (rc >= 0)
+    rc = fputs(s, w->fp);
+  return check(w, rc);
+}
+
+int
+gn_table_endrow(gn_table_writer *w)
+{
+  w->ncell = 0;
+  return check(w, fputc('\n', w->fp));
+}
+
+int
+gn_table_row(gn_table_writer *w, size_t n, const double *vals)
+{
+  for (size_t k = 0; k < n; k++)
+    gn_table_cell_double(w, vals[k]);
+  return gn_table_endrow(w);
+}
+
+int
+gn_table_writer_close(gn_table_writer **wp, int commit, gn_errctx *e)
+{
+  gn_table_writer *w = *wp;
+  if (!w)
+    return GN_OK;
+  *wp = NULL;
+  int status = GN_OK;
+  if (fflush(w->fp) != 0 || ferror(w->fp))
+    w->failed = 1;
+  if (w->path) {
+    if (fclose(w->fp) != 0)
+      w->failed = 1;
+    if (commit && !w->failed) {
+      if (rename(w->tmppath, w->path) != 0) {
+        status = gn_error_set(e, GN_EIO, w->path, 0, "cannot rename: %s",
+                              strerror(errno));
+        unlink(w->tmppath);
+      }
+    } else {
+      unlink(w->tmppath);
+      if (w->failed)
+        status = gn_error_set(e, GN_EIO, w->path, 0, "write error");
+    }
+  } else if (w->failed) {
+    status = gn_error_set(e, GN_EIO, "(stdout)", 0, "write error");
+  }
+  free(w->path);
+  free(w->tmppath);
+  free(w);
+  return status;
+}
+
+/* ------------------------------------------------------------------ reader */
+
+struct gn_table_reader {
+  FILE *fp;
+  int own;          /* fclose at the end */
+  char *label;
+  char *buf;        /* current line */
+  size_t cap;
+  long line;        /* line number of buf */
+  long row_line;
+  size_t ncols;
+  char **names;
+  int has_names;
+  int allow_nonfinite;
+  int pending;      /* buf holds a data row not yet returned */
+  char *comments;
+  size_t ncomments;
+};
+
+/* Read one line into r->buf; 0 on success, -1 at EOF, -2 on error. */
+static int
+read_line(gn_table_reader *r)
+{
+  ssize_t n = getline(&r->buf, &r->cap, r->fp);
+  if (n < 0)
+    return ferror(r->fp) ? -2 : -1;
+  r->line++;
+  while (n > 0 && (r->buf[n - 1] == '\n' || r->buf[n - 1] == '\r'))
+    r->buf[--n] = '\0';
+  return 0;
+}
+
+static int
+is_blank(const char *s)
+{
+  while (*s == ' ' || *s == '\t' || *s == ',')
+    s++;
+  return *s == '\0';
+}
+
+static int
+is_comment(const char *s)
+{
+  while (*s == ' ' || *s == '\t')
+    s++;
+  return *s == '#';
+}
+
+/* Split buf in place; returns the number of fields (up to max, counting all). */
+static size_t
+split(char *s, char **fields, size_t max)
+{
+  size_t n = 0;
+  for (;;) {
+    while (*s == ' ' || *s == '\t')
+      s++;
+    if (*s == '\0')
+      break;
+    char *start = s;
+    while (*s && *s != ' ' && *s != '\t' && *s != ',')
+      s++;
+    if (n < max)
+      fields[n] = start;
+    n++;
+    char *end = s;
+    while (*s == ' ' || *s == '\t')
+      s++;
+    if (*s == ',')
+      s++;
+    *end = '\0';
+    /* an empty field between two commas */
+    while (*s == ' ' || *s == '\t')
+      s++;
+    if (*s == ',') {
+      if (n < max)
+        fields[n] = s; /* points at ",": not a number, reported as such */
+      n++;
+      *s++ = '\0';
+    }
+  }
+  return n;
+}
+
+static int
+parse_number(const char *s, double *v)
+{
+  char *end;
+  errno = 0;
+  *v = strtod(s, &end);
+  if (end == s || *end != '\0')
+    return -1;
+  if (errno == ERANGE && fabs(*v) > 1.0)
+    return -2; /* overflow; underflow to subnormal/0 is accepted */
+  return 0;
+}
+
+static size_t
+count_fields(const char *s)
+{
+  size_t n = 0;
+  int in = 0;
+  for (; *s; s++) {
+    int isep = (*s == ' ' || *s == '\t' || *s == ',');
+    if (!isep && !in)
+      n++;
+    in = !isep;
+  }
+  return n;
+}
+
+static void
+append_comment(gn_table_reader *r, const char *s)
+{
+  size_t len = strlen(s);
+  char *c = realloc(r->comments, r->ncomments + len + 2);
+  if (!c)
+    return;
+  r->comments = c;
+  memcpy(c + r->ncomments, s, len);
+  r->ncomments += len;
+  c[r->ncomments++] = '\n';
+  c[r->ncomments] = '\0';
+}
+
+int
+gn_table_reader_open(gn_table_reader **rp, const char *path,
+                     const char *label, gn_errctx *e)
+{
+  *rp = NULL;
+  gn_table_reader *r = calloc(1, sizeof *r);
+  if (!r)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  r->allow_nonfinite = 1;
+  int is_stdin = (!path || strcmp(path, "-") == 0);
+  const char *lab = label ? label : (is_stdin ? "(stdin)" : path);
+  r->label = strdup(lab);
+  if (!r->label) {
+    free(r);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  if (is_stdin) {
+    r->fp = stdin;
+  } else {
+    r->fp = fopen(path, "r");
+    r->own = 1;
+    if (!r->fp) {
+      int status = gn_error_set(e, GN_EIO, lab, 0, "cannot open: %s",
+                                strerror(errno));
+      free(r->label);
+      free(r);
+      return status;
+    }
+  }
+  /* find the first non-comment, non-blank line */
+  int rc;
+  while ((rc = read_line(r)) == 0) {
+    if (is_comment(r->buf)) {
+      append_comment(r, r->buf);
+      continue;
+    }
+    if (!is_blank(r->buf))
+      break;
+  }
+  if (rc == -2) {
+    int status = gn_error_set(e, GN_EIO, lab, r->line, "read error");
+    gn_table_reader_close(&r);
+    return status;
+  }
+  if (rc == -1) { /* no data at all */
+    *rp = r;
+    return GN_OK;
+  }
+  size_t n = count_fields(r->buf);
+  char **fields = malloc((n ? n : 1) * sizeof *fields);
+  r->names = calloc(n ? n : 1, sizeof *r->names);
+  if (!fields || !r->names) {
+    free(fields);
+    gn_table_reader_close(&r);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  char *copy = strdup(r->buf);
+  if (!copy) {
+    free(fields);
+    gn_table_reader_close(&r);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  n = split(copy, fields, n);
+  r->ncols = n;
+  int numeric = 1;
+  for (size_t k = 0; k < n; k++) {
+    double v;
+    if (parse_number(fields[k], &v) != 0)
+      numeric = 0;
+  }
+  for (size_t k = 0; k < n; k++) {
+    char tmp[32];
+    const char *nm = fields[k];
+    if (numeric) {
+      snprintf(tmp, sizeof tmp, "%zu", k + 1);
+      nm = tmp;
+    }
+    r->names[k] = strdup(nm);
+  }
+  free(copy);
+  free(fields);
+  r->has_names = !numeric;
+  r->pending = numeric; /* the line is data: hand it out first */
+  *rp = r;
+  return GN_OK;
+}
+
+size_t
+gn_table_reader_ncols(const gn_table_reader *r)
+{
+  return r->ncols;
+}
+
+int
+gn_table_reader_has_names(const gn_table_reader *r)
+{
+  return r->has_names;
+}
+
+const char *
+gn_table_reader_colname(const gn_table_reader *r, size_t k)
+{
+  return k < r->ncols ? r->names[k] : NULL;
+}
+
+long
+gn_table_reader_find(const gn_table_reader *r, const char *name)
+{
+  for (size_t k = 0; k < r->ncols; k++)
+    if (strcmp(r->names[k], name) == 0)
+      return (long)k;
+  return -1;
+}
+
+int
+gn_table_reader_set_names(gn_table_reader *r, size_t n,
+                          const char *const *names, gn_errctx *e)
+{
+  if (n != r->ncols)
+    return gn_error_set(e, GN_EINVAL, r->label, 0,
+                        "%zu column names given for %zu columns", n,
+                        r->ncols);
+  for (size_t k = 0; k < n; k++) {
+    char *s = strdup(names[k]);
+    if (!s)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    free(r->names[k]);
+    r->names[k] = s;
+  }
+  r->has_names = 1;
+  return GN_OK;
+}
+
+void
+gn_table_reader_allow_nonfinite(gn_table_reader *r, int allow)
+{
+  r->allow_nonfinite = allow != 0;
+}
+
+long
+gn_table_reader_line(const gn_table_reader *r)
+{
+  return r->row_line;
+}
+
+const char *
+gn_table_reader_comments(const gn_table_reader *r)
+{
+  return r->comments ? r->comments : "";
+}
+
+int
+gn_table_reader_next(gn_table_reader *r, double *row, gn_errctx *e)
+{
+  if (!r->fp)
+    return GN_EOF;
+  if (!r->pending) {
+    int rc;
+    while ((rc = read_line(r)) == 0)
+      if (!is_comment(r->buf) && !is_blank(r->buf))
+        break;
+    if (rc == -1)
+      return GN_EOF;
+    if (rc == -2)
+      return gn_error_set(e, GN_EIO, r->label, r->line, "read error");
+  }
+  r->pending = 0;
+  r->row_line = r->line;
+  /* parse in place, field by field */
+  char *s = r->buf;
+  size_t k = 0;
+  for (;;) {
+    while (*s == ' ' || *s == '\t')
+      s++;
+    if (*s == '\0')
+      break;
+    char *end;
+    if (k >= r->ncols)
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "more than the %zu fields of the header", r->ncols);
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || (*end && *end != ' ' && *end != '\t' && *end != ',')) {
+      char *q = s;
+      while (*q && *q != ' ' && *q != '\t' && *q != ',')
+        q++;
+      *q = '\0';
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "field %zu (%s): '%.40s' is not a number", k + 1,
+                          r->names[k], s);
+    }
+    if (errno == ERANGE && fabs(v) > 1.0)
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "field %zu (%s): number out of range", k + 1,
+                          r->names[k]);
+    if (!r->allow_nonfinite && !isfinite(v))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "field %zu (%s): %s value not allowed", k + 1,
+                          r->names[k], isnan(v) ? "NaN" : "infinite");
+    row[k++] = v;
+    s = end;
+    while (*s == ' ' || *s == '\t')
+      s++;
+    if (*s == ',')
+      s++;
+  }
+  if (k != r->ncols)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "%zu fields, expected %zu", k, r->ncols);
+  return GN_OK;
+}
+
+void
+gn_table_reader_close(gn_table_reader **rp)
+{
+  gn_table_reader *r = *rp;
+  if (!r)
+    return;
+  *rp = NULL;
+  if (r->own && r->fp)
+    fclose(r->fp);
+  for (size_t k = 0; k < r->ncols; k++)
+    free(r->names ? r->names[k] : NULL);
+  free(r->names);
+  free(r->buf);
+  free(r->label);
+  free(r->comments);
+  free(r);
+}

@@ -1,0 +1,103 @@
+/* tap.h -- a minimal TAP producer for granum's test programs.
+ *
+ * Every check prints "ok N - name" or "not ok N - name" (with the values
+ * that failed as a "#" diagnostic); tap_done() prints the plan "1..N" and
+ * returns the exit status (0 when all passed).  The Automake TAP driver
+ * counts every check, so the test totals count assertions, not programs.
+ *
+ * Header-only, static functions: include it in exactly one file per test.
+ */
+#ifndef GN_TAP_H
+#define GN_TAP_H
+
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+
+static int tap_n_ = 0, tap_fail_ = 0;
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 3)))
+#endif
+static int
+tap_ok(int cond, const char *fmt, ...)
+{
+  va_list ap;
+  tap_n_++;
+  if (!cond)
+    tap_fail_++;
+  printf("%sok %d - ", cond ? "" : "not ", tap_n_);
+  va_start(ap, fmt);
+  vprintf(fmt, ap);
+  va_end(ap);
+  putchar('\n');
+  fflush(stdout);
+  return cond;
+}
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 1, 2)))
+#endif
+static void
+tap_diag(const char *fmt, ...)
+{
+  va_list ap;
+  fputs("# ", stdout);
+  va_start(ap, fmt);
+  vprintf(fmt, ap);
+  va_end(ap);
+  putchar('\n');
+}
+
+/* |got - ref| <= abs_tol + rel_tol*|ref|; NaN never passes unless both NaN. */
+static int
+tap_near(double got, double ref, double rel_tol, double abs_tol,
+         const char *name)
+{
+  int ok;
+  if (isnan(ref))
+    ok = isnan(got);
+  else if (isinf(ref))
+    ok = (got == ref);
+  else
+    ok = fabs(got - ref) <= abs_tol + rel_tol * fabs(ref);
+  tap_ok(ok, "%s", name);
+  if (!ok)
+    tap_diag("got %.17g, expected %.17g (rel err %.3g, rel tol %.3g, abs tol %.3g)",
+             got, ref, ref != 0 ? fabs(got - ref) / fabs(ref) : fabs(got),
+             rel_tol, abs_tol);
+  return ok;
+}
+
+/* Distance in units in the last place between two doubles (same sign). */
+static double
+tap_ulps(double a, double b)
+{
+  if (a == b)
+    return 0.0;
+  double m = fmax(fabs(a), fabs(b));
+  int ex;
+  frexp(m, &ex);
+  double ulp = ldexp(1.0, ex - 53);
+  if (ulp < DBL_TRUE_MIN)
+    ulp = DBL_TRUE_MIN;
+  return fabs(a - b) / ulp;
+}
+
+static int
+tap_skip(const char *why)
+{
+  tap_n_++;
+  printf("ok %d # SKIP %s\n", tap_n_, why);
+  return 1;
+}
+
+static int
+tap_done(void)
+{
+  printf("1..%d\n", tap_n_);
+  return tap_fail_ ? 1 : 0;
+}
+
+#endif /* GN_TAP_H */

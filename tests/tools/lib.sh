@@ -1,0 +1,37 @@
+# lib.sh -- TAP helpers for the shell tests of the granum subcommands.
+# Source it: . "$top_srcdir/tests/tools/lib.sh"
+# Environment (set by make check): GRANUM, top_srcdir, top_builddir.
+: "${GRANUM:?run through make check}"
+: "${top_srcdir:?run through make check}"
+tap_n=0
+tap_fail=0
+TMPD=$(mktemp -d "${TMPDIR:-/tmp}/granum-test.XXXXXX")
+trap 'rm -rf "$TMPD"' EXIT
+
+ok() { # ok CONDITION-STATUS NAME
+  tap_n=$((tap_n + 1))
+  if [ "$1" -eq 0 ]; then echo "ok $tap_n - $2"; else
+    echo "not ok $tap_n - $2"; tap_fail=$((tap_fail + 1)); fi
+}
+# run CMD...: runs it, keeps stdout in $TMPD/out, stderr in $TMPD/err, status in $rc
+run() {
+  "$@" >"$TMPD/out" 2>"$TMPD/err"
+  rc=$?
+}
+diag() { sed 's/^/# /' "$@"; }
+skip() { tap_n=$((tap_n + 1)); echo "ok $tap_n # SKIP $1"; }
+done_testing() { echo "1..$tap_n"; [ "$tap_fail" -eq 0 ]; }
+# column NAME FILE: prints the values of the named column of a granum table
+column() {
+  awk -F'\t' -v name="$1" '
+    /^#/ || NF == 0 { next }
+    !hdr { for (i = 1; i <= NF; i++) if ($i == name) c = i; hdr = 1;
+           if (!c) { print "no column " name > "/dev/stderr"; exit 1 } next }
+    { print $c }' "$2"
+}
+# near A B RELTOL: status 0 when |A-B| <= RELTOL*max(|B|,1e-300)
+near() {
+  awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN {
+    d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; if (m < 1e-300) m = 1e-300;
+    exit !(d <= t * m) }'
+}

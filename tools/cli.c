@@ -1,0 +1,341 @@
+/* cli.c -- shared helpers of the granum subcommands (see cli.h). */
+#include <config.h>
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "gn_common.h"
+
+void
+cli_init(cli_ctx *c, const char *cmd, int argc, char **argv)
+{
+  c->cmd = cmd;
+  c->argc = argc;
+  c->argv = argv;
+  c->nerrors = 0;
+}
+
+void
+cli_error(const cli_ctx *c, const char *fmt, ...)
+{
+  va_list ap;
+  fprintf(stderr, "granum %s: ", c->cmd);
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fputc('\n', stderr);
+}
+
+void
+cli_usage(cli_ctx *c, const char *fmt, ...)
+{
+  va_list ap;
+  fprintf(stderr, "granum %s: ", c->cmd);
+  va_start(ap, fmt);
+  vfprintf(stderr, fmt, ap);
+  va_end(ap);
+  fputc('\n', stderr);
+  c->nerrors++;
+}
+
+int
+cli_usage_exit(const cli_ctx *c)
+{
+  fprintf(stderr, "Try 'granum %s --help'.\n", c->cmd);
+  return CLI_EXIT_USAGE;
+}
+
+void
+cli_input_error(const cli_ctx *c, const gn_errctx *e)
+{
+  char buf[GN_ERRCTX_MSGLEN + 300];
+  gn_errctx_format(e, buf, sizeof buf);
+  fprintf(stderr, "granum %s: %s\n", c->cmd, buf);
+}
+
+int
+cli_exit_status(int status)
+{
+  switch (status) {
+  case GN_OK:
+  case GN_EOF:
+    return CLI_EXIT_OK;
+  case GN_EIO:
+  case GN_EFORMAT:
+  case GN_ENOMEM:
+  case GN_ENOTSUP:
+    return CLI_EXIT_INPUT;
+  case GN_EINVAL:
+    return CLI_EXIT_USAGE;
+  default:
+    return CLI_EXIT_NUMERIC;
+  }
+}
+
+int
+cli_parse_double(const char *s, double *v)
+{
+  if (!s || !*s)
+    return -1;
+  char *end;
+  errno = 0;
+  double x = strtod(s, &end);
+  if (end == s || *end != '\0' || (errno == ERANGE && fabs(x) > 1.0))
+    return -1;
+  *v = x;
+  return 0;
+}
+
+int
+cli_parse_long(const char *s, long *v)
+{
+  if (!s || !*s)
+    return -1;
+  char *end;
+  errno = 0;
+  long x = strtol(s, &end, 10);
+  if (end == s || *end != '\0' || errno == ERANGE)
+    return -1;
+  *v = x;
+  return 0;
+}
+
+static int
+push(double **v, size_t *n, size_t *cap, double x)
+{
+  if (*n == *cap) {
+    size_t nc = *cap ? 2 * *cap : 16;
+    double *p = realloc(*v, nc * sizeof *p);
+    if (!p)
+      return -1;
+    *v = p;
+    *cap = nc;
+  }
+  (*v)[(*n)++] = x;
+  return 0;
+}
+
+int
+cli_parse_doubles(const char *s, double **vp, size_t *np)
+{
+  *vp = NULL;
+  *np = 0;
+  if (!s || !*s)
+    return -1;
+  char *copy = strdup(s);
+  if (!copy)
+    return -1;
+  double *v = NULL;
+  size_t n = 0, cap = 0;
+  int rc = 0;
+  char *save = NULL;
+  for (char *tok = strtok_r(copy, ",", &save); tok && rc == 0;
+       tok = strtok_r(NULL, ",", &save)) {
+    char *c1 = strchr(tok, ':');
+    if (!c1) {
+      double x;
+      rc = cli_parse_double(tok, &x) || push(&v, &n, &cap, x);
+      continue;
+    }
+    char *c2 = strchr(c1 + 1, ':');
+    if (!c2) {
+      rc = -1;
+      break;
+    }
+    *c1 = *c2 = '\0';
+    double lo, hi, step;
+    if (cli_parse_double(tok, &lo) || cli_parse_double(c1 + 1, &hi) ||
+        cli_parse_double(c2 + 1, &step) || !(step != 0.0) ||
+        !isfinite(lo) || !isfinite(hi) || !isfinite(step) ||
+        (hi - lo) / step < -1e-9) {
+      rc = -1;
+      break;
+    }
+    double count = floor((hi - lo) / step + 1e-9);
+    if (count > 1e8) {
+      rc = -1;
+      break;
+    }
+    /* x_k = lo + k*step, computed by multiplication: no accumulated error */
+    for (long k = 0; k <= (long)count && rc == 0; k++)
+      rc = push(&v, &n, &cap, lo + (double)k * step);
+  }
+  free(copy);
+  if (rc != 0 || n == 0) {
+    free(v);
+    return -1;
+  }
+  *vp = v;
+  *np = n;
+  return 0;
+}
+
+int
+cli_parse_names(const char *s, char ***namesp, size_t *np)
+{
+  *namesp = NULL;
+  *np = 0;
+  if (!s || !*s)
+    return -1;
+  size_t cap = 1;
+  for (const char *p = s; *p; p++)
+    cap += (*p == ',');
+  char **names = calloc(cap, sizeof *names);
+  if (!names)
+    return -1;
+  size_t n = 0;
+  const char *p = s;
+  for (;;) {
+    const char *q = strchr(p, ',');
+    size_t len = q ? (size_t)(q - p) : strlen(p);
+    if (len == 0) {
+      cli_free_names(names, n);
+      return -1;
+    }
+    names[n] = malloc(len + 1);
+    if (!names[n]) {
+      cli_free_names(names, n);
+      return -1;
+    }
+    memcpy(names[n], p, len);
+    names[n++][len] = '\0';
+    if (!q)
+      break;
+    p = q + 1;
+  }
+  *namesp = names;
+  *np = n;
+  return 0;
+}
+
+void
+cli_free_names(char **names, size_t n)
+{
+  if (!names)
+    return;
+  for (size_t k = 0; k < n; k++)
+    free(names[k]);
+  free(names);
+}
+
+int
+cli_parse_axis(const char *s, double axis[3])
+{
+  if (s && s[0] && !s[1]) {
+    double unit[3] = {0, 0, 0};
+    switch (s[0]) {
+    case 'x': unit[0] = 1; break;
+    case 'y': unit[1] = 1; break;
+    case 'z': unit[2] = 1; break;
+    default: return -1;
+    }
+    memcpy(axis, unit, sizeof unit);
+    return 0;
+  }
+  double *v;
+  size_t n;
+  if (cli_parse_doubles(s, &v, &n) != 0)
+    return -1;
+  if (n != 3) {
+    free(v);
+    return -1;
+  }
+  double norm = hypot(hypot(v[0], v[1]), v[2]);
+  if (!(norm > 0) || !isfinite(norm)) {
+    free(v);
+    return -1;
+  }
+  for (int k = 0; k < 3; k++)
+    axis[k] = v[k] / norm;
+  free(v);
+  return 0;
+}
+
+void
+cli_output_init(cli_output *o)
+{
+  o->output = NULL;
+  o->format = GN_TABLE_TSV;
+  o->precision = 17;
+  o->header = 1;
+}
+
+int
+cli_output_option(cli_ctx *c, cli_output *o, int opt, const char *arg)
+{
+  long p;
+  switch (opt) {
+  case 'o':
+    o->output = arg;
+    return 1;
+  case CLI_OPT_FORMAT:
+    if (strcmp(arg, "tsv") == 0)
+      o->format = GN_TABLE_TSV;
+    else if (strcmp(arg, "csv") == 0)
+      o->format = GN_TABLE_CSV;
+    else
+      cli_usage(c, "--format: '%s' is not tsv or csv", arg);
+    return 1;
+  case CLI_OPT_PRECISION:
+    if (cli_parse_long(arg, &p) || p < 1 || p > 17)
+      cli_usage(c, "--precision: '%s' is not a whole number from 1 to 17",
+                arg);
+    else
+      o->precision = (int)p;
+    return 1;
+  case CLI_OPT_NOHEADER:
+    o->header = 0;
+    return 1;
+  default:
+    return 0;
+  }
+}
+
+gn_table_writer *
+cli_table_open(const cli_ctx *c, const cli_output *o)
+{
+  gn_table_writer *w;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  if (gn_table_writer_open(&w, o->output, o->format, &e) != GN_OK) {
+    cli_input_error(c, &e);
+    return NULL;
+  }
+  gn_table_writer_set_precision(w, o->precision);
+  gn_table_writer_set_header(w, o->header);
+  gn_table_comment(w, "granum %s %s", c->cmd, gn_version());
+  if (o->header) {
+    FILE *fp = gn_table_writer_stream(w);
+    fprintf(fp, "# command: granum");
+    for (int k = 0; k < c->argc; k++)
+      fprintf(fp, " %s", c->argv[k]);
+    fputc('\n', fp);
+  }
+  return w;
+}
+
+int
+cli_table_close(const cli_ctx *c, gn_table_writer **w, int status_so_far)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  int rc = gn_table_writer_close(w, status_so_far == CLI_EXIT_OK, &e);
+  if (rc != GN_OK) {
+    cli_input_error(c, &e);
+    return status_so_far ? status_so_far : CLI_EXIT_INPUT;
+  }
+  return status_so_far;
+}
+
+int
+cli_version(const cli_ctx *c)
+{
+  printf("granum %s %s\n", c->cmd, gn_version());
+  return CLI_EXIT_OK;
+}

@@ -1,0 +1,112 @@
+/* cli.h -- what every granum subcommand shares: messages with the command's
+ * name, strict number parsing, lists and ranges, the common output options
+ * and the provenance header of a table.  No physics here. */
+#ifndef GN_CLI_H
+#define GN_CLI_H
+
+#include <getopt.h>
+#include <stddef.h>
+
+#include "gn_error.h"
+#include "gn_table.h"
+
+/* Exit statuses (granum.1, EXIT STATUS). */
+enum {
+  CLI_EXIT_OK = 0,
+  CLI_EXIT_INPUT = 1,   /* bad input or I/O */
+  CLI_EXIT_USAGE = 2,   /* usage error */
+  CLI_EXIT_NUMERIC = 3  /* numerical failure */
+};
+
+typedef struct {
+  const char *cmd; /* subcommand name, e.g. "tensor" */
+  int argc;
+  char **argv;     /* argv[0] is the subcommand name */
+  int nerrors;     /* usage errors collected by cli_usage() */
+} cli_ctx;
+
+void cli_init(cli_ctx *c, const char *cmd, int argc, char **argv);
+
+/* "granum CMD: message" on stderr. */
+void cli_error(const cli_ctx *c, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* Collect a usage error (printed now, counted); the caller checks
+ * c->nerrors after parsing every option and calls cli_usage_exit(). */
+void cli_usage(cli_ctx *c, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* Print "Try 'granum CMD --help'." and return CLI_EXIT_USAGE. */
+int cli_usage_exit(const cli_ctx *c);
+/* "granum CMD: FILE:LINE: message" from an error context. */
+void cli_input_error(const cli_ctx *c, const gn_errctx *e);
+/* Map a library status to an exit status (input/IO -> 1, numeric -> 3). */
+int cli_exit_status(int status);
+
+/* Strict parsing: the whole string must be the number.  0 on success. */
+int cli_parse_double(const char *s, double *v);
+int cli_parse_long(const char *s, long *v);
+/* A list "a,b,c", a range "lo:hi:step" (hi included when within 1e-9 of a
+ * step) or a mixture "1,2:5:1,10".  *v is malloc'ed.  0 on success. */
+int cli_parse_doubles(const char *s, double **v, size_t *n);
+/* "a,b,c" split into malloc'ed strings (free with cli_free_names). */
+int cli_parse_names(const char *s, char ***names, size_t *n);
+void cli_free_names(char **names, size_t n);
+/* "x,y,z" -> a unit vector; 0 on success. */
+int cli_parse_axis(const char *s, double axis[3]);
+
+/* The output options every table-writing subcommand takes. */
+typedef struct {
+  const char *output;   /* -o FILE; NULL = stdout */
+  gn_table_format format;
+  int precision;        /* 17 */
+  int header;           /* 1; --no-header sets 0 */
+} cli_output;
+
+/* Long options for cli_output, to splice into a getopt_long table:
+ * {"output",'o'}, {"format",CLI_OPT_FORMAT}, {"precision",CLI_OPT_PRECISION},
+ * {"no-header",CLI_OPT_NOHEADER}, {"help",'h'}, {"version",'V'}. */
+enum {
+  CLI_OPT_FORMAT = 1000,
+  CLI_OPT_PRECISION,
+  CLI_OPT_NOHEADER,
+  CLI_OPT_FIRST_FREE = 1100 /* subcommands number their own from here */
+};
+#define CLI_OUTPUT_LONGOPTS                                                    \
+  {"output", required_argument, NULL, 'o'},                                    \
+      {"format", required_argument, NULL, CLI_OPT_FORMAT},                     \
+      {"precision", required_argument, NULL, CLI_OPT_PRECISION},               \
+      {"no-header", no_argument, NULL, CLI_OPT_NOHEADER},                      \
+      {"help", no_argument, NULL, 'h'}, {"version", no_argument, NULL, 'V'}
+/* The usage lines of those options, for --help. */
+#define CLI_OUTPUT_HELP                                                        \
+  "  -o, --output FILE      write the table to FILE (default: stdout)\n"      \
+  "      --format tsv|csv   field separator: TAB or comma [tsv]\n"             \
+  "      --precision N      significant digits, 1..17 [17]\n"                  \
+  "      --no-header        omit the # lines and the column-name line\n"       \
+  "  -h, --help             print this help and exit\n"                        \
+  "  -V, --version          print the version and exit\n"
+
+void cli_output_init(cli_output *o);
+/* Handle one of the common options; returns 1 when `opt` was one of them
+ * (usage errors are collected in c), 0 otherwise.  -h and -V are not
+ * handled here (the caller prints its own help). */
+int cli_output_option(cli_ctx *c, cli_output *o, int opt, const char *arg);
+
+/* Open the table writer with the provenance lines:
+ *   # granum CMD VERSION
+ *   # command: granum CMD ARGS...
+ * On failure prints the message and returns NULL. */
+gn_table_writer *cli_table_open(const cli_ctx *c, const cli_output *o);
+/* Close (commit on success); prints on failure; returns the exit status
+ * to use (status_so_far when it is already non-zero). */
+int cli_table_close(const cli_ctx *c, gn_table_writer **w, int status_so_far);
+
+/* Print "granum CMD VERSION" to stdout; returns 0. */
+int cli_version(const cli_ctx *c);
+
+#endif /* GN_CLI_H */

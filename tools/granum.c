@@ -1,0 +1,70 @@
+/* granum.c -- the front command: `granum CMD [args]` dispatches to the
+ * subcommand's entry point (one file per subcommand, tools/granum-CMD.c). */
+#include <config.h>
+
+#include <stdio.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "gn_common.h"
+
+#define GN_COMMAND(name, fn, summary) int fn(int argc, char **argv);
+#include "commands.def"
+#undef GN_COMMAND
+
+typedef struct {
+  const char *name;
+  int (*fn)(int, char **);
+  const char *summary;
+} command;
+
+static const command commands[] = {
+#define GN_COMMAND(name, fn, summary) {#name, fn, summary},
+#include "commands.def"
+#undef GN_COMMAND
+    {NULL, NULL, NULL}};
+
+static int
+usage(FILE *fp)
+{
+  fprintf(fp,
+          "Usage: granum COMMAND [OPTIONS] [FILE...]\n"
+          "granum %s: granular micro-macro mechanics from DEM contact dumps.\n"
+          "\n"
+          "Commands:\n",
+          gn_version());
+  for (const command *c = commands; c->name; c++)
+    fprintf(fp, "  %-10s %s\n", c->name, c->summary);
+  fprintf(fp, "\n"
+              "`granum COMMAND --help` prints the options of a command;\n"
+              "`man granum-COMMAND` documents every option and output column.\n"
+              "Tables are TAB-separated with '#' provenance lines and one line\n"
+              "of column names (man granum, TABLES).\n");
+  return 0;
+}
+
+int
+main(int argc, char **argv)
+{
+  /* The library checks every GSL status itself; GSL must not abort. */
+  gsl_set_error_handler_off();
+  if (argc < 2) {
+    usage(stdout);
+    return 0;
+  }
+  const char *cmd = argv[1];
+  if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0 ||
+      strcmp(cmd, "help") == 0)
+    return usage(stdout);
+  if (strcmp(cmd, "-V") == 0 || strcmp(cmd, "--version") == 0) {
+    printf("granum %s\n", gn_version());
+    return 0;
+  }
+  for (const command *c = commands; c->name; c++)
+    if (strcmp(cmd, c->name) == 0)
+      return c->fn(argc - 1, argv + 1);
+  fprintf(stderr, "granum: '%s' is not a granum command.\n", cmd);
+  fprintf(stderr, "Try 'granum --help'.\n");
+  return 2;
+}
