@@ -1,0 +1,127 @@
+/* gn_snapshot.h -- one snapshot of a DEM run: box, particles, contacts.
+ *
+ * The snapshot is the one in-memory form between the readers (gn_io.h) and
+ * the analysers (gn_contacts.h ...).  Arrays are structure-of-arrays, vectors
+ * stored xyz-interleaved (x[3*k+0..2]).  Optional fields are NULL when the
+ * dump does not carry them; `has` says which are present.
+ *
+ * Conventions (granum-dump(5)):
+ *  - contact c joins particles i[c] and j[c] (indices into the particle
+ *    arrays, not ids); j[c] = GN_NO_PARTICLE for a wall contact;
+ *  - f[3c..] is the total force on particle i[c] exerted by j[c];
+ *  - ft[3c..] (optional) its tangential part, the normal part is f - ft;
+ *  - branch[3c..] (optional) the branch vector l from the centre of j[c] to
+ *    the centre of i[c] (minimum image in periodic boxes);
+ *  - cpoint[3c..] (optional) the contact point;
+ *  - delta[c] (optional) the normal overlap (> 0 in contact), delta_t[c]
+ *    (optional) the magnitude of the tangential spring.
+ * A reader may keep each pair once (as here) even when the dump lists it
+ * twice (MercuryDPM's .fstat); see gn_io.h.
+ */
+#ifndef GN_SNAPSHOT_H
+#define GN_SNAPSHOT_H
+
+#include <stddef.h>
+
+#include "gn_error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define GN_NO_PARTICLE ((size_t)-1)
+
+/* Bits of gn_snapshot.has */
+enum {
+  GN_HAS_V = 1u << 0,       /* particle velocities */
+  GN_HAS_OMEGA = 1u << 1,   /* particle angular velocities */
+  GN_HAS_MASS = 1u << 2,    /* particle masses */
+  GN_HAS_IMAGE = 1u << 3,   /* periodic image flags */
+  GN_HAS_FT = 1u << 4,      /* tangential part of the contact force */
+  GN_HAS_BRANCH = 1u << 5,  /* contact branch vectors */
+  GN_HAS_CPOINT = 1u << 6,  /* contact points */
+  GN_HAS_DELTA = 1u << 7,   /* normal overlaps */
+  GN_HAS_DELTA_T = 1u << 8, /* tangential overlaps */
+  GN_HAS_TIME = 1u << 9,    /* `time` is set (else only `step`) */
+  GN_HAS_SPECIES = 1u << 10 /* particle species */
+};
+
+typedef struct {
+  double lo[3], hi[3]; /* bounds of the (un-tilted) box */
+  double xy, xz, yz;   /* tilt factors of a triclinic box (LAMMPS); 0 else */
+  int periodic[3];     /* 1 when periodic along x, y, z */
+} gn_box;
+
+typedef struct {
+  long step;   /* timestep (or snapshot counter) */
+  double time; /* simulation time when GN_HAS_TIME */
+  gn_box box;
+  unsigned has;
+
+  /* particles */
+  size_t n, n_cap;
+  long *id;      /* ids as in the dump */
+  double *x;     /* positions, 3n */
+  double *r;     /* radii, n */
+  double *v;     /* velocities, 3n (GN_HAS_V) */
+  double *omega; /* angular velocities, 3n (GN_HAS_OMEGA) */
+  double *mass;  /* masses, n (GN_HAS_MASS) */
+  int *image;    /* image flags, 3n (GN_HAS_IMAGE) */
+  int *species;  /* species, n (GN_HAS_SPECIES) */
+
+  /* contacts */
+  size_t m, m_cap;
+  size_t *i, *j;    /* particle indices; j may be GN_NO_PARTICLE (wall) */
+  double *f;        /* total force on i by j, 3m */
+  double *ft;       /* tangential part, 3m (GN_HAS_FT) */
+  double *branch;   /* branch vector j -> i, 3m (GN_HAS_BRANCH) */
+  double *cpoint;   /* contact point, 3m (GN_HAS_CPOINT) */
+  double *delta;    /* normal overlap, m (GN_HAS_DELTA) */
+  double *delta_t;  /* tangential overlap, m (GN_HAS_DELTA_T) */
+
+  /* id -> index lookup (open addressing), built by gn_snapshot_index() */
+  size_t *lookup;
+  size_t lookup_cap;
+} gn_snapshot;
+
+/* An empty snapshot (no allocation). */
+void gn_snapshot_init(gn_snapshot *s);
+/* Free every array; the snapshot is left empty and may be reused. */
+void gn_snapshot_free(gn_snapshot *s);
+/* Forget particles and contacts but keep the memory (for the next read). */
+void gn_snapshot_clear(gn_snapshot *s);
+
+/* Make room for n particles / m contacts with the optional fields in
+ * `has` (existing contents kept).  GN_OK or GN_ENOMEM. */
+int gn_snapshot_reserve_particles(gn_snapshot *s, size_t n, unsigned has);
+int gn_snapshot_reserve_contacts(gn_snapshot *s, size_t m, unsigned has);
+
+/* Append a particle / a contact (growing the arrays geometrically); the
+ * optional arguments may be NULL when the field is absent.  Returns the
+ * status; the new index is s->n - 1 / s->m - 1. */
+int gn_snapshot_add_particle(gn_snapshot *s, long id, const double x[3],
+                             double r);
+int gn_snapshot_add_contact(gn_snapshot *s, size_t i, size_t j,
+                            const double f[3]);
+
+/* Build the id -> index table (after all particles are in).  GN_EFORMAT
+ * (with the id in e) when two particles share an id. */
+int gn_snapshot_index(gn_snapshot *s, gn_errctx *e);
+/* The index of particle `id`, or GN_NO_PARTICLE. Needs gn_snapshot_index. */
+size_t gn_snapshot_find(const gn_snapshot *s, long id);
+
+/* Box volume (triclinic: the product of the edge lengths, tilt does not
+ * change the volume). */
+double gn_box_volume(const gn_box *b);
+/* Minimum-image difference d = a - b along the periodic directions
+ * (orthogonal and triclinic boxes). */
+void gn_box_min_image(const gn_box *b, const double a[3], const double bb[3],
+                      double d[3]);
+
+/* Deep copy (dst is freed first). */
+int gn_snapshot_copy(gn_snapshot *dst, const gn_snapshot *src);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GN_SNAPSHOT_H */
