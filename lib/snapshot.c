@@ -55,7 +55,8 @@ grow(void *pp, size_t elem, size_t cap)
   void **p = pp;
   if (cap > SIZE_MAX / elem)
     return GN_ENOMEM;
-  void *q = realloc(*p, cap * elem ? cap * elem : 1);
+  size_t bytes = cap * elem;
+  void *q = realloc(*p, bytes ? bytes : 1);
   if (!q)
     return GN_ENOMEM;
   *p = q;
