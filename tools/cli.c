@@ -339,3 +339,27 @@ cli_version(const cli_ctx *c)
   printf("granum %s %s\n", c->cmd, gn_version());
   return CLI_EXIT_OK;
 }
+
+int
+cli_input_option(cli_ctx *c, gn_reader_opts *o, int opt, const char *arg)
+{
+  switch (opt) {
+  case 'F':
+  case CLI_OPT_INFORMAT:
+    if (gn_format_parse(arg, &o->format) != GN_OK)
+      cli_usage(c, "--in-format: '%s' is not one of auto native lammps "
+                   "liggghts mercury hdf5", arg);
+    return 1;
+  case CLI_OPT_CONTACTS:
+    o->path2 = arg;
+    return 1;
+  case CLI_OPT_MAP:
+    o->map = arg;
+    return 1;
+  case CLI_OPT_PRESET:
+    o->preset = arg;
+    return 1;
+  default:
+    return 0;
+  }
+}

@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "gn_error.h"
+#include "gn_io.h"
 #include "gn_table.h"
 
 /* Exit statuses (granum.1, EXIT STATUS). */
@@ -74,6 +75,10 @@ enum {
   CLI_OPT_FORMAT = 1000,
   CLI_OPT_PRECISION,
   CLI_OPT_NOHEADER,
+  CLI_OPT_INFORMAT,
+  CLI_OPT_CONTACTS,
+  CLI_OPT_MAP,
+  CLI_OPT_PRESET,
   CLI_OPT_FIRST_FREE = 1100 /* subcommands number their own from here */
 };
 #define CLI_OUTPUT_LONGOPTS                                                    \
@@ -105,6 +110,23 @@ gn_table_writer *cli_table_open(const cli_ctx *c, const cli_output *o);
 /* Close (commit on success); prints on failure; returns the exit status
  * to use (status_so_far when it is already non-zero). */
 int cli_table_close(const cli_ctx *c, gn_table_writer **w, int status_so_far);
+
+/* The dump-input options of the subcommands that read DEM dumps
+ * (state, convert, ...): they fill a gn_reader_opts. */
+#define CLI_INPUT_LONGOPTS                                                     \
+  {"in-format", required_argument, NULL, CLI_OPT_INFORMAT},                    \
+      {"contacts", required_argument, NULL, CLI_OPT_CONTACTS},                 \
+      {"map", required_argument, NULL, CLI_OPT_MAP},                           \
+      {"preset", required_argument, NULL, CLI_OPT_PRESET}
+#define CLI_INPUT_HELP                                                         \
+  "  -F, --in-format FMT    dump format: auto native lammps liggghts mercury\n" \
+  "                         hdf5 [auto: from the file name]\n"               \
+  "      --contacts FILE    the contact file of two-file formats (LAMMPS\n"   \
+  "                         dump local, MercuryDPM .fstat)\n"                \
+  "      --map KEY=COL,...  contact columns of a LAMMPS/LIGGGHTS dump local\n" \
+  "      --preset NAME      a named column map (e.g. lammps-hooke)\n"
+/* Handle -F/--in-format, --contacts, --map, --preset; 1 when handled. */
+int cli_input_option(cli_ctx *c, gn_reader_opts *o, int opt, const char *arg);
 
 /* Print "granum CMD VERSION" to stdout; returns 0. */
 int cli_version(const cli_ctx *c);
