@@ -50,7 +50,7 @@ AM_TESTS_ENVIRONMENT = \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
 check_PROGRAMS =
-TESTS = tests/tools/front.sh tests/tools/manpages.sh
+TESTS = tests/tools/front.sh tests/tools/manpages.sh tests/tools/examples.sh
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md .ci/run \
 	tests/tap.h tests/tools/lib.sh $(TESTS)
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
@@ -92,3 +92,14 @@ include mk/polar.am
 include mk/model.am
 EXTRA_DIST += mk/tensor.am mk/moduli.am mk/poly.am mk/jam.am \
 	mk/snapshot.am mk/io.am mk/dem.am mk/polar.am mk/model.am
+
+# ---- lint: cppcheck over the library and the tools -------------------------
+.PHONY: lint format
+lint:
+	cppcheck --quiet --error-exitcode=1 --std=c11 --enable=warning,portability \
+	  --inline-suppr -I$(srcdir)/lib -I$(srcdir)/tools -I$(top_builddir) \
+	  -D__GNUC__ $(srcdir)/lib $(srcdir)/tools
+format:
+	clang-format -i $(srcdir)/lib/*.[ch] $(srcdir)/tools/*.[ch] \
+	  $(srcdir)/tests/*.[ch] $(srcdir)/bench/*.c
+EXTRA_DIST += .clang-format
