@@ -1,0 +1,385 @@
+/* io_text.c -- buffered (gzip-transparent) lines and exact number fields
+ * for the dump readers (see io_text.h for the rounding argument). */
+#include <config.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <zlib.h>
+
+#include "io_text.h"
+
+struct gn_text {
+  gzFile gz;
+  char *buf;
+  size_t cap, start, end; /* unread data is buf[start, end) */
+  int eof;
+  long lineno;
+  char *last; /* the last line handed out, for gn_text_unget */
+  size_t last_len;
+  int pushed;
+  char path[256];
+};
+
+enum { TEXT_BUF0 = 1 << 20 };
+
+int
+gn_text_open(gn_text **tp, const char *path, gn_errctx *e)
+{
+  *tp = NULL;
+  gn_text *t = calloc(1, sizeof *t);
+  if (!t)
+    return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+  snprintf(t->path, sizeof t->path, "%s", strcmp(path, "-") ? path : "<stdin>");
+  if (strcmp(path, "-") == 0) {
+    int fd = dup(0);
+    t->gz = fd >= 0 ? gzdopen(fd, "rb") : NULL;
+    if (!t->gz && fd >= 0)
+      close(fd);
+  } else {
+    t->gz = gzopen(path, "rb");
+  }
+  if (!t->gz) {
+    int err = errno;
+    free(t);
+    return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s",
+                        err ? strerror(err) : "out of memory");
+  }
+  gzbuffer(t->gz, 1 << 18);
+  t->cap = TEXT_BUF0;
+  t->buf = malloc(t->cap);
+  if (!t->buf) {
+    gzclose(t->gz);
+    free(t);
+    return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+  }
+  *tp = t;
+  return GN_OK;
+}
+
+void
+gn_text_close(gn_text **tp)
+{
+  gn_text *t = *tp;
+  if (!t)
+    return;
+  *tp = NULL;
+  gzclose(t->gz);
+  free(t->buf);
+  free(t);
+}
+
+long
+gn_text_lineno(const gn_text *t)
+{
+  return t->lineno;
+}
+
+const char *
+gn_text_path(const gn_text *t)
+{
+  return t->path;
+}
+
+void
+gn_text_unget(gn_text *t)
+{
+  if (t->last && !t->pushed) {
+    t->pushed = 1;
+    t->lineno--;
+  }
+}
+
+static char *
+finish_line(gn_text *t, char *line, size_t len, size_t *lenp)
+{
+  if (len > 0 && line[len - 1] == '\r')
+    line[--len] = '\0';
+  t->lineno++;
+  t->last = line;
+  t->last_len = len;
+  *lenp = len;
+  return line;
+}
+
+int
+gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e)
+{
+  if (t->pushed) {
+    t->pushed = 0;
+    t->lineno++;
+    *line = t->last;
+    *len = t->last_len;
+    return GN_OK;
+  }
+  t->last = NULL;
+  for (;;) {
+    char *s = t->buf + t->start;
+    char *nl = memchr(s, '\n', t->end - t->start);
+    if (nl) {
+      *nl = '\0';
+      t->start = (size_t)(nl - t->buf) + 1;
+      *line = finish_line(t, s, (size_t)(nl - s), len);
+      return GN_OK;
+    }
+    if (t->eof) {
+      if (t->start < t->end) { /* a last line without newline */
+        t->buf[t->end] = '\0';
+        size_t n = t->end - t->start;
+        t->start = t->end;
+        *line = finish_line(t, s, n, len);
+        return GN_OK;
+      }
+      return GN_EOF;
+    }
+    if (t->start > 0) {
+      memmove(t->buf, s, t->end - t->start);
+      t->end -= t->start;
+      t->start = 0;
+    }
+    if (t->end + 1 >= t->cap) {
+      if (t->cap > SIZE_MAX / 2)
+        return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
+                            "line too long");
+      char *b = realloc(t->buf, 2 * t->cap);
+      if (!b)
+        return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
+                            "out of memory");
+      t->buf = b;
+      t->cap *= 2;
+    }
+    size_t want = t->cap - 1 - t->end;
+    if (want > (1u << 30))
+      want = 1u << 30;
+    int got = gzread(t->gz, t->buf + t->end, (unsigned)want);
+    if (got < 0) {
+      int zerr;
+      const char *msg = gzerror(t->gz, &zerr);
+      return gn_error_set(e, GN_EIO, t->path, t->lineno + 1, "read error: %s",
+                          zerr == Z_ERRNO ? strerror(errno) : msg);
+    }
+    if (got == 0) {
+      int zerr;
+      const char *msg = gzerror(t->gz, &zerr);
+      if (zerr != Z_OK && zerr != Z_STREAM_END)
+        return gn_error_set(e, GN_EIO, t->path, t->lineno + 1,
+                            "read error: %s",
+                            zerr == Z_ERRNO ? strerror(errno) : msg);
+      t->eof = 1;
+    }
+    t->end += (size_t)got;
+  }
+}
+
+/* ------------------------------------------------------------ numbers */
+
+__extension__ typedef unsigned __int128 u128;
+
+static const double p10d[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,
+                                1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                1e12, 1e13, 1e14, 1e15, 1e16, 1e17,
+                                1e18, 1e19, 1e20, 1e21, 1e22};
+
+static const uint64_t p10u[20] = {1u,
+                                  10u,
+                                  100u,
+                                  1000u,
+                                  10000u,
+                                  100000u,
+                                  1000000u,
+                                  10000000u,
+                                  100000000u,
+                                  1000000000u,
+                                  10000000000u,
+                                  100000000000u,
+                                  1000000000000u,
+                                  10000000000000u,
+                                  100000000000000u,
+                                  1000000000000000u,
+                                  10000000000000000u,
+                                  100000000000000000u,
+                                  1000000000000000000u,
+                                  10000000000000000000u};
+
+static inline int
+is_end(char c)
+{
+  return c == '\0' || c == ' ' || c == '\t';
+}
+
+/* 2^-s for 0 <= s <= 1000 (a normal double), exactly */
+static inline double
+pow2neg(int s)
+{
+  union {
+    uint64_t u;
+    double d;
+  } x;
+  x.u = (uint64_t)(1023 - s) << 52;
+  return x.d;
+}
+
+static int
+slow_double(char *start, char **pp, double *v)
+{
+  char *end;
+  errno = 0;
+  double d = strtod(start, &end);
+  if (end == start || !is_end(*end))
+    return GN_TEXT_NOTNUM;
+  *v = d;
+  *pp = end;
+  return isfinite(d) ? 0 : GN_TEXT_NONFINITE;
+}
+
+int
+gn_text_double(char **pp, double *v)
+{
+  char *p = *pp, *start = p;
+  int neg = 0;
+  if (*p == '-') {
+    neg = 1;
+    p++;
+  } else if (*p == '+') {
+    p++;
+  }
+  uint64_t m = 0;
+  int nd = 0, exp10 = 0, any = 0, dropped = 0;
+  while (*p == '0') {
+    p++;
+    any = 1;
+  }
+  while ((unsigned)(*p - '0') < 10) {
+    unsigned d = (unsigned)(*p - '0');
+    if (nd < 19) {
+      m = m * 10 + d;
+      nd++;
+    } else {
+      exp10++;
+      dropped |= d != 0;
+    }
+    p++;
+    any = 1;
+  }
+  if (*p == '.') {
+    p++;
+    if (nd == 0)
+      while (*p == '0') {
+        p++;
+        exp10--;
+        any = 1;
+      }
+    while ((unsigned)(*p - '0') < 10) {
+      unsigned d = (unsigned)(*p - '0');
+      if (nd < 19) {
+        m = m * 10 + d;
+        nd++;
+        exp10--;
+      } else {
+        dropped |= d != 0;
+      }
+      p++;
+      any = 1;
+    }
+  }
+  if (!any)
+    return slow_double(start, pp, v);
+  if (*p == 'e' || *p == 'E') {
+    p++;
+    int eneg = 0;
+    if (*p == '-') {
+      eneg = 1;
+      p++;
+    } else if (*p == '+') {
+      p++;
+    }
+    if ((unsigned)(*p - '0') >= 10)
+      return slow_double(start, pp, v);
+    int ex = 0;
+    while ((unsigned)(*p - '0') < 10) {
+      if (ex < 100000)
+        ex = ex * 10 + (*p - '0');
+      p++;
+    }
+    exp10 += eneg ? -ex : ex;
+  }
+  if (!is_end(*p) || dropped)
+    return slow_double(start, pp, v);
+  double d;
+  if (m == 0) {
+    d = 0.0;
+  } else if (m <= (UINT64_C(1) << 53) && exp10 >= -22 && exp10 <= 22) {
+    d = (double)m;
+    d = exp10 >= 0 ? d * p10d[exp10] : d / p10d[-exp10];
+  } else if (exp10 >= 0 && exp10 <= 19) {
+    d = (double)((u128)m * p10u[exp10]);
+  } else if (exp10 < 0 && exp10 >= -21) {
+    int k = -exp10;
+    u128 D = k <= 19 ? (u128)p10u[k] : (u128)p10u[19] * p10u[k - 19];
+    int s = 64 + __builtin_clzll(m);
+    u128 N = (u128)m << s;
+    u128 Q = N / D;
+    Q |= (N - Q * D) != 0; /* sticky bit: Q >= 2^54 (see io_text.h) */
+    d = (double)Q * pow2neg(s);
+  } else {
+    return slow_double(start, pp, v);
+  }
+  *v = neg ? -d : d;
+  *pp = p;
+  return 0;
+}
+
+int
+gn_text_long(char **pp, long *v)
+{
+  char *p = *pp;
+  int neg = 0;
+  if (*p == '-') {
+    neg = 1;
+    p++;
+  } else if (*p == '+') {
+    p++;
+  }
+  char *digits = p;
+  uint64_t u = 0;
+  while ((unsigned)(*p - '0') < 10 && p - digits < 18) {
+    u = u * 10 + (unsigned)(*p - '0');
+    p++;
+  }
+  if (p > digits && is_end(*p)) {
+    *v = neg ? -(long)u : (long)u;
+    *pp = p;
+    return 0;
+  }
+  /* "17.0", "1.7e1", long digit strings: through the double parser */
+  char *q = *pp;
+  double d;
+  int rc = gn_text_double(&q, &d);
+  if (rc)
+    return rc == GN_TEXT_NONFINITE ? GN_TEXT_NOTNUM : rc;
+  if (d != nearbyint(d) || fabs(d) > 9007199254740992.0)
+    return GN_TEXT_NOTNUM;
+  *v = (long)d;
+  *pp = q;
+  return 0;
+}
+
+size_t
+gn_text_count_fields(const char *p)
+{
+  size_t n = 0;
+  for (;;) {
+    while (*p == ' ' || *p == '\t')
+      p++;
+    if (!*p)
+      return n;
+    n++;
+    while (*p && *p != ' ' && *p != '\t')
+      p++;
+  }
+}

@@ -1,0 +1,73 @@
+/* io_text.h -- private: the text machinery of the dump readers.
+ *
+ * gn_text: a buffered line source over zlib's gzFile, so plain and gzip'ed
+ * files (and stdin, "-") read the same way; lines are handed out
+ * NUL-terminated in place (no copy), with their 1-based line number.
+ *
+ * gn_text_double: an exact, fast decimal-to-double field parser (the hot
+ * path of every text reader).  It returns the correctly rounded double
+ * (the same bits as strtod in round-to-nearest) for every input:
+ *   - m * 10^q with m <= 2^53, |q| <= 22: one IEEE multiply or divide of two
+ *     exact doubles (Clinger's fast path), hence correctly rounded;
+ *   - m < 2^64, 0 <= q <= 19: the exact 128-bit integer m*10^q converted
+ *     once (round to nearest even);
+ *   - m < 2^64, -21 <= q < 0: N = m*2^s (top bit 127), Q = N / 10^-q with a
+ *     sticky bit for a non-zero remainder; Q >= 2^54 so the sticky bit lies
+ *     below the rounding bit and one conversion rounds correctly; the
+ *     scaling by 2^-s is exact;
+ *   - anything else (more than 19 significant digits, larger exponents,
+ *     hexadecimal, nan/inf spellings): strtod.
+ * tests/test-io-parse.c checks it bit-for-bit against strtod.
+ */
+#ifndef GN_IO_TEXT_H
+#define GN_IO_TEXT_H
+
+#include <stddef.h>
+
+#include "gn_error.h"
+
+typedef struct gn_text gn_text;
+
+/* Open path ("-" = stdin).  GN_EIO with the reason in e when it cannot. */
+int gn_text_open(gn_text **t, const char *path, gn_errctx *e);
+void gn_text_close(gn_text **t);
+/* The next line (without '\n' and a trailing '\r'), NUL-terminated, valid
+ * until the next call; *len its length.  GN_OK, GN_EOF or GN_EIO/GN_ENOMEM
+ * (with e filled). */
+int gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e);
+/* Push the last line back: the next gn_text_line returns it again. */
+void gn_text_unget(gn_text *t);
+/* The 1-based number of the last line returned, and the file name. */
+long gn_text_lineno(const gn_text *t);
+const char *gn_text_path(const gn_text *t);
+
+/* Field parsers.  *p points at the first character of a field (no leading
+ * blanks); on success *p is advanced past the field, which must end at a
+ * blank (' ', '\t') or the end of the string.  Return 0 on success,
+ * GN_TEXT_NOTNUM when the field is not a number, GN_TEXT_NONFINITE when it
+ * is nan or inf (any spelling strtod takes; *v is then set). */
+enum { GN_TEXT_NOTNUM = 1, GN_TEXT_NONFINITE = 2 };
+int gn_text_double(char **p, double *v);
+/* A long integer field (decimal, optional sign); a field such as "17.0"
+ * or "1.7e1" whose value is an exact integer is accepted too (LIGGGHTS
+ * prints ids as doubles). */
+int gn_text_long(char **p, long *v);
+/* Skip blanks / skip one field; return the new position. */
+static inline char *
+gn_text_skip_blanks(char *p)
+{
+  while (*p == ' ' || *p == '\t')
+    p++;
+  return p;
+}
+static inline char *
+gn_text_skip_field(char *p)
+{
+  while (*p && *p != ' ' && *p != '\t')
+    p++;
+  return p;
+}
+/* The number of blank-separated fields of a line. */
+size_t gn_text_count_fields(const char *p);
+
+#endif /* GN_IO_TEXT_H */

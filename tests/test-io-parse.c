@@ -1,0 +1,191 @@
+/* test-io-parse.c -- the exact field parser of the text readers
+ * (lib/io_text.c) against the C library's strtod, bit for bit.
+ *
+ * Reference: glibc strtod, which rounds correctly (round to nearest even)
+ * for every decimal input; the parser must give the same bits.  Inputs:
+ * random doubles printed with %.17g / %.16e / %.6g / %.3f (the forms dumps
+ * use), random digit strings of 1..25 significant digits with exponents
+ * -30..30 (these hit the 128-bit paths and their edges), halfway cases
+ * (the exact decimal expansion of a midpoint between two doubles, and its
+ * neighbours one unit in the last digit away), and hand-picked edges.
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io_text.h"
+#pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
+#include "tap.h"
+
+static uint64_t rng = 0x9e3779b97f4a7c15u;
+static uint64_t
+next(void)
+{ /* xorshift64* */
+  rng ^= rng >> 12;
+  rng ^= rng << 25;
+  rng ^= rng >> 27;
+  return rng * 0x2545f4914f6cdd1du;
+}
+
+static long nbad = 0, nchecked = 0;
+static char firstbad[128];
+
+static void
+check(const char *s)
+{
+  char buf[128];
+  snprintf(buf, sizeof buf, "%s", s);
+  char *p = buf, *end;
+  double got = 0, ref = strtod(s, &end);
+  int rc = gn_text_double(&p, &got);
+  nchecked++;
+  int ok = rc == 0 && memcmp(&got, &ref, sizeof got) == 0 && *p == '\0';
+  if (!ok && nbad++ == 0)
+    snprintf(firstbad, sizeof firstbad, "%s -> %.17g (strtod %.17g) rc %d", s,
+             got, ref, rc);
+}
+
+static void
+check_random_digits(int ndig, int exp10)
+{
+  char s[64];
+  int k = 0;
+  if (next() & 1)
+    s[k++] = '-';
+  for (int i = 0; i < ndig; i++) {
+    s[k++] = (char)('0' + next() % 10);
+    if (i == 0 && ndig > 1 && (next() & 1))
+      s[k++] = '.', exp10 -= ndig - 1;
+  }
+  snprintf(s + k, sizeof s - (size_t)k, "e%d", exp10);
+  check(s);
+}
+
+int
+main(void)
+{
+  char s[64];
+  /* random doubles in the forms dumps use */
+  for (int n = 0; n < 200000; n++) {
+    uint64_t u = next();
+    double d;
+    /* uniform bits over a useful range of exponents: 1e-30 .. 1e30 */
+    int ex = (int)(next() % 200) - 100;
+    d = ldexp((double)(u >> 11) / 9007199254740992.0 + 0.5, ex);
+    if (next() & 1)
+      d = -d;
+    snprintf(s, sizeof s, "%.17g", d);
+    check(s);
+    snprintf(s, sizeof s, "%.16e", d);
+    check(s);
+    snprintf(s, sizeof s, "%.6g", d);
+    check(s);
+    snprintf(s, sizeof s, "%.3f", fmod(d, 1e6));
+    check(s);
+  }
+  tap_ok(nbad == 0, "printed random doubles: %ld of %ld differ from strtod%s%s",
+         nbad, nchecked, nbad ? ": " : "", nbad ? firstbad : "");
+  nbad = nchecked = 0;
+  for (int n = 0; n < 200000; n++)
+    check_random_digits(1 + (int)(next() % 25), (int)(next() % 61) - 30);
+  tap_ok(nbad == 0, "random digit strings: %ld of %ld differ from strtod%s%s",
+         nbad, nchecked, nbad ? ": " : "", nbad ? firstbad : "");
+  /* exact halfway cases: d = m 2^e (m of 53 bits), the midpoint
+   * (2m+1) 2^(e-1) printed exactly with 1-e decimals (a dyadic rational has
+   * a finite decimal expansion; long double holds its 54 bits exactly) */
+  nbad = nchecked = 0;
+  for (int n = 0; n < 100000; n++) {
+    int e = (int)(next() % 31) - 20;
+    uint64_t mm = (next() >> 11) | (UINT64_C(1) << 52);
+    long double mid = ldexpl((long double)(2 * mm + 1), e - 1);
+    char t[96];
+    snprintf(t, sizeof t, "%.*Lf", e < 1 ? 1 - e : 0, mid);
+    check(t);
+  }
+  tap_ok(nbad == 0, "exact halfway strings: %ld of %ld differ from strtod%s%s",
+         nbad, nchecked, nbad ? ": " : "", nbad ? firstbad : "");
+  /* 17- to 19-digit strings around halfway points (the sticky-bit path) */
+  nbad = nchecked = 0;
+  for (int n = 0; n < 100000; n++) {
+    double d = ldexp((double)(next() >> 11) + 0.5, -53 - (int)(next() % 40));
+    long double mid = (long double)d;
+    snprintf(s, sizeof s, "%.18Le", mid);
+    check(s);
+    snprintf(s, sizeof s, "%.17Le", mid);
+    check(s);
+  }
+  tap_ok(nbad == 0, "19-digit near-halfway strings: %ld of %ld differ%s%s",
+         nbad, nchecked, nbad ? ": " : "", nbad ? firstbad : "");
+
+  /* edges, each against strtod */
+  static const char *edges[] = {
+      "0", "-0", "0.0", "+0e5", "1", "-1", "9007199254740992",
+      "9007199254740993", "18446744073709551615", "18446744073709551616",
+      "1e22", "1e23", "1e-22", "1e-21", "4.9406564584124654e-324",
+      "2.2250738585072014e-308", "1.7976931348623157e308", "0.1", "0.3",
+      "123456789012345678901234567890", "1.00000000000000000000000000001",
+      "2.000000000000000111022302462515654042363166809082031250",
+      ".5", "5.", "-.5e-3", "1E5", "1e+05", "0.000000000000000000000000001",
+      "9999999999999999999", "99999999999999999999e-21", NULL};
+  nbad = nchecked = 0;
+  for (int k = 0; edges[k]; k++)
+    check(edges[k]);
+  tap_ok(nbad == 0, "%ld hand-picked edges agree with strtod%s%s", nchecked,
+         nbad ? ": " : "", nbad ? firstbad : "");
+
+  /* rejections */
+  static const char *bad[] = {"", "-", "+", ".", "e5", "1e", "1e+", "1.2.3",
+                              "abc", "1x", "--1", "0x", NULL};
+  int nrej = 0, k;
+  for (k = 0; bad[k]; k++) {
+    char b[16], *p = b;
+    double v;
+    snprintf(b, sizeof b, "%s", bad[k]);
+    nrej += gn_text_double(&p, &v) == GN_TEXT_NOTNUM;
+  }
+  tap_ok(nrej == k, "%d of %d non-numbers rejected", nrej, k);
+  static const char *nonfin[] = {"nan", "-nan", "inf", "-inf", "NaN",
+                                 "Infinity", "1e400", NULL};
+  int nnf = 0;
+  for (k = 0; nonfin[k]; k++) {
+    char b[16], *p = b;
+    double v;
+    snprintf(b, sizeof b, "%s", nonfin[k]);
+    nnf += gn_text_double(&p, &v) == GN_TEXT_NONFINITE;
+  }
+  tap_ok(nnf == k, "%d of %d nan/inf spellings flagged non-finite", nnf, k);
+  {
+    char b[] = "1.5\t-2e3 x", *p = b;
+    double a, c;
+    int r1 = gn_text_double(&p, &a);
+    p = gn_text_skip_blanks(p);
+    int r2 = gn_text_double(&p, &c);
+    p = gn_text_skip_blanks(p);
+    tap_ok(r1 == 0 && r2 == 0 && a == 1.5 && c == -2000.0 && *p == 'x',
+           "fields end at blanks and the cursor advances");
+  }
+  {
+    char b[] = "17 -3 17.0 1.7e1 17.5 99999999999999999999", *p = b;
+    long v[4];
+    int rc = 0;
+    for (int i = 0; i < 4; i++) {
+      rc |= gn_text_long(&p, &v[i]);
+      p = gn_text_skip_blanks(p);
+    }
+    long w;
+    int r5 = gn_text_long(&p, &w);
+    p = gn_text_skip_field(p);
+    p = gn_text_skip_blanks(p);
+    int r6 = gn_text_long(&p, &w);
+    tap_ok(rc == 0 && v[0] == 17 && v[1] == -3 && v[2] == 17 && v[3] == 17 &&
+               r5 == GN_TEXT_NOTNUM && r6 == GN_TEXT_NOTNUM,
+           "integer fields: 17 -3 17.0 1.7e1 accepted, 17.5 and 2^66 not");
+  }
+  tap_ok(gn_text_count_fields("  a b\t c  ") == 3 && gn_text_count_fields("") == 0,
+         "field count");
+  return tap_done();
+}
