@@ -1,6 +1,9 @@
 /* test-jam.c -- the state and jamming laws of gn_jam (kumar-2014, luding
  * slides), the shipped tables of share/data and the parameter-set loader.
  *
+ * Wyart-Cates: DST boundary and shear-jamming line against closed forms
+ * (Lambert W) derived in test_wc.
+ *
  * Reference values: closed forms derived by hand (stated at each check),
  * kumar-2014's tables (pasted from the paper), and mpmath at 50 digits
  * (tests/gen/jam_ref.py, output pasted). */
@@ -365,6 +368,183 @@ test_load(void)
          "qset imole2013 is the slides' calibration");
 }
 
+/* ---- Wyart-Cates (ramola-slides) ------------------------------------------ */
+
+/* Closed forms of the DST boundary derived by hand from Eq. 3 with the
+ * flow curve gdot = sigma (phi_J - phi)^2/(mu lambda):
+ *   d gdot/d sigma = 0  <=>  phi = phi0 - (phi0 - phim) [f + 2 sigma f'].
+ * f = exp(-s_star/sigma), x = s_star/sigma: e^-x (1 + 2x) = r, r = (phi0-phi)/(phi0-phim)
+ *   => x = -W_k(-r/(2 sqrt e)) - 1/2  (both real branches for r < 2/sqrt e).
+ * f = 1 - exp(-sigma/s_star), y = sigma/s_star: 1 + (2y - 1) e^-y = r
+ *   => y = 1/2 - W_k((1 - r) sqrt(e)/2).
+ * Lambert W from GSL (gsl_sf_lambert_W0/Wm1): a method independent of the
+ * scan + Brent on d ln gdot/d ln sigma in suspension.c. */
+static void
+test_wc(void)
+{
+  gn_wc_params p;
+  gn_wc_params_init(&p);
+  p.phi0 = 0.64;
+  p.phim = 0.58;
+  p.sigma_star = 2.0;
+  p.lambda = 0.5;
+  p.mu = 0.4;
+  tap_ok(gn_wc_params_check(&p) == GN_OK, "WC parameters valid");
+  double f, df, v;
+  /* f(s_star) = e^-1, f'(s_star) = e^-1/s_star (exp-inverse form) */
+  tap_ok(gn_wc_fraction(&p, 2.0, &f, &df) == GN_OK &&
+             fabs(f - exp(-1.0)) < 4 * EPS && fabs(df - exp(-1.0) / 2) < 4 * EPS,
+         "f = exp(-s_star/sigma) and f' at sigma = s_star");
+  tap_ok(gn_wc_fraction(&p, 0.0, &f, &df) == GN_EDOM, "f at sigma = 0: GN_EDOM");
+  /* Eq. 8 at f = e^-1 */
+  tap_ok(gn_wc_phij(&p, 2.0, &v) == GN_OK &&
+             fabs(v - (0.58 * exp(-1.0) + 0.64 * (1 - exp(-1.0)))) < 4 * EPS,
+         "Eq. 8 phi_J = phim f + phi0 (1 - f)");
+  /* Eq. 7 and eta by hand at phi = 0.5, sigma = s_star: g = phi_J - phi */
+  double g = 0.64 - 0.06 * exp(-1.0) - 0.5, P, gd, dgd, eta;
+  tap_ok(gn_wc_pressure(&p, 0.5, 3.0, 2.0, &P) == GN_OK &&
+             fabs(P - 0.5 * 3.0 / (g * g)) < 8 * EPS * P,
+         "Eq. 7: P = lambda gdot (phi_J - phi)^-2");
+  tap_ok(gn_wc_rate(&p, 0.5, 2.0, &gd, &dgd) == GN_OK &&
+             fabs(gd - 2.0 * g * g / 0.2) < 8 * EPS * gd,
+         "flow curve gdot = sigma (phi_J - phi)^2/(mu lambda)");
+  tap_ok(gn_wc_viscosity(&p, 0.5, 2.0, &eta) == GN_OK &&
+             fabs(eta - 2.0 / gd) < 8 * EPS * eta,
+         "eta = sigma/gdot");
+  /* d gdot/d sigma against a central difference (step 1e-5: error ~1e-10) */
+  {
+    double a, b, h = 1e-5;
+    gn_wc_rate(&p, 0.5, 2.0 + h, &a, NULL);
+    gn_wc_rate(&p, 0.5, 2.0 - h, &b, NULL);
+    tap_ok(fabs(dgd - (a - b) / (2 * h)) < 1e-8 * fabs(dgd),
+           "d gdot/d sigma matches a central difference");
+  }
+  tap_ok(gn_wc_rate(&p, 0.6, 1e6, &gd, NULL) == GN_EDOM,
+         "phi = 0.6 > phi_J at large stress: shear jammed, GN_EDOM");
+  tap_ok(gn_wc_rate(&p, 0.65, 1e-3, &gd, NULL) == GN_EDOM,
+         "phi > phi0: jammed at every stress");
+
+  /* DST boundary, exp-inverse form: r in (1, 2/sqrt e): two stresses */
+  double roots[8];
+  size_t n;
+  double phis[3] = {0.575, 0.57, 0.5690};
+  for (int k = 0; k < 3; k++) {
+    double r = (p.phi0 - phis[k]) / (p.phi0 - p.phim);
+    double z = -r / (2 * sqrt(M_E));
+    double x0 = -gsl_sf_lambert_W0(z) - 0.5, x1 = -gsl_sf_lambert_Wm1(z) - 0.5;
+    double s_hi = p.sigma_star / x0, s_lo = p.sigma_star / x1;
+    int st = gn_wc_dst_stresses(&p, phis[k], 1e-6, 1e6, 400, roots, 8, &n);
+    tap_ok(st == GN_OK && n == 2, "DST at phi = %.4f: two stresses (n = %zu)",
+           phis[k], n);
+    if (n == 2) {
+      tap_near(roots[0], s_lo, 1e-12, 0, "lower DST stress vs Lambert W_-1");
+      tap_near(roots[1], s_hi, 1e-12, 0, "upper DST stress vs Lambert W_0");
+      double ph;
+      gn_wc_dst_phi(&p, roots[0], &ph);
+      tap_near(ph, phis[k], 1e-13, 0, "closed form phi_DST(sigma) at the root");
+    }
+  }
+  /* onset: phi_min = phi0 - (phi0 - phim) 2/sqrt(e); below it no DST */
+  double phimin = p.phi0 - (p.phi0 - p.phim) * 2 / sqrt(M_E);
+  gn_wc_dst_stresses(&p, phimin - 1e-4, 1e-6, 1e6, 400, roots, 8, &n);
+  tap_ok(n == 0, "no DST below the onset phi = %.6f", phimin);
+  /* phim < phi < phi0: r < 1, one DST stress (x from W_0 ... here the
+   * root with x > 1/2 is W_-1) and then shear jamming */
+  {
+    double ph = 0.60, r = (p.phi0 - ph) / (p.phi0 - p.phim);
+    double x1 = -gsl_sf_lambert_Wm1(-r / (2 * sqrt(M_E))) - 0.5;
+    int st = gn_wc_dst_stresses(&p, ph, 1e-6, 1e6, 400, roots, 8, &n);
+    tap_ok(st == GN_OK && n == 1, "DST at phi = 0.60 > phim: one stress");
+    if (n == 1)
+      tap_near(roots[0], p.sigma_star / x1, 1e-12, 0,
+               "DST stress at phi = 0.60 vs Lambert W_-1");
+    double sj;
+    st = gn_wc_jamming_stress(&p, ph, &sj);
+    /* f(sigma_SJ) = r -> sigma_SJ = s_star/(-ln r) */
+    tap_ok(st == GN_OK, "shear-jamming stress found");
+    tap_near(sj, p.sigma_star / -log(r), 1e-13, 0,
+             "shear-jamming line sigma = s_star/(-ln r) (exp-inverse form)");
+    tap_ok(n == 1 && roots[0] < sj, "DST precedes shear jamming");
+  }
+  tap_ok(gn_wc_jamming_stress(&p, 0.57, &v) == GN_EDOM,
+         "no shear jamming below phim");
+
+  /* S-shaped flow curve at phi = 0.57: between the two DST stresses the
+   * curve turns back; a rate between the turning rates has three stresses */
+  {
+    gn_wc_dst_stresses(&p, 0.57, 1e-6, 1e6, 400, roots, 8, &n);
+    double ga, gb;
+    gn_wc_rate(&p, 0.57, roots[0], &ga, NULL); /* local max of gdot */
+    gn_wc_rate(&p, 0.57, roots[1], &gb, NULL); /* local min */
+    tap_ok(ga > gb, "S-shape: gdot at the lower DST stress exceeds the upper");
+    double gt = sqrt(ga * gb), sr[4];
+    size_t m;
+    int st = gn_wc_stress_roots(&p, 0.57, gt, 1e-6, 1e6, 400, sr, 4, &m);
+    tap_ok(st == GN_OK && m == 3, "three stresses on the S-curve (m = %zu)", m);
+    int good = m == 3;
+    for (size_t k = 0; k < m; k++) {
+      double gk;
+      gn_wc_rate(&p, 0.57, sr[k], &gk, NULL);
+      good &= fabs(gk - gt) < 1e-12 * gt;
+    }
+    tap_ok(good && sr[0] < roots[0] && roots[0] < sr[1] && sr[1] < roots[1] &&
+               roots[1] < sr[2],
+           "each root has gdot(sigma) = target, interleaved with the DST stresses");
+    st = gn_wc_stress_roots(&p, 0.55, 1.0, 1e-6, 1e6, 400, sr, 4, &m);
+    tap_ok(st == GN_OK && m == 1, "monotonic flow curve below onset: one stress");
+  }
+  /* the other f: 1 - exp(-sigma/s_star) */
+  {
+    gn_wc_params q = p;
+    q.fform = GN_WC_ONE_EXP;
+    double ph = 0.57, r = (q.phi0 - ph) / (q.phi0 - q.phim);
+    /* r = 7/6 > 1: both branches of W at (1 - r) sqrt(e)/2 < 0 */
+    double z = (1 - r) * sqrt(M_E) / 2;
+    double y0 = 0.5 - gsl_sf_lambert_W0(z), y1 = 0.5 - gsl_sf_lambert_Wm1(z);
+    int st = gn_wc_dst_stresses(&q, ph, 1e-6, 1e6, 400, roots, 8, &n);
+    tap_ok(st == GN_OK && n == 2, "1 - exp form: two DST stresses at 0.57");
+    if (n == 2) {
+      tap_near(roots[0], q.sigma_star * y0, 1e-12, 0, "lower vs Lambert W_0");
+      tap_near(roots[1], q.sigma_star * y1, 1e-12, 0, "upper vs Lambert W_-1");
+    }
+    double sj;
+    st = gn_wc_jamming_stress(&q, 0.62, &sj);
+    tap_near(sj, -q.sigma_star * log(1 - (q.phi0 - 0.62) / (q.phi0 - q.phim)),
+             1e-13, 0, "shear-jamming line, 1 - exp form: -s_star ln(1 - r)");
+  }
+  /* Eq. 2 */
+  gn_result er;
+  check_result(gn_wc_eta_mu_e(1.0, 0.5, 0.25, &er), &er, 8.0, 1e-14,
+               "Eq. 2: eta = mu/(mu - mu_c)^2 = 8 at mu = 0.5, mu_c = 0.25");
+  check_edom(gn_wc_eta_mu_e(1.0, 0.25, 0.285, &er), &er, "Eq. 2 at mu < mu_c");
+  /* Eq. 4 follows from Eqs. 2, 3 with the secant viscosity: take
+   * mu(sigma) = mu_c + A exp(-sigma/B), find d gdot/d sigma = 0 for
+   * gdot = sigma (mu - mu_c)^2/mu by bisection on a central-difference
+   * derivative (independent of gn_wc), then compare (sigma/mu)|mu'| with
+   * (mu - mu_c)/(mu + mu_c). */
+  {
+    const double muc = 0.285, A = 0.5, B = 1.0;
+#define MU(s) (muc + A * exp(-(s) / B))
+#define GD(s) ((s) * (MU(s) - muc) * (MU(s) - muc) / MU(s))
+    double lo = 0.01, hi = 20, h = 1e-6;
+    for (int it = 0; it < 200; it++) {
+      double mid = 0.5 * (lo + hi);
+      double d = (GD(mid + h) - GD(mid - h)) / (2 * h);
+      if (d > 0)
+        lo = mid;
+      else
+        hi = mid;
+    }
+    double s = 0.5 * (lo + hi), mu = MU(s), dmu = -A * exp(-s / B) / B;
+    double rhs;
+    gn_wc_dst_mu_rhs(mu, muc, &rhs);
+    tap_near(s / mu * fabs(dmu), rhs, 1e-7, 0,
+             "Eq. 4 holds at d gdot/d sigma = 0 (secant viscosity)");
+#undef MU
+#undef GD
+  }
+}
+
 int
 main(void)
 {
@@ -373,5 +553,6 @@ main(void)
   test_state();
   test_qlaws();
   test_load();
+  test_wc();
   return tap_done();
 }

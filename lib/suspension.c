@@ -1,0 +1,364 @@
+/* suspension.c -- the Wyart-Cates model of dense frictional suspensions
+ * (ramola-slides Eqs. 2-4, 7, 8; see gn_jam.h).
+ *
+ * With the stress ratio mu = sigma/P constant, Eq. 7 gives the flow curve
+ *   gdot(sigma) = sigma (phi_J(sigma) - phi)^2 / (mu lambda),
+ * and
+ *   d ln gdot / d ln sigma = 1 + 2 sigma phi_J'(sigma) / (phi_J - phi),
+ * with phi_J' = -(phi0 - phim) f'(sigma) < 0.  The DST boundary (Eq. 3,
+ * d gdot/d sigma = 0) is where this vanishes; solved for phi it is the
+ * closed form phi_DST = phi_J + 2 sigma phi_J'.  Root finding works in
+ * x = ln sigma, where the flow curve is smooth over many decades; brackets
+ * come from a scan on a log grid and are refined with GSL's Brent solver.
+ */
+#include <config.h>
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+#include <strings.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+#include "gn_jam.h"
+
+void
+gn_wc_params_init(gn_wc_params *p)
+{
+  p->phi0 = 0.64;
+  p->phim = 0.58;
+  p->sigma_star = 1.0;
+  p->lambda = 1.0;
+  p->mu = 1.0;
+  p->fform = GN_WC_EXP_INV;
+}
+
+static int
+pos(double x)
+{
+  return isfinite(x) && x > 0;
+}
+
+int
+gn_wc_params_check(const gn_wc_params *p)
+{
+  if (!pos(p->phim) || !pos(p->phi0) || !(p->phim < p->phi0) ||
+      !pos(p->sigma_star) || !pos(p->lambda) || !pos(p->mu) ||
+      (p->fform != GN_WC_EXP_INV && p->fform != GN_WC_ONE_EXP))
+    return GN_EINVAL;
+  return GN_OK;
+}
+
+static const char *const fform_names[] = {"expinv", "oneexp"};
+
+int
+gn_wc_fform_parse(const char *s, gn_wc_fform *f)
+{
+  for (int k = 0; k < 2; k++)
+    if (s && strcasecmp(s, fform_names[k]) == 0) {
+      *f = (gn_wc_fform)k;
+      return GN_OK;
+    }
+  return GN_EINVAL;
+}
+
+const char *
+gn_wc_fform_name(gn_wc_fform f)
+{
+  return ((unsigned)f < 2) ? fform_names[f] : "unknown";
+}
+
+int
+gn_wc_fraction(const gn_wc_params *p, double sigma, double *f, double *dfds)
+{
+  if (gn_wc_params_check(p) != GN_OK)
+    return GN_EINVAL;
+  if (!pos(sigma))
+    return GN_EDOM;
+  double s = p->sigma_star;
+  if (p->fform == GN_WC_EXP_INV) {
+    double x = s / sigma;
+    double e = exp(-x);
+    *f = e;
+    if (dfds)
+      *dfds = e * x / sigma; /* (s/sigma^2) e^(-s/sigma) */
+  } else {
+    double y = sigma / s;
+    *f = -expm1(-y);
+    if (dfds)
+      *dfds = exp(-y) / s;
+  }
+  return GN_OK;
+}
+
+int
+gn_wc_phij(const gn_wc_params *p, double sigma, double *phij)
+{
+  double f;
+  int st = gn_wc_fraction(p, sigma, &f, NULL);
+  if (st != GN_OK)
+    return st;
+  /* Eq. 8, written phi0 - (phi0 - phim) f: exact phi0 at f = 0 */
+  *phij = p->phi0 - (p->phi0 - p->phim) * f;
+  return GN_OK;
+}
+
+/* phi_J - phi and sigma phi_J' at sigma */
+static int
+gap(const gn_wc_params *p, double phi, double sigma, double *g, double *sdj)
+{
+  double f, df;
+  int st = gn_wc_fraction(p, sigma, &f, &df);
+  if (st != GN_OK)
+    return st;
+  double d = p->phi0 - p->phim;
+  *g = (p->phi0 - phi) - d * f;
+  *sdj = -d * sigma * df;
+  return GN_OK;
+}
+
+int
+gn_wc_pressure(const gn_wc_params *p, double phi, double gdot, double sigma,
+               double *P)
+{
+  double g, sdj;
+  int st = gap(p, phi, sigma, &g, &sdj);
+  if (st != GN_OK)
+    return st;
+  if (!(g > 0) || !(gdot >= 0) || !isfinite(gdot) || !isfinite(phi))
+    return GN_EDOM;
+  *P = p->lambda * gdot / (g * g); /* Eq. 7 */
+  return GN_OK;
+}
+
+int
+gn_wc_rate(const gn_wc_params *p, double phi, double sigma, double *gdot,
+           double *dgdot_ds)
+{
+  double g, sdj;
+  int st = gap(p, phi, sigma, &g, &sdj);
+  if (st != GN_OK)
+    return st;
+  if (!(g > 0) || !isfinite(phi))
+    return GN_EDOM; /* shear jammed: no flowing state */
+  double ml = p->mu * p->lambda;
+  *gdot = sigma * g * g / ml;
+  if (dgdot_ds)
+    *dgdot_ds = g * (g + 2.0 * sdj) / ml;
+  return GN_OK;
+}
+
+int
+gn_wc_viscosity(const gn_wc_params *p, double phi, double sigma, double *eta)
+{
+  double g, sdj;
+  int st = gap(p, phi, sigma, &g, &sdj);
+  if (st != GN_OK)
+    return st;
+  if (!(g > 0) || !isfinite(phi))
+    return GN_EDOM;
+  *eta = p->mu * p->lambda / (g * g);
+  return GN_OK;
+}
+
+int
+gn_wc_dst_phi(const gn_wc_params *p, double sigma, double *phi)
+{
+  double f, df;
+  int st = gn_wc_fraction(p, sigma, &f, &df);
+  if (st != GN_OK)
+    return st;
+  double d = p->phi0 - p->phim;
+  *phi = p->phi0 - d * (f + 2.0 * sigma * df);
+  return GN_OK;
+}
+
+/* ---- root finding in x = ln sigma ------------------------------------------- */
+
+typedef struct {
+  const gn_wc_params *p;
+  double phi;
+  double target; /* ln gdot target (stress roots) */
+  int kind;      /* 0: ln gdot - target, 1: d ln gdot/d ln sigma, 2: phi_J - phi */
+  int bad;       /* set when evaluated outside the flowing region */
+} rootctx;
+
+static double
+rootfn(double x, void *vp)
+{
+  rootctx *c = vp;
+  double sigma = exp(x), g, sdj;
+  if (gap(c->p, c->phi, sigma, &g, &sdj) != GN_OK) {
+    c->bad = 1;
+    return GSL_NAN;
+  }
+  if (c->kind == 2)
+    return g;
+  if (!(g > 0)) {
+    c->bad = 1;
+    return GSL_NAN;
+  }
+  if (c->kind == 1)
+    return 1.0 + 2.0 * sdj / g;
+  double ml = c->p->mu * c->p->lambda;
+  return x + 2.0 * log(g) - log(ml) - c->target;
+}
+
+static int
+brent(rootctx *c, double lo, double hi, double *x)
+{
+  gsl_function F = {rootfn, c};
+  gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+  if (!s)
+    return GN_ENOMEM;
+  int st = gsl_root_fsolver_set(s, &F, lo, hi);
+  if (st != GSL_SUCCESS) {
+    gsl_root_fsolver_free(s);
+    return GN_ESOLVER;
+  }
+  int status = GSL_CONTINUE;
+  for (int it = 0; it < 200 && status == GSL_CONTINUE; it++) {
+    if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS || c->bad) {
+      gsl_root_fsolver_free(s);
+      return GN_ESOLVER;
+    }
+    status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s),
+                                    gsl_root_fsolver_x_upper(s), 1e-14,
+                                    1e-14);
+  }
+  *x = gsl_root_fsolver_root(s);
+  gsl_root_fsolver_free(s);
+  return status == GSL_SUCCESS ? GN_OK : GN_EMAXITER;
+}
+
+/* The largest flowing stress: sigma_SJ when phi > phim, else +inf. */
+static double
+flow_limit(const gn_wc_params *p, double phi)
+{
+  double s;
+  if (phi > p->phim && gn_wc_jamming_stress(p, phi, &s) == GN_OK)
+    return s;
+  return INFINITY;
+}
+
+static int
+scan_roots(rootctx *c, double slo, double shi, size_t n_scan, double *roots,
+           size_t max_roots, size_t *n)
+{
+  *n = 0;
+  if (gn_wc_params_check(c->p) != GN_OK)
+    return GN_EINVAL;
+  if (!pos(slo) || !pos(shi) || !(slo < shi) || n_scan < 2 || !isfinite(c->phi))
+    return GN_EDOM;
+  if (!(c->phi < c->p->phi0))
+    return GN_EDOM; /* jammed at every stress */
+  double lim = flow_limit(c->p, c->phi);
+  if (lim <= slo)
+    return GN_EDOM;
+  /* stay strictly inside the flowing region */
+  double xhi = log(shi), xlo = log(slo);
+  if (lim < shi)
+    xhi = log(lim) - 1e-9;
+  double xprev = xlo, fprev = rootfn(xlo, c);
+  for (size_t k = 1; k < n_scan; k++) {
+    double x = xlo + (xhi - xlo) * (double)k / (double)(n_scan - 1);
+    double fx = rootfn(x, c);
+    if (c->bad)
+      return GN_EDOM;
+    if (fprev == 0.0) {
+      if (*n < max_roots)
+        roots[*n] = exp(xprev);
+      (*n)++;
+    } else if ((fprev < 0) != (fx < 0) && fx != 0.0) {
+      double xr;
+      int st = brent(c, xprev, x, &xr);
+      if (st != GN_OK)
+        return st;
+      if (*n < max_roots)
+        roots[*n] = exp(xr);
+      (*n)++;
+    }
+    xprev = x;
+    fprev = fx;
+  }
+  if (fprev == 0.0) {
+    if (*n < max_roots)
+      roots[*n] = exp(xprev);
+    (*n)++;
+  }
+  if (*n > max_roots)
+    *n = max_roots;
+  return GN_OK;
+}
+
+int
+gn_wc_stress_roots(const gn_wc_params *p, double phi, double gdot, double slo,
+                   double shi, size_t n_scan, double *roots, size_t max_roots,
+                   size_t *n)
+{
+  *n = 0;
+  if (!pos(gdot))
+    return GN_EDOM;
+  rootctx c = {p, phi, log(gdot), 0, 0};
+  return scan_roots(&c, slo, shi, n_scan, roots, max_roots, n);
+}
+
+int
+gn_wc_dst_stresses(const gn_wc_params *p, double phi, double slo, double shi,
+                   size_t n_scan, double *roots, size_t max_roots, size_t *n)
+{
+  rootctx c = {p, phi, 0, 1, 0};
+  return scan_roots(&c, slo, shi, n_scan, roots, max_roots, n);
+}
+
+int
+gn_wc_jamming_stress(const gn_wc_params *p, double phi, double *sigma)
+{
+  if (gn_wc_params_check(p) != GN_OK)
+    return GN_EINVAL;
+  if (!(phi > p->phim && phi < p->phi0))
+    return GN_EDOM;
+  rootctx c = {p, phi, 0, 2, 0};
+  /* phi_J - phi decreases monotonically in sigma from phi0 - phi > 0 to
+   * phim - phi < 0: one root.  Bracket in ln sigma over 600 e-folds either
+   * side of sigma_star (f underflows/saturates cleanly there). */
+  double xs = log(p->sigma_star);
+  double lo = xs - 600.0, hi = xs + 600.0;
+  double flo = rootfn(lo, &c), fhi = rootfn(hi, &c);
+  if (c.bad)
+    return GN_EDOM;
+  if (!(flo > 0) || !(fhi < 0))
+    return GN_ERANGE;
+  double x;
+  int st = brent(&c, lo, hi, &x);
+  if (st != GN_OK)
+    return st;
+  *sigma = exp(x);
+  return GN_OK;
+}
+
+int
+gn_wc_eta_mu_e(double K, double mu, double muc, gn_result *r)
+{
+  if (!pos(K) || !isfinite(mu) || !(muc >= 0) || !isfinite(muc) ||
+      !(mu > muc)) {
+    r->val = r->err = NAN;
+    return GN_EDOM;
+  }
+  /* mu - muc is exact when muc <= mu <= 2 muc (Sterbenz); otherwise its
+   * rounding is eps |mu - muc|.  Five rounded operations in all. */
+  double d = mu - muc;
+  r->val = K * mu / (d * d);
+  r->err = 6.0 * DBL_EPSILON * fabs(r->val);
+  return GN_OK;
+}
+
+int
+gn_wc_dst_mu_rhs(double mu, double muc, double *rhs)
+{
+  if (!isfinite(mu) || !(muc >= 0) || !isfinite(muc) || !(mu > muc))
+    return GN_EDOM;
+  *rhs = (mu - muc) / (mu + muc);
+  return GN_OK;
+}
