@@ -1,7 +1,1160 @@
-/* io_lammps.c -- LAMMPS/LIGGGHTS dumps (placeholder until implemented). */
+/* io_lammps.c -- LAMMPS and LIGGGHTS text dumps: a `dump custom` of atoms
+ * with a `dump local` of contacts (granum-dump(5), LAMMPS AND LIGGGHTS).
+ *
+ * Both files are sequences of snapshots
+ *   ITEM: TIMESTEP / step [ITEM: TIME / t] [ITEM: UNITS / u]
+ *   ITEM: NUMBER OF <label> / n
+ *   ITEM: BOX BOUNDS [xy xz yz] xx yy zz / 3 lines of bounds (and tilts)
+ *   ITEM: <label> col1 col2 ... / n rows
+ * read one snapshot at a time from each (memory: one snapshot).  Atom
+ * columns are found by their names (id, x|xs|xu|xsu, ..., radius or
+ * diameter, vx vy vz, mass, ix iy iz, omegax omegay omegaz, type); contact
+ * columns through a column map (a preset and/or "key=COLUMN,..."), since a
+ * dump local names only compute references.  A path with '%' is the set of
+ * per-processor files (% = 0, 1, ...); every piece of a snapshot is read.
+ * gzip'ed files are read transparently.
+ *
+ * Conventions checked against LAMMPS 29Sep2021 (Debian's lmp) in a run
+ * (tests/data/lammps/in.hooke, in.granular): for pair gran/hooke/history
+ * and pair granular, compute pair/local's fx fy fz are the NORMAL force on
+ * atom patom1 (fpair*(x1-x2)), p1 p2 p3 its tangential force on patom1,
+ * dist = |x1 - x2|; for pair granular p10 p11 p12 are x1 - x2 (the branch
+ * vector from patom2 to patom1, minimum image); and
+ *   compute pressure NULL virial = (1/V) sum (fn + ft) (x) (x1 - x2)
+ * to 1e-15.  Without `cutoff radius` the computes list every neighbour pair
+ * within the force cutoff, touching or not: rows whose dist is at least
+ * r1 + r2 are dropped here when `dist` is mapped (the contact criterion of
+ * compute contact/atom).
+ */
 #include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
 #include "io_impl.h"
-int gn_io_lammps_open(gn_reader *r, const gn_reader_opts *o, gn_errctx *e)
-{ (void)r; return gn_error_set(e, GN_ENOTSUP, o->path, 0, "LAMMPS reader not built yet"); }
-int gn_io_liggghts_open(gn_reader *r, const gn_reader_opts *o, gn_errctx *e)
-{ (void)r; return gn_error_set(e, GN_ENOTSUP, o->path, 0, "LIGGGHTS reader not built yet"); }
+#include "io_text.h"
+
+/* ------------------------------------------------------------ streams */
+
+typedef struct {
+  gn_text **piece;
+  size_t npiece;
+  const char *what; /* "atoms" / "contacts", for messages */
+} dstream;
+
+typedef struct {
+  long step;
+  int has_time;
+  double time;
+  gn_box box;
+  size_t n;        /* rows of this snapshot over all pieces */
+  size_t *npiece;  /* rows per piece */
+  char *cols;      /* column names of the first piece (copy) */
+  size_t ncol;
+  char **colv;     /* pointers into cols */
+  size_t colv_cap, cols_cap;
+  long line;       /* line of ITEM: TIMESTEP in piece 0 */
+} dhead;
+
+static int
+file_exists(const char *p)
+{
+  struct stat st;
+  return stat(p, &st) == 0;
+}
+
+static void
+stream_close(dstream *d)
+{
+  for (size_t k = 0; k < d->npiece; k++)
+    gn_text_close(&d->piece[k]);
+  free(d->piece);
+  d->piece = NULL;
+  d->npiece = 0;
+}
+
+/* Open path, or every per-processor piece when it holds a '%'. */
+static int
+stream_open(dstream *d, const char *path, const char *what, gn_errctx *e)
+{
+  memset(d, 0, sizeof *d);
+  d->what = what;
+  const char *pc = strchr(path, '%');
+  if (!pc) {
+    d->piece = calloc(1, sizeof *d->piece);
+    if (!d->piece)
+      return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+    d->npiece = 1;
+    return gn_text_open(&d->piece[0], path, e);
+  }
+  size_t len = strlen(path) + 24;
+  char *name = malloc(len);
+  if (!name)
+    return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+  int rc = GN_OK;
+  for (long k = 0;; k++) {
+    snprintf(name, len, "%.*s%ld%s", (int)(pc - path), path, k, pc + 1);
+    if (!file_exists(name))
+      break;
+    gn_text **p = realloc(d->piece, (d->npiece + 1) * sizeof *p);
+    if (!p) {
+      rc = gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+      break;
+    }
+    d->piece = p;
+    d->piece[d->npiece] = NULL;
+    rc = gn_text_open(&d->piece[d->npiece], name, e);
+    if (rc != GN_OK)
+      break;
+    d->npiece++;
+  }
+  if (rc == GN_OK && d->npiece == 0)
+    rc = gn_error_set(e, GN_EIO, path, 0,
+                      "no per-processor file (%% replaced by 0, 1, ...)");
+  free(name);
+  return rc;
+}
+
+/* ------------------------------------------------------------ headers */
+
+static int
+next_line(gn_text *t, char **line, gn_errctx *e)
+{
+  size_t len;
+  return gn_text_line(t, line, &len, e);
+}
+
+static int
+expect_number_line(gn_text *t, const char *after, double *v, long *l,
+                   gn_errctx *e)
+{
+  char *line;
+  int rc = next_line(t, &line, e);
+  if (rc == GN_EOF)
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                        "file ends after ITEM: %s", after);
+  if (rc != GN_OK)
+    return rc;
+  char *p = gn_text_skip_blanks(line);
+  int bad = l ? gn_text_long(&p, l) : gn_text_double(&p, v);
+  if (bad || *gn_text_skip_blanks(p))
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                        "after ITEM: %s: expected %s, found '%.40s'", after,
+                        l ? "an integer" : "a finite number", line);
+  return GN_OK;
+}
+
+static int
+is_item(const char *line, const char *item)
+{
+  size_t k = strlen(item);
+  return strncmp(line, "ITEM: ", 6) == 0 && strncmp(line + 6, item, k) == 0 &&
+         (line[6 + k] == '\0' || line[6 + k] == ' ' || line[6 + k] == '\t');
+}
+
+static int
+save_columns(dhead *h, const char *names, gn_errctx *e, const char *path,
+             long line)
+{
+  size_t len = strlen(names) + 1;
+  if (len > h->cols_cap) {
+    char *c = realloc(h->cols, len);
+    if (!c)
+      return gn_error_set(e, GN_ENOMEM, path, line, "out of memory");
+    h->cols = c;
+    h->cols_cap = len;
+  }
+  memcpy(h->cols, names, len);
+  size_t n = gn_text_count_fields(h->cols);
+  if (n > h->colv_cap) {
+    char **v = realloc(h->colv, n * sizeof *v);
+    if (!v)
+      return gn_error_set(e, GN_ENOMEM, path, line, "out of memory");
+    h->colv = v;
+    h->colv_cap = n;
+  }
+  h->ncol = 0;
+  char *p = h->cols;
+  for (;;) {
+    p = gn_text_skip_blanks(p);
+    if (!*p)
+      break;
+    h->colv[h->ncol++] = p;
+    p = gn_text_skip_field(p);
+    if (*p)
+      *p++ = '\0';
+  }
+  return GN_OK;
+}
+
+/* Parse "ITEM: BOX BOUNDS [xy xz yz] f f f" and its three lines. */
+static int
+read_box(gn_text *t, const char *line, gn_box *b, gn_errctx *e)
+{
+  memset(b, 0, sizeof *b);
+  const char *p = line + strlen("ITEM: BOX BOUNDS");
+  int tilt = 0;
+  char tok[3][8];
+  int nflag = 0;
+  char buf[128];
+  snprintf(buf, sizeof buf, "%s", p);
+  for (char *s = strtok(buf, " \t"); s; s = strtok(NULL, " \t")) {
+    if (!strcmp(s, "xy") || !strcmp(s, "xz") || !strcmp(s, "yz")) {
+      tilt = 1;
+      continue;
+    }
+    if (nflag < 3 && strlen(s) == 2)
+      snprintf(tok[nflag++], sizeof tok[0], "%s", s);
+    else
+      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                          "BOX BOUNDS: unexpected '%s'", s);
+  }
+  for (int k = 0; k < nflag; k++)
+    b->periodic[k] = tok[k][0] == 'p' && tok[k][1] == 'p';
+  if (nflag != 0 && nflag != 3)
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                        "BOX BOUNDS: expected three boundary flags (pp ff ...)");
+  double v[3][3] = {{0}};
+  for (int k = 0; k < 3; k++) {
+    char *l;
+    int rc = next_line(t, &l, e);
+    if (rc == GN_EOF)
+      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                          "file ends inside BOX BOUNDS");
+    if (rc != GN_OK)
+      return rc;
+    char *q = gn_text_skip_blanks(l);
+    int want = tilt ? 3 : 2;
+    for (int c = 0; c < want; c++) {
+      if (gn_text_double(&q, &v[k][c]))
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                            "BOX BOUNDS: expected %d finite numbers", want);
+      q = gn_text_skip_blanks(q);
+    }
+    if (*q)
+      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                          "BOX BOUNDS: expected %d numbers", want);
+  }
+  if (tilt) {
+    /* LAMMPS writes the bounding box of the tilted cell (Howto triclinic) */
+    double xy = v[0][2], xz = v[1][2], yz = v[2][2];
+    double lo = fmin(fmin(0.0, xy), fmin(xz, xy + xz));
+    double hi = fmax(fmax(0.0, xy), fmax(xz, xy + xz));
+    b->lo[0] = v[0][0] - lo;
+    b->hi[0] = v[0][1] - hi;
+    b->lo[1] = v[1][0] - fmin(0.0, yz);
+    b->hi[1] = v[1][1] - fmax(0.0, yz);
+    b->lo[2] = v[2][0];
+    b->hi[2] = v[2][1];
+    b->xy = xy;
+    b->xz = xz;
+    b->yz = yz;
+  } else {
+    for (int k = 0; k < 3; k++) {
+      b->lo[k] = v[k][0];
+      b->hi[k] = v[k][1];
+    }
+  }
+  return GN_OK;
+}
+
+/* Read the header of the next snapshot of one piece.  GN_EOF when the
+ * piece ends cleanly before ITEM: TIMESTEP. */
+static int
+read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
+                  gn_errctx *e)
+{
+  char *line;
+  int rc;
+  do {
+    rc = next_line(t, &line, e);
+    if (rc != GN_OK)
+      return rc;
+  } while (*gn_text_skip_blanks(line) == '\0');
+  if (!is_item(line, "TIMESTEP"))
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                        "expected ITEM: TIMESTEP, found '%.40s'", line);
+  long at = gn_text_lineno(t);
+  long step;
+  if ((rc = expect_number_line(t, "TIMESTEP", NULL, &step, e)) != GN_OK)
+    return rc;
+  if (first) {
+    h->step = step;
+    h->line = at;
+    h->has_time = 0;
+  } else if (step != h->step) {
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), at,
+                        "per-processor piece at step %ld, the first piece "
+                        "at step %ld", step, h->step);
+  }
+  long n = -1;
+  int have_box = 0;
+  for (;;) {
+    rc = next_line(t, &line, e);
+    if (rc == GN_EOF)
+      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                          "truncated snapshot: file ends in the header of "
+                          "step %ld", step);
+    if (rc != GN_OK)
+      return rc;
+    if (strncmp(line, "ITEM: ", 6) != 0)
+      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                          "expected an ITEM: line, found '%.40s'", line);
+    if (is_item(line, "TIME")) {
+      double tm;
+      if ((rc = expect_number_line(t, "TIME", &tm, NULL, e)) != GN_OK)
+        return rc;
+      h->has_time = 1;
+      h->time = tm;
+    } else if (is_item(line, "UNITS")) {
+      if ((rc = next_line(t, &line, e)) != GN_OK)
+        return rc == GN_EOF ? gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                                           gn_text_lineno(t),
+                                           "file ends after ITEM: UNITS")
+                            : rc;
+    } else if (strncmp(line + 6, "NUMBER OF", 9) == 0) {
+      if ((rc = expect_number_line(t, "NUMBER OF", NULL, &n, e)) != GN_OK)
+        return rc;
+      if (n < 0)
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                            "negative NUMBER OF");
+    } else if (is_item(line, "BOX BOUNDS") ||
+               strncmp(line, "ITEM: BOX BOUNDS", 16) == 0) {
+      gn_box b;
+      if ((rc = read_box(t, line, &b, e)) != GN_OK)
+        return rc;
+      if (first)
+        h->box = b;
+      have_box = 1;
+    } else {
+      /* ITEM: ATOMS / ENTRIES / <label> col1 col2 ... */
+      if (n < 0 || !have_box)
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                            "column line before NUMBER OF and BOX BOUNDS");
+      char *cols = gn_text_skip_field(line + 6);
+      if (first) {
+        if ((rc = save_columns(h, cols, e, gn_text_path(t),
+                               gn_text_lineno(t))) != GN_OK)
+          return rc;
+      } else {
+        /* the pieces must agree on the columns */
+        size_t k = 0;
+        char *p = cols;
+        for (;; k++) {
+          p = gn_text_skip_blanks(p);
+          if (!*p)
+            break;
+          char *q = gn_text_skip_field(p);
+          if (k >= h->ncol || strlen(h->colv[k]) != (size_t)(q - p) ||
+              strncmp(h->colv[k], p, (size_t)(q - p)) != 0)
+            break;
+          p = q;
+        }
+        if (*p || k != h->ncol)
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                              gn_text_lineno(t),
+                              "per-processor pieces with different columns");
+      }
+      if (h->ncol == 0)
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                            "no column names");
+      *nrows = (size_t)n;
+      return GN_OK;
+    }
+  }
+}
+
+/* The header of the next snapshot over all pieces; GN_EOF when every piece
+ * ends there, an error when only some do. */
+static int
+read_header(dstream *d, dhead *h, gn_errctx *e)
+{
+  if (!h->npiece) {
+    h->npiece = calloc(d->npiece, sizeof *h->npiece);
+    if (!h->npiece)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  h->n = 0;
+  size_t neof = 0;
+  for (size_t k = 0; k < d->npiece; k++) {
+    int rc = read_piece_header(d->piece[k], h, k == neof, &h->npiece[k], e);
+    if (rc == GN_EOF) {
+      if (k != neof)
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(d->piece[k]),
+                            gn_text_lineno(d->piece[k]),
+                            "per-processor piece ends before the others");
+      neof++;
+      h->npiece[k] = 0;
+      continue;
+    }
+    if (rc != GN_OK)
+      return rc;
+    if (neof)
+      return gn_error_set(e, GN_EFORMAT, gn_text_path(d->piece[0]),
+                          gn_text_lineno(d->piece[0]),
+                          "per-processor piece ends before the others");
+    h->n += h->npiece[k];
+  }
+  return neof == d->npiece ? GN_EOF : GN_OK;
+}
+
+/* The next data row of a piece: error when the file ends or an ITEM:
+ * line comes before `want` rows were read. */
+static int
+next_row(gn_text *t, char **line, size_t got, size_t want, long step,
+         gn_errctx *e)
+{
+  int rc = next_line(t, line, e);
+  if (rc == GN_EOF || (rc == GN_OK && strncmp(*line, "ITEM:", 5) == 0))
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                        "truncated snapshot: step %ld announces %zu rows, "
+                        "%s after %zu",
+                        step, want, rc == GN_EOF ? "the file ends" :
+                        "the next ITEM: comes", got);
+  return rc;
+}
+
+/* Parse the fields of one row into vals[slot[k]] for the columns k with
+ * slot[k] >= 0 (others are only counted). */
+static int
+parse_row(gn_text *t, char *line, const dhead *h, const int *slot,
+          double *vals, gn_errctx *e)
+{
+  char *p = gn_text_skip_blanks(line);
+  for (size_t k = 0; k < h->ncol; k++) {
+    if (!*p)
+      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                          "%zu fields, the header names %zu columns", k,
+                          h->ncol);
+    if (slot[k] >= 0) {
+      char *q = p;
+      int bad = gn_text_double(&q, &vals[slot[k]]);
+      if (bad) {
+        char *end = gn_text_skip_field(p);
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                            "column %s: %s field '%.*s'", h->colv[k],
+                            bad == GN_TEXT_NONFINITE ? "non-finite"
+                                                     : "non-numeric",
+                            (int)(end - p > 40 ? 40 : end - p), p);
+      }
+      p = q;
+    } else {
+      p = gn_text_skip_field(p);
+    }
+    p = gn_text_skip_blanks(p);
+  }
+  if (*p)
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                        "%zu fields, the header names %zu columns",
+                        h->ncol + gn_text_count_fields(p), h->ncol);
+  return GN_OK;
+}
+
+/* ------------------------------------------------------------ atoms */
+
+enum {
+  A_ID, A_X, A_Y, A_Z, A_R, A_VX, A_VY, A_VZ, A_MASS, A_IX, A_IY, A_IZ,
+  A_WX, A_WY, A_WZ, A_TYPE, A_N
+};
+
+typedef struct {
+  int slot[A_N];  /* column of each field, -1 when absent */
+  int scaled[3];  /* xs / xsu */
+  int unwrapped[3];
+  int diameter;   /* `diameter` instead of `radius` */
+  unsigned has;
+} atom_plan;
+
+static int
+plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
+           const char *path)
+{
+  for (int k = 0; k < A_N; k++)
+    a->slot[k] = -1;
+  memset(a->scaled, 0, sizeof a->scaled);
+  memset(a->unwrapped, 0, sizeof a->unwrapped);
+  a->diameter = 0;
+  static const char *const names[A_N] = {
+      "id", "x", "y", "z", "radius", "vx", "vy", "vz", "mass", "ix", "iy",
+      "iz", "omegax", "omegay", "omegaz", "type"};
+  int *cs = realloc(*colslot, (h->ncol ? h->ncol : 1) * sizeof *cs);
+  if (!cs)
+    return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+  *colslot = cs;
+  for (size_t c = 0; c < h->ncol; c++) {
+    const char *n = h->colv[c];
+    int f = -1;
+    for (int k = 0; k < A_N; k++)
+      if (!strcmp(n, names[k]))
+        f = k;
+    for (int d = 0; d < 3 && f < 0; d++) {
+      static const char *const sx[3][3] = {
+          {"xs", "ys", "zs"}, {"xu", "yu", "zu"}, {"xsu", "ysu", "zsu"}};
+      for (int v = 0; v < 3; v++)
+        if (!strcmp(n, sx[v][d])) {
+          f = A_X + d;
+          a->scaled[d] = v != 1;
+          a->unwrapped[d] = v != 0;
+        }
+    }
+    if (f < 0 && !strcmp(n, "diameter")) {
+      f = A_R;
+      a->diameter = 1;
+    }
+    if (f >= 0 && a->slot[f] >= 0)
+      return gn_error_set(e, GN_EFORMAT, path, h->line,
+                          "two columns for the atom field %s", names[f]);
+    cs[c] = f;
+    if (f >= 0)
+      a->slot[f] = (int)c;
+  }
+  const char *missing = NULL;
+  if (a->slot[A_ID] < 0)
+    missing = "id";
+  else if (a->slot[A_X] < 0 || a->slot[A_Y] < 0 || a->slot[A_Z] < 0)
+    missing = "x y z (or xs, xu, xsu)";
+  else if (a->slot[A_R] < 0)
+    missing = "radius (or diameter)";
+  if (missing)
+    return gn_error_set(e, GN_EFORMAT, path, h->line,
+                        "the atom dump has no column %s", missing);
+  if ((a->scaled[0] || a->scaled[1] || a->scaled[2]) &&
+      !(a->scaled[0] && a->scaled[1] && a->scaled[2]))
+    return gn_error_set(e, GN_EFORMAT, path, h->line,
+                        "scaled and unscaled coordinates mixed");
+  a->has = 0;
+#define ALL3(s0) (a->slot[s0] >= 0 && a->slot[s0 + 1] >= 0 && a->slot[s0 + 2] >= 0)
+  if (ALL3(A_VX))
+    a->has |= GN_HAS_V;
+  if (ALL3(A_WX))
+    a->has |= GN_HAS_OMEGA;
+  if (ALL3(A_IX) || a->unwrapped[0] || a->unwrapped[1] || a->unwrapped[2])
+    a->has |= GN_HAS_IMAGE;
+#undef ALL3
+  if (a->slot[A_MASS] >= 0)
+    a->has |= GN_HAS_MASS;
+  if (a->slot[A_TYPE] >= 0)
+    a->has |= GN_HAS_SPECIES;
+  return GN_OK;
+}
+
+/* Wrap an unwrapped coordinate into the periodic box, counting images. */
+static void
+wrap(const gn_box *b, double x[3], int img[3], const int which[3])
+{
+  double L[3];
+  for (int k = 0; k < 3; k++)
+    L[k] = b->hi[k] - b->lo[k];
+  /* z, then y, then x: a triclinic image shifts by the tilted edges */
+  if (which[2] && b->periodic[2] && L[2] > 0) {
+    double n = floor((x[2] - b->lo[2]) / L[2]);
+    x[2] -= n * L[2];
+    x[1] -= n * b->yz;
+    x[0] -= n * b->xz;
+    img[2] += (int)n;
+  }
+  if (which[1] && b->periodic[1] && L[1] > 0) {
+    double lo = b->lo[1];
+    double n = floor((x[1] - lo) / L[1]);
+    x[1] -= n * L[1];
+    x[0] -= n * b->xy;
+    img[1] += (int)n;
+  }
+  if (which[0] && b->periodic[0] && L[0] > 0) {
+    /* the x extent of the tilted cell at this height */
+    double lo = b->lo[0] + (x[1] - b->lo[1]) / L[1] * b->xy +
+                (x[2] - b->lo[2]) / L[2] * b->xz;
+    if (!(L[1] > 0 && L[2] > 0))
+      lo = b->lo[0];
+    double n = floor((x[0] - lo) / L[0]);
+    x[0] -= n * L[0];
+    img[0] += (int)n;
+  }
+}
+
+/* ------------------------------------------------------------ contacts */
+
+enum {
+  K_ID1, K_ID2, K_FX, K_FY, K_FZ, K_FNX, K_FNY, K_FNZ, K_FTX, K_FTY, K_FTZ,
+  K_LX, K_LY, K_LZ, K_CX, K_CY, K_CZ, K_DELTA, K_DIST, K_N
+};
+static const char *const keynames[K_N] = {
+    "id1", "id2", "fx",  "fy", "fz", "fnx", "fny", "fnz", "ftx", "fty",
+    "ftz", "lx",  "ly",  "lz", "cx", "cy",  "cz",  "delta", "dist"};
+
+/* Column maps shipped with granum (granum-dump(5), COLUMN MAPS). */
+static const struct {
+  const char *name, *map;
+} presets[] = {
+    /* compute pp all property/local patom1 patom2 [cutoff radius]
+     * compute pl all pair/local dist force fx fy fz p1 ... p10 [cutoff radius]
+     * dump ... local N FILE index c_pp[1] c_pp[2] c_pl[*] */
+    {"lammps-hooke",
+     "id1=c_pp[1],id2=c_pp[2],dist=c_pl[1],fnx=c_pl[3],fny=c_pl[4],"
+     "fnz=c_pl[5],ftx=c_pl[6],fty=c_pl[7],ftz=c_pl[8]"},
+    /* pair granular, compute pl all pair/local dist force fx fy fz p1 ... p12:
+     * p10..p12 (c_pl[15..17]) the branch vector */
+    {"lammps-granular",
+     "id1=c_pp[1],id2=c_pp[2],dist=c_pl[1],fnx=c_pl[3],fny=c_pl[4],"
+     "fnz=c_pl[5],ftx=c_pl[6],fty=c_pl[7],ftz=c_pl[8],lx=c_pl[15],"
+     "ly=c_pl[16],lz=c_pl[17]"},
+    /* LIGGGHTS compute pair/gran/local with no keywords (pos vel id force
+     * torque history contactArea): columns 13, 14 ids, 16..18 force */
+    {"liggghts", "liggghts:pos,vel,id,force"},
+};
+
+typedef struct {
+  char *col[K_N]; /* the column named for each key, NULL when unmapped */
+} colmap;
+
+static void
+colmap_free(colmap *m)
+{
+  for (int k = 0; k < K_N; k++) {
+    free(m->col[k]);
+    m->col[k] = NULL;
+  }
+}
+
+static int
+set_key(colmap *m, const char *key, size_t klen, const char *val, size_t vlen,
+        const char *what, gn_errctx *e)
+{
+  for (int k = 0; k < K_N; k++)
+    if (strlen(keynames[k]) == klen && !strncmp(keynames[k], key, klen)) {
+      char *v = malloc(vlen + 1);
+      if (!v)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      memcpy(v, val, vlen);
+      v[vlen] = '\0';
+      free(m->col[k]);
+      m->col[k] = v;
+      return GN_OK;
+    }
+  return gn_error_set(e, GN_EINVAL, NULL, 0,
+                      "%s: unknown key '%.*s' (keys: id1 id2 fx fy fz fnx fny "
+                      "fnz ftx fty ftz lx ly lz cx cy cz delta dist)",
+                      what, (int)klen, key);
+}
+
+/* LIGGGHTS compute pair/gran/local: the columns come in a fixed order
+ * (pos 6, vel 6, id 3, force 3, force_normal 3, force_tangential 3,
+ * torque 3, history N, contactArea 1, contactPoint 3, delta 1, heatFlux 1)
+ * whatever order the keywords were given in. */
+static int
+liggghts_map(colmap *m, const char *kw, gn_errctx *e)
+{
+  static const struct {
+    const char *name;
+    int width;
+  } order[] = {{"pos", 6},         {"vel", 6},
+               {"id", 3},          {"force", 3},
+               {"force_normal", 3}, {"force_tangential", 3},
+               {"torque", 3},      {"history", -1},
+               {"contactArea", 1}, {"contactPoint", 3},
+               {"delta", 1},       {"heatFlux", 1}};
+  enum { NORD = sizeof order / sizeof order[0] };
+  int on[NORD] = {0}, hist = -1;
+  const char *p = kw;
+  while (*p) {
+    size_t n = strcspn(p, ",");
+    int found = 0;
+    for (int k = 0; k < NORD; k++) {
+      size_t l = strlen(order[k].name);
+      if (n >= l && !strncmp(p, order[k].name, l) &&
+          (n == l || (k == 7 && p[l] == '='))) {
+        on[k] = found = 1;
+        if (k == 7 && n > l)
+          hist = atoi(p + l + 1);
+      }
+    }
+    if (!found)
+      return gn_error_set(e, GN_EINVAL, NULL, 0,
+                          "liggghts: unknown keyword '%.*s'", (int)n, p);
+    p += n;
+    if (*p == ',')
+      p++;
+  }
+  int col = 1;
+  char buf[32];
+  for (int k = 0; k < NORD; k++) {
+    if (!on[k])
+      continue;
+    int w = order[k].width;
+    if (w < 0) {
+      if (hist < 0) { /* unknown width: later columns cannot be placed */
+        for (int j = k + 1; j < NORD; j++)
+          if (on[j])
+            return gn_error_set(e, GN_EINVAL, NULL, 0,
+                                "liggghts: give history=N (the number of "
+                                "history values) to place %s",
+                                order[j].name);
+        break;
+      }
+      w = hist;
+    }
+    static const int first_key[NORD] = {-1, -1, K_ID1, K_FX, K_FNX, K_FTX,
+                                        -1, -1, -1,    K_CX, K_DELTA, -1};
+    int nk = k == 2 ? 2 : w;
+    if (first_key[k] >= 0)
+      for (int j = 0; j < nk; j++) {
+        snprintf(buf, sizeof buf, "c_*[%d]", col + j);
+        int rc = set_key(m, keynames[first_key[k] + j],
+                         strlen(keynames[first_key[k] + j]), buf, strlen(buf),
+                         "liggghts", e);
+        if (rc != GN_OK)
+          return rc;
+      }
+    col += w;
+  }
+  return GN_OK;
+}
+
+static int
+parse_map(colmap *m, const char *s, const char *what, gn_errctx *e)
+{
+  if (!strncmp(s, "liggghts:", 9))
+    return liggghts_map(m, s + 9, e);
+  const char *p = s;
+  while (*p) {
+    size_t n = strcspn(p, ",");
+    const char *eq = memchr(p, '=', n);
+    if (!eq || eq == p || eq + 1 == p + n)
+      return gn_error_set(e, GN_EINVAL, NULL, 0,
+                          "%s: expected KEY=COLUMN, found '%.*s'", what,
+                          (int)n, p);
+    int rc = set_key(m, p, (size_t)(eq - p), eq + 1,
+                     (size_t)(p + n - eq - 1), what, e);
+    if (rc != GN_OK)
+      return rc;
+    p += n;
+    if (*p == ',')
+      p++;
+  }
+  return GN_OK;
+}
+
+/* Does dump column `name` match map value `pat`?  "c_*[k]" matches any
+ * compute reference with index k. */
+static int
+col_match(const char *pat, const char *name)
+{
+  if (strncmp(pat, "c_*[", 4) != 0)
+    return !strcmp(pat, name);
+  if (strncmp(name, "c_", 2) != 0)
+    return 0;
+  const char *br = strchr(name, '[');
+  return br && !strcmp(br, pat + 3);
+}
+
+typedef struct {
+  int slot[K_N];
+  unsigned has;
+  int mode_f;  /* 0 total given, 1 fn + ft, 2 fn only */
+} contact_plan;
+
+static int
+plan_contacts(const dhead *h, const colmap *m, contact_plan *c, int **colslot,
+              gn_errctx *e, const char *path)
+{
+  int *cs = realloc(*colslot, (h->ncol ? h->ncol : 1) * sizeof *cs);
+  if (!cs)
+    return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+  *colslot = cs;
+  for (size_t k = 0; k < h->ncol; k++)
+    cs[k] = -1;
+  for (int k = 0; k < K_N; k++) {
+    c->slot[k] = -1;
+    if (!m->col[k])
+      continue;
+    for (size_t j = 0; j < h->ncol; j++)
+      if (col_match(m->col[k], h->colv[j])) {
+        if (c->slot[k] >= 0)
+          return gn_error_set(e, GN_EFORMAT, path, h->line,
+                              "map %s=%s matches two columns", keynames[k],
+                              m->col[k]);
+        if (cs[j] >= 0)
+          return gn_error_set(e, GN_EFORMAT, path, h->line,
+                              "column %s mapped to both %s and %s",
+                              h->colv[j], keynames[cs[j]], keynames[k]);
+        c->slot[k] = (int)j;
+        cs[j] = k;
+      }
+    if (c->slot[k] < 0)
+      return gn_error_set(e, GN_EFORMAT, path, h->line,
+                          "map %s=%s: no such column in the contact dump",
+                          keynames[k], m->col[k]);
+  }
+#define ALL3(k) (c->slot[k] >= 0 && c->slot[k + 1] >= 0 && c->slot[k + 2] >= 0)
+#define ANY3(k) (c->slot[k] >= 0 || c->slot[k + 1] >= 0 || c->slot[k + 2] >= 0)
+  if (c->slot[K_ID1] < 0 || c->slot[K_ID2] < 0)
+    return gn_error_set(e, GN_EINVAL, path, h->line,
+                        "the column map must give id1 and id2");
+  int groups[] = {K_FX, K_FNX, K_FTX, K_LX, K_CX};
+  for (int g = 0; g < 5; g++)
+    if (ANY3(groups[g]) && !ALL3(groups[g]))
+      return gn_error_set(e, GN_EINVAL, path, h->line,
+                          "the column map gives only part of %s %s %s",
+                          keynames[groups[g]], keynames[groups[g] + 1],
+                          keynames[groups[g] + 2]);
+  c->has = GN_HAS_BRANCH;
+  if (ALL3(K_FX))
+    c->mode_f = 0;
+  else if (ALL3(K_FNX))
+    c->mode_f = ALL3(K_FTX) ? 1 : 2;
+  else
+    return gn_error_set(e, GN_EINVAL, path, h->line,
+                        "the column map must give the force: fx fy fz, or "
+                        "fnx fny fnz (+ ftx fty ftz)");
+  if (ALL3(K_FTX) || (c->mode_f == 0 && ALL3(K_FNX)))
+    c->has |= GN_HAS_FT;
+  if (ALL3(K_CX))
+    c->has |= GN_HAS_CPOINT;
+  if (c->slot[K_DELTA] >= 0 || c->slot[K_DIST] >= 0)
+    c->has |= GN_HAS_DELTA;
+#undef ALL3
+#undef ANY3
+  return GN_OK;
+}
+
+/* ------------------------------------------------------------ reader */
+
+typedef struct {
+  dstream atoms, contacts;
+  dhead ha, hc;
+  colmap map;
+  atom_plan ap;
+  contact_plan cp;
+  int *aslot, *cslot;
+  char *acols_planned, *ccols_planned; /* column lines the plans are for */
+} lammps_state;
+
+static void
+lammps_close(void *st)
+{
+  lammps_state *L = st;
+  if (!L)
+    return;
+  stream_close(&L->atoms);
+  stream_close(&L->contacts);
+  dhead *hs[2] = {&L->ha, &L->hc};
+  for (int k = 0; k < 2; k++) {
+    free(hs[k]->npiece);
+    free(hs[k]->cols);
+    free(hs[k]->colv);
+  }
+  colmap_free(&L->map);
+  free(L->aslot);
+  free(L->cslot);
+  free(L->acols_planned);
+  free(L->ccols_planned);
+  free(L);
+}
+
+/* Re-plan when the column line differs from the one planned for. */
+static int
+columns_changed(char **planned, const dhead *h, gn_errctx *e)
+{
+  size_t len = 0;
+  for (size_t k = 0; k < h->ncol; k++)
+    len += strlen(h->colv[k]) + 1;
+  char *s = malloc(len + 1);
+  if (!s)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  s[0] = '\0';
+  char *p = s;
+  for (size_t k = 0; k < h->ncol; k++) {
+    size_t l = strlen(h->colv[k]);
+    memcpy(p, h->colv[k], l);
+    p[l] = ' ';
+    p += l + 1;
+  }
+  *p = '\0';
+  int changed = !*planned || strcmp(*planned, s) != 0;
+  free(*planned);
+  *planned = s;
+  return changed;
+}
+
+static int
+read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
+{
+  dhead *h = &L->ha;
+  int ch = columns_changed(&L->acols_planned, h, e);
+  if (ch < 0)
+    return ch;
+  if (ch) {
+    int rc = plan_atoms(h, &L->ap, &L->aslot, e,
+                        gn_text_path(L->atoms.piece[0]));
+    if (rc != GN_OK)
+      return rc;
+  }
+  const atom_plan *a = &L->ap;
+  int rc = gn_snapshot_reserve_particles(s, h->n, a->has);
+  if (rc != GN_OK)
+    return gn_error_set(e, rc, NULL, 0, "out of memory");
+  const gn_box *b = &s->box;
+  double L3[3] = {b->hi[0] - b->lo[0], b->hi[1] - b->lo[1],
+                  b->hi[2] - b->lo[2]};
+  int any_unwrapped = a->unwrapped[0] || a->unwrapped[1] || a->unwrapped[2];
+  int has_iflags = a->slot[A_IX] >= 0 && a->slot[A_IY] >= 0 &&
+                   a->slot[A_IZ] >= 0;
+  double v[A_N];
+  for (size_t pc = 0; pc < L->atoms.npiece; pc++) {
+    gn_text *t = L->atoms.piece[pc];
+    for (size_t r = 0; r < h->npiece[pc]; r++) {
+      char *line;
+      if ((rc = next_row(t, &line, r, h->npiece[pc], h->step, e)) != GN_OK)
+        return rc;
+      if ((rc = parse_row(t, line, h, L->aslot, v, e)) != GN_OK)
+        return rc;
+      long id = (long)v[A_ID];
+      if (v[A_ID] != (double)id)
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                            "atom id %.17g is not an integer", v[A_ID]);
+      double x[3] = {v[A_X], v[A_Y], v[A_Z]};
+      if (a->scaled[0]) {
+        double xs = x[0], ys = x[1], zs = x[2];
+        x[0] = b->lo[0] + xs * L3[0] + ys * b->xy + zs * b->xz;
+        x[1] = b->lo[1] + ys * L3[1] + zs * b->yz;
+        x[2] = b->lo[2] + zs * L3[2];
+      }
+      double rad = a->diameter ? 0.5 * v[A_R] : v[A_R];
+      if (!(rad > 0))
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                            "atom %ld: radius %.17g is not positive", id, rad);
+      size_t k = s->n;
+      int img[3] = {0, 0, 0};
+      if (has_iflags)
+        for (int d = 0; d < 3; d++) {
+          img[d] = (int)v[A_IX + d];
+          if (v[A_IX + d] != (double)img[d])
+            return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                                gn_text_lineno(t),
+                                "atom %ld: image flag is not an integer", id);
+        }
+      if (any_unwrapped) {
+        int cnt[3] = {0, 0, 0};
+        wrap(b, x, cnt, a->unwrapped);
+        if (!has_iflags)
+          memcpy(img, cnt, sizeof img);
+      }
+      if ((rc = gn_snapshot_add_particle(s, id, x, rad)) != GN_OK)
+        return gn_error_set(e, rc, NULL, 0, "out of memory");
+      if (a->has & GN_HAS_V)
+        for (int d = 0; d < 3; d++)
+          s->v[3 * k + d] = v[A_VX + d];
+      if (a->has & GN_HAS_OMEGA)
+        for (int d = 0; d < 3; d++)
+          s->omega[3 * k + d] = v[A_WX + d];
+      if (a->has & GN_HAS_IMAGE)
+        memcpy(s->image + 3 * k, img, sizeof img);
+      if (a->has & GN_HAS_MASS) {
+        if (!(v[A_MASS] > 0))
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                              gn_text_lineno(t),
+                              "atom %ld: mass %.17g is not positive", id,
+                              v[A_MASS]);
+        s->mass[k] = v[A_MASS];
+      }
+      if (a->has & GN_HAS_SPECIES)
+        s->species[k] = (int)v[A_TYPE];
+    }
+  }
+  gn_errctx ie;
+  gn_errctx_clear(&ie);
+  rc = gn_snapshot_index(s, &ie);
+  if (rc != GN_OK)
+    return gn_error_set(e, rc, gn_text_path(L->atoms.piece[0]), h->line,
+                        "step %ld: %s", h->step, ie.msg);
+  return GN_OK;
+}
+
+static int
+read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
+{
+  dhead *h = &L->hc;
+  int ch = columns_changed(&L->ccols_planned, h, e);
+  if (ch < 0)
+    return ch;
+  if (ch) {
+    int rc = plan_contacts(h, &L->map, &L->cp, &L->cslot, e,
+                           gn_text_path(L->contacts.piece[0]));
+    if (rc != GN_OK)
+      return rc;
+  }
+  const contact_plan *c = &L->cp;
+  int rc = gn_snapshot_reserve_contacts(s, h->n, c->has);
+  if (rc != GN_OK)
+    return gn_error_set(e, rc, NULL, 0, "out of memory");
+  double v[K_N];
+  for (size_t pc = 0; pc < L->contacts.npiece; pc++) {
+    gn_text *t = L->contacts.piece[pc];
+    for (size_t r = 0; r < h->npiece[pc]; r++) {
+      char *line;
+      if ((rc = next_row(t, &line, r, h->npiece[pc], h->step, e)) != GN_OK)
+        return rc;
+      if ((rc = parse_row(t, line, h, L->cslot, v, e)) != GN_OK)
+        return rc;
+      size_t ij[2];
+      for (int q = 0; q < 2; q++) {
+        double idv = v[K_ID1 + q];
+        long id = (long)idv;
+        if (idv != (double)id)
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                              gn_text_lineno(t),
+                              "%s %.17g is not an integer atom id",
+                              keynames[K_ID1 + q], idv);
+        ij[q] = gn_snapshot_find(s, id);
+        if (ij[q] == GN_NO_PARTICLE)
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                              gn_text_lineno(t),
+                              "contact names atom %ld, which is not in the "
+                              "atom dump at step %ld",
+                              id, h->step);
+      }
+      size_t i = ij[0], j = ij[1];
+      if (c->slot[K_DIST] >= 0 && v[K_DIST] >= s->r[i] + s->r[j])
+        continue; /* a neighbour pair, not a contact */
+      double f[3], ft[3] = {0, 0, 0};
+      for (int d = 0; d < 3; d++) {
+        if (c->mode_f == 0) {
+          f[d] = v[K_FX + d];
+          if (c->slot[K_FTX] >= 0)
+            ft[d] = v[K_FTX + d];
+          else if (c->slot[K_FNX] >= 0)
+            ft[d] = f[d] - v[K_FNX + d];
+        } else if (c->mode_f == 1) {
+          ft[d] = v[K_FTX + d];
+          f[d] = v[K_FNX + d] + ft[d];
+        } else {
+          f[d] = v[K_FNX + d];
+        }
+      }
+      size_t m = s->m;
+      if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK)
+        return gn_error_set(e, rc, NULL, 0, "out of memory");
+      if (c->has & GN_HAS_FT)
+        memcpy(s->ft + 3 * m, ft, sizeof ft);
+      if (c->slot[K_LX] >= 0) {
+        for (int d = 0; d < 3; d++)
+          s->branch[3 * m + d] = v[K_LX + d];
+      } else {
+        gn_box_min_image(&s->box, s->x + 3 * i, s->x + 3 * j,
+                         s->branch + 3 * m);
+      }
+      if (c->has & GN_HAS_CPOINT)
+        for (int d = 0; d < 3; d++)
+          s->cpoint[3 * m + d] = v[K_CX + d];
+      if (c->has & GN_HAS_DELTA)
+        s->delta[m] = c->slot[K_DELTA] >= 0 ? v[K_DELTA]
+                                            : s->r[i] + s->r[j] - v[K_DIST];
+    }
+  }
+  return GN_OK;
+}
+
+static int
+lammps_next(void *st, gn_snapshot *s, gn_errctx *e)
+{
+  lammps_state *L = st;
+  int ra = read_header(&L->atoms, &L->ha, e);
+  if (ra != GN_OK && ra != GN_EOF)
+    return ra;
+  int rc = read_header(&L->contacts, &L->hc, e);
+  if (rc != GN_OK && rc != GN_EOF)
+    return rc;
+  gn_text *ta = L->atoms.piece[0], *tc = L->contacts.piece[0];
+  if (ra == GN_EOF && rc == GN_EOF)
+    return GN_EOF;
+  if (ra == GN_EOF)
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(tc), L->hc.line,
+                        "contacts at step %ld, but the atom dump %s ends at "
+                        "line %ld",
+                        L->hc.step, gn_text_path(ta), gn_text_lineno(ta));
+  if (rc == GN_EOF)
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(ta), L->ha.line,
+                        "atoms at step %ld, but the contact dump %s ends at "
+                        "line %ld",
+                        L->ha.step, gn_text_path(tc), gn_text_lineno(tc));
+  if (L->ha.step != L->hc.step)
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(tc), L->hc.line,
+                        "timestep %ld, but the atom dump %s:%ld is at "
+                        "timestep %ld",
+                        L->hc.step, gn_text_path(ta), L->ha.line, L->ha.step);
+  gn_snapshot_clear(s);
+  s->step = L->ha.step;
+  s->box = L->ha.box;
+  if (L->ha.has_time) {
+    s->time = L->ha.time;
+    s->has |= GN_HAS_TIME;
+  }
+  if ((rc = read_atoms(L, s, e)) != GN_OK)
+    return rc;
+  return read_contacts(L, s, e);
+}
+
+static int
+open_common(gn_reader *r, const gn_reader_opts *o, const char *default_preset,
+            gn_errctx *e)
+{
+  if (!o->path || !o->path2)
+    return gn_error_set(e, GN_EINVAL, o->path, 0,
+                        "a LAMMPS/LIGGGHTS dump needs the atom dump and the "
+                        "contact dump (--contacts FILE)");
+  lammps_state *L = calloc(1, sizeof *L);
+  if (!L)
+    return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
+  int rc = GN_OK;
+  const char *preset = o->preset ? o->preset : (o->map ? NULL : default_preset);
+  if (!preset && !o->map)
+    rc = gn_error_set(e, GN_EINVAL, o->path2, 0,
+                      "a dump local names no contact fields: give --preset "
+                      "(lammps-hooke, lammps-granular, liggghts) or --map");
+  if (rc == GN_OK && preset) {
+    const char *pm = NULL;
+    for (size_t k = 0; k < sizeof presets / sizeof presets[0]; k++)
+      if (!strcmp(presets[k].name, preset))
+        pm = presets[k].map;
+    if (!pm && !strncmp(preset, "liggghts:", 9))
+      pm = preset;
+    if (!pm)
+      rc = gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "unknown preset '%s' (lammps-hooke, lammps-granular, "
+                        "liggghts, liggghts:KEYWORD,...)",
+                        preset);
+    else if (!strncmp(pm, "liggghts:", 9))
+      rc = liggghts_map(&L->map, pm + 9, e);
+    else
+      rc = parse_map(&L->map, pm, "preset", e);
+  }
+  if (rc == GN_OK && o->map)
+    rc = parse_map(&L->map, o->map, "--map", e);
+  if (rc == GN_OK)
+    rc = stream_open(&L->atoms, o->path, "atoms", e);
+  if (rc == GN_OK)
+    rc = stream_open(&L->contacts, o->path2, "contacts", e);
+  if (rc != GN_OK) {
+    lammps_close(L);
+    return rc;
+  }
+  r->state = L;
+  r->next = lammps_next;
+  r->close = lammps_close;
+  return GN_OK;
+}
+
+int
+gn_io_lammps_open(gn_reader *r, const gn_reader_opts *o, gn_errctx *e)
+{
+  return open_common(r, o, NULL, e);
+}
+
+int
+gn_io_liggghts_open(gn_reader *r, const gn_reader_opts *o, gn_errctx *e)
+{
+  return open_common(r, o, "liggghts", e);
+}

@@ -1,0 +1,591 @@
+/* test-io-lammps.c -- the LAMMPS/LIGGGHTS dump reader (lib/io_lammps.c).
+ *
+ * References:
+ *  - tests/data/lammps/{hooke,granular}-*.dump.gz were written by LAMMPS
+ *    29Sep2021 (Debian's lmp) from in.hooke / in.granular in that
+ *    directory; hooke.thermo / granular.thermo hold LAMMPS's own
+ *    `compute pressure NULL virial` of the same step.  The virial
+ *    (1/V) sum_c f_c (x) l_c over the contacts the reader returns must equal
+ *    it: this checks the preset's columns, the sign of the force (on id1)
+ *    and of the branch vector (id2 -> id1, minimum image across the
+ *    periodic box).
+ *  - hand-made dumps below, whose every value is set by hand (a contact
+ *    across a periodic boundary, a neighbour pair that does not touch, a
+ *    tilted box with scaled coordinates, unwrapped coordinates with their
+ *    images, LIGGGHTS pair/gran/local columns).
+ *  - the bad-input cases of the issue, each with its expected file, line
+ *    and message.
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <zlib.h>
+
+#include "gn_io.h"
+#pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
+#include "tap.h"
+
+static char tmpdir[256];
+static char data[512];
+
+static const char *
+tmp(const char *name)
+{
+  static char buf[8][512];
+  static int k = 0;
+  k = (k + 1) % 8;
+  snprintf(buf[k], sizeof buf[k], "%s/%s", tmpdir, name);
+  return buf[k];
+}
+
+static void
+put(const char *path, const char *text)
+{
+  FILE *f = fopen(path, "w");
+  if (!f) {
+    perror(path);
+    exit(99);
+  }
+  fputs(text, f);
+  fclose(f);
+}
+
+static void
+put_gz(const char *path, const char *text)
+{
+  gzFile g = gzopen(path, "wb");
+  if (!g)
+    exit(99);
+  gzputs(g, text);
+  gzclose(g);
+}
+
+static int
+open_lammps(gn_reader **r, const char *atoms, const char *pairs,
+            const char *preset, const char *map, gn_errctx *e)
+{
+  gn_reader_opts o;
+  gn_reader_opts_init(&o);
+  o.format = GN_FMT_LAMMPS;
+  o.path = atoms;
+  o.path2 = pairs;
+  o.preset = preset;
+  o.map = map;
+  return gn_reader_open(r, &o, e);
+}
+
+/* sigma_ab = (1/V) sum f_a l_b; LAMMPS's pxy = (1/V) sum l_x f_y etc. */
+static void
+virial(const gn_snapshot *s, double p[6])
+{
+  double S[3][3] = {{0}};
+  for (size_t c = 0; c < s->m; c++)
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++)
+        S[a][b] += s->f[3 * c + a] * s->branch[3 * c + b];
+  double V = gn_box_volume(&s->box);
+  p[0] = S[0][0] / V;
+  p[1] = S[1][1] / V;
+  p[2] = S[2][2] / V;
+  p[3] = S[1][0] / V; /* pxy = sum delx*fy */
+  p[4] = S[2][0] / V; /* pxz = sum delx*fz */
+  p[5] = S[2][1] / V; /* pyz = sum dely*fz */
+}
+
+static void
+real_run(const char *name, const char *preset)
+{
+  char atoms[600], pairs[600], thermo[600];
+  snprintf(atoms, sizeof atoms, "%s/%s-atoms.dump.gz", data, name);
+  snprintf(pairs, sizeof pairs, "%s/%s-pairs.dump.gz", data, name);
+  snprintf(thermo, sizeof thermo, "%s/%s.thermo", data, name);
+  double ref[6], vol;
+  long step;
+  FILE *f = fopen(thermo, "r");
+  int nread = 0;
+  if (f) {
+    char hdr[256];
+    if (fgets(hdr, sizeof hdr, f))
+      nread = fscanf(f, "%ld %lf %lf %lf %lf %lf %lf %lf", &step, &ref[0],
+                     &ref[1], &ref[2], &ref[3], &ref[4], &ref[5], &vol);
+    fclose(f);
+  }
+  if (!tap_ok(nread == 8, "%s: LAMMPS thermo reference read", name))
+    return;
+  gn_reader *r;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  int rc = open_lammps(&r, atoms, pairs, preset, NULL, &e);
+  if (rc == GN_OK)
+    rc = gn_reader_next(r, &s, &e);
+  if (!tap_ok(rc == GN_OK, "%s: snapshot read (%s)", name, e.msg))
+    return;
+  tap_ok(s.step == step && s.n == 27 && s.m == 81,
+         "%s: step %ld, %zu atoms, %zu contacts (27 on a 3^3 lattice, 81)",
+         name, s.step, s.n, s.m);
+  tap_ok(fabs(gn_box_volume(&s.box) - vol) == 0 && s.box.periodic[0] &&
+             s.box.periodic[1] && s.box.periodic[2],
+         "%s: periodic box of volume %g", name, vol);
+  double p[6];
+  virial(&s, p);
+  double worst = 0;
+  for (int k = 0; k < 6; k++) {
+    double d = fabs(p[k] - ref[k]) / fabs(ref[0]);
+    worst = d > worst ? d : worst;
+  }
+  tap_ok(worst < 1e-13,
+         "%s: (1/V) sum f (x) l = LAMMPS compute pressure NULL virial "
+         "(max rel. diff %.2g, < 1e-13)", name, worst);
+  int delta_ok = (s.has & GN_HAS_DELTA) && (s.has & GN_HAS_FT);
+  double fn_dot_l = 0, bl = 0;
+  for (size_t c = 0; c < s.m && delta_ok; c++) {
+    delta_ok &= s.delta[c] > 0 && s.delta[c] < 0.1;
+    double fn[3], l = 0, dot = 0;
+    for (int d = 0; d < 3; d++) {
+      fn[d] = s.f[3 * c + d] - s.ft[3 * c + d];
+      dot += fn[d] * s.branch[3 * c + d];
+      l += s.branch[3 * c + d] * s.branch[3 * c + d];
+    }
+    fn_dot_l = fmin(fn_dot_l, dot);
+    /* |l| = r_i + r_j - delta */
+    double want = s.r[s.i[c]] + s.r[s.j[c]] - s.delta[c];
+    bl = fmax(bl, fabs(sqrt(l) - want));
+  }
+  tap_ok(delta_ok && fn_dot_l >= 0 && bl < 1e-14,
+         "%s: overlaps in (0, 0.1), normal force repulsive along l, "
+         "|l| = r1 + r2 - delta (%.2g)", name, bl);
+  if (!strcmp(name, "granular")) {
+    /* the dump's branch vector (p10..p12) against the minimum image */
+    double worst_l = 0;
+    for (size_t c = 0; c < s.m; c++) {
+      double d[3];
+      gn_box_min_image(&s.box, s.x + 3 * s.i[c], s.x + 3 * s.j[c], d);
+      for (int k = 0; k < 3; k++)
+        worst_l = fmax(worst_l, fabs(d[k] - s.branch[3 * c + k]));
+    }
+    tap_ok(worst_l < 1e-14,
+           "granular: p10..p12 = minimum image x1 - x2 (%.2g)", worst_l);
+  }
+  rc = gn_reader_next(r, &s, &e);
+  tap_ok(rc == GN_EOF, "%s: then end of input", name);
+  gn_reader_close(&r);
+  gn_snapshot_free(&s);
+}
+
+/* ---------------------------------------------------------------- hand */
+
+static const char *hand_atoms =
+    "ITEM: TIMESTEP\n100\n"
+    "ITEM: TIME\n0.25\n"
+    "ITEM: NUMBER OF ATOMS\n4\n"
+    "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+    "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
+    "1 1 0.5 5 5 0.6 1 2 3 2.5 0 0 0\n"
+    "2 1 9.5 5 5 0.6 0 0 0 2.5 -1 0 0\n"
+    "3 2 0.5 6 5 0.5 0 0 0 1.5 0 0 0\n"
+    "7 2 0.5 5 7 0.5 0 0 0 1.5 0 0 1\n"
+    "ITEM: TIMESTEP\n200\n"
+    "ITEM: NUMBER OF ATOMS\n2\n"
+    "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n0 10 0\n"
+    "ITEM: ATOMS id xs ys zs diameter\n"
+    "1 0.05 0.02 0.5 1.2\n"
+    "2 0.05 0.96 0.5 1.2\n"
+    "ITEM: TIMESTEP\n300\n"
+    "ITEM: NUMBER OF ATOMS\n2\n"
+    "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+    "ITEM: ATOMS id xu yu zu radius\n"
+    "1 20.5 5 5 0.6\n"
+    "2 -0.5 5 5 0.6\n";
+
+/* pairs: (1,2) across x, (1,3) touching, (1,7) a neighbour at distance 2 */
+static const char *hand_pairs =
+    "ITEM: TIMESTEP\n100\n"
+    "ITEM: NUMBER OF ENTRIES\n3\n"
+    "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+    "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
+    "1 2 1.0 3.5 0.25 -0.125\n"
+    "3 1 1.0 0 -2 0\n"
+    "1 7 2.0 0 0 0\n"
+    "ITEM: TIMESTEP\n200\n"
+    "ITEM: NUMBER OF ENTRIES\n1\n"
+    "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n0 10 0\n"
+    "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
+    "2 1 1.0 -1 0 0\n"
+    "ITEM: TIMESTEP\n300\n"
+    "ITEM: NUMBER OF ENTRIES\n0\n"
+    "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+    "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n";
+
+static const char *hand_map =
+    "id1=c_c[1],id2=c_c[2],dist=c_d,fx=c_f[1],fy=c_f[2],fz=c_f[3]";
+
+static int
+same_snapshot(const gn_snapshot *a, const gn_snapshot *b)
+{
+  if (a->step != b->step || a->n != b->n || a->m != b->m || a->has != b->has)
+    return 0;
+  if (memcmp(&a->box, &b->box, sizeof a->box))
+    return 0;
+  int ok = !memcmp(a->id, b->id, a->n * sizeof *a->id) &&
+           !memcmp(a->x, b->x, 3 * a->n * sizeof *a->x) &&
+           !memcmp(a->r, b->r, a->n * sizeof *a->r) &&
+           !memcmp(a->i, b->i, a->m * sizeof *a->i) &&
+           !memcmp(a->j, b->j, a->m * sizeof *a->j) &&
+           !memcmp(a->f, b->f, 3 * a->m * sizeof *a->f) &&
+           !memcmp(a->branch, b->branch, 3 * a->m * sizeof *a->branch);
+  return ok;
+}
+
+static void
+hand_made(void)
+{
+  put(tmp("a.dump"), hand_atoms);
+  put(tmp("p.dump"), hand_pairs);
+  gn_reader *r;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  int rc = open_lammps(&r, tmp("a.dump"), tmp("p.dump"), NULL, hand_map, &e);
+  if (rc == GN_OK)
+    rc = gn_reader_next(r, &s, &e);
+  if (!tap_ok(rc == GN_OK, "hand: first snapshot (%s)", e.msg))
+    return;
+  tap_ok(s.step == 100 && (s.has & GN_HAS_TIME) && s.time == 0.25 &&
+             s.n == 4 && s.box.periodic[0] && s.box.periodic[1] &&
+             !s.box.periodic[2] && s.box.hi[2] == 10,
+         "hand 1: step 100, time 0.25, 4 atoms, box pp pp ff");
+  tap_ok(s.id[3] == 7 && s.r[2] == 0.5 && s.x[3 * 3 + 2] == 7 &&
+             (s.has & GN_HAS_V) && s.v[0] == 1 && s.v[1] == 2 &&
+             s.v[2] == 3 && (s.has & GN_HAS_MASS) && s.mass[2] == 1.5 &&
+             (s.has & GN_HAS_IMAGE) && s.image[3] == -1 &&
+             s.image[3 * 3 + 2] == 1 && (s.has & GN_HAS_SPECIES) &&
+             s.species[3] == 2,
+         "hand 1: ids, radii, positions, v, mass, image flags, type");
+  /* 2 contacts: the neighbour pair (1,7) at distance 2 > 1.1 is dropped */
+  tap_ok(s.m == 2, "hand 1: 2 contacts (the non-touching pair dropped), %zu",
+         s.m);
+  if (s.m == 2) {
+    tap_ok(s.i[0] == 0 && s.j[0] == 1 && s.f[0] == 3.5 && s.f[1] == 0.25 &&
+               s.f[2] == -0.125,
+           "hand 1: contact (1,2) force on 1 by 2");
+    tap_ok(s.branch[0] == 1.0 && s.branch[1] == 0 && s.branch[2] == 0,
+           "hand 1: branch 2 -> 1 across the periodic x boundary = (1,0,0)");
+    tap_ok(s.i[1] == 2 && s.j[1] == 0 && s.branch[3] == 0 &&
+               s.branch[4] == 1.0 && s.branch[5] == 0,
+           "hand 1: contact (3,1), branch (0,1,0)");
+    tap_ok((s.has & GN_HAS_DELTA) && fabs(s.delta[0] - 0.2) < 1e-15 &&
+               fabs(s.delta[1] - 0.1) < 1e-15 && !(s.has & GN_HAS_FT),
+           "hand 1: overlaps r1 + r2 - dist = 0.2, 0.1; no tangential split");
+  }
+  rc = gn_reader_next(r, &s, &e);
+  /* x = lo + xs Lx + ys xy + zs xz, y = ys Ly: atom 1 (0.52, 0.2, 5),
+   * atom 2 (1.46, 9.6, 5); x2 - x1 = (0.94, 9.4, 0) is one image along y
+   * away, which shifts x by xy = 1: branch 1 -> 2 = (-0.06, -0.6, 0) */
+  tap_ok(rc == GN_OK && s.step == 200 && s.box.xy == 1 && s.box.lo[0] == 0 &&
+             s.box.hi[0] == 10 && s.n == 2 && fabs(s.x[0] - 0.52) < 1e-15 &&
+             fabs(s.x[1] - 0.2) < 1e-15 && fabs(s.x[3] - 1.46) < 1e-15 &&
+             fabs(s.x[4] - 9.6) < 1e-15 && s.r[0] == 0.6 &&
+             !(s.has & GN_HAS_V),
+         "hand 2: tilted box (xy 1) from its bounding box, scaled xs -> x, "
+         "diameter -> radius");
+  tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 1 && s.j[0] == 0 &&
+             fabs(s.branch[0] + 0.06) < 1e-14 &&
+             fabs(s.branch[1] + 0.6) < 1e-14 && s.branch[2] == 0,
+         "hand 2: branch 1 -> 2 across the tilted y boundary = (-0.06,-0.6,0)");
+  rc = gn_reader_next(r, &s, &e);
+  tap_ok(rc == GN_OK && s.step == 300 && s.m == 0 && s.x[0] == 0.5 &&
+             s.x[3] == 9.5 && (s.has & GN_HAS_IMAGE) && s.image[0] == 2 &&
+             s.image[3] == -1,
+         "hand 3: unwrapped xu wrapped into the box with image flags 2, -1; "
+         "zero contacts");
+  rc = gn_reader_next(r, &s, &e);
+  tap_ok(rc == GN_EOF, "hand: end of input");
+  gn_reader_close(&r);
+
+  /* the same through gzip and through per-processor pieces */
+  put_gz(tmp("a.dump.gz"), hand_atoms);
+  put_gz(tmp("p.dump.gz"), hand_pairs);
+  /* atoms of step 100 split 3 + 1 over two pieces, other steps 2 + 0 */
+  put(tmp("a.0.dump"),
+      "ITEM: TIMESTEP\n100\nITEM: TIME\n0.25\nITEM: NUMBER OF ATOMS\n3\n"
+      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
+      "1 1 0.5 5 5 0.6 1 2 3 2.5 0 0 0\n"
+      "2 1 9.5 5 5 0.6 0 0 0 2.5 -1 0 0\n"
+      "3 2 0.5 6 5 0.5 0 0 0 1.5 0 0 0\n"
+      "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n2\n"
+      "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n0 10 0\n"
+      "ITEM: ATOMS id xs ys zs diameter\n1 0.05 0.02 0.5 1.2\n"
+      "2 0.05 0.96 0.5 1.2\n"
+      "ITEM: TIMESTEP\n300\nITEM: NUMBER OF ATOMS\n1\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id xu yu zu radius\n1 20.5 5 5 0.6\n");
+  put(tmp("a.1.dump"),
+      "ITEM: TIMESTEP\n100\nITEM: TIME\n0.25\nITEM: NUMBER OF ATOMS\n1\n"
+      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
+      "7 2 0.5 5 7 0.5 0 0 0 1.5 0 0 1\n"
+      "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n0\n"
+      "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n0 10 0\n"
+      "ITEM: ATOMS id xs ys zs diameter\n"
+      "ITEM: TIMESTEP\n300\nITEM: NUMBER OF ATOMS\n1\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id xu yu zu radius\n2 -0.5 5 5 0.6\n");
+  const char *variants[2][2] = {{tmp("a.dump.gz"), tmp("p.dump.gz")},
+                                {tmp("a.%.dump"), tmp("p.dump")}};
+  const char *vname[2] = {"gzip'ed files", "per-processor pieces a.%.dump"};
+  for (int v = 0; v < 2; v++) {
+    gn_reader *r1, *r2;
+    gn_snapshot s1, s2;
+    gn_snapshot_init(&s1);
+    gn_snapshot_init(&s2);
+    int ok = open_lammps(&r1, tmp("a.dump"), tmp("p.dump"), NULL, hand_map,
+                         &e) == GN_OK &&
+             open_lammps(&r2, variants[v][0], variants[v][1], NULL, hand_map,
+                         &e) == GN_OK;
+    int nsnap = 0;
+    while (ok) {
+      int a = gn_reader_next(r1, &s1, &e), b = gn_reader_next(r2, &s2, &e);
+      if (a != b) {
+        ok = 0;
+        tap_diag("%s: %s", vname[v], e.msg);
+      }
+      if (a != GN_OK)
+        break;
+      ok &= same_snapshot(&s1, &s2);
+      nsnap++;
+    }
+    tap_ok(ok && nsnap == 3, "hand: %s give the same 3 snapshots", vname[v]);
+    gn_reader_close(&r1);
+    gn_reader_close(&r2);
+    gn_snapshot_free(&s1);
+    gn_snapshot_free(&s2);
+  }
+
+  /* LIGGGHTS compute pair/gran/local (no keywords: pos vel id force ...):
+   * columns 13 14 the ids, 15 the periodic flag, 16..18 the force on id1 */
+  put(tmp("lig.dump"),
+      "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n1\n"
+      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+      "ITEM: ENTRIES c_cpgl[1] c_cpgl[2] c_cpgl[3] c_cpgl[4] c_cpgl[5] "
+      "c_cpgl[6] c_cpgl[7] c_cpgl[8] c_cpgl[9] c_cpgl[10] c_cpgl[11] "
+      "c_cpgl[12] c_cpgl[13] c_cpgl[14] c_cpgl[15] c_cpgl[16] c_cpgl[17] "
+      "c_cpgl[18] c_cpgl[19] c_cpgl[20] c_cpgl[21] c_cpgl[22] c_cpgl[23] "
+      "c_cpgl[24] c_cpgl[25]\n"
+      "0.5 5 5 9.5 5 5 0 0 0 0 0 0 1 2 1 3.5 0.25 -0.125 0 0 0 0 0 0 "
+      "0.01\n"
+      "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ENTRIES\n0\n"
+      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+      "ITEM: ENTRIES c_cpgl[1]\n"
+      "ITEM: TIMESTEP\n300\nITEM: NUMBER OF ENTRIES\n0\n"
+      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+      "ITEM: ENTRIES c_cpgl[1]\n");
+  {
+    gn_reader_opts o;
+    gn_reader_opts_init(&o);
+    o.format = GN_FMT_LIGGGHTS;
+    o.path = tmp("a.dump");
+    o.path2 = tmp("lig.dump");
+    gn_errctx_clear(&e);
+    rc = gn_reader_open(&r, &o, &e);
+    if (rc == GN_OK)
+      rc = gn_reader_next(r, &s, &e);
+    tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 0 && s.j[0] == 1 &&
+               s.f[0] == 3.5 && s.f[2] == -0.125 && s.branch[0] == 1.0,
+           "liggghts: default pair/gran/local columns (%s)", e.msg);
+    if (rc == GN_OK) {
+      /* the second snapshot has a 1-column header: no id columns */
+      rc = gn_reader_next(r, &s, &e);
+      tap_ok(rc == GN_EFORMAT && strstr(e.msg, "no such column"),
+             "liggghts: a header without the preset's columns is an error "
+             "(%s)", e.msg);
+      gn_reader_close(&r);
+    }
+    /* keywords given: id force_normal force_tangential delta */
+    put(tmp("lig2.dump"),
+        "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n1\n"
+        "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+        "ITEM: ENTRIES c_g[1] c_g[2] c_g[3] c_g[4] c_g[5] c_g[6] c_g[7] "
+        "c_g[8] c_g[9] c_g[10]\n"
+        "2 1 1 -3 0 0 0 0.5 0.25 0.2\n");
+    o.path2 = tmp("lig2.dump");
+    o.preset = "liggghts:id,force_normal,force_tangential,delta";
+    put(tmp("a1.dump"),
+        "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\n"
+        "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+        "ITEM: ATOMS id x y z radius\n1 0.5 5 5 0.6\n2 9.5 5 5 0.6\n");
+    o.path = tmp("a1.dump");
+    rc = gn_reader_open(&r, &o, &e);
+    if (rc == GN_OK)
+      rc = gn_reader_next(r, &s, &e);
+    tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 1 && s.f[0] == -3 &&
+               s.f[1] == 0.5 && s.f[2] == 0.25 && (s.has & GN_HAS_FT) &&
+               s.ft[0] == 0 && s.ft[1] == 0.5 && s.delta[0] == 0.2 &&
+               s.branch[0] == -1.0,
+           "liggghts:id,force_normal,force_tangential,delta: f = fn + ft, "
+           "delta, branch 1 -> 2 = (-1,0,0) (%s)", e.msg);
+    if (rc == GN_OK || r)
+      gn_reader_close(&r);
+  }
+  gn_snapshot_free(&s);
+}
+
+/* ---------------------------------------------------------------- bad */
+
+typedef struct {
+  const char *name, *atoms, *pairs;
+  const char *file; /* "a" or "p": the file the error must name */
+  long line;
+  const char *msg;  /* a substring of the message */
+} bad_case;
+
+#define A_HEAD(n)                                                             \
+  "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n" #n "\n"                      \
+  "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\nITEM: ATOMS id x y z radius\n"
+#define P_HEAD(step, n)                                                       \
+  "ITEM: TIMESTEP\n" #step "\nITEM: NUMBER OF ENTRIES\n" #n "\n"              \
+  "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"                             \
+  "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
+#define TWO_ATOMS A_HEAD(2) "1 1 1 1 0.6\n2 2 1 1 0.6\n"
+
+static void
+bad_inputs(void)
+{
+  static const bad_case cases[] = {
+      {"too few fields in an atom row", A_HEAD(2) "1 1 1 1 0.6\n2 2 1 1\n",
+       P_HEAD(100, 0), "a", 11, "4 fields, the header names 5 columns"},
+      {"too many fields in a contact row", TWO_ATOMS,
+       P_HEAD(100, 1) "1 2 1.0 1 0 0 7\n", "p", 10,
+       "7 fields, the header names 6 columns"},
+      {"non-numeric field", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 1 x0 0\n", "p",
+       10, "column c_f[2]: non-numeric field 'x0'"},
+      {"NaN force", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 nan 0 0\n", "p", 10,
+       "column c_f[1]: non-finite field 'nan'"},
+      {"Inf position", A_HEAD(2) "1 1 1 1 0.6\n2 -inf 1 1 0.6\n",
+       P_HEAD(100, 0), "a", 11, "column x: non-finite field '-inf'"},
+      {"contact naming an unknown id", TWO_ATOMS,
+       P_HEAD(100, 1) "1 9 1.0 1 0 0\n", "p", 10,
+       "contact names atom 9, which is not in the atom dump"},
+      {"truncated last snapshot (atoms)", TWO_ATOMS A_HEAD(2) "1 1 1 1 0.6\n",
+       P_HEAD(100, 0) P_HEAD(100, 0), "a", 21,
+       "truncated snapshot: step 100 announces 2 rows, the file ends after 1"},
+      {"truncated header", TWO_ATOMS "ITEM: TIMESTEP\n200\nITEM: NUMBER OF",
+       P_HEAD(100, 0) P_HEAD(200, 0), "a", 14, "file ends after ITEM: NUMBER"},
+      {"an ITEM: line where a row should be", TWO_ATOMS,
+       P_HEAD(100, 2) "1 2 1.0 1 0 0\n" P_HEAD(200, 0), "p", 11,
+       "announces 2 rows, the next ITEM: comes after 1"},
+      {"mismatched timesteps", TWO_ATOMS, P_HEAD(200, 0), "p", 1,
+       "timestep 200, but the atom dump"},
+      {"contact file ends first", TWO_ATOMS TWO_ATOMS, P_HEAD(100, 0), "a",
+       12, "atoms at step 100, but the contact dump"},
+      {"atom id twice", A_HEAD(2) "1 1 1 1 0.6\n1 2 1 1 0.6\n",
+       P_HEAD(100, 0), "a", 1, "particle id 1 appears twice"},
+      {"negative radius", A_HEAD(1) "1 1 1 1 -0.6\n", P_HEAD(100, 0), "a", 10,
+       "radius -0.59999999999999998 is not positive"},
+      {"no radius column",
+       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n0\n"
+       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\nITEM: ATOMS id x y z\n",
+       P_HEAD(100, 0), "a", 1, "no column radius"},
+      {"not a dump", "hello\n", P_HEAD(100, 0), "a", 1,
+       "expected ITEM: TIMESTEP, found 'hello'"},
+      {"non-integer id", TWO_ATOMS, P_HEAD(100, 1) "1.5 2 1.0 1 0 0\n", "p",
+       10, "id1 1.5 is not an integer atom id"},
+  };
+  put(tmp("bad-empty-a"), "");
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    const bad_case *c = &cases[k];
+    put(tmp("bad-a"), c->atoms);
+    put(tmp("bad-p"), c->pairs);
+    gn_reader *r;
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    int rc = open_lammps(&r, tmp("bad-a"), tmp("bad-p"), NULL, hand_map, &e);
+    int last = GN_OK;
+    while (rc == GN_OK && (last = gn_reader_next(r, &s, &e)) == GN_OK)
+      ;
+    if (rc == GN_OK)
+      gn_reader_close(&r);
+    const char *want = !strcmp(c->file, "a") ? tmp("bad-a") : tmp("bad-p");
+    int ok = rc == GN_OK && last == GN_EFORMAT && !strcmp(e.file, want) &&
+             e.line == c->line && strstr(e.msg, c->msg);
+    tap_ok(ok, "bad input, %s: %s:%ld: %s", c->name,
+           strrchr(e.file, '/') ? strrchr(e.file, '/') + 1 : e.file, e.line,
+           e.msg);
+    if (!ok)
+      tap_diag("expected %s:%ld: ...%s...", c->file, c->line, c->msg);
+    gn_snapshot_free(&s);
+  }
+  /* an empty snapshot (no atoms, no contacts) is valid: N = 0, M = 0 */
+  put(tmp("e-a"), A_HEAD(0));
+  put(tmp("e-p"), P_HEAD(100, 0));
+  gn_reader *r;
+  gn_errctx e;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  int rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, hand_map, &e);
+  if (rc == GN_OK) {
+    rc = gn_reader_next(r, &s, &e);
+    int rc2 = gn_reader_next(r, &s, &e);
+    tap_ok(rc == GN_OK && s.n == 0 && s.m == 0 && rc2 == GN_EOF,
+           "an empty snapshot reads as N = 0, M = 0");
+    gn_reader_close(&r);
+  } else {
+    tap_ok(0, "empty snapshot: %s", e.msg);
+  }
+  /* map errors are reported at open or at the first header */
+  rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, "id1=c_c[1],foo=c_d", &e);
+  tap_ok(rc == GN_EINVAL && strstr(e.msg, "unknown key 'foo'"),
+         "--map with an unknown key: %s", e.msg);
+  rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), "nosuch", NULL, &e);
+  tap_ok(rc == GN_EINVAL && strstr(e.msg, "unknown preset"),
+         "unknown preset: %s", e.msg);
+  rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, NULL, &e);
+  tap_ok(rc == GN_EINVAL && strstr(e.msg, "--preset"),
+         "no map at all: %s", e.msg);
+  rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, "id1=c_c[1],id2=c_c[2]",
+                   &e);
+  if (rc == GN_OK) {
+    rc = gn_reader_next(r, &s, &e);
+    gn_reader_close(&r);
+  }
+  tap_ok(rc == GN_EINVAL && strstr(e.msg, "must give the force"),
+         "a map without a force: %s", e.msg);
+  rc = open_lammps(&r, tmp("nofile"), tmp("e-p"), NULL, hand_map, &e);
+  tap_ok(rc == GN_EIO && strstr(e.msg, "cannot open"),
+         "missing file: %s", e.msg);
+  gn_snapshot_free(&s);
+}
+
+int
+main(void)
+{
+  const char *td = getenv("TMPDIR");
+  snprintf(tmpdir, sizeof tmpdir, "%s/test-io-lammps.XXXXXX",
+           td && *td ? td : "/tmp");
+  if (!mkdtemp(tmpdir)) {
+    perror("mkdtemp");
+    return 99;
+  }
+  const char *src = getenv("top_srcdir");
+  snprintf(data, sizeof data, "%s/tests/data/lammps",
+           src && *src ? src : GN_SRCDIR);
+  real_run("hooke", "lammps-hooke");
+  real_run("granular", "lammps-granular");
+  hand_made();
+  bad_inputs();
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
+  if (system(cmd) != 0)
+    tap_diag("could not remove %s", tmpdir);
+  return tap_done();
+}
