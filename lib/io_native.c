@@ -1,7 +1,1129 @@
-/* io_native.c -- granum's native text dump (placeholder until implemented). */
+/* io_native.c -- granum's native text dump: reader and writer.
+ *
+ * The format is documented in granum-dump(5), section "NATIVE FORMAT".  In
+ * short, a file is a sequence of snapshots, each
+ *
+ *   ITEM: TIMESTEP            then one line: the step (an integer)
+ *   ITEM: TIME                (optional) then one line: the time
+ *   ITEM: BOX bx by bz        bx.. = pp (periodic) or anything else (fixed),
+ *                             then three lines "lo hi" for x, y, z
+ *   ITEM: TILT xy xz yz       (optional) then one line: the tilt factors
+ *   ITEM: PARTICLES n COLS..  then n rows of the named columns
+ *   ITEM: CONTACTS m COLS..   then m rows of the named columns
+ *
+ * optionally preceded by "ITEM: FORMAT granum 1".  Lines beginning with '#'
+ * and blank lines are skipped everywhere.  The reader streams one snapshot
+ * at a time (memory: one snapshot), reads gzip'ed files transparently
+ * (zlib's gzread also passes plain files through) and "-" as stdin; every
+ * malformed line is reported with its file and line.  The writer prints
+ * every double with %.17g, so that a snapshot read back is bit-for-bit the
+ * one written, into a temporary file renamed into place on a committed
+ * close (or to stdout for "-"; gzip'ed when the name ends in ".gz").
+ */
 #include <config.h>
+
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <zlib.h>
+
 #include "io_impl.h"
-int gn_io_native_open(gn_reader *r, const gn_reader_opts *o, gn_errctx *e)
-{ (void)r; return gn_error_set(e, GN_ENOTSUP, o->path, 0, "native reader not built yet"); }
-int gn_io_native_writer(gn_writer *w, const char *path, gn_errctx *e)
-{ (void)w; return gn_error_set(e, GN_ENOTSUP, path, 0, "native writer not built yet"); }
+
+/* ------------------------------------------------------------ columns */
+
+/* Particle columns: the order of this list is the order the writer uses. */
+enum {
+  P_ID, P_X, P_Y, P_Z, P_R, P_VX, P_VY, P_VZ, P_WX, P_WY, P_WZ, P_MASS,
+  P_IX, P_IY, P_IZ, P_SPECIES, P_NCOL
+};
+static const char *const pcol_name[P_NCOL] = {
+    "id",     "x",      "y",      "z",    "radius", "vx", "vy", "vz",
+    "omegax", "omegay", "omegaz", "mass", "ix",     "iy", "iz", "species"};
+
+enum {
+  C_ID1, C_ID2, C_FX, C_FY, C_FZ, C_FTX, C_FTY, C_FTZ, C_FNX, C_FNY, C_FNZ,
+  C_LX, C_LY, C_LZ, C_CX, C_CY, C_CZ, C_DELTA, C_DELTAT, C_NCOL
+};
+static const char *const ccol_name[C_NCOL] = {
+    "id1", "id2", "fx", "fy", "fz", "ftx", "fty", "ftz", "fnx", "fny",
+    "fnz", "lx",  "ly", "lz", "cx", "cy",  "cz",  "delta", "deltat"};
+
+#define MAX_COLS 64
+
+/* ------------------------------------------------------------- reader */
+
+typedef struct {
+  gzFile gz;
+  char *label;   /* file name in messages ("stdin" for "-") */
+  char *buf;     /* the current line (NUL-terminated, no newline) */
+  size_t cap;
+  long line;     /* its number */
+  int have_line; /* buf holds a line not yet consumed (peek) */
+  int status;    /* sticky error / EOF status */
+  gn_errctx err; /* the sticky error */
+  long snapshots;
+} native_reader;
+
+/* Read one physical line into r->buf: 1, 0 at end of input, or a negative
+ * status (I/O error, set in e). */
+static int
+raw_line(native_reader *r, gn_errctx *e)
+{
+  size_t len = 0;
+  for (;;) {
+    if (r->cap - len < 2) {
+      size_t nc = r->cap ? 2 * r->cap : 4096;
+      char *b = realloc(r->buf, nc);
+      if (!b)
+        return gn_error_set(e, GN_ENOMEM, r->label, r->line + 1,
+                            "out of memory (line too long)");
+      r->buf = b;
+      r->cap = nc;
+    }
+    int want = r->cap - len > INT_MAX ? INT_MAX : (int)(r->cap - len);
+    if (!gzgets(r->gz, r->buf + len, want)) {
+      int zerr;
+      const char *msg = gzerror(r->gz, &zerr);
+      if (zerr != Z_OK && zerr != Z_STREAM_END)
+        return gn_error_set(e, GN_EIO, r->label, r->line + 1,
+                            "read error: %s",
+                            zerr == Z_ERRNO ? strerror(errno) : msg);
+      if (len == 0)
+        return 0;
+      break; /* last line without newline */
+    }
+    len += strlen(r->buf + len);
+    if (len > 0 && r->buf[len - 1] == '\n')
+      break;
+    if (gzeof(r->gz))
+      break;
+  }
+  while (len > 0 && (r->buf[len - 1] == '\n' || r->buf[len - 1] == '\r'))
+    len--;
+  r->buf[len] = '\0';
+  r->line++;
+  return 1;
+}
+
+/* The next line that is neither blank nor a comment: 1, 0 at EOF, < 0. */
+static int
+next_line(native_reader *r, gn_errctx *e)
+{
+  if (r->have_line) {
+    r->have_line = 0;
+    return 1;
+  }
+  for (;;) {
+    int rc = raw_line(r, e);
+    if (rc <= 0)
+      return rc;
+    const char *p = r->buf;
+    while (*p == ' ' || *p == '\t')
+      p++;
+    if (*p != '\0' && *p != '#')
+      return 1;
+  }
+}
+
+/* Split s in place at blanks; returns the number of fields (may exceed
+ * max, then only max are stored). */
+static size_t
+split(char *s, char **tok, size_t max)
+{
+  size_t n = 0;
+  for (;;) {
+    while (*s == ' ' || *s == '\t')
+      s++;
+    if (*s == '\0')
+      return n;
+    if (n < max)
+      tok[n] = s;
+    n++;
+    while (*s && *s != ' ' && *s != '\t')
+      s++;
+    if (*s == '\0')
+      return n;
+    *s++ = '\0';
+  }
+}
+
+static int
+fmt_error(native_reader *r, gn_errctx *e, const char *fmt, const char *a,
+          const char *b)
+{
+  return gn_error_set(e, GN_EFORMAT, r->label, r->line, fmt, a, b);
+}
+
+/* Parse a finite double filling the whole token. */
+static int
+parse_num(native_reader *r, gn_errctx *e, const char *tok, const char *col,
+          double *v)
+{
+  char *end;
+  errno = 0;
+  double x = strtod(tok, &end);
+  if (end == tok || *end != '\0')
+    return fmt_error(r, e, "column %s: '%s' is not a number", col, tok);
+  if (!isfinite(x))
+    return fmt_error(r, e, "column %s: non-finite value '%s'", col, tok);
+  *v = x;
+  return GN_OK;
+}
+
+static int
+parse_long(native_reader *r, gn_errctx *e, const char *tok, const char *col,
+           long *v)
+{
+  char *end;
+  errno = 0;
+  long x = strtol(tok, &end, 10);
+  if (end == tok || *end != '\0')
+    return fmt_error(r, e, "column %s: '%s' is not an integer", col, tok);
+  if (errno == ERANGE)
+    return fmt_error(r, e, "column %s: integer '%s' out of range", col, tok);
+  *v = x;
+  return GN_OK;
+}
+
+/* "ITEM: NAME rest": 1 when the current line is an ITEM line, with *rest
+ * pointing after "ITEM:" (blanks skipped). */
+static int
+is_item(const char *line, const char **rest)
+{
+  while (*line == ' ' || *line == '\t')
+    line++;
+  if (strncmp(line, "ITEM:", 5) != 0)
+    return 0;
+  line += 5;
+  while (*line == ' ' || *line == '\t')
+    line++;
+  *rest = line;
+  return 1;
+}
+
+/* The word after ITEM: equals `name` (followed by a blank or the end). */
+static int
+item_is(const char *rest, const char *name)
+{
+  size_t n = strlen(name);
+  return strncmp(rest, name, n) == 0 &&
+         (rest[n] == '\0' || rest[n] == ' ' || rest[n] == '\t');
+}
+
+/* Expect the next content line to be "ITEM: name ...": returns GN_OK and
+ * sets *rest, or an error naming what was expected. */
+static int
+expect_item(native_reader *r, gn_errctx *e, const char *name,
+            const char **rest)
+{
+  int rc = next_line(r, e);
+  if (rc < 0)
+    return rc;
+  if (rc == 0)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "truncated snapshot: end of input where "
+                        "'ITEM: %s' was expected", name);
+  if (!is_item(r->buf, rest) || !item_is(*rest, name))
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "expected 'ITEM: %s', found '%.60s'%s", name, r->buf,
+                        is_item(r->buf, rest) && item_is(*rest, "NUMBER")
+                            ? " (a LAMMPS dump? read it with -F lammps and "
+                              "--contacts FILE)"
+                            : "");
+  *rest += strlen(name);
+  return GN_OK;
+}
+
+/* One data line of exactly `want` numbers (the line after an ITEM). */
+static int
+value_line(native_reader *r, gn_errctx *e, const char *what, size_t want,
+           const char *const *names, double *v)
+{
+  int rc = next_line(r, e);
+  if (rc < 0)
+    return rc;
+  if (rc == 0)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "truncated snapshot: end of input in %s", what);
+  char *tok[MAX_COLS];
+  size_t n = split(r->buf, tok, MAX_COLS);
+  if (n != want)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "%s: expected %zu fields, found %zu", what, want, n);
+  for (size_t k = 0; k < want; k++) {
+    rc = parse_num(r, e, tok[k], names[k], &v[k]);
+    if (rc != GN_OK)
+      return rc;
+  }
+  return GN_OK;
+}
+
+/* Parse "n col col ..." after PARTICLES/CONTACTS: count and column codes. */
+static int
+parse_header(native_reader *r, gn_errctx *e, const char *what, char *rest,
+             const char *const *names, int ncodes, long *count, int *cols,
+             size_t *ncols, unsigned *present)
+{
+  char *tok[MAX_COLS + 1];
+  size_t n = split(rest, tok, MAX_COLS + 1);
+  if (n < 1)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "ITEM: %s needs a count and column names", what);
+  if (n > MAX_COLS + 1)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "ITEM: %s: more than %d columns", what, MAX_COLS);
+  if (parse_long(r, e, tok[0], "count", count) != GN_OK)
+    return GN_EFORMAT;
+  if (*count < 0)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "ITEM: %s: negative count %ld", what, *count);
+  *present = 0;
+  *ncols = n - 1;
+  for (size_t k = 1; k < n; k++) {
+    int code = -1;
+    for (int c = 0; c < ncodes; c++)
+      if (strcmp(tok[k], names[c]) == 0)
+        code = c;
+    if (code < 0)
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "ITEM: %s: unknown column '%s' (granum-dump(5) "
+                          "lists the columns)", what, tok[k]);
+    if (*present & (1u << code))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "ITEM: %s: column '%s' given twice", what, tok[k]);
+    *present |= 1u << code;
+    cols[k - 1] = code;
+  }
+  return GN_OK;
+}
+
+/* A group of columns must be all present or all absent. */
+static int
+group(native_reader *r, gn_errctx *e, const char *what, unsigned present,
+      const char *const *names, int first, int count, int required)
+{
+  unsigned mask = ((1u << count) - 1) << first;
+  unsigned got = present & mask;
+  if (got == mask || (got == 0 && !required))
+    return GN_OK;
+  for (int c = first; c < first + count; c++)
+    if (!(present & (1u << c)))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "ITEM: %s: column '%s' missing", what, names[c]);
+  return GN_OK;
+}
+
+static int
+read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
+{
+  long count;
+  int cols[MAX_COLS];
+  size_t ncols;
+  unsigned pr;
+  int rc = parse_header(r, e, "PARTICLES", rest, pcol_name, P_NCOL, &count,
+                        cols, &ncols, &pr);
+  if (rc != GN_OK)
+    return rc;
+  if ((rc = group(r, e, "PARTICLES", pr, pcol_name, P_ID, 1, 1)) ||
+      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_X, 3, 1)) ||
+      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_R, 1, 1)) ||
+      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_VX, 3, 0)) ||
+      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_WX, 3, 0)) ||
+      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_IX, 3, 0)))
+    return rc;
+  if (count == 0)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "empty snapshot: no particles");
+  long header_line = r->line;
+  unsigned has = 0;
+  if (pr & (1u << P_VX))
+    has |= GN_HAS_V;
+  if (pr & (1u << P_WX))
+    has |= GN_HAS_OMEGA;
+  if (pr & (1u << P_MASS))
+    has |= GN_HAS_MASS;
+  if (pr & (1u << P_IX))
+    has |= GN_HAS_IMAGE;
+  if (pr & (1u << P_SPECIES))
+    has |= GN_HAS_SPECIES;
+  /* reserve what the header announces, but no more than a bounded first
+   * chunk: a wrong count must not allocate memory the data do not fill */
+  size_t first = (size_t)count < ((size_t)1 << 20) ? (size_t)count
+                                                   : ((size_t)1 << 20);
+  if (gn_snapshot_reserve_particles(s, first, has) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
+  char *tok[MAX_COLS];
+  for (long k = 0; k < count; k++) {
+    rc = next_line(r, e);
+    if (rc < 0)
+      return rc;
+    const char *rest2;
+    if (rc == 0 || is_item(r->buf, &rest2))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "truncated snapshot: %ld particle rows announced "
+                          "at line %ld, %ld found", count, header_line, k);
+    size_t n = split(r->buf, tok, MAX_COLS);
+    if (n != ncols)
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "particle row: expected %zu fields, found %zu",
+                          ncols, n);
+    size_t p = (size_t)k;
+    if (p >= s->n_cap &&
+        gn_snapshot_reserve_particles(s, p + 1, has) != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
+    for (size_t c = 0; c < ncols; c++) {
+      int code = cols[c];
+      const char *name = pcol_name[code];
+      double v;
+      long l;
+      switch (code) {
+      case P_ID:
+        rc = parse_long(r, e, tok[c], name, &l);
+        s->id[p] = l;
+        break;
+      case P_IX: case P_IY: case P_IZ:
+        rc = parse_long(r, e, tok[c], name, &l);
+        if (rc == GN_OK && (l < INT_MIN || l > INT_MAX))
+          rc = fmt_error(r, e, "column %s: '%s' out of range", name, tok[c]);
+        if (rc == GN_OK)
+          s->image[3 * p + (code - P_IX)] = (int)l;
+        break;
+      case P_SPECIES:
+        rc = parse_long(r, e, tok[c], name, &l);
+        if (rc == GN_OK && (l < INT_MIN || l > INT_MAX))
+          rc = fmt_error(r, e, "column %s: '%s' out of range", name, tok[c]);
+        if (rc == GN_OK)
+          s->species[p] = (int)l;
+        break;
+      default:
+        rc = parse_num(r, e, tok[c], name, &v);
+        if (rc != GN_OK)
+          break;
+        switch (code) {
+        case P_X: case P_Y: case P_Z:
+          s->x[3 * p + (code - P_X)] = v;
+          break;
+        case P_R:
+          if (!(v > 0))
+            rc = fmt_error(r, e, "column %s: radius '%s' is not positive",
+                           name, tok[c]);
+          s->r[p] = v;
+          break;
+        case P_VX: case P_VY: case P_VZ:
+          s->v[3 * p + (code - P_VX)] = v;
+          break;
+        case P_WX: case P_WY: case P_WZ:
+          s->omega[3 * p + (code - P_WX)] = v;
+          break;
+        case P_MASS:
+          if (!(v > 0))
+            rc = fmt_error(r, e, "column %s: mass '%s' is not positive", name,
+                           tok[c]);
+          s->mass[p] = v;
+          break;
+        }
+      }
+      if (rc != GN_OK)
+        return rc;
+    }
+    s->n = p + 1;
+  }
+  gn_errctx ie;
+  gn_errctx_clear(&ie);
+  if ((rc = gn_snapshot_index(s, &ie)) != GN_OK)
+    return gn_error_set(e, rc, r->label, header_line, "%s", ie.msg);
+  return GN_OK;
+}
+
+static int
+contact_id(native_reader *r, gn_errctx *e, const gn_snapshot *s,
+           const char *tok, const char *col, int wall_ok, size_t *idx)
+{
+  if (wall_ok && strcmp(tok, "wall") == 0) {
+    *idx = GN_NO_PARTICLE;
+    return GN_OK;
+  }
+  long id;
+  int rc = parse_long(r, e, tok, col, &id);
+  if (rc != GN_OK)
+    return rc;
+  *idx = gn_snapshot_find(s, id);
+  if (*idx == GN_NO_PARTICLE)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "column %s: particle id %ld is not among the "
+                        "particles of this snapshot", col, id);
+  return GN_OK;
+}
+
+static int
+read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
+{
+  long count;
+  int cols[MAX_COLS];
+  size_t ncols;
+  unsigned pr;
+  int rc = parse_header(r, e, "CONTACTS", rest, ccol_name, C_NCOL, &count,
+                        cols, &ncols, &pr);
+  if (rc != GN_OK)
+    return rc;
+  const unsigned f_bits = 7u << C_FX, fn_bits = 7u << C_FNX;
+  if ((pr & f_bits) && (pr & fn_bits))
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "ITEM: CONTACTS: give either fx fy fz or fnx fny fnz "
+                        "(with ftx fty ftz), not both");
+  int split_nt = (pr & fn_bits) != 0;
+  if ((rc = group(r, e, "CONTACTS", pr, ccol_name, C_ID1, 2, 1)) ||
+      (rc = group(r, e, "CONTACTS", pr, ccol_name, split_nt ? C_FNX : C_FX,
+                  3, 1)) ||
+      (rc = group(r, e, "CONTACTS", pr, ccol_name, C_FTX, 3, split_nt)) ||
+      (rc = group(r, e, "CONTACTS", pr, ccol_name, C_LX, 3, 0)) ||
+      (rc = group(r, e, "CONTACTS", pr, ccol_name, C_CX, 3, 0)))
+    return rc;
+  long header_line = r->line;
+  unsigned has = 0;
+  if (pr & (1u << C_FTX))
+    has |= GN_HAS_FT;
+  if (pr & (1u << C_LX))
+    has |= GN_HAS_BRANCH;
+  if (pr & (1u << C_CX))
+    has |= GN_HAS_CPOINT;
+  if (pr & (1u << C_DELTA))
+    has |= GN_HAS_DELTA;
+  if (pr & (1u << C_DELTAT))
+    has |= GN_HAS_DELTA_T;
+  size_t first = (size_t)count < ((size_t)1 << 20) ? (size_t)count
+                                                   : ((size_t)1 << 20);
+  if (gn_snapshot_reserve_contacts(s, first, has) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
+  char *tok[MAX_COLS];
+  for (long k = 0; k < count; k++) {
+    rc = next_line(r, e);
+    if (rc < 0)
+      return rc;
+    const char *rest2;
+    if (rc == 0 || is_item(r->buf, &rest2))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "truncated snapshot: %ld contact rows announced "
+                          "at line %ld, %ld found", count, header_line, k);
+    size_t n = split(r->buf, tok, MAX_COLS);
+    if (n != ncols)
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "contact row: expected %zu fields, found %zu",
+                          ncols, n);
+    size_t c = (size_t)k;
+    if (c >= s->m_cap && gn_snapshot_reserve_contacts(s, c + 1, has) != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
+    double fn[3] = {0, 0, 0};
+    for (size_t q = 0; q < ncols; q++) {
+      int code = cols[q];
+      const char *name = ccol_name[code];
+      double v = 0;
+      if (code == C_ID1)
+        rc = contact_id(r, e, s, tok[q], name, 0, &s->i[c]);
+      else if (code == C_ID2)
+        rc = contact_id(r, e, s, tok[q], name, 1, &s->j[c]);
+      else
+        rc = parse_num(r, e, tok[q], name, &v);
+      if (rc != GN_OK)
+        return rc;
+      switch (code) {
+      case C_FX: case C_FY: case C_FZ:
+        s->f[3 * c + (code - C_FX)] = v;
+        break;
+      case C_FNX: case C_FNY: case C_FNZ:
+        fn[code - C_FNX] = v;
+        break;
+      case C_FTX: case C_FTY: case C_FTZ:
+        s->ft[3 * c + (code - C_FTX)] = v;
+        break;
+      case C_LX: case C_LY: case C_LZ:
+        s->branch[3 * c + (code - C_LX)] = v;
+        break;
+      case C_CX: case C_CY: case C_CZ:
+        s->cpoint[3 * c + (code - C_CX)] = v;
+        break;
+      case C_DELTA:
+        s->delta[c] = v;
+        break;
+      case C_DELTAT:
+        s->delta_t[c] = v;
+        break;
+      default:
+        break;
+      }
+    }
+    if (s->i[c] == s->j[c])
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "contact of particle %ld with itself",
+                          s->id[s->i[c]]);
+    if (split_nt)
+      for (int a = 0; a < 3; a++)
+        s->f[3 * c + a] = fn[a] + s->ft[3 * c + a];
+    s->m = c + 1;
+  }
+  return GN_OK;
+}
+
+static int
+read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
+{
+  const char *rest;
+  gn_snapshot_clear(s);
+  /* skip FORMAT lines; the first item of a snapshot is TIMESTEP */
+  for (;;) {
+    int rc = next_line(r, e);
+    if (rc < 0)
+      return rc;
+    if (rc == 0)
+      return GN_EOF;
+    if (!is_item(r->buf, &rest))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "expected 'ITEM: TIMESTEP', found '%.60s'%s",
+                          r->buf, r->snapshots ? " (a row beyond the count "
+                                                 "of the last section?)"
+                                               : "");
+    if (item_is(rest, "FORMAT")) {
+      char *tok[4];
+      char *p = r->buf + (rest - r->buf) + 6;
+      size_t n = split(p, tok, 4);
+      if (n != 2 || strcmp(tok[0], "granum") != 0 || strcmp(tok[1], "1") != 0)
+        return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                            "ITEM: FORMAT: expected 'granum 1' (this reader "
+                            "reads version 1 of the native format)");
+      continue;
+    }
+    if (item_is(rest, "TIMESTEP"))
+      break;
+    if (item_is(rest, "NUMBER"))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "'ITEM: %.40s' belongs to a LAMMPS dump: read it "
+                          "with -F lammps and --contacts FILE", rest);
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "expected 'ITEM: TIMESTEP', found 'ITEM: %.40s'",
+                        rest);
+  }
+  long ts_line = r->line;
+  int rc = next_line(r, e);
+  if (rc < 0)
+    return rc;
+  if (rc == 0)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "truncated snapshot: end of input after 'ITEM: "
+                        "TIMESTEP'");
+  {
+    char *tok[2];
+    if (is_item(r->buf, &rest))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "empty snapshot: 'ITEM: TIMESTEP' at line %ld is "
+                          "followed by another item, not by the step",
+                          ts_line);
+    size_t n = split(r->buf, tok, 2);
+    if (n != 1)
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "TIMESTEP: expected 1 field, found %zu", n);
+    if ((rc = parse_long(r, e, tok[0], "step", &s->step)) != GN_OK)
+      return rc;
+  }
+  /* optional TIME, then BOX */
+  rc = next_line(r, e);
+  if (rc < 0)
+    return rc;
+  if (rc == 0)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "truncated snapshot: end of input where 'ITEM: BOX' "
+                        "was expected");
+  if (is_item(r->buf, &rest) && item_is(rest, "TIME")) {
+    static const char *const tname[1] = {"time"};
+    if ((rc = value_line(r, e, "TIME", 1, tname, &s->time)) != GN_OK)
+      return rc;
+    s->has |= GN_HAS_TIME;
+  } else {
+    r->have_line = 1;
+  }
+  if ((rc = expect_item(r, e, "BOX", &rest)) != GN_OK)
+    return rc;
+  {
+    char *tok[4];
+    size_t n = split(r->buf + (rest - r->buf), tok, 4);
+    if (n != 3)
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "ITEM: BOX: expected three boundary flags (pp for "
+                          "periodic, ff for fixed), found %zu", n);
+    for (int a = 0; a < 3; a++) {
+      if (strcmp(tok[a], "pp") == 0)
+        s->box.periodic[a] = 1;
+      else if (strlen(tok[a]) == 2 && !strchr(tok[a], 'p'))
+        s->box.periodic[a] = 0;
+      else
+        return fmt_error(r, e, "ITEM: BOX: boundary flag '%s' is not pp or "
+                               "ff%s", tok[a], "");
+    }
+    static const char *const lohi[3][2] = {
+        {"xlo", "xhi"}, {"ylo", "yhi"}, {"zlo", "zhi"}};
+    static const char *const axes[3] = {"BOX x", "BOX y", "BOX z"};
+    for (int a = 0; a < 3; a++) {
+      double v[2];
+      if ((rc = value_line(r, e, axes[a], 2, lohi[a], v)) != GN_OK)
+        return rc;
+      if (!(v[0] < v[1]))
+        return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                            "BOX: %s = %.17g is not above %s = %.17g",
+                            lohi[a][1], v[1], lohi[a][0], v[0]);
+      s->box.lo[a] = v[0];
+      s->box.hi[a] = v[1];
+    }
+  }
+  /* optional TILT, then PARTICLES */
+  rc = next_line(r, e);
+  if (rc < 0)
+    return rc;
+  if (rc == 0)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "truncated snapshot: end of input where 'ITEM: "
+                        "PARTICLES' was expected");
+  if (is_item(r->buf, &rest) && item_is(rest, "TILT")) {
+    static const char *const tn[3] = {"xy", "xz", "yz"};
+    char *tok[4];
+    size_t n = split(r->buf + (rest - r->buf) + 4, tok, 4);
+    if (n != 3 || strcmp(tok[0], "xy") || strcmp(tok[1], "xz") ||
+        strcmp(tok[2], "yz"))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "expected 'ITEM: TILT xy xz yz'");
+    double t[3];
+    if ((rc = value_line(r, e, "TILT", 3, tn, t)) != GN_OK)
+      return rc;
+    s->box.xy = t[0];
+    s->box.xz = t[1];
+    s->box.yz = t[2];
+  } else {
+    r->have_line = 1;
+  }
+  if ((rc = expect_item(r, e, "PARTICLES", &rest)) != GN_OK)
+    return rc;
+  if ((rc = read_particles(r, s, e, r->buf + (rest - r->buf))) != GN_OK)
+    return rc;
+  if ((rc = expect_item(r, e, "CONTACTS", &rest)) != GN_OK)
+    return rc;
+  if ((rc = read_contacts(r, s, e, r->buf + (rest - r->buf))) != GN_OK)
+    return rc;
+  r->snapshots++;
+  return GN_OK;
+}
+
+static int
+native_next(void *state, gn_snapshot *s, gn_errctx *e)
+{
+  native_reader *r = state;
+  if (r->status != GN_OK) {
+    if (e && r->status != GN_EOF)
+      *e = r->err;
+    return r->status;
+  }
+  gn_errctx_clear(&r->err);
+  int rc = read_snapshot(r, s, &r->err);
+  if (rc != GN_OK) {
+    r->status = rc;
+    gn_snapshot_clear(s);
+  }
+  if (e && rc != GN_OK && rc != GN_EOF)
+    *e = r->err;
+  return rc;
+}
+
+static void
+native_close(void *state)
+{
+  native_reader *r = state;
+  if (!r)
+    return;
+  if (r->gz)
+    gzclose(r->gz);
+  free(r->buf);
+  free(r->label);
+  free(r);
+}
+
+int
+gn_io_native_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
+{
+  const char *path = o->path ? o->path : "-";
+  int is_stdin = strcmp(path, "-") == 0;
+  if (o->path2)
+    return gn_error_set(e, GN_EINVAL, path, 0,
+                        "the native format keeps contacts in the same file "
+                        "(no --contacts)");
+  native_reader *r = calloc(1, sizeof *r);
+  if (!r || !(r->label = strdup(is_stdin ? "stdin" : path))) {
+    free(r);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  if (is_stdin) {
+    int fd = dup(STDIN_FILENO);
+    r->gz = fd >= 0 ? gzdopen(fd, "rb") : NULL;
+    if (!r->gz && fd >= 0)
+      close(fd);
+  } else {
+    r->gz = gzopen(path, "rb");
+  }
+  if (!r->gz) {
+    int err = errno;
+    native_close(r);
+    return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s",
+                        err ? strerror(err) : "out of memory");
+  }
+  gzbuffer(r->gz, 1u << 17);
+  rd->state = r;
+  rd->next = native_next;
+  rd->close = native_close;
+  return GN_OK;
+}
+
+/* ------------------------------------------------------------- writer */
+
+typedef struct {
+  FILE *fp;      /* plain output (NULL when gz) */
+  gzFile gz;     /* gzip'ed output */
+  char *path;    /* final name (NULL for stdout) */
+  char *tmppath; /* temporary file */
+  char *line;    /* line buffer */
+  size_t cap, len;
+  int failed;
+  int wrote_magic;
+} native_writer;
+
+static void
+out_reserve(native_writer *w, size_t more)
+{
+  if (w->failed || w->len + more <= w->cap)
+    return;
+  size_t nc = w->cap ? w->cap : 1024;
+  while (nc < w->len + more)
+    nc *= 2;
+  char *p = realloc(w->line, nc);
+  if (!p) {
+    w->failed = GN_ENOMEM;
+    return;
+  }
+  w->line = p;
+  w->cap = nc;
+}
+
+static void
+out_str(native_writer *w, const char *s)
+{
+  size_t n = strlen(s);
+  out_reserve(w, n + 1);
+  if (w->failed)
+    return;
+  memcpy(w->line + w->len, s, n);
+  w->len += n;
+}
+
+/* A double, round-trip exact: %.17g (glibc prints and strtod reads back
+ * correctly rounded decimal, so the value comes back bit-for-bit). */
+static void
+out_num(native_writer *w, double v, int sep)
+{
+  out_reserve(w, 32);
+  if (w->failed)
+    return;
+  if (sep)
+    w->line[w->len++] = ' ';
+  w->len += (size_t)snprintf(w->line + w->len, 30, "%.17g", v);
+}
+
+static void
+out_long(native_writer *w, long v, int sep)
+{
+  out_reserve(w, 32);
+  if (w->failed)
+    return;
+  if (sep)
+    w->line[w->len++] = ' ';
+  w->len += (size_t)snprintf(w->line + w->len, 30, "%ld", v);
+}
+
+/* Flush the buffered text to the stream. */
+static void
+out_flush(native_writer *w)
+{
+  if (w->failed || w->len == 0)
+    return;
+  if (w->gz) {
+    if (gzwrite(w->gz, w->line, (unsigned)w->len) != (int)w->len)
+      w->failed = GN_EIO;
+  } else if (fwrite(w->line, 1, w->len, w->fp) != w->len) {
+    w->failed = GN_EIO;
+  }
+  w->len = 0;
+}
+
+static void
+out_end(native_writer *w)
+{
+  out_reserve(w, 1);
+  if (w->failed)
+    return;
+  w->line[w->len++] = '\n';
+  if (w->len > 60000)
+    out_flush(w);
+}
+
+static int
+all_finite(const double *v, size_t n)
+{
+  for (size_t k = 0; k < n; k++)
+    if (!isfinite(v[k]))
+      return 0;
+  return 1;
+}
+
+static int
+native_put(void *state, const gn_snapshot *s, gn_errctx *e)
+{
+  native_writer *w = state;
+  const char *name = w->path ? w->path : "stdout";
+  if (w->failed)
+    return gn_error_set(e, GN_EIO, name, 0, "an earlier write failed");
+  unsigned h = s->has;
+  size_t n = s->n, m = s->m;
+  /* the reader rejects what it could not read back: check first */
+  if (n == 0)
+    return gn_error_set(e, GN_EINVAL, name, 0,
+                        "snapshot %ld has no particles", s->step);
+  int ok = all_finite(s->x, 3 * n) && all_finite(s->r, n) &&
+           all_finite(s->f, 3 * m) && all_finite(s->box.lo, 3) &&
+           all_finite(s->box.hi, 3) && isfinite(s->box.xy) &&
+           isfinite(s->box.xz) && isfinite(s->box.yz) &&
+           (!(h & GN_HAS_TIME) || isfinite(s->time)) &&
+           (!(h & GN_HAS_V) || all_finite(s->v, 3 * n)) &&
+           (!(h & GN_HAS_OMEGA) || all_finite(s->omega, 3 * n)) &&
+           (!(h & GN_HAS_MASS) || all_finite(s->mass, n)) &&
+           (!(h & GN_HAS_FT) || all_finite(s->ft, 3 * m)) &&
+           (!(h & GN_HAS_BRANCH) || all_finite(s->branch, 3 * m)) &&
+           (!(h & GN_HAS_CPOINT) || all_finite(s->cpoint, 3 * m)) &&
+           (!(h & GN_HAS_DELTA) || all_finite(s->delta, m)) &&
+           (!(h & GN_HAS_DELTA_T) || all_finite(s->delta_t, m));
+  if (!ok)
+    return gn_error_set(e, GN_EINVAL, name, 0,
+                        "snapshot %ld holds a non-finite value", s->step);
+  for (size_t c = 0; c < m; c++)
+    if (s->i[c] >= n || (s->j[c] >= n && s->j[c] != GN_NO_PARTICLE))
+      return gn_error_set(e, GN_EINVAL, name, 0,
+                          "snapshot %ld: contact %zu names no particle",
+                          s->step, c);
+  if (!w->wrote_magic) {
+    out_str(w, "ITEM: FORMAT granum 1");
+    out_end(w);
+    w->wrote_magic = 1;
+  }
+  out_str(w, "ITEM: TIMESTEP");
+  out_end(w);
+  out_long(w, s->step, 0);
+  out_end(w);
+  if (h & GN_HAS_TIME) {
+    out_str(w, "ITEM: TIME");
+    out_end(w);
+    out_num(w, s->time, 0);
+    out_end(w);
+  }
+  out_str(w, "ITEM: BOX");
+  for (int a = 0; a < 3; a++)
+    out_str(w, s->box.periodic[a] ? " pp" : " ff");
+  out_end(w);
+  for (int a = 0; a < 3; a++) {
+    out_num(w, s->box.lo[a], 0);
+    out_num(w, s->box.hi[a], 1);
+    out_end(w);
+  }
+  if (s->box.xy != 0 || s->box.xz != 0 || s->box.yz != 0 ||
+      signbit(s->box.xy) || signbit(s->box.xz) || signbit(s->box.yz)) {
+    out_str(w, "ITEM: TILT xy xz yz");
+    out_end(w);
+    out_num(w, s->box.xy, 0);
+    out_num(w, s->box.xz, 1);
+    out_num(w, s->box.yz, 1);
+    out_end(w);
+  }
+  out_str(w, "ITEM: PARTICLES ");
+  out_long(w, (long)n, 0);
+  out_str(w, " id x y z radius");
+  if (h & GN_HAS_V)
+    out_str(w, " vx vy vz");
+  if (h & GN_HAS_OMEGA)
+    out_str(w, " omegax omegay omegaz");
+  if (h & GN_HAS_MASS)
+    out_str(w, " mass");
+  if (h & GN_HAS_IMAGE)
+    out_str(w, " ix iy iz");
+  if (h & GN_HAS_SPECIES)
+    out_str(w, " species");
+  out_end(w);
+  for (size_t p = 0; p < n; p++) {
+    out_long(w, s->id[p], 0);
+    for (int a = 0; a < 3; a++)
+      out_num(w, s->x[3 * p + a], 1);
+    out_num(w, s->r[p], 1);
+    if (h & GN_HAS_V)
+      for (int a = 0; a < 3; a++)
+        out_num(w, s->v[3 * p + a], 1);
+    if (h & GN_HAS_OMEGA)
+      for (int a = 0; a < 3; a++)
+        out_num(w, s->omega[3 * p + a], 1);
+    if (h & GN_HAS_MASS)
+      out_num(w, s->mass[p], 1);
+    if (h & GN_HAS_IMAGE)
+      for (int a = 0; a < 3; a++)
+        out_long(w, s->image[3 * p + a], 1);
+    if (h & GN_HAS_SPECIES)
+      out_long(w, s->species[p], 1);
+    out_end(w);
+  }
+  out_str(w, "ITEM: CONTACTS ");
+  out_long(w, (long)m, 0);
+  out_str(w, " id1 id2 fx fy fz");
+  if (h & GN_HAS_FT)
+    out_str(w, " ftx fty ftz");
+  if (h & GN_HAS_BRANCH)
+    out_str(w, " lx ly lz");
+  if (h & GN_HAS_CPOINT)
+    out_str(w, " cx cy cz");
+  if (h & GN_HAS_DELTA)
+    out_str(w, " delta");
+  if (h & GN_HAS_DELTA_T)
+    out_str(w, " deltat");
+  out_end(w);
+  for (size_t c = 0; c < m; c++) {
+    out_long(w, s->id[s->i[c]], 0);
+    if (s->j[c] == GN_NO_PARTICLE)
+      out_str(w, " wall");
+    else
+      out_long(w, s->id[s->j[c]], 1);
+    for (int a = 0; a < 3; a++)
+      out_num(w, s->f[3 * c + a], 1);
+    if (h & GN_HAS_FT)
+      for (int a = 0; a < 3; a++)
+        out_num(w, s->ft[3 * c + a], 1);
+    if (h & GN_HAS_BRANCH)
+      for (int a = 0; a < 3; a++)
+        out_num(w, s->branch[3 * c + a], 1);
+    if (h & GN_HAS_CPOINT)
+      for (int a = 0; a < 3; a++)
+        out_num(w, s->cpoint[3 * c + a], 1);
+    if (h & GN_HAS_DELTA)
+      out_num(w, s->delta[c], 1);
+    if (h & GN_HAS_DELTA_T)
+      out_num(w, s->delta_t[c], 1);
+    out_end(w);
+  }
+  out_flush(w);
+  if (w->failed)
+    return gn_error_set(e, w->failed, name, 0, "%s",
+                        w->failed == GN_ENOMEM ? "out of memory"
+                                               : "write failed");
+  return GN_OK;
+}
+
+static void
+writer_free(native_writer *w)
+{
+  free(w->path);
+  free(w->tmppath);
+  free(w->line);
+  free(w);
+}
+
+static int
+native_wclose(void *state, int commit, gn_errctx *e)
+{
+  native_writer *w = state;
+  const char *name = w->path ? w->path : "stdout";
+  int rc = GN_OK;
+  out_flush(w);
+  if (w->gz) {
+    if (gzclose(w->gz) != Z_OK)
+      w->failed = GN_EIO;
+  } else if (w->fp == stdout) {
+    if (fflush(stdout) != 0 || ferror(stdout))
+      w->failed = GN_EIO;
+  } else if (w->fp && fclose(w->fp) != 0) {
+    w->failed = GN_EIO;
+  }
+  if (w->failed)
+    rc = gn_error_set(e, GN_EIO, name, 0, "write failed: %s",
+                      strerror(errno));
+  if (w->tmppath) {
+    if (commit && rc == GN_OK) {
+      if (rename(w->tmppath, w->path) != 0) {
+        rc = gn_error_set(e, GN_EIO, name, 0, "cannot rename %s: %s",
+                          w->tmppath, strerror(errno));
+        unlink(w->tmppath);
+      }
+    } else {
+      unlink(w->tmppath);
+    }
+  }
+  writer_free(w);
+  return rc;
+}
+
+int
+gn_io_native_writer(gn_writer *wr, const char *path, gn_errctx *e)
+{
+  native_writer *w = calloc(1, sizeof *w);
+  if (!w)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  if (!path || strcmp(path, "-") == 0) {
+    w->fp = stdout;
+  } else {
+    size_t n = strlen(path);
+    w->path = strdup(path);
+    w->tmppath = malloc(n + 64);
+    if (!w->path || !w->tmppath) {
+      writer_free(w);
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    }
+    /* open(O_EXCL) with mode 0666 (the umask applies, unlike mkstemp's
+     * 0600); the name is made unique by the pid and the writer's address */
+    int fd = -1, err = 0;
+    for (int attempt = 0; attempt < 100 && fd < 0; attempt++) {
+      snprintf(w->tmppath, n + 64, "%s.tmp%ld.%lx.%d", path, (long)getpid(),
+               (unsigned long)(size_t)w, attempt);
+      fd = open(w->tmppath, O_WRONLY | O_CREAT | O_EXCL, 0666);
+      err = errno;
+      if (fd < 0 && err != EEXIST)
+        break;
+    }
+    if (fd < 0) {
+      free(w->tmppath);
+      w->tmppath = NULL;
+      writer_free(w);
+      return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
+                          strerror(err));
+    }
+    int gz = n > 3 && strcmp(path + n - 3, ".gz") == 0;
+    if (gz)
+      w->gz = gzdopen(fd, "wb6");
+    else
+      w->fp = fdopen(fd, "w");
+    if (!w->gz && !w->fp) {
+      err = errno;
+      close(fd);
+      unlink(w->tmppath);
+      writer_free(w);
+      return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
+                          strerror(err));
+    }
+  }
+  wr->state = w;
+  wr->put = native_put;
+  wr->close = native_wclose;
+  return GN_OK;
+}
