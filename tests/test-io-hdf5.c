@@ -1,0 +1,210 @@
+/* test-io-hdf5.c -- granum's HDF5 layout (lib/io_hdf5.c): write, read
+ * back bit for bit, and reject what is not a granum HDF5 dump.
+ *
+ * Reference: the snapshots written (every optional field, a wall contact,
+ * an empty snapshot, awkward doubles: -0, subnormals, 1 ulp from 1, huge)
+ * compared with memcmp to what is read back.
+ */
+#include <config.h>
+
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "gn_io.h"
+#pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
+#include "tap.h"
+
+static uint64_t rng = 88172645463325252u;
+static double
+rnd(void)
+{
+  rng ^= rng << 13;
+  rng ^= rng >> 7;
+  rng ^= rng << 17;
+  static const double odd[] = {-0.0, 4.9406564584124654e-324,
+                               2.2250738585072009e-308, 1.0000000000000002,
+                               1.7976931348623157e308, -1e-300};
+  if (rng % 7 == 0)
+    return odd[(rng >> 8) % 6];
+  return ldexp((double)(rng >> 11), (int)(rng % 64) - 80) *
+         ((rng & 1) ? -1 : 1);
+}
+
+static void
+fill(gn_snapshot *s, size_t n, size_t m, unsigned has, long step)
+{
+  gn_snapshot_clear(s);
+  s->step = step;
+  s->box.lo[0] = -1.5;
+  s->box.hi[0] = 2.25;
+  s->box.lo[1] = rnd();
+  s->box.hi[1] = rnd();
+  s->box.lo[2] = 0;
+  s->box.hi[2] = 1e-3;
+  s->box.xy = 0.1;
+  s->box.xz = -0.0;
+  s->box.yz = 3e-17;
+  s->box.periodic[0] = 1;
+  s->box.periodic[2] = 1;
+  if (has & GN_HAS_TIME) {
+    s->time = 0.1 + 0.2;
+    s->has |= GN_HAS_TIME;
+  }
+  gn_snapshot_reserve_particles(s, n, has);
+  gn_snapshot_reserve_contacts(s, m, has);
+  for (size_t k = 0; k < n; k++) {
+    double x[3] = {rnd(), rnd(), rnd()};
+    gn_snapshot_add_particle(s, (long)(1000 - 7 * k), x, fabs(rnd()));
+    for (int d = 0; d < 3; d++) {
+      if (has & GN_HAS_V)
+        s->v[3 * k + d] = rnd();
+      if (has & GN_HAS_OMEGA)
+        s->omega[3 * k + d] = rnd();
+      if (has & GN_HAS_IMAGE)
+        s->image[3 * k + d] = (int)(k % 5) - 2 - d;
+    }
+    if (has & GN_HAS_MASS)
+      s->mass[k] = fabs(rnd());
+    if (has & GN_HAS_SPECIES)
+      s->species[k] = (int)k % 3;
+  }
+  for (size_t c = 0; c < m; c++) {
+    double f[3] = {rnd(), rnd(), rnd()};
+    gn_snapshot_add_contact(s, c % n, c == 1 ? GN_NO_PARTICLE : (c + 1) % n,
+                            f);
+    for (int d = 0; d < 3; d++) {
+      if (has & GN_HAS_FT)
+        s->ft[3 * c + d] = rnd();
+      if (has & GN_HAS_BRANCH)
+        s->branch[3 * c + d] = rnd();
+      if (has & GN_HAS_CPOINT)
+        s->cpoint[3 * c + d] = rnd();
+    }
+    if (has & GN_HAS_DELTA)
+      s->delta[c] = rnd();
+    if (has & GN_HAS_DELTA_T)
+      s->delta_t[c] = rnd();
+  }
+}
+
+#define SAME(field, count)                                                    \
+  ((count) == 0 || (!a->field && !b->field) ||                                \
+   (a->field && b->field &&                                                   \
+    !memcmp(a->field, b->field, (count) * sizeof *a->field)))
+static int
+identical(const gn_snapshot *a, const gn_snapshot *b)
+{
+  size_t n = a->n, m = a->m;
+  if (a->n != b->n || a->m != b->m || a->has != b->has || a->step != b->step)
+    return 0;
+  if (memcmp(&a->box, &b->box, sizeof a->box))
+    return 0;
+  if ((a->has & GN_HAS_TIME) && memcmp(&a->time, &b->time, sizeof a->time))
+    return 0;
+  unsigned h = a->has;
+  return SAME(id, n) && SAME(x, 3 * n) && SAME(r, n) &&
+         (!(h & GN_HAS_V) || SAME(v, 3 * n)) &&
+         (!(h & GN_HAS_OMEGA) || SAME(omega, 3 * n)) &&
+         (!(h & GN_HAS_MASS) || SAME(mass, n)) &&
+         (!(h & GN_HAS_IMAGE) || SAME(image, 3 * n)) &&
+         (!(h & GN_HAS_SPECIES) || SAME(species, n)) && SAME(i, m) &&
+         SAME(j, m) && SAME(f, 3 * m) && (!(h & GN_HAS_FT) || SAME(ft, 3 * m)) &&
+         (!(h & GN_HAS_BRANCH) || SAME(branch, 3 * m)) &&
+         (!(h & GN_HAS_CPOINT) || SAME(cpoint, 3 * m)) &&
+         (!(h & GN_HAS_DELTA) || SAME(delta, m)) &&
+         (!(h & GN_HAS_DELTA_T) || SAME(delta_t, m));
+}
+
+int
+main(void)
+{
+  char dir[256], path[300], path2[300];
+  const char *td = getenv("TMPDIR");
+  snprintf(dir, sizeof dir, "%s/test-io-hdf5.XXXXXX", td && *td ? td : "/tmp");
+  if (!mkdtemp(dir))
+    return 99;
+  snprintf(path, sizeof path, "%s/t.h5", dir);
+  snprintf(path2, sizeof path2, "%s/u.h5", dir);
+
+  enum { NS = 4 };
+  gn_snapshot w[NS];
+  unsigned all = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE |
+                 GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA |
+                 GN_HAS_DELTA_T | GN_HAS_TIME | GN_HAS_SPECIES;
+  for (int k = 0; k < NS; k++)
+    gn_snapshot_init(&w[k]);
+  fill(&w[0], 50, 120, all, 0);
+  fill(&w[1], 7, 9, GN_HAS_BRANCH, 1000);
+  fill(&w[2], 0, 0, 0, 2000);                       /* empty */
+  fill(&w[3], 3, 0, GN_HAS_V | GN_HAS_MASS, -5);   /* zero contacts */
+
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_writer *wr;
+  int rc = gn_writer_open(&wr, GN_FMT_HDF5, path, &e);
+  for (int k = 0; k < NS && rc == GN_OK; k++)
+    rc = gn_writer_put(wr, &w[k], &e);
+  tap_ok(rc == GN_OK, "wrote %d snapshots (%s)", NS, e.msg);
+  tap_ok(access(path, F_OK) != 0, "nothing at the path before the commit");
+  rc = gn_writer_close(&wr, 1, &e);
+  tap_ok(rc == GN_OK && access(path, F_OK) == 0, "committed close (%s)", e.msg);
+
+  gn_reader_opts o;
+  gn_reader_opts_init(&o);
+  o.path = path; /* format from the .h5 suffix */
+  gn_reader *r;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  rc = gn_reader_open(&r, &o, &e);
+  tap_ok(rc == GN_OK, "opened (format guessed from .h5) (%s)", e.msg);
+  if (rc == GN_OK) {
+    const char *what[NS] = {"every optional field, a wall contact, odd doubles",
+                            "branch only", "an empty snapshot",
+                            "zero contacts"};
+    for (int k = 0; k < NS; k++) {
+      rc = gn_reader_next(r, &s, &e);
+      tap_ok(rc == GN_OK && identical(&w[k], &s),
+             "snapshot %d (%s) read back bit for bit (%s)", k, what[k], e.msg);
+    }
+    rc = gn_reader_next(r, &s, &e);
+    tap_ok(rc == GN_EOF, "then end of input");
+    gn_reader_close(&r);
+  }
+
+  /* an uncommitted writer leaves nothing */
+  rc = gn_writer_open(&wr, GN_FMT_HDF5, path2, &e);
+  if (rc == GN_OK)
+    rc = gn_writer_put(wr, &w[1], &e);
+  if (rc == GN_OK)
+    rc = gn_writer_close(&wr, 0, &e);
+  char cmd[400];
+  snprintf(cmd, sizeof cmd, "ls '%s' | grep -c u.h5 >/dev/null", dir);
+  tap_ok(rc == GN_OK && access(path2, F_OK) != 0 && system(cmd) != 0,
+         "an aborted write leaves neither the file nor its temporary");
+
+  /* not a granum HDF5 file; not HDF5 at all; stdout */
+  FILE *f = fopen(path2, "w");
+  fputs("not hdf5\n", f);
+  fclose(f);
+  o.path = path2;
+  o.format = GN_FMT_HDF5;
+  rc = gn_reader_open(&r, &o, &e);
+  tap_ok(rc == GN_EIO && strstr(e.msg, "cannot open as an HDF5 file") &&
+             !strcmp(e.file, path2),
+         "a text file: %s", e.msg);
+  rc = gn_writer_open(&wr, GN_FMT_HDF5, "-", &e);
+  tap_ok(rc == GN_EINVAL, "HDF5 to stdout refused: %s", e.msg);
+
+  for (int k = 0; k < NS; k++)
+    gn_snapshot_free(&w[k]);
+  gn_snapshot_free(&s);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  if (system(cmd) != 0)
+    tap_diag("could not remove %s", dir);
+  return tap_done();
+}
