@@ -363,3 +363,25 @@ cli_input_option(cli_ctx *c, gn_reader_opts *o, int opt, const char *arg)
     return 0;
   }
 }
+
+int
+cli_datadir(const char *probe, char *buf, size_t len)
+{
+  const char *env = getenv("GRANUM_DATADIR");
+  const char *cand[3] = {env && *env ? env : NULL, GN_PKGDATADIR,
+                         GN_SRCDIR "/share"};
+  for (int k = 0; k < 3; k++) {
+    if (!cand[k])
+      continue;
+    char path[4096];
+    snprintf(path, sizeof path, "%s/data/%s", cand[k], probe);
+    FILE *fp = fopen(path, "r");
+    if (fp) {
+      fclose(fp);
+      snprintf(buf, len, "%s/data", cand[k]);
+      return 0;
+    }
+  }
+  snprintf(buf, len, "%s/data", GN_PKGDATADIR);
+  return -1;
+}

@@ -1,0 +1,113 @@
+#!/bin/sh
+# jam.sh -- granum jam: columns, values against closed forms computed here
+# with awk (independently of libgranum), parameter sets, errors.
+. "$top_srcdir/tests/tools/lib.sh"
+
+# nuc: Eq. 11 with Table 2 (ISO 0.6453, 0.6710) against awk's closed form
+run "$GRANUM" jam --w 1:5:0.5
+ok $rc "nuc mode runs"
+hdr=$(grep -v '^#' "$TMPD/out" | head -1)
+[ "$hdr" = "$(printf 'w\tnuc')" ]; ok $? "nuc columns are 'w nuc'"
+n=$(column w "$TMPD/out" | wc -l); [ "$n" -eq 9 ]; ok $? "range 1:5:0.5 gives 9 rows ($n)"
+bad=$(grep -v '^#' "$TMPD/out" | awk -F'\t' 'NR > 1 {
+  a = 0.6453; b = 0.6710; w = $1; ref = b - (b - a) * (3 / w^2 - 2 / w^3);
+  d = $2 - ref; if (d < 0) d = -d; if (d > 1e-15) print }')
+[ -z "$bad" ]; ok $? "nuc(w) equals Eq. 11 with Table 2 ISO"
+grep -q '^# parameters: nuc0 = 0.6453' "$TMPD/out"; ok $? "provenance names the parameters"
+for m in uni:0.6394 dev:0.6381 ol2012:0.65; do
+  run "$GRANUM" jam --mode "${m%%:*}" --w 1 --no-header
+  v=$(cut -f2 "$TMPD/out"); near "$v" "${m#*:}" 1e-15; ok $? "mode ${m%%:*}: nuc(1) = nuc0 = ${m#*:}"
+done
+run "$GRANUM" jam --mode dev --w 2 --no-header
+near "$(cut -f2 "$TMPD/out")" 0.6514 1e-14; ok $? "dev nuc(2) = (nuc0 + nuc_inf)/2 = 0.6514"
+run "$GRANUM" jam --w 0.5
+[ $rc -eq 3 ]; ok $? "w < 1 exits 3 ($rc)"
+run "$GRANUM" jam --mode foo
+[ $rc -eq 2 ] && grep -q "Try 'granum jam --help'" "$TMPD/err"; ok $? "bad mode is a usage error"
+run "$GRANUM" jam --nu 0.7 --mode iso --quantity state
+[ $rc -eq 2 ]; ok $? "--mode with state is a usage error"
+
+# state: Table A1 ISO w = 2 at nu = 0.70 vs mpmath (tests/gen/jam_ref.py)
+run "$GRANUM" jam -q state -p kumar2014:iso --w 2 --nu 0.65,0.70 --g3 1.25
+ok $rc "state with kumar2014:iso w = 2"
+near "$(column C "$TMPD/out" | sed -n 2p)" 7.6320152226434522423 1e-14; ok $? "C at 0.70 vs mpmath"
+near "$(column p "$TMPD/out" | sed -n 2p)" 0.021494610839781884481 1e-13; ok $? "p at 0.70 vs mpmath"
+near "$(column B "$TMPD/out" | sed -n 2p)" 0.4177123648786807531 1e-13; ok $? "B at 0.70 vs mpmath.diff"
+near "$(column Fv "$TMPD/out" | sed -n 2p)" "$(awk 'BEGIN { printf "%.17g", 1.25 * 0.70 * 7.6320152226434522423 }')" 1e-14
+ok $? "Fv = g3 nu C"
+[ "$(column cstar "$TMPD/out" | sed -n 1p)" = nan ]; ok $? "below jamming (0.65 < 0.6577): nan"
+grep -q 'row w = 2' "$TMPD/out" && ! grep -q interpolated "$TMPD/out"; ok $? "provenance: Table A1 row, not interpolated"
+for col in nu eps_v cstar phi_r C pstar p B Fv; do
+  column "$col" "$TMPD/out" >/dev/null 2>&1 || { echo "# no column $col"; false; } || break
+done; ok $? "state has the documented columns"
+run "$GRANUM" jam -q state -p kumar2014:iso --w 2.2 --nu 0.7
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "not a row" "$TMPD/err"; ok $? "w = 2.2 without --interp: exit 2, no table"
+run "$GRANUM" jam -q state -p kumar2014:iso --w 2.2 --interp --nu 0.7
+ok $rc "w = 2.2 with --interp"
+grep -q 'interpolated linearly in w = 2.2 between rows w = 2 and w = 2.5' "$TMPD/out"; ok $? "provenance says interpolated"
+run "$GRANUM" jam -q state -p imole2013:uni --nu 0.7 --precision 17
+ok $rc "imole2013:uni set"
+# the slides' UNI row: C1 8.37, alpha 0.5998, nuc_C 0.6625 -> C* by awk
+near "$(column cstar "$TMPD/out")" "$(awk 'BEGIN { printf "%.17g", 6 + 8.37 * ((0.7 - 0.6625) / 0.6625)^0.5998 }')" 1e-13
+ok $? "imole2013:uni C* = 6 + 8.37 (nu/0.6625 - 1)^0.5998"
+run env GRANUM_DATADIR="$top_srcdir/share" "$GRANUM" jam -q state -p kumar2014:uni --w 3 --nu 0.7
+ok $rc "GRANUM_DATADIR is honoured"
+grep -q "$top_srcdir/share/data/kumar2014-tableA1-uni.tsv" "$TMPD/out"; ok $? "and named in the provenance"
+run env GRANUM_DATADIR=/nonexistent "$GRANUM" jam -q state -p kumar2014:uni --w 3 --nu 0.7
+ok $rc "a GRANUM_DATADIR without the tables falls back to the built-in paths"
+
+# qlaws and evolution: Eq. 19 at w = 3 by awk
+run "$GRANUM" jam -q qlaws --w 3 --nu 0.7
+nuc=$(awk 'BEGIN { printf "%.17g", 0.6647 - (0.6647 - 0.6381) * (3 / 9 - 2 / 27) }')
+near "$(column sdevmax "$TMPD/out")" "$(awk -v c="$nuc" 'BEGIN { printf "%.17g", -1 + 1.7 * c + 0.11 * exp(-12 * (0.7 / c - 1)) }')" 1e-13
+ok $? "s_dev^max by Eq. 19 at w = 3"
+near "$(column betaf "$TMPD/out")" "$(awk -v c="$nuc" 'BEGIN { printf "%.17g", 72 * exp(-6 * (0.7 / c - 1)) }')" 1e-13
+ok $? "beta_F by Eq. 19 at w = 3"
+run "$GRANUM" jam -q qlaws --qparams kumar2014 --w 3 --nu 0.7
+near "$(column fdevmax "$TMPD/out")" "$(awk 'BEGIN { printf "%.17g", 0.1789 * exp(-4.8 * (0.7 / 0.6587 - 1)) }')" 1e-13
+ok $? "F_dev^max with Table 3's w = 3 row"
+run "$GRANUM" jam -q evolution --qparams imole2013 --nuc 0.6581 --nu 0.7 --eps-dev 0,0.05 --sdev0 0.02
+ok $rc "evolution with the slides' calibration"
+near "$(column sdev "$TMPD/out" | sed -n 1p)" 0.02 1e-15; ok $? "s_dev(0) = s_dev^0"
+ref=$(awk 'BEGIN { u = 0.7 / 0.6581 - 1; sm = 0.1137 + 0.09166 * exp(-7.916 * u);
+  b = 30.76 + 57.00 * exp(-16.86 * u); printf "%.17g", sm - (sm - 0.02) * exp(-b * 0.05) }')
+near "$(column sdev "$TMPD/out" | sed -n 2p)" "$ref" 1e-13; ok $? "s_dev(0.05) by Eqs. 16, 18"
+run "$GRANUM" jam -q evolution --nu 0.6 --w 3
+[ $rc -eq 3 ]; ok $? "evolution below jamming exits 3"
+
+# Wyart-Cates
+run "$GRANUM" jam -q wc-dst --phi 0.56,0.57,0.60
+ok $rc "wc-dst runs"
+[ "$(column n_dst "$TMPD/out" | tr '\n' ' ')" = "0 2 1 " ]; ok $? "DST stresses: none, two (S-curve), one"
+s1=$(column sigma_dst1 "$TMPD/out" | sed -n 2p); s2=$(column sigma_dst2 "$TMPD/out" | sed -n 2p)
+g1=$(column gdot_dst1 "$TMPD/out" | sed -n 2p); g2=$(column gdot_dst2 "$TMPD/out" | sed -n 2p)
+awk -v a="$g1" -v b="$g2" 'BEGIN { exit !(a > b) }'; ok $? "S-shape: gdot falls between the DST stresses"
+# the closed form phi_DST = phi0 - (phi0 - phim) e^-x (1 + 2x), x = sigma*/sigma
+for s in "$s1" "$s2"; do
+  p=$(awk -v s="$s" 'BEGIN { x = 1 / s; printf "%.17g", 0.64 - 0.06 * exp(-x) * (1 + 2 * x) }')
+  near "$p" 0.57 1e-12; ok $? "DST stress $s lies on phi_DST(sigma) = 0.57"
+done
+sj=$(column sigma_sj "$TMPD/out" | sed -n 3p)
+near "$sj" "$(awk 'BEGIN { printf "%.17g", 1 / -log((0.64 - 0.60) / 0.06) }')" 1e-12
+ok $? "shear-jamming stress at 0.60 = sigma*/(-ln r)"
+gm=$(awk -v a="$g1" -v b="$g2" 'BEGIN { printf "%.17g", sqrt(a * b) }')
+run "$GRANUM" jam -q wc-stress --phi 0.57 --gdot "$gm"
+[ "$(column n "$TMPD/out")" = 3 ]; ok $? "three stresses at a rate inside the S"
+run "$GRANUM" jam -q wc-flow --phi 0.57,0.6 --sigma-log 0.01:100:9
+ok $rc "wc-flow runs"
+[ "$(grep -c '^# block: phi' "$TMPD/out")" -eq 2 ]; ok $? "one block per phi"
+[ "$(column gdot "$TMPD/out" | tail -1)" = nan ]; ok $? "shear jammed at phi = 0.6, sigma = 100: nan"
+run "$GRANUM" jam -q wc-flow --phim 0.7
+[ $rc -eq 2 ]; ok $? "phim >= phi0 is a usage error"
+run "$GRANUM" jam -q wc-phase --sigma 1 --no-header
+near "$(cut -f4 "$TMPD/out")" "$(awk 'BEGIN { printf "%.17g", 0.64 - 0.06 * exp(-1) * 3 }')" 1e-14
+ok $? "phi_dst(sigma*) = phi0 - 3 e^-1 (phi0 - phim)"
+run "$GRANUM" jam -q eta-mu --mu 0.2,0.5 --muc 0.25 --no-header
+[ "$(cut -f2 "$TMPD/out" | tr '\n' ' ')" = "nan 8 " ]; ok $? "Eq. 2: nan below mu_c, 8 at mu = 0.5"
+
+# output to a file
+run "$GRANUM" jam -o "$TMPD/t.tsv" --w 2
+[ $rc -eq 0 ] && [ ! -s "$TMPD/out" ] && [ -s "$TMPD/t.tsv" ]; ok $? "-o writes the file"
+run "$GRANUM" jam -o "$TMPD/u.tsv" --w 0.5
+[ ! -e "$TMPD/u.tsv" ]; ok $? "a failed run leaves no file"
+done_testing
