@@ -1,0 +1,51 @@
+#!/bin/sh
+# convert.sh -- granum convert: LAMMPS -> HDF5 -> native equals LAMMPS ->
+# native byte for byte (so both paths keep every double), h5dump reads the
+# file, failures leave no output and name FILE:LINE, usage errors exit 2.
+. "$top_srcdir/tests/tools/lib.sh"
+d="$top_srcdir/tests/data/lammps"
+in="--preset lammps-hooke $d/hooke-atoms.dump.gz --contacts $d/hooke-pairs.dump.gz"
+
+run "$GRANUM" convert $in -o "$TMPD/a.h5"
+ok $rc "LAMMPS -> HDF5 exits 0"
+run "$GRANUM" convert $in -o "$TMPD/a.txt"
+ok $rc "LAMMPS -> native exits 0"
+run "$GRANUM" convert "$TMPD/a.h5" -o "$TMPD/b.txt"
+ok $rc "HDF5 -> native exits 0"
+cmp -s "$TMPD/a.txt" "$TMPD/b.txt"; ok $? "LAMMPS -> HDF5 -> native = LAMMPS -> native, byte for byte"
+run "$GRANUM" convert -F native "$TMPD/a.txt" --to hdf5 -o "$TMPD/c.h5"
+ok $rc "native -> HDF5 (--to hdf5) exits 0"
+run "$GRANUM" convert "$TMPD/c.h5"
+cmp -s "$TMPD/out" "$TMPD/a.txt"; ok $? "native -> HDF5 -> native (stdout) reproduces the text"
+grep -c . "$TMPD/a.txt" > /dev/null
+n=$(awk '/^ITEM: CONTACTS/ {print $3}' "$TMPD/a.txt")
+[ "$n" = 81 ]; ok $? "81 contacts in the converted snapshot ($n)"
+
+if command -v h5dump >/dev/null 2>&1; then
+  h5dump -a /snapshot_0000000/step "$TMPD/a.h5" > "$TMPD/h5" 2>&1
+  grep -q '(0): 200' "$TMPD/h5"; ok $? "h5dump reads the step attribute (200)"
+  h5dump -d /snapshot_0000000/contacts/f "$TMPD/a.h5" > "$TMPD/h5" 2>&1
+  grep -q 'SIMPLE { ( 81, 3 )' "$TMPD/h5"; ok $? "h5dump: contacts/f is 81 x 3"
+else
+  skip "h5dump not installed"; skip "h5dump not installed"
+fi
+
+# a failure leaves no file, and an existing file as it was
+zcat "$d/hooke-atoms.dump.gz" | head -20 > "$TMPD/trunc.dump"
+run "$GRANUM" convert --preset lammps-hooke "$TMPD/trunc.dump" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/x.h5"
+[ $rc -eq 1 ]; ok $? "truncated atom dump exits 1"
+[ ! -e "$TMPD/x.h5" ] && [ -z "$(ls "$TMPD" | grep 'x.h5.tmp')" ]; ok $? "and leaves no file"
+grep -q "^granum convert: $TMPD/trunc.dump:20: truncated snapshot" "$TMPD/err"; ok $? "one-line FILE:LINE message"
+[ "$(wc -l < "$TMPD/err")" -eq 1 ]; ok $? "exactly one line on stderr"
+cp "$TMPD/a.txt" "$TMPD/keep.txt"
+run "$GRANUM" convert --preset lammps-hooke "$TMPD/trunc.dump" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/keep.txt"
+[ $rc -eq 1 ] && cmp -s "$TMPD/keep.txt" "$TMPD/a.txt"; ok $? "a failed run leaves an existing output untouched"
+
+# usage errors
+run "$GRANUM" convert $in --to hdf5
+[ $rc -eq 2 ] && grep -q "needs a file" "$TMPD/err"; ok $? "HDF5 to stdout: exit 2"
+run "$GRANUM" convert $in --to xml -o "$TMPD/y"
+[ $rc -eq 2 ] && grep -q "not native or hdf5" "$TMPD/err"; ok $? "--to xml: exit 2"
+run "$GRANUM" convert --preset nosuch "$d/hooke-atoms.dump.gz" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/z.txt"
+[ $rc -eq 2 ] && grep -q "unknown preset" "$TMPD/err" && [ ! -e "$TMPD/z.txt" ]; ok $? "unknown preset: exit 2 (usage), no output"
+done_testing
