@@ -8,6 +8,7 @@
 #include "gn_snapshot.h"
 #include "gn_io.h"
 #include "gn_poly.h"
+#include "gn_contacts.h"
 #include "gn_jam.h"
 
 #endif /* GRANUM_H */

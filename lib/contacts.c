@@ -1,0 +1,511 @@
+/* contacts.c -- the micro-macro state of a snapshot (see gn_contacts.h). */
+#include <config.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gn_contacts.h"
+
+#define GN_PI 3.14159265358979323846
+
+void
+gn_state_opts_init(gn_state_opts *o)
+{
+  o->want = GN_STATE_ALL;
+  o->cmin = 4;
+  o->single_pass = 0;
+  o->mu = NAN;
+  o->slide_tol = 1e-9;
+  o->tension_positive = 0;
+}
+
+void
+gn_state_work_free(gn_state_work *w)
+{
+  free(w->count);
+  free(w->start);
+  free(w->adj);
+  free(w->queue);
+  free(w->gone);
+  memset(w, 0, sizeof *w);
+}
+
+/* Grow the workspace to n particles and m contacts. */
+static int
+work_reserve(gn_state_work *w, size_t n, size_t m)
+{
+  if (n + 1 > w->ncap) {
+    size_t cap = n + 1;
+    size_t *c = realloc(w->count, cap * sizeof *c);
+    if (c)
+      w->count = c;
+    size_t *st = realloc(w->start, (cap + 1) * sizeof *st);
+    if (st)
+      w->start = st;
+    size_t *q = realloc(w->queue, cap * sizeof *q);
+    if (q)
+      w->queue = q;
+    unsigned char *g = realloc(w->gone, cap);
+    if (g)
+      w->gone = g;
+    if (!c || !st || !q || !g)
+      return GN_ENOMEM;
+    w->ncap = cap;
+  }
+  if (m > SIZE_MAX / 2 / sizeof(size_t))
+    return GN_ENOMEM;
+  if (2 * m + 1 > w->mcap) {
+    size_t cap = 2 * m + 1;
+    size_t *a = realloc(w->adj, cap * sizeof *a);
+    if (!a)
+      return GN_ENOMEM;
+    w->adj = a;
+    w->mcap = cap;
+  }
+  return GN_OK;
+}
+
+static void
+mi(const gn_box *b, const double *a, const double *c, double d[3])
+{
+  gn_box_min_image(b, a, c, d);
+}
+
+int
+gn_contact_branch(const gn_snapshot *s, size_t c, double l[3])
+{
+  if (s->has & GN_HAS_BRANCH) {
+    memcpy(l, s->branch + 3 * c, 3 * sizeof *l);
+    return 1;
+  }
+  const double *xi = s->x + 3 * s->i[c];
+  size_t j = s->j[c];
+  if (s->has & GN_HAS_CPOINT) {
+    const double *cp = s->cpoint + 3 * c;
+    double a[3], b[3] = {0, 0, 0};
+    mi(&s->box, xi, cp, a);
+    if (j != GN_NO_PARTICLE)
+      mi(&s->box, s->x + 3 * j, cp, b);
+    for (int k = 0; k < 3; k++)
+      l[k] = a[k] - b[k];
+    return 1;
+  }
+  if (j == GN_NO_PARTICLE) {
+    l[0] = l[1] = l[2] = NAN;
+    return 0;
+  }
+  mi(&s->box, xi, s->x + 3 * j, l);
+  return 1;
+}
+
+/* Iterative (or single-pass) rattler removal on the counts in w->count. */
+static void
+rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
+         int single_pass, gn_state_work *w, unsigned char *gone, double *n4,
+         double *m4)
+{
+  size_t n = s->n;
+  size_t cm = (size_t)cmin;
+  size_t *count = w->count;
+  for (size_t p = 0; p < n; p++)
+    gone[p] = count[p] < cm;
+  if (!single_pass) {
+    /* CSR adjacency of the pair contacts */
+    size_t *start = w->start, *adj = w->adj;
+    memset(start, 0, (n + 1) * sizeof *start);
+    for (size_t c = 0; c < s->m; c++) {
+      if (closed && !closed[c])
+        continue;
+      if (s->j[c] == GN_NO_PARTICLE)
+        continue;
+      start[s->i[c] + 1]++;
+      start[s->j[c] + 1]++;
+    }
+    for (size_t p = 0; p < n; p++)
+      start[p + 1] += start[p];
+    size_t *fill = w->queue; /* reused as the fill pointer, then queue */
+    memcpy(fill, start, n * sizeof *fill);
+    for (size_t c = 0; c < s->m; c++) {
+      if (closed && !closed[c])
+        continue;
+      size_t i = s->i[c], j = s->j[c];
+      if (j == GN_NO_PARTICLE)
+        continue;
+      adj[fill[i]++] = j;
+      adj[fill[j]++] = i;
+    }
+    size_t head = 0, tail = 0, *queue = w->queue;
+    for (size_t p = 0; p < n; p++)
+      if (gone[p])
+        queue[tail++] = p;
+    while (head < tail) {
+      size_t p = queue[head++];
+      for (size_t k = start[p]; k < start[p + 1]; k++) {
+        size_t q = adj[k];
+        if (gone[q])
+          continue;
+        count[q]--; /* its contact with the rattler p no longer counts */
+        if (count[q] < cm) {
+          gone[q] = 1;
+          queue[tail++] = q;
+        }
+      }
+    }
+  }
+  double a = 0, b = 0;
+  for (size_t p = 0; p < n; p++)
+    if (!gone[p]) {
+      a += 1;
+      b += (double)count[p];
+    }
+  *n4 = a;
+  *m4 = b;
+}
+
+/* 1 when contact c is closed (no overlap field, or delta >= 0). */
+static int
+is_closed(const gn_snapshot *s, size_t c)
+{
+  return !(s->has & GN_HAS_DELTA) || !(s->delta[c] < 0);
+}
+
+static void
+count_contacts(const gn_snapshot *s, gn_state_work *w)
+{
+  memset(w->count, 0, s->n * sizeof *w->count);
+  for (size_t c = 0; c < s->m; c++) {
+    if (!is_closed(s, c))
+      continue;
+    w->count[s->i[c]]++;
+    if (s->j[c] != GN_NO_PARTICLE)
+      w->count[s->j[c]]++;
+  }
+}
+
+int
+gn_contacts_rattlers(const gn_snapshot *s, int cmin, int single_pass,
+                     gn_state_work *w, unsigned char *gone, double *n4,
+                     double *m4, gn_errctx *e)
+{
+  if (cmin < 1)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "cmin must be at least 1");
+  if (work_reserve(w, s->n, s->m) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  count_contacts(s, w);
+  unsigned char *closed = NULL; /* NULL: every contact is closed */
+  if (s->has & GN_HAS_DELTA) {
+    closed = malloc(s->m ? s->m : 1);
+    if (!closed)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    for (size_t c = 0; c < s->m; c++)
+      closed[c] = (unsigned char)is_closed(s, c);
+  }
+  rattlers(s, closed, cmin, single_pass, w, gone, n4, m4);
+  free(closed);
+  return GN_OK;
+}
+
+static double
+dot3(const double *a, const double *b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void
+outer_add(double t[9], const double *a, const double *b, double w)
+{
+  for (int r = 0; r < 3; r++)
+    for (int q = 0; q < 3; q++)
+      t[3 * r + q] += w * a[r] * b[q];
+}
+
+static void
+scale9(double t[9], double k)
+{
+  for (int q = 0; q < 9; q++)
+    t[q] *= k;
+}
+
+static void
+fill9(double t[9], double v)
+{
+  for (int q = 0; q < 9; q++)
+    t[q] = v;
+}
+
+int
+gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
+                 gn_state_work *w, gn_state *st, gn_errctx *e)
+{
+  gn_state_opts def;
+  if (!oin) {
+    gn_state_opts_init(&def);
+    oin = &def;
+  }
+  const gn_state_opts *o = oin;
+  if (o->cmin < 1)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "cmin must be at least 1");
+  if (!(o->slide_tol >= 0 && o->slide_tol < 1))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "the sliding tolerance must be in [0, 1)");
+  unsigned want = o->want & GN_STATE_ALL;
+  if (want & GN_STATE_SUBNET)
+    want |= GN_STATE_CLASSES;
+  if (want & GN_STATE_RATTLERS)
+    want |= GN_STATE_COORD | GN_STATE_NU;
+  if (want & GN_STATE_FABRIC_V)
+    want |= GN_STATE_NU | GN_STATE_COORD;
+
+  memset(st, 0, sizeof *st);
+  st->step = s->step;
+  st->n = s->n;
+  st->done = want;
+  size_t n = s->n, m = s->m;
+  double V = gn_box_volume(&s->box);
+  st->volume = V;
+  if (!(V > 0) || !isfinite(V))
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "snapshot %ld: the box volume %g is not positive",
+                        s->step, V);
+  if (n == 0)
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "snapshot %ld has no particles", s->step);
+  const double vol_k = 4.0 * GN_PI / 3.0;
+
+  /* ---- particles: nu, <r> */
+  if (want & GN_STATE_NU) {
+    double rs = 0, vs = 0;
+    for (size_t p = 0; p < n; p++) {
+      double r = s->r[p];
+      rs += r;
+      vs += r * r * r;
+    }
+    st->rmean = rs / (double)n;
+    st->nu = vol_k * vs / V;
+  }
+
+  /* ---- one pass over the contacts */
+  int need_counts = (want & (GN_STATE_COORD | GN_STATE_RATTLERS)) != 0;
+  int need_geom = (want & (GN_STATE_STRESS | GN_STATE_FABRIC |
+                           GN_STATE_FABRIC_V | GN_STATE_CLASSES)) != 0;
+  if (need_counts) {
+    if (work_reserve(w, n, (want & GN_STATE_RATTLERS) ? m : 0) != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    memset(w->count, 0, n * sizeof *w->count);
+  }
+  double sig[9] = {0}, fab[9] = {0}, fabv[9] = {0};
+  double nfab = 0, fnsum = 0, nfn = 0;
+  int has_delta = (s->has & GN_HAS_DELTA) != 0;
+  for (size_t c = 0; c < m; c++) {
+    if (has_delta && s->delta[c] < 0) {
+      st->open++;
+      continue;
+    }
+    size_t i = s->i[c], j = s->j[c];
+    st->contacts++;
+    if (j == GN_NO_PARTICLE)
+      st->walls++;
+    if (need_counts) {
+      w->count[i]++;
+      if (j != GN_NO_PARTICLE)
+        w->count[j]++;
+    }
+    if (!need_geom)
+      continue;
+    double l[3];
+    if (!gn_contact_branch(s, c, l)) {
+      st->flags |= GN_STATE_WALL_NOGEOM;
+      continue;
+    }
+    const double *f = s->f + 3 * c;
+    if (want & GN_STATE_STRESS)
+      outer_add(sig, f, l, 1.0);
+    if (!(want & (GN_STATE_FABRIC | GN_STATE_FABRIC_V | GN_STATE_CLASSES)))
+      continue;
+    double l2 = dot3(l, l);
+    if (!(l2 > 0)) {
+      st->flags |= GN_STATE_ZERO_BRANCH;
+      continue;
+    }
+    double inv = 1.0 / sqrt(l2);
+    double nv[3] = {l[0] * inv, l[1] * inv, l[2] * inv};
+    if (want & GN_STATE_FABRIC) {
+      outer_add(fab, nv, nv, 1.0);
+      nfab += 1;
+    }
+    if (want & GN_STATE_FABRIC_V) {
+      double ri = s->r[i];
+      double rj = j == GN_NO_PARTICLE ? 0.0 : s->r[j];
+      outer_add(fabv, nv, nv, ri * ri * ri + rj * rj * rj);
+    }
+    if (want & GN_STATE_CLASSES) {
+      fnsum += dot3(f, nv);
+      nfn += 1;
+    }
+  }
+  if (st->contacts == 0)
+    st->flags |= GN_STATE_NO_CONTACTS;
+  double sgn = o->tension_positive ? -1.0 : 1.0;
+
+  if (want & GN_STATE_COORD) {
+    double M = 0;
+    for (size_t p = 0; p < n; p++)
+      M += (double)w->count[p];
+    st->M = M;
+    st->C = M / (double)n;
+  }
+  if (want & GN_STATE_RATTLERS) {
+    unsigned char *closed = NULL;
+    if (has_delta && st->open) {
+      closed = malloc(m ? m : 1);
+      if (!closed)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      for (size_t c = 0; c < m; c++)
+        closed[c] = (unsigned char)is_closed(s, c);
+    }
+    rattlers(s, closed, o->cmin, o->single_pass, w, w->gone, &st->N4,
+             &st->M4);
+    free(closed);
+    st->phi_r = ((double)n - st->N4) / (double)n;
+    if (st->N4 > 0) {
+      st->Cstar = st->M4 / st->N4;
+    } else {
+      st->Cstar = NAN;
+      st->flags |= GN_STATE_NO_RATTLER_FREE;
+    }
+    double vs = 0;
+    for (size_t p = 0; p < n; p++)
+      if (!w->gone[p])
+        vs += s->r[p] * s->r[p] * s->r[p];
+    st->nustar = vol_k * vs / V;
+  }
+  if (want & GN_STATE_STRESS) {
+    double kin[9] = {0};
+    if ((s->has & GN_HAS_V) && (s->has & GN_HAS_MASS)) {
+      for (size_t p = 0; p < n; p++)
+        outer_add(kin, s->v + 3 * p, s->v + 3 * p, s->mass[p]);
+    } else {
+      st->flags |= GN_STATE_NO_KINETIC;
+    }
+    for (int q = 0; q < 9; q++) {
+      st->sigma_kin[q] = sgn * kin[q] / V;
+      st->sigma[q] = sgn * (sig[q] + kin[q]) / V;
+    }
+  }
+  if (want & GN_STATE_FABRIC) {
+    memcpy(st->fabric, fab, sizeof fab);
+    if (nfab > 0)
+      scale9(st->fabric, 1.0 / nfab);
+    else
+      fill9(st->fabric, NAN);
+  }
+  if (want & GN_STATE_FABRIC_V) {
+    memcpy(st->fabric_v, fabv, sizeof fabv);
+    scale9(st->fabric_v, vol_k / V);
+    st->Fv = st->fabric_v[0] + st->fabric_v[4] + st->fabric_v[8];
+    st->g3 = st->nu * st->C > 0 ? st->Fv / (st->nu * st->C) : NAN;
+  }
+
+  /* ---- second pass: classes and sub-networks (need <f_n>) */
+  if (want & GN_STATE_CLASSES) {
+    int have_mu = !isnan(o->mu);
+    if (!have_mu)
+      st->flags |= GN_STATE_NO_MU;
+    if (nfn == 0) {
+      st->fn_mean = NAN;
+      st->n_sliding = st->n_sticking = NAN;
+      st->n_wsl = st->n_wst = st->n_ssl = st->n_sst = NAN;
+      if (want & GN_STATE_SUBNET) {
+        fill9(st->fabric_strong, NAN);
+        fill9(st->fabric_weak, NAN);
+      }
+      return GN_OK;
+    }
+    double mean = fnsum / nfn;
+    st->fn_mean = mean;
+    double ss[9] = {0}, sw[9] = {0}, fs[9] = {0}, fw[9] = {0};
+    double ns = 0, nw = 0, nsl = 0, nst = 0;
+    double wsl = 0, wst = 0, ssl = 0, sst = 0;
+    double thresh = 1.0 - o->slide_tol;
+    int has_ft = (s->has & GN_HAS_FT) != 0;
+    for (size_t c = 0; c < m; c++) {
+      if (has_delta && s->delta[c] < 0)
+        continue;
+      double l[3];
+      if (!gn_contact_branch(s, c, l))
+        continue;
+      double l2 = dot3(l, l);
+      if (!(l2 > 0))
+        continue;
+      double inv = 1.0 / sqrt(l2);
+      double nv[3] = {l[0] * inv, l[1] * inv, l[2] * inv};
+      const double *f = s->f + 3 * c;
+      double fn = dot3(f, nv);
+      int strong = fn > mean;
+      if (strong)
+        ns += 1;
+      else
+        nw += 1;
+      if (want & GN_STATE_SUBNET) {
+        outer_add(strong ? ss : sw, f, l, 1.0);
+        outer_add(strong ? fs : fw, nv, nv, 1.0);
+      }
+      if (have_mu) {
+        double ftv[3];
+        if (has_ft) {
+          memcpy(ftv, s->ft + 3 * c, sizeof ftv);
+        } else {
+          for (int a = 0; a < 3; a++)
+            ftv[a] = f[a] - fn * nv[a];
+        }
+        double ftm = sqrt(dot3(ftv, ftv));
+        int sliding = ftm >= o->mu * fn * thresh;
+        if (sliding) {
+          nsl += 1;
+          if (strong)
+            ssl += 1;
+          else
+            wsl += 1;
+        } else {
+          nst += 1;
+          if (strong)
+            sst += 1;
+          else
+            wst += 1;
+        }
+      }
+    }
+    st->n_strong = ns;
+    st->n_weak = nw;
+    if (have_mu) {
+      st->n_sliding = nsl;
+      st->n_sticking = nst;
+      st->n_wsl = wsl;
+      st->n_wst = wst;
+      st->n_ssl = ssl;
+      st->n_sst = sst;
+    } else {
+      st->n_sliding = st->n_sticking = NAN;
+      st->n_wsl = st->n_wst = st->n_ssl = st->n_sst = NAN;
+    }
+    if (want & GN_STATE_SUBNET) {
+      for (int q = 0; q < 9; q++) {
+        st->sigma_strong[q] = sgn * ss[q] / V;
+        st->sigma_weak[q] = sgn * sw[q] / V;
+      }
+      memcpy(st->fabric_strong, fs, sizeof fs);
+      memcpy(st->fabric_weak, fw, sizeof fw);
+      if (ns > 0)
+        scale9(st->fabric_strong, 1.0 / ns);
+      else
+        fill9(st->fabric_strong, NAN);
+      if (nw > 0)
+        scale9(st->fabric_weak, 1.0 / nw);
+      else
+        fill9(st->fabric_weak, NAN);
+    }
+  }
+  return GN_OK;
+}

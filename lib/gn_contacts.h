@@ -1,0 +1,173 @@
+/* gn_contacts.h -- the micro-macro state of one snapshot: volume fraction,
+ * coordination number, rattlers, stress, fabric, strong/weak and
+ * sliding/sticking contact classes.
+ *
+ * Sources: imole-2014 §III C-D (stress Eq. 12, pressure Eq. 13, fabric
+ * Eqs. 15-16, non-dimensional pressure Eq. 21) and §IV D-E (strong/weak
+ * Eq. 23, sliding/sticking, the classes wsl wst ssl sst); kumar-2014 §2.1
+ * (C = M/N, rattlers, C* = M4/N4, phi_r); luding-slides "Coordination
+ * number" (nu*, the rattler-free volume fraction).
+ *
+ * Conventions (those of gn_snapshot.h):
+ *  - f is the total force on particle i[c] exerted by j[c];
+ *  - the branch vector l points from j[c] to i[c]: the snapshot's branch
+ *    field when present; else, from the contact point c,
+ *        l = mi(x_i - c) - mi(x_j - c)
+ *    (mi = minimum image; right even when r_i + r_j exceeds half the box);
+ *    else the minimum-image difference mi(x_i - x_j) of the centres;
+ *  - n = l/|l| is the contact normal (pointing into i), the normal force
+ *    f_n = f.n (> 0 for repulsion); the tangential force is the snapshot's
+ *    ft when present, else f - f_n n;
+ *  - wall contacts (j = GN_NO_PARTICLE) count as contacts of particle i
+ *    (in M, C, C*, the rattler test, fabric and the classes) and enter the
+ *    stress with l = the branch field (read as the vector from the contact
+ *    point to the centre of i), else x_i - c from the contact point.  A
+ *    wall contact with neither has no lever arm: it is counted, but left
+ *    out of stress and fabric, and GN_STATE_WALL_NOGEOM is set;
+ *  - a contact with an overlap field delta < 0 is open (kumar-2014 §2.1:
+ *    only delta >= 0 contributes to the force network) and is skipped
+ *    entirely; the number skipped is reported.
+ *
+ * Stress (imole Eq. 12), compression positive (the papers' convention):
+ *     sigma_ab = (1/V) [ sum_p m_p v_a v_b  +  sum_c f_a l_b ]
+ * where, with f the force on i and l from j to i, a repulsive contact
+ * gives a positive-definite f (x) l.  (Eq. 12 writes "- sum f l" with the
+ * branch vector taken from the particle to the contact; with this
+ * snapshot's orientation the contact sum enters with +.)  The kinetic
+ * term is present when the snapshot has velocities and masses.  With
+ * tension_positive (LAMMPS `compute stress/atom`, YADE) both parts change
+ * sign.  V is the box volume.  Units: force/length^2.
+ *
+ * Fabric: Eq. 16 F_ab = (1/Nc) sum_c n_a n_b (Nc the contacts used; tr F =
+ * 1), and Eq. 15, the volume-weighted F^v_ab = (1/V) sum_p V_p sum_{c of p}
+ * n_a n_b = (1/V) sum_c (V_i + V_j) n_a n_b (V_j = 0 for a wall);
+ * F_v = tr F^v (kumar-2014 §2.2: F_v = g3 nu C), and the measured
+ * g3 = F_v / (nu C).
+ *
+ * The work is one pass over the contacts for every quantity but two: the
+ * strong/weak split needs <f_n> first (a second pass over the contacts,
+ * only when the classes are asked; nothing is stored per contact), and the
+ * iterative rattler removal walks the contact graph (O(N + M), adjacency
+ * in the workspace).  Only what o->want asks for is computed; the
+ * workspace holds O(N + M) indices and only when rattlers are asked.
+ */
+#ifndef GN_CONTACTS_H
+#define GN_CONTACTS_H
+
+#include <stddef.h>
+
+#include "gn_error.h"
+#include "gn_snapshot.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What to compute (gn_state_opts.want); each bit brings in what it needs. */
+enum {
+  GN_STATE_NU = 1u << 0,       /* V, nu, <r> */
+  GN_STATE_COORD = 1u << 1,    /* M, C */
+  GN_STATE_RATTLERS = 1u << 2, /* N4, M4, C*, phi_r, nu* */
+  GN_STATE_STRESS = 1u << 3,   /* contact stress (+ kinetic when present) */
+  GN_STATE_FABRIC = 1u << 4,   /* Eq. 16 */
+  GN_STATE_FABRIC_V = 1u << 5, /* Eq. 15, F_v, g3 */
+  GN_STATE_CLASSES = 1u << 6,  /* <f_n>, strong/weak, sliding, wsl.. sst */
+  GN_STATE_SUBNET = 1u << 7,   /* stress and fabric of strong and weak */
+  GN_STATE_ALL = (1u << 8) - 1
+};
+
+/* Flag bits of gn_state.flags (the `flags` column of granum-state(1)). */
+enum {
+  GN_STATE_NO_CONTACTS = 1,  /* no (closed) contact: fabric, <f_n> NaN */
+  GN_STATE_WALL_NOGEOM = 2,  /* a wall contact without branch or contact
+                                point was left out of stress and fabric */
+  GN_STATE_NO_KINETIC = 4,   /* no velocities or masses: kinetic part 0 */
+  GN_STATE_ZERO_BRANCH = 8,  /* a contact with |l| = 0 (coincident centres):
+                                left out of fabric and classes */
+  GN_STATE_NO_MU = 16,       /* sliding classes asked without mu: NaN */
+  GN_STATE_NO_RATTLER_FREE = 32 /* every particle is a rattler: C* NaN */
+};
+
+typedef struct {
+  unsigned want;        /* GN_STATE_* bits [GN_STATE_ALL] */
+  int cmin;             /* rattler: fewer than cmin contacts [4] */
+  int single_pass;      /* 1: one pass of the rattler test, no removal [0] */
+  double mu;            /* friction coefficient for sliding; NaN = none */
+  double slide_tol;     /* sliding when |f_t| >= mu f_n (1 - slide_tol)
+                           [1e-9] */
+  int tension_positive; /* stress sign: 0 compression positive [0] */
+} gn_state_opts;
+
+void gn_state_opts_init(gn_state_opts *o);
+
+/* The results.  Tensors are full 3x3 row-major (xx xy xz yx yy yz zx zy
+ * zz); the stress is not symmetric in general (friction, walls). */
+typedef struct {
+  unsigned done;  /* GN_STATE_* bits computed */
+  unsigned flags; /* GN_STATE_* flag bits */
+  long step;
+  size_t n;         /* particles N */
+  size_t contacts;  /* contact records used (closed; pairs + walls) */
+  size_t walls;     /* of which wall contacts */
+  size_t open;      /* records skipped for delta < 0 */
+  double volume;    /* V, box volume */
+  double rmean;     /* <r>, mean radius */
+  double nu;        /* sum V_p / V */
+  double M;         /* sum over particles of their contacts (a pair
+                       counts for both: M = 2 pairs + walls) */
+  double C;         /* M/N */
+  double N4, M4;    /* particles with >= cmin contacts, their contacts */
+  double Cstar;     /* M4/N4 */
+  double phi_r;     /* (N - N4)/N */
+  double nustar;    /* volume fraction without rattlers */
+  double sigma[9];     /* stress, contact + kinetic */
+  double sigma_kin[9]; /* its kinetic part */
+  double fabric[9];    /* Eq. 16 */
+  double fabric_v[9];  /* Eq. 15 */
+  double Fv;           /* tr F^v */
+  double g3;           /* F_v / (nu C) */
+  double fn_mean;      /* <f_n> over the contacts */
+  double n_strong, n_weak;      /* f_n > <f_n>, f_n <= <f_n> */
+  double n_sliding, n_sticking; /* |f_t| >= mu f_n (1 - tol) or not */
+  double n_wsl, n_wst, n_ssl, n_sst;
+  double sigma_strong[9], sigma_weak[9];   /* contact stress of each */
+  double fabric_strong[9], fabric_weak[9]; /* Eq. 16 within each */
+} gn_state;
+
+/* Caller-owned workspace, reused across snapshots (no allocation after the
+ * largest snapshot has been seen).  Zero-initialise it, free with
+ * gn_state_work_free. */
+typedef struct {
+  size_t ncap, mcap;
+  size_t *count; /* contacts per particle */
+  size_t *start; /* CSR adjacency */
+  size_t *adj;
+  size_t *queue;
+  unsigned char *gone;
+} gn_state_work;
+
+void gn_state_work_free(gn_state_work *w);
+
+/* The branch vector l of contact c (from j to i; see above) into l.
+ * Returns 1 when it is defined, 0 for a wall contact without branch or
+ * contact point. */
+int gn_contact_branch(const gn_snapshot *s, size_t c, double l[3]);
+
+/* Compute the quantities in o->want (NULL: all, defaults).  Returns GN_OK,
+ * GN_EINVAL for bad options (cmin < 1, slide_tol outside [0, 1)), GN_EDOM
+ * for a box of non-positive volume, GN_ENOMEM. Quantities that are not
+ * defined for the snapshot (fabric without contacts) are NaN with a flag. */
+int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
+                     gn_state_work *w, gn_state *st, gn_errctx *e);
+
+/* Rattler removal alone: gone[p] = 1 for the rattlers of s (fewer than
+ * cmin contacts; iterated to a fixed point unless single_pass), *n4 and
+ * *m4 as in gn_state.  gone has s->n entries (caller-allocated). */
+int gn_contacts_rattlers(const gn_snapshot *s, int cmin, int single_pass,
+                         gn_state_work *w, unsigned char *gone, double *n4,
+                         double *m4, gn_errctx *e);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GN_CONTACTS_H */

@@ -1,0 +1,434 @@
+/* test-contacts.c -- gn_contacts on hand-made snapshots whose every
+ * quantity is known in closed form (derived by hand in the comments of each
+ * case; no value here was copied from the code's output):
+ *   1. a pair (frictional force, non-symmetric stress, sliding test);
+ *   2. a periodic simple cubic lattice (contacts across the boundary by
+ *      minimum image, strong/weak sub-networks);
+ *   3. an equilateral triangle (fabric off the axes, rattler threshold);
+ *   4. one contact across a periodic boundary, by centres, by contact point
+ *      and by branch vector;
+ *   5. a graph in which removing a rattler makes its neighbour a rattler
+ *      (iterative vs single pass);
+ *   6. walls, open contacts, kinetic stress, the sign convention, zero
+ *      contacts, bad options.
+ * Tolerances: results that are sums of exact binary products are compared
+ * exactly or within a few ulps; the ones through sqrt or pi within
+ * 8 DBL_EPSILON relative. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "gn_contacts.h"
+#include "tap.h"
+
+#define EPS8 (8 * DBL_EPSILON)
+static const double PI = 3.14159265358979323846;
+
+static gn_state_work work;
+
+static void
+compute(const gn_snapshot *s, const gn_state_opts *o, gn_state *st)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  int rc = gn_state_compute(s, o, &work, st, &e);
+  if (!tap_ok(rc == GN_OK, "snapshot %ld: state computed", s->step))
+    tap_diag("%s", e.msg);
+}
+
+static void
+box(gn_snapshot *s, double lo, double hi, int px, int py, int pz)
+{
+  for (int a = 0; a < 3; a++) {
+    s->box.lo[a] = lo;
+    s->box.hi[a] = hi;
+  }
+  s->box.periodic[0] = px;
+  s->box.periodic[1] = py;
+  s->box.periodic[2] = pz;
+}
+
+static void
+add_p(gn_snapshot *s, long id, double x, double y, double z, double r)
+{
+  double v[3] = {x, y, z};
+  gn_snapshot_add_particle(s, id, v, r);
+}
+
+static void
+add_c(gn_snapshot *s, size_t i, size_t j, double fx, double fy, double fz)
+{
+  double f[3] = {fx, fy, fz};
+  gn_snapshot_add_contact(s, i, j, f);
+}
+
+static void
+pair(void)
+{
+  /* Box [-2,3]^3, V = 125, not periodic.  i = particle 0 at (1,0,0),
+   * j = particle 1 at (0,0,0), radii 0.5 (touching, |l| = 1).  Force on i:
+   * f = (2, 1, 0): normal part f.n = 2 along n = (1,0,0), tangential 1.
+   * sigma_ab = f_a l_b / V: sigma_xx = 2/125, sigma_yx = 1/125, others 0;
+   * symmetric xy part 0.5/125, antisymmetric magnitude 0.5/125.
+   * Fabric (Eq. 16) = diag(1,0,0).  F^v (Eq. 15) = (V_i + V_j)/V diag(1,0,0)
+   * with V_i = pi/6: (pi/3)/125.  nu = 2 (pi/6)/125; C = 2/2 = 1; F_v =
+   * nu C so g3 = 1.  With cmin = 4 both are rattlers (C* undefined,
+   * phi_r = 1); with cmin = 1 none (C* = 1). */
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.step = 1;
+  box(&s, -2, 3, 0, 0, 0);
+  add_p(&s, 10, 1, 0, 0, 0.5);
+  add_p(&s, 20, 0, 0, 0, 0.5);
+  add_c(&s, 0, 1, 2, 1, 0);
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.mu = 0.5;
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_ok(st.volume == 125, "pair: V = 125");
+  tap_near(st.nu, 2 * (PI / 6) / 125, EPS8, 0, "pair: nu = 2 (pi/6)/125");
+  tap_ok(st.M == 2 && st.C == 1, "pair: M = 2, C = 1");
+  tap_ok(st.N4 == 0 && st.phi_r == 1 && isnan(st.Cstar) &&
+             (st.flags & GN_STATE_NO_RATTLER_FREE),
+         "pair, cmin 4: both rattlers, C* nan with its flag");
+  tap_ok(st.sigma[0] == 2.0 / 125 && st.sigma[3] == 1.0 / 125 &&
+             st.sigma[1] == 0 && st.sigma[4] == 0 && st.sigma[8] == 0,
+         "pair: sigma = f (x) l / V, row = force component");
+  tap_ok(st.fabric[0] == 1 && st.fabric[4] == 0 && st.fabric[8] == 0 &&
+             st.fabric[1] == 0,
+         "pair: fabric diag(1,0,0)");
+  tap_near(st.fabric_v[0], (PI / 3) / 125, EPS8, 0, "pair: F^v_xx = (pi/3)/V");
+  tap_near(st.g3, 1.0, EPS8, 0, "pair: g3 = 1 (monodisperse)");
+  tap_ok(st.fn_mean == 2 && st.n_strong == 0 && st.n_weak == 1,
+         "pair: <f_n> = 2, the contact is weak (f_n = <f_n>)");
+  /* |f_t| = 1 = mu f_n exactly: sliding at mu = 0.5, sticking at 0.6 */
+  tap_ok(st.n_sliding == 1 && st.n_wsl == 1 && st.n_sticking == 0,
+         "pair: |ft| = mu fn is sliding (weak sliding)");
+  o.mu = 0.6;
+  compute(&s, &o, &st);
+  tap_ok(st.n_sliding == 0 && st.n_wst == 1, "pair: mu = 0.6: weak sticking");
+  o.mu = 0.5 * (1 + 1e-7); /* beyond the tolerance 1e-9 */
+  compute(&s, &o, &st);
+  tap_ok(st.n_sticking == 1, "pair: mu 1e-7 above |ft|/fn: sticking");
+  o.mu = 0.5 * (1 + 1e-10); /* within the tolerance 1e-9 */
+  compute(&s, &o, &st);
+  tap_ok(st.n_sliding == 1, "pair: mu 1e-10 above |ft|/fn: still sliding");
+  o.cmin = 1;
+  o.mu = NAN;
+  compute(&s, &o, &st);
+  tap_ok(st.N4 == 2 && st.M4 == 2 && st.Cstar == 1 && st.phi_r == 0,
+         "pair, cmin 1: no rattler, C* = 1");
+  tap_ok(isnan(st.n_sliding) && (st.flags & GN_STATE_NO_MU),
+         "pair: no mu -> sliding nan, flagged");
+  /* tension positive: the same tensor with the opposite sign */
+  o.tension_positive = 1;
+  compute(&s, &o, &st);
+  tap_ok(st.sigma[0] == -2.0 / 125 && st.sigma[3] == -1.0 / 125,
+         "pair: tension-positive flips the sign");
+  /* only the fabric asked for: nothing else computed */
+  gn_state_opts_init(&o);
+  o.want = GN_STATE_FABRIC;
+  compute(&s, &o, &st);
+  tap_ok(st.done == GN_STATE_FABRIC && st.fabric[0] == 1 && st.sigma[0] == 0 &&
+             st.C == 0 && st.nu == 0,
+         "pair: want = fabric computes the fabric only");
+  gn_snapshot_free(&s);
+}
+
+static void
+cubic(void)
+{
+  /* 27 spheres r = 1/2 on the integer lattice of the periodic box [0,3)^3
+   * (V = 27).  Each is joined to its +x, +y, +z neighbour (wrapping: 2 -> 0
+   * is the image at distance 1): 81 contacts, 6 per particle, C = C* = 6,
+   * phi_r = 0, nu = 27 (pi/6)/27 = pi/6.  Contact (id1 = neighbour, id2 =
+   * particle): l = +e_a by minimum image; force on id1 = F_a e_a with
+   * F_x = 2, F_y = F_z = 1.  sigma = (1/27) sum f (x) l = diag(2, 1, 1)
+   * (27 contacts per axis).  Fabric = diag(1,1,1)/3; F^v = 2 (pi/6) (27/27)
+   * diag(1,1,1) = (pi/3) I, F_v = pi = nu C -> g3 = 1.  <f_n> = 4/3: the
+   * 27 x-contacts are strong (fraction 1/3); sigma_strong = diag(2,0,0),
+   * sigma_weak = diag(0,1,1); fabric_strong = diag(1,0,0), fabric_weak =
+   * diag(0, 1/2, 1/2). */
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.step = 2;
+  box(&s, 0, 3, 1, 1, 1);
+  for (int x = 0; x < 3; x++)
+    for (int y = 0; y < 3; y++)
+      for (int z = 0; z < 3; z++)
+        add_p(&s, 100 + 9 * x + 3 * y + z, x, y, z, 0.5);
+  for (int x = 0; x < 3; x++)
+    for (int y = 0; y < 3; y++)
+      for (int z = 0; z < 3; z++) {
+        size_t p = (size_t)(9 * x + 3 * y + z);
+        add_c(&s, (size_t)(9 * ((x + 1) % 3) + 3 * y + z), p, 2, 0, 0);
+        add_c(&s, (size_t)(9 * x + 3 * ((y + 1) % 3) + z), p, 0, 1, 0);
+        add_c(&s, (size_t)(9 * x + 3 * y + (z + 1) % 3), p, 0, 0, 1);
+      }
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.mu = 0.3;
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_ok(st.contacts == 81 && st.M == 162 && st.C == 6,
+         "cubic: 81 contacts, M = 162, C = 6");
+  tap_ok(st.N4 == 27 && st.M4 == 162 && st.Cstar == 6 && st.phi_r == 0 &&
+             st.nustar == st.nu,
+         "cubic: no rattler, C* = 6, nu* = nu");
+  tap_near(st.nu, PI / 6, EPS8, 0, "cubic: nu = pi/6");
+  int diag_ok = 1;
+  double want_sig[9] = {2, 0, 0, 0, 1, 0, 0, 0, 1};
+  for (int q = 0; q < 9; q++)
+    diag_ok = diag_ok && fabs(st.sigma[q] - want_sig[q]) <= 4 * DBL_EPSILON;
+  tap_ok(diag_ok, "cubic: sigma = diag(2,1,1) (contacts across the boundary "
+                  "by minimum image)");
+  int fab_ok = 1;
+  for (int q = 0; q < 9; q++)
+    fab_ok = fab_ok && fabs(st.fabric[q] - (q % 4 == 0 ? 1.0 / 3 : 0)) <=
+                           4 * DBL_EPSILON;
+  tap_ok(fab_ok, "cubic: fabric = I/3");
+  tap_near(st.fabric_v[0], PI / 3, EPS8, 0, "cubic: F^v_xx = pi/3");
+  tap_near(st.Fv, PI, EPS8, 0, "cubic: F_v = pi");
+  tap_near(st.g3, 1, EPS8, 0, "cubic: g3 = 1");
+  tap_near(st.fn_mean, 4.0 / 3, 4 * DBL_EPSILON, 0, "cubic: <f_n> = 4/3");
+  tap_ok(st.n_strong == 27 && st.n_weak == 54, "cubic: 27 strong, 54 weak");
+  /* frictionless forces: f_t = 0 < mu f_n: all sticking */
+  tap_ok(st.n_sst == 27 && st.n_wst == 54 && st.n_sliding == 0,
+         "cubic: no tangential force: 27 sst, 54 wst");
+  tap_ok(fabs(st.sigma_strong[0] - 2) <= 4 * DBL_EPSILON &&
+             st.sigma_strong[4] == 0 && st.sigma_weak[0] == 0 &&
+             fabs(st.sigma_weak[4] - 1) <= 4 * DBL_EPSILON &&
+             fabs(st.sigma_weak[8] - 1) <= 4 * DBL_EPSILON,
+         "cubic: sub-network stresses diag(2,0,0) and diag(0,1,1)");
+  tap_ok(st.fabric_strong[0] == 1 && st.fabric_strong[4] == 0 &&
+             st.fabric_weak[0] == 0 && st.fabric_weak[4] == 0.5 &&
+             st.fabric_weak[8] == 0.5,
+         "cubic: sub-network fabrics diag(1,0,0), diag(0,1/2,1/2)");
+  /* the same with the box not periodic: the 27 wrapping contacts per axis
+   * get l = -2 e_a and the stress changes: sigma_xx = (18*2 - 9*2*2)/27 = 0 */
+  s.box.periodic[0] = 0;
+  compute(&s, &o, &st);
+  tap_ok(fabs(st.sigma[0]) <= 8 * DBL_EPSILON,
+         "cubic, x not periodic: wrapping contacts reverse (sigma_xx = 0)");
+  gn_snapshot_free(&s);
+}
+
+static void
+triangle(void)
+{
+  /* Equilateral triangle of side 1 in the xy plane, r = 1/2, box [-5,5]^3
+   * (V = 1000).  Normals at 0, 60 and 120 degrees: sum n n = diag(3/2,
+   * 3/2, 0) (cos^2: 1 + 1/4 + 1/4; sin cos: 0 + sqrt3/4 - sqrt3/4), fabric
+   * = diag(1/2, 1/2, 0).  Unit repulsive forces: sigma = diag(3/2,3/2,0)/V.
+   * C = 2: cmin 2 keeps all, cmin 3 removes all (N4 = 0, phi_r = 1). */
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.step = 3;
+  box(&s, -5, 5, 0, 0, 0);
+  double h = sqrt(3.0) / 2;
+  add_p(&s, 1, 0, 0, 0, 0.5);
+  add_p(&s, 2, 1, 0, 0, 0.5);
+  add_p(&s, 3, 0.5, h, 0, 0.5);
+  add_c(&s, 1, 0, 1, 0, 0);      /* 2 <- 1, n = (1,0,0) */
+  add_c(&s, 2, 0, 0.5, h, 0);    /* 3 <- 1, n = (1/2, h) */
+  add_c(&s, 2, 1, -0.5, h, 0);   /* 3 <- 2, n = (-1/2, h) */
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.cmin = 2;
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_ok(st.C == 2 && st.N4 == 3 && st.Cstar == 2, "triangle: C = C* = 2");
+  tap_near(st.fabric[0], 0.5, EPS8, 0, "triangle: Fxx = 1/2");
+  tap_near(st.fabric[4], 0.5, EPS8, 0, "triangle: Fyy = 1/2");
+  tap_ok(fabs(st.fabric[1]) <= EPS8 && st.fabric[8] == 0,
+         "triangle: Fxy = 0, Fzz = 0");
+  tap_near(st.sigma[0], 1.5e-3, EPS8, 0, "triangle: sxx = 3/2 / V");
+  tap_near(st.sigma[4], 1.5e-3, EPS8, 0, "triangle: syy = 3/2 / V");
+  tap_ok(fabs(st.sigma[1]) <= 1e-3 * EPS8 && fabs(st.sigma[3]) <= 1e-3 * EPS8,
+         "triangle: sxy = syx = 0");
+  o.cmin = 3;
+  compute(&s, &o, &st);
+  tap_ok(st.N4 == 0 && st.phi_r == 1 && isnan(st.Cstar),
+         "triangle, cmin 3: all three are rattlers");
+  gn_snapshot_free(&s);
+}
+
+static void
+across(void)
+{
+  /* Box [0,10)^3 periodic in x.  i at x = 0.4, j at x = 9.6 (r = 0.5):
+   * their contact goes through the boundary, l = 0.4 - 9.6 + 10 = 0.8 (not
+   * -9.2).  f on i = (1,0,0): sigma_xx = 0.8/1000. */
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.step = 4;
+  box(&s, 0, 10, 1, 0, 0);
+  add_p(&s, 1, 0.4, 5, 5, 0.5);
+  add_p(&s, 2, 9.6, 5, 5, 0.5);
+  add_c(&s, 0, 1, 1, 0, 0);
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_near(st.sigma[0], 0.8e-3, 1e-14, 0,
+           "across the boundary, by centres: sxx = 0.8/V");
+  tap_ok(st.fabric[0] == 1, "across: fabric along x");
+  double l[3];
+  gn_contact_branch(&s, 0, l);
+  tap_near(l[0], 0.8, 1e-14, 0, "across: branch vector +0.8 (minimum image)");
+  /* by the contact point at x = 0 (= 10): l = mi(0.4 - 0) - mi(9.6 - 0) */
+  gn_snapshot_reserve_contacts(&s, 1, GN_HAS_CPOINT);
+  s.cpoint[0] = 10;
+  s.cpoint[1] = 5;
+  s.cpoint[2] = 5;
+  compute(&s, &o, &st);
+  tap_near(st.sigma[0], 0.8e-3, 1e-14, 0, "across, by contact point: 0.8/V");
+  /* by the branch field, which takes precedence */
+  gn_snapshot_reserve_contacts(&s, 1, GN_HAS_BRANCH);
+  s.branch[0] = 0.75;
+  s.branch[1] = 0;
+  s.branch[2] = 0;
+  compute(&s, &o, &st);
+  tap_ok(st.sigma[0] == 0.75e-3 || fabs(st.sigma[0] - 0.75e-3) <= 1e-18,
+         "across, by branch field: it is used as given");
+  gn_snapshot_free(&s);
+}
+
+static void
+cascade(void)
+{
+  /* Contact graph (geometry irrelevant): a complete graph K5 on particles
+   * 0-4 (4 contacts each), particle 5 (B) joined to 0, 1, 2 and to
+   * particle 6 (R), which has no other contact.  cmin 4:
+   *   single pass: R (1 contact) is the only rattler; N4 = 6,
+   *     M4 = 4+1 + 4+1 + 4+1 + 4 + 4 + 4 (B) = 27, C* = 27/6, phi_r = 1/7;
+   *   iterative: removing R leaves B with 3 < 4, B goes too; 0, 1, 2 fall
+   *     back to 4: N4 = 5, M4 = 20, C* = 4, phi_r = 2/7.
+   * M = 2 (10 + 3 + 1) = 28, C = 4 either way. */
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.step = 5;
+  box(&s, 0, 100, 0, 0, 0);
+  for (int p = 0; p < 7; p++)
+    add_p(&s, p + 1, 10 + 10 * p, 10 + 3 * p, 50, 0.5);
+  for (size_t a = 0; a < 5; a++)
+    for (size_t b = a + 1; b < 5; b++)
+      add_c(&s, a, b, 1, 0, 0);
+  add_c(&s, 5, 0, 1, 0, 0);
+  add_c(&s, 1, 5, 1, 0, 0);
+  add_c(&s, 5, 2, 1, 0, 0);
+  add_c(&s, 6, 5, 1, 0, 0);
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.single_pass = 1;
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_ok(st.M == 28 && st.C == 4, "cascade: M = 28, C = 4");
+  tap_ok(st.N4 == 6 && st.M4 == 27 && st.Cstar == 27.0 / 6 &&
+             st.phi_r == 1.0 / 7,
+         "cascade, single pass: N4 = 6, M4 = 27, phi_r = 1/7");
+  o.single_pass = 0;
+  compute(&s, &o, &st);
+  tap_ok(st.N4 == 5 && st.M4 == 20 && st.Cstar == 4 && st.phi_r == 2.0 / 7,
+         "cascade, iterative: B becomes a rattler: N4 = 5, C* = 4, "
+         "phi_r = 2/7");
+  tap_near(st.nustar, 5 * (PI / 6) / 1e6, EPS8, 0,
+           "cascade: nu* counts the 5 remaining spheres");
+  unsigned char gone[7];
+  double n4, m4;
+  gn_errctx e;
+  int rc = gn_contacts_rattlers(&s, 4, 0, &work, gone, &n4, &m4, &e);
+  tap_ok(rc == GN_OK && gone[5] && gone[6] && !gone[0] && !gone[4] &&
+             n4 == 5 && m4 == 20,
+         "gn_contacts_rattlers: particles 5 and 6 are the rattlers");
+  gn_snapshot_free(&s);
+}
+
+static void
+walls_and_more(void)
+{
+  /* One particle r = 1/2 at (0,0,0.5) on a wall z = 0 (contact point at the
+   * origin), pushed up by f = (0,0,3): l = x_i - c = (0,0,0.5), sigma_zz =
+   * 1.5/V, V = 8 (box [-1,1]^3).  Mass 2, velocity (1,0,0): kinetic
+   * sigma_xx = 2/8.  A second record with delta < 0 is open: ignored. */
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.step = 6;
+  box(&s, -1, 1, 0, 0, 0);
+  gn_snapshot_reserve_particles(&s, 2, GN_HAS_V | GN_HAS_MASS);
+  add_p(&s, 1, 0, 0, 0.5, 0.5);
+  add_p(&s, 2, 0, 0, -0.6, 0.5);
+  s.v[0] = 1;
+  s.v[1] = s.v[2] = 0;
+  s.mass[0] = 2;
+  s.v[3] = s.v[4] = s.v[5] = 0;
+  s.mass[1] = 1;
+  gn_snapshot_reserve_contacts(&s, 2, GN_HAS_CPOINT | GN_HAS_DELTA);
+  add_c(&s, 0, GN_NO_PARTICLE, 0, 0, 3);
+  s.cpoint[0] = s.cpoint[1] = s.cpoint[2] = 0;
+  s.delta[0] = 0;
+  add_c(&s, 0, 1, 0, 0, 7);
+  s.cpoint[3] = s.cpoint[4] = 0;
+  s.cpoint[5] = -0.05;
+  s.delta[1] = -0.1;
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.cmin = 1;
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_ok(st.contacts == 1 && st.walls == 1 && st.open == 1,
+         "wall + open: 1 contact used (a wall), 1 open skipped");
+  tap_ok(st.M == 1 && st.N4 == 1 && st.phi_r == 0.5,
+         "wall contact counts for its particle only");
+  tap_ok(st.sigma[8] == 1.5 / 8, "wall: sigma_zz = f l / V with l = x - c");
+  tap_ok(st.sigma_kin[0] == 2.0 / 8 && st.sigma[0] == 2.0 / 8 &&
+             !(st.flags & GN_STATE_NO_KINETIC),
+         "kinetic part m v v / V, compression positive");
+  tap_ok(st.fabric[8] == 1, "wall contact in the fabric");
+  /* without the contact point the wall contact has no lever arm */
+  s.has &= ~(unsigned)GN_HAS_CPOINT;
+  compute(&s, &o, &st);
+  tap_ok(st.sigma[8] == 0 && (st.flags & GN_STATE_WALL_NOGEOM) &&
+             st.M == 1 && (st.flags & GN_STATE_NO_CONTACTS) == 0,
+         "wall without geometry: counted, out of the stress, flagged");
+  /* zero contacts */
+  s.m = 0;
+  s.has &= ~(unsigned)(GN_HAS_V | GN_HAS_MASS);
+  compute(&s, &o, &st);
+  tap_ok((st.flags & GN_STATE_NO_CONTACTS) && (st.flags & GN_STATE_NO_KINETIC)
+             && st.C == 0 && st.sigma[0] == 0 && isnan(st.fabric[0]) &&
+             isnan(st.fn_mean) && st.phi_r == 1,
+         "zero contacts: C = 0, stress 0, fabric and <f_n> nan, flagged");
+  /* bad options and a bad box */
+  gn_errctx e;
+  o.cmin = 0;
+  tap_ok(gn_state_compute(&s, &o, &work, &st, &e) == GN_EINVAL,
+         "cmin 0 is invalid");
+  o.cmin = 4;
+  o.slide_tol = 1;
+  tap_ok(gn_state_compute(&s, &o, &work, &st, &e) == GN_EINVAL,
+         "slide_tol 1 is invalid");
+  o.slide_tol = 0;
+  s.box.hi[1] = s.box.lo[1];
+  tap_ok(gn_state_compute(&s, &o, &work, &st, &e) == GN_EDOM,
+         "a flat box is a domain error");
+  gn_snapshot_free(&s);
+}
+
+int
+main(void)
+{
+  pair();
+  cubic();
+  triangle();
+  across();
+  cascade();
+  walls_and_more();
+  gn_state_work_free(&work);
+  (void)tap_ulps;
+  (void)tap_skip;
+  return tap_done();
+}

@@ -1,0 +1,134 @@
+#!/bin/sh
+# state.sh -- granum state on tests/data/state-example.dump (a periodic
+# simple cubic lattice of 27 spheres, r = 1/2, box 3^3, normal forces 2, 1, 1
+# along x, y, z; the second snapshot adds a tangential force 0.5 along y on
+# the x contacts; tests/gen/state-example.py).  References by hand:
+#   C = C* = 6, phi_r = 0, nu = pi/6, sigma = diag(2,1,1) (+ sigma_yx = 0.5
+#   in snapshot 100: sxy = 0.25, sskew = 0.25), p = 4/3;
+#   snapshot 0: sigma_dev = sqrt(3 J2) = 1, sdev = 3/4, s1 = 2, sd1 = 2/3,
+#     shape = -1/2, the x eigenvector at 90 degrees to z; F = I/3, Fdev = 0;
+#   snapshot 100: J2 = (1/2)(4/9 + 1/9 + 1/9 + 2/16) = 19/48,
+#     sigma_dev = sqrt(19)/4, sdev = 3 sqrt(19)/16;
+#   <f_n> = 4/3: the 27 x contacts are strong (1/3); with mu = 1/4 they slide
+#     in snapshot 100 (|ft| = 0.5 = mu fn), every other contact sticks.
+. "$top_srcdir/tests/tools/lib.sh"
+ex="$top_srcdir/tests/data/state-example.dump"
+
+run "$GRANUM" state --mu 0.25 "$ex"
+ok $rc "state runs (exit 0)"
+cp "$TMPD/out" "$TMPD/all"
+rows=$(grep -vc '^#' "$TMPD/all")
+[ "$rows" -eq 3 ]; ok $? "a header line and one row per snapshot ($rows lines)"
+
+# the column names the issue fixes
+missing=""
+for c in step N M nu C Cstar phi_r sxx syy szz sxy sxz syz p sdev Fxx Fyy Fzz \
+         Fxy Fxz Fyz Fdev; do
+  column "$c" "$TMPD/all" >/dev/null 2>&1 || missing="$missing $c"
+done
+[ -z "$missing" ]; ok $? "every required column is there${missing:+ (missing:$missing)}"
+
+val() { # val COLUMN ROW(1-based)
+  column "$1" "$TMPD/all" | sed -n "${2}p"
+}
+check() { # check NAME ROW REF RELTOL
+  v=$(val "$1" "$2")
+  near "$v" "$3" "$4"; ok $? "$1 (snapshot $2) = $3 (got $v)"
+}
+pi=$(awk 'BEGIN { printf "%.17g", atan2(0, -1) }')
+check C 1 6 0
+check Cstar 1 6 0
+check phi_r 1 0 0
+check nu 1 "$(awk -v p="$pi" 'BEGIN { printf "%.17g", p / 6 }')" 1e-15
+check sxx 1 2 1e-15
+check syy 1 1 1e-15
+check szz 2 1 1e-15
+check sxy 1 0 0
+check sxy 2 0.25 1e-15
+check sskew 2 0.25 1e-15
+check p 1 "$(awk 'BEGIN { printf "%.17g", 4 / 3 }')" 1e-15
+check sigdev 1 1 1e-14
+check sdev 1 0.75 1e-14
+check sdev 2 "$(awk 'BEGIN { printf "%.17g", 3 * sqrt(19) / 16 }')" 1e-14
+check s1 1 2 1e-14
+check sd1 1 "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-14
+check sshape 1 -0.5 1e-13
+check stheta1 1 90 1e-12
+check Fxx 1 "$(awk 'BEGIN { printf "%.17g", 1 / 3 }')" 1e-15
+v=$(val Fdev 1); near "$v" 0 0 || awk -v v="$v" 'BEGIN { exit !(v < 1e-15) }'
+ok $? "Fdev = 0 for F = I/3 (got $v)"
+check g3 1 1 1e-14
+check strong 1 "$(awk 'BEGIN { printf "%.17g", 1 / 3 }')" 1e-15
+check sst 1 "$(awk 'BEGIN { printf "%.17g", 1 / 3 }')" 1e-15
+check wst 1 "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-15
+check ssl 2 "$(awk 'BEGIN { printf "%.17g", 1 / 3 }')" 1e-15
+check sst 2 0 0
+check p_s 1 "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-15
+check p_w 1 "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-15
+check Fdev_s 1 1 1e-14
+check Fdev_w 1 0.5 1e-14
+[ "$(val pstar 1)" = nan ]; ok $? "pstar is nan without --k"
+[ "$(val flags 1)" = 4 ]; ok $? "flags = 4 (no velocities: no kinetic part)"
+
+# --k: pstar = 2 <r> tr(sigma) / (3k) = 2 * 0.5 * 4 / (3 * 2)
+run "$GRANUM" state --k 2 --only pstar --no-header "$ex"
+near "$(head -n 1 "$TMPD/out")" "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-15
+ok $? "pstar = 2<r>tr(s)/(3k) = 2/3 with --k 2"
+
+# --only: exactly these columns, in this order
+run "$GRANUM" state --only p,step,C "$ex"
+[ "$(grep -v '^#' "$TMPD/out" | head -n 1)" = "$(printf 'p\tstep\tC')" ]
+ok $? "--only p,step,C prints those columns in that order"
+
+# sign convention and axis
+run "$GRANUM" state --tension-positive --only sxx --no-header "$ex"
+[ "$(head -n 1 "$TMPD/out")" = -2 ]; ok $? "--tension-positive: sxx = -2"
+run "$GRANUM" state --axis x --only sdevstar,stheta1 --no-header "$ex"
+set -- $(head -n 1 "$TMPD/out")
+near "$1" 1 1e-14 && near "$2" 0 0 || awk -v v="$2" 'BEGIN { exit !(v < 1e-6) }'
+ok $? "--axis x: sdevstar = 3/2 * 2/3 = 1, stheta1 = 0 (got $*)"
+
+# rattlers: with cmin 7 every particle is one
+run "$GRANUM" state --cmin 7 --only Cstar,phi_r,flags --no-header "$ex"
+[ "$(head -n 1 "$TMPD/out")" = "$(printf 'nan\t1\t32')" ]
+ok $? "--cmin 7: Cstar nan, phi_r 1, flags 32 (no stress asked: no flag 4)"
+run "$GRANUM" state --cmin 6 --single-pass --only Cstar,N4 --no-header "$ex"
+[ "$(head -n 1 "$TMPD/out")" = "$(printf '6\t27')" ]; ok $? "--cmin 6 --single-pass: C* = 6"
+
+# stdin, gzip'ed stdin, -o
+run sh -c "gzip -c '$ex' | '$GRANUM' state --only C --no-header -"
+[ "$rc" -eq 0 ] && [ "$(cat "$TMPD/out")" = "$(printf '6\n6')" ]
+ok $? "gzip'ed dump on stdin"
+run sh -c "'$GRANUM' state --only C --no-header < '$ex'"
+[ "$rc" -eq 0 ] && [ "$(cat "$TMPD/out")" = "$(printf '6\n6')" ]
+ok $? "no FILE: stdin"
+run "$GRANUM" state --only C -o "$TMPD/t.tsv" "$ex"
+[ "$rc" -eq 0 ] && [ "$(column C "$TMPD/t.tsv" | head -n 1)" = 6 ]
+ok $? "-o FILE"
+
+# bad input: a truncated dump -> FILE:LINE, exit 1, rows before it written
+head -n 200 "$ex" > "$TMPD/trunc.dump"
+run "$GRANUM" state --only step "$TMPD/trunc.dump"
+[ "$rc" -eq 1 ]; ok $? "truncated dump: exit 1"
+grep -q "^granum state: $TMPD/trunc.dump:200: truncated snapshot" "$TMPD/err"
+ok $? "truncated dump: 'granum state: FILE:200: truncated snapshot ...'"
+diag "$TMPD/err"
+[ "$(grep -v '^#' "$TMPD/out" | tail -n 1)" = 0 ]
+ok $? "the row of the complete first snapshot is written"
+run "$GRANUM" state --only step -o "$TMPD/none.tsv" "$TMPD/trunc.dump"
+[ "$rc" -eq 1 ] && [ ! -e "$TMPD/none.tsv" ]; ok $? "bad input with -o: no file"
+awk 'NR == 40 { $2 = 999 } 1' "$ex" > "$TMPD/badid.dump"
+run "$GRANUM" state "$TMPD/badid.dump"
+[ "$rc" -eq 1 ] && grep -q ":40: column id2: particle id 999 is not among" "$TMPD/err"
+ok $? "unknown id: exit 1 at line 40"
+run "$GRANUM" state "$TMPD/does-not-exist.dump"
+[ "$rc" -eq 1 ]; ok $? "missing file: exit 1"
+
+# usage errors: exit 2, every error reported
+run "$GRANUM" state --only step,nosuch --cmin 0 --mu -1 "$ex"
+[ "$rc" -eq 2 ] && grep -q "no column 'nosuch'" "$TMPD/err" &&
+  grep -q -- "--cmin" "$TMPD/err" && grep -q -- "--mu" "$TMPD/err"
+ok $? "usage errors: exit 2, all reported"
+run "$GRANUM" state --list-columns
+[ "$rc" -eq 0 ] && [ "$(head -n 1 "$TMPD/out")" = step ]; ok $? "--list-columns"
+done_testing
