@@ -7,6 +7,7 @@
 #include "gn_table.h"
 #include "gn_snapshot.h"
 #include "gn_io.h"
+#include "gn_moduli.h"
 #include "gn_poly.h"
 #include "gn_contacts.h"
 #include "gn_jam.h"
