@@ -47,6 +47,9 @@ enum {
   X(sxz, GN_STATE_STRESS)                                                      \
   X(syz, GN_STATE_STRESS)                                                      \
   X(sskew, GN_STATE_STRESS)                                                    \
+  X(axy, GN_STATE_STRESS)                                                      \
+  X(axz, GN_STATE_STRESS)                                                      \
+  X(ayz, GN_STATE_STRESS)                                                      \
   X(p, GN_STATE_STRESS)                                                        \
   X(pkin, GN_STATE_STRESS)                                                     \
   X(pstar, GN_STATE_STRESS | GN_STATE_NU | NEED_K)                            \
@@ -394,6 +397,9 @@ value(const row_ctx *r, const state_opts *o, int col)
     gn_tensor_skew_from9(S, w);
     return sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
   }
+  case COL_axy: return 0.5 * (S[1] - S[3]);
+  case COL_axz: return 0.5 * (S[2] - S[6]);
+  case COL_ayz: return 0.5 * (S[5] - S[7]);
   case COL_p: return p;
   case COL_pkin:
     if (st->flags & GN_STATE_NO_KINETIC)

@@ -4,7 +4,7 @@
 # along x, y, z; the second snapshot adds a tangential force 0.5 along y on
 # the x contacts; tests/gen/state-example.py).  References by hand:
 #   C = C* = 6, phi_r = 0, nu = pi/6, sigma = diag(2,1,1) (+ sigma_yx = 0.5
-#   in snapshot 100: sxy = 0.25, sskew = 0.25), p = 4/3;
+#   in snapshot 100: sxy = 0.25, axy = (0 - 0.5)/2, sskew = 0.25), p = 4/3;
 #   snapshot 0: sigma_dev = sqrt(3 J2) = 1, sdev = 3/4, s1 = 2, sd1 = 2/3,
 #     shape = -1/2, the x eigenvector at 90 degrees to z; F = I/3, Fdev = 0;
 #   snapshot 100: J2 = (1/2)(4/9 + 1/9 + 1/9 + 2/16) = 19/48,
@@ -46,6 +46,7 @@ check szz 2 1 1e-15
 check sxy 1 0 0
 check sxy 2 0.25 1e-15
 check sskew 2 0.25 1e-15
+check axy 2 -0.25 1e-15
 check p 1 "$(awk 'BEGIN { printf "%.17g", 4 / 3 }')" 1e-15
 check sigdev 1 1 1e-14
 check sdev 1 0.75 1e-14
