@@ -21,12 +21,12 @@
 #include "gn_poly.h"
 
 /* exact g3 of Eq. 7 with <r> = 1, mpmath 50 digits (tests/gen/poly-ref.py) */
-static const double ref[][2] = {
-    {1.01, 1.0000266658844786411}, {1.5, 1.0417336913435144726},
-    {2.0, 1.1098693948072213431},  {3.0, 1.2249760423483493548},
-    {5.0, 1.3571402469403363323},  {10.0, 1.4816522184799899764},
-    {100.0, 1.6139806876359433864}, {1e4, 1.62998435297425637},
-    {INFINITY, 1.6301492192495142773}};
+static const double ref[][2]
+    = { { 1.01, 1.0000266658844786411 },    { 1.5, 1.0417336913435144726 },
+        { 2.0, 1.1098693948072213431 },     { 3.0, 1.2249760423483493548 },
+        { 5.0, 1.3571402469403363323 },     { 10.0, 1.4816522184799899764 },
+        { 100.0, 1.6139806876359433864 },   { 1e4, 1.62998435297425637 },
+        { INFINITY, 1.6301492192495142773 } };
 #define NREF (sizeof ref / sizeof ref[0])
 
 static double
@@ -53,8 +53,8 @@ gl_integrand(double u, void *p)
 static double
 g3_gl(const gn_poly_dist *d, gsl_integration_glfixed_table *t)
 {
-  gl_par p3 = {3.0}, p0 = {0.0};
-  gsl_function F3 = {gl_integrand, &p3}, F0 = {gl_integrand, &p0};
+  gl_par p3 = { 3.0 }, p0 = { 0.0 };
+  gsl_function F3 = { gl_integrand, &p3 }, F0 = { gl_integrand, &p0 };
   double num = gsl_integration_glfixed(&F3, d->rmin, d->rmax, t);
   double den = gsl_integration_glfixed(&F0, d->rmin, d->rmax, t);
   return num / (gn_poly_moment(d, 3) * den);
@@ -72,7 +72,7 @@ static run_out
 run(int method, const gn_poly_dist *d, double tol, int n,
     gsl_integration_glfixed_table *t)
 {
-  run_out o = {NAN, NAN, 0, GN_OK};
+  run_out o = { NAN, NAN, 0, GN_OK };
   long reps = 0;
   double t0 = now(), t1;
   do {
@@ -117,8 +117,8 @@ main(int argc, char **argv)
     perror(path);
     return 1;
   }
-  static const double tols[] = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1.2e-14};
-  static const int gln[] = {8, 16, 32};
+  static const double tols[] = { 1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1.2e-14 };
+  static const int gln[] = { 8, 16, 32 };
   gsl_integration_glfixed_table *glt[3];
   for (int k = 0; k < 3; k++)
     if (!(glt[k] = gsl_integration_glfixed_table_alloc((size_t)gln[k]))) {
@@ -128,12 +128,14 @@ main(int argc, char **argv)
 
   const char *hdr = "w\tmethod\tg3\terr_actual\terr_est\ttime_us\t"
                     "time_vs_eq8\n";
-  fprintf(fp, "# bench-poly: g3 of kumar-2014 Eq. 7 (<r> = 1), error vs "
-              "mpmath (50 digits) and time per call\n%s", hdr);
+  fprintf(fp,
+          "# bench-poly: g3 of kumar-2014 Eq. 7 (<r> = 1), error vs "
+          "mpmath (50 digits) and time per call\n%s",
+          hdr);
   printf("g3 of Eq. 7: exact integral (QAGS at tol; Gauss-Legendre n) vs "
          "Eq. 8 (paper / exact constants)\n");
-  printf("%-6s %-14s %-19s %-9s %-9s %-9s %s\n", "w", "method", "g3",
-         "err_act", "err_est", "time_us", "t/t_eq8");
+  printf("%-6s %-14s %-19s %-9s %-9s %-9s %s\n", "w", "method", "g3", "err_act",
+         "err_est", "time_us", "t/t_eq8");
   int failures = 0;
   for (size_t i = 0; i < NREF; i++) {
     gn_poly_dist d;
@@ -148,20 +150,17 @@ main(int argc, char **argv)
     } rows[16];
     int nr = 0;
     for (size_t k = 0; k < sizeof tols / sizeof tols[0]; k++) {
-      snprintf(rows[nr].name, sizeof rows[nr].name, "qags tol=%.1g",
-               tols[k]);
+      snprintf(rows[nr].name, sizeof rows[nr].name, "qags tol=%.1g", tols[k]);
       rows[nr++].o = run(M_QAGS, &d, tols[k], 0, NULL);
     }
     if (isfinite(d.rmax))
       for (int k = 0; k < 3; k++) {
-        snprintf(rows[nr].name, sizeof rows[nr].name, "gauss-leg n=%d",
-                 gln[k]);
+        snprintf(rows[nr].name, sizeof rows[nr].name, "gauss-leg n=%d", gln[k]);
         rows[nr++].o = run(M_GL, &d, 0, gln[k], glt[k]);
       }
     if (!isfinite(d.rmax)) /* w = inf: GL on [0, 2], sqrt at 0 */
       for (int k = 0; k < 3; k++) {
-        snprintf(rows[nr].name, sizeof rows[nr].name, "gauss-leg n=%d",
-                 gln[k]);
+        snprintf(rows[nr].name, sizeof rows[nr].name, "gauss-leg n=%d", gln[k]);
         gn_poly_dist d2 = d;
         d2.rmin = 0.0;
         d2.rmax = 2.0;
@@ -217,8 +216,8 @@ main(int argc, char **argv)
       worst = fabs(a - g) / g;
       worst_w = w;
     }
-    fprintf(fp, "%.17g\t%.17g\t%.17g\t%.17g\t%.6g\t%.6g\t%.17g\t%.17g\n", w,
-            a, b, g, (a - g) / g, (b - g) / g, gn_poly_g3(&dv, 1e-12),
+    fprintf(fp, "%.17g\t%.17g\t%.17g\t%.17g\t%.6g\t%.6g\t%.17g\t%.17g\n", w, a,
+            b, g, (a - g) / g, (b - g) / g, gn_poly_g3(&dv, 1e-12),
             gn_poly_g3(&ds, 1e-12));
   }
   fclose(fp);
@@ -229,32 +228,42 @@ main(int argc, char **argv)
          gn_poly_g3_eq8(&dinf, GN_POLY_B2_PAPER, GN_POLY_C2_PAPER),
          gn_poly_g3_eq8(&dinf, GN_POLY_B2, GN_POLY_C2),
          gn_poly_g3(&dinf, 1e-12));
-  printf("largest relative error of Eq. 8 (paper) on 1.001 <= w <= 1e4: %.3g at "
-         "w = %.4g\n", worst, worst_w);
+  printf(
+      "largest relative error of Eq. 8 (paper) on 1.001 <= w <= 1e4: %.3g at "
+      "w = %.4g\n",
+      worst, worst_w);
 
   /* the chart */
-  snprintf(path, sizeof path,
-           "command -v gnuplot >/dev/null 2>&1 && gnuplot -e \""
-           "set terminal pngcairo size 1000,750 noenhanced;"
-           "set output '%s/poly-g3.png';"
-           "set datafile separator '\\t'; set datafile columnheaders;"
-           "set multiplot layout 2,1;"
-           "set logscale x; set xrange [1e-3:1e4]; set grid; set key bottom right;"
-           "set ylabel 'g3'; set title 'g3 against w - 1 (uniform in radius, Eq. 7, <r> = 1)';"
-           "plot '%s/poly-g3.tsv' using (column(1)-1):4 with lines lw 3 title 'exact integral',"
-           " '' using (column(1)-1):2 with lines lw 2 dt 2 title 'Eq. 8, B2=1.077 C2=0.2629',"
-           " '' using (column(1)-1):3 with lines lw 1 title 'Eq. 8, exact B2 C2',"
-           " '' using (column(1)-1):7 with lines lw 1 title 'exact, uniform in volume',"
-           " '' using (column(1)-1):8 with lines lw 1 title 'exact, uniform in surface',"
-           " 1.627 with lines dt 3 lc 'black' title 'paper: saturates near 1.627',"
-           " 1.6301492 with lines dt 4 lc 'red' title 'exact limit 1.63015';"
-           "set ylabel '|relative error| of Eq. 8'; set title '';"
-           "set logscale y; set format y '%%.0e';"
-           "set key bottom right; set xlabel 'w - 1  (w = rmax/rmin)';"
-           "plot '%s/poly-g3.tsv' using (column(1)-1):(abs(column(5))) with lines lw 2 title 'paper constants (Eq. 8 < exact for all w > 1)',"
-           " '' using (column(1)-1):(abs(column(6))) with lines lw 2 title 'exact constants';"
-           "unset multiplot\"",
-           outdir, outdir, outdir);
+  snprintf(
+      path, sizeof path,
+      "command -v gnuplot >/dev/null 2>&1 && gnuplot -e \""
+      "set terminal pngcairo size 1000,750 noenhanced;"
+      "set output '%s/poly-g3.png';"
+      "set datafile separator '\\t'; set datafile columnheaders;"
+      "set multiplot layout 2,1;"
+      "set logscale x; set xrange [1e-3:1e4]; set grid; set key bottom right;"
+      "set ylabel 'g3'; set title 'g3 against w - 1 (uniform in radius, Eq. 7, "
+      "<r> = 1)';"
+      "plot '%s/poly-g3.tsv' using (column(1)-1):4 with lines lw 3 title "
+      "'exact integral',"
+      " '' using (column(1)-1):2 with lines lw 2 dt 2 title 'Eq. 8, B2=1.077 "
+      "C2=0.2629',"
+      " '' using (column(1)-1):3 with lines lw 1 title 'Eq. 8, exact B2 C2',"
+      " '' using (column(1)-1):7 with lines lw 1 title 'exact, uniform in "
+      "volume',"
+      " '' using (column(1)-1):8 with lines lw 1 title 'exact, uniform in "
+      "surface',"
+      " 1.627 with lines dt 3 lc 'black' title 'paper: saturates near 1.627',"
+      " 1.6301492 with lines dt 4 lc 'red' title 'exact limit 1.63015';"
+      "set ylabel '|relative error| of Eq. 8'; set title '';"
+      "set logscale y; set format y '%%.0e';"
+      "set key bottom right; set xlabel 'w - 1  (w = rmax/rmin)';"
+      "plot '%s/poly-g3.tsv' using (column(1)-1):(abs(column(5))) with lines "
+      "lw 2 title 'paper constants (Eq. 8 < exact for all w > 1)',"
+      " '' using (column(1)-1):(abs(column(6))) with lines lw 2 title 'exact "
+      "constants';"
+      "unset multiplot\"",
+      outdir, outdir, outdir);
   if (system(path) == 0)
     printf("chart: %s/poly-g3.png\n", outdir);
   else

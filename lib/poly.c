@@ -150,7 +150,7 @@ gn_poly_power(gn_poly_dist *d, double k, double mean, double w)
     return GN_EINVAL;
   if (!isfinite(k) || !(mean > 0) || !isfinite(mean) || !(w >= 1.0))
     return GN_EDOM;
-  gn_poly_dist p = {0};
+  gn_poly_dist p = { 0 };
   p.kind = GN_POLY_POWER;
   p.mean = mean;
   p.k = k;
@@ -204,7 +204,7 @@ gn_poly_lognormal(gn_poly_dist *d, double mean, double sigma)
     return GN_EINVAL;
   if (!(mean > 0) || !isfinite(mean) || !(sigma >= 0) || !isfinite(sigma))
     return GN_EDOM;
-  gn_poly_dist p = {0};
+  gn_poly_dist p = { 0 };
   p.kind = GN_POLY_LOGNORMAL;
   p.mean = mean;
   p.sigma = sigma;
@@ -218,11 +218,10 @@ gn_poly_discrete(gn_poly_dist *d, size_t n, const double *radius,
 {
   if (!d || n == 0 || !radius)
     return GN_EINVAL;
-  ksum W = {0, 0, 0}, M = {0, 0, 0};
+  ksum W = { 0, 0, 0 }, M = { 0, 0, 0 };
   for (size_t i = 0; i < n; i++) {
     double x = weight ? weight[i] : 1.0;
-    if (!(radius[i] > 0) || !isfinite(radius[i]) || !(x >= 0) ||
-        !isfinite(x))
+    if (!(radius[i] > 0) || !isfinite(radius[i]) || !(x >= 0) || !isfinite(x))
       return GN_EDOM;
     ksum_add(&W, x);
     ksum_add(&M, x * radius[i]);
@@ -230,7 +229,7 @@ gn_poly_discrete(gn_poly_dist *d, size_t n, const double *radius,
   double wsum = ksum_val(&W);
   if (!(wsum > 0) || !isfinite(wsum))
     return GN_EDOM;
-  gn_poly_dist p = {0};
+  gn_poly_dist p = { 0 };
   p.kind = GN_POLY_DISCRETE;
   p.n = n;
   p.radius = radius;
@@ -298,14 +297,14 @@ moment_power(const gn_poly_dist *d, double n, gn_result *r)
    *   S = d ln<r^n>/dt = n (b psi(bt) - (b+1) psi((b+1)t)) + m psi(mt)
    *       - b psi(bt),
    * (|S| <= |n|, and S -> 0 as t -> infinity when k > -1). */
-  double S = n * (b * psi(b * t) - (b + 1.0) * psi((b + 1.0) * t)) +
-             m * psi(m * t) - b * psi(b * t);
+  double S = n * (b * psi(b * t) - (b + 1.0) * psi((b + 1.0) * t))
+             + m * psi(m * t) - b * psi(b * t);
   double rel = (5.0 * fabs(n) + 6.0 + fabs(S) * t + 1.0) * EPS;
   if (!(isfinite(v) && v > 0)) {
     double L = n * log(base) + ln_phi(a1) - ln_phi(a2);
     v = exp(L);
-    rel += 4.0 * EPS * (fabs(n * log(base)) + fabs(ln_phi(a1)) +
-                        fabs(ln_phi(a2)));
+    rel += 4.0 * EPS
+           * (fabs(n * log(base)) + fabs(ln_phi(a1)) + fabs(ln_phi(a2)));
   }
   if (!isfinite(v))
     return fail(r, GN_ERANGE);
@@ -336,7 +335,7 @@ gn_poly_moment_e(const gn_poly_dist *d, double n, gn_result *r)
     return GN_OK;
   }
   case GN_POLY_DISCRETE: {
-    ksum S = {0, 0, 0};
+    ksum S = { 0, 0, 0 };
     for (size_t i = 0; i < d->n; i++) {
       double x = d->weight ? d->weight[i] : 1.0;
       ksum_add(&S, x * pow(d->radius[i], n));
@@ -361,7 +360,8 @@ gn_poly_moment(const gn_poly_dist *d, double n)
   return gn_poly_moment_e(d, n, &r) == GN_OK ? r.val : NAN;
 }
 
-/* ---- Omega, C(r) ---------------------------------------------------------- */
+/* ---- Omega, C(r) ----------------------------------------------------------
+ */
 
 int
 gn_poly_solid_angle_e(double r, double mean, gn_result *res)
@@ -396,8 +396,8 @@ gn_poly_coord_r_e(double r, double mean, double cs, gn_result *res)
 {
   if (!res)
     return GN_EINVAL;
-  if (!(r >= 0) || !isfinite(r) || !(mean > 0) || !isfinite(mean) ||
-      !(cs >= 0) || !isfinite(cs))
+  if (!(r >= 0) || !isfinite(r) || !(mean > 0) || !isfinite(mean) || !(cs >= 0)
+      || !isfinite(cs))
     return fail(res, GN_EDOM);
   double h = h_of_u(r / mean);
   if (!isfinite(cs * h))
@@ -414,7 +414,8 @@ gn_poly_coord_r(double r, double mean, double cs)
   return gn_poly_coord_r_e(r, mean, cs, &res) == GN_OK ? res.val : NAN;
 }
 
-/* ---- expectations <u^j h(u)>, u = r/<r> ------------------------------------ */
+/* ---- expectations <u^j h(u)>, u = r/<r> ------------------------------------
+ */
 
 typedef struct {
   double j;     /* power of u */
@@ -487,7 +488,7 @@ expect_uh(const gn_poly_dist *d, double j, double tol,
 {
   double R = d->mean;
   if (d->kind == GN_POLY_DISCRETE) {
-    ksum S = {0, 0, 0};
+    ksum S = { 0, 0, 0 };
     for (size_t i = 0; i < d->n; i++) {
       double x = d->weight ? d->weight[i] : 1.0;
       double u = d->radius[i] / R;
@@ -509,7 +510,7 @@ expect_uh(const gn_poly_dist *d, double j, double tol,
     r->err = 8.0 * EPS * r->val;
     return GN_OK;
   }
-  integrand_par par = {j, 0.0, 0.0, 0.0};
+  integrand_par par = { j, 0.0, 0.0, 0.0 };
   gsl_function F;
   F.params = &par;
   double val = NAN, abserr = NAN, norm = 1.0, normrel = 0.0;
@@ -554,8 +555,8 @@ expect_uh(const gn_poly_dist *d, double j, double tol,
     }
   }
   int status = map_gsl(st);
-  if (status != GN_OK && status != GN_EMAXITER && status != GN_ELOSS &&
-      status != GN_ESING)
+  if (status != GN_OK && status != GN_EMAXITER && status != GN_ELOSS
+      && status != GN_ESING)
     return fail(r, status);
   if (!isfinite(val) || !isfinite(norm) || !(norm > 0))
     return fail(r, GN_ERANGE);
@@ -606,7 +607,8 @@ gn_poly_coord(const gn_poly_dist *d, double cs, double tol)
   return gn_poly_coord_e(d, cs, tol, &res) == GN_OK ? res.val : NAN;
 }
 
-/* ---- g3 ------------------------------------------------------------------- */
+/* ---- g3 -------------------------------------------------------------------
+ */
 
 int
 gn_poly_g3_e(const gn_poly_dist *d, double tol, gn_result *res)
@@ -632,8 +634,9 @@ gn_poly_g3_e(const gn_poly_dist *d, double tol, gn_result *res)
   if (!isfinite(g) || !(D.val > 0))
     return fail(res, GN_ERANGE);
   res->val = g;
-  res->err = fabs(g) * (N.err / fabs(N.val) + D.err / D.val +
-                        M3.err / M3.val + 6.0 * EPS);
+  res->err
+      = fabs(g)
+        * (N.err / fabs(N.val) + D.err / D.val + M3.err / M3.val + 6.0 * EPS);
   return s1 ? s1 : s2;
 }
 
@@ -671,12 +674,12 @@ gn_poly_g3_eq8_e(const gn_poly_dist *d, double B2, double C2, gn_result *res)
   double den = 1.0 + C2 * (rho2 - 1.0);
   if (!(fabs(den) > 0) || !isfinite(num) || !isfinite(den))
     return fail(res, GN_ESING);
-  double num_err =
-      3.0 * EPS * (fabs(c0) + fabs(c4 * rho4) + fabs(C2 * rho5) + 1.0) +
-      fabs(c4 * rho4) * (rel[4] + rel[1] + rel[3] + 2.0 * EPS) +
-      fabs(C2 * rho5) * (rel[5] + 2.0 * rel[1] + rel[3] + 3.0 * EPS);
-  double den_err = 2.0 * EPS * (1.0 + fabs(C2) * (rho2 + 1.0)) +
-                   fabs(C2) * rho2 * (rel[2] + 2.0 * rel[1] + 2.0 * EPS);
+  double num_err
+      = 3.0 * EPS * (fabs(c0) + fabs(c4 * rho4) + fabs(C2 * rho5) + 1.0)
+        + fabs(c4 * rho4) * (rel[4] + rel[1] + rel[3] + 2.0 * EPS)
+        + fabs(C2 * rho5) * (rel[5] + 2.0 * rel[1] + rel[3] + 3.0 * EPS);
+  double den_err = 2.0 * EPS * (1.0 + fabs(C2) * (rho2 + 1.0))
+                   + fabs(C2) * rho2 * (rel[2] + 2.0 * rel[1] + 2.0 * EPS);
   double g = num / den;
   res->val = g;
   res->err = fabs(g) * (num_err / fabs(num) + den_err / fabs(den) + EPS);

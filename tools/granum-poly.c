@@ -21,23 +21,23 @@ enum {
   DIST_MIXTURE,
   DIST_EMPIRICAL
 };
-static const char *const dist_names[] = {"uniform",   "volume",  "surface",
-                                         "power",     "lognormal", "mixture",
-                                         "empirical", NULL};
+static const char *const dist_names[]
+    = { "uniform",   "volume",  "surface",   "power",
+        "lognormal", "mixture", "empirical", NULL };
 
 typedef struct {
-  int dist;           /* DIST_* */
-  int dist_set;       /* --dist given */
-  double mean;        /* --mean */
-  double k;           /* --power */
+  int dist;     /* DIST_* */
+  int dist_set; /* --dist given */
+  double mean;  /* --mean */
+  double k;     /* --power */
   int k_set;
-  double *w;          /* --w list */
+  double *w; /* --w list */
   size_t nw;
-  double *sigma;      /* --sigma list */
+  double *sigma; /* --sigma list */
   size_t nsigma;
-  double *sizes;      /* --sizes */
+  double *sizes; /* --sizes */
   size_t nsizes;
-  double *fractions;  /* --fractions */
+  double *fractions; /* --fractions */
   size_t nfractions;
   int by_volume;      /* --by volume */
   const char *radii;  /* --radii FILE */
@@ -46,7 +46,7 @@ typedef struct {
   double tol;         /* --tol */
   double *cr;         /* --cr LIST */
   size_t ncr;
-  int cr_auto;        /* --cr auto */
+  int cr_auto; /* --cr auto */
   cli_output out;
 } poly_opts;
 
@@ -66,22 +66,22 @@ enum {
   OPT_CR
 };
 
-static const struct option longopts[] = {
-    {"dist", required_argument, NULL, OPT_DIST},
-    {"w", required_argument, NULL, OPT_W},
-    {"mean", required_argument, NULL, OPT_MEAN},
-    {"power", required_argument, NULL, OPT_POWER},
-    {"sigma", required_argument, NULL, OPT_SIGMA},
-    {"sizes", required_argument, NULL, OPT_SIZES},
-    {"fractions", required_argument, NULL, OPT_FRACTIONS},
-    {"by", required_argument, NULL, OPT_BY},
-    {"radii", required_argument, NULL, OPT_RADII},
-    {"column", required_argument, NULL, OPT_COLUMN},
-    {"cs", required_argument, NULL, OPT_CS},
-    {"tol", required_argument, NULL, OPT_TOL},
-    {"cr", required_argument, NULL, OPT_CR},
-    CLI_OUTPUT_LONGOPTS,
-    {NULL, 0, NULL, 0}};
+static const struct option longopts[]
+    = { { "dist", required_argument, NULL, OPT_DIST },
+        { "w", required_argument, NULL, OPT_W },
+        { "mean", required_argument, NULL, OPT_MEAN },
+        { "power", required_argument, NULL, OPT_POWER },
+        { "sigma", required_argument, NULL, OPT_SIGMA },
+        { "sizes", required_argument, NULL, OPT_SIZES },
+        { "fractions", required_argument, NULL, OPT_FRACTIONS },
+        { "by", required_argument, NULL, OPT_BY },
+        { "radii", required_argument, NULL, OPT_RADII },
+        { "column", required_argument, NULL, OPT_COLUMN },
+        { "cs", required_argument, NULL, OPT_CS },
+        { "tol", required_argument, NULL, OPT_TOL },
+        { "cr", required_argument, NULL, OPT_CR },
+        CLI_OUTPUT_LONGOPTS,
+        { NULL, 0, NULL, 0 } };
 
 static int
 usage(void)
@@ -96,7 +96,8 @@ usage(void)
       "      --dist NAME        uniform (Eq. 7, flat in r), volume (flat in\n"
       "                         r^3), surface (flat in r^2), power (f ~ r^K),\n"
       "                         lognormal, mixture, empirical [uniform]\n"
-      "      --w LIST           widths w = rmax/rmin >= 1, a list 1,1.5,2 or a\n"
+      "      --w LIST           widths w = rmax/rmin >= 1, a list 1,1.5,2 or "
+      "a\n"
       "                         range 1:5:0.5; inf allowed [1]\n"
       "      --mean R           mean radius <r> (uniform ... lognormal) [1]\n"
       "      --power K          exponent of --dist power (f ~ r^K) [0]\n"
@@ -128,8 +129,7 @@ opts_free(poly_opts *o)
 }
 
 static void
-parse_list(cli_ctx *c, const char *opt, const char *arg, double **v,
-           size_t *n)
+parse_list(cli_ctx *c, const char *opt, const char *arg, double **v, size_t *n)
 {
   free(*v);
   *v = NULL;
@@ -158,8 +158,10 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
         if (strcmp(optarg, dist_names[k]) == 0)
           found = k;
       if (found < 0)
-        cli_usage(c, "--dist: '%s' is not one of uniform volume surface "
-                     "power lognormal mixture empirical", optarg);
+        cli_usage(c,
+                  "--dist: '%s' is not one of uniform volume surface "
+                  "power lognormal mixture empirical",
+                  optarg);
       else
         o->dist = found;
       o->dist_set = 1;
@@ -174,8 +176,8 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
         }
       break;
     case OPT_MEAN:
-      if (cli_parse_double(optarg, &o->mean) || !(o->mean > 0) ||
-          !isfinite(o->mean))
+      if (cli_parse_double(optarg, &o->mean) || !(o->mean > 0)
+          || !isfinite(o->mean))
         cli_usage(c, "--mean: '%s' is not a positive number", optarg);
       break;
     case OPT_POWER:
@@ -223,15 +225,13 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
       o->column = optarg;
       break;
     case OPT_CS:
-      if (cli_parse_double(optarg, &o->cs) || !(o->cs >= 0) ||
-          !isfinite(o->cs))
+      if (cli_parse_double(optarg, &o->cs) || !(o->cs >= 0) || !isfinite(o->cs))
         cli_usage(c, "--cs: '%s' is not a number >= 0", optarg);
       break;
     case OPT_TOL:
-      if (cli_parse_double(optarg, &o->tol) || !(o->tol >= 1.2e-14) ||
-          !(o->tol <= 0.1))
-        cli_usage(c, "--tol: '%s' is not a number from 1.2e-14 to 0.1",
-                  optarg);
+      if (cli_parse_double(optarg, &o->tol) || !(o->tol >= 1.2e-14)
+          || !(o->tol <= 0.1))
+        cli_usage(c, "--tol: '%s' is not a number from 1.2e-14 to 0.1", optarg);
       break;
     case OPT_CR:
       if (strcmp(optarg, "auto") == 0) {
@@ -265,8 +265,10 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
   if (o->nw && !power_family && d != DIST_MIXTURE && d != DIST_EMPIRICAL)
     cli_usage(c, "--w applies to --dist uniform, volume, surface, power");
   if (o->nw && (d == DIST_MIXTURE || d == DIST_EMPIRICAL))
-    cli_usage(c, "--w does not apply to --dist %s (its width is rmax/rmin "
-                 "of its radii)", dist_names[d]);
+    cli_usage(c,
+              "--w does not apply to --dist %s (its width is rmax/rmin "
+              "of its radii)",
+              dist_names[d]);
   if (o->k_set && d != DIST_POWER)
     cli_usage(c, "--power applies to --dist power only");
   if (d == DIST_LOGNORMAL && !o->nsigma)
@@ -287,8 +289,10 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
   if (d != DIST_EMPIRICAL && o->column)
     cli_usage(c, "--column applies to --radii only");
   if ((d == DIST_MIXTURE || d == DIST_EMPIRICAL) && o->mean != 1.0)
-    cli_usage(c, "--mean does not apply to --dist %s (its mean follows "
-                 "from its radii)", dist_names[d]);
+    cli_usage(c,
+              "--mean does not apply to --dist %s (its mean follows "
+              "from its radii)",
+              dist_names[d]);
   if (o->cr_auto && power_family && o->nw > 1)
     cli_usage(c, "--cr auto spans one distribution: give one --w");
   if (o->cr_auto && d == DIST_LOGNORMAL && o->nsigma > 1)
@@ -413,10 +417,9 @@ g3_row(const cli_ctx *c, gn_table_writer *w, const poly_opts *o,
   return status;
 }
 
-static const char *const tail_cols[] = {"r1",      "r2",      "r3",
-                                        "r4",      "r5",      "g3_eq8",
-                                        "g3_eq8x", "g3_exact", "g3_err",
-                                        "C"};
+static const char *const tail_cols[]
+    = { "r1",     "r2",      "r3",       "r4",     "r5",
+        "g3_eq8", "g3_eq8x", "g3_exact", "g3_err", "C" };
 #define NTAIL (sizeof tail_cols / sizeof tail_cols[0])
 
 static int
@@ -436,7 +439,7 @@ static int
 cr_table(const cli_ctx *c, gn_table_writer *w, const poly_opts *o,
          const gn_poly_dist *d)
 {
-  static const char *const names[] = {"r", "u", "Omega", "Cr"};
+  static const char *const names[] = { "r", "u", "Omega", "Cr" };
   gn_table_comment(w, "mean radius <r> = %.17g; u = r/<r>", d->mean);
   gn_table_columns(w, 4, names);
   double lo = 0, hi = 0;
@@ -460,8 +463,8 @@ cr_table(const cli_ctx *c, gn_table_writer *w, const poly_opts *o,
   }
   int status = CLI_EXIT_OK;
   for (size_t k = 0; k < n; k++) {
-    double r = o->cr_auto ? lo + (hi - lo) * (double)k / (double)(n - 1)
-                          : o->cr[k];
+    double r
+        = o->cr_auto ? lo + (hi - lo) * (double)k / (double)(n - 1) : o->cr[k];
     gn_result om, cr;
     int st = gn_poly_solid_angle_e(r, d->mean, &om);
     if (st == GN_OK)
@@ -470,7 +473,7 @@ cr_table(const cli_ctx *c, gn_table_writer *w, const poly_opts *o,
       status = numeric(c, "r", r, "C(r)", st);
       cr.val = NAN;
     }
-    double row[4] = {r, r / d->mean, om.val, cr.val};
+    double row[4] = { r, r / d->mean, om.val, cr.val };
     if (gn_table_row(w, 4, row) != GN_OK)
       return CLI_EXIT_INPUT;
   }
@@ -561,33 +564,41 @@ main_poly(int argc, char **argv)
   int status = CLI_EXIT_OK;
   switch (o.dist) {
   case DIST_UNIFORM:
-    gn_table_comment(w, "dist: uniform in radius (kumar-2014 Eq. 7), "
-                        "<r> = %.17g", o.mean);
+    gn_table_comment(w,
+                     "dist: uniform in radius (kumar-2014 Eq. 7), "
+                     "<r> = %.17g",
+                     o.mean);
     break;
   case DIST_VOLUME:
   case DIST_SURFACE:
   case DIST_POWER:
-    gn_table_comment(w, "dist: f(r) ~ r^%g on [rmin, w rmin] (%s), <r> = "
-                        "%.17g", k, o.dist == DIST_VOLUME ? "uniform in volume"
-                        : o.dist == DIST_SURFACE ? "uniform in surface"
-                        : "power law", o.mean);
+    gn_table_comment(w,
+                     "dist: f(r) ~ r^%g on [rmin, w rmin] (%s), <r> = "
+                     "%.17g",
+                     k,
+                     o.dist == DIST_VOLUME    ? "uniform in volume"
+                     : o.dist == DIST_SURFACE ? "uniform in surface"
+                                              : "power law",
+                     o.mean);
     break;
   case DIST_LOGNORMAL:
     gn_table_comment(w, "dist: log-normal, <r> = %.17g, sigma = sd of ln r",
                      o.mean);
     break;
   case DIST_MIXTURE:
-    gn_table_comment(w, "dist: mixture of %zu sizes, fractions by %s",
-                     nradii, o.by_volume ? "volume" : "number");
+    gn_table_comment(w, "dist: mixture of %zu sizes, fractions by %s", nradii,
+                     o.by_volume ? "volume" : "number");
     break;
   case DIST_EMPIRICAL:
-    gn_table_comment(w, "dist: empirical, %zu radii from %s column %s",
-                     nradii, o.radii, o.column ? o.column : "radius");
+    gn_table_comment(w, "dist: empirical, %zu radii from %s column %s", nradii,
+                     o.radii, o.column ? o.column : "radius");
     break;
   }
   if (o.ncr || o.cr_auto) {
-    gn_table_comment(w, "C(r) = 4 pi cs/Omega(r), cs = %.17g (luding "
-                        "slides)", o.cs);
+    gn_table_comment(w,
+                     "C(r) = 4 pi cs/Omega(r), cs = %.17g (luding "
+                     "slides)",
+                     o.cs);
     gn_table_comment(w, "units: r=length u=1 Omega=sr Cr=1");
     gn_poly_dist d1 = dd;
     int st = GN_OK;
@@ -602,14 +613,18 @@ main_poly(int argc, char **argv)
     else
       status = cr_table(&c, w, &o, &d1);
   } else {
-    gn_table_comment(w, "g3_eq8: B2 = %g, C2 = %g; g3_eq8x: B2 = %.17g, "
-                        "C2 = %.17g", GN_POLY_B2_PAPER, GN_POLY_C2_PAPER,
-                     GN_POLY_B2, GN_POLY_C2);
-    gn_table_comment(w, "g3_exact: GSL quadrature, tol = %g; C = 4 pi cs "
-                        "<1/Omega>, cs = %.17g", o.tol, o.cs);
+    gn_table_comment(w,
+                     "g3_eq8: B2 = %g, C2 = %g; g3_eq8x: B2 = %.17g, "
+                     "C2 = %.17g",
+                     GN_POLY_B2_PAPER, GN_POLY_C2_PAPER, GN_POLY_B2,
+                     GN_POLY_C2);
+    gn_table_comment(w,
+                     "g3_exact: GSL quadrature, tol = %g; C = 4 pi cs "
+                     "<1/Omega>, cs = %.17g",
+                     o.tol, o.cs);
     gn_table_comment(w, "units: rmin rmax = length; rn = length^n; g3 C = 1");
     if (o.dist <= DIST_POWER) {
-      static const char *const first[] = {"w", "rmin", "rmax"};
+      static const char *const first[] = { "w", "rmin", "rmax" };
       columns(w, first, 3);
       for (size_t i = 0; i < o.nw; i++) {
         gn_poly_dist d;
@@ -618,13 +633,13 @@ main_poly(int argc, char **argv)
           status = numeric(&c, "w", o.w[i], "distribution", st);
           continue;
         }
-        double f[3] = {o.w[i], d.rmin, d.rmax};
+        double f[3] = { o.w[i], d.rmin, d.rmax };
         int s = g3_row(&c, w, &o, &d, f, 3, "w", o.w[i]);
         if (s)
           status = s;
       }
     } else if (o.dist == DIST_LOGNORMAL) {
-      static const char *const first[] = {"sigma"};
+      static const char *const first[] = { "sigma" };
       columns(w, first, 1);
       for (size_t i = 0; i < o.nsigma; i++) {
         gn_poly_dist d;
@@ -638,7 +653,7 @@ main_poly(int argc, char **argv)
           status = s;
       }
     } else {
-      static const char *const first[] = {"w", "rmin", "rmax"};
+      static const char *const first[] = { "w", "rmin", "rmax" };
       columns(w, first, 3);
       /* the width of the radii that carry weight */
       double lo = INFINITY, hi = 0;
@@ -647,7 +662,7 @@ main_poly(int argc, char **argv)
           lo = fmin(lo, radii[i]);
           hi = fmax(hi, radii[i]);
         }
-      double f[3] = {hi / lo, lo, hi};
+      double f[3] = { hi / lo, lo, hi };
       status = g3_row(&c, w, &o, &dd, f, 3, "w", hi / lo);
     }
   }
