@@ -11,5 +11,6 @@
 #include "gn_poly.h"
 #include "gn_contacts.h"
 #include "gn_jam.h"
+#include "gn_fit.h"
 
 #endif /* GRANUM_H */
