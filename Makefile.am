@@ -52,7 +52,7 @@ AM_TESTS_ENVIRONMENT = \
 check_PROGRAMS =
 TESTS = tests/tools/front.sh tests/tools/manpages.sh tests/tools/examples.sh
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md .ci/run \
-	tests/tap.h tests/tools/lib.sh $(TESTS)
+	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
 
 # ---- benchmarks (never part of make check) ---------------------------------

@@ -15,12 +15,12 @@
 #include <stdarg.h>
 #include <stdio.h>
 
-static int tap_n_ = 0, tap_fail_ = 0;
+static int tap_n_ = 0, tap_fail_ = 0; /* one test program, one thread */
 
 #if defined(__GNUC__)
 __attribute__((format(printf, 2, 3)))
 #endif
-static int
+static inline int
 tap_ok(int cond, const char *fmt, ...)
 {
   va_list ap;
@@ -39,7 +39,7 @@ tap_ok(int cond, const char *fmt, ...)
 #if defined(__GNUC__)
 __attribute__((format(printf, 1, 2)))
 #endif
-static void
+static inline void
 tap_diag(const char *fmt, ...)
 {
   va_list ap;
@@ -51,7 +51,7 @@ tap_diag(const char *fmt, ...)
 }
 
 /* |got - ref| <= abs_tol + rel_tol*|ref|; NaN never passes unless both NaN. */
-static int
+static inline int
 tap_near(double got, double ref, double rel_tol, double abs_tol,
          const char *name)
 {
@@ -71,7 +71,7 @@ tap_near(double got, double ref, double rel_tol, double abs_tol,
 }
 
 /* Distance in units in the last place between two doubles (same sign). */
-static double
+static inline double
 tap_ulps(double a, double b)
 {
   if (a == b)
@@ -85,7 +85,7 @@ tap_ulps(double a, double b)
   return fabs(a - b) / ulp;
 }
 
-static int
+static inline int
 tap_skip(const char *why)
 {
   tap_n_++;
@@ -93,7 +93,7 @@ tap_skip(const char *why)
   return 1;
 }
 
-static int
+static inline int
 tap_done(void)
 {
   printf("1..%d\n", tap_n_);
