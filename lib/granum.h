@@ -5,6 +5,7 @@
 #include "gn_common.h"
 #include "gn_error.h"
 #include "gn_table.h"
+#include "gn_tensor.h"
 #include "gn_snapshot.h"
 #include "gn_io.h"
 #include "gn_moduli.h"

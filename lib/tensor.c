@@ -3,6 +3,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include <lapacke.h>
@@ -39,13 +40,33 @@ max_abs6(const double t[6])
 }
 
 /* The exponent k of the power of two 2^k > m (m > 0, finite): m 2^-k is in
- * [0.5, 1). */
+ * [0.5, 1).  From the bits for normal numbers (frexp is a library call). */
 static int
 scale_exp(double m)
 {
-  int k;
-  frexp(m, &k);
-  return k;
+  uint64_t b;
+  memcpy(&b, &m, sizeof b);
+  int ex = (int)((b >> 52) & 0x7ff);
+  if (ex == 0) { /* subnormal */
+    int k;
+    frexp(m, &k);
+    return k;
+  }
+  return ex - 1022;
+}
+
+/* x 2^k with the semantics of ldexp (exact unless the result is subnormal
+ * or overflows), by one multiplication when 2^k is a normal double. */
+static inline double
+scale2(double x, int k)
+{
+  if (k >= -1022 && k <= 1023) {
+    uint64_t b = (uint64_t)(k + 1023) << 52;
+    double p;
+    memcpy(&p, &b, sizeof p);
+    return x * p;
+  }
+  return ldexp(x, k);
 }
 
 /* y = C x for C in 6 components. */
@@ -329,7 +350,7 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
   s->k = scale_exp(m);
   double a[6];
   for (int i = 0; i < 6; i++)
-    a[i] = ldexp(t[i], -s->k);
+    a[i] = scale2(t[i], -s->k);
   s->nfa = frob6(a);
   s->qa = (a[0] + a[1] + a[2]) / 3.0;
   double b[6] = {a[0] - s->qa, a[1] - s->qa, a[2] - s->qa, a[3], a[4], a[5]};
@@ -345,7 +366,7 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
   s->isotropic = 0;
   s->j = scale_exp(mb);
   for (int i = 0; i < 6; i++)
-    s->c[i] = ldexp(b[i], -s->j);
+    s->c[i] = scale2(b[i], -s->j);
 
   /* A diagonal T (common for coaxial element tests): the eigenvalues are
    * its entries, exactly; the analytic paths take them as they are. */
@@ -432,7 +453,7 @@ gn_tensor_eigen(const double t[6], gn_tensor_solver solver, double check_tol,
     return rc;
   int bad = 0;
   for (int i = 0; i < 3; i++) {
-    e[i] = s.diagonal ? s.ediag[i] : ldexp(s.qa + ldexp(s.dl[i], s.j), s.k);
+    e[i] = s.diagonal ? s.ediag[i] : scale2(s.qa + scale2(s.dl[i], s.j), s.k);
     bad |= !isfinite(e[i]);
     memcpy(n[i], s.n[i], sizeof n[i]);
   }
@@ -463,7 +484,7 @@ fill_nan(gn_tensor_decomp *d)
 static double
 scaled(double x, int e, unsigned *flags)
 {
-  double y = ldexp(x, e);
+  double y = scale2(x, e);
   if (x != 0.0 && (isinf(y) || fabs(y) < DBL_MIN))
     *flags |= GN_TENSOR_RANGE;
   return y;
@@ -507,13 +528,13 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   unsigned flags = s.flags;
   int kj = s.k + s.j;
   d->norm = scaled(s.nfa, s.k, &flags);
-  d->tv = ldexp(s.qa, s.k);
+  d->tv = scale2(s.qa, s.k);
   for (int i = 0; i < 6; i++)
-    d->dev[i] = ldexp(s.c[i], kj);
+    d->dev[i] = scale2(s.c[i], kj);
   for (int i = 0; i < 3; i++) {
     d->e[i] = s.diagonal ? s.ediag[i]
-                         : ldexp(s.qa + ldexp(s.dl[i], s.j), s.k);
-    d->d[i] = ldexp(s.dl[i], kj);
+                         : scale2(s.qa + scale2(s.dl[i], s.j), s.k);
+    d->d[i] = scale2(s.dl[i], kj);
     memcpy(d->n[i], s.n[i], sizeof d->n[i]);
   }
   for (int i = 0; i < 3; i++)
@@ -529,12 +550,12 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   double j3c = s.dl[0] * s.dl[1] * s.dl[2];
   d->j2 = scaled(j2c, 2 * kj, &flags);
   d->j3 = scaled(j3c, 3 * kj, &flags);
-  d->sdev = ldexp(sqrt(3.0 * j2c), kj);
+  d->sdev = scale2(sqrt(3.0 * j2c), kj);
 
   /* Tolerances, in units of C: tol ||T||_F = tol ||A||_F 2^k, and C = B 2^-j
    * (2^-j may overflow to inf for a deviator at the underflow threshold: then
    * everything counts as degenerate, which is right). */
-  double thr = s.isotropic ? INFINITY : ldexp(o->tol * s.nfa, -s.j);
+  double thr = s.isotropic ? INFINITY : scale2(o->tol * s.nfa, -s.j);
   if (s.dl[0] - s.dl[1] <= thr)
     flags |= GN_TENSOR_DEGEN12;
   if (s.dl[1] - s.dl[2] <= thr)
@@ -543,9 +564,9 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   /* error estimate of each eigenvalue: the residual bound (a symmetric
    * matrix has an eigenvalue within ||C n - l n|| of l for unit n) plus a
    * few eps of ||T|| for forming, shifting and scaling the deviator */
-  double err_c = s.resid_c + ldexp(4 * EPS * s.nfa, -s.j);
-  d->eig_err = ldexp(4 * EPS * s.nfa + ldexp(s.resid_c, s.j), s.k);
-  d->resid = s.nfa > 0 ? ldexp(s.resid_c, s.j) / s.nfa : 0.0;
+  double err_c = s.resid_c + scale2(4 * EPS * s.nfa, -s.j);
+  d->eig_err = scale2(4 * EPS * s.nfa + scale2(s.resid_c, s.j), s.k);
+  d->resid = s.nfa > 0 ? scale2(s.resid_c, s.j) / s.nfa : 0.0;
   d->orth = s.orth;
 
   if (s.isotropic || s.dl[0] <= thr) {
@@ -558,6 +579,7 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
     d->shape_err = err_c * (1.0 + fabs(d->shape)) / s.dl[0] +
                    EPS * fabs(d->shape);
     d->lode = atan2(s.dl[1] - s.dl[2], SQRT3 * s.dl[0]) * RAD2DEG;
+    d->lode = fmin(fmax(d->lode, 0.0), 60.0); /* rounding of RAD2DEG */
   }
 
   /* angles to the axis and the axial eigenvector */
@@ -568,7 +590,7 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
     double cr[3];
     cross3(d->n[i], ax, cr);
     double ca = fabs(dot3(d->n[i], ax));
-    d->theta[i] = atan2(sqrt(dot3(cr, cr)), ca) * RAD2DEG;
+    d->theta[i] = fmin(atan2(sqrt(dot3(cr, cr)), ca) * RAD2DEG, 90.0);
     if (ca > best) {
       best = ca;
       axial = i;
@@ -615,7 +637,7 @@ gn_tensor_invariants(const double t[6], gn_tensor_inv *inv)
   int k = scale_exp(m);
   double a[6];
   for (int i = 0; i < 6; i++)
-    a[i] = ldexp(t[i], -k);
+    a[i] = scale2(t[i], -k);
   double q = (a[0] + a[1] + a[2]) / 3.0;
   double b[6] = {a[0] - q, a[1] - q, a[2] - q, a[3], a[4], a[5]};
   double i2 = a[0] * a[1] + a[0] * a[2] + a[1] * a[2] - a[3] * a[3] -
@@ -668,7 +690,7 @@ gn_tensor_asymmetry(const double t9[9])
   int k = scale_exp(m);
   double a[9], w[3], all = 0.0;
   for (int i = 0; i < 9; i++) {
-    a[i] = ldexp(t9[i], -k);
+    a[i] = scale2(t9[i], -k);
     all += a[i] * a[i];
   }
   gn_tensor_skew_from9(a, w);
