@@ -35,6 +35,7 @@
 #include <zlib.h>
 
 #include "io_impl.h"
+#include "io_text.h"
 
 /* ------------------------------------------------------------ columns */
 
@@ -60,15 +61,16 @@ static const char *const ccol_name[C_NCOL] = {
 /* ------------------------------------------------------------- reader */
 
 typedef struct {
-  gzFile gz;
-  char *label;   /* file name in messages ("stdin" for "-") */
-  char *buf;     /* the current line (NUL-terminated, no newline) */
-  size_t cap;
+  gn_text *t;    /* the line source (io_text.h: plain, gzip'ed, stdin) */
+  char *label;   /* file name in messages ("<stdin>" for "-") */
+  char *buf;     /* the current line (NUL-terminated, no newline), in t */
   long line;     /* its number */
   int have_line; /* buf holds a line not yet consumed (peek) */
   int status;    /* sticky error / EOF status */
   gn_errctx err; /* the sticky error */
   long snapshots;
+  int dense;     /* particle ids are id0, id0+1, ... in file order */
+  long id0;
 } native_reader;
 
 /* Read one physical line into r->buf: 1, 0 at end of input, or a negative
@@ -76,39 +78,13 @@ typedef struct {
 static int
 raw_line(native_reader *r, gn_errctx *e)
 {
-  size_t len = 0;
-  for (;;) {
-    if (r->cap - len < 2) {
-      size_t nc = r->cap ? 2 * r->cap : 4096;
-      char *b = realloc(r->buf, nc);
-      if (!b)
-        return gn_error_set(e, GN_ENOMEM, r->label, r->line + 1,
-                            "out of memory (line too long)");
-      r->buf = b;
-      r->cap = nc;
-    }
-    int want = r->cap - len > INT_MAX ? INT_MAX : (int)(r->cap - len);
-    if (!gzgets(r->gz, r->buf + len, want)) {
-      int zerr;
-      const char *msg = gzerror(r->gz, &zerr);
-      if (zerr != Z_OK && zerr != Z_STREAM_END)
-        return gn_error_set(e, GN_EIO, r->label, r->line + 1,
-                            "read error: %s",
-                            zerr == Z_ERRNO ? strerror(errno) : msg);
-      if (len == 0)
-        return 0;
-      break; /* last line without newline */
-    }
-    len += strlen(r->buf + len);
-    if (len > 0 && r->buf[len - 1] == '\n')
-      break;
-    if (gzeof(r->gz))
-      break;
-  }
-  while (len > 0 && (r->buf[len - 1] == '\n' || r->buf[len - 1] == '\r'))
-    len--;
-  r->buf[len] = '\0';
-  r->line++;
+  size_t len;
+  int rc = gn_text_line(r->t, &r->buf, &len, e);
+  if (rc == GN_EOF)
+    return 0;
+  if (rc != GN_OK)
+    return rc;
+  r->line = gn_text_lineno(r->t);
   return 1;
 }
 
@@ -166,13 +142,14 @@ static int
 parse_num(native_reader *r, gn_errctx *e, const char *tok, const char *col,
           double *v)
 {
-  char *end;
-  errno = 0;
-  double x = strtod(tok, &end);
-  if (end == tok || *end != '\0')
-    return fmt_error(r, e, "column %s: '%s' is not a number", col, tok);
-  if (!isfinite(x))
+  /* gn_text_double: correctly rounded like strtod (io_text.h), faster */
+  char *q = (char *)tok;
+  double x;
+  int rc = gn_text_double(&q, &x);
+  if (rc == GN_TEXT_NONFINITE)
     return fmt_error(r, e, "column %s: non-finite value '%s'", col, tok);
+  if (rc != 0 || *q != '\0')
+    return fmt_error(r, e, "column %s: '%s' is not a number", col, tok);
   *v = x;
   return GN_OK;
 }
@@ -181,14 +158,26 @@ static int
 parse_long(native_reader *r, gn_errctx *e, const char *tok, const char *col,
            long *v)
 {
-  char *end;
-  errno = 0;
-  long x = strtol(tok, &end, 10);
-  if (end == tok || *end != '\0')
+  /* strict decimal integer: [+-]digits, nothing else */
+  const char *p = tok;
+  int neg = 0;
+  if (*p == '+' || *p == '-')
+    neg = *p++ == '-';
+  if (*p < '0' || *p > '9')
     return fmt_error(r, e, "column %s: '%s' is not an integer", col, tok);
-  if (errno == ERANGE)
-    return fmt_error(r, e, "column %s: integer '%s' out of range", col, tok);
-  *v = x;
+  unsigned long u = 0;
+  const unsigned long lim = neg ? (unsigned long)LONG_MAX + 1 : LONG_MAX;
+  for (; *p >= '0' && *p <= '9'; p++) {
+    unsigned d = (unsigned)(*p - '0');
+    if (u > (lim - d) / 10)
+      return fmt_error(r, e, "column %s: integer '%s' out of range", col,
+                       tok);
+    u = 10 * u + d;
+  }
+  if (*p != '\0')
+    return fmt_error(r, e, "column %s: '%s' is not an integer", col, tok);
+  *v = neg ? (u == (unsigned long)LONG_MAX + 1 ? LONG_MIN : -(long)u)
+           : (long)u;
   return GN_OK;
 }
 
@@ -439,6 +428,10 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
   gn_errctx_clear(&ie);
   if ((rc = gn_snapshot_index(s, &ie)) != GN_OK)
     return gn_error_set(e, rc, r->label, header_line, "%s", ie.msg);
+  r->id0 = s->id[0];
+  r->dense = s->id[0] <= LONG_MAX - (long)(s->n - 1);
+  for (size_t p = 1; p < s->n && r->dense; p++)
+    r->dense = s->id[p] == s->id[0] + (long)p;
   return GN_OK;
 }
 
@@ -454,7 +447,14 @@ contact_id(native_reader *r, gn_errctx *e, const gn_snapshot *s,
   int rc = parse_long(r, e, tok, col, &id);
   if (rc != GN_OK)
     return rc;
-  *idx = gn_snapshot_find(s, id);
+  /* dense ids (the usual 1..N in order): the index is id - id0, no hash
+   * lookup (which costs a cache miss per contact on large snapshots) */
+  if (r->dense) {
+    unsigned long k = (unsigned long)id - (unsigned long)r->id0;
+    *idx = k < s->n ? (size_t)k : GN_NO_PARTICLE;
+  } else {
+    *idx = gn_snapshot_find(s, id);
+  }
   if (*idx == GN_NO_PARTICLE)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "column %s: particle id %ld is not among the "
@@ -743,9 +743,7 @@ native_close(void *state)
   native_reader *r = state;
   if (!r)
     return;
-  if (r->gz)
-    gzclose(r->gz);
-  free(r->buf);
+  gn_text_close(&r->t);
   free(r->label);
   free(r);
 }
@@ -754,31 +752,22 @@ int
 gn_io_native_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
 {
   const char *path = o->path ? o->path : "-";
-  int is_stdin = strcmp(path, "-") == 0;
   if (o->path2)
     return gn_error_set(e, GN_EINVAL, path, 0,
                         "the native format keeps contacts in the same file "
                         "(no --contacts)");
   native_reader *r = calloc(1, sizeof *r);
-  if (!r || !(r->label = strdup(is_stdin ? "stdin" : path))) {
+  if (!r)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  int rc = gn_text_open(&r->t, path, e);
+  if (rc != GN_OK) {
     free(r);
+    return rc;
+  }
+  if (!(r->label = strdup(gn_text_path(r->t)))) {
+    native_close(r);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
-  if (is_stdin) {
-    int fd = dup(STDIN_FILENO);
-    r->gz = fd >= 0 ? gzdopen(fd, "rb") : NULL;
-    if (!r->gz && fd >= 0)
-      close(fd);
-  } else {
-    r->gz = gzopen(path, "rb");
-  }
-  if (!r->gz) {
-    int err = errno;
-    native_close(r);
-    return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s",
-                        err ? strerror(err) : "out of memory");
-  }
-  gzbuffer(r->gz, 1u << 17);
   rd->state = r;
   rd->next = native_next;
   rd->close = native_close;
