@@ -90,8 +90,9 @@ include mk/io.am
 include mk/dem.am
 include mk/polar.am
 include mk/model.am
+include mk/peers.am
 EXTRA_DIST += mk/tensor.am mk/moduli.am mk/poly.am mk/jam.am \
-	mk/snapshot.am mk/io.am mk/dem.am mk/polar.am mk/model.am
+	mk/snapshot.am mk/io.am mk/dem.am mk/polar.am mk/model.am mk/peers.am
 
 # ---- lint: cppcheck over the library and the tools -------------------------
 .PHONY: lint format
