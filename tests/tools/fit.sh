@@ -1,0 +1,81 @@
+#!/bin/sh
+# fit.sh -- granum fit: round trips through granum jam, the Table A1 refit,
+# noisy data within the reported errors, column selection, every exit status.
+. "$top_srcdir/tests/tools/lib.sh"
+A1="$top_srcdir/share/data/kumar2014-tableA1-uni.tsv"
+
+# nuc-w: the curve of Eq. 11 with Table 2 UNI gives Table 2 back
+"$GRANUM" jam --mode uni --w 1.3:10:0.1 > "$TMPD/nuc.tsv"
+run "$GRANUM" fit --law nuc-w --params-table "$TMPD/nuc.tsv"
+ok $rc "nuc-w fit of granum jam's table"
+near "$(column nuc0 "$TMPD/out")" 0.6394 1e-12; ok $? "nuc0 = 0.6394 recovered"
+near "$(column nuc_inf "$TMPD/out")" 0.6675 1e-12; ok $? "nuc_inf = 0.6675 recovered"
+hdr=$(grep -v '^#' "$TMPD/out" | head -1)
+[ "$hdr" = "$(printf 'nuc0\tnuc0_err\tnuc_inf\tnuc_inf_err\tchi2\tdof\tchi2_dof')" ]
+ok $? "params-table columns"
+# Table A1 UNI, w > 1.2 (kumar-2014 Fig. 7), from stdin: numpy lstsq gives
+# 0.63946336 +- 0.00048468, 0.66756723 +- 0.00028828
+{ grep '^#' "$A1"; grep -v '^#' "$A1" | awk 'NR == 1 || $1 > 1.2'; } > "$TMPD/a1.tsv"
+run sh -c "\"$GRANUM\" fit --law nuc-w --params-table < \"$TMPD/a1.tsv\""
+ok $rc "Table A1 UNI from stdin"
+near "$(column nuc0 "$TMPD/out")" 0.63946336 2e-8; ok $? "nuc0 as numpy's lstsq"
+near "$(column nuc_inf_err "$TMPD/out")" 0.00028828 1e-4; ok $? "err(nuc_inf) as numpy's"
+grep -q '^# points: 10 used, 0 skipped' "$TMPD/out"; ok $? "10 rows used"
+
+# state laws of Table A1 ISO w = 2, fitted back (nan rows skipped)
+"$GRANUM" jam -q state -p kumar2014:iso --w 2 --nu 0.6:0.85:0.005 > "$TMPD/st.tsv"
+run "$GRANUM" fit --law cstar --fix nuc=0.6577 --free alpha --params-table "$TMPD/st.tsv"
+ok $rc "cstar with alpha free"
+near "$(column C1 "$TMPD/out")" 8.8795 1e-10; ok $? "C1 = 8.8795 recovered"
+near "$(column alpha "$TMPD/out")" 0.6 1e-10; ok $? "alpha = 0.6 recovered"
+grep -q '^# points: 39 used, 12 skipped' "$TMPD/out"; ok $? "rows below jamming skipped and counted"
+run "$GRANUM" fit --law pstar --params-table "$TMPD/st.tsv"
+near "$(column nuc "$TMPD/out")" 0.6577 1e-10; ok $? "pstar: nuc recovered"
+near "$(column gamma_p "$TMPD/out")" 0.1299 1e-8; ok $? "pstar: gamma_p recovered"
+run "$GRANUM" fit --law rattlers --fix nuc=0.6577 --curve 7 "$TMPD/st.tsv"
+ok $rc "rattlers with --curve"
+[ "$(column fit "$TMPD/out" | wc -l)" -eq 7 ]; ok $? "--curve 7 gives 7 rows"
+near "$(column fit "$TMPD/out" | head -1)" "$(awk 'BEGIN { printf "%.17g", 0.065 * exp(-28.6337 * (0.66 / 0.6577 - 1)) }')" 1e-9
+ok $? "the curve is Eq. 13 with the fitted parameters"
+
+# noisy Eq. 16 data with a sigma column: within 3 reported errors
+awk 'BEGIN { print "# synthetic s_dev: Qmax 0.12, Q0 0.01, beta 25, noise +-0.003";
+  print "eps_dev\tsdev\tsd"; s = 0.003;
+  for (i = 0; i < 60; i++) { e = 0.4 * i / 59;
+    n = s * 1.7 * sin(i * 12.9898 + 78.233);   # deterministic, zero-mean-ish
+    printf "%.17g\t%.17g\t%g\n", e, 0.12 - 0.11 * exp(-25 * e) + n, s } }' > "$TMPD/ev.tsv"
+run "$GRANUM" fit --law evolution --sigma sd --params-table "$TMPD/ev.tsv"
+ok $rc "weighted evolution fit"
+for pv in Qmax:0.12 Q0:0.01 beta:25; do
+  p=${pv%%:*}; t=${pv#*:}
+  v=$(column "$p" "$TMPD/out"); e=$(column "${p}_err" "$TMPD/out")
+  awk -v v="$v" -v e="$e" -v t="$t" 'BEGIN { d = v - t; if (d < 0) d = -d; exit !(e > 0 && d < 3 * e) }'
+  ok $? "$p = $v within 3 x $e of $t"
+done
+run "$GRANUM" fit --law evolution --y sdev --x eps_dev "$TMPD/ev.tsv"
+grep -q 'unweighted, errors scaled by chi2/dof' "$TMPD/out"; ok $? "without --sigma: errors from the scatter"
+for col in eps_dev sdev fit residual; do column $col "$TMPD/out" > /dev/null 2>&1 || false; done
+ok $? "data-point output has eps_dev sdev fit residual"
+
+# errors
+run "$GRANUM" fit --law evolution --y nosuch "$TMPD/ev.tsv"
+[ $rc -eq 1 ] && grep -q "no column 'nosuch'" "$TMPD/err"; ok $? "missing column: exit 1"
+printf 'eps_dev\tsdev\n0\t0.1\n0.1\tx\n' > "$TMPD/bad.tsv"
+run "$GRANUM" fit --law evolution "$TMPD/bad.tsv"
+[ $rc -eq 1 ] && grep -q "bad.tsv:3:" "$TMPD/err"; ok $? "malformed field: exit 1 with FILE:LINE"
+run "$GRANUM" fit "$TMPD/ev.tsv"
+[ $rc -eq 2 ]; ok $? "no --law: exit 2"
+run "$GRANUM" fit --law cstar "$TMPD/st.tsv"
+[ $rc -eq 2 ] && grep -q "give it with --fix nuc=VALUE" "$TMPD/err"; ok $? "held nuc without a value: exit 2"
+run "$GRANUM" fit --law cstar --fix foo=1 "$TMPD/st.tsv"
+[ $rc -eq 2 ]; ok $? "unknown parameter: exit 2"
+awk 'BEGIN { print "eps_dev\tsdev"; for (i = 0; i < 10; i++) printf "%g\t%.17g\n", 0.01 * i, 0.009 + 0.001 * exp(0.5 * i) }' > "$TMPD/div.tsv"
+run "$GRANUM" fit --law evolution --start Qmax=0,beta=-10 "$TMPD/div.tsv"
+[ $rc -eq 3 ] && grep -q "fit failed.*beta < 0" "$TMPD/err" && [ ! -s "$TMPD/out" ]
+ok $? "fit outside the domain: exit 3, reason, no table"
+run "$GRANUM" fit --law evolution --maxiter 1 --start beta=0.001 "$TMPD/ev.tsv"
+[ $rc -eq 3 ] && grep -q "no convergence" "$TMPD/err"; ok $? "no convergence: exit 3"
+printf 'eps_dev\tsdev\n0\t0.1\n0.1\t0.2\n' > "$TMPD/two.tsv"
+run "$GRANUM" fit --law evolution "$TMPD/two.tsv"
+[ $rc -eq 1 ] && grep -q "too few points" "$TMPD/err"; ok $? "too few points: exit 1"
+done_testing
