@@ -294,6 +294,23 @@ across(void)
   compute(&s, &o, &st);
   tap_ok(st.sigma[0] == 0.75e-3 || fabs(st.sigma[0] - 0.75e-3) <= 1e-18,
          "across, by branch field: it is used as given");
+  /* a triclinic box, tilt xy = 0.5, periodic in y (L = 10): j at
+   * (1.5, 9.6) seen from i at (2, 0.4) is the image j - (xy, Ly, 0) =
+   * (1.0, -0.4), so l = (1.0, 0.8), not (0.5, -9.2) nor (0.5, 0.8) */
+  gn_snapshot_clear(&s);
+  box(&s, 0, 10, 0, 1, 0);
+  s.box.xy = 0.5;
+  add_p(&s, 1, 2.0, 0.4, 5, 0.64);
+  add_p(&s, 2, 1.5, 9.6, 5, 0.64);
+  add_c(&s, 0, 1, 1, 0, 0);
+  gn_contact_branch(&s, 0, l);
+  tap_ok(fabs(l[0] - 1.0) <= 1e-15 && fabs(l[1] - 0.8) <= 1e-14 && l[2] == 0,
+         "triclinic box: the branch vector through the tilted boundary is "
+         "(1.0, 0.8, 0)");
+  compute(&s, &o, &st);
+  tap_ok(fabs(st.sigma[0] - 1.0e-3) <= 1e-17 &&
+             fabs(st.sigma[1] - 0.8e-3) <= 1e-17 && st.sigma[3] == 0,
+         "triclinic: sigma_xx = 1.0/V, sigma_xy = 0.8/V (V = 1000)");
   gn_snapshot_free(&s);
 }
 
