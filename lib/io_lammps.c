@@ -268,12 +268,33 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
                   gn_errctx *e)
 {
   char *line;
-  int rc;
-  do {
-    rc = next_line(t, &line, e);
-    if (rc != GN_OK)
-      return rc;
-  } while (*gn_text_skip_blanks(line) == '\0');
+  int rc, has_time = 0;
+  double tm = 0;
+  for (;;) {
+    do {
+      rc = next_line(t, &line, e);
+      if (rc == GN_EOF && has_time)
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                            "truncated snapshot: file ends after ITEM: TIME");
+      if (rc != GN_OK)
+        return rc;
+    } while (*gn_text_skip_blanks(line) == '\0');
+    /* LAMMPS writes ITEM: UNITS (first snapshot) and ITEM: TIME before
+     * ITEM: TIMESTEP (dump_modify units yes / time yes) */
+    if (is_item(line, "UNITS")) {
+      if ((rc = next_line(t, &line, e)) != GN_OK)
+        return rc == GN_EOF ? gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                                           gn_text_lineno(t),
+                                           "file ends after ITEM: UNITS")
+                            : rc;
+    } else if (is_item(line, "TIME")) {
+      if ((rc = expect_number_line(t, "TIME", &tm, NULL, e)) != GN_OK)
+        return rc;
+      has_time = 1;
+    } else {
+      break;
+    }
+  }
   if (!is_item(line, "TIMESTEP"))
     return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                         "expected ITEM: TIMESTEP, found '%.40s'", line);
@@ -284,7 +305,8 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
   if (first) {
     h->step = step;
     h->line = at;
-    h->has_time = 0;
+    h->has_time = has_time;
+    h->time = tm;
   } else if (step != h->step) {
     return gn_error_set(e, GN_EFORMAT, gn_text_path(t), at,
                         "per-processor piece at step %ld, the first piece "
@@ -303,12 +325,14 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
     if (strncmp(line, "ITEM: ", 6) != 0)
       return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                           "expected an ITEM: line, found '%.40s'", line);
-    if (is_item(line, "TIME")) {
-      double tm;
-      if ((rc = expect_number_line(t, "TIME", &tm, NULL, e)) != GN_OK)
+    if (is_item(line, "TIME")) { /* after TIMESTEP: accepted too */
+      double t_after;
+      if ((rc = expect_number_line(t, "TIME", &t_after, NULL, e)) != GN_OK)
         return rc;
-      h->has_time = 1;
-      h->time = tm;
+      if (first) {
+        h->has_time = 1;
+        h->time = t_after;
+      }
     } else if (is_item(line, "UNITS")) {
       if ((rc = next_line(t, &line, e)) != GN_OK)
         return rc == GN_EOF ? gn_error_set(e, GN_EFORMAT, gn_text_path(t),

@@ -182,8 +182,9 @@ real_run(const char *name, const char *preset)
 /* ---------------------------------------------------------------- hand */
 
 static const char *hand_atoms =
-    "ITEM: TIMESTEP\n100\n"
+    "ITEM: UNITS\nlj\n"
     "ITEM: TIME\n0.25\n"
+    "ITEM: TIMESTEP\n100\n"
     "ITEM: NUMBER OF ATOMS\n4\n"
     "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
     "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
@@ -261,7 +262,7 @@ hand_made(void)
   tap_ok(s.step == 100 && (s.has & GN_HAS_TIME) && s.time == 0.25 &&
              s.n == 4 && s.box.periodic[0] && s.box.periodic[1] &&
              !s.box.periodic[2] && s.box.hi[2] == 10,
-         "hand 1: step 100, time 0.25, 4 atoms, box pp pp ff");
+         "hand 1: UNITS and TIME before TIMESTEP (as LAMMPS writes them): step 100, time 0.25, 4 atoms, box pp pp ff");
   tap_ok(s.id[3] == 7 && s.r[2] == 0.5 && s.x[3 * 3 + 2] == 7 &&
              (s.has & GN_HAS_V) && s.v[0] == 1 && s.v[1] == 2 &&
              s.v[2] == 3 && (s.has & GN_HAS_MASS) && s.mass[2] == 1.5 &&
@@ -315,7 +316,7 @@ hand_made(void)
   put_gz(tmp("p.dump.gz"), hand_pairs);
   /* atoms of step 100 split 3 + 1 over two pieces, other steps 2 + 0 */
   put(tmp("a.0.dump"),
-      "ITEM: TIMESTEP\n100\nITEM: TIME\n0.25\nITEM: NUMBER OF ATOMS\n3\n"
+      "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n3\n"
       "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
       "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
       "1 1 0.5 5 5 0.6 1 2 3 2.5 0 0 0\n"
@@ -329,7 +330,7 @@ hand_made(void)
       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
       "ITEM: ATOMS id xu yu zu radius\n1 20.5 5 5 0.6\n");
   put(tmp("a.1.dump"),
-      "ITEM: TIMESTEP\n100\nITEM: TIME\n0.25\nITEM: NUMBER OF ATOMS\n1\n"
+      "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
       "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
       "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
       "7 2 0.5 5 7 0.5 0 0 0 1.5 0 0 1\n"
