@@ -305,8 +305,8 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
     double sg = wall ? -1.0 : 1.0;
     double f[3], ft[3];
     for (int d = 0; d < 3; d++) {
-      ft[d] = sg * v[9] * v[13 + d];
-      f[d] = sg * v[8] * v[10 + d] + ft[d];
+      ft[d] = sg * v[9] * v[13 + d] + 0.0; /* + 0.0: no -0 */
+      f[d] = sg * v[8] * v[10 + d] + ft[d] + 0.0;
     }
     size_t c = s->m;
     if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK)

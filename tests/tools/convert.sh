@@ -30,6 +30,16 @@ else
   skip "h5dump not installed"; skip "h5dump not installed"
 fi
 
+# MercuryDPM (tests/data/mercury/hand.*: a pair listed from both sides and a
+# wall contact, then a step without contacts; values in test-io-mercury.c)
+m="$top_srcdir/tests/data/mercury"
+run "$GRANUM" convert "$m/hand.data" --contacts "$m/hand.fstat" -o "$TMPD/m.h5"
+ok $rc "MercuryDPM -> HDF5 exits 0"
+run "$GRANUM" convert "$TMPD/m.h5"
+awk '/^ITEM: CONTACTS/ {printf "%s ", $3}' "$TMPD/out" > "$TMPD/mc"
+[ "$(cat "$TMPD/mc")" = "2 0 " ]; ok $? "MercuryDPM: 2 contacts (pair kept once + wall), then 0 ($(cat "$TMPD/mc"))"
+grep -q '^0 1 -2 0.5 0 ' "$TMPD/out"; ok $? "MercuryDPM: force on particle 0 by 1 is (-2, 0.5, 0)"
+
 # a failure leaves no file, and an existing file as it was
 zcat "$d/hooke-atoms.dump.gz" | head -20 > "$TMPD/trunc.dump"
 run "$GRANUM" convert --preset lammps-hooke "$TMPD/trunc.dump" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/x.h5"
