@@ -67,10 +67,25 @@ work_reserve(gn_state_work *w, size_t n, size_t m)
   return GN_OK;
 }
 
+/* Minimum image a - c: gn_box_min_image, with a fast path for orthogonal
+ * boxes that calls nearbyint only when |d| exceeds half the box (the same
+ * result: nearbyint(d/L) = 0 otherwise). */
 static void
 mi(const gn_box *b, const double *a, const double *c, double d[3])
 {
-  gn_box_min_image(b, a, c, d);
+  if (b->xy != 0 || b->xz != 0 || b->yz != 0) {
+    gn_box_min_image(b, a, c, d);
+    return;
+  }
+  for (int k = 0; k < 3; k++) {
+    double x = a[k] - c[k];
+    if (b->periodic[k]) {
+      double L = b->hi[k] - b->lo[k];
+      if (fabs(x) > 0.5 * L && L > 0)
+        x -= nearbyint(x / L) * L;
+    }
+    d[k] = x;
+  }
 }
 
 int

@@ -1,0 +1,222 @@
+/* bench-state.c -- throughput of the native dump reader and of the state
+ * analysis (gn_state_compute), against `wc -l` and against numpy (bench/
+ * bench-state.py: numpy.loadtxt per section + the same stress sum) on the
+ * same file in the same run.
+ *
+ *   bench-state OUTDIR [CONTACTS]      (make bench; CONTACTS default 4e6)
+ *
+ * The file (OUTDIR/bench-state.dump, deleted at the end) is written by the
+ * native writer: 25000 spheres in a periodic box 40^3, snapshots of 1e5
+ * contacts between random particles (dense ids 1..N), random forces, every
+ * double with %.17g (17 significant digits: the parser's worst case).
+ * Rows: the writer; wc -l; the reader alone; reader + the stress only
+ * (--only sxx style, one pass); reader + every quantity (incl. iterative
+ * rattlers, classes and sub-networks: two passes and the contact graph);
+ * numpy.  Accuracy: the relative difference of sum_snapshots tr(sigma)
+ * from the granum value (numpy sums in another order).  Peak memory of
+ * this process (getrusage): bounded by one snapshot.
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "gn_contacts.h"
+#include "gn_io.h"
+
+enum { NATOMS = 25000, PER_SNAP = 100000 };
+
+static double
+now(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static uint64_t rng = 0x2545f4914f6cdd1du;
+static double
+u01(void)
+{
+  rng ^= rng << 13;
+  rng ^= rng >> 7;
+  rng ^= rng << 17;
+  return (double)(rng >> 11) / 9007199254740992.0;
+}
+
+static int
+generate(const char *path, long nsnap)
+{
+  gn_errctx e;
+  gn_writer *w;
+  if (gn_writer_open(&w, GN_FMT_NATIVE, path, &e) != GN_OK)
+    return -1;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  const double L = 40.0;
+  int rc = 0;
+  for (long k = 0; k < nsnap && rc == 0; k++) {
+    gn_snapshot_clear(&s);
+    s.step = 1000 * k;
+    for (int a = 0; a < 3; a++) {
+      s.box.lo[a] = 0;
+      s.box.hi[a] = L;
+      s.box.periodic[a] = 1;
+    }
+    for (int p = 0; p < NATOMS; p++) {
+      double x[3] = {L * u01(), L * u01(), L * u01()};
+      gn_snapshot_add_particle(&s, p + 1, x, 0.5 + 0.1 * u01());
+    }
+    for (int c = 0; c < PER_SNAP; c++) {
+      size_t i = (size_t)(u01() * NATOMS), j = (size_t)(u01() * NATOMS);
+      if (i == j)
+        j = (j + 1) % NATOMS;
+      double f[3] = {u01() - 0.2, u01() - 0.5, u01() - 0.5};
+      gn_snapshot_add_contact(&s, i, j, f);
+    }
+    rc = gn_writer_put(w, &s, &e) == GN_OK ? 0 : -1;
+  }
+  gn_snapshot_free(&s);
+  if (gn_writer_close(&w, rc == 0, &e) != GN_OK)
+    rc = -1;
+  return rc;
+}
+
+/* Read the file; want = 0: the reader alone.  Returns seconds; *trace the
+ * sum of tr(sigma) over the snapshots, *m the contacts. */
+static double
+run(const char *path, unsigned want, double *trace, double *m)
+{
+  gn_reader_opts o;
+  gn_reader_opts_init(&o);
+  o.path = path;
+  o.format = GN_FMT_NATIVE;
+  gn_errctx e;
+  gn_reader *r;
+  double t0 = now();
+  if (gn_reader_open(&r, &o, &e) != GN_OK)
+    return NAN;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  gn_state_work w;
+  memset(&w, 0, sizeof w);
+  gn_state_opts so;
+  gn_state_opts_init(&so);
+  so.want = want;
+  so.mu = 0.5;
+  *trace = 0;
+  *m = 0;
+  int rc;
+  while ((rc = gn_reader_next(r, &s, &e)) == GN_OK) {
+    *m += (double)s.m;
+    if (want) {
+      gn_state st;
+      if (gn_state_compute(&s, &so, &w, &st, &e) != GN_OK)
+        break;
+      *trace += st.sigma[0] + st.sigma[4] + st.sigma[8];
+    }
+  }
+  double t = now() - t0;
+  if (rc != GN_EOF)
+    fprintf(stderr, "bench-state: %s:%ld: %s\n", e.file, e.line, e.msg);
+  gn_reader_close(&r);
+  gn_snapshot_free(&s);
+  gn_state_work_free(&w);
+  return rc == GN_EOF ? t : NAN;
+}
+
+static double
+timed_system(const char *cmd, char *out, size_t outlen)
+{
+  double t0 = now();
+  FILE *p = popen(cmd, "r");
+  if (!p)
+    return NAN;
+  size_t n = fread(out, 1, outlen - 1, p);
+  out[n] = '\0';
+  int st = pclose(p);
+  double t = now() - t0;
+  return st == 0 ? t : NAN;
+}
+
+int
+main(int argc, char **argv)
+{
+  if (argc < 2) {
+    fprintf(stderr, "usage: bench-state OUTDIR [CONTACTS]\n");
+    return 2;
+  }
+  double want_m = argc > 2 ? atof(argv[2]) : 4e6;
+  long nsnap = (long)ceil(want_m / PER_SNAP);
+  if (nsnap < 1)
+    nsnap = 1;
+  char path[4096], cmd[8192], out[4096];
+  snprintf(path, sizeof path, "%s/bench-state.dump", argv[1]);
+
+  double t0 = now();
+  if (generate(path, nsnap) != 0) {
+    fprintf(stderr, "bench-state: cannot write %s\n", path);
+    return 1;
+  }
+  double t_write = now() - t0;
+  struct stat stt;
+  stat(path, &stt);
+  double mb = (double)stt.st_size / 1e6;
+  double m = (double)nsnap * PER_SNAP;
+
+  snprintf(cmd, sizeof cmd, "wc -l < '%s'", path);
+  double t_wc = timed_system(cmd, out, sizeof out);
+
+  double tr0, tr1, tr2, mm;
+  double t_read = run(path, 0, &tr0, &mm);
+  double t_stress = run(path, GN_STATE_STRESS, &tr1, &mm);
+  double t_all = run(path, GN_STATE_ALL, &tr2, &mm);
+
+  /* numpy: the script prints "seconds trace" */
+  const char *srcdir = getenv("srcdir") ? getenv("srcdir") : GN_SRCDIR;
+  snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s/bench/bench-state.py' '%s'",
+           srcdir, path);
+  double t_np_wall = timed_system(cmd, out, sizeof out);
+  double t_np = NAN, tr_np = NAN;
+  if (!isnan(t_np_wall) && sscanf(out, "%lf %lf", &t_np, &tr_np) != 2)
+    t_np = NAN;
+
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+
+  printf("# bench-state: native dump %.1f MB, %ld snapshots, %.0f contacts, "
+         "%d particles per snapshot\n",
+         mb, nsnap, m, NATOMS);
+  printf("# peak memory of this process (generation, reading, analysis): "
+         "%.1f MB (one snapshot: %.1f MB of arrays)\n",
+         (double)ru.ru_maxrss / 1024.0,
+         (NATOMS * (8.0 + 24 + 8) + PER_SNAP * (16.0 + 24)) / 1e6);
+  printf("method\tseconds\tMB/s\tcontacts/s\ttime/wc\taccuracy\n");
+#define ROW(name, t, acc)                                                      \
+  printf("%s\t%.3f\t%.1f\t%.3g\t%.2f\t%s\n", name, t, mb / (t), m / (t),      \
+         (t) / t_wc, acc)
+  char acc[64];
+  ROW("native writer (%.17g)", t_write, "-");
+  ROW("wc -l", t_wc, "-");
+  ROW("native reader", t_read, "-");
+  ROW("reader + stress", t_stress, "reference");
+  snprintf(acc, sizeof acc, "%.2g", fabs(tr2 - tr1) / fabs(tr1));
+  ROW("reader + all quantities", t_all, acc);
+  if (!isnan(t_np)) {
+    snprintf(acc, sizeof acc, "%.2g", fabs(tr_np - tr1) / fabs(tr1));
+    ROW("numpy.loadtxt + stress", t_np, acc);
+  } else {
+    printf("numpy.loadtxt + stress\tnan\tnan\tnan\tnan\t(python3/numpy "
+           "failed)\n");
+  }
+  printf("# ratio granum reader + stress / numpy: %.1fx faster\n",
+         t_np / t_stress);
+  remove(path);
+  return 0;
+}
