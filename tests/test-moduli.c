@@ -76,6 +76,25 @@ test_auto(void)
          dishonest);
 }
 
+/* auto on the c/b sweep of the bench chart (b = 1, c = +-10^(k/4)) */
+static void
+test_sweep(void)
+{
+  double worst = 0;
+  size_t n = sizeof hertz_sweep / sizeof *hertz_sweep;
+  for (size_t k = 0; k < n; k++) {
+    gn_result i1, i2;
+    gn_hertz_integrals_e(hertz_sweep[k][0], hertz_sweep[k][1], &i1, &i2);
+    worst = fmax(worst, fmax(ulps0(i1.val, hertz_sweep[k][2]),
+                             ulps0(i2.val, hertz_sweep[k][3])));
+  }
+  if (LDBL_MANT_DIG >= 64)
+    tap_ok(worst <= 4, "auto: within 4 ulp on the c/b sweep (%zu points, "
+           "worst %.2f)", n, worst);
+  else
+    tap_skip("long double has no extra precision here: 4 ulp not claimed");
+}
+
 /* A method against the references where it claims GN_OK: the error
  * estimate must cover the true error, and the value must be within tol. */
 static void
@@ -636,6 +655,7 @@ main(void)
 {
   gsl_set_error_handler_off();
   test_auto();
+  test_sweep();
   gn_hertz_workspace *ws = gn_hertz_workspace_alloc(0);
   test_method(GN_HERTZ_CLOSED, LDBL_MANT_DIG >= 64 ? 4 * DBL_EPSILON : 0,
               NULL);

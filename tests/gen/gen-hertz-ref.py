@@ -13,7 +13,7 @@ Each value is computed twice, independently, with mpmath:
 and the script stops unless they agree to 1e-30 relative (quadrature at 50 digits reaches ~1e-39 next to b + c = 0).  The value printed
 is (2) rounded once to the nearest double.
 
-Run: /usr/bin/python3 tests/gen/gen-hertz-ref.py > table.h
+Run: /usr/bin/python3 tests/gen/gen-hertz-ref.py [grid|sweep] > rows
 Output: C rows {b, c, I1, I2}, with a comment naming the point's kind."""
 import sys
 import mpmath as mp
@@ -122,9 +122,19 @@ def points():
         out.append((1 - 0.8 * g * g - 2 * g, 6 * g, "Eq. 32 path g = %.2f" % g))
     return out
 
+def sweep():
+    """b = 1, c = +-10^(k/4): the error-vs-c/b chart of bench-moduli"""
+    out = []
+    for k in range(-64, 13):
+        out.append((1.0, 10.0 ** (k / 4.0), "sweep c/b > 0"))
+    for k in range(-64, 0):
+        out.append((1.0, -(10.0 ** (k / 4.0)), "sweep c/b < 0"))
+    return out
+
 def main():
     rows = []
-    for b, c, kind in points():
+    which = sys.argv[1] if len(sys.argv) > 1 else "grid"
+    for b, c, kind in (sweep() if which == "sweep" else points()):
         mp.mp.dps = 1300
         i1c, i2c = closed(b, c)
         mp.mp.dps = 50

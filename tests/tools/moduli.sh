@@ -1,0 +1,107 @@
+#!/bin/sh
+# moduli.sh -- granum moduli: every mode, the values where they are known
+# in closed form (la-ragione-2016 Eqs. 16-17 special cases, 31, 35, 36, 38,
+# 21), consistency between modes, and the error paths.
+. "$top_srcdir/tests/tools/lib.sh"
+bc="$top_srcdir/tests/data/moduli-bc.tsv"
+G="$GRANUM moduli"
+
+# ---- integrals: special values of Eqs. 16, 17
+run $G integrals "$bc"
+ok $rc "integrals exits 0 on the region table"
+column I1 "$TMPD/out" > "$TMPD/i1"; column I2 "$TMPD/out" > "$TMPD/i2"
+column status "$TMPD/out" > "$TMPD/st"
+row() { sed -n "$1p" "$2"; }
+near "$(row 1 "$TMPD/i1")" 1.3333333333333333 1e-15; ok $? "c = 0: I1 = 4 sqrt(b)/3"
+near "$(row 1 "$TMPD/i2")" 0.66666666666666667 1e-15; ok $? "c = 0: I2 = 2 sqrt(b)/3"
+near "$(row 2 "$TMPD/i1")" 0.5 1e-15; ok $? "b = 0: I1 = sqrt(c)/2"
+near "$(row 6 "$TMPD/i1")" 1.1780972450961724 1e-15; ok $? "b + c = 0: I1 = 3 pi sqrt(b)/8"
+near "$(row 6 "$TMPD/i2")" 0.39269908169872414 1e-15; ok $? "b + c = 0: I2 = pi sqrt(b)/8"
+[ "$(row 10 "$TMPD/i1")" = 0 ] && [ "$(row 10 "$TMPD/i2")" = 0 ]; ok $? "b, c < 0: every contact open, I1 = I2 = 0"
+near "$(row 11 "$TMPD/i2")" 5e149 1e-15; ok $? "b = 1e-300, c = 1e300: I2 = sqrt(c)/2 without overflow"
+[ "$(sort -u "$TMPD/st")" = 0 ]; ok $? "auto: status 0 on every row"
+
+# quad agrees with auto to its tolerance; gauss within its error estimate
+run $G integrals -m quad --tol 1e-13 "$bc"
+ok $rc "integrals -m quad exits 0"
+column I1 "$TMPD/out" > "$TMPD/q1"
+bad=$(paste "$TMPD/i1" "$TMPD/q1" | awk '{d=$1-$2; if (d<0) d=-d; m=$1<0?-$1:$1; if (d > 1e-11*m + 1e-300) n++} END {print n+0}')
+[ "$bad" -eq 0 ]; ok $? "quad I1 = auto I1 to 1e-11 on every row ($bad off)"
+
+# paper: nan outside b, c > 0 (status -1), overflow at c = 1e300 -> exit 3
+run $G integrals -m paper "$bc"
+[ $rc -eq 3 ]; ok $? "paper: a row that overflows makes the exit status 3"
+column status "$TMPD/out" > "$TMPD/pst"
+[ "$(row 5 "$TMPD/pst")" = -1 ] && [ "$(row 11 "$TMPD/pst")" = -10 ]; ok $? "paper: c < 0 is status -1, c = 1e300 is -10"
+column I1 "$TMPD/out" > "$TMPD/p1"
+[ "$(row 5 "$TMPD/p1")" = nan ]; ok $? "paper: nan outside its domain"
+grep -q "moduli-bc.tsv:13: b=1e-300 c=1e+300" "$TMPD/err"; ok $? "paper: the failing row is named FILE:LINE"
+
+# ---- hertz: starts at 1 (Eq. 31), goes on through b < 0
+run $G hertz -g 0:1:0.05
+ok $rc "hertz exits 0"
+column A1212_G "$TMPD/out" > "$TMPD/a12"; column A1313_G "$TMPD/out" > "$TMPD/a13"
+column b "$TMPD/out" > "$TMPD/hb"
+near "$(row 1 "$TMPD/a12")" 1 1e-15 && near "$(row 1 "$TMPD/a13")" 1 1e-15; ok $? "hertz: A/G = 1 at gamma = 0"
+nneg=$(awk '$1 < 0' "$TMPD/hb" | wc -l)
+[ "$nneg" -ge 10 ]; ok $? "hertz: the path reaches b < 0 ($nneg rows)"
+nbad=$(cat "$TMPD/a12" "$TMPD/a13" | awk '$1 == "nan" || $1 == "inf" || $1 <= 0' | wc -l)
+[ "$nbad" -eq 0 ]; ok $? "hertz: finite positive moduli on the whole path"
+# the Eq. 32 path as a --path table gives the same rows
+awk 'BEGIN { print "gamma\tdelta"; for (k = 0; k <= 20; k++) { g = k * 0.05; printf "%.17g\t%.17g\n", g, 1 - 0.8 * g * g } }' > "$TMPD/path.tsv"
+$G hertz --path "$TMPD/path.tsv" > "$TMPD/p.out"
+column A1313_G "$TMPD/p.out" > "$TMPD/pa13"
+bad=$(paste "$TMPD/a13" "$TMPD/pa13" | awk '{d=$1-$2; if (d<0) d=-d; if (d > 1e-14) n++} END {print n+0}')
+[ "$bad" -eq 0 ]; ok $? "hertz --path with the Eq. 32 table = Eq. 32"
+# A1212/G = (3/4) I1/sqrt(D0), whatever D0
+run $G hertz -g 0.3 --delta0 1e-4 -k 1.2
+column A1212_G "$TMPD/out" > "$TMPD/x"; column I1 "$TMPD/out" > "$TMPD/y"
+near "$(cat "$TMPD/x")" "$(awk '{printf "%.17g", 0.75 * 1.2 * $1 / 0.01}' "$TMPD/y")" 1e-12; ok $? "hertz: A1212_G = (3 k/4 k0) I1/sqrt(Delta0) (Eq. 33)"
+
+# ---- linear: Eqs. 35, 36, 38
+run $G linear -e 0.15
+column FD "$TMPD/out" > "$TMPD/x"; near "$(cat "$TMPD/x")" 0.06 1e-15; ok $? "linear: F^D = 0.06 at eps = 0.15"
+column B1313_G "$TMPD/out" > "$TMPD/x"; near "$(cat "$TMPD/x")" 1.03 1e-15; ok $? "linear: B1313/G = 1.03 (Eq. 36)"
+run $G linear -e 0.15 --exact
+column B1313_G "$TMPD/out" > "$TMPD/x"; near "$(cat "$TMPD/x")" 1.0221359223300972 1e-15; ok $? "linear --exact: (5-2e)(5+4e)/(5(5+e))"
+
+# ---- rose: r(0) = 1 + 2 eps, r(pi/2) = 1 - eps, one block per eps
+run $G rose -e 0,0.15 -n 5
+ok $rc "rose exits 0"
+[ "$(grep -c '^# block: eps' "$TMPD/out")" -eq 2 ]; ok $? "rose: one block per eps"
+awk -F'\t' '$1 == "0.14999999999999999" && $2 == 0 {print $4}' "$TMPD/out" > "$TMPD/x"
+near "$(cat "$TMPD/x")" 1.3 1e-15; ok $? "rose: r = 1 + 2 eps along the axis (Eq. 21)"
+
+# ---- stiffness: with K_N = K_T, C66 = k I1/8 (Eq. 18) from the integrals mode
+run $G stiffness --state 0.7,0.9 --khat 6 --kt-only
+ok $rc "stiffness exits 0"
+column C66 "$TMPD/out" > "$TMPD/c66"
+printf 'b c\n0.7 0.9\n' | $G integrals | { column I1 /dev/stdin; } > "$TMPD/i1s"
+near "$(cat "$TMPD/c66")" "$(awk '{printf "%.17g", 6 * $1 / 8}' "$TMPD/i1s")" 1e-14; ok $? "stiffness --kt-only: C66 = khat I1/8 (Eq. 18)"
+run $G stiffness --state 0.7,0.9 --khat 6
+column C66 "$TMPD/out" > "$TMPD/c66n"; column C11 "$TMPD/out" > "$TMPD/c11"; column C12 "$TMPD/out" > "$TMPD/c12"
+near "$(cat "$TMPD/c66n")" "$(paste "$TMPD/c11" "$TMPD/c12" | awk '{printf "%.17g", ($1 - $2) / 2}')" 1e-13; ok $? "stiffness: transversely isotropic, C66 = (C11 - C12)/2"
+awk -v a="$(cat "$TMPD/c66n")" -v b="$(cat "$TMPD/c66")" 'BEGIN { exit !(a > b) }'; ok $? "stiffness: K_N > K_T stiffens C66"
+run $G stiffness --model linear -e 0,0.1 --matrix
+[ "$(grep -c '^# block:' "$TMPD/out")" -eq 2 ] && [ "$(awk -F'\t' '$1 ~ /^[1-6]$/' "$TMPD/out" | wc -l)" -eq 12 ]; ok $? "stiffness --matrix: a 6x6 block per state"
+
+# ---- errors
+printf 'x y\n1 2\n' > "$TMPD/bad.tsv"
+run $G integrals "$TMPD/bad.tsv"
+[ $rc -eq 1 ] && grep -q "bad.tsv: no column named b" "$TMPD/err"; ok $? "a table without b, c: exit 1 naming the file"
+printf 'b c\n1 2\n1 zz\n' > "$TMPD/bad2.tsv"
+run $G integrals "$TMPD/bad2.tsv"
+[ $rc -eq 1 ] && grep -q "bad2.tsv:3:" "$TMPD/err"; ok $? "a malformed number: exit 1 with FILE:LINE"
+run $G nomode
+[ $rc -eq 2 ]; ok $? "an unknown mode exits 2"
+run $G
+[ $rc -eq 2 ]; ok $? "no mode exits 2"
+run $G linear -e 2
+[ $rc -eq 2 ] && grep -q "outside" "$TMPD/err"; ok $? "--eps 2 is a usage error"
+run $G hertz "$bc"
+[ $rc -eq 2 ]; ok $? "hertz takes no FILE"
+run $G integrals -m simpson
+[ $rc -eq 2 ] && grep -q "Try 'granum moduli --help'" "$TMPD/err"; ok $? "an unknown method exits 2"
+run $G linear -o "$TMPD/dir/none/x.tsv"
+[ $rc -eq 1 ]; ok $? "an unwritable output exits 1"
+done_testing

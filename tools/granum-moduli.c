@@ -1,0 +1,691 @@
+/* granum-moduli.c -- `granum moduli MODE`: effective moduli of
+ * la-ragione-2016 (granum-moduli(1)).  Modes: integrals (I1, I2 of a table
+ * of b, c), hertz (Fig. 2), linear (Figs. 3, 4), rose (Fig. 5), stiffness
+ * (Voigt constants or matrices, K_N != K_T).  Options, columns and
+ * printing only; the physics is in lib/moduli.c and lib/hertz_integrals.c.
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "gn_moduli.h"
+
+typedef enum {
+  MODE_NONE = -1,
+  MODE_INTEGRALS,
+  MODE_HERTZ,
+  MODE_LINEAR,
+  MODE_ROSE,
+  MODE_STIFFNESS
+} mode_t_;
+
+static const char *const mode_names[] = {"integrals", "hertz", "linear",
+                                         "rose", "stiffness"};
+
+typedef struct {
+  mode_t_ mode;
+  gn_hertz_method method;
+  double tol;
+  long order;
+  double *gamma; /* --gamma */
+  size_t ngamma;
+  double *eps; /* --eps */
+  size_t neps;
+  const char *path; /* --path */
+  double delta0, kratio, khat, nu;
+  int exact, kt_only, matrix, have_state;
+  double state_b, state_c;
+  long points;
+  gn_contact_model model;
+  char **inputs;
+  int ninputs;
+  cli_output out;
+} moduli_opts;
+
+enum {
+  OPT_TOL = CLI_OPT_FIRST_FREE,
+  OPT_ORDER,
+  OPT_PATH,
+  OPT_DELTA0,
+  OPT_EXACT,
+  OPT_MODEL,
+  OPT_STATE,
+  OPT_KHAT,
+  OPT_NU,
+  OPT_KTONLY,
+  OPT_MATRIX
+};
+
+static const struct option longopts[] = {
+    {"method", required_argument, NULL, 'm'},
+    {"tol", required_argument, NULL, OPT_TOL},
+    {"order", required_argument, NULL, OPT_ORDER},
+    {"gamma", required_argument, NULL, 'g'},
+    {"path", required_argument, NULL, OPT_PATH},
+    {"delta0", required_argument, NULL, OPT_DELTA0},
+    {"kratio", required_argument, NULL, 'k'},
+    {"eps", required_argument, NULL, 'e'},
+    {"exact", no_argument, NULL, OPT_EXACT},
+    {"points", required_argument, NULL, 'n'},
+    {"model", required_argument, NULL, OPT_MODEL},
+    {"state", required_argument, NULL, OPT_STATE},
+    {"khat", required_argument, NULL, OPT_KHAT},
+    {"nu", required_argument, NULL, OPT_NU},
+    {"kt-only", no_argument, NULL, OPT_KTONLY},
+    {"matrix", no_argument, NULL, OPT_MATRIX},
+    CLI_OUTPUT_LONGOPTS,
+    {NULL, 0, NULL, 0}};
+
+static int
+usage(void)
+{
+  printf(
+      "Usage: granum moduli MODE [OPTIONS] [FILE...]\n"
+      "granum moduli: effective moduli of an aggregate of spheres with Hertz\n"
+      "or linear contacts (la-ragione-2016): the integrals I1, I2 (Eqs. 16,\n"
+      "17) on the whole (b, c) plane, the normalised shear moduli along the\n"
+      "loading path (Figs. 2-4), rose diagrams (Fig. 5) and the full\n"
+      "transversely isotropic stiffness.\n"
+      "\n"
+      "Modes:\n"
+      "  integrals   read tables with columns b, c (FILE '-' or none: stdin);\n"
+      "              write b c I1 I2 I1_err I2_err status\n"
+      "  hertz       Hertz model along Eq. 32 (or --path): gamma delta b c I1\n"
+      "              I2 A1212_G A1313_G (Eqs. 9, 16, 17, 33, 34)\n"
+      "  linear      linear model: eps B1212_G B1313_G F11 F33 FD (Eqs. 35,\n"
+      "              36, 38)\n"
+      "  rose        contact density of Eq. 21, one block per eps: eps theta\n"
+      "              f r x z\n"
+      "  stiffness   Voigt constants C11 C33 C13 C44 C66 C12 (per unit a),\n"
+      "              with K_N/K_T from nu (Eqs. 5-7); --matrix: 6x6 blocks\n"
+      "\n"
+      "Integrals:\n"
+      "  -m, --method NAME      auto, paper (Appendix C), closed, series, quad\n"
+      "                         (GSL QAG/QAGS), gauss (GSL Gauss-Legendre)\n"
+      "                         [auto]\n"
+      "      --tol TOL          relative tolerance of quad [1e-12]\n"
+      "      --order N          order of gauss, even >= 4 [32]\n"
+      "Loading (hertz, stiffness):\n"
+      "  -g, --gamma LIST       gamma/Delta0 values, list or lo:hi:step\n"
+      "                         [0:0.6:0.01; stiffness: 0.2]\n"
+      "      --path FILE        a table with columns gamma, delta (gamma/Delta0,\n"
+      "                         Delta/Delta0) replacing Eq. 32 (hertz)\n"
+      "      --delta0 D0        initial volume strain Delta0 > 0 [1]\n"
+      "  -k, --kratio K         k-hat/k0 of Eqs. 33-36 [1]\n"
+      "Anisotropy (linear, rose, stiffness):\n"
+      "  -e, --eps LIST         strength of anisotropy eps of Eq. 21, |eps|<=1\n"
+      "                         [linear: 0:0.15:0.01; rose: 0,0.05,0.1,0.15;\n"
+      "                         stiffness: 0.1]\n"
+      "      --exact            linear: B1313_G exact in eps, not first order\n"
+      "  -n, --points N         rose: angles from 0 to 2 pi per diagram [73]\n"
+      "Stiffness:\n"
+      "      --model NAME       hertz or linear [hertz]\n"
+      "      --state B,C        Hertz state (b, c) itself instead of --gamma\n"
+      "      --khat K           coordination number k-hat [6]\n"
+      "      --nu NU            Poisson ratio of the grains: K_N/K_T =\n"
+      "                         (2-nu)/(2(1-nu)) [0.2]\n"
+      "      --kt-only          K_N = K_T (the paper's approximation)\n"
+      "      --matrix           print the 6x6 Voigt matrix of each state\n"
+      "Output:\n" CLI_OUTPUT_HELP);
+  return CLI_EXIT_OK;
+}
+
+static void
+opts_free(moduli_opts *o)
+{
+  free(o->gamma);
+  free(o->eps);
+}
+
+static void
+parse_list(cli_ctx *c, const char *opt, const char *arg, double **v,
+           size_t *n)
+{
+  free(*v);
+  *v = NULL;
+  *n = 0;
+  if (cli_parse_doubles(arg, v, n) != 0 || *n == 0) {
+    cli_usage(c, "%s: '%s' is not a list or range of numbers", opt, arg);
+    free(*v);
+    *v = NULL;
+    *n = 0;
+  }
+}
+
+static void
+parse_positive(cli_ctx *c, const char *opt, const char *arg, double *v)
+{
+  if (cli_parse_double(arg, v) != 0 || !(*v > 0) || !isfinite(*v))
+    cli_usage(c, "%s: '%s' is not a positive number", opt, arg);
+}
+
+static int
+parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
+{
+  *done = 0;
+  memset(o, 0, sizeof *o);
+  o->mode = MODE_NONE;
+  o->method = GN_HERTZ_AUTO;
+  o->tol = 1e-12;
+  o->order = 32;
+  o->delta0 = 1;
+  o->kratio = 1;
+  o->khat = 6;
+  o->nu = 0.2;
+  o->points = 73;
+  o->model = GN_MODEL_HERTZ;
+  cli_output_init(&o->out);
+  int opt;
+  opterr = 0;
+  optind = 1;
+  while ((opt = getopt_long(argc, argv, ":m:g:k:e:n:o:hV", longopts, NULL))
+         != -1) {
+    if (cli_output_option(c, &o->out, opt, optarg))
+      continue;
+    switch (opt) {
+    case 'h':
+      *done = 1;
+      return usage();
+    case 'V':
+      *done = 1;
+      return cli_version(c);
+    case 'm':
+      if (gn_hertz_method_parse(optarg, &o->method) != GN_OK)
+        cli_usage(c, "--method: '%s' is not auto, paper, closed, series, "
+                     "quad or gauss", optarg);
+      break;
+    case OPT_TOL:
+      if (cli_parse_double(optarg, &o->tol) != 0 || !(o->tol > 0)
+          || !(o->tol < 1))
+        cli_usage(c, "--tol: '%s' is not a number in (0, 1)", optarg);
+      break;
+    case OPT_ORDER:
+      if (cli_parse_long(optarg, &o->order) != 0 || o->order < 4
+          || o->order % 2 || o->order > 100000)
+        cli_usage(c, "--order: '%s' is not an even number >= 4", optarg);
+      break;
+    case 'g':
+      parse_list(c, "--gamma", optarg, &o->gamma, &o->ngamma);
+      break;
+    case OPT_PATH:
+      o->path = optarg;
+      break;
+    case OPT_DELTA0:
+      parse_positive(c, "--delta0", optarg, &o->delta0);
+      break;
+    case 'k':
+      parse_positive(c, "--kratio", optarg, &o->kratio);
+      break;
+    case 'e':
+      parse_list(c, "--eps", optarg, &o->eps, &o->neps);
+      for (size_t k = 0; k < o->neps; k++)
+        if (!(fabs(o->eps[k]) <= 1)) {
+          cli_usage(c, "--eps: %g is outside [-1, 1] (Eq. 21 needs f >= 0)",
+                    o->eps[k]);
+          break;
+        }
+      break;
+    case OPT_EXACT:
+      o->exact = 1;
+      break;
+    case 'n':
+      if (cli_parse_long(optarg, &o->points) != 0 || o->points < 2
+          || o->points > 1000000)
+        cli_usage(c, "--points: '%s' is not a number in 2..1000000", optarg);
+      break;
+    case OPT_MODEL:
+      if (strcmp(optarg, "hertz") == 0)
+        o->model = GN_MODEL_HERTZ;
+      else if (strcmp(optarg, "linear") == 0)
+        o->model = GN_MODEL_LINEAR;
+      else
+        cli_usage(c, "--model: '%s' is not hertz or linear", optarg);
+      break;
+    case OPT_STATE: {
+      double *v = NULL;
+      size_t n = 0;
+      if (cli_parse_doubles(optarg, &v, &n) != 0 || n != 2
+          || !isfinite(v[0]) || !isfinite(v[1]))
+        cli_usage(c, "--state: '%s' is not two numbers B,C", optarg);
+      else {
+        o->state_b = v[0];
+        o->state_c = v[1];
+        o->have_state = 1;
+      }
+      free(v);
+      break;
+    }
+    case OPT_KHAT:
+      parse_positive(c, "--khat", optarg, &o->khat);
+      break;
+    case OPT_NU:
+      if (cli_parse_double(optarg, &o->nu) != 0 || !(o->nu > -1)
+          || !(o->nu < 1))
+        cli_usage(c, "--nu: '%s' is not a number in (-1, 1)", optarg);
+      break;
+    case OPT_KTONLY:
+      o->kt_only = 1;
+      break;
+    case OPT_MATRIX:
+      o->matrix = 1;
+      break;
+    case ':':
+      cli_usage(c, "option '%s' needs an argument", argv[optind - 1]);
+      break;
+    default:
+      if (optopt)
+        cli_usage(c, "unknown option '-%c'", optopt);
+      else
+        cli_usage(c, "unknown option '%s'", argv[optind - 1]);
+      break;
+    }
+  }
+  if (optind < argc) {
+    for (size_t k = 0; k < sizeof mode_names / sizeof *mode_names; k++)
+      if (strcmp(argv[optind], mode_names[k]) == 0)
+        o->mode = (mode_t_)k;
+    if (o->mode == MODE_NONE)
+      cli_usage(c, "'%s' is not a mode (integrals, hertz, linear, rose, "
+                   "stiffness)", argv[optind]);
+    optind++;
+  } else
+    cli_usage(c, "no mode given (integrals, hertz, linear, rose, "
+                 "stiffness)");
+  o->inputs = argv + optind;
+  o->ninputs = argc - optind;
+  if (o->mode != MODE_INTEGRALS && o->mode != MODE_NONE && o->ninputs > 0)
+    cli_usage(c, "mode %s takes no FILE arguments ('%s')",
+              mode_names[o->mode], o->inputs[0]);
+  if (o->path && o->mode != MODE_HERTZ)
+    cli_usage(c, "--path is for mode hertz");
+  if (o->have_state && o->mode != MODE_STIFFNESS)
+    cli_usage(c, "--state is for mode stiffness");
+  return CLI_EXIT_OK;
+}
+
+/* ---- integrals ---------------------------------------------------------*/
+static int
+run_integrals(const cli_ctx *c, const moduli_opts *o)
+{
+  static const char *const cols[] = {"b",      "c",      "I1",    "I2",
+                                     "I1_err", "I2_err", "status"};
+  gn_hertz_workspace *ws = gn_hertz_workspace_alloc((size_t)o->order);
+  if (!ws) {
+    cli_error(c, "out of memory");
+    return CLI_EXIT_INPUT;
+  }
+  gn_table_writer *w = cli_table_open(c, &o->out);
+  if (!w) {
+    gn_hertz_workspace_free(&ws);
+    return CLI_EXIT_INPUT;
+  }
+  gn_table_comment(w, "method: %s%s", gn_hertz_method_name(o->method),
+                   o->method == GN_HERTZ_QUAD   ? " (GSL QAG/QAGS)"
+                   : o->method == GN_HERTZ_GAUSS ? " (GSL Gauss-Legendre)"
+                                                 : "");
+  if (o->method == GN_HERTZ_QUAD)
+    gn_table_comment(w, "tol: %g", o->tol);
+  if (o->method == GN_HERTZ_GAUSS)
+    gn_table_comment(w, "order: %ld", o->order);
+  gn_table_comment(w, "units: b=1 c=1 (strains) I1, I2 = sqrt(strain)");
+  gn_table_columns(w, 7, cols);
+  int status = CLI_EXIT_OK;
+  long nfail = 0;
+  int nin = o->ninputs ? o->ninputs : 1;
+  for (int f = 0; f < nin && status == CLI_EXIT_OK; f++) {
+    const char *path = o->ninputs ? o->inputs[f] : "-";
+    const char *label = strcmp(path, "-") == 0 ? "(stdin)" : path;
+    gn_table_reader *r;
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    if (gn_table_reader_open(&r, path, label, &e) != GN_OK) {
+      cli_input_error(c, &e);
+      status = CLI_EXIT_INPUT;
+      break;
+    }
+    long kb = gn_table_reader_find(r, "b"), kc = gn_table_reader_find(r, "c");
+    if (kb < 0 || kc < 0) {
+      if (gn_table_reader_ncols(r) > 0) {
+        gn_error_set(&e, GN_EFORMAT, label, 0,
+                     "no column named %s (columns needed: b, c)",
+                     kb < 0 ? "b" : "c");
+        cli_input_error(c, &e);
+        status = CLI_EXIT_INPUT;
+      }
+      gn_table_reader_close(&r);
+      continue;
+    }
+    double *row = malloc(gn_table_reader_ncols(r) * sizeof *row);
+    if (!row) {
+      cli_error(c, "out of memory");
+      gn_table_reader_close(&r);
+      status = CLI_EXIT_INPUT;
+      break;
+    }
+    int rs;
+    while ((rs = gn_table_reader_next(r, row, &e)) == GN_OK) {
+      gn_result i1, i2;
+      int st = gn_hertz_integrals_method_e(row[kb], row[kc], o->method,
+                                           o->tol, ws, &i1, &i2);
+      if (st != GN_OK && st != GN_EDOM) {
+        if (nfail < 5) {
+          gn_errctx m;
+          gn_error_set(&m, st, label, gn_table_reader_line(r),
+                       "b=%g c=%g: %s", row[kb], row[kc], gn_strerror(st));
+          cli_input_error(c, &m);
+        }
+        nfail++;
+      }
+      const double v[7] = {row[kb], row[kc], i1.val, i2.val,
+                           i1.err,  i2.err,  (double)st};
+      if (gn_table_row(w, 7, v) != GN_OK)
+        break;
+    }
+    if (rs != GN_EOF && rs != GN_OK) {
+      cli_input_error(c, &e);
+      status = CLI_EXIT_INPUT;
+    }
+    free(row);
+    gn_table_reader_close(&r);
+  }
+  gn_hertz_workspace_free(&ws);
+  status = cli_table_close(c, &w, status);
+  if (status == CLI_EXIT_OK && nfail) {
+    cli_error(c, "%ld row(s) with a numerical failure (see the status "
+                 "column)", nfail);
+    status = CLI_EXIT_NUMERIC;
+  }
+  return status;
+}
+
+/* ---- hertz -------------------------------------------------------------*/
+static int
+hertz_row(gn_table_writer *w, const moduli_opts *o, double g, double dn)
+{
+  double d0 = o->delta0, b = d0 * (dn - 2 * g), cc = 6 * g * d0;
+  gn_result i1, i2, a12, a13;
+  int st = gn_hertz_integrals_e(b, cc, &i1, &i2);
+  if (st == GN_OK)
+    st = gn_moduli_hertz_normalised(b, cc, d0, o->kratio, &a12, &a13);
+  if (st != GN_OK)
+    return st;
+  const double v[8] = {g, dn, b, cc, i1.val, i2.val, a12.val, a13.val};
+  return gn_table_row(w, 8, v);
+}
+
+static int
+run_hertz(const cli_ctx *c, const moduli_opts *o)
+{
+  static const char *const cols[] = {"gamma", "delta", "b",       "c",
+                                     "I1",    "I2",    "A1212_G", "A1313_G"};
+  gn_table_reader *r = NULL;
+  long kg = -1, kd = -1;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  if (o->path) {
+    if (gn_table_reader_open(&r, o->path, NULL, &e) != GN_OK) {
+      cli_input_error(c, &e);
+      return CLI_EXIT_INPUT;
+    }
+    kg = gn_table_reader_find(r, "gamma");
+    kd = gn_table_reader_find(r, "delta");
+    if (kg < 0 || kd < 0) {
+      gn_error_set(&e, GN_EFORMAT, o->path, 0,
+                   "no column named %s (columns needed: gamma, delta)",
+                   kg < 0 ? "gamma" : "delta");
+      cli_input_error(c, &e);
+      gn_table_reader_close(&r);
+      return CLI_EXIT_INPUT;
+    }
+  }
+  gn_table_writer *w = cli_table_open(c, &o->out);
+  if (!w) {
+    gn_table_reader_close(&r);
+    return CLI_EXIT_INPUT;
+  }
+  if (o->path)
+    gn_table_comment(w, "path: %s (gamma = gamma/Delta0, delta = "
+                        "Delta/Delta0)", o->path);
+  else
+    gn_table_comment(w, "path: Eq. 32, Delta/Delta0 = 1 - 0.8 "
+                        "(gamma/Delta0)^2");
+  gn_table_comment(w, "Delta0: %.17g  khat/k0: %.17g", o->delta0, o->kratio);
+  gn_table_comment(w, "b = Delta - 2 gamma, c = 6 gamma (Eq. 9); I1, I2 "
+                      "by method auto");
+  gn_table_comment(w, "units: gamma=Delta0 delta=Delta0 b=1 c=1 "
+                      "I1=sqrt(strain) I2=sqrt(strain) A1212_G=1 A1313_G=1");
+  gn_table_columns(w, 8, cols);
+  int status = CLI_EXIT_OK;
+  if (r) {
+    double *row = malloc(gn_table_reader_ncols(r) * sizeof *row);
+    int rs = GN_ENOMEM;
+    if (row) {
+      while ((rs = gn_table_reader_next(r, row, &e)) == GN_OK) {
+        int st = hertz_row(w, o, row[kg], row[kd]);
+        if (st != GN_OK) {
+          gn_error_set(&e, st, o->path, gn_table_reader_line(r),
+                       "gamma=%g delta=%g: %s", row[kg], row[kd],
+                       gn_strerror(st));
+          rs = st;
+          break;
+        }
+      }
+    }
+    if (rs != GN_EOF) {
+      if (rs == GN_ENOMEM)
+        cli_error(c, "out of memory");
+      else
+        cli_input_error(c, &e);
+      status = CLI_EXIT_INPUT;
+    }
+    free(row);
+    gn_table_reader_close(&r);
+  } else {
+    double def[61];
+    const double *g = o->gamma;
+    size_t n = o->ngamma;
+    if (!g) {
+      for (int k = 0; k <= 60; k++)
+        def[k] = k * 0.01;
+      g = def;
+      n = 61;
+    }
+    for (size_t k = 0; k < n; k++) {
+      double dn = 1 - 0.8 * g[k] * g[k];
+      if (hertz_row(w, o, g[k], dn) != GN_OK) {
+        cli_error(c, "gamma=%g: not a finite state", g[k]);
+        status = CLI_EXIT_INPUT;
+        break;
+      }
+    }
+  }
+  return cli_table_close(c, &w, status);
+}
+
+/* ---- linear ------------------------------------------------------------*/
+static int
+run_linear(const cli_ctx *c, const moduli_opts *o)
+{
+  static const char *const cols[] = {"eps", "B1212_G", "B1313_G",
+                                     "F11", "F33",     "FD"};
+  gn_table_writer *w = cli_table_open(c, &o->out);
+  if (!w)
+    return CLI_EXIT_INPUT;
+  gn_table_comment(w, "khat/k0: %.17g  B1313_G: %s", o->kratio,
+                   o->exact ? "exact in eps" : "Eq. 36 (first order)");
+  gn_table_comment(w, "units: all columns 1");
+  gn_table_columns(w, 6, cols);
+  double def[16];
+  const double *e = o->eps;
+  size_t n = o->neps;
+  if (!e) {
+    for (int k = 0; k <= 15; k++)
+      def[k] = k * 0.01;
+    e = def;
+    n = 16;
+  }
+  for (size_t k = 0; k < n; k++) {
+    double b12, b13, f11, f33, fd;
+    gn_moduli_linear_normalised(e[k], o->kratio, o->exact, &b12, &b13);
+    gn_moduli_fabric(e[k], &f11, &f33, &fd);
+    const double v[6] = {e[k], b12, b13, f11, f33, fd};
+    if (gn_table_row(w, 6, v) != GN_OK)
+      break;
+  }
+  return cli_table_close(c, &w, CLI_EXIT_OK);
+}
+
+/* ---- rose --------------------------------------------------------------*/
+static int
+run_rose(const cli_ctx *c, const moduli_opts *o)
+{
+  static const char *const cols[] = {"eps", "theta", "f", "r", "x", "z"};
+  gn_table_writer *w = cli_table_open(c, &o->out);
+  if (!w)
+    return CLI_EXIT_INPUT;
+  gn_table_comment(w, "f = contact density / khat (Eq. 21), r = 4 pi f, "
+                      "x = r sin(theta), z = r cos(theta)");
+  gn_table_comment(w, "units: eps=1 theta=rad f=1/sr r=1 x=1 z=1");
+  gn_table_columns(w, 6, cols);
+  static const double def[] = {0, 0.05, 0.1, 0.15};
+  const double *e = o->eps ? o->eps : def;
+  size_t n = o->eps ? o->neps : 4;
+  for (size_t k = 0; k < n; k++) {
+    gn_table_block(w, "eps = %g", e[k]);
+    for (long j = 0; j < o->points; j++) {
+      double th = 2 * M_PI * (double)j / (double)(o->points - 1);
+      double f = gn_moduli_density(e[k], th), r = 4 * M_PI * f;
+      const double v[6] = {e[k], th, f, r, r * sin(th), r * cos(th)};
+      gn_table_row(w, 6, v);
+    }
+  }
+  return cli_table_close(c, &w, CLI_EXIT_OK);
+}
+
+/* ---- stiffness ---------------------------------------------------------*/
+static int
+run_stiffness(const cli_ctx *c, const moduli_opts *o)
+{
+  static const char *const cols[] = {"gamma", "b",   "c",   "eps", "khat",
+                                     "kn_kt", "C11", "C33", "C13", "C44",
+                                     "C66",   "C12"};
+  static const char *const mcols[] = {"i",  "C1", "C2", "C3",
+                                      "C4", "C5", "C6"};
+  gn_table_writer *w = cli_table_open(c, &o->out);
+  if (!w)
+    return CLI_EXIT_INPUT;
+  double ratio = o->kt_only ? 1.0 : gn_moduli_kn_kt(o->nu);
+  gn_table_comment(w, "model: %s  khat: %.17g  K_N/K_T: %.17g (%s)",
+                   o->model == GN_MODEL_HERTZ ? "hertz" : "linear", o->khat,
+                   ratio, o->kt_only ? "--kt-only" : "Eqs. 6-7 from --nu");
+  if (o->model == GN_MODEL_LINEAR || !o->have_state)
+    gn_table_comment(w, "Delta0: %.17g", o->delta0);
+  gn_table_comment(w, "units: stiffness per unit a = n mu d^3/(sqrt(3) "
+                      "(2 - nu)) (Eq. 13); Voigt order 11 22 33 23 13 12");
+  if (!o->matrix)
+    gn_table_columns(w, 12, cols);
+  static const double defg[] = {0.2}, defe[] = {0.1};
+  const double *list;
+  size_t n;
+  if (o->model == GN_MODEL_HERTZ) {
+    list = o->have_state ? NULL : (o->gamma ? o->gamma : defg);
+    n = o->have_state ? 1 : (o->gamma ? o->ngamma : 1);
+  } else {
+    list = o->eps ? o->eps : defe;
+    n = o->eps ? o->neps : 1;
+  }
+  int status = CLI_EXIT_OK;
+  for (size_t k = 0; k < n; k++) {
+    gn_stiffness_spec sp = {o->model, NAN, NAN, NAN, o->delta0, o->khat,
+                            ratio};
+    double g = NAN;
+    if (o->model == GN_MODEL_HERTZ) {
+      if (o->have_state) {
+        sp.b = o->state_b;
+        sp.c = o->state_c;
+      } else {
+        double d;
+        g = list[k];
+        gn_moduli_path_eq32(g, o->delta0, &d, &sp.b, &sp.c);
+      }
+    } else
+      sp.eps = list[k];
+    double C[3][3][3][3], V[6][6], c5[6];
+    int st = gn_moduli_full_tensor(&sp, C);
+    if (st != GN_OK) {
+      cli_error(c, "stiffness: %s", gn_strerror(st));
+      status = cli_exit_status(st);
+      break;
+    }
+    gn_moduli_voigt(C, V);
+    gn_moduli_voigt_ti(V, c5);
+    if (o->matrix) {
+      if (o->model == GN_MODEL_HERTZ)
+        gn_table_block(w, "hertz gamma=%g b=%.17g c=%.17g", g, sp.b, sp.c);
+      else
+        gn_table_block(w, "linear eps=%g", sp.eps);
+      gn_table_columns(w, 7, mcols);
+      for (int i = 0; i < 6; i++) {
+        double v[7] = {i + 1, V[i][0], V[i][1], V[i][2],
+                       V[i][3], V[i][4], V[i][5]};
+        gn_table_row(w, 7, v);
+      }
+    } else {
+      const double v[12] = {g,     sp.b,  sp.c,  sp.eps, o->khat, ratio,
+                            c5[0], c5[1], c5[2], c5[3],  c5[4],   c5[5]};
+      gn_table_row(w, 12, v);
+    }
+  }
+  return cli_table_close(c, &w, status);
+}
+
+int
+main_moduli(int argc, char **argv)
+{
+  cli_ctx c;
+  cli_init(&c, "moduli", argc, argv);
+  /* getopt_long permutes the array it parses: give it a copy, so that the
+   * provenance line shows the command as typed */
+  char **args = malloc(((size_t)argc + 1) * sizeof *args);
+  if (!args) {
+    cli_error(&c, "out of memory");
+    return CLI_EXIT_INPUT;
+  }
+  memcpy(args, argv, (size_t)argc * sizeof *args);
+  args[argc] = NULL;
+  moduli_opts o;
+  int done;
+  int rc = parse(&c, &o, argc, args, &done);
+  if (done || c.nerrors) {
+    opts_free(&o);
+    free(args);
+    return done ? rc : cli_usage_exit(&c);
+  }
+  switch (o.mode) {
+  case MODE_INTEGRALS:
+    rc = run_integrals(&c, &o);
+    break;
+  case MODE_HERTZ:
+    rc = run_hertz(&c, &o);
+    break;
+  case MODE_LINEAR:
+    rc = run_linear(&c, &o);
+    break;
+  case MODE_ROSE:
+    rc = run_rose(&c, &o);
+    break;
+  case MODE_STIFFNESS:
+    rc = run_stiffness(&c, &o);
+    break;
+  default:
+    rc = CLI_EXIT_USAGE;
+    break;
+  }
+  opts_free(&o);
+  free(args);
+  return rc;
+}
