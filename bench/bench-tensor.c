@@ -338,7 +338,7 @@ main(int argc, char **argv)
             "set title 'max eigenvalue error per tensor class (%ld tensors)'\n"
             "set ylabel 'max |e - e_{ref}| / (eps ||T||_F)'\n"
             "set style data histograms\nset style histogram cluster gap 1\n"
-            "set style fill solid 0.8\nset key top left\nset yrange [0:*]\n"
+            "set style fill solid 0.8\nset key outside right\nset yrange [0:*]\n"
             "set datafile separator '\\t'\n"
             "plot for [k=2:%d] '%s' using k:xtic(1) title columnhead(k)\n",
             outdir, n, NM + 1, path);

@@ -213,6 +213,25 @@ header_line(const char *path, gn_table_reader *r)
   return line + 1;
 }
 
+/* A kept input value as written in the input when possible: the shortest
+ * of %.15g, %.16g, %.17g that reads back as the same double (so 0.005 stays
+ * 0.005 instead of 0.0050000000000000001); --precision below 17 applies. */
+static void
+cell_kept(gn_table_writer *w, double v, int precision)
+{
+  char buf[40];
+  if (!isfinite(v) || precision < 17) {
+    gn_table_cell_double(w, v);
+    return;
+  }
+  for (int p = 15; p <= 17; p++) {
+    snprintf(buf, sizeof buf, "%.*g", p, v);
+    if (strtod(buf, NULL) == v)
+      break;
+  }
+  gn_table_cell_str(w, buf);
+}
+
 /* Index of a column given by name, or by number 1..ncols when no column
  * has that name; -1 when neither. */
 static long
@@ -410,7 +429,7 @@ process(const cli_ctx *c, const tensor_opts *o, const char *path,
       goto out;
     }
     for (size_t k = 0; k < o->nkeep; k++)
-      gn_table_cell_double(w, row[L.keep[k]]);
+      cell_kept(w, row[L.keep[k]], o->out.precision);
     double v[24] = {d.tv,      d.qdev,    d.j2,      d.j3,      d.e[0],
                     d.e[1],    d.e[2],    d.d[0],    d.d[1],    d.d[2],
                     d.n[0][0], d.n[0][1], d.n[0][2], d.n[1][0], d.n[1][1],

@@ -32,6 +32,11 @@ want="time	strain	Tv	dev	J2	J3	e1	e2	e3	d1	d2	d3	n1x	n1y	n1z	n2x	n2y	n2z	n3x	n3y
 [ "$(value time 2 "$T/a.out")" = 1 ] && [ "$(value strain 2 "$T/a.out")" = -0.01 ]
 ok $? "--keep carries time and strain through unchanged"
 
+printf 'time xx yy zz xy xz yz\n0.005 1 2 3 0 0 0\n0.1 1 2 3 0 0 0\n' >"$T/k.tsv"
+run "$GRANUM" tensor --keep time "$T/k.tsv"
+[ "$(column time "$T/out" | tr '\n' ' ')" = "0.005 0.1 " ]
+ok $? "kept values keep their shortest round-trip form (0.005, 0.1)"
+
 o="$T/a.out"
 chk() { # chk NAME ROW EXPECTED TOL MESSAGE
   v=$(value "$1" "$2" "$o")
