@@ -367,21 +367,25 @@ cli_input_option(cli_ctx *c, gn_reader_opts *o, int opt, const char *arg)
 int
 cli_datadir(const char *probe, char *buf, size_t len)
 {
+  /* nobase_dist_pkgdata_DATA installs share/data/X as
+   * $(pkgdatadir)/share/data/X */
   const char *env = getenv("GRANUM_DATADIR");
-  const char *cand[3] = {env && *env ? env : NULL, GN_PKGDATADIR,
-                         GN_SRCDIR "/share"};
-  for (int k = 0; k < 3; k++) {
-    if (!cand[k])
-      continue;
-    char path[4096];
-    snprintf(path, sizeof path, "%s/data/%s", cand[k], probe);
+  char cand[3][4096];
+  int nc = 0;
+  if (env && *env)
+    snprintf(cand[nc++], sizeof cand[0], "%s/data", env);
+  snprintf(cand[nc++], sizeof cand[0], "%s/share/data", GN_PKGDATADIR);
+  snprintf(cand[nc++], sizeof cand[0], "%s/share/data", GN_SRCDIR);
+  for (int k = 0; k < nc; k++) {
+    char path[8192];
+    snprintf(path, sizeof path, "%s/%s", cand[k], probe);
     FILE *fp = fopen(path, "r");
     if (fp) {
       fclose(fp);
-      snprintf(buf, len, "%s/data", cand[k]);
+      snprintf(buf, len, "%s", cand[k]);
       return 0;
     }
   }
-  snprintf(buf, len, "%s/data", GN_PKGDATADIR);
+  snprintf(buf, len, "%s/share/data", GN_PKGDATADIR);
   return -1;
 }
