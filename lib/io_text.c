@@ -95,6 +95,16 @@ gn_text_unget(gn_text *t)
   }
 }
 
+/* zlib's gzerror message begins with the path: drop it (e carries it) */
+static const char *
+zmsg(const char *msg, const char *path)
+{
+  size_t n = strlen(path);
+  if (!strncmp(msg, path, n) && !strncmp(msg + n, ": ", 2))
+    return msg + n + 2;
+  return msg;
+}
+
 static char *
 finish_line(gn_text *t, char *line, size_t len, size_t *lenp)
 {
@@ -161,7 +171,8 @@ gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e)
       int zerr;
       const char *msg = gzerror(t->gz, &zerr);
       return gn_error_set(e, GN_EIO, t->path, t->lineno + 1, "read error: %s",
-                          zerr == Z_ERRNO ? strerror(errno) : msg);
+                          zerr == Z_ERRNO ? strerror(errno)
+                                          : zmsg(msg, t->path));
     }
     if (got == 0) {
       int zerr;
@@ -169,7 +180,8 @@ gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e)
       if (zerr != Z_OK && zerr != Z_STREAM_END)
         return gn_error_set(e, GN_EIO, t->path, t->lineno + 1,
                             "read error: %s",
-                            zerr == Z_ERRNO ? strerror(errno) : msg);
+                            zerr == Z_ERRNO ? strerror(errno)
+                                          : zmsg(msg, t->path));
       t->eof = 1;
     }
     t->end += (size_t)got;

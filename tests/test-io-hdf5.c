@@ -15,6 +15,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <hdf5.h>
+
 #include "gn_io.h"
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
@@ -174,6 +176,27 @@ main(void)
     rc = gn_reader_next(r, &s, &e);
     tap_ok(rc == GN_EOF, "then end of input");
     gn_reader_close(&r);
+  }
+
+  /* a damaged granum file: the x of snapshot 1 removed with the HDF5 API */
+  {
+    hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    herr_t st = fid < 0 ? -1 : H5Ldelete(fid, "snapshot_0000001/particles/x",
+                                         H5P_DEFAULT);
+    if (fid >= 0 && H5Fclose(fid) < 0)
+      st = -1;
+    o.path = path;
+    rc = st < 0 ? GN_EIO : gn_reader_open(&r, &o, &e);
+    int r0 = GN_EIO, r1 = GN_EIO;
+    if (rc == GN_OK) {
+      r0 = gn_reader_next(r, &s, &e);
+      r1 = gn_reader_next(r, &s, &e);
+      gn_reader_close(&r);
+    }
+    tap_ok(st >= 0 && r0 == GN_OK && r1 == GN_EFORMAT &&
+               !strcmp(e.file, path) &&
+               strstr(e.msg, "snapshot_0000001/particles: missing"),
+           "a dataset removed: error names the group (%s)", e.msg);
   }
 
   /* an uncommitted writer leaves nothing */

@@ -526,6 +526,52 @@ bad_inputs(void)
       tap_diag("expected %s:%ld: ...%s...", c->file, c->line, c->msg);
     gn_snapshot_free(&s);
   }
+  /* per-processor pieces at different timesteps; a corrupt gzip file */
+  {
+    put(tmp("pc.0"), TWO_ATOMS);
+    put(tmp("pc.1"), "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n0\n"
+                     "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+                     "ITEM: ATOMS id x y z radius\n");
+    put(tmp("pc-p"), P_HEAD(100, 0));
+    gn_reader *r;
+    gn_errctx e;
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    int rc = open_lammps(&r, tmp("pc.%"), tmp("pc-p"), NULL, hand_map, &e);
+    if (rc == GN_OK) {
+      rc = gn_reader_next(r, &s, &e);
+      gn_reader_close(&r);
+    }
+    tap_ok(rc == GN_EFORMAT && !strcmp(e.file, tmp("pc.1")) && e.line == 1 &&
+               strstr(e.msg, "piece at step 200, the first piece at step 100"),
+           "bad input, per-processor pieces at different steps: %s:%ld: %s",
+           strrchr(e.file, '/') + 1, e.line, e.msg);
+    put_gz(tmp("z.gz"), hand_atoms);
+    /* cut the compressed stream in the middle */
+    FILE *f = fopen(tmp("z.gz"), "rb");
+    char buf[4096];
+    size_t n = f ? fread(buf, 1, sizeof buf, f) : 0;
+    if (f)
+      fclose(f);
+    f = fopen(tmp("z.gz"), "wb");
+    if (f) {
+      fwrite(buf, 1, n / 2, f);
+      fclose(f);
+    }
+    rc = open_lammps(&r, tmp("z.gz"), tmp("p.dump"), NULL, hand_map, &e);
+    int last = rc;
+    while (rc == GN_OK && (last = gn_reader_next(r, &s, &e)) == GN_OK)
+      ;
+    if (rc == GN_OK)
+      gn_reader_close(&r);
+    tap_ok(rc == GN_OK && last != GN_OK && last != GN_EOF &&
+               !strcmp(e.file, tmp("z.gz")) &&
+               strstr(e.msg, "read error: unexpected end of file"),
+           "bad input, a gzip file cut short: %s:%ld: %s",
+           strrchr(e.file, '/') ? strrchr(e.file, '/') + 1 : e.file, e.line,
+           e.msg);
+    gn_snapshot_free(&s);
+  }
   /* an empty snapshot (no atoms, no contacts) is valid: N = 0, M = 0 */
   put(tmp("e-a"), A_HEAD(0));
   put(tmp("e-p"), P_HEAD(100, 0));
