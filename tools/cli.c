@@ -378,7 +378,9 @@ cli_datadir(const char *probe, char *buf, size_t len)
   snprintf(cand[nc++], sizeof cand[0], "%s/share/data", GN_SRCDIR);
   for (int k = 0; k < nc; k++) {
     char path[8192];
-    snprintf(path, sizeof path, "%s/%s", cand[k], probe);
+    int m = snprintf(path, sizeof path, "%s/%s", cand[k], probe);
+    if (m < 0 || (size_t)m >= sizeof path)
+      continue;
     FILE *fp = fopen(path, "r");
     if (fp) {
       fclose(fp);
