@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "gn_jam.h"
+#include "gn_poly.h"
 
 enum {
   Q_NUC,
@@ -52,6 +53,7 @@ typedef struct {
   /* explicit values (NaN: not given) */
   double nuc, nuc0, nuc_inf, p0, gamma_p, C0, C1, alpha, phi_c, phi_v, g3;
   double sdev0, fdev0;
+  int g3_mode; /* 0: number (or none), 1: exact integral, 2: Eq. 8 */
   double muc, K;
   gn_wc_params wc;
   cli_output out;
@@ -163,7 +165,9 @@ help(void)
       "      --c0 X, --c1 X, --alpha X  Eq. 12 parameters C0, C1, alpha\n"
       "                         [C0 6, alpha 0.60]\n"
       "      --phi-c X, --phi-v X   Eq. 13 parameters\n"
-      "      --g3 X             polydispersity factor of F_v = g3 nu C [nan]\n"
+      "      --g3 X|exact|eq8   polydispersity factor of F_v = g3 nu C: a number,\n"
+      "                         or from --w for the uniform radius distribution\n"
+      "                         (exact integral or Eq. 8, gn_poly) [none]\n"
       "      --qparams NAME     Eq. 18 coefficients: kumar2014 (Table 3 by --w),\n"
       "                         kumar2014:eq19, imole2013 [kumar2014:eq19]\n"
       "      --eps-dev LIST     deviatoric strains [0:0.5:0.01]\n"
@@ -331,6 +335,28 @@ load_state(cli_ctx *c, const opts *o, gn_jam_state *s, char *note,
   OVR(phi_v, o->phi_v);
   OVR(g3, o->g3);
 #undef OVR
+  if (o->g3_mode) {
+    gn_poly_dist d;
+    gn_result g;
+    double w = o->nw ? o->w[0] : NAN;
+    int st = gn_poly_uniform(&d, 1.0, w);
+    if (st == GN_OK)
+      st = o->g3_mode == 1 ? gn_poly_g3_e(&d, 1e-12, &g)
+                           : gn_poly_g3_eq8_e(&d, GN_POLY_B2_PAPER,
+                                              GN_POLY_C2_PAPER, &g);
+    if (st != GN_OK) {
+      cli_error(c, "--g3 %s: needs --w >= 1 (%s)",
+                o->g3_mode == 1 ? "exact" : "eq8", gn_strerror(st));
+      return GN_EINVAL;
+    }
+    s->g3 = g.val;
+    size_t len0 = strlen(note);
+    snprintf(note + len0, len - len0,
+             "%sg3 = %.10g from the uniform radius distribution of width "
+             "w = %g (%s)", len0 ? "; " : "", g.val, w,
+             o->g3_mode == 1 ? "exact integral of the luding slides"
+                             : "kumar-2014 Eq. 8, B2 = 1.077, C2 = 0.2629");
+  }
   return GN_OK;
 }
 
@@ -667,7 +693,14 @@ main_jam(int argc, char **argv)
     case O_ALPHA: parse_num(&c, "alpha", optarg, &o.alpha); break;
     case O_PHIC: parse_num(&c, "phi-c", optarg, &o.phi_c); break;
     case O_PHIV: parse_num(&c, "phi-v", optarg, &o.phi_v); break;
-    case O_G3: parse_num(&c, "g3", optarg, &o.g3); break;
+    case O_G3:
+      if (strcmp(optarg, "exact") == 0)
+        o.g3_mode = 1;
+      else if (strcmp(optarg, "eq8") == 0)
+        o.g3_mode = 2;
+      else
+        parse_num(&c, "g3", optarg, &o.g3);
+      break;
     case O_QPARAMS: o.qparams = optarg; break;
     case O_EPSDEV: parse_list(&c, "eps-dev", optarg, &o.eps, &o.neps); break;
     case O_SDEV0: parse_num(&c, "sdev0", optarg, &o.sdev0); break;
@@ -711,6 +744,8 @@ main_jam(int argc, char **argv)
   if (q >= Q_WC_FLOW && q <= Q_WC_STRESS && gn_wc_params_check(&o.wc) != GN_OK)
     cli_usage(&c, "suspension parameters: need 0 < --phim < --phi0 and "
                   "--sigma-star, --lambda, --stress-ratio > 0");
+  if (o.g3_mode && q != Q_STATE)
+    cli_usage(&c, "--g3 applies to --quantity state only");
   if (q == Q_WC_STRESS && o.ngdot == 0)
     cli_usage(&c, "wc-stress needs --gdot");
   if (o.params && q != Q_STATE)

@@ -56,6 +56,16 @@ grep -q "$top_srcdir/share/data/kumar2014-tableA1-uni.tsv" "$TMPD/out"; ok $? "a
 run env GRANUM_DATADIR=/nonexistent "$GRANUM" jam -q state -p kumar2014:uni --w 3 --nu 0.7
 ok $rc "a GRANUM_DATADIR without the tables falls back to the built-in paths"
 
+# g3 of the uniform radius distribution, w = 2: mpmath quadrature of the
+# slides' integral gives 1.10986939480722134314
+run "$GRANUM" jam -q state -p kumar2014:iso --w 2 --nu 0.70 --g3 exact
+fv=$(column Fv "$TMPD/out"); cc=$(column C "$TMPD/out")
+near "$(awk -v f="$fv" -v c="$cc" 'BEGIN { printf "%.17g", f / (0.70 * c) }')" 1.10986939480722134314 1e-10
+ok $? "--g3 exact: F_v/(nu C) = g3(w = 2) of mpmath"
+grep -q 'g3 = 1.109869395 from the uniform radius distribution' "$TMPD/out"; ok $? "and the provenance says where g3 came from"
+run "$GRANUM" jam -q state --nuc 0.65 --nu 0.7 --g3 exact
+[ $rc -eq 2 ]; ok $? "--g3 exact without --w: usage error"
+
 # qlaws and evolution: Eq. 19 at w = 3 by awk
 run "$GRANUM" jam -q qlaws --w 3 --nu 0.7
 nuc=$(awk 'BEGIN { printf "%.17g", 0.6647 - (0.6647 - 0.6381) * (3 / 9 - 2 / 27) }')
