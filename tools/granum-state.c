@@ -52,7 +52,7 @@ enum {
   X(ayz, GN_STATE_STRESS)                                                      \
   X(p, GN_STATE_STRESS)                                                        \
   X(pkin, GN_STATE_STRESS)                                                     \
-  X(pstar, GN_STATE_STRESS | GN_STATE_NU | NEED_K)                            \
+  X(pnd, GN_STATE_STRESS | GN_STATE_NU | NEED_K)                              \
   X(sigdev, GN_STATE_STRESS | NEED_SDEC)                                       \
   X(sdev, GN_STATE_STRESS | NEED_SDEC)                                         \
   X(sqdev, GN_STATE_STRESS | NEED_SDEC)                                        \
@@ -155,7 +155,7 @@ typedef struct {
   gn_reader_opts in;
   gn_state_opts st;
   gn_tensor_opts tensor;
-  double k;          /* normal stiffness for pstar; NaN = not given */
+  double k;          /* normal stiffness for pnd; NaN = not given */
   const char *only;  /* --only NAMES */
   int list;          /* --list-columns */
   int cols[NCOLS];   /* the columns to print */
@@ -183,8 +183,8 @@ usage(FILE *fp)
       "      --mu X             friction coefficient for sliding/sticking\n"
       "                         [none: those columns are nan]\n"
       "      --slide-tol X      sliding when |ft| >= mu fn (1 - X) [1e-9]\n"
-      "      --k X              normal stiffness k for pstar = 2<r>tr(s)/(3k)\n"
-      "                         [none: pstar is nan]\n"
+      "      --k X              normal stiffness k for pnd = 2<r>tr(s)/(3k)\n"
+      "                         [none: pnd is nan]\n"
       "      --tension-positive stress with tension positive (LAMMPS, YADE)\n"
       "                         [compression positive]\n"
       "      --axis A           reference axis of angles and signs: x, y, z or\n"
@@ -405,7 +405,7 @@ value(const row_ctx *r, const state_opts *o, int col)
     if (st->flags & GN_STATE_NO_KINETIC)
       return nan;
     return (st->sigma_kin[0] + st->sigma_kin[4] + st->sigma_kin[8]) / 3.0;
-  case COL_pstar: return isnan(o->k) ? nan : 2.0 * st->rmean * p / o->k;
+  case COL_pnd: return isnan(o->k) ? nan : 2.0 * st->rmean * p / o->k;
   case COL_sigdev: return r->sd_ok ? sd->sdev : nan;
   case COL_sdev: return r->sd_ok ? sd->sdev / p : nan;
   case COL_sqdev: return r->sd_ok ? sd->qdev : nan;

@@ -68,13 +68,13 @@ check p_s 1 "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-15
 check p_w 1 "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-15
 check Fdev_s 1 1 1e-14
 check Fdev_w 1 0.5 1e-14
-[ "$(val pstar 1)" = nan ]; ok $? "pstar is nan without --k"
+[ "$(val pnd 1)" = nan ]; ok $? "pnd is nan without --k"
 [ "$(val flags 1)" = 4 ]; ok $? "flags = 4 (no velocities: no kinetic part)"
 
-# --k: pstar = 2 <r> tr(sigma) / (3k) = 2 * 0.5 * 4 / (3 * 2)
-run "$GRANUM" state --k 2 --only pstar --no-header "$ex"
+# --k: pnd = 2 <r> tr(sigma) / (3k) = 2 * 0.5 * 4 / (3 * 2)
+run "$GRANUM" state --k 2 --only pnd --no-header "$ex"
 near "$(head -n 1 "$TMPD/out")" "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-15
-ok $? "pstar = 2<r>tr(s)/(3k) = 2/3 with --k 2"
+ok $? "pnd = 2<r>tr(s)/(3k) = 2/3 with --k 2"
 
 # --only: exactly these columns, in this order
 run "$GRANUM" state --only p,step,C "$ex"
