@@ -205,6 +205,36 @@ double gn_moduli_kn_kt(double nu);
  * GN_ENOMEM). */
 int gn_moduli_full_tensor(const gn_stiffness_spec *spec,
                           double C[3][3][3][3]);
+/* ---- beyond the paper: the general engine --------------------------------
+ *
+ * An axisymmetric contact density given by its Legendre coefficients in the
+ * normalisation of imole-2014 (Eq. 25, the Y_l^0 as written there, not the
+ * orthonormal ones):
+ *   f(theta)/k = [1 + e2 Y2 + e4 Y4 + e6 Y6]/(4 pi),  x = cos(theta),
+ *   Y2 = 3x^2 - 1,  Y4 = 35x^4 - 30x^2 + 3,  Y6 = 231x^6 - 315x^4 + 105x^2 - 5
+ * (Eq. 21 of [LR16] is e2 = eps, e4 = e6 = 0), and a contact law with
+ * stiffness ~ rho^exponent: exponent 0 (linear, K_T from rho = d Delta0/3,
+ * weight sqrt(Delta0)) or 1/2 (Hertz, weight sqrt(b + c x^2)_+).  Both
+ * anisotropies at once: exponent 1/2 with e2, e4, e6 != 0.  The moments
+ * int f w x^j use I1, I2 for j <= 2 and GSL QAG/QAGS (gn_hertz_moment_quad,
+ * tolerance 1e-13) above; the linear ones are exact. */
+typedef struct {
+  double e2, e4, e6; /* Legendre coefficients (imole-2014 Eq. 25) */
+  double exponent;   /* 0 or 0.5 */
+  double b, c;       /* exponent 0.5: the state (Eq. 9) */
+  double delta0;     /* exponent 0: initial volume strain (> 0) */
+  double khat;       /* coordination number */
+  double ratio_nt;   /* K_N/K_T (1: the paper's neglect) */
+} gn_moduli_general;
+
+/* The stiffness C_ijst per unit a, and (if st != NULL) the state alpha,
+ * beta, kappa of its K_T part.  GN_EDOM when the density is negative
+ * somewhere on the sphere (checked at 2001 points of x and at the extrema
+ * of the polynomial), GN_EINVAL for an exponent other than 0 or 0.5 or a
+ * bad parameter, or the status of the quadrature. */
+int gn_moduli_general_tensor(const gn_moduli_general *g,
+                             double C[3][3][3][3], gn_moduli_state *st);
+
 /* 6x6 Voigt matrix of a tensor with minor symmetries (order 11 22 33 23 13
  * 12, engineering shear strains), and the constants of a transversely
  * isotropic one: c5[0..5] = C11 C33 C13 C44 C66 C12. */

@@ -248,49 +248,115 @@ phi_avg(int a, int bb)
   return 0.375; /* (4, 0) or (0, 4) */
 }
 
-int
-gn_moduli_full_tensor(const gn_stiffness_spec *sp, double C[3][3][3][3])
+/* 1 + e2 Y2 + e4 Y4 + e6 Y6 as a polynomial in x^2: d[0] + d[1] x^2 + ... */
+static void
+density_poly(const gn_moduli_general *g, double d[4])
 {
-  if (!sp || !(sp->ratio_nt > 0) || !isfinite(sp->ratio_nt)
-      || !isfinite(sp->khat))
+  d[0] = 1 - g->e2 + 3 * g->e4 - 5 * g->e6;
+  d[1] = 3 * g->e2 - 30 * g->e4 + 105 * g->e6;
+  d[2] = 35 * g->e4 - 315 * g->e6;
+  d[3] = 231 * g->e6;
+}
+
+static int
+density_negative(const double d[4])
+{
+  for (int k = 0; k <= 2000; k++) {
+    double y = (k / 2000.0) * (k / 2000.0); /* x^2 on [0, 1] */
+    if (d[0] + y * (d[1] + y * (d[2] + y * d[3])) < -1e-12)
+      return 1;
+  }
+  /* the extrema in y = x^2 of the cubic: d1 + 2 d2 y + 3 d3 y^2 = 0 */
+  double A = 3 * d[3], B = 2 * d[2], Cc = d[1];
+  double roots[2];
+  int n = 0;
+  if (A != 0) {
+    double disc = B * B - 4 * A * Cc;
+    if (disc >= 0) {
+      roots[n++] = (-B + sqrt(disc)) / (2 * A);
+      roots[n++] = (-B - sqrt(disc)) / (2 * A);
+    }
+  } else if (B != 0)
+    roots[n++] = -Cc / B;
+  for (int k = 0; k < n; k++) {
+    double y = roots[k];
+    if (y > 0 && y < 1 && d[0] + y * (d[1] + y * (d[2] + y * d[3])) < -1e-12)
+      return 1;
+  }
+  return 0;
+}
+
+int
+gn_moduli_general_tensor(const gn_moduli_general *g, double C[3][3][3][3],
+                         gn_moduli_state *st_out)
+{
+  if (!g || !(g->ratio_nt > 0) || !isfinite(g->ratio_nt)
+      || !isfinite(g->khat) || !isfinite(g->e2) || !isfinite(g->e4)
+      || !isfinite(g->e6))
     return GN_EINVAL;
-  gn_moduli_state st;
-  double m0, m2, m4; /* int_{-1}^{1} w(x) x^k dx per unit k/(4 pi) */
-  int s;
-  if (sp->model == GN_MODEL_HERTZ) {
-    gn_result i1, i2, j4;
-    s = gn_hertz_integrals_e(sp->b, sp->c, &i1, &i2);
+  int hertz = g->exponent == 0.5;
+  if (!hertz && g->exponent != 0)
+    return GN_EINVAL;
+  if (!hertz && !(g->delta0 > 0 && isfinite(g->delta0)))
+    return GN_EINVAL;
+  if (hertz && !(isfinite(g->b) && isfinite(g->c)))
+    return GN_EINVAL;
+  double d[4];
+  density_poly(g, d);
+  if (density_negative(d))
+    return GN_EDOM;
+  /* J[j] = int_{-1}^{1} w(x) x^(2j) dx, j = 0..5 */
+  double J[6];
+  if (hertz) {
+    gn_result i1, i2;
+    int s = gn_hertz_integrals_e(g->b, g->c, &i1, &i2);
     if (s != GN_OK)
       return GN_EINVAL;
-    s = gn_moduli_hertz_state(sp->b, sp->c, sp->khat, &st);
-    if (s != GN_OK)
-      return s;
-    m0 = i1.val + i2.val;
-    m2 = i2.val;
-    m4 = 0;
-    if (sp->ratio_nt != 1) {
-      s = gn_hertz_moment_quad(sp->b, sp->c, 4, 1e-13, &j4);
+    J[0] = i1.val + i2.val;
+    J[1] = i2.val;
+    /* m[k] below needs J[k + i] for d[i] != 0, k <= 1 (k <= 2 with
+     * K_N != K_T) */
+    int top = 0;
+    for (int i = 0; i < 4; i++)
+      if (d[i] != 0)
+        top = i;
+    int jmax = top + (g->ratio_nt != 1 ? 2 : 1);
+    for (int j = 2; j <= 5; j++) {
+      J[j] = 0;
+      if (j > jmax)
+        continue;
+      gn_result r;
+      s = gn_hertz_moment_quad(g->b, g->c, 2 * j, 1e-13, &r);
       if (s != GN_OK)
         return s;
-      m4 = j4.val;
+      J[j] = r.val;
     }
-  } else if (sp->model == GN_MODEL_LINEAR) {
-    s = gn_moduli_linear_state(sp->eps, sp->khat, sp->delta0, &st);
-    if (s != GN_OK)
-      return GN_EINVAL;
-    double e = sp->eps, sd = sqrt(sp->delta0);
-    m0 = sd * (2 * (1 - e) + 6 * e / 3);
-    m2 = sd * (2 * (1 - e) / 3 + 6 * e / 5);
-    m4 = sd * (2 * (1 - e) / 5 + 6 * e / 7);
-  } else
-    return GN_EINVAL;
+  } else {
+    double sd = sqrt(g->delta0);
+    for (int j = 0; j <= 5; j++)
+      J[j] = sd * 2.0 / (2 * j + 1);
+  }
+  /* m[k] = int rho(x) w(x) x^(2k) dx, k = 0, 1, 2 */
+  double m[3];
+  for (int k = 0; k < 3; k++) {
+    m[k] = 0;
+    for (int i = 0; i < 4; i++)
+      if (d[i] != 0)
+        m[k] += d[i] * J[k + i];
+  }
+  gn_moduli_state st;
+  st.alpha = g->khat / 4 * (m[0] - m[1]);
+  st.beta = g->khat / 2 * m[1] - st.alpha;
+  finish_state(&st);
+  if (st_out)
+    *st_out = st;
   gn_moduli_tensor(&st, C);
-  if (sp->ratio_nt == 1)
+  if (g->ratio_nt == 1)
     return GN_OK;
-  /* (K_N/K_T - 1) int W d_i d_j d_s d_t dOmega, W = k/(4 pi) w(x):
-   * 2 pi <.>_phi int w (1 - x^2)^((a+bb)/2) x^n3 dx k/(4 pi) */
-  double kf = sp->khat / 2 * (sp->ratio_nt - 1);
-  double mom[3] = {m0 - 2 * m2 + m4, m2 - m4, m4}; /* n3 = 0, 2, 4 */
+  /* (K_N/K_T - 1) int W d_i d_j d_s d_t dOmega, W = k/(4 pi) rho w:
+   * = k/2 <.>_phi int rho w (1 - x^2)^((a+bb)/2) x^n3 dx */
+  double kf = g->khat / 2 * (g->ratio_nt - 1);
+  double mom[3] = {m[0] - 2 * m[1] + m[2], m[1] - m[2], m[2]}; /* n3=0,2,4 */
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++)
       for (int a = 0; a < 3; a++)
@@ -303,6 +369,24 @@ gn_moduli_full_tensor(const gn_stiffness_spec *sp, double C[3][3][3][3])
           C[i][j][a][t] += kf * phi_avg(n[0], n[1]) * mom[n[2] / 2];
         }
   return GN_OK;
+}
+
+int
+gn_moduli_full_tensor(const gn_stiffness_spec *sp, double C[3][3][3][3])
+{
+  if (!sp)
+    return GN_EINVAL;
+  gn_moduli_general g = {0, 0, 0, 0, sp->b, sp->c, sp->delta0, sp->khat,
+                         sp->ratio_nt};
+  if (sp->model == GN_MODEL_HERTZ)
+    g.exponent = 0.5;
+  else if (sp->model == GN_MODEL_LINEAR) {
+    if (!(fabs(sp->eps) <= 1))
+      return GN_EINVAL;
+    g.e2 = sp->eps; /* Eq. 21: 1 + eps (3 x^2 - 1) */
+  } else
+    return GN_EINVAL;
+  return gn_moduli_general_tensor(&g, C, NULL);
 }
 
 static const int voigt_pair[6][2] = {{0, 0}, {1, 1}, {2, 2},

@@ -243,18 +243,21 @@ levi(int i, int j, int k)
 typedef struct {
   int hertz;
   double b, c, eps, khat, delta0;
+  double e4, e6; /* higher Legendre terms (imole-2014 Eq. 25); eps = e2 */
 } wspec;
 
 static double
 weight(const wspec *w, double th)
 {
-  double ct = cos(th);
+  double x = cos(th), x2 = x * x;
+  /* imole-2014 Eq. 25 as printed; e4 = e6 = 0 gives Eq. 21 of la-ragione */
+  double rho = 1 + w->eps * (3 * x2 - 1) + w->e4 * (35 * x2 * x2 - 30 * x2 + 3)
+               + w->e6 * (231 * x2 * x2 * x2 - 315 * x2 * x2 + 105 * x2 - 5);
   if (w->hertz) {
-    double v = w->b + w->c * ct * ct;
-    return w->khat / (4 * M_PI) * (v > 0 ? sqrt(v) : 0);
+    double v = w->b + w->c * x2;
+    return w->khat / (4 * M_PI) * rho * (v > 0 ? sqrt(v) : 0);
   }
-  return w->khat / (4 * M_PI) * sqrt(w->delta0)
-         * ((1 - w->eps) + 3 * w->eps * ct * ct);
+  return w->khat / (4 * M_PI) * sqrt(w->delta0) * rho;
 }
 
 struct comp {
@@ -443,7 +446,7 @@ test_tensors(void)
   const double khat = 5.5, delta0 = 0.02;
   for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
     wspec w = {cases[k].hertz, cases[k].b, cases[k].c, cases[k].eps, khat,
-               delta0};
+               delta0, 0, 0};
     gn_moduli_state st;
     if (w.hertz)
       gn_moduli_hertz_state(w.b, w.c, khat, &st);
@@ -498,6 +501,69 @@ test_tensors(void)
   tap_near(gn_moduli_kn_kt(0.2), 9.0 / 8.0, 2 * DBL_EPSILON, 0,
            "K_N/K_T = 9/8 at nu = 0.2 (PAPER-NOTES)");
   tap_ok(isnan(gn_moduli_kn_kt(1)), "K_N/K_T undefined at nu = 1");
+}
+
+/* the general engine: Legendre density (e2, e4, e6) times a linear or
+ * Hertz stiffness, K_N != K_T, against the sphere integration */
+static void
+test_general(void)
+{
+  static const struct {
+    int hertz;
+    double b, c, e2, e4, e6, ratio;
+    const char *what;
+  } cases[] = {
+      {1, 1, 0.8, 0.1, -0.02, 0.01, 9.0 / 8, "Hertz + P6 density, K_N/K_T=9/8"},
+      {1, -0.3, 1, 0.15, 0, 0, 9.0 / 8, "Hertz b<0 + eps2=0.15 (both anisotropies)"},
+      {1, 1, -2, 0.05, 0.03, 0, 1, "Hertz b+c<0 + P4 density, K_N=K_T"},
+      {0, 0, 0, 0.1, -0.03, 0.02, 9.0 / 8, "linear + P6 density, K_N/K_T=9/8"},
+      {0, 0, 0, -0.2, 0.05, 0, 1.3, "linear + P4 density, K_N/K_T=1.3"}};
+  const double khat = 4.5, delta0 = 0.003;
+  for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
+    wspec w = {cases[k].hertz, cases[k].b, cases[k].c, cases[k].e2, khat,
+               delta0, cases[k].e4, cases[k].e6};
+    gn_moduli_general g = {cases[k].e2, cases[k].e4, cases[k].e6,
+                           cases[k].hertz ? 0.5 : 0.0, cases[k].b, cases[k].c,
+                           delta0, khat, cases[k].ratio};
+    double C[3][3][3][3], S[3][3][3][3], R[3][3][3][3], Q[3][3][3][3];
+    gn_moduli_state st;
+    int s = gn_moduli_general_tensor(&g, C, &st);
+    sphere_tensor(&w, cases[k].ratio, S, R);
+    double sc = maxabs4(S);
+    tap_ok(s == GN_OK && maxdiff4(C, S) <= 1e-12 * sc
+               && asym4(C) <= 4 * DBL_EPSILON * sc,
+           "general: %s = sphere integration (%.2g), symmetric",
+           cases[k].what, maxdiff4(C, S) / sc);
+    gn_moduli_rotation(&st, Q);
+    double rd = 0;
+    for (int a = 0; a < 3; a++)
+      for (int t = 0; t < 3; t++)
+        for (int m = 0; m < 3; m++)
+          for (int n = 0; n < 3; n++)
+            rd = fmax(rd, fabs(0.5 * (Q[m][n][a][t] + Q[m][n][t][a])
+                               - R[m][n][a][t]));
+    tap_ok(rd <= 1e-12, "general: %s: R = Q D (%.2g)", cases[k].what, rd);
+  }
+  /* the engine reduces to the paper's linear model (Eq. 21 is e2 = eps) */
+  gn_moduli_general g = {0.12, 0, 0, 0, 0, 0, 0.01, 6, 1};
+  gn_moduli_state a, b;
+  double C[3][3][3][3];
+  gn_moduli_general_tensor(&g, C, &a);
+  gn_moduli_linear_state(0.12, 6, 0.01, &b);
+  tap_ok(fabs(a.alpha - b.alpha) <= 4 * DBL_EPSILON * b.alpha
+             && fabs(a.beta - b.beta) <= 8 * DBL_EPSILON * fabs(b.beta),
+         "general with e2 = eps, exponent 0 is the linear state of Eq. 38");
+  g.e2 = -0.8; /* 1 - 0.8 (3x^2 - 1) < 0 at the poles */
+  tap_ok(gn_moduli_general_tensor(&g, C, NULL) == GN_EDOM,
+         "a density negative somewhere is GN_EDOM");
+  g.e2 = 0;
+  g.e6 = 0.3; /* 1 + 0.3 Y6 reaches -0.99 at x^2 ~ 0.23 */
+  tap_ok(gn_moduli_general_tensor(&g, C, NULL) == GN_EDOM,
+         "e6 = 0.3 makes the density negative (GN_EDOM)");
+  g.e6 = 0;
+  g.exponent = 1;
+  tap_ok(gn_moduli_general_tensor(&g, C, NULL) == GN_EINVAL,
+         "exponent 1 is GN_EINVAL");
 }
 
 static void
@@ -564,7 +630,7 @@ test_linear(void)
          "the 1313 difference is 9 e^2/(30 (5 + e))");
   /* fabric and density by sphere integration (linear weight, k = D0 = 1) */
   gsl_integration_workspace *ws = gsl_integration_workspace_alloc(1000);
-  wspec w = {0, 0, 0, 0.37, 1, 1};
+  wspec w = {0, 0, 0, 0.37, 1, 1, 0, 0};
   int i00[2] = {0, 0}, i22[2] = {2, 2};
   gn_moduli_fabric(0.37, &f11, &f33, &fd);
   tap_near(sphere(&w, 2, i00, ws), f11, 1e-13, 0, "F11 (Eq. 38) = sphere");
@@ -668,6 +734,7 @@ main(void)
   test_domains();
   test_continuity();
   test_tensors();
+  test_general();
   test_isotropic();
   test_linear();
   test_path();

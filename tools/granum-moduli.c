@@ -37,7 +37,8 @@ typedef struct {
   size_t neps;
   const char *path; /* --path */
   double delta0, kratio, khat, nu;
-  int exact, kt_only, matrix, have_state;
+  int exact, kt_only, matrix, have_state, have_legendre;
+  double legendre[3]; /* --legendre e2,e4,e6 */
   double state_b, state_c;
   long points;
   gn_contact_model model;
@@ -57,7 +58,8 @@ enum {
   OPT_KHAT,
   OPT_NU,
   OPT_KTONLY,
-  OPT_MATRIX
+  OPT_MATRIX,
+  OPT_LEGENDRE
 };
 
 static const struct option longopts[] = {
@@ -77,6 +79,7 @@ static const struct option longopts[] = {
     {"nu", required_argument, NULL, OPT_NU},
     {"kt-only", no_argument, NULL, OPT_KTONLY},
     {"matrix", no_argument, NULL, OPT_MATRIX},
+    {"legendre", required_argument, NULL, OPT_LEGENDRE},
     CLI_OUTPUT_LONGOPTS,
     {NULL, 0, NULL, 0}};
 
@@ -130,6 +133,9 @@ usage(void)
       "                         (2-nu)/(2(1-nu)) [0.2]\n"
       "      --kt-only          K_N = K_T (the paper's approximation)\n"
       "      --matrix           print the 6x6 Voigt matrix of each state\n"
+      "      --legendre E2,E4,E6  contact density 1 + E2 Y2 + E4 Y4 + E6 Y6\n"
+      "                         (imole-2014 Eq. 25) instead of Eq. 21; with\n"
+      "                         --model hertz both anisotropies at once\n"
       "Output:\n" CLI_OUTPUT_HELP);
   return CLI_EXIT_OK;
 }
@@ -273,6 +279,21 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
     case OPT_MATRIX:
       o->matrix = 1;
       break;
+    case OPT_LEGENDRE: {
+      double *v = NULL;
+      size_t n = 0;
+      if (cli_parse_doubles(optarg, &v, &n) != 0 || n < 1 || n > 3)
+        cli_usage(c, "--legendre: '%s' is not one to three numbers "
+                     "E2[,E4[,E6]]", optarg);
+      else {
+        o->legendre[0] = o->legendre[1] = o->legendre[2] = 0;
+        for (size_t k = 0; k < n; k++)
+          o->legendre[k] = v[k];
+        o->have_legendre = 1;
+      }
+      free(v);
+      break;
+    }
     case ':':
       cli_usage(c, "option '%s' needs an argument", argv[optind - 1]);
       break;
@@ -304,6 +325,10 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
     cli_usage(c, "--path is for mode hertz");
   if (o->have_state && o->mode != MODE_STIFFNESS)
     cli_usage(c, "--state is for mode stiffness");
+  if (o->have_legendre && o->mode != MODE_STIFFNESS)
+    cli_usage(c, "--legendre is for mode stiffness");
+  if (o->have_legendre && o->eps)
+    cli_usage(c, "--legendre and --eps exclude each other");
   return CLI_EXIT_OK;
 }
 
@@ -584,6 +609,10 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
                    ratio, o->kt_only ? "--kt-only" : "Eqs. 6-7 from --nu");
   if (o->model == GN_MODEL_LINEAR || !o->have_state)
     gn_table_comment(w, "Delta0: %.17g", o->delta0);
+  if (o->have_legendre)
+    gn_table_comment(w, "density: 1 + %.17g Y2 + %.17g Y4 + %.17g Y6 "
+                        "(imole-2014 Eq. 25; eps column = E2)",
+                     o->legendre[0], o->legendre[1], o->legendre[2]);
   gn_table_comment(w, "units: stiffness per unit a = n mu d^3/(sqrt(3) "
                       "(2 - nu)) (Eq. 13); Voigt order 11 22 33 23 13 12");
   if (!o->matrix)
@@ -594,6 +623,9 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
   if (o->model == GN_MODEL_HERTZ) {
     list = o->have_state ? NULL : (o->gamma ? o->gamma : defg);
     n = o->have_state ? 1 : (o->gamma ? o->ngamma : 1);
+  } else if (o->have_legendre) {
+    list = o->legendre;
+    n = 1;
   } else {
     list = o->eps ? o->eps : defe;
     n = o->eps ? o->neps : 1;
@@ -615,9 +647,19 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
     } else
       sp.eps = list[k];
     double C[3][3][3][3], V[6][6], c5[6];
-    int st = gn_moduli_full_tensor(&sp, C);
+    int st;
+    if (o->have_legendre) {
+      gn_moduli_general gg = {o->legendre[0], o->legendre[1], o->legendre[2],
+                              o->model == GN_MODEL_HERTZ ? 0.5 : 0.0, sp.b,
+                              sp.c, o->delta0, o->khat, ratio};
+      sp.eps = o->legendre[0];
+      st = gn_moduli_general_tensor(&gg, C, NULL);
+    } else
+      st = gn_moduli_full_tensor(&sp, C);
     if (st != GN_OK) {
-      cli_error(c, "stiffness: %s", gn_strerror(st));
+      cli_error(c, "stiffness: %s%s", gn_strerror(st),
+                st == GN_EDOM ? " (the contact density is negative somewhere)"
+                              : "");
       status = cli_exit_status(st);
       break;
     }

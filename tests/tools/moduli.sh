@@ -85,6 +85,16 @@ awk -v a="$(cat "$TMPD/c66n")" -v b="$(cat "$TMPD/c66")" 'BEGIN { exit !(a > b) 
 run $G stiffness --model linear -e 0,0.1 --matrix
 [ "$(grep -c '^# block:' "$TMPD/out")" -eq 2 ] && [ "$(awk -F'\t' '$1 ~ /^[1-6]$/' "$TMPD/out" | wc -l)" -eq 12 ]; ok $? "stiffness --matrix: a 6x6 block per state"
 
+# --legendre E2 is Eq. 21's eps (linear); negative densities are refused
+run $G stiffness --model linear --legendre 0.1 --no-header
+cp "$TMPD/out" "$TMPD/leg"
+run $G stiffness --model linear -e 0.1 --no-header
+cmp -s "$TMPD/out" "$TMPD/leg"; ok $? "stiffness --legendre 0.1 = --eps 0.1 (Eq. 21 is E2 = eps)"
+run $G stiffness --legendre 0.1,-0.02,0.01 --no-header
+ok $rc "stiffness --model hertz --legendre: both anisotropies at once"
+run $G stiffness --legendre -0.8
+[ $rc -eq 3 ] && grep -q "negative" "$TMPD/err"; ok $? "a negative --legendre density exits 3"
+
 # ---- errors
 printf 'x y\n1 2\n' > "$TMPD/bad.tsv"
 run $G integrals "$TMPD/bad.tsv"
