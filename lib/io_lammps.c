@@ -43,7 +43,16 @@ typedef struct {
   gn_text **piece;
   size_t npiece;
   const char *what; /* "atoms" / "contacts", for messages */
+  char *headerless; /* per piece: rows only, no ITEM: lines (see below) */
 } dstream;
+
+/* LAMMPS (29Sep2021) writes the ITEM: header of a per-processor `dump
+ * local` into piece 0 only, with piece 0's own row count; pieces 1, 2, ...
+ * hold rows only.  Their rows are told apart by the `index` column, which
+ * numbers the rows of a snapshot across the pieces in order (piece 0: 1..n0,
+ * piece 1: n0+1, ...): a headerless piece's rows belong to the snapshot
+ * while they continue that numbering. */
+#define ROWS_BY_INDEX ((size_t)-1)
 
 typedef struct {
   long step;
@@ -57,6 +66,7 @@ typedef struct {
   char **colv;     /* pointers into cols */
   size_t colv_cap, cols_cap;
   long line;       /* line of ITEM: TIMESTEP in piece 0 */
+  int index_col;   /* the `index` column, for headerless pieces (-1) */
 } dhead;
 
 static int
@@ -72,7 +82,9 @@ stream_close(dstream *d)
   for (size_t k = 0; k < d->npiece; k++)
     gn_text_close(&d->piece[k]);
   free(d->piece);
+  free(d->headerless);
   d->piece = NULL;
+  d->headerless = NULL;
   d->npiece = 0;
 }
 
@@ -88,6 +100,9 @@ stream_open(dstream *d, const char *path, const char *what, gn_errctx *e)
     if (!d->piece)
       return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
     d->npiece = 1;
+    d->headerless = calloc(1, 1);
+    if (!d->headerless)
+      return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
     return gn_text_open(&d->piece[0], path, e);
   }
   size_t len = strlen(path) + 24;
@@ -110,6 +125,11 @@ stream_open(dstream *d, const char *path, const char *what, gn_errctx *e)
     if (rc != GN_OK)
       break;
     d->npiece++;
+  }
+  if (rc == GN_OK && d->npiece > 0) {
+    d->headerless = calloc(d->npiece, 1);
+    if (!d->headerless)
+      rc = gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
   }
   if (rc == GN_OK && d->npiece == 0)
     rc = gn_error_set(e, GN_EIO, path, 0,
@@ -404,7 +424,37 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
   h->n = 0;
   size_t neof = 0;
   for (size_t k = 0; k < d->npiece; k++) {
-    int rc = read_piece_header(d->piece[k], h, k == neof, &h->npiece[k], e);
+    gn_text *t = d->piece[k];
+    if (k > 0 && !d->headerless[k]) {
+      /* a piece > 0 whose first line is a row: LAMMPS's dump local */
+      char *line;
+      int rc = next_line(t, &line, e);
+      if (rc != GN_OK && rc != GN_EOF)
+        return rc;
+      if (gn_text_lineno(t) <= 1 &&
+          (rc == GN_EOF || strncmp(line, "ITEM:", 5) != 0))
+        d->headerless[k] = 1;
+      if (rc == GN_OK)
+        gn_text_unget(t);
+    }
+    if (d->headerless[k]) {
+      if (neof) { /* piece 0 has ended: nothing may be left here */
+        char *line;
+        int rc = next_line(t, &line, e);
+        if (rc == GN_OK)
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                              gn_text_lineno(t),
+                              "rows after the last snapshot of the first "
+                              "per-processor piece");
+        if (rc != GN_EOF)
+          return rc;
+        neof++;
+        continue;
+      }
+      h->npiece[k] = ROWS_BY_INDEX;
+      continue;
+    }
+    int rc = read_piece_header(t, h, k == neof, &h->npiece[k], e);
     if (rc == GN_EOF) {
       if (k != neof)
         return gn_error_set(e, GN_EFORMAT, gn_text_path(d->piece[k]),
@@ -422,7 +472,53 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
                           "per-processor piece ends before the others");
     h->n += h->npiece[k];
   }
+  h->index_col = -1;
+  if (neof == 0)
+    for (size_t k = 0; k < d->npiece && h->index_col < 0; k++)
+      if (d->headerless[k]) {
+        for (size_t c = 0; c < h->ncol; c++)
+          if (!strcmp(h->colv[c], "index"))
+            h->index_col = (int)c;
+        if (h->index_col < 0)
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(d->piece[k]), 1,
+                              "a per-processor piece without ITEM: lines "
+                              "(LAMMPS writes the dump local header in piece "
+                              "0 only): its rows are assigned by the `index` "
+                              "column, which this dump does not have");
+      }
   return neof == d->npiece ? GN_EOF : GN_OK;
+}
+
+/* The next row of piece pc of the current snapshot into *line: GN_OK, or
+ * GN_EOF when the piece has no more rows for it.  `got` rows of the piece
+ * and `total` of the snapshot were read before. */
+static int next_row(gn_text *t, char **line, size_t got, size_t want,
+                    long step, gn_errctx *e);
+static int
+piece_row(const dstream *d, const dhead *h, size_t pc, size_t got,
+          size_t total, char **line, gn_errctx *e)
+{
+  gn_text *t = d->piece[pc];
+  if (h->npiece[pc] != ROWS_BY_INDEX) {
+    if (got >= h->npiece[pc])
+      return GN_EOF;
+    return next_row(t, line, got, h->npiece[pc], h->step, e);
+  }
+  int rc = next_line(t, line, e);
+  if (rc != GN_OK)
+    return rc;
+  char *p = gn_text_skip_blanks(*line);
+  for (int c = 0; c < h->index_col && *p; c++)
+    p = gn_text_skip_blanks(gn_text_skip_field(p));
+  long idx;
+  if (!*p || gn_text_long(&p, &idx))
+    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                        "column index: not an integer");
+  if (idx != (long)total + 1) { /* the next snapshot's rows */
+    gn_text_unget(t);
+    return GN_EOF;
+  }
+  return GN_OK;
 }
 
 /* The next data row of a piece: error when the file ends or an ITEM:
@@ -929,9 +1025,12 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   double v[A_N];
   for (size_t pc = 0; pc < L->atoms.npiece; pc++) {
     gn_text *t = L->atoms.piece[pc];
-    for (size_t r = 0; r < h->npiece[pc]; r++) {
+    for (size_t r = 0;; r++) {
       char *line;
-      if ((rc = next_row(t, &line, r, h->npiece[pc], h->step, e)) != GN_OK)
+      rc = piece_row(&L->atoms, h, pc, r, s->n, &line, e);
+      if (rc == GN_EOF)
+        break;
+      if (rc != GN_OK)
         return rc;
       if ((rc = parse_row(t, line, h, L->aslot, v, e)) != GN_OK)
         return rc;
@@ -1015,11 +1114,15 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   double v[K_N];
+  size_t nrows = 0; /* rows of the snapshot so far (kept or not) */
   for (size_t pc = 0; pc < L->contacts.npiece; pc++) {
     gn_text *t = L->contacts.piece[pc];
-    for (size_t r = 0; r < h->npiece[pc]; r++) {
+    for (size_t r = 0;; r++, nrows++) {
       char *line;
-      if ((rc = next_row(t, &line, r, h->npiece[pc], h->step, e)) != GN_OK)
+      rc = piece_row(&L->contacts, h, pc, r, nrows, &line, e);
+      if (rc == GN_EOF)
+        break;
+      if (rc != GN_OK)
         return rc;
       if ((rc = parse_row(t, line, h, L->cslot, v, e)) != GN_OK)
         return rc;

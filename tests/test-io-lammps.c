@@ -9,6 +9,8 @@
  *    it: this checks the preset's columns, the sign of the force (on id1)
  *    and of the branch vector (id2 -> id1, minimum image across the
  *    periodic box).
+ *    hookemp-*.{0,1}.dump.gz: the same scene run on 2 MPI ranks with
+ *    per-processor dumps (in.hookemp), read through the '%' pattern.
  *  - hand-made dumps below, whose every value is set by hand (a contact
  *    across a periodic boundary, a neighbour pair that does not touch, a
  *    tilted box with scaled coordinates, unwrapped coordinates with their
@@ -98,11 +100,13 @@ virial(const gn_snapshot *s, double p[6])
 }
 
 static void
-real_run(const char *name, const char *preset)
+real_run(const char *name, const char *preset, int pieces)
 {
   char atoms[600], pairs[600], thermo[600];
-  snprintf(atoms, sizeof atoms, "%s/%s-atoms.dump.gz", data, name);
-  snprintf(pairs, sizeof pairs, "%s/%s-pairs.dump.gz", data, name);
+  snprintf(atoms, sizeof atoms, "%s/%s-atoms.%sdump.gz", data, name,
+           pieces ? "%." : "");
+  snprintf(pairs, sizeof pairs, "%s/%s-pairs.%sdump.gz", data, name,
+           pieces ? "%." : "");
   snprintf(thermo, sizeof thermo, "%s/%s.thermo", data, name);
   double ref[6], vol;
   long step;
@@ -572,6 +576,62 @@ bad_inputs(void)
            e.msg);
     gn_snapshot_free(&s);
   }
+  /* LAMMPS's per-processor dump local: header in piece 0 only (with piece
+   * 0's count), rows of piece 1 continue the index numbering.  Step 100:
+   * piece 0 rows 1, 2, piece 1 none; step 200: piece 0 row 1, piece 1
+   * rows 2, 3 */
+  {
+    put(tmp("hl-a"), A_HEAD(3) "1 1 1 1 0.6\n2 2 1 1 0.6\n3 1 2 1 0.6\n"
+        "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n3\n"
+        "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+        "ITEM: ATOMS id x y z radius\n1 1 1 1 0.6\n2 2 1 1 0.6\n"
+        "3 1 2 1 0.6\n");
+#define HL_HEAD(step, n)                                                      \
+  "ITEM: TIMESTEP\n" #step "\nITEM: NUMBER OF ENTRIES\n" #n "\n"              \
+  "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"                             \
+  "ITEM: ENTRIES index c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
+    put(tmp("hl-p.0"), HL_HEAD(100, 2) "1 1 2 1 1 0 0\n2 1 3 1 0 1 0\n"
+                       HL_HEAD(200, 1) "1 1 2 1 2 0 0\n");
+    put(tmp("hl-p.1"), "2 2 3 1.1 0 0 5\n3 1 3 1 0 7 0\n");
+    gn_reader *r;
+    gn_errctx e;
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    gn_errctx_clear(&e);
+    int rc = open_lammps(&r, tmp("hl-a"), tmp("hl-p.%"), NULL, hand_map, &e);
+    int r1 = rc, r2 = rc, r3 = rc;
+    size_t m1 = 0, m2 = 0;
+    double f2 = 0, f3 = 0;
+    if (rc == GN_OK) {
+      r1 = gn_reader_next(r, &s, &e);
+      m1 = s.m;
+      r2 = gn_reader_next(r, &s, &e);
+      m2 = s.m;
+      if (m2 == 3) {
+        f2 = s.f[3 * 1 + 2];
+        f3 = s.f[3 * 2 + 1];
+      }
+      r3 = gn_reader_next(r, &s, &e);
+      gn_reader_close(&r);
+    }
+    tap_ok(r1 == GN_OK && m1 == 2 && r2 == GN_OK && m2 == 3 && f2 == 5 &&
+               f3 == 7 && r3 == GN_EOF,
+           "headerless per-processor dump local pieces: 2, then 1 + 2 "
+           "contacts, assigned by the index column (%s)", e.msg);
+    put(tmp("hl-q.0"), P_HEAD(100, 1) "1 2 1.0 1 0 0\n");
+    put(tmp("hl-q.1"), "1 2 1.0 1 0 0\n");
+    put(tmp("hl-b"), TWO_ATOMS);
+    rc = open_lammps(&r, tmp("hl-b"), tmp("hl-q.%"), NULL, hand_map, &e);
+    if (rc == GN_OK) {
+      rc = gn_reader_next(r, &s, &e);
+      gn_reader_close(&r);
+    }
+    tap_ok(rc == GN_EFORMAT && strstr(e.msg, "does not have") &&
+               !strcmp(e.file, tmp("hl-q.1")),
+           "bad input, headerless piece without an index column: %s",
+           e.msg);
+    gn_snapshot_free(&s);
+  }
   /* an empty snapshot (no atoms, no contacts) is valid: N = 0, M = 0 */
   put(tmp("e-a"), A_HEAD(0));
   put(tmp("e-p"), P_HEAD(100, 0));
@@ -626,8 +686,10 @@ main(void)
   const char *src = getenv("top_srcdir");
   snprintf(data, sizeof data, "%s/tests/data/lammps",
            src && *src ? src : GN_SRCDIR);
-  real_run("hooke", "lammps-hooke");
-  real_run("granular", "lammps-granular");
+  real_run("hooke", "lammps-hooke", 0);
+  real_run("granular", "lammps-granular", 0);
+  /* the same scene on 2 MPI ranks: per-processor files hookemp-*.%.dump.gz */
+  real_run("hookemp", "lammps-hooke", 1);
   hand_made();
   bad_inputs();
   char cmd[600];
