@@ -1,19 +1,23 @@
 #!/bin/sh
 # lammps-interop.sh -- granum state against a real peer: LAMMPS ($LMP, e.g.
 # Debian's lmp) runs a small granular scene -- 343 polydisperse spheres
-# (d in [0.85, 1]) in a periodic box, pair gran/hooke/history with friction
-# 0.5, compressed isotropically by fix deform to nu ~ 0.7 (jammed: C ~ 7)
-# and relaxed -- and dumps the atoms (dump custom, %.17g), the contacts
-# (compute property/local patom1 patom2 + compute pair/local dist force fx
-# fy fz p1..p10, both with `cutoff radius`, dump local: the lammps-hooke
-# preset), and its own `compute pressure NULL virial`, `compute pressure
-# thermo_temp` (virial + kinetic) and `compute contact/atom` (summed by
-# compute reduce).  granum's stress and C must agree with LAMMPS's to 1e-12
-# relative.  Off-diagonal components: LAMMPS's pxy is sum l_x f_y / V, which
-# is granum's sigma_yx = sxy - axy (granum-state(1)); their tolerance is
-# 1e-12 relative to the pressure (an off-diagonal component can be ~0, where
-# a relative test of the component itself would be meaningless).
-# Skipped (TAP SKIP) when $LMP is empty.  Runs in about a second.
+# (d in [0.85, 1]) in a periodic box, friction 0.5, compressed
+# isotropically by fix deform to nu ~ 0.7 (jammed: C ~ 7) and relaxed --
+# and dumps the atoms (dump custom, %.17g), the contacts (compute
+# property/local patom1 patom2 + compute pair/local dist force fx fy fz
+# p1..., both with `cutoff radius`, dump local), and its own `compute
+# pressure NULL virial`, `compute pressure thermo_temp` (virial + kinetic)
+# and `compute contact/atom` (summed by compute reduce).  granum's stress
+# and C must agree with LAMMPS's to 1e-12 relative.  Off-diagonal
+# components: LAMMPS's pxy is sum l_x f_y / V, which is granum's
+# sigma_yx = sxy - axy (granum-state(1)); their tolerance is 1e-12 relative
+# to the pressure (an off-diagonal component can be ~0, where a relative
+# test of the component itself would be meaningless).
+# The scene runs twice: with pair gran/hooke/history (preset lammps-hooke:
+# granum takes the branch vector by minimum image between the centres) and
+# with pair granular hooke + linear_history (preset lammps-granular: the
+# branch vector p10..p12 comes from the dump).
+# Skipped (TAP SKIP) when $LMP is empty.  Runs in about two seconds.
 . "$top_srcdir/tests/tools/lib.sh"
 if [ -z "$LMP" ]; then
   skip "LAMMPS not available (\$LMP empty)"
@@ -21,84 +25,22 @@ if [ -z "$LMP" ]; then
   exit $?
 fi
 cd "$TMPD" || exit 1
-cat > in.jam <<'EOF'
-units lj
-atom_style sphere
-boundary p p p
-lattice sc 1.0
-region box block 0 7 0 7 0 7
-create_box 1 box
-create_atoms 1 box
-variable d atom 0.85+0.15*random(0,1,4711)
-set group all diameter v_d
-set group all density 1.0
-velocity all create 0.1 4928 loop geom
-pair_style gran/hooke/history 2000.0 NULL 20.0 NULL 0.5 1
-pair_coeff * *
-comm_modify vel yes
-neighbor 0.2 bin
-neigh_modify delay 0 every 1 check yes
-timestep 0.002
-fix 1 all nve/sphere
-fix 2 all deform 1 x final 0 5.9 y final 0 5.9 z final 0 5.9 remap x
-run 3000
-unfix 2
-run 1000
-compute pp all property/local patom1 patom2 cutoff radius
-compute pl all pair/local dist force fx fy fz p1 p2 p3 p4 p5 p6 p7 p8 p9 p10 cutoff radius
-compute ca all contact/atom
-compute cs all reduce sum c_ca
-compute pr all pressure NULL virial
-compute pt all pressure thermo_temp
-thermo_style custom step atoms c_cs c_pr[1] c_pr[2] c_pr[3] c_pr[4] c_pr[5] c_pr[6] c_pt[1] c_pt[2] c_pt[3] c_pt[4] c_pt[5] c_pt[6]
-thermo_modify format float %.17g norm no
-dump a all custom 1 atoms.dump id x y z radius
-dump_modify a format float %.17g
-dump v all custom 1 atoms-v.dump id x y z radius vx vy vz mass
-dump_modify v format float %.17g
-dump c all local 1 pairs.dump index c_pp[1] c_pp[2] c_pl[*]
-dump_modify c format float %.17g
-run 0
-EOF
-run "$LMP" -in in.jam -log log.lammps -screen none
-ok $rc "LAMMPS runs the scene"
-[ $rc -eq 0 ] || diag "$TMPD/err"
-# the thermo row of the last run, as NAME VALUE lines
-awk '/^ *Step / && /c_cs/ { for (i = 1; i <= NF; i++) h[i] = $i; getline;
-       for (i = 1; i <= NF; i++) print h[i], $i }' log.lammps > thermo
+
 lmp() { awk -v k="$1" '$1 == k { print $2 }' thermo | tail -n 1; }
-atoms=$(lmp Atoms)
-[ -n "$atoms" ] && [ "$atoms" -gt 100 ]; ok $? "LAMMPS thermo read ($atoms atoms)"
-
-g() { # g DUMP: granum state on DUMP + pairs.dump, the columns we compare
-  "$GRANUM" state --preset lammps-hooke --contacts pairs.dump --no-header \
-    --only N,contacts,C,p,sxx,syy,szz,sxy,sxz,syz,axy,axz,ayz "$1"
+g() { # g PRESET PAIRS ATOMS: granum state, the columns compared
+  "$GRANUM" state --preset "$1" --contacts "$2" --no-header \
+    --only N,contacts,C,p,sxx,syy,szz,sxy,sxz,syz,axy,axz,ayz "$3"
 }
-run g atoms.dump
-ok $rc "granum state reads the LAMMPS dumps"
-[ $rc -eq 0 ] || diag "$TMPD/err"
-set -- $(cat "$TMPD/out")
-N=$1 contacts=$2 C=$3 p=$4 sxx=$5 syy=$6 szz=$7 sxy=$8 sxz=$9
-shift 9
-syz=$1 axy=$2 axz=$3 ayz=$4
-[ "$N" = "$atoms" ]; ok $? "N = $N particles"
-cs=$(lmp c_cs)
-# contact/atom counts each contact for both particles: sum = 2 contacts
-awk -v a="$cs" -v b="$contacts" 'BEGIN { exit !(a == 2 * b) }'
-ok $? "sum of compute contact/atom ($cs) = 2 x granum's contacts ($contacts)"
-near "$C" "$(awk -v s="$cs" -v n="$atoms" 'BEGIN { printf "%.17g", s / n }')" 1e-12
-ok $? "C = $C agrees with LAMMPS's contact/atom mean to 1e-12"
-[ "$contacts" -gt 500 ]; ok $? "the scene is jammed ($contacts contacts, C = $C)"
-
-cmp_tensor() { # cmp_tensor LABEL PREFIX (c_pr or c_pt)
+cmp_tensor() { # cmp_tensor LABEL PREFIX (c_pr or c_pt); values in $sxx...
   for k in 1:sxx 2:syy 3:szz; do
-    i=${k%%:*} name=${k#*:}
-    eval "v=\$$name"
+    i=${k%%:*} cname=${k#*:}
+    eval "v=\$$cname"
     ref=$(lmp "$2[$i]")
-    near "$v" "$ref" 1e-12; ok $? "$1: $name = $v vs LAMMPS $ref (1e-12)"
+    near "$v" "$ref" 1e-12; ok $? "$1: $cname = $v vs LAMMPS $ref (1e-12)"
   done
   for k in 4:sxy:axy 5:sxz:axz 6:syz:ayz; do
-    i=${k%%:*} rest=${k#*:} s=${rest%%:*} a=${rest#*:}
+    i=${k%%:*} rest=${k#*:}
+    s=${rest%%:*} a=${rest#*:}
     eval "sv=\$$s av=\$$a"
     ref=$(lmp "$2[$i]")
     awk -v s="$sv" -v a="$av" -v r="$ref" -v p="$p" 'BEGIN {
@@ -107,15 +49,90 @@ cmp_tensor() { # cmp_tensor LABEL PREFIX (c_pr or c_pt)
     ok $? "$1: $s - $a = sigma_ba vs LAMMPS $2[$i] = $ref (1e-12 p)"
   done
 }
-cmp_tensor "virial" c_pr
+read_row() { # the columns of g's output into variables
+  set -- $(cat "$TMPD/out")
+  N=$1 contacts=$2 C=$3 p=$4 sxx=$5 syy=$6 szz=$7 sxy=$8 sxz=$9
+  shift 9
+  syz=$1 axy=$2 axz=$3 ayz=$4
+}
 
-# with velocities and masses: the kinetic part too (compute temp's tensor
-# sum m v v, no dof correction, against compute pressure thermo_temp)
-run g atoms-v.dump
-ok $rc "granum state reads the dump with velocities and masses"
-set -- $(cat "$TMPD/out")
-p=$4 sxx=$5 syy=$6 szz=$7 sxy=$8 sxz=$9
-shift 9
-syz=$1 axy=$2 axz=$3 ayz=$4
-cmp_tensor "virial + kinetic" c_pt
+scene() { # scene NAME PRESET PAIR_STYLE PAIR_COEFF PAIR_LOCAL_P
+  name=$1 preset=$2
+  {
+    echo "units lj"
+    echo "atom_style sphere"
+    echo "boundary p p p"
+    echo "lattice sc 1.0"
+    echo "region box block 0 7 0 7 0 7"
+    echo "create_box 1 box"
+    echo "create_atoms 1 box"
+    echo "variable d atom 0.85+0.15*random(0,1,4711)"
+    echo "set group all diameter v_d"
+    echo "set group all density 1.0"
+    echo "velocity all create 0.1 4928 loop geom"
+    echo "pair_style $3"
+    echo "pair_coeff * * $4"
+    echo "comm_modify vel yes"
+    echo "neighbor 0.2 bin"
+    echo "neigh_modify delay 0 every 1 check yes"
+    echo "timestep 0.002"
+    echo "fix 1 all nve/sphere"
+    echo "fix 2 all deform 1 x final 0 5.9 y final 0 5.9 z final 0 5.9 remap x"
+    echo "run 2000"
+    echo "unfix 2"
+    echo "run 500"
+    echo "compute pp all property/local patom1 patom2 cutoff radius"
+    echo "compute pl all pair/local dist force fx fy fz $5 cutoff radius"
+    echo "compute ca all contact/atom"
+    echo "compute cs all reduce sum c_ca"
+    echo "compute pr all pressure NULL virial"
+    echo "compute pt all pressure thermo_temp"
+    echo "thermo_style custom step atoms c_cs c_pr[1] c_pr[2] c_pr[3] c_pr[4] c_pr[5] c_pr[6] c_pt[1] c_pt[2] c_pt[3] c_pt[4] c_pt[5] c_pt[6]"
+    echo "thermo_modify format float %.17g norm no"
+    echo "dump a all custom 1 $name-atoms.dump id x y z radius"
+    echo "dump_modify a format float %.17g"
+    echo "dump v all custom 1 $name-atoms-v.dump id x y z radius vx vy vz mass"
+    echo "dump_modify v format float %.17g"
+    echo "dump c all local 1 $name-pairs.dump index c_pp[1] c_pp[2] c_pl[*]"
+    echo "dump_modify c format float %.17g"
+    echo "run 0"
+  } > "in.$name"
+  run "$LMP" -in "in.$name" -log "$name.log" -screen none
+  ok $rc "$name: LAMMPS runs the scene"
+  if [ $rc -ne 0 ]; then diag "$TMPD/err"; return; fi
+  # the thermo row of the last run, as NAME VALUE lines
+  awk '/^ *Step / && /c_cs/ { for (i = 1; i <= NF; i++) h[i] = $i; getline;
+         for (i = 1; i <= NF; i++) print h[i], $i }' "$name.log" > thermo
+  atoms=$(lmp Atoms)
+  [ -n "$atoms" ] && [ "$atoms" -gt 100 ]
+  ok $? "$name: LAMMPS thermo read ($atoms atoms)"
+
+  run g "$preset" "$name-pairs.dump" "$name-atoms.dump"
+  ok $rc "$name: granum state reads the LAMMPS dumps (--preset $preset)"
+  if [ $rc -ne 0 ]; then diag "$TMPD/err"; return; fi
+  read_row
+  [ "$N" = "$atoms" ]; ok $? "$name: N = $N particles"
+  cs=$(lmp c_cs)
+  # contact/atom counts each contact for both particles: sum = 2 contacts
+  awk -v a="$cs" -v b="$contacts" 'BEGIN { exit !(a == 2 * b) }'
+  ok $? "$name: sum of compute contact/atom ($cs) = 2 x granum's contacts ($contacts)"
+  near "$C" "$(awk -v s="$cs" -v n="$atoms" 'BEGIN { printf "%.17g", s / n }')" 1e-12
+  ok $? "$name: C = $C agrees with LAMMPS's contact/atom mean to 1e-12"
+  [ "$contacts" -gt 500 ]
+  ok $? "$name: the scene is jammed ($contacts contacts, C = $C)"
+  cmp_tensor "$name, virial" c_pr
+
+  # with velocities and masses: the kinetic part too (compute temp's tensor
+  # sum m v v, no dof correction, against compute pressure thermo_temp)
+  run g "$preset" "$name-pairs.dump" "$name-atoms-v.dump"
+  ok $rc "$name: granum state reads the dump with velocities and masses"
+  read_row
+  cmp_tensor "$name, virial + kinetic" c_pt
+}
+
+scene hooke lammps-hooke "gran/hooke/history 2000.0 NULL 20.0 NULL 0.5 1" "" \
+  "p1 p2 p3 p4 p5 p6 p7 p8 p9 p10"
+scene granular lammps-granular granular \
+  "hooke 2000.0 20.0 tangential linear_history 1600.0 1.0 0.5 damping mass_velocity" \
+  "p1 p2 p3 p4 p5 p6 p7 p8 p9 p10 p11 p12"
 done_testing
