@@ -82,6 +82,7 @@ gn_fit_opts_init(gn_fit_law law, gn_fit_opts *o)
   o->maxiter = 200;
   o->xtol = 1e-12;
   o->gtol = 1e-12;
+  o->nonlinear = 0;
   switch (law) {
   case GN_FIT_PSTAR: o->free_mask = 0x7; break;
   case GN_FIT_CSTAR:
@@ -660,7 +661,8 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
       return fail(r, GN_EDOM, "no usable starting value for '%s'",
                   par_names[law][k]);
   r->weighted = d->sigma != NULL;
-  st = is_linear(law, mask) ? fit_linear(&c, r) : fit_nonlinear(&c, o, r);
+  st = is_linear(law, mask) && !o->nonlinear ? fit_linear(&c, r)
+                                            : fit_nonlinear(&c, o, r);
   if (st != GN_OK)
     return st;
   for (size_t k = 0; k < np; k++) {

@@ -88,6 +88,8 @@ typedef struct {
   size_t maxiter; /* 200 */
   double xtol;    /* 1e-12: relative step size of convergence */
   double gtol;    /* 1e-12: scaled gradient of convergence */
+  int nonlinear;  /* 1: use the nonlinear solver even for a law linear in
+                     its free parameters (cross-checks, benchmarks); 0 */
 } gn_fit_opts;
 
 void gn_fit_opts_init(gn_fit_law law, gn_fit_opts *o);

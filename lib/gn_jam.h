@@ -237,9 +237,11 @@ int gn_wc_viscosity(const gn_wc_params *p, double phi, double sigma,
                     double *eta);
 /* All stresses sigma in [slo, shi] on the flow curve at phi with
  * gdot(sigma) = gdot (one on a monotonic curve, up to three on an S-shaped
- * one), found by scanning ln sigma on n_scan points for sign changes and
- * refining each bracket with GSL's Brent solver to relative tolerance
- * 1e-13.  roots[] holds up to max_roots, ascending; *n their number.
+ * one), found by scanning ln sigma on n_scan >= 3 points for sign
+ * changes -- and, where the samples approach zero without crossing, by GSL
+ * Brent minimisation for a dip through zero (two roots closer than the scan
+ * step) -- and refining each bracket with GSL's Brent solver to 1e-14 in
+ * ln sigma.  roots[] holds up to max_roots, ascending; *n their number.
  * GN_ESOLVER/GN_EMAXITER when GSL fails. */
 int gn_wc_stress_roots(const gn_wc_params *p, double phi, double gdot,
                        double slo, double shi, size_t n_scan, double *roots,

@@ -15,10 +15,12 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_min.h>
 #include <gsl/gsl_roots.h>
 
 #include "gn_jam.h"
@@ -242,6 +244,65 @@ flow_limit(const gn_wc_params *p, double phi)
   return INFINITY;
 }
 
+/* s * rootfn, for the minimizer */
+typedef struct {
+  rootctx *c;
+  double sign;
+} minctx;
+
+static double
+minfn(double x, void *vp)
+{
+  minctx *m = vp;
+  return m->sign * rootfn(x, m->c);
+}
+
+/* Minimize sign * f over [a, b] from x0 (f(x0) below both ends); the
+ * position and value of the minimum. */
+static int
+minimize(rootctx *c, double sign, double a, double x0, double b, double *xm,
+         double *fm)
+{
+  minctx m = {c, sign};
+  gsl_function F = {minfn, &m};
+  gsl_min_fminimizer *s = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+  if (!s)
+    return GN_ENOMEM;
+  if (gsl_min_fminimizer_set(s, &F, x0, a, b) != GSL_SUCCESS) {
+    gsl_min_fminimizer_free(s);
+    return GN_ESOLVER;
+  }
+  int status = GSL_CONTINUE;
+  for (int it = 0; it < 200 && status == GSL_CONTINUE; it++) {
+    if (gsl_min_fminimizer_iterate(s) != GSL_SUCCESS || c->bad) {
+      gsl_min_fminimizer_free(s);
+      return GN_ESOLVER;
+    }
+    /* stop early once the minimum is below zero: a sign change exists */
+    if (gsl_min_fminimizer_f_minimum(s) < 0)
+      break;
+    status = gsl_min_test_interval(gsl_min_fminimizer_x_lower(s),
+                                   gsl_min_fminimizer_x_upper(s), 1e-13, 0);
+  }
+  *xm = gsl_min_fminimizer_x_minimum(s);
+  *fm = gsl_min_fminimizer_f_minimum(s);
+  gsl_min_fminimizer_free(s);
+  return GN_OK;
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* All roots of rootfn in [slo, shi] (restricted to the flowing region): a
+ * scan of n_scan points in ln sigma brackets the sign changes; where the
+ * samples come close to zero without changing sign (a local minimum of |f|
+ * between two samples), Brent minimisation looks for a dip through zero --
+ * two roots closer together than the scan step, as at the onset of DST --
+ * and brackets them too.  Each bracket is refined by Brent's method. */
 static int
 scan_roots(rootctx *c, double slo, double shi, size_t n_scan, double *roots,
            size_t max_roots, size_t *n)
@@ -249,7 +310,7 @@ scan_roots(rootctx *c, double slo, double shi, size_t n_scan, double *roots,
   *n = 0;
   if (gn_wc_params_check(c->p) != GN_OK)
     return GN_EINVAL;
-  if (!pos(slo) || !pos(shi) || !(slo < shi) || n_scan < 2 || !isfinite(c->phi))
+  if (!pos(slo) || !pos(shi) || !(slo < shi) || n_scan < 3 || !isfinite(c->phi))
     return GN_EDOM;
   if (!(c->phi < c->p->phi0))
     return GN_EDOM; /* jammed at every stress */
@@ -260,36 +321,62 @@ scan_roots(rootctx *c, double slo, double shi, size_t n_scan, double *roots,
   double xhi = log(shi), xlo = log(slo);
   if (lim < shi)
     xhi = log(lim) - 1e-9;
-  double xprev = xlo, fprev = rootfn(xlo, c);
-  for (size_t k = 1; k < n_scan; k++) {
-    double x = xlo + (xhi - xlo) * (double)k / (double)(n_scan - 1);
-    double fx = rootfn(x, c);
-    if (c->bad)
-      return GN_EDOM;
-    if (fprev == 0.0) {
-      if (*n < max_roots)
-        roots[*n] = exp(xprev);
-      (*n)++;
-    } else if ((fprev < 0) != (fx < 0) && fx != 0.0) {
+  double *xs = malloc(n_scan * sizeof *xs), *fs = malloc(n_scan * sizeof *fs);
+  size_t cap = 2 * n_scan + 2, nr = 0;
+  double *found = malloc(cap * sizeof *found);
+  int st = GN_OK;
+  if (!xs || !fs || !found) {
+    st = GN_ENOMEM;
+    goto out;
+  }
+  for (size_t k = 0; k < n_scan; k++) {
+    xs[k] = xlo + (xhi - xlo) * (double)k / (double)(n_scan - 1);
+    fs[k] = rootfn(xs[k], c);
+    if (c->bad) {
+      st = GN_EDOM;
+      goto out;
+    }
+    if (fs[k] == 0.0)
+      found[nr++] = xs[k];
+  }
+  for (size_t k = 1; k < n_scan && st == GN_OK; k++) {
+    if (fs[k - 1] != 0.0 && fs[k] != 0.0 && (fs[k - 1] < 0) != (fs[k] < 0)) {
       double xr;
-      int st = brent(c, xprev, x, &xr);
-      if (st != GN_OK)
-        return st;
+      if ((st = brent(c, xs[k - 1], xs[k], &xr)) == GN_OK)
+        found[nr++] = xr;
+    } else if (k + 1 < n_scan && fs[k] != 0.0 &&
+               (fs[k - 1] < 0) == (fs[k] < 0) &&
+               (fs[k + 1] < 0) == (fs[k] < 0) && fabs(fs[k]) < fabs(fs[k - 1]) &&
+               fabs(fs[k]) < fabs(fs[k + 1])) {
+      double sign = fs[k] > 0 ? 1.0 : -1.0, xm, fm;
+      if ((st = minimize(c, sign, xs[k - 1], xs[k], xs[k + 1], &xm, &fm)) !=
+          GN_OK)
+        break;
+      if (fm < 0) {
+        double xa, xb;
+        if ((st = brent(c, xs[k - 1], xm, &xa)) == GN_OK &&
+            (st = brent(c, xm, xs[k + 1], &xb)) == GN_OK) {
+          found[nr++] = xa;
+          found[nr++] = xb;
+        }
+      }
+    }
+  }
+  if (st == GN_OK) {
+    qsort(found, nr, sizeof *found, cmp_double);
+    for (size_t k = 0; k < nr; k++) {
       if (*n < max_roots)
-        roots[*n] = exp(xr);
+        roots[*n] = exp(found[k]);
       (*n)++;
     }
-    xprev = x;
-    fprev = fx;
+    if (*n > max_roots)
+      *n = max_roots;
   }
-  if (fprev == 0.0) {
-    if (*n < max_roots)
-      roots[*n] = exp(xprev);
-    (*n)++;
-  }
-  if (*n > max_roots)
-    *n = max_roots;
-  return GN_OK;
+out:
+  free(xs);
+  free(fs);
+  free(found);
+  return st;
 }
 
 int

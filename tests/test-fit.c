@@ -285,6 +285,16 @@ test_table_a1(void)
              r.par[1], r.err[1], t2[m][1]);
     tap_ok(d0 < 8e-5 && d1 < 8e-5 && d0 < r.err[0] && d1 < r.err[1],
            "%s: refit reproduces Table 2 (|d| = %.1e, %.1e)", mode[m], d0, d1);
+    /* the same fit by the nonlinear solver: same minimum and covariance */
+    gn_fit_result rn;
+    o.nonlinear = 1;
+    gn_fit(GN_FIT_NUC_W, &fd, &o, &rn);
+    tap_ok(rn.status == GN_OK && !rn.linear &&
+               fabs(rn.par[0] - r.par[0]) < 1e-10 &&
+               fabs(rn.par[1] - r.par[1]) < 1e-10 &&
+               fabs(rn.err[0] / r.err[0] - 1) < 1e-5 &&
+               fabs(rn.err[1] / r.err[1] - 1) < 1e-5,
+           "%s: GSL multifit_nlinear agrees with LAPACKE dgels", mode[m]);
   }
 }
 

@@ -448,6 +448,23 @@ test_wc(void)
   double phimin = p.phi0 - (p.phi0 - p.phim) * 2 / sqrt(M_E);
   gn_wc_dst_stresses(&p, phimin - 1e-4, 1e-6, 1e6, 400, roots, 8, &n);
   tap_ok(n == 0, "no DST below the onset phi = %.6f", phimin);
+  /* just above the onset the two DST stresses nearly merge (a double root
+   * of d ln gdot/d ln sigma): a 50-point scan sees no sign change, the
+   * minimisation finds the dip; roots vs Lambert W (conditioning of a
+   * near-double root: ~eps/sqrt(distance), hence 1e-9) */
+  {
+    double ph = phimin + 1e-9 * (p.phim - phimin);
+    double r = (p.phi0 - ph) / (p.phi0 - p.phim), z = -r / (2 * sqrt(M_E));
+    double s_lo = p.sigma_star / (-gsl_sf_lambert_Wm1(z) - 0.5);
+    double s_hi = p.sigma_star / (-gsl_sf_lambert_W0(z) - 0.5);
+    int st = gn_wc_dst_stresses(&p, ph, 1e-6, 1e6, 50, roots, 8, &n);
+    tap_ok(st == GN_OK && n == 2,
+           "1e-9 above the onset, 50-point scan: both DST stresses (n = %zu)", n);
+    if (n == 2) {
+      tap_near(roots[0], s_lo, 1e-9, 0, "near-onset lower stress vs Lambert W");
+      tap_near(roots[1], s_hi, 1e-9, 0, "near-onset upper stress vs Lambert W");
+    }
+  }
   /* phim < phi < phi0: r < 1, one DST stress (x from W_0 ... here the
    * root with x > 1/2 is W_-1) and then shear jamming */
   {
