@@ -2,11 +2,11 @@
  * alternatives in gn_jam / gn_fit:
  *  1. the DST boundary of the Wyart-Cates model at a given phi: scan of
  *     ln sigma + GSL Brent (gn_wc_dst_stresses, any f) against the closed
- *     form with Lambert W (GSL gsl_sf_lambert_W0/Wm1; f = exp(-sigma_star/sigma) only),
- *     for several scan sizes: time per phi, worst relative difference, and
- *     the DST stresses missed (the two roots merge at the onset; before the
- *     minimisation step was added, a coarse scan missed up to 280 of 600
- *     near it);
+ *     form with Lambert W (GSL gsl_sf_lambert_W0/Wm1; f =
+ * exp(-sigma_star/sigma) only), for several scan sizes: time per phi, worst
+ * relative difference, and the DST stresses missed (the two roots merge at the
+ * onset; before the minimisation step was added, a coarse scan missed up to 280
+ * of 600 near it);
  *  2. a fit linear in its parameters (Eq. 11, 2 parameters, n points):
  *     LAPACKE dgels against GSL multifit_nlinear on the same data.
  * Prints a table (method, accuracy, time, ratio to the peer measured in the
@@ -72,7 +72,8 @@ main(int argc, char **argv)
   gn_wc_params_init(&p);
   const int nphi = 400;
   double phimin = p.phi0 - (p.phi0 - p.phim) * 2 / sqrt(M_E);
-  double *phis = malloc(nphi * sizeof *phis), *ref = malloc(2 * nphi * sizeof *ref);
+  double *phis = malloc(nphi * sizeof *phis),
+         *ref = malloc(2 * nphi * sizeof *ref);
   int *nref = malloc(nphi * sizeof *nref);
   if (!phis || !ref || !nref)
     return 1;
@@ -81,10 +82,11 @@ main(int argc, char **argv)
   for (int rep = 0; rep < reps; rep++)
     for (int k = 0; k < nphi; k++) {
       /* log-spaced approach to the onset, then up to 0.63 */
-      double phi = k < nphi / 2
-                       ? phimin + pow(10, -6 + 6.0 * k / (nphi / 2)) *
-                                      (p.phim - phimin)
-                       : p.phim + (0.63 - p.phim) * (k - nphi / 2 + 0.5) / (nphi / 2);
+      double phi
+          = k < nphi / 2
+                ? phimin
+                      + pow(10, -6 + 6.0 * k / (nphi / 2)) * (p.phim - phimin)
+                : p.phim + (0.63 - p.phim) * (k - nphi / 2 + 0.5) / (nphi / 2);
       phis[k] = phi;
       double r = (p.phi0 - phi) / (p.phi0 - p.phim);
       double z = -r / (2 * sqrt(M_E));
@@ -98,10 +100,10 @@ main(int argc, char **argv)
         nref[k] = 1;
     }
   double t_lambert = (now() - t0) / (reps * nphi) * 1e6;
-  row lam = {"Lambert W closed form (GSL)", 0, t_lambert, 1, 0};
+  row lam = { "Lambert W closed form (GSL)", 0, t_lambert, 1, 0 };
   print_row(stdout, "dst", &lam);
   print_row(out, "dst", &lam);
-  size_t scans[4] = {50, 100, 400, 1600};
+  size_t scans[4] = { 50, 100, 400, 1600 };
   for (int s = 0; s < 4; s++) {
     double worst = 0;
     long missed = 0;
@@ -119,14 +121,16 @@ main(int argc, char **argv)
           for (size_t j = 0; j < n; j++) {
             double best = INFINITY;
             for (int q = 0; q < nref[k]; q++)
-              best = fmin(best, fabs(roots[j] - ref[2 * k + q]) / ref[2 * k + q]);
+              best = fmin(best,
+                          fabs(roots[j] - ref[2 * k + q]) / ref[2 * k + q]);
             worst = fmax(worst, best);
           }
         }
       }
     double t = (now() - t1) / (rr * nphi) * 1e6;
     row br;
-    snprintf(br.method, sizeof br.method, "scan %zu + GSL Brent (+ min refinement)", scans[s]);
+    snprintf(br.method, sizeof br.method,
+             "scan %zu + GSL Brent (+ min refinement)", scans[s]);
     br.acc = worst;
     br.time_us = t;
     br.ratio = t / t_lambert;
@@ -141,7 +145,7 @@ main(int argc, char **argv)
   /* 2. linear fit: Eq. 11 on n noisy points, dgels vs multifit_nlinear */
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 7);
-  size_t sizes[3] = {10, 1000, 100000};
+  size_t sizes[3] = { 10, 1000, 100000 };
   for (int s = 0; s < 3; s++) {
     size_t n = sizes[s];
     double *w = malloc(n * sizeof *w), *y = malloc(n * sizeof *y);
@@ -151,7 +155,7 @@ main(int argc, char **argv)
       w[i] = 1.2 + 8.8 * (double)i / (double)(n - 1);
       y[i] = gn_jam_nuc(w[i], 0.6453, 0.6710) + gsl_ran_gaussian(rng, 5e-4);
     }
-    gn_fit_data d = {n, w, y, NULL, NULL};
+    gn_fit_data d = { n, w, y, NULL, NULL };
     gn_fit_opts o;
     gn_fit_opts_init(GN_FIT_NUC_W, &o);
     gn_fit_result rl, rn;
@@ -171,8 +175,8 @@ main(int argc, char **argv)
                      fabs(rl.par[1] - rn.par[1]) / rl.err[1]);
     char task[32];
     snprintf(task, sizeof task, "fit-eq11-n%zu", n);
-    row a = {"LAPACKE dgels (linear)", 0, tl, 1, rl.status != GN_OK};
-    row b = {"GSL multifit_nlinear", dd, tn, tn / tl, rn.status != GN_OK};
+    row a = { "LAPACKE dgels (linear)", 0, tl, 1, rl.status != GN_OK };
+    row b = { "GSL multifit_nlinear", dd, tn, tn / tl, rn.status != GN_OK };
     print_row(stdout, task, &a);
     print_row(out, task, &a);
     print_row(stdout, task, &b);
@@ -185,7 +189,8 @@ main(int argc, char **argv)
         "over the roots found; fit = |difference of the two solutions| in "
         "units of the standard error.  missed: DST stresses not found "
         "(dst), failed fits (fit).  ratio: time / the first method of the "
-        "task.\n", stdout);
+        "task.\n",
+        stdout);
   fclose(out);
   return 0;
 }

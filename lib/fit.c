@@ -24,16 +24,13 @@
 
 #include "gn_fit.h"
 
-static const char *const law_names[GN_FIT_NLAWS] = {
-    "pstar", "cstar", "rattlers", "nuc-w", "evolution", "qlaw"};
-static const size_t law_npar[GN_FIT_NLAWS] = {3, 4, 3, 2, 3, 4};
-static const char *const par_names[GN_FIT_NLAWS][GN_FIT_MAXPAR] = {
-    {"nuc", "p0", "gamma_p", NULL},
-    {"nuc", "C0", "C1", "alpha"},
-    {"nuc", "phi_c", "phi_v", NULL},
-    {"nuc0", "nuc_inf", NULL, NULL},
-    {"Qmax", "Q0", "beta", NULL},
-    {"nuc", "Qmax", "Qv", "alpha"}};
+static const char *const law_names[GN_FIT_NLAWS]
+    = { "pstar", "cstar", "rattlers", "nuc-w", "evolution", "qlaw" };
+static const size_t law_npar[GN_FIT_NLAWS] = { 3, 4, 3, 2, 3, 4 };
+static const char *const par_names[GN_FIT_NLAWS][GN_FIT_MAXPAR]
+    = { { "nuc", "p0", "gamma_p", NULL },  { "nuc", "C0", "C1", "alpha" },
+        { "nuc", "phi_c", "phi_v", NULL }, { "nuc0", "nuc_inf", NULL, NULL },
+        { "Qmax", "Q0", "beta", NULL },    { "nuc", "Qmax", "Qv", "alpha" } };
 
 int
 gn_fit_law_parse(const char *s, gn_fit_law *law)
@@ -84,21 +81,34 @@ gn_fit_opts_init(gn_fit_law law, gn_fit_opts *o)
   o->gtol = 1e-12;
   o->nonlinear = 0;
   switch (law) {
-  case GN_FIT_PSTAR: o->free_mask = 0x7; break;
+  case GN_FIT_PSTAR:
+    o->free_mask = 0x7;
+    break;
   case GN_FIT_CSTAR:
     o->free_mask = 0x4; /* C1 */
     o->value[1] = 6.0;  /* C0: isostatic, frictionless */
     o->value[3] = 0.60; /* alpha, kumar-2014 */
     break;
-  case GN_FIT_RATTLERS: o->free_mask = 0x6; break;
-  case GN_FIT_NUC_W: o->free_mask = 0x3; break;
-  case GN_FIT_EVOLUTION: o->free_mask = 0x7; break;
-  case GN_FIT_QLAW: o->free_mask = 0xe; break;
-  default: o->free_mask = 0; break;
+  case GN_FIT_RATTLERS:
+    o->free_mask = 0x6;
+    break;
+  case GN_FIT_NUC_W:
+    o->free_mask = 0x3;
+    break;
+  case GN_FIT_EVOLUTION:
+    o->free_mask = 0x7;
+    break;
+  case GN_FIT_QLAW:
+    o->free_mask = 0xe;
+    break;
+  default:
+    o->free_mask = 0;
+    break;
   }
 }
 
-/* ---- the laws ----------------------------------------------------------------- */
+/* ---- the laws
+ * ----------------------------------------------------------------- */
 
 static int
 model(gn_fit_law law, const double *p, double x, double z, double *y)
@@ -149,7 +159,8 @@ gn_fit_eval(const gn_fit_result *r, double x, double z, double *y)
   return model(r->law, r->par, x, z, y);
 }
 
-/* ---- the fit ----------------------------------------------------------------------- */
+/* ---- the fit
+ * ----------------------------------------------------------------------- */
 
 typedef struct {
   gn_fit_law law;
@@ -169,8 +180,7 @@ resid(const gsl_vector *x, void *vp, gsl_vector *f)
     p[c->idx[j]] = gsl_vector_get(x, j);
   for (size_t i = 0; i < c->d->n; i++) {
     double y;
-    if (model(c->law, p, c->d->x[i], c->d->z ? c->d->z[i] : 0.0, &y) !=
-        GN_OK)
+    if (model(c->law, p, c->d->x[i], c->d->z ? c->d->z[i] : 0.0, &y) != GN_OK)
       return GSL_EDOM;
     double s = c->d->sigma ? c->d->sigma[i] : 1.0;
     gsl_vector_set(f, i, (y - c->d->y[i]) / s);
@@ -303,8 +313,8 @@ start_values(gn_fit_law law, const gn_fit_data *d, double *p, unsigned mask)
        * beta = ln 2 / eps_half */
       double half = 0.5 * (p[0] + p[1]), eh = NAN;
       for (size_t i = 0; i < n; i++)
-        if ((p[0] > p[1] ? d->y[i] >= half : d->y[i] <= half) &&
-            d->x[i] > xmin && (isnan(eh) || d->x[i] < eh))
+        if ((p[0] > p[1] ? d->y[i] >= half : d->y[i] <= half) && d->x[i] > xmin
+            && (isnan(eh) || d->x[i] < eh))
           eh = d->x[i];
       p[2] = isfinite(eh) && eh > xmin ? log(2.0) / (eh - xmin)
                                        : 5.0 / (xmax - xmin);
@@ -374,10 +384,14 @@ static int
 is_linear(gn_fit_law law, unsigned mask)
 {
   switch (law) {
-  case GN_FIT_NUC_W: return 1;
-  case GN_FIT_CSTAR: return (mask & 0x9u) == 0; /* nuc, alpha held */
-  case GN_FIT_QLAW: return (mask & 0x9u) == 0;
-  default: return 0;
+  case GN_FIT_NUC_W:
+    return 1;
+  case GN_FIT_CSTAR:
+    return (mask & 0x9u) == 0; /* nuc, alpha held */
+  case GN_FIT_QLAW:
+    return (mask & 0x9u) == 0;
+  default:
+    return 0;
   }
 }
 
@@ -421,7 +435,8 @@ fit_linear(fitctx *c, gn_fit_result *r)
     free(b);
     return fail(r, GN_ESING,
                 "the data do not determine the parameters (rank-deficient "
-                "design matrix)%s", NULL);
+                "design matrix)%s",
+                NULL);
   }
   if (info < 0) {
     free(A);
@@ -449,7 +464,8 @@ fit_linear(fitctx *c, gn_fit_result *r)
       free(b);
       return fail(r, info == 0 ? GN_ESING : GN_ESOLVER,
                   "the data do not determine the parameters (design matrix "
-                  "numerically rank-deficient)%s", NULL);
+                  "numerically rank-deficient)%s",
+                  NULL);
     }
   }
   double chi2 = 0;
@@ -500,11 +516,12 @@ fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
   fdf.n = n;
   fdf.p = m;
   fdf.params = c;
-  gsl_multifit_nlinear_parameters prm = gsl_multifit_nlinear_default_parameters();
+  gsl_multifit_nlinear_parameters prm
+      = gsl_multifit_nlinear_default_parameters();
   prm.trs = gsl_multifit_nlinear_trs_lm;
   prm.scale = gsl_multifit_nlinear_scale_more;
-  gsl_multifit_nlinear_workspace *w =
-      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &prm, n, m);
+  gsl_multifit_nlinear_workspace *w
+      = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &prm, n, m);
   gsl_vector *x0 = gsl_vector_alloc(m);
   gsl_matrix *cov = gsl_matrix_alloc(m, m);
   if (!w || !x0 || !cov) {
@@ -523,7 +540,8 @@ fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
   if (gs == GSL_EDOM) {
     st = fail(r, GN_EDOM,
               "the law is not finite at the starting point (give other "
-              "starting values)%s", NULL);
+              "starting values)%s",
+              NULL);
     goto out;
   }
   if (gs != GSL_SUCCESS) {
@@ -545,7 +563,8 @@ fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
     snprintf(it, sizeof it, "%zu", o->maxiter);
     st = fail(r, GN_EMAXITER,
               "no convergence within %s iterations (try other starting "
-              "values or more iterations)", it);
+              "values or more iterations)",
+              it);
     goto out;
   }
   if (gs == GSL_ENOPROG) {
@@ -554,18 +573,18 @@ fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
     gsl_vector *g = gsl_vector_alloc(m);
     double gmax = INFINITY;
     if (g) {
-      gsl_blas_dgemv(CblasTrans, 1.0, gsl_multifit_nlinear_jac(w), fs, 0.0,
-                     g);
+      gsl_blas_dgemv(CblasTrans, 1.0, gsl_multifit_nlinear_jac(w), fs, 0.0, g);
       gmax = 0;
       for (size_t j = 0; j < m; j++)
-        gmax = fmax(gmax, fabs(gsl_vector_get(g, j)) *
-                              fmax(fabs(gsl_vector_get(xs, j)), 1.0));
+        gmax = fmax(gmax, fabs(gsl_vector_get(g, j))
+                              * fmax(fabs(gsl_vector_get(xs, j)), 1.0));
       gsl_vector_free(g);
     }
     if (!(gmax <= 1e-6 * fmax(chi2, DBL_MIN))) {
       st = fail(r, GN_ESOLVER,
                 "the solver made no progress away from a non-stationary "
-                "point (try other starting values)%s", NULL);
+                "point (try other starting values)%s",
+                NULL);
       goto out;
     }
   } else if (gs == GSL_EDOM) {
@@ -580,7 +599,8 @@ fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
   if (dom) {
     st = fail(r, GN_EDOM,
               "the fit converged outside the law's domain: %s (try other "
-              "starting values)", dom);
+              "starting values)",
+              dom);
     goto out;
   }
   gs = gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 1e-13, cov);
@@ -639,11 +659,10 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
                 "too few points: need more points than free parameters%s",
                 NULL);
   if (law == GN_FIT_PSTAR && !d->z)
-    return fail(r, GN_EINVAL, "pstar needs the coordination number C%s",
-                NULL);
+    return fail(r, GN_EINVAL, "pstar needs the coordination number C%s", NULL);
   for (size_t i = 0; i < d->n; i++) {
-    if (!isfinite(d->x[i]) || !isfinite(d->y[i]) ||
-        (d->z && !isfinite(d->z[i])))
+    if (!isfinite(d->x[i]) || !isfinite(d->y[i])
+        || (d->z && !isfinite(d->z[i])))
       return fail(r, GN_EINVAL, "a datum is not finite%s", NULL);
     if (d->sigma && !(d->sigma[i] > 0 && isfinite(d->sigma[i])))
       return fail(r, GN_EINVAL, "a standard deviation is not > 0%s", NULL);
@@ -662,7 +681,7 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
                   par_names[law][k]);
   r->weighted = d->sigma != NULL;
   st = is_linear(law, mask) && !o->nonlinear ? fit_linear(&c, r)
-                                            : fit_nonlinear(&c, o, r);
+                                             : fit_nonlinear(&c, o, r);
   if (st != GN_OK)
     return st;
   for (size_t k = 0; k < np; k++) {
@@ -670,7 +689,8 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
     r->err[k] = ((mask >> k) & 1u) ? sqrt(r->cov[k][k]) : 0.0;
   }
   r->status = GN_OK;
-  snprintf(r->msg, sizeof r->msg, "%s", r->linear ? "linear least squares (LAPACKE dgels)"
-                                           : "converged (GSL multifit_nlinear, trust region LM)");
+  snprintf(r->msg, sizeof r->msg, "%s",
+           r->linear ? "linear least squares (LAPACKE dgels)"
+                     : "converged (GSL multifit_nlinear, trust region LM)");
   return GN_OK;
 }

@@ -96,18 +96,18 @@ void gn_fit_opts_init(gn_fit_law law, gn_fit_opts *o);
 
 typedef struct {
   gn_fit_law law;
-  size_t npar;                  /* parameters of the law */
-  unsigned free_mask;           /* which were fitted */
-  double par[GN_FIT_MAXPAR];    /* all parameters (held ones as given) */
-  double err[GN_FIT_MAXPAR];    /* standard errors (0 for held ones) */
+  size_t npar;               /* parameters of the law */
+  unsigned free_mask;        /* which were fitted */
+  double par[GN_FIT_MAXPAR]; /* all parameters (held ones as given) */
+  double err[GN_FIT_MAXPAR]; /* standard errors (0 for held ones) */
   double cov[GN_FIT_MAXPAR][GN_FIT_MAXPAR]; /* covariance (0 rows/cols for
                                                held parameters) */
-  double chi2;                  /* sum of squared (weighted) residuals */
-  size_t dof;                   /* n - number of free parameters */
+  double chi2; /* sum of squared (weighted) residuals */
+  size_t dof;  /* n - number of free parameters */
   double chi2_dof;
-  int weighted;                 /* 1 when sigma was given */
-  int linear;                   /* 1: solved by LAPACKE linear LSQ */
-  size_t iter;                  /* iterations of the nonlinear solver */
+  int weighted; /* 1 when sigma was given */
+  int linear;   /* 1: solved by LAPACKE linear LSQ */
+  size_t iter;  /* iterations of the nonlinear solver */
   int status;
   char msg[256];
 } gn_fit_result;

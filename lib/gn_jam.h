@@ -96,8 +96,7 @@ double gn_jam_pstar(const gn_jam_state *s, double minus_eps_v);
 
 /* Eq. 10 solved for p: p = p*(x) nu C / nuc with x = ln(nu/nuc) and the
  * coordination number C given (C >= 0), nu >= nuc. */
-int gn_jam_pressure_e(const gn_jam_state *s, double nu, double C,
-                      gn_result *r);
+int gn_jam_pressure_e(const gn_jam_state *s, double nu, double C, gn_result *r);
 /* The same with C = C*(1 - phi_r) from Eqs. 12, 13. */
 int gn_jam_pressure_law_e(const gn_jam_state *s, double nu, gn_result *r);
 
@@ -109,8 +108,8 @@ int gn_jam_pressure_law_e(const gn_jam_state *s, double nu, gn_result *r);
  * gn_jam_bulk_law_e takes C = C*(1 - phi_r) from Eqs. 12, 13 and
  * differentiates it analytically (finite at nu = nuc for alpha > 0: the
  * term x dlnF_v/dx -> 0).  nu >= nuc. */
-int gn_jam_bulk_e(const gn_jam_state *s, double nu, double C,
-                  double dlnFv_dx, gn_result *r);
+int gn_jam_bulk_e(const gn_jam_state *s, double nu, double C, double dlnFv_dx,
+                  gn_result *r);
 int gn_jam_bulk_law_e(const gn_jam_state *s, double nu, gn_result *r);
 
 /* Isotropic fabric F_v = tr F = g3 nu C (kumar-2014 Sec. 2.2, Eq. 3);
@@ -122,8 +121,7 @@ int gn_jam_fabric_e(double g3, double nu, double C, gn_result *r);
 typedef struct {
   double Qmax, Qv, alpha;
 } gn_jam_qcoef;
-int gn_jam_qlaw_e(const gn_jam_qcoef *q, double nu, double nuc,
-                  gn_result *r);
+int gn_jam_qlaw_e(const gn_jam_qcoef *q, double nu, double nuc, gn_result *r);
 
 /* The four parameters of Eqs. 16, 17. */
 typedef enum {
@@ -147,8 +145,8 @@ int gn_jam_eq19_e(gn_jam_qparam which, double nu, double nuc, gn_result *r);
 /* A full set of the four laws (from Table 3 by w, from Eq. 19 or from the
  * slides' calibration of Imole et al. 2013). */
 typedef struct {
-  double nuc;           /* jamming volume fraction the laws refer to */
-  gn_jam_qcoef q[4];    /* indexed by gn_jam_qparam */
+  double nuc;        /* jamming volume fraction the laws refer to */
+  gn_jam_qcoef q[4]; /* indexed by gn_jam_qparam */
 } gn_jam_qset;
 
 /* ---- evolution laws (Eqs. 16, 17) -----------------------------------------
@@ -191,8 +189,8 @@ int gn_jam_qset_load(const char *datadir, const char *spec, double w,
 
 /* ---- dense suspensions: the Wyart-Cates model (ramola-slides) -------------
  * Fraction of frictional contacts f(sigma), sigma the shear stress > 0:
- *   GN_WC_EXP_INV:  f = exp(-sigma_star/sigma)       (Mari et al., Singh et al.)
- *   GN_WC_ONE_EXP:  f = 1 - exp(-sigma/sigma_star)   (Wyart & Cates 2014)
+ *   GN_WC_EXP_INV:  f = exp(-sigma_star/sigma)       (Mari et al., Singh et
+ * al.) GN_WC_ONE_EXP:  f = 1 - exp(-sigma/sigma_star)   (Wyart & Cates 2014)
  * Eq. 8: phi_J(f) = phi_m f + phi_0 (1 - f), phi_m < phi_0 (frictional
  * jamming below frictionless).
  * Eq. 7: P = lambda gdot (phi_J - phi)^-2, with the stress ratio
@@ -227,8 +225,8 @@ int gn_wc_fraction(const gn_wc_params *p, double sigma, double *f,
 int gn_wc_phij(const gn_wc_params *p, double sigma, double *phij);
 /* Eq. 7: the pressure P at phi, shear rate gdot >= 0 and stress sigma
  * (which sets f); phi < phi_J. */
-int gn_wc_pressure(const gn_wc_params *p, double phi, double gdot,
-                   double sigma, double *P);
+int gn_wc_pressure(const gn_wc_params *p, double phi, double gdot, double sigma,
+                   double *P);
 /* The flow curve gdot(sigma) at phi, and d gdot / d sigma. */
 int gn_wc_rate(const gn_wc_params *p, double phi, double sigma, double *gdot,
                double *dgdot_ds);

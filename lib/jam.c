@@ -41,7 +41,8 @@ finite_pos(double x)
   return isfinite(x) && x > 0;
 }
 
-/* ---- Eq. 11 --------------------------------------------------------------- */
+/* ---- Eq. 11 ---------------------------------------------------------------
+ */
 
 int
 gn_jam_nuc_e(double w, double nuc0, double nuc_inf, gn_result *r)
@@ -65,13 +66,13 @@ gn_jam_nuc(double w, double nuc0, double nuc_inf)
   return gn_jam_nuc_e(w, nuc0, nuc_inf, &r) == GN_OK ? r.val : NAN;
 }
 
-static const char *const mode_names[] = {"iso", "uni", "dev", "ol2012"};
+static const char *const mode_names[] = { "iso", "uni", "dev", "ol2012" };
 /* kumar-2014 Table 2 */
 static const double table2[4][2] = {
-    {0.6453, 0.6710}, /* ISO */
-    {0.6394, 0.6675}, /* UNI */
-    {0.6381, 0.6647}, /* DEV */
-    {0.6500, 0.6828}, /* Ogarko and Luding (2012) */
+  { 0.6453, 0.6710 }, /* ISO */
+  { 0.6394, 0.6675 }, /* UNI */
+  { 0.6381, 0.6647 }, /* DEV */
+  { 0.6500, 0.6828 }, /* Ogarko and Luding (2012) */
 };
 
 int
@@ -112,7 +113,8 @@ gn_jam_nuc_mode_e(gn_jam_mode m, double w, gn_result *r)
   return gn_jam_nuc_e(w, a, b, r);
 }
 
-/* ---- isotropic state laws --------------------------------------------------- */
+/* ---- isotropic state laws ---------------------------------------------------
+ */
 
 void
 gn_jam_state_init(gn_jam_state *s)
@@ -151,13 +153,13 @@ int
 gn_jam_cstar_e(const gn_jam_state *s, double nu, gn_result *r)
 {
   double u = excess(nu, s->nuc_c);
-  if (u < 0 || !isfinite(s->C0) || !isfinite(s->C1) || !(s->alpha > 0) ||
-      !isfinite(s->alpha))
+  if (u < 0 || !isfinite(s->C0) || !isfinite(s->C1) || !(s->alpha > 0)
+      || !isfinite(s->alpha))
     return domain(r);
   double t = s->C1 * pow(u, s->alpha);
   r->val = s->C0 + t;
-  r->err = EPS * (fabs(s->C0) + (3.0 + 2.0 * s->alpha) * fabs(t) +
-                  fabs(r->val));
+  r->err
+      = EPS * (fabs(s->C0) + (3.0 + 2.0 * s->alpha) * fabs(t) + fabs(r->val));
   return GN_OK;
 }
 
@@ -191,13 +193,13 @@ int
 gn_jam_coord_e(const gn_jam_state *s, double nu, gn_result *r)
 {
   gn_result c, f;
-  if (gn_jam_cstar_e(s, nu, &c) != GN_OK ||
-      gn_jam_rattlers_e(s, nu, &f) != GN_OK)
+  if (gn_jam_cstar_e(s, nu, &c) != GN_OK
+      || gn_jam_rattlers_e(s, nu, &f) != GN_OK)
     return domain(r);
   double q = 1.0 - f.val;
   r->val = c.val * q;
-  r->err = c.err * fabs(q) + fabs(c.val) * (f.err + EPS * (1.0 + fabs(f.val))) +
-           EPS * fabs(r->val);
+  r->err = c.err * fabs(q) + fabs(c.val) * (f.err + EPS * (1.0 + fabs(f.val)))
+           + EPS * fabs(r->val);
   return GN_OK;
 }
 
@@ -231,9 +233,9 @@ gn_jam_pressure_e(const gn_jam_state *s, double nu, double C, gn_result *r)
     return domain(r);
   double f = nu * C / s->nuc;
   r->val = ps.val * f;
-  r->err = ps.err * fabs(f) +
-           EPS * fabs(r->val) * 6.0 +
-           3.0 * EPS * fabs(s->p0 * x * f) * (1.0 + 2.0 * fabs(s->gamma_p * x));
+  r->err
+      = ps.err * fabs(f) + EPS * fabs(r->val) * 6.0
+        + 3.0 * EPS * fabs(s->p0 * x * f) * (1.0 + 2.0 * fabs(s->gamma_p * x));
   return GN_OK;
 }
 
@@ -254,16 +256,16 @@ gn_jam_bulk_e(const gn_jam_state *s, double nu, double C, double dlnFv_dx,
               gn_result *r)
 {
   double u = excess(nu, s->nuc);
-  if (u < 0 || !(C >= 0) || !isfinite(C) || !isfinite(dlnFv_dx) ||
-      !isfinite(s->p0) || !isfinite(s->gamma_p))
+  if (u < 0 || !(C >= 0) || !isfinite(C) || !isfinite(dlnFv_dx)
+      || !isfinite(s->p0) || !isfinite(s->gamma_p))
     return domain(r);
   double x = log1p(u);
   double g = s->gamma_p * x;
   double pre = s->p0 * nu * C / s->nuc; /* p0 F_v/(g3 nuc) */
   double a = 1.0 - 2.0 * g, b = x * (1.0 - g) * dlnFv_dx;
   r->val = pre * (a + b);
-  r->err = EPS * fabs(pre) * (6.0 * (fabs(a) + fabs(b)) + 4.0 * fabs(g) +
-                              2.0 * fabs(a + b));
+  r->err = EPS * fabs(pre)
+           * (6.0 * (fabs(a) + fabs(b)) + 4.0 * fabs(g) + 2.0 * fabs(a + b));
   return GN_OK;
 }
 
@@ -275,8 +277,8 @@ gn_jam_bulk_law_e(const gn_jam_state *s, double nu, gn_result *r)
   if (u < 0 || uc < 0 || !isfinite(s->p0) || !isfinite(s->gamma_p))
     return domain(r);
   gn_result cs, fr;
-  if (gn_jam_cstar_e(s, nu, &cs) != GN_OK ||
-      gn_jam_rattlers_e(s, nu, &fr) != GN_OK)
+  if (gn_jam_cstar_e(s, nu, &cs) != GN_OK
+      || gn_jam_rattlers_e(s, nu, &fr) != GN_OK)
     return domain(r);
   double q = 1.0 - fr.val;
   double C = cs.val * q;
@@ -298,31 +300,32 @@ gn_jam_bulk_law_e(const gn_jam_state *s, double nu, gn_result *r)
   if (!isfinite(xs))
     return domain(r);
   double x_nuCs = s->C1 * s->alpha * ratio * xs * q; /* x nu C*' (1-phi_r) */
-  double x_nuFr = -x * s->phi_v * ratio * fr.val;   /* x nu phi_r' */
+  double x_nuFr = -x * s->phi_v * ratio * fr.val;    /* x nu phi_r' */
   double xdln = x + (x_nuCs - cs.val * x_nuFr) / C;
   double g = s->gamma_p * x;
   double pre = s->p0 * nu * C / s->nuc;
   double a = 1.0 - 2.0 * g, b = (1.0 - g) * xdln;
   r->val = pre * (a + b);
-  r->err = EPS * fabs(pre) *
-               (10.0 * (fabs(a) + fabs(b)) + 4.0 * fabs(g) +
-                10.0 * (1.0 + s->alpha) * fabs((1.0 - g) * x_nuCs / C)) +
-           fabs(r->val) * (cs.err / fabs(cs.val) + fr.err / fabs(q));
+  r->err = EPS * fabs(pre)
+               * (10.0 * (fabs(a) + fabs(b)) + 4.0 * fabs(g)
+                  + 10.0 * (1.0 + s->alpha) * fabs((1.0 - g) * x_nuCs / C))
+           + fabs(r->val) * (cs.err / fabs(cs.val) + fr.err / fabs(q));
   return GN_OK;
 }
 
 int
 gn_jam_fabric_e(double g3, double nu, double C, gn_result *r)
 {
-  if (!(g3 >= 1.0) || !isfinite(g3) || !finite_pos(nu) || !(C >= 0) ||
-      !isfinite(C))
+  if (!(g3 >= 1.0) || !isfinite(g3) || !finite_pos(nu) || !(C >= 0)
+      || !isfinite(C))
     return domain(r);
   r->val = g3 * nu * C;
   r->err = 2.0 * EPS * fabs(r->val);
   return GN_OK;
 }
 
-/* ---- Eqs. 18, 19 -------------------------------------------------------------- */
+/* ---- Eqs. 18, 19
+ * -------------------------------------------------------------- */
 
 int
 gn_jam_qlaw_e(const gn_jam_qcoef *q, double nu, double nuc, gn_result *r)
@@ -333,13 +336,13 @@ gn_jam_qlaw_e(const gn_jam_qcoef *q, double nu, double nuc, gn_result *r)
   double a = q->alpha * u;
   double t = q->Qv * exp(-a);
   r->val = q->Qmax + t;
-  r->err = EPS * (fabs(q->Qmax) + fabs(t) * (4.0 + 3.0 * fabs(a)) +
-                  fabs(r->val));
+  r->err
+      = EPS * (fabs(q->Qmax) + fabs(t) * (4.0 + 3.0 * fabs(a)) + fabs(r->val));
   return GN_OK;
 }
 
-static const char *const qparam_names[] = {"sdevmax", "betas", "fdevmax",
-                                           "betaf"};
+static const char *const qparam_names[]
+    = { "sdevmax", "betas", "fdevmax", "betaf" };
 
 int
 gn_jam_qparam_parse(const char *s, gn_jam_qparam *q)
@@ -405,14 +408,15 @@ gn_jam_eq19_e(gn_jam_qparam which, double nu, double nuc, gn_result *r)
   return st;
 }
 
-/* ---- Eqs. 16, 17 ---------------------------------------------------------------- */
+/* ---- Eqs. 16, 17
+ * ---------------------------------------------------------------- */
 
 int
 gn_jam_evolution_e(double Qmax, double Q0, double beta, double eps_dev,
                    gn_result *r)
 {
-  if (!isfinite(Qmax) || !isfinite(Q0) || !(beta >= 0) || !isfinite(beta) ||
-      !(eps_dev >= 0) || !isfinite(eps_dev))
+  if (!isfinite(Qmax) || !isfinite(Q0) || !(beta >= 0) || !isfinite(beta)
+      || !(eps_dev >= 0) || !isfinite(eps_dev))
     return domain(r);
   /* Q = Q0 - (Qmax - Q0) expm1(-beta eps): exact at eps = 0, no
    * cancellation for small beta eps. */
@@ -420,8 +424,9 @@ gn_jam_evolution_e(double Qmax, double Q0, double beta, double eps_dev,
   double d = Qmax - Q0;
   double t = d * expm1(-a);
   r->val = Q0 - t;
-  r->err = EPS * (fabs(Q0) + 4.0 * fabs(t) + fabs(d) * a * exp(-a) * 2.0 +
-                  fabs(r->val));
+  r->err = EPS
+           * (fabs(Q0) + 4.0 * fabs(t) + fabs(d) * a * exp(-a) * 2.0
+              + fabs(r->val));
   return GN_OK;
 }
 
@@ -429,15 +434,15 @@ double
 gn_jam_evolution(double Qmax, double Q0, double beta, double eps_dev)
 {
   gn_result r;
-  return gn_jam_evolution_e(Qmax, Q0, beta, eps_dev, &r) == GN_OK ? r.val
-                                                                  : NAN;
+  return gn_jam_evolution_e(Qmax, Q0, beta, eps_dev, &r) == GN_OK ? r.val : NAN;
 }
 
-/* ---- parameter sets from share/data ------------------------------------------- */
+/* ---- parameter sets from share/data
+ * ------------------------------------------- */
 
 typedef struct {
   size_t nrows, ncols;
-  double *v;      /* row-major */
+  double *v; /* row-major */
   char **names;
 } table;
 
@@ -577,8 +582,8 @@ note_rows(char *note, size_t len, const char *path, const table *t, long cw,
 
 int
 gn_jam_state_load(const char *datadir, const char *spec, double w,
-                  int interpolate, gn_jam_state *s, char *note,
-                  size_t notelen, gn_errctx *e)
+                  int interpolate, gn_jam_state *s, char *note, size_t notelen,
+                  gn_errctx *e)
 {
   char path[1024];
   table t;
@@ -593,13 +598,15 @@ gn_jam_state_load(const char *datadir, const char *spec, double w,
     if (gn_jam_mode_parse(spec + 10, &m) != GN_OK || m == GN_JAM_OL2012)
       return gn_error_set(e, GN_EINVAL, NULL, 0,
                           "unknown parameter set '%s' (kumar2014:iso, "
-                          "kumar2014:uni, kumar2014:dev)", spec);
+                          "kumar2014:uni, kumar2014:dev)",
+                          spec);
     char file[64];
     snprintf(file, sizeof file, "kumar2014-tableA1-%s.tsv",
              gn_jam_mode_name(m));
     if ((st = table_read(datadir, file, &t, path, sizeof path, e)) != GN_OK)
       return st;
-    const char *cols[] = {"w", "nuc", "p0", "gamma_p", "C1", "phi_c", "phi_v"};
+    const char *cols[]
+        = { "w", "nuc", "p0", "gamma_p", "C1", "phi_c", "phi_v" };
     long c[7];
     for (int k = 0; k < 7; k++)
       if ((c[k] = table_col(&t, cols[k])) < 0) {
@@ -608,8 +615,8 @@ gn_jam_state_load(const char *datadir, const char *spec, double w,
       }
     size_t i0, i1;
     double th;
-    if ((st = table_w(&t, c[0], w, interpolate, path, &i0, &i1, &th, e)) !=
-        GN_OK)
+    if ((st = table_w(&t, c[0], w, interpolate, path, &i0, &i1, &th, e))
+        != GN_OK)
       goto done;
     s->nuc = s->nuc_c = table_get(&t, i0, i1, th, c[1]);
     s->p0 = table_get(&t, i0, i1, th, c[2]);
@@ -617,12 +624,11 @@ gn_jam_state_load(const char *datadir, const char *spec, double w,
     s->C1 = table_get(&t, i0, i1, th, c[4]);
     s->phi_c = table_get(&t, i0, i1, th, c[5]);
     s->phi_v = table_get(&t, i0, i1, th, c[6]);
-    note_rows(note, notelen, path, &t, c[0], i0, i1, w,
-              "kumar-2014 Table A1");
+    note_rows(note, notelen, path, &t, c[0], i0, i1, w, "kumar-2014 Table A1");
     goto done;
   }
   if (strncasecmp(spec, "imole2013:", 10) == 0) {
-    static const char *const sets[] = {"iso_g", "iso", "uni", "d2", "d3"};
+    static const char *const sets[] = { "iso_g", "iso", "uni", "d2", "d3" };
     int code = -1;
     for (int k = 0; k < 5; k++)
       if (strcasecmp(spec + 10, sets[k]) == 0)
@@ -630,12 +636,14 @@ gn_jam_state_load(const char *datadir, const char *spec, double w,
     if (code < 0)
       return gn_error_set(e, GN_EINVAL, NULL, 0,
                           "unknown parameter set '%s' (imole2013:iso_g, iso, "
-                          "uni, d2, d3)", spec);
-    if ((st = table_read(datadir, "imole2013-state.tsv", &t, path,
-                         sizeof path, e)) != GN_OK)
+                          "uni, d2, d3)",
+                          spec);
+    if ((st
+         = table_read(datadir, "imole2013-state.tsv", &t, path, sizeof path, e))
+        != GN_OK)
       return st;
-    const char *cols[] = {"mode", "C1", "alpha", "nuc_C", "phi_c",
-                          "phi_v", "p0", "gamma_p", "nuc_p"};
+    const char *cols[] = { "mode",  "C1", "alpha",   "nuc_C", "phi_c",
+                           "phi_v", "p0", "gamma_p", "nuc_p" };
     long c[9];
     for (int k = 0; k < 9; k++)
       if ((c[k] = table_col(&t, cols[k])) < 0) {
@@ -668,7 +676,8 @@ gn_jam_state_load(const char *datadir, const char *spec, double w,
   }
   return gn_error_set(e, GN_EINVAL, NULL, 0,
                       "unknown parameter set '%s' (kumar2014:iso|uni|dev, "
-                      "imole2013:iso_g|iso|uni|d2|d3)", spec);
+                      "imole2013:iso_g|iso|uni|d2|d3)",
+                      spec);
 done:
   table_free(&t);
   return st;
@@ -682,11 +691,11 @@ gn_jam_qset_load(const char *datadir, const char *spec, double w,
   char path[1024];
   table t;
   int st;
-  static const char *const cols[4][3] = {
-      {"sdevmax_Qmax", "sdevmax_Qv", "sdevmax_alpha"},
-      {"betas_Qmax", "betas_Qv", "betas_alpha"},
-      {"fdevmax_Qmax", "fdevmax_Qv", "fdevmax_alpha"},
-      {"betaf_Qmax", "betaf_Qv", "betaf_alpha"}};
+  static const char *const cols[4][3]
+      = { { "sdevmax_Qmax", "sdevmax_Qv", "sdevmax_alpha" },
+          { "betas_Qmax", "betas_Qv", "betas_alpha" },
+          { "fdevmax_Qmax", "fdevmax_Qv", "fdevmax_alpha" },
+          { "betaf_Qmax", "betaf_Qv", "betaf_alpha" } };
   if (note && notelen)
     note[0] = '\0';
   q->nuc = NAN;
@@ -711,17 +720,18 @@ gn_jam_qset_load(const char *datadir, const char *spec, double w,
   if (!kumar && strcasecmp(spec, "imole2013") != 0)
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "unknown parameter set '%s' (kumar2014, "
-                        "kumar2014:eq19, imole2013)", spec);
-  if ((st = table_read(datadir,
-                       kumar ? "kumar2014-table3.tsv" : "imole2013-evolution.tsv",
-                       &t, path, sizeof path, e)) != GN_OK)
+                        "kumar2014:eq19, imole2013)",
+                        spec);
+  if ((st = table_read(
+           datadir, kumar ? "kumar2014-table3.tsv" : "imole2013-evolution.tsv",
+           &t, path, sizeof path, e))
+      != GN_OK)
     return st;
   long c[4][3];
   for (int k = 0; k < 4; k++)
     for (int j = 0; j < 3; j++)
       if ((c[k][j] = table_col(&t, cols[k][j])) < 0) {
-        st = gn_error_set(e, GN_EFORMAT, path, 0, "no column '%s'",
-                          cols[k][j]);
+        st = gn_error_set(e, GN_EFORMAT, path, 0, "no column '%s'", cols[k][j]);
         goto done;
       }
   size_t i0 = 0, i1 = 0;
@@ -732,8 +742,7 @@ gn_jam_qset_load(const char *datadir, const char *spec, double w,
       st = gn_error_set(e, GN_EFORMAT, path, 0, "no column 'nuc'");
       goto done;
     }
-    if ((st = table_w(&t, cw, w, interpolate, path, &i0, &i1, &th, e)) !=
-        GN_OK)
+    if ((st = table_w(&t, cw, w, interpolate, path, &i0, &i1, &th, e)) != GN_OK)
       goto done;
     q->nuc = table_get(&t, i0, i1, th, cn);
     note_rows(note, notelen, path, &t, cw, i0, i1, w, "kumar-2014 Table 3");
@@ -746,7 +755,8 @@ gn_jam_qset_load(const char *datadir, const char *spec, double w,
     if (note && notelen)
       snprintf(note, notelen,
                "Imole et al. 2013 via luding-slides \"Calibration of model "
-               "parameters\" (DEV2) (%s)", path);
+               "parameters\" (DEV2) (%s)",
+               path);
   }
   for (int k = 0; k < 4; k++) {
     q->q[k].Qmax = table_get(&t, i0, i1, th, c[k][0]);

@@ -45,14 +45,14 @@ pos(double x)
 int
 gn_wc_params_check(const gn_wc_params *p)
 {
-  if (!pos(p->phim) || !pos(p->phi0) || !(p->phim < p->phi0) ||
-      !pos(p->sigma_star) || !pos(p->lambda) || !pos(p->mu) ||
-      (p->fform != GN_WC_EXP_INV && p->fform != GN_WC_ONE_EXP))
+  if (!pos(p->phim) || !pos(p->phi0) || !(p->phim < p->phi0)
+      || !pos(p->sigma_star) || !pos(p->lambda) || !pos(p->mu)
+      || (p->fform != GN_WC_EXP_INV && p->fform != GN_WC_ONE_EXP))
     return GN_EINVAL;
   return GN_OK;
 }
 
-static const char *const fform_names[] = {"expinv", "oneexp"};
+static const char *const fform_names[] = { "expinv", "oneexp" };
 
 int
 gn_wc_fform_parse(const char *s, gn_wc_fform *f)
@@ -176,14 +176,15 @@ gn_wc_dst_phi(const gn_wc_params *p, double sigma, double *phi)
   return GN_OK;
 }
 
-/* ---- root finding in x = ln sigma ------------------------------------------- */
+/* ---- root finding in x = ln sigma -------------------------------------------
+ */
 
 typedef struct {
   const gn_wc_params *p;
   double phi;
   double target; /* ln gdot target (stress roots) */
-  int kind;      /* 0: ln gdot - target, 1: d ln gdot/d ln sigma, 2: phi_J - phi */
-  int bad;       /* set when evaluated outside the flowing region */
+  int kind; /* 0: ln gdot - target, 1: d ln gdot/d ln sigma, 2: phi_J - phi */
+  int bad;  /* set when evaluated outside the flowing region */
 } rootctx;
 
 static double
@@ -210,7 +211,7 @@ rootfn(double x, void *vp)
 static int
 brent(rootctx *c, double lo, double hi, double *x)
 {
-  gsl_function F = {rootfn, c};
+  gsl_function F = { rootfn, c };
   gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
   if (!s)
     return GN_ENOMEM;
@@ -226,8 +227,7 @@ brent(rootctx *c, double lo, double hi, double *x)
       return GN_ESOLVER;
     }
     status = gsl_root_test_interval(gsl_root_fsolver_x_lower(s),
-                                    gsl_root_fsolver_x_upper(s), 1e-14,
-                                    1e-14);
+                                    gsl_root_fsolver_x_upper(s), 1e-14, 1e-14);
   }
   *x = gsl_root_fsolver_root(s);
   gsl_root_fsolver_free(s);
@@ -263,8 +263,8 @@ static int
 minimize(rootctx *c, double sign, double a, double x0, double b, double *xm,
          double *fm)
 {
-  minctx m = {c, sign};
-  gsl_function F = {minfn, &m};
+  minctx m = { c, sign };
+  gsl_function F = { minfn, &m };
   gsl_min_fminimizer *s = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
   if (!s)
     return GN_ENOMEM;
@@ -344,18 +344,18 @@ scan_roots(rootctx *c, double slo, double shi, size_t n_scan, double *roots,
       double xr;
       if ((st = brent(c, xs[k - 1], xs[k], &xr)) == GN_OK)
         found[nr++] = xr;
-    } else if (k + 1 < n_scan && fs[k] != 0.0 &&
-               (fs[k - 1] < 0) == (fs[k] < 0) &&
-               (fs[k + 1] < 0) == (fs[k] < 0) && fabs(fs[k]) < fabs(fs[k - 1]) &&
-               fabs(fs[k]) < fabs(fs[k + 1])) {
+    } else if (k + 1 < n_scan && fs[k] != 0.0 && (fs[k - 1] < 0) == (fs[k] < 0)
+               && (fs[k + 1] < 0) == (fs[k] < 0)
+               && fabs(fs[k]) < fabs(fs[k - 1])
+               && fabs(fs[k]) < fabs(fs[k + 1])) {
       double sign = fs[k] > 0 ? 1.0 : -1.0, xm, fm;
-      if ((st = minimize(c, sign, xs[k - 1], xs[k], xs[k + 1], &xm, &fm)) !=
-          GN_OK)
+      if ((st = minimize(c, sign, xs[k - 1], xs[k], xs[k + 1], &xm, &fm))
+          != GN_OK)
         break;
       if (fm < 0) {
         double xa, xb;
-        if ((st = brent(c, xs[k - 1], xm, &xa)) == GN_OK &&
-            (st = brent(c, xm, xs[k + 1], &xb)) == GN_OK) {
+        if ((st = brent(c, xs[k - 1], xm, &xa)) == GN_OK
+            && (st = brent(c, xm, xs[k + 1], &xb)) == GN_OK) {
           found[nr++] = xa;
           found[nr++] = xb;
         }
@@ -387,7 +387,7 @@ gn_wc_stress_roots(const gn_wc_params *p, double phi, double gdot, double slo,
   *n = 0;
   if (!pos(gdot))
     return GN_EDOM;
-  rootctx c = {p, phi, log(gdot), 0, 0};
+  rootctx c = { p, phi, log(gdot), 0, 0 };
   return scan_roots(&c, slo, shi, n_scan, roots, max_roots, n);
 }
 
@@ -395,7 +395,7 @@ int
 gn_wc_dst_stresses(const gn_wc_params *p, double phi, double slo, double shi,
                    size_t n_scan, double *roots, size_t max_roots, size_t *n)
 {
-  rootctx c = {p, phi, 0, 1, 0};
+  rootctx c = { p, phi, 0, 1, 0 };
   return scan_roots(&c, slo, shi, n_scan, roots, max_roots, n);
 }
 
@@ -406,7 +406,7 @@ gn_wc_jamming_stress(const gn_wc_params *p, double phi, double *sigma)
     return GN_EINVAL;
   if (!(phi > p->phim && phi < p->phi0))
     return GN_EDOM;
-  rootctx c = {p, phi, 0, 2, 0};
+  rootctx c = { p, phi, 0, 2, 0 };
   /* phi_J - phi decreases monotonically in sigma from phi0 - phi > 0 to
    * phim - phi < 0: one root.  Bracket in ln sigma over 600 e-folds either
    * side of sigma_star (f underflows/saturates cleanly there). */
@@ -428,8 +428,8 @@ gn_wc_jamming_stress(const gn_wc_params *p, double phi, double *sigma)
 int
 gn_wc_eta_mu_e(double K, double mu, double muc, gn_result *r)
 {
-  if (!pos(K) || !isfinite(mu) || !(muc >= 0) || !isfinite(muc) ||
-      !(mu > muc)) {
+  if (!pos(K) || !isfinite(mu) || !(muc >= 0) || !isfinite(muc)
+      || !(mu > muc)) {
     r->val = r->err = NAN;
     return GN_EDOM;
   }

@@ -51,8 +51,8 @@ typedef struct {
 static gn_fit_data
 as_data(dataset *d, size_t n, int with_z, int weighted)
 {
-  gn_fit_data fd = {n, d->x, d->y, with_z ? d->z : NULL,
-                    weighted ? d->s : NULL};
+  gn_fit_data fd
+      = { n, d->x, d->y, with_z ? d->z : NULL, weighted ? d->s : NULL };
   return fd;
 }
 
@@ -66,9 +66,9 @@ check_recovery(const char *name, const gn_fit_result *r, const double *truth)
     if (!((r->free_mask >> k) & 1u))
       continue;
     double z = fabs(r->par[k] - truth[k]) / r->err[k];
-    tap_ok(r->err[k] > 0 && z < 3, "%s: %s = %.6g +- %.2g vs true %.6g (%.2f sd)",
-           name, gn_fit_law_parname(r->law, k), r->par[k], r->err[k], truth[k],
-           z);
+    tap_ok(r->err[k] > 0 && z < 3,
+           "%s: %s = %.6g +- %.2g vs true %.6g (%.2f sd)", name,
+           gn_fit_law_parname(r->law, k), r->par[k], r->err[k], truth[k], z);
   }
   double sd = sqrt(2.0 / (double)r->dof);
   tap_ok(fabs(r->chi2_dof - 1) < 3 * sd, "%s: chi2/dof = %.3f (dof %zu)", name,
@@ -84,7 +84,7 @@ test_synthetic(gsl_rng *rng)
   gn_fit_data fd;
 
   /* Eq. 10: nuc, p0, gamma_p all free */
-  double tp[3] = {0.6577, 0.0428, 0.1299};
+  double tp[3] = { 0.6577, 0.0428, 0.1299 };
   for (int i = 0; i < N; i++) {
     d.x[i] = 0.665 + 0.155 * i / (N - 1.0);
     d.z[i] = coord(d.x[i]);
@@ -98,12 +98,12 @@ test_synthetic(gsl_rng *rng)
   tap_ok(!r.linear && r.weighted, "pstar is a weighted nonlinear fit");
 
   /* Eq. 12: C1 and alpha free, nuc = 0.66 and C0 = 6 held */
-  double tc[4] = {0.66, 6, 8.5, 0.6};
+  double tc[4] = { 0.66, 6, 8.5, 0.6 };
   for (int i = 0; i < N; i++) {
     d.x[i] = 0.665 + 0.155 * i / (N - 1.0);
     d.s[i] = 0.05;
-    d.y[i] = tc[1] + tc[2] * pow(d.x[i] / tc[0] - 1, tc[3]) +
-             gsl_ran_gaussian(rng, d.s[i]);
+    d.y[i] = tc[1] + tc[2] * pow(d.x[i] / tc[0] - 1, tc[3])
+             + gsl_ran_gaussian(rng, d.s[i]);
   }
   fd = as_data(&d, N, 0, 1);
   gn_fit_opts_init(GN_FIT_CSTAR, &o);
@@ -125,12 +125,12 @@ test_synthetic(gsl_rng *rng)
   check_recovery("cstar (nuc, C1, alpha)", &r, tc);
 
   /* Eq. 13 with nuc held */
-  double tr[3] = {0.66, 0.1, 20};
+  double tr[3] = { 0.66, 0.1, 20 };
   for (int i = 0; i < N; i++) {
     d.x[i] = 0.66 + 0.16 * i / (N - 1.0);
     d.s[i] = 0.002;
-    d.y[i] = tr[1] * exp(-tr[2] * (d.x[i] / tr[0] - 1)) +
-             gsl_ran_gaussian(rng, d.s[i]);
+    d.y[i] = tr[1] * exp(-tr[2] * (d.x[i] / tr[0] - 1))
+             + gsl_ran_gaussian(rng, d.s[i]);
   }
   fd = as_data(&d, N, 0, 1);
   gn_fit_opts_init(GN_FIT_RATTLERS, &o);
@@ -139,7 +139,7 @@ test_synthetic(gsl_rng *rng)
   check_recovery("rattlers", &r, tr);
 
   /* Eqs. 16/17 */
-  double te[3] = {0.12, 0.01, 25};
+  double te[3] = { 0.12, 0.01, 25 };
   for (int i = 0; i < N; i++) {
     d.x[i] = 0.4 * i / (N - 1.0);
     d.s[i] = 0.003;
@@ -156,14 +156,14 @@ test_synthetic(gsl_rng *rng)
     gn_fit_data fu = as_data(&d, N, 0, 0);
     gn_fit_result ru;
     gn_fit(GN_FIT_EVOLUTION, &fu, &o, &ru);
-    tap_ok(ru.status == GN_OK && !ru.weighted &&
-               fabs(ru.par[2] - r.par[2]) < 1e-6 * r.par[2] &&
-               fabs(ru.err[2] / werr - sqrt(r.chi2_dof)) < 1e-4,
+    tap_ok(ru.status == GN_OK && !ru.weighted
+               && fabs(ru.par[2] - r.par[2]) < 1e-6 * r.par[2]
+               && fabs(ru.err[2] / werr - sqrt(r.chi2_dof)) < 1e-4,
            "unweighted fit: same beta, error scaled by sqrt(chi2/dof)");
   }
 
   /* Eq. 18 with nuc held: Qmax, Qv, alpha (Table 3's s_dev^max, w = 3) */
-  double tq[4] = {0.6587, 0.1226, 0.11, 12};
+  double tq[4] = { 0.6587, 0.1226, 0.11, 12 };
   for (int i = 0; i < N; i++) {
     d.x[i] = 0.66 + 0.2 * i / (N - 1.0);
     d.s[i] = 0.002;
@@ -179,12 +179,13 @@ test_synthetic(gsl_rng *rng)
   o.value[0] = 0.6587;
   o.value[1] = 0;
   o.free_mask = 0xc;
-  double tf[4] = {0.6587, 0, 0.1789, 4.8};
+  double tf[4] = { 0.6587, 0, 0.1789, 4.8 };
   for (int i = 0; i < N; i++)
     d.y[i] = law_q(tf, d.x[i]) + gsl_ran_gaussian(rng, d.s[i]);
   gn_fit(GN_FIT_QLAW, &fd, &o, &r);
   check_recovery("qlaw (Qmax = 0 held)", &r, tf);
-  tap_ok(r.par[1] == 0 && r.err[1] == 0, "a held parameter keeps its value, err 0");
+  tap_ok(r.par[1] == 0 && r.err[1] == 0,
+         "a held parameter keeps its value, err 0");
 }
 
 /* Are the errors honest?  Over 300 noise draws the fitted beta must lie
@@ -194,7 +195,7 @@ static void
 test_coverage(gsl_rng *rng)
 {
   dataset d;
-  double te[3] = {0.12, 0.01, 25};
+  double te[3] = { 0.12, 0.01, 25 };
   int inside = 0, ok = 1, trials = 300;
   for (int t = 0; t < trials; t++) {
     for (int i = 0; i < 30; i++) {
@@ -222,27 +223,27 @@ test_exact(void)
   dataset d;
   gn_fit_opts o;
   gn_fit_result r;
-  double tq[4] = {0.65, 0.1, 0.2, 8};
+  double tq[4] = { 0.65, 0.1, 0.2, 8 };
   for (int i = 0; i < 20; i++) {
     d.x[i] = 0.65 + 0.01 * i;
     d.y[i] = law_q(tq, d.x[i]);
   }
-  gn_fit_data fd = {20, d.x, d.y, NULL, NULL};
+  gn_fit_data fd = { 20, d.x, d.y, NULL, NULL };
   gn_fit_opts_init(GN_FIT_QLAW, &o);
   o.value[0] = 0.65;
   gn_fit(GN_FIT_QLAW, &fd, &o, &r);
-  tap_ok(r.status == GN_OK && fabs(r.par[1] - 0.1) < 1e-9 &&
-             fabs(r.par[2] - 0.2) < 1e-9 && fabs(r.par[3] - 8) < 1e-7,
+  tap_ok(r.status == GN_OK && fabs(r.par[1] - 0.1) < 1e-9
+             && fabs(r.par[2] - 0.2) < 1e-9 && fabs(r.par[3] - 8) < 1e-7,
          "noise-free Eq. 18 data: exact parameters (nonlinear)");
   o.value[3] = 8;
   o.free_mask = 0x6;
   gn_fit(GN_FIT_QLAW, &fd, &o, &r);
-  tap_ok(r.status == GN_OK && r.linear && fabs(r.par[1] - 0.1) < 1e-14 &&
-             fabs(r.par[2] - 0.2) < 1e-14,
+  tap_ok(r.status == GN_OK && r.linear && fabs(r.par[1] - 0.1) < 1e-14
+             && fabs(r.par[2] - 0.2) < 1e-14,
          "noise-free Eq. 18 data, alpha held: exact (linear LAPACKE)");
   double y;
-  tap_ok(gn_fit_eval(&r, 0.7, 0, &y) == GN_OK &&
-             fabs(y - law_q(tq, 0.7)) < 1e-14,
+  tap_ok(gn_fit_eval(&r, 0.7, 0, &y) == GN_OK
+             && fabs(y - law_q(tq, 0.7)) < 1e-14,
          "gn_fit_eval gives the fitted curve");
 }
 
@@ -250,29 +251,35 @@ test_exact(void)
 static void
 test_table_a1(void)
 {
-  static const double w[10] = {1.3, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 10.0};
-  static const double nuc[3][10] = {
-      {0.6491, 0.6514, 0.6577, 0.6624, 0.6648, 0.6668, 0.6674, 0.6675, 0.6680, 0.6696},
-      {0.6440, 0.6463, 0.6525, 0.6576, 0.6605, 0.6625, 0.6634, 0.6644, 0.6647, 0.6662},
-      {0.6427, 0.6444, 0.6500, 0.6557, 0.6587, 0.6599, 0.6609, 0.6614, 0.6620, 0.6634}};
+  static const double w[10]
+      = { 1.3, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 10.0 };
+  static const double nuc[3][10]
+      = { { 0.6491, 0.6514, 0.6577, 0.6624, 0.6648, 0.6668, 0.6674, 0.6675,
+            0.6680, 0.6696 },
+          { 0.6440, 0.6463, 0.6525, 0.6576, 0.6605, 0.6625, 0.6634, 0.6644,
+            0.6647, 0.6662 },
+          { 0.6427, 0.6444, 0.6500, 0.6557, 0.6587, 0.6599, 0.6609, 0.6614,
+            0.6620, 0.6634 } };
   /* kumar-2014 Table 2 */
-  static const double t2[3][2] = {{0.6453, 0.6710}, {0.6394, 0.6675}, {0.6381, 0.6647}};
+  static const double t2[3][2]
+      = { { 0.6453, 0.6710 }, { 0.6394, 0.6675 }, { 0.6381, 0.6647 } };
   /* numpy.linalg.lstsq on the same rows (independent solver), with the
    * covariance s^2 (A^T A)^-1: */
-  static const double np_par[3][2] = {{0.64531238, 0.67103408},
-                                      {0.63946336, 0.66756723},
-                                      {0.63817901, 0.66476028}};
-  static const double np_err[3][2] = {{0.00048677, 0.00028952},
-                                      {0.00048468, 0.00028828},
-                                      {0.00066174, 0.00039359}};
-  const char *mode[3] = {"ISO", "UNI", "DEV"};
+  static const double np_par[3][2] = { { 0.64531238, 0.67103408 },
+                                       { 0.63946336, 0.66756723 },
+                                       { 0.63817901, 0.66476028 } };
+  static const double np_err[3][2] = { { 0.00048677, 0.00028952 },
+                                       { 0.00048468, 0.00028828 },
+                                       { 0.00066174, 0.00039359 } };
+  const char *mode[3] = { "ISO", "UNI", "DEV" };
   for (int m = 0; m < 3; m++) {
-    gn_fit_data fd = {10, w, nuc[m], NULL, NULL};
+    gn_fit_data fd = { 10, w, nuc[m], NULL, NULL };
     gn_fit_opts o;
     gn_fit_result r;
     gn_fit_opts_init(GN_FIT_NUC_W, &o);
     gn_fit(GN_FIT_NUC_W, &fd, &o, &r);
-    tap_ok(r.status == GN_OK && r.linear, "%s: Eq. 11 refit to Table A1", mode[m]);
+    tap_ok(r.status == GN_OK && r.linear, "%s: Eq. 11 refit to Table A1",
+           mode[m]);
     tap_near(r.par[0], np_par[m][0], 2e-8, 0, "nuc0 equals numpy lstsq");
     tap_near(r.par[1], np_par[m][1], 2e-8, 0, "nuc_inf equals numpy lstsq");
     tap_near(r.err[0], np_err[m][0], 2e-5, 0, "err(nuc0) equals numpy's");
@@ -281,19 +288,20 @@ test_table_a1(void)
      * the printed 4 digits plus a little, and far inside the errors */
     double d0 = fabs(r.par[0] - t2[m][0]), d1 = fabs(r.par[1] - t2[m][1]);
     tap_diag("%s: refit nuc0 = %.5f +- %.5f (Table 2: %.4f), nuc_inf = %.5f "
-             "+- %.5f (Table 2: %.4f)", mode[m], r.par[0], r.err[0], t2[m][0],
-             r.par[1], r.err[1], t2[m][1]);
+             "+- %.5f (Table 2: %.4f)",
+             mode[m], r.par[0], r.err[0], t2[m][0], r.par[1], r.err[1],
+             t2[m][1]);
     tap_ok(d0 < 8e-5 && d1 < 8e-5 && d0 < r.err[0] && d1 < r.err[1],
            "%s: refit reproduces Table 2 (|d| = %.1e, %.1e)", mode[m], d0, d1);
     /* the same fit by the nonlinear solver: same minimum and covariance */
     gn_fit_result rn;
     o.nonlinear = 1;
     gn_fit(GN_FIT_NUC_W, &fd, &o, &rn);
-    tap_ok(rn.status == GN_OK && !rn.linear &&
-               fabs(rn.par[0] - r.par[0]) < 1e-10 &&
-               fabs(rn.par[1] - r.par[1]) < 1e-10 &&
-               fabs(rn.err[0] / r.err[0] - 1) < 1e-5 &&
-               fabs(rn.err[1] / r.err[1] - 1) < 1e-5,
+    tap_ok(rn.status == GN_OK && !rn.linear
+               && fabs(rn.par[0] - r.par[0]) < 1e-10
+               && fabs(rn.par[1] - r.par[1]) < 1e-10
+               && fabs(rn.err[0] / r.err[0] - 1) < 1e-5
+               && fabs(rn.err[1] / r.err[1] - 1) < 1e-5,
            "%s: GSL multifit_nlinear agrees with LAPACKE dgels", mode[m]);
   }
 }
@@ -309,17 +317,17 @@ test_failures(void)
     d.y[i] = 0.1 - 0.09 * exp(-20 * d.x[i]);
     d.s[i] = 1e-3;
   }
-  gn_fit_data fd = {2, d.x, d.y, NULL, NULL};
+  gn_fit_data fd = { 2, d.x, d.y, NULL, NULL };
   gn_fit_opts_init(GN_FIT_EVOLUTION, &o);
-  tap_ok(gn_fit(GN_FIT_EVOLUTION, &fd, &o, &r) == GN_EINVAL &&
-             strstr(r.msg, "too few") && isnan(r.par[0]),
+  tap_ok(gn_fit(GN_FIT_EVOLUTION, &fd, &o, &r) == GN_EINVAL
+             && strstr(r.msg, "too few") && isnan(r.par[0]),
          "2 points for 3 parameters: GN_EINVAL, '%s', par NaN", r.msg);
   fd.n = 10;
   o.maxiter = 1;
   o.value[2] = 1e-3; /* a bad start far from beta = 20 */
   int st = gn_fit(GN_FIT_EVOLUTION, &fd, &o, &r);
-  tap_ok(st == GN_EMAXITER && strstr(r.msg, "iterations") && isnan(r.par[2]) &&
-             isnan(r.err[2]),
+  tap_ok(st == GN_EMAXITER && strstr(r.msg, "iterations") && isnan(r.par[2])
+             && isnan(r.err[2]),
          "one iteration from a bad start: GN_EMAXITER, '%s', par NaN", r.msg);
   gn_fit_opts_init(GN_FIT_EVOLUTION, &o);
   o.value[2] = 1e-3;
@@ -334,8 +342,8 @@ test_failures(void)
   o.value[0] = 0.0;
   o.value[2] = -10;
   st = gn_fit(GN_FIT_EVOLUTION, &fd, &o, &r);
-  tap_ok(st == GN_EDOM && strstr(r.msg, "beta"),
-         "diverging data: GN_EDOM '%s'", r.msg);
+  tap_ok(st == GN_EDOM && strstr(r.msg, "beta"), "diverging data: GN_EDOM '%s'",
+         r.msg);
   /* starting point where the law is undefined */
   gn_fit_opts_init(GN_FIT_PSTAR, &o);
   o.value[0] = -0.5;
@@ -344,7 +352,7 @@ test_failures(void)
     d.x[i] = 0.66 + 0.01 * i;
     C[i] = 6.5;
   }
-  gn_fit_data fp = {10, d.x, d.y, C, NULL};
+  gn_fit_data fp = { 10, d.x, d.y, C, NULL };
   st = gn_fit(GN_FIT_PSTAR, &fp, &o, &r);
   tap_ok(st == GN_EDOM && strstr(r.msg, "starting point"),
          "pstar started at nuc < 0: GN_EDOM '%s'", r.msg);
@@ -353,38 +361,42 @@ test_failures(void)
          "pstar without C: GN_EINVAL");
   /* held parameter missing */
   gn_fit_opts_init(GN_FIT_RATTLERS, &o);
-  gn_fit_data fr = {10, d.x, d.y, NULL, NULL};
+  gn_fit_data fr = { 10, d.x, d.y, NULL, NULL };
   st = gn_fit(GN_FIT_RATTLERS, &fr, &o, &r);
   tap_ok(st == GN_EINVAL && strstr(r.msg, "nuc"),
          "rattlers without nuc: GN_EINVAL '%s'", r.msg);
   /* degenerate: all widths equal -> Eq. 11's two columns are dependent */
-  double ww[5] = {2, 2, 2, 2, 2}, nn[5] = {0.65, 0.651, 0.652, 0.65, 0.651};
-  gn_fit_data fw = {5, ww, nn, NULL, NULL};
+  double ww[5] = { 2, 2, 2, 2, 2 }, nn[5] = { 0.65, 0.651, 0.652, 0.65, 0.651 };
+  gn_fit_data fw = { 5, ww, nn, NULL, NULL };
   gn_fit_opts_init(GN_FIT_NUC_W, &o);
   st = gn_fit(GN_FIT_NUC_W, &fw, &o, &r);
-  tap_ok(st == GN_ESING && isnan(r.par[0]), "one width only: GN_ESING '%s'", r.msg);
+  tap_ok(st == GN_ESING && isnan(r.par[0]), "one width only: GN_ESING '%s'",
+         r.msg);
   /* non-finite datum, bad sigma */
   nn[2] = NAN;
   ww[2] = 3;
-  tap_ok(gn_fit(GN_FIT_NUC_W, &fw, &o, &r) == GN_EINVAL, "NaN datum: GN_EINVAL");
+  tap_ok(gn_fit(GN_FIT_NUC_W, &fw, &o, &r) == GN_EINVAL,
+         "NaN datum: GN_EINVAL");
   nn[2] = 0.66;
-  double sg[5] = {1, 1, 0, 1, 1};
+  double sg[5] = { 1, 1, 0, 1, 1 };
   fw.sigma = sg;
-  tap_ok(gn_fit(GN_FIT_NUC_W, &fw, &o, &r) == GN_EINVAL, "sigma = 0: GN_EINVAL");
+  tap_ok(gn_fit(GN_FIT_NUC_W, &fw, &o, &r) == GN_EINVAL,
+         "sigma = 0: GN_EINVAL");
   /* Eq. 12 with the data all below the fitted nuc: C1 undetermined */
   gn_fit_opts_init(GN_FIT_CSTAR, &o);
   o.value[0] = 0.9;
   o.free_mask = 0xc; /* C1, alpha */
   for (int i = 0; i < 10; i++)
     d.y[i] = 6 + 0.1 * i;
-  gn_fit_data fc = {10, d.x, d.y, NULL, NULL};
+  gn_fit_data fc = { 10, d.x, d.y, NULL, NULL };
   st = gn_fit(GN_FIT_CSTAR, &fc, &o, &r);
   tap_ok(st != GN_OK && isnan(r.par[2]),
-         "cstar with every nu below nuc: fails (%s: %s)", gn_strerror(st), r.msg);
+         "cstar with every nu below nuc: fails (%s: %s)", gn_strerror(st),
+         r.msg);
   gn_fit_law law;
-  tap_ok(gn_fit_law_parse("nuc-w", &law) == GN_OK && law == GN_FIT_NUC_W &&
-             gn_fit_law_parse("x", &law) == GN_EINVAL &&
-             gn_fit_law_parindex(GN_FIT_QLAW, "Qv") == 2,
+  tap_ok(gn_fit_law_parse("nuc-w", &law) == GN_OK && law == GN_FIT_NUC_W
+             && gn_fit_law_parse("x", &law) == GN_EINVAL
+             && gn_fit_law_parindex(GN_FIT_QLAW, "Qv") == 2,
          "law and parameter names");
 }
 

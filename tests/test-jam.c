@@ -30,13 +30,13 @@ static void
 check_result(int st, const gn_result *r, double ref, double tol_rel,
              const char *name)
 {
-  int ok = st == GN_OK && isfinite(r->err) && r->err >= 0 &&
-           fabs(r->val - ref) <= r->err + 2 * EPS * fabs(ref) &&
-           r->err <= tol_rel * fabs(ref) + DBL_MIN;
+  int ok = st == GN_OK && isfinite(r->err) && r->err >= 0
+           && fabs(r->val - ref) <= r->err + 2 * EPS * fabs(ref)
+           && r->err <= tol_rel * fabs(ref) + DBL_MIN;
   tap_ok(ok, "%s", name);
   if (!ok)
-    tap_diag("status %d, val %.17g err %.3g, ref %.17g (diff %.3g)", st,
-             r->val, r->err, ref, fabs(r->val - ref));
+    tap_diag("status %d, val %.17g err %.3g, ref %.17g (diff %.3g)", st, r->val,
+             r->err, ref, fabs(r->val - ref));
 }
 
 static void
@@ -46,15 +46,15 @@ check_edom(int st, const gn_result *r, const char *name)
 }
 
 /* kumar-2014 Table A1, nuc column (w = 1, 1.3, 1.5, 2, ..., 5, 10) */
-static const double A1_w[11] = {1.0, 1.3, 1.5, 2.0, 2.5, 3.0,
-                                3.5, 4.0, 4.5, 5.0, 10.0};
-static const double A1_nuc[3][11] = {
-    {0.6478, 0.6491, 0.6514, 0.6577, 0.6624, 0.6648, 0.6668, 0.6674, 0.6675,
-     0.6680, 0.6696},
-    {0.6423, 0.6440, 0.6463, 0.6525, 0.6576, 0.6605, 0.6625, 0.6634, 0.6644,
-     0.6647, 0.6662},
-    {0.6389, 0.6427, 0.6444, 0.6500, 0.6557, 0.6587, 0.6599, 0.6609, 0.6614,
-     0.6620, 0.6634}};
+static const double A1_w[11]
+    = { 1.0, 1.3, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 10.0 };
+static const double A1_nuc[3][11]
+    = { { 0.6478, 0.6491, 0.6514, 0.6577, 0.6624, 0.6648, 0.6668, 0.6674,
+          0.6675, 0.6680, 0.6696 },
+        { 0.6423, 0.6440, 0.6463, 0.6525, 0.6576, 0.6605, 0.6625, 0.6634,
+          0.6644, 0.6647, 0.6662 },
+        { 0.6389, 0.6427, 0.6444, 0.6500, 0.6557, 0.6587, 0.6599, 0.6609,
+          0.6614, 0.6620, 0.6634 } };
 
 static void
 test_nuc(void)
@@ -63,7 +63,8 @@ test_nuc(void)
   double a = 0.6453, b = 0.6710;
   /* Eq. 11 by hand: t(1) = 1 -> nuc0; t(2) = 3/4 - 1/4 = 1/2 -> midpoint;
    * t(3) = 3/9 - 2/27 = 7/27; t(inf) = 0 -> nuc_inf */
-  check_result(gn_jam_nuc_e(1.0, a, b, &r), &r, a, 8 * EPS, "Eq. 11 at w = 1 is nuc0");
+  check_result(gn_jam_nuc_e(1.0, a, b, &r), &r, a, 8 * EPS,
+               "Eq. 11 at w = 1 is nuc0");
   check_result(gn_jam_nuc_e(2.0, a, b, &r), &r, 0.5 * (a + b), 8 * EPS,
                "Eq. 11 at w = 2 is (nuc0 + nuc_inf)/2");
   check_result(gn_jam_nuc_e(3.0, a, b, &r), &r, b - (b - a) * 7.0 / 27.0,
@@ -77,18 +78,20 @@ test_nuc(void)
   tap_ok(isnan(gn_jam_nuc(0.5, a, b)), "gn_jam_nuc returns NaN outside");
 
   gn_jam_mode m;
-  tap_ok(gn_jam_mode_parse("ISO", &m) == GN_OK && m == GN_JAM_ISO &&
-             gn_jam_mode_parse("ol2012", &m) == GN_OK && m == GN_JAM_OL2012 &&
-             gn_jam_mode_parse("foo", &m) == GN_EINVAL,
+  tap_ok(gn_jam_mode_parse("ISO", &m) == GN_OK && m == GN_JAM_ISO
+             && gn_jam_mode_parse("ol2012", &m) == GN_OK && m == GN_JAM_OL2012
+             && gn_jam_mode_parse("foo", &m) == GN_EINVAL,
          "mode names parse");
   /* Table 2 as printed in kumar-2014 */
-  double t2[4][2] = {{0.6453, 0.6710}, {0.6394, 0.6675}, {0.6381, 0.6647},
-                     {0.6500, 0.6828}};
+  double t2[4][2] = { { 0.6453, 0.6710 },
+                      { 0.6394, 0.6675 },
+                      { 0.6381, 0.6647 },
+                      { 0.6500, 0.6828 } };
   int ok = 1;
   for (int k = 0; k < 4; k++) {
     double x, y;
-    ok &= gn_jam_table2((gn_jam_mode)k, &x, &y) == GN_OK && x == t2[k][0] &&
-          y == t2[k][1];
+    ok &= gn_jam_table2((gn_jam_mode)k, &x, &y) == GN_OK && x == t2[k][0]
+          && y == t2[k][1];
   }
   tap_ok(ok, "gn_jam_table2 holds kumar-2014 Table 2");
 
@@ -102,8 +105,10 @@ test_nuc(void)
       gn_jam_nuc_mode_e((gn_jam_mode)m2, A1_w[i], &r);
       maxd = fmax(maxd, fabs(r.val - A1_nuc[m2][i]));
     }
-    tap_ok(maxd < 1.5e-3, "Table A1 nuc (%s, w >= 1.3) within 1.5e-3 of Eq. 11 "
-           "with Table 2 (max %.2g)", gn_jam_mode_name((gn_jam_mode)m2), maxd);
+    tap_ok(maxd < 1.5e-3,
+           "Table A1 nuc (%s, w >= 1.3) within 1.5e-3 of Eq. 11 "
+           "with Table 2 (max %.2g)",
+           gn_jam_mode_name((gn_jam_mode)m2), maxd);
     tap_diag("%s: max |Table A1 - Eq. 11| = %.5f for w >= 1.3",
              gn_jam_mode_name((gn_jam_mode)m2), maxd);
   }
@@ -163,7 +168,8 @@ test_state(void)
   check_result(gn_jam_pstar_e(&s, 0.0, &r), &r, 0.0, 0,
                "Eq. 10: p* = 0 at jamming");
   tap_ok(r.val == 0.0, "p*(0) is exactly 0");
-  check_edom(gn_jam_pstar_e(&s, -1e-3, &r), &r, "Eq. 10 below jamming (-eps_v < 0)");
+  check_edom(gn_jam_pstar_e(&s, -1e-3, &r), &r,
+             "Eq. 10 below jamming (-eps_v < 0)");
 
   /* strain: eps_v = -ln(nu/nuc); nu = e nuc -> -1 */
   check_result(gn_jam_strain_e(M_E * 0.6, 0.6, &r), &r, -1.0, 8 * EPS,
@@ -174,23 +180,28 @@ test_state(void)
   iso_w2(&s);
   static const struct {
     double nu, cstar, phir, C, p, B;
-  } ref[2] = {{0.70, 7.7114965454628796291, 0.010306860977094109663,
-               7.6320152226434522423, 0.021494610839781884481,
-               0.4177123648786807531},
-              {0.82, 9.8349783661404661801, 0.000055491606999995580243,
-               9.8344326073861188547, 0.11242749619148708869,
-               0.74025723946314320434}};
+  } ref[2] = {
+    { 0.70, 7.7114965454628796291, 0.010306860977094109663,
+      7.6320152226434522423, 0.021494610839781884481, 0.4177123648786807531 },
+    { 0.82, 9.8349783661404661801, 0.000055491606999995580243,
+      9.8344326073861188547, 0.11242749619148708869, 0.74025723946314320434 }
+  };
   for (int k = 0; k < 2; k++) {
     char nm[96];
     snprintf(nm, sizeof nm, "Eq. 12 C* at nu = %.2f vs mpmath", ref[k].nu);
-    check_result(gn_jam_cstar_e(&s, ref[k].nu, &r), &r, ref[k].cstar, 1e-14, nm);
+    check_result(gn_jam_cstar_e(&s, ref[k].nu, &r), &r, ref[k].cstar, 1e-14,
+                 nm);
     snprintf(nm, sizeof nm, "Eq. 13 phi_r at nu = %.2f vs mpmath", ref[k].nu);
-    check_result(gn_jam_rattlers_e(&s, ref[k].nu, &r), &r, ref[k].phir, 1e-13, nm);
-    snprintf(nm, sizeof nm, "C = C*(1 - phi_r) at nu = %.2f vs mpmath", ref[k].nu);
+    check_result(gn_jam_rattlers_e(&s, ref[k].nu, &r), &r, ref[k].phir, 1e-13,
+                 nm);
+    snprintf(nm, sizeof nm, "C = C*(1 - phi_r) at nu = %.2f vs mpmath",
+             ref[k].nu);
     check_result(gn_jam_coord_e(&s, ref[k].nu, &r), &r, ref[k].C, 1e-14, nm);
     snprintf(nm, sizeof nm, "Eq. 10 p at nu = %.2f vs mpmath", ref[k].nu);
-    check_result(gn_jam_pressure_law_e(&s, ref[k].nu, &r), &r, ref[k].p, 1e-13, nm);
-    snprintf(nm, sizeof nm, "B = nu dp/dnu at nu = %.2f vs mpmath.diff", ref[k].nu);
+    check_result(gn_jam_pressure_law_e(&s, ref[k].nu, &r), &r, ref[k].p, 1e-13,
+                 nm);
+    snprintf(nm, sizeof nm, "B = nu dp/dnu at nu = %.2f vs mpmath.diff",
+             ref[k].nu);
     check_result(gn_jam_bulk_law_e(&s, ref[k].nu, &r), &r, ref[k].B, 1e-13, nm);
   }
   /* near jamming: nu = nuc (1 + 2^-40); the naive nu/nuc - 1 would lose
@@ -198,11 +209,10 @@ test_state(void)
   double nu = 0.6577 * (1 + 0x1p-40);
   check_result(gn_jam_cstar_e(&s, nu, &r), &r, 6.0000005292666102219, 1e-14,
                "Eq. 12 near jamming (u = 2^-40) vs mpmath");
-  check_result(gn_jam_strain_e(nu, 0.6577, &r), &r,
-               -9.0951522832258226794e-13, 1e-14,
-               "eps_v near jamming vs mpmath (no cancellation)");
-  check_result(gn_jam_bulk_law_e(&s, nu, &r), &r, 0.24010803388955536016,
-               1e-12, "B near jamming vs mpmath.diff");
+  check_result(gn_jam_strain_e(nu, 0.6577, &r), &r, -9.0951522832258226794e-13,
+               1e-14, "eps_v near jamming vs mpmath (no cancellation)");
+  check_result(gn_jam_bulk_law_e(&s, nu, &r), &r, 0.24010803388955536016, 1e-12,
+               "B near jamming vs mpmath.diff");
   /* B at jamming by hand: x = 0 -> B = p0 nu C/nuc = p0 C0 (1 - phi_c) */
   check_result(gn_jam_bulk_law_e(&s, 0.6577, &r), &r, 0.0428 * 6 * (1 - 0.065),
                1e-14, "B at nu = nuc is p0 C0 (1 - phi_c)");
@@ -226,7 +236,7 @@ static void
 test_qlaws(void)
 {
   gn_result r;
-  gn_jam_qcoef q = {0.1, 0.2, 10};
+  gn_jam_qcoef q = { 0.1, 0.2, 10 };
   /* Eq. 18 by hand: at nu = nuc -> Qmax + Qv; at nu/nuc - 1 = 0.1 ->
    * Qmax + Qv e^-1 */
   check_result(gn_jam_qlaw_e(&q, 0.6, 0.6, &r), &r, 0.3, 8 * EPS,
@@ -251,15 +261,15 @@ test_qlaws(void)
    * Table 3): s_dev^max's Q_max within 8.5e-3, F_dev^max's Q_v only within
    * 2.9e-2 (both largest at w = 3.5: Q_max 0.1303 printed, 0.1218 from the
    * law; Q_v 0.1830 printed, 0.1558 from the law). */
-  static const double t3_nuc[11] = {0.6389, 0.6427, 0.6444, 0.6500,
-                                    0.6557, 0.6587, 0.6599, 0.6609,
-                                    0.6614, 0.6620, 0.6634};
-  static const double t3_sq[11] = {0.0888, 0.0935, 0.0976, 0.1106,
-                                   0.1164, 0.1226, 0.1303, 0.1292,
-                                   0.1278, 0.1279, 0.1273};
-  static const double t3_fq[11] = {0.1308, 0.1386, 0.1491, 0.1684,
-                                   0.1741, 0.1789, 0.1830, 0.1810,
-                                   0.1777, 0.1782, 0.1751};
+  static const double t3_nuc[11]
+      = { 0.6389, 0.6427, 0.6444, 0.6500, 0.6557, 0.6587,
+          0.6599, 0.6609, 0.6614, 0.6620, 0.6634 };
+  static const double t3_sq[11]
+      = { 0.0888, 0.0935, 0.0976, 0.1106, 0.1164, 0.1226,
+          0.1303, 0.1292, 0.1278, 0.1279, 0.1273 };
+  static const double t3_fq[11]
+      = { 0.1308, 0.1386, 0.1491, 0.1684, 0.1741, 0.1789,
+          0.1830, 0.1810, 0.1777, 0.1782, 0.1751 };
   double ds = 0, df = 0;
   for (int i = 0; i < 11; i++) {
     gn_jam_qcoef a, b;
@@ -269,7 +279,8 @@ test_qlaws(void)
     df = fmax(df, fabs(b.Qv - t3_fq[i]));
   }
   tap_diag("Eq. 19 vs Table 3: max |Q_max - (-1 + 1.7 nuc)| = %.4f, "
-           "max |Q_v - (-0.9 + 1.6 nuc)| = %.4f", ds, df);
+           "max |Q_v - (-0.9 + 1.6 nuc)| = %.4f",
+           ds, df);
   tap_ok(ds < 9e-3, "Eq. 19 Q_max(nuc) of s_dev^max within 9e-3 of Table 3");
   tap_ok(df < 3e-2 && df > 1e-2,
          "Eq. 19 Q_v(nuc) of F_dev^max within 3e-2 of Table 3 (a rough law)");
@@ -279,15 +290,15 @@ test_qlaws(void)
                "Eq. 16 at eps_dev = 0 is s_dev^0");
   check_result(gn_jam_evolution_e(0.12, 0.01, 20, log(2.0) / 20, &r), &r,
                0.12 - 0.11 / 2, 1e-14, "Eq. 16 at beta eps = ln 2");
-  check_result(gn_jam_evolution_e(0.12, 0.01, 20, 100, &r), &r, 0.12,
-               8 * EPS, "Eq. 16 saturates at s_dev^max");
+  check_result(gn_jam_evolution_e(0.12, 0.01, 20, 100, &r), &r, 0.12, 8 * EPS,
+               "Eq. 16 saturates at s_dev^max");
   check_edom(gn_jam_evolution_e(0.12, 0.01, 20, -0.1, &r), &r,
              "Eq. 16 at eps_dev < 0");
   check_edom(gn_jam_evolution_e(0.12, 0.01, -1, 0.1, &r), &r,
              "Eq. 16 with beta < 0");
   gn_jam_qparam p;
-  tap_ok(gn_jam_qparam_parse("fdevmax", &p) == GN_OK && p == GN_JAM_FDEV_MAX &&
-             gn_jam_qparam_parse("x", &p) == GN_EINVAL,
+  tap_ok(gn_jam_qparam_parse("fdevmax", &p) == GN_OK && p == GN_JAM_FDEV_MAX
+             && gn_jam_qparam_parse("x", &p) == GN_EINVAL,
          "parameter names parse");
 }
 
@@ -301,9 +312,9 @@ test_load(void)
   int st = gn_jam_state_load(DATADIR, "kumar2014:iso", 2.0, 0, &s, note,
                              sizeof note, &e);
   /* kumar-2014 Table A1, ISO w = 2.0 as printed */
-  tap_ok(st == GN_OK && s.nuc == 0.6577 && s.p0 == 0.0428 &&
-             s.gamma_p == 0.1299 && s.C1 == 8.8795 && s.phi_c == 0.0650 &&
-             s.phi_v == 28.6337 && s.C0 == 6 && s.alpha == 0.6,
+  tap_ok(st == GN_OK && s.nuc == 0.6577 && s.p0 == 0.0428 && s.gamma_p == 0.1299
+             && s.C1 == 8.8795 && s.phi_c == 0.0650 && s.phi_v == 28.6337
+             && s.C0 == 6 && s.alpha == 0.6,
          "kumar2014:iso at w = 2 is Table A1's row");
   tap_ok(strstr(note, "Table A1") && !strstr(note, "interpolated"),
          "its note names the table, no interpolation");
@@ -312,9 +323,11 @@ test_load(void)
   for (int m = 0; m < 3; m++)
     for (int i = 0; i < 11; i++) {
       char spec[32];
-      snprintf(spec, sizeof spec, "kumar2014:%s", gn_jam_mode_name((gn_jam_mode)m));
-      ok &= gn_jam_state_load(DATADIR, spec, A1_w[i], 0, &s, NULL, 0, &e) ==
-                GN_OK && s.nuc == A1_nuc[m][i];
+      snprintf(spec, sizeof spec, "kumar2014:%s",
+               gn_jam_mode_name((gn_jam_mode)m));
+      ok &= gn_jam_state_load(DATADIR, spec, A1_w[i], 0, &s, NULL, 0, &e)
+                == GN_OK
+            && s.nuc == A1_nuc[m][i];
     }
   tap_ok(ok, "shipped Table A1 files hold the paper's nuc columns");
   st = gn_jam_state_load(DATADIR, "kumar2014:dev", 2.2, 0, &s, note,
@@ -324,18 +337,18 @@ test_load(void)
   st = gn_jam_state_load(DATADIR, "kumar2014:dev", 2.2, 1, &s, note,
                          sizeof note, &e);
   /* by hand: DEV rows 2.0 (0.6500) and 2.5 (0.6557), theta = 0.4 */
-  tap_ok(st == GN_OK && fabs(s.nuc - (0.6500 + 0.4 * 0.0057)) < 1e-15 &&
-             strstr(note, "interpolated"),
+  tap_ok(st == GN_OK && fabs(s.nuc - (0.6500 + 0.4 * 0.0057)) < 1e-15
+             && strstr(note, "interpolated"),
          "w = 2.2 interpolated between rows 2 and 2.5, and says so");
-  st = gn_jam_state_load(DATADIR, "kumar2014:dev", 11, 1, &s, note,
-                         sizeof note, &e);
+  st = gn_jam_state_load(DATADIR, "kumar2014:dev", 11, 1, &s, note, sizeof note,
+                         &e);
   tap_ok(st == GN_EINVAL, "w = 11 outside Table A1 even when interpolating");
-  st = gn_jam_state_load(DATADIR, "imole2013:d2", NAN, 0, &s, note,
-                         sizeof note, &e);
+  st = gn_jam_state_load(DATADIR, "imole2013:d2", NAN, 0, &s, note, sizeof note,
+                         &e);
   /* luding slides, Table of Parameters, D2 row */
-  tap_ok(st == GN_OK && s.C1 == 7.9219 && s.alpha == 0.5769 &&
-             s.nuc_c == 0.6601 && s.phi_c == 0.1363 && s.phi_v == 15.0010 &&
-             s.p0 == 0.03886 && s.gamma_p == 0.03219 && s.nuc == 0.6581,
+  tap_ok(st == GN_OK && s.C1 == 7.9219 && s.alpha == 0.5769 && s.nuc_c == 0.6601
+             && s.phi_c == 0.1363 && s.phi_v == 15.0010 && s.p0 == 0.03886
+             && s.gamma_p == 0.03219 && s.nuc == 0.6581,
          "imole2013:d2 is the slides' D2 row");
   st = gn_jam_state_load(DATADIR, "kumar2014:foo", 2, 0, &s, NULL, 0, &e);
   tap_ok(st == GN_EINVAL, "unknown set name refused");
@@ -347,33 +360,37 @@ test_load(void)
   st = gn_jam_qset_load(DATADIR, "kumar2014", 3.0, 0, &q, note, sizeof note,
                         &e);
   /* Table 3, w = 3 row */
-  tap_ok(st == GN_OK && q.nuc == 0.6587 && q.q[GN_JAM_SDEV_MAX].Qmax == 0.1226 &&
-             q.q[GN_JAM_SDEV_MAX].Qv == 0.11 && q.q[GN_JAM_SDEV_MAX].alpha == 12 &&
-             q.q[GN_JAM_FDEV_MAX].Qv == 0.1789 &&
-             q.q[GN_JAM_FDEV_MAX].alpha == 4.8 && q.q[GN_JAM_BETA_S].Qmax == 31 &&
-             q.q[GN_JAM_BETA_S].Qv == 116 && q.q[GN_JAM_BETA_S].alpha == 22 &&
-             q.q[GN_JAM_BETA_F].Qmax == 0 && q.q[GN_JAM_BETA_F].Qv == 72 &&
-             q.q[GN_JAM_BETA_F].alpha == 6,
+  tap_ok(st == GN_OK && q.nuc == 0.6587 && q.q[GN_JAM_SDEV_MAX].Qmax == 0.1226
+             && q.q[GN_JAM_SDEV_MAX].Qv == 0.11
+             && q.q[GN_JAM_SDEV_MAX].alpha == 12
+             && q.q[GN_JAM_FDEV_MAX].Qv == 0.1789
+             && q.q[GN_JAM_FDEV_MAX].alpha == 4.8
+             && q.q[GN_JAM_BETA_S].Qmax == 31 && q.q[GN_JAM_BETA_S].Qv == 116
+             && q.q[GN_JAM_BETA_S].alpha == 22 && q.q[GN_JAM_BETA_F].Qmax == 0
+             && q.q[GN_JAM_BETA_F].Qv == 72 && q.q[GN_JAM_BETA_F].alpha == 6,
          "qset kumar2014 at w = 3 is Table 3's row");
   st = gn_jam_qset_load(DATADIR, "kumar2014:eq19", 3.0, 0, &q, note,
                         sizeof note, &e);
-  tap_ok(st == GN_OK && fabs(q.nuc - (0.6647 - 0.0266 * 7.0 / 27.0)) < 1e-15 &&
-             fabs(q.q[GN_JAM_SDEV_MAX].Qmax - (-1 + 1.7 * q.nuc)) < 1e-15,
+  tap_ok(st == GN_OK && fabs(q.nuc - (0.6647 - 0.0266 * 7.0 / 27.0)) < 1e-15
+             && fabs(q.q[GN_JAM_SDEV_MAX].Qmax - (-1 + 1.7 * q.nuc)) < 1e-15,
          "qset kumar2014:eq19 at w = 3 uses Eq. 11 DEV and Eq. 19");
   st = gn_jam_qset_load(DATADIR, "imole2013", NAN, 0, &q, note, sizeof note,
                         &e);
-  tap_ok(st == GN_OK && q.q[GN_JAM_SDEV_MAX].Qmax == 0.1137 &&
-             q.q[GN_JAM_BETA_S].alpha == 16.86 && q.q[GN_JAM_FDEV_MAX].Qv == 0.1694 &&
-             q.q[GN_JAM_BETA_F].Qv == 57.89 && isnan(q.nuc),
+  tap_ok(st == GN_OK && q.q[GN_JAM_SDEV_MAX].Qmax == 0.1137
+             && q.q[GN_JAM_BETA_S].alpha == 16.86
+             && q.q[GN_JAM_FDEV_MAX].Qv == 0.1694
+             && q.q[GN_JAM_BETA_F].Qv == 57.89 && isnan(q.nuc),
          "qset imole2013 is the slides' calibration");
 }
 
-/* ---- Wyart-Cates (ramola-slides) ------------------------------------------ */
+/* ---- Wyart-Cates (ramola-slides) ------------------------------------------
+ */
 
 /* Closed forms of the DST boundary derived by hand from Eq. 3 with the
  * flow curve gdot = sigma (phi_J - phi)^2/(mu lambda):
  *   d gdot/d sigma = 0  <=>  phi = phi0 - (phi0 - phim) [f + 2 sigma f'].
- * f = exp(-s_star/sigma), x = s_star/sigma: e^-x (1 + 2x) = r, r = (phi0-phi)/(phi0-phim)
+ * f = exp(-s_star/sigma), x = s_star/sigma: e^-x (1 + 2x) = r, r =
+ * (phi0-phi)/(phi0-phim)
  *   => x = -W_k(-r/(2 sqrt e)) - 1/2  (both real branches for r < 2/sqrt e).
  * f = 1 - exp(-sigma/s_star), y = sigma/s_star: 1 + (2y - 1) e^-y = r
  *   => y = 1/2 - W_k((1 - r) sqrt(e)/2).
@@ -392,24 +409,26 @@ test_wc(void)
   tap_ok(gn_wc_params_check(&p) == GN_OK, "WC parameters valid");
   double f, df, v;
   /* f(s_star) = e^-1, f'(s_star) = e^-1/s_star (exp-inverse form) */
-  tap_ok(gn_wc_fraction(&p, 2.0, &f, &df) == GN_OK &&
-             fabs(f - exp(-1.0)) < 4 * EPS && fabs(df - exp(-1.0) / 2) < 4 * EPS,
+  tap_ok(gn_wc_fraction(&p, 2.0, &f, &df) == GN_OK
+             && fabs(f - exp(-1.0)) < 4 * EPS
+             && fabs(df - exp(-1.0) / 2) < 4 * EPS,
          "f = exp(-s_star/sigma) and f' at sigma = s_star");
-  tap_ok(gn_wc_fraction(&p, 0.0, &f, &df) == GN_EDOM, "f at sigma = 0: GN_EDOM");
+  tap_ok(gn_wc_fraction(&p, 0.0, &f, &df) == GN_EDOM,
+         "f at sigma = 0: GN_EDOM");
   /* Eq. 8 at f = e^-1 */
-  tap_ok(gn_wc_phij(&p, 2.0, &v) == GN_OK &&
-             fabs(v - (0.58 * exp(-1.0) + 0.64 * (1 - exp(-1.0)))) < 4 * EPS,
+  tap_ok(gn_wc_phij(&p, 2.0, &v) == GN_OK
+             && fabs(v - (0.58 * exp(-1.0) + 0.64 * (1 - exp(-1.0)))) < 4 * EPS,
          "Eq. 8 phi_J = phim f + phi0 (1 - f)");
   /* Eq. 7 and eta by hand at phi = 0.5, sigma = s_star: g = phi_J - phi */
   double g = 0.64 - 0.06 * exp(-1.0) - 0.5, P, gd, dgd, eta;
-  tap_ok(gn_wc_pressure(&p, 0.5, 3.0, 2.0, &P) == GN_OK &&
-             fabs(P - 0.5 * 3.0 / (g * g)) < 8 * EPS * P,
+  tap_ok(gn_wc_pressure(&p, 0.5, 3.0, 2.0, &P) == GN_OK
+             && fabs(P - 0.5 * 3.0 / (g * g)) < 8 * EPS * P,
          "Eq. 7: P = lambda gdot (phi_J - phi)^-2");
-  tap_ok(gn_wc_rate(&p, 0.5, 2.0, &gd, &dgd) == GN_OK &&
-             fabs(gd - 2.0 * g * g / 0.2) < 8 * EPS * gd,
+  tap_ok(gn_wc_rate(&p, 0.5, 2.0, &gd, &dgd) == GN_OK
+             && fabs(gd - 2.0 * g * g / 0.2) < 8 * EPS * gd,
          "flow curve gdot = sigma (phi_J - phi)^2/(mu lambda)");
-  tap_ok(gn_wc_viscosity(&p, 0.5, 2.0, &eta) == GN_OK &&
-             fabs(eta - 2.0 / gd) < 8 * EPS * eta,
+  tap_ok(gn_wc_viscosity(&p, 0.5, 2.0, &eta) == GN_OK
+             && fabs(eta - 2.0 / gd) < 8 * EPS * eta,
          "eta = sigma/gdot");
   /* d gdot/d sigma against a central difference (step 1e-5: error ~1e-10) */
   {
@@ -427,7 +446,7 @@ test_wc(void)
   /* DST boundary, exp-inverse form: r in (1, 2/sqrt e): two stresses */
   double roots[8];
   size_t n;
-  double phis[3] = {0.575, 0.57, 0.5690};
+  double phis[3] = { 0.575, 0.57, 0.5690 };
   for (int k = 0; k < 3; k++) {
     double r = (p.phi0 - phis[k]) / (p.phi0 - p.phim);
     double z = -r / (2 * sqrt(M_E));
@@ -459,7 +478,8 @@ test_wc(void)
     double s_hi = p.sigma_star / (-gsl_sf_lambert_W0(z) - 0.5);
     int st = gn_wc_dst_stresses(&p, ph, 1e-6, 1e6, 50, roots, 8, &n);
     tap_ok(st == GN_OK && n == 2,
-           "1e-9 above the onset, 50-point scan: both DST stresses (n = %zu)", n);
+           "1e-9 above the onset, 50-point scan: both DST stresses (n = %zu)",
+           n);
     if (n == 2) {
       tap_near(roots[0], s_lo, 1e-9, 0, "near-onset lower stress vs Lambert W");
       tap_near(roots[1], s_hi, 1e-9, 0, "near-onset upper stress vs Lambert W");
@@ -504,11 +524,13 @@ test_wc(void)
       gn_wc_rate(&p, 0.57, sr[k], &gk, NULL);
       good &= fabs(gk - gt) < 1e-12 * gt;
     }
-    tap_ok(good && sr[0] < roots[0] && roots[0] < sr[1] && sr[1] < roots[1] &&
-               roots[1] < sr[2],
-           "each root has gdot(sigma) = target, interleaved with the DST stresses");
+    tap_ok(good && sr[0] < roots[0] && roots[0] < sr[1] && sr[1] < roots[1]
+               && roots[1] < sr[2],
+           "each root has gdot(sigma) = target, interleaved with the DST "
+           "stresses");
     st = gn_wc_stress_roots(&p, 0.55, 1.0, 1e-6, 1e6, 400, sr, 4, &m);
-    tap_ok(st == GN_OK && m == 1, "monotonic flow curve below onset: one stress");
+    tap_ok(st == GN_OK && m == 1,
+           "monotonic flow curve below onset: one stress");
   }
   /* the other f: 1 - exp(-sigma/s_star) */
   {

@@ -13,10 +13,10 @@
 #include "gn_table.h"
 
 /* default columns of each law (the column names of `granum jam`) */
-static const char *const def_x[GN_FIT_NLAWS] = {"nu", "nu", "nu",
-                                                "w", "eps_dev", "nu"};
-static const char *const def_y[GN_FIT_NLAWS] = {"p", "cstar", "phi_r",
-                                                "nuc", "sdev", "sdevmax"};
+static const char *const def_x[GN_FIT_NLAWS]
+    = { "nu", "nu", "nu", "w", "eps_dev", "nu" };
+static const char *const def_y[GN_FIT_NLAWS]
+    = { "p", "cstar", "phi_r", "nuc", "sdev", "sdevmax" };
 
 typedef struct {
   int have_law;
@@ -44,54 +44,64 @@ enum {
   O_PTABLE
 };
 
-static const struct option longopts[] = {
-    {"law", required_argument, NULL, 'l'},
-    {"x", required_argument, NULL, 'x'},
-    {"y", required_argument, NULL, 'y'},
-    {"z", required_argument, NULL, 'z'},
-    {"sigma", required_argument, NULL, 's'},
-    {"fix", required_argument, NULL, O_FIX},
-    {"free", required_argument, NULL, O_FREE},
-    {"start", required_argument, NULL, O_START},
-    {"maxiter", required_argument, NULL, O_MAXITER},
-    {"curve", required_argument, NULL, O_CURVE},
-    {"params-table", no_argument, NULL, O_PTABLE},
-    CLI_OUTPUT_LONGOPTS,
-    {NULL, 0, NULL, 0}};
+static const struct option longopts[]
+    = { { "law", required_argument, NULL, 'l' },
+        { "x", required_argument, NULL, 'x' },
+        { "y", required_argument, NULL, 'y' },
+        { "z", required_argument, NULL, 'z' },
+        { "sigma", required_argument, NULL, 's' },
+        { "fix", required_argument, NULL, O_FIX },
+        { "free", required_argument, NULL, O_FREE },
+        { "start", required_argument, NULL, O_START },
+        { "maxiter", required_argument, NULL, O_MAXITER },
+        { "curve", required_argument, NULL, O_CURVE },
+        { "params-table", no_argument, NULL, O_PTABLE },
+        CLI_OUTPUT_LONGOPTS,
+        { NULL, 0, NULL, 0 } };
 
 static void
 help(void)
 {
   printf(
       "Usage: granum fit --law LAW [OPTIONS] [FILE]\n"
-      "granum fit: fit a law of kumar-2014 / the luding slides to columns of a\n"
+      "granum fit: fit a law of kumar-2014 / the luding slides to columns of "
+      "a\n"
       "table (FILE or stdin), with standard errors and chi2/dof.\n"
       "\n"
-      "  -l, --law LAW          the law and its parameters (free by default *):\n"
-      "                         pstar      p = p0 x (1 - gamma_p x) nu C/nuc, x = ln(nu/nuc)\n"
+      "  -l, --law LAW          the law and its parameters (free by default "
+      "*):\n"
+      "                         pstar      p = p0 x (1 - gamma_p x) nu C/nuc, "
+      "x = ln(nu/nuc)\n"
       "                                    (Eq. 10): nuc* p0* gamma_p*\n"
-      "                         cstar      C* = C0 + C1 (nu/nuc - 1)^alpha (Eq. 12):\n"
+      "                         cstar      C* = C0 + C1 (nu/nuc - 1)^alpha "
+      "(Eq. 12):\n"
       "                                    nuc C0=6 C1* alpha=0.6\n"
-      "                         rattlers   phi_r = phi_c exp(-phi_v (nu/nuc - 1)) (Eq. 13):\n"
+      "                         rattlers   phi_r = phi_c exp(-phi_v (nu/nuc - "
+      "1)) (Eq. 13):\n"
       "                                    nuc phi_c* phi_v*\n"
       "                         nuc-w      Eq. 11: nuc0* nuc_inf*\n"
-      "                         evolution  Q = Qmax - (Qmax - Q0) exp(-beta eps_dev)\n"
+      "                         evolution  Q = Qmax - (Qmax - Q0) exp(-beta "
+      "eps_dev)\n"
       "                                    (Eqs. 16, 17): Qmax* Q0* beta*\n"
-      "                         qlaw       Q = Qmax + Qv exp(-alpha (nu/nuc - 1)) (Eq. 18):\n"
+      "                         qlaw       Q = Qmax + Qv exp(-alpha (nu/nuc - "
+      "1)) (Eq. 18):\n"
       "                                    nuc Qmax* Qv* alpha*\n"
       "  -x, --x NAME           column of the abscissa [nu; w; eps_dev]\n"
-      "  -y, --y NAME           column of the data [p cstar phi_r nuc sdev sdevmax]\n"
+      "  -y, --y NAME           column of the data [p cstar phi_r nuc sdev "
+      "sdevmax]\n"
       "  -z, --z NAME           column of C for pstar [C]\n"
       "  -s, --sigma NAME       column of the standard deviations of y [none:\n"
       "                         errors from the scatter]\n"
       "      --fix N=V,...      hold parameters at values (e.g. nuc=0.6577)\n"
       "      --free N,...       fit these parameters too (e.g. alpha)\n"
-      "      --start N=V,...    starting values of free parameters [automatic]\n"
+      "      --start N=V,...    starting values of free parameters "
+      "[automatic]\n"
       "      --maxiter N        iterations of the nonlinear solver [200]\n"
-      "      --curve N          write the fitted law at N points over the data's\n"
+      "      --curve N          write the fitted law at N points over the "
+      "data's\n"
       "                         x range instead of at the data points\n"
-      "      --params-table     write one row of parameters and errors instead\n" CLI_OUTPUT_HELP
-      "\n"
+      "      --params-table     write one row of parameters and errors "
+      "instead\n" CLI_OUTPUT_HELP "\n"
       "`man granum-fit` documents the laws, the output and the exit status.\n");
 }
 
@@ -218,13 +228,14 @@ read_columns(cli_ctx *c, const opts *o, const char *xn, const char *yn,
   gn_errctx_clear(&e);
   gn_table_reader *r;
   const char *path = o->input ? o->input : "-";
-  int st = gn_table_reader_open(&r, path, strcmp(path, "-") ? path : "stdin", &e);
+  int st
+      = gn_table_reader_open(&r, path, strcmp(path, "-") ? path : "stdin", &e);
   if (st != GN_OK) {
     cli_input_error(c, &e);
     return CLI_EXIT_INPUT;
   }
-  const char *names[4] = {xn, yn, zn, sn};
-  long col[4] = {-1, -1, -1, -1};
+  const char *names[4] = { xn, yn, zn, sn };
+  long col[4] = { -1, -1, -1, -1 };
   for (int k = 0; k < 4; k++) {
     if (!names[k])
       continue;
@@ -245,7 +256,7 @@ read_columns(cli_ctx *c, const opts *o, const char *xn, const char *yn,
   }
   int rc = CLI_EXIT_OK;
   while ((st = gn_table_reader_next(r, row, &e)) == GN_OK) {
-    double v[4] = {NAN, NAN, 0.0, 1.0};
+    double v[4] = { NAN, NAN, 0.0, 1.0 };
     int miss = 0;
     for (int k = 0; k < 4; k++)
       if (col[k] >= 0) {
@@ -256,8 +267,8 @@ read_columns(cli_ctx *c, const opts *o, const char *xn, const char *yn,
       d->skipped++;
       continue;
     }
-    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]) ||
-        !isfinite(v[3]) || (col[3] >= 0 && !(v[3] > 0))) {
+    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]) || !isfinite(v[3])
+        || (col[3] >= 0 && !(v[3] > 0))) {
       gn_error_set(&e, GN_EFORMAT, strcmp(path, "-") ? path : "stdin",
                    gn_table_reader_line(r),
                    "infinite value, or a standard deviation not > 0");
@@ -292,8 +303,8 @@ main_fit(int argc, char **argv)
   int opt;
   opterr = 0;
   optind = 1;
-  while ((opt = getopt_long(argc, argv, ":l:x:y:z:s:o:hV", longopts, NULL)) !=
-         -1) {
+  while ((opt = getopt_long(argc, argv, ":l:x:y:z:s:o:hV", longopts, NULL))
+         != -1) {
     if (cli_output_option(&c, &o.out, opt, optarg))
       continue;
     switch (opt) {
@@ -304,18 +315,34 @@ main_fit(int argc, char **argv)
       return cli_version(&c);
     case 'l':
       if (gn_fit_law_parse(optarg, &o.law) != GN_OK)
-        cli_usage(&c, "--law: '%s' is not one of pstar cstar rattlers nuc-w "
-                      "evolution qlaw", optarg);
+        cli_usage(&c,
+                  "--law: '%s' is not one of pstar cstar rattlers nuc-w "
+                  "evolution qlaw",
+                  optarg);
       else
         o.have_law = 1;
       break;
-    case 'x': o.xcol = optarg; break;
-    case 'y': o.ycol = optarg; break;
-    case 'z': o.zcol = optarg; break;
-    case 's': o.scol = optarg; break;
-    case O_FIX: o.fix = optarg; break;
-    case O_FREE: o.free_list = optarg; break;
-    case O_START: o.start = optarg; break;
+    case 'x':
+      o.xcol = optarg;
+      break;
+    case 'y':
+      o.ycol = optarg;
+      break;
+    case 'z':
+      o.zcol = optarg;
+      break;
+    case 's':
+      o.scol = optarg;
+      break;
+    case O_FIX:
+      o.fix = optarg;
+      break;
+    case O_FREE:
+      o.free_list = optarg;
+      break;
+    case O_START:
+      o.start = optarg;
+      break;
     case O_MAXITER:
       if (cli_parse_long(optarg, &o.maxiter) || o.maxiter < 1)
         cli_usage(&c, "--maxiter: '%s' is not a whole number >= 1", optarg);
@@ -324,7 +351,9 @@ main_fit(int argc, char **argv)
       if (cli_parse_long(optarg, &o.curve) || o.curve < 2 || o.curve > 10000000)
         cli_usage(&c, "--curve: '%s' is not a whole number >= 2", optarg);
       break;
-    case O_PTABLE: o.params_table = 1; break;
+    case O_PTABLE:
+      o.params_table = 1;
+      break;
     case ':':
       cli_usage(&c, "option '%s' needs an argument", argv[optind - 1]);
       break;
@@ -358,10 +387,11 @@ main_fit(int argc, char **argv)
       cli_usage(&c, "no free parameter left");
     for (size_t k = 0; k < gn_fit_law_npar(o.law); k++)
       if (!((fo.free_mask >> k) & 1u) && isnan(fo.value[k]))
-        cli_usage(&c, "%s: parameter '%s' is held: give it with --fix %s=VALUE "
-                      "or fit it with --free %s", gn_fit_law_name(o.law),
-                  gn_fit_law_parname(o.law, k), gn_fit_law_parname(o.law, k),
-                  gn_fit_law_parname(o.law, k));
+        cli_usage(&c,
+                  "%s: parameter '%s' is held: give it with --fix %s=VALUE "
+                  "or fit it with --free %s",
+                  gn_fit_law_name(o.law), gn_fit_law_parname(o.law, k),
+                  gn_fit_law_parname(o.law, k), gn_fit_law_parname(o.law, k));
     if (o.curve && o.law == GN_FIT_PSTAR)
       cli_usage(&c, "--curve: pstar needs C at each point; its curve is "
                     "written at the data points");
@@ -381,7 +411,7 @@ main_fit(int argc, char **argv)
     columns_free(&d);
     return status;
   }
-  gn_fit_data fd = {d.n, d.x, d.y, zn ? d.z : NULL, o.scol ? d.s : NULL};
+  gn_fit_data fd = { d.n, d.x, d.y, zn ? d.z : NULL, o.scol ? d.s : NULL };
   gn_fit_result r;
   int st = gn_fit(o.law, &fd, &fo, &r);
   const char *label = o.input && strcmp(o.input, "-") ? o.input : "stdin";
@@ -397,17 +427,19 @@ main_fit(int argc, char **argv)
     return CLI_EXIT_INPUT;
   }
   static const char *const eq[GN_FIT_NLAWS] = {
-      "p = p0 x (1 - gamma_p x) nu C/nuc, x = ln(nu/nuc) = -eps_v (kumar-2014 Eq. 10)",
-      "C* = C0 + C1 (nu/nuc - 1)^alpha (kumar-2014 Eq. 12)",
-      "phi_r = phi_c exp(-phi_v (nu/nuc - 1)) (kumar-2014 Eq. 13)",
-      "nuc = nuc_inf - (nuc_inf - nuc0) (3 w^-2 - 2 w^-3) (kumar-2014 Eq. 11)",
-      "Q = Qmax - (Qmax - Q0) exp(-beta eps_dev) (kumar-2014 Eqs. 16, 17)",
-      "Q = Qmax + Qv exp(-alpha (nu/nuc - 1)) (kumar-2014 Eq. 18)"};
+    "p = p0 x (1 - gamma_p x) nu C/nuc, x = ln(nu/nuc) = -eps_v (kumar-2014 "
+    "Eq. 10)",
+    "C* = C0 + C1 (nu/nuc - 1)^alpha (kumar-2014 Eq. 12)",
+    "phi_r = phi_c exp(-phi_v (nu/nuc - 1)) (kumar-2014 Eq. 13)",
+    "nuc = nuc_inf - (nuc_inf - nuc0) (3 w^-2 - 2 w^-3) (kumar-2014 Eq. 11)",
+    "Q = Qmax - (Qmax - Q0) exp(-beta eps_dev) (kumar-2014 Eqs. 16, 17)",
+    "Q = Qmax + Qv exp(-alpha (nu/nuc - 1)) (kumar-2014 Eq. 18)"
+  };
   gn_table_comment(w, "input: %s", label);
   gn_table_comment(w, "law: %s: %s", gn_fit_law_name(o.law), eq[o.law]);
   gn_table_comment(w, "columns: x = %s, y = %s%s%s%s%s", xn, yn,
-                   zn ? ", C = " : "", zn ? zn : "",
-                   o.scol ? ", sigma = " : "", o.scol ? o.scol : "");
+                   zn ? ", C = " : "", zn ? zn : "", o.scol ? ", sigma = " : "",
+                   o.scol ? o.scol : "");
   gn_table_comment(w, "points: %zu used, %zu skipped (missing values)", d.n,
                    d.skipped);
   gn_table_comment(w, "method: %s; %s; %zu iterations", r.msg,
@@ -417,11 +449,11 @@ main_fit(int argc, char **argv)
   for (size_t k = 0; k < r.npar; k++) {
     int fr = (r.free_mask >> k) & 1u;
     if (fr)
-      gn_table_comment(w, "param: %s = %.17g +- %.3g", gn_fit_law_parname(o.law, k),
-                       r.par[k], r.err[k]);
+      gn_table_comment(w, "param: %s = %.17g +- %.3g",
+                       gn_fit_law_parname(o.law, k), r.par[k], r.err[k]);
     else
-      gn_table_comment(w, "param: %s = %.17g (held)", gn_fit_law_parname(o.law, k),
-                       r.par[k]);
+      gn_table_comment(w, "param: %s = %.17g (held)",
+                       gn_fit_law_parname(o.law, k), r.par[k]);
   }
   gn_table_comment(w, "chi2 = %.6g, dof = %zu, chi2/dof = %.6g", r.chi2, r.dof,
                    r.chi2_dof);
@@ -444,7 +476,8 @@ main_fit(int argc, char **argv)
     size_t nc = 0;
     for (size_t k = 0; k < r.npar; k++) {
       cols[nc++] = gn_fit_law_parname(o.law, k);
-      snprintf(names[k], sizeof names[k], "%s_err", gn_fit_law_parname(o.law, k));
+      snprintf(names[k], sizeof names[k], "%s_err",
+               gn_fit_law_parname(o.law, k));
       cols[nc++] = names[k];
     }
     cols[nc++] = "chi2";
@@ -462,7 +495,7 @@ main_fit(int argc, char **argv)
     row[m++] = r.chi2_dof;
     gn_table_row(w, m, row);
   } else if (o.curve) {
-    const char *cols[2] = {xn, "fit"};
+    const char *cols[2] = { xn, "fit" };
     gn_table_columns(w, 2, cols);
     double lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i < d.n; i++) {
@@ -473,7 +506,7 @@ main_fit(int argc, char **argv)
       double x = lo + (hi - lo) * (double)k / (double)(o.curve - 1), y;
       if (gn_fit_eval(&r, x, 0.0, &y) != GN_OK)
         y = NAN;
-      double row[2] = {x, y};
+      double row[2] = { x, y };
       gn_table_row(w, 2, row);
     }
   } else {

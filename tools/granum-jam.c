@@ -25,9 +25,9 @@ enum {
   Q_ETA_MU,
   Q_COUNT
 };
-static const char *const qnames[Q_COUNT] = {
-    "nuc", "state", "qlaws", "evolution", "wc-flow", "wc-phase", "wc-dst",
-    "wc-stress", "eta-mu"};
+static const char *const qnames[Q_COUNT]
+    = { "nuc",      "state",  "qlaws",     "evolution", "wc-flow",
+        "wc-phase", "wc-dst", "wc-stress", "eta-mu" };
 
 typedef struct {
   int quantity;
@@ -96,43 +96,43 @@ enum {
   O_MUVAL
 };
 
-static const struct option longopts[] = {
-    {"quantity", required_argument, NULL, 'q'},
-    {"mode", required_argument, NULL, 'm'},
-    {"w", required_argument, NULL, O_W},
-    {"nu", required_argument, NULL, O_NU},
-    {"params", required_argument, NULL, 'p'},
-    {"interp", no_argument, NULL, O_INTERP},
-    {"nuc", required_argument, NULL, O_NUC},
-    {"nuc0", required_argument, NULL, O_NUC0},
-    {"nuc-inf", required_argument, NULL, O_NUCINF},
-    {"p0", required_argument, NULL, O_P0},
-    {"gamma-p", required_argument, NULL, O_GAMMAP},
-    {"c0", required_argument, NULL, O_C0},
-    {"c1", required_argument, NULL, O_C1},
-    {"alpha", required_argument, NULL, O_ALPHA},
-    {"phi-c", required_argument, NULL, O_PHIC},
-    {"phi-v", required_argument, NULL, O_PHIV},
-    {"g3", required_argument, NULL, O_G3},
-    {"qparams", required_argument, NULL, O_QPARAMS},
-    {"eps-dev", required_argument, NULL, O_EPSDEV},
-    {"sdev0", required_argument, NULL, O_SDEV0},
-    {"fdev0", required_argument, NULL, O_FDEV0},
-    {"phi", required_argument, NULL, O_PHI},
-    {"sigma", required_argument, NULL, O_SIGMA},
-    {"sigma-log", required_argument, NULL, O_SIGMALOG},
-    {"gdot", required_argument, NULL, O_GDOT},
-    {"phi0", required_argument, NULL, O_PHI0},
-    {"phim", required_argument, NULL, O_PHIM},
-    {"sigma-star", required_argument, NULL, O_SIGMASTAR},
-    {"lambda", required_argument, NULL, O_LAMBDA},
-    {"stress-ratio", required_argument, NULL, O_MU},
-    {"f-form", required_argument, NULL, O_FFORM},
-    {"muc", required_argument, NULL, O_MUC},
-    {"eta-scale", required_argument, NULL, O_K},
-    {"mu", required_argument, NULL, O_MUVAL},
-    CLI_OUTPUT_LONGOPTS,
-    {NULL, 0, NULL, 0}};
+static const struct option longopts[]
+    = { { "quantity", required_argument, NULL, 'q' },
+        { "mode", required_argument, NULL, 'm' },
+        { "w", required_argument, NULL, O_W },
+        { "nu", required_argument, NULL, O_NU },
+        { "params", required_argument, NULL, 'p' },
+        { "interp", no_argument, NULL, O_INTERP },
+        { "nuc", required_argument, NULL, O_NUC },
+        { "nuc0", required_argument, NULL, O_NUC0 },
+        { "nuc-inf", required_argument, NULL, O_NUCINF },
+        { "p0", required_argument, NULL, O_P0 },
+        { "gamma-p", required_argument, NULL, O_GAMMAP },
+        { "c0", required_argument, NULL, O_C0 },
+        { "c1", required_argument, NULL, O_C1 },
+        { "alpha", required_argument, NULL, O_ALPHA },
+        { "phi-c", required_argument, NULL, O_PHIC },
+        { "phi-v", required_argument, NULL, O_PHIV },
+        { "g3", required_argument, NULL, O_G3 },
+        { "qparams", required_argument, NULL, O_QPARAMS },
+        { "eps-dev", required_argument, NULL, O_EPSDEV },
+        { "sdev0", required_argument, NULL, O_SDEV0 },
+        { "fdev0", required_argument, NULL, O_FDEV0 },
+        { "phi", required_argument, NULL, O_PHI },
+        { "sigma", required_argument, NULL, O_SIGMA },
+        { "sigma-log", required_argument, NULL, O_SIGMALOG },
+        { "gdot", required_argument, NULL, O_GDOT },
+        { "phi0", required_argument, NULL, O_PHI0 },
+        { "phim", required_argument, NULL, O_PHIM },
+        { "sigma-star", required_argument, NULL, O_SIGMASTAR },
+        { "lambda", required_argument, NULL, O_LAMBDA },
+        { "stress-ratio", required_argument, NULL, O_MU },
+        { "f-form", required_argument, NULL, O_FFORM },
+        { "muc", required_argument, NULL, O_MUC },
+        { "eta-scale", required_argument, NULL, O_K },
+        { "mu", required_argument, NULL, O_MUVAL },
+        CLI_OUTPUT_LONGOPTS,
+        { NULL, 0, NULL, 0 } };
 
 static void
 help(void)
@@ -145,30 +145,41 @@ help(void)
       "  -q, --quantity Q       what to tabulate [nuc]:\n"
       "                         nuc        nuc(w), Eq. 11: w nuc\n"
       "                         state      Eqs. 10, 12, 13, B, F_v against nu\n"
-      "                         qlaws      Eq. 18/19: s_dev^max beta_s F_dev^max beta_F\n"
+      "                         qlaws      Eq. 18/19: s_dev^max beta_s "
+      "F_dev^max beta_F\n"
       "                         evolution  Eqs. 16, 17 against eps_dev\n"
-      "                         wc-flow    Wyart-Cates flow curves gdot(sigma)\n"
-      "                         wc-phase   DST boundary and shear-jamming line phi(sigma)\n"
-      "                         wc-dst     DST and shear-jamming stresses at each phi\n"
-      "                         wc-stress  the stresses of a shear rate (S-curve roots)\n"
+      "                         wc-flow    Wyart-Cates flow curves "
+      "gdot(sigma)\n"
+      "                         wc-phase   DST boundary and shear-jamming line "
+      "phi(sigma)\n"
+      "                         wc-dst     DST and shear-jamming stresses at "
+      "each phi\n"
+      "                         wc-stress  the stresses of a shear rate "
+      "(S-curve roots)\n"
       "                         eta-mu     Eq. 2: eta = K mu/(mu - mu_c)^2\n"
-      "  -m, --mode MODE        Table 2 parameters of Eq. 11: iso uni dev ol2012 [iso]\n"
+      "  -m, --mode MODE        Table 2 parameters of Eq. 11: iso uni dev "
+      "ol2012 [iso]\n"
       "      --w LIST           widths w = r_max/r_min: a,b,c or lo:hi:step\n"
       "                         [nuc: 1:5:0.5; else one value]\n"
       "      --nu LIST          volume fractions [0.64:0.82:0.01]\n"
-      "  -p, --params NAME      state parameters: kumar2014:iso|uni|dev (Table A1,\n"
+      "  -p, --params NAME      state parameters: kumar2014:iso|uni|dev (Table "
+      "A1,\n"
       "                         by --w) or imole2013:iso_g|iso|uni|d2|d3\n"
-      "      --interp           interpolate Table A1/3 linearly in w between rows\n"
+      "      --interp           interpolate Table A1/3 linearly in w between "
+      "rows\n"
       "      --nuc X            jamming volume fraction (overrides the set)\n"
       "      --nuc0 X, --nuc-inf X  Eq. 11 parameters (override --mode)\n"
       "      --p0 X, --gamma-p X    Eq. 10 parameters\n"
       "      --c0 X, --c1 X, --alpha X  Eq. 12 parameters C0, C1, alpha\n"
       "                         [C0 6, alpha 0.60]\n"
       "      --phi-c X, --phi-v X   Eq. 13 parameters\n"
-      "      --g3 X|exact|eq8   polydispersity factor of F_v = g3 nu C: a number,\n"
-      "                         or from --w for the uniform radius distribution\n"
+      "      --g3 X|exact|eq8   polydispersity factor of F_v = g3 nu C: a "
+      "number,\n"
+      "                         or from --w for the uniform radius "
+      "distribution\n"
       "                         (exact integral or Eq. 8, gn_poly) [none]\n"
-      "      --qparams NAME     Eq. 18 coefficients: kumar2014 (Table 3 by --w),\n"
+      "      --qparams NAME     Eq. 18 coefficients: kumar2014 (Table 3 by "
+      "--w),\n"
       "                         kumar2014:eq19, imole2013 [kumar2014:eq19]\n"
       "      --eps-dev LIST     deviatoric strains [0:0.5:0.01]\n"
       "      --sdev0 X, --fdev0 X   initial s_dev, F_dev of Eqs. 16, 17 [0]\n"
@@ -176,21 +187,21 @@ help(void)
       "      --sigma LIST       shear stresses (list or lo:hi:step)\n"
       "      --sigma-log LO:HI:N  N log-spaced stresses [1e-3:1e3:121 sigma*]\n"
       "      --gdot LIST        shear rates (wc-stress)\n"
-      "      --phi0 X, --phim X     frictionless, frictional jamming [0.64, 0.58]\n"
+      "      --phi0 X, --phim X     frictionless, frictional jamming [0.64, "
+      "0.58]\n"
       "      --sigma-star X     onset stress of friction [1]\n"
       "      --lambda X         prefactor of Eq. 7 [1]\n"
       "      --stress-ratio X   mu = sigma/P of the suspension model [1]\n"
       "      --f-form F         expinv: f = exp(-sigma*/sigma); oneexp:\n"
       "                         f = 1 - exp(-sigma/sigma*) [expinv]\n"
       "      --mu LIST          stress anisotropies for eta-mu [0.3:1:0.05]\n"
-      "      --muc X, --eta-scale X  Eq. 2 parameters mu_c, K [0.285, 1]\n" CLI_OUTPUT_HELP
-      "\n"
+      "      --muc X, --eta-scale X  Eq. 2 parameters mu_c, K [0.285, "
+      "1]\n" CLI_OUTPUT_HELP "\n"
       "`man granum-jam` documents every column and equation.\n");
 }
 
 static void
-parse_list(cli_ctx *c, const char *opt, const char *arg, double **v,
-           size_t *n)
+parse_list(cli_ctx *c, const char *opt, const char *arg, double **v, size_t *n)
 {
   free(*v);
   *v = NULL;
@@ -223,10 +234,9 @@ log_grid(cli_ctx *c, const char *arg, double **v, size_t *n)
   char *copy = strdup(arg), *a = copy, *b = NULL, *d = NULL;
   if (copy && (b = strchr(a, ':')) && (*b++ = '\0', (d = strchr(b, ':'))))
     *d++ = '\0';
-  if (!copy || !b || !d || cli_parse_double(a, &lo) ||
-      cli_parse_double(b, &hi) || cli_parse_double(d, &cnt) || !(lo > 0) ||
-      !(hi > lo) || !isfinite(hi) || cnt < 2 || cnt > 1e6 ||
-      cnt != floor(cnt)) {
+  if (!copy || !b || !d || cli_parse_double(a, &lo) || cli_parse_double(b, &hi)
+      || cli_parse_double(d, &cnt) || !(lo > 0) || !(hi > lo) || !isfinite(hi)
+      || cnt < 2 || cnt > 1e6 || cnt != floor(cnt)) {
     cli_usage(c, "--sigma-log: '%s' is not LO:HI:N with 0 < LO < HI, N >= 2",
               arg);
     free(copy);
@@ -270,7 +280,8 @@ res_or_nan(int st, const gn_result *r)
   return st == GN_OK ? r->val : NAN;
 }
 
-/* ---- the tables -------------------------------------------------------------- */
+/* ---- the tables
+ * -------------------------------------------------------------- */
 
 static int
 do_nuc(const opts *o, gn_table_writer *w)
@@ -283,29 +294,26 @@ do_nuc(const opts *o, gn_table_writer *w)
     b = o->nuc_inf;
   gn_table_comment(w, "quantity: nuc(w), kumar-2014 Eq. 11: nuc = nuc_inf - "
                       "(nuc_inf - nuc0) (3 w^-2 - 2 w^-3)");
-  gn_table_comment(w, "parameters: nuc0 = %s, nuc_inf = %s (%s)", num(a).s,
-                   num(b).s,
-                   (isnan(o->nuc0) && isnan(o->nuc_inf))
-                       ? "kumar-2014 Table 2"
-                       : "given");
+  gn_table_comment(
+      w, "parameters: nuc0 = %s, nuc_inf = %s (%s)", num(a).s, num(b).s,
+      (isnan(o->nuc0) && isnan(o->nuc_inf)) ? "kumar-2014 Table 2" : "given");
   gn_table_comment(w, "mode: %s", gn_jam_mode_name(o->mode));
   gn_table_comment(w, "units: w=1 nuc=1");
-  const char *cols[] = {"w", "nuc"};
+  const char *cols[] = { "w", "nuc" };
   gn_table_columns(w, 2, cols);
   int bad = 0;
   for (size_t k = 0; k < o->nw; k++) {
     gn_result r;
     int st = gn_jam_nuc_e(o->w[k], a, b, &r);
     bad |= st != GN_OK;
-    double row[2] = {o->w[k], res_or_nan(st, &r)};
+    double row[2] = { o->w[k], res_or_nan(st, &r) };
     gn_table_row(w, 2, row);
   }
   return bad ? GN_EDOM : GN_OK;
 }
 
 static int
-load_state(cli_ctx *c, const opts *o, gn_jam_state *s, char *note,
-           size_t len)
+load_state(cli_ctx *c, const opts *o, gn_jam_state *s, char *note, size_t len)
 {
   gn_jam_state_init(s);
   note[0] = '\0';
@@ -341,9 +349,9 @@ load_state(cli_ctx *c, const opts *o, gn_jam_state *s, char *note,
     double w = o->nw ? o->w[0] : NAN;
     int st = gn_poly_uniform(&d, 1.0, w);
     if (st == GN_OK)
-      st = o->g3_mode == 1 ? gn_poly_g3_e(&d, 1e-12, &g)
-                           : gn_poly_g3_eq8_e(&d, GN_POLY_B2_PAPER,
-                                              GN_POLY_C2_PAPER, &g);
+      st = o->g3_mode == 1
+               ? gn_poly_g3_e(&d, 1e-12, &g)
+               : gn_poly_g3_eq8_e(&d, GN_POLY_B2_PAPER, GN_POLY_C2_PAPER, &g);
     if (st != GN_OK) {
       cli_error(c, "--g3 %s: needs --w >= 1 (%s)",
                 o->g3_mode == 1 ? "exact" : "eq8", gn_strerror(st));
@@ -353,7 +361,8 @@ load_state(cli_ctx *c, const opts *o, gn_jam_state *s, char *note,
     size_t len0 = strlen(note);
     snprintf(note + len0, len - len0,
              "%sg3 = %.10g from the uniform radius distribution of width "
-             "w = %g (%s)", len0 ? "; " : "", g.val, w,
+             "w = %g (%s)",
+             len0 ? "; " : "", g.val, w,
              o->g3_mode == 1 ? "exact integral of the luding slides"
                              : "kumar-2014 Eq. 8, B2 = 1.077, C2 = 0.2629");
   }
@@ -374,17 +383,16 @@ do_state(const opts *o, const gn_jam_state *sp, const char *note,
   gn_table_comment(w,
                    "parameters: nuc = %s nuc_c = %s p0 = %s gamma_p = %s "
                    "C0 = %s C1 = %s alpha = %s phi_c = %s phi_v = %s g3 = %s",
-                   num(s.nuc).s, num(s.nuc_c).s, num(s.p0).s,
-                   num(s.gamma_p).s, num(s.C0).s, num(s.C1).s,
-                   num(s.alpha).s, num(s.phi_c).s, num(s.phi_v).s,
-                   num(s.g3).s);
+                   num(s.nuc).s, num(s.nuc_c).s, num(s.p0).s, num(s.gamma_p).s,
+                   num(s.C0).s, num(s.C1).s, num(s.alpha).s, num(s.phi_c).s,
+                   num(s.phi_v).s, num(s.g3).s);
   gn_table_comment(w, "eps_v = -ln(nu/nuc) (full volumetric strain, "
                       "compression negative); nan: outside a law's domain "
                       "(nu < nuc) or a parameter not given");
   gn_table_comment(w, "units: all dimensionless (p, pstar, B in units of "
                       "k/(2<r>), Eq. 9)");
-  const char *cols[] = {"nu", "eps_v", "cstar", "phi_r", "C", "pstar", "p",
-                        "B", "Fv"};
+  const char *cols[]
+      = { "nu", "eps_v", "cstar", "phi_r", "C", "pstar", "p", "B", "Fv" };
   gn_table_columns(w, 9, cols);
   for (size_t k = 0; k < o->nnu; k++) {
     double nu = o->nu[k];
@@ -397,8 +405,8 @@ do_state(const opts *o, const gn_jam_state *sp, const char *note,
     row[3] = res_or_nan(gn_jam_rattlers_e(&s, nu, &r), &r);
     int sc = gn_jam_coord_e(&s, nu, &cc);
     row[4] = res_or_nan(sc, &cc);
-    row[5] = sev == GN_OK ? res_or_nan(gn_jam_pstar_e(&s, -ev.val, &r), &r)
-                          : NAN;
+    row[5]
+        = sev == GN_OK ? res_or_nan(gn_jam_pstar_e(&s, -ev.val, &r), &r) : NAN;
     row[6] = res_or_nan(gn_jam_pressure_law_e(&s, nu, &r), &r);
     row[7] = res_or_nan(gn_jam_bulk_law_e(&s, nu, &r), &r);
     row[8] = sc == GN_OK ? res_or_nan(gn_jam_fabric_e(s.g3, nu, cc.val, &r), &r)
@@ -446,10 +454,10 @@ do_qlaws(const opts *o, const gn_jam_qset *qp, const char *note,
                      num(q.q[k].Qv).s, num(q.q[k].alpha).s);
   gn_table_comment(w, "nan: nu < nuc (outside Eq. 18's domain)");
   gn_table_comment(w, "units: all dimensionless");
-  const char *cols[] = {"nu", "sdevmax", "betas", "fdevmax", "betaf"};
+  const char *cols[] = { "nu", "sdevmax", "betas", "fdevmax", "betaf" };
   gn_table_columns(w, 5, cols);
   for (size_t i = 0; i < o->nnu; i++) {
-    double row[5] = {o->nu[i]};
+    double row[5] = { o->nu[i] };
     for (int k = 0; k < 4; k++) {
       gn_result r;
       row[k + 1] = res_or_nan(gn_jam_qlaw_e(&q.q[k], o->nu[i], q.nuc, &r), &r);
@@ -472,10 +480,10 @@ do_evolution(const opts *o, const gn_jam_qset *qp, const char *note,
                    "at nu = %.17g, nuc = %.17g (Eq. 18): s_dev^max = %.17g "
                    "beta_s = %.17g F_dev^max = %.17g beta_F = %.17g; "
                    "s_dev^0 = %.17g F_dev^0 = %.17g",
-                   nu, q.nuc, r[0].val, r[1].val, r[2].val, r[3].val,
-                   o->sdev0, o->fdev0);
+                   nu, q.nuc, r[0].val, r[1].val, r[2].val, r[3].val, o->sdev0,
+                   o->fdev0);
   gn_table_comment(w, "units: all dimensionless");
-  const char *cols[] = {"eps_dev", "sdev", "fdev"};
+  const char *cols[] = { "eps_dev", "sdev", "fdev" };
   gn_table_columns(w, 3, cols);
   int bad = 0;
   for (size_t i = 0; i < o->neps; i++) {
@@ -483,7 +491,7 @@ do_evolution(const opts *o, const gn_jam_qset *qp, const char *note,
     int s1 = gn_jam_evolution_e(r[0].val, o->sdev0, r[1].val, o->eps[i], &a);
     int s2 = gn_jam_evolution_e(r[2].val, o->fdev0, r[3].val, o->eps[i], &b);
     bad |= s1 != GN_OK || s2 != GN_OK;
-    double row[3] = {o->eps[i], res_or_nan(s1, &a), res_or_nan(s2, &b)};
+    double row[3] = { o->eps[i], res_or_nan(s1, &a), res_or_nan(s2, &b) };
     gn_table_row(w, 3, row);
   }
   return bad ? GN_EDOM : GN_OK;
@@ -514,8 +522,8 @@ do_wc_flow(const opts *o, gn_table_writer *w)
   wc_comments(o, w);
   gn_table_comment(w, "quantity: flow curves gdot(sigma) = sigma (phi_J - "
                       "phi)^2/(mu lambda); nan: shear jammed (phi >= phi_J)");
-  const char *cols[] = {"phi", "sigma", "f", "phi_J", "P", "gdot", "eta",
-                        "dgdot_dsigma"};
+  const char *cols[]
+      = { "phi", "sigma", "f", "phi_J", "P", "gdot", "eta", "dgdot_dsigma" };
   gn_table_columns(w, 8, cols);
   for (size_t i = 0; i < o->nphi; i++) {
     if (o->nphi > 1)
@@ -528,7 +536,7 @@ do_wc_flow(const opts *o, gn_table_writer *w)
         gn_wc_viscosity(&o->wc, o->phi[i], s, &eta);
       else
         gd = dg = NAN;
-      double row[8] = {o->phi[i], s, f, pj, s / o->wc.mu, gd, eta, dg};
+      double row[8] = { o->phi[i], s, f, pj, s / o->wc.mu, gd, eta, dg };
       gn_table_row(w, 8, row);
     }
   }
@@ -542,14 +550,14 @@ do_wc_phase(const opts *o, gn_table_writer *w)
   gn_table_comment(w, "quantity: phase diagram: DST boundary phi_dst(sigma) "
                       "= phi_J + 2 sigma phi_J' (Eq. 3) and shear-jamming "
                       "line phi_sj(sigma) = phi_J(f(sigma))");
-  const char *cols[] = {"sigma", "f", "phi_sj", "phi_dst"};
+  const char *cols[] = { "sigma", "f", "phi_sj", "phi_dst" };
   gn_table_columns(w, 4, cols);
   for (size_t k = 0; k < o->nsigma; k++) {
     double s = o->sigma[k], f = NAN, pj = NAN, pd = NAN;
     gn_wc_fraction(&o->wc, s, &f, NULL);
     gn_wc_phij(&o->wc, s, &pj);
     gn_wc_dst_phi(&o->wc, s, &pd);
-    double row[4] = {s, f, pj, pd};
+    double row[4] = { s, f, pj, pd };
     gn_table_row(w, 4, row);
   }
   return GN_OK;
@@ -560,19 +568,20 @@ do_wc_dst(cli_ctx *c, const opts *o, gn_table_writer *w)
 {
   wc_comments(o, w);
   double slo = o->sigma[0], shi = o->sigma[o->nsigma - 1];
-  gn_table_comment(w, "quantity: stresses of the DST boundary (Eq. 3, d gdot/"
-                      "d sigma = 0) and of shear jamming (phi = phi_J), by "
-                      "GSL Brent root finding in ln sigma, bracketed by a "
-                      "400-point scan of [%.6g, %.6g]", slo, shi);
+  gn_table_comment(w,
+                   "quantity: stresses of the DST boundary (Eq. 3, d gdot/"
+                   "d sigma = 0) and of shear jamming (phi = phi_J), by "
+                   "GSL Brent root finding in ln sigma, bracketed by a "
+                   "400-point scan of [%.6g, %.6g]",
+                   slo, shi);
   gn_table_comment(w, "n_dst: number of DST stresses (0, 1 or 2); nan: none");
-  const char *cols[] = {"phi", "n_dst", "sigma_dst1", "sigma_dst2",
-                        "gdot_dst1", "gdot_dst2", "sigma_sj"};
+  const char *cols[] = { "phi",       "n_dst",     "sigma_dst1", "sigma_dst2",
+                         "gdot_dst1", "gdot_dst2", "sigma_sj" };
   gn_table_columns(w, 7, cols);
   for (size_t i = 0; i < o->nphi; i++) {
-    double roots[2] = {NAN, NAN}, g[2] = {NAN, NAN}, sj = NAN;
+    double roots[2] = { NAN, NAN }, g[2] = { NAN, NAN }, sj = NAN;
     size_t n = 0;
-    int st = gn_wc_dst_stresses(&o->wc, o->phi[i], slo, shi, 400, roots, 2,
-                                &n);
+    int st = gn_wc_dst_stresses(&o->wc, o->phi[i], slo, shi, 400, roots, 2, &n);
     if (st != GN_OK && st != GN_EDOM) {
       cli_error(c, "wc-dst: phi = %g: %s", o->phi[i], gn_strerror(st));
       return st;
@@ -581,8 +590,8 @@ do_wc_dst(cli_ctx *c, const opts *o, gn_table_writer *w)
       gn_wc_rate(&o->wc, o->phi[i], roots[k], &g[k], NULL);
     if (gn_wc_jamming_stress(&o->wc, o->phi[i], &sj) != GN_OK)
       sj = NAN;
-    double row[7] = {o->phi[i], (double)n, roots[0], roots[1],
-                     g[0],      g[1],      sj};
+    double row[7]
+        = { o->phi[i], (double)n, roots[0], roots[1], g[0], g[1], sj };
     gn_table_row(w, 7, row);
   }
   return GN_OK;
@@ -593,23 +602,25 @@ do_wc_stress(cli_ctx *c, const opts *o, gn_table_writer *w)
 {
   wc_comments(o, w);
   double slo = o->sigma[0], shi = o->sigma[o->nsigma - 1];
-  gn_table_comment(w, "quantity: the stresses sigma on the flow curve with "
-                      "gdot(sigma) = gdot (up to 3 on an S-shaped curve), "
-                      "GSL Brent in ln sigma within [%.6g, %.6g]", slo, shi);
-  const char *cols[] = {"phi", "gdot", "n", "sigma1", "sigma2", "sigma3"};
+  gn_table_comment(w,
+                   "quantity: the stresses sigma on the flow curve with "
+                   "gdot(sigma) = gdot (up to 3 on an S-shaped curve), "
+                   "GSL Brent in ln sigma within [%.6g, %.6g]",
+                   slo, shi);
+  const char *cols[] = { "phi", "gdot", "n", "sigma1", "sigma2", "sigma3" };
   gn_table_columns(w, 6, cols);
   for (size_t i = 0; i < o->nphi; i++)
     for (size_t k = 0; k < o->ngdot; k++) {
-      double r[3] = {NAN, NAN, NAN};
+      double r[3] = { NAN, NAN, NAN };
       size_t n = 0;
-      int st = gn_wc_stress_roots(&o->wc, o->phi[i], o->gdot[k], slo, shi,
-                                  400, r, 3, &n);
+      int st = gn_wc_stress_roots(&o->wc, o->phi[i], o->gdot[k], slo, shi, 400,
+                                  r, 3, &n);
       if (st != GN_OK && st != GN_EDOM) {
-        cli_error(c, "wc-stress: phi = %g gdot = %g: %s", o->phi[i],
-                  o->gdot[k], gn_strerror(st));
+        cli_error(c, "wc-stress: phi = %g gdot = %g: %s", o->phi[i], o->gdot[k],
+                  gn_strerror(st));
         return st;
       }
-      double row[6] = {o->phi[i], o->gdot[k], (double)n, r[0], r[1], r[2]};
+      double row[6] = { o->phi[i], o->gdot[k], (double)n, r[0], r[1], r[2] };
       gn_table_row(w, 6, row);
     }
   return GN_OK;
@@ -618,16 +629,18 @@ do_wc_stress(cli_ctx *c, const opts *o, gn_table_writer *w)
 static int
 do_eta_mu(const opts *o, gn_table_writer *w)
 {
-  gn_table_comment(w, "quantity: eta = K mu/(mu - mu_c)^2 (ramola-slides Eq. "
-                      "2); K = %.17g mu_c = %.17g; nan: mu <= mu_c",
+  gn_table_comment(w,
+                   "quantity: eta = K mu/(mu - mu_c)^2 (ramola-slides Eq. "
+                   "2); K = %.17g mu_c = %.17g; nan: mu <= mu_c",
                    o->K, o->muc);
   gn_table_comment(w, "units: eta in the unit of K (eta_0 in the slides)");
-  const char *cols[] = {"mu", "eta"};
+  const char *cols[] = { "mu", "eta" };
   gn_table_columns(w, 2, cols);
   for (size_t k = 0; k < o->nmu; k++) {
     gn_result r;
-    double row[2] = {o->mu[k],
-                     res_or_nan(gn_wc_eta_mu_e(o->K, o->mu[k], o->muc, &r), &r)};
+    double row[2]
+        = { o->mu[k],
+            res_or_nan(gn_wc_eta_mu_e(o->K, o->mu[k], o->muc, &r), &r) };
     gn_table_row(w, 2, row);
   }
   return GN_OK;
@@ -642,8 +655,8 @@ main_jam(int argc, char **argv)
   memset(&o, 0, sizeof o);
   o.quantity = Q_NUC;
   o.mode = GN_JAM_ISO;
-  o.nuc = o.nuc0 = o.nuc_inf = o.p0 = o.gamma_p = o.C0 = o.C1 = o.alpha =
-      o.phi_c = o.phi_v = o.g3 = NAN;
+  o.nuc = o.nuc0 = o.nuc_inf = o.p0 = o.gamma_p = o.C0 = o.C1 = o.alpha
+      = o.phi_c = o.phi_v = o.g3 = NAN;
   o.sdev0 = o.fdev0 = 0;
   o.muc = 0.285;
   o.K = 1;
@@ -667,8 +680,9 @@ main_jam(int argc, char **argv)
         if (strcmp(optarg, qnames[k]) == 0)
           break;
       if (k == Q_COUNT)
-        cli_usage(&c, "--quantity: '%s' is not one of nuc state qlaws "
-                      "evolution wc-flow wc-phase wc-dst wc-stress eta-mu",
+        cli_usage(&c,
+                  "--quantity: '%s' is not one of nuc state qlaws "
+                  "evolution wc-flow wc-phase wc-dst wc-stress eta-mu",
                   optarg);
       else
         o.quantity = k;
@@ -679,20 +693,48 @@ main_jam(int argc, char **argv)
         cli_usage(&c, "--mode: '%s' is not iso, uni, dev or ol2012", optarg);
       o.have_mode = 1;
       break;
-    case O_W: parse_list(&c, "w", optarg, &o.w, &o.nw); break;
-    case O_NU: parse_list(&c, "nu", optarg, &o.nu, &o.nnu); break;
-    case 'p': o.params = optarg; break;
-    case O_INTERP: o.interp = 1; break;
-    case O_NUC: parse_num(&c, "nuc", optarg, &o.nuc); break;
-    case O_NUC0: parse_num(&c, "nuc0", optarg, &o.nuc0); break;
-    case O_NUCINF: parse_num(&c, "nuc-inf", optarg, &o.nuc_inf); break;
-    case O_P0: parse_num(&c, "p0", optarg, &o.p0); break;
-    case O_GAMMAP: parse_num(&c, "gamma-p", optarg, &o.gamma_p); break;
-    case O_C0: parse_num(&c, "c0", optarg, &o.C0); break;
-    case O_C1: parse_num(&c, "c1", optarg, &o.C1); break;
-    case O_ALPHA: parse_num(&c, "alpha", optarg, &o.alpha); break;
-    case O_PHIC: parse_num(&c, "phi-c", optarg, &o.phi_c); break;
-    case O_PHIV: parse_num(&c, "phi-v", optarg, &o.phi_v); break;
+    case O_W:
+      parse_list(&c, "w", optarg, &o.w, &o.nw);
+      break;
+    case O_NU:
+      parse_list(&c, "nu", optarg, &o.nu, &o.nnu);
+      break;
+    case 'p':
+      o.params = optarg;
+      break;
+    case O_INTERP:
+      o.interp = 1;
+      break;
+    case O_NUC:
+      parse_num(&c, "nuc", optarg, &o.nuc);
+      break;
+    case O_NUC0:
+      parse_num(&c, "nuc0", optarg, &o.nuc0);
+      break;
+    case O_NUCINF:
+      parse_num(&c, "nuc-inf", optarg, &o.nuc_inf);
+      break;
+    case O_P0:
+      parse_num(&c, "p0", optarg, &o.p0);
+      break;
+    case O_GAMMAP:
+      parse_num(&c, "gamma-p", optarg, &o.gamma_p);
+      break;
+    case O_C0:
+      parse_num(&c, "c0", optarg, &o.C0);
+      break;
+    case O_C1:
+      parse_num(&c, "c1", optarg, &o.C1);
+      break;
+    case O_ALPHA:
+      parse_num(&c, "alpha", optarg, &o.alpha);
+      break;
+    case O_PHIC:
+      parse_num(&c, "phi-c", optarg, &o.phi_c);
+      break;
+    case O_PHIV:
+      parse_num(&c, "phi-v", optarg, &o.phi_v);
+      break;
     case O_G3:
       if (strcmp(optarg, "exact") == 0)
         o.g3_mode = 1;
@@ -701,26 +743,58 @@ main_jam(int argc, char **argv)
       else
         parse_num(&c, "g3", optarg, &o.g3);
       break;
-    case O_QPARAMS: o.qparams = optarg; break;
-    case O_EPSDEV: parse_list(&c, "eps-dev", optarg, &o.eps, &o.neps); break;
-    case O_SDEV0: parse_num(&c, "sdev0", optarg, &o.sdev0); break;
-    case O_FDEV0: parse_num(&c, "fdev0", optarg, &o.fdev0); break;
-    case O_PHI: parse_list(&c, "phi", optarg, &o.phi, &o.nphi); break;
-    case O_SIGMA: parse_list(&c, "sigma", optarg, &o.sigma, &o.nsigma); break;
-    case O_SIGMALOG: log_grid(&c, optarg, &o.sigma, &o.nsigma); break;
-    case O_GDOT: parse_list(&c, "gdot", optarg, &o.gdot, &o.ngdot); break;
-    case O_PHI0: parse_num(&c, "phi0", optarg, &o.wc.phi0); break;
-    case O_PHIM: parse_num(&c, "phim", optarg, &o.wc.phim); break;
-    case O_SIGMASTAR: parse_num(&c, "sigma-star", optarg, &o.wc.sigma_star); break;
-    case O_LAMBDA: parse_num(&c, "lambda", optarg, &o.wc.lambda); break;
-    case O_MU: parse_num(&c, "stress-ratio", optarg, &o.wc.mu); break;
+    case O_QPARAMS:
+      o.qparams = optarg;
+      break;
+    case O_EPSDEV:
+      parse_list(&c, "eps-dev", optarg, &o.eps, &o.neps);
+      break;
+    case O_SDEV0:
+      parse_num(&c, "sdev0", optarg, &o.sdev0);
+      break;
+    case O_FDEV0:
+      parse_num(&c, "fdev0", optarg, &o.fdev0);
+      break;
+    case O_PHI:
+      parse_list(&c, "phi", optarg, &o.phi, &o.nphi);
+      break;
+    case O_SIGMA:
+      parse_list(&c, "sigma", optarg, &o.sigma, &o.nsigma);
+      break;
+    case O_SIGMALOG:
+      log_grid(&c, optarg, &o.sigma, &o.nsigma);
+      break;
+    case O_GDOT:
+      parse_list(&c, "gdot", optarg, &o.gdot, &o.ngdot);
+      break;
+    case O_PHI0:
+      parse_num(&c, "phi0", optarg, &o.wc.phi0);
+      break;
+    case O_PHIM:
+      parse_num(&c, "phim", optarg, &o.wc.phim);
+      break;
+    case O_SIGMASTAR:
+      parse_num(&c, "sigma-star", optarg, &o.wc.sigma_star);
+      break;
+    case O_LAMBDA:
+      parse_num(&c, "lambda", optarg, &o.wc.lambda);
+      break;
+    case O_MU:
+      parse_num(&c, "stress-ratio", optarg, &o.wc.mu);
+      break;
     case O_FFORM:
       if (gn_wc_fform_parse(optarg, &o.wc.fform) != GN_OK)
         cli_usage(&c, "--f-form: '%s' is not expinv or oneexp", optarg);
       break;
-    case O_MUC: parse_num(&c, "muc", optarg, &o.muc); break;
-    case O_K: parse_num(&c, "eta-scale", optarg, &o.K); break;
-    case O_MUVAL: parse_list(&c, "mu", optarg, &o.mu, &o.nmu); break;
+    case O_MUC:
+      parse_num(&c, "muc", optarg, &o.muc);
+      break;
+    case O_K:
+      parse_num(&c, "eta-scale", optarg, &o.K);
+      break;
+    case O_MUVAL:
+      parse_list(&c, "mu", optarg, &o.mu, &o.nmu);
+      break;
     case ':':
       cli_usage(&c, "option '%s' needs an argument", argv[optind - 1]);
       break;
@@ -760,8 +834,13 @@ main_jam(int argc, char **argv)
       cli_usage(&c, "--sigma: the scan range needs two positive stresses");
   }
   if (c.nerrors) {
-    free(o.w); free(o.nu); free(o.eps); free(o.phi); free(o.sigma);
-    free(o.gdot); free(o.mu);
+    free(o.w);
+    free(o.nu);
+    free(o.eps);
+    free(o.phi);
+    free(o.sigma);
+    free(o.gdot);
+    free(o.mu);
     return cli_usage_exit(&c);
   }
   int fail = 0;
@@ -807,8 +886,10 @@ main_jam(int argc, char **argv)
     int st = load_qset(&c, &o, &qset, note, sizeof note);
     for (int k = 0; st == GN_OK && q == Q_EVOLUTION && k < 4; k++)
       if (gn_jam_qlaw_e(&qset.q[k], o.nu[0], qset.nuc, &qr[k]) != GN_OK) {
-        cli_error(&c, "evolution: --nu %g is outside Eq. 18's domain (nu >= "
-                      "nuc = %g)", o.nu[0], qset.nuc);
+        cli_error(&c,
+                  "evolution: --nu %g is outside Eq. 18's domain (nu >= "
+                  "nuc = %g)",
+                  o.nu[0], qset.nuc);
         st = GN_EDOM;
       }
     if (st != GN_OK) {
@@ -825,16 +906,35 @@ main_jam(int argc, char **argv)
   }
   int st = GN_OK;
   switch (q) {
-  case Q_NUC: st = do_nuc(&o, w); break;
-  case Q_STATE: st = do_state(&o, &state, note, w); break;
-  case Q_QLAWS: st = do_qlaws(&o, &qset, note, w); break;
-  case Q_EVOLUTION: st = do_evolution(&o, &qset, note, qr, w); break;
-  case Q_WC_FLOW: st = do_wc_flow(&o, w); break;
-  case Q_WC_PHASE: st = do_wc_phase(&o, w); break;
-  case Q_WC_DST: st = do_wc_dst(&c, &o, w); break;
-  case Q_WC_STRESS: st = do_wc_stress(&c, &o, w); break;
-  case Q_ETA_MU: st = do_eta_mu(&o, w); break;
-  default: break;
+  case Q_NUC:
+    st = do_nuc(&o, w);
+    break;
+  case Q_STATE:
+    st = do_state(&o, &state, note, w);
+    break;
+  case Q_QLAWS:
+    st = do_qlaws(&o, &qset, note, w);
+    break;
+  case Q_EVOLUTION:
+    st = do_evolution(&o, &qset, note, qr, w);
+    break;
+  case Q_WC_FLOW:
+    st = do_wc_flow(&o, w);
+    break;
+  case Q_WC_PHASE:
+    st = do_wc_phase(&o, w);
+    break;
+  case Q_WC_DST:
+    st = do_wc_dst(&c, &o, w);
+    break;
+  case Q_WC_STRESS:
+    st = do_wc_stress(&c, &o, w);
+    break;
+  case Q_ETA_MU:
+    st = do_eta_mu(&o, w);
+    break;
+  default:
+    break;
   }
   if (st == GN_EDOM && (q == Q_NUC || q == Q_EVOLUTION)) {
     cli_error(&c, "an argument is outside the law's domain (w >= 1, "
@@ -847,7 +947,12 @@ main_jam(int argc, char **argv)
   }
   status = cli_table_close(&c, &w, status);
 out:
-  free(o.w); free(o.nu); free(o.eps); free(o.phi); free(o.sigma);
-  free(o.gdot); free(o.mu);
+  free(o.w);
+  free(o.nu);
+  free(o.eps);
+  free(o.phi);
+  free(o.sigma);
+  free(o.gdot);
+  free(o.mu);
   return status;
 }
