@@ -70,14 +70,14 @@ generate(const char *path, long nsnap)
       s.box.periodic[a] = 1;
     }
     for (int p = 0; p < NATOMS; p++) {
-      double x[3] = {L * u01(), L * u01(), L * u01()};
+      double x[3] = { L * u01(), L * u01(), L * u01() };
       gn_snapshot_add_particle(&s, p + 1, x, 0.5 + 0.1 * u01());
     }
     for (int c = 0; c < PER_SNAP; c++) {
       size_t i = (size_t)(u01() * NATOMS), j = (size_t)(u01() * NATOMS);
       if (i == j)
         j = (j + 1) % NATOMS;
-      double f[3] = {u01() - 0.2, u01() - 0.5, u01() - 0.5};
+      double f[3] = { u01() - 0.2, u01() - 0.5, u01() - 0.5 };
       gn_snapshot_add_contact(&s, i, j, f);
     }
     rc = gn_writer_put(w, &s, &e) == GN_OK ? 0 : -1;
@@ -199,7 +199,7 @@ main(int argc, char **argv)
          (NATOMS * (8.0 + 24 + 8) + PER_SNAP * (16.0 + 24)) / 1e6);
   printf("method\tseconds\tMB/s\tcontacts/s\ttime/wc\taccuracy\n");
 #define ROW(name, t, acc)                                                      \
-  printf("%s\t%.3f\t%.1f\t%.3g\t%.2f\t%s\n", name, t, mb / (t), m / (t),      \
+  printf("%s\t%.3f\t%.1f\t%.3g\t%.2f\t%s\n", name, t, mb / (t), m / (t),       \
          (t) / t_wc, acc)
   char acc[64];
   ROW("native writer (%.17g)", t_write, "-");

@@ -99,7 +99,7 @@ gn_contact_branch(const gn_snapshot *s, size_t c, double l[3])
   size_t j = s->j[c];
   if (s->has & GN_HAS_CPOINT) {
     const double *cp = s->cpoint + 3 * c;
-    double a[3], b[3] = {0, 0, 0};
+    double a[3], b[3] = { 0, 0, 0 };
     mi(&s->box, xi, cp, a);
     if (j != GN_NO_PARTICLE)
       mi(&s->box, s->x + 3 * j, cp, b);
@@ -285,8 +285,8 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
                         "snapshot %ld: the box volume %g is not positive",
                         s->step, V);
   if (n == 0)
-    return gn_error_set(e, GN_EDOM, NULL, 0,
-                        "snapshot %ld has no particles", s->step);
+    return gn_error_set(e, GN_EDOM, NULL, 0, "snapshot %ld has no particles",
+                        s->step);
   const double vol_k = 4.0 * GN_PI / 3.0;
 
   /* ---- particles: nu, <r> */
@@ -303,14 +303,16 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
 
   /* ---- one pass over the contacts */
   int need_counts = (want & (GN_STATE_COORD | GN_STATE_RATTLERS)) != 0;
-  int need_geom = (want & (GN_STATE_STRESS | GN_STATE_FABRIC |
-                           GN_STATE_FABRIC_V | GN_STATE_CLASSES)) != 0;
+  int need_geom = (want
+                   & (GN_STATE_STRESS | GN_STATE_FABRIC | GN_STATE_FABRIC_V
+                      | GN_STATE_CLASSES))
+                  != 0;
   if (need_counts) {
     if (work_reserve(w, n, (want & GN_STATE_RATTLERS) ? m : 0) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
     memset(w->count, 0, n * sizeof *w->count);
   }
-  double sig[9] = {0}, fab[9] = {0}, fabv[9] = {0};
+  double sig[9] = { 0 }, fab[9] = { 0 }, fabv[9] = { 0 };
   double nfab = 0, fnsum = 0, nfn = 0;
   int has_delta = (s->has & GN_HAS_DELTA) != 0;
   for (size_t c = 0; c < m; c++) {
@@ -345,7 +347,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       continue;
     }
     double inv = 1.0 / sqrt(l2);
-    double nv[3] = {l[0] * inv, l[1] * inv, l[2] * inv};
+    double nv[3] = { l[0] * inv, l[1] * inv, l[2] * inv };
     if (want & GN_STATE_FABRIC) {
       outer_add(fab, nv, nv, 1.0);
       nfab += 1;
@@ -380,8 +382,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       for (size_t c = 0; c < m; c++)
         closed[c] = (unsigned char)is_closed(s, c);
     }
-    rattlers(s, closed, o->cmin, o->single_pass, w, w->gone, &st->N4,
-             &st->M4);
+    rattlers(s, closed, o->cmin, o->single_pass, w, w->gone, &st->N4, &st->M4);
     free(closed);
     st->phi_r = ((double)n - st->N4) / (double)n;
     if (st->N4 > 0) {
@@ -397,7 +398,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
     st->nustar = vol_k * vs / V;
   }
   if (want & GN_STATE_STRESS) {
-    double kin[9] = {0};
+    double kin[9] = { 0 };
     if ((s->has & GN_HAS_V) && (s->has & GN_HAS_MASS)) {
       for (size_t p = 0; p < n; p++)
         outer_add(kin, s->v + 3 * p, s->v + 3 * p, s->mass[p]);
@@ -440,7 +441,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
     }
     double mean = fnsum / nfn;
     st->fn_mean = mean;
-    double ss[9] = {0}, sw[9] = {0}, fs[9] = {0}, fw[9] = {0};
+    double ss[9] = { 0 }, sw[9] = { 0 }, fs[9] = { 0 }, fw[9] = { 0 };
     double ns = 0, nw = 0, nsl = 0, nst = 0;
     double wsl = 0, wst = 0, ssl = 0, sst = 0;
     double thresh = 1.0 - o->slide_tol;
@@ -455,7 +456,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       if (!(l2 > 0))
         continue;
       double inv = 1.0 / sqrt(l2);
-      double nv[3] = {l[0] * inv, l[1] * inv, l[2] * inv};
+      double nv[3] = { l[0] * inv, l[1] * inv, l[2] * inv };
       const double *f = s->f + 3 * c;
       double fn = dot3(f, nv);
       int strong = fn > mean;

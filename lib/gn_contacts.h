@@ -78,13 +78,13 @@ enum {
 
 /* Flag bits of gn_state.flags (the `flags` column of granum-state(1)). */
 enum {
-  GN_STATE_NO_CONTACTS = 1,  /* no (closed) contact: fabric, <f_n> NaN */
-  GN_STATE_WALL_NOGEOM = 2,  /* a wall contact without branch or contact
-                                point was left out of stress and fabric */
-  GN_STATE_NO_KINETIC = 4,   /* no velocities or masses: kinetic part 0 */
-  GN_STATE_ZERO_BRANCH = 8,  /* a contact with |l| = 0 (coincident centres):
-                                left out of fabric and classes */
-  GN_STATE_NO_MU = 16,       /* sliding classes asked without mu: NaN */
+  GN_STATE_NO_CONTACTS = 1,     /* no (closed) contact: fabric, <f_n> NaN */
+  GN_STATE_WALL_NOGEOM = 2,     /* a wall contact without branch or contact
+                                   point was left out of stress and fabric */
+  GN_STATE_NO_KINETIC = 4,      /* no velocities or masses: kinetic part 0 */
+  GN_STATE_ZERO_BRANCH = 8,     /* a contact with |l| = 0 (coincident centres):
+                                   left out of fabric and classes */
+  GN_STATE_NO_MU = 16,          /* sliding classes asked without mu: NaN */
   GN_STATE_NO_RATTLER_FREE = 32 /* every particle is a rattler: C* NaN */
 };
 
@@ -106,28 +106,28 @@ typedef struct {
   unsigned done;  /* GN_STATE_* bits computed */
   unsigned flags; /* GN_STATE_* flag bits */
   long step;
-  size_t n;         /* particles N */
-  size_t contacts;  /* contact records used (closed; pairs + walls) */
-  size_t walls;     /* of which wall contacts */
-  size_t open;      /* records skipped for delta < 0 */
-  double volume;    /* V, box volume */
-  double rmean;     /* <r>, mean radius */
-  double nu;        /* sum V_p / V */
-  double M;         /* sum over particles of their contacts (a pair
-                       counts for both: M = 2 pairs + walls) */
-  double C;         /* M/N */
-  double N4, M4;    /* particles with >= cmin contacts, their contacts */
-  double Cstar;     /* M4/N4 */
-  double phi_r;     /* (N - N4)/N */
-  double nustar;    /* volume fraction without rattlers */
-  double sigma[9];     /* stress, contact + kinetic */
-  double sigma_kin[9]; /* its kinetic part */
-  double fabric[9];    /* Eq. 16 */
-  double fabric_v[9];  /* Eq. 15 */
-  double Fv;           /* tr F^v */
-  double g3;           /* F_v / (nu C) */
-  double fn_mean;      /* <f_n> over the contacts */
-  double n_strong, n_weak;      /* f_n > <f_n>, f_n <= <f_n> */
+  size_t n;                /* particles N */
+  size_t contacts;         /* contact records used (closed; pairs + walls) */
+  size_t walls;            /* of which wall contacts */
+  size_t open;             /* records skipped for delta < 0 */
+  double volume;           /* V, box volume */
+  double rmean;            /* <r>, mean radius */
+  double nu;               /* sum V_p / V */
+  double M;                /* sum over particles of their contacts (a pair
+                              counts for both: M = 2 pairs + walls) */
+  double C;                /* M/N */
+  double N4, M4;           /* particles with >= cmin contacts, their contacts */
+  double Cstar;            /* M4/N4 */
+  double phi_r;            /* (N - N4)/N */
+  double nustar;           /* volume fraction without rattlers */
+  double sigma[9];         /* stress, contact + kinetic */
+  double sigma_kin[9];     /* its kinetic part */
+  double fabric[9];        /* Eq. 16 */
+  double fabric_v[9];      /* Eq. 15 */
+  double Fv;               /* tr F^v */
+  double g3;               /* F_v / (nu C) */
+  double fn_mean;          /* <f_n> over the contacts */
+  double n_strong, n_weak; /* f_n > <f_n>, f_n <= <f_n> */
   double n_sliding, n_sticking; /* |f_t| >= mu f_n (1 - tol) or not */
   double n_wsl, n_wst, n_ssl, n_sst;
   double sigma_strong[9], sigma_weak[9];   /* contact stress of each */

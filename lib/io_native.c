@@ -41,20 +41,53 @@
 
 /* Particle columns: the order of this list is the order the writer uses. */
 enum {
-  P_ID, P_X, P_Y, P_Z, P_R, P_VX, P_VY, P_VZ, P_WX, P_WY, P_WZ, P_MASS,
-  P_IX, P_IY, P_IZ, P_SPECIES, P_NCOL
+  P_ID,
+  P_X,
+  P_Y,
+  P_Z,
+  P_R,
+  P_VX,
+  P_VY,
+  P_VZ,
+  P_WX,
+  P_WY,
+  P_WZ,
+  P_MASS,
+  P_IX,
+  P_IY,
+  P_IZ,
+  P_SPECIES,
+  P_NCOL
 };
-static const char *const pcol_name[P_NCOL] = {
-    "id",     "x",      "y",      "z",    "radius", "vx", "vy", "vz",
-    "omegax", "omegay", "omegaz", "mass", "ix",     "iy", "iz", "species"};
+static const char *const pcol_name[P_NCOL]
+    = { "id",     "x",      "y",      "z",    "radius", "vx", "vy", "vz",
+        "omegax", "omegay", "omegaz", "mass", "ix",     "iy", "iz", "species" };
 
 enum {
-  C_ID1, C_ID2, C_FX, C_FY, C_FZ, C_FTX, C_FTY, C_FTZ, C_FNX, C_FNY, C_FNZ,
-  C_LX, C_LY, C_LZ, C_CX, C_CY, C_CZ, C_DELTA, C_DELTAT, C_NCOL
+  C_ID1,
+  C_ID2,
+  C_FX,
+  C_FY,
+  C_FZ,
+  C_FTX,
+  C_FTY,
+  C_FTZ,
+  C_FNX,
+  C_FNY,
+  C_FNZ,
+  C_LX,
+  C_LY,
+  C_LZ,
+  C_CX,
+  C_CY,
+  C_CZ,
+  C_DELTA,
+  C_DELTAT,
+  C_NCOL
 };
-static const char *const ccol_name[C_NCOL] = {
-    "id1", "id2", "fx", "fy", "fz", "ftx", "fty", "ftz", "fnx", "fny",
-    "fnz", "lx",  "ly", "lz", "cx", "cy",  "cz",  "delta", "deltat"};
+static const char *const ccol_name[C_NCOL]
+    = { "id1", "id2", "fx", "fy", "fz", "ftx", "fty", "ftz",   "fnx",   "fny",
+        "fnz", "lx",  "ly", "lz", "cx", "cy",  "cz",  "delta", "deltat" };
 
 #define MAX_COLS 64
 
@@ -69,7 +102,7 @@ typedef struct {
   int status;    /* sticky error / EOF status */
   gn_errctx err; /* the sticky error */
   long snapshots;
-  int dense;     /* particle ids are id0, id0+1, ... in file order */
+  int dense; /* particle ids are id0, id0+1, ... in file order */
   long id0;
 } native_reader;
 
@@ -170,14 +203,12 @@ parse_long(native_reader *r, gn_errctx *e, const char *tok, const char *col,
   for (; *p >= '0' && *p <= '9'; p++) {
     unsigned d = (unsigned)(*p - '0');
     if (u > (lim - d) / 10)
-      return fmt_error(r, e, "column %s: integer '%s' out of range", col,
-                       tok);
+      return fmt_error(r, e, "column %s: integer '%s' out of range", col, tok);
     u = 10 * u + d;
   }
   if (*p != '\0')
     return fmt_error(r, e, "column %s: '%s' is not an integer", col, tok);
-  *v = neg ? (u == (unsigned long)LONG_MAX + 1 ? LONG_MIN : -(long)u)
-           : (long)u;
+  *v = neg ? (u == (unsigned long)LONG_MAX + 1 ? LONG_MIN : -(long)u) : (long)u;
   return GN_OK;
 }
 
@@ -202,15 +233,14 @@ static int
 item_is(const char *rest, const char *name)
 {
   size_t n = strlen(name);
-  return strncmp(rest, name, n) == 0 &&
-         (rest[n] == '\0' || rest[n] == ' ' || rest[n] == '\t');
+  return strncmp(rest, name, n) == 0
+         && (rest[n] == '\0' || rest[n] == ' ' || rest[n] == '\t');
 }
 
 /* Expect the next content line to be "ITEM: name ...": returns GN_OK and
  * sets *rest, or an error naming what was expected. */
 static int
-expect_item(native_reader *r, gn_errctx *e, const char *name,
-            const char **rest)
+expect_item(native_reader *r, gn_errctx *e, const char *name, const char **rest)
 {
   int rc = next_line(r, e);
   if (rc < 0)
@@ -218,7 +248,8 @@ expect_item(native_reader *r, gn_errctx *e, const char *name,
   if (rc == 0)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "truncated snapshot: end of input where "
-                        "'ITEM: %s' was expected", name);
+                        "'ITEM: %s' was expected",
+                        name);
   if (!is_item(r->buf, rest) || !item_is(*rest, name))
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "expected 'ITEM: %s', found '%.60s'%s", name, r->buf,
@@ -283,7 +314,8 @@ parse_header(native_reader *r, gn_errctx *e, const char *what, char *rest,
     if (code < 0)
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "ITEM: %s: unknown column '%s' (granum-dump(5) "
-                          "lists the columns)", what, tok[k]);
+                          "lists the columns)",
+                          what, tok[k]);
     if (*present & (1u << code))
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "ITEM: %s: column '%s' given twice", what, tok[k]);
@@ -320,12 +352,12 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
                         cols, &ncols, &pr);
   if (rc != GN_OK)
     return rc;
-  if ((rc = group(r, e, "PARTICLES", pr, pcol_name, P_ID, 1, 1)) ||
-      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_X, 3, 1)) ||
-      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_R, 1, 1)) ||
-      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_VX, 3, 0)) ||
-      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_WX, 3, 0)) ||
-      (rc = group(r, e, "PARTICLES", pr, pcol_name, P_IX, 3, 0)))
+  if ((rc = group(r, e, "PARTICLES", pr, pcol_name, P_ID, 1, 1))
+      || (rc = group(r, e, "PARTICLES", pr, pcol_name, P_X, 3, 1))
+      || (rc = group(r, e, "PARTICLES", pr, pcol_name, P_R, 1, 1))
+      || (rc = group(r, e, "PARTICLES", pr, pcol_name, P_VX, 3, 0))
+      || (rc = group(r, e, "PARTICLES", pr, pcol_name, P_WX, 3, 0))
+      || (rc = group(r, e, "PARTICLES", pr, pcol_name, P_IX, 3, 0)))
     return rc;
   if (count == 0)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
@@ -344,8 +376,8 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     has |= GN_HAS_SPECIES;
   /* reserve what the header announces, but no more than a bounded first
    * chunk: a wrong count must not allocate memory the data do not fill */
-  size_t first = (size_t)count < ((size_t)1 << 20) ? (size_t)count
-                                                   : ((size_t)1 << 20);
+  size_t first
+      = (size_t)count < ((size_t)1 << 20) ? (size_t)count : ((size_t)1 << 20);
   if (gn_snapshot_reserve_particles(s, first, has) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
@@ -357,15 +389,15 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     if (rc == 0 || is_item(r->buf, &rest2))
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "truncated snapshot: %ld particle rows announced "
-                          "at line %ld, %ld found", count, header_line, k);
+                          "at line %ld, %ld found",
+                          count, header_line, k);
     size_t n = split(r->buf, tok, MAX_COLS);
     if (n != ncols)
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
-                          "particle row: expected %zu fields, found %zu",
-                          ncols, n);
+                          "particle row: expected %zu fields, found %zu", ncols,
+                          n);
     size_t p = (size_t)k;
-    if (p >= s->n_cap &&
-        gn_snapshot_reserve_particles(s, p + 1, has) != GN_OK)
+    if (p >= s->n_cap && gn_snapshot_reserve_particles(s, p + 1, has) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
     for (size_t c = 0; c < ncols; c++) {
       int code = cols[c];
@@ -377,7 +409,9 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
         rc = parse_long(r, e, tok[c], name, &l);
         s->id[p] = l;
         break;
-      case P_IX: case P_IY: case P_IZ:
+      case P_IX:
+      case P_IY:
+      case P_IZ:
         rc = parse_long(r, e, tok[c], name, &l);
         if (rc == GN_OK && (l < INT_MIN || l > INT_MAX))
           rc = fmt_error(r, e, "column %s: '%s' out of range", name, tok[c]);
@@ -396,19 +430,25 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
         if (rc != GN_OK)
           break;
         switch (code) {
-        case P_X: case P_Y: case P_Z:
+        case P_X:
+        case P_Y:
+        case P_Z:
           s->x[3 * p + (code - P_X)] = v;
           break;
         case P_R:
           if (!(v > 0))
-            rc = fmt_error(r, e, "column %s: radius '%s' is not positive",
-                           name, tok[c]);
+            rc = fmt_error(r, e, "column %s: radius '%s' is not positive", name,
+                           tok[c]);
           s->r[p] = v;
           break;
-        case P_VX: case P_VY: case P_VZ:
+        case P_VX:
+        case P_VY:
+        case P_VZ:
           s->v[3 * p + (code - P_VX)] = v;
           break;
-        case P_WX: case P_WY: case P_WZ:
+        case P_WX:
+        case P_WY:
+        case P_WZ:
           s->omega[3 * p + (code - P_WX)] = v;
           break;
         case P_MASS:
@@ -458,7 +498,8 @@ contact_id(native_reader *r, gn_errctx *e, const gn_snapshot *s,
   if (*idx == GN_NO_PARTICLE)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "column %s: particle id %ld is not among the "
-                        "particles of this snapshot", col, id);
+                        "particles of this snapshot",
+                        col, id);
   return GN_OK;
 }
 
@@ -469,8 +510,8 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
   int cols[MAX_COLS];
   size_t ncols;
   unsigned pr;
-  int rc = parse_header(r, e, "CONTACTS", rest, ccol_name, C_NCOL, &count,
-                        cols, &ncols, &pr);
+  int rc = parse_header(r, e, "CONTACTS", rest, ccol_name, C_NCOL, &count, cols,
+                        &ncols, &pr);
   if (rc != GN_OK)
     return rc;
   const unsigned f_bits = 7u << C_FX, fn_bits = 7u << C_FNX;
@@ -479,12 +520,12 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
                         "ITEM: CONTACTS: give either fx fy fz or fnx fny fnz "
                         "(with ftx fty ftz), not both");
   int split_nt = (pr & fn_bits) != 0;
-  if ((rc = group(r, e, "CONTACTS", pr, ccol_name, C_ID1, 2, 1)) ||
-      (rc = group(r, e, "CONTACTS", pr, ccol_name, split_nt ? C_FNX : C_FX,
-                  3, 1)) ||
-      (rc = group(r, e, "CONTACTS", pr, ccol_name, C_FTX, 3, split_nt)) ||
-      (rc = group(r, e, "CONTACTS", pr, ccol_name, C_LX, 3, 0)) ||
-      (rc = group(r, e, "CONTACTS", pr, ccol_name, C_CX, 3, 0)))
+  if ((rc = group(r, e, "CONTACTS", pr, ccol_name, C_ID1, 2, 1))
+      || (rc = group(r, e, "CONTACTS", pr, ccol_name, split_nt ? C_FNX : C_FX,
+                     3, 1))
+      || (rc = group(r, e, "CONTACTS", pr, ccol_name, C_FTX, 3, split_nt))
+      || (rc = group(r, e, "CONTACTS", pr, ccol_name, C_LX, 3, 0))
+      || (rc = group(r, e, "CONTACTS", pr, ccol_name, C_CX, 3, 0)))
     return rc;
   long header_line = r->line;
   unsigned has = 0;
@@ -498,8 +539,8 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     has |= GN_HAS_DELTA;
   if (pr & (1u << C_DELTAT))
     has |= GN_HAS_DELTA_T;
-  size_t first = (size_t)count < ((size_t)1 << 20) ? (size_t)count
-                                                   : ((size_t)1 << 20);
+  size_t first
+      = (size_t)count < ((size_t)1 << 20) ? (size_t)count : ((size_t)1 << 20);
   if (gn_snapshot_reserve_contacts(s, first, has) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
@@ -511,16 +552,17 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     if (rc == 0 || is_item(r->buf, &rest2))
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "truncated snapshot: %ld contact rows announced "
-                          "at line %ld, %ld found", count, header_line, k);
+                          "at line %ld, %ld found",
+                          count, header_line, k);
     size_t n = split(r->buf, tok, MAX_COLS);
     if (n != ncols)
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
-                          "contact row: expected %zu fields, found %zu",
-                          ncols, n);
+                          "contact row: expected %zu fields, found %zu", ncols,
+                          n);
     size_t c = (size_t)k;
     if (c >= s->m_cap && gn_snapshot_reserve_contacts(s, c + 1, has) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
-    double fn[3] = {0, 0, 0};
+    double fn[3] = { 0, 0, 0 };
     for (size_t q = 0; q < ncols; q++) {
       int code = cols[q];
       const char *name = ccol_name[code];
@@ -534,19 +576,29 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
       if (rc != GN_OK)
         return rc;
       switch (code) {
-      case C_FX: case C_FY: case C_FZ:
+      case C_FX:
+      case C_FY:
+      case C_FZ:
         s->f[3 * c + (code - C_FX)] = v;
         break;
-      case C_FNX: case C_FNY: case C_FNZ:
+      case C_FNX:
+      case C_FNY:
+      case C_FNZ:
         fn[code - C_FNX] = v;
         break;
-      case C_FTX: case C_FTY: case C_FTZ:
+      case C_FTX:
+      case C_FTY:
+      case C_FTZ:
         s->ft[3 * c + (code - C_FTX)] = v;
         break;
-      case C_LX: case C_LY: case C_LZ:
+      case C_LX:
+      case C_LY:
+      case C_LZ:
         s->branch[3 * c + (code - C_LX)] = v;
         break;
-      case C_CX: case C_CY: case C_CZ:
+      case C_CX:
+      case C_CY:
+      case C_CZ:
         s->cpoint[3 * c + (code - C_CX)] = v;
         break;
       case C_DELTA:
@@ -585,10 +637,10 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
       return GN_EOF;
     if (!is_item(r->buf, &rest))
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
-                          "expected 'ITEM: TIMESTEP', found '%.60s'%s",
-                          r->buf, r->snapshots ? " (a row beyond the count "
-                                                 "of the last section?)"
-                                               : "");
+                          "expected 'ITEM: TIMESTEP', found '%.60s'%s", r->buf,
+                          r->snapshots ? " (a row beyond the count "
+                                         "of the last section?)"
+                                       : "");
     if (item_is(rest, "FORMAT")) {
       char *tok[4];
       char *p = r->buf + (rest - r->buf) + 6;
@@ -604,10 +656,10 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
     if (item_is(rest, "NUMBER"))
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "'ITEM: %.40s' belongs to a LAMMPS dump: read it "
-                          "with -F lammps and --contacts FILE", rest);
+                          "with -F lammps and --contacts FILE",
+                          rest);
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
-                        "expected 'ITEM: TIMESTEP', found 'ITEM: %.40s'",
-                        rest);
+                        "expected 'ITEM: TIMESTEP', found 'ITEM: %.40s'", rest);
   }
   long ts_line = r->line;
   int rc = next_line(r, e);
@@ -640,7 +692,7 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
                         "truncated snapshot: end of input where 'ITEM: BOX' "
                         "was expected");
   if (is_item(r->buf, &rest) && item_is(rest, "TIME")) {
-    static const char *const tname[1] = {"time"};
+    static const char *const tname[1] = { "time" };
     if ((rc = value_line(r, e, "TIME", 1, tname, &s->time)) != GN_OK)
       return rc;
     s->has |= GN_HAS_TIME;
@@ -655,19 +707,22 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
     if (n != 3)
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "ITEM: BOX: expected three boundary flags (pp for "
-                          "periodic, ff for fixed), found %zu", n);
+                          "periodic, ff for fixed), found %zu",
+                          n);
     for (int a = 0; a < 3; a++) {
       if (strcmp(tok[a], "pp") == 0)
         s->box.periodic[a] = 1;
       else if (strlen(tok[a]) == 2 && !strchr(tok[a], 'p'))
         s->box.periodic[a] = 0;
       else
-        return fmt_error(r, e, "ITEM: BOX: boundary flag '%s' is not pp or "
-                               "ff%s", tok[a], "");
+        return fmt_error(r, e,
+                         "ITEM: BOX: boundary flag '%s' is not pp or "
+                         "ff%s",
+                         tok[a], "");
     }
-    static const char *const lohi[3][2] = {
-        {"xlo", "xhi"}, {"ylo", "yhi"}, {"zlo", "zhi"}};
-    static const char *const axes[3] = {"BOX x", "BOX y", "BOX z"};
+    static const char *const lohi[3][2]
+        = { { "xlo", "xhi" }, { "ylo", "yhi" }, { "zlo", "zhi" } };
+    static const char *const axes[3] = { "BOX x", "BOX y", "BOX z" };
     for (int a = 0; a < 3; a++) {
       double v[2];
       if ((rc = value_line(r, e, axes[a], 2, lohi[a], v)) != GN_OK)
@@ -689,11 +744,11 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
                         "truncated snapshot: end of input where 'ITEM: "
                         "PARTICLES' was expected");
   if (is_item(r->buf, &rest) && item_is(rest, "TILT")) {
-    static const char *const tn[3] = {"xy", "xz", "yz"};
+    static const char *const tn[3] = { "xy", "xz", "yz" };
     char *tok[4];
     size_t n = split(r->buf + (rest - r->buf) + 4, tok, 4);
-    if (n != 3 || strcmp(tok[0], "xy") || strcmp(tok[1], "xz") ||
-        strcmp(tok[2], "yz"))
+    if (n != 3 || strcmp(tok[0], "xy") || strcmp(tok[1], "xz")
+        || strcmp(tok[2], "yz"))
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "expected 'ITEM: TILT xy xz yz'");
     double t[3];
@@ -885,21 +940,21 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
   size_t n = s->n, m = s->m;
   /* the reader rejects what it could not read back: check first */
   if (n == 0)
-    return gn_error_set(e, GN_EINVAL, name, 0,
-                        "snapshot %ld has no particles", s->step);
-  int ok = all_finite(s->x, 3 * n) && all_finite(s->r, n) &&
-           all_finite(s->f, 3 * m) && all_finite(s->box.lo, 3) &&
-           all_finite(s->box.hi, 3) && isfinite(s->box.xy) &&
-           isfinite(s->box.xz) && isfinite(s->box.yz) &&
-           (!(h & GN_HAS_TIME) || isfinite(s->time)) &&
-           (!(h & GN_HAS_V) || all_finite(s->v, 3 * n)) &&
-           (!(h & GN_HAS_OMEGA) || all_finite(s->omega, 3 * n)) &&
-           (!(h & GN_HAS_MASS) || all_finite(s->mass, n)) &&
-           (!(h & GN_HAS_FT) || all_finite(s->ft, 3 * m)) &&
-           (!(h & GN_HAS_BRANCH) || all_finite(s->branch, 3 * m)) &&
-           (!(h & GN_HAS_CPOINT) || all_finite(s->cpoint, 3 * m)) &&
-           (!(h & GN_HAS_DELTA) || all_finite(s->delta, m)) &&
-           (!(h & GN_HAS_DELTA_T) || all_finite(s->delta_t, m));
+    return gn_error_set(e, GN_EINVAL, name, 0, "snapshot %ld has no particles",
+                        s->step);
+  int ok = all_finite(s->x, 3 * n) && all_finite(s->r, n)
+           && all_finite(s->f, 3 * m) && all_finite(s->box.lo, 3)
+           && all_finite(s->box.hi, 3) && isfinite(s->box.xy)
+           && isfinite(s->box.xz) && isfinite(s->box.yz)
+           && (!(h & GN_HAS_TIME) || isfinite(s->time))
+           && (!(h & GN_HAS_V) || all_finite(s->v, 3 * n))
+           && (!(h & GN_HAS_OMEGA) || all_finite(s->omega, 3 * n))
+           && (!(h & GN_HAS_MASS) || all_finite(s->mass, n))
+           && (!(h & GN_HAS_FT) || all_finite(s->ft, 3 * m))
+           && (!(h & GN_HAS_BRANCH) || all_finite(s->branch, 3 * m))
+           && (!(h & GN_HAS_CPOINT) || all_finite(s->cpoint, 3 * m))
+           && (!(h & GN_HAS_DELTA) || all_finite(s->delta, m))
+           && (!(h & GN_HAS_DELTA_T) || all_finite(s->delta_t, m));
   if (!ok)
     return gn_error_set(e, GN_EINVAL, name, 0,
                         "snapshot %ld holds a non-finite value", s->step);
@@ -932,8 +987,8 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
     out_num(w, s->box.hi[a], 1);
     out_end(w);
   }
-  if (s->box.xy != 0 || s->box.xz != 0 || s->box.yz != 0 ||
-      signbit(s->box.xy) || signbit(s->box.xz) || signbit(s->box.yz)) {
+  if (s->box.xy != 0 || s->box.xz != 0 || s->box.yz != 0 || signbit(s->box.xy)
+      || signbit(s->box.xz) || signbit(s->box.yz)) {
     out_str(w, "ITEM: TILT xy xz yz");
     out_end(w);
     out_num(w, s->box.xy, 0);
@@ -1046,8 +1101,7 @@ native_wclose(void *state, int commit, gn_errctx *e)
     w->failed = GN_EIO;
   }
   if (w->failed)
-    rc = gn_error_set(e, GN_EIO, name, 0, "write failed: %s",
-                      strerror(errno));
+    rc = gn_error_set(e, GN_EIO, name, 0, "write failed: %s", strerror(errno));
   if (w->tmppath) {
     if (commit && rc == GN_OK) {
       if (rename(w->tmppath, w->path) != 0) {

@@ -53,14 +53,14 @@ box(gn_snapshot *s, double lo, double hi, int px, int py, int pz)
 static void
 add_p(gn_snapshot *s, long id, double x, double y, double z, double r)
 {
-  double v[3] = {x, y, z};
+  double v[3] = { x, y, z };
   gn_snapshot_add_particle(s, id, v, r);
 }
 
 static void
 add_c(gn_snapshot *s, size_t i, size_t j, double fx, double fy, double fz)
 {
-  double f[3] = {fx, fy, fz};
+  double f[3] = { fx, fy, fz };
   gn_snapshot_add_contact(s, i, j, f);
 }
 
@@ -91,14 +91,14 @@ pair(void)
   tap_ok(st.volume == 125, "pair: V = 125");
   tap_near(st.nu, 2 * (PI / 6) / 125, EPS8, 0, "pair: nu = 2 (pi/6)/125");
   tap_ok(st.M == 2 && st.C == 1, "pair: M = 2, C = 1");
-  tap_ok(st.N4 == 0 && st.phi_r == 1 && isnan(st.Cstar) &&
-             (st.flags & GN_STATE_NO_RATTLER_FREE),
+  tap_ok(st.N4 == 0 && st.phi_r == 1 && isnan(st.Cstar)
+             && (st.flags & GN_STATE_NO_RATTLER_FREE),
          "pair, cmin 4: both rattlers, C* nan with its flag");
-  tap_ok(st.sigma[0] == 2.0 / 125 && st.sigma[3] == 1.0 / 125 &&
-             st.sigma[1] == 0 && st.sigma[4] == 0 && st.sigma[8] == 0,
+  tap_ok(st.sigma[0] == 2.0 / 125 && st.sigma[3] == 1.0 / 125
+             && st.sigma[1] == 0 && st.sigma[4] == 0 && st.sigma[8] == 0,
          "pair: sigma = f (x) l / V, row = force component");
-  tap_ok(st.fabric[0] == 1 && st.fabric[4] == 0 && st.fabric[8] == 0 &&
-             st.fabric[1] == 0,
+  tap_ok(st.fabric[0] == 1 && st.fabric[4] == 0 && st.fabric[8] == 0
+             && st.fabric[1] == 0,
          "pair: fabric diag(1,0,0)");
   tap_near(st.fabric_v[0], (PI / 3) / 125, EPS8, 0, "pair: F^v_xx = (pi/3)/V");
   tap_near(st.g3, 1.0, EPS8, 0, "pair: g3 = 1 (monodisperse)");
@@ -132,8 +132,8 @@ pair(void)
   gn_state_opts_init(&o);
   o.want = GN_STATE_FABRIC;
   compute(&s, &o, &st);
-  tap_ok(st.done == GN_STATE_FABRIC && st.fabric[0] == 1 && st.sigma[0] == 0 &&
-             st.C == 0 && st.nu == 0,
+  tap_ok(st.done == GN_STATE_FABRIC && st.fabric[0] == 1 && st.sigma[0] == 0
+             && st.C == 0 && st.nu == 0,
          "pair: want = fabric computes the fabric only");
   gn_snapshot_free(&s);
 }
@@ -175,20 +175,21 @@ cubic(void)
   compute(&s, &o, &st);
   tap_ok(st.contacts == 81 && st.M == 162 && st.C == 6,
          "cubic: 81 contacts, M = 162, C = 6");
-  tap_ok(st.N4 == 27 && st.M4 == 162 && st.Cstar == 6 && st.phi_r == 0 &&
-             st.nustar == st.nu,
+  tap_ok(st.N4 == 27 && st.M4 == 162 && st.Cstar == 6 && st.phi_r == 0
+             && st.nustar == st.nu,
          "cubic: no rattler, C* = 6, nu* = nu");
   tap_near(st.nu, PI / 6, EPS8, 0, "cubic: nu = pi/6");
   int diag_ok = 1;
-  double want_sig[9] = {2, 0, 0, 0, 1, 0, 0, 0, 1};
+  double want_sig[9] = { 2, 0, 0, 0, 1, 0, 0, 0, 1 };
   for (int q = 0; q < 9; q++)
     diag_ok = diag_ok && fabs(st.sigma[q] - want_sig[q]) <= 4 * DBL_EPSILON;
   tap_ok(diag_ok, "cubic: sigma = diag(2,1,1) (contacts across the boundary "
                   "by minimum image)");
   int fab_ok = 1;
   for (int q = 0; q < 9; q++)
-    fab_ok = fab_ok && fabs(st.fabric[q] - (q % 4 == 0 ? 1.0 / 3 : 0)) <=
-                           4 * DBL_EPSILON;
+    fab_ok
+        = fab_ok
+          && fabs(st.fabric[q] - (q % 4 == 0 ? 1.0 / 3 : 0)) <= 4 * DBL_EPSILON;
   tap_ok(fab_ok, "cubic: fabric = I/3");
   tap_near(st.fabric_v[0], PI / 3, EPS8, 0, "cubic: F^v_xx = pi/3");
   tap_near(st.Fv, PI, EPS8, 0, "cubic: F_v = pi");
@@ -198,14 +199,14 @@ cubic(void)
   /* frictionless forces: f_t = 0 < mu f_n: all sticking */
   tap_ok(st.n_sst == 27 && st.n_wst == 54 && st.n_sliding == 0,
          "cubic: no tangential force: 27 sst, 54 wst");
-  tap_ok(fabs(st.sigma_strong[0] - 2) <= 4 * DBL_EPSILON &&
-             st.sigma_strong[4] == 0 && st.sigma_weak[0] == 0 &&
-             fabs(st.sigma_weak[4] - 1) <= 4 * DBL_EPSILON &&
-             fabs(st.sigma_weak[8] - 1) <= 4 * DBL_EPSILON,
+  tap_ok(fabs(st.sigma_strong[0] - 2) <= 4 * DBL_EPSILON
+             && st.sigma_strong[4] == 0 && st.sigma_weak[0] == 0
+             && fabs(st.sigma_weak[4] - 1) <= 4 * DBL_EPSILON
+             && fabs(st.sigma_weak[8] - 1) <= 4 * DBL_EPSILON,
          "cubic: sub-network stresses diag(2,0,0) and diag(0,1,1)");
-  tap_ok(st.fabric_strong[0] == 1 && st.fabric_strong[4] == 0 &&
-             st.fabric_weak[0] == 0 && st.fabric_weak[4] == 0.5 &&
-             st.fabric_weak[8] == 0.5,
+  tap_ok(st.fabric_strong[0] == 1 && st.fabric_strong[4] == 0
+             && st.fabric_weak[0] == 0 && st.fabric_weak[4] == 0.5
+             && st.fabric_weak[8] == 0.5,
          "cubic: sub-network fabrics diag(1,0,0), diag(0,1/2,1/2)");
   /* the same with the box not periodic: the 27 wrapping contacts per axis
    * get l = -2 e_a and the stress changes: sigma_xx = (18*2 - 9*2*2)/27 = 0 */
@@ -232,9 +233,9 @@ triangle(void)
   add_p(&s, 1, 0, 0, 0, 0.5);
   add_p(&s, 2, 1, 0, 0, 0.5);
   add_p(&s, 3, 0.5, h, 0, 0.5);
-  add_c(&s, 1, 0, 1, 0, 0);      /* 2 <- 1, n = (1,0,0) */
-  add_c(&s, 2, 0, 0.5, h, 0);    /* 3 <- 1, n = (1/2, h) */
-  add_c(&s, 2, 1, -0.5, h, 0);   /* 3 <- 2, n = (-1/2, h) */
+  add_c(&s, 1, 0, 1, 0, 0);    /* 2 <- 1, n = (1,0,0) */
+  add_c(&s, 2, 0, 0.5, h, 0);  /* 3 <- 1, n = (1/2, h) */
+  add_c(&s, 2, 1, -0.5, h, 0); /* 3 <- 2, n = (-1/2, h) */
   gn_state_opts o;
   gn_state_opts_init(&o);
   o.cmin = 2;
@@ -308,8 +309,8 @@ across(void)
          "triclinic box: the branch vector through the tilted boundary is "
          "(1.0, 0.8, 0)");
   compute(&s, &o, &st);
-  tap_ok(fabs(st.sigma[0] - 1.0e-3) <= 1e-17 &&
-             fabs(st.sigma[1] - 0.8e-3) <= 1e-17 && st.sigma[3] == 0,
+  tap_ok(fabs(st.sigma[0] - 1.0e-3) <= 1e-17
+             && fabs(st.sigma[1] - 0.8e-3) <= 1e-17 && st.sigma[3] == 0,
          "triclinic: sigma_xx = 1.0/V, sigma_xy = 0.8/V (V = 1000)");
   gn_snapshot_free(&s);
 }
@@ -344,8 +345,8 @@ cascade(void)
   gn_state st;
   compute(&s, &o, &st);
   tap_ok(st.M == 28 && st.C == 4, "cascade: M = 28, C = 4");
-  tap_ok(st.N4 == 6 && st.M4 == 27 && st.Cstar == 27.0 / 6 &&
-             st.phi_r == 1.0 / 7,
+  tap_ok(st.N4 == 6 && st.M4 == 27 && st.Cstar == 27.0 / 6
+             && st.phi_r == 1.0 / 7,
          "cascade, single pass: N4 = 6, M4 = 27, phi_r = 1/7");
   o.single_pass = 0;
   compute(&s, &o, &st);
@@ -358,8 +359,8 @@ cascade(void)
   double n4, m4;
   gn_errctx e;
   int rc = gn_contacts_rattlers(&s, 4, 0, &work, gone, &n4, &m4, &e);
-  tap_ok(rc == GN_OK && gone[5] && gone[6] && !gone[0] && !gone[4] &&
-             n4 == 5 && m4 == 20,
+  tap_ok(rc == GN_OK && gone[5] && gone[6] && !gone[0] && !gone[4] && n4 == 5
+             && m4 == 20,
          "gn_contacts_rattlers: particles 5 and 6 are the rattlers");
   gn_snapshot_free(&s);
 }
@@ -401,23 +402,23 @@ walls_and_more(void)
   tap_ok(st.M == 1 && st.N4 == 1 && st.phi_r == 0.5,
          "wall contact counts for its particle only");
   tap_ok(st.sigma[8] == 1.5 / 8, "wall: sigma_zz = f l / V with l = x - c");
-  tap_ok(st.sigma_kin[0] == 2.0 / 8 && st.sigma[0] == 2.0 / 8 &&
-             !(st.flags & GN_STATE_NO_KINETIC),
+  tap_ok(st.sigma_kin[0] == 2.0 / 8 && st.sigma[0] == 2.0 / 8
+             && !(st.flags & GN_STATE_NO_KINETIC),
          "kinetic part m v v / V, compression positive");
   tap_ok(st.fabric[8] == 1, "wall contact in the fabric");
   /* without the contact point the wall contact has no lever arm */
   s.has &= ~(unsigned)GN_HAS_CPOINT;
   compute(&s, &o, &st);
-  tap_ok(st.sigma[8] == 0 && (st.flags & GN_STATE_WALL_NOGEOM) &&
-             st.M == 1 && (st.flags & GN_STATE_NO_CONTACTS) == 0,
+  tap_ok(st.sigma[8] == 0 && (st.flags & GN_STATE_WALL_NOGEOM) && st.M == 1
+             && (st.flags & GN_STATE_NO_CONTACTS) == 0,
          "wall without geometry: counted, out of the stress, flagged");
   /* zero contacts */
   s.m = 0;
   s.has &= ~(unsigned)(GN_HAS_V | GN_HAS_MASS);
   compute(&s, &o, &st);
   tap_ok((st.flags & GN_STATE_NO_CONTACTS) && (st.flags & GN_STATE_NO_KINETIC)
-             && st.C == 0 && st.sigma[0] == 0 && isnan(st.fabric[0]) &&
-             isnan(st.fn_mean) && st.phi_r == 1,
+             && st.C == 0 && st.sigma[0] == 0 && isnan(st.fabric[0])
+             && isnan(st.fn_mean) && st.phi_r == 1,
          "zero contacts: C = 0, stress 0, fabric and <f_n> nan, flagged");
   /* bad options and a bad box */
   gn_errctx e;

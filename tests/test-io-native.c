@@ -79,9 +79,9 @@ make_snapshot(gn_snapshot *s, long step, size_t n, size_t m, unsigned has)
   gn_snapshot_reserve_contacts(s, m, has);
   s->has |= has & GN_HAS_TIME;
   for (size_t p = 0; p < n; p++) {
-    double x[3] = {rand_bits(), rand_bits(), rand_bits()};
-    gn_snapshot_add_particle(s, (long)(next64() >> 40) * 1000 + (long)p - 7,
-                             x, rand_pos());
+    double x[3] = { rand_bits(), rand_bits(), rand_bits() };
+    gn_snapshot_add_particle(s, (long)(next64() >> 40) * 1000 + (long)p - 7, x,
+                             rand_pos());
     for (int a = 0; a < 3; a++) {
       if (has & GN_HAS_V)
         s->v[3 * p + a] = rand_bits();
@@ -96,7 +96,7 @@ make_snapshot(gn_snapshot *s, long step, size_t n, size_t m, unsigned has)
       s->species[p] = (int)(next64() % 7);
   }
   for (size_t c = 0; c < m; c++) {
-    double f[3] = {rand_bits(), rand_bits(), rand_bits()};
+    double f[3] = { rand_bits(), rand_bits(), rand_bits() };
     size_t i = (size_t)(next64() % n), j = (size_t)(next64() % n);
     if (j == i)
       j = (i + 1) % n;
@@ -119,26 +119,26 @@ make_snapshot(gn_snapshot *s, long step, size_t n, size_t m, unsigned has)
 }
 
 #define SAME(field, count)                                                     \
-  ((a->field == NULL && b->field == NULL) ||                                   \
-   (a->field && b->field &&                                                    \
-    memcmp(a->field, b->field, (count) * sizeof *a->field) == 0))
+  ((a->field == NULL && b->field == NULL)                                      \
+   || (a->field && b->field                                                    \
+       && memcmp(a->field, b->field, (count) * sizeof *a->field) == 0))
 
 static int
 same_snapshot(const gn_snapshot *a, const gn_snapshot *b)
 {
-  unsigned opt = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE |
-                 GN_HAS_SPECIES | GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT |
-                 GN_HAS_DELTA | GN_HAS_DELTA_T | GN_HAS_TIME;
-  if (a->step != b->step || a->n != b->n || a->m != b->m ||
-      (a->has & opt) != (b->has & opt))
+  unsigned opt = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE
+                 | GN_HAS_SPECIES | GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT
+                 | GN_HAS_DELTA | GN_HAS_DELTA_T | GN_HAS_TIME;
+  if (a->step != b->step || a->n != b->n || a->m != b->m
+      || (a->has & opt) != (b->has & opt))
     return 0;
   if (memcmp(&a->box, &b->box, sizeof a->box) != 0)
     return 0;
   if ((a->has & GN_HAS_TIME) && memcmp(&a->time, &b->time, sizeof a->time))
     return 0;
   size_t n = a->n, m = a->m;
-  int ok = SAME(id, n) && SAME(x, 3 * n) && SAME(r, n) && SAME(i, m) &&
-           SAME(j, m) && SAME(f, 3 * m);
+  int ok = SAME(id, n) && SAME(x, 3 * n) && SAME(r, n) && SAME(i, m)
+           && SAME(j, m) && SAME(f, 3 * m);
   if (a->has & GN_HAS_V)
     ok = ok && SAME(v, 3 * n);
   if (a->has & GN_HAS_OMEGA)
@@ -227,8 +227,7 @@ write_file(const char *path, const char *text, int gz)
 /* Read every snapshot of `text`; returns the status of the first failure
  * (or GN_EOF), with the number of snapshots read before it. */
 static int
-read_all(const char *text, int gz, int *nread, gn_errctx *e,
-         gn_snapshot *last)
+read_all(const char *text, int gz, int *nread, gn_errctx *e, gn_snapshot *last)
 {
   char path[400];
   snprintf(path, sizeof path, "%s/in%s", tmpdir, gz ? ".gz" : ".dump");
@@ -279,8 +278,8 @@ bad(const char *name, const char *text, int want_read, long line,
   gn_snapshot_init(&s);
   int nread = -1;
   int rc = read_all(text, 0, &nread, &e, &s);
-  int ok = rc == GN_EFORMAT && nread == want_read && e.line == line &&
-           strstr(e.msg, substr) != NULL && strstr(e.file, "in.dump");
+  int ok = rc == GN_EFORMAT && nread == want_read && e.line == line
+           && strstr(e.msg, substr) != NULL && strstr(e.file, "in.dump");
   tap_ok(ok, "bad input, %s: line %ld, '%s'", name, line, substr);
   if (!ok)
     tap_diag("rc %d, %d read, got %s:%ld: %s", rc, nread, e.file, e.line,
@@ -299,10 +298,10 @@ main(void)
   }
 
   /* ---- round trips */
-  unsigned all = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE |
-                 GN_HAS_SPECIES | GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT |
-                 GN_HAS_DELTA | GN_HAS_DELTA_T | GN_HAS_TIME;
-  unsigned hass[3] = {0, all, GN_HAS_V | GN_HAS_MASS | GN_HAS_DELTA};
+  unsigned all = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE
+                 | GN_HAS_SPECIES | GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT
+                 | GN_HAS_DELTA | GN_HAS_DELTA_T | GN_HAS_TIME;
+  unsigned hass[3] = { 0, all, GN_HAS_V | GN_HAS_MASS | GN_HAS_DELTA };
   round_trip("rt.dump", hass, 3);
   round_trip("rt.dump.gz", hass, 3);
 
@@ -355,20 +354,20 @@ main(void)
     if (rc == GN_OK) {
       tap_ok(s.step == 7 && (s.has & GN_HAS_TIME) && s.time == 0.25,
              "step 7, time 0.25");
-      tap_ok(s.box.periodic[0] == 1 && s.box.periodic[1] == 0 &&
-                 s.box.periodic[2] == 1,
+      tap_ok(s.box.periodic[0] == 1 && s.box.periodic[1] == 0
+                 && s.box.periodic[2] == 1,
              "periodic flags pp ff pp");
-      tap_ok(s.box.xy == 0.5 && s.box.xz == 0 && s.box.yz == -0.25 &&
-                 s.box.lo[1] == -2 && s.box.hi[2] == 3,
+      tap_ok(s.box.xy == 0.5 && s.box.xz == 0 && s.box.yz == -0.25
+                 && s.box.lo[1] == -2 && s.box.hi[2] == 3,
              "bounds and tilt");
-      tap_ok(s.n == 2 && s.id[0] == 17 && s.id[1] == -4 && s.mass[1] == 3 &&
-                 (s.has & GN_HAS_MASS) && !(s.has & GN_HAS_V),
+      tap_ok(s.n == 2 && s.id[0] == 17 && s.id[1] == -4 && s.mass[1] == 3
+                 && (s.has & GN_HAS_MASS) && !(s.has & GN_HAS_V),
              "particles in any column order, with mass, no velocity");
-      tap_ok(s.m == 2 && s.i[0] == 1 && s.j[0] == 0 &&
-                 s.j[1] == GN_NO_PARTICLE && s.i[1] == 0,
+      tap_ok(s.m == 2 && s.i[0] == 1 && s.j[0] == 0 && s.j[1] == GN_NO_PARTICLE
+                 && s.i[1] == 0,
              "contacts: id1/id2 in any order, 'wall' as id2");
-      tap_ok((s.has & GN_HAS_FT) && s.f[0] == 0.25 && s.f[2] == 2 &&
-                 s.ft[0] == 0.25 && s.f[4] == 0.5 && s.f[5] == 1,
+      tap_ok((s.has & GN_HAS_FT) && s.f[0] == 0.25 && s.f[2] == 2
+                 && s.ft[0] == 0.25 && s.f[4] == 0.5 && s.f[5] == 1,
              "fn + ft: f is their sum, ft kept");
       gn_reader_close(&r);
     }
@@ -376,73 +375,83 @@ main(void)
   }
 
   /* ---- bad input: one case each, with the line */
-  bad("wrong column count", HEAD
-      "ITEM: PARTICLES 3 id x y z radius\n"
-      "1 1 1 1 0.5\n"
-      "2 2 1 1\n"
-      "3 3 1 1 0.5\n"
-      "ITEM: CONTACTS 0 id1 id2 fx fy fz\n", 0, 9, "expected 5 fields, found 4");
-  bad("non-numeric", HEAD PARTS
-      "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
-      "1 2 1.0 abc 0\n", 0, 12, "column fy: 'abc' is not a number");
-  bad("nan", HEAD PARTS
-      "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
-      "1 2 nan 0 0\n", 0, 12, "non-finite value 'nan'");
-  bad("inf", HEAD
-      "ITEM: PARTICLES 3 id x y z radius\n"
-      "1 1 1 1 0.5\n"
-      "2 2 1 -inf 0.5\n", 0, 9, "column z: non-finite value '-inf'");
-  bad("overflow to inf", HEAD
-      "ITEM: PARTICLES 1 id x y z radius\n"
-      "1 1e999 1 1 0.5\n", 0, 8, "non-finite value '1e999'");
-  bad("unknown id", HEAD PARTS
-      "ITEM: CONTACTS 2 id1 id2 fx fy fz\n"
-      "1 2 1 0 0\n"
-      "2 9 1 0 0\n", 0, 13, "particle id 9 is not among the particles");
-  bad("truncated last snapshot", HEAD PARTS
-      "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
-      "1 2 1 0 0\n" HEAD PARTS
-      "ITEM: CONTACTS 3 id1 id2 fx fy fz\n"
-      "1 2 1 0 0\n", 1, 24, "truncated snapshot: 3 contact rows announced");
-  bad("truncated in the box", "ITEM: TIMESTEP\n5\nITEM: BOX pp pp pp\n0 1\n",
-      0, 4, "truncated snapshot");
-  bad("empty snapshot (no particles)", HEAD
-      "ITEM: PARTICLES 0 id x y z radius\n"
-      "ITEM: CONTACTS 0 id1 id2 fx fy fz\n", 0, 7,
-      "empty snapshot: no particles");
+  bad("wrong column count",
+      HEAD "ITEM: PARTICLES 3 id x y z radius\n"
+           "1 1 1 1 0.5\n"
+           "2 2 1 1\n"
+           "3 3 1 1 0.5\n"
+           "ITEM: CONTACTS 0 id1 id2 fx fy fz\n",
+      0, 9, "expected 5 fields, found 4");
+  bad("non-numeric",
+      HEAD PARTS "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
+                 "1 2 1.0 abc 0\n",
+      0, 12, "column fy: 'abc' is not a number");
+  bad("nan",
+      HEAD PARTS "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
+                 "1 2 nan 0 0\n",
+      0, 12, "non-finite value 'nan'");
+  bad("inf",
+      HEAD "ITEM: PARTICLES 3 id x y z radius\n"
+           "1 1 1 1 0.5\n"
+           "2 2 1 -inf 0.5\n",
+      0, 9, "column z: non-finite value '-inf'");
+  bad("overflow to inf",
+      HEAD "ITEM: PARTICLES 1 id x y z radius\n"
+           "1 1e999 1 1 0.5\n",
+      0, 8, "non-finite value '1e999'");
+  bad("unknown id",
+      HEAD PARTS "ITEM: CONTACTS 2 id1 id2 fx fy fz\n"
+                 "1 2 1 0 0\n"
+                 "2 9 1 0 0\n",
+      0, 13, "particle id 9 is not among the particles");
+  bad("truncated last snapshot",
+      HEAD PARTS "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
+                 "1 2 1 0 0\n" HEAD PARTS "ITEM: CONTACTS 3 id1 id2 fx fy fz\n"
+                 "1 2 1 0 0\n",
+      1, 24, "truncated snapshot: 3 contact rows announced");
+  bad("truncated in the box", "ITEM: TIMESTEP\n5\nITEM: BOX pp pp pp\n0 1\n", 0,
+      4, "truncated snapshot");
+  bad("empty snapshot (no particles)",
+      HEAD "ITEM: PARTICLES 0 id x y z radius\n"
+           "ITEM: CONTACTS 0 id1 id2 fx fy fz\n",
+      0, 7, "empty snapshot: no particles");
   bad("empty snapshot (timestep only)", "ITEM: TIMESTEP\nITEM: TIMESTEP\n1\n",
       0, 2, "empty snapshot");
-  bad("rows beyond the count", HEAD PARTS
-      "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
-      "1 2 1 0 0\n"
-      "2 3 1 0 0\n", 1, 13, "expected 'ITEM: TIMESTEP'");
-  bad("missing contacts section", HEAD PARTS HEAD PARTS
-      "ITEM: CONTACTS 0 id1 id2 fx fy fz\n", 0, 11,
+  bad("rows beyond the count",
+      HEAD PARTS "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
+                 "1 2 1 0 0\n"
+                 "2 3 1 0 0\n",
+      1, 13, "expected 'ITEM: TIMESTEP'");
+  bad("missing contacts section",
+      HEAD PARTS HEAD PARTS "ITEM: CONTACTS 0 id1 id2 fx fy fz\n", 0, 11,
       "expected 'ITEM: CONTACTS'");
-  bad("unknown column", HEAD
-      "ITEM: PARTICLES 1 id x y z radius vxx\n", 0, 7,
+  bad("unknown column", HEAD "ITEM: PARTICLES 1 id x y z radius vxx\n", 0, 7,
       "unknown column 'vxx'");
-  bad("incomplete vector", HEAD
-      "ITEM: PARTICLES 1 id x y z radius vx vy\n", 0, 7, "'vz' missing");
-  bad("f and fn both", HEAD PARTS
-      "ITEM: CONTACTS 0 id1 id2 fx fy fz fnx fny fnz ftx fty ftz\n", 0, 11,
-      "not both");
-  bad("duplicate id", HEAD
-      "ITEM: PARTICLES 2 id x y z radius\n"
-      "1 1 1 1 0.5\n"
-      "1 2 1 1 0.5\n"
-      "ITEM: CONTACTS 0 id1 id2 fx fy fz\n", 0, 7, "appears twice");
-  bad("self contact", HEAD PARTS
-      "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
-      "2 2 1 0 0\n", 0, 12, "with itself");
-  bad("negative radius", HEAD
-      "ITEM: PARTICLES 1 id x y z radius\n"
-      "1 1 1 1 -0.5\n", 0, 8, "not positive");
-  bad("inverted box", "ITEM: TIMESTEP\n5\nITEM: BOX pp pp pp\n0 1\n2 1\n",
-      0, 5, "is not above");
-  bad("non-integer id", HEAD
-      "ITEM: PARTICLES 1 id x y z radius\n"
-      "1.5 1 1 1 0.5\n", 0, 8, "'1.5' is not an integer");
+  bad("incomplete vector", HEAD "ITEM: PARTICLES 1 id x y z radius vx vy\n", 0,
+      7, "'vz' missing");
+  bad("f and fn both",
+      HEAD PARTS "ITEM: CONTACTS 0 id1 id2 fx fy fz fnx fny fnz ftx fty ftz\n",
+      0, 11, "not both");
+  bad("duplicate id",
+      HEAD "ITEM: PARTICLES 2 id x y z radius\n"
+           "1 1 1 1 0.5\n"
+           "1 2 1 1 0.5\n"
+           "ITEM: CONTACTS 0 id1 id2 fx fy fz\n",
+      0, 7, "appears twice");
+  bad("self contact",
+      HEAD PARTS "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
+                 "2 2 1 0 0\n",
+      0, 12, "with itself");
+  bad("negative radius",
+      HEAD "ITEM: PARTICLES 1 id x y z radius\n"
+           "1 1 1 1 -0.5\n",
+      0, 8, "not positive");
+  bad("inverted box", "ITEM: TIMESTEP\n5\nITEM: BOX pp pp pp\n0 1\n2 1\n", 0, 5,
+      "is not above");
+  bad("non-integer id",
+      HEAD "ITEM: PARTICLES 1 id x y z radius\n"
+           "1.5 1 1 1 0.5\n",
+      0, 8, "'1.5' is not an integer");
   bad("LAMMPS dump given as native",
       "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\n", 0, 3,
       "expected 'ITEM: BOX'");

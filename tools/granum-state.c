@@ -16,10 +16,10 @@
 
 /* What a column needs besides its gn_state bits. */
 enum {
-  NEED_SDEC = 1u << 8,  /* decomposition of the stress */
-  NEED_FDEC = 1u << 9,  /* decomposition of the fabric (Eq. 16) */
-  NEED_K = 1u << 10,    /* --k */
-  NEED_MU = 1u << 11    /* --mu (sliding classes) */
+  NEED_SDEC = 1u << 8, /* decomposition of the stress */
+  NEED_FDEC = 1u << 9, /* decomposition of the fabric (Eq. 16) */
+  NEED_K = 1u << 10,   /* --k */
+  NEED_MU = 1u << 11   /* --mu (sliding classes) */
 };
 
 /* The columns, in output order: name, what it needs, unit (man page). */
@@ -52,7 +52,7 @@ enum {
   X(ayz, GN_STATE_STRESS)                                                      \
   X(p, GN_STATE_STRESS)                                                        \
   X(pkin, GN_STATE_STRESS)                                                     \
-  X(pnd, GN_STATE_STRESS | GN_STATE_NU | NEED_K)                              \
+  X(pnd, GN_STATE_STRESS | GN_STATE_NU | NEED_K)                               \
   X(sigdev, GN_STATE_STRESS | NEED_SDEC)                                       \
   X(sdev, GN_STATE_STRESS | NEED_SDEC)                                         \
   X(sqdev, GN_STATE_STRESS | NEED_SDEC)                                        \
@@ -137,16 +137,16 @@ enum {
 #define X(name, need) COL_##name,
   COLUMNS(X)
 #undef X
-  NCOLS
+      NCOLS
 };
 static const char *const col_name[NCOLS] = {
 #define X(name, need) #name,
-    COLUMNS(X)
+  COLUMNS(X)
 #undef X
 };
 static const unsigned col_need[NCOLS] = {
 #define X(name, need) need,
-    COLUMNS(X)
+  COLUMNS(X)
 #undef X
 };
 
@@ -155,10 +155,10 @@ typedef struct {
   gn_reader_opts in;
   gn_state_opts st;
   gn_tensor_opts tensor;
-  double k;          /* normal stiffness for pnd; NaN = not given */
-  const char *only;  /* --only NAMES */
-  int list;          /* --list-columns */
-  int cols[NCOLS];   /* the columns to print */
+  double k;         /* normal stiffness for pnd; NaN = not given */
+  const char *only; /* --only NAMES */
+  int list;         /* --list-columns */
+  int cols[NCOLS];  /* the columns to print */
   size_t ncols;
 } state_opts;
 
@@ -172,8 +172,7 @@ usage(FILE *fp)
       "(imole-2014 Eq. 12) and fabric (Eqs. 15, 16) with their decomposition,\n"
       "strong/weak and sliding/sticking contacts.  FILE '-' or none: stdin.\n"
       "\n"
-      "Input:\n" CLI_INPUT_HELP
-      "\n"
+      "Input:\n" CLI_INPUT_HELP "\n"
       "Analysis:\n"
       "      --only NAMES       print only these columns (comma list); only\n"
       "                         what they need is computed [all]\n"
@@ -187,13 +186,13 @@ usage(FILE *fp)
       "                         [none: pnd is nan]\n"
       "      --tension-positive stress with tension positive (LAMMPS, YADE)\n"
       "                         [compression positive]\n"
-      "      --axis A           reference axis of angles and signs: x, y, z or\n"
+      "      --axis A           reference axis of angles and signs: x, y, z "
+      "or\n"
       "                         a,b,c [z]\n"
       "      --mode M           sign convention of sqdev, Fqdev: uniaxial,\n"
       "                         deviatoric or general [uniaxial]\n"
       "\n"
-      "Output:\n" CLI_OUTPUT_HELP
-      "\n"
+      "Output:\n" CLI_OUTPUT_HELP "\n"
       "Columns and equations: man granum-state.\n",
       fp);
 }
@@ -224,26 +223,26 @@ find_col(const char *name)
 static int
 parse(cli_ctx *c, state_opts *o, int argc, char **argv)
 {
-  static const struct option longopts[] = {
-      CLI_OUTPUT_LONGOPTS,
-      CLI_INPUT_LONGOPTS,
-      {"only", required_argument, NULL, OPT_ONLY},
-      {"list-columns", no_argument, NULL, OPT_LIST},
-      {"cmin", required_argument, NULL, OPT_CMIN},
-      {"single-pass", no_argument, NULL, OPT_SINGLE},
-      {"mu", required_argument, NULL, OPT_MU},
-      {"slide-tol", required_argument, NULL, OPT_SLIDE_TOL},
-      {"k", required_argument, NULL, OPT_K},
-      {"tension-positive", no_argument, NULL, OPT_TENSION},
-      {"axis", required_argument, NULL, OPT_AXIS},
-      {"mode", required_argument, NULL, OPT_MODE},
-      {NULL, 0, NULL, 0}};
+  static const struct option longopts[]
+      = { CLI_OUTPUT_LONGOPTS,
+          CLI_INPUT_LONGOPTS,
+          { "only", required_argument, NULL, OPT_ONLY },
+          { "list-columns", no_argument, NULL, OPT_LIST },
+          { "cmin", required_argument, NULL, OPT_CMIN },
+          { "single-pass", no_argument, NULL, OPT_SINGLE },
+          { "mu", required_argument, NULL, OPT_MU },
+          { "slide-tol", required_argument, NULL, OPT_SLIDE_TOL },
+          { "k", required_argument, NULL, OPT_K },
+          { "tension-positive", no_argument, NULL, OPT_TENSION },
+          { "axis", required_argument, NULL, OPT_AXIS },
+          { "mode", required_argument, NULL, OPT_MODE },
+          { NULL, 0, NULL, 0 } };
   int opt;
   long l;
   double x;
   while ((opt = getopt_long(argc, argv, "ho:VF:", longopts, NULL)) != -1) {
-    if (cli_output_option(c, &o->out, opt, optarg) ||
-        cli_input_option(c, &o->in, opt, optarg))
+    if (cli_output_option(c, &o->out, opt, optarg)
+        || cli_input_option(c, &o->in, opt, optarg))
       continue;
     switch (opt) {
     case 'h':
@@ -289,8 +288,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       break;
     case OPT_AXIS:
       if (cli_parse_axis(optarg, o->tensor.axis))
-        cli_usage(c, "--axis: '%s' is not x, y, z or a non-zero a,b,c",
-                  optarg);
+        cli_usage(c, "--axis: '%s' is not x, y, z or a non-zero a,b,c", optarg);
       break;
     case OPT_MODE:
       if (gn_tensor_mode_parse(optarg, &o->tensor.mode) != GN_OK)
@@ -307,8 +305,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
     char **names;
     size_t n;
     if (cli_parse_names(o->only, &names, &n)) {
-      cli_usage(c, "--only: '%s' is not a comma list of column names",
-                o->only);
+      cli_usage(c, "--only: '%s' is not a comma list of column names", o->only);
     } else {
       for (size_t k = 0; k < n; k++) {
         int col = find_col(names[k]);
@@ -370,124 +367,228 @@ value(const row_ctx *r, const state_opts *o, int col)
   double ncl = st->n_strong + st->n_weak;
   double p = (S[0] + S[4] + S[8]) / 3.0;
   switch (col) {
-  case COL_step: return (double)r->s->step;
-  case COL_time: return (r->s->has & GN_HAS_TIME) ? r->s->time : nan;
-  case COL_N: return (double)st->n;
-  case COL_contacts: return (double)st->contacts;
-  case COL_walls: return (double)st->walls;
-  case COL_open: return (double)st->open;
-  case COL_V: return st->volume;
-  case COL_rmean: return st->rmean;
-  case COL_nu: return st->nu;
-  case COL_M: return st->M;
-  case COL_C: return st->C;
-  case COL_N4: return st->N4;
-  case COL_M4: return st->M4;
-  case COL_Cstar: return st->Cstar;
-  case COL_phi_r: return st->phi_r;
-  case COL_nustar: return st->nustar;
-  case COL_sxx: return S[0];
-  case COL_syy: return S[4];
-  case COL_szz: return S[8];
-  case COL_sxy: return 0.5 * (S[1] + S[3]);
-  case COL_sxz: return 0.5 * (S[2] + S[6]);
-  case COL_syz: return 0.5 * (S[5] + S[7]);
+  case COL_step:
+    return (double)r->s->step;
+  case COL_time:
+    return (r->s->has & GN_HAS_TIME) ? r->s->time : nan;
+  case COL_N:
+    return (double)st->n;
+  case COL_contacts:
+    return (double)st->contacts;
+  case COL_walls:
+    return (double)st->walls;
+  case COL_open:
+    return (double)st->open;
+  case COL_V:
+    return st->volume;
+  case COL_rmean:
+    return st->rmean;
+  case COL_nu:
+    return st->nu;
+  case COL_M:
+    return st->M;
+  case COL_C:
+    return st->C;
+  case COL_N4:
+    return st->N4;
+  case COL_M4:
+    return st->M4;
+  case COL_Cstar:
+    return st->Cstar;
+  case COL_phi_r:
+    return st->phi_r;
+  case COL_nustar:
+    return st->nustar;
+  case COL_sxx:
+    return S[0];
+  case COL_syy:
+    return S[4];
+  case COL_szz:
+    return S[8];
+  case COL_sxy:
+    return 0.5 * (S[1] + S[3]);
+  case COL_sxz:
+    return 0.5 * (S[2] + S[6]);
+  case COL_syz:
+    return 0.5 * (S[5] + S[7]);
   case COL_sskew: {
     double w[3];
     gn_tensor_skew_from9(S, w);
     return sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
   }
-  case COL_axy: return 0.5 * (S[1] - S[3]);
-  case COL_axz: return 0.5 * (S[2] - S[6]);
-  case COL_ayz: return 0.5 * (S[5] - S[7]);
-  case COL_p: return p;
+  case COL_axy:
+    return 0.5 * (S[1] - S[3]);
+  case COL_axz:
+    return 0.5 * (S[2] - S[6]);
+  case COL_ayz:
+    return 0.5 * (S[5] - S[7]);
+  case COL_p:
+    return p;
   case COL_pkin:
     if (st->flags & GN_STATE_NO_KINETIC)
       return nan;
     return (st->sigma_kin[0] + st->sigma_kin[4] + st->sigma_kin[8]) / 3.0;
-  case COL_pnd: return isnan(o->k) ? nan : 2.0 * st->rmean * p / o->k;
-  case COL_sigdev: return r->sd_ok ? sd->sdev : nan;
-  case COL_sdev: return r->sd_ok ? sd->sdev / p : nan;
-  case COL_sqdev: return r->sd_ok ? sd->qdev : nan;
-  case COL_sdevstar: return r->sd_ok ? sd->devstar : nan;
-  case COL_s1: return r->sd_ok ? sd->e[0] : nan;
-  case COL_s2: return r->sd_ok ? sd->e[1] : nan;
-  case COL_s3: return r->sd_ok ? sd->e[2] : nan;
-  case COL_sd1: return r->sd_ok ? sd->d[0] : nan;
-  case COL_sd2: return r->sd_ok ? sd->d[1] : nan;
-  case COL_sd3: return r->sd_ok ? sd->d[2] : nan;
-  case COL_sshape: return r->sd_ok ? sd->shape : nan;
-  case COL_stheta1: return r->sd_ok ? sd->theta[0] : nan;
-  case COL_stheta2: return r->sd_ok ? sd->theta[1] : nan;
-  case COL_stheta3: return r->sd_ok ? sd->theta[2] : nan;
-  case COL_Fxx: return F[0];
-  case COL_Fyy: return F[4];
-  case COL_Fzz: return F[8];
-  case COL_Fxy: return F[1];
-  case COL_Fxz: return F[2];
-  case COL_Fyz: return F[5];
-  case COL_Fdev: return r->fd_ok ? fd->sdev : nan;
-  case COL_Fqdev: return r->fd_ok ? fd->qdev : nan;
-  case COL_Fdevstar: return r->fd_ok ? fd->devstar : nan;
-  case COL_F1: return r->fd_ok ? fd->e[0] : nan;
-  case COL_F2: return r->fd_ok ? fd->e[1] : nan;
-  case COL_F3: return r->fd_ok ? fd->e[2] : nan;
-  case COL_Fd1: return r->fd_ok ? fd->d[0] : nan;
-  case COL_Fd2: return r->fd_ok ? fd->d[1] : nan;
-  case COL_Fd3: return r->fd_ok ? fd->d[2] : nan;
-  case COL_Fshape: return r->fd_ok ? fd->shape : nan;
-  case COL_Ftheta1: return r->fd_ok ? fd->theta[0] : nan;
-  case COL_Ftheta2: return r->fd_ok ? fd->theta[1] : nan;
-  case COL_Ftheta3: return r->fd_ok ? fd->theta[2] : nan;
-  case COL_Fvxx: return Fv[0];
-  case COL_Fvyy: return Fv[4];
-  case COL_Fvzz: return Fv[8];
-  case COL_Fvxy: return Fv[1];
-  case COL_Fvxz: return Fv[2];
-  case COL_Fvyz: return Fv[5];
-  case COL_Fv: return st->Fv;
-  case COL_g3: return st->g3;
-  case COL_fnmean: return st->fn_mean;
-  case COL_strong: return frac(st->n_strong, ncl);
-  case COL_weak: return frac(st->n_weak, ncl);
-  case COL_sliding: return frac(st->n_sliding, ncl);
-  case COL_sticking: return frac(st->n_sticking, ncl);
-  case COL_wsl: return frac(st->n_wsl, ncl);
-  case COL_wst: return frac(st->n_wst, ncl);
-  case COL_ssl: return frac(st->n_ssl, ncl);
-  case COL_sst: return frac(st->n_sst, ncl);
-  case COL_sxx_s: return st->sigma_strong[0];
-  case COL_syy_s: return st->sigma_strong[4];
-  case COL_szz_s: return st->sigma_strong[8];
-  case COL_sxy_s: return 0.5 * (st->sigma_strong[1] + st->sigma_strong[3]);
-  case COL_sxz_s: return 0.5 * (st->sigma_strong[2] + st->sigma_strong[6]);
-  case COL_syz_s: return 0.5 * (st->sigma_strong[5] + st->sigma_strong[7]);
+  case COL_pnd:
+    return isnan(o->k) ? nan : 2.0 * st->rmean * p / o->k;
+  case COL_sigdev:
+    return r->sd_ok ? sd->sdev : nan;
+  case COL_sdev:
+    return r->sd_ok ? sd->sdev / p : nan;
+  case COL_sqdev:
+    return r->sd_ok ? sd->qdev : nan;
+  case COL_sdevstar:
+    return r->sd_ok ? sd->devstar : nan;
+  case COL_s1:
+    return r->sd_ok ? sd->e[0] : nan;
+  case COL_s2:
+    return r->sd_ok ? sd->e[1] : nan;
+  case COL_s3:
+    return r->sd_ok ? sd->e[2] : nan;
+  case COL_sd1:
+    return r->sd_ok ? sd->d[0] : nan;
+  case COL_sd2:
+    return r->sd_ok ? sd->d[1] : nan;
+  case COL_sd3:
+    return r->sd_ok ? sd->d[2] : nan;
+  case COL_sshape:
+    return r->sd_ok ? sd->shape : nan;
+  case COL_stheta1:
+    return r->sd_ok ? sd->theta[0] : nan;
+  case COL_stheta2:
+    return r->sd_ok ? sd->theta[1] : nan;
+  case COL_stheta3:
+    return r->sd_ok ? sd->theta[2] : nan;
+  case COL_Fxx:
+    return F[0];
+  case COL_Fyy:
+    return F[4];
+  case COL_Fzz:
+    return F[8];
+  case COL_Fxy:
+    return F[1];
+  case COL_Fxz:
+    return F[2];
+  case COL_Fyz:
+    return F[5];
+  case COL_Fdev:
+    return r->fd_ok ? fd->sdev : nan;
+  case COL_Fqdev:
+    return r->fd_ok ? fd->qdev : nan;
+  case COL_Fdevstar:
+    return r->fd_ok ? fd->devstar : nan;
+  case COL_F1:
+    return r->fd_ok ? fd->e[0] : nan;
+  case COL_F2:
+    return r->fd_ok ? fd->e[1] : nan;
+  case COL_F3:
+    return r->fd_ok ? fd->e[2] : nan;
+  case COL_Fd1:
+    return r->fd_ok ? fd->d[0] : nan;
+  case COL_Fd2:
+    return r->fd_ok ? fd->d[1] : nan;
+  case COL_Fd3:
+    return r->fd_ok ? fd->d[2] : nan;
+  case COL_Fshape:
+    return r->fd_ok ? fd->shape : nan;
+  case COL_Ftheta1:
+    return r->fd_ok ? fd->theta[0] : nan;
+  case COL_Ftheta2:
+    return r->fd_ok ? fd->theta[1] : nan;
+  case COL_Ftheta3:
+    return r->fd_ok ? fd->theta[2] : nan;
+  case COL_Fvxx:
+    return Fv[0];
+  case COL_Fvyy:
+    return Fv[4];
+  case COL_Fvzz:
+    return Fv[8];
+  case COL_Fvxy:
+    return Fv[1];
+  case COL_Fvxz:
+    return Fv[2];
+  case COL_Fvyz:
+    return Fv[5];
+  case COL_Fv:
+    return st->Fv;
+  case COL_g3:
+    return st->g3;
+  case COL_fnmean:
+    return st->fn_mean;
+  case COL_strong:
+    return frac(st->n_strong, ncl);
+  case COL_weak:
+    return frac(st->n_weak, ncl);
+  case COL_sliding:
+    return frac(st->n_sliding, ncl);
+  case COL_sticking:
+    return frac(st->n_sticking, ncl);
+  case COL_wsl:
+    return frac(st->n_wsl, ncl);
+  case COL_wst:
+    return frac(st->n_wst, ncl);
+  case COL_ssl:
+    return frac(st->n_ssl, ncl);
+  case COL_sst:
+    return frac(st->n_sst, ncl);
+  case COL_sxx_s:
+    return st->sigma_strong[0];
+  case COL_syy_s:
+    return st->sigma_strong[4];
+  case COL_szz_s:
+    return st->sigma_strong[8];
+  case COL_sxy_s:
+    return 0.5 * (st->sigma_strong[1] + st->sigma_strong[3]);
+  case COL_sxz_s:
+    return 0.5 * (st->sigma_strong[2] + st->sigma_strong[6]);
+  case COL_syz_s:
+    return 0.5 * (st->sigma_strong[5] + st->sigma_strong[7]);
   case COL_p_s:
-    return (st->sigma_strong[0] + st->sigma_strong[4] + st->sigma_strong[8]) /
-           3.0;
-  case COL_sxx_w: return st->sigma_weak[0];
-  case COL_syy_w: return st->sigma_weak[4];
-  case COL_szz_w: return st->sigma_weak[8];
-  case COL_sxy_w: return 0.5 * (st->sigma_weak[1] + st->sigma_weak[3]);
-  case COL_sxz_w: return 0.5 * (st->sigma_weak[2] + st->sigma_weak[6]);
-  case COL_syz_w: return 0.5 * (st->sigma_weak[5] + st->sigma_weak[7]);
+    return (st->sigma_strong[0] + st->sigma_strong[4] + st->sigma_strong[8])
+           / 3.0;
+  case COL_sxx_w:
+    return st->sigma_weak[0];
+  case COL_syy_w:
+    return st->sigma_weak[4];
+  case COL_szz_w:
+    return st->sigma_weak[8];
+  case COL_sxy_w:
+    return 0.5 * (st->sigma_weak[1] + st->sigma_weak[3]);
+  case COL_sxz_w:
+    return 0.5 * (st->sigma_weak[2] + st->sigma_weak[6]);
+  case COL_syz_w:
+    return 0.5 * (st->sigma_weak[5] + st->sigma_weak[7]);
   case COL_p_w:
     return (st->sigma_weak[0] + st->sigma_weak[4] + st->sigma_weak[8]) / 3.0;
-  case COL_Fxx_s: return st->fabric_strong[0];
-  case COL_Fyy_s: return st->fabric_strong[4];
-  case COL_Fzz_s: return st->fabric_strong[8];
-  case COL_Fxy_s: return st->fabric_strong[1];
-  case COL_Fxz_s: return st->fabric_strong[2];
-  case COL_Fyz_s: return st->fabric_strong[5];
-  case COL_Fdev_s: return r->sfdev_s;
-  case COL_Fxx_w: return st->fabric_weak[0];
-  case COL_Fyy_w: return st->fabric_weak[4];
-  case COL_Fzz_w: return st->fabric_weak[8];
-  case COL_Fxy_w: return st->fabric_weak[1];
-  case COL_Fxz_w: return st->fabric_weak[2];
-  case COL_Fyz_w: return st->fabric_weak[5];
-  case COL_Fdev_w: return r->sfdev_w;
-  default: return nan;
+  case COL_Fxx_s:
+    return st->fabric_strong[0];
+  case COL_Fyy_s:
+    return st->fabric_strong[4];
+  case COL_Fzz_s:
+    return st->fabric_strong[8];
+  case COL_Fxy_s:
+    return st->fabric_strong[1];
+  case COL_Fxz_s:
+    return st->fabric_strong[2];
+  case COL_Fyz_s:
+    return st->fabric_strong[5];
+  case COL_Fdev_s:
+    return r->sfdev_s;
+  case COL_Fxx_w:
+    return st->fabric_weak[0];
+  case COL_Fyy_w:
+    return st->fabric_weak[4];
+  case COL_Fzz_w:
+    return st->fabric_weak[8];
+  case COL_Fxy_w:
+    return st->fabric_weak[1];
+  case COL_Fxz_w:
+    return st->fabric_weak[2];
+  case COL_Fyz_w:
+    return st->fabric_weak[5];
+  case COL_Fdev_w:
+    return r->sfdev_w;
+  default:
+    return nan;
   }
 }
 
@@ -519,11 +620,12 @@ main_state(int argc, char **argv)
   gn_table_writer *w = cli_table_open(&c, &o.out);
   if (!w)
     return CLI_EXIT_INPUT;
-  gn_table_comment(w, "stress sign: %s; rattlers: fewer than %d contacts, "
-                      "%s", o.st.tension_positive ? "tension positive"
-                                                  : "compression positive",
-                   o.st.cmin,
-                   o.st.single_pass ? "single pass" : "removed iteratively");
+  gn_table_comment(
+      w,
+      "stress sign: %s; rattlers: fewer than %d contacts, "
+      "%s",
+      o.st.tension_positive ? "tension positive" : "compression positive",
+      o.st.cmin, o.st.single_pass ? "single pass" : "removed iteratively");
   if (!isnan(o.st.mu))
     gn_table_comment(w, "mu: %.17g (sliding when |ft| >= mu fn (1 - %g))",
                      o.st.mu, o.st.slide_tol);
