@@ -18,6 +18,7 @@
 #include <gsl/gsl_sf_lambert.h>
 
 #include "gn_jam.h"
+#include "gn_table.h"
 #include "tap.h"
 
 #define EPS DBL_EPSILON
@@ -381,6 +382,30 @@ test_load(void)
              && q.q[GN_JAM_FDEV_MAX].Qv == 0.1694
              && q.q[GN_JAM_BETA_F].Qv == 57.89 && isnan(q.nuc),
          "qset imole2013 is the slides' calibration");
+
+  /* the shipped Table 2 file and the compiled-in values agree */
+  {
+    gn_table_reader *rd = NULL;
+    int good
+        = gn_table_reader_open(&rd, DATADIR "/kumar2014-table2.tsv", NULL, &e)
+          == GN_OK;
+    long cm = good ? gn_table_reader_find(rd, "mode") : -1;
+    long c0 = good ? gn_table_reader_find(rd, "nuc0") : -1;
+    long ci = good ? gn_table_reader_find(rd, "nuc_inf") : -1;
+    double row[8];
+    int rows = 0;
+    good &= cm >= 0 && c0 >= 0 && ci >= 0;
+    while (good && gn_table_reader_next(rd, row, &e) == GN_OK) {
+      double a, b;
+      good &= gn_jam_table2((gn_jam_mode)(row[cm] - 1), &a, &b) == GN_OK
+              && a == row[c0] && b == row[ci];
+      rows++;
+    }
+    if (rd)
+      gn_table_reader_close(&rd);
+    tap_ok(good && rows == 4,
+           "kumar2014-table2.tsv equals gn_jam_table2 (4 modes)");
+  }
 }
 
 /* ---- Wyart-Cates (ramola-slides) ------------------------------------------
