@@ -5,6 +5,7 @@
  *
  *   bench-parse OUTDIR [CONTACTS]     (make bench; CONTACTS default 1e7)
  *   bench-parse --read ATOMS PAIRS    (the reader alone: prints the sums)
+ *   bench-parse --generate ATOMS PAIRS NSNAP   (only write the dumps)
  *
  * The generated files (in OUTDIR, deleted at the end): a `dump custom` of
  * 25000 atoms "id x y z radius" and a `dump local` "index c_pp[1] c_pp[2]
@@ -173,6 +174,8 @@ main(int argc, char **argv)
     printf("%ld %.17g %.17g %.17g\n", m, S[0], S[1], S[2]);
     return 0;
   }
+  if (argc == 5 && !strcmp(argv[1], "--generate"))
+    return generate(argv[2], argv[3], atol(argv[4])) ? 1 : 0;
   if (argc < 2) {
     fprintf(stderr, "usage: bench-parse OUTDIR [CONTACTS]\n");
     return 2;

@@ -950,7 +950,53 @@ typedef struct {
   contact_plan cp;
   int *aslot, *cslot;
   char *acols_planned, *ccols_planned; /* column lines the plans are for */
+  /* id -> index as a direct table when the ids are compact (LAMMPS's
+   * 1..N): one load instead of a hash probe per contact end */
+  size_t *dense;
+  size_t dense_len, dense_cap;
+  long dense_lo;
 } lammps_state;
+
+static void
+build_dense(lammps_state *L, const gn_snapshot *s)
+{
+  L->dense_len = 0;
+  if (s->n == 0)
+    return;
+  long lo = s->id[0], hi = s->id[0];
+  for (size_t k = 1; k < s->n; k++) {
+    lo = s->id[k] < lo ? s->id[k] : lo;
+    hi = s->id[k] > hi ? s->id[k] : hi;
+  }
+  double span = (double)hi - (double)lo + 1;
+  if (span > 4.0 * (double)s->n + 1024)
+    return; /* sparse ids: the hash table of gn_snapshot_index */
+  size_t len = (size_t)span;
+  if (len > L->dense_cap) {
+    size_t *d = realloc(L->dense, len * sizeof *d);
+    if (!d)
+      return; /* fall back to the hash table */
+    L->dense = d;
+    L->dense_cap = len;
+  }
+  for (size_t k = 0; k < len; k++)
+    L->dense[k] = GN_NO_PARTICLE;
+  for (size_t k = 0; k < s->n; k++)
+    L->dense[s->id[k] - lo] = k;
+  L->dense_lo = lo;
+  L->dense_len = len;
+}
+
+static size_t
+find_id(const lammps_state *L, const gn_snapshot *s, long id)
+{
+  if (L->dense_len) {
+    if (id < L->dense_lo || (double)id - (double)L->dense_lo >= (double)L->dense_len)
+      return GN_NO_PARTICLE;
+    return L->dense[id - L->dense_lo];
+  }
+  return gn_snapshot_find(s, id);
+}
 
 static void
 lammps_close(void *st)
@@ -971,6 +1017,7 @@ lammps_close(void *st)
   free(L->cslot);
   free(L->acols_planned);
   free(L->ccols_planned);
+  free(L->dense);
   free(L);
 }
 
@@ -1093,6 +1140,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   if (rc != GN_OK)
     return gn_error_set(e, rc, gn_text_path(L->atoms.piece[0]), h->line,
                         "step %ld: %s", h->step, ie.msg);
+  build_dense(L, s);
   return GN_OK;
 }
 
@@ -1135,7 +1183,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
                               gn_text_lineno(t),
                               "%s %.17g is not an integer atom id",
                               keynames[K_ID1 + q], idv);
-        ij[q] = gn_snapshot_find(s, id);
+        ij[q] = find_id(L, s, id);
         if (ij[q] == GN_NO_PARTICLE)
           return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
                               gn_text_lineno(t),
