@@ -93,15 +93,27 @@ static volatile double sink;
 
 /* one method over the grid: errors, and time per pair over `reps` passes of
  * the points where it returns a value */
+/* the Eq. 32 path rows of the grid (b = 1 - 0.8 g^2 - 2 g, c = 6 g):
+ * the states of Fig. 2, where a user of the paper spends the time */
+static int
+on_path(size_t k)
+{
+  double b = hertz_ref[k][0], c = hertz_ref[k][1], g = c / 6;
+  return c >= 0 && c <= 6.0000001 && b <= 1 && b >= -2
+         && b == 1 - 0.8 * g * g - 2 * g;
+}
+
 static row
 measure(int method, gn_hertz_workspace *ws, gsl_integration_workspace *gw,
-        int reps)
+        int reps, int path_only)
 {
   row r = {method < 0 ? "gsl-qag-1e-12" : gn_hertz_method_name(method), 0, 0,
            0, 0, 0};
   double *err = malloc(NREF * sizeof *err);
   int *use = calloc(NREF, sizeof *use);
   for (size_t k = 0; k < NREF; k++) {
+    if (path_only && !on_path(k))
+      continue;
     double b = hertz_ref[k][0], c = hertz_ref[k][1], v1, v2;
     int st;
     if (method < 0)
@@ -114,7 +126,7 @@ measure(int method, gn_hertz_workspace *ws, gsl_integration_workspace *gw,
     }
     if (st == GN_OK)
       r.nok++;
-    if (isnan(v1) || isnan(v2))
+    if (!isfinite(v1) || !isfinite(v2))
       continue;
     use[k] = 1;
     double e = fmax(relerr(v1, hertz_ref[k][2]), relerr(v2, hertz_ref[k][3]));
@@ -162,45 +174,52 @@ main(int argc, char **argv)
   /* passes sized so that each method runs for ~0.1-2 s */
   const struct {
     int method, reps;
-  } plan[] = {{-1, 3},
-              {GN_HERTZ_AUTO, 2000},
-              {GN_HERTZ_PAPER, 2000},
-              {GN_HERTZ_CLOSED, 1000},
-              {GN_HERTZ_SERIES, 200},
-              {GN_HERTZ_QUAD, 2},
-              {GN_HERTZ_GAUSS, 100}};
+  } plan[] = {{-1, 10},
+              {GN_HERTZ_AUTO, 10000},
+              {GN_HERTZ_PAPER, 10000},
+              {GN_HERTZ_CLOSED, 5000},
+              {GN_HERTZ_SERIES, 600},
+              {GN_HERTZ_QUAD, 6},
+              {GN_HERTZ_GAUSS, 500}};
   const size_t np = sizeof plan / sizeof *plan;
-  row rows[16];
-  for (size_t k = 0; k < np; k++)
-    rows[k] = measure(plan[k].method, ws, gw, plan[k].reps);
-  double peer_ns = rows[0].ns;
+  row rows[16], prow[16];
+  for (size_t k = 0; k < np; k++) {
+    rows[k] = measure(plan[k].method, ws, gw, plan[k].reps, 0);
+    prow[k] = measure(plan[k].method, ws, gw, 4 * plan[k].reps, 1);
+  }
+  double peer_ns = rows[0].ns, ppeer_ns = prow[0].ns;
 
   char path[4096];
   snprintf(path, sizeof path, "%s/bench-moduli.tsv", outdir);
   FILE *fp = fopen(path, "w");
   printf("I1, I2 of la-ragione-2016 Eqs. 16-17: %zu mpmath reference points "
          "(tests/hertz-ref.h)\n", (size_t)NREF);
-  printf("%-14s %8s %8s %12s %12s %11s %10s\n", "method", "n_value", "n_ok",
-         "max_relerr", "median_rel", "ns/pair", "QAG/this");
+  printf("%-14s %8s %8s %12s %12s %11s %10s %11s %10s\n", "method",
+         "n_value", "n_ok", "max_relerr", "median_rel", "ns/pair",
+         "QAG/this", "ns(path)", "QAG/this");
   if (fp) {
     fprintf(fp, "# bench-moduli: I1, I2 over %zu mpmath points; peer GSL QAG "
                 "epsrel 1e-12 on the theta form\n", (size_t)NREF);
     fprintf(fp, "method\tn_value\tn_ok\tmax_relerr\tmedian_relerr\tns_per_pair"
-                "\tspeedup_vs_qag\n");
+                "\tspeedup_vs_qag\tns_per_pair_path\tspeedup_vs_qag_path\n");
   }
   for (size_t k = 0; k < np; k++) {
     row *r = &rows[k];
-    printf("%-14s %8zu %8zu %12.3g %12.3g %11.1f %10.1f\n", r->name, r->nval,
-           r->nok, r->maxerr, r->mederr, r->ns, peer_ns / r->ns);
+    printf("%-14s %8zu %8zu %12.3g %12.3g %11.1f %10.1f %11.1f %10.1f\n",
+           r->name, r->nval, r->nok, r->maxerr, r->mederr, r->ns,
+           peer_ns / r->ns, prow[k].ns, ppeer_ns / prow[k].ns);
     if (fp)
-      fprintf(fp, "%s\t%zu\t%zu\t%.6g\t%.6g\t%.6g\t%.6g\n", r->name, r->nval,
-              r->nok, r->maxerr, r->mederr, r->ns, peer_ns / r->ns);
+      fprintf(fp, "%s\t%zu\t%zu\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\n",
+              r->name, r->nval, r->nok, r->maxerr, r->mederr, r->ns,
+              peer_ns / r->ns, prow[k].ns, ppeer_ns / prow[k].ns);
   }
   if (fp)
     fclose(fp);
-  printf("(n_value: points with a value, n_ok: with status GN_OK; errors over "
-         "the points with a value; the peer's errors include the points "
-         "where its plain integrand misses the open-contact structure)\n");
+  printf("(n_value: points with a finite value, n_ok: with status GN_OK; "
+         "errors over the points with a value; ns(path): time on the %d "
+         "points of the Eq. 32 path, g = 0..1; the peer's errors include the "
+         "points where its plain integrand misses the open-contact "
+         "structure)\n", 101);
 
   /* the sweep: relative error of I2 (the one that cancels in Appendix C)
    * against c/b, b = 1 */

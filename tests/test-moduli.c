@@ -95,6 +95,66 @@ test_sweep(void)
     tap_skip("long double has no extra precision here: 4 ulp not claimed");
 }
 
+/* Random (b, c) over the whole double range (fixed-seed LCG): auto is
+ * finite and >= 0, homogeneous of degree 1/2 bit for bit (I(4b, 4c) =
+ * 2 I(b, c): every form is sqrt(b) or sqrt(c) times a function of a
+ * ratio) wherever the result is a normal number, and agrees with quad. */
+static double
+lcg(unsigned long long *s)
+{
+  *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+  return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+static void
+test_random(void)
+{
+  unsigned long long seed = 20161219;
+  size_t bad_finite = 0, bad_homog = 0, bad_quad = 0, n = 20000, nq = 0;
+  gn_hertz_workspace *ws = gn_hertz_workspace_alloc(0);
+  double worst = 0;
+  for (size_t k = 0; k < n; k++) {
+    double b = (lcg(&seed) < 0.5 ? -1 : 1) * pow(10, 616 * lcg(&seed) - 308);
+    double c = (lcg(&seed) < 0.5 ? -1 : 1) * pow(10, 616 * lcg(&seed) - 308);
+    if (k % 4 == 1) /* near |c| = |b| and the boundaries */
+      c = (lcg(&seed) < 0.5 ? -1 : 1) * b * (1 + 1e-3 * (lcg(&seed) - 0.5));
+    gn_result i1, i2, h1, h2, q1, q2;
+    gn_hertz_integrals_e(b, c, &i1, &i2);
+    if (!isfinite(i1.val) || !isfinite(i2.val) || i1.val < 0 || i2.val < 0)
+      bad_finite++;
+    if (fabs(b) < 1e300 && fabs(c) < 1e300 && fabs(b) > 1e-290
+        && fabs(c) > 1e-290) {
+      gn_hertz_integrals_e(4 * b, 4 * c, &h1, &h2);
+      /* (not for subnormal results, which carry fewer bits) */
+      if ((h1.val != 2 * i1.val && fabs(i1.val) >= DBL_MIN)
+          || (h2.val != 2 * i2.val && fabs(i2.val) >= DBL_MIN))
+        bad_homog++;
+    }
+    if (k % 20 == 0) {
+      int st = gn_hertz_integrals_method_e(b, c, GN_HERTZ_QUAD, 1e-12, ws,
+                                           &q1, &q2);
+      if (st == GN_OK) {
+        nq++;
+        for (int j = 0; j < 2; j++) {
+          double v = j ? i2.val : i1.val, q = j ? q2.val : q1.val,
+                 e = j ? q2.err : q1.err;
+          double d = fabs(v - q);
+          worst = fmax(worst, q != 0 ? d / q : d);
+          if (d > 2 * e + 1e-300)
+            bad_quad++;
+        }
+      }
+    }
+  }
+  gn_hertz_workspace_free(&ws);
+  tap_ok(bad_finite == 0, "auto: finite and >= 0 at %zu random points over "
+         "+-[1e-308, 1e308] (%zu not)", n, bad_finite);
+  tap_ok(bad_homog == 0, "auto: I(4b, 4c) = 2 I(b, c) bit for bit (%zu not)",
+         bad_homog);
+  tap_ok(nq > 500 && bad_quad == 0, "auto = quad within quad's error at %zu "
+         "random points (worst rel %.2g, %zu not)", nq, worst, bad_quad);
+}
+
 /* A method against the references where it claims GN_OK: the error
  * estimate must cover the true error, and the value must be within tol. */
 static void
@@ -722,6 +782,7 @@ main(void)
   gsl_set_error_handler_off();
   test_auto();
   test_sweep();
+  test_random();
   gn_hertz_workspace *ws = gn_hertz_workspace_alloc(0);
   test_method(GN_HERTZ_CLOSED, LDBL_MANT_DIG >= 64 ? 4 * DBL_EPSILON : 0,
               NULL);
