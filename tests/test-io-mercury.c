@@ -131,6 +131,25 @@ good(void)
     gn_reader_close(&r);
     gn_snapshot_free(&s);
   }
+  /* an empty step (N = 0, no contacts) is valid */
+  {
+    put(tmp("e.data"), "0 0 0 0 0 1 1 1\n");
+    put(tmp("e.fstat"), FHEAD(0));
+    gn_reader *r;
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    int rc = open_m(&r, tmp("e.data"), tmp("e.fstat"), 1, &e), rc2 = rc;
+    if (rc == GN_OK) {
+      rc = gn_reader_next(r, &s, &e);
+      rc2 = gn_reader_next(r, &s, &e);
+      gn_reader_close(&r);
+    }
+    tap_ok(rc == GN_OK && s.n == 0 && s.m == 0 && rc2 == GN_EOF,
+           "an empty step reads as N = 0, M = 0 (%s)", e.msg);
+    gn_snapshot_free(&s);
+  }
   /* 2-D .data */
   put(tmp("m2.data"), "2 0 -1 -1 2 2\n0 0 0 0 0.5 0 0 0\n0.9 0 0 0 0.5 0 1 1\n");
   put(tmp("m2.fstat"), FHEAD(0) "0 0 1 0.45 0 0 0.1 0 2 0 -1 0 0 0 0 0\n");
