@@ -8,6 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "gn_contacts.h"
@@ -158,6 +160,7 @@ typedef struct {
   double k;         /* normal stiffness for pnd; NaN = not given */
   const char *only; /* --only NAMES */
   int list;         /* --list-columns */
+  int progress;     /* --progress (or stderr is a terminal) */
   int cols[NCOLS];  /* the columns to print */
   size_t ncols;
 } state_opts;
@@ -177,6 +180,7 @@ usage(FILE *fp)
       "      --only NAMES       print only these columns (comma list); only\n"
       "                         what they need is computed [all]\n"
       "      --list-columns     print the column names, one a line, and exit\n"
+      "      --progress         a progress line on stderr [when a terminal]\n"
       "      --cmin N           rattler: fewer than N contacts [4]\n"
       "      --single-pass      one rattler test, no iterative removal\n"
       "      --mu X             friction coefficient for sliding/sticking\n"
@@ -200,6 +204,7 @@ usage(FILE *fp)
 enum {
   OPT_ONLY = CLI_OPT_FIRST_FREE,
   OPT_LIST,
+  OPT_PROGRESS,
   OPT_CMIN,
   OPT_SINGLE,
   OPT_MU,
@@ -228,6 +233,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           CLI_INPUT_LONGOPTS,
           { "only", required_argument, NULL, OPT_ONLY },
           { "list-columns", no_argument, NULL, OPT_LIST },
+          { "progress", no_argument, NULL, OPT_PROGRESS },
           { "cmin", required_argument, NULL, OPT_CMIN },
           { "single-pass", no_argument, NULL, OPT_SINGLE },
           { "mu", required_argument, NULL, OPT_MU },
@@ -255,6 +261,9 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       break;
     case OPT_LIST:
       o->list = 1;
+      break;
+    case OPT_PROGRESS:
+      o->progress = 1;
       break;
     case OPT_CMIN:
       if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
@@ -647,6 +656,9 @@ main_state(int argc, char **argv)
   gn_state_work work;
   memset(&work, 0, sizeof work);
   int status = CLI_EXIT_OK;
+  int progress = o.progress || isatty(STDERR_FILENO);
+  long nsnap = 0;
+  double last_report = 0;
   for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
     gn_reader_opts in = o.in;
     in.path = nfiles ? argv[optind + f] : "-";
@@ -692,6 +704,17 @@ main_state(int argc, char **argv)
         else
           gn_table_cell_double(w, value(&r, &o, col));
       }
+      nsnap++;
+      if (progress) {
+        struct timespec ts;
+        clock_gettime(CLOCK_MONOTONIC, &ts);
+        double t = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+        if (t - last_report >= 0.5) {
+          fprintf(stderr, "\rgranum state: %ld snapshots, step %ld", nsnap,
+                  s.step);
+          last_report = t;
+        }
+      }
       if (gn_table_endrow(w) != GN_OK) {
         cli_error(&c, "write error");
         status = CLI_EXIT_INPUT;
@@ -704,6 +727,8 @@ main_state(int argc, char **argv)
     }
     gn_reader_close(&rd);
   }
+  if (progress && last_report > 0)
+    fprintf(stderr, "\rgranum state: %ld snapshots, done\n", nsnap);
   gn_snapshot_free(&s);
   gn_state_work_free(&work);
   return cli_table_close(&c, &w, status);

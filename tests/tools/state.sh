@@ -138,6 +138,9 @@ run "$GRANUM" state --only step,nosuch --cmin 0 --mu -1 "$ex"
 [ "$rc" -eq 2 ] && grep -q "no column 'nosuch'" "$TMPD/err" &&
   grep -q -- "--cmin" "$TMPD/err" && grep -q -- "--mu" "$TMPD/err"
 ok $? "usage errors: exit 2, all reported"
+run "$GRANUM" state --progress --only step "$ex"
+[ "$rc" -eq 0 ] && grep -q "granum state: 2 snapshots, done" "$TMPD/err"
+ok $? "--progress: a progress line on stderr"
 run "$GRANUM" state --list-columns
 [ "$rc" -eq 0 ] && [ "$(head -n 1 "$TMPD/out")" = step ]; ok $? "--list-columns"
 done_testing
