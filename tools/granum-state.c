@@ -677,6 +677,8 @@ main_state(int argc, char **argv)
       if ((rc = gn_state_compute(&s, &o.st, &work, &r.st, &e)) != GN_OK) {
         if (!e.file[0])
           snprintf(e.file, sizeof e.file, "%s", in.path);
+        if (progress && last_report > 0 && status == CLI_EXIT_OK)
+          fputc('\n', stderr); /* end the progress line */
         cli_input_error(&c, &e);
         status = cli_exit_status(rc);
         break;
@@ -722,12 +724,14 @@ main_state(int argc, char **argv)
       }
     }
     if (status == CLI_EXIT_OK && rc != GN_EOF) {
+      if (progress && last_report > 0 && status == CLI_EXIT_OK)
+        fputc('\n', stderr); /* end the progress line */
       cli_input_error(&c, &e);
       status = cli_exit_status(rc);
     }
     gn_reader_close(&rd);
   }
-  if (progress && last_report > 0)
+  if (progress && last_report > 0 && status == CLI_EXIT_OK)
     fprintf(stderr, "\rgranum state: %ld snapshots, done\n", nsnap);
   gn_snapshot_free(&s);
   gn_state_work_free(&work);
