@@ -7,7 +7,8 @@
  * the theta-integrals of the paper, measured in the same run.  Writes
  * OUTDIR/bench-moduli.tsv, OUTDIR/bench-moduli-sweep.tsv and, when gnuplot
  * is there, OUTDIR/bench-moduli-error.png (error against c/b, paper vs
- * auto).  Usage: bench-moduli [OUTDIR]. */
+ * auto) and OUTDIR/bench-moduli-speed.png (error against time, every
+ * method).  Usage: bench-moduli [OUTDIR]. */
 #include <config.h>
 
 #include <float.h>
@@ -283,10 +284,30 @@ main(int argc, char **argv)
           "'gauss n=32 I2', \\\n"
           "     1.1e-16 with lines lc rgb 'gray' title '1/2 ulp'\n",
           outdir, outdir);
+  /* the speed-vs-accuracy chart of the methods (full grid and path) */
+  fprintf(gp,
+          "reset\nset terminal pngcairo size 900,560\n"
+          "set output '%s/bench-moduli-speed.png'\n"
+          "set datafile columnheaders\nset datafile separator '\\t'\n"
+          "set logscale xy\nset format y '10^{%%L}'\n"
+          "set xlabel 'ns per (I1, I2) pair'\n"
+          "set ylabel 'max relative error vs mpmath (floor 1e-17)'\n"
+          "set title 'I1, I2: speed against accuracy of the methods (770 "
+          "points)'\nset key top left\nset yrange [1e-17:1e3]\n"
+          "f = '%s/bench-moduli.tsv'\n"
+          "plot f using 'ns_per_pair':(column('max_relerr') < 1e-17 ? 1e-17 : "
+          "column('max_relerr') > 1e3 ? 1e3 : column('max_relerr')):"
+          "'method' with labels point pt 7 offset 1,0.6 left title 'full grid', "
+          "\\\n"
+          "     f using 'ns_per_pair_path':(column('max_relerr') < 1e-17 ? "
+          "1e-17 : column('max_relerr') > 1e3 ? 1e3 : column('max_relerr')) "
+          "with points pt 6 ps 1.5 title 'Eq. 32 path (same errors)'\n",
+          outdir, outdir);
   int gs = pclose(gp);
   if (gs != 0)
     printf("gnuplot failed (status %d): chart skipped\n", gs);
   else
-    printf("chart: %s/bench-moduli-error.png\n", outdir);
+    printf("charts: %s/bench-moduli-error.png, %s/bench-moduli-speed.png\n",
+           outdir, outdir);
   return 0;
 }
