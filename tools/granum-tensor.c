@@ -30,7 +30,6 @@ typedef struct {
   char **keep;    /* --keep */
   size_t nkeep;
   gn_tensor_opts t;
-  const char *axis_arg;
   char **inputs; /* the FILE arguments */
   int ninputs;
   cli_output out;
@@ -142,7 +141,6 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
       if (cli_parse_axis(optarg, o->t.axis) != 0)
         cli_usage(c, "--axis: '%s' is not x, y, z or a non-zero vector "
                      "ax,ay,az", optarg);
-      o->axis_arg = optarg;
       break;
     case 'm':
       if (gn_tensor_mode_parse(optarg, &o->t.mode) != GN_OK)
