@@ -160,7 +160,7 @@ test_random(void)
 static void
 test_method(gn_hertz_method m, double tol, gn_hertz_workspace *ws)
 {
-  size_t used = 0, dishonest = 0, off = 0, domain = 0;
+  size_t used = 0, dishonest = 0, off = 0, domain = 0, nfail = 0;
   double worst = 0;
   for (size_t k = 0; k < NREF; k++) {
     double b = hertz_ref[k][0], c = hertz_ref[k][1];
@@ -172,12 +172,17 @@ test_method(gn_hertz_method m, double tol, gn_hertz_workspace *ws)
         off++;
       continue;
     }
+    /* a failing status (GN_ELOSS, GN_EMAXITER, GN_ERANGE) still owes an
+     * honest error estimate; only GN_OK rows count for the tolerance */
     if (st != GN_OK)
-      continue;
-    used++;
+      nfail++;
+    else
+      used++;
     const double *r = hertz_ref[k] + 2;
     const double v[2] = {i1.val, i2.val}, e[2] = {i1.err, i2.err};
     for (int j = 0; j < 2; j++) {
+      if (isnan(v[j]) && st != GN_OK) /* no value claimed (paper 0/0) */
+        continue;
       double d = fabs(v[j] - r[j]);
       if (!(d <= e[j])) {
         if (dishonest < 3)
@@ -185,6 +190,8 @@ test_method(gn_hertz_method m, double tol, gn_hertz_workspace *ws)
                    gn_hertz_method_name(m), b, c, j + 1, v[j], r[j], e[j]);
         dishonest++;
       }
+      if (st != GN_OK)
+        continue;
       double rel = r[j] != 0 ? d / fabs(r[j]) : d;
       if (rel > worst)
         worst = rel;
@@ -193,8 +200,9 @@ test_method(gn_hertz_method m, double tol, gn_hertz_workspace *ws)
     }
   }
   tap_ok(used > 0 && dishonest == 0,
-         "%s: err covers |val - ref| at %zu points with GN_OK (%zu not)",
-         gn_hertz_method_name(m), used, dishonest);
+         "%s: err covers |val - ref| at %zu points with GN_OK and %zu with "
+         "a failing status (%zu not)",
+         gn_hertz_method_name(m), used, nfail, dishonest);
   if (tol > 0)
     tap_ok(off == 0, "%s: relative error <= %g (worst %.3g; %zu GN_EDOM)",
            gn_hertz_method_name(m), tol, worst, domain);
