@@ -53,14 +53,18 @@ extern "C" {
  *                   (default 1e-12); the support is found exactly and
  *                   mapped onto [0, 1] by an exact change of variable;
  *                   where the integrand bends sharply (c >> b, b + c -> 0)
- *                   QAGP gets the bend as a break point.
+ *                   QAGP gets break points at the bend and at 4, 16, 64...
+ *                   times its width.
  *  GN_HERTZ_GAUSS   GSL fixed-order Gauss-Legendre (order `order`, default
  *                   32) on the support; err = |Q_n - Q_(n/2)|; GN_ELOSS
  *                   (err >= |val|) where the integrand bends on a scale
  *                   the rule cannot resolve (c/b > ~n^2/16, b + c -> 0).
  *  GN_HERTZ_AUTO    the cheapest accurate one: series in double for b > 0,
  *                   |c| <= b/8, CLOSED elsewhere.  Within 4 ulp of the
- *                   exact value (tests/test-moduli.c, mpmath references).
+ *                   exact value (measured: 1 ulp; tests/test-moduli.c,
+ *                   mpmath references) where long double is wider than
+ *                   double (x87 80-bit, IEEE quad); where it is not, the
+ *                   error estimate of CLOSED grows to ~65 DBL_EPSILON.
  */
 typedef enum {
   GN_HERTZ_AUTO = 0,
