@@ -344,7 +344,7 @@ gn_moduli_general_tensor(const gn_moduli_general *g, double C[3][3][3][3],
       if (d[i] != 0)
         m[k] += d[i] * J[k + i];
   }
-  gn_moduli_state st;
+  gn_moduli_state st = {0, 0, 0};
   st.alpha = g->khat / 4 * (m[0] - m[1]);
   st.beta = g->khat / 2 * m[1] - st.alpha;
   finish_state(&st);
