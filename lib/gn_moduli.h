@@ -98,9 +98,11 @@ void gn_hertz_workspace_free(gn_hertz_workspace **ws);
 int gn_hertz_integrals_method_e(double b, double c, gn_hertz_method method,
                                 double tol, gn_hertz_workspace *ws,
                                 gn_result *I1, gn_result *I2);
-/* AUTO: GN_OK for every finite (b, c); GN_EDOM for NaN or infinite input. */
+/* AUTO: GN_OK for every finite (b, c).  Infinite input gives the limit (0
+ * or +Inf, GN_OK) except +Inf against -Inf (no limit: GN_EDOM, NaN); NaN
+ * input is GN_EDOM.  (The other methods take finite input only.) */
 int gn_hertz_integrals_e(double b, double c, gn_result *I1, gn_result *I2);
-/* Plain forms (AUTO): NaN only for NaN input. */
+/* Plain forms (AUTO): NaN only for NaN input (and b, c = +-Inf, -+Inf). */
 double gn_hertz_I1(double b, double c);
 double gn_hertz_I2(double b, double c);
 

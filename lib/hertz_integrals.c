@@ -551,6 +551,8 @@ gn_hertz_integrals_method_e(double b, double c, gn_hertz_method method,
                             double tol, gn_hertz_workspace *ws, gn_result *I1,
                             gn_result *I2)
 {
+  if (method == GN_HERTZ_AUTO)
+    return gn_hertz_integrals_e(b, c, I1, I2);
   if (isnan(b) || isnan(c) || isinf(b) || isinf(c)) {
     set_nan(I1);
     set_nan(I2);
@@ -588,14 +590,35 @@ gn_hertz_integrals_method_e(double b, double c, gn_hertz_method method,
   return GN_EINVAL;
 }
 
+/* Infinite arguments: the limits.  b = +Inf (with c > -Inf) or c = +Inf
+ * (with b > -Inf): every contact closed with infinite stiffness, +Inf;
+ * b = -Inf (c < +Inf) or c = -Inf (b < +Inf): I -> 0 (Eqs. B2, region 0);
+ * +Inf - Inf has no limit. */
+static int
+infinite_limits(double b, double c, gn_result *I1, gn_result *I2)
+{
+  double v;
+  if ((b == INFINITY && c == -INFINITY) || (b == -INFINITY && c == INFINITY))
+    v = NAN;
+  else if (b == INFINITY || c == INFINITY)
+    v = INFINITY;
+  else
+    v = 0;
+  I1->val = I2->val = v;
+  I1->err = I2->err = isnan(v) ? NAN : 0;
+  return isnan(v) ? GN_EDOM : GN_OK;
+}
+
 int
 gn_hertz_integrals_e(double b, double c, gn_result *I1, gn_result *I2)
 {
-  if (isnan(b) || isnan(c) || isinf(b) || isinf(c)) {
+  if (isnan(b) || isnan(c)) {
     set_nan(I1);
     set_nan(I2);
     return GN_EDOM;
   }
+  if (isinf(b) || isinf(c))
+    return infinite_limits(b, c, I1, I2);
   if (b > 0 && fabs(c) <= 0.125 * b)
     series_small(b, c / b, I1, I2);
   else

@@ -216,7 +216,13 @@ test_domains(void)
              && isnan(i2.err),
          "auto: NaN input is GN_EDOM with NaN value and error");
   tap_ok(isnan(gn_hertz_I1(1, NAN)) && isnan(gn_hertz_I2(NAN, NAN)),
-         "plain forms: NaN only for NaN input");
+         "plain forms: NaN for NaN input");
+  tap_ok(gn_hertz_I1(INFINITY, 1) == INFINITY
+             && gn_hertz_I2(1, INFINITY) == INFINITY
+             && gn_hertz_I1(-INFINITY, 1) == 0 && gn_hertz_I2(1, -INFINITY) == 0
+             && gn_hertz_I1(-INFINITY, -INFINITY) == 0
+             && isnan(gn_hertz_I1(INFINITY, -INFINITY)),
+         "plain forms: the limits at infinite b or c (+Inf against -Inf: NaN)");
   tap_ok(gn_hertz_integrals_method_e(1, -0.5, GN_HERTZ_PAPER, 0, NULL, &i1,
                                      &i2)
              == GN_EDOM,
