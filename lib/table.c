@@ -156,6 +156,23 @@ gn_table_block(gn_table_writer *w, const char *fmt, ...)
   return check(w, rc);
 }
 
+/* The shortest of %.15g, %.16g, %.17g that reads back as the same double
+ * (0.005, not 0.0050000000000000001): at 17 digits every double round-trips,
+ * so the loop always ends; a smaller `digits` is printed as asked. */
+static void
+format_double(char *buf, size_t len, double v, int digits)
+{
+  if (digits < 17) {
+    snprintf(buf, len, "%.*g", digits, v);
+    return;
+  }
+  for (int d = 15; d <= 17; d++) {
+    snprintf(buf, len, "%.*g", d, v);
+    if (d == 17 || strtod(buf, NULL) == v)
+      return;
+  }
+}
+
 static int
 begin_cell(gn_table_writer *w)
 {
@@ -174,8 +191,11 @@ gn_table_cell_double(gn_table_writer *w, double v)
       rc = fputs("nan", w->fp);
     else if (isinf(v))
       rc = fputs(v > 0 ? "inf" : "-inf", w->fp);
-    else
-      rc = fprintf(w->fp, "%.*g", w->digits, v);
+    else {
+      char buf[40];
+      format_double(buf, sizeof buf, v, w->digits);
+      rc = fputs(buf, w->fp);
+    }
   }
   return check(w, rc);
 }

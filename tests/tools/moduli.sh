@@ -69,7 +69,7 @@ column B1313_G "$TMPD/out" > "$TMPD/x"; near "$(cat "$TMPD/x")" 1.02213592233009
 run $G rose -e 0,0.15 -n 5
 ok $rc "rose exits 0"
 [ "$(grep -c '^# block: eps' "$TMPD/out")" -eq 2 ]; ok $? "rose: one block per eps"
-awk -F'\t' '$1 == "0.14999999999999999" && $2 == 0 {print $4}' "$TMPD/out" > "$TMPD/x"
+awk -F'\t' '$1 > 0.1499 && $1 < 0.1501 && $2 == 0 {print $4}' "$TMPD/out" > "$TMPD/x"
 near "$(cat "$TMPD/x")" 1.3 1e-15; ok $? "rose: r = 1 + 2 eps along the axis (Eq. 21)"
 
 # ---- stiffness: with K_N = K_T, C66 = k I1/8 (Eq. 18) from the integrals mode
