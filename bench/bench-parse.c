@@ -23,6 +23,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
 
@@ -39,6 +40,24 @@ now(void)
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+/* CPU time (user + sys) of this process / of its waited-for children */
+static double
+cpu_self(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+static double
+cpu_children(void)
+{
+  struct rusage u;
+  getrusage(RUSAGE_CHILDREN, &u);
+  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec +
+         1e-6 * u.ru_stime.tv_usec;
 }
 
 static uint64_t rng = 0x853c49e6748fea9bu;
@@ -137,13 +156,15 @@ file_mb(const char *p)
   return stat(p, &st) == 0 ? st.st_size / 1e6 : 0;
 }
 
-/* Run a shell command, return its wall time (or -1). */
+/* Run a shell command, return its wall time (or -1) and its CPU time. */
 static double
-timed(const char *cmd)
+timed(const char *cmd, double *cpu)
 {
-  double t0 = now();
+  double t0 = now(), c0 = cpu_children();
   int rc = system(cmd);
   double t = now() - t0;
+  if (cpu)
+    *cpu = cpu_children() - c0;
   return rc == 0 ? t : -1;
 }
 
@@ -210,19 +231,21 @@ main(int argc, char **argv)
     return 1;
 
   /* granum, best of 2 */
-  double S[3], best = 1e30;
+  double S[3], best = 1e30, cbest = 1e30;
   long m = 0;
   for (int rep = 0; rep < 2; rep++) {
-    double t = now();
+    double t = now(), c = cpu_self();
     if (read_all(a1, p1, S, &m))
       return 1;
     t = now() - t;
+    c = cpu_self() - c;
     best = t < best ? t : best;
+    cbest = c < cbest ? c : cbest;
   }
-  double t_gn = best;
+  double t_gn = best, c_gn = cbest, c_wc = 0, c_np = 0;
   /* wc -l */
   snprintf(cmd, sizeof cmd, "wc -l '%s' '%s' > /dev/null", a1, p1);
-  double t_wc = timed(cmd);
+  double t_wc = timed(cmd, &c_wc);
   /* numpy */
   char py[700], pyout[512];
   const char *src = getenv("top_srcdir");
@@ -231,7 +254,7 @@ main(int argc, char **argv)
   snprintf(pyout, sizeof pyout, "%s/bench-parse-numpy.out", out);
   snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s' '%s' > '%s'", py, a1,
            p1, pyout);
-  double t_np = timed(cmd);
+  double t_np = timed(cmd, &c_np);
   long m_np = 0;
   double S_np[3] = {NAN, NAN, NAN};
   FILE *f = fopen(pyout, "r");
@@ -260,7 +283,7 @@ main(int argc, char **argv)
     snprintf(cmd, sizeof cmd,
              "/usr/bin/time -v '%s' --read '%s' '%s' > /dev/null 2> '%s'",
              argv[0], a4, p4, log);
-    t4 = timed(cmd);
+    t4 = timed(cmd, NULL);
     if (t4 > 0)
       rss4 = max_rss(log);
   }
@@ -270,19 +293,23 @@ main(int argc, char **argv)
   printf("# S = sum f (x) l: granum %.17g %.17g %.17g (%ld contacts)\n", S[0],
          S[1], S[2], m);
   printf("# numpy agrees to %.2g relative (%ld contacts)\n", agree, m_np);
-  printf("method\tcontacts\tMB\ttime_s\tMB_per_s\tcontacts_per_s\t"
-         "ratio_to_granum\n");
-  printf("granum\t%ld\t%.0f\t%.3f\t%.1f\t%.3g\t1\n", m, mb, t_gn, mb / t_gn,
-         m / t_gn);
+  printf("method\tcontacts\tMB\twall_s\tcpu_s\tMB_per_cpu_s\t"
+         "contacts_per_cpu_s\tMB_per_wall_s\tcpu_ratio_to_granum\n");
+  printf("granum\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t1\n", m, mb,
+         t_gn, c_gn, mb / c_gn, m / c_gn, mb / t_gn);
   if (t_wc > 0)
-    printf("wc-l\t%ld\t%.0f\t%.3f\t%.1f\t%.3g\t%.3f\n", total, mb, t_wc,
-           mb / t_wc, total / t_wc, t_wc / t_gn);
+    printf("wc-l\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t%.3f\n", total,
+           mb, t_wc, c_wc, mb / c_wc, total / c_wc, mb / t_wc, c_wc / c_gn);
   if (t_np > 0)
-    printf("numpy.loadtxt\t%ld\t%.0f\t%.3f\t%.1f\t%.3g\t%.3f\n", m_np, mb,
-           t_np, mb / t_np, m_np / t_np, t_np / t_gn);
+    printf("numpy.loadtxt\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t%.3f\n",
+           m_np, mb, t_np, c_np, mb / c_np, m_np / c_np, mb / t_np,
+           c_np / c_gn);
   else
     printf("# numpy run failed\n");
-  printf("# ratio_to_granum: time of the method / time of granum's reader\n");
+  printf("# cpu_s: user + sys CPU time (one core; the machine is shared, "
+         "wall times vary with its load)\n"
+         "# cpu_ratio_to_granum: CPU time of the method / CPU time of "
+         "granum's reader (best of 2)\n");
   printf("# peak memory (max RSS, /usr/bin/time -v): 1x file %ld kB, 4x "
          "file %ld kB (%.0f MB read in %.1f s)\n",
          rss1, rss4, 4 * mb, t4);
@@ -293,16 +320,16 @@ main(int argc, char **argv)
   snprintf(png, sizeof png, "%s/bench-parse.png", out);
   f = fopen(dat, "w");
   if (f) {
-    fprintf(f, "method\tMB_per_s\n\"granum\"\t%.1f\n", mb / t_gn);
+    fprintf(f, "method\tMB_per_cpu_s\n\"granum\"\t%.1f\n", mb / c_gn);
     if (t_wc > 0)
-      fprintf(f, "\"wc -l\"\t%.1f\n", mb / t_wc);
+      fprintf(f, "\"wc -l\"\t%.1f\n", mb / c_wc);
     if (t_np > 0)
-      fprintf(f, "\"numpy.loadtxt\"\t%.1f\n", mb / t_np);
+      fprintf(f, "\"numpy.loadtxt\"\t%.1f\n", mb / c_np);
     fclose(f);
     snprintf(cmd, sizeof cmd,
              "command -v gnuplot >/dev/null 2>&1 && gnuplot -e \"set "
              "terminal png size 640,400; set output '%s'; set style fill "
-             "solid; set boxwidth 0.6; set ylabel 'MB/s'; set title "
+             "solid; set boxwidth 0.6; set ylabel 'MB per CPU second'; set title "
              "'LAMMPS dump parsing, %ld contacts'; set yrange [0:*]; "
              "plot '%s' using 0:2:xtic(1) with boxes notitle\"",
              png, total, dat);
