@@ -68,8 +68,10 @@ work_reserve(gn_state_work *w, size_t n, size_t m)
 }
 
 /* Minimum image a - c: gn_box_min_image, with a fast path for orthogonal
- * boxes that calls nearbyint only when |d| exceeds half the box (the same
- * result: nearbyint(d/L) = 0 otherwise). */
+ * boxes: nothing to do when |d| <= L/2, one subtraction of L when
+ * L/2 < |d| <= 3L/2 (wrapped coordinates), nearbyint only beyond.  The
+ * result is gn_box_min_image's except at exact ties |d/L| = 1/2 or 3/2,
+ * where both images are equally near. */
 static void
 mi(const gn_box *b, const double *a, const double *c, double d[3])
 {
@@ -80,9 +82,18 @@ mi(const gn_box *b, const double *a, const double *c, double d[3])
   for (int k = 0; k < 3; k++) {
     double x = a[k] - c[k];
     if (b->periodic[k]) {
-      double L = b->hi[k] - b->lo[k];
-      if (fabs(x) > 0.5 * L && L > 0)
-        x -= nearbyint(x / L) * L;
+      double L = b->hi[k] - b->lo[k], h = 0.5 * L;
+      if (x > h) {
+        if (x <= 3 * h)
+          x -= L;
+        else
+          x -= nearbyint(x / L) * L;
+      } else if (x < -h) {
+        if (x >= -3 * h)
+          x += L;
+        else
+          x -= nearbyint(x / L) * L;
+      }
     }
     d[k] = x;
   }

@@ -280,6 +280,20 @@ across(void)
   double l[3];
   gn_contact_branch(&s, 0, l);
   tap_near(l[0], 0.8, 1e-14, 0, "across: branch vector +0.8 (minimum image)");
+  /* unwrapped coordinates (i three boxes further, image flag 3): the same
+   * contact; |d| > 3L/2 goes through nearbyint, as gn_box_min_image */
+  s.x[0] = 30.4;
+  gn_contact_branch(&s, 0, l);
+  double ref[3];
+  gn_box_min_image(&s.box, s.x, s.x + 3, ref);
+  tap_ok(l[0] == ref[0] && fabs(l[0] - 0.8) <= 1e-14,
+         "across, unwrapped by 3 boxes: l = 0.8 = gn_box_min_image's");
+  s.x[0] = -9.6; /* d = -19.2: one box the other way, +2 L */
+  gn_contact_branch(&s, 0, l);
+  gn_box_min_image(&s.box, s.x, s.x + 3, ref);
+  tap_ok(l[0] == ref[0] && fabs(l[0] - 0.8) <= 1e-14,
+         "across, unwrapped by -2 boxes: l = 0.8 = gn_box_min_image's");
+  s.x[0] = 0.4;
   /* by the contact point at x = 0 (= 10): l = mi(0.4 - 0) - mi(9.6 - 0) */
   gn_snapshot_reserve_contacts(&s, 1, GN_HAS_CPOINT);
   s.cpoint[0] = 10;
