@@ -457,7 +457,8 @@ gn_table_reader_open(gn_table_reader **rp, const char *path,
   int numeric = 1;
   for (size_t k = 0; k < n; k++) {
     double v;
-    if (parse_number(fields[k], &v) != 0)
+    /* a number out of range still is a number (reported by next()) */
+    if (parse_number(fields[k], &v) == -1)
       numeric = 0;
   }
   for (size_t k = 0; k < n; k++) {

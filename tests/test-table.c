@@ -1,0 +1,211 @@
+/* test-table.c -- the table writer and reader (lib/table.c).
+ * References: bit equality with the written doubles (round trip), the
+ * line numbers of hand-made inputs, and the file system (no half table). */
+#include <config.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "gn_table.h"
+#include "tap.h"
+
+static uint64_t rng = 88172645463325252u;
+static uint64_t
+xorshift(void)
+{
+  rng ^= rng << 13;
+  rng ^= rng >> 7;
+  rng ^= rng << 17;
+  return rng;
+}
+
+/* a random finite double over the whole exponent range */
+static double
+random_double(void)
+{
+  for (;;) {
+    uint64_t u = xorshift();
+    double d;
+    memcpy(&d, &u, sizeof d);
+    if (isfinite(d))
+      return d;
+  }
+}
+
+static void
+write_file(const char *path, const char *text)
+{
+  FILE *fp = fopen(path, "w");
+  fputs(text, fp);
+  fclose(fp);
+}
+
+int
+main(void)
+{
+  char dir[] = "/tmp/granum-test-table.XXXXXX";
+  if (!mkdtemp(dir))
+    return 99;
+  char path[512], in[512];
+  snprintf(path, sizeof path, "%s/t.tsv", dir);
+  snprintf(in, sizeof in, "%s/in.tsv", dir);
+  gn_errctx e;
+  gn_errctx_clear(&e);
+
+  /* 1. round trip of 3000 random doubles and the special values */
+  enum { ROWS = 1000, COLS = 3 };
+  static double vals[ROWS][COLS];
+  for (int i = 0; i < ROWS; i++)
+    for (int k = 0; k < COLS; k++)
+      vals[i][k] = random_double();
+  vals[0][0] = 0.005;
+  vals[0][1] = -0.0;
+  vals[0][2] = 4.9406564584124654e-324;
+  vals[1][0] = NAN;
+  vals[1][1] = INFINITY;
+  vals[1][2] = -INFINITY;
+  gn_table_writer *w;
+  tap_ok(gn_table_writer_open(&w, path, GN_TABLE_TSV, &e) == GN_OK,
+         "writer opens %s", path);
+  gn_table_comment(w, "test %d", 1);
+  const char *names[COLS] = {"a", "b", "c"};
+  gn_table_columns(w, COLS, names);
+  for (int i = 0; i < ROWS; i++)
+    gn_table_row(w, COLS, vals[i]);
+  tap_ok(access(path, F_OK) != 0, "nothing under the final name before close");
+  tap_ok(gn_table_writer_close(&w, 1, &e) == GN_OK && w == NULL,
+         "committed close succeeds");
+  tap_ok(access(path, F_OK) == 0, "the table is in place after the close");
+
+  gn_table_reader *r;
+  tap_ok(gn_table_reader_open(&r, path, NULL, &e) == GN_OK, "reader opens");
+  tap_ok(gn_table_reader_ncols(r) == COLS && gn_table_reader_has_names(r),
+         "three named columns");
+  tap_ok(gn_table_reader_find(r, "b") == 1 && gn_table_reader_find(r, "z") == -1,
+         "columns found by name");
+  tap_ok(strstr(gn_table_reader_comments(r), "# test 1") != NULL,
+         "provenance comments kept");
+  int same = 1, nrows = 0;
+  double row[COLS];
+  int rc;
+  while ((rc = gn_table_reader_next(r, row, &e)) == GN_OK) {
+    for (int k = 0; k < COLS; k++) {
+      double x = vals[nrows][k];
+      if (isnan(x) ? !isnan(row[k])
+                   : (memcmp(&x, &row[k], sizeof x) != 0))
+        same = 0;
+    }
+    nrows++;
+  }
+  tap_ok(rc == GN_EOF && nrows == ROWS, "all %d rows read back", ROWS);
+  tap_ok(same, "every double reads back bit for bit (incl. -0, subnormal, inf, nan)");
+  gn_table_reader_close(&r);
+
+  /* 2. the shortest round-trip form is printed */
+  FILE *fp = fopen(path, "r");
+  char line[4096];
+  int found = 0;
+  while (fgets(line, sizeof line, fp))
+    if (strncmp(line, "0.005\t-0\t", 9) == 0)
+      found = 1;
+  fclose(fp);
+  tap_ok(found, "0.005 printed as 0.005, not 0.0050000000000000001");
+
+  /* 3. an uncommitted close leaves no file */
+  char path2[600];
+  snprintf(path2, sizeof path2, "%s/u.tsv", dir);
+  gn_table_writer_open(&w, path2, GN_TABLE_CSV, &e);
+  gn_table_columns(w, COLS, names);
+  gn_table_writer_close(&w, 0, &e);
+  tap_ok(access(path2, F_OK) != 0, "an uncommitted close leaves no file");
+
+  /* 4. precision and CSV */
+  gn_table_writer_open(&w, path2, GN_TABLE_CSV, &e);
+  gn_table_writer_set_precision(w, 3);
+  double third[2] = {1.0 / 3.0, 2.0 / 3.0};
+  gn_table_row(w, 2, third);
+  gn_table_writer_close(&w, 1, &e);
+  fp = fopen(path2, "r");
+  if (!fgets(line, sizeof line, fp))
+    line[0] = '\0';
+  fclose(fp);
+  tap_ok(strcmp(line, "0.333,0.667\n") == 0, "--precision 3 in CSV: '%.20s'",
+         line);
+
+  /* 5. reader errors name the line */
+  write_file(in, "# c\nx y\n1 2\n\n3 oops\n");
+  gn_table_reader_open(&r, in, "in.tsv", &e);
+  gn_table_reader_next(r, row, &e);
+  rc = gn_table_reader_next(r, row, &e);
+  tap_ok(rc == GN_EFORMAT && e.line == 5 && strcmp(e.file, "in.tsv") == 0,
+         "non-numeric field: GN_EFORMAT at in.tsv:5 (got line %ld)", e.line);
+  tap_ok(strstr(e.msg, "'oops'") && strstr(e.msg, "(y)"),
+         "the message names the field and its column: %s", e.msg);
+  gn_table_reader_close(&r);
+
+  write_file(in, "x y\n1 2 3\n");
+  gn_table_reader_open(&r, in, NULL, &e);
+  rc = gn_table_reader_next(r, row, &e);
+  tap_ok(rc == GN_EFORMAT && e.line == 2, "too many fields: error at line 2");
+  gn_table_reader_close(&r);
+
+  write_file(in, "x y\n1\n");
+  gn_table_reader_open(&r, in, NULL, &e);
+  rc = gn_table_reader_next(r, row, &e);
+  tap_ok(rc == GN_EFORMAT && e.line == 2, "too few fields: error at line 2");
+  gn_table_reader_close(&r);
+
+  write_file(in, "x,y\n1,nan\n");
+  gn_table_reader_open(&r, in, NULL, &e);
+  gn_table_reader_allow_nonfinite(r, 0);
+  rc = gn_table_reader_next(r, row, &e);
+  tap_ok(rc == GN_EFORMAT && strstr(e.msg, "NaN"), "nan rejected when asked");
+  gn_table_reader_close(&r);
+
+  write_file(in, "1e999 2\n");
+  gn_table_reader_open(&r, in, NULL, &e);
+  rc = gn_table_reader_next(r, row, &e);
+  tap_ok(rc == GN_EFORMAT, "overflowing number rejected");
+  gn_table_reader_close(&r);
+
+  /* 6. headerless input: columns 1, 2; the first line is data */
+  write_file(in, "# only comments\n1.5\t2.5\n3.5\t4.5\n");
+  gn_table_reader_open(&r, in, NULL, &e);
+  tap_ok(!gn_table_reader_has_names(r) &&
+             strcmp(gn_table_reader_colname(r, 1), "2") == 0,
+         "numeric first line: columns named 1, 2");
+  rc = gn_table_reader_next(r, row, &e);
+  tap_ok(rc == GN_OK && row[0] == 1.5 && row[1] == 2.5 &&
+             gn_table_reader_line(r) == 2,
+         "the first data line is handed out, with its line number");
+  const char *nm[2] = {"p", "q"};
+  tap_ok(gn_table_reader_set_names(r, 2, nm, &e) == GN_OK &&
+             gn_table_reader_find(r, "q") == 1,
+         "columns renamed");
+  tap_ok(gn_table_reader_set_names(r, 1, nm, &e) == GN_EINVAL,
+         "renaming with the wrong count is refused");
+  gn_table_reader_close(&r);
+
+  /* 7. empty input and a missing file */
+  write_file(in, "# nothing\n\n");
+  gn_table_reader_open(&r, in, NULL, &e);
+  tap_ok(gn_table_reader_next(r, row, &e) == GN_EOF, "empty input: GN_EOF");
+  gn_table_reader_close(&r);
+  snprintf(path2, sizeof path2, "%s/missing.tsv", dir);
+  tap_ok(gn_table_reader_open(&r, path2, NULL, &e) == GN_EIO && r == NULL,
+         "a missing file: GN_EIO");
+  tap_ok(gn_table_writer_open(&w, "/nonexistent-dir/x.tsv", GN_TABLE_TSV, &e) ==
+             GN_EIO,
+         "an unwritable path: GN_EIO");
+
+  unlink(in);
+  unlink(path);
+  snprintf(path2, sizeof path2, "%s/u.tsv", dir);
+  unlink(path2);
+  rmdir(dir);
+  return tap_done();
+}
