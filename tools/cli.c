@@ -19,6 +19,42 @@ cli_init(cli_ctx *c, const char *cmd, int argc, char **argv)
   c->argc = argc;
   c->argv = argv;
   c->nerrors = 0;
+  /* "granum CMD ARGS...", each argument single-quoted when the shell would
+   * need it; truncated with "..." past the buffer */
+  size_t len = (size_t)snprintf(c->cmdline, sizeof c->cmdline, "granum");
+  for (int k = 0; k < argc && len < sizeof c->cmdline; k++) {
+    const char *a = argv[k];
+    int plain = *a != '\0';
+    for (const char *p = a; *p; p++)
+      if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                  "0123456789-_=+.,:/@%^", *p))
+        plain = 0;
+    char piece[1024];
+    if (plain) {
+      snprintf(piece, sizeof piece, " %s", a);
+    } else {
+      size_t q = 0;
+      piece[q++] = ' ';
+      piece[q++] = '\'';
+      for (const char *p = a; *p && q + 6 < sizeof piece; p++) {
+        if (*p == '\'') {
+          memcpy(piece + q, "'\\''", 4);
+          q += 4;
+        } else {
+          piece[q++] = *p;
+        }
+      }
+      piece[q++] = '\'';
+      piece[q] = '\0';
+    }
+    size_t plen = strlen(piece);
+    if (len + plen + 4 >= sizeof c->cmdline) {
+      memcpy(c->cmdline + len, " ...", 5);
+      break;
+    }
+    memcpy(c->cmdline + len, piece, plen + 1);
+    len += plen;
+  }
 }
 
 void
@@ -310,13 +346,7 @@ cli_table_open(const cli_ctx *c, const cli_output *o)
   gn_table_writer_set_precision(w, o->precision);
   gn_table_writer_set_header(w, o->header);
   gn_table_comment(w, "granum %s %s", c->cmd, gn_version());
-  if (o->header) {
-    FILE *fp = gn_table_writer_stream(w);
-    fprintf(fp, "# command: granum");
-    for (int k = 0; k < c->argc; k++)
-      fprintf(fp, " %s", c->argv[k]);
-    fputc('\n', fp);
-  }
+  gn_table_comment(w, "command: %s", c->cmdline);
   return w;
 }
 

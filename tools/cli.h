@@ -24,6 +24,9 @@ typedef struct {
   int argc;
   char **argv;     /* argv[0] is the subcommand name */
   int nerrors;     /* usage errors collected by cli_usage() */
+  /* the command line as typed, shell-quoted, taken by cli_init() before
+   * getopt_long permutes argv (for the "# command:" provenance line) */
+  char cmdline[4096];
 } cli_ctx;
 
 void cli_init(cli_ctx *c, const char *cmd, int argc, char **argv);

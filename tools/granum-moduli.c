@@ -690,21 +690,11 @@ main_moduli(int argc, char **argv)
 {
   cli_ctx c;
   cli_init(&c, "moduli", argc, argv);
-  /* getopt_long permutes the array it parses: give it a copy, so that the
-   * provenance line shows the command as typed */
-  char **args = malloc(((size_t)argc + 1) * sizeof *args);
-  if (!args) {
-    cli_error(&c, "out of memory");
-    return CLI_EXIT_INPUT;
-  }
-  memcpy(args, argv, (size_t)argc * sizeof *args);
-  args[argc] = NULL;
   moduli_opts o;
   int done;
-  int rc = parse(&c, &o, argc, args, &done);
+  int rc = parse(&c, &o, argc, argv, &done);
   if (done || c.nerrors) {
     opts_free(&o);
-    free(args);
     return done ? rc : cli_usage_exit(&c);
   }
   switch (o.mode) {
@@ -728,6 +718,5 @@ main_moduli(int argc, char **argv)
     break;
   }
   opts_free(&o);
-  free(args);
   return rc;
 }
