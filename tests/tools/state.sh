@@ -141,6 +141,14 @@ ok $? "usage errors: exit 2, all reported"
 run "$GRANUM" state --progress --only step "$ex"
 [ "$rc" -eq 0 ] && grep -q "granum state: 2 snapshots, done" "$TMPD/err"
 ok $? "--progress: a progress line on stderr"
+# every column is documented in the OUTPUT section of the man page
+missing=""
+sed -n '/^\.SH OUTPUT/,/^\.SH "EXIT/p' "$top_srcdir/man/granum-state.1" |
+  sed 's/\\f[BIRP]//g; s/\\-/-/g' | grep -E '^\.(B|BR|TP) ' > "$TMPD/outsec"
+for c in $("$GRANUM" state --list-columns); do
+  grep -qw -- "$c" "$TMPD/outsec" || missing="$missing $c"
+done
+[ -z "$missing" ]; ok $? "granum-state.1 OUTPUT names every column${missing:+ (missing:$missing)}"
 run "$GRANUM" state --list-columns
 [ "$rc" -eq 0 ] && [ "$(head -n 1 "$TMPD/out")" = step ]; ok $? "--list-columns"
 done_testing
