@@ -17,6 +17,8 @@
 # granum takes the branch vector by minimum image between the centres) and
 # with pair granular hooke + linear_history (preset lammps-granular: the
 # branch vector p10..p12 comes from the dump).
+# Each snapshot is also converted (granum convert) to the native text format
+# and to HDF5, whose state must be the same digit for digit.
 # Skipped (TAP SKIP) when $LMP is empty.  Runs in about two seconds.
 . "$top_srcdir/tests/tools/lib.sh"
 if [ -z "$LMP" ]; then
@@ -128,6 +130,20 @@ scene() { # scene NAME PRESET PAIR_STYLE PAIR_COEFF PAIR_LOCAL_P
   ok $rc "$name: granum state reads the dump with velocities and masses"
   read_row
   cmp_tensor "$name, virial + kinetic" c_pt
+
+  # the same snapshot through granum's own formats: granum convert to the
+  # native text (gzip'ed) and to HDF5, then granum state must print the
+  # same row, digit for digit (both formats keep every bit)
+  cp "$TMPD/out" "$TMPD/lammps.row"
+  for fmt in dump.gz h5; do
+    "$GRANUM" convert --preset "$preset" --contacts "$name-pairs.dump" \
+      -o "$name.$fmt" "$name-atoms-v.dump" 2> "$TMPD/err"
+    st=$?
+    run "$GRANUM" state --no-header \
+      --only N,contacts,C,p,sxx,syy,szz,sxy,sxz,syz,axy,axz,ayz "$name.$fmt"
+    [ $st -eq 0 ] && [ $rc -eq 0 ] && cmp -s "$TMPD/out" "$TMPD/lammps.row"
+    ok $? "$name: converted to .$fmt, the same state digit for digit"
+  done
 }
 
 scene hooke lammps-hooke "gran/hooke/history 2000.0 NULL 20.0 NULL 0.5 1" "" \
