@@ -263,8 +263,8 @@ test_table_a1(void)
   /* kumar-2014 Table 2 */
   static const double t2[3][2]
       = { { 0.6453, 0.6710 }, { 0.6394, 0.6675 }, { 0.6381, 0.6647 } };
-  /* numpy.linalg.lstsq on the same rows (independent solver), with the
-   * covariance s^2 (A^T A)^-1: */
+  /* numpy.linalg.lstsq (LAPACK gelsd, SVD) on the same rows, with the
+   * covariance s^2 (A^T A)^-1: tests/gen/fit_ref.py, output pasted */
   static const double np_par[3][2] = { { 0.64531238, 0.67103408 },
                                        { 0.63946336, 0.66756723 },
                                        { 0.63817901, 0.66476028 } };

@@ -14,6 +14,7 @@ hdr=$(grep -v '^#' "$TMPD/out" | head -1)
 [ "$hdr" = "$(printf 'nuc0\tnuc0_err\tnuc_inf\tnuc_inf_err\tchi2\tdof\tchi2_dof')" ]
 ok $? "params-table columns"
 # Table A1 UNI, w > 1.2 (kumar-2014 Fig. 7), from stdin: numpy lstsq gives
+# (tests/gen/fit_ref.py)
 # 0.63946336 +- 0.00048468, 0.66756723 +- 0.00028828
 { grep '^#' "$A1"; grep -v '^#' "$A1" | awk 'NR == 1 || $1 > 1.2'; } > "$TMPD/a1.tsv"
 run sh -c "\"$GRANUM\" fit --law nuc-w --params-table < \"$TMPD/a1.tsv\""
@@ -54,8 +55,12 @@ for pv in Qmax:0.12 Q0:0.01 beta:25; do
 done
 run "$GRANUM" fit --law evolution --y sdev --x eps_dev "$TMPD/ev.tsv"
 grep -q 'unweighted, errors scaled by chi2/dof' "$TMPD/out"; ok $? "without --sigma: errors from the scatter"
-for col in eps_dev sdev fit residual; do column $col "$TMPD/out" > /dev/null 2>&1 || false; done
-ok $? "data-point output has eps_dev sdev fit residual"
+hdr=$(grep -v '^#' "$TMPD/out" | head -1)
+[ "$hdr" = "$(printf 'eps_dev\tsdev\tfit\tresidual')" ]
+ok $? "data-point output has the columns eps_dev sdev fit residual"
+# residual = y - fit on every row
+bad=$(grep -v '^#' "$TMPD/out" | awk -F'\t' 'NR > 1 { d = $2 - $3 - $4; if (d < 0) d = -d; if (d > 1e-15) print }')
+[ -z "$bad" ]; ok $? "residual = sdev - fit on every row"
 
 # errors
 run "$GRANUM" fit --law evolution --y nosuch "$TMPD/ev.tsv"

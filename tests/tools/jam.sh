@@ -37,9 +37,9 @@ near "$(column Fv "$TMPD/out" | sed -n 2p)" "$(awk 'BEGIN { printf "%.17g", 1.25
 ok $? "Fv = g3 nu C"
 [ "$(column cstar "$TMPD/out" | sed -n 1p)" = nan ]; ok $? "below jamming (0.65 < 0.6577): nan"
 grep -q 'row w = 2' "$TMPD/out" && ! grep -q interpolated "$TMPD/out"; ok $? "provenance: Table A1 row, not interpolated"
-for col in nu eps_v cstar phi_r C pstar p B Fv; do
-  column "$col" "$TMPD/out" >/dev/null 2>&1 || { echo "# no column $col"; false; } || break
-done; ok $? "state has the documented columns"
+hdr=$(grep -v '^#' "$TMPD/out" | head -1)
+[ "$hdr" = "$(printf 'nu\teps_v\tcstar\tphi_r\tC\tpstar\tp\tB\tFv')" ]
+ok $? "state has the documented columns, in order"
 run "$GRANUM" jam -q state -p kumar2014:iso --w 2.2 --nu 0.7
 [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "not a row" "$TMPD/err"; ok $? "w = 2.2 without --interp: exit 2, no table"
 run "$GRANUM" jam -q state -p kumar2014:iso --w 2.2 --interp --nu 0.7
