@@ -41,7 +41,7 @@
  * Fabric: Eq. 16 F_ab = (1/Nc) sum_c n_a n_b (Nc the contacts used; tr F =
  * 1), and Eq. 15, the volume-weighted F^v_ab = (1/V) sum_p V_p sum_{c of p}
  * n_a n_b = (1/V) sum_c (V_i + V_j) n_a n_b (V_j = 0 for a wall);
- * F_v = tr F^v (kumar-2014 §2.2: F_v = g3 nu C), and the measured
+ * F_v = tr F^v (kumar-2014 Eq. 3 and below: F_v = g3 nu C), and the measured
  * g3 = F_v / (nu C).
  *
  * The work is one pass over the contacts for every quantity but two: the
