@@ -28,7 +28,10 @@
 #     BEFORE contactPoint (33-35).
 # When a liggghts binary is present ($LIGGGHTS, else `liggghts` on PATH) the
 # scene is re-run live (about 2 s) and the same comparisons are made on its
-# output; otherwise that part is a TAP SKIP.
+# output; and, with MPIRUN=mpirun (Open MPI), once more on 2 ranks with
+# per-processor dump files (snapshot-mpi.in; dump local with `index`, which
+# places the rows of the pieces: LIGGGHTS writes the dump local header in
+# piece 0 only); otherwise those parts are TAP SKIPs.
 . "$top_srcdir/tests/tools/lib.sh"
 data="$top_srcdir/tests/data/liggghts"
 tol=1e-12
@@ -189,6 +192,27 @@ check() {
     "io_lammps.c liggghts_map puts contactPoint before delta; LIGGGHTS 3.8.0 writes delta first"
 }
 
+# check_mpi WHAT DIR: the live 2-rank run in DIR (per-processor pieces
+# atoms%.dump, pairs%.dump with the index column; pairs-split.dump gathered)
+check_mpi() {
+  w=$1 dir=$2
+  refs "$dir/log.liggghts" > "$dir/ref"
+  run "$GRANUM" state -F liggghts --preset liggghts --contacts "$dir/pairs%.dump" \
+    --only "$cols" "$dir/atoms%.dump"
+  ok $rc "$w: granum state reads the per-processor pieces"
+  [ $rc -eq 0 ] || diag "$TMPD/err"
+  cp "$TMPD/out" "$dir/kin.tsv"
+  report counts "$w" "$dir/kin.tsv" "$dir/ref"
+  report compare "$w virial+kinetic" "$dir/kin.tsv" "$dir/ref" pt
+  report compare "$w stress/atom" "$dir/kin.tsv" "$dir/ref" ss
+  for k in 0 1; do laststep "$dir/atoms$k.dump" > "$dir/last$k.dump"; done
+  run "$GRANUM" state -F liggghts --preset "$nocp" --contacts "$dir/pairs-split.dump" \
+    --only "$cols" "$dir/last%.dump"
+  ok $rc "$w: granum state on the gathered split dump"
+  [ $rc -eq 0 ] || diag "$TMPD/err"
+  report compare "$w last, keyword preset" "$TMPD/out" "$dir/ref" pt
+}
+
 # the committed run
 mkdir -p "$TMPD/committed"
 check committed "$TMPD/committed" "$data/atoms.dump.gz" "$data/pairs.dump.gz" \
@@ -220,4 +244,27 @@ for f in atoms pairs pairs-split; do
     echo "# live $f.dump differs from the committed one (another build?)"
   fi
 done
+
+# two MPI ranks, only when asked (MPIRUN=mpirun, Open MPI's: the run takes
+# 10-30 s on a busy 2-core machine): per-processor dump files and the
+# gathered one.  A different domain decomposition gives another trajectory:
+# compared with its own LIGGGHTS references.
+mpirun=${MPIRUN:-}
+if [ -z "$mpirun" ] || ! "$mpirun" --version 2>/dev/null | grep -q 'Open MPI'; then
+  skip "2-rank LIGGGHTS run not asked for (MPIRUN=mpirun, Open MPI)"
+  done_testing
+  exit $?
+fi
+mpi="$TMPD/mpi"
+mkdir -p "$mpi"
+cp "$data/in.jam" "$data/snapshot.in" "$data/snapshot-mpi.in" "$mpi/"
+asroot=
+[ "$(id -u)" -eq 0 ] && asroot=--allow-run-as-root
+(cd "$mpi" && "$mpirun" $asroot --oversubscribe -np 2 "$lig" -in in.jam \
+  -var snapshot snapshot-mpi.in -log log.liggghts -screen none) \
+  >"$TMPD/mpi.out" 2>&1
+rc=$?
+ok $rc "LIGGGHTS runs the scene on 2 MPI ranks"
+[ $rc -eq 0 ] || diag "$TMPD/mpi.out"
+check_mpi "2 ranks" "$mpi"
 done_testing
