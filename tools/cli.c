@@ -421,3 +421,117 @@ cli_datadir(const char *probe, char *buf, size_t len)
   snprintf(buf, len, "%s/share/data", GN_PKGDATADIR);
   return -1;
 }
+
+static int
+in_domain(double x, cli_domain d)
+{
+  switch (d) {
+  case CLI_REAL:
+    return isfinite(x);
+  case CLI_POSITIVE:
+    return isfinite(x) && x > 0;
+  case CLI_NONNEG:
+    return isfinite(x) && x >= 0;
+  case CLI_WIDTH:
+    return x >= 1.0; /* false for NaN; +inf allowed */
+  }
+  return 0;
+}
+
+static const char *
+domain_name(cli_domain d)
+{
+  switch (d) {
+  case CLI_REAL:
+    return "a finite number";
+  case CLI_POSITIVE:
+    return "a finite number > 0";
+  case CLI_NONNEG:
+    return "a finite number >= 0";
+  case CLI_WIDTH:
+    return "a width >= 1 (inf allowed)";
+  }
+  return "a number";
+}
+
+int
+cli_option_double(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
+                  double *v)
+{
+  double x;
+  if (cli_parse_double(arg, &x) != 0 || !in_domain(x, d)) {
+    cli_usage(c, "--%s: '%s' is not %s", opt, arg ? arg : "", domain_name(d));
+    return -1;
+  }
+  *v = x;
+  return 0;
+}
+
+int
+cli_option_doubles(cli_ctx *c, const char *opt, const char *arg,
+                   cli_domain d, double **v, size_t *n)
+{
+  free(*v);
+  *v = NULL;
+  *n = 0;
+  double *x;
+  size_t m;
+  if (cli_parse_doubles(arg, &x, &m) != 0) {
+    cli_usage(c, "--%s: '%s' is not a list a,b,c or a range lo:hi:step", opt,
+              arg ? arg : "");
+    return -1;
+  }
+  for (size_t k = 0; k < m; k++)
+    if (!in_domain(x[k], d)) {
+      if (m == 1)
+        cli_usage(c, "--%s: '%s' is not %s", opt, arg, domain_name(d));
+      else
+        cli_usage(c, "--%s: %g (in '%s') is not %s", opt, x[k], arg,
+                  domain_name(d));
+      free(x);
+      return -1;
+    }
+  *v = x;
+  *n = m;
+  return 0;
+}
+
+void
+cli_getopt_error(cli_ctx *c, int opt, char *const *argv)
+{
+  const char *arg = optind > 0 ? argv[optind - 1] : "";
+  if (opt == ':')
+    cli_usage(c, "option '%s' needs an argument", arg);
+  else if (optopt && optopt < 128 && strncmp(arg, "--", 2) != 0)
+    cli_usage(c, "unknown option '-%c'", optopt);
+  else
+    cli_usage(c, "unknown option '%s'", arg);
+}
+
+long
+cli_find_column(const cli_ctx *c, const gn_table_reader *r, const char *label,
+                const char *name, const char *hint)
+{
+  long k = gn_table_reader_find(r, name);
+  if (k >= 0)
+    return k;
+  size_t nc = gn_table_reader_ncols(r);
+  if (nc == 0) {
+    cli_error(c, "%s: empty input: no line of column names", label);
+    return -1;
+  }
+  char list[512] = "";
+  size_t len = 0;
+  for (size_t j = 0; j < nc && len + 8 < sizeof list; j++) {
+    int m = snprintf(list + len, sizeof list - len, "%s%s", j ? " " : "",
+                     gn_table_reader_colname(r, j));
+    if (m < 0 || (size_t)m >= sizeof list - len) {
+      memcpy(list + sizeof list - 5, "...", 4);
+      break;
+    }
+    len += (size_t)m;
+  }
+  cli_error(c, "%s: no column '%s' (columns: %s)%s%s", label, name, list,
+            hint ? "; " : "", hint ? hint : "");
+  return -1;
+}

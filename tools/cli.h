@@ -141,4 +141,31 @@ int cli_version(const cli_ctx *c);
  * 0; -1 when none holds it (buf then holds the installed path). */
 int cli_datadir(const char *probe, char *buf, size_t len);
 
+/* ---- option values with a domain, unknown options, columns by name ------
+ * (shared by the subcommands so that they word these errors alike) */
+typedef enum {
+  CLI_REAL,     /* any finite number */
+  CLI_POSITIVE, /* finite, > 0 */
+  CLI_NONNEG,   /* finite, >= 0 */
+  CLI_WIDTH     /* a width r_max/r_min: >= 1, +inf allowed */
+} cli_domain;
+/* The argument of --OPT as one number of the domain; otherwise a usage
+ * error naming the option and the value is collected.  0 on success. */
+int cli_option_double(cli_ctx *c, const char *opt, const char *arg,
+                      cli_domain d, double *v);
+/* The same for a list or range (cli_parse_doubles); the previous *v is
+ * freed and replaced (NULL, 0 on error). */
+int cli_option_doubles(cli_ctx *c, const char *opt, const char *arg,
+                       cli_domain d, double **v, size_t *n);
+/* For getopt_long called with opterr = 0 and an optstring that begins with
+ * ':': collects the usage error for the '?' (unknown option) or ':'
+ * (missing argument) it returned. */
+void cli_getopt_error(cli_ctx *c, int opt, char *const *argv);
+/* The index of column `name` of an open table reader; else prints
+ * "granum CMD: LABEL: no column 'NAME' (columns: a b c); HINT" (hint may be
+ * NULL) -- or "LABEL: empty input: no line of column names" when the input
+ * has no line at all -- and returns -1. */
+long cli_find_column(const cli_ctx *c, const gn_table_reader *r,
+                     const char *label, const char *name, const char *hint);
+
 #endif /* GN_CLI_H */

@@ -29,6 +29,7 @@ typedef struct {
   int dist;     /* DIST_* */
   int dist_set; /* --dist given */
   double mean;  /* --mean */
+  int mean_set;
   double k;     /* --power */
   int k_set;
   double *w; /* --w list */
@@ -128,23 +129,13 @@ opts_free(poly_opts *o)
   free(o->cr);
 }
 
-static void
-parse_list(cli_ctx *c, const char *opt, const char *arg, double **v, size_t *n)
-{
-  free(*v);
-  *v = NULL;
-  *n = 0;
-  /* "inf" is a number for strtod: w = inf is the w -> infinity limit */
-  if (cli_parse_doubles(arg, v, n) != 0)
-    cli_usage(c, "--%s: '%s' is not a list a,b,c or a range lo:hi:step", opt,
-              arg);
-}
-
 static int
 parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
 {
   int opt;
-  while ((opt = getopt_long(argc, argv, "o:hV", longopts, NULL)) != -1) {
+  opterr = 0;
+  optind = 1;
+  while ((opt = getopt_long(argc, argv, ":o:hV", longopts, NULL)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg))
       continue;
     switch (opt) {
@@ -168,47 +159,36 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
       break;
     }
     case OPT_W:
-      parse_list(c, "w", optarg, &o->w, &o->nw);
-      for (size_t k = 0; k < o->nw; k++)
-        if (!(o->w[k] >= 1.0)) {
-          cli_usage(c, "--w: every width must be >= 1 (got %g)", o->w[k]);
-          break;
-        }
+      /* "inf" is a number for strtod: w = inf is the w -> infinity limit */
+      cli_option_doubles(c, "w", optarg, CLI_WIDTH, &o->w, &o->nw);
       break;
     case OPT_MEAN:
-      if (cli_parse_double(optarg, &o->mean) || !(o->mean > 0)
-          || !isfinite(o->mean))
-        cli_usage(c, "--mean: '%s' is not a positive number", optarg);
+      cli_option_double(c, "mean", optarg, CLI_POSITIVE, &o->mean);
+      o->mean_set = 1;
       break;
     case OPT_POWER:
-      if (cli_parse_double(optarg, &o->k) || !isfinite(o->k))
-        cli_usage(c, "--power: '%s' is not a number", optarg);
+      cli_option_double(c, "power", optarg, CLI_REAL, &o->k);
       o->k_set = 1;
       break;
     case OPT_SIGMA:
-      parse_list(c, "sigma", optarg, &o->sigma, &o->nsigma);
-      for (size_t k = 0; k < o->nsigma; k++)
-        if (!(o->sigma[k] >= 0) || !isfinite(o->sigma[k])) {
-          cli_usage(c, "--sigma: every value must be finite and >= 0");
-          break;
-        }
+      cli_option_doubles(c, "sigma", optarg, CLI_NONNEG, &o->sigma,
+                         &o->nsigma);
       break;
     case OPT_SIZES:
-      parse_list(c, "sizes", optarg, &o->sizes, &o->nsizes);
-      for (size_t k = 0; k < o->nsizes; k++)
-        if (!(o->sizes[k] > 0) || !isfinite(o->sizes[k])) {
-          cli_usage(c, "--sizes: every radius must be positive (got %g)",
-                    o->sizes[k]);
-          break;
-        }
+      cli_option_doubles(c, "sizes", optarg, CLI_POSITIVE, &o->sizes,
+                         &o->nsizes);
       break;
     case OPT_FRACTIONS:
-      parse_list(c, "fractions", optarg, &o->fractions, &o->nfractions);
-      for (size_t k = 0; k < o->nfractions; k++)
-        if (!(o->fractions[k] >= 0) || !isfinite(o->fractions[k])) {
-          cli_usage(c, "--fractions: every fraction must be >= 0");
-          break;
-        }
+      if (cli_option_doubles(c, "fractions", optarg, CLI_NONNEG,
+                             &o->fractions, &o->nfractions)
+          == 0) {
+        size_t k = 0;
+        while (k < o->nfractions && o->fractions[k] == 0)
+          k++;
+        if (k == o->nfractions)
+          cli_usage(c, "--fractions: '%s': not every fraction may be 0",
+                    optarg);
+      }
       break;
     case OPT_BY:
       if (strcmp(optarg, "number") == 0)
@@ -225,8 +205,7 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
       o->column = optarg;
       break;
     case OPT_CS:
-      if (cli_parse_double(optarg, &o->cs) || !(o->cs >= 0) || !isfinite(o->cs))
-        cli_usage(c, "--cs: '%s' is not a number >= 0", optarg);
+      cli_option_double(c, "cs", optarg, CLI_NONNEG, &o->cs);
       break;
     case OPT_TOL:
       if (cli_parse_double(optarg, &o->tol) || !(o->tol >= 1.2e-14)
@@ -242,15 +221,10 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
         break;
       }
       o->cr_auto = 0;
-      parse_list(c, "cr", optarg, &o->cr, &o->ncr);
-      for (size_t k = 0; k < o->ncr; k++)
-        if (!(o->cr[k] >= 0) || !isfinite(o->cr[k])) {
-          cli_usage(c, "--cr: every radius must be finite and >= 0");
-          break;
-        }
+      cli_option_doubles(c, "cr", optarg, CLI_NONNEG, &o->cr, &o->ncr);
       break;
-    default:
-      c->nerrors++;
+    default: /* '?' or ':' */
+      cli_getopt_error(c, opt, argv);
       break;
     }
   }
@@ -288,15 +262,16 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
     cli_usage(c, "--radii applies to --dist empirical only");
   if (d != DIST_EMPIRICAL && o->column)
     cli_usage(c, "--column applies to --radii only");
-  if ((d == DIST_MIXTURE || d == DIST_EMPIRICAL) && o->mean != 1.0)
+  if ((d == DIST_MIXTURE || d == DIST_EMPIRICAL) && o->mean_set)
     cli_usage(c,
               "--mean does not apply to --dist %s (its mean follows "
               "from its radii)",
               dist_names[d]);
-  if (o->cr_auto && power_family && o->nw > 1)
-    cli_usage(c, "--cr auto spans one distribution: give one --w");
-  if (o->cr_auto && d == DIST_LOGNORMAL && o->nsigma > 1)
-    cli_usage(c, "--cr auto spans one distribution: give one --sigma");
+  int cr = o->cr_auto || o->ncr;
+  if (cr && power_family && o->nw > 1)
+    cli_usage(c, "--cr tabulates one distribution: give one --w");
+  if (cr && d == DIST_LOGNORMAL && o->nsigma > 1)
+    cli_usage(c, "--cr tabulates one distribution: give one --sigma");
   return 0;
 }
 
@@ -314,10 +289,9 @@ read_radii(const cli_ctx *c, const poly_opts *o, double **rp, size_t *np)
     return CLI_EXIT_INPUT;
   }
   const char *name = o->column ? o->column : "radius";
-  long col = gn_table_reader_find(r, name);
+  long col = cli_find_column(c, r, label, name,
+                             o->column ? NULL : "choose one with --column");
   if (col < 0) {
-    cli_error(c, "%s: no column '%s'%s", label, name,
-              o->column ? "" : " (choose one with --column)");
     gn_table_reader_close(&r);
     return CLI_EXIT_INPUT;
   }
@@ -545,12 +519,14 @@ main_poly(int argc, char **argv)
   if (o.dist == DIST_EMPIRICAL || o.dist == DIST_MIXTURE) {
     int st = gn_poly_discrete(&dd, nradii, radii, weights);
     if (st != GN_OK) {
-      cli_error(&c, "%s: %s%s", dist_names[o.dist], gn_strerror(st),
-                st == GN_EDOM ? " (all fractions zero?)" : "");
+      /* the radii and fractions were checked above; what is left is a
+       * weight sum or a mean that overflows */
+      cli_error(&c, "%s: the weights or the mean radius are not finite: %s",
+                dist_names[o.dist], gn_strerror(st));
       free(radii);
       free(weights);
       opts_free(&o);
-      return st == GN_EDOM ? CLI_EXIT_USAGE : cli_exit_status(st);
+      return CLI_EXIT_NUMERIC;
     }
   }
 

@@ -88,7 +88,8 @@ for args in "--w 0.5" "--w 1,x" "--dist nosuch" "--tol 0" "--tol 1e-16" \
             "--dist lognormal" "--dist mixture" "--dist empirical" \
             "--dist mixture --sizes 1,-2" "--dist mixture --sizes 1,2 --fractions 1" \
             "--sigma 0.1" "--cs -1" "--mean 0" "--power 2" "--dist lognormal --sigma 0.1 --w 2" \
-            "--cr auto --w 1,2" "extra-argument"; do
+            "--cr auto --w 1,2" "--cr 1 --w 1,2" "--w nan" "--w 2,nan" "--cs nan" \
+            "--dist mixture --sizes 1,2 --mean 1" "extra-argument"; do
   run "$GRANUM" poly $args
   [ $rc -eq 2 ]; ok $? "usage error exits 2: poly $args"
 done
@@ -96,6 +97,10 @@ run "$GRANUM" poly --dist mixture --sizes 1,2 --fractions 0,0
 [ $rc -eq 2 ]; ok $? "all fractions zero exits 2"
 run "$GRANUM" poly --w 0.5 --tol 0
 [ "$(grep -c '^granum poly: ' "$TMPD/err")" -eq 2 ]; ok $? "every usage error is reported before exiting"
+run "$GRANUM" poly -x
+[ $rc -eq 2 ] && grep -q "^granum poly: unknown option '-x'" "$TMPD/err"; ok $? "unknown short option: 'granum poly: ...', exit 2"
+run "$GRANUM" poly --w
+[ $rc -eq 2 ] && grep -q "^granum poly: option '--w' needs an argument" "$TMPD/err"; ok $? "missing argument: exit 2, named"
 
 # bad input (exit 1, FILE:LINE)
 printf 'radius\n1\n-2\n' > "$TMPD/neg.tsv"
@@ -107,7 +112,10 @@ run "$GRANUM" poly --radii "$TMPD/empty.tsv"
 [ $rc -eq 1 ]; ok $? "an empty list of radii exits 1"
 run "$GRANUM" poly --radii "$data/poly-radii.tsv" --column nosuch
 [ $rc -eq 1 ]; ok $? "a missing column exits 1"
-grep -q "no column 'nosuch'" "$TMPD/err"; ok $? "and says which"
+grep -q "poly-radii.tsv: no column 'nosuch' (columns: .*radius" "$TMPD/err"; ok $? "and says which, and which there are"
+: > "$TMPD/void.tsv"
+run "$GRANUM" poly --radii "$TMPD/void.tsv"
+[ $rc -eq 1 ] && grep -q "void.tsv: empty input" "$TMPD/err"; ok $? "an empty file exits 1: empty input"
 run "$GRANUM" poly --radii "$TMPD/no-such-file.tsv"
 [ $rc -eq 1 ]; ok $? "a missing file exits 1"
 printf 'radius\n1\nabc\n' > "$TMPD/bad.tsv"
