@@ -159,12 +159,22 @@ check() {
   # with velocities and masses: the kinetic part, against compute pressure
   # (virial + compute temp's tensor) and against compute stress/atom
   run "$GRANUM" state -F liggghts --preset liggghts --contacts "$pairs" \
-    --only "$cols,pkin,flags" "$atoms"
+    --only "$cols" "$atoms"
   ok $rc "$w: granum state reads the dumps with velocities and masses"
   [ $rc -eq 0 ] || diag "$TMPD/err"
   cp "$TMPD/out" "$dir/kin.tsv"
   report compare "$w virial+kinetic" "$dir/kin.tsv" "$dir/ref" pt
   report compare "$w stress/atom" "$dir/kin.tsv" "$dir/ref" ss
+
+  # a control: the same contacts with id1 and id2 swapped (the force taken
+  # to act on id2, the branch vector reversed) must disagree -- the force
+  # of pair/gran/local acts on its first id
+  run "$GRANUM" state -F liggghts --contacts "$pairs" --only "$cols" \
+    --map 'id1=c_pgl[14],id2=c_pgl[13],fx=c_pgl[16],fy=c_pgl[17],fz=c_pgl[18]' \
+    "$dir/atoms-nov.dump"
+  [ $rc -eq 0 ] && compare "$w" "$TMPD/out" "$dir/ref" pr | grep -v '^#' |
+    awk '$1 == 0 { agree = 1 } END { exit agree }'
+  ok $? "$w: with id1, id2 swapped no component agrees (force on the first id)"
 
   # last snapshot, the dump with the split, the overlap and the contact
   # point: through the preset of the compute's keywords (without
