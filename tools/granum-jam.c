@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cli.h"
 #include "gn_jam.h"
@@ -32,7 +33,6 @@ static const char *const qnames[Q_COUNT]
 typedef struct {
   int quantity;
   gn_jam_mode mode;
-  int have_mode;
   double *w;
   size_t nw;
   double *nu;
@@ -134,6 +134,100 @@ static const struct option longopts[]
         CLI_OUTPUT_LONGOPTS,
         { NULL, 0, NULL, 0 } };
 
+/* Which quantities each option applies to (bit Q_*); an option given with
+ * another quantity is a usage error rather than silently ignored. */
+#define QB(x) (1u << (x))
+#define Q_KUMAR (QB(Q_STATE) | QB(Q_QLAWS) | QB(Q_EVOLUTION))
+#define Q_WC (QB(Q_WC_FLOW) | QB(Q_WC_PHASE) | QB(Q_WC_DST) | QB(Q_WC_STRESS))
+static unsigned
+applies_to(int opt)
+{
+  switch (opt) {
+  case 'm':
+  case O_NUC0:
+  case O_NUCINF:
+    return QB(Q_NUC);
+  case O_W:
+    return QB(Q_NUC) | Q_KUMAR;
+  case O_NU:
+  case O_INTERP:
+  case O_NUC:
+    return Q_KUMAR;
+  case 'p':
+  case O_P0:
+  case O_GAMMAP:
+  case O_C0:
+  case O_C1:
+  case O_ALPHA:
+  case O_PHIC:
+  case O_PHIV:
+  case O_G3:
+    return QB(Q_STATE);
+  case O_QPARAMS:
+    return QB(Q_QLAWS) | QB(Q_EVOLUTION);
+  case O_EPSDEV:
+  case O_SDEV0:
+  case O_FDEV0:
+    return QB(Q_EVOLUTION);
+  case O_PHI:
+    return QB(Q_WC_FLOW) | QB(Q_WC_DST) | QB(Q_WC_STRESS);
+  case O_GDOT:
+    return QB(Q_WC_STRESS);
+  case O_SIGMA:
+  case O_SIGMALOG:
+  case O_PHI0:
+  case O_PHIM:
+  case O_SIGMASTAR:
+  case O_LAMBDA:
+  case O_MU:
+  case O_FFORM:
+    return Q_WC;
+  case O_MUC:
+  case O_K:
+  case O_MUVAL:
+    return QB(Q_ETA_MU);
+  default:
+    return ~0u; /* -q, output options */
+  }
+}
+
+/* index of opt in longopts (every option has a long form), or -1 */
+static int
+long_index(int opt)
+{
+  for (int k = 0; longopts[k].name; k++)
+    if (longopts[k].val == opt)
+      return k;
+  return -1;
+}
+
+static void
+mark_seen(unsigned char *seen, int opt)
+{
+  int k = long_index(opt);
+  if (k >= 0)
+    seen[k] = 1;
+}
+
+static int
+was_seen(const unsigned char *seen, int opt)
+{
+  int k = long_index(opt);
+  return k >= 0 && seen[k];
+}
+
+static void
+opts_free(opts *o)
+{
+  free(o->w);
+  free(o->nu);
+  free(o->eps);
+  free(o->phi);
+  free(o->sigma);
+  free(o->gdot);
+  free(o->mu);
+}
+
 static void
 help(void)
 {
@@ -198,23 +292,6 @@ help(void)
       "      --muc X, --eta-scale X  Eq. 2 parameters mu_c, K [0.285, "
       "1]\n" CLI_OUTPUT_HELP "\n"
       "`man granum-jam` documents every column and equation.\n");
-}
-
-static void
-parse_list(cli_ctx *c, const char *opt, const char *arg, double **v, size_t *n)
-{
-  free(*v);
-  *v = NULL;
-  *n = 0;
-  if (cli_parse_doubles(arg, v, n) != 0)
-    cli_usage(c, "--%s: '%s' is not a list or range of numbers", opt, arg);
-}
-
-static void
-parse_num(cli_ctx *c, const char *opt, const char *arg, double *v)
-{
-  if (cli_parse_double(arg, v) != 0 || !isfinite(*v))
-    cli_usage(c, "--%s: '%s' is not a number", opt, arg);
 }
 
 static int
@@ -663,6 +740,7 @@ main_jam(int argc, char **argv)
   gn_wc_params_init(&o.wc);
   cli_output_init(&o.out);
   int opt;
+  unsigned char seen[sizeof longopts / sizeof longopts[0]] = { 0 };
   opterr = 0;
   optind = 1;
   while ((opt = getopt_long(argc, argv, ":q:m:p:o:hV", longopts, NULL)) != -1) {
@@ -671,8 +749,10 @@ main_jam(int argc, char **argv)
     switch (opt) {
     case 'h':
       help();
+      opts_free(&o);
       return CLI_EXIT_OK;
     case 'V':
+      opts_free(&o);
       return cli_version(&c);
     case 'q': {
       int k;
@@ -691,13 +771,12 @@ main_jam(int argc, char **argv)
     case 'm':
       if (gn_jam_mode_parse(optarg, &o.mode) != GN_OK)
         cli_usage(&c, "--mode: '%s' is not iso, uni, dev or ol2012", optarg);
-      o.have_mode = 1;
       break;
     case O_W:
-      parse_list(&c, "w", optarg, &o.w, &o.nw);
+      cli_option_doubles(&c, "w", optarg, CLI_WIDTH, &o.w, &o.nw);
       break;
     case O_NU:
-      parse_list(&c, "nu", optarg, &o.nu, &o.nnu);
+      cli_option_doubles(&c, "nu", optarg, CLI_POSITIVE, &o.nu, &o.nnu);
       break;
     case 'p':
       o.params = optarg;
@@ -706,102 +785,102 @@ main_jam(int argc, char **argv)
       o.interp = 1;
       break;
     case O_NUC:
-      parse_num(&c, "nuc", optarg, &o.nuc);
+      cli_option_double(&c, "nuc", optarg, CLI_POSITIVE, &o.nuc);
       break;
     case O_NUC0:
-      parse_num(&c, "nuc0", optarg, &o.nuc0);
+      cli_option_double(&c, "nuc0", optarg, CLI_POSITIVE, &o.nuc0);
       break;
     case O_NUCINF:
-      parse_num(&c, "nuc-inf", optarg, &o.nuc_inf);
+      cli_option_double(&c, "nuc-inf", optarg, CLI_POSITIVE, &o.nuc_inf);
       break;
     case O_P0:
-      parse_num(&c, "p0", optarg, &o.p0);
+      cli_option_double(&c, "p0", optarg, CLI_REAL, &o.p0);
       break;
     case O_GAMMAP:
-      parse_num(&c, "gamma-p", optarg, &o.gamma_p);
+      cli_option_double(&c, "gamma-p", optarg, CLI_REAL, &o.gamma_p);
       break;
     case O_C0:
-      parse_num(&c, "c0", optarg, &o.C0);
+      cli_option_double(&c, "c0", optarg, CLI_REAL, &o.C0);
       break;
     case O_C1:
-      parse_num(&c, "c1", optarg, &o.C1);
+      cli_option_double(&c, "c1", optarg, CLI_REAL, &o.C1);
       break;
     case O_ALPHA:
-      parse_num(&c, "alpha", optarg, &o.alpha);
+      cli_option_double(&c, "alpha", optarg, CLI_POSITIVE, &o.alpha);
       break;
     case O_PHIC:
-      parse_num(&c, "phi-c", optarg, &o.phi_c);
+      cli_option_double(&c, "phi-c", optarg, CLI_NONNEG, &o.phi_c);
       break;
     case O_PHIV:
-      parse_num(&c, "phi-v", optarg, &o.phi_v);
+      cli_option_double(&c, "phi-v", optarg, CLI_REAL, &o.phi_v);
       break;
     case O_G3:
       if (strcmp(optarg, "exact") == 0)
         o.g3_mode = 1;
       else if (strcmp(optarg, "eq8") == 0)
         o.g3_mode = 2;
-      else
-        parse_num(&c, "g3", optarg, &o.g3);
+      else if (cli_option_double(&c, "g3", optarg, CLI_REAL, &o.g3) == 0
+               && !(o.g3 >= 1))
+        cli_usage(&c, "--g3: %s is not >= 1 (g3 = 1 is monodisperse)",
+                  optarg);
       break;
     case O_QPARAMS:
       o.qparams = optarg;
       break;
     case O_EPSDEV:
-      parse_list(&c, "eps-dev", optarg, &o.eps, &o.neps);
+      cli_option_doubles(&c, "eps-dev", optarg, CLI_NONNEG, &o.eps, &o.neps);
       break;
     case O_SDEV0:
-      parse_num(&c, "sdev0", optarg, &o.sdev0);
+      cli_option_double(&c, "sdev0", optarg, CLI_REAL, &o.sdev0);
       break;
     case O_FDEV0:
-      parse_num(&c, "fdev0", optarg, &o.fdev0);
+      cli_option_double(&c, "fdev0", optarg, CLI_REAL, &o.fdev0);
       break;
     case O_PHI:
-      parse_list(&c, "phi", optarg, &o.phi, &o.nphi);
+      cli_option_doubles(&c, "phi", optarg, CLI_POSITIVE, &o.phi, &o.nphi);
       break;
     case O_SIGMA:
-      parse_list(&c, "sigma", optarg, &o.sigma, &o.nsigma);
+      cli_option_doubles(&c, "sigma", optarg, CLI_POSITIVE, &o.sigma, &o.nsigma);
       break;
     case O_SIGMALOG:
       log_grid(&c, optarg, &o.sigma, &o.nsigma);
       break;
     case O_GDOT:
-      parse_list(&c, "gdot", optarg, &o.gdot, &o.ngdot);
+      cli_option_doubles(&c, "gdot", optarg, CLI_POSITIVE, &o.gdot, &o.ngdot);
       break;
     case O_PHI0:
-      parse_num(&c, "phi0", optarg, &o.wc.phi0);
+      cli_option_double(&c, "phi0", optarg, CLI_POSITIVE, &o.wc.phi0);
       break;
     case O_PHIM:
-      parse_num(&c, "phim", optarg, &o.wc.phim);
+      cli_option_double(&c, "phim", optarg, CLI_POSITIVE, &o.wc.phim);
       break;
     case O_SIGMASTAR:
-      parse_num(&c, "sigma-star", optarg, &o.wc.sigma_star);
+      cli_option_double(&c, "sigma-star", optarg, CLI_POSITIVE, &o.wc.sigma_star);
       break;
     case O_LAMBDA:
-      parse_num(&c, "lambda", optarg, &o.wc.lambda);
+      cli_option_double(&c, "lambda", optarg, CLI_POSITIVE, &o.wc.lambda);
       break;
     case O_MU:
-      parse_num(&c, "stress-ratio", optarg, &o.wc.mu);
+      cli_option_double(&c, "stress-ratio", optarg, CLI_POSITIVE, &o.wc.mu);
       break;
     case O_FFORM:
       if (gn_wc_fform_parse(optarg, &o.wc.fform) != GN_OK)
         cli_usage(&c, "--f-form: '%s' is not expinv or oneexp", optarg);
       break;
     case O_MUC:
-      parse_num(&c, "muc", optarg, &o.muc);
+      cli_option_double(&c, "muc", optarg, CLI_NONNEG, &o.muc);
       break;
     case O_K:
-      parse_num(&c, "eta-scale", optarg, &o.K);
+      cli_option_double(&c, "eta-scale", optarg, CLI_POSITIVE, &o.K);
       break;
     case O_MUVAL:
-      parse_list(&c, "mu", optarg, &o.mu, &o.nmu);
+      cli_option_doubles(&c, "mu", optarg, CLI_REAL, &o.mu, &o.nmu);
       break;
-    case ':':
-      cli_usage(&c, "option '%s' needs an argument", argv[optind - 1]);
-      break;
-    default:
-      cli_usage(&c, "unknown option '%s'", argv[optind - 1]);
+    default: /* '?' or ':' */
+      cli_getopt_error(&c, opt, argv);
       break;
     }
+    mark_seen(seen, opt);
   }
   if (optind < argc)
     cli_usage(&c, "unexpected argument '%s'", argv[optind]);
@@ -818,29 +897,40 @@ main_jam(int argc, char **argv)
   if (q >= Q_WC_FLOW && q <= Q_WC_STRESS && gn_wc_params_check(&o.wc) != GN_OK)
     cli_usage(&c, "suspension parameters: need 0 < --phim < --phi0 and "
                   "--sigma-star, --lambda, --stress-ratio > 0");
-  if (o.g3_mode && q != Q_STATE)
-    cli_usage(&c, "--g3 applies to --quantity state only");
   if (q == Q_WC_STRESS && o.ngdot == 0)
     cli_usage(&c, "wc-stress needs --gdot");
-  if (o.params && q != Q_STATE)
-    cli_usage(&c, "--params applies to --quantity state only");
-  if (o.have_mode && q != Q_NUC)
-    cli_usage(&c, "--mode applies to --quantity nuc only");
+  for (int k = 0; longopts[k].name; k++)
+    if (seen[k] && !(applies_to(longopts[k].val) & QB(q)))
+      cli_usage(&c, "--%s does not apply to --quantity %s", longopts[k].name,
+                qnames[q]);
+  /* options that apply to the quantity but not to the parameter set */
+  int kumar_state = o.params && strncasecmp(o.params, "kumar2014:", 10) == 0;
+  int kumar_q = !o.qparams || strncasecmp(o.qparams, "kumar2014", 9) == 0;
+  int table_q = o.qparams && strcasecmp(o.qparams, "kumar2014") == 0;
+  if (q == Q_STATE && o.nw && !kumar_state && !o.g3_mode)
+    cli_usage(&c, "--w: state uses it only with --params kumar2014:MODE or "
+                  "--g3 exact|eq8");
+  if (q == Q_STATE && o.interp && !kumar_state)
+    cli_usage(&c, "--interp: state interpolates Table A1 only (--params "
+                  "kumar2014:MODE)");
+  if ((q == Q_QLAWS || q == Q_EVOLUTION) && o.nw && !kumar_q)
+    cli_usage(&c, "--w: --qparams %s does not depend on w", o.qparams);
+  if ((q == Q_QLAWS || q == Q_EVOLUTION) && o.interp && !table_q)
+    cli_usage(&c, "--interp: only --qparams kumar2014 (Table 3) is a table "
+                  "in w");
+  if (was_seen(seen, O_SIGMA) && was_seen(seen, O_SIGMALOG))
+    cli_usage(&c, "--sigma and --sigma-log both give the stresses: use one");
   if (o.sigma && (q == Q_WC_DST || q == Q_WC_STRESS)) {
+    int up = 1;
     for (size_t k = 1; k < o.nsigma; k++)
-      if (!(o.sigma[k] > o.sigma[k - 1]))
-        cli_usage(&c, "--sigma: the scan range must increase");
-    if (o.nsigma < 2 || !(o.sigma[0] > 0))
+      up &= o.sigma[k] > o.sigma[k - 1];
+    if (!up)
+      cli_usage(&c, "--sigma: the scan range must increase");
+    if (o.nsigma < 2)
       cli_usage(&c, "--sigma: the scan range needs two positive stresses");
   }
   if (c.nerrors) {
-    free(o.w);
-    free(o.nu);
-    free(o.eps);
-    free(o.phi);
-    free(o.sigma);
-    free(o.gdot);
-    free(o.mu);
+    opts_free(&o);
     return cli_usage_exit(&c);
   }
   int fail = 0;
@@ -937,8 +1027,10 @@ main_jam(int argc, char **argv)
     break;
   }
   if (st == GN_EDOM && (q == Q_NUC || q == Q_EVOLUTION)) {
-    cli_error(&c, "an argument is outside the law's domain (w >= 1, "
-                  "eps_dev >= 0); those rows are nan");
+    /* the options are checked at parsing (w >= 1, eps_dev >= 0): what is
+     * left is a parameter set outside a law's domain (e.g. beta < 0) */
+    cli_error(&c, "a law is outside its domain with these parameters; "
+                  "those rows are nan");
     status = CLI_EXIT_NUMERIC;
   } else if (st != GN_OK) {
     status = cli_exit_status(st);
@@ -947,12 +1039,6 @@ main_jam(int argc, char **argv)
   }
   status = cli_table_close(&c, &w, status);
 out:
-  free(o.w);
-  free(o.nu);
-  free(o.eps);
-  free(o.phi);
-  free(o.sigma);
-  free(o.gdot);
-  free(o.mu);
+  opts_free(&o);
   return status;
 }

@@ -21,7 +21,21 @@ done
 run "$GRANUM" jam --mode dev --w 2 --no-header
 near "$(cut -f2 "$TMPD/out")" 0.6514 1e-14; ok $? "dev nuc(2) = (nuc0 + nuc_inf)/2 = 0.6514"
 run "$GRANUM" jam --w 0.5
-[ $rc -eq 3 ]; ok $? "w < 1 exits 3 ($rc)"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum jam: --w: '0.5' is not a width >= 1" "$TMPD/err"
+ok $? "w < 1 is a usage error: exit 2 ($rc), named, no table"
+for args in "--w nan" "--w 2,nan" "-q state --nuc 0.65 --nu 0.7,nan" "-q evolution --w 3 --nu 0.7 --eps-dev -0.1" \
+            "-q wc-flow --sigma 0,1" "-q wc-stress --phi 0.57 --gdot -1" "-q eta-mu --muc -1" \
+            "-q eta-mu --eta-scale 0" "-q state -p kumar2014:iso --w 2 --nu 0.7 --g3 0.5" \
+            "-q wc-flow --lambda 0" "-q nuc --nu 0.7" "-q nuc --interp" "-q nuc --g3 1.2" \
+            "-q wc-phase --phi 0.57" "-q state -p imole2013:uni --w 2" \
+            "-q qlaws --qparams imole2013 --nuc 0.66 --w 3" "-q wc-flow --sigma 1 --sigma-log 1:2:3" \
+            "-x" "--nu"; do
+  run "$GRANUM" jam $args
+  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum jam: " "$TMPD/err" && grep -q "Try 'granum jam --help'" "$TMPD/err"
+  ok $? "usage error exits 2 with a message: jam $args"
+done
+run "$GRANUM" jam -q nuc --phi 0.5 --p0 1
+[ "$(grep -c 'does not apply to --quantity nuc' "$TMPD/err")" -eq 2 ]; ok $? "every option that does not apply is named"
 run "$GRANUM" jam --mode foo
 [ $rc -eq 2 ] && grep -q "Try 'granum jam --help'" "$TMPD/err"; ok $? "bad mode is a usage error"
 run "$GRANUM" jam --nu 0.7 --mode iso --quantity state
