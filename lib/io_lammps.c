@@ -1064,7 +1064,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   const gn_box *b = &s->box;
-  double L3[3] = {b->hi[0] - b->lo[0], b->hi[1] - b->lo[1],
+  const double L3[3] = {b->hi[0] - b->lo[0], b->hi[1] - b->lo[1],
                   b->hi[2] - b->lo[2]};
   int any_unwrapped = a->unwrapped[0] || a->unwrapped[1] || a->unwrapped[2];
   int has_iflags = a->slot[A_IX] >= 0 && a->slot[A_IY] >= 0 &&

@@ -249,7 +249,6 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
                  GN_HAS_DELTA_T;
   if ((rc = gn_snapshot_reserve_contacts(s, 0, has)) != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
-  size_t lines = 0;
   for (;;) {
     rc = gn_text_line(t, &line, &(size_t){0}, e);
     if (rc == GN_EOF)
@@ -272,7 +271,6 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
                           "%d fields, a contact line has 16 (time i j cx cy cz "
                           "delta deltat fn ft nx ny nz tx ty tz)",
                           n > 16 ? 17 : n);
-    lines++;
     double di = v[1], dj = v[2];
     if (di != floor(di) || dj != floor(dj) || di < 0 ||
         di >= (double)s->n || dj >= (double)s->n)
@@ -320,7 +318,6 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
           wall ? s->x[3 * i + d] - v[3 + d]
                : (s->r[i] + s->r[j] - v[6]) * v[10 + d];
   }
-  (void)lines;
   return GN_OK;
 }
 
