@@ -555,7 +555,10 @@ fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
   gsl_vector *xs = gsl_multifit_nlinear_position(w);
   gsl_vector *fs = gsl_multifit_nlinear_residual(w);
   double chi2;
-  gsl_blas_ddot(fs, fs, &chi2);
+  if (gsl_blas_ddot(fs, fs, &chi2) != GSL_SUCCESS || !isfinite(chi2)) {
+    st = fail(r, GN_ESOLVER, "the residuals are not finite%s", NULL);
+    goto out;
+  }
   for (size_t j = 0; j < m; j++)
     c->p[c->idx[j]] = gsl_vector_get(xs, j);
   if (gs == GSL_EMAXITER) {
@@ -572,14 +575,17 @@ fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
      * the scaled gradient J^T f is negligible against chi2 */
     gsl_vector *g = gsl_vector_alloc(m);
     double gmax = INFINITY;
-    if (g) {
-      gsl_blas_dgemv(CblasTrans, 1.0, gsl_multifit_nlinear_jac(w), fs, 0.0, g);
+    if (g
+        && gsl_blas_dgemv(CblasTrans, 1.0, gsl_multifit_nlinear_jac(w), fs,
+                          0.0, g)
+               == GSL_SUCCESS) {
       gmax = 0;
       for (size_t j = 0; j < m; j++)
         gmax = fmax(gmax, fabs(gsl_vector_get(g, j))
                               * fmax(fabs(gsl_vector_get(xs, j)), 1.0));
-      gsl_vector_free(g);
     }
+    if (g)
+      gsl_vector_free(g);
     if (!(gmax <= 1e-6 * fmax(chi2, DBL_MIN))) {
       st = fail(r, GN_ESOLVER,
                 "the solver made no progress away from a non-stationary "
@@ -631,12 +637,29 @@ out:
   return st;
 }
 
+/* The law's domain in x (and z = C for pstar): NULL, or what is wrong. */
+static const char *
+datum_outside(gn_fit_law law, double x, double z)
+{
+  switch (law) {
+  case GN_FIT_PSTAR:
+    return !(x > 0) ? "nu <= 0" : !(z >= 0) ? "C < 0" : NULL;
+  case GN_FIT_NUC_W:
+    return x >= 1 ? NULL : "w < 1 (Eq. 11 needs w = r_max/r_min >= 1)";
+  case GN_FIT_EVOLUTION:
+    return x >= 0 ? NULL : "eps_dev < 0 (Eqs. 16, 17 start at eps_dev = 0)";
+  default:
+    return NULL;
+  }
+}
+
 int
 gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
        gn_fit_result *r)
 {
   memset(r, 0, sizeof *r);
   r->law = law;
+  r->bad_point = (size_t)-1;
   if ((unsigned)law >= GN_FIT_NLAWS)
     return fail(r, GN_EINVAL, "unknown law%s", NULL);
   size_t np = law_npar[law];
@@ -661,12 +684,18 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
   if (law == GN_FIT_PSTAR && !d->z)
     return fail(r, GN_EINVAL, "pstar needs the coordination number C%s", NULL);
   for (size_t i = 0; i < d->n; i++) {
+    r->bad_point = i;
     if (!isfinite(d->x[i]) || !isfinite(d->y[i])
         || (d->z && !isfinite(d->z[i])))
       return fail(r, GN_EINVAL, "a datum is not finite%s", NULL);
     if (d->sigma && !(d->sigma[i] > 0 && isfinite(d->sigma[i])))
       return fail(r, GN_EINVAL, "a standard deviation is not > 0%s", NULL);
+    const char *why = datum_outside(law, d->x[i], d->z ? d->z[i] : 0.0);
+    if (why)
+      return fail(r, GN_EINVAL, "a datum is outside the law's domain: %s",
+                  why);
   }
+  r->bad_point = (size_t)-1;
   for (size_t k = 0; k < np; k++)
     if (!((mask >> k) & 1u) && !isfinite(r->par[k]))
       return fail(r, GN_EINVAL, "parameter '%s' is held but not given",

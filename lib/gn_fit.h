@@ -13,8 +13,8 @@
  * is scaled by chi2/dof (errors from the scatter).  err[k] = sqrt(cov[k][k]).
  *
  * Every fit returns a status: GN_OK, or GN_EINVAL (too few points, a
- * non-finite or non-positive datum where the law needs it, a parameter
- * that is held but not given), GN_EDOM (the law is not finite at the
+ * non-finite datum, a datum outside the law's domain -- both named by
+ * index in bad_point --, a parameter that is held but not given), GN_EDOM (the law is not finite at the
  * starting point, or the fit converged outside the law's domain, e.g.
  * beta < 0, nuc <= 0), GN_ESING (the data do not determine the parameters:
  * singular J^T J or R), GN_EMAXITER (no convergence within maxiter),
@@ -110,6 +110,10 @@ typedef struct {
   size_t iter;  /* iterations of the nonlinear solver */
   int status;
   char msg[256];
+  /* index of the datum a GN_EINVAL names (not finite, sigma <= 0, or x
+   * outside the law's domain: nu <= 0 or C < 0 for pstar, w < 1 for nuc-w,
+   * eps_dev < 0 for evolution), else (size_t)-1 */
+  size_t bad_point;
 } gn_fit_result;
 
 /* Fit `law` to `d`.  Returns (and stores in r->status) the status. */

@@ -375,9 +375,39 @@ test_failures(void)
   /* non-finite datum, bad sigma */
   nn[2] = NAN;
   ww[2] = 3;
-  tap_ok(gn_fit(GN_FIT_NUC_W, &fw, &o, &r) == GN_EINVAL,
-         "NaN datum: GN_EINVAL");
+  tap_ok(gn_fit(GN_FIT_NUC_W, &fw, &o, &r) == GN_EINVAL && r.bad_point == 2,
+         "NaN datum: GN_EINVAL, bad_point names it (%zu)", r.bad_point);
   nn[2] = 0.66;
+  /* data outside the law's domain, named by index */
+  ww[3] = 0.5;
+  st = gn_fit(GN_FIT_NUC_W, &fw, &o, &r);
+  tap_ok(st == GN_EINVAL && r.bad_point == 3 && strstr(r.msg, "w < 1")
+             && isnan(r.par[0]),
+         "w < 1 in the data: GN_EINVAL at point 3, '%s'", r.msg);
+  ww[3] = 2;
+  tap_ok(gn_fit(GN_FIT_NUC_W, &fw, &o, &r) == GN_OK
+             && r.bad_point == (size_t)-1,
+         "a good fit has no bad_point");
+  {
+    double ex[4] = { 0.0, 0.1, -0.05, 0.2 }, ey[4] = { 0.01, 0.05, 0.03, 0.1 };
+    gn_fit_data fe = { 4, ex, ey, NULL, NULL };
+    gn_fit_opts oe;
+    gn_fit_opts_init(GN_FIT_EVOLUTION, &oe);
+    tap_ok(gn_fit(GN_FIT_EVOLUTION, &fe, &oe, &r) == GN_EINVAL
+               && r.bad_point == 2,
+           "eps_dev < 0: GN_EINVAL at point 2 ('%s')", r.msg);
+    double px[4] = { 0.66, 0.67, 0.0, 0.7 }, pc[4] = { 6, 6.5, 7, 7.5 };
+    gn_fit_data fp0 = { 4, px, ey, pc, NULL };
+    gn_fit_opts_init(GN_FIT_PSTAR, &oe);
+    tap_ok(gn_fit(GN_FIT_PSTAR, &fp0, &oe, &r) == GN_EINVAL
+               && r.bad_point == 2,
+           "pstar with nu = 0: GN_EINVAL at point 2 ('%s')", r.msg);
+    px[2] = 0.68;
+    pc[1] = -1;
+    tap_ok(gn_fit(GN_FIT_PSTAR, &fp0, &oe, &r) == GN_EINVAL
+               && r.bad_point == 1,
+           "pstar with C < 0: GN_EINVAL at point 1 ('%s')", r.msg);
+  }
   double sg[5] = { 1, 1, 0, 1, 1 };
   fw.sigma = sg;
   tap_ok(gn_fit(GN_FIT_NUC_W, &fw, &o, &r) == GN_EINVAL,

@@ -177,11 +177,12 @@ parse_free(cli_ctx *c, const char *arg, gn_fit_law law, gn_fit_opts *fo)
 typedef struct {
   size_t n, cap;
   double *x, *y, *z, *s;
+  long *line; /* input line of each point, for messages */
   size_t skipped;
 } columns;
 
 static int
-push(columns *d, double x, double y, double z, double s)
+push(columns *d, double x, double y, double z, double s, long line)
 {
   if (d->n == d->cap) {
     size_t nc = d->cap ? 2 * d->cap : 256;
@@ -197,7 +198,10 @@ push(columns *d, double x, double y, double z, double s)
     double *f = realloc(d->s, nc * sizeof *f);
     if (f)
       d->s = f;
-    if (!a || !b || !e || !f)
+    long *g = realloc(d->line, nc * sizeof *g);
+    if (g)
+      d->line = g;
+    if (!a || !b || !e || !f || !g)
       return -1;
     d->cap = nc;
   }
@@ -205,6 +209,7 @@ push(columns *d, double x, double y, double z, double s)
   d->y[d->n] = y;
   d->z[d->n] = z;
   d->s[d->n] = s;
+  d->line[d->n] = line;
   d->n++;
   return 0;
 }
@@ -216,6 +221,7 @@ columns_free(columns *d)
   free(d->y);
   free(d->z);
   free(d->s);
+  free(d->line);
 }
 
 /* read the named columns; rows with a missing value (nan) in them are
@@ -235,14 +241,16 @@ read_columns(cli_ctx *c, const opts *o, const char *xn, const char *yn,
     return CLI_EXIT_INPUT;
   }
   const char *names[4] = { xn, yn, zn, sn };
+  static const char *const hints[4]
+      = { "choose one with --x", "choose one with --y", "choose one with --z",
+          NULL };
   long col[4] = { -1, -1, -1, -1 };
   for (int k = 0; k < 4; k++) {
     if (!names[k])
       continue;
-    col[k] = gn_table_reader_find(r, names[k]);
+    col[k] = cli_find_column(c, r, strcmp(path, "-") ? path : "stdin",
+                             names[k], hints[k]);
     if (col[k] < 0) {
-      cli_error(c, "%s: no column '%s'", strcmp(path, "-") ? path : "stdin",
-                names[k]);
       gn_table_reader_close(&r);
       return CLI_EXIT_INPUT;
     }
@@ -267,16 +275,25 @@ read_columns(cli_ctx *c, const opts *o, const char *xn, const char *yn,
       d->skipped++;
       continue;
     }
-    if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]) || !isfinite(v[3])
-        || (col[3] >= 0 && !(v[3] > 0))) {
-      gn_error_set(&e, GN_EFORMAT, strcmp(path, "-") ? path : "stdin",
-                   gn_table_reader_line(r),
-                   "infinite value, or a standard deviation not > 0");
+    int bad = -1;
+    for (int k = 0; k < 4 && bad < 0; k++)
+      if (col[k] >= 0 && !isfinite(v[k]))
+        bad = k;
+    if (bad >= 0 || (col[3] >= 0 && !(v[3] > 0))) {
+      if (bad >= 0)
+        gn_error_set(&e, GN_EFORMAT, strcmp(path, "-") ? path : "stdin",
+                     gn_table_reader_line(r), "column '%s': %g is not finite",
+                     names[bad], v[bad]);
+      else
+        gn_error_set(&e, GN_EFORMAT, strcmp(path, "-") ? path : "stdin",
+                     gn_table_reader_line(r),
+                     "column '%s': the standard deviation %g is not > 0",
+                     names[3], v[3]);
       cli_input_error(c, &e);
       rc = CLI_EXIT_INPUT;
       break;
     }
-    if (push(d, v[0], v[1], v[2], v[3]) != 0) {
+    if (push(d, v[0], v[1], v[2], v[3], gn_table_reader_line(r)) != 0) {
       cli_error(c, "out of memory");
       rc = CLI_EXIT_INPUT;
       break;
@@ -354,11 +371,8 @@ main_fit(int argc, char **argv)
     case O_PTABLE:
       o.params_table = 1;
       break;
-    case ':':
-      cli_usage(&c, "option '%s' needs an argument", argv[optind - 1]);
-      break;
-    default:
-      cli_usage(&c, "unknown option '%s'", argv[optind - 1]);
+    default: /* '?' or ':' */
+      cli_getopt_error(&c, opt, argv);
       break;
     }
   }
@@ -398,6 +412,9 @@ main_fit(int argc, char **argv)
     if (o.zcol && o.law != GN_FIT_PSTAR)
       cli_usage(&c, "--z applies to pstar only");
   }
+  if (o.curve && o.params_table)
+    cli_usage(&c, "--curve and --params-table choose different outputs: "
+                  "give one");
   if (c.nerrors)
     return cli_usage_exit(&c);
 
@@ -416,8 +433,12 @@ main_fit(int argc, char **argv)
   int st = gn_fit(o.law, &fd, &fo, &r);
   const char *label = o.input && strcmp(o.input, "-") ? o.input : "stdin";
   if (st != GN_OK) {
-    cli_error(&c, "%s: %s fit failed (%zu points): %s", label,
-              gn_fit_law_name(o.law), d.n, r.msg);
+    if (r.bad_point < d.n)
+      cli_error(&c, "%s:%ld: %s fit: %s", label, d.line[r.bad_point],
+                gn_fit_law_name(o.law), r.msg);
+    else
+      cli_error(&c, "%s: %s fit failed (%zu points): %s", label,
+                gn_fit_law_name(o.law), d.n, r.msg);
     columns_free(&d);
     return st == GN_EINVAL ? CLI_EXIT_INPUT : CLI_EXIT_NUMERIC;
   }
@@ -458,17 +479,20 @@ main_fit(int argc, char **argv)
   gn_table_comment(w, "chi2 = %.6g, dof = %zu, chi2/dof = %.6g", r.chi2, r.dof,
                    r.chi2_dof);
   {
-    FILE *fp = gn_table_writer_stream(w);
-    if (o.out.header) {
-      fprintf(fp, "# covariance (free parameters):");
-      for (size_t j = 0; j < r.npar; j++)
-        if ((r.free_mask >> j) & 1u)
-          for (size_t k = j; k < r.npar; k++)
-            if ((r.free_mask >> k) & 1u)
-              fprintf(fp, " %s,%s=%.6g", gn_fit_law_parname(o.law, j),
-                      gn_fit_law_parname(o.law, k), r.cov[j][k]);
-      fputc('\n', fp);
-    }
+    /* at most 10 entries of ~40 characters */
+    char cv[1024] = "";
+    size_t len = 0;
+    for (size_t j = 0; j < r.npar; j++)
+      if ((r.free_mask >> j) & 1u)
+        for (size_t k = j; k < r.npar; k++)
+          if ((r.free_mask >> k) & 1u && len < sizeof cv) {
+            int m = snprintf(cv + len, sizeof cv - len, " %s,%s=%.6g",
+                             gn_fit_law_parname(o.law, j),
+                             gn_fit_law_parname(o.law, k), r.cov[j][k]);
+            if (m > 0)
+              len += (size_t)m;
+          }
+    gn_table_comment(w, "covariance (free parameters):%s", cv);
   }
   if (o.params_table) {
     const char *cols[2 * GN_FIT_MAXPAR + 3];
