@@ -40,6 +40,8 @@ typedef struct {
   void *data;
 } quiet;
 
+/* (If these fail, HDF5 may print its error stack; nothing else changes,
+ * every status below is still checked.) */
 static void
 quiet_on(quiet *q)
 {
@@ -47,13 +49,13 @@ quiet_on(quiet *q)
   q->data = NULL;
   if (H5Eget_auto2(H5E_DEFAULT, &q->func, &q->data) < 0)
     q->func = NULL;
-  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  (void)H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 }
 
 static void
 quiet_off(const quiet *q)
 {
-  H5Eset_auto2(H5E_DEFAULT, q->func, q->data);
+  (void)H5Eset_auto2(H5E_DEFAULT, q->func, q->data);
 }
 
 /* ------------------------------------------------------------ writer */
@@ -298,7 +300,7 @@ gn_io_hdf5_writer(gn_writer *wr, const char *path, gn_errctx *e)
     bad |= write_string_attr(w->file, "granum_format", "granum-dump");
     bad |= write_attr(w->file, "granum_layout", H5T_NATIVE_INT32, 0, NULL, &ver);
     if (bad)
-      H5Fclose(w->file);
+      (void)H5Fclose(w->file); /* failing anyway; the file is removed */
   }
   quiet_off(&q);
   if (bad) {
@@ -389,9 +391,10 @@ ds_len(hid_t g, const char *name)
   if (sp >= 0 && H5Sget_simple_extent_ndims(sp) >= 1 &&
       H5Sget_simple_extent_dims(sp, dims, NULL) >= 0)
     n = (long long)dims[0];
-  if (sp >= 0)
-    H5Sclose(sp);
-  H5Dclose(d);
+  if (sp >= 0 && H5Sclose(sp) < 0)
+    n = -1;
+  if (H5Dclose(d) < 0)
+    n = -1;
   return n;
 }
 
@@ -561,7 +564,9 @@ hdf5_rclose(void *st)
     return;
   quiet q;
   quiet_on(&q);
-  H5Fclose(r->file);
+  /* a read-only file: a failing close loses nothing, and close() has no
+   * way to report (gn_reader_close returns void) */
+  (void)H5Fclose(r->file);
   quiet_off(&q);
   free(r);
 }
@@ -589,19 +594,19 @@ gn_io_hdf5_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
       hid_t mt = H5Tcopy(t);
       if (mt < 0 || H5Aread(a, mt, fmt) < 0)
         fmt[0] = '\0';
-      if (mt >= 0)
-        H5Tclose(mt);
+      if (mt >= 0 && H5Tclose(mt) < 0)
+        fmt[0] = '\0';
     }
-    if (t >= 0)
-      H5Tclose(t);
-    if (a >= 0)
-      H5Aclose(a);
+    if (t >= 0 && H5Tclose(t) < 0)
+      fmt[0] = '\0';
+    if (a >= 0 && H5Aclose(a) < 0)
+      fmt[0] = '\0';
     if (strcmp(fmt, "granum-dump") != 0 ||
         read_attr(r->file, "granum_layout", H5T_NATIVE_INT32, 1, &ver, 1) ||
         ver != LAYOUT_VERSION)
       bad = 2;
     if (bad)
-      H5Fclose(r->file);
+      (void)H5Fclose(r->file); /* failing anyway: the first error is kept */
   }
   quiet_off(&q);
   if (bad) {
