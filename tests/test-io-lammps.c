@@ -632,6 +632,32 @@ bad_inputs(void)
            e.msg);
     gn_snapshot_free(&s);
   }
+  /* unwrapped coordinates in a tilted box (xy = 1): (11.7, 15, 5) is one
+   * image up in y, which shifts x by xy: (10.7, 5, 5); at y = 5 the cell
+   * spans x in [0.5, 10.5), so one image in x: (0.7, 5, 5), images (1,1,0) */
+  {
+    put(tmp("tu-a"), "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
+                     "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n"
+                     "0 10 0\nITEM: ATOMS id xu yu zu radius\n"
+                     "1 11.7 15 5 0.5\n");
+    put(tmp("tu-p"), P_HEAD(100, 0));
+    gn_reader *r;
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    int rc = open_lammps(&r, tmp("tu-a"), tmp("tu-p"), NULL, hand_map, &e);
+    if (rc == GN_OK) {
+      rc = gn_reader_next(r, &s, &e);
+      gn_reader_close(&r);
+    }
+    tap_ok(rc == GN_OK && s.n == 1 && fabs(s.x[0] - 0.7) < 1e-14 &&
+               s.x[1] == 5 && s.x[2] == 5 && s.image[0] == 1 &&
+               s.image[1] == 1 && s.image[2] == 0,
+           "unwrapped xu yu in a tilted box: (11.7,15,5) -> (0.7,5,5), "
+           "images (1,1,0) (%s)", e.msg);
+    gn_snapshot_free(&s);
+  }
   /* an empty snapshot (no atoms, no contacts) is valid: N = 0, M = 0 */
   put(tmp("e-a"), A_HEAD(0));
   put(tmp("e-p"), P_HEAD(100, 0));
