@@ -127,15 +127,15 @@ main(int argc, char **argv)
     }
 
   const char *hdr = "w\tmethod\tg3\terr_actual\terr_est\ttime_us\t"
-                    "time_vs_eq8\n";
+                    "time_vs_eq8\tstatus\n";
   fprintf(fp,
           "# bench-poly: g3 of kumar-2014 Eq. 7 (<r> = 1), error vs "
           "mpmath (50 digits) and time per call\n%s",
           hdr);
   printf("g3 of Eq. 7: exact integral (QAGS at tol; Gauss-Legendre n) vs "
          "Eq. 8 (paper / exact constants)\n");
-  printf("%-6s %-14s %-19s %-9s %-9s %-9s %s\n", "w", "method", "g3", "err_act",
-         "err_est", "time_us", "t/t_eq8");
+  printf("%-6s %-15s %-19s %-9s %-9s %-9s %-8s %s\n", "w", "method", "g3",
+         "err_act", "err_est", "time_us", "t/t_eq8", "status");
   int failures = 0;
   for (size_t i = 0; i < NREF; i++) {
     gn_poly_dist d;
@@ -173,12 +173,15 @@ main(int argc, char **argv)
     for (int k = 0; k < nr; k++) {
       const run_out *o = &rows[k].o;
       double ea = fabs(o->val - ref[i][1]);
-      fprintf(fp, "%g\t%s\t%.17g\t%.3g\t%.3g\t%.4g\t%.4g\n", ref[i][0],
+      /* status: GN_OK, or what GSL's QAGS reported (e.g. round-off at
+       * tol 1.2e-14: the value is then GSL's best estimate) */
+      const char *stname = o->status ? gn_strerror(o->status) : "ok";
+      fprintf(fp, "%g\t%s\t%.17g\t%.3g\t%.3g\t%.4g\t%.4g\t%s\n", ref[i][0],
               rows[k].name, o->val, ea, o->err_est, 1e6 * o->seconds,
-              o->seconds / eq8.seconds);
-      printf("%-6g %-14s %-19.17g %-9.2e %-9.2e %-9.3g %.3g%s\n", ref[i][0],
-             rows[k].name, o->val, ea, o->err_est, 1e6 * o->seconds,
-             o->seconds / eq8.seconds, o->status ? "  (status!)" : "");
+              o->seconds / eq8.seconds, stname);
+      printf("%-6g %-15s %-19.17g %-9.2e %-9.2e %-9.3g %-8.3g %s\n",
+             ref[i][0], rows[k].name, o->val, ea, o->err_est, 1e6 * o->seconds,
+             o->seconds / eq8.seconds, stname);
       /* the error estimate of QAGS must bound the actual error */
       if (strncmp(rows[k].name, "qags", 4) == 0 && !(ea <= o->err_est)) {
         printf("  ^ actual error above the estimate\n");
