@@ -13,5 +13,6 @@
 #include "gn_contacts.h"
 #include "gn_jam.h"
 #include "gn_fit.h"
+#include "gn_dem.h"
 
 #endif /* GRANUM_H */

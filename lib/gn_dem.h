@@ -1,0 +1,244 @@
+/* gn_dem.h -- granum's minimal reference DEM kernel: polydisperse spheres in
+ * a periodic, deformable orthogonal box (kumar-2014 §2, imole-2014 §II).
+ *
+ * Box and deformation.  The box is [0, L_x) x [0, L_y) x [0, L_z), periodic
+ * in all three directions, orthogonal.  A deformation stage prescribes the
+ * lengths L_a(t) (diagonal strain-rate tensor E_a = (dL_a/dt)/L_a, no shear).
+ * The particle velocities v are the FLUCTUATING velocities (about the
+ * affine flow); the total velocity is u = v + E.x.  Each step the positions
+ * are first moved by v dt and then mapped affinely with the box,
+ * x_a -> x_a L_a(t+dt)/L_a(t) (imole-2014 §II B 3, "homogeneous strain-rate
+ * controlled"): dx/dt = v + E.x, m dv/dt = F.  The term -m E.v of the SLLOD
+ * equations is neglected (it is of order E v, negligible in the quasistatic
+ * regime these protocols are for).  Contact relative velocities include the
+ * affine part E.l of the branch vector l.  Kinetic energy and the kinetic
+ * stress use v.
+ *
+ * Contacts (pair i, j; l = x_i - x_j by minimum image, d = |l|, n = l/d
+ * from j to i, overlap delta = r_i + r_j - d > 0, m* = m_i m_j/(m_i + m_j),
+ * R* = r_i r_j/(r_i + r_j); delta' = -(u_i - u_j).n the overlap rate):
+ *   linear (kumar-2014 §2, imole-2014 §II):
+ *     f_n = k_n delta + g_n delta'
+ *   hertz (Hertz spring; viscoelastic damping with the same sqrt(R* delta)
+ *   factor, as LAMMPS gran/hertz/history):
+ *     f_n = sqrt(R* delta) (k_n delta + g_n delta'),   k_n = (4/3) E*
+ *   f_n is NOT clipped at 0 (the dashpot may pull at the end of a collision;
+ *   this keeps the closed form e = exp(-pi eta/omega) exact).
+ *   Tangential (only when mu > 0): a spring xi (history) and a dashpot,
+ *     f_t = -(k_t xi + g_t v_t)        (times sqrt(R* delta) for hertz)
+ *   with v_t the tangential relative velocity at the contact point,
+ *   xi += v_t dt each step, xi projected onto the tangent plane; when
+ *   |f_t| > mu |f_n| (Coulomb), f_t is scaled to mu |f_n| and xi is reset
+ *   to -(f_t + g_t v_t)/k_t (sliding).  With mu = 0 no tangential force,
+ *   no history and no rotation are computed at all.
+ *   Lever arms: a_i = r_i - delta/2, a_j = r_j - delta/2 (the contact point
+ *   midway in the overlap: a_i + a_j = d, so angular momentum is conserved),
+ *   or r_i, r_j when lammps = 1.
+ *   Background damping (optional): -g_b v on each particle and -g_br omega
+ *   on its rotation.
+ *
+ * Integration: velocity Verlet (kick v += a dt/2, drift, box map, forces,
+ * kick).  Forces that depend on velocity (dashpots, tangential spring
+ * increments) take the predicted v(t+dt) = v(t+dt/2) + a(t) dt/2, which
+ * keeps the scheme second order in dt with damping; lammps = 1 takes
+ * v(t+dt/2) instead, as LAMMPS's fix nve/sphere does (first order in the
+ * damping terms, but step-for-step comparable with LAMMPS).
+ *
+ * Time step: dt = dt_factor * t_c with t_c the contact duration of the
+ * smallest pair (m* = m_min/2, R* = r_min/2): linear t_c = pi/omega,
+ * omega = sqrt(k_n/m* - eta^2), eta = g_n/(2 m*); hertz the linearised
+ * duration at the expected overlap delta_e (hertz_overlap, a fraction of
+ * r_min): t_c = pi/sqrt(k_eff/m*), k_eff = df_n/ddelta = (3/2) k_n
+ * sqrt(R* delta_e).  gn_dem_contact_time() gives these.
+ *
+ * Neighbours: a Verlet list (pairs closer than r_i + r_j + skin) built with
+ * a cell list (O(N)); all pairs when the box holds fewer than 3 cells along
+ * an axis.  It is rebuilt when twice the largest fluctuating displacement
+ * since the last build exceeds lambda (2 r_max + skin) - 2 r_max, lambda
+ * the smallest ratio L_a(now)/L_a(build) (the affine map scales every
+ * pair's separation by L_a(now)/L_a(build) along a).  The box must be at
+ * least 2 (2 r_max + skin) long in every direction (else GN_EDOM).
+ *
+ * Units: any consistent set (kumar-2014 Table 1 uses mm, microseconds,
+ * micrograms).  Stress: sigma = (1/V)[sum_p m v (x) v + sum_c f (x) l],
+ * compression positive, f the force on i, l from j to i (imole-2014
+ * Eq. 12 with the orientation of gn_snapshot.h; the same as gn_state).
+ *
+ * The library never prints; the context is caller-owned; every function
+ * returns a GN_ status.
+ */
+#ifndef GN_DEM_H
+#define GN_DEM_H
+
+#include <stddef.h>
+
+#include "gn_error.h"
+#include "gn_snapshot.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum { GN_DEM_LINEAR = 0, GN_DEM_HERTZ = 1 } gn_dem_model;
+
+/* "linear", "hertz" <-> enum; GN_EINVAL for an unknown name. */
+int gn_dem_model_parse(const char *name, gn_dem_model *m);
+const char *gn_dem_model_name(gn_dem_model m);
+
+typedef struct {
+  gn_dem_model model; /* [GN_DEM_LINEAR] */
+  double kn;     /* normal stiffness: linear F/L; hertz (4/3)E*, F/L^2 [1e5] */
+  double gn;     /* normal viscosity: linear M/T; hertz M/(T L) [0] */
+  double kt;     /* tangential stiffness (same units as kn) [0.2 kn] */
+  double gt;     /* tangential viscosity [0.2 gn] (with kt < 0, gt < 0) */
+  double mu;     /* Coulomb friction coefficient; 0: frictionless [0] */
+  double gb;     /* background damping of translation, M/T [0] */
+  double gbr;    /* background damping of rotation, M L^2/T [0] */
+  double density; /* particle density, M/L^3 [2000] */
+  double dt;     /* time step; 0: dt_factor * t_c [0] */
+  double dt_factor; /* dt = dt_factor t_c [0.02 = t_c/50] */
+  double hertz_overlap; /* hertz: expected overlap / r_min for t_c [0.01] */
+  double skin;   /* neighbour-list skin as a fraction of r_min [0.3] */
+  int lammps;    /* 1: LAMMPS conventions (see above) [0] */
+} gn_dem_params;
+
+/* Defaults as in the brackets (kumar-2014 Table 1 / imole-2014 Table I:
+ * k_n = 1e5, density 2000; kt < 0 and gt < 0 mean "0.2 kn", "0.2 gn"). */
+void gn_dem_params_init(gn_dem_params *p);
+
+/* Normal viscosity of the linear model for a restitution coefficient e in
+ * (0, 1] of the pair of reduced mass mstar: from e = exp(-pi eta/omega),
+ * eta = g_n/(2 m*), omega^2 = k/m* - eta^2:
+ *   g_n = -2 ln(e) sqrt(m* k / (pi^2 + ln^2 e)).
+ * GN_EDOM outside the domain. */
+int gn_dem_viscosity_for_restitution(double kn, double mstar, double e,
+                                     double *gn);
+
+/* Contact duration of a pair (m*, R*) under p: linear pi/omega (GN_EDOM when
+ * overdamped, eta >= omega0); hertz as above at overlap
+ * p->hertz_overlap * 2 R*... see gn_dem.h top (delta_e = hertz_overlap *
+ * r_min where r_min = 2 R* for equal spheres). */
+int gn_dem_contact_time(const gn_dem_params *p, double mstar, double rstar,
+                        double *tc);
+
+/* The contact law of one pair, for tests and other codes: given the normal
+ * n (unit, from j to i), overlap delta > 0, the relative velocity u_rel =
+ * u_i - u_j at the contact point (rotation included), R*, the tangential
+ * spring xi[3] (updated in place: xi += v_t dt, projected, reset when
+ * sliding; ignored when p->mu = 0), fills the normal force f_n (on i,
+ * along n) and the tangential force ft[3] (on i); *sliding = 1 when the
+ * Coulomb limit was hit. */
+void gn_dem_contact_force(const gn_dem_params *p, const double n[3],
+                          double delta, const double u_rel[3], double rstar,
+                          double dt, double xi[3], double *f_n, double ft[3],
+                          int *sliding);
+
+/* Radii of a uniform-in-radius distribution of width w = r_max/r_min >= 1
+ * with mean rmean (kumar-2014 §4.1): r_min = 2 rmean/(1 + w).  Drawn with
+ * GSL's mt19937 from seed. */
+int gn_dem_radii_uniform(size_t n, double rmean, double w, unsigned long seed,
+                         double *r);
+
+typedef struct gn_dem gn_dem;
+
+/* A simulation of n particles in the box L[3] (lo = 0) with positions x
+ * (3n, wrapped into the box), radii r (n), velocities v (3n, fluctuating;
+ * NULL: 0) and angular velocities omega (3n or NULL).  Masses from the
+ * density.  GN_EINVAL for bad parameters, GN_EDOM for a box too small for
+ * the neighbour list or an overdamped contact, GN_ENOMEM. */
+int gn_dem_create(gn_dem **d, const gn_dem_params *p, size_t n,
+                  const double L[3], const double *x, const double *r,
+                  const double *v, const double *omega, gn_errctx *e);
+
+/* A random gas (imole-2014 §II A (i)): n particles with radii r (or, when r
+ * is NULL, uniform in radius of width w and mean rmean) on the sites of a
+ * cubic lattice chosen at random, displaced at random within their site,
+ * in a cubic box of volume fraction nu0 (<= the largest the lattice
+ * allows: pi/6 (2 r_max)^3 ... GN_EDOM beyond), with Gaussian velocities
+ * of rms speed vrms per component; zero total momentum.  GSL mt19937 from
+ * seed. */
+typedef struct {
+  size_t n;
+  double rmean, w; /* when r is NULL */
+  const double *r; /* given radii, or NULL */
+  double nu0;      /* volume fraction of the gas [0.3] */
+  double vrms;     /* velocity scale [0.1 rmean / t_c... set explicitly] */
+  unsigned long seed;
+} gn_dem_gas;
+int gn_dem_create_gas(gn_dem **d, const gn_dem_params *p, const gn_dem_gas *g,
+                      gn_errctx *e);
+
+void gn_dem_free(gn_dem **d);
+
+/* A deformation stage: the box goes from its current lengths L0 to L1 over
+ * `duration` (then stays at L1):
+ *   GN_DEM_HOLD      L1 = L0 (relaxation), duration as given;
+ *   GN_DEM_RATE      constant true strain rate: L(t) = L0 (L1/L0)^(t/D);
+ *   GN_DEM_COSINE    imole-2014 Eq. 1 over half a period T = 2D:
+ *                    L(t) = L1 + (L0 - L1)/2 (1 + cos(pi t/D));
+ *   GN_DEM_CYCLE     Eq. 1 over a whole period T = D: to L1 at D/2 and
+ *                    back to L0 at D (loading and unloading). */
+typedef enum {
+  GN_DEM_HOLD = 0,
+  GN_DEM_RATE,
+  GN_DEM_COSINE,
+  GN_DEM_CYCLE
+} gn_dem_shape;
+typedef struct {
+  gn_dem_shape shape;
+  double L1[3];
+  double duration;
+} gn_dem_stage;
+
+/* Called every `every` steps during gn_dem_run (and after the last step of
+ * the stage); a non-zero return stops the run and is returned. */
+typedef int (*gn_dem_callback)(gn_dem *d, void *user);
+
+/* Run one stage: ceil(duration/dt) steps (the last lands at or beyond
+ * duration; the path is clamped there, so L1 is reached exactly).
+ * every = 0: the callback only after the last step.  Returns GN_OK, the
+ * callback's value, GN_EDOM when the box became too small or a particle
+ * position non-finite (blow-up), GN_ENOMEM. */
+int gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every,
+               gn_dem_callback cb, void *user, gn_errctx *e);
+/* nsteps steps in the current (fixed) box. */
+int gn_dem_step(gn_dem *d, long nsteps, gn_errctx *e);
+
+/* Observables after the last step. */
+typedef struct {
+  long step;
+  double time, dt;
+  double L[3], volume, nu;
+  double ekin;      /* 1/2 sum m v^2 + 1/2 sum I omega^2 (fluctuating) */
+  double ekin_rot;  /* its rotational part */
+  double epot;      /* elastic energy: normal and tangential springs */
+  double contacts;  /* pairs with delta > 0 */
+  double C;         /* 2 contacts / N */
+  double sliding;   /* contacts at the Coulomb limit */
+  double sigma[9];  /* stress (kinetic + contact), row-major */
+  double p;         /* tr(sigma)/3 */
+  double max_overlap, mean_overlap; /* over the contacts, L */
+  double rebuilds;  /* neighbour-list builds so far */
+} gn_dem_obs;
+int gn_dem_observe(const gn_dem *d, gn_dem_obs *o);
+
+/* The current state as a snapshot (particles with velocity, angular
+ * velocity when mu > 0, mass; every contact with delta > 0 with f, ft,
+ * branch, delta, delta_t = |xi|).  s is cleared first. */
+int gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e);
+
+/* Read-only views (3n arrays, n for r and mass); f the total force on each
+ * particle from the last evaluation (contacts + background damping). */
+size_t gn_dem_n(const gn_dem *d);
+const double *gn_dem_x(const gn_dem *d);
+const double *gn_dem_v(const gn_dem *d);
+const double *gn_dem_omega(const gn_dem *d); /* NULL when mu = 0 */
+const double *gn_dem_r(const gn_dem *d);
+const double *gn_dem_mass(const gn_dem *d);
+const double *gn_dem_force(const gn_dem *d);
+const gn_dem_params *gn_dem_get_params(const gn_dem *d);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GN_DEM_H */

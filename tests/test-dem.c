@@ -1,0 +1,600 @@
+/* test-dem.c -- the reference DEM kernel (gn_dem.h) against closed forms.
+ *
+ * References (all independent of the code under test):
+ *  - linear spring-dashpot, m* x'' + g x' + k x = 0 for the overlap x with
+ *    x(0) = 0, x'(0) = v0: x(t) = (v0/w) exp(-eta t) sin(w t), eta = g/(2m*),
+ *    w = sqrt(k/m* - eta^2).  The contact ends when x returns to 0, at
+ *    t_c = pi/w, with x'(t_c) = -v0 exp(-eta pi/w): e = exp(-pi eta/w)
+ *    (Luding, "Collisions & contacts between two particles", 1998; Schaefer,
+ *    Dippel and Wolf, J. Phys. I France 6, 5 (1996)); the force is not
+ *    clipped at 0 in the kernel, so this is exact for it.
+ *  - Hertz, m* x'' = -k_h x^(3/2) with k_h = (4/3) E* sqrt(R*): energy
+ *    conservation gives x_max = (5 m* v^2/(4 k_h))^(2/5) and
+ *    t_c = 2 (x_max/v) int_0^1 dy/sqrt(1 - y^(5/2))
+ *        = 2 (15/16)^(2/5) sqrt(pi) Gamma(7/5)/Gamma(9/10)
+ *          (m*^2/(R* E*^2 v))^(1/5)
+ *        = 2.8682656991953313822 (...)^(1/5)   (mpmath, 30 digits; the
+ *    "2.87" of Landau-Lifshitz §9 / Johnson, Contact Mechanics §11.1).
+ *  - Coulomb: |f_t| <= mu |f_n|, equality while sliding.
+ *  - Momentum: pair forces cancel exactly; angular momentum with the lever
+ *    arms r - delta/2 (sum = distance of the centres).
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "gn_contacts.h"
+#include "gn_dem.h"
+#include "gn_io.h"
+#include "tap.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Hertz t_c constant (see top). */
+#define HERTZ_TC_CONST 2.8682656991953313822
+
+typedef struct {
+  double e, tc, vmax_overlap;
+  int ok;
+} collision;
+
+/* Head-on collision of two equal spheres (radius 1) at relative speed v0
+ * along x; measures e (from the velocities after separation) and the
+ * contact duration (zero crossings of the overlap, interpolated linearly). */
+static collision
+head_on(const gn_dem_params *p, double v0, double xshift)
+{
+  collision c = { NAN, NAN, 0, 0 };
+  double L[3] = { 20, 20, 20 };
+  double x[6] = { 10 - 1.0 - 0.5 * v0 * 0.0 + xshift - 0.01, 10, 10,
+                  10 + 1.0 + xshift + 0.01, 10, 10 };
+  double r[2] = { 1, 1 };
+  double v[6] = { 0.5 * v0, 0, 0, -0.5 * v0, 0, 0 };
+  for (int k = 0; k < 6; k += 3)
+    x[k] = fmod(x[k] + 20.0, 20.0);
+  gn_dem *d;
+  gn_errctx e;
+  if (gn_dem_create(&d, p, 2, L, x, r, v, NULL, &e) != GN_OK) {
+    tap_diag("create: %s", e.msg);
+    return c;
+  }
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double dt = o.dt;
+  double t_in = NAN, t_out = NAN, prev = -1, t = 0;
+  for (long k = 0; k < 1000000; k++) {
+    const double *xx = gn_dem_x(d);
+    double dx = xx[0] - xx[3];
+    dx -= 20.0 * nearbyint(dx / 20.0);
+    double delta = 2.0 - fabs(dx);
+    if (prev <= 0 && delta > 0 && isnan(t_in))
+      t_in = t - dt * delta / (delta - prev);
+    if (prev > 0 && delta <= 0 && !isnan(t_in)) {
+      t_out = t - dt * delta / (delta - prev);
+      break;
+    }
+    prev = delta;
+    if (gn_dem_step(d, 1, &e) != GN_OK)
+      break;
+    t += dt;
+  }
+  gn_dem_step(d, 5, &e); /* well apart */
+  const double *vv = gn_dem_v(d);
+  c.e = -(vv[0] - vv[3]) / v0;
+  c.tc = t_out - t_in;
+  c.ok = isfinite(c.tc);
+  gn_dem_free(&d);
+  return c;
+}
+
+static void
+test_linear_collision(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.kn = 1e5;
+  p.gn = 1000; /* imole-2014 Table I */
+  p.density = 2000;
+  double m = 2000 * 4.0 / 3.0 * M_PI, ms = 0.5 * m;
+  double eta = p.gn / (2 * ms), w = sqrt(p.kn / ms - eta * eta);
+  double e_ref = exp(-M_PI * eta / w), tc_ref = M_PI / w;
+  tap_diag("linear: e = %.10f, t_c = %.10f (closed form)", e_ref, tc_ref);
+  tap_near(tc_ref, 0.64, 0.01, 0, "t_c of imole-2014 Table I is 0.64");
+  double err_e[2], err_t[2];
+  for (int q = 0; q < 2; q++) {
+    p.dt_factor = q == 0 ? 0.02 : 0.01;
+    collision c = head_on(&p, 0.1, 0);
+    tap_ok(c.ok, "linear collision at dt = %g t_c ends", p.dt_factor);
+    err_e[q] = fabs(c.e - e_ref) / e_ref;
+    err_t[q] = fabs(c.tc - tc_ref) / tc_ref;
+    tap_diag("dt = t_c*%g: e = %.10f (rel err %.2e), t_c = %.10f (%.2e)",
+             p.dt_factor, c.e, err_e[q], c.tc, err_t[q]);
+  }
+  /* second order: the error at t_c/50 is below 1e-3, and halving dt
+   * divides it by about 4 */
+  tap_ok(err_e[0] < 1e-3 && err_t[0] < 1e-3, "e, t_c within 1e-3 at t_c/50");
+  tap_ok(err_e[0] / err_e[1] > 3 && err_e[0] / err_e[1] < 5.5,
+         "restitution error is second order in dt (ratio %.2f)",
+         err_e[0] / err_e[1]);
+  tap_ok(err_t[0] / err_t[1] > 3 && err_t[0] / err_t[1] < 5.5,
+         "duration error is second order in dt (ratio %.2f)",
+         err_t[0] / err_t[1]);
+  /* LAMMPS's half-step velocity in the dashpot: first order */
+  p.lammps = 1;
+  double el[2];
+  for (int q = 0; q < 2; q++) {
+    p.dt_factor = q == 0 ? 0.02 : 0.01;
+    collision c = head_on(&p, 0.1, 0);
+    el[q] = fabs(c.e - e_ref) / e_ref;
+  }
+  tap_ok(el[0] / el[1] > 1.5 && el[0] / el[1] < 2.5,
+         "lammps = 1: restitution error first order (ratio %.2f, %.2e)",
+         el[0] / el[1], el[0]);
+  /* the restitution inverse */
+  double g;
+  tap_ok(gn_dem_viscosity_for_restitution(p.kn, ms, 0.7, &g) == GN_OK,
+         "viscosity for e = 0.7");
+  double eta2 = g / (2 * ms), w2 = sqrt(p.kn / ms - eta2 * eta2);
+  tap_near(exp(-M_PI * eta2 / w2), 0.7, 1e-14, 0, "... gives e = 0.7 back");
+  tap_ok(gn_dem_viscosity_for_restitution(p.kn, ms, 0, &g) == GN_EDOM
+             && gn_dem_viscosity_for_restitution(p.kn, ms, 1.5, &g) == GN_EDOM,
+         "e outside (0, 1] is GN_EDOM");
+  tap_ok(gn_dem_viscosity_for_restitution(p.kn, ms, 1, &g) == GN_OK && g == 0,
+         "e = 1 is g = 0");
+  /* overdamped */
+  p.gn = 2.0 * sqrt(ms * p.kn) * 1.01;
+  p.dt = 0;
+  double tc;
+  tap_ok(gn_dem_contact_time(&p, ms, 0.5, &tc) == GN_EDOM,
+         "overdamped pair has no contact time");
+}
+
+static void
+test_periodic_collision(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.gn = 500;
+  collision a = head_on(&p, 0.1, 0);
+  collision b = head_on(&p, 0.1, -10.0); /* the contact sits on x = 0 */
+  tap_ok(a.ok && b.ok, "collisions in the middle and across the boundary");
+  tap_near(b.e, a.e, 1e-12, 0, "same restitution across the boundary");
+  tap_near(b.tc, a.tc, 1e-9, 0, "same duration across the boundary");
+  /* one particle crossing the boundary many times comes back where it was */
+  double L[3] = { 6, 6, 6 }, x[3] = { 5.9, 3, 3 }, r[1] = { 1 },
+         v[3] = { 1.0, 0.5, -0.25 };
+  gn_dem *d;
+  gn_errctx e;
+  p.dt = 0.01;
+  tap_ok(gn_dem_create(&d, &p, 1, L, x, r, v, NULL, &e) == GN_OK,
+         "single particle");
+  gn_dem_step(d, 2400, &e); /* t = 24: 4 boxes in x, 2 in y, 1 in z */
+  const double *xx = gn_dem_x(d);
+  tap_ok(fabs(xx[0] - 5.9) < 1e-9 && fabs(xx[1] - 3) < 1e-9
+             && fabs(xx[2] - 3) < 1e-9,
+         "periodic wrap: back at the start (%.12g %.12g %.12g)", xx[0], xx[1],
+         xx[2]);
+  tap_ok(xx[0] >= 0 && xx[0] < 6, "wrapped into [0, L)");
+  gn_dem_free(&d);
+}
+
+static void
+test_hertz_collision(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.model = GN_DEM_HERTZ;
+  p.kn = 1e5; /* (4/3) E* */
+  p.gn = 0;
+  p.hertz_overlap = 0.005;
+  double m = 2000 * 4.0 / 3.0 * M_PI, ms = 0.5 * m, Rs = 0.5, v0 = 0.1;
+  double Es = 0.75 * p.kn;
+  double tc_ref = HERTZ_TC_CONST * pow(ms * ms / (Rs * Es * Es * v0), 0.2);
+  double err[2];
+  for (int q = 0; q < 2; q++) {
+    p.dt_factor = q == 0 ? 0.02 : 0.01;
+    collision c = head_on(&p, v0, 0);
+    tap_ok(c.ok, "hertz collision ends");
+    err[q] = fabs(c.tc - tc_ref) / tc_ref;
+    tap_diag("hertz dt = t_c*%g: t_c = %.10f vs %.10f (%.2e), e = %.12f",
+             p.dt_factor, c.tc, tc_ref, err[q], c.e);
+    tap_near(c.e, 1.0, 1e-4, 0, "undamped hertz: e = 1");
+  }
+  tap_ok(err[0] < 2e-3, "hertz t_c within 2e-3 of 2.868 (m*^2/(R*E*^2v))^0.2");
+  tap_ok(err[1] < err[0], "hertz t_c error falls with dt");
+  /* damped hertz: e < 1 and falls with the impact speed's... at least < 1 */
+  p.gn = 5000;
+  p.dt_factor = 0.02;
+  collision c = head_on(&p, v0, 0);
+  tap_ok(c.ok && c.e < 1 && c.e > 0.5, "damped hertz: 0.5 < e = %.4f < 1",
+         c.e);
+}
+
+/* A frictionless gas (no damping): energy is conserved to O(dt^2). */
+static double
+gas_energy_drift(double dtf, int lammps)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.dt_factor = dtf;
+  p.lammps = lammps;
+  gn_dem_gas g = { 64, 1.0, 1.5, NULL, 0.3, 1.0, 7 };
+  gn_dem *d;
+  gn_errctx e;
+  if (gn_dem_create_gas(&d, &p, &g, &e) != GN_OK) {
+    tap_diag("gas: %s", e.msg);
+    return NAN;
+  }
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double e0 = o.ekin + o.epot, dmax = 0;
+  double tend = 0.02 / dtf * 2000 * o.dt; /* the same time for every dt */
+  long nsteps = (long)(tend / o.dt + 0.5);
+  for (long k = 0; k < nsteps; k++) {
+    gn_dem_step(d, 1, &e);
+    gn_dem_observe(d, &o);
+    double de = fabs(o.ekin + o.epot - e0) / e0;
+    if (de > dmax)
+      dmax = de;
+  }
+  gn_dem_free(&d);
+  return dmax;
+}
+
+static void
+test_energy(void)
+{
+  double a = gas_energy_drift(0.02, 0), b = gas_energy_drift(0.01, 0);
+  tap_diag("energy: max |dE|/E = %.3e (t_c/50), %.3e (t_c/100)", a, b);
+  tap_ok(a < 1e-3, "frictionless gas: energy within 1e-3 at t_c/50");
+  tap_ok(a / b > 3 && a / b < 5.5, "energy error second order (ratio %.2f)",
+         a / b);
+}
+
+static void
+test_friction_law(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.kn = 1e5;
+  p.kt = 2e4;
+  p.gn = 0;
+  p.gt = 0;
+  p.mu = 0.5;
+  double n[3] = { 0, 0, 1 }, u[3] = { 0.1, 0, 0 }, xi[3] = { 0, 0, 0 };
+  double delta = 0.01, dt = 0.01, fn, ft[3];
+  int sl, stuck_ok = 1, slide_ok = 1, k;
+  double lim = p.mu * p.kn * delta; /* 500 */
+  for (k = 1; k <= 400; k++) {
+    gn_dem_contact_force(&p, n, delta, u, 1.0, dt, xi, &fn, ft, &sl);
+    double stick = p.kt * 0.1 * dt * k; /* |f_t| = k_t |xi| */
+    if (stick < lim * (1 - 1e-12)) {
+      if (sl || fabs(ft[0] + stick) > 1e-9 * lim)
+        stuck_ok = 0;
+    } else if (stick > lim * (1 + 1e-12)) {
+      if (!sl || fabs(ft[0] + lim) > 1e-12 * lim)
+        slide_ok = 0;
+    }
+  }
+  tap_near(fn, p.kn * delta, 1e-15, 0, "f_n = k_n delta");
+  tap_ok(stuck_ok, "sticks with f_t = -k_t xi while |f_t| < mu f_n");
+  tap_ok(slide_ok, "slides with |f_t| = mu f_n beyond");
+  tap_near(xi[0], lim / p.kt, 1e-12, 0, "spring reset to mu f_n / k_t");
+  /* reversal: sticks again, f_t unloads linearly */
+  u[0] = -0.1;
+  gn_dem_contact_force(&p, n, delta, u, 1.0, dt, xi, &fn, ft, &sl);
+  tap_ok(!sl && fabs(ft[0] + (lim - p.kt * 0.1 * dt)) < 1e-9,
+         "after reversal: sticking, f_t = %.6g", ft[0]);
+  /* mu = 0: no tangential force at all, xi untouched */
+  p.mu = 0;
+  double xi0[3] = { 1, 2, 3 };
+  gn_dem_contact_force(&p, n, delta, u, 1.0, dt, xi0, &fn, ft, &sl);
+  tap_ok(ft[0] == 0 && ft[1] == 0 && ft[2] == 0 && xi0[0] == 1 && !sl,
+         "mu = 0: f_t = 0, no history");
+  /* hertz scaling */
+  p.model = GN_DEM_HERTZ;
+  gn_dem_contact_force(&p, n, delta, u, 0.5, dt, NULL, &fn, ft, &sl);
+  tap_near(fn, p.kn * sqrt(0.5 * delta) * delta, 1e-15, 0,
+           "hertz f_n = k_n sqrt(R* delta) delta");
+}
+
+/* Oblique collision, gross sliding: |f_t| = mu |f_n| at every sliding
+ * step, never above; linear and angular momentum conserved. */
+static void
+test_oblique(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.mu = 0.02;
+  p.gn = 0;
+  p.gt = 0;
+  p.dt_factor = 0.005;
+  double L[3] = { 20, 20, 20 };
+  double x[6] = { 8.98, 10, 10, 11.22, 10.0, 10 };
+  double r[2] = { 1, 1.2 };
+  double v[6] = { 0.05, 0.025, 0, -0.05, -0.025, 0 };
+  gn_dem *d;
+  gn_errctx e;
+  if (!tap_ok(gn_dem_create(&d, &p, 2, L, x, r, v, NULL, &e) == GN_OK,
+              "oblique pair"))
+    return;
+  const double *m = gn_dem_mass(d);
+  double I[2] = { 0.4 * m[0] * r[0] * r[0], 0.4 * m[1] * r[1] * r[1] };
+  double L0 = 0;
+  for (int i = 0; i < 2; i++)
+    L0 += m[i] * (x[3 * i] * v[3 * i + 1] - x[3 * i + 1] * v[3 * i]);
+  int nslide = 0, ncontact = 0, over = 0, eq = 1;
+  for (int k = 0; k < 600; k++) {
+    gn_dem_step(d, 1, &e);
+    gn_dem_obs o;
+    gn_dem_observe(d, &o);
+    if (o.contacts < 1)
+      continue;
+    ncontact++;
+    const double *xx = gn_dem_x(d), *F = gn_dem_force(d);
+    double l[3] = { xx[0] - xx[3], xx[1] - xx[4], xx[2] - xx[5] };
+    double dl = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+    double fn = (F[0] * l[0] + F[1] * l[1] + F[2] * l[2]) / dl;
+    double ft[3] = { F[0] - fn * l[0] / dl, F[1] - fn * l[1] / dl,
+                     F[2] - fn * l[2] / dl };
+    double ftm = sqrt(ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2]);
+    if (ftm > p.mu * fabs(fn) * (1 + 1e-12) + 1e-300)
+      over++;
+    if (o.sliding > 0) {
+      nslide++;
+      if (fabs(ftm - p.mu * fabs(fn)) > 1e-12 * p.mu * fabs(fn))
+        eq = 0;
+    }
+  }
+  tap_diag("oblique: %d contact steps, %d sliding", ncontact, nslide);
+  tap_ok(ncontact > 100 && nslide > 0.9 * ncontact, "gross sliding");
+  tap_ok(eq, "sliding: |f_t| = mu |f_n| at every step");
+  tap_ok(over == 0, "never |f_t| > mu |f_n|");
+  const double *vv = gn_dem_v(d), *om = gn_dem_omega(d), *xx = gn_dem_x(d);
+  tap_ok(om != NULL && fabs(om[2]) > 0, "the spheres spin (omega_z = %.4g)",
+         om ? om[2] : 0);
+  double Lz = I[0] * om[2] + I[1] * om[5];
+  for (int i = 0; i < 2; i++)
+    Lz += m[i] * (xx[3 * i] * vv[3 * i + 1] - xx[3 * i + 1] * vv[3 * i]);
+  tap_diag("Lz = %.17g, L0 = %.17g", Lz, L0);
+  tap_near(Lz, L0, 1e-12, 0, "angular momentum conserved");
+  double P = m[0] * vv[1] + m[1] * vv[4], P0 = 0.025 * (m[0] - m[1]);
+  tap_ok(fabs(P - P0) < 1e-13 * m[0], "linear momentum conserved (%.3g)",
+         P - P0);
+  gn_dem_free(&d);
+}
+
+static void
+test_momentum_gas(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.mu = 0.5;
+  p.gn = 1000;
+  gn_dem_gas g = { 100, 1.0, 2.0, NULL, 0.2, 2.0, 11 };
+  gn_dem *d;
+  gn_errctx e;
+  if (!tap_ok(gn_dem_create_gas(&d, &p, &g, &e) == GN_OK, "frictional gas"))
+    return;
+  gn_dem_step(d, 3000, &e);
+  const double *v = gn_dem_v(d), *m = gn_dem_mass(d);
+  double P[3] = { 0, 0, 0 }, S = 0;
+  for (size_t i = 0; i < gn_dem_n(d); i++)
+    for (int a = 0; a < 3; a++) {
+      P[a] += m[i] * v[3 * i + a];
+      S += m[i] * fabs(v[3 * i + a]);
+    }
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  tap_diag("gas: %.0f rebuilds, %.0f contacts, %.0f sliding", o.rebuilds,
+           o.contacts, o.sliding);
+  tap_ok(fabs(P[0]) + fabs(P[1]) + fabs(P[2]) < 1e-13 * S,
+         "momentum conserved to round-off (%.3g of %.3g)",
+         fabs(P[0]) + fabs(P[1]) + fabs(P[2]), S);
+  tap_ok(o.rebuilds > 1, "the neighbour list was rebuilt");
+  gn_dem_free(&d);
+}
+
+typedef struct {
+  int calls;
+  double tmid, Lmid, L0, L1, D;
+  double maxerr;
+} path_probe;
+
+static int
+probe_cb(gn_dem *d, void *user)
+{
+  path_probe *q = user;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double t = o.time - q->tmid;
+  double ref = t >= q->D ? q->L1
+                         : q->L1 + 0.5 * (q->L0 - q->L1) * (1 + cos(M_PI * t / q->D));
+  double err = fabs(o.L[2] - ref) / ref;
+  if (err > q->maxerr)
+    q->maxerr = err;
+  q->calls++;
+  return 0;
+}
+
+static void
+test_deformation(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  double L[3] = { 12, 12, 12 }, x[6] = { 3, 3, 3, 9, 7, 5 }, r[2] = { 1, 1 };
+  gn_dem *d;
+  gn_errctx e;
+  p.dt = 0.01;
+  tap_ok(gn_dem_create(&d, &p, 2, L, x, r, NULL, NULL, &e) == GN_OK, "pair");
+  gn_dem_stage st = { GN_DEM_COSINE, { 12, 12, 10 }, 1.0 };
+  path_probe q = { 0, 0, 0, 12, 10, 1.0, 0 };
+  tap_ok(gn_dem_run(d, &st, 10, probe_cb, &q, &e) == GN_OK, "cosine stage");
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  tap_ok(o.L[0] == 12 && o.L[1] == 12 && o.L[2] == 10,
+         "uniaxial: L = (12, 12, 10) exactly (%.17g)", o.L[2]);
+  tap_ok(q.calls == 10 && q.maxerr < 1e-14,
+         "L_z(t) follows imole-2014 Eq. 1 (%d calls, %.2g)", q.calls, q.maxerr);
+  const double *xx = gn_dem_x(d);
+  tap_near(xx[2], 3.0 * 10 / 12, 1e-14, 0, "affine map of z");
+  tap_near(xx[5], 5.0 * 10 / 12, 1e-14, 0, "affine map of z (2)");
+  tap_ok(xx[0] == 3 && xx[3] == 9, "x untouched");
+  gn_dem_stage rate = { GN_DEM_RATE, { 13, 13, 13 }, 0.555 };
+  tap_ok(gn_dem_run(d, &rate, 0, NULL, NULL, &e) == GN_OK, "rate stage");
+  gn_dem_observe(d, &o);
+  tap_ok(o.L[0] == 13 && o.L[2] == 13, "rate stage lands on L1");
+  gn_dem_stage bad = { GN_DEM_RATE, { 0, 13, 13 }, 1 };
+  tap_ok(gn_dem_run(d, &bad, 0, NULL, NULL, &e) == GN_EINVAL, "L1 = 0 EINVAL");
+  gn_dem_stage small = { GN_DEM_RATE, { 13, 13, 4 }, 1 };
+  tap_ok(gn_dem_run(d, &small, 0, NULL, NULL, &e) == GN_EDOM,
+         "compressing the box below 2 cut-offs: GN_EDOM (%s)", e.msg);
+  gn_dem_free(&d);
+}
+
+static void
+test_errors(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  gn_dem *d = NULL;
+  gn_errctx e;
+  double L[3] = { 4, 20, 20 }, x[3] = { 1, 1, 1 }, r[1] = { 1 };
+  tap_ok(gn_dem_create(&d, &p, 1, L, x, r, NULL, NULL, &e) == GN_EDOM
+             && d == NULL,
+         "box too small: GN_EDOM (%s)", e.msg);
+  L[0] = 20;
+  p.kn = -1;
+  tap_ok(gn_dem_create(&d, &p, 1, L, x, r, NULL, NULL, &e) == GN_EINVAL,
+         "k_n < 0: GN_EINVAL");
+  gn_dem_params_init(&p);
+  r[0] = 0;
+  tap_ok(gn_dem_create(&d, &p, 1, L, x, r, NULL, NULL, &e) == GN_EINVAL,
+         "r = 0: GN_EINVAL");
+  gn_dem_gas g = { 100, 1.0, 1.5, NULL, 0.5, 1.0, 1 };
+  tap_ok(gn_dem_create_gas(&d, &p, &g, &e) == GN_EDOM,
+         "gas too dense for the lattice: GN_EDOM");
+  double rr[4];
+  tap_ok(gn_dem_radii_uniform(4, 1.0, 0.5, 1, rr) == GN_EDOM, "w < 1: EDOM");
+  double *big = malloc(4000 * sizeof *big);
+  gn_dem_radii_uniform(4000, 1.0, 3.0, 5, big);
+  double mn = 1e9, mx = 0, mean = 0;
+  for (int k = 0; k < 4000; k++) {
+    mn = big[k] < mn ? big[k] : mn;
+    mx = big[k] > mx ? big[k] : mx;
+    mean += big[k] / 4000;
+  }
+  /* r uniform on [0.5, 1.5]: sd of the mean 0.2887/sqrt(4000) = 0.0046 */
+  tap_ok(mn >= 0.5 && mx <= 1.5 && fabs(mean - 1) < 0.02 && mx / mn > 2.9,
+         "uniform radii in [rmin, w rmin], mean <r> (%.4f, %.4f..%.4f)", mean,
+         mn, mx);
+  free(big);
+  gn_dem_model m;
+  tap_ok(gn_dem_model_parse("hertz", &m) == GN_OK && m == GN_DEM_HERTZ
+             && gn_dem_model_parse("hooke", &m) == GN_EINVAL,
+         "model names");
+}
+
+/* A tiny packing compressed isotropically above jamming: nu reached, C > 4,
+ * and granum state's stress equals the kernel's. */
+static void
+test_packing(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.gn = 1000;
+  p.gb = 2000;
+  gn_dem_gas g = { 150, 1.0, 1.5, NULL, 0.2, 0.5, 3 };
+  gn_dem *d;
+  gn_errctx e;
+  if (!tap_ok(gn_dem_create_gas(&d, &p, &g, &e) == GN_OK, "packing gas"))
+    return;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double nu_t = 0.75, s = cbrt(o.nu / nu_t);
+  gn_dem_stage st = { GN_DEM_COSINE, { o.L[0] * s, o.L[1] * s, o.L[2] * s },
+                      4000 * o.dt };
+  int rc = gn_dem_run(d, &st, 0, NULL, NULL, &e);
+  tap_ok(rc == GN_OK, "compression (%s)", rc ? e.msg : "ok");
+  gn_dem_stage relax = { GN_DEM_HOLD, { 0, 0, 0 }, 3000 * o.dt };
+  gn_dem_run(d, &relax, 0, NULL, NULL, &e);
+  gn_dem_observe(d, &o);
+  tap_near(o.nu, nu_t, 1e-12, 0, "target nu = 0.75 reached");
+  tap_diag("packing: C = %.3f p = %.4g Ekin/Epot = %.3g", o.C, o.p,
+           o.ekin / o.epot);
+  gn_snapshot sn;
+  gn_snapshot_init(&sn);
+  tap_ok(gn_dem_snapshot(d, &sn, &e) == GN_OK, "snapshot");
+  gn_state_opts so;
+  gn_state_opts_init(&so);
+  gn_state_work w;
+  memset(&w, 0, sizeof w);
+  gn_state stt;
+  tap_ok(gn_state_compute(&sn, &so, &w, &stt, &e) == GN_OK, "gn_state");
+  tap_ok(stt.C > 4 && stt.Cstar > 4, "C = %.3f, C* = %.3f > 4 above jamming",
+         stt.C, stt.Cstar);
+  tap_near(stt.nu, o.nu, 1e-13, 0, "state nu = kernel nu");
+  tap_near(stt.C, o.C, 0, 0, "state C = kernel C");
+  double maxd = 0, scale = fabs(o.p);
+  for (int k = 0; k < 9; k++)
+    if (fabs(stt.sigma[k] - o.sigma[k]) > maxd)
+      maxd = fabs(stt.sigma[k] - o.sigma[k]);
+  tap_ok(maxd <= 1e-12 * scale, "state stress = kernel virial (max diff %.3g "
+                                "of p = %.6g)", maxd, scale);
+  /* through the native writer and reader: the same */
+  char path[] = "/tmp/granum-test-dem-XXXXXX";
+  int fd = mkstemp(path);
+  if (fd >= 0) {
+    gn_writer *wr;
+    int ok = gn_writer_open(&wr, GN_FMT_NATIVE, path, &e) == GN_OK
+             && gn_writer_put(wr, &sn, &e) == GN_OK
+             && gn_writer_close(&wr, 1, &e) == GN_OK;
+    gn_reader_opts ro;
+    gn_reader_opts_init(&ro);
+    ro.format = GN_FMT_NATIVE;
+    ro.path = path;
+    gn_reader *rd;
+    gn_snapshot s2;
+    gn_snapshot_init(&s2);
+    gn_state st2;
+    ok = ok && gn_reader_open(&rd, &ro, &e) == GN_OK;
+    ok = ok && gn_reader_next(rd, &s2, &e) == GN_OK;
+    if (ok)
+      gn_reader_close(&rd);
+    ok = ok && gn_state_compute(&s2, &so, &w, &st2, &e) == GN_OK;
+    tap_ok(ok && memcmp(st2.sigma, stt.sigma, sizeof st2.sigma) == 0
+               && st2.C == stt.C,
+           "native dump read back: the same state bit for bit");
+    gn_snapshot_free(&s2);
+    remove(path);
+    close(fd);
+  }
+  gn_snapshot_free(&sn);
+  gn_state_work_free(&w);
+  gn_dem_free(&d);
+}
+
+int
+main(void)
+{
+  gsl_set_error_handler_off();
+  test_linear_collision();
+  test_periodic_collision();
+  test_hertz_collision();
+  test_energy();
+  test_friction_law();
+  test_oblique();
+  test_momentum_gas();
+  test_deformation();
+  test_errors();
+  test_packing();
+  return tap_done();
+}
