@@ -762,8 +762,9 @@ set_key(colmap *m, const char *key, size_t klen, const char *val, size_t vlen,
 
 /* LIGGGHTS compute pair/gran/local: the columns come in a fixed order
  * (pos 6, vel 6, id 3, force 3, force_normal 3, force_tangential 3,
- * torque 3, history N, contactArea 1, contactPoint 3, delta 1, heatFlux 1)
- * whatever order the keywords were given in. */
+ * torque 3, history N, contactArea 1, delta 1, contactPoint 3, heatFlux 1)
+ * whatever order the keywords were given in -- as LIGGGHTS 3.8.0 wrote
+ * them in tests/data/liggghts (delta before contactPoint). */
 static int
 liggghts_map(colmap *m, const char *kw, gn_errctx *e)
 {
@@ -774,8 +775,8 @@ liggghts_map(colmap *m, const char *kw, gn_errctx *e)
                {"id", 3},          {"force", 3},
                {"force_normal", 3}, {"force_tangential", 3},
                {"torque", 3},      {"history", -1},
-               {"contactArea", 1}, {"contactPoint", 3},
-               {"delta", 1},       {"heatFlux", 1}};
+               {"contactArea", 1}, {"delta", 1},
+               {"contactPoint", 3}, {"heatFlux", 1}};
   enum { NORD = sizeof order / sizeof order[0] };
   int on[NORD] = {0}, hist = -1;
   const char *p = kw;
@@ -817,7 +818,7 @@ liggghts_map(colmap *m, const char *kw, gn_errctx *e)
       w = hist;
     }
     static const int first_key[NORD] = {-1, -1, K_ID1, K_FX, K_FNX, K_FTX,
-                                        -1, -1, -1,    K_CX, K_DELTA, -1};
+                                        -1, -1, -1,    K_DELTA, K_CX, -1};
     int nk = k == 2 ? 2 : w;
     if (first_key[k] >= 0)
       for (int j = 0; j < nk; j++) {

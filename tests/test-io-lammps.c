@@ -632,6 +632,83 @@ bad_inputs(void)
            e.msg);
     gn_snapshot_free(&s);
   }
+  /* LIGGGHTS 3.8.0's own dump (tests/data/liggghts, made by the
+   * liggghts-peer test's author): pair/gran/local with every keyword but
+   * heatFlux, last snapshot's columns 13 14 16-24 32-35.  The preset must
+   * place delta (32) before the contact point (33-35): then every delta is
+   * r1 + r2 - |l| of the atom dump and every contact point lies between
+   * the centres */
+  {
+    char la[600], lp[600];
+    snprintf(la, sizeof la, "%s/../liggghts/atoms.dump.gz", data);
+    snprintf(lp, sizeof lp, "%s/../liggghts/pairs-split.dump.gz", data);
+    gn_reader_opts o;
+    gn_reader_opts_init(&o);
+    o.format = GN_FMT_LIGGGHTS;
+    o.path = la;
+    o.path2 = lp;
+    o.preset = "liggghts:pos,vel,id,force,force_normal,force_tangential,"
+               "torque,history=3,contactArea,delta,contactPoint";
+    gn_reader *r;
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    FILE *probe = fopen(lp, "rb");
+    if (!probe) {
+      tap_skip("tests/data/liggghts not in this tree");
+    } else {
+      fclose(probe);
+      /* the atom dump has three snapshots, pairs-split only the last:
+       * read the atoms' last snapshot by pairing with a reader that skips */
+      int rc = gn_reader_open(&r, &o, &e);
+      double worst_d = -1, worst_c = -1;
+      size_t m = 0;
+      if (rc == GN_OK) {
+        rc = gn_reader_next(r, &s, &e);
+        gn_reader_close(&r);
+      }
+      if (rc == GN_EFORMAT && strstr(e.msg, "timestep")) {
+        /* expected: the atom dump starts at an earlier step; use only its
+         * last snapshot, cut out into a temporary file */
+        char cmd[1600];
+        snprintf(cmd, sizeof cmd,
+                 "gzip -dc '%s' | awk '/^ITEM: TIMESTEP/ {n++} n == 3' > '%s'",
+                 la, tmp("lig-last.dump"));
+        o.path = system(cmd) == 0 ? tmp("lig-last.dump") : la;
+        gn_errctx_clear(&e);
+        rc = gn_reader_open(&r, &o, &e);
+        if (rc == GN_OK) {
+          rc = gn_reader_next(r, &s, &e);
+          gn_reader_close(&r);
+        }
+      }
+      if (rc == GN_OK) {
+        m = s.m;
+        worst_d = worst_c = 0;
+        for (size_t c = 0; c < s.m; c++) {
+          const double *l = s.branch + 3 * c, *cp = s.cpoint + 3 * c;
+          double ll = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+          double want = s.r[s.i[c]] + s.r[s.j[c]] - ll;
+          worst_d = fmax(worst_d, fabs(s.delta[c] - want) / s.r[s.i[c]]);
+          /* c - x2 (minimum image) and x1 - c add up to l */
+          double a[3], b[3];
+          gn_box_min_image(&s.box, cp, s.x + 3 * s.j[c], a);
+          gn_box_min_image(&s.box, s.x + 3 * s.i[c], cp, b);
+          double la2 = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+          double lb2 = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+          worst_c = fmax(worst_c, fabs(la2 + lb2 - ll) / ll);
+        }
+      }
+      tap_ok(rc == GN_OK && m > 100 && worst_d < 1e-9 && worst_c < 1e-9 &&
+                 (s.has & GN_HAS_CPOINT) && (s.has & GN_HAS_FT),
+             "LIGGGHTS 3.8.0 pair/gran/local, liggghts:...,delta,contactPoint: "
+             "%zu contacts, delta = r1 + r2 - |l| (%.2g), contact point "
+             "between the centres (%.2g) (%s)",
+             m, worst_d, worst_c, e.msg);
+    }
+    gn_snapshot_free(&s);
+  }
   /* unwrapped coordinates in a tilted box (xy = 1): (11.7, 15, 5) is one
    * image up in y, which shifts x by xy: (10.7, 5, 5); at y = 5 the cell
    * spans x in [0.5, 10.5), so one image in x: (0.7, 5, 5), images (1,1,0) */
