@@ -74,6 +74,21 @@ set_nan(gn_result *r)
   r->err = NAN;
 }
 
+/* Underflow: I1, I2 are > 0 wherever some contact is closed (b > 0, or
+ * b + c > 0), but can lie below DBL_MIN (e.g. I2 ~ pi b^2/(8 |c|^(3/2))
+ * for b + c < 0 is 1e-748 at b = 1e-298, c = -1e101) or below the smallest
+ * subnormal, where they round to 0.  A subnormal result carries an
+ * absolute rounding error of up to DBL_TRUE_MIN/2 per rounding, which no
+ * relative estimate covers: add `k` DBL_TRUE_MIN (k = the roundings that
+ * can happen below DBL_MIN).  No contact closed: I = 0 exactly, nothing to
+ * add. */
+static double
+underflow_err(double b, double c, double val, double k)
+{
+  int closed = b > 0 || (c > 0 && b + c > 0);
+  return closed && fabs(val) < DBL_MIN ? k * DBL_TRUE_MIN : 0.0;
+}
+
 /* ---- SERIES --------------------------------------------------------------
  * sqrt(1 + t x^2) = sum_k binom(1/2,k) t^k x^(2k), |t| < 1, so
  *   I1/sqrt(b) = sum_k 4 binom(1/2,k) t^k / ((2k+1)(2k+3)),
@@ -267,8 +282,8 @@ closed_method(double b, double c, gn_result *I1, gn_result *I2)
   I2->val = (double)i2;
   /* half an ulp of the final rounding plus the long-double error */
   const double e = 0.5 * DBL_EPSILON + CLOSED_AMP * LDBL_EPSILON;
-  I1->err = e * fabs(I1->val);
-  I2->err = e * fabs(I2->val);
+  I1->err = e * fabs(I1->val) + underflow_err(b, c, I1->val, 1);
+  I2->err = e * fabs(I2->val) + underflow_err(b, c, I2->val, 1);
 }
 
 /* ---- PAPER: Appendix C, Eqs. (C1), (C2), as printed, in double ----------*/
@@ -508,7 +523,10 @@ quad_method(double b, double c, double tol, gn_hertz_workspace *ws,
       s = gsl_integration_qag(&F, 0, 1, 0.0, tol, QUAD_LIMIT,
                               GSL_INTEG_GAUSS21, ws->w, &v, &e);
     out[k]->val = pref[k] * v;
-    out[k]->err = pref[k] * e + 2 * DBL_EPSILON * fabs(out[k]->val);
+    /* pref[k] is a product of up to three factors, each of which may round
+     * below DBL_MIN: 4 DBL_TRUE_MIN covers those roundings */
+    out[k]->err = pref[k] * e + 2 * DBL_EPSILON * fabs(out[k]->val)
+                  + underflow_err(b, c, out[k]->val, 4);
     if (s != GSL_SUCCESS && st == GN_OK)
       st = map_gsl(s);
   }
@@ -538,7 +556,8 @@ gauss_method(double b, double c, gn_hertz_workspace *ws, gn_result *I1,
     double v = gsl_integration_glfixed(&F, 0, 1, ws->gl);
     double v2 = gsl_integration_glfixed(&F, 0, 1, ws->gl2);
     out[k]->val = pref[k] * v;
-    out[k]->err = pref[k] * fabs(v - v2) + 4 * DBL_EPSILON * fabs(out[k]->val);
+    out[k]->err = pref[k] * fabs(v - v2) + 4 * DBL_EPSILON * fabs(out[k]->val)
+                  + underflow_err(b, c, out[k]->val, 4);
     if (unresolved)
       out[k]->err += fabs(out[k]->val);
   }
@@ -701,6 +720,7 @@ gn_hertz_moment_quad(double b, double c, int power, double tol, gn_result *r)
                                      GSL_INTEG_GAUSS21, w, &v, &e);
   gsl_integration_workspace_free(w);
   r->val = pre * v;
-  r->err = pre * e + 2 * DBL_EPSILON * fabs(r->val);
+  r->err = pre * e + 2 * DBL_EPSILON * fabs(r->val)
+           + underflow_err(b, c, r->val, 4);
   return map_gsl(s);
 }

@@ -18,6 +18,24 @@
 #include "hertz-ref.h"
 
 #define NREF (sizeof hertz_ref / sizeof *hertz_ref)
+#define NCHECK (sizeof hertz_check / sizeof *hertz_check)
+
+/* Is err an honest bound on |val - exact|?  ref is the exact value rounded
+ * once to double.  Where some contact is closed (b > 0 or b + c > 0) the
+ * exact value is > 0; when ref is subnormal or 0 it may differ from the
+ * exact value by up to DBL_TRUE_MIN/2, so there err must exceed |val - ref|
+ * strictly (doubles below DBL_MIN are multiples of DBL_TRUE_MIN).  A value
+ * of 0 with err = 0 for a result that underflowed is not honest. */
+static int
+honest(double val, double ref, double err, double b, double c)
+{
+  double d = fabs(val - ref);
+  if (!(d <= err))
+    return 0;
+  if ((b > 0 || (c > 0 && b + c > 0)) && fabs(ref) < DBL_MIN)
+    return d < err;
+  return 1;
+}
 
 /* ulps between got and ref; ref == 0 requires got == 0 exactly */
 static double
@@ -56,9 +74,14 @@ test_auto(void)
                  "%.17g (ref %.17g)",
                  u, b, c, i1.val, hertz_ref[k][2], i2.val, hertz_ref[k][3]);
     }
-    if (fabs(i1.val - hertz_ref[k][2]) > i1.err
-        || fabs(i2.val - hertz_ref[k][3]) > i2.err)
+    if (!honest(i1.val, hertz_ref[k][2], i1.err, b, c)
+        || !honest(i2.val, hertz_ref[k][3], i2.err, b, c)) {
+      if (dishonest < 3)
+        tap_diag("auto: b=%.17g c=%.17g: I1 %.17g err %.3g, I2 %.17g err "
+                 "%.3g; ref %.17g %.17g", b, c, i1.val, i1.err, i2.val,
+                 i2.err, hertz_ref[k][2], hertz_ref[k][3]);
       dishonest++;
+    }
     /* the plain forms return the same values */
     if (gn_hertz_I1(b, c) != i1.val || gn_hertz_I2(b, c) != i2.val)
       bad++;
@@ -74,6 +97,45 @@ test_auto(void)
     tap_skip("long double has no extra precision here: 4 ulp not claimed");
   tap_ok(dishonest == 0, "auto: |val - ref| <= err everywhere (%zu not)",
          dishonest);
+}
+
+/* auto on the second reference set (tests/gen/gen-hertz-check.py: random
+ * scales and distances next to every branch boundary, an mpmath quadrature
+ * of the definitions): within 4 ulp where the reference is a normal number,
+ * equal where it is 0 or subnormal, err honest, GN_OK */
+static void
+test_check(void)
+{
+  double worst = 0;
+  size_t bad = 0, dishonest = 0;
+  for (size_t k = 0; k < NCHECK; k++) {
+    double b = hertz_check[k][0], c = hertz_check[k][1];
+    gn_result i1, i2;
+    int st = gn_hertz_integrals_e(b, c, &i1, &i2);
+    const double v[2] = {i1.val, i2.val}, e[2] = {i1.err, i2.err};
+    for (int j = 0; j < 2; j++) {
+      double r = hertz_check[k][2 + j];
+      double u = fabs(r) >= DBL_MIN ? tap_ulps(v[j], r)
+                 : fabs(v[j] - r) <= DBL_TRUE_MIN ? 0 : INFINITY;
+      worst = fmax(worst, u);
+      if (st != GN_OK || !(u <= 4)) {
+        if (bad < 3)
+          tap_diag("auto: b=%.17g c=%.17g I%d=%.17g ref %.17g (%g ulp)", b,
+                   c, j + 1, v[j], r, u);
+        bad++;
+      }
+      if (!honest(v[j], r, e[j], b, c))
+        dishonest++;
+    }
+  }
+  if (LDBL_MANT_DIG >= 64)
+    tap_ok(bad == 0, "auto: GN_OK and within 4 ulp at the %zu points of "
+           "gen-hertz-check.py (worst %.2f)", (size_t)NCHECK, worst);
+  else
+    tap_skip("long double has no extra precision here: 4 ulp not claimed");
+  tap_ok(dishonest == 0, "auto: err covers the error at the %zu points of "
+         "gen-hertz-check.py, underflowing ones included (%zu not)",
+         (size_t)NCHECK, dishonest);
 }
 
 /* auto on the c/b sweep of the bench chart (b = 1, c = +-10^(k/4)) */
@@ -158,12 +220,13 @@ test_random(void)
 /* A method against the references where it claims GN_OK: the error
  * estimate must cover the true error, and the value must be within tol. */
 static void
-test_method(gn_hertz_method m, double tol, gn_hertz_workspace *ws)
+test_method_on(gn_hertz_method m, double tol, gn_hertz_workspace *ws,
+               const double (*ref)[4], size_t nref, const char *set)
 {
   size_t used = 0, dishonest = 0, off = 0, domain = 0, nfail = 0;
   double worst = 0;
-  for (size_t k = 0; k < NREF; k++) {
-    double b = hertz_ref[k][0], c = hertz_ref[k][1];
+  for (size_t k = 0; k < nref; k++) {
+    double b = ref[k][0], c = ref[k][1];
     gn_result i1, i2;
     int st = gn_hertz_integrals_method_e(b, c, m, 1e-12, ws, &i1, &i2);
     if (st == GN_EDOM) {
@@ -178,13 +241,13 @@ test_method(gn_hertz_method m, double tol, gn_hertz_workspace *ws)
       nfail++;
     else
       used++;
-    const double *r = hertz_ref[k] + 2;
+    const double *r = ref[k] + 2;
     const double v[2] = {i1.val, i2.val}, e[2] = {i1.err, i2.err};
     for (int j = 0; j < 2; j++) {
       if (isnan(v[j]) && st != GN_OK) /* no value claimed (paper 0/0) */
         continue;
       double d = fabs(v[j] - r[j]);
-      if (!(d <= e[j])) {
+      if (!honest(v[j], r[j], e[j], b, c)) {
         if (dishonest < 3)
           tap_diag("%s: b=%.17g c=%.17g I%d=%.17g ref %.17g err %.3g",
                    gn_hertz_method_name(m), b, c, j + 1, v[j], r[j], e[j]);
@@ -200,12 +263,19 @@ test_method(gn_hertz_method m, double tol, gn_hertz_workspace *ws)
     }
   }
   tap_ok(used > 0 && dishonest == 0,
-         "%s: err covers |val - ref| at %zu points with GN_OK and %zu with "
-         "a failing status (%zu not)",
-         gn_hertz_method_name(m), used, nfail, dishonest);
+         "%s (%s): err covers |val - ref| at %zu points with GN_OK and %zu "
+         "with a failing status (%zu not)",
+         gn_hertz_method_name(m), set, used, nfail, dishonest);
   if (tol > 0)
-    tap_ok(off == 0, "%s: relative error <= %g (worst %.3g; %zu GN_EDOM)",
-           gn_hertz_method_name(m), tol, worst, domain);
+    tap_ok(off == 0, "%s (%s): relative error <= %g (worst %.3g; %zu "
+           "GN_EDOM)", gn_hertz_method_name(m), set, tol, worst, domain);
+}
+
+static void
+test_method(gn_hertz_method m, double tol, gn_hertz_workspace *ws)
+{
+  test_method_on(m, tol, ws, hertz_ref, NREF, "grid");
+  test_method_on(m, tol, ws, hertz_check, NCHECK, "random");
 }
 
 static void
@@ -795,6 +865,7 @@ main(void)
 {
   gsl_set_error_handler_off();
   test_auto();
+  test_check();
   test_sweep();
   test_random();
   gn_hertz_workspace *ws = gn_hertz_workspace_alloc(0);
