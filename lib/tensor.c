@@ -108,20 +108,30 @@ identity(double n[3][3])
       n[i][j] = (i == j);
 }
 
+/* The permutation p that sorts key descending, stable (insertion sort of
+ * three indices): key[p[0]] >= key[p[1]] >= key[p[2]]. */
+static void
+order_desc3(const double key[3], int p[3])
+{
+  p[0] = 0;
+  p[1] = 1;
+  p[2] = 2;
+  for (int i = 1; i < 3; i++)
+    for (int j = i; j > 0 && key[p[j]] > key[p[j - 1]]; j--) {
+      int tmp = p[j];
+      p[j] = p[j - 1];
+      p[j - 1] = tmp;
+    }
+}
+
 /* Sort eigenpairs descending (stable), then the sign convention: the
  * largest component of n[0] and n[1] positive (first on ties), n[2] such
  * that det(n0, n1, n2) = +1. */
 static void
 sort_and_orient(double dl[3], double n[3][3])
 {
-  int p[3] = {0, 1, 2};
-  /* stable insertion sort of 3 indices, descending */
-  for (int i = 1; i < 3; i++)
-    for (int j = i; j > 0 && dl[p[j]] > dl[p[j - 1]]; j--) {
-      int tmp = p[j];
-      p[j] = p[j - 1];
-      p[j - 1] = tmp;
-    }
+  int p[3];
+  order_desc3(dl, p);
   double sd[3], sn[3][3];
   for (int i = 0; i < 3; i++) {
     sd[i] = dl[p[i]];
@@ -373,14 +383,8 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
   if (solver != GN_TENSOR_LAPACK && t[3] == 0.0 && t[4] == 0.0 &&
       t[5] == 0.0) {
     double dd[3] = {s->c[0], s->c[1], s->c[2]}, ee[3] = {t[0], t[1], t[2]};
-    identity(s->n);
-    int p[3] = {0, 1, 2};
-    for (int i = 1; i < 3; i++) /* stable, descending: as sort_and_orient */
-      for (int q = i; q > 0 && ee[p[q]] > ee[p[q - 1]]; q--) {
-        int tmp = p[q];
-        p[q] = p[q - 1];
-        p[q - 1] = tmp;
-      }
+    int p[3];
+    order_desc3(ee, p); /* stable, descending: as sort_and_orient */
     for (int i = 0; i < 3; i++) {
       s->dl[i] = dd[p[i]];
       s->ediag[i] = ee[p[i]];
@@ -563,9 +567,12 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
 
   /* error estimate of each eigenvalue: the residual bound (a symmetric
    * matrix has an eigenvalue within ||C n - l n|| of l for unit n) plus a
-   * few eps of ||T|| for forming, shifting and scaling the deviator */
+   * few eps of ||T|| for forming, shifting and scaling the deviator, plus
+   * DBL_TRUE_MIN for the rounding of a result that is subnormal (a tensor
+   * of subnormal entries has eigenvalues only to the nearest 2^-1074) */
   double err_c = s.resid_c + scale2(4 * EPS * s.nfa, -s.j);
-  d->eig_err = scale2(4 * EPS * s.nfa + scale2(s.resid_c, s.j), s.k);
+  d->eig_err =
+      scale2(4 * EPS * s.nfa + scale2(s.resid_c, s.j), s.k) + DBL_TRUE_MIN;
   d->resid = s.nfa > 0 ? scale2(s.resid_c, s.j) / s.nfa : 0.0;
   d->orth = s.orth;
 
