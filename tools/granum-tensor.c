@@ -85,7 +85,14 @@ usage(void)
       "      --tol TOL          relative tolerance (to ||T||) of the flags:\n"
       "                         equal eigenvalues, undefined shape, zero sign,\n"
       "                         asymmetric 9-component input [1e-10]\n"
-      "Output:\n" CLI_OUTPUT_HELP);
+      "Output:\n" CLI_OUTPUT_HELP
+      "\n"
+      "Columns: [--keep columns] Tv dev J2 J3 e1 e2 e3 d1 d2 d3 n1x n1y n1z\n"
+      "n2x n2y n2z n3x n3y n3z theta1 theta2 theta3 shape lode flags sgn\n"
+      "devstar [asym, 9 components only]; flags: 1 e1=e2, 2 e2=e3, 4 shape\n"
+      "undefined, 8 LAPACK fallback, 16 J2/J3 out of range, 32 asymmetric.\n"
+      "Exit status: 0 ok, 1 bad input or I/O, 2 usage, 3 numerical failure.\n"
+      "Every column, with its unit and equation: man granum-tensor.\n");
   return CLI_EXIT_OK;
 }
 
@@ -157,14 +164,8 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
           !(o->t.tol < 1))
         cli_usage(c, "--tol: '%s' is not a number in (0, 1)", optarg);
       break;
-    case ':':
-      cli_usage(c, "option '%s' needs an argument", argv[optind - 1]);
-      break;
-    default:
-      if (optopt)
-        cli_usage(c, "unknown option '-%c'", optopt);
-      else
-        cli_usage(c, "unknown option '%s'", argv[optind - 1]);
+    default: /* ':' or '?' */
+      cli_getopt_error(c, opt, argv);
       break;
     }
   }
