@@ -40,6 +40,27 @@ awk '/^ITEM: CONTACTS/ {printf "%s ", $3}' "$TMPD/out" > "$TMPD/mc"
 [ "$(cat "$TMPD/mc")" = "2 0 " ]; ok $? "MercuryDPM: 2 contacts (pair kept once + wall), then 0 ($(cat "$TMPD/mc"))"
 grep -q '^0 1 -2 0.5 0 ' "$TMPD/out"; ok $? "MercuryDPM: force on particle 0 by 1 is (-2, 0.5, 0)"
 
+# h5py (python3-h5py) reads the layout: the virial from the HDF5 file
+# equals LAMMPS's compute pressure NULL virial (tests/data/lammps/hooke.thermo)
+if /usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null; then
+  /usr/bin/python3 - "$TMPD/a.h5" "$d/hooke.thermo" > "$TMPD/py" 2>&1 <<'PY'
+import sys, h5py, numpy as np
+ref = [float(v) for v in open(sys.argv[2]).read().split("\n")[1].split()[1:7]]
+with h5py.File(sys.argv[1], "r") as h:
+    assert h.attrs["granum_format"] in (b"granum-dump", "granum-dump")
+    g = h["snapshot_0000000"]
+    V = np.prod(g.attrs["box_hi"] - g.attrs["box_lo"])
+    S = np.einsum("ca,cb->ab", g["contacts/f"][:], g["contacts/branch"][:]) / V
+    got = [S[0, 0], S[1, 1], S[2, 2], S[1, 0], S[2, 0], S[2, 1]]
+    err = max(abs(a - b) for a, b in zip(got, ref)) / abs(ref[0])
+    print(err)
+    sys.exit(0 if err < 1e-13 else 1)
+PY
+  ok $? "h5py: the virial from the HDF5 file = LAMMPS's ($(cat "$TMPD/py"))"
+else
+  skip "h5py not installed (Debian python3-h5py)"
+fi
+
 # a failure leaves no file, and an existing file as it was
 zcat "$d/hooke-atoms.dump.gz" | head -20 > "$TMPD/trunc.dump"
 run "$GRANUM" convert --preset lammps-hooke "$TMPD/trunc.dump" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/x.h5"
