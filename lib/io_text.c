@@ -3,6 +3,7 @@
 #include <config.h>
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdint.h>
@@ -322,6 +323,11 @@ gn_text_double(char **pp, double *v)
   }
   if (!is_end(*p) || dropped)
     return slow_double(start, pp, v);
+#if !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0
+  /* the fast paths assume that double arithmetic rounds once, to double
+   * (not to x87 extended precision first) */
+  return slow_double(start, pp, v);
+#endif
   double d;
   if (m == 0) {
     d = 0.0;

@@ -16,6 +16,8 @@
  *     below the rounding bit and one conversion rounds correctly; the
  *     scaling by 2^-s is exact;
  *   - anything else (more than 19 significant digits, larger exponents,
+ *     or a platform whose double arithmetic is not rounded once to double,
+ *     FLT_EVAL_METHOD != 0,
  *     hexadecimal, nan/inf spellings): strtod.
  * tests/test-io-parse.c checks it bit-for-bit against strtod.
  */
