@@ -191,7 +191,9 @@ gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e)
 
 /* ------------------------------------------------------------ numbers */
 
+#ifdef __SIZEOF_INT128__
 __extension__ typedef unsigned __int128 u128;
+#endif
 
 static const double p10d[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,
                                 1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
@@ -334,6 +336,7 @@ gn_text_double(char **pp, double *v)
   } else if (m <= (UINT64_C(1) << 53) && exp10 >= -22 && exp10 <= 22) {
     d = (double)m;
     d = exp10 >= 0 ? d * p10d[exp10] : d / p10d[-exp10];
+#ifdef __SIZEOF_INT128__
   } else if (exp10 >= 0 && exp10 <= 19) {
     d = (double)((u128)m * p10u[exp10]);
   } else if (exp10 < 0 && exp10 >= -21) {
@@ -344,6 +347,7 @@ gn_text_double(char **pp, double *v)
     u128 Q = N / D;
     Q |= (N - Q * D) != 0; /* sticky bit: Q >= 2^54 (see io_text.h) */
     d = (double)Q * pow2neg(s);
+#endif
   } else {
     return slow_double(start, pp, v);
   }
