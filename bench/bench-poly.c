@@ -179,8 +179,8 @@ main(int argc, char **argv)
       fprintf(fp, "%g\t%s\t%.17g\t%.3g\t%.3g\t%.4g\t%.4g\t%s\n", ref[i][0],
               rows[k].name, o->val, ea, o->err_est, 1e6 * o->seconds,
               o->seconds / eq8.seconds, stname);
-      printf("%-6g %-15s %-19.17g %-9.2e %-9.2e %-9.3g %-8.3g %s\n",
-             ref[i][0], rows[k].name, o->val, ea, o->err_est, 1e6 * o->seconds,
+      printf("%-6g %-15s %-19.17g %-9.2e %-9.2e %-9.3g %-8.3g %s\n", ref[i][0],
+             rows[k].name, o->val, ea, o->err_est, 1e6 * o->seconds,
              o->seconds / eq8.seconds, stname);
       /* the error estimate of QAGS must bound the actual error */
       if (strncmp(rows[k].name, "qags", 4) == 0 && !(ea <= o->err_est)) {

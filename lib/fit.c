@@ -576,8 +576,8 @@ fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
     gsl_vector *g = gsl_vector_alloc(m);
     double gmax = INFINITY;
     if (g
-        && gsl_blas_dgemv(CblasTrans, 1.0, gsl_multifit_nlinear_jac(w), fs,
-                          0.0, g)
+        && gsl_blas_dgemv(CblasTrans, 1.0, gsl_multifit_nlinear_jac(w), fs, 0.0,
+                          g)
                == GSL_SUCCESS) {
       gmax = 0;
       for (size_t j = 0; j < m; j++)
@@ -692,8 +692,7 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
       return fail(r, GN_EINVAL, "a standard deviation is not > 0%s", NULL);
     const char *why = datum_outside(law, d->x[i], d->z ? d->z[i] : 0.0);
     if (why)
-      return fail(r, GN_EINVAL, "a datum is outside the law's domain: %s",
-                  why);
+      return fail(r, GN_EINVAL, "a datum is outside the law's domain: %s", why);
   }
   r->bad_point = (size_t)-1;
   for (size_t k = 0; k < np; k++)

@@ -14,11 +14,11 @@
  *
  * Every fit returns a status: GN_OK, or GN_EINVAL (too few points, a
  * non-finite datum, a datum outside the law's domain -- both named by
- * index in bad_point --, a parameter that is held but not given), GN_EDOM (the law is not finite at the
- * starting point, or the fit converged outside the law's domain, e.g.
- * beta < 0, nuc <= 0), GN_ESING (the data do not determine the parameters:
- * singular J^T J or R), GN_EMAXITER (no convergence within maxiter),
- * GN_ESOLVER (GSL/LAPACKE failure), with a one-line message in msg.  A
+ * index in bad_point --, a parameter that is held but not given), GN_EDOM (the
+ * law is not finite at the starting point, or the fit converged outside the
+ * law's domain, e.g. beta < 0, nuc <= 0), GN_ESING (the data do not determine
+ * the parameters: singular J^T J or R), GN_EMAXITER (no convergence within
+ * maxiter), GN_ESOLVER (GSL/LAPACKE failure), with a one-line message in msg. A
  * failed fit never leaves plausible-looking numbers: par, err are NaN.
  */
 #ifndef GN_FIT_H

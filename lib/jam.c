@@ -75,15 +75,24 @@ static const double table2[4][2] = {
   { 0.6500, 0.6828 }, /* Ogarko and Luding (2012) */
 };
 
+/* index of s in names[0..n-1] (case-insensitive), or -1 */
+static int
+name_index(const char *const *names, int n, const char *s)
+{
+  for (int k = 0; s && k < n; k++)
+    if (strcasecmp(s, names[k]) == 0)
+      return k;
+  return -1;
+}
+
 int
 gn_jam_mode_parse(const char *s, gn_jam_mode *m)
 {
-  for (int k = 0; k < 4; k++)
-    if (s && strcasecmp(s, mode_names[k]) == 0) {
-      *m = (gn_jam_mode)k;
-      return GN_OK;
-    }
-  return GN_EINVAL;
+  int k = name_index(mode_names, 4, s);
+  if (k < 0)
+    return GN_EINVAL;
+  *m = (gn_jam_mode)k;
+  return GN_OK;
 }
 
 const char *
@@ -347,12 +356,11 @@ static const char *const qparam_names[]
 int
 gn_jam_qparam_parse(const char *s, gn_jam_qparam *q)
 {
-  for (int k = 0; k < 4; k++)
-    if (s && strcasecmp(s, qparam_names[k]) == 0) {
-      *q = (gn_jam_qparam)k;
-      return GN_OK;
-    }
-  return GN_EINVAL;
+  int k = name_index(qparam_names, 4, s);
+  if (k < 0)
+    return GN_EINVAL;
+  *q = (gn_jam_qparam)k;
+  return GN_OK;
 }
 
 const char *

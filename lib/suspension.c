@@ -167,12 +167,11 @@ gn_wc_viscosity(const gn_wc_params *p, double phi, double sigma, double *eta)
 int
 gn_wc_dst_phi(const gn_wc_params *p, double sigma, double *phi)
 {
-  double f, df;
-  int st = gn_wc_fraction(p, sigma, &f, &df);
+  double pj, sdj; /* gap() at phi = 0: phi_J and sigma phi_J' */
+  int st = gap(p, 0.0, sigma, &pj, &sdj);
   if (st != GN_OK)
     return st;
-  double d = p->phi0 - p->phim;
-  *phi = p->phi0 - d * (f + 2.0 * sigma * df);
+  *phi = pj + 2.0 * sdj;
   return GN_OK;
 }
 

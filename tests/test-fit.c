@@ -399,13 +399,11 @@ test_failures(void)
     double px[4] = { 0.66, 0.67, 0.0, 0.7 }, pc[4] = { 6, 6.5, 7, 7.5 };
     gn_fit_data fp0 = { 4, px, ey, pc, NULL };
     gn_fit_opts_init(GN_FIT_PSTAR, &oe);
-    tap_ok(gn_fit(GN_FIT_PSTAR, &fp0, &oe, &r) == GN_EINVAL
-               && r.bad_point == 2,
+    tap_ok(gn_fit(GN_FIT_PSTAR, &fp0, &oe, &r) == GN_EINVAL && r.bad_point == 2,
            "pstar with nu = 0: GN_EINVAL at point 2 ('%s')", r.msg);
     px[2] = 0.68;
     pc[1] = -1;
-    tap_ok(gn_fit(GN_FIT_PSTAR, &fp0, &oe, &r) == GN_EINVAL
-               && r.bad_point == 1,
+    tap_ok(gn_fit(GN_FIT_PSTAR, &fp0, &oe, &r) == GN_EINVAL && r.bad_point == 1,
            "pstar with C < 0: GN_EINVAL at point 1 ('%s')", r.msg);
   }
   double sg[5] = { 1, 1, 0, 1, 1 };

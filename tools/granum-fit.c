@@ -186,23 +186,17 @@ push(columns *d, double x, double y, double z, double s, long line)
 {
   if (d->n == d->cap) {
     size_t nc = d->cap ? 2 * d->cap : 256;
-    double *a = realloc(d->x, nc * sizeof *a);
-    if (a)
-      d->x = a;
-    double *b = realloc(d->y, nc * sizeof *b);
-    if (b)
-      d->y = b;
-    double *e = realloc(d->z, nc * sizeof *e);
-    if (e)
-      d->z = e;
-    double *f = realloc(d->s, nc * sizeof *f);
-    if (f)
-      d->s = f;
+    double **arr[4] = { &d->x, &d->y, &d->z, &d->s };
+    for (int k = 0; k < 4; k++) {
+      double *a = realloc(*arr[k], nc * sizeof *a);
+      if (!a)
+        return -1; /* the arrays kept so far stay valid for columns_free */
+      *arr[k] = a;
+    }
     long *g = realloc(d->line, nc * sizeof *g);
-    if (g)
-      d->line = g;
-    if (!a || !b || !e || !f || !g)
+    if (!g)
       return -1;
+    d->line = g;
     d->cap = nc;
   }
   d->x[d->n] = x;
@@ -248,8 +242,8 @@ read_columns(cli_ctx *c, const opts *o, const char *xn, const char *yn,
   for (int k = 0; k < 4; k++) {
     if (!names[k])
       continue;
-    col[k] = cli_find_column(c, r, strcmp(path, "-") ? path : "stdin",
-                             names[k], hints[k]);
+    col[k] = cli_find_column(c, r, strcmp(path, "-") ? path : "stdin", names[k],
+                             hints[k]);
     if (col[k] < 0) {
       gn_table_reader_close(&r);
       return CLI_EXIT_INPUT;

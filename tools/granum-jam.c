@@ -821,8 +821,7 @@ main_jam(int argc, char **argv)
         o.g3_mode = 2;
       else if (cli_option_double(&c, "g3", optarg, CLI_REAL, &o.g3) == 0
                && !(o.g3 >= 1))
-        cli_usage(&c, "--g3: %s is not >= 1 (g3 = 1 is monodisperse)",
-                  optarg);
+        cli_usage(&c, "--g3: %s is not >= 1 (g3 = 1 is monodisperse)", optarg);
       break;
     case O_QPARAMS:
       o.qparams = optarg;
@@ -840,7 +839,8 @@ main_jam(int argc, char **argv)
       cli_option_doubles(&c, "phi", optarg, CLI_POSITIVE, &o.phi, &o.nphi);
       break;
     case O_SIGMA:
-      cli_option_doubles(&c, "sigma", optarg, CLI_POSITIVE, &o.sigma, &o.nsigma);
+      cli_option_doubles(&c, "sigma", optarg, CLI_POSITIVE, &o.sigma,
+                         &o.nsigma);
       break;
     case O_SIGMALOG:
       log_grid(&c, optarg, &o.sigma, &o.nsigma);
@@ -855,7 +855,8 @@ main_jam(int argc, char **argv)
       cli_option_double(&c, "phim", optarg, CLI_POSITIVE, &o.wc.phim);
       break;
     case O_SIGMASTAR:
-      cli_option_double(&c, "sigma-star", optarg, CLI_POSITIVE, &o.wc.sigma_star);
+      cli_option_double(&c, "sigma-star", optarg, CLI_POSITIVE,
+                        &o.wc.sigma_star);
       break;
     case O_LAMBDA:
       cli_option_double(&c, "lambda", optarg, CLI_POSITIVE, &o.wc.lambda);

@@ -30,7 +30,7 @@ typedef struct {
   int dist_set; /* --dist given */
   double mean;  /* --mean */
   int mean_set;
-  double k;     /* --power */
+  double k; /* --power */
   int k_set;
   double *w; /* --w list */
   size_t nw;
@@ -171,16 +171,15 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
       o->k_set = 1;
       break;
     case OPT_SIGMA:
-      cli_option_doubles(c, "sigma", optarg, CLI_NONNEG, &o->sigma,
-                         &o->nsigma);
+      cli_option_doubles(c, "sigma", optarg, CLI_NONNEG, &o->sigma, &o->nsigma);
       break;
     case OPT_SIZES:
       cli_option_doubles(c, "sizes", optarg, CLI_POSITIVE, &o->sizes,
                          &o->nsizes);
       break;
     case OPT_FRACTIONS:
-      if (cli_option_doubles(c, "fractions", optarg, CLI_NONNEG,
-                             &o->fractions, &o->nfractions)
+      if (cli_option_doubles(c, "fractions", optarg, CLI_NONNEG, &o->fractions,
+                             &o->nfractions)
           == 0) {
         size_t k = 0;
         while (k < o->nfractions && o->fractions[k] == 0)
