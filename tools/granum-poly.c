@@ -42,6 +42,9 @@ typedef struct {
   size_t nfractions;
   int by_volume;      /* --by volume */
   const char *radii;  /* --radii FILE */
+  const char *dump;   /* --dump FILE */
+  gn_reader_opts in;  /* its format (-F) */
+  int in_set;
   const char *column; /* --column NAME */
   double cs;          /* --cs */
   double tol;         /* --tol */
@@ -64,7 +67,8 @@ enum {
   OPT_COLUMN,
   OPT_CS,
   OPT_TOL,
-  OPT_CR
+  OPT_CR,
+  OPT_DUMP
 };
 
 static const struct option longopts[]
@@ -81,6 +85,8 @@ static const struct option longopts[]
         { "cs", required_argument, NULL, OPT_CS },
         { "tol", required_argument, NULL, OPT_TOL },
         { "cr", required_argument, NULL, OPT_CR },
+        { "dump", required_argument, NULL, OPT_DUMP },
+        CLI_INPUT_LONGOPTS,
         CLI_OUTPUT_LONGOPTS,
         { NULL, 0, NULL, 0 } };
 
@@ -109,6 +115,8 @@ usage(void)
       "                         volume [number]\n"
       "      --radii FILE       empirical: a table of radii ('-': stdin)\n"
       "      --column NAME      the column of --radii [radius]\n"
+      "      --dump FILE        empirical: the radii of the first snapshot of\n"
+      "                         a DEM dump (granum-dump(5)), read with:\n" CLI_INPUT_HELP
       "Computation:\n"
       "      --cs CS            compacity (shielded surface fraction) [1]\n"
       "      --tol TOL          relative tolerance of the quadrature, from\n"
@@ -135,9 +143,13 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
   int opt;
   opterr = 0;
   optind = 1;
-  while ((opt = getopt_long(argc, argv, ":o:hV", longopts, NULL)) != -1) {
+  while ((opt = getopt_long(argc, argv, ":o:hVF:", longopts, NULL)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg))
       continue;
+    if (cli_input_option(c, &o->in, opt, optarg)) {
+      o->in_set = 1;
+      continue;
+    }
     switch (opt) {
     case 'h':
       return usage() + 1;
@@ -200,6 +212,9 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
     case OPT_RADII:
       o->radii = optarg;
       break;
+    case OPT_DUMP:
+      o->dump = optarg;
+      break;
     case OPT_COLUMN:
       o->column = optarg;
       break;
@@ -228,11 +243,18 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
     }
   }
   if (optind < argc)
-    cli_usage(c, "unexpected argument '%s' (radii are read with --radii)",
+    cli_usage(c,
+              "unexpected argument '%s' (radii are read with --radii or "
+              "--dump)",
               argv[optind]);
-  /* --radii alone means --dist empirical */
-  if (o->radii && !o->dist_set)
+  /* --radii or --dump alone means --dist empirical */
+  if ((o->radii || o->dump) && !o->dist_set)
     o->dist = DIST_EMPIRICAL;
+  if (o->radii && o->dump)
+    cli_usage(c, "--radii and --dump both give the radii: use one");
+  if (o->in_set && !o->dump)
+    cli_usage(c, "--in-format, --contacts, --map, --preset apply to --dump "
+                 "only");
   int d = o->dist;
   int power_family = d <= DIST_POWER;
   if (o->nw && !power_family && d != DIST_MIXTURE && d != DIST_EMPIRICAL)
@@ -255,11 +277,11 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
   if (o->nfractions && o->nfractions != o->nsizes)
     cli_usage(c, "--fractions has %zu values for %zu --sizes", o->nfractions,
               o->nsizes);
-  if (d == DIST_EMPIRICAL && !o->radii)
-    cli_usage(c, "--dist empirical needs --radii FILE");
-  if (d != DIST_EMPIRICAL && o->radii)
-    cli_usage(c, "--radii applies to --dist empirical only");
-  if (d != DIST_EMPIRICAL && o->column)
+  if (d == DIST_EMPIRICAL && !o->radii && !o->dump)
+    cli_usage(c, "--dist empirical needs --radii FILE or --dump FILE");
+  if (d != DIST_EMPIRICAL && (o->radii || o->dump))
+    cli_usage(c, "--radii and --dump apply to --dist empirical only");
+  if ((d != DIST_EMPIRICAL || o->dump) && o->column)
     cli_usage(c, "--column applies to --radii only");
   if ((d == DIST_MIXTURE || d == DIST_EMPIRICAL) && o->mean_set)
     cli_usage(c,
@@ -335,6 +357,47 @@ read_radii(const cli_ctx *c, const poly_opts *o, double **rp, size_t *np)
   *rp = v;
   *np = n;
   return 0;
+}
+
+/* The radii of the first snapshot of a DEM dump; exit status or 0. */
+static int
+read_dump(const cli_ctx *c, poly_opts *o, double **rp, size_t *np)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  o->in.path = o->dump;
+  gn_reader *rd = NULL;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  int st = gn_reader_open(&rd, &o->in, &e);
+  if (st == GN_OK)
+    st = gn_reader_next(rd, &s, &e);
+  int rc = 0;
+  if (st == GN_EOF) {
+    cli_error(c, "%s: no snapshot in the dump", o->dump);
+    rc = CLI_EXIT_INPUT;
+  } else if (st != GN_OK) {
+    cli_input_error(c, &e);
+    rc = CLI_EXIT_INPUT;
+  } else if (s.n == 0) {
+    cli_error(c, "%s: the first snapshot has no particles", o->dump);
+    rc = CLI_EXIT_INPUT;
+  } else {
+    /* the readers reject radii <= 0 (granum-dump(5)) */
+    double *v = malloc(s.n * sizeof *v);
+    if (!v) {
+      cli_error(c, "out of memory");
+      rc = CLI_EXIT_INPUT;
+    } else {
+      memcpy(v, s.r, s.n * sizeof *v);
+      *rp = v;
+      *np = s.n;
+    }
+  }
+  if (rd)
+    gn_reader_close(&rd);
+  gn_snapshot_free(&s);
+  return rc;
 }
 
 /* Report a numerical failure of one row; returns the exit status. */
@@ -465,6 +528,7 @@ main_poly(int argc, char **argv)
   o.cs = 1.0;
   o.tol = 1e-10;
   cli_output_init(&o.out);
+  gn_reader_opts_init(&o.in);
   int rc = parse(&c, &o, argc, argv);
   if (rc) {
     opts_free(&o);
@@ -493,7 +557,8 @@ main_poly(int argc, char **argv)
   size_t nradii = 0;
   gn_poly_dist dd;
   if (o.dist == DIST_EMPIRICAL) {
-    rc = read_radii(&c, &o, &radii, &nradii);
+    rc = o.dump ? read_dump(&c, &o, &radii, &nradii)
+                : read_radii(&c, &o, &radii, &nradii);
     if (rc) {
       opts_free(&o);
       return rc;
@@ -565,8 +630,14 @@ main_poly(int argc, char **argv)
                      o.by_volume ? "volume" : "number");
     break;
   case DIST_EMPIRICAL:
-    gn_table_comment(w, "dist: empirical, %zu radii from %s column %s", nradii,
-                     o.radii, o.column ? o.column : "radius");
+    if (o.dump)
+      gn_table_comment(w,
+                       "dist: empirical, the %zu radii of the first snapshot "
+                       "of %s",
+                       nradii, o.dump);
+    else
+      gn_table_comment(w, "dist: empirical, %zu radii from %s column %s",
+                       nradii, o.radii, o.column ? o.column : "radius");
     break;
   }
   if (o.ncr || o.cr_auto) {

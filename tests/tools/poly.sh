@@ -71,6 +71,33 @@ ok $rc "poly --radii - --column diameter (stdin) exits 0"
 near "$(val g3_exact 1)" 1.2715288113678027553 1e-14; ok $? "g3 does not depend on the unit of the radii"
 near "$(val C 1)" "$(awk 'BEGIN { printf "%.17g", 0.8 * 15.363543026928590072 }')" 1e-14; ok $? "C scales with --cs"
 
+# the radii of a DEM dump (granum's native format): the binary mixture
+# {1,1,1,2,2,2} again
+{ printf 'ITEM: FORMAT granum 1\nITEM: TIMESTEP\n0\nITEM: BOX pp pp pp\n0 10\n0 10\n0 10\n'
+  printf 'ITEM: PARTICLES 6 id x y z radius\n1 1 1 1 1\n2 4 1 1 2\n3 1 4 1 1\n4 4 4 1 2\n5 1 1 6 1\n6 6 6 6 2\n'
+  printf 'ITEM: CONTACTS 0 id1 id2 fx fy fz\n'; } > "$TMPD/bin.dump"
+run "$GRANUM" poly --dump "$TMPD/bin.dump"
+ok $rc "poly --dump FILE (native) exits 0"
+near "$(val g3_exact 1)" 1.2715288113678027553 1e-14; ok $? "dump {1,1,1,2,2,2}: exact g3 (mpmath)"
+grep -q "the 6 radii of the first snapshot of" "$TMPD/out"; ok $? "provenance names the dump"
+lmp="$top_srcdir/tests/data/lammps"
+run "$GRANUM" poly --dump "$lmp/hooke-atoms.dump.gz" --contacts "$lmp/hooke-pairs.dump.gz" --preset lammps-hooke
+ok $rc "poly --dump of a LAMMPS dump exits 0"
+# the radius column of the dump read with zcat/awk, not gn_io
+r=$(zcat "$lmp/hooke-atoms.dump.gz" | awk '/^ITEM: ATOMS/ { for (i = 3; i <= NF; i++) if ($i == "radius") c = i - 2; on = 1; next }
+  /^ITEM:/ { if (on) exit } on { s += $c; n++ } END { printf "%.17g", s / n }')
+near "$(val r1 1)" "$r" 1e-15; ok $? "LAMMPS dump: <r> = mean of its radius column ($r)"
+[ "$(val g3_exact 1)" = 1 ]; ok $? "LAMMPS dump (equal spheres): g3 = 1"
+run "$GRANUM" poly --dump "$TMPD/no-such.dump"
+[ $rc -eq 1 ]; ok $? "a missing dump exits 1"
+head -9 "$TMPD/bin.dump" > "$TMPD/cut.dump"
+run "$GRANUM" poly --dump "$TMPD/cut.dump"
+[ $rc -eq 1 ] && grep -q "cut.dump:[0-9]*:" "$TMPD/err"; ok $? "a truncated dump exits 1 with FILE:LINE"
+for args in "--dump x --radii y" "-F lammps" "--dump x --column radius"; do
+  run "$GRANUM" poly $args
+  [ $rc -eq 2 ]; ok $? "usage error exits 2: poly $args"
+done
+
 run "$GRANUM" poly --cr 0,1,3 --cs 0.5
 ok $rc "poly --cr 0,1,3 exits 0"
 hdr=$(grep -v '^#' "$TMPD/out" | head -1)
