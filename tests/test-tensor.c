@@ -32,12 +32,14 @@ static const gn_tensor_solver solvers[3] = {GN_TENSOR_AUTO,
                                             GN_TENSOR_LAPACK};
 #define DEG (180.0 / 3.14159265358979323846)
 
+/* ulp of |x| = 2^(e-53) for |x| in [2^(e-1), 2^e); DBL_TRUE_MIN for a
+ * subnormal x (the spacing of doubles there) */
 static double
 ulp_of(double x)
 {
   int ex;
   frexp(fabs(x), &ex);
-  return ldexp(1.0, ex - 53);
+  return fmax(ldexp(1.0, ex - 53), DBL_TRUE_MIN);
 }
 
 static gn_tensor_decomp
@@ -304,7 +306,7 @@ test_special(gn_tensor_solver s)
 
 /* Random rotations of known spectra: one summary assertion per metric. */
 typedef struct {
-  double resid, orth, eig_ulp, axis, pair_perp, est;
+  double resid, orth, eig_ulp, axis, pair_perp, est, shape_est;
   int handed, sorted, convention, flag_bad;
 } worst;
 
@@ -322,7 +324,11 @@ check_one(const double t[6], gn_tensor_solver s, const ref_quad lam[3],
   double nt = ref_frob(t);
   ref_quad eq[3], vq[3][3];
   ref_jacobi_q(t, eq, vq);
-  double r = ref_residual(t, d.e, d.n) / nt;
+  /* The representable floor: a result of a subnormal tensor is rounded to
+   * the nearest 2^-1074 = DBL_TRUE_MIN, whatever the solver; it counts
+   * once in the residual and once in the eigenvalue bound (for normal
+   * tensors it is 1e-308 of ||T|| and changes nothing). */
+  double r = fmax(ref_residual(t, d.e, d.n) - DBL_TRUE_MIN, 0.0) / nt;
   double o = ref_orth(d.n);
   if (r > w->resid)
     w->resid = r;
@@ -330,11 +336,20 @@ check_one(const double t[6], gn_tensor_solver s, const ref_quad lam[3],
     w->orth = o;
   for (int i = 0; i < 3; i++) {
     double err = fabs((double)((ref_quad)d.e[i] - eq[i]));
-    double u = err / ulp_of(nt);
+    double u = fmax(err - DBL_TRUE_MIN, 0.0) / ulp_of(nt);
     if (u > w->eig_ulp)
       w->eig_ulp = u;
     if (err > d.eig_err && err / d.eig_err > w->est)
       w->est = err / d.eig_err;
+  }
+  /* shape_err must bound the error of the shape factor of this double
+   * tensor (reference d2/d1 from the __float128 eigenvalues) */
+  if (!(d.flags & GN_TENSOR_SHAPE_UNDEF)) {
+    ref_quad mq = (eq[0] + eq[1] + eq[2]) / 3;
+    double sref = (double)((eq[1] - mq) / (eq[0] - mq));
+    double err = fabs(d.shape - sref) - 2 * DBL_EPSILON * fabs(sref);
+    if (err > d.shape_err && err / d.shape_err > w->shape_est)
+      w->shape_est = err / d.shape_err;
   }
   if (!right_handed(d.n))
     w->handed++;
@@ -384,6 +399,8 @@ report(const char *what, gn_tensor_solver s, const worst *w, int distinct)
          w->eig_ulp, ulp_tol);
   tap_ok(w->est == 0, "%s: %s: eig_err bounds every eigenvalue error "
                       "(worst ratio %.3g)", sn, what, w->est);
+  tap_ok(w->shape_est == 0, "%s: %s: shape_err bounds every shape error "
+                            "(worst ratio %.3g)", sn, what, w->shape_est);
   tap_ok(w->handed == 0 && w->sorted == 0 && w->convention == 0,
          "%s: %s: sorted, right-handed, sign convention (%d %d %d bad)", sn,
          what, w->sorted, w->handed, w->convention);
@@ -394,8 +411,9 @@ report(const char *what, gn_tensor_solver s, const worst *w, int distinct)
            "%s: %s: pair vectors orthogonal to it (%.3g)", sn, what,
            w->pair_perp);
   }
-  tap_ok(w->flag_bad == 0, "%s: %s: degenerate-pair flag as expected (%d "
-                           "wrong)", sn, what, w->flag_bad);
+  tap_ok(w->flag_bad == 0, "%s: %s: status GN_OK%s (%d wrong)", sn, what,
+         distinct >= 0 ? ", degenerate-pair flag as expected" : "",
+         w->flag_bad);
 }
 
 static void
@@ -494,6 +512,131 @@ test_random(gn_tensor_solver s)
                 "scale exactly, J2/J3 flagged out of range",
          gn_tensor_solver_name(s));
   report("scaled by 1e+-300", s, &ws, -1);
+}
+
+/* Adversarial tensors (the classes a reviewer tries first), each checked
+ * by check_one against the __float128 Jacobi eigensystem of the double
+ * tensor, with the same bounds as above. */
+static double
+pow10u(ref_rng *g, double lo, double hi)
+{
+  return pow(10.0, lo + (hi - lo) * ref_uniform(g));
+}
+
+static void
+test_adversarial(gn_tensor_solver s)
+{
+  ref_rng g = {0x5DEECE66DULL + (uint64_t)s};
+  enum { NEARDIAG, RANGE, ONEZERO, NEGDEF, SUBNORMAL, MIXED, NCLS };
+  static const char *const what[NCLS] = {
+      "nearly diagonal, off-diagonals 1e-300..1e-1",
+      "entries 1e-300..1e300 in one tensor",
+      "one zero eigenvalue",
+      "negative definite",
+      "subnormal entries",
+      "subnormal off-diagonals on a normal diagonal"};
+  for (int c = 0; c < NCLS; c++) {
+    worst w = {0};
+    for (int it = 0; it < 300; it++) {
+      double t[6];
+      ref_quad r[3][3], l[3];
+      switch (c) {
+      case NEARDIAG:
+        for (int i = 0; i < 6; i++)
+          t[i] = (2 * ref_uniform(&g) - 1) * (i < 3 ? 1 : pow10u(&g, -300, -1));
+        break;
+      case RANGE:
+        for (int i = 0; i < 6; i++)
+          t[i] = (ref_uniform(&g) < 0.5 ? -1 : 1) * pow10u(&g, -300, 300);
+        break;
+      case SUBNORMAL:
+        for (int i = 0; i < 6; i++)
+          t[i] = (2 * ref_uniform(&g) - 1) * 4e-310;
+        break;
+      case MIXED:
+        for (int i = 0; i < 6; i++)
+          t[i] = (2 * ref_uniform(&g) - 1) * (i < 3 ? 1e-300 : 4e-310);
+        break;
+      default:
+        ref_rotation(&g, r);
+        for (int i = 0; i < 3; i++)
+          l[i] = c == NEGDEF ? -0.01 - ref_uniform(&g) : 2 * ref_uniform(&g) - 1;
+        if (c == ONEZERO)
+          l[it % 3] = 0;
+        ref_tensor(r, l, t);
+        break;
+      }
+      check_one(t, s, NULL, -1, -1, &w);
+    }
+    report(what[c], s, &w, -1);
+  }
+
+  /* exact triple degeneracy under a random rotation: the rounded tensor
+   * has a deviator of rounding size only, so all pairs are flagged, the
+   * shape is undefined and every eigenvalue is the common value */
+  int bad = 0;
+  for (int it = 0; it < 300; it++) {
+    ref_quad r[3][3], l[3];
+    ref_rotation(&g, r);
+    l[0] = l[1] = l[2] = 4 * ref_uniform(&g) - 2;
+    double t[6];
+    ref_tensor(r, l, t);
+    int rc;
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    double lam = (double)l[0];
+    for (int i = 0; i < 3; i++)
+      bad += !(fabs(d.e[i] - lam) <= 4 * ulp_of(ref_frob(t)));
+    bad += rc != GN_OK || (d.flags & 7) != 7 || d.shape != 0 || d.lode != 0 ||
+           d.sgn != 0 || !right_handed(d.n);
+  }
+  tap_ok(bad == 0, "%s: rotated c I: e = c to 4 ulp, flags 1|2|4, shape, "
+                   "Lode, sign 0, right-handed (%d bad)",
+         gn_tensor_solver_name(s), bad);
+}
+
+/* Tensors of known Lode angle: eigenvalues pr + 2 p cos(theta - 2 pi k/3),
+ * k = 0, 1, 2 (long double cosine), randomly rotated, rounded once.  The
+ * reference is theta itself, including the ends 0 and 60 degrees where the
+ * arccos form of the other test is ill-conditioned.  Bound: the angle
+ * atan2(d2 - d3, sqrt3 d1) moves by at most (2 + sqrt3)/(2 sqrt3 p) < 1.1/p
+ * radians per unit of eigenvalue error, and the eigenvalues are within
+ * ulp_tol ulp(||T||) (this test's bound above) plus the rounding of the
+ * tensor (< 2 ulp(||T||), Weyl). */
+static void
+test_lode_known(gn_tensor_solver s)
+{
+  static const double angles[] = {0,  1e-9, 1e-5,       0.5,       15,  30,
+                                  45, 59.5, 60 - 1e-5, 60 - 1e-9, 60};
+  const double ulp_tol = s == GN_TENSOR_LAPACK ? 32 : 4;
+  ref_rng g = {0xC0FFEEULL + (uint64_t)s};
+  double worst_ratio = 0, worst_deg = 0;
+  for (size_t a = 0; a < sizeof angles / sizeof angles[0]; a++)
+    for (int it = 0; it < 100; it++) {
+      long double th = angles[a] / 180.0L * 3.141592653589793238462643L;
+      long double p = 0.2L + 0.8L * ref_uniform(&g);
+      long double pr = 2.0L * ref_uniform(&g) - 1.0L;
+      ref_quad r[3][3], l[3];
+      for (int k = 0; k < 3; k++)
+        l[k] = (ref_quad)(pr + 2 * p * cosl(th - k * 2.094395102393195492L));
+      ref_rotation(&g, r);
+      double t[6];
+      ref_tensor(r, l, t);
+      int rc;
+      gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+      double bound = 1.1 / (double)p * (ulp_tol + 2) * ulp_of(ref_frob(t)) *
+                     DEG;
+      double e = fabs(d.lode - angles[a]);
+      if (rc != GN_OK)
+        e = INFINITY;
+      if (e / bound > worst_ratio) {
+        worst_ratio = e / bound;
+        worst_deg = e;
+      }
+    }
+  tap_ok(worst_ratio <= 1, "%s: known Lode angles 0..60 (ends included) "
+                           "within the derived bound (worst %.3g deg, %.3g "
+                           "of the bound)",
+         gn_tensor_solver_name(s), worst_deg, worst_ratio);
 }
 
 static void
@@ -638,6 +781,8 @@ main(void)
     test_closed_forms(solvers[k]);
     test_special(solvers[k]);
     test_random(solvers[k]);
+    test_adversarial(solvers[k]);
+    test_lode_known(solvers[k]);
   }
   test_lode();
   test_fallback_and_eigen();
