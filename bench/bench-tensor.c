@@ -15,7 +15,9 @@
  * Errors, all relative to ||T||_F and in units of DBL_EPSILON: eigenvalue
  * error max_i |e_i - e_i,ref|, residual max_i ||T n_i - e_i n_i||
  * (evaluated in long double), orthogonality max_ij |n_i.n_j - delta_ij|.
- * Time: wall clock per tensor over the whole set, solver call only (for
+ * Time: CPU time of this thread per tensor over the whole set (the machine
+ * is shared, so wall time is also printed but not used for the ratio),
+ * solver call only (for
  * GSL: gsl_eigen_symmv + gsl_eigen_symmv_sort with a workspace allocated
  * once; for LAPACK: the _work interfaces with stack workspaces).
  * Writes OUTDIR/bench-tensor.tsv, OUTDIR/bench-tensor-classes.tsv and, with
@@ -47,17 +49,17 @@ static const char *const cname[NC] = {"general", "near-pair", "exact-pair",
                                       "small-dev", "scaled", "diagonal"};
 
 typedef struct {
-  double ns;
+  double ns, ns_wall;
   double eig, res, orth; /* worst, in eps */
   double eig_c[NC];
   long fails, fallbacks;
 } stats;
 
 static double
-now(void)
+now(clockid_t id)
 {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(id, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -167,7 +169,9 @@ main(int argc, char **argv)
       ref_jacobi_l(t[i], eref[i], vq);
     }
     for (int meth = 0; meth < NM; meth++) {
-      double t0 = now();
+      double t0 = now(CLOCK_THREAD_CPUTIME_ID), w0 = now(CLOCK_MONOTONIC);
+      if (meth > M_DECOMP) /* direct library calls: no gn flags */
+        memset(flg, 0, sizeof flg);
       switch (meth) {
       case M_ANALYTIC:
       case M_AUTO:
@@ -233,9 +237,10 @@ main(int argc, char **argv)
         }
         break;
       }
-      double t1 = now();
+      double t1 = now(CLOCK_THREAD_CPUTIME_ID), w1 = now(CLOCK_MONOTONIC);
       stats *s = &st[meth];
       s->ns += (t1 - t0) * 1e9;
+      s->ns_wall += (w1 - w0) * 1e9;
       for (int i = 0; i < m; i++) {
         if (rcs[i] != 0) {
           s->fails++;
@@ -269,8 +274,10 @@ main(int argc, char **argv)
       }
     }
   }
-  for (int meth = 0; meth < NM; meth++)
+  for (int meth = 0; meth < NM; meth++) {
     st[meth].ns /= (double)n;
+    st[meth].ns_wall /= (double)n;
+  }
   gsl_eigen_symmv_free(ws);
   gsl_matrix_free(gm);
   gsl_matrix_free(gv);
@@ -289,13 +296,16 @@ main(int argc, char **argv)
             n, NC);
     fprintf(f, "# errors relative to ||T||_F in units of DBL_EPSILON = %.3g; "
                "reference: Jacobi in long double\n", DBL_EPSILON);
-    fprintf(f, "# ratio: time / time of LAPACKE dsyevr, same run\n");
-    fprintf(f, "%-20s\t%9s\t%7s\t%9s\t%9s\t%9s\t%8s\t%6s\n", "method",
-            "ns", "ratio", "eig_err", "residual", "orth", "fallback",
-            "fails");
+    fprintf(f, "# ns: CPU time per tensor; ratio: ns / ns of LAPACKE dsyevr, "
+               "same run; ns_wall: wall clock (shared machine)\n");
+    fprintf(f, "%-20s\t%9s\t%7s\t%9s\t%9s\t%9s\t%9s\t%8s\t%6s\n",
+            "method", "ns", "ratio", "ns_wall", "eig_err", "residual", "orth",
+            "fallback", "fails");
     for (int meth = 0; meth < NM; meth++)
-      fprintf(f, "%-20s\t%9.1f\t%7.3f\t%9.2f\t%9.2f\t%9.2f\t%8ld\t%6ld\n",
+      fprintf(f,
+              "%-20s\t%9.1f\t%7.3f\t%9.1f\t%9.2f\t%9.2f\t%9.2f\t%8ld\t%6ld\n",
               mname[meth], st[meth].ns, st[meth].ns / st[M_DSYEVR].ns,
+              st[meth].ns_wall,
               st[meth].eig, st[meth].res, st[meth].orth, st[meth].fallbacks,
               st[meth].fails);
   }
