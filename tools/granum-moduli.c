@@ -38,6 +38,7 @@ typedef struct {
   const char *path; /* --path */
   double delta0, kratio, khat, nu;
   int exact, kt_only, matrix, have_state, have_legendre;
+  unsigned given; /* G_* bits of the options on the command line */
   double legendre[3]; /* --legendre e2,e4,e6 */
   double state_b, state_c;
   long points;
@@ -106,19 +107,22 @@ usage(void)
       "  stiffness   Voigt constants C11 C33 C13 C44 C66 C12 (per unit a),\n"
       "              with K_N/K_T from nu (Eqs. 5-7); --matrix: 6x6 blocks\n"
       "\n"
-      "Integrals:\n"
+      "An option the mode (or method, model) does not use is a usage error.\n"
+      "\n"
+      "Integrals (b, c must be finite):\n"
       "  -m, --method NAME      auto, paper (Appendix C), closed, series, quad\n"
       "                         (GSL QAG/QAGS), gauss (GSL Gauss-Legendre)\n"
       "                         [auto]\n"
-      "      --tol TOL          relative tolerance of quad [1e-12]\n"
-      "      --order N          order of gauss, even >= 4 [32]\n"
+      "      --tol TOL          relative tolerance of -m quad, in (0, 1) [1e-12]\n"
+      "      --order N          order of -m gauss, even >= 4 [32]\n"
       "Loading (hertz, stiffness):\n"
       "  -g, --gamma LIST       gamma/Delta0 values, list or lo:hi:step\n"
       "                         [0:0.6:0.01; stiffness: 0.2]\n"
       "      --path FILE        a table with columns gamma, delta (gamma/Delta0,\n"
       "                         Delta/Delta0) replacing Eq. 32 (hertz)\n"
-      "      --delta0 D0        initial volume strain Delta0 > 0 [1]\n"
-      "  -k, --kratio K         k-hat/k0 of Eqs. 33-36 [1]\n"
+      "      --delta0 D0        initial volume strain Delta0 > 0 (also linear\n"
+      "                         stiffness) [1]\n"
+      "  -k, --kratio K         k-hat/k0 of Eqs. 33-36 (hertz, linear) [1]\n"
       "Anisotropy (linear, rose, stiffness):\n"
       "  -e, --eps LIST         strength of anisotropy eps of Eq. 21, |eps|<=1\n"
       "                         [linear: 0:0.15:0.01; rose: 0,0.05,0.1,0.15;\n"
@@ -128,6 +132,7 @@ usage(void)
       "Stiffness:\n"
       "      --model NAME       hertz or linear [hertz]\n"
       "      --state B,C        Hertz state (b, c) itself instead of --gamma\n"
+      "                         (and --delta0)\n"
       "      --khat K           coordination number k-hat [6]\n"
       "      --nu NU            Poisson ratio of the grains: K_N/K_T =\n"
       "                         (2-nu)/(2(1-nu)) [0.2]\n"
@@ -147,26 +152,108 @@ opts_free(moduli_opts *o)
   free(o->eps);
 }
 
-static void
-parse_list(cli_ctx *c, const char *opt, const char *arg, double **v,
-           size_t *n)
+/* The options a mode uses (bits of moduli_opts.given); any other is a
+ * usage error rather than silently ignored. */
+enum {
+  G_METHOD = 1 << 0, G_TOL = 1 << 1, G_ORDER = 1 << 2, G_GAMMA = 1 << 3,
+  G_PATH = 1 << 4, G_DELTA0 = 1 << 5, G_KRATIO = 1 << 6, G_EPS = 1 << 7,
+  G_EXACT = 1 << 8, G_POINTS = 1 << 9, G_MODEL = 1 << 10, G_STATE = 1 << 11,
+  G_KHAT = 1 << 12, G_NU = 1 << 13, G_KTONLY = 1 << 14, G_MATRIX = 1 << 15,
+  G_LEGENDRE = 1 << 16
+};
+static const struct {
+  unsigned bit;
+  const char *name;
+} given_names[] = {
+    {G_METHOD, "--method"}, {G_TOL, "--tol"},       {G_ORDER, "--order"},
+    {G_GAMMA, "--gamma"},   {G_PATH, "--path"},     {G_DELTA0, "--delta0"},
+    {G_KRATIO, "--kratio"}, {G_EPS, "--eps"},       {G_EXACT, "--exact"},
+    {G_POINTS, "--points"}, {G_MODEL, "--model"},   {G_STATE, "--state"},
+    {G_KHAT, "--khat"},     {G_NU, "--nu"},         {G_KTONLY, "--kt-only"},
+    {G_MATRIX, "--matrix"}, {G_LEGENDRE, "--legendre"}};
+static const unsigned mode_uses[] = {
+    G_METHOD | G_TOL | G_ORDER,                            /* integrals */
+    G_GAMMA | G_PATH | G_DELTA0 | G_KRATIO,                /* hertz */
+    G_EPS | G_EXACT | G_KRATIO,                            /* linear */
+    G_EPS | G_POINTS,                                      /* rose */
+    G_MODEL | G_GAMMA | G_STATE | G_DELTA0 | G_EPS | G_KHAT | G_NU
+        | G_KTONLY | G_MATRIX | G_LEGENDRE};               /* stiffness */
+
+static unsigned
+given_bit(int opt)
 {
-  free(*v);
-  *v = NULL;
-  *n = 0;
-  if (cli_parse_doubles(arg, v, n) != 0 || *n == 0) {
-    cli_usage(c, "%s: '%s' is not a list or range of numbers", opt, arg);
-    free(*v);
-    *v = NULL;
-    *n = 0;
+  switch (opt) {
+  case 'm':
+    return G_METHOD;
+  case OPT_TOL:
+    return G_TOL;
+  case OPT_ORDER:
+    return G_ORDER;
+  case 'g':
+    return G_GAMMA;
+  case OPT_PATH:
+    return G_PATH;
+  case OPT_DELTA0:
+    return G_DELTA0;
+  case 'k':
+    return G_KRATIO;
+  case 'e':
+    return G_EPS;
+  case OPT_EXACT:
+    return G_EXACT;
+  case 'n':
+    return G_POINTS;
+  case OPT_MODEL:
+    return G_MODEL;
+  case OPT_STATE:
+    return G_STATE;
+  case OPT_KHAT:
+    return G_KHAT;
+  case OPT_NU:
+    return G_NU;
+  case OPT_KTONLY:
+    return G_KTONLY;
+  case OPT_MATRIX:
+    return G_MATRIX;
+  case OPT_LEGENDRE:
+    return G_LEGENDRE;
+  default:
+    return 0;
   }
 }
 
+/* Options given together that exclude each other, or that the chosen
+ * method or model does not use. */
 static void
-parse_positive(cli_ctx *c, const char *opt, const char *arg, double *v)
+check_given(cli_ctx *c, const moduli_opts *o)
 {
-  if (cli_parse_double(arg, v) != 0 || !(*v > 0) || !isfinite(*v))
-    cli_usage(c, "%s: '%s' is not a positive number", opt, arg);
+  unsigned g = o->given;
+  for (size_t k = 0; k < sizeof given_names / sizeof *given_names; k++)
+    if ((g & given_names[k].bit) && !(mode_uses[o->mode] & given_names[k].bit))
+      cli_usage(c, "%s is not an option of mode %s", given_names[k].name,
+                mode_names[o->mode]);
+  g &= mode_uses[o->mode];
+  if ((g & G_TOL) && o->method != GN_HERTZ_QUAD)
+    cli_usage(c, "--tol is for --method quad");
+  if ((g & G_ORDER) && o->method != GN_HERTZ_GAUSS)
+    cli_usage(c, "--order is for --method gauss");
+  if ((g & G_PATH) && (g & G_GAMMA))
+    cli_usage(c, "--path and --gamma exclude each other");
+  if ((g & G_STATE) && (g & G_GAMMA))
+    cli_usage(c, "--state and --gamma exclude each other");
+  if ((g & G_NU) && (g & G_KTONLY))
+    cli_usage(c, "--nu and --kt-only exclude each other");
+  if ((g & G_LEGENDRE) && (g & G_EPS))
+    cli_usage(c, "--legendre and --eps exclude each other");
+  if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_LINEAR
+      && (g & (G_GAMMA | G_STATE)))
+    cli_usage(c, "%s is for --model hertz", g & G_GAMMA ? "--gamma" : "--state");
+  if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_HERTZ && (g & G_EPS))
+    cli_usage(c, "--eps is for --model linear (with --model hertz, "
+                 "--legendre gives the density)");
+  if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_HERTZ
+      && (g & G_STATE) && (g & G_DELTA0))
+    cli_usage(c, "--delta0 is not used with --state");
 }
 
 static int
@@ -192,6 +279,7 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
          != -1) {
     if (cli_output_option(c, &o->out, opt, optarg))
       continue;
+    o->given |= given_bit(opt);
     switch (opt) {
     case 'h':
       *done = 1;
@@ -205,8 +293,8 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
                      "quad or gauss", optarg);
       break;
     case OPT_TOL:
-      if (cli_parse_double(optarg, &o->tol) != 0 || !(o->tol > 0)
-          || !(o->tol < 1))
+      if (cli_option_double(c, "tol", optarg, CLI_POSITIVE, &o->tol) == 0
+          && !(o->tol < 1))
         cli_usage(c, "--tol: '%s' is not a number in (0, 1)", optarg);
       break;
     case OPT_ORDER:
@@ -215,19 +303,19 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
         cli_usage(c, "--order: '%s' is not an even number >= 4", optarg);
       break;
     case 'g':
-      parse_list(c, "--gamma", optarg, &o->gamma, &o->ngamma);
+      cli_option_doubles(c, "gamma", optarg, CLI_REAL, &o->gamma, &o->ngamma);
       break;
     case OPT_PATH:
       o->path = optarg;
       break;
     case OPT_DELTA0:
-      parse_positive(c, "--delta0", optarg, &o->delta0);
+      cli_option_double(c, "delta0", optarg, CLI_POSITIVE, &o->delta0);
       break;
     case 'k':
-      parse_positive(c, "--kratio", optarg, &o->kratio);
+      cli_option_double(c, "kratio", optarg, CLI_POSITIVE, &o->kratio);
       break;
     case 'e':
-      parse_list(c, "--eps", optarg, &o->eps, &o->neps);
+      cli_option_doubles(c, "eps", optarg, CLI_REAL, &o->eps, &o->neps);
       for (size_t k = 0; k < o->neps; k++)
         if (!(fabs(o->eps[k]) <= 1)) {
           cli_usage(c, "--eps: %g is outside [-1, 1] (Eq. 21 needs f >= 0)",
@@ -266,7 +354,7 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       break;
     }
     case OPT_KHAT:
-      parse_positive(c, "--khat", optarg, &o->khat);
+      cli_option_double(c, "khat", optarg, CLI_POSITIVE, &o->khat);
       break;
     case OPT_NU:
       if (cli_parse_double(optarg, &o->nu) != 0 || !(o->nu > -1)
@@ -282,7 +370,9 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
     case OPT_LEGENDRE: {
       double *v = NULL;
       size_t n = 0;
-      if (cli_parse_doubles(optarg, &v, &n) != 0 || n < 1 || n > 3)
+      if (cli_option_doubles(c, "legendre", optarg, CLI_REAL, &v, &n) != 0)
+        ; /* reported */
+      else if (n < 1 || n > 3)
         cli_usage(c, "--legendre: '%s' is not one to three numbers "
                      "E2[,E4[,E6]]", optarg);
       else {
@@ -294,14 +384,8 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       free(v);
       break;
     }
-    case ':':
-      cli_usage(c, "option '%s' needs an argument", argv[optind - 1]);
-      break;
     default:
-      if (optopt)
-        cli_usage(c, "unknown option '-%c'", optopt);
-      else
-        cli_usage(c, "unknown option '%s'", argv[optind - 1]);
+      cli_getopt_error(c, opt, argv);
       break;
     }
   }
@@ -321,14 +405,8 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
   if (o->mode != MODE_INTEGRALS && o->mode != MODE_NONE && o->ninputs > 0)
     cli_usage(c, "mode %s takes no FILE arguments ('%s')",
               mode_names[o->mode], o->inputs[0]);
-  if (o->path && o->mode != MODE_HERTZ)
-    cli_usage(c, "--path is for mode hertz");
-  if (o->have_state && o->mode != MODE_STIFFNESS)
-    cli_usage(c, "--state is for mode stiffness");
-  if (o->have_legendre && o->mode != MODE_STIFFNESS)
-    cli_usage(c, "--legendre is for mode stiffness");
-  if (o->have_legendre && o->eps)
-    cli_usage(c, "--legendre and --eps exclude each other");
+  if (o->mode != MODE_NONE)
+    check_given(c, o);
   return CLI_EXIT_OK;
 }
 
@@ -372,17 +450,13 @@ run_integrals(const cli_ctx *c, const moduli_opts *o)
       status = CLI_EXIT_INPUT;
       break;
     }
-    long kb = gn_table_reader_find(r, "b"), kc = gn_table_reader_find(r, "c");
+    long kb = cli_find_column(c, r, label, "b", "columns needed: b, c");
+    long kc = kb < 0 ? -1 : cli_find_column(c, r, label, "c",
+                                            "columns needed: b, c");
     if (kb < 0 || kc < 0) {
-      if (gn_table_reader_ncols(r) > 0) {
-        gn_error_set(&e, GN_EFORMAT, label, 0,
-                     "no column named %s (columns needed: b, c)",
-                     kb < 0 ? "b" : "c");
-        cli_input_error(c, &e);
-        status = CLI_EXIT_INPUT;
-      }
       gn_table_reader_close(&r);
-      continue;
+      status = CLI_EXIT_INPUT;
+      break;
     }
     double *row = malloc(gn_table_reader_ncols(r) * sizeof *row);
     if (!row) {
@@ -393,6 +467,15 @@ run_integrals(const cli_ctx *c, const moduli_opts *o)
     }
     int rs;
     while ((rs = gn_table_reader_next(r, row, &e)) == GN_OK) {
+      if (!isfinite(row[kb]) || !isfinite(row[kc])) {
+        /* (the library has limits for infinite b, c; a table of strains
+         * with nan or inf in it is a broken table) */
+        gn_error_set(&e, GN_EFORMAT, label, gn_table_reader_line(r),
+                     "b=%g c=%g: b and c must be finite strains", row[kb],
+                     row[kc]);
+        rs = GN_EFORMAT;
+        break;
+      }
       gn_result i1, i2;
       int st = gn_hertz_integrals_method_e(row[kb], row[kc], o->method,
                                            o->tol, ws, &i1, &i2);
@@ -456,13 +539,10 @@ run_hertz(const cli_ctx *c, const moduli_opts *o)
       cli_input_error(c, &e);
       return CLI_EXIT_INPUT;
     }
-    kg = gn_table_reader_find(r, "gamma");
-    kd = gn_table_reader_find(r, "delta");
+    const char *hint = "columns needed: gamma, delta";
+    kg = cli_find_column(c, r, o->path, "gamma", hint);
+    kd = kg < 0 ? -1 : cli_find_column(c, r, o->path, "delta", hint);
     if (kg < 0 || kd < 0) {
-      gn_error_set(&e, GN_EFORMAT, o->path, 0,
-                   "no column named %s (columns needed: gamma, delta)",
-                   kg < 0 ? "gamma" : "delta");
-      cli_input_error(c, &e);
       gn_table_reader_close(&r);
       return CLI_EXIT_INPUT;
     }
@@ -490,6 +570,13 @@ run_hertz(const cli_ctx *c, const moduli_opts *o)
     int rs = GN_ENOMEM;
     if (row) {
       while ((rs = gn_table_reader_next(r, row, &e)) == GN_OK) {
+        if (!isfinite(row[kg]) || !isfinite(row[kd])) {
+          gn_error_set(&e, GN_EFORMAT, o->path, gn_table_reader_line(r),
+                       "gamma=%g delta=%g: not a finite state", row[kg],
+                       row[kd]);
+          rs = GN_EFORMAT;
+          break;
+        }
         int st = hertz_row(w, o, row[kg], row[kd]);
         if (st != GN_OK) {
           gn_error_set(&e, st, o->path, gn_table_reader_line(r),
@@ -505,7 +592,7 @@ run_hertz(const cli_ctx *c, const moduli_opts *o)
         cli_error(c, "out of memory");
       else
         cli_input_error(c, &e);
-      status = CLI_EXIT_INPUT;
+      status = cli_exit_status(rs); /* input 1, no finite moduli 3 */
     }
     free(row);
     gn_table_reader_close(&r);
@@ -520,10 +607,12 @@ run_hertz(const cli_ctx *c, const moduli_opts *o)
       n = 61;
     }
     for (size_t k = 0; k < n; k++) {
-      double dn = 1 - 0.8 * g[k] * g[k];
-      if (hertz_row(w, o, g[k], dn) != GN_OK) {
-        cli_error(c, "gamma=%g: not a finite state", g[k]);
-        status = CLI_EXIT_INPUT;
+      double dn, bb, cc; /* Eq. 32 with Delta0 = 1: dn = Delta/Delta0 */
+      gn_moduli_path_eq32(g[k], 1, &dn, &bb, &cc);
+      int st = hertz_row(w, o, g[k], dn);
+      if (st != GN_OK) {
+        cli_error(c, "gamma=%g: %s", g[k], gn_strerror(st));
+        status = cli_exit_status(st);
         break;
       }
     }

@@ -98,10 +98,43 @@ run $G stiffness --legendre -0.8
 # ---- errors
 printf 'x y\n1 2\n' > "$TMPD/bad.tsv"
 run $G integrals "$TMPD/bad.tsv"
-[ $rc -eq 1 ] && grep -q "bad.tsv: no column named b" "$TMPD/err"; ok $? "a table without b, c: exit 1 naming the file"
+[ $rc -eq 1 ] && grep -q "bad.tsv: no column 'b'" "$TMPD/err"; ok $? "a table without b, c: exit 1 naming the file"
 printf 'b c\n1 2\n1 zz\n' > "$TMPD/bad2.tsv"
 run $G integrals "$TMPD/bad2.tsv"
 [ $rc -eq 1 ] && grep -q "bad2.tsv:3:" "$TMPD/err"; ok $? "a malformed number: exit 1 with FILE:LINE"
+printf 'b c\n1 2\n1 nan\n' > "$TMPD/nan.tsv"
+run $G integrals "$TMPD/nan.tsv"
+[ $rc -eq 1 ] && grep -q "nan.tsv:3: b=1 c=nan: b and c must be finite" "$TMPD/err" && [ "$(wc -l < "$TMPD/err")" -eq 1 ]; ok $? "c = nan: exit 1, one line naming FILE:LINE"
+printf 'b c\n-inf 1\n' > "$TMPD/inf.tsv"
+run $G integrals "$TMPD/inf.tsv"
+[ $rc -eq 1 ] && grep -q "inf.tsv:2:" "$TMPD/err"; ok $? "b = -inf: exit 1 with FILE:LINE"
+: > "$TMPD/empty.tsv"
+run $G integrals "$TMPD/empty.tsv"
+[ $rc -eq 1 ] && grep -q "empty.tsv: empty input" "$TMPD/err"; ok $? "an empty file: exit 1 (no line of column names)"
+printf 'b\tc\n' > "$TMPD/names.tsv"
+run $G integrals --no-header "$TMPD/names.tsv"
+[ $rc -eq 0 ] && [ ! -s "$TMPD/out" ]; ok $? "column names and no rows: an empty table, exit 0"
+printf 'gamma delta\n0.1 0.99\n0.2 inf\n' > "$TMPD/pinf.tsv"
+run $G hertz --path "$TMPD/pinf.tsv"
+[ $rc -eq 1 ] && grep -q "pinf.tsv:3:" "$TMPD/err"; ok $? "hertz --path with delta = inf: exit 1 with FILE:LINE"
+run $G hertz -g 0.1,nan
+[ $rc -eq 2 ] && grep -q "gamma" "$TMPD/err"; ok $? "--gamma nan is a usage error"
+run $G hertz -m quad
+[ $rc -eq 2 ] && grep -q "method is not an option of mode hertz" "$TMPD/err"; ok $? "an option of another mode is a usage error"
+run $G integrals --tol 1e-8 "$bc"
+[ $rc -eq 2 ] && grep -q "tol is for --method quad" "$TMPD/err"; ok $? "--tol without -m quad is a usage error"
+run $G integrals -m quad --order 8 "$bc"
+[ $rc -eq 2 ]; ok $? "--order without -m gauss is a usage error"
+run $G stiffness --state 1,1 -g 0.1
+[ $rc -eq 2 ]; ok $? "--state and --gamma exclude each other"
+run $G stiffness --model linear --state 1,1
+[ $rc -eq 2 ]; ok $? "--state with --model linear is a usage error"
+run $G stiffness -e 0.1
+[ $rc -eq 2 ] && grep -q "eps is for --model linear" "$TMPD/err"; ok $? "--eps with --model hertz is a usage error"
+run $G stiffness --nu 0.3 --kt-only
+[ $rc -eq 2 ]; ok $? "--nu and --kt-only exclude each other"
+run $G linear --points 5 --delta0 2
+[ $rc -eq 2 ] && [ "$(grep -c 'not an option of mode linear' "$TMPD/err")" -eq 2 ]; ok $? "every usage error is reported before exiting"
 run $G nomode
 [ $rc -eq 2 ]; ok $? "an unknown mode exits 2"
 run $G
