@@ -175,6 +175,16 @@ ok $? "NaN component: exit 1, FILE:5"
 sed '5s/^1	-0.01/1	nan/' "$T/a.tsv" >"$T/nan2.tsv"
 run "$GRANUM" tensor "$T/nan2.tsv"
 ok $rc "NaN in a column that is not a component: accepted (missing value)"
+printf 'xx yy zz xy xz yz\n1 2 3 0 0 0\n1 2 3 0 0\n' >"$T/short.tsv"
+run "$GRANUM" tensor "$T/short.tsv"
+[ $rc -eq 1 ] && grep -q "short.tsv:3: 5 fields, expected 6" "$T/err" &&
+  [ "$(wc -l <"$T/err")" -eq 1 ]
+ok $? "a row with a field missing: exit 1, one line naming FILE:3"
+printf 'xx yy zz xy xz yz\r\n3 2 1 0 0 0\r\n' >"$T/crlf.tsv"
+run "$GRANUM" tensor "$T/crlf.tsv"
+[ $rc -eq 0 ] && [ "$(column e1 "$T/out")" = 3 ] && [ "$(column n1x "$T/out")" = 1 ] &&
+  [ "$(column n3z "$T/out")" = 1 ]
+ok $? "CRLF line ends are read (diag(3,2,1): e1 = 3, n1 = x, n3 = z)"
 run "$GRANUM" tensor "$T/no-such-file.tsv"
 [ $rc -eq 1 ] && grep -q "no-such-file.tsv" "$T/err"; ok $? "missing file: exit 1"
 printf 'xx yy zz xy xz yz\n1e308 1e308 0 1e308 0 0\n' >"$T/big.tsv"
@@ -187,6 +197,32 @@ run "$GRANUM" tensor "$T/range.tsv"
   near "$(column dev "$T/out")" 2e300 1e-15
 ok $? "1e300 entries: dev = 2e300, J2 = inf with flag 16"
 
+# The outputs printed in EXAMPLES of granum-tensor.1 are what the commands
+# print (examples.sh only runs them): each ".nf" block that starts with a
+# "$ granum" line holding no "-o" is run from the source tree, and its
+# output and the block's text must agree up to blanks (the page folds rows).
+page="$top_srcdir/man/granum-tensor.1"
+awk '/^\.SH/ { on = ($0 ~ /EXAMPLES/); next }
+     on && /^\.nf/ { blk++; inblk = 1; next } /^\.fi/ { inblk = 0; next }
+     on && inblk { print blk "\t" $0 }' "$page" |
+  sed -e 's/\\-/-/g' -e 's/\\e/\\/g' -e 's/\\(aq/'"'"'/g' >"$T/ex-blocks"
+nb=0
+for b in $(cut -f 1 "$T/ex-blocks" | sort -un); do
+  awk -F'\t' -v b="$b" '$1 == b { sub(/^[^\t]*\t/, ""); print }' "$T/ex-blocks" >"$T/ex-b"
+  cmd=$(head -1 "$T/ex-b")
+  case "$cmd" in '$ granum '*) ;; *) continue ;; esac
+  case "$cmd" in *' -o '*) continue ;; esac
+  nb=$((nb + 1))
+  (cd "$top_srcdir" && PATH="$(dirname "$GRANUM"):$PATH" sh -c "${cmd#\$ }") >"$T/ex-got" 2>&1
+  sed 1d "$T/ex-b" | tr -s ' \t\n' '   ' >"$T/ex-want"
+  tr -s ' \t\n' '   ' <"$T/ex-got" >"$T/ex-got1"
+  cmp -s "$T/ex-want" "$T/ex-got1"
+  st=$?
+  ok $st "granum-tensor.1 example $nb prints what the page shows: ${cmd#\$ }"
+  [ $st -eq 0 ] || diag "$T/ex-want" "$T/ex-got1"
+done
+[ "$nb" -ge 2 ]; ok $? "granum-tensor.1 shows the output of $nb examples (>= 2)"
+
 # usage errors: exit 2
 for args in "--mode sideways" "--solver fast" "--columns xx,yy" "--axis 0,0,0" \
             "--axis w" "--tol -1" "--tol 2" "--precision 0"; do
@@ -194,6 +230,9 @@ for args in "--mode sideways" "--solver fast" "--columns xx,yy" "--axis 0,0,0" \
   [ $rc -eq 2 ] && grep -q "Try 'granum tensor --help'" "$T/err"
   ok $? "usage error '$args': exit 2"
 done
+run "$GRANUM" tensor "$T/a.tsv" --tol
+[ $rc -eq 2 ] && grep -q "option '--tol' needs an argument" "$T/err"
+ok $? "--tol without its argument: exit 2, named"
 run "$GRANUM" tensor --mode sideways --solver fast "$T/a.tsv"
 [ "$(grep -c '^granum tensor:' "$T/err")" -eq 2 ]; ok $? "all usage errors are reported"
 done_testing
