@@ -1,0 +1,91 @@
+#!/bin/sh
+# dem.sh -- granum dem: the protocol reaches its targets, the dump feeds
+# granum state (whose stress equals the kernel's log), HDF5, restart from a
+# dump, usage errors.
+. "$top_srcdir/tests/tools/lib.sh"
+G=$GRANUM
+small="-n 60 --nu0 0.2 --rate 5e-3 --relax-time 200 --gas-time 20"
+
+run "$G" dem --help
+ok $rc "--help exits 0"
+grep -q "granum dem" "$TMPD/out"; ok $? "--help names granum dem"
+
+run "$G" dem $small --nu 0.72 --every 500 -o "$TMPD/d.dump" --log "$TMPD/log.tsv"
+ok $rc "iso protocol runs (exit $rc)"
+[ ! -s "$TMPD/out" ]; ok $? "nothing on stdout with --log"
+nu=$(column nu "$TMPD/log.tsv" | tail -1)
+near "$nu" 0.72 1e-12; ok $? "target nu reached ($nu)"
+stage=$(column stage "$TMPD/log.tsv" | tail -1)
+[ "$stage" = 2 ]; ok $? "last row is the relaxation (stage $stage)"
+ratio=$(column ratio "$TMPD/log.tsv" | tail -1)
+awk -v r="$ratio" 'BEGIN { exit !(r < 1e-3) }'; ok $? "relaxed: Ekin/Epot = $ratio < 1e-3"
+run "$G" state --only step,nu,C,Cstar,p "$TMPD/d.dump"
+ok $rc "granum state reads the dump"
+cp "$TMPD/out" "$TMPD/state.tsv"
+nl=$(column step "$TMPD/log.tsv" | wc -l); ns=$(column step "$TMPD/state.tsv" | wc -l)
+[ "$nl" = "$ns" ] && [ "$nl" -gt 5 ]; ok $? "one snapshot per log row ($nl, $ns)"
+C=$(column Cstar "$TMPD/state.tsv" | tail -1)
+awk -v c="$C" 'BEGIN { exit !(c > 4) }'; ok $? "C* = $C > 4 at nu = 0.72"
+column p "$TMPD/state.tsv" >"$TMPD/ps"; column p "$TMPD/log.tsv" >"$TMPD/pl"
+paste "$TMPD/ps" "$TMPD/pl" | awk '{ d = $1 - $2; if (d < 0) d = -d;
+  m = $2 < 0 ? -$2 : $2; if (d > 1e-12 * m + 1e-300) bad++ } END { exit bad > 0 }'
+ok $? "granum state's p of every snapshot equals the kernel's (1e-12)"
+column C "$TMPD/state.tsv" >"$TMPD/cs"; column C "$TMPD/log.tsv" >"$TMPD/cl"
+cmp -s "$TMPD/cs" "$TMPD/cl"; ok $? "granum state's C equals the kernel's"
+
+# the same run is reproducible; another seed is not the same
+run "$G" dem $small --nu 0.72 --every 500 --no-header
+cp "$TMPD/out" "$TMPD/a"
+grep -v '^#' "$TMPD/log.tsv" | tail -n +2 | cmp -s - "$TMPD/a"; ok $? "same seed, same log"
+run "$G" dem $small --nu 0.72 --every 500 --no-header --seed 2
+cmp -s "$TMPD/out" "$TMPD/a"; [ $? -ne 0 ]; ok $? "another seed, another run"
+
+# restart from the dump's last snapshot: 0 steps reproduce its state
+run "$G" dem -i "$TMPD/d.dump" --protocol gas --steps 0 --no-header
+pr=$(cut -f12 "$TMPD/out"); pd=$(tail -1 "$TMPD/pl")
+near "$pr" "$pd" 1e-12; ok $? "restart: the last snapshot's p ($pr, $pd)"
+run "$G" dem -i "$TMPD/d.dump" --protocol gas --steps 100 --every 50 --no-header
+[ $rc -eq 0 ] && [ "$(wc -l <"$TMPD/out")" -eq 3 ]; ok $? "restart: 100 more steps"
+
+# HDF5
+run "$G" dem $small --nu 0.7 --every 2000 -o "$TMPD/d.h5" --log "$TMPD/log5.tsv"
+ok $rc "HDF5 dump"
+run "$G" state --only p "$TMPD/d.h5"
+p5=$(column p "$TMPD/out" | tail -1); pl5=$(column p "$TMPD/log5.tsv" | tail -1)
+near "$p5" "$pl5" 1e-12; ok $? "granum state on the HDF5 dump ($p5)"
+
+# uniaxial, frictional, Hertz: the cycle returns to Lz0; load-only ends at the strain
+run "$G" dem $small --nu 0.66 --mu 0.3 --protocol uniaxial --strain 0.04 --rate 1e-2 --every 1000
+ok $rc "uniaxial cycle with friction"
+cp "$TMPD/out" "$TMPD/uni.tsv"
+lz=$(awk -F'\t' '/^#/ { next } !h { h = 1; next } { if ($3 == 2) z = $6; last = $6 } END { print z - last }' "$TMPD/uni.tsv")
+awk -v d="$lz" 'BEGIN { exit !(d < 1e-12 && d > -1e-12) }'; ok $? "cycle returns to Lz0 (diff $lz)"
+emax=$(column ezz "$TMPD/uni.tsv" | sort -g | tail -1)
+awk -v e="$emax" 'BEGIN { exit !(e > 0.035 && e <= 0.04 + 1e-15) }'; ok $? "largest ezz $emax close to 0.04"
+sl=$(column sliding "$TMPD/uni.tsv" | sort -g | tail -1)
+awk -v s="$sl" 'BEGIN { exit !(s > 0) }'; ok $? "some contacts slide ($sl)"
+run "$G" dem $small --nu 0.66 --model hertz --gn 2000 --protocol uniaxial --strain 0.04 --rate 1e-2 --load-only --every 100000
+ok $rc "hertz uniaxial loading"
+ez=$(column ezz "$TMPD/out" | tail -1)
+near "$ez" 0.04 1e-12; ok $? "load-only ends at ezz = 0.04 ($ez)"
+lx=$(column Lx "$TMPD/out" | tail -2 | head -1); lx2=$(column Lx "$TMPD/out" | tail -1)
+[ "$lx" = "$lx2" ]; ok $? "x fixed during uniaxial"
+
+# usage errors and numerical failure
+run "$G" dem --gn 10 --restitution 0.9
+[ $rc -eq 2 ]; ok $? "--gn with --restitution: exit 2"
+run "$G" dem --model hertz --restitution 0.9
+[ $rc -eq 2 ]; ok $? "hertz --restitution: exit 2"
+run "$G" dem --nu 0.1
+[ $rc -eq 2 ]; ok $? "--nu below --nu0: exit 2"
+run "$G" dem -n 0
+[ $rc -eq 2 ] && grep -q "Try 'granum dem --help'" "$TMPD/err"; ok $? "-n 0: exit 2"
+run "$G" dem --gn 1e9
+[ $rc -eq 2 ]; ok $? "overdamped: exit 2"
+run "$G" dem -n 2 --protocol gas
+[ $rc -eq 3 ] && grep -q "box length" "$TMPD/err"; ok $? "box too small: exit 3"
+run "$G" dem $small --nu 0.7 -o /nonexistent/dir/x.dump
+[ $rc -eq 1 ]; ok $? "unwritable dump: exit 1"
+run "$G" dem -i /nonexistent.dump
+[ $rc -eq 1 ]; ok $? "missing input dump: exit 1"
+done_testing

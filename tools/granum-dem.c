@@ -1,0 +1,724 @@
+/* granum-dem.c -- `granum dem`: run granum's reference DEM kernel (gn_dem.h)
+ * through the preparation and loading protocol of imole-2014 §II / kumar-2014
+ * §3 -- random gas, isotropic compression to a target volume fraction,
+ * relaxation, uniaxial compression (co-sinusoidal, Eq. 1) -- writing a dump
+ * every K steps and a log table of each of those steps (granum-dem(1)).
+ * Options, the protocol and the printing; the physics is in lib/dem.c. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "gn_dem.h"
+#include "gn_io.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+typedef enum { PROTO_GAS = 0, PROTO_ISO, PROTO_UNIAXIAL } protocol;
+/* stage numbers of the log's `stage` column */
+enum { STAGE_GAS = 0, STAGE_COMPRESS, STAGE_RELAX, STAGE_UNIAXIAL };
+static const char *const stage_name[] = { "gas", "compress", "relax",
+                                          "uniaxial" };
+
+typedef struct {
+  cli_output out; /* the log table: out.output is --log */
+  const char *dump;
+  gn_format dump_fmt;
+  gn_dem_params p;
+  size_t n;
+  double w, rmean, nu0, vrms;
+  double restitution; /* NaN: --gn given or default */
+  int gn_given;
+  unsigned long seed;
+  protocol proto;
+  double nu;          /* target of the isotropic compression */
+  double rate;        /* largest strain rate of compression and uniaxial */
+  gn_dem_shape shape; /* of the isotropic compression */
+  double gas_tc, relax_tc; /* gas and relaxation times, in units of t_c */
+  double strain;      /* uniaxial: largest engineering strain */
+  double period;      /* uniaxial: period T (NaN: from the rate) */
+  int load_only;      /* uniaxial: half a period */
+  long every;
+  long steps;         /* gas stage: exactly this many steps (-1: gas_tc) */
+  const char *input;  /* start from the last snapshot of this dump */
+  int progress;
+} dem_opts;
+
+static void
+usage(FILE *fp)
+{
+  fputs(
+      "Usage: granum dem [OPTIONS]\n"
+      "Run granum's reference DEM kernel (polydisperse spheres, periodic\n"
+      "deformable box): random gas, isotropic compression to --nu, "
+      "relaxation\n"
+      "and (protocol uniaxial) co-sinusoidal uniaxial compression along z\n"
+      "(imole-2014 Eq. 1); a dump every K steps (-o) and a log table of\n"
+      "those steps (stdout or --log).\n"
+      "\n"
+      "Particles:\n"
+      "  -n, --particles N      number of spheres [1000]\n"
+      "  -w, --width W          polydispersity rmax/rmin, uniform in radius "
+      "[1.5]\n"
+      "      --rmean R          mean radius <r> [1]\n"
+      "      --density RHO      particle density [2000]\n"
+      "      --nu0 X            volume fraction of the initial gas [0.2]\n"
+      "      --vrms V           rms velocity component of the gas [0.05]\n"
+      "      --seed S           random seed (GSL mt19937) [1]\n"
+      "  -i, --input FILE       start from the last snapshot of this dump\n"
+      "                         (periodic orthogonal box; positions, radii,\n"
+      "                         velocities; masses from --density) [a gas]\n"
+      "Contacts:\n"
+      "      --model M          linear or hertz [linear]\n"
+      "      --kn K             normal stiffness; hertz: (4/3) E* [1e5]\n"
+      "      --gn G             normal viscosity [1000]\n"
+      "      --restitution E    linear: the viscosity for restitution E of "
+      "the\n"
+      "                         smallest pair (instead of --gn)\n"
+      "      --kt K             tangential stiffness [0.2 kn]\n"
+      "      --gt G             tangential viscosity [0.2 gn]\n"
+      "      --mu X             Coulomb friction; 0: no tangential forces "
+      "[0]\n"
+      "      --gb G             background damping of translation [100]\n"
+      "      --gbr G            background damping of rotation [0]\n"
+      "      --hertz-overlap X  hertz: overlap/rmin for the time step "
+      "[0.01]\n"
+      "      --lammps           LAMMPS conventions (half-step velocity in the\n"
+      "                         dashpots, lever arm = radius)\n"
+      "Time step:\n"
+      "      --dt-factor F      dt = F t_c of the smallest pair [0.02]\n"
+      "      --dt DT            the time step itself (overrides "
+      "--dt-factor)\n"
+      "Protocol:\n"
+      "      --protocol P       gas, iso (gas, compression, relaxation) or\n"
+      "                         uniaxial (iso, then uniaxial) [iso]\n"
+      "      --nu X             target volume fraction of the compression "
+      "[0.7]\n"
+      "      --rate R           largest strain rate of the compression and "
+      "of\n"
+      "                         the uniaxial test [1e-3]\n"
+      "      --shape S          compression path: cos (Eq. 1) or rate "
+      "(constant\n"
+      "                         true strain rate) [cos]\n"
+      "      --gas-time T       gas stage, in units of t_c [50]\n"
+      "      --steps N          gas stage: exactly N steps (overrides\n"
+      "                         --gas-time)\n"
+      "      --relax-time T     relaxation, in units of t_c [500]\n"
+      "      --strain X         uniaxial: largest strain 1 - Lz/Lz0 [0.05]\n"
+      "      --period T         uniaxial: period of Eq. 1 [pi X / R]\n"
+      "      --load-only        uniaxial: loading only (half a period)\n"
+      "Output:\n"
+      "  -o, --output FILE      the dump (native; .h5 or --dump-format hdf5:\n"
+      "                         HDF5; .gz: gzip'ed) [none]\n"
+      "      --dump-format F    native or hdf5 [from the name]\n"
+      "  -k, --every K          a log row and a snapshot every K steps "
+      "[1000]\n"
+      "      --log FILE         the log table (default: stdout)\n"
+      "      --format tsv|csv   field separator of the log [tsv]\n"
+      "      --precision N      significant digits, 1..17 [17]\n"
+      "      --no-header        omit the # lines and the column-name line\n"
+      "      --progress         a progress line on stderr [when a terminal]\n"
+      "  -h, --help             print this help and exit\n"
+      "  -V, --version          print the version and exit\n"
+      "\n"
+      "Columns, units and the equations: man granum-dem.\n",
+      fp);
+}
+
+enum {
+  OPT_RMEAN = CLI_OPT_FIRST_FREE,
+  OPT_DENSITY,
+  OPT_NU0,
+  OPT_VRMS,
+  OPT_SEED,
+  OPT_MODEL,
+  OPT_KN,
+  OPT_GN,
+  OPT_REST,
+  OPT_KT,
+  OPT_GT,
+  OPT_MU,
+  OPT_GB,
+  OPT_GBR,
+  OPT_HOV,
+  OPT_LAMMPS,
+  OPT_DTF,
+  OPT_DT,
+  OPT_PROTO,
+  OPT_NU,
+  OPT_RATE,
+  OPT_SHAPE,
+  OPT_GAS_TIME,
+  OPT_RELAX_TIME,
+  OPT_STRAIN,
+  OPT_PERIOD,
+  OPT_LOAD_ONLY,
+  OPT_DUMP_FMT,
+  OPT_LOG,
+  OPT_PROGRESS,
+  OPT_STEPS
+};
+
+/* A number option: parsed into *dst when within [lo, hi] (open at lo when
+ * lo_open). */
+static void
+num(cli_ctx *c, const char *name, const char *arg, double *dst, double lo,
+    int lo_open, double hi)
+{
+  double x;
+  if (cli_parse_double(arg, &x) || !isfinite(x) || x < lo
+      || (lo_open && x == lo) || x > hi)
+    cli_usage(c, "--%s: '%s' is not a number in %s%g, %g]", name, arg,
+              lo_open ? "(" : "[", lo, hi);
+  else
+    *dst = x;
+}
+
+static int
+parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
+{
+  static const struct option longopts[]
+      = { { "particles", required_argument, NULL, 'n' },
+          { "width", required_argument, NULL, 'w' },
+          { "rmean", required_argument, NULL, OPT_RMEAN },
+          { "density", required_argument, NULL, OPT_DENSITY },
+          { "nu0", required_argument, NULL, OPT_NU0 },
+          { "vrms", required_argument, NULL, OPT_VRMS },
+          { "seed", required_argument, NULL, OPT_SEED },
+          { "input", required_argument, NULL, 'i' },
+          { "model", required_argument, NULL, OPT_MODEL },
+          { "kn", required_argument, NULL, OPT_KN },
+          { "gn", required_argument, NULL, OPT_GN },
+          { "restitution", required_argument, NULL, OPT_REST },
+          { "kt", required_argument, NULL, OPT_KT },
+          { "gt", required_argument, NULL, OPT_GT },
+          { "mu", required_argument, NULL, OPT_MU },
+          { "gb", required_argument, NULL, OPT_GB },
+          { "gbr", required_argument, NULL, OPT_GBR },
+          { "hertz-overlap", required_argument, NULL, OPT_HOV },
+          { "lammps", no_argument, NULL, OPT_LAMMPS },
+          { "dt-factor", required_argument, NULL, OPT_DTF },
+          { "dt", required_argument, NULL, OPT_DT },
+          { "protocol", required_argument, NULL, OPT_PROTO },
+          { "nu", required_argument, NULL, OPT_NU },
+          { "rate", required_argument, NULL, OPT_RATE },
+          { "shape", required_argument, NULL, OPT_SHAPE },
+          { "gas-time", required_argument, NULL, OPT_GAS_TIME },
+          { "steps", required_argument, NULL, OPT_STEPS },
+          { "relax-time", required_argument, NULL, OPT_RELAX_TIME },
+          { "strain", required_argument, NULL, OPT_STRAIN },
+          { "period", required_argument, NULL, OPT_PERIOD },
+          { "load-only", no_argument, NULL, OPT_LOAD_ONLY },
+          { "output", required_argument, NULL, 'o' },
+          { "dump-format", required_argument, NULL, OPT_DUMP_FMT },
+          { "every", required_argument, NULL, 'k' },
+          { "log", required_argument, NULL, OPT_LOG },
+          { "format", required_argument, NULL, CLI_OPT_FORMAT },
+          { "precision", required_argument, NULL, CLI_OPT_PRECISION },
+          { "no-header", no_argument, NULL, CLI_OPT_NOHEADER },
+          { "progress", no_argument, NULL, OPT_PROGRESS },
+          { "help", no_argument, NULL, 'h' },
+          { "version", no_argument, NULL, 'V' },
+          { NULL, 0, NULL, 0 } };
+  int opt;
+  long l;
+  int kt_given = 0, gt_given = 0;
+  while ((opt = getopt_long(argc, argv, "hVn:w:o:k:i:", longopts, NULL))
+         != -1) {
+    switch (opt) {
+    case 'h':
+      usage(stdout);
+      return CLI_EXIT_OK;
+    case 'V':
+      return cli_version(c);
+    case 'n':
+      if (cli_parse_long(optarg, &l) || l < 1 || l > 100000000)
+        cli_usage(c, "--particles: '%s' is not a whole number >= 1", optarg);
+      else
+        o->n = (size_t)l;
+      break;
+    case 'w':
+      num(c, "width", optarg, &o->w, 1, 0, 1e3);
+      break;
+    case OPT_RMEAN:
+      num(c, "rmean", optarg, &o->rmean, 0, 1, 1e300);
+      break;
+    case OPT_DENSITY:
+      num(c, "density", optarg, &o->p.density, 0, 1, 1e300);
+      break;
+    case OPT_NU0:
+      num(c, "nu0", optarg, &o->nu0, 0, 1, M_PI / 6);
+      break;
+    case OPT_VRMS:
+      num(c, "vrms", optarg, &o->vrms, 0, 0, 1e300);
+      break;
+    case OPT_SEED:
+      if (cli_parse_long(optarg, &l) || l < 0)
+        cli_usage(c, "--seed: '%s' is not a whole number >= 0", optarg);
+      else
+        o->seed = (unsigned long)l;
+      break;
+    case 'i':
+      o->input = optarg;
+      break;
+    case OPT_MODEL:
+      if (gn_dem_model_parse(optarg, &o->p.model) != GN_OK)
+        cli_usage(c, "--model: '%s' is not linear or hertz", optarg);
+      break;
+    case OPT_KN:
+      num(c, "kn", optarg, &o->p.kn, 0, 1, 1e300);
+      break;
+    case OPT_GN:
+      num(c, "gn", optarg, &o->p.gn, 0, 0, 1e300);
+      o->gn_given = 1;
+      break;
+    case OPT_REST:
+      num(c, "restitution", optarg, &o->restitution, 0, 1, 1);
+      break;
+    case OPT_KT:
+      num(c, "kt", optarg, &o->p.kt, 0, 0, 1e300);
+      kt_given = 1;
+      break;
+    case OPT_GT:
+      num(c, "gt", optarg, &o->p.gt, 0, 0, 1e300);
+      gt_given = 1;
+      break;
+    case OPT_MU:
+      num(c, "mu", optarg, &o->p.mu, 0, 0, 1e300);
+      break;
+    case OPT_GB:
+      num(c, "gb", optarg, &o->p.gb, 0, 0, 1e300);
+      break;
+    case OPT_GBR:
+      num(c, "gbr", optarg, &o->p.gbr, 0, 0, 1e300);
+      break;
+    case OPT_HOV:
+      num(c, "hertz-overlap", optarg, &o->p.hertz_overlap, 0, 1, 0.999);
+      break;
+    case OPT_LAMMPS:
+      o->p.lammps = 1;
+      break;
+    case OPT_DTF:
+      num(c, "dt-factor", optarg, &o->p.dt_factor, 0, 1, 0.5);
+      break;
+    case OPT_DT:
+      num(c, "dt", optarg, &o->p.dt, 0, 1, 1e300);
+      break;
+    case OPT_PROTO:
+      if (strcmp(optarg, "gas") == 0)
+        o->proto = PROTO_GAS;
+      else if (strcmp(optarg, "iso") == 0)
+        o->proto = PROTO_ISO;
+      else if (strcmp(optarg, "uniaxial") == 0)
+        o->proto = PROTO_UNIAXIAL;
+      else
+        cli_usage(c, "--protocol: '%s' is not gas, iso or uniaxial", optarg);
+      break;
+    case OPT_NU:
+      num(c, "nu", optarg, &o->nu, 0, 1, 0.99);
+      break;
+    case OPT_RATE:
+      num(c, "rate", optarg, &o->rate, 0, 1, 1e300);
+      break;
+    case OPT_SHAPE:
+      if (strcmp(optarg, "cos") == 0)
+        o->shape = GN_DEM_COSINE;
+      else if (strcmp(optarg, "rate") == 0)
+        o->shape = GN_DEM_RATE;
+      else
+        cli_usage(c, "--shape: '%s' is not cos or rate", optarg);
+      break;
+    case OPT_GAS_TIME:
+      num(c, "gas-time", optarg, &o->gas_tc, 0, 0, 1e12);
+      break;
+    case OPT_STEPS:
+      if (cli_parse_long(optarg, &l) || l < 0)
+        cli_usage(c, "--steps: '%s' is not a whole number >= 0", optarg);
+      else
+        o->steps = l;
+      break;
+    case OPT_RELAX_TIME:
+      num(c, "relax-time", optarg, &o->relax_tc, 0, 0, 1e12);
+      break;
+    case OPT_STRAIN:
+      num(c, "strain", optarg, &o->strain, 0, 1, 0.9);
+      break;
+    case OPT_PERIOD:
+      num(c, "period", optarg, &o->period, 0, 1, 1e300);
+      break;
+    case OPT_LOAD_ONLY:
+      o->load_only = 1;
+      break;
+    case 'o':
+      o->dump = optarg;
+      break;
+    case OPT_DUMP_FMT:
+      if (strcmp(optarg, "native") == 0)
+        o->dump_fmt = GN_FMT_NATIVE;
+      else if (strcmp(optarg, "hdf5") == 0)
+        o->dump_fmt = GN_FMT_HDF5;
+      else
+        cli_usage(c, "--dump-format: '%s' is not native or hdf5", optarg);
+      break;
+    case 'k':
+      if (cli_parse_long(optarg, &l) || l < 1)
+        cli_usage(c, "--every: '%s' is not a whole number >= 1", optarg);
+      else
+        o->every = l;
+      break;
+    case OPT_LOG:
+      o->out.output = optarg;
+      break;
+    case OPT_PROGRESS:
+      o->progress = 1;
+      break;
+    default:
+      if (!cli_output_option(c, &o->out, opt, optarg))
+        c->nerrors++;
+      break;
+    }
+  }
+  if (optind < argc)
+    cli_usage(c, "unexpected argument '%s'", argv[optind]);
+  if (!isnan(o->restitution)) {
+    if (o->gn_given)
+      cli_usage(c, "--gn and --restitution exclude each other");
+    if (o->p.model != GN_DEM_LINEAR)
+      cli_usage(c, "--restitution is for the linear model (the Hertz "
+                   "restitution depends on the impact speed): give --gn");
+  }
+  if (o->proto != PROTO_GAS && !o->input && !(o->nu > o->nu0))
+    cli_usage(c, "--nu %g must exceed --nu0 %g", o->nu, o->nu0);
+  if (!kt_given)
+    o->p.kt = -1; /* 0.2 kn */
+  if (!gt_given)
+    o->p.gt = -1; /* 0.2 gn */
+  if (o->dump && o->dump_fmt == GN_FMT_AUTO) {
+    size_t len = strlen(o->dump);
+    o->dump_fmt
+        = (len > 3 && strcmp(o->dump + len - 3, ".h5") == 0)
+                  || (len > 5 && strcmp(o->dump + len - 5, ".hdf5") == 0)
+              ? GN_FMT_HDF5
+              : GN_FMT_NATIVE;
+  }
+  if (c->nerrors)
+    return cli_usage_exit(c);
+  return -1;
+}
+
+/* The log columns (granum-dem(1), OUTPUT). */
+static const char *const log_names[]
+    = { "step",     "time", "stage",   "Lx",  "Ly",  "Lz",   "ezz",  "nu",
+        "contacts", "C",    "sliding", "p",   "sxx", "syy",  "szz",  "sxy",
+        "sxz",      "syz",  "Ekin",    "Erot", "Epot", "ratio", "maxov",
+        "meanov" };
+#define NLOG (sizeof log_names / sizeof log_names[0])
+
+typedef struct {
+  cli_ctx *c;
+  gn_table_writer *log;
+  gn_writer *dump;
+  gn_snapshot snap;
+  int stage;
+  double Lz0;     /* Lz at the start of the uniaxial stage */
+  long last_step; /* last step logged (no row twice) */
+  int progress;
+  double last_report;
+  int failed; /* an output error (message printed) */
+  gn_errctx e;
+} run_ctx;
+
+static int
+on_output(gn_dem *d, void *user)
+{
+  run_ctx *r = user;
+  gn_dem_obs ob;
+  gn_dem_observe(d, &ob);
+  if (ob.step == r->last_step)
+    return 0;
+  r->last_step = ob.step;
+  double ezz = r->stage == STAGE_UNIAXIAL ? 1.0 - ob.L[2] / r->Lz0 : 0.0;
+  const double *S = ob.sigma;
+  double row[NLOG]
+      = { (double)ob.step, ob.time, (double)r->stage, ob.L[0], ob.L[1],
+          ob.L[2], ezz, ob.nu, ob.contacts, ob.C, ob.sliding, ob.p, S[0],
+          S[4], S[8], 0.5 * (S[1] + S[3]), 0.5 * (S[2] + S[6]),
+          0.5 * (S[5] + S[7]), ob.ekin, ob.ekin_rot, ob.epot,
+          ob.epot > 0 ? ob.ekin / ob.epot : NAN, ob.max_overlap,
+          ob.mean_overlap };
+  gn_table_cell_long(r->log, ob.step);
+  for (size_t k = 1; k < NLOG; k++)
+    if (k == 2)
+      gn_table_cell_long(r->log, r->stage);
+    else
+      gn_table_cell_double(r->log, row[k]);
+  if (gn_table_endrow(r->log) != GN_OK) {
+    cli_error(r->c, "write error on the log");
+    r->failed = 1;
+    return 1;
+  }
+  if (r->dump) {
+    if (gn_dem_snapshot(d, &r->snap, &r->e) != GN_OK
+        || gn_writer_put(r->dump, &r->snap, &r->e) != GN_OK) {
+      cli_input_error(r->c, &r->e);
+      r->failed = 1;
+      return 1;
+    }
+  }
+  if (r->progress) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    double t = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    if (t - r->last_report >= 0.5) {
+      fprintf(stderr,
+              "\rgranum dem: %-8s step %ld  nu %.4f  C %.3f  p %.4g  "
+              "Ek/Ep %.2g   ",
+              stage_name[r->stage], ob.step, ob.nu, ob.C, ob.p,
+              ob.epot > 0 ? ob.ekin / ob.epot : 0.0);
+      r->last_report = t;
+    }
+  }
+  return 0;
+}
+
+/* The last snapshot of a dump, shifted to lo = 0. */
+static int
+read_input(cli_ctx *c, const char *path, gn_snapshot *in)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_reader_opts ro;
+  gn_reader_opts_init(&ro);
+  ro.path = path;
+  gn_reader *rd;
+  int rc = gn_reader_open(&rd, &ro, &e);
+  if (rc == GN_OK) {
+    gn_snapshot next;
+    gn_snapshot_init(&next);
+    long nread = 0;
+    while ((rc = gn_reader_next(rd, &next, &e)) == GN_OK) {
+      gn_snapshot t = *in; /* keep the one just read */
+      *in = next;
+      next = t;
+      nread++;
+    }
+    gn_snapshot_free(&next);
+    if (rc == GN_EOF)
+      rc = nread ? GN_OK
+                 : gn_error_set(&e, GN_EFORMAT, path, 0, "no snapshot");
+    gn_reader_close(&rd);
+  }
+  if (rc == GN_OK
+      && (!in->box.periodic[0] || !in->box.periodic[1] || !in->box.periodic[2]
+          || in->box.xy != 0 || in->box.xz != 0 || in->box.yz != 0))
+    rc = gn_error_set(&e, GN_EFORMAT, path, 0,
+                      "the box must be periodic and orthogonal");
+  if (rc != GN_OK) {
+    if (!e.file[0])
+      snprintf(e.file, sizeof e.file, "%s", path);
+    cli_input_error(c, &e);
+    return rc;
+  }
+  for (size_t k = 0; k < in->n; k++)
+    for (int a = 0; a < 3; a++)
+      in->x[3 * k + a] -= in->box.lo[a];
+  return GN_OK;
+}
+
+int
+main_dem(int argc, char **argv)
+{
+  cli_ctx c;
+  cli_init(&c, "dem", argc, argv);
+  dem_opts o;
+  memset(&o, 0, sizeof o);
+  cli_output_init(&o.out);
+  gn_dem_params_init(&o.p);
+  o.p.gn = 1000;
+  o.p.gb = 100;
+  o.n = 1000;
+  o.w = 1.5;
+  o.rmean = 1;
+  o.nu0 = 0.2;
+  o.vrms = 0.05;
+  o.restitution = NAN;
+  o.seed = 1;
+  o.proto = PROTO_ISO;
+  o.nu = 0.7;
+  o.rate = 1e-3;
+  o.shape = GN_DEM_COSINE;
+  o.gas_tc = 50;
+  o.relax_tc = 500;
+  o.strain = 0.05;
+  o.period = NAN;
+  o.every = 1000;
+  o.steps = -1;
+  int rc = parse(&c, &o, argc, argv);
+  if (rc >= 0)
+    return rc;
+
+  /* the particles first: the smallest pair fixes the restitution
+   * viscosity and t_c */
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_snapshot in;
+  gn_snapshot_init(&in);
+  double *radii = NULL;
+  size_t n = o.n;
+  if (o.input) {
+    if (read_input(&c, o.input, &in) != GN_OK) {
+      gn_snapshot_free(&in);
+      return CLI_EXIT_INPUT;
+    }
+    n = in.n;
+    radii = in.r;
+  } else {
+    radii = malloc(n * sizeof *radii);
+    if (!radii) {
+      cli_error(&c, "out of memory");
+      return CLI_EXIT_INPUT;
+    }
+    gn_dem_radii_uniform(n, o.rmean, o.w, o.seed + 1, radii);
+  }
+  double rmin = radii[0];
+  for (size_t k = 1; k < n; k++)
+    rmin = radii[k] < rmin ? radii[k] : rmin;
+  double mstar = 0.5 * o.p.density * 4.0 / 3.0 * M_PI * rmin * rmin * rmin;
+  if (!isnan(o.restitution))
+    gn_dem_viscosity_for_restitution(o.p.kn, mstar, o.restitution, &o.p.gn);
+  double tc = NAN;
+  gn_dem *d = NULL;
+  if (gn_dem_contact_time(&o.p, mstar, 0.5 * rmin, &tc) != GN_OK) {
+    cli_error(&c, "the smallest pair is overdamped (gn >= 2 sqrt(m* kn)): "
+                  "no contact duration");
+    rc = GN_EINVAL;
+  } else if (o.input) {
+    double L[3];
+    for (int a = 0; a < 3; a++)
+      L[a] = in.box.hi[a] - in.box.lo[a];
+    rc = gn_dem_create(&d, &o.p, n, L, in.x, in.r,
+                       (in.has & GN_HAS_V) ? in.v : NULL,
+                       (in.has & GN_HAS_OMEGA) ? in.omega : NULL, &e);
+    if (rc != GN_OK)
+      cli_error(&c, "%s: %s", o.input, e.msg);
+  } else {
+    gn_dem_gas g = { n, o.rmean, o.w, radii, o.nu0, o.vrms, o.seed };
+    if ((rc = gn_dem_create_gas(&d, &o.p, &g, &e)) != GN_OK)
+      cli_error(&c, "%s", e.msg);
+  }
+  if (o.input)
+    gn_snapshot_free(&in);
+  else
+    free(radii);
+  if (rc != GN_OK)
+    return cli_exit_status(rc);
+
+  gn_dem_obs ob;
+  gn_dem_observe(d, &ob);
+  run_ctx r;
+  memset(&r, 0, sizeof r);
+  r.c = &c;
+  r.last_step = -1;
+  r.progress = o.progress || isatty(STDERR_FILENO);
+  gn_snapshot_init(&r.snap);
+  r.log = cli_table_open(&c, &o.out);
+  if (!r.log) {
+    gn_dem_free(&d);
+    return CLI_EXIT_INPUT;
+  }
+  const gn_dem_params *pp = gn_dem_get_params(d);
+  gn_table_comment(r.log,
+                   "model %s: kn %.17g gn %.17g kt %.17g gt %.17g mu %.17g "
+                   "gb %.17g gbr %.17g density %.17g%s",
+                   gn_dem_model_name(pp->model), pp->kn, pp->gn, pp->kt,
+                   pp->gt, pp->mu, pp->gb, pp->gbr, pp->density,
+                   pp->lammps ? " (LAMMPS conventions)" : "");
+  gn_table_comment(r.log,
+                   "particles %zu, %s; t_c %.17g (smallest pair), dt %.17g",
+                   n, o.input ? o.input : "random gas", tc, ob.dt);
+  if (!o.input)
+    gn_table_comment(r.log,
+                     "gas: w %.17g, <r> %.17g, nu0 %.17g, vrms %.17g, "
+                     "seed %lu",
+                     o.w, o.rmean, o.nu0, o.vrms, o.seed);
+  gn_table_comment(r.log, "stages: 0 gas, 1 compress, 2 relax, 3 uniaxial; "
+                          "stress compression positive");
+  gn_table_comment(r.log, "units: those of the options (kumar-2014 Table 1: "
+                          "mm, microseconds, micrograms)");
+  gn_table_columns(r.log, NLOG, log_names);
+  if (o.dump && gn_writer_open(&r.dump, o.dump_fmt, o.dump, &e) != GN_OK) {
+    cli_input_error(&c, &e);
+    gn_table_writer_close(&r.log, 0, NULL);
+    gn_dem_free(&d);
+    return CLI_EXIT_INPUT;
+  }
+
+  /* the stages */
+  gn_dem_stage st[4];
+  int stage_id[4], nst = 0;
+  st[nst] = (gn_dem_stage){ GN_DEM_HOLD,
+                            { 0, 0, 0 },
+                            o.steps >= 0 ? ((double)o.steps - 0.5) * ob.dt
+                                         : o.gas_tc * tc };
+  stage_id[nst++] = STAGE_GAS;
+  if (o.proto != PROTO_GAS) {
+    double s = cbrt(ob.nu / o.nu);
+    double L1[3] = { ob.L[0] * s, ob.L[1] * s, ob.L[2] * s };
+    /* largest strain rate R: constant rate ln(L0/L1)/D; Eq. 1 pi/(2D)
+     * (L0 - L1)/L0 (imole-2014 §II B 1) */
+    double D = o.shape == GN_DEM_RATE ? fabs(log(s)) / o.rate
+                                      : M_PI * fabs(1.0 - s) / (2.0 * o.rate);
+    st[nst] = (gn_dem_stage){ o.shape, { L1[0], L1[1], L1[2] }, D };
+    stage_id[nst++] = STAGE_COMPRESS;
+    st[nst] = (gn_dem_stage){ GN_DEM_HOLD, { 0, 0, 0 }, o.relax_tc * tc };
+    stage_id[nst++] = STAGE_RELAX;
+    if (o.proto == PROTO_UNIAXIAL) {
+      double T = isnan(o.period) ? M_PI * o.strain / o.rate : o.period;
+      double Lz1 = L1[2] * (1.0 - o.strain);
+      st[nst] = (gn_dem_stage){ o.load_only ? GN_DEM_COSINE : GN_DEM_CYCLE,
+                                { L1[0], L1[1], Lz1 },
+                                o.load_only ? 0.5 * T : T };
+      stage_id[nst++] = STAGE_UNIAXIAL;
+    }
+  }
+  int status = CLI_EXIT_OK;
+  r.stage = STAGE_GAS;
+  on_output(d, &r); /* the initial state */
+  for (int k = 0; k < nst && status == CLI_EXIT_OK && !r.failed; k++) {
+    r.stage = stage_id[k];
+    gn_dem_observe(d, &ob);
+    r.Lz0 = ob.L[2];
+    if (st[k].duration <= 0)
+      continue;
+    rc = gn_dem_run(d, &st[k], o.every, on_output, &r, &e);
+    if (rc != GN_OK && !r.failed) {
+      if (r.progress && r.last_report > 0)
+        fputc('\n', stderr);
+      cli_error(&c, "%s stage: %s", stage_name[r.stage], e.msg);
+      status = cli_exit_status(rc);
+    }
+  }
+  if (r.failed && status == CLI_EXIT_OK)
+    status = CLI_EXIT_INPUT;
+  if (r.progress && r.last_report > 0 && status == CLI_EXIT_OK)
+    fprintf(stderr, "\rgranum dem: done, %ld steps%40s\n", r.last_step, "");
+  if (r.dump) {
+    gn_errctx e2;
+    gn_errctx_clear(&e2);
+    if (gn_writer_close(&r.dump, status == CLI_EXIT_OK, &e2) != GN_OK
+        && status == CLI_EXIT_OK) {
+      cli_input_error(&c, &e2);
+      status = CLI_EXIT_INPUT;
+    }
+  }
+  gn_snapshot_free(&r.snap);
+  gn_dem_free(&d);
+  return cli_table_close(&c, &r.log, status);
+}
