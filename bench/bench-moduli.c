@@ -28,11 +28,13 @@
 #define NREF (sizeof hertz_ref / sizeof *hertz_ref)
 #define NSWEEP (sizeof hertz_sweep / sizeof *hertz_sweep)
 
+/* CPU time of this thread: the machine is shared, so wall time would
+ * charge other processes' time to whichever method ran beside them */
 static double
 now(void)
 {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -217,7 +219,8 @@ main(int argc, char **argv)
   if (fp)
     fclose(fp);
   printf("(n_value: points with a finite value, n_ok: with status GN_OK; "
-         "errors over the points with a value; ns(path): time on the %d "
+         "errors over the points with a value; ns: CPU time of the thread; "
+         "ns(path): time on the %d "
          "points of the Eq. 32 path, g = 0..1; the peer's errors include the "
          "points where its plain integrand misses the open-contact "
          "structure)\n", 101);
