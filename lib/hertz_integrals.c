@@ -570,9 +570,8 @@ gn_hertz_integrals_method_e(double b, double c, gn_hertz_method method,
                             double tol, gn_hertz_workspace *ws, gn_result *I1,
                             gn_result *I2)
 {
-  if (method == GN_HERTZ_AUTO)
-    return gn_hertz_integrals_e(b, c, I1, I2);
-  if (isnan(b) || isnan(c) || isinf(b) || isinf(c)) {
+  /* AUTO takes infinite b, c (their limits); the others finite only */
+  if (method != GN_HERTZ_AUTO && !(isfinite(b) && isfinite(c))) {
     set_nan(I1);
     set_nan(I2);
     return GN_EDOM;

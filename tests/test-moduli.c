@@ -444,8 +444,10 @@ sphere(const wspec *w, int n, const int *idx, gsl_integration_workspace *ws)
   pts[np++] = M_PI;
   double v, e;
   int s = gsl_integration_qagp(&F, pts, np, 1e-14, 1e-13, 1000, ws, &v, &e);
-  if (s)
+  if (s) { /* no reference: NaN makes every comparison with it fail */
     tap_diag("qagp status %d", s);
+    return NAN;
+  }
   return v;
 }
 
@@ -494,8 +496,10 @@ sphere_tensor(const wspec *w, double ratio, double C[3][3][3][3],
       }
       lapack_int piv[3];
       lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, 3, 1, L, 3, piv, rhs, 1);
-      if (info != 0)
+      if (info != 0) { /* singular: no reference (NaN fails the tests) */
         tap_diag("dgesv info %d", (int)info);
+        rhs[0] = rhs[1] = rhs[2] = NAN;
+      }
       double R[3][3];
       for (int m = 0; m < 3; m++)
         for (int n = 0; n < 3; n++) {
@@ -517,12 +521,17 @@ sphere_tensor(const wspec *w, double ratio, double C[3][3][3][3],
     }
 }
 
+/* (NaN, e.g. a failed reference, propagates: fmax would drop it) */
 static double
 maxabs4(double A[3][3][3][3])
 {
   double m = 0;
-  for (int i = 0; i < 81; i++)
-    m = fmax(m, fabs((&A[0][0][0][0])[i]));
+  for (int i = 0; i < 81; i++) {
+    double v = fabs((&A[0][0][0][0])[i]);
+    if (isnan(v))
+      return NAN;
+    m = fmax(m, v);
+  }
   return m;
 }
 
@@ -530,8 +539,12 @@ static double
 maxdiff4(double A[3][3][3][3], double B[3][3][3][3])
 {
   double m = 0;
-  for (int i = 0; i < 81; i++)
-    m = fmax(m, fabs((&A[0][0][0][0])[i] - (&B[0][0][0][0])[i]));
+  for (int i = 0; i < 81; i++) {
+    double d = fabs((&A[0][0][0][0])[i] - (&B[0][0][0][0])[i]);
+    if (isnan(d))
+      return NAN;
+    m = fmax(m, d);
+  }
   return m;
 }
 
@@ -614,7 +627,8 @@ test_tensors(void)
           for (int n = 0; n < 3; n++) {
             /* R = Q D with D = sym(e_s e_t) */
             double v = 0.5 * (Q[m][n][s][t] + Q[m][n][t][s]);
-            rd = fmax(rd, fabs(v - R[m][n][s][t]));
+            rd = isnan(v - R[m][n][s][t]) ? INFINITY
+                                          : fmax(rd, fabs(v - R[m][n][s][t]));
           }
     tap_ok(rd <= 1e-12, "%s: R = Q D (A17 / Eq. 27) matches the solved "
            "symmetry condition (%.2g)", cases[k].what, rd);
@@ -684,8 +698,10 @@ test_general(void)
       for (int t = 0; t < 3; t++)
         for (int m = 0; m < 3; m++)
           for (int n = 0; n < 3; n++)
-            rd = fmax(rd, fabs(0.5 * (Q[m][n][a][t] + Q[m][n][t][a])
-                               - R[m][n][a][t]));
+            rd = isnan(R[m][n][a][t])
+                     ? INFINITY
+                     : fmax(rd, fabs(0.5 * (Q[m][n][a][t] + Q[m][n][t][a])
+                                     - R[m][n][a][t]));
     tap_ok(rd <= 1e-12, "general: %s: R = Q D (%.2g)", cases[k].what, rd);
   }
   /* the engine reduces to the paper's linear model (Eq. 21 is e2 = eps) */
