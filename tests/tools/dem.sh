@@ -40,10 +40,13 @@ grep -v '^#' "$TMPD/log.tsv" | tail -n +2 | cmp -s - "$TMPD/a"; ok $? "same seed
 run "$G" dem $small --nu 0.72 --every 500 --no-header --seed 2
 cmp -s "$TMPD/out" "$TMPD/a"; [ $? -ne 0 ]; ok $? "another seed, another run"
 
-# restart from the dump's last snapshot: 0 steps reproduce its state
+# restart from the dump's last snapshot: 0 steps reproduce its state (C
+# exactly; p to 1e-8: the restart evaluates the dashpots with v(t), the run
+# with the predicted velocity v(t) + a(t) dt/2, and the dump has no a)
 run "$G" dem -i "$TMPD/d.dump" --protocol gas --steps 0 --no-header
 pr=$(cut -f12 "$TMPD/out"); pd=$(tail -1 "$TMPD/pl")
-near "$pr" "$pd" 1e-12; ok $? "restart: the last snapshot's p ($pr, $pd)"
+near "$pr" "$pd" 1e-8; ok $? "restart: the last snapshot's p ($pr, $pd)"
+[ "$(cut -f10 "$TMPD/out")" = "$(tail -1 "$TMPD/cl")" ]; ok $? "restart: the last snapshot's C"
 run "$G" dem -i "$TMPD/d.dump" --protocol gas --steps 100 --every 50 --no-header
 [ $rc -eq 0 ] && [ "$(wc -l <"$TMPD/out")" -eq 3 ]; ok $? "restart: 100 more steps"
 
@@ -55,7 +58,7 @@ p5=$(column p "$TMPD/out" | tail -1); pl5=$(column p "$TMPD/log5.tsv" | tail -1)
 near "$p5" "$pl5" 1e-12; ok $? "granum state on the HDF5 dump ($p5)"
 
 # uniaxial, frictional, Hertz: the cycle returns to Lz0; load-only ends at the strain
-run "$G" dem $small --nu 0.66 --mu 0.3 --protocol uniaxial --strain 0.04 --rate 1e-2 --every 1000
+run "$G" dem $small --nu 0.66 --mu 0.3 --protocol uniaxial --strain 0.04 --rate 1e-2 --every 20
 ok $rc "uniaxial cycle with friction"
 cp "$TMPD/out" "$TMPD/uni.tsv"
 lz=$(awk -F'\t' '/^#/ { next } !h { h = 1; next } { if ($3 == 2) z = $6; last = $6 } END { print z - last }' "$TMPD/uni.tsv")
@@ -82,7 +85,7 @@ run "$G" dem -n 0
 [ $rc -eq 2 ] && grep -q "Try 'granum dem --help'" "$TMPD/err"; ok $? "-n 0: exit 2"
 run "$G" dem --gn 1e9
 [ $rc -eq 2 ]; ok $? "overdamped: exit 2"
-run "$G" dem -n 2 --protocol gas
+run "$G" dem -n 1 --nu0 0.1 --protocol gas
 [ $rc -eq 3 ] && grep -q "box length" "$TMPD/err"; ok $? "box too small: exit 3"
 run "$G" dem $small --nu 0.7 -o /nonexistent/dir/x.dump
 [ $rc -eq 1 ]; ok $? "unwritable dump: exit 1"
