@@ -62,7 +62,8 @@
  * shape = -1/2), 30 when d2 = 0 (pure shear, shape = 0), 60 when d1 = d2
  * (axial extension, shape = 1).  tan(theta_L) = (1 + 2 shape)/sqrt(3).
  * The atan2 form is used because the arccos form loses half the digits
- * near 0 and 60 degrees.
+ * near 0 and 60 degrees; between 20 and 40 degrees the same angle is
+ * evaluated as 30 + atan2(sqrt(3) d2, d1 - d3), exactly 30 when d2 = 0.
  */
 #ifndef GN_TENSOR_H
 #define GN_TENSOR_H

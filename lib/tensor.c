@@ -585,7 +585,14 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
     d->shape = s.dl[1] / s.dl[0];
     d->shape_err = err_c * (1.0 + fabs(d->shape)) / s.dl[0] +
                    EPS * fabs(d->shape);
+    /* atan2(d2 - d3, sqrt3 d1) keeps full relative accuracy near 0 (and
+     * 60 by the clamp); in the middle third the same angle as
+     * 30 + atan2(sqrt3 d2, d1 - d3) (tan(theta - 30) = sqrt3 d2/(d1 - d3))
+     * is exactly 30 for pure shear d2 = 0, where the first form gives
+     * 30.000000000000004 from the rounding of sqrt3 */
     d->lode = atan2(s.dl[1] - s.dl[2], SQRT3 * s.dl[0]) * RAD2DEG;
+    if (d->lode > 20.0 && d->lode < 40.0)
+      d->lode = 30.0 + atan2(SQRT3 * s.dl[1], s.dl[0] - s.dl[2]) * RAD2DEG;
     d->lode = fmin(fmax(d->lode, 0.0), 60.0); /* rounding of RAD2DEG */
   }
 

@@ -183,7 +183,8 @@ test_closed_forms(gn_tensor_solver s)
     double t[6] = {1, 0, -1, 0, 0, 0};
     gn_tensor_decomp d = run(t, s, GN_TENSOR_DEVIATORIC, &rc);
     tap_near(d.shape, 0, 0, 4 * DBL_EPSILON, "pure shear: shape = 0");
-    tap_near(d.lode, 30, 0, 1e-12, "pure shear: Lode = 30");
+    tap_ok(d.lode == 30, "%s: pure shear: Lode = 30 exactly (%.17g)", sn,
+           d.lode);
     tap_near(d.j3, 0, 0, 4 * DBL_EPSILON, "pure shear: J3 = 0");
     tap_ok(d.sgn == -1, "%s: deviatoric: sgn(Qyy - Qxx) = sgn(0-1) = -1",
            sn);
