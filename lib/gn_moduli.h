@@ -34,7 +34,10 @@ extern "C" {
  * (open contacts).  Defined on the whole plane; homogeneous of degree 1/2,
  * I(l b, l c) = sqrt(l) I(b, c).  Special values: c = 0, b > 0: I1 = 4
  * sqrt(b)/3, I2 = 2 sqrt(b)/3; b = 0, c > 0: I1 = I2 = sqrt(c)/2;
- * b <= 0 and b + c <= 0: I1 = I2 = 0.
+ * b <= 0 and b + c <= 0: I1 = I2 = 0.  Every err is an absolute bound on
+ * |val - exact|; a result below DBL_MIN (which can underflow to 0 while
+ * some contact is closed, e.g. I2 ~ pi b^2/(8 |c|^(3/2)) for b + c < 0)
+ * has err >= DBL_TRUE_MIN.
  *
  * Methods:
  *  GN_HERTZ_PAPER   Appendix C (C1, C2) of [LR16] as printed, in double.
@@ -61,8 +64,9 @@ extern "C" {
  *                   the rule cannot resolve (c/b > ~n^2/16, b + c -> 0).
  *  GN_HERTZ_AUTO    the cheapest accurate one: series in double for b > 0,
  *                   |c| <= b/8, CLOSED elsewhere.  Within 4 ulp of the
- *                   exact value (measured: 1 ulp; tests/test-moduli.c,
- *                   mpmath references) where long double is wider than
+ *                   exact value (measured: at most 2 ulp at 961 points;
+ *                   tests/test-moduli.c, two independent sets of mpmath
+ *                   references) where long double is wider than
  *                   double (x87 80-bit, IEEE quad); where it is not, the
  *                   error estimate of CLOSED grows to ~65 DBL_EPSILON.
  */

@@ -473,17 +473,14 @@ map_gsl(int s)
   }
 }
 
+/* QUAD and GAUSS on the integrand f of (b, c) that setup() made (the
+ * dispatch has handled the case of every contact open). */
 static int
-quad_method(double b, double c, double tol, gn_hertz_workspace *ws,
-            gn_result *I1, gn_result *I2)
+quad_method(double b, double c, struct integrand *fp, const double pref[2],
+            int sing, double tol, gn_hertz_workspace *ws, gn_result *I1,
+            gn_result *I2)
 {
-  struct integrand f;
-  double pref[2];
-  int sing;
-  if (!setup(b, c, &f, pref, &sing)) {
-    I1->val = I2->val = I1->err = I2->err = 0;
-    return GN_OK;
-  }
+  struct integrand f = *fp;
   gsl_function F = {integrand_y, &f};
   if (!(tol > 0))
     tol = 1e-12;
@@ -534,16 +531,10 @@ quad_method(double b, double c, double tol, gn_hertz_workspace *ws,
 }
 
 static int
-gauss_method(double b, double c, gn_hertz_workspace *ws, gn_result *I1,
-             gn_result *I2)
+gauss_method(double b, double c, struct integrand *fp, const double pref[2],
+             gn_hertz_workspace *ws, gn_result *I1, gn_result *I2)
 {
-  struct integrand f;
-  double pref[2];
-  int sing;
-  if (!setup(b, c, &f, pref, &sing)) {
-    I1->val = I2->val = I1->err = I2->err = 0;
-    return GN_OK;
-  }
+  struct integrand f = *fp;
   gsl_function F = {integrand_y, &f};
   gn_result *out[2] = {I1, I2};
   /* Near an end point the nodes of an n-point rule are ~ 1/n^2 apart: a
@@ -588,6 +579,13 @@ gn_hertz_integrals_method_e(double b, double c, gn_hertz_method method,
     return series_method(b, c, I1, I2);
   case GN_HERTZ_QUAD:
   case GN_HERTZ_GAUSS: {
+    struct integrand f;
+    double pref[2];
+    int sing;
+    if (!setup(b, c, &f, pref, &sing)) { /* every contact open */
+      I1->val = I2->val = I1->err = I2->err = 0;
+      return GN_OK;
+    }
     gn_hertz_workspace *own = NULL;
     if (!ws) {
       ws = own = gn_hertz_workspace_alloc(0);
@@ -597,8 +595,9 @@ gn_hertz_integrals_method_e(double b, double c, gn_hertz_method method,
         return GN_ENOMEM;
       }
     }
-    int st = method == GN_HERTZ_QUAD ? quad_method(b, c, tol, ws, I1, I2)
-                                     : gauss_method(b, c, ws, I1, I2);
+    int st = method == GN_HERTZ_QUAD
+                 ? quad_method(b, c, &f, pref, sing, tol, ws, I1, I2)
+                 : gauss_method(b, c, &f, pref, ws, I1, I2);
     gn_hertz_workspace_free(&own);
     return st;
   }
