@@ -117,8 +117,11 @@ model(gn_fit_law law, const double *p, double x, double z, double *y)
   switch (law) {
   case GN_FIT_PSTAR:
     if (p[0] > 0 && x > 0) {
+      /* below jamming (X < 0) the packing carries no pressure: p = 0, as
+       * cstar takes (nu/nuc - 1)_+, so that unjammed points (p = 0) of a
+       * compression can stay in the data */
       double X = log(x / p[0]);
-      v = p[1] * X * (1.0 - p[2] * X) * x * z / p[0];
+      v = X > 0 ? p[1] * X * (1.0 - p[2] * X) * x * z / p[0] : 0.0;
     }
     break;
   case GN_FIT_CSTAR:

@@ -35,7 +35,8 @@ extern "C" {
 
 typedef enum {
   /* (nu, p, C) -> nuc, p0, gamma_p:  p = p0 x (1 - gamma_p x) nu C/nuc,
-   * x = ln(nu/nuc)  (Eq. 10 with eps_v = -ln(nu/nuc)) */
+   * x = ln(nu/nuc)  (Eq. 10 with eps_v = -ln(nu/nuc)); p = 0 for
+   * nu < nuc (x < 0: no pressure below jamming) */
   GN_FIT_PSTAR = 0,
   /* (nu, C*) -> nuc, C0, C1, alpha:  C* = C0 + C1 (nu/nuc - 1)_+^alpha
    * (Eq. 12); by default only C1 is free (nuc given, C0 = 6,

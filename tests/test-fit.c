@@ -97,6 +97,21 @@ test_synthetic(gsl_rng *rng)
   check_recovery("pstar", &r, tp);
   tap_ok(!r.linear && r.weighted, "pstar is a weighted nonlinear fit");
 
+  /* Eq. 10 with the unjammed start of the compression in the data: 20
+   * points below nuc carry p = 0 (plus noise); the fit must take p = 0
+   * there (not the negative extrapolation of Eq. 10) and recover nuc */
+  for (int i = 0; i < N; i++) {
+    d.x[i] = 0.64 + 0.18 * i / (N - 1.0);
+    d.z[i] = d.x[i] > tp[0] ? coord(d.x[i]) : 4.0; /* C of loose packing */
+    d.s[i] = 2e-4;
+    d.y[i] = (d.x[i] > tp[0] ? law_pstar(tp, d.x[i], d.z[i]) : 0.0)
+             + gsl_ran_gaussian(rng, d.s[i]);
+  }
+  fd = as_data(&d, N, 1, 1);
+  gn_fit_opts_init(GN_FIT_PSTAR, &o);
+  gn_fit(GN_FIT_PSTAR, &fd, &o, &r);
+  check_recovery("pstar with unjammed points (p = 0)", &r, tp);
+
   /* Eq. 12: C1 and alpha free, nuc = 0.66 and C0 = 6 held */
   double tc[4] = { 0.66, 6, 8.5, 0.6 };
   for (int i = 0; i < N; i++) {
