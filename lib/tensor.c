@@ -745,26 +745,34 @@ static const char *const solver_names[] = {"auto", "analytic", "lapack"};
 static const char *const mode_names[] = {"uniaxial", "deviatoric",
                                          "general"};
 
+/* The index of s among the three names, or -1. */
+static int
+name_index(const char *s, const char *const names[3])
+{
+  for (int i = 0; i < 3; i++)
+    if (s && strcmp(s, names[i]) == 0)
+      return i;
+  return -1;
+}
+
 int
 gn_tensor_solver_parse(const char *s, gn_tensor_solver *v)
 {
-  for (int i = 0; i < 3; i++)
-    if (s && strcmp(s, solver_names[i]) == 0) {
-      *v = (gn_tensor_solver)i;
-      return GN_OK;
-    }
-  return GN_EINVAL;
+  int i = name_index(s, solver_names);
+  if (i < 0)
+    return GN_EINVAL;
+  *v = (gn_tensor_solver)i;
+  return GN_OK;
 }
 
 int
 gn_tensor_mode_parse(const char *s, gn_tensor_mode *v)
 {
-  for (int i = 0; i < 3; i++)
-    if (s && strcmp(s, mode_names[i]) == 0) {
-      *v = (gn_tensor_mode)i;
-      return GN_OK;
-    }
-  return GN_EINVAL;
+  int i = name_index(s, mode_names);
+  if (i < 0)
+    return GN_EINVAL;
+  *v = (gn_tensor_mode)i;
+  return GN_OK;
 }
 
 const char *

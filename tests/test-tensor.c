@@ -312,10 +312,9 @@ typedef struct {
 } worst;
 
 static void
-check_one(const double t[6], gn_tensor_solver s, const ref_quad lam[3],
-          int distinct, int expect_flag, worst *w)
+check_one(const double t[6], gn_tensor_solver s, int distinct,
+          int expect_flag, worst *w)
 {
-  (void)lam;
   int rc;
   gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
   if (rc != GN_OK) {
@@ -430,7 +429,7 @@ test_random(gn_tensor_solver s)
       l[i] = 2 * ref_uniform(&g) - 1;
     double t[6];
     ref_tensor(r, l, t);
-    check_one(t, s, l, -1, -1, &w);
+    check_one(t, s, -1, -1, &w);
   }
   report("random spectra", s, &w, -1);
 
@@ -463,7 +462,7 @@ test_random(gn_tensor_solver s)
         ref_tensor(r, l, t);
         /* tol 1e-10: gaps <= 1e-12 are flagged, 1e-8 is not; the double
          * rounding perturbs the gap by ~1e-16, far from the tolerance */
-        check_one(t, s, l, pos == 0 ? 0 : 2, gaps[gi] < 1e-10, &wd);
+        check_one(t, s, pos == 0 ? 0 : 2, gaps[gi] < 1e-10, &wd);
       }
       char what[96];
       snprintf(what, sizeof what, "gap %g, pair %s", gaps[gi],
@@ -506,7 +505,7 @@ test_random(gn_tensor_solver s)
       for (int i = 0; i < 6; i++)
         tt[i] = (double)((ref_quad)t[i] * (sc ? (ref_quad)1e300
                                               : (ref_quad)1e-300));
-      check_one(tt, s, l, -1, -1, &ws);
+      check_one(tt, s, -1, -1, &ws);
     }
   }
   tap_ok(exact, "%s: scaling by 2^+-997: eigenvalues, vectors, sqrt(3J2) "
@@ -567,7 +566,7 @@ test_adversarial(gn_tensor_solver s)
         ref_tensor(r, l, t);
         break;
       }
-      check_one(t, s, NULL, -1, -1, &w);
+      check_one(t, s, -1, -1, &w);
     }
     report(what[c], s, &w, -1);
   }
