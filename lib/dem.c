@@ -137,6 +137,7 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
             double delta, const double u[3], double rstar, double dt,
             double xi[3], double *f_n, double ft[3], int *sliding)
 {
+  /* dt = 0: evaluate without advancing the spring (the forces at t = 0) */
   double vn = dot3(u, n);
   double s = 1.0, energy;
   if (p->model == GN_DEM_HERTZ) {
@@ -162,7 +163,12 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
     ft[a] = -(kt * xi[a] + gt * vt[a]);
   double ftm = sqrt(dot3(ft, ft));
   double lim = p->mu * fabs(*f_n);
-  if (ftm > lim) {
+  if (ftm > lim && p->lammps && dot3(xi, xi) == 0) {
+    /* LAMMPS gran/hooke/history: no spring yet, the dashpot alone over
+     * the limit gives no tangential force */
+    ft[0] = ft[1] = ft[2] = 0;
+    *sliding = 1;
+  } else if (ftm > lim) {
     double sc = ftm > 0 ? lim / ftm : 0.0;
     for (int a = 0; a < 3; a++) {
       ft[a] *= sc;
@@ -457,8 +463,10 @@ build_list(gn_dem *d, gn_errctx *e)
 
 /* ------------------------------------------------------------- forces */
 
+/* The forces; the tangential springs advance by v_t dt unless setup = 1
+ * (the forces of the initial state, as LAMMPS's setup does). */
 static void
-forces(gn_dem *d)
+forces(gn_dem *d, int setup)
 {
   size_t n = d->n;
   const gn_dem_params *p = &d->p;
@@ -470,7 +478,7 @@ forces(gn_dem *d)
   double epot = 0, maxov = 0, sumov = 0;
   size_t nc = 0, nsl = 0;
   const double *x = d->x, *vp = d->vp, *r = d->r;
-  double dt = d->dt;
+  double dt = setup ? 0.0 : d->dt;
   for (size_t i = 0; i < n; i++) {
     const double *xi_ = x + 3 * i;
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
@@ -728,7 +736,7 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
     return rc;
   }
   predict(d); /* f = 0 so far: vp = v */
-  forces(d);
+  forces(d, 1);
   *dp = d;
   return GN_OK;
 }
@@ -883,7 +891,7 @@ one_step(gn_dem *d, gn_errctx *e)
       return rc;
   }
   predict(d);
-  forces(d);
+  forces(d, 0);
   for (size_t i = 0; i < n; i++) {
     double im = h / d->m[i];
     for (int a = 0; a < 3; a++)
