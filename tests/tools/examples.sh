@@ -14,7 +14,13 @@ bindir=$(dirname "$GRANUM")
 for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit} on {print $1}'); do
   page="$top_srcdir/man/granum-$cmd.1"
   [ -f "$page" ] || continue
-  awk '/^\.SH/ { on = ($0 ~ /EXAMPLES/) ; next } on && /^\$ granum/ { sub(/^\$ /, ""); print }' "$page" |
+  # a command may go on over lines that end in a backslash (\e in man)
+  awk '/^\.SH/ { on = ($0 ~ /EXAMPLES/); next }
+       on && (cont || /^\$ granum/) {
+         line = $0; if (!cont) sub(/^\$ /, "", line)
+         cont = (line ~ /(\\e|\\\\)$/)
+         if (cont) { sub(/(\\e|\\\\)$/, "", line); printf "%s ", line } else print line
+       }' "$page" |
     sed -e 's/\\-/-/g' -e 's/\\e/\\/g' -e 's/\\(aq/'"'"'/g' > "$TMPD/ex-$cmd"
   n=$(wc -l < "$TMPD/ex-$cmd")
   [ "$n" -gt 0 ]; ok $? "granum-$cmd.1 has runnable examples ($n)"
