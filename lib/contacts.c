@@ -18,6 +18,7 @@ gn_state_opts_init(gn_state_opts *o)
   o->single_pass = 0;
   o->mu = NAN;
   o->slide_tol = 1e-9;
+  o->strong_tol = 1e-9;
   o->tension_positive = 0;
 }
 
@@ -197,6 +198,28 @@ is_closed(const gn_snapshot *s, size_t c)
   return !(s->has & GN_HAS_DELTA) || !(s->delta[c] < 0);
 }
 
+/* *closed = NULL when every contact is closed (no overlaps, or none
+ * negative), else a malloc'ed mask closed[c] (free it). */
+static int
+closed_mask(const gn_snapshot *s, unsigned char **closed)
+{
+  *closed = NULL;
+  if (!(s->has & GN_HAS_DELTA))
+    return GN_OK;
+  size_t c = 0;
+  while (c < s->m && is_closed(s, c))
+    c++;
+  if (c == s->m)
+    return GN_OK;
+  unsigned char *mask = malloc(s->m);
+  if (!mask)
+    return GN_ENOMEM;
+  for (c = 0; c < s->m; c++)
+    mask[c] = (unsigned char)is_closed(s, c);
+  *closed = mask;
+  return GN_OK;
+}
+
 static void
 count_contacts(const gn_snapshot *s, gn_state_work *w)
 {
@@ -220,14 +243,9 @@ gn_contacts_rattlers(const gn_snapshot *s, int cmin, int single_pass,
   if (work_reserve(w, s->n, s->m) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   count_contacts(s, w);
-  unsigned char *closed = NULL; /* NULL: every contact is closed */
-  if (s->has & GN_HAS_DELTA) {
-    closed = malloc(s->m ? s->m : 1);
-    if (!closed)
-      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    for (size_t c = 0; c < s->m; c++)
-      closed[c] = (unsigned char)is_closed(s, c);
-  }
+  unsigned char *closed;
+  if (closed_mask(s, &closed) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   rattlers(s, closed, cmin, single_pass, w, gone, n4, m4);
   free(closed);
   return GN_OK;
@@ -237,6 +255,19 @@ static double
 dot3(const double *a, const double *b)
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* n = l/|l|: 1, or 0 when |l| = 0 (coincident centres). */
+static int
+unit(const double l[3], double n[3])
+{
+  double l2 = dot3(l, l);
+  if (!(l2 > 0))
+    return 0;
+  double inv = 1.0 / sqrt(l2);
+  for (int k = 0; k < 3; k++)
+    n[k] = l[k] * inv;
+  return 1;
 }
 
 static void
@@ -276,6 +307,9 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   if (!(o->slide_tol >= 0 && o->slide_tol < 1))
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "the sliding tolerance must be in [0, 1)");
+  if (!(o->strong_tol >= 0 && o->strong_tol < 1))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "the strong/weak tolerance must be in [0, 1)");
   unsigned want = o->want & GN_STATE_ALL;
   if (want & GN_STATE_SUBNET)
     want |= GN_STATE_CLASSES;
@@ -352,13 +386,11 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       outer_add(sig, f, l, 1.0);
     if (!(want & (GN_STATE_FABRIC | GN_STATE_FABRIC_V | GN_STATE_CLASSES)))
       continue;
-    double l2 = dot3(l, l);
-    if (!(l2 > 0)) {
+    double nv[3];
+    if (!unit(l, nv)) {
       st->flags |= GN_STATE_ZERO_BRANCH;
       continue;
     }
-    double inv = 1.0 / sqrt(l2);
-    double nv[3] = { l[0] * inv, l[1] * inv, l[2] * inv };
     if (want & GN_STATE_FABRIC) {
       outer_add(fab, nv, nv, 1.0);
       nfab += 1;
@@ -385,14 +417,9 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
     st->C = M / (double)n;
   }
   if (want & GN_STATE_RATTLERS) {
-    unsigned char *closed = NULL;
-    if (has_delta && st->open) {
-      closed = malloc(m ? m : 1);
-      if (!closed)
-        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-      for (size_t c = 0; c < m; c++)
-        closed[c] = (unsigned char)is_closed(s, c);
-    }
+    unsigned char *closed;
+    if (closed_mask(s, &closed) != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
     rattlers(s, closed, o->cmin, o->single_pass, w, w->gone, &st->N4, &st->M4);
     free(closed);
     st->phi_r = ((double)n - st->N4) / (double)n;
@@ -452,6 +479,10 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
     }
     double mean = fnsum / nfn;
     st->fn_mean = mean;
+    /* strong: f_n > <f_n> beyond rounding (imole Eq. 23); a contact whose
+     * f_n equals the mean up to strong_tol |<f_n>| is weak, so that equal
+     * forces (a lattice) are not split by the last bits of f.n */
+    double strong_above = mean + o->strong_tol * fabs(mean);
     double ss[9] = { 0 }, sw[9] = { 0 }, fs[9] = { 0 }, fw[9] = { 0 };
     double ns = 0, nw = 0, nsl = 0, nst = 0;
     double wsl = 0, wst = 0, ssl = 0, sst = 0;
@@ -460,17 +491,12 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
     for (size_t c = 0; c < m; c++) {
       if (has_delta && s->delta[c] < 0)
         continue;
-      double l[3];
-      if (!gn_contact_branch(s, c, l))
+      double l[3], nv[3];
+      if (!gn_contact_branch(s, c, l) || !unit(l, nv))
         continue;
-      double l2 = dot3(l, l);
-      if (!(l2 > 0))
-        continue;
-      double inv = 1.0 / sqrt(l2);
-      double nv[3] = { l[0] * inv, l[1] * inv, l[2] * inv };
       const double *f = s->f + 3 * c;
       double fn = dot3(f, nv);
-      int strong = fn > mean;
+      int strong = fn > strong_above;
       if (strong)
         ns += 1;
       else

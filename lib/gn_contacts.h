@@ -38,6 +38,11 @@
  * tension_positive (LAMMPS `compute stress/atom`, YADE) both parts change
  * sign.  V is the box volume.  Units: force/length^2.
  *
+ * Strong and weak (imole Eqs. 22-23: f* = f_n/<f_n> > 1 or < 1): strong
+ * when f_n > <f_n> + strong_tol |<f_n>|, weak otherwise, so f* = 1 (equal
+ * forces up to rounding, as on a lattice) is weak.  Sliding when |f_t| >=
+ * mu f_n (1 - slide_tol) (every contact with f_n <= 0 slides).
+ *
  * Fabric: Eq. 16 F_ab = (1/Nc) sum_c n_a n_b (Nc the contacts used; tr F =
  * 1), and Eq. 15, the volume-weighted F^v_ab = (1/V) sum_p V_p sum_{c of p}
  * n_a n_b = (1/V) sum_c (V_i + V_j) n_a n_b (V_j = 0 for a wall);
@@ -95,6 +100,8 @@ typedef struct {
   double mu;            /* friction coefficient for sliding; NaN = none */
   double slide_tol;     /* sliding when |f_t| >= mu f_n (1 - slide_tol)
                            [1e-9] */
+  double strong_tol;    /* strong when f_n > <f_n> + strong_tol |<f_n>|
+                           [1e-9] */
   int tension_positive; /* stress sign: 0 compression positive [0] */
 } gn_state_opts;
 
@@ -127,7 +134,7 @@ typedef struct {
   double Fv;               /* tr F^v */
   double g3;               /* F_v / (nu C) */
   double fn_mean;          /* <f_n> over the contacts */
-  double n_strong, n_weak; /* f_n > <f_n>, f_n <= <f_n> */
+  double n_strong, n_weak; /* f_n > <f_n> + strong_tol |<f_n>|, the others */
   double n_sliding, n_sticking; /* |f_t| >= mu f_n (1 - tol) or not */
   double n_wsl, n_wst, n_ssl, n_sst;
   double sigma_strong[9], sigma_weak[9];   /* contact stress of each */
@@ -154,7 +161,8 @@ void gn_state_work_free(gn_state_work *w);
 int gn_contact_branch(const gn_snapshot *s, size_t c, double l[3]);
 
 /* Compute the quantities in o->want (NULL: all, defaults).  Returns GN_OK,
- * GN_EINVAL for bad options (cmin < 1, slide_tol outside [0, 1)), GN_EDOM
+ * GN_EINVAL for bad options (cmin < 1, slide_tol or strong_tol outside
+ * [0, 1)), GN_EDOM
  * for a box of non-positive volume, GN_ENOMEM. Quantities that are not
  * defined for the snapshot (fabric without contacts) are NaN with a flag. */
 int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,

@@ -3,7 +3,8 @@
  * case; no value here was copied from the code's output):
  *   1. a pair (frictional force, non-symmetric stress, sliding test);
  *   2. a periodic simple cubic lattice (contacts across the boundary by
- *      minimum image, strong/weak sub-networks);
+ *      minimum image, strong/weak sub-networks), periodic FCC and BCC
+ *      lattices (C = 12, 8; equal forces are neither strong nor split);
  *   3. an equilateral triangle (fabric off the axes, rattler threshold);
  *   4. one contact across a periodic boundary, by centres, by contact point
  *      and by branch vector;
@@ -214,6 +215,83 @@ cubic(void)
   compute(&s, &o, &st);
   tap_ok(fabs(st.sigma[0]) <= 8 * DBL_EPSILON,
          "cubic, x not periodic: wrapping contacts reverse (sigma_xx = 0)");
+  gn_snapshot_free(&s);
+}
+
+/* Periodic FCC (kind 0) or BCC (kind 1) lattice of cells^3 unit cells,
+ * nearest neighbours at distance 1, r = 1/2, a unit repulsive normal force
+ * on every nearest-neighbour contact (found by distance in the test).
+ * Closed forms: C = C* = 12 (FCC) or 8 (BCC), phi_r = 0; nu = pi/(3 sqrt 2)
+ * (FCC: 4 spheres of volume pi/6 in a^3, a = sqrt 2) or pi sqrt(3)/8 (BCC:
+ * 2 in a^3, a = 2/sqrt 3); fabric I/3 by cubic symmetry (each neighbour
+ * shell is invariant under the 48 cube symmetries, so sum n n is a multiple
+ * of I, of trace = number of contacts); with |l| = 1 and f = n the stress is
+ * (1/V) sum n (x) n = (M/2)/(3V) I (M/2 pair contacts), F_v = nu C (g3 = 1
+ * for equal spheres); every f_n equals <f_n> = 1, so no contact is strong
+ * (imole Eq. 23 f* > 1) -- although f.n differs from 1 in its last bits. */
+static void
+lattice(int kind, int cells)
+{
+  static const double fcc[4][3]
+      = { { 0, 0, 0 }, { 0.5, 0.5, 0 }, { 0.5, 0, 0.5 }, { 0, 0.5, 0.5 } };
+  static const double bcc[2][3] = { { 0, 0, 0 }, { 0.5, 0.5, 0.5 } };
+  int nb = kind == 0 ? 4 : 2;
+  double a = kind == 0 ? sqrt(2.0) : 2 / sqrt(3.0), L = cells * a;
+  const char *name = kind == 0 ? "FCC" : "BCC";
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.step = 7;
+  box(&s, 0, L, 1, 1, 1);
+  long id = 1;
+  for (int x = 0; x < cells; x++)
+    for (int y = 0; y < cells; y++)
+      for (int z = 0; z < cells; z++)
+        for (int b = 0; b < nb; b++) {
+          const double *o = kind == 0 ? fcc[b] : bcc[b];
+          add_p(&s, id++, (x + o[0]) * a, (y + o[1]) * a, (z + o[2]) * a, 0.5);
+        }
+  for (size_t i = 0; i < s.n; i++)
+    for (size_t j = i + 1; j < s.n; j++) {
+      double d[3];
+      gn_box_min_image(&s.box, s.x + 3 * i, s.x + 3 * j, d);
+      double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      if (fabs(r - 1) < 1e-9)
+        add_c(&s, i, j, d[0] / r, d[1] / r, d[2] / r);
+    }
+  double cn = kind == 0 ? 12 : 8;
+  double nu = kind == 0 ? PI / (3 * sqrt(2.0)) : PI * sqrt(3.0) / 8;
+  double N = (double)s.n, V = L * L * L;
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.mu = 0.5;
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_ok(st.contacts == (size_t)(cn * N / 2) && st.C == cn && st.N4 == N
+             && st.Cstar == cn && st.phi_r == 0,
+         "%s: C = C* = %g, no rattler (%zu contacts)", name, cn, st.contacts);
+  char what[96];
+  snprintf(what, sizeof what, "%s: nu = %.16g", name, nu);
+  tap_near(st.nu, nu, EPS8, 0, what);
+  int fab_ok = 1, sig_ok = 1;
+  double p_ref = (cn * N / 2) / (3 * V);
+  for (int q = 0; q < 9; q++) {
+    double want = q % 4 == 0 ? 1.0 / 3 : 0;
+    fab_ok = fab_ok && fabs(st.fabric[q] - want) <= 64 * DBL_EPSILON;
+    sig_ok = sig_ok && fabs(st.sigma[q] - 3 * p_ref * want) <= 1e-13 * p_ref;
+  }
+  tap_ok(fab_ok, "%s: fabric = I/3 (cubic symmetry)", name);
+  tap_ok(sig_ok, "%s: sigma = (M/2)/(3V) I = %.16g I to 1e-13", name, p_ref);
+  snprintf(what, sizeof what, "%s: F_v = nu C", name);
+  tap_near(st.Fv, nu * cn, 1e-13, 0, what);
+  snprintf(what, sizeof what, "%s: g3 = 1", name);
+  tap_near(st.g3, 1, 1e-13, 0, what);
+  snprintf(what, sizeof what, "%s: <f_n> = 1", name);
+  tap_near(st.fn_mean, 1, 1e-15, 0, what);
+  tap_ok(st.n_strong == 0 && st.n_weak == cn * N / 2,
+         "%s: equal forces: no strong contact (f* = 1 up to rounding)", name);
+  tap_ok(st.n_sliding == 0 && st.n_sst == 0 && st.n_wst == cn * N / 2,
+         "%s: frictionless forces at mu = 0.5: every contact weak sticking",
+         name);
   gn_snapshot_free(&s);
 }
 
@@ -444,6 +522,10 @@ walls_and_more(void)
   tap_ok(gn_state_compute(&s, &o, &work, &st, &e) == GN_EINVAL,
          "slide_tol 1 is invalid");
   o.slide_tol = 0;
+  o.strong_tol = -1e-9;
+  tap_ok(gn_state_compute(&s, &o, &work, &st, &e) == GN_EINVAL,
+         "strong_tol < 0 is invalid");
+  o.strong_tol = 0;
   s.box.hi[1] = s.box.lo[1];
   tap_ok(gn_state_compute(&s, &o, &work, &st, &e) == GN_EDOM,
          "a flat box is a domain error");
@@ -455,6 +537,8 @@ main(void)
 {
   pair();
   cubic();
+  lattice(0, 3);
+  lattice(1, 4);
   triangle();
   across();
   cascade();
