@@ -186,6 +186,7 @@ usage(FILE *fp)
       "      --mu X             friction coefficient for sliding/sticking\n"
       "                         [none: those columns are nan]\n"
       "      --slide-tol X      sliding when |ft| >= mu fn (1 - X) [1e-9]\n"
+      "      --strong-tol X     strong when fn > <fn> + X |<fn>| [1e-9]\n"
       "      --k X              normal stiffness k for pnd = 2<r>tr(s)/(3k)\n"
       "                         [none: pnd is nan]\n"
       "      --tension-positive stress with tension positive (LAMMPS, YADE)\n"
@@ -209,6 +210,7 @@ enum {
   OPT_SINGLE,
   OPT_MU,
   OPT_SLIDE_TOL,
+  OPT_STRONG_TOL,
   OPT_K,
   OPT_TENSION,
   OPT_AXIS,
@@ -238,6 +240,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           { "single-pass", no_argument, NULL, OPT_SINGLE },
           { "mu", required_argument, NULL, OPT_MU },
           { "slide-tol", required_argument, NULL, OPT_SLIDE_TOL },
+          { "strong-tol", required_argument, NULL, OPT_STRONG_TOL },
           { "k", required_argument, NULL, OPT_K },
           { "tension-positive", no_argument, NULL, OPT_TENSION },
           { "axis", required_argument, NULL, OPT_AXIS },
@@ -285,6 +288,12 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
         cli_usage(c, "--slide-tol: '%s' is not a number in [0, 1)", optarg);
       else
         o->st.slide_tol = x;
+      break;
+    case OPT_STRONG_TOL:
+      if (cli_parse_double(optarg, &x) || !(x >= 0 && x < 1))
+        cli_usage(c, "--strong-tol: '%s' is not a number in [0, 1)", optarg);
+      else
+        o->st.strong_tol = x;
       break;
     case OPT_K:
       if (cli_parse_double(optarg, &x) || !(x > 0) || !isfinite(x))
@@ -356,7 +365,7 @@ frac(double a, double b)
 }
 
 static double
-fdev_of(const double t9[9], const gn_tensor_opts *to)
+fdev_of(const double t9[9])
 {
   double t6[6];
   gn_tensor_sym_from9(t9, t6);
@@ -638,6 +647,9 @@ main_state(int argc, char **argv)
   if (!isnan(o.st.mu))
     gn_table_comment(w, "mu: %.17g (sliding when |ft| >= mu fn (1 - %g))",
                      o.st.mu, o.st.slide_tol);
+  if (need & GN_STATE_CLASSES)
+    gn_table_comment(w, "strong contacts: f_n > <f_n> + %g |<f_n>|",
+                     o.st.strong_tol);
   if (!isnan(o.k))
     gn_table_comment(w, "k: %.17g", o.k);
   gn_table_comment(w, "axis: %.17g,%.17g,%.17g; sign mode: %s",
@@ -662,72 +674,78 @@ main_state(int argc, char **argv)
   for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
     gn_reader_opts in = o.in;
     in.path = nfiles ? argv[optind + f] : "-";
+    const char *label = strcmp(in.path, "-") ? in.path : "<stdin>";
     gn_errctx e;
     gn_errctx_clear(&e);
-    gn_reader *rd;
-    if ((rc = gn_reader_open(&rd, &in, &e)) != GN_OK) {
-      cli_input_error(&c, &e);
-      status = CLI_EXIT_INPUT;
-      break;
-    }
-    while ((rc = gn_reader_next(rd, &s, &e)) == GN_OK) {
-      row_ctx r;
-      memset(&r, 0, sizeof r);
-      r.s = &s;
-      if ((rc = gn_state_compute(&s, &o.st, &work, &r.st, &e)) != GN_OK) {
-        if (!e.file[0])
-          snprintf(e.file, sizeof e.file, "%s", in.path);
-        if (progress && last_report > 0 && status == CLI_EXIT_OK)
-          fputc('\n', stderr); /* end the progress line */
-        cli_input_error(&c, &e);
-        status = cli_exit_status(rc);
-        break;
-      }
-      if (need & NEED_SDEC) {
-        double t6[6];
-        gn_tensor_sym_from9(r.st.sigma, t6);
-        r.sd_ok = gn_tensor_decompose(t6, &o.tensor, &r.sd) == GN_OK;
-      }
-      if (need & NEED_FDEC) {
-        double t6[6];
-        gn_tensor_sym_from9(r.st.fabric, t6);
-        r.fd_ok = gn_tensor_decompose(t6, &o.tensor, &r.fd) == GN_OK;
-      }
-      if (need & GN_STATE_SUBNET) {
-        r.sfdev_s = fdev_of(r.st.fabric_strong, &o.tensor);
-        r.sfdev_w = fdev_of(r.st.fabric_weak, &o.tensor);
-      }
-      for (size_t k = 0; k < o.ncols; k++) {
-        int col = o.cols[k];
-        if (col == COL_step)
-          gn_table_cell_long(w, s.step);
-        else if (col == COL_flags)
-          gn_table_cell_long(w, (long)r.st.flags);
-        else
-          gn_table_cell_double(w, value(&r, &o, col));
-      }
-      nsnap++;
-      if (progress) {
-        struct timespec ts;
-        clock_gettime(CLOCK_MONOTONIC, &ts);
-        double t = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-        if (t - last_report >= 0.5) {
-          fprintf(stderr, "\rgranum state: %ld snapshots, step %ld", nsnap,
-                  s.step);
-          last_report = t;
+    gn_reader *rd = NULL;
+    long file_snaps = 0;
+    if ((rc = gn_reader_open(&rd, &in, &e)) == GN_OK) {
+      while ((rc = gn_reader_next(rd, &s, &e)) == GN_OK) {
+        row_ctx r;
+        memset(&r, 0, sizeof r);
+        r.s = &s;
+        if ((rc = gn_state_compute(&s, &o.st, &work, &r.st, &e)) != GN_OK) {
+          if (!e.file[0])
+            snprintf(e.file, sizeof e.file, "%s", label);
+          break;
+        }
+        if (need & NEED_SDEC) {
+          double t6[6];
+          gn_tensor_sym_from9(r.st.sigma, t6);
+          r.sd_ok = gn_tensor_decompose(t6, &o.tensor, &r.sd) == GN_OK;
+        }
+        if (need & NEED_FDEC) {
+          double t6[6];
+          gn_tensor_sym_from9(r.st.fabric, t6);
+          r.fd_ok = gn_tensor_decompose(t6, &o.tensor, &r.fd) == GN_OK;
+        }
+        if (need & GN_STATE_SUBNET) {
+          r.sfdev_s = fdev_of(r.st.fabric_strong);
+          r.sfdev_w = fdev_of(r.st.fabric_weak);
+        }
+        for (size_t k = 0; k < o.ncols; k++) {
+          int col = o.cols[k];
+          if (col == COL_step)
+            gn_table_cell_long(w, s.step);
+          else if (col == COL_flags)
+            gn_table_cell_long(w, (long)r.st.flags);
+          else
+            gn_table_cell_double(w, value(&r, &o, col));
+        }
+        if (gn_table_endrow(w) != GN_OK) {
+          cli_error(&c, "write error");
+          status = CLI_EXIT_INPUT;
+          break;
+        }
+        file_snaps++;
+        nsnap++;
+        if (progress) {
+          struct timespec ts;
+          clock_gettime(CLOCK_MONOTONIC, &ts);
+          double t = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+          if (t - last_report >= 0.5) {
+            fprintf(stderr, "\rgranum state: %ld snapshots, step %ld", nsnap,
+                    s.step);
+            last_report = t;
+          }
         }
       }
-      if (gn_table_endrow(w) != GN_OK) {
-        cli_error(&c, "write error");
-        status = CLI_EXIT_INPUT;
-        break;
-      }
+      /* an input without a single snapshot (an empty or comment-only
+       * file) is an error, not an empty table */
+      if (rc == GN_EOF && file_snaps == 0 && status == CLI_EXIT_OK)
+        rc = gn_error_set(&e, GN_EFORMAT, label, 0, "no snapshot in the input");
     }
     if (status == CLI_EXIT_OK && rc != GN_EOF) {
-      if (progress && last_report > 0 && status == CLI_EXIT_OK)
+      if (progress && last_report > 0)
         fputc('\n', stderr); /* end the progress line */
       cli_input_error(&c, &e);
       status = cli_exit_status(rc);
+      /* on standard output the rows above stay: say in the table itself
+       * that it stops short (an -o file is not created at all) */
+      char msg[GN_ERRCTX_MSGLEN + 300];
+      gn_errctx_format(&e, msg, sizeof msg);
+      gn_table_comment(w, "incomplete: error after %ld snapshot%s: %s", nsnap,
+                       nsnap == 1 ? "" : "s", msg);
     }
     gn_reader_close(&rd);
   }

@@ -2,7 +2,8 @@
 # state.sh -- granum state on tests/data/state-example.dump (a periodic
 # simple cubic lattice of 27 spheres, r = 1/2, box 3^3, normal forces 2, 1, 1
 # along x, y, z; the second snapshot adds a tangential force 0.5 along y on
-# the x contacts; tests/gen/state-example.py).  References by hand:
+# the x contacts; tests/gen/state-example.py), then the bad-input cases, then
+# tests/data/state-random.dump against numpy.  References by hand:
 #   C = C* = 6, phi_r = 0, nu = pi/6, sigma = diag(2,1,1) (+ sigma_yx = 0.5
 #   in snapshot 100: sxy = 0.25, axy = (0 - 0.5)/2, sskew = 0.25), p = 4/3;
 #   snapshot 0: sigma_dev = sqrt(3 J2) = 1, sdev = 3/4, s1 = 2, sd1 = 2/3,
@@ -86,7 +87,7 @@ run "$GRANUM" state --tension-positive --only sxx --no-header "$ex"
 [ "$(head -n 1 "$TMPD/out")" = -2 ]; ok $? "--tension-positive: sxx = -2"
 run "$GRANUM" state --axis x --only sdevstar,stheta1 --no-header "$ex"
 set -- $(head -n 1 "$TMPD/out")
-near "$1" 1 1e-14 && near "$2" 0 0 || awk -v v="$2" 'BEGIN { exit !(v < 1e-6) }'
+near "$1" 1 1e-14 && awk -v v="$2" 'BEGIN { exit !(v >= 0 && v < 1e-6) }'
 ok $? "--axis x: sdevstar = 3/2 * 2/3 = 1, stheta1 = 0 (got $*)"
 
 # rattlers: with cmin 7 every particle is one
@@ -116,8 +117,40 @@ ok $? "truncated dump: 'granum state: FILE:200: truncated snapshot ...'"
 diag "$TMPD/err"
 [ "$(grep -v '^#' "$TMPD/out" | tail -n 1)" = 0 ]
 ok $? "the row of the complete first snapshot is written"
+[ "$(tail -n 1 "$TMPD/out")" = "# incomplete: error after 1 snapshot: $(cat "$TMPD/err" | sed 's/^granum state: //')" ]
+ok $? "stdout ends in '# incomplete: error after 1 snapshot: FILE:LINE: ...'"
 run "$GRANUM" state --only step -o "$TMPD/none.tsv" "$TMPD/trunc.dump"
-[ "$rc" -eq 1 ] && [ ! -e "$TMPD/none.tsv" ]; ok $? "bad input with -o: no file"
+[ "$rc" -eq 1 ] && [ ! -e "$TMPD/none.tsv" ] && [ ! -s "$TMPD/out" ]
+ok $? "bad input with -o: no file, nothing on stdout"
+[ -z "$(ls "$TMPD" | grep 'none\.tsv')" ]; ok $? "bad input with -o: no temporary file left"
+
+# one case each of the issue's bad input, in a native dump: a one-line
+# message 'granum state: FILE:LINE: ...', exit 1, no row for the snapshot
+H='ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 2\n0 2\n0 2\nITEM: PARTICLES 2 id x y z radius\n1 1 1 1 0.5\n2 1 1 0 0.5\n'
+bad_case() { # bad_case NAME LINE MESSAGE-SUBSTRING CONTACT-SECTION
+  printf "$H$4" > "$TMPD/bad.dump"
+  run "$GRANUM" state --only step,p "$TMPD/bad.dump"
+  [ "$rc" -eq 1 ] && [ "$(wc -l < "$TMPD/err")" -eq 1 ] &&
+    grep -q "^granum state: $TMPD/bad.dump:$2: .*$3" "$TMPD/err" &&
+    [ "$(grep -vc '^#' "$TMPD/out")" -eq 1 ]
+  ok $? "$1: exit 1, one line 'FILE:$2: ...$3', no row ($(cat "$TMPD/err"))"
+}
+bad_case "too few fields" 11 "expected 5 fields, found 4" \
+  'ITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 0 0\n'
+bad_case "too many fields" 11 "expected 5 fields, found 6" \
+  'ITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 0 0 1 7\n'
+bad_case "non-numeric" 11 "column fy: 'x' is not a number" \
+  'ITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 0 x 1\n'
+bad_case "decimal comma" 11 "column fz: '1,5' is not a number" \
+  'ITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 0 0 1,5\n'
+bad_case "NaN" 11 "column fy: non-finite value 'NaN'" \
+  'ITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 0 NaN 1\n'
+bad_case "Inf" 11 "column fz: non-finite value '-inf'" \
+  'ITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 0 0 -inf\n'
+bad_case "unknown id" 11 "column id2: particle id 3 is not among the particles" \
+  'ITEM: CONTACTS 1 id1 id2 fx fy fz\n1 3 0 0 1\n'
+bad_case "truncated last snapshot" 11 "truncated snapshot: 2 contact rows announced at line 10, 1 found" \
+  'ITEM: CONTACTS 2 id1 id2 fx fy fz\n1 2 0 0 1\n'
 awk 'NR == 40 { $2 = 999 } 1' "$ex" > "$TMPD/badid.dump"
 run "$GRANUM" state "$TMPD/badid.dump"
 [ "$rc" -eq 1 ] && grep -q ":40: column id2: particle id 999 is not among" "$TMPD/err"
@@ -126,6 +159,13 @@ printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 1\n0 1\n0 1\nITEM: PARTICLES 0 
 run "$GRANUM" state "$TMPD/empty.dump"
 [ "$rc" -eq 1 ] && grep -q "empty.dump:7: empty snapshot: no particles" "$TMPD/err"
 ok $? "empty snapshot: exit 1 at line 7"
+: > "$TMPD/nothing.dump"
+run "$GRANUM" state "$TMPD/nothing.dump"
+[ "$rc" -eq 1 ] && grep -q "^granum state: $TMPD/nothing.dump: no snapshot in the input" "$TMPD/err"
+ok $? "empty file: exit 1, 'FILE: no snapshot in the input'"
+run sh -c "printf '# a comment\n\n' | '$GRANUM' state"
+[ "$rc" -eq 1 ] && grep -q "^granum state: <stdin>: no snapshot in the input" "$TMPD/err"
+ok $? "comment-only stdin: exit 1, '<stdin>: no snapshot in the input'"
 printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 2\n0 2\n0 2\nITEM: PARTICLES 1 id x y z radius\n1 1 1 1 0.5\nITEM: CONTACTS 0 id1 id2 fx fy fz\n' > "$TMPD/zero.dump"
 run "$GRANUM" state --only C,phi_r,p,Fxx,flags --no-header "$TMPD/zero.dump"
 [ "$rc" -eq 0 ] && [ "$(cat "$TMPD/out")" = "$(printf '0\t1\t0\tnan\t37')" ]
@@ -134,10 +174,31 @@ run "$GRANUM" state "$TMPD/does-not-exist.dump"
 [ "$rc" -eq 1 ]; ok $? "missing file: exit 1"
 
 # usage errors: exit 2, every error reported
-run "$GRANUM" state --only step,nosuch --cmin 0 --mu -1 "$ex"
+run "$GRANUM" state --only step,nosuch --cmin 0 --mu -1 --strong-tol 1 "$ex"
 [ "$rc" -eq 2 ] && grep -q "no column 'nosuch'" "$TMPD/err" &&
-  grep -q -- "--cmin" "$TMPD/err" && grep -q -- "--mu" "$TMPD/err"
+  grep -q -- "--cmin" "$TMPD/err" && grep -q -- "--mu" "$TMPD/err" &&
+  grep -q -- "--strong-tol" "$TMPD/err"
 ok $? "usage errors: exit 2, all reported"
+
+# an independent reference: a random polydisperse dump (three snapshots:
+# contact points, walls and open contacts, kinetic stress; normal and
+# tangential parts; given branch vectors) whose every column numpy computed
+# from the dump text (tests/gen/state-random.py; tolerances in
+# tests/tools/state-ref.awk)
+rnd="$top_srcdir/tests/data/state-random.dump"
+run "$GRANUM" state --mu 0.4 --k 1000 "$rnd"
+[ "$rc" -eq 0 ] && awk -f "$top_srcdir/tests/tools/state-ref.awk" \
+  "$top_srcdir/tests/data/state-random.ref" "$TMPD/out" > "$TMPD/cmp"
+ok $? "random dump: every column = numpy's ($(tail -n 1 "$TMPD/cmp"))"
+diag "$TMPD/cmp"
+run "$GRANUM" state --single-pass --only step,N4,M4,Cstar,phi_r,nustar "$rnd"
+[ "$rc" -eq 0 ] && awk -f "$top_srcdir/tests/tools/state-ref.awk" \
+  "$top_srcdir/tests/data/state-random-single.ref" "$TMPD/out" > "$TMPD/cmp"
+ok $? "random dump, --single-pass: rattler columns = numpy's ($(tail -n 1 "$TMPD/cmp"))"
+# the rattler cascade matters there: iterative and single pass differ
+[ "$(column N4 "$top_srcdir/tests/data/state-random.ref" | head -n 1)" != \
+  "$(column N4 "$top_srcdir/tests/data/state-random-single.ref" | head -n 1)" ]
+ok $? "random dump: the iterative removal removes more than one pass"
 run "$GRANUM" state --progress --only step "$ex"
 [ "$rc" -eq 0 ] && grep -q "granum state: 2 snapshots, done" "$TMPD/err"
 ok $? "--progress: a progress line on stderr"
