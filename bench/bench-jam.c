@@ -77,29 +77,33 @@ main(int argc, char **argv)
   int *nref = malloc(nphi * sizeof *nref);
   if (!phis || !ref || !nref)
     return 1;
-  double t0 = now();
+  double t_lambert = INFINITY; /* best of 3 passes */
   int reps = 20;
-  for (int rep = 0; rep < reps; rep++)
-    for (int k = 0; k < nphi; k++) {
-      /* log-spaced approach to the onset, then up to 0.63 */
-      double phi
-          = k < nphi / 2
-                ? phimin
-                      + pow(10, -6 + 6.0 * k / (nphi / 2)) * (p.phim - phimin)
-                : p.phim + (0.63 - p.phim) * (k - nphi / 2 + 0.5) / (nphi / 2);
-      phis[k] = phi;
-      double r = (p.phi0 - phi) / (p.phi0 - p.phim);
-      double z = -r / (2 * sqrt(M_E));
-      double xm1 = -gsl_sf_lambert_Wm1(z) - 0.5;
-      ref[2 * k] = p.sigma_star / xm1;
-      if (r > 1) {
-        double x0 = -gsl_sf_lambert_W0(z) - 0.5;
-        ref[2 * k + 1] = p.sigma_star / x0;
-        nref[k] = 2;
-      } else
-        nref[k] = 1;
-    }
-  double t_lambert = (now() - t0) / (reps * nphi) * 1e6;
+  for (int trial = 0; trial < 3; trial++) {
+    double t0 = now();
+    for (int rep = 0; rep < reps; rep++)
+      for (int k = 0; k < nphi; k++) {
+        /* log-spaced approach to the onset, then up to 0.63 */
+        double phi
+            = k < nphi / 2
+                  ? phimin
+                        + pow(10, -6 + 6.0 * k / (nphi / 2)) * (p.phim - phimin)
+                  : p.phim
+                        + (0.63 - p.phim) * (k - nphi / 2 + 0.5) / (nphi / 2);
+        phis[k] = phi;
+        double r = (p.phi0 - phi) / (p.phi0 - p.phim);
+        double z = -r / (2 * sqrt(M_E));
+        double xm1 = -gsl_sf_lambert_Wm1(z) - 0.5;
+        ref[2 * k] = p.sigma_star / xm1;
+        if (r > 1) {
+          double x0 = -gsl_sf_lambert_W0(z) - 0.5;
+          ref[2 * k + 1] = p.sigma_star / x0;
+          nref[k] = 2;
+        } else
+          nref[k] = 1;
+      }
+    t_lambert = fmin(t_lambert, (now() - t0) / (reps * nphi) * 1e6);
+  }
   row lam = { "Lambert W closed form (GSL)", 0, t_lambert, 1, 0 };
   print_row(stdout, "dst", &lam);
   print_row(out, "dst", &lam);
@@ -107,27 +111,32 @@ main(int argc, char **argv)
   for (int s = 0; s < 4; s++) {
     double worst = 0;
     long missed = 0;
-    double t1 = now();
+    /* the best of 3 timed passes (the machine is shared: one pass can be
+     * several times slower); accuracy from the first */
     int rr = scans[s] > 400 ? 2 : 5;
-    for (int rep = 0; rep < rr; rep++)
-      for (int k = 0; k < nphi; k++) {
-        double roots[4];
-        size_t n = 0;
-        gn_wc_dst_stresses(&p, phis[k], 1e-6, 1e6, scans[s], roots, 4, &n);
-        if (rep == 0) {
-          if ((int)n < nref[k])
-            missed += nref[k] - (long)n;
-          /* compare the roots that were found with the nearest reference */
-          for (size_t j = 0; j < n; j++) {
-            double best = INFINITY;
-            for (int q = 0; q < nref[k]; q++)
-              best = fmin(best,
-                          fabs(roots[j] - ref[2 * k + q]) / ref[2 * k + q]);
-            worst = fmax(worst, best);
+    double t = INFINITY;
+    for (int trial = 0; trial < 3; trial++) {
+      double t1 = now();
+      for (int rep = 0; rep < rr; rep++)
+        for (int k = 0; k < nphi; k++) {
+          double roots[4];
+          size_t n = 0;
+          gn_wc_dst_stresses(&p, phis[k], 1e-6, 1e6, scans[s], roots, 4, &n);
+          if (rep == 0 && trial == 0) {
+            if ((int)n < nref[k])
+              missed += nref[k] - (long)n;
+            /* compare the roots that were found with the nearest reference */
+            for (size_t j = 0; j < n; j++) {
+              double best = INFINITY;
+              for (int q = 0; q < nref[k]; q++)
+                best = fmin(best,
+                            fabs(roots[j] - ref[2 * k + q]) / ref[2 * k + q]);
+              worst = fmax(worst, best);
+            }
           }
         }
-      }
-    double t = (now() - t1) / (rr * nphi) * 1e6;
+      t = fmin(t, (now() - t1) / (rr * nphi) * 1e6);
+    }
     row br;
     snprintf(br.method, sizeof br.method,
              "scan %zu + GSL Brent (+ min refinement)", scans[s]);
@@ -160,15 +169,19 @@ main(int argc, char **argv)
     gn_fit_opts_init(GN_FIT_NUC_W, &o);
     gn_fit_result rl, rn;
     int reps2 = n > 10000 ? 3 : (n > 100 ? 50 : 2000);
-    double t1 = now();
-    for (int rep = 0; rep < reps2; rep++)
-      gn_fit(GN_FIT_NUC_W, &d, &o, &rl);
-    double tl = (now() - t1) / reps2 * 1e6;
-    o.nonlinear = 1;
-    t1 = now();
-    for (int rep = 0; rep < reps2; rep++)
-      gn_fit(GN_FIT_NUC_W, &d, &o, &rn);
-    double tn = (now() - t1) / reps2 * 1e6;
+    double tl = INFINITY, tn = INFINITY; /* best of 3 passes, as above */
+    for (int trial = 0; trial < 3; trial++) {
+      o.nonlinear = 0;
+      double t1 = now();
+      for (int rep = 0; rep < reps2; rep++)
+        gn_fit(GN_FIT_NUC_W, &d, &o, &rl);
+      tl = fmin(tl, (now() - t1) / reps2 * 1e6);
+      o.nonlinear = 1;
+      t1 = now();
+      for (int rep = 0; rep < reps2; rep++)
+        gn_fit(GN_FIT_NUC_W, &d, &o, &rn);
+      tn = fmin(tn, (now() - t1) / reps2 * 1e6);
+    }
     /* accuracy: difference between the two solutions, relative to the
      * parameters' standard errors (both find the same minimum) */
     double dd = fmax(fabs(rl.par[0] - rn.par[0]) / rl.err[0],
@@ -189,7 +202,7 @@ main(int argc, char **argv)
         "over the roots found; fit = |difference of the two solutions| in "
         "units of the standard error.  missed: DST stresses not found "
         "(dst), failed fits (fit).  ratio: time / the first method of the "
-        "task.\n",
+        "task.  Times: the best of 3 passes.\n",
         stdout);
   fclose(out);
   return 0;
