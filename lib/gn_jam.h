@@ -189,8 +189,8 @@ int gn_jam_qset_load(const char *datadir, const char *spec, double w,
 
 /* ---- dense suspensions: the Wyart-Cates model (ramola-slides) -------------
  * Fraction of frictional contacts f(sigma), sigma the shear stress > 0:
- *   GN_WC_EXP_INV:  f = exp(-sigma_star/sigma)       (Mari et al., Singh et
- * al.) GN_WC_ONE_EXP:  f = 1 - exp(-sigma/sigma_star)   (Wyart & Cates 2014)
+ *   GN_WC_EXP_INV: f = exp(-sigma_star/sigma)     (Mari et al., Singh et al.)
+ *   GN_WC_ONE_EXP: f = 1 - exp(-sigma/sigma_star) (Wyart & Cates 2014)
  * (the slides write phi_J(p), f of the pressure: with mu = sigma/P fixed
  * that is f(sigma) with sigma_star = mu P_star).
  * Eq. 8: phi_J(f) = phi_m f + phi_0 (1 - f), phi_m < phi_0 (frictional
