@@ -542,6 +542,7 @@ main_poly(int argc, char **argv)
     o.w = malloc(sizeof *o.w);
     if (!o.w) {
       cli_error(&c, "out of memory");
+      opts_free(&o);
       return CLI_EXIT_INPUT;
     }
     o.w[0] = 1.0;
