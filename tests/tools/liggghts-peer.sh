@@ -23,9 +23,9 @@
 #     preset of the compute, and through an explicit --map of the normal
 #     and tangential parts (f = fn + ft) with the branch vector from the
 #     contact point;
-#   - (TODO until lib/io_lammps.c is fixed) the liggghts:... preset with
-#     delta and contactPoint: LIGGGHTS 3.8.0 writes delta (column 32)
-#     BEFORE contactPoint (33-35).
+#   - the liggghts:... preset with delta and contactPoint: LIGGGHTS 3.8.0
+#     writes delta (column 32) BEFORE contactPoint (33-35) (granum had them
+#     the other way round until c91fec5).
 # When a liggghts binary is present ($LIGGGHTS, else `liggghts` on PATH) the
 # scene is re-run live (about 2 s) and the same comparisons are made on its
 # output; and, with MPIRUN=mpirun (Open MPI), once more on 2 ranks with
@@ -35,14 +35,6 @@
 . "$top_srcdir/tests/tools/lib.sh"
 data="$top_srcdir/tests/data/liggghts"
 tol=1e-12
-
-# todo_ok STATUS NAME: a TAP TODO test (a known bug: "not ok" does not fail
-# the run; "ok" shows up as an unexpected pass, time to remove the TODO)
-todo_ok() {
-  tap_n=$((tap_n + 1))
-  if [ "$1" -eq 0 ]; then echo "ok $tap_n - $2 # TODO $3"; else
-    echo "not ok $tap_n - $2 # TODO $3"; fi
-}
 
 # refs LOG: the thermo rows of the snapshots (header line with "cs") as
 # "step name value" lines
@@ -193,13 +185,13 @@ check() {
   [ $rc -eq 0 ] || diag "$TMPD/err"
   report compare "$w last, fn+ft, contact point" "$TMPD/out" "$dir/ref" pt
 
-  # the preset naming delta and contactPoint: a known column-order bug
+  # ... and through the preset naming delta and contactPoint too (the
+  # branch vector from the contact point, columns 33-35)
   run "$GRANUM" state -F liggghts --preset "$full" --contacts "$split" \
     --only "$cols" "$dir/atoms-last.dump"
-  [ $rc -eq 0 ] && compare "$w" "$TMPD/out" "$dir/ref" pt | grep -v '^#' |
-    awk '$1 != 0 { bad = 1 } END { exit bad }'
-  todo_ok $? "$w: --preset liggghts:...,delta,contactPoint places delta (32) and the contact point (33-35)" \
-    "io_lammps.c liggghts_map puts contactPoint before delta; LIGGGHTS 3.8.0 writes delta first"
+  ok $rc "$w: granum state with --preset liggghts:...,delta,contactPoint"
+  [ $rc -eq 0 ] || diag "$TMPD/err"
+  report compare "$w last, preset with contactPoint" "$TMPD/out" "$dir/ref" pt
 }
 
 # check_mpi WHAT DIR: the live 2-rank run in DIR (per-processor pieces
