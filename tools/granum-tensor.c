@@ -397,7 +397,7 @@ process(const cli_ctx *c, const tensor_opts *o, const char *path,
   int rc;
   while ((rc = gn_table_reader_next(r, row, &e)) == GN_OK) {
     long line = gn_table_reader_line(r);
-    double comp[9], t[6], asym = 0.0;
+    double comp[9] = {0}, t[6], asym = 0.0; /* comp: 6 or 9 set */
     for (size_t k = 0; k < L.ncomp; k++) {
       comp[k] = row[L.comp[k]];
       if (!isfinite(comp[k])) {
