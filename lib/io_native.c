@@ -341,6 +341,39 @@ group(native_reader *r, gn_errctx *e, const char *what, unsigned present,
   return GN_OK;
 }
 
+/* What to reserve for a section of `count` rows: what the header
+ * announces, but no more than a bounded first chunk (a wrong count must not
+ * allocate memory the data do not fill; the arrays grow as rows come). */
+static size_t
+first_chunk(long count)
+{
+  const size_t chunk = (size_t)1 << 20;
+  return (size_t)count < chunk ? (size_t)count : chunk;
+}
+
+/* Row k (0-based) of a section of `count` rows announced at header_line,
+ * split into exactly ncols fields in tok. */
+static int
+next_row(native_reader *r, gn_errctx *e, const char *what, long count,
+         long header_line, long k, char **tok, size_t ncols)
+{
+  int rc = next_line(r, e);
+  if (rc < 0)
+    return rc;
+  const char *rest;
+  if (rc == 0 || is_item(r->buf, &rest))
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "truncated snapshot: %ld %s rows announced at line "
+                        "%ld, %ld found",
+                        count, what, header_line, k);
+  size_t n = split(r->buf, tok, MAX_COLS);
+  if (n != ncols)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                        "%s row: expected %zu fields, found %zu", what, ncols,
+                        n);
+  return GN_OK;
+}
+
 static int
 read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
 {
@@ -374,28 +407,12 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     has |= GN_HAS_IMAGE;
   if (pr & (1u << P_SPECIES))
     has |= GN_HAS_SPECIES;
-  /* reserve what the header announces, but no more than a bounded first
-   * chunk: a wrong count must not allocate memory the data do not fill */
-  size_t first
-      = (size_t)count < ((size_t)1 << 20) ? (size_t)count : ((size_t)1 << 20);
-  if (gn_snapshot_reserve_particles(s, first, has) != GN_OK)
+  if (gn_snapshot_reserve_particles(s, first_chunk(count), has) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
   for (long k = 0; k < count; k++) {
-    rc = next_line(r, e);
-    if (rc < 0)
+    if ((rc = next_row(r, e, "particle", count, header_line, k, tok, ncols)))
       return rc;
-    const char *rest2;
-    if (rc == 0 || is_item(r->buf, &rest2))
-      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
-                          "truncated snapshot: %ld particle rows announced "
-                          "at line %ld, %ld found",
-                          count, header_line, k);
-    size_t n = split(r->buf, tok, MAX_COLS);
-    if (n != ncols)
-      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
-                          "particle row: expected %zu fields, found %zu", ncols,
-                          n);
     size_t p = (size_t)k;
     if (p >= s->n_cap && gn_snapshot_reserve_particles(s, p + 1, has) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
@@ -539,26 +556,12 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     has |= GN_HAS_DELTA;
   if (pr & (1u << C_DELTAT))
     has |= GN_HAS_DELTA_T;
-  size_t first
-      = (size_t)count < ((size_t)1 << 20) ? (size_t)count : ((size_t)1 << 20);
-  if (gn_snapshot_reserve_contacts(s, first, has) != GN_OK)
+  if (gn_snapshot_reserve_contacts(s, first_chunk(count), has) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
   for (long k = 0; k < count; k++) {
-    rc = next_line(r, e);
-    if (rc < 0)
+    if ((rc = next_row(r, e, "contact", count, header_line, k, tok, ncols)))
       return rc;
-    const char *rest2;
-    if (rc == 0 || is_item(r->buf, &rest2))
-      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
-                          "truncated snapshot: %ld contact rows announced "
-                          "at line %ld, %ld found",
-                          count, header_line, k);
-    size_t n = split(r->buf, tok, MAX_COLS);
-    if (n != ncols)
-      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
-                          "contact row: expected %zu fields, found %zu", ncols,
-                          n);
     size_t c = (size_t)k;
     if (c >= s->m_cap && gn_snapshot_reserve_contacts(s, c + 1, has) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
@@ -1117,25 +1120,30 @@ native_wclose(void *state, int commit, gn_errctx *e)
   return rc;
 }
 
-int
-gn_io_native_writer(gn_writer *wr, const char *path, gn_errctx *e)
+/* Open w's output on the file `path` (not stdout). */
+static int
+writer_file(native_writer *w, const char *path, gn_errctx *e)
 {
-  native_writer *w = calloc(1, sizeof *w);
-  if (!w)
-    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  if (!path || strcmp(path, "-") == 0) {
-    w->fp = stdout;
+  /* a symbolic link: the file replaced is its target, not the link */
+  struct stat sb;
+  char *real = NULL;
+  if (lstat(path, &sb) == 0 && S_ISLNK(sb.st_mode)
+      && (real = realpath(path, NULL)) != NULL)
+    path = real;
+  int rc = GN_OK, err = 0, fd = -1;
+  size_t n = strlen(path);
+  if (!(w->path = strdup(path))) {
+    rc = GN_ENOMEM;
+  } else if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+    /* not a regular file (/dev/null, a FIFO, a terminal): write into it,
+     * as a temporary file renamed over it would replace the device */
+    fd = open(path, O_WRONLY | O_TRUNC);
+    err = errno;
+  } else if (!(w->tmppath = malloc(n + 64))) {
+    rc = GN_ENOMEM;
   } else {
-    size_t n = strlen(path);
-    w->path = strdup(path);
-    w->tmppath = malloc(n + 64);
-    if (!w->path || !w->tmppath) {
-      writer_free(w);
-      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    }
     /* open(O_EXCL) with mode 0666 (the umask applies, unlike mkstemp's
      * 0600); the name is made unique by the pid and the writer's address */
-    int fd = -1, err = 0;
     for (int attempt = 0; attempt < 100 && fd < 0; attempt++) {
       snprintf(w->tmppath, n + 64, "%s.tmp%ld.%lx.%d", path, (long)getpid(),
                (unsigned long)(size_t)w, attempt);
@@ -1147,22 +1155,44 @@ gn_io_native_writer(gn_writer *wr, const char *path, gn_errctx *e)
     if (fd < 0) {
       free(w->tmppath);
       w->tmppath = NULL;
-      writer_free(w);
-      return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
-                          strerror(err));
     }
-    int gz = n > 3 && strcmp(path + n - 3, ".gz") == 0;
-    if (gz)
+  }
+  if (rc == GN_OK && fd < 0)
+    rc = GN_EIO;
+  if (rc == GN_OK) {
+    if (n > 3 && strcmp(path + n - 3, ".gz") == 0)
       w->gz = gzdopen(fd, "wb6");
     else
       w->fp = fdopen(fd, "w");
     if (!w->gz && !w->fp) {
       err = errno;
       close(fd);
-      unlink(w->tmppath);
+      if (w->tmppath)
+        unlink(w->tmppath);
+      rc = GN_EIO;
+    }
+  }
+  if (rc == GN_ENOMEM)
+    gn_error_set(e, rc, NULL, 0, "out of memory");
+  else if (rc != GN_OK)
+    gn_error_set(e, rc, path, 0, "cannot write: %s", strerror(err));
+  free(real);
+  return rc;
+}
+
+int
+gn_io_native_writer(gn_writer *wr, const char *path, gn_errctx *e)
+{
+  native_writer *w = calloc(1, sizeof *w);
+  if (!w)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  if (!path || strcmp(path, "-") == 0) {
+    w->fp = stdout;
+  } else {
+    int rc = writer_file(w, path, e);
+    if (rc != GN_OK) {
       writer_free(w);
-      return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
-                          strerror(err));
+      return rc;
     }
   }
   wr->state = w;

@@ -4,7 +4,9 @@
  *    snapshots per file, every optional field;
  *  - reading a hand-written file (fn + ft split, wall contacts, comments);
  *  - every bad-input case of issue 5 for this format, with the line number
- *    and message the reader must give.
+ *    and message the reader must give;
+ *  - outputs that are not regular files (a FIFO, as /dev/null) and symbolic
+ *    links: written into or through, never replaced.
  * The reference for the round trip is the snapshot itself (memcmp of the
  * arrays); the references for the bad inputs are the line numbers of the
  * hand-written files below, counted by hand. */
@@ -15,6 +17,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <zlib.h>
@@ -490,6 +494,85 @@ main(void)
     gn_writer_close(&w, 0, &e);
     tap_ok(rc2 == GN_EINVAL && strstr(e.msg, "non-finite"),
            "writer refuses a non-finite value (the reader would reject it)");
+    gn_snapshot_free(&s);
+  }
+
+  /* ---- outputs that are not regular files: written into, not replaced */
+  {
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    make_snapshot(&s, 3, 7, 5, 0);
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    /* a FIFO (as /dev/null: a temporary renamed over it would replace the
+     * device): a child copies what arrives into a regular file */
+    char fifo[400], copy[420];
+    snprintf(fifo, sizeof fifo, "%s/fifo", tmpdir);
+    snprintf(copy, sizeof copy, "%s/fifo.copy", tmpdir);
+    int made = mkfifo(fifo, 0600) == 0;
+    pid_t pid = made ? fork() : -1;
+    if (pid == 0) {
+      alarm(20); /* a writer that replaced the FIFO would leave us blocked */
+      FILE *in = fopen(fifo, "r"), *out = fopen(copy, "w");
+      int ch;
+      while (in && out && (ch = getc(in)) != EOF)
+        putc(ch, out);
+      _exit(in && out && fclose(out) == 0 ? 0 : 1);
+    }
+    int rc = GN_EIO, rc2 = GN_EIO, status = 1;
+    if (pid > 0) {
+      gn_writer *w;
+      rc = gn_writer_open(&w, GN_FMT_NATIVE, fifo, &e);
+      if (rc == GN_OK) {
+        rc = gn_writer_put(w, &s, &e);
+        rc2 = gn_writer_close(&w, 1, &e);
+      }
+      waitpid(pid, &status, 0);
+    }
+    struct stat sb;
+    tap_ok(rc == GN_OK && rc2 == GN_OK && WIFEXITED(status)
+               && WEXITSTATUS(status) == 0 && stat(fifo, &sb) == 0
+               && S_ISFIFO(sb.st_mode),
+           "a FIFO as output: written into, still a FIFO afterwards");
+    gn_snapshot got;
+    gn_snapshot_init(&got);
+    gn_reader_opts o;
+    gn_reader_opts_init(&o);
+    o.path = copy;
+    gn_reader *r;
+    rc = gn_reader_open(&r, &o, &e);
+    if (rc == GN_OK) {
+      rc = gn_reader_next(r, &got, &e);
+      gn_reader_close(&r);
+    }
+    tap_ok(rc == GN_OK && same_snapshot(&s, &got),
+           "a FIFO as output: what came through reads back bit for bit");
+    /* a symbolic link to a dump: the target is replaced, the link stays */
+    char target[400], link[400];
+    snprintf(target, sizeof target, "%s/target.dump", tmpdir);
+    snprintf(link, sizeof link, "%s/link.dump", tmpdir);
+    write_file(target, "old\n", 0);
+    rc = symlink("target.dump", link) == 0 ? GN_OK : GN_EIO;
+    if (rc == GN_OK) {
+      gn_writer *w;
+      rc = gn_writer_open(&w, GN_FMT_NATIVE, link, &e);
+      if (rc == GN_OK) {
+        rc = gn_writer_put(w, &s, &e);
+        rc2 = gn_writer_close(&w, 1, &e);
+      }
+    }
+    o.path = target;
+    gn_snapshot_clear(&got);
+    if (rc == GN_OK && rc2 == GN_OK && gn_reader_open(&r, &o, &e) == GN_OK) {
+      rc = gn_reader_next(r, &got, &e);
+      gn_reader_close(&r);
+    } else {
+      rc = GN_EIO;
+    }
+    tap_ok(rc == GN_OK && lstat(link, &sb) == 0 && S_ISLNK(sb.st_mode)
+               && same_snapshot(&s, &got),
+           "a symbolic link as output: its target written, the link kept");
+    gn_snapshot_free(&got);
     gn_snapshot_free(&s);
   }
 
