@@ -39,14 +39,13 @@
 #include "gn_tensor.h"
 #include "../tests/tensor-ref.h"
 
-enum { M_ANALYTIC, M_AUTO, M_GNLAPACK, M_DECOMP, M_DSYEVR, M_DSYEV, M_GSL,
-       NM };
-static const char *const mname[NM] = {
-    "gn analytic", "gn auto", "gn lapack", "gn decompose(auto)",
-    "LAPACKE dsyevr", "LAPACKE dsyev", "GSL symmv"};
+enum { M_ANALYTIC, M_AUTO, M_GNLAPACK, M_DECOMP, M_DSYEVR, M_DSYEV, M_GSL, NM };
+static const char *const mname[NM]
+    = { "gn analytic",    "gn auto",       "gn lapack", "gn decompose(auto)",
+        "LAPACKE dsyevr", "LAPACKE dsyev", "GSL symmv" };
 enum { C_GENERAL, C_NEAR, C_PAIR, C_SMALLDEV, C_SCALED, C_DIAG, NC };
-static const char *const cname[NC] = {"general", "near-pair", "exact-pair",
-                                      "small-dev", "scaled", "diagonal"};
+static const char *const cname[NC] = { "general",   "near-pair", "exact-pair",
+                                       "small-dev", "scaled",    "diagonal" };
 
 typedef struct {
   double ns, ns_wall;
@@ -109,8 +108,8 @@ static void
 errors(const double t[6], const double e[3], double n[3][3], double *res,
        double *orth)
 {
-  long double a[3][3] = {{t[0], t[3], t[4]}, {t[3], t[1], t[5]},
-                         {t[4], t[5], t[2]}};
+  long double a[3][3]
+      = { { t[0], t[3], t[4] }, { t[3], t[1], t[5] }, { t[4], t[5], t[2] } };
   long double rw = 0, ow = 0;
   for (int i = 0; i < 3; i++) {
     long double s2 = 0;
@@ -158,7 +157,7 @@ main(int argc, char **argv)
     fprintf(stderr, "bench-tensor: out of memory\n");
     return 1;
   }
-  ref_rng g = {0xD1B54A32D192ED03ULL};
+  ref_rng g = { 0xD1B54A32D192ED03ULL };
   double checksum = 0;
   for (long done = 0; done < n; done += CHUNK) {
     int m = (int)(n - done < CHUNK ? n - done : CHUNK);
@@ -199,14 +198,14 @@ main(int argc, char **argv)
       case M_DSYEVR:
       case M_DSYEV:
         for (int i = 0; i < m; i++) {
-          double a[9] = {t[i][0], t[i][3], t[i][4], t[i][3], t[i][1],
-                         t[i][5], t[i][4], t[i][5], t[i][2]};
+          double a[9] = { t[i][0], t[i][3], t[i][4], t[i][3], t[i][1],
+                          t[i][5], t[i][4], t[i][5], t[i][2] };
           double w[3], z[9], work[256];
           lapack_int iwork[64], isuppz[6], mm = 3, info;
           if (meth == M_DSYEVR) {
-            info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', 3, a,
-                                       3, 0, 0, 0, 0, 0.0, &mm, w, z, 3,
-                                       isuppz, work, 256, iwork, 64);
+            info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', 3, a, 3,
+                                       0, 0, 0, 0, 0.0, &mm, w, z, 3, isuppz,
+                                       work, 256, iwork, 64);
           } else {
             info = LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'U', 3, a, 3, w,
                                       work, 256);
@@ -222,8 +221,8 @@ main(int argc, char **argv)
         break;
       case M_GSL:
         for (int i = 0; i < m; i++) {
-          double a[9] = {t[i][0], t[i][3], t[i][4], t[i][3], t[i][1],
-                         t[i][5], t[i][4], t[i][5], t[i][2]};
+          double a[9] = { t[i][0], t[i][3], t[i][4], t[i][3], t[i][1],
+                          t[i][5], t[i][4], t[i][5], t[i][2] };
           memcpy(gm->data, a, sizeof a); /* 3x3, tda 3 */
           int rc = gsl_eigen_symmv(gm, gval, gv, ws);
           if (rc == GSL_SUCCESS)
@@ -286,28 +285,30 @@ main(int argc, char **argv)
   char path[4096];
   snprintf(path, sizeof path, "%s/bench-tensor.tsv", outdir);
   FILE *fp = fopen(path, "w");
-  FILE *outs[2] = {stdout, fp};
+  FILE *outs[2] = { stdout, fp };
   for (int k = 0; k < 2; k++) {
     FILE *f = outs[k];
     if (!f)
       continue;
-    fprintf(f, "# bench-tensor: %ld random symmetric 3x3 tensors (%d classes: "
-               "general near-pair exact-pair small-dev scaled diagonal)\n",
+    fprintf(f,
+            "# bench-tensor: %ld random symmetric 3x3 tensors (%d classes: "
+            "general near-pair exact-pair small-dev scaled diagonal)\n",
             n, NC);
-    fprintf(f, "# errors relative to ||T||_F in units of DBL_EPSILON = %.3g; "
-               "reference: Jacobi in long double\n", DBL_EPSILON);
+    fprintf(f,
+            "# errors relative to ||T||_F in units of DBL_EPSILON = %.3g; "
+            "reference: Jacobi in long double\n",
+            DBL_EPSILON);
     fprintf(f, "# ns: CPU time per tensor; ratio: ns / ns of LAPACKE dsyevr, "
                "same run; ns_wall: wall clock (shared machine)\n");
-    fprintf(f, "%-20s\t%9s\t%7s\t%9s\t%9s\t%9s\t%9s\t%8s\t%6s\n",
-            "method", "ns", "ratio", "ns_wall", "eig_err", "residual", "orth",
-            "fallback", "fails");
+    fprintf(f, "%-20s\t%9s\t%7s\t%9s\t%9s\t%9s\t%9s\t%8s\t%6s\n", "method",
+            "ns", "ratio", "ns_wall", "eig_err", "residual", "orth", "fallback",
+            "fails");
     for (int meth = 0; meth < NM; meth++)
       fprintf(f,
               "%-20s\t%9.1f\t%7.3f\t%9.1f\t%9.2f\t%9.2f\t%9.2f\t%8ld\t%6ld\n",
               mname[meth], st[meth].ns, st[meth].ns / st[M_DSYEVR].ns,
-              st[meth].ns_wall,
-              st[meth].eig, st[meth].res, st[meth].orth, st[meth].fallbacks,
-              st[meth].fails);
+              st[meth].ns_wall, st[meth].eig, st[meth].res, st[meth].orth,
+              st[meth].fallbacks, st[meth].fails);
   }
   if (fp)
     fclose(fp);
@@ -321,8 +322,10 @@ main(int argc, char **argv)
     FILE *f = outs[k];
     if (!f)
       continue;
-    fprintf(f, "%s# max eigenvalue error by tensor class (units of eps "
-               "||T||_F)\n", k == 0 ? "\n" : "");
+    fprintf(f,
+            "%s# max eigenvalue error by tensor class (units of eps "
+            "||T||_F)\n",
+            k == 0 ? "\n" : "");
     fprintf(f, "class");
     for (int meth = 0; meth < NM; meth++)
       fprintf(f, "\t\"%s\"", mname[meth]);
@@ -342,16 +345,17 @@ main(int argc, char **argv)
   FILE *gp = popen("gnuplot 2>/dev/null", "w");
   int ok = 0;
   if (gp) {
-    fprintf(gp,
-            "set terminal png size 900,500\n"
-            "set output '%s/bench-tensor.png'\n"
-            "set title 'max eigenvalue error per tensor class (%ld tensors)'\n"
-            "set ylabel 'max |e - e_{ref}| / (eps ||T||_F)'\n"
-            "set style data histograms\nset style histogram cluster gap 1\n"
-            "set style fill solid 0.8\nset key outside right\nset yrange [0:*]\n"
-            "set datafile separator '\\t'\n"
-            "plot for [k=2:%d] '%s' using k:xtic(1) title columnhead(k)\n",
-            outdir, n, NM + 1, path);
+    fprintf(
+        gp,
+        "set terminal png size 900,500\n"
+        "set output '%s/bench-tensor.png'\n"
+        "set title 'max eigenvalue error per tensor class (%ld tensors)'\n"
+        "set ylabel 'max |e - e_{ref}| / (eps ||T||_F)'\n"
+        "set style data histograms\nset style histogram cluster gap 1\n"
+        "set style fill solid 0.8\nset key outside right\nset yrange [0:*]\n"
+        "set datafile separator '\\t'\n"
+        "plot for [k=2:%d] '%s' using k:xtic(1) title columnhead(k)\n",
+        outdir, n, NM + 1, path);
     ok = pclose(gp) == 0;
   }
   if (ok)

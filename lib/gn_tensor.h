@@ -123,32 +123,32 @@ typedef struct {
 void gn_tensor_opts_init(gn_tensor_opts *o);
 
 typedef struct {
-  double norm;        /* ||T||_F */
-  double tv;          /* T_v = tr(T)/3 (imole Eq. 5; p for stress, Eq. 13) */
-  double dev[6];      /* the deviator T_D = T - T_v I (Eq. 5), 6 components */
-  double e[3];        /* eigenvalues of T, e[0] >= e[1] >= e[2] */
-  double d[3];        /* deviator eigenvalues d_i = e_i - T_v (Eq. 6) */
-  double n[3][3];     /* n[i][0..2]: unit eigenvector of e[i] */
-  double j2;          /* J2 = (d1^2 + d2^2 + d3^2)/2 (Eq. 8) */
-  double j3;          /* J3 = d1 d2 d3 = det T_D (Eq. 9) */
-  double sdev;        /* sqrt(3 J2) >= 0 (Eqs. 11, 14, 18) */
-  int sgn;            /* Fsgn in {-1, 0, 1} (kumar §4.3, see gn_tensor_mode) */
-  double qdev;        /* sgn * sqrt(3 J2) (kumar-2014 Eq. 6) */
-  int axial;          /* index k of the eigenvector nearest the axis */
-  double devstar;     /* F*_dev = d_k - (d_i + d_j)/2 = 3 d_k / 2, k = axial
-                         (imole Eq. 19: the eigenvalue of the axial
-                         direction minus the mean of the other two) */
-  double shape;       /* Lambda = d2/d1 in [-1/2, 1] (imole §III B, C);
-                         0 with GN_TENSOR_SHAPE_UNDEF when d1 <= tol ||T|| */
-  double shape_err;   /* absolute error estimate of shape (0 if undefined) */
-  double lode;        /* Lode angle, degrees in [0, 60] (see above) */
-  double theta[3];    /* angle of n[i] to the axis, degrees in [0, 90]:
-                         arccos |n_i . a| (imole Eq. 20), computed as
-                         atan2(|n_i x a|, |n_i . a|) */
-  double eig_err;     /* absolute error estimate of each e[i], d[i] */
-  double resid;       /* max_i ||T n_i - e_i n_i||_2 / ||T||_F (a posteriori) */
-  double orth;        /* max_ij |n_i . n_j - delta_ij| */
-  unsigned flags;     /* GN_TENSOR_* bits */
+  double norm;      /* ||T||_F */
+  double tv;        /* T_v = tr(T)/3 (imole Eq. 5; p for stress, Eq. 13) */
+  double dev[6];    /* the deviator T_D = T - T_v I (Eq. 5), 6 components */
+  double e[3];      /* eigenvalues of T, e[0] >= e[1] >= e[2] */
+  double d[3];      /* deviator eigenvalues d_i = e_i - T_v (Eq. 6) */
+  double n[3][3];   /* n[i][0..2]: unit eigenvector of e[i] */
+  double j2;        /* J2 = (d1^2 + d2^2 + d3^2)/2 (Eq. 8) */
+  double j3;        /* J3 = d1 d2 d3 = det T_D (Eq. 9) */
+  double sdev;      /* sqrt(3 J2) >= 0 (Eqs. 11, 14, 18) */
+  int sgn;          /* Fsgn in {-1, 0, 1} (kumar §4.3, see gn_tensor_mode) */
+  double qdev;      /* sgn * sqrt(3 J2) (kumar-2014 Eq. 6) */
+  int axial;        /* index k of the eigenvector nearest the axis */
+  double devstar;   /* F*_dev = d_k - (d_i + d_j)/2 = 3 d_k / 2, k = axial
+                       (imole Eq. 19: the eigenvalue of the axial
+                       direction minus the mean of the other two) */
+  double shape;     /* Lambda = d2/d1 in [-1/2, 1] (imole §III B, C);
+                       0 with GN_TENSOR_SHAPE_UNDEF when d1 <= tol ||T|| */
+  double shape_err; /* absolute error estimate of shape (0 if undefined) */
+  double lode;      /* Lode angle, degrees in [0, 60] (see above) */
+  double theta[3];  /* angle of n[i] to the axis, degrees in [0, 90]:
+                       arccos |n_i . a| (imole Eq. 20), computed as
+                       atan2(|n_i x a|, |n_i . a|) */
+  double eig_err;   /* absolute error estimate of each e[i], d[i] */
+  double resid;     /* max_i ||T n_i - e_i n_i||_2 / ||T||_F (a posteriori) */
+  double orth;      /* max_ij |n_i . n_j - delta_ij| */
+  unsigned flags;   /* GN_TENSOR_* bits */
 } gn_tensor_decomp;
 
 /* Full decomposition of the symmetric tensor t (6 components).  o may be

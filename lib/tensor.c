@@ -96,8 +96,8 @@ cross3(const double a[3], const double b[3], double c[3])
 static double
 frob6(const double c[6])
 {
-  return sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2] +
-              2.0 * (c[3] * c[3] + c[4] * c[4] + c[5] * c[5]));
+  return sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]
+              + 2.0 * (c[3] * c[3] + c[4] * c[4] + c[5] * c[5]));
 }
 
 static void
@@ -167,9 +167,9 @@ solve_analytic(const double c[6], double dl[3], double n[3][3])
 {
   /* shift by the mean: C is a deviator up to rounding, but be exact */
   double q = (c[0] + c[1] + c[2]) / 3.0;
-  double b[6] = {c[0] - q, c[1] - q, c[2] - q, c[3], c[4], c[5]};
-  double j2 = 0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) +
-              b[3] * b[3] + b[4] * b[4] + b[5] * b[5];
+  double b[6] = { c[0] - q, c[1] - q, c[2] - q, c[3], c[4], c[5] };
+  double j2 = 0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) + b[3] * b[3]
+              + b[4] * b[4] + b[5] * b[5];
   if (j2 == 0.0) { /* C = q I */
     dl[0] = dl[1] = dl[2] = q;
     identity(n);
@@ -182,9 +182,9 @@ solve_analytic(const double c[6], double dl[3], double n[3][3])
    * even when the other two nearly coincide (where their own trigonometric
    * values lose half the digits). */
   double p = sqrt(j2 / 3.0);
-  double det = b[0] * (b[1] * b[2] - b[5] * b[5]) -
-               b[3] * (b[3] * b[2] - b[5] * b[4]) +
-               b[4] * (b[3] * b[5] - b[1] * b[4]);
+  double det = b[0] * (b[1] * b[2] - b[5] * b[5])
+               - b[3] * (b[3] * b[2] - b[5] * b[4])
+               + b[4] * (b[3] * b[5] - b[1] * b[4]);
   double r = det / (2.0 * p * p * p);
   if (r > 1.0)
     r = 1.0;
@@ -196,9 +196,9 @@ solve_analytic(const double c[6], double dl[3], double n[3][3])
   /* Its eigenvector: the largest cross product of two rows of B - iso I
    * (the rows span the plane orthogonal to it; its gap to the others is at
    * least sqrt(3) p, so the cross product is well conditioned). */
-  double r0[3] = {b[0] - iso, b[3], b[4]};
-  double r1[3] = {b[3], b[1] - iso, b[5]};
-  double r2[3] = {b[4], b[5], b[2] - iso};
+  double r0[3] = { b[0] - iso, b[3], b[4] };
+  double r1[3] = { b[3], b[1] - iso, b[5] };
+  double r2[3] = { b[4], b[5], b[2] - iso };
   double x[3][3];
   cross3(r0, r1, x[0]);
   cross3(r0, r2, x[1]);
@@ -227,7 +227,7 @@ solve_analytic(const double c[6], double dl[3], double n[3][3])
       jm = i;
   int k1 = (jm + 1) % 3, k2 = (jm + 2) % 3;
   int k = fabs(v[k1]) <= fabs(v[k2]) ? k1 : k2;
-  double u[3] = {-v[k] * v[0], -v[k] * v[1], -v[k] * v[2]};
+  double u[3] = { -v[k] * v[0], -v[k] * v[1], -v[k] * v[2] };
   u[k] += 1.0;
   inv = 1.0 / sqrt(dot3(u, u));
   for (int i = 0; i < 3; i++)
@@ -270,12 +270,12 @@ static int
 solve_lapack(const double c[6], double dl[3], double n[3][3])
 {
   /* column-major, upper triangle used */
-  double a[9] = {c[0], c[3], c[4], c[3], c[1], c[5], c[4], c[5], c[2]};
+  double a[9] = { c[0], c[3], c[4], c[3], c[1], c[5], c[4], c[5], c[2] };
   double w[3], z[9], work[256];
   lapack_int iwork[64], isuppz[6], m = 0;
-  lapack_int info = LAPACKE_dsyevr_work(
-      LAPACK_COL_MAJOR, 'V', 'A', 'U', 3, a, 3, 0.0, 0.0, 0, 0, DBL_MIN, &m,
-      w, z, 3, isuppz, work, 256, iwork, 64);
+  lapack_int info = LAPACKE_dsyevr_work(LAPACK_COL_MAJOR, 'V', 'A', 'U', 3, a,
+                                        3, 0.0, 0.0, 0, 0, DBL_MIN, &m, w, z, 3,
+                                        isuppz, work, 256, iwork, 64);
   if (info != 0 || m != 3)
     return -1;
   for (int i = 0; i < 3; i++) {
@@ -315,13 +315,13 @@ check_pairs(const double c[6], const double dl[3], double n[3][3],
 /* What the scaled solve leaves behind: T = 2^k (qa I + 2^j C). */
 typedef struct {
   int k, j;
-  double qa;       /* tr(A)/3, A = T 2^-k */
-  double nfa;      /* ||A||_F */
-  double c[6];     /* scaled deviator, max |c| in [0.5, 1), or 0 */
-  int isotropic;   /* deviator exactly zero (C = 0) */
-  double dl[3];    /* eigenvalues of C, descending */
+  double qa;     /* tr(A)/3, A = T 2^-k */
+  double nfa;    /* ||A||_F */
+  double c[6];   /* scaled deviator, max |c| in [0.5, 1), or 0 */
+  int isotropic; /* deviator exactly zero (C = 0) */
+  double dl[3];  /* eigenvalues of C, descending */
   double n[3][3];
-  double resid_c;  /* max residual of (C, dl, n), absolute */
+  double resid_c; /* max residual of (C, dl, n), absolute */
   double orth;
   unsigned flags;  /* GN_TENSOR_FALLBACK */
   int diagonal;    /* T was diagonal: e exact in ediag */
@@ -363,7 +363,7 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
     a[i] = scale2(t[i], -s->k);
   s->nfa = frob6(a);
   s->qa = (a[0] + a[1] + a[2]) / 3.0;
-  double b[6] = {a[0] - s->qa, a[1] - s->qa, a[2] - s->qa, a[3], a[4], a[5]};
+  double b[6] = { a[0] - s->qa, a[1] - s->qa, a[2] - s->qa, a[3], a[4], a[5] };
   double mb = max_abs6(b);
   if (mb == 0.0) {
     s->j = 0;
@@ -380,9 +380,8 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
 
   /* A diagonal T (common for coaxial element tests): the eigenvalues are
    * its entries, exactly; the analytic paths take them as they are. */
-  if (solver != GN_TENSOR_LAPACK && t[3] == 0.0 && t[4] == 0.0 &&
-      t[5] == 0.0) {
-    double dd[3] = {s->c[0], s->c[1], s->c[2]}, ee[3] = {t[0], t[1], t[2]};
+  if (solver != GN_TENSOR_LAPACK && t[3] == 0.0 && t[4] == 0.0 && t[5] == 0.0) {
+    double dd[3] = { s->c[0], s->c[1], s->c[2] }, ee[3] = { t[0], t[1], t[2] };
     int p[3];
     order_desc3(ee, p); /* stable, descending: as sort_and_orient */
     for (int i = 0; i < 3; i++) {
@@ -431,8 +430,8 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
 static int
 valid_solver(gn_tensor_solver v)
 {
-  return v == GN_TENSOR_AUTO || v == GN_TENSOR_ANALYTIC ||
-         v == GN_TENSOR_LAPACK;
+  return v == GN_TENSOR_AUTO || v == GN_TENSOR_ANALYTIC
+         || v == GN_TENSOR_LAPACK;
 }
 
 int
@@ -516,10 +515,10 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
     return GN_EDOM;
   }
   double an = sqrt(dot3(o->axis, o->axis));
-  if (!valid_solver(o->solver) || !(o->tol > 0) || !(o->check_tol > 0) ||
-      !(fabs(an - 1.0) <= 1e-12) ||
-      (o->mode != GN_TENSOR_UNIAXIAL && o->mode != GN_TENSOR_DEVIATORIC &&
-       o->mode != GN_TENSOR_GENERAL)) {
+  if (!valid_solver(o->solver) || !(o->tol > 0) || !(o->check_tol > 0)
+      || !(fabs(an - 1.0) <= 1e-12)
+      || (o->mode != GN_TENSOR_UNIAXIAL && o->mode != GN_TENSOR_DEVIATORIC
+          && o->mode != GN_TENSOR_GENERAL)) {
     fill_nan(d);
     return GN_EINVAL;
   }
@@ -536,8 +535,8 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   for (int i = 0; i < 6; i++)
     d->dev[i] = scale2(s.c[i], kj);
   for (int i = 0; i < 3; i++) {
-    d->e[i] = s.diagonal ? s.ediag[i]
-                         : scale2(s.qa + scale2(s.dl[i], s.j), s.k);
+    d->e[i]
+        = s.diagonal ? s.ediag[i] : scale2(s.qa + scale2(s.dl[i], s.j), s.k);
     d->d[i] = scale2(s.dl[i], kj);
     memcpy(d->n[i], s.n[i], sizeof d->n[i]);
   }
@@ -549,8 +548,8 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
 
   /* invariants of the scaled deviator C, then scaled back */
   const double *c = s.c;
-  double j2c = 0.5 * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) +
-               c[3] * c[3] + c[4] * c[4] + c[5] * c[5];
+  double j2c = 0.5 * (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]) + c[3] * c[3]
+               + c[4] * c[4] + c[5] * c[5];
   double j3c = s.dl[0] * s.dl[1] * s.dl[2];
   d->j2 = scaled(j2c, 2 * kj, &flags);
   d->j3 = scaled(j3c, 3 * kj, &flags);
@@ -571,8 +570,8 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
    * DBL_TRUE_MIN for the rounding of a result that is subnormal (a tensor
    * of subnormal entries has eigenvalues only to the nearest 2^-1074) */
   double err_c = s.resid_c + scale2(4 * EPS * s.nfa, -s.j);
-  d->eig_err =
-      scale2(4 * EPS * s.nfa + scale2(s.resid_c, s.j), s.k) + DBL_TRUE_MIN;
+  d->eig_err
+      = scale2(4 * EPS * s.nfa + scale2(s.resid_c, s.j), s.k) + DBL_TRUE_MIN;
   d->resid = s.nfa > 0 ? scale2(s.resid_c, s.j) / s.nfa : 0.0;
   d->orth = s.orth;
 
@@ -583,8 +582,8 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
     d->lode = 0.0;
   } else {
     d->shape = s.dl[1] / s.dl[0];
-    d->shape_err = err_c * (1.0 + fabs(d->shape)) / s.dl[0] +
-                   EPS * fabs(d->shape);
+    d->shape_err
+        = err_c * (1.0 + fabs(d->shape)) / s.dl[0] + EPS * fabs(d->shape);
     /* atan2(d2 - d3, sqrt3 d1) keeps full relative accuracy near 0 (and
      * 60 by the clamp); in the middle third the same angle as
      * 30 + atan2(sqrt3 d2, d1 - d3) (tan(theta - 30) = sqrt3 d2/(d1 - d3))
@@ -653,17 +652,17 @@ gn_tensor_invariants(const double t[6], gn_tensor_inv *inv)
   for (int i = 0; i < 6; i++)
     a[i] = scale2(t[i], -k);
   double q = (a[0] + a[1] + a[2]) / 3.0;
-  double b[6] = {a[0] - q, a[1] - q, a[2] - q, a[3], a[4], a[5]};
-  double i2 = a[0] * a[1] + a[0] * a[2] + a[1] * a[2] - a[3] * a[3] -
-              a[4] * a[4] - a[5] * a[5];
-  double i3 = a[0] * (a[1] * a[2] - a[5] * a[5]) -
-              a[3] * (a[3] * a[2] - a[5] * a[4]) +
-              a[4] * (a[3] * a[5] - a[1] * a[4]);
-  double j2 = 0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) +
-              b[3] * b[3] + b[4] * b[4] + b[5] * b[5];
-  double j3 = b[0] * (b[1] * b[2] - b[5] * b[5]) -
-              b[3] * (b[3] * b[2] - b[5] * b[4]) +
-              b[4] * (b[3] * b[5] - b[1] * b[4]);
+  double b[6] = { a[0] - q, a[1] - q, a[2] - q, a[3], a[4], a[5] };
+  double i2 = a[0] * a[1] + a[0] * a[2] + a[1] * a[2] - a[3] * a[3]
+              - a[4] * a[4] - a[5] * a[5];
+  double i3 = a[0] * (a[1] * a[2] - a[5] * a[5])
+              - a[3] * (a[3] * a[2] - a[5] * a[4])
+              + a[4] * (a[3] * a[5] - a[1] * a[4]);
+  double j2 = 0.5 * (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) + b[3] * b[3]
+              + b[4] * b[4] + b[5] * b[5];
+  double j3 = b[0] * (b[1] * b[2] - b[5] * b[5])
+              - b[3] * (b[3] * b[2] - b[5] * b[4])
+              + b[4] * (b[3] * b[5] - b[1] * b[4]);
   unsigned flags = 0;
   inv->i1 = scaled(3.0 * q, k, &flags);
   inv->i2 = scaled(i2, 2 * k, &flags);
@@ -741,9 +740,8 @@ gn_tensor_deviator(const double t[6], double dev[6])
   return tv;
 }
 
-static const char *const solver_names[] = {"auto", "analytic", "lapack"};
-static const char *const mode_names[] = {"uniaxial", "deviatoric",
-                                         "general"};
+static const char *const solver_names[] = { "auto", "analytic", "lapack" };
+static const char *const mode_names[] = { "uniaxial", "deviatoric", "general" };
 
 /* The index of s among the three names, or -1. */
 static int

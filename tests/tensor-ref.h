@@ -48,55 +48,56 @@ ref_sqrtl(long double a)
  * v[i][0..2].  Rotations as in Golub & Van Loan Alg. 8.5.2/8.5.3; sweeps
  * until the off-diagonal part is below the working precision. */
 #define REF_JACOBI(NAME, REAL, SQRT, TOL)                                      \
-  static REF_UNUSED void NAME(const double t[6], REAL e[3], REAL v[3][3])   \
-  {                                                                         \
-    REAL a[3][3] = {{t[0], t[3], t[4]}, {t[3], t[1], t[5]},                 \
-                    {t[4], t[5], t[2]}};                                    \
-    REAL q[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};                       \
-    for (int sweep = 0; sweep < 60; sweep++) {                              \
-      REAL off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2]; \
-      REAL dg = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];  \
-      if (off == 0 || off < dg * (REAL)TOL)                                  \
-        break;                                                              \
-      for (int p = 0; p < 2; p++)                                           \
-        for (int r = p + 1; r < 3; r++) {                                   \
-          if (a[p][r] == 0)                                                 \
-            continue;                                                       \
-          REAL tau = (a[r][r] - a[p][p]) / (2 * a[p][r]);                   \
-          REAL tt = 1 / ((tau < 0 ? -tau : tau) + SQRT(1 + tau * tau));     \
-          if (tau < 0)                                                      \
-            tt = -tt;                                                       \
-          REAL c = 1 / SQRT(1 + tt * tt), s = tt * c;                       \
-          for (int k = 0; k < 3; k++) { /* A <- A J */                      \
-            REAL akp = a[k][p], akr = a[k][r];                              \
-            a[k][p] = c * akp - s * akr;                                    \
-            a[k][r] = s * akp + c * akr;                                    \
-          }                                                                 \
-          for (int k = 0; k < 3; k++) { /* A <- J^T A */                    \
-            REAL apk = a[p][k], ark = a[r][k];                              \
-            a[p][k] = c * apk - s * ark;                                    \
-            a[r][k] = s * apk + c * ark;                                    \
-          }                                                                 \
-          for (int k = 0; k < 3; k++) { /* Q <- Q J */                      \
-            REAL qkp = q[k][p], qkr = q[k][r];                              \
-            q[k][p] = c * qkp - s * qkr;                                    \
-            q[k][r] = s * qkp + c * qkr;                                    \
-          }                                                                 \
-        }                                                                   \
-    }                                                                       \
-    int idx[3] = {0, 1, 2};                                                 \
-    for (int i = 1; i < 3; i++)                                             \
-      for (int j = i; j > 0 && a[idx[j]][idx[j]] > a[idx[j - 1]][idx[j - 1]]; \
-           j--) {                                                           \
-        int tmp = idx[j];                                                   \
-        idx[j] = idx[j - 1];                                                \
-        idx[j - 1] = tmp;                                                   \
-      }                                                                     \
-    for (int i = 0; i < 3; i++) {                                           \
-      e[i] = a[idx[i]][idx[i]];                                             \
-      for (int k = 0; k < 3; k++)                                           \
-        v[i][k] = q[k][idx[i]];                                             \
-    }                                                                       \
+  static REF_UNUSED void NAME(const double t[6], REAL e[3], REAL v[3][3])      \
+  {                                                                            \
+    REAL a[3][3] = { { t[0], t[3], t[4] },                                     \
+                     { t[3], t[1], t[5] },                                     \
+                     { t[4], t[5], t[2] } };                                   \
+    REAL q[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };                  \
+    for (int sweep = 0; sweep < 60; sweep++) {                                 \
+      REAL off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];    \
+      REAL dg = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];     \
+      if (off == 0 || off < dg * (REAL)TOL)                                    \
+        break;                                                                 \
+      for (int p = 0; p < 2; p++)                                              \
+        for (int r = p + 1; r < 3; r++) {                                      \
+          if (a[p][r] == 0)                                                    \
+            continue;                                                          \
+          REAL tau = (a[r][r] - a[p][p]) / (2 * a[p][r]);                      \
+          REAL tt = 1 / ((tau < 0 ? -tau : tau) + SQRT(1 + tau * tau));        \
+          if (tau < 0)                                                         \
+            tt = -tt;                                                          \
+          REAL c = 1 / SQRT(1 + tt * tt), s = tt * c;                          \
+          for (int k = 0; k < 3; k++) { /* A <- A J */                         \
+            REAL akp = a[k][p], akr = a[k][r];                                 \
+            a[k][p] = c * akp - s * akr;                                       \
+            a[k][r] = s * akp + c * akr;                                       \
+          }                                                                    \
+          for (int k = 0; k < 3; k++) { /* A <- J^T A */                       \
+            REAL apk = a[p][k], ark = a[r][k];                                 \
+            a[p][k] = c * apk - s * ark;                                       \
+            a[r][k] = s * apk + c * ark;                                       \
+          }                                                                    \
+          for (int k = 0; k < 3; k++) { /* Q <- Q J */                         \
+            REAL qkp = q[k][p], qkr = q[k][r];                                 \
+            q[k][p] = c * qkp - s * qkr;                                       \
+            q[k][r] = s * qkp + c * qkr;                                       \
+          }                                                                    \
+        }                                                                      \
+    }                                                                          \
+    int idx[3] = { 0, 1, 2 };                                                  \
+    for (int i = 1; i < 3; i++)                                                \
+      for (int j = i; j > 0 && a[idx[j]][idx[j]] > a[idx[j - 1]][idx[j - 1]];  \
+           j--) {                                                              \
+        int tmp = idx[j];                                                      \
+        idx[j] = idx[j - 1];                                                   \
+        idx[j - 1] = tmp;                                                      \
+      }                                                                        \
+    for (int i = 0; i < 3; i++) {                                              \
+      e[i] = a[idx[i]][idx[i]];                                                \
+      for (int k = 0; k < 3; k++)                                              \
+        v[i][k] = q[k][idx[i]];                                                \
+    }                                                                          \
   }
 REF_JACOBI(ref_jacobi_q, ref_quad, ref_sqrtq, 1e-70)
 REF_JACOBI(ref_jacobi_l, long double, ref_sqrtl, 1e-42)
@@ -147,8 +148,8 @@ ref_rotation(ref_rng *g, ref_quad r[3][3])
 REF_UNUSED static void
 ref_tensor(ref_quad r[3][3], const ref_quad l[3], double t[6])
 {
-  static const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2},
-                               {0, 1}, {0, 2}, {1, 2}};
+  static const int ij[6][2]
+      = { { 0, 0 }, { 1, 1 }, { 2, 2 }, { 0, 1 }, { 0, 2 }, { 1, 2 } };
   for (int c = 0; c < 6; c++) {
     int i = ij[c][0], j = ij[c][1];
     ref_quad s = 0;
@@ -162,8 +163,8 @@ ref_tensor(ref_quad r[3][3], const ref_quad l[3], double t[6])
 REF_UNUSED static double
 ref_residual(const double t[6], const double e[3], double n[3][3])
 {
-  ref_quad a[3][3] = {{t[0], t[3], t[4]}, {t[3], t[1], t[5]},
-                      {t[4], t[5], t[2]}};
+  ref_quad a[3][3]
+      = { { t[0], t[3], t[4] }, { t[3], t[1], t[5] }, { t[4], t[5], t[2] } };
   ref_quad worst = 0;
   for (int i = 0; i < 3; i++) {
     ref_quad s2 = 0;

@@ -27,9 +27,8 @@
 #include "tap.h"
 #include "tensor-ref.h"
 
-static const gn_tensor_solver solvers[3] = {GN_TENSOR_AUTO,
-                                            GN_TENSOR_ANALYTIC,
-                                            GN_TENSOR_LAPACK};
+static const gn_tensor_solver solvers[3]
+    = { GN_TENSOR_AUTO, GN_TENSOR_ANALYTIC, GN_TENSOR_LAPACK };
 #define DEG (180.0 / 3.14159265358979323846)
 
 /* ulp of |x| = 2^(e-53) for |x| in [2^(e-1), 2^e); DBL_TRUE_MIN for a
@@ -59,17 +58,17 @@ static double
 line_angle(const double a[3], const double b[3])
 {
   double c = fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
-  double x[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                 a[0] * b[1] - a[1] * b[0]};
+  double x[3] = { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                  a[0] * b[1] - a[1] * b[0] };
   return atan2(sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), c);
 }
 
 static int
 right_handed(double n[3][3])
 {
-  double x[3] = {n[0][1] * n[1][2] - n[0][2] * n[1][1],
-                 n[0][2] * n[1][0] - n[0][0] * n[1][2],
-                 n[0][0] * n[1][1] - n[0][1] * n[1][0]};
+  double x[3] = { n[0][1] * n[1][2] - n[0][2] * n[1][1],
+                  n[0][2] * n[1][0] - n[0][0] * n[1][2],
+                  n[0][0] * n[1][1] - n[0][1] * n[1][0] };
   double det = x[0] * n[2][0] + x[1] * n[2][1] + x[2] * n[2][2];
   return fabs(det - 1.0) <= 1e-14;
 }
@@ -96,34 +95,35 @@ test_closed_forms(gn_tensor_solver s)
   int rc;
   /* diag(3, 2, 1): eigenvalues exact, axes exact */
   {
-    double t[6] = {3, 2, 1, 0, 0, 0};
+    double t[6] = { 3, 2, 1, 0, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     tap_ok(rc == GN_OK && d.e[0] == 3 && d.e[1] == 2 && d.e[2] == 1,
-           "%s: diag(3,2,1) eigenvalues exact (%.17g %.17g %.17g)", sn,
-           d.e[0], d.e[1], d.e[2]);
-    tap_ok(fabs(d.n[0][0] - 1) <= 1e-15 && fabs(d.n[1][1] - 1) <= 1e-15 &&
-               fabs(d.n[2][2] - 1) <= 1e-15,
+           "%s: diag(3,2,1) eigenvalues exact (%.17g %.17g %.17g)", sn, d.e[0],
+           d.e[1], d.e[2]);
+    tap_ok(fabs(d.n[0][0] - 1) <= 1e-15 && fabs(d.n[1][1] - 1) <= 1e-15
+               && fabs(d.n[2][2] - 1) <= 1e-15,
            "%s: diag(3,2,1) eigenvectors x, y, z", sn);
     tap_ok(d.flags == 0, "%s: diag(3,2,1) no flags (%u)", sn, d.flags);
   }
   /* [[2,1,0],[1,2,0],[0,0,5]]: 5 (z), 3 ((1,1,0)/sqrt2), 1 ((-1,1,0)/sqrt2) */
   {
-    double t[6] = {2, 2, 5, 1, 0, 0};
+    double t[6] = { 2, 2, 5, 1, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     double r = sqrt(0.5);
-    double n0[3] = {0, 0, 1}, n1[3] = {r, r, 0}, n2[3] = {-r, r, 0};
+    double n0[3] = { 0, 0, 1 }, n1[3] = { r, r, 0 }, n2[3] = { -r, r, 0 };
     int ok = rc == GN_OK;
     for (int i = 0; i < 3; i++)
-      ok &= fabs(d.n[0][i] - n0[i]) <= 2e-16 &&
-            fabs(d.n[1][i] - n1[i]) <= 2e-16 &&
-            fabs(d.n[2][i] - n2[i]) <= 2e-16;
-    tap_ok(ok, "%s: block tensor eigenvectors z, (1,1,0)/r2, (-1,1,0)/r2 "
-               "with the sign convention", sn);
-    tap_ok(fabs(d.e[0] - 5) <= 4 * DBL_EPSILON * 5 &&
-               fabs(d.e[1] - 3) <= 4 * DBL_EPSILON * 5 &&
-               fabs(d.e[2] - 1) <= 4 * DBL_EPSILON * 5,
-           "%s: block tensor eigenvalues 5 3 1 (%.17g %.17g %.17g)", sn,
-           d.e[0], d.e[1], d.e[2]);
+      ok &= fabs(d.n[0][i] - n0[i]) <= 2e-16 && fabs(d.n[1][i] - n1[i]) <= 2e-16
+            && fabs(d.n[2][i] - n2[i]) <= 2e-16;
+    tap_ok(ok,
+           "%s: block tensor eigenvectors z, (1,1,0)/r2, (-1,1,0)/r2 "
+           "with the sign convention",
+           sn);
+    tap_ok(fabs(d.e[0] - 5) <= 4 * DBL_EPSILON * 5
+               && fabs(d.e[1] - 3) <= 4 * DBL_EPSILON * 5
+               && fabs(d.e[2] - 1) <= 4 * DBL_EPSILON * 5,
+           "%s: block tensor eigenvalues 5 3 1 (%.17g %.17g %.17g)", sn, d.e[0],
+           d.e[1], d.e[2]);
     tap_near(d.theta[0], 0, 0, 1e-12, "block tensor theta1 = 0");
     tap_near(d.theta[1], 90, 0, 1e-12, "block tensor theta2 = 90");
   }
@@ -132,7 +132,7 @@ test_closed_forms(gn_tensor_solver s)
     double c = cos(30 / DEG), si = sin(30 / DEG);
     /* T = R diag(3,2,1) R^T, R = rot_x(30): yy = 2c^2 + s^2, zz = 2s^2 + c^2,
      * yz = (2 - 1) c s */
-    double t[6] = {3, 2 * c * c + si * si, 2 * si * si + c * c, 0, 0, c * si};
+    double t[6] = { 3, 2 * c * c + si * si, 2 * si * si + c * c, 0, 0, c * si };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     tap_near(d.theta[0], 90, 0, 1e-12, "rot30: theta1 (x) = 90");
     tap_near(d.theta[1], 60, 0, 1e-12, "rot30: theta2 = 60");
@@ -141,7 +141,7 @@ test_closed_forms(gn_tensor_solver s)
   }
   /* uniaxial stress diag(1, 1, 3) */
   {
-    double t[6] = {1, 1, 3, 0, 0, 0};
+    double t[6] = { 1, 1, 3, 0, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     tap_ok(rc == GN_OK, "%s: uniaxial diag(1,1,3) ok", sn);
     tap_near(d.tv, 5.0 / 3, 2 * DBL_EPSILON, 0, "uniaxial: Tv = 5/3");
@@ -151,8 +151,7 @@ test_closed_forms(gn_tensor_solver s)
     tap_near(d.j2, 4.0 / 3, 4 * DBL_EPSILON, 0, "uniaxial: J2 = 4/3");
     tap_near(d.j3, 16.0 / 27, 8 * DBL_EPSILON, 0, "uniaxial: J3 = 16/27");
     tap_near(d.sdev, 2, 4 * DBL_EPSILON, 0, "uniaxial: sqrt(3 J2) = 2");
-    tap_ok(d.sgn == 1, "%s: uniaxial: Fsgn = sgn(Qzz - (Qxx+Qyy)/2) = +1",
-           sn);
+    tap_ok(d.sgn == 1, "%s: uniaxial: Fsgn = sgn(Qzz - (Qxx+Qyy)/2) = +1", sn);
     tap_near(d.qdev, 2, 4 * DBL_EPSILON, 0, "uniaxial: signed dev = 2");
     tap_near(d.devstar, 2, 4 * DBL_EPSILON, 0,
              "uniaxial: F*dev (Eq. 19) = 2 = sqrt(3 J2) when d2 = d3");
@@ -166,7 +165,7 @@ test_closed_forms(gn_tensor_solver s)
            "%s: uniaxial: pair 2-3 flagged, pair 1-2 not (flags %u)", sn,
            d.flags);
     /* after unloading: lateral stress larger, sign and F*dev negative */
-    double t2[6] = {3, 3, 1, 0, 0, 0};
+    double t2[6] = { 3, 3, 1, 0, 0, 0 };
     d = run(t2, s, GN_TENSOR_UNIAXIAL, &rc);
     tap_ok(d.sgn == -1, "%s: unloaded diag(3,3,1): Fsgn = -1", sn);
     tap_near(d.qdev, -2, 4 * DBL_EPSILON, 0, "unloaded: signed dev = -2");
@@ -175,29 +174,27 @@ test_closed_forms(gn_tensor_solver s)
     tap_near(d.lode, 60, 0, 1e-12, "unloaded: Lode = 60");
     d = run(t2, s, GN_TENSOR_GENERAL, &rc);
     tap_ok(d.sgn == -1 && d.axial == 2,
-           "%s: general mode: sign of the axial deviator eigenvalue = -1",
-           sn);
+           "%s: general mode: sign of the axial deviator eigenvalue = -1", sn);
   }
   /* pure shear, deviatoric mode */
   {
-    double t[6] = {1, 0, -1, 0, 0, 0};
+    double t[6] = { 1, 0, -1, 0, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_DEVIATORIC, &rc);
     tap_near(d.shape, 0, 0, 4 * DBL_EPSILON, "pure shear: shape = 0");
     tap_ok(d.lode == 30, "%s: pure shear: Lode = 30 exactly (%.17g)", sn,
            d.lode);
     tap_near(d.j3, 0, 0, 4 * DBL_EPSILON, "pure shear: J3 = 0");
-    tap_ok(d.sgn == -1, "%s: deviatoric: sgn(Qyy - Qxx) = sgn(0-1) = -1",
-           sn);
-    double t2[6] = {0, 1, -1, 0, 0, 0};
+    tap_ok(d.sgn == -1, "%s: deviatoric: sgn(Qyy - Qxx) = sgn(0-1) = -1", sn);
+    double t2[6] = { 0, 1, -1, 0, 0, 0 };
     d = run(t2, s, GN_TENSOR_DEVIATORIC, &rc);
     tap_ok(d.sgn == 1, "%s: deviatoric: sgn(1-0) = +1", sn);
-    double t3[6] = {1, 1, -2, 0, 0, 0};
+    double t3[6] = { 1, 1, -2, 0, 0, 0 };
     d = run(t3, s, GN_TENSOR_DEVIATORIC, &rc);
     tap_ok(d.sgn == 0, "%s: deviatoric: Qyy = Qxx gives 0", sn);
   }
   /* axial extension diag(2,2,-1) */
   {
-    double t[6] = {2, 2, -1, 0, 0, 0};
+    double t[6] = { 2, 2, -1, 0, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     tap_ok((d.flags & GN_TENSOR_DEGEN12) && !(d.flags & GN_TENSOR_DEGEN23),
            "%s: diag(2,2,-1): pair 1-2 flagged (flags %u)", sn, d.flags);
@@ -213,37 +210,37 @@ test_special(gn_tensor_solver s)
   int rc;
   /* the zero tensor */
   {
-    double t[6] = {0, 0, 0, 0, 0, 0};
+    double t[6] = { 0, 0, 0, 0, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     tap_ok(rc == GN_OK, "%s: zero tensor ok", sn);
-    tap_ok(d.e[0] == 0 && d.e[1] == 0 && d.e[2] == 0 && d.j2 == 0 &&
-               d.j3 == 0 && d.sdev == 0 && d.tv == 0,
+    tap_ok(d.e[0] == 0 && d.e[1] == 0 && d.e[2] == 0 && d.j2 == 0 && d.j3 == 0
+               && d.sdev == 0 && d.tv == 0,
            "%s: zero tensor: all zero", sn);
     tap_ok(d.shape == 0 && d.lode == 0 && !isnan(d.shape),
            "%s: zero tensor: shape and Lode 0, not NaN", sn);
-    tap_ok(d.flags == (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23 |
-                       GN_TENSOR_SHAPE_UNDEF),
-           "%s: zero tensor: flags 1|2|4 (%u)", sn, d.flags);
+    tap_ok(
+        d.flags
+            == (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23 | GN_TENSOR_SHAPE_UNDEF),
+        "%s: zero tensor: flags 1|2|4 (%u)", sn, d.flags);
     tap_ok(d.n[0][0] == 1 && d.n[1][1] == 1 && d.n[2][2] == 1,
            "%s: zero tensor: coordinate axes", sn);
     tap_ok(d.sgn == 0, "%s: zero tensor: sign 0", sn);
   }
   /* isotropic */
   {
-    double t[6] = {5, 5, 5, 0, 0, 0};
+    double t[6] = { 5, 5, 5, 0, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
-    tap_ok(rc == GN_OK && d.e[0] == 5 && d.e[2] == 5 && d.d[0] == 0 &&
-               (d.flags & 7) == 7,
+    tap_ok(rc == GN_OK && d.e[0] == 5 && d.e[2] == 5 && d.d[0] == 0
+               && (d.flags & 7) == 7,
            "%s: isotropic 5I: e = 5, d = 0, flags 1|2|4", sn);
   }
   /* shape flag: d1 relative to ||T|| below / above tol = 1e-10 */
   {
-    double t[6] = {1 + 2e-12, 1 - 1e-12, 1 - 1e-12, 0, 0, 0};
+    double t[6] = { 1 + 2e-12, 1 - 1e-12, 1 - 1e-12, 0, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
-    tap_ok((d.flags & GN_TENSOR_SHAPE_UNDEF) && d.shape == 0 &&
-               !isnan(d.shape),
+    tap_ok((d.flags & GN_TENSOR_SHAPE_UNDEF) && d.shape == 0 && !isnan(d.shape),
            "%s: d1 = 2e-12 ||T||: shape flagged, 0, not NaN", sn);
-    double u[6] = {1 + 2e-9, 1 - 1e-9, 1 - 1e-9, 0, 0, 0};
+    double u[6] = { 1 + 2e-9, 1 - 1e-9, 1 - 1e-9, 0, 0, 0 };
     d = run(u, s, GN_TENSOR_UNIAXIAL, &rc);
     /* exact shape of the rounded diagonal tensor, in __float128 */
     ref_quad q = ((ref_quad)u[0] + u[1] + u[2]) / 3;
@@ -256,17 +253,17 @@ test_special(gn_tensor_solver s)
   }
   /* non-finite input, bad options */
   {
-    double t[6] = {1, NAN, 0, 0, 0, 0};
+    double t[6] = { 1, NAN, 0, 0, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     tap_ok(rc == GN_EDOM && isnan(d.e[0]), "%s: NaN entry -> GN_EDOM", sn);
-    double u[6] = {1, 0, INFINITY, 0, 0, 0};
+    double u[6] = { 1, 0, INFINITY, 0, 0, 0 };
     d = run(u, s, GN_TENSOR_UNIAXIAL, &rc);
     tap_ok(rc == GN_EDOM, "%s: inf entry -> GN_EDOM", sn);
     gn_tensor_opts o;
     gn_tensor_opts_init(&o);
     o.solver = s;
     o.axis[2] = 2;
-    double v[6] = {1, 2, 3, 0, 0, 0};
+    double v[6] = { 1, 2, 3, 0, 0, 0 };
     tap_ok(gn_tensor_decompose(v, &o, &d) == GN_EINVAL,
            "%s: non-unit axis -> GN_EINVAL", sn);
     gn_tensor_opts_init(&o);
@@ -276,28 +273,30 @@ test_special(gn_tensor_solver s)
   }
   /* eigenvalue beyond DBL_MAX */
   {
-    double t[6] = {DBL_MAX, DBL_MAX, 0, DBL_MAX, 0, 0};
+    double t[6] = { DBL_MAX, DBL_MAX, 0, DBL_MAX, 0, 0 };
     (void)run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     tap_ok(rc == GN_ERANGE, "%s: eigenvalue 2 DBL_MAX -> GN_ERANGE (%d)", sn,
            rc);
   }
   /* dynamic range: diag(1e300, 1, 1e-300) and huge/tiny mixtures */
   {
-    double t[6] = {1e-300, 1e300, 1, 0, 0, 0};
+    double t[6] = { 1e-300, 1e300, 1, 0, 0, 0 };
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     /* relative to ||T|| = 1e300 the entries 1 and 1e-300 are zero: e1 to an
      * ulp, n1 = y exactly, the 2-3 pair flagged (its axes are x and z for
      * the analytic paths, which take a diagonal tensor exactly) */
-    tap_ok(rc == GN_OK && fabs(d.e[0] - 1e300) <= ulp_of(1e300) &&
-               fabs(d.e[1]) <= 4 * ulp_of(1e300) &&
-               fabs(d.n[0][1]) == 1 && (d.flags & GN_TENSOR_DEGEN23),
+    tap_ok(rc == GN_OK && fabs(d.e[0] - 1e300) <= ulp_of(1e300)
+               && fabs(d.e[1]) <= 4 * ulp_of(1e300) && fabs(d.n[0][1]) == 1
+               && (d.flags & GN_TENSOR_DEGEN23),
            "%s: diag(1e-300, 1e300, 1): e1 = 1e300, n1 = y, pair 2-3 "
-           "flagged", sn);
+           "flagged",
+           sn);
     if (s != GN_TENSOR_LAPACK)
-      tap_ok(d.e[0] == 1e300 && d.e[1] == 1 && d.e[2] == 1e-300 &&
-                 d.n[1][2] == 1 && d.n[2][0] == 1,
+      tap_ok(d.e[0] == 1e300 && d.e[1] == 1 && d.e[2] == 1e-300
+                 && d.n[1][2] == 1 && d.n[2][0] == 1,
              "%s: a diagonal tensor is taken exactly (e = 1e300, 1, 1e-300; "
-             "axes y, z, x)", sn);
+             "axes y, z, x)",
+             sn);
     tap_ok(rc == GN_OK && (d.flags & GN_TENSOR_RANGE),
            "%s: ... J2 ~ 1e600 flagged as out of range", sn);
     tap_near(d.sdev, 1e300, 4 * DBL_EPSILON, 0,
@@ -312,8 +311,8 @@ typedef struct {
 } worst;
 
 static void
-check_one(const double t[6], gn_tensor_solver s, int distinct,
-          int expect_flag, worst *w)
+check_one(const double t[6], gn_tensor_solver s, int distinct, int expect_flag,
+          worst *w)
 {
   int rc;
   gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
@@ -358,15 +357,15 @@ check_one(const double t[6], gn_tensor_solver s, int distinct,
   if (!sign_convention(d.n))
     w->convention++;
   if (distinct >= 0) {
-    double ref[3] = {(double)vq[distinct][0], (double)vq[distinct][1],
-                     (double)vq[distinct][2]};
+    double ref[3] = { (double)vq[distinct][0], (double)vq[distinct][1],
+                      (double)vq[distinct][2] };
     double a = line_angle(d.n[distinct], ref);
     if (a > w->axis)
       w->axis = a;
     for (int i = 0; i < 3; i++)
       if (i != distinct) {
-        double p = fabs(d.n[i][0] * ref[0] + d.n[i][1] * ref[1] +
-                        d.n[i][2] * ref[2]);
+        double p = fabs(d.n[i][0] * ref[0] + d.n[i][1] * ref[1]
+                        + d.n[i][2] * ref[2]);
         if (p > w->pair_perp)
           w->pair_perp = p;
       }
@@ -392,21 +391,25 @@ report(const char *what, gn_tensor_solver s, const worst *w, int distinct)
   double orth_tol = lap ? 1e-12 : 1e-14, ulp_tol = lap ? 32 : 4;
   tap_ok(w->resid <= 1e-14, "%s: %s: residual max %.3g <= 1e-14 ||T||", sn,
          what, w->resid);
-  tap_ok(w->orth <= orth_tol, "%s: %s: orthogonality max %.3g <= %g", sn,
-         what, w->orth, orth_tol);
+  tap_ok(w->orth <= orth_tol, "%s: %s: orthogonality max %.3g <= %g", sn, what,
+         w->orth, orth_tol);
   tap_ok(w->eig_ulp <= ulp_tol,
          "%s: %s: eigenvalues within %.2f ulp of ||T|| (<= %g)", sn, what,
          w->eig_ulp, ulp_tol);
-  tap_ok(w->est == 0, "%s: %s: eig_err bounds every eigenvalue error "
-                      "(worst ratio %.3g)", sn, what, w->est);
-  tap_ok(w->shape_est == 0, "%s: %s: shape_err bounds every shape error "
-                            "(worst ratio %.3g)", sn, what, w->shape_est);
+  tap_ok(w->est == 0,
+         "%s: %s: eig_err bounds every eigenvalue error "
+         "(worst ratio %.3g)",
+         sn, what, w->est);
+  tap_ok(w->shape_est == 0,
+         "%s: %s: shape_err bounds every shape error "
+         "(worst ratio %.3g)",
+         sn, what, w->shape_est);
   tap_ok(w->handed == 0 && w->sorted == 0 && w->convention == 0,
          "%s: %s: sorted, right-handed, sign convention (%d %d %d bad)", sn,
          what, w->sorted, w->handed, w->convention);
   if (distinct >= 0) {
-    tap_ok(w->axis <= 1e-14, "%s: %s: distinct axis within %.3g rad", sn,
-           what, w->axis);
+    tap_ok(w->axis <= 1e-14, "%s: %s: distinct axis within %.3g rad", sn, what,
+           w->axis);
     tap_ok(w->pair_perp <= 1e-14,
            "%s: %s: pair vectors orthogonal to it (%.3g)", sn, what,
            w->pair_perp);
@@ -419,9 +422,9 @@ report(const char *what, gn_tensor_solver s, const worst *w, int distinct)
 static void
 test_random(gn_tensor_solver s)
 {
-  ref_rng g = {0x9E3779B97F4A7C15ULL};
+  ref_rng g = { 0x9E3779B97F4A7C15ULL };
   /* general spectra in [-1, 1] */
-  worst w = {0};
+  worst w = { 0 };
   for (int it = 0; it < 2000; it++) {
     ref_quad r[3][3], l[3];
     ref_rotation(&g, r);
@@ -436,10 +439,10 @@ test_random(gn_tensor_solver s)
   /* exact and near-degenerate pairs, relative gaps 0, 1e-15, 1e-12, 1e-8,
    * pair on top (distinct = 2) and below (distinct = 0, the axisymmetric
    * compression case d2 = d3) */
-  static const double gaps[4] = {0, 1e-15, 1e-12, 1e-8};
+  static const double gaps[4] = { 0, 1e-15, 1e-12, 1e-8 };
   for (int gi = 0; gi < 4; gi++)
     for (int pos = 0; pos < 2; pos++) {
-      worst wd = {0};
+      worst wd = { 0 };
       for (int it = 0; it < 300; it++) {
         ref_quad r[3][3], l[3];
         ref_rotation(&g, r);
@@ -473,7 +476,7 @@ test_random(gn_tensor_solver s)
   /* scaling: by 2^+-997 the result must scale exactly (all internal
    * scaling is by powers of two); by 1e+-300 within the usual bounds */
   int exact = 1;
-  worst ws = {0};
+  worst ws = { 0 };
   for (int it = 0; it < 200; it++) {
     ref_quad r[3][3], l[3];
     ref_rotation(&g, r);
@@ -495,21 +498,22 @@ test_random(gn_tensor_solver s)
     for (int i = 0; i < 3; i++) {
       exact &= rcb == GN_OK && rc == GN_OK;
       exact &= db.e[i] == ldexp(d.e[i], 997) && ds.e[i] == ldexp(d.e[i], -997);
-      exact &= memcmp(db.n, d.n, sizeof d.n) == 0 &&
-               memcmp(ds.n, d.n, sizeof d.n) == 0;
+      exact &= memcmp(db.n, d.n, sizeof d.n) == 0
+               && memcmp(ds.n, d.n, sizeof d.n) == 0;
     }
     exact &= db.sdev == ldexp(d.sdev, 997) && ds.sdev == ldexp(d.sdev, -997);
     exact &= (db.flags & GN_TENSOR_RANGE) && (ds.flags & GN_TENSOR_RANGE);
     for (int sc = 0; sc < 2; sc++) {
       double tt[6];
       for (int i = 0; i < 6; i++)
-        tt[i] = (double)((ref_quad)t[i] * (sc ? (ref_quad)1e300
-                                              : (ref_quad)1e-300));
+        tt[i] = (double)((ref_quad)t[i]
+                         * (sc ? (ref_quad)1e300 : (ref_quad)1e-300));
       check_one(tt, s, -1, -1, &ws);
     }
   }
-  tap_ok(exact, "%s: scaling by 2^+-997: eigenvalues, vectors, sqrt(3J2) "
-                "scale exactly, J2/J3 flagged out of range",
+  tap_ok(exact,
+         "%s: scaling by 2^+-997: eigenvalues, vectors, sqrt(3J2) "
+         "scale exactly, J2/J3 flagged out of range",
          gn_tensor_solver_name(s));
   report("scaled by 1e+-300", s, &ws, -1);
 }
@@ -526,17 +530,17 @@ pow10u(ref_rng *g, double lo, double hi)
 static void
 test_adversarial(gn_tensor_solver s)
 {
-  ref_rng g = {0x5DEECE66DULL + (uint64_t)s};
+  ref_rng g = { 0x5DEECE66DULL + (uint64_t)s };
   enum { NEARDIAG, RANGE, ONEZERO, NEGDEF, SUBNORMAL, MIXED, NCLS };
-  static const char *const what[NCLS] = {
-      "nearly diagonal, off-diagonals 1e-300..1e-1",
-      "entries 1e-300..1e300 in one tensor",
-      "one zero eigenvalue",
-      "negative definite",
-      "subnormal entries",
-      "subnormal off-diagonals on a normal diagonal"};
+  static const char *const what[NCLS]
+      = { "nearly diagonal, off-diagonals 1e-300..1e-1",
+          "entries 1e-300..1e300 in one tensor",
+          "one zero eigenvalue",
+          "negative definite",
+          "subnormal entries",
+          "subnormal off-diagonals on a normal diagonal" };
   for (int c = 0; c < NCLS; c++) {
-    worst w = {0};
+    worst w = { 0 };
     for (int it = 0; it < 300; it++) {
       double t[6];
       ref_quad r[3][3], l[3];
@@ -560,7 +564,8 @@ test_adversarial(gn_tensor_solver s)
       default:
         ref_rotation(&g, r);
         for (int i = 0; i < 3; i++)
-          l[i] = c == NEGDEF ? -0.01 - ref_uniform(&g) : 2 * ref_uniform(&g) - 1;
+          l[i]
+              = c == NEGDEF ? -0.01 - ref_uniform(&g) : 2 * ref_uniform(&g) - 1;
         if (c == ONEZERO)
           l[it % 3] = 0;
         ref_tensor(r, l, t);
@@ -586,11 +591,12 @@ test_adversarial(gn_tensor_solver s)
     double lam = (double)l[0];
     for (int i = 0; i < 3; i++)
       bad += !(fabs(d.e[i] - lam) <= 4 * ulp_of(ref_frob(t)));
-    bad += rc != GN_OK || (d.flags & 7) != 7 || d.shape != 0 || d.lode != 0 ||
-           d.sgn != 0 || !right_handed(d.n);
+    bad += rc != GN_OK || (d.flags & 7) != 7 || d.shape != 0 || d.lode != 0
+           || d.sgn != 0 || !right_handed(d.n);
   }
-  tap_ok(bad == 0, "%s: rotated c I: e = c to 4 ulp, flags 1|2|4, shape, "
-                   "Lode, sign 0, right-handed (%d bad)",
+  tap_ok(bad == 0,
+         "%s: rotated c I: e = c to 4 ulp, flags 1|2|4, shape, "
+         "Lode, sign 0, right-handed (%d bad)",
          gn_tensor_solver_name(s), bad);
 }
 
@@ -605,10 +611,10 @@ test_adversarial(gn_tensor_solver s)
 static void
 test_lode_known(gn_tensor_solver s)
 {
-  static const double angles[] = {0,  1e-9, 1e-5,       0.5,       15,  30,
-                                  45, 59.5, 60 - 1e-5, 60 - 1e-9, 60};
+  static const double angles[]
+      = { 0, 1e-9, 1e-5, 0.5, 15, 30, 45, 59.5, 60 - 1e-5, 60 - 1e-9, 60 };
   const double ulp_tol = s == GN_TENSOR_LAPACK ? 32 : 4;
-  ref_rng g = {0xC0FFEEULL + (uint64_t)s};
+  ref_rng g = { 0xC0FFEEULL + (uint64_t)s };
   double worst_ratio = 0, worst_deg = 0;
   for (size_t a = 0; a < sizeof angles / sizeof angles[0]; a++)
     for (int it = 0; it < 100; it++) {
@@ -623,8 +629,8 @@ test_lode_known(gn_tensor_solver s)
       ref_tensor(r, l, t);
       int rc;
       gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
-      double bound = 1.1 / (double)p * (ulp_tol + 2) * ulp_of(ref_frob(t)) *
-                     DEG;
+      double bound
+          = 1.1 / (double)p * (ulp_tol + 2) * ulp_of(ref_frob(t)) * DEG;
       double e = fabs(d.lode - angles[a]);
       if (rc != GN_OK)
         e = INFINITY;
@@ -633,16 +639,17 @@ test_lode_known(gn_tensor_solver s)
         worst_deg = e;
       }
     }
-  tap_ok(worst_ratio <= 1, "%s: known Lode angles 0..60 (ends included) "
-                           "within the derived bound (worst %.3g deg, %.3g "
-                           "of the bound)",
+  tap_ok(worst_ratio <= 1,
+         "%s: known Lode angles 0..60 (ends included) "
+         "within the derived bound (worst %.3g deg, %.3g "
+         "of the bound)",
          gn_tensor_solver_name(s), worst_deg, worst_ratio);
 }
 
 static void
 test_lode(void)
 {
-  ref_rng g = {12345};
+  ref_rng g = { 12345 };
   double worst_deg = 0;
   for (int it = 0; it < 500; it++) {
     ref_quad r[3][3], l[3];
@@ -680,7 +687,7 @@ test_lode(void)
 static void
 test_fallback_and_eigen(void)
 {
-  double t[6] = {1.5, -0.3, 0.7, 0.2, -0.4, 0.9};
+  double t[6] = { 1.5, -0.3, 0.7, 0.2, -0.4, 0.9 };
   gn_tensor_opts o;
   gn_tensor_opts_init(&o);
   o.check_tol = 1e-300; /* nothing passes: auto must fall back */
@@ -688,9 +695,9 @@ test_fallback_and_eigen(void)
   int rc = gn_tensor_decompose(t, &o, &a);
   o.solver = GN_TENSOR_LAPACK;
   gn_tensor_decompose(t, &o, &l);
-  tap_ok(rc == GN_OK && (a.flags & GN_TENSOR_FALLBACK) &&
-             memcmp(a.e, l.e, sizeof a.e) == 0 &&
-             memcmp(a.n, l.n, sizeof a.n) == 0,
+  tap_ok(rc == GN_OK && (a.flags & GN_TENSOR_FALLBACK)
+             && memcmp(a.e, l.e, sizeof a.e) == 0
+             && memcmp(a.n, l.n, sizeof a.n) == 0,
          "auto with an impossible check falls back to LAPACK (flag 8, same "
          "result)");
   gn_tensor_opts_init(&o);
@@ -703,12 +710,12 @@ test_fallback_and_eigen(void)
     o.solver = solvers[k];
     gn_tensor_decompose(t, &o, &a);
     rc = gn_tensor_eigen(t, solvers[k], 0, e, n, &fl);
-    tap_ok(rc == GN_OK && memcmp(e, a.e, sizeof e) == 0 &&
-               memcmp(n, a.n, sizeof n) == 0,
+    tap_ok(rc == GN_OK && memcmp(e, a.e, sizeof e) == 0
+               && memcmp(n, a.n, sizeof n) == 0,
            "gn_tensor_eigen(%s) = gn_tensor_decompose's e, n",
            gn_tensor_solver_name(solvers[k]));
   }
-  double bad[6] = {NAN, 0, 0, 0, 0, 0};
+  double bad[6] = { NAN, 0, 0, 0, 0, 0 };
   tap_ok(gn_tensor_eigen(bad, GN_TENSOR_AUTO, 0, e, n, &fl) == GN_EDOM,
          "gn_tensor_eigen: NaN -> GN_EDOM");
 }
@@ -720,7 +727,7 @@ test_helpers(void)
    * = -4, I3 = det = -1; deviator J2 from the closed form
    * J2 = (I1^2 - 3 I2)/3 = (121 + 12)/3 = 133/3,
    * J3 = (2 I1^3 - 9 I1 I2 + 27 I3)/27 = (2662 + 396 - 27)/27 = 3031/27 */
-  double t[6] = {1, 4, 6, 2, 3, 5};
+  double t[6] = { 1, 4, 6, 2, 3, 5 };
   gn_tensor_inv inv;
   int rc = gn_tensor_invariants(t, &inv);
   tap_ok(rc == GN_OK, "invariants ok");
@@ -733,41 +740,41 @@ test_helpers(void)
   gn_tensor_decompose(t, NULL, &d);
   tap_near(d.j2, 133.0 / 3, 8 * DBL_EPSILON, 0, "decompose J2 = 133/3");
   tap_near(d.j3, 3031.0 / 27, 1e-13, 0, "decompose J3 = 3031/27");
-  double big[6] = {1e300, 1e300, 0, 0, 0, 0};
-  tap_ok(gn_tensor_invariants(big, &inv) == GN_ERANGE && isinf(inv.i2) &&
-             inv.i1 == 2e300,
+  double big[6] = { 1e300, 1e300, 0, 0, 0, 0 };
+  tap_ok(gn_tensor_invariants(big, &inv) == GN_ERANGE && isinf(inv.i2)
+             && inv.i1 == 2e300,
          "invariants of 1e300 entries: I2 overflows -> GN_ERANGE");
 
-  double t9[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9}, s6[6], w[3];
+  double t9[9] = { 1, 2, 3, 4, 5, 6, 7, 8, 9 }, s6[6], w[3];
   gn_tensor_sym_from9(t9, s6);
-  tap_ok(s6[0] == 1 && s6[1] == 5 && s6[2] == 9 && s6[3] == 3 && s6[4] == 5 &&
-             s6[5] == 7,
+  tap_ok(s6[0] == 1 && s6[1] == 5 && s6[2] == 9 && s6[3] == 3 && s6[4] == 5
+             && s6[5] == 7,
          "sym_from9: (T + T^T)/2");
   gn_tensor_skew_from9(t9, w);
   tap_ok(w[0] == -1 && w[1] == -2 && w[2] == -1, "skew_from9: (T - T^T)/2");
   /* ||skew||_F^2 = 2 (1 + 4 + 1) = 12, ||T||_F^2 = 285 */
   tap_near(gn_tensor_asymmetry(t9), sqrt(12.0 / 285), 4 * DBL_EPSILON, 0,
            "asymmetry = sqrt(12/285)");
-  double z9[9] = {0};
+  double z9[9] = { 0 };
   tap_ok(gn_tensor_asymmetry(z9) == 0, "asymmetry of zero = 0");
   double b9[9];
   gn_tensor_to9(s6, b9);
-  tap_ok(gn_tensor_asymmetry(b9) == 0 && b9[1] == 3 && b9[3] == 3 &&
-             b9[5] == 7 && b9[7] == 7,
+  tap_ok(gn_tensor_asymmetry(b9) == 0 && b9[1] == 3 && b9[3] == 3 && b9[5] == 7
+             && b9[7] == 7,
          "to9 gives a symmetric full tensor");
   double dev[6];
   double tv = gn_tensor_deviator(t, dev);
-  tap_ok(fabs(tv - 11.0 / 3) <= 4e-16 * 4 && dev[3] == 2 &&
-             fabs(dev[0] + dev[1] + dev[2]) <= 4 * DBL_EPSILON * 6,
+  tap_ok(fabs(tv - 11.0 / 3) <= 4e-16 * 4 && dev[3] == 2
+             && fabs(dev[0] + dev[1] + dev[2]) <= 4 * DBL_EPSILON * 6,
          "deviator: traceless, off-diagonals kept");
   gn_tensor_solver sv;
   gn_tensor_mode md;
-  tap_ok(gn_tensor_solver_parse("lapack", &sv) == GN_OK &&
-             sv == GN_TENSOR_LAPACK &&
-             gn_tensor_solver_parse("fast", &sv) == GN_EINVAL &&
-             gn_tensor_mode_parse("general", &md) == GN_OK &&
-             md == GN_TENSOR_GENERAL &&
-             gn_tensor_mode_parse("x", &md) == GN_EINVAL,
+  tap_ok(gn_tensor_solver_parse("lapack", &sv) == GN_OK
+             && sv == GN_TENSOR_LAPACK
+             && gn_tensor_solver_parse("fast", &sv) == GN_EINVAL
+             && gn_tensor_mode_parse("general", &md) == GN_OK
+             && md == GN_TENSOR_GENERAL
+             && gn_tensor_mode_parse("x", &md) == GN_EINVAL,
          "solver and mode names parse");
 }
 

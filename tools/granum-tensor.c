@@ -13,21 +13,21 @@
 #include "cli.h"
 #include "gn_tensor.h"
 
-static const char *const names6[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
-static const char *const names9[9] = {"xx", "xy", "xz", "yx", "yy",
-                                      "yz", "zx", "zy", "zz"};
+static const char *const names6[6] = { "xx", "yy", "zz", "xy", "xz", "yz" };
+static const char *const names9[9]
+    = { "xx", "xy", "xz", "yx", "yy", "yz", "zx", "zy", "zz" };
 /* the output columns after the --keep ones */
-static const char *const out_names[] = {
-    "Tv",     "dev",    "J2",     "J3",    "e1",    "e2",  "e3",
-    "d1",     "d2",     "d3",     "n1x",   "n1y",   "n1z", "n2x",
-    "n2y",    "n2z",    "n3x",    "n3y",   "n3z",   "theta1",
-    "theta2", "theta3", "shape",  "lode",  "flags", "sgn", "devstar"};
+static const char *const out_names[]
+    = { "Tv",     "dev",   "J2",   "J3",    "e1",  "e2",     "e3",
+        "d1",     "d2",    "d3",   "n1x",   "n1y", "n1z",    "n2x",
+        "n2y",    "n2z",   "n3x",  "n3y",   "n3z", "theta1", "theta2",
+        "theta3", "shape", "lode", "flags", "sgn", "devstar" };
 #define N_OUT (sizeof out_names / sizeof out_names[0])
 
 typedef struct {
   char **columns; /* --columns: 6 or 9 names (NULL: from the header) */
   size_t ncolumns;
-  char **keep;    /* --keep */
+  char **keep; /* --keep */
   size_t nkeep;
   gn_tensor_opts t;
   char **inputs; /* the FILE arguments */
@@ -44,15 +44,15 @@ enum {
   OPT_TOL
 };
 
-static const struct option longopts[] = {
-    {"columns", required_argument, NULL, 'c'},
-    {"keep", required_argument, NULL, 'k'},
-    {"axis", required_argument, NULL, 'a'},
-    {"mode", required_argument, NULL, 'm'},
-    {"solver", required_argument, NULL, 's'},
-    {"tol", required_argument, NULL, OPT_TOL},
-    CLI_OUTPUT_LONGOPTS,
-    {NULL, 0, NULL, 0}};
+static const struct option longopts[]
+    = { { "columns", required_argument, NULL, 'c' },
+        { "keep", required_argument, NULL, 'k' },
+        { "axis", required_argument, NULL, 'a' },
+        { "mode", required_argument, NULL, 'm' },
+        { "solver", required_argument, NULL, 's' },
+        { "tol", required_argument, NULL, OPT_TOL },
+        CLI_OUTPUT_LONGOPTS,
+        { NULL, 0, NULL, 0 } };
 
 static int
 usage(void)
@@ -78,15 +78,16 @@ usage(void)
       "                         theta1..3, of the uniaxial and general sign\n"
       "                         conventions and of devstar [z]\n"
       "  -m, --mode MODE        sign of dev: uniaxial sgn(Qaa-(trQ-Qaa)/2),\n"
-      "                         deviatoric sgn(Qyy-Qxx), general sgn(d) of the\n"
+      "                         deviatoric sgn(Qyy-Qxx), general sgn(d) of "
+      "the\n"
       "                         eigenvector nearest the axis [uniaxial]\n"
       "  -s, --solver NAME      auto (analytic, checked, LAPACK fallback),\n"
       "                         analytic, lapack (LAPACKE dsyevr) [auto]\n"
       "      --tol TOL          relative tolerance (to ||T||) of the flags:\n"
-      "                         equal eigenvalues, undefined shape, zero sign,\n"
+      "                         equal eigenvalues, undefined shape, zero "
+      "sign,\n"
       "                         asymmetric 9-component input [1e-10]\n"
-      "Output:\n" CLI_OUTPUT_HELP
-      "\n"
+      "Output:\n" CLI_OUTPUT_HELP "\n"
       "Columns: [--keep columns] Tv dev J2 J3 e1 e2 e3 d1 d2 d3 n1x n1y n1z\n"
       "n2x n2y n2z n3x n3y n3z theta1 theta2 theta3 shape lode flags sgn\n"
       "devstar [asym, 9 components only]; flags: 1 e1=e2, 2 e2=e3, 4 shape\n"
@@ -113,8 +114,8 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
   int opt;
   opterr = 0;
   optind = 1;
-  while ((opt = getopt_long(argc, argv, ":c:k:a:m:s:o:hV", longopts,
-                            NULL)) != -1) {
+  while ((opt = getopt_long(argc, argv, ":c:k:a:m:s:o:hV", longopts, NULL))
+         != -1) {
     if (cli_output_option(c, &o->out, opt, optarg))
       continue;
     switch (opt) {
@@ -128,8 +129,8 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
       cli_free_names(o->columns, o->ncolumns);
       o->columns = NULL;
       o->ncolumns = 0;
-      if (cli_parse_names(optarg, &o->columns, &o->ncolumns) != 0 ||
-          (o->ncolumns != 6 && o->ncolumns != 9)) {
+      if (cli_parse_names(optarg, &o->columns, &o->ncolumns) != 0
+          || (o->ncolumns != 6 && o->ncolumns != 9)) {
         cli_usage(c, "--columns: '%s' is not a list of 6 or 9 column names",
                   optarg);
         cli_free_names(o->columns, o->ncolumns);
@@ -146,8 +147,10 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
       break;
     case 'a':
       if (cli_parse_axis(optarg, o->t.axis) != 0)
-        cli_usage(c, "--axis: '%s' is not x, y, z or a non-zero vector "
-                     "ax,ay,az", optarg);
+        cli_usage(c,
+                  "--axis: '%s' is not x, y, z or a non-zero vector "
+                  "ax,ay,az",
+                  optarg);
       break;
     case 'm':
       if (gn_tensor_mode_parse(optarg, &o->t.mode) != GN_OK)
@@ -156,12 +159,11 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
       break;
     case 's':
       if (gn_tensor_solver_parse(optarg, &o->t.solver) != GN_OK)
-        cli_usage(c, "--solver: '%s' is not auto, analytic or lapack",
-                  optarg);
+        cli_usage(c, "--solver: '%s' is not auto, analytic or lapack", optarg);
       break;
     case OPT_TOL:
-      if (cli_parse_double(optarg, &o->t.tol) != 0 || !(o->t.tol > 0) ||
-          !(o->t.tol < 1))
+      if (cli_parse_double(optarg, &o->t.tol) != 0 || !(o->t.tol > 0)
+          || !(o->t.tol < 1))
         cli_usage(c, "--tol: '%s' is not a number in (0, 1)", optarg);
       break;
     default: /* ':' or '?' */
@@ -240,8 +242,8 @@ find_column(gn_table_reader *r, const char *name)
   if (k >= 0)
     return k;
   long num;
-  if (cli_parse_long(name, &num) == 0 && num >= 1 &&
-      (size_t)num <= gn_table_reader_ncols(r))
+  if (cli_parse_long(name, &num) == 0 && num >= 1
+      && (size_t)num <= gn_table_reader_ncols(r))
     return num - 1;
   return -1;
 }
@@ -283,8 +285,9 @@ resolve(const cli_ctx *c, const tensor_opts *o, gn_table_reader *r,
       gn_errctx e;
       gn_error_set(&e, GN_EFORMAT, label, header_line(path, r),
                    "no column '%s'%s", want[k],
-                   o->columns ? "" : " (name the component columns with "
-                                     "--columns)");
+                   o->columns ? ""
+                              : " (name the component columns with "
+                                "--columns)");
       cli_input_error(c, &e);
       return -1;
     }
@@ -309,15 +312,15 @@ write_header(gn_table_writer *w, const tensor_opts *o, size_t ncomp)
   if (o->ninputs == 0)
     gn_table_comment(w, "input: (stdin)");
   for (int k = 0; k < o->ninputs; k++)
-    gn_table_comment(w, "input: %s", strcmp(o->inputs[k], "-") == 0
-                                         ? "(stdin)"
-                                         : o->inputs[k]);
+    gn_table_comment(w, "input: %s",
+                     strcmp(o->inputs[k], "-") == 0 ? "(stdin)" : o->inputs[k]);
   gn_table_comment(w, "components: %zu%s", ncomp,
                    ncomp == 9 ? " (symmetric part (T+T^T)/2 decomposed; "
                                 "column asym = ||T_skew||/||T||)"
                               : "");
-  gn_table_comment(w, "mode: %s  axis: %.17g,%.17g,%.17g  solver: %s  "
-                      "tol: %g",
+  gn_table_comment(w,
+                   "mode: %s  axis: %.17g,%.17g,%.17g  solver: %s  "
+                   "tol: %g",
                    gn_tensor_mode_name(t->mode), t->axis[0], t->axis[1],
                    t->axis[2], gn_tensor_solver_name(t->solver), t->tol);
   gn_table_comment(w, "units: Tv dev e d devstar as the input, J2 input^2, "
@@ -397,13 +400,12 @@ process(const cli_ctx *c, const tensor_opts *o, const char *path,
   int rc;
   while ((rc = gn_table_reader_next(r, row, &e)) == GN_OK) {
     long line = gn_table_reader_line(r);
-    double comp[9] = {0}, t[6], asym = 0.0; /* comp: 6 or 9 set */
+    double comp[9] = { 0 }, t[6], asym = 0.0; /* comp: 6 or 9 set */
     for (size_t k = 0; k < L.ncomp; k++) {
       comp[k] = row[L.comp[k]];
       if (!isfinite(comp[k])) {
-        gn_error_set(&e, GN_EFORMAT, label, line,
-                     "column '%s': %s component", gn_table_reader_colname(
-                                                      r, (size_t)L.comp[k]),
+        gn_error_set(&e, GN_EFORMAT, label, line, "column '%s': %s component",
+                     gn_table_reader_colname(r, (size_t)L.comp[k]),
                      isnan(comp[k]) ? "NaN" : "infinite");
         cli_input_error(c, &e);
         status = CLI_EXIT_INPUT;
@@ -429,11 +431,11 @@ process(const cli_ctx *c, const tensor_opts *o, const char *path,
     }
     for (size_t k = 0; k < o->nkeep; k++)
       cell_kept(w, row[L.keep[k]], o->out.precision);
-    double v[24] = {d.tv,      d.qdev,    d.j2,      d.j3,      d.e[0],
-                    d.e[1],    d.e[2],    d.d[0],    d.d[1],    d.d[2],
-                    d.n[0][0], d.n[0][1], d.n[0][2], d.n[1][0], d.n[1][1],
-                    d.n[1][2], d.n[2][0], d.n[2][1], d.n[2][2], d.theta[0],
-                    d.theta[1], d.theta[2], d.shape,  d.lode};
+    double v[24]
+        = { d.tv,      d.qdev,     d.j2,       d.j3,       d.e[0],    d.e[1],
+            d.e[2],    d.d[0],     d.d[1],     d.d[2],     d.n[0][0], d.n[0][1],
+            d.n[0][2], d.n[1][0],  d.n[1][1],  d.n[1][2],  d.n[2][0], d.n[2][1],
+            d.n[2][2], d.theta[0], d.theta[1], d.theta[2], d.shape,   d.lode };
     for (size_t k = 0; k < 24; k++)
       gn_table_cell_double(w, v[k] + 0.0); /* + 0.0: no "-0" */
     gn_table_cell_long(w, (long)(d.flags | extra));
