@@ -661,38 +661,33 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
   return GN_OK;
 }
 
-/* Wrap an unwrapped coordinate into the periodic box, counting images. */
+/* Wrap an unwrapped coordinate into the periodic box, counting images.
+ * The cell is lo + sa A + sb B + sc C with the edges A = (Lx,0,0),
+ * B = (xy,Ly,0), C = (xz,yz,Lz) (LAMMPS Howto triclinic); the fractional
+ * coordinates are sc = (z - zlo)/Lz, sb = (y - ylo - sc yz)/Ly,
+ * sa = (x - xlo - sb xy - sc xz)/Lx, and a periodic dimension k of an
+ * unwrapped column moves by -floor(s_k) edges, as LAMMPS's remap does
+ * (wrapped s_k in [0, 1)). */
 static void
 wrap(const gn_box *b, double x[3], int img[3], const int which[3])
 {
-  double L[3];
-  for (int k = 0; k < 3; k++)
+  double L[3], s[3], n[3] = {0, 0, 0};
+  for (int k = 0; k < 3; k++) {
     L[k] = b->hi[k] - b->lo[k];
-  /* z, then y, then x: a triclinic image shifts by the tilted edges */
-  if (which[2] && b->periodic[2] && L[2] > 0) {
-    double n = floor((x[2] - b->lo[2]) / L[2]);
-    x[2] -= n * L[2];
-    x[1] -= n * b->yz;
-    x[0] -= n * b->xz;
-    img[2] += (int)n;
+    if (!(L[k] > 0))
+      return;
   }
-  if (which[1] && b->periodic[1] && L[1] > 0) {
-    double lo = b->lo[1];
-    double n = floor((x[1] - lo) / L[1]);
-    x[1] -= n * L[1];
-    x[0] -= n * b->xy;
-    img[1] += (int)n;
-  }
-  if (which[0] && b->periodic[0] && L[0] > 0) {
-    /* the x extent of the tilted cell at this height */
-    double lo = b->lo[0] + (x[1] - b->lo[1]) / L[1] * b->xy +
-                (x[2] - b->lo[2]) / L[2] * b->xz;
-    if (!(L[1] > 0 && L[2] > 0))
-      lo = b->lo[0];
-    double n = floor((x[0] - lo) / L[0]);
-    x[0] -= n * L[0];
-    img[0] += (int)n;
-  }
+  s[2] = (x[2] - b->lo[2]) / L[2];
+  s[1] = (x[1] - b->lo[1] - s[2] * b->yz) / L[1];
+  s[0] = (x[0] - b->lo[0] - s[1] * b->xy - s[2] * b->xz) / L[0];
+  for (int k = 0; k < 3; k++)
+    if (which[k] && b->periodic[k])
+      n[k] = floor(s[k]);
+  x[0] -= n[0] * L[0] + n[1] * b->xy + n[2] * b->xz;
+  x[1] -= n[1] * L[1] + n[2] * b->yz;
+  x[2] -= n[2] * L[2];
+  for (int k = 0; k < 3; k++)
+    img[k] += (int)n[k];
 }
 
 /* ------------------------------------------------------------ contacts */

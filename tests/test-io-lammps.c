@@ -11,6 +11,10 @@
  *    periodic box).
  *    hookemp-*.{0,1}.dump.gz: the same scene run on 2 MPI ranks with
  *    per-processor dumps (in.hookemp), read through the '%' pattern.
+ *    tri-*: a triclinic periodic box with tilts xy, xz, yz, five snapshots
+ *    on 2 ranks, wrapped + image flags and unwrapped atoms, dump local
+ *    without branch vector (in.triclinic, tri.virial); contact counts from
+ *    tests/gen/lammps-triclinic.py.
  *  - hand-made dumps below, whose every value is set by hand (a contact
  *    across a periodic boundary, a neighbour pair that does not touch, a
  *    tilted box with scaled coordinates, unwrapped coordinates with their
@@ -181,6 +185,126 @@ real_run(const char *name, const char *preset, int pieces)
   tap_ok(rc == GN_EOF, "%s: then end of input", name);
   gn_reader_close(&r);
   gn_snapshot_free(&s);
+}
+
+/* tests/data/lammps/tri-*: a periodic triclinic box with all three tilts
+ * (in.triclinic, LAMMPS 29Sep2021 on 2 MPI ranks): five snapshots, each at
+ * a `run 0`, of wrapped atoms with image flags split per processor, the
+ * same atoms unwrapped (xu yu zu, one file), and a per-processor dump
+ * local without branch vector nor `cutoff radius`.  References: LAMMPS's
+ * compute pressure NULL virial of each snapshot (tri.virial), and the
+ * contact counts of tests/gen/lammps-triclinic.py (rows with dist < r1 +
+ * r2, counted in Python from the dumps). */
+static void
+triclinic_run(void)
+{
+  static const long want_m[5] = {17, 20, 18, 15, 14};
+  char atoms[600], unwrapped[600], pairs[600], vname[600];
+  snprintf(atoms, sizeof atoms, "%s/tri-atoms.%%.dump.gz", data);
+  snprintf(unwrapped, sizeof unwrapped, "%s/tri-unwrapped.dump.gz", data);
+  snprintf(pairs, sizeof pairs, "%s/tri-pairs.%%.dump.gz", data);
+  snprintf(vname, sizeof vname, "%s/tri.virial", data);
+  long vstep[5];
+  double ref[5][6], vol[5];
+  int nv = 0;
+  FILE *f = fopen(vname, "r");
+  while (f && nv < 5 &&
+         fscanf(f, "%ld %lf %lf %lf %lf %lf %lf %lf", &vstep[nv], &ref[nv][0],
+                &ref[nv][1], &ref[nv][2], &ref[nv][3], &ref[nv][4],
+                &ref[nv][5], &vol[nv]) == 8)
+    nv++;
+  if (f)
+    fclose(f);
+  if (!tap_ok(nv == 5, "triclinic: 5 LAMMPS virial rows read"))
+    return;
+  gn_reader *rw = NULL, *ru = NULL;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_snapshot sw, su;
+  gn_snapshot_init(&sw);
+  gn_snapshot_init(&su);
+  int rc = open_lammps(&rw, atoms, pairs, "lammps-hooke", NULL, &e);
+  if (rc == GN_OK)
+    rc = open_lammps(&ru, unwrapped, pairs, "lammps-hooke", NULL, &e);
+  if (!tap_ok(rc == GN_OK, "triclinic: readers open (%s)", e.msg)) {
+    gn_reader_close(&rw);
+    return;
+  }
+  double worst_w = 0, worst_u = 0, worst_l = 0, worst_x = 0;
+  int steps_ok = 1, counts_ok = 1, inside = 1, nimg = 0, k;
+  for (k = 0; k < 5; k++) {
+    if ((rc = gn_reader_next(rw, &sw, &e)) != GN_OK ||
+        (rc = gn_reader_next(ru, &su, &e)) != GN_OK)
+      break;
+    steps_ok &= sw.step == vstep[k] && su.step == vstep[k] && sw.n == 90 &&
+                su.n == 90 && gn_box_volume(&sw.box) == vol[k];
+    counts_ok &= (long)sw.m == want_m[k] && (long)su.m == want_m[k];
+    double p[6], q[6];
+    virial(&sw, p);
+    virial(&su, q);
+    for (int c = 0; c < 6; c++) {
+      worst_w = fmax(worst_w, fabs(p[c] - ref[k][c]) / fabs(ref[k][0]));
+      worst_u = fmax(worst_u, fabs(q[c] - ref[k][c]) / fabs(ref[k][0]));
+    }
+    /* the minimum-image branch vector has the length LAMMPS's dist gives:
+     * |l| = r1 + r2 - delta */
+    for (size_t c = 0; c < sw.m; c++) {
+      double l2 = 0;
+      for (int d = 0; d < 3; d++)
+        l2 += sw.branch[3 * c + d] * sw.branch[3 * c + d];
+      worst_l = fmax(worst_l, fabs(sqrt(l2) - (sw.r[sw.i[c]] + sw.r[sw.j[c]] -
+                                               sw.delta[c])));
+    }
+    /* x + A ix + B iy + C iz: the unwrapped position, the same from
+     * LAMMPS's own wrapped x and image flags and from granum's wrapping
+     * of xu; granum's wrapped x lies in the cell (fractional in [0, 1)) */
+    const gn_box *b = &su.box;
+    double L[3] = {b->hi[0] - b->lo[0], b->hi[1] - b->lo[1],
+                   b->hi[2] - b->lo[2]};
+    for (size_t i = 0; i < su.n && (su.has & GN_HAS_IMAGE); i++) {
+      size_t iw = gn_snapshot_find(&sw, su.id[i]);
+      if (iw == GN_NO_PARTICLE) {
+        inside = 0;
+        continue;
+      }
+      const int *a = sw.image + 3 * iw, *u = su.image + 3 * i;
+      nimg += a[0] != 0 || a[1] != 0 || a[2] != 0;
+      const double *xw = sw.x + 3 * iw, *xu = su.x + 3 * i;
+      double dw[3] = {xw[0] + a[0] * L[0] + a[1] * b->xy + a[2] * b->xz,
+                      xw[1] + a[1] * L[1] + a[2] * b->yz, xw[2] + a[2] * L[2]};
+      double du[3] = {xu[0] + u[0] * L[0] + u[1] * b->xy + u[2] * b->xz,
+                      xu[1] + u[1] * L[1] + u[2] * b->yz, xu[2] + u[2] * L[2]};
+      for (int d = 0; d < 3; d++)
+        worst_x = fmax(worst_x, fabs(dw[d] - du[d]));
+      double sc = (xu[2] - b->lo[2]) / L[2];
+      double sb = (xu[1] - b->lo[1] - sc * b->yz) / L[1];
+      double sa = (xu[0] - b->lo[0] - sb * b->xy - sc * b->xz) / L[0];
+      inside &= sa >= 0 && sa < 1 && sb >= 0 && sb < 1 && sc >= 0 && sc < 1;
+    }
+    inside &= (su.has & GN_HAS_IMAGE) && (sw.has & GN_HAS_IMAGE);
+  }
+  tap_ok(k == 5 && steps_ok,
+         "triclinic: 5 snapshots of 90 atoms at LAMMPS's steps and volume, "
+         "from both atom dumps (%s)", k < 5 ? e.msg : "");
+  tap_ok(counts_ok,
+         "triclinic: contacts per snapshot 17 20 18 15 14 (ITEM: NUMBER OF "
+         "changes; neighbour rows with dist >= r1 + r2 dropped)");
+  tap_ok(worst_w < 1e-13 && worst_u < 1e-13,
+         "triclinic: (1/V) sum f (x) l with the minimum image = LAMMPS "
+         "compute pressure NULL virial, all 6 components, wrapped %.2g, "
+         "unwrapped %.2g (< 1e-13)", worst_w, worst_u);
+  tap_ok(worst_l < 1e-13, "triclinic: |l| = LAMMPS's dist (%.2g)", worst_l);
+  tap_ok(nimg > 0 && worst_x < 1e-12 && inside,
+         "triclinic: xu wrapped into the tilted cell with its images gives "
+         "LAMMPS's unwrapped position x + image (%d atoms with images; "
+         "%.2g)", nimg, worst_x);
+  rc = gn_reader_next(rw, &sw, &e);
+  tap_ok(rc == GN_EOF, "triclinic: then end of input (%s)",
+         rc == GN_EOF ? "" : e.msg);
+  gn_reader_close(&rw);
+  gn_reader_close(&ru);
+  gn_snapshot_free(&sw);
+  gn_snapshot_free(&su);
 }
 
 /* ---------------------------------------------------------------- hand */
@@ -793,6 +917,7 @@ main(void)
   real_run("granular", "lammps-granular", 0);
   /* the same scene on 2 MPI ranks: per-processor files hookemp-*.%.dump.gz */
   real_run("hookemp", "lammps-hooke", 1);
+  triclinic_run();
   hand_made();
   bad_inputs();
   char cmd[600];
