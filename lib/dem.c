@@ -44,7 +44,6 @@ struct gn_dem {
   double L0[3], L1[3], t0, D;
   double Edot[3]; /* diagonal strain rate dL/dt / L */
   /* from the last force evaluation */
-  double sigma_c[9], epot, maxov, sumov;
   size_t ncontact, nslide;
 };
 
@@ -131,26 +130,23 @@ cross3(const double a[3], const double b[3], double c[3])
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/* The contact law (gn_dem.h); returns the elastic energy of the contact. */
-static inline double
+/* The contact law (gn_dem.h). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void
 contact_law(const gn_dem_params *p, int friction, const double n[3],
             double delta, const double u[3], double rstar, double dt,
             double xi[3], double *f_n, double ft[3], int *sliding)
 {
   /* dt = 0: evaluate without advancing the spring (the forces at t = 0) */
   double vn = dot3(u, n);
-  double s = 1.0, energy;
-  if (p->model == GN_DEM_HERTZ) {
-    s = sqrt(rstar * delta);
-    energy = 0.4 * p->kn * s * delta * delta;
-  } else {
-    energy = 0.5 * p->kn * delta * delta;
-  }
+  double s = p->model == GN_DEM_HERTZ ? sqrt(rstar * delta) : 1.0;
   *f_n = s * (p->kn * delta - p->gn * vn); /* delta' = -vn */
   *sliding = 0;
   if (!friction) {
     ft[0] = ft[1] = ft[2] = 0;
-    return energy;
+    return;
   }
   double vt[3] = { u[0] - vn * n[0], u[1] - vn * n[1], u[2] - vn * n[2] };
   for (int a = 0; a < 3; a++)
@@ -176,7 +172,6 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
     }
     *sliding = 1;
   }
-  return energy + 0.5 * kt * dot3(xi, xi);
 }
 
 static void
@@ -474,8 +469,6 @@ forces(gn_dem *d, int setup)
   memset(d->f, 0, 3 * n * sizeof *d->f);
   if (fr)
     memset(d->tq, 0, 3 * n * sizeof *d->tq);
-  double S[9] = { 0 };
-  double epot = 0, maxov = 0, sumov = 0;
   size_t nc = 0, nsl = 0;
   const double *x = d->x, *vp = d->vp, *r = d->r;
   double dt = setup ? 0.0 : d->dt;
@@ -521,17 +514,14 @@ forces(gn_dem *d, int setup)
       double rstar = r[i] * r[j] / rs;
       double fnm, ft[3];
       int sl;
-      epot += contact_law(p, fr, nv, delta, u, rstar, dt,
-                          fr ? d->xi + 3 * k : NULL, &fnm, ft, &sl);
+      contact_law(p, fr, nv, delta, u, rstar, dt, fr ? d->xi + 3 * k : NULL,
+                  &fnm, ft, &sl);
       double F[3] = { fnm * nv[0] + ft[0], fnm * nv[1] + ft[1],
                       fnm * nv[2] + ft[2] };
       for (int a = 0; a < 3; a++) {
         d->f[3 * i + a] += F[a];
         d->f[3 * j + a] -= F[a];
       }
-      for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++)
-          S[3 * a + b] += F[a] * l[b];
       d->pfn[k] = fnm;
       if (fr) {
         memcpy(d->pft + 3 * k, ft, 3 * sizeof *ft);
@@ -544,9 +534,6 @@ forces(gn_dem *d, int setup)
         nsl += (size_t)sl;
       }
       nc++;
-      sumov += delta;
-      if (delta > maxov)
-        maxov = delta;
     }
   }
   if (p->gb > 0)
@@ -555,12 +542,53 @@ forces(gn_dem *d, int setup)
   if (fr && p->gbr > 0)
     for (size_t k = 0; k < 3 * n; k++)
       d->tq[k] -= p->gbr * d->omp[k];
-  memcpy(d->sigma_c, S, sizeof S);
-  d->epot = epot;
   d->ncontact = nc;
   d->nslide = nsl;
-  d->maxov = maxov;
-  d->sumov = sumov;
+}
+
+/* Contact stress sum, elastic energy and overlaps from the forces of the
+ * last evaluation (kept per pair), only when observed: the hot loop does
+ * not carry them. */
+static void
+contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
+             double *sumov)
+{
+  const gn_dem_params *p = &d->p;
+  memset(S, 0, 9 * sizeof *S);
+  *epot = *maxov = *sumov = 0;
+  for (size_t i = 0; i < d->n; i++)
+    for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
+      size_t j = d->nb_j[k];
+      const double *xi = d->x + 3 * i, *xj = d->x + 3 * j;
+      double l[3] = { min_image(xi[0] - xj[0], d->L[0]),
+                      min_image(xi[1] - xj[1], d->L[1]),
+                      min_image(xi[2] - xj[2], d->L[2]) };
+      double rs = d->r[i] + d->r[j];
+      double d2 = dot3(l, l);
+      if (d2 >= rs * rs)
+        continue;
+      double dist = sqrt(d2), delta = rs - dist;
+      double F[3];
+      for (int a = 0; a < 3; a++)
+        F[a] = d->pfn[k] * l[a] / dist + (d->friction ? d->pft[3 * k + a] : 0);
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++)
+          S[3 * a + b] += F[a] * l[b];
+      double s = 1.0;
+      if (p->model == GN_DEM_HERTZ) {
+        s = sqrt(d->r[i] * d->r[j] / rs * delta);
+        *epot += 0.4 * p->kn * s * delta * delta;
+      } else {
+        *epot += 0.5 * p->kn * delta * delta;
+      }
+      if (d->friction) {
+        const double *h = d->xi + 3 * k;
+        *epot += 0.5 * s * p->kt * dot3(h, h);
+      }
+      *sumov += delta;
+      if (delta > *maxov)
+        *maxov = delta;
+    }
 }
 
 static void
@@ -985,18 +1013,20 @@ gn_dem_observe(const gn_dem *d, gn_dem_obs *o)
     if (d->friction)
       er += 0.5 * d->inertia[i] * dot3(d->om + 3 * i, d->om + 3 * i);
   }
+  double Sc[9], epot, maxov, sumov;
+  contact_sums(d, Sc, &epot, &maxov, &sumov);
   o->nu = vs / o->volume;
   o->ekin = ek + er;
   o->ekin_rot = er;
-  o->epot = d->epot;
+  o->epot = epot;
   o->contacts = (double)d->ncontact;
   o->C = 2.0 * (double)d->ncontact / (double)d->n;
   o->sliding = (double)d->nslide;
   for (int k = 0; k < 9; k++)
-    o->sigma[k] = (K[k] + d->sigma_c[k]) / o->volume;
+    o->sigma[k] = (K[k] + Sc[k]) / o->volume;
   o->p = (o->sigma[0] + o->sigma[4] + o->sigma[8]) / 3.0;
-  o->max_overlap = d->maxov;
-  o->mean_overlap = d->ncontact ? d->sumov / (double)d->ncontact : 0.0;
+  o->max_overlap = maxov;
+  o->mean_overlap = d->ncontact ? sumov / (double)d->ncontact : 0.0;
   o->rebuilds = (double)d->rebuilds;
   return GN_OK;
 }
