@@ -360,7 +360,9 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   double sig[9] = { 0 }, fab[9] = { 0 }, fabv[9] = { 0 };
   double nfab = 0, fnsum = 0, nfn = 0;
   int has_delta = (s->has & GN_HAS_DELTA) != 0;
-  for (size_t c = 0; c < m; c++) {
+  /* nothing asked that needs the contacts (e.g. nu alone): no pass */
+  size_t pass_end = need_counts || need_geom ? m : 0;
+  for (size_t c = 0; c < pass_end; c++) {
     if (has_delta && s->delta[c] < 0) {
       st->open++;
       continue;
@@ -405,7 +407,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       nfn += 1;
     }
   }
-  if (st->contacts == 0)
+  if (pass_end == m && st->contacts == 0)
     st->flags |= GN_STATE_NO_CONTACTS;
   double sgn = o->tension_positive ? -1.0 : 1.0;
 

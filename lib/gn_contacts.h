@@ -116,7 +116,8 @@ typedef struct {
   size_t n;                /* particles N */
   size_t contacts;         /* contact records used (closed; pairs + walls) */
   size_t walls;            /* of which wall contacts */
-  size_t open;             /* records skipped for delta < 0 */
+  size_t open;             /* records skipped for delta < 0 (these three
+                              when any bit but GN_STATE_NU is asked) */
   double volume;           /* V, box volume */
   double rmean;            /* <r>, mean radius */
   double nu;               /* sum V_p / V */

@@ -136,6 +136,11 @@ pair(void)
   tap_ok(st.done == GN_STATE_FABRIC && st.fabric[0] == 1 && st.sigma[0] == 0
              && st.C == 0 && st.nu == 0,
          "pair: want = fabric computes the fabric only");
+  o.want = GN_STATE_NU;
+  compute(&s, &o, &st);
+  tap_ok(st.done == GN_STATE_NU && st.nu > 0 && st.contacts == 0
+             && st.flags == 0,
+         "pair: want = nu: no pass over the contacts (none counted, no flag)");
   gn_snapshot_free(&s);
 }
 
