@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 #include "gn_tensor.h"
@@ -174,14 +175,19 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
   return CLI_EXIT_OK;
 }
 
-/* The line of the column names of a named file (for messages about a
- * missing column): the first line that is neither blank nor a comment.
- * For stdin, the comment lines the reader saw, plus one. */
+/* The line of the column names of a named regular file (for messages
+ * about a missing column): the first line that is neither blank nor a
+ * comment, found by reading the file again.  For stdin, pipes and FIFOs
+ * (which cannot be read twice: a FIFO would even block) the comment lines
+ * the reader saw, plus one, which is exact unless blank lines come before
+ * the names (the reader does not say which line held them). */
 static long
 header_line(const char *path, gn_table_reader *r)
 {
   long line = 0;
-  if (path && strcmp(path, "-") != 0) {
+  struct stat st;
+  if (path && strcmp(path, "-") != 0 && stat(path, &st) == 0
+      && S_ISREG(st.st_mode)) {
     FILE *fp = fopen(path, "r");
     if (fp) {
       int at_start = 1, blank = 1, comment = 0;
