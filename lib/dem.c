@@ -23,17 +23,17 @@ struct gn_dem {
   size_t n;
   int friction; /* mu > 0: tangential forces, history, rotation */
   double L[3];
-  double *x, *v, *f, *r, *m;      /* 3n, 3n, 3n, n, n */
-  double *om, *tq, *inertia;      /* 3n, 3n, n (friction only) */
-  double *vp, *omp;               /* velocities used by the forces */
-  double *du;                     /* fluctuating displacement since build */
-  double rmin, rmax, skin;        /* skin in length units */
+  double *x, *v, *f, *r, *m; /* 3n, 3n, 3n, n, n */
+  double *om, *tq, *inertia; /* 3n, 3n, n (friction only) */
+  double *vp, *omp;          /* velocities used by the forces */
+  double *du;                /* fluctuating displacement since build */
+  double rmin, rmax, skin;   /* skin in length units */
   long step;
   double time, dt;
   /* neighbour list: pairs (i, nb_j[k]) for k in nb_start[i]..nb_start[i+1] */
   size_t *nb_start, *nb_j, nb_cap, npairs;
-  double *pfn;       /* normal force of each pair at the last evaluation */
-  double *xi, *pft;  /* tangential spring and force, 3 per pair (friction) */
+  double *pfn;      /* normal force of each pair at the last evaluation */
+  double *xi, *pft; /* tangential spring and force, 3 per pair (friction) */
   size_t *old_start, *old_j, old_cap;
   double *old_xi;
   double Lbuild[3];
@@ -427,8 +427,7 @@ build_list(gn_dem *d, gn_errctx *e)
             size_t cy = (ci[1] + nc[1] + (size_t)(long)dy) % nc[1];
             size_t cz = (ci[2] + nc[2] + (size_t)(long)dz) % nc[2];
             size_t c = cx + nc[0] * (cy + nc[1] * cz);
-            for (size_t j = d->cell_head[c]; j != SIZE_MAX;
-                 j = d->cell_next[j])
+            for (size_t j = d->cell_head[c]; j != SIZE_MAX; j = d->cell_next[j])
               if (j > i && try_pair(d, i, j) != GN_OK)
                 return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
           }
@@ -516,8 +515,8 @@ forces(gn_dem *d, int setup)
       int sl;
       contact_law(p, fr, nv, delta, u, rstar, dt, fr ? d->xi + 3 * k : NULL,
                   &fnm, ft, &sl);
-      double F[3] = { fnm * nv[0] + ft[0], fnm * nv[1] + ft[1],
-                      fnm * nv[2] + ft[2] };
+      double F[3]
+          = { fnm * nv[0] + ft[0], fnm * nv[1] + ft[1], fnm * nv[2] + ft[2] };
       for (int a = 0; a < 3; a++) {
         d->f[3 * i + a] += F[a];
         d->f[3 * j + a] -= F[a];
@@ -659,7 +658,8 @@ check_params(const gn_dem_params *p, gn_errctx *e)
   BAD(!(p->dt >= 0) || !isfinite(p->dt), "dt must be >= 0");
   BAD(!(p->dt_factor > 0 && p->dt_factor <= 0.5), "dt_factor not in (0, 0.5]");
   BAD(!(p->skin > 0) || !isfinite(p->skin), "skin must be positive");
-  BAD(p->model == GN_DEM_HERTZ && !(p->hertz_overlap > 0 && p->hertz_overlap < 1),
+  BAD(p->model == GN_DEM_HERTZ
+          && !(p->hertz_overlap > 0 && p->hertz_overlap < 1),
       "hertz_overlap not in (0, 1)");
 #undef BAD
   return GN_OK;
@@ -667,7 +667,7 @@ check_params(const gn_dem_params *p, gn_errctx *e)
 
 #define ALLOC(ptr, count)                                                      \
   do {                                                                         \
-    (ptr) = calloc((count) > 0 ? (count) : 1, sizeof *(ptr));                      \
+    (ptr) = calloc((count) > 0 ? (count) : 1, sizeof *(ptr));                  \
     if (!(ptr)) {                                                              \
       gn_dem_free(&d);                                                         \
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");             \
@@ -733,8 +733,7 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
       if (!isfinite(x[3 * i + a]) || (v && !isfinite(v[3 * i + a]))) {
         gn_dem_free(&d);
         return gn_error_set(e, GN_EINVAL, NULL, 0,
-                            "particle %zu: non-finite position or velocity",
-                            i);
+                            "particle %zu: non-finite position or velocity", i);
       }
       d->x[3 * i + a] = wrap(x[3 * i + a], L[a]);
       d->v[3 * i + a] = v ? v[3 * i + a] : 0.0;
@@ -1082,8 +1081,8 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
       memcpy(s->ft + 3 * c, ft, sizeof ft);
       memcpy(s->branch + 3 * c, l, sizeof l);
       s->delta[c] = rs - dist;
-      s->delta_t[c] = d->friction ? sqrt(dot3(d->xi + 3 * k, d->xi + 3 * k))
-                                  : 0.0;
+      s->delta_t[c]
+          = d->friction ? sqrt(dot3(d->xi + 3 * k, d->xi + 3 * k)) : 0.0;
     }
   return GN_OK;
 }

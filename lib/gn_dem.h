@@ -87,19 +87,19 @@ const char *gn_dem_model_name(gn_dem_model m);
 
 typedef struct {
   gn_dem_model model; /* [GN_DEM_LINEAR] */
-  double kn;     /* normal stiffness: linear F/L; hertz (4/3)E*, F/L^2 [1e5] */
-  double gn;     /* normal viscosity: linear M/T; hertz M/(T L) [0] */
-  double kt;     /* tangential stiffness (same units as kn) [0.2 kn] */
-  double gt;     /* tangential viscosity [0.2 gn] (with kt < 0, gt < 0) */
-  double mu;     /* Coulomb friction coefficient; 0: frictionless [0] */
-  double gb;     /* background damping of translation, M/T [0] */
-  double gbr;    /* background damping of rotation, M L^2/T [0] */
+  double kn;      /* normal stiffness: linear F/L; hertz (4/3)E*, F/L^2 [1e5] */
+  double gn;      /* normal viscosity: linear M/T; hertz M/(T L) [0] */
+  double kt;      /* tangential stiffness (same units as kn) [0.2 kn] */
+  double gt;      /* tangential viscosity [0.2 gn] (with kt < 0, gt < 0) */
+  double mu;      /* Coulomb friction coefficient; 0: frictionless [0] */
+  double gb;      /* background damping of translation, M/T [0] */
+  double gbr;     /* background damping of rotation, M L^2/T [0] */
   double density; /* particle density, M/L^3 [2000] */
-  double dt;     /* time step; 0: dt_factor * t_c [0] */
-  double dt_factor; /* dt = dt_factor t_c [0.02 = t_c/50] */
+  double dt;      /* time step; 0: dt_factor * t_c [0] */
+  double dt_factor;     /* dt = dt_factor t_c [0.02 = t_c/50] */
   double hertz_overlap; /* hertz: expected overlap / r_min for t_c [0.01] */
-  double skin;   /* neighbour-list skin as a fraction of r_min [0.3] */
-  int lammps;    /* 1: LAMMPS conventions (see above) [0] */
+  double skin;          /* neighbour-list skin as a fraction of r_min [0.3] */
+  int lammps;           /* 1: LAMMPS conventions (see above) [0] */
 } gn_dem_params;
 
 /* Defaults as in the brackets (kumar-2014 Table 1 / imole-2014 Table I:
@@ -209,16 +209,16 @@ typedef struct {
   long step;
   double time, dt;
   double L[3], volume, nu;
-  double ekin;      /* 1/2 sum m v^2 + 1/2 sum I omega^2 (fluctuating) */
-  double ekin_rot;  /* its rotational part */
-  double epot;      /* elastic energy: normal and tangential springs */
-  double contacts;  /* pairs with delta > 0 */
-  double C;         /* 2 contacts / N */
-  double sliding;   /* contacts at the Coulomb limit */
-  double sigma[9];  /* stress (kinetic + contact), row-major */
-  double p;         /* tr(sigma)/3 */
+  double ekin;     /* 1/2 sum m v^2 + 1/2 sum I omega^2 (fluctuating) */
+  double ekin_rot; /* its rotational part */
+  double epot;     /* elastic energy: normal and tangential springs */
+  double contacts; /* pairs with delta > 0 */
+  double C;        /* 2 contacts / N */
+  double sliding;  /* contacts at the Coulomb limit */
+  double sigma[9]; /* stress (kinetic + contact), row-major */
+  double p;        /* tr(sigma)/3 */
   double max_overlap, mean_overlap; /* over the contacts, L */
-  double rebuilds;  /* neighbour-list builds so far */
+  double rebuilds;                  /* neighbour-list builds so far */
 } gn_dem_obs;
 int gn_dem_observe(const gn_dem *d, gn_dem_obs *o);
 

@@ -54,8 +54,12 @@ head_on(const gn_dem_params *p, double v0, double xshift)
 {
   collision c = { NAN, NAN, 0, 0 };
   double L[3] = { 20, 20, 20 };
-  double x[6] = { 10 - 1.0 - 0.5 * v0 * 0.0 + xshift - 0.01, 10, 10,
-                  10 + 1.0 + xshift + 0.01, 10, 10 };
+  double x[6] = { 10 - 1.0 - 0.5 * v0 * 0.0 + xshift - 0.01,
+                  10,
+                  10,
+                  10 + 1.0 + xshift + 0.01,
+                  10,
+                  10 };
   double r[2] = { 1, 1 };
   double v[6] = { 0.5 * v0, 0, 0, -0.5 * v0, 0, 0 };
   for (int k = 0; k < 6; k += 3)
@@ -214,8 +218,7 @@ test_hertz_collision(void)
   p.gn = 5000;
   p.dt_factor = 0.02;
   collision c = head_on(&p, v0, 0);
-  tap_ok(c.ok && c.e < 1 && c.e > 0.5, "damped hertz: 0.5 < e = %.4f < 1",
-         c.e);
+  tap_ok(c.ok && c.e < 1 && c.e > 0.5, "damped hertz: 0.5 < e = %.4f < 1", c.e);
 }
 
 /* A frictionless gas (no damping): energy is conserved to O(dt^2). */
@@ -416,8 +419,9 @@ probe_cb(gn_dem *d, void *user)
   gn_dem_obs o;
   gn_dem_observe(d, &o);
   double t = o.time - q->tmid;
-  double ref = t >= q->D ? q->L1
-                         : q->L1 + 0.5 * (q->L0 - q->L1) * (1 + cos(M_PI * t / q->D));
+  double ref = t >= q->D
+                   ? q->L1
+                   : q->L1 + 0.5 * (q->L0 - q->L1) * (1 + cos(M_PI * t / q->D));
   double err = fabs(o.L[2] - ref) / ref;
   if (err > q->maxerr)
     q->maxerr = err;
@@ -520,8 +524,8 @@ test_packing(void)
   gn_dem_obs o;
   gn_dem_observe(d, &o);
   double nu_t = 0.75, s = cbrt(o.nu / nu_t);
-  gn_dem_stage st = { GN_DEM_COSINE, { o.L[0] * s, o.L[1] * s, o.L[2] * s },
-                      4000 * o.dt };
+  gn_dem_stage st
+      = { GN_DEM_COSINE, { o.L[0] * s, o.L[1] * s, o.L[2] * s }, 4000 * o.dt };
   int rc = gn_dem_run(d, &st, 0, NULL, NULL, &e);
   tap_ok(rc == GN_OK, "compression (%s)", rc ? e.msg : "ok");
   gn_dem_stage relax = { GN_DEM_HOLD, { 0, 0, 0 }, 3000 * o.dt };
@@ -547,8 +551,10 @@ test_packing(void)
   for (int k = 0; k < 9; k++)
     if (fabs(stt.sigma[k] - o.sigma[k]) > maxd)
       maxd = fabs(stt.sigma[k] - o.sigma[k]);
-  tap_ok(maxd <= 1e-12 * scale, "state stress = kernel virial (max diff %.3g "
-                                "of p = %.6g)", maxd, scale);
+  tap_ok(maxd <= 1e-12 * scale,
+         "state stress = kernel virial (max diff %.3g "
+         "of p = %.6g)",
+         maxd, scale);
   /* through the native writer and reader: the same */
   char path[] = "/tmp/granum-test-dem-XXXXXX";
   int fd = mkstemp(path);

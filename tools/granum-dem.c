@@ -24,8 +24,8 @@
 typedef enum { PROTO_GAS = 0, PROTO_ISO, PROTO_UNIAXIAL } protocol;
 /* stage numbers of the log's `stage` column */
 enum { STAGE_GAS = 0, STAGE_COMPRESS, STAGE_RELAX, STAGE_UNIAXIAL };
-static const char *const stage_name[] = { "gas", "compress", "relax",
-                                          "uniaxial" };
+static const char *const stage_name[]
+    = { "gas", "compress", "relax", "uniaxial" };
 
 typedef struct {
   cli_output out; /* the log table: out.output is --log */
@@ -38,16 +38,16 @@ typedef struct {
   int gn_given;
   unsigned long seed;
   protocol proto;
-  double nu;          /* target of the isotropic compression */
-  double rate;        /* largest strain rate of compression and uniaxial */
-  gn_dem_shape shape; /* of the isotropic compression */
+  double nu;               /* target of the isotropic compression */
+  double rate;             /* largest strain rate of compression and uniaxial */
+  gn_dem_shape shape;      /* of the isotropic compression */
   double gas_tc, relax_tc; /* gas and relaxation times, in units of t_c */
-  double strain;      /* uniaxial: largest engineering strain */
-  double period;      /* uniaxial: period T (NaN: from the rate) */
-  int load_only;      /* uniaxial: half a period */
+  double strain;           /* uniaxial: largest engineering strain */
+  double period;           /* uniaxial: period T (NaN: from the rate) */
+  int load_only;           /* uniaxial: half a period */
   long every;
-  long steps;         /* gas stage: exactly this many steps (-1: gas_tc) */
-  const char *input;  /* start from the last snapshot of this dump */
+  long steps;        /* gas stage: exactly this many steps (-1: gas_tc) */
+  const char *input; /* start from the last snapshot of this dump */
   int progress;
 } dem_opts;
 
@@ -415,10 +415,10 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
 
 /* The log columns (granum-dem(1), OUTPUT). */
 static const char *const log_names[]
-    = { "step",     "time", "stage",   "Lx",  "Ly",  "Lz",   "ezz",  "nu",
-        "contacts", "C",    "sliding", "p",   "sxx", "syy",  "szz",  "sxy",
-        "sxz",      "syz",  "Ekin",    "Erot", "Epot", "ratio", "maxov",
-        "meanov" };
+    = { "step", "time", "stage",    "Lx",    "Ly",      "Lz",
+        "ezz",  "nu",   "contacts", "C",     "sliding", "p",
+        "sxx",  "syy",  "szz",      "sxy",   "sxz",     "syz",
+        "Ekin", "Erot", "Epot",     "ratio", "maxov",   "meanov" };
 #define NLOG (sizeof log_names / sizeof log_names[0])
 
 typedef struct {
@@ -446,13 +446,30 @@ on_output(gn_dem *d, void *user)
   r->last_step = ob.step;
   double ezz = r->stage == STAGE_UNIAXIAL ? 1.0 - ob.L[2] / r->Lz0 : 0.0;
   const double *S = ob.sigma;
-  double row[NLOG]
-      = { (double)ob.step, ob.time, (double)r->stage, ob.L[0], ob.L[1],
-          ob.L[2], ezz, ob.nu, ob.contacts, ob.C, ob.sliding, ob.p, S[0],
-          S[4], S[8], 0.5 * (S[1] + S[3]), 0.5 * (S[2] + S[6]),
-          0.5 * (S[5] + S[7]), ob.ekin, ob.ekin_rot, ob.epot,
-          ob.epot > 0 ? ob.ekin / ob.epot : NAN, ob.max_overlap,
-          ob.mean_overlap };
+  double row[NLOG] = { (double)ob.step,
+                       ob.time,
+                       (double)r->stage,
+                       ob.L[0],
+                       ob.L[1],
+                       ob.L[2],
+                       ezz,
+                       ob.nu,
+                       ob.contacts,
+                       ob.C,
+                       ob.sliding,
+                       ob.p,
+                       S[0],
+                       S[4],
+                       S[8],
+                       0.5 * (S[1] + S[3]),
+                       0.5 * (S[2] + S[6]),
+                       0.5 * (S[5] + S[7]),
+                       ob.ekin,
+                       ob.ekin_rot,
+                       ob.epot,
+                       ob.epot > 0 ? ob.ekin / ob.epot : NAN,
+                       ob.max_overlap,
+                       ob.mean_overlap };
   gn_table_cell_long(r->log, ob.step);
   for (size_t k = 1; k < NLOG; k++)
     if (k == 2)
@@ -511,8 +528,7 @@ read_input(cli_ctx *c, const char *path, gn_snapshot *in)
     }
     gn_snapshot_free(&next);
     if (rc == GN_EOF)
-      rc = nread ? GN_OK
-                 : gn_error_set(&e, GN_EFORMAT, path, 0, "no snapshot");
+      rc = nread ? GN_OK : gn_error_set(&e, GN_EFORMAT, path, 0, "no snapshot");
     gn_reader_close(&rd);
   }
   if (rc == GN_OK
@@ -637,12 +653,12 @@ main_dem(int argc, char **argv)
   gn_table_comment(r.log,
                    "model %s: kn %.17g gn %.17g kt %.17g gt %.17g mu %.17g "
                    "gb %.17g gbr %.17g density %.17g%s",
-                   gn_dem_model_name(pp->model), pp->kn, pp->gn, pp->kt,
-                   pp->gt, pp->mu, pp->gb, pp->gbr, pp->density,
+                   gn_dem_model_name(pp->model), pp->kn, pp->gn, pp->kt, pp->gt,
+                   pp->mu, pp->gb, pp->gbr, pp->density,
                    pp->lammps ? " (LAMMPS conventions)" : "");
   gn_table_comment(r.log,
-                   "particles %zu, %s; t_c %.17g (smallest pair), dt %.17g",
-                   n, o.input ? o.input : "random gas", tc, ob.dt);
+                   "particles %zu, %s; t_c %.17g (smallest pair), dt %.17g", n,
+                   o.input ? o.input : "random gas", tc, ob.dt);
   if (!o.input)
     gn_table_comment(r.log,
                      "gas: w %.17g, <r> %.17g, nu0 %.17g, vrms %.17g, "
