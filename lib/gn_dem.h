@@ -114,10 +114,14 @@ void gn_dem_params_init(gn_dem_params *p);
 int gn_dem_viscosity_for_restitution(double kn, double mstar, double e,
                                      double *gn);
 
-/* Contact duration of a pair (m*, R*) under p: linear pi/omega (GN_EDOM when
- * overdamped, eta >= omega0); hertz as above at overlap
- * p->hertz_overlap * 2 R*... see gn_dem.h top (delta_e = hertz_overlap *
- * r_min where r_min = 2 R* for equal spheres). */
+/* Contact duration of a pair (m*, R*) under p: linear pi/omega with
+ * omega^2 = k_n/m* - eta^2, eta = g_n/(2 m*) (GN_EDOM when overdamped,
+ * eta >= sqrt(k_n/m*)); hertz pi sqrt(m*/k_eff), k_eff = (3/2) k_n
+ * sqrt(R* delta_e), at the expected overlap delta_e = hertz_overlap * 2 R*
+ * (= hertz_overlap * r_min for the smallest pair of equal spheres, the pair
+ * gn_dem_create takes).  The Hertz collision of impact speed v lasts
+ * 2.868 (m*^2/(R* E*^2 v))^(1/5) (test-dem.c); this linearised value is a
+ * time-step scale, not that duration. */
 int gn_dem_contact_time(const gn_dem_params *p, double mstar, double rstar,
                         double *tc);
 
@@ -151,18 +155,19 @@ int gn_dem_create(gn_dem **d, const gn_dem_params *p, size_t n,
                   const double *v, const double *omega, gn_errctx *e);
 
 /* A random gas (imole-2014 §II A (i)): n particles with radii r (or, when r
- * is NULL, uniform in radius of width w and mean rmean) on the sites of a
- * cubic lattice chosen at random, displaced at random within their site,
- * in a cubic box of volume fraction nu0 (<= the largest the lattice
- * allows: pi/6 (2 r_max)^3 ... GN_EDOM beyond), with Gaussian velocities
- * of rms speed vrms per component; zero total momentum.  GSL mt19937 from
- * seed. */
+ * is NULL, uniform in radius of width w and mean rmean, drawn with seed + 1)
+ * on the sites of the smallest cubic lattice of ns^3 >= n sites, chosen at
+ * random, each displaced at random within its site, in a cubic box of
+ * volume fraction nu0, with Gaussian velocities of rms vrms per component
+ * and zero total momentum; GSL mt19937 from seed.  GN_EDOM when the
+ * lattice spacing L/ns is below the largest diameter (lower nu0), or when
+ * the box is too small for the neighbour list. */
 typedef struct {
   size_t n;
   double rmean, w; /* when r is NULL */
   const double *r; /* given radii, or NULL */
-  double nu0;      /* volume fraction of the gas [0.3] */
-  double vrms;     /* velocity scale [0.1 rmean / t_c... set explicitly] */
+  double nu0;      /* volume fraction of the gas, in (0, pi/6) */
+  double vrms;     /* rms velocity per component, >= 0 */
   unsigned long seed;
 } gn_dem_gas;
 int gn_dem_create_gas(gn_dem **d, const gn_dem_params *p, const gn_dem_gas *g,
