@@ -166,9 +166,10 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
     *sliding = 1;
   } else if (ftm > lim) {
     double sc = ftm > 0 ? lim / ftm : 0.0;
+    double ikt = kt > 0 ? 1.0 / kt : 0.0;
     for (int a = 0; a < 3; a++) {
       ft[a] *= sc;
-      xi[a] = kt > 0 ? -(ft[a] + gt * vt[a]) / kt : 0.0;
+      xi[a] = -(ft[a] + gt * vt[a]) * ikt;
     }
     *sliding = 1;
   }
@@ -491,7 +492,8 @@ forces(gn_dem *d, int setup)
         continue;
       }
       double dist = sqrt(d2);
-      double nv[3] = { l[0] / dist, l[1] / dist, l[2] / dist };
+      double idist = 1.0 / dist;
+      double nv[3] = { l[0] * idist, l[1] * idist, l[2] * idist };
       double delta = rs - dist;
       double u[3];
       for (int a = 0; a < 3; a++)
@@ -510,7 +512,7 @@ forces(gn_dem *d, int setup)
         for (int a = 0; a < 3; a++)
           u[a] -= wn[a];
       }
-      double rstar = r[i] * r[j] / rs;
+      double rstar = p->model == GN_DEM_HERTZ ? r[i] * r[j] / rs : 0.0;
       double fnm, ft[3];
       int sl;
       contact_law(p, fr, nv, delta, u, rstar, dt, fr ? d->xi + 3 * k : NULL,

@@ -116,7 +116,7 @@ int gn_dem_viscosity_for_restitution(double kn, double mstar, double e,
 
 /* Contact duration of a pair (m*, R*) under p: linear pi/omega with
  * omega^2 = k_n/m* - eta^2, eta = g_n/(2 m*) (GN_EDOM when overdamped,
- * eta >= sqrt(k_n/m*)); hertz pi sqrt(m*/k_eff), k_eff = (3/2) k_n
+ * eta >= sqrt(k_n/m*)); hertz pi sqrt(m* / k_eff), k_eff = (3/2) k_n
  * sqrt(R* delta_e), at the expected overlap delta_e = hertz_overlap * 2 R*
  * (= hertz_overlap * r_min for the smallest pair of equal spheres, the pair
  * gn_dem_create takes).  The Hertz collision of impact speed v lasts
