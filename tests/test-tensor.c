@@ -531,9 +531,19 @@ static void
 test_adversarial(gn_tensor_solver s)
 {
   ref_rng g = { 0x5DEECE66DULL + (uint64_t)s };
-  enum { NEARDIAG, RANGE, ONEZERO, NEGDEF, SUBNORMAL, MIXED, NCLS };
+  enum {
+    NEARDIAG,
+    NEARDIAG_TIE,
+    RANGE,
+    ONEZERO,
+    NEGDEF,
+    SUBNORMAL,
+    MIXED,
+    NCLS
+  };
   static const char *const what[NCLS]
       = { "nearly diagonal, off-diagonals 1e-300..1e-1",
+          "diag(1, 1, -1 or -2) + off-diagonals 1e-30..1e-5",
           "entries 1e-300..1e300 in one tensor",
           "one zero eigenvalue",
           "negative definite",
@@ -548,6 +558,13 @@ test_adversarial(gn_tensor_solver s)
       case NEARDIAG:
         for (int i = 0; i < 6; i++)
           t[i] = (2 * ref_uniform(&g) - 1) * (i < 3 ? 1 : pow10u(&g, -300, -1));
+        break;
+      case NEARDIAG_TIE: /* the pair's vectors turn by O(1) for any size
+                            of the perturbation */
+        t[0] = t[1] = 1;
+        t[2] = it % 2 ? -1 : -2;
+        for (int i = 3; i < 6; i++)
+          t[i] = (2 * ref_uniform(&g) - 1) * pow10u(&g, -30, -5);
         break;
       case RANGE:
         for (int i = 0; i < 6; i++)
