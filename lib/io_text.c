@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <float.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdint.h>
@@ -239,10 +240,19 @@ pow2neg(int s)
   return x.d;
 }
 
+/* The forms the fast scan leaves to strtod: more than 19 significant
+ * digits, exponents beyond the fast paths (overflow to inf is reported as
+ * non-finite; underflow rounds to a subnormal or to +-0 as strtod does), and
+ * the nan/inf spellings.  Hexadecimal floating constants ("0x1p3"), which
+ * strtod also takes, are refused: no dump writer prints them, and a field
+ * such as "0x10" in a dump is a damaged file rather than 16. */
 static int
 slow_double(char *start, char **pp, double *v)
 {
   char *end;
+  const char *h = start + (*start == '-' || *start == '+');
+  if (h[0] == '0' && (h[1] == 'x' || h[1] == 'X'))
+    return GN_TEXT_NOTNUM;
   errno = 0;
   double d = strtod(start, &end);
   if (end == start || !is_end(*end))
@@ -264,7 +274,8 @@ gn_text_double(char **pp, double *v)
     p++;
   }
   uint64_t m = 0;
-  int nd = 0, exp10 = 0, any = 0, dropped = 0;
+  int nd = 0, any = 0, dropped = 0;
+  long long exp10 = 0; /* digit counts of a line of any length */
   while (*p == '0') {
     p++;
     any = 1;
@@ -315,7 +326,7 @@ gn_text_double(char **pp, double *v)
     }
     if ((unsigned)(*p - '0') >= 10)
       return slow_double(start, pp, v);
-    int ex = 0;
+    long long ex = 0;
     while ((unsigned)(*p - '0') < 10) {
       if (ex < 100000)
         ex = ex * 10 + (*p - '0');
@@ -340,7 +351,7 @@ gn_text_double(char **pp, double *v)
   } else if (exp10 >= 0 && exp10 <= 19) {
     d = (double)((u128)m * p10u[exp10]);
   } else if (exp10 < 0 && exp10 >= -21) {
-    int k = -exp10;
+    int k = (int)-exp10;
     u128 D = k <= 19 ? (u128)p10u[k] : (u128)p10u[19] * p10u[k - 19];
     int s = 64 + __builtin_clzll(m);
     u128 N = (u128)m << s;
@@ -369,22 +380,34 @@ gn_text_long(char **pp, long *v)
   }
   char *digits = p;
   uint64_t u = 0;
-  while ((unsigned)(*p - '0') < 10 && p - digits < 18) {
-    u = u * 10 + (unsigned)(*p - '0');
+  /* a decimal integer: exact over the whole range of long (ids of a
+   * LAMMPS -DLAMMPS_BIGBIG build reach 2^63 - 1) */
+  const uint64_t lim =
+      neg ? (uint64_t)LONG_MAX + 1 : (uint64_t)LONG_MAX; /* |LONG_MIN| */
+  int over = 0;
+  while ((unsigned)(*p - '0') < 10) {
+    unsigned d = (unsigned)(*p - '0');
+    if (u > (lim - d) / 10)
+      over = 1;
+    else
+      u = u * 10 + d;
     p++;
   }
   if (p > digits && is_end(*p)) {
-    *v = neg ? -(long)u : (long)u;
+    if (over)
+      return GN_TEXT_NOTNUM;
+    *v = neg ? (u ? -(long)(u - 1) - 1 : 0) : (long)u;
     *pp = p;
     return 0;
   }
-  /* "17.0", "1.7e1", long digit strings: through the double parser */
+  /* "17.0", "1.7e1" (LIGGGHTS prints ids as doubles): the nearest double
+   * is an integer below 2^53 (2^53 itself may be 2^53 + 1 rounded) */
   char *q = *pp;
   double d;
   int rc = gn_text_double(&q, &d);
   if (rc)
     return rc == GN_TEXT_NONFINITE ? GN_TEXT_NOTNUM : rc;
-  if (d != nearbyint(d) || fabs(d) > 9007199254740992.0)
+  if (d != nearbyint(d) || !(fabs(d) < 9007199254740992.0))
     return GN_TEXT_NOTNUM;
   *v = (long)d;
   *pp = q;

@@ -17,8 +17,13 @@
  *     scaling by 2^-s is exact;
  *   - anything else (more than 19 significant digits, larger exponents,
  *     or a platform whose double arithmetic is not rounded once to double,
- *     FLT_EVAL_METHOD != 0,
- *     hexadecimal, nan/inf spellings): strtod.
+ *     FLT_EVAL_METHOD != 0, nan/inf spellings): strtod.
+ * Accepted: C's decimal floating constants with an optional sign ('+'
+ * too), without suffix ("1", "-0", "+.5", "5.", "1E+05", any number of
+ * digits and exponent); values beyond DBL_MAX are non-finite (below), values
+ * below the subnormal range round to +-0 as strtod rounds them ("1e-400"
+ * -> 0).  Refused as not a number: hexadecimal constants ("0x1p3", which
+ * strtod would take: no dump writer prints them) and anything else.
  * tests/test-io-parse.c checks it bit-for-bit against strtod.
  */
 #ifndef GN_IO_TEXT_H
@@ -50,9 +55,10 @@ const char *gn_text_path(const gn_text *t);
  * is nan or inf (any spelling strtod takes; *v is then set). */
 enum { GN_TEXT_NOTNUM = 1, GN_TEXT_NONFINITE = 2 };
 int gn_text_double(char **p, double *v);
-/* A long integer field (decimal, optional sign); a field such as "17.0"
- * or "1.7e1" whose value is an exact integer is accepted too (LIGGGHTS
- * prints ids as doubles). */
+/* A long integer field: decimal digits with an optional sign, exact over
+ * the whole range of long (beyond it: GN_TEXT_NOTNUM); a field such as
+ * "17.0" or "1.7e1" whose nearest double is an integer below 2^53 in
+ * magnitude is accepted too (LIGGGHTS prints ids as doubles). */
 int gn_text_long(char **p, long *v);
 /* Skip blanks / skip one field; return the new position. */
 static inline char *

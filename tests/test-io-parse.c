@@ -7,10 +7,14 @@
  * use), random digit strings of 1..25 significant digits with exponents
  * -30..30 (these hit the 128-bit paths and their edges), halfway cases
  * (the exact decimal expansion of a midpoint between two doubles, and its
- * neighbours one unit in the last digit away), and hand-picked edges.
+ * neighbours one unit in the last digit away), the ends of the range
+ * (subnormals, underflow, DBL_MAX), 19-20 digit integers, an 800-digit
+ * mantissa, hexadecimal forms (refused, although strtod takes them), and
+ * hand-picked edges.
  */
 #include <config.h>
 
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -121,6 +125,73 @@ main(void)
   tap_ok(nbad == 0, "19-digit near-halfway strings: %ld of %ld differ%s%s",
          nbad, nchecked, nbad ? ": " : "", nbad ? firstbad : "");
 
+  /* the ends of the double range: random digit strings of 1..40 digits
+   * with exponents from -345 to 310 (subnormals, underflow to 0, DBL_MAX
+   * and its neighbours; those that overflow strtod to inf are left to the
+   * non-finite checks below), and every double's bits printed with 1..17
+   * digits (uniform over all exponents, subnormals included) */
+  nbad = nchecked = 0;
+  for (int n = 0; n < 100000; n++) {
+    char t[96];
+    int ndig = 1 + (int)(next() % 40), k = 0, ex = (int)(next() % 656) - 345;
+    if (next() & 1)
+      t[k++] = (next() & 1) ? '-' : '+';
+    for (int i = 0; i < ndig; i++) {
+      t[k++] = (char)('0' + next() % 10);
+      if (i == 0 && (next() & 1))
+        t[k++] = '.';
+    }
+    snprintf(t + k, sizeof t - (size_t)k, "e%d", ex);
+    if (isfinite(strtod(t, NULL)))
+      check(t);
+    uint64_t bits = next() & ~(UINT64_C(1) << 63);
+    double d;
+    memcpy(&d, &bits, sizeof d);
+    if (isfinite(d)) {
+      snprintf(t, sizeof t, "%.*e", (int)(next() % 17), d);
+      if (isfinite(strtod(t, NULL))) /* "2e+308": DBL_MAX rounded up */
+        check(t);
+    }
+  }
+  tap_ok(nbad == 0,
+         "digit strings near 1e-324..1e308 and all-exponent doubles: %ld of "
+         "%ld differ from strtod%s%s",
+         nbad, nchecked, nbad ? ": " : "", nbad ? firstbad : "");
+  /* 19- and 20-digit integers (around 2^64: the limit of the 64-bit
+   * mantissa accumulator), plain and scaled by 10^-k */
+  nbad = nchecked = 0;
+  for (int n = 0; n < 100000; n++) {
+    char t[64];
+    uint64_t u = next() >> (next() % 4);
+    snprintf(t, sizeof t, "%llu", (unsigned long long)u);
+    check(t);
+    snprintf(t, sizeof t, "%llue-%d", (unsigned long long)u, (int)(next() % 30));
+    check(t);
+  }
+  tap_ok(nbad == 0, "19-20 digit integers, also times 10^-k: %ld of %ld "
+         "differ from strtod%s%s", nbad, nchecked, nbad ? ": " : "",
+         nbad ? firstbad : "");
+  /* a mantissa of 800 digits: the exact midpoint 1 + 2^-53 between 1 and
+   * its successor (rounds to even, 1), and the same with a 1 in the 800th
+   * digit (just above the midpoint: rounds up); both against strtod */
+  {
+    static char t[1024];
+    const char *mid = "1.00000000000000011102230246251565404236316680908203125";
+    size_t k = strlen(mid);
+    memcpy(t, mid, k);
+    memset(t + k, '0', 800 - k);
+    t[800] = '\0';
+    char *p = t;
+    double a, b;
+    int ra = gn_text_double(&p, &a);
+    t[799] = '1';
+    p = t;
+    int rb = gn_text_double(&p, &b);
+    tap_ok(ra == 0 && a == 1.0 && rb == 0 && b == nextafter(1.0, 2.0),
+           "800-digit mantissa: the midpoint 1 + 2^-53 -> 1 (even), one unit "
+           "in the 800th digit above it -> 1 + 2^-52");
+  }
+
   /* edges, each against strtod */
   static const char *edges[] = {
       "0", "-0", "0.0", "+0e5", "1", "-1", "9007199254740992",
@@ -130,7 +201,15 @@ main(void)
       "123456789012345678901234567890", "1.00000000000000000000000000001",
       "2.000000000000000111022302462515654042363166809082031250",
       ".5", "5.", "-.5e-3", "1E5", "1e+05", "0.000000000000000000000000001",
-      "9999999999999999999", "99999999999999999999e-21", NULL};
+      "9999999999999999999", "99999999999999999999e-21",
+      /* underflow: below half the least subnormal -> 0 (strtod's rounding),
+       * the least subnormal's neighbourhood, the largest subnormal, the
+       * least normal, and DBL_MAX's rounding edge */
+      "1e-400", "-1e-400", "2.4703282292062327e-324",
+      "2.4703282292062328e-324", "2.2250738585072009e-308",
+      "2.2250738585072011e-308", "1.7976931348623158e308",
+      "1.797693134862315807e308", "+1.5", "-0.0e0", "+0", "1e-99999999999",
+      "0e99999999999", NULL};
   nbad = nchecked = 0;
   for (int k = 0; edges[k]; k++)
     check(edges[k]);
@@ -138,8 +217,12 @@ main(void)
          nbad ? ": " : "", nbad ? firstbad : "");
 
   /* rejections */
+  /* hexadecimal floating constants are refused although strtod takes
+   * them (io_text.h: no dump writer prints them) */
   static const char *bad[] = {"", "-", "+", ".", "e5", "1e", "1e+", "1.2.3",
-                              "abc", "1x", "--1", "0x", NULL};
+                              "abc", "1x", "--1", "0x", "0x1p3", "-0X10",
+                              "+0x1.8p1", "0x0", "1,5", "1.5f", "1d5",
+                              "+-1", NULL};
   int nrej = 0, k;
   for (k = 0; bad[k]; k++) {
     char b[16], *p = b;
@@ -149,10 +232,12 @@ main(void)
   }
   tap_ok(nrej == k, "%d of %d non-numbers rejected", nrej, k);
   static const char *nonfin[] = {"nan", "-nan", "inf", "-inf", "NaN",
-                                 "Infinity", "1e400", NULL};
+                                 "Infinity", "1e400", "-1e400",
+                                 "1.7976931348623159e308", "nan(123)",
+                                 "1e99999999999", "+INF", NULL};
   int nnf = 0;
   for (k = 0; nonfin[k]; k++) {
-    char b[16], *p = b;
+    char b[32], *p = b;
     double v;
     snprintf(b, sizeof b, "%s", nonfin[k]);
     nnf += gn_text_double(&p, &v) == GN_TEXT_NONFINITE;
@@ -184,6 +269,36 @@ main(void)
     tap_ok(rc == 0 && v[0] == 17 && v[1] == -3 && v[2] == 17 && v[3] == 17 &&
                r5 == GN_TEXT_NOTNUM && r6 == GN_TEXT_NOTNUM,
            "integer fields: 17 -3 17.0 1.7e1 accepted, 17.5 and 2^66 not");
+  }
+  {
+    /* the whole range of long, exactly (no trip through a double) */
+    char b[] = "9223372036854775807 -9223372036854775808 1234567890123456789 "
+               "-0 +5 9223372036854775808 -9223372036854775809 1e15 "
+               "9007199254740993.0";
+    char *p = b;
+    long v[5];
+    int rc = 0;
+    for (int i = 0; i < 5; i++) {
+      rc |= gn_text_long(&p, &v[i]);
+      p = gn_text_skip_blanks(p);
+    }
+    int rej = 0;
+    for (int i = 0; i < 2; i++) {
+      long w;
+      rej += gn_text_long(&p, &w) == GN_TEXT_NOTNUM;
+      p = gn_text_skip_blanks(gn_text_skip_field(p));
+    }
+    long w1, w2;
+    int r8 = gn_text_long(&p, &w1);
+    p = gn_text_skip_blanks(p);
+    int r9 = gn_text_long(&p, &w2);
+    tap_ok(rc == 0 && v[0] == LONG_MAX && v[1] == LONG_MIN &&
+               v[2] == 1234567890123456789L && v[3] == 0 && v[4] == 5 &&
+               rej == 2 && r8 == 0 && w1 == 1000000000000000L &&
+               r9 == GN_TEXT_NOTNUM,
+           "integer fields: LONG_MAX, LONG_MIN and 19 digits exact; one "
+           "beyond either end refused; 1e15 taken; 9007199254740993.0 (2^53 "
+           "+ 1, which a double rounds to 2^53) refused");
   }
   tap_ok(gn_text_count_fields("  a b\t c  ") == 3 && gn_text_count_fields("") == 0,
          "field count");
