@@ -668,26 +668,30 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
  * sa = (x - xlo - sb xy - sc xz)/Lx, and a periodic dimension k of an
  * unwrapped column moves by -floor(s_k) edges, as LAMMPS's remap does
  * (wrapped s_k in [0, 1)). */
-static void
+static int
 wrap(const gn_box *b, double x[3], int img[3], const int which[3])
 {
   double L[3], s[3], n[3] = {0, 0, 0};
   for (int k = 0; k < 3; k++) {
     L[k] = b->hi[k] - b->lo[k];
     if (!(L[k] > 0))
-      return;
+      return 0;
   }
   s[2] = (x[2] - b->lo[2]) / L[2];
   s[1] = (x[1] - b->lo[1] - s[2] * b->yz) / L[1];
   s[0] = (x[0] - b->lo[0] - s[1] * b->xy - s[2] * b->xz) / L[0];
   for (int k = 0; k < 3; k++)
-    if (which[k] && b->periodic[k])
+    if (which[k] && b->periodic[k]) {
       n[k] = floor(s[k]);
+      if (!(fabs(n[k]) <= 1e9)) /* an image count must fit an int */
+        return -1;
+    }
   x[0] -= n[0] * L[0] + n[1] * b->xy + n[2] * b->xz;
   x[1] -= n[1] * L[1] + n[2] * b->yz;
   x[2] -= n[2] * L[2];
   for (int k = 0; k < 3; k++)
     img[k] += (int)n[k];
+  return 0;
 }
 
 /* ------------------------------------------------------------ contacts */
@@ -1077,6 +1081,12 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         return rc;
       if ((rc = parse_row(t, line, h, L->aslot, v, e)) != GN_OK)
         return rc;
+      /* ids are read as doubles (LIGGGHTS writes them so): exact below
+       * 2^53 (a double 2^53 may be the field 2^53 + 1 rounded) */
+      if (!(fabs(v[A_ID]) < 9007199254740992.0))
+        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                            "atom id %.17g is not below 2^53 (not read exactly)",
+                            v[A_ID]);
       long id = (long)v[A_ID];
       if (v[A_ID] != (double)id)
         return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
@@ -1096,15 +1106,24 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       int img[3] = {0, 0, 0};
       if (has_iflags)
         for (int d = 0; d < 3; d++) {
-          img[d] = (int)v[A_IX + d];
-          if (v[A_IX + d] != (double)img[d])
+          /* checked before the cast: (int) of a double beyond int is UB */
+          if (!(fabs(v[A_IX + d]) <= 1e9) ||
+              v[A_IX + d] != floor(v[A_IX + d]))
             return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
                                 gn_text_lineno(t),
-                                "atom %ld: image flag is not an integer", id);
+                                "atom %ld: image flag %.17g is not an integer "
+                                "in [-10^9, 10^9]",
+                                id, v[A_IX + d]);
+          img[d] = (int)v[A_IX + d];
         }
       if (any_unwrapped) {
         int cnt[3] = {0, 0, 0};
-        wrap(b, x, cnt, a->unwrapped);
+        if (wrap(b, x, cnt, a->unwrapped) != 0)
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                              gn_text_lineno(t),
+                              "atom %ld: unwrapped position more than 10^9 "
+                              "boxes away",
+                              id);
         if (!has_iflags)
           memcpy(img, cnt, sizeof img);
       }
@@ -1126,8 +1145,16 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
                               v[A_MASS]);
         s->mass[k] = v[A_MASS];
       }
-      if (a->has & GN_HAS_SPECIES)
+      if (a->has & GN_HAS_SPECIES) {
+        if (!(fabs(v[A_TYPE]) <= 1e9) || v[A_TYPE] != floor(v[A_TYPE]))
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                              gn_text_lineno(t),
+                              "atom %ld: type %.17g is not an integer in "
+                              "[-10^9, 10^9]",
+                              id,
+                              v[A_TYPE]);
         s->species[k] = (int)v[A_TYPE];
+      }
     }
   }
   gn_errctx ie;
@@ -1173,6 +1200,11 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       size_t ij[2];
       for (int q = 0; q < 2; q++) {
         double idv = v[K_ID1 + q];
+        if (!(fabs(idv) < 9007199254740992.0))
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
+                              gn_text_lineno(t),
+                              "%s %.17g is not below 2^53 (not read exactly)",
+                              keynames[K_ID1 + q], idv);
         long id = (long)idv;
         if (idv != (double)id)
           return gn_error_set(e, GN_EFORMAT, gn_text_path(t),

@@ -164,6 +164,12 @@ read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
     if (!(r > 0))
       return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                           "particle %zu: radius %.17g is not positive", k, r);
+    if (!(fabs(sp) <= 1e9) || sp != floor(sp))
+      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                          "particle %zu: species %.17g is not an integer in "
+                          "[-10^9, 10^9]",
+                          k,
+                          sp);
     if ((rc = gn_snapshot_add_particle(s, (long)k, x, r)) != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
     memcpy(s->v + 3 * k, vel, sizeof vel);

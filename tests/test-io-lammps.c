@@ -627,6 +627,30 @@ bad_inputs(void)
        "expected ITEM: TIMESTEP, found 'hello'"},
       {"non-integer id", TWO_ATOMS, P_HEAD(100, 1) "1.5 2 1.0 1 0 0\n", "p",
        10, "id1 1.5 is not an integer atom id"},
+      /* values a cast to long or int would turn into undefined behaviour or
+       * a silently different id */
+      {"atom id 2^53 + 1 (a double rounds it to 2^53)",
+       A_HEAD(1) "9007199254740993 1 1 1 0.6\n", P_HEAD(100, 0), "a", 10,
+       "atom id 9007199254740992 is not below 2^53"},
+      {"contact id 1e300", TWO_ATOMS, P_HEAD(100, 1) "1 1e300 1.0 1 0 0\n",
+       "p", 10, "id2 1.0000000000000001e+300 is not below 2^53"},
+      {"image flag 1e300",
+       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
+       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+       "ITEM: ATOMS id x y z radius ix iy iz\n1 1 1 1 0.6 0 1e300 0\n",
+       P_HEAD(100, 0), "a", 10, "atom 1: image flag 1.0000000000000001e+300 is not"},
+      {"type 4e9",
+       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
+       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+       "ITEM: ATOMS id type x y z radius\n1 4e9 1 1 1 0.6\n",
+       P_HEAD(100, 0), "a", 10, "atom 1: type 4000000000 is not an integer"},
+      {"unwrapped position 1e300 boxes away",
+       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
+       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+       "ITEM: ATOMS id xu yu zu radius\n1 1 1e301 1 0.6\n",
+       P_HEAD(100, 0), "a", 10, "atom 1: unwrapped position more than 10^9"},
+      {"hexadecimal field", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 0x1p3 0 0\n",
+       "p", 10, "column c_f[1]: non-numeric field '0x1p3'"},
   };
   put(tmp("bad-empty-a"), "");
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
