@@ -18,10 +18,17 @@
 
 /* What a column needs besides its gn_state bits. */
 enum {
-  NEED_SDEC = 1u << 8, /* decomposition of the stress */
-  NEED_FDEC = 1u << 9, /* decomposition of the fabric (Eq. 16) */
-  NEED_K = 1u << 10,   /* --k */
-  NEED_MU = 1u << 11   /* --mu (sliding classes) */
+  NEED_SDEC = 1u << 8,  /* decomposition of the stress */
+  NEED_FDEC = 1u << 9,  /* decomposition of the fabric (Eq. 16) */
+  NEED_K = 1u << 10,    /* --k */
+  NEED_MU = 1u << 11,   /* --mu (sliding classes) */
+  NEED_FVDEC = 1u << 12 /* decomposition of the fabric of Eq. 15 */
+};
+
+/* Flag bits of the flags column beyond gn_state's (GN_STATE_* 1..32). */
+enum {
+  FLAG_SDEGEN = 64, /* two stress eigenvalues equal: their angles nan */
+  FLAG_FDEGEN = 128 /* two fabric eigenvalues equal: their angles nan */
 };
 
 /* The columns, in output order: name, what it needs, unit (man page). */
@@ -96,6 +103,9 @@ enum {
   X(Fvyz, GN_STATE_FABRIC_V)                                                   \
   X(Fv, GN_STATE_FABRIC_V)                                                     \
   X(g3, GN_STATE_FABRIC_V)                                                     \
+  X(Fvdev, GN_STATE_FABRIC_V | NEED_FVDEC)                                     \
+  X(Fvqdev, GN_STATE_FABRIC_V | NEED_FVDEC)                                    \
+  X(Fvdevstar, GN_STATE_FABRIC_V | NEED_FVDEC)                                 \
   X(fnmean, GN_STATE_CLASSES)                                                  \
   X(strong, GN_STATE_CLASSES)                                                  \
   X(weak, GN_STATE_CLASSES)                                                    \
@@ -353,8 +363,8 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
 typedef struct {
   const gn_snapshot *s;
   gn_state st;
-  gn_tensor_decomp sd, fd;
-  int sd_ok, fd_ok;
+  gn_tensor_decomp sd, fd, fvd;
+  int sd_ok, fd_ok, fvd_ok;
   double sfdev_s, sfdev_w; /* Fdev of the sub-networks */
 } row_ctx;
 
@@ -373,6 +383,24 @@ fdev_of(const double t9[9])
   if (gn_tensor_invariants(t6, &inv) != GN_OK)
     return NAN;
   return sqrt(3.0 * inv.j2);
+}
+
+/* The angle of eigenvector k to the axis; nan when the decomposition
+ * failed or the eigenvector is not defined (its eigenvalue is degenerate:
+ * any vector of the plane or the space of equal eigenvalues would do). */
+static double
+angle(const gn_tensor_decomp *d, int ok, int k)
+{
+  if (!ok || ((k <= 1) && (d->flags & GN_TENSOR_DEGEN12))
+      || ((k >= 1) && (d->flags & GN_TENSOR_DEGEN23)))
+    return NAN;
+  return d->theta[k];
+}
+
+static unsigned
+degen(const gn_tensor_decomp *d, int ok, unsigned bit)
+{
+  return ok && (d->flags & (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23)) ? bit : 0;
 }
 
 static double
@@ -471,11 +499,11 @@ value(const row_ctx *r, const state_opts *o, int col)
   case COL_sshape:
     return r->sd_ok ? sd->shape : nan;
   case COL_stheta1:
-    return r->sd_ok ? sd->theta[0] : nan;
+    return angle(sd, r->sd_ok, 0);
   case COL_stheta2:
-    return r->sd_ok ? sd->theta[1] : nan;
+    return angle(sd, r->sd_ok, 1);
   case COL_stheta3:
-    return r->sd_ok ? sd->theta[2] : nan;
+    return angle(sd, r->sd_ok, 2);
   case COL_Fxx:
     return F[0];
   case COL_Fyy:
@@ -509,11 +537,11 @@ value(const row_ctx *r, const state_opts *o, int col)
   case COL_Fshape:
     return r->fd_ok ? fd->shape : nan;
   case COL_Ftheta1:
-    return r->fd_ok ? fd->theta[0] : nan;
+    return angle(fd, r->fd_ok, 0);
   case COL_Ftheta2:
-    return r->fd_ok ? fd->theta[1] : nan;
+    return angle(fd, r->fd_ok, 1);
   case COL_Ftheta3:
-    return r->fd_ok ? fd->theta[2] : nan;
+    return angle(fd, r->fd_ok, 2);
   case COL_Fvxx:
     return Fv[0];
   case COL_Fvyy:
@@ -530,6 +558,12 @@ value(const row_ctx *r, const state_opts *o, int col)
     return st->Fv;
   case COL_g3:
     return st->g3;
+  case COL_Fvdev:
+    return r->fvd_ok ? r->fvd.sdev : nan;
+  case COL_Fvqdev:
+    return r->fvd_ok ? r->fvd.qdev : nan;
+  case COL_Fvdevstar:
+    return r->fvd_ok ? r->fvd.devstar : nan;
   case COL_fnmean:
     return st->fn_mean;
   case COL_strong:
@@ -699,6 +733,11 @@ main_state(int argc, char **argv)
           gn_tensor_sym_from9(r.st.fabric, t6);
           r.fd_ok = gn_tensor_decompose(t6, &o.tensor, &r.fd) == GN_OK;
         }
+        if (need & NEED_FVDEC) {
+          double t6[6];
+          gn_tensor_sym_from9(r.st.fabric_v, t6);
+          r.fvd_ok = gn_tensor_decompose(t6, &o.tensor, &r.fvd) == GN_OK;
+        }
         if (need & GN_STATE_SUBNET) {
           r.sfdev_s = fdev_of(r.st.fabric_strong);
           r.sfdev_w = fdev_of(r.st.fabric_weak);
@@ -708,7 +747,9 @@ main_state(int argc, char **argv)
           if (col == COL_step)
             gn_table_cell_long(w, s.step);
           else if (col == COL_flags)
-            gn_table_cell_long(w, (long)r.st.flags);
+            gn_table_cell_long(w, (long)(r.st.flags
+                                         | degen(&r.sd, r.sd_ok, FLAG_SDEGEN)
+                                         | degen(&r.fd, r.fd_ok, FLAG_FDEGEN)));
           else
             gn_table_cell_double(w, value(&r, &o, col));
         }

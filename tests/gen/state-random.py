@@ -14,7 +14,8 @@ syevd, not gn_tensor), and every definition is written out below from the
 papers: imole-2014 Eqs. 12-13 (stress, p), 14 (sigma_dev), 15-16 (fabric),
 18-20 (F_dev, F*_dev, angles), 21 (pnd), 22-23 (weak/strong), §IV E
 (sliding); kumar-2014 §2.1 (C, C*, phi_r), Eq. 3 (F_v = g3 nu C), Eq. 6
-(the uniaxial sign); luding-slides "Coordination number" (nu*).
+(the uniaxial sign, also of the Eq. 15 fabric); luding-slides
+"Coordination number" (nu*).
 
 The snapshots exercise the three ways of getting a branch vector:
   10: box pp pp ff, velocities and masses (kinetic stress), contact points
@@ -280,9 +281,11 @@ def reference(s, single_pass=False):
                              xz=(0, 2), yz=(1, 2)).items():
         out["F" + name] = F[a, b]
         out["Fv" + name] = Fv[a, b]
+    dFv = decomp(Fv)
     out.update(Fdev=dF["dev"], Fqdev=dF["qdev"], Fdevstar=dF["devstar"],
                Fshape=dF["shape"], Fv=np.trace(Fv),
-               g3=np.trace(Fv) / (out["nu"] * out["C"]))
+               g3=np.trace(Fv) / (out["nu"] * out["C"]), Fvdev=dFv["dev"],
+               Fvqdev=dFv["qdev"], Fvdevstar=dFv["devstar"])
     for q in range(3):
         out["F%d" % (q + 1)] = dF["e"][q]
         out["Fd%d" % (q + 1)] = dF["d"][q]

@@ -70,7 +70,12 @@ check p_w 1 "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-15
 check Fdev_s 1 1 1e-14
 check Fdev_w 1 0.5 1e-14
 [ "$(val pnd 1)" = nan ]; ok $? "pnd is nan without --k"
-[ "$(val flags 1)" = 4 ]; ok $? "flags = 4 (no velocities: no kinetic part)"
+[ "$(val flags 1)" = 196 ]
+ok $? "flags = 4 + 64 + 128 (no velocities; s2 = s3 = 1; F = I/3: equal eigenvalues)"
+[ "$(val stheta2 1)" = nan ] && [ "$(val stheta3 1)" = nan ] && [ "$(val Ftheta1 1)" = nan ]
+ok $? "the angles of eigenvectors of equal eigenvalues are nan, not a pick"
+check stheta2 2 0 0
+[ "$(val flags 2)" = 132 ]; ok $? "snapshot 100: distinct stress eigenvalues: flags 4 + 128"
 
 # --k: pnd = 2 <r> tr(sigma) / (3k) = 2 * 0.5 * 4 / (3 * 2)
 run "$GRANUM" state --k 2 --only pnd --no-header "$ex"
