@@ -74,6 +74,19 @@ near "$ez" 0.04 1e-12; ok $? "load-only ends at ezz = 0.04 ($ez)"
 lx=$(column Lx "$TMPD/out" | tail -2 | head -1); lx2=$(column Lx "$TMPD/out" | tail -1)
 [ "$lx" = "$lx2" ]; ok $? "x fixed during uniaxial"
 
+# --restitution: g_n = -2 ln(e) sqrt(m* k/(pi^2 + ln^2 e)) of the smallest
+# pair (w = 1: all pairs, m* = m/2), written in the provenance
+run "$G" dem -n 8 -w 1 --nu0 0.05 --protocol gas --steps 1 --restitution 0.8
+g=$(sed -n 's/^# model linear: kn [^ ]* gn \([^ ]*\) .*/\1/p' "$TMPD/out")
+gref=$(awk 'BEGIN { pi = atan2(0, -1); m = 0.5 * 2000 * 4 / 3 * pi; l = log(0.8);
+  printf "%.17g", -2 * l * sqrt(m * 1e5 / (pi * pi + l * l)) }')
+near "$g" "$gref" 1e-14; ok $? "--restitution 0.8: gn = $g ($gref)"
+# progress: only with --progress when stderr is not a terminal
+run "$G" dem -n 8 --nu0 0.05 --protocol gas --steps 10
+[ ! -s "$TMPD/err" ]; ok $? "no progress line when stderr is not a terminal"
+run "$G" dem -n 8 --nu0 0.05 --protocol gas --steps 10 --progress
+grep -q "granum dem: done" "$TMPD/err"; ok $? "--progress: a progress line on stderr"
+
 # usage errors and numerical failure
 run "$G" dem --gn 10 --restitution 0.9
 [ $rc -eq 2 ]; ok $? "--gn with --restitution: exit 2"
