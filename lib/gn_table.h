@@ -88,6 +88,8 @@ int gn_table_reader_set_names(gn_table_reader *r, size_t n,
 void gn_table_reader_allow_nonfinite(gn_table_reader *r, int allow);
 /* Read the next row into row[0..ncols-1]: GN_OK, GN_EOF or an error. */
 int gn_table_reader_next(gn_table_reader *r, double *row, gn_errctx *e);
+/* Line number of the line of column names (0 when the input has none). */
+long gn_table_reader_names_line(const gn_table_reader *r);
 /* Line number of the row last returned. */
 long gn_table_reader_line(const gn_table_reader *r);
 /* Comment lines seen before the column names (provenance), '\n' separated. */

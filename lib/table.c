@@ -276,6 +276,7 @@ struct gn_table_reader {
   size_t cap;
   long line;        /* line number of buf */
   long row_line;
+  long names_line;  /* line of the column names, 0 when none */
   size_t ncols;
   char **names;
   int has_names;
@@ -473,6 +474,7 @@ gn_table_reader_open(gn_table_reader **rp, const char *path,
   free(copy);
   free(fields);
   r->has_names = !numeric;
+  r->names_line = numeric ? 0 : r->line;
   r->pending = numeric; /* the line is data: hand it out first */
   *rp = r;
   return GN_OK;
@@ -528,6 +530,12 @@ void
 gn_table_reader_allow_nonfinite(gn_table_reader *r, int allow)
 {
   r->allow_nonfinite = allow != 0;
+}
+
+long
+gn_table_reader_names_line(const gn_table_reader *r)
+{
+  return r->names_line;
 }
 
 long

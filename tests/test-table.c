@@ -87,6 +87,8 @@ main(void)
          "three named columns");
   tap_ok(gn_table_reader_find(r, "b") == 1 && gn_table_reader_find(r, "z") == -1,
          "columns found by name");
+  tap_ok(gn_table_reader_names_line(r) == 2,
+         "the column names are on line 2 (after one # line)");
   tap_ok(strstr(gn_table_reader_comments(r), "# test 1") != NULL,
          "provenance comments kept");
   int same = 1, nrows = 0;

@@ -531,7 +531,12 @@ cli_find_column(const cli_ctx *c, const gn_table_reader *r, const char *label,
     }
     len += (size_t)m;
   }
-  cli_error(c, "%s: no column '%s' (columns: %s)%s%s", label, name, list,
-            hint ? "; " : "", hint ? hint : "");
+  long line = gn_table_reader_names_line(r);
+  if (line > 0)
+    cli_error(c, "%s:%ld: no column '%s' (columns: %s)%s%s", label, line,
+              name, list, hint ? "; " : "", hint ? hint : "");
+  else
+    cli_error(c, "%s: no column '%s' (columns: %s)%s%s", label, name, list,
+              hint ? "; " : "", hint ? hint : "");
   return -1;
 }

@@ -64,7 +64,7 @@ bad=$(grep -v '^#' "$TMPD/out" | awk -F'\t' 'NR > 1 { d = $2 - $3 - $4; if (d < 
 
 # errors
 run "$GRANUM" fit --law evolution --y nosuch "$TMPD/ev.tsv"
-[ $rc -eq 1 ] && grep -q "ev.tsv: no column 'nosuch' (columns: eps_dev sdev sd)" "$TMPD/err"; ok $? "missing column: exit 1, the columns there are"
+[ $rc -eq 1 ] && grep -q "ev.tsv:[0-9][0-9]*: no column 'nosuch' (columns: eps_dev sdev sd)" "$TMPD/err"; ok $? "missing column: exit 1, the columns there are"
 : > "$TMPD/void.tsv"
 run "$GRANUM" fit --law evolution "$TMPD/void.tsv"
 [ $rc -eq 1 ] && grep -q "void.tsv: empty input" "$TMPD/err"; ok $? "empty input: exit 1"

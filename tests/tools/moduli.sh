@@ -98,7 +98,7 @@ run $G stiffness --legendre -0.8
 # ---- errors
 printf 'x y\n1 2\n' > "$TMPD/bad.tsv"
 run $G integrals "$TMPD/bad.tsv"
-[ $rc -eq 1 ] && grep -q "bad.tsv: no column 'b'" "$TMPD/err"; ok $? "a table without b, c: exit 1 naming the file"
+[ $rc -eq 1 ] && grep -q "bad.tsv:[0-9][0-9]*: no column 'b'" "$TMPD/err"; ok $? "a table without b, c: exit 1 naming the file"
 printf 'b c\n1 2\n1 zz\n' > "$TMPD/bad2.tsv"
 run $G integrals "$TMPD/bad2.tsv"
 [ $rc -eq 1 ] && grep -q "bad2.tsv:3:" "$TMPD/err"; ok $? "a malformed number: exit 1 with FILE:LINE"

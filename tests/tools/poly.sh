@@ -139,7 +139,7 @@ run "$GRANUM" poly --radii "$TMPD/empty.tsv"
 [ $rc -eq 1 ]; ok $? "an empty list of radii exits 1"
 run "$GRANUM" poly --radii "$data/poly-radii.tsv" --column nosuch
 [ $rc -eq 1 ]; ok $? "a missing column exits 1"
-grep -q "poly-radii.tsv: no column 'nosuch' (columns: .*radius" "$TMPD/err"; ok $? "and says which, and which there are"
+grep -q "poly-radii.tsv:[0-9][0-9]*: no column 'nosuch' (columns: .*radius" "$TMPD/err"; ok $? "and says which, and which there are"
 : > "$TMPD/void.tsv"
 run "$GRANUM" poly --radii "$TMPD/void.tsv"
 [ $rc -eq 1 ] && grep -q "void.tsv: empty input" "$TMPD/err"; ok $? "an empty file exits 1: empty input"
