@@ -330,8 +330,8 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
                         "snapshot %ld: the box volume %g is not positive",
                         s->step, V);
   if (n == 0)
-    return gn_error_set(e, GN_EDOM, NULL, 0, "snapshot %ld has no particles",
-                        s->step);
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "empty snapshot (step %ld): no particles", s->step);
   const double vol_k = 4.0 * GN_PI / 3.0;
 
   /* ---- particles: nu, <r> */

@@ -280,7 +280,8 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       break;
     case OPT_CMIN:
       if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
-        cli_usage(c, "--cmin: '%s' is not a whole number >= 1", optarg);
+        cli_usage(c, "--cmin: '%s' is not a whole number in [1, 1000000]",
+                  optarg);
       else
         o->st.cmin = (int)l;
       break;
@@ -721,6 +722,10 @@ main_state(int argc, char **argv)
         if ((rc = gn_state_compute(&s, &o.st, &work, &r.st, &e)) != GN_OK) {
           if (!e.file[0])
             snprintf(e.file, sizeof e.file, "%s", label);
+          /* its domain errors are properties of the input (no particles,
+           * a box of no volume): bad input, exit 1 */
+          if (rc == GN_EDOM)
+            rc = GN_EFORMAT;
           break;
         }
         if (need & NEED_SDEC) {

@@ -164,6 +164,13 @@ printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 1\n0 1\n0 1\nITEM: PARTICLES 0 
 run "$GRANUM" state "$TMPD/empty.dump"
 [ "$rc" -eq 1 ] && grep -q "empty.dump:7: empty snapshot: no particles" "$TMPD/err"
 ok $? "empty snapshot: exit 1 at line 7"
+# a reader that passes an empty snapshot on (LAMMPS, NUMBER OF ATOMS 0):
+# bad input too (exit 1), not a numerical failure
+printf 'ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ATOMS id x y z radius\n' > "$TMPD/la.dump"
+printf 'ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n0\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n0 1\nITEM: ENTRIES index c_pp[1] c_pp[2] c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6] c_pl[7] c_pl[8] c_pl[9] c_pl[10] c_pl[11] c_pl[12] c_pl[13] c_pl[14] c_pl[15]\n' > "$TMPD/lp.dump"
+run "$GRANUM" state -F lammps --preset lammps-hooke --contacts "$TMPD/lp.dump" "$TMPD/la.dump"
+[ "$rc" -eq 1 ] && grep -q "^granum state: $TMPD/la.dump: empty snapshot (step 0): no particles" "$TMPD/err"
+ok $? "LAMMPS snapshot of 0 atoms: exit 1, 'FILE: empty snapshot (step 0)' ($(cat "$TMPD/err"))"
 : > "$TMPD/nothing.dump"
 run "$GRANUM" state "$TMPD/nothing.dump"
 [ "$rc" -eq 1 ] && grep -q "^granum state: $TMPD/nothing.dump: no snapshot in the input" "$TMPD/err"
