@@ -61,6 +61,52 @@ else
   skip "h5py not installed (Debian python3-h5py)"
 fi
 
+# the command line a user would type for a triclinic run on 2 ranks
+# (tests/data/lammps/in.triclinic: % per-processor files, gzip'ed, five
+# snapshots): h5py reads every object of the documented layout with its
+# documented type and shape, and the virial of every snapshot, all six
+# components, from the HDF5 file equals LAMMPS's (tri.virial)
+run "$GRANUM" convert --preset lammps-hooke "$d/tri-atoms.%.dump.gz" --contacts "$d/tri-pairs.%.dump.gz" -o "$TMPD/tri.h5"
+ok $rc "triclinic LAMMPS run on 2 ranks (% files, gzip) -> HDF5 exits 0"
+if /usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null; then
+  /usr/bin/python3 - "$TMPD/tri.h5" "$d/tri.virial" > "$TMPD/py" 2>&1 <<'PY'
+import sys, h5py, numpy as np
+ref = [[float(v) for v in l.split()] for l in open(sys.argv[2]) if l.strip()]
+with h5py.File(sys.argv[1], "r") as h:
+    assert h.attrs["granum_layout"] == 1 and h.attrs["nsnapshots"] == len(ref)
+    names = sorted(k for k in h if k.startswith("snapshot_"))
+    assert names == ["snapshot_%07d" % k for k in range(len(ref))], names
+    worst = 0
+    for name, row in zip(names, ref):
+        g = h[name]
+        assert g.attrs["step"] == row[0] and g.attrs["step"].dtype == np.int64
+        assert list(g.attrs["box_tilt"]) == [0.7, -0.5, 0.6]
+        assert list(g.attrs["box_periodic"]) == [1, 1, 1]
+        assert g.attrs["box_periodic"].dtype == np.int32
+        assert g.attrs["has"].dtype == np.uint32
+        p, c = g["particles"], g["contacts"]
+        n, m = p["id"].shape[0], c["i"].shape[0]
+        for k, dt, shape in (("id", np.int64, (n,)), ("x", np.float64, (n, 3)),
+                             ("r", np.float64, (n,)), ("image", np.int32, (n, 3))):
+            assert p[k].dtype == dt and p[k].shape == shape, k
+        for k, dt, shape in (("i", np.int64, (m,)), ("j", np.int64, (m,)),
+                             ("f", np.float64, (m, 3)), ("ft", np.float64, (m, 3)),
+                             ("branch", np.float64, (m, 3)), ("delta", np.float64, (m,))):
+            assert c[k].dtype == dt and c[k].shape == shape, k
+        assert c["i"][:].min() >= 0 and c["j"][:].max() < n
+        V = np.prod(g.attrs["box_hi"] - g.attrs["box_lo"])
+        assert V == row[7]
+        S = np.einsum("ca,cb->ab", c["branch"][:], c["f"][:]) / V  # l_a f_b
+        got = [S[0, 0], S[1, 1], S[2, 2], S[0, 1], S[0, 2], S[1, 2]]
+        worst = max(worst, max(abs(a - b) for a, b in zip(got, row[1:7])) / abs(row[1]))
+    print(worst)
+    sys.exit(0 if worst < 1e-13 else 1)
+PY
+  ok $? "h5py: documented layout, types and shapes; virial of 5 triclinic snapshots = LAMMPS's ($(tail -1 "$TMPD/py"))"
+else
+  skip "h5py not installed (Debian python3-h5py)"
+fi
+
 # a failure leaves no file, and an existing file as it was
 zcat "$d/hooke-atoms.dump.gz" | head -20 > "$TMPD/trunc.dump"
 run "$GRANUM" convert --preset lammps-hooke "$TMPD/trunc.dump" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/x.h5"
