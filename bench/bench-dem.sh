@@ -20,10 +20,17 @@ LMP=${LMP:-$(command -v lmp || true)}
 mkdir -p "$out"
 W=$(mktemp -d "${TMPDIR:-/tmp}/bench-dem.XXXXXX")
 trap 'rm -rf "$W"' EXIT
-cpu() { # cpu CMD...: CPU seconds (user + sys) of CMD
-  /usr/bin/time -f '%U %S' -o "$W/time" "$@" >/dev/null 2>"$W/stderr" || { cat "$W/stderr" >&2; return 1; }
-  awk '{ printf "%.3f", $1 + $2 }' "$W/time"
+cpu() { # cpu CMD...: CPU seconds (user + sys) of CMD (GNU time, Debian
+  # package `time`); wall seconds when it is missing (said in the table)
+  if [ -x /usr/bin/time ]; then
+    /usr/bin/time -f '%U %S' -o "$W/time" "$@" >/dev/null 2>"$W/stderr" || { cat "$W/stderr" >&2; return 1; }
+    awk '{ printf "%.3f", $1 + $2 }' "$W/time"
+  else
+    t0=$(date +%s.%N); "$@" >/dev/null 2>"$W/stderr" || { cat "$W/stderr" >&2; return 1; }
+    awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }'
+  fi
 }
+clock=$([ -x /usr/bin/time ] && echo "CPU seconds (GNU time)" || echo "wall seconds (no /usr/bin/time)")
 kn=1e5 kt=2e4 rho=2000
 meff=$(awk -v rho=$rho 'BEGIN { pi = atan2(0, -1); printf "%.17g", 0.5 * rho * 4 / 3 * pi }')
 gn=1000; gt=200
@@ -62,7 +69,7 @@ EOD
 speed="$out/bench-dem-speed.tsv"
 {
   echo "# bench-dem.sh: CPU time per particle-step, jammed frictional packing (nu 0.70, mu 0.5, w 1)"
-  echo "# granum: $("$GRANUM" --version 2>/dev/null | head -1); LAMMPS: ${LMP:-none}"
+  echo "# granum: $("$GRANUM" --version 2>/dev/null | head -1); LAMMPS: ${LMP:-none}; times: $clock, start-up and reading the scene included"
   printf 'N\tsteps\tcontacts_per_particle\tgranum_s\tgranum_ns_per_particle_step\tlammps_s\tlammps_ns_per_particle_step\tratio_granum_over_lammps\n'
 } >"$speed"
 for N in 1000 2000 4000 8000; do
