@@ -388,8 +388,10 @@ ds_len(hid_t g, const char *name)
   hid_t sp = H5Dget_space(d);
   hsize_t dims[2] = {0, 0};
   long long n = -1;
-  if (sp >= 0 && H5Sget_simple_extent_ndims(sp) >= 1 &&
-      H5Sget_simple_extent_dims(sp, dims, NULL) >= 0)
+  /* the rank checked before dims is filled: a damaged file's dataset of
+   * rank 3 or more would write past dims */
+  int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
+  if (rank >= 1 && rank <= 2 && H5Sget_simple_extent_dims(sp, dims, NULL) >= 0)
     n = (long long)dims[0];
   if (sp >= 0 && H5Sclose(sp) < 0)
     n = -1;

@@ -199,6 +199,35 @@ main(void)
            "a dataset removed: error names the group (%s)", e.msg);
   }
 
+  /* a damaged granum file: snapshot 0's particles/id replaced by a dataset
+   * of rank 4 (the length is read from its first dimension: the reader must
+   * refuse the shape, not write its 4 dimensions into room for 2) */
+  {
+    hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    herr_t st = fid < 0 ? -1 : H5Ldelete(fid, "snapshot_0000000/particles/id",
+                                         H5P_DEFAULT);
+    hsize_t dims[4] = {2, 2, 2, 2};
+    hid_t sp = st < 0 ? -1 : H5Screate_simple(4, dims, NULL);
+    hid_t d = sp < 0 ? -1
+                     : H5Dcreate2(fid, "snapshot_0000000/particles/id",
+                                  H5T_STD_I64LE, sp, H5P_DEFAULT, H5P_DEFAULT,
+                                  H5P_DEFAULT);
+    if (d < 0 || H5Dclose(d) < 0 || H5Sclose(sp) < 0)
+      st = -1;
+    if (fid >= 0 && H5Fclose(fid) < 0)
+      st = -1;
+    o.path = path;
+    rc = st < 0 ? GN_EIO : gn_reader_open(&r, &o, &e);
+    int r0 = GN_EIO;
+    if (rc == GN_OK) {
+      r0 = gn_reader_next(r, &s, &e);
+      gn_reader_close(&r);
+    }
+    tap_ok(st >= 0 && r0 == GN_EFORMAT && !strcmp(e.file, path) &&
+               strstr(e.msg, "snapshot_0000000/particles"),
+           "particles/id of rank 4: refused, naming the group (%s)", e.msg);
+  }
+
   /* an uncommitted writer leaves nothing */
   rc = gn_writer_open(&wr, GN_FMT_HDF5, path2, &e);
   if (rc == GN_OK)
