@@ -713,8 +713,8 @@ main_state(int argc, char **argv)
     gn_errctx e;
     gn_errctx_clear(&e);
     gn_reader *rd = NULL;
-    long file_snaps = 0;
     if ((rc = gn_reader_open(&rd, &in, &e)) == GN_OK) {
+      long file_snaps = 0;
       while ((rc = gn_reader_next(rd, &s, &e)) == GN_OK) {
         row_ctx r;
         memset(&r, 0, sizeof r);
