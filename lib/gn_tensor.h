@@ -144,7 +144,11 @@ typedef struct {
   double lode;      /* Lode angle, degrees in [0, 60] (see above) */
   double theta[3];  /* angle of n[i] to the axis, degrees in [0, 90]:
                        arccos |n_i . a| (imole Eq. 20), computed as
-                       atan2(|n_i x a|, |n_i . a|) */
+                       atan2(|n_i x a|, |n_i . a|).  For the two vectors of
+                       a flagged pair (GN_TENSOR_DEGEN12/23): 90 when the
+                       distinct vector lies along the axis (within 1e-8
+                       rad), else NaN (not defined); all NaN when all
+                       three eigenvalues are equal */
   double eig_err;   /* absolute error estimate of each e[i], d[i] */
   double resid;     /* max_i ||T n_i - e_i n_i||_2 / ||T||_F (a posteriori) */
   double orth;      /* max_ij |n_i . n_j - delta_ij| */

@@ -501,6 +501,31 @@ sign_tol(double x, double thr)
   return x > 0 ? 1 : -1;
 }
 
+/* The eigenvectors of a flagged pair are any orthonormal pair of their
+ * plane, so the angles of the solver's pick mean nothing.  They have one
+ * value only when the plane is normal to the axis (the distinct vector
+ * along the axis, the axisymmetric state of a uniaxial test): 90 degrees.
+ * Otherwise they are NaN, and all three are NaN when all eigenvalues are
+ * equal.  "Along the axis": within 1e-8 rad, far below any angle a DEM
+ * fabric or stress resolves, far above the rounding of the vectors. */
+static void
+pair_angles(gn_tensor_decomp *d)
+{
+  const double along = 1e-8 * RAD2DEG;
+  unsigned f = d->flags & (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23);
+  if (f == (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23)) {
+    d->theta[0] = d->theta[1] = d->theta[2] = NAN;
+    return;
+  }
+  if (!f)
+    return;
+  int distinct = (f == GN_TENSOR_DEGEN12) ? 2 : 0;
+  double v = d->theta[distinct] <= along ? 90.0 : NAN;
+  for (int i = 0; i < 3; i++)
+    if (i != distinct)
+      d->theta[i] = v;
+}
+
 int
 gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
                     gn_tensor_decomp *d)
@@ -611,6 +636,7 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   }
   d->axial = axial;
   d->devstar = 1.5 * d->d[axial];
+  pair_angles(d);
 
   /* sign convention, in units of C */
   double x;
