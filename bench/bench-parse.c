@@ -3,7 +3,8 @@
  * same files in the same run (bench/bench-parse.py), and its peak memory
  * for 1x and 4x the file length (/usr/bin/time -v).
  *
- *   bench-parse OUTDIR [CONTACTS]     (make bench; CONTACTS default 1e7)
+ *   bench-parse OUTDIR [CONTACTS]     (make bench; CONTACTS default 2e6,
+ *                                      or $GN_BENCH_PARSE_CONTACTS)
  *   bench-parse --read ATOMS PAIRS    (the reader alone: prints the sums)
  *   bench-parse --generate ATOMS PAIRS NSNAP   (only write the dumps)
  *
@@ -13,6 +14,10 @@
  * per snapshot, every float with 17 significant digits (the worst case for
  * the parser: the 128-bit path for every field), 100 snapshots for 1e7
  * contacts.  The 4x file repeats the 1x files four times.
+ * The default, 2e6 contacts (230 MB, 0.9 GB for the 4x copy), takes about
+ * 25 s on a loaded 2-core machine; the issue's 1e7 (1.1 GB + 4.6 GB, about
+ * 2 min) with `bench-parse OUTDIR 1e7` or
+ * `GN_BENCH_PARSE_CONTACTS=1e7 make bench`.
  * Every run computes S = sum f (x) l (l by minimum image in the periodic
  * box); the table shows that granum and numpy agree on it.
  */
@@ -202,7 +207,18 @@ main(int argc, char **argv)
     return 2;
   }
   const char *out = argv[1];
-  long ncontacts = argc > 2 ? atol(argv[2]) : 10000000L;
+  const char *want = argc > 2 ? argv[2] : getenv("GN_BENCH_PARSE_CONTACTS");
+  long ncontacts = 2000000L;
+  if (want && *want) {
+    char *end;
+    double d = strtod(want, &end);
+    if (*end || !(d >= 1 && d <= 1e10)) {
+      fprintf(stderr, "bench-parse: CONTACTS '%s': expected a number in "
+                      "1..1e10 (e.g. 1e7)\n", want);
+      return 2;
+    }
+    ncontacts = (long)d;
+  }
   long nsnap = ncontacts / PER_SNAP;
   if (nsnap < 1)
     nsnap = 1;
@@ -294,22 +310,27 @@ main(int argc, char **argv)
          S[1], S[2], m);
   printf("# numpy agrees to %.2g relative (%ld contacts)\n", agree, m_np);
   printf("method\tcontacts\tMB\twall_s\tcpu_s\tMB_per_cpu_s\t"
-         "contacts_per_cpu_s\tMB_per_wall_s\tcpu_ratio_to_granum\n");
-  printf("granum\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t1\n", m, mb,
-         t_gn, c_gn, mb / c_gn, m / c_gn, mb / t_gn);
+         "contacts_per_cpu_s\tMB_per_wall_s\tcpu_ratio_to_granum\t"
+         "S_rel_diff\n");
+  printf("granum\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t1\t0\n", m,
+         mb, t_gn, c_gn, mb / c_gn, m / c_gn, mb / t_gn);
   if (t_wc > 0)
-    printf("wc-l\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t%.3f\n", total,
-           mb, t_wc, c_wc, mb / c_wc, total / c_wc, mb / t_wc, c_wc / c_gn);
+    printf("wc-l\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t%.3f\tnan\n",
+           total, mb, t_wc, c_wc, mb / c_wc, total / c_wc, mb / t_wc,
+           c_wc / c_gn);
   if (t_np > 0)
-    printf("numpy.loadtxt\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t%.3f\n",
+    printf("numpy.loadtxt\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t%.3f\t"
+           "%.2g\n",
            m_np, mb, t_np, c_np, mb / c_np, m_np / c_np, mb / t_np,
-           c_np / c_gn);
+           c_np / c_gn, agree);
   else
     printf("# numpy run failed\n");
   printf("# cpu_s: user + sys CPU time (one core; the machine is shared, "
          "wall times vary with its load)\n"
          "# cpu_ratio_to_granum: CPU time of the method / CPU time of "
-         "granum's reader (best of 2)\n");
+         "granum's reader (best of 2)\n"
+         "# S_rel_diff: max_a |S_aa - S_aa(granum)| / |S_aa(granum)| of the "
+         "method's sum f (x) l (wc -l counts lines only: nan)\n");
   printf("# peak memory (max RSS, /usr/bin/time -v): 1x file %ld kB, 4x "
          "file %ld kB (%.0f MB read in %.1f s)\n",
          rss1, rss4, 4 * mb, t4);

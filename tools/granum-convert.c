@@ -39,6 +39,10 @@ usage(void)
          "\n"
          "The output is complete only on success: a named FILE is written\n"
          "beside its place and renamed into it after the last snapshot.\n"
+         "A LAMMPS file name with %% reads the per-processor files %% = 0, 1,\n"
+         "...; gzip'ed files are read as they are.\n"
+         "Exit status: 0 converted, 1 bad input or I/O (FILE:LINE message;\n"
+         "no output file left), 2 usage error.\n"
          "See granum-convert(1) and granum-dump(5).\n");
   return CLI_EXIT_OK;
 }
