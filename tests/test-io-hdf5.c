@@ -200,8 +200,10 @@ main(void)
   }
 
   /* a damaged granum file: snapshot 0's particles/id replaced by a dataset
-   * of rank 4 (the length is read from its first dimension: the reader must
-   * refuse the shape, not write its 4 dimensions into room for 2) */
+   * of rank 4: refused, naming the group.  (The overflow this case found --
+   * H5Sget_simple_extent_dims writing 4 dimensions into room for 2 -- is
+   * inside libhdf5, which ASan does not instrument: this test passed
+   * before the fix too, because read_ds refuses the rank afterwards.) */
   {
     hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
     herr_t st = fid < 0 ? -1 : H5Ldelete(fid, "snapshot_0000000/particles/id",
