@@ -11,7 +11,7 @@ out=${1:?usage: demo-dem.sh OUTDIR}
 : "${GRANUM:=granum}"
 mkdir -p "$out"
 "$GRANUM" dem -n 300 -w 1.5 --nu 0.70 --rate 5e-3 --relax-time 200 \
-  --protocol uniaxial --strain 0.03 --every 1000 \
+  --protocol uniaxial --strain 0.03 --every 250 \
   -o "$out/dem.dump" --log "$out/dem-log.tsv"
 awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
   $c["stage"] == 2 { relax = $0 } $c["ezz"] > emax { emax = $c["ezz"]; peak = $0 } { n++ }
