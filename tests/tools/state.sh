@@ -74,6 +74,9 @@ check Fdev_w 1 0.5 1e-14
 ok $? "flags = 4 + 64 + 128 (no velocities; s2 = s3 = 1; F = I/3: equal eigenvalues)"
 [ "$(val stheta2 1)" = nan ] && [ "$(val stheta3 1)" = nan ] && [ "$(val Ftheta1 1)" = nan ]
 ok $? "the angles of eigenvectors of equal eigenvalues are nan, not a pick"
+run "$GRANUM" state --axis x --only stheta1,stheta2,stheta3,flags --no-header "$ex"
+[ "$(head -n 1 "$TMPD/out")" = "$(printf '0\t90\t90\t68')" ]
+ok $? "--axis x, sigma = diag(2,1,1): the pair of equal eigenvalues lies at 90 (got $(head -n 1 "$TMPD/out"))"
 check stheta2 2 0 0
 [ "$(val flags 2)" = 132 ]; ok $? "snapshot 100: distinct stress eigenvalues: flags 4 + 128"
 
