@@ -12,9 +12,10 @@
  * Rows: the writer; wc -l; the reader alone; reader + the stress only
  * (--only sxx style, one pass); reader + every quantity (incl. iterative
  * rattlers, classes and sub-networks: two passes and the contact graph);
- * numpy.  Accuracy: the relative difference of sum_snapshots tr(sigma)
- * from the granum value (numpy sums in another order).  Peak memory of
- * this process (getrusage): bounded by one snapshot.
+ * numpy; then the analysis alone per quantity (what --only selects), on
+ * one snapshot in memory.  Accuracy: the relative difference of sum_snapshots
+ * tr(sigma) from the granum value (numpy sums in another order).  Peak memory
+ * of this process (getrusage): bounded by one snapshot.
  */
 #include <config.h>
 
@@ -131,6 +132,66 @@ run(const char *path, unsigned want, double *trace, double *m)
   return rc == GN_EOF ? t : NAN;
 }
 
+/* The analysis alone, per quantity (what --only selects), on the first
+ * snapshot held in memory: milliseconds per snapshot, best of `rep`. */
+static void
+per_quantity(const char *path)
+{
+  static const struct {
+    const char *name;
+    unsigned want;
+  } q[] = { { "nu", GN_STATE_NU },
+            { "M, C", GN_STATE_COORD },
+            { "C*, phi_r, nu* (iterative)", GN_STATE_RATTLERS },
+            { "stress", GN_STATE_STRESS },
+            { "fabric Eq. 16", GN_STATE_FABRIC },
+            { "fabric Eq. 15, g3", GN_STATE_FABRIC_V },
+            { "classes", GN_STATE_CLASSES },
+            { "sub-networks", GN_STATE_SUBNET },
+            { "all", GN_STATE_ALL } };
+  gn_reader_opts o;
+  gn_reader_opts_init(&o);
+  o.path = path;
+  o.format = GN_FMT_NATIVE;
+  gn_errctx e;
+  gn_reader *r;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  if (gn_reader_open(&r, &o, &e) != GN_OK)
+    return;
+  int rc = gn_reader_next(r, &s, &e);
+  gn_reader_close(&r);
+  if (rc != GN_OK)
+    return;
+  gn_state_work w;
+  memset(&w, 0, sizeof w);
+  gn_state_opts so;
+  gn_state_opts_init(&so);
+  so.mu = 0.5;
+  printf("# the analysis alone, per --only quantity (first snapshot in "
+         "memory, %zu particles, %zu contacts; best of 10)\n",
+         s.n, s.m);
+  printf("quantity\tms/snapshot\tns/contact\tratio to all\n");
+  double t_all = NAN, t[sizeof q / sizeof q[0]];
+  for (size_t k = sizeof q / sizeof q[0]; k-- > 0;) {
+    gn_state st;
+    so.want = q[k].want;
+    t[k] = INFINITY;
+    for (int rep = 0; rep < 10; rep++) {
+      double t0 = now();
+      gn_state_compute(&s, &so, &w, &st, &e);
+      t[k] = fmin(t[k], now() - t0);
+    }
+    if (q[k].want == GN_STATE_ALL)
+      t_all = t[k];
+  }
+  for (size_t k = 0; k < sizeof q / sizeof q[0]; k++)
+    printf("%s\t%.3f\t%.1f\t%.2f\n", q[k].name, 1e3 * t[k],
+           1e9 * t[k] / (double)s.m, t[k] / t_all);
+  gn_snapshot_free(&s);
+  gn_state_work_free(&w);
+}
+
 static double
 timed_system(const char *cmd, char *out, size_t outlen)
 {
@@ -217,6 +278,7 @@ main(int argc, char **argv)
   }
   printf("# ratio granum reader + stress / numpy: %.1fx faster\n",
          t_np / t_stress);
+  per_quantity(path);
   remove(path);
   return 0;
 }
