@@ -14,9 +14,9 @@
  * per snapshot, every float with 17 significant digits (the worst case for
  * the parser: the 128-bit path for every field), 100 snapshots for 1e7
  * contacts.  The 4x file repeats the 1x files four times.
- * The default, 2e6 contacts (230 MB, 0.9 GB for the 4x copy), takes about
- * 25 s on a loaded 2-core machine; the issue's 1e7 (1.1 GB + 4.6 GB, about
- * 2 min) with `bench-parse OUTDIR 1e7` or
+ * The default, 2e6 contacts (230 MB, 0.9 GB for the 4x copy), took 17 s
+ * on a loaded 2-core machine; the issue's 1e7 (1.1 GB + 4.6 GB, 1 min 52
+ * s) with `bench-parse OUTDIR 1e7` or
  * `GN_BENCH_PARSE_CONTACTS=1e7 make bench`.
  * Every run computes S = sum f (x) l (l by minimum image in the periodic
  * box); the table shows that granum and numpy agree on it.
