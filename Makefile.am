@@ -12,7 +12,7 @@ AM_LDFLAGS = $(SAN_CFLAGS)
 
 # ---- the library -----------------------------------------------------------
 lib_LTLIBRARIES = lib/libgranum.la
-lib_libgranum_la_SOURCES = lib/error.c lib/table.c
+lib_libgranum_la_SOURCES = lib/error.c lib/table.c lib/outfile.c
 lib_libgranum_la_LIBADD = $(GSL_LIBS) $(LAPACKE_LIBS) $(HDF5_LIBS) \
 	$(ZLIB_LIBS) $(SUNDIALS_LIBS) -lm
 lib_libgranum_la_LDFLAGS = -version-info 0:0:0 $(AM_LDFLAGS)
@@ -20,7 +20,7 @@ lib_libgranum_la_LDFLAGS = -version-info 0:0:0 $(AM_LDFLAGS)
 granumincludedir = $(includedir)/granum
 granuminclude_HEADERS = lib/granum.h lib/gn_error.h lib/gn_common.h \
 	lib/gn_table.h
-noinst_HEADERS =
+noinst_HEADERS = lib/outfile_impl.h
 
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = granum.pc

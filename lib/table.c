@@ -10,13 +10,14 @@
 #include <unistd.h>
 
 #include "gn_table.h"
+#include "outfile_impl.h"
 
 /* ------------------------------------------------------------------ writer */
 
 struct gn_table_writer {
   FILE *fp;
-  char *path;     /* final name, NULL for stdout */
-  char *tmppath;  /* temporary name while writing */
+  int to_file;    /* 0 for stdout */
+  gn_outfile out; /* the file, complete only on a committed close */
   gn_table_format fmt;
   int digits;
   int header;
@@ -39,30 +40,20 @@ gn_table_writer_open(gn_table_writer **wp, const char *path,
   if (!path || strcmp(path, "-") == 0) {
     w->fp = stdout;
   } else {
-    size_t n = strlen(path);
-    w->path = malloc(n + 1);
-    w->tmppath = malloc(n + 16);
-    if (!w->path || !w->tmppath) {
-      free(w->path);
-      free(w->tmppath);
+    int fd = gn_outfile_open(&w->out, path, e);
+    if (fd < 0) {
       free(w);
-      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      return e ? e->status : GN_EIO;
     }
-    memcpy(w->path, path, n + 1);
-    snprintf(w->tmppath, n + 16, "%s.tmpXXXXXX", path);
-    int fd = mkstemp(w->tmppath);
-    if (fd < 0 || !(w->fp = fdopen(fd, "w"))) {
+    if (!(w->fp = fdopen(fd, "w"))) {
       int err = errno;
-      if (fd >= 0) {
-        close(fd);
-        unlink(w->tmppath);
-      }
-      free(w->path);
-      free(w->tmppath);
+      close(fd);
+      gn_outfile_finish(&w->out, 0, NULL);
       free(w);
       return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
                           strerror(err));
     }
+    w->to_file = 1;
   }
   *wp = w;
   return GN_OK;
@@ -243,25 +234,17 @@ gn_table_writer_close(gn_table_writer **wp, int commit, gn_errctx *e)
   int status = GN_OK;
   if (fflush(w->fp) != 0 || ferror(w->fp))
     w->failed = 1;
-  if (w->path) {
+  if (w->to_file) {
+    char name[300];
+    snprintf(name, sizeof name, "%s", w->out.path);
     if (fclose(w->fp) != 0)
       w->failed = 1;
-    if (commit && !w->failed) {
-      if (rename(w->tmppath, w->path) != 0) {
-        status = gn_error_set(e, GN_EIO, w->path, 0, "cannot rename: %s",
-                              strerror(errno));
-        unlink(w->tmppath);
-      }
-    } else {
-      unlink(w->tmppath);
-      if (w->failed)
-        status = gn_error_set(e, GN_EIO, w->path, 0, "write error");
-    }
+    status = gn_outfile_finish(&w->out, commit && !w->failed, e);
+    if (status == GN_OK && w->failed)
+      status = gn_error_set(e, GN_EIO, name, 0, "write error");
   } else if (w->failed) {
     status = gn_error_set(e, GN_EIO, "(stdout)", 0, "write error");
   }
-  free(w->path);
-  free(w->tmppath);
   free(w);
   return status;
 }

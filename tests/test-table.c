@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "gn_table.h"
@@ -203,6 +204,35 @@ main(void)
   tap_ok(gn_table_writer_open(&w, "/nonexistent-dir/x.tsv", GN_TABLE_TSV, &e) ==
              GN_EIO,
          "an unwritable path: GN_EIO");
+
+  /* 8. the file's mode follows the umask (not mkstemp's 0600); a special
+   * file is written into, not replaced; a link's target is replaced */
+  mode_t old_mask = umask(022);
+  gn_table_writer_open(&w, path2, GN_TABLE_TSV, &e);
+  gn_table_row(w, 2, third);
+  gn_table_writer_close(&w, 1, &e);
+  umask(old_mask);
+  struct stat sb;
+  tap_ok(stat(path2, &sb) == 0 && (sb.st_mode & 0777) == 0644,
+         "umask 022: the table has mode 0644 (got %o)",
+         (unsigned)(sb.st_mode & 0777));
+  tap_ok(gn_table_writer_open(&w, "/dev/null", GN_TABLE_TSV, &e) == GN_OK &&
+             gn_table_row(w, 2, third) == GN_OK &&
+             gn_table_writer_close(&w, 1, &e) == GN_OK,
+         "-o /dev/null: written into");
+  tap_ok(stat("/dev/null", &sb) == 0 && S_ISCHR(sb.st_mode),
+         "/dev/null is still a character device");
+  char link[600];
+  snprintf(link, sizeof link, "%s/link.tsv", dir);
+  tap_ok(symlink(path2, link) == 0, "a link to the table");
+  gn_table_writer_open(&w, link, GN_TABLE_TSV, &e);
+  gn_table_row(w, 1, third);
+  gn_table_writer_close(&w, 1, &e);
+  struct stat lb;
+  tap_ok(lstat(link, &lb) == 0 && S_ISLNK(lb.st_mode) && stat(path2, &sb) == 0 &&
+             sb.st_size == (off_t)strlen("0.3333333333333333\n"),
+         "writing through a link replaces its target, the link stays");
+  unlink(link);
 
   unlink(in);
   unlink(path);

@@ -1,0 +1,85 @@
+/* outfile.c -- output files that appear only when complete (outfile_impl.h). */
+#include <config.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "outfile_impl.h"
+
+int
+gn_outfile_open(gn_outfile *o, const char *path, gn_errctx *e)
+{
+  o->path = o->tmp = NULL;
+  struct stat sb;
+  char *real = NULL;
+  if (lstat(path, &sb) == 0 && S_ISLNK(sb.st_mode))
+    real = realpath(path, NULL); /* NULL for a dangling link: write the name */
+  o->path = strdup(real ? real : path);
+  free(real);
+  if (!o->path) {
+    gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    return -1;
+  }
+  int fd = -1, err = 0;
+  if (stat(o->path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+    fd = open(o->path, O_WRONLY | O_TRUNC);
+    err = errno;
+  } else {
+    size_t n = strlen(o->path) + 64;
+    if (!(o->tmp = malloc(n))) {
+      free(o->path);
+      o->path = NULL;
+      gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      return -1;
+    }
+    /* unique by pid, the object's address and the attempt; O_EXCL so an
+     * existing file is never taken over; mode 0666 less the umask */
+    for (int attempt = 0; attempt < 100 && fd < 0; attempt++) {
+      snprintf(o->tmp, n, "%s.tmp%ld.%lx.%d", o->path, (long)getpid(),
+               (unsigned long)(size_t)o, attempt);
+      fd = open(o->tmp, O_WRONLY | O_CREAT | O_EXCL, 0666);
+      err = errno;
+      if (fd < 0 && err != EEXIST)
+        break;
+    }
+  }
+  if (fd < 0) {
+    gn_error_set(e, GN_EIO, path, 0, "cannot write: %s", strerror(err));
+    free(o->path);
+    free(o->tmp);
+    o->path = o->tmp = NULL;
+  }
+  return fd;
+}
+
+const char *
+gn_outfile_name(const gn_outfile *o)
+{
+  return o->tmp ? o->tmp : o->path;
+}
+
+int
+gn_outfile_finish(gn_outfile *o, int commit, gn_errctx *e)
+{
+  int rc = GN_OK;
+  if (o->tmp) {
+    if (commit) {
+      if (rename(o->tmp, o->path) != 0) {
+        rc = gn_error_set(e, GN_EIO, o->path, 0, "cannot rename %s: %s",
+                          o->tmp, strerror(errno));
+        unlink(o->tmp);
+      }
+    } else {
+      unlink(o->tmp);
+    }
+  }
+  free(o->path);
+  free(o->tmp);
+  o->path = o->tmp = NULL;
+  return rc;
+}
