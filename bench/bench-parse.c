@@ -20,6 +20,10 @@
  * `GN_BENCH_PARSE_CONTACTS=1e7 make bench`.
  * Every run computes S = sum f (x) l (l by minimum image in the periodic
  * box); the table shows that granum and numpy agree on it.
+ * The generated values are of order 0.5..100, which the parser's fast
+ * paths take; a second table gives the cost per %.17g field by magnitude
+ * against strtod: below about 1e-5 (17 digits and an exponent under -21,
+ * e.g. overlaps, torques) the parser falls back to strtod.
  */
 #include <config.h>
 
@@ -33,6 +37,7 @@
 #include <time.h>
 
 #include "gn_io.h"
+#include "io_text.h"
 
 enum { NATOMS = 25000, PER_SNAP = 100000 };
 
@@ -187,6 +192,50 @@ max_rss(const char *log)
       break;
   fclose(f);
   return kb;
+}
+
+/* CPU ns per field of gn_text_double and of strtod on 1e6 fields printed
+ * with %.17g at each magnitude; "bits_equal" counts the fields whose two
+ * results have the same bits. */
+static void
+field_costs(void)
+{
+  enum { NF = 1000000 };
+  static const double mag[] = {1, 1e-3, 1e-5, 1e-6, 1e-9, 1e6, 1e20};
+  char *buf = malloc((size_t)NF * 32);
+  double *a = malloc(NF * sizeof *a), *b = malloc(NF * sizeof *b);
+  if (!buf || !a || !b) {
+    free(buf), free(a), free(b);
+    printf("# field costs: out of memory\n");
+    return;
+  }
+  printf("\n\n# block: cost per %%.17g field by magnitude (CPU time)\n");
+  printf("method\tmagnitude\tns_per_field\tratio_to_strtod\tbits_equal\n");
+  for (size_t k = 0; k < sizeof mag / sizeof mag[0]; k++) {
+    char *p = buf;
+    for (int i = 0; i < NF; i++)
+      p += sprintf(p, "%.17g ", mag[k] * (0.5 + u01()));
+    double t = cpu_self();
+    p = buf;
+    for (int i = 0; i < NF; i++) {
+      if (gn_text_double(&p, &a[i]))
+        a[i] = NAN;
+      p = gn_text_skip_blanks(p);
+    }
+    double tg = cpu_self() - t;
+    t = cpu_self();
+    p = buf;
+    for (int i = 0; i < NF; i++)
+      b[i] = strtod(p, &p);
+    double ts = cpu_self() - t;
+    long same = 0;
+    for (int i = 0; i < NF; i++)
+      same += memcmp(&a[i], &b[i], sizeof a[i]) == 0;
+    printf("granum\t%g\t%.1f\t%.2f\t%ld\n", mag[k], 1e9 * tg / NF, tg / ts,
+           same);
+    printf("strtod\t%g\t%.1f\t1\t%d\n", mag[k], 1e9 * ts / NF, NF);
+  }
+  free(buf), free(a), free(b);
 }
 
 int
@@ -361,5 +410,6 @@ main(int argc, char **argv)
   }
   remove(a1);
   remove(p1);
+  field_costs();
   return 0;
 }
