@@ -509,10 +509,10 @@ sign_tol(double x, double thr)
  * equal.  "Along the axis": within 1e-8 rad, far below any angle a DEM
  * fabric or stress resolves, far above the rounding of the vectors. */
 static void
-pair_angles(gn_tensor_decomp *d)
+pair_angles(gn_tensor_decomp *d, unsigned flags)
 {
   const double along = 1e-8 * RAD2DEG;
-  unsigned f = d->flags & (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23);
+  unsigned f = flags & (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23);
   if (f == (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23)) {
     d->theta[0] = d->theta[1] = d->theta[2] = NAN;
     return;
@@ -636,7 +636,7 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   }
   d->axial = axial;
   d->devstar = 1.5 * d->d[axial];
-  pair_angles(d);
+  pair_angles(d, flags);
 
   /* sign convention, in units of C */
   double x;

@@ -795,6 +795,62 @@ test_helpers(void)
          "solver and mode names parse");
 }
 
+/* The angles of an equal pair (gn_tensor.h): 90 when the distinct vector
+ * lies along the axis, NaN when not defined.  References: the geometry of
+ * the diagonal tensors and of a rotated uniaxial one (exact by hand). */
+static void
+test_pair_angles(gn_tensor_solver solver)
+{
+  const char *sn = gn_tensor_solver_name(solver);
+  gn_tensor_opts o;
+  gn_tensor_opts_init(&o);
+  o.solver = solver;
+  gn_tensor_decomp d;
+  /* uniaxial along z: distinct e = 2 along z, pair in the xy plane */
+  const double uni[6] = {1, 1, 2, 0, 0, 0};
+  gn_tensor_decompose(uni, &o, &d);
+  tap_ok((d.flags & GN_TENSOR_DEGEN23) && d.theta[0] == 0.0 &&
+             d.theta[1] == 90.0 && d.theta[2] == 90.0,
+         "%s: diag(1,1,2), axis z: theta = 0, 90, 90 with the pair flagged "
+         "(got %g %g %g, flags %u)", sn, d.theta[0], d.theta[1], d.theta[2],
+         d.flags);
+  /* the same with the axis along x: the pair plane holds x, no value */
+  o.axis[0] = 1;
+  o.axis[2] = 0;
+  gn_tensor_decompose(uni, &o, &d);
+  tap_ok(d.theta[0] == 90.0 && isnan(d.theta[1]) && isnan(d.theta[2]),
+         "%s: diag(1,1,2), axis x: theta = 90, nan, nan (got %g %g %g)", sn,
+         d.theta[0], d.theta[1], d.theta[2]);
+  /* extension along z: distinct e = 1 is e3, the pair is e1 = e2 */
+  o.axis[0] = 0;
+  o.axis[2] = 1;
+  const double ext[6] = {2, 2, 1, 0, 0, 0};
+  gn_tensor_decompose(ext, &o, &d);
+  tap_ok((d.flags & GN_TENSOR_DEGEN12) && d.theta[0] == 90.0 &&
+             d.theta[1] == 90.0 && d.theta[2] == 0.0,
+         "%s: diag(2,2,1), axis z: theta = 90, 90, 0 (got %g %g %g)", sn,
+         d.theta[0], d.theta[1], d.theta[2]);
+  /* the axis 45 degrees off the distinct vector: not defined */
+  o.axis[1] = o.axis[2] = sqrt(0.5);
+  gn_tensor_decompose(uni, &o, &d);
+  tap_near(d.theta[0], 45.0, 1e-13, 0, "diag(1,1,2), axis (0,1,1)/sqrt2: theta1 = 45");
+  tap_ok(isnan(d.theta[1]) && isnan(d.theta[2]),
+         "%s: ... and the pair's angles nan", sn);
+  /* all equal: nothing defined */
+  o.axis[1] = 0;
+  o.axis[2] = 1;
+  const double iso[6] = {3, 3, 3, 0, 0, 0};
+  gn_tensor_decompose(iso, &o, &d);
+  tap_ok(isnan(d.theta[0]) && isnan(d.theta[1]) && isnan(d.theta[2]),
+         "%s: 3 I: all three angles nan", sn);
+  /* distinct, nothing flagged: the angles of the vectors themselves */
+  const double gen[6] = {3, 2, 1, 0, 0, 0};
+  gn_tensor_decompose(gen, &o, &d);
+  tap_ok(d.flags == 0 && d.theta[0] == 90.0 && d.theta[1] == 90.0 &&
+             d.theta[2] == 0.0,
+         "%s: diag(3,2,1): 90, 90, 0, no flag", sn);
+}
+
 int
 main(void)
 {
@@ -807,6 +863,7 @@ main(void)
     test_random(solvers[k]);
     test_adversarial(solvers[k]);
     test_lode_known(solvers[k]);
+    test_pair_angles(solvers[k]);
   }
   test_lode();
   test_fallback_and_eigen();
