@@ -386,27 +386,13 @@ fdev_of(const double t9[9])
   return sqrt(3.0 * inv.j2);
 }
 
-/* The angle of eigenvector k to the axis, as gn_tensor.h documents theta:
- * nan for the two vectors of equal eigenvalues, which are not defined
- * (any orthonormal pair of their plane would do), unless the third lies
- * along the axis (within 1e-8 rad): then the plane, and both, are at 90
- * degrees; all nan when the three are equal; nan when the decomposition
- * failed.  (Applied here from d->flags because gn_tensor_decompose of
- * 0b4d29a tests the flags before it stores them, so its theta still holds
- * the solver's pick; the rule gives the same result when it does not.) */
+/* The angle of eigenvector k to the axis, with gn_tensor.h's rule for
+ * the two vectors of equal eigenvalues (90 when the distinct vector lies
+ * along the axis, else nan); nan when the decomposition failed. */
 static double
 angle(const gn_tensor_decomp *d, int ok, int k)
 {
-  if (!ok)
-    return NAN;
-  unsigned f = d->flags & (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23);
-  if (f == (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23))
-    return NAN;
-  int distinct = f == GN_TENSOR_DEGEN12 ? 2 : 0;
-  if (!f || k == distinct)
-    return d->theta[k];
-  return d->theta[distinct] <= 1e-8 * (180 / 3.14159265358979323846) ? 90.0
-                                                                     : NAN;
+  return ok ? d->theta[k] : NAN;
 }
 
 static unsigned
