@@ -35,6 +35,7 @@
 #include <zlib.h>
 
 #include "io_impl.h"
+#include "outfile_impl.h"
 #include "io_text.h"
 
 /* ------------------------------------------------------------ columns */
@@ -837,8 +838,8 @@ gn_io_native_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
 typedef struct {
   FILE *fp;      /* plain output (NULL when gz) */
   gzFile gz;     /* gzip'ed output */
-  char *path;    /* final name (NULL for stdout) */
-  char *tmppath; /* temporary file */
+  const char *path; /* final name (NULL for stdout), owned by out */
+  gn_outfile out;   /* complete under its name only after a commit */
   char *line;    /* line buffer */
   size_t cap, len;
   int failed;
@@ -1081,8 +1082,8 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
 static void
 writer_free(native_writer *w)
 {
-  free(w->path);
-  free(w->tmppath);
+  if (w->path)
+    gn_outfile_finish(&w->out, 0, NULL);
   free(w->line);
   free(w);
 }
@@ -1105,79 +1106,39 @@ native_wclose(void *state, int commit, gn_errctx *e)
   }
   if (w->failed)
     rc = gn_error_set(e, GN_EIO, name, 0, "write failed: %s", strerror(errno));
-  if (w->tmppath) {
-    if (commit && rc == GN_OK) {
-      if (rename(w->tmppath, w->path) != 0) {
-        rc = gn_error_set(e, GN_EIO, name, 0, "cannot rename %s: %s",
-                          w->tmppath, strerror(errno));
-        unlink(w->tmppath);
-      }
-    } else {
-      unlink(w->tmppath);
-    }
+  if (w->path) {
+    w->path = NULL; /* freed by gn_outfile_finish */
+    int frc = gn_outfile_finish(&w->out, commit && rc == GN_OK, e);
+    if (rc == GN_OK)
+      rc = frc;
   }
   writer_free(w);
   return rc;
 }
 
-/* Open w's output on the file `path` (not stdout). */
+/* Open w's output on the file `path` (not stdout); gzip'ed when the name
+ * ends in .gz. */
 static int
 writer_file(native_writer *w, const char *path, gn_errctx *e)
 {
-  /* a symbolic link: the file replaced is its target, not the link */
-  struct stat sb;
-  char *real = NULL;
-  if (lstat(path, &sb) == 0 && S_ISLNK(sb.st_mode)
-      && (real = realpath(path, NULL)) != NULL)
-    path = real;
-  int rc = GN_OK, err = 0, fd = -1;
+  int fd = gn_outfile_open(&w->out, path, e);
+  if (fd < 0)
+    return e ? e->status : GN_EIO;
+  w->path = w->out.path;
   size_t n = strlen(path);
-  if (!(w->path = strdup(path))) {
-    rc = GN_ENOMEM;
-  } else if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
-    /* not a regular file (/dev/null, a FIFO, a terminal): write into it,
-     * as a temporary file renamed over it would replace the device */
-    fd = open(path, O_WRONLY | O_TRUNC);
-    err = errno;
-  } else if (!(w->tmppath = malloc(n + 64))) {
-    rc = GN_ENOMEM;
-  } else {
-    /* open(O_EXCL) with mode 0666 (the umask applies, unlike mkstemp's
-     * 0600); the name is made unique by the pid and the writer's address */
-    for (int attempt = 0; attempt < 100 && fd < 0; attempt++) {
-      snprintf(w->tmppath, n + 64, "%s.tmp%ld.%lx.%d", path, (long)getpid(),
-               (unsigned long)(size_t)w, attempt);
-      fd = open(w->tmppath, O_WRONLY | O_CREAT | O_EXCL, 0666);
-      err = errno;
-      if (fd < 0 && err != EEXIST)
-        break;
-    }
-    if (fd < 0) {
-      free(w->tmppath);
-      w->tmppath = NULL;
-    }
+  if (n > 3 && strcmp(path + n - 3, ".gz") == 0)
+    w->gz = gzdopen(fd, "wb6");
+  else
+    w->fp = fdopen(fd, "w");
+  if (!w->gz && !w->fp) {
+    int err = errno;
+    close(fd);
+    gn_outfile_finish(&w->out, 0, NULL);
+    w->path = NULL;
+    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
+                        strerror(err));
   }
-  if (rc == GN_OK && fd < 0)
-    rc = GN_EIO;
-  if (rc == GN_OK) {
-    if (n > 3 && strcmp(path + n - 3, ".gz") == 0)
-      w->gz = gzdopen(fd, "wb6");
-    else
-      w->fp = fdopen(fd, "w");
-    if (!w->gz && !w->fp) {
-      err = errno;
-      close(fd);
-      if (w->tmppath)
-        unlink(w->tmppath);
-      rc = GN_EIO;
-    }
-  }
-  if (rc == GN_ENOMEM)
-    gn_error_set(e, rc, NULL, 0, "out of memory");
-  else if (rc != GN_OK)
-    gn_error_set(e, rc, path, 0, "cannot write: %s", strerror(err));
-  free(real);
-  return rc;
+  return GN_OK;
 }
 
 int
