@@ -41,8 +41,8 @@
 
 enum { NATOMS = 25000, PER_SNAP = 100000 };
 
-static const char *MAP =
-    "id1=c_pp[1],id2=c_pp[2],dist=c_pl[1],fx=c_pl[2],fy=c_pl[3],fz=c_pl[4]";
+static const char *MAP
+    = "id1=c_pp[1],id2=c_pp[2],dist=c_pl[1],fx=c_pl[2],fy=c_pl[3],fz=c_pl[4]";
 
 static double
 now(void)
@@ -66,8 +66,8 @@ cpu_children(void)
 {
   struct rusage u;
   getrusage(RUSAGE_CHILDREN, &u);
-  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec +
-         1e-6 * u.ru_stime.tv_usec;
+  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec
+         + 1e-6 * u.ru_stime.tv_usec;
 }
 
 static uint64_t rng = 0x853c49e6748fea9bu;
@@ -201,7 +201,7 @@ static void
 field_costs(void)
 {
   enum { NF = 1000000 };
-  static const double mag[] = {1, 1e-3, 1e-5, 1e-6, 1e-9, 1e6, 1e20};
+  static const double mag[] = { 1, 1e-3, 1e-5, 1e-6, 1e-9, 1e6, 1e20 };
   char *buf = malloc((size_t)NF * 32);
   double *a = malloc(NF * sizeof *a), *b = malloc(NF * sizeof *b);
   if (!buf || !a || !b) {
@@ -262,8 +262,10 @@ main(int argc, char **argv)
     char *end;
     double d = strtod(want, &end);
     if (*end || !(d >= 1 && d <= 1e10)) {
-      fprintf(stderr, "bench-parse: CONTACTS '%s': expected a number in "
-                      "1..1e10 (e.g. 1e7)\n", want);
+      fprintf(stderr,
+              "bench-parse: CONTACTS '%s': expected a number in "
+              "1..1e10 (e.g. 1e7)\n",
+              want);
       return 2;
     }
     ncontacts = (long)d;
@@ -279,8 +281,10 @@ main(int argc, char **argv)
   snprintf(log, sizeof log, "%s/bench-parse-time.log", out);
   double t0 = now();
   if (generate(a1, p1, nsnap)) {
-    fprintf(stderr, "bench-parse: cannot write the dumps in %s (disk "
-                    "full? try a smaller CONTACTS)\n", out);
+    fprintf(stderr,
+            "bench-parse: cannot write the dumps in %s (disk "
+            "full? try a smaller CONTACTS)\n",
+            out);
     return 1;
   }
   double mb = file_mb(a1) + file_mb(p1);
@@ -321,7 +325,7 @@ main(int argc, char **argv)
            p1, pyout);
   double t_np = timed(cmd, &c_np);
   long m_np = 0;
-  double S_np[3] = {NAN, NAN, NAN};
+  double S_np[3] = { NAN, NAN, NAN };
   FILE *f = fopen(pyout, "r");
   if (f) {
     if (fscanf(f, "%ld %lf %lf %lf", &m_np, &S_np[0], &S_np[1], &S_np[2]) != 4)
@@ -361,17 +365,16 @@ main(int argc, char **argv)
   printf("method\tcontacts\tMB\twall_s\tcpu_s\tMB_per_cpu_s\t"
          "contacts_per_cpu_s\tMB_per_wall_s\tcpu_ratio_to_granum\t"
          "S_rel_diff\n");
-  printf("granum\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t1\t0\n", m,
-         mb, t_gn, c_gn, mb / c_gn, m / c_gn, mb / t_gn);
+  printf("granum\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t1\t0\n", m, mb, t_gn,
+         c_gn, mb / c_gn, m / c_gn, mb / t_gn);
   if (t_wc > 0)
-    printf("wc-l\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t%.3f\tnan\n",
-           total, mb, t_wc, c_wc, mb / c_wc, total / c_wc, mb / t_wc,
-           c_wc / c_gn);
+    printf("wc-l\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t%.3f\tnan\n", total,
+           mb, t_wc, c_wc, mb / c_wc, total / c_wc, mb / t_wc, c_wc / c_gn);
   if (t_np > 0)
     printf("numpy.loadtxt\t%ld\t%.0f\t%.3f\t%.3f\t%.1f\t%.3g\t%.1f\t%.3f\t"
            "%.2g\n",
-           m_np, mb, t_np, c_np, mb / c_np, m_np / c_np, mb / t_np,
-           c_np / c_gn, agree);
+           m_np, mb, t_np, c_np, mb / c_np, m_np / c_np, mb / t_np, c_np / c_gn,
+           agree);
   else
     printf("# numpy run failed\n");
   printf("# cpu_s: user + sys CPU time (one core; the machine is shared, "
@@ -396,13 +399,14 @@ main(int argc, char **argv)
     if (t_np > 0)
       fprintf(f, "\"numpy.loadtxt\"\t%.1f\n", mb / c_np);
     fclose(f);
-    snprintf(cmd, sizeof cmd,
-             "command -v gnuplot >/dev/null 2>&1 && gnuplot -e \"set "
-             "terminal png size 640,400; set output '%s'; set style fill "
-             "solid; set boxwidth 0.6; set ylabel 'MB per CPU second'; set title "
-             "'LAMMPS dump parsing, %ld contacts'; set yrange [0:*]; "
-             "plot '%s' using 0:2:xtic(1) with boxes notitle\"",
-             png, total, dat);
+    snprintf(
+        cmd, sizeof cmd,
+        "command -v gnuplot >/dev/null 2>&1 && gnuplot -e \"set "
+        "terminal png size 640,400; set output '%s'; set style fill "
+        "solid; set boxwidth 0.6; set ylabel 'MB per CPU second'; set title "
+        "'LAMMPS dump parsing, %ld contacts'; set yrange [0:*]; "
+        "plot '%s' using 0:2:xtic(1) with boxes notitle\"",
+        png, total, dat);
     if (system(cmd) == 0)
       printf("# chart: %s\n", png);
     else

@@ -89,7 +89,8 @@ write_string_attr(hid_t loc, const char *name, const char *val)
   if (t < 0)
     return -1;
   int rc = 0;
-  if (H5Tset_size(t, strlen(val) + 1) < 0 || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0)
+  if (H5Tset_size(t, strlen(val) + 1) < 0
+      || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0)
     rc = -1;
   if (rc == 0)
     rc = write_attr(loc, name, t, 0, NULL, val);
@@ -103,7 +104,7 @@ static int
 write_ds(hid_t g, const char *name, hid_t memtype, hid_t filetype, size_t n,
          int cols, const void *data)
 {
-  hsize_t dims[2] = {n, (hsize_t)cols};
+  hsize_t dims[2] = { n, (hsize_t)cols };
   hid_t sp = H5Screate_simple(cols > 1 ? 2 : 1, dims, NULL);
   if (sp < 0)
     return -1;
@@ -144,8 +145,8 @@ put_snapshot(h5w *w, const gn_snapshot *s)
   hsize_t three = 3;
   int64_t step = s->step;
   unsigned has = s->has;
-  int per[3] = {s->box.periodic[0], s->box.periodic[1], s->box.periodic[2]};
-  double tilt[3] = {s->box.xy, s->box.xz, s->box.yz};
+  int per[3] = { s->box.periodic[0], s->box.periodic[1], s->box.periodic[2] };
+  double tilt[3] = { s->box.xy, s->box.xz, s->box.yz };
   rc |= write_attr(g, "step", H5T_NATIVE_INT64, 0, NULL, &step);
   if (s->has & GN_HAS_TIME)
     rc |= write_attr(g, "time", H5T_NATIVE_DOUBLE, 0, NULL, &s->time);
@@ -154,9 +155,9 @@ put_snapshot(h5w *w, const gn_snapshot *s)
   rc |= write_attr(g, "box_hi", H5T_NATIVE_DOUBLE, 1, &three, s->box.hi);
   rc |= write_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, 1, &three, tilt);
   rc |= write_attr(g, "box_periodic", H5T_NATIVE_INT, 1, &three, per);
-  hid_t gp = rc ? -1
-                : H5Gcreate2(g, "particles", H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT);
+  hid_t gp
+      = rc ? -1
+           : H5Gcreate2(g, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (gp < 0)
     rc = -1;
   if (rc == 0) {
@@ -180,9 +181,9 @@ put_snapshot(h5w *w, const gn_snapshot *s)
   }
   if (gp >= 0 && H5Gclose(gp) < 0)
     rc = -1;
-  hid_t gc = rc ? -1
-                : H5Gcreate2(g, "contacts", H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT);
+  hid_t gc
+      = rc ? -1
+           : H5Gcreate2(g, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (gc < 0)
     rc = -1;
   if (rc == 0) {
@@ -226,8 +227,8 @@ hdf5_put(void *st, const gn_snapshot *s, gn_errctx *e)
     return gn_error_set(e, GN_ENOMEM, w->path, 0, "out of memory");
   if (rc)
     return gn_error_set(e, GN_EIO, w->path, 0,
-                        "HDF5 error writing snapshot %zu (step %ld)",
-                        w->count, s->step);
+                        "HDF5 error writing snapshot %zu (step %ld)", w->count,
+                        s->step);
   return GN_OK;
 }
 
@@ -298,7 +299,8 @@ gn_io_hdf5_writer(gn_writer *wr, const char *path, gn_errctx *e)
   if (!bad) {
     int32_t ver = LAYOUT_VERSION;
     bad |= write_string_attr(w->file, "granum_format", "granum-dump");
-    bad |= write_attr(w->file, "granum_layout", H5T_NATIVE_INT32, 0, NULL, &ver);
+    bad |= write_attr(w->file, "granum_layout", H5T_NATIVE_INT32, 0, NULL,
+                      &ver);
     if (bad)
       (void)H5Fclose(w->file); /* failing anyway; the file is removed */
   }
@@ -355,8 +357,7 @@ read_attr(hid_t loc, const char *name, hid_t memtype, size_t count, void *val,
  * whether the has-bit says it exists.  0 ok, -1 HDF5 error or shape
  * mismatch. */
 static int
-read_ds(hid_t g, const char *name, hid_t memtype, size_t n, int cols,
-        void *buf)
+read_ds(hid_t g, const char *name, hid_t memtype, size_t n, int cols, void *buf)
 {
   hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
   if (d < 0)
@@ -364,12 +365,13 @@ read_ds(hid_t g, const char *name, hid_t memtype, size_t n, int cols,
   int rc = 0;
   hid_t sp = H5Dget_space(d);
   int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
-  hsize_t dims[2] = {0, 0};
-  if (rank != (cols > 1 ? 2 : 1) || H5Sget_simple_extent_dims(sp, dims, NULL) < 0 ||
-      dims[0] != n || (cols > 1 && dims[1] != (hsize_t)cols))
+  hsize_t dims[2] = { 0, 0 };
+  if (rank != (cols > 1 ? 2 : 1)
+      || H5Sget_simple_extent_dims(sp, dims, NULL) < 0 || dims[0] != n
+      || (cols > 1 && dims[1] != (hsize_t)cols))
     rc = -1;
-  if (rc == 0 && n > 0 &&
-      H5Dread(d, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+  if (rc == 0 && n > 0
+      && H5Dread(d, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
     rc = -1;
   if (sp >= 0 && H5Sclose(sp) < 0)
     rc = -1;
@@ -386,7 +388,7 @@ ds_len(hid_t g, const char *name)
   if (d < 0)
     return -1;
   hid_t sp = H5Dget_space(d);
-  hsize_t dims[2] = {0, 0};
+  hsize_t dims[2] = { 0, 0 };
   long long n = -1;
   /* the rank checked before dims is filled: a damaged file's dataset of
    * rank 3 or more would write past dims */
@@ -428,12 +430,12 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
   int per[3];
   double tilt[3];
   snprintf(r->where, sizeof r->where, "snapshot_%07zu", r->next);
-  if (read_attr(g, "step", H5T_NATIVE_INT64, 1, &step, 1) ||
-      read_attr(g, "has", H5T_NATIVE_UINT, 1, &has, 1) ||
-      read_attr(g, "box_lo", H5T_NATIVE_DOUBLE, 3, s->box.lo, 1) ||
-      read_attr(g, "box_hi", H5T_NATIVE_DOUBLE, 3, s->box.hi, 1) ||
-      read_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, 3, tilt, 1) ||
-      read_attr(g, "box_periodic", H5T_NATIVE_INT, 3, per, 1))
+  if (read_attr(g, "step", H5T_NATIVE_INT64, 1, &step, 1)
+      || read_attr(g, "has", H5T_NATIVE_UINT, 1, &has, 1)
+      || read_attr(g, "box_lo", H5T_NATIVE_DOUBLE, 3, s->box.lo, 1)
+      || read_attr(g, "box_hi", H5T_NATIVE_DOUBLE, 3, s->box.hi, 1)
+      || read_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, 3, tilt, 1)
+      || read_attr(g, "box_periodic", H5T_NATIVE_INT, 3, per, 1))
     return -1;
   s->step = (long)step;
   s->box.xy = tilt[0];
@@ -592,7 +594,8 @@ gn_io_hdf5_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
   if (!bad) {
     hid_t a = H5Aopen(r->file, "granum_format", H5P_DEFAULT);
     hid_t t = a < 0 ? -1 : H5Aget_type(a);
-    if (t >= 0 && H5Tget_class(t) == H5T_STRING && H5Tget_size(t) < sizeof fmt) {
+    if (t >= 0 && H5Tget_class(t) == H5T_STRING
+        && H5Tget_size(t) < sizeof fmt) {
       hid_t mt = H5Tcopy(t);
       if (mt < 0 || H5Aread(a, mt, fmt) < 0)
         fmt[0] = '\0';
@@ -603,9 +606,9 @@ gn_io_hdf5_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
       fmt[0] = '\0';
     if (a >= 0 && H5Aclose(a) < 0)
       fmt[0] = '\0';
-    if (strcmp(fmt, "granum-dump") != 0 ||
-        read_attr(r->file, "granum_layout", H5T_NATIVE_INT32, 1, &ver, 1) ||
-        ver != LAYOUT_VERSION)
+    if (strcmp(fmt, "granum-dump") != 0
+        || read_attr(r->file, "granum_layout", H5T_NATIVE_INT32, 1, &ver, 1)
+        || ver != LAYOUT_VERSION)
       bad = 2;
     if (bad)
       (void)H5Fclose(r->file); /* failing anyway: the first error is kept */

@@ -59,14 +59,14 @@ typedef struct {
   int has_time;
   double time;
   gn_box box;
-  size_t n;        /* rows of this snapshot over all pieces */
-  size_t *npiece;  /* rows per piece */
-  char *cols;      /* column names of the first piece (copy) */
+  size_t n;       /* rows of this snapshot over all pieces */
+  size_t *npiece; /* rows per piece */
+  char *cols;     /* column names of the first piece (copy) */
   size_t ncol;
-  char **colv;     /* pointers into cols */
+  char **colv; /* pointers into cols */
   size_t colv_cap, cols_cap;
-  long line;       /* line of ITEM: TIMESTEP in piece 0 */
-  int index_col;   /* the `index` column, for headerless pieces (-1) */
+  long line;     /* line of ITEM: TIMESTEP in piece 0 */
+  int index_col; /* the `index` column, for headerless pieces (-1) */
 } dhead;
 
 static int
@@ -171,8 +171,8 @@ static int
 is_item(const char *line, const char *item)
 {
   size_t k = strlen(item);
-  return strncmp(line, "ITEM: ", 6) == 0 && strncmp(line + 6, item, k) == 0 &&
-         (line[6 + k] == '\0' || line[6 + k] == ' ' || line[6 + k] == '\t');
+  return strncmp(line, "ITEM: ", 6) == 0 && strncmp(line + 6, item, k) == 0
+         && (line[6 + k] == '\0' || line[6 + k] == ' ' || line[6 + k] == '\t');
 }
 
 static int
@@ -235,9 +235,10 @@ read_box(gn_text *t, const char *line, gn_box *b, gn_errctx *e)
   for (int k = 0; k < nflag; k++)
     b->periodic[k] = tok[k][0] == 'p' && tok[k][1] == 'p';
   if (nflag != 0 && nflag != 3)
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
-                        "BOX BOUNDS: expected three boundary flags (pp ff ...)");
-  double v[3][3] = {{0}};
+    return gn_error_set(
+        e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        "BOX BOUNDS: expected three boundary flags (pp ff ...)");
+  double v[3][3] = { { 0 } };
   for (int k = 0; k < 3; k++) {
     char *l;
     int rc = next_line(t, &l, e);
@@ -284,8 +285,7 @@ read_box(gn_text *t, const char *line, gn_box *b, gn_errctx *e)
 /* Read the header of the next snapshot of one piece.  GN_EOF when the
  * piece ends cleanly before ITEM: TIMESTEP. */
 static int
-read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
-                  gn_errctx *e)
+read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
 {
   char *line;
   int rc, has_time = 0;
@@ -330,7 +330,8 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
   } else if (step != h->step) {
     return gn_error_set(e, GN_EFORMAT, gn_text_path(t), at,
                         "per-processor piece at step %ld, the first piece "
-                        "at step %ld", step, h->step);
+                        "at step %ld",
+                        step, h->step);
   }
   long n = -1;
   int have_box = 0;
@@ -339,7 +340,8 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
     if (rc == GN_EOF)
       return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                           "truncated snapshot: file ends in the header of "
-                          "step %ld", step);
+                          "step %ld",
+                          step);
     if (rc != GN_OK)
       return rc;
     if (strncmp(line, "ITEM: ", 6) != 0)
@@ -365,8 +367,8 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
       if (n < 0)
         return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                             "negative NUMBER OF");
-    } else if (is_item(line, "BOX BOUNDS") ||
-               strncmp(line, "ITEM: BOX BOUNDS", 16) == 0) {
+    } else if (is_item(line, "BOX BOUNDS")
+               || strncmp(line, "ITEM: BOX BOUNDS", 16) == 0) {
       gn_box b;
       if ((rc = read_box(t, line, &b, e)) != GN_OK)
         return rc;
@@ -380,8 +382,8 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
                             "column line before NUMBER OF and BOX BOUNDS");
       char *cols = gn_text_skip_field(line + 6);
       if (first) {
-        if ((rc = save_columns(h, cols, e, gn_text_path(t),
-                               gn_text_lineno(t))) != GN_OK)
+        if ((rc = save_columns(h, cols, e, gn_text_path(t), gn_text_lineno(t)))
+            != GN_OK)
           return rc;
       } else {
         /* the pieces must agree on the columns */
@@ -392,14 +394,13 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows,
           if (!*p)
             break;
           char *q = gn_text_skip_field(p);
-          if (k >= h->ncol || strlen(h->colv[k]) != (size_t)(q - p) ||
-              strncmp(h->colv[k], p, (size_t)(q - p)) != 0)
+          if (k >= h->ncol || strlen(h->colv[k]) != (size_t)(q - p)
+              || strncmp(h->colv[k], p, (size_t)(q - p)) != 0)
             break;
           p = q;
         }
         if (*p || k != h->ncol)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                              gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                               "per-processor pieces with different columns");
       }
       if (h->ncol == 0)
@@ -431,8 +432,8 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
       int rc = next_line(t, &line, e);
       if (rc != GN_OK && rc != GN_EOF)
         return rc;
-      if (gn_text_lineno(t) <= 1 &&
-          (rc == GN_EOF || strncmp(line, "ITEM:", 5) != 0))
+      if (gn_text_lineno(t) <= 1
+          && (rc == GN_EOF || strncmp(line, "ITEM:", 5) != 0))
         d->headerless[k] = 1;
       if (rc == GN_OK)
         gn_text_unget(t);
@@ -442,8 +443,7 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
         char *line;
         int rc = next_line(t, &line, e);
         if (rc == GN_OK)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                              gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                               "rows after the last snapshot of the first "
                               "per-processor piece");
         if (rc != GN_EOF)
@@ -492,11 +492,11 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
 /* The next row of piece pc of the current snapshot into *line: GN_OK, or
  * GN_EOF when the piece has no more rows for it.  `got` rows of the piece
  * and `total` of the snapshot were read before. */
-static int next_row(gn_text *t, char **line, size_t got, size_t want,
-                    long step, gn_errctx *e);
+static int next_row(gn_text *t, char **line, size_t got, size_t want, long step,
+                    gn_errctx *e);
 static int
-piece_row(const dstream *d, const dhead *h, size_t pc, size_t got,
-          size_t total, char **line, gn_errctx *e)
+piece_row(const dstream *d, const dhead *h, size_t pc, size_t got, size_t total,
+          char **line, gn_errctx *e)
 {
   gn_text *t = d->piece[pc];
   if (h->npiece[pc] != ROWS_BY_INDEX) {
@@ -532,16 +532,17 @@ next_row(gn_text *t, char **line, size_t got, size_t want, long step,
     return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                         "truncated snapshot: step %ld announces %zu rows, "
                         "%s after %zu",
-                        step, want, rc == GN_EOF ? "the file ends" :
-                        "the next ITEM: comes", got);
+                        step, want,
+                        rc == GN_EOF ? "the file ends" : "the next ITEM: comes",
+                        got);
   return rc;
 }
 
 /* Parse the fields of one row into vals[slot[k]] for the columns k with
  * slot[k] >= 0 (others are only counted). */
 static int
-parse_row(gn_text *t, char *line, const dhead *h, const int *slot,
-          double *vals, gn_errctx *e)
+parse_row(gn_text *t, char *line, const dhead *h, const int *slot, double *vals,
+          gn_errctx *e)
 {
   char *p = gn_text_skip_blanks(line);
   for (size_t k = 0; k < h->ncol; k++) {
@@ -576,15 +577,30 @@ parse_row(gn_text *t, char *line, const dhead *h, const int *slot,
 /* ------------------------------------------------------------ atoms */
 
 enum {
-  A_ID, A_X, A_Y, A_Z, A_R, A_VX, A_VY, A_VZ, A_MASS, A_IX, A_IY, A_IZ,
-  A_WX, A_WY, A_WZ, A_TYPE, A_N
+  A_ID,
+  A_X,
+  A_Y,
+  A_Z,
+  A_R,
+  A_VX,
+  A_VY,
+  A_VZ,
+  A_MASS,
+  A_IX,
+  A_IY,
+  A_IZ,
+  A_WX,
+  A_WY,
+  A_WZ,
+  A_TYPE,
+  A_N
 };
 
 typedef struct {
-  int slot[A_N];  /* column of each field, -1 when absent */
-  int scaled[3];  /* xs / xsu */
+  int slot[A_N]; /* column of each field, -1 when absent */
+  int scaled[3]; /* xs / xsu */
   int unwrapped[3];
-  int diameter;   /* `diameter` instead of `radius` */
+  int diameter; /* `diameter` instead of `radius` */
   unsigned has;
 } atom_plan;
 
@@ -597,9 +613,9 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
   memset(a->scaled, 0, sizeof a->scaled);
   memset(a->unwrapped, 0, sizeof a->unwrapped);
   a->diameter = 0;
-  static const char *const names[A_N] = {
-      "id", "x", "y", "z", "radius", "vx", "vy", "vz", "mass", "ix", "iy",
-      "iz", "omegax", "omegay", "omegaz", "type"};
+  static const char *const names[A_N]
+      = { "id",   "x",  "y",  "z",  "radius", "vx",     "vy",     "vz",
+          "mass", "ix", "iy", "iz", "omegax", "omegay", "omegaz", "type" };
   int *cs = realloc(*colslot, (h->ncol ? h->ncol : 1) * sizeof *cs);
   if (!cs)
     return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
@@ -611,8 +627,9 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
       if (!strcmp(n, names[k]))
         f = k;
     for (int d = 0; d < 3 && f < 0; d++) {
-      static const char *const sx[3][3] = {
-          {"xs", "ys", "zs"}, {"xu", "yu", "zu"}, {"xsu", "ysu", "zsu"}};
+      static const char *const sx[3][3] = { { "xs", "ys", "zs" },
+                                            { "xu", "yu", "zu" },
+                                            { "xsu", "ysu", "zsu" } };
       for (int v = 0; v < 3; v++)
         if (!strcmp(n, sx[v][d])) {
           f = A_X + d;
@@ -641,12 +658,13 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
   if (missing)
     return gn_error_set(e, GN_EFORMAT, path, h->line,
                         "the atom dump has no column %s", missing);
-  if ((a->scaled[0] || a->scaled[1] || a->scaled[2]) &&
-      !(a->scaled[0] && a->scaled[1] && a->scaled[2]))
+  if ((a->scaled[0] || a->scaled[1] || a->scaled[2])
+      && !(a->scaled[0] && a->scaled[1] && a->scaled[2]))
     return gn_error_set(e, GN_EFORMAT, path, h->line,
                         "scaled and unscaled coordinates mixed");
   a->has = 0;
-#define ALL3(s0) (a->slot[s0] >= 0 && a->slot[s0 + 1] >= 0 && a->slot[s0 + 2] >= 0)
+#define ALL3(s0)                                                               \
+  (a->slot[s0] >= 0 && a->slot[s0 + 1] >= 0 && a->slot[s0 + 2] >= 0)
   if (ALL3(A_VX))
     a->has |= GN_HAS_V;
   if (ALL3(A_WX))
@@ -671,7 +689,7 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
 static int
 wrap(const gn_box *b, double x[3], int img[3], const int which[3])
 {
-  double L[3], s[3], n[3] = {0, 0, 0};
+  double L[3], s[3], n[3] = { 0, 0, 0 };
   for (int k = 0; k < 3; k++) {
     L[k] = b->hi[k] - b->lo[k];
     if (!(L[k] > 0))
@@ -697,32 +715,50 @@ wrap(const gn_box *b, double x[3], int img[3], const int which[3])
 /* ------------------------------------------------------------ contacts */
 
 enum {
-  K_ID1, K_ID2, K_FX, K_FY, K_FZ, K_FNX, K_FNY, K_FNZ, K_FTX, K_FTY, K_FTZ,
-  K_LX, K_LY, K_LZ, K_CX, K_CY, K_CZ, K_DELTA, K_DIST, K_N
+  K_ID1,
+  K_ID2,
+  K_FX,
+  K_FY,
+  K_FZ,
+  K_FNX,
+  K_FNY,
+  K_FNZ,
+  K_FTX,
+  K_FTY,
+  K_FTZ,
+  K_LX,
+  K_LY,
+  K_LZ,
+  K_CX,
+  K_CY,
+  K_CZ,
+  K_DELTA,
+  K_DIST,
+  K_N
 };
-static const char *const keynames[K_N] = {
-    "id1", "id2", "fx",  "fy", "fz", "fnx", "fny", "fnz", "ftx", "fty",
-    "ftz", "lx",  "ly",  "lz", "cx", "cy",  "cz",  "delta", "dist"};
+static const char *const keynames[K_N]
+    = { "id1", "id2", "fx", "fy", "fz", "fnx", "fny", "fnz",   "ftx", "fty",
+        "ftz", "lx",  "ly", "lz", "cx", "cy",  "cz",  "delta", "dist" };
 
 /* Column maps shipped with granum (granum-dump(5), COLUMN MAPS). */
 static const struct {
   const char *name, *map;
 } presets[] = {
-    /* compute pp all property/local patom1 patom2 [cutoff radius]
-     * compute pl all pair/local dist force fx fy fz p1 ... p10 [cutoff radius]
-     * dump ... local N FILE index c_pp[1] c_pp[2] c_pl[*] */
-    {"lammps-hooke",
-     "id1=c_pp[1],id2=c_pp[2],dist=c_pl[1],fnx=c_pl[3],fny=c_pl[4],"
-     "fnz=c_pl[5],ftx=c_pl[6],fty=c_pl[7],ftz=c_pl[8]"},
-    /* pair granular, compute pl all pair/local dist force fx fy fz p1 ... p12:
-     * p10..p12 (c_pl[15..17]) the branch vector */
-    {"lammps-granular",
-     "id1=c_pp[1],id2=c_pp[2],dist=c_pl[1],fnx=c_pl[3],fny=c_pl[4],"
-     "fnz=c_pl[5],ftx=c_pl[6],fty=c_pl[7],ftz=c_pl[8],lx=c_pl[15],"
-     "ly=c_pl[16],lz=c_pl[17]"},
-    /* LIGGGHTS compute pair/gran/local with no keywords (pos vel id force
-     * torque history contactArea): columns 13, 14 ids, 16..18 force */
-    {"liggghts", "liggghts:pos,vel,id,force"},
+  /* compute pp all property/local patom1 patom2 [cutoff radius]
+   * compute pl all pair/local dist force fx fy fz p1 ... p10 [cutoff radius]
+   * dump ... local N FILE index c_pp[1] c_pp[2] c_pl[*] */
+  { "lammps-hooke",
+    "id1=c_pp[1],id2=c_pp[2],dist=c_pl[1],fnx=c_pl[3],fny=c_pl[4],"
+    "fnz=c_pl[5],ftx=c_pl[6],fty=c_pl[7],ftz=c_pl[8]" },
+  /* pair granular, compute pl all pair/local dist force fx fy fz p1 ... p12:
+   * p10..p12 (c_pl[15..17]) the branch vector */
+  { "lammps-granular",
+    "id1=c_pp[1],id2=c_pp[2],dist=c_pl[1],fnx=c_pl[3],fny=c_pl[4],"
+    "fnz=c_pl[5],ftx=c_pl[6],fty=c_pl[7],ftz=c_pl[8],lx=c_pl[15],"
+    "ly=c_pl[16],lz=c_pl[17]" },
+  /* LIGGGHTS compute pair/gran/local with no keywords (pos vel id force
+   * torque history contactArea): columns 13, 14 ids, 16..18 force */
+  { "liggghts", "liggghts:pos,vel,id,force" },
 };
 
 typedef struct {
@@ -770,22 +806,21 @@ liggghts_map(colmap *m, const char *kw, gn_errctx *e)
   static const struct {
     const char *name;
     int width;
-  } order[] = {{"pos", 6},         {"vel", 6},
-               {"id", 3},          {"force", 3},
-               {"force_normal", 3}, {"force_tangential", 3},
-               {"torque", 3},      {"history", -1},
-               {"contactArea", 1}, {"delta", 1},
-               {"contactPoint", 3}, {"heatFlux", 1}};
+  } order[]
+      = { { "pos", 6 },    { "vel", 6 },          { "id", 3 },
+          { "force", 3 },  { "force_normal", 3 }, { "force_tangential", 3 },
+          { "torque", 3 }, { "history", -1 },     { "contactArea", 1 },
+          { "delta", 1 },  { "contactPoint", 3 }, { "heatFlux", 1 } };
   enum { NORD = sizeof order / sizeof order[0] };
-  int on[NORD] = {0}, hist = -1;
+  int on[NORD] = { 0 }, hist = -1;
   const char *p = kw;
   while (*p) {
     size_t n = strcspn(p, ",");
     int found = 0;
     for (int k = 0; k < NORD; k++) {
       size_t l = strlen(order[k].name);
-      if (n >= l && !strncmp(p, order[k].name, l) &&
-          (n == l || (k == 7 && p[l] == '='))) {
+      if (n >= l && !strncmp(p, order[k].name, l)
+          && (n == l || (k == 7 && p[l] == '='))) {
         on[k] = found = 1;
         if (k == 7 && n > l)
           hist = atoi(p + l + 1);
@@ -816,8 +851,8 @@ liggghts_map(colmap *m, const char *kw, gn_errctx *e)
       }
       w = hist;
     }
-    static const int first_key[NORD] = {-1, -1, K_ID1, K_FX, K_FNX, K_FTX,
-                                        -1, -1, -1,    K_DELTA, K_CX, -1};
+    static const int first_key[NORD]
+        = { -1, -1, K_ID1, K_FX, K_FNX, K_FTX, -1, -1, -1, K_DELTA, K_CX, -1 };
     int nk = k == 2 ? 2 : w;
     if (first_key[k] >= 0)
       for (int j = 0; j < nk; j++) {
@@ -844,10 +879,10 @@ parse_map(colmap *m, const char *s, const char *what, gn_errctx *e)
     const char *eq = memchr(p, '=', n);
     if (!eq || eq == p || eq + 1 == p + n)
       return gn_error_set(e, GN_EINVAL, NULL, 0,
-                          "%s: expected KEY=COLUMN, found '%.*s'", what,
-                          (int)n, p);
-    int rc = set_key(m, p, (size_t)(eq - p), eq + 1,
-                     (size_t)(p + n - eq - 1), what, e);
+                          "%s: expected KEY=COLUMN, found '%.*s'", what, (int)n,
+                          p);
+    int rc = set_key(m, p, (size_t)(eq - p), eq + 1, (size_t)(p + n - eq - 1),
+                     what, e);
     if (rc != GN_OK)
       return rc;
     p += n;
@@ -873,7 +908,7 @@ col_match(const char *pat, const char *name)
 typedef struct {
   int slot[K_N];
   unsigned has;
-  int mode_f;  /* 0 total given, 1 fn + ft, 2 fn only */
+  int mode_f; /* 0 total given, 1 fn + ft, 2 fn only */
 } contact_plan;
 
 static int
@@ -898,8 +933,8 @@ plan_contacts(const dhead *h, const colmap *m, contact_plan *c, int **colslot,
                               m->col[k]);
         if (cs[j] >= 0)
           return gn_error_set(e, GN_EFORMAT, path, h->line,
-                              "column %s mapped to both %s and %s",
-                              h->colv[j], keynames[cs[j]], keynames[k]);
+                              "column %s mapped to both %s and %s", h->colv[j],
+                              keynames[cs[j]], keynames[k]);
         c->slot[k] = (int)j;
         cs[j] = k;
       }
@@ -913,7 +948,7 @@ plan_contacts(const dhead *h, const colmap *m, contact_plan *c, int **colslot,
   if (c->slot[K_ID1] < 0 || c->slot[K_ID2] < 0)
     return gn_error_set(e, GN_EINVAL, path, h->line,
                         "the column map must give id1 and id2");
-  int groups[] = {K_FX, K_FNX, K_FTX, K_LX, K_CX};
+  int groups[] = { K_FX, K_FNX, K_FTX, K_LX, K_CX };
   for (int g = 0; g < 5; g++)
     if (ANY3(groups[g]) && !ALL3(groups[g]))
       return gn_error_set(e, GN_EINVAL, path, h->line,
@@ -991,7 +1026,8 @@ static size_t
 find_id(const lammps_state *L, const gn_snapshot *s, long id)
 {
   if (L->dense_len) {
-    if (id < L->dense_lo || (double)id - (double)L->dense_lo >= (double)L->dense_len)
+    if (id < L->dense_lo
+        || (double)id - (double)L->dense_lo >= (double)L->dense_len)
       return GN_NO_PARTICLE;
     return L->dense[id - L->dense_lo];
   }
@@ -1006,7 +1042,7 @@ lammps_close(void *st)
     return;
   stream_close(&L->atoms);
   stream_close(&L->contacts);
-  dhead *hs[2] = {&L->ha, &L->hc};
+  dhead *hs[2] = { &L->ha, &L->hc };
   for (int k = 0; k < 2; k++) {
     free(hs[k]->npiece);
     free(hs[k]->cols);
@@ -1054,8 +1090,8 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   if (ch < 0)
     return ch;
   if (ch) {
-    int rc = plan_atoms(h, &L->ap, &L->aslot, e,
-                        gn_text_path(L->atoms.piece[0]));
+    int rc
+        = plan_atoms(h, &L->ap, &L->aslot, e, gn_text_path(L->atoms.piece[0]));
     if (rc != GN_OK)
       return rc;
   }
@@ -1064,11 +1100,11 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   const gn_box *b = &s->box;
-  const double L3[3] = {b->hi[0] - b->lo[0], b->hi[1] - b->lo[1],
-                  b->hi[2] - b->lo[2]};
+  const double L3[3]
+      = { b->hi[0] - b->lo[0], b->hi[1] - b->lo[1], b->hi[2] - b->lo[2] };
   int any_unwrapped = a->unwrapped[0] || a->unwrapped[1] || a->unwrapped[2];
-  int has_iflags = a->slot[A_IX] >= 0 && a->slot[A_IY] >= 0 &&
-                   a->slot[A_IZ] >= 0;
+  int has_iflags
+      = a->slot[A_IX] >= 0 && a->slot[A_IY] >= 0 && a->slot[A_IZ] >= 0;
   double v[A_N];
   for (size_t pc = 0; pc < L->atoms.npiece; pc++) {
     gn_text *t = L->atoms.piece[pc];
@@ -1084,14 +1120,14 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       /* ids are read as doubles (LIGGGHTS writes them so): exact below
        * 2^53 (a double 2^53 may be the field 2^53 + 1 rounded) */
       if (!(fabs(v[A_ID]) < 9007199254740992.0))
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
-                            "atom id %.17g is not below 2^53 (not read exactly)",
-                            v[A_ID]);
+        return gn_error_set(
+            e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+            "atom id %.17g is not below 2^53 (not read exactly)", v[A_ID]);
       long id = (long)v[A_ID];
       if (v[A_ID] != (double)id)
         return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                             "atom id %.17g is not an integer", v[A_ID]);
-      double x[3] = {v[A_X], v[A_Y], v[A_Z]};
+      double x[3] = { v[A_X], v[A_Y], v[A_Z] };
       if (a->scaled[0]) {
         double xs = x[0], ys = x[1], zs = x[2];
         x[0] = b->lo[0] + xs * L3[0] + ys * b->xy + zs * b->xz;
@@ -1103,12 +1139,11 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                             "atom %ld: radius %.17g is not positive", id, rad);
       size_t k = s->n;
-      int img[3] = {0, 0, 0};
+      int img[3] = { 0, 0, 0 };
       if (has_iflags)
         for (int d = 0; d < 3; d++) {
           /* checked before the cast: (int) of a double beyond int is UB */
-          if (!(fabs(v[A_IX + d]) <= 1e9) ||
-              v[A_IX + d] != floor(v[A_IX + d]))
+          if (!(fabs(v[A_IX + d]) <= 1e9) || v[A_IX + d] != floor(v[A_IX + d]))
             return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
                                 gn_text_lineno(t),
                                 "atom %ld: image flag %.17g is not an integer "
@@ -1117,10 +1152,9 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
           img[d] = (int)v[A_IX + d];
         }
       if (any_unwrapped) {
-        int cnt[3] = {0, 0, 0};
+        int cnt[3] = { 0, 0, 0 };
         if (wrap(b, x, cnt, a->unwrapped) != 0)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                              gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                               "atom %ld: unwrapped position more than 10^9 "
                               "boxes away",
                               id);
@@ -1139,20 +1173,17 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         memcpy(s->image + 3 * k, img, sizeof img);
       if (a->has & GN_HAS_MASS) {
         if (!(v[A_MASS] > 0))
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                              gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                               "atom %ld: mass %.17g is not positive", id,
                               v[A_MASS]);
         s->mass[k] = v[A_MASS];
       }
       if (a->has & GN_HAS_SPECIES) {
         if (!(fabs(v[A_TYPE]) <= 1e9) || v[A_TYPE] != floor(v[A_TYPE]))
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                              gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                               "atom %ld: type %.17g is not an integer in "
                               "[-10^9, 10^9]",
-                              id,
-                              v[A_TYPE]);
+                              id, v[A_TYPE]);
         s->species[k] = (int)v[A_TYPE];
       }
     }
@@ -1201,20 +1232,17 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       for (int q = 0; q < 2; q++) {
         double idv = v[K_ID1 + q];
         if (!(fabs(idv) < 9007199254740992.0))
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                              gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                               "%s %.17g is not below 2^53 (not read exactly)",
                               keynames[K_ID1 + q], idv);
         long id = (long)idv;
         if (idv != (double)id)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                              gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                               "%s %.17g is not an integer atom id",
                               keynames[K_ID1 + q], idv);
         ij[q] = find_id(L, s, id);
         if (ij[q] == GN_NO_PARTICLE)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                              gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                               "contact names atom %ld, which is not in the "
                               "atom dump at step %ld",
                               id, h->step);
@@ -1222,7 +1250,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       size_t i = ij[0], j = ij[1];
       if (c->slot[K_DIST] >= 0 && v[K_DIST] >= s->r[i] + s->r[j])
         continue; /* a neighbour pair, not a contact */
-      double f[3], ft[3] = {0, 0, 0};
+      double f[3], ft[3] = { 0, 0, 0 };
       for (int d = 0; d < 3; d++) {
         if (c->mode_f == 0) {
           f[d] = v[K_FX + d];

@@ -131,13 +131,13 @@ read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
   int ncol = dim == 3 ? 14 : 8;
   double v[15];
   for (size_t k = 0; k < np; k++) {
-    rc = gn_text_line(t, &line, &(size_t){0}, e);
+    rc = gn_text_line(t, &line, &(size_t){ 0 }, e);
     if (rc == GN_EOF || (rc == GN_OK && *gn_text_skip_blanks(line) == '\0'))
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
-                          "truncated step: the header at line %ld announces "
-                          "%zu particles, %s after %zu",
-                          *hline, np, rc == GN_EOF ? "the file ends" :
-                          "a blank line comes", k);
+      return gn_error_set(
+          e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+          "truncated step: the header at line %ld announces "
+          "%zu particles, %s after %zu",
+          *hline, np, rc == GN_EOF ? "the file ends" : "a blank line comes", k);
     if (rc != GN_OK)
       return rc;
     n = parse_numbers(line, v, ncol, &bad);
@@ -168,8 +168,7 @@ read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
       return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                           "particle %zu: species %.17g is not an integer in "
                           "[-10^9, 10^9]",
-                          k,
-                          sp);
+                          k, sp);
     if ((rc = gn_snapshot_add_particle(s, (long)k, x, r)) != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
     memcpy(s->v + 3 * k, vel, sizeof vel);
@@ -226,7 +225,7 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
   double h[8];
   for (int k = 0; k < 3; k++) {
     if (k > 0) {
-      rc = gn_text_line(t, &line, &(size_t){0}, e);
+      rc = gn_text_line(t, &line, &(size_t){ 0 }, e);
       if (rc == GN_EOF)
         return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                             "truncated step: the file ends in the three '#' "
@@ -238,7 +237,8 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
     if (*p != '#')
       return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                           "expected the '#' line %d of a step, found "
-                          "'%.40s'", k + 1, line);
+                          "'%.40s'",
+                          k + 1, line);
     if (k == 0) {
       int n = parse_numbers(p + 1, h, 8, &bad);
       if (n < 0)
@@ -251,12 +251,12 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
   }
   if (M->dedup && (rc = seen_reset(M, 1024)) != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
-  unsigned has = GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA |
-                 GN_HAS_DELTA_T;
+  unsigned has = GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA
+                 | GN_HAS_DELTA_T;
   if ((rc = gn_snapshot_reserve_contacts(s, 0, has)) != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   for (;;) {
-    rc = gn_text_line(t, &line, &(size_t){0}, e);
+    rc = gn_text_line(t, &line, &(size_t){ 0 }, e);
     if (rc == GN_EOF)
       break;
     if (rc != GN_OK)
@@ -278,8 +278,8 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
                           "delta deltat fn ft nx ny nz tx ty tz)",
                           n > 16 ? 17 : n);
     double di = v[1], dj = v[2];
-    if (di != floor(di) || dj != floor(dj) || di < 0 ||
-        di >= (double)s->n || dj >= (double)s->n)
+    if (di != floor(di) || dj != floor(dj) || di < 0 || di >= (double)s->n
+        || dj >= (double)s->n)
       return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
                           "contact %.17g %.17g: no such particle in the .data "
                           "step (%zu particles, indices from 0)",
@@ -320,9 +320,8 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
     s->delta[c] = v[6];
     s->delta_t[c] = v[7];
     for (int d = 0; d < 3; d++)
-      s->branch[3 * c + d] =
-          wall ? s->x[3 * i + d] - v[3 + d]
-               : (s->r[i] + s->r[j] - v[6]) * v[10 + d];
+      s->branch[3 * c + d] = wall ? s->x[3 * i + d] - v[3 + d]
+                                  : (s->r[i] + s->r[j] - v[6]) * v[10 + d];
   }
   return GN_OK;
 }
@@ -337,16 +336,16 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
   if (rd != GN_OK && rd != GN_EOF)
     return rd;
   double tf = 0;
-  int rf = rd == GN_EOF ? next_nonblank(M->fstat, &(char *){NULL}, e) : GN_OK;
+  int rf = rd == GN_EOF ? next_nonblank(M->fstat, &(char *){ NULL }, e) : GN_OK;
   if (rd == GN_EOF) {
     if (rf == GN_EOF)
       return GN_EOF;
     if (rf != GN_OK)
       return rf;
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(M->fstat),
-                        gn_text_lineno(M->fstat),
-                        "a contact step, but the .data file %s ends at line %ld",
-                        gn_text_path(M->data), gn_text_lineno(M->data));
+    return gn_error_set(
+        e, GN_EFORMAT, gn_text_path(M->fstat), gn_text_lineno(M->fstat),
+        "a contact step, but the .data file %s ends at line %ld",
+        gn_text_path(M->data), gn_text_lineno(M->data));
   }
   rf = read_fstat(M, s, &tf, &fline, e);
   if (rf == GN_EOF)

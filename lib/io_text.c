@@ -180,10 +180,9 @@ gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e)
       int zerr;
       const char *msg = gzerror(t->gz, &zerr);
       if (zerr != Z_OK && zerr != Z_STREAM_END)
-        return gn_error_set(e, GN_EIO, t->path, t->lineno + 1,
-                            "read error: %s",
+        return gn_error_set(e, GN_EIO, t->path, t->lineno + 1, "read error: %s",
                             zerr == Z_ERRNO ? strerror(errno)
-                                          : zmsg(msg, t->path));
+                                            : zmsg(msg, t->path));
       t->eof = 1;
     }
     t->end += (size_t)got;
@@ -196,31 +195,30 @@ gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e)
 __extension__ typedef unsigned __int128 u128;
 #endif
 
-static const double p10d[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,
-                                1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                1e12, 1e13, 1e14, 1e15, 1e16, 1e17,
-                                1e18, 1e19, 1e20, 1e21, 1e22};
+static const double p10d[23]
+    = { 1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
 
-static const uint64_t p10u[20] = {1u,
-                                  10u,
-                                  100u,
-                                  1000u,
-                                  10000u,
-                                  100000u,
-                                  1000000u,
-                                  10000000u,
-                                  100000000u,
-                                  1000000000u,
-                                  10000000000u,
-                                  100000000000u,
-                                  1000000000000u,
-                                  10000000000000u,
-                                  100000000000000u,
-                                  1000000000000000u,
-                                  10000000000000000u,
-                                  100000000000000000u,
-                                  1000000000000000000u,
-                                  10000000000000000000u};
+static const uint64_t p10u[20] = { 1u,
+                                   10u,
+                                   100u,
+                                   1000u,
+                                   10000u,
+                                   100000u,
+                                   1000000u,
+                                   10000000u,
+                                   100000000u,
+                                   1000000000u,
+                                   10000000000u,
+                                   100000000000u,
+                                   1000000000000u,
+                                   10000000000000u,
+                                   100000000000000u,
+                                   1000000000000000u,
+                                   10000000000000000u,
+                                   100000000000000000u,
+                                   1000000000000000000u,
+                                   10000000000000000000u };
 
 static inline int
 is_end(char c)
@@ -382,8 +380,8 @@ gn_text_long(char **pp, long *v)
   uint64_t u = 0;
   /* a decimal integer: exact over the whole range of long (ids of a
    * LAMMPS -DLAMMPS_BIGBIG build reach 2^63 - 1) */
-  const uint64_t lim =
-      neg ? (uint64_t)LONG_MAX + 1 : (uint64_t)LONG_MAX; /* |LONG_MIN| */
+  const uint64_t lim
+      = neg ? (uint64_t)LONG_MAX + 1 : (uint64_t)LONG_MAX; /* |LONG_MIN| */
   int over = 0;
   while ((unsigned)(*p - '0') < 10) {
     unsigned d = (unsigned)(*p - '0');

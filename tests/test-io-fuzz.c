@@ -28,35 +28,34 @@ next(void)
   return rng * 0x2545f4914f6cdd1du;
 }
 
-static const char *atoms =
-    "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n3\n"
-    "ITEM: BOX BOUNDS xy xz yz pp pp ff\n0 11 1\n0 10 0\n0 10 0\n"
-    "ITEM: ATOMS id type xs ys zs radius vx vy vz mass ix iy iz\n"
-    "1 1 0.05 0.5 0.5 0.6 1 2 3 2.5 0 0 0\n"
-    "2 1 0.95 0.5 0.5 0.6 0 0 0 2.5 -1 0 0\n"
-    "3 2 0.05 0.6 0.5 0.5 0 0 0 1.5 0 0 0\n"
-    "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n2\n"
-    "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-    "ITEM: ATOMS id xu yu zu radius\n1 20.5 5 5 0.6\n2 -0.5 5 5 0.6\n";
-static const char *pairs =
-    "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n2\n"
-    "ITEM: BOX BOUNDS xy xz yz pp pp ff\n0 11 1\n0 10 0\n0 10 0\n"
-    "ITEM: ENTRIES index c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
-    "1 1 2 1.0 3.5 0.25 -0.125\n2 3 1 1.0 0 -2 0\n"
-    "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ENTRIES\n1\n"
-    "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-    "ITEM: ENTRIES index c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
-    "1 2 1 1.0 -1 0 0\n";
-static const char *mdata =
-    "3 0.5 -1 -1 -1 2 2 6\n0 0 0 1 2 3 0.5 0 0 0 0.1 0.2 0.3 0\n"
-    "0.9 0 0 0 0 0 0.5 0 0 0 0 0 0 1\n0 0 5 0 0 0 0.5 0 0 0 0 0 0 2\n"
-    "1 1 -1 -1 -1 2 2 6\n0 0 0 0 0 0 0.5 0 0 0 0 0 0 0\n";
-static const char *mfstat =
-    "# 0.5 0\n# -1 -1 -1 2 2 6\n# 0.5 0.5\n"
-    "0.5 0 1 0.45 0 0 0.1 0.01 2.0 0.5 -1 0 0 0 1 0\n"
-    "0.5 1 0 0.45 0 0 0.1 0.01 2.0 0.5 1 0 0 0 -1 0\n"
-    "0.5 2 -1 0 0 4.55 0.1 0 3.0 0 0 0 -1 0 0 0\n"
-    "# 1 0\n# -1 -1 -1 2 2 6\n# 0.5 0.5\n";
+static const char *atoms
+    = "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n3\n"
+      "ITEM: BOX BOUNDS xy xz yz pp pp ff\n0 11 1\n0 10 0\n0 10 0\n"
+      "ITEM: ATOMS id type xs ys zs radius vx vy vz mass ix iy iz\n"
+      "1 1 0.05 0.5 0.5 0.6 1 2 3 2.5 0 0 0\n"
+      "2 1 0.95 0.5 0.5 0.6 0 0 0 2.5 -1 0 0\n"
+      "3 2 0.05 0.6 0.5 0.5 0 0 0 1.5 0 0 0\n"
+      "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n2\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id xu yu zu radius\n1 20.5 5 5 0.6\n2 -0.5 5 5 0.6\n";
+static const char *pairs
+    = "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n2\n"
+      "ITEM: BOX BOUNDS xy xz yz pp pp ff\n0 11 1\n0 10 0\n0 10 0\n"
+      "ITEM: ENTRIES index c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
+      "1 1 2 1.0 3.5 0.25 -0.125\n2 3 1 1.0 0 -2 0\n"
+      "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ENTRIES\n1\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+      "ITEM: ENTRIES index c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
+      "1 2 1 1.0 -1 0 0\n";
+static const char *mdata
+    = "3 0.5 -1 -1 -1 2 2 6\n0 0 0 1 2 3 0.5 0 0 0 0.1 0.2 0.3 0\n"
+      "0.9 0 0 0 0 0 0.5 0 0 0 0 0 0 1\n0 0 5 0 0 0 0.5 0 0 0 0 0 0 2\n"
+      "1 1 -1 -1 -1 2 2 6\n0 0 0 0 0 0 0.5 0 0 0 0 0 0 0\n";
+static const char *mfstat = "# 0.5 0\n# -1 -1 -1 2 2 6\n# 0.5 0.5\n"
+                            "0.5 0 1 0.45 0 0 0.1 0.01 2.0 0.5 -1 0 0 0 1 0\n"
+                            "0.5 1 0 0.45 0 0 0.1 0.01 2.0 0.5 1 0 0 0 -1 0\n"
+                            "0.5 2 -1 0 0 4.55 0.1 0 3.0 0 0 0 -1 0 0 0\n"
+                            "# 1 0\n# -1 -1 -1 2 2 6\n# 0.5 0.5\n";
 
 /* a damaged copy of src in dst (size cap) */
 static void
@@ -64,8 +63,9 @@ damage(const char *src, char *dst, size_t cap)
 {
   size_t n = strlen(src);
   memcpy(dst, src, n + 1);
-  static const char *fields[] = {"nan", "1e999", "x", "-0", "99999999999999999999",
-                                 "", "ITEM:", "-1", "0", "1e-400"};
+  static const char *fields[]
+      = { "nan", "1e999", "x",  "-0", "99999999999999999999",
+          "",    "ITEM:", "-1", "0",  "1e-400" };
   int kind = (int)(next() % 6);
   size_t at = n ? next() % n : 0;
   switch (kind) {
@@ -179,11 +179,11 @@ main(void)
       }
       if (rc != GN_EOF) {
         errors++;
-        int placed = (!strcmp(e.file, pa) || !strcmp(e.file, pp)) &&
-                     e.line > 0 && e.msg[0];
+        int placed = (!strcmp(e.file, pa) || !strcmp(e.file, pp)) && e.line > 0
+                     && e.msg[0];
         if (!placed && unplaced++ == 0)
-          snprintf(first, sizeof first, "rc %d %s:%ld: %s", rc, e.file,
-                   e.line, e.msg);
+          snprintf(first, sizeof first, "rc %d %s:%ld: %s", rc, e.file, e.line,
+                   e.msg);
       }
       gn_snapshot_free(&s);
     }

@@ -28,13 +28,16 @@ rnd(void)
   rng ^= rng << 13;
   rng ^= rng >> 7;
   rng ^= rng << 17;
-  static const double odd[] = {-0.0, 4.9406564584124654e-324,
-                               2.2250738585072009e-308, 1.0000000000000002,
-                               1.7976931348623157e308, -1e-300};
+  static const double odd[] = { -0.0,
+                                4.9406564584124654e-324,
+                                2.2250738585072009e-308,
+                                1.0000000000000002,
+                                1.7976931348623157e308,
+                                -1e-300 };
   if (rng % 7 == 0)
     return odd[(rng >> 8) % 6];
-  return ldexp((double)(rng >> 11), (int)(rng % 64) - 80) *
-         ((rng & 1) ? -1 : 1);
+  return ldexp((double)(rng >> 11), (int)(rng % 64) - 80)
+         * ((rng & 1) ? -1 : 1);
 }
 
 static void
@@ -60,7 +63,7 @@ fill(gn_snapshot *s, size_t n, size_t m, unsigned has, long step)
   gn_snapshot_reserve_particles(s, n, has);
   gn_snapshot_reserve_contacts(s, m, has);
   for (size_t k = 0; k < n; k++) {
-    double x[3] = {rnd(), rnd(), rnd()};
+    double x[3] = { rnd(), rnd(), rnd() };
     gn_snapshot_add_particle(s, (long)(1000 - 7 * k), x, fabs(rnd()));
     for (int d = 0; d < 3; d++) {
       if (has & GN_HAS_V)
@@ -76,9 +79,8 @@ fill(gn_snapshot *s, size_t n, size_t m, unsigned has, long step)
       s->species[k] = (int)k % 3;
   }
   for (size_t c = 0; c < m; c++) {
-    double f[3] = {rnd(), rnd(), rnd()};
-    gn_snapshot_add_contact(s, c % n, c == 1 ? GN_NO_PARTICLE : (c + 1) % n,
-                            f);
+    double f[3] = { rnd(), rnd(), rnd() };
+    gn_snapshot_add_contact(s, c % n, c == 1 ? GN_NO_PARTICLE : (c + 1) % n, f);
     for (int d = 0; d < 3; d++) {
       if (has & GN_HAS_FT)
         s->ft[3 * c + d] = rnd();
@@ -94,10 +96,10 @@ fill(gn_snapshot *s, size_t n, size_t m, unsigned has, long step)
   }
 }
 
-#define SAME(field, count)                                                    \
-  ((count) == 0 || (!a->field && !b->field) ||                                \
-   (a->field && b->field &&                                                   \
-    !memcmp(a->field, b->field, (count) * sizeof *a->field)))
+#define SAME(field, count)                                                     \
+  ((count) == 0 || (!a->field && !b->field)                                    \
+   || (a->field && b->field                                                    \
+       && !memcmp(a->field, b->field, (count) * sizeof *a->field)))
 static int
 identical(const gn_snapshot *a, const gn_snapshot *b)
 {
@@ -109,17 +111,18 @@ identical(const gn_snapshot *a, const gn_snapshot *b)
   if ((a->has & GN_HAS_TIME) && memcmp(&a->time, &b->time, sizeof a->time))
     return 0;
   unsigned h = a->has;
-  return SAME(id, n) && SAME(x, 3 * n) && SAME(r, n) &&
-         (!(h & GN_HAS_V) || SAME(v, 3 * n)) &&
-         (!(h & GN_HAS_OMEGA) || SAME(omega, 3 * n)) &&
-         (!(h & GN_HAS_MASS) || SAME(mass, n)) &&
-         (!(h & GN_HAS_IMAGE) || SAME(image, 3 * n)) &&
-         (!(h & GN_HAS_SPECIES) || SAME(species, n)) && SAME(i, m) &&
-         SAME(j, m) && SAME(f, 3 * m) && (!(h & GN_HAS_FT) || SAME(ft, 3 * m)) &&
-         (!(h & GN_HAS_BRANCH) || SAME(branch, 3 * m)) &&
-         (!(h & GN_HAS_CPOINT) || SAME(cpoint, 3 * m)) &&
-         (!(h & GN_HAS_DELTA) || SAME(delta, m)) &&
-         (!(h & GN_HAS_DELTA_T) || SAME(delta_t, m));
+  return SAME(id, n) && SAME(x, 3 * n) && SAME(r, n)
+         && (!(h & GN_HAS_V) || SAME(v, 3 * n))
+         && (!(h & GN_HAS_OMEGA) || SAME(omega, 3 * n))
+         && (!(h & GN_HAS_MASS) || SAME(mass, n))
+         && (!(h & GN_HAS_IMAGE) || SAME(image, 3 * n))
+         && (!(h & GN_HAS_SPECIES) || SAME(species, n)) && SAME(i, m)
+         && SAME(j, m) && SAME(f, 3 * m)
+         && (!(h & GN_HAS_FT) || SAME(ft, 3 * m))
+         && (!(h & GN_HAS_BRANCH) || SAME(branch, 3 * m))
+         && (!(h & GN_HAS_CPOINT) || SAME(cpoint, 3 * m))
+         && (!(h & GN_HAS_DELTA) || SAME(delta, m))
+         && (!(h & GN_HAS_DELTA_T) || SAME(delta_t, m));
 }
 
 int
@@ -135,15 +138,15 @@ main(void)
 
   enum { NS = 4 };
   gn_snapshot w[NS];
-  unsigned all = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE |
-                 GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA |
-                 GN_HAS_DELTA_T | GN_HAS_TIME | GN_HAS_SPECIES;
+  unsigned all = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE
+                 | GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA
+                 | GN_HAS_DELTA_T | GN_HAS_TIME | GN_HAS_SPECIES;
   for (int k = 0; k < NS; k++)
     gn_snapshot_init(&w[k]);
   fill(&w[0], 50, 120, all, 0);
   fill(&w[1], 7, 9, GN_HAS_BRANCH, 1000);
-  fill(&w[2], 0, 0, 0, 2000);                       /* empty */
-  fill(&w[3], 3, 0, GN_HAS_V | GN_HAS_MASS, -5);   /* zero contacts */
+  fill(&w[2], 0, 0, 0, 2000);                    /* empty */
+  fill(&w[3], 3, 0, GN_HAS_V | GN_HAS_MASS, -5); /* zero contacts */
 
   gn_errctx e;
   gn_errctx_clear(&e);
@@ -165,9 +168,9 @@ main(void)
   rc = gn_reader_open(&r, &o, &e);
   tap_ok(rc == GN_OK, "opened (format guessed from .h5) (%s)", e.msg);
   if (rc == GN_OK) {
-    const char *what[NS] = {"every optional field, a wall contact, odd doubles",
-                            "branch only", "an empty snapshot",
-                            "zero contacts"};
+    const char *what[NS]
+        = { "every optional field, a wall contact, odd doubles", "branch only",
+            "an empty snapshot", "zero contacts" };
     for (int k = 0; k < NS; k++) {
       rc = gn_reader_next(r, &s, &e);
       tap_ok(rc == GN_OK && identical(&w[k], &s),
@@ -181,8 +184,9 @@ main(void)
   /* a damaged granum file: the x of snapshot 1 removed with the HDF5 API */
   {
     hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
-    herr_t st = fid < 0 ? -1 : H5Ldelete(fid, "snapshot_0000001/particles/x",
-                                         H5P_DEFAULT);
+    herr_t st
+        = fid < 0 ? -1
+                  : H5Ldelete(fid, "snapshot_0000001/particles/x", H5P_DEFAULT);
     if (fid >= 0 && H5Fclose(fid) < 0)
       st = -1;
     o.path = path;
@@ -193,9 +197,8 @@ main(void)
       r1 = gn_reader_next(r, &s, &e);
       gn_reader_close(&r);
     }
-    tap_ok(st >= 0 && r0 == GN_OK && r1 == GN_EFORMAT &&
-               !strcmp(e.file, path) &&
-               strstr(e.msg, "snapshot_0000001/particles: missing"),
+    tap_ok(st >= 0 && r0 == GN_OK && r1 == GN_EFORMAT && !strcmp(e.file, path)
+               && strstr(e.msg, "snapshot_0000001/particles: missing"),
            "a dataset removed: error names the group (%s)", e.msg);
   }
 
@@ -206,9 +209,10 @@ main(void)
    * before the fix too, because read_ds refuses the rank afterwards.) */
   {
     hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
-    herr_t st = fid < 0 ? -1 : H5Ldelete(fid, "snapshot_0000000/particles/id",
-                                         H5P_DEFAULT);
-    hsize_t dims[4] = {2, 2, 2, 2};
+    herr_t st = fid < 0 ? -1
+                        : H5Ldelete(fid, "snapshot_0000000/particles/id",
+                                    H5P_DEFAULT);
+    hsize_t dims[4] = { 2, 2, 2, 2 };
     hid_t sp = st < 0 ? -1 : H5Screate_simple(4, dims, NULL);
     hid_t d = sp < 0 ? -1
                      : H5Dcreate2(fid, "snapshot_0000000/particles/id",
@@ -225,8 +229,8 @@ main(void)
       r0 = gn_reader_next(r, &s, &e);
       gn_reader_close(&r);
     }
-    tap_ok(st >= 0 && r0 == GN_EFORMAT && !strcmp(e.file, path) &&
-               strstr(e.msg, "snapshot_0000000/particles"),
+    tap_ok(st >= 0 && r0 == GN_EFORMAT && !strcmp(e.file, path)
+               && strstr(e.msg, "snapshot_0000000/particles"),
            "particles/id of rank 4: refused, naming the group (%s)", e.msg);
   }
 
@@ -248,8 +252,8 @@ main(void)
   o.path = path2;
   o.format = GN_FMT_HDF5;
   rc = gn_reader_open(&r, &o, &e);
-  tap_ok(rc == GN_EIO && strstr(e.msg, "cannot open as an HDF5 file") &&
-             !strcmp(e.file, path2),
+  tap_ok(rc == GN_EIO && strstr(e.msg, "cannot open as an HDF5 file")
+             && !strcmp(e.file, path2),
          "a text file: %s", e.msg);
   rc = gn_writer_open(&wr, GN_FMT_HDF5, "-", &e);
   tap_ok(rc == GN_EINVAL, "HDF5 to stdout refused: %s", e.msg);

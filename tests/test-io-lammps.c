@@ -89,7 +89,7 @@ open_lammps(gn_reader **r, const char *atoms, const char *pairs,
 static void
 virial(const gn_snapshot *s, double p[6])
 {
-  double S[3][3] = {{0}};
+  double S[3][3] = { { 0 } };
   for (size_t c = 0; c < s->m; c++)
     for (int a = 0; a < 3; a++)
       for (int b = 0; b < 3; b++)
@@ -138,8 +138,8 @@ real_run(const char *name, const char *preset, int pieces)
   tap_ok(s.step == step && s.n == 27 && s.m == 81,
          "%s: step %ld, %zu atoms, %zu contacts (27 on a 3^3 lattice, 81)",
          name, s.step, s.n, s.m);
-  tap_ok(fabs(gn_box_volume(&s.box) - vol) == 0 && s.box.periodic[0] &&
-             s.box.periodic[1] && s.box.periodic[2],
+  tap_ok(fabs(gn_box_volume(&s.box) - vol) == 0 && s.box.periodic[0]
+             && s.box.periodic[1] && s.box.periodic[2],
          "%s: periodic box of volume %g", name, vol);
   double p[6];
   virial(&s, p);
@@ -150,7 +150,8 @@ real_run(const char *name, const char *preset, int pieces)
   }
   tap_ok(worst < 1e-13,
          "%s: (1/V) sum f (x) l = LAMMPS compute pressure NULL virial "
-         "(max rel. diff %.2g, < 1e-13)", name, worst);
+         "(max rel. diff %.2g, < 1e-13)",
+         name, worst);
   int delta_ok = (s.has & GN_HAS_DELTA) && (s.has & GN_HAS_FT);
   double fn_dot_l = 0, bl = 0;
   for (size_t c = 0; c < s.m && delta_ok; c++) {
@@ -168,7 +169,8 @@ real_run(const char *name, const char *preset, int pieces)
   }
   tap_ok(delta_ok && fn_dot_l >= 0 && bl < 1e-14,
          "%s: overlaps in (0, 0.1), normal force repulsive along l, "
-         "|l| = r1 + r2 - delta (%.2g)", name, bl);
+         "|l| = r1 + r2 - delta (%.2g)",
+         name, bl);
   if (!strcmp(name, "granular")) {
     /* the dump's branch vector (p10..p12) against the minimum image */
     double worst_l = 0;
@@ -178,8 +180,8 @@ real_run(const char *name, const char *preset, int pieces)
       for (int k = 0; k < 3; k++)
         worst_l = fmax(worst_l, fabs(d[k] - s.branch[3 * c + k]));
     }
-    tap_ok(worst_l < 1e-14,
-           "granular: p10..p12 = minimum image x1 - x2 (%.2g)", worst_l);
+    tap_ok(worst_l < 1e-14, "granular: p10..p12 = minimum image x1 - x2 (%.2g)",
+           worst_l);
   }
   rc = gn_reader_next(r, &s, &e);
   tap_ok(rc == GN_EOF, "%s: then end of input", name);
@@ -198,7 +200,7 @@ real_run(const char *name, const char *preset, int pieces)
 static void
 triclinic_run(void)
 {
-  static const long want_m[5] = {17, 20, 18, 15, 14};
+  static const long want_m[5] = { 17, 20, 18, 15, 14 };
   char atoms[600], unwrapped[600], pairs[600], vname[600];
   snprintf(atoms, sizeof atoms, "%s/tri-atoms.%%.dump.gz", data);
   snprintf(unwrapped, sizeof unwrapped, "%s/tri-unwrapped.dump.gz", data);
@@ -208,10 +210,11 @@ triclinic_run(void)
   double ref[5][6], vol[5];
   int nv = 0;
   FILE *f = fopen(vname, "r");
-  while (f && nv < 5 &&
-         fscanf(f, "%ld %lf %lf %lf %lf %lf %lf %lf", &vstep[nv], &ref[nv][0],
-                &ref[nv][1], &ref[nv][2], &ref[nv][3], &ref[nv][4],
-                &ref[nv][5], &vol[nv]) == 8)
+  while (f && nv < 5
+         && fscanf(f, "%ld %lf %lf %lf %lf %lf %lf %lf", &vstep[nv],
+                   &ref[nv][0], &ref[nv][1], &ref[nv][2], &ref[nv][3],
+                   &ref[nv][4], &ref[nv][5], &vol[nv])
+                == 8)
     nv++;
   if (f)
     fclose(f);
@@ -233,11 +236,11 @@ triclinic_run(void)
   double worst_w = 0, worst_u = 0, worst_l = 0, worst_x = 0;
   int steps_ok = 1, counts_ok = 1, inside = 1, nimg = 0, k;
   for (k = 0; k < 5; k++) {
-    if ((rc = gn_reader_next(rw, &sw, &e)) != GN_OK ||
-        (rc = gn_reader_next(ru, &su, &e)) != GN_OK)
+    if ((rc = gn_reader_next(rw, &sw, &e)) != GN_OK
+        || (rc = gn_reader_next(ru, &su, &e)) != GN_OK)
       break;
-    steps_ok &= sw.step == vstep[k] && su.step == vstep[k] && sw.n == 90 &&
-                su.n == 90 && gn_box_volume(&sw.box) == vol[k];
+    steps_ok &= sw.step == vstep[k] && su.step == vstep[k] && sw.n == 90
+                && su.n == 90 && gn_box_volume(&sw.box) == vol[k];
     counts_ok &= (long)sw.m == want_m[k] && (long)su.m == want_m[k];
     double p[6], q[6];
     virial(&sw, p);
@@ -252,15 +255,16 @@ triclinic_run(void)
       double l2 = 0;
       for (int d = 0; d < 3; d++)
         l2 += sw.branch[3 * c + d] * sw.branch[3 * c + d];
-      worst_l = fmax(worst_l, fabs(sqrt(l2) - (sw.r[sw.i[c]] + sw.r[sw.j[c]] -
-                                               sw.delta[c])));
+      worst_l = fmax(
+          worst_l,
+          fabs(sqrt(l2) - (sw.r[sw.i[c]] + sw.r[sw.j[c]] - sw.delta[c])));
     }
     /* x + A ix + B iy + C iz: the unwrapped position, the same from
      * LAMMPS's own wrapped x and image flags and from granum's wrapping
      * of xu; granum's wrapped x lies in the cell (fractional in [0, 1)) */
     const gn_box *b = &su.box;
-    double L[3] = {b->hi[0] - b->lo[0], b->hi[1] - b->lo[1],
-                   b->hi[2] - b->lo[2]};
+    double L[3]
+        = { b->hi[0] - b->lo[0], b->hi[1] - b->lo[1], b->hi[2] - b->lo[2] };
     for (size_t i = 0; i < su.n && (su.has & GN_HAS_IMAGE); i++) {
       size_t iw = gn_snapshot_find(&sw, su.id[i]);
       if (iw == GN_NO_PARTICLE) {
@@ -270,10 +274,12 @@ triclinic_run(void)
       const int *a = sw.image + 3 * iw, *u = su.image + 3 * i;
       nimg += a[0] != 0 || a[1] != 0 || a[2] != 0;
       const double *xw = sw.x + 3 * iw, *xu = su.x + 3 * i;
-      double dw[3] = {xw[0] + a[0] * L[0] + a[1] * b->xy + a[2] * b->xz,
-                      xw[1] + a[1] * L[1] + a[2] * b->yz, xw[2] + a[2] * L[2]};
-      double du[3] = {xu[0] + u[0] * L[0] + u[1] * b->xy + u[2] * b->xz,
-                      xu[1] + u[1] * L[1] + u[2] * b->yz, xu[2] + u[2] * L[2]};
+      double dw[3]
+          = { xw[0] + a[0] * L[0] + a[1] * b->xy + a[2] * b->xz,
+              xw[1] + a[1] * L[1] + a[2] * b->yz, xw[2] + a[2] * L[2] };
+      double du[3]
+          = { xu[0] + u[0] * L[0] + u[1] * b->xy + u[2] * b->xz,
+              xu[1] + u[1] * L[1] + u[2] * b->yz, xu[2] + u[2] * L[2] };
       for (int d = 0; d < 3; d++)
         worst_x = fmax(worst_x, fabs(dw[d] - du[d]));
       double sc = (xu[2] - b->lo[2]) / L[2];
@@ -285,19 +291,22 @@ triclinic_run(void)
   }
   tap_ok(k == 5 && steps_ok,
          "triclinic: 5 snapshots of 90 atoms at LAMMPS's steps and volume, "
-         "from both atom dumps (%s)", k < 5 ? e.msg : "");
+         "from both atom dumps (%s)",
+         k < 5 ? e.msg : "");
   tap_ok(counts_ok,
          "triclinic: contacts per snapshot 17 20 18 15 14 (ITEM: NUMBER OF "
          "changes; neighbour rows with dist >= r1 + r2 dropped)");
   tap_ok(worst_w < 1e-13 && worst_u < 1e-13,
          "triclinic: (1/V) sum f (x) l with the minimum image = LAMMPS "
          "compute pressure NULL virial, all 6 components, wrapped %.2g, "
-         "unwrapped %.2g (< 1e-13)", worst_w, worst_u);
+         "unwrapped %.2g (< 1e-13)",
+         worst_w, worst_u);
   tap_ok(worst_l < 1e-13, "triclinic: |l| = LAMMPS's dist (%.2g)", worst_l);
   tap_ok(nimg > 0 && worst_x < 1e-12 && inside,
          "triclinic: xu wrapped into the tilted cell with its images gives "
          "LAMMPS's unwrapped position x + image (%d atoms with images; "
-         "%.2g)", nimg, worst_x);
+         "%.2g)",
+         nimg, worst_x);
   rc = gn_reader_next(rw, &sw, &e);
   tap_ok(rc == GN_EOF, "triclinic: then end of input (%s)",
          rc == GN_EOF ? "" : e.msg);
@@ -309,51 +318,51 @@ triclinic_run(void)
 
 /* ---------------------------------------------------------------- hand */
 
-static const char *hand_atoms =
-    "ITEM: UNITS\nlj\n"
-    "ITEM: TIME\n0.25\n"
-    "ITEM: TIMESTEP\n100\n"
-    "ITEM: NUMBER OF ATOMS\n4\n"
-    "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
-    "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
-    "1 1 0.5 5 5 0.6 1 2 3 2.5 0 0 0\n"
-    "2 1 9.5 5 5 0.6 0 0 0 2.5 -1 0 0\n"
-    "3 2 0.5 6 5 0.5 0 0 0 1.5 0 0 0\n"
-    "7 2 0.5 5 7 0.5 0 0 0 1.5 0 0 1\n"
-    "ITEM: TIMESTEP\n200\n"
-    "ITEM: NUMBER OF ATOMS\n2\n"
-    "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n0 10 0\n"
-    "ITEM: ATOMS id xs ys zs diameter\n"
-    "1 0.05 0.02 0.5 1.2\n"
-    "2 0.05 0.96 0.5 1.2\n"
-    "ITEM: TIMESTEP\n300\n"
-    "ITEM: NUMBER OF ATOMS\n2\n"
-    "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-    "ITEM: ATOMS id xu yu zu radius\n"
-    "1 20.5 5 5 0.6\n"
-    "2 -0.5 5 5 0.6\n";
+static const char *hand_atoms
+    = "ITEM: UNITS\nlj\n"
+      "ITEM: TIME\n0.25\n"
+      "ITEM: TIMESTEP\n100\n"
+      "ITEM: NUMBER OF ATOMS\n4\n"
+      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
+      "1 1 0.5 5 5 0.6 1 2 3 2.5 0 0 0\n"
+      "2 1 9.5 5 5 0.6 0 0 0 2.5 -1 0 0\n"
+      "3 2 0.5 6 5 0.5 0 0 0 1.5 0 0 0\n"
+      "7 2 0.5 5 7 0.5 0 0 0 1.5 0 0 1\n"
+      "ITEM: TIMESTEP\n200\n"
+      "ITEM: NUMBER OF ATOMS\n2\n"
+      "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n0 10 0\n"
+      "ITEM: ATOMS id xs ys zs diameter\n"
+      "1 0.05 0.02 0.5 1.2\n"
+      "2 0.05 0.96 0.5 1.2\n"
+      "ITEM: TIMESTEP\n300\n"
+      "ITEM: NUMBER OF ATOMS\n2\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id xu yu zu radius\n"
+      "1 20.5 5 5 0.6\n"
+      "2 -0.5 5 5 0.6\n";
 
 /* pairs: (1,2) across x, (1,3) touching, (1,7) a neighbour at distance 2 */
-static const char *hand_pairs =
-    "ITEM: TIMESTEP\n100\n"
-    "ITEM: NUMBER OF ENTRIES\n3\n"
-    "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
-    "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
-    "1 2 1.0 3.5 0.25 -0.125\n"
-    "3 1 1.0 0 -2 0\n"
-    "1 7 2.0 0 0 0\n"
-    "ITEM: TIMESTEP\n200\n"
-    "ITEM: NUMBER OF ENTRIES\n1\n"
-    "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n0 10 0\n"
-    "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
-    "2 1 1.0 -1 0 0\n"
-    "ITEM: TIMESTEP\n300\n"
-    "ITEM: NUMBER OF ENTRIES\n0\n"
-    "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-    "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n";
+static const char *hand_pairs
+    = "ITEM: TIMESTEP\n100\n"
+      "ITEM: NUMBER OF ENTRIES\n3\n"
+      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+      "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
+      "1 2 1.0 3.5 0.25 -0.125\n"
+      "3 1 1.0 0 -2 0\n"
+      "1 7 2.0 0 0 0\n"
+      "ITEM: TIMESTEP\n200\n"
+      "ITEM: NUMBER OF ENTRIES\n1\n"
+      "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n0 10 0\n"
+      "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
+      "2 1 1.0 -1 0 0\n"
+      "ITEM: TIMESTEP\n300\n"
+      "ITEM: NUMBER OF ENTRIES\n0\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+      "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n";
 
-static const char *hand_map =
-    "id1=c_c[1],id2=c_c[2],dist=c_d,fx=c_f[1],fy=c_f[2],fz=c_f[3]";
+static const char *hand_map
+    = "id1=c_c[1],id2=c_c[2],dist=c_d,fx=c_f[1],fy=c_f[2],fz=c_f[3]";
 
 static int
 same_snapshot(const gn_snapshot *a, const gn_snapshot *b)
@@ -362,13 +371,13 @@ same_snapshot(const gn_snapshot *a, const gn_snapshot *b)
     return 0;
   if (memcmp(&a->box, &b->box, sizeof a->box))
     return 0;
-  int ok = !memcmp(a->id, b->id, a->n * sizeof *a->id) &&
-           !memcmp(a->x, b->x, 3 * a->n * sizeof *a->x) &&
-           !memcmp(a->r, b->r, a->n * sizeof *a->r) &&
-           !memcmp(a->i, b->i, a->m * sizeof *a->i) &&
-           !memcmp(a->j, b->j, a->m * sizeof *a->j) &&
-           !memcmp(a->f, b->f, 3 * a->m * sizeof *a->f) &&
-           !memcmp(a->branch, b->branch, 3 * a->m * sizeof *a->branch);
+  int ok = !memcmp(a->id, b->id, a->n * sizeof *a->id)
+           && !memcmp(a->x, b->x, 3 * a->n * sizeof *a->x)
+           && !memcmp(a->r, b->r, a->n * sizeof *a->r)
+           && !memcmp(a->i, b->i, a->m * sizeof *a->i)
+           && !memcmp(a->j, b->j, a->m * sizeof *a->j)
+           && !memcmp(a->f, b->f, 3 * a->m * sizeof *a->f)
+           && !memcmp(a->branch, b->branch, 3 * a->m * sizeof *a->branch);
   return ok;
 }
 
@@ -387,52 +396,53 @@ hand_made(void)
     rc = gn_reader_next(r, &s, &e);
   if (!tap_ok(rc == GN_OK, "hand: first snapshot (%s)", e.msg))
     return;
-  tap_ok(s.step == 100 && (s.has & GN_HAS_TIME) && s.time == 0.25 &&
-             s.n == 4 && s.box.periodic[0] && s.box.periodic[1] &&
-             !s.box.periodic[2] && s.box.hi[2] == 10,
-         "hand 1: UNITS and TIME before TIMESTEP (as LAMMPS writes them): step 100, time 0.25, 4 atoms, box pp pp ff");
-  tap_ok(s.id[3] == 7 && s.r[2] == 0.5 && s.x[3 * 3 + 2] == 7 &&
-             (s.has & GN_HAS_V) && s.v[0] == 1 && s.v[1] == 2 &&
-             s.v[2] == 3 && (s.has & GN_HAS_MASS) && s.mass[2] == 1.5 &&
-             (s.has & GN_HAS_IMAGE) && s.image[3] == -1 &&
-             s.image[3 * 3 + 2] == 1 && (s.has & GN_HAS_SPECIES) &&
-             s.species[3] == 2,
+  tap_ok(s.step == 100 && (s.has & GN_HAS_TIME) && s.time == 0.25 && s.n == 4
+             && s.box.periodic[0] && s.box.periodic[1] && !s.box.periodic[2]
+             && s.box.hi[2] == 10,
+         "hand 1: UNITS and TIME before TIMESTEP (as LAMMPS writes them): step "
+         "100, time 0.25, 4 atoms, box pp pp ff");
+  tap_ok(s.id[3] == 7 && s.r[2] == 0.5 && s.x[3 * 3 + 2] == 7
+             && (s.has & GN_HAS_V) && s.v[0] == 1 && s.v[1] == 2 && s.v[2] == 3
+             && (s.has & GN_HAS_MASS) && s.mass[2] == 1.5
+             && (s.has & GN_HAS_IMAGE) && s.image[3] == -1
+             && s.image[3 * 3 + 2] == 1 && (s.has & GN_HAS_SPECIES)
+             && s.species[3] == 2,
          "hand 1: ids, radii, positions, v, mass, image flags, type");
   /* 2 contacts: the neighbour pair (1,7) at distance 2 > 1.1 is dropped */
   tap_ok(s.m == 2, "hand 1: 2 contacts (the non-touching pair dropped), %zu",
          s.m);
   if (s.m == 2) {
-    tap_ok(s.i[0] == 0 && s.j[0] == 1 && s.f[0] == 3.5 && s.f[1] == 0.25 &&
-               s.f[2] == -0.125,
+    tap_ok(s.i[0] == 0 && s.j[0] == 1 && s.f[0] == 3.5 && s.f[1] == 0.25
+               && s.f[2] == -0.125,
            "hand 1: contact (1,2) force on 1 by 2");
     tap_ok(s.branch[0] == 1.0 && s.branch[1] == 0 && s.branch[2] == 0,
            "hand 1: branch 2 -> 1 across the periodic x boundary = (1,0,0)");
-    tap_ok(s.i[1] == 2 && s.j[1] == 0 && s.branch[3] == 0 &&
-               s.branch[4] == 1.0 && s.branch[5] == 0,
+    tap_ok(s.i[1] == 2 && s.j[1] == 0 && s.branch[3] == 0 && s.branch[4] == 1.0
+               && s.branch[5] == 0,
            "hand 1: contact (3,1), branch (0,1,0)");
-    tap_ok((s.has & GN_HAS_DELTA) && fabs(s.delta[0] - 0.2) < 1e-15 &&
-               fabs(s.delta[1] - 0.1) < 1e-15 && !(s.has & GN_HAS_FT),
+    tap_ok((s.has & GN_HAS_DELTA) && fabs(s.delta[0] - 0.2) < 1e-15
+               && fabs(s.delta[1] - 0.1) < 1e-15 && !(s.has & GN_HAS_FT),
            "hand 1: overlaps r1 + r2 - dist = 0.2, 0.1; no tangential split");
   }
   rc = gn_reader_next(r, &s, &e);
   /* x = lo + xs Lx + ys xy + zs xz, y = ys Ly: atom 1 (0.52, 0.2, 5),
    * atom 2 (1.46, 9.6, 5); x2 - x1 = (0.94, 9.4, 0) is one image along y
    * away, which shifts x by xy = 1: branch 1 -> 2 = (-0.06, -0.6, 0) */
-  tap_ok(rc == GN_OK && s.step == 200 && s.box.xy == 1 && s.box.lo[0] == 0 &&
-             s.box.hi[0] == 10 && s.n == 2 && fabs(s.x[0] - 0.52) < 1e-15 &&
-             fabs(s.x[1] - 0.2) < 1e-15 && fabs(s.x[3] - 1.46) < 1e-15 &&
-             fabs(s.x[4] - 9.6) < 1e-15 && s.r[0] == 0.6 &&
-             !(s.has & GN_HAS_V),
+  tap_ok(rc == GN_OK && s.step == 200 && s.box.xy == 1 && s.box.lo[0] == 0
+             && s.box.hi[0] == 10 && s.n == 2 && fabs(s.x[0] - 0.52) < 1e-15
+             && fabs(s.x[1] - 0.2) < 1e-15 && fabs(s.x[3] - 1.46) < 1e-15
+             && fabs(s.x[4] - 9.6) < 1e-15 && s.r[0] == 0.6
+             && !(s.has & GN_HAS_V),
          "hand 2: tilted box (xy 1) from its bounding box, scaled xs -> x, "
          "diameter -> radius");
-  tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 1 && s.j[0] == 0 &&
-             fabs(s.branch[0] + 0.06) < 1e-14 &&
-             fabs(s.branch[1] + 0.6) < 1e-14 && s.branch[2] == 0,
+  tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 1 && s.j[0] == 0
+             && fabs(s.branch[0] + 0.06) < 1e-14
+             && fabs(s.branch[1] + 0.6) < 1e-14 && s.branch[2] == 0,
          "hand 2: branch 1 -> 2 across the tilted y boundary = (-0.06,-0.6,0)");
   rc = gn_reader_next(r, &s, &e);
-  tap_ok(rc == GN_OK && s.step == 300 && s.m == 0 && s.x[0] == 0.5 &&
-             s.x[3] == 9.5 && (s.has & GN_HAS_IMAGE) && s.image[0] == 2 &&
-             s.image[3] == -1,
+  tap_ok(rc == GN_OK && s.step == 300 && s.m == 0 && s.x[0] == 0.5
+             && s.x[3] == 9.5 && (s.has & GN_HAS_IMAGE) && s.image[0] == 2
+             && s.image[3] == -1,
          "hand 3: unwrapped xu wrapped into the box with image flags 2, -1; "
          "zero contacts");
   rc = gn_reader_next(r, &s, &e);
@@ -444,7 +454,8 @@ hand_made(void)
   put_gz(tmp("p.dump.gz"), hand_pairs);
   /* atoms of step 100 split 3 + 1 over two pieces, other steps 2 + 0 */
   put(tmp("a.0.dump"),
-      "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n3\n"
+      "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF "
+      "ATOMS\n3\n"
       "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
       "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
       "1 1 0.5 5 5 0.6 1 2 3 2.5 0 0 0\n"
@@ -458,7 +469,8 @@ hand_made(void)
       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
       "ITEM: ATOMS id xu yu zu radius\n1 20.5 5 5 0.6\n");
   put(tmp("a.1.dump"),
-      "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
+      "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF "
+      "ATOMS\n1\n"
       "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
       "ITEM: ATOMS id type x y z radius vx vy vz mass ix iy iz\n"
       "7 2 0.5 5 7 0.5 0 0 0 1.5 0 0 1\n"
@@ -468,18 +480,19 @@ hand_made(void)
       "ITEM: TIMESTEP\n300\nITEM: NUMBER OF ATOMS\n1\n"
       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
       "ITEM: ATOMS id xu yu zu radius\n2 -0.5 5 5 0.6\n");
-  const char *variants[2][2] = {{tmp("a.dump.gz"), tmp("p.dump.gz")},
-                                {tmp("a.%.dump"), tmp("p.dump")}};
-  const char *vname[2] = {"gzip'ed files", "per-processor pieces a.%.dump"};
+  const char *variants[2][2] = { { tmp("a.dump.gz"), tmp("p.dump.gz") },
+                                 { tmp("a.%.dump"), tmp("p.dump") } };
+  const char *vname[2] = { "gzip'ed files", "per-processor pieces a.%.dump" };
   for (int v = 0; v < 2; v++) {
     gn_reader *r1, *r2;
     gn_snapshot s1, s2;
     gn_snapshot_init(&s1);
     gn_snapshot_init(&s2);
-    int ok = open_lammps(&r1, tmp("a.dump"), tmp("p.dump"), NULL, hand_map,
-                         &e) == GN_OK &&
-             open_lammps(&r2, variants[v][0], variants[v][1], NULL, hand_map,
-                         &e) == GN_OK;
+    int ok = open_lammps(&r1, tmp("a.dump"), tmp("p.dump"), NULL, hand_map, &e)
+                 == GN_OK
+             && open_lammps(&r2, variants[v][0], variants[v][1], NULL, hand_map,
+                            &e)
+                    == GN_OK;
     int nsnap = 0;
     while (ok) {
       int a = gn_reader_next(r1, &s1, &e), b = gn_reader_next(r2, &s2, &e);
@@ -527,15 +540,16 @@ hand_made(void)
     rc = gn_reader_open(&r, &o, &e);
     if (rc == GN_OK)
       rc = gn_reader_next(r, &s, &e);
-    tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 0 && s.j[0] == 1 &&
-               s.f[0] == 3.5 && s.f[2] == -0.125 && s.branch[0] == 1.0,
+    tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 0 && s.j[0] == 1
+               && s.f[0] == 3.5 && s.f[2] == -0.125 && s.branch[0] == 1.0,
            "liggghts: default pair/gran/local columns (%s)", e.msg);
     if (rc == GN_OK) {
       /* the second snapshot has a 1-column header: no id columns */
       rc = gn_reader_next(r, &s, &e);
       tap_ok(rc == GN_EFORMAT && strstr(e.msg, "no such column"),
              "liggghts: a header without the preset's columns is an error "
-             "(%s)", e.msg);
+             "(%s)",
+             e.msg);
       gn_reader_close(&r);
     }
     /* keywords given: id force_normal force_tangential delta */
@@ -555,12 +569,13 @@ hand_made(void)
     rc = gn_reader_open(&r, &o, &e);
     if (rc == GN_OK)
       rc = gn_reader_next(r, &s, &e);
-    tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 1 && s.f[0] == -3 &&
-               s.f[1] == 0.5 && s.f[2] == 0.25 && (s.has & GN_HAS_FT) &&
-               s.ft[0] == 0 && s.ft[1] == 0.5 && s.delta[0] == 0.2 &&
-               s.branch[0] == -1.0,
+    tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 1 && s.f[0] == -3
+               && s.f[1] == 0.5 && s.f[2] == 0.25 && (s.has & GN_HAS_FT)
+               && s.ft[0] == 0 && s.ft[1] == 0.5 && s.delta[0] == 0.2
+               && s.branch[0] == -1.0,
            "liggghts:id,force_normal,force_tangential,delta: f = fn + ft, "
-           "delta, branch 1 -> 2 = (-1,0,0) (%s)", e.msg);
+           "delta, branch 1 -> 2 = (-1,0,0) (%s)",
+           e.msg);
     if (rc == GN_OK || r)
       gn_reader_close(&r);
   }
@@ -573,15 +588,15 @@ typedef struct {
   const char *name, *atoms, *pairs;
   const char *file; /* "a" or "p": the file the error must name */
   long line;
-  const char *msg;  /* a substring of the message */
+  const char *msg; /* a substring of the message */
 } bad_case;
 
-#define A_HEAD(n)                                                             \
-  "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n" #n "\n"                      \
+#define A_HEAD(n)                                                              \
+  "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n" #n "\n"                       \
   "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\nITEM: ATOMS id x y z radius\n"
-#define P_HEAD(step, n)                                                       \
-  "ITEM: TIMESTEP\n" #step "\nITEM: NUMBER OF ENTRIES\n" #n "\n"              \
-  "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"                             \
+#define P_HEAD(step, n)                                                        \
+  "ITEM: TIMESTEP\n" #step "\nITEM: NUMBER OF ENTRIES\n" #n "\n"               \
+  "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"                              \
   "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
 #define TWO_ATOMS A_HEAD(2) "1 1 1 1 0.6\n2 2 1 1 0.6\n"
 
@@ -589,68 +604,69 @@ static void
 bad_inputs(void)
 {
   static const bad_case cases[] = {
-      {"too few fields in an atom row", A_HEAD(2) "1 1 1 1 0.6\n2 2 1 1\n",
-       P_HEAD(100, 0), "a", 11, "4 fields, the header names 5 columns"},
-      {"too many fields in a contact row", TWO_ATOMS,
-       P_HEAD(100, 1) "1 2 1.0 1 0 0 7\n", "p", 10,
-       "7 fields, the header names 6 columns"},
-      {"non-numeric field", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 1 x0 0\n", "p",
-       10, "column c_f[2]: non-numeric field 'x0'"},
-      {"NaN force", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 nan 0 0\n", "p", 10,
-       "column c_f[1]: non-finite field 'nan'"},
-      {"Inf position", A_HEAD(2) "1 1 1 1 0.6\n2 -inf 1 1 0.6\n",
-       P_HEAD(100, 0), "a", 11, "column x: non-finite field '-inf'"},
-      {"contact naming an unknown id", TWO_ATOMS,
-       P_HEAD(100, 1) "1 9 1.0 1 0 0\n", "p", 10,
-       "contact names atom 9, which is not in the atom dump"},
-      {"truncated last snapshot (atoms)", TWO_ATOMS A_HEAD(2) "1 1 1 1 0.6\n",
-       P_HEAD(100, 0) P_HEAD(100, 0), "a", 21,
-       "truncated snapshot: step 100 announces 2 rows, the file ends after 1"},
-      {"truncated header", TWO_ATOMS "ITEM: TIMESTEP\n200\nITEM: NUMBER OF",
-       P_HEAD(100, 0) P_HEAD(200, 0), "a", 14, "file ends after ITEM: NUMBER"},
-      {"an ITEM: line where a row should be", TWO_ATOMS,
-       P_HEAD(100, 2) "1 2 1.0 1 0 0\n" P_HEAD(200, 0), "p", 11,
-       "announces 2 rows, the next ITEM: comes after 1"},
-      {"mismatched timesteps", TWO_ATOMS, P_HEAD(200, 0), "p", 1,
-       "timestep 200, but the atom dump"},
-      {"contact file ends first", TWO_ATOMS TWO_ATOMS, P_HEAD(100, 0), "a",
-       12, "atoms at step 100, but the contact dump"},
-      {"atom id twice", A_HEAD(2) "1 1 1 1 0.6\n1 2 1 1 0.6\n",
-       P_HEAD(100, 0), "a", 1, "particle id 1 appears twice"},
-      {"negative radius", A_HEAD(1) "1 1 1 1 -0.6\n", P_HEAD(100, 0), "a", 10,
-       "radius -0.59999999999999998 is not positive"},
-      {"no radius column",
-       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n0\n"
-       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\nITEM: ATOMS id x y z\n",
-       P_HEAD(100, 0), "a", 1, "no column radius"},
-      {"not a dump", "hello\n", P_HEAD(100, 0), "a", 1,
-       "expected ITEM: TIMESTEP, found 'hello'"},
-      {"non-integer id", TWO_ATOMS, P_HEAD(100, 1) "1.5 2 1.0 1 0 0\n", "p",
-       10, "id1 1.5 is not an integer atom id"},
-      /* values a cast to long or int would turn into undefined behaviour or
-       * a silently different id */
-      {"atom id 2^53 + 1 (a double rounds it to 2^53)",
-       A_HEAD(1) "9007199254740993 1 1 1 0.6\n", P_HEAD(100, 0), "a", 10,
-       "atom id 9007199254740992 is not below 2^53"},
-      {"contact id 1e300", TWO_ATOMS, P_HEAD(100, 1) "1 1e300 1.0 1 0 0\n",
-       "p", 10, "id2 1.0000000000000001e+300 is not below 2^53"},
-      {"image flag 1e300",
-       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
-       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-       "ITEM: ATOMS id x y z radius ix iy iz\n1 1 1 1 0.6 0 1e300 0\n",
-       P_HEAD(100, 0), "a", 10, "atom 1: image flag 1.0000000000000001e+300 is not"},
-      {"type 4e9",
-       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
-       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-       "ITEM: ATOMS id type x y z radius\n1 4e9 1 1 1 0.6\n",
-       P_HEAD(100, 0), "a", 10, "atom 1: type 4000000000 is not an integer"},
-      {"unwrapped position 1e300 boxes away",
-       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
-       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-       "ITEM: ATOMS id xu yu zu radius\n1 1 1e301 1 0.6\n",
-       P_HEAD(100, 0), "a", 10, "atom 1: unwrapped position more than 10^9"},
-      {"hexadecimal field", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 0x1p3 0 0\n",
-       "p", 10, "column c_f[1]: non-numeric field '0x1p3'"},
+    { "too few fields in an atom row", A_HEAD(2) "1 1 1 1 0.6\n2 2 1 1\n",
+      P_HEAD(100, 0), "a", 11, "4 fields, the header names 5 columns" },
+    { "too many fields in a contact row", TWO_ATOMS,
+      P_HEAD(100, 1) "1 2 1.0 1 0 0 7\n", "p", 10,
+      "7 fields, the header names 6 columns" },
+    { "non-numeric field", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 1 x0 0\n", "p",
+      10, "column c_f[2]: non-numeric field 'x0'" },
+    { "NaN force", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 nan 0 0\n", "p", 10,
+      "column c_f[1]: non-finite field 'nan'" },
+    { "Inf position", A_HEAD(2) "1 1 1 1 0.6\n2 -inf 1 1 0.6\n", P_HEAD(100, 0),
+      "a", 11, "column x: non-finite field '-inf'" },
+    { "contact naming an unknown id", TWO_ATOMS,
+      P_HEAD(100, 1) "1 9 1.0 1 0 0\n", "p", 10,
+      "contact names atom 9, which is not in the atom dump" },
+    { "truncated last snapshot (atoms)", TWO_ATOMS A_HEAD(2) "1 1 1 1 0.6\n",
+      P_HEAD(100, 0) P_HEAD(100, 0), "a", 21,
+      "truncated snapshot: step 100 announces 2 rows, the file ends after 1" },
+    { "truncated header", TWO_ATOMS "ITEM: TIMESTEP\n200\nITEM: NUMBER OF",
+      P_HEAD(100, 0) P_HEAD(200, 0), "a", 14, "file ends after ITEM: NUMBER" },
+    { "an ITEM: line where a row should be", TWO_ATOMS,
+      P_HEAD(100, 2) "1 2 1.0 1 0 0\n" P_HEAD(200, 0), "p", 11,
+      "announces 2 rows, the next ITEM: comes after 1" },
+    { "mismatched timesteps", TWO_ATOMS, P_HEAD(200, 0), "p", 1,
+      "timestep 200, but the atom dump" },
+    { "contact file ends first", TWO_ATOMS TWO_ATOMS, P_HEAD(100, 0), "a", 12,
+      "atoms at step 100, but the contact dump" },
+    { "atom id twice", A_HEAD(2) "1 1 1 1 0.6\n1 2 1 1 0.6\n", P_HEAD(100, 0),
+      "a", 1, "particle id 1 appears twice" },
+    { "negative radius", A_HEAD(1) "1 1 1 1 -0.6\n", P_HEAD(100, 0), "a", 10,
+      "radius -0.59999999999999998 is not positive" },
+    { "no radius column",
+      "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n0\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\nITEM: ATOMS id x y z\n",
+      P_HEAD(100, 0), "a", 1, "no column radius" },
+    { "not a dump", "hello\n", P_HEAD(100, 0), "a", 1,
+      "expected ITEM: TIMESTEP, found 'hello'" },
+    { "non-integer id", TWO_ATOMS, P_HEAD(100, 1) "1.5 2 1.0 1 0 0\n", "p", 10,
+      "id1 1.5 is not an integer atom id" },
+    /* values a cast to long or int would turn into undefined behaviour or
+     * a silently different id */
+    { "atom id 2^53 + 1 (a double rounds it to 2^53)",
+      A_HEAD(1) "9007199254740993 1 1 1 0.6\n", P_HEAD(100, 0), "a", 10,
+      "atom id 9007199254740992 is not below 2^53" },
+    { "contact id 1e300", TWO_ATOMS, P_HEAD(100, 1) "1 1e300 1.0 1 0 0\n", "p",
+      10, "id2 1.0000000000000001e+300 is not below 2^53" },
+    { "image flag 1e300",
+      "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id x y z radius ix iy iz\n1 1 1 1 0.6 0 1e300 0\n",
+      P_HEAD(100, 0), "a", 10,
+      "atom 1: image flag 1.0000000000000001e+300 is not" },
+    { "type 4e9",
+      "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id type x y z radius\n1 4e9 1 1 1 0.6\n",
+      P_HEAD(100, 0), "a", 10, "atom 1: type 4000000000 is not an integer" },
+    { "unwrapped position 1e300 boxes away",
+      "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
+      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id xu yu zu radius\n1 1 1e301 1 0.6\n",
+      P_HEAD(100, 0), "a", 10, "atom 1: unwrapped position more than 10^9" },
+    { "hexadecimal field", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 0x1p3 0 0\n", "p",
+      10, "column c_f[1]: non-numeric field '0x1p3'" },
   };
   put(tmp("bad-empty-a"), "");
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
@@ -669,8 +685,8 @@ bad_inputs(void)
     if (rc == GN_OK)
       gn_reader_close(&r);
     const char *want = !strcmp(c->file, "a") ? tmp("bad-a") : tmp("bad-p");
-    int ok = rc == GN_OK && last == GN_EFORMAT && !strcmp(e.file, want) &&
-             e.line == c->line && strstr(e.msg, c->msg);
+    int ok = rc == GN_OK && last == GN_EFORMAT && !strcmp(e.file, want)
+             && e.line == c->line && strstr(e.msg, c->msg);
     tap_ok(ok, "bad input, %s: %s:%ld: %s", c->name,
            strrchr(e.file, '/') ? strrchr(e.file, '/') + 1 : e.file, e.line,
            e.msg);
@@ -694,10 +710,11 @@ bad_inputs(void)
       rc = gn_reader_next(r, &s, &e);
       gn_reader_close(&r);
     }
-    tap_ok(rc == GN_EFORMAT && !strcmp(e.file, tmp("pc.1")) && e.line == 1 &&
-               strstr(e.msg, "piece at step 200, the first piece at step 100"),
-           "bad input, per-processor pieces at different steps: %s:%ld: %s",
-           strrchr(e.file, '/') + 1, e.line, e.msg);
+    tap_ok(
+        rc == GN_EFORMAT && !strcmp(e.file, tmp("pc.1")) && e.line == 1
+            && strstr(e.msg, "piece at step 200, the first piece at step 100"),
+        "bad input, per-processor pieces at different steps: %s:%ld: %s",
+        strrchr(e.file, '/') + 1, e.line, e.msg);
     put_gz(tmp("z.gz"), hand_atoms);
     /* cut the compressed stream in the middle */
     FILE *f = fopen(tmp("z.gz"), "rb");
@@ -716,9 +733,9 @@ bad_inputs(void)
       ;
     if (rc == GN_OK)
       gn_reader_close(&r);
-    tap_ok(rc == GN_OK && last != GN_OK && last != GN_EOF &&
-               !strcmp(e.file, tmp("z.gz")) &&
-               strstr(e.msg, "read error: unexpected end of file"),
+    tap_ok(rc == GN_OK && last != GN_OK && last != GN_EOF
+               && !strcmp(e.file, tmp("z.gz"))
+               && strstr(e.msg, "read error: unexpected end of file"),
            "bad input, a gzip file cut short: %s:%ld: %s",
            strrchr(e.file, '/') ? strrchr(e.file, '/') + 1 : e.file, e.line,
            e.msg);
@@ -729,17 +746,18 @@ bad_inputs(void)
    * piece 0 rows 1, 2, piece 1 none; step 200: piece 0 row 1, piece 1
    * rows 2, 3 */
   {
-    put(tmp("hl-a"), A_HEAD(3) "1 1 1 1 0.6\n2 2 1 1 0.6\n3 1 2 1 0.6\n"
-        "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n3\n"
-        "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-        "ITEM: ATOMS id x y z radius\n1 1 1 1 0.6\n2 2 1 1 0.6\n"
-        "3 1 2 1 0.6\n");
-#define HL_HEAD(step, n)                                                      \
-  "ITEM: TIMESTEP\n" #step "\nITEM: NUMBER OF ENTRIES\n" #n "\n"              \
-  "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"                             \
+    put(tmp("hl-a"),
+        A_HEAD(3) "1 1 1 1 0.6\n2 2 1 1 0.6\n3 1 2 1 0.6\n"
+                  "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n3\n"
+                  "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+                  "ITEM: ATOMS id x y z radius\n1 1 1 1 0.6\n2 2 1 1 0.6\n"
+                  "3 1 2 1 0.6\n");
+#define HL_HEAD(step, n)                                                       \
+  "ITEM: TIMESTEP\n" #step "\nITEM: NUMBER OF ENTRIES\n" #n "\n"               \
+  "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"                              \
   "ITEM: ENTRIES index c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
-    put(tmp("hl-p.0"), HL_HEAD(100, 2) "1 1 2 1 1 0 0\n2 1 3 1 0 1 0\n"
-                       HL_HEAD(200, 1) "1 1 2 1 2 0 0\n");
+    put(tmp("hl-p.0"), HL_HEAD(100, 2) "1 1 2 1 1 0 0\n2 1 3 1 0 1 0\n" HL_HEAD(
+                           200, 1) "1 1 2 1 2 0 0\n");
     put(tmp("hl-p.1"), "2 2 3 1.1 0 0 5\n3 1 3 1 0 7 0\n");
     gn_reader *r;
     gn_errctx e;
@@ -762,10 +780,11 @@ bad_inputs(void)
       r3 = gn_reader_next(r, &s, &e);
       gn_reader_close(&r);
     }
-    tap_ok(r1 == GN_OK && m1 == 2 && r2 == GN_OK && m2 == 3 && f2 == 5 &&
-               f3 == 7 && r3 == GN_EOF,
+    tap_ok(r1 == GN_OK && m1 == 2 && r2 == GN_OK && m2 == 3 && f2 == 5
+               && f3 == 7 && r3 == GN_EOF,
            "headerless per-processor dump local pieces: 2, then 1 + 2 "
-           "contacts, assigned by the index column (%s)", e.msg);
+           "contacts, assigned by the index column (%s)",
+           e.msg);
     put(tmp("hl-q.0"), P_HEAD(100, 1) "1 2 1.0 1 0 0\n");
     put(tmp("hl-q.1"), "1 2 1.0 1 0 0\n");
     put(tmp("hl-b"), TWO_ATOMS);
@@ -774,10 +793,9 @@ bad_inputs(void)
       rc = gn_reader_next(r, &s, &e);
       gn_reader_close(&r);
     }
-    tap_ok(rc == GN_EFORMAT && strstr(e.msg, "does not have") &&
-               !strcmp(e.file, tmp("hl-q.1")),
-           "bad input, headerless piece without an index column: %s",
-           e.msg);
+    tap_ok(rc == GN_EFORMAT && strstr(e.msg, "does not have")
+               && !strcmp(e.file, tmp("hl-q.1")),
+           "bad input, headerless piece without an index column: %s", e.msg);
     gn_snapshot_free(&s);
   }
   /* LIGGGHTS 3.8.0's own dump (tests/data/liggghts, made by the
@@ -848,8 +866,8 @@ bad_inputs(void)
           worst_c = fmax(worst_c, fabs(la2 + lb2 - ll) / ll);
         }
       }
-      tap_ok(rc == GN_OK && m > 100 && worst_d < 1e-9 && worst_c < 1e-9 &&
-                 (s.has & GN_HAS_CPOINT) && (s.has & GN_HAS_FT),
+      tap_ok(rc == GN_OK && m > 100 && worst_d < 1e-9 && worst_c < 1e-9
+                 && (s.has & GN_HAS_CPOINT) && (s.has & GN_HAS_FT),
              "LIGGGHTS 3.8.0 pair/gran/local, liggghts:...,delta,contactPoint: "
              "%zu contacts, delta = r1 + r2 - |l| (%.2g), contact point "
              "between the centres (%.2g) (%s)",
@@ -876,11 +894,12 @@ bad_inputs(void)
       rc = gn_reader_next(r, &s, &e);
       gn_reader_close(&r);
     }
-    tap_ok(rc == GN_OK && s.n == 1 && fabs(s.x[0] - 0.7) < 1e-14 &&
-               s.x[1] == 5 && s.x[2] == 5 && s.image[0] == 1 &&
-               s.image[1] == 1 && s.image[2] == 0,
+    tap_ok(rc == GN_OK && s.n == 1 && fabs(s.x[0] - 0.7) < 1e-14 && s.x[1] == 5
+               && s.x[2] == 5 && s.image[0] == 1 && s.image[1] == 1
+               && s.image[2] == 0,
            "unwrapped xu yu in a tilted box: (11.7,15,5) -> (0.7,5,5), "
-           "images (1,1,0) (%s)", e.msg);
+           "images (1,1,0) (%s)",
+           e.msg);
     gn_snapshot_free(&s);
   }
   /* an empty snapshot (no atoms, no contacts) is valid: N = 0, M = 0 */
@@ -908,8 +927,8 @@ bad_inputs(void)
   tap_ok(rc == GN_EINVAL && strstr(e.msg, "unknown preset"),
          "unknown preset: %s", e.msg);
   rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, NULL, &e);
-  tap_ok(rc == GN_EINVAL && strstr(e.msg, "--preset"),
-         "no map at all: %s", e.msg);
+  tap_ok(rc == GN_EINVAL && strstr(e.msg, "--preset"), "no map at all: %s",
+         e.msg);
   rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, "id1=c_c[1],id2=c_c[2]",
                    &e);
   if (rc == GN_OK) {
@@ -919,8 +938,8 @@ bad_inputs(void)
   tap_ok(rc == GN_EINVAL && strstr(e.msg, "must give the force"),
          "a map without a force: %s", e.msg);
   rc = open_lammps(&r, tmp("nofile"), tmp("e-p"), NULL, hand_map, &e);
-  tap_ok(rc == GN_EIO && strstr(e.msg, "cannot open"),
-         "missing file: %s", e.msg);
+  tap_ok(rc == GN_EIO && strstr(e.msg, "cannot open"), "missing file: %s",
+         e.msg);
   gn_snapshot_free(&s);
 }
 

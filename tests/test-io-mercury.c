@@ -44,21 +44,21 @@ put(const char *path, const char *text)
   fclose(f);
 }
 
-#define DATA1                                                                 \
-  "3 0.5 -1 -1 -1 2 2 6\n"                                                    \
-  "0 0 0 1 2 3 0.5 0 0 0 0.1 0.2 0.3 0\n"                                     \
-  "0.9 0 0 0 0 0 0.5 0 0 0 0 0 0 1\n"                                         \
+#define DATA1                                                                  \
+  "3 0.5 -1 -1 -1 2 2 6\n"                                                     \
+  "0 0 0 1 2 3 0.5 0 0 0 0.1 0.2 0.3 0\n"                                      \
+  "0.9 0 0 0 0 0 0.5 0 0 0 0 0 0 1\n"                                          \
   "0 0 5 0 0 0 0.5 0 0 0 0 0 0 2\n"
-#define DATA2                                                                 \
-  "3 1 -1 -1 -1 2 2 6\n"                                                      \
-  "0 0 0 0 0 0 0.5 0 0 0 0 0 0 0\n"                                           \
-  "1.5 0 0 0 0 0 0.5 0 0 0 0 0 0 1\n"                                         \
+#define DATA2                                                                  \
+  "3 1 -1 -1 -1 2 2 6\n"                                                       \
+  "0 0 0 0 0 0 0.5 0 0 0 0 0 0 0\n"                                            \
+  "1.5 0 0 0 0 0 0.5 0 0 0 0 0 0 1\n"                                          \
   "0 0 5 0 0 0 0.5 0 0 0 0 0 0 2\n"
 #define FHEAD(t) "# " #t " 0\n# -1 -1 -1 2 2 6\n# 0.5 0.5 0.5 0.5 0.5 0.5\n"
-#define FSTAT1                                                                \
-  FHEAD(0.5)                                                                  \
-  "0.5 0 1 0.45 0 0 0.1 0.01 2.0 0.5 -1 0 0 0 1 0\n"                          \
-  "0.5 1 0 0.45 0 0 0.1 0.01 2.0 0.5 1 0 0 0 -1 0\n"                          \
+#define FSTAT1                                                                 \
+  FHEAD(0.5)                                                                   \
+  "0.5 0 1 0.45 0 0 0.1 0.01 2.0 0.5 -1 0 0 0 1 0\n"                           \
+  "0.5 1 0 0.45 0 0 0.1 0.01 2.0 0.5 1 0 0 0 -1 0\n"                           \
   "0.5 2 -1 0 0 4.55 0.1 0 3.0 0 0 0 -1 0 0 0\n"
 #define FSTAT2 FHEAD(1)
 
@@ -91,10 +91,10 @@ good(void)
     if (!tap_ok(rc == GN_OK, "dedup %d: first step read (%s)", dedup, e.msg))
       return;
     if (dedup) {
-      tap_ok(s.n == 3 && s.step == 0 && s.time == 0.5 && s.box.lo[0] == -1 &&
-                 s.box.hi[2] == 6 && s.id[2] == 2 && s.r[1] == 0.5 &&
-                 s.x[3] == 0.9 && s.v[2] == 3 && s.omega[1] == 0.2 &&
-                 s.species[2] == 2 && !s.box.periodic[0],
+      tap_ok(s.n == 3 && s.step == 0 && s.time == 0.5 && s.box.lo[0] == -1
+                 && s.box.hi[2] == 6 && s.id[2] == 2 && s.r[1] == 0.5
+                 && s.x[3] == 0.9 && s.v[2] == 3 && s.omega[1] == 0.2
+                 && s.species[2] == 2 && !s.box.periodic[0],
              "step 0: 3 particles, time 0.5, box, ids = indices, v, omega, "
              "species");
       tap_ok(s.m == 2, "step 0: the pair kept once, plus the wall: %zu", s.m);
@@ -103,27 +103,29 @@ good(void)
              s.m);
     }
     if (s.m >= 2) {
-      tap_ok(s.i[0] == 0 && s.j[0] == 1 && s.f[0] == -2 && s.f[1] == 0.5 &&
-                 s.f[2] == 0 && s.ft[0] == 0 && s.ft[1] == 0.5,
+      tap_ok(s.i[0] == 0 && s.j[0] == 1 && s.f[0] == -2 && s.f[1] == 0.5
+                 && s.f[2] == 0 && s.ft[0] == 0 && s.ft[1] == 0.5,
              "dedup %d: force on 0 by 1 = fn n + ft t = (-2, 0.5, 0)", dedup);
-      tap_ok(fabs(s.branch[0] + 0.9) < 1e-15 && s.branch[1] == 0 &&
-                 s.branch[2] == 0 && s.delta[0] == 0.1 &&
-                 s.delta_t[0] == 0.01 && s.cpoint[0] == 0.45,
+      tap_ok(fabs(s.branch[0] + 0.9) < 1e-15 && s.branch[1] == 0
+                 && s.branch[2] == 0 && s.delta[0] == 0.1
+                 && s.delta_t[0] == 0.01 && s.cpoint[0] == 0.45,
              "dedup %d: branch (r0 + r1 - delta) n = x0 - x1 = (-0.9,0,0); "
-             "overlaps, contact point", dedup);
+             "overlaps, contact point",
+             dedup);
       size_t w = s.m - 1;
-      tap_ok(s.i[w] == 2 && s.j[w] == GN_NO_PARTICLE && s.f[3 * w + 2] == 3 &&
-                 s.f[3 * w] == 0 && fabs(s.branch[3 * w + 2] - 0.45) < 1e-15,
+      tap_ok(s.i[w] == 2 && s.j[w] == GN_NO_PARTICLE && s.f[3 * w + 2] == 3
+                 && s.f[3 * w] == 0 && fabs(s.branch[3 * w + 2] - 0.45) < 1e-15,
              "dedup %d: wall contact j = -1: force -(fn n) = (0,0,3), branch "
-             "x - c = (0,0,0.45)", dedup);
+             "x - c = (0,0,0.45)",
+             dedup);
     }
     if (!dedup && s.m == 3)
       tap_ok(s.i[1] == 1 && s.j[1] == 0 && s.f[3] == 2 && s.f[4] == -0.5,
              "dedup off: the other side, force on 1 = (2, -0.5, 0)");
     rc = gn_reader_next(r, &s, &e);
     if (dedup)
-      tap_ok(rc == GN_OK && s.step == 1 && s.time == 1 && s.m == 0 &&
-                 s.x[3] == 1.5,
+      tap_ok(rc == GN_OK && s.step == 1 && s.time == 1 && s.m == 0
+                 && s.x[3] == 1.5,
              "step 1: time 1, zero contacts (%s)", e.msg);
     rc = gn_reader_next(r, &s, &e);
     if (dedup)
@@ -151,7 +153,8 @@ good(void)
     gn_snapshot_free(&s);
   }
   /* 2-D .data */
-  put(tmp("m2.data"), "2 0 -1 -1 2 2\n0 0 0 0 0.5 0 0 0\n0.9 0 0 0 0.5 0 1 1\n");
+  put(tmp("m2.data"),
+      "2 0 -1 -1 2 2\n0 0 0 0 0.5 0 0 0\n0.9 0 0 0 0.5 0 1 1\n");
   put(tmp("m2.fstat"), FHEAD(0) "0 0 1 0.45 0 0 0.1 0 2 0 -1 0 0 0 0 0\n");
   gn_reader *r;
   gn_errctx e;
@@ -162,8 +165,8 @@ good(void)
     rc = gn_reader_next(r, &s, &e);
     gn_reader_close(&r);
   }
-  tap_ok(rc == GN_OK && s.n == 2 && s.x[5] == 0 && s.omega[5] == 1 &&
-             s.m == 1 && s.f[0] == -2,
+  tap_ok(rc == GN_OK && s.n == 2 && s.x[5] == 0 && s.omega[5] == 1 && s.m == 1
+             && s.f[0] == -2,
          "2-D .data (z = 0, omega_z) (%s)", e.msg);
   gn_snapshot_free(&s);
 }
@@ -178,32 +181,34 @@ static void
 bad(void)
 {
   static const bad_case cases[] = {
-      {"wrong column count in .data", "1 0 0 0 0 1 1 1\n0 0 0 0 0 0 0.5\n",
-       FHEAD(0), "d", 2, "7 fields, a 3-D particle line has 14"},
-      {"wrong column count in .fstat", DATA1,
-       FHEAD(0.5) "0.5 0 1 0.45 0 0 0.1 0.01 2.0 0.5 -1 0 0 0 1\n", "f", 4,
-       "15 fields, a contact line has 16"},
-      {"non-numeric field", DATA1,
-       FHEAD(0.5) "0.5 0 1 0.45 0 0 0.1 0.01 2.0 x 1 0 0 0 1 0\n", "f", 4,
-       "non-numeric field 'x'"},
-      {"NaN force", DATA1,
-       FHEAD(0.5) "0.5 0 1 0.45 0 0 0.1 0.01 nan 0.5 -1 0 0 0 1 0\n", "f", 4,
-       "non-finite field 'nan'"},
-      {"Inf position", "1 0 0 0 0 1 1 1\ninf 0 0 0 0 0 0.5 0 0 0 0 0 0 0\n",
-       FHEAD(0), "d", 2, "non-finite field 'inf'"},
-      {"contact naming a particle not in .data", DATA1,
-       FHEAD(0.5) "0.5 0 7 0.45 0 0 0.1 0.01 2 0.5 -1 0 0 0 1 0\n", "f", 4,
-       "contact 0 7: no such particle"},
-      {"truncated last .data step", DATA1 "3 1 -1 -1 -1 2 2 6\n0 0 0 0 0 0 0.5 0 0 0 0 0 0 0\n",
-       FSTAT1 FSTAT2, "d", 6, "truncated step: the header at line 5 announces 3"},
-      {"truncated .fstat header", DATA1 DATA2, FSTAT1 "# 1 0\n", "f", 7,
-       "truncated step"},
-      {"mismatched times", DATA1, FHEAD(0.75), "f", 1,
-       "time 0.75, but the .data file"},
-      {".fstat ends first", DATA1 DATA2, FSTAT1, "d", 5,
-       "a particle step at time 1, but the .fstat file"},
-      {"not a .data header", "hello\n", FHEAD(0), "d", 1,
-       "non-numeric field 'hello'"},
+    { "wrong column count in .data", "1 0 0 0 0 1 1 1\n0 0 0 0 0 0 0.5\n",
+      FHEAD(0), "d", 2, "7 fields, a 3-D particle line has 14" },
+    { "wrong column count in .fstat", DATA1,
+      FHEAD(0.5) "0.5 0 1 0.45 0 0 0.1 0.01 2.0 0.5 -1 0 0 0 1\n", "f", 4,
+      "15 fields, a contact line has 16" },
+    { "non-numeric field", DATA1,
+      FHEAD(0.5) "0.5 0 1 0.45 0 0 0.1 0.01 2.0 x 1 0 0 0 1 0\n", "f", 4,
+      "non-numeric field 'x'" },
+    { "NaN force", DATA1,
+      FHEAD(0.5) "0.5 0 1 0.45 0 0 0.1 0.01 nan 0.5 -1 0 0 0 1 0\n", "f", 4,
+      "non-finite field 'nan'" },
+    { "Inf position", "1 0 0 0 0 1 1 1\ninf 0 0 0 0 0 0.5 0 0 0 0 0 0 0\n",
+      FHEAD(0), "d", 2, "non-finite field 'inf'" },
+    { "contact naming a particle not in .data", DATA1,
+      FHEAD(0.5) "0.5 0 7 0.45 0 0 0.1 0.01 2 0.5 -1 0 0 0 1 0\n", "f", 4,
+      "contact 0 7: no such particle" },
+    { "truncated last .data step",
+      DATA1 "3 1 -1 -1 -1 2 2 6\n0 0 0 0 0 0 0.5 0 0 0 0 0 0 0\n",
+      FSTAT1 FSTAT2, "d", 6,
+      "truncated step: the header at line 5 announces 3" },
+    { "truncated .fstat header", DATA1 DATA2, FSTAT1 "# 1 0\n", "f", 7,
+      "truncated step" },
+    { "mismatched times", DATA1, FHEAD(0.75), "f", 1,
+      "time 0.75, but the .data file" },
+    { ".fstat ends first", DATA1 DATA2, FSTAT1, "d", 5,
+      "a particle step at time 1, but the .fstat file" },
+    { "not a .data header", "hello\n", FHEAD(0), "d", 1,
+      "non-numeric field 'hello'" },
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     const bad_case *c = &cases[k];
@@ -220,8 +225,8 @@ bad(void)
     if (rc == GN_OK)
       gn_reader_close(&r);
     const char *want = c->file[0] == 'd' ? tmp("b.data") : tmp("b.fstat");
-    int ok = rc == GN_OK && last == GN_EFORMAT && !strcmp(e.file, want) &&
-             e.line == c->line && strstr(e.msg, c->msg);
+    int ok = rc == GN_OK && last == GN_EFORMAT && !strcmp(e.file, want)
+             && e.line == c->line && strstr(e.msg, c->msg);
     tap_ok(ok, "bad input, %s: %s:%ld: %s", c->name,
            strrchr(e.file, '/') ? strrchr(e.file, '/') + 1 : e.file, e.line,
            e.msg);

@@ -165,12 +165,14 @@ main(void)
     uint64_t u = next() >> (next() % 4);
     snprintf(t, sizeof t, "%llu", (unsigned long long)u);
     check(t);
-    snprintf(t, sizeof t, "%llue-%d", (unsigned long long)u, (int)(next() % 30));
+    snprintf(t, sizeof t, "%llue-%d", (unsigned long long)u,
+             (int)(next() % 30));
     check(t);
   }
-  tap_ok(nbad == 0, "19-20 digit integers, also times 10^-k: %ld of %ld "
-         "differ from strtod%s%s", nbad, nchecked, nbad ? ": " : "",
-         nbad ? firstbad : "");
+  tap_ok(nbad == 0,
+         "19-20 digit integers, also times 10^-k: %ld of %ld "
+         "differ from strtod%s%s",
+         nbad, nchecked, nbad ? ": " : "", nbad ? firstbad : "");
   /* a mantissa of 800 digits: the exact midpoint 1 + 2^-53 between 1 and
    * its successor (rounds to even, 1), and the same with a 1 in the 800th
    * digit (just above the midpoint: rounds up); both against strtod */
@@ -193,23 +195,23 @@ main(void)
   }
 
   /* edges, each against strtod */
-  static const char *edges[] = {
-      "0", "-0", "0.0", "+0e5", "1", "-1", "9007199254740992",
-      "9007199254740993", "18446744073709551615", "18446744073709551616",
-      "1e22", "1e23", "1e-22", "1e-21", "4.9406564584124654e-324",
-      "2.2250738585072014e-308", "1.7976931348623157e308", "0.1", "0.3",
-      "123456789012345678901234567890", "1.00000000000000000000000000001",
-      "2.000000000000000111022302462515654042363166809082031250",
-      ".5", "5.", "-.5e-3", "1E5", "1e+05", "0.000000000000000000000000001",
-      "9999999999999999999", "99999999999999999999e-21",
-      /* underflow: below half the least subnormal -> 0 (strtod's rounding),
-       * the least subnormal's neighbourhood, the largest subnormal, the
-       * least normal, and DBL_MAX's rounding edge */
-      "1e-400", "-1e-400", "2.4703282292062327e-324",
-      "2.4703282292062328e-324", "2.2250738585072009e-308",
-      "2.2250738585072011e-308", "1.7976931348623158e308",
-      "1.797693134862315807e308", "+1.5", "-0.0e0", "+0", "1e-99999999999",
-      "0e99999999999", NULL};
+  static const char *edges[]
+      = { "0", "-0", "0.0", "+0e5", "1", "-1", "9007199254740992",
+          "9007199254740993", "18446744073709551615", "18446744073709551616",
+          "1e22", "1e23", "1e-22", "1e-21", "4.9406564584124654e-324",
+          "2.2250738585072014e-308", "1.7976931348623157e308", "0.1", "0.3",
+          "123456789012345678901234567890", "1.00000000000000000000000000001",
+          "2.000000000000000111022302462515654042363166809082031250", ".5",
+          "5.", "-.5e-3", "1E5", "1e+05", "0.000000000000000000000000001",
+          "9999999999999999999", "99999999999999999999e-21",
+          /* underflow: below half the least subnormal -> 0 (strtod's rounding),
+           * the least subnormal's neighbourhood, the largest subnormal, the
+           * least normal, and DBL_MAX's rounding edge */
+          "1e-400", "-1e-400", "2.4703282292062327e-324",
+          "2.4703282292062328e-324", "2.2250738585072009e-308",
+          "2.2250738585072011e-308", "1.7976931348623158e308",
+          "1.797693134862315807e308", "+1.5", "-0.0e0", "+0", "1e-99999999999",
+          "0e99999999999", NULL };
   nbad = nchecked = 0;
   for (int k = 0; edges[k]; k++)
     check(edges[k]);
@@ -219,10 +221,10 @@ main(void)
   /* rejections */
   /* hexadecimal floating constants are refused although strtod takes
    * them (io_text.h: no dump writer prints them) */
-  static const char *bad[] = {"", "-", "+", ".", "e5", "1e", "1e+", "1.2.3",
-                              "abc", "1x", "--1", "0x", "0x1p3", "-0X10",
-                              "+0x1.8p1", "0x0", "1,5", "1.5f", "1d5",
-                              "+-1", NULL};
+  static const char *bad[]
+      = { "",         "-",   "+",   ".",    "e5",  "1e",    "1e+",
+          "1.2.3",    "abc", "1x",  "--1",  "0x",  "0x1p3", "-0X10",
+          "+0x1.8p1", "0x0", "1,5", "1.5f", "1d5", "+-1",   NULL };
   int nrej = 0, k;
   for (k = 0; bad[k]; k++) {
     char b[16], *p = b;
@@ -231,10 +233,12 @@ main(void)
     nrej += gn_text_double(&p, &v) == GN_TEXT_NOTNUM;
   }
   tap_ok(nrej == k, "%d of %d non-numbers rejected", nrej, k);
-  static const char *nonfin[] = {"nan", "-nan", "inf", "-inf", "NaN",
-                                 "Infinity", "1e400", "-1e400",
-                                 "1.7976931348623159e308", "nan(123)",
-                                 "1e99999999999", "+INF", NULL};
+  static const char *nonfin[]
+      = { "nan",      "-nan",          "inf",
+          "-inf",     "NaN",           "Infinity",
+          "1e400",    "-1e400",        "1.7976931348623159e308",
+          "nan(123)", "1e99999999999", "+INF",
+          NULL };
   int nnf = 0;
   for (k = 0; nonfin[k]; k++) {
     char b[32], *p = b;
@@ -266,8 +270,8 @@ main(void)
     p = gn_text_skip_field(p);
     p = gn_text_skip_blanks(p);
     int r6 = gn_text_long(&p, &w);
-    tap_ok(rc == 0 && v[0] == 17 && v[1] == -3 && v[2] == 17 && v[3] == 17 &&
-               r5 == GN_TEXT_NOTNUM && r6 == GN_TEXT_NOTNUM,
+    tap_ok(rc == 0 && v[0] == 17 && v[1] == -3 && v[2] == 17 && v[3] == 17
+               && r5 == GN_TEXT_NOTNUM && r6 == GN_TEXT_NOTNUM,
            "integer fields: 17 -3 17.0 1.7e1 accepted, 17.5 and 2^66 not");
   }
   {
@@ -292,15 +296,16 @@ main(void)
     int r8 = gn_text_long(&p, &w1);
     p = gn_text_skip_blanks(p);
     int r9 = gn_text_long(&p, &w2);
-    tap_ok(rc == 0 && v[0] == LONG_MAX && v[1] == LONG_MIN &&
-               v[2] == 1234567890123456789L && v[3] == 0 && v[4] == 5 &&
-               rej == 2 && r8 == 0 && w1 == 1000000000000000L &&
-               r9 == GN_TEXT_NOTNUM,
+    tap_ok(rc == 0 && v[0] == LONG_MAX && v[1] == LONG_MIN
+               && v[2] == 1234567890123456789L && v[3] == 0 && v[4] == 5
+               && rej == 2 && r8 == 0 && w1 == 1000000000000000L
+               && r9 == GN_TEXT_NOTNUM,
            "integer fields: LONG_MAX, LONG_MIN and 19 digits exact; one "
            "beyond either end refused; 1e15 taken; 9007199254740993.0 (2^53 "
            "+ 1, which a double rounds to 2^53) refused");
   }
-  tap_ok(gn_text_count_fields("  a b\t c  ") == 3 && gn_text_count_fields("") == 0,
+  tap_ok(gn_text_count_fields("  a b\t c  ") == 3
+             && gn_text_count_fields("") == 0,
          "field count");
   return tap_done();
 }

@@ -35,8 +35,7 @@ usage(void)
          "  -v, --verbose          a summary line on stderr at the end\n"
          "  -h, --help             print this help and exit\n"
          "  -V, --version          print the version and exit\n"
-         "Input:\n" CLI_INPUT_HELP
-         "\n"
+         "Input:\n" CLI_INPUT_HELP "\n"
          "The output is complete only on success: a named FILE is written\n"
          "beside its place and renamed into it after the last snapshot.\n"
          "A LAMMPS file name with %% reads the per-processor files %% = 0, 1,\n"
@@ -63,14 +62,14 @@ main_convert(int argc, char **argv)
   memset(&o, 0, sizeof o);
   gn_reader_opts_init(&o.in);
   o.to = GN_FMT_AUTO;
-  static const struct option longopts[] = {
-      {"output", required_argument, NULL, 'o'},
-      {"to", required_argument, NULL, 't'},
-      {"verbose", no_argument, NULL, 'v'},
-      {"help", no_argument, NULL, 'h'},
-      {"version", no_argument, NULL, 'V'},
-      CLI_INPUT_LONGOPTS,
-      {NULL, 0, NULL, 0}};
+  static const struct option longopts[]
+      = { { "output", required_argument, NULL, 'o' },
+          { "to", required_argument, NULL, 't' },
+          { "verbose", no_argument, NULL, 'v' },
+          { "help", no_argument, NULL, 'h' },
+          { "version", no_argument, NULL, 'V' },
+          CLI_INPUT_LONGOPTS,
+          { NULL, 0, NULL, 0 } };
   int opt;
   while ((opt = getopt_long(argc, argv, "o:t:vhVF:", longopts, NULL)) != -1) {
     if (cli_input_option(&c, &o.in, opt, optarg))
@@ -103,7 +102,9 @@ main_convert(int argc, char **argv)
   if (o.in.path2 && nfiles > 1)
     cli_usage(&c, "--contacts goes with one particle file, not %d", nfiles);
   if (o.to == GN_FMT_AUTO)
-    o.to = o.output && (ends_with(o.output, ".h5") || ends_with(o.output, ".hdf5"))
+    o.to = o.output
+                   && (ends_with(o.output, ".h5")
+                       || ends_with(o.output, ".hdf5"))
                ? GN_FMT_HDF5
                : GN_FMT_NATIVE;
   if (o.to == GN_FMT_HDF5 && !o.output)
