@@ -25,6 +25,9 @@
  * -> 0).  Refused as not a number: hexadecimal constants ("0x1p3", which
  * strtod would take: no dump writer prints them) and anything else.
  * tests/test-io-parse.c checks it bit-for-bit against strtod.
+ * The strtod fallback follows LC_NUMERIC: a program that links libgranum
+ * and sets a locale with a decimal comma would see the long forms refused
+ * while the short ones are read (the granum tools never call setlocale).
  * Cost (bench-parse, second table): about 0.3-0.4x strtod's for %.17g
  * fields of magnitude 1e-3..1e20; for 17-digit fields below about 1e-5
  * (exponent under -21: overlaps, torques) the scan is wasted and the field
