@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "gn_contacts.h"
+#include "util_impl.h"
 
 #define GN_PI 3.14159265358979323846
 
@@ -251,17 +252,11 @@ gn_contacts_rattlers(const gn_snapshot *s, int cmin, int single_pass,
   return GN_OK;
 }
 
-static double
-dot3(const double *a, const double *b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
 /* n = l/|l|: 1, or 0 when |l| = 0 (coincident centres). */
 static int
 unit(const double l[3], double n[3])
 {
-  double l2 = dot3(l, l);
+  double l2 = gn_dot3(l, l);
   if (!(l2 > 0))
     return 0;
   double inv = 1.0 / sqrt(l2);
@@ -403,7 +398,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       outer_add(fabv, nv, nv, ri * ri * ri + rj * rj * rj);
     }
     if (want & GN_STATE_CLASSES) {
-      fnsum += dot3(f, nv);
+      fnsum += gn_dot3(f, nv);
       nfn += 1;
     }
   }
@@ -497,7 +492,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       if (!gn_contact_branch(s, c, l) || !unit(l, nv))
         continue;
       const double *f = s->f + 3 * c;
-      double fn = dot3(f, nv);
+      double fn = gn_dot3(f, nv);
       int strong = fn > strong_above;
       if (strong)
         ns += 1;
@@ -515,7 +510,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
           for (int a = 0; a < 3; a++)
             ftv[a] = f[a] - fn * nv[a];
         }
-        double ftm = sqrt(dot3(ftv, ftv));
+        double ftm = sqrt(gn_dot3(ftv, ftv));
         int sliding = ftm >= o->mu * fn * thresh;
         if (sliding) {
           nsl += 1;

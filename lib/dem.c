@@ -13,6 +13,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "gn_dem.h"
+#include "util_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -116,20 +117,6 @@ gn_dem_contact_time(const gn_dem_params *p, double mstar, double rstar,
   return GN_OK;
 }
 
-static inline double
-dot3(const double a[3], const double b[3])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static inline void
-cross3(const double a[3], const double b[3], double c[3])
-{
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* The contact law (gn_dem.h). */
 #if defined(__GNUC__)
 __attribute__((always_inline))
@@ -140,7 +127,7 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
             double xi[3], double *f_n, double ft[3], int *sliding)
 {
   /* dt = 0: evaluate without advancing the spring (the forces at t = 0) */
-  double vn = dot3(u, n);
+  double vn = gn_dot3(u, n);
   double s = p->model == GN_DEM_HERTZ ? sqrt(rstar * delta) : 1.0;
   *f_n = s * (p->kn * delta - p->gn * vn); /* delta' = -vn */
   *sliding = 0;
@@ -151,15 +138,15 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
   double vt[3] = { u[0] - vn * n[0], u[1] - vn * n[1], u[2] - vn * n[2] };
   for (int a = 0; a < 3; a++)
     xi[a] += vt[a] * dt;
-  double xn = dot3(xi, n);
+  double xn = gn_dot3(xi, n);
   for (int a = 0; a < 3; a++)
     xi[a] -= xn * n[a];
   double kt = s * p->kt, gt = s * p->gt;
   for (int a = 0; a < 3; a++)
     ft[a] = -(kt * xi[a] + gt * vt[a]);
-  double ftm = sqrt(dot3(ft, ft));
+  double ftm = sqrt(gn_dot3(ft, ft));
   double lim = p->mu * fabs(*f_n);
-  if (ftm > lim && p->lammps && dot3(xi, xi) == 0) {
+  if (ftm > lim && p->lammps && gn_dot3(xi, xi) == 0) {
     /* LAMMPS gran/hooke/history: no spring yet, the dashpot alone over
      * the limit gives no tangential force */
     ft[0] = ft[1] = ft[2] = 0;
@@ -481,7 +468,7 @@ forces(gn_dem *d, int setup)
                       min_image(xi_[1] - xj[1], d->L[1]),
                       min_image(xi_[2] - xj[2], d->L[2]) };
       double rs = r[i] + r[j];
-      double d2 = dot3(l, l);
+      double d2 = gn_dot3(l, l);
       if (d2 >= rs * rs) {
         d->pfn[k] = 0;
         if (fr) {
@@ -508,7 +495,7 @@ forces(gn_dem *d, int setup)
         double w[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
                         ai * oi[2] + aj * oj[2] };
         double wn[3];
-        cross3(w, nv, wn);
+        gn_cross3(w, nv, wn);
         for (int a = 0; a < 3; a++)
           u[a] -= wn[a];
       }
@@ -527,7 +514,7 @@ forces(gn_dem *d, int setup)
       if (fr) {
         memcpy(d->pft + 3 * k, ft, 3 * sizeof *ft);
         double t[3];
-        cross3(nv, ft, t); /* n x ft */
+        gn_cross3(nv, ft, t); /* n x ft */
         for (int a = 0; a < 3; a++) {
           d->tq[3 * i + a] -= ai * t[a];
           d->tq[3 * j + a] -= aj * t[a];
@@ -565,7 +552,7 @@ contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
                       min_image(xi[1] - xj[1], d->L[1]),
                       min_image(xi[2] - xj[2], d->L[2]) };
       double rs = d->r[i] + d->r[j];
-      double d2 = dot3(l, l);
+      double d2 = gn_dot3(l, l);
       if (d2 >= rs * rs)
         continue;
       double dist = sqrt(d2), delta = rs - dist;
@@ -584,7 +571,7 @@ contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
       }
       if (d->friction) {
         const double *h = d->xi + 3 * k;
-        *epot += 0.5 * s * p->kt * dot3(h, h);
+        *epot += 0.5 * s * p->kt * gn_dot3(h, h);
       }
       *sumov += delta;
       if (delta > *maxov)
@@ -1007,12 +994,12 @@ gn_dem_observe(const gn_dem *d, gn_dem_obs *o)
   for (size_t i = 0; i < d->n; i++) {
     const double *v = d->v + 3 * i;
     vs += d->m[i] / d->p.density;
-    ek += 0.5 * d->m[i] * dot3(v, v);
+    ek += 0.5 * d->m[i] * gn_dot3(v, v);
     for (int a = 0; a < 3; a++)
       for (int b = 0; b < 3; b++)
         K[3 * a + b] += d->m[i] * v[a] * v[b];
     if (d->friction)
-      er += 0.5 * d->inertia[i] * dot3(d->om + 3 * i, d->om + 3 * i);
+      er += 0.5 * d->inertia[i] * gn_dot3(d->om + 3 * i, d->om + 3 * i);
   }
   double Sc[9], epot, maxov, sumov;
   contact_sums(d, Sc, &epot, &maxov, &sumov);
@@ -1066,7 +1053,7 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
                       min_image(xi[1] - xj[1], d->L[1]),
                       min_image(xi[2] - xj[2], d->L[2]) };
       double rs = d->r[i] + d->r[j];
-      double d2 = dot3(l, l);
+      double d2 = gn_dot3(l, l);
       if (d2 >= rs * rs)
         continue;
       double dist = sqrt(d2);
@@ -1084,7 +1071,7 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
       memcpy(s->branch + 3 * c, l, sizeof l);
       s->delta[c] = rs - dist;
       s->delta_t[c]
-          = d->friction ? sqrt(dot3(d->xi + 3 * k, d->xi + 3 * k)) : 0.0;
+          = d->friction ? sqrt(gn_dot3(d->xi + 3 * k, d->xi + 3 * k)) : 0.0;
     }
   return GN_OK;
 }

@@ -9,6 +9,7 @@
 #include <lapacke.h>
 
 #include "gn_tensor.h"
+#include "util_impl.h"
 
 #define EPS DBL_EPSILON
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -78,20 +79,6 @@ matvec(const double c[6], const double x[3], double y[3])
   y[2] = c[4] * x[0] + c[5] * x[1] + c[2] * x[2];
 }
 
-static double
-dot3(const double a[3], const double b[3])
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void
-cross3(const double a[3], const double b[3], double c[3])
-{
-  c[0] = a[1] * b[2] - a[2] * b[1];
-  c[1] = a[2] * b[0] - a[0] * b[2];
-  c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* ||C||_F of a symmetric tensor with entries of order 1. */
 static double
 frob6(const double c[6])
@@ -147,8 +134,8 @@ sort_and_orient(double dl[3], double n[3][3])
         sn[i][j] = -sn[i][j];
   }
   double c[3];
-  cross3(sn[0], sn[1], c);
-  if (dot3(c, sn[2]) < 0)
+  gn_cross3(sn[0], sn[1], c);
+  if (gn_dot3(c, sn[2]) < 0)
     for (int j = 0; j < 3; j++)
       sn[2][j] = -sn[2][j];
   memcpy(dl, sd, sizeof sd);
@@ -200,13 +187,13 @@ solve_analytic(const double c[6], double dl[3], double n[3][3])
   double r1[3] = { b[3], b[1] - iso, b[5] };
   double r2[3] = { b[4], b[5], b[2] - iso };
   double x[3][3];
-  cross3(r0, r1, x[0]);
-  cross3(r0, r2, x[1]);
-  cross3(r1, r2, x[2]);
+  gn_cross3(r0, r1, x[0]);
+  gn_cross3(r0, r2, x[1]);
+  gn_cross3(r1, r2, x[2]);
   int best = 0;
-  double nb = dot3(x[0], x[0]);
+  double nb = gn_dot3(x[0], x[0]);
   for (int i = 1; i < 3; i++) {
-    double ni = dot3(x[i], x[i]);
+    double ni = gn_dot3(x[i], x[i]);
     if (ni > nb) {
       nb = ni;
       best = i;
@@ -229,11 +216,11 @@ solve_analytic(const double c[6], double dl[3], double n[3][3])
   int k = fabs(v[k1]) <= fabs(v[k2]) ? k1 : k2;
   double u[3] = { -v[k] * v[0], -v[k] * v[1], -v[k] * v[2] };
   u[k] += 1.0;
-  inv = 1.0 / sqrt(dot3(u, u));
+  inv = 1.0 / sqrt(gn_dot3(u, u));
   for (int i = 0; i < 3; i++)
     u[i] *= inv;
   double w[3];
-  cross3(v, u, w);
+  gn_cross3(v, u, w);
 
   /* B restricted to span(u, w), and one exact Jacobi rotation (Golub & Van
    * Loan, symmetric Schur decomposition): stable for any gap, no rotation
@@ -242,7 +229,7 @@ solve_analytic(const double c[6], double dl[3], double n[3][3])
   matvec(b, v, bv);
   matvec(b, u, bu);
   matvec(b, w, bw);
-  double a11 = dot3(u, bu), a12 = dot3(u, bw), a22 = dot3(w, bw);
+  double a11 = gn_dot3(u, bu), a12 = gn_dot3(u, bw), a22 = gn_dot3(w, bw);
   double cs = 1.0, sn = 0.0, t = 0.0;
   if (a12 != 0.0) {
     double tau = (a22 - a11) / (2.0 * a12);
@@ -253,7 +240,7 @@ solve_analytic(const double c[6], double dl[3], double n[3][3])
     cs = 1.0 / sqrt(1.0 + t * t);
     sn = t * cs;
   }
-  dl[0] = q + dot3(v, bv); /* Rayleigh quotient of the isolated pair */
+  dl[0] = q + gn_dot3(v, bv); /* Rayleigh quotient of the isolated pair */
   dl[1] = q + (a11 - t * a12);
   dl[2] = q + (a22 + t * a12);
   for (int i = 0; i < 3; i++) {
@@ -297,11 +284,11 @@ check_pairs(const double c[6], const double dl[3], double n[3][3],
     matvec(c, n[i], y);
     for (int j = 0; j < 3; j++)
       y[j] -= dl[i] * n[i][j];
-    double r = sqrt(dot3(y, y));
+    double r = sqrt(gn_dot3(y, y));
     if (!(r <= rmax)) /* NaN propagates */
       rmax = r;
     for (int j = i; j < 3; j++) {
-      double o = fabs(dot3(n[i], n[j]) - (i == j));
+      double o = fabs(gn_dot3(n[i], n[j]) - (i == j));
       if (!(o <= omax))
         omax = o;
     }
@@ -539,7 +526,7 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
     fill_nan(d);
     return GN_EDOM;
   }
-  double an = sqrt(dot3(o->axis, o->axis));
+  double an = sqrt(gn_dot3(o->axis, o->axis));
   if (!valid_solver(o->solver) || !(o->tol > 0) || !(o->check_tol > 0)
       || !(fabs(an - 1.0) <= 1e-12)
       || (o->mode != GN_TENSOR_UNIAXIAL && o->mode != GN_TENSOR_DEVIATORIC
@@ -626,9 +613,9 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   double best = -1.0;
   for (int i = 0; i < 3; i++) {
     double cr[3];
-    cross3(d->n[i], ax, cr);
-    double ca = fabs(dot3(d->n[i], ax));
-    d->theta[i] = fmin(atan2(sqrt(dot3(cr, cr)), ca) * RAD2DEG, 90.0);
+    gn_cross3(d->n[i], ax, cr);
+    double ca = fabs(gn_dot3(d->n[i], ax));
+    d->theta[i] = fmin(atan2(sqrt(gn_dot3(cr, cr)), ca) * RAD2DEG, 90.0);
     if (ca > best) {
       best = ca;
       axial = i;
@@ -650,7 +637,7 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   default: {
     double cax[3];
     matvec(c, ax, cax);
-    x = 1.5 * dot3(ax, cax);
+    x = 1.5 * gn_dot3(ax, cax);
   }
   }
   d->sgn = s.isotropic ? 0 : sign_tol(x, thr);
@@ -733,7 +720,7 @@ gn_tensor_asymmetry(const double t9[9])
     all += a[i] * a[i];
   }
   gn_tensor_skew_from9(a, w);
-  return sqrt(2.0 * dot3(w, w) / all);
+  return sqrt(2.0 * gn_dot3(w, w) / all);
 }
 
 void
