@@ -140,12 +140,21 @@ gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e)
       return GN_OK;
     }
     if (t->eof) {
-      if (t->start < t->end) { /* a last line without newline */
-        t->buf[t->end] = '\0';
+      if (t->start < t->end) {
+        /* a last line without its newline: every dump writer ends its
+         * lines, so this is a file cut short (a killed run, a full disk),
+         * possibly inside a number ("1.25" -> "1.2"): refuse it rather
+         * than read a wrong value.  Trailing blanks alone are ignored. */
         size_t n = t->end - t->start;
+        int blank = 1;
+        for (size_t k = 0; k < n; k++)
+          if (s[k] != ' ' && s[k] != '\t' && s[k] != '\r')
+            blank = 0;
         t->start = t->end;
-        *line = finish_line(t, s, n, len);
-        return GN_OK;
+        if (blank)
+          return GN_EOF;
+        return gn_error_set(e, GN_EFORMAT, t->path, t->lineno + 1,
+                            "the last line has no end (file cut short?)");
       }
       return GN_EOF;
     }

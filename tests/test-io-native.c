@@ -413,6 +413,10 @@ main(void)
                  "1 2 1 0 0\n" HEAD PARTS "ITEM: CONTACTS 3 id1 id2 fx fy fz\n"
                  "1 2 1 0 0\n",
       1, 24, "truncated snapshot: 3 contact rows announced");
+  bad("file cut inside the last number (1.25 -> 1.2, no newline)",
+      HEAD PARTS "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
+                 "1 2 1 0 1.2",
+      0, 12, "the last line has no end");
   bad("truncated in the box", "ITEM: TIMESTEP\n5\nITEM: BOX pp pp pp\n0 1\n", 0,
       4, "truncated snapshot");
   bad("empty snapshot (no particles)",
