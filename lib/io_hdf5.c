@@ -31,6 +31,7 @@
 #include <hdf5.h>
 
 #include "io_impl.h"
+#include "outfile_impl.h"
 
 #define LAYOUT_VERSION 1
 
@@ -62,7 +63,8 @@ quiet_off(const quiet *q)
 
 typedef struct {
   hid_t file;
-  char *path, *tmp;
+  const char *path; /* final name, owned by out */
+  gn_outfile out;   /* complete under its name only after a commit */
   size_t count;
 } h5w;
 
@@ -235,8 +237,6 @@ hdf5_put(void *st, const gn_snapshot *s, gn_errctx *e)
 static void
 h5w_free(h5w *w)
 {
-  free(w->path);
-  free(w->tmp);
   free(w);
 }
 
@@ -257,11 +257,9 @@ hdf5_wclose(void *st, int commit, gn_errctx *e)
   int rc = GN_OK;
   if (commit && bad)
     rc = gn_error_set(e, GN_EIO, w->path, 0, "HDF5 error closing the file");
-  if (commit && !bad && rename(w->tmp, w->path) != 0)
-    rc = gn_error_set(e, GN_EIO, w->path, 0, "cannot rename %s into place",
-                      w->tmp);
-  if (!commit || rc != GN_OK)
-    unlink(w->tmp);
+  int frc = gn_outfile_finish(&w->out, commit && rc == GN_OK, e);
+  if (rc == GN_OK)
+    rc = frc;
   h5w_free(w);
   return rc;
 }
@@ -273,28 +271,21 @@ gn_io_hdf5_writer(gn_writer *wr, const char *path, gn_errctx *e)
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "HDF5 output needs a file name (-o FILE)");
   h5w *w = calloc(1, sizeof *w);
-  size_t len = strlen(path) + 16;
-  if (w) {
-    w->path = malloc(strlen(path) + 1);
-    w->tmp = malloc(len);
-  }
-  if (!w || !w->path || !w->tmp) {
-    if (w)
-      h5w_free(w);
+  if (!w)
     return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
-  }
-  strcpy(w->path, path);
-  snprintf(w->tmp, len, "%s.tmpXXXXXX", path);
-  int fd = mkstemp(w->tmp);
+  /* the shared output-file mechanism makes the empty temporary file (mode
+   * 0666 less the umask); HDF5 then truncates and writes it */
+  int fd = gn_outfile_open(&w->out, path, e);
   if (fd < 0) {
-    int rc = gn_error_set(e, GN_EIO, path, 0, "cannot create a file beside it");
     h5w_free(w);
-    return rc;
+    return e ? e->status : GN_EIO;
   }
   close(fd);
+  w->path = w->out.path;
   quiet q;
   quiet_on(&q);
-  w->file = H5Fcreate(w->tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  w->file = H5Fcreate(gn_outfile_name(&w->out), H5F_ACC_TRUNC, H5P_DEFAULT,
+                      H5P_DEFAULT);
   int bad = w->file < 0;
   if (!bad) {
     int32_t ver = LAYOUT_VERSION;
@@ -306,7 +297,7 @@ gn_io_hdf5_writer(gn_writer *wr, const char *path, gn_errctx *e)
   }
   quiet_off(&q);
   if (bad) {
-    unlink(w->tmp);
+    gn_outfile_finish(&w->out, 0, NULL);
     int rc = gn_error_set(e, GN_EIO, path, 0, "cannot create the HDF5 file");
     h5w_free(w);
     return rc;
