@@ -26,13 +26,7 @@
 #include "gn_fit.h"
 #include "gn_jam.h"
 
-static double
-now(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "bench.h"
 
 typedef struct {
   char method[64];
@@ -80,7 +74,7 @@ main(int argc, char **argv)
   double t_lambert = INFINITY; /* best of 3 passes */
   int reps = 20;
   for (int trial = 0; trial < 3; trial++) {
-    double t0 = now();
+    double t0 = bench_now();
     for (int rep = 0; rep < reps; rep++)
       for (int k = 0; k < nphi; k++) {
         /* log-spaced approach to the onset, then up to 0.63 */
@@ -102,7 +96,7 @@ main(int argc, char **argv)
         } else
           nref[k] = 1;
       }
-    t_lambert = fmin(t_lambert, (now() - t0) / (reps * nphi) * 1e6);
+    t_lambert = fmin(t_lambert, (bench_now() - t0) / (reps * nphi) * 1e6);
   }
   row lam = { "Lambert W closed form (GSL)", 0, t_lambert, 1, 0 };
   print_row(stdout, "dst", &lam);
@@ -116,7 +110,7 @@ main(int argc, char **argv)
     int rr = scans[s] > 400 ? 2 : 5;
     double t = INFINITY;
     for (int trial = 0; trial < 3; trial++) {
-      double t1 = now();
+      double t1 = bench_now();
       for (int rep = 0; rep < rr; rep++)
         for (int k = 0; k < nphi; k++) {
           double roots[4];
@@ -135,7 +129,7 @@ main(int argc, char **argv)
             }
           }
         }
-      t = fmin(t, (now() - t1) / (rr * nphi) * 1e6);
+      t = fmin(t, (bench_now() - t1) / (rr * nphi) * 1e6);
     }
     row br;
     snprintf(br.method, sizeof br.method,
@@ -172,15 +166,15 @@ main(int argc, char **argv)
     double tl = INFINITY, tn = INFINITY; /* best of 3 passes, as above */
     for (int trial = 0; trial < 3; trial++) {
       o.nonlinear = 0;
-      double t1 = now();
+      double t1 = bench_now();
       for (int rep = 0; rep < reps2; rep++)
         gn_fit(GN_FIT_NUC_W, &d, &o, &rl);
-      tl = fmin(tl, (now() - t1) / reps2 * 1e6);
+      tl = fmin(tl, (bench_now() - t1) / reps2 * 1e6);
       o.nonlinear = 1;
-      t1 = now();
+      t1 = bench_now();
       for (int rep = 0; rep < reps2; rep++)
         gn_fit(GN_FIT_NUC_W, &d, &o, &rn);
-      tn = fmin(tn, (now() - t1) / reps2 * 1e6);
+      tn = fmin(tn, (bench_now() - t1) / reps2 * 1e6);
     }
     /* accuracy: difference between the two solutions, relative to the
      * parameters' standard errors (both find the same minimum) */

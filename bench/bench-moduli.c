@@ -24,19 +24,10 @@
 #include "gn_moduli.h"
 
 #include "../tests/hertz-ref.h"
+#include "bench.h"
 
 #define NREF (sizeof hertz_ref / sizeof *hertz_ref)
 #define NSWEEP (sizeof hertz_sweep / sizeof *hertz_sweep)
-
-/* CPU time of this thread: the machine is shared, so wall time would
- * charge other processes' time to whichever method ran beside them */
-static double
-now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static double
 relerr(double got, double ref)
@@ -138,7 +129,9 @@ measure(int method, gn_hertz_workspace *ws, gsl_integration_workspace *gw,
   }
   qsort(err, r.nval, sizeof *err, cmp);
   r.mederr = r.nval ? err[r.nval / 2] : NAN;
-  double t0 = now(), acc = 0;
+  /* CPU time of this thread: the machine is shared, so wall time would
+   * charge other processes' time to whichever method ran beside them */
+  double t0 = bench_clock(CLOCK_THREAD_CPUTIME_ID), acc = 0;
   size_t calls = 0;
   for (int rep = 0; rep < reps; rep++)
     for (size_t k = 0; k < NREF; k++) {
@@ -156,7 +149,7 @@ measure(int method, gn_hertz_workspace *ws, gsl_integration_workspace *gw,
       acc += v1 + v2;
       calls++;
     }
-  r.ns = calls ? (now() - t0) / calls * 1e9 : NAN;
+  r.ns = calls ? (bench_clock(CLOCK_THREAD_CPUTIME_ID) - t0) / calls * 1e9 : NAN;
   sink = acc;
   free(err);
   free(use);

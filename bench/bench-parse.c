@@ -39,18 +39,12 @@
 #include "gn_io.h"
 #include "io_text.h"
 
+#include "bench.h"
+
 enum { NATOMS = 25000, PER_SNAP = 100000 };
 
 static const char *MAP
     = "id1=c_pp[1],id2=c_pp[2],dist=c_pl[1],fx=c_pl[2],fy=c_pl[3],fz=c_pl[4]";
-
-static double
-now(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 /* CPU time (user + sys) of this process / of its waited-for children */
 static double
@@ -71,14 +65,6 @@ cpu_children(void)
 }
 
 static uint64_t rng = 0x853c49e6748fea9bu;
-static double
-u01(void)
-{
-  rng ^= rng << 13;
-  rng ^= rng >> 7;
-  rng ^= rng << 17;
-  return (double)(rng >> 11) / 9007199254740992.0;
-}
 
 static int
 generate(const char *atoms, const char *pairs, long nsnap)
@@ -96,9 +82,9 @@ generate(const char *atoms, const char *pairs, long nsnap)
             "ITEM: ATOMS id x y z radius\n",
             step, NATOMS, L, L, L);
     for (int k = 0; k < NATOMS; k++) {
-      r[k] = 0.5 + 0.1 * u01();
-      fprintf(fa, "%d %.17g %.17g %.17g %.17g\n", k + 1, L * u01(), L * u01(),
-              L * u01(), r[k]);
+      r[k] = 0.5 + 0.1 * bench_u01(&rng);
+      fprintf(fa, "%d %.17g %.17g %.17g %.17g\n", k + 1, L * bench_u01(&rng),
+              L * bench_u01(&rng), L * bench_u01(&rng), r[k]);
     }
     fprintf(fp,
             "ITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ENTRIES\n%d\n"
@@ -107,13 +93,14 @@ generate(const char *atoms, const char *pairs, long nsnap)
             "c_pl[4]\n",
             step, PER_SNAP, L, L, L);
     for (int c = 0; c < PER_SNAP; c++) {
-      int i = (int)(u01() * NATOMS), j = (int)(u01() * NATOMS);
+      int i = (int)(bench_u01(&rng) * NATOMS),
+          j = (int)(bench_u01(&rng) * NATOMS);
       if (j == i)
         j = (i + 1) % NATOMS;
-      double dist = (r[i] + r[j]) * (0.9 + 0.09 * u01());
+      double dist = (r[i] + r[j]) * (0.9 + 0.09 * bench_u01(&rng));
       fprintf(fp, "%d %d %d %.17g %.17g %.17g %.17g\n", c + 1, i + 1, j + 1,
-              dist, 100 * (u01() - 0.5), 100 * (u01() - 0.5),
-              100 * (u01() - 0.5));
+              dist, 100 * (bench_u01(&rng) - 0.5),
+              100 * (bench_u01(&rng) - 0.5), 100 * (bench_u01(&rng) - 0.5));
     }
   }
   int bad = ferror(fa) || ferror(fp);
@@ -170,9 +157,9 @@ file_mb(const char *p)
 static double
 timed(const char *cmd, double *cpu)
 {
-  double t0 = now(), c0 = cpu_children();
+  double t0 = bench_now(), c0 = cpu_children();
   int rc = system(cmd);
-  double t = now() - t0;
+  double t = bench_now() - t0;
   if (cpu)
     *cpu = cpu_children() - c0;
   return rc == 0 ? t : -1;
@@ -214,7 +201,7 @@ field_costs(void)
   for (size_t k = 0; k < sizeof mag / sizeof mag[0]; k++) {
     char *p = buf;
     for (int i = 0; i < NF; i++)
-      p += sprintf(p, "%.17g ", mag[k] * (0.5 + u01()));
+      p += sprintf(p, "%.17g ", mag[k] * (0.5 + bench_u01(&rng)));
     double t = cpu_self();
     p = buf;
     for (int i = 0; i < NF; i++) {
@@ -279,7 +266,7 @@ main(int argc, char **argv)
   snprintf(a4, sizeof a4, "%s/bench-atoms-4x.dump", out);
   snprintf(p4, sizeof p4, "%s/bench-pairs-4x.dump", out);
   snprintf(log, sizeof log, "%s/bench-parse-time.log", out);
-  double t0 = now();
+  double t0 = bench_now();
   if (generate(a1, p1, nsnap)) {
     fprintf(stderr,
             "bench-parse: cannot write the dumps in %s (disk "
@@ -293,7 +280,7 @@ main(int argc, char **argv)
          "(%ld contacts), %.0f MB (atoms %.0f MB + contacts %.0f MB), "
          "generated in %.1f s\n",
          nsnap, NATOMS, PER_SNAP, total, mb, file_mb(a1), file_mb(p1),
-         now() - t0);
+         bench_now() - t0);
   /* warm the page cache so every reader sees the same cached files */
   snprintf(cmd, sizeof cmd, "cat '%s' '%s' > /dev/null", a1, p1);
   if (system(cmd) != 0)
@@ -303,10 +290,10 @@ main(int argc, char **argv)
   double S[3], best = 1e30, cbest = 1e30;
   long m = 0;
   for (int rep = 0; rep < 2; rep++) {
-    double t = now(), c = cpu_self();
+    double t = bench_now(), c = cpu_self();
     if (read_all(a1, p1, S, &m))
       return 1;
-    t = now() - t;
+    t = bench_now() - t;
     c = cpu_self() - c;
     best = t < best ? t : best;
     cbest = c < cbest ? c : cbest;

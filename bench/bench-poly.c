@@ -20,6 +20,8 @@
 
 #include "gn_poly.h"
 
+#include "bench.h"
+
 /* exact g3 of Eq. 7 with <r> = 1, mpmath 50 digits (tests/gen/poly-ref.py) */
 static const double ref[][2]
     = { { 1.01, 1.0000266658844786411 },    { 1.5, 1.0417336913435144726 },
@@ -28,14 +30,6 @@ static const double ref[][2]
         { 100.0, 1.6139806876359433864 },   { 1e4, 1.62998435297425637 },
         { INFINITY, 1.6301492192495142773 } };
 #define NREF (sizeof ref / sizeof ref[0])
-
-static double
-now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* The peer: g3 = int u^3 h du / (<u^3> int h du) on [rmin, rmax] with an
  * n-point Gauss-Legendre rule, h = 4 pi/Omega. */
@@ -74,7 +68,7 @@ run(int method, const gn_poly_dist *d, double tol, int n,
 {
   run_out o = { NAN, NAN, 0, GN_OK };
   long reps = 0;
-  double t0 = now(), t1;
+  double t0 = bench_now(), t1;
   do {
     gn_result r;
     switch (method) {
@@ -98,7 +92,7 @@ run(int method, const gn_poly_dist *d, double tol, int n,
       break;
     }
     reps++;
-    t1 = now();
+    t1 = bench_now();
   } while (t1 - t0 < 0.02);
   (void)n;
   o.seconds = (t1 - t0) / (double)reps;

@@ -31,25 +31,11 @@
 #include "gn_contacts.h"
 #include "gn_io.h"
 
+#include "bench.h"
+
 enum { NATOMS = 25000, PER_SNAP = 100000 };
 
-static double
-now(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 static uint64_t rng = 0x2545f4914f6cdd1du;
-static double
-u01(void)
-{
-  rng ^= rng << 13;
-  rng ^= rng >> 7;
-  rng ^= rng << 17;
-  return (double)(rng >> 11) / 9007199254740992.0;
-}
 
 static int
 generate(const char *path, long nsnap)
@@ -71,14 +57,17 @@ generate(const char *path, long nsnap)
       s.box.periodic[a] = 1;
     }
     for (int p = 0; p < NATOMS; p++) {
-      double x[3] = { L * u01(), L * u01(), L * u01() };
-      gn_snapshot_add_particle(&s, p + 1, x, 0.5 + 0.1 * u01());
+      double x[3]
+          = { L * bench_u01(&rng), L * bench_u01(&rng), L * bench_u01(&rng) };
+      gn_snapshot_add_particle(&s, p + 1, x, 0.5 + 0.1 * bench_u01(&rng));
     }
     for (int c = 0; c < PER_SNAP; c++) {
-      size_t i = (size_t)(u01() * NATOMS), j = (size_t)(u01() * NATOMS);
+      size_t i = (size_t)(bench_u01(&rng) * NATOMS),
+             j = (size_t)(bench_u01(&rng) * NATOMS);
       if (i == j)
         j = (j + 1) % NATOMS;
-      double f[3] = { u01() - 0.2, u01() - 0.5, u01() - 0.5 };
+      double f[3] = { bench_u01(&rng) - 0.2, bench_u01(&rng) - 0.5,
+                      bench_u01(&rng) - 0.5 };
       gn_snapshot_add_contact(&s, i, j, f);
     }
     rc = gn_writer_put(w, &s, &e) == GN_OK ? 0 : -1;
@@ -100,7 +89,7 @@ run(const char *path, unsigned want, double *trace, double *m)
   o.format = GN_FMT_NATIVE;
   gn_errctx e;
   gn_reader *r;
-  double t0 = now();
+  double t0 = bench_now();
   if (gn_reader_open(&r, &o, &e) != GN_OK)
     return NAN;
   gn_snapshot s;
@@ -123,7 +112,7 @@ run(const char *path, unsigned want, double *trace, double *m)
       *trace += st.sigma[0] + st.sigma[4] + st.sigma[8];
     }
   }
-  double t = now() - t0;
+  double t = bench_now() - t0;
   if (rc != GN_EOF)
     fprintf(stderr, "bench-state: %s:%ld: %s\n", e.file, e.line, e.msg);
   gn_reader_close(&r);
@@ -178,9 +167,9 @@ per_quantity(const char *path)
     so.want = q[k].want;
     t[k] = INFINITY;
     for (int rep = 0; rep < 10; rep++) {
-      double t0 = now();
+      double t0 = bench_now();
       gn_state_compute(&s, &so, &w, &st, &e);
-      t[k] = fmin(t[k], now() - t0);
+      t[k] = fmin(t[k], bench_now() - t0);
     }
     if (q[k].want == GN_STATE_ALL)
       t_all = t[k];
@@ -195,14 +184,14 @@ per_quantity(const char *path)
 static double
 timed_system(const char *cmd, char *out, size_t outlen)
 {
-  double t0 = now();
+  double t0 = bench_now();
   FILE *p = popen(cmd, "r");
   if (!p)
     return NAN;
   size_t n = fread(out, 1, outlen - 1, p);
   out[n] = '\0';
   int st = pclose(p);
-  double t = now() - t0;
+  double t = bench_now() - t0;
   return st == 0 ? t : NAN;
 }
 
@@ -220,12 +209,12 @@ main(int argc, char **argv)
   char path[4096], cmd[8192], out[4096];
   snprintf(path, sizeof path, "%s/bench-state.dump", argv[1]);
 
-  double t0 = now();
+  double t0 = bench_now();
   if (generate(path, nsnap) != 0) {
     fprintf(stderr, "bench-state: cannot write %s\n", path);
     return 1;
   }
-  double t_write = now() - t0;
+  double t_write = bench_now() - t0;
   struct stat stt;
   stat(path, &stt);
   double mb = (double)stt.st_size / 1e6;

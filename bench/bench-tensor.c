@@ -38,6 +38,7 @@
 
 #include "gn_tensor.h"
 #include "../tests/tensor-ref.h"
+#include "bench.h"
 
 enum { M_ANALYTIC, M_AUTO, M_GNLAPACK, M_DECOMP, M_DSYEVR, M_DSYEV, M_GSL, NM };
 static const char *const mname[NM]
@@ -53,14 +54,6 @@ typedef struct {
   double eig_c[NC];
   long fails, fallbacks;
 } stats;
-
-static double
-now(clockid_t id)
-{
-  struct timespec ts;
-  clock_gettime(id, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static void
 make_tensor(ref_rng *g, int cls, double t[6])
@@ -168,7 +161,8 @@ main(int argc, char **argv)
       ref_jacobi_l(t[i], eref[i], vq);
     }
     for (int meth = 0; meth < NM; meth++) {
-      double t0 = now(CLOCK_THREAD_CPUTIME_ID), w0 = now(CLOCK_MONOTONIC);
+      double t0 = bench_clock(CLOCK_THREAD_CPUTIME_ID),
+             w0 = bench_clock(CLOCK_MONOTONIC);
       if (meth > M_DECOMP) /* direct library calls: no gn flags */
         memset(flg, 0, sizeof flg);
       switch (meth) {
@@ -236,7 +230,8 @@ main(int argc, char **argv)
         }
         break;
       }
-      double t1 = now(CLOCK_THREAD_CPUTIME_ID), w1 = now(CLOCK_MONOTONIC);
+      double t1 = bench_clock(CLOCK_THREAD_CPUTIME_ID),
+             w1 = bench_clock(CLOCK_MONOTONIC);
       stats *s = &st[meth];
       s->ns += (t1 - t0) * 1e9;
       s->ns_wall += (w1 - w0) * 1e9;

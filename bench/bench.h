@@ -1,0 +1,37 @@
+/* bench.h -- helpers shared by the benchmarks (bench/bench-*.c): a clock
+ * and a small seeded generator.  Header-only, static inline. */
+#ifndef GN_BENCH_H
+#define GN_BENCH_H
+
+#include <stdint.h>
+#include <time.h>
+
+/* The time of clock id in seconds (CLOCK_MONOTONIC: wall time;
+ * CLOCK_THREAD_CPUTIME_ID: this thread's CPU time). */
+static inline double
+bench_clock(clockid_t id)
+{
+  struct timespec t;
+  clock_gettime(id, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* Wall time in seconds (CLOCK_MONOTONIC). */
+static inline double
+bench_now(void)
+{
+  return bench_clock(CLOCK_MONOTONIC);
+}
+
+/* Uniform in [0, 1) with 53 random bits: xorshift64 (13, 7, 17) on *s,
+ * which must not be 0. */
+static inline double
+bench_u01(uint64_t *s)
+{
+  *s ^= *s << 13;
+  *s ^= *s >> 7;
+  *s ^= *s << 17;
+  return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+#endif
