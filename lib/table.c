@@ -89,19 +89,27 @@ check(gn_table_writer *w, int rc)
   return w->failed ? GN_EIO : GN_OK;
 }
 
+/* One '#' line: prefix, the formatted text, a newline; < 0 on error. */
+static int
+put_line(gn_table_writer *w, const char *prefix, const char *fmt, va_list ap)
+{
+  int rc = fputs(prefix, w->fp);
+  if (rc >= 0)
+    rc = vfprintf(w->fp, fmt, ap);
+  if (rc >= 0)
+    rc = fputc('\n', w->fp);
+  return rc;
+}
+
 int
 gn_table_comment(gn_table_writer *w, const char *fmt, ...)
 {
   if (!w->header)
     return GN_OK;
   va_list ap;
-  int rc = fputs("# ", w->fp);
   va_start(ap, fmt);
-  if (rc >= 0)
-    rc = vfprintf(w->fp, fmt, ap);
+  int rc = put_line(w, "# ", fmt, ap);
   va_end(ap);
-  if (rc >= 0)
-    rc = fputc('\n', w->fp);
   return check(w, rc);
 }
 
@@ -136,13 +144,9 @@ gn_table_block(gn_table_writer *w, const char *fmt, ...)
     rc = fputs("\n\n", w->fp);
   if (rc >= 0 && w->header) {
     va_list ap;
-    rc = fputs("# block: ", w->fp);
     va_start(ap, fmt);
-    if (rc >= 0)
-      rc = vfprintf(w->fp, fmt, ap);
+    rc = put_line(w, "# block: ", fmt, ap);
     va_end(ap);
-    if (rc >= 0)
-      rc = fputc('\n', w->fp);
   }
   return check(w, rc);
 }
