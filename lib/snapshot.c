@@ -72,17 +72,25 @@ grow(void *pp, size_t elem, size_t cap)
       return GN_ENOMEM;                                                        \
   } while (0)
 
-int
-gn_snapshot_reserve_particles(gn_snapshot *s, size_t n, unsigned has)
+/* The capacity for n elements: cap itself when it holds them, else cap (64
+ * when 0) doubled until it does. */
+static size_t
+grown_cap(size_t cap, size_t n)
 {
-  /* fields asked for now must exist at the current capacity too */
-  size_t cap = s->n_cap;
-  unsigned newbits = has & ~s->has;
   if (n > cap) {
     cap = cap ? cap : 64;
     while (cap < n)
       cap *= 2;
   }
+  return cap;
+}
+
+int
+gn_snapshot_reserve_particles(gn_snapshot *s, size_t n, unsigned has)
+{
+  /* fields asked for now must exist at the current capacity too */
+  size_t cap = grown_cap(s->n_cap, n);
+  unsigned newbits = has & ~s->has;
   if (cap != s->n_cap || newbits) {
     int all = cap != s->n_cap;
     GROW_IF(all, s->id, sizeof *s->id, cap);
@@ -106,13 +114,8 @@ gn_snapshot_reserve_particles(gn_snapshot *s, size_t n, unsigned has)
 int
 gn_snapshot_reserve_contacts(gn_snapshot *s, size_t m, unsigned has)
 {
-  size_t cap = s->m_cap;
+  size_t cap = grown_cap(s->m_cap, m);
   unsigned newbits = has & ~s->has;
-  if (m > cap) {
-    cap = cap ? cap : 64;
-    while (cap < m)
-      cap *= 2;
-  }
   if (cap != s->m_cap || newbits) {
     int all = cap != s->m_cap;
     unsigned h = has | s->has;
