@@ -29,6 +29,8 @@ column() {
            if (!c) { print "no column " name > "/dev/stderr"; exit 1 } next }
     { print $c }' "$2"
 }
+# value NAME ROW FILE: the value in row ROW (1-based) of the named column
+value() { column "$1" "$3" | sed -n "${2}p"; }
 # near A B RELTOL: status 0 when |A-B| <= RELTOL*max(|B|,1e-300)
 near() {
   awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN {

@@ -5,7 +5,7 @@
 data="$top_srcdir/tests/data"
 
 # value of column NAME in data row N (1-based) of $TMPD/out
-val() { column "$1" "$TMPD/out" | sed -n "${2}p"; }
+val() { value "$1" "$2" "$TMPD/out"; }
 
 run "$GRANUM" poly --w 1,1.5,2
 ok $rc "poly --w 1,1.5,2 exits 0"

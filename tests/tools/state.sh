@@ -29,9 +29,7 @@ for c in step N M nu C Cstar phi_r sxx syy szz sxy sxz syz p sdev Fxx Fyy Fzz \
 done
 [ -z "$missing" ]; ok $? "every required column is there${missing:+ (missing:$missing)}"
 
-val() { # val COLUMN ROW(1-based)
-  column "$1" "$TMPD/all" | sed -n "${2}p"
-}
+val() { value "$1" "$2" "$TMPD/all"; } # val COLUMN ROW(1-based)
 check() { # check NAME ROW REF RELTOL
   v=$(val "$1" "$2")
   near "$v" "$3" "$4"; ok $? "$1 (snapshot $2) = $3 (got $v)"

@@ -11,9 +11,6 @@
 . "$top_srcdir/tests/tools/lib.sh"
 T="$TMPD"
 
-# value NAME ROW FILE: the value of column NAME in data row ROW (1-based)
-value() { column "$1" "$3" | sed -n "$2p"; }
-
 cat >"$T/a.tsv" <<'EOF'
 # a stress history
 # second comment
