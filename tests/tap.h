@@ -70,19 +70,23 @@ tap_near(double got, double ref, double rel_tol, double abs_tol,
   return ok;
 }
 
+/* ulp of |x| = 2^(e-53) for |x| in [2^(e-1), 2^e); DBL_TRUE_MIN for a
+ * subnormal x (the spacing of doubles there) */
+static inline double
+tap_ulp(double x)
+{
+  int ex;
+  frexp(fabs(x), &ex);
+  return fmax(ldexp(1.0, ex - 53), DBL_TRUE_MIN);
+}
+
 /* Distance in units in the last place between two doubles (same sign). */
 static inline double
 tap_ulps(double a, double b)
 {
   if (a == b)
     return 0.0;
-  double m = fmax(fabs(a), fabs(b));
-  int ex;
-  frexp(m, &ex);
-  double ulp = ldexp(1.0, ex - 53);
-  if (ulp < DBL_TRUE_MIN)
-    ulp = DBL_TRUE_MIN;
-  return fabs(a - b) / ulp;
+  return fabs(a - b) / tap_ulp(fmax(fabs(a), fabs(b)));
 }
 
 static inline int

@@ -31,16 +31,6 @@ static const gn_tensor_solver solvers[3]
     = { GN_TENSOR_AUTO, GN_TENSOR_ANALYTIC, GN_TENSOR_LAPACK };
 #define DEG (180.0 / 3.14159265358979323846)
 
-/* ulp of |x| = 2^(e-53) for |x| in [2^(e-1), 2^e); DBL_TRUE_MIN for a
- * subnormal x (the spacing of doubles there) */
-static double
-ulp_of(double x)
-{
-  int ex;
-  frexp(fabs(x), &ex);
-  return fmax(ldexp(1.0, ex - 53), DBL_TRUE_MIN);
-}
-
 static gn_tensor_decomp
 run(const double t[6], gn_tensor_solver s, gn_tensor_mode mode, int *rc)
 {
@@ -285,8 +275,8 @@ test_special(gn_tensor_solver s)
     /* relative to ||T|| = 1e300 the entries 1 and 1e-300 are zero: e1 to an
      * ulp, n1 = y exactly, the 2-3 pair flagged (its axes are x and z for
      * the analytic paths, which take a diagonal tensor exactly) */
-    tap_ok(rc == GN_OK && fabs(d.e[0] - 1e300) <= ulp_of(1e300)
-               && fabs(d.e[1]) <= 4 * ulp_of(1e300) && fabs(d.n[0][1]) == 1
+    tap_ok(rc == GN_OK && fabs(d.e[0] - 1e300) <= tap_ulp(1e300)
+               && fabs(d.e[1]) <= 4 * tap_ulp(1e300) && fabs(d.n[0][1]) == 1
                && (d.flags & GN_TENSOR_DEGEN23),
            "%s: diag(1e-300, 1e300, 1): e1 = 1e300, n1 = y, pair 2-3 "
            "flagged",
@@ -335,7 +325,7 @@ check_one(const double t[6], gn_tensor_solver s, int distinct, int expect_flag,
     w->orth = o;
   for (int i = 0; i < 3; i++) {
     double err = fabs((double)((ref_quad)d.e[i] - eq[i]));
-    double u = fmax(err - DBL_TRUE_MIN, 0.0) / ulp_of(nt);
+    double u = fmax(err - DBL_TRUE_MIN, 0.0) / tap_ulp(nt);
     if (u > w->eig_ulp)
       w->eig_ulp = u;
     if (err > d.eig_err && err / d.eig_err > w->est)
@@ -607,7 +597,7 @@ test_adversarial(gn_tensor_solver s)
     gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
     double lam = (double)l[0];
     for (int i = 0; i < 3; i++)
-      bad += !(fabs(d.e[i] - lam) <= 4 * ulp_of(ref_frob(t)));
+      bad += !(fabs(d.e[i] - lam) <= 4 * tap_ulp(ref_frob(t)));
     bad += rc != GN_OK || (d.flags & 7) != 7 || d.shape != 0 || d.lode != 0
            || d.sgn != 0 || !right_handed(d.n);
   }
@@ -647,7 +637,7 @@ test_lode_known(gn_tensor_solver s)
       int rc;
       gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
       double bound
-          = 1.1 / (double)p * (ulp_tol + 2) * ulp_of(ref_frob(t)) * DEG;
+          = 1.1 / (double)p * (ulp_tol + 2) * tap_ulp(ref_frob(t)) * DEG;
       double e = fabs(d.lode - angles[a]);
       if (rc != GN_OK)
         e = INFINITY;
