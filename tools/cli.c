@@ -540,3 +540,13 @@ cli_find_column(const cli_ctx *c, const gn_table_reader *r, const char *label,
               hint ? "; " : "", hint ? hint : "");
   return -1;
 }
+
+void
+cli_format_double(char *buf, size_t len, double v)
+{
+  for (int p = 15; p <= 17; p++) {
+    snprintf(buf, len, "%.*g", p, v);
+    if (strtod(buf, NULL) == v || isnan(v))
+      break;
+  }
+}

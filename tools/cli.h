@@ -168,4 +168,9 @@ void cli_getopt_error(cli_ctx *c, int opt, char *const *argv);
 long cli_find_column(const cli_ctx *c, const gn_table_reader *r,
                      const char *label, const char *name, const char *hint);
 
+/* The shortest of %.15g, %.16g, %.17g that reads back as v, into buf
+ * (len >= 32): parameters and kept input values show as given (0.6453,
+ * not 0.64529999999999998) and still round-trip. */
+void cli_format_double(char *buf, size_t len, double v);
+
 #endif /* GN_CLI_H */

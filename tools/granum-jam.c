@@ -332,9 +332,8 @@ log_grid(cli_ctx *c, const char *arg, double **v, size_t *n)
     (*v)[k] = lo * pow(hi / lo, (double)k / (double)(*n - 1));
 }
 
-/* The shortest of %.15g, %.16g, %.17g that reads back as x: provenance
- * lines show the parameters as given (0.6453, not 0.64529999999999998)
- * and still round-trip. */
+/* x by cli_format_double, in a buffer of its own so that one printf can
+ * take several: provenance lines show the parameters as given. */
 typedef struct {
   char s[32];
 } numbuf;
@@ -343,11 +342,7 @@ static numbuf
 num(double x)
 {
   numbuf b;
-  for (int p = 15; p <= 17; p++) {
-    snprintf(b.s, sizeof b.s, "%.*g", p, x);
-    if (strtod(b.s, NULL) == x || isnan(x))
-      break;
-  }
+  cli_format_double(b.s, sizeof b.s, x);
   return b;
 }
 

@@ -220,9 +220,9 @@ header_line(const char *path, gn_table_reader *r)
   return line + 1;
 }
 
-/* A kept input value as written in the input when possible: the shortest
- * of %.15g, %.16g, %.17g that reads back as the same double (so 0.005 stays
- * 0.005 instead of 0.0050000000000000001); --precision below 17 applies. */
+/* A kept input value as written in the input when possible: by
+ * cli_format_double (so 0.005 stays 0.005 instead of 0.0050000000000000001);
+ * --precision below 17 applies. */
 static void
 cell_kept(gn_table_writer *w, double v, int precision)
 {
@@ -231,11 +231,7 @@ cell_kept(gn_table_writer *w, double v, int precision)
     gn_table_cell_double(w, v);
     return;
   }
-  for (int p = 15; p <= 17; p++) {
-    snprintf(buf, sizeof buf, "%.*g", p, v);
-    if (strtod(buf, NULL) == v)
-      break;
-  }
+  cli_format_double(buf, sizeof buf, v);
   gn_table_cell_str(w, buf);
 }
 
