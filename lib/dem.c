@@ -136,11 +136,24 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
     return;
   }
   double vt[3] = { u[0] - vn * n[0], u[1] - vn * n[1], u[2] - vn * n[2] };
-  for (int a = 0; a < 3; a++)
-    xi[a] += vt[a] * dt;
-  double xn = gn_dot3(xi, n);
-  for (int a = 0; a < 3; a++)
-    xi[a] -= xn * n[a];
+  /* the contact plane turned since the last step: bring the spring back
+   * into it, keeping its length (a plain projection would shorten it by
+   * cos of the angle turned every step, a loss of order dt that does not
+   * vanish over a rolling contact's life), then stretch it by v_t dt;
+   * lammps = 1 projects only, as gran/hooke/history does */
+  double x2 = gn_dot3(xi, xi);
+  if (x2 > 0) {
+    double xn = gn_dot3(xi, n);
+    for (int a = 0; a < 3; a++)
+      xi[a] -= xn * n[a];
+    double p2 = gn_dot3(xi, xi);
+    double sc = p->lammps ? 1.0 : p2 > 0 ? sqrt(x2 / p2) : 0.0;
+    for (int a = 0; a < 3; a++)
+      xi[a] = xi[a] * sc + vt[a] * dt;
+  } else {
+    for (int a = 0; a < 3; a++)
+      xi[a] = vt[a] * dt;
+  }
   double kt = s * p->kt, gt = s * p->gt;
   for (int a = 0; a < 3; a++)
     ft[a] = -(kt * xi[a] + gt * vt[a]);

@@ -27,7 +27,10 @@
  *   Tangential (only when mu > 0): a spring xi (history) and a dashpot,
  *     f_t = -(k_t xi + g_t v_t)        (times sqrt(R* delta) for hertz)
  *   with v_t the tangential relative velocity at the contact point,
- *   xi += v_t dt each step, xi projected onto the tangent plane; when
+ *   each step xi is first turned into the new tangent plane (projected and
+ *   rescaled to its former length, so that a contact that rotates as a
+ *   whole keeps its spring; lammps = 1 projects only, as LAMMPS
+ *   gran/hooke/history), then xi += v_t dt; when
  *   |f_t| > mu |f_n| (Coulomb), f_t is scaled to mu |f_n| and xi is reset
  *   to -(f_t + g_t v_t)/k_t (sliding).  With mu = 0 no tangential force,
  *   no history and no rotation are computed at all.

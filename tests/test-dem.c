@@ -309,6 +309,46 @@ test_friction_law(void)
            "hertz f_n = k_n sqrt(R* delta) delta");
 }
 
+/* A contact that turns as a whole (the normal rotates about z by dth per
+ * step, no relative motion at the contact point): the spring must turn with
+ * it, staying in the tangent plane with its length.  Closed forms: after K
+ * steps xi = s (-sin K dth, cos K dth, 0); with lammps = 1 (projection only,
+ * as LAMMPS gran/hooke/history) |xi| = s cos^K(dth) exactly. */
+static void
+test_spring_rotation(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.kt = 2e4;
+  p.mu = 10; /* never sliding */
+  double s = 0.01, dth = 0.01, dt = 1e-3, u[3] = { 0, 0, 0 }, fn, ft[3];
+  int K = 100, sl, anysl = 0;
+  for (int lm = 0; lm <= 1; lm++) {
+    p.lammps = lm;
+    double xi[3] = { 0, s, 0 }, maxn = 0;
+    for (int k = 1; k <= K; k++) {
+      double n[3] = { cos(k * dth), sin(k * dth), 0 };
+      gn_dem_contact_force(&p, n, 0.01, u, 1.0, dt, xi, &fn, ft, &sl);
+      anysl |= sl;
+      double xn = fabs(xi[0] * n[0] + xi[1] * n[1] + xi[2] * n[2]);
+      maxn = xn > maxn ? xn : maxn;
+    }
+    double th = K * dth;
+    if (!lm) {
+      tap_ok(fabs(xi[0] + s * sin(th)) < 1e-14 && fabs(xi[1] - s * cos(th)) < 1e-14
+                 && xi[2] == 0,
+             "turning contact: the spring turns with it, (%.15g, %.15g)",
+             xi[0] / s, xi[1] / s);
+      tap_near(-ft[0], p.kt * xi[0], 1e-14, 0, "... and f_t = -k_t xi");
+    } else {
+      tap_near(hypot(hypot(xi[0], xi[1]), xi[2]), s * pow(cos(dth), K), 1e-13, 0,
+               "lammps = 1: projection only, |xi| = s cos^K(dth)");
+    }
+    tap_ok(maxn < 1e-17 && !anysl, "spring in the tangent plane (%.2g)",
+           maxn);
+  }
+}
+
 /* Oblique collision, gross sliding: |f_t| = mu |f_n| at every sliding
  * step, never above; linear and angular momentum conserved. */
 static void
@@ -597,6 +637,7 @@ main(void)
   test_hertz_collision();
   test_energy();
   test_friction_law();
+  test_spring_rotation();
   test_oblique();
   test_momentum_gas();
   test_deformation();
