@@ -49,12 +49,9 @@ main(int argc, char **argv)
   gsl_set_error_handler_off();
   const char *outdir = argc > 1 ? argv[1] : ".";
   char path[4096];
-  snprintf(path, sizeof path, "%s/bench-jam.tsv", outdir);
-  FILE *out = fopen(path, "w");
-  if (!out) {
-    perror(path);
+  FILE *out = bench_fopen(path, sizeof path, outdir, "bench-jam.tsv");
+  if (!out)
     return 1;
-  }
   const char *hdr = "# bench-jam: accuracy and time per problem\n"
                     "task\tmethod\tmax_rel_diff\ttime_us\tratio\tmissed\n";
   fputs(hdr, stdout);

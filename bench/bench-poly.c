@@ -105,12 +105,9 @@ main(int argc, char **argv)
   gsl_set_error_handler_off();
   const char *outdir = argc > 1 ? argv[1] : ".";
   char path[4096];
-  snprintf(path, sizeof path, "%s/bench-poly.tsv", outdir);
-  FILE *fp = fopen(path, "w");
-  if (!fp) {
-    perror(path);
+  FILE *fp = bench_fopen(path, sizeof path, outdir, "bench-poly.tsv");
+  if (!fp)
     return 1;
-  }
   static const double tols[] = { 1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1.2e-14 };
   static const int gln[] = { 8, 16, 32 };
   gsl_integration_glfixed_table *glt[3];
@@ -188,12 +185,9 @@ main(int argc, char **argv)
     gsl_integration_glfixed_table_free(glt[k]);
 
   /* g3 against w for the chart: Eq. 7 (three methods), volume, surface */
-  snprintf(path, sizeof path, "%s/poly-g3.tsv", outdir);
-  fp = fopen(path, "w");
-  if (!fp) {
-    perror(path);
+  fp = bench_fopen(path, sizeof path, outdir, "poly-g3.tsv");
+  if (!fp)
     return 1;
-  }
   fprintf(fp, "# g3 against w (kumar-2014 Eq. 8 and the slides' exact "
               "integral, tol 1e-12)\n"
               "w\tg3_eq8\tg3_eq8x\tg3_exact\trel_eq8\trel_eq8x\t"

@@ -4,6 +4,7 @@
 #define GN_BENCH_H
 
 #include <stdint.h>
+#include <stdio.h>
 #include <time.h>
 
 /* The time of clock id in seconds (CLOCK_MONOTONIC: wall time;
@@ -32,6 +33,18 @@ bench_u01(uint64_t *s)
   *s ^= *s >> 7;
   *s ^= *s << 17;
   return (double)(*s >> 11) / 9007199254740992.0;
+}
+
+/* Open DIR/NAME for writing, its name left in path[len]; NULL after
+ * perror(path) when it cannot be opened. */
+static inline FILE *
+bench_fopen(char *path, size_t len, const char *dir, const char *name)
+{
+  snprintf(path, len, "%s/%s", dir, name);
+  FILE *fp = fopen(path, "w");
+  if (!fp)
+    perror(path);
+  return fp;
 }
 
 #endif
