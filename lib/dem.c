@@ -913,7 +913,13 @@ one_step(gn_dem *d, gn_errctx *e)
                           k / 3, d->step);
     d->x[k] = wrap(xx, d->L[k % 3]);
   }
-  double margin = lmin * cut_max(d) - 2.0 * d->rmax;
+  /* a pair (i, j) outside the list was at least c + skin apart at the
+   * build, c = r_i + r_j, and is now at least lmin (c + skin) - (the
+   * displacements) apart: its margin lmin (c + skin) - c is smallest at
+   * the largest c when the box shrank (lmin < 1), at the smallest c when
+   * it grew */
+  double cw = lmin < 1 ? 2.0 * d->rmax : 2.0 * d->rmin;
+  double margin = lmin * (cw + d->skin) - cw;
   if (2.0 * sqrt(maxdu2) * (lmax > 1 ? lmax : 1.0) >= margin) {
     int rc = build_list(d, e);
     if (rc != GN_OK)

@@ -57,9 +57,12 @@
  * Neighbours: a Verlet list (pairs closer than r_i + r_j + skin) built with
  * a cell list (O(N)); all pairs when the box holds fewer than 3 cells along
  * an axis.  It is rebuilt when twice the largest fluctuating displacement
- * since the last build exceeds lambda (2 r_max + skin) - 2 r_max, lambda
- * the smallest ratio L_a(now)/L_a(build) (the affine map scales every
- * pair's separation by L_a(now)/L_a(build) along a).  The box must be at
+ * since the last build (times the largest ratio L_a(now)/L_a(build) when
+ * above 1) exceeds the smallest margin lambda (c + skin) - c of a pair of
+ * contact distance c in [2 r_min, 2 r_max], lambda the smallest ratio
+ * L_a(now)/L_a(build) (the affine map scales every pair's separation by
+ * L_a(now)/L_a(build) along a): c = 2 r_max when lambda < 1 (compression),
+ * c = 2 r_min when lambda >= 1 (expansion).  The box must be at
  * least 2 (2 r_max + skin) long in every direction (else GN_EDOM).
  *
  * Units: any consistent set (kumar-2014 Table 1 uses mm, microseconds,

@@ -504,6 +504,69 @@ test_deformation(void)
   gn_dem_free(&d);
 }
 
+/* Every geometric overlap (all pairs, minimum image) is a contact the
+ * kernel sees: counts the steps where they differ. */
+static int
+overlap_cb(gn_dem *d, void *user)
+{
+  int *q = user; /* steps with a miss, steps with an overlap */
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  const double *x = gn_dem_x(d), *r = gn_dem_r(d);
+  size_t n = gn_dem_n(d), nov = 0;
+  for (size_t i = 0; i < n; i++)
+    for (size_t j = i + 1; j < n; j++) {
+      double d2 = 0;
+      for (int a = 0; a < 3; a++) {
+        double l = x[3 * i + a] - x[3 * j + a];
+        l -= o.L[a] * round(l / o.L[a]);
+        d2 += l * l;
+      }
+      nov += d2 < (r[i] + r[j]) * (r[i] + r[j]);
+    }
+  if ((double)nov != o.contacts)
+    q[0]++;
+  if (nov > 0)
+    q[1]++;
+  return 0;
+}
+
+/* The neighbour list after an expansion of the box.  The list is built at
+ * L = 12 with two small spheres (r = 0.5) 1.16 apart, just outside their
+ * cut-off r_i + r_j + skin = 1.15, and one large sphere (r = 1) far away;
+ * the box grows by 1.5 (the pair is then 1.74 apart, its list margin
+ * 1.5 * 1.15 - 1 = 0.725), then the pair closes at relative speed 0.1.  A
+ * margin taken from the largest pair (1.5 * 2.15 - 2 = 1.225) lets the pair
+ * overlap by up to 0.08 before the list is rebuilt: a missed contact. */
+static void
+test_list_expansion(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  double L[3] = { 12, 12, 12 };
+  double x[9] = { 2, 2, 2, 6 - 0.58, 6, 6, 6 + 0.58, 6, 6 };
+  double r[3] = { 1, 0.5, 0.5 };
+  double v[9] = { 0, 0, 0, 0.05, 0, 0, -0.05, 0, 0 };
+  gn_dem *d;
+  gn_errctx e;
+  if (!tap_ok(gn_dem_create(&d, &p, 3, L, x, r, v, NULL, &e) == GN_OK,
+              "expansion: create"))
+    return;
+  int q[2] = { 0, 0 };
+  gn_dem_stage grow = { GN_DEM_RATE, { 18, 18, 18 }, 0.2 };
+  gn_dem_stage hold = { GN_DEM_HOLD, { 0, 0, 0 }, 9.0 };
+  tap_ok(gn_dem_run(d, &grow, 1, overlap_cb, q, &e) == GN_OK
+             && gn_dem_run(d, &hold, 1, overlap_cb, q, &e) == GN_OK,
+         "expansion, then the pair closes");
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  tap_diag("expansion: %.0f list builds", o.rebuilds);
+  tap_ok(q[1] > 20, "the pair collided (%d steps in contact)", q[1]);
+  tap_ok(q[0] == 0, "no overlap missed by the neighbour list (%d steps)",
+         q[0]);
+  gn_dem_free(&d);
+}
+
 static void
 test_errors(void)
 {
@@ -641,6 +704,7 @@ main(void)
   test_oblique();
   test_momentum_gas();
   test_deformation();
+  test_list_expansion();
   test_errors();
   test_packing();
   return tap_done();
