@@ -20,7 +20,7 @@ lib_libgranum_la_LDFLAGS = -version-info 0:0:0 $(AM_LDFLAGS)
 granumincludedir = $(includedir)/granum
 granuminclude_HEADERS = lib/granum.h lib/gn_error.h lib/gn_common.h \
 	lib/gn_table.h
-noinst_HEADERS = lib/outfile_impl.h lib/util_impl.h bench/bench.h
+noinst_HEADERS = lib/outfile_impl.h lib/util_impl.h bench/bench.h tests/testutil.h
 
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = granum.pc

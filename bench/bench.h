@@ -1,11 +1,14 @@
 /* bench.h -- helpers shared by the benchmarks (bench/bench-*.c): a clock
- * and a small seeded generator.  Header-only, static inline. */
+ * and a small seeded generator (tests/testutil.h's xorshift), opening a
+ * result table.  Header-only, static inline. */
 #ifndef GN_BENCH_H
 #define GN_BENCH_H
 
 #include <stdint.h>
 #include <stdio.h>
 #include <time.h>
+
+#include "../tests/testutil.h"
 
 /* The time of clock id in seconds (CLOCK_MONOTONIC: wall time;
  * CLOCK_THREAD_CPUTIME_ID: this thread's CPU time). */
@@ -24,15 +27,12 @@ bench_now(void)
   return bench_clock(CLOCK_MONOTONIC);
 }
 
-/* Uniform in [0, 1) with 53 random bits: xorshift64 (13, 7, 17) on *s,
- * which must not be 0. */
+/* Uniform in [0, 1) with 53 random bits: tu_xorshift64 on *s, which must
+ * not be 0. */
 static inline double
 bench_u01(uint64_t *s)
 {
-  *s ^= *s << 13;
-  *s ^= *s >> 7;
-  *s ^= *s << 17;
-  return (double)(*s >> 11) / 9007199254740992.0;
+  return (double)(tu_xorshift64(s) >> 11) / 9007199254740992.0;
 }
 
 /* Open DIR/NAME for writing, its name left in path[len]; NULL after

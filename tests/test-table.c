@@ -13,36 +13,21 @@
 
 #include "gn_table.h"
 #include "tap.h"
+#include "testutil.h"
 
 static uint64_t rng = 88172645463325252u;
-static uint64_t
-xorshift(void)
-{
-  rng ^= rng << 13;
-  rng ^= rng >> 7;
-  rng ^= rng << 17;
-  return rng;
-}
 
 /* a random finite double over the whole exponent range */
 static double
 random_double(void)
 {
   for (;;) {
-    uint64_t u = xorshift();
+    uint64_t u = tu_xorshift64(&rng);
     double d;
     memcpy(&d, &u, sizeof d);
     if (isfinite(d))
       return d;
   }
-}
-
-static void
-write_file(const char *path, const char *text)
-{
-  FILE *fp = fopen(path, "w");
-  fputs(text, fp);
-  fclose(fp);
 }
 
 int
@@ -140,7 +125,7 @@ main(void)
          line);
 
   /* 5. reader errors name the line */
-  write_file(in, "# c\nx y\n1 2\n\n3 oops\n");
+  tu_put(in, "# c\nx y\n1 2\n\n3 oops\n");
   gn_table_reader_open(&r, in, "in.tsv", &e);
   gn_table_reader_next(r, row, &e);
   rc = gn_table_reader_next(r, row, &e);
@@ -150,33 +135,33 @@ main(void)
          "the message names the field and its column: %s", e.msg);
   gn_table_reader_close(&r);
 
-  write_file(in, "x y\n1 2 3\n");
+  tu_put(in, "x y\n1 2 3\n");
   gn_table_reader_open(&r, in, NULL, &e);
   rc = gn_table_reader_next(r, row, &e);
   tap_ok(rc == GN_EFORMAT && e.line == 2, "too many fields: error at line 2");
   gn_table_reader_close(&r);
 
-  write_file(in, "x y\n1\n");
+  tu_put(in, "x y\n1\n");
   gn_table_reader_open(&r, in, NULL, &e);
   rc = gn_table_reader_next(r, row, &e);
   tap_ok(rc == GN_EFORMAT && e.line == 2, "too few fields: error at line 2");
   gn_table_reader_close(&r);
 
-  write_file(in, "x,y\n1,nan\n");
+  tu_put(in, "x,y\n1,nan\n");
   gn_table_reader_open(&r, in, NULL, &e);
   gn_table_reader_allow_nonfinite(r, 0);
   rc = gn_table_reader_next(r, row, &e);
   tap_ok(rc == GN_EFORMAT && strstr(e.msg, "NaN"), "nan rejected when asked");
   gn_table_reader_close(&r);
 
-  write_file(in, "1e999 2\n");
+  tu_put(in, "1e999 2\n");
   gn_table_reader_open(&r, in, NULL, &e);
   rc = gn_table_reader_next(r, row, &e);
   tap_ok(rc == GN_EFORMAT, "overflowing number rejected");
   gn_table_reader_close(&r);
 
   /* 6. headerless input: columns 1, 2; the first line is data */
-  write_file(in, "# only comments\n1.5\t2.5\n3.5\t4.5\n");
+  tu_put(in, "# only comments\n1.5\t2.5\n3.5\t4.5\n");
   gn_table_reader_open(&r, in, NULL, &e);
   tap_ok(!gn_table_reader_has_names(r) &&
              strcmp(gn_table_reader_colname(r, 1), "2") == 0,
@@ -194,7 +179,7 @@ main(void)
   gn_table_reader_close(&r);
 
   /* 7. empty input and a missing file */
-  write_file(in, "# nothing\n\n");
+  tu_put(in, "# nothing\n\n");
   gn_table_reader_open(&r, in, NULL, &e);
   tap_ok(gn_table_reader_next(r, row, &e) == GN_EOF, "empty input: GN_EOF");
   gn_table_reader_close(&r);
