@@ -123,10 +123,15 @@ __attribute__((always_inline))
 #endif
 static inline void
 contact_law(const gn_dem_params *p, int friction, const double n[3],
-            double delta, const double u[3], double rstar, double dt,
-            double xi[3], double *f_n, double ft[3], int *sliding)
+            double delta, const double u[3], const double uh[3], double rstar,
+            double dt, double xi[3], double *f_n, double ft[3], int *sliding)
 {
-  /* dt = 0: evaluate without advancing the spring (the forces at t = 0) */
+  /* dt = 0: evaluate without advancing the spring (the forces at t = 0).
+   * u: the relative velocity for the dashpots (predicted at t + dt); uh:
+   * that over the step, v(t + dt/2), for the spring's stretch, so that the
+   * spring moves with the positions (a stretch by the predicted velocity
+   * is an error of order dt: a sticking contact does not conserve
+   * energy) */
   double vn = gn_dot3(u, n);
   double s = p->model == GN_DEM_HERTZ ? sqrt(rstar * delta) : 1.0;
   *f_n = s * (p->kn * delta - p->gn * vn); /* delta' = -vn */
@@ -136,6 +141,9 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
     return;
   }
   double vt[3] = { u[0] - vn * n[0], u[1] - vn * n[1], u[2] - vn * n[2] };
+  double vhn = gn_dot3(uh, n);
+  double vh[3]
+      = { uh[0] - vhn * n[0], uh[1] - vhn * n[1], uh[2] - vhn * n[2] };
   /* the contact plane turned since the last step: bring the spring back
    * into it, keeping its length (a plain projection would shorten it by
    * cos of the angle turned every step, a loss of order dt that does not
@@ -149,10 +157,10 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
     double p2 = gn_dot3(xi, xi);
     double sc = p->lammps ? 1.0 : p2 > 0 ? sqrt(x2 / p2) : 0.0;
     for (int a = 0; a < 3; a++)
-      xi[a] = xi[a] * sc + vt[a] * dt;
+      xi[a] = xi[a] * sc + vh[a] * dt;
   } else {
     for (int a = 0; a < 3; a++)
-      xi[a] = vt[a] * dt;
+      xi[a] = vh[a] * dt;
   }
   double kt = s * p->kt, gt = s * p->gt;
   for (int a = 0; a < 3; a++)
@@ -192,7 +200,7 @@ gn_dem_contact_force(const gn_dem_params *p, const double n[3], double delta,
   gn_dem_params q = *p;
   resolve_params(&q);
   double dummy[3] = { 0, 0, 0 };
-  contact_law(&q, q.mu > 0, n, delta, u_rel, rstar, dt, xi ? xi : dummy, f_n,
+  contact_law(&q, q.mu > 0, n, delta, u_rel, u_rel, rstar, dt, xi ? xi : dummy, f_n,
               ft, sliding);
 }
 
@@ -499,6 +507,7 @@ forces(gn_dem *d, int setup)
       for (int a = 0; a < 3; a++)
         u[a] = vp[3 * i + a] - vp[3 * j + a] + d->Edot[a] * l[a];
       double ai = r[i], aj = r[j];
+      double uh[3] = { u[0], u[1], u[2] };
       if (fr) {
         if (!p->lammps) {
           ai -= 0.5 * delta;
@@ -511,11 +520,23 @@ forces(gn_dem *d, int setup)
         gn_cross3(w, nv, wn);
         for (int a = 0; a < 3; a++)
           u[a] -= wn[a];
+        if (p->lammps || dt == 0) { /* vp = v, or no stretch */
+          memcpy(uh, u, sizeof uh);
+        } else { /* the spring stretches with v(t + dt/2) (contact_law) */
+          const double *hi = d->om + 3 * i, *hj = d->om + 3 * j;
+          double wh[3] = { ai * hi[0] + aj * hj[0], ai * hi[1] + aj * hj[1],
+                           ai * hi[2] + aj * hj[2] };
+          gn_cross3(wh, nv, wn);
+          for (int a = 0; a < 3; a++)
+            uh[a] = d->v[3 * i + a] - d->v[3 * j + a] + d->Edot[a] * l[a]
+                    - wn[a];
+        }
       }
       double rstar = p->model == GN_DEM_HERTZ ? r[i] * r[j] / rs : 0.0;
       double fnm, ft[3];
       int sl;
-      contact_law(p, fr, nv, delta, u, rstar, dt, fr ? d->xi + 3 * k : NULL,
+      contact_law(p, fr, nv, delta, u, uh, rstar, dt,
+                  fr ? d->xi + 3 * k : NULL,
                   &fnm, ft, &sl);
       double F[3]
           = { fnm * nv[0] + ft[0], fnm * nv[1] + ft[1], fnm * nv[2] + ft[2] };

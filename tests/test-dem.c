@@ -296,6 +296,20 @@ test_friction_law(void)
   gn_dem_contact_force(&p, n, delta, u, 1.0, dt, xi, &fn, ft, &sl);
   tap_ok(!sl && fabs(ft[0] + (lim - p.kt * 0.1 * dt)) < 1e-9,
          "after reversal: sticking, f_t = %.6g", ft[0]);
+  /* with a dashpot: the spring reset while sliding leaves k_t xi + g_t v_t
+   * at the limit, so on reversal f_t = -mu f_n + 2 g_t |v_t| + k_t |v_t| dt
+   * (the dashpot changes sign, the spring unloads by one step) */
+  p.gt = 1000;
+  u[0] = 0.1;
+  for (k = 0; k < 5; k++)
+    gn_dem_contact_force(&p, n, delta, u, 1.0, dt, xi, &fn, ft, &sl);
+  tap_ok(sl && fabs(ft[0] + lim) < 1e-12 * lim, "damped: sliding at the limit");
+  u[0] = -0.1;
+  gn_dem_contact_force(&p, n, delta, u, 1.0, dt, xi, &fn, ft, &sl);
+  tap_near(ft[0], -lim + 2 * p.gt * 0.1 + p.kt * 0.1 * dt, 1e-12, 0,
+           "damped: after reversal f_t = -mu f_n + 2 g_t v + k_t v dt");
+  tap_ok(!sl, "damped: sticking after the reversal");
+  p.gt = 0;
   /* mu = 0: no tangential force at all, xi untouched */
   p.mu = 0;
   double xi0[3] = { 1, 2, 3 };
@@ -504,6 +518,144 @@ test_deformation(void)
   gn_dem_free(&d);
 }
 
+/* The affine part of the relative velocity at a contact: a pair just
+ * touching (delta = 0) at rest in a box compressed along x at the true
+ * strain rate E = ln(0.9) approaches at -E d, so after the first step
+ * f_n = k_n delta - g_n E d (the dashpot resists the approach; v = 0 still
+ * in the forces of step 1: no force before it). */
+typedef struct {
+  double f0x, x0, x1, L;
+  int calls;
+} first_step;
+
+static int
+first_cb(gn_dem *d, void *user)
+{
+  first_step *q = user;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  q->f0x = gn_dem_force(d)[0];
+  q->x0 = gn_dem_x(d)[0];
+  q->x1 = gn_dem_x(d)[3];
+  q->L = o.L[0];
+  q->calls++;
+  return 1; /* stop after the first step */
+}
+
+static void
+test_affine_velocity(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.gn = 500;
+  double L[3] = { 10, 10, 10 };
+  double x[6] = { 4, 5, 5, 6, 5, 5 };
+  double r[2] = { 1, 1 };
+  gn_dem *d;
+  gn_errctx e;
+  if (!tap_ok(gn_dem_create(&d, &p, 2, L, x, r, NULL, NULL, &e) == GN_OK,
+              "touching pair"))
+    return;
+  gn_dem_stage st = { GN_DEM_RATE, { 9, 10, 10 }, 1.0 };
+  first_step q = { 0, 0, 0, 0, 0 };
+  tap_ok(gn_dem_run(d, &st, 1, first_cb, &q, &e) == 1 && q.calls == 1,
+         "one step of compression");
+  double dist = q.x1 - q.x0, delta = 2 - dist, E = log(0.9);
+  double fn = p.kn * delta - p.gn * E * dist; /* on particle 1, along +x */
+  tap_diag("affine: delta = %.6g, f_0x = %.10g, ref %.10g", delta, q.f0x,
+           -fn);
+  tap_ok(delta > 0, "the pair overlaps after one step");
+  tap_near(q.f0x, -fn, 1e-12, 0,
+           "f_n = k_n delta - g_n E d: the affine approach in the dashpot");
+  gn_dem_free(&d);
+}
+
+/* A spinning sphere against one at rest (frictional with mu so large that
+ * the contact sticks, undamped, overlap 0.01, for 0.3 t_c): the tangential
+ * spring slows the spin and turns the other sphere the other way, like
+ * gears; the energy is conserved to O(dt^2) (the spring stretched by the
+ * predicted v(t + dt) instead of v(t + dt/2) made it O(dt)). */
+static double
+spin_drift(double dtf, int *mono)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.mu = 1e3;
+  p.dt_factor = dtf;
+  double L[3] = { 20, 20, 20 };
+  double x[6] = { 9, 10, 10, 10.99, 10, 10 };
+  double r[2] = { 1, 1 };
+  double om[6] = { 0, 0, 1, 0, 0, 0 };
+  gn_dem *d;
+  gn_errctx e;
+  if (gn_dem_create(&d, &p, 2, L, x, r, NULL, om, &e) != GN_OK)
+    return NAN;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double e0 = o.ekin + o.epot, de = 0, prev = 1;
+  *mono = 1;
+  for (int k = 0; k < (int)(15 * 0.02 / dtf + 0.5); k++) {
+    gn_dem_step(d, 1, &e);
+    gn_dem_observe(d, &o);
+    const double *w = gn_dem_omega(d);
+    if (!(w[2] < prev) || !(w[5] < 0) || o.sliding != 0 || o.contacts != 1)
+      *mono = 0;
+    prev = w[2];
+    de = fmax(de, fabs(o.ekin + o.epot - e0) / e0);
+  }
+  gn_dem_free(&d);
+  return de;
+}
+
+static void
+test_spin_contact(void)
+{
+  int m1, m2;
+  double a = spin_drift(0.02, &m1), b = spin_drift(0.01, &m2);
+  tap_ok(m1 && m2, "friction slows the spin and counter-turns the other "
+                   "sphere, sticking");
+  tap_diag("spinning pair: max |dE|/E = %.3e (t_c/50), %.3e (t_c/100)", a, b);
+  tap_ok(a < 1e-3, "spinning pair: energy within 1e-3 at t_c/50");
+  tap_ok(a / b > 3 && a / b < 5.5,
+         "spinning pair: energy error second order (ratio %.2f)", a / b);
+}
+
+/* An overlapping pair at rest, released: the elastic energy at t = 0 is the
+ * work of the force law, int_0^delta f_n = k_n delta^2/2 (linear),
+ * (2/5) k_n sqrt(R*) delta^(5/2) (hertz); after the (undamped) rebound it is
+ * all kinetic. */
+static void
+test_elastic_energy(void)
+{
+  for (int hz = 0; hz <= 1; hz++) {
+    gn_dem_params p;
+    gn_dem_params_init(&p);
+    p.model = hz ? GN_DEM_HERTZ : GN_DEM_LINEAR;
+    double L[3] = { 20, 20, 20 }, delta = 0.02;
+    double x[6] = { 9, 10, 10, 11 - delta, 10, 10 };
+    double r[2] = { 1, 1 };
+    gn_dem *d;
+    gn_errctx e;
+    if (!tap_ok(gn_dem_create(&d, &p, 2, L, x, r, NULL, NULL, &e) == GN_OK,
+                "released pair"))
+      return;
+    gn_dem_obs o;
+    gn_dem_observe(d, &o);
+    double ref = hz ? 0.4 * p.kn * sqrt(0.5) * pow(delta, 2.5)
+                    : 0.5 * p.kn * delta * delta;
+    tap_near(o.epot, ref, 1e-12, 0,
+             hz ? "hertz: elastic energy at t = 0"
+                : "linear: elastic energy at t = 0");
+    gn_dem_step(d, 400, &e);
+    gn_dem_observe(d, &o);
+    tap_ok(o.contacts == 0 && o.epot == 0, "the pair separated");
+    tap_near(o.ekin, ref, 1e-3, 0,
+             hz ? "hertz: all kinetic after the rebound"
+                : "linear: all kinetic after the rebound");
+    gn_dem_free(&d);
+  }
+}
+
 /* Every geometric overlap (all pairs, minimum image) is a contact the
  * kernel sees: counts the steps where they differ. */
 static int
@@ -705,6 +857,9 @@ main(void)
   test_momentum_gas();
   test_deformation();
   test_list_expansion();
+  test_affine_velocity();
+  test_spin_contact();
+  test_elastic_energy();
   test_errors();
   test_packing();
   return tap_done();
