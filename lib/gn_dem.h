@@ -41,9 +41,10 @@
  *   on its rotation.
  *
  * Integration: velocity Verlet (kick v += a dt/2, drift, box map, forces,
- * kick).  Forces that depend on velocity (dashpots, tangential spring
- * increments) take the predicted v(t+dt) = v(t+dt/2) + a(t) dt/2, which
- * keeps the scheme second order in dt with damping; lammps = 1 takes
+ * kick).  The dashpots take the predicted v(t+dt) = v(t+dt/2) + a(t) dt/2,
+ * which keeps the scheme second order in dt with damping; the tangential
+ * spring stretches by the relative displacement of the step, v(t+dt/2) dt
+ * (with the predicted velocity it would be first order); lammps = 1 takes
  * v(t+dt/2) instead, as LAMMPS's fix nve/sphere does (first order in the
  * damping terms, but step-for-step comparable with LAMMPS).
  *
