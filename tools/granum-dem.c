@@ -601,17 +601,33 @@ main_dem(int argc, char **argv)
       cli_error(&c, "out of memory");
       return CLI_EXIT_INPUT;
     }
-    gn_dem_radii_uniform(n, o.rmean, o.w, o.seed + 1, radii);
+    if (gn_dem_radii_uniform(n, o.rmean, o.w, o.seed + 1, radii) != GN_OK) {
+      cli_usage(&c, "bad size distribution (--rmean, --width)");
+      free(radii);
+      return cli_usage_exit(&c);
+    }
   }
-  double rmin = radii[0];
+  double rmin = n ? radii[0] : NAN;
   for (size_t k = 1; k < n; k++)
     rmin = radii[k] < rmin ? radii[k] : rmin;
+  if (!(rmin > 0) || !isfinite(rmin)) { /* only from --input */
+    cli_error(&c, "%s: %s", o.input,
+              n ? "a radius is not positive" : "no particles");
+    gn_snapshot_free(&in);
+    return CLI_EXIT_INPUT;
+  }
   double mstar = 0.5 * o.p.density * 4.0 / 3.0 * M_PI * rmin * rmin * rmin;
-  if (!isnan(o.restitution))
-    gn_dem_viscosity_for_restitution(o.p.kn, mstar, o.restitution, &o.p.gn);
+  rc = GN_OK;
   double tc = NAN;
   gn_dem *d = NULL;
-  if (gn_dem_contact_time(&o.p, mstar, 0.5 * rmin, &tc) != GN_OK) {
+  if (!isnan(o.restitution)
+      && gn_dem_viscosity_for_restitution(o.p.kn, mstar, o.restitution,
+                                          &o.p.gn)
+             != GN_OK) {
+    cli_error(&c, "no viscosity for --restitution %g (k_n %g, m* %g)",
+              o.restitution, o.p.kn, mstar);
+    rc = GN_EINVAL;
+  } else if (gn_dem_contact_time(&o.p, mstar, 0.5 * rmin, &tc) != GN_OK) {
     cli_error(&c, "the smallest pair is overdamped (gn >= 2 sqrt(m* kn)): "
                   "no contact duration");
     rc = GN_EINVAL;
