@@ -620,6 +620,47 @@ test_spin_contact(void)
          "spinning pair: energy error second order (ratio %.2f)", a / b);
 }
 
+/* The sticking spinning pair of spin_drift, once at rest in the middle of
+ * the box and once drifting at vx = 5 across the boundary x = 0 = 20
+ * (Galilean invariance: the same spins), which rebuilds the neighbour list
+ * every few steps: the tangential spring must survive both the periodic
+ * image and the rebuilds. */
+static int
+spin_run(double x0, double vx, double om_out[6], double *rebuilds)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.mu = 1e3;
+  double L[3] = { 20, 20, 20 };
+  double x[6] = { x0, 10, 10, x0 + 1.99, 10, 10 };
+  double r[2] = { 1, 1 }, v[6] = { vx, 0, 0, vx, 0, 0 };
+  double om[6] = { 0, 0, 1, 0, 0, 0 };
+  gn_dem *d;
+  gn_errctx e;
+  if (gn_dem_create(&d, &p, 2, L, x, r, v, om, &e) != GN_OK
+      || gn_dem_step(d, 15, &e) != GN_OK)
+    return 0;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  *rebuilds = o.rebuilds;
+  memcpy(om_out, gn_dem_omega(d), 6 * sizeof *om_out);
+  gn_dem_free(&d);
+  return o.contacts == 1;
+}
+
+static void
+test_spring_across(void)
+{
+  double a[6] = { 0 }, b[6] = { 0 }, ra = 0, rb = 0;
+  int ok = spin_run(9, 0, a, &ra) && spin_run(19, 5, b, &rb);
+  tap_diag("spin: %.0f, %.0f list builds; omega_z %.15g %.15g, %.15g %.15g",
+           ra, rb, a[2], b[2], a[5], b[5]);
+  tap_ok(ok && ra == 1 && rb > 3, "drifting pair: the list was rebuilt");
+  tap_ok(ok && fabs(a[2] - b[2]) < 1e-10 && fabs(a[5] - b[5]) < 1e-10
+             && fabs(a[5]) > 0.05,
+         "same spins across the boundary and the rebuilds (spring kept)");
+}
+
 /* An overlapping pair at rest, released: the elastic energy at t = 0 is the
  * work of the force law, int_0^delta f_n = k_n delta^2/2 (linear),
  * (2/5) k_n sqrt(R*) delta^(5/2) (hertz); after the (undamped) rebound it is
@@ -859,6 +900,7 @@ main(void)
   test_list_expansion();
   test_affine_velocity();
   test_spin_contact();
+  test_spring_across();
   test_elastic_energy();
   test_errors();
   test_packing();
