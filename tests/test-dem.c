@@ -760,6 +760,35 @@ test_list_expansion(void)
   gn_dem_free(&d);
 }
 
+/* The neighbour list under compression: two large spheres (r = 1) at rest
+ * 2.16 apart, just outside their cut-off 2 + skin = 2.15 (skin 0.3 r_min,
+ * r_min = 0.5 from a third sphere far away), the box shrunk by 0.9 along
+ * x: the pair is carried into contact (1.944 apart) by the affine map
+ * alone.  The list margin 0.9 * 2.15 - 2 < 0 asks for a rebuild; that of
+ * the smallest pair (0.9 * 1.15 - 1 > 0) would miss the contact. */
+static void
+test_list_compression(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  double L[3] = { 12, 12, 12 };
+  double x[9] = { 6 - 1.08, 6, 6, 6 + 1.08, 6, 6, 2, 2, 2 };
+  double r[3] = { 1, 1, 0.5 };
+  gn_dem *d;
+  gn_errctx e;
+  if (!tap_ok(gn_dem_create(&d, &p, 3, L, x, r, NULL, NULL, &e) == GN_OK,
+              "compression: create"))
+    return;
+  int q[2] = { 0, 0 };
+  gn_dem_stage st = { GN_DEM_RATE, { 10.8, 12, 12 }, 1.0 };
+  tap_ok(gn_dem_run(d, &st, 1, overlap_cb, q, &e) == GN_OK,
+         "compression along x");
+  tap_ok(q[1] > 0, "the pair was carried into contact (%d steps)", q[1]);
+  tap_ok(q[0] == 0, "no overlap missed by the neighbour list (%d steps)",
+         q[0]);
+  gn_dem_free(&d);
+}
+
 static void
 test_errors(void)
 {
@@ -822,8 +851,12 @@ test_packing(void)
   double nu_t = 0.75, s = cbrt(o.nu / nu_t);
   gn_dem_stage st
       = { GN_DEM_COSINE, { o.L[0] * s, o.L[1] * s, o.L[2] * s }, 4000 * o.dt };
-  int rc = gn_dem_run(d, &st, 0, NULL, NULL, &e);
+  int q[2] = { 0, 0 };
+  int rc = gn_dem_run(d, &st, 20, overlap_cb, q, &e);
   tap_ok(rc == GN_OK, "compression (%s)", rc ? e.msg : "ok");
+  tap_ok(q[0] == 0 && q[1] > 0,
+         "compression: no overlap missed by the neighbour list (%d of %d)",
+         q[0], q[1]);
   gn_dem_stage relax = { GN_DEM_HOLD, { 0, 0, 0 }, 3000 * o.dt };
   gn_dem_run(d, &relax, 0, NULL, NULL, &e);
   gn_dem_observe(d, &o);
@@ -898,6 +931,7 @@ main(void)
   test_momentum_gas();
   test_deformation();
   test_list_expansion();
+  test_list_compression();
   test_affine_velocity();
   test_spin_contact();
   test_spring_across();
