@@ -244,6 +244,16 @@ wrap(double x, double L)
   return x;
 }
 
+/* The branch vector l = x_i - x_j by minimum image; returns |l|^2. */
+static inline double
+branch(const gn_dem *d, size_t i, size_t j, double l[3])
+{
+  const double *xi = d->x + 3 * i, *xj = d->x + 3 * j;
+  for (int a = 0; a < 3; a++)
+    l[a] = min_image(xi[a] - xj[a], d->L[a]);
+  return gn_dot3(l, l);
+}
+
 /* Box path of the current stage at time t (since the stage began). */
 static void
 path(const gn_dem *d, double t, double L[3], double Ldot[3])
@@ -330,12 +340,9 @@ cut_max(const gn_dem *d)
 static inline int
 try_pair(gn_dem *d, size_t i, size_t j)
 {
-  const double *xi = d->x + 3 * i, *xj = d->x + 3 * j;
-  double dx = min_image(xi[0] - xj[0], d->L[0]);
-  double dy = min_image(xi[1] - xj[1], d->L[1]);
-  double dz = min_image(xi[2] - xj[2], d->L[2]);
+  double l[3];
   double c = d->r[i] + d->r[j] + d->skin;
-  if (dx * dx + dy * dy + dz * dz >= c * c)
+  if (branch(d, i, j, l) >= c * c)
     return GN_OK;
   if (d->npairs == d->nb_cap && reserve_pairs(d, d->npairs + 1) != GN_OK)
     return GN_ENOMEM;
@@ -478,18 +485,14 @@ forces(gn_dem *d, int setup)
   if (fr)
     memset(d->tq, 0, 3 * n * sizeof *d->tq);
   size_t nc = 0, nsl = 0;
-  const double *x = d->x, *vp = d->vp, *r = d->r;
+  const double *vp = d->vp, *r = d->r;
   double dt = setup ? 0.0 : d->dt;
   for (size_t i = 0; i < n; i++) {
-    const double *xi_ = x + 3 * i;
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
       size_t j = d->nb_j[k];
-      const double *xj = x + 3 * j;
-      double l[3] = { min_image(xi_[0] - xj[0], d->L[0]),
-                      min_image(xi_[1] - xj[1], d->L[1]),
-                      min_image(xi_[2] - xj[2], d->L[2]) };
+      double l[3];
+      double d2 = branch(d, i, j, l);
       double rs = r[i] + r[j];
-      double d2 = gn_dot3(l, l);
       if (d2 >= rs * rs) {
         d->pfn[k] = 0;
         if (fr) {
@@ -581,12 +584,9 @@ contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
   for (size_t i = 0; i < d->n; i++)
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
       size_t j = d->nb_j[k];
-      const double *xi = d->x + 3 * i, *xj = d->x + 3 * j;
-      double l[3] = { min_image(xi[0] - xj[0], d->L[0]),
-                      min_image(xi[1] - xj[1], d->L[1]),
-                      min_image(xi[2] - xj[2], d->L[2]) };
+      double l[3];
+      double d2 = branch(d, i, j, l);
       double rs = d->r[i] + d->r[j];
-      double d2 = gn_dot3(l, l);
       if (d2 >= rs * rs)
         continue;
       double dist = sqrt(d2), delta = rs - dist;
@@ -1088,12 +1088,9 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
   for (size_t i = 0; i < n; i++)
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
       size_t j = d->nb_j[k];
-      const double *xi = d->x + 3 * i, *xj = d->x + 3 * j;
-      double l[3] = { min_image(xi[0] - xj[0], d->L[0]),
-                      min_image(xi[1] - xj[1], d->L[1]),
-                      min_image(xi[2] - xj[2], d->L[2]) };
+      double l[3];
+      double d2 = branch(d, i, j, l);
       double rs = d->r[i] + d->r[j];
-      double d2 = gn_dot3(l, l);
       if (d2 >= rs * rs)
         continue;
       double dist = sqrt(d2);
