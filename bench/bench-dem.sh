@@ -97,18 +97,7 @@ cat "$speed"
 acc="$out/bench-dem-dt.tsv"
 "$GRANUM" dem -n 1000 --nu 0.70 --rate 1e-2 --gas-time 5 --relax-time 50 --every 1000000 \
   -o "$W/acc.dump" --log /dev/null
-cat >"$W/pair.dump" <<'EOD'
-ITEM: TIMESTEP
-0
-ITEM: BOX pp pp pp
-0 20
-0 20
-0 20
-ITEM: PARTICLES 2 id x y z radius vx vy vz
-1 8.98 10 10 1 0.05 0 0
-2 11.02 10 10 1 -0.05 0 0
-ITEM: CONTACTS 0 id1 id2 fx fy fz
-EOD
+cat "$(dirname "$0")/../tests/data/dem/pair.dump" >"$W/pair.dump"
 eref=$(awk -v m="$meff" 'BEGIN { pi = atan2(0, -1); eta = 1000 / (2 * m); w = sqrt(1e5 / m - eta * eta); printf "%.17g", exp(-pi * eta / w) }')
 {
   echo "# bench-dem.sh: accuracy against the time step dt = F t_c (t_c of the smallest pair)"

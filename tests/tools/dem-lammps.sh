@@ -77,18 +77,7 @@ Velocities
 1 0.05 0 0 0 0 0
 2 -0.05 0 0 0 0 0
 EOD
-cat >pair.dump <<'EOD'
-ITEM: TIMESTEP
-0
-ITEM: BOX pp pp pp
-0 20
-0 20
-0 20
-ITEM: PARTICLES 2 id x y z radius vx vy vz
-1 8.98 10 10 1 0.05 0 0
-2 11.02 10 10 1 -0.05 0 0
-ITEM: CONTACTS 0 id1 id2 fx fy fz
-EOD
+cat "$D/pair.dump" >pair.dump # head-on pair, 0.1 apart, closing at 0.1
 ms=$(awk 'BEGIN { pi = atan2(0, -1); printf "%.17g", 0.5 * 2000 * 4 / 3 * pi }')
 ref=$(awk -v m="$ms" 'BEGIN { pi = atan2(0, -1); eta = 1000 / (2 * m); w = sqrt(1e5 / m - eta * eta);
   printf "%.17g %.17g", exp(-pi * eta / w), pi / w }')
