@@ -1079,7 +1079,9 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
   }
   s->box.xy = s->box.xz = s->box.yz = 0;
   for (size_t i = 0; i < n; i++) {
-    gn_snapshot_add_particle(s, (long)i + 1, d->x + 3 * i, d->r[i]);
+    if (gn_snapshot_add_particle(s, (long)i + 1, d->x + 3 * i, d->r[i])
+        != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
     memcpy(s->v + 3 * i, d->v + 3 * i, 3 * sizeof *s->v);
     s->mass[i] = d->m[i];
     if (d->friction)
