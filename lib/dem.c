@@ -244,13 +244,17 @@ wrap(double x, double L)
   return x;
 }
 
-/* The branch vector l = x_i - x_j by minimum image; returns |l|^2. */
+/* The branch vector l = x_i - x_j by minimum image in the box L; returns
+ * |l|^2.  x and L are passed (not d) so that the hot loops can keep them
+ * in registers across their stores to d's arrays. */
 static inline double
-branch(const gn_dem *d, size_t i, size_t j, double l[3])
+branch(const double *x, const double L[3], size_t i, size_t j, double l[3])
 {
-  const double *xi = d->x + 3 * i, *xj = d->x + 3 * j;
-  for (int a = 0; a < 3; a++)
-    l[a] = min_image(xi[a] - xj[a], d->L[a]);
+  const double *xi = x + 3 * i, *xj = x + 3 * j;
+  /* written out: GCC -O2 keeps a loop over a (6% of a frictionless run) */
+  l[0] = min_image(xi[0] - xj[0], L[0]);
+  l[1] = min_image(xi[1] - xj[1], L[1]);
+  l[2] = min_image(xi[2] - xj[2], L[2]);
   return gn_dot3(l, l);
 }
 
@@ -342,7 +346,7 @@ try_pair(gn_dem *d, size_t i, size_t j)
 {
   double l[3];
   double c = d->r[i] + d->r[j] + d->skin;
-  if (branch(d, i, j, l) >= c * c)
+  if (branch(d->x, d->L, i, j, l) >= c * c)
     return GN_OK;
   if (d->npairs == d->nb_cap && reserve_pairs(d, d->npairs + 1) != GN_OK)
     return GN_ENOMEM;
@@ -485,13 +489,14 @@ forces(gn_dem *d, int setup)
   if (fr)
     memset(d->tq, 0, 3 * n * sizeof *d->tq);
   size_t nc = 0, nsl = 0;
-  const double *vp = d->vp, *r = d->r;
+  const double *x = d->x, *vp = d->vp, *r = d->r;
+  const double L[3] = { d->L[0], d->L[1], d->L[2] };
   double dt = setup ? 0.0 : d->dt;
   for (size_t i = 0; i < n; i++) {
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
       size_t j = d->nb_j[k];
       double l[3];
-      double d2 = branch(d, i, j, l);
+      double d2 = branch(x, L, i, j, l);
       double rs = r[i] + r[j];
       if (d2 >= rs * rs) {
         d->pfn[k] = 0;
@@ -585,7 +590,7 @@ contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
       size_t j = d->nb_j[k];
       double l[3];
-      double d2 = branch(d, i, j, l);
+      double d2 = branch(d->x, d->L, i, j, l);
       double rs = d->r[i] + d->r[j];
       if (d2 >= rs * rs)
         continue;
@@ -1091,7 +1096,7 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
       size_t j = d->nb_j[k];
       double l[3];
-      double d2 = branch(d, i, j, l);
+      double d2 = branch(d->x, d->L, i, j, l);
       double rs = d->r[i] + d->r[j];
       if (d2 >= rs * rs)
         continue;
