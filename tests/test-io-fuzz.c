@@ -17,15 +17,13 @@
 #include "gn_io.h"
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
+#include "testutil.h"
 
 static uint64_t rng = 0x2545f4914f6cdd1du;
 static uint64_t
 next(void)
 {
-  rng ^= rng >> 12;
-  rng ^= rng << 25;
-  rng ^= rng >> 27;
-  return rng * 0x2545f4914f6cdd1du;
+  return tu_xorshift64star(&rng);
 }
 
 static const char *atoms
@@ -115,16 +113,6 @@ damage(const char *src, char *dst, size_t cap)
   }
 }
 
-static void
-put(const char *path, const char *text)
-{
-  FILE *f = fopen(path, "w");
-  if (!f)
-    exit(99);
-  fputs(text, f);
-  fclose(f);
-}
-
 int
 main(void)
 {
@@ -155,8 +143,8 @@ main(void)
         damage(s2, buf2, sizeof buf2);
       else
         snprintf(buf2, sizeof buf2, "%s", s2);
-      put(pa, buf1);
-      put(pp, buf2);
+      tu_put(pa, buf1);
+      tu_put(pp, buf2);
       gn_reader_opts o;
       gn_reader_opts_init(&o);
       o.format = fmt ? GN_FMT_MERCURY : GN_FMT_LAMMPS;

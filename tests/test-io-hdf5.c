@@ -20,14 +20,13 @@
 #include "gn_io.h"
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
+#include "testutil.h"
 
 static uint64_t rng = 88172645463325252u;
 static double
 rnd(void)
 {
-  rng ^= rng << 13;
-  rng ^= rng >> 7;
-  rng ^= rng << 17;
+  tu_xorshift64(&rng);
   static const double odd[] = { -0.0,
                                 4.9406564584124654e-324,
                                 2.2250738585072009e-308,
@@ -261,8 +260,7 @@ main(void)
   for (int k = 0; k < NS; k++)
     gn_snapshot_free(&w[k]);
   gn_snapshot_free(&s);
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  if (system(cmd) != 0)
+  if (tu_rmtree(dir))
     tap_diag("could not remove %s", dir);
   return tap_done();
 }

@@ -35,6 +35,7 @@
 #include "gn_io.h"
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
+#include "testutil.h"
 
 static char tmpdir[256];
 static char data[512];
@@ -42,23 +43,7 @@ static char data[512];
 static const char *
 tmp(const char *name)
 {
-  static char buf[8][512];
-  static int k = 0;
-  k = (k + 1) % 8;
-  snprintf(buf[k], sizeof buf[k], "%s/%s", tmpdir, name);
-  return buf[k];
-}
-
-static void
-put(const char *path, const char *text)
-{
-  FILE *f = fopen(path, "w");
-  if (!f) {
-    perror(path);
-    exit(99);
-  }
-  fputs(text, f);
-  fclose(f);
+  return tu_path(tmpdir, name);
 }
 
 static void
@@ -384,8 +369,8 @@ same_snapshot(const gn_snapshot *a, const gn_snapshot *b)
 static void
 hand_made(void)
 {
-  put(tmp("a.dump"), hand_atoms);
-  put(tmp("p.dump"), hand_pairs);
+  tu_put(tmp("a.dump"), hand_atoms);
+  tu_put(tmp("p.dump"), hand_pairs);
   gn_reader *r;
   gn_errctx e;
   gn_errctx_clear(&e);
@@ -453,7 +438,7 @@ hand_made(void)
   put_gz(tmp("a.dump.gz"), hand_atoms);
   put_gz(tmp("p.dump.gz"), hand_pairs);
   /* atoms of step 100 split 3 + 1 over two pieces, other steps 2 + 0 */
-  put(tmp("a.0.dump"),
+  tu_put(tmp("a.0.dump"),
       "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF "
       "ATOMS\n3\n"
       "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
@@ -468,7 +453,7 @@ hand_made(void)
       "ITEM: TIMESTEP\n300\nITEM: NUMBER OF ATOMS\n1\n"
       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
       "ITEM: ATOMS id xu yu zu radius\n1 20.5 5 5 0.6\n");
-  put(tmp("a.1.dump"),
+  tu_put(tmp("a.1.dump"),
       "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF "
       "ATOMS\n1\n"
       "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
@@ -514,7 +499,7 @@ hand_made(void)
 
   /* LIGGGHTS compute pair/gran/local (no keywords: pos vel id force ...):
    * columns 13 14 the ids, 15 the periodic flag, 16..18 the force on id1 */
-  put(tmp("lig.dump"),
+  tu_put(tmp("lig.dump"),
       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n1\n"
       "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
       "ITEM: ENTRIES c_cpgl[1] c_cpgl[2] c_cpgl[3] c_cpgl[4] c_cpgl[5] "
@@ -553,7 +538,7 @@ hand_made(void)
       gn_reader_close(&r);
     }
     /* keywords given: id force_normal force_tangential delta */
-    put(tmp("lig2.dump"),
+    tu_put(tmp("lig2.dump"),
         "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n1\n"
         "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
         "ITEM: ENTRIES c_g[1] c_g[2] c_g[3] c_g[4] c_g[5] c_g[6] c_g[7] "
@@ -561,7 +546,7 @@ hand_made(void)
         "2 1 1 -3 0 0 0 0.5 0.25 0.2\n");
     o.path2 = tmp("lig2.dump");
     o.preset = "liggghts:id,force_normal,force_tangential,delta";
-    put(tmp("a1.dump"),
+    tu_put(tmp("a1.dump"),
         "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\n"
         "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
         "ITEM: ATOMS id x y z radius\n1 0.5 5 5 0.6\n2 9.5 5 5 0.6\n");
@@ -670,11 +655,11 @@ bad_inputs(void)
     { "hexadecimal field", TWO_ATOMS, P_HEAD(100, 1) "1 2 1.0 0x1p3 0 0\n", "p",
       10, "column c_f[1]: non-numeric field '0x1p3'" },
   };
-  put(tmp("bad-empty-a"), "");
+  tu_put(tmp("bad-empty-a"), "");
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     const bad_case *c = &cases[k];
-    put(tmp("bad-a"), c->atoms);
-    put(tmp("bad-p"), c->pairs);
+    tu_put(tmp("bad-a"), c->atoms);
+    tu_put(tmp("bad-p"), c->pairs);
     gn_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
@@ -698,11 +683,11 @@ bad_inputs(void)
   }
   /* per-processor pieces at different timesteps; a corrupt gzip file */
   {
-    put(tmp("pc.0"), TWO_ATOMS);
-    put(tmp("pc.1"), "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n0\n"
+    tu_put(tmp("pc.0"), TWO_ATOMS);
+    tu_put(tmp("pc.1"), "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n0\n"
                      "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
                      "ITEM: ATOMS id x y z radius\n");
-    put(tmp("pc-p"), P_HEAD(100, 0));
+    tu_put(tmp("pc-p"), P_HEAD(100, 0));
     gn_reader *r;
     gn_errctx e;
     gn_snapshot s;
@@ -748,7 +733,7 @@ bad_inputs(void)
    * piece 0 rows 1, 2, piece 1 none; step 200: piece 0 row 1, piece 1
    * rows 2, 3 */
   {
-    put(tmp("hl-a"),
+    tu_put(tmp("hl-a"),
         A_HEAD(3) "1 1 1 1 0.6\n2 2 1 1 0.6\n3 1 2 1 0.6\n"
                   "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n3\n"
                   "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
@@ -758,9 +743,10 @@ bad_inputs(void)
   "ITEM: TIMESTEP\n" #step "\nITEM: NUMBER OF ENTRIES\n" #n "\n"               \
   "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"                              \
   "ITEM: ENTRIES index c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3]\n"
-    put(tmp("hl-p.0"), HL_HEAD(100, 2) "1 1 2 1 1 0 0\n2 1 3 1 0 1 0\n" HL_HEAD(
-                           200, 1) "1 1 2 1 2 0 0\n");
-    put(tmp("hl-p.1"), "2 2 3 1.1 0 0 5\n3 1 3 1 0 7 0\n");
+    tu_put(tmp("hl-p.0"),
+           HL_HEAD(100, 2) "1 1 2 1 1 0 0\n2 1 3 1 0 1 0\n" HL_HEAD(
+               200, 1) "1 1 2 1 2 0 0\n");
+    tu_put(tmp("hl-p.1"), "2 2 3 1.1 0 0 5\n3 1 3 1 0 7 0\n");
     gn_reader *r;
     gn_errctx e;
     gn_snapshot s;
@@ -787,9 +773,9 @@ bad_inputs(void)
            "headerless per-processor dump local pieces: 2, then 1 + 2 "
            "contacts, assigned by the index column (%s)",
            e.msg);
-    put(tmp("hl-q.0"), P_HEAD(100, 1) "1 2 1.0 1 0 0\n");
-    put(tmp("hl-q.1"), "1 2 1.0 1 0 0\n");
-    put(tmp("hl-b"), TWO_ATOMS);
+    tu_put(tmp("hl-q.0"), P_HEAD(100, 1) "1 2 1.0 1 0 0\n");
+    tu_put(tmp("hl-q.1"), "1 2 1.0 1 0 0\n");
+    tu_put(tmp("hl-b"), TWO_ATOMS);
     rc = open_lammps(&r, tmp("hl-b"), tmp("hl-q.%"), NULL, hand_map, &e);
     if (rc == GN_OK) {
       rc = gn_reader_next(r, &s, &e);
@@ -881,11 +867,11 @@ bad_inputs(void)
    * image up in y, which shifts x by xy: (10.7, 5, 5); at y = 5 the cell
    * spans x in [0.5, 10.5), so one image in x: (0.7, 5, 5), images (1,1,0) */
   {
-    put(tmp("tu-a"), "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
+    tu_put(tmp("tu-a"), "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
                      "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n"
                      "0 10 0\nITEM: ATOMS id xu yu zu radius\n"
                      "1 11.7 15 5 0.5\n");
-    put(tmp("tu-p"), P_HEAD(100, 0));
+    tu_put(tmp("tu-p"), P_HEAD(100, 0));
     gn_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
@@ -905,8 +891,8 @@ bad_inputs(void)
     gn_snapshot_free(&s);
   }
   /* an empty snapshot (no atoms, no contacts) is valid: N = 0, M = 0 */
-  put(tmp("e-a"), A_HEAD(0));
-  put(tmp("e-p"), P_HEAD(100, 0));
+  tu_put(tmp("e-a"), A_HEAD(0));
+  tu_put(tmp("e-p"), P_HEAD(100, 0));
   gn_reader *r;
   gn_errctx e;
   gn_snapshot s;
@@ -965,9 +951,7 @@ main(void)
   triclinic_run();
   hand_made();
   bad_inputs();
-  char cmd[600];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-  if (system(cmd) != 0)
+  if (tu_rmtree(tmpdir))
     tap_diag("could not remove %s", tmpdir);
   return tap_done();
 }

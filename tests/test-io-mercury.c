@@ -21,27 +21,14 @@
 #include "gn_io.h"
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
+#include "testutil.h"
 
 static char dir[256];
 
 static const char *
 tmp(const char *name)
 {
-  static char buf[4][512];
-  static int k = 0;
-  k = (k + 1) % 4;
-  snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
-  return buf[k];
-}
-
-static void
-put(const char *path, const char *text)
-{
-  FILE *f = fopen(path, "w");
-  if (!f)
-    exit(99);
-  fputs(text, f);
-  fclose(f);
+  return tu_path(dir, name);
 }
 
 #define DATA1                                                                  \
@@ -70,15 +57,15 @@ open_m(gn_reader **r, const char *d, const char *f, int dedup, gn_errctx *e)
   o.path = d;
   o.path2 = f; /* format from the .data / .fstat names */
   o.dedup = dedup;
-  put(tmp("x.data"), "");
+  tu_put(tmp("x.data"), "");
   return gn_reader_open(r, &o, e);
 }
 
 static void
 good(void)
 {
-  put(tmp("m.data"), DATA1 DATA2);
-  put(tmp("m.fstat"), FSTAT1 FSTAT2);
+  tu_put(tmp("m.data"), DATA1 DATA2);
+  tu_put(tmp("m.fstat"), FSTAT1 FSTAT2);
   for (int dedup = 1; dedup >= 0; dedup--) {
     gn_reader *r;
     gn_errctx e;
@@ -135,8 +122,8 @@ good(void)
   }
   /* an empty step (N = 0, no contacts) is valid */
   {
-    put(tmp("e.data"), "0 0 0 0 0 1 1 1\n");
-    put(tmp("e.fstat"), FHEAD(0));
+    tu_put(tmp("e.data"), "0 0 0 0 0 1 1 1\n");
+    tu_put(tmp("e.fstat"), FHEAD(0));
     gn_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
@@ -153,9 +140,9 @@ good(void)
     gn_snapshot_free(&s);
   }
   /* 2-D .data */
-  put(tmp("m2.data"),
+  tu_put(tmp("m2.data"),
       "2 0 -1 -1 2 2\n0 0 0 0 0.5 0 0 0\n0.9 0 0 0 0.5 0 1 1\n");
-  put(tmp("m2.fstat"), FHEAD(0) "0 0 1 0.45 0 0 0.1 0 2 0 -1 0 0 0 0 0\n");
+  tu_put(tmp("m2.fstat"), FHEAD(0) "0 0 1 0.45 0 0 0.1 0 2 0 -1 0 0 0 0 0\n");
   gn_reader *r;
   gn_errctx e;
   gn_snapshot s;
@@ -212,8 +199,8 @@ bad(void)
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
     const bad_case *c = &cases[k];
-    put(tmp("b.data"), c->data);
-    put(tmp("b.fstat"), c->fstat);
+    tu_put(tmp("b.data"), c->data);
+    tu_put(tmp("b.fstat"), c->fstat);
     gn_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
@@ -246,9 +233,7 @@ main(void)
     return 99;
   good();
   bad();
-  char cmd[300];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  if (system(cmd) != 0)
+  if (tu_rmtree(dir))
     tap_diag("could not remove %s", dir);
   return tap_done();
 }

@@ -25,6 +25,7 @@
 
 #include "gn_io.h"
 #include "tap.h"
+#include "testutil.h"
 
 static char tmpdir[256];
 
@@ -32,11 +33,7 @@ static uint64_t rng = 0x9e3779b97f4a7c15u;
 static uint64_t
 next64(void)
 {
-  /* xorshift64* */
-  rng ^= rng >> 12;
-  rng ^= rng << 25;
-  rng ^= rng >> 27;
-  return rng * 2685821657736338717u;
+  return tu_xorshift64star(&rng);
 }
 /* A finite double with random bits (all exponents, subnormals, -0). */
 static double
@@ -580,9 +577,7 @@ main(void)
     gn_snapshot_free(&s);
   }
 
-  char cmd[400];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-  if (system(cmd) != 0)
+  if (tu_rmtree(tmpdir))
     tap_diag("could not remove %s", tmpdir);
   (void)tap_near; /* tap.h's helpers this test does not need */
   (void)tap_ulps;

@@ -24,15 +24,13 @@
 #include "io_text.h"
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
+#include "testutil.h"
 
 static uint64_t rng = 0x9e3779b97f4a7c15u;
 static uint64_t
 next(void)
-{ /* xorshift64* */
-  rng ^= rng >> 12;
-  rng ^= rng << 25;
-  rng ^= rng >> 27;
-  return rng * 0x2545f4914f6cdd1du;
+{
+  return tu_xorshift64star(&rng);
 }
 
 static long nbad = 0, nchecked = 0;

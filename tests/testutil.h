@@ -1,5 +1,6 @@
 /* testutil.h -- helpers shared by the C tests (and, for the generator, the
- * benchmarks): a seeded xorshift generator and writing a small input file.
+ * benchmarks): seeded xorshift generators, the files of a scratch
+ * directory (their names, writing one, removing the directory).
  * Header-only, static inline; next to tap.h, independent of it. */
 #ifndef GN_TESTUTIL_H
 #define GN_TESTUTIL_H
@@ -16,6 +17,38 @@ tu_xorshift64(uint64_t *s)
   *s ^= *s >> 7;
   *s ^= *s << 17;
   return *s;
+}
+
+/* xorshift64* (12, 25, 27; Vigna's multiplier): advances *s (not 0) and
+ * returns the scrambled output. */
+static inline uint64_t
+tu_xorshift64star(uint64_t *s)
+{
+  *s ^= *s >> 12;
+  *s ^= *s << 25;
+  *s ^= *s >> 27;
+  return *s * 0x2545f4914f6cdd1du;
+}
+
+/* DIR/NAME in one of 8 rotating buffers (so that up to 8 names can be in use
+ * at once, e.g. as the arguments of one call). */
+static inline const char *
+tu_path(const char *dir, const char *name)
+{
+  static char buf[8][512];
+  static int k = 0;
+  k = (k + 1) % 8;
+  snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
+  return buf[k];
+}
+
+/* rm -rf DIR (a mkdtemp'ed scratch directory); 0 when it went. */
+static inline int
+tu_rmtree(const char *dir)
+{
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  return system(cmd) == 0 ? 0 : -1;
 }
 
 /* Write text to path; a file that cannot be written is a hard error of the
