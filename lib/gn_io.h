@@ -38,6 +38,10 @@ typedef enum {
 int gn_format_parse(const char *name, gn_format *fmt);
 const char *gn_format_name(gn_format fmt);
 
+/* The format a dump written to `path` gets by default: GN_FMT_HDF5 for a
+ * name ending in .h5 or .hdf5, GN_FMT_NATIVE otherwise (also for NULL). */
+gn_format gn_format_for_output(const char *path);
+
 typedef struct {
   gn_format format;
   const char *path;   /* particles (or everything); "-" = stdin (text only) */

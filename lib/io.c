@@ -48,6 +48,14 @@ ends_with(const char *s, const char *suffix)
   return n >= k && strcmp(s + n - k, suffix) == 0;
 }
 
+gn_format
+gn_format_for_output(const char *path)
+{
+  if (path && (ends_with(path, ".h5") || ends_with(path, ".hdf5")))
+    return GN_FMT_HDF5;
+  return GN_FMT_NATIVE;
+}
+
 /* Guess a format from the file name (the contents are checked by the
  * format's own reader, which reports a mismatch with file and line). */
 static gn_format

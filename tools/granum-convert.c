@@ -46,13 +46,6 @@ usage(void)
   return CLI_EXIT_OK;
 }
 
-static int
-ends_with(const char *s, const char *suffix)
-{
-  size_t n = strlen(s), k = strlen(suffix);
-  return n >= k && strcmp(s + n - k, suffix) == 0;
-}
-
 int
 main_convert(int argc, char **argv)
 {
@@ -102,11 +95,7 @@ main_convert(int argc, char **argv)
   if (o.in.path2 && nfiles > 1)
     cli_usage(&c, "--contacts goes with one particle file, not %d", nfiles);
   if (o.to == GN_FMT_AUTO)
-    o.to = o.output
-                   && (ends_with(o.output, ".h5")
-                       || ends_with(o.output, ".hdf5"))
-               ? GN_FMT_HDF5
-               : GN_FMT_NATIVE;
+    o.to = gn_format_for_output(o.output);
   if (o.to == GN_FMT_HDF5 && !o.output)
     cli_usage(&c, "HDF5 output needs a file: -o FILE");
   if (c.nerrors)

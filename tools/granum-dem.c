@@ -401,14 +401,8 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     o->p.kt = -1; /* 0.2 kn */
   if (!gt_given)
     o->p.gt = -1; /* 0.2 gn */
-  if (o->dump && o->dump_fmt == GN_FMT_AUTO) {
-    size_t len = strlen(o->dump);
-    o->dump_fmt
-        = (len > 3 && strcmp(o->dump + len - 3, ".h5") == 0)
-                  || (len > 5 && strcmp(o->dump + len - 5, ".hdf5") == 0)
-              ? GN_FMT_HDF5
-              : GN_FMT_NATIVE;
-  }
+  if (o->dump && o->dump_fmt == GN_FMT_AUTO)
+    o->dump_fmt = gn_format_for_output(o->dump);
   if (c->nerrors)
     return cli_usage_exit(c);
   return -1;
