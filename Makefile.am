@@ -35,7 +35,13 @@ tools_granum_LDADD = lib/libgranum.la $(GSL_LIBS) -lm
 dist_man1_MANS = man/granum.1
 dist_man3_MANS = man/libgranum.3
 dist_man5_MANS =
-nobase_dist_pkgdata_DATA =
+# the papers' tables in $(pkgdatadir)/data, the bundled example in
+# $(pkgdatadir)/examples (tools find them there, or through GRANUM_DATADIR,
+# or in the source tree)
+gndatadir = $(pkgdatadir)/data
+dist_gndata_DATA =
+gnexamplesdir = $(pkgdatadir)/examples
+dist_gnexamples_DATA =
 
 # ---- tests (TAP: every assertion is counted) -------------------------------
 TEST_EXTENSIONS = .sh

@@ -397,14 +397,14 @@ cli_input_option(cli_ctx *c, gn_reader_opts *o, int opt, const char *arg)
 int
 cli_datadir(const char *probe, char *buf, size_t len)
 {
-  /* nobase_dist_pkgdata_DATA installs share/data/X as
-   * $(pkgdatadir)/share/data/X */
+  /* the tables are installed in $(pkgdatadir)/data (Makefile.am gndatadir);
+   * in the source tree they are share/data */
   const char *env = getenv("GRANUM_DATADIR");
   char cand[3][4096];
   int nc = 0;
   if (env && *env)
     snprintf(cand[nc++], sizeof cand[0], "%s/data", env);
-  snprintf(cand[nc++], sizeof cand[0], "%s/share/data", GN_PKGDATADIR);
+  snprintf(cand[nc++], sizeof cand[0], "%s/data", GN_PKGDATADIR);
   snprintf(cand[nc++], sizeof cand[0], "%s/share/data", GN_SRCDIR);
   for (int k = 0; k < nc; k++) {
     char path[8192];
@@ -418,7 +418,7 @@ cli_datadir(const char *probe, char *buf, size_t len)
       return 0;
     }
   }
-  snprintf(buf, len, "%s/share/data", GN_PKGDATADIR);
+  snprintf(buf, len, "%s/data", GN_PKGDATADIR);
   return -1;
 }
 
