@@ -170,9 +170,7 @@ expect_number_line(gn_text *t, const char *after, double *v, long *l,
 static int
 is_item(const char *line, const char *item)
 {
-  size_t k = strlen(item);
-  return strncmp(line, "ITEM: ", 6) == 0 && strncmp(line + 6, item, k) == 0
-         && (line[6 + k] == '\0' || line[6 + k] == ' ' || line[6 + k] == '\t');
+  return strncmp(line, "ITEM: ", 6) == 0 && gn_text_word_is(line + 6, item);
 }
 
 static int

@@ -89,22 +89,11 @@ field_error(gn_text *t, int rc, char *bad, gn_errctx *e)
 }
 
 static int
-next_nonblank(gn_text *t, char **line, gn_errctx *e)
-{
-  size_t len;
-  int rc;
-  do {
-    rc = gn_text_line(t, line, &len, e);
-  } while (rc == GN_OK && *gn_text_skip_blanks(*line) == '\0');
-  return rc;
-}
-
-static int
 read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
 {
   gn_text *t = M->data;
   char *line, *bad = NULL;
-  int rc = next_nonblank(t, &line, e);
+  int rc = gn_text_next_content(t, &line, 0, e);
   if (rc != GN_OK)
     return rc;
   *hline = gn_text_lineno(t);
@@ -218,7 +207,7 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
 {
   gn_text *t = M->fstat;
   char *line, *bad = NULL;
-  int rc = next_nonblank(t, &line, e);
+  int rc = gn_text_next_content(t, &line, 0, e);
   if (rc != GN_OK)
     return rc;
   *hline = gn_text_lineno(t);
@@ -336,7 +325,9 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
   if (rd != GN_OK && rd != GN_EOF)
     return rd;
   double tf = 0;
-  int rf = rd == GN_EOF ? next_nonblank(M->fstat, &(char *){ NULL }, e) : GN_OK;
+  int rf = rd == GN_EOF
+               ? gn_text_next_content(M->fstat, &(char *){ NULL }, 0, e)
+               : GN_OK;
   if (rd == GN_EOF) {
     if (rf == GN_EOF)
       return GN_EOF;

@@ -107,22 +107,9 @@ typedef struct {
   long id0;
 } native_reader;
 
-/* Read one physical line into r->buf: 1, 0 at end of input, or a negative
- * status (I/O error, set in e). */
-static int
-raw_line(native_reader *r, gn_errctx *e)
-{
-  size_t len;
-  int rc = gn_text_line(r->t, &r->buf, &len, e);
-  if (rc == GN_EOF)
-    return 0;
-  if (rc != GN_OK)
-    return rc;
-  r->line = gn_text_lineno(r->t);
-  return 1;
-}
-
-/* The next line that is neither blank nor a comment: 1, 0 at EOF, < 0. */
+/* The next line that is neither blank nor a comment into r->buf: 1, 0 at
+ * EOF, < 0 (I/O error, set in e).  r->line is the number of the last line
+ * read (a skipped comment too). */
 static int
 next_line(native_reader *r, gn_errctx *e)
 {
@@ -130,16 +117,11 @@ next_line(native_reader *r, gn_errctx *e)
     r->have_line = 0;
     return 1;
   }
-  for (;;) {
-    int rc = raw_line(r, e);
-    if (rc <= 0)
-      return rc;
-    const char *p = r->buf;
-    while (*p == ' ' || *p == '\t')
-      p++;
-    if (*p != '\0' && *p != '#')
-      return 1;
-  }
+  int rc = gn_text_next_content(r->t, &r->buf, '#', e);
+  r->line = gn_text_lineno(r->t);
+  if (rc == GN_EOF)
+    return 0;
+  return rc == GN_OK ? 1 : rc;
 }
 
 /* Split s in place at blanks; returns the number of fields (may exceed
@@ -229,15 +211,6 @@ is_item(const char *line, const char **rest)
   return 1;
 }
 
-/* The word after ITEM: equals `name` (followed by a blank or the end). */
-static int
-item_is(const char *rest, const char *name)
-{
-  size_t n = strlen(name);
-  return strncmp(rest, name, n) == 0
-         && (rest[n] == '\0' || rest[n] == ' ' || rest[n] == '\t');
-}
-
 /* Expect the next content line to be "ITEM: name ...": returns GN_OK and
  * sets *rest, or an error naming what was expected. */
 static int
@@ -251,10 +224,10 @@ expect_item(native_reader *r, gn_errctx *e, const char *name, const char **rest)
                         "truncated snapshot: end of input where "
                         "'ITEM: %s' was expected",
                         name);
-  if (!is_item(r->buf, rest) || !item_is(*rest, name))
+  if (!is_item(r->buf, rest) || !gn_text_word_is(*rest, name))
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "expected 'ITEM: %s', found '%.60s'%s", name, r->buf,
-                        is_item(r->buf, rest) && item_is(*rest, "NUMBER")
+                        is_item(r->buf, rest) && gn_text_word_is(*rest, "NUMBER")
                             ? " (a LAMMPS dump? read it with -F lammps and "
                               "--contacts FILE)"
                             : "");
@@ -645,7 +618,7 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
                           r->snapshots ? " (a row beyond the count "
                                          "of the last section?)"
                                        : "");
-    if (item_is(rest, "FORMAT")) {
+    if (gn_text_word_is(rest, "FORMAT")) {
       char *tok[4];
       char *p = r->buf + (rest - r->buf) + 6;
       size_t n = split(p, tok, 4);
@@ -655,9 +628,9 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
                             "reads version 1 of the native format)");
       continue;
     }
-    if (item_is(rest, "TIMESTEP"))
+    if (gn_text_word_is(rest, "TIMESTEP"))
       break;
-    if (item_is(rest, "NUMBER"))
+    if (gn_text_word_is(rest, "NUMBER"))
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "'ITEM: %.40s' belongs to a LAMMPS dump: read it "
                           "with -F lammps and --contacts FILE",
@@ -695,7 +668,7 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "truncated snapshot: end of input where 'ITEM: BOX' "
                         "was expected");
-  if (is_item(r->buf, &rest) && item_is(rest, "TIME")) {
+  if (is_item(r->buf, &rest) && gn_text_word_is(rest, "TIME")) {
     static const char *const tname[1] = { "time" };
     if ((rc = value_line(r, e, "TIME", 1, tname, &s->time)) != GN_OK)
       return rc;
@@ -747,7 +720,7 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "truncated snapshot: end of input where 'ITEM: "
                         "PARTICLES' was expected");
-  if (is_item(r->buf, &rest) && item_is(rest, "TILT")) {
+  if (is_item(r->buf, &rest) && gn_text_word_is(rest, "TILT")) {
     static const char *const tn[3] = { "xy", "xz", "yz" };
     char *tok[4];
     size_t n = split(r->buf + (rest - r->buf) + 4, tok, 4);

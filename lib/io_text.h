@@ -37,6 +37,7 @@
 #define GN_IO_TEXT_H
 
 #include <stddef.h>
+#include <string.h>
 
 #include "gn_error.h"
 
@@ -84,5 +85,31 @@ gn_text_skip_field(char *p)
 }
 /* The number of blank-separated fields of a line. */
 size_t gn_text_count_fields(const char *p);
+/* 1 when p begins with the word w, followed by a blank or the end (the
+ * "ITEM: NAME" test of the native and LAMMPS readers). */
+static inline int
+gn_text_word_is(const char *p, const char *w)
+{
+  size_t n = strlen(w);
+  return strncmp(p, w, n) == 0 && (p[n] == '\0' || p[n] == ' ' || p[n] == '\t');
+}
+/* The next line that has a field: blank lines are skipped, and so are
+ * lines whose first non-blank character is `comment` (0: no comments).
+ * Returns as gn_text_line; gn_text_lineno then names the last line read,
+ * skipped ones included (also after GN_EOF).  Inline: the row loop of the
+ * native reader calls it once per row. */
+static inline int
+gn_text_next_content(gn_text *t, char **line, int comment, gn_errctx *e)
+{
+  size_t len;
+  for (;;) {
+    int rc = gn_text_line(t, line, &len, e);
+    if (rc != GN_OK)
+      return rc;
+    const char *p = gn_text_skip_blanks(*line);
+    if (*p != '\0' && *p != comment)
+      return GN_OK;
+  }
+}
 
 #endif /* GN_IO_TEXT_H */
