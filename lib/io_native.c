@@ -131,15 +131,13 @@ split(char *s, char **tok, size_t max)
 {
   size_t n = 0;
   for (;;) {
-    while (*s == ' ' || *s == '\t')
-      s++;
+    s = gn_text_skip_blanks(s);
     if (*s == '\0')
       return n;
     if (n < max)
       tok[n] = s;
     n++;
-    while (*s && *s != ' ' && *s != '\t')
-      s++;
+    s = gn_text_skip_field(s);
     if (*s == '\0')
       return n;
     *s++ = '\0';
