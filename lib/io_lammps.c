@@ -289,14 +289,12 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
   int rc, has_time = 0;
   double tm = 0;
   for (;;) {
-    do {
-      rc = next_line(t, &line, e);
-      if (rc == GN_EOF && has_time)
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
-                            "truncated snapshot: file ends after ITEM: TIME");
-      if (rc != GN_OK)
-        return rc;
-    } while (*gn_text_skip_blanks(line) == '\0');
+    rc = gn_text_next_content(t, &line, 0, e); /* blank lines skipped */
+    if (rc == GN_EOF && has_time)
+      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+                          "truncated snapshot: file ends after ITEM: TIME");
+    if (rc != GN_OK)
+      return rc;
     /* LAMMPS writes ITEM: UNITS (first snapshot) and ITEM: TIME before
      * ITEM: TIMESTEP (dump_modify units yes / time yes) */
     if (is_item(line, "UNITS")) {
