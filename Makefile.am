@@ -12,15 +12,15 @@ AM_LDFLAGS = $(SAN_CFLAGS)
 
 # ---- the library -----------------------------------------------------------
 lib_LTLIBRARIES = lib/libgranum.la
-lib_libgranum_la_SOURCES = lib/error.c lib/table.c lib/outfile.c
+lib_libgranum_la_SOURCES = lib/core/error.c lib/core/table.c lib/core/outfile.c
 lib_libgranum_la_LIBADD = $(GSL_LIBS) $(LAPACKE_LIBS) $(HDF5_LIBS) \
 	$(ZLIB_LIBS) $(SUNDIALS_LIBS) -lm
 lib_libgranum_la_LDFLAGS = -version-info 0:0:0 $(AM_LDFLAGS)
 
 granumincludedir = $(includedir)/granum
-granuminclude_HEADERS = lib/granum.h lib/gn_error.h lib/gn_common.h \
-	lib/gn_table.h
-noinst_HEADERS = lib/outfile_impl.h lib/util_impl.h bench/bench.h tests/testutil.h
+granuminclude_HEADERS = lib/granum/granum.h lib/granum/gn_error.h lib/granum/gn_common.h \
+	lib/granum/gn_table.h
+noinst_HEADERS = lib/core/outfile_impl.h lib/core/util_impl.h bench/bench.h tests/testutil.h
 
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = granum.pc
@@ -112,6 +112,6 @@ lint:
 	  --inline-suppr -I$(srcdir)/lib -I$(srcdir)/tools -I$(top_builddir) \
 	  -D__GNUC__ $(srcdir)/lib $(srcdir)/tools
 format:
-	clang-format -i $(srcdir)/lib/*.[ch] $(srcdir)/tools/*.[ch] \
+	clang-format -i $(srcdir)/lib/*.[ch] $(srcdir)/lib/*/*.[ch] $(srcdir)/tools/*.[ch] \
 	  $(srcdir)/tests/*.[ch] $(srcdir)/bench/*.c
 EXTRA_DIST += .clang-format

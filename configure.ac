@@ -1,7 +1,7 @@
 # configure.ac -- granum, a C toolkit for granular micro-macro mechanics
 AC_PREREQ([2.69])
 AC_INIT([granum], [0.1.0], [], [granum])
-AC_CONFIG_SRCDIR([lib/gn_error.h])
+AC_CONFIG_SRCDIR([lib/granum/gn_error.h])
 AC_CONFIG_AUX_DIR([build-aux])
 AC_CONFIG_MACRO_DIR([m4])
 AC_CONFIG_HEADERS([config.h])

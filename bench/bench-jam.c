@@ -23,8 +23,8 @@
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_sf_lambert.h>
 
-#include "gn_fit.h"
-#include "gn_jam.h"
+#include <granum/gn_fit.h>
+#include <granum/gn_jam.h>
 
 #include "bench.h"
 

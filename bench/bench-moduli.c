@@ -21,7 +21,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
-#include "gn_moduli.h"
+#include <granum/gn_moduli.h>
 
 #include "../tests/hertz-ref.h"
 #include "bench.h"

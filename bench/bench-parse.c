@@ -36,8 +36,8 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "gn_io.h"
-#include "io_text.h"
+#include <granum/gn_io.h>
+#include "io/text.h"
 
 #include "bench.h"
 

@@ -18,7 +18,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
-#include "gn_poly.h"
+#include <granum/gn_poly.h>
 
 #include "bench.h"
 

@@ -28,8 +28,8 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include "gn_contacts.h"
-#include "gn_io.h"
+#include <granum/gn_contacts.h>
+#include <granum/gn_io.h>
 
 #include "bench.h"
 

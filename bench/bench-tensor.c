@@ -36,7 +36,7 @@
 #include <gsl/gsl_errno.h>
 #include <lapacke.h>
 
-#include "gn_tensor.h"
+#include <granum/gn_tensor.h>
 #include "../tests/tensor-ref.h"
 #include "bench.h"
 

@@ -22,7 +22,7 @@
 #include <gsl/gsl_multifit_nlinear.h>
 #include <lapacke.h>
 
-#include "gn_fit.h"
+#include <granum/gn_fit.h>
 
 static const char *const law_names[GN_FIT_NLAWS]
     = { "pstar", "cstar", "rattlers", "nuc-w", "evolution", "qlaw" };

@@ -19,8 +19,8 @@
 #include <string.h>
 #include <strings.h>
 
-#include "gn_jam.h"
-#include "gn_table.h"
+#include <granum/gn_jam.h>
+#include <granum/gn_table.h>
 
 #define EPS DBL_EPSILON
 

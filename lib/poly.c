@@ -43,7 +43,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
-#include "gn_poly.h"
+#include <granum/gn_poly.h>
 
 #define EPS DBL_EPSILON
 #define QUAD_LIMIT 1000 /* subintervals of the QAGS/QAGI workspace */

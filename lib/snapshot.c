@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gn_snapshot.h"
+#include <granum/gn_snapshot.h>
 
 void
 gn_snapshot_init(gn_snapshot *s)

@@ -23,7 +23,7 @@
 #include <gsl/gsl_min.h>
 #include <gsl/gsl_roots.h>
 
-#include "gn_jam.h"
+#include <granum/gn_jam.h>
 
 void
 gn_wc_params_init(gn_wc_params *p)

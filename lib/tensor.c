@@ -8,8 +8,8 @@
 
 #include <lapacke.h>
 
-#include "gn_tensor.h"
-#include "util_impl.h"
+#include <granum/gn_tensor.h>
+#include "core/util_impl.h"
 
 #define EPS DBL_EPSILON
 #define RAD2DEG (180.0 / 3.14159265358979323846)

@@ -21,7 +21,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "gn_contacts.h"
+#include <granum/gn_contacts.h>
 #include "tap.h"
 
 #define EPS8 (8 * DBL_EPSILON)

@@ -29,9 +29,9 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "gn_contacts.h"
-#include "gn_dem.h"
-#include "gn_io.h"
+#include <granum/gn_contacts.h>
+#include <granum/gn_dem.h>
+#include <granum/gn_io.h>
 #include "tap.h"
 
 #ifndef M_PI

@@ -14,7 +14,7 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-#include "gn_fit.h"
+#include <granum/gn_fit.h>
 #include "tap.h"
 
 #define N 80

@@ -14,7 +14,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "gn_io.h"
+#include <granum/gn_io.h>
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
 #include "testutil.h"

@@ -17,7 +17,7 @@
 
 #include <hdf5.h>
 
-#include "gn_io.h"
+#include <granum/gn_io.h>
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
 #include "testutil.h"

@@ -1,4 +1,4 @@
-/* test-io-lammps.c -- the LAMMPS/LIGGGHTS dump reader (lib/io_lammps.c).
+/* test-io-lammps.c -- the LAMMPS/LIGGGHTS dump reader (lib/io/lammps.c).
  *
  * References:
  *  - tests/data/lammps/{hooke,granular}-*.dump.gz were written by LAMMPS
@@ -32,7 +32,7 @@
 
 #include <zlib.h>
 
-#include "gn_io.h"
+#include <granum/gn_io.h>
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
 #include "testutil.h"

@@ -1,5 +1,5 @@
 /* test-io-mercury.c -- the MercuryDPM .data/.fstat reader
- * (lib/io_mercury.c) on hand-made files whose every value is known, and
+ * (lib/io/mercury.c) on hand-made files whose every value is known, and
  * the bad-input cases.
  *
  * The files follow MercuryDPM's writer (DPMBase::writeFstatHeader,
@@ -18,7 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "gn_io.h"
+#include <granum/gn_io.h>
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
 #include "testutil.h"

@@ -23,7 +23,7 @@
 
 #include <zlib.h>
 
-#include "gn_io.h"
+#include <granum/gn_io.h>
 #include "tap.h"
 #include "testutil.h"
 

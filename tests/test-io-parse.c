@@ -1,5 +1,5 @@
 /* test-io-parse.c -- the exact field parser of the text readers
- * (lib/io_text.c) against the C library's strtod, bit for bit.
+ * (lib/io/text.c) against the C library's strtod, bit for bit.
  *
  * Reference: glibc strtod, which rounds correctly (round to nearest even)
  * for every decimal input; the parser must give the same bits.  Inputs:
@@ -21,7 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "io_text.h"
+#include "io/text.h"
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
 #include "testutil.h"

@@ -17,8 +17,8 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_sf_lambert.h>
 
-#include "gn_jam.h"
-#include "gn_table.h"
+#include <granum/gn_jam.h>
+#include <granum/gn_table.h>
 #include "tap.h"
 
 #define EPS DBL_EPSILON

@@ -12,7 +12,7 @@
 #include <gsl/gsl_integration.h>
 #include <lapacke.h>
 
-#include "gn_moduli.h"
+#include <granum/gn_moduli.h>
 #include "tap.h"
 
 #include "hertz-ref.h"

@@ -15,7 +15,7 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "gn_poly.h"
+#include <granum/gn_poly.h>
 #include "tap.h"
 
 #define EPS DBL_EPSILON

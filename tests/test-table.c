@@ -1,4 +1,4 @@
-/* test-table.c -- the table writer and reader (lib/table.c).
+/* test-table.c -- the table writer and reader (lib/core/table.c).
  * References: bit equality with the written doubles (round trip), the
  * line numbers of hand-made inputs, and the file system (no half table). */
 #include <config.h>
@@ -11,7 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "gn_table.h"
+#include <granum/gn_table.h>
 #include "tap.h"
 #include "testutil.h"
 

@@ -23,7 +23,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "gn_tensor.h"
+#include <granum/gn_tensor.h>
 #include "tap.h"
 #include "tensor-ref.h"
 

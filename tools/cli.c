@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "gn_common.h"
+#include <granum/gn_common.h>
 
 void
 cli_init(cli_ctx *c, const char *cmd, int argc, char **argv)

@@ -7,9 +7,9 @@
 #include <getopt.h>
 #include <stddef.h>
 
-#include "gn_error.h"
-#include "gn_io.h"
-#include "gn_table.h"
+#include <granum/gn_error.h>
+#include <granum/gn_io.h>
+#include <granum/gn_table.h>
 
 /* Exit statuses (granum.1, EXIT STATUS). */
 enum {

@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "gn_io.h"
+#include <granum/gn_io.h>
 
 typedef struct {
   gn_reader_opts in;

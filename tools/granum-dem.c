@@ -3,7 +3,7 @@
  * §3 -- random gas, isotropic compression to a target volume fraction,
  * relaxation, uniaxial compression (co-sinusoidal, Eq. 1) -- writing a dump
  * every K steps and a log table of each of those steps (granum-dem(1)).
- * Options, the protocol and the printing; the physics is in lib/dem.c. */
+ * Options, the protocol and the printing; the physics is in lib/dem/dem.c. */
 #include <config.h>
 
 #include <math.h>
@@ -14,8 +14,8 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "gn_dem.h"
-#include "gn_io.h"
+#include <granum/gn_dem.h>
+#include <granum/gn_io.h>
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

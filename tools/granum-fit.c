@@ -9,8 +9,8 @@
 #include <string.h>
 
 #include "cli.h"
-#include "gn_fit.h"
-#include "gn_table.h"
+#include <granum/gn_fit.h>
+#include <granum/gn_table.h>
 
 /* default columns of each law (the column names of `granum jam`) */
 static const char *const def_x[GN_FIT_NLAWS]

@@ -11,8 +11,8 @@
 #include <strings.h>
 
 #include "cli.h"
-#include "gn_jam.h"
-#include "gn_poly.h"
+#include <granum/gn_jam.h>
+#include <granum/gn_poly.h>
 
 enum {
   Q_NUC,

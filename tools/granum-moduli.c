@@ -2,7 +2,7 @@
  * la-ragione-2016 (granum-moduli(1)).  Modes: integrals (I1, I2 of a table
  * of b, c), hertz (Fig. 2), linear (Figs. 3, 4), rose (Fig. 5), stiffness
  * (Voigt constants or matrices, K_N != K_T).  Options, columns and
- * printing only; the physics is in lib/moduli.c and lib/hertz_integrals.c.
+ * printing only; the physics is in lib/moduli/moduli.c and lib/moduli/hertz_integrals.c.
  */
 #include <config.h>
 
@@ -12,7 +12,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "gn_moduli.h"
+#include <granum/gn_moduli.h>
 
 typedef enum {
   MODE_NONE = -1,

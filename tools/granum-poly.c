@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "gn_poly.h"
+#include <granum/gn_poly.h>
 
 enum {
   DIST_UNIFORM,

@@ -1,6 +1,6 @@
 /* granum-state.c -- `granum state`: the micro-macro state of every snapshot
  * of a DEM dump, one row per snapshot (granum-state(1)).  Options, the
- * column table and the printing; the physics is in lib/contacts.c and the
+ * column table and the printing; the physics is in lib/state/contacts.c and the
  * tensor decomposition in lib/tensor.c. */
 #include <config.h>
 
@@ -12,9 +12,9 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "gn_contacts.h"
-#include "gn_io.h"
-#include "gn_tensor.h"
+#include <granum/gn_contacts.h>
+#include <granum/gn_io.h>
+#include <granum/gn_tensor.h>
 
 /* What a column needs besides its gn_state bits. */
 enum {

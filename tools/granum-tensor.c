@@ -12,7 +12,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
-#include "gn_tensor.h"
+#include <granum/gn_tensor.h>
 
 static const char *const names6[6] = { "xx", "yy", "zz", "xy", "xz", "yz" };
 static const char *const names9[9]

@@ -7,7 +7,7 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "gn_common.h"
+#include <granum/gn_common.h>
 
 #define GN_COMMAND(name, fn, summary) int fn(int argc, char **argv);
 #include "commands.def"

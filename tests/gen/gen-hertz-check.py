@@ -3,7 +3,7 @@
 (la-ragione-2016 Eqs. 16, 17, the integrand zero where b + c cos^2 < 0) for
 tests/test-moduli.c (table hertz_check in tests/hertz-ref.h), written from
 the integral definitions without the closed forms or the changes of
-variable of lib/hertz_integrals.c or of gen-hertz-ref.py:
+variable of lib/moduli/hertz_integrals.c or of gen-hertz-ref.py:
 
   I1 = 2 int_0^1 (1 - x^2) sqrt(b + c x^2)_+ dx,
   I2 = 2 int_0^1 x^2 sqrt(b + c x^2)_+ dx      (x = cos(theta), even in x)

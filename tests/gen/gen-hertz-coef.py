@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Coefficients of the Taylor series of I1, I2 (la-ragione-2016 Eqs. 16, 17)
-in t = c/b, printed as C arrays for lib/hertz_integrals.c:
+in t = c/b, printed as C arrays for lib/moduli/hertz_integrals.c:
   I1/sqrt(b) = sum_k s1[k] t^k,  s1[k] = 4 binom(1/2,k)/((2k+1)(2k+3))
   I2/sqrt(b) = sum_k s2[k] t^k,  s2[k] = 2 binom(1/2,k)/(2k+3)
 from  I1 = 2 int_0^1 (1-x^2) sqrt(b + c x^2) dx,  I2 = 2 int_0^1 x^2 sqrt(...) dx

@@ -14,7 +14,7 @@
 
 #include <zlib.h>
 
-#include "io_text.h"
+#include "io/text.h"
 
 struct gn_text {
   gzFile gz;

@@ -4,7 +4,7 @@
 #ifndef GN_IO_IMPL_H
 #define GN_IO_IMPL_H
 
-#include "gn_io.h"
+#include <granum/gn_io.h>
 
 struct gn_reader {
   /* format-specific state; freed by close() */

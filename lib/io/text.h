@@ -39,7 +39,7 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "gn_error.h"
+#include <granum/gn_error.h>
 
 typedef struct gn_text gn_text;
 

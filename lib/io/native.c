@@ -34,9 +34,9 @@
 
 #include <zlib.h>
 
-#include "io_impl.h"
-#include "outfile_impl.h"
-#include "io_text.h"
+#include "io/io_impl.h"
+#include "core/outfile_impl.h"
+#include "io/text.h"
 
 /* ------------------------------------------------------------ columns */
 

@@ -2,7 +2,7 @@
 #ifndef GN_MODULI_IMPL_H
 #define GN_MODULI_IMPL_H
 
-#include "gn_common.h"
+#include <granum/gn_common.h>
 
 /* 2 int_0^1 x^power sqrt(b + c x^2)_+ dx by GSL QAG/QAGS on the contact
  * support, relative tolerance tol (hertz_integrals.c). */

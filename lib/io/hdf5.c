@@ -30,8 +30,8 @@
 
 #include <hdf5.h>
 
-#include "io_impl.h"
-#include "outfile_impl.h"
+#include "io/io_impl.h"
+#include "core/outfile_impl.h"
 
 #define LAYOUT_VERSION 1
 

@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "outfile_impl.h"
+#include "core/outfile_impl.h"
 
 int
 gn_outfile_open(gn_outfile *o, const char *path, gn_errctx *e)

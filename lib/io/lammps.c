@@ -34,8 +34,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "io_impl.h"
-#include "io_text.h"
+#include "io/io_impl.h"
+#include "io/text.h"
 
 /* ------------------------------------------------------------ streams */
 

@@ -35,8 +35,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "io_impl.h"
-#include "io_text.h"
+#include "io/io_impl.h"
+#include "io/text.h"
 
 typedef struct {
   gn_text *data, *fstat;

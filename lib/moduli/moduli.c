@@ -26,8 +26,8 @@
 #include <float.h>
 #include <math.h>
 
-#include "gn_moduli.h"
-#include "moduli_impl.h"
+#include <granum/gn_moduli.h>
+#include "moduli/moduli_impl.h"
 
 #define PI 3.14159265358979323846
 

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "io_impl.h"
+#include "io/io_impl.h"
 
 static const struct {
   const char *name;

@@ -31,8 +31,8 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
-#include "gn_moduli.h"
-#include "moduli_impl.h"
+#include <granum/gn_moduli.h>
+#include "moduli/moduli_impl.h"
 
 typedef long double xr;
 

@@ -9,8 +9,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "gn_table.h"
-#include "outfile_impl.h"
+#include <granum/gn_table.h>
+#include "core/outfile_impl.h"
 
 /* ------------------------------------------------------------------ writer */
 

@@ -5,8 +5,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "gn_common.h"
-#include "gn_error.h"
+#include <granum/gn_common.h>
+#include <granum/gn_error.h>
 
 const char *
 gn_strerror(int status)

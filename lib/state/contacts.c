@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "gn_contacts.h"
-#include "util_impl.h"
+#include <granum/gn_contacts.h>
+#include "core/util_impl.h"
 
 #define GN_PI 3.14159265358979323846
 

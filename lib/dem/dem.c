@@ -12,8 +12,8 @@
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
-#include "gn_dem.h"
-#include "util_impl.h"
+#include <granum/gn_dem.h>
+#include "core/util_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846

@@ -10,7 +10,7 @@
 #ifndef GN_OUTFILE_IMPL_H
 #define GN_OUTFILE_IMPL_H
 
-#include "gn_error.h"
+#include <granum/gn_error.h>
 
 typedef struct {
   char *path;  /* the final name (the link's target for a link) */
