@@ -66,8 +66,8 @@ static int
 peer_qag(double b, double c, gsl_integration_workspace *w, double *i1,
          double *i2)
 {
-  struct peer q = {b, c, 1};
-  gsl_function F = {peer_f, &q};
+  struct peer q = { b, c, 1 };
+  gsl_function F = { peer_f, &q };
   double e;
   int s1 = gsl_integration_qag(&F, 0, M_PI, 0, 1e-12, 1000, GSL_INTEG_GAUSS21,
                                w, i1, &e);
@@ -101,8 +101,9 @@ static row
 measure(int method, gn_hertz_workspace *ws, gsl_integration_workspace *gw,
         int reps, int path_only)
 {
-  row r = {method < 0 ? "gsl-qag-1e-12" : gn_hertz_method_name(method), 0, 0,
-           0, 0, 0};
+  row r = {
+    method < 0 ? "gsl-qag-1e-12" : gn_hertz_method_name(method), 0, 0, 0, 0, 0
+  };
   double *err = malloc(NREF * sizeof *err);
   int *use = calloc(NREF, sizeof *use);
   for (size_t k = 0; k < NREF; k++) {
@@ -149,7 +150,8 @@ measure(int method, gn_hertz_workspace *ws, gsl_integration_workspace *gw,
       acc += v1 + v2;
       calls++;
     }
-  r.ns = calls ? (bench_clock(CLOCK_THREAD_CPUTIME_ID) - t0) / calls * 1e9 : NAN;
+  r.ns
+      = calls ? (bench_clock(CLOCK_THREAD_CPUTIME_ID) - t0) / calls * 1e9 : NAN;
   sink = acc;
   free(err);
   free(use);
@@ -170,13 +172,13 @@ main(int argc, char **argv)
   /* passes sized so that each method runs for ~0.1-2 s */
   const struct {
     int method, reps;
-  } plan[] = {{-1, 10},
-              {GN_HERTZ_AUTO, 10000},
-              {GN_HERTZ_PAPER, 10000},
-              {GN_HERTZ_CLOSED, 5000},
-              {GN_HERTZ_SERIES, 600},
-              {GN_HERTZ_QUAD, 6},
-              {GN_HERTZ_GAUSS, 500}};
+  } plan[] = { { -1, 10 },
+               { GN_HERTZ_AUTO, 10000 },
+               { GN_HERTZ_PAPER, 10000 },
+               { GN_HERTZ_CLOSED, 5000 },
+               { GN_HERTZ_SERIES, 600 },
+               { GN_HERTZ_QUAD, 6 },
+               { GN_HERTZ_GAUSS, 500 } };
   const size_t np = sizeof plan / sizeof *plan;
   row rows[16], prow[16];
   for (size_t k = 0; k < np; k++) {
@@ -189,13 +191,16 @@ main(int argc, char **argv)
   snprintf(path, sizeof path, "%s/bench-moduli.tsv", outdir);
   FILE *fp = fopen(path, "w");
   printf("I1, I2 of la-ragione-2016 Eqs. 16-17: %zu mpmath reference points "
-         "(tests/hertz-ref.h)\n", (size_t)NREF);
-  printf("%-14s %8s %8s %12s %12s %11s %10s %11s %10s\n", "method",
-         "n_value", "n_ok", "max_relerr", "median_rel", "ns/pair",
-         "QAG/this", "ns(path)", "QAG/this");
+         "(tests/hertz-ref.h)\n",
+         (size_t)NREF);
+  printf("%-14s %8s %8s %12s %12s %11s %10s %11s %10s\n", "method", "n_value",
+         "n_ok", "max_relerr", "median_rel", "ns/pair", "QAG/this", "ns(path)",
+         "QAG/this");
   if (fp) {
-    fprintf(fp, "# bench-moduli: I1, I2 over %zu mpmath points; peer GSL QAG "
-                "epsrel 1e-12 on the theta form\n", (size_t)NREF);
+    fprintf(fp,
+            "# bench-moduli: I1, I2 over %zu mpmath points; peer GSL QAG "
+            "epsrel 1e-12 on the theta form\n",
+            (size_t)NREF);
     fprintf(fp, "method\tn_value\tn_ok\tmax_relerr\tmedian_relerr\tns_per_pair"
                 "\tspeedup_vs_qag\tns_per_pair_path\tspeedup_vs_qag_path\n");
   }
@@ -205,9 +210,9 @@ main(int argc, char **argv)
            r->name, r->nval, r->nok, r->maxerr, r->mederr, r->ns,
            peer_ns / r->ns, prow[k].ns, ppeer_ns / prow[k].ns);
     if (fp)
-      fprintf(fp, "%s\t%zu\t%zu\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\n",
-              r->name, r->nval, r->nok, r->maxerr, r->mederr, r->ns,
-              peer_ns / r->ns, prow[k].ns, ppeer_ns / prow[k].ns);
+      fprintf(fp, "%s\t%zu\t%zu\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\n", r->name,
+              r->nval, r->nok, r->maxerr, r->mederr, r->ns, peer_ns / r->ns,
+              prow[k].ns, ppeer_ns / prow[k].ns);
   }
   if (fp)
     fclose(fp);
@@ -216,7 +221,8 @@ main(int argc, char **argv)
          "ns(path): time on the %d "
          "points of the Eq. 32 path, g = 0..1; the peer's errors include the "
          "points where its plain integrand misses the open-contact "
-         "structure)\n", 101);
+         "structure)\n",
+         101);
 
   /* the sweep: relative error of I2 (the one that cancels in Appendix C)
    * against c/b, b = 1 */
@@ -235,11 +241,11 @@ main(int argc, char **argv)
     gn_hertz_integrals_method_e(b, c, GN_HERTZ_PAPER, 0, NULL, &p1, &p2);
     gn_hertz_integrals_e(b, c, &a1, &a2);
     gn_hertz_integrals_method_e(b, c, GN_HERTZ_GAUSS, 0, ws, &g1, &g2);
-    double e[5] = {relerr(p1.val, hertz_sweep[k][2]),
-                   relerr(p2.val, hertz_sweep[k][3]),
-                   relerr(a1.val, hertz_sweep[k][2]),
-                   relerr(a2.val, hertz_sweep[k][3]),
-                   relerr(g2.val, hertz_sweep[k][3])};
+    double e[5] = { relerr(p1.val, hertz_sweep[k][2]),
+                    relerr(p2.val, hertz_sweep[k][3]),
+                    relerr(a1.val, hertz_sweep[k][2]),
+                    relerr(a2.val, hertz_sweep[k][3]),
+                    relerr(g2.val, hertz_sweep[k][3]) };
     fprintf(fp, "%.17g", c / b);
     for (int j = 0; j < 5; j++)
       fprintf(fp, "\t%.6g", isnan(e[j]) ? NAN : fmax(e[j], 1e-17));
@@ -281,24 +287,25 @@ main(int argc, char **argv)
           "     1.1e-16 with lines lc rgb 'gray' title '1/2 ulp'\n",
           outdir, outdir);
   /* the speed-vs-accuracy chart of the methods (full grid and path) */
-  fprintf(gp,
-          "reset\nset terminal pngcairo size 900,560\n"
-          "set output '%s/bench-moduli-speed.png'\n"
-          "set datafile columnheaders\nset datafile separator '\\t'\n"
-          "set logscale xy\nset format y '10^{%%L}'\n"
-          "set xlabel 'ns per (I1, I2) pair'\n"
-          "set ylabel 'max relative error vs mpmath (floor 1e-17)'\n"
-          "set title 'I1, I2: speed against accuracy of the methods (770 "
-          "points)'\nset key top left\nset yrange [1e-17:1e3]\n"
-          "f = '%s/bench-moduli.tsv'\n"
-          "plot f using 'ns_per_pair':(column('max_relerr') < 1e-17 ? 1e-17 : "
-          "column('max_relerr') > 1e3 ? 1e3 : column('max_relerr')):"
-          "'method' with labels point pt 7 offset 1,0.6 left title 'full grid', "
-          "\\\n"
-          "     f using 'ns_per_pair_path':(column('max_relerr') < 1e-17 ? "
-          "1e-17 : column('max_relerr') > 1e3 ? 1e3 : column('max_relerr')) "
-          "with points pt 6 ps 1.5 title 'Eq. 32 path (same errors)'\n",
-          outdir, outdir);
+  fprintf(
+      gp,
+      "reset\nset terminal pngcairo size 900,560\n"
+      "set output '%s/bench-moduli-speed.png'\n"
+      "set datafile columnheaders\nset datafile separator '\\t'\n"
+      "set logscale xy\nset format y '10^{%%L}'\n"
+      "set xlabel 'ns per (I1, I2) pair'\n"
+      "set ylabel 'max relative error vs mpmath (floor 1e-17)'\n"
+      "set title 'I1, I2: speed against accuracy of the methods (770 "
+      "points)'\nset key top left\nset yrange [1e-17:1e3]\n"
+      "f = '%s/bench-moduli.tsv'\n"
+      "plot f using 'ns_per_pair':(column('max_relerr') < 1e-17 ? 1e-17 : "
+      "column('max_relerr') > 1e3 ? 1e3 : column('max_relerr')):"
+      "'method' with labels point pt 7 offset 1,0.6 left title 'full grid', "
+      "\\\n"
+      "     f using 'ns_per_pair_path':(column('max_relerr') < 1e-17 ? "
+      "1e-17 : column('max_relerr') > 1e3 ? 1e3 : column('max_relerr')) "
+      "with points pt 6 ps 1.5 title 'Eq. 32 path (same errors)'\n",
+      outdir, outdir);
   int gs = pclose(gp);
   if (gs != 0)
     printf("gnuplot failed (status %d): chart skipped\n", gs);

@@ -106,8 +106,9 @@ gn_snapshot_reserve_particles(gn_snapshot *s, size_t n, unsigned has)
 #undef WANT
     s->n_cap = cap;
   }
-  s->has |= has & (GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE |
-                   GN_HAS_SPECIES);
+  s->has |= has
+            & (GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE
+               | GN_HAS_SPECIES);
   return GN_OK;
 }
 
@@ -131,16 +132,17 @@ gn_snapshot_reserve_contacts(gn_snapshot *s, size_t m, unsigned has)
 #undef WANT
     s->m_cap = cap;
   }
-  s->has |= has & (GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA |
-                   GN_HAS_DELTA_T);
+  s->has |= has
+            & (GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA
+               | GN_HAS_DELTA_T);
   return GN_OK;
 }
 
 int
 gn_snapshot_add_particle(gn_snapshot *s, long id, const double x[3], double r)
 {
-  if (s->n == s->n_cap &&
-      gn_snapshot_reserve_particles(s, s->n + 1, s->has) != GN_OK)
+  if (s->n == s->n_cap
+      && gn_snapshot_reserve_particles(s, s->n + 1, s->has) != GN_OK)
     return GN_ENOMEM;
   size_t k = s->n++;
   s->id[k] = id;
@@ -152,8 +154,8 @@ gn_snapshot_add_particle(gn_snapshot *s, long id, const double x[3], double r)
 int
 gn_snapshot_add_contact(gn_snapshot *s, size_t i, size_t j, const double f[3])
 {
-  if (s->m == s->m_cap &&
-      gn_snapshot_reserve_contacts(s, s->m + 1, s->has) != GN_OK)
+  if (s->m == s->m_cap
+      && gn_snapshot_reserve_contacts(s, s->m + 1, s->has) != GN_OK)
     return GN_ENOMEM;
   size_t c = s->m++;
   s->i[c] = i;

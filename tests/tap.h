@@ -64,9 +64,10 @@ tap_near(double got, double ref, double rel_tol, double abs_tol,
     ok = fabs(got - ref) <= abs_tol + rel_tol * fabs(ref);
   tap_ok(ok, "%s", name);
   if (!ok)
-    tap_diag("got %.17g, expected %.17g (rel err %.3g, rel tol %.3g, abs tol %.3g)",
-             got, ref, ref != 0 ? fabs(got - ref) / fabs(ref) : fabs(got),
-             rel_tol, abs_tol);
+    tap_diag(
+        "got %.17g, expected %.17g (rel err %.3g, rel tol %.3g, abs tol %.3g)",
+        got, ref, ref != 0 ? fabs(got - ref) / fabs(ref) : fabs(got), rel_tol,
+        abs_tol);
   return ok;
 }
 

@@ -349,17 +349,16 @@ test_spring_rotation(void)
     }
     double th = K * dth;
     if (!lm) {
-      tap_ok(fabs(xi[0] + s * sin(th)) < 1e-14 && fabs(xi[1] - s * cos(th)) < 1e-14
-                 && xi[2] == 0,
+      tap_ok(fabs(xi[0] + s * sin(th)) < 1e-14
+                 && fabs(xi[1] - s * cos(th)) < 1e-14 && xi[2] == 0,
              "turning contact: the spring turns with it, (%.15g, %.15g)",
              xi[0] / s, xi[1] / s);
       tap_near(-ft[0], p.kt * xi[0], 1e-14, 0, "... and f_t = -k_t xi");
     } else {
-      tap_near(hypot(hypot(xi[0], xi[1]), xi[2]), s * pow(cos(dth), K), 1e-13, 0,
-               "lammps = 1: projection only, |xi| = s cos^K(dth)");
+      tap_near(hypot(hypot(xi[0], xi[1]), xi[2]), s * pow(cos(dth), K), 1e-13,
+               0, "lammps = 1: projection only, |xi| = s cos^K(dth)");
     }
-    tap_ok(maxn < 1e-17 && !anysl, "spring in the tangent plane (%.2g)",
-           maxn);
+    tap_ok(maxn < 1e-17 && !anysl, "spring in the tangent plane (%.2g)", maxn);
   }
 }
 
@@ -562,8 +561,7 @@ test_affine_velocity(void)
          "one step of compression");
   double dist = q.x1 - q.x0, delta = 2 - dist, E = log(0.9);
   double fn = p.kn * delta - p.gn * E * dist; /* on particle 1, along +x */
-  tap_diag("affine: delta = %.6g, f_0x = %.10g, ref %.10g", delta, q.f0x,
-           -fn);
+  tap_diag("affine: delta = %.6g, f_0x = %.10g, ref %.10g", delta, q.f0x, -fn);
   tap_ok(delta > 0, "the pair overlaps after one step");
   tap_near(q.f0x, -fn, 1e-12, 0,
            "f_n = k_n delta - g_n E d: the affine approach in the dashpot");
@@ -653,8 +651,8 @@ test_spring_across(void)
 {
   double a[6] = { 0 }, b[6] = { 0 }, ra = 0, rb = 0;
   int ok = spin_run(9, 0, a, &ra) && spin_run(19, 5, b, &rb);
-  tap_diag("spin: %.0f, %.0f list builds; omega_z %.15g %.15g, %.15g %.15g",
-           ra, rb, a[2], b[2], a[5], b[5]);
+  tap_diag("spin: %.0f, %.0f list builds; omega_z %.15g %.15g, %.15g %.15g", ra,
+           rb, a[2], b[2], a[5], b[5]);
   tap_ok(ok && ra == 1 && rb > 3, "drifting pair: the list was rebuilt");
   tap_ok(ok && fabs(a[2] - b[2]) < 1e-10 && fabs(a[5] - b[5]) < 1e-10
              && fabs(a[5]) > 0.05,
@@ -755,8 +753,7 @@ test_list_expansion(void)
   gn_dem_observe(d, &o);
   tap_diag("expansion: %.0f list builds", o.rebuilds);
   tap_ok(q[1] > 20, "the pair collided (%d steps in contact)", q[1]);
-  tap_ok(q[0] == 0, "no overlap missed by the neighbour list (%d steps)",
-         q[0]);
+  tap_ok(q[0] == 0, "no overlap missed by the neighbour list (%d steps)", q[0]);
   gn_dem_free(&d);
 }
 
@@ -784,8 +781,7 @@ test_list_compression(void)
   tap_ok(gn_dem_run(d, &st, 1, overlap_cb, q, &e) == GN_OK,
          "compression along x");
   tap_ok(q[1] > 0, "the pair was carried into contact (%d steps)", q[1]);
-  tap_ok(q[0] == 0, "no overlap missed by the neighbour list (%d steps)",
-         q[0]);
+  tap_ok(q[0] == 0, "no overlap missed by the neighbour list (%d steps)", q[0]);
   gn_dem_free(&d);
 }
 

@@ -438,7 +438,8 @@ hand_made(void)
   put_gz(tmp("a.dump.gz"), hand_atoms);
   put_gz(tmp("p.dump.gz"), hand_pairs);
   /* atoms of step 100 split 3 + 1 over two pieces, other steps 2 + 0 */
-  tu_put(tmp("a.0.dump"),
+  tu_put(
+      tmp("a.0.dump"),
       "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF "
       "ATOMS\n3\n"
       "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
@@ -453,7 +454,8 @@ hand_made(void)
       "ITEM: TIMESTEP\n300\nITEM: NUMBER OF ATOMS\n1\n"
       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
       "ITEM: ATOMS id xu yu zu radius\n1 20.5 5 5 0.6\n");
-  tu_put(tmp("a.1.dump"),
+  tu_put(
+      tmp("a.1.dump"),
       "ITEM: UNITS\nlj\nITEM: TIME\n0.25\nITEM: TIMESTEP\n100\nITEM: NUMBER OF "
       "ATOMS\n1\n"
       "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
@@ -500,21 +502,21 @@ hand_made(void)
   /* LIGGGHTS compute pair/gran/local (no keywords: pos vel id force ...):
    * columns 13 14 the ids, 15 the periodic flag, 16..18 the force on id1 */
   tu_put(tmp("lig.dump"),
-      "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n1\n"
-      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
-      "ITEM: ENTRIES c_cpgl[1] c_cpgl[2] c_cpgl[3] c_cpgl[4] c_cpgl[5] "
-      "c_cpgl[6] c_cpgl[7] c_cpgl[8] c_cpgl[9] c_cpgl[10] c_cpgl[11] "
-      "c_cpgl[12] c_cpgl[13] c_cpgl[14] c_cpgl[15] c_cpgl[16] c_cpgl[17] "
-      "c_cpgl[18] c_cpgl[19] c_cpgl[20] c_cpgl[21] c_cpgl[22] c_cpgl[23] "
-      "c_cpgl[24] c_cpgl[25]\n"
-      "0.5 5 5 9.5 5 5 0 0 0 0 0 0 1 2 1 3.5 0.25 -0.125 0 0 0 0 0 0 "
-      "0.01\n"
-      "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ENTRIES\n0\n"
-      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
-      "ITEM: ENTRIES c_cpgl[1]\n"
-      "ITEM: TIMESTEP\n300\nITEM: NUMBER OF ENTRIES\n0\n"
-      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
-      "ITEM: ENTRIES c_cpgl[1]\n");
+         "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n1\n"
+         "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+         "ITEM: ENTRIES c_cpgl[1] c_cpgl[2] c_cpgl[3] c_cpgl[4] c_cpgl[5] "
+         "c_cpgl[6] c_cpgl[7] c_cpgl[8] c_cpgl[9] c_cpgl[10] c_cpgl[11] "
+         "c_cpgl[12] c_cpgl[13] c_cpgl[14] c_cpgl[15] c_cpgl[16] c_cpgl[17] "
+         "c_cpgl[18] c_cpgl[19] c_cpgl[20] c_cpgl[21] c_cpgl[22] c_cpgl[23] "
+         "c_cpgl[24] c_cpgl[25]\n"
+         "0.5 5 5 9.5 5 5 0 0 0 0 0 0 1 2 1 3.5 0.25 -0.125 0 0 0 0 0 0 "
+         "0.01\n"
+         "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ENTRIES\n0\n"
+         "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+         "ITEM: ENTRIES c_cpgl[1]\n"
+         "ITEM: TIMESTEP\n300\nITEM: NUMBER OF ENTRIES\n0\n"
+         "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+         "ITEM: ENTRIES c_cpgl[1]\n");
   {
     gn_reader_opts o;
     gn_reader_opts_init(&o);
@@ -539,17 +541,17 @@ hand_made(void)
     }
     /* keywords given: id force_normal force_tangential delta */
     tu_put(tmp("lig2.dump"),
-        "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n1\n"
-        "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
-        "ITEM: ENTRIES c_g[1] c_g[2] c_g[3] c_g[4] c_g[5] c_g[6] c_g[7] "
-        "c_g[8] c_g[9] c_g[10]\n"
-        "2 1 1 -3 0 0 0 0.5 0.25 0.2\n");
+           "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ENTRIES\n1\n"
+           "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+           "ITEM: ENTRIES c_g[1] c_g[2] c_g[3] c_g[4] c_g[5] c_g[6] c_g[7] "
+           "c_g[8] c_g[9] c_g[10]\n"
+           "2 1 1 -3 0 0 0 0.5 0.25 0.2\n");
     o.path2 = tmp("lig2.dump");
     o.preset = "liggghts:id,force_normal,force_tangential,delta";
     tu_put(tmp("a1.dump"),
-        "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\n"
-        "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
-        "ITEM: ATOMS id x y z radius\n1 0.5 5 5 0.6\n2 9.5 5 5 0.6\n");
+           "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\n"
+           "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+           "ITEM: ATOMS id x y z radius\n1 0.5 5 5 0.6\n2 9.5 5 5 0.6\n");
     o.path = tmp("a1.dump");
     rc = gn_reader_open(&r, &o, &e);
     if (rc == GN_OK)
@@ -685,8 +687,8 @@ bad_inputs(void)
   {
     tu_put(tmp("pc.0"), TWO_ATOMS);
     tu_put(tmp("pc.1"), "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n0\n"
-                     "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-                     "ITEM: ATOMS id x y z radius\n");
+                        "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+                        "ITEM: ATOMS id x y z radius\n");
     tu_put(tmp("pc-p"), P_HEAD(100, 0));
     gn_reader *r;
     gn_errctx e;
@@ -734,11 +736,11 @@ bad_inputs(void)
    * rows 2, 3 */
   {
     tu_put(tmp("hl-a"),
-        A_HEAD(3) "1 1 1 1 0.6\n2 2 1 1 0.6\n3 1 2 1 0.6\n"
-                  "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n3\n"
-                  "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
-                  "ITEM: ATOMS id x y z radius\n1 1 1 1 0.6\n2 2 1 1 0.6\n"
-                  "3 1 2 1 0.6\n");
+           A_HEAD(3) "1 1 1 1 0.6\n2 2 1 1 0.6\n3 1 2 1 0.6\n"
+                     "ITEM: TIMESTEP\n200\nITEM: NUMBER OF ATOMS\n3\n"
+                     "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
+                     "ITEM: ATOMS id x y z radius\n1 1 1 1 0.6\n2 2 1 1 0.6\n"
+                     "3 1 2 1 0.6\n");
 #define HL_HEAD(step, n)                                                       \
   "ITEM: TIMESTEP\n" #step "\nITEM: NUMBER OF ENTRIES\n" #n "\n"               \
   "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"                              \
@@ -868,9 +870,9 @@ bad_inputs(void)
    * spans x in [0.5, 10.5), so one image in x: (0.7, 5, 5), images (1,1,0) */
   {
     tu_put(tmp("tu-a"), "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
-                     "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n"
-                     "0 10 0\nITEM: ATOMS id xu yu zu radius\n"
-                     "1 11.7 15 5 0.5\n");
+                        "ITEM: BOX BOUNDS xy xz yz pp pp pp\n0 11 1\n0 10 0\n"
+                        "0 10 0\nITEM: ATOMS id xu yu zu radius\n"
+                        "1 11.7 15 5 0.5\n");
     tu_put(tmp("tu-p"), P_HEAD(100, 0));
     gn_reader *r;
     gn_errctx e;

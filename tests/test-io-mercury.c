@@ -141,7 +141,7 @@ good(void)
   }
   /* 2-D .data */
   tu_put(tmp("m2.data"),
-      "2 0 -1 -1 2 2\n0 0 0 0 0.5 0 0 0\n0.9 0 0 0 0.5 0 1 1\n");
+         "2 0 -1 -1 2 2\n0 0 0 0 0.5 0 0 0\n0.9 0 0 0 0.5 0 1 1\n");
   tu_put(tmp("m2.fstat"), FHEAD(0) "0 0 1 0.45 0 0 0.1 0 2 0 -1 0 0 0 0 0\n");
   gn_reader *r;
   gn_errctx e;

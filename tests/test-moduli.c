@@ -60,8 +60,8 @@ test_auto(void)
     if (!isfinite(i1.val) || !isfinite(i2.val) || !isfinite(i1.err)
         || !isfinite(i2.err))
       nonfinite++;
-    double u = fmax(ulps0(i1.val, hertz_ref[k][2]),
-                    ulps0(i2.val, hertz_ref[k][3]));
+    double u
+        = fmax(ulps0(i1.val, hertz_ref[k][2]), ulps0(i2.val, hertz_ref[k][3]));
     if (u > worst) {
       worst = u;
       worst_b = b;
@@ -78,8 +78,9 @@ test_auto(void)
         || !honest(i2.val, hertz_ref[k][3], i2.err, b, c)) {
       if (dishonest < 3)
         tap_diag("auto: b=%.17g c=%.17g: I1 %.17g err %.3g, I2 %.17g err "
-                 "%.3g; ref %.17g %.17g", b, c, i1.val, i1.err, i2.val,
-                 i2.err, hertz_ref[k][2], hertz_ref[k][3]);
+                 "%.3g; ref %.17g %.17g",
+                 b, c, i1.val, i1.err, i2.val, i2.err, hertz_ref[k][2],
+                 hertz_ref[k][3]);
       dishonest++;
     }
     /* the plain forms return the same values */
@@ -91,8 +92,10 @@ test_auto(void)
   tap_ok(nonfinite == 0, "auto: finite values and errors everywhere (%zu not)",
          nonfinite);
   if (LDBL_MANT_DIG >= 64)
-    tap_ok(bad == 0, "auto: within 4 ulp of mpmath at all %zu points (worst "
-           "%.2f ulp at b=%g c=%g)", (size_t)NREF, worst, worst_b, worst_c);
+    tap_ok(bad == 0,
+           "auto: within 4 ulp of mpmath at all %zu points (worst "
+           "%.2f ulp at b=%g c=%g)",
+           (size_t)NREF, worst, worst_b, worst_c);
   else /* the closed forms rely on x87 extended or quad long double */
     tap_skip("long double has no extra precision here: 4 ulp not claimed");
   tap_ok(dishonest == 0, "auto: |val - ref| <= err everywhere (%zu not)",
@@ -112,16 +115,17 @@ test_check(void)
     double b = hertz_check[k][0], c = hertz_check[k][1];
     gn_result i1, i2;
     int st = gn_hertz_integrals_e(b, c, &i1, &i2);
-    const double v[2] = {i1.val, i2.val}, e[2] = {i1.err, i2.err};
+    const double v[2] = { i1.val, i2.val }, e[2] = { i1.err, i2.err };
     for (int j = 0; j < 2; j++) {
       double r = hertz_check[k][2 + j];
-      double u = fabs(r) >= DBL_MIN ? tap_ulps(v[j], r)
-                 : fabs(v[j] - r) <= DBL_TRUE_MIN ? 0 : INFINITY;
+      double u = fabs(r) >= DBL_MIN               ? tap_ulps(v[j], r)
+                 : fabs(v[j] - r) <= DBL_TRUE_MIN ? 0
+                                                  : INFINITY;
       worst = fmax(worst, u);
       if (st != GN_OK || !(u <= 4)) {
         if (bad < 3)
-          tap_diag("auto: b=%.17g c=%.17g I%d=%.17g ref %.17g (%g ulp)", b,
-                   c, j + 1, v[j], r, u);
+          tap_diag("auto: b=%.17g c=%.17g I%d=%.17g ref %.17g (%g ulp)", b, c,
+                   j + 1, v[j], r, u);
         bad++;
       }
       if (!honest(v[j], r, e[j], b, c))
@@ -129,11 +133,14 @@ test_check(void)
     }
   }
   if (LDBL_MANT_DIG >= 64)
-    tap_ok(bad == 0, "auto: GN_OK and within 4 ulp at the %zu points of "
-           "gen-hertz-check.py (worst %.2f)", (size_t)NCHECK, worst);
+    tap_ok(bad == 0,
+           "auto: GN_OK and within 4 ulp at the %zu points of "
+           "gen-hertz-check.py (worst %.2f)",
+           (size_t)NCHECK, worst);
   else
     tap_skip("long double has no extra precision here: 4 ulp not claimed");
-  tap_ok(dishonest == 0, "auto: err covers the error at the %zu points of "
+  tap_ok(dishonest == 0,
+         "auto: err covers the error at the %zu points of "
          "gen-hertz-check.py, underflowing ones included (%zu not)",
          (size_t)NCHECK, dishonest);
 }
@@ -151,8 +158,10 @@ test_sweep(void)
                              ulps0(i2.val, hertz_sweep[k][3])));
   }
   if (LDBL_MANT_DIG >= 64)
-    tap_ok(worst <= 4, "auto: within 4 ulp on the c/b sweep (%zu points, "
-           "worst %.2f)", n, worst);
+    tap_ok(worst <= 4,
+           "auto: within 4 ulp on the c/b sweep (%zu points, "
+           "worst %.2f)",
+           n, worst);
   else
     tap_skip("long double has no extra precision here: 4 ulp not claimed");
 }
@@ -193,8 +202,8 @@ test_random(void)
         bad_homog++;
     }
     if (k % 20 == 0) {
-      int st = gn_hertz_integrals_method_e(b, c, GN_HERTZ_QUAD, 1e-12, ws,
-                                           &q1, &q2);
+      int st = gn_hertz_integrals_method_e(b, c, GN_HERTZ_QUAD, 1e-12, ws, &q1,
+                                           &q2);
       if (st == GN_OK) {
         nq++;
         for (int j = 0; j < 2; j++) {
@@ -209,12 +218,16 @@ test_random(void)
     }
   }
   gn_hertz_workspace_free(&ws);
-  tap_ok(bad_finite == 0, "auto: finite and >= 0 at %zu random points over "
-         "+-[1e-308, 1e308] (%zu not)", n, bad_finite);
+  tap_ok(bad_finite == 0,
+         "auto: finite and >= 0 at %zu random points over "
+         "+-[1e-308, 1e308] (%zu not)",
+         n, bad_finite);
   tap_ok(bad_homog == 0, "auto: I(4b, 4c) = 2 I(b, c) bit for bit (%zu not)",
          bad_homog);
-  tap_ok(nq > 500 && bad_quad == 0, "auto = quad within quad's error at %zu "
-         "random points (worst rel %.2g, %zu not)", nq, worst, bad_quad);
+  tap_ok(nq > 500 && bad_quad == 0,
+         "auto = quad within quad's error at %zu "
+         "random points (worst rel %.2g, %zu not)",
+         nq, worst, bad_quad);
 }
 
 /* A method against the references where it claims GN_OK: the error
@@ -242,7 +255,7 @@ test_method_on(gn_hertz_method m, double tol, gn_hertz_workspace *ws,
     else
       used++;
     const double *r = ref[k] + 2;
-    const double v[2] = {i1.val, i2.val}, e[2] = {i1.err, i2.err};
+    const double v[2] = { i1.val, i2.val }, e[2] = { i1.err, i2.err };
     for (int j = 0; j < 2; j++) {
       if (isnan(v[j]) && st != GN_OK) /* no value claimed (paper 0/0) */
         continue;
@@ -267,8 +280,10 @@ test_method_on(gn_hertz_method m, double tol, gn_hertz_workspace *ws,
          "with a failing status (%zu not)",
          gn_hertz_method_name(m), set, used, nfail, dishonest);
   if (tol > 0)
-    tap_ok(off == 0, "%s (%s): relative error <= %g (worst %.3g; %zu "
-           "GN_EDOM)", gn_hertz_method_name(m), set, tol, worst, domain);
+    tap_ok(off == 0,
+           "%s (%s): relative error <= %g (worst %.3g; %zu "
+           "GN_EDOM)",
+           gn_hertz_method_name(m), set, tol, worst, domain);
 }
 
 static void
@@ -293,8 +308,7 @@ test_domains(void)
              && gn_hertz_I1(-INFINITY, -INFINITY) == 0
              && isnan(gn_hertz_I1(INFINITY, -INFINITY)),
          "plain forms: the limits at infinite b or c (+Inf against -Inf: NaN)");
-  tap_ok(gn_hertz_integrals_method_e(1, -0.5, GN_HERTZ_PAPER, 0, NULL, &i1,
-                                     &i2)
+  tap_ok(gn_hertz_integrals_method_e(1, -0.5, GN_HERTZ_PAPER, 0, NULL, &i1, &i2)
              == GN_EDOM,
          "paper: c < 0 is outside Appendix C (GN_EDOM)");
   tap_ok(gn_hertz_integrals_method_e(-1, 2, GN_HERTZ_PAPER, 0, NULL, &i1, &i2)
@@ -305,22 +319,20 @@ test_domains(void)
          "paper: undefined at c = 0, the isotropic state (GN_EDOM)");
   int st = gn_hertz_integrals_method_e(1, 1e300, GN_HERTZ_PAPER, 0, NULL, &i1,
                                        &i2);
-  tap_ok(st == GN_ERANGE, "paper: c = 1e300 overflows (GN_ERANGE, got %d)",
-         st);
-  tap_ok(gn_hertz_integrals_method_e(1, 1.5, GN_HERTZ_SERIES, 0, NULL, &i1,
-                                     &i2)
+  tap_ok(st == GN_ERANGE, "paper: c = 1e300 overflows (GN_ERANGE, got %d)", st);
+  tap_ok(gn_hertz_integrals_method_e(1, 1.5, GN_HERTZ_SERIES, 0, NULL, &i1, &i2)
              == GN_EDOM,
          "series: |c/b| >= 1 is outside its disc (GN_EDOM)");
   /* The paper's forms lose accuracy as c/b -> 0 (the reason for the other
    * methods): at c/b = 1e-12 the error exceeds 1e-6 relative, and the
    * error estimate says so. */
-  st = gn_hertz_integrals_method_e(1, 1e-12, GN_HERTZ_PAPER, 0, NULL, &i1,
-                                   &i2);
+  st = gn_hertz_integrals_method_e(1, 1e-12, GN_HERTZ_PAPER, 0, NULL, &i1, &i2);
   double ref2 = 2.0 / 3 * (1 + 0.3e-12); /* series: 2/3 + t/5 */
   tap_ok(st == GN_OK && fabs(i2.val - ref2) > 1e-6 && i2.err > 1e-6,
          "paper: at c/b = 1e-12 I2 is off by %.2g and err says %.2g",
          fabs(i2.val - ref2), i2.err);
-  const char *names[] = {"auto", "paper", "closed", "series", "quad", "gauss"};
+  const char *names[]
+      = { "auto", "paper", "closed", "series", "quad", "gauss" };
   int okp = 1;
   for (int k = 0; k < 6; k++) {
     gn_hertz_method m;
@@ -343,20 +355,20 @@ test_continuity(void)
   struct {
     double b, c;
     const char *what;
-  } pt[] = {{1, 0.125, "c/b = 1/8 (series/closed)"},
-            {1, -0.125, "c/b = -1/8"},
-            {1, 0.5, "c/b = 1/2"},
-            {1, -0.5, "c/b = -1/2"},
-            {1, -1, "b + c = 0, b > 0"},
-            {1, 0, "c = 0"},
-            {0, 1, "b = 0"},
-            {-0.5, 1, "(b+c)/c = 1/2"},
-            {-1, 1, "b + c = 0, b < 0"}};
+  } pt[] = { { 1, 0.125, "c/b = 1/8 (series/closed)" },
+             { 1, -0.125, "c/b = -1/8" },
+             { 1, 0.5, "c/b = 1/2" },
+             { 1, -0.5, "c/b = -1/2" },
+             { 1, -1, "b + c = 0, b > 0" },
+             { 1, 0, "c = 0" },
+             { 0, 1, "b = 0" },
+             { -0.5, 1, "(b+c)/c = 1/2" },
+             { -1, 1, "b + c = 0, b < 0" } };
   for (size_t k = 0; k < sizeof pt / sizeof *pt; k++) {
     double b = pt[k].b, c = pt[k].c, worst = 0;
     gn_result a1, a2, z1, z2;
     gn_hertz_integrals_e(b, c, &z1, &z2);
-    const double dirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    const double dirs[4][2] = { { 1, 0 }, { -1, 0 }, { 0, 1 }, { 0, -1 } };
     for (int d = 0; d < 4; d++) {
       double bb = dirs[d][0] ? nextafter(b, dirs[d][0] * INFINITY) : b;
       double cc = dirs[d][1] ? nextafter(c, dirs[d][1] * INFINITY) : c;
@@ -417,7 +429,7 @@ theta_integrand(double th, void *p)
   const int nphi = 16;
   for (int k = 0; k < nphi; k++) {
     double ph = 2 * M_PI * k / nphi;
-    double d[3] = {sin(th) * cos(ph), sin(th) * sin(ph), cos(th)};
+    double d[3] = { sin(th) * cos(ph), sin(th) * sin(ph), cos(th) };
     double v = 1;
     for (int j = 0; j < cp->n; j++)
       v *= d[cp->idx[j]];
@@ -429,10 +441,10 @@ theta_integrand(double th, void *p)
 static double
 sphere(const wspec *w, int n, const int *idx, gsl_integration_workspace *ws)
 {
-  struct comp cp = {w, {0, 0, 0, 0}, n};
+  struct comp cp = { w, { 0, 0, 0, 0 }, n };
   for (int j = 0; j < n; j++)
     cp.idx[j] = idx[j];
-  gsl_function F = {theta_integrand, &cp};
+  gsl_function F = { theta_integrand, &cp };
   double pts[4];
   size_t np = 0;
   pts[np++] = 0;
@@ -461,18 +473,18 @@ sphere_tensor(const wspec *w, double ratio, double C[3][3][3][3],
   double M[3][3], P[3][3][3][3];
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
-      int ij[2] = {i, j};
+      int ij[2] = { i, j };
       M[i][j] = sphere(w, 2, ij, ws);
       for (int s = 0; s < 3; s++)
         for (int t = 0; t < 3; t++) {
-          int id[4] = {i, j, s, t};
+          int id[4] = { i, j, s, t };
           P[i][j][s][t] = sphere(w, 4, id, ws);
         }
     }
   gsl_integration_workspace_free(ws);
   for (int s = 0; s < 3; s++)
     for (int t = 0; t < 3; t++) {
-      double D[3][3] = {{0}};
+      double D[3][3] = { { 0 } };
       D[s][t] += 0.5;
       D[t][s] += 0.5;
       /* eps_qij (D + R)_in M_nj = 0 with R_in = eps_ikn w_k:
@@ -495,7 +507,8 @@ sphere_tensor(const wspec *w, double ratio, double C[3][3][3][3],
           }
       }
       lapack_int piv[3];
-      lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, 3, 1, L, 3, piv, rhs, 1);
+      lapack_int info
+          = LAPACKE_dgesv(LAPACK_ROW_MAJOR, 3, 1, L, 3, piv, rhs, 1);
       if (info != 0) { /* singular: no reference (NaN fails the tests) */
         tap_diag("dgesv info %d", (int)info);
         rhs[0] = rhs[1] = rhs[2] = NAN;
@@ -572,14 +585,15 @@ eq15(double I1, double I2, double k, double A[3][3][3][3])
     for (int j = 0; j < 3; j++)
       for (int s = 0; s < 3; s++)
         for (int t = 0; t < 3; t++) {
-          double d[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, h[3] = {0, 0, 1};
-          A[i][j][s][t] =
-              k / 8 * (d[i][s] * d[t][j] + d[i][t] * d[s][j]) * I1
-              + k / 4 * (2 * I2 - I1) * (2 * I2 - I1) / (2 * I2 + I1) * h[t]
-                    * h[i] * h[s] * h[j]
-              - k / 8 * I1 * (I1 - 2 * I2) / (2 * I2 + I1)
-                    * (d[i][s] * h[t] * h[j] + d[i][t] * h[s] * h[j]
-                       + d[j][s] * h[t] * h[i] + d[j][t] * h[s] * h[i]);
+          double d[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } },
+                 h[3] = { 0, 0, 1 };
+          A[i][j][s][t]
+              = k / 8 * (d[i][s] * d[t][j] + d[i][t] * d[s][j]) * I1
+                + k / 4 * (2 * I2 - I1) * (2 * I2 - I1) / (2 * I2 + I1) * h[t]
+                      * h[i] * h[s] * h[j]
+                - k / 8 * I1 * (I1 - 2 * I2) / (2 * I2 + I1)
+                      * (d[i][s] * h[t] * h[j] + d[i][t] * h[s] * h[j]
+                         + d[j][s] * h[t] * h[i] + d[j][t] * h[s] * h[i]);
         }
 }
 
@@ -590,20 +604,20 @@ test_tensors(void)
     int hertz;
     double b, c, eps;
     const char *what;
-  } cases[] = {
-      {1, 1, 0.5, 0, "Hertz b=1 c=0.5"},
-      {1, 1, 3, 0, "Hertz b=1 c=3"},
-      {1, 1, -0.7, 0, "Hertz b=1 c=-0.7"},
-      {1, 1, -2, 0, "Hertz b=1 c=-2 (contacts open beyond cos^2=1/2)"},
-      {1, -0.3, 1, 0, "Hertz b=-0.3 c=1 (lateral contacts open)"},
-      {1, 1 - 0.8 * 0.36 - 1.2, 3.6, 0, "Hertz Eq. 32 path g=0.6 (b<0)"},
-      {0, 0, 0, 0.1, "linear eps=0.1"},
-      {0, 0, 0, 0.6, "linear eps=0.6"},
-      {0, 0, 0, -0.3, "linear eps=-0.3"}};
+  } cases[]
+      = { { 1, 1, 0.5, 0, "Hertz b=1 c=0.5" },
+          { 1, 1, 3, 0, "Hertz b=1 c=3" },
+          { 1, 1, -0.7, 0, "Hertz b=1 c=-0.7" },
+          { 1, 1, -2, 0, "Hertz b=1 c=-2 (contacts open beyond cos^2=1/2)" },
+          { 1, -0.3, 1, 0, "Hertz b=-0.3 c=1 (lateral contacts open)" },
+          { 1, 1 - 0.8 * 0.36 - 1.2, 3.6, 0, "Hertz Eq. 32 path g=0.6 (b<0)" },
+          { 0, 0, 0, 0.1, "linear eps=0.1" },
+          { 0, 0, 0, 0.6, "linear eps=0.6" },
+          { 0, 0, 0, -0.3, "linear eps=-0.3" } };
   const double khat = 5.5, delta0 = 0.02;
   for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
-    wspec w = {cases[k].hertz, cases[k].b, cases[k].c, cases[k].eps, khat,
-               delta0, 0, 0};
+    wspec w = { cases[k].hertz, cases[k].b, cases[k].c, cases[k].eps,
+                khat,           delta0,     0,          0 };
     gn_moduli_state st;
     if (w.hertz)
       gn_moduli_hertz_state(w.b, w.c, khat, &st);
@@ -617,8 +631,8 @@ test_tensors(void)
            "%s: tensor (Eq. 15 / exact Eq. 28) = sphere integration "
            "(%.2g relative)",
            cases[k].what, maxdiff4(C, S) / sc);
-    tap_ok(asym4(C) <= 4 * DBL_EPSILON * sc,
-           "%s: major and minor symmetries", cases[k].what);
+    tap_ok(asym4(C) <= 4 * DBL_EPSILON * sc, "%s: major and minor symmetries",
+           cases[k].what);
     gn_moduli_rotation(&st, Q);
     double rd = 0;
     for (int s = 0; s < 3; s++)
@@ -630,8 +644,10 @@ test_tensors(void)
             rd = isnan(v - R[m][n][s][t]) ? INFINITY
                                           : fmax(rd, fabs(v - R[m][n][s][t]));
           }
-    tap_ok(rd <= 1e-12, "%s: R = Q D (A17 / Eq. 27) matches the solved "
-           "symmetry condition (%.2g)", cases[k].what, rd);
+    tap_ok(rd <= 1e-12,
+           "%s: R = Q D (A17 / Eq. 27) matches the solved "
+           "symmetry condition (%.2g)",
+           cases[k].what, rd);
     tap_near(gn_moduli_c1212(&st), S[0][1][0][1], 1e-12, 0,
              "C1212 (Eq. 18 / 29) = sphere");
     tap_near(gn_moduli_c1313(&st), S[0][2][0][2], 1e-12, 0,
@@ -645,9 +661,13 @@ test_tensors(void)
              "%s: gn_moduli_tensor is Eq. (15) as printed", cases[k].what);
     }
     /* K_N != K_T: nu = 0.2, K_N/K_T = 9/8 (Eqs. 6, 7) */
-    gn_stiffness_spec sp = {w.hertz ? GN_MODEL_HERTZ : GN_MODEL_LINEAR,
-                            w.b, w.c, w.eps, delta0, khat,
-                            gn_moduli_kn_kt(0.2)};
+    gn_stiffness_spec sp = { w.hertz ? GN_MODEL_HERTZ : GN_MODEL_LINEAR,
+                             w.b,
+                             w.c,
+                             w.eps,
+                             delta0,
+                             khat,
+                             gn_moduli_kn_kt(0.2) };
     double F[3][3][3][3];
     int stt = gn_moduli_full_tensor(&sp, F);
     sphere_tensor(&w, 9.0 / 8.0, S, R);
@@ -671,18 +691,21 @@ test_general(void)
     double b, c, e2, e4, e6, ratio;
     const char *what;
   } cases[] = {
-      {1, 1, 0.8, 0.1, -0.02, 0.01, 9.0 / 8, "Hertz + P6 density, K_N/K_T=9/8"},
-      {1, -0.3, 1, 0.15, 0, 0, 9.0 / 8, "Hertz b<0 + eps2=0.15 (both anisotropies)"},
-      {1, 1, -2, 0.05, 0.03, 0, 1, "Hertz b+c<0 + P4 density, K_N=K_T"},
-      {0, 0, 0, 0.1, -0.03, 0.02, 9.0 / 8, "linear + P6 density, K_N/K_T=9/8"},
-      {0, 0, 0, -0.2, 0.05, 0, 1.3, "linear + P4 density, K_N/K_T=1.3"}};
+    { 1, 1, 0.8, 0.1, -0.02, 0.01, 9.0 / 8, "Hertz + P6 density, K_N/K_T=9/8" },
+    { 1, -0.3, 1, 0.15, 0, 0, 9.0 / 8,
+      "Hertz b<0 + eps2=0.15 (both anisotropies)" },
+    { 1, 1, -2, 0.05, 0.03, 0, 1, "Hertz b+c<0 + P4 density, K_N=K_T" },
+    { 0, 0, 0, 0.1, -0.03, 0.02, 9.0 / 8, "linear + P6 density, K_N/K_T=9/8" },
+    { 0, 0, 0, -0.2, 0.05, 0, 1.3, "linear + P4 density, K_N/K_T=1.3" }
+  };
   const double khat = 4.5, delta0 = 0.003;
   for (size_t k = 0; k < sizeof cases / sizeof *cases; k++) {
-    wspec w = {cases[k].hertz, cases[k].b, cases[k].c, cases[k].e2, khat,
-               delta0, cases[k].e4, cases[k].e6};
-    gn_moduli_general g = {cases[k].e2, cases[k].e4, cases[k].e6,
-                           cases[k].hertz ? 0.5 : 0.0, cases[k].b, cases[k].c,
-                           delta0, khat, cases[k].ratio};
+    wspec w = { cases[k].hertz, cases[k].b, cases[k].c,  cases[k].e2,
+                khat,           delta0,     cases[k].e4, cases[k].e6 };
+    gn_moduli_general g
+        = { cases[k].e2,   cases[k].e4, cases[k].e6, cases[k].hertz ? 0.5 : 0.0,
+            cases[k].b,    cases[k].c,  delta0,      khat,
+            cases[k].ratio };
     double C[3][3][3][3], S[3][3][3][3], R[3][3][3][3], Q[3][3][3][3];
     gn_moduli_state st;
     int s = gn_moduli_general_tensor(&g, C, &st);
@@ -690,8 +713,8 @@ test_general(void)
     double sc = maxabs4(S);
     tap_ok(s == GN_OK && maxdiff4(C, S) <= 1e-12 * sc
                && asym4(C) <= 4 * DBL_EPSILON * sc,
-           "general: %s = sphere integration (%.2g), symmetric",
-           cases[k].what, maxdiff4(C, S) / sc);
+           "general: %s = sphere integration (%.2g), symmetric", cases[k].what,
+           maxdiff4(C, S) / sc);
     gn_moduli_rotation(&st, Q);
     double rd = 0;
     for (int a = 0; a < 3; a++)
@@ -705,7 +728,7 @@ test_general(void)
     tap_ok(rd <= 1e-12, "general: %s: R = Q D (%.2g)", cases[k].what, rd);
   }
   /* the engine reduces to the paper's linear model (Eq. 21 is e2 = eps) */
-  gn_moduli_general g = {0.12, 0, 0, 0, 0, 0, 0.01, 6, 1};
+  gn_moduli_general g = { 0.12, 0, 0, 0, 0, 0, 0.01, 6, 1 };
   gn_moduli_state a, b;
   double C[3][3][3][3];
   gn_moduli_general_tensor(&g, C, &a);
@@ -731,23 +754,25 @@ test_isotropic(void)
 {
   /* Eq. (31): at c = 0 (Hertz) and eps = 0 (linear) every shear modulus is
    * G = a k0 sqrt(Delta0)/6 */
-  const double d0[] = {1e-4, 0.01, 1, 37};
+  const double d0[] = { 1e-4, 0.01, 1, 37 };
   double worst = 0;
   for (int k = 0; k < 4; k++) {
     double G = gn_moduli_g_iso(6, d0[k]);
     gn_moduli_state h, l;
     gn_moduli_hertz_state(d0[k], 0, 6, &h);
     gn_moduli_linear_state(0, 6, d0[k], &l);
-    double v[4] = {gn_moduli_c1212(&h), gn_moduli_c1313(&h),
-                   gn_moduli_c1212(&l), gn_moduli_c1313(&l)};
+    double v[4] = { gn_moduli_c1212(&h), gn_moduli_c1313(&h),
+                    gn_moduli_c1212(&l), gn_moduli_c1313(&l) };
     for (int j = 0; j < 4; j++)
       worst = fmax(worst, tap_ulps(v[j], G));
     gn_result a12, a13;
     gn_moduli_hertz_normalised(d0[k], 0, d0[k], 1, &a12, &a13);
     worst = fmax(worst, fmax(tap_ulps(a12.val, 1), tap_ulps(a13.val, 1)));
   }
-  tap_ok(worst <= 4, "isotropic limit: A1212 = A1313 = B1212 = B1313 = G "
-         "(Eq. 31) and A/G = 1 within %.1f ulp (<= 4)", worst);
+  tap_ok(worst <= 4,
+         "isotropic limit: A1212 = A1313 = B1212 = B1313 = G "
+         "(Eq. 31) and A/G = 1 within %.1f ulp (<= 4)",
+         worst);
   double b12, b13;
   gn_moduli_linear_normalised(0, 1, 0, &b12, &b13);
   tap_ok(b12 == 1 && b13 == 1, "B/G = 1 at eps = 0 (Eqs. 35, 36)");
@@ -759,13 +784,16 @@ test_linear(void)
   /* Fig. 3, 4 and the text: at eps = 0.15, F^D = 0.06 */
   double f11, f33, fd, b12, b13, x12, x13;
   gn_moduli_fabric(0.15, &f11, &f33, &fd);
-  tap_near(fd, 0.06, 4 * DBL_EPSILON, 0, "F^D = 0.06 at eps = 0.15 (text "
+  tap_near(fd, 0.06, 4 * DBL_EPSILON, 0,
+           "F^D = 0.06 at eps = 0.15 (text "
            "below Fig. 4)");
   tap_near(2 * f11 + f33, 1, 4 * DBL_EPSILON, 0, "tr F = 1 (Eq. 38)");
   gn_moduli_linear_normalised(0.15, 1, 0, &b12, &b13);
-  tap_near(b12, 0.94, 4 * DBL_EPSILON, 0, "B1212/G = 0.94 at eps = 0.15 "
+  tap_near(b12, 0.94, 4 * DBL_EPSILON, 0,
+           "B1212/G = 0.94 at eps = 0.15 "
            "(Eq. 35)");
-  tap_near(b13, 1.03, 4 * DBL_EPSILON, 0, "B1313/G = 1.03 at eps = 0.15 "
+  tap_near(b13, 1.03, 4 * DBL_EPSILON, 0,
+           "B1313/G = 1.03 at eps = 0.15 "
            "(Eq. 36)");
   /* exact vs first order: B1313 - Eq. 30 = -9 e^2 k sqrt(D0)/(30 (5+e)) */
   int ok = 1;
@@ -787,11 +815,11 @@ test_linear(void)
           < 1e-15;
   }
   tap_ok(ok, "linear: Eq. 28-30 are the first order of the exact tensor; "
-         "the 1313 difference is 9 e^2/(30 (5 + e))");
+             "the 1313 difference is 9 e^2/(30 (5 + e))");
   /* fabric and density by sphere integration (linear weight, k = D0 = 1) */
   gsl_integration_workspace *ws = gsl_integration_workspace_alloc(1000);
-  wspec w = {0, 0, 0, 0.37, 1, 1, 0, 0};
-  int i00[2] = {0, 0}, i22[2] = {2, 2};
+  wspec w = { 0, 0, 0, 0.37, 1, 1, 0, 0 };
+  int i00[2] = { 0, 0 }, i22[2] = { 2, 2 };
   gn_moduli_fabric(0.37, &f11, &f33, &fd);
   tap_near(sphere(&w, 2, i00, ws), f11, 1e-13, 0, "F11 (Eq. 38) = sphere");
   tap_near(sphere(&w, 2, i22, ws), f33, 1e-13, 0, "F33 (Eq. 38) = sphere");
@@ -824,8 +852,8 @@ test_path(void)
     n++;
   }
   tap_ok(n >= 90 && worst < 8 * DBL_EPSILON,
-         "Eqs. 33, 34 on the Eq. 32 path at %zu mpmath points, worst %.2g",
-         n, worst);
+         "Eqs. 33, 34 on the Eq. 32 path at %zu mpmath points, worst %.2g", n,
+         worst);
   /* through the point where lateral contacts open (b = 0 at g = 0.427):
    * finite, and continuous: no jump larger than the slope allows */
   double prev12 = 1, prev13 = 1, maxjump = 0;
@@ -835,19 +863,21 @@ test_path(void)
     gn_moduli_path_eq32(g, 1, &d, &b, &c);
     gn_result a12, a13;
     gn_moduli_hertz_normalised(b, c, 1, 1, &a12, &a13);
-    finite &= isfinite(a12.val) && isfinite(a13.val) && a12.val > 0
-              && a13.val > 0;
+    finite
+        &= isfinite(a12.val) && isfinite(a13.val) && a12.val > 0 && a13.val > 0;
     if (k)
-      maxjump = fmax(maxjump, fmax(fabs(a12.val - prev12),
-                                   fabs(a13.val - prev13)));
+      maxjump
+          = fmax(maxjump, fmax(fabs(a12.val - prev12), fabs(a13.val - prev13)));
     prev12 = a12.val;
     prev13 = a13.val;
   }
   tap_ok(finite, "Hertz moduli finite and positive for g in [0, 2]");
   /* the slope is bounded except for a logarithm at b = 0 (I ~ b log|b|
    * terms), so a step of 1e-4 changes the moduli by well under 1e-3 */
-  tap_ok(maxjump < 1e-3, "continuous along the path (largest step change "
-         "%.2g for a step of 1e-4)", maxjump);
+  tap_ok(maxjump < 1e-3,
+         "continuous along the path (largest step change "
+         "%.2g for a step of 1e-4)",
+         maxjump);
   /* across b = 0 itself (g0 = (sqrt(7.2) - 2)/1.6): the jump over
    * [g0 - h, g0 + h] shrinks like h log(1/h) */
   double g0 = (sqrt(7.2) - 2) / 1.6, prevj = INFINITY;
@@ -867,13 +897,13 @@ test_path(void)
     prevj = j;
   }
   tap_ok(shrinks, "continuous across b = 0 (lateral contacts opening): "
-         "jump over 2h below 10 h log(1/h) for h = 1e-3 ... 1e-11");
+                  "jump over 2h below 10 h log(1/h) for h = 1e-3 ... 1e-11");
   double d, b, c;
   gn_moduli_path_eq32(0.427, 1, &d, &b, &c);
   double b2;
   gn_moduli_path_eq32(0.428, 1, &d, &b2, &c);
   tap_ok(b > 0 && b2 < 0, "b changes sign between g = 0.427 and 0.428 "
-         "(PAPER-NOTES: before 0.45)");
+                          "(PAPER-NOTES: before 0.45)");
 }
 
 int
@@ -885,8 +915,7 @@ main(void)
   test_sweep();
   test_random();
   gn_hertz_workspace *ws = gn_hertz_workspace_alloc(0);
-  test_method(GN_HERTZ_CLOSED, LDBL_MANT_DIG >= 64 ? 4 * DBL_EPSILON : 0,
-              NULL);
+  test_method(GN_HERTZ_CLOSED, LDBL_MANT_DIG >= 64 ? 4 * DBL_EPSILON : 0, NULL);
   test_method(GN_HERTZ_QUAD, 1e-11, ws);
   test_method(GN_HERTZ_SERIES, 1e-14, NULL);
   test_method(GN_HERTZ_PAPER, 0, NULL);

@@ -58,7 +58,7 @@ main(void)
   tap_ok(gn_table_writer_open(&w, path, GN_TABLE_TSV, &e) == GN_OK,
          "writer opens %s", path);
   gn_table_comment(w, "test %d", 1);
-  const char *names[COLS] = {"a", "b", "c"};
+  const char *names[COLS] = { "a", "b", "c" };
   gn_table_columns(w, COLS, names);
   for (int i = 0; i < ROWS; i++)
     gn_table_row(w, COLS, vals[i]);
@@ -71,7 +71,8 @@ main(void)
   tap_ok(gn_table_reader_open(&r, path, NULL, &e) == GN_OK, "reader opens");
   tap_ok(gn_table_reader_ncols(r) == COLS && gn_table_reader_has_names(r),
          "three named columns");
-  tap_ok(gn_table_reader_find(r, "b") == 1 && gn_table_reader_find(r, "z") == -1,
+  tap_ok(gn_table_reader_find(r, "b") == 1
+             && gn_table_reader_find(r, "z") == -1,
          "columns found by name");
   tap_ok(gn_table_reader_names_line(r) == 2,
          "the column names are on line 2 (after one # line)");
@@ -83,14 +84,14 @@ main(void)
   while ((rc = gn_table_reader_next(r, row, &e)) == GN_OK) {
     for (int k = 0; k < COLS; k++) {
       double x = vals[nrows][k];
-      if (isnan(x) ? !isnan(row[k])
-                   : (memcmp(&x, &row[k], sizeof x) != 0))
+      if (isnan(x) ? !isnan(row[k]) : (memcmp(&x, &row[k], sizeof x) != 0))
         same = 0;
     }
     nrows++;
   }
   tap_ok(rc == GN_EOF && nrows == ROWS, "all %d rows read back", ROWS);
-  tap_ok(same, "every double reads back bit for bit (incl. -0, subnormal, inf, nan)");
+  tap_ok(same,
+         "every double reads back bit for bit (incl. -0, subnormal, inf, nan)");
   gn_table_reader_close(&r);
 
   /* 2. the shortest round-trip form is printed */
@@ -114,7 +115,7 @@ main(void)
   /* 4. precision and CSV */
   gn_table_writer_open(&w, path2, GN_TABLE_CSV, &e);
   gn_table_writer_set_precision(w, 3);
-  double third[2] = {1.0 / 3.0, 2.0 / 3.0};
+  double third[2] = { 1.0 / 3.0, 2.0 / 3.0 };
   gn_table_row(w, 2, third);
   gn_table_writer_close(&w, 1, &e);
   fp = fopen(path2, "r");
@@ -163,16 +164,16 @@ main(void)
   /* 6. headerless input: columns 1, 2; the first line is data */
   tu_put(in, "# only comments\n1.5\t2.5\n3.5\t4.5\n");
   gn_table_reader_open(&r, in, NULL, &e);
-  tap_ok(!gn_table_reader_has_names(r) &&
-             strcmp(gn_table_reader_colname(r, 1), "2") == 0,
+  tap_ok(!gn_table_reader_has_names(r)
+             && strcmp(gn_table_reader_colname(r, 1), "2") == 0,
          "numeric first line: columns named 1, 2");
   rc = gn_table_reader_next(r, row, &e);
-  tap_ok(rc == GN_OK && row[0] == 1.5 && row[1] == 2.5 &&
-             gn_table_reader_line(r) == 2,
+  tap_ok(rc == GN_OK && row[0] == 1.5 && row[1] == 2.5
+             && gn_table_reader_line(r) == 2,
          "the first data line is handed out, with its line number");
-  const char *nm[2] = {"p", "q"};
-  tap_ok(gn_table_reader_set_names(r, 2, nm, &e) == GN_OK &&
-             gn_table_reader_find(r, "q") == 1,
+  const char *nm[2] = { "p", "q" };
+  tap_ok(gn_table_reader_set_names(r, 2, nm, &e) == GN_OK
+             && gn_table_reader_find(r, "q") == 1,
          "columns renamed");
   tap_ok(gn_table_reader_set_names(r, 1, nm, &e) == GN_EINVAL,
          "renaming with the wrong count is refused");
@@ -186,8 +187,8 @@ main(void)
   snprintf(path2, sizeof path2, "%s/missing.tsv", dir);
   tap_ok(gn_table_reader_open(&r, path2, NULL, &e) == GN_EIO && r == NULL,
          "a missing file: GN_EIO");
-  tap_ok(gn_table_writer_open(&w, "/nonexistent-dir/x.tsv", GN_TABLE_TSV, &e) ==
-             GN_EIO,
+  tap_ok(gn_table_writer_open(&w, "/nonexistent-dir/x.tsv", GN_TABLE_TSV, &e)
+             == GN_EIO,
          "an unwritable path: GN_EIO");
 
   /* 8. the file's mode follows the umask (not mkstemp's 0600); a special
@@ -201,9 +202,9 @@ main(void)
   tap_ok(stat(path2, &sb) == 0 && (sb.st_mode & 0777) == 0644,
          "umask 022: the table has mode 0644 (got %o)",
          (unsigned)(sb.st_mode & 0777));
-  tap_ok(gn_table_writer_open(&w, "/dev/null", GN_TABLE_TSV, &e) == GN_OK &&
-             gn_table_row(w, 2, third) == GN_OK &&
-             gn_table_writer_close(&w, 1, &e) == GN_OK,
+  tap_ok(gn_table_writer_open(&w, "/dev/null", GN_TABLE_TSV, &e) == GN_OK
+             && gn_table_row(w, 2, third) == GN_OK
+             && gn_table_writer_close(&w, 1, &e) == GN_OK,
          "-o /dev/null: written into");
   tap_ok(stat("/dev/null", &sb) == 0 && S_ISCHR(sb.st_mode),
          "/dev/null is still a character device");
@@ -214,8 +215,8 @@ main(void)
   gn_table_row(w, 1, third);
   gn_table_writer_close(&w, 1, &e);
   struct stat lb;
-  tap_ok(lstat(link, &lb) == 0 && S_ISLNK(lb.st_mode) && stat(path2, &sb) == 0 &&
-             sb.st_size == (off_t)strlen("0.3333333333333333\n"),
+  tap_ok(lstat(link, &lb) == 0 && S_ISLNK(lb.st_mode) && stat(path2, &sb) == 0
+             && sb.st_size == (off_t)strlen("0.3333333333333333\n"),
          "writing through a link replaces its target, the link stays");
   unlink(link);
 

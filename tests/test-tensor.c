@@ -797,13 +797,13 @@ test_pair_angles(gn_tensor_solver solver)
   o.solver = solver;
   gn_tensor_decomp d;
   /* uniaxial along z: distinct e = 2 along z, pair in the xy plane */
-  const double uni[6] = {1, 1, 2, 0, 0, 0};
+  const double uni[6] = { 1, 1, 2, 0, 0, 0 };
   gn_tensor_decompose(uni, &o, &d);
-  tap_ok((d.flags & GN_TENSOR_DEGEN23) && d.theta[0] == 0.0 &&
-             d.theta[1] == 90.0 && d.theta[2] == 90.0,
+  tap_ok((d.flags & GN_TENSOR_DEGEN23) && d.theta[0] == 0.0
+             && d.theta[1] == 90.0 && d.theta[2] == 90.0,
          "%s: diag(1,1,2), axis z: theta = 0, 90, 90 with the pair flagged "
-         "(got %g %g %g, flags %u)", sn, d.theta[0], d.theta[1], d.theta[2],
-         d.flags);
+         "(got %g %g %g, flags %u)",
+         sn, d.theta[0], d.theta[1], d.theta[2], d.flags);
   /* the same with the axis along x: the pair plane holds x, no value */
   o.axis[0] = 1;
   o.axis[2] = 0;
@@ -814,30 +814,31 @@ test_pair_angles(gn_tensor_solver solver)
   /* extension along z: distinct e = 1 is e3, the pair is e1 = e2 */
   o.axis[0] = 0;
   o.axis[2] = 1;
-  const double ext[6] = {2, 2, 1, 0, 0, 0};
+  const double ext[6] = { 2, 2, 1, 0, 0, 0 };
   gn_tensor_decompose(ext, &o, &d);
-  tap_ok((d.flags & GN_TENSOR_DEGEN12) && d.theta[0] == 90.0 &&
-             d.theta[1] == 90.0 && d.theta[2] == 0.0,
+  tap_ok((d.flags & GN_TENSOR_DEGEN12) && d.theta[0] == 90.0
+             && d.theta[1] == 90.0 && d.theta[2] == 0.0,
          "%s: diag(2,2,1), axis z: theta = 90, 90, 0 (got %g %g %g)", sn,
          d.theta[0], d.theta[1], d.theta[2]);
   /* the axis 45 degrees off the distinct vector: not defined */
   o.axis[1] = o.axis[2] = sqrt(0.5);
   gn_tensor_decompose(uni, &o, &d);
-  tap_near(d.theta[0], 45.0, 1e-13, 0, "diag(1,1,2), axis (0,1,1)/sqrt2: theta1 = 45");
+  tap_near(d.theta[0], 45.0, 1e-13, 0,
+           "diag(1,1,2), axis (0,1,1)/sqrt2: theta1 = 45");
   tap_ok(isnan(d.theta[1]) && isnan(d.theta[2]),
          "%s: ... and the pair's angles nan", sn);
   /* all equal: nothing defined */
   o.axis[1] = 0;
   o.axis[2] = 1;
-  const double iso[6] = {3, 3, 3, 0, 0, 0};
+  const double iso[6] = { 3, 3, 3, 0, 0, 0 };
   gn_tensor_decompose(iso, &o, &d);
   tap_ok(isnan(d.theta[0]) && isnan(d.theta[1]) && isnan(d.theta[2]),
          "%s: 3 I: all three angles nan", sn);
   /* distinct, nothing flagged: the angles of the vectors themselves */
-  const double gen[6] = {3, 2, 1, 0, 0, 0};
+  const double gen[6] = { 3, 2, 1, 0, 0, 0 };
   gn_tensor_decompose(gen, &o, &d);
-  tap_ok(d.flags == 0 && d.theta[0] == 90.0 && d.theta[1] == 90.0 &&
-             d.theta[2] == 0.0,
+  tap_ok(d.flags == 0 && d.theta[0] == 90.0 && d.theta[1] == 90.0
+             && d.theta[2] == 0.0,
          "%s: diag(3,2,1): 90, 90, 0, no flag", sn);
 }
 

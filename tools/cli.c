@@ -27,7 +27,8 @@ cli_init(cli_ctx *c, const char *cmd, int argc, char **argv)
     int plain = *a != '\0';
     for (const char *p = a; *p; p++)
       if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                  "0123456789-_=+.,:/@%^", *p))
+                  "0123456789-_=+.,:/@%^",
+                  *p))
         plain = 0;
     char piece[1024];
     if (plain) {
@@ -186,10 +187,9 @@ cli_parse_doubles(const char *s, double **vp, size_t *np)
     }
     *c1 = *c2 = '\0';
     double lo, hi, step;
-    if (cli_parse_double(tok, &lo) || cli_parse_double(c1 + 1, &hi) ||
-        cli_parse_double(c2 + 1, &step) || !(step != 0.0) ||
-        !isfinite(lo) || !isfinite(hi) || !isfinite(step) ||
-        (hi - lo) / step < -1e-9) {
+    if (cli_parse_double(tok, &lo) || cli_parse_double(c1 + 1, &hi)
+        || cli_parse_double(c2 + 1, &step) || !(step != 0.0) || !isfinite(lo)
+        || !isfinite(hi) || !isfinite(step) || (hi - lo) / step < -1e-9) {
       rc = -1;
       break;
     }
@@ -264,12 +264,19 @@ int
 cli_parse_axis(const char *s, double axis[3])
 {
   if (s && s[0] && !s[1]) {
-    double unit[3] = {0, 0, 0};
+    double unit[3] = { 0, 0, 0 };
     switch (s[0]) {
-    case 'x': unit[0] = 1; break;
-    case 'y': unit[1] = 1; break;
-    case 'z': unit[2] = 1; break;
-    default: return -1;
+    case 'x':
+      unit[0] = 1;
+      break;
+    case 'y':
+      unit[1] = 1;
+      break;
+    case 'z':
+      unit[2] = 1;
+      break;
+    default:
+      return -1;
     }
     memcpy(axis, unit, sizeof unit);
     return 0;
@@ -320,8 +327,7 @@ cli_output_option(cli_ctx *c, cli_output *o, int opt, const char *arg)
     return 1;
   case CLI_OPT_PRECISION:
     if (cli_parse_long(arg, &p) || p < 1 || p > 17)
-      cli_usage(c, "--precision: '%s' is not a whole number from 1 to 17",
-                arg);
+      cli_usage(c, "--precision: '%s' is not a whole number from 1 to 17", arg);
     else
       o->precision = (int)p;
     return 1;
@@ -377,8 +383,10 @@ cli_input_option(cli_ctx *c, gn_reader_opts *o, int opt, const char *arg)
   case 'F':
   case CLI_OPT_INFORMAT:
     if (gn_format_parse(arg, &o->format) != GN_OK)
-      cli_usage(c, "--in-format: '%s' is not one of auto native lammps "
-                   "liggghts mercury hdf5", arg);
+      cli_usage(c,
+                "--in-format: '%s' is not one of auto native lammps "
+                "liggghts mercury hdf5",
+                arg);
     return 1;
   case CLI_OPT_CONTACTS:
     o->path2 = arg;
@@ -468,8 +476,8 @@ cli_option_double(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
 }
 
 int
-cli_option_doubles(cli_ctx *c, const char *opt, const char *arg,
-                   cli_domain d, double **v, size_t *n)
+cli_option_doubles(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
+                   double **v, size_t *n)
 {
   free(*v);
   *v = NULL;
@@ -533,8 +541,8 @@ cli_find_column(const cli_ctx *c, const gn_table_reader *r, const char *label,
   }
   long line = gn_table_reader_names_line(r);
   if (line > 0)
-    cli_error(c, "%s:%ld: no column '%s' (columns: %s)%s%s", label, line,
-              name, list, hint ? "; " : "", hint ? hint : "");
+    cli_error(c, "%s:%ld: no column '%s' (columns: %s)%s%s", label, line, name,
+              list, hint ? "; " : "", hint ? hint : "");
   else
     cli_error(c, "%s: no column '%s' (columns: %s)%s%s", label, name, list,
               hint ? "; " : "", hint ? hint : "");

@@ -14,16 +14,16 @@
 /* Exit statuses (granum.1, EXIT STATUS). */
 enum {
   CLI_EXIT_OK = 0,
-  CLI_EXIT_INPUT = 1,   /* bad input or I/O */
-  CLI_EXIT_USAGE = 2,   /* usage error */
-  CLI_EXIT_NUMERIC = 3  /* numerical failure */
+  CLI_EXIT_INPUT = 1,  /* bad input or I/O */
+  CLI_EXIT_USAGE = 2,  /* usage error */
+  CLI_EXIT_NUMERIC = 3 /* numerical failure */
 };
 
 typedef struct {
   const char *cmd; /* subcommand name, e.g. "tensor" */
   int argc;
-  char **argv;     /* argv[0] is the subcommand name */
-  int nerrors;     /* usage errors collected by cli_usage() */
+  char **argv; /* argv[0] is the subcommand name */
+  int nerrors; /* usage errors collected by cli_usage() */
   /* the command line as typed, shell-quoted, taken by cli_init() before
    * getopt_long permutes argv (for the "# command:" provenance line) */
   char cmdline[4096];
@@ -65,10 +65,10 @@ int cli_parse_axis(const char *s, double axis[3]);
 
 /* The output options every table-writing subcommand takes. */
 typedef struct {
-  const char *output;   /* -o FILE; NULL = stdout */
+  const char *output; /* -o FILE; NULL = stdout */
   gn_table_format format;
-  int precision;        /* 17 */
-  int header;           /* 1; --no-header sets 0 */
+  int precision; /* 17 */
+  int header;    /* 1; --no-header sets 0 */
 } cli_output;
 
 /* Long options for cli_output, to splice into a getopt_long table:
@@ -85,14 +85,17 @@ enum {
   CLI_OPT_FIRST_FREE = 1100 /* subcommands number their own from here */
 };
 #define CLI_OUTPUT_LONGOPTS                                                    \
-  {"output", required_argument, NULL, 'o'},                                    \
-      {"format", required_argument, NULL, CLI_OPT_FORMAT},                     \
-      {"precision", required_argument, NULL, CLI_OPT_PRECISION},               \
-      {"no-header", no_argument, NULL, CLI_OPT_NOHEADER},                      \
-      {"help", no_argument, NULL, 'h'}, {"version", no_argument, NULL, 'V'}
+  { "output", required_argument, NULL, 'o' },                                  \
+      { "format", required_argument, NULL, CLI_OPT_FORMAT },                   \
+      { "precision", required_argument, NULL, CLI_OPT_PRECISION },             \
+      { "no-header", no_argument, NULL, CLI_OPT_NOHEADER },                    \
+      { "help", no_argument, NULL, 'h' },                                      \
+  {                                                                            \
+    "version", no_argument, NULL, 'V'                                          \
+  }
 /* The usage lines of those options, for --help. */
 #define CLI_OUTPUT_HELP                                                        \
-  "  -o, --output FILE      write the table to FILE (default: stdout)\n"      \
+  "  -o, --output FILE      write the table to FILE (default: stdout)\n"       \
   "      --format tsv|csv   field separator: TAB or comma [tsv]\n"             \
   "      --precision N      significant digits, 1..17 [17]\n"                  \
   "      --no-header        omit the # lines and the column-name line\n"       \
@@ -117,15 +120,18 @@ int cli_table_close(const cli_ctx *c, gn_table_writer **w, int status_so_far);
 /* The dump-input options of the subcommands that read DEM dumps
  * (state, convert, ...): they fill a gn_reader_opts. */
 #define CLI_INPUT_LONGOPTS                                                     \
-  {"in-format", required_argument, NULL, CLI_OPT_INFORMAT},                    \
-      {"contacts", required_argument, NULL, CLI_OPT_CONTACTS},                 \
-      {"map", required_argument, NULL, CLI_OPT_MAP},                           \
-      {"preset", required_argument, NULL, CLI_OPT_PRESET}
+  { "in-format", required_argument, NULL, CLI_OPT_INFORMAT },                  \
+      { "contacts", required_argument, NULL, CLI_OPT_CONTACTS },               \
+      { "map", required_argument, NULL, CLI_OPT_MAP },                         \
+  {                                                                            \
+    "preset", required_argument, NULL, CLI_OPT_PRESET                          \
+  }
 #define CLI_INPUT_HELP                                                         \
-  "  -F, --in-format FMT    dump format: auto native lammps liggghts mercury\n" \
-  "                         hdf5 [auto: from the file name]\n"               \
-  "      --contacts FILE    the contact file of two-file formats (LAMMPS\n"   \
-  "                         dump local, MercuryDPM .fstat)\n"                \
+  "  -F, --in-format FMT    dump format: auto native lammps liggghts "         \
+  "mercury\n"                                                                  \
+  "                         hdf5 [auto: from the file name]\n"                 \
+  "      --contacts FILE    the contact file of two-file formats (LAMMPS\n"    \
+  "                         dump local, MercuryDPM .fstat)\n"                  \
   "      --map KEY=COL,...  contact columns of a LAMMPS/LIGGGHTS dump local\n" \
   "      --preset NAME      a named column map (e.g. lammps-hooke)\n"
 /* Handle -F/--in-format, --contacts, --map, --preset; 1 when handled. */

@@ -616,8 +616,7 @@ main_dem(int argc, char **argv)
   double tc = NAN;
   gn_dem *d = NULL;
   if (!isnan(o.restitution)
-      && gn_dem_viscosity_for_restitution(o.p.kn, mstar, o.restitution,
-                                          &o.p.gn)
+      && gn_dem_viscosity_for_restitution(o.p.kn, mstar, o.restitution, &o.p.gn)
              != GN_OK) {
     cli_error(&c, "no viscosity for --restitution %g (k_n %g, m* %g)",
               o.restitution, o.p.kn, mstar);

@@ -2,7 +2,8 @@
  * la-ragione-2016 (granum-moduli(1)).  Modes: integrals (I1, I2 of a table
  * of b, c), hertz (Fig. 2), linear (Figs. 3, 4), rose (Fig. 5), stiffness
  * (Voigt constants or matrices, K_N != K_T).  Options, columns and
- * printing only; the physics is in lib/moduli/moduli.c and lib/moduli/hertz_integrals.c.
+ * printing only; the physics is in lib/moduli/moduli.c and
+ * lib/moduli/hertz_integrals.c.
  */
 #include <config.h>
 
@@ -23,8 +24,8 @@ typedef enum {
   MODE_STIFFNESS
 } mode_t_;
 
-static const char *const mode_names[] = {"integrals", "hertz", "linear",
-                                         "rose", "stiffness"};
+static const char *const mode_names[]
+    = { "integrals", "hertz", "linear", "rose", "stiffness" };
 
 typedef struct {
   mode_t_ mode;
@@ -38,7 +39,7 @@ typedef struct {
   const char *path; /* --path */
   double delta0, kratio, khat, nu;
   int exact, kt_only, matrix, have_state, have_legendre;
-  unsigned given; /* G_* bits of the options on the command line */
+  unsigned given;     /* G_* bits of the options on the command line */
   double legendre[3]; /* --legendre e2,e4,e6 */
   double state_b, state_c;
   long points;
@@ -63,26 +64,26 @@ enum {
   OPT_LEGENDRE
 };
 
-static const struct option longopts[] = {
-    {"method", required_argument, NULL, 'm'},
-    {"tol", required_argument, NULL, OPT_TOL},
-    {"order", required_argument, NULL, OPT_ORDER},
-    {"gamma", required_argument, NULL, 'g'},
-    {"path", required_argument, NULL, OPT_PATH},
-    {"delta0", required_argument, NULL, OPT_DELTA0},
-    {"kratio", required_argument, NULL, 'k'},
-    {"eps", required_argument, NULL, 'e'},
-    {"exact", no_argument, NULL, OPT_EXACT},
-    {"points", required_argument, NULL, 'n'},
-    {"model", required_argument, NULL, OPT_MODEL},
-    {"state", required_argument, NULL, OPT_STATE},
-    {"khat", required_argument, NULL, OPT_KHAT},
-    {"nu", required_argument, NULL, OPT_NU},
-    {"kt-only", no_argument, NULL, OPT_KTONLY},
-    {"matrix", no_argument, NULL, OPT_MATRIX},
-    {"legendre", required_argument, NULL, OPT_LEGENDRE},
-    CLI_OUTPUT_LONGOPTS,
-    {NULL, 0, NULL, 0}};
+static const struct option longopts[]
+    = { { "method", required_argument, NULL, 'm' },
+        { "tol", required_argument, NULL, OPT_TOL },
+        { "order", required_argument, NULL, OPT_ORDER },
+        { "gamma", required_argument, NULL, 'g' },
+        { "path", required_argument, NULL, OPT_PATH },
+        { "delta0", required_argument, NULL, OPT_DELTA0 },
+        { "kratio", required_argument, NULL, 'k' },
+        { "eps", required_argument, NULL, 'e' },
+        { "exact", no_argument, NULL, OPT_EXACT },
+        { "points", required_argument, NULL, 'n' },
+        { "model", required_argument, NULL, OPT_MODEL },
+        { "state", required_argument, NULL, OPT_STATE },
+        { "khat", required_argument, NULL, OPT_KHAT },
+        { "nu", required_argument, NULL, OPT_NU },
+        { "kt-only", no_argument, NULL, OPT_KTONLY },
+        { "matrix", no_argument, NULL, OPT_MATRIX },
+        { "legendre", required_argument, NULL, OPT_LEGENDRE },
+        CLI_OUTPUT_LONGOPTS,
+        { NULL, 0, NULL, 0 } };
 
 static int
 usage(void)
@@ -110,21 +111,25 @@ usage(void)
       "An option the mode (or method, model) does not use is a usage error.\n"
       "\n"
       "Integrals (b, c must be finite):\n"
-      "  -m, --method NAME      auto, paper (Appendix C), closed, series, quad\n"
+      "  -m, --method NAME      auto, paper (Appendix C), closed, series, "
+      "quad\n"
       "                         (GSL QAG/QAGS), gauss (GSL Gauss-Legendre)\n"
       "                         [auto]\n"
-      "      --tol TOL          relative tolerance of -m quad, in (0, 1) [1e-12]\n"
+      "      --tol TOL          relative tolerance of -m quad, in (0, 1) "
+      "[1e-12]\n"
       "      --order N          order of -m gauss, even >= 4 [32]\n"
       "Loading (hertz, stiffness):\n"
       "  -g, --gamma LIST       gamma/Delta0 values, list or lo:hi:step\n"
       "                         [0:0.6:0.01; stiffness: 0.2]\n"
-      "      --path FILE        a table with columns gamma, delta (gamma/Delta0,\n"
+      "      --path FILE        a table with columns gamma, delta "
+      "(gamma/Delta0,\n"
       "                         Delta/Delta0) replacing Eq. 32 (hertz)\n"
       "      --delta0 D0        initial volume strain Delta0 > 0 (also linear\n"
       "                         stiffness) [1]\n"
       "  -k, --kratio K         k-hat/k0 of Eqs. 33-36 (hertz, linear) [1]\n"
       "Anisotropy (linear, rose, stiffness):\n"
-      "  -e, --eps LIST         strength of anisotropy eps of Eq. 21, |eps|<=1\n"
+      "  -e, --eps LIST         strength of anisotropy eps of Eq. 21, "
+      "|eps|<=1\n"
       "                         [linear: 0:0.15:0.01; rose: 0,0.05,0.1,0.15;\n"
       "                         stiffness: 0.1]\n"
       "      --exact            linear: B1313_G exact in eps, not first order\n"
@@ -155,29 +160,43 @@ opts_free(moduli_opts *o)
 /* The options a mode uses (bits of moduli_opts.given); any other is a
  * usage error rather than silently ignored. */
 enum {
-  G_METHOD = 1 << 0, G_TOL = 1 << 1, G_ORDER = 1 << 2, G_GAMMA = 1 << 3,
-  G_PATH = 1 << 4, G_DELTA0 = 1 << 5, G_KRATIO = 1 << 6, G_EPS = 1 << 7,
-  G_EXACT = 1 << 8, G_POINTS = 1 << 9, G_MODEL = 1 << 10, G_STATE = 1 << 11,
-  G_KHAT = 1 << 12, G_NU = 1 << 13, G_KTONLY = 1 << 14, G_MATRIX = 1 << 15,
+  G_METHOD = 1 << 0,
+  G_TOL = 1 << 1,
+  G_ORDER = 1 << 2,
+  G_GAMMA = 1 << 3,
+  G_PATH = 1 << 4,
+  G_DELTA0 = 1 << 5,
+  G_KRATIO = 1 << 6,
+  G_EPS = 1 << 7,
+  G_EXACT = 1 << 8,
+  G_POINTS = 1 << 9,
+  G_MODEL = 1 << 10,
+  G_STATE = 1 << 11,
+  G_KHAT = 1 << 12,
+  G_NU = 1 << 13,
+  G_KTONLY = 1 << 14,
+  G_MATRIX = 1 << 15,
   G_LEGENDRE = 1 << 16
 };
 static const struct {
   unsigned bit;
   const char *name;
-} given_names[] = {
-    {G_METHOD, "--method"}, {G_TOL, "--tol"},       {G_ORDER, "--order"},
-    {G_GAMMA, "--gamma"},   {G_PATH, "--path"},     {G_DELTA0, "--delta0"},
-    {G_KRATIO, "--kratio"}, {G_EPS, "--eps"},       {G_EXACT, "--exact"},
-    {G_POINTS, "--points"}, {G_MODEL, "--model"},   {G_STATE, "--state"},
-    {G_KHAT, "--khat"},     {G_NU, "--nu"},         {G_KTONLY, "--kt-only"},
-    {G_MATRIX, "--matrix"}, {G_LEGENDRE, "--legendre"}};
-static const unsigned mode_uses[] = {
-    G_METHOD | G_TOL | G_ORDER,                            /* integrals */
-    G_GAMMA | G_PATH | G_DELTA0 | G_KRATIO,                /* hertz */
-    G_EPS | G_EXACT | G_KRATIO,                            /* linear */
-    G_EPS | G_POINTS,                                      /* rose */
-    G_MODEL | G_GAMMA | G_STATE | G_DELTA0 | G_EPS | G_KHAT | G_NU
-        | G_KTONLY | G_MATRIX | G_LEGENDRE};               /* stiffness */
+} given_names[] = { { G_METHOD, "--method" },    { G_TOL, "--tol" },
+                    { G_ORDER, "--order" },      { G_GAMMA, "--gamma" },
+                    { G_PATH, "--path" },        { G_DELTA0, "--delta0" },
+                    { G_KRATIO, "--kratio" },    { G_EPS, "--eps" },
+                    { G_EXACT, "--exact" },      { G_POINTS, "--points" },
+                    { G_MODEL, "--model" },      { G_STATE, "--state" },
+                    { G_KHAT, "--khat" },        { G_NU, "--nu" },
+                    { G_KTONLY, "--kt-only" },   { G_MATRIX, "--matrix" },
+                    { G_LEGENDRE, "--legendre" } };
+static const unsigned mode_uses[]
+    = { G_METHOD | G_TOL | G_ORDER,             /* integrals */
+        G_GAMMA | G_PATH | G_DELTA0 | G_KRATIO, /* hertz */
+        G_EPS | G_EXACT | G_KRATIO,             /* linear */
+        G_EPS | G_POINTS,                       /* rose */
+        G_MODEL | G_GAMMA | G_STATE | G_DELTA0 | G_EPS | G_KHAT | G_NU
+            | G_KTONLY | G_MATRIX | G_LEGENDRE }; /* stiffness */
 
 static unsigned
 given_bit(int opt)
@@ -247,12 +266,13 @@ check_given(cli_ctx *c, const moduli_opts *o)
     cli_usage(c, "--legendre and --eps exclude each other");
   if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_LINEAR
       && (g & (G_GAMMA | G_STATE)))
-    cli_usage(c, "%s is for --model hertz", g & G_GAMMA ? "--gamma" : "--state");
+    cli_usage(c, "%s is for --model hertz",
+              g & G_GAMMA ? "--gamma" : "--state");
   if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_HERTZ && (g & G_EPS))
     cli_usage(c, "--eps is for --model linear (with --model hertz, "
                  "--legendre gives the density)");
-  if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_HERTZ
-      && (g & G_STATE) && (g & G_DELTA0))
+  if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_HERTZ && (g & G_STATE)
+      && (g & G_DELTA0))
     cli_usage(c, "--delta0 is not used with --state");
 }
 
@@ -289,8 +309,10 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       return cli_version(c);
     case 'm':
       if (gn_hertz_method_parse(optarg, &o->method) != GN_OK)
-        cli_usage(c, "--method: '%s' is not auto, paper, closed, series, "
-                     "quad or gauss", optarg);
+        cli_usage(c,
+                  "--method: '%s' is not auto, paper, closed, series, "
+                  "quad or gauss",
+                  optarg);
       break;
     case OPT_TOL:
       if (cli_option_double(c, "tol", optarg, CLI_POSITIVE, &o->tol) == 0
@@ -298,8 +320,8 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
         cli_usage(c, "--tol: '%s' is not a number in (0, 1)", optarg);
       break;
     case OPT_ORDER:
-      if (cli_parse_long(optarg, &o->order) != 0 || o->order < 4
-          || o->order % 2 || o->order > 100000)
+      if (cli_parse_long(optarg, &o->order) != 0 || o->order < 4 || o->order % 2
+          || o->order > 100000)
         cli_usage(c, "--order: '%s' is not an even number >= 4", optarg);
       break;
     case 'g':
@@ -342,8 +364,8 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
     case OPT_STATE: {
       double *v = NULL;
       size_t n = 0;
-      if (cli_parse_doubles(optarg, &v, &n) != 0 || n != 2
-          || !isfinite(v[0]) || !isfinite(v[1]))
+      if (cli_parse_doubles(optarg, &v, &n) != 0 || n != 2 || !isfinite(v[0])
+          || !isfinite(v[1]))
         cli_usage(c, "--state: '%s' is not two numbers B,C", optarg);
       else {
         o->state_b = v[0];
@@ -373,8 +395,10 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       if (cli_option_doubles(c, "legendre", optarg, CLI_REAL, &v, &n) != 0)
         ; /* reported */
       else if (n < 1 || n > 3)
-        cli_usage(c, "--legendre: '%s' is not one to three numbers "
-                     "E2[,E4[,E6]]", optarg);
+        cli_usage(c,
+                  "--legendre: '%s' is not one to three numbers "
+                  "E2[,E4[,E6]]",
+                  optarg);
       else {
         o->legendre[0] = o->legendre[1] = o->legendre[2] = 0;
         for (size_t k = 0; k < n; k++)
@@ -394,8 +418,10 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       if (strcmp(argv[optind], mode_names[k]) == 0)
         o->mode = (mode_t_)k;
     if (o->mode == MODE_NONE)
-      cli_usage(c, "'%s' is not a mode (integrals, hertz, linear, rose, "
-                   "stiffness)", argv[optind]);
+      cli_usage(c,
+                "'%s' is not a mode (integrals, hertz, linear, rose, "
+                "stiffness)",
+                argv[optind]);
     optind++;
   } else
     cli_usage(c, "no mode given (integrals, hertz, linear, rose, "
@@ -403,8 +429,8 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
   o->inputs = argv + optind;
   o->ninputs = argc - optind;
   if (o->mode != MODE_INTEGRALS && o->mode != MODE_NONE && o->ninputs > 0)
-    cli_usage(c, "mode %s takes no FILE arguments ('%s')",
-              mode_names[o->mode], o->inputs[0]);
+    cli_usage(c, "mode %s takes no FILE arguments ('%s')", mode_names[o->mode],
+              o->inputs[0]);
   if (o->mode != MODE_NONE)
     check_given(c, o);
   return CLI_EXIT_OK;
@@ -414,8 +440,8 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
 static int
 run_integrals(const cli_ctx *c, const moduli_opts *o)
 {
-  static const char *const cols[] = {"b",      "c",      "I1",    "I2",
-                                     "I1_err", "I2_err", "status"};
+  static const char *const cols[]
+      = { "b", "c", "I1", "I2", "I1_err", "I2_err", "status" };
   gn_hertz_workspace *ws = gn_hertz_workspace_alloc((size_t)o->order);
   if (!ws) {
     cli_error(c, "out of memory");
@@ -427,7 +453,7 @@ run_integrals(const cli_ctx *c, const moduli_opts *o)
     return CLI_EXIT_INPUT;
   }
   gn_table_comment(w, "method: %s%s", gn_hertz_method_name(o->method),
-                   o->method == GN_HERTZ_QUAD   ? " (GSL QAG/QAGS)"
+                   o->method == GN_HERTZ_QUAD    ? " (GSL QAG/QAGS)"
                    : o->method == GN_HERTZ_GAUSS ? " (GSL Gauss-Legendre)"
                                                  : "");
   if (o->method == GN_HERTZ_QUAD)
@@ -451,8 +477,9 @@ run_integrals(const cli_ctx *c, const moduli_opts *o)
       break;
     }
     long kb = cli_find_column(c, r, label, "b", "columns needed: b, c");
-    long kc = kb < 0 ? -1 : cli_find_column(c, r, label, "c",
-                                            "columns needed: b, c");
+    long kc = kb < 0
+                  ? -1
+                  : cli_find_column(c, r, label, "c", "columns needed: b, c");
     if (kb < 0 || kc < 0) {
       gn_table_reader_close(&r);
       status = CLI_EXIT_INPUT;
@@ -477,19 +504,19 @@ run_integrals(const cli_ctx *c, const moduli_opts *o)
         break;
       }
       gn_result i1, i2;
-      int st = gn_hertz_integrals_method_e(row[kb], row[kc], o->method,
-                                           o->tol, ws, &i1, &i2);
+      int st = gn_hertz_integrals_method_e(row[kb], row[kc], o->method, o->tol,
+                                           ws, &i1, &i2);
       if (st != GN_OK && st != GN_EDOM) {
         if (nfail < 5) {
           gn_errctx m;
-          gn_error_set(&m, st, label, gn_table_reader_line(r),
-                       "b=%g c=%g: %s", row[kb], row[kc], gn_strerror(st));
+          gn_error_set(&m, st, label, gn_table_reader_line(r), "b=%g c=%g: %s",
+                       row[kb], row[kc], gn_strerror(st));
           cli_input_error(c, &m);
         }
         nfail++;
       }
-      const double v[7] = {row[kb], row[kc], i1.val, i2.val,
-                           i1.err,  i2.err,  (double)st};
+      const double v[7]
+          = { row[kb], row[kc], i1.val, i2.val, i1.err, i2.err, (double)st };
       if (gn_table_row(w, 7, v) != GN_OK)
         break;
     }
@@ -503,8 +530,10 @@ run_integrals(const cli_ctx *c, const moduli_opts *o)
   gn_hertz_workspace_free(&ws);
   status = cli_table_close(c, &w, status);
   if (status == CLI_EXIT_OK && nfail) {
-    cli_error(c, "%ld row(s) with a numerical failure (see the status "
-                 "column)", nfail);
+    cli_error(c,
+              "%ld row(s) with a numerical failure (see the status "
+              "column)",
+              nfail);
     status = CLI_EXIT_NUMERIC;
   }
   return status;
@@ -521,15 +550,15 @@ hertz_row(gn_table_writer *w, const moduli_opts *o, double g, double dn)
     st = gn_moduli_hertz_normalised(b, cc, d0, o->kratio, &a12, &a13);
   if (st != GN_OK)
     return st;
-  const double v[8] = {g, dn, b, cc, i1.val, i2.val, a12.val, a13.val};
+  const double v[8] = { g, dn, b, cc, i1.val, i2.val, a12.val, a13.val };
   return gn_table_row(w, 8, v);
 }
 
 static int
 run_hertz(const cli_ctx *c, const moduli_opts *o)
 {
-  static const char *const cols[] = {"gamma", "delta", "b",       "c",
-                                     "I1",    "I2",    "A1212_G", "A1313_G"};
+  static const char *const cols[]
+      = { "gamma", "delta", "b", "c", "I1", "I2", "A1212_G", "A1313_G" };
   gn_table_reader *r = NULL;
   long kg = -1, kd = -1;
   gn_errctx e;
@@ -553,8 +582,10 @@ run_hertz(const cli_ctx *c, const moduli_opts *o)
     return CLI_EXIT_INPUT;
   }
   if (o->path)
-    gn_table_comment(w, "path: %s (gamma = gamma/Delta0, delta = "
-                        "Delta/Delta0)", o->path);
+    gn_table_comment(w,
+                     "path: %s (gamma = gamma/Delta0, delta = "
+                     "Delta/Delta0)",
+                     o->path);
   else
     gn_table_comment(w, "path: Eq. 32, Delta/Delta0 = 1 - 0.8 "
                         "(gamma/Delta0)^2");
@@ -624,8 +655,8 @@ run_hertz(const cli_ctx *c, const moduli_opts *o)
 static int
 run_linear(const cli_ctx *c, const moduli_opts *o)
 {
-  static const char *const cols[] = {"eps", "B1212_G", "B1313_G",
-                                     "F11", "F33",     "FD"};
+  static const char *const cols[]
+      = { "eps", "B1212_G", "B1313_G", "F11", "F33", "FD" };
   gn_table_writer *w = cli_table_open(c, &o->out);
   if (!w)
     return CLI_EXIT_INPUT;
@@ -646,7 +677,7 @@ run_linear(const cli_ctx *c, const moduli_opts *o)
     double b12, b13, f11, f33, fd;
     gn_moduli_linear_normalised(e[k], o->kratio, o->exact, &b12, &b13);
     gn_moduli_fabric(e[k], &f11, &f33, &fd);
-    const double v[6] = {e[k], b12, b13, f11, f33, fd};
+    const double v[6] = { e[k], b12, b13, f11, f33, fd };
     if (gn_table_row(w, 6, v) != GN_OK)
       break;
   }
@@ -657,7 +688,7 @@ run_linear(const cli_ctx *c, const moduli_opts *o)
 static int
 run_rose(const cli_ctx *c, const moduli_opts *o)
 {
-  static const char *const cols[] = {"eps", "theta", "f", "r", "x", "z"};
+  static const char *const cols[] = { "eps", "theta", "f", "r", "x", "z" };
   gn_table_writer *w = cli_table_open(c, &o->out);
   if (!w)
     return CLI_EXIT_INPUT;
@@ -665,7 +696,7 @@ run_rose(const cli_ctx *c, const moduli_opts *o)
                       "x = r sin(theta), z = r cos(theta)");
   gn_table_comment(w, "units: eps=1 theta=rad f=1/sr r=1 x=1 z=1");
   gn_table_columns(w, 6, cols);
-  static const double def[] = {0, 0.05, 0.1, 0.15};
+  static const double def[] = { 0, 0.05, 0.1, 0.15 };
   const double *e = o->eps ? o->eps : def;
   size_t n = o->eps ? o->neps : 4;
   for (size_t k = 0; k < n; k++) {
@@ -673,7 +704,7 @@ run_rose(const cli_ctx *c, const moduli_opts *o)
     for (long j = 0; j < o->points; j++) {
       double th = 2 * M_PI * (double)j / (double)(o->points - 1);
       double f = gn_moduli_density(e[k], th), r = 4 * M_PI * f;
-      const double v[6] = {e[k], th, f, r, r * sin(th), r * cos(th)};
+      const double v[6] = { e[k], th, f, r, r * sin(th), r * cos(th) };
       gn_table_row(w, 6, v);
     }
   }
@@ -684,11 +715,11 @@ run_rose(const cli_ctx *c, const moduli_opts *o)
 static int
 run_stiffness(const cli_ctx *c, const moduli_opts *o)
 {
-  static const char *const cols[] = {"gamma", "b",   "c",   "eps", "khat",
-                                     "kn_kt", "C11", "C33", "C13", "C44",
-                                     "C66",   "C12"};
-  static const char *const mcols[] = {"i",  "C1", "C2", "C3",
-                                      "C4", "C5", "C6"};
+  static const char *const cols[]
+      = { "gamma", "b",   "c",   "eps", "khat", "kn_kt",
+          "C11",   "C33", "C13", "C44", "C66",  "C12" };
+  static const char *const mcols[]
+      = { "i", "C1", "C2", "C3", "C4", "C5", "C6" };
   gn_table_writer *w = cli_table_open(c, &o->out);
   if (!w)
     return CLI_EXIT_INPUT;
@@ -699,14 +730,15 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
   if (o->model == GN_MODEL_LINEAR || !o->have_state)
     gn_table_comment(w, "Delta0: %.17g", o->delta0);
   if (o->have_legendre)
-    gn_table_comment(w, "density: 1 + %.17g Y2 + %.17g Y4 + %.17g Y6 "
-                        "(imole-2014 Eq. 25; eps column = E2)",
+    gn_table_comment(w,
+                     "density: 1 + %.17g Y2 + %.17g Y4 + %.17g Y6 "
+                     "(imole-2014 Eq. 25; eps column = E2)",
                      o->legendre[0], o->legendre[1], o->legendre[2]);
   gn_table_comment(w, "units: stiffness per unit a = n mu d^3/(sqrt(3) "
                       "(2 - nu)) (Eq. 13); Voigt order 11 22 33 23 13 12");
   if (!o->matrix)
     gn_table_columns(w, 12, cols);
-  static const double defg[] = {0.2}, defe[] = {0.1};
+  static const double defg[] = { 0.2 }, defe[] = { 0.1 };
   const double *list;
   size_t n;
   if (o->model == GN_MODEL_HERTZ) {
@@ -721,8 +753,8 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
   }
   int status = CLI_EXIT_OK;
   for (size_t k = 0; k < n; k++) {
-    gn_stiffness_spec sp = {o->model, NAN, NAN, NAN, o->delta0, o->khat,
-                            ratio};
+    gn_stiffness_spec sp
+        = { o->model, NAN, NAN, NAN, o->delta0, o->khat, ratio };
     double g = NAN;
     if (o->model == GN_MODEL_HERTZ) {
       if (o->have_state) {
@@ -738,9 +770,12 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
     double C[3][3][3][3], V[6][6], c5[6];
     int st;
     if (o->have_legendre) {
-      gn_moduli_general gg = {o->legendre[0], o->legendre[1], o->legendre[2],
-                              o->model == GN_MODEL_HERTZ ? 0.5 : 0.0, sp.b,
-                              sp.c, o->delta0, o->khat, ratio};
+      gn_moduli_general gg
+          = { o->legendre[0], o->legendre[1],
+              o->legendre[2], o->model == GN_MODEL_HERTZ ? 0.5 : 0.0,
+              sp.b,           sp.c,
+              o->delta0,      o->khat,
+              ratio };
       sp.eps = o->legendre[0];
       st = gn_moduli_general_tensor(&gg, C, NULL);
     } else
@@ -761,13 +796,13 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
         gn_table_block(w, "linear eps=%g", sp.eps);
       gn_table_columns(w, 7, mcols);
       for (int i = 0; i < 6; i++) {
-        double v[7] = {i + 1, V[i][0], V[i][1], V[i][2],
-                       V[i][3], V[i][4], V[i][5]};
+        double v[7]
+            = { i + 1, V[i][0], V[i][1], V[i][2], V[i][3], V[i][4], V[i][5] };
         gn_table_row(w, 7, v);
       }
     } else {
-      const double v[12] = {g,     sp.b,  sp.c,  sp.eps, o->khat, ratio,
-                            c5[0], c5[1], c5[2], c5[3],  c5[4],   c5[5]};
+      const double v[12] = { g,     sp.b,  sp.c,  sp.eps, o->khat, ratio,
+                             c5[0], c5[1], c5[2], c5[3],  c5[4],   c5[5] };
       gn_table_row(w, 12, v);
     }
   }

@@ -40,10 +40,10 @@ typedef struct {
   size_t nsizes;
   double *fractions; /* --fractions */
   size_t nfractions;
-  int by_volume;      /* --by volume */
-  const char *radii;  /* --radii FILE */
-  const char *dump;   /* --dump FILE */
-  gn_reader_opts in;  /* its format (-F) */
+  int by_volume;     /* --by volume */
+  const char *radii; /* --radii FILE */
+  const char *dump;  /* --dump FILE */
+  gn_reader_opts in; /* its format (-F) */
   int in_set;
   const char *column; /* --column NAME */
   double cs;          /* --cs */
@@ -116,8 +116,8 @@ usage(void)
       "      --radii FILE       empirical: a table of radii ('-': stdin)\n"
       "      --column NAME      the column of --radii [radius]\n"
       "      --dump FILE        empirical: the radii of the first snapshot of\n"
-      "                         a DEM dump (granum-dump(5)), read with:\n" CLI_INPUT_HELP
-      "Computation:\n"
+      "                         a DEM dump (granum-dump(5)), read "
+      "with:\n" CLI_INPUT_HELP "Computation:\n"
       "      --cs CS            compacity (shielded surface fraction) [1]\n"
       "      --tol TOL          relative tolerance of the quadrature, from\n"
       "                         1.2e-14 to 0.1 [1e-10]\n"

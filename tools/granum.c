@@ -20,10 +20,11 @@ typedef struct {
 } command;
 
 static const command commands[] = {
-#define GN_COMMAND(name, fn, summary) {#name, fn, summary},
+#define GN_COMMAND(name, fn, summary) { #name, fn, summary },
 #include "commands.def"
 #undef GN_COMMAND
-    {NULL, NULL, NULL}};
+  { NULL, NULL, NULL }
+};
 
 static int
 usage(FILE *fp)
@@ -36,11 +37,12 @@ usage(FILE *fp)
           gn_version());
   for (const command *c = commands; c->name; c++)
     fprintf(fp, "  %-10s %s\n", c->name, c->summary);
-  fprintf(fp, "\n"
-              "`granum COMMAND --help` prints the options of a command;\n"
-              "`man granum-COMMAND` documents every option and output column.\n"
-              "Tables are TAB-separated with '#' provenance lines and one line\n"
-              "of column names (man granum, TABLES).\n");
+  fprintf(fp,
+          "\n"
+          "`granum COMMAND --help` prints the options of a command;\n"
+          "`man granum-COMMAND` documents every option and output column.\n"
+          "Tables are TAB-separated with '#' provenance lines and one line\n"
+          "of column names (man granum, TABLES).\n");
   return 0;
 }
 
@@ -54,8 +56,8 @@ main(int argc, char **argv)
     return 0;
   }
   const char *cmd = argv[1];
-  if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0 ||
-      strcmp(cmd, "help") == 0)
+  if (strcmp(cmd, "-h") == 0 || strcmp(cmd, "--help") == 0
+      || strcmp(cmd, "help") == 0)
     return usage(stdout);
   if (strcmp(cmd, "-V") == 0 || strcmp(cmd, "--version") == 0) {
     printf("granum %s\n", gn_version());

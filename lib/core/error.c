@@ -12,8 +12,8 @@ const char *
 gn_strerror(int status)
 {
   switch (status) {
-#define GN_ERROR_CASE_(name, value, msg) \
-  case name:                             \
+#define GN_ERROR_CASE_(name, value, msg)                                       \
+  case name:                                                                   \
     return msg;
     GN_ERROR_LIST(GN_ERROR_CASE_)
 #undef GN_ERROR_CASE_

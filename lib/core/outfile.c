@@ -70,8 +70,8 @@ gn_outfile_finish(gn_outfile *o, int commit, gn_errctx *e)
   if (o->tmp) {
     if (commit) {
       if (rename(o->tmp, o->path) != 0) {
-        rc = gn_error_set(e, GN_EIO, o->path, 0, "cannot rename %s: %s",
-                          o->tmp, strerror(errno));
+        rc = gn_error_set(e, GN_EIO, o->path, 0, "cannot rename %s: %s", o->tmp,
+                          strerror(errno));
         unlink(o->tmp);
       }
     } else {

@@ -13,8 +13,8 @@
 #include <granum/gn_error.h>
 
 typedef struct {
-  char *path;  /* the final name (the link's target for a link) */
-  char *tmp;   /* the temporary name, NULL when writing directly */
+  char *path; /* the final name (the link's target for a link) */
+  char *tmp;  /* the temporary name, NULL when writing directly */
 } gn_outfile;
 
 /* Open for writing; returns an fd (>= 0) or -1 with e filled (GN_EIO or

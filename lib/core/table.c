@@ -22,7 +22,7 @@ struct gn_table_writer {
   int digits;
   int header;
   int nblocks;
-  int ncell;      /* cells written in the current row */
+  int ncell; /* cells written in the current row */
   int failed;
 };
 
@@ -257,18 +257,18 @@ gn_table_writer_close(gn_table_writer **wp, int commit, gn_errctx *e)
 
 struct gn_table_reader {
   FILE *fp;
-  int own;          /* fclose at the end */
+  int own; /* fclose at the end */
   char *label;
-  char *buf;        /* current line */
+  char *buf; /* current line */
   size_t cap;
-  long line;        /* line number of buf */
+  long line; /* line number of buf */
   long row_line;
-  long names_line;  /* line of the column names, 0 when none */
+  long names_line; /* line of the column names, 0 when none */
   size_t ncols;
   char **names;
   int has_names;
   int allow_nonfinite;
-  int pending;      /* buf holds a data row not yet returned */
+  int pending; /* buf holds a data row not yet returned */
   char *comments;
   size_t ncomments;
 };
@@ -302,7 +302,8 @@ is_comment(const char *s)
   return *s == '#';
 }
 
-/* Split buf in place; returns the number of fields (up to max, counting all). */
+/* Split buf in place; returns the number of fields (up to max, counting all).
+ */
 static size_t
 split(char *s, char **fields, size_t max)
 {
@@ -379,8 +380,8 @@ append_comment(gn_table_reader *r, const char *s)
 }
 
 int
-gn_table_reader_open(gn_table_reader **rp, const char *path,
-                     const char *label, gn_errctx *e)
+gn_table_reader_open(gn_table_reader **rp, const char *path, const char *label,
+                     gn_errctx *e)
 {
   *rp = NULL;
   gn_table_reader *r = calloc(1, sizeof *r);
@@ -400,8 +401,8 @@ gn_table_reader_open(gn_table_reader **rp, const char *path,
     r->fp = fopen(path, "r");
     r->own = 1;
     if (!r->fp) {
-      int status = gn_error_set(e, GN_EIO, lab, 0, "cannot open: %s",
-                                strerror(errno));
+      int status
+          = gn_error_set(e, GN_EIO, lab, 0, "cannot open: %s", strerror(errno));
       free(r->label);
       free(r);
       return status;
@@ -500,8 +501,7 @@ gn_table_reader_set_names(gn_table_reader *r, size_t n,
 {
   if (n != r->ncols)
     return gn_error_set(e, GN_EINVAL, r->label, 0,
-                        "%zu column names given for %zu columns", n,
-                        r->ncols);
+                        "%zu column names given for %zu columns", n, r->ncols);
   for (size_t k = 0; k < n; k++) {
     char *s = strdup(names[k]);
     if (!s)

@@ -142,8 +142,7 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
   }
   double vt[3] = { u[0] - vn * n[0], u[1] - vn * n[1], u[2] - vn * n[2] };
   double vhn = gn_dot3(uh, n);
-  double vh[3]
-      = { uh[0] - vhn * n[0], uh[1] - vhn * n[1], uh[2] - vhn * n[2] };
+  double vh[3] = { uh[0] - vhn * n[0], uh[1] - vhn * n[1], uh[2] - vhn * n[2] };
   /* the contact plane turned since the last step: bring the spring back
    * into it, keeping its length (a plain projection would shorten it by
    * cos of the angle turned every step, a loss of order dt that does not
@@ -200,8 +199,8 @@ gn_dem_contact_force(const gn_dem_params *p, const double n[3], double delta,
   gn_dem_params q = *p;
   resolve_params(&q);
   double dummy[3] = { 0, 0, 0 };
-  contact_law(&q, q.mu > 0, n, delta, u_rel, u_rel, rstar, dt, xi ? xi : dummy, f_n,
-              ft, sliding);
+  contact_law(&q, q.mu > 0, n, delta, u_rel, u_rel, rstar, dt, xi ? xi : dummy,
+              f_n, ft, sliding);
 }
 
 int
@@ -536,15 +535,14 @@ forces(gn_dem *d, int setup)
                            ai * hi[2] + aj * hj[2] };
           gn_cross3(wh, nv, wn);
           for (int a = 0; a < 3; a++)
-            uh[a] = d->v[3 * i + a] - d->v[3 * j + a] + d->Edot[a] * l[a]
-                    - wn[a];
+            uh[a]
+                = d->v[3 * i + a] - d->v[3 * j + a] + d->Edot[a] * l[a] - wn[a];
         }
       }
       double rstar = p->model == GN_DEM_HERTZ ? r[i] * r[j] / rs : 0.0;
       double fnm, ft[3];
       int sl;
-      contact_law(p, fr, nv, delta, u, uh, rstar, dt,
-                  fr ? d->xi + 3 * k : NULL,
+      contact_law(p, fr, nv, delta, u, uh, rstar, dt, fr ? d->xi + 3 * k : NULL,
                   &fnm, ft, &sl);
       double F[3]
           = { fnm * nv[0] + ft[0], fnm * nv[1] + ft[1], fnm * nv[2] + ft[2] };

@@ -19,19 +19,19 @@ extern "C" {
 #endif
 
 /* X(name, value, message) */
-#define GN_ERROR_LIST(X)                                                     \
-  X(GN_OK, 0, "success")                                                     \
-  X(GN_EOF, 1, "end of input")                                               \
-  X(GN_EDOM, -1, "argument outside the domain of the function")              \
-  X(GN_EINVAL, -2, "invalid argument")                                       \
-  X(GN_ENOMEM, -3, "out of memory")                                          \
-  X(GN_EIO, -4, "input/output error")                                        \
-  X(GN_EFORMAT, -5, "malformed input")                                       \
-  X(GN_ESING, -6, "singular or degenerate problem")                          \
-  X(GN_EMAXITER, -7, "iteration limit reached without convergence")          \
-  X(GN_ELOSS, -8, "loss of accuracy: requested tolerance not reached")       \
-  X(GN_ESOLVER, -9, "failure in an underlying solver (GSL, LAPACK, CVODE)") \
-  X(GN_ERANGE, -10, "result overflows or underflows")                        \
+#define GN_ERROR_LIST(X)                                                       \
+  X(GN_OK, 0, "success")                                                       \
+  X(GN_EOF, 1, "end of input")                                                 \
+  X(GN_EDOM, -1, "argument outside the domain of the function")                \
+  X(GN_EINVAL, -2, "invalid argument")                                         \
+  X(GN_ENOMEM, -3, "out of memory")                                            \
+  X(GN_EIO, -4, "input/output error")                                          \
+  X(GN_EFORMAT, -5, "malformed input")                                         \
+  X(GN_ESING, -6, "singular or degenerate problem")                            \
+  X(GN_EMAXITER, -7, "iteration limit reached without convergence")            \
+  X(GN_ELOSS, -8, "loss of accuracy: requested tolerance not reached")         \
+  X(GN_ESOLVER, -9, "failure in an underlying solver (GSL, LAPACK, CVODE)")    \
+  X(GN_ERANGE, -10, "result overflows or underflows")                          \
   X(GN_ENOTSUP, -11, "not supported by this build or this format")
 
 enum gn_status {

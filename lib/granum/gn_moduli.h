@@ -130,8 +130,7 @@ typedef struct {
 } gn_moduli_state;
 
 /* Hertz state from (b, c) and k-hat (Eqs. 15-17); I1, I2 by AUTO. */
-int gn_moduli_hertz_state(double b, double c, double khat,
-                          gn_moduli_state *st);
+int gn_moduli_hertz_state(double b, double c, double khat, gn_moduli_state *st);
 /* Linear state from eps (Eq. 21, |eps| <= 1 keeps f >= 0), k-hat and
  * Delta0 > 0. */
 int gn_moduli_linear_state(double eps, double khat, double delta0,
@@ -160,9 +159,8 @@ double gn_moduli_g_iso(double k0, double delta0);
  *   A1313/G = 3 kratio I1 I2/(sqrt(Delta0) (2 I2 + I1)).
  * Finite and continuous on the whole plane (0 when every contact is open).
  * err fields carry the propagated error of I1, I2. */
-int gn_moduli_hertz_normalised(double b, double c, double delta0,
-                               double kratio, gn_result *a1212_g,
-                               gn_result *a1313_g);
+int gn_moduli_hertz_normalised(double b, double c, double delta0, double kratio,
+                               gn_result *a1212_g, gn_result *a1313_g);
 /* Normalised linear moduli (Eqs. 35, 36): first order as printed (exact = 0)
  * or exact in eps (exact = 1): B1313/G = kratio (5-2e)(5+4e)/(5(5+e)). */
 void gn_moduli_linear_normalised(double eps, double kratio, int exact,
@@ -196,12 +194,12 @@ typedef enum { GN_MODEL_HERTZ = 0, GN_MODEL_LINEAR = 1 } gn_contact_model;
 
 typedef struct {
   gn_contact_model model;
-  double b, c;       /* Hertz: the state (Eq. 9) */
-  double eps;        /* linear: the anisotropy of Eq. (21), |eps| <= 1 */
-  double delta0;     /* linear: the initial volume strain (stiffness) */
-  double khat;       /* coordination number */
-  double ratio_nt;   /* K_N/K_T: 1 is the paper's neglect (Eqs. 12, 24);
-                        gn_moduli_kn_kt(nu) for grains of Poisson ratio nu */
+  double b, c;     /* Hertz: the state (Eq. 9) */
+  double eps;      /* linear: the anisotropy of Eq. (21), |eps| <= 1 */
+  double delta0;   /* linear: the initial volume strain (stiffness) */
+  double khat;     /* coordination number */
+  double ratio_nt; /* K_N/K_T: 1 is the paper's neglect (Eqs. 12, 24);
+                      gn_moduli_kn_kt(nu) for grains of Poisson ratio nu */
 } gn_stiffness_spec;
 
 /* K_N/K_T = (2 - nu)/(2 (1 - nu)) from Eqs. (6), (7) (9/8 at nu = 0.2);
@@ -213,8 +211,7 @@ double gn_moduli_kn_kt(double nu);
  * tolerance 1e-13); the linear one is exact.  Returns GN_OK, GN_EINVAL
  * (bad spec), or the status of the quadrature (GN_ELOSS, GN_ESOLVER,
  * GN_ENOMEM). */
-int gn_moduli_full_tensor(const gn_stiffness_spec *spec,
-                          double C[3][3][3][3]);
+int gn_moduli_full_tensor(const gn_stiffness_spec *spec, double C[3][3][3][3]);
 /* ---- beyond the paper: the general engine --------------------------------
  *
  * An axisymmetric contact density given by its Legendre coefficients in the
@@ -242,8 +239,8 @@ typedef struct {
  * somewhere on the sphere (checked at 2001 points of x and at the extrema
  * of the polynomial), GN_EINVAL for an exponent other than 0 or 0.5 or a
  * bad parameter, or the status of the quadrature. */
-int gn_moduli_general_tensor(const gn_moduli_general *g,
-                             double C[3][3][3][3], gn_moduli_state *st);
+int gn_moduli_general_tensor(const gn_moduli_general *g, double C[3][3][3][3],
+                             gn_moduli_state *st);
 
 /* 6x6 Voigt matrix of a tensor with minor symmetries (order 11 22 33 23 13
  * 12, engineering shear strains), and the constants of a transversely

@@ -71,13 +71,13 @@ typedef struct {
 
   /* contacts */
   size_t m, m_cap;
-  size_t *i, *j;    /* particle indices; j may be GN_NO_PARTICLE (wall) */
-  double *f;        /* total force on i by j, 3m */
-  double *ft;       /* tangential part, 3m (GN_HAS_FT) */
-  double *branch;   /* branch vector j -> i, 3m (GN_HAS_BRANCH) */
-  double *cpoint;   /* contact point, 3m (GN_HAS_CPOINT) */
-  double *delta;    /* normal overlap, m (GN_HAS_DELTA) */
-  double *delta_t;  /* tangential overlap, m (GN_HAS_DELTA_T) */
+  size_t *i, *j;   /* particle indices; j may be GN_NO_PARTICLE (wall) */
+  double *f;       /* total force on i by j, 3m */
+  double *ft;      /* tangential part, 3m (GN_HAS_FT) */
+  double *branch;  /* branch vector j -> i, 3m (GN_HAS_BRANCH) */
+  double *cpoint;  /* contact point, 3m (GN_HAS_CPOINT) */
+  double *delta;   /* normal overlap, m (GN_HAS_DELTA) */
+  double *delta_t; /* tangential overlap, m (GN_HAS_DELTA_T) */
 
   /* id -> index lookup (open addressing), built by gn_snapshot_index() */
   size_t *lookup;

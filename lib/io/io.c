@@ -9,9 +9,9 @@
 static const struct {
   const char *name;
   gn_format fmt;
-} formats[] = {{"auto", GN_FMT_AUTO},         {"native", GN_FMT_NATIVE},
-               {"lammps", GN_FMT_LAMMPS},     {"liggghts", GN_FMT_LIGGGHTS},
-               {"mercury", GN_FMT_MERCURY},   {"hdf5", GN_FMT_HDF5}};
+} formats[] = { { "auto", GN_FMT_AUTO },       { "native", GN_FMT_NATIVE },
+                { "lammps", GN_FMT_LAMMPS },   { "liggghts", GN_FMT_LIGGGHTS },
+                { "mercury", GN_FMT_MERCURY }, { "hdf5", GN_FMT_HDF5 } };
 
 int
 gn_format_parse(const char *name, gn_format *fmt)

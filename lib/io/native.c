@@ -225,7 +225,8 @@ expect_item(native_reader *r, gn_errctx *e, const char *name, const char **rest)
   if (!is_item(r->buf, rest) || !gn_text_word_is(*rest, name))
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "expected 'ITEM: %s', found '%.60s'%s", name, r->buf,
-                        is_item(r->buf, rest) && gn_text_word_is(*rest, "NUMBER")
+                        is_item(r->buf, rest)
+                                && gn_text_word_is(*rest, "NUMBER")
                             ? " (a LAMMPS dump? read it with -F lammps and "
                               "--contacts FILE)"
                             : "");
@@ -807,11 +808,11 @@ gn_io_native_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
 /* ------------------------------------------------------------- writer */
 
 typedef struct {
-  FILE *fp;      /* plain output (NULL when gz) */
-  gzFile gz;     /* gzip'ed output */
+  FILE *fp;         /* plain output (NULL when gz) */
+  gzFile gz;        /* gzip'ed output */
   const char *path; /* final name (NULL for stdout), owned by out */
   gn_outfile out;   /* complete under its name only after a commit */
-  char *line;    /* line buffer */
+  char *line;       /* line buffer */
   size_t cap, len;
   int failed;
   int wrote_magic;
@@ -1106,8 +1107,7 @@ writer_file(native_writer *w, const char *path, gn_errctx *e)
     close(fd);
     gn_outfile_finish(&w->out, 0, NULL);
     w->path = NULL;
-    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
-                        strerror(err));
+    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s", strerror(err));
   }
   return GN_OK;
 }

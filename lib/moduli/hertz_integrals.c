@@ -42,8 +42,8 @@ typedef long double xr;
  * at the branch switches, ~28 at r^2 = 1/2 in region C), with margin. */
 #define CLOSED_AMP 64.0
 
-static const char *const method_names[] = {"auto",   "paper", "closed",
-                                           "series", "quad",  "gauss"};
+static const char *const method_names[]
+    = { "auto", "paper", "closed", "series", "quad", "gauss" };
 #define N_METHODS (sizeof method_names / sizeof *method_names)
 
 const char *
@@ -97,19 +97,31 @@ underflow_err(double b, double c, double val, double k)
  * once).  For |t| <= 1/8 the 18-term Horner sum truncates at
  * < 8^-18 * 1.3e-5 / (2/3) ~ 1e-21 relative. */
 static const double series_i1[18] = {
-  1.3333333333333333,      0.13333333333333333,    -0.014285714285714285,
-  0.003968253968253968,    -0.0015782828282828283, 0.0007648601398601399,
-  -0.00042067307692307695, 0.0002527573529411765,  -0.00016213053889318886,
-  0.00010937377623746867,  -7.679941244500517e-05, 5.5714482846467394e-05,
-  -4.1527924714265044e-05, 3.1669173356369236e-05, -2.4627525363535983e-05,
-  1.9478133696614823e-05,  -1.5634680529693504e-05, 1.2714052608804813e-05};
-static const double series_i2[18] = {
-  0.6666666666666666,     0.2,                    -0.03571428571428571,
-  0.013888888888888888,   -0.007102272727272727,  0.004206730769230769,
-  -0.002734375,           0.0018956801470588235,  -0.0013781095805921052,
-  0.0010390508742559525,  -0.0008063938306725544, 0.000640716552734375,
-  -0.000519099058928313,  0.00042753384031098466, -0.00035709911777127173,
-  0.00030191107229752976, -0.0002579722287399428, 0.00022249592065408424};
+  1.3333333333333333,      0.13333333333333333,     -0.014285714285714285,
+  0.003968253968253968,    -0.0015782828282828283,  0.0007648601398601399,
+  -0.00042067307692307695, 0.0002527573529411765,   -0.00016213053889318886,
+  0.00010937377623746867,  -7.679941244500517e-05,  5.5714482846467394e-05,
+  -4.1527924714265044e-05, 3.1669173356369236e-05,  -2.4627525363535983e-05,
+  1.9478133696614823e-05,  -1.5634680529693504e-05, 1.2714052608804813e-05
+};
+static const double series_i2[18] = { 0.6666666666666666,
+                                      0.2,
+                                      -0.03571428571428571,
+                                      0.013888888888888888,
+                                      -0.007102272727272727,
+                                      0.004206730769230769,
+                                      -0.002734375,
+                                      0.0018956801470588235,
+                                      -0.0013781095805921052,
+                                      0.0010390508742559525,
+                                      -0.0008063938306725544,
+                                      0.000640716552734375,
+                                      -0.000519099058928313,
+                                      0.00042753384031098466,
+                                      -0.00035709911777127173,
+                                      0.00030191107229752976,
+                                      -0.0002579722287399428,
+                                      0.00022249592065408424 };
 
 /* Horner sums for |t| <= 1/8, in double.  Rounding: each Horner step adds
  * <= 1/2 ulp of a partial sum dominated by the first coefficient; the total
@@ -481,11 +493,11 @@ quad_method(double b, double c, struct integrand *fp, const double pref[2],
             gn_result *I2)
 {
   struct integrand f = *fp;
-  gsl_function F = {integrand_y, &f};
+  gsl_function F = { integrand_y, &f };
   if (!(tol > 0))
     tol = 1e-12;
   int st = GN_OK;
-  gn_result *out[2] = {I1, I2};
+  gn_result *out[2] = { I1, I2 };
   for (int k = 0; k < 2; k++) {
     double v = 0, e = 0;
     f.which = k + 1;
@@ -517,8 +529,8 @@ quad_method(double b, double c, struct integrand *fp, const double pref[2],
     } else if (sing)
       s = gsl_integration_qags(&F, 0, 1, 0.0, tol, QUAD_LIMIT, ws->w, &v, &e);
     else
-      s = gsl_integration_qag(&F, 0, 1, 0.0, tol, QUAD_LIMIT,
-                              GSL_INTEG_GAUSS21, ws->w, &v, &e);
+      s = gsl_integration_qag(&F, 0, 1, 0.0, tol, QUAD_LIMIT, GSL_INTEG_GAUSS21,
+                              ws->w, &v, &e);
     out[k]->val = pref[k] * v;
     /* pref[k] is a product of up to three factors, each of which may round
      * below DBL_MIN: 4 DBL_TRUE_MIN covers those roundings */
@@ -535,8 +547,8 @@ gauss_method(double b, double c, struct integrand *fp, const double pref[2],
              gn_hertz_workspace *ws, gn_result *I1, gn_result *I2)
 {
   struct integrand f = *fp;
-  gsl_function F = {integrand_y, &f};
-  gn_result *out[2] = {I1, I2};
+  gsl_function F = { integrand_y, &f };
+  gn_result *out[2] = { I1, I2 };
   /* Near an end point the nodes of an n-point rule are ~ 1/n^2 apart: a
    * bend narrower than a few of those is not resolved by either rule, and
    * |Q_n - Q_(n/2)| would not see the error.  Then say so. */
@@ -711,9 +723,8 @@ gn_hertz_moment_quad(double b, double c, int power, double tol, gn_result *r)
     return GN_ENOMEM;
   }
   double v = 0, e = 0;
-  gsl_function F = {moment_y, &mo};
-  int s = sing ? gsl_integration_qags(&F, 0, 1, 0.0, tol, QUAD_LIMIT, w, &v,
-                                      &e)
+  gsl_function F = { moment_y, &mo };
+  int s = sing ? gsl_integration_qags(&F, 0, 1, 0.0, tol, QUAD_LIMIT, w, &v, &e)
                : gsl_integration_qag(&F, 0, 1, 0.0, tol, QUAD_LIMIT,
                                      GSL_INTEG_GAUSS21, w, &v, &e);
   gsl_integration_workspace_free(w);

@@ -89,13 +89,14 @@ gn_moduli_tensor(const gn_moduli_state *st, double C[3][3][3][3])
     for (int j = 0; j < 3; j++)
       for (int s = 0; s < 3; s++)
         for (int t = 0; t < 3; t++)
-          C[i][j][s][t] =
-              al / 2 * (kron(i, s) * kron(t, j) + kron(i, t) * kron(s, j))
-              + bk * axis(i) * axis(j) * axis(s) * axis(t)
-              + ak * (kron(i, s) * axis(t) * axis(j)
-                      + kron(i, t) * axis(s) * axis(j)
-                      + kron(j, s) * axis(t) * axis(i)
-                      + kron(j, t) * axis(s) * axis(i));
+          C[i][j][s][t]
+              = al / 2 * (kron(i, s) * kron(t, j) + kron(i, t) * kron(s, j))
+                + bk * axis(i) * axis(j) * axis(s) * axis(t)
+                + ak
+                      * (kron(i, s) * axis(t) * axis(j)
+                         + kron(i, t) * axis(s) * axis(j)
+                         + kron(j, s) * axis(t) * axis(i)
+                         + kron(j, t) * axis(s) * axis(i));
 }
 
 void
@@ -109,12 +110,13 @@ gn_moduli_linear_tensor_eq28(double eps, double khat, double delta0,
     for (int j = 0; j < 3; j++)
       for (int m = 0; m < 3; m++)
         for (int n = 0; n < 3; n++)
-          B[i][j][m][n] =
-              c1 * (kron(i, m) * kron(n, j) + kron(i, n) * kron(m, j))
-              + c2 * (kron(i, m) * axis(j) * axis(n)
-                      + kron(j, m) * axis(i) * axis(n)
-                      + kron(i, n) * axis(j) * axis(m)
-                      + kron(j, n) * axis(i) * axis(m));
+          B[i][j][m][n]
+              = c1 * (kron(i, m) * kron(n, j) + kron(i, n) * kron(m, j))
+                + c2
+                      * (kron(i, m) * axis(j) * axis(n)
+                         + kron(j, m) * axis(i) * axis(n)
+                         + kron(i, n) * axis(j) * axis(m)
+                         + kron(j, n) * axis(i) * axis(m));
 }
 
 static double
@@ -179,10 +181,11 @@ gn_moduli_hertz_normalised(double b, double c, double delta0, double kratio,
   if (den > 0) {
     double f = i1.val * i2.val / den;
     a1313_g->val = 3 * kratio * f / sd;
-    a1313_g->err = 3 * fabs(kratio) / sd
-                       * (2 * i2.val * i2.val * i1.err + i1.val * i1.val * i2.err)
-                       / (den * den)
-                   + 4 * DBL_EPSILON * fabs(a1313_g->val);
+    a1313_g->err
+        = 3 * fabs(kratio) / sd
+              * (2 * i2.val * i2.val * i1.err + i1.val * i1.val * i2.err)
+              / (den * den)
+          + 4 * DBL_EPSILON * fabs(a1313_g->val);
   } else {
     a1313_g->val = 0;
     a1313_g->err = 0;
@@ -290,9 +293,8 @@ int
 gn_moduli_general_tensor(const gn_moduli_general *g, double C[3][3][3][3],
                          gn_moduli_state *st_out)
 {
-  if (!g || !(g->ratio_nt > 0) || !isfinite(g->ratio_nt)
-      || !isfinite(g->khat) || !isfinite(g->e2) || !isfinite(g->e4)
-      || !isfinite(g->e6))
+  if (!g || !(g->ratio_nt > 0) || !isfinite(g->ratio_nt) || !isfinite(g->khat)
+      || !isfinite(g->e2) || !isfinite(g->e4) || !isfinite(g->e6))
     return GN_EINVAL;
   int hertz = g->exponent == 0.5;
   if (!hertz && g->exponent != 0)
@@ -344,7 +346,7 @@ gn_moduli_general_tensor(const gn_moduli_general *g, double C[3][3][3][3],
       if (d[i] != 0)
         m[k] += d[i] * J[k + i];
   }
-  gn_moduli_state st = {0, 0, 0};
+  gn_moduli_state st = { 0, 0, 0 };
   st.alpha = g->khat / 4 * (m[0] - m[1]);
   st.beta = g->khat / 2 * m[1] - st.alpha;
   finish_state(&st);
@@ -356,12 +358,12 @@ gn_moduli_general_tensor(const gn_moduli_general *g, double C[3][3][3][3],
   /* (K_N/K_T - 1) int W d_i d_j d_s d_t dOmega, W = k/(4 pi) rho w:
    * = k/2 <.>_phi int rho w (1 - x^2)^((a+bb)/2) x^n3 dx */
   double kf = g->khat / 2 * (g->ratio_nt - 1);
-  double mom[3] = {m[0] - 2 * m[1] + m[2], m[1] - m[2], m[2]}; /* n3=0,2,4 */
+  double mom[3] = { m[0] - 2 * m[1] + m[2], m[1] - m[2], m[2] }; /* n3=0,2,4 */
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++)
       for (int a = 0; a < 3; a++)
         for (int t = 0; t < 3; t++) {
-          int idx[4] = {i, j, a, t}, n[3] = {0, 0, 0};
+          int idx[4] = { i, j, a, t }, n[3] = { 0, 0, 0 };
           for (int k = 0; k < 4; k++)
             n[idx[k]]++;
           if (n[2] % 2)
@@ -376,8 +378,8 @@ gn_moduli_full_tensor(const gn_stiffness_spec *sp, double C[3][3][3][3])
 {
   if (!sp)
     return GN_EINVAL;
-  gn_moduli_general g = {0, 0, 0, 0, sp->b, sp->c, sp->delta0, sp->khat,
-                         sp->ratio_nt};
+  gn_moduli_general g
+      = { 0, 0, 0, 0, sp->b, sp->c, sp->delta0, sp->khat, sp->ratio_nt };
   if (sp->model == GN_MODEL_HERTZ)
     g.exponent = 0.5;
   else if (sp->model == GN_MODEL_LINEAR) {
@@ -389,8 +391,8 @@ gn_moduli_full_tensor(const gn_stiffness_spec *sp, double C[3][3][3][3])
   return gn_moduli_general_tensor(&g, C, NULL);
 }
 
-static const int voigt_pair[6][2] = {{0, 0}, {1, 1}, {2, 2},
-                                     {1, 2}, {0, 2}, {0, 1}};
+static const int voigt_pair[6][2]
+    = { { 0, 0 }, { 1, 1 }, { 2, 2 }, { 1, 2 }, { 0, 2 }, { 0, 1 } };
 
 void
 gn_moduli_voigt(double C[3][3][3][3], double V[6][6])
