@@ -105,13 +105,29 @@ EXTRA_DIST += share/examples/demo-report.sh
 EXTRA_DIST += mk/tensor.am mk/moduli.am mk/poly.am mk/jam.am \
 	mk/snapshot.am mk/io.am mk/dem.am mk/polar.am mk/model.am mk/peers.am
 
-# ---- lint: cppcheck over the library and the tools -------------------------
-.PHONY: lint format
+# ---- lint and format -------------------------------------------------------
+# make lint: cppcheck over the library and the tools.  make format rewrites
+# the C files with clang-format 14 (Debian 12's clang-format); make
+# format-check only reports the files that differ (CI runs it).  Generated
+# reference tables (tests/*-ref.h) are left as their generators write them.
+GN_FORMAT_FILES = $(filter-out %-ref.h,$(wildcard $(srcdir)/lib/*.[ch] \
+	$(srcdir)/lib/*/*.[ch] $(srcdir)/tools/*.[ch] $(srcdir)/tests/*.[ch] \
+	$(srcdir)/tests/tools/*.c $(srcdir)/bench/*.[ch]))
+GN_CLANG_FORMAT_VERSION = 14
+.PHONY: lint format format-check format-version
 lint:
-	cppcheck --quiet --error-exitcode=1 --std=c11 --enable=warning,portability \
+	$(CPPCHECK) --quiet --error-exitcode=1 --std=c11 --enable=warning,portability \
 	  --inline-suppr -I$(srcdir)/lib -I$(srcdir)/tools -I$(top_builddir) \
 	  -D__GNUC__ $(srcdir)/lib $(srcdir)/tools
-format:
-	clang-format -i $(srcdir)/lib/*.[ch] $(srcdir)/lib/*/*.[ch] $(srcdir)/tools/*.[ch] \
-	  $(srcdir)/tests/*.[ch] $(srcdir)/bench/*.c
+format-version:
+	@v=`$(CLANG_FORMAT) --version | sed -n 's/.*version \([0-9]*\)\..*/\1/p'`; \
+	if test "x$$v" != "x$(GN_CLANG_FORMAT_VERSION)"; then \
+	  echo "format: $(CLANG_FORMAT) is version '$$v', the style is fixed with version $(GN_CLANG_FORMAT_VERSION) (Debian 12: apt-get install clang-format-14; make CLANG_FORMAT=clang-format-14)" >&2; \
+	  exit 1; fi
+format: format-version
+	$(CLANG_FORMAT) -i $(GN_FORMAT_FILES)
+format-check: format-version
+	@bad=0; for f in $(GN_FORMAT_FILES); do \
+	  $(CLANG_FORMAT) "$$f" | cmp -s - "$$f" || { echo "format-check: $$f differs from $(CLANG_FORMAT) (make format)"; bad=1; }; \
+	done; test $$bad = 0
 EXTRA_DIST += .clang-format

@@ -51,6 +51,10 @@ AC_CHECK_LIB([m], [cos])
 # (peer of the parser benchmark), lmp (LAMMPS interop test).
 AC_PATH_PROG([GNUPLOT], [gnuplot], [])
 AC_PATH_PROG([LMP], [lmp], [])
+# make format / format-check: the style is fixed with clang-format 14 (Debian
+# 12); make lint: cppcheck.
+AC_CHECK_PROGS([CLANG_FORMAT], [clang-format-14 clang-format], [clang-format])
+AC_CHECK_PROGS([CPPCHECK], [cppcheck], [cppcheck])
 
 # ---- compiler switches -----------------------------------------------------
 WARN_CFLAGS="-std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter"

@@ -107,8 +107,7 @@ gn_fit_opts_init(gn_fit_law law, gn_fit_opts *o)
   }
 }
 
-/* ---- the laws
- * ----------------------------------------------------------------- */
+/* ---- the laws ------------------------------------------------------------ */
 
 static int
 model(gn_fit_law law, const double *p, double x, double z, double *y)
@@ -162,8 +161,7 @@ gn_fit_eval(const gn_fit_result *r, double x, double z, double *y)
   return model(r->law, r->par, x, z, y);
 }
 
-/* ---- the fit
- * ----------------------------------------------------------------------- */
+/* ---- the fit ------------------------------------------------------------- */
 
 typedef struct {
   gn_fit_law law;

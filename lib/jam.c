@@ -333,8 +333,7 @@ gn_jam_fabric_e(double g3, double nu, double C, gn_result *r)
   return GN_OK;
 }
 
-/* ---- Eqs. 18, 19
- * -------------------------------------------------------------- */
+/* ---- Eqs. 18, 19 --------------------------------------------------------- */
 
 int
 gn_jam_qlaw_e(const gn_jam_qcoef *q, double nu, double nuc, gn_result *r)
@@ -416,8 +415,7 @@ gn_jam_eq19_e(gn_jam_qparam which, double nu, double nuc, gn_result *r)
   return st;
 }
 
-/* ---- Eqs. 16, 17
- * ---------------------------------------------------------------- */
+/* ---- Eqs. 16, 17 --------------------------------------------------------- */
 
 int
 gn_jam_evolution_e(double Qmax, double Q0, double beta, double eps_dev,
@@ -445,8 +443,7 @@ gn_jam_evolution(double Qmax, double Q0, double beta, double eps_dev)
   return gn_jam_evolution_e(Qmax, Q0, beta, eps_dev, &r) == GN_OK ? r.val : NAN;
 }
 
-/* ---- parameter sets from share/data
- * ------------------------------------------- */
+/* ---- parameter sets from share/data -------------------------------------- */
 
 typedef struct {
   size_t nrows, ncols;

@@ -341,7 +341,7 @@ typedef struct {
 static numbuf
 num(double x)
 {
-  numbuf b;
+  numbuf b = { { 0 } };
   cli_format_double(b.s, sizeof b.s, x);
   return b;
 }
@@ -352,8 +352,7 @@ res_or_nan(int st, const gn_result *r)
   return st == GN_OK ? r->val : NAN;
 }
 
-/* ---- the tables
- * -------------------------------------------------------------- */
+/* ---- the tables ---------------------------------------------------------- */
 
 static int
 do_nuc(const opts *o, gn_table_writer *w)
