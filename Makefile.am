@@ -55,9 +55,11 @@ AM_TESTS_ENVIRONMENT = \
 	LMP='$(LMP)'; export LMP; \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
-check_PROGRAMS = tests/test-table
+check_PROGRAMS = tests/test-table tests/tools/numcheck
 tests_test_table_LDADD = $(GN_TESTLIBS)
-TESTS = tests/test-table tests/tools/front.sh tests/tools/manpages.sh tests/tools/examples.sh
+# the shell tests' numeric checks (near, lt, ... of tests/tools/lib.sh)
+tests_tools_numcheck_LDADD = -lm
+TESTS = tests/tools/numcheck.sh tests/test-table tests/tools/front.sh tests/tools/manpages.sh tests/tools/examples.sh
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md .ci/run \
 	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm

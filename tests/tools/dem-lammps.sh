@@ -47,13 +47,13 @@ for pair in gran/hooke/history gran/hertz/history; do
   ok $rc "$pair: granum dem runs the same scene"
   set -- $(awk -v L=3 -f "$D/compare.awk" g.dump lmp.dump)
   diag_line="dx $1 dv $2 dw $3"
-  awk -v a="$1" -v b="$2" -v c="$3" 'BEGIN { exit !(a < 1e-10 && b < 1e-9 && c < 1e-9) }'
+  lt "$1" 1e-10 && lt "$2" 1e-9 && lt "$3" 1e-9
   ok $? "$pair: same trajectory after $ns steps ($diag_line)"
   run "$G" state --only p,pkin g.dump
   pg=$(awk -F'\t' '/^#/ { next } !h { h = 1; next } { v = $1 - $2 } END { printf "%.17g", v }' "$TMPD/out")
   near "$pg" "$plmp" 1e-9; ok $? "$pair: virial pressure $pg = LAMMPS $plmp"
   sl=$(column sliding g10.tsv | sort -g | tail -1)
-  awk -v s="$sl" 'BEGIN { exit !(s > 0) }'; ok $? "$pair: friction is mobilised ($sl sliding)"
+  gt "$sl" 0; ok $? "$pair: friction is mobilised ($sl sliding)"
 done
 
 # 2. head-on collision, gran/hooke, dt = t_c/50

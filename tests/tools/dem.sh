@@ -18,17 +18,16 @@ near "$nu" 0.72 1e-12; ok $? "target nu reached ($nu)"
 stage=$(column stage "$TMPD/log.tsv" | tail -1)
 [ "$stage" = 2 ]; ok $? "last row is the relaxation (stage $stage)"
 ratio=$(column ratio "$TMPD/log.tsv" | tail -1)
-awk -v r="$ratio" 'BEGIN { exit !(r < 1e-3) }'; ok $? "relaxed: Ekin/Epot = $ratio < 1e-3"
+lt "$ratio" 1e-3; ok $? "relaxed: Ekin/Epot = $ratio < 1e-3"
 run "$G" state --only step,nu,C,Cstar,p "$TMPD/d.dump"
 ok $rc "granum state reads the dump"
 cp "$TMPD/out" "$TMPD/state.tsv"
 nl=$(column step "$TMPD/log.tsv" | wc -l); ns=$(column step "$TMPD/state.tsv" | wc -l)
 [ "$nl" = "$ns" ] && [ "$nl" -gt 5 ]; ok $? "one snapshot per log row ($nl, $ns)"
 C=$(column Cstar "$TMPD/state.tsv" | tail -1)
-awk -v c="$C" 'BEGIN { exit !(c > 4) }'; ok $? "C* = $C > 4 at nu = 0.72"
+gt "$C" 4; ok $? "C* = $C > 4 at nu = 0.72"
 column p "$TMPD/state.tsv" >"$TMPD/ps"; column p "$TMPD/log.tsv" >"$TMPD/pl"
-paste "$TMPD/ps" "$TMPD/pl" | awk '{ d = $1 - $2; if (d < 0) d = -d;
-  m = $2 < 0 ? -$2 : $2; if (d > 1e-12 * m + 1e-300) bad++ } END { exit bad > 0 }'
+paste "$TMPD/ps" "$TMPD/pl" | near_rows 1e-12 0
 ok $? "granum state's p of every snapshot equals the kernel's (1e-12)"
 column C "$TMPD/state.tsv" >"$TMPD/cs"; column C "$TMPD/log.tsv" >"$TMPD/cl"
 cmp -s "$TMPD/cs" "$TMPD/cl"; ok $? "granum state's C equals the kernel's"
@@ -62,11 +61,11 @@ run "$G" dem $small --nu 0.66 --mu 0.3 --protocol uniaxial --strain 0.04 --rate 
 ok $rc "uniaxial cycle with friction"
 cp "$TMPD/out" "$TMPD/uni.tsv"
 lz=$(awk -F'\t' '/^#/ { next } !h { h = 1; next } { if ($3 == 2) z = $6; last = $6 } END { print z - last }' "$TMPD/uni.tsv")
-awk -v d="$lz" 'BEGIN { exit !(d < 1e-12 && d > -1e-12) }'; ok $? "cycle returns to Lz0 (diff $lz)"
+lt "$lz" 1e-12 && gt "$lz" -1e-12; ok $? "cycle returns to Lz0 (diff $lz)"
 emax=$(column ezz "$TMPD/uni.tsv" | sort -g | tail -1)
-awk -v e="$emax" 'BEGIN { exit !(e > 0.035 && e <= 0.04 + 1e-15) }'; ok $? "largest ezz $emax close to 0.04"
+gt "$emax" 0.035 && le "$emax" 0.040000000000001; ok $? "largest ezz $emax close to 0.04"
 sl=$(column sliding "$TMPD/uni.tsv" | sort -g | tail -1)
-awk -v s="$sl" 'BEGIN { exit !(s > 0) }'; ok $? "some contacts slide ($sl)"
+gt "$sl" 0; ok $? "some contacts slide ($sl)"
 run "$G" dem $small --nu 0.66 --model hertz --gn 2000 --protocol uniaxial --strain 0.04 --rate 1e-2 --load-only --every 100000
 ok $rc "hertz uniaxial loading"
 ez=$(column ezz "$TMPD/out" | tail -1)

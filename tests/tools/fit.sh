@@ -50,7 +50,7 @@ ok $rc "weighted evolution fit"
 for pv in Qmax:0.12 Q0:0.01 beta:25; do
   p=${pv%%:*}; t=${pv#*:}
   v=$(column "$p" "$TMPD/out"); e=$(column "${p}_err" "$TMPD/out")
-  awk -v v="$v" -v e="$e" -v t="$t" 'BEGIN { d = v - t; if (d < 0) d = -d; exit !(e > 0 && d < 3 * e) }'
+  finite "$v" "$e" && gt "$e" 0 && near_abs "$v" "$t" "$(awk -v e="$e" 'BEGIN { printf "%.17g", 3 * e }')"
   ok $? "$p = $v within 3 x $e of $t"
 done
 run "$GRANUM" fit --law evolution --y sdev --x eps_dev "$TMPD/ev.tsv"
@@ -59,8 +59,8 @@ hdr=$(grep -v '^#' "$TMPD/out" | head -1)
 [ "$hdr" = "$(printf 'eps_dev\tsdev\tfit\tresidual')" ]
 ok $? "data-point output has the columns eps_dev sdev fit residual"
 # residual = y - fit on every row
-bad=$(grep -v '^#' "$TMPD/out" | awk -F'\t' 'NR > 1 { d = $2 - $3 - $4; if (d < 0) d = -d; if (d > 1e-15) print }')
-[ -z "$bad" ]; ok $? "residual = sdev - fit on every row"
+grep -v '^#' "$TMPD/out" | awk -F'\t' 'NR > 1 { printf "%s %.17g\n", $4, $2 - $3 }' |
+  near_rows 0 1e-15; ok $? "residual = sdev - fit on every row"
 
 # errors
 run "$GRANUM" fit --law evolution --y nosuch "$TMPD/ev.tsv"

@@ -9,10 +9,9 @@ ok $rc "nuc mode runs"
 hdr=$(grep -v '^#' "$TMPD/out" | head -1)
 [ "$hdr" = "$(printf 'w\tnuc')" ]; ok $? "nuc columns are 'w nuc'"
 n=$(column w "$TMPD/out" | wc -l); [ "$n" -eq 9 ]; ok $? "range 1:5:0.5 gives 9 rows ($n)"
-bad=$(grep -v '^#' "$TMPD/out" | awk -F'\t' 'NR > 1 {
-  a = 0.6453; b = 0.6710; w = $1; ref = b - (b - a) * (3 / w^2 - 2 / w^3);
-  d = $2 - ref; if (d < 0) d = -d; if (d > 1e-15) print }')
-[ -z "$bad" ]; ok $? "nuc(w) equals Eq. 11 with Table 2 ISO"
+grep -v '^#' "$TMPD/out" | awk -F'\t' 'NR > 1 {
+  a = 0.6453; b = 0.6710; w = $1; printf "%s %.17g\n", $2, b - (b - a) * (3 / w^2 - 2 / w^3) }' |
+  near_rows 0 1e-15; ok $? "nuc(w) equals Eq. 11 with Table 2 ISO"
 grep -q '^# parameters: nuc0 = 0.6453' "$TMPD/out"; ok $? "provenance names the parameters"
 for m in uni:0.6394 dev:0.6381 ol2012:0.65; do
   run "$GRANUM" jam --mode "${m%%:*}" --w 1 --no-header
@@ -105,7 +104,7 @@ ok $rc "wc-dst runs"
 [ "$(column n_dst "$TMPD/out" | tr '\n' ' ')" = "0 2 1 " ]; ok $? "DST stresses: none, two (S-curve), one"
 s1=$(column sigma_dst1 "$TMPD/out" | sed -n 2p); s2=$(column sigma_dst2 "$TMPD/out" | sed -n 2p)
 g1=$(column gdot_dst1 "$TMPD/out" | sed -n 2p); g2=$(column gdot_dst2 "$TMPD/out" | sed -n 2p)
-awk -v a="$g1" -v b="$g2" 'BEGIN { exit !(a > b) }'; ok $? "S-shape: gdot falls between the DST stresses"
+gt "$g1" "$g2"; ok $? "S-shape: gdot falls between the DST stresses"
 # the closed form phi_DST = phi0 - (phi0 - phim) e^-x (1 + 2x), x = sigma*/sigma
 for s in "$s1" "$s2"; do
   p=$(awk -v s="$s" 'BEGIN { x = 1 / s; printf "%.17g", 0.64 - 0.06 * exp(-x) * (1 + 2 * x) }')

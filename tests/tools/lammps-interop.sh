@@ -45,9 +45,9 @@ cmp_tensor() { # cmp_tensor LABEL PREFIX (c_pr or c_pt); values in $sxx...
     s=${rest%%:*} a=${rest#*:}
     eval "sv=\$$s av=\$$a"
     ref=$(lmp "$2[$i]")
-    awk -v s="$sv" -v a="$av" -v r="$ref" -v p="$p" 'BEGIN {
-      d = (s - a) - r; if (d < 0) d = -d; if (p < 0) p = -p;
-      exit !(d <= 1e-12 * p) }'
+    finite "$sv" "$av" "$p" &&
+      near_abs "$(awk -v s="$sv" -v a="$av" 'BEGIN { printf "%.17g", s - a }')" "$ref" \
+        "$(awk -v p="$p" 'BEGIN { if (p < 0) p = -p; printf "%.17g", 1e-12 * p }')"
     ok $? "$1: $s - $a = sigma_ba vs LAMMPS $2[$i] = $ref (1e-12 p)"
   done
 }
@@ -116,7 +116,7 @@ scene() { # scene NAME PRESET PAIR_STYLE PAIR_COEFF PAIR_LOCAL_P
   [ "$N" = "$atoms" ]; ok $? "$name: N = $N particles"
   cs=$(lmp c_cs)
   # contact/atom counts each contact for both particles: sum = 2 contacts
-  awk -v a="$cs" -v b="$contacts" 'BEGIN { exit !(a == 2 * b) }'
+  near "$cs" "$((2 * contacts))" 0
   ok $? "$name: sum of compute contact/atom ($cs) = 2 x granum's contacts ($contacts)"
   near "$C" "$(awk -v s="$cs" -v n="$atoms" 'BEGIN { printf "%.17g", s / n }')" 1e-12
   ok $? "$name: C = $C agrees with LAMMPS's contact/atom mean to 1e-12"

@@ -31,9 +31,21 @@ column() {
 }
 # value NAME ROW FILE: the value in row ROW (1-based) of the named column
 value() { column "$1" "$3" | sed -n "${2}p"; }
-# near A B RELTOL: status 0 when |A-B| <= RELTOL*max(|B|,1e-300)
-near() {
-  awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN {
-    d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; if (m < 1e-300) m = 1e-300;
-    exit !(d <= t * m) }'
-}
+# Numeric checks (tests/tools/numcheck.c): status 0 when true, 1 when false,
+# 2 when a value is not a finite decimal number -- NaN, Inf, empty and
+# non-numeric values never pass.
+NUMCHECK=${NUMCHECK:-${top_builddir:?run through make check}/tests/tools/numcheck}
+# near A B RELTOL: |A-B| <= RELTOL*max(|B|,1e-300)
+near() { "$NUMCHECK" near "$@"; }
+# near_abs A B TOL: |A-B| <= TOL
+near_abs() { "$NUMCHECK" abs "$@"; }
+# lt A B, le A B, gt A B, ge A B: A < B, A <= B, A > B, A >= B
+lt() { "$NUMCHECK" lt "$@"; }
+le() { "$NUMCHECK" le "$@"; }
+gt() { "$NUMCHECK" gt "$@"; }
+ge() { "$NUMCHECK" ge "$@"; }
+# finite A...: every A is a finite number
+finite() { "$NUMCHECK" finite "$@"; }
+# near_rows RELTOL ABSTOL <PAIRS: at least one line, each "A B" (blank-
+# separated) with |A-B| <= RELTOL*|B| + ABSTOL
+near_rows() { "$NUMCHECK" rows "$@"; }

@@ -25,8 +25,7 @@ near "$(row 11 "$TMPD/i2")" 5e149 1e-15; ok $? "b = 1e-300, c = 1e300: I2 = sqrt
 run $G integrals -m quad --tol 1e-13 "$bc"
 ok $rc "integrals -m quad exits 0"
 column I1 "$TMPD/out" > "$TMPD/q1"
-bad=$(paste "$TMPD/i1" "$TMPD/q1" | awk '{d=$1-$2; if (d<0) d=-d; m=$1<0?-$1:$1; if (d > 1e-11*m + 1e-300) n++} END {print n+0}')
-[ "$bad" -eq 0 ]; ok $? "quad I1 = auto I1 to 1e-11 on every row ($bad off)"
+paste "$TMPD/q1" "$TMPD/i1" | near_rows 1e-11 0; ok $? "quad I1 = auto I1 to 1e-11 on every row"
 
 # paper: nan outside b, c > 0 (status -1), overflow at c = 1e300 -> exit 3
 run $G integrals -m paper "$bc"
@@ -45,14 +44,13 @@ column b "$TMPD/out" > "$TMPD/hb"
 near "$(row 1 "$TMPD/a12")" 1 1e-15 && near "$(row 1 "$TMPD/a13")" 1 1e-15; ok $? "hertz: A/G = 1 at gamma = 0"
 nneg=$(awk '$1 < 0' "$TMPD/hb" | wc -l)
 [ "$nneg" -ge 10 ]; ok $? "hertz: the path reaches b < 0 ($nneg rows)"
-nbad=$(cat "$TMPD/a12" "$TMPD/a13" | awk '$1 == "nan" || $1 == "inf" || $1 <= 0' | wc -l)
-[ "$nbad" -eq 0 ]; ok $? "hertz: finite positive moduli on the whole path"
+nbad=0; for a in $(cat "$TMPD/a12" "$TMPD/a13"); do gt "$a" 0 || nbad=$((nbad + 1)); done
+[ "$nbad" -eq 0 ] && [ -s "$TMPD/a12" ]; ok $? "hertz: finite positive moduli on the whole path ($nbad not)"
 # the Eq. 32 path as a --path table gives the same rows
 awk 'BEGIN { print "gamma\tdelta"; for (k = 0; k <= 20; k++) { g = k * 0.05; printf "%.17g\t%.17g\n", g, 1 - 0.8 * g * g } }' > "$TMPD/path.tsv"
 $G hertz --path "$TMPD/path.tsv" > "$TMPD/p.out"
 column A1313_G "$TMPD/p.out" > "$TMPD/pa13"
-bad=$(paste "$TMPD/a13" "$TMPD/pa13" | awk '{d=$1-$2; if (d<0) d=-d; if (d > 1e-14) n++} END {print n+0}')
-[ "$bad" -eq 0 ]; ok $? "hertz --path with the Eq. 32 table = Eq. 32"
+paste "$TMPD/a13" "$TMPD/pa13" | near_rows 0 1e-14; ok $? "hertz --path with the Eq. 32 table = Eq. 32"
 # A1212/G = (3/4) I1/sqrt(D0), whatever D0
 run $G hertz -g 0.3 --delta0 1e-4 -k 1.2
 column A1212_G "$TMPD/out" > "$TMPD/x"; column I1 "$TMPD/out" > "$TMPD/y"
@@ -81,7 +79,7 @@ near "$(cat "$TMPD/c66")" "$(awk '{printf "%.17g", 6 * $1 / 8}' "$TMPD/i1s")" 1e
 run $G stiffness --state 0.7,0.9 --khat 6
 column C66 "$TMPD/out" > "$TMPD/c66n"; column C11 "$TMPD/out" > "$TMPD/c11"; column C12 "$TMPD/out" > "$TMPD/c12"
 near "$(cat "$TMPD/c66n")" "$(paste "$TMPD/c11" "$TMPD/c12" | awk '{printf "%.17g", ($1 - $2) / 2}')" 1e-13; ok $? "stiffness: transversely isotropic, C66 = (C11 - C12)/2"
-awk -v a="$(cat "$TMPD/c66n")" -v b="$(cat "$TMPD/c66")" 'BEGIN { exit !(a > b) }'; ok $? "stiffness: K_N > K_T stiffens C66"
+gt "$(cat "$TMPD/c66n")" "$(cat "$TMPD/c66")"; ok $? "stiffness: K_N > K_T stiffens C66"
 run $G stiffness --model linear -e 0,0.1 --matrix
 [ "$(grep -c '^# block:' "$TMPD/out")" -eq 2 ] && [ "$(awk -F'\t' '$1 ~ /^[1-6]$/' "$TMPD/out" | wc -l)" -eq 12 ]; ok $? "stiffness --matrix: a 6x6 block per state"
 

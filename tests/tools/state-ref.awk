@@ -2,7 +2,8 @@
 # reference table REF (tests/gen/state-random.py) against the column of the
 # same name in GOT (a granum state table), row by row.  Exits 1 when a value
 # is off, printing each; else prints the count and the largest difference.
-# Tolerances: counts and flags exactly; nan only for nan; angles 1e-9
+# Tolerances: counts and flags exactly; nan only for nan; anything else that
+# is not a finite decimal number (-nan, inf, empty) is off; angles 1e-9
 # degrees absolute (eigenvectors of well separated eigenvalues); shape
 # factors 1e-10 (a ratio of deviator eigenvalues); everything else 1e-12
 # relative to max(|ref|, scale), where the scale of a stress component is
@@ -13,6 +14,9 @@ function tol(c) {
   if (c ~ /theta/) return 1e-9          # degrees, absolute
   if (c ~ /shape/) return 1e-10         # a ratio of deviator eigenvalues
   return 1e-12
+}
+function num(x) {  # a finite decimal number (not "-nan", "inf", "" or "1e")
+  return x ~ /^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$/
 }
 function scale(c, row) {  # the size a component is measured against
   if (c ~ /^(s|a)(xx|yy|zz|xy|xz|yz)(_[sw])?$/ || c ~ /^(p_[sw]|sigdev|sqdev|sdevstar|s[123]|sd[123]|pkin)$/)
@@ -37,6 +41,7 @@ END {
     if (!((k, c) in g)) { printf "no column %s\n", c; bad++; continue }
     a = g[k, c]; b = r[k, c]
     if (b == "nan" || a == "nan") { if (a != b) { printf "row %d %s: %s vs %s\n", k, c, a, b; bad++ } continue }
+    if (!num(a) || !num(b)) { printf "row %d %s: '%s' vs '%s' (not numbers)\n", k, c, a, b; bad++; continue }
     t = tol(c)
     if (t == "exact") { if (a + 0 != b + 0) { printf "row %d %s: %s vs %s\n", k, c, a, b; bad++ } continue }
     d = a - b; if (d < 0) d = -d

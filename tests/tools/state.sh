@@ -55,7 +55,7 @@ check sd1 1 "$(awk 'BEGIN { printf "%.17g", 2 / 3 }')" 1e-14
 check sshape 1 -0.5 1e-13
 check stheta1 1 90 1e-12
 check Fxx 1 "$(awk 'BEGIN { printf "%.17g", 1 / 3 }')" 1e-15
-v=$(val Fdev 1); near "$v" 0 0 || awk -v v="$v" 'BEGIN { exit !(v < 1e-15) }'
+v=$(val Fdev 1); near_abs "$v" 0 1e-15
 ok $? "Fdev = 0 for F = I/3 (got $v)"
 check g3 1 1 1e-14
 check strong 1 "$(awk 'BEGIN { printf "%.17g", 1 / 3 }')" 1e-15
@@ -93,7 +93,7 @@ run "$GRANUM" state --tension-positive --only sxx --no-header "$ex"
 [ "$(head -n 1 "$TMPD/out")" = -2 ]; ok $? "--tension-positive: sxx = -2"
 run "$GRANUM" state --axis x --only sdevstar,stheta1 --no-header "$ex"
 set -- $(head -n 1 "$TMPD/out")
-near "$1" 1 1e-14 && awk -v v="$2" 'BEGIN { exit !(v >= 0 && v < 1e-6) }'
+near "$1" 1 1e-14 && ge "$2" 0 && lt "$2" 1e-6
 ok $? "--axis x: sdevstar = 3/2 * 2/3 = 1, stheta1 = 0 (got $*)"
 
 # rattlers: with cmin 7 every particle is one

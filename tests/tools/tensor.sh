@@ -38,7 +38,7 @@ o="$T/a.out"
 chk() { # chk NAME ROW EXPECTED TOL MESSAGE
   v=$(value "$1" "$2" "$o")
   if [ "$3" = 0 ]; then
-    awk -v a="$v" -v t="$4" 'BEGIN { exit !(a <= t && a >= -t) }'
+    near_abs "$v" 0 "$4"
   else
     near "$v" "$3" "$4"
   fi

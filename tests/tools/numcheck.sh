@@ -1,0 +1,64 @@
+#!/bin/sh
+# numcheck.sh -- the numeric checks of lib.sh (tests/tools/numcheck.c) fail on
+# NaN, Inf, empty and non-numeric values and hold exactly where the relation
+# does.  Each case states the status it must give: 0 holds, 1 does not hold,
+# 2 not a finite decimal number.
+. "$top_srcdir/tests/tools/lib.sh"
+expect() { # expect STATUS NAME CHECK ARGS...
+  want=$1 name=$2; shift 2
+  "$@" 2>"$TMPD/err"; got=$?
+  [ "$got" -eq "$want" ]; ok $? "$name: status $got (want $want)"
+}
+for v in nan -nan NaN inf -inf Inf infinity '' abc 1e 1e+ . - ' 1' '1 ' 0x10 1e999 '1,5'; do
+  expect 2 "near '$v' 5 1e-9" near "$v" 5 1e-9
+  expect 2 "near 5 '$v' 1e-9" near 5 "$v" 1e-9
+  expect 2 "near 5 5 '$v'" near 5 5 "$v"
+  expect 2 "lt '$v' 1" lt "$v" 1
+  expect 2 "gt '$v' 0" gt "$v" 0
+  expect 2 "finite 1 '$v'" finite 1 "$v"
+done
+# an empty value against a reference of 0 (awk took it as 0)
+expect 2 "near '' 0 1e-9" near '' 0 1e-9
+expect 2 "near_abs '' 0 1" near_abs '' 0 1
+expect 2 "negative tolerance" near 1 1 -1e-9
+expect 2 "missing argument" near 1 1
+# exact, within, outside tolerance: the bounds by hand
+expect 0 "exact" near 0.1 0.1 0
+expect 0 "exact zero against zero" near 0 0 0
+expect 0 "exponent forms" near 1.5e-3 0.0015 0
+expect 0 "within: |1.000001 - 1| = 1e-6 <= 2e-6" near 1.000001 1 2e-6
+expect 1 "outside: |1.00001 - 1| = 1e-5 > 2e-6" near 1.00001 1 2e-6
+expect 0 "relative to |B|: |-2.0002 + 2| = 1e-4 * 2" near -2.0002 -2 1.0001e-4
+expect 1 "relative to |B|, not |A|" near 2 1 0.6
+expect 1 "sign matters" near -1 1 1
+expect 1 "tiny against zero is not zero" near 1e-200 0 1e-9
+expect 0 "absolute: |1e-13| <= 1e-12" near_abs 1e-13 0 1e-12
+expect 1 "absolute: |2e-12| > 1e-12" near_abs -2e-12 0 1e-12
+expect 0 "lt" lt 1 2
+expect 1 "lt equal" lt 2 2
+expect 0 "le equal" le 2 2
+expect 1 "le" le 3 2
+expect 0 "gt" gt 1e-3 -1
+expect 1 "gt equal" gt 0 0
+expect 0 "ge equal" ge -0 0
+expect 1 "ge" ge -1 0
+expect 0 "finite" finite 1 -2.5e-300 0
+expect 0 "an underflow is a number" near 1e-400 0 0
+# rows: a table of pairs on stdin
+rows() { # rows STATUS NAME RELTOL ABSTOL TEXT
+  want=$1 name=$2
+  printf "$5" | near_rows "$3" "$4" 2>"$TMPD/err"; got=$?
+  [ "$got" -eq "$want" ]; ok $? "near_rows, $name: status $got (want $want)"
+}
+rows 0 "all within" 1e-9 0 '1 1\n2\t2.000000001\n-3 -3\n'
+rows 0 "absolute part" 0 1e-12 '0 1e-13\n'
+rows 1 "one row outside" 1e-9 0 '1 1\n2 2.1\n3 3\n'
+rows 2 "no rows" 1 1 ''
+rows 2 "nan in a row" 1 1 '1 1\nnan 1\n'
+rows 2 "-nan in a row" 1 1 '1 -nan\n'
+rows 2 "inf in a row" 1 1 'inf inf\n'
+rows 2 "an empty field" 1 1 '1\t\n'
+rows 2 "a blank line" 1 1 '1 1\n\n'
+rows 2 "three fields" 1 1 '1 1 1\n'
+rows 2 "non-numeric" 1 1 'abc 1\n'
+done_testing
