@@ -429,77 +429,26 @@ fit_linear(fitctx *c, gn_fit_result *r)
     free(b);
     return fail(r, GN_EDOM, "the law is not finite at a data point%s", NULL);
   }
-  lapack_int info = LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', (lapack_int)n,
-                                  (lapack_int)m, 1, A, (lapack_int)m, b, 1);
-  if (info > 0) {
-    free(A);
-    free(b);
+  double chi2 = 0, x[GN_FIT_MAXPAR], cov[GN_FIT_MAXPAR * GN_FIT_MAXPAR];
+  st = gn_fit_lsq(n, m, A, b, x, cov, &chi2);
+  free(A);
+  free(b);
+  if (st == GN_ESING)
     return fail(r, GN_ESING,
-                "the data do not determine the parameters (rank-deficient "
-                "design matrix)%s",
+                "the data do not determine the parameters (design matrix "
+                "numerically rank-deficient)%s",
                 NULL);
-  }
-  if (info < 0) {
-    free(A);
-    free(b);
-    return fail(r, GN_ESOLVER, "LAPACKE_dgels failed%s", NULL);
-  }
-  /* dgels only detects an exactly zero diagonal of R; a numerically
-   * rank-deficient design (e.g. every w equal in Eq. 11) shows as a tiny
-   * reciprocal condition number of R (LAPACKE_dtrcon, 1-norm), after
-   * scaling the columns to unit norm (equilibration) */
-  {
-    double Rs[GN_FIT_MAXPAR * GN_FIT_MAXPAR], cn[GN_FIT_MAXPAR], rcond = 0;
-    for (size_t j = 0; j < m; j++) {
-      cn[j] = 0; /* column norms of R = column norms of the design */
-      for (size_t i = 0; i <= j; i++)
-        cn[j] = hypot(cn[j], A[i * m + j]);
-    }
-    for (size_t i = 0; i < m; i++)
-      for (size_t j = 0; j < m; j++)
-        Rs[i * m + j] = j >= i && cn[j] > 0 ? A[i * m + j] / cn[j] : 0.0;
-    info = LAPACKE_dtrcon(LAPACK_ROW_MAJOR, '1', 'U', 'N', (lapack_int)m, Rs,
-                          (lapack_int)m, &rcond);
-    if (info != 0 || !(rcond > 1e-12)) {
-      free(A);
-      free(b);
-      return fail(r, info == 0 ? GN_ESING : GN_ESOLVER,
-                  "the data do not determine the parameters (design matrix "
-                  "numerically rank-deficient)%s",
-                  NULL);
-    }
-  }
-  double chi2 = 0;
-  for (size_t i = m; i < n; i++)
-    chi2 += b[i] * b[i]; /* dgels leaves the residual components there */
-  /* R (m x m, upper) is in A's first m rows; invert it in place */
-  double R[GN_FIT_MAXPAR * GN_FIT_MAXPAR];
-  for (size_t i = 0; i < m; i++)
-    for (size_t j = 0; j < m; j++)
-      R[i * m + j] = j >= i ? A[i * m + j] : 0.0;
-  info = LAPACKE_dtrtri(LAPACK_ROW_MAJOR, 'U', 'N', (lapack_int)m, R,
-                        (lapack_int)m);
-  if (info != 0) {
-    free(A);
-    free(b);
-    return fail(r, info > 0 ? GN_ESING : GN_ESOLVER,
-                "singular triangular factor R%s", NULL);
-  }
+  if (st != GN_OK)
+    return fail(r, st, "linear least squares (LAPACKE) failed%s", NULL);
   r->chi2 = chi2;
   r->dof = n - m;
   r->chi2_dof = chi2 / (double)r->dof;
   double scale = d->sigma ? 1.0 : r->chi2_dof;
   for (size_t j = 0; j < m; j++)
-    c->p[c->idx[j]] = b[j];
+    c->p[c->idx[j]] = x[j];
   for (size_t j = 0; j < m; j++)
-    for (size_t k = 0; k < m; k++) {
-      double s = 0; /* (R^-1 R^-T)_jk = sum_l Ri_jl Ri_kl */
-      for (size_t l = 0; l < m; l++)
-        s += R[j * m + l] * R[k * m + l];
-      r->cov[c->idx[j]][c->idx[k]] = s * scale;
-    }
-  free(A);
-  free(b);
+    for (size_t k = 0; k < m; k++)
+      r->cov[c->idx[j]][c->idx[k]] = cov[j * m + k] * scale;
   r->linear = 1;
   return GN_OK;
 }
@@ -721,5 +670,71 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
   snprintf(r->msg, sizeof r->msg, "%s",
            r->linear ? "linear least squares (LAPACKE dgels)"
                      : "converged (GSL multifit_nlinear, trust region LM)");
+  return GN_OK;
+}
+
+/* ---- linear least squares (shared with gn_polar) ------------------- */
+
+int
+gn_fit_lsq(size_t n, size_t m, double *A, double *b, double *x, double *cov,
+           double *rss)
+{
+  if (m == 0 || m > GN_FIT_LSQ_MAXPAR || n < m)
+    return GN_EINVAL;
+  for (size_t i = 0; i < n * m; i++)
+    if (!isfinite(A[i]))
+      return GN_EDOM;
+  for (size_t i = 0; i < n; i++)
+    if (!isfinite(b[i]))
+      return GN_EDOM;
+  lapack_int info = LAPACKE_dgels(LAPACK_ROW_MAJOR, 'N', (lapack_int)n,
+                                  (lapack_int)m, 1, A, (lapack_int)m, b, 1);
+  if (info > 0)
+    return GN_ESING;
+  if (info < 0)
+    return GN_ESOLVER;
+  /* dgels only detects an exactly zero diagonal of R; a numerically
+   * rank-deficient design (e.g. every w equal in Eq. 11) shows as a tiny
+   * reciprocal condition number of R (LAPACKE_dtrcon, 1-norm), after
+   * scaling the columns to unit norm (equilibration) */
+  double Rs[GN_FIT_LSQ_MAXPAR * GN_FIT_LSQ_MAXPAR], cn[GN_FIT_LSQ_MAXPAR];
+  double rcond = 0;
+  for (size_t j = 0; j < m; j++) {
+    cn[j] = 0; /* column norms of R = column norms of the design */
+    for (size_t i = 0; i <= j; i++)
+      cn[j] = hypot(cn[j], A[i * m + j]);
+  }
+  for (size_t i = 0; i < m; i++)
+    for (size_t j = 0; j < m; j++)
+      Rs[i * m + j] = j >= i && cn[j] > 0 ? A[i * m + j] / cn[j] : 0.0;
+  info = LAPACKE_dtrcon(LAPACK_ROW_MAJOR, '1', 'U', 'N', (lapack_int)m, Rs,
+                        (lapack_int)m, &rcond);
+  if (info != 0)
+    return GN_ESOLVER;
+  if (!(rcond > 1e-12))
+    return GN_ESING;
+  double chi2 = 0;
+  for (size_t i = m; i < n; i++)
+    chi2 += b[i] * b[i]; /* dgels leaves the residual components there */
+  /* R (m x m, upper) is in A's first m rows; invert it */
+  double R[GN_FIT_LSQ_MAXPAR * GN_FIT_LSQ_MAXPAR];
+  for (size_t i = 0; i < m; i++)
+    for (size_t j = 0; j < m; j++)
+      R[i * m + j] = j >= i ? A[i * m + j] : 0.0;
+  info = LAPACKE_dtrtri(LAPACK_ROW_MAJOR, 'U', 'N', (lapack_int)m, R,
+                        (lapack_int)m);
+  if (info != 0)
+    return info > 0 ? GN_ESING : GN_ESOLVER;
+  for (size_t j = 0; j < m; j++)
+    x[j] = b[j];
+  for (size_t j = 0; j < m; j++)
+    for (size_t k = 0; k < m; k++) {
+      double s = 0; /* (R^-1 R^-T)_jk = sum_l Ri_jl Ri_kl */
+      for (size_t l = 0; l < m; l++)
+        s += R[j * m + l] * R[k * m + l];
+      cov[j * m + k] = s;
+    }
+  if (rss)
+    *rss = chi2;
   return GN_OK;
 }

@@ -125,6 +125,20 @@ int gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
  * finite there. */
 int gn_fit_eval(const gn_fit_result *r, double x, double z, double *y);
 
+/* Linear least squares min ||A x - b||_2 by QR (LAPACKE dgels), for the
+ * linear fits here and in gn_polar.  A is n x m row-major (rows already
+ * scaled by the weights sqrt(w_i)), b has n entries; both are overwritten.
+ * On success x[m] is the solution, cov[m*m] (row-major) the unscaled
+ * covariance (A^T A)^-1 = R^-1 R^-T (LAPACKE dtrtri), *rss (may be NULL)
+ * the residual sum of squares.  GN_EINVAL when m = 0, m >
+ * GN_FIT_LSQ_MAXPAR or n < m; GN_EDOM for a non-finite entry; GN_ESING
+ * when the design is rank-deficient (a zero pivot, or a reciprocal
+ * condition number of the column-equilibrated R <= 1e-12); GN_ESOLVER when
+ * LAPACK reports an argument error. */
+#define GN_FIT_LSQ_MAXPAR 8
+int gn_fit_lsq(size_t n, size_t m, double *A, double *b, double *x,
+               double *cov, double *rss);
+
 #ifdef __cplusplus
 }
 #endif
