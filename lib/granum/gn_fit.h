@@ -136,8 +136,8 @@ int gn_fit_eval(const gn_fit_result *r, double x, double z, double *y);
  * condition number of the column-equilibrated R <= 1e-12); GN_ESOLVER when
  * LAPACK reports an argument error. */
 #define GN_FIT_LSQ_MAXPAR 8
-int gn_fit_lsq(size_t n, size_t m, double *A, double *b, double *x,
-               double *cov, double *rss);
+int gn_fit_lsq(size_t n, size_t m, double *A, double *b, double *x, double *cov,
+               double *rss);
 
 #ifdef __cplusplus
 }

@@ -14,5 +14,6 @@
 #include "gn_jam.h"
 #include "gn_fit.h"
 #include "gn_dem.h"
+#include "gn_polar.h"
 
 #endif /* GRANUM_H */

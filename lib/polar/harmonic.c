@@ -1,0 +1,545 @@
+/* harmonic.c -- the anisotropy descriptors eps2, eps4, eps6 of imole-2014
+ * Eq. 25 (gn_polar.h): the unbinned moment estimate, the binned fits M1-M3
+ * of Appendix B as linear least squares (gn_fit_lsq, LAPACKE), the force
+ * fits, and the Wald test of the order.
+ */
+#include <config.h>
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_cdf.h>
+#include <lapacke.h>
+
+#include <granum/gn_fit.h>
+#include <granum/gn_polar.h>
+
+#include "polar/polar_impl.h"
+
+/* Y_l = c_l P_l, c_l = 2, 8, 16 (imole Eq. 25), and (2l+1)/c_l: the factor
+ * of the moment estimate eps_l = ((2l+1)/c_l) <P_l> */
+static const double c_l[3] = { 2.0, 8.0, 16.0 };
+
+double
+gn_polar_Y(int l, double x)
+{
+  double u = x * x;
+  switch (l) {
+  case 0:
+    return 1.0;
+  case 2:
+    return 3.0 * u - 1.0;
+  case 4:
+    return (35.0 * u - 30.0) * u + 3.0;
+  case 6:
+    return ((231.0 * u - 315.0) * u + 105.0) * u - 5.0;
+  default:
+    return NAN;
+  }
+}
+
+double
+gn_polar_Y_int(int l, double x)
+{
+  double u = x * x;
+  switch (l) {
+  case 0:
+    return x;
+  case 2:
+    return (u - 1.0) * x;
+  case 4:
+    return ((7.0 * u - 10.0) * u + 3.0) * x;
+  case 6:
+    return (((33.0 * u - 63.0) * u + 35.0) * u - 5.0) * x;
+  default:
+    return NAN;
+  }
+}
+
+void
+gn_polar_fit_opts_init(gn_polar_fit_opts *o)
+{
+  o->quantity = GN_POLAR_QUANTITY_CONTACTS;
+  o->method = GN_POLAR_METHOD_MOMENT;
+  o->order = 6;
+  o->weight = GN_POLAR_WEIGHT_PAPER;
+}
+
+static void
+set_nan(gn_polar_fit *r)
+{
+  r->a0 = r->a0_err = NAN;
+  for (int l = 0; l < 3; l++)
+    r->eps[l] = r->eps_err[l] = NAN;
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++)
+      r->cov[i][j] = NAN;
+  r->chi2 = r->dof = NAN;
+}
+
+/* Zero the coefficients beyond the order (not in the model) and fill the
+ * errors from the covariance. */
+static void
+finish(gn_polar_fit *r)
+{
+  int ne = r->order / 2;
+  for (int l = ne; l < 3; l++) {
+    r->eps[l] = 0.0;
+    for (int j = 0; j < 4; j++)
+      r->cov[l + 1][j] = r->cov[j][l + 1] = 0.0;
+  }
+  r->a0_err = sqrt(r->cov[0][0]);
+  for (int l = 0; l < 3; l++)
+    r->eps_err[l] = sqrt(r->cov[l + 1][l + 1]);
+}
+
+double
+gn_polar_fit_eval(const gn_polar_fit *r, double x)
+{
+  double v = 1.0;
+  for (int l = 0; l < 3; l++)
+    v += r->eps[l] * gn_polar_Y(2 * l + 2, x);
+  return r->a0 * v;
+}
+
+double
+gn_polar_fit_integral(const gn_polar_fit *r, double x_lo, double x_hi)
+{
+  double g = r->fold ? 2.0 : 1.0, v = x_hi - x_lo;
+  for (int l = 0; l < 3; l++)
+    v += r->eps[l]
+         * (gn_polar_Y_int(2 * l + 2, x_hi) - gn_polar_Y_int(2 * l + 2, x_lo));
+  return g * r->a0 * v;
+}
+
+/* Pearson's chi2 of the counts of h against the bin probabilities of the
+ * density result r; dof = bins - 1 - number of eps. */
+static void
+pearson(const gn_polar_hist *h, gn_polar_fit *r)
+{
+  double N = (double)h->n, chi2 = 0;
+  for (size_t b = 0; b < h->nbins; b++) {
+    double tl, th, xl, xh, dx;
+    gni_polar_bin_edges(h, b, &tl, &th, &xl, &xh, &dx);
+    double p = gn_polar_fit_integral(r, xl, xh), c = (double)h->count[b];
+    if (p > 0)
+      chi2 += (c - N * p) * (c - N * p) / (N * p);
+    else if (c > 0) {
+      chi2 = INFINITY;
+      r->flags |= GN_POLAR_FLAG_NEG_DENSITY;
+    }
+  }
+  r->chi2 = chi2;
+  r->dof = (double)h->nbins - 1.0 - (double)(r->order / 2);
+}
+
+static int
+fit_moment(const gn_polar_hist *h, gn_polar_fit *r)
+{
+  double N = (double)h->n;
+  r->a0 = 0.5;
+  double k[3], m[3];
+  for (int l = 0; l < 3; l++) {
+    k[l] = (4.0 * l + 5.0) / c_l[l]; /* (2l+1)/c_l with l -> 2l+2 */
+    m[l] = h->psum[l] / N;
+    r->eps[l] = k[l] * m[l];
+  }
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++)
+      r->cov[i][j] = 0.0;
+  if (h->n < 2) {
+    r->flags |= GN_POLAR_FLAG_FEW_CONTACTS;
+    for (int i = 1; i < 4; i++)
+      for (int j = 1; j < 4; j++)
+        r->cov[i][j] = NAN;
+  } else
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        /* sample covariance of P_i, P_j over N: the covariance of the
+         * means */
+        double s = (h->pprod[i][j] - N * m[i] * m[j]) / (N - 1.0);
+        if (i == j && !(s > 0))
+          s = 0.0; /* identical values: rounding may leave s < 0 */
+        r->cov[i + 1][j + 1] = k[i] * k[j] * s / N;
+      }
+  finish(r);
+  r->a0_err = 0.0;
+  if (h->nbins > 0)
+    pearson(h, r);
+  return GN_OK;
+}
+
+/* The binned density fits M1, M2, M3.  Rows are bins; the parameters are
+ * (a0, a0 eps_l) for m1 and m3, eps_l for m2 (a0 = 1/2 held).  y = s phi
+ * is the datum of each row (s = 1/(g dx) for m1, 1 else). */
+static int
+fit_density(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
+{
+  size_t B = h->nbins, ne = (size_t)o->order / 2;
+  int m2 = o->method == GN_POLAR_METHOD_M2;
+  size_t np = m2 ? ne : ne + 1, used = 0;
+  double g = h->fold ? 2.0 : 1.0, N = (double)h->n;
+  for (size_t b = 0; b < B; b++)
+    used += h->count[b] > 0;
+  r->nbins = B;
+  r->nbins_used = used;
+  if (used < ne + 1 || B < np) {
+    r->flags |= GN_POLAR_FLAG_FEW_BINS;
+    return GN_OK;
+  }
+  /* rows (unscaled) and data */
+  double *X = malloc(B * np * sizeof *X), *A = malloc(B * np * sizeof *A);
+  double *y = malloc(B * sizeof *y), *yw = malloc(B * sizeof *yw);
+  double *s = malloc(B * sizeof *s), *w = malloc(B * sizeof *w);
+  double *p = malloc(B * sizeof *p);
+  int st = GN_OK;
+  if (!X || !A || !y || !yw || !s || !w || !p) {
+    st = GN_ENOMEM;
+    goto out;
+  }
+  for (size_t b = 0; b < B; b++) {
+    double tl, th, xl, xh, dx, Iy[3];
+    gni_polar_bin_edges(h, b, &tl, &th, &xl, &xh, &dx);
+    for (int l = 0; l < 3; l++)
+      Iy[l] = gn_polar_Y_int(2 * l + 2, xh) - gn_polar_Y_int(2 * l + 2, xl);
+    double phi = (double)h->count[b] / N, *row = X + b * np;
+    if (o->method == GN_POLAR_METHOD_M1) {
+      s[b] = 1.0 / (g * dx);
+      y[b] = phi * s[b];
+      row[0] = 1.0; /* the bin average of Eq. 25 */
+      for (size_t l = 0; l < ne; l++)
+        row[l + 1] = Iy[l] / dx;
+    } else if (o->method == GN_POLAR_METHOD_M3) {
+      s[b] = 1.0;
+      y[b] = phi;
+      row[0] = g * dx; /* Eq. 25 times the bin's solid angle */
+      for (size_t l = 0; l < ne; l++)
+        row[l + 1] = g * Iy[l];
+    } else {
+      s[b] = 1.0;
+      y[b] = phi - 0.5 * g * dx;
+      for (size_t l = 0; l < ne; l++)
+        row[l] = 0.5 * g * Iy[l];
+    }
+    /* paper: unit weights; counts: start from the observed fractions
+     * (the same start for m1 and m3, which then coincide) */
+    double q = phi > 0.5 / N ? phi : 0.5 / N;
+    w[b] = o->weight == GN_POLAR_WEIGHT_COUNTS
+               ? 1.0 / (s[b] * s[b] * q * (1.0 - q) / N)
+               : 1.0;
+  }
+  double x[4], G[16];
+  int iters = o->weight == GN_POLAR_WEIGHT_COUNTS ? 3 : 1;
+  for (int it = 0; it < iters; it++) {
+    for (size_t b = 0; b < B; b++) {
+      double sw = sqrt(w[b]);
+      for (size_t j = 0; j < np; j++)
+        A[b * np + j] = sw * X[b * np + j];
+      yw[b] = sw * y[b];
+    }
+    st = gn_fit_lsq(B, np, A, yw, x, G, NULL);
+    if (st != GN_OK)
+      goto out;
+    /* the fitted bin probabilities p_b = y_model / s */
+    for (size_t b = 0; b < B; b++) {
+      double v = 0.0;
+      for (size_t j = 0; j < np; j++)
+        v += X[b * np + j] * x[j];
+      v /= s[b];
+      if (m2) {
+        double tl, th, xl, xh, dx;
+        gni_polar_bin_edges(h, b, &tl, &th, &xl, &xh, &dx);
+        v += 0.5 * g * dx;
+      }
+      p[b] = v > 0 ? (v < 1 ? v : 1.0) : 0.0;
+    }
+    if (it + 1 < iters)
+      for (size_t b = 0; b < B; b++) {
+        /* var(phi_b) = p(1 - p)/N, floored at half a count */
+        double q = p[b] > 0.5 / N ? p[b] : 0.5 / N;
+        w[b] = 1.0 / (s[b] * s[b] * q * (1.0 - q) / N);
+      }
+  }
+  /* sandwich: Cov = G M G, M = A'W S W A with S the multinomial covariance
+   * of the data y = s phi at the fitted p:  S = (diag(p) - p p')/N */
+  double M[16] = { 0 }, u[4] = { 0 };
+  for (size_t b = 0; b < B; b++) {
+    double ws = w[b] * s[b];
+    for (size_t i = 0; i < np; i++) {
+      u[i] += ws * p[b] * X[b * np + i];
+      for (size_t j = 0; j < np; j++)
+        M[i * np + j] += ws * ws * p[b] * X[b * np + i] * X[b * np + j];
+    }
+  }
+  double C[16];
+  for (size_t i = 0; i < np; i++)
+    for (size_t j = 0; j < np; j++)
+      M[i * np + j] = (M[i * np + j] - u[i] * u[j]) / N;
+  for (size_t i = 0; i < np; i++)
+    for (size_t j = 0; j < np; j++) {
+      double v = 0;
+      for (size_t k = 0; k < np; k++)
+        for (size_t l = 0; l < np; l++)
+          v += G[i * np + k] * M[k * np + l] * G[l * np + j];
+      C[i * np + j] = v;
+    }
+  /* to (a0, eps): m2 directly; m1, m3 by eps = beta/a0 (delta method) */
+  double J[4][4] = { { 0 } };
+  if (m2) {
+    r->a0 = 0.5;
+    for (size_t l = 0; l < ne; l++) {
+      r->eps[l] = x[l];
+      J[l + 1][l] = 1.0;
+    }
+  } else {
+    r->a0 = x[0];
+    J[0][0] = 1.0;
+    for (size_t l = 0; l < ne; l++) {
+      r->eps[l] = x[l + 1] / x[0];
+      J[l + 1][0] = -x[l + 1] / (x[0] * x[0]);
+      J[l + 1][l + 1] = 1.0 / x[0];
+    }
+  }
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double v = 0;
+      for (size_t k = 0; k < np; k++)
+        for (size_t l = 0; l < np; l++)
+          v += J[i][k] * C[k * np + l] * J[j][l];
+      r->cov[i][j] = v;
+    }
+  finish(r);
+  pearson(h, r);
+out:
+  free(X);
+  free(A);
+  free(y);
+  free(yw);
+  free(s);
+  free(w);
+  free(p);
+  return st;
+}
+
+/* Fits of the per-bin means of f_n, f_t, psi: f = b0 [1 + sum eps_l Y_l],
+ * the model of a bin its average over x, weights 1/se^2. */
+static int
+fit_means(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
+{
+  size_t B = h->nbins, ne = (size_t)o->order / 2, np = ne + 1, used = 0;
+  int zero_se = 0;
+  if (o->quantity == GN_POLAR_QUANTITY_PSI && !(h->mu > 0)) {
+    r->flags |= GN_POLAR_FLAG_NO_MU;
+    return GN_OK;
+  }
+  const double *mean = o->quantity == GN_POLAR_QUANTITY_FN   ? h->fn_mean
+                       : o->quantity == GN_POLAR_QUANTITY_FT ? h->ft_mean
+                                                             : h->psi_mean;
+  const double *m2 = o->quantity == GN_POLAR_QUANTITY_FN   ? h->fn_m2
+                     : o->quantity == GN_POLAR_QUANTITY_FT ? h->ft_m2
+                                                           : h->psi_m2;
+  const size_t *cnt
+      = o->quantity == GN_POLAR_QUANTITY_PSI ? h->psi_n : h->count;
+  double *A = malloc(B * np * sizeof *A), *y = malloc(B * sizeof *y);
+  double *se = malloc(B * sizeof *se);
+  int st = GN_OK;
+  if (!A || !y || !se) {
+    st = GN_ENOMEM;
+    goto out;
+  }
+  for (size_t b = 0; b < B; b++) {
+    if (cnt[b] < 2 || !isfinite(mean[b]))
+      continue;
+    double tl, th, xl, xh, dx;
+    gni_polar_bin_edges(h, b, &tl, &th, &xl, &xh, &dx);
+    double *row = A + used * np;
+    row[0] = 1.0;
+    for (size_t l = 0; l < ne; l++)
+      row[l + 1] = (gn_polar_Y_int(2 * (int)l + 2, xh)
+                    - gn_polar_Y_int(2 * (int)l + 2, xl))
+                   / dx;
+    y[used] = mean[b];
+    se[used] = sqrt(m2[b] / (double)(cnt[b] - 1) / (double)cnt[b]);
+    if (!(se[used] > 0))
+      zero_se = 1;
+    used++;
+  }
+  r->nbins = B;
+  r->nbins_used = used;
+  if (used < np) {
+    r->flags |= GN_POLAR_FLAG_FEW_BINS;
+    goto out;
+  }
+  /* weights 1/se^2; a bin of identical values (se = 0) makes every weight
+   * 1 and the errors come from the scatter */
+  for (size_t i = 0; i < used && !zero_se; i++) {
+    for (size_t j = 0; j < np; j++)
+      A[i * np + j] /= se[i];
+    y[i] /= se[i];
+  }
+  double x[4], G[16], rss;
+  st = gn_fit_lsq(used, np, A, y, x, G, &rss);
+  if (st != GN_OK)
+    goto out;
+  double dof = (double)(used - np);
+  if (zero_se)
+    for (size_t i = 0; i < np * np; i++)
+      G[i] *= dof > 0 ? rss / dof : NAN;
+  double J[4][4] = { { 0 } };
+  r->a0 = x[0];
+  J[0][0] = 1.0;
+  for (size_t l = 0; l < ne; l++) {
+    r->eps[l] = x[l + 1] / x[0];
+    J[l + 1][0] = -x[l + 1] / (x[0] * x[0]);
+    J[l + 1][l + 1] = 1.0 / x[0];
+  }
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double v = 0;
+      for (size_t k = 0; k < np; k++)
+        for (size_t l = 0; l < np; l++)
+          v += J[i][k] * G[k * np + l] * J[j][l];
+      r->cov[i][j] = v;
+    }
+  finish(r);
+  r->chi2 = rss;
+  r->dof = dof;
+out:
+  free(A);
+  free(y);
+  free(se);
+  return st;
+}
+
+int
+gn_polar_fit_compute(const gn_polar_hist *h, const gn_polar_fit_opts *o,
+                     gn_polar_fit *r)
+{
+  gn_polar_fit_opts d;
+  if (!o) {
+    gn_polar_fit_opts_init(&d);
+    o = &d;
+  }
+  memset(r, 0, sizeof *r);
+  r->quantity = o->quantity;
+  r->method = o->method;
+  r->order = o->order;
+  r->fold = h->fold;
+  r->n = h->n;
+  set_nan(r);
+  r->status = GN_EINVAL;
+  if ((o->order != 2 && o->order != 4 && o->order != 6)
+      || (unsigned)o->method >= GN_POLAR_NMETHODS
+      || (unsigned)o->quantity >= GN_POLAR_NQUANTITIES
+      || (o->weight != GN_POLAR_WEIGHT_PAPER
+          && o->weight != GN_POLAR_WEIGHT_COUNTS))
+    return GN_EINVAL;
+  int forces = o->quantity != GN_POLAR_QUANTITY_CONTACTS;
+  if (forces
+      && (o->method == GN_POLAR_METHOD_MOMENT
+          || o->method == GN_POLAR_METHOD_M3)) {
+    r->flags |= GN_POLAR_FLAG_NOT_DEFINED;
+    return r->status = GN_OK;
+  }
+  gn_polar_binning need = o->method == GN_POLAR_METHOD_M2
+                              ? GN_POLAR_BINNING_HEIGHT
+                              : GN_POLAR_BINNING_WIDTH;
+  if (o->method != GN_POLAR_METHOD_MOMENT && h->binning != need)
+    return GN_EINVAL;
+  if (h->n == 0) {
+    r->flags |= GN_POLAR_FLAG_NO_CONTACTS;
+    return r->status = GN_OK;
+  }
+  int st;
+  if (forces)
+    st = fit_means(h, o, r);
+  else if (o->method == GN_POLAR_METHOD_MOMENT)
+    st = fit_moment(h, r);
+  else
+    st = fit_density(h, o, r);
+  if (st == GN_ESING) {
+    set_nan(r);
+    r->flags |= GN_POLAR_FLAG_SINGULAR;
+    st = GN_OK;
+  } else if (st != GN_OK)
+    set_nan(r);
+  return r->status = st;
+}
+
+int
+gn_polar_order_select(const gn_polar_fit *r, double alpha, int *order,
+                      double *pvalue)
+{
+  *order = 0;
+  *pvalue = NAN;
+  if (r->order != 6 || !(alpha > 0 && alpha < 1))
+    return GN_EINVAL;
+  /* L = 2: (eps4, eps6); L = 4: eps6 */
+  for (int L = 2; L <= 4; L += 2) {
+    int lo = L / 2 + 1, k = 4 - lo; /* cov indices lo..3 */
+    double C[4], e[2];
+    for (int i = 0; i < k; i++) {
+      e[i] = r->eps[lo - 1 + i];
+      for (int j = 0; j < k; j++)
+        C[i * k + j] = r->cov[lo + i][lo + j];
+    }
+    for (int i = 0; i < k; i++)
+      if (!isfinite(e[i]) || !(C[i * k + i] > 0))
+        return GN_EDOM;
+    double z[2] = { e[0], e[1] };
+    lapack_int info = LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', k, 1, C, k, z, 1);
+    if (info != 0)
+      return GN_EDOM;
+    double W = 0;
+    for (int i = 0; i < k; i++)
+      W += e[i] * z[i];
+    if (!(W >= 0) || !isfinite(W))
+      return GN_EDOM;
+    double p = gsl_cdf_chisq_Q(W, (double)k);
+    if (p > alpha) {
+      *order = L;
+      *pvalue = p;
+      return GN_OK;
+    }
+  }
+  *order = 6;
+  *pvalue = 1.0;
+  return GN_OK;
+}
+
+/* ---- names ----------------------------------------------------------- */
+
+static const char *const method_names[] = { "moment", "m1", "m2", "m3" };
+static const char *const quantity_names[] = { "contacts", "fn", "ft", "psi" };
+static const char *const binning_names[] = { "width", "height" };
+static const char *const weight_names[] = { "paper", "counts" };
+
+static int
+parse_name(const char *s, const char *const *names, int n, int *v)
+{
+  for (int i = 0; i < n; i++)
+    if (s && strcmp(s, names[i]) == 0) {
+      *v = i;
+      return GN_OK;
+    }
+  return GN_EINVAL;
+}
+
+#define GN_POLAR_NAMES_(type, fn, arr, n)                                      \
+  const char *gn_polar_##fn##_name(type v)                                     \
+  {                                                                            \
+    return (unsigned)v < (n) ? arr[v] : "unknown";                             \
+  }                                                                            \
+  int gn_polar_##fn##_parse(const char *s, type *v)                            \
+  {                                                                            \
+    int i, st = parse_name(s, arr, (n), &i);                                   \
+    if (st == GN_OK)                                                           \
+      *v = (type)i;                                                            \
+    return st;                                                                 \
+  }
+GN_POLAR_NAMES_(gn_polar_method, method, method_names, 4)
+GN_POLAR_NAMES_(gn_polar_quantity, quantity, quantity_names, 4)
+GN_POLAR_NAMES_(gn_polar_binning, binning, binning_names, 2)
+GN_POLAR_NAMES_(gn_polar_weight, weight, weight_names, 2)

@@ -1,0 +1,571 @@
+/* test-polar.c -- gn_polar: bins, the descriptors eps2, eps4, eps6 by the
+ * moment estimate and M1-M3, their errors, the order test, the failure
+ * cases.
+ *
+ * Reference values: contact sets are sampled at test time (GSL mt19937,
+ * fixed seeds) from densities P(x) = (1/2)[1 + sum eps_l Y_l(x)] of known
+ * eps_l (imole-2014 Eq. 25), by rejection from the uniform density; the
+ * harmonics are checked against GSL's Legendre polynomials and their
+ * integrals against Gauss-Legendre quadrature; the fabric relation against
+ * gn_state_compute's Eq. 16 fabric and gn_tensor's F_dev.
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <gsl/gsl_sf_legendre.h>
+
+#include <granum/gn_contacts.h>
+#include <granum/gn_polar.h>
+#include <granum/gn_tensor.h>
+
+#include "tap.h"
+
+/* one x = cos theta in [-1, 1] from (1/2)[1 + sum eps_l Y_l] */
+static double
+sample_x(gsl_rng *rng, const double eps[3])
+{
+  double M
+      = 1.0 + 2.0 * fabs(eps[0]) + 8.0 * fabs(eps[1]) + 16.0 * fabs(eps[2]);
+  for (;;) {
+    double x = 2.0 * gsl_rng_uniform(rng) - 1.0;
+    double f = 1.0 + eps[0] * gn_polar_Y(2, x) + eps[1] * gn_polar_Y(4, x)
+               + eps[2] * gn_polar_Y(6, x);
+    if (gsl_rng_uniform(rng) * M < f)
+      return x;
+  }
+}
+
+/* fill a width and a height histogram with N contacts of density eps */
+static void
+fill(gsl_rng *rng, const double eps[3], size_t N, gn_polar_hist *hw,
+     gn_polar_hist *hh)
+{
+  gn_polar_hist_reset(hw);
+  if (hh)
+    gn_polar_hist_reset(hh);
+  for (size_t k = 0; k < N; k++) {
+    double x = sample_x(rng, eps), s = sqrt(1.0 - x * x);
+    gn_polar_hist_add(hw, x, s, 1.0, 0.5);
+    if (hh)
+      gn_polar_hist_add(hh, x, s, 1.0, 0.5);
+  }
+}
+
+static int
+fit(const gn_polar_hist *h, gn_polar_method m, int order, gn_polar_weight w,
+    gn_polar_fit *r)
+{
+  gn_polar_fit_opts o;
+  gn_polar_fit_opts_init(&o);
+  o.method = m;
+  o.order = order;
+  o.weight = w;
+  return gn_polar_fit_compute(h, &o, r);
+}
+
+static const gn_polar_method methods[4]
+    = { GN_POLAR_METHOD_MOMENT, GN_POLAR_METHOD_M1, GN_POLAR_METHOD_M2,
+        GN_POLAR_METHOD_M3 };
+
+static const gn_polar_hist *
+hist_for(gn_polar_method m, const gn_polar_hist *hw, const gn_polar_hist *hh)
+{
+  return m == GN_POLAR_METHOD_M2 ? hh : hw;
+}
+
+static void
+test_harmonics(void)
+{
+  static const double c[4] = { 1, 2, 8, 16 };
+  double worst = 0;
+  for (int l = 0; l <= 6; l += 2)
+    for (int i = 0; i <= 20; i++) {
+      double x = -1.0 + 0.1 * i;
+      double d = fabs(gn_polar_Y(l, x) - c[l / 2] * gsl_sf_legendre_Pl(l, x));
+      if (d > worst)
+        worst = d;
+    }
+  tap_ok(worst <= 1e-13,
+         "Y_l = c_l P_l (c_l = 1, 2, 8, 16; GSL Legendre): "
+         "max |d| = %.2g",
+         worst);
+  tap_ok(gn_polar_Y(2, 1) == 2 && gn_polar_Y(4, 1) == 8
+             && gn_polar_Y(6, 1) == 16 && gn_polar_Y(2, 0) == -1
+             && gn_polar_Y(4, 0) == 3 && gn_polar_Y(6, 0) == -5,
+         "Table III: Y_l at theta = 0, pi/2 are 2, 8, 16 and -1, 3, -5");
+  tap_ok(isnan(gn_polar_Y(3, 0.5)), "Y_3 is not a harmonic of Eq. 25: NaN");
+  gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(8);
+  worst = 0;
+  for (int l = 0; l <= 6; l += 2) {
+    double a = -0.3, b = 0.95, ref = 0;
+    for (size_t i = 0; i < 8; i++) {
+      double xi, wi;
+      gsl_integration_glfixed_point(a, b, i, &xi, &wi, t);
+      ref += wi * gn_polar_Y(l, xi);
+    }
+    double d = fabs(gn_polar_Y_int(l, b) - gn_polar_Y_int(l, a) - ref);
+    if (d > worst)
+      worst = d;
+  }
+  gsl_integration_glfixed_table_free(t);
+  tap_ok(worst <= 1e-13,
+         "int Y_l against 8-point Gauss-Legendre (exact for degree 15): %.2g",
+         worst);
+}
+
+static void
+test_bins(gsl_rng *rng)
+{
+  const double iso[3] = { 0, 0, 0 };
+  gn_polar_hist hw, hh;
+  gn_polar_hist_init(&hw, 9, GN_POLAR_BINNING_WIDTH, 1, NAN);
+  gn_polar_hist_init(&hh, 10, GN_POLAR_BINNING_HEIGHT, 1, NAN);
+  size_t N = 200000;
+  fill(rng, iso, N, &hw, &hh);
+  double sum = 0, worst_z = 0, worst_sin = 0;
+  double h = M_PI / 36; /* half of dtheta = pi/18 */
+  for (size_t b = 0; b < hw.nbins; b++) {
+    gn_polar_bin o;
+    gn_polar_hist_bin(&hw, b, &o);
+    sum += o.P * 2.0 * o.dx;
+    double z = fabs(o.P - 0.5) / o.P_err;
+    if (!(z <= worst_z))
+      worst_z = z;
+    /* dx = 2 sin(theta) sin(dtheta/2): P_sin / P = sin(h)/h exactly */
+    double d = fabs(o.P_sin / o.P - sin(h) / h);
+    if (!(d <= worst_sin))
+      worst_sin = d;
+  }
+  tap_near(sum, 1.0, 1e-14, 0,
+           "width bins: sum of P g dx = 1 "
+           "(the exact solid angle normalisation)");
+  tap_ok(worst_z <= 4.5,
+         "isotropic set: P = a0 = 1/2 in every width bin "
+         "(max %.2f standard errors)",
+         worst_z);
+  tap_ok(worst_sin <= 1e-13,
+         "P_sin / P = sin(dtheta/2)/(dtheta/2) (the sin(theta) dtheta "
+         "form's bias): %.2g",
+         worst_sin);
+  worst_z = 0;
+  for (size_t b = 0; b < hh.nbins; b++) {
+    gn_polar_bin o;
+    gn_polar_hist_bin(&hh, b, &o);
+    double z = fabs(o.frac - 0.1) / sqrt(0.09 / (double)N);
+    if (!(z <= worst_z))
+      worst_z = z;
+  }
+  tap_ok(worst_z <= 4.5,
+         "height bins: equal fractions of an isotropic set (max %.2f sd)",
+         worst_z);
+  /* edges */
+  gn_polar_bin o;
+  gn_polar_hist_bin(&hh, 0, &o);
+  tap_near(o.theta_hi, acos(0.9), 1e-14, 0, "height bin 0 ends at acos(0.9)");
+  gn_polar_hist_bin(&hw, 8, &o);
+  tap_near(o.theta_hi, M_PI / 2, 1e-15, 0, "folded width bins end at pi/2");
+  tap_ok(gn_polar_hist_bin(&hw, 9, &o) == GN_EINVAL, "bin out of range: "
+                                                     "GN_EINVAL");
+  gn_polar_hist_free(&hw);
+  gn_polar_hist_free(&hh);
+  tap_ok(gn_polar_hist_init(&hw, 0, GN_POLAR_BINNING_WIDTH, 1, NAN)
+             == GN_EINVAL,
+         "0 bins: GN_EINVAL");
+}
+
+/* one large sample: every method within 3 reported errors of the truth */
+static void
+test_recovery(gsl_rng *rng, int fold)
+{
+  const double eps[3] = { 0.12, -0.025, 0.006 };
+  gn_polar_hist hw, hh;
+  gn_polar_hist_init(&hw, 18, GN_POLAR_BINNING_WIDTH, fold, NAN);
+  gn_polar_hist_init(&hh, 18, GN_POLAR_BINNING_HEIGHT, fold, NAN);
+  fill(rng, eps, 40000, &hw, &hh);
+  for (int wi = 0; wi < 2; wi++)
+    for (int k = 0; k < 4; k++) {
+      if (wi && k == 0)
+        continue;
+      gn_polar_fit r;
+      int st = fit(hist_for(methods[k], &hw, &hh), methods[k], 6,
+                   (gn_polar_weight)wi, &r);
+      double zmax = 0;
+      for (int l = 0; l < 3; l++) {
+        double z = fabs(r.eps[l] - eps[l]) / r.eps_err[l];
+        if (!(z <= zmax))
+          zmax = z;
+      }
+      double za = methods[k] == GN_POLAR_METHOD_M2 || k == 0
+                      ? (r.a0 == 0.5 ? 0 : INFINITY)
+                      : fabs(r.a0 - 0.5) / r.a0_err;
+      tap_ok(st == GN_OK && zmax <= 3 && za <= 3 && r.flags == 0,
+             "%s, %s weights, %s: eps2 %.4f +- %.4f, eps4 %.4f +- %.4f, "
+             "eps6 %.4f +- %.4f within 3 errors of 0.12, -0.025, 0.006 "
+             "(max %.2f); a0 %.4f",
+             gn_polar_method_name(methods[k]),
+             gn_polar_weight_name((gn_polar_weight)wi),
+             fold ? "folded" : "unfolded", r.eps[0], r.eps_err[0], r.eps[1],
+             r.eps_err[1], r.eps[2], r.eps_err[2], zmax, r.a0);
+      double p = gsl_cdf_chisq_Q(r.chi2, r.dof);
+      tap_ok(p > 1e-4 && r.dof == 18 - 1 - 3,
+             "%s: Pearson chi2 %.1f on %g dof is plausible (p = %.3g)",
+             gn_polar_method_name(methods[k]), r.chi2, r.dof, p);
+    }
+  /* with count weights m1 and m3 are the same estimator */
+  gn_polar_fit r1, r3;
+  fit(&hw, GN_POLAR_METHOD_M1, 6, GN_POLAR_WEIGHT_COUNTS, &r1);
+  fit(&hw, GN_POLAR_METHOD_M3, 6, GN_POLAR_WEIGHT_COUNTS, &r3);
+  double d = 0;
+  for (int l = 0; l < 3; l++)
+    d = fmax(d,
+             fabs(r1.eps[l] - r3.eps[l]) + fabs(r1.eps_err[l] - r3.eps_err[l]));
+  tap_ok(d <= 1e-10, "count weights: m1 and m3 coincide (|d| = %.2g)", d);
+  gn_polar_hist_free(&hw);
+  gn_polar_hist_free(&hh);
+}
+
+/* the reported errors are honest: ~68 % of many seeds within one error */
+static void
+test_coverage(void)
+{
+  const double eps[3] = { 0.1, -0.02, 0.005 };
+  enum { SEEDS = 400 };
+  gn_polar_hist hw, hh;
+  gn_polar_hist_init(&hw, 12, GN_POLAR_BINNING_WIDTH, 1, NAN);
+  gn_polar_hist_init(&hh, 12, GN_POLAR_BINNING_HEIGHT, 1, NAN);
+  int within[4][2] = { { 0 } }, tot = 0, sel2 = 0;
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  for (int seed = 1; seed <= SEEDS; seed++) {
+    gsl_rng_set(rng, 1000 + seed);
+    fill(rng, eps, 3000, &hw, &hh);
+    for (int k = 0; k < 4; k++) {
+      gn_polar_fit r;
+      fit(hist_for(methods[k], &hw, &hh), methods[k], 6, GN_POLAR_WEIGHT_PAPER,
+          &r);
+      for (int l = 0; l < 3; l++) {
+        double z = fabs(r.eps[l] - eps[l]) / r.eps_err[l];
+        within[k][0] += z <= 1;
+        within[k][1] += z <= 2;
+      }
+    }
+    tot += 3;
+    /* the order test on an order-2 set: accepted at 1 - alpha */
+    const double e2[3] = { 0.1, 0, 0 };
+    fill(rng, e2, 3000, &hw, NULL);
+    gn_polar_fit r;
+    int order;
+    double pv;
+    fit(&hw, GN_POLAR_METHOD_MOMENT, 6, GN_POLAR_WEIGHT_PAPER, &r);
+    gn_polar_order_select(&r, 0.05, &order, &pv);
+    sel2 += order == 2;
+  }
+  gsl_rng_free(rng);
+  /* binomial sd of a fraction over 1200 (3 per seed): 0.013 */
+  for (int k = 0; k < 4; k++) {
+    double f1 = within[k][0] / (double)tot, f2 = within[k][1] / (double)tot;
+    tap_ok(fabs(f1 - 0.6827) <= 0.05 && fabs(f2 - 0.9545) <= 0.03,
+           "%s: %.1f %% within 1 error, %.1f %% within 2 (expect 68.3, 95.4; "
+           "%d seeds x 3 descriptors)",
+           gn_polar_method_name(methods[k]), 100 * f1, 100 * f2, SEEDS);
+  }
+  double fs = sel2 / (double)SEEDS;
+  tap_ok(fabs(fs - 0.95) <= 0.035,
+         "order test at alpha = 0.05 keeps order 2 for %.1f %% of order-2 "
+         "sets (expect 95)",
+         100 * fs);
+  gn_polar_hist_free(&hw);
+  gn_polar_hist_free(&hh);
+}
+
+static void
+test_order(gsl_rng *rng)
+{
+  gn_polar_hist hw;
+  gn_polar_hist_init(&hw, 18, GN_POLAR_BINNING_WIDTH, 1, NAN);
+  const double e6[3] = { 0.1, -0.03, 0.02 }, e4[3] = { 0.1, -0.03, 0 };
+  int order;
+  double pv;
+  gn_polar_fit r;
+  fill(rng, e6, 50000, &hw, NULL);
+  fit(&hw, GN_POLAR_METHOD_MOMENT, 6, GN_POLAR_WEIGHT_PAPER, &r);
+  gn_polar_order_select(&r, 0.05, &order, &pv);
+  tap_ok(order == 6,
+         "an order-6 set (eps6 = 0.02, N = 5e4) selects order "
+         "6 (got %d)",
+         order);
+  fill(rng, e4, 50000, &hw, NULL);
+  fit(&hw, GN_POLAR_METHOD_M1, 6, GN_POLAR_WEIGHT_PAPER, &r);
+  int st = gn_polar_order_select(&r, 0.01, &order, &pv);
+  tap_ok(st == GN_OK && order == 4 && pv > 0.01 && pv <= 1,
+         "an order-4 set, m1 fit: selects 4 (got %d, p = %.3g)", order, pv);
+  fit(&hw, GN_POLAR_METHOD_M1, 4, GN_POLAR_WEIGHT_PAPER, &r);
+  tap_ok(gn_polar_order_select(&r, 0.05, &order, &pv) == GN_EINVAL,
+         "order test of an order-4 result: GN_EINVAL");
+  tap_ok(r.eps[2] == 0 && r.eps_err[2] == 0,
+         "order 4: eps6 = 0 with error 0 (not in the model)");
+  gn_polar_hist_free(&hw);
+}
+
+static void
+test_forces(gsl_rng *rng)
+{
+  gn_polar_hist hw, hh;
+  gn_polar_hist_init(&hw, 15, GN_POLAR_BINNING_WIDTH, 1, 0.5);
+  gn_polar_hist_init(&hh, 15, GN_POLAR_BINNING_HEIGHT, 1, 0.5);
+  const double iso[3] = { 0.05, 0, 0 };
+  for (int k = 0; k < 30000; k++) {
+    double x = sample_x(rng, iso), s = sqrt(1 - x * x);
+    /* fn(theta) = 2 [1 + 0.15 Y2], ft = 0.4 [1 - 0.1 Y2 + 0.05 Y4] */
+    double fn
+        = 2.0 * (1 + 0.15 * gn_polar_Y(2, x)) + gsl_ran_gaussian(rng, 0.3);
+    double ft = 0.4 * (1 - 0.1 * gn_polar_Y(2, x) + 0.05 * gn_polar_Y(4, x))
+                + gsl_ran_gaussian(rng, 0.05);
+    gn_polar_hist_add(&hw, x, s, fn, ft);
+    gn_polar_hist_add(&hh, x, s, fn, ft);
+  }
+  gn_polar_fit_opts o;
+  gn_polar_fit_opts_init(&o);
+  for (int m = 1; m <= 2; m++) {
+    gn_polar_fit r;
+    o.method = (gn_polar_method)m;
+    o.quantity = GN_POLAR_QUANTITY_FN;
+    o.order = 2;
+    gn_polar_fit_compute(m == 1 ? &hw : &hh, &o, &r);
+    tap_ok(fabs(r.eps[0] - 0.15) <= 3 * r.eps_err[0]
+               && fabs(r.a0 - 2) <= 3 * r.a0_err,
+           "fn by %s: b0 %.4f +- %.4f, eps2 %.4f +- %.4f (2, 0.15)",
+           gn_polar_method_name(o.method), r.a0, r.a0_err, r.eps[0],
+           r.eps_err[0]);
+    o.quantity = GN_POLAR_QUANTITY_FT;
+    o.order = 4;
+    gn_polar_fit_compute(m == 1 ? &hw : &hh, &o, &r);
+    tap_ok(fabs(r.eps[0] + 0.1) <= 3 * r.eps_err[0]
+               && fabs(r.eps[1] - 0.05) <= 3 * r.eps_err[1]
+               && gsl_cdf_chisq_Q(r.chi2, r.dof) > 1e-4,
+           "ft by %s: eps2 %.4f +- %.4f, eps4 %.4f +- %.4f (-0.1, 0.05), "
+           "chi2 %.1f/%g",
+           gn_polar_method_name(o.method), r.eps[0], r.eps_err[0], r.eps[1],
+           r.eps_err[1], r.chi2, r.dof);
+  }
+  gn_polar_fit r;
+  o.method = GN_POLAR_METHOD_MOMENT;
+  o.quantity = GN_POLAR_QUANTITY_FN;
+  gn_polar_fit_compute(&hw, &o, &r);
+  tap_ok(r.status == GN_OK && (r.flags & GN_POLAR_FLAG_NOT_DEFINED)
+             && isnan(r.eps[0]),
+         "moment estimate of fn: not defined, NaN and flagged");
+  o.method = GN_POLAR_METHOD_M1;
+  o.quantity = GN_POLAR_QUANTITY_PSI;
+  gn_polar_fit_compute(&hw, &o, &r);
+  tap_ok(r.status == GN_OK && r.flags == 0 && isfinite(r.eps[0]),
+         "psi with mu = 0.5 is fitted");
+  gn_polar_bin b;
+  gn_polar_hist_bin(&hw, 3, &b);
+  tap_ok(b.psi_n > 0 && isfinite(b.psi) && isfinite(b.psi_err),
+         "psi per bin with mu = 0.5");
+  gn_polar_hist_free(&hw);
+  /* mu = 0: psi undefined */
+  gn_polar_hist_init(&hw, 15, GN_POLAR_BINNING_WIDTH, 1, 0.0);
+  gn_polar_hist_add(&hw, 1, 0, 1, 0.2);
+  gn_polar_hist_add(&hw, 1, 0, 1, 0.3);
+  gn_polar_fit_compute(&hw, &o, &r);
+  gn_polar_hist_bin(&hw, 0, &b);
+  tap_ok((r.flags & GN_POLAR_FLAG_NO_MU) && isnan(r.eps[0]) && isnan(b.psi)
+             && (b.flags & GN_POLAR_FLAG_NO_MU) && isfinite(b.fn),
+         "mu = 0: psi NaN with NO_MU, fn still defined");
+  gn_polar_hist_free(&hw);
+  gn_polar_hist_free(&hh);
+}
+
+static void
+test_failures(void)
+{
+  gn_polar_hist hw;
+  gn_polar_fit r;
+  gn_polar_bin b;
+  gn_polar_hist_init(&hw, 18, GN_POLAR_BINNING_WIDTH, 1, NAN);
+  /* no contacts */
+  int ok = 1;
+  for (int k = 0; k < 4; k++) {
+    if (methods[k] == GN_POLAR_METHOD_M2)
+      continue;
+    ok &= fit(&hw, methods[k], 6, GN_POLAR_WEIGHT_PAPER, &r) == GN_OK
+          && (r.flags & GN_POLAR_FLAG_NO_CONTACTS) && isnan(r.eps[0])
+          && isnan(r.eps_err[0]);
+  }
+  gn_polar_hist_bin(&hw, 0, &b);
+  tap_ok(ok && isnan(b.P) && (b.flags & GN_POLAR_FLAG_NO_CONTACTS),
+         "no contacts: NaN with NO_CONTACTS (fits and bins)");
+  /* one contact */
+  gn_polar_hist_add(&hw, 0.6, 0.8, 1, 0);
+  fit(&hw, GN_POLAR_METHOD_MOMENT, 6, GN_POLAR_WEIGHT_PAPER, &r);
+  tap_near(r.eps[0], 2.5 * gsl_sf_legendre_Pl(2, 0.6), 1e-14, 0,
+           "one contact: moment eps2 = (5/2) P2(x)");
+  tap_ok(isnan(r.eps_err[0]) && (r.flags & GN_POLAR_FLAG_FEW_CONTACTS),
+         "one contact: error NaN with FEW_CONTACTS");
+  int order;
+  double pv;
+  tap_ok(gn_polar_order_select(&r, 0.05, &order, &pv) == GN_EDOM && order == 0,
+         "one contact: no order test (GN_EDOM, order 0)");
+  fit(&hw, GN_POLAR_METHOD_M1, 2, GN_POLAR_WEIGHT_PAPER, &r);
+  tap_ok(r.status == GN_OK && (r.flags & GN_POLAR_FLAG_FEW_BINS)
+             && isnan(r.eps[0]) && r.nbins_used == 1,
+         "one contact: m1 not fitted (FEW_BINS, NaN)");
+  /* all contacts in one bin (at the pole) */
+  for (int k = 0; k < 99; k++)
+    gn_polar_hist_add(&hw, 0.6, 0.8, 1, 0);
+  fit(&hw, GN_POLAR_METHOD_M3, 2, GN_POLAR_WEIGHT_COUNTS, &r);
+  tap_ok((r.flags & GN_POLAR_FLAG_FEW_BINS) && isnan(r.eps[0]),
+         "all contacts in one bin: m3 FEW_BINS");
+  fit(&hw, GN_POLAR_METHOD_MOMENT, 2, GN_POLAR_WEIGHT_PAPER, &r);
+  tap_ok(r.eps_err[0] < 1e-15 && r.flags == 0,
+         "all contacts at one angle: moment error 0");
+  /* more parameters than non-empty bins: 3 of 18 bins, order 6 */
+  gn_polar_hist_reset(&hw);
+  for (int k = 0; k < 300; k++) {
+    double x = k % 3 == 0 ? 0.99 : k % 3 == 1 ? 0.5 : 0.01;
+    gn_polar_hist_add(&hw, x, sqrt(1 - x * x), 1, 0);
+  }
+  fit(&hw, GN_POLAR_METHOD_M1, 6, GN_POLAR_WEIGHT_PAPER, &r);
+  tap_ok((r.flags & GN_POLAR_FLAG_FEW_BINS) && isnan(r.eps[2])
+             && r.nbins_used == 3,
+         "3 non-empty bins, 4 parameters: FEW_BINS");
+  fit(&hw, GN_POLAR_METHOD_M1, 4, GN_POLAR_WEIGHT_PAPER, &r);
+  tap_ok(r.flags == GN_POLAR_FLAG_NEG_DENSITY && isfinite(r.eps[1])
+             && isfinite(r.eps_err[1]) && r.chi2 == INFINITY,
+         "3 non-empty bins, 3 parameters: fitted (empty bins are data), "
+         "the fitted density of three spikes goes negative: NEG_DENSITY, "
+         "chi2 = inf (flags %u)",
+         r.flags);
+  gn_polar_hist_free(&hw);
+  /* wrong binning for the method */
+  gn_polar_hist_init(&hw, 4, GN_POLAR_BINNING_HEIGHT, 1, NAN);
+  tap_ok(fit(&hw, GN_POLAR_METHOD_M1, 6, GN_POLAR_WEIGHT_PAPER, &r)
+             == GN_EINVAL,
+         "m1 on height bins: GN_EINVAL");
+  tap_ok(fit(&hw, GN_POLAR_METHOD_M2, 3, GN_POLAR_WEIGHT_PAPER, &r)
+             == GN_EINVAL,
+         "order 3: GN_EINVAL");
+  gn_polar_hist_free(&hw);
+  /* bins at the pole: 2000 bins, dx of the first = 3e-7 */
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 7);
+  gn_polar_hist_init(&hw, 2000, GN_POLAR_BINNING_WIDTH, 1, NAN);
+  const double eps[3] = { 0.1, 0, 0 };
+  fill(rng, eps, 20000, &hw, NULL);
+  gn_polar_hist_bin(&hw, 0, &b);
+  tap_ok(isfinite(b.P) && isfinite(b.P_sin) && b.dx > 0 && b.dx < 1e-6,
+         "pole bin of 2000: P = %.3g, dx = %.3g finite", b.P, b.dx);
+  int all = 1;
+  for (int k = 1; k < 4; k++) {
+    if (methods[k] == GN_POLAR_METHOD_M2)
+      continue;
+    fit(&hw, methods[k], 6, GN_POLAR_WEIGHT_PAPER, &r);
+    all &= r.flags == 0 && fabs(r.eps[0] - 0.1) <= 3 * r.eps_err[0];
+  }
+  tap_ok(all, "2000 bins, mostly empty: m1, m3 recover eps2 within 3 "
+              "errors");
+  gn_polar_hist_free(&hw);
+  gsl_rng_free(rng);
+}
+
+/* eps2 from the contacts equals (15/4)(F_zz - 1/3) and (5/2) F_dev of the
+ * Eq. 16 fabric for an axisymmetric set (PAPER-NOTES: not F_dev/sqrt 3) */
+static void
+test_fabric(gsl_rng *rng)
+{
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.box.hi[0] = s.box.hi[1] = s.box.hi[2] = 100;
+  double x0[3] = { 50, 50, 50 };
+  gn_snapshot_add_particle(&s, 1, x0, 1.0);
+  gn_snapshot_add_particle(&s, 2, x0, 1.0);
+  gn_snapshot_reserve_contacts(&s, 4000, GN_HAS_BRANCH);
+  s.has |= GN_HAS_BRANCH;
+  const double eps[3] = { 0.15, -0.02, 0 };
+  for (int k = 0; k < 1000; k++) {
+    double x = sample_x(rng, eps), sn = sqrt(1 - x * x);
+    double ph = 2 * M_PI * gsl_rng_uniform(rng);
+    /* four azimuths ph + q pi/2: F_xx = F_yy, F_xy = F_xz = F_yz = 0 */
+    for (int q = 0; q < 4; q++) {
+      double f[3] = { 0, 0, 1 };
+      gn_snapshot_add_contact(&s, 0, 1, f);
+      double *l = s.branch + 3 * (s.m - 1);
+      l[0] = sn * cos(ph + q * M_PI / 2);
+      l[1] = sn * sin(ph + q * M_PI / 2);
+      l[2] = x;
+    }
+  }
+  gn_state_opts so;
+  gn_state_opts_init(&so);
+  so.want = GN_STATE_FABRIC;
+  gn_state st;
+  gn_state_work w = { 0 };
+  gn_errctx e;
+  gn_state_compute(&s, &so, &w, &st, &e);
+  gn_state_work_free(&w);
+  double F6[6];
+  gn_tensor_sym_from9(st.fabric, F6);
+  gn_tensor_decomp d;
+  gn_tensor_decompose(F6, NULL, &d);
+  gn_polar_hist hw;
+  gn_polar_hist_init(&hw, 18, GN_POLAR_BINNING_WIDTH, 1, NAN);
+  const double z[3] = { 0, 0, 1 };
+  gn_polar_hist_snapshot(&hw, &s, z);
+  gn_polar_fit r;
+  fit(&hw, GN_POLAR_METHOD_MOMENT, 6, GN_POLAR_WEIGHT_PAPER, &r);
+  double ref = 3.75 * (st.fabric[8] - 1.0 / 3.0);
+  tap_near(r.eps[0], ref, 1e-12, 1e-15,
+           "moment eps2 = (15/4)(F_zz - 1/3) of gn_state's fabric");
+  tap_near(fabs(r.eps[0]), 2.5 * d.sdev, 1e-10, 1e-14,
+           "axisymmetric fabric: |eps2| = (5/2) F_dev (gn_tensor)");
+  tap_ok(fabs(r.eps[0] - d.sdev / sqrt(3)) > 5 * r.eps_err[0],
+         "and not F_dev/sqrt(3) (imole's remark needs its F^v): %.4f vs "
+         "%.4f",
+         r.eps[0], d.sdev / sqrt(3));
+  /* the binned fits agree within their errors (times 2: each x is used
+   * four times, the errors assume independent contacts) */
+  int ok = 1;
+  for (int k = 1; k < 4; k++) {
+    if (methods[k] == GN_POLAR_METHOD_M2)
+      continue;
+    gn_polar_fit rf;
+    fit(&hw, methods[k], 6, GN_POLAR_WEIGHT_PAPER, &rf);
+    ok &= fabs(rf.eps[0] - ref) <= 3 * 2 * rf.eps_err[0];
+  }
+  tap_ok(ok, "m1, m3 eps2 = (15/4)(F_zz - 1/3) within their errors");
+  tap_ok(hw.n == 4000 && hw.skipped == 0, "every contact of the snapshot "
+                                          "binned");
+  double bad[3] = { 0, 0, 2 };
+  tap_ok(gn_polar_hist_snapshot(&hw, &s, bad) == GN_EINVAL,
+         "axis not a unit vector: GN_EINVAL");
+  gn_polar_hist_free(&hw);
+  gn_snapshot_free(&s);
+}
+
+int
+main(void)
+{
+  gsl_set_error_handler_off();
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 20140624);
+  test_harmonics();
+  test_bins(rng);
+  test_recovery(rng, 1);
+  test_recovery(rng, 0);
+  test_coverage();
+  test_order(rng);
+  test_forces(rng);
+  test_failures();
+  test_fabric(rng);
+  gsl_rng_free(rng);
+  return tap_done();
+}
