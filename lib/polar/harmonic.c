@@ -171,6 +171,39 @@ fit_moment(const gn_polar_hist *h, gn_polar_fit *r)
   return GN_OK;
 }
 
+/* The fitted parameters x (covariance C, np x np) to (a0, eps) in r:
+ * directly when a0 is held (x = eps), else eps_l = x_l / x_0 with the
+ * covariance by the delta method (Jacobian J, cov = J C J'). */
+static void
+to_eps(const double *x, const double *C, size_t np, size_t ne, int a0_held,
+       gn_polar_fit *r)
+{
+  double J[4][4] = { { 0 } };
+  if (a0_held) {
+    r->a0 = 0.5;
+    for (size_t l = 0; l < ne; l++) {
+      r->eps[l] = x[l];
+      J[l + 1][l] = 1.0;
+    }
+  } else {
+    r->a0 = x[0];
+    J[0][0] = 1.0;
+    for (size_t l = 0; l < ne; l++) {
+      r->eps[l] = x[l + 1] / x[0];
+      J[l + 1][0] = -x[l + 1] / (x[0] * x[0]);
+      J[l + 1][l + 1] = 1.0 / x[0];
+    }
+  }
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double v = 0;
+      for (size_t k = 0; k < np; k++)
+        for (size_t l = 0; l < np; l++)
+          v += J[i][k] * C[k * np + l] * J[j][l];
+      r->cov[i][j] = v;
+    }
+}
+
 /* The binned density fits M1, M2, M3.  Rows are bins; the parameters are
  * (a0, a0 eps_l) for m1 and m3, eps_l for m2 (a0 = 1/2 held).  y = s phi
  * is the datum of each row (s = 1/(g dx) for m1, 1 else). */
@@ -230,7 +263,7 @@ fit_density(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
                ? 1.0 / (s[b] * s[b] * q * (1.0 - q) / N)
                : 1.0;
   }
-  double x[4], G[16];
+  double x[4] = { 0 }, G[16] = { 0 };
   int iters = o->weight == GN_POLAR_WEIGHT_COUNTS ? 3 : 1;
   for (int it = 0; it < iters; it++) {
     for (size_t b = 0; b < B; b++) {
@@ -285,31 +318,7 @@ fit_density(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
           v += G[i * np + k] * M[k * np + l] * G[l * np + j];
       C[i * np + j] = v;
     }
-  /* to (a0, eps): m2 directly; m1, m3 by eps = beta/a0 (delta method) */
-  double J[4][4] = { { 0 } };
-  if (m2) {
-    r->a0 = 0.5;
-    for (size_t l = 0; l < ne; l++) {
-      r->eps[l] = x[l];
-      J[l + 1][l] = 1.0;
-    }
-  } else {
-    r->a0 = x[0];
-    J[0][0] = 1.0;
-    for (size_t l = 0; l < ne; l++) {
-      r->eps[l] = x[l + 1] / x[0];
-      J[l + 1][0] = -x[l + 1] / (x[0] * x[0]);
-      J[l + 1][l + 1] = 1.0 / x[0];
-    }
-  }
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 4; j++) {
-      double v = 0;
-      for (size_t k = 0; k < np; k++)
-        for (size_t l = 0; l < np; l++)
-          v += J[i][k] * C[k * np + l] * J[j][l];
-      r->cov[i][j] = v;
-    }
+  to_eps(x, C, np, ne, m2, r);
   finish(r);
   pearson(h, r);
 out:
@@ -379,7 +388,7 @@ fit_means(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
       A[i * np + j] /= se[i];
     y[i] /= se[i];
   }
-  double x[4], G[16], rss;
+  double x[4] = { 0 }, G[16] = { 0 }, rss = 0;
   st = gn_fit_lsq(used, np, A, y, x, G, &rss);
   if (st != GN_OK)
     goto out;
@@ -387,22 +396,7 @@ fit_means(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
   if (zero_se)
     for (size_t i = 0; i < np * np; i++)
       G[i] *= dof > 0 ? rss / dof : NAN;
-  double J[4][4] = { { 0 } };
-  r->a0 = x[0];
-  J[0][0] = 1.0;
-  for (size_t l = 0; l < ne; l++) {
-    r->eps[l] = x[l + 1] / x[0];
-    J[l + 1][0] = -x[l + 1] / (x[0] * x[0]);
-    J[l + 1][l + 1] = 1.0 / x[0];
-  }
-  for (int i = 0; i < 4; i++)
-    for (int j = 0; j < 4; j++) {
-      double v = 0;
-      for (size_t k = 0; k < np; k++)
-        for (size_t l = 0; l < np; l++)
-          v += J[i][k] * G[k * np + l] * J[j][l];
-      r->cov[i][j] = v;
-    }
+  to_eps(x, G, np, ne, 0, r);
   finish(r);
   r->chi2 = rss;
   r->dof = dof;
@@ -479,7 +473,7 @@ gn_polar_order_select(const gn_polar_fit *r, double alpha, int *order,
   /* L = 2: (eps4, eps6); L = 4: eps6 */
   for (int L = 2; L <= 4; L += 2) {
     int lo = L / 2 + 1, k = 4 - lo; /* cov indices lo..3 */
-    double C[4], e[2];
+    double C[4] = { 0 }, e[2] = { 0 };
     for (int i = 0; i < k; i++) {
       e[i] = r->eps[lo - 1 + i];
       for (int j = 0; j < k; j++)
