@@ -25,6 +25,7 @@
 
 #include <granum/gn_fit.h>
 #include <granum/gn_jam.h>
+#include <granum/gn_wc.h>
 
 #include "bench.h"
 
@@ -157,7 +158,7 @@ main(int argc, char **argv)
     }
     gn_fit_data d = { n, w, y, NULL, NULL };
     gn_fit_opts o;
-    gn_fit_opts_init(GN_FIT_NUC_W, &o);
+    gn_fit_opts_init(GN_FIT_LAW_NUC_W, &o);
     gn_fit_result rl, rn;
     int reps2 = n > 10000 ? 3 : (n > 100 ? 50 : 2000);
     double tl = INFINITY, tn = INFINITY; /* best of 3 passes, as above */
@@ -165,12 +166,12 @@ main(int argc, char **argv)
       o.nonlinear = 0;
       double t1 = bench_now();
       for (int rep = 0; rep < reps2; rep++)
-        gn_fit(GN_FIT_NUC_W, &d, &o, &rl);
+        gn_fit(GN_FIT_LAW_NUC_W, &d, &o, &rl);
       tl = fmin(tl, (bench_now() - t1) / reps2 * 1e6);
       o.nonlinear = 1;
       t1 = bench_now();
       for (int rep = 0; rep < reps2; rep++)
-        gn_fit(GN_FIT_NUC_W, &d, &o, &rn);
+        gn_fit(GN_FIT_LAW_NUC_W, &d, &o, &rn);
       tn = fmin(tn, (bench_now() - t1) / reps2 * 1e6);
     }
     /* accuracy: difference between the two solutions, relative to the

@@ -173,12 +173,12 @@ main(int argc, char **argv)
   const struct {
     int method, reps;
   } plan[] = { { -1, 10 },
-               { GN_HERTZ_AUTO, 10000 },
-               { GN_HERTZ_PAPER, 10000 },
-               { GN_HERTZ_CLOSED, 5000 },
-               { GN_HERTZ_SERIES, 600 },
-               { GN_HERTZ_QUAD, 6 },
-               { GN_HERTZ_GAUSS, 500 } };
+               { GN_HERTZ_METHOD_AUTO, 10000 },
+               { GN_HERTZ_METHOD_PAPER, 10000 },
+               { GN_HERTZ_METHOD_CLOSED, 5000 },
+               { GN_HERTZ_METHOD_SERIES, 600 },
+               { GN_HERTZ_METHOD_QUAD, 6 },
+               { GN_HERTZ_METHOD_GAUSS, 500 } };
   const size_t np = sizeof plan / sizeof *plan;
   row rows[16], prow[16];
   for (size_t k = 0; k < np; k++) {
@@ -238,9 +238,9 @@ main(int argc, char **argv)
   for (size_t k = 0; k < NSWEEP; k++) {
     double b = hertz_sweep[k][0], c = hertz_sweep[k][1];
     gn_result p1, p2, a1, a2, g1, g2;
-    gn_hertz_integrals_method_e(b, c, GN_HERTZ_PAPER, 0, NULL, &p1, &p2);
+    gn_hertz_integrals_method_e(b, c, GN_HERTZ_METHOD_PAPER, 0, NULL, &p1, &p2);
     gn_hertz_integrals_e(b, c, &a1, &a2);
-    gn_hertz_integrals_method_e(b, c, GN_HERTZ_GAUSS, 0, ws, &g1, &g2);
+    gn_hertz_integrals_method_e(b, c, GN_HERTZ_METHOD_GAUSS, 0, ws, &g1, &g2);
     double e[5] = { relerr(p1.val, hertz_sweep[k][2]),
                     relerr(p2.val, hertz_sweep[k][3]),
                     relerr(a1.val, hertz_sweep[k][2]),

@@ -37,7 +37,7 @@
 #include <time.h>
 
 #include <granum/gn_io.h>
-#include "io/text.h"
+#include "io/text_impl.h"
 
 #include "bench.h"
 
@@ -113,28 +113,28 @@ generate(const char *atoms, const char *pairs, long nsnap)
 static int
 read_all(const char *atoms, const char *pairs, double S[3], long *m)
 {
-  gn_reader_opts o;
-  gn_reader_opts_init(&o);
-  o.format = GN_FMT_LAMMPS;
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.format = GN_IO_FORMAT_LAMMPS;
   o.path = atoms;
   o.path2 = pairs;
   o.map = MAP;
   gn_errctx e;
   gn_errctx_clear(&e);
-  gn_reader *r;
+  gn_io_reader *r;
   gn_snapshot s;
   gn_snapshot_init(&s);
-  int rc = gn_reader_open(&r, &o, &e);
+  int rc = gn_io_reader_open(&r, &o, &e);
   *m = 0;
   S[0] = S[1] = S[2] = 0;
   if (rc == GN_OK) {
-    while ((rc = gn_reader_next(r, &s, &e)) == GN_OK) {
+    while ((rc = gn_io_reader_next(r, &s, &e)) == GN_OK) {
       for (size_t c = 0; c < s.m; c++)
         for (int d = 0; d < 3; d++)
           S[d] += s.f[3 * c + d] * s.branch[3 * c + d];
       *m += (long)s.m;
     }
-    gn_reader_close(&r);
+    gn_io_reader_close(&r);
   }
   gn_snapshot_free(&s);
   if (rc != GN_EOF) {
@@ -181,7 +181,7 @@ max_rss(const char *log)
   return kb;
 }
 
-/* CPU ns per field of gn_text_double and of strtod on 1e6 fields printed
+/* CPU ns per field of gni_text_double and of strtod on 1e6 fields printed
  * with %.17g at each magnitude; "bits_equal" counts the fields whose two
  * results have the same bits. */
 static void
@@ -205,9 +205,9 @@ field_costs(void)
     double t = cpu_self();
     p = buf;
     for (int i = 0; i < NF; i++) {
-      if (gn_text_double(&p, &a[i]))
+      if (gni_text_double(&p, &a[i]))
         a[i] = NAN;
-      p = gn_text_skip_blanks(p);
+      p = gni_text_skip_blanks(p);
     }
     double tg = cpu_self() - t;
     t = cpu_self();

@@ -28,7 +28,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#include <granum/gn_contacts.h>
+#include <granum/gn_state.h>
 #include <granum/gn_io.h>
 
 #include "bench.h"
@@ -41,8 +41,8 @@ static int
 generate(const char *path, long nsnap)
 {
   gn_errctx e;
-  gn_writer *w;
-  if (gn_writer_open(&w, GN_FMT_NATIVE, path, &e) != GN_OK)
+  gn_io_writer *w;
+  if (gn_io_writer_open(&w, GN_IO_FORMAT_NATIVE, path, &e) != GN_OK)
     return -1;
   gn_snapshot s;
   gn_snapshot_init(&s);
@@ -70,10 +70,10 @@ generate(const char *path, long nsnap)
                       bench_u01(&rng) - 0.5 };
       gn_snapshot_add_contact(&s, i, j, f);
     }
-    rc = gn_writer_put(w, &s, &e) == GN_OK ? 0 : -1;
+    rc = gn_io_writer_put(w, &s, &e) == GN_OK ? 0 : -1;
   }
   gn_snapshot_free(&s);
-  if (gn_writer_close(&w, rc == 0, &e) != GN_OK)
+  if (gn_io_writer_close(&w, rc == 0, &e) != GN_OK)
     rc = -1;
   return rc;
 }
@@ -83,14 +83,14 @@ generate(const char *path, long nsnap)
 static double
 run(const char *path, unsigned want, double *trace, double *m)
 {
-  gn_reader_opts o;
-  gn_reader_opts_init(&o);
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
   o.path = path;
-  o.format = GN_FMT_NATIVE;
+  o.format = GN_IO_FORMAT_NATIVE;
   gn_errctx e;
-  gn_reader *r;
+  gn_io_reader *r;
   double t0 = bench_now();
-  if (gn_reader_open(&r, &o, &e) != GN_OK)
+  if (gn_io_reader_open(&r, &o, &e) != GN_OK)
     return NAN;
   gn_snapshot s;
   gn_snapshot_init(&s);
@@ -103,7 +103,7 @@ run(const char *path, unsigned want, double *trace, double *m)
   *trace = 0;
   *m = 0;
   int rc;
-  while ((rc = gn_reader_next(r, &s, &e)) == GN_OK) {
+  while ((rc = gn_io_reader_next(r, &s, &e)) == GN_OK) {
     *m += (double)s.m;
     if (want) {
       gn_state st;
@@ -115,7 +115,7 @@ run(const char *path, unsigned want, double *trace, double *m)
   double t = bench_now() - t0;
   if (rc != GN_EOF)
     fprintf(stderr, "bench-state: %s:%ld: %s\n", e.file, e.line, e.msg);
-  gn_reader_close(&r);
+  gn_io_reader_close(&r);
   gn_snapshot_free(&s);
   gn_state_work_free(&w);
   return rc == GN_EOF ? t : NAN;
@@ -129,27 +129,27 @@ per_quantity(const char *path)
   static const struct {
     const char *name;
     unsigned want;
-  } q[] = { { "nu", GN_STATE_NU },
-            { "M, C", GN_STATE_COORD },
-            { "C*, phi_r, nu* (iterative)", GN_STATE_RATTLERS },
-            { "stress", GN_STATE_STRESS },
-            { "fabric Eq. 16", GN_STATE_FABRIC },
-            { "fabric Eq. 15, g3", GN_STATE_FABRIC_V },
-            { "classes", GN_STATE_CLASSES },
-            { "sub-networks", GN_STATE_SUBNET },
-            { "all", GN_STATE_ALL } };
-  gn_reader_opts o;
-  gn_reader_opts_init(&o);
+  } q[] = { { "nu", GN_STATE_WANT_NU },
+            { "M, C", GN_STATE_WANT_COORD },
+            { "C*, phi_r, nu* (iterative)", GN_STATE_WANT_RATTLERS },
+            { "stress", GN_STATE_WANT_STRESS },
+            { "fabric Eq. 16", GN_STATE_WANT_FABRIC },
+            { "fabric Eq. 15, g3", GN_STATE_WANT_FABRIC_V },
+            { "classes", GN_STATE_WANT_CLASSES },
+            { "sub-networks", GN_STATE_WANT_SUBNET },
+            { "all", GN_STATE_WANT_ALL } };
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
   o.path = path;
-  o.format = GN_FMT_NATIVE;
+  o.format = GN_IO_FORMAT_NATIVE;
   gn_errctx e;
-  gn_reader *r;
+  gn_io_reader *r;
   gn_snapshot s;
   gn_snapshot_init(&s);
-  if (gn_reader_open(&r, &o, &e) != GN_OK)
+  if (gn_io_reader_open(&r, &o, &e) != GN_OK)
     return;
-  int rc = gn_reader_next(r, &s, &e);
-  gn_reader_close(&r);
+  int rc = gn_io_reader_next(r, &s, &e);
+  gn_io_reader_close(&r);
   if (rc != GN_OK)
     return;
   gn_state_work w;
@@ -171,7 +171,7 @@ per_quantity(const char *path)
       gn_state_compute(&s, &so, &w, &st, &e);
       t[k] = fmin(t[k], bench_now() - t0);
     }
-    if (q[k].want == GN_STATE_ALL)
+    if (q[k].want == GN_STATE_WANT_ALL)
       t_all = t[k];
   }
   for (size_t k = 0; k < sizeof q / sizeof q[0]; k++)
@@ -225,8 +225,8 @@ main(int argc, char **argv)
 
   double tr0, tr1, tr2, mm;
   double t_read = run(path, 0, &tr0, &mm);
-  double t_stress = run(path, GN_STATE_STRESS, &tr1, &mm);
-  double t_all = run(path, GN_STATE_ALL, &tr2, &mm);
+  double t_stress = run(path, GN_STATE_WANT_STRESS, &tr1, &mm);
+  double t_all = run(path, GN_STATE_WANT_ALL, &tr2, &mm);
 
   /* numpy: the script prints "seconds trace" */
   const char *srcdir = getenv("srcdir") ? getenv("srcdir") : GN_SRCDIR;

@@ -169,9 +169,9 @@ main(int argc, char **argv)
       case M_ANALYTIC:
       case M_AUTO:
       case M_GNLAPACK: {
-        gn_tensor_solver s = meth == M_ANALYTIC ? GN_TENSOR_ANALYTIC
-                             : meth == M_AUTO   ? GN_TENSOR_AUTO
-                                                : GN_TENSOR_LAPACK;
+        gn_tensor_solver s = meth == M_ANALYTIC ? GN_TENSOR_SOLVER_ANALYTIC
+                             : meth == M_AUTO   ? GN_TENSOR_SOLVER_AUTO
+                                                : GN_TENSOR_SOLVER_LAPACK;
         for (int i = 0; i < m; i++)
           rcs[i] = gn_tensor_eigen(t[i], s, 0, e[i], v[i], &flg[i]);
         break;
@@ -240,7 +240,7 @@ main(int argc, char **argv)
           s->fails++;
           continue;
         }
-        if (flg[i] & GN_TENSOR_FALLBACK)
+        if (flg[i] & GN_TENSOR_FLAG_FALLBACK)
           s->fallbacks++;
         checksum += e[i][0];
         double nt = ref_frob(t[i]);

@@ -81,24 +81,24 @@ gn_fit_opts_init(gn_fit_law law, gn_fit_opts *o)
   o->gtol = 1e-12;
   o->nonlinear = 0;
   switch (law) {
-  case GN_FIT_PSTAR:
+  case GN_FIT_LAW_PSTAR:
     o->free_mask = 0x7;
     break;
-  case GN_FIT_CSTAR:
+  case GN_FIT_LAW_CSTAR:
     o->free_mask = 0x4; /* C1 */
     o->value[1] = 6.0;  /* C0: isostatic, frictionless */
     o->value[3] = 0.60; /* alpha, kumar-2014 */
     break;
-  case GN_FIT_RATTLERS:
+  case GN_FIT_LAW_RATTLERS:
     o->free_mask = 0x6;
     break;
-  case GN_FIT_NUC_W:
+  case GN_FIT_LAW_NUC_W:
     o->free_mask = 0x3;
     break;
-  case GN_FIT_EVOLUTION:
+  case GN_FIT_LAW_EVOLUTION:
     o->free_mask = 0x7;
     break;
-  case GN_FIT_QLAW:
+  case GN_FIT_LAW_QLAW:
     o->free_mask = 0xe;
     break;
   default:
@@ -114,7 +114,7 @@ model(gn_fit_law law, const double *p, double x, double z, double *y)
 {
   double v = NAN;
   switch (law) {
-  case GN_FIT_PSTAR:
+  case GN_FIT_LAW_PSTAR:
     if (p[0] > 0 && x > 0) {
       /* below jamming (X < 0) the packing carries no pressure: p = 0, as
        * cstar takes (nu/nuc - 1)_+, so that unjammed points (p = 0) of a
@@ -123,26 +123,26 @@ model(gn_fit_law law, const double *p, double x, double z, double *y)
       v = X > 0 ? p[1] * X * (1.0 - p[2] * X) * x * z / p[0] : 0.0;
     }
     break;
-  case GN_FIT_CSTAR:
+  case GN_FIT_LAW_CSTAR:
     if (p[0] > 0) {
       double u = (x - p[0]) / p[0];
       v = p[1] + p[2] * pow(u > 0 ? u : 0.0, p[3]);
     }
     break;
-  case GN_FIT_RATTLERS:
+  case GN_FIT_LAW_RATTLERS:
     if (p[0] > 0)
       v = p[1] * exp(-p[2] * (x - p[0]) / p[0]);
     break;
-  case GN_FIT_NUC_W:
+  case GN_FIT_LAW_NUC_W:
     if (x >= 1) {
       double iw = 1.0 / x, t = iw * iw * (3.0 - 2.0 * iw);
       v = p[1] - (p[1] - p[0]) * t;
     }
     break;
-  case GN_FIT_EVOLUTION:
+  case GN_FIT_LAW_EVOLUTION:
     v = p[1] - (p[0] - p[1]) * expm1(-p[2] * x);
     break;
-  case GN_FIT_QLAW:
+  case GN_FIT_LAW_QLAW:
     if (p[0] > 0)
       v = p[1] + p[2] * exp(-p[3] * (x - p[0]) / p[0]);
     break;
@@ -239,7 +239,7 @@ start_values(gn_fit_law law, const gn_fit_data *d, double *p, unsigned mask)
 #define AUTO(k) (((mask >> (k)) & 1u) && isnan(p[k]))
   double b, s;
   switch (law) {
-  case GN_FIT_PSTAR:
+  case GN_FIT_LAW_PSTAR:
     /* q = p/(nu C) ~ (p0/nuc)(ln nu - ln nuc) for small strains */
     for (size_t i = 0; i < n; i++) {
       t[i] = d->x[i] > 0 ? log(d->x[i]) : NAN;
@@ -259,7 +259,7 @@ start_values(gn_fit_law law, const gn_fit_data *d, double *p, unsigned mask)
     if (AUTO(2))
       p[2] = 0.0;
     break;
-  case GN_FIT_CSTAR:
+  case GN_FIT_LAW_CSTAR:
     if (AUTO(0))
       p[0] = 0.99 * xmin;
     if (AUTO(1))
@@ -279,7 +279,7 @@ start_values(gn_fit_law law, const gn_fit_data *d, double *p, unsigned mask)
       p[2] = den > 0 ? num / den : 8.0;
     }
     break;
-  case GN_FIT_RATTLERS:
+  case GN_FIT_LAW_RATTLERS:
     if (AUTO(0))
       p[0] = 0.99 * xmin;
     for (size_t i = 0; i < n; i++) {
@@ -297,13 +297,13 @@ start_values(gn_fit_law law, const gn_fit_data *d, double *p, unsigned mask)
     if (AUTO(2))
       p[2] = 10.0;
     break;
-  case GN_FIT_NUC_W:
+  case GN_FIT_LAW_NUC_W:
     if (AUTO(0))
       p[0] = ymin;
     if (AUTO(1))
       p[1] = ymax;
     break;
-  case GN_FIT_EVOLUTION: {
+  case GN_FIT_LAW_EVOLUTION: {
     double q0 = d->y[imin], qm = d->y[imax];
     if (AUTO(0))
       p[0] = qm;
@@ -322,7 +322,7 @@ start_values(gn_fit_law law, const gn_fit_data *d, double *p, unsigned mask)
     }
     break;
   }
-  case GN_FIT_QLAW:
+  case GN_FIT_LAW_QLAW:
     if (AUTO(0))
       p[0] = 0.99 * xmin;
     if (AUTO(1))
@@ -368,13 +368,13 @@ static const char *
 out_of_domain(gn_fit_law law, const double *p)
 {
   switch (law) {
-  case GN_FIT_PSTAR:
-  case GN_FIT_RATTLERS:
-  case GN_FIT_QLAW:
+  case GN_FIT_LAW_PSTAR:
+  case GN_FIT_LAW_RATTLERS:
+  case GN_FIT_LAW_QLAW:
     return p[0] > 0 ? NULL : "nuc <= 0";
-  case GN_FIT_CSTAR:
+  case GN_FIT_LAW_CSTAR:
     return !(p[0] > 0) ? "nuc <= 0" : !(p[3] > 0) ? "alpha <= 0" : NULL;
-  case GN_FIT_EVOLUTION:
+  case GN_FIT_LAW_EVOLUTION:
     return p[2] >= 0 ? NULL : "beta < 0 (a law that diverges)";
   default:
     return NULL;
@@ -385,11 +385,11 @@ static int
 is_linear(gn_fit_law law, unsigned mask)
 {
   switch (law) {
-  case GN_FIT_NUC_W:
+  case GN_FIT_LAW_NUC_W:
     return 1;
-  case GN_FIT_CSTAR:
+  case GN_FIT_LAW_CSTAR:
     return (mask & 0x9u) == 0; /* nuc, alpha held */
-  case GN_FIT_QLAW:
+  case GN_FIT_LAW_QLAW:
     return (mask & 0x9u) == 0;
   default:
     return 0;
@@ -592,11 +592,11 @@ static const char *
 datum_outside(gn_fit_law law, double x, double z)
 {
   switch (law) {
-  case GN_FIT_PSTAR:
+  case GN_FIT_LAW_PSTAR:
     return !(x > 0) ? "nu <= 0" : !(z >= 0) ? "C < 0" : NULL;
-  case GN_FIT_NUC_W:
+  case GN_FIT_LAW_NUC_W:
     return x >= 1 ? NULL : "w < 1 (Eq. 11 needs w = r_max/r_min >= 1)";
-  case GN_FIT_EVOLUTION:
+  case GN_FIT_LAW_EVOLUTION:
     return x >= 0 ? NULL : "eps_dev < 0 (Eqs. 16, 17 start at eps_dev = 0)";
   default:
     return NULL;
@@ -631,7 +631,7 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
     return fail(r, GN_EINVAL,
                 "too few points: need more points than free parameters%s",
                 NULL);
-  if (law == GN_FIT_PSTAR && !d->z)
+  if (law == GN_FIT_LAW_PSTAR && !d->z)
     return fail(r, GN_EINVAL, "pstar needs the coordination number C%s", NULL);
   for (size_t i = 0; i < d->n; i++) {
     r->bad_point = i;

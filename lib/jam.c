@@ -376,22 +376,22 @@ gn_jam_eq19_coef(gn_jam_qparam which, double nuc, gn_jam_qcoef *q)
   /* kumar-2014 Table 3 (w-independent constants) and the two linear laws
    * below Eq. 19 */
   switch (which) {
-  case GN_JAM_SDEV_MAX:
+  case GN_JAM_QPARAM_SDEV_MAX:
     q->Qmax = -1.0 + 1.7 * nuc;
     q->Qv = 0.11;
     q->alpha = 12.0;
     return GN_OK;
-  case GN_JAM_BETA_S:
+  case GN_JAM_QPARAM_BETA_S:
     q->Qmax = 31.0;
     q->Qv = 116.0;
     q->alpha = 22.0;
     return GN_OK;
-  case GN_JAM_FDEV_MAX:
+  case GN_JAM_QPARAM_FDEV_MAX:
     q->Qmax = 0.0;
     q->Qv = -0.9 + 1.6 * nuc;
     q->alpha = 4.8;
     return GN_OK;
-  case GN_JAM_BETA_F:
+  case GN_JAM_QPARAM_BETA_F:
     q->Qmax = 0.0;
     q->Qv = 72.0;
     q->alpha = 6.0;
@@ -410,7 +410,8 @@ gn_jam_eq19_e(gn_jam_qparam which, double nu, double nuc, gn_result *r)
     return st;
   }
   st = gn_jam_qlaw_e(&q, nu, nuc, r);
-  if (st == GN_OK && (which == GN_JAM_SDEV_MAX || which == GN_JAM_FDEV_MAX))
+  if (st == GN_OK
+      && (which == GN_JAM_QPARAM_SDEV_MAX || which == GN_JAM_QPARAM_FDEV_MAX))
     r->err += 3.0 * EPS * (1.0 + 1.7 * nuc); /* the linear law's rounding */
   return st;
 }
@@ -600,7 +601,7 @@ gn_jam_state_load(const char *datadir, const char *spec, double w,
     return gn_error_set(e, GN_EINVAL, NULL, 0, "no parameter set named");
   if (strncasecmp(spec, "kumar2014:", 10) == 0) {
     gn_jam_mode m;
-    if (gn_jam_mode_parse(spec + 10, &m) != GN_OK || m == GN_JAM_OL2012)
+    if (gn_jam_mode_parse(spec + 10, &m) != GN_OK || m == GN_JAM_MODE_OL2012)
       return gn_error_set(e, GN_EINVAL, NULL, 0,
                           "unknown parameter set '%s' (kumar2014:iso, "
                           "kumar2014:uni, kumar2014:dev)",
@@ -708,7 +709,7 @@ gn_jam_qset_load(const char *datadir, const char *spec, double w,
     return gn_error_set(e, GN_EINVAL, NULL, 0, "no parameter set named");
   if (strcasecmp(spec, "kumar2014:eq19") == 0) {
     gn_result nr;
-    if (gn_jam_nuc_mode_e(GN_JAM_DEV, w, &nr) != GN_OK)
+    if (gn_jam_nuc_mode_e(GN_JAM_MODE_DEV, w, &nr) != GN_OK)
       return gn_error_set(e, GN_EDOM, NULL, 0,
                           "kumar2014:eq19 needs a width w >= 1");
     q->nuc = nr.val;

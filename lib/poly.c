@@ -151,7 +151,7 @@ gn_poly_power(gn_poly_dist *d, double k, double mean, double w)
   if (!isfinite(k) || !(mean > 0) || !isfinite(mean) || !(w >= 1.0))
     return GN_EDOM;
   gn_poly_dist p = { 0 };
-  p.kind = GN_POLY_POWER;
+  p.kind = GN_POLY_KIND_POWER;
   p.mean = mean;
   p.k = k;
   p.w = w;
@@ -205,7 +205,7 @@ gn_poly_lognormal(gn_poly_dist *d, double mean, double sigma)
   if (!(mean > 0) || !isfinite(mean) || !(sigma >= 0) || !isfinite(sigma))
     return GN_EDOM;
   gn_poly_dist p = { 0 };
-  p.kind = GN_POLY_LOGNORMAL;
+  p.kind = GN_POLY_KIND_LOGNORMAL;
   p.mean = mean;
   p.sigma = sigma;
   *d = p;
@@ -230,7 +230,7 @@ gn_poly_discrete(gn_poly_dist *d, size_t n, const double *radius,
   if (!(wsum > 0) || !isfinite(wsum))
     return GN_EDOM;
   gn_poly_dist p = { 0 };
-  p.kind = GN_POLY_DISCRETE;
+  p.kind = GN_POLY_KIND_DISCRETE;
   p.n = n;
   p.radius = radius;
   p.weight = weight;
@@ -248,11 +248,11 @@ valid(const gn_poly_dist *d)
   if (!d)
     return 0;
   switch (d->kind) {
-  case GN_POLY_POWER:
+  case GN_POLY_KIND_POWER:
     return d->mean > 0 && d->w >= 1.0 && isfinite(d->k);
-  case GN_POLY_LOGNORMAL:
+  case GN_POLY_KIND_LOGNORMAL:
     return d->mean > 0 && d->sigma >= 0;
-  case GN_POLY_DISCRETE:
+  case GN_POLY_KIND_DISCRETE:
     return d->n > 0 && d->radius && d->wsum > 0 && d->mean > 0;
   default:
     return 0;
@@ -323,9 +323,9 @@ gn_poly_moment_e(const gn_poly_dist *d, double n, gn_result *r)
   if (!isfinite(n))
     return fail(r, GN_EDOM);
   switch (d->kind) {
-  case GN_POLY_POWER:
+  case GN_POLY_KIND_POWER:
     return moment_power(d, n, r);
-  case GN_POLY_LOGNORMAL: {
+  case GN_POLY_KIND_LOGNORMAL: {
     double arg = 0.5 * n * (n - 1.0) * d->sigma * d->sigma;
     double v = pow(d->mean, n) * exp(arg);
     if (!isfinite(v))
@@ -334,7 +334,7 @@ gn_poly_moment_e(const gn_poly_dist *d, double n, gn_result *r)
     r->err = (3.0 + 2.0 * fabs(arg)) * EPS * v;
     return GN_OK;
   }
-  case GN_POLY_DISCRETE: {
+  case GN_POLY_KIND_DISCRETE: {
     ksum S = { 0, 0, 0 };
     for (size_t i = 0; i < d->n; i++) {
       double x = d->weight ? d->weight[i] : 1.0;
@@ -487,7 +487,7 @@ expect_uh(const gn_poly_dist *d, double j, double tol,
           gsl_integration_workspace *ws, gn_result *r)
 {
   double R = d->mean;
-  if (d->kind == GN_POLY_DISCRETE) {
+  if (d->kind == GN_POLY_KIND_DISCRETE) {
     ksum S = { 0, 0, 0 };
     for (size_t i = 0; i < d->n; i++) {
       double x = d->weight ? d->weight[i] : 1.0;
@@ -500,12 +500,12 @@ expect_uh(const gn_poly_dist *d, double j, double tol,
     r->err = (14.0 + 3.0 * (j + 2.0)) * EPS * fabs(r->val);
     return isfinite(r->val) ? GN_OK : fail(r, GN_ERANGE);
   }
-  if (d->kind == GN_POLY_LOGNORMAL && d->sigma == 0.0) {
+  if (d->kind == GN_POLY_KIND_LOGNORMAL && d->sigma == 0.0) {
     r->val = h_of_u(1.0);
     r->err = 8.0 * EPS * r->val;
     return GN_OK;
   }
-  if (d->kind == GN_POLY_POWER && d->w == 1.0) {
+  if (d->kind == GN_POLY_KIND_POWER && d->w == 1.0) {
     r->val = h_of_u(1.0);
     r->err = 8.0 * EPS * r->val;
     return GN_OK;
@@ -515,7 +515,7 @@ expect_uh(const gn_poly_dist *d, double j, double tol,
   F.params = &par;
   double val = NAN, abserr = NAN, norm = 1.0, normrel = 0.0;
   int st;
-  if (d->kind == GN_POLY_LOGNORMAL) {
+  if (d->kind == GN_POLY_KIND_LOGNORMAL) {
     par.sigma = d->sigma;
     F.function = integrand_lognormal;
     st = gsl_integration_qagi(&F, 0.0, tol, QUAD_LIMIT, ws, &val, &abserr);
@@ -571,7 +571,7 @@ quad_begin(const gn_poly_dist *d, double tol, gsl_integration_workspace **ws)
   *ws = NULL;
   if (!valid(d))
     return GN_EINVAL;
-  if (d->kind == GN_POLY_DISCRETE)
+  if (d->kind == GN_POLY_KIND_DISCRETE)
     return GN_OK;
   if (!tol_ok(tol))
     return GN_EINVAL;

@@ -98,17 +98,17 @@ gn_snapshot_reserve_particles(gn_snapshot *s, size_t n, unsigned has)
     GROW_IF(all, s->r, sizeof *s->r, cap);
     unsigned h = has | s->has;
 #define WANT(bit) ((h & (bit)) && (all || (newbits & (bit))))
-    GROW_IF(WANT(GN_HAS_V), s->v, 3 * sizeof *s->v, cap);
-    GROW_IF(WANT(GN_HAS_OMEGA), s->omega, 3 * sizeof *s->omega, cap);
-    GROW_IF(WANT(GN_HAS_MASS), s->mass, sizeof *s->mass, cap);
-    GROW_IF(WANT(GN_HAS_IMAGE), s->image, 3 * sizeof *s->image, cap);
-    GROW_IF(WANT(GN_HAS_SPECIES), s->species, sizeof *s->species, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_V), s->v, 3 * sizeof *s->v, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_OMEGA), s->omega, 3 * sizeof *s->omega, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_MASS), s->mass, sizeof *s->mass, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_IMAGE), s->image, 3 * sizeof *s->image, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_SPECIES), s->species, sizeof *s->species, cap);
 #undef WANT
     s->n_cap = cap;
   }
   s->has |= has
-            & (GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE
-               | GN_HAS_SPECIES);
+            & (GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_OMEGA | GN_SNAPSHOT_HAS_MASS
+               | GN_SNAPSHOT_HAS_IMAGE | GN_SNAPSHOT_HAS_SPECIES);
   return GN_OK;
 }
 
@@ -124,17 +124,20 @@ gn_snapshot_reserve_contacts(gn_snapshot *s, size_t m, unsigned has)
     GROW_IF(all, s->i, sizeof *s->i, cap);
     GROW_IF(all, s->j, sizeof *s->j, cap);
     GROW_IF(all, s->f, 3 * sizeof *s->f, cap);
-    GROW_IF(WANT(GN_HAS_FT), s->ft, 3 * sizeof *s->ft, cap);
-    GROW_IF(WANT(GN_HAS_BRANCH), s->branch, 3 * sizeof *s->branch, cap);
-    GROW_IF(WANT(GN_HAS_CPOINT), s->cpoint, 3 * sizeof *s->cpoint, cap);
-    GROW_IF(WANT(GN_HAS_DELTA), s->delta, sizeof *s->delta, cap);
-    GROW_IF(WANT(GN_HAS_DELTA_T), s->delta_t, sizeof *s->delta_t, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_FT), s->ft, 3 * sizeof *s->ft, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_BRANCH), s->branch, 3 * sizeof *s->branch,
+            cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_CPOINT), s->cpoint, 3 * sizeof *s->cpoint,
+            cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA), s->delta, sizeof *s->delta, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA_T), s->delta_t, sizeof *s->delta_t, cap);
 #undef WANT
     s->m_cap = cap;
   }
-  s->has |= has
-            & (GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA
-               | GN_HAS_DELTA_T);
+  s->has
+      |= has
+         & (GN_SNAPSHOT_HAS_FT | GN_SNAPSHOT_HAS_BRANCH | GN_SNAPSHOT_HAS_CPOINT
+            | GN_SNAPSHOT_HAS_DELTA | GN_SNAPSHOT_HAS_DELTA_T);
   return GN_OK;
 }
 
@@ -191,11 +194,11 @@ gn_snapshot_index(gn_snapshot *s, gn_errctx *e)
     s->lookup_cap = cap;
   }
   for (size_t k = 0; k < cap; k++)
-    s->lookup[k] = GN_NO_PARTICLE;
+    s->lookup[k] = GN_SNAPSHOT_NO_PARTICLE;
   size_t mask = cap - 1;
   for (size_t k = 0; k < s->n; k++) {
     size_t h = hash_id(s->id[k], mask);
-    while (s->lookup[h] != GN_NO_PARTICLE) {
+    while (s->lookup[h] != GN_SNAPSHOT_NO_PARTICLE) {
       if (s->id[s->lookup[h]] == s->id[k])
         return gn_error_set(e, GN_EFORMAT, NULL, 0,
                             "particle id %ld appears twice", s->id[k]);
@@ -210,51 +213,15 @@ size_t
 gn_snapshot_find(const gn_snapshot *s, long id)
 {
   if (!s->lookup || s->lookup_cap == 0)
-    return GN_NO_PARTICLE;
+    return GN_SNAPSHOT_NO_PARTICLE;
   size_t mask = s->lookup_cap - 1;
   size_t h = hash_id(id, mask);
-  while (s->lookup[h] != GN_NO_PARTICLE) {
+  while (s->lookup[h] != GN_SNAPSHOT_NO_PARTICLE) {
     if (s->id[s->lookup[h]] == id)
       return s->lookup[h];
     h = (h + 1) & mask;
   }
-  return GN_NO_PARTICLE;
-}
-
-/* ------------------------------------------------------------------ box */
-
-double
-gn_box_volume(const gn_box *b)
-{
-  return (b->hi[0] - b->lo[0]) * (b->hi[1] - b->lo[1]) * (b->hi[2] - b->lo[2]);
-}
-
-void
-gn_box_min_image(const gn_box *b, const double a[3], const double bb[3],
-                 double d[3])
-{
-  double L[3];
-  for (int k = 0; k < 3; k++) {
-    d[k] = a[k] - bb[k];
-    L[k] = b->hi[k] - b->lo[k];
-  }
-  /* triclinic: edge vectors A=(Lx,0,0), B=(xy,Ly,0), C=(xz,yz,Lz); reduce
-   * along z, then y, then x, as LAMMPS's minimum_image does */
-  if (b->periodic[2] && L[2] > 0) {
-    double n = nearbyint(d[2] / L[2]);
-    d[2] -= n * L[2];
-    d[1] -= n * b->yz;
-    d[0] -= n * b->xz;
-  }
-  if (b->periodic[1] && L[1] > 0) {
-    double n = nearbyint(d[1] / L[1]);
-    d[1] -= n * L[1];
-    d[0] -= n * b->xy;
-  }
-  if (b->periodic[0] && L[0] > 0) {
-    double n = nearbyint(d[0] / L[0]);
-    d[0] -= n * L[0];
-  }
+  return GN_SNAPSHOT_NO_PARTICLE;
 }
 
 /* ----------------------------------------------------------------- copy */

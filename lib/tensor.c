@@ -19,8 +19,8 @@
 void
 gn_tensor_opts_init(gn_tensor_opts *o)
 {
-  o->solver = GN_TENSOR_AUTO;
-  o->mode = GN_TENSOR_UNIAXIAL;
+  o->solver = GN_TENSOR_SOLVER_AUTO;
+  o->mode = GN_TENSOR_MODE_UNIAXIAL;
   o->axis[0] = 0.0;
   o->axis[1] = 0.0;
   o->axis[2] = 1.0;
@@ -310,7 +310,7 @@ typedef struct {
   double n[3][3];
   double resid_c; /* max residual of (C, dl, n), absolute */
   double orth;
-  unsigned flags;  /* GN_TENSOR_FALLBACK */
+  unsigned flags;  /* GN_TENSOR_FLAG_FALLBACK */
   int diagonal;    /* T was diagonal: e exact in ediag */
   double ediag[3]; /* the diagonal of T, sorted like dl */
 } core;
@@ -367,7 +367,8 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
 
   /* A diagonal T (common for coaxial element tests): the eigenvalues are
    * its entries, exactly; the analytic paths take them as they are. */
-  if (solver != GN_TENSOR_LAPACK && t[3] == 0.0 && t[4] == 0.0 && t[5] == 0.0) {
+  if (solver != GN_TENSOR_SOLVER_LAPACK && t[3] == 0.0 && t[4] == 0.0
+      && t[5] == 0.0) {
     double dd[3] = { s->c[0], s->c[1], s->c[2] }, ee[3] = { t[0], t[1], t[2] };
     int p[3];
     order_desc3(ee, p); /* stable, descending: as sort_and_orient */
@@ -383,14 +384,14 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
   }
 
   int rc = -1;
-  if (solver != GN_TENSOR_LAPACK)
+  if (solver != GN_TENSOR_SOLVER_LAPACK)
     rc = solve_analytic(s->c, s->dl, s->n);
-  if (solver == GN_TENSOR_ANALYTIC) {
+  if (solver == GN_TENSOR_SOLVER_ANALYTIC) {
     if (rc != 0)
       return GN_ESOLVER;
     if (want_check)
       check_pairs(s->c, s->dl, s->n, &s->resid_c, &s->orth);
-  } else if (solver == GN_TENSOR_AUTO) {
+  } else if (solver == GN_TENSOR_SOLVER_AUTO) {
     int ok = (rc == 0);
     if (ok) {
       check_pairs(s->c, s->dl, s->n, &s->resid_c, &s->orth);
@@ -400,7 +401,7 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
     if (!ok) {
       if (solve_lapack(s->c, s->dl, s->n) != 0)
         return GN_ESOLVER;
-      s->flags |= GN_TENSOR_FALLBACK;
+      s->flags |= GN_TENSOR_FLAG_FALLBACK;
       if (want_check)
         check_pairs(s->c, s->dl, s->n, &s->resid_c, &s->orth);
     }
@@ -417,8 +418,8 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
 static int
 valid_solver(gn_tensor_solver v)
 {
-  return v == GN_TENSOR_AUTO || v == GN_TENSOR_ANALYTIC
-         || v == GN_TENSOR_LAPACK;
+  return v == GN_TENSOR_SOLVER_AUTO || v == GN_TENSOR_SOLVER_ANALYTIC
+         || v == GN_TENSOR_SOLVER_LAPACK;
 }
 
 int
@@ -476,7 +477,7 @@ scaled(double x, int e, unsigned *flags)
 {
   double y = scale2(x, e);
   if (x != 0.0 && (isinf(y) || fabs(y) < DBL_MIN))
-    *flags |= GN_TENSOR_RANGE;
+    *flags |= GN_TENSOR_FLAG_RANGE;
   return y;
 }
 
@@ -499,14 +500,14 @@ static void
 pair_angles(gn_tensor_decomp *d, unsigned flags)
 {
   const double along = 1e-8 * RAD2DEG;
-  unsigned f = flags & (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23);
-  if (f == (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23)) {
+  unsigned f = flags & (GN_TENSOR_FLAG_DEGEN12 | GN_TENSOR_FLAG_DEGEN23);
+  if (f == (GN_TENSOR_FLAG_DEGEN12 | GN_TENSOR_FLAG_DEGEN23)) {
     d->theta[0] = d->theta[1] = d->theta[2] = NAN;
     return;
   }
   if (!f)
     return;
-  int distinct = (f == GN_TENSOR_DEGEN12) ? 2 : 0;
+  int distinct = (f == GN_TENSOR_FLAG_DEGEN12) ? 2 : 0;
   double v = d->theta[distinct] <= along ? 90.0 : NAN;
   for (int i = 0; i < 3; i++)
     if (i != distinct)
@@ -529,8 +530,9 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   double an = sqrt(gn_dot3(o->axis, o->axis));
   if (!valid_solver(o->solver) || !(o->tol > 0) || !(o->check_tol > 0)
       || !(fabs(an - 1.0) <= 1e-12)
-      || (o->mode != GN_TENSOR_UNIAXIAL && o->mode != GN_TENSOR_DEVIATORIC
-          && o->mode != GN_TENSOR_GENERAL)) {
+      || (o->mode != GN_TENSOR_MODE_UNIAXIAL
+          && o->mode != GN_TENSOR_MODE_DEVIATORIC
+          && o->mode != GN_TENSOR_MODE_GENERAL)) {
     fill_nan(d);
     return GN_EINVAL;
   }
@@ -572,9 +574,9 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
    * everything counts as degenerate, which is right). */
   double thr = s.isotropic ? INFINITY : scale2(o->tol * s.nfa, -s.j);
   if (s.dl[0] - s.dl[1] <= thr)
-    flags |= GN_TENSOR_DEGEN12;
+    flags |= GN_TENSOR_FLAG_DEGEN12;
   if (s.dl[1] - s.dl[2] <= thr)
-    flags |= GN_TENSOR_DEGEN23;
+    flags |= GN_TENSOR_FLAG_DEGEN23;
 
   /* error estimate of each eigenvalue: the residual bound (a symmetric
    * matrix has an eigenvalue within ||C n - l n|| of l for unit n) plus a
@@ -588,7 +590,7 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   d->orth = s.orth;
 
   if (s.isotropic || s.dl[0] <= thr) {
-    flags |= GN_TENSOR_SHAPE_UNDEF;
+    flags |= GN_TENSOR_FLAG_SHAPE_UNDEF;
     d->shape = 0.0;
     d->shape_err = 0.0;
     d->lode = 0.0;
@@ -628,10 +630,10 @@ gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
   /* sign convention, in units of C */
   double x;
   switch (o->mode) {
-  case GN_TENSOR_DEVIATORIC:
+  case GN_TENSOR_MODE_DEVIATORIC:
     x = c[1] - c[0];
     break;
-  case GN_TENSOR_GENERAL:
+  case GN_TENSOR_MODE_GENERAL:
     x = s.dl[axial];
     break;
   default: {

@@ -29,7 +29,7 @@
 
 #include <gsl/gsl_errno.h>
 
-#include <granum/gn_contacts.h>
+#include <granum/gn_state.h>
 #include <granum/gn_dem.h>
 #include <granum/gn_io.h>
 #include "tap.h"
@@ -195,7 +195,7 @@ test_hertz_collision(void)
 {
   gn_dem_params p;
   gn_dem_params_init(&p);
-  p.model = GN_DEM_HERTZ;
+  p.model = GN_DEM_MODEL_HERTZ;
   p.kn = 1e5; /* (4/3) E* */
   p.gn = 0;
   p.hertz_overlap = 0.005;
@@ -317,7 +317,7 @@ test_friction_law(void)
   tap_ok(ft[0] == 0 && ft[1] == 0 && ft[2] == 0 && xi0[0] == 1 && !sl,
          "mu = 0: f_t = 0, no history");
   /* hertz scaling */
-  p.model = GN_DEM_HERTZ;
+  p.model = GN_DEM_MODEL_HERTZ;
   gn_dem_contact_force(&p, n, delta, u, 0.5, dt, NULL, &fn, ft, &sl);
   tap_near(fn, p.kn * sqrt(0.5 * delta) * delta, 1e-15, 0,
            "hertz f_n = k_n sqrt(R* delta) delta");
@@ -492,7 +492,7 @@ test_deformation(void)
   gn_errctx e;
   p.dt = 0.01;
   tap_ok(gn_dem_create(&d, &p, 2, L, x, r, NULL, NULL, &e) == GN_OK, "pair");
-  gn_dem_stage st = { GN_DEM_COSINE, { 12, 12, 10 }, 1.0 };
+  gn_dem_stage st = { GN_DEM_SHAPE_COSINE, { 12, 12, 10 }, 1.0 };
   path_probe q = { 0, 0, 0, 12, 10, 1.0, 0 };
   tap_ok(gn_dem_run(d, &st, 10, probe_cb, &q, &e) == GN_OK, "cosine stage");
   gn_dem_obs o;
@@ -505,13 +505,13 @@ test_deformation(void)
   tap_near(xx[2], 3.0 * 10 / 12, 1e-14, 0, "affine map of z");
   tap_near(xx[5], 5.0 * 10 / 12, 1e-14, 0, "affine map of z (2)");
   tap_ok(xx[0] == 3 && xx[3] == 9, "x untouched");
-  gn_dem_stage rate = { GN_DEM_RATE, { 13, 13, 13 }, 0.555 };
+  gn_dem_stage rate = { GN_DEM_SHAPE_RATE, { 13, 13, 13 }, 0.555 };
   tap_ok(gn_dem_run(d, &rate, 0, NULL, NULL, &e) == GN_OK, "rate stage");
   gn_dem_observe(d, &o);
   tap_ok(o.L[0] == 13 && o.L[2] == 13, "rate stage lands on L1");
-  gn_dem_stage bad = { GN_DEM_RATE, { 0, 13, 13 }, 1 };
+  gn_dem_stage bad = { GN_DEM_SHAPE_RATE, { 0, 13, 13 }, 1 };
   tap_ok(gn_dem_run(d, &bad, 0, NULL, NULL, &e) == GN_EINVAL, "L1 = 0 EINVAL");
-  gn_dem_stage small = { GN_DEM_RATE, { 13, 13, 4 }, 1 };
+  gn_dem_stage small = { GN_DEM_SHAPE_RATE, { 13, 13, 4 }, 1 };
   tap_ok(gn_dem_run(d, &small, 0, NULL, NULL, &e) == GN_EDOM,
          "compressing the box below 2 cut-offs: GN_EDOM (%s)", e.msg);
   gn_dem_free(&d);
@@ -555,7 +555,7 @@ test_affine_velocity(void)
   if (!tap_ok(gn_dem_create(&d, &p, 2, L, x, r, NULL, NULL, &e) == GN_OK,
               "touching pair"))
     return;
-  gn_dem_stage st = { GN_DEM_RATE, { 9, 10, 10 }, 1.0 };
+  gn_dem_stage st = { GN_DEM_SHAPE_RATE, { 9, 10, 10 }, 1.0 };
   first_step q = { 0, 0, 0, 0, 0 };
   tap_ok(gn_dem_run(d, &st, 1, first_cb, &q, &e) == 1 && q.calls == 1,
          "one step of compression");
@@ -669,7 +669,7 @@ test_elastic_energy(void)
   for (int hz = 0; hz <= 1; hz++) {
     gn_dem_params p;
     gn_dem_params_init(&p);
-    p.model = hz ? GN_DEM_HERTZ : GN_DEM_LINEAR;
+    p.model = hz ? GN_DEM_MODEL_HERTZ : GN_DEM_MODEL_LINEAR;
     double L[3] = { 20, 20, 20 }, delta = 0.02;
     double x[6] = { 9, 10, 10, 11 - delta, 10, 10 };
     double r[2] = { 1, 1 };
@@ -744,8 +744,8 @@ test_list_expansion(void)
               "expansion: create"))
     return;
   int q[2] = { 0, 0 };
-  gn_dem_stage grow = { GN_DEM_RATE, { 18, 18, 18 }, 0.2 };
-  gn_dem_stage hold = { GN_DEM_HOLD, { 0, 0, 0 }, 9.0 };
+  gn_dem_stage grow = { GN_DEM_SHAPE_RATE, { 18, 18, 18 }, 0.2 };
+  gn_dem_stage hold = { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, 9.0 };
   tap_ok(gn_dem_run(d, &grow, 1, overlap_cb, q, &e) == GN_OK
              && gn_dem_run(d, &hold, 1, overlap_cb, q, &e) == GN_OK,
          "expansion, then the pair closes");
@@ -777,7 +777,7 @@ test_list_compression(void)
               "compression: create"))
     return;
   int q[2] = { 0, 0 };
-  gn_dem_stage st = { GN_DEM_RATE, { 10.8, 12, 12 }, 1.0 };
+  gn_dem_stage st = { GN_DEM_SHAPE_RATE, { 10.8, 12, 12 }, 1.0 };
   tap_ok(gn_dem_run(d, &st, 1, overlap_cb, q, &e) == GN_OK,
          "compression along x");
   tap_ok(q[1] > 0, "the pair was carried into contact (%d steps)", q[1]);
@@ -823,7 +823,7 @@ test_errors(void)
          mn, mx);
   free(big);
   gn_dem_model m;
-  tap_ok(gn_dem_model_parse("hertz", &m) == GN_OK && m == GN_DEM_HERTZ
+  tap_ok(gn_dem_model_parse("hertz", &m) == GN_OK && m == GN_DEM_MODEL_HERTZ
              && gn_dem_model_parse("hooke", &m) == GN_EINVAL,
          "model names");
 }
@@ -845,15 +845,16 @@ test_packing(void)
   gn_dem_obs o;
   gn_dem_observe(d, &o);
   double nu_t = 0.75, s = cbrt(o.nu / nu_t);
-  gn_dem_stage st
-      = { GN_DEM_COSINE, { o.L[0] * s, o.L[1] * s, o.L[2] * s }, 4000 * o.dt };
+  gn_dem_stage st = { GN_DEM_SHAPE_COSINE,
+                      { o.L[0] * s, o.L[1] * s, o.L[2] * s },
+                      4000 * o.dt };
   int q[2] = { 0, 0 };
   int rc = gn_dem_run(d, &st, 20, overlap_cb, q, &e);
   tap_ok(rc == GN_OK, "compression (%s)", rc ? e.msg : "ok");
   tap_ok(q[0] == 0 && q[1] > 0,
          "compression: no overlap missed by the neighbour list (%d of %d)",
          q[0], q[1]);
-  gn_dem_stage relax = { GN_DEM_HOLD, { 0, 0, 0 }, 3000 * o.dt };
+  gn_dem_stage relax = { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, 3000 * o.dt };
   gn_dem_run(d, &relax, 0, NULL, NULL, &e);
   gn_dem_observe(d, &o);
   tap_near(o.nu, nu_t, 1e-12, 0, "target nu = 0.75 reached");
@@ -884,22 +885,22 @@ test_packing(void)
   char path[] = "/tmp/granum-test-dem-XXXXXX";
   int fd = mkstemp(path);
   if (fd >= 0) {
-    gn_writer *wr;
-    int ok = gn_writer_open(&wr, GN_FMT_NATIVE, path, &e) == GN_OK
-             && gn_writer_put(wr, &sn, &e) == GN_OK
-             && gn_writer_close(&wr, 1, &e) == GN_OK;
-    gn_reader_opts ro;
-    gn_reader_opts_init(&ro);
-    ro.format = GN_FMT_NATIVE;
+    gn_io_writer *wr;
+    int ok = gn_io_writer_open(&wr, GN_IO_FORMAT_NATIVE, path, &e) == GN_OK
+             && gn_io_writer_put(wr, &sn, &e) == GN_OK
+             && gn_io_writer_close(&wr, 1, &e) == GN_OK;
+    gn_io_reader_opts ro;
+    gn_io_reader_opts_init(&ro);
+    ro.format = GN_IO_FORMAT_NATIVE;
     ro.path = path;
-    gn_reader *rd;
+    gn_io_reader *rd;
     gn_snapshot s2;
     gn_snapshot_init(&s2);
     gn_state st2;
-    ok = ok && gn_reader_open(&rd, &ro, &e) == GN_OK;
-    ok = ok && gn_reader_next(rd, &s2, &e) == GN_OK;
+    ok = ok && gn_io_reader_open(&rd, &ro, &e) == GN_OK;
+    ok = ok && gn_io_reader_next(rd, &s2, &e) == GN_OK;
     if (ok)
-      gn_reader_close(&rd);
+      gn_io_reader_close(&rd);
     ok = ok && gn_state_compute(&s2, &so, &w, &st2, &e) == GN_OK;
     tap_ok(ok && memcmp(st2.sigma, stt.sigma, sizeof st2.sigma) == 0
                && st2.C == stt.C,

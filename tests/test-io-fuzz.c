@@ -145,9 +145,9 @@ main(void)
         snprintf(buf2, sizeof buf2, "%s", s2);
       tu_put(pa, buf1);
       tu_put(pp, buf2);
-      gn_reader_opts o;
-      gn_reader_opts_init(&o);
-      o.format = fmt ? GN_FMT_MERCURY : GN_FMT_LAMMPS;
+      gn_io_reader_opts o;
+      gn_io_reader_opts_init(&o);
+      o.format = fmt ? GN_IO_FORMAT_MERCURY : GN_IO_FORMAT_LAMMPS;
       o.path = pa;
       o.path2 = pp;
       o.map = fmt ? NULL
@@ -155,15 +155,15 @@ main(void)
                     "fz=c_f[3]";
       gn_errctx e;
       gn_errctx_clear(&e);
-      gn_reader *r;
+      gn_io_reader *r;
       gn_snapshot s;
       gn_snapshot_init(&s);
-      int rc = gn_reader_open(&r, &o, &e);
+      int rc = gn_io_reader_open(&r, &o, &e);
       runs++;
       if (rc == GN_OK) {
-        while ((rc = gn_reader_next(r, &s, &e)) == GN_OK)
+        while ((rc = gn_io_reader_next(r, &s, &e)) == GN_OK)
           snaps++;
-        gn_reader_close(&r);
+        gn_io_reader_close(&r);
       }
       if (rc != GN_EOF) {
         errors++;

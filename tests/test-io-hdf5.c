@@ -55,9 +55,9 @@ fill(gn_snapshot *s, size_t n, size_t m, unsigned has, long step)
   s->box.yz = 3e-17;
   s->box.periodic[0] = 1;
   s->box.periodic[2] = 1;
-  if (has & GN_HAS_TIME) {
+  if (has & GN_SNAPSHOT_HAS_TIME) {
     s->time = 0.1 + 0.2;
-    s->has |= GN_HAS_TIME;
+    s->has |= GN_SNAPSHOT_HAS_TIME;
   }
   gn_snapshot_reserve_particles(s, n, has);
   gn_snapshot_reserve_contacts(s, m, has);
@@ -65,32 +65,33 @@ fill(gn_snapshot *s, size_t n, size_t m, unsigned has, long step)
     double x[3] = { rnd(), rnd(), rnd() };
     gn_snapshot_add_particle(s, (long)(1000 - 7 * k), x, fabs(rnd()));
     for (int d = 0; d < 3; d++) {
-      if (has & GN_HAS_V)
+      if (has & GN_SNAPSHOT_HAS_V)
         s->v[3 * k + d] = rnd();
-      if (has & GN_HAS_OMEGA)
+      if (has & GN_SNAPSHOT_HAS_OMEGA)
         s->omega[3 * k + d] = rnd();
-      if (has & GN_HAS_IMAGE)
+      if (has & GN_SNAPSHOT_HAS_IMAGE)
         s->image[3 * k + d] = (int)(k % 5) - 2 - d;
     }
-    if (has & GN_HAS_MASS)
+    if (has & GN_SNAPSHOT_HAS_MASS)
       s->mass[k] = fabs(rnd());
-    if (has & GN_HAS_SPECIES)
+    if (has & GN_SNAPSHOT_HAS_SPECIES)
       s->species[k] = (int)k % 3;
   }
   for (size_t c = 0; c < m; c++) {
     double f[3] = { rnd(), rnd(), rnd() };
-    gn_snapshot_add_contact(s, c % n, c == 1 ? GN_NO_PARTICLE : (c + 1) % n, f);
+    gn_snapshot_add_contact(s, c % n,
+                            c == 1 ? GN_SNAPSHOT_NO_PARTICLE : (c + 1) % n, f);
     for (int d = 0; d < 3; d++) {
-      if (has & GN_HAS_FT)
+      if (has & GN_SNAPSHOT_HAS_FT)
         s->ft[3 * c + d] = rnd();
-      if (has & GN_HAS_BRANCH)
+      if (has & GN_SNAPSHOT_HAS_BRANCH)
         s->branch[3 * c + d] = rnd();
-      if (has & GN_HAS_CPOINT)
+      if (has & GN_SNAPSHOT_HAS_CPOINT)
         s->cpoint[3 * c + d] = rnd();
     }
-    if (has & GN_HAS_DELTA)
+    if (has & GN_SNAPSHOT_HAS_DELTA)
       s->delta[c] = rnd();
-    if (has & GN_HAS_DELTA_T)
+    if (has & GN_SNAPSHOT_HAS_DELTA_T)
       s->delta_t[c] = rnd();
   }
 }
@@ -107,21 +108,22 @@ identical(const gn_snapshot *a, const gn_snapshot *b)
     return 0;
   if (memcmp(&a->box, &b->box, sizeof a->box))
     return 0;
-  if ((a->has & GN_HAS_TIME) && memcmp(&a->time, &b->time, sizeof a->time))
+  if ((a->has & GN_SNAPSHOT_HAS_TIME)
+      && memcmp(&a->time, &b->time, sizeof a->time))
     return 0;
   unsigned h = a->has;
   return SAME(id, n) && SAME(x, 3 * n) && SAME(r, n)
-         && (!(h & GN_HAS_V) || SAME(v, 3 * n))
-         && (!(h & GN_HAS_OMEGA) || SAME(omega, 3 * n))
-         && (!(h & GN_HAS_MASS) || SAME(mass, n))
-         && (!(h & GN_HAS_IMAGE) || SAME(image, 3 * n))
-         && (!(h & GN_HAS_SPECIES) || SAME(species, n)) && SAME(i, m)
+         && (!(h & GN_SNAPSHOT_HAS_V) || SAME(v, 3 * n))
+         && (!(h & GN_SNAPSHOT_HAS_OMEGA) || SAME(omega, 3 * n))
+         && (!(h & GN_SNAPSHOT_HAS_MASS) || SAME(mass, n))
+         && (!(h & GN_SNAPSHOT_HAS_IMAGE) || SAME(image, 3 * n))
+         && (!(h & GN_SNAPSHOT_HAS_SPECIES) || SAME(species, n)) && SAME(i, m)
          && SAME(j, m) && SAME(f, 3 * m)
-         && (!(h & GN_HAS_FT) || SAME(ft, 3 * m))
-         && (!(h & GN_HAS_BRANCH) || SAME(branch, 3 * m))
-         && (!(h & GN_HAS_CPOINT) || SAME(cpoint, 3 * m))
-         && (!(h & GN_HAS_DELTA) || SAME(delta, m))
-         && (!(h & GN_HAS_DELTA_T) || SAME(delta_t, m));
+         && (!(h & GN_SNAPSHOT_HAS_FT) || SAME(ft, 3 * m))
+         && (!(h & GN_SNAPSHOT_HAS_BRANCH) || SAME(branch, 3 * m))
+         && (!(h & GN_SNAPSHOT_HAS_CPOINT) || SAME(cpoint, 3 * m))
+         && (!(h & GN_SNAPSHOT_HAS_DELTA) || SAME(delta, m))
+         && (!(h & GN_SNAPSHOT_HAS_DELTA_T) || SAME(delta_t, m));
 }
 
 int
@@ -137,47 +139,51 @@ main(void)
 
   enum { NS = 4 };
   gn_snapshot w[NS];
-  unsigned all = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE
-                 | GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA
-                 | GN_HAS_DELTA_T | GN_HAS_TIME | GN_HAS_SPECIES;
+  unsigned all = GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_OMEGA
+                 | GN_SNAPSHOT_HAS_MASS | GN_SNAPSHOT_HAS_IMAGE
+                 | GN_SNAPSHOT_HAS_FT | GN_SNAPSHOT_HAS_BRANCH
+                 | GN_SNAPSHOT_HAS_CPOINT | GN_SNAPSHOT_HAS_DELTA
+                 | GN_SNAPSHOT_HAS_DELTA_T | GN_SNAPSHOT_HAS_TIME
+                 | GN_SNAPSHOT_HAS_SPECIES;
   for (int k = 0; k < NS; k++)
     gn_snapshot_init(&w[k]);
   fill(&w[0], 50, 120, all, 0);
-  fill(&w[1], 7, 9, GN_HAS_BRANCH, 1000);
-  fill(&w[2], 0, 0, 0, 2000);                    /* empty */
-  fill(&w[3], 3, 0, GN_HAS_V | GN_HAS_MASS, -5); /* zero contacts */
+  fill(&w[1], 7, 9, GN_SNAPSHOT_HAS_BRANCH, 1000);
+  fill(&w[2], 0, 0, 0, 2000); /* empty */
+  fill(&w[3], 3, 0, GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS,
+       -5); /* zero contacts */
 
   gn_errctx e;
   gn_errctx_clear(&e);
-  gn_writer *wr;
-  int rc = gn_writer_open(&wr, GN_FMT_HDF5, path, &e);
+  gn_io_writer *wr;
+  int rc = gn_io_writer_open(&wr, GN_IO_FORMAT_HDF5, path, &e);
   for (int k = 0; k < NS && rc == GN_OK; k++)
-    rc = gn_writer_put(wr, &w[k], &e);
+    rc = gn_io_writer_put(wr, &w[k], &e);
   tap_ok(rc == GN_OK, "wrote %d snapshots (%s)", NS, e.msg);
   tap_ok(access(path, F_OK) != 0, "nothing at the path before the commit");
-  rc = gn_writer_close(&wr, 1, &e);
+  rc = gn_io_writer_close(&wr, 1, &e);
   tap_ok(rc == GN_OK && access(path, F_OK) == 0, "committed close (%s)", e.msg);
 
-  gn_reader_opts o;
-  gn_reader_opts_init(&o);
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
   o.path = path; /* format from the .h5 suffix */
-  gn_reader *r;
+  gn_io_reader *r;
   gn_snapshot s;
   gn_snapshot_init(&s);
-  rc = gn_reader_open(&r, &o, &e);
+  rc = gn_io_reader_open(&r, &o, &e);
   tap_ok(rc == GN_OK, "opened (format guessed from .h5) (%s)", e.msg);
   if (rc == GN_OK) {
     const char *what[NS]
         = { "every optional field, a wall contact, odd doubles", "branch only",
             "an empty snapshot", "zero contacts" };
     for (int k = 0; k < NS; k++) {
-      rc = gn_reader_next(r, &s, &e);
+      rc = gn_io_reader_next(r, &s, &e);
       tap_ok(rc == GN_OK && identical(&w[k], &s),
              "snapshot %d (%s) read back bit for bit (%s)", k, what[k], e.msg);
     }
-    rc = gn_reader_next(r, &s, &e);
+    rc = gn_io_reader_next(r, &s, &e);
     tap_ok(rc == GN_EOF, "then end of input");
-    gn_reader_close(&r);
+    gn_io_reader_close(&r);
   }
 
   /* a damaged granum file: the x of snapshot 1 removed with the HDF5 API */
@@ -189,12 +195,12 @@ main(void)
     if (fid >= 0 && H5Fclose(fid) < 0)
       st = -1;
     o.path = path;
-    rc = st < 0 ? GN_EIO : gn_reader_open(&r, &o, &e);
+    rc = st < 0 ? GN_EIO : gn_io_reader_open(&r, &o, &e);
     int r0 = GN_EIO, r1 = GN_EIO;
     if (rc == GN_OK) {
-      r0 = gn_reader_next(r, &s, &e);
-      r1 = gn_reader_next(r, &s, &e);
-      gn_reader_close(&r);
+      r0 = gn_io_reader_next(r, &s, &e);
+      r1 = gn_io_reader_next(r, &s, &e);
+      gn_io_reader_close(&r);
     }
     tap_ok(st >= 0 && r0 == GN_OK && r1 == GN_EFORMAT && !strcmp(e.file, path)
                && strstr(e.msg, "snapshot_0000001/particles: missing"),
@@ -222,11 +228,11 @@ main(void)
     if (fid >= 0 && H5Fclose(fid) < 0)
       st = -1;
     o.path = path;
-    rc = st < 0 ? GN_EIO : gn_reader_open(&r, &o, &e);
+    rc = st < 0 ? GN_EIO : gn_io_reader_open(&r, &o, &e);
     int r0 = GN_EIO;
     if (rc == GN_OK) {
-      r0 = gn_reader_next(r, &s, &e);
-      gn_reader_close(&r);
+      r0 = gn_io_reader_next(r, &s, &e);
+      gn_io_reader_close(&r);
     }
     tap_ok(st >= 0 && r0 == GN_EFORMAT && !strcmp(e.file, path)
                && strstr(e.msg, "snapshot_0000000/particles"),
@@ -234,11 +240,11 @@ main(void)
   }
 
   /* an uncommitted writer leaves nothing */
-  rc = gn_writer_open(&wr, GN_FMT_HDF5, path2, &e);
+  rc = gn_io_writer_open(&wr, GN_IO_FORMAT_HDF5, path2, &e);
   if (rc == GN_OK)
-    rc = gn_writer_put(wr, &w[1], &e);
+    rc = gn_io_writer_put(wr, &w[1], &e);
   if (rc == GN_OK)
-    rc = gn_writer_close(&wr, 0, &e);
+    rc = gn_io_writer_close(&wr, 0, &e);
   char cmd[400];
   snprintf(cmd, sizeof cmd, "ls '%s' | grep -c u.h5 >/dev/null", dir);
   tap_ok(rc == GN_OK && access(path2, F_OK) != 0 && system(cmd) != 0,
@@ -249,12 +255,12 @@ main(void)
   fputs("not hdf5\n", f);
   fclose(f);
   o.path = path2;
-  o.format = GN_FMT_HDF5;
-  rc = gn_reader_open(&r, &o, &e);
+  o.format = GN_IO_FORMAT_HDF5;
+  rc = gn_io_reader_open(&r, &o, &e);
   tap_ok(rc == GN_EIO && strstr(e.msg, "cannot open as an HDF5 file")
              && !strcmp(e.file, path2),
          "a text file: %s", e.msg);
-  rc = gn_writer_open(&wr, GN_FMT_HDF5, "-", &e);
+  rc = gn_io_writer_open(&wr, GN_IO_FORMAT_HDF5, "-", &e);
   tap_ok(rc == GN_EINVAL, "HDF5 to stdout refused: %s", e.msg);
 
   for (int k = 0; k < NS; k++)

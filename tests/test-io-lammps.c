@@ -57,17 +57,17 @@ put_gz(const char *path, const char *text)
 }
 
 static int
-open_lammps(gn_reader **r, const char *atoms, const char *pairs,
+open_lammps(gn_io_reader **r, const char *atoms, const char *pairs,
             const char *preset, const char *map, gn_errctx *e)
 {
-  gn_reader_opts o;
-  gn_reader_opts_init(&o);
-  o.format = GN_FMT_LAMMPS;
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.format = GN_IO_FORMAT_LAMMPS;
   o.path = atoms;
   o.path2 = pairs;
   o.preset = preset;
   o.map = map;
-  return gn_reader_open(r, &o, e);
+  return gn_io_reader_open(r, &o, e);
 }
 
 /* sigma_ab = (1/V) sum f_a l_b; LAMMPS's pxy = (1/V) sum l_x f_y etc. */
@@ -110,14 +110,14 @@ real_run(const char *name, const char *preset, int pieces)
   }
   if (!tap_ok(nread == 8, "%s: LAMMPS thermo reference read", name))
     return;
-  gn_reader *r;
+  gn_io_reader *r;
   gn_errctx e;
   gn_errctx_clear(&e);
   gn_snapshot s;
   gn_snapshot_init(&s);
   int rc = open_lammps(&r, atoms, pairs, preset, NULL, &e);
   if (rc == GN_OK)
-    rc = gn_reader_next(r, &s, &e);
+    rc = gn_io_reader_next(r, &s, &e);
   if (!tap_ok(rc == GN_OK, "%s: snapshot read (%s)", name, e.msg))
     return;
   tap_ok(s.step == step && s.n == 27 && s.m == 81,
@@ -137,7 +137,8 @@ real_run(const char *name, const char *preset, int pieces)
          "%s: (1/V) sum f (x) l = LAMMPS compute pressure NULL virial "
          "(max rel. diff %.2g, < 1e-13)",
          name, worst);
-  int delta_ok = (s.has & GN_HAS_DELTA) && (s.has & GN_HAS_FT);
+  int delta_ok
+      = (s.has & GN_SNAPSHOT_HAS_DELTA) && (s.has & GN_SNAPSHOT_HAS_FT);
   double fn_dot_l = 0, bl = 0;
   for (size_t c = 0; c < s.m && delta_ok; c++) {
     delta_ok &= s.delta[c] > 0 && s.delta[c] < 0.1;
@@ -168,9 +169,9 @@ real_run(const char *name, const char *preset, int pieces)
     tap_ok(worst_l < 1e-14, "granular: p10..p12 = minimum image x1 - x2 (%.2g)",
            worst_l);
   }
-  rc = gn_reader_next(r, &s, &e);
+  rc = gn_io_reader_next(r, &s, &e);
   tap_ok(rc == GN_EOF, "%s: then end of input", name);
-  gn_reader_close(&r);
+  gn_io_reader_close(&r);
   gn_snapshot_free(&s);
 }
 
@@ -205,7 +206,7 @@ triclinic_run(void)
     fclose(f);
   if (!tap_ok(nv == 5, "triclinic: 5 LAMMPS virial rows read"))
     return;
-  gn_reader *rw = NULL, *ru = NULL;
+  gn_io_reader *rw = NULL, *ru = NULL;
   gn_errctx e;
   gn_errctx_clear(&e);
   gn_snapshot sw, su;
@@ -215,14 +216,14 @@ triclinic_run(void)
   if (rc == GN_OK)
     rc = open_lammps(&ru, unwrapped, pairs, "lammps-hooke", NULL, &e);
   if (!tap_ok(rc == GN_OK, "triclinic: readers open (%s)", e.msg)) {
-    gn_reader_close(&rw);
+    gn_io_reader_close(&rw);
     return;
   }
   double worst_w = 0, worst_u = 0, worst_l = 0, worst_x = 0;
   int steps_ok = 1, counts_ok = 1, inside = 1, nimg = 0, k;
   for (k = 0; k < 5; k++) {
-    if ((rc = gn_reader_next(rw, &sw, &e)) != GN_OK
-        || (rc = gn_reader_next(ru, &su, &e)) != GN_OK)
+    if ((rc = gn_io_reader_next(rw, &sw, &e)) != GN_OK
+        || (rc = gn_io_reader_next(ru, &su, &e)) != GN_OK)
       break;
     steps_ok &= sw.step == vstep[k] && su.step == vstep[k] && sw.n == 90
                 && su.n == 90 && gn_box_volume(&sw.box) == vol[k];
@@ -250,9 +251,9 @@ triclinic_run(void)
     const gn_box *b = &su.box;
     double L[3]
         = { b->hi[0] - b->lo[0], b->hi[1] - b->lo[1], b->hi[2] - b->lo[2] };
-    for (size_t i = 0; i < su.n && (su.has & GN_HAS_IMAGE); i++) {
+    for (size_t i = 0; i < su.n && (su.has & GN_SNAPSHOT_HAS_IMAGE); i++) {
       size_t iw = gn_snapshot_find(&sw, su.id[i]);
-      if (iw == GN_NO_PARTICLE) {
+      if (iw == GN_SNAPSHOT_NO_PARTICLE) {
         inside = 0;
         continue;
       }
@@ -272,7 +273,8 @@ triclinic_run(void)
       double sa = (xu[0] - b->lo[0] - sb * b->xy - sc * b->xz) / L[0];
       inside &= sa >= 0 && sa < 1 && sb >= 0 && sb < 1 && sc >= 0 && sc < 1;
     }
-    inside &= (su.has & GN_HAS_IMAGE) && (sw.has & GN_HAS_IMAGE);
+    inside
+        &= (su.has & GN_SNAPSHOT_HAS_IMAGE) && (sw.has & GN_SNAPSHOT_HAS_IMAGE);
   }
   tap_ok(k == 5 && steps_ok,
          "triclinic: 5 snapshots of 90 atoms at LAMMPS's steps and volume, "
@@ -292,11 +294,11 @@ triclinic_run(void)
          "LAMMPS's unwrapped position x + image (%d atoms with images; "
          "%.2g)",
          nimg, worst_x);
-  rc = gn_reader_next(rw, &sw, &e);
+  rc = gn_io_reader_next(rw, &sw, &e);
   tap_ok(rc == GN_EOF, "triclinic: then end of input (%s)",
          rc == GN_EOF ? "" : e.msg);
-  gn_reader_close(&rw);
-  gn_reader_close(&ru);
+  gn_io_reader_close(&rw);
+  gn_io_reader_close(&ru);
   gn_snapshot_free(&sw);
   gn_snapshot_free(&su);
 }
@@ -371,27 +373,27 @@ hand_made(void)
 {
   tu_put(tmp("a.dump"), hand_atoms);
   tu_put(tmp("p.dump"), hand_pairs);
-  gn_reader *r;
+  gn_io_reader *r;
   gn_errctx e;
   gn_errctx_clear(&e);
   gn_snapshot s;
   gn_snapshot_init(&s);
   int rc = open_lammps(&r, tmp("a.dump"), tmp("p.dump"), NULL, hand_map, &e);
   if (rc == GN_OK)
-    rc = gn_reader_next(r, &s, &e);
+    rc = gn_io_reader_next(r, &s, &e);
   if (!tap_ok(rc == GN_OK, "hand: first snapshot (%s)", e.msg))
     return;
-  tap_ok(s.step == 100 && (s.has & GN_HAS_TIME) && s.time == 0.25 && s.n == 4
-             && s.box.periodic[0] && s.box.periodic[1] && !s.box.periodic[2]
-             && s.box.hi[2] == 10,
+  tap_ok(s.step == 100 && (s.has & GN_SNAPSHOT_HAS_TIME) && s.time == 0.25
+             && s.n == 4 && s.box.periodic[0] && s.box.periodic[1]
+             && !s.box.periodic[2] && s.box.hi[2] == 10,
          "hand 1: UNITS and TIME before TIMESTEP (as LAMMPS writes them): step "
          "100, time 0.25, 4 atoms, box pp pp ff");
   tap_ok(s.id[3] == 7 && s.r[2] == 0.5 && s.x[3 * 3 + 2] == 7
-             && (s.has & GN_HAS_V) && s.v[0] == 1 && s.v[1] == 2 && s.v[2] == 3
-             && (s.has & GN_HAS_MASS) && s.mass[2] == 1.5
-             && (s.has & GN_HAS_IMAGE) && s.image[3] == -1
-             && s.image[3 * 3 + 2] == 1 && (s.has & GN_HAS_SPECIES)
-             && s.species[3] == 2,
+             && (s.has & GN_SNAPSHOT_HAS_V) && s.v[0] == 1 && s.v[1] == 2
+             && s.v[2] == 3 && (s.has & GN_SNAPSHOT_HAS_MASS)
+             && s.mass[2] == 1.5 && (s.has & GN_SNAPSHOT_HAS_IMAGE)
+             && s.image[3] == -1 && s.image[3 * 3 + 2] == 1
+             && (s.has & GN_SNAPSHOT_HAS_SPECIES) && s.species[3] == 2,
          "hand 1: ids, radii, positions, v, mass, image flags, type");
   /* 2 contacts: the neighbour pair (1,7) at distance 2 > 1.1 is dropped */
   tap_ok(s.m == 2, "hand 1: 2 contacts (the non-touching pair dropped), %zu",
@@ -405,11 +407,12 @@ hand_made(void)
     tap_ok(s.i[1] == 2 && s.j[1] == 0 && s.branch[3] == 0 && s.branch[4] == 1.0
                && s.branch[5] == 0,
            "hand 1: contact (3,1), branch (0,1,0)");
-    tap_ok((s.has & GN_HAS_DELTA) && fabs(s.delta[0] - 0.2) < 1e-15
-               && fabs(s.delta[1] - 0.1) < 1e-15 && !(s.has & GN_HAS_FT),
+    tap_ok((s.has & GN_SNAPSHOT_HAS_DELTA) && fabs(s.delta[0] - 0.2) < 1e-15
+               && fabs(s.delta[1] - 0.1) < 1e-15
+               && !(s.has & GN_SNAPSHOT_HAS_FT),
            "hand 1: overlaps r1 + r2 - dist = 0.2, 0.1; no tangential split");
   }
-  rc = gn_reader_next(r, &s, &e);
+  rc = gn_io_reader_next(r, &s, &e);
   /* x = lo + xs Lx + ys xy + zs xz, y = ys Ly: atom 1 (0.52, 0.2, 5),
    * atom 2 (1.46, 9.6, 5); x2 - x1 = (0.94, 9.4, 0) is one image along y
    * away, which shifts x by xy = 1: branch 1 -> 2 = (-0.06, -0.6, 0) */
@@ -417,22 +420,22 @@ hand_made(void)
              && s.box.hi[0] == 10 && s.n == 2 && fabs(s.x[0] - 0.52) < 1e-15
              && fabs(s.x[1] - 0.2) < 1e-15 && fabs(s.x[3] - 1.46) < 1e-15
              && fabs(s.x[4] - 9.6) < 1e-15 && s.r[0] == 0.6
-             && !(s.has & GN_HAS_V),
+             && !(s.has & GN_SNAPSHOT_HAS_V),
          "hand 2: tilted box (xy 1) from its bounding box, scaled xs -> x, "
          "diameter -> radius");
   tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 1 && s.j[0] == 0
              && fabs(s.branch[0] + 0.06) < 1e-14
              && fabs(s.branch[1] + 0.6) < 1e-14 && s.branch[2] == 0,
          "hand 2: branch 1 -> 2 across the tilted y boundary = (-0.06,-0.6,0)");
-  rc = gn_reader_next(r, &s, &e);
+  rc = gn_io_reader_next(r, &s, &e);
   tap_ok(rc == GN_OK && s.step == 300 && s.m == 0 && s.x[0] == 0.5
-             && s.x[3] == 9.5 && (s.has & GN_HAS_IMAGE) && s.image[0] == 2
-             && s.image[3] == -1,
+             && s.x[3] == 9.5 && (s.has & GN_SNAPSHOT_HAS_IMAGE)
+             && s.image[0] == 2 && s.image[3] == -1,
          "hand 3: unwrapped xu wrapped into the box with image flags 2, -1; "
          "zero contacts");
-  rc = gn_reader_next(r, &s, &e);
+  rc = gn_io_reader_next(r, &s, &e);
   tap_ok(rc == GN_EOF, "hand: end of input");
-  gn_reader_close(&r);
+  gn_io_reader_close(&r);
 
   /* the same through gzip and through per-processor pieces */
   put_gz(tmp("a.dump.gz"), hand_atoms);
@@ -471,7 +474,7 @@ hand_made(void)
                                  { tmp("a.%.dump"), tmp("p.dump") } };
   const char *vname[2] = { "gzip'ed files", "per-processor pieces a.%.dump" };
   for (int v = 0; v < 2; v++) {
-    gn_reader *r1, *r2;
+    gn_io_reader *r1, *r2;
     gn_snapshot s1, s2;
     gn_snapshot_init(&s1);
     gn_snapshot_init(&s2);
@@ -482,7 +485,8 @@ hand_made(void)
                     == GN_OK;
     int nsnap = 0;
     while (ok) {
-      int a = gn_reader_next(r1, &s1, &e), b = gn_reader_next(r2, &s2, &e);
+      int a = gn_io_reader_next(r1, &s1, &e),
+          b = gn_io_reader_next(r2, &s2, &e);
       if (a != b) {
         ok = 0;
         tap_diag("%s: %s", vname[v], e.msg);
@@ -493,8 +497,8 @@ hand_made(void)
       nsnap++;
     }
     tap_ok(ok && nsnap == 3, "hand: %s give the same 3 snapshots", vname[v]);
-    gn_reader_close(&r1);
-    gn_reader_close(&r2);
+    gn_io_reader_close(&r1);
+    gn_io_reader_close(&r2);
     gn_snapshot_free(&s1);
     gn_snapshot_free(&s2);
   }
@@ -518,26 +522,26 @@ hand_made(void)
          "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
          "ITEM: ENTRIES c_cpgl[1]\n");
   {
-    gn_reader_opts o;
-    gn_reader_opts_init(&o);
-    o.format = GN_FMT_LIGGGHTS;
+    gn_io_reader_opts o;
+    gn_io_reader_opts_init(&o);
+    o.format = GN_IO_FORMAT_LIGGGHTS;
     o.path = tmp("a.dump");
     o.path2 = tmp("lig.dump");
     gn_errctx_clear(&e);
-    rc = gn_reader_open(&r, &o, &e);
+    rc = gn_io_reader_open(&r, &o, &e);
     if (rc == GN_OK)
-      rc = gn_reader_next(r, &s, &e);
+      rc = gn_io_reader_next(r, &s, &e);
     tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 0 && s.j[0] == 1
                && s.f[0] == 3.5 && s.f[2] == -0.125 && s.branch[0] == 1.0,
            "liggghts: default pair/gran/local columns (%s)", e.msg);
     if (rc == GN_OK) {
       /* the second snapshot has a 1-column header: no id columns */
-      rc = gn_reader_next(r, &s, &e);
+      rc = gn_io_reader_next(r, &s, &e);
       tap_ok(rc == GN_EFORMAT && strstr(e.msg, "no such column"),
              "liggghts: a header without the preset's columns is an error "
              "(%s)",
              e.msg);
-      gn_reader_close(&r);
+      gn_io_reader_close(&r);
     }
     /* keywords given: id force_normal force_tangential delta */
     tu_put(tmp("lig2.dump"),
@@ -553,18 +557,18 @@ hand_made(void)
            "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
            "ITEM: ATOMS id x y z radius\n1 0.5 5 5 0.6\n2 9.5 5 5 0.6\n");
     o.path = tmp("a1.dump");
-    rc = gn_reader_open(&r, &o, &e);
+    rc = gn_io_reader_open(&r, &o, &e);
     if (rc == GN_OK)
-      rc = gn_reader_next(r, &s, &e);
+      rc = gn_io_reader_next(r, &s, &e);
     tap_ok(rc == GN_OK && s.m == 1 && s.i[0] == 1 && s.f[0] == -3
-               && s.f[1] == 0.5 && s.f[2] == 0.25 && (s.has & GN_HAS_FT)
-               && s.ft[0] == 0 && s.ft[1] == 0.5 && s.delta[0] == 0.2
-               && s.branch[0] == -1.0,
+               && s.f[1] == 0.5 && s.f[2] == 0.25
+               && (s.has & GN_SNAPSHOT_HAS_FT) && s.ft[0] == 0 && s.ft[1] == 0.5
+               && s.delta[0] == 0.2 && s.branch[0] == -1.0,
            "liggghts:id,force_normal,force_tangential,delta: f = fn + ft, "
            "delta, branch 1 -> 2 = (-1,0,0) (%s)",
            e.msg);
     if (rc == GN_OK || r)
-      gn_reader_close(&r);
+      gn_io_reader_close(&r);
   }
   gn_snapshot_free(&s);
 }
@@ -662,17 +666,17 @@ bad_inputs(void)
     const bad_case *c = &cases[k];
     tu_put(tmp("bad-a"), c->atoms);
     tu_put(tmp("bad-p"), c->pairs);
-    gn_reader *r;
+    gn_io_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
     gn_snapshot s;
     gn_snapshot_init(&s);
     int rc = open_lammps(&r, tmp("bad-a"), tmp("bad-p"), NULL, hand_map, &e);
     int last = GN_OK;
-    while (rc == GN_OK && (last = gn_reader_next(r, &s, &e)) == GN_OK)
+    while (rc == GN_OK && (last = gn_io_reader_next(r, &s, &e)) == GN_OK)
       ;
     if (rc == GN_OK)
-      gn_reader_close(&r);
+      gn_io_reader_close(&r);
     const char *want = !strcmp(c->file, "a") ? tmp("bad-a") : tmp("bad-p");
     int ok = rc == GN_OK && last == GN_EFORMAT && !strcmp(e.file, want)
              && e.line == c->line && strstr(e.msg, c->msg);
@@ -690,14 +694,14 @@ bad_inputs(void)
                         "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
                         "ITEM: ATOMS id x y z radius\n");
     tu_put(tmp("pc-p"), P_HEAD(100, 0));
-    gn_reader *r;
+    gn_io_reader *r;
     gn_errctx e;
     gn_snapshot s;
     gn_snapshot_init(&s);
     int rc = open_lammps(&r, tmp("pc.%"), tmp("pc-p"), NULL, hand_map, &e);
     if (rc == GN_OK) {
-      rc = gn_reader_next(r, &s, &e);
-      gn_reader_close(&r);
+      rc = gn_io_reader_next(r, &s, &e);
+      gn_io_reader_close(&r);
     }
     tap_ok(
         rc == GN_EFORMAT && !strcmp(e.file, tmp("pc.1")) && e.line == 1
@@ -718,10 +722,10 @@ bad_inputs(void)
     }
     rc = open_lammps(&r, tmp("z.gz"), tmp("p.dump"), NULL, hand_map, &e);
     int last = rc;
-    while (rc == GN_OK && (last = gn_reader_next(r, &s, &e)) == GN_OK)
+    while (rc == GN_OK && (last = gn_io_reader_next(r, &s, &e)) == GN_OK)
       ;
     if (rc == GN_OK)
-      gn_reader_close(&r);
+      gn_io_reader_close(&r);
     tap_ok(rc == GN_OK && last != GN_OK && last != GN_EOF
                && !strcmp(e.file, tmp("z.gz"))
                && strstr(e.msg, "read error: unexpected end of file"),
@@ -749,7 +753,7 @@ bad_inputs(void)
            HL_HEAD(100, 2) "1 1 2 1 1 0 0\n2 1 3 1 0 1 0\n" HL_HEAD(
                200, 1) "1 1 2 1 2 0 0\n");
     tu_put(tmp("hl-p.1"), "2 2 3 1.1 0 0 5\n3 1 3 1 0 7 0\n");
-    gn_reader *r;
+    gn_io_reader *r;
     gn_errctx e;
     gn_snapshot s;
     gn_snapshot_init(&s);
@@ -759,16 +763,16 @@ bad_inputs(void)
     size_t m1 = 0, m2 = 0;
     double f2 = 0, f3 = 0;
     if (rc == GN_OK) {
-      r1 = gn_reader_next(r, &s, &e);
+      r1 = gn_io_reader_next(r, &s, &e);
       m1 = s.m;
-      r2 = gn_reader_next(r, &s, &e);
+      r2 = gn_io_reader_next(r, &s, &e);
       m2 = s.m;
       if (m2 == 3) {
         f2 = s.f[3 * 1 + 2];
         f3 = s.f[3 * 2 + 1];
       }
-      r3 = gn_reader_next(r, &s, &e);
-      gn_reader_close(&r);
+      r3 = gn_io_reader_next(r, &s, &e);
+      gn_io_reader_close(&r);
     }
     tap_ok(r1 == GN_OK && m1 == 2 && r2 == GN_OK && m2 == 3 && f2 == 5
                && f3 == 7 && r3 == GN_EOF,
@@ -780,8 +784,8 @@ bad_inputs(void)
     tu_put(tmp("hl-b"), TWO_ATOMS);
     rc = open_lammps(&r, tmp("hl-b"), tmp("hl-q.%"), NULL, hand_map, &e);
     if (rc == GN_OK) {
-      rc = gn_reader_next(r, &s, &e);
-      gn_reader_close(&r);
+      rc = gn_io_reader_next(r, &s, &e);
+      gn_io_reader_close(&r);
     }
     tap_ok(rc == GN_EFORMAT && strstr(e.msg, "does not have")
                && !strcmp(e.file, tmp("hl-q.1")),
@@ -798,14 +802,14 @@ bad_inputs(void)
     char la[600], lp[600];
     snprintf(la, sizeof la, "%s/../liggghts/atoms.dump.gz", data);
     snprintf(lp, sizeof lp, "%s/../liggghts/pairs-split.dump.gz", data);
-    gn_reader_opts o;
-    gn_reader_opts_init(&o);
-    o.format = GN_FMT_LIGGGHTS;
+    gn_io_reader_opts o;
+    gn_io_reader_opts_init(&o);
+    o.format = GN_IO_FORMAT_LIGGGHTS;
     o.path = la;
     o.path2 = lp;
     o.preset = "liggghts:pos,vel,id,force,force_normal,force_tangential,"
                "torque,history=3,contactArea,delta,contactPoint";
-    gn_reader *r;
+    gn_io_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
     gn_snapshot s;
@@ -817,12 +821,12 @@ bad_inputs(void)
       fclose(probe);
       /* the atom dump has three snapshots, pairs-split only the last:
        * read the atoms' last snapshot by pairing with a reader that skips */
-      int rc = gn_reader_open(&r, &o, &e);
+      int rc = gn_io_reader_open(&r, &o, &e);
       double worst_d = -1, worst_c = -1;
       size_t m = 0;
       if (rc == GN_OK) {
-        rc = gn_reader_next(r, &s, &e);
-        gn_reader_close(&r);
+        rc = gn_io_reader_next(r, &s, &e);
+        gn_io_reader_close(&r);
       }
       if (rc == GN_EFORMAT && strstr(e.msg, "timestep")) {
         /* expected: the atom dump starts at an earlier step; use only its
@@ -833,10 +837,10 @@ bad_inputs(void)
                  la, tmp("lig-last.dump"));
         o.path = system(cmd) == 0 ? tmp("lig-last.dump") : la;
         gn_errctx_clear(&e);
-        rc = gn_reader_open(&r, &o, &e);
+        rc = gn_io_reader_open(&r, &o, &e);
         if (rc == GN_OK) {
-          rc = gn_reader_next(r, &s, &e);
-          gn_reader_close(&r);
+          rc = gn_io_reader_next(r, &s, &e);
+          gn_io_reader_close(&r);
         }
       }
       if (rc == GN_OK) {
@@ -857,7 +861,8 @@ bad_inputs(void)
         }
       }
       tap_ok(rc == GN_OK && m > 100 && worst_d < 1e-9 && worst_c < 1e-9
-                 && (s.has & GN_HAS_CPOINT) && (s.has & GN_HAS_FT),
+                 && (s.has & GN_SNAPSHOT_HAS_CPOINT)
+                 && (s.has & GN_SNAPSHOT_HAS_FT),
              "LIGGGHTS 3.8.0 pair/gran/local, liggghts:...,delta,contactPoint: "
              "%zu contacts, delta = r1 + r2 - |l| (%.2g), contact point "
              "between the centres (%.2g) (%s)",
@@ -874,15 +879,15 @@ bad_inputs(void)
                         "0 10 0\nITEM: ATOMS id xu yu zu radius\n"
                         "1 11.7 15 5 0.5\n");
     tu_put(tmp("tu-p"), P_HEAD(100, 0));
-    gn_reader *r;
+    gn_io_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
     gn_snapshot s;
     gn_snapshot_init(&s);
     int rc = open_lammps(&r, tmp("tu-a"), tmp("tu-p"), NULL, hand_map, &e);
     if (rc == GN_OK) {
-      rc = gn_reader_next(r, &s, &e);
-      gn_reader_close(&r);
+      rc = gn_io_reader_next(r, &s, &e);
+      gn_io_reader_close(&r);
     }
     tap_ok(rc == GN_OK && s.n == 1 && fabs(s.x[0] - 0.7) < 1e-14 && s.x[1] == 5
                && s.x[2] == 5 && s.image[0] == 1 && s.image[1] == 1
@@ -895,17 +900,17 @@ bad_inputs(void)
   /* an empty snapshot (no atoms, no contacts) is valid: N = 0, M = 0 */
   tu_put(tmp("e-a"), A_HEAD(0));
   tu_put(tmp("e-p"), P_HEAD(100, 0));
-  gn_reader *r;
+  gn_io_reader *r;
   gn_errctx e;
   gn_snapshot s;
   gn_snapshot_init(&s);
   int rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, hand_map, &e);
   if (rc == GN_OK) {
-    rc = gn_reader_next(r, &s, &e);
-    int rc2 = gn_reader_next(r, &s, &e);
+    rc = gn_io_reader_next(r, &s, &e);
+    int rc2 = gn_io_reader_next(r, &s, &e);
     tap_ok(rc == GN_OK && s.n == 0 && s.m == 0 && rc2 == GN_EOF,
            "an empty snapshot reads as N = 0, M = 0");
-    gn_reader_close(&r);
+    gn_io_reader_close(&r);
   } else {
     tap_ok(0, "empty snapshot: %s", e.msg);
   }
@@ -922,8 +927,8 @@ bad_inputs(void)
   rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, "id1=c_c[1],id2=c_c[2]",
                    &e);
   if (rc == GN_OK) {
-    rc = gn_reader_next(r, &s, &e);
-    gn_reader_close(&r);
+    rc = gn_io_reader_next(r, &s, &e);
+    gn_io_reader_close(&r);
   }
   tap_ok(rc == GN_EINVAL && strstr(e.msg, "must give the force"),
          "a map without a force: %s", e.msg);

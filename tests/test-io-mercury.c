@@ -50,15 +50,15 @@ tmp(const char *name)
 #define FSTAT2 FHEAD(1)
 
 static int
-open_m(gn_reader **r, const char *d, const char *f, int dedup, gn_errctx *e)
+open_m(gn_io_reader **r, const char *d, const char *f, int dedup, gn_errctx *e)
 {
-  gn_reader_opts o;
-  gn_reader_opts_init(&o);
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
   o.path = d;
   o.path2 = f; /* format from the .data / .fstat names */
   o.dedup = dedup;
   tu_put(tmp("x.data"), "");
-  return gn_reader_open(r, &o, e);
+  return gn_io_reader_open(r, &o, e);
 }
 
 static void
@@ -67,14 +67,14 @@ good(void)
   tu_put(tmp("m.data"), DATA1 DATA2);
   tu_put(tmp("m.fstat"), FSTAT1 FSTAT2);
   for (int dedup = 1; dedup >= 0; dedup--) {
-    gn_reader *r;
+    gn_io_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
     gn_snapshot s;
     gn_snapshot_init(&s);
     int rc = open_m(&r, tmp("m.data"), tmp("m.fstat"), dedup, &e);
     if (rc == GN_OK)
-      rc = gn_reader_next(r, &s, &e);
+      rc = gn_io_reader_next(r, &s, &e);
     if (!tap_ok(rc == GN_OK, "dedup %d: first step read (%s)", dedup, e.msg))
       return;
     if (dedup) {
@@ -100,8 +100,9 @@ good(void)
              "overlaps, contact point",
              dedup);
       size_t w = s.m - 1;
-      tap_ok(s.i[w] == 2 && s.j[w] == GN_NO_PARTICLE && s.f[3 * w + 2] == 3
-                 && s.f[3 * w] == 0 && fabs(s.branch[3 * w + 2] - 0.45) < 1e-15,
+      tap_ok(s.i[w] == 2 && s.j[w] == GN_SNAPSHOT_NO_PARTICLE
+                 && s.f[3 * w + 2] == 3 && s.f[3 * w] == 0
+                 && fabs(s.branch[3 * w + 2] - 0.45) < 1e-15,
              "dedup %d: wall contact j = -1: force -(fn n) = (0,0,3), branch "
              "x - c = (0,0,0.45)",
              dedup);
@@ -109,31 +110,31 @@ good(void)
     if (!dedup && s.m == 3)
       tap_ok(s.i[1] == 1 && s.j[1] == 0 && s.f[3] == 2 && s.f[4] == -0.5,
              "dedup off: the other side, force on 1 = (2, -0.5, 0)");
-    rc = gn_reader_next(r, &s, &e);
+    rc = gn_io_reader_next(r, &s, &e);
     if (dedup)
       tap_ok(rc == GN_OK && s.step == 1 && s.time == 1 && s.m == 0
                  && s.x[3] == 1.5,
              "step 1: time 1, zero contacts (%s)", e.msg);
-    rc = gn_reader_next(r, &s, &e);
+    rc = gn_io_reader_next(r, &s, &e);
     if (dedup)
       tap_ok(rc == GN_EOF, "then end of input");
-    gn_reader_close(&r);
+    gn_io_reader_close(&r);
     gn_snapshot_free(&s);
   }
   /* an empty step (N = 0, no contacts) is valid */
   {
     tu_put(tmp("e.data"), "0 0 0 0 0 1 1 1\n");
     tu_put(tmp("e.fstat"), FHEAD(0));
-    gn_reader *r;
+    gn_io_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
     gn_snapshot s;
     gn_snapshot_init(&s);
     int rc = open_m(&r, tmp("e.data"), tmp("e.fstat"), 1, &e), rc2 = rc;
     if (rc == GN_OK) {
-      rc = gn_reader_next(r, &s, &e);
-      rc2 = gn_reader_next(r, &s, &e);
-      gn_reader_close(&r);
+      rc = gn_io_reader_next(r, &s, &e);
+      rc2 = gn_io_reader_next(r, &s, &e);
+      gn_io_reader_close(&r);
     }
     tap_ok(rc == GN_OK && s.n == 0 && s.m == 0 && rc2 == GN_EOF,
            "an empty step reads as N = 0, M = 0 (%s)", e.msg);
@@ -143,14 +144,14 @@ good(void)
   tu_put(tmp("m2.data"),
          "2 0 -1 -1 2 2\n0 0 0 0 0.5 0 0 0\n0.9 0 0 0 0.5 0 1 1\n");
   tu_put(tmp("m2.fstat"), FHEAD(0) "0 0 1 0.45 0 0 0.1 0 2 0 -1 0 0 0 0 0\n");
-  gn_reader *r;
+  gn_io_reader *r;
   gn_errctx e;
   gn_snapshot s;
   gn_snapshot_init(&s);
   int rc = open_m(&r, tmp("m2.data"), tmp("m2.fstat"), 1, &e);
   if (rc == GN_OK) {
-    rc = gn_reader_next(r, &s, &e);
-    gn_reader_close(&r);
+    rc = gn_io_reader_next(r, &s, &e);
+    gn_io_reader_close(&r);
   }
   tap_ok(rc == GN_OK && s.n == 2 && s.x[5] == 0 && s.omega[5] == 1 && s.m == 1
              && s.f[0] == -2,
@@ -201,16 +202,16 @@ bad(void)
     const bad_case *c = &cases[k];
     tu_put(tmp("b.data"), c->data);
     tu_put(tmp("b.fstat"), c->fstat);
-    gn_reader *r;
+    gn_io_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
     gn_snapshot s;
     gn_snapshot_init(&s);
     int rc = open_m(&r, tmp("b.data"), tmp("b.fstat"), 1, &e), last = GN_OK;
-    while (rc == GN_OK && (last = gn_reader_next(r, &s, &e)) == GN_OK)
+    while (rc == GN_OK && (last = gn_io_reader_next(r, &s, &e)) == GN_OK)
       ;
     if (rc == GN_OK)
-      gn_reader_close(&r);
+      gn_io_reader_close(&r);
     const char *want = c->file[0] == 'd' ? tmp("b.data") : tmp("b.fstat");
     int ok = rc == GN_OK && last == GN_EFORMAT && !strcmp(e.file, want)
              && e.line == c->line && strstr(e.msg, c->msg);

@@ -70,7 +70,7 @@ make_snapshot(gn_snapshot *s, long step, size_t n, size_t m, unsigned has)
   s->box.hi[2] = 1e300;
   s->box.periodic[0] = 1;
   s->box.periodic[2] = 1;
-  if (has & GN_HAS_TIME) {
+  if (has & GN_SNAPSHOT_HAS_TIME) {
     s->time = rand_bits();
     s->box.xy = rand_bits();
     s->box.xz = -0.0;
@@ -78,22 +78,22 @@ make_snapshot(gn_snapshot *s, long step, size_t n, size_t m, unsigned has)
   }
   gn_snapshot_reserve_particles(s, n, has);
   gn_snapshot_reserve_contacts(s, m, has);
-  s->has |= has & GN_HAS_TIME;
+  s->has |= has & GN_SNAPSHOT_HAS_TIME;
   for (size_t p = 0; p < n; p++) {
     double x[3] = { rand_bits(), rand_bits(), rand_bits() };
     gn_snapshot_add_particle(s, (long)(next64() >> 40) * 1000 + (long)p - 7, x,
                              rand_pos());
     for (int a = 0; a < 3; a++) {
-      if (has & GN_HAS_V)
+      if (has & GN_SNAPSHOT_HAS_V)
         s->v[3 * p + a] = rand_bits();
-      if (has & GN_HAS_OMEGA)
+      if (has & GN_SNAPSHOT_HAS_OMEGA)
         s->omega[3 * p + a] = rand_bits();
-      if (has & GN_HAS_IMAGE)
+      if (has & GN_SNAPSHOT_HAS_IMAGE)
         s->image[3 * p + a] = (int)(next64() % 2001) - 1000;
     }
-    if (has & GN_HAS_MASS)
+    if (has & GN_SNAPSHOT_HAS_MASS)
       s->mass[p] = rand_pos();
-    if (has & GN_HAS_SPECIES)
+    if (has & GN_SNAPSHOT_HAS_SPECIES)
       s->species[p] = (int)(next64() % 7);
   }
   for (size_t c = 0; c < m; c++) {
@@ -102,19 +102,19 @@ make_snapshot(gn_snapshot *s, long step, size_t n, size_t m, unsigned has)
     if (j == i)
       j = (i + 1) % n;
     if (c % 5 == 4)
-      j = GN_NO_PARTICLE; /* a wall contact */
+      j = GN_SNAPSHOT_NO_PARTICLE; /* a wall contact */
     gn_snapshot_add_contact(s, i, j, f);
     for (int a = 0; a < 3; a++) {
-      if (has & GN_HAS_FT)
+      if (has & GN_SNAPSHOT_HAS_FT)
         s->ft[3 * c + a] = rand_bits();
-      if (has & GN_HAS_BRANCH)
+      if (has & GN_SNAPSHOT_HAS_BRANCH)
         s->branch[3 * c + a] = rand_bits();
-      if (has & GN_HAS_CPOINT)
+      if (has & GN_SNAPSHOT_HAS_CPOINT)
         s->cpoint[3 * c + a] = rand_bits();
     }
-    if (has & GN_HAS_DELTA)
+    if (has & GN_SNAPSHOT_HAS_DELTA)
       s->delta[c] = rand_bits();
-    if (has & GN_HAS_DELTA_T)
+    if (has & GN_SNAPSHOT_HAS_DELTA_T)
       s->delta_t[c] = rand_bits();
   }
 }
@@ -127,38 +127,42 @@ make_snapshot(gn_snapshot *s, long step, size_t n, size_t m, unsigned has)
 static int
 same_snapshot(const gn_snapshot *a, const gn_snapshot *b)
 {
-  unsigned opt = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE
-                 | GN_HAS_SPECIES | GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT
-                 | GN_HAS_DELTA | GN_HAS_DELTA_T | GN_HAS_TIME;
+  unsigned opt = GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_OMEGA
+                 | GN_SNAPSHOT_HAS_MASS | GN_SNAPSHOT_HAS_IMAGE
+                 | GN_SNAPSHOT_HAS_SPECIES | GN_SNAPSHOT_HAS_FT
+                 | GN_SNAPSHOT_HAS_BRANCH | GN_SNAPSHOT_HAS_CPOINT
+                 | GN_SNAPSHOT_HAS_DELTA | GN_SNAPSHOT_HAS_DELTA_T
+                 | GN_SNAPSHOT_HAS_TIME;
   if (a->step != b->step || a->n != b->n || a->m != b->m
       || (a->has & opt) != (b->has & opt))
     return 0;
   if (memcmp(&a->box, &b->box, sizeof a->box) != 0)
     return 0;
-  if ((a->has & GN_HAS_TIME) && memcmp(&a->time, &b->time, sizeof a->time))
+  if ((a->has & GN_SNAPSHOT_HAS_TIME)
+      && memcmp(&a->time, &b->time, sizeof a->time))
     return 0;
   size_t n = a->n, m = a->m;
   int ok = SAME(id, n) && SAME(x, 3 * n) && SAME(r, n) && SAME(i, m)
            && SAME(j, m) && SAME(f, 3 * m);
-  if (a->has & GN_HAS_V)
+  if (a->has & GN_SNAPSHOT_HAS_V)
     ok = ok && SAME(v, 3 * n);
-  if (a->has & GN_HAS_OMEGA)
+  if (a->has & GN_SNAPSHOT_HAS_OMEGA)
     ok = ok && SAME(omega, 3 * n);
-  if (a->has & GN_HAS_MASS)
+  if (a->has & GN_SNAPSHOT_HAS_MASS)
     ok = ok && SAME(mass, n);
-  if (a->has & GN_HAS_IMAGE)
+  if (a->has & GN_SNAPSHOT_HAS_IMAGE)
     ok = ok && SAME(image, 3 * n);
-  if (a->has & GN_HAS_SPECIES)
+  if (a->has & GN_SNAPSHOT_HAS_SPECIES)
     ok = ok && SAME(species, n);
-  if (a->has & GN_HAS_FT)
+  if (a->has & GN_SNAPSHOT_HAS_FT)
     ok = ok && SAME(ft, 3 * m);
-  if (a->has & GN_HAS_BRANCH)
+  if (a->has & GN_SNAPSHOT_HAS_BRANCH)
     ok = ok && SAME(branch, 3 * m);
-  if (a->has & GN_HAS_CPOINT)
+  if (a->has & GN_SNAPSHOT_HAS_CPOINT)
     ok = ok && SAME(cpoint, 3 * m);
-  if (a->has & GN_HAS_DELTA)
+  if (a->has & GN_SNAPSHOT_HAS_DELTA)
     ok = ok && SAME(delta, m);
-  if (a->has & GN_HAS_DELTA_T)
+  if (a->has & GN_SNAPSHOT_HAS_DELTA_T)
     ok = ok && SAME(delta_t, m);
   return ok;
 }
@@ -171,43 +175,43 @@ round_trip(const char *name, const unsigned *hass, int nsnap)
   gn_errctx e;
   gn_errctx_clear(&e);
   gn_snapshot ref[4], got;
-  gn_writer *w;
-  int rc = gn_writer_open(&w, GN_FMT_NATIVE, path, &e);
+  gn_io_writer *w;
+  int rc = gn_io_writer_open(&w, GN_IO_FORMAT_NATIVE, path, &e);
   tap_ok(rc == GN_OK, "%s: writer opens", name);
   if (rc != GN_OK)
     return;
   for (int k = 0; k < nsnap; k++) {
     gn_snapshot_init(&ref[k]);
     make_snapshot(&ref[k], 1000L * k - 5, 37 + 11 * (size_t)k, 53, hass[k]);
-    rc = gn_writer_put(w, &ref[k], &e);
+    rc = gn_io_writer_put(w, &ref[k], &e);
     if (!tap_ok(rc == GN_OK, "%s: snapshot %d written", name, k))
       tap_diag("%s", e.msg);
   }
   tap_ok(access(path, F_OK) != 0,
          "%s: nothing under the final name before the close", name);
-  rc = gn_writer_close(&w, 1, &e);
+  rc = gn_io_writer_close(&w, 1, &e);
   tap_ok(rc == GN_OK, "%s: writer commits", name);
-  gn_reader_opts o;
-  gn_reader_opts_init(&o);
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
   o.path = path;
-  gn_reader *r;
-  rc = gn_reader_open(&r, &o, &e);
+  gn_io_reader *r;
+  rc = gn_io_reader_open(&r, &o, &e);
   if (!tap_ok(rc == GN_OK, "%s: reader opens", name))
     tap_diag("%s", e.msg);
   if (rc != GN_OK)
     return;
   gn_snapshot_init(&got);
   for (int k = 0; k < nsnap; k++) {
-    rc = gn_reader_next(r, &got, &e);
+    rc = gn_io_reader_next(r, &got, &e);
     if (!tap_ok(rc == GN_OK, "%s: snapshot %d read", name, k))
       tap_diag("%s:%ld: %s", e.file, e.line, e.msg);
     tap_ok(rc == GN_OK && same_snapshot(&ref[k], &got),
            "%s: snapshot %d bit-for-bit", name, k);
     gn_snapshot_free(&ref[k]);
   }
-  rc = gn_reader_next(r, &got, &e);
+  rc = gn_io_reader_next(r, &got, &e);
   tap_ok(rc == GN_EOF, "%s: end of input after %d snapshots", name, nsnap);
-  gn_reader_close(&r);
+  gn_io_reader_close(&r);
   gn_snapshot_free(&got);
 }
 
@@ -233,25 +237,25 @@ read_all(const char *text, int gz, int *nread, gn_errctx *e, gn_snapshot *last)
   char path[400];
   snprintf(path, sizeof path, "%s/in%s", tmpdir, gz ? ".gz" : ".dump");
   write_file(path, text, gz);
-  gn_reader_opts o;
-  gn_reader_opts_init(&o);
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
   o.path = path;
-  o.format = GN_FMT_NATIVE;
-  gn_reader *r;
+  o.format = GN_IO_FORMAT_NATIVE;
+  gn_io_reader *r;
   gn_errctx_clear(e);
-  int rc = gn_reader_open(&r, &o, e);
+  int rc = gn_io_reader_open(&r, &o, e);
   if (rc != GN_OK)
     return rc;
   *nread = 0;
-  while ((rc = gn_reader_next(r, last, e)) == GN_OK)
+  while ((rc = gn_io_reader_next(r, last, e)) == GN_OK)
     (*nread)++;
   /* the error is sticky: asking again gives it again */
   gn_errctx e2;
   gn_errctx_clear(&e2);
-  int rc2 = gn_reader_next(r, last, &e2);
+  int rc2 = gn_io_reader_next(r, last, &e2);
   if (rc2 != rc || (rc != GN_EOF && e2.line != e->line))
     rc = 999;
-  gn_reader_close(&r);
+  gn_io_reader_close(&r);
   return rc;
 }
 
@@ -299,10 +303,15 @@ main(void)
   }
 
   /* ---- round trips */
-  unsigned all = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_MASS | GN_HAS_IMAGE
-                 | GN_HAS_SPECIES | GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT
-                 | GN_HAS_DELTA | GN_HAS_DELTA_T | GN_HAS_TIME;
-  unsigned hass[3] = { 0, all, GN_HAS_V | GN_HAS_MASS | GN_HAS_DELTA };
+  unsigned all = GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_OMEGA
+                 | GN_SNAPSHOT_HAS_MASS | GN_SNAPSHOT_HAS_IMAGE
+                 | GN_SNAPSHOT_HAS_SPECIES | GN_SNAPSHOT_HAS_FT
+                 | GN_SNAPSHOT_HAS_BRANCH | GN_SNAPSHOT_HAS_CPOINT
+                 | GN_SNAPSHOT_HAS_DELTA | GN_SNAPSHOT_HAS_DELTA_T
+                 | GN_SNAPSHOT_HAS_TIME;
+  unsigned hass[3]
+      = { 0, all,
+          GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS | GN_SNAPSHOT_HAS_DELTA };
   round_trip("rt.dump", hass, 3);
   round_trip("rt.dump.gz", hass, 3);
 
@@ -342,18 +351,18 @@ main(void)
     char path[400];
     snprintf(path, sizeof path, "%s/hand.dump", tmpdir);
     write_file(path, text, 0);
-    gn_reader_opts o;
-    gn_reader_opts_init(&o);
+    gn_io_reader_opts o;
+    gn_io_reader_opts_init(&o);
     o.path = path;
-    gn_reader *r;
+    gn_io_reader *r;
     gn_errctx e;
     gn_snapshot s;
     gn_snapshot_init(&s);
-    int rc = gn_reader_open(&r, &o, &e);
-    rc = rc == GN_OK ? gn_reader_next(r, &s, &e) : rc;
+    int rc = gn_io_reader_open(&r, &o, &e);
+    rc = rc == GN_OK ? gn_io_reader_next(r, &s, &e) : rc;
     tap_ok(rc == GN_OK, "hand-written file: snapshot read");
     if (rc == GN_OK) {
-      tap_ok(s.step == 7 && (s.has & GN_HAS_TIME) && s.time == 0.25,
+      tap_ok(s.step == 7 && (s.has & GN_SNAPSHOT_HAS_TIME) && s.time == 0.25,
              "step 7, time 0.25");
       tap_ok(s.box.periodic[0] == 1 && s.box.periodic[1] == 0
                  && s.box.periodic[2] == 1,
@@ -362,15 +371,16 @@ main(void)
                  && s.box.lo[1] == -2 && s.box.hi[2] == 3,
              "bounds and tilt");
       tap_ok(s.n == 2 && s.id[0] == 17 && s.id[1] == -4 && s.mass[1] == 3
-                 && (s.has & GN_HAS_MASS) && !(s.has & GN_HAS_V),
+                 && (s.has & GN_SNAPSHOT_HAS_MASS)
+                 && !(s.has & GN_SNAPSHOT_HAS_V),
              "particles in any column order, with mass, no velocity");
-      tap_ok(s.m == 2 && s.i[0] == 1 && s.j[0] == 0 && s.j[1] == GN_NO_PARTICLE
-                 && s.i[1] == 0,
+      tap_ok(s.m == 2 && s.i[0] == 1 && s.j[0] == 0
+                 && s.j[1] == GN_SNAPSHOT_NO_PARTICLE && s.i[1] == 0,
              "contacts: id1/id2 in any order, 'wall' as id2");
-      tap_ok((s.has & GN_HAS_FT) && s.f[0] == 0.25 && s.f[2] == 2
+      tap_ok((s.has & GN_SNAPSHOT_HAS_FT) && s.f[0] == 0.25 && s.f[2] == 2
                  && s.ft[0] == 0.25 && s.f[4] == 0.5 && s.f[5] == 1,
              "fn + ft: f is their sum, ft kept");
-      gn_reader_close(&r);
+      gn_io_reader_close(&r);
     }
     gn_snapshot_free(&s);
   }
@@ -479,20 +489,20 @@ main(void)
     char path[400];
     snprintf(path, sizeof path, "%s/aborted.dump", tmpdir);
     gn_errctx e;
-    gn_writer *w;
+    gn_io_writer *w;
     gn_snapshot s;
     gn_snapshot_init(&s);
     make_snapshot(&s, 1, 5, 3, 0);
-    int rc = gn_writer_open(&w, GN_FMT_NATIVE, path, &e);
+    int rc = gn_io_writer_open(&w, GN_IO_FORMAT_NATIVE, path, &e);
     if (rc == GN_OK)
-      gn_writer_put(w, &s, &e);
-    gn_writer_close(&w, 0, &e);
+      gn_io_writer_put(w, &s, &e);
+    gn_io_writer_close(&w, 0, &e);
     tap_ok(rc == GN_OK && access(path, F_OK) != 0,
            "writer closed without commit leaves no file");
     s.x[4] = NAN;
-    rc = gn_writer_open(&w, GN_FMT_NATIVE, path, &e);
-    int rc2 = rc == GN_OK ? gn_writer_put(w, &s, &e) : rc;
-    gn_writer_close(&w, 0, &e);
+    rc = gn_io_writer_open(&w, GN_IO_FORMAT_NATIVE, path, &e);
+    int rc2 = rc == GN_OK ? gn_io_writer_put(w, &s, &e) : rc;
+    gn_io_writer_close(&w, 0, &e);
     tap_ok(rc2 == GN_EINVAL && strstr(e.msg, "non-finite"),
            "writer refuses a non-finite value (the reader would reject it)");
     gn_snapshot_free(&s);
@@ -522,11 +532,11 @@ main(void)
     }
     int rc = GN_EIO, rc2 = GN_EIO, status = 1;
     if (pid > 0) {
-      gn_writer *w;
-      rc = gn_writer_open(&w, GN_FMT_NATIVE, fifo, &e);
+      gn_io_writer *w;
+      rc = gn_io_writer_open(&w, GN_IO_FORMAT_NATIVE, fifo, &e);
       if (rc == GN_OK) {
-        rc = gn_writer_put(w, &s, &e);
-        rc2 = gn_writer_close(&w, 1, &e);
+        rc = gn_io_writer_put(w, &s, &e);
+        rc2 = gn_io_writer_close(&w, 1, &e);
       }
       waitpid(pid, &status, 0);
     }
@@ -537,14 +547,14 @@ main(void)
            "a FIFO as output: written into, still a FIFO afterwards");
     gn_snapshot got;
     gn_snapshot_init(&got);
-    gn_reader_opts o;
-    gn_reader_opts_init(&o);
+    gn_io_reader_opts o;
+    gn_io_reader_opts_init(&o);
     o.path = copy;
-    gn_reader *r;
-    rc = gn_reader_open(&r, &o, &e);
+    gn_io_reader *r;
+    rc = gn_io_reader_open(&r, &o, &e);
     if (rc == GN_OK) {
-      rc = gn_reader_next(r, &got, &e);
-      gn_reader_close(&r);
+      rc = gn_io_reader_next(r, &got, &e);
+      gn_io_reader_close(&r);
     }
     tap_ok(rc == GN_OK && same_snapshot(&s, &got),
            "a FIFO as output: what came through reads back bit for bit");
@@ -555,18 +565,18 @@ main(void)
     write_file(target, "old\n", 0);
     rc = symlink("target.dump", link) == 0 ? GN_OK : GN_EIO;
     if (rc == GN_OK) {
-      gn_writer *w;
-      rc = gn_writer_open(&w, GN_FMT_NATIVE, link, &e);
+      gn_io_writer *w;
+      rc = gn_io_writer_open(&w, GN_IO_FORMAT_NATIVE, link, &e);
       if (rc == GN_OK) {
-        rc = gn_writer_put(w, &s, &e);
-        rc2 = gn_writer_close(&w, 1, &e);
+        rc = gn_io_writer_put(w, &s, &e);
+        rc2 = gn_io_writer_close(&w, 1, &e);
       }
     }
     o.path = target;
     gn_snapshot_clear(&got);
-    if (rc == GN_OK && rc2 == GN_OK && gn_reader_open(&r, &o, &e) == GN_OK) {
-      rc = gn_reader_next(r, &got, &e);
-      gn_reader_close(&r);
+    if (rc == GN_OK && rc2 == GN_OK && gn_io_reader_open(&r, &o, &e) == GN_OK) {
+      rc = gn_io_reader_next(r, &got, &e);
+      gn_io_reader_close(&r);
     } else {
       rc = GN_EIO;
     }

@@ -21,7 +21,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "io/text.h"
+#include "io/text_impl.h"
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
 #include "testutil.h"
@@ -43,7 +43,7 @@ check(const char *s)
   snprintf(buf, sizeof buf, "%s", s);
   char *p = buf, *end;
   double got = 0, ref = strtod(s, &end);
-  int rc = gn_text_double(&p, &got);
+  int rc = gni_text_double(&p, &got);
   nchecked++;
   int ok = rc == 0 && memcmp(&got, &ref, sizeof got) == 0 && *p == '\0';
   if (!ok && nbad++ == 0)
@@ -183,10 +183,10 @@ main(void)
     t[800] = '\0';
     char *p = t;
     double a, b;
-    int ra = gn_text_double(&p, &a);
+    int ra = gni_text_double(&p, &a);
     t[799] = '1';
     p = t;
-    int rb = gn_text_double(&p, &b);
+    int rb = gni_text_double(&p, &b);
     tap_ok(ra == 0 && a == 1.0 && rb == 0 && b == nextafter(1.0, 2.0),
            "800-digit mantissa: the midpoint 1 + 2^-53 -> 1 (even), one unit "
            "in the 800th digit above it -> 1 + 2^-52");
@@ -228,7 +228,7 @@ main(void)
     char b[16], *p = b;
     double v;
     snprintf(b, sizeof b, "%s", bad[k]);
-    nrej += gn_text_double(&p, &v) == GN_TEXT_NOTNUM;
+    nrej += gni_text_double(&p, &v) == GNI_TEXT_NOTNUM;
   }
   tap_ok(nrej == k, "%d of %d non-numbers rejected", nrej, k);
   static const char *nonfin[]
@@ -242,16 +242,16 @@ main(void)
     char b[32], *p = b;
     double v;
     snprintf(b, sizeof b, "%s", nonfin[k]);
-    nnf += gn_text_double(&p, &v) == GN_TEXT_NONFINITE;
+    nnf += gni_text_double(&p, &v) == GNI_TEXT_NONFINITE;
   }
   tap_ok(nnf == k, "%d of %d nan/inf spellings flagged non-finite", nnf, k);
   {
     char b[] = "1.5\t-2e3 x", *p = b;
     double a, c;
-    int r1 = gn_text_double(&p, &a);
-    p = gn_text_skip_blanks(p);
-    int r2 = gn_text_double(&p, &c);
-    p = gn_text_skip_blanks(p);
+    int r1 = gni_text_double(&p, &a);
+    p = gni_text_skip_blanks(p);
+    int r2 = gni_text_double(&p, &c);
+    p = gni_text_skip_blanks(p);
     tap_ok(r1 == 0 && r2 == 0 && a == 1.5 && c == -2000.0 && *p == 'x',
            "fields end at blanks and the cursor advances");
   }
@@ -260,16 +260,16 @@ main(void)
     long v[4];
     int rc = 0;
     for (int i = 0; i < 4; i++) {
-      rc |= gn_text_long(&p, &v[i]);
-      p = gn_text_skip_blanks(p);
+      rc |= gni_text_long(&p, &v[i]);
+      p = gni_text_skip_blanks(p);
     }
     long w;
-    int r5 = gn_text_long(&p, &w);
-    p = gn_text_skip_field(p);
-    p = gn_text_skip_blanks(p);
-    int r6 = gn_text_long(&p, &w);
+    int r5 = gni_text_long(&p, &w);
+    p = gni_text_skip_field(p);
+    p = gni_text_skip_blanks(p);
+    int r6 = gni_text_long(&p, &w);
     tap_ok(rc == 0 && v[0] == 17 && v[1] == -3 && v[2] == 17 && v[3] == 17
-               && r5 == GN_TEXT_NOTNUM && r6 == GN_TEXT_NOTNUM,
+               && r5 == GNI_TEXT_NOTNUM && r6 == GNI_TEXT_NOTNUM,
            "integer fields: 17 -3 17.0 1.7e1 accepted, 17.5 and 2^66 not");
   }
   {
@@ -281,29 +281,29 @@ main(void)
     long v[5];
     int rc = 0;
     for (int i = 0; i < 5; i++) {
-      rc |= gn_text_long(&p, &v[i]);
-      p = gn_text_skip_blanks(p);
+      rc |= gni_text_long(&p, &v[i]);
+      p = gni_text_skip_blanks(p);
     }
     int rej = 0;
     for (int i = 0; i < 2; i++) {
       long w;
-      rej += gn_text_long(&p, &w) == GN_TEXT_NOTNUM;
-      p = gn_text_skip_blanks(gn_text_skip_field(p));
+      rej += gni_text_long(&p, &w) == GNI_TEXT_NOTNUM;
+      p = gni_text_skip_blanks(gni_text_skip_field(p));
     }
     long w1, w2;
-    int r8 = gn_text_long(&p, &w1);
-    p = gn_text_skip_blanks(p);
-    int r9 = gn_text_long(&p, &w2);
+    int r8 = gni_text_long(&p, &w1);
+    p = gni_text_skip_blanks(p);
+    int r9 = gni_text_long(&p, &w2);
     tap_ok(rc == 0 && v[0] == LONG_MAX && v[1] == LONG_MIN
                && v[2] == 1234567890123456789L && v[3] == 0 && v[4] == 5
                && rej == 2 && r8 == 0 && w1 == 1000000000000000L
-               && r9 == GN_TEXT_NOTNUM,
+               && r9 == GNI_TEXT_NOTNUM,
            "integer fields: LONG_MAX, LONG_MIN and 19 digits exact; one "
            "beyond either end refused; 1e15 taken; 9007199254740993.0 (2^53 "
            "+ 1, which a double rounds to 2^53) refused");
   }
-  tap_ok(gn_text_count_fields("  a b\t c  ") == 3
-             && gn_text_count_fields("") == 0,
+  tap_ok(gni_text_count_fields("  a b\t c  ") == 3
+             && gni_text_count_fields("") == 0,
          "field count");
   return tap_done();
 }

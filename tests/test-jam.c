@@ -19,6 +19,7 @@
 
 #include <granum/gn_jam.h>
 #include <granum/gn_table.h>
+#include <granum/gn_wc.h>
 #include "tap.h"
 
 #define EPS DBL_EPSILON
@@ -79,8 +80,9 @@ test_nuc(void)
   tap_ok(isnan(gn_jam_nuc(0.5, a, b)), "gn_jam_nuc returns NaN outside");
 
   gn_jam_mode m;
-  tap_ok(gn_jam_mode_parse("ISO", &m) == GN_OK && m == GN_JAM_ISO
-             && gn_jam_mode_parse("ol2012", &m) == GN_OK && m == GN_JAM_OL2012
+  tap_ok(gn_jam_mode_parse("ISO", &m) == GN_OK && m == GN_JAM_MODE_ISO
+             && gn_jam_mode_parse("ol2012", &m) == GN_OK
+             && m == GN_JAM_MODE_OL2012
              && gn_jam_mode_parse("foo", &m) == GN_EINVAL,
          "mode names parse");
   /* Table 2 as printed in kumar-2014 */
@@ -113,7 +115,7 @@ test_nuc(void)
     tap_diag("%s: max |Table A1 - Eq. 11| = %.5f for w >= 1.3",
              gn_jam_mode_name((gn_jam_mode)m2), maxd);
   }
-  gn_jam_nuc_mode_e(GN_JAM_ISO, 1.0, &r);
+  gn_jam_nuc_mode_e(GN_JAM_MODE_ISO, 1.0, &r);
   tap_ok(A1_nuc[0][0] - r.val > 2e-3,
          "w = 1 ISO lies above Eq. 11 (crystallisation, kumar-2014 Fig. 7)");
 }
@@ -247,16 +249,16 @@ test_qlaws(void)
   check_edom(gn_jam_qlaw_e(&q, 0.59, 0.6, &r), &r, "Eq. 18 below jamming");
   /* Eq. 19 by hand: s_dev^max at nuc: -1 + 1.7 nuc + 0.11 */
   double nuc = 0.6587;
-  check_result(gn_jam_eq19_e(GN_JAM_SDEV_MAX, nuc, nuc, &r), &r,
+  check_result(gn_jam_eq19_e(GN_JAM_QPARAM_SDEV_MAX, nuc, nuc, &r), &r,
                -1 + 1.7 * nuc + 0.11, 1e-14, "Eq. 19 s_dev^max at nuc");
-  check_result(gn_jam_eq19_e(GN_JAM_FDEV_MAX, nuc * 1.1, nuc, &r), &r,
+  check_result(gn_jam_eq19_e(GN_JAM_QPARAM_FDEV_MAX, nuc * 1.1, nuc, &r), &r,
                (-0.9 + 1.6 * nuc) * exp(-0.48), 1e-13,
                "Eq. 19 F_dev^max at 1.1 nuc (alpha = 4.8)");
-  check_result(gn_jam_eq19_e(GN_JAM_BETA_S, nuc * 1.05, nuc, &r), &r,
+  check_result(gn_jam_eq19_e(GN_JAM_QPARAM_BETA_S, nuc * 1.05, nuc, &r), &r,
                31 + 116 * exp(-1.1), 1e-13, "Eq. 19 beta_s (Table 3)");
-  check_result(gn_jam_eq19_e(GN_JAM_BETA_F, nuc * 1.05, nuc, &r), &r,
+  check_result(gn_jam_eq19_e(GN_JAM_QPARAM_BETA_F, nuc * 1.05, nuc, &r), &r,
                72 * exp(-0.3), 1e-13, "Eq. 19 beta_F (Table 3)");
-  tap_ok(gn_jam_eq19_e(GN_JAM_BETA_F, 0.7, 1.5, &r) == GN_EDOM,
+  tap_ok(gn_jam_eq19_e(GN_JAM_QPARAM_BETA_F, 0.7, 1.5, &r) == GN_EDOM,
          "Eq. 19 with nuc > 1 gives GN_EDOM");
   /* Eq. 19's linear laws against Table 3's w-dependent columns (nuc from
    * Table 3): s_dev^max's Q_max within 8.5e-3, F_dev^max's Q_v only within
@@ -274,8 +276,8 @@ test_qlaws(void)
   double ds = 0, df = 0;
   for (int i = 0; i < 11; i++) {
     gn_jam_qcoef a, b;
-    gn_jam_eq19_coef(GN_JAM_SDEV_MAX, t3_nuc[i], &a);
-    gn_jam_eq19_coef(GN_JAM_FDEV_MAX, t3_nuc[i], &b);
+    gn_jam_eq19_coef(GN_JAM_QPARAM_SDEV_MAX, t3_nuc[i], &a);
+    gn_jam_eq19_coef(GN_JAM_QPARAM_FDEV_MAX, t3_nuc[i], &b);
     ds = fmax(ds, fabs(a.Qmax - t3_sq[i]));
     df = fmax(df, fabs(b.Qv - t3_fq[i]));
   }
@@ -298,7 +300,8 @@ test_qlaws(void)
   check_edom(gn_jam_evolution_e(0.12, 0.01, -1, 0.1, &r), &r,
              "Eq. 16 with beta < 0");
   gn_jam_qparam p;
-  tap_ok(gn_jam_qparam_parse("fdevmax", &p) == GN_OK && p == GN_JAM_FDEV_MAX
+  tap_ok(gn_jam_qparam_parse("fdevmax", &p) == GN_OK
+             && p == GN_JAM_QPARAM_FDEV_MAX
              && gn_jam_qparam_parse("x", &p) == GN_EINVAL,
          "parameter names parse");
 }
@@ -361,26 +364,31 @@ test_load(void)
   st = gn_jam_qset_load(DATADIR, "kumar2014", 3.0, 0, &q, note, sizeof note,
                         &e);
   /* Table 3, w = 3 row */
-  tap_ok(st == GN_OK && q.nuc == 0.6587 && q.q[GN_JAM_SDEV_MAX].Qmax == 0.1226
-             && q.q[GN_JAM_SDEV_MAX].Qv == 0.11
-             && q.q[GN_JAM_SDEV_MAX].alpha == 12
-             && q.q[GN_JAM_FDEV_MAX].Qv == 0.1789
-             && q.q[GN_JAM_FDEV_MAX].alpha == 4.8
-             && q.q[GN_JAM_BETA_S].Qmax == 31 && q.q[GN_JAM_BETA_S].Qv == 116
-             && q.q[GN_JAM_BETA_S].alpha == 22 && q.q[GN_JAM_BETA_F].Qmax == 0
-             && q.q[GN_JAM_BETA_F].Qv == 72 && q.q[GN_JAM_BETA_F].alpha == 6,
+  tap_ok(st == GN_OK && q.nuc == 0.6587
+             && q.q[GN_JAM_QPARAM_SDEV_MAX].Qmax == 0.1226
+             && q.q[GN_JAM_QPARAM_SDEV_MAX].Qv == 0.11
+             && q.q[GN_JAM_QPARAM_SDEV_MAX].alpha == 12
+             && q.q[GN_JAM_QPARAM_FDEV_MAX].Qv == 0.1789
+             && q.q[GN_JAM_QPARAM_FDEV_MAX].alpha == 4.8
+             && q.q[GN_JAM_QPARAM_BETA_S].Qmax == 31
+             && q.q[GN_JAM_QPARAM_BETA_S].Qv == 116
+             && q.q[GN_JAM_QPARAM_BETA_S].alpha == 22
+             && q.q[GN_JAM_QPARAM_BETA_F].Qmax == 0
+             && q.q[GN_JAM_QPARAM_BETA_F].Qv == 72
+             && q.q[GN_JAM_QPARAM_BETA_F].alpha == 6,
          "qset kumar2014 at w = 3 is Table 3's row");
   st = gn_jam_qset_load(DATADIR, "kumar2014:eq19", 3.0, 0, &q, note,
                         sizeof note, &e);
   tap_ok(st == GN_OK && fabs(q.nuc - (0.6647 - 0.0266 * 7.0 / 27.0)) < 1e-15
-             && fabs(q.q[GN_JAM_SDEV_MAX].Qmax - (-1 + 1.7 * q.nuc)) < 1e-15,
+             && fabs(q.q[GN_JAM_QPARAM_SDEV_MAX].Qmax - (-1 + 1.7 * q.nuc))
+                    < 1e-15,
          "qset kumar2014:eq19 at w = 3 uses Eq. 11 DEV and Eq. 19");
   st = gn_jam_qset_load(DATADIR, "imole2013", NAN, 0, &q, note, sizeof note,
                         &e);
-  tap_ok(st == GN_OK && q.q[GN_JAM_SDEV_MAX].Qmax == 0.1137
-             && q.q[GN_JAM_BETA_S].alpha == 16.86
-             && q.q[GN_JAM_FDEV_MAX].Qv == 0.1694
-             && q.q[GN_JAM_BETA_F].Qv == 57.89 && isnan(q.nuc),
+  tap_ok(st == GN_OK && q.q[GN_JAM_QPARAM_SDEV_MAX].Qmax == 0.1137
+             && q.q[GN_JAM_QPARAM_BETA_S].alpha == 16.86
+             && q.q[GN_JAM_QPARAM_FDEV_MAX].Qv == 0.1694
+             && q.q[GN_JAM_QPARAM_BETA_F].Qv == 57.89 && isnan(q.nuc),
          "qset imole2013 is the slides' calibration");
 
   /* the shipped Table 2 file and the compiled-in values agree */
@@ -420,7 +428,7 @@ test_load(void)
  * f = 1 - exp(-sigma/s_star), y = sigma/s_star: 1 + (2y - 1) e^-y = r
  *   => y = 1/2 - W_k((1 - r) sqrt(e)/2).
  * Lambert W from GSL (gsl_sf_lambert_W0/Wm1): a method independent of the
- * scan + Brent on d ln gdot/d ln sigma in suspension.c. */
+ * scan + Brent on d ln gdot/d ln sigma in wc.c. */
 static void
 test_wc(void)
 {
@@ -560,7 +568,7 @@ test_wc(void)
   /* the other f: 1 - exp(-sigma/s_star) */
   {
     gn_wc_params q = p;
-    q.fform = GN_WC_ONE_EXP;
+    q.fform = GN_WC_FFORM_ONE_EXP;
     double ph = 0.57, r = (q.phi0 - ph) / (q.phi0 - q.phim);
     /* r = 7/6 > 1: both branches of W at (1 - r) sqrt(e)/2 < 0 */
     double z = (1 - r) * sqrt(M_E) / 2;

@@ -202,8 +202,8 @@ test_random(void)
         bad_homog++;
     }
     if (k % 20 == 0) {
-      int st = gn_hertz_integrals_method_e(b, c, GN_HERTZ_QUAD, 1e-12, ws, &q1,
-                                           &q2);
+      int st = gn_hertz_integrals_method_e(b, c, GN_HERTZ_METHOD_QUAD, 1e-12,
+                                           ws, &q1, &q2);
       if (st == GN_OK) {
         nq++;
         for (int j = 0; j < 2; j++) {
@@ -308,25 +308,30 @@ test_domains(void)
              && gn_hertz_I1(-INFINITY, -INFINITY) == 0
              && isnan(gn_hertz_I1(INFINITY, -INFINITY)),
          "plain forms: the limits at infinite b or c (+Inf against -Inf: NaN)");
-  tap_ok(gn_hertz_integrals_method_e(1, -0.5, GN_HERTZ_PAPER, 0, NULL, &i1, &i2)
+  tap_ok(gn_hertz_integrals_method_e(1, -0.5, GN_HERTZ_METHOD_PAPER, 0, NULL,
+                                     &i1, &i2)
              == GN_EDOM,
          "paper: c < 0 is outside Appendix C (GN_EDOM)");
-  tap_ok(gn_hertz_integrals_method_e(-1, 2, GN_HERTZ_PAPER, 0, NULL, &i1, &i2)
+  tap_ok(gn_hertz_integrals_method_e(-1, 2, GN_HERTZ_METHOD_PAPER, 0, NULL, &i1,
+                                     &i2)
              == GN_EDOM,
          "paper: b < 0 is outside Appendix C (GN_EDOM)");
-  tap_ok(gn_hertz_integrals_method_e(1, 0, GN_HERTZ_PAPER, 0, NULL, &i1, &i2)
+  tap_ok(gn_hertz_integrals_method_e(1, 0, GN_HERTZ_METHOD_PAPER, 0, NULL, &i1,
+                                     &i2)
              == GN_EDOM,
          "paper: undefined at c = 0, the isotropic state (GN_EDOM)");
-  int st = gn_hertz_integrals_method_e(1, 1e300, GN_HERTZ_PAPER, 0, NULL, &i1,
-                                       &i2);
+  int st = gn_hertz_integrals_method_e(1, 1e300, GN_HERTZ_METHOD_PAPER, 0, NULL,
+                                       &i1, &i2);
   tap_ok(st == GN_ERANGE, "paper: c = 1e300 overflows (GN_ERANGE, got %d)", st);
-  tap_ok(gn_hertz_integrals_method_e(1, 1.5, GN_HERTZ_SERIES, 0, NULL, &i1, &i2)
+  tap_ok(gn_hertz_integrals_method_e(1, 1.5, GN_HERTZ_METHOD_SERIES, 0, NULL,
+                                     &i1, &i2)
              == GN_EDOM,
          "series: |c/b| >= 1 is outside its disc (GN_EDOM)");
   /* The paper's forms lose accuracy as c/b -> 0 (the reason for the other
    * methods): at c/b = 1e-12 the error exceeds 1e-6 relative, and the
    * error estimate says so. */
-  st = gn_hertz_integrals_method_e(1, 1e-12, GN_HERTZ_PAPER, 0, NULL, &i1, &i2);
+  st = gn_hertz_integrals_method_e(1, 1e-12, GN_HERTZ_METHOD_PAPER, 0, NULL,
+                                   &i1, &i2);
   double ref2 = 2.0 / 3 * (1 + 0.3e-12); /* series: 2/3 + t/5 */
   tap_ok(st == GN_OK && fabs(i2.val - ref2) > 1e-6 && i2.err > 1e-6,
          "paper: at c/b = 1e-12 I2 is off by %.2g and err says %.2g",
@@ -661,13 +666,14 @@ test_tensors(void)
              "%s: gn_moduli_tensor is Eq. (15) as printed", cases[k].what);
     }
     /* K_N != K_T: nu = 0.2, K_N/K_T = 9/8 (Eqs. 6, 7) */
-    gn_stiffness_spec sp = { w.hertz ? GN_MODEL_HERTZ : GN_MODEL_LINEAR,
-                             w.b,
-                             w.c,
-                             w.eps,
-                             delta0,
-                             khat,
-                             gn_moduli_kn_kt(0.2) };
+    gn_moduli_stiffness_spec sp
+        = { w.hertz ? GN_MODULI_MODEL_HERTZ : GN_MODULI_MODEL_LINEAR,
+            w.b,
+            w.c,
+            w.eps,
+            delta0,
+            khat,
+            gn_moduli_kn_kt(0.2) };
     double F[3][3][3][3];
     int stt = gn_moduli_full_tensor(&sp, F);
     sphere_tensor(&w, 9.0 / 8.0, S, R);
@@ -915,11 +921,12 @@ main(void)
   test_sweep();
   test_random();
   gn_hertz_workspace *ws = gn_hertz_workspace_alloc(0);
-  test_method(GN_HERTZ_CLOSED, LDBL_MANT_DIG >= 64 ? 4 * DBL_EPSILON : 0, NULL);
-  test_method(GN_HERTZ_QUAD, 1e-11, ws);
-  test_method(GN_HERTZ_SERIES, 1e-14, NULL);
-  test_method(GN_HERTZ_PAPER, 0, NULL);
-  test_method(GN_HERTZ_GAUSS, 0, ws);
+  test_method(GN_HERTZ_METHOD_CLOSED, LDBL_MANT_DIG >= 64 ? 4 * DBL_EPSILON : 0,
+              NULL);
+  test_method(GN_HERTZ_METHOD_QUAD, 1e-11, ws);
+  test_method(GN_HERTZ_METHOD_SERIES, 1e-14, NULL);
+  test_method(GN_HERTZ_METHOD_PAPER, 0, NULL);
+  test_method(GN_HERTZ_METHOD_GAUSS, 0, ws);
   gn_hertz_workspace_free(&ws);
   tap_ok(ws == NULL, "workspace free sets the pointer to NULL");
   test_domains();

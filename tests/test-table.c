@@ -55,7 +55,7 @@ main(void)
   vals[1][1] = INFINITY;
   vals[1][2] = -INFINITY;
   gn_table_writer *w;
-  tap_ok(gn_table_writer_open(&w, path, GN_TABLE_TSV, &e) == GN_OK,
+  tap_ok(gn_table_writer_open(&w, path, GN_TABLE_FORMAT_TSV, &e) == GN_OK,
          "writer opens %s", path);
   gn_table_comment(w, "test %d", 1);
   const char *names[COLS] = { "a", "b", "c" };
@@ -107,13 +107,13 @@ main(void)
   /* 3. an uncommitted close leaves no file */
   char path2[600];
   snprintf(path2, sizeof path2, "%s/u.tsv", dir);
-  gn_table_writer_open(&w, path2, GN_TABLE_CSV, &e);
+  gn_table_writer_open(&w, path2, GN_TABLE_FORMAT_CSV, &e);
   gn_table_columns(w, COLS, names);
   gn_table_writer_close(&w, 0, &e);
   tap_ok(access(path2, F_OK) != 0, "an uncommitted close leaves no file");
 
   /* 4. precision and CSV */
-  gn_table_writer_open(&w, path2, GN_TABLE_CSV, &e);
+  gn_table_writer_open(&w, path2, GN_TABLE_FORMAT_CSV, &e);
   gn_table_writer_set_precision(w, 3);
   double third[2] = { 1.0 / 3.0, 2.0 / 3.0 };
   gn_table_row(w, 2, third);
@@ -187,14 +187,15 @@ main(void)
   snprintf(path2, sizeof path2, "%s/missing.tsv", dir);
   tap_ok(gn_table_reader_open(&r, path2, NULL, &e) == GN_EIO && r == NULL,
          "a missing file: GN_EIO");
-  tap_ok(gn_table_writer_open(&w, "/nonexistent-dir/x.tsv", GN_TABLE_TSV, &e)
+  tap_ok(gn_table_writer_open(&w, "/nonexistent-dir/x.tsv", GN_TABLE_FORMAT_TSV,
+                              &e)
              == GN_EIO,
          "an unwritable path: GN_EIO");
 
   /* 8. the file's mode follows the umask (not mkstemp's 0600); a special
    * file is written into, not replaced; a link's target is replaced */
   mode_t old_mask = umask(022);
-  gn_table_writer_open(&w, path2, GN_TABLE_TSV, &e);
+  gn_table_writer_open(&w, path2, GN_TABLE_FORMAT_TSV, &e);
   gn_table_row(w, 2, third);
   gn_table_writer_close(&w, 1, &e);
   umask(old_mask);
@@ -202,7 +203,7 @@ main(void)
   tap_ok(stat(path2, &sb) == 0 && (sb.st_mode & 0777) == 0644,
          "umask 022: the table has mode 0644 (got %o)",
          (unsigned)(sb.st_mode & 0777));
-  tap_ok(gn_table_writer_open(&w, "/dev/null", GN_TABLE_TSV, &e) == GN_OK
+  tap_ok(gn_table_writer_open(&w, "/dev/null", GN_TABLE_FORMAT_TSV, &e) == GN_OK
              && gn_table_row(w, 2, third) == GN_OK
              && gn_table_writer_close(&w, 1, &e) == GN_OK,
          "-o /dev/null: written into");
@@ -211,7 +212,7 @@ main(void)
   char link[600];
   snprintf(link, sizeof link, "%s/link.tsv", dir);
   tap_ok(symlink(path2, link) == 0, "a link to the table");
-  gn_table_writer_open(&w, link, GN_TABLE_TSV, &e);
+  gn_table_writer_open(&w, link, GN_TABLE_FORMAT_TSV, &e);
   gn_table_row(w, 1, third);
   gn_table_writer_close(&w, 1, &e);
   struct stat lb;

@@ -28,7 +28,8 @@
 #include "tensor-ref.h"
 
 static const gn_tensor_solver solvers[3]
-    = { GN_TENSOR_AUTO, GN_TENSOR_ANALYTIC, GN_TENSOR_LAPACK };
+    = { GN_TENSOR_SOLVER_AUTO, GN_TENSOR_SOLVER_ANALYTIC,
+        GN_TENSOR_SOLVER_LAPACK };
 #define DEG (180.0 / 3.14159265358979323846)
 
 static gn_tensor_decomp
@@ -86,7 +87,7 @@ test_closed_forms(gn_tensor_solver s)
   /* diag(3, 2, 1): eigenvalues exact, axes exact */
   {
     double t[6] = { 3, 2, 1, 0, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     tap_ok(rc == GN_OK && d.e[0] == 3 && d.e[1] == 2 && d.e[2] == 1,
            "%s: diag(3,2,1) eigenvalues exact (%.17g %.17g %.17g)", sn, d.e[0],
            d.e[1], d.e[2]);
@@ -98,7 +99,7 @@ test_closed_forms(gn_tensor_solver s)
   /* [[2,1,0],[1,2,0],[0,0,5]]: 5 (z), 3 ((1,1,0)/sqrt2), 1 ((-1,1,0)/sqrt2) */
   {
     double t[6] = { 2, 2, 5, 1, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     double r = sqrt(0.5);
     double n0[3] = { 0, 0, 1 }, n1[3] = { r, r, 0 }, n2[3] = { -r, r, 0 };
     int ok = rc == GN_OK;
@@ -123,7 +124,7 @@ test_closed_forms(gn_tensor_solver s)
     /* T = R diag(3,2,1) R^T, R = rot_x(30): yy = 2c^2 + s^2, zz = 2s^2 + c^2,
      * yz = (2 - 1) c s */
     double t[6] = { 3, 2 * c * c + si * si, 2 * si * si + c * c, 0, 0, c * si };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     tap_near(d.theta[0], 90, 0, 1e-12, "rot30: theta1 (x) = 90");
     tap_near(d.theta[1], 60, 0, 1e-12, "rot30: theta2 = 60");
     tap_near(d.theta[2], 30, 0, 1e-12, "rot30: theta3 = 30");
@@ -132,7 +133,7 @@ test_closed_forms(gn_tensor_solver s)
   /* uniaxial stress diag(1, 1, 3) */
   {
     double t[6] = { 1, 1, 3, 0, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     tap_ok(rc == GN_OK, "%s: uniaxial diag(1,1,3) ok", sn);
     tap_near(d.tv, 5.0 / 3, 2 * DBL_EPSILON, 0, "uniaxial: Tv = 5/3");
     tap_near(d.d[0], 4.0 / 3, 4 * DBL_EPSILON, 0, "uniaxial: d1 = 4/3");
@@ -151,42 +152,44 @@ test_closed_forms(gn_tensor_solver s)
     tap_near(d.theta[0], 0, 0, 1e-12, "uniaxial: theta1 = 0");
     tap_near(d.theta[1], 90, 0, 1e-12, "uniaxial: theta2 = 90");
     tap_near(d.theta[2], 90, 0, 1e-12, "uniaxial: theta3 = 90");
-    tap_ok((d.flags & GN_TENSOR_DEGEN23) && !(d.flags & GN_TENSOR_DEGEN12),
+    tap_ok((d.flags & GN_TENSOR_FLAG_DEGEN23)
+               && !(d.flags & GN_TENSOR_FLAG_DEGEN12),
            "%s: uniaxial: pair 2-3 flagged, pair 1-2 not (flags %u)", sn,
            d.flags);
     /* after unloading: lateral stress larger, sign and F*dev negative */
     double t2[6] = { 3, 3, 1, 0, 0, 0 };
-    d = run(t2, s, GN_TENSOR_UNIAXIAL, &rc);
+    d = run(t2, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     tap_ok(d.sgn == -1, "%s: unloaded diag(3,3,1): Fsgn = -1", sn);
     tap_near(d.qdev, -2, 4 * DBL_EPSILON, 0, "unloaded: signed dev = -2");
     tap_near(d.devstar, -2, 4 * DBL_EPSILON, 0, "unloaded: F*dev = -2");
     tap_near(d.shape, 1, 4 * DBL_EPSILON, 0, "unloaded: shape = 1");
     tap_near(d.lode, 60, 0, 1e-12, "unloaded: Lode = 60");
-    d = run(t2, s, GN_TENSOR_GENERAL, &rc);
+    d = run(t2, s, GN_TENSOR_MODE_GENERAL, &rc);
     tap_ok(d.sgn == -1 && d.axial == 2,
            "%s: general mode: sign of the axial deviator eigenvalue = -1", sn);
   }
   /* pure shear, deviatoric mode */
   {
     double t[6] = { 1, 0, -1, 0, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_DEVIATORIC, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_DEVIATORIC, &rc);
     tap_near(d.shape, 0, 0, 4 * DBL_EPSILON, "pure shear: shape = 0");
     tap_ok(d.lode == 30, "%s: pure shear: Lode = 30 exactly (%.17g)", sn,
            d.lode);
     tap_near(d.j3, 0, 0, 4 * DBL_EPSILON, "pure shear: J3 = 0");
     tap_ok(d.sgn == -1, "%s: deviatoric: sgn(Qyy - Qxx) = sgn(0-1) = -1", sn);
     double t2[6] = { 0, 1, -1, 0, 0, 0 };
-    d = run(t2, s, GN_TENSOR_DEVIATORIC, &rc);
+    d = run(t2, s, GN_TENSOR_MODE_DEVIATORIC, &rc);
     tap_ok(d.sgn == 1, "%s: deviatoric: sgn(1-0) = +1", sn);
     double t3[6] = { 1, 1, -2, 0, 0, 0 };
-    d = run(t3, s, GN_TENSOR_DEVIATORIC, &rc);
+    d = run(t3, s, GN_TENSOR_MODE_DEVIATORIC, &rc);
     tap_ok(d.sgn == 0, "%s: deviatoric: Qyy = Qxx gives 0", sn);
   }
   /* axial extension diag(2,2,-1) */
   {
     double t[6] = { 2, 2, -1, 0, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
-    tap_ok((d.flags & GN_TENSOR_DEGEN12) && !(d.flags & GN_TENSOR_DEGEN23),
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
+    tap_ok((d.flags & GN_TENSOR_FLAG_DEGEN12)
+               && !(d.flags & GN_TENSOR_FLAG_DEGEN23),
            "%s: diag(2,2,-1): pair 1-2 flagged (flags %u)", sn, d.flags);
     tap_ok(fabs(d.n[2][2]) >= 1 - 1e-15,
            "%s: diag(2,2,-1): distinct axis n3 = z", sn);
@@ -201,17 +204,17 @@ test_special(gn_tensor_solver s)
   /* the zero tensor */
   {
     double t[6] = { 0, 0, 0, 0, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     tap_ok(rc == GN_OK, "%s: zero tensor ok", sn);
     tap_ok(d.e[0] == 0 && d.e[1] == 0 && d.e[2] == 0 && d.j2 == 0 && d.j3 == 0
                && d.sdev == 0 && d.tv == 0,
            "%s: zero tensor: all zero", sn);
     tap_ok(d.shape == 0 && d.lode == 0 && !isnan(d.shape),
            "%s: zero tensor: shape and Lode 0, not NaN", sn);
-    tap_ok(
-        d.flags
-            == (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23 | GN_TENSOR_SHAPE_UNDEF),
-        "%s: zero tensor: flags 1|2|4 (%u)", sn, d.flags);
+    tap_ok(d.flags
+               == (GN_TENSOR_FLAG_DEGEN12 | GN_TENSOR_FLAG_DEGEN23
+                   | GN_TENSOR_FLAG_SHAPE_UNDEF),
+           "%s: zero tensor: flags 1|2|4 (%u)", sn, d.flags);
     tap_ok(d.n[0][0] == 1 && d.n[1][1] == 1 && d.n[2][2] == 1,
            "%s: zero tensor: coordinate axes", sn);
     tap_ok(d.sgn == 0, "%s: zero tensor: sign 0", sn);
@@ -219,7 +222,7 @@ test_special(gn_tensor_solver s)
   /* isotropic */
   {
     double t[6] = { 5, 5, 5, 0, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     tap_ok(rc == GN_OK && d.e[0] == 5 && d.e[2] == 5 && d.d[0] == 0
                && (d.flags & 7) == 7,
            "%s: isotropic 5I: e = 5, d = 0, flags 1|2|4", sn);
@@ -227,16 +230,17 @@ test_special(gn_tensor_solver s)
   /* shape flag: d1 relative to ||T|| below / above tol = 1e-10 */
   {
     double t[6] = { 1 + 2e-12, 1 - 1e-12, 1 - 1e-12, 0, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
-    tap_ok((d.flags & GN_TENSOR_SHAPE_UNDEF) && d.shape == 0 && !isnan(d.shape),
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
+    tap_ok((d.flags & GN_TENSOR_FLAG_SHAPE_UNDEF) && d.shape == 0
+               && !isnan(d.shape),
            "%s: d1 = 2e-12 ||T||: shape flagged, 0, not NaN", sn);
     double u[6] = { 1 + 2e-9, 1 - 1e-9, 1 - 1e-9, 0, 0, 0 };
-    d = run(u, s, GN_TENSOR_UNIAXIAL, &rc);
+    d = run(u, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     /* exact shape of the rounded diagonal tensor, in __float128 */
     ref_quad q = ((ref_quad)u[0] + u[1] + u[2]) / 3;
     double exact = (double)(((ref_quad)u[1] - q) / ((ref_quad)u[0] - q));
-    tap_ok(!(d.flags & GN_TENSOR_SHAPE_UNDEF), "%s: d1 = 2e-9: shape defined",
-           sn);
+    tap_ok(!(d.flags & GN_TENSOR_FLAG_SHAPE_UNDEF),
+           "%s: d1 = 2e-9: shape defined", sn);
     tap_ok(fabs(d.shape - exact) <= d.shape_err && d.shape_err < 1e-5,
            "%s: d1 = 2e-9: |shape - exact| = %.3g <= shape_err = %.3g", sn,
            fabs(d.shape - exact), d.shape_err);
@@ -244,10 +248,10 @@ test_special(gn_tensor_solver s)
   /* non-finite input, bad options */
   {
     double t[6] = { 1, NAN, 0, 0, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     tap_ok(rc == GN_EDOM && isnan(d.e[0]), "%s: NaN entry -> GN_EDOM", sn);
     double u[6] = { 1, 0, INFINITY, 0, 0, 0 };
-    d = run(u, s, GN_TENSOR_UNIAXIAL, &rc);
+    d = run(u, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     tap_ok(rc == GN_EDOM, "%s: inf entry -> GN_EDOM", sn);
     gn_tensor_opts o;
     gn_tensor_opts_init(&o);
@@ -264,30 +268,30 @@ test_special(gn_tensor_solver s)
   /* eigenvalue beyond DBL_MAX */
   {
     double t[6] = { DBL_MAX, DBL_MAX, 0, DBL_MAX, 0, 0 };
-    (void)run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    (void)run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     tap_ok(rc == GN_ERANGE, "%s: eigenvalue 2 DBL_MAX -> GN_ERANGE (%d)", sn,
            rc);
   }
   /* dynamic range: diag(1e300, 1, 1e-300) and huge/tiny mixtures */
   {
     double t[6] = { 1e-300, 1e300, 1, 0, 0, 0 };
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     /* relative to ||T|| = 1e300 the entries 1 and 1e-300 are zero: e1 to an
      * ulp, n1 = y exactly, the 2-3 pair flagged (its axes are x and z for
      * the analytic paths, which take a diagonal tensor exactly) */
     tap_ok(rc == GN_OK && fabs(d.e[0] - 1e300) <= tap_ulp(1e300)
                && fabs(d.e[1]) <= 4 * tap_ulp(1e300) && fabs(d.n[0][1]) == 1
-               && (d.flags & GN_TENSOR_DEGEN23),
+               && (d.flags & GN_TENSOR_FLAG_DEGEN23),
            "%s: diag(1e-300, 1e300, 1): e1 = 1e300, n1 = y, pair 2-3 "
            "flagged",
            sn);
-    if (s != GN_TENSOR_LAPACK)
+    if (s != GN_TENSOR_SOLVER_LAPACK)
       tap_ok(d.e[0] == 1e300 && d.e[1] == 1 && d.e[2] == 1e-300
                  && d.n[1][2] == 1 && d.n[2][0] == 1,
              "%s: a diagonal tensor is taken exactly (e = 1e300, 1, 1e-300; "
              "axes y, z, x)",
              sn);
-    tap_ok(rc == GN_OK && (d.flags & GN_TENSOR_RANGE),
+    tap_ok(rc == GN_OK && (d.flags & GN_TENSOR_FLAG_RANGE),
            "%s: ... J2 ~ 1e600 flagged as out of range", sn);
     tap_near(d.sdev, 1e300, 4 * DBL_EPSILON, 0,
              "... sqrt(3 J2) = 1e300 (1 + O(1e-300)) without overflow");
@@ -305,7 +309,7 @@ check_one(const double t[6], gn_tensor_solver s, int distinct, int expect_flag,
           worst *w)
 {
   int rc;
-  gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+  gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
   if (rc != GN_OK) {
     w->flag_bad++;
     return;
@@ -333,7 +337,7 @@ check_one(const double t[6], gn_tensor_solver s, int distinct, int expect_flag,
   }
   /* shape_err must bound the error of the shape factor of this double
    * tensor (reference d2/d1 from the __float128 eigenvalues) */
-  if (!(d.flags & GN_TENSOR_SHAPE_UNDEF)) {
+  if (!(d.flags & GN_TENSOR_FLAG_SHAPE_UNDEF)) {
     ref_quad mq = (eq[0] + eq[1] + eq[2]) / 3;
     double sref = (double)((eq[1] - mq) / (eq[0] - mq));
     double err = fabs(d.shape - sref) - 2 * DBL_EPSILON * fabs(sref);
@@ -361,7 +365,8 @@ check_one(const double t[6], gn_tensor_solver s, int distinct, int expect_flag,
       }
   }
   if (expect_flag >= 0) {
-    unsigned bit = distinct == 0 ? GN_TENSOR_DEGEN23 : GN_TENSOR_DEGEN12;
+    unsigned bit
+        = distinct == 0 ? GN_TENSOR_FLAG_DEGEN23 : GN_TENSOR_FLAG_DEGEN12;
     if (!!(d.flags & bit) != expect_flag)
       w->flag_bad++;
   }
@@ -377,7 +382,7 @@ static void
 report(const char *what, gn_tensor_solver s, const worst *w, int distinct)
 {
   const char *sn = gn_tensor_solver_name(s);
-  int lap = (s == GN_TENSOR_LAPACK);
+  int lap = (s == GN_TENSOR_SOLVER_LAPACK);
   double orth_tol = lap ? 1e-12 : 1e-14, ulp_tol = lap ? 32 : 4;
   tap_ok(w->resid <= 1e-14, "%s: %s: residual max %.3g <= 1e-14 ||T||", sn,
          what, w->resid);
@@ -481,10 +486,10 @@ test_random(gn_tensor_solver s)
       ts[i] = ldexp(t[i], -997);
     }
     int rc;
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
-    gn_tensor_decomp db = run(tb, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
+    gn_tensor_decomp db = run(tb, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     int rcb = rc;
-    gn_tensor_decomp ds = run(ts, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp ds = run(ts, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     for (int i = 0; i < 3; i++) {
       exact &= rcb == GN_OK && rc == GN_OK;
       exact &= db.e[i] == ldexp(d.e[i], 997) && ds.e[i] == ldexp(d.e[i], -997);
@@ -492,7 +497,8 @@ test_random(gn_tensor_solver s)
                && memcmp(ds.n, d.n, sizeof d.n) == 0;
     }
     exact &= db.sdev == ldexp(d.sdev, 997) && ds.sdev == ldexp(d.sdev, -997);
-    exact &= (db.flags & GN_TENSOR_RANGE) && (ds.flags & GN_TENSOR_RANGE);
+    exact &= (db.flags & GN_TENSOR_FLAG_RANGE)
+             && (ds.flags & GN_TENSOR_FLAG_RANGE);
     for (int sc = 0; sc < 2; sc++) {
       double tt[6];
       for (int i = 0; i < 6; i++)
@@ -594,7 +600,7 @@ test_adversarial(gn_tensor_solver s)
     double t[6];
     ref_tensor(r, l, t);
     int rc;
-    gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+    gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
     double lam = (double)l[0];
     for (int i = 0; i < 3; i++)
       bad += !(fabs(d.e[i] - lam) <= 4 * tap_ulp(ref_frob(t)));
@@ -620,7 +626,7 @@ test_lode_known(gn_tensor_solver s)
 {
   static const double angles[]
       = { 0, 1e-9, 1e-5, 0.5, 15, 30, 45, 59.5, 60 - 1e-5, 60 - 1e-9, 60 };
-  const double ulp_tol = s == GN_TENSOR_LAPACK ? 32 : 4;
+  const double ulp_tol = s == GN_TENSOR_SOLVER_LAPACK ? 32 : 4;
   ref_rng g = { 0xC0FFEEULL + (uint64_t)s };
   double worst_ratio = 0, worst_deg = 0;
   for (size_t a = 0; a < sizeof angles / sizeof angles[0]; a++)
@@ -635,7 +641,7 @@ test_lode_known(gn_tensor_solver s)
       double t[6];
       ref_tensor(r, l, t);
       int rc;
-      gn_tensor_decomp d = run(t, s, GN_TENSOR_UNIAXIAL, &rc);
+      gn_tensor_decomp d = run(t, s, GN_TENSOR_MODE_UNIAXIAL, &rc);
       double bound
           = 1.1 / (double)p * (ulp_tol + 2) * tap_ulp(ref_frob(t)) * DEG;
       double e = fabs(d.lode - angles[a]);
@@ -700,17 +706,17 @@ test_fallback_and_eigen(void)
   o.check_tol = 1e-300; /* nothing passes: auto must fall back */
   gn_tensor_decomp a, l;
   int rc = gn_tensor_decompose(t, &o, &a);
-  o.solver = GN_TENSOR_LAPACK;
+  o.solver = GN_TENSOR_SOLVER_LAPACK;
   gn_tensor_decompose(t, &o, &l);
-  tap_ok(rc == GN_OK && (a.flags & GN_TENSOR_FALLBACK)
+  tap_ok(rc == GN_OK && (a.flags & GN_TENSOR_FLAG_FALLBACK)
              && memcmp(a.e, l.e, sizeof a.e) == 0
              && memcmp(a.n, l.n, sizeof a.n) == 0,
          "auto with an impossible check falls back to LAPACK (flag 8, same "
          "result)");
   gn_tensor_opts_init(&o);
   gn_tensor_decompose(t, &o, &a);
-  tap_ok(!(a.flags & GN_TENSOR_FALLBACK), "auto with the default check "
-                                          "takes the analytic path here");
+  tap_ok(!(a.flags & GN_TENSOR_FLAG_FALLBACK), "auto with the default check "
+                                               "takes the analytic path here");
   double e[3], n[3][3];
   unsigned fl;
   for (int k = 0; k < 3; k++) {
@@ -723,7 +729,7 @@ test_fallback_and_eigen(void)
            gn_tensor_solver_name(solvers[k]));
   }
   double bad[6] = { NAN, 0, 0, 0, 0, 0 };
-  tap_ok(gn_tensor_eigen(bad, GN_TENSOR_AUTO, 0, e, n, &fl) == GN_EDOM,
+  tap_ok(gn_tensor_eigen(bad, GN_TENSOR_SOLVER_AUTO, 0, e, n, &fl) == GN_EDOM,
          "gn_tensor_eigen: NaN -> GN_EDOM");
 }
 
@@ -777,10 +783,10 @@ test_helpers(void)
   gn_tensor_solver sv;
   gn_tensor_mode md;
   tap_ok(gn_tensor_solver_parse("lapack", &sv) == GN_OK
-             && sv == GN_TENSOR_LAPACK
+             && sv == GN_TENSOR_SOLVER_LAPACK
              && gn_tensor_solver_parse("fast", &sv) == GN_EINVAL
              && gn_tensor_mode_parse("general", &md) == GN_OK
-             && md == GN_TENSOR_GENERAL
+             && md == GN_TENSOR_MODE_GENERAL
              && gn_tensor_mode_parse("x", &md) == GN_EINVAL,
          "solver and mode names parse");
 }
@@ -799,7 +805,7 @@ test_pair_angles(gn_tensor_solver solver)
   /* uniaxial along z: distinct e = 2 along z, pair in the xy plane */
   const double uni[6] = { 1, 1, 2, 0, 0, 0 };
   gn_tensor_decompose(uni, &o, &d);
-  tap_ok((d.flags & GN_TENSOR_DEGEN23) && d.theta[0] == 0.0
+  tap_ok((d.flags & GN_TENSOR_FLAG_DEGEN23) && d.theta[0] == 0.0
              && d.theta[1] == 90.0 && d.theta[2] == 90.0,
          "%s: diag(1,1,2), axis z: theta = 0, 90, 90 with the pair flagged "
          "(got %g %g %g, flags %u)",
@@ -816,7 +822,7 @@ test_pair_angles(gn_tensor_solver solver)
   o.axis[2] = 1;
   const double ext[6] = { 2, 2, 1, 0, 0, 0 };
   gn_tensor_decompose(ext, &o, &d);
-  tap_ok((d.flags & GN_TENSOR_DEGEN12) && d.theta[0] == 90.0
+  tap_ok((d.flags & GN_TENSOR_FLAG_DEGEN12) && d.theta[0] == 90.0
              && d.theta[1] == 90.0 && d.theta[2] == 0.0,
          "%s: diag(2,2,1), axis z: theta = 90, 90, 0 (got %g %g %g)", sn,
          d.theta[0], d.theta[1], d.theta[2]);

@@ -304,7 +304,7 @@ void
 cli_output_init(cli_output *o)
 {
   o->output = NULL;
-  o->format = GN_TABLE_TSV;
+  o->format = GN_TABLE_FORMAT_TSV;
   o->precision = 17;
   o->header = 1;
 }
@@ -319,9 +319,9 @@ cli_output_option(cli_ctx *c, cli_output *o, int opt, const char *arg)
     return 1;
   case CLI_OPT_FORMAT:
     if (strcmp(arg, "tsv") == 0)
-      o->format = GN_TABLE_TSV;
+      o->format = GN_TABLE_FORMAT_TSV;
     else if (strcmp(arg, "csv") == 0)
-      o->format = GN_TABLE_CSV;
+      o->format = GN_TABLE_FORMAT_CSV;
     else
       cli_usage(c, "--format: '%s' is not tsv or csv", arg);
     return 1;
@@ -377,12 +377,12 @@ cli_version(const cli_ctx *c)
 }
 
 int
-cli_input_option(cli_ctx *c, gn_reader_opts *o, int opt, const char *arg)
+cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt, const char *arg)
 {
   switch (opt) {
   case 'F':
   case CLI_OPT_INFORMAT:
-    if (gn_format_parse(arg, &o->format) != GN_OK)
+    if (gn_io_format_parse(arg, &o->format) != GN_OK)
       cli_usage(c,
                 "--in-format: '%s' is not one of auto native lammps "
                 "liggghts mercury hdf5",

@@ -118,7 +118,7 @@ gn_table_writer *cli_table_open(const cli_ctx *c, const cli_output *o);
 int cli_table_close(const cli_ctx *c, gn_table_writer **w, int status_so_far);
 
 /* The dump-input options of the subcommands that read DEM dumps
- * (state, convert, ...): they fill a gn_reader_opts. */
+ * (state, convert, ...): they fill a gn_io_reader_opts. */
 #define CLI_INPUT_LONGOPTS                                                     \
   { "in-format", required_argument, NULL, CLI_OPT_INFORMAT },                  \
       { "contacts", required_argument, NULL, CLI_OPT_CONTACTS },               \
@@ -135,7 +135,8 @@ int cli_table_close(const cli_ctx *c, gn_table_writer **w, int status_so_far);
   "      --map KEY=COL,...  contact columns of a LAMMPS/LIGGGHTS dump local\n" \
   "      --preset NAME      a named column map (e.g. lammps-hooke)\n"
 /* Handle -F/--in-format, --contacts, --map, --preset; 1 when handled. */
-int cli_input_option(cli_ctx *c, gn_reader_opts *o, int opt, const char *arg);
+int cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt,
+                     const char *arg);
 
 /* Print "granum CMD VERSION" to stdout; returns 0. */
 int cli_version(const cli_ctx *c);

@@ -12,9 +12,9 @@
 #include <granum/gn_io.h>
 
 typedef struct {
-  gn_reader_opts in;
+  gn_io_reader_opts in;
   const char *output; /* NULL = stdout */
-  gn_format to;       /* GN_FMT_AUTO: from the output name */
+  gn_io_format to;    /* GN_IO_FORMAT_AUTO: from the output name */
   int verbose;
 } convert_opts;
 
@@ -53,8 +53,8 @@ main_convert(int argc, char **argv)
   cli_init(&c, "convert", argc, argv);
   convert_opts o;
   memset(&o, 0, sizeof o);
-  gn_reader_opts_init(&o.in);
-  o.to = GN_FMT_AUTO;
+  gn_io_reader_opts_init(&o.in);
+  o.to = GN_IO_FORMAT_AUTO;
   static const struct option longopts[]
       = { { "output", required_argument, NULL, 'o' },
           { "to", required_argument, NULL, 't' },
@@ -73,9 +73,9 @@ main_convert(int argc, char **argv)
       break;
     case 't':
       if (!strcmp(optarg, "native"))
-        o.to = GN_FMT_NATIVE;
+        o.to = GN_IO_FORMAT_NATIVE;
       else if (!strcmp(optarg, "hdf5"))
-        o.to = GN_FMT_HDF5;
+        o.to = GN_IO_FORMAT_HDF5;
       else
         cli_usage(&c, "--to: '%s' is not native or hdf5", optarg);
       break;
@@ -94,17 +94,17 @@ main_convert(int argc, char **argv)
   int nfiles = argc - optind;
   if (o.in.path2 && nfiles > 1)
     cli_usage(&c, "--contacts goes with one particle file, not %d", nfiles);
-  if (o.to == GN_FMT_AUTO)
-    o.to = gn_format_for_output(o.output);
-  if (o.to == GN_FMT_HDF5 && !o.output)
+  if (o.to == GN_IO_FORMAT_AUTO)
+    o.to = gn_io_format_for_output(o.output);
+  if (o.to == GN_IO_FORMAT_HDF5 && !o.output)
     cli_usage(&c, "HDF5 output needs a file: -o FILE");
   if (c.nerrors)
     return cli_usage_exit(&c);
 
   gn_errctx e;
   gn_errctx_clear(&e);
-  gn_writer *w;
-  int rc = gn_writer_open(&w, o.to, o.output, &e);
+  gn_io_writer *w;
+  int rc = gn_io_writer_open(&w, o.to, o.output, &e);
   if (rc != GN_OK) {
     cli_input_error(&c, &e);
     return cli_exit_status(rc);
@@ -114,16 +114,16 @@ main_convert(int argc, char **argv)
   int status = CLI_EXIT_OK;
   size_t nsnap = 0, npart = 0, ncont = 0;
   for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
-    gn_reader_opts in = o.in;
+    gn_io_reader_opts in = o.in;
     in.path = nfiles ? argv[optind + f] : "-";
-    gn_reader *rd;
-    if ((rc = gn_reader_open(&rd, &in, &e)) != GN_OK) {
+    gn_io_reader *rd;
+    if ((rc = gn_io_reader_open(&rd, &in, &e)) != GN_OK) {
       cli_input_error(&c, &e);
       status = cli_exit_status(rc);
       break;
     }
-    while ((rc = gn_reader_next(rd, &s, &e)) == GN_OK) {
-      if ((rc = gn_writer_put(w, &s, &e)) != GN_OK)
+    while ((rc = gn_io_reader_next(rd, &s, &e)) == GN_OK) {
+      if ((rc = gn_io_writer_put(w, &s, &e)) != GN_OK)
         break;
       nsnap++;
       npart += s.n;
@@ -133,12 +133,12 @@ main_convert(int argc, char **argv)
       cli_input_error(&c, &e);
       status = cli_exit_status(rc);
     }
-    gn_reader_close(&rd);
+    gn_io_reader_close(&rd);
   }
   gn_snapshot_free(&s);
   gn_errctx ec;
   gn_errctx_clear(&ec);
-  rc = gn_writer_close(&w, status == CLI_EXIT_OK, &ec);
+  rc = gn_io_writer_close(&w, status == CLI_EXIT_OK, &ec);
   if (rc != GN_OK && status == CLI_EXIT_OK) {
     cli_input_error(&c, &ec);
     status = cli_exit_status(rc);
@@ -148,6 +148,6 @@ main_convert(int argc, char **argv)
             "granum convert: %zu snapshots, %zu particles, %zu contacts "
             "-> %s (%s)\n",
             nsnap, npart, ncont, o.output ? o.output : "stdout",
-            gn_format_name(o.to));
+            gn_io_format_name(o.to));
   return status;
 }

@@ -30,7 +30,7 @@ static const char *const stage_name[]
 typedef struct {
   cli_output out; /* the log table: out.output is --log */
   const char *dump;
-  gn_format dump_fmt;
+  gn_io_format dump_fmt;
   gn_dem_params p;
   size_t n;
   double w, rmean, nu0, vrms;
@@ -330,9 +330,9 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       break;
     case OPT_SHAPE:
       if (strcmp(optarg, "cos") == 0)
-        o->shape = GN_DEM_COSINE;
+        o->shape = GN_DEM_SHAPE_COSINE;
       else if (strcmp(optarg, "rate") == 0)
-        o->shape = GN_DEM_RATE;
+        o->shape = GN_DEM_SHAPE_RATE;
       else
         cli_usage(c, "--shape: '%s' is not cos or rate", optarg);
       break;
@@ -362,9 +362,9 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       break;
     case OPT_DUMP_FMT:
       if (strcmp(optarg, "native") == 0)
-        o->dump_fmt = GN_FMT_NATIVE;
+        o->dump_fmt = GN_IO_FORMAT_NATIVE;
       else if (strcmp(optarg, "hdf5") == 0)
-        o->dump_fmt = GN_FMT_HDF5;
+        o->dump_fmt = GN_IO_FORMAT_HDF5;
       else
         cli_usage(c, "--dump-format: '%s' is not native or hdf5", optarg);
       break;
@@ -391,7 +391,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
   if (!isnan(o->restitution)) {
     if (o->gn_given)
       cli_usage(c, "--gn and --restitution exclude each other");
-    if (o->p.model != GN_DEM_LINEAR)
+    if (o->p.model != GN_DEM_MODEL_LINEAR)
       cli_usage(c, "--restitution is for the linear model (the Hertz "
                    "restitution depends on the impact speed): give --gn");
   }
@@ -401,8 +401,8 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     o->p.kt = -1; /* 0.2 kn */
   if (!gt_given)
     o->p.gt = -1; /* 0.2 gn */
-  if (o->dump && o->dump_fmt == GN_FMT_AUTO)
-    o->dump_fmt = gn_format_for_output(o->dump);
+  if (o->dump && o->dump_fmt == GN_IO_FORMAT_AUTO)
+    o->dump_fmt = gn_io_format_for_output(o->dump);
   if (c->nerrors)
     return cli_usage_exit(c);
   return -1;
@@ -419,7 +419,7 @@ static const char *const log_names[]
 typedef struct {
   cli_ctx *c;
   gn_table_writer *log;
-  gn_writer *dump;
+  gn_io_writer *dump;
   gn_snapshot snap;
   int stage;
   double Lz0;     /* Lz at the start of the uniaxial stage */
@@ -478,7 +478,7 @@ on_output(gn_dem *d, void *user)
   }
   if (r->dump) {
     if (gn_dem_snapshot(d, &r->snap, &r->e) != GN_OK
-        || gn_writer_put(r->dump, &r->snap, &r->e) != GN_OK) {
+        || gn_io_writer_put(r->dump, &r->snap, &r->e) != GN_OK) {
       cli_input_error(r->c, &r->e);
       r->failed = 1;
       return 1;
@@ -506,16 +506,16 @@ read_input(cli_ctx *c, const char *path, gn_snapshot *in)
 {
   gn_errctx e;
   gn_errctx_clear(&e);
-  gn_reader_opts ro;
-  gn_reader_opts_init(&ro);
+  gn_io_reader_opts ro;
+  gn_io_reader_opts_init(&ro);
   ro.path = path;
-  gn_reader *rd;
-  int rc = gn_reader_open(&rd, &ro, &e);
+  gn_io_reader *rd;
+  int rc = gn_io_reader_open(&rd, &ro, &e);
   if (rc == GN_OK) {
     gn_snapshot next;
     gn_snapshot_init(&next);
     long nread = 0;
-    while ((rc = gn_reader_next(rd, &next, &e)) == GN_OK) {
+    while ((rc = gn_io_reader_next(rd, &next, &e)) == GN_OK) {
       gn_snapshot t = *in; /* keep the one just read */
       *in = next;
       next = t;
@@ -524,7 +524,7 @@ read_input(cli_ctx *c, const char *path, gn_snapshot *in)
     gn_snapshot_free(&next);
     if (rc == GN_EOF)
       rc = nread ? GN_OK : gn_error_set(&e, GN_EFORMAT, path, 0, "no snapshot");
-    gn_reader_close(&rd);
+    gn_io_reader_close(&rd);
   }
   if (rc == GN_OK
       && (!in->box.periodic[0] || !in->box.periodic[1] || !in->box.periodic[2]
@@ -564,7 +564,7 @@ main_dem(int argc, char **argv)
   o.proto = PROTO_ISO;
   o.nu = 0.7;
   o.rate = 1e-3;
-  o.shape = GN_DEM_COSINE;
+  o.shape = GN_DEM_SHAPE_COSINE;
   o.gas_tc = 50;
   o.relax_tc = 500;
   o.strain = 0.05;
@@ -630,8 +630,8 @@ main_dem(int argc, char **argv)
     for (int a = 0; a < 3; a++)
       L[a] = in.box.hi[a] - in.box.lo[a];
     rc = gn_dem_create(&d, &o.p, n, L, in.x, in.r,
-                       (in.has & GN_HAS_V) ? in.v : NULL,
-                       (in.has & GN_HAS_OMEGA) ? in.omega : NULL, &e);
+                       (in.has & GN_SNAPSHOT_HAS_V) ? in.v : NULL,
+                       (in.has & GN_SNAPSHOT_HAS_OMEGA) ? in.omega : NULL, &e);
     if (rc != GN_OK)
       cli_error(&c, "%s: %s", o.input, e.msg);
   } else {
@@ -679,7 +679,7 @@ main_dem(int argc, char **argv)
   gn_table_comment(r.log, "units: those of the options (kumar-2014 Table 1: "
                           "mm, microseconds, micrograms)");
   gn_table_columns(r.log, NLOG, log_names);
-  if (o.dump && gn_writer_open(&r.dump, o.dump_fmt, o.dump, &e) != GN_OK) {
+  if (o.dump && gn_io_writer_open(&r.dump, o.dump_fmt, o.dump, &e) != GN_OK) {
     cli_input_error(&c, &e);
     gn_table_writer_close(&r.log, 0, NULL);
     gn_dem_free(&d);
@@ -689,7 +689,7 @@ main_dem(int argc, char **argv)
   /* the stages */
   gn_dem_stage st[4];
   int stage_id[4], nst = 0;
-  st[nst] = (gn_dem_stage){ GN_DEM_HOLD,
+  st[nst] = (gn_dem_stage){ GN_DEM_SHAPE_HOLD,
                             { 0, 0, 0 },
                             o.steps >= 0 ? ((double)o.steps - 0.5) * ob.dt
                                          : o.gas_tc * tc };
@@ -699,16 +699,18 @@ main_dem(int argc, char **argv)
     double L1[3] = { ob.L[0] * s, ob.L[1] * s, ob.L[2] * s };
     /* largest strain rate R: constant rate ln(L0/L1)/D; Eq. 1 pi/(2D)
      * (L0 - L1)/L0 (imole-2014 §II B 1) */
-    double D = o.shape == GN_DEM_RATE ? fabs(log(s)) / o.rate
-                                      : M_PI * fabs(1.0 - s) / (2.0 * o.rate);
+    double D = o.shape == GN_DEM_SHAPE_RATE
+                   ? fabs(log(s)) / o.rate
+                   : M_PI * fabs(1.0 - s) / (2.0 * o.rate);
     st[nst] = (gn_dem_stage){ o.shape, { L1[0], L1[1], L1[2] }, D };
     stage_id[nst++] = STAGE_COMPRESS;
-    st[nst] = (gn_dem_stage){ GN_DEM_HOLD, { 0, 0, 0 }, o.relax_tc * tc };
+    st[nst] = (gn_dem_stage){ GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, o.relax_tc * tc };
     stage_id[nst++] = STAGE_RELAX;
     if (o.proto == PROTO_UNIAXIAL) {
       double T = isnan(o.period) ? M_PI * o.strain / o.rate : o.period;
       double Lz1 = L1[2] * (1.0 - o.strain);
-      st[nst] = (gn_dem_stage){ o.load_only ? GN_DEM_COSINE : GN_DEM_CYCLE,
+      st[nst] = (gn_dem_stage){ o.load_only ? GN_DEM_SHAPE_COSINE
+                                            : GN_DEM_SHAPE_CYCLE,
                                 { L1[0], L1[1], Lz1 },
                                 o.load_only ? 0.5 * T : T };
       stage_id[nst++] = STAGE_UNIAXIAL;
@@ -738,7 +740,7 @@ main_dem(int argc, char **argv)
   if (r.dump) {
     gn_errctx e2;
     gn_errctx_clear(&e2);
-    if (gn_writer_close(&r.dump, status == CLI_EXIT_OK, &e2) != GN_OK
+    if (gn_io_writer_close(&r.dump, status == CLI_EXIT_OK, &e2) != GN_OK
         && status == CLI_EXIT_OK) {
       cli_input_error(&c, &e2);
       status = CLI_EXIT_INPUT;

@@ -387,7 +387,7 @@ main_fit(int argc, char **argv)
     if (o.start)
       parse_assign(&c, "start", o.start, o.law, &fo, 0);
     /* defaults kept as starting values when a parameter was freed */
-    if (o.law == GN_FIT_CSTAR) {
+    if (o.law == GN_FIT_LAW_CSTAR) {
       if (isnan(fo.value[1]) && !((fo.free_mask >> 1) & 1u))
         fo.value[1] = 6.0;
     }
@@ -400,10 +400,10 @@ main_fit(int argc, char **argv)
                   "or fit it with --free %s",
                   gn_fit_law_name(o.law), gn_fit_law_parname(o.law, k),
                   gn_fit_law_parname(o.law, k), gn_fit_law_parname(o.law, k));
-    if (o.curve && o.law == GN_FIT_PSTAR)
+    if (o.curve && o.law == GN_FIT_LAW_PSTAR)
       cli_usage(&c, "--curve: pstar needs C at each point; its curve is "
                     "written at the data points");
-    if (o.zcol && o.law != GN_FIT_PSTAR)
+    if (o.zcol && o.law != GN_FIT_LAW_PSTAR)
       cli_usage(&c, "--z applies to pstar only");
   }
   if (o.curve && o.params_table)
@@ -414,7 +414,7 @@ main_fit(int argc, char **argv)
 
   const char *xn = o.xcol ? o.xcol : def_x[o.law];
   const char *yn = o.ycol ? o.ycol : def_y[o.law];
-  const char *zn = o.law == GN_FIT_PSTAR ? (o.zcol ? o.zcol : "C") : NULL;
+  const char *zn = o.law == GN_FIT_LAW_PSTAR ? (o.zcol ? o.zcol : "C") : NULL;
   columns d;
   memset(&d, 0, sizeof d);
   int status = read_columns(&c, &o, xn, yn, zn, o.scol, &d);

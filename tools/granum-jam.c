@@ -1,6 +1,6 @@
 /* granum-jam.c -- `granum jam`: jamming and state laws of kumar-2014 and the
  * luding slides, and the Wyart-Cates model of dense suspensions
- * (ramola-slides), as tables.  No physics here: lib/jam.c, lib/suspension.c.
+ * (ramola-slides), as tables.  No physics here: lib/jam.c, lib/wc.c.
  */
 #include <config.h>
 
@@ -13,6 +13,7 @@
 #include "cli.h"
 #include <granum/gn_jam.h>
 #include <granum/gn_poly.h>
+#include <granum/gn_wc.h>
 
 enum {
   Q_NUC,
@@ -576,8 +577,8 @@ wc_comments(const opts *o, gn_table_writer *w)
                    "Wyart-Cates model (ramola-slides Eqs. 7, 8): f = %s, "
                    "phi_J = phim f + phi0 (1 - f), P = lambda gdot "
                    "(phi_J - phi)^-2, sigma = mu P",
-                   p->fform == GN_WC_EXP_INV ? "exp(-sigma*/sigma)"
-                                             : "1 - exp(-sigma/sigma*)");
+                   p->fform == GN_WC_FFORM_EXP_INV ? "exp(-sigma*/sigma)"
+                                                   : "1 - exp(-sigma/sigma*)");
   gn_table_comment(w,
                    "parameters: phi0 = %s phim = %s sigma* = %s lambda = %s "
                    "mu = %s",
@@ -725,7 +726,7 @@ main_jam(int argc, char **argv)
   opts o;
   memset(&o, 0, sizeof o);
   o.quantity = Q_NUC;
-  o.mode = GN_JAM_ISO;
+  o.mode = GN_JAM_MODE_ISO;
   o.nuc = o.nuc0 = o.nuc_inf = o.p0 = o.gamma_p = o.C0 = o.C1 = o.alpha
       = o.phi_c = o.phi_v = o.g3 = NAN;
   o.sdev0 = o.fdev0 = 0;

@@ -43,7 +43,7 @@ typedef struct {
   double legendre[3]; /* --legendre e2,e4,e6 */
   double state_b, state_c;
   long points;
-  gn_contact_model model;
+  gn_moduli_model model;
   char **inputs;
   int ninputs;
   cli_output out;
@@ -252,9 +252,9 @@ check_given(cli_ctx *c, const moduli_opts *o)
       cli_usage(c, "%s is not an option of mode %s", given_names[k].name,
                 mode_names[o->mode]);
   g &= mode_uses[o->mode];
-  if ((g & G_TOL) && o->method != GN_HERTZ_QUAD)
+  if ((g & G_TOL) && o->method != GN_HERTZ_METHOD_QUAD)
     cli_usage(c, "--tol is for --method quad");
-  if ((g & G_ORDER) && o->method != GN_HERTZ_GAUSS)
+  if ((g & G_ORDER) && o->method != GN_HERTZ_METHOD_GAUSS)
     cli_usage(c, "--order is for --method gauss");
   if ((g & G_PATH) && (g & G_GAMMA))
     cli_usage(c, "--path and --gamma exclude each other");
@@ -264,15 +264,16 @@ check_given(cli_ctx *c, const moduli_opts *o)
     cli_usage(c, "--nu and --kt-only exclude each other");
   if ((g & G_LEGENDRE) && (g & G_EPS))
     cli_usage(c, "--legendre and --eps exclude each other");
-  if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_LINEAR
+  if (o->mode == MODE_STIFFNESS && o->model == GN_MODULI_MODEL_LINEAR
       && (g & (G_GAMMA | G_STATE)))
     cli_usage(c, "%s is for --model hertz",
               g & G_GAMMA ? "--gamma" : "--state");
-  if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_HERTZ && (g & G_EPS))
+  if (o->mode == MODE_STIFFNESS && o->model == GN_MODULI_MODEL_HERTZ
+      && (g & G_EPS))
     cli_usage(c, "--eps is for --model linear (with --model hertz, "
                  "--legendre gives the density)");
-  if (o->mode == MODE_STIFFNESS && o->model == GN_MODEL_HERTZ && (g & G_STATE)
-      && (g & G_DELTA0))
+  if (o->mode == MODE_STIFFNESS && o->model == GN_MODULI_MODEL_HERTZ
+      && (g & G_STATE) && (g & G_DELTA0))
     cli_usage(c, "--delta0 is not used with --state");
 }
 
@@ -282,7 +283,7 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
   *done = 0;
   memset(o, 0, sizeof *o);
   o->mode = MODE_NONE;
-  o->method = GN_HERTZ_AUTO;
+  o->method = GN_HERTZ_METHOD_AUTO;
   o->tol = 1e-12;
   o->order = 32;
   o->delta0 = 1;
@@ -290,7 +291,7 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
   o->khat = 6;
   o->nu = 0.2;
   o->points = 73;
-  o->model = GN_MODEL_HERTZ;
+  o->model = GN_MODULI_MODEL_HERTZ;
   cli_output_init(&o->out);
   int opt;
   opterr = 0;
@@ -355,9 +356,9 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       break;
     case OPT_MODEL:
       if (strcmp(optarg, "hertz") == 0)
-        o->model = GN_MODEL_HERTZ;
+        o->model = GN_MODULI_MODEL_HERTZ;
       else if (strcmp(optarg, "linear") == 0)
-        o->model = GN_MODEL_LINEAR;
+        o->model = GN_MODULI_MODEL_LINEAR;
       else
         cli_usage(c, "--model: '%s' is not hertz or linear", optarg);
       break;
@@ -453,12 +454,13 @@ run_integrals(const cli_ctx *c, const moduli_opts *o)
     return CLI_EXIT_INPUT;
   }
   gn_table_comment(w, "method: %s%s", gn_hertz_method_name(o->method),
-                   o->method == GN_HERTZ_QUAD    ? " (GSL QAG/QAGS)"
-                   : o->method == GN_HERTZ_GAUSS ? " (GSL Gauss-Legendre)"
-                                                 : "");
-  if (o->method == GN_HERTZ_QUAD)
+                   o->method == GN_HERTZ_METHOD_QUAD ? " (GSL QAG/QAGS)"
+                   : o->method == GN_HERTZ_METHOD_GAUSS
+                       ? " (GSL Gauss-Legendre)"
+                       : "");
+  if (o->method == GN_HERTZ_METHOD_QUAD)
     gn_table_comment(w, "tol: %g", o->tol);
-  if (o->method == GN_HERTZ_GAUSS)
+  if (o->method == GN_HERTZ_METHOD_GAUSS)
     gn_table_comment(w, "order: %ld", o->order);
   gn_table_comment(w, "units: b=1 c=1 (strains) I1, I2 = sqrt(strain)");
   gn_table_columns(w, 7, cols);
@@ -725,9 +727,10 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
     return CLI_EXIT_INPUT;
   double ratio = o->kt_only ? 1.0 : gn_moduli_kn_kt(o->nu);
   gn_table_comment(w, "model: %s  khat: %.17g  K_N/K_T: %.17g (%s)",
-                   o->model == GN_MODEL_HERTZ ? "hertz" : "linear", o->khat,
-                   ratio, o->kt_only ? "--kt-only" : "Eqs. 6-7 from --nu");
-  if (o->model == GN_MODEL_LINEAR || !o->have_state)
+                   o->model == GN_MODULI_MODEL_HERTZ ? "hertz" : "linear",
+                   o->khat, ratio,
+                   o->kt_only ? "--kt-only" : "Eqs. 6-7 from --nu");
+  if (o->model == GN_MODULI_MODEL_LINEAR || !o->have_state)
     gn_table_comment(w, "Delta0: %.17g", o->delta0);
   if (o->have_legendre)
     gn_table_comment(w,
@@ -741,7 +744,7 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
   static const double defg[] = { 0.2 }, defe[] = { 0.1 };
   const double *list;
   size_t n;
-  if (o->model == GN_MODEL_HERTZ) {
+  if (o->model == GN_MODULI_MODEL_HERTZ) {
     list = o->have_state ? NULL : (o->gamma ? o->gamma : defg);
     n = o->have_state ? 1 : (o->gamma ? o->ngamma : 1);
   } else if (o->have_legendre) {
@@ -753,10 +756,10 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
   }
   int status = CLI_EXIT_OK;
   for (size_t k = 0; k < n; k++) {
-    gn_stiffness_spec sp
+    gn_moduli_stiffness_spec sp
         = { o->model, NAN, NAN, NAN, o->delta0, o->khat, ratio };
     double g = NAN;
-    if (o->model == GN_MODEL_HERTZ) {
+    if (o->model == GN_MODULI_MODEL_HERTZ) {
       if (o->have_state) {
         sp.b = o->state_b;
         sp.c = o->state_c;
@@ -772,7 +775,7 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
     if (o->have_legendre) {
       gn_moduli_general gg
           = { o->legendre[0], o->legendre[1],
-              o->legendre[2], o->model == GN_MODEL_HERTZ ? 0.5 : 0.0,
+              o->legendre[2], o->model == GN_MODULI_MODEL_HERTZ ? 0.5 : 0.0,
               sp.b,           sp.c,
               o->delta0,      o->khat,
               ratio };
@@ -790,7 +793,7 @@ run_stiffness(const cli_ctx *c, const moduli_opts *o)
     gn_moduli_voigt(C, V);
     gn_moduli_voigt_ti(V, c5);
     if (o->matrix) {
-      if (o->model == GN_MODEL_HERTZ)
+      if (o->model == GN_MODULI_MODEL_HERTZ)
         gn_table_block(w, "hertz gamma=%g b=%.17g c=%.17g", g, sp.b, sp.c);
       else
         gn_table_block(w, "linear eps=%g", sp.eps);

@@ -40,10 +40,10 @@ typedef struct {
   size_t nsizes;
   double *fractions; /* --fractions */
   size_t nfractions;
-  int by_volume;     /* --by volume */
-  const char *radii; /* --radii FILE */
-  const char *dump;  /* --dump FILE */
-  gn_reader_opts in; /* its format (-F) */
+  int by_volume;        /* --by volume */
+  const char *radii;    /* --radii FILE */
+  const char *dump;     /* --dump FILE */
+  gn_io_reader_opts in; /* its format (-F) */
   int in_set;
   const char *column; /* --column NAME */
   double cs;          /* --cs */
@@ -366,12 +366,12 @@ read_dump(const cli_ctx *c, poly_opts *o, double **rp, size_t *np)
   gn_errctx e;
   gn_errctx_clear(&e);
   o->in.path = o->dump;
-  gn_reader *rd = NULL;
+  gn_io_reader *rd = NULL;
   gn_snapshot s;
   gn_snapshot_init(&s);
-  int st = gn_reader_open(&rd, &o->in, &e);
+  int st = gn_io_reader_open(&rd, &o->in, &e);
   if (st == GN_OK)
-    st = gn_reader_next(rd, &s, &e);
+    st = gn_io_reader_next(rd, &s, &e);
   int rc = 0;
   if (st == GN_EOF) {
     cli_error(c, "%s: no snapshot in the dump", o->dump);
@@ -395,7 +395,7 @@ read_dump(const cli_ctx *c, poly_opts *o, double **rp, size_t *np)
     }
   }
   if (rd)
-    gn_reader_close(&rd);
+    gn_io_reader_close(&rd);
   gn_snapshot_free(&s);
   return rc;
 }
@@ -482,10 +482,10 @@ cr_table(const cli_ctx *c, gn_table_writer *w, const poly_opts *o,
   size_t n = o->ncr;
   if (o->cr_auto) {
     n = 21;
-    if (d->kind == GN_POLY_POWER) {
+    if (d->kind == GN_POLY_KIND_POWER) {
       lo = d->rmin;
       hi = isfinite(d->rmax) ? d->rmax : 2 * d->mean;
-    } else if (d->kind == GN_POLY_LOGNORMAL) {
+    } else if (d->kind == GN_POLY_KIND_LOGNORMAL) {
       double mu = log(d->mean) - 0.5 * d->sigma * d->sigma;
       lo = exp(mu - 3 * d->sigma);
       hi = exp(mu + 3 * d->sigma);
@@ -528,7 +528,7 @@ main_poly(int argc, char **argv)
   o.cs = 1.0;
   o.tol = 1e-10;
   cli_output_init(&o.out);
-  gn_reader_opts_init(&o.in);
+  gn_io_reader_opts_init(&o.in);
   int rc = parse(&c, &o, argc, argv);
   if (rc) {
     opts_free(&o);

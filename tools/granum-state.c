@@ -1,6 +1,6 @@
 /* granum-state.c -- `granum state`: the micro-macro state of every snapshot
  * of a DEM dump, one row per snapshot (granum-state(1)).  Options, the
- * column table and the printing; the physics is in lib/state/contacts.c and the
+ * column table and the printing; the physics is in lib/state/state.c and the
  * tensor decomposition in lib/tensor.c. */
 #include <config.h>
 
@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include <granum/gn_contacts.h>
+#include <granum/gn_state.h>
 #include <granum/gn_io.h>
 #include <granum/gn_tensor.h>
 
@@ -36,113 +36,113 @@ enum {
   X(step, 0)                                                                   \
   X(time, 0)                                                                   \
   X(N, 0)                                                                      \
-  X(contacts, GN_STATE_COORD)                                                  \
-  X(walls, GN_STATE_COORD)                                                     \
-  X(open, GN_STATE_COORD)                                                      \
+  X(contacts, GN_STATE_WANT_COORD)                                             \
+  X(walls, GN_STATE_WANT_COORD)                                                \
+  X(open, GN_STATE_WANT_COORD)                                                 \
   X(V, 0)                                                                      \
-  X(rmean, GN_STATE_NU)                                                        \
-  X(nu, GN_STATE_NU)                                                           \
-  X(M, GN_STATE_COORD)                                                         \
-  X(C, GN_STATE_COORD)                                                         \
-  X(N4, GN_STATE_RATTLERS)                                                     \
-  X(M4, GN_STATE_RATTLERS)                                                     \
-  X(Cstar, GN_STATE_RATTLERS)                                                  \
-  X(phi_r, GN_STATE_RATTLERS)                                                  \
-  X(nustar, GN_STATE_RATTLERS)                                                 \
-  X(sxx, GN_STATE_STRESS)                                                      \
-  X(syy, GN_STATE_STRESS)                                                      \
-  X(szz, GN_STATE_STRESS)                                                      \
-  X(sxy, GN_STATE_STRESS)                                                      \
-  X(sxz, GN_STATE_STRESS)                                                      \
-  X(syz, GN_STATE_STRESS)                                                      \
-  X(sskew, GN_STATE_STRESS)                                                    \
-  X(axy, GN_STATE_STRESS)                                                      \
-  X(axz, GN_STATE_STRESS)                                                      \
-  X(ayz, GN_STATE_STRESS)                                                      \
-  X(p, GN_STATE_STRESS)                                                        \
-  X(pkin, GN_STATE_STRESS)                                                     \
-  X(pnd, GN_STATE_STRESS | GN_STATE_NU | NEED_K)                               \
-  X(sigdev, GN_STATE_STRESS | NEED_SDEC)                                       \
-  X(sdev, GN_STATE_STRESS | NEED_SDEC)                                         \
-  X(sqdev, GN_STATE_STRESS | NEED_SDEC)                                        \
-  X(sdevstar, GN_STATE_STRESS | NEED_SDEC)                                     \
-  X(s1, GN_STATE_STRESS | NEED_SDEC)                                           \
-  X(s2, GN_STATE_STRESS | NEED_SDEC)                                           \
-  X(s3, GN_STATE_STRESS | NEED_SDEC)                                           \
-  X(sd1, GN_STATE_STRESS | NEED_SDEC)                                          \
-  X(sd2, GN_STATE_STRESS | NEED_SDEC)                                          \
-  X(sd3, GN_STATE_STRESS | NEED_SDEC)                                          \
-  X(sshape, GN_STATE_STRESS | NEED_SDEC)                                       \
-  X(stheta1, GN_STATE_STRESS | NEED_SDEC)                                      \
-  X(stheta2, GN_STATE_STRESS | NEED_SDEC)                                      \
-  X(stheta3, GN_STATE_STRESS | NEED_SDEC)                                      \
-  X(Fxx, GN_STATE_FABRIC)                                                      \
-  X(Fyy, GN_STATE_FABRIC)                                                      \
-  X(Fzz, GN_STATE_FABRIC)                                                      \
-  X(Fxy, GN_STATE_FABRIC)                                                      \
-  X(Fxz, GN_STATE_FABRIC)                                                      \
-  X(Fyz, GN_STATE_FABRIC)                                                      \
-  X(Fdev, GN_STATE_FABRIC | NEED_FDEC)                                         \
-  X(Fqdev, GN_STATE_FABRIC | NEED_FDEC)                                        \
-  X(Fdevstar, GN_STATE_FABRIC | NEED_FDEC)                                     \
-  X(F1, GN_STATE_FABRIC | NEED_FDEC)                                           \
-  X(F2, GN_STATE_FABRIC | NEED_FDEC)                                           \
-  X(F3, GN_STATE_FABRIC | NEED_FDEC)                                           \
-  X(Fd1, GN_STATE_FABRIC | NEED_FDEC)                                          \
-  X(Fd2, GN_STATE_FABRIC | NEED_FDEC)                                          \
-  X(Fd3, GN_STATE_FABRIC | NEED_FDEC)                                          \
-  X(Fshape, GN_STATE_FABRIC | NEED_FDEC)                                       \
-  X(Ftheta1, GN_STATE_FABRIC | NEED_FDEC)                                      \
-  X(Ftheta2, GN_STATE_FABRIC | NEED_FDEC)                                      \
-  X(Ftheta3, GN_STATE_FABRIC | NEED_FDEC)                                      \
-  X(Fvxx, GN_STATE_FABRIC_V)                                                   \
-  X(Fvyy, GN_STATE_FABRIC_V)                                                   \
-  X(Fvzz, GN_STATE_FABRIC_V)                                                   \
-  X(Fvxy, GN_STATE_FABRIC_V)                                                   \
-  X(Fvxz, GN_STATE_FABRIC_V)                                                   \
-  X(Fvyz, GN_STATE_FABRIC_V)                                                   \
-  X(Fv, GN_STATE_FABRIC_V)                                                     \
-  X(g3, GN_STATE_FABRIC_V)                                                     \
-  X(Fvdev, GN_STATE_FABRIC_V | NEED_FVDEC)                                     \
-  X(Fvqdev, GN_STATE_FABRIC_V | NEED_FVDEC)                                    \
-  X(Fvdevstar, GN_STATE_FABRIC_V | NEED_FVDEC)                                 \
-  X(fnmean, GN_STATE_CLASSES)                                                  \
-  X(strong, GN_STATE_CLASSES)                                                  \
-  X(weak, GN_STATE_CLASSES)                                                    \
-  X(sliding, GN_STATE_CLASSES | NEED_MU)                                       \
-  X(sticking, GN_STATE_CLASSES | NEED_MU)                                      \
-  X(wsl, GN_STATE_CLASSES | NEED_MU)                                           \
-  X(wst, GN_STATE_CLASSES | NEED_MU)                                           \
-  X(ssl, GN_STATE_CLASSES | NEED_MU)                                           \
-  X(sst, GN_STATE_CLASSES | NEED_MU)                                           \
-  X(sxx_s, GN_STATE_SUBNET)                                                    \
-  X(syy_s, GN_STATE_SUBNET)                                                    \
-  X(szz_s, GN_STATE_SUBNET)                                                    \
-  X(sxy_s, GN_STATE_SUBNET)                                                    \
-  X(sxz_s, GN_STATE_SUBNET)                                                    \
-  X(syz_s, GN_STATE_SUBNET)                                                    \
-  X(p_s, GN_STATE_SUBNET)                                                      \
-  X(sxx_w, GN_STATE_SUBNET)                                                    \
-  X(syy_w, GN_STATE_SUBNET)                                                    \
-  X(szz_w, GN_STATE_SUBNET)                                                    \
-  X(sxy_w, GN_STATE_SUBNET)                                                    \
-  X(sxz_w, GN_STATE_SUBNET)                                                    \
-  X(syz_w, GN_STATE_SUBNET)                                                    \
-  X(p_w, GN_STATE_SUBNET)                                                      \
-  X(Fxx_s, GN_STATE_SUBNET)                                                    \
-  X(Fyy_s, GN_STATE_SUBNET)                                                    \
-  X(Fzz_s, GN_STATE_SUBNET)                                                    \
-  X(Fxy_s, GN_STATE_SUBNET)                                                    \
-  X(Fxz_s, GN_STATE_SUBNET)                                                    \
-  X(Fyz_s, GN_STATE_SUBNET)                                                    \
-  X(Fdev_s, GN_STATE_SUBNET)                                                   \
-  X(Fxx_w, GN_STATE_SUBNET)                                                    \
-  X(Fyy_w, GN_STATE_SUBNET)                                                    \
-  X(Fzz_w, GN_STATE_SUBNET)                                                    \
-  X(Fxy_w, GN_STATE_SUBNET)                                                    \
-  X(Fxz_w, GN_STATE_SUBNET)                                                    \
-  X(Fyz_w, GN_STATE_SUBNET)                                                    \
-  X(Fdev_w, GN_STATE_SUBNET)                                                   \
+  X(rmean, GN_STATE_WANT_NU)                                                   \
+  X(nu, GN_STATE_WANT_NU)                                                      \
+  X(M, GN_STATE_WANT_COORD)                                                    \
+  X(C, GN_STATE_WANT_COORD)                                                    \
+  X(N4, GN_STATE_WANT_RATTLERS)                                                \
+  X(M4, GN_STATE_WANT_RATTLERS)                                                \
+  X(Cstar, GN_STATE_WANT_RATTLERS)                                             \
+  X(phi_r, GN_STATE_WANT_RATTLERS)                                             \
+  X(nustar, GN_STATE_WANT_RATTLERS)                                            \
+  X(sxx, GN_STATE_WANT_STRESS)                                                 \
+  X(syy, GN_STATE_WANT_STRESS)                                                 \
+  X(szz, GN_STATE_WANT_STRESS)                                                 \
+  X(sxy, GN_STATE_WANT_STRESS)                                                 \
+  X(sxz, GN_STATE_WANT_STRESS)                                                 \
+  X(syz, GN_STATE_WANT_STRESS)                                                 \
+  X(sskew, GN_STATE_WANT_STRESS)                                               \
+  X(axy, GN_STATE_WANT_STRESS)                                                 \
+  X(axz, GN_STATE_WANT_STRESS)                                                 \
+  X(ayz, GN_STATE_WANT_STRESS)                                                 \
+  X(p, GN_STATE_WANT_STRESS)                                                   \
+  X(pkin, GN_STATE_WANT_STRESS)                                                \
+  X(pnd, GN_STATE_WANT_STRESS | GN_STATE_WANT_NU | NEED_K)                     \
+  X(sigdev, GN_STATE_WANT_STRESS | NEED_SDEC)                                  \
+  X(sdev, GN_STATE_WANT_STRESS | NEED_SDEC)                                    \
+  X(sqdev, GN_STATE_WANT_STRESS | NEED_SDEC)                                   \
+  X(sdevstar, GN_STATE_WANT_STRESS | NEED_SDEC)                                \
+  X(s1, GN_STATE_WANT_STRESS | NEED_SDEC)                                      \
+  X(s2, GN_STATE_WANT_STRESS | NEED_SDEC)                                      \
+  X(s3, GN_STATE_WANT_STRESS | NEED_SDEC)                                      \
+  X(sd1, GN_STATE_WANT_STRESS | NEED_SDEC)                                     \
+  X(sd2, GN_STATE_WANT_STRESS | NEED_SDEC)                                     \
+  X(sd3, GN_STATE_WANT_STRESS | NEED_SDEC)                                     \
+  X(sshape, GN_STATE_WANT_STRESS | NEED_SDEC)                                  \
+  X(stheta1, GN_STATE_WANT_STRESS | NEED_SDEC)                                 \
+  X(stheta2, GN_STATE_WANT_STRESS | NEED_SDEC)                                 \
+  X(stheta3, GN_STATE_WANT_STRESS | NEED_SDEC)                                 \
+  X(Fxx, GN_STATE_WANT_FABRIC)                                                 \
+  X(Fyy, GN_STATE_WANT_FABRIC)                                                 \
+  X(Fzz, GN_STATE_WANT_FABRIC)                                                 \
+  X(Fxy, GN_STATE_WANT_FABRIC)                                                 \
+  X(Fxz, GN_STATE_WANT_FABRIC)                                                 \
+  X(Fyz, GN_STATE_WANT_FABRIC)                                                 \
+  X(Fdev, GN_STATE_WANT_FABRIC | NEED_FDEC)                                    \
+  X(Fqdev, GN_STATE_WANT_FABRIC | NEED_FDEC)                                   \
+  X(Fdevstar, GN_STATE_WANT_FABRIC | NEED_FDEC)                                \
+  X(F1, GN_STATE_WANT_FABRIC | NEED_FDEC)                                      \
+  X(F2, GN_STATE_WANT_FABRIC | NEED_FDEC)                                      \
+  X(F3, GN_STATE_WANT_FABRIC | NEED_FDEC)                                      \
+  X(Fd1, GN_STATE_WANT_FABRIC | NEED_FDEC)                                     \
+  X(Fd2, GN_STATE_WANT_FABRIC | NEED_FDEC)                                     \
+  X(Fd3, GN_STATE_WANT_FABRIC | NEED_FDEC)                                     \
+  X(Fshape, GN_STATE_WANT_FABRIC | NEED_FDEC)                                  \
+  X(Ftheta1, GN_STATE_WANT_FABRIC | NEED_FDEC)                                 \
+  X(Ftheta2, GN_STATE_WANT_FABRIC | NEED_FDEC)                                 \
+  X(Ftheta3, GN_STATE_WANT_FABRIC | NEED_FDEC)                                 \
+  X(Fvxx, GN_STATE_WANT_FABRIC_V)                                              \
+  X(Fvyy, GN_STATE_WANT_FABRIC_V)                                              \
+  X(Fvzz, GN_STATE_WANT_FABRIC_V)                                              \
+  X(Fvxy, GN_STATE_WANT_FABRIC_V)                                              \
+  X(Fvxz, GN_STATE_WANT_FABRIC_V)                                              \
+  X(Fvyz, GN_STATE_WANT_FABRIC_V)                                              \
+  X(Fv, GN_STATE_WANT_FABRIC_V)                                                \
+  X(g3, GN_STATE_WANT_FABRIC_V)                                                \
+  X(Fvdev, GN_STATE_WANT_FABRIC_V | NEED_FVDEC)                                \
+  X(Fvqdev, GN_STATE_WANT_FABRIC_V | NEED_FVDEC)                               \
+  X(Fvdevstar, GN_STATE_WANT_FABRIC_V | NEED_FVDEC)                            \
+  X(fnmean, GN_STATE_WANT_CLASSES)                                             \
+  X(strong, GN_STATE_WANT_CLASSES)                                             \
+  X(weak, GN_STATE_WANT_CLASSES)                                               \
+  X(sliding, GN_STATE_WANT_CLASSES | NEED_MU)                                  \
+  X(sticking, GN_STATE_WANT_CLASSES | NEED_MU)                                 \
+  X(wsl, GN_STATE_WANT_CLASSES | NEED_MU)                                      \
+  X(wst, GN_STATE_WANT_CLASSES | NEED_MU)                                      \
+  X(ssl, GN_STATE_WANT_CLASSES | NEED_MU)                                      \
+  X(sst, GN_STATE_WANT_CLASSES | NEED_MU)                                      \
+  X(sxx_s, GN_STATE_WANT_SUBNET)                                               \
+  X(syy_s, GN_STATE_WANT_SUBNET)                                               \
+  X(szz_s, GN_STATE_WANT_SUBNET)                                               \
+  X(sxy_s, GN_STATE_WANT_SUBNET)                                               \
+  X(sxz_s, GN_STATE_WANT_SUBNET)                                               \
+  X(syz_s, GN_STATE_WANT_SUBNET)                                               \
+  X(p_s, GN_STATE_WANT_SUBNET)                                                 \
+  X(sxx_w, GN_STATE_WANT_SUBNET)                                               \
+  X(syy_w, GN_STATE_WANT_SUBNET)                                               \
+  X(szz_w, GN_STATE_WANT_SUBNET)                                               \
+  X(sxy_w, GN_STATE_WANT_SUBNET)                                               \
+  X(sxz_w, GN_STATE_WANT_SUBNET)                                               \
+  X(syz_w, GN_STATE_WANT_SUBNET)                                               \
+  X(p_w, GN_STATE_WANT_SUBNET)                                                 \
+  X(Fxx_s, GN_STATE_WANT_SUBNET)                                               \
+  X(Fyy_s, GN_STATE_WANT_SUBNET)                                               \
+  X(Fzz_s, GN_STATE_WANT_SUBNET)                                               \
+  X(Fxy_s, GN_STATE_WANT_SUBNET)                                               \
+  X(Fxz_s, GN_STATE_WANT_SUBNET)                                               \
+  X(Fyz_s, GN_STATE_WANT_SUBNET)                                               \
+  X(Fdev_s, GN_STATE_WANT_SUBNET)                                              \
+  X(Fxx_w, GN_STATE_WANT_SUBNET)                                               \
+  X(Fyy_w, GN_STATE_WANT_SUBNET)                                               \
+  X(Fzz_w, GN_STATE_WANT_SUBNET)                                               \
+  X(Fxy_w, GN_STATE_WANT_SUBNET)                                               \
+  X(Fxz_w, GN_STATE_WANT_SUBNET)                                               \
+  X(Fyz_w, GN_STATE_WANT_SUBNET)                                               \
+  X(Fdev_w, GN_STATE_WANT_SUBNET)                                              \
   X(flags, 0)
 
 enum {
@@ -164,7 +164,7 @@ static const unsigned col_need[NCOLS] = {
 
 typedef struct {
   cli_output out;
-  gn_reader_opts in;
+  gn_io_reader_opts in;
   gn_state_opts st;
   gn_tensor_opts tensor;
   double k;         /* normal stiffness for pnd; NaN = not given */
@@ -398,7 +398,9 @@ angle(const gn_tensor_decomp *d, int ok, int k)
 static unsigned
 degen(const gn_tensor_decomp *d, int ok, unsigned bit)
 {
-  return ok && (d->flags & (GN_TENSOR_DEGEN12 | GN_TENSOR_DEGEN23)) ? bit : 0;
+  return ok && (d->flags & (GN_TENSOR_FLAG_DEGEN12 | GN_TENSOR_FLAG_DEGEN23))
+             ? bit
+             : 0;
 }
 
 static double
@@ -414,7 +416,7 @@ value(const row_ctx *r, const state_opts *o, int col)
   case COL_step:
     return (double)r->s->step;
   case COL_time:
-    return (r->s->has & GN_HAS_TIME) ? r->s->time : nan;
+    return (r->s->has & GN_SNAPSHOT_HAS_TIME) ? r->s->time : nan;
   case COL_N:
     return (double)st->n;
   case COL_contacts:
@@ -469,7 +471,7 @@ value(const row_ctx *r, const state_opts *o, int col)
   case COL_p:
     return p;
   case COL_pkin:
-    if (st->flags & GN_STATE_NO_KINETIC)
+    if (st->flags & GN_STATE_FLAG_NO_KINETIC)
       return nan;
     return (st->sigma_kin[0] + st->sigma_kin[4] + st->sigma_kin[8]) / 3.0;
   case COL_pnd:
@@ -650,7 +652,7 @@ main_state(int argc, char **argv)
   state_opts o;
   memset(&o, 0, sizeof o);
   cli_output_init(&o.out);
-  gn_reader_opts_init(&o.in);
+  gn_io_reader_opts_init(&o.in);
   gn_state_opts_init(&o.st);
   gn_tensor_opts_init(&o.tensor);
   o.k = NAN;
@@ -665,7 +667,7 @@ main_state(int argc, char **argv)
   unsigned need = 0;
   for (size_t k = 0; k < o.ncols; k++)
     need |= col_need[o.cols[k]];
-  o.st.want = need & GN_STATE_ALL;
+  o.st.want = need & GN_STATE_WANT_ALL;
 
   gn_table_writer *w = cli_table_open(&c, &o.out);
   if (!w)
@@ -679,7 +681,7 @@ main_state(int argc, char **argv)
   if (!isnan(o.st.mu))
     gn_table_comment(w, "mu: %.17g (sliding when |ft| >= mu fn (1 - %g))",
                      o.st.mu, o.st.slide_tol);
-  if (need & GN_STATE_CLASSES)
+  if (need & GN_STATE_WANT_CLASSES)
     gn_table_comment(w, "strong contacts: f_n > <f_n> + %g |<f_n>|",
                      o.st.strong_tol);
   if (!isnan(o.k))
@@ -704,15 +706,15 @@ main_state(int argc, char **argv)
   long nsnap = 0;
   double last_report = 0;
   for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
-    gn_reader_opts in = o.in;
+    gn_io_reader_opts in = o.in;
     in.path = nfiles ? argv[optind + f] : "-";
     const char *label = strcmp(in.path, "-") ? in.path : "<stdin>";
     gn_errctx e;
     gn_errctx_clear(&e);
-    gn_reader *rd = NULL;
-    if ((rc = gn_reader_open(&rd, &in, &e)) == GN_OK) {
+    gn_io_reader *rd = NULL;
+    if ((rc = gn_io_reader_open(&rd, &in, &e)) == GN_OK) {
       long file_snaps = 0;
-      while ((rc = gn_reader_next(rd, &s, &e)) == GN_OK) {
+      while ((rc = gn_io_reader_next(rd, &s, &e)) == GN_OK) {
         row_ctx r;
         memset(&r, 0, sizeof r);
         r.s = &s;
@@ -740,7 +742,7 @@ main_state(int argc, char **argv)
           gn_tensor_sym_from9(r.st.fabric_v, t6);
           r.fvd_ok = gn_tensor_decompose(t6, &o.tensor, &r.fvd) == GN_OK;
         }
-        if (need & GN_STATE_SUBNET) {
+        if (need & GN_STATE_WANT_SUBNET) {
           r.sfdev_s = fdev_of(r.st.fabric_strong);
           r.sfdev_w = fdev_of(r.st.fabric_weak);
         }
@@ -790,7 +792,7 @@ main_state(int argc, char **argv)
       gn_table_comment(w, "incomplete: error after %ld snapshot%s: %s", nsnap,
                        nsnap == 1 ? "" : "s", msg);
     }
-    gn_reader_close(&rd);
+    gn_io_reader_close(&rd);
   }
   if (progress && last_report > 0 && status == CLI_EXIT_OK)
     fprintf(stderr, "\rgranum state: %ld snapshots, done\n", nsnap);

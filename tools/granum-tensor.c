@@ -419,7 +419,7 @@ process(const cli_ctx *c, const tensor_opts *o, const char *path,
       gn_tensor_sym_from9(comp, t);
       asym = gn_tensor_asymmetry(comp);
       if (asym > o->t.tol)
-        extra |= GN_TENSOR_ASYM;
+        extra |= GN_TENSOR_FLAG_ASYM;
     } else {
       memcpy(t, comp, sizeof t);
     }

@@ -12,7 +12,7 @@
 #include "core/outfile_impl.h"
 
 int
-gn_outfile_open(gn_outfile *o, const char *path, gn_errctx *e)
+gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e)
 {
   o->path = o->tmp = NULL;
   struct stat sb;
@@ -58,13 +58,13 @@ gn_outfile_open(gn_outfile *o, const char *path, gn_errctx *e)
 }
 
 const char *
-gn_outfile_name(const gn_outfile *o)
+gni_outfile_name(const gni_outfile *o)
 {
   return o->tmp ? o->tmp : o->path;
 }
 
 int
-gn_outfile_finish(gn_outfile *o, int commit, gn_errctx *e)
+gni_outfile_finish(gni_outfile *o, int commit, gn_errctx *e)
 {
   int rc = GN_OK;
   if (o->tmp) {

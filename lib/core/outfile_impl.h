@@ -15,15 +15,15 @@
 typedef struct {
   char *path; /* the final name (the link's target for a link) */
   char *tmp;  /* the temporary name, NULL when writing directly */
-} gn_outfile;
+} gni_outfile;
 
 /* Open for writing; returns an fd (>= 0) or -1 with e filled (GN_EIO or
  * GN_ENOMEM).  `o` needs no initialisation. */
-int gn_outfile_open(gn_outfile *o, const char *path, gn_errctx *e);
+int gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e);
 /* The name being written now (the temporary one, or the final one). */
-const char *gn_outfile_name(const gn_outfile *o);
+const char *gni_outfile_name(const gni_outfile *o);
 /* After the fd is closed: commit = 1 renames into place, 0 removes the
  * temporary file.  Frees o.  GN_OK or GN_EIO (rename failed). */
-int gn_outfile_finish(gn_outfile *o, int commit, gn_errctx *e);
+int gni_outfile_finish(gni_outfile *o, int commit, gn_errctx *e);
 
 #endif /* GN_OUTFILE_IMPL_H */

@@ -16,8 +16,8 @@
 
 struct gn_table_writer {
   FILE *fp;
-  int to_file;    /* 0 for stdout */
-  gn_outfile out; /* the file, complete only on a committed close */
+  int to_file;     /* 0 for stdout */
+  gni_outfile out; /* the file, complete only on a committed close */
   gn_table_format fmt;
   int digits;
   int header;
@@ -40,7 +40,7 @@ gn_table_writer_open(gn_table_writer **wp, const char *path,
   if (!path || strcmp(path, "-") == 0) {
     w->fp = stdout;
   } else {
-    int fd = gn_outfile_open(&w->out, path, e);
+    int fd = gni_outfile_open(&w->out, path, e);
     if (fd < 0) {
       free(w);
       return e ? e->status : GN_EIO;
@@ -48,7 +48,7 @@ gn_table_writer_open(gn_table_writer **wp, const char *path,
     if (!(w->fp = fdopen(fd, "w"))) {
       int err = errno;
       close(fd);
-      gn_outfile_finish(&w->out, 0, NULL);
+      gni_outfile_finish(&w->out, 0, NULL);
       free(w);
       return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
                           strerror(err));
@@ -116,7 +116,7 @@ gn_table_comment(gn_table_writer *w, const char *fmt, ...)
 static char
 sep(const gn_table_writer *w)
 {
-  return w->fmt == GN_TABLE_CSV ? ',' : '\t';
+  return w->fmt == GN_TABLE_FORMAT_CSV ? ',' : '\t';
 }
 
 int
@@ -243,7 +243,7 @@ gn_table_writer_close(gn_table_writer **wp, int commit, gn_errctx *e)
     snprintf(name, sizeof name, "%s", w->out.path);
     if (fclose(w->fp) != 0)
       w->failed = 1;
-    status = gn_outfile_finish(&w->out, commit && !w->failed, e);
+    status = gni_outfile_finish(&w->out, commit && !w->failed, e);
     if (status == GN_OK && w->failed)
       status = gn_error_set(e, GN_EIO, name, 0, "write error");
   } else if (w->failed) {

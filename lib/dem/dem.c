@@ -52,9 +52,9 @@ int
 gn_dem_model_parse(const char *name, gn_dem_model *m)
 {
   if (name && strcmp(name, "linear") == 0)
-    *m = GN_DEM_LINEAR;
+    *m = GN_DEM_MODEL_LINEAR;
   else if (name && strcmp(name, "hertz") == 0)
-    *m = GN_DEM_HERTZ;
+    *m = GN_DEM_MODEL_HERTZ;
   else
     return GN_EINVAL;
   return GN_OK;
@@ -63,14 +63,14 @@ gn_dem_model_parse(const char *name, gn_dem_model *m)
 const char *
 gn_dem_model_name(gn_dem_model m)
 {
-  return m == GN_DEM_HERTZ ? "hertz" : "linear";
+  return m == GN_DEM_MODEL_HERTZ ? "hertz" : "linear";
 }
 
 void
 gn_dem_params_init(gn_dem_params *p)
 {
   memset(p, 0, sizeof *p);
-  p->model = GN_DEM_LINEAR;
+  p->model = GN_DEM_MODEL_LINEAR;
   p->kn = 1e5;
   p->gn = 0;
   p->kt = -1;
@@ -101,7 +101,7 @@ gn_dem_contact_time(const gn_dem_params *p, double mstar, double rstar,
 {
   if (!(mstar > 0) || !(rstar > 0) || !(p->kn > 0))
     return GN_EDOM;
-  if (p->model == GN_DEM_LINEAR) {
+  if (p->model == GN_DEM_MODEL_LINEAR) {
     double eta = p->gn / (2.0 * mstar);
     double w2 = p->kn / mstar - eta * eta;
     if (!(w2 > 0))
@@ -133,7 +133,7 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
    * is an error of order dt: a sticking contact does not conserve
    * energy) */
   double vn = gn_dot3(u, n);
-  double s = p->model == GN_DEM_HERTZ ? sqrt(rstar * delta) : 1.0;
+  double s = p->model == GN_DEM_MODEL_HERTZ ? sqrt(rstar * delta) : 1.0;
   *f_n = s * (p->kn * delta - p->gn * vn); /* delta' = -vn */
   *sliding = 0;
   if (!friction) {
@@ -265,7 +265,7 @@ path(const gn_dem *d, double t, double L[3], double Ldot[3])
   for (int a = 0; a < 3; a++) {
     double L0 = d->L0[a], L1 = d->L1[a];
     switch (d->shape) {
-    case GN_DEM_RATE:
+    case GN_DEM_SHAPE_RATE:
       if (t >= D || L0 == L1) {
         L[a] = t >= D ? L1 : L0;
         Ldot[a] = 0;
@@ -275,7 +275,7 @@ path(const gn_dem *d, double t, double L[3], double Ldot[3])
         Ldot[a] = rate * L[a];
       }
       break;
-    case GN_DEM_COSINE:
+    case GN_DEM_SHAPE_COSINE:
       if (t >= D) {
         L[a] = L1;
         Ldot[a] = 0;
@@ -284,7 +284,7 @@ path(const gn_dem *d, double t, double L[3], double Ldot[3])
         Ldot[a] = -0.5 * (L0 - L1) * (M_PI / D) * sin(M_PI * t / D);
       }
       break;
-    case GN_DEM_CYCLE:
+    case GN_DEM_SHAPE_CYCLE:
       if (t >= D) {
         L[a] = L0;
         Ldot[a] = 0;
@@ -539,7 +539,7 @@ forces(gn_dem *d, int setup)
                 = d->v[3 * i + a] - d->v[3 * j + a] + d->Edot[a] * l[a] - wn[a];
         }
       }
-      double rstar = p->model == GN_DEM_HERTZ ? r[i] * r[j] / rs : 0.0;
+      double rstar = p->model == GN_DEM_MODEL_HERTZ ? r[i] * r[j] / rs : 0.0;
       double fnm, ft[3];
       int sl;
       contact_law(p, fr, nv, delta, u, uh, rstar, dt, fr ? d->xi + 3 * k : NULL,
@@ -600,7 +600,7 @@ contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
         for (int b = 0; b < 3; b++)
           S[3 * a + b] += F[a] * l[b];
       double s = 1.0;
-      if (p->model == GN_DEM_HERTZ) {
+      if (p->model == GN_DEM_MODEL_HERTZ) {
         s = sqrt(d->r[i] * d->r[j] / rs * delta);
         *epot += 0.4 * p->kn * s * delta * delta;
       } else {
@@ -672,7 +672,8 @@ check_params(const gn_dem_params *p, gn_errctx *e)
 #define BAD(cond, what)                                                        \
   if (cond)                                                                    \
   return gn_error_set(e, GN_EINVAL, NULL, 0, "%s", what)
-  BAD(p->model != GN_DEM_LINEAR && p->model != GN_DEM_HERTZ, "unknown model");
+  BAD(p->model != GN_DEM_MODEL_LINEAR && p->model != GN_DEM_MODEL_HERTZ,
+      "unknown model");
   BAD(!(p->kn > 0) || !isfinite(p->kn), "k_n must be positive");
   BAD(!(p->gn >= 0) || !isfinite(p->gn), "g_n must be >= 0");
   BAD(!(p->kt >= 0) || !isfinite(p->kt), "k_t must be >= 0");
@@ -684,7 +685,7 @@ check_params(const gn_dem_params *p, gn_errctx *e)
   BAD(!(p->dt >= 0) || !isfinite(p->dt), "dt must be >= 0");
   BAD(!(p->dt_factor > 0 && p->dt_factor <= 0.5), "dt_factor not in (0, 0.5]");
   BAD(!(p->skin > 0) || !isfinite(p->skin), "skin must be positive");
-  BAD(p->model == GN_DEM_HERTZ
+  BAD(p->model == GN_DEM_MODEL_HERTZ
           && !(p->hertz_overlap > 0 && p->hertz_overlap < 1),
       "hertz_overlap not in (0, 1)");
 #undef BAD
@@ -781,7 +782,7 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
     }
     d->dt = p.dt_factor * tc;
   }
-  d->shape = GN_DEM_HOLD;
+  d->shape = GN_DEM_SHAPE_HOLD;
   memcpy(d->L0, L, sizeof d->L0);
   memcpy(d->L1, L, sizeof d->L1);
   if ((rc = build_list(d, e)) != GN_OK) {
@@ -981,17 +982,17 @@ gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
 {
   if (!(st->duration >= 0) || !isfinite(st->duration) || every < 0)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "bad stage duration or every");
-  if (st->shape != GN_DEM_HOLD)
+  if (st->shape != GN_DEM_SHAPE_HOLD)
     for (int a = 0; a < 3; a++)
       if (!(st->L1[a] > 0) || !isfinite(st->L1[a]))
         return gn_error_set(e, GN_EINVAL, NULL, 0,
                             "stage box lengths must be positive");
-  if (st->shape != GN_DEM_HOLD && st->shape != GN_DEM_RATE
-      && st->shape != GN_DEM_COSINE && st->shape != GN_DEM_CYCLE)
+  if (st->shape != GN_DEM_SHAPE_HOLD && st->shape != GN_DEM_SHAPE_RATE
+      && st->shape != GN_DEM_SHAPE_COSINE && st->shape != GN_DEM_SHAPE_CYCLE)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "unknown stage shape");
   d->shape = st->shape;
   memcpy(d->L0, d->L, sizeof d->L0);
-  if (st->shape == GN_DEM_HOLD)
+  if (st->shape == GN_DEM_SHAPE_HOLD)
     memcpy(d->L1, d->L, sizeof d->L1);
   else
     memcpy(d->L1, st->L1, sizeof d->L1);
@@ -1014,7 +1015,7 @@ gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
     }
   }
   /* the stage is over: the box stays where it is */
-  d->shape = GN_DEM_HOLD;
+  d->shape = GN_DEM_SHAPE_HOLD;
   memcpy(d->L0, d->L, sizeof d->L0);
   memcpy(d->L1, d->L, sizeof d->L1);
   d->Edot[0] = d->Edot[1] = d->Edot[2] = 0;
@@ -1067,14 +1068,16 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
 {
   gn_snapshot_clear(s);
   size_t n = d->n;
-  unsigned ph = GN_HAS_V | GN_HAS_MASS | (d->friction ? GN_HAS_OMEGA : 0u);
-  unsigned ch = GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_DELTA | GN_HAS_DELTA_T;
+  unsigned ph = GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS
+                | (d->friction ? GN_SNAPSHOT_HAS_OMEGA : 0u);
+  unsigned ch = GN_SNAPSHOT_HAS_FT | GN_SNAPSHOT_HAS_BRANCH
+                | GN_SNAPSHOT_HAS_DELTA | GN_SNAPSHOT_HAS_DELTA_T;
   if (gn_snapshot_reserve_particles(s, n, ph) != GN_OK
       || gn_snapshot_reserve_contacts(s, d->ncontact, ch) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   s->step = d->step;
   s->time = d->time;
-  s->has |= GN_HAS_TIME;
+  s->has |= GN_SNAPSHOT_HAS_TIME;
   for (int a = 0; a < 3; a++) {
     s->box.lo[a] = 0;
     s->box.hi[a] = d->L[a];

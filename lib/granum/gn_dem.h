@@ -86,14 +86,14 @@
 extern "C" {
 #endif
 
-typedef enum { GN_DEM_LINEAR = 0, GN_DEM_HERTZ = 1 } gn_dem_model;
+typedef enum { GN_DEM_MODEL_LINEAR = 0, GN_DEM_MODEL_HERTZ = 1 } gn_dem_model;
 
 /* "linear", "hertz" <-> enum; GN_EINVAL for an unknown name. */
 int gn_dem_model_parse(const char *name, gn_dem_model *m);
 const char *gn_dem_model_name(gn_dem_model m);
 
 typedef struct {
-  gn_dem_model model; /* [GN_DEM_LINEAR] */
+  gn_dem_model model; /* [GN_DEM_MODEL_LINEAR] */
   double kn;      /* normal stiffness: linear F/L; hertz (4/3)E*, F/L^2 [1e5] */
   double gn;      /* normal viscosity: linear M/T; hertz M/(T L) [0] */
   double kt;      /* tangential stiffness (same units as kn) [0.2 kn] */
@@ -184,17 +184,17 @@ void gn_dem_free(gn_dem **d);
 
 /* A deformation stage: the box goes from its current lengths L0 to L1 over
  * `duration` (then stays at L1):
- *   GN_DEM_HOLD      L1 = L0 (relaxation), duration as given;
- *   GN_DEM_RATE      constant true strain rate: L(t) = L0 (L1/L0)^(t/D);
- *   GN_DEM_COSINE    imole-2014 Eq. 1 over half a period T = 2D:
+ *   GN_DEM_SHAPE_HOLD      L1 = L0 (relaxation), duration as given;
+ *   GN_DEM_SHAPE_RATE      constant true strain rate: L(t) = L0 (L1/L0)^(t/D);
+ *   GN_DEM_SHAPE_COSINE    imole-2014 Eq. 1 over half a period T = 2D:
  *                    L(t) = L1 + (L0 - L1)/2 (1 + cos(pi t/D));
- *   GN_DEM_CYCLE     Eq. 1 over a whole period T = D: to L1 at D/2 and
+ *   GN_DEM_SHAPE_CYCLE     Eq. 1 over a whole period T = D: to L1 at D/2 and
  *                    back to L0 at D (loading and unloading). */
 typedef enum {
-  GN_DEM_HOLD = 0,
-  GN_DEM_RATE,
-  GN_DEM_COSINE,
-  GN_DEM_CYCLE
+  GN_DEM_SHAPE_HOLD = 0,
+  GN_DEM_SHAPE_RATE,
+  GN_DEM_SHAPE_COSINE,
+  GN_DEM_SHAPE_CYCLE
 } gn_dem_shape;
 typedef struct {
   gn_dem_shape shape;

@@ -37,22 +37,22 @@ typedef enum {
   /* (nu, p, C) -> nuc, p0, gamma_p:  p = p0 x (1 - gamma_p x) nu C/nuc,
    * x = ln(nu/nuc)  (Eq. 10 with eps_v = -ln(nu/nuc)); p = 0 for
    * nu < nuc (x < 0: no pressure below jamming) */
-  GN_FIT_PSTAR = 0,
+  GN_FIT_LAW_PSTAR = 0,
   /* (nu, C*) -> nuc, C0, C1, alpha:  C* = C0 + C1 (nu/nuc - 1)_+^alpha
    * (Eq. 12); by default only C1 is free (nuc given, C0 = 6,
    * alpha = 0.60) */
-  GN_FIT_CSTAR = 1,
+  GN_FIT_LAW_CSTAR = 1,
   /* (nu, phi_r) -> nuc, phi_c, phi_v:  phi_r = phi_c exp(-phi_v (nu/nuc-1))
    * (Eq. 13); by default phi_c, phi_v free, nuc given */
-  GN_FIT_RATTLERS = 2,
+  GN_FIT_LAW_RATTLERS = 2,
   /* (w, nuc) -> nuc0, nuc_inf:  Eq. 11 (linear) */
-  GN_FIT_NUC_W = 3,
+  GN_FIT_LAW_NUC_W = 3,
   /* (eps_dev, Q) -> Q_max, Q_0, beta:  Q = Q_max - (Q_max - Q_0) e^(-beta
    * eps_dev)  (Eqs. 16, 17: s_dev or F_dev) */
-  GN_FIT_EVOLUTION = 4,
+  GN_FIT_LAW_EVOLUTION = 4,
   /* (nu, Q) -> nuc, Q_max, Q_v, alpha:  Q = Q_max + Q_v e^(-alpha
    * (nu/nuc - 1))  (Eq. 18); by default nuc given, the rest free */
-  GN_FIT_QLAW = 5
+  GN_FIT_LAW_QLAW = 5
 } gn_fit_law;
 
 #define GN_FIT_NLAWS 6

@@ -1,8 +1,7 @@
 /* gn_jam.h -- state and jamming laws of frictionless granular packings
  * (kumar-2014 Eqs. 10-19, Tables 2, 3, A1; luding-slides "Constitutive model
- * for Pressure", "Table of Parameters" of Imole et al. 2013) and the
- * Wyart-Cates model of dense frictional suspensions (ramola-slides Eqs. 2,
- * 3, 7, 8).
+ * for Pressure", "Table of Parameters" of Imole et al. 2013).  The
+ * Wyart-Cates model of dense suspensions is in gn_wc.h.
  *
  * Conventions.
  *  - nu is the volume fraction (sum of particle volumes / box volume, the
@@ -46,10 +45,10 @@ double gn_jam_nuc(double w, double nuc0, double nuc_inf);
 
 /* The deformation modes of kumar-2014 Table 2. */
 typedef enum {
-  GN_JAM_ISO = 0,   /* isotropic compression */
-  GN_JAM_UNI = 1,   /* uniaxial compression */
-  GN_JAM_DEV = 2,   /* volume-conserving deviatoric */
-  GN_JAM_OL2012 = 3 /* hard spheres, Ogarko & Luding (2012) */
+  GN_JAM_MODE_ISO = 0,   /* isotropic compression */
+  GN_JAM_MODE_UNI = 1,   /* uniaxial compression */
+  GN_JAM_MODE_DEV = 2,   /* volume-conserving deviatoric */
+  GN_JAM_MODE_OL2012 = 3 /* hard spheres, Ogarko & Luding (2012) */
 } gn_jam_mode;
 /* "iso", "uni", "dev", "ol2012" (case-insensitive) -> mode; GN_EINVAL. */
 int gn_jam_mode_parse(const char *s, gn_jam_mode *m);
@@ -125,10 +124,10 @@ int gn_jam_qlaw_e(const gn_jam_qcoef *q, double nu, double nuc, gn_result *r);
 
 /* The four parameters of Eqs. 16, 17. */
 typedef enum {
-  GN_JAM_SDEV_MAX = 0, /* s_dev^max, Eq. 16 */
-  GN_JAM_BETA_S = 1,   /* beta_s, Eq. 16 */
-  GN_JAM_FDEV_MAX = 2, /* F_dev^max, Eq. 17 */
-  GN_JAM_BETA_F = 3    /* beta_F, Eq. 17 */
+  GN_JAM_QPARAM_SDEV_MAX = 0, /* s_dev^max, Eq. 16 */
+  GN_JAM_QPARAM_BETA_S = 1,   /* beta_s, Eq. 16 */
+  GN_JAM_QPARAM_FDEV_MAX = 2, /* F_dev^max, Eq. 17 */
+  GN_JAM_QPARAM_BETA_F = 3    /* beta_F, Eq. 17 */
 } gn_jam_qparam;
 /* "sdevmax", "betas", "fdevmax", "betaf" -> parameter; GN_EINVAL. */
 int gn_jam_qparam_parse(const char *s, gn_jam_qparam *q);
@@ -186,85 +185,6 @@ int gn_jam_state_load(const char *datadir, const char *spec, double w,
 int gn_jam_qset_load(const char *datadir, const char *spec, double w,
                      int interpolate, gn_jam_qset *q, char *note,
                      size_t notelen, gn_errctx *e);
-
-/* ---- dense suspensions: the Wyart-Cates model (ramola-slides) -------------
- * Fraction of frictional contacts f(sigma), sigma the shear stress > 0:
- *   GN_WC_EXP_INV: f = exp(-sigma_star/sigma)     (Mari et al., Singh et al.)
- *   GN_WC_ONE_EXP: f = 1 - exp(-sigma/sigma_star) (Wyart & Cates 2014)
- * (the slides write phi_J(p), f of the pressure: with mu = sigma/P fixed
- * that is f(sigma) with sigma_star = mu P_star).
- * Eq. 8: phi_J(f) = phi_m f + phi_0 (1 - f), phi_m < phi_0 (frictional
- * jamming below frictionless).
- * Eq. 7: P = lambda gdot (phi_J - phi)^-2, with the stress ratio
- * mu = sigma/P held constant (the model's assumption), so that
- *   gdot(sigma) = sigma (phi_J(f(sigma)) - phi)^2 / (mu lambda),
- *   eta(phi, sigma) = sigma/gdot = mu lambda (phi_J - phi)^-2 (the secant
- *   viscosity; the differential one is d sigma/d gdot), for phi < phi_J.
- * At phi >= phi_J(f(sigma)) no flowing state exists (shear jammed):
- * GN_EDOM. */
-typedef enum { GN_WC_EXP_INV = 0, GN_WC_ONE_EXP = 1 } gn_wc_fform;
-typedef struct {
-  double phi0;       /* frictionless jamming fraction (f = 0) */
-  double phim;       /* frictional jamming fraction (f = 1), < phi0 */
-  double sigma_star; /* onset stress of friction, > 0 */
-  double lambda;     /* prefactor of Eq. 7 (a viscosity), > 0 */
-  double mu;         /* stress ratio sigma/P, > 0 */
-  gn_wc_fform fform;
-} gn_wc_params;
-/* phi0 = 0.64, phim = 0.58, sigma_star = 1, lambda = 1, mu = 1,
- * f = exp(-sigma_star/sigma). */
-void gn_wc_params_init(gn_wc_params *p);
-/* GN_EINVAL unless 0 < phim < phi0 and sigma_star, lambda, mu > 0, finite. */
-int gn_wc_params_check(const gn_wc_params *p);
-/* "expinv" | "oneexp" -> form; GN_EINVAL. */
-int gn_wc_fform_parse(const char *s, gn_wc_fform *f);
-const char *gn_wc_fform_name(gn_wc_fform f);
-
-/* f(sigma) and df/dsigma; sigma > 0 (GN_EDOM otherwise). */
-int gn_wc_fraction(const gn_wc_params *p, double sigma, double *f,
-                   double *dfds);
-/* Eq. 8 at the stress sigma: phi_J(f(sigma)). */
-int gn_wc_phij(const gn_wc_params *p, double sigma, double *phij);
-/* Eq. 7: the pressure P at phi, shear rate gdot >= 0 and stress sigma
- * (which sets f); phi < phi_J. */
-int gn_wc_pressure(const gn_wc_params *p, double phi, double gdot, double sigma,
-                   double *P);
-/* The flow curve gdot(sigma) at phi, and d gdot / d sigma. */
-int gn_wc_rate(const gn_wc_params *p, double phi, double sigma, double *gdot,
-               double *dgdot_ds);
-/* Secant viscosity eta(phi, sigma) = sigma/gdot. */
-int gn_wc_viscosity(const gn_wc_params *p, double phi, double sigma,
-                    double *eta);
-/* All stresses sigma in [slo, shi] on the flow curve at phi with
- * gdot(sigma) = gdot (one on a monotonic curve, up to three on an S-shaped
- * one), found by scanning ln sigma on n_scan >= 3 points for sign
- * changes -- and, where the samples approach zero without crossing, by GSL
- * Brent minimisation for a dip through zero (two roots closer than the scan
- * step) -- and refining each bracket with GSL's Brent solver to 1e-14 in
- * ln sigma.  roots[] holds up to max_roots, ascending; *n their number.
- * GN_ESOLVER/GN_EMAXITER when GSL fails. */
-int gn_wc_stress_roots(const gn_wc_params *p, double phi, double gdot,
-                       double slo, double shi, size_t n_scan, double *roots,
-                       size_t max_roots, size_t *n);
-/* The DST boundary (Eq. 3): the stresses where d gdot/d sigma = 0 at phi,
- * in [slo, shi], by the same scan + Brent on d ln gdot/d ln sigma =
- *   1 + 2 sigma phi_J'(sigma)/(phi_J - phi).
- * For phi below the onset there are none (*n = 0). */
-int gn_wc_dst_stresses(const gn_wc_params *p, double phi, double slo,
-                       double shi, size_t n_scan, double *roots,
-                       size_t max_roots, size_t *n);
-/* The DST boundary as phi(sigma) (closed form from Eq. 3):
- *   phi_DST(sigma) = phi_J(sigma) + 2 sigma phi_J'(sigma). */
-int gn_wc_dst_phi(const gn_wc_params *p, double sigma, double *phi);
-/* The shear-jamming line phi = phi_J(f(sigma)) solved for sigma at phi
- * (phim < phi < phi0: one root; GN_EDOM outside), by Brent on
- * phi_J(sigma) - phi bracketed in [1e-12, 1e12] sigma_star. */
-int gn_wc_jamming_stress(const gn_wc_params *p, double phi, double *sigma);
-/* Eq. 2: eta = K mu / (mu - mu_c)^2, mu > mu_c >= 0, K > 0. */
-int gn_wc_eta_mu_e(double K, double mu, double muc, gn_result *r);
-/* Eq. 4's right-hand side (mu - mu_c)/(mu + mu_c), which follows from
- * Eqs. 2, 3 when eta is the secant viscosity sigma/gdot. */
-int gn_wc_dst_mu_rhs(double mu, double muc, double *rhs);
 
 #ifdef __cplusplus
 }

@@ -47,21 +47,21 @@ extern "C" {
 #define GN_POLY_C2 0.2628917115316042940848581
 
 typedef enum {
-  GN_POLY_POWER = 1, /* f(r) proportional to r^k on [rmin, rmax] */
-  GN_POLY_LOGNORMAL, /* ln r normal with standard deviation sigma */
-  GN_POLY_DISCRETE   /* sum_i x_i delta(r - r_i): mixtures, empirical */
+  GN_POLY_KIND_POWER = 1, /* f(r) proportional to r^k on [rmin, rmax] */
+  GN_POLY_KIND_LOGNORMAL, /* ln r normal with standard deviation sigma */
+  GN_POLY_KIND_DISCRETE   /* sum_i x_i delta(r - r_i): mixtures, empirical */
 } gn_poly_kind;
 
 typedef struct {
   gn_poly_kind kind;
   double mean; /* <r> > 0, every kind */
-  /* GN_POLY_POWER: k = 0 uniform in radius (Eq. 7), 1 uniform in surface,
+  /* GN_POLY_KIND_POWER: k = 0 uniform in radius (Eq. 7), 1 uniform in surface,
    * 2 uniform in volume; w = rmax/rmin >= 1 (+inf allowed when k > -1:
    * rmin = 0, the w -> infinity limit) */
   double k, w, rmin, rmax;
-  /* GN_POLY_LOGNORMAL: standard deviation of ln r (>= 0) */
+  /* GN_POLY_KIND_LOGNORMAL: standard deviation of ln r (>= 0) */
   double sigma;
-  /* GN_POLY_DISCRETE: n radii and number weights (caller-owned; weight
+  /* GN_POLY_KIND_DISCRETE: n radii and number weights (caller-owned; weight
    * NULL = equal weights); wsum = sum of the weights */
   size_t n;
   const double *radius;

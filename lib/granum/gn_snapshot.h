@@ -1,13 +1,13 @@
 /* gn_snapshot.h -- one snapshot of a DEM run: box, particles, contacts.
  *
  * The snapshot is the one in-memory form between the readers (gn_io.h) and
- * the analysers (gn_contacts.h ...).  Arrays are structure-of-arrays, vectors
+ * the analysers (gn_state.h ...).  Arrays are structure-of-arrays, vectors
  * stored xyz-interleaved (x[3*k+0..2]).  Optional fields are NULL when the
  * dump does not carry them; `has` says which are present.
  *
  * Conventions (granum-dump(5)):
  *  - contact c joins particles i[c] and j[c] (indices into the particle
- *    arrays, not ids); j[c] = GN_NO_PARTICLE for a wall contact;
+ *    arrays, not ids); j[c] = GN_SNAPSHOT_NO_PARTICLE for a wall contact;
  *  - f[3c..] is the total force on particle i[c] exerted by j[c];
  *  - ft[3c..] (optional) its tangential part, the normal part is f - ft;
  *  - branch[3c..] (optional) the branch vector l from the centre of j[c] to
@@ -23,38 +23,33 @@
 
 #include <stddef.h>
 
+#include "gn_box.h"
 #include "gn_error.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-#define GN_NO_PARTICLE ((size_t)-1)
+#define GN_SNAPSHOT_NO_PARTICLE ((size_t)-1)
 
 /* Bits of gn_snapshot.has */
 enum {
-  GN_HAS_V = 1u << 0,       /* particle velocities */
-  GN_HAS_OMEGA = 1u << 1,   /* particle angular velocities */
-  GN_HAS_MASS = 1u << 2,    /* particle masses */
-  GN_HAS_IMAGE = 1u << 3,   /* periodic image flags */
-  GN_HAS_FT = 1u << 4,      /* tangential part of the contact force */
-  GN_HAS_BRANCH = 1u << 5,  /* contact branch vectors */
-  GN_HAS_CPOINT = 1u << 6,  /* contact points */
-  GN_HAS_DELTA = 1u << 7,   /* normal overlaps */
-  GN_HAS_DELTA_T = 1u << 8, /* tangential overlaps */
-  GN_HAS_TIME = 1u << 9,    /* `time` is set (else only `step`) */
-  GN_HAS_SPECIES = 1u << 10 /* particle species */
+  GN_SNAPSHOT_HAS_V = 1u << 0,       /* particle velocities */
+  GN_SNAPSHOT_HAS_OMEGA = 1u << 1,   /* particle angular velocities */
+  GN_SNAPSHOT_HAS_MASS = 1u << 2,    /* particle masses */
+  GN_SNAPSHOT_HAS_IMAGE = 1u << 3,   /* periodic image flags */
+  GN_SNAPSHOT_HAS_FT = 1u << 4,      /* tangential part of the contact force */
+  GN_SNAPSHOT_HAS_BRANCH = 1u << 5,  /* contact branch vectors */
+  GN_SNAPSHOT_HAS_CPOINT = 1u << 6,  /* contact points */
+  GN_SNAPSHOT_HAS_DELTA = 1u << 7,   /* normal overlaps */
+  GN_SNAPSHOT_HAS_DELTA_T = 1u << 8, /* tangential overlaps */
+  GN_SNAPSHOT_HAS_TIME = 1u << 9,    /* `time` is set (else only `step`) */
+  GN_SNAPSHOT_HAS_SPECIES = 1u << 10 /* particle species */
 };
 
 typedef struct {
-  double lo[3], hi[3]; /* bounds of the (un-tilted) box */
-  double xy, xz, yz;   /* tilt factors of a triclinic box (LAMMPS); 0 else */
-  int periodic[3];     /* 1 when periodic along x, y, z */
-} gn_box;
-
-typedef struct {
   long step;   /* timestep (or snapshot counter) */
-  double time; /* simulation time when GN_HAS_TIME */
+  double time; /* simulation time when GN_SNAPSHOT_HAS_TIME */
   gn_box box;
   unsigned has;
 
@@ -63,21 +58,21 @@ typedef struct {
   long *id;      /* ids as in the dump */
   double *x;     /* positions, 3n */
   double *r;     /* radii, n */
-  double *v;     /* velocities, 3n (GN_HAS_V) */
-  double *omega; /* angular velocities, 3n (GN_HAS_OMEGA) */
-  double *mass;  /* masses, n (GN_HAS_MASS) */
-  int *image;    /* image flags, 3n (GN_HAS_IMAGE) */
-  int *species;  /* species, n (GN_HAS_SPECIES) */
+  double *v;     /* velocities, 3n (GN_SNAPSHOT_HAS_V) */
+  double *omega; /* angular velocities, 3n (GN_SNAPSHOT_HAS_OMEGA) */
+  double *mass;  /* masses, n (GN_SNAPSHOT_HAS_MASS) */
+  int *image;    /* image flags, 3n (GN_SNAPSHOT_HAS_IMAGE) */
+  int *species;  /* species, n (GN_SNAPSHOT_HAS_SPECIES) */
 
   /* contacts */
   size_t m, m_cap;
-  size_t *i, *j;   /* particle indices; j may be GN_NO_PARTICLE (wall) */
-  double *f;       /* total force on i by j, 3m */
-  double *ft;      /* tangential part, 3m (GN_HAS_FT) */
-  double *branch;  /* branch vector j -> i, 3m (GN_HAS_BRANCH) */
-  double *cpoint;  /* contact point, 3m (GN_HAS_CPOINT) */
-  double *delta;   /* normal overlap, m (GN_HAS_DELTA) */
-  double *delta_t; /* tangential overlap, m (GN_HAS_DELTA_T) */
+  size_t *i, *j; /* particle indices; j may be GN_SNAPSHOT_NO_PARTICLE (wall) */
+  double *f;     /* total force on i by j, 3m */
+  double *ft;    /* tangential part, 3m (GN_SNAPSHOT_HAS_FT) */
+  double *branch;  /* branch vector j -> i, 3m (GN_SNAPSHOT_HAS_BRANCH) */
+  double *cpoint;  /* contact point, 3m (GN_SNAPSHOT_HAS_CPOINT) */
+  double *delta;   /* normal overlap, m (GN_SNAPSHOT_HAS_DELTA) */
+  double *delta_t; /* tangential overlap, m (GN_SNAPSHOT_HAS_DELTA_T) */
 
   /* id -> index lookup (open addressing), built by gn_snapshot_index() */
   size_t *lookup;
@@ -107,16 +102,9 @@ int gn_snapshot_add_contact(gn_snapshot *s, size_t i, size_t j,
 /* Build the id -> index table (after all particles are in).  GN_EFORMAT
  * (with the id in e) when two particles share an id. */
 int gn_snapshot_index(gn_snapshot *s, gn_errctx *e);
-/* The index of particle `id`, or GN_NO_PARTICLE. Needs gn_snapshot_index. */
+/* The index of particle `id`, or GN_SNAPSHOT_NO_PARTICLE. Needs
+ * gn_snapshot_index. */
 size_t gn_snapshot_find(const gn_snapshot *s, long id);
-
-/* Box volume (triclinic: the product of the edge lengths, tilt does not
- * change the volume). */
-double gn_box_volume(const gn_box *b);
-/* Minimum-image difference d = a - b along the periodic directions
- * (orthogonal and triclinic boxes). */
-void gn_box_min_image(const gn_box *b, const double a[3], const double bb[3],
-                      double d[3]);
 
 /* Deep copy (dst is freed first). */
 int gn_snapshot_copy(gn_snapshot *dst, const gn_snapshot *src);

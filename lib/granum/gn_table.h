@@ -28,7 +28,10 @@
 extern "C" {
 #endif
 
-typedef enum { GN_TABLE_TSV = 0, GN_TABLE_CSV = 1 } gn_table_format;
+typedef enum {
+  GN_TABLE_FORMAT_TSV = 0,
+  GN_TABLE_FORMAT_CSV = 1
+} gn_table_format;
 
 typedef struct gn_table_writer gn_table_writer;
 

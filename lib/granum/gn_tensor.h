@@ -6,31 +6,32 @@
  * §4.3 (the sign function Fsgn).
  *
  * Component order of a symmetric tensor T (6 doubles):
- *     t[0]=xx t[1]=yy t[2]=zz t[3]=xy t[4]=xz t[5]=yz      (GN_XX ... GN_YZ)
- * A full tensor (9 doubles) is row-major: xx xy xz yx yy yz zx zy zz.
+ *     t[0]=xx t[1]=yy t[2]=zz t[3]=xy t[4]=xz t[5]=yz      (GN_TENSOR_XX ...
+ * GN_TENSOR_YZ) A full tensor (9 doubles) is row-major: xx xy xz yx yy yz zx zy
+ * zz.
  *
  * Everything here is allocation-free, reentrant and cheap enough to call on
  * every snapshot (stress, fabric, strain).  Units: those of the input (J2 in
  * unit^2, J3 in unit^3); angles in degrees.
  *
  * Eigen-solvers (gn_tensor_solver):
- *   GN_TENSOR_ANALYTIC  closed form on the deviator scaled to O(1): the
+ *   GN_TENSOR_SOLVER_ANALYTIC  closed form on the deviator scaled to O(1): the
  *       isolated eigenvalue (the one farthest from the other two) by the
  *       trigonometric formula, which is well conditioned for it; its
  *       eigenvector from the largest cross product of two rows of
  *       (C - delta I); the other two from one exact 2x2 Jacobi rotation in
  *       the plane orthogonal to it.  No iteration; stable for exactly or
  *       nearly equal pairs (the usual axisymmetric case d2 = d3).
- *   GN_TENSOR_LAPACK    LAPACKE_dsyevr_work (MRRR) on the same scaled
+ *   GN_TENSOR_SOLVER_LAPACK    LAPACKE_dsyevr_work (MRRR) on the same scaled
  *       deviator, with stack workspaces (no allocation).
- *   GN_TENSOR_AUTO      ANALYTIC, then an a-posteriori check: the residual
- *       max_i ||C n_i - delta_i n_i||_2 <= check_tol ||C||_F and the
+ *   GN_TENSOR_SOLVER_AUTO      ANALYTIC, then an a-posteriori check: the
+ * residual max_i ||C n_i - delta_i n_i||_2 <= check_tol ||C||_F and the
  *       orthogonality max_ij |n_i.n_j - delta_ij| <= check_tol.  A pair
  *       (N, delta) passing both is the exact eigensystem of a matrix within
  *       ~2 check_tol ||C|| of C (backward stability, the guarantee LAPACK
  *       gives), and its eigenvalues are within the residual of the exact
  *       ones (symmetric residual bound).  When the check fails, LAPACK is
- *       used and GN_TENSOR_FALLBACK is set.  A gap criterion was rejected:
+ *       used and GN_TENSOR_FLAG_FALLBACK is set.  A gap criterion was rejected:
  *       the analytic path is designed to be accurate at small gaps, so a gap
  *       test would send the common axisymmetric case to LAPACK for nothing,
  *       while the residual test catches whatever actually goes wrong.
@@ -41,7 +42,7 @@
  * underflow in the solver, and a small deviator on a large pressure keeps
  * full relative accuracy of the computed deviator.  Quantities that are not
  * representable (J2 = 1e600 for T ~ 1e300) come out inf or 0 and set
- * GN_TENSOR_RANGE.
+ * GN_TENSOR_FLAG_RANGE.
  *
  * Eigenvectors.  e[0] >= e[1] >= e[2] with n[0], n[1], n[2] orthonormal and
  * right-handed (n[0] x n[1] = n[2]).  Sign convention: the component of
@@ -50,8 +51,8 @@
  * eigenvalues coincide (gap <= tol ||T||_F) the vectors of that pair are
  * not defined by T: any orthonormal basis of their plane is returned (for a
  * tensor diagonal in x, y, z it is the coordinate axes), the distinct
- * eigenvector is accurate, and GN_TENSOR_DEGEN12 or GN_TENSOR_DEGEN23 is
- * set.  The zero tensor and isotropic tensors give the coordinate axes with
+ * eigenvector is accurate, and GN_TENSOR_FLAG_DEGEN12 or GN_TENSOR_FLAG_DEGEN23
+ * is set.  The zero tensor and isotropic tensors give the coordinate axes with
  * both bits set.
  *
  * Lode angle (convention of this library):
@@ -74,12 +75,20 @@
 extern "C" {
 #endif
 
-enum { GN_XX = 0, GN_YY = 1, GN_ZZ = 2, GN_XY = 3, GN_XZ = 4, GN_YZ = 5 };
+enum {
+  GN_TENSOR_XX = 0,
+  GN_TENSOR_YY = 1,
+  GN_TENSOR_ZZ = 2,
+  GN_TENSOR_XY = 3,
+  GN_TENSOR_XZ = 4,
+  GN_TENSOR_YZ = 5
+};
 
 typedef enum {
-  GN_TENSOR_AUTO = 0,     /* analytic, checked, LAPACK when the check fails */
-  GN_TENSOR_ANALYTIC = 1, /* analytic only */
-  GN_TENSOR_LAPACK = 2    /* LAPACKE dsyevr only */
+  GN_TENSOR_SOLVER_AUTO
+  = 0, /* analytic, checked, LAPACK when the check fails */
+  GN_TENSOR_SOLVER_ANALYTIC = 1, /* analytic only */
+  GN_TENSOR_SOLVER_LAPACK = 2    /* LAPACKE dsyevr only */
 } gn_tensor_solver;
 
 /* Sign convention Fsgn (kumar-2014 Eq. 6 and §4.3).  With a the axis
@@ -92,26 +101,28 @@ typedef enum {
  *               nearest to a (largest |n_k.a|, lowest k on ties).
  * The sign is 0 when the signed quantity is within tol ||T||_F of 0. */
 typedef enum {
-  GN_TENSOR_UNIAXIAL = 0,
-  GN_TENSOR_DEVIATORIC = 1,
-  GN_TENSOR_GENERAL = 2
+  GN_TENSOR_MODE_UNIAXIAL = 0,
+  GN_TENSOR_MODE_DEVIATORIC = 1,
+  GN_TENSOR_MODE_GENERAL = 2
 } gn_tensor_mode;
 
 /* Flag bits of gn_tensor_decomp.flags (also the `flags` column of
  * granum-tensor(1)). */
 enum {
-  GN_TENSOR_DEGEN12 = 1,     /* e1 - e2 <= tol ||T||_F: n1, n2 not defined */
-  GN_TENSOR_DEGEN23 = 2,     /* e2 - e3 <= tol ||T||_F: n2, n3 not defined */
-  GN_TENSOR_SHAPE_UNDEF = 4, /* d1 <= tol ||T||_F: shape and lode set to 0 */
-  GN_TENSOR_FALLBACK = 8,    /* auto: analytic failed the check, LAPACK used */
-  GN_TENSOR_RANGE = 16,      /* J2, J3 or ||T|| not representable (inf/0) */
-  GN_TENSOR_ASYM = 32        /* 9-component input was not symmetric (set by
-                                gn_tensor_sym_from9, symmetrized) */
+  GN_TENSOR_FLAG_DEGEN12 = 1, /* e1 - e2 <= tol ||T||_F: n1, n2 not defined */
+  GN_TENSOR_FLAG_DEGEN23 = 2, /* e2 - e3 <= tol ||T||_F: n2, n3 not defined */
+  GN_TENSOR_FLAG_SHAPE_UNDEF
+  = 4, /* d1 <= tol ||T||_F: shape and lode set to 0 */
+  GN_TENSOR_FLAG_FALLBACK
+  = 8,                       /* auto: analytic failed the check, LAPACK used */
+  GN_TENSOR_FLAG_RANGE = 16, /* J2, J3 or ||T|| not representable (inf/0) */
+  GN_TENSOR_FLAG_ASYM = 32   /* 9-component input was not symmetric (set by
+                           gn_tensor_sym_from9, symmetrized) */
 };
 
 typedef struct {
-  gn_tensor_solver solver; /* GN_TENSOR_AUTO */
-  gn_tensor_mode mode;     /* GN_TENSOR_UNIAXIAL */
+  gn_tensor_solver solver; /* GN_TENSOR_SOLVER_AUTO */
+  gn_tensor_mode mode;     /* GN_TENSOR_MODE_UNIAXIAL */
   double axis[3];          /* unit vector a, default (0, 0, 1) */
   double tol;              /* relative tolerance for the degenerate-pair,
                               shape and zero-sign tests [1e-10] */
@@ -139,13 +150,13 @@ typedef struct {
                        (imole Eq. 19: the eigenvalue of the axial
                        direction minus the mean of the other two) */
   double shape;     /* Lambda = d2/d1 in [-1/2, 1] (imole §III B, C);
-                       0 with GN_TENSOR_SHAPE_UNDEF when d1 <= tol ||T|| */
+                       0 with GN_TENSOR_FLAG_SHAPE_UNDEF when d1 <= tol ||T|| */
   double shape_err; /* absolute error estimate of shape (0 if undefined) */
   double lode;      /* Lode angle, degrees in [0, 60] (see above) */
   double theta[3];  /* angle of n[i] to the axis, degrees in [0, 90]:
                        arccos |n_i . a| (imole Eq. 20), computed as
                        atan2(|n_i x a|, |n_i . a|).  For the two vectors of
-                       a flagged pair (GN_TENSOR_DEGEN12/23): 90 when the
+                       a flagged pair (GN_TENSOR_FLAG_DEGEN12/23): 90 when the
                        distinct vector lies along the axis (within 1e-8
                        rad), else NaN (not defined); all NaN when all
                        three eigenvalues are equal */
@@ -166,9 +177,9 @@ int gn_tensor_decompose(const double t[6], const gn_tensor_opts *o,
 
 /* Eigenvalues e[0] >= e[1] >= e[2] and right-handed orthonormal
  * eigenvectors n[i] of t, with the sign convention above, and nothing else
- * (the cheapest call).  *flags (may be NULL) receives GN_TENSOR_FALLBACK
+ * (the cheapest call).  *flags (may be NULL) receives GN_TENSOR_FLAG_FALLBACK
  * only; the degenerate-pair bits need a tolerance and are set by
- * gn_tensor_decompose.  check_tol is used by GN_TENSOR_AUTO only (<= 0:
+ * gn_tensor_decompose.  check_tol is used by GN_TENSOR_SOLVER_AUTO only (<= 0:
  * the default 32 DBL_EPSILON).  Returns as gn_tensor_decompose. */
 int gn_tensor_eigen(const double t[6], gn_tensor_solver solver,
                     double check_tol, double e[3], double n[3][3],

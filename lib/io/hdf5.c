@@ -4,7 +4,7 @@
  *                          granum_layout = 1, nsnapshots
  *   /snapshot_0000000/     one group per snapshot, numbered from 0 in the
  *                          order written; attributes step, time (when
- *                          known), has (the GN_HAS_* bits), box_lo[3],
+ *                          known), has (the GN_SNAPSHOT_HAS_* bits), box_lo[3],
  *                          box_hi[3], box_tilt[3] (xy xz yz),
  *                          box_periodic[3]
  *     particles/           id (int64 n), x (float64 n x 3), r (n),
@@ -64,7 +64,7 @@ quiet_off(const quiet *q)
 typedef struct {
   hid_t file;
   const char *path; /* final name, owned by out */
-  gn_outfile out;   /* complete under its name only after a commit */
+  gni_outfile out;  /* complete under its name only after a commit */
   size_t count;
 } h5w;
 
@@ -129,7 +129,7 @@ write_index(hid_t g, const char *name, const size_t *v, size_t m)
   if (!t)
     return -2;
   for (size_t k = 0; k < m; k++)
-    t[k] = v[k] == GN_NO_PARTICLE ? -1 : (int64_t)v[k];
+    t[k] = v[k] == GN_SNAPSHOT_NO_PARTICLE ? -1 : (int64_t)v[k];
   int rc = write_ds(g, name, H5T_NATIVE_INT64, H5T_STD_I64LE, m, 1, t);
   free(t);
   return rc;
@@ -150,7 +150,7 @@ put_snapshot(h5w *w, const gn_snapshot *s)
   int per[3] = { s->box.periodic[0], s->box.periodic[1], s->box.periodic[2] };
   double tilt[3] = { s->box.xy, s->box.xz, s->box.yz };
   rc |= write_attr(g, "step", H5T_NATIVE_INT64, 0, NULL, &step);
-  if (s->has & GN_HAS_TIME)
+  if (s->has & GN_SNAPSHOT_HAS_TIME)
     rc |= write_attr(g, "time", H5T_NATIVE_DOUBLE, 0, NULL, &s->time);
   rc |= write_attr(g, "has", H5T_NATIVE_UINT, 0, NULL, &has);
   rc |= write_attr(g, "box_lo", H5T_NATIVE_DOUBLE, 1, &three, s->box.lo);
@@ -168,16 +168,16 @@ put_snapshot(h5w *w, const gn_snapshot *s)
     rc |= write_ds(gp, "id", H5T_NATIVE_LONG, H5T_STD_I64LE, n, 1, s->id);
     rc |= write_ds(gp, "x", D, DF, n, 3, s->x);
     rc |= write_ds(gp, "r", D, DF, n, 1, s->r);
-    if (s->has & GN_HAS_V)
+    if (s->has & GN_SNAPSHOT_HAS_V)
       rc |= write_ds(gp, "v", D, DF, n, 3, s->v);
-    if (s->has & GN_HAS_OMEGA)
+    if (s->has & GN_SNAPSHOT_HAS_OMEGA)
       rc |= write_ds(gp, "omega", D, DF, n, 3, s->omega);
-    if (s->has & GN_HAS_MASS)
+    if (s->has & GN_SNAPSHOT_HAS_MASS)
       rc |= write_ds(gp, "mass", D, DF, n, 1, s->mass);
-    if (s->has & GN_HAS_IMAGE)
+    if (s->has & GN_SNAPSHOT_HAS_IMAGE)
       rc |= write_ds(gp, "image", H5T_NATIVE_INT, H5T_STD_I32LE, n, 3,
                      s->image);
-    if (s->has & GN_HAS_SPECIES)
+    if (s->has & GN_SNAPSHOT_HAS_SPECIES)
       rc |= write_ds(gp, "species", H5T_NATIVE_INT, H5T_STD_I32LE, n, 1,
                      s->species);
   }
@@ -196,15 +196,15 @@ put_snapshot(h5w *w, const gn_snapshot *s)
     rc = r2;
     if (rc == 0) {
       rc |= write_ds(gc, "f", D, DF, m, 3, s->f);
-      if (s->has & GN_HAS_FT)
+      if (s->has & GN_SNAPSHOT_HAS_FT)
         rc |= write_ds(gc, "ft", D, DF, m, 3, s->ft);
-      if (s->has & GN_HAS_BRANCH)
+      if (s->has & GN_SNAPSHOT_HAS_BRANCH)
         rc |= write_ds(gc, "branch", D, DF, m, 3, s->branch);
-      if (s->has & GN_HAS_CPOINT)
+      if (s->has & GN_SNAPSHOT_HAS_CPOINT)
         rc |= write_ds(gc, "cpoint", D, DF, m, 3, s->cpoint);
-      if (s->has & GN_HAS_DELTA)
+      if (s->has & GN_SNAPSHOT_HAS_DELTA)
         rc |= write_ds(gc, "delta", D, DF, m, 1, s->delta);
-      if (s->has & GN_HAS_DELTA_T)
+      if (s->has & GN_SNAPSHOT_HAS_DELTA_T)
         rc |= write_ds(gc, "delta_t", D, DF, m, 1, s->delta_t);
     }
   }
@@ -257,7 +257,7 @@ hdf5_wclose(void *st, int commit, gn_errctx *e)
   int rc = GN_OK;
   if (commit && bad)
     rc = gn_error_set(e, GN_EIO, w->path, 0, "HDF5 error closing the file");
-  int frc = gn_outfile_finish(&w->out, commit && rc == GN_OK, e);
+  int frc = gni_outfile_finish(&w->out, commit && rc == GN_OK, e);
   if (rc == GN_OK)
     rc = frc;
   h5w_free(w);
@@ -265,7 +265,7 @@ hdf5_wclose(void *st, int commit, gn_errctx *e)
 }
 
 int
-gn_io_hdf5_writer(gn_writer *wr, const char *path, gn_errctx *e)
+gni_io_hdf5_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
 {
   if (!path || !strcmp(path, "-"))
     return gn_error_set(e, GN_EINVAL, NULL, 0,
@@ -275,7 +275,7 @@ gn_io_hdf5_writer(gn_writer *wr, const char *path, gn_errctx *e)
     return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
   /* the shared output-file mechanism makes the empty temporary file (mode
    * 0666 less the umask); HDF5 then truncates and writes it */
-  int fd = gn_outfile_open(&w->out, path, e);
+  int fd = gni_outfile_open(&w->out, path, e);
   if (fd < 0) {
     h5w_free(w);
     return e ? e->status : GN_EIO;
@@ -284,7 +284,7 @@ gn_io_hdf5_writer(gn_writer *wr, const char *path, gn_errctx *e)
   w->path = w->out.path;
   quiet q;
   quiet_on(&q);
-  w->file = H5Fcreate(gn_outfile_name(&w->out), H5F_ACC_TRUNC, H5P_DEFAULT,
+  w->file = H5Fcreate(gni_outfile_name(&w->out), H5F_ACC_TRUNC, H5P_DEFAULT,
                       H5P_DEFAULT);
   int bad = w->file < 0;
   if (!bad) {
@@ -297,7 +297,7 @@ gn_io_hdf5_writer(gn_writer *wr, const char *path, gn_errctx *e)
   }
   quiet_off(&q);
   if (bad) {
-    gn_outfile_finish(&w->out, 0, NULL);
+    gni_outfile_finish(&w->out, 0, NULL);
     int rc = gn_error_set(e, GN_EIO, path, 0, "cannot create the HDF5 file");
     h5w_free(w);
     return rc;
@@ -403,7 +403,7 @@ read_indices(hid_t g, const char *name, size_t m, size_t n, size_t *out,
   int rc = read_ds(g, name, H5T_NATIVE_INT64, m, 1, t);
   for (size_t k = 0; rc == 0 && k < m; k++) {
     if (t[k] == -1 && allow_wall)
-      out[k] = GN_NO_PARTICLE;
+      out[k] = GN_SNAPSHOT_NO_PARTICLE;
     else if (t[k] >= 0 && (uint64_t)t[k] < n)
       out[k] = (size_t)t[k];
     else
@@ -434,10 +434,10 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
   s->box.yz = tilt[2];
   for (int k = 0; k < 3; k++)
     s->box.periodic[k] = per[k];
-  if (has & GN_HAS_TIME) {
+  if (has & GN_SNAPSHOT_HAS_TIME) {
     if (read_attr(g, "time", H5T_NATIVE_DOUBLE, 1, &s->time, 1))
       return -1;
-    s->has |= GN_HAS_TIME;
+    s->has |= GN_SNAPSHOT_HAS_TIME;
   }
   hid_t gp = H5Gopen2(g, "particles", H5P_DEFAULT);
   if (gp < 0)
@@ -455,15 +455,15 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
     rc |= read_ds(gp, "id", H5T_NATIVE_LONG, nn, 1, s->id);
     rc |= read_ds(gp, "x", D, nn, 3, s->x);
     rc |= read_ds(gp, "r", D, nn, 1, s->r);
-    if (has & GN_HAS_V)
+    if (has & GN_SNAPSHOT_HAS_V)
       rc |= read_ds(gp, "v", D, nn, 3, s->v);
-    if (has & GN_HAS_OMEGA)
+    if (has & GN_SNAPSHOT_HAS_OMEGA)
       rc |= read_ds(gp, "omega", D, nn, 3, s->omega);
-    if (has & GN_HAS_MASS)
+    if (has & GN_SNAPSHOT_HAS_MASS)
       rc |= read_ds(gp, "mass", D, nn, 1, s->mass);
-    if (has & GN_HAS_IMAGE)
+    if (has & GN_SNAPSHOT_HAS_IMAGE)
       rc |= read_ds(gp, "image", H5T_NATIVE_INT, nn, 3, s->image);
-    if (has & GN_HAS_SPECIES)
+    if (has & GN_SNAPSHOT_HAS_SPECIES)
       rc |= read_ds(gp, "species", H5T_NATIVE_INT, nn, 1, s->species);
     if (rc == 0)
       s->n = nn;
@@ -489,15 +489,15 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
       rc = read_indices(gc, "j", mm, s->n, s->j, 1);
     if (rc == 0) {
       rc |= read_ds(gc, "f", D, mm, 3, s->f);
-      if (has & GN_HAS_FT)
+      if (has & GN_SNAPSHOT_HAS_FT)
         rc |= read_ds(gc, "ft", D, mm, 3, s->ft);
-      if (has & GN_HAS_BRANCH)
+      if (has & GN_SNAPSHOT_HAS_BRANCH)
         rc |= read_ds(gc, "branch", D, mm, 3, s->branch);
-      if (has & GN_HAS_CPOINT)
+      if (has & GN_SNAPSHOT_HAS_CPOINT)
         rc |= read_ds(gc, "cpoint", D, mm, 3, s->cpoint);
-      if (has & GN_HAS_DELTA)
+      if (has & GN_SNAPSHOT_HAS_DELTA)
         rc |= read_ds(gc, "delta", D, mm, 1, s->delta);
-      if (has & GN_HAS_DELTA_T)
+      if (has & GN_SNAPSHOT_HAS_DELTA_T)
         rc |= read_ds(gc, "delta_t", D, mm, 1, s->delta_t);
     }
     if (rc == 0)
@@ -560,14 +560,14 @@ hdf5_rclose(void *st)
   quiet q;
   quiet_on(&q);
   /* a read-only file: a failing close loses nothing, and close() has no
-   * way to report (gn_reader_close returns void) */
+   * way to report (gn_io_reader_close returns void) */
   (void)H5Fclose(r->file);
   quiet_off(&q);
   free(r);
 }
 
 int
-gn_io_hdf5_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
+gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
 {
   if (!o->path || !strcmp(o->path, "-"))
     return gn_error_set(e, GN_EINVAL, NULL, 0,

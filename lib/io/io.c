@@ -8,13 +8,15 @@
 
 static const struct {
   const char *name;
-  gn_format fmt;
-} formats[] = { { "auto", GN_FMT_AUTO },       { "native", GN_FMT_NATIVE },
-                { "lammps", GN_FMT_LAMMPS },   { "liggghts", GN_FMT_LIGGGHTS },
-                { "mercury", GN_FMT_MERCURY }, { "hdf5", GN_FMT_HDF5 } };
+  gn_io_format fmt;
+} formats[] = {
+  { "auto", GN_IO_FORMAT_AUTO },       { "native", GN_IO_FORMAT_NATIVE },
+  { "lammps", GN_IO_FORMAT_LAMMPS },   { "liggghts", GN_IO_FORMAT_LIGGGHTS },
+  { "mercury", GN_IO_FORMAT_MERCURY }, { "hdf5", GN_IO_FORMAT_HDF5 }
+};
 
 int
-gn_format_parse(const char *name, gn_format *fmt)
+gn_io_format_parse(const char *name, gn_io_format *fmt)
 {
   for (size_t k = 0; k < sizeof formats / sizeof formats[0]; k++)
     if (strcmp(name, formats[k].name) == 0) {
@@ -25,7 +27,7 @@ gn_format_parse(const char *name, gn_format *fmt)
 }
 
 const char *
-gn_format_name(gn_format fmt)
+gn_io_format_name(gn_io_format fmt)
 {
   for (size_t k = 0; k < sizeof formats / sizeof formats[0]; k++)
     if (formats[k].fmt == fmt)
@@ -34,10 +36,10 @@ gn_format_name(gn_format fmt)
 }
 
 void
-gn_reader_opts_init(gn_reader_opts *o)
+gn_io_reader_opts_init(gn_io_reader_opts *o)
 {
   memset(o, 0, sizeof *o);
-  o->format = GN_FMT_AUTO;
+  o->format = GN_IO_FORMAT_AUTO;
   o->dedup = 1;
 }
 
@@ -48,53 +50,53 @@ ends_with(const char *s, const char *suffix)
   return n >= k && strcmp(s + n - k, suffix) == 0;
 }
 
-gn_format
-gn_format_for_output(const char *path)
+gn_io_format
+gn_io_format_for_output(const char *path)
 {
   if (path && (ends_with(path, ".h5") || ends_with(path, ".hdf5")))
-    return GN_FMT_HDF5;
-  return GN_FMT_NATIVE;
+    return GN_IO_FORMAT_HDF5;
+  return GN_IO_FORMAT_NATIVE;
 }
 
 /* Guess a format from the file name (the contents are checked by the
  * format's own reader, which reports a mismatch with file and line). */
-static gn_format
-guess(const gn_reader_opts *o)
+static gn_io_format
+guess(const gn_io_reader_opts *o)
 {
   const char *p = o->path ? o->path : "-";
   if (ends_with(p, ".h5") || ends_with(p, ".hdf5"))
-    return GN_FMT_HDF5;
+    return GN_IO_FORMAT_HDF5;
   if (ends_with(p, ".data") || (o->path2 && ends_with(o->path2, ".fstat")))
-    return GN_FMT_MERCURY;
+    return GN_IO_FORMAT_MERCURY;
   if (o->path2 || o->map || o->preset)
-    return GN_FMT_LAMMPS;
-  return GN_FMT_NATIVE;
+    return GN_IO_FORMAT_LAMMPS;
+  return GN_IO_FORMAT_NATIVE;
 }
 
 int
-gn_reader_open(gn_reader **rp, const gn_reader_opts *o, gn_errctx *e)
+gn_io_reader_open(gn_io_reader **rp, const gn_io_reader_opts *o, gn_errctx *e)
 {
   *rp = NULL;
-  gn_reader *r = calloc(1, sizeof *r);
+  gn_io_reader *r = calloc(1, sizeof *r);
   if (!r)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  gn_format fmt = o->format == GN_FMT_AUTO ? guess(o) : o->format;
+  gn_io_format fmt = o->format == GN_IO_FORMAT_AUTO ? guess(o) : o->format;
   int rc;
   switch (fmt) {
-  case GN_FMT_NATIVE:
-    rc = gn_io_native_open(r, o, e);
+  case GN_IO_FORMAT_NATIVE:
+    rc = gni_io_native_open(r, o, e);
     break;
-  case GN_FMT_LAMMPS:
-    rc = gn_io_lammps_open(r, o, e);
+  case GN_IO_FORMAT_LAMMPS:
+    rc = gni_io_lammps_open(r, o, e);
     break;
-  case GN_FMT_LIGGGHTS:
-    rc = gn_io_liggghts_open(r, o, e);
+  case GN_IO_FORMAT_LIGGGHTS:
+    rc = gni_io_liggghts_open(r, o, e);
     break;
-  case GN_FMT_MERCURY:
-    rc = gn_io_mercury_open(r, o, e);
+  case GN_IO_FORMAT_MERCURY:
+    rc = gni_io_mercury_open(r, o, e);
     break;
-  case GN_FMT_HDF5:
-    rc = gn_io_hdf5_open(r, o, e);
+  case GN_IO_FORMAT_HDF5:
+    rc = gni_io_hdf5_open(r, o, e);
     break;
   default:
     rc = gn_error_set(e, GN_EINVAL, o->path, 0, "unknown dump format");
@@ -108,15 +110,15 @@ gn_reader_open(gn_reader **rp, const gn_reader_opts *o, gn_errctx *e)
 }
 
 int
-gn_reader_next(gn_reader *r, gn_snapshot *s, gn_errctx *e)
+gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 {
   return r->next(r->state, s, e);
 }
 
 void
-gn_reader_close(gn_reader **rp)
+gn_io_reader_close(gn_io_reader **rp)
 {
-  gn_reader *r = *rp;
+  gn_io_reader *r = *rp;
   if (!r)
     return;
   *rp = NULL;
@@ -126,19 +128,20 @@ gn_reader_close(gn_reader **rp)
 }
 
 int
-gn_writer_open(gn_writer **wp, gn_format fmt, const char *path, gn_errctx *e)
+gn_io_writer_open(gn_io_writer **wp, gn_io_format fmt, const char *path,
+                  gn_errctx *e)
 {
   *wp = NULL;
-  gn_writer *w = calloc(1, sizeof *w);
+  gn_io_writer *w = calloc(1, sizeof *w);
   if (!w)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   int rc;
   switch (fmt) {
-  case GN_FMT_NATIVE:
-    rc = gn_io_native_writer(w, path, e);
+  case GN_IO_FORMAT_NATIVE:
+    rc = gni_io_native_writer(w, path, e);
     break;
-  case GN_FMT_HDF5:
-    rc = gn_io_hdf5_writer(w, path, e);
+  case GN_IO_FORMAT_HDF5:
+    rc = gni_io_hdf5_writer(w, path, e);
     break;
   default:
     rc = gn_error_set(e, GN_ENOTSUP, path, 0,
@@ -153,15 +156,15 @@ gn_writer_open(gn_writer **wp, gn_format fmt, const char *path, gn_errctx *e)
 }
 
 int
-gn_writer_put(gn_writer *w, const gn_snapshot *s, gn_errctx *e)
+gn_io_writer_put(gn_io_writer *w, const gn_snapshot *s, gn_errctx *e)
 {
   return w->put(w->state, s, e);
 }
 
 int
-gn_writer_close(gn_writer **wp, int commit, gn_errctx *e)
+gn_io_writer_close(gn_io_writer **wp, int commit, gn_errctx *e)
 {
-  gn_writer *w = *wp;
+  gn_io_writer *w = *wp;
   if (!w)
     return GN_OK;
   *wp = NULL;

@@ -35,12 +35,12 @@
 #include <sys/stat.h>
 
 #include "io/io_impl.h"
-#include "io/text.h"
+#include "io/text_impl.h"
 
 /* ------------------------------------------------------------ streams */
 
 typedef struct {
-  gn_text **piece;
+  gni_text **piece;
   size_t npiece;
   const char *what; /* "atoms" / "contacts", for messages */
   char *headerless; /* per piece: rows only, no ITEM: lines (see below) */
@@ -80,7 +80,7 @@ static void
 stream_close(dstream *d)
 {
   for (size_t k = 0; k < d->npiece; k++)
-    gn_text_close(&d->piece[k]);
+    gni_text_close(&d->piece[k]);
   free(d->piece);
   free(d->headerless);
   d->piece = NULL;
@@ -103,7 +103,7 @@ stream_open(dstream *d, const char *path, const char *what, gn_errctx *e)
     d->headerless = calloc(1, 1);
     if (!d->headerless)
       return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
-    return gn_text_open(&d->piece[0], path, e);
+    return gni_text_open(&d->piece[0], path, e);
   }
   size_t len = strlen(path) + 24;
   char *name = malloc(len);
@@ -114,14 +114,14 @@ stream_open(dstream *d, const char *path, const char *what, gn_errctx *e)
     snprintf(name, len, "%.*s%ld%s", (int)(pc - path), path, k, pc + 1);
     if (!file_exists(name))
       break;
-    gn_text **p = realloc(d->piece, (d->npiece + 1) * sizeof *p);
+    gni_text **p = realloc(d->piece, (d->npiece + 1) * sizeof *p);
     if (!p) {
       rc = gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
       break;
     }
     d->piece = p;
     d->piece[d->npiece] = NULL;
-    rc = gn_text_open(&d->piece[d->npiece], name, e);
+    rc = gni_text_open(&d->piece[d->npiece], name, e);
     if (rc != GN_OK)
       break;
     d->npiece++;
@@ -141,27 +141,27 @@ stream_open(dstream *d, const char *path, const char *what, gn_errctx *e)
 /* ------------------------------------------------------------ headers */
 
 static int
-next_line(gn_text *t, char **line, gn_errctx *e)
+next_line(gni_text *t, char **line, gn_errctx *e)
 {
   size_t len;
-  return gn_text_line(t, line, &len, e);
+  return gni_text_line(t, line, &len, e);
 }
 
 static int
-expect_number_line(gn_text *t, const char *after, double *v, long *l,
+expect_number_line(gni_text *t, const char *after, double *v, long *l,
                    gn_errctx *e)
 {
   char *line;
   int rc = next_line(t, &line, e);
   if (rc == GN_EOF)
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                         "file ends after ITEM: %s", after);
   if (rc != GN_OK)
     return rc;
-  char *p = gn_text_skip_blanks(line);
-  int bad = l ? gn_text_long(&p, l) : gn_text_double(&p, v);
-  if (bad || *gn_text_skip_blanks(p))
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+  char *p = gni_text_skip_blanks(line);
+  int bad = l ? gni_text_long(&p, l) : gni_text_double(&p, v);
+  if (bad || *gni_text_skip_blanks(p))
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                         "after ITEM: %s: expected %s, found '%.40s'", after,
                         l ? "an integer" : "a finite number", line);
   return GN_OK;
@@ -170,7 +170,7 @@ expect_number_line(gn_text *t, const char *after, double *v, long *l,
 static int
 is_item(const char *line, const char *item)
 {
-  return strncmp(line, "ITEM: ", 6) == 0 && gn_text_word_is(line + 6, item);
+  return strncmp(line, "ITEM: ", 6) == 0 && gni_text_word_is(line + 6, item);
 }
 
 static int
@@ -186,7 +186,7 @@ save_columns(dhead *h, const char *names, gn_errctx *e, const char *path,
     h->cols_cap = len;
   }
   memcpy(h->cols, names, len);
-  size_t n = gn_text_count_fields(h->cols);
+  size_t n = gni_text_count_fields(h->cols);
   if (n > h->colv_cap) {
     char **v = realloc(h->colv, n * sizeof *v);
     if (!v)
@@ -197,11 +197,11 @@ save_columns(dhead *h, const char *names, gn_errctx *e, const char *path,
   h->ncol = 0;
   char *p = h->cols;
   for (;;) {
-    p = gn_text_skip_blanks(p);
+    p = gni_text_skip_blanks(p);
     if (!*p)
       break;
     h->colv[h->ncol++] = p;
-    p = gn_text_skip_field(p);
+    p = gni_text_skip_field(p);
     if (*p)
       *p++ = '\0';
   }
@@ -210,7 +210,7 @@ save_columns(dhead *h, const char *names, gn_errctx *e, const char *path,
 
 /* Parse "ITEM: BOX BOUNDS [xy xz yz] f f f" and its three lines. */
 static int
-read_box(gn_text *t, const char *line, gn_box *b, gn_errctx *e)
+read_box(gni_text *t, const char *line, gn_box *b, gn_errctx *e)
 {
   memset(b, 0, sizeof *b);
   const char *p = line + strlen("ITEM: BOX BOUNDS");
@@ -227,34 +227,34 @@ read_box(gn_text *t, const char *line, gn_box *b, gn_errctx *e)
     if (nflag < 3 && strlen(s) == 2)
       snprintf(tok[nflag++], sizeof tok[0], "%s", s);
     else
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "BOX BOUNDS: unexpected '%s'", s);
   }
   for (int k = 0; k < nflag; k++)
     b->periodic[k] = tok[k][0] == 'p' && tok[k][1] == 'p';
   if (nflag != 0 && nflag != 3)
     return gn_error_set(
-        e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
         "BOX BOUNDS: expected three boundary flags (pp ff ...)");
   double v[3][3] = { { 0 } };
   for (int k = 0; k < 3; k++) {
     char *l;
     int rc = next_line(t, &l, e);
     if (rc == GN_EOF)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "file ends inside BOX BOUNDS");
     if (rc != GN_OK)
       return rc;
-    char *q = gn_text_skip_blanks(l);
+    char *q = gni_text_skip_blanks(l);
     int want = tilt ? 3 : 2;
     for (int c = 0; c < want; c++) {
-      if (gn_text_double(&q, &v[k][c]))
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      if (gni_text_double(&q, &v[k][c]))
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                             "BOX BOUNDS: expected %d finite numbers", want);
-      q = gn_text_skip_blanks(q);
+      q = gni_text_skip_blanks(q);
     }
     if (*q)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "BOX BOUNDS: expected %d numbers", want);
   }
   if (tilt) {
@@ -283,15 +283,15 @@ read_box(gn_text *t, const char *line, gn_box *b, gn_errctx *e)
 /* Read the header of the next snapshot of one piece.  GN_EOF when the
  * piece ends cleanly before ITEM: TIMESTEP. */
 static int
-read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
+read_piece_header(gni_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
 {
   char *line;
   int rc, has_time = 0;
   double tm = 0;
   for (;;) {
-    rc = gn_text_next_content(t, &line, 0, e); /* blank lines skipped */
+    rc = gni_text_next_content(t, &line, 0, e); /* blank lines skipped */
     if (rc == GN_EOF && has_time)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "truncated snapshot: file ends after ITEM: TIME");
     if (rc != GN_OK)
       return rc;
@@ -299,8 +299,8 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
      * ITEM: TIMESTEP (dump_modify units yes / time yes) */
     if (is_item(line, "UNITS")) {
       if ((rc = next_line(t, &line, e)) != GN_OK)
-        return rc == GN_EOF ? gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                                           gn_text_lineno(t),
+        return rc == GN_EOF ? gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                                           gni_text_lineno(t),
                                            "file ends after ITEM: UNITS")
                             : rc;
     } else if (is_item(line, "TIME")) {
@@ -312,9 +312,9 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
     }
   }
   if (!is_item(line, "TIMESTEP"))
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                         "expected ITEM: TIMESTEP, found '%.40s'", line);
-  long at = gn_text_lineno(t);
+  long at = gni_text_lineno(t);
   long step;
   if ((rc = expect_number_line(t, "TIMESTEP", NULL, &step, e)) != GN_OK)
     return rc;
@@ -324,7 +324,7 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
     h->has_time = has_time;
     h->time = tm;
   } else if (step != h->step) {
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), at,
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(t), at,
                         "per-processor piece at step %ld, the first piece "
                         "at step %ld",
                         step, h->step);
@@ -334,14 +334,14 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
   for (;;) {
     rc = next_line(t, &line, e);
     if (rc == GN_EOF)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "truncated snapshot: file ends in the header of "
                           "step %ld",
                           step);
     if (rc != GN_OK)
       return rc;
     if (strncmp(line, "ITEM: ", 6) != 0)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "expected an ITEM: line, found '%.40s'", line);
     if (is_item(line, "TIME")) { /* after TIMESTEP: accepted too */
       double t_after;
@@ -353,15 +353,15 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
       }
     } else if (is_item(line, "UNITS")) {
       if ((rc = next_line(t, &line, e)) != GN_OK)
-        return rc == GN_EOF ? gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                                           gn_text_lineno(t),
+        return rc == GN_EOF ? gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                                           gni_text_lineno(t),
                                            "file ends after ITEM: UNITS")
                             : rc;
     } else if (strncmp(line + 6, "NUMBER OF", 9) == 0) {
       if ((rc = expect_number_line(t, "NUMBER OF", NULL, &n, e)) != GN_OK)
         return rc;
       if (n < 0)
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                             "negative NUMBER OF");
     } else if (is_item(line, "BOX BOUNDS")
                || strncmp(line, "ITEM: BOX BOUNDS", 16) == 0) {
@@ -374,11 +374,12 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
     } else {
       /* ITEM: ATOMS / ENTRIES / <label> col1 col2 ... */
       if (n < 0 || !have_box)
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                             "column line before NUMBER OF and BOX BOUNDS");
-      char *cols = gn_text_skip_field(line + 6);
+      char *cols = gni_text_skip_field(line + 6);
       if (first) {
-        if ((rc = save_columns(h, cols, e, gn_text_path(t), gn_text_lineno(t)))
+        if ((rc
+             = save_columns(h, cols, e, gni_text_path(t), gni_text_lineno(t)))
             != GN_OK)
           return rc;
       } else {
@@ -386,21 +387,22 @@ read_piece_header(gn_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
         size_t k = 0;
         char *p = cols;
         for (;; k++) {
-          p = gn_text_skip_blanks(p);
+          p = gni_text_skip_blanks(p);
           if (!*p)
             break;
-          char *q = gn_text_skip_field(p);
+          char *q = gni_text_skip_field(p);
           if (k >= h->ncol || strlen(h->colv[k]) != (size_t)(q - p)
               || strncmp(h->colv[k], p, (size_t)(q - p)) != 0)
             break;
           p = q;
         }
         if (*p || k != h->ncol)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                              gni_text_lineno(t),
                               "per-processor pieces with different columns");
       }
       if (h->ncol == 0)
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                             "no column names");
       *nrows = (size_t)n;
       return GN_OK;
@@ -421,25 +423,26 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
   h->n = 0;
   size_t neof = 0;
   for (size_t k = 0; k < d->npiece; k++) {
-    gn_text *t = d->piece[k];
+    gni_text *t = d->piece[k];
     if (k > 0 && !d->headerless[k]) {
       /* a piece > 0 whose first line is a row: LAMMPS's dump local */
       char *line;
       int rc = next_line(t, &line, e);
       if (rc != GN_OK && rc != GN_EOF)
         return rc;
-      if (gn_text_lineno(t) <= 1
+      if (gni_text_lineno(t) <= 1
           && (rc == GN_EOF || strncmp(line, "ITEM:", 5) != 0))
         d->headerless[k] = 1;
       if (rc == GN_OK)
-        gn_text_unget(t);
+        gni_text_unget(t);
     }
     if (d->headerless[k]) {
       if (neof) { /* piece 0 has ended: nothing may be left here */
         char *line;
         int rc = next_line(t, &line, e);
         if (rc == GN_OK)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                              gni_text_lineno(t),
                               "rows after the last snapshot of the first "
                               "per-processor piece");
         if (rc != GN_EOF)
@@ -453,8 +456,8 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
     int rc = read_piece_header(t, h, k == neof, &h->npiece[k], e);
     if (rc == GN_EOF) {
       if (k != neof)
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(d->piece[k]),
-                            gn_text_lineno(d->piece[k]),
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(d->piece[k]),
+                            gni_text_lineno(d->piece[k]),
                             "per-processor piece ends before the others");
       neof++;
       h->npiece[k] = 0;
@@ -463,8 +466,8 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
     if (rc != GN_OK)
       return rc;
     if (neof)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(d->piece[0]),
-                          gn_text_lineno(d->piece[0]),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(d->piece[0]),
+                          gni_text_lineno(d->piece[0]),
                           "per-processor piece ends before the others");
     h->n += h->npiece[k];
   }
@@ -476,7 +479,7 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
           if (!strcmp(h->colv[c], "index"))
             h->index_col = (int)c;
         if (h->index_col < 0)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(d->piece[k]), 1,
+          return gn_error_set(e, GN_EFORMAT, gni_text_path(d->piece[k]), 1,
                               "a per-processor piece without ITEM: lines "
                               "(LAMMPS writes the dump local header in piece "
                               "0 only): its rows are assigned by the `index` "
@@ -488,13 +491,13 @@ read_header(dstream *d, dhead *h, gn_errctx *e)
 /* The next row of piece pc of the current snapshot into *line: GN_OK, or
  * GN_EOF when the piece has no more rows for it.  `got` rows of the piece
  * and `total` of the snapshot were read before. */
-static int next_row(gn_text *t, char **line, size_t got, size_t want, long step,
-                    gn_errctx *e);
+static int next_row(gni_text *t, char **line, size_t got, size_t want,
+                    long step, gn_errctx *e);
 static int
 piece_row(const dstream *d, const dhead *h, size_t pc, size_t got, size_t total,
           char **line, gn_errctx *e)
 {
-  gn_text *t = d->piece[pc];
+  gni_text *t = d->piece[pc];
   if (h->npiece[pc] != ROWS_BY_INDEX) {
     if (got >= h->npiece[pc])
       return GN_EOF;
@@ -503,15 +506,15 @@ piece_row(const dstream *d, const dhead *h, size_t pc, size_t got, size_t total,
   int rc = next_line(t, line, e);
   if (rc != GN_OK)
     return rc;
-  char *p = gn_text_skip_blanks(*line);
+  char *p = gni_text_skip_blanks(*line);
   for (int c = 0; c < h->index_col && *p; c++)
-    p = gn_text_skip_blanks(gn_text_skip_field(p));
+    p = gni_text_skip_blanks(gni_text_skip_field(p));
   long idx;
-  if (!*p || gn_text_long(&p, &idx))
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+  if (!*p || gni_text_long(&p, &idx))
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                         "column index: not an integer");
   if (idx != (long)total + 1) { /* the next snapshot's rows */
-    gn_text_unget(t);
+    gni_text_unget(t);
     return GN_EOF;
   }
   return GN_OK;
@@ -520,12 +523,12 @@ piece_row(const dstream *d, const dhead *h, size_t pc, size_t got, size_t total,
 /* The next data row of a piece: error when the file ends or an ITEM:
  * line comes before `want` rows were read. */
 static int
-next_row(gn_text *t, char **line, size_t got, size_t want, long step,
+next_row(gni_text *t, char **line, size_t got, size_t want, long step,
          gn_errctx *e)
 {
   int rc = next_line(t, line, e);
   if (rc == GN_EOF || (rc == GN_OK && strncmp(*line, "ITEM:", 5) == 0))
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                         "truncated snapshot: step %ld announces %zu rows, "
                         "%s after %zu",
                         step, want,
@@ -537,36 +540,36 @@ next_row(gn_text *t, char **line, size_t got, size_t want, long step,
 /* Parse the fields of one row into vals[slot[k]] for the columns k with
  * slot[k] >= 0 (others are only counted). */
 static int
-parse_row(gn_text *t, char *line, const dhead *h, const int *slot, double *vals,
-          gn_errctx *e)
+parse_row(gni_text *t, char *line, const dhead *h, const int *slot,
+          double *vals, gn_errctx *e)
 {
-  char *p = gn_text_skip_blanks(line);
+  char *p = gni_text_skip_blanks(line);
   for (size_t k = 0; k < h->ncol; k++) {
     if (!*p)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "%zu fields, the header names %zu columns", k,
                           h->ncol);
     if (slot[k] >= 0) {
       char *q = p;
-      int bad = gn_text_double(&q, &vals[slot[k]]);
+      int bad = gni_text_double(&q, &vals[slot[k]]);
       if (bad) {
-        char *end = gn_text_skip_field(p);
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        char *end = gni_text_skip_field(p);
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                             "column %s: %s field '%.*s'", h->colv[k],
-                            bad == GN_TEXT_NONFINITE ? "non-finite"
-                                                     : "non-numeric",
+                            bad == GNI_TEXT_NONFINITE ? "non-finite"
+                                                      : "non-numeric",
                             (int)(end - p > 40 ? 40 : end - p), p);
       }
       p = q;
     } else {
-      p = gn_text_skip_field(p);
+      p = gni_text_skip_field(p);
     }
-    p = gn_text_skip_blanks(p);
+    p = gni_text_skip_blanks(p);
   }
   if (*p)
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                         "%zu fields, the header names %zu columns",
-                        h->ncol + gn_text_count_fields(p), h->ncol);
+                        h->ncol + gni_text_count_fields(p), h->ncol);
   return GN_OK;
 }
 
@@ -662,16 +665,16 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
 #define ALL3(s0)                                                               \
   (a->slot[s0] >= 0 && a->slot[s0 + 1] >= 0 && a->slot[s0 + 2] >= 0)
   if (ALL3(A_VX))
-    a->has |= GN_HAS_V;
+    a->has |= GN_SNAPSHOT_HAS_V;
   if (ALL3(A_WX))
-    a->has |= GN_HAS_OMEGA;
+    a->has |= GN_SNAPSHOT_HAS_OMEGA;
   if (ALL3(A_IX) || a->unwrapped[0] || a->unwrapped[1] || a->unwrapped[2])
-    a->has |= GN_HAS_IMAGE;
+    a->has |= GN_SNAPSHOT_HAS_IMAGE;
 #undef ALL3
   if (a->slot[A_MASS] >= 0)
-    a->has |= GN_HAS_MASS;
+    a->has |= GN_SNAPSHOT_HAS_MASS;
   if (a->slot[A_TYPE] >= 0)
-    a->has |= GN_HAS_SPECIES;
+    a->has |= GN_SNAPSHOT_HAS_SPECIES;
   return GN_OK;
 }
 
@@ -951,7 +954,7 @@ plan_contacts(const dhead *h, const colmap *m, contact_plan *c, int **colslot,
                           "the column map gives only part of %s %s %s",
                           keynames[groups[g]], keynames[groups[g] + 1],
                           keynames[groups[g] + 2]);
-  c->has = GN_HAS_BRANCH;
+  c->has = GN_SNAPSHOT_HAS_BRANCH;
   if (ALL3(K_FX))
     c->mode_f = 0;
   else if (ALL3(K_FNX))
@@ -961,11 +964,11 @@ plan_contacts(const dhead *h, const colmap *m, contact_plan *c, int **colslot,
                         "the column map must give the force: fx fy fz, or "
                         "fnx fny fnz (+ ftx fty ftz)");
   if (ALL3(K_FTX) || (c->mode_f == 0 && ALL3(K_FNX)))
-    c->has |= GN_HAS_FT;
+    c->has |= GN_SNAPSHOT_HAS_FT;
   if (ALL3(K_CX))
-    c->has |= GN_HAS_CPOINT;
+    c->has |= GN_SNAPSHOT_HAS_CPOINT;
   if (c->slot[K_DELTA] >= 0 || c->slot[K_DIST] >= 0)
-    c->has |= GN_HAS_DELTA;
+    c->has |= GN_SNAPSHOT_HAS_DELTA;
 #undef ALL3
 #undef ANY3
   return GN_OK;
@@ -1011,7 +1014,7 @@ build_dense(lammps_state *L, const gn_snapshot *s)
     L->dense_cap = len;
   }
   for (size_t k = 0; k < len; k++)
-    L->dense[k] = GN_NO_PARTICLE;
+    L->dense[k] = GN_SNAPSHOT_NO_PARTICLE;
   for (size_t k = 0; k < s->n; k++)
     L->dense[s->id[k] - lo] = k;
   L->dense_lo = lo;
@@ -1024,7 +1027,7 @@ find_id(const lammps_state *L, const gn_snapshot *s, long id)
   if (L->dense_len) {
     if (id < L->dense_lo
         || (double)id - (double)L->dense_lo >= (double)L->dense_len)
-      return GN_NO_PARTICLE;
+      return GN_SNAPSHOT_NO_PARTICLE;
     return L->dense[id - L->dense_lo];
   }
   return gn_snapshot_find(s, id);
@@ -1087,7 +1090,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
     return ch;
   if (ch) {
     int rc
-        = plan_atoms(h, &L->ap, &L->aslot, e, gn_text_path(L->atoms.piece[0]));
+        = plan_atoms(h, &L->ap, &L->aslot, e, gni_text_path(L->atoms.piece[0]));
     if (rc != GN_OK)
       return rc;
   }
@@ -1103,7 +1106,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       = a->slot[A_IX] >= 0 && a->slot[A_IY] >= 0 && a->slot[A_IZ] >= 0;
   double v[A_N];
   for (size_t pc = 0; pc < L->atoms.npiece; pc++) {
-    gn_text *t = L->atoms.piece[pc];
+    gni_text *t = L->atoms.piece[pc];
     for (size_t r = 0;; r++) {
       char *line;
       rc = piece_row(&L->atoms, h, pc, r, s->n, &line, e);
@@ -1117,11 +1120,11 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
        * 2^53 (a double 2^53 may be the field 2^53 + 1 rounded) */
       if (!(fabs(v[A_ID]) < 9007199254740992.0))
         return gn_error_set(
-            e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+            e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
             "atom id %.17g is not below 2^53 (not read exactly)", v[A_ID]);
       long id = (long)v[A_ID];
       if (v[A_ID] != (double)id)
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                             "atom id %.17g is not an integer", v[A_ID]);
       double x[3] = { v[A_X], v[A_Y], v[A_Z] };
       if (a->scaled[0]) {
@@ -1132,7 +1135,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       }
       double rad = a->diameter ? 0.5 * v[A_R] : v[A_R];
       if (!(rad > 0))
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                             "atom %ld: radius %.17g is not positive", id, rad);
       size_t k = s->n;
       int img[3] = { 0, 0, 0 };
@@ -1140,8 +1143,8 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         for (int d = 0; d < 3; d++) {
           /* checked before the cast: (int) of a double beyond int is UB */
           if (!(fabs(v[A_IX + d]) <= 1e9) || v[A_IX + d] != floor(v[A_IX + d]))
-            return gn_error_set(e, GN_EFORMAT, gn_text_path(t),
-                                gn_text_lineno(t),
+            return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                                gni_text_lineno(t),
                                 "atom %ld: image flag %.17g is not an integer "
                                 "in [-10^9, 10^9]",
                                 id, v[A_IX + d]);
@@ -1150,7 +1153,8 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       if (any_unwrapped) {
         int cnt[3] = { 0, 0, 0 };
         if (wrap(b, x, cnt, a->unwrapped) != 0)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                              gni_text_lineno(t),
                               "atom %ld: unwrapped position more than 10^9 "
                               "boxes away",
                               id);
@@ -1159,24 +1163,25 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       }
       if ((rc = gn_snapshot_add_particle(s, id, x, rad)) != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
-      if (a->has & GN_HAS_V)
+      if (a->has & GN_SNAPSHOT_HAS_V)
         for (int d = 0; d < 3; d++)
           s->v[3 * k + d] = v[A_VX + d];
-      if (a->has & GN_HAS_OMEGA)
+      if (a->has & GN_SNAPSHOT_HAS_OMEGA)
         for (int d = 0; d < 3; d++)
           s->omega[3 * k + d] = v[A_WX + d];
-      if (a->has & GN_HAS_IMAGE)
+      if (a->has & GN_SNAPSHOT_HAS_IMAGE)
         memcpy(s->image + 3 * k, img, sizeof img);
-      if (a->has & GN_HAS_MASS) {
+      if (a->has & GN_SNAPSHOT_HAS_MASS) {
         if (!(v[A_MASS] > 0))
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
-                              "atom %ld: mass %.17g is not positive", id,
-                              v[A_MASS]);
+          return gn_error_set(
+              e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
+              "atom %ld: mass %.17g is not positive", id, v[A_MASS]);
         s->mass[k] = v[A_MASS];
       }
-      if (a->has & GN_HAS_SPECIES) {
+      if (a->has & GN_SNAPSHOT_HAS_SPECIES) {
         if (!(fabs(v[A_TYPE]) <= 1e9) || v[A_TYPE] != floor(v[A_TYPE]))
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                              gni_text_lineno(t),
                               "atom %ld: type %.17g is not an integer in "
                               "[-10^9, 10^9]",
                               id, v[A_TYPE]);
@@ -1188,7 +1193,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   gn_errctx_clear(&ie);
   rc = gn_snapshot_index(s, &ie);
   if (rc != GN_OK)
-    return gn_error_set(e, rc, gn_text_path(L->atoms.piece[0]), h->line,
+    return gn_error_set(e, rc, gni_text_path(L->atoms.piece[0]), h->line,
                         "step %ld: %s", h->step, ie.msg);
   build_dense(L, s);
   return GN_OK;
@@ -1203,7 +1208,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
     return ch;
   if (ch) {
     int rc = plan_contacts(h, &L->map, &L->cp, &L->cslot, e,
-                           gn_text_path(L->contacts.piece[0]));
+                           gni_text_path(L->contacts.piece[0]));
     if (rc != GN_OK)
       return rc;
   }
@@ -1214,7 +1219,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   double v[K_N];
   size_t nrows = 0; /* rows of the snapshot so far (kept or not) */
   for (size_t pc = 0; pc < L->contacts.npiece; pc++) {
-    gn_text *t = L->contacts.piece[pc];
+    gni_text *t = L->contacts.piece[pc];
     for (size_t r = 0;; r++, nrows++) {
       char *line;
       rc = piece_row(&L->contacts, h, pc, r, nrows, &line, e);
@@ -1228,17 +1233,19 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       for (int q = 0; q < 2; q++) {
         double idv = v[K_ID1 + q];
         if (!(fabs(idv) < 9007199254740992.0))
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+          return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                              gni_text_lineno(t),
                               "%s %.17g is not below 2^53 (not read exactly)",
                               keynames[K_ID1 + q], idv);
         long id = (long)idv;
         if (idv != (double)id)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
-                              "%s %.17g is not an integer atom id",
-                              keynames[K_ID1 + q], idv);
+          return gn_error_set(
+              e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
+              "%s %.17g is not an integer atom id", keynames[K_ID1 + q], idv);
         ij[q] = find_id(L, s, id);
-        if (ij[q] == GN_NO_PARTICLE)
-          return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        if (ij[q] == GN_SNAPSHOT_NO_PARTICLE)
+          return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                              gni_text_lineno(t),
                               "contact names atom %ld, which is not in the "
                               "atom dump at step %ld",
                               id, h->step);
@@ -1264,7 +1271,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       size_t m = s->m;
       if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
-      if (c->has & GN_HAS_FT)
+      if (c->has & GN_SNAPSHOT_HAS_FT)
         memcpy(s->ft + 3 * m, ft, sizeof ft);
       if (c->slot[K_LX] >= 0) {
         for (int d = 0; d < 3; d++)
@@ -1273,10 +1280,10 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         gn_box_min_image(&s->box, s->x + 3 * i, s->x + 3 * j,
                          s->branch + 3 * m);
       }
-      if (c->has & GN_HAS_CPOINT)
+      if (c->has & GN_SNAPSHOT_HAS_CPOINT)
         for (int d = 0; d < 3; d++)
           s->cpoint[3 * m + d] = v[K_CX + d];
-      if (c->has & GN_HAS_DELTA)
+      if (c->has & GN_SNAPSHOT_HAS_DELTA)
         s->delta[m] = c->slot[K_DELTA] >= 0 ? v[K_DELTA]
                                             : s->r[i] + s->r[j] - v[K_DIST];
     }
@@ -1294,30 +1301,30 @@ lammps_next(void *st, gn_snapshot *s, gn_errctx *e)
   int rc = read_header(&L->contacts, &L->hc, e);
   if (rc != GN_OK && rc != GN_EOF)
     return rc;
-  gn_text *ta = L->atoms.piece[0], *tc = L->contacts.piece[0];
+  gni_text *ta = L->atoms.piece[0], *tc = L->contacts.piece[0];
   if (ra == GN_EOF && rc == GN_EOF)
     return GN_EOF;
   if (ra == GN_EOF)
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(tc), L->hc.line,
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(tc), L->hc.line,
                         "contacts at step %ld, but the atom dump %s ends at "
                         "line %ld",
-                        L->hc.step, gn_text_path(ta), gn_text_lineno(ta));
+                        L->hc.step, gni_text_path(ta), gni_text_lineno(ta));
   if (rc == GN_EOF)
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(ta), L->ha.line,
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(ta), L->ha.line,
                         "atoms at step %ld, but the contact dump %s ends at "
                         "line %ld",
-                        L->ha.step, gn_text_path(tc), gn_text_lineno(tc));
+                        L->ha.step, gni_text_path(tc), gni_text_lineno(tc));
   if (L->ha.step != L->hc.step)
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(tc), L->hc.line,
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(tc), L->hc.line,
                         "timestep %ld, but the atom dump %s:%ld is at "
                         "timestep %ld",
-                        L->hc.step, gn_text_path(ta), L->ha.line, L->ha.step);
+                        L->hc.step, gni_text_path(ta), L->ha.line, L->ha.step);
   gn_snapshot_clear(s);
   s->step = L->ha.step;
   s->box = L->ha.box;
   if (L->ha.has_time) {
     s->time = L->ha.time;
-    s->has |= GN_HAS_TIME;
+    s->has |= GN_SNAPSHOT_HAS_TIME;
   }
   if ((rc = read_atoms(L, s, e)) != GN_OK)
     return rc;
@@ -1325,8 +1332,8 @@ lammps_next(void *st, gn_snapshot *s, gn_errctx *e)
 }
 
 static int
-open_common(gn_reader *r, const gn_reader_opts *o, const char *default_preset,
-            gn_errctx *e)
+open_common(gn_io_reader *r, const gn_io_reader_opts *o,
+            const char *default_preset, gn_errctx *e)
 {
   if (!o->path || !o->path2)
     return gn_error_set(e, GN_EINVAL, o->path, 0,
@@ -1375,13 +1382,13 @@ open_common(gn_reader *r, const gn_reader_opts *o, const char *default_preset,
 }
 
 int
-gn_io_lammps_open(gn_reader *r, const gn_reader_opts *o, gn_errctx *e)
+gni_io_lammps_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
 {
   return open_common(r, o, NULL, e);
 }
 
 int
-gn_io_liggghts_open(gn_reader *r, const gn_reader_opts *o, gn_errctx *e)
+gni_io_liggghts_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
 {
   return open_common(r, o, "liggghts", e);
 }

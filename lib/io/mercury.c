@@ -36,10 +36,10 @@
 #include <string.h>
 
 #include "io/io_impl.h"
-#include "io/text.h"
+#include "io/text_impl.h"
 
 typedef struct {
-  gn_text *data, *fstat;
+  gni_text *data, *fstat;
   int dedup;
   long count;
   uint64_t *seen; /* open-addressing set of pairs (dedup) */
@@ -52,8 +52,8 @@ mercury_close(void *st)
   mercury_state *M = st;
   if (!M)
     return;
-  gn_text_close(&M->data);
-  gn_text_close(&M->fstat);
+  gni_text_close(&M->data);
+  gni_text_close(&M->fstat);
   free(M->seen);
   free(M);
 }
@@ -63,26 +63,26 @@ mercury_close(void *st)
 static int
 parse_numbers(char *line, double *v, int max, char **bad)
 {
-  char *p = gn_text_skip_blanks(line);
+  char *p = gni_text_skip_blanks(line);
   int n = 0;
   while (*p) {
     if (n == max)
       return max + 1;
     *bad = p;
-    int rc = gn_text_double(&p, &v[n]);
+    int rc = gni_text_double(&p, &v[n]);
     if (rc)
-      return rc == GN_TEXT_NONFINITE ? -2 : -1;
+      return rc == GNI_TEXT_NONFINITE ? -2 : -1;
     n++;
-    p = gn_text_skip_blanks(p);
+    p = gni_text_skip_blanks(p);
   }
   return n;
 }
 
 static int
-field_error(gn_text *t, int rc, char *bad, gn_errctx *e)
+field_error(gni_text *t, int rc, char *bad, gn_errctx *e)
 {
-  char *end = gn_text_skip_field(bad);
-  return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+  char *end = gni_text_skip_field(bad);
+  return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                       "%s field '%.*s'",
                       rc == -2 ? "non-finite" : "non-numeric",
                       (int)(end - bad > 40 ? 40 : end - bad), bad);
@@ -91,39 +91,40 @@ field_error(gn_text *t, int rc, char *bad, gn_errctx *e)
 static int
 read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
 {
-  gn_text *t = M->data;
+  gni_text *t = M->data;
   char *line, *bad = NULL;
-  int rc = gn_text_next_content(t, &line, 0, e);
+  int rc = gni_text_next_content(t, &line, 0, e);
   if (rc != GN_OK)
     return rc;
-  *hline = gn_text_lineno(t);
+  *hline = gni_text_lineno(t);
   double h[8];
   int n = parse_numbers(line, h, 8, &bad);
   if (n < 0)
     return field_error(t, n, bad, e);
   int dim = n == 8 ? 3 : n == 6 ? 2 : 0;
   if (!dim || h[0] < 0 || h[0] != floor(h[0]))
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                         "expected a step header 'N time xmin ymin zmin xmax "
                         "ymax zmax', found %d fields",
                         n);
   size_t np = (size_t)h[0];
   s->time = h[1];
-  s->has |= GN_HAS_TIME;
+  s->has |= GN_SNAPSHOT_HAS_TIME;
   for (int k = 0; k < 3; k++) {
     s->box.lo[k] = k < dim ? h[2 + k] : 0;
     s->box.hi[k] = k < dim ? h[2 + dim + k] : 0;
   }
-  unsigned has = GN_HAS_V | GN_HAS_OMEGA | GN_HAS_SPECIES;
+  unsigned has
+      = GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_OMEGA | GN_SNAPSHOT_HAS_SPECIES;
   if ((rc = gn_snapshot_reserve_particles(s, np, has)) != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   int ncol = dim == 3 ? 14 : 8;
   double v[15];
   for (size_t k = 0; k < np; k++) {
-    rc = gn_text_line(t, &line, &(size_t){ 0 }, e);
-    if (rc == GN_EOF || (rc == GN_OK && *gn_text_skip_blanks(line) == '\0'))
+    rc = gni_text_line(t, &line, &(size_t){ 0 }, e);
+    if (rc == GN_EOF || (rc == GN_OK && *gni_text_skip_blanks(line) == '\0'))
       return gn_error_set(
-          e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+          e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
           "truncated step: the header at line %ld announces "
           "%zu particles, %s after %zu",
           *hline, np, rc == GN_EOF ? "the file ends" : "a blank line comes", k);
@@ -133,7 +134,7 @@ read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
     if (n < 0)
       return field_error(t, n, bad, e);
     if (n != ncol)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "%d fields, a %d-D particle line has %d", n, dim,
                           ncol);
     double x[3], vel[3], w[3], r, sp;
@@ -151,10 +152,10 @@ read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
       sp = v[7];
     }
     if (!(r > 0))
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "particle %zu: radius %.17g is not positive", k, r);
     if (!(fabs(sp) <= 1e9) || sp != floor(sp))
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "particle %zu: species %.17g is not an integer in "
                           "[-10^9, 10^9]",
                           k, sp);
@@ -205,26 +206,26 @@ static int
 read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
            gn_errctx *e)
 {
-  gn_text *t = M->fstat;
+  gni_text *t = M->fstat;
   char *line, *bad = NULL;
-  int rc = gn_text_next_content(t, &line, 0, e);
+  int rc = gni_text_next_content(t, &line, 0, e);
   if (rc != GN_OK)
     return rc;
-  *hline = gn_text_lineno(t);
+  *hline = gni_text_lineno(t);
   double h[8];
   for (int k = 0; k < 3; k++) {
     if (k > 0) {
-      rc = gn_text_line(t, &line, &(size_t){ 0 }, e);
+      rc = gni_text_line(t, &line, &(size_t){ 0 }, e);
       if (rc == GN_EOF)
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                             "truncated step: the file ends in the three '#' "
                             "lines of a step");
       if (rc != GN_OK)
         return rc;
     }
-    char *p = gn_text_skip_blanks(line);
+    char *p = gni_text_skip_blanks(line);
     if (*p != '#')
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "expected the '#' line %d of a step, found "
                           "'%.40s'",
                           k + 1, line);
@@ -233,28 +234,29 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
       if (n < 0)
         return field_error(t, n, bad, e);
       if (n < 1)
-        return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                             "expected '# time ...'");
       *time = h[0];
     }
   }
   if (M->dedup && (rc = seen_reset(M, 1024)) != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
-  unsigned has = GN_HAS_FT | GN_HAS_BRANCH | GN_HAS_CPOINT | GN_HAS_DELTA
-                 | GN_HAS_DELTA_T;
+  unsigned has = GN_SNAPSHOT_HAS_FT | GN_SNAPSHOT_HAS_BRANCH
+                 | GN_SNAPSHOT_HAS_CPOINT | GN_SNAPSHOT_HAS_DELTA
+                 | GN_SNAPSHOT_HAS_DELTA_T;
   if ((rc = gn_snapshot_reserve_contacts(s, 0, has)) != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   for (;;) {
-    rc = gn_text_line(t, &line, &(size_t){ 0 }, e);
+    rc = gni_text_line(t, &line, &(size_t){ 0 }, e);
     if (rc == GN_EOF)
       break;
     if (rc != GN_OK)
       return rc;
-    char *p = gn_text_skip_blanks(line);
+    char *p = gni_text_skip_blanks(line);
     if (*p == '\0')
       continue;
     if (*p == '#') {
-      gn_text_unget(t);
+      gni_text_unget(t);
       break;
     }
     double v[17];
@@ -262,22 +264,22 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
     if (n < 0)
       return field_error(t, n, bad, e);
     if (n != 16)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "%d fields, a contact line has 16 (time i j cx cy cz "
                           "delta deltat fn ft nx ny nz tx ty tz)",
                           n > 16 ? 17 : n);
     double di = v[1], dj = v[2];
     if (di != floor(di) || dj != floor(dj) || di < 0 || di >= (double)s->n
         || dj >= (double)s->n)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "contact %.17g %.17g: no such particle in the .data "
                           "step (%zu particles, indices from 0)",
                           di, dj, s->n);
     size_t i = (size_t)di;
     int wall = dj < 0;
-    size_t j = wall ? GN_NO_PARTICLE : (size_t)dj;
+    size_t j = wall ? GN_SNAPSHOT_NO_PARTICLE : (size_t)dj;
     if (!wall && j == i)
-      return gn_error_set(e, GN_EFORMAT, gn_text_path(t), gn_text_lineno(t),
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "contact of particle %zu with itself", i);
     if (M->dedup && !wall) {
       if (2 * (s->m + 1) >= M->seen_cap) { /* grow and re-insert */
@@ -285,7 +287,7 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
         if ((rc = seen_reset(M, 2 * old)) != GN_OK)
           return gn_error_set(e, rc, NULL, 0, "out of memory");
         for (size_t c = 0; c < s->m; c++)
-          if (s->j[c] != GN_NO_PARTICLE) {
+          if (s->j[c] != GN_SNAPSHOT_NO_PARTICLE) {
             size_t a = s->i[c] < s->j[c] ? s->i[c] : s->j[c];
             size_t b = s->i[c] ^ s->j[c] ^ a;
             seen_check(M, ((uint64_t)a << 32) | b);
@@ -326,7 +328,7 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
     return rd;
   double tf = 0;
   int rf = rd == GN_EOF
-               ? gn_text_next_content(M->fstat, &(char *){ NULL }, 0, e)
+               ? gni_text_next_content(M->fstat, &(char *){ NULL }, 0, e)
                : GN_OK;
   if (rd == GN_EOF) {
     if (rf == GN_EOF)
@@ -334,30 +336,30 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
     if (rf != GN_OK)
       return rf;
     return gn_error_set(
-        e, GN_EFORMAT, gn_text_path(M->fstat), gn_text_lineno(M->fstat),
+        e, GN_EFORMAT, gni_text_path(M->fstat), gni_text_lineno(M->fstat),
         "a contact step, but the .data file %s ends at line %ld",
-        gn_text_path(M->data), gn_text_lineno(M->data));
+        gni_text_path(M->data), gni_text_lineno(M->data));
   }
   rf = read_fstat(M, s, &tf, &fline, e);
   if (rf == GN_EOF)
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(M->data), dline,
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(M->data), dline,
                         "a particle step at time %.17g, but the .fstat file "
                         "%s ends at line %ld",
-                        s->time, gn_text_path(M->fstat),
-                        gn_text_lineno(M->fstat));
+                        s->time, gni_text_path(M->fstat),
+                        gni_text_lineno(M->fstat));
   if (rf != GN_OK)
     return rf;
   if (fabs(tf - s->time) > 1e-9 * fmax(fabs(tf), fabs(s->time)))
-    return gn_error_set(e, GN_EFORMAT, gn_text_path(M->fstat), fline,
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(M->fstat), fline,
                         "time %.17g, but the .data file %s:%ld is at time "
                         "%.17g",
-                        tf, gn_text_path(M->data), dline, s->time);
+                        tf, gni_text_path(M->data), dline, s->time);
   s->step = M->count++;
   return GN_OK;
 }
 
 int
-gn_io_mercury_open(gn_reader *r, const gn_reader_opts *o, gn_errctx *e)
+gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
 {
   if (!o->path || !o->path2)
     return gn_error_set(e, GN_EINVAL, o->path, 0,
@@ -367,9 +369,9 @@ gn_io_mercury_open(gn_reader *r, const gn_reader_opts *o, gn_errctx *e)
   if (!M)
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
   M->dedup = o->dedup;
-  int rc = gn_text_open(&M->data, o->path, e);
+  int rc = gni_text_open(&M->data, o->path, e);
   if (rc == GN_OK)
-    rc = gn_text_open(&M->fstat, o->path2, e);
+    rc = gni_text_open(&M->fstat, o->path2, e);
   if (rc != GN_OK) {
     mercury_close(M);
     return rc;

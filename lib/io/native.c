@@ -36,7 +36,7 @@
 
 #include "io/io_impl.h"
 #include "core/outfile_impl.h"
-#include "io/text.h"
+#include "io/text_impl.h"
 
 /* ------------------------------------------------------------ columns */
 
@@ -95,7 +95,7 @@ static const char *const ccol_name[C_NCOL]
 /* ------------------------------------------------------------- reader */
 
 typedef struct {
-  gn_text *t;    /* the line source (io_text.h: plain, gzip'ed, stdin) */
+  gni_text *t;   /* the line source (io_text.h: plain, gzip'ed, stdin) */
   char *label;   /* file name in messages ("<stdin>" for "-") */
   char *buf;     /* the current line (NUL-terminated, no newline), in t */
   long line;     /* its number */
@@ -117,8 +117,8 @@ next_line(native_reader *r, gn_errctx *e)
     r->have_line = 0;
     return 1;
   }
-  int rc = gn_text_next_content(r->t, &r->buf, '#', e);
-  r->line = gn_text_lineno(r->t);
+  int rc = gni_text_next_content(r->t, &r->buf, '#', e);
+  r->line = gni_text_lineno(r->t);
   if (rc == GN_EOF)
     return 0;
   return rc == GN_OK ? 1 : rc;
@@ -131,13 +131,13 @@ split(char *s, char **tok, size_t max)
 {
   size_t n = 0;
   for (;;) {
-    s = gn_text_skip_blanks(s);
+    s = gni_text_skip_blanks(s);
     if (*s == '\0')
       return n;
     if (n < max)
       tok[n] = s;
     n++;
-    s = gn_text_skip_field(s);
+    s = gni_text_skip_field(s);
     if (*s == '\0')
       return n;
     *s++ = '\0';
@@ -156,11 +156,11 @@ static int
 parse_num(native_reader *r, gn_errctx *e, const char *tok, const char *col,
           double *v)
 {
-  /* gn_text_double: correctly rounded like strtod (io_text.h), faster */
+  /* gni_text_double: correctly rounded like strtod (io_text.h), faster */
   char *q = (char *)tok;
   double x;
-  int rc = gn_text_double(&q, &x);
-  if (rc == GN_TEXT_NONFINITE)
+  int rc = gni_text_double(&q, &x);
+  if (rc == GNI_TEXT_NONFINITE)
     return fmt_error(r, e, "column %s: non-finite value '%s'", col, tok);
   if (rc != 0 || *q != '\0')
     return fmt_error(r, e, "column %s: '%s' is not a number", col, tok);
@@ -222,11 +222,11 @@ expect_item(native_reader *r, gn_errctx *e, const char *name, const char **rest)
                         "truncated snapshot: end of input where "
                         "'ITEM: %s' was expected",
                         name);
-  if (!is_item(r->buf, rest) || !gn_text_word_is(*rest, name))
+  if (!is_item(r->buf, rest) || !gni_text_word_is(*rest, name))
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "expected 'ITEM: %s', found '%.60s'%s", name, r->buf,
                         is_item(r->buf, rest)
-                                && gn_text_word_is(*rest, "NUMBER")
+                                && gni_text_word_is(*rest, "NUMBER")
                             ? " (a LAMMPS dump? read it with -F lammps and "
                               "--contacts FILE)"
                             : "");
@@ -371,15 +371,15 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
   long header_line = r->line;
   unsigned has = 0;
   if (pr & (1u << P_VX))
-    has |= GN_HAS_V;
+    has |= GN_SNAPSHOT_HAS_V;
   if (pr & (1u << P_WX))
-    has |= GN_HAS_OMEGA;
+    has |= GN_SNAPSHOT_HAS_OMEGA;
   if (pr & (1u << P_MASS))
-    has |= GN_HAS_MASS;
+    has |= GN_SNAPSHOT_HAS_MASS;
   if (pr & (1u << P_IX))
-    has |= GN_HAS_IMAGE;
+    has |= GN_SNAPSHOT_HAS_IMAGE;
   if (pr & (1u << P_SPECIES))
-    has |= GN_HAS_SPECIES;
+    has |= GN_SNAPSHOT_HAS_SPECIES;
   if (gn_snapshot_reserve_particles(s, first_chunk(count), has) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
@@ -470,7 +470,7 @@ contact_id(native_reader *r, gn_errctx *e, const gn_snapshot *s,
            const char *tok, const char *col, int wall_ok, size_t *idx)
 {
   if (wall_ok && strcmp(tok, "wall") == 0) {
-    *idx = GN_NO_PARTICLE;
+    *idx = GN_SNAPSHOT_NO_PARTICLE;
     return GN_OK;
   }
   long id;
@@ -481,11 +481,11 @@ contact_id(native_reader *r, gn_errctx *e, const gn_snapshot *s,
    * lookup (which costs a cache miss per contact on large snapshots) */
   if (r->dense) {
     unsigned long k = (unsigned long)id - (unsigned long)r->id0;
-    *idx = k < s->n ? (size_t)k : GN_NO_PARTICLE;
+    *idx = k < s->n ? (size_t)k : GN_SNAPSHOT_NO_PARTICLE;
   } else {
     *idx = gn_snapshot_find(s, id);
   }
-  if (*idx == GN_NO_PARTICLE)
+  if (*idx == GN_SNAPSHOT_NO_PARTICLE)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "column %s: particle id %ld is not among the "
                         "particles of this snapshot",
@@ -520,15 +520,15 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
   long header_line = r->line;
   unsigned has = 0;
   if (pr & (1u << C_FTX))
-    has |= GN_HAS_FT;
+    has |= GN_SNAPSHOT_HAS_FT;
   if (pr & (1u << C_LX))
-    has |= GN_HAS_BRANCH;
+    has |= GN_SNAPSHOT_HAS_BRANCH;
   if (pr & (1u << C_CX))
-    has |= GN_HAS_CPOINT;
+    has |= GN_SNAPSHOT_HAS_CPOINT;
   if (pr & (1u << C_DELTA))
-    has |= GN_HAS_DELTA;
+    has |= GN_SNAPSHOT_HAS_DELTA;
   if (pr & (1u << C_DELTAT))
-    has |= GN_HAS_DELTA_T;
+    has |= GN_SNAPSHOT_HAS_DELTA_T;
   if (gn_snapshot_reserve_contacts(s, first_chunk(count), has) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
@@ -617,7 +617,7 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
                           r->snapshots ? " (a row beyond the count "
                                          "of the last section?)"
                                        : "");
-    if (gn_text_word_is(rest, "FORMAT")) {
+    if (gni_text_word_is(rest, "FORMAT")) {
       char *tok[4];
       char *p = r->buf + (rest - r->buf) + 6;
       size_t n = split(p, tok, 4);
@@ -627,9 +627,9 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
                             "reads version 1 of the native format)");
       continue;
     }
-    if (gn_text_word_is(rest, "TIMESTEP"))
+    if (gni_text_word_is(rest, "TIMESTEP"))
       break;
-    if (gn_text_word_is(rest, "NUMBER"))
+    if (gni_text_word_is(rest, "NUMBER"))
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "'ITEM: %.40s' belongs to a LAMMPS dump: read it "
                           "with -F lammps and --contacts FILE",
@@ -667,11 +667,11 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "truncated snapshot: end of input where 'ITEM: BOX' "
                         "was expected");
-  if (is_item(r->buf, &rest) && gn_text_word_is(rest, "TIME")) {
+  if (is_item(r->buf, &rest) && gni_text_word_is(rest, "TIME")) {
     static const char *const tname[1] = { "time" };
     if ((rc = value_line(r, e, "TIME", 1, tname, &s->time)) != GN_OK)
       return rc;
-    s->has |= GN_HAS_TIME;
+    s->has |= GN_SNAPSHOT_HAS_TIME;
   } else {
     r->have_line = 1;
   }
@@ -719,7 +719,7 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "truncated snapshot: end of input where 'ITEM: "
                         "PARTICLES' was expected");
-  if (is_item(r->buf, &rest) && gn_text_word_is(rest, "TILT")) {
+  if (is_item(r->buf, &rest) && gni_text_word_is(rest, "TILT")) {
     static const char *const tn[3] = { "xy", "xz", "yz" };
     char *tok[4];
     size_t n = split(r->buf + (rest - r->buf) + 4, tok, 4);
@@ -774,13 +774,13 @@ native_close(void *state)
   native_reader *r = state;
   if (!r)
     return;
-  gn_text_close(&r->t);
+  gni_text_close(&r->t);
   free(r->label);
   free(r);
 }
 
 int
-gn_io_native_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
+gni_io_native_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
 {
   const char *path = o->path ? o->path : "-";
   if (o->path2)
@@ -790,12 +790,12 @@ gn_io_native_open(gn_reader *rd, const gn_reader_opts *o, gn_errctx *e)
   native_reader *r = calloc(1, sizeof *r);
   if (!r)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  int rc = gn_text_open(&r->t, path, e);
+  int rc = gni_text_open(&r->t, path, e);
   if (rc != GN_OK) {
     free(r);
     return rc;
   }
-  if (!(r->label = strdup(gn_text_path(r->t)))) {
+  if (!(r->label = strdup(gni_text_path(r->t)))) {
     native_close(r);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
@@ -811,7 +811,7 @@ typedef struct {
   FILE *fp;         /* plain output (NULL when gz) */
   gzFile gz;        /* gzip'ed output */
   const char *path; /* final name (NULL for stdout), owned by out */
-  gn_outfile out;   /* complete under its name only after a commit */
+  gni_outfile out;  /* complete under its name only after a commit */
   char *line;       /* line buffer */
   size_t cap, len;
   int failed;
@@ -922,20 +922,20 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
            && all_finite(s->f, 3 * m) && all_finite(s->box.lo, 3)
            && all_finite(s->box.hi, 3) && isfinite(s->box.xy)
            && isfinite(s->box.xz) && isfinite(s->box.yz)
-           && (!(h & GN_HAS_TIME) || isfinite(s->time))
-           && (!(h & GN_HAS_V) || all_finite(s->v, 3 * n))
-           && (!(h & GN_HAS_OMEGA) || all_finite(s->omega, 3 * n))
-           && (!(h & GN_HAS_MASS) || all_finite(s->mass, n))
-           && (!(h & GN_HAS_FT) || all_finite(s->ft, 3 * m))
-           && (!(h & GN_HAS_BRANCH) || all_finite(s->branch, 3 * m))
-           && (!(h & GN_HAS_CPOINT) || all_finite(s->cpoint, 3 * m))
-           && (!(h & GN_HAS_DELTA) || all_finite(s->delta, m))
-           && (!(h & GN_HAS_DELTA_T) || all_finite(s->delta_t, m));
+           && (!(h & GN_SNAPSHOT_HAS_TIME) || isfinite(s->time))
+           && (!(h & GN_SNAPSHOT_HAS_V) || all_finite(s->v, 3 * n))
+           && (!(h & GN_SNAPSHOT_HAS_OMEGA) || all_finite(s->omega, 3 * n))
+           && (!(h & GN_SNAPSHOT_HAS_MASS) || all_finite(s->mass, n))
+           && (!(h & GN_SNAPSHOT_HAS_FT) || all_finite(s->ft, 3 * m))
+           && (!(h & GN_SNAPSHOT_HAS_BRANCH) || all_finite(s->branch, 3 * m))
+           && (!(h & GN_SNAPSHOT_HAS_CPOINT) || all_finite(s->cpoint, 3 * m))
+           && (!(h & GN_SNAPSHOT_HAS_DELTA) || all_finite(s->delta, m))
+           && (!(h & GN_SNAPSHOT_HAS_DELTA_T) || all_finite(s->delta_t, m));
   if (!ok)
     return gn_error_set(e, GN_EINVAL, name, 0,
                         "snapshot %ld holds a non-finite value", s->step);
   for (size_t c = 0; c < m; c++)
-    if (s->i[c] >= n || (s->j[c] >= n && s->j[c] != GN_NO_PARTICLE))
+    if (s->i[c] >= n || (s->j[c] >= n && s->j[c] != GN_SNAPSHOT_NO_PARTICLE))
       return gn_error_set(e, GN_EINVAL, name, 0,
                           "snapshot %ld: contact %zu names no particle",
                           s->step, c);
@@ -948,7 +948,7 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
   out_end(w);
   out_long(w, s->step, 0);
   out_end(w);
-  if (h & GN_HAS_TIME) {
+  if (h & GN_SNAPSHOT_HAS_TIME) {
     out_str(w, "ITEM: TIME");
     out_end(w);
     out_num(w, s->time, 0);
@@ -975,15 +975,15 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
   out_str(w, "ITEM: PARTICLES ");
   out_long(w, (long)n, 0);
   out_str(w, " id x y z radius");
-  if (h & GN_HAS_V)
+  if (h & GN_SNAPSHOT_HAS_V)
     out_str(w, " vx vy vz");
-  if (h & GN_HAS_OMEGA)
+  if (h & GN_SNAPSHOT_HAS_OMEGA)
     out_str(w, " omegax omegay omegaz");
-  if (h & GN_HAS_MASS)
+  if (h & GN_SNAPSHOT_HAS_MASS)
     out_str(w, " mass");
-  if (h & GN_HAS_IMAGE)
+  if (h & GN_SNAPSHOT_HAS_IMAGE)
     out_str(w, " ix iy iz");
-  if (h & GN_HAS_SPECIES)
+  if (h & GN_SNAPSHOT_HAS_SPECIES)
     out_str(w, " species");
   out_end(w);
   for (size_t p = 0; p < n; p++) {
@@ -991,55 +991,55 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
     for (int a = 0; a < 3; a++)
       out_num(w, s->x[3 * p + a], 1);
     out_num(w, s->r[p], 1);
-    if (h & GN_HAS_V)
+    if (h & GN_SNAPSHOT_HAS_V)
       for (int a = 0; a < 3; a++)
         out_num(w, s->v[3 * p + a], 1);
-    if (h & GN_HAS_OMEGA)
+    if (h & GN_SNAPSHOT_HAS_OMEGA)
       for (int a = 0; a < 3; a++)
         out_num(w, s->omega[3 * p + a], 1);
-    if (h & GN_HAS_MASS)
+    if (h & GN_SNAPSHOT_HAS_MASS)
       out_num(w, s->mass[p], 1);
-    if (h & GN_HAS_IMAGE)
+    if (h & GN_SNAPSHOT_HAS_IMAGE)
       for (int a = 0; a < 3; a++)
         out_long(w, s->image[3 * p + a], 1);
-    if (h & GN_HAS_SPECIES)
+    if (h & GN_SNAPSHOT_HAS_SPECIES)
       out_long(w, s->species[p], 1);
     out_end(w);
   }
   out_str(w, "ITEM: CONTACTS ");
   out_long(w, (long)m, 0);
   out_str(w, " id1 id2 fx fy fz");
-  if (h & GN_HAS_FT)
+  if (h & GN_SNAPSHOT_HAS_FT)
     out_str(w, " ftx fty ftz");
-  if (h & GN_HAS_BRANCH)
+  if (h & GN_SNAPSHOT_HAS_BRANCH)
     out_str(w, " lx ly lz");
-  if (h & GN_HAS_CPOINT)
+  if (h & GN_SNAPSHOT_HAS_CPOINT)
     out_str(w, " cx cy cz");
-  if (h & GN_HAS_DELTA)
+  if (h & GN_SNAPSHOT_HAS_DELTA)
     out_str(w, " delta");
-  if (h & GN_HAS_DELTA_T)
+  if (h & GN_SNAPSHOT_HAS_DELTA_T)
     out_str(w, " deltat");
   out_end(w);
   for (size_t c = 0; c < m; c++) {
     out_long(w, s->id[s->i[c]], 0);
-    if (s->j[c] == GN_NO_PARTICLE)
+    if (s->j[c] == GN_SNAPSHOT_NO_PARTICLE)
       out_str(w, " wall");
     else
       out_long(w, s->id[s->j[c]], 1);
     for (int a = 0; a < 3; a++)
       out_num(w, s->f[3 * c + a], 1);
-    if (h & GN_HAS_FT)
+    if (h & GN_SNAPSHOT_HAS_FT)
       for (int a = 0; a < 3; a++)
         out_num(w, s->ft[3 * c + a], 1);
-    if (h & GN_HAS_BRANCH)
+    if (h & GN_SNAPSHOT_HAS_BRANCH)
       for (int a = 0; a < 3; a++)
         out_num(w, s->branch[3 * c + a], 1);
-    if (h & GN_HAS_CPOINT)
+    if (h & GN_SNAPSHOT_HAS_CPOINT)
       for (int a = 0; a < 3; a++)
         out_num(w, s->cpoint[3 * c + a], 1);
-    if (h & GN_HAS_DELTA)
+    if (h & GN_SNAPSHOT_HAS_DELTA)
       out_num(w, s->delta[c], 1);
-    if (h & GN_HAS_DELTA_T)
+    if (h & GN_SNAPSHOT_HAS_DELTA_T)
       out_num(w, s->delta_t[c], 1);
     out_end(w);
   }
@@ -1055,7 +1055,7 @@ static void
 writer_free(native_writer *w)
 {
   if (w->path)
-    gn_outfile_finish(&w->out, 0, NULL);
+    gni_outfile_finish(&w->out, 0, NULL);
   free(w->line);
   free(w);
 }
@@ -1079,8 +1079,8 @@ native_wclose(void *state, int commit, gn_errctx *e)
   if (w->failed)
     rc = gn_error_set(e, GN_EIO, name, 0, "write failed: %s", strerror(errno));
   if (w->path) {
-    w->path = NULL; /* freed by gn_outfile_finish */
-    int frc = gn_outfile_finish(&w->out, commit && rc == GN_OK, e);
+    w->path = NULL; /* freed by gni_outfile_finish */
+    int frc = gni_outfile_finish(&w->out, commit && rc == GN_OK, e);
     if (rc == GN_OK)
       rc = frc;
   }
@@ -1093,7 +1093,7 @@ native_wclose(void *state, int commit, gn_errctx *e)
 static int
 writer_file(native_writer *w, const char *path, gn_errctx *e)
 {
-  int fd = gn_outfile_open(&w->out, path, e);
+  int fd = gni_outfile_open(&w->out, path, e);
   if (fd < 0)
     return e ? e->status : GN_EIO;
   w->path = w->out.path;
@@ -1105,7 +1105,7 @@ writer_file(native_writer *w, const char *path, gn_errctx *e)
   if (!w->gz && !w->fp) {
     int err = errno;
     close(fd);
-    gn_outfile_finish(&w->out, 0, NULL);
+    gni_outfile_finish(&w->out, 0, NULL);
     w->path = NULL;
     return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s", strerror(err));
   }
@@ -1113,7 +1113,7 @@ writer_file(native_writer *w, const char *path, gn_errctx *e)
 }
 
 int
-gn_io_native_writer(gn_writer *wr, const char *path, gn_errctx *e)
+gni_io_native_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
 {
   native_writer *w = calloc(1, sizeof *w);
   if (!w)

@@ -14,15 +14,15 @@
 
 #include <zlib.h>
 
-#include "io/text.h"
+#include "io/text_impl.h"
 
-struct gn_text {
+struct gni_text {
   gzFile gz;
   char *buf;
   size_t cap, start, end; /* unread data is buf[start, end) */
   int eof;
   long lineno;
-  char *last; /* the last line handed out, for gn_text_unget */
+  char *last; /* the last line handed out, for gni_text_unget */
   size_t last_len;
   int pushed;
   char path[256];
@@ -31,10 +31,10 @@ struct gn_text {
 enum { TEXT_BUF0 = 1 << 20 };
 
 int
-gn_text_open(gn_text **tp, const char *path, gn_errctx *e)
+gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
 {
   *tp = NULL;
-  gn_text *t = calloc(1, sizeof *t);
+  gni_text *t = calloc(1, sizeof *t);
   if (!t)
     return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
   snprintf(t->path, sizeof t->path, "%s", strcmp(path, "-") ? path : "<stdin>");
@@ -65,9 +65,9 @@ gn_text_open(gn_text **tp, const char *path, gn_errctx *e)
 }
 
 void
-gn_text_close(gn_text **tp)
+gni_text_close(gni_text **tp)
 {
-  gn_text *t = *tp;
+  gni_text *t = *tp;
   if (!t)
     return;
   *tp = NULL;
@@ -77,19 +77,19 @@ gn_text_close(gn_text **tp)
 }
 
 long
-gn_text_lineno(const gn_text *t)
+gni_text_lineno(const gni_text *t)
 {
   return t->lineno;
 }
 
 const char *
-gn_text_path(const gn_text *t)
+gni_text_path(const gni_text *t)
 {
   return t->path;
 }
 
 void
-gn_text_unget(gn_text *t)
+gni_text_unget(gni_text *t)
 {
   if (t->last && !t->pushed) {
     t->pushed = 1;
@@ -108,7 +108,7 @@ zmsg(const char *msg, const char *path)
 }
 
 static char *
-finish_line(gn_text *t, char *line, size_t len, size_t *lenp)
+finish_line(gni_text *t, char *line, size_t len, size_t *lenp)
 {
   if (len > 0 && line[len - 1] == '\r')
     line[--len] = '\0';
@@ -120,7 +120,7 @@ finish_line(gn_text *t, char *line, size_t len, size_t *lenp)
 }
 
 int
-gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e)
+gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e)
 {
   if (t->pushed) {
     t->pushed = 0;
@@ -259,18 +259,18 @@ slow_double(char *start, char **pp, double *v)
   char *end;
   const char *h = start + (*start == '-' || *start == '+');
   if (h[0] == '0' && (h[1] == 'x' || h[1] == 'X'))
-    return GN_TEXT_NOTNUM;
+    return GNI_TEXT_NOTNUM;
   errno = 0;
   double d = strtod(start, &end);
   if (end == start || !is_end(*end))
-    return GN_TEXT_NOTNUM;
+    return GNI_TEXT_NOTNUM;
   *v = d;
   *pp = end;
-  return isfinite(d) ? 0 : GN_TEXT_NONFINITE;
+  return isfinite(d) ? 0 : GNI_TEXT_NONFINITE;
 }
 
 int
-gn_text_double(char **pp, double *v)
+gni_text_double(char **pp, double *v)
 {
   char *p = *pp, *start = p;
   int neg = 0;
@@ -375,7 +375,7 @@ gn_text_double(char **pp, double *v)
 }
 
 int
-gn_text_long(char **pp, long *v)
+gni_text_long(char **pp, long *v)
 {
   char *p = *pp;
   int neg = 0;
@@ -402,7 +402,7 @@ gn_text_long(char **pp, long *v)
   }
   if (p > digits && is_end(*p)) {
     if (over)
-      return GN_TEXT_NOTNUM;
+      return GNI_TEXT_NOTNUM;
     *v = neg ? (u ? -(long)(u - 1) - 1 : 0) : (long)u;
     *pp = p;
     return 0;
@@ -411,18 +411,18 @@ gn_text_long(char **pp, long *v)
    * is an integer below 2^53 (2^53 itself may be 2^53 + 1 rounded) */
   char *q = *pp;
   double d;
-  int rc = gn_text_double(&q, &d);
+  int rc = gni_text_double(&q, &d);
   if (rc)
-    return rc == GN_TEXT_NONFINITE ? GN_TEXT_NOTNUM : rc;
+    return rc == GNI_TEXT_NONFINITE ? GNI_TEXT_NOTNUM : rc;
   if (d != nearbyint(d) || !(fabs(d) < 9007199254740992.0))
-    return GN_TEXT_NOTNUM;
+    return GNI_TEXT_NOTNUM;
   *v = (long)d;
   *pp = q;
   return 0;
 }
 
 size_t
-gn_text_count_fields(const char *p)
+gni_text_count_fields(const char *p)
 {
   size_t n = 0;
   for (;;) {

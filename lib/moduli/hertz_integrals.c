@@ -574,23 +574,23 @@ gn_hertz_integrals_method_e(double b, double c, gn_hertz_method method,
                             gn_result *I2)
 {
   /* AUTO takes infinite b, c (their limits); the others finite only */
-  if (method != GN_HERTZ_AUTO && !(isfinite(b) && isfinite(c))) {
+  if (method != GN_HERTZ_METHOD_AUTO && !(isfinite(b) && isfinite(c))) {
     set_nan(I1);
     set_nan(I2);
     return GN_EDOM;
   }
   switch (method) {
-  case GN_HERTZ_AUTO:
+  case GN_HERTZ_METHOD_AUTO:
     return gn_hertz_integrals_e(b, c, I1, I2);
-  case GN_HERTZ_PAPER:
+  case GN_HERTZ_METHOD_PAPER:
     return paper_method(b, c, I1, I2);
-  case GN_HERTZ_CLOSED:
+  case GN_HERTZ_METHOD_CLOSED:
     closed_method(b, c, I1, I2);
     return GN_OK;
-  case GN_HERTZ_SERIES:
+  case GN_HERTZ_METHOD_SERIES:
     return series_method(b, c, I1, I2);
-  case GN_HERTZ_QUAD:
-  case GN_HERTZ_GAUSS: {
+  case GN_HERTZ_METHOD_QUAD:
+  case GN_HERTZ_METHOD_GAUSS: {
     struct integrand f;
     double pref[2];
     int sing;
@@ -607,7 +607,7 @@ gn_hertz_integrals_method_e(double b, double c, gn_hertz_method method,
         return GN_ENOMEM;
       }
     }
-    int st = method == GN_HERTZ_QUAD
+    int st = method == GN_HERTZ_METHOD_QUAD
                  ? quad_method(b, c, &f, pref, sing, tol, ws, I1, I2)
                  : gauss_method(b, c, &f, pref, ws, I1, I2);
     gn_hertz_workspace_free(&own);
@@ -697,7 +697,7 @@ moment_y(double y, void *p)
 }
 
 int
-gn_hertz_moment_quad(double b, double c, int power, double tol, gn_result *r)
+gni_hertz_moment_quad(double b, double c, int power, double tol, gn_result *r)
 {
   struct moment mo;
   double pref[2], pre;

@@ -328,7 +328,7 @@ gn_moduli_general_tensor(const gn_moduli_general *g, double C[3][3][3][3],
       if (j > jmax)
         continue;
       gn_result r;
-      s = gn_hertz_moment_quad(g->b, g->c, 2 * j, 1e-13, &r);
+      s = gni_hertz_moment_quad(g->b, g->c, 2 * j, 1e-13, &r);
       if (s != GN_OK)
         return s;
       J[j] = r.val;
@@ -374,15 +374,15 @@ gn_moduli_general_tensor(const gn_moduli_general *g, double C[3][3][3][3],
 }
 
 int
-gn_moduli_full_tensor(const gn_stiffness_spec *sp, double C[3][3][3][3])
+gn_moduli_full_tensor(const gn_moduli_stiffness_spec *sp, double C[3][3][3][3])
 {
   if (!sp)
     return GN_EINVAL;
   gn_moduli_general g
       = { 0, 0, 0, 0, sp->b, sp->c, sp->delta0, sp->khat, sp->ratio_nt };
-  if (sp->model == GN_MODEL_HERTZ)
+  if (sp->model == GN_MODULI_MODEL_HERTZ)
     g.exponent = 0.5;
-  else if (sp->model == GN_MODEL_LINEAR) {
+  else if (sp->model == GN_MODULI_MODEL_LINEAR) {
     if (!(fabs(sp->eps) <= 1))
       return GN_EINVAL;
     g.e2 = sp->eps; /* Eq. 21: 1 + eps (3 x^2 - 1) */

@@ -6,7 +6,7 @@
 
 /* 2 int_0^1 x^power sqrt(b + c x^2)_+ dx by GSL QAG/QAGS on the contact
  * support, relative tolerance tol (hertz_integrals.c). */
-int gn_hertz_moment_quad(double b, double c, int power, double tol,
-                         gn_result *r);
+int gni_hertz_moment_quad(double b, double c, int power, double tol,
+                          gn_result *r);
 
 #endif

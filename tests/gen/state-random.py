@@ -6,7 +6,7 @@ Writes tests/data/state-random.dump (three snapshots, 64 spheres) and
 tests/data/state-random.ref (every column of `granum state --mu 0.4 --k 1000`
 except time), tests/data/state-random-single.ref (the rattler columns of
 `--single-pass`).  The reference does not share code or algorithm with
-lib/state/contacts.c: the dump is parsed back with numpy.loadtxt, the branch
+lib/state/state.c: the dump is parsed back with numpy.loadtxt, the branch
 vectors come from numpy's rint minimum image, the rattlers from recounting
 the contacts among the survivors until nothing changes (not a queue over an
 adjacency list), the eigen-decomposition from numpy.linalg.eigh (LAPACK

@@ -1,5 +1,5 @@
-/* suspension.c -- the Wyart-Cates model of dense frictional suspensions
- * (ramola-slides Eqs. 2-4, 7, 8; see gn_jam.h).
+/* wc.c -- the Wyart-Cates model of dense frictional suspensions
+ * (ramola-slides Eqs. 2-4, 7, 8; see gn_wc.h).
  *
  * With the stress ratio mu = sigma/P constant, Eq. 7 gives the flow curve
  *   gdot(sigma) = sigma (phi_J(sigma) - phi)^2 / (mu lambda),
@@ -23,7 +23,7 @@
 #include <gsl/gsl_min.h>
 #include <gsl/gsl_roots.h>
 
-#include <granum/gn_jam.h>
+#include <granum/gn_wc.h>
 
 void
 gn_wc_params_init(gn_wc_params *p)
@@ -33,7 +33,7 @@ gn_wc_params_init(gn_wc_params *p)
   p->sigma_star = 1.0;
   p->lambda = 1.0;
   p->mu = 1.0;
-  p->fform = GN_WC_EXP_INV;
+  p->fform = GN_WC_FFORM_EXP_INV;
 }
 
 static int
@@ -47,7 +47,7 @@ gn_wc_params_check(const gn_wc_params *p)
 {
   if (!pos(p->phim) || !pos(p->phi0) || !(p->phim < p->phi0)
       || !pos(p->sigma_star) || !pos(p->lambda) || !pos(p->mu)
-      || (p->fform != GN_WC_EXP_INV && p->fform != GN_WC_ONE_EXP))
+      || (p->fform != GN_WC_FFORM_EXP_INV && p->fform != GN_WC_FFORM_ONE_EXP))
     return GN_EINVAL;
   return GN_OK;
 }
@@ -79,7 +79,7 @@ gn_wc_fraction(const gn_wc_params *p, double sigma, double *f, double *dfds)
   if (!pos(sigma))
     return GN_EDOM;
   double s = p->sigma_star;
-  if (p->fform == GN_WC_EXP_INV) {
+  if (p->fform == GN_WC_FFORM_EXP_INV) {
     double x = s / sigma;
     double e = exp(-x);
     *f = e;

@@ -1,4 +1,4 @@
-/* contacts.c -- the micro-macro state of a snapshot (see gn_contacts.h). */
+/* state.c -- the micro-macro state of a snapshot (see gn_state.h). */
 #include <config.h>
 
 #include <math.h>
@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <granum/gn_contacts.h>
+#include <granum/gn_state.h>
 #include "core/util_impl.h"
 
 #define GN_PI 3.14159265358979323846
@@ -14,7 +14,7 @@
 void
 gn_state_opts_init(gn_state_opts *o)
 {
-  o->want = GN_STATE_ALL;
+  o->want = GN_STATE_WANT_ALL;
   o->cmin = 4;
   o->single_pass = 0;
   o->mu = NAN;
@@ -102,25 +102,25 @@ mi(const gn_box *b, const double *a, const double *c, double d[3])
 }
 
 int
-gn_contact_branch(const gn_snapshot *s, size_t c, double l[3])
+gn_state_branch(const gn_snapshot *s, size_t c, double l[3])
 {
-  if (s->has & GN_HAS_BRANCH) {
+  if (s->has & GN_SNAPSHOT_HAS_BRANCH) {
     memcpy(l, s->branch + 3 * c, 3 * sizeof *l);
     return 1;
   }
   const double *xi = s->x + 3 * s->i[c];
   size_t j = s->j[c];
-  if (s->has & GN_HAS_CPOINT) {
+  if (s->has & GN_SNAPSHOT_HAS_CPOINT) {
     const double *cp = s->cpoint + 3 * c;
     double a[3], b[3] = { 0, 0, 0 };
     mi(&s->box, xi, cp, a);
-    if (j != GN_NO_PARTICLE)
+    if (j != GN_SNAPSHOT_NO_PARTICLE)
       mi(&s->box, s->x + 3 * j, cp, b);
     for (int k = 0; k < 3; k++)
       l[k] = a[k] - b[k];
     return 1;
   }
-  if (j == GN_NO_PARTICLE) {
+  if (j == GN_SNAPSHOT_NO_PARTICLE) {
     l[0] = l[1] = l[2] = NAN;
     return 0;
   }
@@ -146,7 +146,7 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
     for (size_t c = 0; c < s->m; c++) {
       if (closed && !closed[c])
         continue;
-      if (s->j[c] == GN_NO_PARTICLE)
+      if (s->j[c] == GN_SNAPSHOT_NO_PARTICLE)
         continue;
       start[s->i[c] + 1]++;
       start[s->j[c] + 1]++;
@@ -159,7 +159,7 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
       if (closed && !closed[c])
         continue;
       size_t i = s->i[c], j = s->j[c];
-      if (j == GN_NO_PARTICLE)
+      if (j == GN_SNAPSHOT_NO_PARTICLE)
         continue;
       adj[fill[i]++] = j;
       adj[fill[j]++] = i;
@@ -196,7 +196,7 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
 static int
 is_closed(const gn_snapshot *s, size_t c)
 {
-  return !(s->has & GN_HAS_DELTA) || !(s->delta[c] < 0);
+  return !(s->has & GN_SNAPSHOT_HAS_DELTA) || !(s->delta[c] < 0);
 }
 
 /* *closed = NULL when every contact is closed (no overlaps, or none
@@ -205,7 +205,7 @@ static int
 closed_mask(const gn_snapshot *s, unsigned char **closed)
 {
   *closed = NULL;
-  if (!(s->has & GN_HAS_DELTA))
+  if (!(s->has & GN_SNAPSHOT_HAS_DELTA))
     return GN_OK;
   size_t c = 0;
   while (c < s->m && is_closed(s, c))
@@ -229,15 +229,15 @@ count_contacts(const gn_snapshot *s, gn_state_work *w)
     if (!is_closed(s, c))
       continue;
     w->count[s->i[c]]++;
-    if (s->j[c] != GN_NO_PARTICLE)
+    if (s->j[c] != GN_SNAPSHOT_NO_PARTICLE)
       w->count[s->j[c]]++;
   }
 }
 
 int
-gn_contacts_rattlers(const gn_snapshot *s, int cmin, int single_pass,
-                     gn_state_work *w, unsigned char *gone, double *n4,
-                     double *m4, gn_errctx *e)
+gn_state_rattlers(const gn_snapshot *s, int cmin, int single_pass,
+                  gn_state_work *w, unsigned char *gone, double *n4, double *m4,
+                  gn_errctx *e)
 {
   if (cmin < 1)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "cmin must be at least 1");
@@ -305,13 +305,13 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   if (!(o->strong_tol >= 0 && o->strong_tol < 1))
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "the strong/weak tolerance must be in [0, 1)");
-  unsigned want = o->want & GN_STATE_ALL;
-  if (want & GN_STATE_SUBNET)
-    want |= GN_STATE_CLASSES;
-  if (want & GN_STATE_RATTLERS)
-    want |= GN_STATE_COORD | GN_STATE_NU;
-  if (want & GN_STATE_FABRIC_V)
-    want |= GN_STATE_NU | GN_STATE_COORD;
+  unsigned want = o->want & GN_STATE_WANT_ALL;
+  if (want & GN_STATE_WANT_SUBNET)
+    want |= GN_STATE_WANT_CLASSES;
+  if (want & GN_STATE_WANT_RATTLERS)
+    want |= GN_STATE_WANT_COORD | GN_STATE_WANT_NU;
+  if (want & GN_STATE_WANT_FABRIC_V)
+    want |= GN_STATE_WANT_NU | GN_STATE_WANT_COORD;
 
   memset(st, 0, sizeof *st);
   st->step = s->step;
@@ -330,7 +330,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   const double vol_k = 4.0 * GN_PI / 3.0;
 
   /* ---- particles: nu, <r> */
-  if (want & GN_STATE_NU) {
+  if (want & GN_STATE_WANT_NU) {
     double rs = 0, vs = 0;
     for (size_t p = 0; p < n; p++) {
       double r = s->r[p];
@@ -342,19 +342,20 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   }
 
   /* ---- one pass over the contacts */
-  int need_counts = (want & (GN_STATE_COORD | GN_STATE_RATTLERS)) != 0;
+  int need_counts
+      = (want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS)) != 0;
   int need_geom = (want
-                   & (GN_STATE_STRESS | GN_STATE_FABRIC | GN_STATE_FABRIC_V
-                      | GN_STATE_CLASSES))
+                   & (GN_STATE_WANT_STRESS | GN_STATE_WANT_FABRIC
+                      | GN_STATE_WANT_FABRIC_V | GN_STATE_WANT_CLASSES))
                   != 0;
   if (need_counts) {
-    if (work_reserve(w, n, (want & GN_STATE_RATTLERS) ? m : 0) != GN_OK)
+    if (work_reserve(w, n, (want & GN_STATE_WANT_RATTLERS) ? m : 0) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
     memset(w->count, 0, n * sizeof *w->count);
   }
   double sig[9] = { 0 }, fab[9] = { 0 }, fabv[9] = { 0 };
   double nfab = 0, fnsum = 0, nfn = 0;
-  int has_delta = (s->has & GN_HAS_DELTA) != 0;
+  int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
   /* nothing asked that needs the contacts (e.g. nu alone): no pass */
   size_t pass_end = need_counts || need_geom ? m : 0;
   for (size_t c = 0; c < pass_end; c++) {
@@ -364,56 +365,58 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
     }
     size_t i = s->i[c], j = s->j[c];
     st->contacts++;
-    if (j == GN_NO_PARTICLE)
+    if (j == GN_SNAPSHOT_NO_PARTICLE)
       st->walls++;
     if (need_counts) {
       w->count[i]++;
-      if (j != GN_NO_PARTICLE)
+      if (j != GN_SNAPSHOT_NO_PARTICLE)
         w->count[j]++;
     }
     if (!need_geom)
       continue;
     double l[3];
-    if (!gn_contact_branch(s, c, l)) {
-      st->flags |= GN_STATE_WALL_NOGEOM;
+    if (!gn_state_branch(s, c, l)) {
+      st->flags |= GN_STATE_FLAG_WALL_NOGEOM;
       continue;
     }
     const double *f = s->f + 3 * c;
-    if (want & GN_STATE_STRESS)
+    if (want & GN_STATE_WANT_STRESS)
       outer_add(sig, f, l, 1.0);
-    if (!(want & (GN_STATE_FABRIC | GN_STATE_FABRIC_V | GN_STATE_CLASSES)))
+    if (!(want
+          & (GN_STATE_WANT_FABRIC | GN_STATE_WANT_FABRIC_V
+             | GN_STATE_WANT_CLASSES)))
       continue;
     double nv[3];
     if (!unit(l, nv)) {
-      st->flags |= GN_STATE_ZERO_BRANCH;
+      st->flags |= GN_STATE_FLAG_ZERO_BRANCH;
       continue;
     }
-    if (want & GN_STATE_FABRIC) {
+    if (want & GN_STATE_WANT_FABRIC) {
       outer_add(fab, nv, nv, 1.0);
       nfab += 1;
     }
-    if (want & GN_STATE_FABRIC_V) {
+    if (want & GN_STATE_WANT_FABRIC_V) {
       double ri = s->r[i];
-      double rj = j == GN_NO_PARTICLE ? 0.0 : s->r[j];
+      double rj = j == GN_SNAPSHOT_NO_PARTICLE ? 0.0 : s->r[j];
       outer_add(fabv, nv, nv, ri * ri * ri + rj * rj * rj);
     }
-    if (want & GN_STATE_CLASSES) {
+    if (want & GN_STATE_WANT_CLASSES) {
       fnsum += gn_dot3(f, nv);
       nfn += 1;
     }
   }
   if (pass_end == m && st->contacts == 0)
-    st->flags |= GN_STATE_NO_CONTACTS;
+    st->flags |= GN_STATE_FLAG_NO_CONTACTS;
   double sgn = o->tension_positive ? -1.0 : 1.0;
 
-  if (want & GN_STATE_COORD) {
+  if (want & GN_STATE_WANT_COORD) {
     double M = 0;
     for (size_t p = 0; p < n; p++)
       M += (double)w->count[p];
     st->M = M;
     st->C = M / (double)n;
   }
-  if (want & GN_STATE_RATTLERS) {
+  if (want & GN_STATE_WANT_RATTLERS) {
     unsigned char *closed;
     if (closed_mask(s, &closed) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
@@ -424,7 +427,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       st->Cstar = st->M4 / st->N4;
     } else {
       st->Cstar = NAN;
-      st->flags |= GN_STATE_NO_RATTLER_FREE;
+      st->flags |= GN_STATE_FLAG_NO_RATTLER_FREE;
     }
     double vs = 0;
     for (size_t p = 0; p < n; p++)
@@ -432,27 +435,27 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
         vs += s->r[p] * s->r[p] * s->r[p];
     st->nustar = vol_k * vs / V;
   }
-  if (want & GN_STATE_STRESS) {
+  if (want & GN_STATE_WANT_STRESS) {
     double kin[9] = { 0 };
-    if ((s->has & GN_HAS_V) && (s->has & GN_HAS_MASS)) {
+    if ((s->has & GN_SNAPSHOT_HAS_V) && (s->has & GN_SNAPSHOT_HAS_MASS)) {
       for (size_t p = 0; p < n; p++)
         outer_add(kin, s->v + 3 * p, s->v + 3 * p, s->mass[p]);
     } else {
-      st->flags |= GN_STATE_NO_KINETIC;
+      st->flags |= GN_STATE_FLAG_NO_KINETIC;
     }
     for (int q = 0; q < 9; q++) {
       st->sigma_kin[q] = sgn * kin[q] / V;
       st->sigma[q] = sgn * (sig[q] + kin[q]) / V;
     }
   }
-  if (want & GN_STATE_FABRIC) {
+  if (want & GN_STATE_WANT_FABRIC) {
     memcpy(st->fabric, fab, sizeof fab);
     if (nfab > 0)
       scale9(st->fabric, 1.0 / nfab);
     else
       fill9(st->fabric, NAN);
   }
-  if (want & GN_STATE_FABRIC_V) {
+  if (want & GN_STATE_WANT_FABRIC_V) {
     memcpy(st->fabric_v, fabv, sizeof fabv);
     scale9(st->fabric_v, vol_k / V);
     st->Fv = st->fabric_v[0] + st->fabric_v[4] + st->fabric_v[8];
@@ -460,15 +463,15 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   }
 
   /* ---- second pass: classes and sub-networks (need <f_n>) */
-  if (want & GN_STATE_CLASSES) {
+  if (want & GN_STATE_WANT_CLASSES) {
     int have_mu = !isnan(o->mu);
     if (!have_mu)
-      st->flags |= GN_STATE_NO_MU;
+      st->flags |= GN_STATE_FLAG_NO_MU;
     if (nfn == 0) {
       st->fn_mean = NAN;
       st->n_sliding = st->n_sticking = NAN;
       st->n_wsl = st->n_wst = st->n_ssl = st->n_sst = NAN;
-      if (want & GN_STATE_SUBNET) {
+      if (want & GN_STATE_WANT_SUBNET) {
         fill9(st->fabric_strong, NAN);
         fill9(st->fabric_weak, NAN);
       }
@@ -484,12 +487,12 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
     double ns = 0, nw = 0, nsl = 0, nst = 0;
     double wsl = 0, wst = 0, ssl = 0, sst = 0;
     double thresh = 1.0 - o->slide_tol;
-    int has_ft = (s->has & GN_HAS_FT) != 0;
+    int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
     for (size_t c = 0; c < m; c++) {
       if (has_delta && s->delta[c] < 0)
         continue;
       double l[3], nv[3];
-      if (!gn_contact_branch(s, c, l) || !unit(l, nv))
+      if (!gn_state_branch(s, c, l) || !unit(l, nv))
         continue;
       const double *f = s->f + 3 * c;
       double fn = gn_dot3(f, nv);
@@ -498,7 +501,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
         ns += 1;
       else
         nw += 1;
-      if (want & GN_STATE_SUBNET) {
+      if (want & GN_STATE_WANT_SUBNET) {
         outer_add(strong ? ss : sw, f, l, 1.0);
         outer_add(strong ? fs : fw, nv, nv, 1.0);
       }
@@ -540,7 +543,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       st->n_sliding = st->n_sticking = NAN;
       st->n_wsl = st->n_wst = st->n_ssl = st->n_sst = NAN;
     }
-    if (want & GN_STATE_SUBNET) {
+    if (want & GN_STATE_WANT_SUBNET) {
       for (int q = 0; q < 9; q++) {
         st->sigma_strong[q] = sgn * ss[q] / V;
         st->sigma_weak[q] = sgn * sw[q] / V;

@@ -1,10 +1,10 @@
 /* io_text.h -- private: the text machinery of the dump readers.
  *
- * gn_text: a buffered line source over zlib's gzFile, so plain and gzip'ed
+ * gni_text: a buffered line source over zlib's gzFile, so plain and gzip'ed
  * files (and stdin, "-") read the same way; lines are handed out
  * NUL-terminated in place (no copy), with their 1-based line number.
  *
- * gn_text_double: an exact, fast decimal-to-double field parser (the hot
+ * gni_text_double: an exact, fast decimal-to-double field parser (the hot
  * path of every text reader).  It returns the correctly rounded double
  * (the same bits as strtod in round-to-nearest) for every input:
  *   - m * 10^q with m <= 2^53, |q| <= 22: one IEEE multiply or divide of two
@@ -33,83 +33,83 @@
  * (exponent under -21: overlaps, torques) the scan is wasted and the field
  * costs 1.2-1.5x strtod's.  An Eisel-Lemire path would close that gap.
  */
-#ifndef GN_IO_TEXT_H
-#define GN_IO_TEXT_H
+#ifndef GN_IO_TEXT_IMPL_H
+#define GN_IO_TEXT_IMPL_H
 
 #include <stddef.h>
 #include <string.h>
 
 #include <granum/gn_error.h>
 
-typedef struct gn_text gn_text;
+typedef struct gni_text gni_text;
 
 /* Open path ("-" = stdin).  GN_EIO with the reason in e when it cannot. */
-int gn_text_open(gn_text **t, const char *path, gn_errctx *e);
-void gn_text_close(gn_text **t);
+int gni_text_open(gni_text **t, const char *path, gn_errctx *e);
+void gni_text_close(gni_text **t);
 /* The next line (without '\n' and a trailing '\r'), NUL-terminated, valid
  * until the next call; *len its length.  GN_OK, GN_EOF or GN_EIO/GN_ENOMEM
  * (with e filled). */
-int gn_text_line(gn_text *t, char **line, size_t *len, gn_errctx *e);
-/* Push the last line back: the next gn_text_line returns it again. */
-void gn_text_unget(gn_text *t);
+int gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e);
+/* Push the last line back: the next gni_text_line returns it again. */
+void gni_text_unget(gni_text *t);
 /* The 1-based number of the last line returned, and the file name. */
-long gn_text_lineno(const gn_text *t);
-const char *gn_text_path(const gn_text *t);
+long gni_text_lineno(const gni_text *t);
+const char *gni_text_path(const gni_text *t);
 
 /* Field parsers.  *p points at the first character of a field (no leading
  * blanks); on success *p is advanced past the field, which must end at a
  * blank (' ', '\t') or the end of the string.  Return 0 on success,
- * GN_TEXT_NOTNUM when the field is not a number, GN_TEXT_NONFINITE when it
+ * GNI_TEXT_NOTNUM when the field is not a number, GNI_TEXT_NONFINITE when it
  * is nan or inf (any spelling strtod takes; *v is then set). */
-enum { GN_TEXT_NOTNUM = 1, GN_TEXT_NONFINITE = 2 };
-int gn_text_double(char **p, double *v);
+enum { GNI_TEXT_NOTNUM = 1, GNI_TEXT_NONFINITE = 2 };
+int gni_text_double(char **p, double *v);
 /* A long integer field: decimal digits with an optional sign, exact over
- * the whole range of long (beyond it: GN_TEXT_NOTNUM); a field such as
+ * the whole range of long (beyond it: GNI_TEXT_NOTNUM); a field such as
  * "17.0" or "1.7e1" whose nearest double is an integer below 2^53 in
  * magnitude is accepted too (LIGGGHTS prints ids as doubles). */
-int gn_text_long(char **p, long *v);
+int gni_text_long(char **p, long *v);
 /* Skip blanks / skip one field; return the new position. */
 static inline char *
-gn_text_skip_blanks(char *p)
+gni_text_skip_blanks(char *p)
 {
   while (*p == ' ' || *p == '\t')
     p++;
   return p;
 }
 static inline char *
-gn_text_skip_field(char *p)
+gni_text_skip_field(char *p)
 {
   while (*p && *p != ' ' && *p != '\t')
     p++;
   return p;
 }
 /* The number of blank-separated fields of a line. */
-size_t gn_text_count_fields(const char *p);
+size_t gni_text_count_fields(const char *p);
 /* 1 when p begins with the word w, followed by a blank or the end (the
  * "ITEM: NAME" test of the native and LAMMPS readers). */
 static inline int
-gn_text_word_is(const char *p, const char *w)
+gni_text_word_is(const char *p, const char *w)
 {
   size_t n = strlen(w);
   return strncmp(p, w, n) == 0 && (p[n] == '\0' || p[n] == ' ' || p[n] == '\t');
 }
 /* The next line that has a field: blank lines are skipped, and so are
  * lines whose first non-blank character is `comment` (0: no comments).
- * Returns as gn_text_line; gn_text_lineno then names the last line read,
+ * Returns as gni_text_line; gni_text_lineno then names the last line read,
  * skipped ones included (also after GN_EOF).  Inline: the row loop of the
  * native reader calls it once per row. */
 static inline int
-gn_text_next_content(gn_text *t, char **line, int comment, gn_errctx *e)
+gni_text_next_content(gni_text *t, char **line, int comment, gn_errctx *e)
 {
   size_t len;
   for (;;) {
-    int rc = gn_text_line(t, line, &len, e);
+    int rc = gni_text_line(t, line, &len, e);
     if (rc != GN_OK)
       return rc;
-    const char *p = gn_text_skip_blanks(*line);
+    const char *p = gni_text_skip_blanks(*line);
     if (*p != '\0' && *p != comment)
       return GN_OK;
   }
 }
 
-#endif /* GN_IO_TEXT_H */
+#endif /* GN_IO_TEXT_IMPL_H */

@@ -1,4 +1,4 @@
-/* test-contacts.c -- gn_contacts on hand-made snapshots whose every
+/* test-state.c -- gn_state on hand-made snapshots whose every
  * quantity is known in closed form (derived by hand in the comments of each
  * case; no value here was copied from the code's output):
  *   1. a pair (frictional force, non-symmetric stress, sliding test);
@@ -21,7 +21,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include <granum/gn_contacts.h>
+#include <granum/gn_state.h>
 #include "tap.h"
 
 #define EPS8 (8 * DBL_EPSILON)
@@ -93,7 +93,7 @@ pair(void)
   tap_near(st.nu, 2 * (PI / 6) / 125, EPS8, 0, "pair: nu = 2 (pi/6)/125");
   tap_ok(st.M == 2 && st.C == 1, "pair: M = 2, C = 1");
   tap_ok(st.N4 == 0 && st.phi_r == 1 && isnan(st.Cstar)
-             && (st.flags & GN_STATE_NO_RATTLER_FREE),
+             && (st.flags & GN_STATE_FLAG_NO_RATTLER_FREE),
          "pair, cmin 4: both rattlers, C* nan with its flag");
   tap_ok(st.sigma[0] == 2.0 / 125 && st.sigma[3] == 1.0 / 125
              && st.sigma[1] == 0 && st.sigma[4] == 0 && st.sigma[8] == 0,
@@ -122,7 +122,7 @@ pair(void)
   compute(&s, &o, &st);
   tap_ok(st.N4 == 2 && st.M4 == 2 && st.Cstar == 1 && st.phi_r == 0,
          "pair, cmin 1: no rattler, C* = 1");
-  tap_ok(isnan(st.n_sliding) && (st.flags & GN_STATE_NO_MU),
+  tap_ok(isnan(st.n_sliding) && (st.flags & GN_STATE_FLAG_NO_MU),
          "pair: no mu -> sliding nan, flagged");
   /* tension positive: the same tensor with the opposite sign */
   o.tension_positive = 1;
@@ -131,14 +131,14 @@ pair(void)
          "pair: tension-positive flips the sign");
   /* only the fabric asked for: nothing else computed */
   gn_state_opts_init(&o);
-  o.want = GN_STATE_FABRIC;
+  o.want = GN_STATE_WANT_FABRIC;
   compute(&s, &o, &st);
-  tap_ok(st.done == GN_STATE_FABRIC && st.fabric[0] == 1 && st.sigma[0] == 0
-             && st.C == 0 && st.nu == 0,
+  tap_ok(st.done == GN_STATE_WANT_FABRIC && st.fabric[0] == 1
+             && st.sigma[0] == 0 && st.C == 0 && st.nu == 0,
          "pair: want = fabric computes the fabric only");
-  o.want = GN_STATE_NU;
+  o.want = GN_STATE_WANT_NU;
   compute(&s, &o, &st);
-  tap_ok(st.done == GN_STATE_NU && st.nu > 0 && st.contacts == 0
+  tap_ok(st.done == GN_STATE_WANT_NU && st.nu > 0 && st.contacts == 0
              && st.flags == 0,
          "pair: want = nu: no pass over the contacts (none counted, no flag)");
   gn_snapshot_free(&s);
@@ -361,31 +361,31 @@ across(void)
            "across the boundary, by centres: sxx = 0.8/V");
   tap_ok(st.fabric[0] == 1, "across: fabric along x");
   double l[3];
-  gn_contact_branch(&s, 0, l);
+  gn_state_branch(&s, 0, l);
   tap_near(l[0], 0.8, 1e-14, 0, "across: branch vector +0.8 (minimum image)");
   /* unwrapped coordinates (i three boxes further, image flag 3): the same
    * contact; |d| > 3L/2 goes through nearbyint, as gn_box_min_image */
   s.x[0] = 30.4;
-  gn_contact_branch(&s, 0, l);
+  gn_state_branch(&s, 0, l);
   double ref[3];
   gn_box_min_image(&s.box, s.x, s.x + 3, ref);
   tap_ok(l[0] == ref[0] && fabs(l[0] - 0.8) <= 1e-14,
          "across, unwrapped by 3 boxes: l = 0.8 = gn_box_min_image's");
   s.x[0] = -9.6; /* d = -19.2: one box the other way, +2 L */
-  gn_contact_branch(&s, 0, l);
+  gn_state_branch(&s, 0, l);
   gn_box_min_image(&s.box, s.x, s.x + 3, ref);
   tap_ok(l[0] == ref[0] && fabs(l[0] - 0.8) <= 1e-14,
          "across, unwrapped by -2 boxes: l = 0.8 = gn_box_min_image's");
   s.x[0] = 0.4;
   /* by the contact point at x = 0 (= 10): l = mi(0.4 - 0) - mi(9.6 - 0) */
-  gn_snapshot_reserve_contacts(&s, 1, GN_HAS_CPOINT);
+  gn_snapshot_reserve_contacts(&s, 1, GN_SNAPSHOT_HAS_CPOINT);
   s.cpoint[0] = 10;
   s.cpoint[1] = 5;
   s.cpoint[2] = 5;
   compute(&s, &o, &st);
   tap_near(st.sigma[0], 0.8e-3, 1e-14, 0, "across, by contact point: 0.8/V");
   /* by the branch field, which takes precedence */
-  gn_snapshot_reserve_contacts(&s, 1, GN_HAS_BRANCH);
+  gn_snapshot_reserve_contacts(&s, 1, GN_SNAPSHOT_HAS_BRANCH);
   s.branch[0] = 0.75;
   s.branch[1] = 0;
   s.branch[2] = 0;
@@ -401,7 +401,7 @@ across(void)
   add_p(&s, 1, 2.0, 0.4, 5, 0.64);
   add_p(&s, 2, 1.5, 9.6, 5, 0.64);
   add_c(&s, 0, 1, 1, 0, 0);
-  gn_contact_branch(&s, 0, l);
+  gn_state_branch(&s, 0, l);
   tap_ok(fabs(l[0] - 1.0) <= 1e-15 && fabs(l[1] - 0.8) <= 1e-14 && l[2] == 0,
          "triclinic box: the branch vector through the tilted boundary is "
          "(1.0, 0.8, 0)");
@@ -455,10 +455,10 @@ cascade(void)
   unsigned char gone[7];
   double n4, m4;
   gn_errctx e;
-  int rc = gn_contacts_rattlers(&s, 4, 0, &work, gone, &n4, &m4, &e);
+  int rc = gn_state_rattlers(&s, 4, 0, &work, gone, &n4, &m4, &e);
   tap_ok(rc == GN_OK && gone[5] && gone[6] && !gone[0] && !gone[4] && n4 == 5
              && m4 == 20,
-         "gn_contacts_rattlers: particles 5 and 6 are the rattlers");
+         "gn_state_rattlers: particles 5 and 6 are the rattlers");
   gn_snapshot_free(&s);
 }
 
@@ -473,7 +473,8 @@ walls_and_more(void)
   gn_snapshot_init(&s);
   s.step = 6;
   box(&s, -1, 1, 0, 0, 0);
-  gn_snapshot_reserve_particles(&s, 2, GN_HAS_V | GN_HAS_MASS);
+  gn_snapshot_reserve_particles(&s, 2,
+                                GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS);
   add_p(&s, 1, 0, 0, 0.5, 0.5);
   add_p(&s, 2, 0, 0, -0.6, 0.5);
   s.v[0] = 1;
@@ -481,8 +482,9 @@ walls_and_more(void)
   s.mass[0] = 2;
   s.v[3] = s.v[4] = s.v[5] = 0;
   s.mass[1] = 1;
-  gn_snapshot_reserve_contacts(&s, 2, GN_HAS_CPOINT | GN_HAS_DELTA);
-  add_c(&s, 0, GN_NO_PARTICLE, 0, 0, 3);
+  gn_snapshot_reserve_contacts(&s, 2,
+                               GN_SNAPSHOT_HAS_CPOINT | GN_SNAPSHOT_HAS_DELTA);
+  add_c(&s, 0, GN_SNAPSHOT_NO_PARTICLE, 0, 0, 3);
   s.cpoint[0] = s.cpoint[1] = s.cpoint[2] = 0;
   s.delta[0] = 0;
   add_c(&s, 0, 1, 0, 0, 7);
@@ -500,22 +502,23 @@ walls_and_more(void)
          "wall contact counts for its particle only");
   tap_ok(st.sigma[8] == 1.5 / 8, "wall: sigma_zz = f l / V with l = x - c");
   tap_ok(st.sigma_kin[0] == 2.0 / 8 && st.sigma[0] == 2.0 / 8
-             && !(st.flags & GN_STATE_NO_KINETIC),
+             && !(st.flags & GN_STATE_FLAG_NO_KINETIC),
          "kinetic part m v v / V, compression positive");
   tap_ok(st.fabric[8] == 1, "wall contact in the fabric");
   /* without the contact point the wall contact has no lever arm */
-  s.has &= ~(unsigned)GN_HAS_CPOINT;
+  s.has &= ~(unsigned)GN_SNAPSHOT_HAS_CPOINT;
   compute(&s, &o, &st);
-  tap_ok(st.sigma[8] == 0 && (st.flags & GN_STATE_WALL_NOGEOM) && st.M == 1
-             && (st.flags & GN_STATE_NO_CONTACTS) == 0,
+  tap_ok(st.sigma[8] == 0 && (st.flags & GN_STATE_FLAG_WALL_NOGEOM) && st.M == 1
+             && (st.flags & GN_STATE_FLAG_NO_CONTACTS) == 0,
          "wall without geometry: counted, out of the stress, flagged");
   /* zero contacts */
   s.m = 0;
-  s.has &= ~(unsigned)(GN_HAS_V | GN_HAS_MASS);
+  s.has &= ~(unsigned)(GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS);
   compute(&s, &o, &st);
-  tap_ok((st.flags & GN_STATE_NO_CONTACTS) && (st.flags & GN_STATE_NO_KINETIC)
-             && st.C == 0 && st.sigma[0] == 0 && isnan(st.fabric[0])
-             && isnan(st.fn_mean) && st.phi_r == 1,
+  tap_ok((st.flags & GN_STATE_FLAG_NO_CONTACTS)
+             && (st.flags & GN_STATE_FLAG_NO_KINETIC) && st.C == 0
+             && st.sigma[0] == 0 && isnan(st.fabric[0]) && isnan(st.fn_mean)
+             && st.phi_r == 1,
          "zero contacts: C = 0, stress 0, fabric and <f_n> nan, flagged");
   /* bad options and a bad box */
   gn_errctx e;

@@ -1,4 +1,4 @@
-/* gn_contacts.h -- the micro-macro state of one snapshot: volume fraction,
+/* gn_state.h -- the micro-macro state of one snapshot: volume fraction,
  * coordination number, rattlers, stress, fabric, strong/weak and
  * sliding/sticking contact classes.
  *
@@ -18,12 +18,12 @@
  *  - n = l/|l| is the contact normal (pointing into i), the normal force
  *    f_n = f.n (> 0 for repulsion); the tangential force is the snapshot's
  *    ft when present, else f - f_n n;
- *  - wall contacts (j = GN_NO_PARTICLE) count as contacts of particle i
- *    (in M, C, C*, the rattler test, fabric and the classes) and enter the
+ *  - wall contacts (j = GN_SNAPSHOT_NO_PARTICLE) count as contacts of particle
+ * i (in M, C, C*, the rattler test, fabric and the classes) and enter the
  *    stress with l = the branch field (read as the vector from the contact
  *    point to the centre of i), else x_i - c from the contact point.  A
  *    wall contact with neither has no lever arm: it is counted, but left
- *    out of stress and fabric, and GN_STATE_WALL_NOGEOM is set;
+ *    out of stress and fabric, and GN_STATE_FLAG_WALL_NOGEOM is set;
  *  - a contact with an overlap field delta < 0 is open (kumar-2014 §2.1:
  *    only delta >= 0 contributes to the force network) and is skipped
  *    entirely; the number skipped is reported.
@@ -56,8 +56,8 @@
  * in the workspace).  Only what o->want asks for is computed; the
  * workspace holds O(N + M) indices and only when rattlers are asked.
  */
-#ifndef GN_CONTACTS_H
-#define GN_CONTACTS_H
+#ifndef GN_STATE_H
+#define GN_STATE_H
 
 #include <stddef.h>
 
@@ -70,31 +70,31 @@ extern "C" {
 
 /* What to compute (gn_state_opts.want); each bit brings in what it needs. */
 enum {
-  GN_STATE_NU = 1u << 0,       /* V, nu, <r> */
-  GN_STATE_COORD = 1u << 1,    /* M, C */
-  GN_STATE_RATTLERS = 1u << 2, /* N4, M4, C*, phi_r, nu* */
-  GN_STATE_STRESS = 1u << 3,   /* contact stress (+ kinetic when present) */
-  GN_STATE_FABRIC = 1u << 4,   /* Eq. 16 */
-  GN_STATE_FABRIC_V = 1u << 5, /* Eq. 15, F_v, g3 */
-  GN_STATE_CLASSES = 1u << 6,  /* <f_n>, strong/weak, sliding, wsl.. sst */
-  GN_STATE_SUBNET = 1u << 7,   /* stress and fabric of strong and weak */
-  GN_STATE_ALL = (1u << 8) - 1
+  GN_STATE_WANT_NU = 1u << 0,       /* V, nu, <r> */
+  GN_STATE_WANT_COORD = 1u << 1,    /* M, C */
+  GN_STATE_WANT_RATTLERS = 1u << 2, /* N4, M4, C*, phi_r, nu* */
+  GN_STATE_WANT_STRESS = 1u << 3, /* contact stress (+ kinetic when present) */
+  GN_STATE_WANT_FABRIC = 1u << 4, /* Eq. 16 */
+  GN_STATE_WANT_FABRIC_V = 1u << 5, /* Eq. 15, F_v, g3 */
+  GN_STATE_WANT_CLASSES = 1u << 6,  /* <f_n>, strong/weak, sliding, wsl.. sst */
+  GN_STATE_WANT_SUBNET = 1u << 7,   /* stress and fabric of strong and weak */
+  GN_STATE_WANT_ALL = (1u << 8) - 1
 };
 
 /* Flag bits of gn_state.flags (the `flags` column of granum-state(1)). */
 enum {
-  GN_STATE_NO_CONTACTS = 1,     /* no (closed) contact: fabric, <f_n> NaN */
-  GN_STATE_WALL_NOGEOM = 2,     /* a wall contact without branch or contact
-                                   point was left out of stress and fabric */
-  GN_STATE_NO_KINETIC = 4,      /* no velocities or masses: kinetic part 0 */
-  GN_STATE_ZERO_BRANCH = 8,     /* a contact with |l| = 0 (coincident centres):
-                                   left out of fabric and classes */
-  GN_STATE_NO_MU = 16,          /* sliding classes asked without mu: NaN */
-  GN_STATE_NO_RATTLER_FREE = 32 /* every particle is a rattler: C* NaN */
+  GN_STATE_FLAG_NO_CONTACTS = 1, /* no (closed) contact: fabric, <f_n> NaN */
+  GN_STATE_FLAG_WALL_NOGEOM = 2, /* a wall contact without branch or contact
+                               point was left out of stress and fabric */
+  GN_STATE_FLAG_NO_KINETIC = 4,  /* no velocities or masses: kinetic part 0 */
+  GN_STATE_FLAG_ZERO_BRANCH = 8, /* a contact with |l| = 0 (coincident centres):
+                               left out of fabric and classes */
+  GN_STATE_FLAG_NO_MU = 16,      /* sliding classes asked without mu: NaN */
+  GN_STATE_FLAG_NO_RATTLER_FREE = 32 /* every particle is a rattler: C* NaN */
 };
 
 typedef struct {
-  unsigned want;        /* GN_STATE_* bits [GN_STATE_ALL] */
+  unsigned want;        /* GN_STATE_* bits [GN_STATE_WANT_ALL] */
   int cmin;             /* rattler: fewer than cmin contacts [4] */
   int single_pass;      /* 1: one pass of the rattler test, no removal [0] */
   double mu;            /* friction coefficient for sliding; NaN = none */
@@ -117,7 +117,7 @@ typedef struct {
   size_t contacts;         /* contact records used (closed; pairs + walls) */
   size_t walls;            /* of which wall contacts */
   size_t open;             /* records skipped for delta < 0 (these three
-                              when any bit but GN_STATE_NU is asked) */
+                              when any bit but GN_STATE_WANT_NU is asked) */
   double volume;           /* V, box volume */
   double rmean;            /* <r>, mean radius */
   double nu;               /* sum V_p / V */
@@ -159,7 +159,7 @@ void gn_state_work_free(gn_state_work *w);
 /* The branch vector l of contact c (from j to i; see above) into l.
  * Returns 1 when it is defined, 0 for a wall contact without branch or
  * contact point. */
-int gn_contact_branch(const gn_snapshot *s, size_t c, double l[3]);
+int gn_state_branch(const gn_snapshot *s, size_t c, double l[3]);
 
 /* Compute the quantities in o->want (NULL: all, defaults).  Returns GN_OK,
  * GN_EINVAL for bad options (cmin < 1, slide_tol or strong_tol outside
@@ -172,11 +172,11 @@ int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
 /* Rattler removal alone: gone[p] = 1 for the rattlers of s (fewer than
  * cmin contacts; iterated to a fixed point unless single_pass), *n4 and
  * *m4 as in gn_state.  gone has s->n entries (caller-allocated). */
-int gn_contacts_rattlers(const gn_snapshot *s, int cmin, int single_pass,
-                         gn_state_work *w, unsigned char *gone, double *n4,
-                         double *m4, gn_errctx *e);
+int gn_state_rattlers(const gn_snapshot *s, int cmin, int single_pass,
+                      gn_state_work *w, unsigned char *gone, double *n4,
+                      double *m4, gn_errctx *e);
 
 #ifdef __cplusplus
 }
 #endif
-#endif /* GN_CONTACTS_H */
+#endif /* GN_STATE_H */

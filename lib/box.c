@@ -1,0 +1,40 @@
+/* box.c -- the simulation box (gn_box.h). */
+#include <config.h>
+
+#include <math.h>
+
+#include <granum/gn_box.h>
+
+double
+gn_box_volume(const gn_box *b)
+{
+  return (b->hi[0] - b->lo[0]) * (b->hi[1] - b->lo[1]) * (b->hi[2] - b->lo[2]);
+}
+
+void
+gn_box_min_image(const gn_box *b, const double a[3], const double bb[3],
+                 double d[3])
+{
+  double L[3];
+  for (int k = 0; k < 3; k++) {
+    d[k] = a[k] - bb[k];
+    L[k] = b->hi[k] - b->lo[k];
+  }
+  /* triclinic: edge vectors A=(Lx,0,0), B=(xy,Ly,0), C=(xz,yz,Lz); reduce
+   * along z, then y, then x, as LAMMPS's minimum_image does */
+  if (b->periodic[2] && L[2] > 0) {
+    double n = nearbyint(d[2] / L[2]);
+    d[2] -= n * L[2];
+    d[1] -= n * b->yz;
+    d[0] -= n * b->xz;
+  }
+  if (b->periodic[1] && L[1] > 0) {
+    double n = nearbyint(d[1] / L[1]);
+    d[1] -= n * L[1];
+    d[0] -= n * b->xy;
+  }
+  if (b->periodic[0] && L[0] > 0) {
+    double n = nearbyint(d[0] / L[0]);
+    d[0] -= n * L[0];
+  }
+}
