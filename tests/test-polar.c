@@ -22,7 +22,7 @@
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_sf_legendre.h>
 
-#include <granum/gn_contacts.h>
+#include <granum/gn_state.h>
 #include <granum/gn_polar.h>
 #include <granum/gn_tensor.h>
 
@@ -488,8 +488,8 @@ test_fabric(gsl_rng *rng)
   double x0[3] = { 50, 50, 50 };
   gn_snapshot_add_particle(&s, 1, x0, 1.0);
   gn_snapshot_add_particle(&s, 2, x0, 1.0);
-  gn_snapshot_reserve_contacts(&s, 4000, GN_HAS_BRANCH);
-  s.has |= GN_HAS_BRANCH;
+  gn_snapshot_reserve_contacts(&s, 4000, GN_SNAPSHOT_HAS_BRANCH);
+  s.has |= GN_SNAPSHOT_HAS_BRANCH;
   const double eps[3] = { 0.15, -0.02, 0 };
   for (int k = 0; k < 1000; k++) {
     double x = sample_x(rng, eps), sn = sqrt(1 - x * x);
@@ -506,7 +506,7 @@ test_fabric(gsl_rng *rng)
   }
   gn_state_opts so;
   gn_state_opts_init(&so);
-  so.want = GN_STATE_FABRIC;
+  so.want = GN_STATE_WANT_FABRIC;
   gn_state st;
   gn_state_work w = { 0 };
   gn_errctx e;

@@ -166,7 +166,7 @@ void gn_polar_hist_add(gn_polar_hist *h, double c, double s, double fn,
                        double ft);
 
 /* The direction and forces of contact k of a snapshot (the conventions of
- * gn_contacts.h: branch from j to i, f_n = f.n, f_t = |ft| or
+ * gn_state.h: branch from j to i, f_n = f.n, f_t = |ft| or
  * |f - f_n n|): unit normal n, fn, ft.  Returns 1, or 0 when the contact
  * has no direction (|l| = 0, a wall contact without geometry) or is open
  * (delta < 0, skipped as gn_state_compute does) -- *open tells which. */

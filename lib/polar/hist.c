@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <granum/gn_contacts.h>
+#include <granum/gn_state.h>
 #include <granum/gn_polar.h>
 
 #include "polar/polar_impl.h"
@@ -114,12 +114,12 @@ gn_polar_contact(const gn_snapshot *s, size_t k, double n[3], double *fn,
                  double *ft, int *open)
 {
   *open = 0;
-  if ((s->has & GN_HAS_DELTA) && s->delta[k] < 0) {
+  if ((s->has & GN_SNAPSHOT_HAS_DELTA) && s->delta[k] < 0) {
     *open = 1;
     return 0;
   }
   double l[3];
-  if (!gn_contact_branch(s, k, l))
+  if (!gn_state_branch(s, k, l))
     return 0;
   double len = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
   if (!(len > 0))
@@ -130,7 +130,7 @@ gn_polar_contact(const gn_snapshot *s, size_t k, double n[3], double *fn,
   *fn = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
   double t[3];
   for (int a = 0; a < 3; a++)
-    t[a] = (s->has & GN_HAS_FT) ? s->ft[3 * k + a] : f[a] - *fn * n[a];
+    t[a] = (s->has & GN_SNAPSHOT_HAS_FT) ? s->ft[3 * k + a] : f[a] - *fn * n[a];
   *ft = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
   return 1;
 }
