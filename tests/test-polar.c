@@ -24,6 +24,7 @@
 
 #include <granum/gn_state.h>
 #include <granum/gn_polar.h>
+#include <granum/gn_poly.h>
 #include <granum/gn_tensor.h>
 
 #include "tap.h"
@@ -519,7 +520,8 @@ test_fabric(gsl_rng *rng)
   gn_polar_hist hw;
   gn_polar_hist_init(&hw, 18, GN_POLAR_BINNING_WIDTH, 1, NAN);
   const double z[3] = { 0, 0, 1 };
-  gn_polar_hist_snapshot(&hw, &s, z);
+  gn_polar_hist *hp = &hw;
+  gn_polar_hist_snapshot(&hp, 1, &s, z);
   gn_polar_fit r;
   fit(&hw, GN_POLAR_METHOD_MOMENT, 6, GN_POLAR_WEIGHT_PAPER, &r);
   double ref = 3.75 * (st.fabric[8] - 1.0 / 3.0);
@@ -545,9 +547,205 @@ test_fabric(gsl_rng *rng)
   tap_ok(hw.n == 4000 && hw.skipped == 0, "every contact of the snapshot "
                                           "binned");
   double bad[3] = { 0, 0, 2 };
-  tap_ok(gn_polar_hist_snapshot(&hw, &s, bad) == GN_EINVAL,
+  tap_ok(gn_polar_hist_snapshot(&hp, 1, &s, bad) == GN_EINVAL,
          "axis not a unit vector: GN_EINVAL");
   gn_polar_hist_free(&hw);
+  gn_snapshot_free(&s);
+}
+
+/* a random snapshot: np particles of radii in [0.5, 1.5], m contacts
+ * between random pairs with isotropic normals, exponential normal forces
+ * (mean 1) and tangential forces of mean 0.3, overlaps 0.01 r_i */
+static void
+random_snapshot(gsl_rng *rng, gn_snapshot *s, size_t np, size_t m,
+                int with_delta)
+{
+  gn_snapshot_init(s);
+  s->box.hi[0] = s->box.hi[1] = s->box.hi[2] = 100;
+  for (size_t p = 0; p < np; p++) {
+    double x[3] = { 50, 50, 50 };
+    gn_snapshot_add_particle(s, (long)p + 1, x, 0.5 + gsl_rng_uniform(rng));
+  }
+  unsigned has = GN_HAS_BRANCH | (with_delta ? GN_HAS_DELTA : 0);
+  gn_snapshot_reserve_contacts(s, m, has);
+  s->has |= has;
+  for (size_t k = 0; k < m; k++) {
+    size_t i = gsl_rng_uniform_int(rng, np), j;
+    do
+      j = gsl_rng_uniform_int(rng, np);
+    while (j == i);
+    double n[3];
+    gsl_ran_dir_3d(rng, &n[0], &n[1], &n[2]);
+    double fn = gsl_ran_exponential(rng, 1.0);
+    double t[3], u[3] = { 1, 0, 0 };
+    /* a tangential direction: u - (u.n) n */
+    double un = n[0];
+    for (int a = 0; a < 3; a++)
+      t[a] = u[a] - un * n[a];
+    double tl = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    double ft = gsl_ran_exponential(rng, 0.3);
+    double f[3];
+    for (int a = 0; a < 3; a++)
+      f[a] = fn * n[a] + ft * t[a] / tl;
+    gn_snapshot_add_contact(s, i, j, f);
+    double d = 0.01 * s->r[i];
+    double len = s->r[i] + s->r[j] - d;
+    for (int a = 0; a < 3; a++)
+      s->branch[3 * k + a] = len * n[a];
+    if (with_delta)
+      s->delta[k] = d;
+  }
+}
+
+static void
+test_pdf(gsl_rng *rng)
+{
+  gn_snapshot s;
+  random_snapshot(rng, &s, 200, 40000, 1);
+  gn_polar_pdf_opts o;
+  gn_polar_pdf_opts_init(&o);
+  o.fmax = 6;
+  o.nbins = 30;
+  gn_polar_pdf p;
+  tap_ok(gn_polar_pdf_init(&p, &o) == GN_OK, "pdf: init");
+  const double ax[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  gn_polar_pdf_snapshot(&p, &s, ax);
+  /* isotropic normals: P(|n.a| > chi) = 1 - chi */
+  double zmax = 0;
+  for (int q = 0; q < 3; q++) {
+    double f = (double)p.n_cone[q] / (double)p.n;
+    double z = fabs(f - 0.2) / sqrt(0.2 * 0.8 / (double)p.n);
+    zmax = fmax(zmax, z);
+  }
+  tap_ok(zmax <= 4,
+         "isotropic normals: cone fraction 1 - chi = 0.2 "
+         "(max %.2f sd)",
+         zmax);
+  /* normalised exponential forces: P(f*) = exp(-f*) with the sample mean
+   * (the bin average of exp(-f*) over each bin) */
+  double sum = 0, worst = 0;
+  for (size_t b = 0; b < o.nbins; b++) {
+    double lo, hi, mid, P[GN_POLAR_PDF_NSETS];
+    gn_polar_pdf_bin(&p, b, &lo, &hi, &mid, P);
+    sum += P[0] * (hi - lo);
+    double ref = (exp(-lo) - exp(-hi)) / (hi - lo);
+    double se = sqrt(ref / ((double)p.n * (hi - lo)));
+    if (ref * (hi - lo) * p.n > 50)
+      worst = fmax(worst, fabs(P[0] - ref) / se);
+  }
+  tap_near(sum + (double)p.outside[0] / (double)p.n, 1.0, 1e-12, 0,
+           "pdf: sum P df + the fraction outside = 1");
+  tap_ok(worst <= 5,
+         "pdf of exponential forces: exp(-f*) (max %.2f sd; "
+         "the mean is the sample's)",
+         worst);
+  gn_polar_pdf_free(&p);
+  /* chi -> 1: every cone empty */
+  o.chi = 1;
+  gn_polar_pdf_init(&p, &o);
+  gn_polar_pdf_snapshot(&p, &s, ax);
+  double lo, hi, mid, P[GN_POLAR_PDF_NSETS];
+  gn_polar_pdf_bin(&p, 0, &lo, &hi, &mid, P);
+  tap_ok((p.flags & GN_POLAR_FLAG_EMPTY_CONE) && p.n_cone[2] == 0 && isnan(P[3])
+             && isnan(P[7]) && isfinite(P[0]),
+         "chi = 1: empty cones, their PDF NaN with EMPTY_CONE");
+  gn_polar_pdf_free(&p);
+  o.log = 1;
+  o.fmin = 0;
+  tap_ok(gn_polar_pdf_init(&p, &o) == GN_EINVAL, "log bins from 0: "
+                                                 "GN_EINVAL");
+  o.log = 0;
+  o.chi = 1.5;
+  tap_ok(gn_polar_pdf_init(&p, &o) == GN_EINVAL, "chi > 1: GN_EINVAL");
+  /* no contacts */
+  o.chi = 0.5;
+  gn_polar_pdf_init(&p, &o);
+  s.m = 0;
+  gn_polar_pdf_snapshot(&p, &s, ax);
+  gn_polar_pdf_bin(&p, 0, &lo, &hi, &mid, P);
+  tap_ok((p.flags & GN_POLAR_FLAG_NO_CONTACTS) && isnan(P[0]),
+         "pdf without contacts: NaN with NO_CONTACTS");
+  gn_polar_pdf_free(&p);
+  gn_snapshot_free(&s);
+}
+
+static void
+test_sizes(gsl_rng *rng)
+{
+  gn_snapshot s;
+  random_snapshot(rng, &s, 400, 1600, 0);
+  gn_polar_sizes z;
+  memset(&z, 0, sizeof z);
+  gn_state_work w = { 0 };
+  gn_errctx e;
+  int st = gn_polar_sizes_compute(&z, &s, 5, 4, &w, &e);
+  tap_ok(st == GN_OK && z.nbins == 5, "sizes: computed");
+  /* references counted here, independently: contact ends per class */
+  double ends[5] = { 0 }, npart[5] = { 0 }, vol[5] = { 0 }, vtot = 0;
+  double dref[5] = { 0 };
+  for (size_t k = 0; k < s.m; k++) {
+    size_t ij[2] = { s.i[k], s.j[k] };
+    for (int q = 0; q < 2; q++) {
+      double u = (s.r[ij[q]] - z.rmin) / (z.rmax - z.rmin);
+      int b = (int)(u * 5);
+      ends[b > 4 ? 4 : b] += 1;
+      dref[b > 4 ? 4 : b] += 0.01 * s.r[s.i[k]];
+    }
+  }
+  for (size_t p = 0; p < s.n; p++) {
+    double u = (s.r[p] - z.rmin) / (z.rmax - z.rmin);
+    int b = (int)(u * 5);
+    b = b > 4 ? 4 : b;
+    npart[b] += 1;
+    double v = 4.0 / 3.0 * M_PI * pow(s.r[p], 3);
+    vol[b] += v;
+    vtot += v;
+  }
+  int ok = 1;
+  double Fv[6] = { 0 }, dworst = 0;
+  for (int b = 0; b < 5; b++) {
+    ok &= fabs(z.cls[b].C - ends[b] / npart[b]) <= 1e-12 * ends[b]
+          && z.cls[b].N == (size_t)npart[b];
+    for (int q = 0; q < 6; q++)
+      Fv[q] += z.cls[b].F[q] * vol[b] / vtot;
+    /* overlap r_i + r_j - |l| = 0.01 r_i of the contact's first particle */
+    double dd = fabs(z.cls[b].delta_r * z.rmean - dref[b] / ends[b]);
+    dworst = isfinite(dd) ? fmax(dworst, dd) : INFINITY;
+  }
+  tap_ok(ok, "C(r) = contact ends / particles of each class");
+  gn_state_opts so;
+  gn_state_opts_init(&so);
+  so.want = GN_STATE_FABRIC_V | GN_STATE_RATTLERS;
+  gn_state stt;
+  gn_state_compute(&s, &so, &w, &stt, &e);
+  double F6[6];
+  gn_tensor_sym_from9(stt.fabric_v, F6);
+  double d = 0;
+  for (int q = 0; q < 6; q++)
+    d = fmax(d, fabs(Fv[q] - F6[q]));
+  tap_ok(d <= 1e-12 * fabs(F6[0]) && isfinite(d),
+         "Eq. 14: sum_r (sum V_r / sum V^P) F(r) = the Eq. 15 fabric of "
+         "gn_state (|d| = %.2g)",
+         d);
+  tap_near(z.Cstar, stt.Cstar, 1e-14, 0, "C* as gn_state's");
+  tap_ok(dworst <= 1e-12,
+         "<delta>(r) from r_i + r_j - |l| without a delta "
+         "field (|d| = %.2g)",
+         dworst);
+  /* the theory: its mean over Eq. 7 is C* */
+  gn_poly_dist pd;
+  gn_poly_uniform(&pd, z.rmean, z.rmax / z.rmin);
+  tap_near(gn_poly_coord(&pd, z.cs, 1e-10), z.Cstar, 1e-8, 0,
+           "C_theory averages to C* over Eq. 7");
+  /* equal radii: one class, flagged */
+  for (size_t p = 0; p < s.n; p++)
+    s.r[p] = 1.0;
+  gn_polar_sizes_compute(&z, &s, 5, 4, &w, &e);
+  tap_ok((z.flags & GN_POLAR_FLAG_NOT_DEFINED) && z.cls[0].N == s.n
+             && z.cls[1].N == 0 && isnan(z.cls[1].C),
+         "equal radii: all in class 0, NOT_DEFINED; empty classes NaN");
+  gn_polar_sizes_free(&z);
+  gn_state_work_free(&w);
   gn_snapshot_free(&s);
 }
 
@@ -566,6 +764,8 @@ main(void)
   test_forces(rng);
   test_failures();
   test_fabric(rng);
+  test_pdf(rng);
+  test_sizes(rng);
   gsl_rng_free(rng);
   return tap_done();
 }

@@ -78,6 +78,7 @@
 #include <stddef.h>
 
 #include "gn_error.h"
+#include "gn_contacts.h"
 #include "gn_snapshot.h"
 
 #ifdef __cplusplus
@@ -174,10 +175,10 @@ int gn_polar_contact(const gn_snapshot *s, size_t k, double n[3], double *fn,
                      double *ft, int *open);
 
 /* Add every closed contact of s about the unit axis a (|a| = 1 within
- * 1e-12, else GN_EINVAL); contacts without direction are counted in
- * h->skipped. */
-int gn_polar_hist_snapshot(gn_polar_hist *h, const gn_snapshot *s,
-                           const double a[3]);
+ * 1e-12, else GN_EINVAL) to each of the nh histograms h[] (one pass over
+ * the contacts); contacts without direction are counted in h[k]->skipped. */
+int gn_polar_hist_snapshot(gn_polar_hist *const *h, size_t nh,
+                           const gn_snapshot *s, const double a[3]);
 
 /* The geometry and estimates of bin b. */
 typedef struct {
@@ -251,6 +252,96 @@ double gn_polar_fit_integral(const gn_polar_fit *r, double x_lo, double x_hi);
  * int_0^x Y_l. */
 double gn_polar_Y(int l, double x);
 double gn_polar_Y_int(int l, double x);
+
+/* ---- force PDFs in cones (imole-2014 §IV F) --------------------------- */
+
+/* The normalised normal-force density P(f/<f_all>) of the contacts within
+ * the cone |n.a_k| > chi about each of three axes a_k and of all contacts,
+ * and the same for the tangential force (normalised by <f_t> of all
+ * contacts).  P = count / (n_set df) in each bin of f* = f/<f_all>, so
+ * that sum P df = the fraction of the set inside [fmin, fmax]. */
+typedef struct {
+  size_t nbins; /* force bins [40] */
+  int log;      /* 1: logarithmic bins (geometric edges) [0] */
+  double fmin;  /* lower end of f* [0; 1e-3 with log] */
+  double fmax;  /* upper end of f* [5] */
+  double chi;   /* cone cut-off in [0, 1] [0.8] */
+} gn_polar_pdf_opts;
+
+void gn_polar_pdf_opts_init(gn_polar_pdf_opts *o);
+
+/* Sets of gn_polar_pdf.count: normal all, normal in cones 1-3, tangential
+ * all, tangential in cones 1-3. */
+#define GN_POLAR_PDF_NSETS 8
+
+typedef struct {
+  gn_polar_pdf_opts o;
+  size_t n;         /* contacts with a direction */
+  size_t n_cone[3]; /* in the cone about each axis */
+  double fn_mean;   /* <f_n> over all contacts (the scale of f*) */
+  double ft_mean;   /* <|f_t|> over all contacts */
+  size_t *count;    /* GN_POLAR_PDF_NSETS x nbins */
+  size_t outside[GN_POLAR_PDF_NSETS]; /* beyond [fmin, fmax] */
+  unsigned flags; /* NO_CONTACTS; EMPTY_CONE (some cone is empty) */
+} gn_polar_pdf;
+
+/* GN_EINVAL for bad options (nbins < 1, chi outside [0, 1], fmax <= fmin,
+ * fmin <= 0 with log), GN_ENOMEM. */
+int gn_polar_pdf_init(gn_polar_pdf *p, const gn_polar_pdf_opts *o);
+void gn_polar_pdf_free(gn_polar_pdf *p);
+/* Two passes over the contacts of s (the means, then the bins) about the
+ * unit axes a[0..2]. */
+int gn_polar_pdf_snapshot(gn_polar_pdf *p, const gn_snapshot *s,
+                          const double a[3][3]);
+/* Bin b: edges of f*, its centre (arithmetic; geometric with log) and the
+ * densities of the sets (NaN for an empty set or a zero mean force). */
+int gn_polar_pdf_bin(const gn_polar_pdf *p, size_t b, double *lo, double *hi,
+                     double *mid, double P[GN_POLAR_PDF_NSETS]);
+
+/* ---- per-size quantities (kumar-2014 Figs. 4, 9, 13, Eqs. 7, 14) ----- */
+
+/* Per class of the scaled radius r_sc = (r - r_min)/(r_max - r_min) in
+ * nbins equal classes (r_min, r_max of the snapshot). */
+typedef struct {
+  double rsc_lo, rsc_hi, rsc; /* class edges and centre */
+  double r;                   /* mean radius of the class's particles */
+  size_t N;                   /* particles in the class */
+  size_t N4;                  /* of which not rattlers */
+  double C;                   /* contacts per particle (all particles) */
+  double Cstar;               /* contacts per non-rattler, rattlers removed */
+  double delta_r;  /* <delta>/<r>: mean overlap of the class's contacts
+                      over the mean radius of the snapshot (kumar Fig. 4) */
+  double F[6];     /* Eq. 14 fabric F(r) (xx yy zz xy xz yz) */
+  double Fv;       /* tr F(r) */
+  double Fdev;     /* sqrt(3 J2) of F(r) (Fig. 13) */
+  double C_theory; /* 4 pi cs / Omega(r) at r (gn_poly_coord_r) */
+  unsigned flags;
+} gn_polar_size_class;
+
+typedef struct {
+  size_t nbins;
+  int cmin; /* rattlers: fewer than cmin contacts [4] */
+  double rmin, rmax, rmean;
+  double Cstar; /* M4/N4 of the snapshot */
+  double cs;    /* compacity of the theory curve (see below) */
+  gn_polar_size_class *cls;
+  unsigned char *gone; /* per particle: rattler */
+  size_t gone_cap;
+  unsigned flags;
+} gn_polar_sizes;
+
+/* Compute the classes of s.  The theory curve: C(r) = 4 pi cs/Omega(r)
+ * (luding slides, gn_poly_coord_r) with the compacity cs fixed so that its
+ * mean over kumar-2014 Eq. 7 (uniform in radius with the snapshot's <r>
+ * and w = r_max/r_min, gn_poly_coord) equals the measured C*.  Overlaps
+ * are the dump's delta, else r_i + r_j - |l| (pairs only).  w (may be
+ * NULL) is gn_state's workspace for the rattler removal.  GN_EINVAL for
+ * nbins < 1 or cmin < 1, GN_ENOMEM; a snapshot of equal radii has one
+ * class (flag NOT_DEFINED: r_sc is 0/0). */
+int gn_polar_sizes_compute(gn_polar_sizes *z, const gn_snapshot *s,
+                           size_t nbins, int cmin, gn_state_work *w,
+                           gn_errctx *e);
+void gn_polar_sizes_free(gn_polar_sizes *z);
 
 /* Names: "width"/"height", "moment"/"m1"/"m2"/"m3", "contacts"/"fn"/
  * "ft"/"psi", "paper"/"counts"; parse returns GN_OK or GN_EINVAL. */

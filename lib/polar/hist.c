@@ -136,7 +136,7 @@ gn_polar_contact(const gn_snapshot *s, size_t k, double n[3], double *fn,
 }
 
 int
-gn_polar_hist_snapshot(gn_polar_hist *h, const gn_snapshot *s,
+gn_polar_hist_snapshot(gn_polar_hist *const *h, size_t nh, const gn_snapshot *s,
                        const double a[3])
 {
   if (!(fabs(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] - 1.0) <= 1e-12))
@@ -145,13 +145,14 @@ gn_polar_hist_snapshot(gn_polar_hist *h, const gn_snapshot *s,
     double n[3], fn, ft;
     int open;
     if (!gn_polar_contact(s, k, n, &fn, &ft, &open)) {
-      if (!open)
-        h->skipped++;
+      for (size_t q = 0; q < nh && !open; q++)
+        h[q]->skipped++;
       continue;
     }
     double c, sn;
     gni_polar_angle(n, a, &c, &sn);
-    gn_polar_hist_add(h, c, sn, fn, ft);
+    for (size_t q = 0; q < nh; q++)
+      gn_polar_hist_add(h[q], c, sn, fn, ft);
   }
   return GN_OK;
 }
