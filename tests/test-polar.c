@@ -566,7 +566,7 @@ random_snapshot(gsl_rng *rng, gn_snapshot *s, size_t np, size_t m,
     double x[3] = { 50, 50, 50 };
     gn_snapshot_add_particle(s, (long)p + 1, x, 0.5 + gsl_rng_uniform(rng));
   }
-  unsigned has = GN_HAS_BRANCH | (with_delta ? GN_HAS_DELTA : 0);
+  unsigned has = GN_SNAPSHOT_HAS_BRANCH | (with_delta ? GN_SNAPSHOT_HAS_DELTA : 0);
   gn_snapshot_reserve_contacts(s, m, has);
   s->has |= has;
   for (size_t k = 0; k < m; k++) {
@@ -715,7 +715,7 @@ test_sizes(gsl_rng *rng)
   tap_ok(ok, "C(r) = contact ends / particles of each class");
   gn_state_opts so;
   gn_state_opts_init(&so);
-  so.want = GN_STATE_FABRIC_V | GN_STATE_RATTLERS;
+  so.want = GN_STATE_WANT_FABRIC_V | GN_STATE_WANT_RATTLERS;
   gn_state stt;
   gn_state_compute(&s, &so, &w, &stt, &e);
   double F6[6];

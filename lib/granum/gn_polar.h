@@ -78,7 +78,7 @@
 #include <stddef.h>
 
 #include "gn_error.h"
-#include "gn_contacts.h"
+#include "gn_state.h"
 #include "gn_snapshot.h"
 
 #ifdef __cplusplus

@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <granum/gn_contacts.h>
+#include <granum/gn_state.h>
 #include <granum/gn_polar.h>
 #include <granum/gn_poly.h>
 #include <granum/gn_tensor.h>
@@ -98,7 +98,7 @@ gn_polar_sizes_compute(gn_polar_sizes *z, const gn_snapshot *s, size_t nbins,
   if (!(z->rmax > z->rmin))
     z->flags |= GN_POLAR_FLAG_NOT_DEFINED;
   double n4 = 0, m4 = 0;
-  int st = s->n ? gn_contacts_rattlers(s, cmin, 0, w, z->gone, &n4, &m4, e)
+  int st = s->n ? gn_state_rattlers(s, cmin, 0, w, z->gone, &n4, &m4, e)
                 : GN_OK;
   if (st != GN_OK)
     goto out;
@@ -118,14 +118,14 @@ gn_polar_sizes_compute(gn_polar_sizes *z, const gn_snapshot *s, size_t nbins,
     if (!gn_polar_contact(s, k, n, &fn, &ft, &open))
       continue;
     size_t i = s->i[k], j = s->j[k];
-    int wall = j == GN_NO_PARTICLE;
+    int wall = j == GN_SNAPSHOT_NO_PARTICLE;
     int both4 = !z->gone[i] && (wall || !z->gone[j]);
     double delta = NAN;
-    if (s->has & GN_HAS_DELTA)
+    if (s->has & GN_SNAPSHOT_HAS_DELTA)
       delta = s->delta[k];
     else if (!wall) {
       double l[3];
-      gn_contact_branch(s, k, l);
+      gn_state_branch(s, k, l);
       delta = s->r[i] + s->r[j] - sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
     }
     add_end(z, s, i, both4, n, delta, dsum, dn);
