@@ -27,7 +27,7 @@ pkgconfig_DATA = granum.pc
 
 # ---- the front command -----------------------------------------------------
 bin_PROGRAMS = tools/granum
-tools_granum_SOURCES = tools/granum.c tools/cli.c tools/cli.h \
+tools_granum_SOURCES = tools/granum.c tools/cli.c tools/cli.h tools/loop.c \
 	tools/commands.def
 tools_granum_LDADD = lib/libgranum.la $(GSL_LIBS) -lm
 

@@ -180,4 +180,67 @@ long cli_find_column(const cli_ctx *c, const gn_table_reader *r,
  * not 0.64529999999999998) and still round-trip. */
 void cli_format_double(char *buf, size_t len, double v);
 
+/* ---- the snapshot loop (tools/loop.c) ------------------------------------
+ * What every subcommand that reads DEM dumps shares: the FILE operands
+ * (none or "-" = stdin), the reader options of CLI_INPUT_LONGOPTS, one
+ * reader per file in turn, one callback per snapshot, a progress line,
+ * and the reporting of an error: "granum CMD: FILE:LINE: message" on
+ * stderr, and -- when the command writes a table -- a last table line
+ *   # incomplete: error after N snapshots: FILE:LINE: message
+ * so that rows already on stdout say that they stop short.  A command:
+ *
+ *   static int row(void *user, const gn_snapshot *s,
+ *                  const cli_loop_pos *pos, gn_errctx *e)
+ *   { ... gn_table_cell_double(w, ...); return gn_table_endrow(w) ... }
+ *
+ *   cli_loop L;  cli_loop_init(&L);            // before getopt
+ *   ... if (cli_input_option(&c, &L.in, opt, optarg)) continue; ...
+ *   cli_loop_files(&c, &L, argc - optind, argv + optind);  // after getopt,
+ *   if (c.nerrors) return cli_usage_exit(&c);  // before this check
+ *   gn_table_writer *w = cli_table_open(&c, &out);   // "#" lines, columns
+ *   L.table = w;  L.progress = CLI_PROGRESS_AUTO;
+ *   int status = cli_loop_run(&c, &L, row, &my_ctx);
+ *   return cli_table_close(&c, &w, status);    // -o FILE only when status 0
+ *
+ * The snapshot is valid during the callback only (its memory is reused for
+ * the next one). */
+typedef struct {
+  const char *label; /* the file being read: its path, "<stdin>" for "-" */
+  int file;          /* its index among the operands (0 for stdin) */
+  long index;        /* snapshots handed to the callback before this one */
+  long file_index;   /* the same, counted in this file */
+} cli_loop_pos;
+
+/* The callback: GN_OK to go on, CLI_LOOP_STOP to end the loop with
+ * success (e.g. after the first snapshot), or a negative GN_E* status with
+ * the message in e (e->file empty = the current file's label is filled
+ * in; GN_EDOM -- a property of the input such as a box of no volume --
+ * is reported as bad input, exit 1). */
+typedef int (*cli_loop_fn)(void *user, const gn_snapshot *s,
+                           const cli_loop_pos *pos, gn_errctx *e);
+enum { CLI_LOOP_STOP = 2 };      /* not GN_OK (0) nor GN_EOF (1) */
+enum { CLI_PROGRESS_AUTO = -1 }; /* a progress line when stderr is a tty */
+
+typedef struct {
+  gn_io_reader_opts in; /* -F, --contacts, --map, --preset (and .dedup) */
+  int nfiles;           /* the operands; 0 = read stdin */
+  char **files;
+  int progress;           /* 0 none [default], 1 always, CLI_PROGRESS_AUTO:
+                           * "\rgranum CMD: N snapshots, step S" on stderr
+                           * at most every 0.5 s, ", done" at the end */
+  int allow_empty;        /* 0 [default]: an input without a snapshot is an
+                           * error "FILE: no snapshot in the input"; 1: not */
+  gn_table_writer *table; /* where "# incomplete: ..." goes, or NULL */
+  long nsnap;             /* out: snapshots the callback accepted */
+} cli_loop;
+
+void cli_loop_init(cli_loop *L);
+/* Take the operands (argc - optind, argv + optind) and collect the usage
+ * error of --contacts with more than one particle file. */
+void cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files);
+/* Read every snapshot of every file in turn and call fn on each; stops at
+ * the first error (reported as above).  Returns the exit status: 0, 1 bad
+ * input or I/O, 3 numerical failure (cli_exit_status of the error). */
+int cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user);
+
 #endif /* GN_CLI_H */

@@ -12,7 +12,7 @@
 #include <granum/gn_io.h>
 
 typedef struct {
-  gn_io_reader_opts in;
+  cli_loop loop;      /* the dump options and FILE operands */
   const char *output; /* NULL = stdout */
   gn_io_format to;    /* GN_IO_FORMAT_AUTO: from the output name */
   int verbose;
@@ -46,6 +46,26 @@ usage(void)
   return CLI_EXIT_OK;
 }
 
+typedef struct {
+  gn_io_writer *w;
+  const char *out;     /* its name for messages */
+  size_t npart, ncont; /* the totals for --verbose */
+} convert_job;
+
+/* Write one snapshot (a cli_loop_fn). */
+static int
+put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
+{
+  (void)pos;
+  convert_job *job = user;
+  int rc = gn_io_writer_put(job->w, s, e);
+  if (rc != GN_OK && !e->file[0]) /* the output's error, not the input's */
+    snprintf(e->file, sizeof e->file, "%s", job->out);
+  job->npart += s->n;
+  job->ncont += s->m;
+  return rc;
+}
+
 int
 main_convert(int argc, char **argv)
 {
@@ -53,7 +73,8 @@ main_convert(int argc, char **argv)
   cli_init(&c, "convert", argc, argv);
   convert_opts o;
   memset(&o, 0, sizeof o);
-  gn_io_reader_opts_init(&o.in);
+  cli_loop_init(&o.loop);
+  o.loop.allow_empty = 1; /* no snapshot: an empty dump */
   o.to = GN_IO_FORMAT_AUTO;
   static const struct option longopts[]
       = { { "output", required_argument, NULL, 'o' },
@@ -65,7 +86,7 @@ main_convert(int argc, char **argv)
           { NULL, 0, NULL, 0 } };
   int opt;
   while ((opt = getopt_long(argc, argv, "o:t:vhVF:", longopts, NULL)) != -1) {
-    if (cli_input_option(&c, &o.in, opt, optarg))
+    if (cli_input_option(&c, &o.loop.in, opt, optarg))
       continue;
     switch (opt) {
     case 'o':
@@ -91,9 +112,7 @@ main_convert(int argc, char **argv)
       break;
     }
   }
-  int nfiles = argc - optind;
-  if (o.in.path2 && nfiles > 1)
-    cli_usage(&c, "--contacts goes with one particle file, not %d", nfiles);
+  cli_loop_files(&c, &o.loop, argc - optind, argv + optind);
   if (o.to == GN_IO_FORMAT_AUTO)
     o.to = gn_io_format_for_output(o.output);
   if (o.to == GN_IO_FORMAT_HDF5 && !o.output)
@@ -109,33 +128,8 @@ main_convert(int argc, char **argv)
     cli_input_error(&c, &e);
     return cli_exit_status(rc);
   }
-  gn_snapshot s;
-  gn_snapshot_init(&s);
-  int status = CLI_EXIT_OK;
-  size_t nsnap = 0, npart = 0, ncont = 0;
-  for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
-    gn_io_reader_opts in = o.in;
-    in.path = nfiles ? argv[optind + f] : "-";
-    gn_io_reader *rd;
-    if ((rc = gn_io_reader_open(&rd, &in, &e)) != GN_OK) {
-      cli_input_error(&c, &e);
-      status = cli_exit_status(rc);
-      break;
-    }
-    while ((rc = gn_io_reader_next(rd, &s, &e)) == GN_OK) {
-      if ((rc = gn_io_writer_put(w, &s, &e)) != GN_OK)
-        break;
-      nsnap++;
-      npart += s.n;
-      ncont += s.m;
-    }
-    if (rc != GN_EOF) {
-      cli_input_error(&c, &e);
-      status = cli_exit_status(rc);
-    }
-    gn_io_reader_close(&rd);
-  }
-  gn_snapshot_free(&s);
+  convert_job job = { w, o.output ? o.output : "<stdout>", 0, 0 };
+  int status = cli_loop_run(&c, &o.loop, put, &job);
   gn_errctx ec;
   gn_errctx_clear(&ec);
   rc = gn_io_writer_close(&w, status == CLI_EXIT_OK, &ec);
@@ -145,9 +139,9 @@ main_convert(int argc, char **argv)
   }
   if (status == CLI_EXIT_OK && o.verbose)
     fprintf(stderr,
-            "granum convert: %zu snapshots, %zu particles, %zu contacts "
+            "granum convert: %ld snapshots, %zu particles, %zu contacts "
             "-> %s (%s)\n",
-            nsnap, npart, ncont, o.output ? o.output : "stdout",
+            o.loop.nsnap, job.npart, job.ncont, o.output ? o.output : "stdout",
             gn_io_format_name(o.to));
   return status;
 }

@@ -40,10 +40,10 @@ typedef struct {
   size_t nsizes;
   double *fractions; /* --fractions */
   size_t nfractions;
-  int by_volume;        /* --by volume */
-  const char *radii;    /* --radii FILE */
-  const char *dump;     /* --dump FILE */
-  gn_io_reader_opts in; /* its format (-F) */
+  int by_volume;     /* --by volume */
+  const char *radii; /* --radii FILE */
+  const char *dump;  /* --dump FILE */
+  cli_loop in;       /* its format (-F) */
   int in_set;
   const char *column; /* --column NAME */
   double cs;          /* --cs */
@@ -146,7 +146,7 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
   while ((opt = getopt_long(argc, argv, ":o:hVF:", longopts, NULL)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg))
       continue;
-    if (cli_input_option(c, &o->in, opt, optarg)) {
+    if (cli_input_option(c, &o->in.in, opt, optarg)) {
       o->in_set = 1;
       continue;
     }
@@ -359,45 +359,48 @@ read_radii(const cli_ctx *c, const poly_opts *o, double **rp, size_t *np)
   return 0;
 }
 
+typedef struct {
+  double *v;
+  size_t n;
+} dump_radii;
+
+/* Keep the radii of the first snapshot (a cli_loop_fn). */
+static int
+first_radii(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
+            gn_errctx *e)
+{
+  dump_radii *out = user;
+  if (s->n == 0)
+    return gn_error_set(e, GN_EFORMAT, pos->label, 0,
+                        "the first snapshot has no particles");
+  /* the readers reject radii <= 0 (granum-dump(5)) */
+  if (!(out->v = malloc(s->n * sizeof *out->v)))
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  memcpy(out->v, s->r, s->n * sizeof *out->v);
+  out->n = s->n;
+  return CLI_LOOP_STOP;
+}
+
 /* The radii of the first snapshot of a DEM dump; exit status or 0. */
 static int
 read_dump(const cli_ctx *c, poly_opts *o, double **rp, size_t *np)
 {
-  gn_errctx e;
-  gn_errctx_clear(&e);
-  o->in.path = o->dump;
-  gn_io_reader *rd = NULL;
-  gn_snapshot s;
-  gn_snapshot_init(&s);
-  int st = gn_io_reader_open(&rd, &o->in, &e);
-  if (st == GN_OK)
-    st = gn_io_reader_next(rd, &s, &e);
-  int rc = 0;
-  if (st == GN_EOF) {
+  o->in.nfiles = 1;
+  o->in.files = (char **)&o->dump;
+  o->in.allow_empty = 1; /* worded below */
+  dump_radii out = { NULL, 0 };
+  int rc = cli_loop_run(c, &o->in, first_radii, &out);
+  if (rc == 0 && o->in.nsnap == 0) {
     cli_error(c, "%s: no snapshot in the dump", o->dump);
     rc = CLI_EXIT_INPUT;
-  } else if (st != GN_OK) {
-    cli_input_error(c, &e);
-    rc = CLI_EXIT_INPUT;
-  } else if (s.n == 0) {
-    cli_error(c, "%s: the first snapshot has no particles", o->dump);
-    rc = CLI_EXIT_INPUT;
-  } else {
-    /* the readers reject radii <= 0 (granum-dump(5)) */
-    double *v = malloc(s.n * sizeof *v);
-    if (!v) {
-      cli_error(c, "out of memory");
-      rc = CLI_EXIT_INPUT;
-    } else {
-      memcpy(v, s.r, s.n * sizeof *v);
-      *rp = v;
-      *np = s.n;
-    }
   }
-  if (rd)
-    gn_io_reader_close(&rd);
-  gn_snapshot_free(&s);
-  return rc;
+  if (rc != 0) {
+    free(out.v);
+    return rc;
+  }
+  *rp = out.v;
+  *np = out.n;
+  return 0;
 }
 
 /* Report a numerical failure of one row; returns the exit status. */
@@ -528,7 +531,7 @@ main_poly(int argc, char **argv)
   o.cs = 1.0;
   o.tol = 1e-10;
   cli_output_init(&o.out);
-  gn_io_reader_opts_init(&o.in);
+  cli_loop_init(&o.in);
   int rc = parse(&c, &o, argc, argv);
   if (rc) {
     opts_free(&o);

@@ -8,8 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-#include <unistd.h>
 
 #include "cli.h"
 #include <granum/gn_state.h>
@@ -164,13 +162,12 @@ static const unsigned col_need[NCOLS] = {
 
 typedef struct {
   cli_output out;
-  gn_io_reader_opts in;
+  cli_loop loop; /* the dump options and FILE operands */
   gn_state_opts st;
   gn_tensor_opts tensor;
   double k;         /* normal stiffness for pnd; NaN = not given */
   const char *only; /* --only NAMES */
   int list;         /* --list-columns */
-  int progress;     /* --progress (or stderr is a terminal) */
   int cols[NCOLS];  /* the columns to print */
   size_t ncols;
 } state_opts;
@@ -261,7 +258,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
   double x;
   while ((opt = getopt_long(argc, argv, "ho:VF:", longopts, NULL)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg)
-        || cli_input_option(c, &o->in, opt, optarg))
+        || cli_input_option(c, &o->loop.in, opt, optarg))
       continue;
     switch (opt) {
     case 'h':
@@ -276,7 +273,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       o->list = 1;
       break;
     case OPT_PROGRESS:
-      o->progress = 1;
+      o->loop.progress = 1;
       break;
     case OPT_CMIN:
       if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
@@ -352,9 +349,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
     for (int k = 0; k < NCOLS; k++)
       o->cols[o->ncols++] = k;
   }
-  int nfiles = argc - optind;
-  if (o->in.path2 && nfiles > 1)
-    cli_usage(c, "--contacts goes with one particle file, not %d", nfiles);
+  cli_loop_files(c, &o->loop, argc - optind, argv + optind);
   if (c->nerrors)
     return cli_usage_exit(c);
   return -1;
@@ -644,6 +639,66 @@ value(const row_ctx *r, const state_opts *o, int col)
   }
 }
 
+/* What the rows of one run share. */
+typedef struct {
+  const state_opts *o;
+  gn_table_writer *w;
+  unsigned need; /* the union of the columns' needs */
+  gn_state_work *work;
+} row_job;
+
+/* The row of one snapshot (a cli_loop_fn). */
+static int
+state_row(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
+          gn_errctx *e)
+{
+  (void)pos;
+  const row_job *job = user;
+  const state_opts *o = job->o;
+  unsigned need = job->need;
+  gn_table_writer *w = job->w;
+  row_ctx r;
+  memset(&r, 0, sizeof r);
+  r.s = s;
+  int rc = gn_state_compute(s, &o->st, job->work, &r.st, e);
+  if (rc != GN_OK)
+    return rc;
+  if (need & NEED_SDEC) {
+    double t6[6];
+    gn_tensor_sym_from9(r.st.sigma, t6);
+    r.sd_ok = gn_tensor_decompose(t6, &o->tensor, &r.sd) == GN_OK;
+  }
+  if (need & NEED_FDEC) {
+    double t6[6];
+    gn_tensor_sym_from9(r.st.fabric, t6);
+    r.fd_ok = gn_tensor_decompose(t6, &o->tensor, &r.fd) == GN_OK;
+  }
+  if (need & NEED_FVDEC) {
+    double t6[6];
+    gn_tensor_sym_from9(r.st.fabric_v, t6);
+    r.fvd_ok = gn_tensor_decompose(t6, &o->tensor, &r.fvd) == GN_OK;
+  }
+  if (need & GN_STATE_WANT_SUBNET) {
+    r.sfdev_s = fdev_of(r.st.fabric_strong);
+    r.sfdev_w = fdev_of(r.st.fabric_weak);
+  }
+  for (size_t k = 0; k < o->ncols; k++) {
+    int col = o->cols[k];
+    if (col == COL_step)
+      gn_table_cell_long(w, s->step);
+    else if (col == COL_flags)
+      gn_table_cell_long(w,
+                         (long)(r.st.flags | degen(&r.sd, r.sd_ok, FLAG_SDEGEN)
+                                | degen(&r.fd, r.fd_ok, FLAG_FDEGEN)));
+    else
+      gn_table_cell_double(w, value(&r, o, col));
+  }
+  if (gn_table_endrow(w) != GN_OK)
+    return gn_error_set(e, GN_EIO, o->out.output ? o->out.output : "<stdout>",
+                        0, "write error");
+  return GN_OK;
+}
+
 int
 main_state(int argc, char **argv)
 {
@@ -652,7 +707,8 @@ main_state(int argc, char **argv)
   state_opts o;
   memset(&o, 0, sizeof o);
   cli_output_init(&o.out);
-  gn_io_reader_opts_init(&o.in);
+  cli_loop_init(&o.loop);
+  o.loop.progress = CLI_PROGRESS_AUTO; /* --progress: always */
   gn_state_opts_init(&o.st);
   gn_tensor_opts_init(&o.tensor);
   o.k = NAN;
@@ -696,107 +752,11 @@ main_state(int argc, char **argv)
     names[k] = col_name[o.cols[k]];
   gn_table_columns(w, o.ncols, names);
 
-  int nfiles = argc - optind;
-  gn_snapshot s;
-  gn_snapshot_init(&s);
   gn_state_work work;
   memset(&work, 0, sizeof work);
-  int status = CLI_EXIT_OK;
-  int progress = o.progress || isatty(STDERR_FILENO);
-  long nsnap = 0;
-  double last_report = 0;
-  for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
-    gn_io_reader_opts in = o.in;
-    in.path = nfiles ? argv[optind + f] : "-";
-    const char *label = strcmp(in.path, "-") ? in.path : "<stdin>";
-    gn_errctx e;
-    gn_errctx_clear(&e);
-    gn_io_reader *rd = NULL;
-    if ((rc = gn_io_reader_open(&rd, &in, &e)) == GN_OK) {
-      long file_snaps = 0;
-      while ((rc = gn_io_reader_next(rd, &s, &e)) == GN_OK) {
-        row_ctx r;
-        memset(&r, 0, sizeof r);
-        r.s = &s;
-        if ((rc = gn_state_compute(&s, &o.st, &work, &r.st, &e)) != GN_OK) {
-          if (!e.file[0])
-            snprintf(e.file, sizeof e.file, "%s", label);
-          /* its domain errors are properties of the input (no particles,
-           * a box of no volume): bad input, exit 1 */
-          if (rc == GN_EDOM)
-            rc = GN_EFORMAT;
-          break;
-        }
-        if (need & NEED_SDEC) {
-          double t6[6];
-          gn_tensor_sym_from9(r.st.sigma, t6);
-          r.sd_ok = gn_tensor_decompose(t6, &o.tensor, &r.sd) == GN_OK;
-        }
-        if (need & NEED_FDEC) {
-          double t6[6];
-          gn_tensor_sym_from9(r.st.fabric, t6);
-          r.fd_ok = gn_tensor_decompose(t6, &o.tensor, &r.fd) == GN_OK;
-        }
-        if (need & NEED_FVDEC) {
-          double t6[6];
-          gn_tensor_sym_from9(r.st.fabric_v, t6);
-          r.fvd_ok = gn_tensor_decompose(t6, &o.tensor, &r.fvd) == GN_OK;
-        }
-        if (need & GN_STATE_WANT_SUBNET) {
-          r.sfdev_s = fdev_of(r.st.fabric_strong);
-          r.sfdev_w = fdev_of(r.st.fabric_weak);
-        }
-        for (size_t k = 0; k < o.ncols; k++) {
-          int col = o.cols[k];
-          if (col == COL_step)
-            gn_table_cell_long(w, s.step);
-          else if (col == COL_flags)
-            gn_table_cell_long(w, (long)(r.st.flags
-                                         | degen(&r.sd, r.sd_ok, FLAG_SDEGEN)
-                                         | degen(&r.fd, r.fd_ok, FLAG_FDEGEN)));
-          else
-            gn_table_cell_double(w, value(&r, &o, col));
-        }
-        if (gn_table_endrow(w) != GN_OK) {
-          cli_error(&c, "write error");
-          status = CLI_EXIT_INPUT;
-          break;
-        }
-        file_snaps++;
-        nsnap++;
-        if (progress) {
-          struct timespec ts;
-          clock_gettime(CLOCK_MONOTONIC, &ts);
-          double t = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-          if (t - last_report >= 0.5) {
-            fprintf(stderr, "\rgranum state: %ld snapshots, step %ld", nsnap,
-                    s.step);
-            last_report = t;
-          }
-        }
-      }
-      /* an input without a single snapshot (an empty or comment-only
-       * file) is an error, not an empty table */
-      if (rc == GN_EOF && file_snaps == 0 && status == CLI_EXIT_OK)
-        rc = gn_error_set(&e, GN_EFORMAT, label, 0, "no snapshot in the input");
-    }
-    if (status == CLI_EXIT_OK && rc != GN_EOF) {
-      if (progress && last_report > 0)
-        fputc('\n', stderr); /* end the progress line */
-      cli_input_error(&c, &e);
-      status = cli_exit_status(rc);
-      /* on standard output the rows above stay: say in the table itself
-       * that it stops short (an -o file is not created at all) */
-      char msg[GN_ERRCTX_MSGLEN + 300];
-      gn_errctx_format(&e, msg, sizeof msg);
-      gn_table_comment(w, "incomplete: error after %ld snapshot%s: %s", nsnap,
-                       nsnap == 1 ? "" : "s", msg);
-    }
-    gn_io_reader_close(&rd);
-  }
-  if (progress && last_report > 0 && status == CLI_EXIT_OK)
-    fprintf(stderr, "\rgranum state: %ld snapshots, done\n", nsnap);
-  gn_snapshot_free(&s);
+  row_job job = { &o, w, need, &work };
+  o.loop.table = w;
+  int status = cli_loop_run(&c, &o.loop, state_row, &job);
   gn_state_work_free(&work);
   return cli_table_close(&c, &w, status);
 }
