@@ -8,14 +8,17 @@ AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_srcdir)/tools -I$(top_builddir) \
 	$(GSL_CFLAGS) $(LAPACKE_CFLAGS) $(HDF5_CFLAGS) $(ZLIB_CFLAGS) \
 	-DGN_PKGDATADIR='"$(pkgdatadir)"' -DGN_SRCDIR='"$(abs_top_srcdir)"'
 AM_CFLAGS = $(WARN_CFLAGS) $(SAN_CFLAGS)
-AM_LDFLAGS = $(SAN_CFLAGS)
+# -no-install: the test and benchmark programs are linked to run in place
+# (an rpath to lib/.libs) instead of through a libtool wrapper script.  The
+# installed targets set their own LDFLAGS without it.
+AM_LDFLAGS = $(SAN_CFLAGS) -no-install
 
 # ---- the library -----------------------------------------------------------
 lib_LTLIBRARIES = lib/libgranum.la
 lib_libgranum_la_SOURCES = lib/core/error.c lib/core/table.c lib/core/outfile.c
 lib_libgranum_la_LIBADD = $(GSL_LIBS) $(LAPACKE_LIBS) $(HDF5_LIBS) \
 	$(ZLIB_LIBS) $(SUNDIALS_LIBS) -lm
-lib_libgranum_la_LDFLAGS = -version-info 0:0:0 $(AM_LDFLAGS)
+lib_libgranum_la_LDFLAGS = -version-info 0:0:0 $(SAN_CFLAGS)
 
 granumincludedir = $(includedir)/granum
 granuminclude_HEADERS = lib/granum/granum.h lib/granum/gn_error.h lib/granum/gn_common.h \
@@ -30,6 +33,14 @@ bin_PROGRAMS = tools/granum
 tools_granum_SOURCES = tools/granum.c tools/cli.c tools/cli.h tools/loop.c \
 	tools/commands.def
 tools_granum_LDADD = lib/libgranum.la $(GSL_LIBS) -lm
+tools_granum_LDFLAGS = $(SAN_CFLAGS)
+# the same program for the shell tests: linked -no-install, so that each of
+# their thousand-odd granum calls runs the binary itself, not libtool's
+# wrapper script (a shell that execs it: 3 processes a call).  The objects
+# are tools/granum's.
+check_PROGRAMS = tests/granum
+tests_granum_SOURCES = $(tools_granum_SOURCES)
+tests_granum_LDADD = $(tools_granum_LDADD)
 
 # ---- man pages, data -------------------------------------------------------
 dist_man1_MANS = man/granum.1
@@ -49,13 +60,13 @@ LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver
 SH_LOG_DRIVER = $(LOG_DRIVER)
 SH_LOG_COMPILER = $(SHELL)
 AM_TESTS_ENVIRONMENT = \
-	GRANUM='$(abs_top_builddir)/tools/granum'; export GRANUM; \
+	GRANUM='$(abs_top_builddir)/tests/granum'; export GRANUM; \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
 	LMP='$(LMP)'; export LMP; \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
-check_PROGRAMS = tests/test-table tests/tools/numcheck
+check_PROGRAMS += tests/test-table tests/tools/numcheck
 tests_test_table_LDADD = $(GN_TESTLIBS)
 # the shell tests' numeric checks (near, lt, ... of tests/tools/lib.sh)
 tests_tools_numcheck_LDADD = -lm

@@ -25,8 +25,11 @@ PKG_CHECK_MODULES([LAPACKE], [lapacke], [],
      [AC_MSG_ERROR([LAPACKE not found: install the Debian package liblapacke-dev])])
    AC_CHECK_LIB([lapacke], [LAPACKE_dsyevr], [LAPACKE_LIBS="-llapacke -llapack"],
      [AC_MSG_ERROR([LAPACKE not found: install the Debian package liblapacke-dev])], [-llapack])])
-PKG_CHECK_MODULES([HDF5], [hdf5], [],
-  [PKG_CHECK_MODULES([HDF5], [hdf5-serial], [],
+# The serial HDF5 first: Debian's plain "hdf5" module is the Open MPI build,
+# which would make every granum process load Open MPI (about 45 more shared
+# libraries) for nothing -- granum does no parallel I/O.
+PKG_CHECK_MODULES([HDF5], [hdf5-serial], [],
+  [PKG_CHECK_MODULES([HDF5], [hdf5], [],
      [AC_MSG_ERROR([HDF5 not found: install the Debian package libhdf5-dev])])])
 PKG_CHECK_MODULES([ZLIB], [zlib], [],
   [AC_MSG_ERROR([zlib not found: install the Debian package zlib1g-dev])])
