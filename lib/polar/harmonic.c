@@ -166,6 +166,9 @@ fit_moment(const gn_polar_hist *h, gn_polar_fit *r)
       }
   finish(r);
   r->a0_err = 0.0;
+  r->nbins = h->nbins;
+  for (size_t b = 0; b < h->nbins; b++)
+    r->nbins_used += h->count[b] > 0;
   if (h->nbins > 0)
     pearson(h, r);
   return GN_OK;
@@ -286,8 +289,15 @@ fit_density(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
         gni_polar_bin_edges(h, b, &tl, &th, &xl, &xh, &dx);
         v += 0.5 * g * dx;
       }
-      p[b] = v > 0 ? (v < 1 ? v : 1.0) : 0.0;
+      p[b] = v > 0 ? v : 0.0;
     }
+    /* a multinomial covariance needs probabilities summing to 1 (the
+     * fitted density may be negative in some bins, clamped to 0 above) */
+    double ps = 0;
+    for (size_t b = 0; b < B; b++)
+      ps += p[b];
+    for (size_t b = 0; b < B; b++)
+      p[b] = ps > 0 ? p[b] / ps : 1.0 / (double)B;
     if (it + 1 < iters)
       for (size_t b = 0; b < B; b++) {
         /* var(phi_b) = p(1 - p)/N, floored at half a count */

@@ -1,0 +1,867 @@
+/* granum-polar.c -- `granum polar rose|fit|pdf|sizes`: directional
+ * micro-structure of every snapshot of a DEM dump (granum-polar(1)).
+ * Options, the columns and the printing; the numerics are in lib/polar/. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include <gsl/gsl_errno.h>
+#include <granum/gn_io.h>
+#include <granum/gn_polar.h>
+#include <granum/gn_state.h>
+#include <granum/gn_tensor.h>
+
+enum { MODE_ROSE, MODE_FIT, MODE_PDF, MODE_SIZES, NMODES };
+static const char *const mode_names[NMODES] = { "rose", "fit", "pdf", "sizes" };
+enum { AXIS_FIXED, AXIS_FABRIC, AXIS_STRESS };
+
+/* the columns of each mode, in output order */
+static const char *const rose_cols[]
+    = { "step", "bin",    "theta_lo", "theta_hi", "theta", "count",
+        "frac", "P",      "P_err",    "P_sin",    "fn",    "fn_err",
+        "ft",   "ft_err", "psi",      "psi_err",  "psi_n", "flags" };
+static const char *const fit_cols[]
+    = { "step",    "quantity", "method", "order",     "order_auto",
+        "p_order", "a0",       "a0_err", "eps2",      "eps2_err",
+        "eps4",    "eps4_err", "eps6",   "eps6_err",  "chi2",
+        "dof",     "contacts", "bins",   "bins_used", "flags" };
+static const char *const pdf_cols[]
+    = { "step", "bin",    "f_lo",   "f_hi",   "f",    "Pn_all",
+        "Pn_1", "Pn_2",   "Pn_3",   "Pt_all", "Pt_1", "Pt_2",
+        "Pt_3", "frac_1", "frac_2", "frac_3", "flags" };
+static const char *const sizes_cols[]
+    = { "step", "class", "rsc_lo", "rsc_hi",  "rsc",  "r",        "N",
+        "N4",   "C",     "Cstar",  "delta_r", "Fxx",  "Fyy",      "Fzz",
+        "Fxy",  "Fxz",   "Fyz",    "Fv",      "Fdev", "C_theory", "flags" };
+#define NCOLS_(a) (sizeof(a) / sizeof(a[0]))
+static const char *const *const mode_cols[NMODES]
+    = { rose_cols, fit_cols, pdf_cols, sizes_cols };
+static const size_t mode_ncols[NMODES]
+    = { NCOLS_(rose_cols), NCOLS_(fit_cols), NCOLS_(pdf_cols),
+        NCOLS_(sizes_cols) };
+#define MAXCOLS 32
+
+typedef struct {
+  cli_output out;
+  cli_loop loop;
+  int mode;
+  int axis_kind;
+  double axis[3];
+  const char *axis_arg;
+  long bins; /* 0: the mode's default */
+  int fold;
+  double mu; /* NaN: none */
+  gn_polar_binning binning;
+  unsigned methods;    /* bit per gn_polar_method */
+  unsigned quantities; /* bit per gn_polar_quantity */
+  int order;           /* 0: auto */
+  double alpha;
+  gn_polar_weight weight;
+  gn_polar_pdf_opts pdf;
+  int fmin_set;
+  int cmin;
+  const char *only;
+  int cols[MAXCOLS];
+  size_t ncols;
+  unsigned mode_only; /* options given that belong to one mode (bits) */
+} polar_opts;
+
+static void
+usage(FILE *fp)
+{
+  fputs("Usage: granum polar MODE [OPTIONS] [FILE...]\n"
+        "Directional micro-structure of every snapshot of a DEM dump (one "
+        "block\n"
+        "or row per snapshot):\n"
+        "  rose   polar distributions about an axis: P(theta) by constant "
+        "width\n"
+        "         (exact solid angle) or constant height, fn, ft, psi per bin\n"
+        "         (imole-2014 App. A)\n"
+        "  fit    anisotropy descriptors eps2, eps4, eps6 (Eq. 25) by the "
+        "moment\n"
+        "         estimate and the fits M1-M3 (App. B), the order the data\n"
+        "         justify (Wald test)\n"
+        "  pdf    normal and tangential force PDFs in cones |n.a| > chi (§IV "
+        "F)\n"
+        "  sizes  per-size C, C*, <delta>/<r>, fabric F(r) (kumar-2014 Eq. "
+        "14),\n"
+        "         the C(r) theory\n"
+        "FILE '-' or none: stdin.\n"
+        "\n"
+        "Input:\n" CLI_INPUT_HELP "\n"
+        "Analysis:\n"
+        "      --axis A           x, y, z, a,b,c, fabric or stress (the "
+        "major\n"
+        "                         eigenvector of each snapshot's fabric or\n"
+        "                         stress) [z]; pdf: the cones about x, y, z\n"
+        "                         or about the three eigenvectors\n"
+        "      --bins N           angle bins (rose, fit) [18], force bins "
+        "(pdf)\n"
+        "                         [40], radius classes (sizes) [10]\n"
+        "      --no-fold          theta in [0, 180] (else folded onto [0, "
+        "90]:\n"
+        "                         n and -n are one contact)\n"
+        "      --mu X             friction coefficient (> 0) for psi = "
+        "ft/(mu fn)\n"
+        "                         [none: psi is nan]\n"
+        "      --binning B        rose: width or height [width]\n"
+        "      --only NAMES       print only these columns (comma list)\n"
+        "      --methods LIST     fit: of moment,m1,m2,m3 [all]\n"
+        "      --quantities LIST  fit: of contacts,fn,ft,psi [contacts]\n"
+        "      --order K          fit: 2, 4, 6 or auto [auto]\n"
+        "      --alpha X          fit: level of the order test [0.05]\n"
+        "      --weights W        fit: paper or counts [paper]\n"
+        "      --chi X            pdf: cone cut-off in [0, 1] [0.8]\n"
+        "      --fmax X           pdf: upper end of f/<f> [5]\n"
+        "      --fmin X           pdf: lower end of f/<f> [0; 1e-3 with "
+        "--log]\n"
+        "      --log              pdf: logarithmic force bins\n"
+        "      --cmin N           sizes: rattler: fewer than N contacts [4]\n"
+        "      --progress         a progress line on stderr [when a "
+        "terminal]\n"
+        "\n"
+        "Output:\n" CLI_OUTPUT_HELP "\n"
+        "Columns and equations: man granum-polar.\n",
+        fp);
+}
+
+enum {
+  OPT_AXIS = CLI_OPT_FIRST_FREE,
+  OPT_BINS,
+  OPT_NOFOLD,
+  OPT_MU,
+  OPT_BINNING,
+  OPT_ONLY,
+  OPT_METHODS,
+  OPT_QUANTITIES,
+  OPT_ORDER,
+  OPT_ALPHA,
+  OPT_WEIGHTS,
+  OPT_CHI,
+  OPT_FMAX,
+  OPT_FMIN,
+  OPT_LOG,
+  OPT_CMIN,
+  OPT_PROGRESS
+};
+
+/* which mode an option belongs to (bit of the mode), 0: every mode */
+static unsigned
+opt_modes(int opt)
+{
+  switch (opt) {
+  case OPT_BINNING:
+    return 1u << MODE_ROSE;
+  case OPT_ONLY:
+    return 0;
+  case OPT_METHODS:
+  case OPT_QUANTITIES:
+  case OPT_ORDER:
+  case OPT_ALPHA:
+  case OPT_WEIGHTS:
+    return 1u << MODE_FIT;
+  case OPT_CHI:
+  case OPT_FMAX:
+  case OPT_FMIN:
+  case OPT_LOG:
+    return 1u << MODE_PDF;
+  case OPT_CMIN:
+    return 1u << MODE_SIZES;
+  case OPT_NOFOLD:
+  case OPT_MU:
+    return 1u << MODE_ROSE | 1u << MODE_FIT;
+  case OPT_AXIS:
+    return 1u << MODE_ROSE | 1u << MODE_FIT | 1u << MODE_PDF;
+  default:
+    return 0;
+  }
+}
+
+/* a comma list of names of a parse function into a bit set */
+static int
+parse_set(const char *s, int (*parse)(const char *, int *), unsigned *set)
+{
+  char **names;
+  size_t n;
+  if (cli_parse_names(s, &names, &n) || n == 0)
+    return -1;
+  unsigned v = 0;
+  int bad = 0;
+  for (size_t k = 0; k < n; k++) {
+    int i;
+    if (parse(names[k], &i))
+      bad = 1;
+    else
+      v |= 1u << i;
+  }
+  cli_free_names(names, n);
+  *set = v;
+  return bad ? -1 : 0;
+}
+
+static int
+parse_method(const char *s, int *i)
+{
+  gn_polar_method m;
+  int st = gn_polar_method_parse(s, &m);
+  *i = (int)m;
+  return st;
+}
+
+static int
+parse_quantity(const char *s, int *i)
+{
+  gn_polar_quantity q;
+  int st = gn_polar_quantity_parse(s, &q);
+  *i = (int)q;
+  return st;
+}
+
+static void
+select_columns(cli_ctx *c, polar_opts *o)
+{
+  const char *const *names = mode_cols[o->mode];
+  size_t n = mode_ncols[o->mode];
+  o->ncols = 0;
+  if (!o->only) {
+    for (size_t k = 0; k < n; k++)
+      o->cols[o->ncols++] = (int)k;
+    return;
+  }
+  char **want;
+  size_t nw;
+  if (cli_parse_names(o->only, &want, &nw) || nw == 0) {
+    cli_usage(c, "--only: '%s' is not a comma list of column names", o->only);
+    return;
+  }
+  for (size_t k = 0; k < nw; k++) {
+    size_t j = 0;
+    while (j < n && strcmp(want[k], names[j]) != 0)
+      j++;
+    if (j == n)
+      cli_usage(c, "--only: no column '%s' in granum polar %s", want[k],
+                mode_names[o->mode]);
+    else if (o->ncols < MAXCOLS)
+      o->cols[o->ncols++] = (int)j;
+  }
+  cli_free_names(want, nw);
+}
+
+/* Returns -1 to continue, or an exit status. */
+static int
+parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
+{
+  static const struct option longopts[]
+      = { CLI_OUTPUT_LONGOPTS,
+          CLI_INPUT_LONGOPTS,
+          { "axis", required_argument, NULL, OPT_AXIS },
+          { "bins", required_argument, NULL, OPT_BINS },
+          { "no-fold", no_argument, NULL, OPT_NOFOLD },
+          { "mu", required_argument, NULL, OPT_MU },
+          { "binning", required_argument, NULL, OPT_BINNING },
+          { "only", required_argument, NULL, OPT_ONLY },
+          { "methods", required_argument, NULL, OPT_METHODS },
+          { "quantities", required_argument, NULL, OPT_QUANTITIES },
+          { "order", required_argument, NULL, OPT_ORDER },
+          { "alpha", required_argument, NULL, OPT_ALPHA },
+          { "weights", required_argument, NULL, OPT_WEIGHTS },
+          { "chi", required_argument, NULL, OPT_CHI },
+          { "fmax", required_argument, NULL, OPT_FMAX },
+          { "fmin", required_argument, NULL, OPT_FMIN },
+          { "log", no_argument, NULL, OPT_LOG },
+          { "cmin", required_argument, NULL, OPT_CMIN },
+          { "progress", no_argument, NULL, OPT_PROGRESS },
+          { NULL, 0, NULL, 0 } };
+  int opt;
+  long l;
+  double x;
+  opterr = 0;
+  while ((opt = getopt_long(argc, argv, ":ho:VF:", longopts, NULL)) != -1) {
+    if (cli_output_option(c, &o->out, opt, optarg)
+        || cli_input_option(c, &o->loop.in, opt, optarg))
+      continue;
+    unsigned m = opt_modes(opt);
+    if (m && o->mode >= 0 && !(m & (1u << o->mode))) {
+      const struct option *lo = longopts;
+      while (lo->name && lo->val != opt)
+        lo++;
+      cli_usage(c, "--%s does not apply to granum polar %s",
+                lo->name ? lo->name : "?", mode_names[o->mode]);
+    }
+    switch (opt) {
+    case 'h':
+      usage(stdout);
+      return CLI_EXIT_OK;
+    case 'V':
+      return cli_version(c);
+    case OPT_AXIS:
+      o->axis_arg = optarg;
+      if (strcmp(optarg, "fabric") == 0)
+        o->axis_kind = AXIS_FABRIC;
+      else if (strcmp(optarg, "stress") == 0)
+        o->axis_kind = AXIS_STRESS;
+      else if (cli_parse_axis(optarg, o->axis))
+        cli_usage(c,
+                  "--axis: '%s' is not x, y, z, a non-zero a,b,c, fabric "
+                  "or stress",
+                  optarg);
+      else
+        o->axis_kind = AXIS_FIXED;
+      break;
+    case OPT_BINS:
+      if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
+        cli_usage(c, "--bins: '%s' is not a whole number in [1, 1000000]",
+                  optarg);
+      else
+        o->bins = l;
+      break;
+    case OPT_NOFOLD:
+      o->fold = 0;
+      break;
+    case OPT_MU:
+      if (cli_parse_double(optarg, &x) || !(x > 0) || !isfinite(x))
+        cli_usage(c,
+                  "--mu: '%s' is not a number > 0 (psi = ft/(mu fn) is "
+                  "undefined for mu = 0)",
+                  optarg);
+      else
+        o->mu = x;
+      break;
+    case OPT_BINNING:
+      if (gn_polar_binning_parse(optarg, &o->binning))
+        cli_usage(c, "--binning: '%s' is not width or height", optarg);
+      break;
+    case OPT_ONLY:
+      o->only = optarg;
+      break;
+    case OPT_METHODS:
+      if (parse_set(optarg, parse_method, &o->methods))
+        cli_usage(c, "--methods: '%s' is not a list of moment, m1, m2, m3",
+                  optarg);
+      break;
+    case OPT_QUANTITIES:
+      if (parse_set(optarg, parse_quantity, &o->quantities))
+        cli_usage(c,
+                  "--quantities: '%s' is not a list of contacts, fn, "
+                  "ft, psi",
+                  optarg);
+      break;
+    case OPT_ORDER:
+      if (strcmp(optarg, "auto") == 0)
+        o->order = 0;
+      else if (cli_parse_long(optarg, &l) || (l != 2 && l != 4 && l != 6))
+        cli_usage(c, "--order: '%s' is not 2, 4, 6 or auto", optarg);
+      else
+        o->order = (int)l;
+      break;
+    case OPT_ALPHA:
+      if (cli_parse_double(optarg, &x) || !(x > 0 && x < 1))
+        cli_usage(c, "--alpha: '%s' is not a number in (0, 1)", optarg);
+      else
+        o->alpha = x;
+      break;
+    case OPT_WEIGHTS:
+      if (gn_polar_weight_parse(optarg, &o->weight))
+        cli_usage(c, "--weights: '%s' is not paper or counts", optarg);
+      break;
+    case OPT_CHI:
+      if (cli_parse_double(optarg, &x) || !(x >= 0 && x <= 1))
+        cli_usage(c, "--chi: '%s' is not a number in [0, 1]", optarg);
+      else
+        o->pdf.chi = x;
+      break;
+    case OPT_FMAX:
+      cli_option_double(c, "fmax", optarg, CLI_POSITIVE, &o->pdf.fmax);
+      break;
+    case OPT_FMIN:
+      if (cli_option_double(c, "fmin", optarg, CLI_NONNEG, &o->pdf.fmin) == 0)
+        o->fmin_set = 1;
+      break;
+    case OPT_LOG:
+      o->pdf.log = 1;
+      break;
+    case OPT_CMIN:
+      if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
+        cli_usage(c, "--cmin: '%s' is not a whole number in [1, 1000000]",
+                  optarg);
+      else
+        o->cmin = (int)l;
+      break;
+    case OPT_PROGRESS:
+      o->loop.progress = 1;
+      break;
+    default:
+      cli_getopt_error(c, opt, argv);
+      break;
+    }
+  }
+  if (o->mode < 0)
+    return -1;
+  if (o->mode == MODE_PDF) {
+    if (o->pdf.log && !o->fmin_set)
+      o->pdf.fmin = 1e-3;
+    if (o->pdf.log && !(o->pdf.fmin > 0))
+      cli_usage(c, "--log needs --fmin > 0");
+    if (!(o->pdf.fmax > o->pdf.fmin))
+      cli_usage(c, "--fmax must exceed --fmin");
+    if (o->axis_arg && o->axis_kind == AXIS_FIXED)
+      cli_usage(c, "pdf takes the cones about x, y, z (the default) or "
+                   "about the eigenvectors: --axis fabric or stress");
+  }
+  if (o->mode == MODE_FIT && o->methods == 0)
+    cli_usage(c, "--methods: no method");
+  if (o->mode == MODE_FIT && o->quantities == 0)
+    cli_usage(c, "--quantities: no quantity");
+  if (o->mode == MODE_FIT && (o->quantities & (1u << GN_POLAR_QUANTITY_PSI))
+      && !(o->mu > 0))
+    cli_usage(c, "--quantities psi needs --mu");
+  long dflt[NMODES] = { 18, 18, 40, 10 };
+  if (o->bins == 0)
+    o->bins = dflt[o->mode];
+  o->pdf.nbins = (size_t)o->bins;
+  select_columns(c, o);
+  cli_loop_files(c, &o->loop, argc - optind, argv + optind);
+  return c->nerrors ? cli_usage_exit(c) : -1;
+}
+
+/* ---- per snapshot ------------------------------------------------------ */
+
+typedef struct {
+  const polar_opts *o;
+  gn_table_writer *w;
+  gn_polar_hist hw, hh; /* width and height histograms */
+  gn_polar_pdf pdf;
+  gn_polar_sizes sizes;
+  gn_state_work work;
+} job_t;
+
+/* The eigenvectors of the snapshot's fabric or stress (rows of n, major
+ * first); 0 when the major one is not defined. */
+static int
+eigen_axes(job_t *j, const gn_snapshot *s, double n[3][3], gn_errctx *e,
+           int *rc)
+{
+  gn_state_opts so;
+  gn_state_opts_init(&so);
+  so.want = j->o->axis_kind == AXIS_FABRIC ? GN_STATE_WANT_FABRIC
+                                           : GN_STATE_WANT_STRESS;
+  gn_state st;
+  *rc = gn_state_compute(s, &so, &j->work, &st, e);
+  if (*rc != GN_OK)
+    return 0;
+  double t6[6];
+  gn_tensor_sym_from9(j->o->axis_kind == AXIS_FABRIC ? st.fabric : st.sigma,
+                      t6);
+  gn_tensor_decomp d;
+  if (gn_tensor_decompose(t6, NULL, &d) != GN_OK
+      || (d.flags & GN_TENSOR_FLAG_DEGEN12))
+    return 0;
+  memcpy(n, d.n, sizeof d.n);
+  return 1;
+}
+
+static int
+write_error(const polar_opts *o, gn_errctx *e)
+{
+  return gn_error_set(e, GN_EIO, o->out.output ? o->out.output : "<stdout>", 0,
+                      "write error");
+}
+
+static void
+cell(gn_table_writer *w, double v)
+{
+  gn_table_cell_double(w, v);
+}
+
+static int
+rose_block(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
+{
+  const polar_opts *o = j->o;
+  const gn_polar_hist *h
+      = o->binning == GN_POLAR_BINNING_WIDTH ? &j->hw : &j->hh;
+  for (size_t b = 0; b < h->nbins; b++) {
+    gn_polar_bin r;
+    gn_polar_hist_bin(h, b, &r);
+    int noaxis = sflags & GN_POLAR_FLAG_NO_AXIS;
+    for (size_t k = 0; k < o->ncols; k++) {
+      double deg = 180.0 / M_PI;
+      switch (o->cols[k]) {
+      case 0:
+        gn_table_cell_long(j->w, s->step);
+        break;
+      case 1:
+        gn_table_cell_long(j->w, (long)b);
+        break;
+      case 2:
+        cell(j->w, r.theta_lo * deg);
+        break;
+      case 3:
+        cell(j->w, r.theta_hi * deg);
+        break;
+      case 4:
+        cell(j->w, r.theta * deg);
+        break;
+      case 5:
+        cell(j->w, noaxis ? NAN : (double)r.count);
+        break;
+      case 6:
+        cell(j->w, noaxis ? NAN : r.frac);
+        break;
+      case 7:
+        cell(j->w, noaxis ? NAN : r.P);
+        break;
+      case 8:
+        cell(j->w, noaxis ? NAN : r.P_err);
+        break;
+      case 9:
+        cell(j->w, noaxis ? NAN : r.P_sin);
+        break;
+      case 10:
+        cell(j->w, noaxis ? NAN : r.fn);
+        break;
+      case 11:
+        cell(j->w, noaxis ? NAN : r.fn_err);
+        break;
+      case 12:
+        cell(j->w, noaxis ? NAN : r.ft);
+        break;
+      case 13:
+        cell(j->w, noaxis ? NAN : r.ft_err);
+        break;
+      case 14:
+        cell(j->w, noaxis ? NAN : r.psi);
+        break;
+      case 15:
+        cell(j->w, noaxis ? NAN : r.psi_err);
+        break;
+      case 16:
+        cell(j->w, noaxis ? NAN : (double)r.psi_n);
+        break;
+      default:
+        gn_table_cell_long(j->w, (long)(r.flags | sflags));
+        break;
+      }
+    }
+    if (gn_table_endrow(j->w) != GN_OK)
+      return write_error(o, e);
+  }
+  return GN_OK;
+}
+
+static int
+fit_rows(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
+{
+  const polar_opts *o = j->o;
+  for (int q = 0; q < GN_POLAR_NQUANTITIES; q++) {
+    if (!(o->quantities & (1u << q)))
+      continue;
+    for (int m = 0; m < GN_POLAR_NMETHODS; m++) {
+      if (!(o->methods & (1u << m)))
+        continue;
+      if (q != GN_POLAR_QUANTITY_CONTACTS
+          && (m == GN_POLAR_METHOD_MOMENT || m == GN_POLAR_METHOD_M3))
+        continue; /* defined for the contact density only */
+      gn_polar_fit_opts fo;
+      gn_polar_fit_opts_init(&fo);
+      fo.quantity = (gn_polar_quantity)q;
+      fo.method = (gn_polar_method)m;
+      fo.weight = o->weight;
+      fo.order = 6;
+      const gn_polar_hist *h = m == GN_POLAR_METHOD_M2 ? &j->hh : &j->hw;
+      gn_polar_fit r6, r;
+      int st = gn_polar_fit_compute(h, &fo, &r6);
+      if (st != GN_OK)
+        return gn_error_set(e, st, NULL, 0, "%s fit of %s failed: %s",
+                            gn_polar_method_name(fo.method),
+                            gn_polar_quantity_name(fo.quantity),
+                            gn_strerror(st));
+      int oa = 0;
+      double pv = NAN;
+      gn_polar_order_select(&r6, o->alpha, &oa, &pv);
+      fo.order = o->order ? o->order : (oa ? oa : 6);
+      r = r6;
+      if (fo.order != 6 && (st = gn_polar_fit_compute(h, &fo, &r)) != GN_OK)
+        return gn_error_set(e, st, NULL, 0, "fit failed: %s", gn_strerror(st));
+      unsigned flags = r.flags | sflags;
+      int noaxis = sflags & GN_POLAR_FLAG_NO_AXIS;
+      double vals[]
+          = { r.a0,         r.a0_err, r.eps[0],     r.eps_err[0], r.eps[1],
+              r.eps_err[1], r.eps[2], r.eps_err[2], r.chi2,       r.dof };
+      for (size_t k = 0; k < o->ncols; k++) {
+        int col = o->cols[k];
+        if (col == 0)
+          gn_table_cell_long(j->w, s->step);
+        else if (col == 1)
+          gn_table_cell_str(j->w, gn_polar_quantity_name(fo.quantity));
+        else if (col == 2)
+          gn_table_cell_str(j->w, gn_polar_method_name(fo.method));
+        else if (col == 3)
+          gn_table_cell_long(j->w, fo.order);
+        else if (col == 4)
+          gn_table_cell_long(j->w, noaxis ? 0 : oa);
+        else if (col == 5)
+          cell(j->w, noaxis ? NAN : pv);
+        else if (col >= 6 && col <= 15)
+          cell(j->w, noaxis ? NAN : vals[col - 6]);
+        else if (col == 16)
+          gn_table_cell_long(j->w, (long)r.n);
+        else if (col == 17)
+          gn_table_cell_long(j->w, (long)r.nbins);
+        else if (col == 18)
+          gn_table_cell_long(j->w, (long)r.nbins_used);
+        else
+          gn_table_cell_long(j->w, (long)flags);
+      }
+      if (gn_table_endrow(j->w) != GN_OK)
+        return write_error(o, e);
+    }
+  }
+  return GN_OK;
+}
+
+static int
+pdf_block(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
+{
+  const polar_opts *o = j->o;
+  const gn_polar_pdf *p = &j->pdf;
+  int noaxis = sflags & GN_POLAR_FLAG_NO_AXIS;
+  for (size_t b = 0; b < p->o.nbins; b++) {
+    double lo, hi, mid, P[GN_POLAR_PDF_NSETS];
+    gn_polar_pdf_bin(p, b, &lo, &hi, &mid, P);
+    for (size_t k = 0; k < o->ncols; k++) {
+      int col = o->cols[k];
+      if (col == 0)
+        gn_table_cell_long(j->w, s->step);
+      else if (col == 1)
+        gn_table_cell_long(j->w, (long)b);
+      else if (col == 2)
+        cell(j->w, lo);
+      else if (col == 3)
+        cell(j->w, hi);
+      else if (col == 4)
+        cell(j->w, mid);
+      else if (col >= 5 && col <= 12)
+        cell(j->w, noaxis && col != 5 && col != 9 ? NAN : P[col - 5]);
+      else if (col >= 13 && col <= 15)
+        cell(j->w, noaxis || p->n == 0
+                       ? NAN
+                       : (double)p->n_cone[col - 13] / (double)p->n);
+      else
+        gn_table_cell_long(j->w, (long)(p->flags | sflags));
+    }
+    if (gn_table_endrow(j->w) != GN_OK)
+      return write_error(o, e);
+  }
+  return GN_OK;
+}
+
+static int
+sizes_block(job_t *j, const gn_snapshot *s, gn_errctx *e)
+{
+  const polar_opts *o = j->o;
+  const gn_polar_sizes *z = &j->sizes;
+  for (size_t b = 0; b < z->nbins; b++) {
+    const gn_polar_size_class *c = &z->cls[b];
+    double v[]
+        = { c->rsc_lo,     c->rsc_hi, c->rsc,     c->r,       (double)c->N,
+            (double)c->N4, c->C,      c->Cstar,   c->delta_r, c->F[0],
+            c->F[1],       c->F[2],   c->F[3],    c->F[4],    c->F[5],
+            c->Fv,         c->Fdev,   c->C_theory };
+    for (size_t k = 0; k < o->ncols; k++) {
+      int col = o->cols[k];
+      if (col == 0)
+        gn_table_cell_long(j->w, s->step);
+      else if (col == 1)
+        gn_table_cell_long(j->w, (long)b);
+      else if (col == 20)
+        gn_table_cell_long(j->w, (long)(c->flags | z->flags));
+      else
+        cell(j->w, v[col - 2]);
+    }
+    if (gn_table_endrow(j->w) != GN_OK)
+      return write_error(o, e);
+  }
+  return GN_OK;
+}
+
+static int
+polar_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
+               gn_errctx *e)
+{
+  (void)pos;
+  job_t *j = user;
+  const polar_opts *o = j->o;
+  unsigned sflags = 0;
+  int rc = GN_OK;
+  double ax[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  if (o->mode != MODE_SIZES && o->axis_kind != AXIS_FIXED) {
+    if (!eigen_axes(j, s, ax, e, &rc)) {
+      if (rc != GN_OK)
+        return rc;
+      sflags |= GN_POLAR_FLAG_NO_AXIS;
+      memcpy(ax, (double[3][3]){ { 0, 0, 1 }, { 1, 0, 0 }, { 0, 1, 0 } },
+             sizeof ax);
+    }
+  } else if (o->mode == MODE_ROSE || o->mode == MODE_FIT)
+    memcpy(ax[0], o->axis, sizeof ax[0]);
+  if (o->mode == MODE_ROSE || o->mode == MODE_FIT) {
+    gn_polar_hist *hs[2] = { &j->hw, &j->hh };
+    gn_polar_hist_reset(&j->hw);
+    gn_polar_hist_reset(&j->hh);
+    size_t nh = o->mode == MODE_FIT                    ? 2
+                : o->binning == GN_POLAR_BINNING_WIDTH ? 1
+                                                       : 0;
+    gn_polar_hist *const *hp = nh == 0 ? hs + 1 : hs;
+    rc = gn_polar_hist_snapshot(hp, nh ? nh : 1, s, ax[0]);
+    if (rc != GN_OK)
+      return gn_error_set(e, rc, NULL, 0, "axis is not a unit vector");
+    if (hp[0]->skipped)
+      sflags |= GN_POLAR_FLAG_ZERO_BRANCH;
+  }
+  if (o->mode != MODE_FIT && gn_table_block(j->w, "step %ld", s->step) != GN_OK)
+    return write_error(o, e);
+  switch (o->mode) {
+  case MODE_ROSE:
+    return rose_block(j, s, sflags, e);
+  case MODE_FIT:
+    return fit_rows(j, s, sflags, e);
+  case MODE_PDF:
+    if ((rc = gn_polar_pdf_snapshot(&j->pdf, s, (const double(*)[3])ax))
+        != GN_OK)
+      return gn_error_set(e, rc, NULL, 0, "bad cone axes");
+    return pdf_block(j, s, sflags, e);
+  default:
+    rc = gn_polar_sizes_compute(&j->sizes, s, (size_t)o->bins, o->cmin,
+                                &j->work, e);
+    return rc != GN_OK ? rc : sizes_block(j, s, e);
+  }
+}
+
+int
+main_polar(int argc, char **argv)
+{
+  cli_ctx c;
+  cli_init(&c, "polar", argc, argv);
+  gsl_set_error_handler_off();
+  polar_opts o;
+  memset(&o, 0, sizeof o);
+  cli_output_init(&o.out);
+  cli_loop_init(&o.loop);
+  o.loop.progress = CLI_PROGRESS_AUTO;
+  o.mode = -1;
+  o.axis[2] = 1;
+  o.fold = 1;
+  o.mu = NAN;
+  o.methods = 0xfu;
+  o.quantities = 1u << GN_POLAR_QUANTITY_CONTACTS;
+  o.alpha = 0.05;
+  o.cmin = 4;
+  gn_polar_pdf_opts_init(&o.pdf);
+  /* the mode is the first operand (before any option, like git) */
+  if (argc >= 2 && argv[1][0] != '-') {
+    for (int m = 0; m < NMODES; m++)
+      if (strcmp(argv[1], mode_names[m]) == 0)
+        o.mode = m;
+    if (o.mode < 0) {
+      cli_usage(&c, "'%s' is not a mode: rose, fit, pdf or sizes", argv[1]);
+      return cli_usage_exit(&c);
+    }
+    argv[1] = argv[0];
+    argc--;
+    argv++;
+  }
+  int rc = parse(&c, &o, argc, argv);
+  if (rc >= 0)
+    return rc;
+  if (o.mode < 0) {
+    cli_usage(&c, "no mode: rose, fit, pdf or sizes");
+    return cli_usage_exit(&c);
+  }
+  job_t j;
+  memset(&j, 0, sizeof j);
+  j.o = &o;
+  int st = GN_OK;
+  if (o.mode == MODE_ROSE || o.mode == MODE_FIT) {
+    st = gn_polar_hist_init(&j.hw, (size_t)o.bins, GN_POLAR_BINNING_WIDTH,
+                            o.fold, o.mu);
+    if (st == GN_OK)
+      st = gn_polar_hist_init(&j.hh, (size_t)o.bins, GN_POLAR_BINNING_HEIGHT,
+                              o.fold, o.mu);
+  } else if (o.mode == MODE_PDF)
+    st = gn_polar_pdf_init(&j.pdf, &o.pdf);
+  if (st != GN_OK) {
+    cli_error(&c, "%s", gn_strerror(st));
+    gn_polar_hist_free(&j.hw);
+    gn_polar_hist_free(&j.hh);
+    return cli_exit_status(st);
+  }
+  gn_table_writer *w = cli_table_open(&c, &o.out);
+  if (!w) {
+    gn_polar_hist_free(&j.hw);
+    gn_polar_hist_free(&j.hh);
+    gn_polar_pdf_free(&j.pdf);
+    return CLI_EXIT_INPUT;
+  }
+  j.w = w;
+  const char *axis = o.axis_kind == AXIS_FABRIC   ? "fabric (major eigenvector)"
+                     : o.axis_kind == AXIS_STRESS ? "stress (major eigenvector)"
+                                                  : NULL;
+  if (o.mode == MODE_ROSE || o.mode == MODE_FIT) {
+    if (axis)
+      gn_table_comment(w, "axis: %s of each snapshot", axis);
+    else
+      gn_table_comment(w, "axis: %.17g,%.17g,%.17g", o.axis[0], o.axis[1],
+                       o.axis[2]);
+    gn_table_comment(w,
+                     "theta: angle of the contact normal to the axis, %s; "
+                     "%ld %s bins",
+                     o.fold ? "folded onto [0, 90] degrees (n and -n are one "
+                              "contact)"
+                            : "in [0, 180] degrees (not folded)",
+                     o.bins,
+                     o.mode == MODE_FIT ? "width and height"
+                                        : gn_polar_binning_name(o.binning));
+    gn_table_comment(w, "P normalised as int_0^pi P sin(theta) dtheta = 1 "
+                        "(isotropic: P = a0 = 1/2)");
+    if (o.mu > 0)
+      gn_table_comment(w, "mu: %.17g", o.mu);
+  }
+  if (o.mode == MODE_FIT)
+    gn_table_comment(w,
+                     "order: %s; order test: Wald chi2 at alpha = %g; "
+                     "weights: %s",
+                     o.order ? "as given" : "auto (order_auto)", o.alpha,
+                     gn_polar_weight_name(o.weight));
+  if (o.mode == MODE_PDF) {
+    gn_table_comment(w, "cones |n.a_k| > chi = %.17g about %s", o.pdf.chi,
+                     axis ? "the eigenvectors 1, 2, 3 (major first) of each "
+                            "snapshot's fabric or stress"
+                          : "x (1), y (2), z (3)");
+    gn_table_comment(w,
+                     "f = f_n/<f_n> (Pn) and f_t/<f_t> (Pt) over all "
+                     "contacts; %s bins",
+                     o.pdf.log ? "logarithmic" : "linear");
+  }
+  if (o.mode == MODE_SIZES)
+    gn_table_comment(w,
+                     "r_sc = (r - r_min)/(r_max - r_min) in %ld classes; "
+                     "rattlers: fewer than %d contacts",
+                     o.bins, o.cmin);
+  gn_table_comment(w, "units: lengths and forces of the dump; theta degrees");
+  const char *names[MAXCOLS];
+  for (size_t k = 0; k < o.ncols; k++)
+    names[k] = mode_cols[o.mode][o.cols[k]];
+  gn_table_columns(w, o.ncols, names);
+  o.loop.table = w;
+  int status = cli_loop_run(&c, &o.loop, polar_snapshot, &j);
+  gn_polar_hist_free(&j.hw);
+  gn_polar_hist_free(&j.hh);
+  gn_polar_pdf_free(&j.pdf);
+  gn_polar_sizes_free(&j.sizes);
+  gn_state_work_free(&j.work);
+  return cli_table_close(&c, &w, status);
+}
