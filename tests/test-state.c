@@ -65,6 +65,18 @@ add_c(gn_snapshot *s, size_t i, size_t j, double fx, double fy, double fz)
   gn_snapshot_add_contact(s, i, j, f);
 }
 
+/* The two touching spheres of pair() (described there). */
+static void
+pair_snapshot(gn_snapshot *s, long step)
+{
+  gn_snapshot_init(s);
+  s->step = step;
+  box(s, -2, 3, 0, 0, 0);
+  add_p(s, 10, 1, 0, 0, 0.5);
+  add_p(s, 20, 0, 0, 0, 0.5);
+  add_c(s, 0, 1, 2, 1, 0);
+}
+
 static void
 pair(void)
 {
@@ -78,12 +90,7 @@ pair(void)
    * nu C so g3 = 1.  With cmin = 4 both are rattlers (C* undefined,
    * phi_r = 1); with cmin = 1 none (C* = 1). */
   gn_snapshot s;
-  gn_snapshot_init(&s);
-  s.step = 1;
-  box(&s, -2, 3, 0, 0, 0);
-  add_p(&s, 10, 1, 0, 0, 0.5);
-  add_p(&s, 20, 0, 0, 0, 0.5);
-  add_c(&s, 0, 1, 2, 1, 0);
+  pair_snapshot(&s, 1);
   gn_state_opts o;
   gn_state_opts_init(&o);
   o.mu = 0.5;
@@ -540,10 +547,100 @@ walls_and_more(void)
   gn_snapshot_free(&s);
 }
 
+/* The value of the column `name` of st (NaN, and a failed test, when there
+ * is no such column). */
+static double
+col(const gn_state *st, const char *name)
+{
+  size_t k;
+  if (!tap_ok(gn_state_column_find(name, &k) == GN_OK, "column %s exists",
+              name))
+    return NAN;
+  return gn_state_column_value(st, k);
+}
+
+static void
+columns(void)
+{
+  /* the registry: unique names that find() returns, units and meanings */
+  size_t n = gn_state_column_count(), bad = 0;
+  for (size_t k = 0; k < n; k++) {
+    const gn_state_column *c = gn_state_column_get(k);
+    size_t back;
+    if (!c || !c->name[0] || !c->unit[0] || !c->meaning[0]
+        || gn_state_column_find(c->name, &back) != GN_OK || back != k)
+      bad++;
+  }
+  tap_ok(n >= 100 && bad == 0 && gn_state_column_get(n) == NULL,
+         "columns: %zu, each named, with unit and meaning, found by name", n);
+  size_t k;
+  tap_ok(gn_state_column_find("nope", &k) == GN_EINVAL,
+         "columns: an unknown name is GN_EINVAL");
+
+  /* the pair of pair() with cmin 1, mu 0.5, k = 1/4: sigma = [[2, 0, 0],
+   * [1, 0, 0], [0, 0, 0]]/125, so p = 2/375, s_xy = 1/250, A_xy = -1/250,
+   * |A| = 1/250; p* = 2 <r> p / k = 2 (1/2) (2/375) 4 = 8/375.  The
+   * symmetric part [[2, 1/2], [1/2, 0]]/125 (+ 0) has the eigenvalues
+   * (1 +- sqrt(5/4))/125 and 0; sigma_dev = sqrt(3 J2) with J2 = the sum of
+   * the squared deviator eigenvalues / 2.  Fabric diag(1, 0, 0): F_dev =
+   * sqrt(3 (4/9 + 1/9 + 1/9)/2) = 1, its eigenvector x at 90 degrees to z;
+   * e2 = e3 = 0 is a degenerate pair (flag 128). */
+  gn_snapshot s;
+  pair_snapshot(&s, 7);
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.cmin = 1;
+  o.mu = 0.5;
+  o.k = 0.25;
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_ok(col(&st, "step") == 7 && isnan(col(&st, "time")) && col(&st, "N") == 2
+             && col(&st, "V") == 125,
+         "columns: step 7, time nan (none in the snapshot), N 2, V 125");
+  tap_near(col(&st, "p"), 2.0 / 375, EPS8, 0, "columns: p = 2/375");
+  tap_near(col(&st, "sxy"), 1.0 / 250, EPS8, 0, "columns: sxy = 1/250");
+  tap_near(col(&st, "axy"), -1.0 / 250, EPS8, 0, "columns: axy = -1/250");
+  tap_near(col(&st, "sskew"), 1.0 / 250, EPS8, 0, "columns: sskew = 1/250");
+  tap_near(col(&st, "pnd"), 8.0 / 375, EPS8, 0, "columns: pnd = 8/375");
+  double e1 = (1 + sqrt(1.25)) / 125, e3 = (1 - sqrt(1.25)) / 125;
+  double pp = 2.0 / 375, d1 = e1 - pp, d2 = -pp, d3 = e3 - pp;
+  double sdev = sqrt(1.5 * (d1 * d1 + d2 * d2 + d3 * d3));
+  tap_near(col(&st, "s1"), e1, 1e-14, 0, "columns: s1 = (1 + sqrt(5/4))/125");
+  tap_near(col(&st, "s2"), 0, 0, 1e-17, "columns: s2 = 0");
+  tap_near(col(&st, "s3"), e3, 1e-14, 0, "columns: s3 = (1 - sqrt(5/4))/125");
+  tap_near(col(&st, "sigdev"), sdev, 1e-14, 0, "columns: sigdev = sqrt(3 J2)");
+  tap_near(col(&st, "sdev"), sdev / pp, 1e-14, 0, "columns: sdev = sigdev/p");
+  tap_near(col(&st, "Fdev"), 1, 1e-14, 0, "columns: Fdev of diag(1,0,0) = 1");
+  tap_near(col(&st, "Ftheta1"), 90, 1e-12, 0, "columns: Ftheta1 = 90 (x, z)");
+  tap_ok(col(&st, "weak") == 1 && col(&st, "strong") == 0
+             && col(&st, "sliding") == 1 && col(&st, "wsl") == 1,
+         "columns: the one contact is weak and sliding");
+  tap_ok((long)col(&st, "flags") & GN_STATE_FLAG_FABRIC_DEGEN,
+         "columns: flags has 128 (fabric eigenvalues 0, 0)");
+  tap_ok(gn_state_column_get(0)->integer && !gn_state_column_get(1)->integer,
+         "columns: step is an integer, time not");
+  o.k = NAN;
+  compute(&s, &o, &st);
+  tap_ok(isnan(col(&st, "pnd")), "columns: pnd nan without k");
+  /* a column whose bits were not computed is nan, not 0 */
+  o.want = GN_STATE_WANT_FABRIC;
+  compute(&s, &o, &st);
+  tap_ok(isnan(col(&st, "p")) && isnan(col(&st, "Fdev"))
+             && col(&st, "Fxx") == 1,
+         "columns: p and Fdev nan when only the fabric is computed");
+  o.k = -1;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  tap_ok(gn_state_compute(&s, &o, &work, &st, &e) == GN_EINVAL,
+         "columns: k = -1 is GN_EINVAL");
+  gn_snapshot_free(&s);
+}
+
 int
 main(void)
 {
   pair();
+  columns();
   cubic();
   lattice(0, 3);
   lattice(1, 4);

@@ -63,6 +63,7 @@
 
 #include "gn_error.h"
 #include "gn_snapshot.h"
+#include "gn_tensor.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -78,7 +79,10 @@ enum {
   GN_STATE_WANT_FABRIC_V = 1u << 5, /* Eq. 15, F_v, g3 */
   GN_STATE_WANT_CLASSES = 1u << 6,  /* <f_n>, strong/weak, sliding, wsl.. sst */
   GN_STATE_WANT_SUBNET = 1u << 7,   /* stress and fabric of strong and weak */
-  GN_STATE_WANT_ALL = (1u << 8) - 1
+  GN_STATE_WANT_SIGMA_DEC = 1u << 8,     /* decomposition of the stress */
+  GN_STATE_WANT_FABRIC_DEC = 1u << 9,    /* ... of the fabric of Eq. 16 */
+  GN_STATE_WANT_FABRIC_V_DEC = 1u << 10, /* ... of the fabric of Eq. 15 */
+  GN_STATE_WANT_ALL = (1u << 11) - 1
 };
 
 /* Flag bits of gn_state.flags (the `flags` column of granum-state(1)). */
@@ -90,19 +94,25 @@ enum {
   GN_STATE_FLAG_ZERO_BRANCH = 8, /* a contact with |l| = 0 (coincident centres):
                                left out of fabric and classes */
   GN_STATE_FLAG_NO_MU = 16,      /* sliding classes asked without mu: NaN */
-  GN_STATE_FLAG_NO_RATTLER_FREE = 32 /* every particle is a rattler: C* NaN */
+  GN_STATE_FLAG_NO_RATTLER_FREE = 32, /* every particle is a rattler: C* NaN */
+  GN_STATE_FLAG_SIGMA_DEGEN = 64,     /* two stress eigenvalues equal: their
+                                         angles NaN (gn_tensor.h) */
+  GN_STATE_FLAG_FABRIC_DEGEN = 128    /* the same for the fabric of Eq. 16 */
 };
 
 typedef struct {
-  unsigned want;        /* GN_STATE_* bits [GN_STATE_WANT_ALL] */
-  int cmin;             /* rattler: fewer than cmin contacts [4] */
-  int single_pass;      /* 1: one pass of the rattler test, no removal [0] */
-  double mu;            /* friction coefficient for sliding; NaN = none */
-  double slide_tol;     /* sliding when |f_t| >= mu f_n (1 - slide_tol)
-                           [1e-9] */
-  double strong_tol;    /* strong when f_n > <f_n> + strong_tol |<f_n>|
-                           [1e-9] */
-  int tension_positive; /* stress sign: 0 compression positive [0] */
+  unsigned want;         /* GN_STATE_* bits [GN_STATE_WANT_ALL] */
+  int cmin;              /* rattler: fewer than cmin contacts [4] */
+  int single_pass;       /* 1: one pass of the rattler test, no removal [0] */
+  double mu;             /* friction coefficient for sliding; NaN = none */
+  double slide_tol;      /* sliding when |f_t| >= mu f_n (1 - slide_tol)
+                            [1e-9] */
+  double strong_tol;     /* strong when f_n > <f_n> + strong_tol |<f_n>|
+                            [1e-9] */
+  int tension_positive;  /* stress sign: 0 compression positive [0] */
+  double k;              /* normal stiffness for pnd; NaN = none [NaN] */
+  gn_tensor_opts tensor; /* axis and sign mode of the decompositions
+                            [gn_tensor_opts_init] */
 } gn_state_opts;
 
 void gn_state_opts_init(gn_state_opts *o);
@@ -113,6 +123,7 @@ typedef struct {
   unsigned done;  /* GN_STATE_* bits computed */
   unsigned flags; /* GN_STATE_* flag bits */
   long step;
+  double time;             /* the snapshot's time; NaN when it has none */
   size_t n;                /* particles N */
   size_t contacts;         /* contact records used (closed; pairs + walls) */
   size_t walls;            /* of which wall contacts */
@@ -140,6 +151,9 @@ typedef struct {
   double n_wsl, n_wst, n_ssl, n_sst;
   double sigma_strong[9], sigma_weak[9];   /* contact stress of each */
   double fabric_strong[9], fabric_weak[9]; /* Eq. 16 within each */
+  double pnd; /* 2 <r> p / k (imole Eq. 21); NaN without k or WANT_NU */
+  /* the decompositions of the symmetric parts (all NaN when one fails) */
+  gn_tensor_decomp sigma_dec, fabric_dec, fabric_v_dec;
 } gn_state;
 
 /* Caller-owned workspace, reused across snapshots (no allocation after the
@@ -163,9 +177,10 @@ int gn_state_branch(const gn_snapshot *s, size_t c, double l[3]);
 
 /* Compute the quantities in o->want (NULL: all, defaults).  Returns GN_OK,
  * GN_EINVAL for bad options (cmin < 1, slide_tol or strong_tol outside
- * [0, 1)), GN_EDOM
- * for a box of non-positive volume, GN_ENOMEM. Quantities that are not
- * defined for the snapshot (fabric without contacts) are NaN with a flag. */
+ * [0, 1), k neither NaN nor positive), GN_EDOM for a box of non-positive
+ * volume or no particles, GN_ENOMEM.  Quantities that are not defined for
+ * the snapshot (fabric without contacts) are NaN with a flag.  (A bad
+ * o->tensor is not an error: the decompositions are then NaN.) */
 int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
                      gn_state_work *w, gn_state *st, gn_errctx *e);
 
@@ -175,6 +190,38 @@ int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
 int gn_state_rattlers(const gn_snapshot *s, int cmin, int single_pass,
                       gn_state_work *w, unsigned char *gone, double *n4,
                       double *m4, gn_errctx *e);
+
+/* ---- Columns: the named quantities of a computed state ------------------
+ * The columns of granum-state(1), in its output order, each a number
+ * computed from a gn_state: components of the symmetric and antisymmetric
+ * parts, p, p*, ratios, class fractions, the sub-network F_dev, the
+ * eigenvalues, angles and deviators of the three decompositions.  A
+ * program that wants "p" and "Cstar" of a state:
+ *
+ *   size_t kp, kc;
+ *   gn_state_column_find("p", &kp);  gn_state_column_find("Cstar", &kc);
+ *   o.want = gn_state_column_get(kp)->want | gn_state_column_get(kc)->want;
+ *   gn_state_compute(s, &o, &w, &st, &e);
+ *   double p = gn_state_column_value(&st, kp);
+ *
+ * granum-state(1), OUTPUT, gives each column's definition in full. */
+typedef struct {
+  const char *name;    /* "p", "Cstar", "stheta1", ... (no spaces) */
+  unsigned want;       /* GN_STATE_WANT_* bits gn_state_compute needs */
+  const char *unit;    /* in the dump's units L, F, T: "F/L^2", "L", "L^3",
+                          "F", "T", "deg", or "1" (a count or a ratio) */
+  const char *meaning; /* one line, with the paper's equation */
+  int integer;         /* 1: an integer (step, flags) */
+} gn_state_column;
+
+/* The number of columns; column k (NULL when k >= the count). */
+size_t gn_state_column_count(void);
+const gn_state_column *gn_state_column_get(size_t k);
+/* The index of the column `name` into *k: GN_OK, or GN_EINVAL. */
+int gn_state_column_find(const char *name, size_t *k);
+/* The value of column k of st; NaN when it is not defined (see its
+ * flags) or st->done lacks a bit of its want, or k is out of range. */
+double gn_state_column_value(const gn_state *st, size_t k);
 
 #ifdef __cplusplus
 }

@@ -21,6 +21,8 @@ gn_state_opts_init(gn_state_opts *o)
   o->slide_tol = 1e-9;
   o->strong_tol = 1e-9;
   o->tension_positive = 0;
+  o->k = NAN;
+  gn_tensor_opts_init(&o->tensor);
 }
 
 void
@@ -287,16 +289,11 @@ fill9(double t[9], double v)
     t[q] = v;
 }
 
-int
-gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
-                 gn_state_work *w, gn_state *st, gn_errctx *e)
+/* ---- gn_state_compute, one function per group of want bits ------------ */
+
+static int
+check_opts(const gn_state_opts *o, gn_errctx *e)
 {
-  gn_state_opts def;
-  if (!oin) {
-    gn_state_opts_init(&def);
-    oin = &def;
-  }
-  const gn_state_opts *o = oin;
   if (o->cmin < 1)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "cmin must be at least 1");
   if (!(o->slide_tol >= 0 && o->slide_tol < 1))
@@ -305,60 +302,74 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   if (!(o->strong_tol >= 0 && o->strong_tol < 1))
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "the strong/weak tolerance must be in [0, 1)");
-  unsigned want = o->want & GN_STATE_WANT_ALL;
+  if (!isnan(o->k) && !(o->k > 0 && isfinite(o->k)))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "the stiffness k must be positive (or NaN)");
+  return GN_OK;
+}
+
+/* The want bits with what each brings in. */
+static unsigned
+closure(unsigned want)
+{
+  want &= GN_STATE_WANT_ALL;
+  if (want & GN_STATE_WANT_SIGMA_DEC)
+    want |= GN_STATE_WANT_STRESS;
+  if (want & GN_STATE_WANT_FABRIC_DEC)
+    want |= GN_STATE_WANT_FABRIC;
+  if (want & GN_STATE_WANT_FABRIC_V_DEC)
+    want |= GN_STATE_WANT_FABRIC_V;
   if (want & GN_STATE_WANT_SUBNET)
     want |= GN_STATE_WANT_CLASSES;
   if (want & GN_STATE_WANT_RATTLERS)
     want |= GN_STATE_WANT_COORD | GN_STATE_WANT_NU;
   if (want & GN_STATE_WANT_FABRIC_V)
     want |= GN_STATE_WANT_NU | GN_STATE_WANT_COORD;
+  return want;
+}
 
-  memset(st, 0, sizeof *st);
-  st->step = s->step;
-  st->n = s->n;
-  st->done = want;
-  size_t n = s->n, m = s->m;
-  double V = gn_box_volume(&s->box);
-  st->volume = V;
-  if (!(V > 0) || !isfinite(V))
-    return gn_error_set(e, GN_EDOM, NULL, 0,
-                        "snapshot %ld: the box volume %g is not positive",
-                        s->step, V);
-  if (n == 0)
-    return gn_error_set(e, GN_EDOM, NULL, 0,
-                        "empty snapshot (step %ld): no particles", s->step);
-  const double vol_k = 4.0 * GN_PI / 3.0;
+static const double vol_k = 4.0 * GN_PI / 3.0;
 
-  /* ---- particles: nu, <r> */
-  if (want & GN_STATE_WANT_NU) {
-    double rs = 0, vs = 0;
-    for (size_t p = 0; p < n; p++) {
-      double r = s->r[p];
-      rs += r;
-      vs += r * r * r;
-    }
-    st->rmean = rs / (double)n;
-    st->nu = vol_k * vs / V;
+/* GN_STATE_WANT_NU: <r> and nu. */
+static void
+particles(const gn_snapshot *s, gn_state *st)
+{
+  double rs = 0, vs = 0;
+  for (size_t p = 0; p < s->n; p++) {
+    double r = s->r[p];
+    rs += r;
+    vs += r * r * r;
   }
+  st->rmean = rs / (double)s->n;
+  st->nu = vol_k * vs / st->volume;
+}
 
-  /* ---- one pass over the contacts */
+/* The sums of the one pass over the contacts. */
+typedef struct {
+  double sig[9], fab[9], fabv[9];
+  double nfab, fnsum, nfn;
+} contact_sums;
+
+/* The one pass over the contacts: the counts (into w->count) for the
+ * coordination groups, the sums of stress, fabrics and <f_n>.  Returns 1
+ * when it ran (0: nothing asked needs the contacts). */
+static int
+contact_pass(const gn_snapshot *s, unsigned want, gn_state_work *w,
+             gn_state *st, contact_sums *cs)
+{
   int need_counts
       = (want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS)) != 0;
   int need_geom = (want
                    & (GN_STATE_WANT_STRESS | GN_STATE_WANT_FABRIC
                       | GN_STATE_WANT_FABRIC_V | GN_STATE_WANT_CLASSES))
                   != 0;
-  if (need_counts) {
-    if (work_reserve(w, n, (want & GN_STATE_WANT_RATTLERS) ? m : 0) != GN_OK)
-      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    memset(w->count, 0, n * sizeof *w->count);
-  }
-  double sig[9] = { 0 }, fab[9] = { 0 }, fabv[9] = { 0 };
-  double nfab = 0, fnsum = 0, nfn = 0;
-  int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
   /* nothing asked that needs the contacts (e.g. nu alone): no pass */
-  size_t pass_end = need_counts || need_geom ? m : 0;
-  for (size_t c = 0; c < pass_end; c++) {
+  if (!need_counts && !need_geom)
+    return 0;
+  if (need_counts)
+    memset(w->count, 0, s->n * sizeof *w->count);
+  int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
+  for (size_t c = 0; c < s->m; c++) {
     if (has_delta && s->delta[c] < 0) {
       st->open++;
       continue;
@@ -381,7 +392,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
     }
     const double *f = s->f + 3 * c;
     if (want & GN_STATE_WANT_STRESS)
-      outer_add(sig, f, l, 1.0);
+      outer_add(cs->sig, f, l, 1.0);
     if (!(want
           & (GN_STATE_WANT_FABRIC | GN_STATE_WANT_FABRIC_V
              | GN_STATE_WANT_CLASSES)))
@@ -392,173 +403,290 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       continue;
     }
     if (want & GN_STATE_WANT_FABRIC) {
-      outer_add(fab, nv, nv, 1.0);
-      nfab += 1;
+      outer_add(cs->fab, nv, nv, 1.0);
+      cs->nfab += 1;
     }
     if (want & GN_STATE_WANT_FABRIC_V) {
       double ri = s->r[i];
       double rj = j == GN_SNAPSHOT_NO_PARTICLE ? 0.0 : s->r[j];
-      outer_add(fabv, nv, nv, ri * ri * ri + rj * rj * rj);
+      outer_add(cs->fabv, nv, nv, ri * ri * ri + rj * rj * rj);
     }
     if (want & GN_STATE_WANT_CLASSES) {
-      fnsum += gn_dot3(f, nv);
-      nfn += 1;
+      cs->fnsum += gn_dot3(f, nv);
+      cs->nfn += 1;
     }
   }
-  if (pass_end == m && st->contacts == 0)
-    st->flags |= GN_STATE_FLAG_NO_CONTACTS;
-  double sgn = o->tension_positive ? -1.0 : 1.0;
+  return 1;
+}
 
-  if (want & GN_STATE_WANT_COORD) {
-    double M = 0;
-    for (size_t p = 0; p < n; p++)
-      M += (double)w->count[p];
-    st->M = M;
-    st->C = M / (double)n;
+/* GN_STATE_WANT_COORD: M and C from the counts. */
+static void
+coordination(const gn_snapshot *s, const gn_state_work *w, gn_state *st)
+{
+  double M = 0;
+  for (size_t p = 0; p < s->n; p++)
+    M += (double)w->count[p];
+  st->M = M;
+  st->C = M / (double)s->n;
+}
+
+/* GN_STATE_WANT_RATTLERS: N4, M4, C*, phi_r, nu*. */
+static int
+rattler_group(const gn_snapshot *s, const gn_state_opts *o, gn_state_work *w,
+              gn_state *st, gn_errctx *e)
+{
+  size_t n = s->n;
+  unsigned char *closed;
+  if (closed_mask(s, &closed) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  rattlers(s, closed, o->cmin, o->single_pass, w, w->gone, &st->N4, &st->M4);
+  free(closed);
+  st->phi_r = ((double)n - st->N4) / (double)n;
+  if (st->N4 > 0) {
+    st->Cstar = st->M4 / st->N4;
+  } else {
+    st->Cstar = NAN;
+    st->flags |= GN_STATE_FLAG_NO_RATTLER_FREE;
   }
-  if (want & GN_STATE_WANT_RATTLERS) {
-    unsigned char *closed;
-    if (closed_mask(s, &closed) != GN_OK)
-      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    rattlers(s, closed, o->cmin, o->single_pass, w, w->gone, &st->N4, &st->M4);
-    free(closed);
-    st->phi_r = ((double)n - st->N4) / (double)n;
-    if (st->N4 > 0) {
-      st->Cstar = st->M4 / st->N4;
-    } else {
-      st->Cstar = NAN;
-      st->flags |= GN_STATE_FLAG_NO_RATTLER_FREE;
-    }
-    double vs = 0;
-    for (size_t p = 0; p < n; p++)
-      if (!w->gone[p])
-        vs += s->r[p] * s->r[p] * s->r[p];
-    st->nustar = vol_k * vs / V;
+  double vs = 0;
+  for (size_t p = 0; p < n; p++)
+    if (!w->gone[p])
+      vs += s->r[p] * s->r[p] * s->r[p];
+  st->nustar = vol_k * vs / st->volume;
+  return GN_OK;
+}
+
+/* GN_STATE_WANT_STRESS: contact + kinetic stress of Eq. 12 with the sign
+ * sgn, and p* = 2<r>p/k when <r> and k are there. */
+static void
+stress(const gn_snapshot *s, const gn_state_opts *o, unsigned want,
+       const double sig[9], double sgn, gn_state *st)
+{
+  double kin[9] = { 0 }, V = st->volume;
+  if ((s->has & GN_SNAPSHOT_HAS_V) && (s->has & GN_SNAPSHOT_HAS_MASS)) {
+    for (size_t p = 0; p < s->n; p++)
+      outer_add(kin, s->v + 3 * p, s->v + 3 * p, s->mass[p]);
+  } else {
+    st->flags |= GN_STATE_FLAG_NO_KINETIC;
   }
-  if (want & GN_STATE_WANT_STRESS) {
-    double kin[9] = { 0 };
-    if ((s->has & GN_SNAPSHOT_HAS_V) && (s->has & GN_SNAPSHOT_HAS_MASS)) {
-      for (size_t p = 0; p < n; p++)
-        outer_add(kin, s->v + 3 * p, s->v + 3 * p, s->mass[p]);
-    } else {
-      st->flags |= GN_STATE_FLAG_NO_KINETIC;
-    }
-    for (int q = 0; q < 9; q++) {
-      st->sigma_kin[q] = sgn * kin[q] / V;
-      st->sigma[q] = sgn * (sig[q] + kin[q]) / V;
-    }
+  for (int q = 0; q < 9; q++) {
+    st->sigma_kin[q] = sgn * kin[q] / V;
+    st->sigma[q] = sgn * (sig[q] + kin[q]) / V;
   }
+  double p = (st->sigma[0] + st->sigma[4] + st->sigma[8]) / 3.0;
+  st->pnd = (want & GN_STATE_WANT_NU) && !isnan(o->k)
+                ? 2.0 * st->rmean * p / o->k
+                : NAN;
+}
+
+/* GN_STATE_WANT_FABRIC (Eq. 16) and GN_STATE_WANT_FABRIC_V (Eq. 15). */
+static void
+fabrics(unsigned want, const contact_sums *cs, gn_state *st)
+{
   if (want & GN_STATE_WANT_FABRIC) {
-    memcpy(st->fabric, fab, sizeof fab);
-    if (nfab > 0)
-      scale9(st->fabric, 1.0 / nfab);
+    memcpy(st->fabric, cs->fab, sizeof cs->fab);
+    if (cs->nfab > 0)
+      scale9(st->fabric, 1.0 / cs->nfab);
     else
       fill9(st->fabric, NAN);
   }
   if (want & GN_STATE_WANT_FABRIC_V) {
-    memcpy(st->fabric_v, fabv, sizeof fabv);
-    scale9(st->fabric_v, vol_k / V);
+    memcpy(st->fabric_v, cs->fabv, sizeof cs->fabv);
+    scale9(st->fabric_v, vol_k / st->volume);
     st->Fv = st->fabric_v[0] + st->fabric_v[4] + st->fabric_v[8];
     st->g3 = st->nu * st->C > 0 ? st->Fv / (st->nu * st->C) : NAN;
   }
+}
 
-  /* ---- second pass: classes and sub-networks (need <f_n>) */
-  if (want & GN_STATE_WANT_CLASSES) {
-    int have_mu = !isnan(o->mu);
-    if (!have_mu)
-      st->flags |= GN_STATE_FLAG_NO_MU;
-    if (nfn == 0) {
-      st->fn_mean = NAN;
-      st->n_sliding = st->n_sticking = NAN;
-      st->n_wsl = st->n_wst = st->n_ssl = st->n_sst = NAN;
-      if (want & GN_STATE_WANT_SUBNET) {
-        fill9(st->fabric_strong, NAN);
-        fill9(st->fabric_weak, NAN);
-      }
-      return GN_OK;
-    }
-    double mean = fnsum / nfn;
-    st->fn_mean = mean;
-    /* strong: f_n > <f_n> beyond rounding (imole Eq. 23); a contact whose
-     * f_n equals the mean up to strong_tol |<f_n>| is weak, so that equal
-     * forces (a lattice) are not split by the last bits of f.n */
-    double strong_above = mean + o->strong_tol * fabs(mean);
-    double ss[9] = { 0 }, sw[9] = { 0 }, fs[9] = { 0 }, fw[9] = { 0 };
-    double ns = 0, nw = 0, nsl = 0, nst = 0;
-    double wsl = 0, wst = 0, ssl = 0, sst = 0;
-    double thresh = 1.0 - o->slide_tol;
-    int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
-    for (size_t c = 0; c < m; c++) {
-      if (has_delta && s->delta[c] < 0)
-        continue;
-      double l[3], nv[3];
-      if (!gn_state_branch(s, c, l) || !unit(l, nv))
-        continue;
-      const double *f = s->f + 3 * c;
-      double fn = gn_dot3(f, nv);
-      int strong = fn > strong_above;
-      if (strong)
-        ns += 1;
-      else
-        nw += 1;
-      if (want & GN_STATE_WANT_SUBNET) {
-        outer_add(strong ? ss : sw, f, l, 1.0);
-        outer_add(strong ? fs : fw, nv, nv, 1.0);
-      }
-      if (have_mu) {
-        double ftv[3];
-        if (has_ft) {
-          memcpy(ftv, s->ft + 3 * c, sizeof ftv);
-        } else {
-          for (int a = 0; a < 3; a++)
-            ftv[a] = f[a] - fn * nv[a];
-        }
-        double ftm = sqrt(gn_dot3(ftv, ftv));
-        int sliding = ftm >= o->mu * fn * thresh;
-        if (sliding) {
-          nsl += 1;
-          if (strong)
-            ssl += 1;
-          else
-            wsl += 1;
-        } else {
-          nst += 1;
-          if (strong)
-            sst += 1;
-          else
-            wst += 1;
-        }
-      }
-    }
-    st->n_strong = ns;
-    st->n_weak = nw;
-    if (have_mu) {
-      st->n_sliding = nsl;
-      st->n_sticking = nst;
-      st->n_wsl = wsl;
-      st->n_wst = wst;
-      st->n_ssl = ssl;
-      st->n_sst = sst;
-    } else {
-      st->n_sliding = st->n_sticking = NAN;
-      st->n_wsl = st->n_wst = st->n_ssl = st->n_sst = NAN;
-    }
+/* The counts and sums of the second pass. */
+typedef struct {
+  double ss[9], sw[9], fs[9], fw[9]; /* stress and fabric, strong/weak */
+  double ns, nw, nsl, nst, wsl, wst, ssl, sst;
+} class_sums;
+
+/* The second pass over the contacts, given <f_n>. */
+static void
+class_pass(const gn_snapshot *s, const gn_state_opts *o, unsigned want,
+           double mean, class_sums *k)
+{
+  /* strong: f_n > <f_n> beyond rounding (imole Eq. 23); a contact whose
+   * f_n equals the mean up to strong_tol |<f_n>| is weak, so that equal
+   * forces (a lattice) are not split by the last bits of f.n */
+  double strong_above = mean + o->strong_tol * fabs(mean);
+  double thresh = 1.0 - o->slide_tol;
+  int have_mu = !isnan(o->mu);
+  int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
+  int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
+  for (size_t c = 0; c < s->m; c++) {
+    if (has_delta && s->delta[c] < 0)
+      continue;
+    double l[3], nv[3];
+    if (!gn_state_branch(s, c, l) || !unit(l, nv))
+      continue;
+    const double *f = s->f + 3 * c;
+    double fn = gn_dot3(f, nv);
+    int strong = fn > strong_above;
+    if (strong)
+      k->ns += 1;
+    else
+      k->nw += 1;
     if (want & GN_STATE_WANT_SUBNET) {
-      for (int q = 0; q < 9; q++) {
-        st->sigma_strong[q] = sgn * ss[q] / V;
-        st->sigma_weak[q] = sgn * sw[q] / V;
-      }
-      memcpy(st->fabric_strong, fs, sizeof fs);
-      memcpy(st->fabric_weak, fw, sizeof fw);
-      if (ns > 0)
-        scale9(st->fabric_strong, 1.0 / ns);
+      outer_add(strong ? k->ss : k->sw, f, l, 1.0);
+      outer_add(strong ? k->fs : k->fw, nv, nv, 1.0);
+    }
+    if (!have_mu)
+      continue;
+    double ftv[3];
+    if (has_ft) {
+      memcpy(ftv, s->ft + 3 * c, sizeof ftv);
+    } else {
+      for (int a = 0; a < 3; a++)
+        ftv[a] = f[a] - fn * nv[a];
+    }
+    double ftm = sqrt(gn_dot3(ftv, ftv));
+    if (ftm >= o->mu * fn * thresh) { /* sliding */
+      k->nsl += 1;
+      if (strong)
+        k->ssl += 1;
       else
-        fill9(st->fabric_strong, NAN);
-      if (nw > 0)
-        scale9(st->fabric_weak, 1.0 / nw);
+        k->wsl += 1;
+    } else {
+      k->nst += 1;
+      if (strong)
+        k->sst += 1;
       else
-        fill9(st->fabric_weak, NAN);
+        k->wst += 1;
     }
   }
+}
+
+/* A fabric of one sub-network: the sum normalised by its count. */
+static void
+subnet_fabric(double out[9], const double sum[9], double count)
+{
+  memcpy(out, sum, 9 * sizeof *out);
+  if (count > 0)
+    scale9(out, 1.0 / count);
+  else
+    fill9(out, NAN);
+}
+
+/* GN_STATE_WANT_CLASSES and GN_STATE_WANT_SUBNET (they need <f_n>). */
+static void
+classes(const gn_snapshot *s, const gn_state_opts *o, unsigned want,
+        const contact_sums *cs, double sgn, gn_state *st)
+{
+  int have_mu = !isnan(o->mu);
+  if (!have_mu)
+    st->flags |= GN_STATE_FLAG_NO_MU;
+  st->n_sliding = st->n_sticking = NAN;
+  st->n_wsl = st->n_wst = st->n_ssl = st->n_sst = NAN;
+  if (cs->nfn == 0) {
+    st->fn_mean = NAN;
+    if (want & GN_STATE_WANT_SUBNET) {
+      fill9(st->fabric_strong, NAN);
+      fill9(st->fabric_weak, NAN);
+    }
+    return;
+  }
+  st->fn_mean = cs->fnsum / cs->nfn;
+  class_sums k;
+  memset(&k, 0, sizeof k);
+  class_pass(s, o, want, st->fn_mean, &k);
+  st->n_strong = k.ns;
+  st->n_weak = k.nw;
+  if (have_mu) {
+    st->n_sliding = k.nsl;
+    st->n_sticking = k.nst;
+    st->n_wsl = k.wsl;
+    st->n_wst = k.wst;
+    st->n_ssl = k.ssl;
+    st->n_sst = k.sst;
+  }
+  if (want & GN_STATE_WANT_SUBNET) {
+    for (int q = 0; q < 9; q++) {
+      st->sigma_strong[q] = sgn * k.ss[q] / st->volume;
+      st->sigma_weak[q] = sgn * k.sw[q] / st->volume;
+    }
+    subnet_fabric(st->fabric_strong, k.fs, k.ns);
+    subnet_fabric(st->fabric_weak, k.fw, k.nw);
+  }
+}
+
+/* The decomposition of the symmetric part of t (gn_tensor_decompose
+ * leaves it all NaN, flags 0, when it fails); `degen` into st->flags when
+ * two eigenvalues are equal. */
+static void
+decompose(const double t9[9], const gn_tensor_opts *o, unsigned degen,
+          gn_tensor_decomp *d, gn_state *st)
+{
+  double t6[6];
+  gn_tensor_sym_from9(t9, t6);
+  if (gn_tensor_decompose(t6, o, d) == GN_OK
+      && (d->flags & (GN_TENSOR_FLAG_DEGEN12 | GN_TENSOR_FLAG_DEGEN23)))
+    st->flags |= degen;
+}
+
+int
+gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
+                 gn_state_work *w, gn_state *st, gn_errctx *e)
+{
+  gn_state_opts def;
+  if (!oin) {
+    gn_state_opts_init(&def);
+    oin = &def;
+  }
+  const gn_state_opts *o = oin;
+  int rc = check_opts(o, e);
+  if (rc != GN_OK)
+    return rc;
+  unsigned want = closure(o->want);
+
+  memset(st, 0, sizeof *st);
+  st->step = s->step;
+  st->time = (s->has & GN_SNAPSHOT_HAS_TIME) ? s->time : NAN;
+  st->n = s->n;
+  st->done = want;
+  st->pnd = NAN;
+  double V = gn_box_volume(&s->box);
+  st->volume = V;
+  if (!(V > 0) || !isfinite(V))
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "snapshot %ld: the box volume %g is not positive",
+                        s->step, V);
+  if (s->n == 0)
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "empty snapshot (step %ld): no particles", s->step);
+  if ((want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS))
+      && work_reserve(w, s->n, (want & GN_STATE_WANT_RATTLERS) ? s->m : 0)
+             != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+
+  if (want & GN_STATE_WANT_NU)
+    particles(s, st);
+  contact_sums cs;
+  memset(&cs, 0, sizeof cs);
+  /* without a pass, "no contacts" is known only when there are none */
+  if ((contact_pass(s, want, w, st, &cs) || s->m == 0) && st->contacts == 0)
+    st->flags |= GN_STATE_FLAG_NO_CONTACTS;
+  double sgn = o->tension_positive ? -1.0 : 1.0;
+  if (want & GN_STATE_WANT_COORD)
+    coordination(s, w, st);
+  if ((want & GN_STATE_WANT_RATTLERS)
+      && (rc = rattler_group(s, o, w, st, e)) != GN_OK)
+    return rc;
+  if (want & GN_STATE_WANT_STRESS)
+    stress(s, o, want, cs.sig, sgn, st);
+  fabrics(want, &cs, st);
+  if (want & GN_STATE_WANT_CLASSES)
+    classes(s, o, want, &cs, sgn, st);
+  if (want & GN_STATE_WANT_SIGMA_DEC)
+    decompose(st->sigma, &o->tensor, GN_STATE_FLAG_SIGMA_DEGEN, &st->sigma_dec,
+              st);
+  if (want & GN_STATE_WANT_FABRIC_DEC)
+    decompose(st->fabric, &o->tensor, GN_STATE_FLAG_FABRIC_DEGEN,
+              &st->fabric_dec, st);
+  if (want & GN_STATE_WANT_FABRIC_V_DEC)
+    decompose(st->fabric_v, &o->tensor, 0, &st->fabric_v_dec, st);
   return GN_OK;
 }
