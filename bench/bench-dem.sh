@@ -1,12 +1,11 @@
 #!/bin/sh
 # bench-dem.sh -- granum's reference DEM kernel (`make bench`; run as
 # sh bench/bench-dem.sh OUTDIR with $GRANUM set):
-#  1. speed: CPU time per particle-step for N = 1000..8000 frictional
-#     (mu = 0.5, hooke/history) monodisperse spheres jammed at nu = 0.70,
-#     and LAMMPS (lmp -in, one process, pair gran/hooke/history, fix
-#     nve/sphere) on the same scene for the same number of steps, measured
-#     in the same run (CPU seconds by /usr/bin/time, start-up included for
-#     both; the scene is read from a file by both);
+#  1. speed against LAMMPS (lmp -in, one process, pair gran/hooke/history,
+#     fix nve/sphere) on the scene of issue 12 (see below), N = 9261 and
+#     74088 (and 1157625 with BENCH_DEM_BIG=1), three alternating runs,
+#     min/median/max; the scaling of granum's cost with N, sorted and in
+#     the given (random) order;
 #  2. accuracy against the time step: the largest relative energy error of
 #     the undamped frictionless packing over 20 t_c (second order), and the
 #     error of the restitution coefficient of a damped head-on collision
@@ -31,67 +30,116 @@ cpu() { # cpu CMD...: CPU seconds (user + sys) of CMD (GNU time, Debian
   fi
 }
 clock=$([ -x /usr/bin/time ] && echo "CPU seconds (GNU time)" || echo "wall seconds (no /usr/bin/time)")
-kn=1e5 kt=2e4 rho=2000
+rho=2000
 meff=$(awk -v rho=$rho 'BEGIN { pi = atan2(0, -1); printf "%.17g", 0.5 * rho * 4 / 3 * pi }')
 gn=1000; gt=200
 gl=$(awk -v m="$meff" -v g=$gn 'BEGIN { printf "%.17g", g / m }')
 gtl=$(awk -v m="$meff" -v g=$gt 'BEGIN { printf "%.17g", g / m }')
 dt=$(awk -v m="$meff" 'BEGIN { pi = atan2(0, -1); eta = 1000 / (2 * m); printf "%.17g", pi / sqrt(1e5 / m - eta * eta) / 50 }')
 
-# native dump (last snapshot) -> LAMMPS data file
-todata() {
-  awk '/^ITEM: BOX/ { getline bx; getline by; getline bz; next }
-    /^ITEM: PARTICLES/ { n = $3; delete c; for (i = 4; i <= NF; i++) c[$i] = i - 3; np = 0; inp = 1; next }
-    /^ITEM:/ { inp = 0; next }
-    inp { np++; id[np] = $1; x[np] = $c["x"]; y[np] = $c["y"]; z[np] = $c["z"]; r[np] = $c["radius"]
-          vx[np] = $c["vx"]; vy[np] = $c["vy"]; vz[np] = $c["vz"] }
-    END { printf "granum packing\n\n%d atoms\n1 atom types\n\n%s xlo xhi\n%s ylo yhi\n%s zlo zhi\n\nAtoms # sphere\n\n", n, bx, by, bz
-      for (k = 1; k <= n; k++) printf "%d 1 %.17g %s %s %s %s\n", id[k], 2 * r[k], rho, x[k], y[k], z[k]
-      printf "\nVelocities\n\n"
-      for (k = 1; k <= n; k++) printf "%d %s %s %s 0 0 0\n", id[k], vx[k], vy[k], vz[k] }' rho=$rho "$1"
-}
+# 1. speed against LAMMPS on the scene of issue 12: N = 9261 spheres, radii
+# uniform in [0.8, 1.2], rho 2000, k_n 1e5, k_t 2 k_n/7, gamma_n 2,
+# gamma_t 1 (LAMMPS's mass-scaled dashpots: granum --damping mass), mu 0.5,
+# compressed and relaxed to nu 0.70 by granum dem, neighbour skin 0.2
+# (LAMMPS `neighbor 0.2 bin`, granum --skin 0.2/r_min), dt = t_c/50 of the
+# lightest pair, no output; both programs start from the same positions,
+# velocities and angular velocities (tests/../bench/dem-scene.awk writes
+# the scene for both, the particles in a random order); larger N: the
+# same packing replicated R^3 times.  Three alternating runs of each,
+# CPU seconds of the whole process (start-up and reading included).
+SCENE="$(dirname "$0")/dem-scene.awk"
+"$GRANUM" dem -n 9261 -w 1.5 --rmean 1 --nu 0.70 --rate 1e-2 --gas-time 5 --relax-time 20 \
+  --mu 0.5 --max-overlap 0 --every 1000000 -o "$W/pack.dump" --log "$W/pack.tsv"
 cat >"$W/in.bench" <<'EOD'
 units lj
 atom_style sphere
 boundary p p p
 read_data ${data}
-pair_style gran/hooke/history ${kn} ${kt} ${gl} ${gtl} 0.5 1
+pair_style gran/hooke/history 1e5 ${kt} 2 1 0.5 1
 pair_coeff * *
 comm_modify vel yes
-neighbor ${skin} bin
+neighbor 0.2 bin
 neigh_modify delay 0 every 1 check yes
 timestep ${dt}
 fix 1 all nve/sphere
 thermo ${nsteps}
 run ${nsteps}
 EOD
-
+kt=$(awk 'BEGIN { printf "%.17g", 2e5 / 7 }')
+scene() { # scene R: $W/sR.dump and $W/sR.data
+  [ -s "$W/s$1.dump" ] || awk -v R=$1 -v seed=$1 -v rho=$rho -v dump="$W/s$1.dump" -v data="$W/s$1.data" -f "$SCENE" "$W/pack.dump"
+}
+scene 1
+rmin=$(awk '/^ITEM: PARTICLES/ { p = 1; next } /^ITEM:/ { p = 0 } p { if (m == "" || $5 < m) m = $5 } END { printf "%.17g", m }' "$W/s1.dump")
+dtb=$(awk -v r="$rmin" -v rho=$rho 'BEGIN { pi = atan2(0, -1); m = 0.5 * rho * 4 / 3 * pi * r ^ 3; printf "%.17g", pi / sqrt(1e5 / m - 1) / 50 }')
+skin=$(awk -v r="$rmin" 'BEGIN { printf "%.17g", 0.2 / r }')
+grun() { # grun R STEPS [extra]: CPU seconds of granum on scene R
+  r=$1 s=$2; shift 2
+  cpu "$GRANUM" dem -i "$W/s$r.dump" --lammps --damping mass --protocol gas --steps $s --every $s \
+    --dt "$dtb" --kn 1e5 --kt "$kt" --gn 2 --gt 1 --mu 0.5 --gb 0 --density $rho --skin "$skin" \
+    --max-overlap 0 --log /dev/null "$@"
+}
+lrun() { # lrun R STEPS: CPU seconds of LAMMPS on scene R
+  cpu "$LMP" -in "$W/in.bench" -var data "$W/s$1.data" -var kt "$kt" -var dt "$dtb" -var nsteps $2 \
+    -log none -screen none
+}
+stats() { # stats V1 V2 ...: min median max
+  printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { printf "%s\t%s\t%s", v[1], v[int((NR + 1) / 2)], v[NR] }'
+}
 speed="$out/bench-dem-speed.tsv"
+sizes="1:5000 2:500"
+[ -n "$BENCH_DEM_BIG" ] && sizes="$sizes 5:20"
 {
-  echo "# bench-dem.sh: CPU time per particle-step, jammed frictional packing (nu 0.70, mu 0.5, w 1)"
-  echo "# granum: $("$GRANUM" --version 2>/dev/null | head -1); LAMMPS: ${LMP:-none}; times: $clock, start-up and reading the scene included"
-  printf 'N\tsteps\tcontacts_per_particle\tgranum_s\tgranum_ns_per_particle_step\tlammps_s\tlammps_ns_per_particle_step\tratio_granum_over_lammps\n'
+  echo "# bench-dem.sh: the scene of issue 12 (N 9261 jammed at nu 0.70, w 1.5, hooke/history mu 0.5, gamma_n 2, gamma_t 1, skin 0.2, dt = t_c/50 = $dtb); larger N: R^3 replicas"
+  echo "# granum: $("$GRANUM" --version 2>/dev/null | head -1) (--lammps --damping mass); LAMMPS: ${LMP:-none}; $clock of the whole process, start-up included; 3 alternating runs"
+  echo "# ratio = LAMMPS time / granum time (granum's particle-steps/s over LAMMPS's), run by run"
+  printf 'N\tsteps\tgranum_min_s\tgranum_median_s\tgranum_max_s\tlammps_min_s\tlammps_median_s\tlammps_max_s\tratio_min\tratio_median\tratio_max\tgranum_ns_per_particle_step\tlammps_ns_per_particle_step\n'
 } >"$speed"
-for N in 1000 2000 4000 8000; do
-  "$GRANUM" dem -n $N -w 1 --nu 0.70 --rate 1e-2 --gas-time 5 --relax-time 20 \
-    --mu 0.5 --every 1000000 -o "$W/pack$N.dump" --log "$W/pack$N.tsv"
-  S=$((16000000 / N))
-  C=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) if ($i == "C") c = i; h = 1; next } { v = $c } END { print v }' "$W/pack$N.tsv")
-  tg=$(cpu "$GRANUM" dem -i "$W/pack$N.dump" --lammps --protocol gas --steps $S \
-    --every $S --dt "$dt" --kn $kn --kt $kt --gn $gn --gt $gt --mu 0.5 --gb 0 --density $rho --log /dev/null)
-  tl=nan rl=nan ratio=nan
-  if [ -n "$LMP" ]; then
-    todata "$W/pack$N.dump" >"$W/pack$N.data"
-    # the same Verlet skin as granum (0.3 r_min)
-    tl=$(cpu "$LMP" -in "$W/in.bench" -var data "$W/pack$N.data" -var kn $kn -var kt $kt \
-      -var gl "$gl" -var gtl "$gtl" -var dt "$dt" -var nsteps $S -var skin 0.3 -log none -screen none)
-    rl=$(awk -v t="$tl" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * t / (n * s) }')
-    ratio=$(awk -v a="$tg" -v b="$tl" 'BEGIN { printf "%.3f", a / b }')
-  fi
-  rg=$(awk -v t="$tg" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * t / (n * s) }')
-  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $S "$C" "$tg" "$rg" "$tl" "$rl" "$ratio" >>"$speed"
+for rs in $sizes; do
+  R=${rs%:*} S=${rs#*:}
+  scene $R
+  N=$(awk '/^ITEM: PARTICLES/ { print $3; exit }' "$W/s$R.dump")
+  tg="" tl="" rr=""
+  for k in 1 2 3; do
+    a=$(grun $R $S)
+    b=nan
+    [ -n "$LMP" ] && b=$(lrun $R $S)
+    tg="$tg $a" tl="$tl $b"
+    rr="$rr $(awk -v a="$a" -v b="$b" 'BEGIN { printf "%.3f", b / a }')"
+  done
+  set -- $(stats $tg); g1=$1 g2=$2 g3=$3
+  set -- $(stats $tl); l1=$1 l2=$2 l3=$3
+  set -- $(stats $rr); r1=$1 r2=$2 r3=$3
+  ng=$(awk -v t="$g2" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * t / (n * s) }')
+  nl=$(awk -v t="$l2" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * t / (n * s) }')
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $S $g1 $g2 $g3 $l1 $l2 $l3 $r1 $r2 $r3 $ng $nl >>"$speed"
 done
 cat "$speed"
+
+# 2. scaling: granum's cost per particle-step against N on the same
+# packing (R^3 replicas, particles in random order), with the particles
+# re-sorted along the Z curve (default) and in their given order
+# (--no-sort); start-up subtracted (a run of 0 steps).  One run each.
+scal="$out/bench-dem-scaling.tsv"
+{
+  echo "# bench-dem.sh: granum's ns per particle-step against N (scene of table 1 replicated R^3 times, random initial order); $clock, a 0-step run subtracted"
+  printf 'N\tsteps\tsorted_ns_per_particle_step\tgiven_order_ns_per_particle_step\tsorted_over_N9261\n'
+} >"$scal"
+rsz="1:2000 2:250 3:80"
+[ -n "$BENCH_DEM_BIG" ] && rsz="$rsz 5:20"
+base=""
+for rs in $rsz; do
+  R=${rs%:*} S=${rs#*:}
+  scene $R
+  N=$(awk '/^ITEM: PARTICLES/ { print $3; exit }' "$W/s$R.dump")
+  t0=$(grun $R 0); t1=$(grun $R $S)
+  u0=$(grun $R 0 --no-sort); u1=$(grun $R $S --no-sort)
+  a=$(awk -v a="$t0" -v b="$t1" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
+  b=$(awk -v a="$u0" -v b="$u1" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
+  [ -z "$base" ] && base=$a
+  printf '%s\t%s\t%s\t%s\t%s\n' $N $S $a $b "$(awk -v a="$a" -v b="$base" 'BEGIN { printf "%.3f", a / b }')" >>"$scal"
+done
+cat "$scal"
 
 # accuracy against dt
 acc="$out/bench-dem-dt.tsv"

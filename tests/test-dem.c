@@ -41,6 +41,17 @@
 /* Hertz t_c constant (see top). */
 #define HERTZ_TC_CONST 2.8682656991953313822
 
+/* The kernel's row of particle q (the rows follow a space-filling curve). */
+static size_t
+row_of(const gn_dem *d, size_t q)
+{
+  const size_t *id = gn_dem_id(d);
+  for (size_t k = 0; k < gn_dem_n(d); k++)
+    if (id[k] == q)
+      return k;
+  return 0;
+}
+
 typedef struct {
   double e, tc, vmax_overlap;
   int ok;
@@ -76,7 +87,8 @@ head_on(const gn_dem_params *p, double v0, double xshift)
   double t_in = NAN, t_out = NAN, prev = -1, t = 0;
   for (long k = 0; k < 1000000; k++) {
     const double *xx = gn_dem_x(d);
-    double dx = xx[0] - xx[3];
+    size_t a = row_of(d, 0), b = row_of(d, 1);
+    double dx = xx[3 * a] - xx[3 * b];
     dx -= 20.0 * nearbyint(dx / 20.0);
     double delta = 2.0 - fabs(dx);
     if (prev <= 0 && delta > 0 && isnan(t_in))
@@ -92,7 +104,7 @@ head_on(const gn_dem_params *p, double v0, double xshift)
   }
   gn_dem_step(d, 5, &e); /* well apart */
   const double *vv = gn_dem_v(d);
-  c.e = -(vv[0] - vv[3]) / v0;
+  c.e = -(vv[3 * row_of(d, 0)] - vv[3 * row_of(d, 1)]) / v0;
   c.tc = t_out - t_in;
   c.ok = isfinite(c.tc);
   gn_dem_free(&d);
@@ -914,6 +926,171 @@ test_packing(void)
   gn_dem_free(&d);
 }
 
+/* Stability (gn_dem.h): a time step beyond t_c/2 is refused; a run that
+ * blows up stops with GN_EDOM and a message naming the step. */
+static void
+test_stability(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  double L[3] = { 20, 20, 20 }, x[6] = { 9, 10, 10, 11.05, 10, 10 };
+  double r[2] = { 1, 1 }, v[6] = { 0.5, 0, 0, -0.5, 0, 0 };
+  double ms = 0.5 * p.density * 4.0 / 3.0 * M_PI, tc;
+  gn_dem_contact_time(&p, ms, 0.5, &tc);
+  gn_dem *d = NULL;
+  gn_errctx e;
+  p.dt = 0.51 * tc;
+  tap_ok(gn_dem_create(&d, &p, 2, L, x, r, v, NULL, &e) == GN_EDOM
+             && strstr(e.msg, "t_c/2"),
+         "dt = 0.51 t_c refused: %s", e.msg);
+  p.dt = 0.5 * tc;
+  tap_ok(gn_dem_create(&d, &p, 2, L, x, r, v, NULL, &e) == GN_OK,
+         "dt = t_c/2 accepted");
+  gn_dem_free(&d);
+  /* an overlap beyond max_overlap r_min: a fast collision (closing at
+   * 1.5, the overlap would reach v0 sqrt(m_s/k) = 0.31 undamped) */
+  gn_dem_params_init(&p);
+  p.max_overlap = 0.2;
+  double vf[6] = { 0.75, 0, 0, -0.75, 0, 0 };
+  int rc = GN_OK;
+  if (gn_dem_create(&d, &p, 2, L, x, r, vf, NULL, &e) == GN_OK) {
+    rc = gn_dem_step(d, 1000, &e);
+    gn_dem_obs o;
+    gn_dem_observe(d, &o);
+    char want[32];
+    snprintf(want, sizeof want, "step %ld:", o.step);
+    tap_ok(rc == GN_EDOM && strstr(e.msg, "max_overlap") && strstr(e.msg, want)
+               && o.max_overlap > 0.2 && o.max_overlap < 0.22,
+           "overlap %.3g > 0.2 r_min stops the run: %s", o.max_overlap, e.msg);
+    gn_dem_free(&d);
+  } else {
+    tap_ok(0, "overlap test: create");
+  }
+  /* non-finite: a velocity that overflows the position in one step
+   * (k_n small, so that dt = t_c/50 is large) */
+  gn_dem_params_init(&p);
+  p.kn = 1e-3;
+  p.density = 1;
+  double vn[6] = { 1e308, 0, 0, 0, 0, 0 };
+  if (gn_dem_create(&d, &p, 2, L, x, r, vn, NULL, &e) == GN_OK) {
+    rc = gn_dem_step(d, 3, &e);
+    tap_ok(rc == GN_EDOM && strstr(e.msg, "step 1:")
+               && strstr(e.msg, "non-finite") && strstr(e.msg, "particle 1"),
+           "non-finite position at step 1 stops the run: %s", e.msg);
+    gn_dem_free(&d);
+  } else {
+    tap_ok(0, "non-finite test: create");
+  }
+  /* moved more than r_min in one step */
+  double vm[6] = { 0, 0, 0, 0, 3e2, 0 };
+  if (gn_dem_create(&d, &p, 2, L, x, r, vm, NULL, &e) == GN_OK) {
+    rc = gn_dem_step(d, 3, &e);
+    tap_ok(rc == GN_EDOM && strstr(e.msg, "step 1:")
+               && strstr(e.msg, "moved more than r_min")
+               && strstr(e.msg, "particle 2"),
+           "a jump of v dt = %.3g > r_min stops the run: %s",
+           3e2 * 0.02 * M_PI * sqrt(0.5 * 4.0 / 3.0 * M_PI / 1e-3), e.msg);
+    gn_dem_free(&d);
+  } else {
+    tap_ok(0, "jump test: create");
+  }
+}
+
+/* Mass-scaled damping (GN_DEM_DAMP_MASS): a head-on collision of unequal
+ * spheres (r 1 and 0.6) with gamma_n = 2 is the same collision as with the
+ * viscosity g_n = m* gamma_n of that pair (to round-off: the dashpot
+ * m* gamma_n computed per pair), and its restitution is near the closed
+ * form e = exp(-pi eta/omega), eta = gamma_n/2, omega^2 = k_n/m* - eta^2. */
+static double
+unequal_pair(const gn_dem_params *p, double *tcout)
+{
+  double L[3] = { 20, 20, 20 }, x[6] = { 8.95, 10, 10, 10.65, 10, 10 };
+  double r[2] = { 1, 0.6 }, v[6] = { 0.05, 0, 0, -0.05, 0, 0 };
+  gn_dem *d;
+  gn_errctx e;
+  if (gn_dem_create(&d, p, 2, L, x, r, v, NULL, &e) != GN_OK)
+    return NAN;
+  gn_dem_step(d, (long)(3.0 / p->dt), &e);
+  const double *vv = gn_dem_v(d);
+  double eg = -(vv[0] - vv[3]) / 0.1;
+  (void)tcout;
+  gn_dem_free(&d);
+  return eg;
+}
+
+static void
+test_mass_damping(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  double m1 = p.density * 4.0 / 3.0 * M_PI, m2 = m1 * 0.216;
+  double ms = m1 * m2 / (m1 + m2), eta = 1.0;
+  double w = sqrt(p.kn / ms - eta * eta), eref = exp(-M_PI * eta / w);
+  p.sort = 0;
+  p.dt = M_PI / w / 100;
+  p.damping = GN_DEM_DAMP_MASS;
+  p.gn = 2;
+  double em = unequal_pair(&p, NULL);
+  p.damping = GN_DEM_DAMP_VISCOSITY;
+  p.gn = 2 * ms;
+  double ev = unequal_pair(&p, NULL);
+  tap_diag("e = %.12f (mass), %.12f (viscosity m* gamma), closed form %.8f", em,
+           ev, eref);
+  tap_near(em, ev, 1e-13, 0, "mass damping = viscosity m* gamma_n of the pair");
+  tap_near(em, eref, 2e-3, 0, "e near exp(-pi eta/omega) with eta = gamma_n/2");
+}
+
+/* The particles' order does not change the physics: a frictional gas run
+ * with re-sorting (the default) and without gives the same state, particle
+ * by particle (through gn_dem_id), to round-off (the force sums in another
+ * order); the sorted run's rows follow the Z curve (its rows are permuted:
+ * some row k holds a particle other than k). */
+static void
+test_sort(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.mu = 0.5;
+  p.gn = 1000;
+  gn_dem *a, *b;
+  gn_errctx e;
+  gn_dem_gas g = { 400, 1.0, 1.5, NULL, 0.2, 1.0, 3 };
+  if (!tap_ok(gn_dem_create_gas(&a, &p, &g, &e) == GN_OK, "sorted gas"))
+    return;
+  p.sort = 0;
+  if (!tap_ok(gn_dem_create_gas(&b, &p, &g, &e) == GN_OK, "unsorted gas")) {
+    gn_dem_free(&a);
+    return;
+  }
+  gn_dem_step(a, 300, &e);
+  gn_dem_step(b, 300, &e);
+  const size_t *id = gn_dem_id(a), *idb = gn_dem_id(b);
+  const double *xa = gn_dem_x(a), *xb = gn_dem_x(b), *oa = gn_dem_omega(a),
+               *ob = gn_dem_omega(b);
+  double L, dx = 0, dw = 0;
+  gn_dem_obs o;
+  gn_dem_observe(a, &o);
+  L = o.L[0];
+  size_t moved = 0, badid = 0;
+  for (size_t k = 0; k < gn_dem_n(a); k++) {
+    size_t q = id[k];
+    moved += q != k;
+    badid += idb[k] != k;
+    for (int c = 0; c < 3; c++) {
+      double t = xa[3 * k + c] - xb[3 * q + c];
+      t -= L * nearbyint(t / L);
+      dx = fmax(dx, fabs(t));
+      dw = fmax(dw, fabs(oa[3 * k + c] - ob[3 * q + c]));
+    }
+  }
+  tap_ok(moved > 0 && badid == 0, "rows re-sorted (%zu moved), unsorted kept",
+         moved);
+  tap_ok(dx < 1e-10 && dw < 1e-8 && isfinite(dx) && isfinite(dw),
+         "same state sorted and unsorted (dx %.2g, domega %.2g)", dx, dw);
+  gn_dem_free(&a);
+  gn_dem_free(&b);
+}
+
 int
 main(void)
 {
@@ -935,5 +1112,8 @@ main(void)
   test_elastic_energy();
   test_errors();
   test_packing();
+  test_stability();
+  test_mass_damping();
+  test_sort();
   return tap_done();
 }

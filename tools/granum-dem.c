@@ -93,10 +93,21 @@ usage(FILE *fp)
       "      --lammps           LAMMPS conventions (half-step velocity in the\n"
       "                         dashpots, lever arm = radius, spring only\n"
       "                         projected when the contact turns)\n"
+      "      --damping D        viscosity (--gn, --gt in M/T) or mass (rates\n"
+      "                         in 1/T times each pair's m*, as LAMMPS's\n"
+      "                         gamma_n, gamma_t) [viscosity]\n"
+      "      --max-overlap X    stop when an overlap exceeds X r_min; 0: "
+      "never\n"
+      "                         [0.5]\n"
       "Time step:\n"
       "      --dt-factor F      dt = F t_c of the smallest pair [0.02]\n"
-      "      --dt DT            the time step itself (overrides "
-      "--dt-factor)\n"
+      "      --dt DT            the time step itself, at most t_c/2 "
+      "(overrides\n"
+      "                         --dt-factor)\n"
+      "      --skin X           neighbour-list margin, in units of r_min "
+      "[0.3]\n"
+      "      --no-sort          keep the particles in their given order (no\n"
+      "                         re-sorting along a space-filling curve)\n"
       "Protocol:\n"
       "      --protocol P       gas, iso (gas, compression, relaxation) or\n"
       "                         uniaxial (iso, then uniaxial) [iso]\n"
@@ -164,7 +175,11 @@ enum {
   OPT_DUMP_FMT,
   OPT_LOG,
   OPT_PROGRESS,
-  OPT_STEPS
+  OPT_STEPS,
+  OPT_DAMPING,
+  OPT_MAXOV,
+  OPT_SKIN,
+  OPT_NOSORT
 };
 
 /* A number option: parsed into *dst when within [lo, hi] (open at lo when
@@ -205,6 +220,10 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
           { "gbr", required_argument, NULL, OPT_GBR },
           { "hertz-overlap", required_argument, NULL, OPT_HOV },
           { "lammps", no_argument, NULL, OPT_LAMMPS },
+          { "damping", required_argument, NULL, OPT_DAMPING },
+          { "max-overlap", required_argument, NULL, OPT_MAXOV },
+          { "skin", required_argument, NULL, OPT_SKIN },
+          { "no-sort", no_argument, NULL, OPT_NOSORT },
           { "dt-factor", required_argument, NULL, OPT_DTF },
           { "dt", required_argument, NULL, OPT_DT },
           { "protocol", required_argument, NULL, OPT_PROTO },
@@ -305,6 +324,23 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       break;
     case OPT_LAMMPS:
       o->p.lammps = 1;
+      break;
+    case OPT_DAMPING:
+      if (strcmp(optarg, "viscosity") == 0)
+        o->p.damping = GN_DEM_DAMP_VISCOSITY;
+      else if (strcmp(optarg, "mass") == 0)
+        o->p.damping = GN_DEM_DAMP_MASS;
+      else
+        cli_usage(c, "--damping: '%s' is not viscosity or mass", optarg);
+      break;
+    case OPT_MAXOV:
+      num(c, "max-overlap", optarg, &o->p.max_overlap, 0, 0, 2);
+      break;
+    case OPT_SKIN:
+      num(c, "skin", optarg, &o->p.skin, 0, 1, 10);
+      break;
+    case OPT_NOSORT:
+      o->p.sort = 0;
       break;
     case OPT_DTF:
       num(c, "dt-factor", optarg, &o->p.dt_factor, 0, 1, 0.5);
@@ -615,9 +651,13 @@ main_dem(int argc, char **argv)
   rc = GN_OK;
   double tc = NAN;
   gn_dem *d = NULL;
-  if (!isnan(o.restitution)
-      && gn_dem_viscosity_for_restitution(o.p.kn, mstar, o.restitution, &o.p.gn)
-             != GN_OK) {
+  int rest_ok = isnan(o.restitution)
+                || gn_dem_viscosity_for_restitution(o.p.kn, mstar,
+                                                    o.restitution, &o.p.gn)
+                       == GN_OK;
+  if (rest_ok && !isnan(o.restitution) && o.p.damping == GN_DEM_DAMP_MASS)
+    o.p.gn /= mstar; /* the rate gamma_n = g_n/m* of the smallest pair */
+  if (!rest_ok) {
     cli_error(&c, "no viscosity for --restitution %g (k_n %g, m* %g)",
               o.restitution, o.p.kn, mstar);
     rc = GN_EINVAL;
@@ -625,6 +665,16 @@ main_dem(int argc, char **argv)
     cli_error(&c, "the smallest pair is overdamped (gn >= 2 sqrt(m* kn)): "
                   "no contact duration");
     rc = GN_EINVAL;
+  } else if (o.p.dt > 0.5 * tc) {
+    cli_usage(&c,
+              "--dt %g exceeds t_c/2 = %.6g of the smallest pair (velocity "
+              "Verlet is unstable beyond 0.64 t_c)",
+              o.p.dt, 0.5 * tc);
+    if (o.input)
+      gn_snapshot_free(&in);
+    else
+      free(radii);
+    return cli_usage_exit(&c);
   } else if (o.input) {
     double L[3];
     for (int a = 0; a < 3; a++)
@@ -737,16 +787,25 @@ main_dem(int argc, char **argv)
     status = CLI_EXIT_INPUT;
   if (r.progress && r.last_report > 0 && status == CLI_EXIT_OK)
     fprintf(stderr, "\rgranum dem: done, %ld steps%40s\n", r.last_step, "");
+  /* a numerical failure keeps what was written before it: every snapshot
+   * and row so far is complete */
+  int keep = status == CLI_EXIT_OK || status == CLI_EXIT_NUMERIC;
   if (r.dump) {
     gn_errctx e2;
     gn_errctx_clear(&e2);
-    if (gn_io_writer_close(&r.dump, status == CLI_EXIT_OK, &e2) != GN_OK
-        && status == CLI_EXIT_OK) {
+    if (gn_io_writer_close(&r.dump, keep, &e2) != GN_OK && keep) {
       cli_input_error(&c, &e2);
       status = CLI_EXIT_INPUT;
     }
   }
   gn_snapshot_free(&r.snap);
   gn_dem_free(&d);
+  if (status == CLI_EXIT_NUMERIC) {
+    gn_errctx e3;
+    gn_errctx_clear(&e3);
+    if (gn_table_writer_close(&r.log, 1, &e3) != GN_OK)
+      cli_input_error(&c, &e3);
+    return status;
+  }
   return cli_table_close(&c, &r.log, status);
 }

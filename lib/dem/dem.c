@@ -25,21 +25,37 @@ struct gn_dem {
   int friction; /* mu > 0: tangential forces, history, rotation */
   double L[3];
   double *x, *v, *f, *r, *m; /* 3n, 3n, 3n, n, n */
+  size_t *id;                /* particle number of each row */
   double *om, *tq, *inertia; /* 3n, 3n, n (friction only) */
   double *vp, *omp;          /* velocities used by the forces */
   double *du;                /* fluctuating displacement since build */
   double rmin, rmax, skin;   /* skin in length units */
   long step;
   double time, dt;
-  /* neighbour list: pairs (i, nb_j[k]) for k in nb_start[i]..nb_start[i+1] */
-  size_t *nb_start, *nb_j, nb_cap, npairs;
+  /* neighbour list: pairs (i, NB_J(nb_j[k])) for k in
+   * nb_start[i]..nb_start[i+1]; NB_IMAGE(nb_j[k]) the periodic image of j
+   * nearest to i at the build: (c_x + 1) + 3 (c_y + 1) + 9 (c_z + 1), the
+   * branch vector x_i - x_j + c L.  The positions are wrapped into the
+   * box only at the builds, so that the image of a pair holds until the
+   * next (it moves less than the skin) */
+  size_t *nb_start, nb_cap, npairs;
+  uint32_t *nb_j;
   double *pfn;      /* normal force of each pair at the last evaluation */
   double *xi, *pft; /* tangential spring and force, 3 per pair (friction) */
-  size_t *old_start, *old_j, old_cap;
+  /* the springs carried through a build, keyed by the new row of the
+   * pair's first particle */
+  size_t *old_start, old_cap;
+  uint32_t *old_j;
   double *old_xi;
   double Lbuild[3];
   long rebuilds;
-  size_t *cell_head, *cell_next, cell_cap;
+  /* cells: Morton rank of each cell, particles by rank (cell_start), rows
+   * in that order (cell_order); scratch for the re-ordering */
+  size_t *cell_rank, *cell_start, *cell_order, *perm, *inv, cell_cap;
+  size_t nc_rank[3];
+  double *scratch, *scratch1; /* 3n, n */
+  size_t *scratch_id;
+  double max_delta; /* largest overlap of the last evaluation */
   /* the deformation stage */
   gn_dem_shape shape;
   double L0[3], L1[3], t0, D;
@@ -82,6 +98,9 @@ gn_dem_params_init(gn_dem_params *p)
   p->hertz_overlap = 0.01;
   p->skin = 0.3;
   p->lammps = 0;
+  p->damping = GN_DEM_DAMP_VISCOSITY;
+  p->sort = 1;
+  p->max_overlap = 0.5;
 }
 
 int
@@ -102,7 +121,8 @@ gn_dem_contact_time(const gn_dem_params *p, double mstar, double rstar,
   if (!(mstar > 0) || !(rstar > 0) || !(p->kn > 0))
     return GN_EDOM;
   if (p->model == GN_DEM_MODEL_LINEAR) {
-    double eta = p->gn / (2.0 * mstar);
+    double eta
+        = p->damping == GN_DEM_DAMP_MASS ? 0.5 * p->gn : p->gn / (2.0 * mstar);
     double w2 = p->kn / mstar - eta * eta;
     if (!(w2 > 0))
       return GN_EDOM; /* overdamped: no rebound */
@@ -117,14 +137,18 @@ gn_dem_contact_time(const gn_dem_params *p, double mstar, double rstar,
   return GN_OK;
 }
 
-/* The contact law (gn_dem.h). */
+/* The contact law (gn_dem.h).  friction, hertz and lammps are the
+ * parameters' flags, passed apart so that the force loop's instances fold
+ * them as constants; gs multiplies g_n and g_t (m* for GN_DEM_DAMP_MASS,
+ * else 1). */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
 static inline void
-contact_law(const gn_dem_params *p, int friction, const double n[3],
-            double delta, const double u[3], const double uh[3], double rstar,
-            double dt, double xi[3], double *f_n, double ft[3], int *sliding)
+contact_law(const gn_dem_params *p, int friction, int hertz, int lammps,
+            double gs, const double n[3], double delta, const double u[3],
+            const double uh[3], double rstar, double dt, double xi[3],
+            double *f_n, double ft[3], int *sliding)
 {
   /* dt = 0: evaluate without advancing the spring (the forces at t = 0).
    * u: the relative velocity for the dashpots (predicted at t + dt); uh:
@@ -132,54 +156,80 @@ contact_law(const gn_dem_params *p, int friction, const double n[3],
    * spring moves with the positions (a stretch by the predicted velocity
    * is an error of order dt: a sticking contact does not conserve
    * energy) */
-  double vn = gn_dot3(u, n);
-  double s = p->model == GN_DEM_MODEL_HERTZ ? sqrt(rstar * delta) : 1.0;
-  *f_n = s * (p->kn * delta - p->gn * vn); /* delta' = -vn */
+  double vn = u[0] * n[0] + u[1] * n[1] + u[2] * n[2];
+  double s = hertz ? sqrt(rstar * delta) : 1.0;
+  *f_n = s * (p->kn * delta - gs * p->gn * vn); /* delta' = -vn */
   *sliding = 0;
   if (!friction) {
     ft[0] = ft[1] = ft[2] = 0;
     return;
   }
-  double vt[3] = { u[0] - vn * n[0], u[1] - vn * n[1], u[2] - vn * n[2] };
-  double vhn = gn_dot3(uh, n);
-  double vh[3] = { uh[0] - vhn * n[0], uh[1] - vhn * n[1], uh[2] - vhn * n[2] };
+  /* written out component by component: GCC -O2 keeps loops over the
+   * three axes (a third of the force loop's instructions) */
+  const double n0 = n[0], n1 = n[1], n2 = n[2];
+  const double vt0 = u[0] - vn * n0, vt1 = u[1] - vn * n1, vt2 = u[2] - vn * n2;
+  double vh0 = vt0, vh1 = vt1, vh2 = vt2;
+  if (uh != u) {
+    double vhn = uh[0] * n0 + uh[1] * n1 + uh[2] * n2;
+    vh0 = uh[0] - vhn * n0;
+    vh1 = uh[1] - vhn * n1;
+    vh2 = uh[2] - vhn * n2;
+  }
   /* the contact plane turned since the last step: bring the spring back
    * into it, keeping its length (a plain projection would shorten it by
    * cos of the angle turned every step, a loss of order dt that does not
    * vanish over a rolling contact's life), then stretch it by v_t dt;
    * lammps = 1 projects only, as gran/hooke/history does */
-  double x2 = gn_dot3(xi, xi);
+  double h0 = xi[0], h1 = xi[1], h2 = xi[2];
+  double x2 = h0 * h0 + h1 * h1 + h2 * h2;
   if (x2 > 0) {
-    double xn = gn_dot3(xi, n);
-    for (int a = 0; a < 3; a++)
-      xi[a] -= xn * n[a];
-    double p2 = gn_dot3(xi, xi);
-    double sc = p->lammps ? 1.0 : p2 > 0 ? sqrt(x2 / p2) : 0.0;
-    for (int a = 0; a < 3; a++)
-      xi[a] = xi[a] * sc + vh[a] * dt;
+    double xn = h0 * n0 + h1 * n1 + h2 * n2;
+    h0 -= xn * n0;
+    h1 -= xn * n1;
+    h2 -= xn * n2;
+    if (!lammps) {
+      double p2 = h0 * h0 + h1 * h1 + h2 * h2;
+      double sc = p2 > 0 ? sqrt(x2 / p2) : 0.0;
+      h0 *= sc;
+      h1 *= sc;
+      h2 *= sc;
+    }
+    h0 += vh0 * dt;
+    h1 += vh1 * dt;
+    h2 += vh2 * dt;
   } else {
-    for (int a = 0; a < 3; a++)
-      xi[a] = vh[a] * dt;
+    h0 = vh0 * dt;
+    h1 = vh1 * dt;
+    h2 = vh2 * dt;
   }
-  double kt = s * p->kt, gt = s * p->gt;
-  for (int a = 0; a < 3; a++)
-    ft[a] = -(kt * xi[a] + gt * vt[a]);
-  double ftm = sqrt(gn_dot3(ft, ft));
+  double kt = s * p->kt, gt = s * gs * p->gt;
+  double f0 = -(kt * h0 + gt * vt0), f1 = -(kt * h1 + gt * vt1),
+         f2 = -(kt * h2 + gt * vt2);
+  double ft2 = f0 * f0 + f1 * f1 + f2 * f2;
   double lim = p->mu * fabs(*f_n);
-  if (ftm > lim && p->lammps && gn_dot3(xi, xi) == 0) {
-    /* LAMMPS gran/hooke/history: no spring yet, the dashpot alone over
-     * the limit gives no tangential force */
-    ft[0] = ft[1] = ft[2] = 0;
-    *sliding = 1;
-  } else if (ftm > lim) {
-    double sc = ftm > 0 ? lim / ftm : 0.0;
-    double ikt = kt > 0 ? 1.0 / kt : 0.0;
-    for (int a = 0; a < 3; a++) {
-      ft[a] *= sc;
-      xi[a] = -(ft[a] + gt * vt[a]) * ikt;
+  if (ft2 > lim * lim) {
+    if (lammps && h0 == 0 && h1 == 0 && h2 == 0) {
+      /* LAMMPS gran/hooke/history: no spring yet, the dashpot alone over
+       * the limit gives no tangential force */
+      f0 = f1 = f2 = 0;
+    } else {
+      double sc = lim / sqrt(ft2);
+      double ikt = kt > 0 ? 1.0 / kt : 0.0;
+      f0 *= sc;
+      f1 *= sc;
+      f2 *= sc;
+      h0 = -(f0 + gt * vt0) * ikt;
+      h1 = -(f1 + gt * vt1) * ikt;
+      h2 = -(f2 + gt * vt2) * ikt;
     }
     *sliding = 1;
   }
+  xi[0] = h0;
+  xi[1] = h1;
+  xi[2] = h2;
+  ft[0] = f0;
+  ft[1] = f1;
+  ft[2] = f2;
 }
 
 static void
@@ -199,8 +249,8 @@ gn_dem_contact_force(const gn_dem_params *p, const double n[3], double delta,
   gn_dem_params q = *p;
   resolve_params(&q);
   double dummy[3] = { 0, 0, 0 };
-  contact_law(&q, q.mu > 0, n, delta, u_rel, u_rel, rstar, dt, xi ? xi : dummy,
-              f_n, ft, sliding);
+  contact_law(&q, q.mu > 0, q.model == GN_DEM_MODEL_HERTZ, q.lammps, 1.0, n, delta,
+              u_rel, u_rel, rstar, dt, xi ? xi : dummy, f_n, ft, sliding);
 }
 
 int
@@ -303,6 +353,11 @@ path(const gn_dem *d, double t, double L[3], double Ldot[3])
 
 /* ------------------------------------------------------ neighbour list */
 
+#define NB_SHIFT 27
+#define NB_MAXN ((size_t)1 << NB_SHIFT)
+#define NB_J(w) ((size_t)((w) & ((1u << NB_SHIFT) - 1u)))
+#define NB_IMAGE(w) ((unsigned)((w) >> NB_SHIFT))
+
 static int
 reserve_pairs(gn_dem *d, size_t cap)
 {
@@ -311,7 +366,7 @@ reserve_pairs(gn_dem *d, size_t cap)
   size_t nc = d->nb_cap ? d->nb_cap : 256;
   while (nc < cap)
     nc *= 2;
-  size_t *j = realloc(d->nb_j, nc * sizeof *j);
+  uint32_t *j = realloc(d->nb_j, nc * sizeof *j);
   if (!j)
     return GN_ENOMEM;
   d->nb_j = j;
@@ -349,7 +404,153 @@ try_pair(gn_dem *d, size_t i, size_t j)
     return GN_OK;
   if (d->npairs == d->nb_cap && reserve_pairs(d, d->npairs + 1) != GN_OK)
     return GN_ENOMEM;
-  d->nb_j[d->npairs++] = j;
+  unsigned code = 0, w = 1;
+  for (int a = 0; a < 3; a++, w *= 3) {
+    double sh = l[a] - (d->x[3 * i + a] - d->x[3 * j + a]);
+    code += w * (sh > 0.5 * d->L[a] ? 2u : sh < -0.5 * d->L[a] ? 0u : 1u);
+  }
+  d->nb_j[d->npairs++] = (uint32_t)j | ((uint32_t)code << NB_SHIFT);
+  return GN_OK;
+}
+
+/* Bits of a spread three apart (Morton code of 10-bit coordinates). */
+static uint32_t
+spread3(uint32_t v)
+{
+  v &= 0x3ffu;
+  v = (v | (v << 16)) & 0x030000ffu;
+  v = (v | (v << 8)) & 0x0300f00fu;
+  v = (v | (v << 4)) & 0x030c30c3u;
+  v = (v | (v << 2)) & 0x09249249u;
+  return v;
+}
+
+static int
+cmp_u64(const void *a, const void *b)
+{
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return x < y ? -1 : x > y;
+}
+
+/* cell_rank[c] = rank of cell c along the Z curve (recomputed only when
+ * the cell grid changes). */
+static int
+rank_cells(gn_dem *d, const size_t nc[3])
+{
+  size_t ncell = nc[0] * nc[1] * nc[2];
+  if (d->nc_rank[0] == nc[0] && d->nc_rank[1] == nc[1]
+      && d->nc_rank[2] == nc[2])
+    return GN_OK;
+  uint64_t *key = malloc(ncell * sizeof *key);
+  if (!key)
+    return GN_ENOMEM;
+  for (size_t c = 0; c < ncell; c++) {
+    uint32_t cx = (uint32_t)(c % nc[0]), cy = (uint32_t)((c / nc[0]) % nc[1]),
+             cz = (uint32_t)(c / (nc[0] * nc[1]));
+    uint64_t m = spread3(cx) | (spread3(cy) << 1) | (spread3(cz) << 2);
+    key[c] = (m << 32) | (uint64_t)c;
+  }
+  qsort(key, ncell, sizeof *key, cmp_u64);
+  for (size_t k = 0; k < ncell; k++)
+    d->cell_rank[key[k] & 0xffffffffu] = k;
+  free(key);
+  memcpy(d->nc_rank, nc, sizeof d->nc_rank);
+  return GN_OK;
+}
+
+static inline size_t
+cell_of(const gn_dem *d, size_t i, const size_t nc[3], size_t ci[3])
+{
+  for (int a = 0; a < 3; a++) {
+    size_t q = (size_t)(d->x[3 * i + a] / d->L[a] * (double)nc[a]);
+    ci[a] = q >= nc[a] ? nc[a] - 1 : q;
+  }
+  return ci[0] + nc[0] * (ci[1] + nc[1] * ci[2]);
+}
+
+/* Re-order the rows by d->perm (new row k = old row perm[k]). */
+static void
+permute3(gn_dem *d, double **a)
+{
+  double *t = d->scratch, *src = *a;
+  for (size_t k = 0; k < d->n; k++) {
+    const double *q = src + 3 * d->perm[k];
+    t[3 * k] = q[0];
+    t[3 * k + 1] = q[1];
+    t[3 * k + 2] = q[2];
+  }
+  d->scratch = src;
+  *a = t;
+}
+
+static void
+permute1(gn_dem *d, double **a)
+{
+  double *t = d->scratch1, *src = *a;
+  for (size_t k = 0; k < d->n; k++)
+    t[k] = src[d->perm[k]];
+  d->scratch1 = src;
+  *a = t;
+}
+
+/* The springs of the current list, keyed by the new rows (inv: old row ->
+ * new row, NULL: the same), into old_start/old_j/old_xi: for each new row
+ * a the partners b > a and the spring of (a, b) (a spring is turned
+ * round, xi -> -xi, when the pair's order flips). */
+static int
+stash_springs(gn_dem *d, const size_t *inv)
+{
+  size_t n = d->n;
+  if (d->old_cap < d->npairs || !d->old_j) {
+    size_t cap = d->npairs > 0 ? d->npairs : 1;
+    uint32_t *oj = realloc(d->old_j, cap * sizeof *oj);
+    if (oj)
+      d->old_j = oj;
+    double *ox = realloc(d->old_xi, 3 * cap * sizeof *ox);
+    if (ox)
+      d->old_xi = ox;
+    if (!oj || !ox)
+      return GN_ENOMEM;
+    d->old_cap = cap;
+  }
+  size_t *st = d->old_start;
+  memset(st, 0, (n + 1) * sizeof *st);
+  if (d->rebuilds == 0)
+    return GN_OK;
+  for (size_t i = 0; i < n; i++)
+    for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
+      const double *h = d->xi + 3 * k;
+      if (h[0] == 0 && h[1] == 0 && h[2] == 0)
+        continue;
+      size_t j = NB_J(d->nb_j[k]);
+      size_t a = inv ? inv[i] : i, b = inv ? inv[j] : j;
+      st[(a < b ? a : b) + 1]++;
+    }
+  for (size_t i = 0; i < n; i++)
+    st[i + 1] += st[i];
+  /* fill with a moving cursor per row (st[a] advanced, then shifted back) */
+  for (size_t i = 0; i < n; i++)
+    for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
+      const double *h = d->xi + 3 * k;
+      if (h[0] == 0 && h[1] == 0 && h[2] == 0)
+        continue;
+      size_t j = NB_J(d->nb_j[k]);
+      size_t a = inv ? inv[i] : i, b = inv ? inv[j] : j;
+      double sg = 1.0;
+      if (b < a) {
+        size_t t = a;
+        a = b;
+        b = t;
+        sg = -1.0;
+      }
+      size_t q = st[a]++;
+      d->old_j[q] = (uint32_t)b;
+      for (int c = 0; c < 3; c++)
+        d->old_xi[3 * q + c] = sg * h[c];
+    }
+  for (size_t i = n; i > 0; i--)
+    st[i] = st[i - 1];
+  st[0] = 0;
   return GN_OK;
 }
 
@@ -364,31 +565,8 @@ build_list(gn_dem *d, gn_errctx *e)
                           "skin) = %.6g",
                           d->L[a], "xyz"[a], 2.0 * cut);
   size_t n = d->n;
-  /* keep the old list for the tangential history */
-  if (d->friction) {
-    size_t *ts = d->old_start;
-    d->old_start = d->nb_start;
-    d->nb_start = ts;
-    if (d->old_cap < d->nb_cap) {
-      size_t *oj = realloc(d->old_j, d->nb_cap * sizeof *oj);
-      double *ox = realloc(d->old_xi, 3 * d->nb_cap * sizeof *ox);
-      if (oj)
-        d->old_j = oj;
-      if (ox)
-        d->old_xi = ox;
-      if (!oj || !ox)
-        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-      d->old_cap = d->nb_cap;
-    }
-    if (d->rebuilds > 0) {
-      memcpy(d->old_j, d->nb_j, d->npairs * sizeof *d->old_j);
-      memcpy(d->old_xi, d->xi, 3 * d->npairs * sizeof *d->old_xi);
-    } else {
-      for (size_t i = 0; i <= n; i++)
-        d->old_start[i] = 0;
-    }
-  }
-  d->npairs = 0;
+  for (size_t k = 0; k < 3 * n; k++)
+    d->x[k] = wrap(d->x[k], d->L[k % 3]);
   size_t nc[3];
   int brute = 0;
   for (int a = 0; a < 3; a++) {
@@ -404,6 +582,67 @@ build_list(gn_dem *d, gn_errctx *e)
       nc[0]--, nc[1]--, nc[2]--;
     }
   }
+  size_t ncell = brute ? 0 : nc[0] * nc[1] * nc[2];
+  int sorted = 0;
+  if (!brute) {
+    if (ncell > d->cell_cap) {
+      size_t *rk = realloc(d->cell_rank, ncell * sizeof *rk);
+      if (rk)
+        d->cell_rank = rk;
+      size_t *cs = rk ? realloc(d->cell_start, (ncell + 1) * sizeof *cs) : NULL;
+      if (cs)
+        d->cell_start = cs;
+      if (!rk || !cs)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      d->cell_cap = ncell;
+      d->nc_rank[0] = 0;
+    }
+    if (rank_cells(d, nc) != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    /* counting sort of the rows by the rank of their cell */
+    size_t *cs = d->cell_start, ci[3];
+    memset(cs, 0, (ncell + 1) * sizeof *cs);
+    for (size_t i = 0; i < n; i++)
+      d->inv[i] = d->cell_rank[cell_of(d, i, nc, ci)];
+    for (size_t i = 0; i < n; i++)
+      cs[d->inv[i] + 1]++;
+    for (size_t c = 0; c < ncell; c++)
+      cs[c + 1] += cs[c];
+    for (size_t i = 0; i < n; i++)
+      d->cell_order[cs[d->inv[i]]++] = i;
+    for (size_t c = ncell; c > 0; c--)
+      cs[c] = cs[c - 1];
+    cs[0] = 0;
+    if (d->p.sort) {
+      /* rows in curve order: perm = cell_order, inv its inverse */
+      memcpy(d->perm, d->cell_order, n * sizeof *d->perm);
+      for (size_t k = 0; k < n; k++)
+        d->inv[d->perm[k]] = k;
+      sorted = 1;
+    }
+  }
+  if (d->friction && stash_springs(d, sorted ? d->inv : NULL) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  if (sorted) {
+    permute3(d, &d->x);
+    permute3(d, &d->v);
+    permute3(d, &d->vp);
+    permute1(d, &d->r);
+    permute1(d, &d->m);
+    if (d->friction) {
+      permute3(d, &d->om);
+      permute3(d, &d->omp);
+      permute1(d, &d->inertia);
+    }
+    size_t *t = d->scratch_id;
+    for (size_t k = 0; k < n; k++)
+      t[k] = d->id[d->perm[k]];
+    d->scratch_id = d->id;
+    d->id = t;
+    for (size_t k = 0; k < n; k++)
+      d->cell_order[k] = k;
+  }
+  d->npairs = 0;
   if (brute) {
     for (size_t i = 0; i < n; i++) {
       d->nb_start[i] = d->npairs;
@@ -412,43 +651,23 @@ build_list(gn_dem *d, gn_errctx *e)
           return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
     }
   } else {
-    size_t ncell = nc[0] * nc[1] * nc[2];
-    if (ncell > d->cell_cap) {
-      size_t *h = realloc(d->cell_head, ncell * sizeof *h);
-      if (!h)
-        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-      d->cell_head = h;
-      d->cell_cap = ncell;
-    }
-    for (size_t c = 0; c < ncell; c++)
-      d->cell_head[c] = SIZE_MAX;
-    for (size_t i = n; i-- > 0;) {
-      size_t ci[3];
-      for (int a = 0; a < 3; a++) {
-        size_t q = (size_t)(d->x[3 * i + a] / d->L[a] * (double)nc[a]);
-        ci[a] = q >= nc[a] ? nc[a] - 1 : q;
-      }
-      size_t c = ci[0] + nc[0] * (ci[1] + nc[1] * ci[2]);
-      d->cell_next[i] = d->cell_head[c];
-      d->cell_head[c] = i;
-    }
+    const size_t *cs = d->cell_start, *ord = d->cell_order;
     for (size_t i = 0; i < n; i++) {
       d->nb_start[i] = d->npairs;
       size_t ci[3];
-      for (int a = 0; a < 3; a++) {
-        size_t q = (size_t)(d->x[3 * i + a] / d->L[a] * (double)nc[a]);
-        ci[a] = q >= nc[a] ? nc[a] - 1 : q;
-      }
+      cell_of(d, i, nc, ci);
       for (int dz = -1; dz <= 1; dz++)
         for (int dy = -1; dy <= 1; dy++)
           for (int dx = -1; dx <= 1; dx++) {
             size_t cx = (ci[0] + nc[0] + (size_t)(long)dx) % nc[0];
             size_t cy = (ci[1] + nc[1] + (size_t)(long)dy) % nc[1];
             size_t cz = (ci[2] + nc[2] + (size_t)(long)dz) % nc[2];
-            size_t c = cx + nc[0] * (cy + nc[1] * cz);
-            for (size_t j = d->cell_head[c]; j != SIZE_MAX; j = d->cell_next[j])
+            size_t c = d->cell_rank[cx + nc[0] * (cy + nc[1] * cz)];
+            for (size_t q = cs[c]; q < cs[c + 1]; q++) {
+              size_t j = ord[q];
               if (j > i && try_pair(d, i, j) != GN_OK)
                 return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+            }
           }
     }
   }
@@ -457,7 +676,7 @@ build_list(gn_dem *d, gn_errctx *e)
     /* carry the springs of the pairs that stay in the list */
     for (size_t i = 0; i < n; i++)
       for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
-        size_t j = d->nb_j[k];
+        size_t j = NB_J(d->nb_j[k]);
         double *xk = d->xi + 3 * k;
         xk[0] = xk[1] = xk[2] = 0;
         for (size_t q = d->old_start[i]; q < d->old_start[i + 1]; q++)
@@ -476,33 +695,61 @@ build_list(gn_dem *d, gn_errctx *e)
 
 /* ------------------------------------------------------------- forces */
 
-/* The forces; the tangential springs advance by v_t dt unless setup = 1
- * (the forces of the initial state, as LAMMPS's setup does). */
-static void
-forces(gn_dem *d, int setup)
+/* One instance of the force loop per combination of friction, hertz,
+ * lammps and mass damping (the flags are constants in each): the forces
+ * and torques, the tangential springs advanced by v_t dt (dt = 0: the
+ * forces of the initial state, as LAMMPS's setup does), the contact
+ * counts and the largest overlap.  Newton's third law on a half list;
+ * particle i's sums in registers. */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void
+forces_k(gn_dem *d, double dt, const int FR, const int HZ, const int LM,
+         const int MD, const int AF)
 {
   size_t n = d->n;
   const gn_dem_params *p = &d->p;
-  int fr = d->friction;
-  memset(d->f, 0, 3 * n * sizeof *d->f);
-  if (fr)
-    memset(d->tq, 0, 3 * n * sizeof *d->tq);
+  double *restrict f = d->f, *restrict tq = d->tq;
+  const double *restrict x = d->x, *restrict r = d->r, *restrict m = d->m;
+  /* lammps: the forces take v(t + dt/2) itself */
+  const double *restrict vp = LM ? d->v : d->vp;
+  const double *restrict omp = LM ? d->om : d->omp;
+  const double *restrict v = d->v, *restrict om = d->om;
+  const uint32_t *restrict nbj = d->nb_j;
+  const size_t *restrict nbs = d->nb_start;
+  double *restrict pfn = d->pfn, *restrict pft = d->pft, *restrict hist = d->xi;
+  /* the image shifts c L of the 27 codes */
+  double T[27][3];
+  for (unsigned c = 0; c < 27; c++) {
+    T[c][0] = ((double)(c % 3) - 1.0) * d->L[0];
+    T[c][1] = ((double)((c / 3) % 3) - 1.0) * d->L[1];
+    T[c][2] = ((double)(c / 9) - 1.0) * d->L[2];
+  }
+  const double E0 = AF ? d->Edot[0] : 0.0, E1 = AF ? d->Edot[1] : 0.0,
+               E2 = AF ? d->Edot[2] : 0.0;
+  int stretch_half = FR && !LM && dt != 0;
+  memset(f, 0, 3 * n * sizeof *f);
+  if (FR)
+    memset(tq, 0, 3 * n * sizeof *tq);
   size_t nc = 0, nsl = 0;
-  const double *x = d->x, *vp = d->vp, *r = d->r;
-  const double L[3] = { d->L[0], d->L[1], d->L[2] };
-  double dt = setup ? 0.0 : d->dt;
+  double maxdel = 0;
   for (size_t i = 0; i < n; i++) {
-    for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
-      size_t j = d->nb_j[k];
-      double l[3];
-      double d2 = branch(x, L, i, j, l);
-      double rs = r[i] + r[j];
+    const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
+    const double ri = r[i], mi = MD ? m[i] : 0.0;
+    double fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
+    for (size_t k = nbs[i]; k < nbs[i + 1]; k++) {
+      uint32_t w = nbj[k];
+      size_t j = NB_J(w);
+      const double *sh = T[NB_IMAGE(w)];
+      double l[3] = { xi0 - x[3 * j] + sh[0], xi1 - x[3 * j + 1] + sh[1],
+                      xi2 - x[3 * j + 2] + sh[2] };
+      double d2 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+      double rj = r[j], rs = ri + rj;
       if (d2 >= rs * rs) {
-        d->pfn[k] = 0;
-        if (fr) {
-          double *h = d->xi + 3 * k;
+        if (FR) {
+          double *h = hist + 3 * k;
           h[0] = h[1] = h[2] = 0;
-          d->pft[3 * k] = d->pft[3 * k + 1] = d->pft[3 * k + 2] = 0;
         }
         continue;
       }
@@ -510,68 +757,157 @@ forces(gn_dem *d, int setup)
       double idist = 1.0 / dist;
       double nv[3] = { l[0] * idist, l[1] * idist, l[2] * idist };
       double delta = rs - dist;
-      double u[3];
-      for (int a = 0; a < 3; a++)
-        u[a] = vp[3 * i + a] - vp[3 * j + a] + d->Edot[a] * l[a];
-      double ai = r[i], aj = r[j];
-      double uh[3] = { u[0], u[1], u[2] };
-      if (fr) {
-        if (!p->lammps) {
+      if (delta > maxdel)
+        maxdel = delta;
+      double u[3] = { vp[3 * i] - vp[3 * j], vp[3 * i + 1] - vp[3 * j + 1],
+                      vp[3 * i + 2] - vp[3 * j + 2] };
+      if (AF) {
+        u[0] += E0 * l[0];
+        u[1] += E1 * l[1];
+        u[2] += E2 * l[2];
+      }
+      double ai = ri, aj = rj;
+      double uhb[3];
+      const double *uh = u;
+      if (FR) {
+        if (!LM) {
           ai -= 0.5 * delta;
           aj -= 0.5 * delta;
         }
-        const double *oi = d->omp + 3 * i, *oj = d->omp + 3 * j;
-        double w[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
-                        ai * oi[2] + aj * oj[2] };
+        const double *oi = omp + 3 * i, *oj = omp + 3 * j;
+        double wr[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
+                         ai * oi[2] + aj * oj[2] };
         double wn[3];
-        gn_cross3(w, nv, wn);
-        for (int a = 0; a < 3; a++)
-          u[a] -= wn[a];
-        if (p->lammps || dt == 0) { /* vp = v, or no stretch */
-          memcpy(uh, u, sizeof uh);
-        } else { /* the spring stretches with v(t + dt/2) (contact_law) */
-          const double *hi = d->om + 3 * i, *hj = d->om + 3 * j;
+        gn_cross3(wr, nv, wn);
+        u[0] -= wn[0];
+        u[1] -= wn[1];
+        u[2] -= wn[2];
+        if (stretch_half) {
+          /* the spring stretches with v(t + dt/2) (contact_law); else
+           * vp = v, or no stretch */
+          const double *hi = om + 3 * i, *hj = om + 3 * j;
           double wh[3] = { ai * hi[0] + aj * hj[0], ai * hi[1] + aj * hj[1],
                            ai * hi[2] + aj * hj[2] };
           gn_cross3(wh, nv, wn);
-          for (int a = 0; a < 3; a++)
-            uh[a]
-                = d->v[3 * i + a] - d->v[3 * j + a] + d->Edot[a] * l[a] - wn[a];
+          uhb[0] = v[3 * i] - v[3 * j] - wn[0];
+          uhb[1] = v[3 * i + 1] - v[3 * j + 1] - wn[1];
+          uhb[2] = v[3 * i + 2] - v[3 * j + 2] - wn[2];
+          if (AF) {
+            uhb[0] += E0 * l[0];
+            uhb[1] += E1 * l[1];
+            uhb[2] += E2 * l[2];
+          }
+          uh = uhb;
         }
       }
-      double rstar = p->model == GN_DEM_MODEL_HERTZ ? r[i] * r[j] / rs : 0.0;
+      double rstar = HZ ? ri * rj / rs : 0.0;
+      double gs = MD ? mi * m[j] / (mi + m[j]) : 1.0;
       double fnm, ft[3];
       int sl;
-      contact_law(p, fr, nv, delta, u, uh, rstar, dt, fr ? d->xi + 3 * k : NULL,
-                  &fnm, ft, &sl);
-      double F[3]
-          = { fnm * nv[0] + ft[0], fnm * nv[1] + ft[1], fnm * nv[2] + ft[2] };
-      for (int a = 0; a < 3; a++) {
-        d->f[3 * i + a] += F[a];
-        d->f[3 * j + a] -= F[a];
-      }
-      d->pfn[k] = fnm;
-      if (fr) {
-        memcpy(d->pft + 3 * k, ft, 3 * sizeof *ft);
+      contact_law(p, FR, HZ, LM, gs, nv, delta, u, uh, rstar, dt,
+                  FR ? hist + 3 * k : NULL, &fnm, ft, &sl);
+      double F0 = fnm * nv[0] + ft[0], F1 = fnm * nv[1] + ft[1],
+             F2 = fnm * nv[2] + ft[2];
+      fi0 += F0;
+      fi1 += F1;
+      fi2 += F2;
+      f[3 * j] -= F0;
+      f[3 * j + 1] -= F1;
+      f[3 * j + 2] -= F2;
+      pfn[k] = fnm;
+      if (FR) {
+        pft[3 * k] = ft[0];
+        pft[3 * k + 1] = ft[1];
+        pft[3 * k + 2] = ft[2];
         double t[3];
         gn_cross3(nv, ft, t); /* n x ft */
-        for (int a = 0; a < 3; a++) {
-          d->tq[3 * i + a] -= ai * t[a];
-          d->tq[3 * j + a] -= aj * t[a];
-        }
+        ti0 -= ai * t[0];
+        ti1 -= ai * t[1];
+        ti2 -= ai * t[2];
+        tq[3 * j] -= aj * t[0];
+        tq[3 * j + 1] -= aj * t[1];
+        tq[3 * j + 2] -= aj * t[2];
         nsl += (size_t)sl;
       }
       nc++;
     }
+    f[3 * i] += fi0;
+    f[3 * i + 1] += fi1;
+    f[3 * i + 2] += fi2;
+    if (FR) {
+      tq[3 * i] += ti0;
+      tq[3 * i + 1] += ti1;
+      tq[3 * i + 2] += ti2;
+    }
   }
-  if (p->gb > 0)
-    for (size_t k = 0; k < 3 * n; k++)
-      d->f[k] -= p->gb * vp[k];
-  if (fr && p->gbr > 0)
-    for (size_t k = 0; k < 3 * n; k++)
-      d->tq[k] -= p->gbr * d->omp[k];
   d->ncontact = nc;
   d->nslide = nsl;
+  d->max_delta = maxdel;
+}
+
+#define FORCES_CASE(c)                                                         \
+  case c:                                                                      \
+    forces_k(d, dt, (c)&1, ((c) >> 1) & 1, ((c) >> 2) & 1, ((c) >> 3) & 1,     \
+             ((c) >> 4) & 1);                                                  \
+    break
+
+/* The forces; the tangential springs advance by v_t dt unless setup = 1
+ * (the forces of the initial state, as LAMMPS's setup does). */
+static void
+forces(gn_dem *d, int setup)
+{
+  const gn_dem_params *p = &d->p;
+  double dt = setup ? 0.0 : d->dt;
+  int affine = d->Edot[0] != 0 || d->Edot[1] != 0 || d->Edot[2] != 0;
+  int key = (d->friction ? 1 : 0) | (p->model == GN_DEM_MODEL_HERTZ ? 2 : 0)
+            | (p->lammps ? 4 : 0) | (p->damping == GN_DEM_DAMP_MASS ? 8 : 0)
+            | (affine ? 16 : 0);
+  switch (key) {
+    FORCES_CASE(0);
+    FORCES_CASE(1);
+    FORCES_CASE(2);
+    FORCES_CASE(3);
+    FORCES_CASE(4);
+    FORCES_CASE(5);
+    FORCES_CASE(6);
+    FORCES_CASE(7);
+    FORCES_CASE(8);
+    FORCES_CASE(9);
+    FORCES_CASE(10);
+    FORCES_CASE(11);
+    FORCES_CASE(12);
+    FORCES_CASE(13);
+    FORCES_CASE(14);
+    FORCES_CASE(15);
+    FORCES_CASE(16);
+    FORCES_CASE(17);
+    FORCES_CASE(18);
+    FORCES_CASE(19);
+    FORCES_CASE(20);
+    FORCES_CASE(21);
+    FORCES_CASE(22);
+    FORCES_CASE(23);
+    FORCES_CASE(24);
+    FORCES_CASE(25);
+    FORCES_CASE(26);
+    FORCES_CASE(27);
+    FORCES_CASE(28);
+    FORCES_CASE(29);
+    FORCES_CASE(30);
+  default:
+    forces_k(d, dt, 1, 1, 1, 1, 1);
+    break;
+  }
+  size_t n3 = 3 * d->n;
+  const double *vp = p->lammps ? d->v : d->vp;
+  if (p->gb > 0)
+    for (size_t k = 0; k < n3; k++)
+      d->f[k] -= p->gb * vp[k];
+  if (d->friction && p->gbr > 0) {
+    const double *omp = p->lammps ? d->om : d->omp;
+    for (size_t k = 0; k < n3; k++)
+      d->tq[k] -= p->gbr * omp[k];
+  }
 }
 
 /* Contact stress sum, elastic energy and overlaps from the forces of the
@@ -586,7 +922,7 @@ contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
   *epot = *maxov = *sumov = 0;
   for (size_t i = 0; i < d->n; i++)
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
-      size_t j = d->nb_j[k];
+      size_t j = NB_J(d->nb_j[k]);
       double l[3];
       double d2 = branch(d->x, d->L, i, j, l);
       double rs = d->r[i] + d->r[j];
@@ -616,23 +952,6 @@ contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
     }
 }
 
-static void
-predict(gn_dem *d)
-{
-  size_t n = d->n;
-  double h = d->p.lammps ? 0.0 : 0.5 * d->dt;
-  for (size_t i = 0; i < n; i++) {
-    double im = h / d->m[i];
-    for (int a = 0; a < 3; a++)
-      d->vp[3 * i + a] = d->v[3 * i + a] + im * d->f[3 * i + a];
-    if (d->friction) {
-      double ii = h / d->inertia[i];
-      for (int a = 0; a < 3; a++)
-        d->omp[3 * i + a] = d->om[3 * i + a] + ii * d->tq[3 * i + a];
-    }
-  }
-}
-
 /* ------------------------------------------------------------- create */
 
 void
@@ -660,8 +979,15 @@ gn_dem_free(gn_dem **dp)
   free(d->old_start);
   free(d->old_j);
   free(d->old_xi);
-  free(d->cell_head);
-  free(d->cell_next);
+  free(d->id);
+  free(d->cell_rank);
+  free(d->cell_start);
+  free(d->cell_order);
+  free(d->perm);
+  free(d->inv);
+  free(d->scratch);
+  free(d->scratch1);
+  free(d->scratch_id);
   free(d);
   *dp = NULL;
 }
@@ -685,6 +1011,10 @@ check_params(const gn_dem_params *p, gn_errctx *e)
   BAD(!(p->dt >= 0) || !isfinite(p->dt), "dt must be >= 0");
   BAD(!(p->dt_factor > 0 && p->dt_factor <= 0.5), "dt_factor not in (0, 0.5]");
   BAD(!(p->skin > 0) || !isfinite(p->skin), "skin must be positive");
+  BAD(p->damping != GN_DEM_DAMP_VISCOSITY && p->damping != GN_DEM_DAMP_MASS,
+      "unknown damping");
+  BAD(!(p->max_overlap >= 0) || !isfinite(p->max_overlap),
+      "max_overlap must be >= 0");
   BAD(p->model == GN_DEM_MODEL_HERTZ
           && !(p->hertz_overlap > 0 && p->hertz_overlap < 1),
       "hertz_overlap not in (0, 1)");
@@ -712,8 +1042,10 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
   int rc = check_params(&p, e);
   if (rc != GN_OK)
     return rc;
-  if (n < 1 || n > SIZE_MAX / 64)
+  if (n < 1)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "no particles");
+  if (n >= NB_MAXN || n > SIZE_MAX / 64)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "too many particles");
   for (int a = 0; a < 3; a++)
     if (!(L[a] > 0) || !isfinite(L[a]))
       return gn_error_set(e, GN_EINVAL, NULL, 0, "box lengths must be > 0");
@@ -733,7 +1065,15 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
   ALLOC(d->m, n);
   ALLOC(d->nb_start, n + 1);
   ALLOC(d->old_start, n + 1);
-  ALLOC(d->cell_next, n);
+  ALLOC(d->id, n);
+  ALLOC(d->perm, n);
+  ALLOC(d->inv, n);
+  ALLOC(d->cell_order, n);
+  ALLOC(d->scratch, 3 * n);
+  ALLOC(d->scratch1, n);
+  ALLOC(d->scratch_id, n);
+  for (size_t i = 0; i < n; i++)
+    d->id[i] = i;
   if (d->friction) {
     ALLOC(d->om, 3 * n);
     ALLOC(d->omp, 3 * n);
@@ -769,17 +1109,24 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
     }
   }
   d->skin = p.skin * d->rmin;
+  double mmin = p.density * 4.0 / 3.0 * M_PI * pow(d->rmin, 3);
+  double tc;
+  if (gn_dem_contact_time(&p, 0.5 * mmin, 0.5 * d->rmin, &tc) != GN_OK) {
+    gn_dem_free(&d);
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "no contact duration (overdamped: g_n >= 2 sqrt(m* "
+                        "k_n) for the smallest pair)");
+  }
   if (p.dt > 0) {
-    d->dt = p.dt;
-  } else {
-    double mmin = p.density * 4.0 / 3.0 * M_PI * pow(d->rmin, 3);
-    double tc;
-    if (gn_dem_contact_time(&p, 0.5 * mmin, 0.5 * d->rmin, &tc) != GN_OK) {
+    if (p.dt > 0.5 * tc) {
       gn_dem_free(&d);
       return gn_error_set(e, GN_EDOM, NULL, 0,
-                          "no contact duration (overdamped: g_n >= 2 sqrt(m* "
-                          "k_n) for the smallest pair)");
+                          "time step %.6g exceeds t_c/2 = %.6g of the "
+                          "smallest pair (stiffness and mass)",
+                          p.dt, 0.5 * tc);
     }
+    d->dt = p.dt;
+  } else {
     d->dt = p.dt_factor * tc;
   }
   d->shape = GN_DEM_SHAPE_HOLD;
@@ -789,7 +1136,10 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
     gn_dem_free(&d);
     return rc;
   }
-  predict(d); /* f = 0 so far: vp = v */
+  /* f = 0 so far: vp = v */
+  memcpy(d->vp, d->v, 3 * n * sizeof *d->vp);
+  if (d->friction)
+    memcpy(d->omp, d->om, 3 * n * sizeof *d->omp);
   forces(d, 1);
   *dp = d;
   return GN_OK;
@@ -887,40 +1237,150 @@ done:
 
 /* --------------------------------------------------------------- step */
 
+/* The first half of a step: kick v += a dt/2, drift x += v dt, the box's
+ * affine map by s[a] (SC = 1 when some s[a] != 1), the predicted
+ * velocities (vp = v + a dt/2; not with lammps), the displacement since
+ * the list build (the positions are wrapped at the builds).  Returns the
+ * largest squared displacement since the build; *sum the sum of the new
+ * coordinates and velocities (non-finite when one of them is) and *v2max
+ * the largest squared velocity.  Written out per axis (GCC -O2 keeps
+ * loops over the axes). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline double
+kick_drift_k(gn_dem *d, const double s[3], double *sum, double *v2max,
+             const int FR, const int LM, const int SC)
+{
+  size_t n = d->n;
+  double dt = d->dt, h = 0.5 * dt;
+  double *restrict x = d->x, *restrict v = d->v, *restrict du = d->du;
+  double *restrict vp = d->vp, *restrict om = d->om, *restrict omp = d->omp;
+  const double *restrict f = d->f, *restrict tq = d->tq, *restrict m = d->m,
+                         *restrict in = d->inertia;
+  const double s0 = s[0], s1 = s[1], s2 = s[2];
+  double maxdu2 = 0, acc = 0, vmax = 0;
+  for (size_t i = 0; i < n; i++) {
+    double im = h / m[i];
+    double *xx = x + 3 * i, *vv = v + 3 * i, *uu = du + 3 * i;
+    const double *ff = f + 3 * i;
+    double v0 = vv[0] + im * ff[0], v1 = vv[1] + im * ff[1],
+           v2 = vv[2] + im * ff[2];
+    vv[0] = v0;
+    vv[1] = v1;
+    vv[2] = v2;
+    double x0 = xx[0] + v0 * dt, x1 = xx[1] + v1 * dt, x2 = xx[2] + v2 * dt;
+    if (SC) {
+      x0 *= s0;
+      x1 *= s1;
+      x2 *= s2;
+    }
+    xx[0] = x0;
+    xx[1] = x1;
+    xx[2] = x2;
+    double u0 = uu[0] + v0 * dt, u1 = uu[1] + v1 * dt, u2 = uu[2] + v2 * dt;
+    uu[0] = u0;
+    uu[1] = u1;
+    uu[2] = u2;
+    acc += (x0 + x1 + x2) + (v0 + v1 + v2);
+    double q = u0 * u0 + u1 * u1 + u2 * u2, w = v0 * v0 + v1 * v1 + v2 * v2;
+    if (!LM) {
+      vp[3 * i] = v0 + im * ff[0];
+      vp[3 * i + 1] = v1 + im * ff[1];
+      vp[3 * i + 2] = v2 + im * ff[2];
+    }
+    if (q > maxdu2)
+      maxdu2 = q;
+    if (w > vmax)
+      vmax = w;
+    if (FR) {
+      double ii = h / in[i];
+      double *oo = om + 3 * i;
+      const double *tt = tq + 3 * i;
+      double o0 = oo[0] + ii * tt[0], o1 = oo[1] + ii * tt[1],
+             o2 = oo[2] + ii * tt[2];
+      oo[0] = o0;
+      oo[1] = o1;
+      oo[2] = o2;
+      if (!LM) {
+        omp[3 * i] = o0 + ii * tt[0];
+        omp[3 * i + 1] = o1 + ii * tt[1];
+        omp[3 * i + 2] = o2 + ii * tt[2];
+      }
+    }
+  }
+  *sum = acc;
+  *v2max = vmax;
+  return maxdu2;
+}
+
+/* The second half: kick v += a dt/2. */
+static void
+kick(gn_dem *d)
+{
+  size_t n = d->n;
+  double h = 0.5 * d->dt;
+  double *restrict v = d->v, *restrict om = d->om;
+  const double *restrict f = d->f, *restrict tq = d->tq, *restrict m = d->m,
+                         *restrict in = d->inertia;
+  for (size_t i = 0; i < n; i++) {
+    double im = h / m[i];
+    v[3 * i] += im * f[3 * i];
+    v[3 * i + 1] += im * f[3 * i + 1];
+    v[3 * i + 2] += im * f[3 * i + 2];
+  }
+  if (d->friction)
+    for (size_t i = 0; i < n; i++) {
+      double ii = h / in[i];
+      om[3 * i] += ii * tq[3 * i];
+      om[3 * i + 1] += ii * tq[3 * i + 1];
+      om[3 * i + 2] += ii * tq[3 * i + 2];
+    }
+}
+
+/* A run-time failure at the current step (GN_EDOM): the state is left as
+ * it is, the message names the step. */
+static int
+unstable(gn_dem *d, gn_errctx *e, const char *what, size_t row)
+{
+  const double *x = d->x + 3 * row, *v = d->v + 3 * row;
+  return gn_error_set(e, GN_EDOM, NULL, 0,
+                      "step %ld: particle %zu %s (x %.6g %.6g %.6g, v %.6g "
+                      "%.6g %.6g): time step too large for the stiffness "
+                      "and mass?",
+                      d->step, d->id[row] + 1, what, x[0], x[1], x[2], v[0],
+                      v[1], v[2]);
+}
+
 static int
 one_step(gn_dem *d, gn_errctx *e)
 {
   size_t n = d->n;
-  double dt = d->dt, h = 0.5 * dt;
-  double maxdu2 = 0;
-  for (size_t i = 0; i < n; i++) {
-    double im = h / d->m[i];
-    for (int a = 0; a < 3; a++) {
-      double *vv = d->v + 3 * i + a;
-      *vv += im * d->f[3 * i + a];
-      d->x[3 * i + a] += *vv * dt;
-      d->du[3 * i + a] += *vv * dt;
-    }
-    const double *u = d->du + 3 * i;
-    double q = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-    if (q > maxdu2)
-      maxdu2 = q;
-    if (d->friction) {
-      double ii = h / d->inertia[i];
-      for (int a = 0; a < 3; a++)
-        d->om[3 * i + a] += ii * d->tq[3 * i + a];
-    }
-  }
+  double dt = d->dt;
   d->step++;
   d->time += dt;
-  double Lnew[3], Ldot[3];
+  double Lnew[3], Ldot[3], s[3];
   path(d, d->time - d->t0, Lnew, Ldot);
+  int scale = 0;
+  for (int a = 0; a < 3; a++) {
+    s[a] = Lnew[a] / d->L[a];
+    if (s[a] != 1.0)
+      scale = 1;
+  }
+  double sum, v2max, maxdu2;
+  int fr = d->friction, lm = d->p.lammps;
+  if (fr)
+    maxdu2 = lm ? (scale ? kick_drift_k(d, s, &sum, &v2max, 1, 1, 1)
+                         : kick_drift_k(d, s, &sum, &v2max, 1, 1, 0))
+                : (scale ? kick_drift_k(d, s, &sum, &v2max, 1, 0, 1)
+                         : kick_drift_k(d, s, &sum, &v2max, 1, 0, 0));
+  else
+    maxdu2 = lm ? (scale ? kick_drift_k(d, s, &sum, &v2max, 0, 1, 1)
+                         : kick_drift_k(d, s, &sum, &v2max, 0, 1, 0))
+                : (scale ? kick_drift_k(d, s, &sum, &v2max, 0, 0, 1)
+                         : kick_drift_k(d, s, &sum, &v2max, 0, 0, 0));
   double lmin = INFINITY, lmax = 0;
   for (int a = 0; a < 3; a++) {
-    double s = Lnew[a] / d->L[a];
-    if (s != 1.0)
-      for (size_t i = 0; i < n; i++)
-        d->x[3 * i + a] *= s;
     d->L[a] = Lnew[a];
     d->Edot[a] = Ldot[a] / Lnew[a];
     double lam = Lnew[a] / d->Lbuild[a];
@@ -929,14 +1389,18 @@ one_step(gn_dem *d, gn_errctx *e)
     if (lam > lmax)
       lmax = lam;
   }
-  for (size_t k = 0; k < 3 * n; k++) {
-    double xx = d->x[k];
-    if (!isfinite(xx))
-      return gn_error_set(e, GN_EDOM, NULL, 0,
-                          "particle %zu: non-finite position at step %ld "
-                          "(time step too large?)",
-                          k / 3, d->step);
-    d->x[k] = wrap(xx, d->L[k % 3]);
+  if (!isfinite(sum)) {
+    for (size_t k = 0; k < 3 * n; k++)
+      if (!isfinite(d->x[k]) || !isfinite(d->v[k]))
+        return unstable(d, e, "has a non-finite position or velocity", k / 3);
+    return unstable(d, e, "overflows", 0);
+  }
+  /* a particle that moves more than r_min in one step can pass through
+   * another between two evaluations: the run is meaningless */
+  if (v2max * dt * dt > d->rmin * d->rmin) {
+    for (size_t i = 0; i < n; i++)
+      if (gn_dot3(d->v + 3 * i, d->v + 3 * i) * dt * dt > d->rmin * d->rmin)
+        return unstable(d, e, "moved more than r_min in one step", i);
   }
   /* a pair (i, j) outside the list was at least c + skin apart at the
    * build, c = r_i + r_j, and is now at least lmin (c + skin) - (the
@@ -950,18 +1414,15 @@ one_step(gn_dem *d, gn_errctx *e)
     if (rc != GN_OK)
       return rc;
   }
-  predict(d);
   forces(d, 0);
-  for (size_t i = 0; i < n; i++) {
-    double im = h / d->m[i];
-    for (int a = 0; a < 3; a++)
-      d->v[3 * i + a] += im * d->f[3 * i + a];
-    if (d->friction) {
-      double ii = h / d->inertia[i];
-      for (int a = 0; a < 3; a++)
-        d->om[3 * i + a] += ii * d->tq[3 * i + a];
-    }
-  }
+  kick(d);
+  if (d->p.max_overlap > 0 && d->max_delta > d->p.max_overlap * d->rmin)
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "step %ld: an overlap of %.6g = %.3g r_min exceeds "
+                        "max_overlap %.3g r_min (time step too large, or "
+                        "the loading too fast for k_n?)",
+                        d->step, d->max_delta, d->max_delta / d->rmin,
+                        d->p.max_overlap);
   return GN_OK;
 }
 
@@ -1084,18 +1545,28 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
     s->box.periodic[a] = 1;
   }
   s->box.xy = s->box.xz = s->box.yz = 0;
-  for (size_t i = 0; i < n; i++) {
-    if (gn_snapshot_add_particle(s, (long)i + 1, d->x + 3 * i, d->r[i])
-        != GN_OK)
+  /* by particle number: row of each number */
+  size_t *row = malloc(n * sizeof *row);
+  if (!row)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  for (size_t k = 0; k < n; k++)
+    row[d->id[k]] = k;
+  for (size_t q = 0; q < n; q++) {
+    size_t i = row[q];
+    if (gn_snapshot_add_particle(s, (long)q + 1, d->x + 3 * i, d->r[i])
+        != GN_OK) {
+      free(row);
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    memcpy(s->v + 3 * i, d->v + 3 * i, 3 * sizeof *s->v);
-    s->mass[i] = d->m[i];
+    }
+    memcpy(s->v + 3 * q, d->v + 3 * i, 3 * sizeof *s->v);
+    s->mass[q] = d->m[i];
     if (d->friction)
-      memcpy(s->omega + 3 * i, d->om + 3 * i, 3 * sizeof *s->omega);
+      memcpy(s->omega + 3 * q, d->om + 3 * i, 3 * sizeof *s->omega);
   }
+  free(row);
   for (size_t i = 0; i < n; i++)
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
-      size_t j = d->nb_j[k];
+      size_t j = NB_J(d->nb_j[k]);
       double l[3];
       double d2 = branch(d->x, d->L, i, j, l);
       double rs = d->r[i] + d->r[j];
@@ -1109,7 +1580,7 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
       double f[3];
       for (int a = 0; a < 3; a++)
         f[a] = fn * l[a] / dist + ft[a];
-      if (gn_snapshot_add_contact(s, i, j, f) != GN_OK)
+      if (gn_snapshot_add_contact(s, d->id[i], d->id[j], f) != GN_OK)
         return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
       size_t c = s->m - 1;
       memcpy(s->ft + 3 * c, ft, sizeof ft);
@@ -1160,4 +1631,9 @@ const gn_dem_params *
 gn_dem_get_params(const gn_dem *d)
 {
   return &d->p;
+}
+const size_t *
+gn_dem_id(const gn_dem *d)
+{
+  return d->id;
 }

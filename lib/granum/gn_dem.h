@@ -50,10 +50,19 @@
  *
  * Time step: dt = dt_factor * t_c with t_c the contact duration of the
  * smallest pair (m* = m_min/2, R* = r_min/2): linear t_c = pi/omega,
- * omega = sqrt(k_n/m* - eta^2), eta = g_n/(2 m*); hertz the linearised
+ * omega = sqrt(k_n/m* - eta^2), eta = g_n/(2 m*) (gamma_n/2 with
+ * GN_DEM_DAMP_MASS); hertz the linearised
  * duration at the expected overlap delta_e (hertz_overlap, a fraction of
  * r_min): t_c = pi/sqrt(k_eff/m*), k_eff = df_n/ddelta = (3/2) k_n
  * sqrt(R* delta_e).  gn_dem_contact_time() gives these.
+ *
+ * Particle order: with sort = 1 (the default) the particles are kept in
+ * the Morton (Z-curve) order of their cells, re-sorted at every list
+ * build and carrying their contact springs with them, so that the cost
+ * per particle-step does not depend on the order they were given in.  The
+ * arrays of the accessors below are in the kernel's current order;
+ * gn_dem_id() gives each row's particle number (its index at creation).
+ * Snapshots list the particles by that number (id = number + 1).
  *
  * Neighbours: a Verlet list (pairs closer than r_i + r_j + skin) built with
  * a cell list (O(N)); all pairs when the box holds fewer than 3 cells along
@@ -65,6 +74,13 @@
  * L_a(now)/L_a(build) along a): c = 2 r_max when lambda < 1 (compression),
  * c = 2 r_min when lambda >= 1 (expansion).  The box must be at
  * least 2 (2 r_max + skin) long in every direction (else GN_EDOM).
+ *
+ * Stability: a time step given as dt must not exceed t_c/2 of the
+ * smallest pair (velocity Verlet is unstable beyond 2/omega = 0.64 t_c;
+ * GN_EDOM at creation).  A run stops with GN_EDOM and a message naming the
+ * step when a position or velocity becomes non-finite, a particle moves
+ * more than r_min in one step, or an overlap exceeds max_overlap r_min;
+ * the state is then that of the failed step.
  *
  * Units: any consistent set (kumar-2014 Table 1 uses mm, microseconds,
  * micrograms).  Stress: sigma = (1/V)[sum_p m v (x) v + sum_c f (x) l],
@@ -92,6 +108,16 @@ typedef enum { GN_DEM_MODEL_LINEAR = 0, GN_DEM_MODEL_HERTZ = 1 } gn_dem_model;
 int gn_dem_model_parse(const char *name, gn_dem_model *m);
 const char *gn_dem_model_name(gn_dem_model m);
 
+/* The dashpots' coefficients (kumar-2014 §2 uses fixed viscosities;
+ * LAMMPS gran/hooke/history and gran/hertz/history scale them by the
+ * pair's reduced mass):
+ *   GN_DEM_DAMP_VISCOSITY  g_n, g_t are viscosities (M/T), the same for
+ *                          every pair;
+ *   GN_DEM_DAMP_MASS       g_n, g_t are rates gamma_n, gamma_t (1/T) and the
+ *                          dashpot of a pair is m* gamma (F = m* gamma v),
+ *                          as LAMMPS's gamma_n, gamma_t. */
+typedef enum { GN_DEM_DAMP_VISCOSITY = 0, GN_DEM_DAMP_MASS = 1 } gn_dem_damping;
+
 typedef struct {
   gn_dem_model model; /* [GN_DEM_MODEL_LINEAR] */
   double kn;      /* normal stiffness: linear F/L; hertz (4/3)E*, F/L^2 [1e5] */
@@ -103,10 +129,17 @@ typedef struct {
   double gbr;     /* background damping of rotation, M L^2/T [0] */
   double density; /* particle density, M/L^3 [2000] */
   double dt;      /* time step; 0: dt_factor * t_c [0] */
-  double dt_factor;     /* dt = dt_factor t_c [0.02 = t_c/50] */
-  double hertz_overlap; /* hertz: expected overlap / r_min for t_c [0.01] */
-  double skin;          /* neighbour-list skin as a fraction of r_min [0.3] */
-  int lammps;           /* 1: LAMMPS conventions (see above) [0] */
+  double dt_factor;       /* dt = dt_factor t_c [0.02 = t_c/50] */
+  double hertz_overlap;   /* hertz: expected overlap / r_min for t_c [0.01] */
+  double skin;            /* neighbour-list skin as a fraction of r_min [0.3] */
+  int lammps;             /* 1: LAMMPS conventions (see above) [0] */
+  gn_dem_damping damping; /* what gn, gt mean [GN_DEM_DAMP_VISCOSITY] */
+  double max_overlap;     /* a run stops (GN_EDOM) when an overlap exceeds this
+                           * fraction of r_min; 0: never [0.5] */
+  int sort; /* 1: re-order the particles along a space-filling curve at
+             * each neighbour-list build (Morton order of the cells), so
+             * that neighbours are neighbours in memory; 0: keep the order
+             * given [1] */
 } gn_dem_params;
 
 /* Defaults as in the brackets (kumar-2014 Table 1 / imole-2014 Table I:
@@ -249,6 +282,8 @@ const double *gn_dem_r(const gn_dem *d);
 const double *gn_dem_mass(const gn_dem *d);
 const double *gn_dem_force(const gn_dem *d);
 const gn_dem_params *gn_dem_get_params(const gn_dem *d);
+/* Row k of the arrays above holds particle id[k] (its index at creation). */
+const size_t *gn_dem_id(const gn_dem *d);
 
 #ifdef __cplusplus
 }

@@ -56,6 +56,30 @@ for pair in gran/hooke/history gran/hertz/history; do
   gt "$sl" 0; ok $? "$pair: friction is mobilised ($sl sliding)"
 done
 
+# 1b. the same on a polydisperse scene (diameters 1.05 (1 +- 0.15)) with
+#     LAMMPS's mass-scaled dashpots, F = m* gamma v per pair: granum
+#     --damping mass takes LAMMPS's gamma_n, gamma_t themselves
+awk -v seed=7 -v d=1.05 -v dw=0.15 -v rho=1 -f "$D/scene.awk"
+for pair in gran/hooke/history gran/hertz/history; do
+  case $pair in *hertz*) model=hertz kn=20000 kt=6000 ;; *) model=linear kn=1000 kt=400 ;; esac
+  "$LMP" -in in.scene -var pair $pair -var kn $kn -var kt $kt -var gamman 10 \
+    -var gammat 5 -var xmu 0.5 -var dt 0.001 -var nsteps $ns -log none \
+    -screen lmp.out >/dev/null 2>&1
+  ok $? "$pair polydisperse: LAMMPS runs"
+  plmp=$(awk '/^ *Step/ { s = 1; next } s && $1 == n { print $2; exit }' n=$ns lmp.out)
+  run "$G" dem -i scene.dump --lammps --damping mass --protocol gas --steps $ns --every $ns \
+    --dt 0.001 --model $model --kn $kn --kt $kt --gn 10 --gt 5 --mu 0.5 \
+    --gb 0 --density 1 -o g.dump --log g.tsv
+  ok $rc "$pair polydisperse: granum dem --damping mass runs"
+  set -- $(awk -v L=3 -f "$D/compare.awk" g.dump lmp.dump)
+  diag_line="dx $1 dv $2 dw $3"
+  awk -v a="$1" -v b="$2" -v c="$3" 'BEGIN { exit !(a < 1e-10 && b < 1e-9 && c < 1e-9) }'
+  ok $? "$pair polydisperse: same trajectory after $ns steps ($diag_line)"
+  run "$G" state --only p,pkin g.dump
+  pg=$(awk -F'\t' '/^#/ { next } !h { h = 1; next } { v = $1 - $2 } END { printf "%.17g", v }' "$TMPD/out")
+  near "$pg" "$plmp" 1e-9; ok $? "$pair polydisperse: virial pressure $pg = LAMMPS $plmp"
+done
+
 # 2. head-on collision, gran/hooke, dt = t_c/50
 cat >pair.data <<'EOD'
 two spheres
