@@ -74,8 +74,9 @@ welford(double *mean, double *m2, size_t n, double v)
   *m2 += d * (v - *mean);
 }
 
-void
-gn_polar_hist_add(gn_polar_hist *h, double c, double s, double fn, double ft)
+/* the bin and the per-bin means of one contact (no moment sums) */
+static void
+add_bin(gn_polar_hist *h, double c, double s, double fn, double ft)
 {
   if (h->fold && c < 0)
     c = -c;
@@ -100,13 +101,26 @@ gn_polar_hist_add(gn_polar_hist *h, double c, double s, double fn, double ft)
     size_t q = ++h->psi_n[b];
     welford(&h->psi_mean[b], &h->psi_m2[b], q, ft / (h->mu * fn));
   }
-  double p[3];
-  gni_polar_legendre(c, p);
+}
+
+/* the moment sums of P_2, P_4, P_6 at x */
+static void
+add_moments(gn_polar_hist *h, const double p[3])
+{
   for (int l = 0; l < 3; l++) {
     h->psum[l] += p[l];
     for (int m = 0; m < 3; m++)
       h->pprod[l][m] += p[l] * p[m];
   }
+}
+
+void
+gn_polar_hist_add(gn_polar_hist *h, double c, double s, double fn, double ft)
+{
+  double p[3];
+  add_bin(h, c, s, fn, ft);
+  gni_polar_legendre(c, p);
+  add_moments(h, p);
 }
 
 int
@@ -149,10 +163,13 @@ gn_polar_hist_snapshot(gn_polar_hist *const *h, size_t nh, const gn_snapshot *s,
         h[q]->skipped++;
       continue;
     }
-    double c, sn;
+    double c, sn, p[3];
     gni_polar_angle(n, a, &c, &sn);
-    for (size_t q = 0; q < nh; q++)
-      gn_polar_hist_add(h[q], c, sn, fn, ft);
+    gni_polar_legendre(c, p); /* once for all the histograms */
+    for (size_t q = 0; q < nh; q++) {
+      add_bin(h[q], c, sn, fn, ft);
+      add_moments(h[q], p);
+    }
   }
   return GN_OK;
 }
