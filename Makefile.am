@@ -61,6 +61,7 @@ SH_LOG_DRIVER = $(LOG_DRIVER)
 SH_LOG_COMPILER = $(SHELL)
 AM_TESTS_ENVIRONMENT = \
 	GRANUM='$(abs_top_builddir)/tests/granum'; export GRANUM; \
+	GRANUM_DATADIR='$(abs_top_srcdir)/share'; export GRANUM_DATADIR; \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
 	LMP='$(LMP)'; export LMP; \
@@ -71,7 +72,7 @@ tests_test_table_LDADD = $(GN_TESTLIBS)
 # the shell tests' numeric checks (near, lt, ... of tests/tools/lib.sh)
 tests_tools_numcheck_LDADD = -lm
 TESTS = tests/tools/numcheck.sh tests/test-table tests/tools/front.sh tests/tools/manpages.sh tests/tools/examples.sh
-EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md .ci/run \
+EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md .ci/run .ci/install tests/install/extern.c \
 	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
 
