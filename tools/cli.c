@@ -504,8 +504,8 @@ cli_option_doubles(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
   return 0;
 }
 
-void
-cli_getopt_error(cli_ctx *c, int opt, char *const *argv)
+static void
+getopt_error(cli_ctx *c, int opt, char *const *argv)
 {
   const char *arg = optind > 0 ? argv[optind - 1] : "";
   if (opt == ':')
@@ -514,6 +514,23 @@ cli_getopt_error(cli_ctx *c, int opt, char *const *argv)
     cli_usage(c, "unknown option '-%c'", optopt);
   else
     cli_usage(c, "unknown option '%s'", arg);
+}
+
+int
+cli_getopt(cli_ctx *c, int argc, char *const *argv, const char *optstring,
+           const struct option *longopts)
+{
+  /* a leading ':' makes getopt tell a missing argument from an unknown
+   * option; opterr = 0 keeps it quiet */
+  char os[128];
+  snprintf(os, sizeof os, "%s%s", optstring[0] == ':' ? "" : ":", optstring);
+  opterr = 0;
+  for (;;) {
+    int opt = getopt_long(argc, argv, os, longopts, NULL);
+    if (opt != '?' && opt != ':')
+      return opt;
+    getopt_error(c, opt, argv);
+  }
 }
 
 long

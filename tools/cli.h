@@ -164,10 +164,13 @@ int cli_option_double(cli_ctx *c, const char *opt, const char *arg,
  * freed and replaced (NULL, 0 on error). */
 int cli_option_doubles(cli_ctx *c, const char *opt, const char *arg,
                        cli_domain d, double **v, size_t *n);
-/* For getopt_long called with opterr = 0 and an optstring that begins with
- * ':': collects the usage error for the '?' (unknown option) or ':'
- * (missing argument) it returned. */
-void cli_getopt_error(cli_ctx *c, int opt, char *const *argv);
+/* getopt_long for every command: the next option, or -1 at the end.  An
+ * unknown option or a missing argument is never returned: it is collected
+ * as a usage error "granum CMD: unknown option '--x'" / "option '--x' needs
+ * an argument" (getopt's own "CMD: unrecognized option" is switched off),
+ * and the parsing goes on. */
+int cli_getopt(cli_ctx *c, int argc, char *const *argv, const char *optstring,
+               const struct option *longopts);
 /* The index of column `name` of an open table reader; else prints
  * "granum CMD: LABEL: no column 'NAME' (columns: a b c); HINT" (hint may be
  * NULL) -- or "LABEL: empty input: no line of column names" when the input

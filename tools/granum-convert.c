@@ -85,7 +85,7 @@ main_convert(int argc, char **argv)
           CLI_INPUT_LONGOPTS,
           { NULL, 0, NULL, 0 } };
   int opt;
-  while ((opt = getopt_long(argc, argv, "o:t:vhVF:", longopts, NULL)) != -1) {
+  while ((opt = cli_getopt(&c, argc, argv, "o:t:vhVF:", longopts)) != -1) {
     if (cli_input_option(&c, &o.loop.in, opt, optarg))
       continue;
     switch (opt) {

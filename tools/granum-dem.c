@@ -250,8 +250,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
   int opt;
   long l;
   int kt_given = 0, gt_given = 0;
-  while ((opt = getopt_long(argc, argv, "hVn:w:o:k:i:", longopts, NULL))
-         != -1) {
+  while ((opt = cli_getopt(c, argc, argv, "hVn:w:o:k:i:", longopts)) != -1) {
     switch (opt) {
     case 'h':
       usage(stdout);

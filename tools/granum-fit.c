@@ -312,9 +312,8 @@ main_fit(int argc, char **argv)
   o.maxiter = 200;
   cli_output_init(&o.out);
   int opt;
-  opterr = 0;
   optind = 1;
-  while ((opt = getopt_long(argc, argv, ":l:x:y:z:s:o:hV", longopts, NULL))
+  while ((opt = cli_getopt(&c, argc, argv, ":l:x:y:z:s:o:hV", longopts))
          != -1) {
     if (cli_output_option(&c, &o.out, opt, optarg))
       continue;
@@ -364,9 +363,6 @@ main_fit(int argc, char **argv)
       break;
     case O_PTABLE:
       o.params_table = 1;
-      break;
-    default: /* '?' or ':' */
-      cli_getopt_error(&c, opt, argv);
       break;
     }
   }

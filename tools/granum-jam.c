@@ -736,9 +736,8 @@ main_jam(int argc, char **argv)
   cli_output_init(&o.out);
   int opt;
   unsigned char seen[sizeof longopts / sizeof longopts[0]] = { 0 };
-  opterr = 0;
   optind = 1;
-  while ((opt = getopt_long(argc, argv, ":q:m:p:o:hV", longopts, NULL)) != -1) {
+  while ((opt = cli_getopt(&c, argc, argv, ":q:m:p:o:hV", longopts)) != -1) {
     if (cli_output_option(&c, &o.out, opt, optarg))
       continue;
     switch (opt) {
@@ -871,9 +870,6 @@ main_jam(int argc, char **argv)
       break;
     case O_MUVAL:
       cli_option_doubles(&c, "mu", optarg, CLI_REAL, &o.mu, &o.nmu);
-      break;
-    default: /* '?' or ':' */
-      cli_getopt_error(&c, opt, argv);
       break;
     }
     mark_seen(seen, opt);

@@ -294,10 +294,8 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
   o->model = GN_MODULI_MODEL_HERTZ;
   cli_output_init(&o->out);
   int opt;
-  opterr = 0;
   optind = 1;
-  while ((opt = getopt_long(argc, argv, ":m:g:k:e:n:o:hV", longopts, NULL))
-         != -1) {
+  while ((opt = cli_getopt(c, argc, argv, ":m:g:k:e:n:o:hV", longopts)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg))
       continue;
     o->given |= given_bit(opt);
@@ -409,9 +407,6 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       free(v);
       break;
     }
-    default:
-      cli_getopt_error(c, opt, argv);
-      break;
     }
   }
   if (optind < argc) {

@@ -141,9 +141,8 @@ static int
 parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
 {
   int opt;
-  opterr = 0;
   optind = 1;
-  while ((opt = getopt_long(argc, argv, ":o:hVF:", longopts, NULL)) != -1) {
+  while ((opt = cli_getopt(c, argc, argv, ":o:hVF:", longopts)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg))
       continue;
     if (cli_input_option(c, &o->in.in, opt, optarg)) {
@@ -236,9 +235,6 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
       }
       o->cr_auto = 0;
       cli_option_doubles(c, "cr", optarg, CLI_NONNEG, &o->cr, &o->ncr);
-      break;
-    default: /* '?' or ':' */
-      cli_getopt_error(c, opt, argv);
       break;
     }
   }

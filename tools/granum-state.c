@@ -102,7 +102,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
   int opt;
   long l;
   double x;
-  while ((opt = getopt_long(argc, argv, "ho:VF:", longopts, NULL)) != -1) {
+  while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg)
         || cli_input_option(c, &o->loop.in, opt, optarg))
       continue;

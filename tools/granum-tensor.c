@@ -113,10 +113,8 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
   gn_tensor_opts_init(&o->t);
   cli_output_init(&o->out);
   int opt;
-  opterr = 0;
   optind = 1;
-  while ((opt = getopt_long(argc, argv, ":c:k:a:m:s:o:hV", longopts, NULL))
-         != -1) {
+  while ((opt = cli_getopt(c, argc, argv, ":c:k:a:m:s:o:hV", longopts)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg))
       continue;
     switch (opt) {
@@ -166,9 +164,6 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
       if (cli_parse_double(optarg, &o->t.tol) != 0 || !(o->t.tol > 0)
           || !(o->t.tol < 1))
         cli_usage(c, "--tol: '%s' is not a number in (0, 1)", optarg);
-      break;
-    default: /* ':' or '?' */
-      cli_getopt_error(c, opt, argv);
       break;
     }
   }

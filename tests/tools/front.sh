@@ -26,5 +26,21 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
   run "$GRANUM" "$cmd" --no-such-option
   [ $rc -eq 2 ]; ok $? "granum $cmd --no-such-option exits 2"
   grep -q "Try 'granum $cmd --help'" "$TMPD/err"; ok $? "granum $cmd: usage error points at --help"
+  # the message is granum's own, not getopt's ("CMD: unrecognized option")
+  [ "$(head -n 1 "$TMPD/err")" = "granum $cmd: unknown option '--no-such-option'" ]
+  ok $? "granum $cmd --no-such-option: 'granum $cmd: unknown option' ($(head -n 1 "$TMPD/err"))"
+  run "$GRANUM" "$cmd" -Z
+  [ $rc -eq 2 ] && [ "$(head -n 1 "$TMPD/err")" = "granum $cmd: unknown option '-Z'" ]
+  ok $? "granum $cmd -Z: exit 2 ($rc), 'granum $cmd: unknown option' ($(head -n 1 "$TMPD/err"))"
+  ! grep -q "^$cmd: " "$TMPD/err"; ok $? "granum $cmd: no getopt message"
+  # the first long option of --help that takes an argument, given without it
+  lopt=$("$GRANUM" "$cmd" --help | grep -oE -- '--[a-z][a-z0-9-]*[ =][A-Z]' | head -n 1 | sed 's/[ =].*//')
+  if [ -n "$lopt" ]; then
+    run "$GRANUM" "$cmd" "$lopt"
+    [ $rc -eq 2 ] && [ "$(head -n 1 "$TMPD/err")" = "granum $cmd: option '$lopt' needs an argument" ]
+    ok $? "granum $cmd $lopt without its argument: exit 2 ($rc), 'granum $cmd: option '$lopt' needs an argument' ($(head -n 1 "$TMPD/err"))"
+  else
+    skip "granum $cmd: no long option with an argument in --help"
+  fi
 done
 done_testing
