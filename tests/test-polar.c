@@ -566,7 +566,8 @@ random_snapshot(gsl_rng *rng, gn_snapshot *s, size_t np, size_t m,
     double x[3] = { 50, 50, 50 };
     gn_snapshot_add_particle(s, (long)p + 1, x, 0.5 + gsl_rng_uniform(rng));
   }
-  unsigned has = GN_SNAPSHOT_HAS_BRANCH | (with_delta ? GN_SNAPSHOT_HAS_DELTA : 0);
+  unsigned has
+      = GN_SNAPSHOT_HAS_BRANCH | (with_delta ? GN_SNAPSHOT_HAS_DELTA : 0);
   gn_snapshot_reserve_contacts(s, m, has);
   s->has |= has;
   for (size_t k = 0; k < m; k++) {

@@ -279,8 +279,7 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
   int opt;
   long l;
   double x;
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, ":ho:VF:", longopts, NULL)) != -1) {
+  while ((opt = cli_getopt(c, argc, argv, ":ho:VF:", longopts)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg)
         || cli_input_option(c, &o->loop.in, opt, optarg))
       continue;
@@ -393,9 +392,6 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
       break;
     case OPT_PROGRESS:
       o->loop.progress = 1;
-      break;
-    default:
-      cli_getopt_error(c, opt, argv);
       break;
     }
   }
