@@ -249,8 +249,9 @@ gn_dem_contact_force(const gn_dem_params *p, const double n[3], double delta,
   gn_dem_params q = *p;
   resolve_params(&q);
   double dummy[3] = { 0, 0, 0 };
-  contact_law(&q, q.mu > 0, q.model == GN_DEM_MODEL_HERTZ, q.lammps, 1.0, n, delta,
-              u_rel, u_rel, rstar, dt, xi ? xi : dummy, f_n, ft, sliding);
+  contact_law(&q, q.mu > 0, q.model == GN_DEM_MODEL_HERTZ, q.lammps, 1.0, n,
+              delta, u_rel, u_rel, rstar, dt, xi ? xi : dummy, f_n, ft,
+              sliding);
 }
 
 int
