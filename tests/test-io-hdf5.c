@@ -46,8 +46,19 @@ fill(gn_snapshot *s, size_t n, size_t m, unsigned has, long step)
   s->step = step;
   s->box.lo[0] = -1.5;
   s->box.hi[0] = 2.25;
+  /* an odd but valid edge (the readers refuse lo >= hi, an infinite edge) */
   s->box.lo[1] = rnd();
   s->box.hi[1] = rnd();
+  if (s->box.lo[1] > s->box.hi[1]) {
+    double t = s->box.lo[1];
+    s->box.lo[1] = s->box.hi[1];
+    s->box.hi[1] = t;
+  }
+  if (!(s->box.hi[1] > s->box.lo[1])
+      || !isfinite(s->box.hi[1] - s->box.lo[1])) {
+    s->box.lo[1] = -1e-300;
+    s->box.hi[1] = 1.0000000000000002;
+  }
   s->box.lo[2] = 0;
   s->box.hi[2] = 1e-3;
   s->box.xy = 0.1;
@@ -63,7 +74,9 @@ fill(gn_snapshot *s, size_t n, size_t m, unsigned has, long step)
   gn_snapshot_reserve_contacts(s, m, has);
   for (size_t k = 0; k < n; k++) {
     double x[3] = { rnd(), rnd(), rnd() };
-    gn_snapshot_add_particle(s, (long)(1000 - 7 * k), x, fabs(rnd()));
+    double rad = fabs(rnd());
+    gn_snapshot_add_particle(s, (long)(1000 - 7 * k), x,
+                             rad > 0 ? rad : 4.9406564584124654e-324);
     for (int d = 0; d < 3; d++) {
       if (has & GN_SNAPSHOT_HAS_V)
         s->v[3 * k + d] = rnd();
@@ -73,14 +86,16 @@ fill(gn_snapshot *s, size_t n, size_t m, unsigned has, long step)
         s->image[3 * k + d] = (int)(k % 5) - 2 - d;
     }
     if (has & GN_SNAPSHOT_HAS_MASS)
-      s->mass[k] = fabs(rnd());
+      s->mass[k] = fabs(rnd()) > 0 ? fabs(rnd()) + 5e-324 : 1.5;
     if (has & GN_SNAPSHOT_HAS_SPECIES)
       s->species[k] = (int)k % 3;
   }
   for (size_t c = 0; c < m; c++) {
     double f[3] = { rnd(), rnd(), rnd() };
-    gn_snapshot_add_contact(s, c % n,
-                            c == 1 ? GN_SNAPSHOT_NO_PARTICLE : (c + 1) % n, f);
+    /* each pair once (offsets 1 + c / n < n / 2) */
+    gn_snapshot_add_contact(
+        s, c % n, c == 1 ? GN_SNAPSHOT_NO_PARTICLE : (c % n + 1 + c / n) % n,
+        f);
     for (int d = 0; d < 3; d++) {
       if (has & GN_SNAPSHOT_HAS_FT)
         s->ft[3 * c + d] = rnd();
@@ -157,9 +172,16 @@ main(void)
   gn_errctx_clear(&e);
   gn_io_writer *wr;
   int rc = gn_io_writer_open(&wr, GN_IO_FORMAT_HDF5, path, &e);
-  for (int k = 0; k < NS && rc == GN_OK; k++)
+  int refused = GN_OK;
+  for (int k = 0; k < NS && rc == GN_OK; k++) {
     rc = gn_io_writer_put(wr, &w[k], &e);
-  tap_ok(rc == GN_OK, "wrote %d snapshots (%s)", NS, e.msg);
+    if (k == 2) { /* the empty one: refused (no reader would take it) */
+      refused = rc;
+      rc = GN_OK;
+    }
+  }
+  tap_ok(rc == GN_OK, "wrote %d snapshots (%s)", NS - 1, e.msg);
+  tap_ok(refused == GN_EINVAL, "an empty snapshot is refused by the writer");
   tap_ok(access(path, F_OK) != 0, "nothing at the path before the commit");
   rc = gn_io_writer_close(&wr, 1, &e);
   tap_ok(rc == GN_OK && access(path, F_OK) == 0, "committed close (%s)", e.msg);
@@ -177,6 +199,8 @@ main(void)
         = { "every optional field, a wall contact, odd doubles", "branch only",
             "an empty snapshot", "zero contacts" };
     for (int k = 0; k < NS; k++) {
+      if (k == 2)
+        continue; /* not written */
       rc = gn_io_reader_next(r, &s, &e);
       tap_ok(rc == GN_OK && identical(&w[k], &s),
              "snapshot %d (%s) read back bit for bit (%s)", k, what[k], e.msg);

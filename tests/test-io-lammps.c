@@ -623,8 +623,9 @@ bad_inputs(void)
       "timestep 200, but the atom dump" },
     { "contact file ends first", TWO_ATOMS TWO_ATOMS, P_HEAD(100, 0), "a", 12,
       "atoms at step 100, but the contact dump" },
+    /* issue 9: the line of the second listing (was the TIMESTEP line) */
     { "atom id twice", A_HEAD(2) "1 1 1 1 0.6\n1 2 1 1 0.6\n", P_HEAD(100, 0),
-      "a", 1, "particle id 1 appears twice" },
+      "a", 11, "atom id 1 appears twice (first at" },
     { "negative radius", A_HEAD(1) "1 1 1 1 -0.6\n", P_HEAD(100, 0), "a", 10,
       "radius -0.59999999999999998 is not positive" },
     { "no radius column",
@@ -639,9 +640,9 @@ bad_inputs(void)
      * a silently different id */
     { "atom id 2^53 + 1 (a double rounds it to 2^53)",
       A_HEAD(1) "9007199254740993 1 1 1 0.6\n", P_HEAD(100, 0), "a", 10,
-      "atom id 9007199254740992 is not below 2^53" },
+      "atom id 9007199254740993 is not below 2^53" }, /* issue 9: as written */
     { "contact id 1e300", TWO_ATOMS, P_HEAD(100, 1) "1 1e300 1.0 1 0 0\n", "p",
-      10, "id2 1.0000000000000001e+300 is not below 2^53" },
+      10, "id2 1e300 is not below 2^53" },
     { "image flag 1e300",
       "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n1\n"
       "ITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\n"
@@ -897,7 +898,8 @@ bad_inputs(void)
            e.msg);
     gn_snapshot_free(&s);
   }
-  /* an empty snapshot (no atoms, no contacts) is valid: N = 0, M = 0 */
+  /* an empty snapshot (no atoms, no contacts) is refused, as by every
+   * reader (issue 9: convert and state take and refuse the same inputs) */
   tu_put(tmp("e-a"), A_HEAD(0));
   tu_put(tmp("e-p"), P_HEAD(100, 0));
   gn_io_reader *r;
@@ -908,8 +910,9 @@ bad_inputs(void)
   if (rc == GN_OK) {
     rc = gn_io_reader_next(r, &s, &e);
     int rc2 = gn_io_reader_next(r, &s, &e);
-    tap_ok(rc == GN_OK && s.n == 0 && s.m == 0 && rc2 == GN_EOF,
-           "an empty snapshot reads as N = 0, M = 0");
+    tap_ok(rc == GN_EFORMAT && strstr(e.msg, "empty snapshot: no particles")
+               && e.line == 5 && rc2 == GN_EFORMAT,
+           "an empty snapshot is refused at its box line (%s)", e.msg);
     gn_io_reader_close(&r);
   } else {
     tap_ok(0, "empty snapshot: %s", e.msg);

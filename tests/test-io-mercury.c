@@ -86,7 +86,10 @@ good(void)
              "species");
       tap_ok(s.m == 2, "step 0: the pair kept once, plus the wall: %zu", s.m);
     } else {
-      tap_ok(s.m == 3, "dedup off: both sides of the pair and the wall: %zu",
+      /* the two sides are the format's: one kept whatever dedup says */
+      tap_ok(s.m == 2,
+             "dedup off: the pair still kept once (the format "
+             "lists both sides), plus the wall: %zu",
              s.m);
     }
     if (s.m >= 2) {
@@ -107,9 +110,6 @@ good(void)
              "x - c = (0,0,0.45)",
              dedup);
     }
-    if (!dedup && s.m == 3)
-      tap_ok(s.i[1] == 1 && s.j[1] == 0 && s.f[3] == 2 && s.f[4] == -0.5,
-             "dedup off: the other side, force on 1 = (2, -0.5, 0)");
     rc = gn_io_reader_next(r, &s, &e);
     if (dedup)
       tap_ok(rc == GN_OK && s.step == 1 && s.time == 1 && s.m == 0
@@ -121,7 +121,8 @@ good(void)
     gn_io_reader_close(&r);
     gn_snapshot_free(&s);
   }
-  /* an empty step (N = 0, no contacts) is valid */
+  /* an empty step (N = 0, no contacts) is refused, as by every reader
+   * (issue 9: convert and state take and refuse the same inputs) */
   {
     tu_put(tmp("e.data"), "0 0 0 0 0 1 1 1\n");
     tu_put(tmp("e.fstat"), FHEAD(0));
@@ -136,8 +137,9 @@ good(void)
       rc2 = gn_io_reader_next(r, &s, &e);
       gn_io_reader_close(&r);
     }
-    tap_ok(rc == GN_OK && s.n == 0 && s.m == 0 && rc2 == GN_EOF,
-           "an empty step reads as N = 0, M = 0 (%s)", e.msg);
+    tap_ok(rc == GN_EFORMAT && strstr(e.msg, "empty snapshot: no particles")
+               && e.line == 1 && rc2 == GN_EFORMAT,
+           "an empty step is refused at its header line (%s)", e.msg);
     gn_snapshot_free(&s);
   }
   /* 2-D .data */

@@ -98,9 +98,9 @@ make_snapshot(gn_snapshot *s, long step, size_t n, size_t m, unsigned has)
   }
   for (size_t c = 0; c < m; c++) {
     double f[3] = { rand_bits(), rand_bits(), rand_bits() };
-    size_t i = (size_t)(next64() % n), j = (size_t)(next64() % n);
-    if (j == i)
-      j = (i + 1) % n;
+    /* distinct pairs (a pair listed twice is refused by the reader:
+     * offsets 1 + c / n < n / 2 from i = c mod n) */
+    size_t i = c % n, j = (i + 1 + c / n) % n;
     if (c % 5 == 4)
       j = GN_SNAPSHOT_NO_PARTICLE; /* a wall contact */
     gn_snapshot_add_contact(s, i, j, f);
@@ -432,11 +432,13 @@ main(void)
       0, 7, "empty snapshot: no particles");
   bad("empty snapshot (timestep only)", "ITEM: TIMESTEP\nITEM: TIMESTEP\n1\n",
       0, 2, "empty snapshot");
+  /* issue 9: the count one too small gave the snapshot (a row of state
+   * written) before the error at the next snapshot; now no snapshot */
   bad("rows beyond the count",
       HEAD PARTS "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
                  "1 2 1 0 0\n"
                  "2 3 1 0 0\n",
-      1, 13, "expected 'ITEM: TIMESTEP'");
+      0, 13, "a row beyond the 1 contacts");
   bad("missing contacts section",
       HEAD PARTS HEAD PARTS "ITEM: CONTACTS 0 id1 id2 fx fy fz\n", 0, 11,
       "expected 'ITEM: CONTACTS'");
@@ -452,7 +454,7 @@ main(void)
            "1 1 1 1 0.5\n"
            "1 2 1 1 0.5\n"
            "ITEM: CONTACTS 0 id1 id2 fx fy fz\n",
-      0, 7, "appears twice");
+      0, 9, "appears twice (first at line 8)"); /* issue 9: was line 7 */
   bad("self contact",
       HEAD PARTS "ITEM: CONTACTS 1 id1 id2 fx fy fz\n"
                  "2 2 1 0 0\n",

@@ -397,6 +397,9 @@ cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt, const char *arg)
   case CLI_OPT_PRESET:
     o->preset = arg;
     return 1;
+  case CLI_OPT_DEDUP:
+    o->dedup = 1;
+    return 1;
   default:
     return 0;
   }

@@ -82,6 +82,7 @@ enum {
   CLI_OPT_CONTACTS,
   CLI_OPT_MAP,
   CLI_OPT_PRESET,
+  CLI_OPT_DEDUP,
   CLI_OPT_FIRST_FREE = 1100 /* subcommands number their own from here */
 };
 #define CLI_OUTPUT_LONGOPTS                                                    \
@@ -123,8 +124,9 @@ int cli_table_close(const cli_ctx *c, gn_table_writer **w, int status_so_far);
   { "in-format", required_argument, NULL, CLI_OPT_INFORMAT },                  \
       { "contacts", required_argument, NULL, CLI_OPT_CONTACTS },               \
       { "map", required_argument, NULL, CLI_OPT_MAP },                         \
+      { "preset", required_argument, NULL, CLI_OPT_PRESET },                   \
   {                                                                            \
-    "preset", required_argument, NULL, CLI_OPT_PRESET                          \
+    "dedup", no_argument, NULL, CLI_OPT_DEDUP                                  \
   }
 #define CLI_INPUT_HELP                                                         \
   "  -F, --in-format FMT    dump format: auto native lammps liggghts "         \
@@ -133,8 +135,12 @@ int cli_table_close(const cli_ctx *c, gn_table_writer **w, int status_so_far);
   "      --contacts FILE    the contact file of two-file formats (LAMMPS\n"    \
   "                         dump local, MercuryDPM .fstat)\n"                  \
   "      --map KEY=COL,...  contact columns of a LAMMPS/LIGGGHTS dump local\n" \
-  "      --preset NAME      a named column map (e.g. lammps-hooke)\n"
-/* Handle -F/--in-format, --contacts, --map, --preset; 1 when handled. */
+  "      --preset NAME      a named column map (e.g. lammps-hooke)\n"          \
+  "      --dedup            keep a contact pair listed twice once (its "       \
+  "first\n"                                                                    \
+  "                         listing) [an error]\n"
+/* Handle -F/--in-format, --contacts, --map, --preset, --dedup; 1 when
+ * handled. */
 int cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt,
                      const char *arg);
 
@@ -235,6 +241,7 @@ typedef struct {
                            * error "FILE: no snapshot in the input"; 1: not */
   gn_table_writer *table; /* where "# incomplete: ..." goes, or NULL */
   long nsnap;             /* out: snapshots the callback accepted */
+  size_t merged;          /* out: contact listings dropped (--dedup) */
 } cli_loop;
 
 void cli_loop_init(cli_loop *L);

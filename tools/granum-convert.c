@@ -74,7 +74,6 @@ main_convert(int argc, char **argv)
   convert_opts o;
   memset(&o, 0, sizeof o);
   cli_loop_init(&o.loop);
-  o.loop.allow_empty = 1; /* no snapshot: an empty dump */
   o.to = GN_IO_FORMAT_AUTO;
   static const struct option longopts[]
       = { { "output", required_argument, NULL, 'o' },
@@ -128,6 +127,19 @@ main_convert(int argc, char **argv)
     cli_input_error(&c, &e);
     return cli_exit_status(rc);
   }
+  if (o.loop.in.dedup) {
+    /* say in the output that it is not the input's contacts as listed */
+    rc = gn_io_writer_comment(w,
+                              "granum convert --dedup: a contact pair listed "
+                              "twice in a snapshot is kept once (its first "
+                              "listing)",
+                              &e);
+    if (rc != GN_OK) {
+      cli_input_error(&c, &e);
+      gn_io_writer_close(&w, 0, NULL);
+      return cli_exit_status(rc);
+    }
+  }
   convert_job job = { w, o.output ? o.output : "<stdout>", 0, 0 };
   int status = cli_loop_run(&c, &o.loop, put, &job);
   gn_errctx ec;
@@ -140,8 +152,8 @@ main_convert(int argc, char **argv)
   if (status == CLI_EXIT_OK && o.verbose)
     fprintf(stderr,
             "granum convert: %ld snapshots, %zu particles, %zu contacts "
-            "-> %s (%s)\n",
+            "-> %s (%s); %zu repeated contact listings dropped (--dedup)\n",
             o.loop.nsnap, job.npart, job.ncont, o.output ? o.output : "stdout",
-            gn_io_format_name(o.to));
+            gn_io_format_name(o.to), o.loop.merged);
   return status;
 }

@@ -278,6 +278,9 @@ main_state(int argc, char **argv)
   gn_table_comment(w, "axis: %.17g,%.17g,%.17g; sign mode: %s",
                    o.st.tensor.axis[0], o.st.tensor.axis[1],
                    o.st.tensor.axis[2], gn_tensor_mode_name(o.st.tensor.mode));
+  if (o.loop.in.dedup)
+    gn_table_comment(w, "contacts: --dedup: a pair listed twice in a "
+                        "snapshot is kept once (its first listing)");
   gn_table_comment(w, "units: lengths, forces and times of the dump; "
                       "stress force/length^2; angles degrees");
   const char *names[MAXCOLS];

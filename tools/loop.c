@@ -85,6 +85,14 @@ one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
    * an error, not an empty table */
   if (rc == GN_EOF && pos->file_index == 0 && !L->allow_empty)
     rc = gn_error_set(e, GN_EFORMAT, pos->label, 0, "no snapshot in the input");
+  /* --dedup: say in the table how many listings were dropped */
+  size_t merged = gn_io_reader_merged(rd);
+  L->merged += merged;
+  if (merged && L->table)
+    gn_table_comment(L->table,
+                     "%s: %zu repeated contact listings dropped "
+                     "(--dedup)",
+                     pos->label, merged);
   gn_io_reader_close(&rd);
   return rc;
 }

@@ -48,7 +48,12 @@ typedef struct {
   const char *path2;  /* contacts, for the two-file formats (NULL otherwise) */
   const char *map;    /* LAMMPS/LIGGGHTS column map "key=COLUMN,..." or NULL */
   const char *preset; /* named column map, e.g. "lammps-hooke", or NULL */
-  int dedup;          /* keep each contact pair once when listed twice (1) */
+  int dedup;          /* 0: a contact pair listed twice in a snapshot (as
+                         (i, j) again or as (j, i)) is an error; 1: keep
+                         its first listing, drop the others (counted by
+                         gn_io_reader_merged).  MercuryDPM's .fstat lists
+                         each pair from both sides by design: that reader
+                         always keeps one side. [0] */
 } gn_io_reader_opts;
 
 void gn_io_reader_opts_init(gn_io_reader_opts *o);
@@ -58,8 +63,16 @@ typedef struct gn_io_reader gn_io_reader;
 int gn_io_reader_open(gn_io_reader **r, const gn_io_reader_opts *o,
                       gn_errctx *e);
 /* Read the next snapshot into s: GN_OK, GN_EOF when there is none, or an
- * error with file and line in e.  s must have been gn_snapshot_init'ed. */
+ * error with file and line in e.  s must have been gn_snapshot_init'ed.
+ * Every snapshot handed out has passed the same checks whatever the format
+ * (granum-dump(5), VALIDATION: finite values within +-1e100, radii > 0,
+ * distinct ids below 2^53, contacts between two distinct particles of the
+ * snapshot, each pair once, a box with lo < hi); an input with no snapshot
+ * at all is an error (GN_EFORMAT), not GN_EOF.  After an error, s is empty
+ * and every later call returns the same error. */
 int gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e);
+/* The contact listings dropped so far as repeats of a pair (dedup = 1). */
+size_t gn_io_reader_merged(const gn_io_reader *r);
 void gn_io_reader_close(gn_io_reader **r);
 
 typedef struct gn_io_writer gn_io_writer;
@@ -69,6 +82,10 @@ typedef struct gn_io_writer gn_io_writer;
 int gn_io_writer_open(gn_io_writer **w, gn_io_format fmt, const char *path,
                       gn_errctx *e);
 int gn_io_writer_put(gn_io_writer *w, const gn_snapshot *s, gn_errctx *e);
+/* A provenance note (one line of printable text): a "# TEXT" line in the
+ * native format (its readers skip it), the root attribute comment_K (K =
+ * 0, 1, ...) in HDF5. */
+int gn_io_writer_comment(gn_io_writer *w, const char *text, gn_errctx *e);
 int gn_io_writer_close(gn_io_writer **w, int commit, gn_errctx *e);
 
 #ifdef __cplusplus

@@ -66,6 +66,7 @@ typedef struct {
   const char *path; /* final name, owned by out */
   gni_outfile out;  /* complete under its name only after a commit */
   size_t count;
+  int ncomment;
 } h5w;
 
 static int
@@ -221,9 +222,12 @@ static int
 hdf5_put(void *st, const gn_snapshot *s, gn_errctx *e)
 {
   h5w *w = st;
+  int rc = gni_io_check_writable(s, w->path, e);
+  if (rc != GN_OK)
+    return rc;
   quiet q;
   quiet_on(&q);
-  int rc = put_snapshot(w, s);
+  rc = put_snapshot(w, s);
   quiet_off(&q);
   if (rc == -2)
     return gn_error_set(e, GN_ENOMEM, w->path, 0, "out of memory");
@@ -231,6 +235,22 @@ hdf5_put(void *st, const gn_snapshot *s, gn_errctx *e)
     return gn_error_set(e, GN_EIO, w->path, 0,
                         "HDF5 error writing snapshot %zu (step %ld)", w->count,
                         s->step);
+  return GN_OK;
+}
+
+static int
+hdf5_comment(void *st, const char *text, gn_errctx *e)
+{
+  h5w *w = st;
+  char name[32];
+  snprintf(name, sizeof name, "comment_%d", w->ncomment);
+  quiet q;
+  quiet_on(&q);
+  int rc = write_string_attr(w->file, name, text);
+  quiet_off(&q);
+  if (rc)
+    return gn_error_set(e, GN_EIO, w->path, 0, "HDF5 error writing %s", name);
+  w->ncomment++;
   return GN_OK;
 }
 
@@ -304,6 +324,7 @@ gni_io_hdf5_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
   }
   wr->state = w;
   wr->put = hdf5_put;
+  wr->comment = hdf5_comment;
   wr->close = hdf5_wclose;
   return GN_OK;
 }
@@ -552,6 +573,24 @@ hdf5_next(void *st, gn_snapshot *s, gn_errctx *e)
 }
 
 static void
+hdf5_locate(void *st, int what, size_t k, gni_io_loc *loc)
+{
+  h5r *r = st;
+  loc->file = r->path;
+  loc->line = 0;
+  /* the snapshot just read is r->next - 1 */
+  size_t g = r->next ? r->next - 1 : 0;
+  if (what == GNI_LOC_PARTICLE)
+    snprintf(loc->object, sizeof loc->object,
+             "snapshot_%07zu/particles row %zu", g, k);
+  else if (what == GNI_LOC_CONTACT)
+    snprintf(loc->object, sizeof loc->object, "snapshot_%07zu/contacts row %zu",
+             g, k);
+  else if (r->next)
+    snprintf(loc->object, sizeof loc->object, "snapshot_%07zu", g);
+}
+
+static void
 hdf5_rclose(void *st)
 {
   h5r *r = st;
@@ -617,5 +656,6 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   rd->state = r;
   rd->next = hdf5_next;
   rd->close = hdf5_rclose;
+  rd->locate = hdf5_locate;
   return GN_OK;
 }

@@ -40,7 +40,7 @@ gn_io_reader_opts_init(gn_io_reader_opts *o)
 {
   memset(o, 0, sizeof *o);
   o->format = GN_IO_FORMAT_AUTO;
-  o->dedup = 1;
+  o->dedup = 0;
 }
 
 static int
@@ -105,6 +105,7 @@ gn_io_reader_open(gn_io_reader **rp, const gn_io_reader_opts *o, gn_errctx *e)
     free(r);
     return rc;
   }
+  r->dedup = o->dedup;
   *rp = r;
   return GN_OK;
 }
@@ -112,7 +113,40 @@ gn_io_reader_open(gn_io_reader **rp, const gn_io_reader_opts *o, gn_errctx *e)
 int
 gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 {
-  return r->next(r->state, s, e);
+  if (r->status != GN_OK) { /* sticky: an error (or the end) stays */
+    if (e && r->status != GN_EOF)
+      *e = r->err;
+    return r->status;
+  }
+  gn_errctx_clear(&r->err);
+  int rc = r->next(r->state, s, &r->err);
+  if (rc == GN_OK)
+    rc = gni_io_validate(r, s, &r->err);
+  if (rc == GN_EOF && r->snapshots == 0) {
+    /* an input of no snapshot at all (empty, blank or comments only) is
+     * an error for every reader and every tool alike */
+    gni_io_loc loc;
+    memset(&loc, 0, sizeof loc);
+    r->locate(r->state, GNI_LOC_SNAPSHOT, 0, &loc);
+    rc = gn_error_set(&r->err, GN_EFORMAT, loc.file, 0,
+                      "no snapshot in the input (empty, or only blank lines "
+                      "and comments)");
+  }
+  if (rc == GN_OK) {
+    r->snapshots++;
+    return GN_OK;
+  }
+  r->status = rc;
+  gn_snapshot_clear(s); /* no half-read snapshot is handed out */
+  if (e && rc != GN_EOF)
+    *e = r->err;
+  return rc;
+}
+
+size_t
+gn_io_reader_merged(const gn_io_reader *r)
+{
+  return r ? r->merged : 0;
 }
 
 void
@@ -124,6 +158,7 @@ gn_io_reader_close(gn_io_reader **rp)
   *rp = NULL;
   if (r->close)
     r->close(r->state);
+  gni_io_check_free(&r->check);
   free(r);
 }
 
@@ -159,6 +194,12 @@ int
 gn_io_writer_put(gn_io_writer *w, const gn_snapshot *s, gn_errctx *e)
 {
   return w->put(w->state, s, e);
+}
+
+int
+gn_io_writer_comment(gn_io_writer *w, const char *text, gn_errctx *e)
+{
+  return w->comment(w->state, text, e);
 }
 
 int

@@ -4,18 +4,65 @@
 #ifndef GN_IO_IMPL_H
 #define GN_IO_IMPL_H
 
+#include <stdint.h>
+
 #include <granum/gn_io.h>
+
+/* Where an object of the snapshot just read came from, for the messages
+ * of the validation layer (validate.c). */
+typedef struct {
+  const char *file; /* the file (NULL: none known) */
+  long line;        /* its line, 0 for binary formats */
+  char object[96];  /* "" or the object of a binary file, e.g.
+                       "snapshot_0000003/contacts row 5" */
+} gni_io_loc;
+
+enum { GNI_LOC_SNAPSHOT, GNI_LOC_PARTICLE, GNI_LOC_CONTACT };
+
+/* Work memory of the validation layer, kept between snapshots. */
+typedef struct {
+  size_t *slot; /* open addressing: particle indices (ids) */
+  size_t slot_cap;
+  uint64_t *pair;  /* open addressing: contact pairs (i << 32 | j) */
+  size_t *pair_at; /* the contact of each pair slot */
+  size_t pair_cap;
+} gni_io_check;
 
 struct gn_io_reader {
   /* format-specific state; freed by close() */
   void *state;
   int (*next)(void *state, gn_snapshot *s, gn_errctx *e);
   void (*close)(void *state);
+  /* where object k (GNI_LOC_PARTICLE, GNI_LOC_CONTACT: index into the
+   * snapshot just read; GNI_LOC_SNAPSHOT: k unused) was read */
+  void (*locate)(void *state, int what, size_t k, gni_io_loc *loc);
+  /* the dispatcher's: options, sticky error, counts, validation memory */
+  int dedup;
+  int status;
+  gn_errctx err;
+  long snapshots;
+  size_t merged;
+  gni_io_check check;
 };
+
+/* The invariants of a snapshot, whatever the format (granum-dump(5),
+ * VALIDATION): GN_OK, or GN_EFORMAT with the file and line (or object) of
+ * the first offending row in e.  With r->dedup, a contact pair listed again
+ * is dropped (the first listing kept) and counted in r->merged. */
+int gni_io_validate(gn_io_reader *r, gn_snapshot *s, gn_errctx *e);
+void gni_io_check_free(gni_io_check *c);
+/* What a writer checks before writing (both formats alike): particles, all
+ * values finite, contact indices in range.  GN_EINVAL naming the output. */
+int gni_io_check_writable(const gn_snapshot *s, const char *name, gn_errctx *e);
+/* For a reader whose gn_snapshot_index failed: the first two particles
+ * sharing an id (first < second), 1; 0 when every id is distinct or
+ * memory ran out. */
+int gni_io_find_duplicate(const gn_snapshot *s, size_t *first, size_t *second);
 
 struct gn_io_writer {
   void *state;
   int (*put)(void *state, const gn_snapshot *s, gn_errctx *e);
+  int (*comment)(void *state, const char *text, gn_errctx *e);
   int (*close)(void *state, int commit, gn_errctx *e);
 };
 

@@ -66,6 +66,7 @@ typedef struct {
   char **colv; /* pointers into cols */
   size_t colv_cap, cols_cap;
   long line;     /* line of ITEM: TIMESTEP in piece 0 */
+  long box_line; /* line of ITEM: BOX BOUNDS in piece 0 */
   int index_col; /* the `index` column, for headerless pieces (-1) */
 } dhead;
 
@@ -256,6 +257,19 @@ read_box(gni_text *t, const char *line, gn_box *b, gn_errctx *e)
     if (*q)
       return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                           "BOX BOUNDS: expected %d numbers", want);
+    /* (a tilted cell's bounding box: its lo < hi holds for the cell too
+     * when it holds here, as the tilt only widens the bounding box) */
+    if (!(v[k][0] < v[k][1]))
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
+                          "BOX BOUNDS: %s = %.17g is not above %s = %.17g",
+                          k == 0   ? "xhi"
+                          : k == 1 ? "yhi"
+                                   : "zhi",
+                          v[k][1],
+                          k == 0   ? "xlo"
+                          : k == 1 ? "ylo"
+                                   : "zlo",
+                          v[k][0]);
   }
   if (tilt) {
     /* LAMMPS writes the bounding box of the tilted cell (Howto triclinic) */
@@ -368,8 +382,10 @@ read_piece_header(gni_text *t, dhead *h, int first, size_t *nrows, gn_errctx *e)
       gn_box b;
       if ((rc = read_box(t, line, &b, e)) != GN_OK)
         return rc;
-      if (first)
+      if (first) {
         h->box = b;
+        h->box_line = gni_text_lineno(t) - 3;
+      }
       have_box = 1;
     } else {
       /* ITEM: ATOMS / ENTRIES / <label> col1 col2 ... */
@@ -499,9 +515,24 @@ piece_row(const dstream *d, const dhead *h, size_t pc, size_t got, size_t total,
 {
   gni_text *t = d->piece[pc];
   if (h->npiece[pc] != ROWS_BY_INDEX) {
-    if (got >= h->npiece[pc])
+    if (got < h->npiece[pc])
+      return next_row(t, line, got, h->npiece[pc], h->step, e);
+    /* the rows end at an ITEM: line or the end of the piece: one more row
+     * means a wrong count, and the snapshot is refused before any of it
+     * is used */
+    int rc = next_line(t, line, e);
+    if (rc == GN_EOF)
       return GN_EOF;
-    return next_row(t, line, got, h->npiece[pc], h->step, e);
+    if (rc != GN_OK)
+      return rc;
+    long at = gni_text_lineno(t);
+    gni_text_unget(t);
+    if (strncmp(*line, "ITEM:", 5) != 0 && !d->headerless[pc])
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), at,
+                          "a row beyond the %zu rows that step %ld announces "
+                          "(a wrong NUMBER OF?)",
+                          h->npiece[pc], h->step);
+    return GN_EOF;
   }
   int rc = next_line(t, line, e);
   if (rc != GN_OK)
@@ -977,6 +1008,17 @@ plan_contacts(const dhead *h, const colmap *m, contact_plan *c, int **colslot,
 /* ------------------------------------------------------------ reader */
 
 typedef struct {
+  size_t piece;
+  long line;
+} row_at;
+
+/* What a count from a file may reserve up front: no more than this many
+ * rows (the arrays grow geometrically as rows come), so that a damaged
+ * count (NUMBER OF ENTRIES 4294967296 in a small file) costs no memory the
+ * file cannot fill. */
+#define RESERVE_ROWS ((size_t)4096)
+
+typedef struct {
   dstream atoms, contacts;
   dhead ha, hc;
   colmap map;
@@ -989,7 +1031,29 @@ typedef struct {
   size_t *dense;
   size_t dense_len, dense_cap;
   long dense_lo;
+  /* where each particle / kept contact row of the snapshot was read */
+  row_at *at_a, *at_c;
+  size_t at_a_cap, at_c_cap;
 } lammps_state;
+
+/* Note that row k of a snapshot came from piece pc, line `line`. */
+static int
+note_row(row_at **a, size_t *cap, size_t k, size_t pc, long line)
+{
+  if (k >= *cap) {
+    size_t c = *cap ? 2 * *cap : 1024;
+    while (c <= k)
+      c *= 2;
+    row_at *p = realloc(*a, c * sizeof *p);
+    if (!p)
+      return GN_ENOMEM;
+    *a = p;
+    *cap = c;
+  }
+  (*a)[k].piece = pc;
+  (*a)[k].line = line;
+  return GN_OK;
+}
 
 static void
 build_dense(lammps_state *L, const gn_snapshot *s)
@@ -1053,7 +1117,27 @@ lammps_close(void *st)
   free(L->acols_planned);
   free(L->ccols_planned);
   free(L->dense);
+  free(L->at_a);
+  free(L->at_c);
   free(L);
+}
+
+static void
+lammps_locate(void *st, int what, size_t k, gni_io_loc *loc)
+{
+  lammps_state *L = st;
+  const row_at *a = what == GNI_LOC_PARTICLE  ? L->at_a
+                    : what == GNI_LOC_CONTACT ? L->at_c
+                                              : NULL;
+  size_t cap = what == GNI_LOC_PARTICLE ? L->at_a_cap : L->at_c_cap;
+  if (a && k < cap) {
+    const dstream *d = what == GNI_LOC_PARTICLE ? &L->atoms : &L->contacts;
+    loc->file = gni_text_path(d->piece[a[k].piece]);
+    loc->line = a[k].line;
+  } else {
+    loc->file = gni_text_path(L->atoms.piece[0]);
+    loc->line = L->ha.box_line > 0 ? L->ha.box_line : L->ha.line;
+  }
 }
 
 /* Re-plan when the column line differs from the one planned for. */
@@ -1081,6 +1165,19 @@ columns_changed(char **planned, const dhead *h, gn_errctx *e)
   return changed;
 }
 
+/* Field `col` (0-based) of a data line as written: its start and length
+ * (for messages that must show the field itself, not its double). */
+static int
+field_of(const char *line, int col, const char **f)
+{
+  char *p = gni_text_skip_blanks((char *)line);
+  for (int c = 0; c < col && *p; c++)
+    p = gni_text_skip_blanks(gni_text_skip_field(p));
+  char *q = gni_text_skip_field(p);
+  *f = p;
+  return (int)(q - p > 40 ? 40 : q - p);
+}
+
 static int
 read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
 {
@@ -1095,7 +1192,8 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       return rc;
   }
   const atom_plan *a = &L->ap;
-  int rc = gn_snapshot_reserve_particles(s, h->n, a->has);
+  int rc = gn_snapshot_reserve_particles(
+      s, h->n < RESERVE_ROWS ? h->n : RESERVE_ROWS, a->has);
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   const gn_box *b = &s->box;
@@ -1118,10 +1216,14 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         return rc;
       /* ids are read as doubles (LIGGGHTS writes them so): exact below
        * 2^53 (a double 2^53 may be the field 2^53 + 1 rounded) */
-      if (!(fabs(v[A_ID]) < 9007199254740992.0))
-        return gn_error_set(
-            e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
-            "atom id %.17g is not below 2^53 (not read exactly)", v[A_ID]);
+      if (!(fabs(v[A_ID]) < 9007199254740992.0)) {
+        const char *f;
+        int len = field_of(line, a->slot[A_ID], &f);
+        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
+                            "atom id %.*s is not below 2^53 in magnitude (a "
+                            "double does not hold it exactly)",
+                            len, f);
+      }
       long id = (long)v[A_ID];
       if (v[A_ID] != (double)id)
         return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
@@ -1161,7 +1263,9 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         if (!has_iflags)
           memcpy(img, cnt, sizeof img);
       }
-      if ((rc = gn_snapshot_add_particle(s, id, x, rad)) != GN_OK)
+      if ((rc = gn_snapshot_add_particle(s, id, x, rad)) != GN_OK
+          || (rc = note_row(&L->at_a, &L->at_a_cap, k, pc, gni_text_lineno(t)))
+                 != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
       if (a->has & GN_SNAPSHOT_HAS_V)
         for (int d = 0; d < 3; d++)
@@ -1192,9 +1296,20 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   gn_errctx ie;
   gn_errctx_clear(&ie);
   rc = gn_snapshot_index(s, &ie);
-  if (rc != GN_OK)
+  if (rc != GN_OK) {
+    size_t first, second;
+    if (rc == GN_EFORMAT && gni_io_find_duplicate(s, &first, &second)) {
+      const row_at *a1 = &L->at_a[first], *a2 = &L->at_a[second];
+      return gn_error_set(e, rc, gni_text_path(L->atoms.piece[a2->piece]),
+                          a2->line,
+                          "step %ld: atom id %ld appears twice (first at "
+                          "%s:%ld)",
+                          h->step, s->id[second],
+                          gni_text_path(L->atoms.piece[a1->piece]), a1->line);
+    }
     return gn_error_set(e, rc, gni_text_path(L->atoms.piece[0]), h->line,
                         "step %ld: %s", h->step, ie.msg);
+  }
   build_dense(L, s);
   return GN_OK;
 }
@@ -1213,7 +1328,8 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       return rc;
   }
   const contact_plan *c = &L->cp;
-  int rc = gn_snapshot_reserve_contacts(s, h->n, c->has);
+  int rc = gn_snapshot_reserve_contacts(
+      s, h->n < RESERVE_ROWS ? h->n : RESERVE_ROWS, c->has);
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   double v[K_N];
@@ -1232,11 +1348,15 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       size_t ij[2];
       for (int q = 0; q < 2; q++) {
         double idv = v[K_ID1 + q];
-        if (!(fabs(idv) < 9007199254740992.0))
+        if (!(fabs(idv) < 9007199254740992.0)) {
+          const char *f;
+          int len = field_of(line, c->slot[K_ID1 + q], &f);
           return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
                               gni_text_lineno(t),
-                              "%s %.17g is not below 2^53 (not read exactly)",
-                              keynames[K_ID1 + q], idv);
+                              "%s %.*s is not below 2^53 in magnitude (a "
+                              "double does not hold it exactly)",
+                              keynames[K_ID1 + q], len, f);
+        }
         long id = (long)idv;
         if (idv != (double)id)
           return gn_error_set(
@@ -1269,7 +1389,9 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         }
       }
       size_t m = s->m;
-      if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK)
+      if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK
+          || (rc = note_row(&L->at_c, &L->at_c_cap, m, pc, gni_text_lineno(t)))
+                 != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
       if (c->has & GN_SNAPSHOT_HAS_FT)
         memcpy(s->ft + 3 * m, ft, sizeof ft);
@@ -1378,6 +1500,7 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
   r->state = L;
   r->next = lammps_next;
   r->close = lammps_close;
+  r->locate = lammps_locate;
   return GN_OK;
 }
 

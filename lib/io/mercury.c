@@ -23,9 +23,10 @@
  * Here: the force f on i, its tangential part ft t, the contact point, the
  * overlaps; the branch vector (r_i + r_j - delta) n (exact across periodic
  * boundaries, which MercuryDPM does not record in these files), and for a
- * wall contact x_i - c (from the contact point to the centre).  With
- * dedup (the default) each pair is kept once, from the first line that
- * names it.  Steps are matched by time (relative 1e-9).
+ * wall contact x_i - c (from the contact point to the centre).  Each pair
+ * is kept once, from the first line that names it (the format lists both
+ * sides; gn_io_reader_opts.dedup is about pairs listed again beyond that and
+ * does not apply here).  Steps are matched by time (relative 1e-9).
  */
 #include <config.h>
 
@@ -44,7 +45,24 @@ typedef struct {
   long count;
   uint64_t *seen; /* open-addressing set of pairs (dedup) */
   size_t seen_cap;
+  long dline;  /* the .data header line of the snapshot */
+  long *cline; /* the .fstat line of each kept contact */
+  size_t cline_cap;
 } mercury_state;
+
+static void
+mercury_locate(void *st, int what, size_t k, gni_io_loc *loc)
+{
+  mercury_state *M = st;
+  if (what == GNI_LOC_CONTACT && k < M->cline_cap) {
+    loc->file = gni_text_path(M->fstat);
+    loc->line = M->cline[k];
+  } else {
+    loc->file = gni_text_path(M->data);
+    /* particle k is the k-th line after the header (no blank lines) */
+    loc->line = M->dline + (what == GNI_LOC_PARTICLE ? (long)k + 1 : 0);
+  }
+}
 
 static void
 mercury_close(void *st)
@@ -55,6 +73,7 @@ mercury_close(void *st)
   gni_text_close(&M->data);
   gni_text_close(&M->fstat);
   free(M->seen);
+  free(M->cline);
   free(M);
 }
 
@@ -102,7 +121,7 @@ read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
   if (n < 0)
     return field_error(t, n, bad, e);
   int dim = n == 8 ? 3 : n == 6 ? 2 : 0;
-  if (!dim || h[0] < 0 || h[0] != floor(h[0]))
+  if (!dim || !(h[0] >= 0 && h[0] <= 1e15) || h[0] != floor(h[0]))
     return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                         "expected a step header 'N time xmin ymin zmin xmax "
                         "ymax zmax', found %d fields",
@@ -116,7 +135,10 @@ read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
   }
   unsigned has
       = GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_OMEGA | GN_SNAPSHOT_HAS_SPECIES;
-  if ((rc = gn_snapshot_reserve_particles(s, np, has)) != GN_OK)
+  /* the count is the file's: reserve no more than a first chunk (the
+   * arrays grow as the lines come) */
+  if ((rc = gn_snapshot_reserve_particles(s, np < 4096 ? np : 4096, has))
+      != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   int ncol = dim == 3 ? 14 : 8;
   double v[15];
@@ -304,6 +326,15 @@ read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
       f[d] = sg * v[8] * v[10 + d] + ft[d] + 0.0;
     }
     size_t c = s->m;
+    if (c >= M->cline_cap) {
+      size_t cap = M->cline_cap ? 2 * M->cline_cap : 1024;
+      long *nl = realloc(M->cline, cap * sizeof *nl);
+      if (!nl)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      M->cline = nl;
+      M->cline_cap = cap;
+    }
+    M->cline[c] = gni_text_lineno(t);
     if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
     memcpy(s->ft + 3 * c, ft, sizeof ft);
@@ -324,6 +355,7 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
   gn_snapshot_clear(s);
   long dline = 0, fline = 0;
   int rd = read_data(M, s, &dline, e);
+  M->dline = dline;
   if (rd != GN_OK && rd != GN_EOF)
     return rd;
   double tf = 0;
@@ -368,7 +400,7 @@ gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
   mercury_state *M = calloc(1, sizeof *M);
   if (!M)
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
-  M->dedup = o->dedup;
+  M->dedup = 1; /* the format's two sides of a pair: one kept */
   int rc = gni_text_open(&M->data, o->path, e);
   if (rc == GN_OK)
     rc = gni_text_open(&M->fstat, o->path2, e);
@@ -379,5 +411,6 @@ gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
   r->state = M;
   r->next = mercury_next;
   r->close = mercury_close;
+  r->locate = mercury_locate;
   return GN_OK;
 }

@@ -105,7 +105,27 @@ typedef struct {
   long snapshots;
   int dense; /* particle ids are id0, id0+1, ... in file order */
   long id0;
+  long *pline, *cline; /* the line of each particle / contact row */
+  size_t pline_cap, cline_cap;
+  long snap_line; /* the line of the snapshot's ITEM: TIMESTEP */
 } native_reader;
+
+/* Room for k + 1 entries in a line array. */
+static int
+line_slot(long **a, size_t *cap, size_t k)
+{
+  if (k < *cap)
+    return GN_OK;
+  size_t c = *cap ? 2 * *cap : 1024;
+  while (c <= k)
+    c *= 2;
+  long *p = realloc(*a, c * sizeof *p);
+  if (!p)
+    return GN_ENOMEM;
+  *a = p;
+  *cap = c;
+  return GN_OK;
+}
 
 /* The next line that is neither blank nor a comment into r->buf: 1, 0 at
  * EOF, < 0 (I/O error, set in e).  r->line is the number of the last line
@@ -387,8 +407,10 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     if ((rc = next_row(r, e, "particle", count, header_line, k, tok, ncols)))
       return rc;
     size_t p = (size_t)k;
-    if (p >= s->n_cap && gn_snapshot_reserve_particles(s, p + 1, has) != GN_OK)
+    if ((p >= s->n_cap && gn_snapshot_reserve_particles(s, p + 1, has) != GN_OK)
+        || line_slot(&r->pline, &r->pline_cap, p) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
+    r->pline[p] = r->line;
     for (size_t c = 0; c < ncols; c++) {
       int code = cols[c];
       const char *name = pcol_name[code];
@@ -456,8 +478,14 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
   }
   gn_errctx ie;
   gn_errctx_clear(&ie);
-  if ((rc = gn_snapshot_index(s, &ie)) != GN_OK)
+  if ((rc = gn_snapshot_index(s, &ie)) != GN_OK) {
+    size_t first, second;
+    if (rc == GN_EFORMAT && gni_io_find_duplicate(s, &first, &second))
+      return gn_error_set(e, rc, r->label, r->pline[second],
+                          "particle id %ld appears twice (first at line %ld)",
+                          s->id[second], r->pline[first]);
     return gn_error_set(e, rc, r->label, header_line, "%s", ie.msg);
+  }
   r->id0 = s->id[0];
   r->dense = s->id[0] <= LONG_MAX - (long)(s->n - 1);
   for (size_t p = 1; p < s->n && r->dense; p++)
@@ -536,8 +564,10 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     if ((rc = next_row(r, e, "contact", count, header_line, k, tok, ncols)))
       return rc;
     size_t c = (size_t)k;
-    if (c >= s->m_cap && gn_snapshot_reserve_contacts(s, c + 1, has) != GN_OK)
+    if ((c >= s->m_cap && gn_snapshot_reserve_contacts(s, c + 1, has) != GN_OK)
+        || line_slot(&r->cline, &r->cline_cap, c) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
+    r->cline[c] = r->line;
     double fn[3] = { 0, 0, 0 };
     for (size_t q = 0; q < ncols; q++) {
       int code = cols[q];
@@ -638,6 +668,7 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
                         "expected 'ITEM: TIMESTEP', found 'ITEM: %.40s'", rest);
   }
   long ts_line = r->line;
+  r->snap_line = ts_line;
   int rc = next_line(r, e);
   if (rc < 0)
     return rc;
@@ -744,6 +775,20 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
     return rc;
   if ((rc = read_contacts(r, s, e, r->buf + (rest - r->buf))) != GN_OK)
     return rc;
+  /* the snapshot ends at an ITEM: line or the end of the input: a row
+   * beyond the count means the count is wrong, and the snapshot with it
+   * (no row may be written for it) */
+  rc = next_line(r, e);
+  if (rc < 0)
+    return rc;
+  if (rc == 1) {
+    if (!is_item(r->buf, &rest))
+      return gn_error_set(e, GN_EFORMAT, r->label, r->line,
+                          "a row beyond the %zu contacts that ITEM: CONTACTS "
+                          "announces (a wrong count?)",
+                          s->m);
+    r->have_line = 1;
+  }
   r->snapshots++;
   return GN_OK;
 }
@@ -776,7 +821,22 @@ native_close(void *state)
     return;
   gni_text_close(&r->t);
   free(r->label);
+  free(r->pline);
+  free(r->cline);
   free(r);
+}
+
+static void
+native_locate(void *state, int what, size_t k, gni_io_loc *loc)
+{
+  native_reader *r = state;
+  loc->file = r->label;
+  if (what == GNI_LOC_PARTICLE && k < r->pline_cap)
+    loc->line = r->pline[k];
+  else if (what == GNI_LOC_CONTACT && k < r->cline_cap)
+    loc->line = r->cline[k];
+  else
+    loc->line = r->snap_line;
 }
 
 int
@@ -802,6 +862,7 @@ gni_io_native_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   rd->state = r;
   rd->next = native_next;
   rd->close = native_close;
+  rd->locate = native_locate;
   return GN_OK;
 }
 
@@ -897,15 +958,6 @@ out_end(native_writer *w)
 }
 
 static int
-all_finite(const double *v, size_t n)
-{
-  for (size_t k = 0; k < n; k++)
-    if (!isfinite(v[k]))
-      return 0;
-  return 1;
-}
-
-static int
 native_put(void *state, const gn_snapshot *s, gn_errctx *e)
 {
   native_writer *w = state;
@@ -914,31 +966,9 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
     return gn_error_set(e, GN_EIO, name, 0, "an earlier write failed");
   unsigned h = s->has;
   size_t n = s->n, m = s->m;
-  /* the reader rejects what it could not read back: check first */
-  if (n == 0)
-    return gn_error_set(e, GN_EINVAL, name, 0, "snapshot %ld has no particles",
-                        s->step);
-  int ok = all_finite(s->x, 3 * n) && all_finite(s->r, n)
-           && all_finite(s->f, 3 * m) && all_finite(s->box.lo, 3)
-           && all_finite(s->box.hi, 3) && isfinite(s->box.xy)
-           && isfinite(s->box.xz) && isfinite(s->box.yz)
-           && (!(h & GN_SNAPSHOT_HAS_TIME) || isfinite(s->time))
-           && (!(h & GN_SNAPSHOT_HAS_V) || all_finite(s->v, 3 * n))
-           && (!(h & GN_SNAPSHOT_HAS_OMEGA) || all_finite(s->omega, 3 * n))
-           && (!(h & GN_SNAPSHOT_HAS_MASS) || all_finite(s->mass, n))
-           && (!(h & GN_SNAPSHOT_HAS_FT) || all_finite(s->ft, 3 * m))
-           && (!(h & GN_SNAPSHOT_HAS_BRANCH) || all_finite(s->branch, 3 * m))
-           && (!(h & GN_SNAPSHOT_HAS_CPOINT) || all_finite(s->cpoint, 3 * m))
-           && (!(h & GN_SNAPSHOT_HAS_DELTA) || all_finite(s->delta, m))
-           && (!(h & GN_SNAPSHOT_HAS_DELTA_T) || all_finite(s->delta_t, m));
-  if (!ok)
-    return gn_error_set(e, GN_EINVAL, name, 0,
-                        "snapshot %ld holds a non-finite value", s->step);
-  for (size_t c = 0; c < m; c++)
-    if (s->i[c] >= n || (s->j[c] >= n && s->j[c] != GN_SNAPSHOT_NO_PARTICLE))
-      return gn_error_set(e, GN_EINVAL, name, 0,
-                          "snapshot %ld: contact %zu names no particle",
-                          s->step, c);
+  int rc = gni_io_check_writable(s, name, e);
+  if (rc != GN_OK)
+    return rc;
   if (!w->wrote_magic) {
     out_str(w, "ITEM: FORMAT granum 1");
     out_end(w);
@@ -1051,6 +1081,25 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
   return GN_OK;
 }
 
+static int
+native_comment(void *state, const char *text, gn_errctx *e)
+{
+  native_writer *w = state;
+  out_str(w, "# ");
+  for (const char *p = text; *p; p++)
+    if (*p == '\n' || *p == '\r') /* one line: the rest stays a comment */
+      out_str(w, " ");
+    else {
+      char c[2] = { *p, 0 };
+      out_str(w, c);
+    }
+  out_end(w);
+  if (w->failed)
+    return gn_error_set(e, w->failed, w->path ? w->path : "stdout", 0,
+                        "write failed");
+  return GN_OK;
+}
+
 static void
 writer_free(native_writer *w)
 {
@@ -1129,6 +1178,7 @@ gni_io_native_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
   }
   wr->state = w;
   wr->put = native_put;
+  wr->comment = native_comment;
   wr->close = native_wclose;
   return GN_OK;
 }

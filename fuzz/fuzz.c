@@ -1,0 +1,268 @@
+/* fuzz.c -- libFuzzer harnesses of the dump readers (make fuzz).
+ *
+ * One source, one harness per build: -DGN_FUZZ_HARNESS=N picks
+ *   1 native     the native text reader on the input as it is
+ *   2 gzip       the native reader on a gzip'ed file: the input itself
+ *                (first byte odd) or the input compressed by zlib (even)
+ *   3 lammps     LAMMPS dump custom + dump local (preset lammps-hooke): the
+ *                input split at the first line "%%" into atoms and pairs
+ *   4 liggghts   the same with the LIGGGHTS reader's default columns
+ *   5 mercury    MercuryDPM .data and .fstat, split at "%%"
+ *   6 hdf5       the HDF5 reader on the input as a .h5 file
+ *   7 roundtrip  native input -> reader -> writer (native, then HDF5) ->
+ *                reader: the snapshots read back must be the ones written,
+ *                bit for bit (an abort() otherwise, which libFuzzer reports)
+ * The readers take file names, so each input is written to a file in
+ * $TMPDIR (default /dev/shm when it exists: no disk I/O per execution).
+ * A crash, a sanitizer report, a leak or a hang is a finding; an error
+ * status is not (damaged input must be refused, not crash).
+ */
+#include <config.h>
+
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <zlib.h>
+
+#include <granum/gn_io.h>
+
+#ifndef GN_FUZZ_HARNESS
+#error "build with -DGN_FUZZ_HARNESS=1..7"
+#endif
+
+static char dir[512];
+
+static const char *
+tmpdir(void)
+{
+  if (!dir[0]) {
+    const char *t = getenv("TMPDIR");
+    if (!t || !*t)
+      t = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
+    snprintf(dir, sizeof dir, "%s/gn-fuzz-%ld", t, (long)getpid());
+    (void)mkdir(dir, 0700);
+  }
+  return dir;
+}
+
+static const char *
+path_of(const char *name, char *buf, size_t len)
+{
+  snprintf(buf, len, "%s/%s", tmpdir(), name);
+  return buf;
+}
+
+static void
+put(const char *path, const uint8_t *p, size_t n)
+{
+  FILE *f = fopen(path, "wb");
+  if (!f)
+    abort(); /* the harness itself is broken */
+  if (n && fwrite(p, 1, n, f) != n)
+    abort();
+  if (fclose(f) != 0)
+    abort();
+}
+
+/* Read every snapshot; returns the number read before EOF or an error. */
+static long
+drain(const gn_io_reader_opts *o)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_io_reader *r;
+  if (gn_io_reader_open(&r, o, &e) != GN_OK)
+    return 0;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  long n = 0;
+  while (gn_io_reader_next(r, &s, &e) == GN_OK && n < 1000)
+    n++;
+  gn_snapshot_free(&s);
+  gn_io_reader_close(&r);
+  return n;
+}
+
+/* The input up to the first line "%%" into a, the rest into b. */
+static void
+split2(const uint8_t *p, size_t n, const char *a, const char *b)
+{
+  size_t cut = n, rest = n;
+  for (size_t k = 0; k + 2 <= n; k++)
+    if ((k == 0 || p[k - 1] == '\n') && p[k] == '%' && p[k + 1] == '%'
+        && (k + 2 == n || p[k + 2] == '\n')) {
+      cut = k;
+      rest = k + 2 < n ? k + 3 : n;
+      break;
+    }
+  put(a, p, cut);
+  put(b, p + rest, n - rest);
+}
+
+#if GN_FUZZ_HARNESS == 7
+static int
+same(const void *a, const void *b, size_t bytes)
+{
+  return (!a && !b) || bytes == 0 || (a && b && memcmp(a, b, bytes) == 0);
+}
+
+static void
+check_same(const gn_snapshot *x, const gn_snapshot *y)
+{
+  size_t n = x->n, m = x->m;
+  unsigned h = x->has;
+  if (y->n != n || y->m != m || y->has != h || y->step != x->step
+      || memcmp(&x->box, &y->box, sizeof x->box) != 0
+      || ((h & GN_SNAPSHOT_HAS_TIME)
+          && memcmp(&x->time, &y->time, sizeof x->time))
+      || !same(x->id, y->id, n * sizeof *x->id)
+      || !same(x->x, y->x, 3 * n * sizeof *x->x)
+      || !same(x->r, y->r, n * sizeof *x->r)
+      || ((h & GN_SNAPSHOT_HAS_V) && !same(x->v, y->v, 3 * n * sizeof *x->v))
+      || ((h & GN_SNAPSHOT_HAS_OMEGA) && !same(x->omega, y->omega, 3 * n * 8))
+      || ((h & GN_SNAPSHOT_HAS_MASS) && !same(x->mass, y->mass, n * 8))
+      || ((h & GN_SNAPSHOT_HAS_IMAGE) && !same(x->image, y->image, 3 * n * 4))
+      || ((h & GN_SNAPSHOT_HAS_SPECIES) && !same(x->species, y->species, n * 4))
+      || !same(x->i, y->i, m * sizeof *x->i)
+      || !same(x->j, y->j, m * sizeof *x->j) || !same(x->f, y->f, 3 * m * 8)
+      || ((h & GN_SNAPSHOT_HAS_FT) && !same(x->ft, y->ft, 3 * m * 8))
+      || ((h & GN_SNAPSHOT_HAS_BRANCH)
+          && !same(x->branch, y->branch, 3 * m * 8))
+      || ((h & GN_SNAPSHOT_HAS_CPOINT)
+          && !same(x->cpoint, y->cpoint, 3 * m * 8))
+      || ((h & GN_SNAPSHOT_HAS_DELTA) && !same(x->delta, y->delta, m * 8))
+      || ((h & GN_SNAPSHOT_HAS_DELTA_T)
+          && !same(x->delta_t, y->delta_t, m * 8))) {
+    fprintf(stderr, "round trip changed snapshot step %ld\n", x->step);
+    abort();
+  }
+}
+
+/* Write every snapshot of `in` to `out` (format fmt), read `out` back and
+ * compare snapshot by snapshot. */
+static void
+roundtrip(const char *in, const char *out, gn_io_format fmt)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.format = GN_IO_FORMAT_NATIVE;
+  o.path = in;
+  gn_io_reader *r;
+  if (gn_io_reader_open(&r, &o, &e) != GN_OK)
+    return;
+  gn_io_writer *w;
+  if (gn_io_writer_open(&w, fmt, out, &e) != GN_OK)
+    abort();
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  long n = 0;
+  int rc;
+  while ((rc = gn_io_reader_next(r, &s, &e)) == GN_OK && n < 100) {
+    /* every snapshot the reader accepts, the writer must take */
+    if (gn_io_writer_put(w, &s, &e) != GN_OK) {
+      fprintf(stderr, "writer refused a snapshot the reader took: %s\n", e.msg);
+      abort();
+    }
+    n++;
+  }
+  gn_io_reader_close(&r);
+  if (gn_io_writer_close(&w, 1, &e) != GN_OK)
+    abort();
+  if (n == 0) {
+    gn_snapshot_free(&s);
+    unlink(out);
+    return;
+  }
+  /* read both again, side by side */
+  gn_io_reader *r1, *r2;
+  gn_io_reader_opts o2 = o;
+  o2.format = fmt;
+  o2.path = out;
+  if (gn_io_reader_open(&r1, &o, &e) != GN_OK
+      || gn_io_reader_open(&r2, &o2, &e) != GN_OK)
+    abort();
+  gn_snapshot t;
+  gn_snapshot_init(&t);
+  for (long k = 0; k < n; k++) {
+    if (gn_io_reader_next(r1, &s, &e) != GN_OK)
+      abort();
+    if (gn_io_reader_next(r2, &t, &e) != GN_OK) {
+      fprintf(stderr, "written snapshot %ld not read back: %s\n", k, e.msg);
+      abort();
+    }
+    check_same(&s, &t);
+  }
+  gn_io_reader_close(&r1);
+  gn_io_reader_close(&r2);
+  gn_snapshot_free(&s);
+  gn_snapshot_free(&t);
+  unlink(out);
+}
+#endif
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int
+LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+  char a[600], b[600];
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+#if GN_FUZZ_HARNESS == 1
+  put(path_of("in.dump", a, sizeof a), data, size);
+  o.format = GN_IO_FORMAT_NATIVE;
+  o.path = a;
+  drain(&o);
+#elif GN_FUZZ_HARNESS == 2
+  path_of("in.dump.gz", a, sizeof a);
+  if (size > 0 && (data[0] & 1)) {
+    put(a, data + 1, size - 1);
+  } else {
+    gzFile g = gzopen(a, "wb1");
+    if (!g)
+      abort();
+    if (size > 1 && gzwrite(g, data + 1, (unsigned)(size - 1)) <= 0)
+      abort();
+    if (gzclose(g) != Z_OK)
+      abort();
+  }
+  o.format = GN_IO_FORMAT_NATIVE;
+  o.path = a;
+  drain(&o);
+#elif GN_FUZZ_HARNESS == 3 || GN_FUZZ_HARNESS == 4
+  split2(data, size, path_of("atoms.dump", a, sizeof a),
+         path_of("pairs.dump", b, sizeof b));
+#if GN_FUZZ_HARNESS == 3
+  o.format = GN_IO_FORMAT_LAMMPS;
+  o.preset = "lammps-hooke";
+#else
+  o.format = GN_IO_FORMAT_LIGGGHTS;
+#endif
+  o.path = a;
+  o.path2 = b;
+  drain(&o);
+#elif GN_FUZZ_HARNESS == 5
+  split2(data, size, path_of("m.data", a, sizeof a),
+         path_of("m.fstat", b, sizeof b));
+  o.format = GN_IO_FORMAT_MERCURY;
+  o.path = a;
+  o.path2 = b;
+  drain(&o);
+#elif GN_FUZZ_HARNESS == 6
+  put(path_of("in.h5", a, sizeof a), data, size);
+  o.format = GN_IO_FORMAT_HDF5;
+  o.path = a;
+  drain(&o);
+#elif GN_FUZZ_HARNESS == 7
+  put(path_of("in.dump", a, sizeof a), data, size);
+  roundtrip(a, path_of("out.dump", b, sizeof b), GN_IO_FORMAT_NATIVE);
+  roundtrip(a, path_of("out.h5", b, sizeof b), GN_IO_FORMAT_HDF5);
+#endif
+  return 0;
+}

@@ -1,0 +1,428 @@
+/* validate.c -- the invariants of a snapshot, checked once for every reader
+ * (io_impl.h, granum-dump(5) VALIDATION).
+ *
+ * The readers parse; gn_io_reader_next() then hands the snapshot here before
+ * the caller sees it, so that no format lets through what another refuses:
+ *  - at least one particle; a box with finite lo < hi, finite tilt and a
+ *    finite, non-zero volume; a finite time;
+ *  - particles: finite positions, velocities, spins; radii and masses
+ *    finite and > 0; ids distinct and below 2^53 in magnitude (what a
+ *    double holds exactly: tables and peers carry ids as doubles);
+ *  - contacts: both particles in the snapshot (j may be a wall), never a
+ *    particle with itself, finite forces, branch vectors, contact points,
+ *    overlaps; each pair listed once -- a pair listed again, as (i, j) or
+ *    (j, i), is an error, or with dedup dropped (the first listing kept);
+ * Finite but absurd magnitudes (coordinates near 1e308, a radius of 1e120)
+ * are carried as they are, bit for bit (a converter must not change them);
+ * the analyses flag what overflows in their own arithmetic.
+ * The first violation is reported with the file and line (text formats) or
+ * the object (HDF5) where the offending row was read.
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/io_impl.h"
+
+/* 2^53: above it a double does not hold every integer */
+#define ID_LIMIT 9007199254740992.0
+
+void
+gni_io_check_free(gni_io_check *c)
+{
+  free(c->slot);
+  free(c->pair_at);
+  free(c->pair);
+  memset(c, 0, sizeof *c);
+}
+
+/* An error about object k of kind `what`: "FILE:LINE: [object: ]message". */
+static int fail(gn_io_reader *r, int what, size_t k, gn_errctx *e,
+                const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+
+static int
+fail(gn_io_reader *r, int what, size_t k, gn_errctx *e, const char *fmt, ...)
+{
+  gni_io_loc loc;
+  memset(&loc, 0, sizeof loc);
+  r->locate(r->state, what, k, &loc);
+  char msg[GN_ERRCTX_MSGLEN];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  if (loc.object[0])
+    return gn_error_set(e, GN_EFORMAT, loc.file, loc.line, "%s: %s", loc.object,
+                        msg);
+  return gn_error_set(e, GN_EFORMAT, loc.file, loc.line, "%s", msg);
+}
+
+/* The first of v[0..n) that is not finite, else -1. */
+static long
+bad_value(const double *v, size_t n)
+{
+  for (size_t k = 0; k < n; k++)
+    if (!isfinite(v[k]))
+      return (long)k;
+  return -1;
+}
+
+static const char *
+axis(long k)
+{
+  static const char *const a[3] = { "x", "y", "z" };
+  return a[k % 3];
+}
+
+static const char *
+why(double v)
+{
+  (void)v;
+  return "not finite";
+}
+
+static size_t
+mix(uint64_t z, size_t mask)
+{
+  /* splitmix64 finaliser: ids and indices are often consecutive */
+  z += 0x9e3779b97f4a7c15u;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+  z ^= z >> 31;
+  return (size_t)z & mask;
+}
+
+static int
+table(size_t **t, size_t *cap, size_t n)
+{
+  size_t c = 16;
+  while (c < 2 * n)
+    c *= 2;
+  if (c > *cap) {
+    size_t *p = realloc(*t, c * sizeof *p);
+    if (!p)
+      return GN_ENOMEM;
+    *t = p;
+    *cap = c;
+  }
+  for (size_t k = 0; k < *cap; k++)
+    (*t)[k] = GN_SNAPSHOT_NO_PARTICLE;
+  return GN_OK;
+}
+
+/* Every particle on the plane z = box.lo[2]. */
+static int
+flat_z(const gn_snapshot *s)
+{
+  for (size_t p = 0; p < s->n; p++)
+    if (s->x[3 * p + 2] != s->box.lo[2])
+      return 0;
+  return 1;
+}
+
+static int
+check_box(gn_io_reader *r, const gn_snapshot *s, gn_errctx *e)
+{
+  const gn_box *b = &s->box;
+  static const char *const lo[3] = { "xlo", "ylo", "zlo" };
+  static const char *const hi[3] = { "xhi", "yhi", "zhi" };
+  for (int a = 0; a < 3; a++) {
+    if (!isfinite(b->lo[a]) || !isfinite(b->hi[a]))
+      return fail(r, GNI_LOC_SNAPSHOT, 0, e,
+                  "box: %s = %.17g, %s = %.17g: not finite", lo[a], b->lo[a],
+                  hi[a], b->hi[a]);
+    if (a == 2 && b->lo[2] == b->hi[2] && flat_z(s))
+      continue; /* a 2-D snapshot (MercuryDPM): every z on the plane */
+    if (!(b->hi[a] > b->lo[a]))
+      return fail(r, GNI_LOC_SNAPSHOT, 0, e,
+                  "box: %s = %.17g is not above %s = %.17g", hi[a], b->hi[a],
+                  lo[a], b->lo[a]);
+    if (!isfinite(b->hi[a] - b->lo[a]))
+      return fail(r, GNI_LOC_SNAPSHOT, 0, e,
+                  "box: the edge %s - %s = %.17g - %.17g overflows a double",
+                  hi[a], lo[a], b->hi[a], b->lo[a]);
+  }
+  const double t[3] = { b->xy, b->xz, b->yz };
+  static const char *const tn[3] = { "xy", "xz", "yz" };
+  for (int a = 0; a < 3; a++)
+    if (!isfinite(t[a]))
+      return fail(r, GNI_LOC_SNAPSHOT, 0, e, "box: tilt %s = %.17g: %s", tn[a],
+                  t[a], why(t[a]));
+  if ((s->has & GN_SNAPSHOT_HAS_TIME) && !isfinite(s->time))
+    return fail(r, GNI_LOC_SNAPSHOT, 0, e, "time %.17g is not finite", s->time);
+  return GN_OK;
+}
+
+static int
+check_particles(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
+{
+  size_t n = s->n;
+  unsigned h = s->has;
+  for (size_t p = 0; p < n; p++) {
+    long id = s->id[p];
+    if (!(fabs((double)id) < ID_LIMIT))
+      return fail(r, GNI_LOC_PARTICLE, p, e,
+                  "particle id %ld is not below 2^53 in magnitude (a double "
+                  "does not hold every such id)",
+                  id);
+    long k;
+    if ((k = bad_value(s->x + 3 * p, 3)) >= 0)
+      return fail(r, GNI_LOC_PARTICLE, p, e, "particle %ld: %s = %.17g: %s", id,
+                  axis(k), s->x[3 * p + k], why(s->x[3 * p + k]));
+    double rad = s->r[p];
+    if (!(rad > 0) || !isfinite(rad))
+      return fail(r, GNI_LOC_PARTICLE, p, e,
+                  "particle %ld: radius %.17g is not positive and finite", id,
+                  rad);
+    if ((h & GN_SNAPSHOT_HAS_V) && (k = bad_value(s->v + 3 * p, 3)) >= 0)
+      return fail(r, GNI_LOC_PARTICLE, p, e, "particle %ld: v%s = %.17g: %s",
+                  id, axis(k), s->v[3 * p + k], why(s->v[3 * p + k]));
+    if ((h & GN_SNAPSHOT_HAS_OMEGA)
+        && (k = bad_value(s->omega + 3 * p, 3)) >= 0)
+      return fail(r, GNI_LOC_PARTICLE, p, e,
+                  "particle %ld: omega%s = %.17g: %s", id, axis(k),
+                  s->omega[3 * p + k], why(s->omega[3 * p + k]));
+    if ((h & GN_SNAPSHOT_HAS_MASS) && !(s->mass[p] > 0 && isfinite(s->mass[p])))
+      return fail(r, GNI_LOC_PARTICLE, p, e,
+                  "particle %ld: mass %.17g is not positive and finite", id,
+                  s->mass[p]);
+  }
+  /* distinct ids: the second listing is the one reported */
+  gni_io_check *c = &r->check;
+  if (table(&c->slot, &c->slot_cap, n) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  size_t mask = c->slot_cap - 1;
+  for (size_t p = 0; p < n; p++) {
+    size_t q = mix((uint64_t)s->id[p], mask);
+    while (c->slot[q] != GN_SNAPSHOT_NO_PARTICLE) {
+      size_t first = c->slot[q];
+      if (s->id[first] == s->id[p]) {
+        gni_io_loc at;
+        memset(&at, 0, sizeof at);
+        r->locate(r->state, GNI_LOC_PARTICLE, first, &at);
+        char where[128] = "";
+        if (at.line > 0)
+          snprintf(where, sizeof where, " (first at line %ld)", at.line);
+        else if (at.object[0])
+          snprintf(where, sizeof where, " (first at %s)", at.object);
+        return fail(r, GNI_LOC_PARTICLE, p, e,
+                    "particle id %ld appears twice%s", s->id[p], where);
+      }
+      q = (q + 1) & mask;
+    }
+    c->slot[q] = p;
+  }
+  return GN_OK;
+}
+
+static long
+idof(const gn_snapshot *s, size_t k)
+{
+  return k == GN_SNAPSHOT_NO_PARTICLE ? -1 : s->id[k];
+}
+
+static int
+check_contacts(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
+{
+  size_t n = s->n, m = s->m;
+  unsigned h = s->has;
+  for (size_t c = 0; c < m; c++) {
+    size_t i = s->i[c], j = s->j[c];
+    if (i >= n || (j >= n && j != GN_SNAPSHOT_NO_PARTICLE))
+      return fail(r, GNI_LOC_CONTACT, c, e,
+                  "contact %zu names a particle not in the snapshot", c);
+    long a = s->id[i], b = j == GN_SNAPSHOT_NO_PARTICLE ? 0 : s->id[j];
+    if (i == j)
+      return fail(r, GNI_LOC_CONTACT, c, e,
+                  "contact of particle %ld with itself", a);
+    char pair[64];
+    if (j == GN_SNAPSHOT_NO_PARTICLE)
+      snprintf(pair, sizeof pair, "contact %ld-wall", a);
+    else
+      snprintf(pair, sizeof pair, "contact %ld-%ld", a, b);
+    long k;
+    if ((k = bad_value(s->f + 3 * c, 3)) >= 0)
+      return fail(r, GNI_LOC_CONTACT, c, e, "%s: f%s = %.17g: %s", pair,
+                  axis(k), s->f[3 * c + k], why(s->f[3 * c + k]));
+    static const struct {
+      unsigned bit;
+      const char *name;
+      int dim;
+    } opt[] = { { GN_SNAPSHOT_HAS_FT, "ft", 3 },
+                { GN_SNAPSHOT_HAS_BRANCH, "l", 3 },
+                { GN_SNAPSHOT_HAS_CPOINT, "c", 3 },
+                { GN_SNAPSHOT_HAS_DELTA, "delta", 1 },
+                { GN_SNAPSHOT_HAS_DELTA_T, "deltat", 1 } };
+    const double *arr[5]
+        = { s->ft, s->branch, s->cpoint, s->delta, s->delta_t };
+    for (int q = 0; q < 5; q++) {
+      if (!(h & opt[q].bit))
+        continue;
+      const double *v = arr[q] + (size_t)opt[q].dim * c;
+      if ((k = bad_value(v, (size_t)opt[q].dim)) >= 0)
+        return fail(r, GNI_LOC_CONTACT, c, e, "%s: %s%s = %.17g: %s", pair,
+                    opt[q].name, opt[q].dim == 3 ? axis(k) : "", v[k],
+                    why(v[k]));
+    }
+  }
+  return GN_OK;
+}
+
+/* Each particle pair once: (i, j) and (j, i) are the same pair.  Wall
+ * contacts are not compared (a particle may touch several walls). */
+static int
+check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
+{
+  size_t m = s->m;
+  gni_io_check *c = &r->check;
+  if (table(&c->pair_at, &c->pair_cap, m) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  size_t mask = c->pair_cap - 1, kept = 0;
+  unsigned h = s->has;
+  for (size_t k = 0; k < m; k++) {
+    size_t i = s->i[k], j = s->j[k];
+    int dup = 0;
+    if (j != GN_SNAPSHOT_NO_PARTICLE) {
+      size_t a = i < j ? i : j, b = i ^ j ^ a;
+      size_t q
+          = mix(((uint64_t)a << 32) ^ (uint64_t)b ^ ((uint64_t)b >> 32), mask);
+      while (c->pair_at[q] != GN_SNAPSHOT_NO_PARTICLE) {
+        size_t f = c->pair_at[q];
+        size_t fa = s->i[f] < s->j[f] ? s->i[f] : s->j[f];
+        size_t fb = s->i[f] ^ s->j[f] ^ fa;
+        if (fa == a && fb == b) {
+          dup = 1;
+          if (!r->dedup) {
+            gni_io_loc at;
+            memset(&at, 0, sizeof at);
+            r->locate(r->state, GNI_LOC_CONTACT, f, &at);
+            char where[128] = "";
+            if (at.line > 0)
+              snprintf(where, sizeof where, " (first at line %ld)", at.line);
+            else if (at.object[0])
+              snprintf(where, sizeof where, " (first at %s)", at.object);
+            return fail(r, GNI_LOC_CONTACT, k, e,
+                        "contact %ld-%ld listed twice%s: each pair once "
+                        "(--dedup keeps the first listing)",
+                        idof(s, s->i[k]), idof(s, s->j[k]), where);
+          }
+          break;
+        }
+        q = (q + 1) & mask;
+      }
+      if (!dup)
+        c->pair_at[q] = kept; /* the index it will have after compaction */
+    }
+    if (dup) {
+      r->merged++;
+      continue;
+    }
+    if (kept != k) {
+      s->i[kept] = s->i[k];
+      s->j[kept] = s->j[k];
+      memcpy(s->f + 3 * kept, s->f + 3 * k, 3 * sizeof *s->f);
+      if (h & GN_SNAPSHOT_HAS_FT)
+        memcpy(s->ft + 3 * kept, s->ft + 3 * k, 3 * sizeof *s->ft);
+      if (h & GN_SNAPSHOT_HAS_BRANCH)
+        memcpy(s->branch + 3 * kept, s->branch + 3 * k, 3 * sizeof *s->f);
+      if (h & GN_SNAPSHOT_HAS_CPOINT)
+        memcpy(s->cpoint + 3 * kept, s->cpoint + 3 * k, 3 * sizeof *s->f);
+      if (h & GN_SNAPSHOT_HAS_DELTA)
+        s->delta[kept] = s->delta[k];
+      if (h & GN_SNAPSHOT_HAS_DELTA_T)
+        s->delta_t[kept] = s->delta_t[k];
+    }
+    kept++;
+  }
+  s->m = kept;
+  return GN_OK;
+}
+
+int
+gni_io_validate(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
+{
+  int rc;
+  if (s->n == 0)
+    return fail(r, GNI_LOC_SNAPSHOT, 0, e, "empty snapshot: no particles");
+  if ((rc = check_box(r, s, e)) != GN_OK
+      || (rc = check_particles(r, s, e)) != GN_OK
+      || (rc = check_contacts(r, s, e)) != GN_OK)
+    return rc;
+  /* last: it compacts the contacts (the locations above are by index) */
+  return check_pairs(r, s, e);
+}
+
+int
+gni_io_find_duplicate(const gn_snapshot *s, size_t *first, size_t *second)
+{
+  size_t *t = NULL, cap = 0;
+  if (table(&t, &cap, s->n) != GN_OK)
+    return 0;
+  size_t mask = cap - 1;
+  int found = 0;
+  for (size_t p = 0; p < s->n && !found; p++) {
+    size_t q = mix((uint64_t)s->id[p], mask);
+    while (t[q] != GN_SNAPSHOT_NO_PARTICLE) {
+      if (s->id[t[q]] == s->id[p]) {
+        *first = t[q];
+        *second = p;
+        found = 1;
+        break;
+      }
+      q = (q + 1) & mask;
+    }
+    t[q] = p;
+  }
+  free(t);
+  return found;
+}
+
+static int
+all_finite(const double *v, size_t n)
+{
+  for (size_t k = 0; k < n; k++)
+    if (!isfinite(v[k]))
+      return 0;
+  return 1;
+}
+
+int
+gni_io_check_writable(const gn_snapshot *s, const char *name, gn_errctx *e)
+{
+  unsigned h = s->has;
+  size_t n = s->n, m = s->m;
+  /* the readers reject what could not be read back: refuse it first */
+  if (n == 0)
+    return gn_error_set(e, GN_EINVAL, name, 0, "snapshot %ld has no particles",
+                        s->step);
+  int ok = all_finite(s->x, 3 * n) && all_finite(s->r, n)
+           && all_finite(s->f, 3 * m) && all_finite(s->box.lo, 3)
+           && all_finite(s->box.hi, 3) && isfinite(s->box.xy)
+           && isfinite(s->box.xz) && isfinite(s->box.yz)
+           && (!(h & GN_SNAPSHOT_HAS_TIME) || isfinite(s->time))
+           && (!(h & GN_SNAPSHOT_HAS_V) || all_finite(s->v, 3 * n))
+           && (!(h & GN_SNAPSHOT_HAS_OMEGA) || all_finite(s->omega, 3 * n))
+           && (!(h & GN_SNAPSHOT_HAS_MASS) || all_finite(s->mass, n))
+           && (!(h & GN_SNAPSHOT_HAS_FT) || all_finite(s->ft, 3 * m))
+           && (!(h & GN_SNAPSHOT_HAS_BRANCH) || all_finite(s->branch, 3 * m))
+           && (!(h & GN_SNAPSHOT_HAS_CPOINT) || all_finite(s->cpoint, 3 * m))
+           && (!(h & GN_SNAPSHOT_HAS_DELTA) || all_finite(s->delta, m))
+           && (!(h & GN_SNAPSHOT_HAS_DELTA_T) || all_finite(s->delta_t, m));
+  if (!ok)
+    return gn_error_set(e, GN_EINVAL, name, 0,
+                        "snapshot %ld holds a non-finite value", s->step);
+  for (size_t c = 0; c < m; c++)
+    if (s->i[c] >= n || (s->j[c] >= n && s->j[c] != GN_SNAPSHOT_NO_PARTICLE))
+      return gn_error_set(e, GN_EINVAL, name, 0,
+                          "snapshot %ld: contact %zu names no particle",
+                          s->step, c);
+  return GN_OK;
+}

@@ -1,0 +1,136 @@
+#!/bin/sh
+# inputs.sh -- granum convert and granum state take and refuse the same
+# inputs (issue 9): the validation layer of the readers (granum-dump(5),
+# VALIDATION) whatever the format, one line naming the input file and the
+# line (or HDF5 object), exit 1, no row and no output for a bad snapshot.
+. "$top_srcdir/tests/tools/lib.sh"
+
+# a native snapshot of three spheres in a row, two contacts (hand-made:
+# spheres 1-2 and 2-3 touch, r = 0.5 at distance 1)
+cat >"$TMPD/good.dump" <<'X'
+ITEM: TIMESTEP
+0
+ITEM: BOX pp pp pp
+0 4
+0 4
+0 4
+ITEM: PARTICLES 3 id x y z radius
+1 1 2 2 0.5
+2 2 2 2 0.5
+3 3 2 2 0.5
+ITEM: CONTACTS 2 id1 id2 fx fy fz
+1 2 -1 0 0
+2 3 -1 0 0
+X
+# both (convert, state) on one input: statuses in $rc_c, $rc_s
+both() {
+  run "$GRANUM" convert "$@" -o "$TMPD/conv.dump"
+  rc_c=$rc; cp "$TMPD/err" "$TMPD/err_c"
+  run "$GRANUM" state "$@"
+  rc_s=$rc; cp "$TMPD/err" "$TMPD/err_s"; cp "$TMPD/out" "$TMPD/out_s"
+}
+# refused NAME PATTERN ARGS...: both exit 1, both name PATTERN, no output
+refused() {
+  name=$1; pat=$2; shift 2
+  rm -f "$TMPD/conv.dump"
+  both "$@"
+  [ "$rc_c" -eq 1 ] && [ "$rc_s" -eq 1 ] && grep -q -e "$pat" "$TMPD/err_c" \
+    && grep -q -e "$pat" "$TMPD/err_s" && [ ! -e "$TMPD/conv.dump" ] \
+    && ! grep -q '^[0-9-]' "$TMPD/out_s"
+  ok $? "$name: convert and state exit 1 naming '$pat', no output, no row ($(cat "$TMPD/err_c"))"
+}
+
+both "$TMPD/good.dump"
+[ "$rc_c" -eq 0 ] && [ "$rc_s" -eq 0 ]; ok $? "the good snapshot: both exit 0"
+C_ref=$(value C 1 "$TMPD/out_s")
+
+# a contact line repeated: counted twice before (C 4/3 -> 2); an error now,
+# merged with --dedup (C of the file without the repeat: the reference)
+sed '$p' "$TMPD/good.dump" | sed 's/CONTACTS 2/CONTACTS 3/' >"$TMPD/dup.dump"
+refused "a contact line twice" "dup.dump:14: contact 2-3 listed twice (first at line 13)" "$TMPD/dup.dump"
+# (i, j) and (j, i)
+sed 's/CONTACTS 2/CONTACTS 3/' "$TMPD/good.dump" >"$TMPD/rev.dump"
+echo "2 1 1 0 0" >>"$TMPD/rev.dump"
+refused "(i, j) and (j, i)" "rev.dump:14: contact 2-1 listed twice (first at line 12)" "$TMPD/rev.dump"
+run "$GRANUM" state --dedup "$TMPD/rev.dump"
+C_dedup=$(value C 1 "$TMPD/out")
+[ "$rc" -eq 0 ] && [ -n "$C_ref" ] && near "$C_dedup" "$C_ref" 0 \
+  && grep -q "^# contacts: --dedup" "$TMPD/out" \
+  && grep -q "1 repeated contact listings dropped" "$TMPD/out"
+ok $? "state --dedup: C = $C_dedup, as without the repeat ($C_ref), and the table says so"
+run "$GRANUM" convert --dedup "$TMPD/dup.dump" -o "$TMPD/dd.dump"
+[ "$rc" -eq 0 ] && grep -q "^# granum convert --dedup" "$TMPD/dd.dump" \
+  && grep -q "CONTACTS 2 " "$TMPD/dd.dump"
+ok $? "convert --dedup: the pair once, and a comment saying so"
+
+# empty, blank and comment-only input (convert wrote an empty output before)
+: >"$TMPD/empty.dump"
+refused "an empty file" "empty.dump: no snapshot in the input" "$TMPD/empty.dump"
+printf '# only a comment\n\n' >"$TMPD/comment.dump"
+refused "a comment-only file" "comment.dump: no snapshot in the input" "$TMPD/comment.dump"
+
+# LAMMPS: a self-contact (counted before, convert wrote a dump granum then
+# refused), a box with xlo > xhi (taken before), atoms in one file, pairs
+# in the other
+A='ITEM: TIMESTEP
+100
+ITEM: NUMBER OF ATOMS
+2
+ITEM: BOX BOUNDS pp pp pp
+0 10
+0 10
+0 10
+ITEM: ATOMS id x y z radius
+1 1 1 1 0.6
+2 2 1 1 0.6'
+P='ITEM: TIMESTEP
+100
+ITEM: NUMBER OF ENTRIES
+1
+ITEM: BOX BOUNDS pp pp pp
+0 10
+0 10
+0 10
+ITEM: ENTRIES c_c[1] c_c[2] c_c[3] c_c[4] c_c[5]'
+map="id1=c_c[1],id2=c_c[2],fx=c_c[3],fy=c_c[4],fz=c_c[5]"
+echo "$A" >"$TMPD/a.dump"
+{ echo "$P"; echo "1 1 1 0 0"; } >"$TMPD/self.dump"
+refused "a LAMMPS self-contact" "self.dump:10: contact of particle 1 with itself" \
+  -F lammps --map "$map" --contacts "$TMPD/self.dump" "$TMPD/a.dump"
+echo "$A" | sed '6s/0 10/10 0/' >"$TMPD/box.dump"
+{ echo "$P"; echo "1 2 1 0 0"; } >"$TMPD/p.dump"
+refused "a LAMMPS box with xlo > xhi" "box.dump:6: BOX BOUNDS: xhi = 0 is not above xlo = 10" \
+  -F lammps --map "$map" --contacts "$TMPD/p.dump" "$TMPD/box.dump"
+# NUMBER OF ENTRIES one too small: no row of the snapshot
+{ echo "$P"; echo "1 2 1 0 0"; echo "2 1 -1 0 0"; } >"$TMPD/short.dump"
+refused "LAMMPS: a count one too small" "short.dump:11: a row beyond the 1 rows" \
+  -F lammps --map "$map" --contacts "$TMPD/short.dump" "$TMPD/a.dump"
+# native: CONTACTS one too small (wrote a row of 1 of 2 contacts before)
+sed 's/CONTACTS 2/CONTACTS 1/' "$TMPD/good.dump" >"$TMPD/short2.dump"
+refused "native: a count one too small" "short2.dump:13: a row beyond the 1 contacts" "$TMPD/short2.dump"
+run "$GRANUM" state --no-header "$TMPD/short2.dump"
+[ "$rc" -eq 1 ] && [ ! -s "$TMPD/out" ]; ok $? "state --no-header: nothing at all on stdout"
+
+# HDF5: what the text readers refuse, the HDF5 reader refuses too (it
+# took negative radii, NaN forces, self-contacts, duplicate ids before;
+# NaN gave exit 2 naming the output)
+if /usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null; then
+  run "$GRANUM" convert "$TMPD/good.dump" -o "$TMPD/g.h5"
+  h5() { # h5 NAME PYTHON-STATEMENT: a copy of g.h5 changed by the statement
+    cp "$TMPD/g.h5" "$TMPD/$1.h5"
+    /usr/bin/python3 -c "import h5py, numpy; f = h5py.File('$TMPD/$1.h5', 'r+'); g = f['snapshot_0000000']; $2; f.close()"
+  }
+  h5 negr "g['particles/r'][0] = -0.5"
+  refused "HDF5: a negative radius" "negr.h5: snapshot_0000000/particles row 0: particle 1: radius -0.5" "$TMPD/negr.h5"
+  h5 nanf "g['contacts/f'][1, 0] = numpy.nan"
+  refused "HDF5: a NaN force" "nanf.h5: snapshot_0000000/contacts row 1: contact 2-3: fx = nan" "$TMPD/nanf.h5"
+  h5 selfc "g['contacts/j'][0] = 0"
+  refused "HDF5: a self-contact" "selfc.h5: snapshot_0000000/contacts row 0: contact of particle 1 with itself" "$TMPD/selfc.h5"
+  h5 dupid "g['particles/id'][2] = 1"
+  refused "HDF5: a duplicate id" "dupid.h5: snapshot_0000000/particles row 2: particle id 1 appears twice (first at snapshot_0000000/particles row 0)" "$TMPD/dupid.h5"
+else
+  for t in "negative radius" "NaN force" "self-contact" "duplicate id"; do
+    skip "HDF5 $t: no python3 h5py"
+  done
+fi
+done_testing
