@@ -206,6 +206,9 @@ typedef struct {
   const state_opts *o;
   gn_table_writer *w;
   gn_state_work *work;
+  long nsnap;      /* snapshots computed */
+  long nall;       /* of which the rattler rule removed every particle */
+  long first_step; /* the step of the first of those */
 } row_job;
 
 /* The row of one snapshot (a cli_loop_fn). */
@@ -214,13 +217,17 @@ state_row(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
           gn_errctx *e)
 {
   (void)pos;
-  const row_job *job = user;
+  row_job *job = user;
   const state_opts *o = job->o;
   gn_table_writer *w = job->w;
   gn_state st;
   int rc = gn_state_compute(s, &o->st, job->work, &st, e);
   if (rc != GN_OK)
     return rc;
+  job->nsnap++;
+  if ((o->st.want & GN_STATE_WANT_RATTLERS)
+      && (st.flags & GN_STATE_FLAG_NO_RATTLER_FREE) && job->nall++ == 0)
+    job->first_step = s->step;
   for (size_t k = 0; k < o->ncols; k++) {
     const gn_state_column *col = gn_state_column_get(o->cols[k]);
     double v = gn_state_column_value(&st, o->cols[k]);
@@ -290,9 +297,26 @@ main_state(int argc, char **argv)
 
   gn_state_work work;
   memset(&work, 0, sizeof work);
-  row_job job = { &o, w, &work };
+  row_job job = { &o, w, &work, 0, 0, 0 };
   o.loop.table = w;
   int status = cli_loop_run(&c, &o.loop, state_row, &job);
   gn_state_work_free(&work);
+  if (job.nall > 0) {
+    /* the default rule is the frictionless one (Kumar et al. 2014 sec. 2.1:
+     * a frictionless sphere is held by 4 contacts); a frictional packing
+     * (C near 4 or below) loses every particle to it */
+    char what[256];
+    snprintf(what, sizeof what,
+             "the rattler rule (fewer than %d contacts, %s) removed every "
+             "particle in %ld of %ld snapshots (the first at step %ld): Cstar "
+             "and nustar nan, phi_r 1 (flag 32)",
+             o.st.cmin, o.st.single_pass ? "single pass" : "iterated", job.nall,
+             job.nsnap, job.first_step);
+    const char *hint = "for a frictional packing try --cmin 2 --single-pass "
+                       "(YADE's skipFree convention; granum-state(1), "
+                       "DESCRIPTION)";
+    gn_table_comment(w, "note: %s; %s", what, hint);
+    fprintf(stderr, "granum state: warning: %s; %s\n", what, hint);
+  }
   return cli_table_close(&c, &w, status);
 }

@@ -225,4 +225,29 @@ done
 [ -z "$missing" ]; ok $? "granum-state.1 OUTPUT names every column${missing:+ (missing:$missing)}"
 run "$GRANUM" state --list-columns
 [ "$rc" -eq 0 ] && [ "$(head -n 1 "$TMPD/out")" = step ]; ok $? "--list-columns"
+# the rattler rule on a loose packing: the example's lattice with its x
+# contacts only (each particle in a periodic ring of three: 2 contacts, as a
+# frictional packing below C = 4 might have).  The default, iterated
+# four-contact rule removes every particle: C* nan, phi_r 1, flag 32, and a
+# '# note:' line and a stderr warning say so; --cmin 2 --single-pass
+# (YADE's skipFree) keeps them all: C* = 2, phi_r = 0 by counting.
+awk 'NR > 118 { exit } /^ITEM: CONTACTS/ { print "ITEM: CONTACTS 27 id1 id2 fx fy fz"; c = 1; next }
+     c && $3 == 0 { next } { print }' "$ex" > "$TMPD/chains.dump"
+[ "$(sed -n '/^ITEM: CONTACTS/,$p' "$TMPD/chains.dump" | grep -c ' 2 0\.0 0$')" -eq 27 ]; ok $? "chains dump: 27 x contacts"
+run "$GRANUM" state --only N4,Cstar,phi_r,flags "$TMPD/chains.dump"
+[ "$rc" -eq 0 ]; ok $? "frictional-like packing: exit 0 ($rc)"
+[ "$(value Cstar 1 "$TMPD/out")" = nan ] && near "$(value phi_r 1 "$TMPD/out")" 1 0 &&
+  [ $(( $(value flags 1 "$TMPD/out") & 32 )) -eq 32 ]
+ok $? "default rule on 2 contacts a particle: C* nan, phi_r 1, flag 32"
+grep -q '^# note: the rattler rule (fewer than 4 contacts, iterated) removed every particle in 1 of 1 snapshots (the first at step 0)' "$TMPD/out"
+ok $? "the table says so in a '# note:' line"
+grep -q -- '--cmin 2 --single-pass' "$TMPD/out"; ok $? "and names the frictional convention"
+grep -q '^granum state: warning: the rattler rule .* removed every particle' "$TMPD/err"
+ok $? "a warning on stderr"
+run "$GRANUM" state --cmin 2 --single-pass --only N4,Cstar,phi_r "$TMPD/chains.dump"
+[ "$(value N4 1 "$TMPD/out")" = 27 ] && near "$(value Cstar 1 "$TMPD/out")" 2 0 &&
+  near_abs "$(value phi_r 1 "$TMPD/out")" 0 0 && ! grep -q '^# note:' "$TMPD/out" && [ ! -s "$TMPD/err" ]
+ok $? "--cmin 2 --single-pass: N4 27, C* = 2, phi_r 0, no note, no warning"
+run "$GRANUM" state --only Cstar "$ex"
+! grep -q '^# note:' "$TMPD/out" && [ ! -s "$TMPD/err" ]; ok $? "no note where rattler-free particles are left"
 done_testing
