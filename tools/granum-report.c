@@ -1,0 +1,1751 @@
+/* granum-report.c -- `granum report`: from DEM dumps (or granum state
+ * tables) to one directory holding the tables, gnuplot charts (SVG and PNG)
+ * and a self-contained page (index.html, or index.md).
+ *
+ * The report runs granum's own subcommands (state, poly, jam, fit, polar,
+ * moduli) as child processes of this very program, so that every table in
+ * the directory is the table that command prints, with its provenance
+ * lines, and can be re-made by hand from the command line the page shows.
+ * It then reads the tables back (gn_table reader) to print their numbers
+ * on the page: every number on the page is a cell of a named table
+ * (data-table, data-col, data-row attributes), which the tests check.
+ * No physics here: each number's equation is in man/granum-report.1.
+ *
+ * The directory appears under its name only when complete: everything is
+ * written into a temporary sibling directory, which replaces DIR at the
+ * end (the output rule of granum(1)). */
+#include <config.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <ftw.h>
+#include <getopt.h>
+#include <limits.h>
+#include <math.h>
+#include <spawn.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <granum/gn_common.h>
+#include <granum/gn_table.h>
+
+#include "cli.h"
+
+extern char **environ;
+
+/* ---- sections ------------------------------------------------------------ */
+enum {
+  SEC_READ = 1 << 0,
+  SEC_STATE = 1 << 1,
+  SEC_THEORY = 1 << 2,
+  SEC_POLAR = 1 << 3,
+  SEC_PDF = 1 << 4,
+  SEC_ALL = (1 << 5) - 1
+};
+static const struct {
+  const char *name;
+  int bit;
+} section_names[] = { { "read", SEC_READ },     { "state", SEC_STATE },
+                      { "theory", SEC_THEORY }, { "polar", SEC_POLAR },
+                      { "pdf", SEC_PDF },       { NULL, 0 } };
+
+enum { FMT_HTML, FMT_MD };
+
+/* ---- a table read back whole (the report's tables are small) ------------- */
+typedef struct {
+  size_t ncols, nrows;
+  char **names;
+  double *v; /* nrows x ncols */
+} table;
+
+static void
+table_free(table *t)
+{
+  if (t->names)
+    for (size_t k = 0; k < t->ncols; k++)
+      free(t->names[k]);
+  free(t->names);
+  free(t->v);
+  memset(t, 0, sizeof *t);
+}
+
+/* Read the whole table at path; 0 on success (an empty table is a
+ * success with nrows = 0), -1 otherwise. */
+static int
+table_load(const char *path, table *t)
+{
+  memset(t, 0, sizeof *t);
+  gn_table_reader *r = NULL;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  if (gn_table_reader_open(&r, path, NULL, &e) != GN_OK)
+    return -1;
+  gn_table_reader_allow_nonfinite(r, 1);
+  t->ncols = gn_table_reader_ncols(r);
+  t->names = calloc(t->ncols ? t->ncols : 1, sizeof *t->names);
+  if (!t->names)
+    goto fail;
+  for (size_t k = 0; k < t->ncols; k++) {
+    t->names[k] = strdup(gn_table_reader_colname(r, k));
+    if (!t->names[k])
+      goto fail;
+  }
+  size_t cap = 0;
+  double *row = malloc((t->ncols ? t->ncols : 1) * sizeof *row);
+  if (!row)
+    goto fail;
+  int st;
+  while ((st = gn_table_reader_next(r, row, &e)) == GN_OK) {
+    if (t->nrows == cap) {
+      size_t nc = cap ? 2 * cap : 64;
+      double *nv = realloc(t->v, nc * t->ncols * sizeof *nv);
+      if (!nv) {
+        free(row);
+        goto fail;
+      }
+      t->v = nv;
+      cap = nc;
+    }
+    memcpy(t->v + t->nrows * t->ncols, row, t->ncols * sizeof *row);
+    t->nrows++;
+  }
+  free(row);
+  gn_table_reader_close(&r);
+  return st == GN_EOF ? 0 : -1;
+fail:
+  gn_table_reader_close(&r);
+  table_free(t);
+  return -1;
+}
+
+static long
+table_col(const table *t, const char *name)
+{
+  for (size_t k = 0; k < t->ncols; k++)
+    if (strcmp(t->names[k], name) == 0)
+      return (long)k;
+  return -1;
+}
+
+static double
+table_get(const table *t, size_t row, const char *name)
+{
+  long k = table_col(t, name);
+  if (k < 0 || row >= t->nrows)
+    return NAN;
+  return t->v[row * t->ncols + (size_t)k];
+}
+
+/* ---- the report's state ----------------------------------------------------
+ */
+typedef struct {
+  cli_ctx c;
+  /* options */
+  const char *outdir;
+  int sections;
+  int from_state;
+  const char *theory; /* "kumar2014:iso" ... or "none" */
+  const char *mu, *k, *axis, *title, *w_opt;
+  const char *in_format, *contacts, *map, *preset;
+  int format; /* FMT_HTML | FMT_MD */
+  int progress;
+  int nfiles;
+  char **files;
+  /* run time */
+  char self[PATH_MAX];
+  char tmp[PATH_MAX]; /* the directory being written */
+  char logpath[PATH_MAX];
+  int have_gnuplot;
+  FILE *page;
+  int nfigures;
+} report;
+
+static void
+progress(const report *R, const char *fmt, ...)
+{
+  if (!R->progress)
+    return;
+  va_list ap;
+  va_start(ap, fmt);
+  fprintf(stderr, "granum report: ");
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+  va_end(ap);
+}
+
+/* path = R->tmp/name */
+static void
+in_dir(const report *R, char *path, size_t len, const char *name)
+{
+  int n = snprintf(path, len, "%s/%s", R->tmp, name);
+  if (n < 0 || (size_t)n >= len)
+    path[0] = '\0'; /* too long: every open of "" fails, and says so */
+}
+
+/* Run argv (argv[0] = the program, found in PATH unless it holds a '/')
+ * with stdout to /dev/null (or to `out` when given, relative to the report
+ * directory) and stderr appended to the report's log; returns the exit
+ * status, or -1 when the program could not be started. */
+static int
+run(const report *R, const char *out, char *const argv[])
+{
+  posix_spawn_file_actions_t fa;
+  if (posix_spawn_file_actions_init(&fa) != 0)
+    return -1;
+  char outpath[PATH_MAX];
+  if (out)
+    in_dir(R, outpath, sizeof outpath, out);
+  posix_spawn_file_actions_addopen(&fa, 1, out ? outpath : "/dev/null",
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0666);
+  posix_spawn_file_actions_addopen(&fa, 2, R->logpath,
+                                   O_WRONLY | O_CREAT | O_APPEND, 0666);
+  posix_spawn_file_actions_addchdir_np(&fa, R->tmp);
+  /* the log says what ran */
+  FILE *log = fopen(R->logpath, "a");
+  if (log) {
+    fputs("$", log);
+    for (int i = 0; argv[i]; i++)
+      fprintf(log, " %s", argv[i]);
+    fputc('\n', log);
+    fclose(log);
+  }
+  pid_t pid;
+  int rc = strchr(argv[0], '/')
+               ? posix_spawn(&pid, argv[0], &fa, NULL, argv, environ)
+               : posix_spawnp(&pid, argv[0], &fa, NULL, argv, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0)
+    return -1;
+  int ws;
+  while (waitpid(pid, &ws, 0) < 0)
+    if (errno != EINTR)
+      return -1;
+  if (WIFEXITED(ws))
+    return WEXITSTATUS(ws) == 127 ? -1 : WEXITSTATUS(ws);
+  return 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+}
+
+/* A growable argv. */
+typedef struct {
+  char *a[64];
+  int n;
+} args;
+
+static void
+arg(args *A, const char *s)
+{
+  if (A->n < 63)
+    A->a[A->n++] = (char *)s;
+  A->a[A->n] = NULL;
+}
+
+static void
+args_granum(const report *R, args *A, const char *cmd)
+{
+  A->n = 0;
+  arg(A, R->self);
+  arg(A, cmd);
+}
+
+/* The reader options and the input files, for the commands that read dumps. */
+static void
+args_input(const report *R, args *A)
+{
+  if (R->in_format) {
+    arg(A, "-F");
+    arg(A, R->in_format);
+  }
+  if (R->contacts) {
+    arg(A, "--contacts");
+    arg(A, R->contacts);
+  }
+  if (R->map) {
+    arg(A, "--map");
+    arg(A, R->map);
+  }
+  if (R->preset) {
+    arg(A, "--preset");
+    arg(A, R->preset);
+  }
+}
+
+static void
+args_files(const report *R, args *A)
+{
+  for (int i = 0; i < R->nfiles; i++)
+    arg(A, R->files[i]);
+}
+
+/* Does this granum have the subcommand? (a later module may be absent) */
+static int
+has_command(const report *R, const char *cmd)
+{
+  args A;
+  args_granum(R, &A, cmd);
+  arg(&A, "--help");
+  return run(R, NULL, A.a) == 0;
+}
+
+/* The path of this program, so that the children are the same granum. */
+static int
+find_self(report *R, const char *argv0)
+{
+  ssize_t n = readlink("/proc/self/exe", R->self, sizeof R->self - 1);
+  if (n > 0) {
+    R->self[n] = '\0';
+    return 0;
+  }
+  const char *env = getenv("GRANUM");
+  snprintf(R->self, sizeof R->self, "%s", env ? env : argv0);
+  return 0;
+}
+
+/* ---- the page ---------------------------------------------------------------
+ * HTML or Markdown through the same few calls. */
+static void
+put_text(const report *R, const char *s)
+{
+  /* HTML-escape; Markdown: as is */
+  for (; *s; s++) {
+    if (R->format == FMT_HTML && (*s == '<' || *s == '>' || *s == '&')) {
+      fputs(*s == '<' ? "&lt;" : *s == '>' ? "&gt;" : "&amp;", R->page);
+    } else {
+      fputc(*s, R->page);
+    }
+  }
+}
+
+static void
+heading(const report *R, const char *id, const char *title)
+{
+  if (R->format == FMT_HTML) {
+    fprintf(R->page, "<h2 id=\"%s\">", id);
+    put_text(R, title);
+    fputs("</h2>\n", R->page);
+  } else {
+    fputs("\n## ", R->page);
+    put_text(R, title);
+    fputs("\n\n", R->page);
+  }
+}
+
+static void
+para(const report *R, const char *fmt, ...)
+{
+  char buf[4096];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  fputs(R->format == FMT_HTML ? "<p>" : "", R->page);
+  put_text(R, buf);
+  fputs(R->format == FMT_HTML ? "</p>\n" : "\n\n", R->page);
+}
+
+/* A line saying why a section or a part of it is missing. */
+static void
+missing(const report *R, const char *fmt, ...)
+{
+  char buf[4096];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  fputs(R->format == FMT_HTML ? "<p class=\"missing\">Not shown: "
+                              : "*Not shown:* ",
+        R->page);
+  put_text(R, buf);
+  fputs(R->format == FMT_HTML ? "</p>\n" : "\n\n", R->page);
+}
+
+/* The number as the page prints it: 6 significant digits (the tables keep
+ * every digit). */
+static void
+fmt_num(char *buf, size_t len, double v)
+{
+  if (isnan(v))
+    snprintf(buf, len, "nan");
+  else
+    snprintf(buf, len, "%.6g", v);
+}
+
+/* A table of numbers on the page: rows of (label, symbol, the cells). */
+static void
+numbers_begin(const report *R, const char *const *heads, int nh)
+{
+  if (R->format == FMT_HTML) {
+    fputs("<table class=\"num\"><thead><tr>", R->page);
+    for (int i = 0; i < nh; i++) {
+      fputs("<th>", R->page);
+      put_text(R, heads[i]);
+      fputs("</th>", R->page);
+    }
+    fputs("</tr></thead><tbody>\n", R->page);
+  } else {
+    fputs("|", R->page);
+    for (int i = 0; i < nh; i++) {
+      fputc(' ', R->page);
+      put_text(R, heads[i]);
+      fputs(" |", R->page);
+    }
+    fputs("\n|", R->page);
+    for (int i = 0; i < nh; i++)
+      fputs(" --- |", R->page);
+    fputc('\n', R->page);
+  }
+}
+
+static void
+row_begin(const report *R, const char *label)
+{
+  fputs(R->format == FMT_HTML ? "<tr><td>" : "| ", R->page);
+  put_text(R, label);
+  fputs(R->format == FMT_HTML ? "</td>" : " |", R->page);
+}
+
+static void
+cell_text(const report *R, const char *s)
+{
+  fputs(R->format == FMT_HTML ? "<td>" : " ", R->page);
+  put_text(R, s);
+  fputs(R->format == FMT_HTML ? "</td>" : " |", R->page);
+}
+
+/* A cell holding table `tab`'s value of column `col` at row `row` (0-based
+ * among the data rows); the attributes name the source. */
+static void
+cell_num(const report *R, const char *tabname, const table *t, size_t row,
+         const char *col)
+{
+  char buf[64];
+  double v = table_get(t, row, col);
+  fmt_num(buf, sizeof buf, v);
+  if (R->format == FMT_HTML)
+    fprintf(R->page,
+            "<td class=\"n\" data-table=\"%s\" data-col=\"%s\" "
+            "data-row=\"%zu\">%s</td>",
+            tabname, col, row, buf);
+  else
+    fprintf(R->page, " %s |", buf);
+}
+
+static void
+row_end(const report *R)
+{
+  fputs(R->format == FMT_HTML ? "</tr>\n" : "\n", R->page);
+}
+
+static void
+numbers_end(const report *R)
+{
+  fputs(R->format == FMT_HTML ? "</tbody></table>\n" : "\n", R->page);
+}
+
+/* A link to a table of the directory. */
+static void
+link_table(const report *R, const char *name, const char *what)
+{
+  if (R->format == FMT_HTML) {
+    fprintf(R->page, "<p class=\"tab\">Table: <a href=\"%s\">%s</a> — ", name,
+            name);
+    put_text(R, what);
+    fputs("</p>\n", R->page);
+  } else {
+    fprintf(R->page, "Table: [%s](%s) — ", name, name);
+    put_text(R, what);
+    fputs("\n\n", R->page);
+  }
+}
+
+/* ---- charts
+ * ------------------------------------------------------------------- One
+ * gnuplot script per chart, NAME.gp in the directory, written by the caller's
+ * body (plot commands over the directory's tables) between a preamble that sets
+ * the SVG terminal and a tail that re-plots to PNG. The key goes below the plot
+ * (gnuplot drops a key that does not fit inside); every curve has its own
+ * colour and point or dash type. */
+typedef struct {
+  FILE *fp;
+  char name[64];
+} chart;
+
+static int
+chart_begin(report *R, chart *ch, const char *name, const char *xlabel,
+            const char *ylabel)
+{
+  char path[PATH_MAX];
+  snprintf(ch->name, sizeof ch->name, "%s", name);
+  char gp[96];
+  snprintf(gp, sizeof gp, "%s.gp", name);
+  in_dir(R, path, sizeof path, gp);
+  ch->fp = fopen(path, "w");
+  if (!ch->fp)
+    return -1;
+  fprintf(ch->fp,
+          "# %s.gp -- a chart of granum report (gnuplot %s.gp re-makes "
+          "%s.svg and %s.png)\n"
+          "set datafile separator '\\t'\n"
+          "set datafile columnheaders\n"
+          "set datafile missing 'nan'\n"
+          "set terminal svg size 760,480 dynamic noenhanced font 'sans,12'\n"
+          "set output '%s.svg'\n"
+          "set key below box\n"
+          "set grid\n"
+          "set xlabel '%s'\n"
+          "set ylabel '%s'\n",
+          name, name, name, name, name, xlabel, ylabel);
+  return 0;
+}
+
+/* Close the script and run gnuplot on it; 0 when both images exist. */
+static int
+chart_end(report *R, chart *ch)
+{
+  fprintf(ch->fp,
+          "set terminal pngcairo size 760,480 noenhanced font 'sans,10'\n"
+          "set output '%s.png'\n"
+          "replot\n"
+          "unset output\n",
+          ch->name);
+  if (fclose(ch->fp) != 0)
+    return -1;
+  ch->fp = NULL;
+  if (!R->have_gnuplot)
+    return -1;
+  char gp[96];
+  snprintf(gp, sizeof gp, "%s.gp", ch->name);
+  args A = { .n = 0 };
+  arg(&A, "gnuplot");
+  arg(&A, gp);
+  if (run(R, NULL, A.a) != 0)
+    return -1;
+  char path[PATH_MAX], f[96];
+  struct stat st;
+  snprintf(f, sizeof f, "%s.svg", ch->name);
+  in_dir(R, path, sizeof path, f);
+  if (stat(path, &st) != 0 || st.st_size == 0)
+    return -1;
+  snprintf(f, sizeof f, "%s.png", ch->name);
+  in_dir(R, path, sizeof path, f);
+  if (stat(path, &st) != 0 || st.st_size == 0)
+    return -1;
+  return 0;
+}
+
+/* Put the chart on the page: the SVG inline (HTML) or the PNG (Markdown),
+ * with its caption; or a line saying why it is missing. */
+static void
+figure(report *R, const chart *ch, int ok, const char *caption)
+{
+  if (!ok) {
+    missing(R, "chart %s (%s): %s", ch->name, caption,
+            R->have_gnuplot ? "gnuplot failed on it (see report.log)"
+                            : "gnuplot was not found; the tables and the "
+                              "chart's script are in the directory");
+    return;
+  }
+  R->nfigures++;
+  if (R->format == FMT_MD) {
+    fprintf(R->page, "![%s](%s.png)\n\n*Figure %d (%s.png, %s.gp).* ", ch->name,
+            ch->name, R->nfigures, ch->name, ch->name);
+    put_text(R, caption);
+    fputs("\n\n", R->page);
+    return;
+  }
+  fprintf(R->page, "<figure id=\"fig-%s\" data-chart=\"%s\">\n", ch->name,
+          ch->name);
+  char path[PATH_MAX], f[96];
+  snprintf(f, sizeof f, "%s.svg", ch->name);
+  in_dir(R, path, sizeof path, f);
+  FILE *fp = fopen(path, "r");
+  if (fp) {
+    /* skip the XML prolog and the DOCTYPE: inline SVG starts at <svg */
+    char buf[8192];
+    size_t n;
+    int started = 0;
+    while ((n = fread(buf, 1, sizeof buf - 1, fp)) > 0) {
+      buf[n] = '\0';
+      const char *p = buf;
+      if (!started) {
+        const char *s = strstr(buf, "<svg");
+        if (!s)
+          continue;
+        p = s;
+        started = 1;
+      }
+      fwrite(p, 1, n - (size_t)(p - buf), R->page);
+    }
+    fclose(fp);
+  }
+  fprintf(R->page,
+          "\n<figcaption>Figure %d (<a href=\"%s.svg\">%s.svg</a>, "
+          "<a href=\"%s.png\">png</a>, <a href=\"%s.gp\">script</a>). ",
+          R->nfigures, ch->name, ch->name, ch->name, ch->name);
+  put_text(R, caption);
+  fputs("</figcaption>\n</figure>\n", R->page);
+}
+
+/* ---- the sections
+ * ------------------------------------------------------------ */
+
+/* The x axis of the evolution charts: strain would need the box; the
+ * snapshots' step is always there. */
+static const char *
+state_x(const table *st)
+{
+  return table_col(st, "time") >= 0 && !isnan(table_get(st, 0, "time"))
+                 && !isnan(table_get(st, st->nrows - 1, "time"))
+                 && table_get(st, st->nrows - 1, "time")
+                        > table_get(st, 0, "time")
+             ? "time"
+             : "step";
+}
+
+static void
+section_read(report *R, const table *st, const table *poly, int poly_ok)
+{
+  heading(R, "read", "What was read");
+  if (R->format == FMT_HTML)
+    fputs("<ul>\n", R->page);
+  for (int i = 0; i < R->nfiles; i++) {
+    struct stat sb;
+    char buf[PATH_MAX + 64];
+    if (stat(R->files[i], &sb) == 0)
+      snprintf(buf, sizeof buf, "%s (%lld bytes)", R->files[i],
+               (long long)sb.st_size);
+    else
+      snprintf(buf, sizeof buf, "%s", R->files[i]);
+    fputs(R->format == FMT_HTML ? "<li>" : "- ", R->page);
+    put_text(R, R->from_state ? "state table " : "dump ");
+    put_text(R, buf);
+    fputs(R->format == FMT_HTML ? "</li>\n" : "\n", R->page);
+  }
+  if (R->contacts) {
+    fputs(R->format == FMT_HTML ? "<li>" : "- ", R->page);
+    put_text(R, "contacts ");
+    put_text(R, R->contacts);
+    fputs(R->format == FMT_HTML ? "</li>\n" : "\n", R->page);
+  }
+  if (R->format == FMT_HTML)
+    fputs("</ul>\n", R->page);
+  else
+    fputc('\n', R->page);
+
+  static const char *const heads[]
+      = { "quantity", "symbol", "first snapshot", "last snapshot" };
+  numbers_begin(R, heads, 4);
+  size_t last = st->nrows ? st->nrows - 1 : 0;
+  static const struct {
+    const char *label, *col;
+  } q[] = { { "step", "step" },         { "particles", "N" },
+            { "contacts", "contacts" }, { "box volume", "V" },
+            { "mean radius", "rmean" }, { NULL, NULL } };
+  for (int i = 0; q[i].label; i++) {
+    if (table_col(st, q[i].col) < 0)
+      continue;
+    row_begin(R, q[i].label);
+    cell_text(R, q[i].col);
+    cell_num(R, "state.tsv", st, 0, q[i].col);
+    cell_num(R, "state.tsv", st, last, q[i].col);
+    row_end(R);
+  }
+  numbers_end(R);
+  para(R, "%zu snapshots.", st->nrows);
+  if (poly_ok && poly->nrows > 0) {
+    static const char *const h2[] = { "quantity", "symbol", "value" };
+    numbers_begin(R, h2, 3);
+    static const struct {
+      const char *label, *col;
+    } p[] = { { "width of the size distribution r_max/r_min", "w" },
+              { "smallest radius", "rmin" },
+              { "largest radius", "rmax" },
+              { "polydispersity factor g3 (exact integral)", "g3_exact" },
+              { NULL, NULL } };
+    for (int i = 0; p[i].label; i++) {
+      row_begin(R, p[i].label);
+      cell_text(R, p[i].col);
+      cell_num(R, "poly.tsv", poly, 0, p[i].col);
+      row_end(R);
+    }
+    numbers_end(R);
+    link_table(R, "poly.tsv",
+               "granum poly --dump on the first snapshot's radii");
+  } else if (!R->from_state) {
+    missing(R, "the size distribution: the radii of the first snapshot "
+               "could not be read (see report.log)");
+  }
+  link_table(R, "state.tsv", "granum state, one row per snapshot");
+}
+
+/* One evolution chart of state columns against step or time. */
+static void
+chart_state(report *R, const table *st, const char *name, const char *ylabel,
+            const char *const *cols, const char *const *titles,
+            const char *caption)
+{
+  int n = 0;
+  for (int i = 0; cols[i]; i++)
+    if (table_col(st, cols[i]) >= 0)
+      n++;
+  if (n == 0)
+    return;
+  const char *x = state_x(st);
+  chart ch;
+  if (chart_begin(R, &ch, name, x, ylabel) != 0) {
+    missing(R, "chart %s: cannot write its script", name);
+    return;
+  }
+  fputs("plot ", ch.fp);
+  int k = 0;
+  for (int i = 0; cols[i]; i++) {
+    if (table_col(st, cols[i]) < 0)
+      continue;
+    fprintf(ch.fp,
+            "%s'state.tsv' using '%s':'%s' with linespoints lw 1.5 pt %d "
+            "ps 0.6 dt %d title '%s'",
+            k ? ", \\\n     " : "", x, cols[i], 4 + 2 * k, 1 + k, titles[i]);
+    k++;
+  }
+  fputc('\n', ch.fp);
+  /* say where one curve hides another: two columns within 0.5 % of each
+   * other on a snapshot draw over each other there */
+  char full[1024];
+  snprintf(full, sizeof full, "%s", caption);
+  for (int i = 0; cols[i]; i++)
+    for (int j = i + 1; cols[j]; j++) {
+      if (table_col(st, cols[i]) < 0 || table_col(st, cols[j]) < 0)
+        continue;
+      size_t same = 0;
+      for (size_t r = 0; r < st->nrows; r++) {
+        double a = table_get(st, r, cols[i]), b = table_get(st, r, cols[j]);
+        if (isfinite(a) && isfinite(b)
+            && fabs(a - b) <= 5e-3 * fmax(fabs(a), fabs(b)))
+          same++;
+      }
+      if (same > 0) {
+        size_t len = strlen(full);
+        snprintf(full + len, sizeof full - len,
+                 " %s and %s coincide within 0.5 %% on %zu of %zu snapshots: "
+                 "there one curve hides the other.",
+                 titles[i], titles[j], same, st->nrows);
+      }
+    }
+  figure(R, &ch, chart_end(R, &ch) == 0, full);
+}
+
+static void
+section_state(report *R, const table *st)
+{
+  heading(R, "state", "The evolution of the state");
+  if (st->nrows < 2)
+    para(R, "One snapshot: the charts show a single point; the table below "
+            "holds its values.");
+  static const char *const c1[] = { "C", "Cstar", NULL };
+  static const char *const t1[]
+      = { "C = M/N (Eq. 3)", "C* = M4/N4, rattlers removed", NULL };
+  chart_state(R, st, "coordination", "coordination number", c1, t1,
+              "Coordination number C and C* without rattlers "
+              "(granum-state(1): C, Cstar).");
+  static const char *const c2[] = { "nu", "phi_r", NULL };
+  static const char *const t2[]
+      = { "volume fraction nu", "fraction of rattlers phi_r", NULL };
+  chart_state(R, st, "density", "fraction", c2, t2,
+              "Volume fraction and rattler fraction (granum-state(1): nu, "
+              "phi_r).");
+  int has_pnd = table_col(st, "pnd") >= 0 && st->nrows
+                && !isnan(table_get(st, st->nrows - 1, "pnd"));
+  static const char *const c3a[] = { "pnd", NULL };
+  static const char *const t3a[] = { "p = 2<r> tr(sigma)/(3k)", NULL };
+  static const char *const c3b[] = { "p", NULL };
+  static const char *const t3b[] = { "p = tr(sigma)/3 (Eq. 12)", NULL };
+  chart_state(R, st, "pressure",
+              has_pnd ? "non-dimensional pressure" : "pressure (stress units)",
+              has_pnd ? c3a : c3b, has_pnd ? t3a : t3b,
+              has_pnd ? "Non-dimensional pressure p = 2<r> tr(sigma)/(3k) "
+                        "(kumar-2014 Eq. 9; granum-state(1): pnd)."
+                      : "Pressure tr(sigma)/3 of the contact and kinetic "
+                        "stress (imole-2014 Eq. 12; granum-state(1): p); "
+                        "give --k for the non-dimensional p.");
+  static const char *const c4[] = { "sdev", "Fdev", NULL };
+  static const char *const t4[]
+      = { "stress deviator ratio s_dev", "fabric anisotropy F_dev", NULL };
+  chart_state(R, st, "anisotropy", "ratio", c4, t4,
+              "Deviatoric stress ratio s_dev = sqrt(3 J2)/p and fabric "
+              "anisotropy F_dev (imole-2014 Eqs. 18-19; granum-state(1)).");
+  static const char *const c5[] = { "sshape", "Fshape", NULL };
+  static const char *const t5[]
+      = { "stress shape factor", "fabric shape factor", NULL };
+  chart_state(R, st, "shape", "shape factor d2/d1", c5, t5,
+              "Shape factors of the stress and fabric deviators, d2/d1 of "
+              "the sorted deviatoric eigenvalues (imole-2014 Eq. 14).");
+  static const char *const c6[] = { "stheta1", "Ftheta1", NULL };
+  static const char *const t6[]
+      = { "stress major axis", "fabric major axis", NULL };
+  chart_state(R, st, "angles", "angle to the axis (degrees)", c6, t6,
+              "Angle between the major eigenvector and the reference axis "
+              "(imole-2014 Eq. 20; granum-state(1): stheta1, Ftheta1).");
+
+  static const char *const heads[]
+      = { "quantity", "column", "first snapshot", "last snapshot" };
+  numbers_begin(R, heads, 4);
+  static const struct {
+    const char *label, *col;
+  } q[] = { { "volume fraction", "nu" },
+            { "coordination number", "C" },
+            { "coordination without rattlers", "Cstar" },
+            { "rattler fraction", "phi_r" },
+            { "pressure", "p" },
+            { "non-dimensional pressure", "pnd" },
+            { "deviatoric stress ratio", "sdev" },
+            { "fabric anisotropy", "Fdev" },
+            { "stress shape factor", "sshape" },
+            { "fabric shape factor", "Fshape" },
+            { NULL, NULL } };
+  size_t last = st->nrows ? st->nrows - 1 : 0;
+  for (int i = 0; q[i].label; i++) {
+    if (table_col(st, q[i].col) < 0)
+      continue;
+    row_begin(R, q[i].label);
+    cell_text(R, q[i].col);
+    cell_num(R, "state.tsv", st, 0, q[i].col);
+    cell_num(R, "state.tsv", st, last, q[i].col);
+    row_end(R);
+  }
+  numbers_end(R);
+}
+
+/* Write the jammed snapshots of st -- pnd > 0 and C >= 4, a contact
+ * network that carries the load (the gas of a preparation has pnd > 0 from
+ * its few collisions) -- as a table of nu, C, pnd for the fit of Eq. 10;
+ * returns their number. */
+static size_t
+write_jammed(const report *R, const table *st, const char *name)
+{
+  char path[PATH_MAX];
+  in_dir(R, path, sizeof path, name);
+  FILE *fp = fopen(path, "w");
+  if (!fp)
+    return 0;
+  fprintf(fp, "# granum report: the snapshots of state.tsv with pnd > 0 "
+              "and C >= 4\n"
+              "nu\tC\tpnd\n");
+  size_t n = 0;
+  for (size_t i = 0; i < st->nrows; i++) {
+    double nu = table_get(st, i, "nu"), c = table_get(st, i, "C"),
+           p = table_get(st, i, "pnd");
+    if (isfinite(nu) && isfinite(c) && isfinite(p) && p > 0 && c >= 4) {
+      fprintf(fp, "%.17g\t%.17g\t%.17g\n", nu, c, p);
+      n++;
+    }
+  }
+  if (fclose(fp) != 0)
+    return 0;
+  return n;
+}
+
+static void
+section_theory(report *R, const table *st, double w)
+{
+  heading(R, "theory", "Measured against predicted");
+  if (strcmp(R->theory, "none") == 0) {
+    missing(R, "--theory none was given");
+    return;
+  }
+  if (!isfinite(w)) {
+    missing(R,
+            "the theory needs the width w of the size distribution: the "
+            "radii could not be read%s; give --w",
+            R->from_state ? " from state tables" : "");
+    return;
+  }
+  const char *mode = strchr(R->theory, ':') + 1; /* checked by parse */
+  double numin = INFINITY, numax = -INFINITY;
+  for (size_t i = 0; i < st->nrows; i++) {
+    double nu = table_get(st, i, "nu");
+    if (isfinite(nu)) {
+      numin = fmin(numin, nu);
+      numax = fmax(numax, nu);
+    }
+  }
+  if (!(numax > 0)) {
+    missing(R, "no finite volume fraction in the state table");
+    return;
+  }
+  double lo = fmax(0.55, fmin(numin, 0.60) - 0.02),
+         hi = fmin(0.95, fmax(numax, 0.70) + 0.02);
+  char wbuf[32], range[96];
+  cli_format_double(wbuf, sizeof wbuf, w);
+  snprintf(range, sizeof range, "%.4f:%.4f:%.4f", lo, hi, (hi - lo) / 200);
+  char pset[64];
+  snprintf(pset, sizeof pset, "kumar2014:%s", mode);
+  args A;
+  args_granum(R, &A, "jam");
+  arg(&A, "-q");
+  arg(&A, "state");
+  arg(&A, "-p");
+  arg(&A, pset);
+  arg(&A, "--interp");
+  arg(&A, "--w");
+  arg(&A, wbuf);
+  arg(&A, "--nu");
+  arg(&A, range);
+  arg(&A, "-o");
+  arg(&A, "theory.tsv");
+  int rc = run(R, NULL, A.a);
+  table th = { 0 };
+  char path[PATH_MAX];
+  in_dir(R, path, sizeof path, "theory.tsv");
+  if (rc != 0 || table_load(path, &th) != 0 || th.nrows == 0) {
+    missing(R,
+            "granum jam could not tabulate the %s laws at w = %s (exit "
+            "%d; see report.log)",
+            pset, wbuf, rc);
+    table_free(&th);
+    return;
+  }
+  para(R,
+       "The laws of kumar-2014 (Eqs. 10, 12, 13) with the parameters of "
+       "Table A1 (%s, interpolated in w) at the run's w = %s, against every "
+       "snapshot.",
+       mode, wbuf);
+  /* the three charts */
+  static const struct {
+    const char *name, *meas, *law, *ylabel, *title, *caption;
+  } c[] = {
+    { "cstar", "Cstar", "cstar", "C*", "C*(nu), Eq. 12",
+      "Coordination without rattlers C* against nu: kumar-2014 Eq. 12 "
+      "(line) and the snapshots (points)." },
+    { "rattlers", "phi_r", "phi_r", "phi_r", "phi_r(nu), Eq. 13",
+      "Rattler fraction against nu: kumar-2014 Eq. 13 (line) and the "
+      "snapshots (points)." },
+    { "pstar", "pnd", "p", "p", "p(nu), Eq. 10",
+      "Non-dimensional pressure against nu: kumar-2014 Eq. 10 (line) and "
+      "the snapshots (points; pnd needs --k)." },
+  };
+  for (int i = 0; i < 3; i++) {
+    chart ch;
+    if (chart_begin(R, &ch, c[i].name, "volume fraction nu", c[i].ylabel) != 0)
+      continue;
+    fprintf(ch.fp,
+            "plot 'theory.tsv' using 'nu':'%s' with lines lw 2 dt 1 title "
+            "'%s', \\\n     'state.tsv' using 'nu':'%s' with points pt 7 ps "
+            "0.7 title 'DEM snapshots (granum state)'\n",
+            c[i].law, c[i].title, c[i].meas);
+    figure(R, &ch, chart_end(R, &ch) == 0, c[i].caption);
+  }
+  link_table(R, "theory.tsv", "granum jam -q state at the run's w");
+
+  /* the densest snapshot against the laws at its nu */
+  size_t best = 0;
+  for (size_t i = 0; i < st->nrows; i++)
+    if (table_get(st, i, "nu") > table_get(st, best, "nu"))
+      best = i;
+  char nubuf[32];
+  cli_format_double(nubuf, sizeof nubuf, table_get(st, best, "nu"));
+  args_granum(R, &A, "jam");
+  arg(&A, "-q");
+  arg(&A, "state");
+  arg(&A, "-p");
+  arg(&A, pset);
+  arg(&A, "--interp");
+  arg(&A, "--w");
+  arg(&A, wbuf);
+  arg(&A, "--nu");
+  arg(&A, nubuf);
+  arg(&A, "-o");
+  arg(&A, "theory-at-nu.tsv");
+  table at = { 0 };
+  in_dir(R, path, sizeof path, "theory-at-nu.tsv");
+  if (run(R, NULL, A.a) == 0 && table_load(path, &at) == 0 && at.nrows == 1) {
+    char title[128];
+    snprintf(title, sizeof title,
+             "The densest snapshot (row %zu of state.tsv, nu = %s) against "
+             "the laws at its nu:",
+             best, nubuf);
+    para(R, "%s", title);
+    static const char *const heads[] = { "quantity", "measured", "predicted" };
+    numbers_begin(R, heads, 3);
+    static const struct {
+      const char *label, *meas, *law;
+    } q[] = { { "C* (Eq. 12)", "Cstar", "cstar" },
+              { "phi_r (Eq. 13)", "phi_r", "phi_r" },
+              { "p (Eq. 10)", "pnd", "p" },
+              { NULL, NULL, NULL } };
+    for (int i = 0; q[i].label; i++) {
+      row_begin(R, q[i].label);
+      cell_num(R, "state.tsv", st, best, q[i].meas);
+      cell_num(R, "theory-at-nu.tsv", &at, 0, q[i].law);
+      row_end(R);
+    }
+    numbers_end(R);
+  }
+  table_free(&at);
+
+  /* nu_c: Eq. 11 beside the fit of Eq. 10 to the jammed snapshots */
+  args_granum(R, &A, "jam");
+  arg(&A, "-q");
+  arg(&A, "nuc");
+  arg(&A, "--mode");
+  arg(&A, mode);
+  arg(&A, "--w");
+  arg(&A, wbuf);
+  arg(&A, "-o");
+  arg(&A, "nuc.tsv");
+  table nuc = { 0 };
+  in_dir(R, path, sizeof path, "nuc.tsv");
+  int nuc_ok
+      = run(R, NULL, A.a) == 0 && table_load(path, &nuc) == 0 && nuc.nrows == 1;
+  size_t njam = write_jammed(R, st, "jammed.tsv");
+  table fit = { 0 };
+  int fit_ok = 0;
+  int fit_rc = -1;
+  int fit_linear = 0;
+  /* Eq. 10 in full; where the snapshots do not determine gamma_p (a run
+   * that stays near one nu), the linear law gamma_p = 0 */
+  for (int attempt = 0; njam >= 4 && !fit_ok && attempt < 2; attempt++) {
+    args_granum(R, &A, "fit");
+    arg(&A, "--law");
+    arg(&A, "pstar");
+    arg(&A, "-x");
+    arg(&A, "nu");
+    arg(&A, "-y");
+    arg(&A, "pnd");
+    arg(&A, "-z");
+    arg(&A, "C");
+    if (attempt == 1) {
+      arg(&A, "--fix");
+      arg(&A, "gamma_p=0");
+    }
+    arg(&A, "--params-table");
+    arg(&A, "-o");
+    arg(&A, "fit-pstar.tsv");
+    arg(&A, "jammed.tsv");
+    fit_rc = run(R, NULL, A.a);
+    in_dir(R, path, sizeof path, "fit-pstar.tsv");
+    table_free(&fit);
+    fit_ok = fit_rc == 0 && table_load(path, &fit) == 0 && fit.nrows == 1
+             && table_col(&fit, "nuc") >= 0;
+    fit_linear = attempt == 1;
+  }
+  if (nuc_ok || fit_ok) {
+    static const char *const heads[]
+        = { "jamming fraction nu_c", "value", "standard error" };
+    numbers_begin(R, heads, 3);
+    if (nuc_ok) {
+      row_begin(R, "Eq. 11 with Table 2 at the run's w");
+      cell_num(R, "nuc.tsv", &nuc, 0, "nuc");
+      cell_text(R, "—");
+      row_end(R);
+    }
+    if (fit_ok) {
+      row_begin(R, fit_linear ? "fit of Eq. 10 with gamma_p = 0 to the "
+                                "jammed snapshots (the full law was not "
+                                "determined)"
+                              : "fit of Eq. 10 to the jammed snapshots");
+      cell_num(R, "fit-pstar.tsv", &fit, 0, "nuc");
+      if (table_col(&fit, "nuc_err") >= 0)
+        cell_num(R, "fit-pstar.tsv", &fit, 0, "nuc_err");
+      else
+        cell_text(R, "—");
+      row_end(R);
+    }
+    numbers_end(R);
+  }
+  if (!fit_ok)
+    missing(R, "the fit of Eq. 10 for nu_c: %s",
+            njam < 4 ? "fewer than 4 jammed snapshots (pnd > 0 and C >= 4; "
+                       "pnd needs --k)"
+                     : "granum fit did not converge (see report.log)");
+  table_free(&nuc);
+  table_free(&fit);
+  table_free(&th);
+}
+
+static void
+section_polar(report *R, int have_polar)
+{
+  heading(R, "polar", "The fabric's polar distribution");
+  if (R->from_state) {
+    missing(R, "the polar distribution needs the contacts of a dump, not a "
+               "state table");
+    return;
+  }
+  if (!have_polar) {
+    missing(R, "this granum has no polar command");
+    return;
+  }
+  /* the descriptors of every snapshot by the moment estimate */
+  args A;
+  args_granum(R, &A, "polar");
+  arg(&A, "fit");
+  args_input(R, &A);
+  if (R->axis) {
+    arg(&A, "--axis");
+    arg(&A, R->axis);
+  }
+  arg(&A, "-o");
+  arg(&A, "polar-fit.tsv");
+  args_files(R, &A);
+  int rc = run(R, NULL, A.a);
+  table pf = { 0 };
+  char path[PATH_MAX];
+  in_dir(R, path, sizeof path, "polar-fit.tsv");
+  if (rc != 0 || table_load(path, &pf) != 0 || pf.nrows == 0) {
+    missing(R, "granum polar fit failed (exit %d; see report.log)", rc);
+    table_free(&pf);
+    return;
+  }
+  para(R, "The anisotropy descriptors eps2, eps4, eps6 of the contact "
+          "normals' density (imole-2014 Eq. 25) in the last snapshot, by "
+          "each method of granum-polar(1):");
+  static const char *const heads[]
+      = { "row",        "eps2", "eps2 error", "eps4",
+          "eps4 error", "eps6", "eps6 error" };
+  numbers_begin(R, heads, 7);
+  long ks = table_col(&pf, "step");
+  double laststep = ks >= 0 ? table_get(&pf, pf.nrows - 1, "step") : NAN;
+  size_t moment_row = pf.nrows;
+  for (size_t i = 0; i < pf.nrows; i++) {
+    if (ks >= 0 && table_get(&pf, i, "step") != laststep)
+      continue;
+    if (moment_row == pf.nrows)
+      moment_row = i;
+    char lab[32];
+    snprintf(lab, sizeof lab, "%zu", i);
+    row_begin(R, lab);
+    cell_num(R, "polar-fit.tsv", &pf, i, "eps2");
+    cell_num(R, "polar-fit.tsv", &pf, i, "eps2_err");
+    cell_num(R, "polar-fit.tsv", &pf, i, "eps4");
+    cell_num(R, "polar-fit.tsv", &pf, i, "eps4_err");
+    cell_num(R, "polar-fit.tsv", &pf, i, "eps6");
+    cell_num(R, "polar-fit.tsv", &pf, i, "eps6_err");
+    row_end(R);
+  }
+  numbers_end(R);
+  link_table(R, "polar-fit.tsv",
+             "granum polar fit, one row per snapshot and "
+             "method (the method column names it)");
+  /* the stiffness those descriptors predict */
+  if (moment_row < pf.nrows) {
+    double e2 = table_get(&pf, moment_row, "eps2"),
+           e4 = table_get(&pf, moment_row, "eps4"),
+           e6 = table_get(&pf, moment_row, "eps6");
+    if (isfinite(e2) && isfinite(e4) && isfinite(e6)) {
+      char leg[128], b2[32], b4[32], b6[32];
+      cli_format_double(b2, sizeof b2, e2);
+      cli_format_double(b4, sizeof b4, isfinite(e4) ? e4 : 0);
+      cli_format_double(b6, sizeof b6, isfinite(e6) ? e6 : 0);
+      snprintf(leg, sizeof leg, "%s,%s,%s", b2, b4, b6);
+      args_granum(R, &A, "moduli");
+      arg(&A, "stiffness");
+      arg(&A, "--legendre");
+      arg(&A, leg);
+      arg(&A, "-o");
+      arg(&A, "stiffness.tsv");
+      table sf = { 0 };
+      in_dir(R, path, sizeof path, "stiffness.tsv");
+      if (run(R, NULL, A.a) == 0 && table_load(path, &sf) == 0
+          && sf.nrows > 0) {
+        para(R,
+             "The transversely isotropic stiffness that the density of "
+             "row %zu predicts (granum moduli stiffness --legendre, "
+             "la-ragione-2016; in units of the contact stiffness "
+             "scale of granum-moduli(1)):",
+             moment_row);
+        static const char *const h2[] = { "modulus", "value" };
+        numbers_begin(R, h2, 2);
+        static const char *const m[]
+            = { "C11", "C33", "C13", "C44", "C66", NULL };
+        for (int i = 0; m[i]; i++) {
+          if (table_col(&sf, m[i]) < 0)
+            continue;
+          row_begin(R, m[i]);
+          cell_num(R, "stiffness.tsv", &sf, sf.nrows - 1, m[i]);
+          row_end(R);
+        }
+        numbers_end(R);
+      } else {
+        missing(R, "the stiffness of the measured fabric: granum moduli "
+                   "failed (see report.log)");
+      }
+      table_free(&sf);
+    }
+  }
+  table_free(&pf);
+}
+
+static void
+section_pdf(report *R, int have_polar)
+{
+  heading(R, "pdf", "Force distributions");
+  if (R->from_state) {
+    missing(R, "force distributions need the contacts of a dump");
+    return;
+  }
+  if (!have_polar) {
+    missing(R, "this granum has no polar command");
+    return;
+  }
+  args A;
+  args_granum(R, &A, "polar");
+  arg(&A, "pdf");
+  args_input(R, &A);
+  arg(&A, "-o");
+  arg(&A, "pdf.tsv");
+  args_files(R, &A);
+  int rc = run(R, NULL, A.a);
+  table t = { 0 };
+  char path[PATH_MAX];
+  in_dir(R, path, sizeof path, "pdf.tsv");
+  if (rc != 0 || table_load(path, &t) != 0 || t.nrows == 0) {
+    missing(R, "granum polar pdf failed (exit %d; see report.log)", rc);
+    table_free(&t);
+    return;
+  }
+  link_table(R, "pdf.tsv",
+             "granum polar pdf: normal-force PDFs in cones about the axes and "
+             "for all contacts (imole-2014 §IV F)");
+  table_free(&t);
+}
+
+/* ---- the directory
+ * -------------------------------------------------------------- */
+static int
+rm_one(const char *p, const struct stat *sb, int flag, struct FTW *ftw)
+{
+  (void)sb;
+  (void)flag;
+  (void)ftw;
+  return remove(p);
+}
+
+static void
+rm_tree(const char *dir)
+{
+  nftw(dir, rm_one, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+/* Replace R->outdir by the finished R->tmp. */
+static int
+commit_dir(report *R)
+{
+  struct stat sb;
+  char old[PATH_MAX];
+  old[0] = '\0';
+  if (lstat(R->outdir, &sb) == 0) {
+    if (!S_ISDIR(sb.st_mode)) {
+      cli_error(&R->c, "%s exists and is not a directory", R->outdir);
+      return -1;
+    }
+    snprintf(old, sizeof old, "%s.old.XXXXXX", R->outdir);
+    if (!mkdtemp(old) || rename(R->outdir, old) != 0) {
+      cli_error(&R->c, "%s: cannot move the old report aside: %s", R->outdir,
+                strerror(errno));
+      if (old[0])
+        rmdir(old);
+      return -1;
+    }
+  }
+  if (rename(R->tmp, R->outdir) != 0) {
+    cli_error(&R->c, "%s: %s", R->outdir, strerror(errno));
+    if (old[0])
+      rename(old, R->outdir);
+    return -1;
+  }
+  if (old[0])
+    rm_tree(old);
+  return 0;
+}
+
+static void
+page_begin(report *R)
+{
+  const char *title = R->title ? R->title : "granum report";
+  if (R->format == FMT_MD) {
+    fputs("# ", R->page);
+    put_text(R, title);
+    fputs("\n\n", R->page);
+    return;
+  }
+  fputs(
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<title>",
+      R->page);
+  put_text(R, title);
+  fputs("</title>\n<style>\n"
+        "body{font-family:sans-serif;max-width:62em;margin:1em auto;padding:0 "
+        "1em;color:#222;line-height:1.4}\n"
+        "h1{font-size:1.6em;border-bottom:2px solid #446}h2{font-size:1.25em;"
+        "margin-top:2em;border-bottom:1px solid #aab}\n"
+        "table.num{border-collapse:collapse;margin:0.6em 0}table.num "
+        "td,table.num th{border:1px solid #ccd;padding:0.15em "
+        "0.6em}table.num th{background:#eef}\n"
+        "td.n{text-align:right;font-family:monospace}\n"
+        "p.missing{color:#844;font-style:italic}p.tab{font-size:0.9em}\n"
+        "figure{margin:1em 0}figure svg{max-width:100%;height:auto}"
+        "figcaption{font-size:0.9em;color:#444}\n"
+        "pre{background:#f4f4f8;padding:0.5em;overflow-x:auto;font-size:0."
+        "85em}\n"
+        "</style>\n</head>\n<body>\n<h1>",
+        R->page);
+  put_text(R, title);
+  fputs("</h1>\n", R->page);
+}
+
+static void
+page_provenance(report *R)
+{
+  if (R->format == FMT_HTML) {
+    fprintf(R->page, "<p>Made by granum report %s with the command:</p>\n<pre>",
+            gn_version());
+    put_text(R, R->c.cmdline);
+    fputs("</pre>\n<p>Every number on this page is a cell of one of the "
+          "tables in this directory (each with its own provenance lines); "
+          "man granum-report documents each.</p>\n",
+          R->page);
+  } else {
+    fprintf(R->page, "Made by granum report %s with the command:\n\n    ",
+            gn_version());
+    put_text(R, R->c.cmdline);
+    fputs("\n\nEvery number is a cell of one of the tables in this directory; "
+          "man granum-report documents each.\n\n",
+          R->page);
+  }
+}
+
+static void
+page_end(report *R)
+{
+  if (R->format == FMT_HTML)
+    fputs("<p class=\"tab\">The log of every command run: <a "
+          "href=\"report.log\">report.log</a>.</p>\n</body>\n</html>\n",
+          R->page);
+  else
+    fputs("The log of every command run: [report.log](report.log).\n", R->page);
+}
+
+/* ---- options
+ * ----------------------------------------------------------------- */
+static const char usage_text[]
+    = "Usage: granum report [OPTIONS] DUMP... -o DIR\n"
+      "The state of every snapshot of DEM dumps, held against the theory, as\n"
+      "one directory: the tables, gnuplot charts (SVG, PNG) and a page\n"
+      "(DIR/index.html, or index.md) whose every number man granum-report\n"
+      "documents.\n"
+      "\n"
+      "Input:\n" CLI_INPUT_HELP
+      "      --from-state       the FILEs are granum state tables, not dumps\n"
+      "\n"
+      "Report:\n"
+      "  -o, --output DIR       the report's directory (required); replaced\n"
+      "                         only when the new report is complete\n"
+      "      --section LIST     sections to make: read,state,theory,polar,pdf\n"
+      "                         or all [all]\n"
+      "      --theory SET       kumar2014:iso|uni|dev or none [kumar2014:iso]\n"
+      "      --w W              width r_max/r_min for the theory [from the\n"
+      "                         radii of the first snapshot]\n"
+      "      --mu X             friction coefficient (granum state --mu)\n"
+      "      --k X              normal stiffness for the non-dimensional\n"
+      "                         pressure (granum state --k) [none]\n"
+      "      --axis A           reference axis x, y, z or a,b,c [z]\n"
+      "      --title TEXT       the page's title [granum report]\n"
+      "      --format html|md   the page: HTML with inline SVG, or Markdown\n"
+      "                         with PNG images [html]\n"
+      "      --progress         say each step on stderr\n"
+      "  -h, --help             print this help and exit\n"
+      "  -V, --version          print the version and exit\n"
+      "\n"
+      "`man granum-report` documents every section, chart and number.\n";
+
+enum {
+  OPT_FROM_STATE = CLI_OPT_FIRST_FREE,
+  OPT_SECTION,
+  OPT_THEORY,
+  OPT_W,
+  OPT_MU,
+  OPT_K,
+  OPT_AXIS,
+  OPT_TITLE,
+  OPT_FORMAT,
+  OPT_PROGRESS
+};
+
+static int
+parse_sections(const char *s)
+{
+  if (strcmp(s, "all") == 0)
+    return SEC_ALL;
+  int bits = 0;
+  char buf[256];
+  snprintf(buf, sizeof buf, "%s", s);
+  char *save = NULL;
+  for (char *tok = strtok_r(buf, ",", &save); tok;
+       tok = strtok_r(NULL, ",", &save)) {
+    int found = 0;
+    for (int i = 0; section_names[i].name; i++)
+      if (strcmp(tok, section_names[i].name) == 0) {
+        bits |= section_names[i].bit;
+        found = 1;
+      }
+    if (!found)
+      return -1;
+  }
+  return bits ? bits : -1;
+}
+
+int
+main_report(int argc, char **argv)
+{
+  report R;
+  memset(&R, 0, sizeof R);
+  cli_init(&R.c, "report", argc, argv);
+  R.sections = SEC_ALL;
+  R.theory = "kumar2014:iso";
+  R.format = FMT_HTML;
+  static const struct option longopts[]
+      = { CLI_INPUT_LONGOPTS,
+          { "from-state", no_argument, NULL, OPT_FROM_STATE },
+          { "output", required_argument, NULL, 'o' },
+          { "section", required_argument, NULL, OPT_SECTION },
+          { "theory", required_argument, NULL, OPT_THEORY },
+          { "w", required_argument, NULL, OPT_W },
+          { "mu", required_argument, NULL, OPT_MU },
+          { "k", required_argument, NULL, OPT_K },
+          { "axis", required_argument, NULL, OPT_AXIS },
+          { "title", required_argument, NULL, OPT_TITLE },
+          { "format", required_argument, NULL, OPT_FORMAT },
+          { "progress", no_argument, NULL, OPT_PROGRESS },
+          { "help", no_argument, NULL, 'h' },
+          { "version", no_argument, NULL, 'V' },
+          { NULL, 0, NULL, 0 } };
+  double wval = NAN;
+  int opt;
+  opterr = 0;
+  while ((opt = getopt_long(argc, argv, ":F:o:hV", longopts, NULL)) != -1) {
+    double x;
+    switch (opt) {
+    case 'h':
+      fputs(usage_text, stdout);
+      return 0;
+    case 'V':
+      return cli_version(&R.c);
+    case 'F':
+    case CLI_OPT_INFORMAT:
+      R.in_format = optarg;
+      break;
+    case CLI_OPT_CONTACTS:
+      R.contacts = optarg;
+      break;
+    case CLI_OPT_MAP:
+      R.map = optarg;
+      break;
+    case CLI_OPT_PRESET:
+      R.preset = optarg;
+      break;
+    case OPT_FROM_STATE:
+      R.from_state = 1;
+      break;
+    case 'o':
+      R.outdir = optarg;
+      break;
+    case OPT_SECTION:
+      R.sections = parse_sections(optarg);
+      if (R.sections < 0)
+        cli_usage(&R.c,
+                  "--section: '%s' is not a list of read, state, "
+                  "theory, polar, pdf or all",
+                  optarg);
+      break;
+    case OPT_THEORY:
+      if (strcmp(optarg, "none") != 0 && strcmp(optarg, "kumar2014:iso") != 0
+          && strcmp(optarg, "kumar2014:uni") != 0
+          && strcmp(optarg, "kumar2014:dev") != 0)
+        cli_usage(&R.c,
+                  "--theory: '%s' is not kumar2014:iso, "
+                  "kumar2014:uni, kumar2014:dev or none",
+                  optarg);
+      R.theory = optarg;
+      break;
+    case OPT_W:
+      cli_option_double(&R.c, "--w", optarg, CLI_WIDTH, &wval);
+      R.w_opt = optarg;
+      break;
+    case OPT_MU:
+      cli_option_double(&R.c, "--mu", optarg, CLI_NONNEG, &x);
+      R.mu = optarg;
+      break;
+    case OPT_K:
+      cli_option_double(&R.c, "--k", optarg, CLI_POSITIVE, &x);
+      R.k = optarg;
+      break;
+    case OPT_AXIS: {
+      double ax[3];
+      if (strcmp(optarg, "x") && strcmp(optarg, "y") && strcmp(optarg, "z")
+          && cli_parse_axis(optarg, ax) != 0)
+        cli_usage(&R.c, "--axis: '%s' is not x, y, z or a,b,c", optarg);
+      R.axis = optarg;
+      break;
+    }
+    case OPT_TITLE:
+      R.title = optarg;
+      break;
+    case OPT_FORMAT:
+      if (strcmp(optarg, "html") == 0)
+        R.format = FMT_HTML;
+      else if (strcmp(optarg, "md") == 0)
+        R.format = FMT_MD;
+      else
+        cli_usage(&R.c, "--format: '%s' is not html or md", optarg);
+      break;
+    case OPT_PROGRESS:
+      R.progress = 1;
+      break;
+    default:
+      cli_getopt_error(&R.c, opt, argv);
+      break;
+    }
+  }
+  R.nfiles = argc - optind;
+  R.files = argv + optind;
+  if (!R.outdir)
+    cli_usage(&R.c, "-o DIR is required (the report is a directory)");
+  if (R.nfiles == 0)
+    cli_usage(&R.c, "no input: give one or more dumps (or state tables "
+                    "with --from-state)");
+  if (R.from_state && (R.contacts || R.map || R.preset || R.in_format))
+    cli_usage(&R.c, "--from-state reads tables: the dump options -F, "
+                    "--contacts, --map, --preset do not apply");
+  if (R.c.nerrors)
+    return cli_usage_exit(&R.c);
+
+  find_self(&R, argv[0]);
+  /* the directory being written: a sibling of DIR */
+  snprintf(R.tmp, sizeof R.tmp, "%s.tmp.XXXXXX", R.outdir);
+  if (!mkdtemp(R.tmp)) {
+    cli_error(&R.c, "%s: cannot make a directory beside it: %s", R.outdir,
+              strerror(errno));
+    return CLI_EXIT_INPUT;
+  }
+  /* the children get absolute input paths (they run in the directory) */
+  char **abs = calloc((size_t)R.nfiles, sizeof *abs);
+  char *abs_contacts = NULL;
+  int status = CLI_EXIT_INPUT;
+  if (!abs)
+    goto done;
+  for (int i = 0; i < R.nfiles; i++) {
+    abs[i] = R.files[i][0] == '/' || strcmp(R.files[i], "-") == 0
+                 ? strdup(R.files[i])
+                 : realpath(R.files[i], NULL);
+    if (!abs[i]) {
+      cli_error(&R.c, "%s: %s", R.files[i], strerror(errno));
+      goto done;
+    }
+  }
+  if (R.contacts) {
+    abs_contacts = realpath(R.contacts, NULL);
+    if (!abs_contacts) {
+      cli_error(&R.c, "%s: %s", R.contacts, strerror(errno));
+      goto done;
+    }
+  }
+  char **user_files = R.files;
+  const char *user_contacts = R.contacts;
+  R.files = abs;
+  R.contacts = abs_contacts;
+  in_dir(&R, R.logpath, sizeof R.logpath, "report.log");
+  {
+    args A = { .n = 0 };
+    arg(&A, "gnuplot");
+    arg(&A, "--version");
+    R.have_gnuplot = run(&R, NULL, A.a) == 0;
+  }
+
+  /* 1. the state of every snapshot */
+  progress(&R, "state");
+  table st = { 0 }, poly = { 0 };
+  char path[PATH_MAX];
+  in_dir(&R, path, sizeof path, "state.tsv");
+  if (R.from_state) {
+    /* the first table is the state (several: their rows in turn) */
+    FILE *out = fopen(path, "w");
+    int ok = out != NULL;
+    for (int i = 0; ok && i < R.nfiles; i++) {
+      FILE *in = fopen(R.files[i], "r");
+      if (!in) {
+        cli_error(&R.c, "%s: %s", user_files[i], strerror(errno));
+        ok = 0;
+        break;
+      }
+      char line[65536];
+      int names_seen = 0;
+      while (fgets(line, sizeof line, in)) {
+        if (line[0] == '#') {
+          if (i == 0)
+            fputs(line, out);
+          continue;
+        }
+        if (!names_seen) {
+          names_seen = 1;
+          if (i > 0)
+            continue;
+        }
+        fputs(line, out);
+      }
+      fclose(in);
+    }
+    if (out && fclose(out) != 0)
+      ok = 0;
+    if (!ok)
+      goto done;
+  } else {
+    args A;
+    args_granum(&R, &A, "state");
+    args_input(&R, &A);
+    if (R.mu) {
+      arg(&A, "--mu");
+      arg(&A, R.mu);
+    }
+    if (R.k) {
+      arg(&A, "--k");
+      arg(&A, R.k);
+    }
+    if (R.axis) {
+      arg(&A, "--axis");
+      arg(&A, R.axis);
+    }
+    arg(&A, "-o");
+    arg(&A, "state.tsv");
+    args_files(&R, &A);
+    int rc = run(&R, NULL, A.a);
+    if (rc != 0) {
+      /* the input is bad: say what granum state said */
+      cli_error(&R.c,
+                "granum state failed on the input (exit %d); its "
+                "message:",
+                rc);
+      FILE *log = fopen(R.logpath, "r");
+      if (log) {
+        char line[1024];
+        while (fgets(line, sizeof line, log))
+          if (line[0] != '$')
+            fputs(line, stderr);
+        fclose(log);
+      }
+      status = rc == 2   ? CLI_EXIT_USAGE
+               : rc == 3 ? CLI_EXIT_NUMERIC
+                         : CLI_EXIT_INPUT;
+      goto done;
+    }
+  }
+  if (table_load(path, &st) != 0 || st.nrows == 0) {
+    cli_error(&R.c, "%s: no snapshot could be read", user_files[0]);
+    table_free(&st);
+    goto done;
+  }
+  if (table_col(&st, "step") < 0 || table_col(&st, "nu") < 0) {
+    cli_error(&R.c, "%s: not a granum state table (no step or nu column)",
+              user_files[0]);
+    table_free(&st);
+    goto done;
+  }
+
+  /* 2. the size distribution from the first snapshot's radii */
+  int poly_ok = 0;
+  if (!R.from_state) {
+    progress(&R, "poly");
+    args A;
+    args_granum(&R, &A, "poly");
+    arg(&A, "--dump");
+    arg(&A, R.files[0]);
+    args_input(&R, &A);
+    arg(&A, "-o");
+    arg(&A, "poly.tsv");
+    in_dir(&R, path, sizeof path, "poly.tsv");
+    poly_ok = run(&R, NULL, A.a) == 0 && table_load(path, &poly) == 0
+              && poly.nrows > 0;
+  }
+  double w = isfinite(wval) || R.w_opt ? wval
+             : poly_ok                 ? table_get(&poly, 0, "w")
+                                       : NAN;
+
+  /* 3. the page */
+  in_dir(&R, path, sizeof path,
+         R.format == FMT_HTML ? "index.html" : "index.md");
+  R.page = fopen(path, "w");
+  if (!R.page) {
+    cli_error(&R.c, "%s: %s", path, strerror(errno));
+    table_free(&st);
+    table_free(&poly);
+    goto done;
+  }
+  page_begin(&R);
+  page_provenance(&R);
+  if (!R.have_gnuplot)
+    missing(&R, "every chart: gnuplot was not found (the tables and the "
+                "charts' scripts are written all the same)");
+  if (R.sections & SEC_READ) {
+    progress(&R, "section read");
+    section_read(&R, &st, &poly, poly_ok);
+  }
+  if (R.sections & SEC_STATE) {
+    progress(&R, "section state");
+    section_state(&R, &st);
+  }
+  if (R.sections & SEC_THEORY) {
+    progress(&R, "section theory");
+    section_theory(&R, &st, w);
+  }
+  int have_polar = (R.sections & (SEC_POLAR | SEC_PDF)) && !R.from_state
+                   && has_command(&R, "polar");
+  long ncontacts = 0;
+  for (size_t i = 0; i < st.nrows; i++)
+    ncontacts += (long)fmax(0, table_get(&st, i, "contacts"));
+  if (R.sections & SEC_POLAR) {
+    progress(&R, "section polar");
+    if (!R.from_state && ncontacts == 0) {
+      heading(&R, "polar", "The fabric's polar distribution");
+      missing(&R, "the dump has no contacts");
+    } else {
+      section_polar(&R, have_polar);
+    }
+  }
+  if (R.sections & SEC_PDF) {
+    progress(&R, "section pdf");
+    if (!R.from_state && ncontacts == 0) {
+      heading(&R, "pdf", "Force distributions");
+      missing(&R, "the dump has no contacts");
+    } else {
+      section_pdf(&R, have_polar);
+    }
+  }
+  page_end(&R);
+  table_free(&st);
+  table_free(&poly);
+  if (ferror(R.page) | (fclose(R.page) != 0)) {
+    R.page = NULL;
+    cli_error(&R.c, "%s: write error", path);
+    goto done;
+  }
+  R.page = NULL;
+  if (commit_dir(&R) != 0)
+    goto done;
+  R.tmp[0] = '\0';
+  printf("%s/%s\n", R.outdir, R.format == FMT_HTML ? "index.html" : "index.md");
+  status = fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_INPUT;
+  R.files = user_files;
+  R.contacts = user_contacts;
+done:
+  if (R.tmp[0])
+    rm_tree(R.tmp);
+  if (abs)
+    for (int i = 0; i < R.nfiles; i++)
+      free(abs[i]);
+  free(abs);
+  free(abs_contacts);
+  return status;
+}
