@@ -99,7 +99,7 @@ demo: tools/granum
 	@for s in $(DEMO_STEPS); do \
 	  GRANUM=$(abs_top_builddir)/tools/granum srcdir=$(abs_top_srcdir) \
 	  $(SHELL) $(srcdir)/$$s demo-out || exit 1; done
-	@echo "demo: tables written to demo-out/"
+	@echo "demo: done (the page: demo-out/report/index.html)"
 
 # ---- modules ---------------------------------------------------------------
 include mk/tensor.am

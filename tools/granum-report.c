@@ -32,7 +32,6 @@
 #include <unistd.h>
 
 #include <granum/gn_common.h>
-#include <granum/gn_table.h>
 
 #include "cli.h"
 
@@ -56,71 +55,130 @@ static const struct {
 
 enum { FMT_HTML, FMT_MD };
 
-/* ---- a table read back whole (the report's tables are small) ------------- */
+/* ---- a table read back whole (the report's tables are small) -------------
+ * Cells are kept as text: some tables have word columns (granum polar
+ * fit's quantity and method); numbers are read with strtod when asked.
+ * '#' lines and blank lines (block separators) are skipped; the first
+ * other line names the columns. */
 typedef struct {
   size_t ncols, nrows;
   char **names;
-  double *v; /* nrows x ncols */
+  char **cells; /* nrows x ncols, each into text */
+  char *text;   /* the data, NUL-separated */
 } table;
 
 static void
 table_free(table *t)
 {
-  if (t->names)
-    for (size_t k = 0; k < t->ncols; k++)
-      free(t->names[k]);
   free(t->names);
-  free(t->v);
+  free(t->cells);
+  free(t->text);
   memset(t, 0, sizeof *t);
 }
 
-/* Read the whole table at path; 0 on success (an empty table is a
- * success with nrows = 0), -1 otherwise. */
+/* Split line (modified in place) at TABs into at most max fields. */
+static size_t
+split_tabs(char *line, char **f, size_t max)
+{
+  size_t n = 0;
+  char *p = line;
+  for (;;) {
+    if (n < max)
+      f[n] = p;
+    n++;
+    char *tab = strchr(p, '\t');
+    if (!tab)
+      break;
+    *tab = '\0';
+    p = tab + 1;
+  }
+  return n;
+}
+
+/* Read the whole table at path; 0 on success (a table with no data row is
+ * a success with nrows = 0), -1 otherwise (no file, no line of names, a
+ * row with another number of fields). */
 static int
 table_load(const char *path, table *t)
 {
   memset(t, 0, sizeof *t);
-  gn_table_reader *r = NULL;
-  gn_errctx e;
-  gn_errctx_clear(&e);
-  if (gn_table_reader_open(&r, path, NULL, &e) != GN_OK)
+  FILE *fp = fopen(path, "r");
+  if (!fp)
     return -1;
-  gn_table_reader_allow_nonfinite(r, 1);
-  t->ncols = gn_table_reader_ncols(r);
-  t->names = calloc(t->ncols ? t->ncols : 1, sizeof *t->names);
-  if (!t->names)
-    goto fail;
-  for (size_t k = 0; k < t->ncols; k++) {
-    t->names[k] = strdup(gn_table_reader_colname(r, k));
-    if (!t->names[k])
-      goto fail;
-  }
-  size_t cap = 0;
-  double *row = malloc((t->ncols ? t->ncols : 1) * sizeof *row);
-  if (!row)
-    goto fail;
-  int st;
-  while ((st = gn_table_reader_next(r, row, &e)) == GN_OK) {
-    if (t->nrows == cap) {
-      size_t nc = cap ? 2 * cap : 64;
-      double *nv = realloc(t->v, nc * t->ncols * sizeof *nv);
-      if (!nv) {
-        free(row);
-        goto fail;
+  /* the whole file: the tables of a report are small */
+  size_t cap = 0, len = 0;
+  char buf[65536];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, fp)) > 0) {
+    if (len + n + 2 > cap) {
+      size_t nc = cap ? 2 * cap : 65536;
+      while (nc < len + n + 2)
+        nc *= 2;
+      char *nt = realloc(t->text, nc);
+      if (!nt) {
+        fclose(fp);
+        table_free(t);
+        return -1;
       }
-      t->v = nv;
+      t->text = nt;
       cap = nc;
     }
-    memcpy(t->v + t->nrows * t->ncols, row, t->ncols * sizeof *row);
-    t->nrows++;
+    memcpy(t->text + len, buf, n);
+    len += n;
   }
-  free(row);
-  gn_table_reader_close(&r);
-  return st == GN_EOF ? 0 : -1;
-fail:
-  gn_table_reader_close(&r);
-  table_free(t);
-  return -1;
+  int err = ferror(fp);
+  fclose(fp);
+  if (err || !t->text) {
+    table_free(t);
+    return -1;
+  }
+  t->text[len] = '\0';
+  size_t rowcap = 0;
+  char *line = t->text;
+  while (*line) {
+    char *nl = strchr(line, '\n');
+    char *next = nl ? nl + 1 : line + strlen(line);
+    if (nl)
+      *nl = '\0';
+    if (line[0] == '#' || line[0] == '\0') {
+      line = next;
+      continue;
+    }
+    if (!t->names) {
+      size_t nf = 1;
+      for (const char *q = line; *q; q++)
+        nf += *q == '\t';
+      t->names = malloc(nf * sizeof *t->names);
+      if (!t->names) {
+        table_free(t);
+        return -1;
+      }
+      t->ncols = split_tabs(line, t->names, nf);
+    } else {
+      if (t->nrows == rowcap) {
+        size_t nc = rowcap ? 2 * rowcap : 64;
+        char **ncells = realloc(t->cells, nc * t->ncols * sizeof *ncells);
+        if (!ncells) {
+          table_free(t);
+          return -1;
+        }
+        t->cells = ncells;
+        rowcap = nc;
+      }
+      if (split_tabs(line, t->cells + t->nrows * t->ncols, t->ncols)
+          != t->ncols) {
+        table_free(t);
+        return -1;
+      }
+      t->nrows++;
+    }
+    line = next;
+  }
+  if (!t->names) {
+    table_free(t);
+    return -1;
+  }
+  return 0;
 }
 
 static long
@@ -132,13 +190,38 @@ table_col(const table *t, const char *name)
   return -1;
 }
 
-static double
-table_get(const table *t, size_t row, const char *name)
+/* The cell's text, or NULL without such a column or row. */
+static const char *
+table_str(const table *t, size_t row, const char *name)
 {
   long k = table_col(t, name);
   if (k < 0 || row >= t->nrows)
+    return NULL;
+  return t->cells[row * t->ncols + (size_t)k];
+}
+
+/* The cell as a number (NaN when missing or not a number). */
+static double
+table_get(const table *t, size_t row, const char *name)
+{
+  const char *s = table_str(t, row, name);
+  if (!s || !*s)
     return NAN;
-  return t->v[row * t->ncols + (size_t)k];
+  char *end;
+  double v = strtod(s, &end);
+  return *end ? NAN : v;
+}
+
+/* The number of snapshot blocks of a table with a step column (gnuplot's
+ * `index` counts them from 0). */
+static size_t
+count_blocks(const table *t)
+{
+  size_t n = 0;
+  for (size_t i = 0; i < t->nrows; i++)
+    if (i == 0 || table_get(t, i, "step") != table_get(t, i - 1, "step"))
+      n++;
+  return n ? n : 1;
 }
 
 /* ---- the report's state ----------------------------------------------------
@@ -1104,20 +1187,22 @@ section_polar(report *R, int have_polar)
           "normals' density (imole-2014 Eq. 25) in the last snapshot, by "
           "each method of granum-polar(1):");
   static const char *const heads[]
-      = { "row",        "eps2", "eps2 error", "eps4",
-          "eps4 error", "eps6", "eps6 error" };
-  numbers_begin(R, heads, 7);
+      = { "method", "order",      "eps2", "eps2 error",
+          "eps4",   "eps4 error", "eps6", "eps6 error" };
+  numbers_begin(R, heads, 8);
   long ks = table_col(&pf, "step");
   double laststep = ks >= 0 ? table_get(&pf, pf.nrows - 1, "step") : NAN;
   size_t moment_row = pf.nrows;
   for (size_t i = 0; i < pf.nrows; i++) {
-    if (ks >= 0 && table_get(&pf, i, "step") != laststep)
+    const char *q = table_str(&pf, i, "quantity");
+    const char *m = table_str(&pf, i, "method");
+    if ((ks >= 0 && table_get(&pf, i, "step") != laststep)
+        || (q && strcmp(q, "contacts") != 0) || !m)
       continue;
-    if (moment_row == pf.nrows)
+    if (strcmp(m, "moment") == 0)
       moment_row = i;
-    char lab[32];
-    snprintf(lab, sizeof lab, "%zu", i);
-    row_begin(R, lab);
+    row_begin(R, m);
+    cell_num(R, "polar-fit.tsv", &pf, i, "order");
     cell_num(R, "polar-fit.tsv", &pf, i, "eps2");
     cell_num(R, "polar-fit.tsv", &pf, i, "eps2_err");
     cell_num(R, "polar-fit.tsv", &pf, i, "eps4");
@@ -1127,9 +1212,71 @@ section_polar(report *R, int have_polar)
     row_end(R);
   }
   numbers_end(R);
+  para(R, "order: the lowest order of Eq. 25 that the Wald test of "
+          "granum-polar(1) accepts at the 5 %% level; the descriptors above "
+          "it are 0.");
   link_table(R, "polar-fit.tsv",
              "granum polar fit, one row per snapshot and "
              "method (the method column names it)");
+  /* the rose of the last snapshot, with the density of the moment estimate */
+  args_granum(R, &A, "polar");
+  arg(&A, "rose");
+  args_input(R, &A);
+  if (R->axis) {
+    arg(&A, "--axis");
+    arg(&A, R->axis);
+  }
+  arg(&A, "-o");
+  arg(&A, "polar-rose.tsv");
+  args_files(R, &A);
+  table rose = { 0 };
+  in_dir(R, path, sizeof path, "polar-rose.tsv");
+  if (run(R, NULL, A.a) == 0 && table_load(path, &rose) == 0
+      && rose.nrows > 0) {
+    chart ch;
+    if (chart_begin(R, &ch, "rose",
+                    "theta: angle of the contact normal to the axis (degrees)",
+                    "P(theta)")
+        == 0) {
+      double e[3] = { NAN, NAN, NAN };
+      if (moment_row < pf.nrows) {
+        e[0] = table_get(&pf, moment_row, "eps2");
+        e[1] = table_get(&pf, moment_row, "eps4");
+        e[2] = table_get(&pf, moment_row, "eps6");
+      }
+      /* Eq. 25 with Y_l = c_l P_l (c = 2, 8, 16) and a0 = 1/2 */
+      fprintf(ch.fp,
+              "c(t) = cos(t*pi/180)\n"
+              "P2(x) = (3*x**2 - 1)/2\n"
+              "P4(x) = (35*x**4 - 30*x**2 + 3)/8\n"
+              "P6(x) = (231*x**6 - 315*x**4 + 105*x**2 - 5)/16\n"
+              "f(t) = 0.5*(1 + %.17g*2*P2(c(t)) + %.17g*8*P4(c(t)) + "
+              "%.17g*16*P6(c(t)))\n"
+              "set xrange [0:90]\n"
+              "# blocks after the first have no line of names: columns by "
+              "number\n"
+              "set datafile nocolumnheaders\n"
+              "plot 'polar-rose.tsv' index %zu using %ld:%ld:%ld "
+              "with yerrorbars pt 7 ps 0.7 title 'P(theta), last snapshot "
+              "(granum polar rose)', \\\n     f(x) with lines lw 2 title "
+              "'Eq. 25 with the moment estimates'\n",
+              isfinite(e[0]) ? e[0] : 0, isfinite(e[1]) ? e[1] : 0,
+              isfinite(e[2]) ? e[2] : 0, count_blocks(&rose) - 1,
+              table_col(&rose, "theta") + 1, table_col(&rose, "P") + 1,
+              table_col(&rose, "P_err") + 1);
+      figure(R, &ch, chart_end(R, &ch) == 0,
+             "Probability density of the contact normals' angle to the axis "
+             "in the last snapshot, bins of constant width normalised by "
+             "their exact solid angle (imole-2014 App. A.1), with the "
+             "density of Eq. 25 at the moment estimates of eps2, eps4, "
+             "eps6.");
+    }
+    link_table(R, "polar-rose.tsv",
+               "granum polar rose, one block per snapshot");
+  } else {
+    missing(R, "the rose: granum polar rose failed (see report.log)");
+  }
+  table_free(&rose);
   /* the stiffness those descriptors predict */
   if (moment_row < pf.nrows) {
     double e2 = table_get(&pf, moment_row, "eps2"),
@@ -1207,9 +1354,35 @@ section_pdf(report *R, int have_polar)
     table_free(&t);
     return;
   }
+  chart ch;
+  if (chart_begin(R, &ch, "pdf", "f_n/<f_n> (all contacts)", "PDF") == 0) {
+    size_t last = count_blocks(&t) - 1;
+    long fc = table_col(&t, "f") + 1;
+    fprintf(ch.fp,
+            "set logscale y\n"
+            "# blocks after the first have no line of names: columns by "
+            "number\n"
+            "set datafile nocolumnheaders\n"
+            "plot 'pdf.tsv' index %zu using %ld:%ld with linespoints pt 7 "
+            "ps 0.6 lw 2 title 'all contacts', \\\n"
+            "     '' index %zu using %ld:%ld with linespoints pt 4 ps 0.6 "
+            "dt 2 title 'cone about x', \\\n"
+            "     '' index %zu using %ld:%ld with linespoints pt 6 ps 0.6 "
+            "dt 3 title 'cone about y', \\\n"
+            "     '' index %zu using %ld:%ld with linespoints pt 8 ps 0.6 "
+            "dt 4 title 'cone about z'\n",
+            last, fc, table_col(&t, "Pn_all") + 1, last, fc,
+            table_col(&t, "Pn_1") + 1, last, fc, table_col(&t, "Pn_2") + 1,
+            last, fc, table_col(&t, "Pn_3") + 1);
+    figure(R, &ch, chart_end(R, &ch) == 0,
+           "Normalised normal-force PDFs in the last snapshot, for all "
+           "contacts and for the contacts in the cones |n.a| > 0.8 about each "
+           "axis (imole-2014 §IV F; granum-polar(1) pdf). Bins without a "
+           "contact are not drawn (log scale).");
+  }
   link_table(R, "pdf.tsv",
              "granum polar pdf: normal-force PDFs in cones about the axes and "
-             "for all contacts (imole-2014 §IV F)");
+             "for all contacts (imole-2014 §IV F), one block per snapshot");
   table_free(&t);
 }
 
