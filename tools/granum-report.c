@@ -1598,8 +1598,7 @@ main_report(int argc, char **argv)
           { NULL, 0, NULL, 0 } };
   double wval = NAN;
   int opt;
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, ":F:o:hV", longopts, NULL)) != -1) {
+  while ((opt = cli_getopt(&R.c, argc, argv, ":F:o:hV", longopts)) != -1) {
     double x;
     switch (opt) {
     case 'h':
@@ -1678,8 +1677,7 @@ main_report(int argc, char **argv)
     case OPT_PROGRESS:
       R.progress = 1;
       break;
-    default:
-      cli_getopt_error(&R.c, opt, argv);
+    default: /* '?' or ':': cli_getopt collected the usage error */
       break;
     }
   }
