@@ -18,5 +18,6 @@
 #include "gn_fit.h"
 #include "gn_dem.h"
 #include "gn_polar.h"
+#include "gn_model.h"
 
 #endif /* GRANUM_H */
