@@ -57,7 +57,7 @@ table_path(size_t n, const double *ev, const double *ed)
 {
   gn_model_path p;
   memset(&p, 0, sizeof p);
-  p.kind = GN_MODEL_PATH_TABLE;
+  p.kind = GN_MODEL_PATH_KIND_TABLE;
   p.n = n;
   for (size_t i = 0; i < n; i++) {
     pt_t[i] = (double)i;
@@ -118,8 +118,8 @@ test_reduced_d2(void)
   for (int lmm = 0; lmm < 2; lmm++) {
     gn_model_opts o;
     gn_model_opts_init(&o);
-    o.kind = GN_MODEL_REDUCED;
-    o.method = GN_MODEL_CVODE;
+    o.kind = GN_MODEL_KIND_REDUCED;
+    o.method = GN_MODEL_METHOD_CVODE;
     o.lmm = (gn_model_lmm)lmm;
     o.rtol = 1e-13;
     o.atol = 1e-14;
@@ -137,7 +137,7 @@ test_reduced_d2(void)
       es = ds > es || isnan(ds) ? ds : es;
       ef = df > ef || isnan(df) ? df : ef;
     }
-    tap_ok(st == GN_OK && s.used == GN_MODEL_CVODE && es <= 1e-10
+    tap_ok(st == GN_OK && s.used == GN_MODEL_METHOD_CVODE && es <= 1e-10
                && ef <= 1e-10,
            "reduced model, D2 load/unload, CVODE %s: s_dev, F_dev = Eq. 16, "
            "17 to 1e-10 (max err %.2g, %.2g; %ld steps)",
@@ -148,7 +148,7 @@ test_reduced_d2(void)
   /* the closed form of the library */
   gn_model_opts o;
   gn_model_opts_init(&o);
-  o.kind = GN_MODEL_REDUCED;
+  o.kind = GN_MODEL_KIND_REDUCED;
   gn_model_stats s;
   gn_errctx e;
   int st = run(&o, &in, &p, n, &s, &e);
@@ -159,7 +159,7 @@ test_reduced_d2(void)
     double ds = fabs(out[k].s_dev - rs);
     es = ds > es || isnan(ds) ? ds : es;
   }
-  tap_ok(st == GN_OK && s.used == GN_MODEL_CLOSED && es <= 1e-15,
+  tap_ok(st == GN_OK && s.used == GN_MODEL_METHOD_CLOSED && es <= 1e-15,
          "reduced model, D2, method auto: the closed form (max err %.2g)", es);
   /* P of the reduced model is the isotropic law at nu0 */
   gn_result pr;
@@ -193,7 +193,7 @@ test_cyclic(void)
 {
   gn_model_path p;
   memset(&p, 0, sizeof p);
-  p.kind = GN_MODEL_PATH_SINE;
+  p.kind = GN_MODEL_PATH_KIND_SINE;
   p.amp_dev = 0.05;
   p.period = 1;
   p.t_end = 3;
@@ -205,13 +205,13 @@ test_cyclic(void)
   grid(0, 3, n);
   gn_model_opts o;
   gn_model_opts_init(&o);
-  o.kind = GN_MODEL_REDUCED;
+  o.kind = GN_MODEL_KIND_REDUCED;
   gn_model_stats sc, sv;
   gn_errctx e;
   int st1 = run(&o, &in, &p, n, &sc, &e);
   static gn_model_point ref[NMAX];
   memcpy(ref, out, n * sizeof *out);
-  o.method = GN_MODEL_CVODE;
+  o.method = GN_MODEL_METHOD_CVODE;
   o.rtol = 1e-12;
   o.atol = 1e-14;
   int st2 = run(&o, &in, &p, n, &sv, &e);
@@ -220,7 +220,7 @@ test_cyclic(void)
     double d = fabs(out[k].s_dev - ref[k].s_dev);
     es = d > es || isnan(d) ? d : es;
   }
-  tap_ok(st1 == GN_OK && st2 == GN_OK && sc.used == GN_MODEL_CLOSED
+  tap_ok(st1 == GN_OK && st2 == GN_OK && sc.used == GN_MODEL_METHOD_CLOSED
              && es <= 1e-10 && sv.roots == 6,
          "cyclic pure shear, 3 cycles: CVODE with rootfinding at the 6 "
          "reversals = closed form to 1e-10 (err %.2g, roots %ld)",
@@ -231,7 +231,7 @@ test_cyclic(void)
       ref[150].s_dev < 0 && ref[150].direction == -1 && ref[0].direction == 1,
       "cyclic: s_dev negative at t = 3/4 (%.4g), direction -1", ref[150].s_dev);
   /* the full model on the same path: runs, reverses, stays finite */
-  o.kind = GN_MODEL_FULL;
+  o.kind = GN_MODEL_KIND_FULL;
   o.rtol = 1e-8;
   int st3 = run(&o, &in, &p, n, &sv, &e);
   int fin = 1;
@@ -299,17 +299,17 @@ test_full_departs(void)
    * factor of A d eps_v only, with G^oct derived) */
   static gn_model_point k14[NMAX];
   memcpy(k14, out, n * sizeof *out);
-  o.form = GN_MODEL_LUDING;
+  o.form = GN_MODEL_FORM_LUDING;
   st = run(&o, &in, &p, n, NULL, &e);
   tap_near(out[n - 1].s_dev, k14[n - 1].s_dev, 1e-7, 0,
            "D2: forms kumar2014 and luding agree (G^oct derived)");
   /* ... and not on the uniaxial path */
   double evu[2] = { 0, 0.1 }, edu[2] = { 0, 0.1 };
   p = table_path(2, evu, edu);
-  o.form = GN_MODEL_KUMAR2014;
+  o.form = GN_MODEL_FORM_KUMAR2014;
   run(&o, &in, &p, n, NULL, &e);
   double a = out[n - 1].sdev_stress;
-  o.form = GN_MODEL_LUDING;
+  o.form = GN_MODEL_FORM_LUDING;
   st = run(&o, &in, &p, n, NULL, &e);
   tap_ok(st == GN_OK && fabs(out[n - 1].sdev_stress - a) > 1e-6 * fabs(a),
          "uniaxial: the forms differ (sigma_dev %.6g vs %.6g)",
@@ -317,7 +317,7 @@ test_full_departs(void)
   /* uniaxial stress tensor: szz - sxx = sigma_dev, trace/3 = P */
   double d3[3];
   double dv, dd;
-  gn_model_direction(GN_MODEL_UNIAXIAL, &dv, &dd, d3);
+  gn_model_direction(GN_MODEL_DIRNAME_UNIAXIAL, &dv, &dd, d3);
   p.dir[0] = d3[0];
   p.dir[1] = d3[1];
   p.dir[2] = d3[2];
@@ -360,7 +360,7 @@ test_limits(void)
   /* starting beyond the limit state (s0 > s^max, S < 0) relaxes back */
   in.sdev0 = 2 * qv[0];
   gn_model_opts_init(&o);
-  o.kind = GN_MODEL_REDUCED;
+  o.kind = GN_MODEL_KIND_REDUCED;
   st = run(&o, &in, &p, n, NULL, &e);
   tap_near(out[n - 1].s_dev, qv[0], 1e-12, 0,
            "s_dev0 = 2 s^max (S < 0): relaxes to s^max");
@@ -437,7 +437,7 @@ test_jamming(void)
   double ev3[2] = { 0, b }, ed3[2] = { 0, b };
   p = table_path(2, ev3, ed3);
   grid(0, 1, n);
-  o.kind = GN_MODEL_FULL;
+  o.kind = GN_MODEL_KIND_FULL;
   st = run(&o, &in, &p, n, NULL, &e);
   tap_ok(st == GN_OK && out[n - 1].s_dev > 0 && out[n - 1].P > 0
              && isfinite(out[n - 1].s_dev),
@@ -495,14 +495,14 @@ test_errors(void)
   gn_model_opts o;
   gn_model_opts_init(&o);
   gn_errctx e;
-  o.method = GN_MODEL_CLOSED;
+  o.method = GN_MODEL_METHOD_CLOSED;
   int st = run(&o, &in, &p, n, NULL, &e);
   tap_ok(st == GN_EINVAL, "closed form on the uniaxial path: GN_EINVAL");
   double ev2[2] = { 0, 0 };
   p = table_path(2, ev2, ed);
   st = run(&o, &in, &p, n, NULL, &e);
   tap_ok(st == GN_EINVAL, "closed form with the full model: GN_EINVAL");
-  o.method = GN_MODEL_CVODE;
+  o.method = GN_MODEL_METHOD_CVODE;
   o.max_steps = 1;
   st = run(&o, &in, &p, n, NULL, &e);
   tap_ok(st == GN_ESOLVER && strstr(e.msg, "CV_TOO_MUCH_WORK") != NULL,
@@ -530,10 +530,11 @@ test_errors(void)
   tap_ok(st == GN_EINVAL, "an output time outside the path: GN_EINVAL");
   gn_model_kind k;
   gn_model_form f;
-  tap_ok(gn_model_kind_parse("reduced", &k) == GN_OK && k == GN_MODEL_REDUCED
-             && gn_model_form_parse("LUDING", &f) == GN_OK
-             && f == GN_MODEL_LUDING && gn_model_kind_parse("x", &k) != GN_OK,
-         "names parse");
+  tap_ok(
+      gn_model_kind_parse("reduced", &k) == GN_OK && k == GN_MODEL_KIND_REDUCED
+          && gn_model_form_parse("LUDING", &f) == GN_OK
+          && f == GN_MODEL_FORM_LUDING && gn_model_kind_parse("x", &k) != GN_OK,
+      "names parse");
 }
 
 int

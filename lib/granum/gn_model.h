@@ -51,20 +51,20 @@ extern "C" {
 #endif
 
 typedef enum {
-  GN_MODEL_FULL = 0,   /* Eq. 15: y = (P, sigma_dev, A) */
-  GN_MODEL_REDUCED = 1 /* Eqs. 16, 17 as ODEs: y = (s_dev, F_dev),
+  GN_MODEL_KIND_FULL = 0,   /* Eq. 15: y = (P, sigma_dev, A) */
+  GN_MODEL_KIND_REDUCED = 1 /* Eqs. 16, 17 as ODEs: y = (s_dev, F_dev),
                           P = the isotropic law of Eq. 10 */
 } gn_model_kind;
 typedef enum {
-  GN_MODEL_KUMAR2014 = 0, /* d sigma_dev = D A d eps_v + G S d eps_dev */
-  GN_MODEL_LUDING = 1     /* d sigma_dev = A d eps_v + D G S d eps_dev */
+  GN_MODEL_FORM_KUMAR2014 = 0, /* d sigma_dev = D A d eps_v + G S d eps_dev */
+  GN_MODEL_FORM_LUDING = 1     /* d sigma_dev = A d eps_v + D G S d eps_dev */
 } gn_model_form;
 typedef enum {
-  GN_MODEL_AUTO = 0,  /* closed form where exact, CVODE elsewhere */
-  GN_MODEL_CVODE = 1, /* CVODE */
-  GN_MODEL_CLOSED = 2 /* closed form: reduced model, constant volume */
+  GN_MODEL_METHOD_AUTO = 0,  /* closed form where exact, CVODE elsewhere */
+  GN_MODEL_METHOD_CVODE = 1, /* CVODE */
+  GN_MODEL_METHOD_CLOSED = 2 /* closed form: reduced model, constant volume */
 } gn_model_method;
-typedef enum { GN_MODEL_BDF = 0, GN_MODEL_ADAMS = 1 } gn_model_lmm;
+typedef enum { GN_MODEL_LMM_BDF = 0, GN_MODEL_LMM_ADAMS = 1 } gn_model_lmm;
 
 /* "full"|"reduced", "kumar2014"|"luding", "auto"|"cvode"|"closed",
  * "bdf"|"adams" -> enum value; GN_EINVAL for others.  *_name the reverse. */
@@ -123,8 +123,8 @@ int gn_model_moduli_at(const gn_model_params *p, gn_model_form form, double nu,
  *        the stress tensor sigma = P I + sigma_dev dir; NaN when the path
  *        has none. */
 typedef enum {
-  GN_MODEL_PATH_TABLE = 0,
-  GN_MODEL_PATH_SINE = 1
+  GN_MODEL_PATH_KIND_TABLE = 0,
+  GN_MODEL_PATH_KIND_SINE = 1
 } gn_model_path_kind;
 typedef struct {
   gn_model_path_kind kind;
@@ -139,10 +139,10 @@ typedef struct {
  * d3 (-1/2,-1/2,1).  Per unit eps: *dv = d eps_v, *dd = d eps_dev, and dir
  * the unit stress-deviator direction (iso: 0). */
 typedef enum {
-  GN_MODEL_ISO = 0,
-  GN_MODEL_UNIAXIAL = 1,
-  GN_MODEL_D2 = 2,
-  GN_MODEL_D3 = 3
+  GN_MODEL_DIRNAME_ISO = 0,
+  GN_MODEL_DIRNAME_UNIAXIAL = 1,
+  GN_MODEL_DIRNAME_D2 = 2,
+  GN_MODEL_DIRNAME_D3 = 3
 } gn_model_dirname;
 int gn_model_direction(gn_model_dirname d, double *dv, double *dd,
                        double dir[3]);
@@ -192,7 +192,7 @@ typedef struct {
 } gn_model_point;
 
 typedef struct {
-  gn_model_method used; /* GN_MODEL_CLOSED or GN_MODEL_CVODE */
+  gn_model_method used; /* GN_MODEL_METHOD_CLOSED or GN_MODEL_METHOD_CVODE */
   long steps, rhs_evals, roots, restarts;
 } gn_model_stats;
 

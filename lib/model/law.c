@@ -80,10 +80,10 @@ gn_model_params_init(gn_model_params *p)
 void
 gn_model_opts_init(gn_model_opts *o)
 {
-  o->kind = GN_MODEL_FULL;
-  o->form = GN_MODEL_KUMAR2014;
-  o->method = GN_MODEL_AUTO;
-  o->lmm = GN_MODEL_BDF;
+  o->kind = GN_MODEL_KIND_FULL;
+  o->form = GN_MODEL_FORM_KUMAR2014;
+  o->method = GN_MODEL_METHOD_AUTO;
+  o->lmm = GN_MODEL_LMM_BDF;
   o->rtol = 1e-8;
   o->atol = 1e-12;
   o->max_steps = 100000;
@@ -103,9 +103,9 @@ gn_model_init_init(gn_model_init *i)
  * eps_v here, D = 3): kumar-2014 D A (1/3) d eps_v = A d eps_v and G S;
  * the slides A (1/3) d eps_v and D G S. */
 void
-gn_model_impl_form_factors(gn_model_form f, double *cA, double *cG)
+gni_model_form_factors(gn_model_form f, double *cA, double *cG)
 {
-  if (f == GN_MODEL_LUDING) {
+  if (f == GN_MODEL_FORM_LUDING) {
     *cA = 1.0 / 3.0;
     *cG = 3.0;
   } else {
@@ -158,10 +158,10 @@ gn_model_moduli_at(const gn_model_params *p, gn_model_form form, double nu,
     m->B = r.val;
   else
     return GN_EDOM;
-  if (qlaw(p, GN_JAM_SDEV_MAX, nu, p->sdevmax, &m->sdevmax) != GN_OK
-      || qlaw(p, GN_JAM_BETA_S, nu, p->betas, &m->betas) != GN_OK
-      || qlaw(p, GN_JAM_FDEV_MAX, nu, p->fdevmax, &m->fdevmax) != GN_OK
-      || qlaw(p, GN_JAM_BETA_F, nu, p->betaf, &m->betaf) != GN_OK)
+  if (qlaw(p, GN_JAM_QPARAM_SDEV_MAX, nu, p->sdevmax, &m->sdevmax) != GN_OK
+      || qlaw(p, GN_JAM_QPARAM_BETA_S, nu, p->betas, &m->betas) != GN_OK
+      || qlaw(p, GN_JAM_QPARAM_FDEV_MAX, nu, p->fdevmax, &m->fdevmax) != GN_OK
+      || qlaw(p, GN_JAM_QPARAM_BETA_F, nu, p->betaf, &m->betaf) != GN_OK)
     return GN_EDOM;
   if (!(m->sdevmax > 0) || !(m->betas >= 0) || !(m->betaf >= 0)
       || !isfinite(m->fdevmax))
@@ -172,7 +172,7 @@ gn_model_moduli_at(const gn_model_params *p, gn_model_form form, double nu,
   m->ascale = p->alpha0 * p->st.p0 * nu * m->C;
   m->amax = isnan(p->amax) ? m->ascale * m->fdevmax : p->amax;
   double cA, cG;
-  gn_model_impl_form_factors(form, &cA, &cG);
+  gni_model_form_factors(form, &cA, &cG);
   m->goct = isnan(p->goct) ? m->betas * m->sdevmax * P / cG : p->goct;
   if (!isfinite(m->B) || !isfinite(m->betaA) || !isfinite(m->amax)
       || (!isfinite(m->goct) && isfinite(P)))
@@ -187,19 +187,20 @@ int
 gn_model_direction(gn_model_dirname d, double *dv, double *dd, double dir[3])
 {
   switch (d) {
-  case GN_MODEL_ISO: /* E = eps (1,1,1) */
+  case GN_MODEL_DIRNAME_ISO: /* E = eps (1,1,1) */
     *dv = 3.0;
     *dd = 0.0;
     dir[0] = dir[1] = dir[2] = 0.0; /* no deviator */
     return GN_OK;
-  case GN_MODEL_UNIAXIAL: /* (0,0,1): deviator (-1,-1,2)/3, sqrt(3J2) = 1 */
-  case GN_MODEL_D3:       /* (-1/2,-1/2,1): traceless, sqrt(3J2) = 3/2 */
-    *dv = d == GN_MODEL_UNIAXIAL ? 1.0 : 0.0;
-    *dd = d == GN_MODEL_UNIAXIAL ? 1.0 : 1.5;
+  case GN_MODEL_DIRNAME_UNIAXIAL: /* (0,0,1): deviator (-1,-1,2)/3, sqrt(3J2) =
+                                     1 */
+  case GN_MODEL_DIRNAME_D3: /* (-1/2,-1/2,1): traceless, sqrt(3J2) = 3/2 */
+    *dv = d == GN_MODEL_DIRNAME_UNIAXIAL ? 1.0 : 0.0;
+    *dd = d == GN_MODEL_DIRNAME_UNIAXIAL ? 1.0 : 1.5;
     dir[0] = dir[1] = -1.0 / 3.0;
     dir[2] = 2.0 / 3.0;
     return GN_OK;
-  case GN_MODEL_D2: /* (-1,0,1): traceless, sqrt(3J2) = sqrt(3) */
+  case GN_MODEL_DIRNAME_D2: /* (-1,0,1): traceless, sqrt(3J2) = sqrt(3) */
     *dv = 0.0;
     *dd = sqrt(3.0);
     dir[0] = -1.0 / sqrt(3.0);
@@ -213,7 +214,7 @@ gn_model_direction(gn_model_dirname d, double *dv, double *dd, double dir[3])
 int
 gn_model_path_check(const gn_model_path *p, gn_errctx *e)
 {
-  if (p->kind == GN_MODEL_PATH_SINE) {
+  if (p->kind == GN_MODEL_PATH_KIND_SINE) {
     if (!(p->period > 0) || !isfinite(p->period) || !(p->t_end > 0)
         || !isfinite(p->t_end) || !isfinite(p->amp_v) || !isfinite(p->amp_dev))
       return gn_error_set(e, GN_EINVAL, NULL, 0,
@@ -221,7 +222,7 @@ gn_model_path_check(const gn_model_path *p, gn_errctx *e)
                           "amplitudes finite");
     return GN_OK;
   }
-  if (p->kind != GN_MODEL_PATH_TABLE)
+  if (p->kind != GN_MODEL_PATH_KIND_TABLE)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "unknown path kind");
   if (p->n < 2 || !p->t || !p->eps_v || !p->eps_dev)
     return gn_error_set(e, GN_EINVAL, NULL, 0,
@@ -246,7 +247,7 @@ gn_model_path_check(const gn_model_path *p, gn_errctx *e)
 
 /* the segment [t[i], t[i+1]] holding t (the last one for t >= t[n-1]) */
 size_t
-gn_model_impl_segment(const gn_model_path *p, double t)
+gni_model_segment(const gn_model_path *p, double t)
 {
   size_t lo = 0, hi = p->n - 1;
   if (t >= p->t[hi - 1])
@@ -265,12 +266,12 @@ void
 gn_model_path_eval(const gn_model_path *p, double t, double *ev, double *ed,
                    double *dev, double *ded)
 {
-  if (p->kind == GN_MODEL_PATH_SINE) {
+  if (p->kind == GN_MODEL_PATH_KIND_SINE) {
     double w = 2.0 * M_PI / p->period;
     double s = sin(w * t), c = cos(w * t);
-    *ev = p->amp_v * s;
+    *ev = p->amp_v != 0 ? p->amp_v * s : 0.0;
     *ed = p->amp_dev * s;
-    *dev = p->amp_v * w * c;
+    *dev = p->amp_v != 0 ? p->amp_v * w * c : 0.0;
     *ded = p->amp_dev * w * c;
     return;
   }
@@ -278,7 +279,7 @@ gn_model_path_eval(const gn_model_path *p, double t, double *ev, double *ed,
     t = p->t[0];
   if (t >= p->t[p->n - 1])
     t = p->t[p->n - 1];
-  size_t i = gn_model_impl_segment(p, t);
+  size_t i = gni_model_segment(p, t);
   double h = p->t[i + 1] - p->t[i];
   double th = (t - p->t[i]) / h;
   double dv = p->eps_v[i + 1] - p->eps_v[i];
@@ -293,7 +294,7 @@ gn_model_path_eval(const gn_model_path *p, double t, double *ev, double *ed,
 int
 gn_model_path_isochoric(const gn_model_path *p)
 {
-  if (p->kind == GN_MODEL_PATH_SINE)
+  if (p->kind == GN_MODEL_PATH_KIND_SINE)
     return p->amp_v == 0;
   for (size_t i = 1; i < p->n; i++)
     if (p->eps_v[i] != p->eps_v[0])

@@ -9,8 +9,8 @@
 
 /* c_A, c_G of Eq. 15's second line in form f, for eps_v the full
  * volumetric strain: d sigma_dev = c_A A d eps_v + c_G G^oct S d eps_dev. */
-void gn_model_impl_form_factors(gn_model_form f, double *cA, double *cG);
+void gni_model_form_factors(gn_model_form f, double *cA, double *cG);
 /* index i of the TABLE segment [t[i], t[i+1]] holding t (clamped) */
-size_t gn_model_impl_segment(const gn_model_path *p, double t);
+size_t gni_model_segment(const gn_model_path *p, double t);
 
 #endif /* GN_MODEL_IMPL_H */

@@ -48,6 +48,9 @@ typedef struct {
   int law_st;    /* first failure of a law inside the right-hand side */
   double law_nu; /* and the nu where it happened */
   int nroots, ir_p, ir_rev;
+  double c_nu;         /* the nu of the cached moduli (NaN: none) */
+  gn_model_moduli c_m; /* the moduli at c_nu (G^oct aside) */
+  int c_st;
   double yinit[4];              /* the unknowns at the start */
   char cvmsg[GN_ERRCTX_MSGLEN]; /* CVODE's last message */
 } run_ctx;
@@ -55,7 +58,26 @@ typedef struct {
 static int
 nvars(gn_model_kind k)
 {
-  return k == GN_MODEL_FULL ? 4 : 2;
+  return k == GN_MODEL_KIND_FULL ? 4 : 2;
+}
+
+/* The moduli at nu and P: the laws are evaluated once per nu (a
+ * constant-volume path evaluates them once), G^oct, which scales with P,
+ * at every call. */
+static int
+moduli(run_ctx *r, double nu, double P, gn_model_moduli *m)
+{
+  if (nu != r->c_nu) {
+    r->c_st = gn_model_moduli_at(r->p, r->o->form, nu, NAN, &r->c_m);
+    r->c_nu = nu;
+  }
+  *m = r->c_m;
+  if (r->c_st != GN_OK || !m->jammed)
+    return r->c_st;
+  m->goct = isnan(r->p->goct) ? m->betas * m->sdevmax * P / r->cG : r->p->goct;
+  if (!isfinite(m->goct) && isfinite(P))
+    return GN_EDOM;
+  return GN_OK;
 }
 
 /* The pressure of the reduced model: the isotropic law's increment from the
@@ -85,8 +107,8 @@ rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *data)
     return 0;
   double nu = r->nu0 * exp(ev);
   gn_model_moduli m;
-  double P = r->o->kind == GN_MODEL_FULL ? y[0] * r->Pref : NAN;
-  int st = gn_model_moduli_at(r->p, r->o->form, nu, P, &m);
+  double P = r->o->kind == GN_MODEL_KIND_FULL ? y[0] * r->Pref : NAN;
+  int st = moduli(r, nu, P, &m);
   if (st != GN_OK) {
     if (r->law_st == GN_OK) {
       r->law_st = st;
@@ -97,7 +119,7 @@ rhs(sunrealtype t, N_Vector yv, N_Vector ydotv, void *data)
   if (!m.jammed)
     return 0; /* a trial step past jamming: the root will stop there */
   double d = r->d;
-  if (r->o->kind == GN_MODEL_REDUCED) {
+  if (r->o->kind == GN_MODEL_KIND_REDUCED) {
     /* d s = beta_s (s^max - d s) d eps_dev (Eq. 16 differentiated: s
      * relaxes to d s^max), the same for F_dev (Eq. 17) */
     f[0] = m.betas * (m.sdevmax - d * y[0]) * de;
@@ -136,8 +158,8 @@ static void
 root_layout(run_ctx *r)
 {
   int n = 1;
-  r->ir_p = (r->o->kind == GN_MODEL_FULL && r->jammed) ? n++ : -1;
-  r->ir_rev = r->path->kind == GN_MODEL_PATH_SINE ? n++ : -1;
+  r->ir_p = (r->o->kind == GN_MODEL_KIND_FULL && r->jammed) ? n++ : -1;
+  r->ir_rev = r->path->kind == GN_MODEL_PATH_KIND_SINE ? n++ : -1;
   r->nroots = n;
 }
 
@@ -180,12 +202,12 @@ fill(run_ctx *r, double t, const double *y, gn_model_point *pt)
   pt->direction = r->d;
   pt->S = 1.0;
   if (r->jammed) {
-    double P = r->o->kind == GN_MODEL_FULL ? y[0] * r->Pref : NAN;
+    double P = r->o->kind == GN_MODEL_KIND_FULL ? y[0] * r->Pref : NAN;
     gn_model_moduli m;
-    int st = gn_model_moduli_at(r->p, r->o->form, pt->nu, P, &m);
+    int st = moduli(r, pt->nu, P, &m);
     if (st != GN_OK)
       return st;
-    if (r->o->kind == GN_MODEL_REDUCED) {
+    if (r->o->kind == GN_MODEL_KIND_REDUCED) {
       P = reduced_P(r, ev, &m);
       if (isnan(r->p->goct)) /* G^oct at the reduced model's P */
         m.goct = m.betas * m.sdevmax * P / r->cG;
@@ -219,7 +241,7 @@ sgn(double x, int keep)
 static int
 first_direction(const gn_model_path *p)
 {
-  if (p->kind == GN_MODEL_PATH_SINE)
+  if (p->kind == GN_MODEL_PATH_KIND_SINE)
     return sgn(p->amp_dev, 1);
   for (size_t i = 0; i + 1 < p->n; i++)
     if (p->eps_dev[i + 1] != p->eps_dev[i])
@@ -246,7 +268,7 @@ run_closed(run_ctx *r, const gn_model_init *in, size_t nout, const double *tout,
    * reversals (2j + 1) period/4 and t_end of a SINE */
   size_t nb;
   double *bt = NULL, *be = NULL;
-  if (p->kind == GN_MODEL_PATH_SINE) {
+  if (p->kind == GN_MODEL_PATH_KIND_SINE) {
     double q = p->period / 4.0;
     size_t nrev = (size_t)(p->t_end / (2.0 * q) + 2.0);
     bt = malloc((nrev + 2) * sizeof *bt);
@@ -422,10 +444,10 @@ run_cvode(run_ctx *r, size_t nout, const double *tout, gn_model_point *out,
   cv_objs c;
   memset(&c, 0, sizeof c);
   int nv = nvars(o->kind), flag, st = GN_OK;
-  double t0 = p->kind == GN_MODEL_PATH_SINE ? 0.0 : p->t[0];
+  double t0 = p->kind == GN_MODEL_PATH_KIND_SINE ? 0.0 : p->t[0];
   size_t seg = 0, pend_i = 0;
   double pend;
-  if (p->kind == GN_MODEL_PATH_SINE)
+  if (p->kind == GN_MODEL_PATH_KIND_SINE)
     pend = p->t_end;
   else {
     pend_i = piece_end(p, 0);
@@ -433,7 +455,7 @@ run_cvode(run_ctx *r, size_t nout, const double *tout, gn_model_point *out,
     r->d = sgn(p->eps_dev[pend_i] - p->eps_dev[0], r->d);
   }
   if (SUNContext_Create(NULL, &c.ctx) != 0 || !(c.y = N_VNew_Serial(nv, c.ctx))
-      || !(c.mem = CVodeCreate(o->lmm == GN_MODEL_ADAMS ? CV_ADAMS : CV_BDF,
+      || !(c.mem = CVodeCreate(o->lmm == GN_MODEL_LMM_ADAMS ? CV_ADAMS : CV_BDF,
                                c.ctx))) {
     cv_free(&c);
     return gn_error_set(e, GN_ENOMEM, NULL, 0,
@@ -476,6 +498,18 @@ run_cvode(run_ctx *r, size_t nout, const double *tout, gn_model_point *out,
       k++;
       continue;
     }
+    if (t >= pend && p->kind == GN_MODEL_PATH_KIND_TABLE && pend_i + 1 < p->n) {
+      /* a kink (the points there were written with the arriving piece's
+       * direction): the next piece, its direction, a restart */
+      seg = pend_i;
+      pend_i = piece_end(p, seg);
+      pend = p->t[pend_i];
+      r->d = sgn(p->eps_dev[pend_i] - p->eps_dev[seg], r->d);
+      nrestart++;
+      if ((st = cv_restart(r, &c, t, pend, e)) != GN_OK)
+        goto done;
+      continue;
+    }
     double tg = tout[k] < pend ? tout[k] : pend, tret = t;
     flag = CVode(c.mem, tg, c.y, &tret, CV_NORMAL);
     if (flag == CV_ROOT_RETURN) {
@@ -491,18 +525,7 @@ run_cvode(run_ctx *r, size_t nout, const double *tout, gn_model_point *out,
       st = cv_fail(r, "CVode", flag, tret, e);
       goto done;
     }
-    t = tret;
-    if (t >= pend && p->kind == GN_MODEL_PATH_TABLE && pend_i + 1 < p->n) {
-      /* a kink: the next piece, its direction, a restart */
-      seg = pend_i;
-      pend_i = piece_end(p, seg);
-      pend = p->t[pend_i];
-      r->d = sgn(p->eps_dev[pend_i] - p->eps_dev[seg], r->d);
-      t = p->t[seg];
-      nrestart++;
-      if ((st = cv_restart(r, &c, t, pend, e)) != GN_OK)
-        goto done;
-    }
+    t = tret >= pend ? pend : tret;
   }
   if (stats) {
     long ns = 0, nf = 0;
@@ -543,9 +566,9 @@ gn_model_run(const gn_model_params *p, const gn_model_opts *o,
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "initial state: nu0 > 0, s_dev0, F_dev0 and P0 "
                         "finite");
-  double tlo = path->kind == GN_MODEL_PATH_SINE ? 0.0 : path->t[0];
-  double thi
-      = path->kind == GN_MODEL_PATH_SINE ? path->t_end : path->t[path->n - 1];
+  double tlo = path->kind == GN_MODEL_PATH_KIND_SINE ? 0.0 : path->t[0];
+  double thi = path->kind == GN_MODEL_PATH_KIND_SINE ? path->t_end
+                                                     : path->t[path->n - 1];
   for (size_t k = 0; k < nout; k++)
     if (!(tout[k] >= tlo && tout[k] <= thi) || (k && tout[k] < tout[k - 1]))
       return gn_error_set(e, GN_EINVAL, NULL, 0,
@@ -557,9 +580,10 @@ gn_model_run(const gn_model_params *p, const gn_model_opts *o,
   r.p = p;
   r.o = o;
   r.path = path;
-  gn_model_impl_form_factors(o->form, &r.cA, &r.cG);
+  gni_model_form_factors(o->form, &r.cA, &r.cG);
   r.d = first_direction(path);
   r.law_st = GN_OK;
+  r.c_nu = NAN;
   if (!isfinite(p->st.nuc))
     return gn_error_set(e, GN_EDOM, NULL, 0,
                         "no jamming volume fraction (nuc) for the pressure "
@@ -593,7 +617,7 @@ gn_model_run(const gn_model_params *p, const gn_model_opts *o,
   }
   r.Pref = r.P_j > 0 ? r.P_j : (p->st.p0 > 0 ? p->st.p0 : 1.0);
   if (r.jammed) {
-    if (o->kind == GN_MODEL_FULL) {
+    if (o->kind == GN_MODEL_KIND_FULL) {
       r.yinit[0] = r.P_j / r.Pref;
       r.yinit[1] = in->sdev0 * r.P_j / r.Pref;
       r.yinit[2] = m0.ascale * in->fdev0 / r.Pref;
@@ -603,18 +627,18 @@ gn_model_run(const gn_model_params *p, const gn_model_opts *o,
       r.yinit[1] = in->fdev0;
     }
   }
-  int exact = o->kind == GN_MODEL_REDUCED && gn_model_path_isochoric(path);
-  if (o->method == GN_MODEL_CLOSED && !exact)
+  int exact = o->kind == GN_MODEL_KIND_REDUCED && gn_model_path_isochoric(path);
+  if (o->method == GN_MODEL_METHOD_CLOSED && !exact)
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "no closed form is exact here: Eqs. 16/17 hold in "
                         "closed form only for the reduced model on a "
                         "constant-volume path");
-  if (exact && o->method != GN_MODEL_CVODE) {
+  if (exact && o->method != GN_MODEL_METHOD_CVODE) {
     if (stats)
-      stats->used = GN_MODEL_CLOSED;
+      stats->used = GN_MODEL_METHOD_CLOSED;
     return run_closed(&r, in, nout, tout, out, e);
   }
   if (stats)
-    stats->used = GN_MODEL_CVODE;
+    stats->used = GN_MODEL_METHOD_CVODE;
   return run_cvode(&r, nout, tout, out, stats, e);
 }
