@@ -578,3 +578,11 @@ cli_format_double(char *buf, size_t len, double v)
       break;
   }
 }
+
+cli_numbuf
+cli_num(double x)
+{
+  cli_numbuf b = { { 0 } };
+  cli_format_double(b.s, sizeof b.s, x);
+  return b;
+}

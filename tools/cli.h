@@ -188,6 +188,12 @@ long cli_find_column(const cli_ctx *c, const gn_table_reader *r,
  * (len >= 32): parameters and kept input values show as given (0.6453,
  * not 0.64529999999999998) and still round-trip. */
 void cli_format_double(char *buf, size_t len, double v);
+/* The same in a buffer of its own, so that one printf can take several:
+ * gn_table_comment(w, "a = %s b = %s", cli_num(a).s, cli_num(b).s). */
+typedef struct {
+  char s[32];
+} cli_numbuf;
+cli_numbuf cli_num(double x);
 
 /* ---- the snapshot loop (tools/loop.c) ------------------------------------
  * What every subcommand that reads DEM dumps shares: the FILE operands

@@ -333,20 +333,6 @@ log_grid(cli_ctx *c, const char *arg, double **v, size_t *n)
     (*v)[k] = lo * pow(hi / lo, (double)k / (double)(*n - 1));
 }
 
-/* x by cli_format_double, in a buffer of its own so that one printf can
- * take several: provenance lines show the parameters as given. */
-typedef struct {
-  char s[32];
-} numbuf;
-
-static numbuf
-num(double x)
-{
-  numbuf b = { { 0 } };
-  cli_format_double(b.s, sizeof b.s, x);
-  return b;
-}
-
 static double
 res_or_nan(int st, const gn_result *r)
 {
@@ -367,7 +353,7 @@ do_nuc(const opts *o, gn_table_writer *w)
   gn_table_comment(w, "quantity: nuc(w), kumar-2014 Eq. 11: nuc = nuc_inf - "
                       "(nuc_inf - nuc0) (3 w^-2 - 2 w^-3)");
   gn_table_comment(
-      w, "parameters: nuc0 = %s, nuc_inf = %s (%s)", num(a).s, num(b).s,
+      w, "parameters: nuc0 = %s, nuc_inf = %s (%s)", cli_num(a).s, cli_num(b).s,
       (isnan(o->nuc0) && isnan(o->nuc_inf)) ? "kumar-2014 Table 2" : "given");
   gn_table_comment(w, "mode: %s", gn_jam_mode_name(o->mode));
   gn_table_comment(w, "units: w=1 nuc=1");
@@ -455,9 +441,10 @@ do_state(const opts *o, const gn_jam_state *sp, const char *note,
   gn_table_comment(w,
                    "parameters: nuc = %s nuc_c = %s p0 = %s gamma_p = %s "
                    "C0 = %s C1 = %s alpha = %s phi_c = %s phi_v = %s g3 = %s",
-                   num(s.nuc).s, num(s.nuc_c).s, num(s.p0).s, num(s.gamma_p).s,
-                   num(s.C0).s, num(s.C1).s, num(s.alpha).s, num(s.phi_c).s,
-                   num(s.phi_v).s, num(s.g3).s);
+                   cli_num(s.nuc).s, cli_num(s.nuc_c).s, cli_num(s.p0).s,
+                   cli_num(s.gamma_p).s, cli_num(s.C0).s, cli_num(s.C1).s,
+                   cli_num(s.alpha).s, cli_num(s.phi_c).s, cli_num(s.phi_v).s,
+                   cli_num(s.g3).s);
   gn_table_comment(w, "eps_v = -ln(nu/nuc) (full volumetric strain, "
                       "compression negative); nan: outside a law's domain "
                       "(nu < nuc) or a parameter not given");
@@ -519,11 +506,12 @@ do_qlaws(const opts *o, const gn_jam_qset *qp, const char *note,
   gn_table_comment(w, "quantity: parameter laws, kumar-2014 Eq. 18: Q = "
                       "Q_max + Q_v exp(-alpha (nu/nuc - 1))");
   gn_table_comment(w, "parameters from: %s", note);
-  gn_table_comment(w, "nuc = %s", num(q.nuc).s);
+  gn_table_comment(w, "nuc = %s", cli_num(q.nuc).s);
   for (int k = 0; k < 4; k++)
     gn_table_comment(w, "%s: Q_max = %s Q_v = %s alpha = %s",
-                     gn_jam_qparam_name((gn_jam_qparam)k), num(q.q[k].Qmax).s,
-                     num(q.q[k].Qv).s, num(q.q[k].alpha).s);
+                     gn_jam_qparam_name((gn_jam_qparam)k),
+                     cli_num(q.q[k].Qmax).s, cli_num(q.q[k].Qv).s,
+                     cli_num(q.q[k].alpha).s);
   gn_table_comment(w, "nan: nu < nuc (outside Eq. 18's domain)");
   gn_table_comment(w, "units: all dimensionless");
   const char *cols[] = { "nu", "sdevmax", "betas", "fdevmax", "betaf" };
@@ -582,8 +570,9 @@ wc_comments(const opts *o, gn_table_writer *w)
   gn_table_comment(w,
                    "parameters: phi0 = %s phim = %s sigma* = %s lambda = %s "
                    "mu = %s",
-                   num(p->phi0).s, num(p->phim).s, num(p->sigma_star).s,
-                   num(p->lambda).s, num(p->mu).s);
+                   cli_num(p->phi0).s, cli_num(p->phim).s,
+                   cli_num(p->sigma_star).s, cli_num(p->lambda).s,
+                   cli_num(p->mu).s);
   gn_table_comment(w, "units: sigma, P in the unit of sigma*; gdot in "
                       "sigma*/lambda; eta in lambda");
 }

@@ -249,18 +249,6 @@ help(void)
       "`man granum-model` documents every column and equation.\n");
 }
 
-typedef struct {
-  char s[32];
-} numbuf;
-
-static numbuf
-num(double x)
-{
-  numbuf b;
-  cli_format_double(b.s, sizeof b.s, x);
-  return b;
-}
-
 /* ---- a path table (FILE or --compare) ----------------------------------- */
 typedef struct {
   size_t n;
@@ -535,7 +523,7 @@ provenance(gn_table_writer *w, const opts *o, const material *mt,
       gn_model_form_name(o->mo.form), gn_model_method_name(s->used),
       s->used == GN_MODEL_METHOD_CVODE ? " " : "",
       s->used == GN_MODEL_METHOD_CVODE ? gn_model_lmm_name(o->mo.lmm) : "",
-      num(o->mo.rtol).s, num(o->mo.atol).s);
+      cli_num(o->mo.rtol).s, cli_num(o->mo.atol).s);
   if (s->used == GN_MODEL_METHOD_CVODE)
     gn_table_comment(w,
                      "cvode: %ld steps, %ld right-hand sides, %ld roots, "
@@ -562,10 +550,10 @@ provenance(gn_table_writer *w, const opts *o, const material *mt,
       gn_table_comment(w, "param: %s = law: %s", buf, law[k - P_BULK]);
       continue;
     }
-    gn_table_comment(w, "param: %s = %s (%s)", buf, num(v).s, mt->src[k]);
+    gn_table_comment(w, "param: %s = %s (%s)", buf, cli_num(v).s, mt->src[k]);
   }
   gn_table_comment(w, "param: nuc_c = %s (C*, phi_r laws), Eq. 18 nuc = %s",
-                   num(m->st.nuc_c).s, num(m->q.nuc).s);
+                   cli_num(m->st.nuc_c).s, cli_num(m->q.nuc).s);
 }
 
 /* ---- main --------------------------------------------------------------- */
@@ -831,20 +819,20 @@ main_model(int argc, char **argv)
     gn_table_comment(w,
                      "path: cyclic pure shear, E = eps sin(2 pi t) (-1,0,1), "
                      "eps = %s, %ld cycle(s), t in cycles",
-                     num(o.strain).s, o.cycles);
+                     cli_num(o.strain).s, o.cycles);
   else if (o.named == 1)
     gn_table_comment(w,
                      "path: %s, E = eps t (direction) to eps = %s at t = 1%s "
                      "(compression positive)",
-                     o.path_arg, num(o.strain).s,
+                     o.path_arg, cli_num(o.strain).s,
                      o.load_only ? "" : ", back to 0 at t = 2");
   else
     gn_table_comment(w, "path: %s (%zu rows; time column %s)",
                      o.compare ? o.compare : o.path_arg, pt.n,
                      pt.tcol[0] ? pt.tcol : "none: the row number");
   gn_table_comment(w, "initial: nu0 = %s P0 = %s s_dev0 = %s F_dev0 = %s%s",
-                   num(in.nu0).s, num(out[0].P).s, num(in.sdev0).s,
-                   num(in.fdev0).s,
+                   cli_num(in.nu0).s, cli_num(out[0].P).s, cli_num(in.sdev0).s,
+                   cli_num(in.fdev0).s,
                    o.compare ? " (from the first row unless given)" : "");
   provenance(w, &o, &mt, &stats);
   gn_table_comment(w, "strains true, compression positive; eps_v = "
