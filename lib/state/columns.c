@@ -302,7 +302,8 @@ group_value(const gn_state *st, size_t col, int *done)
   *done = 1;
   for (size_t m = 0; m < sizeof members / sizeof members[0]; m++)
     if ((size_t)members[m].col == col) {
-      double v = *(const double *)((const char *)st + members[m].offset);
+      double v; /* the double member at that offset (memcpy: no cast) */
+      memcpy(&v, (const char *)st + members[m].offset, sizeof v);
       return members[m].frac ? frac(v, st->n_strong + st->n_weak) : v;
     }
   if (in_group(col, COL_sxx, COL_syz, &k))
