@@ -382,11 +382,11 @@ cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt, const char *arg)
   switch (opt) {
   case 'F':
   case CLI_OPT_INFORMAT:
-    if (gn_io_format_parse(arg, &o->format) != GN_OK)
-      cli_usage(c,
-                "--in-format: '%s' is not one of auto native lammps "
-                "liggghts mercury hdf5",
-                arg);
+    if (gn_io_format_parse(arg, &o->format) != GN_OK) {
+      char names[256];
+      cli_usage(c, "--in-format: '%s' is not one of %s", arg,
+                cli_format_names(names, sizeof names));
+    }
     return 1;
   case CLI_OPT_CONTACTS:
     o->path2 = arg;
@@ -403,6 +403,64 @@ cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt, const char *arg)
   default:
     return 0;
   }
+}
+
+/* The registry's names (titles = 0) or titles joined by sep, after
+ * `first` (may be ""). */
+static const char *
+format_list(char *buf, size_t len, const char *first, const char *sep,
+            int titles)
+{
+  size_t n = (size_t)snprintf(buf, len, "%s", first);
+  for (size_t k = 0; k < gn_io_format_count() && n < len; k++) {
+    const gn_io_format_info *f = gn_io_format_get(k);
+    n += (size_t)snprintf(buf + n, len - n, "%s%s", n ? sep : "",
+                          titles ? f->title : f->name);
+  }
+  return buf;
+}
+
+const char *
+cli_format_names(char *buf, size_t len)
+{
+  return format_list(buf, len, "auto", " ", 0);
+}
+
+const char *
+cli_format_titles(char *buf, size_t len)
+{
+  return format_list(buf, len, "", ", ", 1);
+}
+
+void
+cli_input_help(FILE *fp)
+{
+  /* "auto" and the registry's names filled into the option's text, in
+   * lines of at most 75 columns */
+  const char *indent = "                         ";
+  const char *tail = "[auto: from the file name]";
+  int col = fprintf(fp, "  -F, --in-format FMT    dump format:");
+  for (size_t k = 0; k <= gn_io_format_count(); k++) {
+    const char *w = k == 0 ? "auto" : gn_io_format_get(k - 1)->name;
+    if (col + 1 + (int)strlen(w) > 75)
+      col = fprintf(fp, "\n%s%s", indent, w) - 1;
+    else
+      col += fprintf(fp, " %s", w);
+  }
+  if (col + 1 + (int)strlen(tail) > 75)
+    fprintf(fp, "\n%s%s\n", indent, tail);
+  else
+    fprintf(fp, " %s\n", tail);
+  fputs(
+      "      --contacts FILE    the contact file of two-file formats (LAMMPS\n"
+      "                         dump local, MercuryDPM .fstat)\n"
+      "      --map KEY=COL,...  contact columns of a LAMMPS/LIGGGHTS dump "
+      "local\n"
+      "      --preset NAME      a named column map (e.g. lammps-hooke)\n"
+      "      --dedup            keep a contact pair listed twice once (its "
+      "first\n"
+      "                         listing) [an error]\n",
+      fp);
 }
 
 int

@@ -6,6 +6,7 @@
 
 #include <getopt.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #include <granum/gn_error.h>
 #include <granum/gn_io.h>
@@ -128,17 +129,12 @@ int cli_table_close(const cli_ctx *c, gn_table_writer **w, int status_so_far);
   {                                                                            \
     "dedup", no_argument, NULL, CLI_OPT_DEDUP                                  \
   }
-#define CLI_INPUT_HELP                                                         \
-  "  -F, --in-format FMT    dump format: auto native lammps liggghts "         \
-  "mercury\n"                                                                  \
-  "                         hdf5 [auto: from the file name]\n"                 \
-  "      --contacts FILE    the contact file of two-file formats (LAMMPS\n"    \
-  "                         dump local, MercuryDPM .fstat)\n"                  \
-  "      --map KEY=COL,...  contact columns of a LAMMPS/LIGGGHTS dump local\n" \
-  "      --preset NAME      a named column map (e.g. lammps-hooke)\n"          \
-  "      --dedup            keep a contact pair listed twice once (its "       \
-  "first\n"                                                                    \
-  "                         listing) [an error]\n"
+/* Their usage lines, for --help (the format names from gn_io's registry). */
+void cli_input_help(FILE *fp);
+/* "auto native lammps ..." (the registry's names) into buf; buf. */
+const char *cli_format_names(char *buf, size_t len);
+/* "native, LAMMPS, ..." (the registry's titles) into buf; buf. */
+const char *cli_format_titles(char *buf, size_t len);
 /* Handle -F/--in-format, --contacts, --map, --preset, --dedup; 1 when
  * handled. */
 int cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt,

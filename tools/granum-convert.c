@@ -21,12 +21,14 @@ typedef struct {
 static int
 usage(void)
 {
+  char titles[256];
   printf("Usage: granum convert [OPTIONS] [FILE...]\n"
-         "granum convert: copy DEM dump snapshots (native, LAMMPS, LIGGGHTS,\n"
-         "MercuryDPM, HDF5) into granum's native text format or its HDF5\n"
-         "layout, one snapshot at a time.  FILE - or none reads stdin.\n"
-         "\n"
-         "Output:\n"
+         "granum convert: copy the snapshots of a DEM dump into granum's\n"
+         "native text format or its HDF5 layout, one snapshot at a time.\n"
+         "Formats read: %s.\nFILE - or none reads stdin.\n"
+         "\n",
+         cli_format_titles(titles, sizeof titles));
+  printf("Output:\n"
          "  -o, --output FILE      write to FILE (default: stdout; HDF5 "
          "needs FILE)\n"
          "  -t, --to native|hdf5   output format [hdf5 when FILE ends in .h5 "
@@ -35,7 +37,9 @@ usage(void)
          "  -v, --verbose          a summary line on stderr at the end\n"
          "  -h, --help             print this help and exit\n"
          "  -V, --version          print the version and exit\n"
-         "Input:\n" CLI_INPUT_HELP "\n"
+         "Input:\n");
+  cli_input_help(stdout);
+  printf("\n"
          "The output is complete only on success: a named FILE is written\n"
          "beside its place and renamed into it after the last snapshot.\n"
          "A LAMMPS file name with %% reads the per-processor files %% = 0, 1,\n"
@@ -66,6 +70,20 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
   return rc;
 }
 
+/* 1 when name is a format of the registry that granum writes. */
+static int
+writable(const char *name, gn_io_format *to)
+{
+  gn_io_format f;
+  for (size_t k = 0; k < gn_io_format_count(); k++)
+    if (gn_io_format_parse(name, &f) == GN_OK && gn_io_format_get(k)->fmt == f
+        && gn_io_format_get(k)->writable) {
+      *to = f;
+      return 1;
+    }
+  return 0;
+}
+
 int
 main_convert(int argc, char **argv)
 {
@@ -92,12 +110,14 @@ main_convert(int argc, char **argv)
       o.output = strcmp(optarg, "-") ? optarg : NULL;
       break;
     case 't':
-      if (!strcmp(optarg, "native"))
-        o.to = GN_IO_FORMAT_NATIVE;
-      else if (!strcmp(optarg, "hdf5"))
-        o.to = GN_IO_FORMAT_HDF5;
-      else
-        cli_usage(&c, "--to: '%s' is not native or hdf5", optarg);
+      if (!writable(optarg, &o.to)) {
+        char list[256] = "";
+        for (size_t k = 0, n = 0; k < gn_io_format_count(); k++)
+          if (gn_io_format_get(k)->writable)
+            n += (size_t)snprintf(list + n, sizeof list - n, "%s%s",
+                                  n ? " or " : "", gn_io_format_get(k)->name);
+        cli_usage(&c, "--to: '%s' is not %s", optarg, list);
+      }
       break;
     case 'v':
       o.verbose = 1;

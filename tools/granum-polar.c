@@ -92,7 +92,10 @@ usage(FILE *fp)
         "         the C(r) theory\n"
         "FILE '-' or none: stdin.\n"
         "\n"
-        "Input:\n" CLI_INPUT_HELP "\n"
+        "Input:\n",
+        fp);
+  cli_input_help(fp);
+  fputs("\n"
         "Analysis:\n"
         "      --axis A           x, y, z, a,b,c, fabric or stress (the "
         "major\n"

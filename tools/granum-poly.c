@@ -117,7 +117,10 @@ usage(void)
       "      --column NAME      the column of --radii [radius]\n"
       "      --dump FILE        empirical: the radii of the first snapshot of\n"
       "                         a DEM dump (granum-dump(5)), read "
-      "with:\n" CLI_INPUT_HELP "Computation:\n"
+      "with:\n");
+  cli_input_help(stdout);
+  printf(
+      "Computation:\n"
       "      --cs CS            compacity (shielded surface fraction) [1]\n"
       "      --tol TOL          relative tolerance of the quadrature, from\n"
       "                         1.2e-14 to 0.1 [1e-10]\n"

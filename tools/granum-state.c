@@ -37,7 +37,11 @@ usage(FILE *fp)
       "(imole-2014 Eq. 12) and fabric (Eqs. 15, 16) with their decomposition,\n"
       "strong/weak and sliding/sticking contacts.  FILE '-' or none: stdin.\n"
       "\n"
-      "Input:\n" CLI_INPUT_HELP "\n"
+      "Input:\n",
+      fp);
+  cli_input_help(fp);
+  fputs(
+      "\n"
       "Analysis:\n"
       "      --only NAMES       print only these columns (comma list); only\n"
       "                         what they need is computed [all]\n"

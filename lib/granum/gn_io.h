@@ -2,19 +2,23 @@
  *
  * A reader hands out one snapshot at a time into a caller-owned
  * gn_snapshot (whose memory it reuses), so memory grows with one snapshot,
- * never with the length of the run.  Formats:
+ * never with the length of the run.  Formats (the registry below):
  *
  *   GN_IO_FORMAT_NATIVE    granum's own text format (several snapshots per
- * file) GN_IO_FORMAT_LAMMPS    LAMMPS `dump custom` atoms + `dump local`
- * contacts (path = atoms, path2 = contacts, `map`/`preset` give the contact
- * columns) GN_IO_FORMAT_LIGGGHTS  LIGGGHTS `dump custom` + `compute
- * pair/gran/local` GN_IO_FORMAT_MERCURY   MercuryDPM .data (path) + .fstat
- * (path2) GN_IO_FORMAT_HDF5      granum's HDF5 layout (one group per snapshot)
+ *                          file)
+ *   GN_IO_FORMAT_LAMMPS    LAMMPS `dump custom` atoms + `dump local`
+ *                          contacts (path = atoms, path2 = contacts,
+ *                          `map`/`preset` give the contact columns)
+ *   GN_IO_FORMAT_LIGGGHTS  LIGGGHTS `dump custom` + `compute pair/gran/local`
+ *   GN_IO_FORMAT_MERCURY   MercuryDPM .data (path) + .fstat (path2)
+ *   GN_IO_FORMAT_HDF5      granum's HDF5 layout (one group per snapshot)
  *
- * GN_IO_FORMAT_AUTO guesses from the file name and first line.
+ * GN_IO_FORMAT_AUTO guesses from the file names and options.
  */
 #ifndef GN_IO_H
 #define GN_IO_H
+
+#include <stddef.h>
 
 #include "gn_error.h"
 #include "gn_snapshot.h"
@@ -32,8 +36,24 @@ typedef enum {
   GN_IO_FORMAT_HDF5
 } gn_io_format;
 
-/* "native", "lammps", "liggghts", "mercury", "hdf5", "auto" <-> enum.
- * gn_io_format_parse returns GN_EINVAL for an unknown name. */
+/* The registry of the formats (lib/io/io.c, one row each), the one list
+ * that the readers, the writers, the tools' help texts and messages use:
+ * gn_io_format_get(k) for k < gn_io_format_count() (GN_IO_FORMAT_AUTO is
+ * not a row), NULL past the end. */
+typedef struct {
+  gn_io_format fmt;
+  const char *name;     /* its -F name: "native", "lammps", ... */
+  const char *title;    /* its name in prose: "LAMMPS", "MercuryDPM", ... */
+  const char *suffixes; /* the endings of a file name that select it under
+                           GN_IO_FORMAT_AUTO, space-separated, or NULL */
+  int writable;         /* 1 when gn_io_writer_open writes it */
+} gn_io_format_info;
+
+size_t gn_io_format_count(void);
+const gn_io_format_info *gn_io_format_get(size_t k);
+
+/* The names of the registry and "auto" <-> enum.  gn_io_format_parse
+ * returns GN_EINVAL for an unknown name; gn_io_format_name "unknown". */
 int gn_io_format_parse(const char *name, gn_io_format *fmt);
 const char *gn_io_format_name(gn_io_format fmt);
 

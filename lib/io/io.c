@@ -1,26 +1,120 @@
 /* io.c -- format dispatch of the dump readers and writers (see gn_io.h). */
 #include <config.h>
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "io/io_impl.h"
 
+static int
+ends_with(const char *s, const char *suffix)
+{
+  size_t n = strlen(s), k = strlen(suffix);
+  return n >= k && strcmp(s + n - k, suffix) == 0;
+}
+
+/* 1 when `path` ends in one of the space-separated `suffixes` (NULL: no). */
+static int
+ends_with_any(const char *path, const char *suffixes)
+{
+  if (!path || !suffixes)
+    return 0;
+  for (const char *p = suffixes; *p;) {
+    size_t k = strcspn(p, " ");
+    char one[16];
+    if (k > 0 && k < sizeof one) {
+      memcpy(one, p, k);
+      one[k] = '\0';
+      if (ends_with(path, one))
+        return 1;
+    }
+    p += k;
+    p += strspn(p, " ");
+  }
+  return 0;
+}
+
+/* LAMMPS is the two-file text format the contact-column options are for. */
+static int
+sniff_lammps(const gn_io_reader_opts *o)
+{
+  return o->path2 || o->map || o->preset;
+}
+
+/* The dump formats, one row each: everything format-specific outside its
+ * reader (gn_io.h, gn_io_format_info).  GN_IO_FORMAT_AUTO picks the first
+ * row whose suffixes end the particle file's name, else whose suffixes2
+ * end the contact file's name, else whose sniffer accepts the options,
+ * else the native format.  A new format: its reader, one row here, its
+ * enum constant. */
 static const struct {
-  const char *name;
-  gn_io_format fmt;
+  gn_io_format_info info;
+  const char *suffixes2; /* of the contact file (path2) */
+  int (*sniff)(const gn_io_reader_opts *o);
+  int (*open)(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e);
+  int (*writer)(gn_io_writer *w, const char *path, gn_errctx *e);
 } formats[] = {
-  { "auto", GN_IO_FORMAT_AUTO },       { "native", GN_IO_FORMAT_NATIVE },
-  { "lammps", GN_IO_FORMAT_LAMMPS },   { "liggghts", GN_IO_FORMAT_LIGGGHTS },
-  { "mercury", GN_IO_FORMAT_MERCURY }, { "hdf5", GN_IO_FORMAT_HDF5 }
+  { { GN_IO_FORMAT_NATIVE, "native", "native", NULL, 1 },
+    NULL,
+    NULL,
+    gni_io_native_open,
+    gni_io_native_writer },
+  { { GN_IO_FORMAT_LAMMPS, "lammps", "LAMMPS", NULL, 0 },
+    NULL,
+    sniff_lammps,
+    gni_io_lammps_open,
+    NULL },
+  { { GN_IO_FORMAT_LIGGGHTS, "liggghts", "LIGGGHTS", NULL, 0 },
+    NULL,
+    NULL,
+    gni_io_liggghts_open,
+    NULL },
+  { { GN_IO_FORMAT_MERCURY, "mercury", "MercuryDPM", ".data", 0 },
+    ".fstat",
+    NULL,
+    gni_io_mercury_open,
+    NULL },
+  { { GN_IO_FORMAT_HDF5, "hdf5", "HDF5", ".h5 .hdf5", 1 },
+    NULL,
+    NULL,
+    gni_io_hdf5_open,
+    gni_io_hdf5_writer },
 };
+#define NFORMATS (sizeof formats / sizeof formats[0])
+
+size_t
+gn_io_format_count(void)
+{
+  return NFORMATS;
+}
+
+const gn_io_format_info *
+gn_io_format_get(size_t k)
+{
+  return k < NFORMATS ? &formats[k].info : NULL;
+}
+
+/* The row of fmt, or -1. */
+static long
+row_of(gn_io_format fmt)
+{
+  for (size_t k = 0; k < NFORMATS; k++)
+    if (formats[k].info.fmt == fmt)
+      return (long)k;
+  return -1;
+}
 
 int
 gn_io_format_parse(const char *name, gn_io_format *fmt)
 {
-  for (size_t k = 0; k < sizeof formats / sizeof formats[0]; k++)
-    if (strcmp(name, formats[k].name) == 0) {
-      *fmt = formats[k].fmt;
+  if (strcmp(name, "auto") == 0) {
+    *fmt = GN_IO_FORMAT_AUTO;
+    return GN_OK;
+  }
+  for (size_t k = 0; k < NFORMATS; k++)
+    if (strcmp(name, formats[k].info.name) == 0) {
+      *fmt = formats[k].info.fmt;
       return GN_OK;
     }
   return GN_EINVAL;
@@ -29,10 +123,10 @@ gn_io_format_parse(const char *name, gn_io_format *fmt)
 const char *
 gn_io_format_name(gn_io_format fmt)
 {
-  for (size_t k = 0; k < sizeof formats / sizeof formats[0]; k++)
-    if (formats[k].fmt == fmt)
-      return formats[k].name;
-  return "unknown";
+  if (fmt == GN_IO_FORMAT_AUTO)
+    return "auto";
+  long k = row_of(fmt);
+  return k < 0 ? "unknown" : formats[k].info.name;
 }
 
 void
@@ -43,33 +137,31 @@ gn_io_reader_opts_init(gn_io_reader_opts *o)
   o->dedup = 0;
 }
 
-static int
-ends_with(const char *s, const char *suffix)
-{
-  size_t n = strlen(s), k = strlen(suffix);
-  return n >= k && strcmp(s + n - k, suffix) == 0;
-}
-
 gn_io_format
 gn_io_format_for_output(const char *path)
 {
-  if (path && (ends_with(path, ".h5") || ends_with(path, ".hdf5")))
-    return GN_IO_FORMAT_HDF5;
+  for (size_t k = 0; k < NFORMATS; k++)
+    if (formats[k].writer && ends_with_any(path, formats[k].info.suffixes))
+      return formats[k].info.fmt;
   return GN_IO_FORMAT_NATIVE;
 }
 
-/* Guess a format from the file name (the contents are checked by the
- * format's own reader, which reports a mismatch with file and line). */
+/* Guess a format from the file names and options (the contents are checked
+ * by the format's own reader, which reports a mismatch with file and
+ * line). */
 static gn_io_format
 guess(const gn_io_reader_opts *o)
 {
   const char *p = o->path ? o->path : "-";
-  if (ends_with(p, ".h5") || ends_with(p, ".hdf5"))
-    return GN_IO_FORMAT_HDF5;
-  if (ends_with(p, ".data") || (o->path2 && ends_with(o->path2, ".fstat")))
-    return GN_IO_FORMAT_MERCURY;
-  if (o->path2 || o->map || o->preset)
-    return GN_IO_FORMAT_LAMMPS;
+  for (size_t k = 0; k < NFORMATS; k++)
+    if (ends_with_any(p, formats[k].info.suffixes))
+      return formats[k].info.fmt;
+  for (size_t k = 0; k < NFORMATS; k++)
+    if (ends_with_any(o->path2, formats[k].suffixes2))
+      return formats[k].info.fmt;
+  for (size_t k = 0; k < NFORMATS; k++)
+    if (formats[k].sniff && formats[k].sniff(o))
+      return formats[k].info.fmt;
   return GN_IO_FORMAT_NATIVE;
 }
 
@@ -81,26 +173,9 @@ gn_io_reader_open(gn_io_reader **rp, const gn_io_reader_opts *o, gn_errctx *e)
   if (!r)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   gn_io_format fmt = o->format == GN_IO_FORMAT_AUTO ? guess(o) : o->format;
-  int rc;
-  switch (fmt) {
-  case GN_IO_FORMAT_NATIVE:
-    rc = gni_io_native_open(r, o, e);
-    break;
-  case GN_IO_FORMAT_LAMMPS:
-    rc = gni_io_lammps_open(r, o, e);
-    break;
-  case GN_IO_FORMAT_LIGGGHTS:
-    rc = gni_io_liggghts_open(r, o, e);
-    break;
-  case GN_IO_FORMAT_MERCURY:
-    rc = gni_io_mercury_open(r, o, e);
-    break;
-  case GN_IO_FORMAT_HDF5:
-    rc = gni_io_hdf5_open(r, o, e);
-    break;
-  default:
-    rc = gn_error_set(e, GN_EINVAL, o->path, 0, "unknown dump format");
-  }
+  long k = row_of(fmt);
+  int rc = k < 0 ? gn_error_set(e, GN_EINVAL, o->path, 0, "unknown dump format")
+                 : formats[k].open(r, o, e);
   if (rc != GN_OK) {
     free(r);
     return rc;
@@ -170,17 +245,25 @@ gn_io_writer_open(gn_io_writer **wp, gn_io_format fmt, const char *path,
   gn_io_writer *w = calloc(1, sizeof *w);
   if (!w)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  long k = row_of(fmt);
   int rc;
-  switch (fmt) {
-  case GN_IO_FORMAT_NATIVE:
-    rc = gni_io_native_writer(w, path, e);
-    break;
-  case GN_IO_FORMAT_HDF5:
-    rc = gni_io_hdf5_writer(w, path, e);
-    break;
-  default:
+  if (k >= 0 && formats[k].writer) {
+    rc = formats[k].writer(w, path, e);
+  } else {
+    /* "the native and hdf5 formats": the rows with a writer */
+    char list[256] = "";
+    size_t nw = 0, len = 0;
+    for (size_t q = 0; q < NFORMATS; q++)
+      nw += formats[q].writer != NULL;
+    for (size_t q = 0, i = 0; q < NFORMATS && len < sizeof list; q++)
+      if (formats[q].writer) {
+        const char *sep = i == 0 ? "" : i + 1 == nw ? " and " : ", ";
+        len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", sep,
+                                formats[q].info.name);
+        i++;
+      }
     rc = gn_error_set(e, GN_ENOTSUP, path, 0,
-                      "granum writes only the native and hdf5 formats");
+                      "granum writes only the %s formats", list);
   }
   if (rc != GN_OK) {
     free(w);
