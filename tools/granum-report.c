@@ -1504,15 +1504,16 @@ page_end(report *R)
 
 /* ---- options
  * ----------------------------------------------------------------- */
-static const char usage_text[]
+static const char usage_head[]
     = "Usage: granum report [OPTIONS] DUMP... -o DIR\n"
       "The state of every snapshot of DEM dumps, held against the theory, as\n"
       "one directory: the tables, gnuplot charts (SVG, PNG) and a page\n"
       "(DIR/index.html, or index.md) whose every number man granum-report\n"
       "documents.\n"
       "\n"
-      "Input:\n" CLI_INPUT_HELP
-      "      --from-state       the FILEs are granum state tables, not dumps\n"
+      "Input:\n";
+static const char usage_text[]
+    = "      --from-state       the FILEs are granum state tables, not dumps\n"
       "\n"
       "Report:\n"
       "  -o, --output DIR       the report's directory (required); replaced\n"
@@ -1602,6 +1603,8 @@ main_report(int argc, char **argv)
     double x;
     switch (opt) {
     case 'h':
+      fputs(usage_head, stdout);
+      cli_input_help(stdout);
       fputs(usage_text, stdout);
       return 0;
     case 'V':
