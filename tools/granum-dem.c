@@ -46,8 +46,10 @@ typedef struct {
   double period;           /* uniaxial: period T (NaN: from the rate) */
   int load_only;           /* uniaxial: half a period */
   long every;
-  long steps;        /* gas stage: exactly this many steps (-1: gas_tc) */
-  const char *input; /* start from the last snapshot of this dump */
+  long steps;             /* gas stage: exactly this many steps (-1: gas_tc) */
+  const char *input;      /* start from the last snapshot of this dump */
+  const char *restart;    /* start from this checkpoint */
+  const char *checkpoint; /* write a checkpoint at the end */
   int progress;
 } dem_opts;
 
@@ -72,6 +74,8 @@ usage(FILE *fp)
       "      --nu0 X            volume fraction of the initial gas [0.2]\n"
       "      --vrms V           rms velocity component of the gas [0.05]\n"
       "      --seed S           random seed (GSL mt19937) [1]\n"
+      "      --restart FILE     continue exactly from a checkpoint (all state\n"
+      "                         and parameters from it) [a gas]\n"
       "  -i, --input FILE       start from the last snapshot of this dump\n"
       "                         (periodic orthogonal box; positions, radii,\n"
       "                         velocities; masses from --density) [a gas]\n"
@@ -98,7 +102,9 @@ usage(FILE *fp)
       "                         gamma_n, gamma_t) [viscosity]\n"
       "      --max-overlap X    stop when an overlap exceeds X r_min; 0: "
       "never\n"
-      "                         [0.5]\n"
+      "                         [0.5]\n",
+      fp);
+  fputs(
       "Time step:\n"
       "      --dt-factor F      dt = F t_c of the smallest pair [0.02]\n"
       "      --dt DT            the time step itself, at most t_c/2 "
@@ -133,6 +139,8 @@ usage(FILE *fp)
       "  -k, --every K          a log row and a snapshot every K steps "
       "[1000]\n"
       "      --log FILE         the log table (default: stdout)\n"
+      "      --checkpoint FILE  write the complete final state (for "
+      "--restart)\n"
       "      --format tsv|csv   field separator of the log [tsv]\n"
       "      --precision N      significant digits, 1..17 [17]\n"
       "      --no-header        omit the # lines and the column-name line\n"
@@ -179,7 +187,9 @@ enum {
   OPT_DAMPING,
   OPT_MAXOV,
   OPT_SKIN,
-  OPT_NOSORT
+  OPT_NOSORT,
+  OPT_RESTART,
+  OPT_CKPT
 };
 
 /* A number option: parsed into *dst when within [lo, hi] (open at lo when
@@ -224,6 +234,8 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
           { "max-overlap", required_argument, NULL, OPT_MAXOV },
           { "skin", required_argument, NULL, OPT_SKIN },
           { "no-sort", no_argument, NULL, OPT_NOSORT },
+          { "restart", required_argument, NULL, OPT_RESTART },
+          { "checkpoint", required_argument, NULL, OPT_CKPT },
           { "dt-factor", required_argument, NULL, OPT_DTF },
           { "dt", required_argument, NULL, OPT_DT },
           { "protocol", required_argument, NULL, OPT_PROTO },
@@ -341,6 +353,12 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     case OPT_NOSORT:
       o->p.sort = 0;
       break;
+    case OPT_RESTART:
+      o->restart = optarg;
+      break;
+    case OPT_CKPT:
+      o->checkpoint = optarg;
+      break;
     case OPT_DTF:
       num(c, "dt-factor", optarg, &o->p.dt_factor, 0, 1, 0.5);
       break;
@@ -423,6 +441,8 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
   }
   if (optind < argc)
     cli_usage(c, "unexpected argument '%s'", argv[optind]);
+  if (o->restart && o->input)
+    cli_usage(c, "--restart and --input exclude each other");
   if (!isnan(o->restitution)) {
     if (o->gn_given)
       cli_usage(c, "--gn and --restitution exclude each other");
@@ -430,7 +450,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       cli_usage(c, "--restitution is for the linear model (the Hertz "
                    "restitution depends on the impact speed): give --gn");
   }
-  if (o->proto != PROTO_GAS && !o->input && !(o->nu > o->nu0))
+  if (o->proto != PROTO_GAS && !o->input && !o->restart && !(o->nu > o->nu0))
     cli_usage(c, "--nu %g must exceed --nu0 %g", o->nu, o->nu0);
   if (!kt_given)
     o->p.kt = -1; /* 0.2 kn */
@@ -614,86 +634,106 @@ main_dem(int argc, char **argv)
    * viscosity and t_c */
   gn_errctx e;
   gn_errctx_clear(&e);
-  gn_snapshot in;
-  gn_snapshot_init(&in);
-  double *radii = NULL;
-  size_t n = o.n;
-  if (o.input) {
-    if (read_input(&c, o.input, &in) != GN_OK) {
+  size_t n = 0;
+  double tc = NAN;
+  gn_dem *d = NULL;
+  rc = GN_OK;
+  if (o.restart) {
+    /* everything from the checkpoint; the particle and contact options
+     * are not used */
+    if ((rc = gn_dem_checkpoint_read(&d, o.restart, &e)) != GN_OK) {
+      cli_input_error(&c, &e);
+      return CLI_EXIT_INPUT;
+    }
+    n = gn_dem_n(d);
+    const double *rr = gn_dem_r(d);
+    double rmin = rr[0];
+    for (size_t k = 1; k < n; k++)
+      rmin = rr[k] < rmin ? rr[k] : rmin;
+    const gn_dem_params *pq = gn_dem_get_params(d);
+    gn_dem_contact_time(
+        pq, 0.5 * pq->density * 4.0 / 3.0 * M_PI * rmin * rmin * rmin,
+        0.5 * rmin, &tc);
+  } else {
+    gn_snapshot in;
+    gn_snapshot_init(&in);
+    double *radii = NULL;
+    n = o.n;
+    if (o.input) {
+      if (read_input(&c, o.input, &in) != GN_OK) {
+        gn_snapshot_free(&in);
+        return CLI_EXIT_INPUT;
+      }
+      n = in.n;
+      radii = in.r;
+    } else {
+      radii = malloc(n * sizeof *radii);
+      if (!radii) {
+        cli_error(&c, "out of memory");
+        return CLI_EXIT_INPUT;
+      }
+      if (gn_dem_radii_uniform(n, o.rmean, o.w, o.seed + 1, radii) != GN_OK) {
+        cli_usage(&c, "bad size distribution (--rmean, --width)");
+        free(radii);
+        return cli_usage_exit(&c);
+      }
+    }
+    double rmin = n ? radii[0] : NAN;
+    for (size_t k = 1; k < n; k++)
+      rmin = radii[k] < rmin ? radii[k] : rmin;
+    if (!(rmin > 0) || !isfinite(rmin)) { /* only from --input */
+      cli_error(&c, "%s: %s", o.input,
+                n ? "a radius is not positive" : "no particles");
       gn_snapshot_free(&in);
       return CLI_EXIT_INPUT;
     }
-    n = in.n;
-    radii = in.r;
-  } else {
-    radii = malloc(n * sizeof *radii);
-    if (!radii) {
-      cli_error(&c, "out of memory");
-      return CLI_EXIT_INPUT;
-    }
-    if (gn_dem_radii_uniform(n, o.rmean, o.w, o.seed + 1, radii) != GN_OK) {
-      cli_usage(&c, "bad size distribution (--rmean, --width)");
-      free(radii);
+    double mstar = 0.5 * o.p.density * 4.0 / 3.0 * M_PI * rmin * rmin * rmin;
+    int rest_ok = isnan(o.restitution)
+                  || gn_dem_viscosity_for_restitution(o.p.kn, mstar,
+                                                      o.restitution, &o.p.gn)
+                         == GN_OK;
+    if (rest_ok && !isnan(o.restitution) && o.p.damping == GN_DEM_DAMP_MASS)
+      o.p.gn /= mstar; /* the rate gamma_n = g_n/m* of the smallest pair */
+    if (!rest_ok) {
+      cli_error(&c, "no viscosity for --restitution %g (k_n %g, m* %g)",
+                o.restitution, o.p.kn, mstar);
+      rc = GN_EINVAL;
+    } else if (gn_dem_contact_time(&o.p, mstar, 0.5 * rmin, &tc) != GN_OK) {
+      cli_error(&c, "the smallest pair is overdamped (gn >= 2 sqrt(m* kn)): "
+                    "no contact duration");
+      rc = GN_EINVAL;
+    } else if (o.p.dt > 0.5 * tc) {
+      cli_usage(&c,
+                "--dt %g exceeds t_c/2 = %.6g of the smallest pair (velocity "
+                "Verlet is unstable beyond 0.64 t_c)",
+                o.p.dt, 0.5 * tc);
+      if (o.input)
+        gn_snapshot_free(&in);
+      else
+        free(radii);
       return cli_usage_exit(&c);
+    } else if (o.input) {
+      double L[3];
+      for (int a = 0; a < 3; a++)
+        L[a] = in.box.hi[a] - in.box.lo[a];
+      rc = gn_dem_create(&d, &o.p, n, L, in.x, in.r,
+                         (in.has & GN_SNAPSHOT_HAS_V) ? in.v : NULL,
+                         (in.has & GN_SNAPSHOT_HAS_OMEGA) ? in.omega : NULL,
+                         &e);
+      if (rc != GN_OK)
+        cli_error(&c, "%s: %s", o.input, e.msg);
+    } else {
+      gn_dem_gas g = { n, o.rmean, o.w, radii, o.nu0, o.vrms, o.seed };
+      if ((rc = gn_dem_create_gas(&d, &o.p, &g, &e)) != GN_OK)
+        cli_error(&c, "%s", e.msg);
     }
-  }
-  double rmin = n ? radii[0] : NAN;
-  for (size_t k = 1; k < n; k++)
-    rmin = radii[k] < rmin ? radii[k] : rmin;
-  if (!(rmin > 0) || !isfinite(rmin)) { /* only from --input */
-    cli_error(&c, "%s: %s", o.input,
-              n ? "a radius is not positive" : "no particles");
-    gn_snapshot_free(&in);
-    return CLI_EXIT_INPUT;
-  }
-  double mstar = 0.5 * o.p.density * 4.0 / 3.0 * M_PI * rmin * rmin * rmin;
-  rc = GN_OK;
-  double tc = NAN;
-  gn_dem *d = NULL;
-  int rest_ok = isnan(o.restitution)
-                || gn_dem_viscosity_for_restitution(o.p.kn, mstar,
-                                                    o.restitution, &o.p.gn)
-                       == GN_OK;
-  if (rest_ok && !isnan(o.restitution) && o.p.damping == GN_DEM_DAMP_MASS)
-    o.p.gn /= mstar; /* the rate gamma_n = g_n/m* of the smallest pair */
-  if (!rest_ok) {
-    cli_error(&c, "no viscosity for --restitution %g (k_n %g, m* %g)",
-              o.restitution, o.p.kn, mstar);
-    rc = GN_EINVAL;
-  } else if (gn_dem_contact_time(&o.p, mstar, 0.5 * rmin, &tc) != GN_OK) {
-    cli_error(&c, "the smallest pair is overdamped (gn >= 2 sqrt(m* kn)): "
-                  "no contact duration");
-    rc = GN_EINVAL;
-  } else if (o.p.dt > 0.5 * tc) {
-    cli_usage(&c,
-              "--dt %g exceeds t_c/2 = %.6g of the smallest pair (velocity "
-              "Verlet is unstable beyond 0.64 t_c)",
-              o.p.dt, 0.5 * tc);
     if (o.input)
       gn_snapshot_free(&in);
     else
       free(radii);
-    return cli_usage_exit(&c);
-  } else if (o.input) {
-    double L[3];
-    for (int a = 0; a < 3; a++)
-      L[a] = in.box.hi[a] - in.box.lo[a];
-    rc = gn_dem_create(&d, &o.p, n, L, in.x, in.r,
-                       (in.has & GN_SNAPSHOT_HAS_V) ? in.v : NULL,
-                       (in.has & GN_SNAPSHOT_HAS_OMEGA) ? in.omega : NULL, &e);
     if (rc != GN_OK)
-      cli_error(&c, "%s: %s", o.input, e.msg);
-  } else {
-    gn_dem_gas g = { n, o.rmean, o.w, radii, o.nu0, o.vrms, o.seed };
-    if ((rc = gn_dem_create_gas(&d, &o.p, &g, &e)) != GN_OK)
-      cli_error(&c, "%s", e.msg);
+      return cli_exit_status(rc);
   }
-  if (o.input)
-    gn_snapshot_free(&in);
-  else
-    free(radii);
-  if (rc != GN_OK)
-    return cli_exit_status(rc);
 
   gn_dem_obs ob;
   gn_dem_observe(d, &ob);
@@ -717,8 +757,11 @@ main_dem(int argc, char **argv)
                    pp->lammps ? " (LAMMPS conventions)" : "");
   gn_table_comment(r.log,
                    "particles %zu, %s; t_c %.17g (smallest pair), dt %.17g", n,
-                   o.input ? o.input : "random gas", tc, ob.dt);
-  if (!o.input)
+                   o.restart ? o.restart
+                   : o.input ? o.input
+                             : "random gas",
+                   tc, ob.dt);
+  if (!o.input && !o.restart)
     gn_table_comment(r.log,
                      "gas: w %.17g, <r> %.17g, nu0 %.17g, vrms %.17g, "
                      "seed %lu",
@@ -786,6 +829,11 @@ main_dem(int argc, char **argv)
     status = CLI_EXIT_INPUT;
   if (r.progress && r.last_report > 0 && status == CLI_EXIT_OK)
     fprintf(stderr, "\rgranum dem: done, %ld steps%40s\n", r.last_step, "");
+  if (status == CLI_EXIT_OK && o.checkpoint
+      && gn_dem_checkpoint_write(d, o.checkpoint, &e) != GN_OK) {
+    cli_input_error(&c, &e);
+    status = CLI_EXIT_INPUT;
+  }
   /* a numerical failure keeps what was written before it: every snapshot
    * and row so far is complete */
   int keep = status == CLI_EXIT_OK || status == CLI_EXIT_NUMERIC;

@@ -3,16 +3,21 @@
  * list, deformation stages, observables and snapshots. */
 #include <config.h>
 
+#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
 #include <granum/gn_dem.h>
+#include "core/outfile_impl.h"
 #include "core/util_impl.h"
 
 #ifndef M_PI
@@ -1637,4 +1642,330 @@ const size_t *
 gn_dem_id(const gn_dem *d)
 {
   return d->id;
+}
+
+/* ---------------------------------------------------------- checkpoints */
+
+/* The file (gn_dem.h): a header line, then "name value" pairs and arrays,
+ * every double as a C99 hexadecimal float (%a: exact). */
+#define CK_MAGIC "granum dem checkpoint 1"
+
+static void
+ck_d(FILE *fp, const char *name, double x)
+{
+  fprintf(fp, "%s %a\n", name, x);
+}
+
+int
+gn_dem_checkpoint_write(const gn_dem *d, const char *path, gn_errctx *e)
+{
+  gni_outfile o;
+  int fd = gni_outfile_open(&o, path, e);
+  if (fd < 0)
+    return e ? e->status : GN_EIO;
+  FILE *fp = fdopen(fd, "w");
+  if (!fp) {
+    close(fd);
+    gni_outfile_finish(&o, 0, NULL);
+    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
+                        strerror(errno));
+  }
+  const gn_dem_params *p = &d->p;
+  fprintf(fp, "%s\n", CK_MAGIC);
+  fprintf(fp, "model %d\nlammps %d\ndamping %d\nsort %d\n", (int)p->model,
+          p->lammps, (int)p->damping, p->sort);
+  ck_d(fp, "kn", p->kn);
+  ck_d(fp, "gn", p->gn);
+  ck_d(fp, "kt", p->kt);
+  ck_d(fp, "gt", p->gt);
+  ck_d(fp, "mu", p->mu);
+  ck_d(fp, "gb", p->gb);
+  ck_d(fp, "gbr", p->gbr);
+  ck_d(fp, "density", p->density);
+  ck_d(fp, "pdt", p->dt);
+  ck_d(fp, "dt_factor", p->dt_factor);
+  ck_d(fp, "hertz_overlap", p->hertz_overlap);
+  ck_d(fp, "skin", p->skin);
+  ck_d(fp, "max_overlap", p->max_overlap);
+  fprintf(fp, "n %zu\nstep %ld\nrebuilds %ld\n", d->n, d->step, d->rebuilds);
+  ck_d(fp, "time", d->time);
+  ck_d(fp, "dt", d->dt);
+  for (int a = 0; a < 3; a++) {
+    ck_d(fp, "L", d->L[a]);
+    ck_d(fp, "Lbuild", d->Lbuild[a]);
+    ck_d(fp, "Edot", d->Edot[a]);
+  }
+  fprintf(fp, "ncontact %zu\nnslide %zu\n", d->ncontact, d->nslide);
+  ck_d(fp, "max_delta", d->max_delta);
+  /* rows: id r x v f du [omega torque] */
+  fprintf(fp, "particles\n");
+  int fr = d->friction;
+  for (size_t i = 0; i < d->n; i++) {
+    fprintf(fp, "%zu %a", d->id[i], d->r[i]);
+    const double *arr[6] = { d->x, d->v, d->f, d->du, d->om, d->tq };
+    for (int q = 0; q < (fr ? 6 : 4); q++)
+      for (int a = 0; a < 3; a++)
+        fprintf(fp, " %a", arr[q][3 * i + a]);
+    fputc('\n', fp);
+  }
+  /* the list: per row its count, then j+image word, f_n [xi ft] */
+  fprintf(fp, "pairs %zu\n", d->npairs);
+  for (size_t i = 0; i < d->n; i++) {
+    fprintf(fp, "%zu\n", d->nb_start[i + 1] - d->nb_start[i]);
+    for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
+      fprintf(fp, "%lu %a", (unsigned long)d->nb_j[k], d->pfn[k]);
+      if (fr)
+        for (int a = 0; a < 3; a++)
+          fprintf(fp, " %a %a", d->xi[3 * k + a], d->pft[3 * k + a]);
+      fputc('\n', fp);
+    }
+  }
+  fprintf(fp, "end\n");
+  int bad = ferror(fp);
+  if (fclose(fp) != 0)
+    bad = 1;
+  if (bad) {
+    gni_outfile_finish(&o, 0, NULL);
+    return gn_error_set(e, GN_EIO, path, 0, "write error: %s", strerror(errno));
+  }
+  return gni_outfile_finish(&o, 1, e);
+}
+
+typedef struct {
+  FILE *fp;
+  const char *path;
+  long line;
+  char tok[128];
+  gn_errctx *e;
+  int rc;
+} ck_reader;
+
+/* The next blank-separated word (line counted); 0 at the end. */
+static int
+ck_word(ck_reader *c)
+{
+  int ch;
+  while ((ch = getc(c->fp)) != EOF && (ch == ' ' || ch == '\n' || ch == '\t'))
+    if (ch == '\n')
+      c->line++;
+  size_t k = 0;
+  while (ch != EOF && ch != ' ' && ch != '\n' && ch != '\t') {
+    if (k + 1 < sizeof c->tok)
+      c->tok[k++] = (char)ch;
+    ch = getc(c->fp);
+  }
+  if (ch == '\n')
+    ungetc(ch, c->fp);
+  c->tok[k] = 0;
+  return k > 0;
+}
+
+static int
+ck_fail(ck_reader *c, const char *what)
+{
+  if (c->rc == GN_OK)
+    c->rc = gn_error_set(c->e, GN_EFORMAT, c->path, c->line,
+                         "checkpoint: %s (at '%.40s')", what, c->tok);
+  return c->rc;
+}
+
+static double
+ck_num(ck_reader *c)
+{
+  if (c->rc != GN_OK)
+    return NAN;
+  char *end;
+  if (!ck_word(c))
+    return ck_fail(c, "file ends early"), NAN;
+  errno = 0;
+  double x = strtod(c->tok, &end);
+  if (*end || !isfinite(x))
+    return ck_fail(c, "not a finite number"), NAN;
+  return x;
+}
+
+static unsigned long long
+ck_count(ck_reader *c, unsigned long long max)
+{
+  if (c->rc != GN_OK)
+    return 0;
+  char *end;
+  if (!ck_word(c))
+    return ck_fail(c, "file ends early"), 0;
+  unsigned long long x = strtoull(c->tok, &end, 10);
+  if (*end || c->tok[0] == '-' || x > max)
+    return ck_fail(c, "not a whole number in range"), 0;
+  return x;
+}
+
+static double
+ck_named(ck_reader *c, const char *name)
+{
+  if (c->rc != GN_OK)
+    return NAN;
+  if (!ck_word(c) || strcmp(c->tok, name) != 0) {
+    char m[64];
+    snprintf(m, sizeof m, "'%s' expected", name);
+    ck_fail(c, m);
+    return NAN;
+  }
+  return ck_num(c);
+}
+
+static unsigned long long
+ck_named_count(ck_reader *c, const char *name, unsigned long long max)
+{
+  if (c->rc != GN_OK)
+    return 0;
+  if (!ck_word(c) || strcmp(c->tok, name) != 0) {
+    char m[64];
+    snprintf(m, sizeof m, "'%s' expected", name);
+    ck_fail(c, m);
+    return 0;
+  }
+  return ck_count(c, max);
+}
+
+int
+gn_dem_checkpoint_read(gn_dem **dp, const char *path, gn_errctx *e)
+{
+  *dp = NULL;
+  FILE *fp = fopen(path, "r");
+  if (!fp)
+    return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s", strerror(errno));
+  struct stat sb;
+  long long fsize = fstat(fileno(fp), &sb) == 0 ? (long long)sb.st_size : 0;
+  ck_reader c = { fp, path, 1, { 0 }, e, GN_OK };
+  char head[64] = { 0 };
+  if (!fgets(head, sizeof head, fp)
+      || strncmp(head, CK_MAGIC, strlen(CK_MAGIC)))
+    c.rc = gn_error_set(e, GN_EFORMAT, path, 1, "not a granum dem checkpoint");
+  c.line = 2; /* after the header line */
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.model = (gn_dem_model)ck_named_count(&c, "model", 1);
+  p.lammps = (int)ck_named_count(&c, "lammps", 1);
+  p.damping = (gn_dem_damping)ck_named_count(&c, "damping", 1);
+  int sort = (int)ck_named_count(&c, "sort", 1);
+  p.kn = ck_named(&c, "kn");
+  p.gn = ck_named(&c, "gn");
+  p.kt = ck_named(&c, "kt");
+  p.gt = ck_named(&c, "gt");
+  p.mu = ck_named(&c, "mu");
+  p.gb = ck_named(&c, "gb");
+  p.gbr = ck_named(&c, "gbr");
+  p.density = ck_named(&c, "density");
+  p.dt = ck_named(&c, "pdt");
+  p.dt_factor = ck_named(&c, "dt_factor");
+  p.hertz_overlap = ck_named(&c, "hertz_overlap");
+  p.skin = ck_named(&c, "skin");
+  p.max_overlap = ck_named(&c, "max_overlap");
+  /* every row takes at least 40 bytes: no count beyond the file */
+  size_t n = (size_t)ck_named_count(&c, "n", (unsigned long long)(fsize / 40));
+  long step = (long)ck_named_count(&c, "step", LONG_MAX);
+  long rebuilds = (long)ck_named_count(&c, "rebuilds", LONG_MAX);
+  double time = ck_named(&c, "time"), dt = ck_named(&c, "dt");
+  double L[3], Lb[3], Ed[3];
+  for (int a = 0; a < 3; a++) {
+    L[a] = ck_named(&c, "L");
+    Lb[a] = ck_named(&c, "Lbuild");
+    Ed[a] = ck_named(&c, "Edot");
+  }
+  size_t ncontact = (size_t)ck_named_count(&c, "ncontact", SIZE_MAX);
+  size_t nslide = (size_t)ck_named_count(&c, "nslide", SIZE_MAX);
+  double maxdel = ck_named(&c, "max_delta");
+  if (c.rc == GN_OK && (!ck_word(&c) || strcmp(c.tok, "particles") != 0))
+    ck_fail(&c, "'particles' expected");
+  if (c.rc == GN_OK && n < 1)
+    ck_fail(&c, "no particles");
+  int fr = p.mu > 0;
+  double *buf = c.rc == GN_OK ? malloc(n * 19 * sizeof *buf) : NULL;
+  size_t *ids = c.rc == GN_OK ? calloc(n, sizeof *ids) : NULL;
+  unsigned char *seen = c.rc == GN_OK ? calloc(n, 1) : NULL;
+  if (c.rc == GN_OK && (!buf || !ids || !seen))
+    c.rc = gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  /* buf: r (n), then x v f du om tq (3n each) */
+  for (size_t i = 0; i < n && c.rc == GN_OK; i++) {
+    ids[i] = (size_t)ck_count(&c, n - 1);
+    if (c.rc == GN_OK && seen[ids[i]]++)
+      ck_fail(&c, "particle number twice");
+    buf[i] = ck_num(&c);
+    for (int q = 0; q < (fr ? 6 : 4); q++)
+      for (int a = 0; a < 3; a++)
+        buf[n + 3 * n * (size_t)q + 3 * i + a] = ck_num(&c);
+  }
+  gn_dem *d = NULL;
+  if (c.rc == GN_OK) {
+    gn_dem_params q = p;
+    q.sort = 0; /* the rows as they are */
+    q.dt = dt;
+    q.max_overlap = 0;
+    c.rc = gn_dem_create(&d, &q, n, L, buf + n, buf, buf + 4 * n,
+                         fr ? buf + 13 * n : NULL, e);
+    if (c.rc != GN_OK && e && !e->file[0])
+      snprintf(e->file, sizeof e->file, "%s", path);
+  }
+  if (c.rc == GN_OK) {
+    d->p.dt = p.dt;
+    d->p.sort = sort;
+    d->p.max_overlap = p.max_overlap;
+    d->dt = dt;
+    d->step = step;
+    d->time = time;
+    d->rebuilds = rebuilds;
+    memcpy(d->L, L, sizeof L);
+    memcpy(d->L0, L, sizeof L);
+    memcpy(d->L1, L, sizeof L);
+    memcpy(d->Lbuild, Lb, sizeof Lb);
+    memcpy(d->Edot, Ed, sizeof Ed);
+    memcpy(d->id, ids, n * sizeof *ids);
+    memcpy(d->x, buf + n, 3 * n * sizeof *buf);
+    memcpy(d->v, buf + 4 * n, 3 * n * sizeof *buf);
+    memcpy(d->f, buf + 7 * n, 3 * n * sizeof *buf);
+    memcpy(d->du, buf + 10 * n, 3 * n * sizeof *buf);
+    if (fr) {
+      memcpy(d->om, buf + 13 * n, 3 * n * sizeof *buf);
+      memcpy(d->tq, buf + 16 * n, 3 * n * sizeof *buf);
+    }
+    d->ncontact = ncontact;
+    d->nslide = nslide;
+    d->max_delta = maxdel;
+    size_t np
+        = (size_t)ck_named_count(&c, "pairs", (unsigned long long)(fsize / 8));
+    if (c.rc == GN_OK && reserve_pairs(d, np) != GN_OK)
+      c.rc = gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    size_t k = 0;
+    for (size_t i = 0; i < n && c.rc == GN_OK; i++) {
+      d->nb_start[i] = k;
+      size_t cnt = (size_t)ck_count(&c, np - k);
+      for (size_t q = 0; q < cnt && c.rc == GN_OK; q++, k++) {
+        unsigned long long w = ck_count(&c, UINT32_MAX);
+        if (c.rc == GN_OK && (NB_J(w) <= i || NB_J(w) >= n || NB_IMAGE(w) > 26))
+          ck_fail(&c, "bad pair");
+        d->nb_j[k] = (uint32_t)w;
+        d->pfn[k] = ck_num(&c);
+        if (fr)
+          for (int a = 0; a < 3; a++) {
+            d->xi[3 * k + a] = ck_num(&c);
+            d->pft[3 * k + a] = ck_num(&c);
+          }
+      }
+    }
+    if (c.rc == GN_OK && k != np)
+      ck_fail(&c, "pair count");
+    d->nb_start[n] = k;
+    d->npairs = k;
+    if (c.rc == GN_OK && (!ck_word(&c) || strcmp(c.tok, "end") != 0))
+      ck_fail(&c, "'end' expected");
+  }
+  free(buf);
+  free(ids);
+  free(seen);
+  fclose(fp);
+  if (c.rc != GN_OK) {
+    gn_dem_free(&d);
+    return c.rc;
+  }
+  *dp = d;
+  return GN_OK;
 }

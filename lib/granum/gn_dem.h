@@ -282,6 +282,18 @@ const double *gn_dem_r(const gn_dem *d);
 const double *gn_dem_mass(const gn_dem *d);
 const double *gn_dem_force(const gn_dem *d);
 const gn_dem_params *gn_dem_get_params(const gn_dem *d);
+/* Checkpoints: the complete state -- parameters, box, step and time, every
+ * particle's number, radius, position, velocity, force, displacement since
+ * the list build, angular velocity and torque, the neighbour list in its
+ * order with each pair's image, tangential spring and forces -- in a text
+ * file of C99 hexadecimal floats (exact).  The file appears only when
+ * complete (written under a temporary name).  A kernel read back runs
+ * the next steps bit for bit as the one written (a deformation stage
+ * under way is not kept: call gn_dem_run again with the rest of it).
+ * GN_EIO, GN_EFORMAT with the file and line, GN_ENOMEM. */
+int gn_dem_checkpoint_write(const gn_dem *d, const char *path, gn_errctx *e);
+int gn_dem_checkpoint_read(gn_dem **d, const char *path, gn_errctx *e);
+
 /* Row k of the arrays above holds particle id[k] (its index at creation). */
 const size_t *gn_dem_id(const gn_dem *d);
 

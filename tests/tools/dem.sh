@@ -103,4 +103,41 @@ run "$G" dem $small --nu 0.7 -o /nonexistent/dir/x.dump
 [ $rc -eq 1 ]; ok $? "unwritable dump: exit 1"
 run "$G" dem -i /nonexistent.dump
 [ $rc -eq 1 ]; ok $? "missing input dump: exit 1"
+# exact restart: a checkpoint carries everything (tangential springs, the
+# neighbour list, forces, displacements); --restart continues bit for bit
+# as the uninterrupted run (frictional packing, so that the springs count)
+run "$G" dem $small --nu 0.66 --mu 0.5 --every 100000 --checkpoint "$TMPD/prep.ck" -o "$TMPD/prep.dump" --log /dev/null
+ok $rc "checkpoint written"
+run "$G" dem --restart "$TMPD/prep.ck" --protocol gas --steps 400 --every 100 --no-header
+cp "$TMPD/out" "$TMPD/A.tsv"
+run "$G" dem --restart "$TMPD/prep.ck" --protocol gas --steps 150 --every 150 --no-header --checkpoint "$TMPD/mid.ck"
+cp "$TMPD/out" "$TMPD/B.tsv"
+run "$G" dem --restart "$TMPD/mid.ck" --protocol gas --steps 250 --every 50 --no-header
+cp "$TMPD/out" "$TMPD/C.tsv"
+ok $rc "--restart from the checkpoint runs"
+s0=$(head -1 "$TMPD/A.tsv" | cut -f1)
+[ "$s0" -gt 1000 ] 2>/dev/null; ok $? "restart continues the step count ($s0)"
+awk -F'\t' -v s0="$s0" '($1 - s0) % 100 == 0 && $1 - s0 >= 200' "$TMPD/A.tsv" >"$TMPD/a"
+awk -F'\t' -v s0="$s0" '($1 - s0) % 100 == 0 && $1 - s0 >= 200' "$TMPD/C.tsv" >"$TMPD/c"
+[ "$(wc -l <"$TMPD/a")" -eq 3 ] && cmp -s "$TMPD/a" "$TMPD/c"; ok $? "interrupted at step +150 and restarted: rows +200..+400 bit for bit the same"
+tail -1 "$TMPD/B.tsv" | cut -f11- >"$TMPD/b1"; head -1 "$TMPD/C.tsv" | cut -f11- >"$TMPD/c1"
+cmp -s "$TMPD/b1" "$TMPD/c1"; ok $? "the restarted state: p, stresses and energies exactly those written (springs kept)"
+printf 'granum dem checkpoint 1\nmodel 7\n' >"$TMPD/bad.ck"
+run "$G" dem --restart "$TMPD/bad.ck"
+[ $rc -eq 1 ] && grep -q "bad.ck:2:" "$TMPD/err"; ok $? "a bad checkpoint: exit 1 with FILE:LINE"
+head -c 3000 "$TMPD/mid.ck" >"$TMPD/cut.ck"
+run "$G" dem --restart "$TMPD/cut.ck"
+[ $rc -eq 1 ] && grep -q "cut.ck:" "$TMPD/err"; ok $? "a truncated checkpoint: exit 1 with FILE:LINE"
+
+# stability (issue 9): --dt beyond t_c/2 is a usage error; an unstable run
+# stops with exit 3 naming the step, the dump and log so far kept
+run "$G" dem -n 60 --dt 1e6
+[ $rc -eq 2 ] && grep -q "exceeds t_c/2" "$TMPD/err"; ok $? "--dt 1e6: exit 2"
+run "$G" dem -n 60 --dt 1
+[ $rc -eq 2 ]; ok $? "--dt 1 (2 t_c): exit 2"
+run "$G" dem -i "$TMPD/d.dump" --protocol gas --steps 3000 --dt-factor 0.5 --gn 0 --gb 0 --every 5 -o "$TMPD/f.dump" --log "$TMPD/f.tsv"
+[ $rc -eq 3 ] && grep -q "step [0-9]*:" "$TMPD/err"; ok $? "unstable run (dt = t_c/2, undamped packing): exit 3, step named"
+run "$G" state --only step "$TMPD/f.dump"
+nd=$(column step "$TMPD/out" | wc -l); nl=$(column step "$TMPD/f.tsv" | wc -l)
+[ $rc -eq 0 ] && [ "$nd" -ge 1 ] && [ "$nd" = "$nl" ]; ok $? "the dump so far is valid ($nd snapshots, $nl log rows)"
 done_testing
