@@ -133,4 +133,10 @@ run "$GRANUM" jam -o "$TMPD/t.tsv" --w 2
 [ $rc -eq 0 ] && [ ! -s "$TMPD/out" ] && [ -s "$TMPD/t.tsv" ]; ok $? "-o writes the file"
 run "$GRANUM" jam -o "$TMPD/u.tsv" --w 0.5
 [ ! -e "$TMPD/u.tsv" ]; ok $? "a failed run leaves no file"
+# granum-jam(1) has no angle anywhere: a theta (groff \(*h) in it is the
+# viscosity eta (\(*y) misprinted (it was, three times)
+n=$(grep -c '\\(\*h' "$top_srcdir/man/granum-jam.1")
+[ "$n" -eq 0 ]; ok $? "granum-jam.1 writes the viscosity as eta, never theta"
+n=$(grep -c '\\(\*y' "$top_srcdir/man/granum-jam.1")
+[ "$n" -ge 3 ]; ok $? "granum-jam.1 writes eta = K mu/(mu - muc)^2 and eta = sigma/gdot"
 done_testing
