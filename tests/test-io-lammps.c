@@ -569,6 +569,32 @@ hand_made(void)
            e.msg);
     if (rc == GN_OK || r)
       gn_io_reader_close(&r);
+    /* history=N is a number: atoi took "abc" and "3x" as 0 and 3 */
+    static const char *const bad[] = { "abc", "3x", "", "-1", "1e1" };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+      char preset[96];
+      snprintf(preset, sizeof preset, "liggghts:id,history=%s,delta", bad[k]);
+      o.preset = preset;
+      gn_errctx_clear(&e);
+      rc = gn_io_reader_open(&r, &o, &e);
+      if (rc == GN_OK) {
+        rc = gn_io_reader_next(r, &s, &e);
+        gn_io_reader_close(&r);
+      }
+      char want[32];
+      snprintf(want, sizeof want, "history=%s:", bad[k]);
+      tap_ok(rc == GN_EINVAL && strstr(e.msg, want),
+             "liggghts: history=%s is an option error (%s)", bad[k], e.msg);
+    }
+    o.preset = "liggghts:id,force_normal,force_tangential,delta,history=0";
+    gn_errctx_clear(&e);
+    rc = gn_io_reader_open(&r, &o, &e);
+    if (rc == GN_OK)
+      rc = gn_io_reader_next(r, &s, &e);
+    tap_ok(rc == GN_OK && s.m == 1 && s.delta[0] == 0.2,
+           "liggghts: history=0 (a number) is accepted (%s)", e.msg);
+    if (rc == GN_OK || r)
+      gn_io_reader_close(&r);
   }
   gn_snapshot_free(&s);
 }

@@ -220,7 +220,13 @@ read_box(gni_text *t, const char *line, gn_box *b, gn_errctx *e)
   int nflag = 0;
   char buf[128];
   snprintf(buf, sizeof buf, "%s", p);
-  for (char *s = strtok(buf, " \t"); s; s = strtok(NULL, " \t")) {
+  /* the words of the rest of the line, split in place (reentrant: the
+   * readers promise thread safety, strtok has hidden state) */
+  for (char *s = gni_text_skip_blanks(buf), *end; *s;
+       s = gni_text_skip_blanks(end)) {
+    end = gni_text_skip_field(s);
+    if (*end)
+      *end++ = '\0';
     if (!strcmp(s, "xy") || !strcmp(s, "xz") || !strcmp(s, "yz")) {
       tilt = 1;
       continue;
@@ -852,8 +858,18 @@ liggghts_map(colmap *m, const char *kw, gn_errctx *e)
       if (n >= l && !strncmp(p, order[k].name, l)
           && (n == l || (k == 7 && p[l] == '='))) {
         on[k] = found = 1;
-        if (k == 7 && n > l)
-          hist = atoi(p + l + 1);
+        if (k == 7 && n > l) {
+          /* history=N: N digits up to the next comma, nothing else */
+          const char *v = p + l + 1, *ve = p + n;
+          char *q = NULL;
+          long h = (v < ve && *v >= '0' && *v <= '9') ? strtol(v, &q, 10) : -1;
+          if (h < 0 || q != ve || h > 1000)
+            return gn_error_set(e, GN_EINVAL, NULL, 0,
+                                "liggghts: history=%.*s: expected the number "
+                                "of history values (an integer 0..1000)",
+                                (int)(ve - v), v);
+          hist = (int)h;
+        }
       }
     }
     if (!found)
