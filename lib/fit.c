@@ -23,6 +23,7 @@
 #include <lapacke.h>
 
 #include <granum/gn_fit.h>
+#include "core/gsl_impl.h"
 
 static const char *const law_names[GN_FIT_NLAWS]
     = { "pstar", "cstar", "rattlers", "nuc-w", "evolution", "qlaw" };
@@ -454,7 +455,7 @@ fit_linear(fitctx *c, gn_fit_result *r)
 }
 
 static int
-fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
+fit_nonlinear_gsl(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
 {
   const gn_fit_data *d = c->d;
   size_t n = d->n, m = c->nfree;
@@ -585,6 +586,15 @@ out:
   gsl_vector_free(x0);
   gsl_matrix_free(cov);
   return st;
+}
+
+static int
+fit_nonlinear(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
+{
+  gni_gsl_enter();
+  int v = fit_nonlinear_gsl(c, o, r);
+  gni_gsl_leave();
+  return v;
 }
 
 /* The law's domain in x (and z = C for pstar): NULL, or what is wrong. */

@@ -44,6 +44,7 @@
 #include <gsl/gsl_integration.h>
 
 #include <granum/gn_poly.h>
+#include "core/gsl_impl.h"
 
 #define EPS DBL_EPSILON
 #define QUAD_LIMIT 1000 /* subintervals of the QAGS/QAGI workspace */
@@ -483,8 +484,8 @@ tol_ok(double tol)
 
 /* <u^j h(u)> with an absolute error estimate. */
 static int
-expect_uh(const gn_poly_dist *d, double j, double tol,
-          gsl_integration_workspace *ws, gn_result *r)
+expect_uh_gsl(const gn_poly_dist *d, double j, double tol,
+              gsl_integration_workspace *ws, gn_result *r)
 {
   double R = d->mean;
   if (d->kind == GN_POLY_KIND_DISCRETE) {
@@ -566,7 +567,18 @@ expect_uh(const gn_poly_dist *d, double j, double tol,
 }
 
 static int
-quad_begin(const gn_poly_dist *d, double tol, gsl_integration_workspace **ws)
+expect_uh(const gn_poly_dist *d, double j, double tol,
+          gsl_integration_workspace *ws, gn_result *r)
+{
+  gni_gsl_enter();
+  int v = expect_uh_gsl(d, j, tol, ws, r);
+  gni_gsl_leave();
+  return v;
+}
+
+static int
+quad_begin_gsl(const gn_poly_dist *d, double tol,
+               gsl_integration_workspace **ws)
 {
   *ws = NULL;
   if (!valid(d))
@@ -577,6 +589,15 @@ quad_begin(const gn_poly_dist *d, double tol, gsl_integration_workspace **ws)
     return GN_EINVAL;
   *ws = gsl_integration_workspace_alloc(QUAD_LIMIT);
   return *ws ? GN_OK : GN_ENOMEM;
+}
+
+static int
+quad_begin(const gn_poly_dist *d, double tol, gsl_integration_workspace **ws)
+{
+  gni_gsl_enter();
+  int v = quad_begin_gsl(d, tol, ws);
+  gni_gsl_leave();
+  return v;
 }
 
 int

@@ -24,6 +24,7 @@
 #include <gsl/gsl_roots.h>
 
 #include <granum/gn_wc.h>
+#include "core/gsl_impl.h"
 
 void
 gn_wc_params_init(gn_wc_params *p)
@@ -208,7 +209,7 @@ rootfn(double x, void *vp)
 }
 
 static int
-brent(rootctx *c, double lo, double hi, double *x)
+brent_gsl(rootctx *c, double lo, double hi, double *x)
 {
   gsl_function F = { rootfn, c };
   gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
@@ -231,6 +232,15 @@ brent(rootctx *c, double lo, double hi, double *x)
   *x = gsl_root_fsolver_root(s);
   gsl_root_fsolver_free(s);
   return status == GSL_SUCCESS ? GN_OK : GN_EMAXITER;
+}
+
+static int
+brent(rootctx *c, double lo, double hi, double *x)
+{
+  gni_gsl_enter();
+  int v = brent_gsl(c, lo, hi, x);
+  gni_gsl_leave();
+  return v;
 }
 
 /* The largest flowing stress: sigma_SJ when phi > phim, else +inf. */
@@ -259,8 +269,8 @@ minfn(double x, void *vp)
 /* Minimize sign * f over [a, b] from x0 (f(x0) below both ends); the
  * position and value of the minimum. */
 static int
-minimize(rootctx *c, double sign, double a, double x0, double b, double *xm,
-         double *fm)
+minimize_gsl(rootctx *c, double sign, double a, double x0, double b, double *xm,
+             double *fm)
 {
   minctx m = { c, sign };
   gsl_function F = { minfn, &m };
@@ -287,6 +297,16 @@ minimize(rootctx *c, double sign, double a, double x0, double b, double *xm,
   *fm = gsl_min_fminimizer_f_minimum(s);
   gsl_min_fminimizer_free(s);
   return GN_OK;
+}
+
+static int
+minimize(rootctx *c, double sign, double a, double x0, double b, double *xm,
+         double *fm)
+{
+  gni_gsl_enter();
+  int v = minimize_gsl(c, sign, a, x0, b, xm, fm);
+  gni_gsl_leave();
+  return v;
 }
 
 static int

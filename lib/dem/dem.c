@@ -19,6 +19,7 @@
 #include <granum/gn_dem.h>
 #include "core/outfile_impl.h"
 #include "core/util_impl.h"
+#include "core/gsl_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -259,9 +260,9 @@ gn_dem_contact_force(const gn_dem_params *p, const double n[3], double delta,
               sliding);
 }
 
-int
-gn_dem_radii_uniform(size_t n, double rmean, double w, unsigned long seed,
-                     double *r)
+static int
+gn_dem_radii_uniform_gsl(size_t n, double rmean, double w, unsigned long seed,
+                         double *r)
 {
   if (!(rmean > 0) || !(w >= 1) || !isfinite(rmean) || !isfinite(w))
     return GN_EDOM;
@@ -274,6 +275,16 @@ gn_dem_radii_uniform(size_t n, double rmean, double w, unsigned long seed,
     r[k] = w == 1 ? rmean : rmin + (rmax - rmin) * gsl_rng_uniform(rng);
   gsl_rng_free(rng);
   return GN_OK;
+}
+
+int
+gn_dem_radii_uniform(size_t n, double rmean, double w, unsigned long seed,
+                     double *r)
+{
+  gni_gsl_enter();
+  int v = gn_dem_radii_uniform_gsl(n, rmean, w, seed, r);
+  gni_gsl_leave();
+  return v;
 }
 
 /* ------------------------------------------------------------ geometry */
@@ -1151,9 +1162,9 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
   return GN_OK;
 }
 
-int
-gn_dem_create_gas(gn_dem **dp, const gn_dem_params *p, const gn_dem_gas *g,
-                  gn_errctx *e)
+static int
+gn_dem_create_gas_gsl(gn_dem **dp, const gn_dem_params *p, const gn_dem_gas *g,
+                      gn_errctx *e)
 {
   *dp = NULL;
   size_t n = g->n;
@@ -1239,6 +1250,16 @@ done:
   if (rng)
     gsl_rng_free(rng);
   return rc;
+}
+
+int
+gn_dem_create_gas(gn_dem **dp, const gn_dem_params *p, const gn_dem_gas *g,
+                  gn_errctx *e)
+{
+  gni_gsl_enter();
+  int v = gn_dem_create_gas_gsl(dp, p, g, e);
+  gni_gsl_leave();
+  return v;
 }
 
 /* --------------------------------------------------------------- step */

@@ -33,6 +33,7 @@
 
 #include <granum/gn_moduli.h>
 #include "moduli/moduli_impl.h"
+#include "core/gsl_impl.h"
 
 typedef long double xr;
 
@@ -337,8 +338,8 @@ struct gn_hertz_workspace {
 
 #define QUAD_LIMIT 1000
 
-gn_hertz_workspace *
-gn_hertz_workspace_alloc(size_t order)
+static gn_hertz_workspace *
+gn_hertz_workspace_alloc_gsl(size_t order)
 {
   if (order == 0)
     order = 32;
@@ -354,6 +355,15 @@ gn_hertz_workspace_alloc(size_t order)
   if (!ws->w || !ws->gl || !ws->gl2)
     gn_hertz_workspace_free(&ws);
   return ws;
+}
+
+gn_hertz_workspace *
+gn_hertz_workspace_alloc(size_t order)
+{
+  gni_gsl_enter();
+  gn_hertz_workspace *v = gn_hertz_workspace_alloc_gsl(order);
+  gni_gsl_leave();
+  return v;
 }
 
 void
@@ -488,9 +498,9 @@ map_gsl(int s)
 /* QUAD and GAUSS on the integrand f of (b, c) that setup() made (the
  * dispatch has handled the case of every contact open). */
 static int
-quad_method(double b, double c, struct integrand *fp, const double pref[2],
-            int sing, double tol, gn_hertz_workspace *ws, gn_result *I1,
-            gn_result *I2)
+quad_method_gsl(double b, double c, struct integrand *fp, const double pref[2],
+                int sing, double tol, gn_hertz_workspace *ws, gn_result *I1,
+                gn_result *I2)
 {
   struct integrand f = *fp;
   gsl_function F = { integrand_y, &f };
@@ -543,8 +553,19 @@ quad_method(double b, double c, struct integrand *fp, const double pref[2],
 }
 
 static int
-gauss_method(double b, double c, struct integrand *fp, const double pref[2],
-             gn_hertz_workspace *ws, gn_result *I1, gn_result *I2)
+quad_method(double b, double c, struct integrand *fp, const double pref[2],
+            int sing, double tol, gn_hertz_workspace *ws, gn_result *I1,
+            gn_result *I2)
+{
+  gni_gsl_enter();
+  int v = quad_method_gsl(b, c, fp, pref, sing, tol, ws, I1, I2);
+  gni_gsl_leave();
+  return v;
+}
+
+static int
+gauss_method_gsl(double b, double c, struct integrand *fp, const double pref[2],
+                 gn_hertz_workspace *ws, gn_result *I1, gn_result *I2)
 {
   struct integrand f = *fp;
   gsl_function F = { integrand_y, &f };
@@ -565,6 +586,16 @@ gauss_method(double b, double c, struct integrand *fp, const double pref[2],
       out[k]->err += fabs(out[k]->val);
   }
   return unresolved ? GN_ELOSS : GN_OK;
+}
+
+static int
+gauss_method(double b, double c, struct integrand *fp, const double pref[2],
+             gn_hertz_workspace *ws, gn_result *I1, gn_result *I2)
+{
+  gni_gsl_enter();
+  int v = gauss_method_gsl(b, c, fp, pref, ws, I1, I2);
+  gni_gsl_leave();
+  return v;
 }
 
 /* ---- dispatch ------------------------------------------------------------*/
@@ -696,8 +727,9 @@ moment_y(double y, void *p)
   return (y > 0 ? sqrt(y) : 0.0) * pow(x, m->power - 1);
 }
 
-int
-gni_hertz_moment_quad(double b, double c, int power, double tol, gn_result *r)
+static int
+gni_hertz_moment_quad_gsl(double b, double c, int power, double tol,
+                          gn_result *r)
 {
   struct moment mo;
   double pref[2], pre;
@@ -732,4 +764,13 @@ gni_hertz_moment_quad(double b, double c, int power, double tol, gn_result *r)
   r->err = pre * e + 2 * DBL_EPSILON * fabs(r->val)
            + underflow_err(b, c, r->val, 4);
   return map_gsl(s);
+}
+
+int
+gni_hertz_moment_quad(double b, double c, int power, double tol, gn_result *r)
+{
+  gni_gsl_enter();
+  int v = gni_hertz_moment_quad_gsl(b, c, power, tol, r);
+  gni_gsl_leave();
+  return v;
 }

@@ -17,6 +17,7 @@
 #include <granum/gn_polar.h>
 
 #include "polar/polar_impl.h"
+#include "core/gsl_impl.h"
 
 /* Y_l = c_l P_l, c_l = 2, 8, 16 (imole Eq. 25), and (2l+1)/c_l: the factor
  * of the moment estimate eps_l = ((2l+1)/c_l) <P_l> */
@@ -501,7 +502,9 @@ gn_polar_order_select(const gn_polar_fit *r, double alpha, int *order,
       W += e[i] * z[i];
     if (!(W >= 0) || !isfinite(W))
       return GN_EDOM;
+    gni_gsl_enter(); /* gsl_cdf reports domain errors to the handler */
     double p = gsl_cdf_chisq_Q(W, (double)k);
+    gni_gsl_leave();
     if (p > alpha) {
       *order = L;
       *pvalue = p;
