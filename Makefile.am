@@ -6,7 +6,7 @@ ACLOCAL_AMFLAGS = -I m4
 
 AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_srcdir)/tools -I$(top_builddir) \
 	$(GSL_CFLAGS) $(LAPACKE_CFLAGS) $(HDF5_CFLAGS) $(ZLIB_CFLAGS) \
-	-DGN_PKGDATADIR='"$(pkgdatadir)"' -DGN_SRCDIR='"$(abs_top_srcdir)"'
+	-DGN_DATADIR='"$(pkgdatadir)/data"'
 AM_CFLAGS = $(WARN_CFLAGS) $(SAN_CFLAGS)
 # -no-install: the test and benchmark programs are linked to run in place
 # (an rpath to lib/.libs) instead of through a libtool wrapper script.  The
@@ -47,8 +47,9 @@ dist_man1_MANS = man/granum.1
 dist_man3_MANS = man/libgranum.3
 dist_man5_MANS =
 # the papers' tables in $(pkgdatadir)/data, the bundled example in
-# $(pkgdatadir)/examples (tools find them there, or through GRANUM_DATADIR,
-# or in the source tree)
+# $(pkgdatadir)/examples (the library finds the tables with gn_datadir():
+# $GRANUM_DATADIR, else $(pkgdatadir)/data; make check sets GRANUM_DATADIR
+# to the source tree's share/data)
 gndatadir = $(pkgdatadir)/data
 dist_gndata_DATA =
 gnexamplesdir = $(pkgdatadir)/examples
@@ -64,6 +65,7 @@ AM_TESTS_ENVIRONMENT = \
 	GRANUM_DATADIR='$(abs_top_srcdir)/share'; export GRANUM_DATADIR; \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
+	GRANUM_DATADIR='$(abs_top_srcdir)/share/data'; export GRANUM_DATADIR; \
 	LMP='$(LMP)'; export LMP; \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
@@ -87,9 +89,11 @@ GN_BENCH_SH =
 bench: $(GN_BENCHES) tools/granum
 	@mkdir -p bench/out
 	@for b in $(GN_BENCHES); do \
-	  echo "== $$b"; ./$$b bench/out || exit 1; done
+	  echo "== $$b"; top_srcdir=$(abs_top_srcdir) \
+	  GRANUM_DATADIR=$(abs_top_srcdir)/share/data ./$$b bench/out || exit 1; done
 	@for s in $(GN_BENCH_SH); do \
 	  echo "== $$s"; GRANUM=$(abs_top_builddir)/tools/granum \
+	  GRANUM_DATADIR=$(abs_top_srcdir)/share/data \
 	  $(SHELL) $(srcdir)/$$s bench/out || exit 1; done
 CLEANFILES = $(GN_BENCHES)
 clean-local:

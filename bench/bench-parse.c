@@ -305,8 +305,7 @@ main(int argc, char **argv)
   /* numpy */
   char py[700], pyout[512];
   const char *src = getenv("top_srcdir");
-  snprintf(py, sizeof py, "%s/bench/bench-parse.py",
-           src && *src ? src : GN_SRCDIR);
+  snprintf(py, sizeof py, "%s/bench/bench-parse.py", src && *src ? src : ".");
   snprintf(pyout, sizeof pyout, "%s/bench-parse-numpy.out", out);
   snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s' '%s' > '%s'", py, a1,
            p1, pyout);

@@ -229,7 +229,7 @@ main(int argc, char **argv)
   double t_all = run(path, GN_STATE_WANT_ALL, &tr2, &mm);
 
   /* numpy: the script prints "seconds trace" */
-  const char *srcdir = getenv("srcdir") ? getenv("srcdir") : GN_SRCDIR;
+  const char *srcdir = getenv("top_srcdir") ? getenv("top_srcdir") : ".";
   snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s/bench/bench-state.py' '%s'",
            srcdir, path);
   double t_np_wall = timed_system(cmd, out, sizeof out);

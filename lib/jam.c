@@ -468,7 +468,7 @@ table_read(const char *datadir, const char *file, table *t, char *path,
 {
   memset(t, 0, sizeof *t);
   if (!datadir)
-    return gn_error_set(e, GN_EINVAL, NULL, 0, "no data directory given");
+    datadir = gn_datadir();
   snprintf(path, pathlen, "%s/%s", datadir, file);
   gn_table_reader *rd;
   int st = gn_table_reader_open(&rd, path, NULL, e);

@@ -978,8 +978,7 @@ main(void)
     return 99;
   }
   const char *src = getenv("top_srcdir");
-  snprintf(data, sizeof data, "%s/tests/data/lammps",
-           src && *src ? src : GN_SRCDIR);
+  snprintf(data, sizeof data, "%s/tests/data/lammps", src && *src ? src : ".");
   real_run("hooke", "lammps-hooke", 0);
   real_run("granular", "lammps-granular", 0);
   /* the same scene on 2 MPI ranks: per-processor files hookemp-*.%.dump.gz */

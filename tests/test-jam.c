@@ -23,7 +23,9 @@
 #include "tap.h"
 
 #define EPS DBL_EPSILON
-#define DATADIR GN_SRCDIR "/share/data"
+/* NULL: gn_datadir(), i.e. GRANUM_DATADIR, which make check sets to the
+ * source tree's share/data */
+#define DATADIR NULL
 
 /* |val - ref| within the reported error (plus a tolerance for the reference
  * itself, 2 eps |ref|), err finite and >= 0, and err not absurdly large
@@ -394,9 +396,9 @@ test_load(void)
   /* the shipped Table 2 file and the compiled-in values agree */
   {
     gn_table_reader *rd = NULL;
-    int good
-        = gn_table_reader_open(&rd, DATADIR "/kumar2014-table2.tsv", NULL, &e)
-          == GN_OK;
+    char t2[4096];
+    snprintf(t2, sizeof t2, "%s/kumar2014-table2.tsv", gn_datadir());
+    int good = gn_table_reader_open(&rd, t2, NULL, &e) == GN_OK;
     long cm = good ? gn_table_reader_find(rd, "mode") : -1;
     long c0 = good ? gn_table_reader_find(rd, "nuc0") : -1;
     long ci = good ? gn_table_reader_find(rd, "nuc_inf") : -1;

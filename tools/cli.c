@@ -463,34 +463,6 @@ cli_input_help(FILE *fp)
       fp);
 }
 
-int
-cli_datadir(const char *probe, char *buf, size_t len)
-{
-  /* the tables are installed in $(pkgdatadir)/data (Makefile.am gndatadir);
-   * in the source tree they are share/data */
-  const char *env = getenv("GRANUM_DATADIR");
-  char cand[3][4096];
-  int nc = 0;
-  if (env && *env)
-    snprintf(cand[nc++], sizeof cand[0], "%s/data", env);
-  snprintf(cand[nc++], sizeof cand[0], "%s/data", GN_PKGDATADIR);
-  snprintf(cand[nc++], sizeof cand[0], "%s/share/data", GN_SRCDIR);
-  for (int k = 0; k < nc; k++) {
-    char path[8192];
-    int m = snprintf(path, sizeof path, "%s/%s", cand[k], probe);
-    if (m < 0 || (size_t)m >= sizeof path)
-      continue;
-    FILE *fp = fopen(path, "r");
-    if (fp) {
-      fclose(fp);
-      snprintf(buf, len, "%s", cand[k]);
-      return 0;
-    }
-  }
-  snprintf(buf, len, "%s/data", GN_PKGDATADIR);
-  return -1;
-}
-
 static int
 in_domain(double x, cli_domain d)
 {

@@ -143,13 +143,6 @@ int cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt,
 /* Print "granum CMD VERSION" to stdout; returns 0. */
 int cli_version(const cli_ctx *c);
 
-/* The directory of granum's data tables (share/data): the first of
- * $GRANUM_DATADIR/data, GN_PKGDATADIR/share/data (installed: automake's
- * nobase_ keeps the share/data prefix), GN_SRCDIR/share/data (build tree)
- * that holds the file `probe`.  Writes it into buf and returns
- * 0; -1 when none holds it (buf then holds the installed path). */
-int cli_datadir(const char *probe, char *buf, size_t len);
-
 /* ---- option values with a domain, unknown options, columns by name ------
  * (shared by the subcommands so that they word these errors alike) */
 typedef enum {

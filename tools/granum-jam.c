@@ -376,12 +376,10 @@ load_state(cli_ctx *c, const opts *o, gn_jam_state *s, char *note, size_t len)
   gn_jam_state_init(s);
   note[0] = '\0';
   if (o->params) {
-    char dir[4096];
     gn_errctx e;
     gn_errctx_clear(&e);
-    cli_datadir("kumar2014-table2.tsv", dir, sizeof dir);
     double w = o->nw ? o->w[0] : NAN;
-    int st = gn_jam_state_load(dir, o->params, w, o->interp, s, note, len, &e);
+    int st = gn_jam_state_load(NULL, o->params, w, o->interp, s, note, len, &e);
     if (st != GN_OK) {
       cli_input_error(c, &e);
       return st;
@@ -478,13 +476,11 @@ do_state(const opts *o, const gn_jam_state *sp, const char *note,
 static int
 load_qset(cli_ctx *c, const opts *o, gn_jam_qset *q, char *note, size_t len)
 {
-  char dir[4096];
   gn_errctx e;
   gn_errctx_clear(&e);
-  cli_datadir("kumar2014-table3.tsv", dir, sizeof dir);
   const char *spec = o->qparams ? o->qparams : "kumar2014:eq19";
   double w = o->nw ? o->w[0] : NAN;
-  int st = gn_jam_qset_load(dir, spec, w, o->interp, q, note, len, &e);
+  int st = gn_jam_qset_load(NULL, spec, w, o->interp, q, note, len, &e);
   if (st != GN_OK) {
     cli_input_error(c, &e);
     return st;

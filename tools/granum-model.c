@@ -468,18 +468,16 @@ params_file(const cli_ctx *c, const char *path, material *mt)
 static int
 load_material(const cli_ctx *c, const opts *o, material *mt)
 {
-  char dir[4096];
   gn_errctx e;
   gn_errctx_clear(&e);
   memset(mt, 0, sizeof *mt);
   gn_model_params_init(&mt->m);
-  cli_datadir("kumar2014-table3.tsv", dir, sizeof dir);
   const char *ss = o->state_set ? o->state_set : "kumar2014:dev";
   const char *qs = o->qset ? o->qset : "kumar2014";
-  int st = gn_jam_state_load(dir, ss, o->w, o->interp, &mt->m.st,
+  int st = gn_jam_state_load(NULL, ss, o->w, o->interp, &mt->m.st,
                              mt->note_state, sizeof mt->note_state, &e);
   if (st == GN_OK)
-    st = gn_jam_qset_load(dir, qs, o->w, o->interp, &mt->m.q, mt->note_q,
+    st = gn_jam_qset_load(NULL, qs, o->w, o->interp, &mt->m.q, mt->note_q,
                           sizeof mt->note_q, &e);
   if (st != GN_OK) {
     cli_input_error(c, &e);

@@ -1,6 +1,8 @@
 /* error.c -- status messages and the error context (see gn_error.h). */
 #include <config.h>
 
+#include <stdlib.h>
+
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -26,6 +28,13 @@ const char *
 gn_version(void)
 {
   return PACKAGE_VERSION;
+}
+
+const char *
+gn_datadir(void)
+{
+  const char *env = getenv("GRANUM_DATADIR");
+  return env && *env ? env : GN_DATADIR;
 }
 
 void

@@ -1,8 +1,9 @@
 /* gn_common.h -- types shared by all granum modules.
  *
  * gn_result follows gsl_sf_result: a value with an honest absolute error
- * estimate.  Functions `int gn_X_e(..., gn_result *r)` fill it and return a
- * status; the plain `double gn_X(...)` returns r.val or NaN on error.
+ * estimate.  Functions `int gn_<module>_<name>_e(..., gn_result *r)` fill
+ * it and return a status; the plain `double gn_<module>_<name>(...)`
+ * returns r.val or NaN on error (HACKING, section 4).
  */
 #ifndef GN_COMMON_H
 #define GN_COMMON_H
@@ -20,6 +21,13 @@ typedef struct {
 
 /* Library version, e.g. "0.1.0". */
 const char *gn_version(void);
+
+/* The directory of granum's data tables (the papers' tables that
+ * gn_jam_state_load and gn_jam_qset_load read): $GRANUM_DATADIR when it is
+ * set and not empty, else the installed $(pkgdatadir)/data compiled in at
+ * configure time.  Never a build-tree path.  A static or environment
+ * string: do not free it. */
+const char *gn_datadir(void);
 
 #ifdef __cplusplus
 }

@@ -166,7 +166,7 @@ double gn_jam_evolution(double Qmax, double Q0, double beta, double eps_dev);
  * For Table A1, w must be one of its rows (1, 1.3, ..., 5, 10) unless
  * `interpolate` is set: then the parameters are interpolated linearly in w
  * between the two neighbouring rows (1 <= w <= 10), and `note` says so.
- * `datadir` is the directory holding the files (granum's share dir + /data).
+ * `datadir` is the directory holding the files; NULL: gn_datadir().
  * `note` (may be NULL) receives a one-line provenance: file, row(s), and
  * "interpolated" when it was.  Errors: GN_EINVAL (unknown name, w not in
  * the table), GN_EIO/GN_EFORMAT (file), with a message in e. */

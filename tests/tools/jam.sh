@@ -63,11 +63,24 @@ ok $rc "imole2013:uni set"
 # the slides' UNI row: C1 8.37, alpha 0.5998, nuc_C 0.6625 -> C* by awk
 near "$(column cstar "$TMPD/out")" "$(awk 'BEGIN { printf "%.17g", 6 + 8.37 * ((0.7 - 0.6625) / 0.6625)^0.5998 }')" 1e-13
 ok $? "imole2013:uni C* = 6 + 8.37 (nu/0.6625 - 1)^0.5998"
-run env GRANUM_DATADIR="$top_srcdir/share" "$GRANUM" jam -q state -p kumar2014:uni --w 3 --nu 0.7
+run env GRANUM_DATADIR="$top_srcdir/share/data" "$GRANUM" jam -q state -p kumar2014:uni --w 3 --nu 0.7
 ok $rc "GRANUM_DATADIR is honoured"
 grep -q "$top_srcdir/share/data/kumar2014-tableA1-uni.tsv" "$TMPD/out"; ok $? "and named in the provenance"
+# no build-tree fallback: a GRANUM_DATADIR without the tables is an input
+# error naming the file looked for
 run env GRANUM_DATADIR=/nonexistent "$GRANUM" jam -q state -p kumar2014:uni --w 3 --nu 0.7
-ok $rc "a GRANUM_DATADIR without the tables falls back to the built-in paths"
+[ $rc -eq 1 ] && grep -q '/nonexistent/kumar2014-tableA1-uni.tsv' "$TMPD/err"
+ok $? "a GRANUM_DATADIR without the tables: exit 1 naming the file"
+# the installed binary carries no build-tree path (the source tree's name
+# is nowhere in the library or the program)
+if command -v strings >/dev/null 2>&1; then
+  lib=$(ls "$top_builddir"/lib/.libs/libgranum.so.* 2>/dev/null | head -n 1)
+  bin="$top_builddir/tools/.libs/granum"; [ -f "$bin" ] || bin="$top_builddir/tools/granum"
+  n=$(cat "$lib" "$bin" | strings | grep -c "$(cd "$top_srcdir" && pwd)/share")
+  [ "$n" -eq 0 ]; ok $? "no source-tree path compiled into libgranum or granum"
+else
+  skip "strings not installed"
+fi
 
 # g3 of the uniform radius distribution, w = 2: mpmath quadrature of the
 # slides' integral gives 1.10986939480722134314
