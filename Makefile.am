@@ -18,7 +18,9 @@ lib_LTLIBRARIES = lib/libgranum.la
 lib_libgranum_la_SOURCES = lib/core/error.c lib/core/table.c lib/core/outfile.c lib/core/gsl.c
 lib_libgranum_la_LIBADD = $(GSL_LIBS) $(LAPACKE_LIBS) $(HDF5_LIBS) \
 	$(ZLIB_LIBS) $(SUNDIALS_LIBS) -lm
-lib_libgranum_la_LDFLAGS = -version-info 0:0:0 $(SAN_CFLAGS)
+# only the public names (gn_*): private cross-file helpers are gni_*
+lib_libgranum_la_LDFLAGS = -version-info 0:0:0 -export-symbols-regex '^gn_' \
+	$(SAN_CFLAGS)
 
 granumincludedir = $(includedir)/granum
 granuminclude_HEADERS = lib/granum/granum.h lib/granum/gn_error.h lib/granum/gn_common.h \
@@ -75,8 +77,8 @@ tests_test_table_LDADD = $(GN_TESTLIBS)
 # the shell tests' numeric checks (near, lt, ... of tests/tools/lib.sh)
 tests_tools_numcheck_LDADD = -lm
 TESTS = tests/tools/numcheck.sh tests/test-table tests/tools/front.sh tests/tools/manpages.sh tests/tools/examples.sh
-# the library contract: GSL never aborts
-TESTS += tests/test-gsl-handler
+# the library contract: exported symbols = the headers; GSL never aborts
+TESTS += tests/tools/symbols.sh tests/test-gsl-handler
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md .ci/run .ci/install tests/install/extern.c \
 	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm

@@ -1,0 +1,34 @@
+#!/bin/sh
+# symbols.sh -- libgranum.so exports exactly the functions its installed
+# headers declare (lib/granum/*.h), both ways: no private helper leaks (the
+# library links with -export-symbols-regex '^gn_'; private cross-file
+# helpers are gni_*), and no declared function is missing.  And the
+# library calls no libc function with hidden state (the thread-safety
+# promise of gn_error.h): strtok, rand, localtime ...
+. "$top_srcdir/tests/tools/lib.sh"
+so=$(ls "$top_builddir"/lib/.libs/libgranum.so 2>/dev/null)
+if [ -z "$so" ] || ! command -v nm >/dev/null 2>&1; then
+  skip "no shared libgranum or no nm"
+  done_testing
+  exit $?
+fi
+nm -D --defined-only "$so" | awk '$2 ~ /^[TDBRVW]$/ { print $3 }' |
+  sed 's/@.*//' | grep -v '^_' | LC_ALL=C sort -u >"$TMPD/exported"
+# every identifier gn_x followed by "(" in the headers: the declarations
+# (and the functions named in comments, which must exist too)
+cat "$top_srcdir"/lib/granum/*.h | grep -oE '\bgn_[A-Za-z0-9_]+\(' |
+  sed 's/(//' | LC_ALL=C sort -u >"$TMPD/declared"
+[ -s "$TMPD/exported" ] && [ -s "$TMPD/declared" ]
+ok $? "nm and the headers list something ($(wc -l <"$TMPD/exported") exported, $(wc -l <"$TMPD/declared") declared)"
+LC_ALL=C comm -23 "$TMPD/exported" "$TMPD/declared" >"$TMPD/extra"
+[ ! -s "$TMPD/extra" ]; ok $? "every exported symbol is declared in lib/granum/*.h"
+diag "$TMPD/extra"
+LC_ALL=C comm -13 "$TMPD/exported" "$TMPD/declared" >"$TMPD/missing"
+[ ! -s "$TMPD/missing" ]; ok $? "every function of lib/granum/*.h is exported"
+diag "$TMPD/missing"
+nm -D --undefined-only "$so" | awk '{ print $2 }' | sed 's/@.*//' |
+  grep -xE 'strtok|rand|srand|random|drand48|localtime|gmtime|asctime|ctime|setlocale|getpwnam|readdir|tmpnam|gsl_set_error_handler_off' \
+  >"$TMPD/unsafe" || true
+[ ! -s "$TMPD/unsafe" ]; ok $? "no libc function with hidden state is called"
+diag "$TMPD/unsafe"
+done_testing
