@@ -79,7 +79,7 @@ tests_tools_numcheck_LDADD = -lm
 TESTS = tests/tools/numcheck.sh tests/test-table tests/tools/front.sh tests/tools/manpages.sh tests/tools/examples.sh
 # the library contract: exported symbols = the headers; GSL never aborts
 TESTS += tests/tools/symbols.sh tests/test-gsl-handler
-EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md .ci/run .ci/install tests/install/extern.c \
+EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md HACKING .ci/run .ci/install tests/install/extern.c \
 	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
 
