@@ -32,4 +32,22 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
     skip "groff not installed"
   fi
 done
+# libgranum(3) documents the whole public API: every function declared in
+# lib/granum/*.h is named in the page
+missing=""
+for f in $(cat "$top_srcdir"/lib/granum/*.h | grep -oE '\bgn_[A-Za-z0-9_]+\(' |
+           sed 's/(//' | sort -u); do
+  grep -q "$f" "$man/libgranum.3" || missing="$missing $f"
+done
+[ -z "$missing" ]; ok $? "libgranum.3 names every function of lib/granum/*.h"
+[ -z "$missing" ] || echo "# missing:$missing"
+for h in "$top_srcdir"/lib/granum/gn_*.h; do
+  b=$(basename "$h" | sed 's/\./\\./')
+  grep -q "^\.SS $b " "$man/libgranum.3"; ok $? "libgranum.3 has a section for $(basename "$h")"
+done
+if command -v groff >/dev/null 2>&1; then
+  w=$(groff -man -ww -z "$man/libgranum.3" 2>&1)
+  [ -z "$w" ]; ok $? "libgranum.3 renders without groff warnings"
+  [ -z "$w" ] || echo "# $w"
+fi
 done_testing
