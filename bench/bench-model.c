@@ -80,11 +80,9 @@ main(int argc, char **argv)
   char path[4096];
   gn_errctx e;
   gn_model_params_init(&P);
-  if (gn_jam_state_load(GN_SRCDIR "/share/data", "kumar2014:dev", 1.5, 0, &P.st,
-                        NULL, 0, &e)
+  if (gn_jam_state_load(NULL, "kumar2014:dev", 1.5, 0, &P.st, NULL, 0, &e)
           != GN_OK
-      || gn_jam_qset_load(GN_SRCDIR "/share/data", "kumar2014", 1.5, 0, &P.q,
-                          NULL, 0, &e)
+      || gn_jam_qset_load(NULL, "kumar2014", 1.5, 0, &P.q, NULL, 0, &e)
              != GN_OK) {
     fprintf(stderr, "bench-model: %s\n", e.msg);
     return 1;

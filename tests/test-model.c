@@ -24,7 +24,7 @@
 #include <granum/gn_model.h>
 #include "tap.h"
 
-#define DATADIR GN_SRCDIR "/share/data"
+#define DATADIR NULL /* gn_datadir(): GRANUM_DATADIR, set by make check */
 #define NMAX 4001
 
 static gn_model_params P;
