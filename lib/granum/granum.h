@@ -19,5 +19,6 @@
 #include "gn_dem.h"
 #include "gn_polar.h"
 #include "gn_model.h"
+#include "gn_cg.h"
 
 #endif /* GRANUM_H */

@@ -1,0 +1,1207 @@
+/* cg.c -- coarse-grained fields on a profile or a grid (see gn_cg.h). */
+#include <config.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <granum/gn_cg.h>
+#include <granum/gn_state.h>
+#include "core/util_impl.h"
+
+#define GN_PI 3.14159265358979323846
+#define CG_MAXW 128 /* cells a kernel may span along one axis */
+#define CG_MAXQ 24  /* Gauss-Legendre nodes */
+#define GTAB 2048   /* intervals of the Gaussian's table on [-c, c] */
+
+/* accumulator layout (per cell); symmetric tensors xx yy zz xy xz yz */
+enum {
+  A_MASS = 0,
+  A_VOL = 1,
+  A_NUM = 2,
+  A_MOM = 3,
+  A_COORD = 6,
+  A_FLUX = 7,
+  A_FAB = 13,
+  A_B = 19,
+  A_KIN = 22,
+  A_SC = 28,
+  A_SB = 37,
+  A_END = 46
+};
+_Static_assert(A_END == GN_CG_NACC, "accumulator layout");
+
+static const int sym_a[6] = { 0, 1, 2, 0, 0, 1 };
+static const int sym_b[6] = { 0, 1, 2, 1, 2, 2 };
+
+void
+gn_cg_opts_init(gn_cg_opts *o)
+{
+  memset(o, 0, sizeof *o);
+  o->kernel = GN_CG_KERNEL_GAUSS;
+  o->width = NAN;
+  o->cutoff = 3.0;
+  o->sample = GN_CG_SAMPLE_CELL;
+  o->geom = GN_CG_GEOM_GRID;
+  o->axis = 2;
+  o->n[0] = o->n[1] = o->n[2] = 1;
+}
+
+const char *
+gn_cg_kernel_name(gn_cg_kernel k)
+{
+  switch (k) {
+  case GN_CG_KERNEL_GAUSS:
+    return "gauss";
+  case GN_CG_KERNEL_LUCY:
+    return "lucy";
+  case GN_CG_KERNEL_HEAVISIDE:
+    return "heaviside";
+  }
+  return "unknown";
+}
+
+int
+gn_cg_kernel_parse(const char *name, gn_cg_kernel *k)
+{
+  if (strcmp(name, "gauss") == 0 || strcmp(name, "gaussian") == 0)
+    *k = GN_CG_KERNEL_GAUSS;
+  else if (strcmp(name, "lucy") == 0)
+    *k = GN_CG_KERNEL_LUCY;
+  else if (strcmp(name, "heaviside") == 0)
+    *k = GN_CG_KERNEL_HEAVISIDE;
+  else
+    return GN_EINVAL;
+  return GN_OK;
+}
+
+/* ---- the 1D kernels ------------------------------------------------------ */
+
+/* Lucy: (5/(4c)) (1 + 3u)(1 - u)^3 = (5/(4c)) (1 - 6u^2 + 8u^3 - 3u^4) */
+static double
+lucy_value(double c, double x)
+{
+  double u = fabs(x) / c;
+  if (u >= 1)
+    return 0;
+  return 1.25 / c * (1 + u * u * (-6 + u * (8 - 3 * u)));
+}
+
+/* int_{-inf}^x: 1/2 + sgn(x) (5/4)(u - 2u^3 + 2u^4 - (3/5)u^5) */
+static double
+lucy_cdf(double c, double x)
+{
+  double u = fabs(x) / c;
+  if (u >= 1)
+    return x > 0 ? 1.0 : 0.0;
+  double half = 1.25 * u * (1 + u * u * (-2 + u * (2 - 0.6 * u)));
+  return x >= 0 ? 0.5 + half : 0.5 - half;
+}
+
+static double
+gauss_value(double w, double k, double x)
+{
+  if (fabs(x) >= k * w)
+    return 0;
+  return exp(-0.5 * (x / w) * (x / w))
+         / (sqrt(2 * GN_PI) * w * erf(k / sqrt(2.0)));
+}
+
+static double
+gauss_cdf(double w, double k, double x)
+{
+  if (x >= k * w)
+    return 1;
+  if (x <= -k * w)
+    return 0;
+  return 0.5 + 0.5 * erf(x / (sqrt(2.0) * w)) / erf(k / sqrt(2.0));
+}
+
+double
+gn_cg_kernel_value(const gn_cg_opts *o, double x)
+{
+  switch (o->kernel) {
+  case GN_CG_KERNEL_GAUSS:
+    return gauss_value(o->width, o->cutoff, x);
+  case GN_CG_KERNEL_LUCY:
+    return lucy_value(o->width, x);
+  case GN_CG_KERNEL_HEAVISIDE:
+    return fabs(x) < 0.5 * o->width ? 1.0 / o->width : 0.0;
+  }
+  return NAN;
+}
+
+double
+gn_cg_kernel_cdf(const gn_cg_opts *o, double x)
+{
+  switch (o->kernel) {
+  case GN_CG_KERNEL_GAUSS:
+    return gauss_cdf(o->width, o->cutoff, x);
+  case GN_CG_KERNEL_LUCY:
+    return lucy_cdf(o->width, x);
+  case GN_CG_KERNEL_HEAVISIDE: {
+    double h = 0.5 * o->width;
+    return x >= h ? 1.0 : x <= -h ? 0.0 : (x + h) / o->width;
+  }
+  }
+  return NAN;
+}
+
+/* ---- one axis ------------------------------------------------------------ */
+
+typedef struct {
+  int smooth; /* 0: bins; 1: the kernel */
+  int lucy;   /* the kernel is Lucy (else Gauss) */
+  int point;  /* point sampling */
+  int wrap;   /* indices modulo n */
+  int image;  /* periodic, region narrower than the period */
+  long n;
+  double lo, h, L, centre;
+  double c;          /* support half-width */
+  double w, k;       /* Gauss */
+  double gnorm;      /* Gauss: 1/erf(k/sqrt 2) */
+  const double *tab; /* Gauss: cdf, pdf, pdf' at -c + k dx, k = 0..GTAB */
+  double tinv;       /* 1/dx */
+} cg_axis;
+
+static void
+axis_setup(const gn_cg_grid *g, int a, cg_axis *ax)
+{
+  memset(ax, 0, sizeof *ax);
+  const gn_cg_opts *o = &g->o;
+  ax->n = (long)g->n[a];
+  ax->lo = g->lo[a];
+  ax->h = g->h[a];
+  ax->L = g->period[a];
+  ax->centre = 0.5 * (g->lo[a] + g->hi[a]);
+  ax->wrap = g->wrap[a];
+  ax->image = g->periodic[a] && !g->wrap[a];
+  int along = o->geom == GN_CG_GEOM_GRID || a == o->axis;
+  ax->smooth = along && o->kernel != GN_CG_KERNEL_HEAVISIDE;
+  ax->lucy = o->kernel == GN_CG_KERNEL_LUCY;
+  ax->point = ax->smooth && o->sample == GN_CG_SAMPLE_POINT;
+  if (ax->smooth) {
+    ax->w = o->width;
+    ax->k = o->cutoff;
+    ax->c = ax->lucy ? o->width : o->width * o->cutoff;
+    ax->gnorm = 1.0 / erf(o->cutoff / sqrt(2.0));
+    ax->tab = g->gtab;
+    ax->tinv = GTAB / (2 * ax->c);
+  }
+}
+
+/* The image of x nearest the region (axes narrower than the period). */
+static double
+axis_image(const cg_axis *ax, double x)
+{
+  if (ax->image)
+    x -= ax->L * nearbyint((x - ax->centre) / ax->L);
+  return x;
+}
+
+/* The Gaussian's cdf and pdf by cubic Hermite interpolation in a table of
+ * the cdf (erf) and its two derivatives: the interpolation error is at
+ * most dx^4/384 max|f^(4)| (dx = 2c/2048): below 1e-13 of the peak for the
+ * cdf and the pdf (tests/test-cg.c compares with erf and exp).  The table
+ * ends at +-c with the cdf exactly 0 and 1, so the cell weights of a point
+ * still telescope to exactly 1. */
+static double
+hermite(const cg_axis *ax, double u, int deriv)
+{
+  double t = (u + ax->c) * ax->tinv;
+  long k = (long)t;
+  if (k >= GTAB)
+    k = GTAB - 1;
+  if (k < 0)
+    k = 0;
+  double th = t - (double)k, dx = 1.0 / ax->tinv;
+  const double *a = ax->tab + 3 * k + deriv, *b = a + 3;
+  double y0 = a[0], y1 = b[0], d0 = a[1] * dx, d1 = b[1] * dx;
+  double t2 = th * th, t3 = t2 * th;
+  return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + th) * d0
+         + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * d1;
+}
+
+static double
+ax_cdf(const cg_axis *ax, double u)
+{
+  if (ax->lucy)
+    return lucy_cdf(ax->c, u);
+  if (u >= ax->c)
+    return 1;
+  if (u <= -ax->c)
+    return 0;
+  return hermite(ax, u, 0);
+}
+
+static double
+ax_value(const cg_axis *ax, double u)
+{
+  if (ax->lucy)
+    return lucy_value(ax->c, u);
+  if (fabs(u) >= ax->c)
+    return 0;
+  return hermite(ax, u, 1);
+}
+
+static int
+gauss_table(gn_cg_grid *g)
+{
+  double w = g->o.width, kc = g->o.cutoff, c = w * kc;
+  double *t = malloc(3 * (GTAB + 2) * sizeof *t);
+  if (!t)
+    return GN_ENOMEM;
+  double gnorm = 1.0 / erf(kc / sqrt(2.0));
+  for (int k = 0; k <= GTAB + 1; k++) {
+    double u = -c + 2 * c * (double)k / GTAB;
+    double pdf = gnorm * exp(-0.5 * (u / w) * (u / w)) / (sqrt(2 * GN_PI) * w);
+    t[3 * k] = 0.5 + 0.5 * gnorm * erf(u / (sqrt(2.0) * w));
+    t[3 * k + 1] = pdf;
+    t[3 * k + 2] = -u / (w * w) * pdf;
+  }
+  t[0] = 0;
+  t[3 * GTAB] = 1;
+  g->gtab = t;
+  return GN_OK;
+}
+
+/* Map a cell index of the infinite lattice to the grid: -1 when outside. */
+static long
+ax_index(const cg_axis *ax, long k)
+{
+  if (ax->wrap) {
+    k %= ax->n;
+    return k < 0 ? k + ax->n : k;
+  }
+  return k >= 0 && k < ax->n ? k : -1;
+}
+
+/* The cells of axis ax that x (already imaged) weighs in: raw lattice
+ * indices (map them with ax_index) and weights, summing to 1 over the
+ * infinite lattice for bins and cell sampling.  Returns the count. */
+static int
+ax_weights(const cg_axis *ax, double x, long *idx, double *w)
+{
+  double t = (x - ax->lo) / ax->h;
+  int m = 0;
+  if (!ax->smooth) {
+    idx[0] = (long)floor(t);
+    w[0] = 1;
+    return 1;
+  }
+  if (ax->point) {
+    /* nodes z_k = lo + (k + 1/2) h with |z_k - x| < c */
+    long k0 = (long)ceil((x - ax->c - ax->lo) / ax->h - 0.5);
+    long k1 = (long)floor((x + ax->c - ax->lo) / ax->h - 0.5);
+    for (long k = k0; k <= k1 && m < CG_MAXW; k++) {
+      idx[m] = k;
+      w[m++] = ax->h * ax_value(ax, ax->lo + ((double)k + 0.5) * ax->h - x);
+    }
+    return m;
+  }
+  long k0 = (long)floor((x - ax->c - ax->lo) / ax->h);
+  long k1 = (long)floor((x + ax->c - ax->lo) / ax->h);
+  double prev = ax_cdf(ax, ax->lo + (double)k0 * ax->h - x);
+  for (long k = k0; k <= k1 && m < CG_MAXW; k++) {
+    double next = ax_cdf(ax, ax->lo + (double)(k + 1) * ax->h - x);
+    idx[m] = k;
+    w[m++] = next - prev;
+    prev = next;
+  }
+  return m;
+}
+
+/* Breakpoints of the weights of axis ax along x(s) = x0 - s l, s in (0,1),
+ * appended to brk (capacity checked by the caller: ax_nbreak). */
+static size_t
+ax_breaks(const cg_axis *ax, double x0, double l, double *brk)
+{
+  if (l == 0)
+    return 0;
+  double x1 = x0 - l;
+  double ymin = fmin(x0, x1), ymax = fmax(x0, x1);
+  double offs[3];
+  int no = 0;
+  double base = ax->lo;
+  if (!ax->smooth) {
+    offs[no++] = 0;
+  } else {
+    if (ax->point)
+      base += 0.5 * ax->h;
+    offs[no++] = -ax->c;
+    offs[no++] = ax->c;
+    if (ax->lucy)
+      offs[no++] = 0;
+  }
+  size_t nb = 0;
+  for (int q = 0; q < no; q++) {
+    double b = base + offs[q];
+    long m0 = (long)ceil((ymin - b) / ax->h);
+    long m1 = (long)floor((ymax - b) / ax->h);
+    for (long mm = m0; mm <= m1; mm++) {
+      double s = (x0 - (b + (double)mm * ax->h)) / l;
+      if (s > 0 && s < 1)
+        brk[nb++] = s;
+    }
+  }
+  return nb;
+}
+
+static size_t
+ax_nbreak(const cg_axis *ax, double l)
+{
+  if (l == 0)
+    return 0;
+  return 3 * ((size_t)(fabs(l) / ax->h) + 2);
+}
+
+/* ---- Gauss-Legendre nodes on [0,1] (Newton on P_n) ------------------------
+ */
+
+static void
+gauss_legendre(int n, double *x, double *w)
+{
+  for (int i = 0; i < n; i++) {
+    double z = cos(GN_PI * (i + 0.75) / (n + 0.5)), dp = 1;
+    for (int it = 0; it < 100; it++) {
+      double p0 = 1, p1 = z; /* P_{n-1}, P_n after the loop */
+      for (int k = 2; k <= n; k++) {
+        double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (z * p1 - p0) / (z * z - 1);
+      double dz = p1 / dp;
+      z -= dz;
+      if (fabs(dz) < 1e-16)
+        break;
+    }
+    x[i] = 0.5 * (1 - z);
+    w[i] = 1.0 / ((1 - z * z) * dp * dp);
+  }
+}
+
+/* ---- the grid ------------------------------------------------------------ */
+
+void
+gn_cg_grid_free(gn_cg_grid *g)
+{
+  free(g->acc);
+  free(g->cur);
+  free(g->pdata);
+  free(g->brk);
+  free(g->seg);
+  free(g->gtab);
+  free(g->ord);
+  free(g->bucket);
+  memset(g, 0, sizeof *g);
+}
+
+void
+gn_cg_grid_reset(gn_cg_grid *g)
+{
+  if (g->acc)
+    memset(g->acc, 0, g->ncell * GN_CG_NACC * sizeof *g->acc);
+  g->nsnap = 0;
+  g->flags = 0;
+  g->contacts = g->walls = 0;
+}
+
+static const char axis_name[3] = { 'x', 'y', 'z' };
+
+int
+gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
+                gn_errctx *e)
+{
+  memset(g, 0, sizeof *g);
+  g->o = *o;
+  if (o->geom != GN_CG_GEOM_GRID && o->geom != GN_CG_GEOM_PROFILE)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "unknown geometry");
+  if (o->geom == GN_CG_GEOM_PROFILE && (o->axis < 0 || o->axis > 2))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "the profile axis must be 0, 1 or 2 (x, y, z)");
+  if (o->kernel != GN_CG_KERNEL_HEAVISIDE
+      && !(o->width > 0 && isfinite(o->width)))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "the kernel width must be a number > 0 (got %g)",
+                        o->width);
+  if (o->kernel == GN_CG_KERNEL_GAUSS && !(o->cutoff >= 1 && o->cutoff <= 10))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "the Gaussian cutoff must be in [1, 10] widths "
+                        "(got %g)",
+                        o->cutoff);
+  if (o->quad < 0 || o->quad > CG_MAXQ)
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "the quadrature nodes must be 0 (auto) to %d", CG_MAXQ);
+  if (o->sample != GN_CG_SAMPLE_CELL && o->sample != GN_CG_SAMPLE_POINT)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "unknown sampling");
+  if (box->xy != 0 || box->xz != 0 || box->yz != 0)
+    return gn_error_set(e, GN_ENOTSUP, NULL, 0,
+                        "triclinic boxes are not supported by coarse "
+                        "graining");
+  size_t ncell = 1;
+  for (int a = 0; a < 3; a++) {
+    size_t n = o->geom == GN_CG_GEOM_PROFILE ? (a == o->axis ? o->n[a] : 1)
+                                             : o->n[a];
+    if (n == 0)
+      return gn_error_set(e, GN_EINVAL, NULL, 0, "zero cells along %c",
+                          axis_name[a]);
+    if (n > 100000000 || ncell > SIZE_MAX / GN_CG_NACC / sizeof(double) / n)
+      return gn_error_set(e, GN_EINVAL, NULL, 0, "too many cells");
+    ncell *= n;
+    g->n[a] = n;
+    double blo = box->lo[a], bhi = box->hi[a], L = bhi - blo;
+    if (!(L > 0) || !isfinite(L))
+      return gn_error_set(e, GN_EDOM, NULL, 0, "the box has no length along %c",
+                          axis_name[a]);
+    double lo = o->use_region ? o->lo[a] : blo;
+    double hi = o->use_region ? o->hi[a] : bhi;
+    if (!(hi > lo) || !isfinite(lo) || !isfinite(hi))
+      return gn_error_set(e, GN_EDOM, NULL, 0,
+                          "the region has no length along %c (%g:%g)",
+                          axis_name[a], lo, hi);
+    g->periodic[a] = box->periodic[a] != 0;
+    g->period[a] = L;
+    if (g->periodic[a]) {
+      if (hi - lo > L * (1 + 1e-12))
+        return gn_error_set(e, GN_EDOM, NULL, 0,
+                            "the region %g:%g is longer than the period %g "
+                            "along %c",
+                            lo, hi, L, axis_name[a]);
+      g->wrap[a] = fabs((hi - lo) - L) <= 1e-12 * L;
+      if (g->wrap[a]) /* a full period: the grid is the box, shifted */
+        hi = lo + L;
+    } else if (hi <= blo || lo >= bhi) {
+      return gn_error_set(e, GN_EDOM, NULL, 0,
+                          "the region %g:%g lies outside the box %g:%g "
+                          "along %c",
+                          lo, hi, blo, bhi, axis_name[a]);
+    }
+    g->lo[a] = lo;
+    g->hi[a] = hi;
+    g->h[a] = (hi - lo) / (double)n;
+  }
+  g->ncell = ncell;
+  int smooth_axes = 0;
+  for (int a = 0; a < 3; a++) {
+    cg_axis ax;
+    axis_setup(g, a, &ax);
+    if (!ax.smooth)
+      continue;
+    smooth_axes++;
+    double len = g->hi[a] - g->lo[a];
+    if (2 * ax.c > (g->periodic[a] ? g->period[a] : len))
+      return gn_error_set(
+          e, GN_EDOM, NULL, 0,
+          "the kernel's support 2c = %g is wider than the %s along %c (%g)",
+          2 * ax.c, g->periodic[a] ? "period" : "region", axis_name[a],
+          g->periodic[a] ? g->period[a] : len);
+    if (ax.image && len + 2 * ax.c > g->period[a])
+      return gn_error_set(e, GN_EDOM, NULL, 0,
+                          "the region %g:%g and the kernel's support 2c = %g "
+                          "overlap their own periodic image along %c",
+                          g->lo[a], g->hi[a], 2 * ax.c, axis_name[a]);
+    if (2 * ax.c / g->h[a] + 3 > CG_MAXW)
+      return gn_error_set(e, GN_EDOM, NULL, 0,
+                          "the kernel spans more than %d cells along %c: "
+                          "use fewer cells or a smaller width",
+                          CG_MAXW - 8, axis_name[a]);
+  }
+  int nq = o->quad;
+  if (nq == 0) {
+    if (o->kernel == GN_CG_KERNEL_HEAVISIDE)
+      nq = 1;
+    else if (o->kernel == GN_CG_KERNEL_LUCY) {
+      /* degree per smooth axis: 5 (cell), 4 (point); 2 nq - 1 >= degree */
+      int deg = (o->sample == GN_CG_SAMPLE_POINT ? 4 : 5) * smooth_axes;
+      nq = (deg + 2) / 2;
+    } else
+      nq = 6;
+  }
+  g->nq = nq;
+  gauss_legendre(nq, g->gx, g->gw);
+  g->cell_volume = g->h[0] * g->h[1] * g->h[2];
+  g->acc = calloc(ncell * GN_CG_NACC, sizeof *g->acc);
+  g->cur = calloc(ncell * 4, sizeof *g->cur);
+  if (!g->acc || !g->cur
+      || (o->kernel == GN_CG_KERNEL_GAUSS && gauss_table(g) != GN_OK)) {
+    gn_cg_grid_free(g);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory (%zu cells)",
+                        ncell);
+  }
+  return GN_OK;
+}
+
+/* The weights of point x on the grid: per axis lists. */
+typedef struct {
+  int m[3];
+  long idx[3][CG_MAXW];
+  double w[3][CG_MAXW];
+  int inside;  /* weighs in some cell along every axis */
+  int partial; /* and part of its weight fell outside the grid */
+} cg_stencil;
+
+static void
+stencil(const cg_axis ax[3], const double x[3], cg_stencil *st)
+{
+  st->inside = 1;
+  st->partial = 0;
+  for (int a = 0; a < 3; a++) {
+    long *idx = st->idx[a];
+    double *w = st->w[a], lost = 0;
+    int m = ax_weights(&ax[a], axis_image(&ax[a], x[a]), idx, w), mm = 0;
+    for (int q = 0; q < m; q++) {
+      long k = ax_index(&ax[a], idx[q]);
+      if (k < 0) {
+        lost += w[q];
+      } else if (w[q] != 0) {
+        idx[mm] = k;
+        w[mm++] = w[q];
+      }
+    }
+    st->m[a] = mm;
+    if (mm == 0)
+      st->inside = 0;
+    else if (lost > 1e-12)
+      st->partial = 1;
+  }
+}
+
+/* acc[cell*NACC + off + q] += scale * W(cell) * val[q], q < nv */
+static void
+deposit(const gn_cg_grid *g, double *base, size_t stride, const cg_stencil *st,
+        double scale, const double *val, int nv)
+{
+  size_t n0 = g->n[0], n1 = g->n[1];
+  for (int c = 0; c < st->m[2]; c++) {
+    double wz = scale * st->w[2][c];
+    size_t kz = (size_t)st->idx[2][c] * n1;
+    for (int b = 0; b < st->m[1]; b++) {
+      double wyz = wz * st->w[1][b];
+      size_t kyz = (kz + (size_t)st->idx[1][b]) * n0;
+      for (int a = 0; a < st->m[0]; a++) {
+        double ww = wyz * st->w[0][a];
+        double *p = base + (kyz + (size_t)st->idx[0][a]) * stride;
+        for (int q = 0; q < nv; q++)
+          p[q] += ww * val[q];
+      }
+    }
+  }
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The line integral of contact tensor T (9) along x0 - s l into off: the
+ * scalar weights of the cells are summed over the quadrature nodes in a
+ * local block of raw lattice indices, then T is added once per cell. */
+static int
+deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
+                const double l[3], const double T[9], int off)
+{
+  double x0[3];
+  size_t need = 2;
+  long kmin[3], nk[3];
+  size_t nblock = 1;
+  for (int a = 0; a < 3; a++) {
+    x0[a] = axis_image(&ax[a], x0in[a]);
+    need += ax_nbreak(&ax[a], l[a]);
+    double xlo = fmin(x0[a], x0[a] - l[a]), xhi = fmax(x0[a], x0[a] - l[a]);
+    kmin[a] = (long)floor((xlo - ax[a].c - ax[a].lo) / ax[a].h) - 1;
+    nk[a] = (long)floor((xhi + ax[a].c - ax[a].lo) / ax[a].h) + 2 - kmin[a];
+    nblock *= (size_t)nk[a];
+  }
+  if (need > g->bcap) {
+    size_t cap = need * 2;
+    double *b = realloc(g->brk, cap * sizeof *b);
+    if (!b)
+      return GN_ENOMEM;
+    g->brk = b;
+    g->bcap = cap;
+  }
+  if (nblock > g->segcap) {
+    size_t cap = nblock * 2;
+    double *b = realloc(g->seg, cap * sizeof *b);
+    if (!b)
+      return GN_ENOMEM;
+    g->seg = b;
+    g->segcap = cap;
+  }
+  double *blk = g->seg;
+  memset(blk, 0, nblock * sizeof *blk);
+  double *brk = g->brk;
+  size_t nb = 0;
+  brk[nb++] = 0;
+  for (int a = 0; a < 3; a++)
+    nb += ax_breaks(&ax[a], x0[a], l[a], brk + nb);
+  brk[nb++] = 1;
+  if (nb > 3)
+    qsort(brk + 1, nb - 2, sizeof *brk, cmp_double);
+  long idx[3][CG_MAXW];
+  double w[3][CG_MAXW];
+  int m[3];
+  for (size_t p = 0; p + 1 < nb; p++) {
+    double s0 = brk[p], ds = brk[p + 1] - s0;
+    if (!(ds > 0))
+      continue;
+    for (int q = 0; q < g->nq; q++) {
+      double s = s0 + ds * g->gx[q], wq = ds * g->gw[q];
+      for (int a = 0; a < 3; a++)
+        m[a] = ax_weights(&ax[a], x0[a] - s * l[a], idx[a], w[a]);
+      for (int c = 0; c < m[2]; c++) {
+        double wz = wq * w[2][c];
+        size_t bz = (size_t)(idx[2][c] - kmin[2]) * (size_t)nk[1];
+        for (int b = 0; b < m[1]; b++) {
+          double wyz = wz * w[1][b];
+          double *row
+              = blk + (bz + (size_t)(idx[1][b] - kmin[1])) * (size_t)nk[0];
+          for (int a = 0; a < m[0]; a++)
+            row[idx[0][a] - kmin[0]] += wyz * w[0][a];
+        }
+      }
+    }
+  }
+  size_t n0 = g->n[0], n1 = g->n[1];
+  for (long c = 0; c < nk[2]; c++) {
+    long kz = ax_index(&ax[2], kmin[2] + c);
+    if (kz < 0)
+      continue;
+    for (long b = 0; b < nk[1]; b++) {
+      long ky = ax_index(&ax[1], kmin[1] + b);
+      if (ky < 0)
+        continue;
+      const double *row
+          = blk + ((size_t)c * (size_t)nk[1] + (size_t)b) * (size_t)nk[0];
+      for (long a = 0; a < nk[0]; a++) {
+        double ww = row[a];
+        if (ww == 0)
+          continue;
+        long kx = ax_index(&ax[0], kmin[0] + a);
+        if (kx < 0)
+          continue;
+        double *acc
+            = g->acc
+              + ((size_t)kx + n0 * ((size_t)ky + n1 * (size_t)kz)) * GN_CG_NACC
+              + off;
+        for (int t = 0; t < 9; t++)
+          acc[t] += ww * T[t];
+      }
+    }
+  }
+  return GN_OK;
+}
+
+/* Velocity of this snapshot at x, linear between the cell centres. */
+static void
+velocity_at(const gn_cg_grid *g, const cg_axis ax[3], const double xin[3],
+            const double *vel, const unsigned char *ok, double out[3])
+{
+  long idx[3][2];
+  double w[3][2];
+  int m[3];
+  for (int a = 0; a < 3; a++) {
+    long n = ax[a].n;
+    if (n == 1) {
+      m[a] = 1;
+      idx[a][0] = 0;
+      w[a][0] = 1;
+      continue;
+    }
+    double x = axis_image(&ax[a], xin[a]);
+    double t = (x - ax[a].lo) / ax[a].h - 0.5;
+    long k0 = (long)floor(t);
+    if (!ax[a].wrap) {
+      if (k0 < 0)
+        k0 = 0;
+      if (k0 > n - 2)
+        k0 = n - 2;
+    }
+    double fr = t - (double)k0;
+    m[a] = 2;
+    idx[a][0] = ax_index(&ax[a], k0);
+    idx[a][1] = ax_index(&ax[a], k0 + 1);
+    w[a][0] = 1 - fr;
+    w[a][1] = fr;
+  }
+  double v[3] = { 0, 0, 0 }, wsum = 0, vp[3] = { 0, 0, 0 }, wp = 0;
+  int all = 1;
+  for (int c = 0; c < m[2]; c++)
+    for (int b = 0; b < m[1]; b++)
+      for (int a = 0; a < m[0]; a++) {
+        size_t k
+            = (size_t)idx[0][a]
+              + g->n[0] * ((size_t)idx[1][b] + g->n[1] * (size_t)idx[2][c]);
+        double ww = w[0][a] * w[1][b] * w[2][c];
+        if (!ok[k]) {
+          all = 0;
+          continue;
+        }
+        for (int q = 0; q < 3; q++)
+          v[q] += ww * vel[3 * k + q];
+        wsum += ww;
+        if (ww > 0) {
+          for (int q = 0; q < 3; q++)
+            vp[q] += ww * vel[3 * k + q];
+          wp += ww;
+        }
+      }
+  if (all) {
+    memcpy(out, v, sizeof v);
+  } else if (wp > 0) {
+    for (int q = 0; q < 3; q++)
+      out[q] = vp[q] / wp;
+  } else {
+    out[0] = out[1] = out[2] = NAN;
+  }
+}
+
+/* The cell of x (ncell when outside the grid): the sort key. */
+static size_t
+home_cell(const gn_cg_grid *g, const cg_axis ax[3], const double x[3])
+{
+  size_t k = 0, mul = 1;
+  for (int a = 0; a < 3; a++) {
+    double t = (axis_image(&ax[a], x[a]) - ax[a].lo) / ax[a].h;
+    long i = ax_index(&ax[a], (long)floor(t));
+    if (i < 0)
+      return g->ncell;
+    k += mul * (size_t)i;
+    mul *= g->n[a];
+  }
+  return k;
+}
+
+/* order[0..n) = the indices 0..n-1 sorted by key (counting sort, stable):
+ * particles and contacts are visited cell by cell, so that the cells'
+ * accumulators stay in cache (a dump's order is by id, not by place). */
+static int
+sort_by_cell(gn_cg_grid *g, const size_t *key, size_t n, size_t *order)
+{
+  size_t nb = g->ncell + 2;
+  if (nb > g->bucket_cap) {
+    size_t *b = realloc(g->bucket, nb * sizeof *b);
+    if (!b)
+      return GN_ENOMEM;
+    g->bucket = b;
+    g->bucket_cap = nb;
+  }
+  size_t *cnt = g->bucket;
+  memset(cnt, 0, nb * sizeof *cnt);
+  for (size_t p = 0; p < n; p++)
+    cnt[key[p] + 1]++;
+  for (size_t k = 1; k < nb; k++)
+    cnt[k] += cnt[k - 1];
+  for (size_t p = 0; p < n; p++)
+    order[cnt[key[p]]++] = p;
+  return GN_OK;
+}
+
+int
+gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
+{
+  if (s->n == 0)
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "empty snapshot (step %ld): no particles", s->step);
+  for (int a = 0; a < 3; a++) {
+    double L = s->box.hi[a] - s->box.lo[a];
+    if (s->box.xy != 0 || s->box.xz != 0 || s->box.yz != 0)
+      return gn_error_set(e, GN_ENOTSUP, NULL, 0,
+                          "triclinic boxes are not supported by coarse "
+                          "graining");
+    if ((s->box.periodic[a] != 0) != g->periodic[a]
+        || (g->periodic[a] && fabs(L - g->period[a]) > 1e-12 * g->period[a])
+        || (g->wrap[a] && fabs(s->box.lo[a] - g->lo[a]) > 1e-12 * L
+            && !g->o.use_region))
+      return gn_error_set(e, GN_EDOM, NULL, 0,
+                          "snapshot %ld: the box along %c (%g:%g%s) is not "
+                          "the grid's (%g:%g%s)",
+                          s->step, axis_name[a], s->box.lo[a], s->box.hi[a],
+                          s->box.periodic[a] ? ", periodic" : "", g->lo[a],
+                          g->hi[a], g->periodic[a] ? ", periodic" : "");
+  }
+  size_t n = s->n, m = s->m, ncell = g->ncell;
+  if (n > g->pcap) {
+    double *p = realloc(g->pdata, 7 * n * sizeof *p);
+    if (!p)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    g->pdata = p;
+    g->pcap = n;
+  }
+  cg_axis ax[3];
+  for (int a = 0; a < 3; a++)
+    axis_setup(g, a, &ax[a]);
+  /* visiting orders: particles, then contacts, by the cell of (their i) */
+  size_t need = 2 * (n + m);
+  if (need > g->ord_cap) {
+    size_t *o = realloc(g->ord, need * sizeof *o);
+    if (!o)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    g->ord = o;
+    g->ord_cap = need;
+  }
+  size_t *pkey = g->ord, *porder = pkey + n, *ckey = porder + n,
+         *corder = ckey + m;
+  for (size_t p = 0; p < n; p++)
+    pkey[p] = home_cell(g, ax, s->x + 3 * p);
+  for (size_t c = 0; c < m; c++)
+    ckey[c] = pkey[s->i[c]];
+  if (sort_by_cell(g, pkey, n, porder) != GN_OK
+      || sort_by_cell(g, ckey, m, corder) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  double sgn = g->o.tension_positive ? -1.0 : 1.0;
+  int has_mass = (s->has & GN_SNAPSHOT_HAS_MASS) && (s->has & GN_SNAPSHOT_HAS_V);
+  if (!has_mass)
+    g->flags |= GN_CG_FLAG_NO_MASS;
+  int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
+
+  /* ---- contacts: per-particle counts and sum n n; the stresses */
+  double *pd = g->pdata;
+  memset(pd, 0, 7 * n * sizeof *pd);
+  size_t used = 0;
+  int lost = 0;
+  for (size_t c = 0; c < m; c++) {
+    if (has_delta && s->delta[c] < 0)
+      continue;
+    size_t i = s->i[c], j = s->j[c];
+    used++;
+    pd[7 * i] += 1;
+    if (j != GN_SNAPSHOT_NO_PARTICLE)
+      pd[7 * j] += 1;
+    else
+      g->walls++;
+    double l[3];
+    if (!gn_state_branch(s, c, l)) {
+      g->flags |= GN_CG_FLAG_WALL_NOGEOM;
+      continue;
+    }
+    double l2 = gn_dot3(l, l);
+    if (l2 > 0) {
+      double inv = 1.0 / l2, nn[6];
+      for (int q = 0; q < 6; q++)
+        nn[q] = l[sym_a[q]] * l[sym_b[q]] * inv;
+      for (int q = 0; q < 6; q++) {
+        pd[7 * i + 1 + q] += nn[q];
+        if (j != GN_SNAPSHOT_NO_PARTICLE)
+          pd[7 * j + 1 + q] += nn[q];
+      }
+    }
+  }
+  for (size_t cc = 0; cc < m; cc++) {
+    size_t c = corder[cc];
+    if (has_delta && s->delta[c] < 0)
+      continue;
+    size_t i = s->i[c], j = s->j[c];
+    double l[3];
+    if (!gn_state_branch(s, c, l))
+      continue;
+    const double *f = s->f + 3 * c;
+    double T[9];
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++)
+        T[3 * a + b] = sgn * f[a] * l[b];
+    int rc = deposit_segment(g, ax, s->x + 3 * i, l, T,
+                             j == GN_SNAPSHOT_NO_PARTICLE ? A_SB : A_SC);
+    if (rc != GN_OK)
+      return gn_error_set(e, rc, NULL, 0, "out of memory");
+  }
+  g->contacts += used;
+  if (used == 0)
+    g->flags |= GN_CG_FLAG_NO_CONTACTS;
+
+  /* ---- particles */
+  double *cur = g->cur;
+  memset(cur, 0, 4 * ncell * sizeof *cur);
+  const double vk = 4.0 * GN_PI / 3.0;
+  double inside = 0;
+  cg_stencil st;
+  for (size_t pp = 0; pp < n; pp++) {
+    size_t p = porder[pp];
+    stencil(ax, s->x + 3 * p, &st);
+    double r = s->r[p], Vp = vk * r * r * r;
+    if (st.partial)
+      lost = 1;
+    inside += st.inside;
+    /* the particle's 22 fields, in the accumulator layout A_MASS..A_B */
+    double val[22];
+    const double *v = has_mass ? s->v + 3 * p : NULL;
+    double mp = has_mass ? s->mass[p] : 0;
+    val[A_MASS] = mp;
+    val[A_VOL] = Vp;
+    val[A_NUM] = 1;
+    for (int q = 0; q < 3; q++)
+      val[A_MOM + q] = has_mass ? mp * v[q] : 0;
+    val[A_COORD] = pd[7 * p];
+    for (int q = 0; q < 6; q++) {
+      val[A_FLUX + q] = has_mass ? sgn * mp * v[sym_a[q]] * v[sym_b[q]] : 0;
+      val[A_FAB + q] = Vp * pd[7 * p + 1 + q];
+    }
+    for (int q = 0; q < 3; q++)
+      val[A_B + q] = fext ? fext[3 * p + q] : 0;
+    deposit(g, g->acc, GN_CG_NACC, &st, 1.0, val, 22);
+    if (has_mass) {
+      double mv[4] = { mp, val[A_MOM], val[A_MOM + 1], val[A_MOM + 2] };
+      deposit(g, cur, 4, &st, 1.0, mv, 4);
+    }
+  }
+  if (!(inside > 0))
+    g->flags |= GN_CG_FLAG_EMPTY;
+  if (lost)
+    g->flags |= GN_CG_FLAG_EDGE_LOSS;
+
+  /* ---- kinetic stress: fluctuations about V(x_p) of this snapshot */
+  if (has_mass) {
+    /* velocity per cell in place of the momentum; ok = mass > 0 */
+    unsigned char *ok = malloc(ncell);
+    double *vel = malloc(3 * ncell * sizeof *vel);
+    if (!ok || !vel) {
+      free(ok);
+      free(vel);
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    }
+    for (size_t k = 0; k < ncell; k++) {
+      double mk = cur[4 * k];
+      ok[k] = mk > 0;
+      for (int q = 0; q < 3; q++)
+        vel[3 * k + q] = mk > 0 ? cur[4 * k + 1 + q] / mk : 0;
+    }
+    for (size_t pp = 0; pp < n; pp++) {
+      size_t p = porder[pp];
+      stencil(ax, s->x + 3 * p, &st);
+      if (!st.inside)
+        continue;
+      double V[3], d[3], val[6];
+      velocity_at(g, ax, s->x + 3 * p, vel, ok, V);
+      for (int q = 0; q < 3; q++)
+        d[q] = isnan(V[q]) ? 0 : s->v[3 * p + q] - V[q];
+      for (int q = 0; q < 6; q++)
+        val[q] = sgn * s->mass[p] * d[sym_a[q]] * d[sym_b[q]];
+      deposit(g, g->acc + A_KIN, GN_CG_NACC, &st, 1.0, val, 6);
+    }
+    free(ok);
+    free(vel);
+  }
+  g->nsnap++;
+  return GN_OK;
+}
+
+static void
+sym_to9(const double *s6, double k, double t[9])
+{
+  for (int q = 0; q < 6; q++) {
+    t[3 * sym_a[q] + sym_b[q]] = k * s6[q];
+    t[3 * sym_b[q] + sym_a[q]] = k * s6[q];
+  }
+}
+
+int
+gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
+{
+  memset(c, 0, sizeof *c);
+  if (cell >= g->ncell)
+    return GN_EINVAL;
+  if (g->nsnap == 0)
+    return GN_EDOM;
+  size_t ix = cell % g->n[0], iy = (cell / g->n[0]) % g->n[1],
+         iz = cell / (g->n[0] * g->n[1]);
+  size_t id[3] = { ix, iy, iz };
+  for (int a = 0; a < 3; a++)
+    c->x[a] = g->lo[a] + ((double)id[a] + 0.5) * g->h[a];
+  const double *A = g->acc + cell * GN_CG_NACC;
+  double k = 1.0 / (g->cell_volume * (double)g->nsnap);
+  int nomass = (g->flags & GN_CG_FLAG_NO_MASS) != 0;
+  c->number = k * A[A_NUM];
+  c->rho = nomass ? NAN : k * A[A_MASS];
+  c->nu = k * A[A_VOL];
+  c->coord = k * A[A_COORD];
+  c->C = A[A_NUM] > 0 ? A[A_COORD] / A[A_NUM] : NAN;
+  for (int q = 0; q < 3; q++) {
+    c->mom[q] = nomass ? NAN : k * A[A_MOM + q];
+    c->v[q] = !nomass && A[A_MASS] > 0 ? A[A_MOM + q] / A[A_MASS] : NAN;
+    c->b[q] = k * A[A_B + q];
+  }
+  if (!nomass && !(A[A_MASS] > 0))
+    c->flags |= GN_CG_FLAG_EMPTY;
+  sym_to9(A + A_FLUX, k, c->flux);
+  sym_to9(A + A_KIN, k, c->sk);
+  sym_to9(A + A_FAB, k, c->fabric);
+  for (int q = 0; q < 9; q++) {
+    if (nomass) {
+      c->flux[q] = NAN;
+      c->sk[q] = 0;
+    }
+    c->sc[q] = k * A[A_SC + q];
+    c->sb[q] = k * A[A_SB + q];
+    c->s[q] = c->sk[q] + c->sc[q] + c->sb[q];
+  }
+  c->flags |= g->flags & ~(unsigned)GN_CG_FLAG_EMPTY;
+  return GN_OK;
+}
+
+/* ---- per-particle quantities --------------------------------------------- */
+
+void
+gn_cg_particle_opts_init(gn_cg_particle_opts *o)
+{
+  o->cmin = 4;
+  o->single_pass = 0;
+  o->half_split = 0;
+  o->tension_positive = 0;
+}
+
+void
+gn_cg_particles_free(gn_cg_particles *p)
+{
+  free(p->C);
+  free(p->rattler);
+  free(p->S);
+  free(p->fsum);
+  free(p->mob_max);
+  free(p->mob_mean);
+  memset(p, 0, sizeof *p);
+}
+
+int
+gn_cg_particles_compute(const gn_snapshot *s, const gn_cg_particle_opts *o,
+                        gn_cg_particles *out, gn_errctx *e)
+{
+  gn_cg_particle_opts def;
+  if (!o) {
+    gn_cg_particle_opts_init(&def);
+    o = &def;
+  }
+  if (o->cmin < 1)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "cmin must be at least 1");
+  size_t n = s->n;
+  if (n == 0)
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "empty snapshot (step %ld): no particles", s->step);
+  if (n > out->cap) {
+    gn_cg_particles_free(out);
+    out->C = malloc(n * sizeof *out->C);
+    out->rattler = malloc(n);
+    out->S = malloc(9 * n * sizeof *out->S);
+    out->fsum = malloc(n * sizeof *out->fsum);
+    out->mob_max = malloc(n * sizeof *out->mob_max);
+    out->mob_mean = malloc(n * sizeof *out->mob_mean);
+    if (!out->C || !out->rattler || !out->S || !out->fsum || !out->mob_max
+        || !out->mob_mean) {
+      gn_cg_particles_free(out);
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    }
+    out->cap = n;
+  }
+  out->flags = 0;
+  memset(out->C, 0, n * sizeof *out->C);
+  memset(out->S, 0, 9 * n * sizeof *out->S);
+  memset(out->fsum, 0, n * sizeof *out->fsum);
+  memset(out->mob_mean, 0, n * sizeof *out->mob_mean);
+  for (size_t p = 0; p < n; p++)
+    out->mob_max[p] = -1;
+  double sgn = o->tension_positive ? -1.0 : 1.0;
+  int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
+  int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
+  size_t used = 0;
+  for (size_t c = 0; c < s->m; c++) {
+    if (has_delta && s->delta[c] < 0)
+      continue;
+    used++;
+    size_t i = s->i[c], j = s->j[c];
+    int pair = j != GN_SNAPSHOT_NO_PARTICLE;
+    out->C[i] += 1;
+    if (pair)
+      out->C[j] += 1;
+    const double *f = s->f + 3 * c;
+    double fm = sqrt(gn_dot3(f, f));
+    out->fsum[i] += fm;
+    if (pair)
+      out->fsum[j] += fm;
+    double l[3];
+    if (!gn_state_branch(s, c, l)) {
+      out->flags |= GN_CG_FLAG_WALL_NOGEOM;
+      continue;
+    }
+    /* levers: from the centre of i to the contact point: -a_i l, and of j:
+     * (1 - a_i) l, so that f (x) a_i l + (-f) (x) (-(1 - a_i) l) = f l */
+    double ai;
+    if (!pair)
+      ai = 1;
+    else if (o->half_split)
+      ai = 0.5;
+    else if (s->has & GN_SNAPSHOT_HAS_CPOINT) {
+      double d[3];
+      gn_box_min_image(&s->box, s->x + 3 * i, s->cpoint + 3 * c, d);
+      double l2 = gn_dot3(l, l);
+      ai = l2 > 0 ? gn_dot3(d, l) / l2 : 0.5;
+    } else {
+      double ri = s->r[i], rj = s->r[j];
+      ai = ri + rj > 0 ? ri / (ri + rj) : 0.5;
+    }
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        double t = sgn * f[a] * l[b];
+        out->S[9 * i + 3 * a + b] += ai * t;
+        if (pair)
+          out->S[9 * j + 3 * a + b] += (1 - ai) * t;
+      }
+    double l2 = gn_dot3(l, l);
+    if (l2 > 0) {
+      double inv = 1 / sqrt(l2), nv[3], ftv[3];
+      for (int a = 0; a < 3; a++)
+        nv[a] = l[a] * inv;
+      double fn = gn_dot3(f, nv);
+      if (has_ft)
+        memcpy(ftv, s->ft + 3 * c, sizeof ftv);
+      else
+        for (int a = 0; a < 3; a++)
+          ftv[a] = f[a] - fn * nv[a];
+      if (fn > 0) {
+        double mob = sqrt(gn_dot3(ftv, ftv)) / fn;
+        size_t pp[2] = { i, j };
+        for (int q = 0; q < (pair ? 2 : 1); q++) {
+          size_t p = pp[q];
+          if (mob > out->mob_max[p])
+            out->mob_max[p] = mob;
+          out->mob_mean[p] += mob; /* divided by the count below */
+        }
+      }
+    }
+  }
+  if (used == 0)
+    out->flags |= GN_CG_FLAG_NO_CONTACTS;
+  /* mean mobilisation: recount the contacts with f_n > 0 per particle */
+  double *cnt = calloc(n, sizeof *cnt);
+  if (!cnt)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  for (size_t c = 0; c < s->m; c++) {
+    if (has_delta && s->delta[c] < 0)
+      continue;
+    double l[3];
+    if (!gn_state_branch(s, c, l))
+      continue;
+    if (!(gn_dot3(s->f + 3 * c, l) > 0))
+      continue;
+    cnt[s->i[c]] += 1;
+    if (s->j[c] != GN_SNAPSHOT_NO_PARTICLE)
+      cnt[s->j[c]] += 1;
+  }
+  for (size_t p = 0; p < n; p++) {
+    if (cnt[p] > 0) {
+      out->mob_mean[p] /= cnt[p];
+    } else {
+      out->mob_mean[p] = NAN;
+      out->mob_max[p] = NAN;
+    }
+  }
+  free(cnt);
+  gn_state_work w;
+  memset(&w, 0, sizeof w);
+  int rc = gn_state_rattlers(s, o->cmin, o->single_pass, &w, out->rattler,
+                                &out->n4, &out->m4, e);
+  gn_state_work_free(&w);
+  return rc;
+}

@@ -1,0 +1,132 @@
+/* vti.c -- the coarse-grained fields as VTK image data (see gn_cg.h).
+ * Format: VTK's XML "ImageData" file (VTK User's Guide, "VTK File
+ * Formats"), ASCII DataArrays, cell data. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include "core/outfile_impl.h"
+#include <granum/gn_cg.h>
+
+enum {
+  F_RHO,
+  F_NU,
+  F_NUMBER,
+  F_C,
+  F_P,
+  F_FLAGS,
+  F_V,
+  F_B,
+  F_S,
+  F_SK,
+  F_SC,
+  F_SB,
+  F_FAB,
+  F_N
+};
+static const char *const fname[F_N] = { "rho",
+                                        "nu",
+                                        "number",
+                                        "C",
+                                        "p",
+                                        "flags",
+                                        "velocity",
+                                        "body_force",
+                                        "stress",
+                                        "kinetic_stress",
+                                        "contact_stress",
+                                        "boundary_stress",
+                                        "fabric" };
+static const int fcomp[F_N] = { 1, 1, 1, 1, 1, 1, 3, 3, 9, 9, 9, 9, 9 };
+
+static const double *
+field(const gn_cg_cell *c, int f, double *tmp)
+{
+  switch (f) {
+  case F_RHO:
+    return &c->rho;
+  case F_NU:
+    return &c->nu;
+  case F_NUMBER:
+    return &c->number;
+  case F_C:
+    return &c->C;
+  case F_P:
+    *tmp = (c->s[0] + c->s[4] + c->s[8]) / 3;
+    return tmp;
+  case F_FLAGS:
+    *tmp = (double)c->flags;
+    return tmp;
+  case F_V:
+    return c->v;
+  case F_B:
+    return c->b;
+  case F_S:
+    return c->s;
+  case F_SK:
+    return c->sk;
+  case F_SC:
+    return c->sc;
+  case F_SB:
+    return c->sb;
+  default:
+    return c->fabric;
+  }
+}
+
+int
+gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
+{
+  if (g->nsnap == 0)
+    return gn_error_set(e, GN_EDOM, path, 0, "no snapshot added to the grid");
+  gni_outfile of;
+  int fd = gni_outfile_open(&of, path, e);
+  if (fd < 0)
+    return e ? e->status : GN_EIO;
+  FILE *fp = fdopen(fd, "w");
+  if (!fp) {
+    close(fd);
+    gni_outfile_finish(&of, 0, NULL);
+    return gn_error_set(e, GN_EIO, path, 0, "cannot open for writing");
+  }
+  fprintf(fp, "<?xml version=\"1.0\"?>\n"
+              "<VTKFile type=\"ImageData\" version=\"0.1\" "
+              "byte_order=\"LittleEndian\">\n");
+  fprintf(fp,
+          "  <ImageData WholeExtent=\"0 %zu 0 %zu 0 %zu\" "
+          "Origin=\"%.17g %.17g %.17g\" Spacing=\"%.17g %.17g %.17g\">\n",
+          g->n[0], g->n[1], g->n[2], g->lo[0], g->lo[1], g->lo[2], g->h[0],
+          g->h[1], g->h[2]);
+  fprintf(fp, "    <Piece Extent=\"0 %zu 0 %zu 0 %zu\">\n", g->n[0], g->n[1],
+          g->n[2]);
+  fprintf(fp, "      <CellData Scalars=\"rho\" Vectors=\"velocity\" "
+              "Tensors=\"stress\">\n");
+  for (int f = 0; f < F_N; f++) {
+    fprintf(fp,
+            "        <DataArray type=\"Float64\" Name=\"%s\" "
+            "NumberOfComponents=\"%d\" format=\"ascii\">\n",
+            fname[f], fcomp[f]);
+    for (size_t k = 0; k < g->ncell; k++) {
+      gn_cg_cell c;
+      gn_cg_cell_get(g, k, &c);
+      double tmp;
+      const double *v = field(&c, f, &tmp);
+      /* VTK's ASCII parser reads no nan: 0, with the cell's flags */
+      for (int q = 0; q < fcomp[f]; q++)
+        fprintf(fp, q ? " %.17g" : "%.17g", isfinite(v[q]) ? v[q] : 0.0);
+      fputc('\n', fp);
+    }
+    fprintf(fp, "        </DataArray>\n");
+  }
+  fprintf(fp, "      </CellData>\n    </Piece>\n  </ImageData>\n"
+              "</VTKFile>\n");
+  int bad = ferror(fp) != 0;
+  bad |= fclose(fp) != 0;
+  int rc = gni_outfile_finish(&of, !bad, e);
+  if (bad)
+    return gn_error_set(e, GN_EIO, path, 0, "write error");
+  return rc;
+}

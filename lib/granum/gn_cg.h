@@ -1,0 +1,263 @@
+/* gn_cg.h -- coarse graining: local continuum fields of a snapshot (mass
+ * density, volume fraction, momentum and velocity, kinetic, contact and
+ * boundary stress, fabric and coordination densities) on a profile along
+ * one axis or on a 3D grid; per-particle quantities.
+ *
+ * Method: Goldhirsch (2010, Granular Matter 12:239) and Weinhart, Thornton,
+ * Luding & Bokhove (2012, Granular Matter 14:289), the method of
+ * MercuryCG; the luding slides' "local coarse graining".  A field q is a
+ * sum over particles with a coarse-graining function phi of width w,
+ *     rho(r)    = sum_p m_p phi(r - x_p)                 (mass density)
+ *     nu(r)     = sum_p V_p phi(r - x_p)                 (volume fraction)
+ *     j(r)      = sum_p m_p v_p phi(r - x_p),  V = j/rho (momentum, velocity)
+ * and the contact stress integrates phi along each branch vector (so that
+ * the fields satisfy the momentum balance exactly, Goldhirsch Eq. 25),
+ *     sigma^c_ab(r) = sum_c f_a l_b  int_0^1 phi(r - x_i + s l) ds ,
+ * with f the force on i, l the branch vector from j to i (gn_snapshot.h)
+ * and compression positive (imole-2014 Eq. 12 with this orientation of l).
+ * Wall contacts (j = GN_SNAPSHOT_NO_PARTICLE) give the boundary stress
+ * sigma^b with the same integral along l from the centre of i to its
+ * contact point (Weinhart 2012 Eq. 23).  The kinetic stress is
+ *     sigma^k_ab(r) = sum_p m_p v'_a v'_b phi(r - x_p),  v' = v_p - V(x_p),
+ * the fluctuation about the mean velocity AT THE PARTICLE, V interpolated
+ * linearly between the cell centres of the same snapshot: it vanishes for
+ * an affine motion (a linear shear of a lattice).  (Goldhirsch and
+ * MercuryCG take v_p - V(r), which adds a term of order rho w^2 |grad V|^2.)
+ * The momentum flux sum_p m_p v v phi, whose box integral is the kinetic
+ * part of gn_state's stress, is kept too.  Fabric density (imole-2014
+ * Eq. 15): F^v_ab(r) = sum_p V_p sum_{c of p} n_a n_b phi(r - x_p);
+ * coordination density sum_p C_p phi(r - x_p) (C_p contacts of p).
+ *
+ * Kernels (one dimension; on a grid the kernel is the product of the 1D
+ * kernel along x, y, z -- for the Gaussian the 3D Gaussian, for Lucy not
+ * the radial Lucy polynomial of MercuryCG):
+ *   GN_CG_KERNEL_GAUSS      exp(-x^2/(2w^2)), w the standard deviation, cut
+ *                           at |x| = cutoff w (default 3) and renormalised
+ *                           to unit integral: the cut kernel differs from
+ *                           the full Gaussian by erfc(cutoff/sqrt 2) of its
+ *                           mass (2.7e-3 at 3w, 6.3e-5 at 4w, 5.7e-7 at 5w)
+ *                           per axis; integrals stay exact.
+ *   GN_CG_KERNEL_LUCY       (5/(4c)) (1 + 3u)(1 - u)^3, u = |x|/c < 1, with
+ *                           c = width the support radius; its standard
+ *                           deviation is c sqrt(2/21) = 0.3086 c.
+ *   GN_CG_KERNEL_HEAVISIDE  bins: phi is the indicator of the cell over its
+ *                           volume; the width is the cell size.
+ * Across the axes of a profile (GN_CG_GEOM_PROFILE) the kernel is the
+ * indicator of the region (bins of one cell).
+ *
+ * Sampling.  GN_CG_SAMPLE_CELL (default) gives the mean of each field over
+ * each cell: the kernel is integrated over the cell exactly (its
+ * cumulative function: a polynomial for Lucy, erf for the Gaussian), so
+ * the cells' weights of any point sum to one and the sum over the cells of
+ * field x cell volume is the field's integral, exact to round-off for every
+ * kernel, whatever the quadrature along the branch vectors.  For a
+ * periodic box tiled by the grid it equals the global state of gn_state
+ * (sum_p V_p / V, sum_c f l / V, ...).  GN_CG_SAMPLE_POINT gives the value
+ * at the cell centres (MercuryCG's convention); its cell sum differs from
+ * the integral by the aliasing error of the kernel on the grid.
+ *
+ * Line integral along the branch vector.  The segment x_i - s l, s in
+ * [0,1], is cut where the kernel's cell weights change form (cell edges,
+ * the support's ends, the kink of |x| for Lucy), and each piece is
+ * integrated by Gauss-Legendre with `quad` nodes.  Heaviside: one node per
+ * piece, exact (the fraction of the branch vector inside each cell).
+ * Lucy: exact for the default node counts (cell weights are polynomials of
+ * degree 5 along a piece, 4 for point sampling: 3 nodes on a profile, 8 on
+ * a grid).  Gaussian: not polynomial; the default of 6 nodes differs from
+ * 24 nodes by 5e-11 (profile) and 9e-12 (grid) of the largest cell in
+ * tests/test-cg.c.
+ *
+ * Periodic images: along a periodic axis spanned by the grid the cells
+ * wrap (a particle near one face also weighs in the cells of the other);
+ * a region narrower than the period takes each point at its image nearest
+ * the region's centre.  Along a non-periodic axis, kernel mass outside the
+ * region is lost (fields near its faces are low; bins have no such loss).
+ *
+ * No printing, no global state; statuses of gn_error.h.
+ */
+#ifndef GN_CG_H
+#define GN_CG_H
+
+#include <stddef.h>
+
+#include "gn_error.h"
+#include "gn_snapshot.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+  GN_CG_KERNEL_GAUSS = 0,
+  GN_CG_KERNEL_LUCY,
+  GN_CG_KERNEL_HEAVISIDE
+} gn_cg_kernel;
+
+typedef enum { GN_CG_GEOM_GRID = 0, GN_CG_GEOM_PROFILE } gn_cg_geom;
+
+typedef enum { GN_CG_SAMPLE_CELL = 0, GN_CG_SAMPLE_POINT } gn_cg_sample;
+
+/* Flag bits of gn_cg_grid.flags and gn_cg_cell.flags. */
+enum {
+  GN_CG_FLAG_NO_MASS = 1,     /* no masses or velocities in a snapshot:
+                                 rho, velocity, kinetic stress nan */
+  GN_CG_FLAG_EMPTY = 2,       /* (cell) no mass in the cell: velocity
+                                 nan; (grid) no particle weighs in the
+                                 region in some snapshot */
+  GN_CG_FLAG_WALL_NOGEOM = 4, /* a wall contact without branch or
+                                 contact point was left out */
+  GN_CG_FLAG_EDGE_LOSS = 8,   /* kernel mass fell outside a
+                                 non-periodic region face */
+  GN_CG_FLAG_NO_CONTACTS = 16 /* no closed contact in a snapshot */
+};
+
+typedef struct {
+  gn_cg_kernel kernel; /* [GN_CG_KERNEL_GAUSS] */
+  double width;        /* Gauss: standard deviation w; Lucy: support radius
+                          c; Heaviside: unused.  > 0 (not Heaviside) */
+  double cutoff;       /* Gauss: cut at cutoff * width [3], in [1, 10] */
+  gn_cg_sample sample; /* [GN_CG_SAMPLE_CELL] */
+  gn_cg_geom geom;     /* [GN_CG_GEOM_GRID] */
+  int axis;            /* profile axis 0, 1, 2 [2] */
+  size_t n[3];         /* cells along x, y, z (profile: n[axis]) [1 1 1] */
+  int use_region;      /* 0: the box of the first snapshot; 1: lo..hi */
+  double lo[3], hi[3];
+  int quad;             /* Gauss-Legendre nodes per piece, 1..24; 0: auto */
+  int tension_positive; /* stress sign [0: compression positive] */
+} gn_cg_opts;
+
+void gn_cg_opts_init(gn_cg_opts *o);
+const char *gn_cg_kernel_name(gn_cg_kernel k);
+/* "gauss", "lucy", "heaviside" -> kernel; GN_EINVAL else. */
+int gn_cg_kernel_parse(const char *name, gn_cg_kernel *k);
+
+/* The 1D kernel of o at x (1/length) and its cumulative integral from
+ * -inf to x (Heaviside: the box of width o->width centred at 0). */
+double gn_cg_kernel_value(const gn_cg_opts *o, double x);
+double gn_cg_kernel_cdf(const gn_cg_opts *o, double x);
+
+/* Number of accumulators per cell (raw sums; private layout). */
+#define GN_CG_NACC 46
+
+typedef struct {
+  gn_cg_opts o;
+  size_t n[3], ncell;
+  double lo[3], hi[3], h[3]; /* region and cell sizes */
+  double cell_volume;
+  int wrap[3]; /* periodic axis spanned by the grid */
+  int periodic[3];
+  double period[3];
+  int nq;                /* quadrature nodes per piece */
+  double gx[24], gw[24]; /* Gauss-Legendre nodes/weights on [0,1] */
+  size_t nsnap;          /* snapshots accumulated */
+  unsigned flags;
+  size_t contacts, walls; /* contact records used (all snapshots) */
+  double *acc;            /* ncell * GN_CG_NACC */
+  /* workspace (reused across snapshots) */
+  double *cur;   /* this snapshot's mass, momentum: 4 ncell */
+  double *pdata; /* per particle: count, fabric 6 */
+  size_t pcap;
+  double *brk; /* breakpoints of a segment */
+  size_t bcap;
+  double *seg; /* cell weights of a segment */
+  size_t segcap;
+  double *gtab;         /* Gaussian: tabulated cdf and pdf */
+  size_t *ord, *bucket; /* visiting orders, counting sort */
+  size_t ord_cap, bucket_cap;
+} gn_cg_grid;
+
+/* Lay the grid: the region is o->lo..hi when o->use_region, else box.
+ * Checks the options and the geometry: GN_EINVAL for zero cells, a width
+ * <= 0 or not finite, a cutoff outside [1, 10], a bad axis or quad;
+ * GN_EDOM for a region of no volume, a region outside the box, a region
+ * longer than the period along a periodic axis, a kernel support (2 c)
+ * wider than the region or the period, a kernel spanning more than 120
+ * cells; GN_ENOTSUP for a triclinic box.  Messages say which. */
+int gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
+                    gn_errctx *e);
+void gn_cg_grid_free(gn_cg_grid *g);
+/* Forget the sums (keep the geometry and the memory). */
+void gn_cg_grid_reset(gn_cg_grid *g);
+
+/* Add one snapshot's fields (time averaging: the fields are the mean over
+ * the snapshots added).  fext (3 s->n, or NULL): external forces on the
+ * particles (walls, gravity, fixes), coarse-grained as the body force
+ * density b(r) = sum_p f_ext,p phi(r - x_p).  GN_EDOM for a snapshot
+ * without particles or whose box differs from the grid's along a wrapped
+ * axis; GN_ENOMEM. */
+int gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext,
+              gn_errctx *e);
+
+/* The fields of one cell (index (ix, iy, iz) -> ix + n0 (iy + n1 iz)),
+ * averaged over the snapshots added.  Tensors full 3x3 row-major. */
+typedef struct {
+  double x[3];      /* cell centre (profile: the region's centre across) */
+  double number;    /* number density sum phi, 1/length^3 */
+  double rho;       /* mass density, mass/length^3 */
+  double nu;        /* volume fraction */
+  double mom[3];    /* momentum density j */
+  double v[3];      /* velocity j/rho (nan without mass) */
+  double C;         /* coordination: sum C_p phi / sum phi */
+  double coord;     /* coordination density sum C_p phi */
+  double flux[9];   /* momentum flux sum m v v phi */
+  double sk[9];     /* kinetic stress (fluctuations) */
+  double sc[9];     /* contact stress (pairs) */
+  double sb[9];     /* boundary stress (wall contacts) */
+  double s[9];      /* sk + sc + sb */
+  double fabric[9]; /* F^v density (Eq. 15) */
+  double b[3];      /* external (body) force density */
+  unsigned flags;
+} gn_cg_cell;
+
+int gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c);
+
+/* Write the fields as a VTK image-data file (.vti, XML, ASCII; ParaView and
+ * VisIt read it): one cell of the image per grid cell, origin the region's
+ * low corner, spacing the cell sizes, CellData arrays rho, nu, number, C,
+ * velocity (3), stress, kinetic_stress, contact_stress, boundary_stress,
+ * fabric (9 each), p, body_force (3), flags; values that are not finite
+ * (the velocity of an empty cell) are written as 0 (VTK's ASCII reader
+ * takes no nan), the flags say which.  The file appears only
+ * complete (granum's output files).  GN_EIO, GN_ENOMEM, GN_EDOM (nothing
+ * added yet). */
+int gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e);
+
+/* ---- per-particle quantities (granum particles) ----------------------
+ * For each particle p: the number of closed contacts C_p; rattler (fewer
+ * than cmin contacts, removed iteratively as in gn_state); the particle's
+ * stress sum S_p = - sum_{c of p} f_p (x) (x_c - x_p), f_p the force on p
+ * and x_c the contact point (the snapshot's, else on the line of centres
+ * at x_p - r_p l/(r_p + r_q)), compression positive: sum_p S_p is the
+ * contact sum of imole-2014 Eq. 12 (Christoffersen et al. 1981; Bagi
+ * 1996).  With half_split, each contact gives f (x) l / 2 to both
+ * particles (LAMMPS compute stress/atom, there with tension positive).
+ * sum |f| over the contacts; the mobilised friction |f_t|/f_n, max and
+ * mean over the contacts with f_n > 0 (nan when none). */
+typedef struct {
+  int cmin;             /* [4] */
+  int single_pass;      /* [0] */
+  int half_split;       /* [0] */
+  int tension_positive; /* [0] */
+} gn_cg_particle_opts;
+
+void gn_cg_particle_opts_init(gn_cg_particle_opts *o);
+
+typedef struct {
+  size_t cap;
+  double *C;                  /* n */
+  unsigned char *rattler;     /* n */
+  double *S;                  /* 9 n, force x length */
+  double *fsum;               /* n */
+  double *mob_max, *mob_mean; /* n */
+  double n4, m4;              /* rattler-free particles and their contacts */
+  unsigned flags; /* GN_CG_FLAG_WALL_NOGEOM, GN_CG_FLAG_NO_CONTACTS */
+} gn_cg_particles;
+
+int gn_cg_particles_compute(const gn_snapshot *s, const gn_cg_particle_opts *o,
+                            gn_cg_particles *out, gn_errctx *e);
+void gn_cg_particles_free(gn_cg_particles *p);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* GN_CG_H */

@@ -1,0 +1,666 @@
+/* test-cg.c -- coarse-grained fields and per-particle quantities (gn_cg.h).
+ *
+ * References, all independent of the code under test:
+ *  - the kernels: unit integral, Lucy's variance 2c^2/21 (closed form,
+ *    derived in gn_cg.h), the CDFs against a composite Simpson rule of the
+ *    kernel values (10^4 panels);
+ *  - the box integrals of every field against gn_state_compute (the global
+ *    state of imole-2014 Eqs. 12, 15) on a random periodic snapshot;
+ *  - the line integral of one contact against a composite Simpson rule of
+ *    the kernel's cell weight along the branch vector (10^5 panels) and,
+ *    for bins, the closed-form fraction of the segment inside each bin;
+ *  - a lattice in affine shear: the imposed velocity gamma z and zero
+ *    kinetic stress;
+ *  - per-particle sums against gn_state (sum S_p = V sigma_contact, sum C_p
+ *    = M, rattlers N4).
+ */
+#include <config.h>
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tap.h"
+#include "testutil.h"
+#include <granum/gn_cg.h>
+#include <granum/gn_state.h>
+
+/* tap_near with a printf-formatted name */
+#if defined(__GNUC__)
+__attribute__((format(printf, 5, 6)))
+#endif
+static int
+near(double got, double ref, double rel, double abs_tol, const char *fmt, ...)
+{
+  char buf[256];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  va_end(ap);
+  return tap_near(got, ref, rel, abs_tol, buf);
+}
+
+static uint64_t rng = 88172645463325252u;
+static double
+unif(void)
+{
+  return (double)(tu_xorshift64star(&rng) >> 11) * 0x1.0p-53;
+}
+
+/* ---- kernels ------------------------------------------------------------- */
+
+static double
+simpson(const gn_cg_opts *o, double a, double b, int n)
+{
+  double h = (b - a) / n,
+         s = gn_cg_kernel_value(o, a) + gn_cg_kernel_value(o, b);
+  for (int k = 1; k < n; k++)
+    s += (k % 2 ? 4 : 2) * gn_cg_kernel_value(o, a + k * h);
+  return s * h / 3;
+}
+
+static void
+kernels(void)
+{
+  gn_cg_opts o;
+  gn_cg_opts_init(&o);
+  o.kernel = GN_CG_KERNEL_LUCY;
+  o.width = 1.7;
+  /* the kernel has kinks at 0 and +-c: integrate piecewise */
+  double i1 = simpson(&o, -1.7, 0, 10000) + simpson(&o, 0, 1.7, 10000);
+  near(i1, 1.0, 1e-13, 0, "lucy: unit integral (Simpson)");
+  double var = 0, h = 1.7 / 20000;
+  for (int k = 0; k < 20000; k++) {
+    /* midpoint rule of x^2 phi on [0, c], doubled; error O(h^2) */
+    double x = (k + 0.5) * h;
+    var += 2 * h * x * x * gn_cg_kernel_value(&o, x);
+  }
+  near(var, 2 * 1.7 * 1.7 / 21, 1e-8, 0,
+       "lucy: variance 2c^2/21 (closed form)");
+  double xs[] = { -1.2, -0.3, 0.0, 0.4, 1.69 };
+  for (int k = 0; k < 5; k++) {
+    double ref = simpson(&o, -1.7, fmin(xs[k], 0), 10000)
+                 + (xs[k] > 0 ? simpson(&o, 0, xs[k], 10000) : 0);
+    near(gn_cg_kernel_cdf(&o, xs[k]), ref, 1e-12, 1e-15,
+         "lucy: cdf(%g) = Simpson of the values", xs[k]);
+  }
+  tap_ok(gn_cg_kernel_value(&o, 1.7) == 0 && gn_cg_kernel_cdf(&o, 2) == 1
+             && gn_cg_kernel_cdf(&o, -2) == 0,
+         "lucy: zero beyond c, cdf 0 and 1 outside");
+  o.kernel = GN_CG_KERNEL_GAUSS;
+  o.width = 0.8;
+  o.cutoff = 3;
+  double ig = simpson(&o, -2.4, 2.4, 10000);
+  near(ig, 1.0, 1e-13, 0, "gauss cut at 3w: unit integral (renormalised)");
+  /* the uncut Gaussian's value at 0 is 1/(sqrt(2 pi) w); the cut one is
+   * larger by 1/erf(3/sqrt 2) = 1/(1 - 2.6998e-3) */
+  near(gn_cg_kernel_value(&o, 0) * sqrt(2 * M_PI) * 0.8,
+       1 / (1 - 2.6997960632601866e-3), 1e-14, 0,
+       "gauss: peak renormalised by 1/erf(3/sqrt 2) (erfc(3/sqrt 2) "
+       "from mpmath)");
+  for (int k = 0; k < 5; k++) {
+    double x = xs[k];
+    double ref = simpson(&o, -2.4, x, 10000);
+    near(gn_cg_kernel_cdf(&o, x), ref, 1e-12, 1e-15,
+         "gauss: cdf(%g) = Simpson of the values", x);
+  }
+  gn_cg_kernel k;
+  tap_ok(gn_cg_kernel_parse("lucy", &k) == GN_OK && k == GN_CG_KERNEL_LUCY
+             && gn_cg_kernel_parse("box", &k) == GN_EINVAL,
+         "kernel names");
+}
+
+/* ---- a random periodic snapshot ------------------------------------------ */
+
+static void
+random_snapshot(gn_snapshot *s, size_t n, size_t nc, size_t nwall,
+                const double L[3])
+{
+  gn_snapshot_init(s);
+  s->step = 7;
+  for (int a = 0; a < 3; a++) {
+    s->box.lo[a] = -0.3 * a;
+    s->box.hi[a] = s->box.lo[a] + L[a];
+    s->box.periodic[a] = 1;
+  }
+  gn_snapshot_reserve_particles(s, n, GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS);
+  for (size_t p = 0; p < n; p++) {
+    double x[3];
+    for (int a = 0; a < 3; a++)
+      x[a] = s->box.lo[a] + L[a] * unif();
+    gn_snapshot_add_particle(s, (long)p + 1, x, 0.3 + 0.2 * unif());
+  }
+  s->has |= GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS;
+  for (size_t p = 0; p < n; p++) {
+    s->mass[p] = 1 + unif();
+    for (int a = 0; a < 3; a++)
+      s->v[3 * p + a] = unif() - 0.5;
+  }
+  gn_snapshot_reserve_contacts(s, nc + nwall, GN_SNAPSHOT_HAS_BRANCH);
+  s->has |= GN_SNAPSHOT_HAS_BRANCH;
+  for (size_t c = 0; c < nc + nwall; c++) {
+    size_t i = (size_t)(unif() * (double)n) % n;
+    size_t j = (size_t)(unif() * (double)n) % n;
+    if (j == i)
+      j = (i + 1) % n;
+    double f[3];
+    for (int a = 0; a < 3; a++)
+      f[a] = unif() - 0.3;
+    gn_snapshot_add_contact(s, i, c < nc ? j : GN_SNAPSHOT_NO_PARTICLE, f);
+    double *l = s->branch + 3 * c;
+    if (c < nc) {
+      gn_box_min_image(&s->box, s->x + 3 * i, s->x + 3 * j, l);
+    } else {
+      for (int a = 0; a < 3; a++)
+        l[a] = 0.6 * (unif() - 0.5);
+    }
+  }
+}
+
+/* sum over cells of field * cell volume / box volume */
+typedef struct {
+  double nu, num, mom[3], flux[9], sc[9], fab[9], coord;
+} integral;
+
+static void
+integrate(const gn_cg_grid *g, double V, integral *I)
+{
+  memset(I, 0, sizeof *I);
+  double dv = g->cell_volume / V;
+  for (size_t k = 0; k < g->ncell; k++) {
+    gn_cg_cell c;
+    gn_cg_cell_get(g, k, &c);
+    I->nu += dv * c.nu;
+    I->num += dv * c.number;
+    I->coord += dv * c.coord;
+    for (int q = 0; q < 3; q++)
+      I->mom[q] += dv * c.mom[q];
+    for (int q = 0; q < 9; q++) {
+      I->flux[q] += dv * c.flux[q];
+      I->sc[q] += dv * (c.sc[q] + c.sb[q]);
+      I->fab[q] += dv * c.fabric[q];
+    }
+  }
+}
+
+static double
+maxabs9(const double *t)
+{
+  double m = 0;
+  for (int q = 0; q < 9; q++)
+    m = fmax(m, fabs(t[q]));
+  return m;
+}
+
+/* every field's integral against gn_state; tol relative to the largest
+ * component of each tensor */
+static void
+check_integrals(const gn_snapshot *s, const gn_cg_opts *o, double tol,
+                const char *what)
+{
+  gn_cg_grid g;
+  gn_errctx e;
+  int rc = gn_cg_grid_init(&g, o, &s->box, &e);
+  if (rc == GN_OK)
+    rc = gn_cg_add(&g, s, NULL, &e);
+  if (!tap_ok(rc == GN_OK, "%s: grid and add", what)) {
+    tap_diag("%s", e.msg);
+    return;
+  }
+  gn_state st;
+  gn_state_work w;
+  memset(&w, 0, sizeof w);
+  gn_state_compute(s, NULL, &w, &st, &e);
+  gn_state_work_free(&w);
+  integral I;
+  integrate(&g, st.volume, &I);
+  double V = st.volume;
+  near(I.nu, st.nu, tol, 0, "%s: int nu = nu", what);
+  near(I.num, (double)s->n / V, tol, 0, "%s: int n = N/V", what);
+  near(I.coord / I.num, st.C, tol, 0, "%s: int C_p phi / int phi = C", what);
+  double mom[3] = { 0, 0, 0 }, ms = 0;
+  for (size_t p = 0; p < s->n; p++)
+    for (int a = 0; a < 3; a++) {
+      mom[a] += s->mass[p] * s->v[3 * p + a] / V;
+      ms = fmax(ms, fabs(s->mass[p] * s->v[3 * p + a] / V));
+    }
+  double err = 0;
+  for (int a = 0; a < 3; a++)
+    err = fmax(err, fabs(I.mom[a] - mom[a]));
+  tap_ok(err <= tol * ms * (double)s->n,
+         "%s: int momentum = sum m v / V (err %.3g)", what, err);
+  double sc[9], es = 0, ek = 0, ef = 0;
+  for (int q = 0; q < 9; q++)
+    sc[q] = st.sigma[q] - st.sigma_kin[q];
+  double ms_c = maxabs9(sc), ms_k = maxabs9(st.sigma_kin),
+         ms_f = maxabs9(st.fabric_v);
+  for (int q = 0; q < 9; q++) {
+    es = fmax(es, fabs(I.sc[q] - sc[q]));
+    ek = fmax(ek, fabs(I.flux[q] - st.sigma_kin[q]));
+    ef = fmax(ef, fabs(I.fab[q] - st.fabric_v[q]));
+  }
+  tap_ok(es <= tol * ms_c && ms_c > 0,
+         "%s: int (contact + boundary) stress = gn_state contact part "
+         "(rel err %.3g)",
+         what, es / ms_c);
+  tap_ok(ek <= tol * ms_k && ms_k > 0,
+         "%s: int momentum flux = gn_state kinetic part (rel err %.3g)", what,
+         ek / ms_k);
+  tap_ok(ef <= tol * ms_f && ms_f > 0,
+         "%s: int fabric density = F^v of Eq. 15 (rel err %.3g)", what,
+         ef / ms_f);
+  gn_cg_grid_free(&g);
+}
+
+static void
+integrals(void)
+{
+  double L[3] = { 5, 6, 7 };
+  gn_snapshot s;
+  random_snapshot(&s, 80, 200, 6, L);
+  gn_cg_opts o;
+  const double round = 1e-12; /* a few hundred additions of O(1) terms */
+  gn_cg_opts_init(&o);
+  o.kernel = GN_CG_KERNEL_HEAVISIDE;
+  o.n[0] = 4;
+  o.n[1] = 5;
+  o.n[2] = 6;
+  check_integrals(&s, &o, round, "heaviside grid 4x5x6");
+  o.kernel = GN_CG_KERNEL_LUCY;
+  o.width = 1.3;
+  check_integrals(&s, &o, round, "lucy c=1.3 grid 4x5x6");
+  o.kernel = GN_CG_KERNEL_GAUSS;
+  o.width = 0.6;
+  check_integrals(&s, &o, round, "gauss w=0.6 grid 4x5x6 (cell)");
+  for (int a = 0; a < 3; a++) {
+    gn_cg_opts_init(&o);
+    o.geom = GN_CG_GEOM_PROFILE;
+    o.axis = a;
+    o.n[a] = 9;
+    o.kernel = GN_CG_KERNEL_LUCY;
+    o.width = 0.9;
+    char what[64];
+    snprintf(what, sizeof what, "lucy profile along %c", "xyz"[a]);
+    check_integrals(&s, &o, round, what);
+  }
+  /* point sampling: the cell sum is a trapezoid rule of a periodic smooth
+   * function, error ~ exp(-2 pi^2 w^2/h^2) (Poisson summation) plus the
+   * cut's jump of exp(-cutoff^2/2) of the peak */
+  gn_cg_opts_init(&o);
+  o.sample = GN_CG_SAMPLE_POINT;
+  o.kernel = GN_CG_KERNEL_GAUSS;
+  o.n[0] = 16;
+  o.n[1] = 18;
+  o.n[2] = 20;
+  o.width = 0.45; /* >= 1.28 h: exp(-2 pi^2 1.28^2) = 1e-14 */
+  o.cutoff = 5;   /* kink at 5w: 3.7e-6 of the peak */
+  check_integrals(&s, &o, 1e-5, "gauss w=1.28h point sampling, cut at 5w");
+  gn_snapshot_free(&s);
+}
+
+/* ---- the line integral of one contact --------------------------------------
+ * Non-periodic box [0,10]^3, contact from x_i = (5, 5, 6.3) with l = (0.4,
+ * -0.2, 1.7) (x_j = x_i - l); profile along z with 10 cells of 1.  The
+ * weight of cell k is int_0^1 W_k(z_i - s l_z) ds, W_k(z) = cdf(e_{k+1} - z)
+ * - cdf(e_k - z): referenced by composite Simpson over s with 10^5 panels
+ * (the kinks make it O(h^2) there: error < 1e-9). */
+static double
+cell_weight_ref(const gn_cg_opts *o, double z0, double lz, double e0, double e1)
+{
+  int n = 100000;
+  double h = 1.0 / n, sum = 0;
+  for (int k = 0; k <= n; k++) {
+    double z = z0 - k * h * lz;
+    double v = gn_cg_kernel_cdf(o, e1 - z) - gn_cg_kernel_cdf(o, e0 - z);
+    sum += (k == 0 || k == n ? 1 : k % 2 ? 4 : 2) * v;
+  }
+  return sum * h / 3;
+}
+
+static void
+line_integral(void)
+{
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  for (int a = 0; a < 3; a++) {
+    s.box.lo[a] = 0;
+    s.box.hi[a] = 10;
+  }
+  double xi[3] = { 5, 5, 6.3 }, l[3] = { 0.4, -0.2, 1.7 }, xj[3];
+  for (int a = 0; a < 3; a++)
+    xj[a] = xi[a] - l[a];
+  gn_snapshot_add_particle(&s, 1, xi, 0.9);
+  gn_snapshot_add_particle(&s, 2, xj, 0.9);
+  double f[3] = { 1.1, -0.4, 3.0 };
+  gn_snapshot_add_contact(&s, 0, 1, f);
+  gn_cg_kernel ks[3]
+      = { GN_CG_KERNEL_LUCY, GN_CG_KERNEL_GAUSS, GN_CG_KERNEL_HEAVISIDE };
+  for (int kk = 0; kk < 3; kk++) {
+    gn_cg_opts o;
+    gn_cg_opts_init(&o);
+    o.geom = GN_CG_GEOM_PROFILE;
+    o.axis = 2;
+    o.n[2] = 10;
+    o.kernel = ks[kk];
+    o.width = kk == 0 ? 1.3 : 0.5;
+    gn_cg_grid g;
+    gn_errctx e;
+    gn_cg_grid_init(&g, &o, &s.box, &e);
+    gn_cg_add(&g, &s, NULL, &e);
+    gn_cg_opts ref = o;
+    if (kk == 2)
+      ref.width = 1e-300; /* bins: the kernel's cdf is a step */
+    double err = 0, tot = 0;
+    for (size_t k = 0; k < 10; k++) {
+      gn_cg_cell c;
+      gn_cg_cell_get(&g, k, &c);
+      double w;
+      if (kk == 2) {
+        /* fraction of z in [6.3 - 1.7, 6.3] inside [k, k+1] */
+        double a0 = fmax(4.6, (double)k), a1 = fmin(6.3, (double)k + 1);
+        w = a1 > a0 ? (a1 - a0) / 1.7 : 0;
+      } else {
+        w = cell_weight_ref(&ref, 6.3, 1.7, (double)k, (double)k + 1);
+      }
+      /* sc_zz = f_z l_z w / (cell volume 100) */
+      double want = f[2] * l[2] * w / 100.0;
+      err = fmax(err, fabs(c.sc[8] - want));
+      tot += c.sc[8];
+    }
+    double tol = kk == 1 ? 1e-9 : 1e-12; /* gauss: 6 nodes a piece */
+    tap_ok(err <= tol * fabs(f[2] * l[2] / 100.0),
+           "%s: line integral of one contact per cell (rel err %.3g, %d "
+           "nodes a piece)",
+           gn_cg_kernel_name(ks[kk]), err / fabs(f[2] * l[2] / 100.0), g.nq);
+    near(tot, f[2] * l[2] / 100.0, 1e-14, 0,
+         "%s: the cells' weights of the contact sum to 1",
+         gn_cg_kernel_name(ks[kk]));
+    gn_cg_grid_free(&g);
+  }
+  /* the Gaussian's default quadrature against 24 nodes, on a grid */
+  gn_cg_opts o;
+  gn_cg_opts_init(&o);
+  o.n[0] = o.n[1] = o.n[2] = 10;
+  o.width = 0.45;
+  double res[2][1000];
+  int nq[2] = { 0, 24 };
+  for (int t = 0; t < 2; t++) {
+    o.quad = nq[t];
+    gn_cg_grid g;
+    gn_errctx e;
+    gn_cg_grid_init(&g, &o, &s.box, &e);
+    gn_cg_add(&g, &s, NULL, &e);
+    for (size_t k = 0; k < 1000; k++) {
+      gn_cg_cell c;
+      gn_cg_cell_get(&g, k, &c);
+      res[t][k] = c.sc[8];
+    }
+    gn_cg_grid_free(&g);
+  }
+  double err = 0, big = 0;
+  for (size_t k = 0; k < 1000; k++) {
+    err = fmax(err, fabs(res[0][k] - res[1][k]));
+    big = fmax(big, fabs(res[1][k]));
+  }
+  tap_ok(err <= 1e-5 * big && big > 0,
+         "gauss grid: default quadrature vs 24 nodes: max err %.3g of the "
+         "largest cell",
+         err / big);
+  gn_snapshot_free(&s);
+}
+
+/* ---- affine shear of a lattice --------------------------------------------
+ * Simple cubic lattice, spacing 1, sites (i+1/2, j+1/2, k+1/2) in a box
+ * periodic in x, y ([0,6)) and walled in z ([0,8]); v = (gamma z, 0, 0).
+ * Bins of 1 along z: every bin's particles sit at its centre, so v_x =
+ * gamma z_k and the fluctuation about V(x_p) is zero up to round-off.  The
+ * Gaussian (w = 0.5, cut 1.5) gives the same in the cells at least 2 away
+ * from the walls (the lattice is symmetric about each cell centre). */
+static void
+shear(void)
+{
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  double gam = 0.1;
+  for (int a = 0; a < 3; a++) {
+    s.box.lo[a] = 0;
+    s.box.hi[a] = a < 2 ? 6 : 8;
+    s.box.periodic[a] = a < 2;
+  }
+  gn_snapshot_reserve_particles(&s, 6 * 6 * 8, GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS);
+  for (int k = 0; k < 8; k++)
+    for (int j = 0; j < 6; j++)
+      for (int i = 0; i < 6; i++) {
+        double x[3] = { i + 0.5, j + 0.5, k + 0.5 };
+        gn_snapshot_add_particle(&s, (long)s.n + 1, x, 0.5);
+      }
+  s.has |= GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS;
+  for (size_t p = 0; p < s.n; p++) {
+    s.mass[p] = 2.0;
+    s.v[3 * p] = gam * s.x[3 * p + 2];
+    s.v[3 * p + 1] = s.v[3 * p + 2] = 0;
+  }
+  for (int kk = 0; kk < 3; kk++) {
+    gn_cg_opts o;
+    gn_cg_opts_init(&o);
+    const char *what;
+    if (kk == 0) {
+      o.kernel = GN_CG_KERNEL_HEAVISIDE;
+      o.geom = GN_CG_GEOM_PROFILE;
+      o.n[2] = 8;
+      what = "heaviside profile";
+    } else if (kk == 1) {
+      o.width = 0.5;
+      o.geom = GN_CG_GEOM_PROFILE;
+      o.n[2] = 8;
+      what = "gauss profile w=0.5";
+    } else {
+      o.width = 0.5;
+      o.n[0] = 6;
+      o.n[1] = 6;
+      o.n[2] = 8;
+      what = "gauss grid w=0.5";
+    }
+    gn_cg_grid g;
+    gn_errctx e;
+    gn_cg_grid_init(&g, &o, &s.box, &e);
+    gn_cg_add(&g, &s, NULL, &e);
+    double ev = 0, ek = 0, rho_err = 0;
+    for (size_t c = 0; c < g.ncell; c++) {
+      gn_cg_cell cell;
+      gn_cg_cell_get(&g, c, &cell);
+      double z = cell.x[2];
+      if (kk > 0 && (z < 2 || z > 6))
+        continue;
+      ev = fmax(ev,
+                fabs(cell.v[0] - gam * z) + fabs(cell.v[1]) + fabs(cell.v[2]));
+      ek = fmax(ek, maxabs9(cell.sk));
+      rho_err = fmax(rho_err, fabs(cell.rho - 2.0));
+      if (isnan(cell.v[0]) || isnan(cell.sk[0]))
+        ev = NAN;
+    }
+    /* scale: rho gamma^2 L^2 = 2 * 0.01 * 64 = 1.28 */
+    tap_ok(ev <= 1e-14, "%s: v = (gamma z, 0, 0) (max err %.3g)", what, ev);
+    tap_ok(ek <= 1e-14, "%s: kinetic stress 0 for affine motion (max %.3g)",
+           what, ek);
+    tap_ok(rho_err <= 1e-13, "%s: rho = m / a^3 = 2 (max err %.3g)", what,
+           rho_err);
+    gn_cg_grid_free(&g);
+  }
+  gn_snapshot_free(&s);
+}
+
+/* ---- bad input ------------------------------------------------------------
+ */
+
+static void
+bad_input(void)
+{
+  double L[3] = { 4, 4, 4 };
+  gn_snapshot s;
+  random_snapshot(&s, 20, 10, 0, L);
+  gn_cg_opts o;
+  gn_cg_grid g;
+  gn_errctx e;
+  gn_cg_opts_init(&o);
+  o.width = 0.5;
+  o.n[1] = 0;
+  tap_ok(gn_cg_grid_init(&g, &o, &s.box, &e) == GN_EINVAL
+             && strstr(e.msg, "zero cells along y"),
+         "zero cells: GN_EINVAL, '%s'", e.msg);
+  gn_cg_opts_init(&o);
+  tap_ok(gn_cg_grid_init(&g, &o, &s.box, &e) == GN_EINVAL
+             && strstr(e.msg, "width"),
+         "no width: GN_EINVAL, '%s'", e.msg);
+  o.width = 0.7; /* 2 * 3 * 0.7 = 4.2 > 4 */
+  tap_ok(gn_cg_grid_init(&g, &o, &s.box, &e) == GN_EDOM
+             && strstr(e.msg, "wider than the period"),
+         "kernel wider than the box: GN_EDOM, '%s'", e.msg);
+  o.width = 0.5;
+  o.use_region = 1;
+  for (int a = 0; a < 3; a++) {
+    o.lo[a] = s.box.lo[a];
+    o.hi[a] = s.box.hi[a];
+  }
+  s.box.periodic[2] = 0;
+  o.lo[2] = 10;
+  o.hi[2] = 12;
+  tap_ok(gn_cg_grid_init(&g, &o, &s.box, &e) == GN_EDOM
+             && strstr(e.msg, "outside the box"),
+         "region outside the box: GN_EDOM, '%s'", e.msg);
+  o.lo[2] = 1;
+  o.hi[2] = 1;
+  tap_ok(gn_cg_grid_init(&g, &o, &s.box, &e) == GN_EDOM
+             && strstr(e.msg, "no length"),
+         "region of no length: GN_EDOM, '%s'", e.msg);
+  o.lo[0] = -1;
+  o.hi[0] = 5;
+  o.lo[2] = 0;
+  o.hi[2] = 4;
+  tap_ok(gn_cg_grid_init(&g, &o, &s.box, &e) == GN_EDOM
+             && strstr(e.msg, "longer than the period"),
+         "region longer than the period: GN_EDOM, '%s'", e.msg);
+  /* a region with no particle in it: a flag, cells of no mass */
+  gn_cg_opts_init(&o);
+  o.kernel = GN_CG_KERNEL_HEAVISIDE;
+  o.use_region = 1;
+  for (int a = 0; a < 3; a++) {
+    o.lo[a] = s.box.lo[a];
+    o.hi[a] = s.box.hi[a];
+  }
+  o.lo[2] = s.box.lo[2] + 1;
+  o.hi[2] = s.box.lo[2] + 1.5;
+  gn_snapshot t;
+  gn_snapshot_copy(&t, &s);
+  for (size_t p = 0; p < t.n; p++)
+    t.x[3 * p + 2] = s.box.lo[2] + 3 + 0.5 * unif();
+  int rc = gn_cg_grid_init(&g, &o, &t.box, &e);
+  rc = rc ? rc : gn_cg_add(&g, &t, NULL, &e);
+  gn_cg_cell c;
+  gn_cg_cell_get(&g, 0, &c);
+  tap_ok(rc == GN_OK && (g.flags & GN_CG_FLAG_EMPTY)
+             && (c.flags & GN_CG_FLAG_EMPTY) && c.rho == 0 && isnan(c.v[0]),
+         "no particle in the region: flag EMPTY, rho 0, v nan");
+  gn_cg_grid_free(&g);
+  t.n = 0;
+  gn_cg_opts_init(&o);
+  o.kernel = GN_CG_KERNEL_HEAVISIDE;
+  gn_cg_grid_init(&g, &o, &t.box, &e);
+  tap_ok(gn_cg_add(&g, &t, NULL, &e) == GN_EDOM
+             && strstr(e.msg, "no particles"),
+         "snapshot without particles: GN_EDOM, '%s'", e.msg);
+  gn_cg_grid_free(&g);
+  /* a changed box along a wrapped axis */
+  gn_cg_grid_init(&g, &o, &s.box, &e);
+  gn_snapshot_copy(&t, &s);
+  t.box.hi[0] += 0.1;
+  tap_ok(gn_cg_add(&g, &t, NULL, &e) == GN_EDOM && strstr(e.msg, "is not"),
+         "box changed between snapshots: GN_EDOM, '%s'", e.msg);
+  gn_cg_grid_free(&g);
+  gn_snapshot_free(&t);
+  gn_snapshot_free(&s);
+}
+
+/* ---- per-particle ---------------------------------------------------------
+ */
+
+static void
+particles(void)
+{
+  double L[3] = { 5, 6, 7 };
+  gn_snapshot s;
+  random_snapshot(&s, 80, 200, 6, L);
+  gn_state st;
+  gn_state_work w;
+  memset(&w, 0, sizeof w);
+  gn_errctx e;
+  gn_state_compute(&s, NULL, &w, &st, &e);
+  gn_state_work_free(&w);
+  for (int split = 0; split < 2; split++) {
+    gn_cg_particle_opts o;
+    gn_cg_particle_opts_init(&o);
+    o.half_split = split;
+    gn_cg_particles P;
+    memset(&P, 0, sizeof P);
+    int rc = gn_cg_particles_compute(&s, &o, &P, &e);
+    double S[9] = { 0 }, M = 0, n4 = 0;
+    for (size_t p = 0; p < s.n; p++) {
+      M += P.C[p];
+      n4 += !P.rattler[p];
+      for (int q = 0; q < 9; q++)
+        S[q] += P.S[9 * p + q];
+    }
+    double err = 0, big = 0;
+    for (int q = 0; q < 9; q++) {
+      double ref = (st.sigma[q] - st.sigma_kin[q]) * st.volume;
+      err = fmax(err, fabs(S[q] - ref));
+      big = fmax(big, fabs(ref));
+    }
+    tap_ok(rc == GN_OK && err <= 1e-13 * big,
+           "particles (%s): sum S_p = V sigma_contact (rel err %.3g)",
+           split ? "half split" : "contact point", err / big);
+    tap_ok(M == st.M && n4 == st.N4 && P.n4 == st.N4,
+           "particles: sum C_p = M, rattler-free count = N4");
+    gn_cg_particles_free(&P);
+  }
+  /* one pair along x, touching: i at 1, j at 0, radii 0.3, 0.7: the
+   * contact point at x = 0.7; f = (2, 1, 0) on i. S_i = -f (x) (c - x_i)
+   * = -f (x) (-0.3, 0, 0): S_i xx = 0.6, yx = 0.3; S_j = -(-f) (x) (0.7,0,0)
+   * = xx 1.4, yx 0.7.  Mobilised friction |ft|/fn = 1/2. */
+  gn_snapshot t;
+  gn_snapshot_init(&t);
+  for (int a = 0; a < 3; a++) {
+    t.box.lo[a] = -3;
+    t.box.hi[a] = 3;
+  }
+  double xi[3] = { 1, 0, 0 }, xj[3] = { 0, 0, 0 }, f[3] = { 2, 1, 0 };
+  gn_snapshot_add_particle(&t, 1, xi, 0.3);
+  gn_snapshot_add_particle(&t, 2, xj, 0.7);
+  gn_snapshot_add_contact(&t, 0, 1, f);
+  gn_cg_particles P;
+  memset(&P, 0, sizeof P);
+  gn_cg_particles_compute(&t, NULL, &P, &e);
+  near(P.S[0], 0.6, 1e-15, 0, "pair: S_i xx = 0.6");
+  near(P.S[3], 0.3, 1e-15, 0, "pair: S_i yx = 0.3");
+  near(P.S[9], 1.4, 1e-15, 0, "pair: S_j xx = 1.4");
+  near(P.mob_max[0], 0.5, 1e-15, 0, "pair: mobilised friction 1/2");
+  near(P.fsum[1], sqrt(5.0), 1e-15, 0, "pair: |f| sum sqrt 5");
+  tap_ok(P.rattler[0] && P.rattler[1], "pair: both rattlers (cmin 4)");
+  gn_cg_particles_free(&P);
+  gn_snapshot_free(&t);
+  gn_snapshot_free(&s);
+}
+
+int
+main(void)
+{
+  kernels();
+  integrals();
+  line_integral();
+  shear();
+  bad_input();
+  particles();
+  return tap_done();
+}
