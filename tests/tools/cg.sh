@@ -1,0 +1,120 @@
+#!/bin/sh
+# cg.sh -- granum cg.  References:
+#  - the periodic lattice of granum-state(1)'s example (27 spheres r = 1/2 in
+#    a box 3^3, normal forces 2, 1, 1 along x, y, z): each of 3 slabs holds 9
+#    spheres: n = 1, nu = pi/6, C = 6, and the contact stress is the box's,
+#    diag(2, 1, 1) (by hand: every slab is cut by the same contacts);
+#  - tests/data/state-random.dump (numpy-made, box pp pp ff): the mean over
+#    bins tiling the box of nu, n C, and the contact + boundary pressure
+#    equal granum state's nu, C and p - pkin (the integrals of cell means
+#    are exact, gn_cg.h);
+#  - the bad-input cases of the man page.
+. "$top_srcdir/tests/tools/lib.sh"
+ex="$top_srcdir/tests/data/state-example.dump"
+rnd="$top_srcdir/tests/data/state-random.dump"
+
+run "$GRANUM" cg --kernel heaviside --profile z:3 --average 0:0 "$ex"
+ok $rc "heaviside profile runs (exit 0)"
+cp "$TMPD/out" "$TMPD/lat"
+missing=""
+for c in x y z rho nu vx vy vz sxx syy szz sxy sxz syz p skxx scxx sbxx pk pc pb \
+         Fvxx C flags; do
+  column "$c" "$TMPD/lat" >/dev/null 2>&1 || missing="$missing $c"
+done
+[ -z "$missing" ]; ok $? "the issue's columns are there${missing:+ (missing:$missing)}"
+[ "$(column z "$TMPD/lat" | wc -l)" -eq 3 ]; ok $? "three rows, one a slab"
+pi6=0.52359877559829887
+good=0
+for r in 1 2 3; do
+  near "$(value nu $r "$TMPD/lat")" $pi6 1e-15 || good=1
+  near "$(value n $r "$TMPD/lat")" 1 1e-15 || good=1
+  near "$(value C $r "$TMPD/lat")" 6 1e-15 || good=1
+  near "$(value sxx $r "$TMPD/lat")" 2 1e-15 || good=1
+  near "$(value syy $r "$TMPD/lat")" 1 1e-15 || good=1
+  near "$(value szz $r "$TMPD/lat")" 1 1e-15 || good=1
+  near "$(value sxy $r "$TMPD/lat")" 0 1e-15 || good=1
+done
+ok $good "lattice slabs: n = 1, nu = pi/6, C = 6, stress diag(2,1,1)"
+grep -q '^# averaged over 1 snapshots, steps 0 to 0' "$TMPD/lat"
+ok $? "the number of snapshots averaged is in the provenance"
+
+# one block per snapshot without --average
+run "$GRANUM" cg --kernel heaviside --profile x:3 "$ex"
+[ $rc -eq 0 ] && [ "$(grep -c '^# block: step' "$TMPD/out")" -eq 2 ]
+ok $? "without --average: one block per snapshot"
+
+# the box integrals against granum state (snapshot at step 10)
+run "$GRANUM" cg --kernel heaviside --grid 2,2,4 --average 10:10 "$rnd"
+ok $rc "heaviside grid on the random dump"
+cp "$TMPD/out" "$TMPD/g"
+"$GRANUM" state --only step,nu,C,p,pkin "$rnd" | awk -F'\t' '!/^#/ && $1 == 10' >"$TMPD/st"
+awk -F'\t' '
+  NR == FNR { nu = $2; C = $3; pc = $4 - $5; next }
+  /^#/ { next }
+  !h { for (i = 1; i <= NF; i++) col[$i] = i; h = 1; next }
+  { k++; snu += $col["nu"]; sn += $col["n"]; sc += $col["coord"];
+    sp += $col["pc"] + $col["pb"] }
+  END {
+    if (k != 16) exit 1
+    e1 = snu / k - nu; e2 = sc / sn - C; e3 = sp / k - pc
+    if (e1 < 0) e1 = -e1; if (e2 < 0) e2 = -e2; if (e3 < 0) e3 = -e3
+    printf "# errors: nu %.3g C %.3g p %.3g\n", e1, e2, e3
+    exit !(e1 <= 1e-14 && e2 <= 1e-13 && e3 <= 1e-13 * (pc < 0 ? -pc : pc) && pc != 0)
+  }' "$TMPD/st" "$TMPD/g" >"$TMPD/res"
+ok $? "mean of the bins = granum state's nu, C and contact pressure ($(cat "$TMPD/res"))"
+
+# the same with Lucy on the periodic lattice (cell means: exact too)
+run "$GRANUM" cg --kernel lucy --width 1.0 --grid 3,3,3 --average 0:0 --only nu,p "$ex"
+awk -F'\t' '/^#/ { next } !h { h = 1; next }
+  { s += $1; q += $2; k++ }
+  END { d = s / k - 0.52359877559829887; e = q / k - 4 / 3;
+        if (d < 0) d = -d; if (e < 0) e = -e
+        exit !(k == 27 && d <= 1e-15 && e <= 1e-14) }' "$TMPD/out"
+ok $? "lucy grid on the lattice: mean nu = pi/6, mean p = 4/3"
+
+# VTK image data: well-formed XML, one value per cell of each scalar array
+run "$GRANUM" cg --width 0.5 --grid 3,2,2 --average : --vti "$TMPD/f.vti" --only nu "$ex"
+ok $rc "--vti runs"
+if command -v python3 >/dev/null 2>&1; then
+  python3 - "$TMPD/f.vti" <<'PY' >"$TMPD/py" 2>&1
+import sys, xml.etree.ElementTree as ET
+r = ET.parse(sys.argv[1]).getroot()
+img = r.find('ImageData')
+assert r.get('type') == 'ImageData' and img.get('WholeExtent') == '0 3 0 2 0 2'
+arrays = {a.get('Name'): a for a in img.iter('DataArray')}
+for name, nc in (('rho', 1), ('nu', 1), ('velocity', 3), ('stress', 9)):
+    vals = arrays[name].text.split()
+    assert len(vals) == 12 * nc, (name, len(vals))
+    [float(v) for v in vals]
+PY
+  ok $? "the .vti parses as VTK ImageData with 12 cells ($(head -c 200 "$TMPD/py"))"
+else
+  skip "python3 not found"
+fi
+
+# bad input and usage
+run "$GRANUM" cg --profile z:3 "$ex"
+[ $rc -eq 2 ] && grep -q 'width is required' "$TMPD/err"; ok $? "no --width: exit 2"
+run "$GRANUM" cg --kernel heaviside "$ex"
+[ $rc -eq 2 ] && grep -q 'profile' "$TMPD/err"; ok $? "no --profile/--grid: exit 2"
+run "$GRANUM" cg --kernel heaviside --grid 0,1,1 "$ex"
+[ $rc -eq 2 ]; ok $? "zero cells: exit 2"
+run "$GRANUM" cg --width 0.6 --profile z:3 "$ex"
+[ $rc -eq 1 ] && grep -q 'wider than the period' "$TMPD/err"
+ok $? "kernel wider than the box: exit 1 ($(cat "$TMPD/err"))"
+run "$GRANUM" cg --kernel heaviside --profile z:3 --region :,:,5:7 "$rnd"
+[ $rc -eq 1 ] && grep -q 'outside the box' "$TMPD/err"
+ok $? "region outside the box: exit 1 ($(cat "$TMPD/err"))"
+run "$GRANUM" cg --kernel heaviside --profile z:3 --vti x.vti "$ex"
+[ $rc -eq 2 ]; ok $? "--vti without --average: exit 2"
+run "$GRANUM" cg --kernel heaviside --profile z:3 --average 5:7 "$ex"
+[ $rc -eq 1 ] && grep -q 'no snapshot with a step' "$TMPD/err"
+ok $? "no snapshot in the --average range: exit 1"
+run "$GRANUM" cg --kernel heaviside --profile z:2 --average 10:10 \
+  --region ,,4.2:4.4 --only nu,rho,vx,flags "$rnd"
+[ $rc -eq 0 ]; ok $? "a region above the particles runs"
+f=$(value flags 1 "$TMPD/out"); v=$(value vx 1 "$TMPD/out")
+[ $((f & 2)) -eq 2 ] && [ "$v" = nan ]
+ok $? "an empty cell: flag 2, vx nan (flags $f, vx $v)"
+
+done_testing

@@ -1,0 +1,42 @@
+#!/bin/sh
+# particles.sh -- granum particles.  References by hand: the periodic lattice
+# of granum-state(1)'s example (27 spheres r = 1/2, box 3^3, six contacts
+# each, normal forces 2, 1, 1 along x, y, z): C = 6, no rattler, S_p =
+# diag(2, 1, 1) (each contact gives half of f l, the contact point being
+# midway), sum |f| = 8; the sum of S_p over the particles is V times
+# granum state's contact pressure on tests/data/state-random.dump (numpy).
+. "$top_srcdir/tests/tools/lib.sh"
+ex="$top_srcdir/tests/data/state-example.dump"
+rnd="$top_srcdir/tests/data/state-random.dump"
+
+run "$GRANUM" particles "$ex"
+ok $rc "the dump is written (exit 0)"
+[ "$(grep -c '^ITEM: TIMESTEP' "$TMPD/out")" -eq 2 ] &&
+  [ "$(grep -c '^ITEM: NUMBER OF ATOMS' "$TMPD/out")" -eq 2 ] &&
+  grep -q '^ITEM: BOX BOUNDS pp pp pp$' "$TMPD/out" &&
+  grep -q '^ITEM: ATOMS id x y z radius C rattler ' "$TMPD/out" &&
+  ! grep -q '^#' "$TMPD/out"
+ok $? "LAMMPS dump custom layout: TIMESTEP, NUMBER OF ATOMS, BOX BOUNDS, ATOMS; no # lines"
+awk '/^ITEM: ATOMS/ { blk++; n = 0; atoms = blk == 1; next } /^ITEM:/ { atoms = 0 }
+  atoms { c1++; if ($6 != 6 || $7 != 0 || $8 != 2 || $9 != 1 || $10 != 1 || $21 != 8) bad++ }
+  END { exit !(blk == 2 && c1 == 27 && bad == 0) }' "$TMPD/out"
+ok $? "every sphere: C 6, not a rattler, S = diag(2,1,1), sum |f| = 8"
+
+run "$GRANUM" particles --table "$rnd"
+ok $rc "--table on the random dump"
+"$GRANUM" state --only step,V,p,pkin "$rnd" | awk -F'\t' '!/^#/ && $1 == 10' >"$TMPD/st"
+awk -F'\t' 'NR == FNR { ref = $2 * ($3 - $4); next }
+  /^# block: step 10$/ { on = 1; next } /^# block/ { on = 0 } /^#/ || NF == 0 { next }
+  !h { for (i = 1; i <= NF; i++) col[$i] = i; h = 1; next }
+  on { s += ($col["Sxx"] + $col["Syy"] + $col["Szz"]) / 3; n++ }
+  END { d = s - ref; if (d < 0) d = -d; m = ref < 0 ? -ref : ref
+        printf "# sum %.17g ref %.17g\n", s, ref
+        exit !(n == 64 && m > 0 && d <= 1e-13 * m) }' "$TMPD/st" "$TMPD/out" >"$TMPD/res"
+ok $? "sum of tr(S_p)/3 = V (p - pkin) of granum state ($(cat "$TMPD/res"))"
+
+run "$GRANUM" particles --volume box "$ex"
+[ $rc -eq 2 ]; ok $? "--volume box: exit 2"
+printf '' >"$TMPD/empty.dump"
+run "$GRANUM" particles "$TMPD/empty.dump"
+[ $rc -eq 1 ] && [ ! -s "$TMPD/out" ]; ok $? "an empty input: exit 1, nothing written"
+done_testing

@@ -1,0 +1,682 @@
+/* granum-cg.c -- `granum cg`: coarse-grained fields of DEM snapshots on a
+ * profile or a grid, one row per cell (granum-cg(1)).  Options, columns and
+ * printing; the method is in lib/cg/cg.c. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include <granum/gn_cg.h>
+#include <granum/gn_io.h>
+#include <granum/gn_tensor.h>
+
+#define COLUMNS(X)                                                             \
+  X(x)                                                                         \
+  X(y)                                                                         \
+  X(z)                                                                         \
+  X(n)                                                                         \
+  X(rho)                                                                       \
+  X(nu)                                                                        \
+  X(vx)                                                                        \
+  X(vy)                                                                        \
+  X(vz)                                                                        \
+  X(jx)                                                                        \
+  X(jy)                                                                        \
+  X(jz)                                                                        \
+  X(C)                                                                         \
+  X(coord)                                                                     \
+  X(sxx)                                                                       \
+  X(syy)                                                                       \
+  X(szz)                                                                       \
+  X(sxy)                                                                       \
+  X(sxz)                                                                       \
+  X(syz)                                                                       \
+  X(p)                                                                         \
+  X(sigdev)                                                                    \
+  X(sdev)                                                                      \
+  X(skxx)                                                                      \
+  X(skyy)                                                                      \
+  X(skzz)                                                                      \
+  X(skxy)                                                                      \
+  X(skxz)                                                                      \
+  X(skyz)                                                                      \
+  X(pk)                                                                        \
+  X(scxx)                                                                      \
+  X(scyy)                                                                      \
+  X(sczz)                                                                      \
+  X(scxy)                                                                      \
+  X(scxz)                                                                      \
+  X(scyz)                                                                      \
+  X(pc)                                                                        \
+  X(sbxx)                                                                      \
+  X(sbyy)                                                                      \
+  X(sbzz)                                                                      \
+  X(sbxy)                                                                      \
+  X(sbxz)                                                                      \
+  X(sbyz)                                                                      \
+  X(pb)                                                                        \
+  X(Fvxx)                                                                      \
+  X(Fvyy)                                                                      \
+  X(Fvzz)                                                                      \
+  X(Fvxy)                                                                      \
+  X(Fvxz)                                                                      \
+  X(Fvyz)                                                                      \
+  X(Fv)                                                                        \
+  X(Fvdev)                                                                     \
+  X(bx)                                                                        \
+  X(by)                                                                        \
+  X(bz)                                                                        \
+  X(flags)
+
+enum {
+#define X(name) COL_##name,
+  COLUMNS(X)
+#undef X
+      NCOLS
+};
+static const char *const col_name[NCOLS] = {
+#define X(name) #name,
+  COLUMNS(X)
+#undef X
+};
+
+typedef struct {
+  cli_output out;
+  gn_io_reader_opts in;
+  gn_cg_opts cg;
+  int have_geom;
+  double region[6]; /* nan: the box along that axis */
+  int have_region;
+  int average;
+  long first, last;
+  const char *vti;
+  const char *only;
+  int list;
+  int cols[NCOLS];
+  size_t ncols;
+} cg_cli;
+
+static void
+usage(FILE *fp)
+{
+  fputs(
+      "Usage: granum cg [OPTIONS] (--profile AXIS:N | --grid NX,NY,NZ) "
+      "[FILE...]\n"
+      "Coarse-grained fields of DEM snapshots (Goldhirsch 2010, Weinhart et "
+      "al.\n"
+      "2012): density, volume fraction, velocity, kinetic, contact and "
+      "boundary\n"
+      "stress (the kernel integrated along each branch vector), fabric; one "
+      "row\n"
+      "per cell.  FILE '-' or none: stdin.\n"
+      "\n"
+      "Input:\n" CLI_INPUT_HELP "\n"
+      "Coarse graining:\n"
+      "      --kernel K         gauss, lucy or heaviside (bins) [gauss]\n"
+      "      --width W          Gaussian: standard deviation; Lucy: support\n"
+      "                         radius (required but for heaviside)\n"
+      "      --cutoff K         cut the Gaussian at K widths [3]\n"
+      "      --profile AXIS:N   N slabs along x, y or z\n"
+      "      --grid NX,NY,NZ    a 3D grid of cells\n"
+      "      --region X0:X1,Y0:Y1,Z0:Z1  the region (an empty range: the "
+      "box)\n"
+      "                         [the box]\n"
+      "      --sample cell|point  cell means (exact integrals) or values at\n"
+      "                         the cell centres [cell]\n"
+      "      --quad N           Gauss-Legendre nodes per piece of a branch\n"
+      "                         vector [auto: exact for lucy, 6 for gauss]\n"
+      "      --average FIRST:LAST  mean over the snapshots with FIRST <= step\n"
+      "                         <= LAST (either may be empty) [one block per\n"
+      "                         snapshot]\n"
+      "      --tension-positive stress with tension positive [compression]\n"
+      "      --vti FILE         also write the mean fields as VTK image data\n"
+      "                         (ParaView); needs --average\n"
+      "      --only NAMES       print only these columns (comma list)\n"
+      "      --list-columns     print the column names and exit\n"
+      "\n"
+      "Output:\n" CLI_OUTPUT_HELP "\n"
+      "Columns, equations and the choice of the width: man granum-cg.\n",
+      fp);
+}
+
+enum {
+  OPT_KERNEL = CLI_OPT_FIRST_FREE,
+  OPT_WIDTH,
+  OPT_CUTOFF,
+  OPT_PROFILE,
+  OPT_GRID,
+  OPT_REGION,
+  OPT_SAMPLE,
+  OPT_QUAD,
+  OPT_AVERAGE,
+  OPT_TENSION,
+  OPT_VTI,
+  OPT_ONLY,
+  OPT_LIST
+};
+
+static int
+axis_of(const char *s)
+{
+  if (strcmp(s, "x") == 0)
+    return 0;
+  if (strcmp(s, "y") == 0)
+    return 1;
+  if (strcmp(s, "z") == 0)
+    return 2;
+  return -1;
+}
+
+/* "a:b,c:d,e:f", each part possibly empty (":" or ""): nan. */
+static int
+parse_region(const char *arg, double r[6])
+{
+  char buf[512];
+  if (strlen(arg) >= sizeof buf)
+    return -1;
+  strcpy(buf, arg);
+  char *part = buf;
+  for (int a = 0; a < 3; a++) {
+    char *comma = strchr(part, ',');
+    if ((a < 2) != (comma != NULL))
+      return -1;
+    if (comma)
+      *comma = '\0';
+    if (part[0] == '\0' || strcmp(part, ":") == 0) {
+      r[2 * a] = r[2 * a + 1] = NAN;
+    } else {
+      char *colon = strchr(part, ':');
+      if (!colon)
+        return -1;
+      *colon = '\0';
+      if (cli_parse_double(part, &r[2 * a])
+          || cli_parse_double(colon + 1, &r[2 * a + 1]))
+        return -1;
+      if (!(r[2 * a + 1] > r[2 * a]))
+        return -1;
+    }
+    part = comma ? comma + 1 : part;
+  }
+  return 0;
+}
+
+/* "FIRST:LAST", either empty. */
+static int
+parse_average(const char *arg, long *first, long *last)
+{
+  const char *colon = strchr(arg, ':');
+  if (!colon)
+    return -1;
+  char a[64], b[64];
+  size_t la = (size_t)(colon - arg);
+  if (la >= sizeof a || strlen(colon + 1) >= sizeof b)
+    return -1;
+  memcpy(a, arg, la);
+  a[la] = '\0';
+  strcpy(b, colon + 1);
+  *first = -__LONG_MAX__ - 1;
+  *last = __LONG_MAX__;
+  if (a[0] && cli_parse_long(a, first))
+    return -1;
+  if (b[0] && cli_parse_long(b, last))
+    return -1;
+  return *last >= *first ? 0 : -1;
+}
+
+static int
+find_col(const char *name)
+{
+  for (int k = 0; k < NCOLS; k++)
+    if (strcmp(name, col_name[k]) == 0)
+      return k;
+  return -1;
+}
+
+static int
+parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
+{
+  static const struct option longopts[]
+      = { CLI_OUTPUT_LONGOPTS,
+          CLI_INPUT_LONGOPTS,
+          { "kernel", required_argument, NULL, OPT_KERNEL },
+          { "width", required_argument, NULL, OPT_WIDTH },
+          { "cutoff", required_argument, NULL, OPT_CUTOFF },
+          { "profile", required_argument, NULL, OPT_PROFILE },
+          { "grid", required_argument, NULL, OPT_GRID },
+          { "region", required_argument, NULL, OPT_REGION },
+          { "sample", required_argument, NULL, OPT_SAMPLE },
+          { "quad", required_argument, NULL, OPT_QUAD },
+          { "average", required_argument, NULL, OPT_AVERAGE },
+          { "tension-positive", no_argument, NULL, OPT_TENSION },
+          { "vti", required_argument, NULL, OPT_VTI },
+          { "only", required_argument, NULL, OPT_ONLY },
+          { "list-columns", no_argument, NULL, OPT_LIST },
+          { NULL, 0, NULL, 0 } };
+  int opt;
+  long l;
+  opterr = 0;
+  while ((opt = getopt_long(argc, argv, ":ho:VF:", longopts, NULL)) != -1) {
+    if (cli_output_option(c, &o->out, opt, optarg)
+        || cli_input_option(c, &o->in, opt, optarg))
+      continue;
+    switch (opt) {
+    case 'h':
+      usage(stdout);
+      return CLI_EXIT_OK;
+    case 'V':
+      return cli_version(c);
+    case OPT_KERNEL:
+      if (gn_cg_kernel_parse(optarg, &o->cg.kernel) != GN_OK)
+        cli_usage(c, "--kernel: '%s' is not gauss, lucy or heaviside", optarg);
+      break;
+    case OPT_WIDTH:
+      cli_option_double(c, "--width", optarg, CLI_POSITIVE, &o->cg.width);
+      break;
+    case OPT_CUTOFF:
+      if (cli_option_double(c, "--cutoff", optarg, CLI_POSITIVE, &o->cg.cutoff)
+              == 0
+          && !(o->cg.cutoff >= 1 && o->cg.cutoff <= 10))
+        cli_usage(c, "--cutoff: '%s' is not in [1, 10]", optarg);
+      break;
+    case OPT_PROFILE: {
+      char ax[8];
+      const char *colon = strchr(optarg, ':');
+      size_t la = colon ? (size_t)(colon - optarg) : 0;
+      if (!colon || la >= sizeof ax) {
+        cli_usage(c, "--profile: '%s' is not AXIS:N (e.g. z:50)", optarg);
+        break;
+      }
+      memcpy(ax, optarg, la);
+      ax[la] = '\0';
+      int a = axis_of(ax);
+      if (a < 0 || cli_parse_long(colon + 1, &l) || l < 1 || l > 10000000) {
+        cli_usage(c,
+                  "--profile: '%s' is not AXIS:N with AXIS x, y or z and N "
+                  "in [1, 10000000]",
+                  optarg);
+        break;
+      }
+      if (o->have_geom)
+        cli_usage(c, "--profile and --grid: give one of them, once");
+      o->have_geom = 1;
+      o->cg.geom = GN_CG_GEOM_PROFILE;
+      o->cg.axis = a;
+      o->cg.n[0] = o->cg.n[1] = o->cg.n[2] = 1;
+      o->cg.n[a] = (size_t)l;
+      break;
+    }
+    case OPT_GRID: {
+      double *v = NULL;
+      size_t nv = 0;
+      int bad = cli_parse_doubles(optarg, &v, &nv) || nv != 3;
+      for (size_t k = 0; !bad && k < 3; k++)
+        bad = !(v[k] >= 1 && v[k] <= 100000 && v[k] == floor(v[k]));
+      if (bad) {
+        cli_usage(c, "--grid: '%s' is not NX,NY,NZ (whole numbers >= 1)",
+                  optarg);
+      } else {
+        if (o->have_geom)
+          cli_usage(c, "--profile and --grid: give one of them, once");
+        o->have_geom = 1;
+        o->cg.geom = GN_CG_GEOM_GRID;
+        for (int a = 0; a < 3; a++)
+          o->cg.n[a] = (size_t)v[a];
+      }
+      free(v);
+      break;
+    }
+    case OPT_REGION:
+      if (parse_region(optarg, o->region))
+        cli_usage(c,
+                  "--region: '%s' is not X0:X1,Y0:Y1,Z0:Z1 (each X0 < X1, "
+                  "or empty for the box)",
+                  optarg);
+      else
+        o->have_region = 1;
+      break;
+    case OPT_SAMPLE:
+      if (strcmp(optarg, "cell") == 0)
+        o->cg.sample = GN_CG_SAMPLE_CELL;
+      else if (strcmp(optarg, "point") == 0)
+        o->cg.sample = GN_CG_SAMPLE_POINT;
+      else
+        cli_usage(c, "--sample: '%s' is not cell or point", optarg);
+      break;
+    case OPT_QUAD:
+      if (cli_parse_long(optarg, &l) || l < 1 || l > 24)
+        cli_usage(c, "--quad: '%s' is not a whole number in [1, 24]", optarg);
+      else
+        o->cg.quad = (int)l;
+      break;
+    case OPT_AVERAGE:
+      if (parse_average(optarg, &o->first, &o->last))
+        cli_usage(c,
+                  "--average: '%s' is not FIRST:LAST (steps, FIRST <= LAST, "
+                  "either may be empty)",
+                  optarg);
+      else
+        o->average = 1;
+      break;
+    case OPT_TENSION:
+      o->cg.tension_positive = 1;
+      break;
+    case OPT_VTI:
+      o->vti = optarg;
+      break;
+    case OPT_ONLY:
+      o->only = optarg;
+      break;
+    case OPT_LIST:
+      o->list = 1;
+      break;
+    default:
+      cli_getopt_error(c, opt, argv);
+      break;
+    }
+  }
+  if (o->only) {
+    char **names;
+    size_t n;
+    if (cli_parse_names(o->only, &names, &n) || n == 0) {
+      cli_usage(c, "--only: '%s' is not a list of column names", o->only);
+    } else {
+      for (size_t k = 0; k < n; k++) {
+        int col = find_col(names[k]);
+        if (col < 0)
+          cli_usage(c, "--only: no column '%s' (see --list-columns)", names[k]);
+        else if (o->ncols < NCOLS)
+          o->cols[o->ncols++] = col;
+      }
+      cli_free_names(names, n);
+    }
+  } else {
+    for (int k = 0; k < NCOLS; k++)
+      o->cols[o->ncols++] = k;
+  }
+  if (!o->list) {
+    if (!o->have_geom)
+      cli_usage(c, "give --profile AXIS:N or --grid NX,NY,NZ");
+    if (o->vti && !o->average)
+      cli_usage(c, "--vti writes the mean fields: give --average (':' for "
+                   "every snapshot)");
+    if (o->cg.kernel != GN_CG_KERNEL_HEAVISIDE && isnan(o->cg.width))
+      cli_usage(c,
+                "--width is required with --kernel %s (man granum-cg: "
+                "choosing the width)",
+                gn_cg_kernel_name(o->cg.kernel));
+  }
+  if (c->nerrors)
+    return cli_usage_exit(c);
+  return -1;
+}
+
+static double
+sym(const double *t, int a, int b)
+{
+  return 0.5 * (t[3 * a + b] + t[3 * b + a]);
+}
+
+static double
+value(const gn_cg_cell *c, const gn_tensor_decomp *sd, int sd_ok, double fvdev,
+      int col)
+{
+  const double *T = NULL;
+  int a = 0, b = 0;
+  switch (col) {
+  case COL_x:
+    return c->x[0];
+  case COL_y:
+    return c->x[1];
+  case COL_z:
+    return c->x[2];
+  case COL_n:
+    return c->number;
+  case COL_rho:
+    return c->rho;
+  case COL_nu:
+    return c->nu;
+  case COL_vx:
+  case COL_vy:
+  case COL_vz:
+    return c->v[col - COL_vx];
+  case COL_jx:
+  case COL_jy:
+  case COL_jz:
+    return c->mom[col - COL_jx];
+  case COL_C:
+    return c->C;
+  case COL_coord:
+    return c->coord;
+  case COL_p:
+    return (c->s[0] + c->s[4] + c->s[8]) / 3;
+  case COL_pk:
+    return (c->sk[0] + c->sk[4] + c->sk[8]) / 3;
+  case COL_pc:
+    return (c->sc[0] + c->sc[4] + c->sc[8]) / 3;
+  case COL_pb:
+    return (c->sb[0] + c->sb[4] + c->sb[8]) / 3;
+  case COL_sigdev:
+    return sd_ok ? sd->sdev : NAN;
+  case COL_sdev: {
+    double p = (c->s[0] + c->s[4] + c->s[8]) / 3;
+    return sd_ok && p != 0 ? sd->sdev / p : NAN;
+  }
+  case COL_Fv:
+    return c->fabric[0] + c->fabric[4] + c->fabric[8];
+  case COL_Fvdev:
+    return fvdev;
+  case COL_bx:
+  case COL_by:
+  case COL_bz:
+    return c->b[col - COL_bx];
+  default:
+    break;
+  }
+  static const int ia[6] = { 0, 1, 2, 0, 0, 1 }, ib[6] = { 0, 1, 2, 1, 2, 2 };
+  int k;
+  if (col >= COL_sxx && col <= COL_syz) {
+    T = c->s;
+    k = col - COL_sxx;
+  } else if (col >= COL_skxx && col <= COL_skyz) {
+    T = c->sk;
+    k = col - COL_skxx;
+  } else if (col >= COL_scxx && col <= COL_scyz) {
+    T = c->sc;
+    k = col - COL_scxx;
+  } else if (col >= COL_sbxx && col <= COL_sbyz) {
+    T = c->sb;
+    k = col - COL_sbxx;
+  } else if (col >= COL_Fvxx && col <= COL_Fvyz) {
+    T = c->fabric;
+    k = col - COL_Fvxx;
+  } else {
+    return NAN;
+  }
+  a = ia[k];
+  b = ib[k];
+  return sym(T, a, b);
+}
+
+/* One block of rows: every cell of the grid. */
+static int
+print_grid(cg_cli *o, gn_table_writer *w, const gn_cg_grid *g)
+{
+  gn_tensor_opts to;
+  gn_tensor_opts_init(&to);
+  for (size_t k = 0; k < g->ncell; k++) {
+    gn_cg_cell c;
+    gn_cg_cell_get(g, k, &c);
+    double t6[6];
+    gn_tensor_decomp sd;
+    gn_tensor_sym_from9(c.s, t6);
+    int sd_ok = gn_tensor_decompose(t6, &to, &sd) == GN_OK;
+    gn_tensor_decomp fd;
+    gn_tensor_sym_from9(c.fabric, t6);
+    double fvdev = gn_tensor_decompose(t6, &to, &fd) == GN_OK ? fd.sdev : NAN;
+    for (size_t q = 0; q < o->ncols; q++) {
+      int col = o->cols[q];
+      if (col == COL_flags)
+        gn_table_cell_long(w, (long)c.flags);
+      else
+        gn_table_cell_double(w, value(&c, &sd, sd_ok, fvdev, col));
+    }
+    if (gn_table_endrow(w) != GN_OK)
+      return -1;
+  }
+  return 0;
+}
+
+int
+main_cg(int argc, char **argv)
+{
+  cli_ctx c;
+  cli_init(&c, "cg", argc, argv);
+  cg_cli o;
+  memset(&o, 0, sizeof o);
+  cli_output_init(&o.out);
+  gn_io_reader_opts_init(&o.in);
+  gn_cg_opts_init(&o.cg);
+  int rc = parse(&c, &o, argc, argv);
+  if (rc >= 0)
+    return rc;
+  if (o.list) {
+    for (size_t k = 0; k < o.ncols; k++)
+      printf("%s\n", col_name[o.cols[k]]);
+    return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_INPUT;
+  }
+  gn_table_writer *w = cli_table_open(&c, &o.out);
+  if (!w)
+    return CLI_EXIT_INPUT;
+  const char *names[NCOLS];
+  for (size_t k = 0; k < o.ncols; k++)
+    names[k] = col_name[o.cols[k]];
+
+  int nfiles = argc - optind;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  gn_cg_grid g;
+  memset(&g, 0, sizeof g);
+  int have_grid = 0, status = CLI_EXIT_OK;
+  long nsnap = 0, nused = 0, step_lo = 0, step_hi = 0;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
+    gn_io_reader_opts in = o.in;
+    in.path = nfiles ? argv[optind + f] : "-";
+    const char *label = strcmp(in.path, "-") ? in.path : "<stdin>";
+    gn_io_reader *rd = NULL;
+    long file_snaps = 0;
+    if ((rc = gn_io_reader_open(&rd, &in, &e)) == GN_OK) {
+      while ((rc = gn_io_reader_next(rd, &s, &e)) == GN_OK) {
+        file_snaps++;
+        nsnap++;
+        if (o.average && (s.step < o.first || s.step > o.last))
+          continue;
+        if (!have_grid) {
+          gn_cg_opts co = o.cg;
+          if (o.have_region) {
+            co.use_region = 1;
+            for (int a = 0; a < 3; a++) {
+              int box = isnan(o.region[2 * a]);
+              co.lo[a] = box ? s.box.lo[a] : o.region[2 * a];
+              co.hi[a] = box ? s.box.hi[a] : o.region[2 * a + 1];
+            }
+          }
+          if ((rc = gn_cg_grid_init(&g, &co, &s.box, &e)) != GN_OK) {
+            /* the options against the snapshot's box: bad input */
+            rc = rc == GN_ENOMEM ? rc : GN_EFORMAT;
+            snprintf(e.file, sizeof e.file, "%s", label);
+            break;
+          }
+          have_grid = 1;
+          const gn_cg_opts *go = &g.o;
+          gn_table_comment(
+              w,
+              "kernel: %s%s; %s; %s %zux%zux%zu cells of %.17g x %.17g x "
+              "%.17g",
+              gn_cg_kernel_name(go->kernel),
+              go->kernel == GN_CG_KERNEL_GAUSS ? " (cut, renormalised)" : "",
+              go->sample == GN_CG_SAMPLE_CELL ? "cell means"
+                                              : "values at the cell centres",
+              go->geom == GN_CG_GEOM_PROFILE ? "profile," : "grid,", g.n[0],
+              g.n[1], g.n[2], g.h[0], g.h[1], g.h[2]);
+          if (go->kernel != GN_CG_KERNEL_HEAVISIDE)
+            gn_table_comment(
+                w,
+                "width: %.17g%s%.17g; %d Gauss-Legendre "
+                "nodes a piece of a branch vector",
+                go->width,
+                go->kernel == GN_CG_KERNEL_GAUSS ? "; cutoff: " : "; support: ",
+                go->kernel == GN_CG_KERNEL_GAUSS ? go->cutoff : go->width,
+                g.nq);
+          gn_table_comment(w,
+                           "region: %.17g:%.17g,%.17g:%.17g,%.17g:%.17g; "
+                           "periodic: %c%c%c",
+                           g.lo[0], g.hi[0], g.lo[1], g.hi[1], g.lo[2], g.hi[2],
+                           g.periodic[0] ? 'p' : 'f', g.periodic[1] ? 'p' : 'f',
+                           g.periodic[2] ? 'p' : 'f');
+          gn_table_comment(w, "stress sign: %s",
+                           go->tension_positive ? "tension positive"
+                                                : "compression positive");
+          gn_table_comment(w, "units: lengths, masses, forces of the dump; "
+                              "n 1/length^3, rho mass/length^3, stress "
+                              "force/length^2");
+          if (!o.average)
+            gn_table_columns(w, o.ncols, names);
+        }
+        if ((rc = gn_cg_add(&g, &s, NULL, &e)) != GN_OK) {
+          if (rc == GN_EDOM || rc == GN_ENOTSUP)
+            rc = GN_EFORMAT;
+          snprintf(e.file, sizeof e.file, "%s", label);
+          break;
+        }
+        if (nused == 0)
+          step_lo = s.step;
+        step_hi = s.step;
+        nused++;
+        if (!o.average) {
+          gn_table_block(w, "step %ld", s.step);
+          if (print_grid(&o, w, &g)) {
+            cli_error(&c, "write error");
+            status = CLI_EXIT_INPUT;
+            break;
+          }
+          gn_cg_grid_reset(&g);
+        }
+      }
+      if (rc == GN_EOF && file_snaps == 0)
+        rc = gn_error_set(&e, GN_EFORMAT, label, 0, "no snapshot in the input");
+    }
+    gn_io_reader_close(&rd);
+    if (status == CLI_EXIT_OK && rc != GN_EOF) {
+      cli_input_error(&c, &e);
+      status = cli_exit_status(rc);
+    }
+  }
+  if (status == CLI_EXIT_OK && nused == 0) {
+    cli_error(&c, "no snapshot with a step in %ld:%ld (of %ld read)", o.first,
+              o.last, nsnap);
+    status = CLI_EXIT_INPUT;
+  }
+  if (status == CLI_EXIT_OK && o.average) {
+    gn_table_comment(w, "averaged over %ld snapshots, steps %ld to %ld", nused,
+                     step_lo, step_hi);
+    gn_table_columns(w, o.ncols, names);
+    if (print_grid(&o, w, &g)) {
+      cli_error(&c, "write error");
+      status = CLI_EXIT_INPUT;
+    }
+  }
+  if (status == CLI_EXIT_OK && o.vti && o.average) {
+    if ((rc = gn_cg_write_vti(&g, o.vti, &e)) != GN_OK) {
+      cli_input_error(&c, &e);
+      status = cli_exit_status(rc);
+    }
+  }
+  gn_cg_grid_free(&g);
+  gn_snapshot_free(&s);
+  return cli_table_close(&c, &w, status);
+}

@@ -1,0 +1,262 @@
+/* granum-particles.c -- `granum particles`: per-particle quantities of DEM
+ * snapshots as a LAMMPS-style text dump that OVITO opens
+ * (granum-particles(1)).  The quantities are computed in lib/cg/cg.c. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include <granum/gn_cg.h>
+#include <granum/gn_io.h>
+
+typedef struct {
+  cli_output out;
+  gn_io_reader_opts in;
+  gn_cg_particle_opts po;
+  int sphere_volume; /* 1: V_p; 0: V_p / nu (the particle's share) */
+  int table;         /* --table: a granum table instead of the dump */
+} particles_cli;
+
+static void
+usage(FILE *fp)
+{
+  fputs(
+      "Usage: granum particles [OPTIONS] [FILE...]\n"
+      "Per-particle quantities of every snapshot: contacts C, rattler flag\n"
+      "(iterative), particle stress sum -f (x) (x_c - x_p) and over a volume,\n"
+      "sum |f|, mobilised friction; as a LAMMPS dump custom text (OVITO\n"
+      "opens it) or a table.  FILE '-' or none: stdin.\n"
+      "\n"
+      "Input:\n" CLI_INPUT_HELP "\n"
+      "Analysis:\n"
+      "      --cmin N           rattler: fewer than N contacts [4]\n"
+      "      --single-pass      one rattler test, no iterative removal\n"
+      "      --half-split       each contact gives f (x) l / 2 to both\n"
+      "                         particles (LAMMPS stress/atom) [contact "
+      "point]\n"
+      "      --volume sphere|share  divide by the sphere volume V_p or by its\n"
+      "                         share of the box V_p / nu [share]\n"
+      "      --tension-positive stress with tension positive [compression]\n"
+      "      --table            a granum table (one block per snapshot)\n"
+      "                         instead of the dump\n"
+      "\n"
+      "Output:\n" CLI_OUTPUT_HELP "\n"
+      "Columns and the OVITO import steps: man granum-particles.\n",
+      fp);
+}
+
+enum {
+  OPT_CMIN = CLI_OPT_FIRST_FREE,
+  OPT_SINGLE,
+  OPT_HALF,
+  OPT_VOLUME,
+  OPT_TENSION,
+  OPT_TABLE
+};
+
+static int
+parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
+{
+  static const struct option longopts[]
+      = { CLI_OUTPUT_LONGOPTS,
+          CLI_INPUT_LONGOPTS,
+          { "cmin", required_argument, NULL, OPT_CMIN },
+          { "single-pass", no_argument, NULL, OPT_SINGLE },
+          { "half-split", no_argument, NULL, OPT_HALF },
+          { "volume", required_argument, NULL, OPT_VOLUME },
+          { "tension-positive", no_argument, NULL, OPT_TENSION },
+          { "table", no_argument, NULL, OPT_TABLE },
+          { NULL, 0, NULL, 0 } };
+  int opt;
+  long l;
+  opterr = 0;
+  while ((opt = getopt_long(argc, argv, ":ho:VF:", longopts, NULL)) != -1) {
+    if (cli_output_option(c, &o->out, opt, optarg)
+        || cli_input_option(c, &o->in, opt, optarg))
+      continue;
+    switch (opt) {
+    case 'h':
+      usage(stdout);
+      return CLI_EXIT_OK;
+    case 'V':
+      return cli_version(c);
+    case OPT_CMIN:
+      if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
+        cli_usage(c, "--cmin: '%s' is not a whole number in [1, 1000000]",
+                  optarg);
+      else
+        o->po.cmin = (int)l;
+      break;
+    case OPT_SINGLE:
+      o->po.single_pass = 1;
+      break;
+    case OPT_HALF:
+      o->po.half_split = 1;
+      break;
+    case OPT_VOLUME:
+      if (strcmp(optarg, "sphere") == 0)
+        o->sphere_volume = 1;
+      else if (strcmp(optarg, "share") == 0)
+        o->sphere_volume = 0;
+      else
+        cli_usage(c, "--volume: '%s' is not sphere or share", optarg);
+      break;
+    case OPT_TENSION:
+      o->po.tension_positive = 1;
+      break;
+    case OPT_TABLE:
+      o->table = 1;
+      break;
+    default:
+      cli_getopt_error(c, opt, argv);
+      break;
+    }
+  }
+  if (c->nerrors)
+    return cli_usage_exit(c);
+  return -1;
+}
+
+static const char *const cols[]
+    = { "id",  "x",   "y",   "z",   "radius", "C",      "rattler", "Sxx",
+        "Syy", "Szz", "Sxy", "Sxz", "Syz",    "sxx",    "syy",     "szz",
+        "sxy", "sxz", "syz", "p",   "fsum",   "mobmax", "mobmean" };
+#define NCOL (sizeof cols / sizeof cols[0])
+
+int
+main_particles(int argc, char **argv)
+{
+  cli_ctx c;
+  cli_init(&c, "particles", argc, argv);
+  particles_cli o;
+  memset(&o, 0, sizeof o);
+  cli_output_init(&o.out);
+  gn_io_reader_opts_init(&o.in);
+  gn_cg_particle_opts_init(&o.po);
+  int rc = parse(&c, &o, argc, argv);
+  if (rc >= 0)
+    return rc;
+  if (!o.table)
+    o.out.header = 0; /* a LAMMPS dump has no '#' lines */
+  gn_table_writer *w = cli_table_open(&c, &o.out);
+  if (!w)
+    return CLI_EXIT_INPUT;
+  FILE *fp = gn_table_writer_stream(w);
+  if (o.table) {
+    gn_table_comment(w, "particle stress: %s; volume: %s; stress sign: %s",
+                     o.po.half_split ? "f l / 2 to each particle"
+                                     : "levers to the contact point",
+                     o.sphere_volume ? "sphere V_p" : "V_p / nu",
+                     o.po.tension_positive ? "tension positive"
+                                           : "compression positive");
+    gn_table_comment(w, "units: S force*length, s force/length^2");
+    gn_table_columns(w, NCOL, cols);
+  }
+  int nfiles = argc - optind, status = CLI_EXIT_OK;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  gn_cg_particles P;
+  memset(&P, 0, sizeof P);
+  int prec = o.out.precision;
+  for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
+    gn_io_reader_opts in = o.in;
+    in.path = nfiles ? argv[optind + f] : "-";
+    const char *label = strcmp(in.path, "-") ? in.path : "<stdin>";
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    gn_io_reader *rd = NULL;
+    long file_snaps = 0;
+    if ((rc = gn_io_reader_open(&rd, &in, &e)) == GN_OK) {
+      while ((rc = gn_io_reader_next(rd, &s, &e)) == GN_OK) {
+        file_snaps++;
+        if ((rc = gn_cg_particles_compute(&s, &o.po, &P, &e)) != GN_OK) {
+          if (rc == GN_EDOM)
+            rc = GN_EFORMAT;
+          snprintf(e.file, sizeof e.file, "%s", label);
+          break;
+        }
+        double V = gn_box_volume(&s.box), vs = 0;
+        for (size_t p = 0; p < s.n; p++)
+          vs += 4.0 * M_PI / 3.0 * s.r[p] * s.r[p] * s.r[p];
+        if (o.table) {
+          gn_table_block(w, "step %ld", s.step);
+        } else {
+          fprintf(fp, "ITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%zu\n",
+                  s.step, s.n);
+          fprintf(fp, "ITEM: BOX BOUNDS %s %s %s\n",
+                  s.box.periodic[0] ? "pp" : "ff",
+                  s.box.periodic[1] ? "pp" : "ff",
+                  s.box.periodic[2] ? "pp" : "ff");
+          for (int a = 0; a < 3; a++)
+            fprintf(fp, "%.*g %.*g\n", prec, s.box.lo[a], prec, s.box.hi[a]);
+          fputs("ITEM: ATOMS", fp);
+          for (size_t k = 0; k < NCOL; k++)
+            fprintf(fp, " %s", cols[k]);
+          fputc('\n', fp);
+        }
+        for (size_t p = 0; p < s.n; p++) {
+          double r = s.r[p], Vs = 4.0 * M_PI / 3.0 * r * r * r;
+          double Vp = o.sphere_volume ? Vs : V * Vs / vs; /* V_p / nu */
+          const double *S = P.S + 9 * p;
+          double S6[6] = { S[0],
+                           S[4],
+                           S[8],
+                           0.5 * (S[1] + S[3]),
+                           0.5 * (S[2] + S[6]),
+                           0.5 * (S[5] + S[7]) };
+          double v[NCOL];
+          v[0] = (double)s.id[p];
+          for (int a = 0; a < 3; a++)
+            v[1 + a] = s.x[3 * p + a];
+          v[4] = r;
+          v[5] = P.C[p];
+          v[6] = P.rattler[p];
+          for (int q = 0; q < 6; q++) {
+            v[7 + q] = S6[q];
+            v[13 + q] = S6[q] / Vp;
+          }
+          v[19] = (S6[0] + S6[1] + S6[2]) / (3 * Vp);
+          v[20] = P.fsum[p];
+          v[21] = P.mob_max[p];
+          v[22] = P.mob_mean[p];
+          if (o.table) {
+            gn_table_cell_long(w, s.id[p]);
+            for (size_t k = 1; k < NCOL; k++)
+              if (k == 5 || k == 6)
+                gn_table_cell_long(w, (long)v[k]);
+              else
+                gn_table_cell_double(w, v[k]);
+            gn_table_endrow(w);
+          } else {
+            fprintf(fp, "%ld", s.id[p]);
+            for (size_t k = 1; k < NCOL; k++) {
+              if (k == 5 || k == 6)
+                fprintf(fp, " %ld", (long)v[k]);
+              else /* OVITO reads no nan: 0 for no contacts */
+                fprintf(fp, " %.*g", prec, isnan(v[k]) ? 0.0 : v[k]);
+            }
+            fputc('\n', fp);
+          }
+        }
+        if (ferror(fp)) {
+          cli_error(&c, "write error");
+          status = CLI_EXIT_INPUT;
+          break;
+        }
+      }
+      if (rc == GN_EOF && file_snaps == 0)
+        rc = gn_error_set(&e, GN_EFORMAT, label, 0, "no snapshot in the input");
+    }
+    gn_io_reader_close(&rd);
+    if (status == CLI_EXIT_OK && rc != GN_EOF) {
+      cli_input_error(&c, &e);
+      status = cli_exit_status(rc);
+    }
+  }
+  gn_cg_particles_free(&P);
+  gn_snapshot_free(&s);
+  return cli_table_close(&c, &w, status);
+}
