@@ -85,7 +85,7 @@ static const char *const col_name[NCOLS] = {
 
 typedef struct {
   cli_output out;
-  gn_io_reader_opts in;
+  cli_loop loop; /* the dump options and FILE operands */
   gn_cg_opts cg;
   int have_geom;
   double region[6]; /* nan: the box along that axis */
@@ -260,7 +260,7 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
   opterr = 0;
   while ((opt = getopt_long(argc, argv, ":ho:VF:", longopts, NULL)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg)
-        || cli_input_option(c, &o->in, opt, optarg))
+        || cli_input_option(c, &o->loop.in, opt, optarg))
       continue;
     switch (opt) {
     case 'h':
@@ -408,6 +408,7 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
                 "choosing the width)",
                 gn_cg_kernel_name(o->cg.kernel));
   }
+  cli_loop_files(c, &o->loop, argc - optind, argv + optind);
   if (c->nerrors)
     return cli_usage_exit(c);
   return -1;
@@ -529,6 +530,95 @@ print_grid(cg_cli *o, gn_table_writer *w, const gn_cg_grid *g)
   return 0;
 }
 
+typedef struct {
+  cg_cli *o;
+  gn_table_writer *w;
+  const char **names;
+  gn_cg_grid g;
+  int have_grid;
+  long nused, step_lo, step_hi;
+} cg_job;
+
+/* Lay the grid on the first snapshot used and write the provenance. */
+static int
+grid_start(cg_job *job, const gn_snapshot *s, gn_errctx *e)
+{
+  cg_cli *o = job->o;
+  gn_table_writer *w = job->w;
+  gn_cg_grid *g = &job->g;
+  gn_cg_opts co = o->cg;
+  if (o->have_region) {
+    co.use_region = 1;
+    for (int a = 0; a < 3; a++) {
+      int box = isnan(o->region[2 * a]);
+      co.lo[a] = box ? s->box.lo[a] : o->region[2 * a];
+      co.hi[a] = box ? s->box.hi[a] : o->region[2 * a + 1];
+    }
+  }
+  int rc = gn_cg_grid_init(g, &co, &s->box, e);
+  if (rc != GN_OK) /* the options against the snapshot's box: bad input */
+    return rc == GN_ENOMEM ? rc : GN_EFORMAT;
+  job->have_grid = 1;
+  const gn_cg_opts *go = &g->o;
+  gn_table_comment(
+      w, "kernel: %s%s; %s; %s %zux%zux%zu cells of %.17g x %.17g x %.17g",
+      gn_cg_kernel_name(go->kernel),
+      go->kernel == GN_CG_KERNEL_GAUSS ? " (cut, renormalised)" : "",
+      go->sample == GN_CG_SAMPLE_CELL ? "cell means"
+                                      : "values at the cell centres",
+      go->geom == GN_CG_GEOM_PROFILE ? "profile," : "grid,", g->n[0], g->n[1],
+      g->n[2], g->h[0], g->h[1], g->h[2]);
+  if (go->kernel != GN_CG_KERNEL_HEAVISIDE)
+    gn_table_comment(
+        w,
+        "width: %.17g; %s%.17g; %d Gauss-Legendre nodes a piece "
+        "of a branch vector",
+        go->width, go->kernel == GN_CG_KERNEL_GAUSS ? "cutoff: " : "support: ",
+        go->kernel == GN_CG_KERNEL_GAUSS ? go->cutoff : go->width, g->nq);
+  gn_table_comment(w,
+                   "region: %.17g:%.17g,%.17g:%.17g,%.17g:%.17g; periodic: "
+                   "%c%c%c",
+                   g->lo[0], g->hi[0], g->lo[1], g->hi[1], g->lo[2], g->hi[2],
+                   g->periodic[0] ? 'p' : 'f', g->periodic[1] ? 'p' : 'f',
+                   g->periodic[2] ? 'p' : 'f');
+  gn_table_comment(w, "stress sign: %s",
+                   go->tension_positive ? "tension positive"
+                                        : "compression positive");
+  gn_table_comment(w, "units: lengths, masses, forces of the dump; n "
+                      "1/length^3, rho mass/length^3, stress force/length^2");
+  if (!o->average)
+    gn_table_columns(w, o->ncols, job->names);
+  return GN_OK;
+}
+
+/* One snapshot (a cli_loop_fn). */
+static int
+add_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
+             gn_errctx *e)
+{
+  (void)pos;
+  cg_job *job = user;
+  cg_cli *o = job->o;
+  if (o->average && (s->step < o->first || s->step > o->last))
+    return GN_OK;
+  int rc;
+  if (!job->have_grid && (rc = grid_start(job, s, e)) != GN_OK)
+    return rc;
+  if ((rc = gn_cg_add(&job->g, s, NULL, e)) != GN_OK)
+    return rc == GN_ENOTSUP ? GN_EFORMAT : rc;
+  if (job->nused == 0)
+    job->step_lo = s->step;
+  job->step_hi = s->step;
+  job->nused++;
+  if (!o->average) {
+    gn_table_block(job->w, "step %ld", s->step);
+    if (print_grid(o, job->w, &job->g))
+      return gn_error_set(e, GN_EIO, "<stdout>", 0, "write error");
+    gn_cg_grid_reset(&job->g);
+  }
+  return GN_OK;
+}
+
 int
 main_cg(int argc, char **argv)
 {
@@ -537,7 +627,7 @@ main_cg(int argc, char **argv)
   cg_cli o;
   memset(&o, 0, sizeof o);
   cli_output_init(&o.out);
-  gn_io_reader_opts_init(&o.in);
+  cli_loop_init(&o.loop);
   gn_cg_opts_init(&o.cg);
   int rc = parse(&c, &o, argc, argv);
   if (rc >= 0)
@@ -553,130 +643,36 @@ main_cg(int argc, char **argv)
   const char *names[NCOLS];
   for (size_t k = 0; k < o.ncols; k++)
     names[k] = col_name[o.cols[k]];
-
-  int nfiles = argc - optind;
-  gn_snapshot s;
-  gn_snapshot_init(&s);
-  gn_cg_grid g;
-  memset(&g, 0, sizeof g);
-  int have_grid = 0, status = CLI_EXIT_OK;
-  long nsnap = 0, nused = 0, step_lo = 0, step_hi = 0;
-  gn_errctx e;
-  gn_errctx_clear(&e);
-  for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
-    gn_io_reader_opts in = o.in;
-    in.path = nfiles ? argv[optind + f] : "-";
-    const char *label = strcmp(in.path, "-") ? in.path : "<stdin>";
-    gn_io_reader *rd = NULL;
-    long file_snaps = 0;
-    if ((rc = gn_io_reader_open(&rd, &in, &e)) == GN_OK) {
-      while ((rc = gn_io_reader_next(rd, &s, &e)) == GN_OK) {
-        file_snaps++;
-        nsnap++;
-        if (o.average && (s.step < o.first || s.step > o.last))
-          continue;
-        if (!have_grid) {
-          gn_cg_opts co = o.cg;
-          if (o.have_region) {
-            co.use_region = 1;
-            for (int a = 0; a < 3; a++) {
-              int box = isnan(o.region[2 * a]);
-              co.lo[a] = box ? s.box.lo[a] : o.region[2 * a];
-              co.hi[a] = box ? s.box.hi[a] : o.region[2 * a + 1];
-            }
-          }
-          if ((rc = gn_cg_grid_init(&g, &co, &s.box, &e)) != GN_OK) {
-            /* the options against the snapshot's box: bad input */
-            rc = rc == GN_ENOMEM ? rc : GN_EFORMAT;
-            snprintf(e.file, sizeof e.file, "%s", label);
-            break;
-          }
-          have_grid = 1;
-          const gn_cg_opts *go = &g.o;
-          gn_table_comment(
-              w,
-              "kernel: %s%s; %s; %s %zux%zux%zu cells of %.17g x %.17g x "
-              "%.17g",
-              gn_cg_kernel_name(go->kernel),
-              go->kernel == GN_CG_KERNEL_GAUSS ? " (cut, renormalised)" : "",
-              go->sample == GN_CG_SAMPLE_CELL ? "cell means"
-                                              : "values at the cell centres",
-              go->geom == GN_CG_GEOM_PROFILE ? "profile," : "grid,", g.n[0],
-              g.n[1], g.n[2], g.h[0], g.h[1], g.h[2]);
-          if (go->kernel != GN_CG_KERNEL_HEAVISIDE)
-            gn_table_comment(
-                w,
-                "width: %.17g%s%.17g; %d Gauss-Legendre "
-                "nodes a piece of a branch vector",
-                go->width,
-                go->kernel == GN_CG_KERNEL_GAUSS ? "; cutoff: " : "; support: ",
-                go->kernel == GN_CG_KERNEL_GAUSS ? go->cutoff : go->width,
-                g.nq);
-          gn_table_comment(w,
-                           "region: %.17g:%.17g,%.17g:%.17g,%.17g:%.17g; "
-                           "periodic: %c%c%c",
-                           g.lo[0], g.hi[0], g.lo[1], g.hi[1], g.lo[2], g.hi[2],
-                           g.periodic[0] ? 'p' : 'f', g.periodic[1] ? 'p' : 'f',
-                           g.periodic[2] ? 'p' : 'f');
-          gn_table_comment(w, "stress sign: %s",
-                           go->tension_positive ? "tension positive"
-                                                : "compression positive");
-          gn_table_comment(w, "units: lengths, masses, forces of the dump; "
-                              "n 1/length^3, rho mass/length^3, stress "
-                              "force/length^2");
-          if (!o.average)
-            gn_table_columns(w, o.ncols, names);
-        }
-        if ((rc = gn_cg_add(&g, &s, NULL, &e)) != GN_OK) {
-          if (rc == GN_EDOM || rc == GN_ENOTSUP)
-            rc = GN_EFORMAT;
-          snprintf(e.file, sizeof e.file, "%s", label);
-          break;
-        }
-        if (nused == 0)
-          step_lo = s.step;
-        step_hi = s.step;
-        nused++;
-        if (!o.average) {
-          gn_table_block(w, "step %ld", s.step);
-          if (print_grid(&o, w, &g)) {
-            cli_error(&c, "write error");
-            status = CLI_EXIT_INPUT;
-            break;
-          }
-          gn_cg_grid_reset(&g);
-        }
-      }
-      if (rc == GN_EOF && file_snaps == 0)
-        rc = gn_error_set(&e, GN_EFORMAT, label, 0, "no snapshot in the input");
-    }
-    gn_io_reader_close(&rd);
-    if (status == CLI_EXIT_OK && rc != GN_EOF) {
-      cli_input_error(&c, &e);
-      status = cli_exit_status(rc);
-    }
-  }
-  if (status == CLI_EXIT_OK && nused == 0) {
+  cg_job job;
+  memset(&job, 0, sizeof job);
+  job.o = &o;
+  job.w = w;
+  job.names = names;
+  o.loop.table = w;
+  o.loop.progress = CLI_PROGRESS_AUTO;
+  int status = cli_loop_run(&c, &o.loop, add_snapshot, &job);
+  if (status == CLI_EXIT_OK && job.nused == 0) {
     cli_error(&c, "no snapshot with a step in %ld:%ld (of %ld read)", o.first,
-              o.last, nsnap);
+              o.last, o.loop.nsnap);
     status = CLI_EXIT_INPUT;
   }
   if (status == CLI_EXIT_OK && o.average) {
-    gn_table_comment(w, "averaged over %ld snapshots, steps %ld to %ld", nused,
-                     step_lo, step_hi);
+    gn_table_comment(w, "averaged over %ld snapshots, steps %ld to %ld",
+                     job.nused, job.step_lo, job.step_hi);
     gn_table_columns(w, o.ncols, names);
-    if (print_grid(&o, w, &g)) {
+    if (print_grid(&o, w, &job.g)) {
       cli_error(&c, "write error");
       status = CLI_EXIT_INPUT;
     }
   }
-  if (status == CLI_EXIT_OK && o.vti && o.average) {
-    if ((rc = gn_cg_write_vti(&g, o.vti, &e)) != GN_OK) {
+  if (status == CLI_EXIT_OK && o.vti) {
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    if ((rc = gn_cg_write_vti(&job.g, o.vti, &e)) != GN_OK) {
       cli_input_error(&c, &e);
       status = cli_exit_status(rc);
     }
   }
-  gn_cg_grid_free(&g);
-  gn_snapshot_free(&s);
+  gn_cg_grid_free(&job.g);
   return cli_table_close(&c, &w, status);
 }

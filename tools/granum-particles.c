@@ -14,7 +14,7 @@
 
 typedef struct {
   cli_output out;
-  gn_io_reader_opts in;
+  cli_loop loop; /* the dump options and FILE operands */
   gn_cg_particle_opts po;
   int sphere_volume; /* 1: V_p; 0: V_p / nu (the particle's share) */
   int table;         /* --table: a granum table instead of the dump */
@@ -75,7 +75,7 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
   opterr = 0;
   while ((opt = getopt_long(argc, argv, ":ho:VF:", longopts, NULL)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg)
-        || cli_input_option(c, &o->in, opt, optarg))
+        || cli_input_option(c, &o->loop.in, opt, optarg))
       continue;
     switch (opt) {
     case 'h':
@@ -115,6 +115,7 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
       break;
     }
   }
+  cli_loop_files(c, &o->loop, argc - optind, argv + optind);
   if (c->nerrors)
     return cli_usage_exit(c);
   return -1;
@@ -126,6 +127,92 @@ static const char *const cols[]
         "sxy", "sxz", "syz", "p",   "fsum",   "mobmax", "mobmean" };
 #define NCOL (sizeof cols / sizeof cols[0])
 
+/* One snapshot (a cli_loop_fn). */
+typedef struct {
+  particles_cli *o;
+  gn_table_writer *w;
+  gn_cg_particles P;
+} particles_job;
+
+static int
+put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
+{
+  (void)pos;
+  particles_job *job = user;
+  particles_cli *o = job->o;
+  gn_table_writer *w = job->w;
+  gn_cg_particles *P = &job->P;
+  FILE *fp = gn_table_writer_stream(w);
+  int prec = o->out.precision;
+  int rc = gn_cg_particles_compute(s, &o->po, P, e);
+  if (rc != GN_OK)
+    return rc;
+  double V = gn_box_volume(&s->box), vs = 0;
+  for (size_t p = 0; p < s->n; p++)
+    vs += 4.0 * M_PI / 3.0 * s->r[p] * s->r[p] * s->r[p];
+  if (o->table) {
+    gn_table_block(w, "step %ld", s->step);
+  } else {
+    fprintf(fp, "ITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%zu\n", s->step,
+            s->n);
+    fprintf(fp, "ITEM: BOX BOUNDS %s %s %s\n", s->box.periodic[0] ? "pp" : "ff",
+            s->box.periodic[1] ? "pp" : "ff", s->box.periodic[2] ? "pp" : "ff");
+    for (int a = 0; a < 3; a++)
+      fprintf(fp, "%.*g %.*g\n", prec, s->box.lo[a], prec, s->box.hi[a]);
+    fputs("ITEM: ATOMS", fp);
+    for (size_t k = 0; k < NCOL; k++)
+      fprintf(fp, " %s", cols[k]);
+    fputc('\n', fp);
+  }
+  for (size_t p = 0; p < s->n; p++) {
+    double r = s->r[p], Vs = 4.0 * M_PI / 3.0 * r * r * r;
+    double Vp = o->sphere_volume ? Vs : V * Vs / vs; /* V_p / nu */
+    const double *S = P->S + 9 * p;
+    double S6[6] = { S[0],
+                     S[4],
+                     S[8],
+                     0.5 * (S[1] + S[3]),
+                     0.5 * (S[2] + S[6]),
+                     0.5 * (S[5] + S[7]) };
+    double v[NCOL];
+    v[0] = (double)s->id[p];
+    for (int a = 0; a < 3; a++)
+      v[1 + a] = s->x[3 * p + a];
+    v[4] = r;
+    v[5] = P->C[p];
+    v[6] = P->rattler[p];
+    for (int q = 0; q < 6; q++) {
+      v[7 + q] = S6[q];
+      v[13 + q] = S6[q] / Vp;
+    }
+    v[19] = (S6[0] + S6[1] + S6[2]) / (3 * Vp);
+    v[20] = P->fsum[p];
+    v[21] = P->mob_max[p];
+    v[22] = P->mob_mean[p];
+    if (o->table) {
+      gn_table_cell_long(w, s->id[p]);
+      for (size_t k = 1; k < NCOL; k++)
+        if (k == 5 || k == 6)
+          gn_table_cell_long(w, (long)v[k]);
+        else
+          gn_table_cell_double(w, v[k]);
+      gn_table_endrow(w);
+    } else {
+      fprintf(fp, "%ld", s->id[p]);
+      for (size_t k = 1; k < NCOL; k++) {
+        if (k == 5 || k == 6)
+          fprintf(fp, " %ld", (long)v[k]);
+        else /* OVITO reads no nan: 0 for no contacts */
+          fprintf(fp, " %.*g", prec, isnan(v[k]) ? 0.0 : v[k]);
+      }
+      fputc('\n', fp);
+    }
+  }
+  if (ferror(fp))
+    return gn_error_set(e, GN_EIO, "<output>", 0, "write error");
+  return GN_OK;
+}
+
 int
 main_particles(int argc, char **argv)
 {
@@ -134,7 +221,7 @@ main_particles(int argc, char **argv)
   particles_cli o;
   memset(&o, 0, sizeof o);
   cli_output_init(&o.out);
-  gn_io_reader_opts_init(&o.in);
+  cli_loop_init(&o.loop);
   gn_cg_particle_opts_init(&o.po);
   int rc = parse(&c, &o, argc, argv);
   if (rc >= 0)
@@ -144,7 +231,6 @@ main_particles(int argc, char **argv)
   gn_table_writer *w = cli_table_open(&c, &o.out);
   if (!w)
     return CLI_EXIT_INPUT;
-  FILE *fp = gn_table_writer_stream(w);
   if (o.table) {
     gn_table_comment(w, "particle stress: %s; volume: %s; stress sign: %s",
                      o.po.half_split ? "f l / 2 to each particle"
@@ -155,108 +241,12 @@ main_particles(int argc, char **argv)
     gn_table_comment(w, "units: S force*length, s force/length^2");
     gn_table_columns(w, NCOL, cols);
   }
-  int nfiles = argc - optind, status = CLI_EXIT_OK;
-  gn_snapshot s;
-  gn_snapshot_init(&s);
-  gn_cg_particles P;
-  memset(&P, 0, sizeof P);
-  int prec = o.out.precision;
-  for (int f = 0; f < (nfiles ? nfiles : 1) && status == CLI_EXIT_OK; f++) {
-    gn_io_reader_opts in = o.in;
-    in.path = nfiles ? argv[optind + f] : "-";
-    const char *label = strcmp(in.path, "-") ? in.path : "<stdin>";
-    gn_errctx e;
-    gn_errctx_clear(&e);
-    gn_io_reader *rd = NULL;
-    long file_snaps = 0;
-    if ((rc = gn_io_reader_open(&rd, &in, &e)) == GN_OK) {
-      while ((rc = gn_io_reader_next(rd, &s, &e)) == GN_OK) {
-        file_snaps++;
-        if ((rc = gn_cg_particles_compute(&s, &o.po, &P, &e)) != GN_OK) {
-          if (rc == GN_EDOM)
-            rc = GN_EFORMAT;
-          snprintf(e.file, sizeof e.file, "%s", label);
-          break;
-        }
-        double V = gn_box_volume(&s.box), vs = 0;
-        for (size_t p = 0; p < s.n; p++)
-          vs += 4.0 * M_PI / 3.0 * s.r[p] * s.r[p] * s.r[p];
-        if (o.table) {
-          gn_table_block(w, "step %ld", s.step);
-        } else {
-          fprintf(fp, "ITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%zu\n",
-                  s.step, s.n);
-          fprintf(fp, "ITEM: BOX BOUNDS %s %s %s\n",
-                  s.box.periodic[0] ? "pp" : "ff",
-                  s.box.periodic[1] ? "pp" : "ff",
-                  s.box.periodic[2] ? "pp" : "ff");
-          for (int a = 0; a < 3; a++)
-            fprintf(fp, "%.*g %.*g\n", prec, s.box.lo[a], prec, s.box.hi[a]);
-          fputs("ITEM: ATOMS", fp);
-          for (size_t k = 0; k < NCOL; k++)
-            fprintf(fp, " %s", cols[k]);
-          fputc('\n', fp);
-        }
-        for (size_t p = 0; p < s.n; p++) {
-          double r = s.r[p], Vs = 4.0 * M_PI / 3.0 * r * r * r;
-          double Vp = o.sphere_volume ? Vs : V * Vs / vs; /* V_p / nu */
-          const double *S = P.S + 9 * p;
-          double S6[6] = { S[0],
-                           S[4],
-                           S[8],
-                           0.5 * (S[1] + S[3]),
-                           0.5 * (S[2] + S[6]),
-                           0.5 * (S[5] + S[7]) };
-          double v[NCOL];
-          v[0] = (double)s.id[p];
-          for (int a = 0; a < 3; a++)
-            v[1 + a] = s.x[3 * p + a];
-          v[4] = r;
-          v[5] = P.C[p];
-          v[6] = P.rattler[p];
-          for (int q = 0; q < 6; q++) {
-            v[7 + q] = S6[q];
-            v[13 + q] = S6[q] / Vp;
-          }
-          v[19] = (S6[0] + S6[1] + S6[2]) / (3 * Vp);
-          v[20] = P.fsum[p];
-          v[21] = P.mob_max[p];
-          v[22] = P.mob_mean[p];
-          if (o.table) {
-            gn_table_cell_long(w, s.id[p]);
-            for (size_t k = 1; k < NCOL; k++)
-              if (k == 5 || k == 6)
-                gn_table_cell_long(w, (long)v[k]);
-              else
-                gn_table_cell_double(w, v[k]);
-            gn_table_endrow(w);
-          } else {
-            fprintf(fp, "%ld", s.id[p]);
-            for (size_t k = 1; k < NCOL; k++) {
-              if (k == 5 || k == 6)
-                fprintf(fp, " %ld", (long)v[k]);
-              else /* OVITO reads no nan: 0 for no contacts */
-                fprintf(fp, " %.*g", prec, isnan(v[k]) ? 0.0 : v[k]);
-            }
-            fputc('\n', fp);
-          }
-        }
-        if (ferror(fp)) {
-          cli_error(&c, "write error");
-          status = CLI_EXIT_INPUT;
-          break;
-        }
-      }
-      if (rc == GN_EOF && file_snaps == 0)
-        rc = gn_error_set(&e, GN_EFORMAT, label, 0, "no snapshot in the input");
-    }
-    gn_io_reader_close(&rd);
-    if (status == CLI_EXIT_OK && rc != GN_EOF) {
-      cli_input_error(&c, &e);
-      status = cli_exit_status(rc);
-    }
-  }
-  gn_cg_particles_free(&P);
-  gn_snapshot_free(&s);
+  particles_job job;
+  memset(&job, 0, sizeof job);
+  job.o = &o;
+  job.w = w;
+  o.loop.table = o.table ? w : NULL;
+  int status = cli_loop_run(&c, &o.loop, put, &job);
+  gn_cg_particles_free(&job.P);
   return cli_table_close(&c, &w, status);
 }
