@@ -429,7 +429,8 @@ shear(void)
     s.box.hi[a] = a < 2 ? 6 : 8;
     s.box.periodic[a] = a < 2;
   }
-  gn_snapshot_reserve_particles(&s, 6 * 6 * 8, GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS);
+  gn_snapshot_reserve_particles(&s, 6 * 6 * 8,
+                                GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS);
   for (int k = 0; k < 8; k++)
     for (int j = 0; j < 6; j++)
       for (int i = 0; i < 6; i++) {
