@@ -854,7 +854,8 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
       || sort_by_cell(g, ckey, m, corder) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   double sgn = g->o.tension_positive ? -1.0 : 1.0;
-  int has_mass = (s->has & GN_SNAPSHOT_HAS_MASS) && (s->has & GN_SNAPSHOT_HAS_V);
+  int has_mass
+      = (s->has & GN_SNAPSHOT_HAS_MASS) && (s->has & GN_SNAPSHOT_HAS_V);
   if (!has_mass)
     g->flags |= GN_CG_FLAG_NO_MASS;
   int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
@@ -1201,7 +1202,7 @@ gn_cg_particles_compute(const gn_snapshot *s, const gn_cg_particle_opts *o,
   gn_state_work w;
   memset(&w, 0, sizeof w);
   int rc = gn_state_rattlers(s, o->cmin, o->single_pass, &w, out->rattler,
-                                &out->n4, &out->m4, e);
+                             &out->n4, &out->m4, e);
   gn_state_work_free(&w);
   return rc;
 }
