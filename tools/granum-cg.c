@@ -257,8 +257,7 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
           { NULL, 0, NULL, 0 } };
   int opt;
   long l;
-  opterr = 0;
-  while ((opt = getopt_long(argc, argv, ":ho:VF:", longopts, NULL)) != -1) {
+  while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg)
         || cli_input_option(c, &o->loop.in, opt, optarg))
       continue;
@@ -372,8 +371,7 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
     case OPT_LIST:
       o->list = 1;
       break;
-    default:
-      cli_getopt_error(c, opt, argv);
+    default: /* cli_getopt reported it */
       break;
     }
   }
