@@ -102,18 +102,21 @@ typedef struct {
 static void
 usage(FILE *fp)
 {
+  fputs("Usage: granum cg [OPTIONS] (--profile AXIS:N | --grid NX,NY,NZ) "
+        "[FILE...]\n"
+        "Coarse-grained fields of DEM snapshots (Goldhirsch 2010, Weinhart et "
+        "al.\n"
+        "2012): density, volume fraction, velocity, kinetic, contact and "
+        "boundary\n"
+        "stress (the kernel integrated along each branch vector), fabric; one "
+        "row\n"
+        "per cell.  FILE '-' or none: stdin.\n"
+        "\n"
+        "Input:\n",
+        fp);
+  cli_input_help(fp);
   fputs(
-      "Usage: granum cg [OPTIONS] (--profile AXIS:N | --grid NX,NY,NZ) "
-      "[FILE...]\n"
-      "Coarse-grained fields of DEM snapshots (Goldhirsch 2010, Weinhart et "
-      "al.\n"
-      "2012): density, volume fraction, velocity, kinetic, contact and "
-      "boundary\n"
-      "stress (the kernel integrated along each branch vector), fabric; one "
-      "row\n"
-      "per cell.  FILE '-' or none: stdin.\n"
       "\n"
-      "Input:\n" CLI_INPUT_HELP "\n"
       "Coarse graining:\n"
       "      --kernel K         gauss, lucy or heaviside (bins) [gauss]\n"
       "      --width W          Gaussian: standard deviation; Lucy: support\n"

@@ -30,7 +30,11 @@ usage(FILE *fp)
       "sum |f|, mobilised friction; as a LAMMPS dump custom text (OVITO\n"
       "opens it) or a table.  FILE '-' or none: stdin.\n"
       "\n"
-      "Input:\n" CLI_INPUT_HELP "\n"
+      "Input:\n",
+      fp);
+  cli_input_help(fp);
+  fputs(
+      "\n"
       "Analysis:\n"
       "      --cmin N           rattler: fewer than N contacts [4]\n"
       "      --single-pass      one rattler test, no iterative removal\n"
