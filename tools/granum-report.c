@@ -235,6 +235,7 @@ typedef struct {
   const char *theory; /* "kumar2014:iso" ... or "none" */
   const char *mu, *k, *axis, *title, *w_opt;
   const char *in_format, *contacts, *map, *preset;
+  int dedup;  /* --dedup, passed to the commands that read dumps */
   int format; /* FMT_HTML | FMT_MD */
   int progress;
   int nfiles;
@@ -355,6 +356,8 @@ args_input(const report *R, args *A)
     arg(A, "--preset");
     arg(A, R->preset);
   }
+  if (R->dedup)
+    arg(A, "--dedup");
 }
 
 static void
@@ -778,7 +781,7 @@ chart_state(report *R, const table *st, const char *name, const char *ylabel,
   if (n == 0)
     return;
   const char *x = state_x(st);
-  chart ch;
+  chart ch = { 0 };
   if (chart_begin(R, &ch, name, x, ylabel) != 0) {
     missing(R, "chart %s: cannot write its script", name);
     return;
@@ -1011,7 +1014,7 @@ section_theory(report *R, const table *st, double w)
       "the snapshots (points; pnd needs --k)." },
   };
   for (int i = 0; i < 3; i++) {
-    chart ch;
+    chart ch = { 0 };
     if (chart_begin(R, &ch, c[i].name, "volume fraction nu", c[i].ylabel) != 0)
       continue;
     fprintf(ch.fp,
@@ -1233,7 +1236,7 @@ section_polar(report *R, int have_polar)
   in_dir(R, path, sizeof path, "polar-rose.tsv");
   if (run(R, NULL, A.a) == 0 && table_load(path, &rose) == 0
       && rose.nrows > 0) {
-    chart ch;
+    chart ch = { 0 };
     if (chart_begin(R, &ch, "rose",
                     "theta: angle of the contact normal to the axis (degrees)",
                     "P(theta)")
@@ -1354,7 +1357,7 @@ section_pdf(report *R, int have_polar)
     table_free(&t);
     return;
   }
-  chart ch;
+  chart ch = { 0 };
   if (chart_begin(R, &ch, "pdf", "f_n/<f_n> (all contacts)", "PDF") == 0) {
     size_t last = count_blocks(&t) - 1;
     long fc = table_col(&t, "f") + 1;
@@ -1622,6 +1625,9 @@ main_report(int argc, char **argv)
     case CLI_OPT_PRESET:
       R.preset = optarg;
       break;
+    case CLI_OPT_DEDUP:
+      R.dedup = 1;
+      break;
     case OPT_FROM_STATE:
       R.from_state = 1;
       break;
@@ -1691,9 +1697,10 @@ main_report(int argc, char **argv)
   if (R.nfiles == 0)
     cli_usage(&R.c, "no input: give one or more dumps (or state tables "
                     "with --from-state)");
-  if (R.from_state && (R.contacts || R.map || R.preset || R.in_format))
+  if (R.from_state
+      && (R.contacts || R.map || R.preset || R.in_format || R.dedup))
     cli_usage(&R.c, "--from-state reads tables: the dump options -F, "
-                    "--contacts, --map, --preset do not apply");
+                    "--contacts, --map, --preset, --dedup do not apply");
   if (R.c.nerrors)
     return cli_usage_exit(&R.c);
 
