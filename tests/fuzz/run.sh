@@ -1,8 +1,8 @@
 #!/bin/sh
-# fuzz/run.sh -- build the libFuzzer harnesses of fuzz/fuzz.c and run each
+# tests/fuzz/run.sh -- build the libFuzzer harnesses of tests/fuzz/fuzz.c and run each
 # for a bounded time (make fuzz; .ci/run).
 #
-#   fuzz/run.sh SRCDIR BUILDDIR SECONDS [HARNESS...]
+#   tests/fuzz/run.sh SRCDIR BUILDDIR SECONDS [HARNESS...]
 #
 # Needs clang with libFuzzer (Debian: clang, libclang-rt-14-dev); without
 # it, says so and exits 0 (77 with FUZZ_REQUIRE=1).  Each harness is built
@@ -14,6 +14,8 @@
 # harness the executions, the time and the executions per second.
 # Environment: FUZZ_CC (clang), FUZZ_CFLAGS, FUZZ_LIBS (the HDF5 and zlib
 # flags of configure), FUZZ_JOBS (harnesses at once, 1).
+# NOT YET WIRED: neither make nor .ci/run builds or runs these harnesses,
+# and they have not been built yet (issue 9 stands open on it).
 set -u
 src=${1:?srcdir}; build=${2:?builddir}; secs=${3:-60}; shift 3 || shift $#
 names=${*:-native gzip lammps liggghts mercury hdf5 roundtrip}
@@ -77,7 +79,7 @@ for n in $names; do
   # shellcheck disable=SC2086
   "$cc" -g -O1 -fsanitize=fuzzer,address,undefined \
     -fno-sanitize-recover=undefined -DGN_FUZZ_HARNESS="$k" \
-    -I"$src/lib" -I"$build" ${FUZZ_CFLAGS:-} "$src/fuzz/fuzz.c" \
+    -I"$src/lib" -I"$build" ${FUZZ_CFLAGS:-} "$src/tests/fuzz/fuzz.c" \
     $(for f in $libsrc; do echo "$src/$f"; done) \
     ${FUZZ_LIBS:-} -lz -lm -o "$bin" || { echo "fuzz: $n: build failed"; exit 1; }
   corpus=$out/corpus-$n
