@@ -44,14 +44,19 @@ enum {
   SEC_THEORY = 1 << 2,
   SEC_POLAR = 1 << 3,
   SEC_PDF = 1 << 4,
-  SEC_ALL = (1 << 5) - 1
+  SEC_MODEL = 1 << 5,
+  SEC_ALL = (1 << 6) - 1
 };
 static const struct {
   const char *name;
   int bit;
-} section_names[] = { { "read", SEC_READ },     { "state", SEC_STATE },
-                      { "theory", SEC_THEORY }, { "polar", SEC_POLAR },
-                      { "pdf", SEC_PDF },       { NULL, 0 } };
+} section_names[] = { { "read", SEC_READ },
+                      { "state", SEC_STATE },
+                      { "theory", SEC_THEORY },
+                      { "polar", SEC_POLAR },
+                      { "pdf", SEC_PDF },
+                      { "model", SEC_MODEL },
+                      { NULL, 0 } };
 
 enum { FMT_HTML, FMT_MD };
 
@@ -235,11 +240,13 @@ typedef struct {
   const char *theory; /* "kumar2014:iso" ... or "none" */
   const char *mu, *k, *axis, *title, *w_opt;
   const char *in_format, *contacts, *map, *preset;
+  const char *user_contacts; /* --contacts as given */
   int dedup;  /* --dedup, passed to the commands that read dumps */
   int format; /* FMT_HTML | FMT_MD */
   int progress;
   int nfiles;
-  char **files;
+  char **files;      /* the inputs as the children see them (absolute) */
+  char **user_files; /* the inputs as given (for the page) */
   /* run time */
   char self[PATH_MAX];
   char tmp[PATH_MAX]; /* the directory being written */
@@ -702,10 +709,10 @@ section_read(report *R, const table *st, const table *poly, int poly_ok)
     struct stat sb;
     char buf[PATH_MAX + 64];
     if (stat(R->files[i], &sb) == 0)
-      snprintf(buf, sizeof buf, "%s (%lld bytes)", R->files[i],
+      snprintf(buf, sizeof buf, "%s (%lld bytes)", R->user_files[i],
                (long long)sb.st_size);
     else
-      snprintf(buf, sizeof buf, "%s", R->files[i]);
+      snprintf(buf, sizeof buf, "%s", R->user_files[i]);
     fputs(R->format == FMT_HTML ? "<li>" : "- ", R->page);
     put_text(R, R->from_state ? "state table " : "dump ");
     put_text(R, buf);
@@ -714,7 +721,7 @@ section_read(report *R, const table *st, const table *poly, int poly_ok)
   if (R->contacts) {
     fputs(R->format == FMT_HTML ? "<li>" : "- ", R->page);
     put_text(R, "contacts ");
-    put_text(R, R->contacts);
+    put_text(R, R->user_contacts);
     fputs(R->format == FMT_HTML ? "</li>\n" : "\n", R->page);
   }
   if (R->format == FMT_HTML)
@@ -1521,8 +1528,9 @@ static const char usage_text[]
       "Report:\n"
       "  -o, --output DIR       the report's directory (required); replaced\n"
       "                         only when the new report is complete\n"
-      "      --section LIST     sections to make: read,state,theory,polar,pdf\n"
-      "                         or all [all]\n"
+      "      --section LIST     sections to make: "
+      "read,state,theory,polar,pdf,\n"
+      "                         model or all [all]\n"
       "      --theory SET       kumar2014:iso|uni|dev or none [kumar2014:iso]\n"
       "      --w W              width r_max/r_min for the theory [from the\n"
       "                         radii of the first snapshot]\n"
@@ -1639,7 +1647,7 @@ main_report(int argc, char **argv)
       if (R.sections < 0)
         cli_usage(&R.c,
                   "--section: '%s' is not a list of read, state, "
-                  "theory, polar, pdf or all",
+                  "theory, polar, pdf, model or all",
                   optarg);
       break;
     case OPT_THEORY:
@@ -1735,7 +1743,9 @@ main_report(int argc, char **argv)
     }
   }
   char **user_files = R.files;
+  R.user_files = user_files;
   const char *user_contacts = R.contacts;
+  R.user_contacts = user_contacts;
   R.files = abs;
   R.contacts = abs_contacts;
   in_dir(&R, R.logpath, sizeof R.logpath, "report.log");
@@ -1903,6 +1913,21 @@ main_report(int argc, char **argv)
     } else {
       section_pdf(&R, have_polar);
     }
+  }
+  if (R.sections & SEC_MODEL) {
+    /* The model's prediction along the measured path needs each snapshot's
+     * strain, which granum state does not print yet: say so rather than
+     * drive the model along a path it cannot know. */
+    progress(&R, "section model");
+    heading(&R, "model", "The anisotropy model along the measured path");
+    if (!has_command(&R, "model"))
+      missing(&R, "this granum has no model command");
+    else
+      missing(&R, "the model's prediction along the measured path needs the "
+                  "strain of every snapshot, and granum state prints no "
+                  "strain columns yet; granum model --compare STATE.tsv "
+                  "drives the model along a path given as a table "
+                  "(granum-model(1))");
   }
   page_end(&R);
   table_free(&st);

@@ -38,6 +38,9 @@ near "$w" "$wref" 1e-12; ok $? "w = r_max/r_min of the first snapshot ($w, $wref
 # nothing refers outside the directory
 ! grep -E -q '(src|href)="(https?:|/)' rep/index.html; ok $? "no reference outside the directory"
 grep -q '<svg' rep/index.html; ok $? "charts inline as SVG"
+grep -q 'Not shown: the model.s prediction along the measured path needs the strain' rep/index.html
+ok $? "the model section says why it is not made"
+grep -q '<li>dump run.dump (' rep/index.html; ok $? "the input named as given"
 
 # a broken page would be caught: a number changed by hand fails the checker
 sed 's/data-col="N" data-row="0">[0-9]*</data-col="N" data-row="0">12345</' rep/index.html > bad.html
