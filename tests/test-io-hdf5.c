@@ -227,7 +227,7 @@ main(void)
       gn_io_reader_close(&r);
     }
     tap_ok(st >= 0 && r0 == GN_OK && r1 == GN_EFORMAT && !strcmp(e.file, path)
-               && strstr(e.msg, "snapshot_0000001/particles: missing"),
+               && strstr(e.msg, "snapshot_0000001/particles/x: missing"),
            "a dataset removed: error names the group (%s)", e.msg);
   }
 
@@ -281,7 +281,7 @@ main(void)
   o.path = path2;
   o.format = GN_IO_FORMAT_HDF5;
   rc = gn_io_reader_open(&r, &o, &e);
-  tap_ok(rc == GN_EIO && strstr(e.msg, "cannot open as an HDF5 file")
+  tap_ok(rc == GN_EFORMAT && strstr(e.msg, "no HDF5 signature")
              && !strcmp(e.file, path2),
          "a text file: %s", e.msg);
   rc = gn_io_writer_open(&wr, GN_IO_FORMAT_HDF5, "-", &e);

@@ -22,10 +22,14 @@
  */
 #include <config.h>
 
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <hdf5.h>
@@ -336,13 +340,29 @@ typedef struct {
   char path[256];
   size_t next;
   char where[64]; /* the object an error is about */
+  int fd;         /* the same file, for the raw reads of the data */
+  uint64_t fsize; /* its size in bytes */
+  int64_t nsnap;  /* the root attribute nsnapshots */
 } h5r;
 
-/* Read attribute `name` of loc into val (memtype, count elements).
- * 1 when absent (and !required), 0 read, -1 error. */
+/* A damaged file must not reach libhdf5's fragile paths (issue 9: with
+ * libhdf5 1.10.8 a corrupted file crashed granum convert, 35 ASan reports
+ * inside the library, gigabytes allocated for a 44 KB file).  So every
+ * object is checked before its data are touched: the attribute's class,
+ * size, byte order and extent; the dataset's type (exactly the one the
+ * writer writes), rank (before the dimensions are fetched), extent,
+ * layout (contiguous, no filter, no external file) and its data's place
+ * inside the file; and the data themselves are then read by pread() from
+ * that place, never through H5Dread (the chunk, filter and conversion
+ * code).  Only the metadata (object headers, group indices) still goes
+ * through libhdf5. */
+
+/* The attribute `name` of loc: its class and element size must be
+ * (cls, size), little-endian, with `count` elements; then it is read into
+ * val as memtype.  1 when absent (and !required), 0 read, -1 error. */
 static int
-read_attr(hid_t loc, const char *name, hid_t memtype, size_t count, void *val,
-          int required)
+read_attr(hid_t loc, const char *name, hid_t memtype, H5T_class_t cls,
+          size_t size, size_t count, void *val, int required)
 {
   htri_t ex = H5Aexists(loc, name);
   if (ex < 0)
@@ -353,10 +373,21 @@ read_attr(hid_t loc, const char *name, hid_t memtype, size_t count, void *val,
   if (a < 0)
     return -1;
   int rc = 0;
-  hid_t sp = H5Aget_space(a);
-  hssize_t np = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
-  if (np != (hssize_t)count || H5Aread(a, memtype, val) < 0)
+  hid_t t = H5Aget_type(a);
+  if (t < 0 || H5Tget_class(t) != cls || H5Tget_size(t) != size
+      || H5Tget_order(t) != H5T_ORDER_LE)
     rc = -1;
+  if (t >= 0 && H5Tclose(t) < 0)
+    rc = -1;
+  hid_t sp = rc ? -1 : H5Aget_space(a);
+  if (rc == 0) {
+    H5S_class_t sc = sp < 0 ? H5S_NO_CLASS : H5Sget_simple_extent_type(sp);
+    int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
+    hssize_t np = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
+    if ((sc != H5S_SCALAR && sc != H5S_SIMPLE) || rank < 0 || rank > 1
+        || np != (hssize_t)count || H5Aread(a, memtype, val) < 0)
+      rc = -1;
+  }
   if (sp >= 0 && H5Sclose(sp) < 0)
     rc = -1;
   if (H5Aclose(a) < 0)
@@ -364,64 +395,129 @@ read_attr(hid_t loc, const char *name, hid_t memtype, size_t count, void *val,
   return rc;
 }
 
-/* Read dataset `name` (n rows of cols) into *buf (grown by realloc-like
- * reserve already done by the caller: buf must hold n*cols).  present:
- * whether the has-bit says it exists.  0 ok, -1 HDF5 error or shape
- * mismatch. */
 static int
-read_ds(hid_t g, const char *name, hid_t memtype, size_t n, int cols, void *buf)
+host_is_le(void)
 {
+  const uint16_t one = 1;
+  unsigned char b;
+  memcpy(&b, &one, 1);
+  return b == 1;
+}
+
+/* bytes at `off` of the file into buf (elements of `size` bytes, stored
+ * little-endian: swapped on a big-endian host).  0 or -1. */
+static int
+read_raw(const h5r *r, uint64_t off, size_t bytes, size_t size, void *buf)
+{
+  unsigned char *p = buf;
+  size_t got = 0;
+  while (got < bytes) {
+    ssize_t k = pread(r->fd, p + got, bytes - got, (off_t)(off + got));
+    if (k <= 0)
+      return -1;
+    got += (size_t)k;
+  }
+  if (!host_is_le())
+    for (size_t e = 0; e + size <= bytes; e += size)
+      for (size_t i = 0; i < size / 2; i++) {
+        unsigned char c = p[e + i];
+        p[e + i] = p[e + size - 1 - i];
+        p[e + size - 1 - i] = c;
+      }
+  return 0;
+}
+
+/* Check dataset g/name: file type exactly `ftype`, rank 1 (cols 1) or 2
+ * (n x cols), n rows (n_want, or any when n_want is NULL-like: *n is then
+ * set), contiguous storage inside the file.  Then read its n * cols
+ * elements of `size` bytes into buf (when buf is not NULL).
+ * 0 ok, -1 an inconsistency. */
+static int
+check_ds(h5r *r, hid_t g, const char *name, hid_t ftype, size_t size, int cols,
+         int any_n, size_t *n, void *buf)
+{
+  /* an error names the dataset: "snapshot_0000003/particles/x" */
+  size_t wl = strlen(r->where);
+  snprintf(r->where + wl, sizeof r->where - wl, "/%s", name);
   hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
   if (d < 0)
     return -1;
   int rc = 0;
-  hid_t sp = H5Dget_space(d);
-  int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
+  hid_t t = H5Dget_type(d);
+  if (t < 0 || H5Tequal(t, ftype) <= 0)
+    rc = -1;
+  if (t >= 0 && H5Tclose(t) < 0)
+    rc = -1;
+  hid_t sp = rc ? -1 : H5Dget_space(d);
   hsize_t dims[2] = { 0, 0 };
-  if (rank != (cols > 1 ? 2 : 1)
-      || H5Sget_simple_extent_dims(sp, dims, NULL) < 0 || dims[0] != n
-      || (cols > 1 && dims[1] != (hsize_t)cols))
-    rc = -1;
-  if (rc == 0 && n > 0
-      && H5Dread(d, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
-    rc = -1;
+  if (rc == 0) {
+    int want = cols > 1 ? 2 : 1;
+    /* the rank before the dimensions: a damaged rank would write past
+     * dims */
+    if (sp < 0 || H5Sget_simple_extent_type(sp) != H5S_SIMPLE
+        || H5Sget_simple_extent_ndims(sp) != want
+        || H5Sget_simple_extent_dims(sp, dims, NULL) != want
+        || (cols > 1 && dims[1] != (hsize_t)cols))
+      rc = -1;
+  }
   if (sp >= 0 && H5Sclose(sp) < 0)
     rc = -1;
+  /* every size against the file's: n * cols * size bytes must fit in it */
+  if (rc == 0 && dims[0] > r->fsize / ((uint64_t)cols * size))
+    rc = -1;
+  if (rc == 0 && !any_n && dims[0] != (hsize_t)*n)
+    rc = -1;
+  uint64_t bytes = rc ? 0 : (uint64_t)dims[0] * (uint64_t)cols * size;
+  if (rc == 0) {
+    hid_t pl = H5Dget_create_plist(d);
+    if (pl < 0 || H5Pget_layout(pl) != H5D_CONTIGUOUS
+        || H5Pget_nfilters(pl) != 0 || H5Pget_external_count(pl) != 0)
+      rc = -1;
+    if (pl >= 0 && H5Pclose(pl) < 0)
+      rc = -1;
+  }
+  haddr_t off = HADDR_UNDEF;
+  if (rc == 0 && bytes > 0) {
+    off = H5Dget_offset(d);
+    if (off == HADDR_UNDEF || off > r->fsize || bytes > r->fsize - off
+        || H5Dget_storage_size(d) != bytes)
+      rc = -1;
+  }
   if (H5Dclose(d) < 0)
     rc = -1;
+  if (rc == 0) {
+    *n = (size_t)dims[0];
+    if (buf && bytes > 0 && read_raw(r, off, (size_t)bytes, size, buf) != 0)
+      rc = -1;
+  }
+  if (rc == 0)
+    r->where[wl] = '\0';
   return rc;
 }
 
-/* The length of dataset g/name (first dimension), or -1. */
-static long long
-ds_len(hid_t g, const char *name)
+/* A float64 dataset of n rows of cols into buf. */
+static int
+read_f64(h5r *r, hid_t g, const char *name, size_t n, int cols, double *buf)
 {
-  hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-  if (d < 0)
-    return -1;
-  hid_t sp = H5Dget_space(d);
-  hsize_t dims[2] = { 0, 0 };
-  long long n = -1;
-  /* the rank checked before dims is filled: a damaged file's dataset of
-   * rank 3 or more would write past dims */
-  int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
-  if (rank >= 1 && rank <= 2 && H5Sget_simple_extent_dims(sp, dims, NULL) >= 0)
-    n = (long long)dims[0];
-  if (sp >= 0 && H5Sclose(sp) < 0)
-    n = -1;
-  if (H5Dclose(d) < 0)
-    n = -1;
-  return n;
+  return check_ds(r, g, name, H5T_IEEE_F64LE, 8, cols, 0, &n, buf);
+}
+
+/* An int32 dataset of n rows of cols into buf. */
+static int
+read_i32(h5r *r, hid_t g, const char *name, size_t n, int cols, int *buf)
+{
+  _Static_assert(sizeof(int) == 4, "int32 datasets are read into int");
+  return check_ds(r, g, name, H5T_STD_I32LE, 4, cols, 0, &n, buf);
 }
 
 static int
-read_indices(hid_t g, const char *name, size_t m, size_t n, size_t *out,
+read_indices(h5r *r, hid_t g, const char *name, size_t m, size_t n, size_t *out,
              int allow_wall)
 {
   int64_t *t = malloc((m ? m : 1) * sizeof *t);
   if (!t)
     return -2;
-  int rc = read_ds(g, name, H5T_NATIVE_INT64, m, 1, t);
+  int rc = check_ds(r, g, name, H5T_STD_I64LE, 8, 1, 0, &m, t);
   for (size_t k = 0; rc == 0 && k < m; k++) {
     if (t[k] == -1 && allow_wall)
       out[k] = GN_SNAPSHOT_NO_PARTICLE;
@@ -442,12 +538,16 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
   int per[3];
   double tilt[3];
   snprintf(r->where, sizeof r->where, "snapshot_%07zu", r->next);
-  if (read_attr(g, "step", H5T_NATIVE_INT64, 1, &step, 1)
-      || read_attr(g, "has", H5T_NATIVE_UINT, 1, &has, 1)
-      || read_attr(g, "box_lo", H5T_NATIVE_DOUBLE, 3, s->box.lo, 1)
-      || read_attr(g, "box_hi", H5T_NATIVE_DOUBLE, 3, s->box.hi, 1)
-      || read_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, 3, tilt, 1)
-      || read_attr(g, "box_periodic", H5T_NATIVE_INT, 3, per, 1))
+  const H5T_class_t I = H5T_INTEGER, F = H5T_FLOAT;
+  if (read_attr(g, "step", H5T_NATIVE_INT64, I, 8, 1, &step, 1)
+      || read_attr(g, "has", H5T_NATIVE_UINT, I, sizeof has, 1, &has, 1)
+      || read_attr(g, "box_lo", H5T_NATIVE_DOUBLE, F, 8, 3, s->box.lo, 1)
+      || read_attr(g, "box_hi", H5T_NATIVE_DOUBLE, F, 8, 3, s->box.hi, 1)
+      || read_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, F, 8, 3, tilt, 1)
+      || read_attr(g, "box_periodic", H5T_NATIVE_INT, I, sizeof(int), 3, per,
+                   1))
+    return -1;
+  if (step < LONG_MIN || step > LONG_MAX)
     return -1;
   s->step = (long)step;
   s->box.xy = tilt[0];
@@ -456,7 +556,7 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
   for (int k = 0; k < 3; k++)
     s->box.periodic[k] = per[k];
   if (has & GN_SNAPSHOT_HAS_TIME) {
-    if (read_attr(g, "time", H5T_NATIVE_DOUBLE, 1, &s->time, 1))
+    if (read_attr(g, "time", H5T_NATIVE_DOUBLE, F, 8, 1, &s->time, 1))
       return -1;
     s->has |= GN_SNAPSHOT_HAS_TIME;
   }
@@ -465,27 +565,28 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
     return -1;
   snprintf(r->where, sizeof r->where, "snapshot_%07zu/particles", r->next);
   int rc = 0;
-  long long n = ds_len(gp, "id");
-  if (n < 0)
+  /* the count from the id dataset's extent, checked against the file's
+   * size before anything is reserved for it */
+  size_t nn = 0;
+  _Static_assert(sizeof(long) == 8, "int64 ids are read into long");
+  if (check_ds(r, gp, "id", H5T_STD_I64LE, 8, 1, 1, &nn, NULL))
     rc = -1;
-  if (rc == 0 && gn_snapshot_reserve_particles(s, (size_t)n, has) != GN_OK)
+  if (rc == 0 && gn_snapshot_reserve_particles(s, nn, has) != GN_OK)
     rc = -2;
   if (rc == 0) {
-    size_t nn = (size_t)n;
-    hid_t D = H5T_NATIVE_DOUBLE;
-    rc |= read_ds(gp, "id", H5T_NATIVE_LONG, nn, 1, s->id);
-    rc |= read_ds(gp, "x", D, nn, 3, s->x);
-    rc |= read_ds(gp, "r", D, nn, 1, s->r);
+    rc |= check_ds(r, gp, "id", H5T_STD_I64LE, 8, 1, 0, &nn, s->id);
+    rc |= read_f64(r, gp, "x", nn, 3, s->x);
+    rc |= read_f64(r, gp, "r", nn, 1, s->r);
     if (has & GN_SNAPSHOT_HAS_V)
-      rc |= read_ds(gp, "v", D, nn, 3, s->v);
+      rc |= read_f64(r, gp, "v", nn, 3, s->v);
     if (has & GN_SNAPSHOT_HAS_OMEGA)
-      rc |= read_ds(gp, "omega", D, nn, 3, s->omega);
+      rc |= read_f64(r, gp, "omega", nn, 3, s->omega);
     if (has & GN_SNAPSHOT_HAS_MASS)
-      rc |= read_ds(gp, "mass", D, nn, 1, s->mass);
+      rc |= read_f64(r, gp, "mass", nn, 1, s->mass);
     if (has & GN_SNAPSHOT_HAS_IMAGE)
-      rc |= read_ds(gp, "image", H5T_NATIVE_INT, nn, 3, s->image);
+      rc |= read_i32(r, gp, "image", nn, 3, s->image);
     if (has & GN_SNAPSHOT_HAS_SPECIES)
-      rc |= read_ds(gp, "species", H5T_NATIVE_INT, nn, 1, s->species);
+      rc |= read_i32(r, gp, "species", nn, 1, s->species);
     if (rc == 0)
       s->n = nn;
   }
@@ -497,29 +598,27 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
   if (gc < 0)
     return -1;
   snprintf(r->where, sizeof r->where, "snapshot_%07zu/contacts", r->next);
-  long long m = ds_len(gc, "i");
-  if (m < 0)
+  size_t mm = 0;
+  if (check_ds(r, gc, "i", H5T_STD_I64LE, 8, 1, 1, &mm, NULL))
     rc = -1;
-  if (rc == 0 && gn_snapshot_reserve_contacts(s, (size_t)m, has) != GN_OK)
+  if (rc == 0 && gn_snapshot_reserve_contacts(s, mm, has) != GN_OK)
     rc = -2;
   if (rc == 0) {
-    size_t mm = (size_t)m;
-    hid_t D = H5T_NATIVE_DOUBLE;
-    rc = read_indices(gc, "i", mm, s->n, s->i, 0);
+    rc = read_indices(r, gc, "i", mm, s->n, s->i, 0);
     if (rc == 0)
-      rc = read_indices(gc, "j", mm, s->n, s->j, 1);
+      rc = read_indices(r, gc, "j", mm, s->n, s->j, 1);
     if (rc == 0) {
-      rc |= read_ds(gc, "f", D, mm, 3, s->f);
+      rc |= read_f64(r, gc, "f", mm, 3, s->f);
       if (has & GN_SNAPSHOT_HAS_FT)
-        rc |= read_ds(gc, "ft", D, mm, 3, s->ft);
+        rc |= read_f64(r, gc, "ft", mm, 3, s->ft);
       if (has & GN_SNAPSHOT_HAS_BRANCH)
-        rc |= read_ds(gc, "branch", D, mm, 3, s->branch);
+        rc |= read_f64(r, gc, "branch", mm, 3, s->branch);
       if (has & GN_SNAPSHOT_HAS_CPOINT)
-        rc |= read_ds(gc, "cpoint", D, mm, 3, s->cpoint);
+        rc |= read_f64(r, gc, "cpoint", mm, 3, s->cpoint);
       if (has & GN_SNAPSHOT_HAS_DELTA)
-        rc |= read_ds(gc, "delta", D, mm, 1, s->delta);
+        rc |= read_f64(r, gc, "delta", mm, 1, s->delta);
       if (has & GN_SNAPSHOT_HAS_DELTA_T)
-        rc |= read_ds(gc, "delta_t", D, mm, 1, s->delta_t);
+        rc |= read_f64(r, gc, "delta_t", mm, 1, s->delta_t);
     }
     if (rc == 0)
       s->m = mm;
@@ -536,11 +635,12 @@ hdf5_next(void *st, gn_snapshot *s, gn_errctx *e)
   h5r *r = st;
   char name[64];
   snprintf(name, sizeof name, "snapshot_%07zu", r->next);
+  snprintf(r->where, sizeof r->where, "%s", name);
   quiet q;
   quiet_on(&q);
   htri_t ex = H5Lexists(r->file, name, H5P_DEFAULT);
-  int rc = 0;
-  if (ex > 0) {
+  int rc = 0, last = (int64_t)r->next >= r->nsnap;
+  if (ex > 0 && !last) {
     hid_t g = H5Gopen2(r->file, name, H5P_DEFAULT);
     if (g < 0) {
       rc = -1;
@@ -552,11 +652,23 @@ hdf5_next(void *st, gn_snapshot *s, gn_errctx *e)
     }
   }
   quiet_off(&q);
-  if (ex == 0)
-    return GN_EOF;
   if (ex < 0)
     return gn_error_set(e, GN_EIO, r->path, 0, "HDF5 error looking up %s",
                         name);
+  /* the snapshots are those the file says it has: none dropped, none
+   * beyond */
+  if (last && ex > 0)
+    return gn_error_set(e, GN_EFORMAT, r->path, 0,
+                        "%s: beyond the %lld snapshots of the root attribute "
+                        "nsnapshots",
+                        name, (long long)r->nsnap);
+  if (last)
+    return GN_EOF;
+  if (ex == 0)
+    return gn_error_set(e, GN_EFORMAT, r->path, 0,
+                        "%s: missing (the root attribute nsnapshots says "
+                        "%lld)",
+                        name, (long long)r->nsnap);
   if (rc == -2)
     return gn_error_set(e, GN_ENOMEM, r->path, 0, "out of memory");
   if (rc == -3)
@@ -602,7 +714,69 @@ hdf5_rclose(void *st)
    * way to report (gn_io_reader_close returns void) */
   (void)H5Fclose(r->file);
   quiet_off(&q);
+  if (r->fd >= 0)
+    close(r->fd);
   free(r);
+}
+
+static uint64_t
+le64(const unsigned char *p)
+{
+  uint64_t v = 0;
+  for (int k = 7; k >= 0; k--)
+    v = v << 8 | p[k];
+  return v;
+}
+
+/* The superblock, read by hand before libhdf5 sees the file (HDF5 File
+ * Format Specification, section II.A): the signature at offset 0 (granum
+ * writes no user block), 8-byte offsets and lengths, base address 0, the
+ * end-of-file address and the root object header inside the file.  NULL
+ * when fine, else what is wrong.  Sets r->fsize. */
+static const char *
+superblock_check(h5r *r)
+{
+  struct stat sb;
+  if (fstat(r->fd, &sb) != 0 || !S_ISREG(sb.st_mode))
+    return "not a regular file";
+  r->fsize = (uint64_t)sb.st_size;
+  unsigned char b[96];
+  memset(b, 0, sizeof b);
+  ssize_t got = pread(r->fd, b, sizeof b, 0);
+  static const unsigned char sig[8]
+      = { 0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n' };
+  if (got < 48 || memcmp(b, sig, 8) != 0)
+    return "no HDF5 signature at the start of the file";
+  unsigned ver = b[8];
+  unsigned so, sl;
+  uint64_t base, eof, root;
+  if (ver == 0 || ver == 1) {
+    so = b[13];
+    sl = b[14];
+    size_t at = ver == 0 ? 24 : 28; /* v1 has 4 more bytes of B-tree K */
+    if ((size_t)got < at + 48)
+      return "truncated superblock";
+    base = le64(b + at);
+    eof = le64(b + at + 16);
+    root = le64(b + at + 40); /* the root symbol table entry's header */
+  } else if (ver == 2 || ver == 3) {
+    so = b[9];
+    sl = b[10];
+    base = le64(b + 12);
+    eof = le64(b + 28);
+    root = le64(b + 36);
+  } else {
+    return "unknown superblock version";
+  }
+  if (so != 8 || sl != 8)
+    return "offsets or lengths other than 8 bytes";
+  if (base != 0)
+    return "a base address other than 0";
+  if (eof > r->fsize)
+    return "truncated (the superblock's end of file lies beyond it)";
+  if (root >= r->fsize)
+    return "the root group lies beyond the end of the file";
+  return NULL;
 }
 
 int
@@ -615,6 +789,20 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   if (!r)
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
   snprintf(r->path, sizeof r->path, "%s", o->path);
+  r->fd = open(o->path, O_RDONLY);
+  if (r->fd < 0) {
+    int err = errno;
+    free(r);
+    return gn_error_set(e, GN_EIO, o->path, 0, "cannot open: %s",
+                        strerror(err));
+  }
+  const char *why = superblock_check(r);
+  if (why) {
+    close(r->fd);
+    free(r);
+    return gn_error_set(e, GN_EFORMAT, o->path, 0, "not a granum HDF5 dump: %s",
+                        why);
+  }
   quiet q;
   quiet_on(&q);
   r->file = H5Fopen(o->path, H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -637,15 +825,26 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
     if (a >= 0 && H5Aclose(a) < 0)
       fmt[0] = '\0';
     if (strcmp(fmt, "granum-dump") != 0
-        || read_attr(r->file, "granum_layout", H5T_NATIVE_INT32, 1, &ver, 1)
+        || read_attr(r->file, "granum_layout", H5T_NATIVE_INT32, H5T_INTEGER, 4,
+                     1, &ver, 1)
         || ver != LAYOUT_VERSION)
       bad = 2;
+    /* the number of snapshots, bounded by what the file can hold */
+    else if (read_attr(r->file, "nsnapshots", H5T_NATIVE_INT64, H5T_INTEGER, 8,
+                       1, &r->nsnap, 1)
+             || r->nsnap < 0 || (uint64_t)r->nsnap > r->fsize / 64)
+      bad = 3;
     if (bad)
       (void)H5Fclose(r->file); /* failing anyway: the first error is kept */
   }
   quiet_off(&q);
   if (bad) {
+    close(r->fd);
     free(r);
+    if (bad == 3)
+      return gn_error_set(e, GN_EFORMAT, o->path, 0,
+                          "the root attribute nsnapshots is missing or not "
+                          "a count this file can hold");
     return bad == 1 ? gn_error_set(e, GN_EIO, o->path, 0,
                                    "cannot open as an HDF5 file")
                     : gn_error_set(e, GN_EFORMAT, o->path, 0,
