@@ -185,10 +185,9 @@ cv_fail(run_ctx *r, const char *fn, int flag, double t, gn_errctx *e)
                         r->law_nu, t);
   /* SUNDIALS 6 returns the name in memory the caller frees */
   char *name = CVodeGetReturnFlagName(flag);
-  int st = gn_error_set(e, GN_ESOLVER, NULL, 0,
-                        "%s failed with %s at t = %.17g%s%s", fn,
-                        name ? name : "an unknown flag", t,
-                        r->cvmsg[0] ? ": " : "", r->cvmsg);
+  int st = gn_error_set(
+      e, GN_ESOLVER, NULL, 0, "%s failed with %s at t = %.17g%s%s", fn,
+      name ? name : "an unknown flag", t, r->cvmsg[0] ? ": " : "", r->cvmsg);
   free(name);
   return st;
 }
