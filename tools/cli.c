@@ -438,7 +438,7 @@ cli_input_help(FILE *fp)
   /* "auto" and the registry's names filled into the option's text, in
    * lines of at most 75 columns */
   const char *indent = "                         ";
-  const char *tail = "[auto: from the file name]";
+  const char *tail = "[auto: from the content, else the name]";
   int col = fprintf(fp, "  -F, --in-format FMT    dump format:");
   for (size_t k = 0; k <= gn_io_format_count(); k++) {
     const char *w = k == 0 ? "auto" : gn_io_format_get(k - 1)->name;

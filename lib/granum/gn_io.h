@@ -13,7 +13,9 @@
  *   GN_IO_FORMAT_MERCURY   MercuryDPM .data (path) + .fstat (path2)
  *   GN_IO_FORMAT_HDF5      granum's HDF5 layout (one group per snapshot)
  *
- * GN_IO_FORMAT_AUTO guesses from the file names and options.
+ * GN_IO_FORMAT_AUTO looks into the particle file first (its first 64 KiB,
+ * decompressed when gzip'ed, stdin too: each format's sniffer), then at the
+ * file names and options (granum-dump(5), FORMAT DETECTION).
  */
 #ifndef GN_IO_H
 #define GN_IO_H

@@ -8,6 +8,8 @@
 
 #include <granum/gn_io.h>
 
+typedef struct gni_text gni_text; /* text_impl.h */
+
 /* Where an object of the snapshot just read came from, for the messages
  * of the validation layer (validate.c). */
 typedef struct {
@@ -43,7 +45,17 @@ struct gn_io_reader {
   long snapshots;
   size_t merged;
   gni_io_check check;
+  /* the input the format sniffer opened and looked into, handed to the
+   * reader by gni_io_text_open (a pipe cannot be opened twice) */
+  gni_text *sniffed;
+  char *sniffed_path;
 };
+
+/* Open the text of `path` for a reader: the one the sniffer opened on the
+ * same path when there is one (it then belongs to the caller), else
+ * gni_text_open. */
+int gni_io_text_open(gn_io_reader *r, const char *path, gni_text **t,
+                     gn_errctx *e);
 
 /* The invariants of a snapshot, whatever the format (granum-dump(5),
  * VALIDATION): GN_OK, or GN_EFORMAT with the file and line (or object) of

@@ -91,7 +91,8 @@ stream_close(dstream *d)
 
 /* Open path, or every per-processor piece when it holds a '%'. */
 static int
-stream_open(dstream *d, const char *path, const char *what, gn_errctx *e)
+stream_open(gn_io_reader *r, dstream *d, const char *path, const char *what,
+            gn_errctx *e)
 {
   memset(d, 0, sizeof *d);
   d->what = what;
@@ -104,7 +105,7 @@ stream_open(dstream *d, const char *path, const char *what, gn_errctx *e)
     d->headerless = calloc(1, 1);
     if (!d->headerless)
       return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
-    return gni_text_open(&d->piece[0], path, e);
+    return gni_io_text_open(r, path, &d->piece[0], e);
   }
   size_t len = strlen(path) + 24;
   char *name = malloc(len);
@@ -1474,9 +1475,10 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
             const char *default_preset, gn_errctx *e)
 {
   if (!o->path || !o->path2)
-    return gn_error_set(e, GN_EINVAL, o->path, 0,
-                        "a LAMMPS/LIGGGHTS dump needs the atom dump and the "
-                        "contact dump (--contacts FILE)");
+    return gn_error_set(
+        e, GN_EINVAL, o->path && strcmp(o->path, "-") ? o->path : "<stdin>", 0,
+        "a LAMMPS/LIGGGHTS dump needs the atom dump and the "
+        "contact dump (--contacts FILE)");
   lammps_state *L = calloc(1, sizeof *L);
   if (!L)
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
@@ -1506,9 +1508,9 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
   if (rc == GN_OK && o->map)
     rc = parse_map(&L->map, o->map, "--map", e);
   if (rc == GN_OK)
-    rc = stream_open(&L->atoms, o->path, "atoms", e);
+    rc = stream_open(r, &L->atoms, o->path, "atoms", e);
   if (rc == GN_OK)
-    rc = stream_open(&L->contacts, o->path2, "contacts", e);
+    rc = stream_open(r, &L->contacts, o->path2, "contacts", e);
   if (rc != GN_OK) {
     lammps_close(L);
     return rc;

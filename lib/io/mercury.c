@@ -401,7 +401,7 @@ gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
   if (!M)
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
   M->dedup = 1; /* the format's two sides of a pair: one kept */
-  int rc = gni_text_open(&M->data, o->path, e);
+  int rc = gni_io_text_open(r, o->path, &M->data, e);
   if (rc == GN_OK)
     rc = gni_text_open(&M->fstat, o->path2, e);
   if (rc != GN_OK) {

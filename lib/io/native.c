@@ -850,7 +850,7 @@ gni_io_native_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   native_reader *r = calloc(1, sizeof *r);
   if (!r)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  int rc = gni_text_open(&r->t, path, e);
+  int rc = gni_io_text_open(rd, path, &r->t, e);
   if (rc != GN_OK) {
     free(r);
     return rc;

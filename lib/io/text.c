@@ -119,6 +119,51 @@ finish_line(gni_text *t, char *line, size_t len, size_t *lenp)
   return line;
 }
 
+/* Read more of the file into buf[end, cap): GN_OK (t->eof set at the end
+ * of the input), or GN_EIO / GN_ENOMEM with e filled. */
+static int
+fill(gni_text *t, gn_errctx *e)
+{
+  char *s = t->buf + t->start;
+  if (t->start > 0) {
+    memmove(t->buf, s, t->end - t->start);
+    t->end -= t->start;
+    t->start = 0;
+  }
+  if (t->end + 1 >= t->cap) {
+    if (t->cap > SIZE_MAX / 2)
+      return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
+                          "line too long");
+    char *b = realloc(t->buf, 2 * t->cap);
+    if (!b)
+      return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
+                          "out of memory");
+    t->buf = b;
+    t->cap *= 2;
+  }
+  size_t want = t->cap - 1 - t->end;
+  if (want > (1u << 30))
+    want = 1u << 30;
+  int got = gzread(t->gz, t->buf + t->end, (unsigned)want);
+  if (got < 0) {
+    int zerr;
+    const char *msg = gzerror(t->gz, &zerr);
+    return gn_error_set(e, GN_EIO, t->path, t->lineno + 1, "read error: %s",
+                        zerr == Z_ERRNO ? strerror(errno) : zmsg(msg, t->path));
+  }
+  if (got == 0) {
+    int zerr;
+    const char *msg = gzerror(t->gz, &zerr);
+    if (zerr != Z_OK && zerr != Z_STREAM_END)
+      return gn_error_set(e, GN_EIO, t->path, t->lineno + 1, "read error: %s",
+                          zerr == Z_ERRNO ? strerror(errno)
+                                          : zmsg(msg, t->path));
+    t->eof = 1;
+  }
+  t->end += (size_t)got;
+  return GN_OK;
+}
+
 int
 gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e)
 {
@@ -158,44 +203,30 @@ gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e)
       }
       return GN_EOF;
     }
-    if (t->start > 0) {
-      memmove(t->buf, s, t->end - t->start);
-      t->end -= t->start;
-      t->start = 0;
-    }
-    if (t->end + 1 >= t->cap) {
-      if (t->cap > SIZE_MAX / 2)
-        return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
-                            "line too long");
-      char *b = realloc(t->buf, 2 * t->cap);
-      if (!b)
-        return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
-                            "out of memory");
-      t->buf = b;
-      t->cap *= 2;
-    }
-    size_t want = t->cap - 1 - t->end;
-    if (want > (1u << 30))
-      want = 1u << 30;
-    int got = gzread(t->gz, t->buf + t->end, (unsigned)want);
-    if (got < 0) {
-      int zerr;
-      const char *msg = gzerror(t->gz, &zerr);
-      return gn_error_set(e, GN_EIO, t->path, t->lineno + 1, "read error: %s",
-                          zerr == Z_ERRNO ? strerror(errno)
-                                          : zmsg(msg, t->path));
-    }
-    if (got == 0) {
-      int zerr;
-      const char *msg = gzerror(t->gz, &zerr);
-      if (zerr != Z_OK && zerr != Z_STREAM_END)
-        return gn_error_set(e, GN_EIO, t->path, t->lineno + 1, "read error: %s",
-                            zerr == Z_ERRNO ? strerror(errno)
-                                            : zmsg(msg, t->path));
-      t->eof = 1;
-    }
-    t->end += (size_t)got;
+    int rc = fill(t, e);
+    if (rc != GN_OK)
+      return rc;
   }
+}
+
+int
+gni_text_peek(gni_text *t, size_t want, const char **data, size_t *len,
+              gn_errctx *e)
+{
+  while (t->end - t->start < want && !t->eof) {
+    int rc = fill(t, e);
+    if (rc != GN_OK)
+      return rc;
+  }
+  *data = t->buf + t->start;
+  *len = t->end - t->start < want ? t->end - t->start : want;
+  return GN_OK;
+}
+
+int
+gni_text_compressed(gni_text *t)
+{
+  return !gzdirect(t->gz);
 }
 
 /* ------------------------------------------------------------ numbers */

@@ -50,6 +50,14 @@ void gni_text_close(gni_text **t);
  * until the next call; *len its length.  GN_OK, GN_EOF or GN_EIO/GN_ENOMEM
  * (with e filled). */
 int gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e);
+/* Look at the first `want` bytes not yet read without reading them (the
+ * format sniffer of io.c; works on pipes, the bytes stay buffered for
+ * gni_text_line): *data, *len (< want only at the end of the input; not
+ * NUL-terminated).  GN_OK or GN_EIO / GN_ENOMEM with e filled. */
+int gni_text_peek(gni_text *t, size_t want, const char **data, size_t *len,
+                  gn_errctx *e);
+/* 1 when the input is gzip'ed (after a peek or a line). */
+int gni_text_compressed(gni_text *t);
 /* Push the last line back: the next gni_text_line returns it again. */
 void gni_text_unget(gni_text *t);
 /* The 1-based number of the last line returned, and the file name. */

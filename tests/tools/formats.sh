@@ -1,0 +1,89 @@
+#!/bin/sh
+# formats.sh -- -F auto recognises a dump by its content (granum-dump(5),
+# FORMAT DETECTION): whatever its name, gzip'ed or not, from stdin too; the
+# answers are the ones the same data gives under its usual name, or with -F.
+. "$top_srcdir/tests/tools/lib.sh"
+d="$top_srcdir/tests/data/lammps"
+m="$top_srcdir/tests/data/mercury"
+only="--only step,N,contacts,C,p,sxx,szz"
+
+# reference outputs: the usual names, formats given with -F
+run "$GRANUM" convert --preset lammps-hooke "$d/hooke-atoms.dump.gz" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/a.h5"
+ok $rc "LAMMPS -> HDF5 exits 0"
+run "$GRANUM" convert "$TMPD/a.h5" -o "$TMPD/a.txt"
+ok $rc "HDF5 -> native exits 0"
+"$GRANUM" state $only --no-header -F hdf5 "$TMPD/a.h5" > "$TMPD/ref" 2>&1
+grep -q '^200	' "$TMPD/ref"; ok $? "reference row of step 200 ($(cat "$TMPD/ref"))"
+
+same() { # same NAME: $TMPD/out equals the reference
+  cmp -s "$TMPD/out" "$TMPD/ref"; ok $? "$1"
+}
+
+# HDF5 under a name that says nothing
+cp "$TMPD/a.h5" "$TMPD/run.dat"
+run "$GRANUM" state $only --no-header "$TMPD/run.dat"
+same "HDF5 named run.dat: recognised by its signature"
+# HDF5 with a 512-byte user block (h5jam's layout) is found there too
+if command -v h5jam >/dev/null 2>&1; then
+  head -c 512 /dev/zero > "$TMPD/ub"
+  h5jam -i "$TMPD/a.h5" -u "$TMPD/ub" -o "$TMPD/ub.h5" >/dev/null 2>&1 \
+    && cp "$TMPD/ub.h5" "$TMPD/ub.bin"
+  run "$GRANUM" state $only --no-header "$TMPD/ub.bin"
+  # (granum's hardened HDF5 reader wants the superblock at byte 0: it is
+  # the one that refuses the file, and says why)
+  [ $rc -eq 1 ] && grep -q 'ub.bin: not a granum HDF5 dump: no HDF5 signature at the start' "$TMPD/err"
+  ok $? "HDF5 with a 512-byte user block: handed to the HDF5 reader ($(cat "$TMPD/err"))"
+else
+  skip "h5jam not installed"
+fi
+# HDF5 from a pipe or gzip'ed: a one-line error that says why
+run sh -c "cat '$TMPD/a.h5' | '$GRANUM' state"
+[ $rc -eq 1 ] && grep -q '<stdin>: HDF5 from a pipe' "$TMPD/err"; ok $? "HDF5 on stdin: exit 1, says why ($(cat "$TMPD/err"))"
+[ "$(wc -l < "$TMPD/err")" -eq 1 ]; ok $? "HDF5 on stdin: one line on stderr"
+gzip -c "$TMPD/a.h5" > "$TMPD/a.h5.gz"
+run "$GRANUM" state "$TMPD/a.h5.gz"
+[ $rc -eq 1 ] && grep -q "a.h5.gz: a gzip'ed HDF5 file" "$TMPD/err"; ok $? "gzip'ed HDF5: exit 1, says why ($(cat "$TMPD/err"))"
+
+# native text named .h5, on stdin, gzip'ed on stdin
+cp "$TMPD/a.txt" "$TMPD/n.h5"
+run "$GRANUM" state $only --no-header "$TMPD/n.h5"
+same "native text named n.h5: read as native (the content wins)"
+run sh -c "gzip -c '$TMPD/a.txt' | '$GRANUM' state $only --no-header"
+same "gzip'ed native on stdin"
+sed '/^ITEM: FORMAT/d' "$TMPD/a.txt" > "$TMPD/noformat.log"
+run "$GRANUM" state $only --no-header "$TMPD/noformat.log"
+same "native without ITEM: FORMAT, named .log"
+
+# LAMMPS: the atoms from stdin (gunzipped by zcat) with the contact file
+run sh -c "gzip -dc '$d/hooke-atoms.dump.gz' | '$GRANUM' state $only --no-header --preset lammps-hooke --contacts '$d/hooke-pairs.dump.gz' -"
+same "LAMMPS atoms on stdin"
+run sh -c "gzip -dc '$d/hooke-atoms.dump.gz' > '$TMPD/atoms.txt'; gzip -dc '$d/hooke-pairs.dump.gz' > '$TMPD/pairs.txt'; '$GRANUM' state $only --no-header --preset lammps-hooke --contacts '$TMPD/pairs.txt' '$TMPD/atoms.txt'"
+same "LAMMPS as .txt files"
+# a LAMMPS dump recognised as such: without its contact file, the LAMMPS
+# reader's message (the native reader would complain about ITEM: NUMBER)
+run sh -c "gzip -dc '$d/hooke-atoms.dump.gz' | '$GRANUM' state"
+[ $rc -ne 0 ] && grep -q '<stdin>: a LAMMPS/LIGGGHTS dump needs the atom dump and the contact dump' "$TMPD/err"
+ok $? "LAMMPS atoms on stdin without --contacts: the LAMMPS reader says what is missing ($(cat "$TMPD/err"))"
+# ITEM: TIME and ITEM: UNITS before ITEM: TIMESTEP (dump_modify time/units yes)
+{ printf 'ITEM: UNITS\nlj\nITEM: TIME\n0.5\n'; gzip -dc "$d/hooke-atoms.dump.gz"; } > "$TMPD/atoms-units.txt"
+run "$GRANUM" state --only step --no-header "$TMPD/atoms-units.txt"
+grep -q 'needs the atom dump and the contact dump' "$TMPD/err"; ok $? "LAMMPS with ITEM: UNITS first: recognised"
+
+# MercuryDPM under .txt names (a --contacts alone would have meant LAMMPS)
+cp "$m/hand.data" "$TMPD/d.txt"; cp "$m/hand.fstat" "$TMPD/f.txt"
+"$GRANUM" state --only step,contacts,C --no-header "$m/hand.data" --contacts "$m/hand.fstat" > "$TMPD/ref" 2>&1
+run "$GRANUM" state --only step,contacts,C --no-header "$TMPD/d.txt" --contacts "$TMPD/f.txt"
+same "MercuryDPM as .txt files"
+[ "$(wc -l < "$TMPD/ref")" -eq 2 ]; ok $? "MercuryDPM: two snapshots"
+run sh -c "'$GRANUM' state --only step,contacts,C --no-header --contacts '$m/hand.fstat' < '$m/hand.data'"
+same "MercuryDPM .data on stdin"
+
+# a file that is none of them: the native reader's message with a line
+printf 'hello\n' > "$TMPD/hello.txt"
+run "$GRANUM" state "$TMPD/hello.txt"
+[ $rc -eq 1 ] && grep -q 'hello.txt:1:' "$TMPD/err"; ok $? "unknown content: read as native, FILE:LINE error ($(cat "$TMPD/err"))"
+# a missing file: the reader's own error
+run "$GRANUM" state "$TMPD/none.dump"
+[ $rc -eq 1 ] && grep -q 'none.dump: cannot open' "$TMPD/err"; ok $? "missing file: cannot open ($(cat "$TMPD/err"))"
+
+done_testing
