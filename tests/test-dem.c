@@ -1091,6 +1091,371 @@ test_sort(void)
   gn_dem_free(&b);
 }
 
+/* ------------------------------------------------------ controlled stages */
+
+/* eps(t) of gn_dem_control_strain at chosen points against the formulas of
+ * gn_dem.h written out here, its rate against a centred difference, and
+ * the largest rate against a dense scan. */
+static void
+test_control_strain(void)
+{
+  gn_dem_control c;
+  gn_dem_control_init(&c);
+  c.amplitude = 0.1;
+  c.period = 2.0;
+  double eps, rate, maxerr = 0, maxrate_err = 0;
+  static const gn_dem_wave waves[2]
+      = { GN_DEM_WAVE_LINEAR, GN_DEM_WAVE_COSINE };
+  static const gn_dem_cycle cyc[3]
+      = { GN_DEM_CYCLE_LOAD, GN_DEM_CYCLE_LOAD_UNLOAD, GN_DEM_CYCLE_SYMMETRIC };
+  for (int w = 0; w < 2; w++)
+    for (int k = 0; k < 3; k++) {
+      c.wave = waves[w];
+      c.cycle = cyc[k];
+      c.cycles = k == 0 ? 1 : 3;
+      double dur = gn_dem_control_duration(&c), scan = 0;
+      for (int q = 0; q <= 4000; q++) {
+        double t = dur * q / 4000.0, f = t / 2.0 - floor(t / 2.0), ref;
+        if (q == 4000)
+          f = k == 0 ? 1 : 0;
+        if (k == 0)
+          ref = w ? 0.05 * (1 - cos(M_PI * t / 2)) : 0.1 * t / 2;
+        else if (k == 1)
+          ref = w ? 0.05 * (1 - cos(2 * M_PI * f))
+                  : 0.1 * (1 - fabs(1 - 2 * f));
+        else if (w)
+          ref = 0.1 * sin(2 * M_PI * f);
+        else
+          ref = f < 0.25   ? 0.4 * f
+                : f < 0.75 ? 0.1 * (2 - 4 * f)
+                           : 0.4 * f - 0.4;
+        gn_dem_control_strain(&c, t, &eps, &rate);
+        if (fabs(eps - ref) > maxerr)
+          maxerr = fabs(eps - ref);
+        if (fabs(rate) > scan)
+          scan = fabs(rate);
+        if (q > 0 && q < 4000 && fmod(4.0 * t / 2.0, 1.0) > 0.01
+            && fmod(4.0 * t / 2.0, 1.0) < 0.99) {
+          double h = 1e-6, ep, em, r2;
+          gn_dem_control_strain(&c, t + h, &ep, &r2);
+          gn_dem_control_strain(&c, t - h, &em, &r2);
+          double fd = (ep - em) / (2 * h);
+          if (fabs(fd - rate) > maxrate_err)
+            maxrate_err = fabs(fd - rate);
+        }
+      }
+      double mr = gn_dem_control_max_rate(&c);
+      tap_ok(fabs(scan - mr) <= 1e-5 * mr,
+             "%s %s: largest rate %.10g = scan %.10g", gn_dem_wave_name(c.wave),
+             gn_dem_cycle_name(c.cycle), mr, scan);
+      tap_ok(dur == (k == 0 ? 2.0 : 6.0), "duration %g", dur);
+    }
+  tap_ok(maxerr < 1e-15, "eps(t) = the closed forms (max error %.3g)", maxerr);
+  tap_ok(maxrate_err < 1e-7, "deps/dt = centred difference (max %.3g)",
+         maxrate_err);
+  gn_dem_control_strain(&c, 100.0, &eps, &rate);
+  tap_ok(eps == 0 && rate == 0, "held at 0 after whole cycles");
+  c.cycle = GN_DEM_CYCLE_LOAD;
+  c.cycles = 2;
+  tap_ok(gn_dem_control_strain(&c, 0.5, &eps, &rate) == GN_EINVAL
+             && isnan(gn_dem_control_duration(&c)),
+         "load with 2 cycles: GN_EINVAL");
+  c.cycles = 1;
+  c.period = 0;
+  tap_ok(gn_dem_control_strain(&c, 0.5, &eps, &rate) == GN_EINVAL,
+         "period 0: GN_EINVAL");
+  double D[3];
+  tap_ok(gn_dem_mode_direction("D3", D) == GN_OK && D[0] == 0.5 && D[1] == 0.5
+             && D[2] == -1,
+         "d3 = (1/2, 1/2, -1)");
+  tap_ok(gn_dem_mode_direction("d2", D) == GN_OK && D[0] == 1 && D[1] == 0
+             && D[2] == -1,
+         "d2 = (1, 0, -1) (kumar-2014 §3.4)");
+  tap_ok(gn_dem_mode_direction("d4", D) == GN_EINVAL, "d4: GN_EINVAL");
+  gn_dem_cycle cy;
+  gn_dem_wave wv;
+  gn_dem_axis ax;
+  tap_ok(gn_dem_cycle_parse("Load-Unload", &cy) == GN_OK
+             && cy == GN_DEM_CYCLE_LOAD_UNLOAD
+             && gn_dem_wave_parse("cos", &wv) == GN_OK
+             && wv == GN_DEM_WAVE_COSINE
+             && gn_dem_axis_parse("pressure", &ax) == GN_OK
+             && ax == GN_DEM_AXIS_PRESSURE && gn_dem_axis_parse("x", &ax)
+             && !gn_dem_cycle_name((gn_dem_cycle)7),
+         "names of cycles, waves and axes");
+}
+
+/* A relaxed frictionless packing of 150 spheres at nu (w = 1.5). */
+static gn_dem *
+make_packing(double nu, double gb)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.gn = 1000;
+  p.gb = gb;
+  gn_dem_gas g = { 150, 1.0, 1.5, NULL, 0.2, 0.5, 3 };
+  gn_dem *d;
+  gn_errctx e;
+  if (gn_dem_create_gas(&d, &p, &g, &e) != GN_OK)
+    return NULL;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double s = cbrt(o.nu / nu);
+  gn_dem_stage st = { GN_DEM_SHAPE_COSINE,
+                      { o.L[0] * s, o.L[1] * s, o.L[2] * s },
+                      4000 * o.dt };
+  gn_dem_stage relax = { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, 3000 * o.dt };
+  if (gn_dem_run(d, &st, 0, NULL, NULL, &e) != GN_OK
+      || gn_dem_run(d, &relax, 0, NULL, NULL, &e) != GN_OK)
+    gn_dem_free(&d);
+  return d;
+}
+
+typedef struct {
+  double t0, Lz0, lo, hi;
+  long n;
+} cyc_probe;
+
+static int
+cyc_cb(gn_dem *d, void *user)
+{
+  cyc_probe *q = user;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double eps = log(q->Lz0 / o.L[2]); /* D_z = -1 */
+  if (eps > q->hi)
+    q->hi = eps;
+  if (eps < q->lo)
+    q->lo = eps;
+  q->n++;
+  return 0;
+}
+
+typedef struct {
+  double L0[3], D[3], A, T, t0, V0;
+  double maxerr, maxverr;
+  double sig_peak[9], eps_peak;
+  long calls;
+} ctl_probe;
+
+/* every step: the box against L_a(0) exp(D_a eps(t)) with eps = A (1 -
+ * cos(2 pi t/T))/2 (load-unload, cosine) computed here, and the volume */
+static int
+ctl_cb(gn_dem *d, void *user)
+{
+  ctl_probe *q = user;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double t = o.time - q->t0, f = t / q->T - floor(t / q->T);
+  double eps = 0.5 * q->A * (1 - cos(2 * M_PI * f));
+  for (int a = 0; a < 3; a++) {
+    double ref = q->L0[a] * exp(q->D[a] * eps);
+    double err = fabs(o.L[a] - ref) / ref;
+    if (err > q->maxerr)
+      q->maxerr = err;
+  }
+  double ve = fabs(o.volume / q->V0 - 1);
+  if (ve > q->maxverr)
+    q->maxverr = ve;
+  if (eps > q->eps_peak) {
+    q->eps_peak = eps;
+    memcpy(q->sig_peak, o.sigma, sizeof o.sigma);
+  }
+  q->calls++;
+  return 0;
+}
+
+/* D2 and D3 (kumar-2014 §3.4): the box follows the closed form exactly,
+ * the volume is conserved, it returns to its lengths after the cycle, and
+ * the packing answers with sigma_zz > sigma_xx at the peak (compression
+ * along z; a deviatoric response that could have either sign). */
+static void
+test_deviatoric(void)
+{
+  gn_dem *d0 = make_packing(0.70, 100);
+  if (!tap_ok(d0 != NULL, "packing for the deviatoric modes"))
+    return;
+  static const char *const modes[2] = { "d2", "d3" };
+  for (int m = 0; m < 2; m++) {
+    gn_dem_obs o;
+    gn_dem_observe(d0, &o);
+    gn_dem_control c;
+    gn_dem_control_init(&c);
+    gn_dem_mode_direction(modes[m], c.D);
+    c.amplitude = 0.05;
+    c.period = 3000 * o.dt;
+    c.cycle = GN_DEM_CYCLE_LOAD_UNLOAD;
+    c.wave = GN_DEM_WAVE_COSINE;
+    ctl_probe q;
+    memset(&q, 0, sizeof q);
+    memcpy(q.L0, o.L, sizeof q.L0);
+    memcpy(q.D, c.D, sizeof q.D);
+    q.A = c.amplitude;
+    q.T = c.period;
+    q.t0 = o.time;
+    q.V0 = o.volume;
+    double p0 = o.p;
+    gn_errctx e;
+    /* a checkpoint copy of the packing, so that both modes start from it */
+    char path[] = "/tmp/granum-test-dem-ctl-XXXXXX";
+    int fd = mkstemp(path);
+    gn_dem *d = NULL;
+    if (fd < 0 || gn_dem_checkpoint_write(d0, path, &e) != GN_OK
+        || gn_dem_checkpoint_read(&d, path, &e) != GN_OK) {
+      tap_ok(0, "checkpoint copy");
+      if (fd >= 0)
+        close(fd), remove(path);
+      continue;
+    }
+    close(fd);
+    remove(path);
+    int rc = gn_dem_run_control(d, &c, 1, ctl_cb, &q, &e);
+    tap_ok(rc == GN_OK, "%s: run (%s)", modes[m], rc ? e.msg : "ok");
+    tap_ok(q.calls == 3000, "%s: %ld steps", modes[m], q.calls);
+    tap_ok(q.maxerr < 1e-14,
+           "%s: L_a(t) = L_a(0) exp(D_a eps(t)) at every step (max rel. "
+           "error %.3g)",
+           modes[m], q.maxerr);
+    tap_ok(q.maxverr < 1e-14, "%s: volume conserved (max |V/V0 - 1| %.3g)",
+           modes[m], q.maxverr);
+    gn_dem_observe(d, &o);
+    tap_ok(o.L[0] == q.L0[0] && o.L[1] == q.L0[1] && o.L[2] == q.L0[2],
+           "%s: back to the initial box exactly", modes[m]);
+    double sx = q.sig_peak[0], sz = q.sig_peak[8];
+    tap_ok(isfinite(sx) && sz > sx && sz - sx > 0.05 * p0,
+           "%s: at eps = %.3g sigma_zz %.5g > sigma_xx %.5g (p0 %.5g)",
+           modes[m], q.eps_peak, sz, sx, p0);
+    if (m == 1)
+      tap_near(q.sig_peak[0], q.sig_peak[4], 0.25, 0,
+               "d3: sigma_xx ~ sigma_yy (axisymmetric; within 25 percent)");
+    gn_dem_free(&d);
+  }
+  /* cyclic pure shear: two symmetric cycles, triangle wave */
+  gn_dem_obs o;
+  gn_dem_observe(d0, &o);
+  gn_dem_control c;
+  gn_dem_control_init(&c);
+  gn_dem_mode_direction("d2", c.D);
+  c.amplitude = 0.02;
+  c.period = 1000 * o.dt;
+  c.cycles = 2;
+  c.cycle = GN_DEM_CYCLE_SYMMETRIC;
+  c.wave = GN_DEM_WAVE_LINEAR;
+  double L0[3];
+  memcpy(L0, o.L, sizeof L0);
+  gn_errctx e;
+  cyc_probe cp = { o.time, o.L[2], 0, 0, 0 };
+  int rc = gn_dem_run_control(d0, &c, 1, cyc_cb, &cp, &e);
+  tap_ok(rc == GN_OK, "cyclic: run (%s)", rc ? e.msg : "ok");
+  gn_dem_observe(d0, &o);
+  tap_ok(o.L[0] == L0[0] && o.L[1] == L0[1] && o.L[2] == L0[2],
+         "cyclic: back to the initial box exactly after 2 cycles");
+  tap_near(cp.hi, 0.02, 1e-12, 0, "cyclic: largest eps = ln(Lz0/Lz) = A");
+  tap_near(cp.lo, -0.02, 1e-12, 0, "cyclic: smallest eps = -A");
+  tap_ok(cp.n == 2000, "cyclic: 2000 steps (%ld)", cp.n);
+  gn_dem_free(&d0);
+}
+
+typedef struct {
+  long n, from;
+  double sum[4], cnt; /* p, sigma_xx, sigma_yy, sigma_zz over the tail */
+  double ratio_err, r0[2];
+} servo_probe;
+
+static int
+servo_cb(gn_dem *d, void *user)
+{
+  servo_probe *q = user;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  q->n++;
+  double r[2] = { o.L[0] / o.L[2], o.L[1] / o.L[2] };
+  for (int k = 0; k < 2; k++)
+    if (fabs(r[k] / q->r0[k] - 1) > q->ratio_err)
+      q->ratio_err = fabs(r[k] / q->r0[k] - 1);
+  if (q->n > q->from) {
+    q->sum[0] += o.p;
+    q->sum[1] += o.sigma[0];
+    q->sum[2] += o.sigma[4];
+    q->sum[3] += o.sigma[8];
+    q->cnt++;
+  }
+  return 0;
+}
+
+/* The servo (imole-2014 Eq. 3): a pressure-controlled box reaches the
+ * target pressure (mean over the last 2000 of 8000 steps within 2 %, the
+ * shape kept to round-off); a triaxial test (z compressed at a prescribed
+ * strain, x and y held at sigma = p0) keeps its lateral stresses at the
+ * target within 5 % at the end of the loading while sigma_zz rises. */
+static void
+test_servo(void)
+{
+  gn_dem *d = make_packing(0.70, 100);
+  if (!tap_ok(d != NULL, "packing for the servo"))
+    return;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double p0 = o.p, nu0 = o.nu;
+  gn_dem_control c;
+  gn_dem_control_init(&c);
+  c.cycle = GN_DEM_CYCLE_LOAD;
+  c.period = 8000 * o.dt;
+  for (int a = 0; a < 3; a++)
+    c.axis[a] = GN_DEM_AXIS_PRESSURE;
+  c.pressure = 2 * p0;
+  servo_probe q;
+  memset(&q, 0, sizeof q);
+  q.from = 6000;
+  q.r0[0] = o.L[0] / o.L[2];
+  q.r0[1] = o.L[1] / o.L[2];
+  gn_errctx e;
+  int rc = gn_dem_run_control(d, &c, 1, servo_cb, &q, &e);
+  tap_ok(rc == GN_OK && q.cnt == 2000, "pressure servo: run (%s)",
+         rc ? e.msg : "ok");
+  double pm = q.sum[0] / q.cnt;
+  gn_dem_observe(d, &o);
+  tap_diag("pressure servo: target %.6g, <p> %.6g, final p %.6g", 2 * p0, pm,
+           o.p);
+  tap_near(pm, 2 * p0, 0.02, 0,
+           "pressure servo: <p> over the last 2000 steps = target 2 p0 "
+           "(within 2 percent)");
+  tap_ok(o.nu > nu0, "pressure servo: compressed, nu %.4f -> %.4f", nu0, o.nu);
+  tap_ok(q.ratio_err < 1e-12, "pressure servo: shape kept (%.3g)", q.ratio_err);
+  /* triaxial: from this state, z strain-controlled, x and y at 2 p0 */
+  gn_dem_control_init(&c);
+  c.cycle = GN_DEM_CYCLE_LOAD;
+  c.wave = GN_DEM_WAVE_COSINE;
+  c.D[2] = -1;
+  c.amplitude = 0.03;
+  c.period = 8000 * o.dt;
+  c.axis[0] = c.axis[1] = GN_DEM_AXIS_STRESS;
+  c.target[0] = c.target[1] = 2 * p0;
+  double Lz0 = o.L[2];
+  memset(&q, 0, sizeof q);
+  q.from = 7800;
+  q.r0[0] = q.r0[1] = 1;
+  rc = gn_dem_run_control(d, &c, 1, servo_cb, &q, &e);
+  tap_ok(rc == GN_OK, "triaxial: run (%s)", rc ? e.msg : "ok");
+  gn_dem_observe(d, &o);
+  tap_near(o.L[2], Lz0 * exp(-0.03), 1e-14, 0,
+           "triaxial: L_z = L_z0 exp(-A) at the end");
+  double sx = q.sum[1] / q.cnt, sy = q.sum[2] / q.cnt, sz = q.sum[3] / q.cnt;
+  tap_near(sx, 2 * p0, 0.05, 0, "triaxial: sigma_xx held at 2 p0 (5 percent)");
+  tap_near(sy, 2 * p0, 0.05, 0, "triaxial: sigma_yy held at 2 p0 (5 percent)");
+  tap_diag("triaxial: target %.6g, sigma_xx %.6g sigma_yy %.6g sigma_zz "
+           "%.6g (means of the last 200 steps)",
+           2 * p0, sx, sy, sz);
+  /* frictionless: s_dev ~ 0.1 (kumar-2014 Fig. 12), sigma_zz - sigma_xx
+   * about 0.1 p */
+  tap_ok(sz > 1.02 * sx, "triaxial: sigma_zz %.5g > 1.02 sigma_xx %.5g", sz,
+         sx);
+  c.axis[0] = (gn_dem_axis)9;
+  tap_ok(gn_dem_run_control(d, &c, 1, NULL, NULL, &e) == GN_EINVAL,
+         "bad axis: GN_EINVAL (%s)", e.msg);
+  gn_dem_free(&d);
+}
+
 int
 main(void)
 {
@@ -1115,5 +1480,8 @@ main(void)
   test_stability();
   test_mass_damping();
   test_sort();
+  test_control_strain();
+  test_deviatoric();
+  test_servo();
   return tap_done();
 }

@@ -1,9 +1,12 @@
 /* granum-dem.c -- `granum dem`: run granum's reference DEM kernel (gn_dem.h)
- * through the preparation and loading protocol of imole-2014 §II / kumar-2014
- * §3 -- random gas, isotropic compression to a target volume fraction,
- * relaxation, uniaxial compression (co-sinusoidal, Eq. 1) -- writing a dump
- * every K steps and a log table of each of those steps (granum-dem(1)).
- * Options, the protocol and the printing; the physics is in lib/dem/dem.c. */
+ * through the preparation and loading protocols of imole-2014 §II /
+ * kumar-2014 §3 -- random gas, isotropic compression to a target volume
+ * fraction (or by the pressure servo to a target pressure), relaxation,
+ * then uniaxial compression (co-sinusoidal, Eq. 1), the volume-conserving
+ * deviatoric modes D2 and D3, cyclic pure shear or a triaxial test --
+ * writing a dump every K steps and a log table of each of those steps
+ * (granum-dem(1)).  Options, the choice of stages and the printing; the
+ * strain paths and the servo are gn_dem_run_control (lib/dem). */
 #include <config.h>
 
 #include <math.h>
@@ -21,11 +24,34 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-typedef enum { PROTO_GAS = 0, PROTO_ISO, PROTO_UNIAXIAL } protocol;
+typedef enum {
+  PROTO_GAS = 0,
+  PROTO_ISO,
+  PROTO_UNIAXIAL,
+  PROTO_D2,
+  PROTO_D3,
+  PROTO_CYCLIC,
+  PROTO_TRIAXIAL,
+  PROTO_PRESSURE
+} protocol;
+static const char *const proto_name[] = { "gas",      "iso",     "uniaxial",
+                                          "d2",       "d3",      "cyclic",
+                                          "triaxial", "pressure" };
+#define NPROTO (sizeof proto_name / sizeof proto_name[0])
 /* stage numbers of the log's `stage` column */
-enum { STAGE_GAS = 0, STAGE_COMPRESS, STAGE_RELAX, STAGE_UNIAXIAL };
+enum {
+  STAGE_GAS = 0,
+  STAGE_COMPRESS,
+  STAGE_RELAX,
+  STAGE_UNIAXIAL,
+  STAGE_DEVIATORIC,
+  STAGE_CYCLIC,
+  STAGE_TRIAXIAL,
+  STAGE_PRESSURE
+};
 static const char *const stage_name[]
-    = { "gas", "compress", "relax", "uniaxial" };
+    = { "gas",        "compress", "relax",    "uniaxial",
+        "deviatoric", "cyclic",   "triaxial", "pressure" };
 
 typedef struct {
   cli_output out; /* the log table: out.output is --log */
@@ -45,6 +71,11 @@ typedef struct {
   double strain;           /* uniaxial: largest engineering strain */
   double period;           /* uniaxial: period T (NaN: from the rate) */
   int load_only;           /* uniaxial: half a period */
+  long cycles;             /* d2, d3: load-unload cycles; cyclic: cycles */
+  gn_dem_wave wave;        /* strain wave of the controlled stages */
+  double pressure;         /* target (pressure, triaxial); NaN: none */
+  double servo_tc;         /* pressure: servo stage, in units of t_c */
+  double wall_mass, wall_damping; /* the servo's m_w, gamma_w */
   long every;
   long steps;             /* gas stage: exactly this many steps (-1: gas_tc) */
   const char *input;      /* start from the last snapshot of this dump */
@@ -115,8 +146,14 @@ usage(FILE *fp)
       "      --no-sort          keep the particles in their given order (no\n"
       "                         re-sorting along a space-filling curve)\n"
       "Protocol:\n"
-      "      --protocol P       gas, iso (gas, compression, relaxation) or\n"
-      "                         uniaxial (iso, then uniaxial) [iso]\n"
+      "      --protocol P       gas, iso (gas, compression, relaxation),\n"
+      "                         uniaxial (iso, then uniaxial), d2 or d3 (iso,\n"
+      "                         then volume-conserving deviatoric loading\n"
+      "                         and unloading), cyclic (iso, then cyclic pure\n"
+      "                         shear D2), triaxial (iso, then z compressed\n"
+      "                         with x, y held at --pressure), pressure (iso,\n"
+      "                         then the pressure servo to --pressure) "
+      "[iso]\n"
       "      --nu X             target volume fraction of the compression "
       "[0.7]\n"
       "      --rate R           largest strain rate of the compression and "
@@ -129,9 +166,22 @@ usage(FILE *fp)
       "      --steps N          gas stage: exactly N steps (overrides\n"
       "                         --gas-time)\n"
       "      --relax-time T     relaxation, in units of t_c [500]\n"
-      "      --strain X         uniaxial: largest strain 1 - Lz/Lz0 [0.05]\n"
-      "      --period T         uniaxial: period of Eq. 1 [pi X / R]\n"
-      "      --load-only        uniaxial: loading only (half a period)\n"
+      "      --strain X         uniaxial: largest strain 1 - Lz/Lz0; d2, d3,\n"
+      "                         cyclic, triaxial: amplitude of the true\n"
+      "                         strain eps [0.05]\n"
+      "      --period T         period of Eq. 1 (uniaxial) or of one cycle\n"
+      "                         [from --rate]\n"
+      "      --load-only        uniaxial, d2, d3: loading only\n"
+      "      --cycles N         d2, d3: loading-unloading cycles; cyclic:\n"
+      "                         cycles 0, X, 0, -X, 0 [1]\n"
+      "      --wave W           d2, d3, cyclic, triaxial: cos or linear\n"
+      "                         strain in time [cos]\n"
+      "      --pressure P       pressure: target pressure; triaxial: the\n"
+      "                         lateral stress [pressure after relaxation]\n"
+      "      --servo-time T     pressure: servo stage, in units of t_c "
+      "[2000]\n"
+      "      --wall-mass M      servo wall mass [total particle mass]\n"
+      "      --wall-damping G   servo wall damping [critical, estimated]\n"
       "Output:\n"
       "  -o, --output FILE      the dump (native; .h5 or --dump-format hdf5:\n"
       "                         HDF5; .gz: gzip'ed) [none]\n"
@@ -189,7 +239,13 @@ enum {
   OPT_SKIN,
   OPT_NOSORT,
   OPT_RESTART,
-  OPT_CKPT
+  OPT_CKPT,
+  OPT_CYCLES,
+  OPT_WAVE,
+  OPT_PRESSURE,
+  OPT_SERVO_TIME,
+  OPT_WALL_MASS,
+  OPT_WALL_DAMPING
 };
 
 /* A number option: parsed into *dst when within [lo, hi] (open at lo when
@@ -248,6 +304,12 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
           { "strain", required_argument, NULL, OPT_STRAIN },
           { "period", required_argument, NULL, OPT_PERIOD },
           { "load-only", no_argument, NULL, OPT_LOAD_ONLY },
+          { "cycles", required_argument, NULL, OPT_CYCLES },
+          { "wave", required_argument, NULL, OPT_WAVE },
+          { "pressure", required_argument, NULL, OPT_PRESSURE },
+          { "servo-time", required_argument, NULL, OPT_SERVO_TIME },
+          { "wall-mass", required_argument, NULL, OPT_WALL_MASS },
+          { "wall-damping", required_argument, NULL, OPT_WALL_DAMPING },
           { "output", required_argument, NULL, 'o' },
           { "dump-format", required_argument, NULL, OPT_DUMP_FMT },
           { "every", required_argument, NULL, 'k' },
@@ -365,15 +427,40 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     case OPT_DT:
       num(c, "dt", optarg, &o->p.dt, 0, 1, 1e300);
       break;
-    case OPT_PROTO:
-      if (strcmp(optarg, "gas") == 0)
-        o->proto = PROTO_GAS;
-      else if (strcmp(optarg, "iso") == 0)
-        o->proto = PROTO_ISO;
-      else if (strcmp(optarg, "uniaxial") == 0)
-        o->proto = PROTO_UNIAXIAL;
+    case OPT_PROTO: {
+      size_t k = 0;
+      while (k < NPROTO && strcmp(optarg, proto_name[k]) != 0)
+        k++;
+      if (k < NPROTO)
+        o->proto = (protocol)k;
       else
-        cli_usage(c, "--protocol: '%s' is not gas, iso or uniaxial", optarg);
+        cli_usage(c,
+                  "--protocol: '%s' is not gas, iso, uniaxial, d2, d3, "
+                  "cyclic, triaxial or pressure",
+                  optarg);
+      break;
+    }
+    case OPT_CYCLES:
+      if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
+        cli_usage(c, "--cycles: '%s' is not a whole number >= 1", optarg);
+      else
+        o->cycles = l;
+      break;
+    case OPT_WAVE:
+      if (gn_dem_wave_parse(optarg, &o->wave) != GN_OK)
+        cli_usage(c, "--wave: '%s' is not cos or linear", optarg);
+      break;
+    case OPT_PRESSURE:
+      num(c, "pressure", optarg, &o->pressure, 0, 1, 1e300);
+      break;
+    case OPT_SERVO_TIME:
+      num(c, "servo-time", optarg, &o->servo_tc, 0, 1, 1e12);
+      break;
+    case OPT_WALL_MASS:
+      num(c, "wall-mass", optarg, &o->wall_mass, 0, 1, 1e300);
+      break;
+    case OPT_WALL_DAMPING:
+      num(c, "wall-damping", optarg, &o->wall_damping, 0, 0, 1e300);
       break;
     case OPT_NU:
       num(c, "nu", optarg, &o->nu, 0, 1, 0.99);
@@ -452,6 +539,10 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
   }
   if (o->proto != PROTO_GAS && !o->input && !o->restart && !(o->nu > o->nu0))
     cli_usage(c, "--nu %g must exceed --nu0 %g", o->nu, o->nu0);
+  if (o->proto == PROTO_PRESSURE && isnan(o->pressure))
+    cli_usage(c, "--protocol pressure needs --pressure P");
+  if (o->load_only && o->cycles > 1)
+    cli_usage(c, "--load-only and --cycles exclude each other");
   if (!kt_given)
     o->p.kt = -1; /* 0.2 kn */
   if (!gt_given)
@@ -465,10 +556,10 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
 
 /* The log columns (granum-dem(1), OUTPUT). */
 static const char *const log_names[]
-    = { "step", "time", "stage",    "Lx",    "Ly",      "Lz",
-        "ezz",  "nu",   "contacts", "C",     "sliding", "p",
-        "sxx",  "syy",  "szz",      "sxy",   "sxz",     "syz",
-        "Ekin", "Erot", "Epot",     "ratio", "maxov",   "meanov" };
+    = { "step",  "time",     "stage",  "Lx",      "Ly",   "Lz",   "ezz",
+        "nu",    "contacts", "C",      "sliding", "p",    "sxx",  "syy",
+        "szz",   "sxy",      "sxz",    "syz",     "Ekin", "Erot", "Epot",
+        "ratio", "maxov",    "meanov", "eps" };
 #define NLOG (sizeof log_names / sizeof log_names[0])
 
 typedef struct {
@@ -477,8 +568,10 @@ typedef struct {
   gn_io_writer *dump;
   gn_snapshot snap;
   int stage;
-  double Lz0;     /* Lz at the start of the uniaxial stage */
-  long last_step; /* last step logged (no row twice) */
+  double Lz0;                /* Lz at the start of the uniaxial stage */
+  const gn_dem_control *ctl; /* the controlled stage under way, or NULL */
+  double t0;                 /* its start time */
+  long last_step;            /* last step logged (no row twice) */
   int progress;
   double last_report;
   int failed; /* an output error (message printed) */
@@ -494,7 +587,10 @@ on_output(gn_dem *d, void *user)
   if (ob.step == r->last_step)
     return 0;
   r->last_step = ob.step;
-  double ezz = r->stage == STAGE_UNIAXIAL ? 1.0 - ob.L[2] / r->Lz0 : 0.0;
+  double ezz = r->stage >= STAGE_UNIAXIAL ? 1.0 - ob.L[2] / r->Lz0 : 0.0;
+  double eps = 0, rate;
+  if (r->ctl)
+    gn_dem_control_strain(r->ctl, ob.time - r->t0, &eps, &rate);
   const double *S = ob.sigma;
   double row[NLOG] = { (double)ob.step,
                        ob.time,
@@ -519,7 +615,8 @@ on_output(gn_dem *d, void *user)
                        ob.epot,
                        ob.epot > 0 ? ob.ekin / ob.epot : NAN,
                        ob.max_overlap,
-                       ob.mean_overlap };
+                       ob.mean_overlap,
+                       eps };
   gn_table_cell_long(r->log, ob.step);
   for (size_t k = 1; k < NLOG; k++)
     if (k == 2)
@@ -624,6 +721,11 @@ main_dem(int argc, char **argv)
   o.relax_tc = 500;
   o.strain = 0.05;
   o.period = NAN;
+  o.cycles = 1;
+  o.wave = GN_DEM_WAVE_COSINE;
+  o.pressure = NAN;
+  o.servo_tc = 2000;
+  o.wall_damping = -1; /* critical, estimated (gn_dem.h) */
   o.every = 1000;
   o.steps = -1;
   int rc = parse(&c, &o, argc, argv);
@@ -766,8 +868,10 @@ main_dem(int argc, char **argv)
                      "gas: w %.17g, <r> %.17g, nu0 %.17g, vrms %.17g, "
                      "seed %lu",
                      o.w, o.rmean, o.nu0, o.vrms, o.seed);
-  gn_table_comment(r.log, "stages: 0 gas, 1 compress, 2 relax, 3 uniaxial; "
-                          "stress compression positive");
+  gn_table_comment(r.log, "stages: 0 gas, 1 compress, 2 relax, 3 uniaxial, "
+                          "4 deviatoric, 5 cyclic, 6 triaxial, 7 pressure; "
+                          "stress "
+                          "compression positive");
   gn_table_comment(r.log, "units: those of the options (kumar-2014 Table 1: "
                           "mm, microseconds, micrograms)");
   gn_table_columns(r.log, NLOG, log_names);
@@ -778,46 +882,110 @@ main_dem(int argc, char **argv)
     return CLI_EXIT_INPUT;
   }
 
-  /* the stages */
-  gn_dem_stage st[4];
-  int stage_id[4], nst = 0;
-  st[nst] = (gn_dem_stage){ GN_DEM_SHAPE_HOLD,
-                            { 0, 0, 0 },
-                            o.steps >= 0 ? ((double)o.steps - 0.5) * ob.dt
-                                         : o.gas_tc * tc };
-  stage_id[nst++] = STAGE_GAS;
+  /* the stages: gn_dem_stage paths (gas, compression, relaxation,
+   * uniaxial) or controlled stages (gn_dem_control) */
+  struct {
+    int id, controlled;
+    gn_dem_stage st;
+    gn_dem_control c;
+  } st[4];
+  int nst = 0;
+  memset(st, 0, sizeof st);
+  st[nst].id = STAGE_GAS;
+  st[nst++].st = (gn_dem_stage){ GN_DEM_SHAPE_HOLD,
+                                 { 0, 0, 0 },
+                                 o.steps >= 0 ? ((double)o.steps - 0.5) * ob.dt
+                                              : o.gas_tc * tc };
+  double L1[3] = { ob.L[0], ob.L[1], ob.L[2] };
   if (o.proto != PROTO_GAS) {
     double s = cbrt(ob.nu / o.nu);
-    double L1[3] = { ob.L[0] * s, ob.L[1] * s, ob.L[2] * s };
+    for (int a = 0; a < 3; a++)
+      L1[a] = ob.L[a] * s;
     /* largest strain rate R: constant rate ln(L0/L1)/D; Eq. 1 pi/(2D)
      * (L0 - L1)/L0 (imole-2014 §II B 1) */
     double D = o.shape == GN_DEM_SHAPE_RATE
                    ? fabs(log(s)) / o.rate
                    : M_PI * fabs(1.0 - s) / (2.0 * o.rate);
-    st[nst] = (gn_dem_stage){ o.shape, { L1[0], L1[1], L1[2] }, D };
-    stage_id[nst++] = STAGE_COMPRESS;
-    st[nst] = (gn_dem_stage){ GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, o.relax_tc * tc };
-    stage_id[nst++] = STAGE_RELAX;
-    if (o.proto == PROTO_UNIAXIAL) {
-      double T = isnan(o.period) ? M_PI * o.strain / o.rate : o.period;
-      double Lz1 = L1[2] * (1.0 - o.strain);
-      st[nst] = (gn_dem_stage){ o.load_only ? GN_DEM_SHAPE_COSINE
-                                            : GN_DEM_SHAPE_CYCLE,
-                                { L1[0], L1[1], Lz1 },
-                                o.load_only ? 0.5 * T : T };
-      stage_id[nst++] = STAGE_UNIAXIAL;
+    st[nst].id = STAGE_COMPRESS;
+    st[nst++].st = (gn_dem_stage){ o.shape, { L1[0], L1[1], L1[2] }, D };
+    st[nst].id = STAGE_RELAX;
+    st[nst++].st
+        = (gn_dem_stage){ GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, o.relax_tc * tc };
+  }
+  if (o.proto == PROTO_PRESSURE) {
+    /* the servo takes the relaxed packing to --pressure, the box's shape
+     * kept (imole-2014 §II B 2) */
+    gn_dem_control *cc = &st[nst].c;
+    gn_dem_control_init(cc);
+    cc->cycle = GN_DEM_CYCLE_LOAD;
+    cc->period = o.servo_tc * tc;
+    for (int a = 0; a < 3; a++)
+      cc->axis[a] = GN_DEM_AXIS_PRESSURE;
+    cc->pressure = o.pressure;
+    cc->wall_mass = o.wall_mass;
+    cc->wall_damping = o.wall_damping;
+    st[nst].controlled = 1;
+    st[nst++].id = STAGE_PRESSURE;
+  } else if (o.proto == PROTO_UNIAXIAL) {
+    double T = isnan(o.period) ? M_PI * o.strain / o.rate : o.period;
+    double Lz1 = L1[2] * (1.0 - o.strain);
+    st[nst].id = STAGE_UNIAXIAL;
+    st[nst++].st = (gn_dem_stage){ o.load_only ? GN_DEM_SHAPE_COSINE
+                                               : GN_DEM_SHAPE_CYCLE,
+                                   { L1[0], L1[1], Lz1 },
+                                   o.load_only ? 0.5 * T : T };
+  } else if (o.proto == PROTO_D2 || o.proto == PROTO_D3
+             || o.proto == PROTO_CYCLIC || o.proto == PROTO_TRIAXIAL) {
+    gn_dem_control *cc = &st[nst].c;
+    gn_dem_control_init(cc);
+    gn_dem_mode_direction(o.proto == PROTO_D3         ? "d3"
+                          : o.proto == PROTO_TRIAXIAL ? "uniaxial"
+                                                      : "d2",
+                          cc->D);
+    cc->amplitude = o.strain;
+    cc->wave = o.wave;
+    cc->cycle = o.proto == PROTO_CYCLIC ? GN_DEM_CYCLE_SYMMETRIC
+                : o.load_only           ? GN_DEM_CYCLE_LOAD
+                                        : GN_DEM_CYCLE_LOAD_UNLOAD;
+    cc->cycles = o.load_only ? 1 : o.cycles;
+    cc->period = 1;
+    /* the period that makes the largest strain rate --rate */
+    cc->period
+        = isnan(o.period) ? gn_dem_control_max_rate(cc) / o.rate : o.period;
+    if (o.proto == PROTO_TRIAXIAL) {
+      cc->axis[0] = cc->axis[1] = GN_DEM_AXIS_STRESS;
+      cc->target[0] = cc->target[1] = o.pressure; /* NaN: set at the start */
+      cc->wall_mass = o.wall_mass;
+      cc->wall_damping = o.wall_damping;
     }
+    st[nst].controlled = 1;
+    st[nst++].id = o.proto == PROTO_CYCLIC     ? STAGE_CYCLIC
+                   : o.proto == PROTO_TRIAXIAL ? STAGE_TRIAXIAL
+                                               : STAGE_DEVIATORIC;
   }
   int status = CLI_EXIT_OK;
   r.stage = STAGE_GAS;
   on_output(d, &r); /* the initial state */
   for (int k = 0; k < nst && status == CLI_EXIT_OK && !r.failed; k++) {
-    r.stage = stage_id[k];
+    r.stage = st[k].id;
     gn_dem_observe(d, &ob);
     r.Lz0 = ob.L[2];
-    if (st[k].duration <= 0)
-      continue;
-    rc = gn_dem_run(d, &st[k], o.every, on_output, &r, &e);
+    r.t0 = ob.time;
+    r.ctl = NULL;
+    if (st[k].controlled) {
+      gn_dem_control *cc = &st[k].c;
+      if (isnan(cc->target[0]))
+        cc->target[0] = cc->target[1] = ob.p; /* triaxial: hold the pressure */
+      if (o.proto == PROTO_TRIAXIAL && r.stage == STAGE_TRIAXIAL)
+        gn_table_comment(r.log, "triaxial: sigma_xx = sigma_yy = %.17g held",
+                         cc->target[0]);
+      r.ctl = cc;
+      rc = gn_dem_run_control(d, cc, o.every, on_output, &r, &e);
+    } else {
+      if (st[k].st.duration <= 0)
+        continue;
+      rc = gn_dem_run(d, &st[k].st, o.every, on_output, &r, &e);
+    }
     if (rc != GN_OK && !r.failed) {
       if (r.progress && r.last_report > 0)
         fputc('\n', stderr);

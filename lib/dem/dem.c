@@ -66,6 +66,15 @@ struct gn_dem {
   gn_dem_shape shape;
   double L0[3], L1[3], t0, D;
   double Edot[3]; /* diagonal strain rate dL/dt / L */
+  /* a controlled stage (gn_dem_run_control): ctl = 1 while it runs,
+   * servo = 1 when an axis is stress- or pressure-controlled */
+  int ctl, servo;
+  gn_dem_control c;
+  double cL0[3], ct0; /* box and time at its start */
+  double Lw[3];       /* wall velocities dL_a/dt of the servo axes */
+  double Lwp;         /* dL/dt of the PRESSURE axes' mean length */
+  double mw, gw;      /* wall mass and damping */
+  double W[3];        /* diagonal contact virial sum f_a l_a (AF instance) */
   /* from the last force evaluation */
   size_t ncontact, nslide;
 };
@@ -328,6 +337,34 @@ branch(const double *x, const double L[3], size_t i, size_t j, double l[3])
 static void
 path(const gn_dem *d, double t, double L[3], double Ldot[3])
 {
+  if (d->ctl) {
+    double eps, rate;
+    gn_dem_control_strain(&d->c, d->time - d->ct0, &eps, &rate);
+    double dt = d->dt, Lg = 1;
+    int np = 0;
+    for (int a = 0; a < 3; a++)
+      if (d->c.axis[a] == GN_DEM_AXIS_PRESSURE) {
+        Lg *= d->L[a];
+        np++;
+      }
+    Lg = np ? pow(Lg, 1.0 / np) : 1;
+    for (int a = 0; a < 3; a++)
+      switch (d->c.axis[a]) {
+      case GN_DEM_AXIS_STRESS:
+        L[a] = d->L[a] + d->Lw[a] * dt;
+        Ldot[a] = d->Lw[a];
+        break;
+      case GN_DEM_AXIS_PRESSURE:
+        L[a] = d->L[a] * (1 + d->Lwp * dt / Lg);
+        Ldot[a] = d->Lwp * L[a] / Lg;
+        break;
+      default:
+        L[a] = d->cL0[a] * exp(d->c.D[a] * eps);
+        Ldot[a] = d->c.D[a] * rate * L[a];
+        break;
+      }
+    return;
+  }
   double D = d->D;
   for (int a = 0; a < 3; a++) {
     double L0 = d->L0[a], L1 = d->L1[a];
@@ -750,7 +787,7 @@ forces_k(gn_dem *d, double dt, const int FR, const int HZ, const int LM,
   if (FR)
     memset(tq, 0, 3 * n * sizeof *tq);
   size_t nc = 0, nsl = 0;
-  double maxdel = 0;
+  double maxdel = 0, W0 = 0, W1 = 0, W2 = 0;
   for (size_t i = 0; i < n; i++) {
     const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
     const double ri = r[i], mi = MD ? m[i] : 0.0;
@@ -828,6 +865,11 @@ forces_k(gn_dem *d, double dt, const int FR, const int HZ, const int LM,
       fi0 += F0;
       fi1 += F1;
       fi2 += F2;
+      if (AF) {
+        W0 += F0 * l[0];
+        W1 += F1 * l[1];
+        W2 += F2 * l[2];
+      }
       f[3 * j] -= F0;
       f[3 * j + 1] -= F1;
       f[3 * j + 2] -= F2;
@@ -860,6 +902,9 @@ forces_k(gn_dem *d, double dt, const int FR, const int HZ, const int LM,
   d->ncontact = nc;
   d->nslide = nsl;
   d->max_delta = maxdel;
+  d->W[0] = W0;
+  d->W[1] = W1;
+  d->W[2] = W2;
 }
 
 #define FORCES_CASE(c)                                                         \
@@ -875,7 +920,8 @@ forces(gn_dem *d, int setup)
 {
   const gn_dem_params *p = &d->p;
   double dt = setup ? 0.0 : d->dt;
-  int affine = d->Edot[0] != 0 || d->Edot[1] != 0 || d->Edot[2] != 0;
+  int affine = d->Edot[0] != 0 || d->Edot[1] != 0 || d->Edot[2] != 0
+               || d->servo; /* the servo needs the virial */
   int key = (d->friction ? 1 : 0) | (p->model == GN_DEM_MODEL_HERTZ ? 2 : 0)
             | (p->lammps ? 4 : 0) | (p->damping == GN_DEM_DAMP_MASS ? 8 : 0)
             | (affine ? 16 : 0);
@@ -1379,6 +1425,42 @@ unstable(gn_dem *d, gn_errctx *e, const char *what, size_t row)
                       v[1], v[2]);
 }
 
+/* The walls of the servo axes (imole-2014 Eq. 3) after a step: the
+ * stress sigma_aa = (sum m v_a^2 + sum f_a l_a)/V of the new state, the
+ * wall velocities advanced by dt (the lengths follow in the next step's
+ * path: symplectic Euler). */
+static void
+servo_update(gn_dem *d)
+{
+  double K[3] = { 0, 0, 0 };
+  for (size_t i = 0; i < d->n; i++) {
+    const double *v = d->v + 3 * i;
+    K[0] += d->m[i] * v[0] * v[0];
+    K[1] += d->m[i] * v[1] * v[1];
+    K[2] += d->m[i] * v[2] * v[2];
+  }
+  double V = d->L[0] * d->L[1] * d->L[2], dt = d->dt;
+  double pm = 0, Lg = 1;
+  int np = 0;
+  for (int a = 0; a < 3; a++) {
+    double sig = (K[a] + d->W[a]) / V;
+    if (d->c.axis[a] == GN_DEM_AXIS_STRESS) {
+      double F = (sig - d->c.target[a]) * V / d->L[a];
+      d->Lw[a] += dt * (F - d->gw * d->Lw[a]) / d->mw;
+    } else if (d->c.axis[a] == GN_DEM_AXIS_PRESSURE) {
+      pm += sig;
+      Lg *= d->L[a];
+      np++;
+    }
+  }
+  if (np) {
+    pm /= np;
+    Lg = pow(Lg, 1.0 / np);
+    double F = (pm - d->c.pressure) * V / Lg;
+    d->Lwp += dt * (F - d->gw * d->Lwp) / d->mw;
+  }
+}
+
 static int
 one_step(gn_dem *d, gn_errctx *e)
 {
@@ -1443,6 +1525,8 @@ one_step(gn_dem *d, gn_errctx *e)
   }
   forces(d, 0);
   kick(d);
+  if (d->servo)
+    servo_update(d);
   if (d->p.max_overlap > 0 && d->max_delta > d->p.max_overlap * d->rmin)
     return gn_error_set(e, GN_EDOM, NULL, 0,
                         "step %ld: an overlap of %.6g = %.3g r_min exceeds "
@@ -1503,6 +1587,66 @@ gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
     }
   }
   /* the stage is over: the box stays where it is */
+  d->shape = GN_DEM_SHAPE_HOLD;
+  memcpy(d->L0, d->L, sizeof d->L0);
+  memcpy(d->L1, d->L, sizeof d->L1);
+  d->Edot[0] = d->Edot[1] = d->Edot[2] = 0;
+  return rc;
+}
+
+int
+gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
+                   gn_dem_callback cb, void *user, gn_errctx *e)
+{
+  double dur = gn_dem_control_duration(c);
+  if (!isfinite(dur) || every < 0)
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "bad control: period > 0, cycles >= 1 (1 for "
+                        "load), finite directions and targets, wall mass "
+                        ">= 0");
+  double q = ceil(dur / d->dt - 1e-9);
+  if (q > (double)LONG_MAX / 2)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "stage too long for dt");
+  d->c = *c;
+  d->servo = 0;
+  for (int a = 0; a < 3; a++)
+    if (c->axis[a] != GN_DEM_AXIS_STRAIN)
+      d->servo = 1;
+  double mtot = 0, rsum = 0;
+  for (size_t i = 0; i < d->n; i++) {
+    mtot += d->m[i];
+    rsum += d->r[i];
+  }
+  d->mw = c->wall_mass > 0 ? c->wall_mass : mtot;
+  if (c->wall_damping >= 0) {
+    d->gw = c->wall_damping;
+  } else {
+    /* critical damping of the box mode: K = L dsigma/deps with dsigma/deps
+     * = 3 C nu k/(2 pi <r>) for affine linear contacts, C nu = 4 */
+    double k = d->p.kn, rm = rsum / (double)d->n;
+    if (d->p.model == GN_DEM_MODEL_HERTZ)
+      k = 1.5 * d->p.kn * sqrt(0.5 * rm * d->p.hertz_overlap * d->rmin);
+    double Lm = cbrt(d->L[0] * d->L[1] * d->L[2]);
+    d->gw = 2 * sqrt(d->mw * (6 / M_PI) * k * Lm / rm);
+  }
+  memcpy(d->cL0, d->L, sizeof d->cL0);
+  d->ct0 = d->time;
+  d->Lw[0] = d->Lw[1] = d->Lw[2] = d->Lwp = 0;
+  d->ctl = 1;
+  long nsteps = (long)q;
+  if (dur > 0 && nsteps < 1)
+    nsteps = 1;
+  int rc = GN_OK;
+  for (long k = 1; k <= nsteps; k++) {
+    if ((rc = one_step(d, e)) != GN_OK)
+      break;
+    if (cb && ((every > 0 && k % every == 0) || k == nsteps)) {
+      rc = cb(d, user);
+      if (rc != 0)
+        break;
+    }
+  }
+  d->ctl = d->servo = 0;
   d->shape = GN_DEM_SHAPE_HOLD;
   memcpy(d->L0, d->L, sizeof d->L0);
   memcpy(d->L1, d->L, sizeof d->L1);

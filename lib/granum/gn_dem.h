@@ -249,6 +249,95 @@ int gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every,
 /* nsteps steps in the current (fixed) box. */
 int gn_dem_step(gn_dem *d, long nsteps, gn_errctx *e);
 
+/* Controlled stages (kumar-2014 §3.2-3.4, imole-2014 §II B 2): each axis a
+ * of the box is either strain-controlled along a direction D (true strain,
+ * so that a traceless D conserves the volume exactly),
+ *   L_a(t) = L_a(0) exp(D_a eps(t)),   E_aa = (dL_a/dt)/L_a = D_a deps/dt,
+ * or stress-controlled by the damped box dynamics of imole-2014 Eq. 3,
+ *   m_w d2L_a/dt2 = (sigma_aa - target_a) A_a - gamma_w dL_a/dt,
+ * A_a = V/L_a the face normal to a, sigma compression positive (the box
+ * grows while its stress is above the target), or, for the axes marked
+ * PRESSURE, all of them together by one factor (the shape kept):
+ *   m_w d2L/dt2 = (p_m - pressure) V/L - gamma_w dL/dt,
+ * L the geometric mean of their lengths, p_m the mean of their sigma_aa
+ * (three PRESSURE axes: the pressure tr(sigma)/3).  The wall equations are
+ * integrated by symplectic Euler with the stress of each step (kinetic +
+ * contact, as gn_dem_observe), the walls at rest at the start.
+ *
+ * The strain eps(t) (compression positive along an axis with D_a < 0)
+ * follows, with tau = t/T (T = period) and f = tau - floor(tau):
+ *   LOAD         0 -> A over one period: eps = A phi(tau), tau <= 1;
+ *   LOAD_UNLOAD  0 -> A -> 0 in each period: eps = A phi(1 - |1 - 2f|)
+ *                (cosine: A (1 - cos 2 pi f)/2, imole-2014 Eq. 1 in strain);
+ *   SYMMETRIC    0 -> A -> 0 -> -A -> 0 in each period (cyclic shear):
+ *                linear a triangle wave of slope 4A/T, cosine A sin(2 pi f);
+ * phi(s) = s (LINEAR: constant strain rate) or (1 - cos pi s)/2 (COSINE:
+ * smooth start and stop).  The stage lasts one period (LOAD) or `cycles`
+ * periods; eps is held at its final value beyond (0 after whole cycles:
+ * the box returns to its initial lengths exactly). */
+typedef enum { GN_DEM_WAVE_LINEAR = 0, GN_DEM_WAVE_COSINE = 1 } gn_dem_wave;
+typedef enum {
+  GN_DEM_CYCLE_LOAD = 0,
+  GN_DEM_CYCLE_LOAD_UNLOAD = 1,
+  GN_DEM_CYCLE_SYMMETRIC = 2
+} gn_dem_cycle;
+typedef enum {
+  GN_DEM_AXIS_STRAIN = 0,
+  GN_DEM_AXIS_STRESS = 1,
+  GN_DEM_AXIS_PRESSURE = 2
+} gn_dem_axis;
+/* "linear", "cos"; "load", "load-unload", "symmetric"; "strain",
+ * "stress", "pressure" <-> enum (case-insensitive); GN_EINVAL, NULL. */
+int gn_dem_wave_parse(const char *name, gn_dem_wave *w);
+const char *gn_dem_wave_name(gn_dem_wave w);
+int gn_dem_cycle_parse(const char *name, gn_dem_cycle *c);
+const char *gn_dem_cycle_name(gn_dem_cycle c);
+int gn_dem_axis_parse(const char *name, gn_dem_axis *a);
+const char *gn_dem_axis_name(gn_dem_axis a);
+
+/* The strain-rate directions D of the papers' modes by name:
+ *   "iso"       (-1, -1, -1)  isotropic compression (kumar-2014 §3.2)
+ *   "uniaxial"  (0, 0, -1)    uniaxial compression along z (§3.3)
+ *   "d2"        (1, 0, -1)    volume conserving, two axes (§3.4, Eq. of
+ *                             the deviatoric mode; pure shear)
+ *   "d3"        (1/2, 1/2, -1) volume conserving, axisymmetric
+ * GN_EINVAL for another name. */
+int gn_dem_mode_direction(const char *name, double D[3]);
+
+typedef struct {
+  double D[3];         /* strain direction of the STRAIN axes [0 0 0] */
+  double amplitude;    /* A, the largest |eps| [0] */
+  gn_dem_wave wave;    /* [GN_DEM_WAVE_COSINE] */
+  gn_dem_cycle cycle;  /* [GN_DEM_CYCLE_LOAD_UNLOAD] */
+  double period;       /* T > 0 [1] */
+  long cycles;         /* >= 1; LOAD: 1 [1] */
+  gn_dem_axis axis[3]; /* [STRAIN STRAIN STRAIN] */
+  double target[3];    /* sigma_aa of the STRESS axes [0 0 0] */
+  double pressure;     /* target of the PRESSURE axes [0] */
+  double wall_mass;    /* m_w; 0: the particles' total mass (imole-2014
+                        * §II B 2) [0] */
+  double wall_damping; /* gamma_w (M/T); < 0: 2 sqrt(m_w K), critical for
+                        * the box stiffness K = (6/pi) k L/<r> of a jammed
+                        * linear packing (C nu = 4; k = k_n, or for hertz
+                        * the stiffness at hertz_overlap) [-1] */
+} gn_dem_control;
+void gn_dem_control_init(gn_dem_control *c);
+
+/* The strain path: eps(t) and deps/dt at time t since the stage began
+ * (held beyond the stage's end); the stage's duration; the largest
+ * |deps/dt| (LOAD: A/T linear, pi A/(2T) cosine; LOAD_UNLOAD twice
+ * those; SYMMETRIC 4A/T, 2 pi A/T).  GN_EINVAL for a bad control. */
+int gn_dem_control_strain(const gn_dem_control *c, double t, double *eps,
+                          double *rate);
+double gn_dem_control_duration(const gn_dem_control *c);
+double gn_dem_control_max_rate(const gn_dem_control *c);
+
+/* Run a controlled stage: ceil(duration/dt) steps, the callback as in
+ * gn_dem_run.  GN_EINVAL for a bad control (message), GN_EDOM as
+ * gn_dem_run (box too small, blow-up). */
+int gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
+                       gn_dem_callback cb, void *user, gn_errctx *e);
+
 /* Observables after the last step. */
 typedef struct {
   long step;

@@ -73,6 +73,63 @@ near "$ez" 0.04 1e-12; ok $? "load-only ends at ezz = 0.04 ($ez)"
 lx=$(column Lx "$TMPD/out" | tail -2 | head -1); lx2=$(column Lx "$TMPD/out" | tail -1)
 [ "$lx" = "$lx2" ]; ok $? "x fixed during uniaxial"
 
+# the deviatoric modes (kumar-2014 §3.4): D2 keeps Ly and the volume, D3
+# keeps Lx = Ly and the volume; the box follows L_a0 exp(D_a eps) and
+# returns to L0 after the cycle; eps reaches --strain
+run "$G" dem $small --nu 0.68 --protocol d2 --strain 0.04 --rate 1e-2 --every 20
+ok $rc "d2 loading and unloading"
+cp "$TMPD/out" "$TMPD/d2.tsv"
+awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  $c["stage"] == 2 { x0 = $c["Lx"]; y0 = $c["Ly"]; z0 = $c["Lz"]; nu0 = $c["nu"] }
+  $c["stage"] == 4 { n++; e = $c["eps"]
+    d = $c["Lx"] / (x0 * exp(e)) - 1; if (d < 0) d = -d; if (d > m) m = d
+    d = $c["Lz"] / (z0 * exp(-e)) - 1; if (d < 0) d = -d; if (d > m) m = d
+    if ($c["Ly"] != y0) bad++
+    d = $c["nu"] / nu0 - 1; if (d < 0) d = -d; if (d > mv) mv = d
+    if (e > emax) emax = e; last = $c["Lx"] - x0 }
+  END { printf "%d %.3g %d %.3g %.17g %.17g\n", n, m, bad, mv, emax, last }' "$TMPD/d2.tsv" >"$TMPD/d2.chk"
+read n m bad mv emax last <"$TMPD/d2.chk"
+[ "$n" -gt 5 ] && lt "$m" 1e-14 && [ "$bad" = 0 ]; ok $? "d2: Lx = Lx0 e^eps, Lz = Lz0 e^-eps, Ly fixed ($n rows, $m)"
+lt "$mv" 1e-13; ok $? "d2: volume fraction constant ($mv)"
+gt "$emax" 0.039 && le "$emax" 0.04; ok $? "d2: largest eps $emax close to 0.04"
+near_abs "$last" 0 1e-12; ok $? "d2: back to Lx0 ($last)"
+run "$G" dem $small --nu 0.68 --protocol d3 --strain 0.04 --rate 1e-2 --load-only --every 50
+ok $rc "d3 loading"
+awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  $c["stage"] == 2 { nu0 = $c["nu"] }
+  $c["stage"] == 4 { if ($c["Lx"] != $c["Ly"]) bad++; d = $c["nu"] / nu0 - 1; if (d < 0) d = -d; if (d > mv) mv = d; e = $c["eps"] }
+  END { printf "%d %.3g %.17g\n", bad, mv, e }' "$TMPD/out" >"$TMPD/d3.chk"
+read bad mv e <"$TMPD/d3.chk"
+[ "$bad" = 0 ] && lt "$mv" 1e-13; ok $? "d3: Lx = Ly, volume constant ($mv)"
+near "$e" 0.04 1e-12; ok $? "d3 --load-only ends at eps = 0.04 ($e)"
+# cyclic pure shear, two cycles of a triangle wave: eps in [-A, A], back to L0
+run "$G" dem $small --nu 0.68 --protocol cyclic --cycles 2 --wave linear --strain 0.02 --rate 1e-2 --every 10
+ok $rc "cyclic pure shear, 2 cycles"
+lo=$(column eps "$TMPD/out" | sort -g | head -1); hi=$(column eps "$TMPD/out" | sort -g | tail -1)
+ge "$hi" 0.019 && le "$hi" 0.02 && le "$lo" -0.019 && ge "$lo" -0.02; ok $? "cyclic: eps from $lo to $hi"
+st=$(column stage "$TMPD/out" | tail -1); ez=$(column ezz "$TMPD/out" | tail -1)
+[ "$st" = 5 ] && near_abs "$ez" 0 1e-14; ok $? "cyclic: stage 5, ends at Lz0 ($ez)"
+# triaxial: z compressed, x and y at the target held by the servo
+run "$G" dem $small --nu 0.72 --protocol triaxial --strain 0.03 --rate 1e-2 --load-only --pressure 2000 --every 50
+ok $rc "triaxial test"
+grep -q "^# triaxial: sigma_xx = sigma_yy = 2000 held" "$TMPD/out"; ok $? "triaxial: the target in the provenance"
+lx=$(column Lx "$TMPD/out" | tail -1); lx0=$(column Lx "$TMPD/out" | sed -n 2p)
+[ "$lx" != "$lx0" ]; ok $? "triaxial: the servo moves x ($lx0 -> $lx)"
+# pressure: the servo takes the packing to --pressure
+run "$G" dem $small --nu 0.66 --protocol pressure --pressure 300 --servo-time 1500 --every 20
+ok $rc "pressure protocol"
+pm=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  $c["stage"] == 7 { p[n++] = $c["p"] } END { for (k = int(n / 2); k < n; k++) { s += p[k]; m++ } printf "%.6g", s / m }' "$TMPD/out")
+near "$pm" 300 0.05; ok $? "pressure: mean p of the second half of the servo stage $pm = 300 (5 %)"
+run "$G" dem --protocol pressure
+[ $rc -eq 2 ] && grep -q "needs --pressure" "$TMPD/err"; ok $? "pressure without --pressure: exit 2"
+run "$G" dem --protocol d4
+[ $rc -eq 2 ]; ok $? "--protocol d4: exit 2"
+run "$G" dem --protocol d2 --load-only --cycles 2
+[ $rc -eq 2 ]; ok $? "--load-only with --cycles 2: exit 2"
+run "$G" dem --wave square
+[ $rc -eq 2 ]; ok $? "--wave square: exit 2"
+
 # --restitution: g_n = -2 ln(e) sqrt(m* k/(pi^2 + ln^2 e)) of the smallest
 # pair (w = 1: all pairs, m* = m/2), written in the provenance
 run "$G" dem -n 8 -w 1 --nu0 0.05 --protocol gas --steps 1 --restitution 0.8
