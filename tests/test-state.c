@@ -636,6 +636,179 @@ columns(void)
   gn_snapshot_free(&s);
 }
 
+/* ---- the strain of the box (gn_state_strain) ----------------------------
+ * Boxes of known deformation against closed forms derived by hand:
+ * stretches of an orthogonal box give ln(L0/L) per axis; an affine simple
+ * shear F = I + g e_x e_z (tilt xz = g Lz) has F F^T with eigenvalues
+ * 1 + g^2/2 +- g sqrt(1 + g^2/4) = exp(+-2 asinh(g/2)) and principal axes
+ * at tan(2 theta) = 2/g in the x-z plane, so -ln V has
+ *   e_xz = -asinh(g/2)/sqrt(1 + g^2/4),
+ *   e_xx = -e_zz = -(g/2) asinh(g/2)/sqrt(1 + g^2/4),  e_yy = 0. */
+static gn_box
+obox(double lx, double ly, double lz)
+{
+  gn_box b;
+  memset(&b, 0, sizeof b);
+  /* lo = 0: hi - lo = L exactly, so that the references below are the
+   * closed forms of the lengths as given */
+  b.hi[0] = b.lo[0] + lx;
+  b.hi[1] = b.lo[1] + ly;
+  b.hi[2] = b.lo[2] + lz;
+  return b;
+}
+
+static void
+strain_case(const char *name, const gn_box *ref, const gn_box *cur,
+            const double want[6], double ev, double ed, double rel, double abs)
+{
+  gn_state st;
+  memset(&st, 0, sizeof st);
+  st.box = *cur;
+  int rc = gn_state_strain(&st, ref, NULL);
+  tap_ok(rc == GN_OK && (st.done & GN_STATE_WANT_STRAIN), "%s: strain computed",
+         name);
+  static const char *comp[6] = { "exx", "eyy", "ezz", "exy", "exz", "eyz" };
+  int ok = 1;
+  for (int k = 0; k < 6; k++)
+    if (!(fabs(st.strain[k] - want[k]) <= abs + rel * fabs(want[k]))) {
+      tap_diag("%s: %s = %.17g, expected %.17g", name, comp[k], st.strain[k],
+               want[k]);
+      ok = 0;
+    }
+  tap_ok(ok, "%s: the six components", name);
+  char what[128];
+  snprintf(what, sizeof what, "%s: eps_v", name);
+  tap_near(st.eps_v, ev, rel, abs, what);
+  snprintf(what, sizeof what, "%s: eps_dev", name);
+  tap_near(st.eps_dev, ed, rel, abs, what);
+  /* the registry reads the same fields */
+  size_t k;
+  tap_ok(gn_state_column_find("eps_dev", &k) == GN_OK
+             && gn_state_column_value(&st, k) == st.eps_dev
+             && gn_state_column_find("ezz", &k) == GN_OK
+             && gn_state_column_value(&st, k) == st.strain[2],
+         "%s: columns eps_dev and ezz", name);
+}
+
+static void
+strain(void)
+{
+  gn_box r = obox(2, 3, 4);
+  /* uniaxial compression along z by 10 %: e_zz = ln(1/0.9) = eps_v =
+   * eps_dev (sqrt(3 J2) of (0, 0, e) is |e|, the sign of e_zz - 0) */
+  double ezz = -log(0.9);
+  gn_box b = obox(2, 3, 4 * 0.9);
+  double u[6] = { 0, 0, ezz, 0, 0, 0 };
+  strain_case("uniaxial 10 %", &r, &b, u, ezz, ezz, 4 * DBL_EPSILON, 0);
+  /* isotropic compression by 5 %: e = -ln 0.95 on each axis, eps_dev 0 */
+  double ei = -log(0.95);
+  b = obox(2 * 0.95, 3 * 0.95, 4 * 0.95);
+  double iso[6] = { ei, ei, ei, 0, 0, 0 };
+  strain_case("isotropic 5 %", &r, &b, iso, 3 * ei, 0, 8 * DBL_EPSILON, 1e-16);
+  /* D2 (kumar-2014 Sec. 3.4): x stretched by e^a, z shortened by e^-a:
+   * (-a, 0, a), eps_v 0, eps_dev = +sqrt(3) a */
+  double a = 0.07;
+  b = obox(2 * exp(a), 3, 4 * exp(-a));
+  double d2[6] = { -a, 0, a, 0, 0, 0 };
+  /* (the three logarithms of the rounded lengths sum to 0 within a few
+   * 1e-16) */
+  strain_case("D2", &r, &b, d2, 0, sqrt(3.0) * a, 1e-14, 4e-16);
+  /* D3: x, y stretched by e^(a/2), z shortened by e^-a: eps_dev = +1.5 a */
+  b = obox(2 * exp(0.5 * a), 3 * exp(0.5 * a), 4 * exp(-a));
+  double d3[6] = { -a / 2, -a / 2, a, 0, 0, 0 };
+  strain_case("D3", &r, &b, d3, 0, 1.5 * a, 1e-14, 4e-16);
+  /* bounds away from 0: L = hi - lo rounds (|lo| = 10: within 2e-15) */
+  gn_box rl = r, bl = obox(2, 3, 4 * 0.9);
+  for (int k = 0; k < 3; k++) {
+    rl.lo[k] -= 10;
+    rl.hi[k] -= 10;
+    bl.lo[k] -= 10;
+    bl.hi[k] -= 10;
+  }
+  strain_case("uniaxial, lo = -10", &rl, &bl, u, ezz, ezz, 0, 2e-15);
+  /* uniaxial extension: e_zz < 0, eps_dev < 0 (the uniaxial sign) */
+  b = obox(2, 3, 4 * 1.2);
+  double ext[6] = { 0, 0, -log(1.2), 0, 0, 0 };
+  strain_case("extension", &r, &b, ext, -log(1.2), -log(1.2), 4 * DBL_EPSILON,
+              0);
+  /* a tiny strain keeps its digits: Lz = 4 (1 - 2^-40), e = -log1p(-2^-40)
+   * (L0 - L exact), not a difference of logarithms near 1 */
+  double t = ldexp(1.0, -40);
+  b = obox(2, 3, 4 * (1 - t));
+  double tiny[6] = { 0, 0, -log1p(-t), 0, 0, 0 };
+  strain_case("tiny 2^-40", &r, &b, tiny, -log1p(-t), -log1p(-t),
+              4 * DBL_EPSILON, 0);
+  /* simple shear, tilt xz = g Lz (closed form above) */
+  for (int k = 0; k < 2; k++) {
+    double g = k == 0 ? 0.3 : 1e-9;
+    b = obox(2, 3, 4);
+    b.xz = g * 4;
+    double h = asinh(0.5 * g) / sqrt(1 + 0.25 * g * g);
+    double sh[6] = { -0.5 * g * h, 0, 0.5 * g * h, 0, -h, 0 };
+    /* eps_dev: sqrt(3 J2) of the deviator (sh is traceless), sign of
+     * e_zz - e_xx/2 > 0 */
+    double j2 = 0.5 * (sh[0] * sh[0] + sh[2] * sh[2]) + sh[4] * sh[4];
+    char name[64];
+    snprintf(name, sizeof name, "simple shear g = %g", g);
+    strain_case(name, &r, &b, sh, 0, sqrt(3 * j2), 1e-12, 1e-16 * g);
+  }
+  /* a tilted reference: the same box is no strain; the box scaled by s in
+   * every edge (tilts too) is -ln s I, whatever the tilt */
+  gn_box rt = obox(2, 3, 4);
+  rt.xy = 0.4;
+  rt.xz = -0.7;
+  rt.yz = 0.25;
+  double zero[6] = { 0, 0, 0, 0, 0, 0 };
+  strain_case("tilted, unchanged", &rt, &rt, zero, 0, 0, 0, 1e-16);
+  double sc = 0.97;
+  b = obox(2 * sc, 3 * sc, 4 * sc);
+  b.xy = 0.4 * sc;
+  b.xz = -0.7 * sc;
+  b.yz = 0.25 * sc;
+  double es = -log(sc);
+  double scaled[6] = { es, es, es, 0, 0, 0 };
+  strain_case("tilted, scaled", &rt, &b, scaled, 3 * es, 0, 1e-13, 1e-15);
+
+  /* errors: no reference, a flat box */
+  gn_state st;
+  memset(&st, 0, sizeof st);
+  st.box = obox(2, 3, 4);
+  st.done = GN_STATE_WANT_STRAIN;
+  tap_ok(gn_state_strain(&st, NULL, NULL) == GN_EDOM && isnan(st.eps_v)
+             && isnan(st.strain[2]) && !(st.done & GN_STATE_WANT_STRAIN),
+         "strain without a reference: GN_EDOM, NaN, the bit cleared");
+  st.box.hi[2] = st.box.lo[2];
+  tap_ok(gn_state_strain(&st, &r, NULL) == GN_EDOM && isnan(st.eps_dev),
+         "strain of a flat box: GN_EDOM, NaN");
+
+  /* through gn_state_compute: NaN without strain_ref, values with it, a
+   * bad reference is GN_EINVAL */
+  gn_snapshot s;
+  pair_snapshot(&s, 3);
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.want = GN_STATE_WANT_STRAIN;
+  compute(&s, &o, &st);
+  size_t kv, kl;
+  gn_state_column_find("eps_v", &kv);
+  gn_state_column_find("Lz", &kl);
+  tap_ok(isnan(gn_state_column_value(&st, kv))
+             && gn_state_column_value(&st, kl) == 5,
+         "compute without strain_ref: eps_v nan, Lz = 5");
+  gn_box big = s.box;
+  big.hi[2] += 1; /* Lz0 = 6 */
+  o.strain_ref = &big;
+  compute(&s, &o, &st);
+  tap_near(gn_state_column_value(&st, kv), log(6.0 / 5.0), 2 * DBL_EPSILON, 0,
+           "compute with strain_ref: eps_v = ln(6/5)");
+  big.hi[0] = big.lo[0];
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  tap_ok(gn_state_compute(&s, &o, &work, &st, &e) == GN_EINVAL,
+         "a flat reference box: GN_EINVAL");
+  gn_snapshot_free(&s);
+}
+
 int
 main(void)
 {
@@ -648,6 +821,7 @@ main(void)
   across();
   cascade();
   walls_and_more();
+  strain();
   gn_state_work_free(&work);
   (void)tap_ulps;
   (void)tap_skip;

@@ -17,13 +17,19 @@
 /* At most this many columns (gn_state_column_count() is checked). */
 #define MAXCOLS 256
 
+/* The reference box of the strain columns. */
+enum { REF_FIRST = 0, REF_STEP = 1, REF_FILE = 2 };
+
 typedef struct {
   cli_output out;
-  cli_loop loop;        /* the dump options and FILE operands */
-  gn_state_opts st;     /* with --k, --axis, --mode */
-  const char *only;     /* --only NAMES */
-  int list;             /* --list-columns */
-  size_t cols[MAXCOLS]; /* the columns to print (gn_state_column indices) */
+  cli_loop loop;          /* the dump options and FILE operands */
+  gn_state_opts st;       /* with --k, --axis, --mode */
+  const char *only;       /* --only NAMES */
+  const char *strain_ref; /* --strain-ref STEP|FILE */
+  int ref_kind;           /* REF_FIRST, REF_STEP, REF_FILE */
+  long ref_step;          /* REF_STEP */
+  int list;               /* --list-columns */
+  size_t cols[MAXCOLS];   /* the columns to print (gn_state_column indices) */
   size_t ncols;
 } state_opts;
 
@@ -62,6 +68,9 @@ usage(FILE *fp)
       "                         a,b,c [z]\n"
       "      --mode M           sign convention of sqdev, Fqdev: uniaxial,\n"
       "                         deviatoric or general [uniaxial]\n"
+      "      --strain-ref REF   reference box of the strain columns: a step\n"
+      "                         of the input (an integer) or the first\n"
+      "                         snapshot of a dump FILE [the first snapshot]\n"
       "\n"
       "Output:\n" CLI_OUTPUT_HELP "\n"
       "Columns and equations: man granum-state.\n",
@@ -80,7 +89,8 @@ enum {
   OPT_K,
   OPT_TENSION,
   OPT_AXIS,
-  OPT_MODE
+  OPT_MODE,
+  OPT_STRAIN_REF
 };
 
 /* Returns -1 to continue, or an exit status. */
@@ -102,6 +112,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           { "tension-positive", no_argument, NULL, OPT_TENSION },
           { "axis", required_argument, NULL, OPT_AXIS },
           { "mode", required_argument, NULL, OPT_MODE },
+          { "strain-ref", required_argument, NULL, OPT_STRAIN_REF },
           { NULL, 0, NULL, 0 } };
   int opt;
   long l;
@@ -171,6 +182,16 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
         cli_usage(c, "--mode: '%s' is not uniaxial, deviatoric or general",
                   optarg);
       break;
+    case OPT_STRAIN_REF:
+      /* an integer is a step (a file so named: ./NAME) */
+      o->strain_ref = optarg;
+      if (cli_parse_long(optarg, &o->ref_step) == 0)
+        o->ref_kind = REF_STEP;
+      else if (optarg[0])
+        o->ref_kind = REF_FILE;
+      else
+        cli_usage(c, "--strain-ref: empty (a step or a dump file)");
+      break;
     default:
       c->nerrors++;
       break;
@@ -213,28 +234,23 @@ typedef struct {
   long nsnap;      /* snapshots computed */
   long nall;       /* of which the rattler rule removed every particle */
   long first_step; /* the step of the first of those */
+  int have_ref;    /* the strain's reference box is known */
+  gn_box ref;
+  long ref_step; /* the step it came from */
+  /* --strain-ref STEP: the states read before that step, kept until it
+   * comes (their strain needs its box) */
+  gn_state *pending;
+  size_t npending, cap;
 } row_job;
 
-/* The row of one snapshot (a cli_loop_fn). */
 static int
-state_row(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
-          gn_errctx *e)
+print_row(row_job *job, const gn_state *st, gn_errctx *e)
 {
-  (void)pos;
-  row_job *job = user;
   const state_opts *o = job->o;
   gn_table_writer *w = job->w;
-  gn_state st;
-  int rc = gn_state_compute(s, &o->st, job->work, &st, e);
-  if (rc != GN_OK)
-    return rc;
-  job->nsnap++;
-  if ((o->st.want & GN_STATE_WANT_RATTLERS)
-      && (st.flags & GN_STATE_FLAG_NO_RATTLER_FREE) && job->nall++ == 0)
-    job->first_step = s->step;
   for (size_t k = 0; k < o->ncols; k++) {
     const gn_state_column *col = gn_state_column_get(o->cols[k]);
-    double v = gn_state_column_value(&st, o->cols[k]);
+    double v = gn_state_column_value(st, o->cols[k]);
     if (col->integer)
       gn_table_cell_long(w, (long)v);
     else
@@ -244,6 +260,94 @@ state_row(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
     return gn_error_set(e, GN_EIO, o->out.output ? o->out.output : "<stdout>",
                         0, "write error");
   return GN_OK;
+}
+
+/* The reference is known: the kept states get their strain and rows. */
+static int
+flush_pending(row_job *job, gn_errctx *e)
+{
+  int rc = GN_OK;
+  for (size_t k = 0; k < job->npending && rc == GN_OK; k++) {
+    gn_state_strain(&job->pending[k], &job->ref, &job->o->st.tensor);
+    rc = print_row(job, &job->pending[k], e);
+  }
+  job->npending = 0;
+  return rc;
+}
+
+/* The row of one snapshot (a cli_loop_fn). */
+static int
+state_row(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
+          gn_errctx *e)
+{
+  (void)pos;
+  row_job *job = user;
+  const state_opts *o = job->o;
+  int strain = (o->st.want & GN_STATE_WANT_STRAIN) != 0, rc;
+  if (strain && !job->have_ref
+      && (o->ref_kind == REF_FIRST
+          || (o->ref_kind == REF_STEP && s->step == o->ref_step))) {
+    job->ref = s->box;
+    job->ref_step = s->step;
+    job->have_ref = 1;
+    if ((rc = flush_pending(job, e)) != GN_OK)
+      return rc;
+  }
+  gn_state_opts so = o->st;
+  so.strain_ref = job->have_ref ? &job->ref : NULL;
+  gn_state st;
+  if ((rc = gn_state_compute(s, &so, job->work, &st, e)) != GN_OK)
+    return rc;
+  job->nsnap++;
+  if ((o->st.want & GN_STATE_WANT_RATTLERS)
+      && (st.flags & GN_STATE_FLAG_NO_RATTLER_FREE) && job->nall++ == 0)
+    job->first_step = s->step;
+  if (strain && !job->have_ref) {
+    if (job->npending == job->cap) {
+      size_t cap = job->cap ? 2 * job->cap : 64;
+      gn_state *p = realloc(job->pending, cap * sizeof *p);
+      if (!p)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      job->pending = p;
+      job->cap = cap;
+    }
+    job->pending[job->npending++] = st;
+    return GN_OK;
+  }
+  return print_row(job, &st, e);
+}
+
+/* --strain-ref FILE: the box of its first snapshot, read with the input
+ * options (a single-file format: a LAMMPS pair of dumps names its step
+ * instead). */
+static int
+read_ref(const cli_ctx *c, const state_opts *o, gn_box *box)
+{
+  gn_io_reader_opts in = o->loop.in;
+  in.path = o->strain_ref;
+  in.path2 = NULL;
+  gn_io_reader *rd = NULL;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  int rc = gn_io_reader_open(&rd, &in, &e);
+  if (rc == GN_OK)
+    rc = gn_io_reader_next(rd, &s, &e);
+  if (rc == GN_OK)
+    *box = s.box;
+  else {
+    if (!e.file[0])
+      snprintf(e.file, sizeof e.file, "%s", o->strain_ref);
+    char msg[sizeof e.msg];
+    snprintf(msg, sizeof msg, "--strain-ref: %.*s", (int)sizeof msg - 20,
+             e.msg);
+    memcpy(e.msg, msg, sizeof msg);
+    cli_input_error(c, &e);
+  }
+  gn_io_reader_close(&rd);
+  gn_snapshot_free(&s);
+  return rc;
 }
 
 int
@@ -269,6 +373,11 @@ main_state(int argc, char **argv)
   for (size_t k = 0; k < o.ncols; k++)
     o.st.want |= gn_state_column_get(o.cols[k])->want;
 
+  gn_box ref_box;
+  memset(&ref_box, 0, sizeof ref_box);
+  int strain = (o.st.want & GN_STATE_WANT_STRAIN) != 0;
+  if (strain && o.ref_kind == REF_FILE && read_ref(&c, &o, &ref_box) != GN_OK)
+    return CLI_EXIT_INPUT;
   gn_table_writer *w = cli_table_open(&c, &o.out);
   if (!w)
     return CLI_EXIT_INPUT;
@@ -292,6 +401,20 @@ main_state(int argc, char **argv)
   if (o.loop.in.dedup)
     gn_table_comment(w, "contacts: --dedup: a pair listed twice in a "
                         "snapshot is kept once (its first listing)");
+  if (strain) {
+    char ref[600];
+    if (o.ref_kind == REF_FILE)
+      snprintf(ref, sizeof ref, "the first snapshot of %s", o.strain_ref);
+    else if (o.ref_kind == REF_STEP)
+      snprintf(ref, sizeof ref, "the snapshot at step %ld", o.ref_step);
+    else
+      snprintf(ref, sizeof ref, "the first snapshot of the input");
+    gn_table_comment(w,
+                     "strain: true (Hencky) strain -ln V of the box against "
+                     "%s, compression positive; eps_v = ln(V0/V); eps_dev = "
+                     "Fsgn sqrt(3 J2) (the sign mode above)",
+                     ref);
+  }
   gn_table_comment(w, "units: lengths, forces and times of the dump; "
                       "stress force/length^2; angles degrees");
   const char *names[MAXCOLS];
@@ -301,10 +424,31 @@ main_state(int argc, char **argv)
 
   gn_state_work work;
   memset(&work, 0, sizeof work);
-  row_job job = { &o, w, &work, 0, 0, 0 };
+  row_job job;
+  memset(&job, 0, sizeof job);
+  job.o = &o;
+  job.w = w;
+  job.work = &work;
+  if (o.ref_kind == REF_FILE) {
+    job.ref = ref_box;
+    job.have_ref = 1;
+  }
   o.loop.table = w;
   int status = cli_loop_run(&c, &o.loop, state_row, &job);
   gn_state_work_free(&work);
+  free(job.pending);
+  if (status == CLI_EXIT_OK && strain && !job.have_ref) {
+    /* --strain-ref STEP never came: no row is printed without its strain */
+    cli_error(&c,
+              "--strain-ref %ld: no snapshot at that step in the input "
+              "(%ld snapshots read)",
+              o.ref_step, job.nsnap);
+    gn_table_comment(w,
+                     "incomplete: --strain-ref %ld: no snapshot at that step "
+                     "(%ld snapshots read, no row printed)",
+                     o.ref_step, job.nsnap);
+    status = CLI_EXIT_INPUT;
+  }
   if (job.nall > 0) {
     /* the default rule is the frictionless one (Kumar et al. 2014 sec. 2.1:
      * a frictionless sphere is held by 4 contacts); a frictional packing

@@ -82,7 +82,9 @@ enum {
   GN_STATE_WANT_SIGMA_DEC = 1u << 8,     /* decomposition of the stress */
   GN_STATE_WANT_FABRIC_DEC = 1u << 9,    /* ... of the fabric of Eq. 16 */
   GN_STATE_WANT_FABRIC_V_DEC = 1u << 10, /* ... of the fabric of Eq. 15 */
-  GN_STATE_WANT_ALL = (1u << 11) - 1
+  GN_STATE_WANT_STRAIN = 1u << 11,       /* the box's true strain against
+                                            gn_state_opts.strain_ref */
+  GN_STATE_WANT_ALL = (1u << 12) - 1
 };
 
 /* Flag bits of gn_state.flags (the `flags` column of granum-state(1)). */
@@ -113,6 +115,9 @@ typedef struct {
   double k;              /* normal stiffness for pnd; NaN = none [NaN] */
   gn_tensor_opts tensor; /* axis and sign mode of the decompositions
                             [gn_tensor_opts_init] */
+  const gn_box *strain_ref; /* the reference box of the strain (caller's;
+                               must outlive the call); NULL: no strain is
+                               computed, its columns are NaN [NULL] */
 } gn_state_opts;
 
 void gn_state_opts_init(gn_state_opts *o);
@@ -154,6 +159,11 @@ typedef struct {
   double pnd; /* 2 <r> p / k (imole Eq. 21); NaN without k or WANT_NU */
   /* the decompositions of the symmetric parts (all NaN when one fails) */
   gn_tensor_decomp sigma_dec, fabric_dec, fabric_v_dec;
+  gn_box box;       /* the snapshot's box (always copied) */
+  double strain[6]; /* true strain xx yy zz xy xz yz, compression positive
+                       (gn_state_strain) */
+  double eps_v;     /* full volumetric strain ln(V0/V) = tr strain */
+  double eps_dev;   /* Fsgn sqrt(3 J2) of the strain (kumar-2014 Eq. 6) */
 } gn_state;
 
 /* Caller-owned workspace, reused across snapshots (no allocation after the
@@ -190,6 +200,28 @@ int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
 int gn_state_rattlers(const gn_snapshot *s, int cmin, int single_pass,
                       gn_state_work *w, unsigned char *gone, double *n4,
                       double *m4, gn_errctx *e);
+
+/* The true (logarithmic, Hencky) strain of st->box relative to the box
+ * ref, compression positive (the sign of the stress), into st->strain,
+ * st->eps_v, st->eps_dev, and GN_STATE_WANT_STRAIN into st->done.
+ * gn_state_compute calls it when o->strain_ref is set; a program that learns
+ * the reference only later (granum state --strain-ref STEP) calls it on a
+ * kept state.
+ *
+ * With the edge matrices H = [A B C] of gn_box.h (upper triangular: the
+ * lengths on the diagonal, the tilts xy, xz, yz above it), the deformation
+ * gradient from ref to box is F = H H_ref^-1 and the strain is the
+ * Eulerian Hencky strain with the sign turned,
+ *     strain = -ln V = -(1/2) ln(F F^T),
+ * in the frame of the stress.  For orthogonal boxes strain_aa =
+ * ln(L_ref,a / L_a) exactly.  eps_v = tr strain = ln(V_ref/V) (the
+ * "volumetric strain" of kumar-2014 Sec. 2.2 and imole-2014 Sec. III B,
+ * = ln(nu/nu_ref) at fixed particles: gn_model's eps_v); eps_dev = Fsgn
+ * sqrt(3 J2(strain)) with the sign convention of o (NULL: the defaults,
+ * uniaxial along z: sgn(e_zz - (e_xx + e_yy)/2)), gn_model's eps_dev.
+ * Returns GN_OK; GN_EDOM (fields NaN, bit not set) when a length of either
+ * box is not positive and finite, or o is bad. */
+int gn_state_strain(gn_state *st, const gn_box *ref, const gn_tensor_opts *o);
 
 /* ---- Columns: the named quantities of a computed state ------------------
  * The columns of granum-state(1), in its output order, each a number

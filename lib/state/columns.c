@@ -20,6 +20,7 @@
 #define FVDEC GN_STATE_WANT_FABRIC_V_DEC
 #define CLS GN_STATE_WANT_CLASSES
 #define SUB GN_STATE_WANT_SUBNET
+#define STRAIN GN_STATE_WANT_STRAIN
 
 /* name, the bits it needs, unit, meaning (granum-state(1), OUTPUT, says
  * more); in output order. */
@@ -31,6 +32,20 @@
   X(walls, COORD, "1", "of which with a wall")                                 \
   X(open, COORD, "1", "records skipped for a negative overlap")                \
   X(V, 0, "L^3", "box volume")                                                 \
+  X(Lx, 0, "L", "box length hi - lo along x")                                  \
+  X(Ly, 0, "L", "box length along y")                                          \
+  X(Lz, 0, "L", "box length along z")                                          \
+  X(xy, 0, "L", "tilt factor xy of a triclinic box (LAMMPS; 0 orthogonal)")    \
+  X(xz, 0, "L", "tilt factor xz")                                              \
+  X(yz, 0, "L", "tilt factor yz")                                              \
+  X(exx, STRAIN, "1", "true strain -ln V, xx, compression positive")           \
+  X(eyy, STRAIN, "1", "true strain, yy")                                       \
+  X(ezz, STRAIN, "1", "true strain, zz")                                       \
+  X(exy, STRAIN, "1", "true strain, xy")                                       \
+  X(exz, STRAIN, "1", "true strain, xz")                                       \
+  X(eyz, STRAIN, "1", "true strain, yz")                                       \
+  X(eps_v, STRAIN, "1", "volumetric strain ln(V0/V) (kumar-2014 2.2)")         \
+  X(eps_dev, STRAIN, "1", "deviatoric strain, signed (kumar-2014 Eq. 6)")      \
   X(rmean, NU, "L", "mean radius <r>")                                         \
   X(nu, NU, "1", "volume fraction sum V_p / V")                                \
   X(M, COORD, "1", "contacts summed over the particles (2 pairs + walls)")     \
@@ -259,6 +274,11 @@ static const struct {
 } members[] = {
   { COL_time, offsetof(gn_state, time), 0 },
   { COL_V, offsetof(gn_state, volume), 0 },
+  { COL_xy, offsetof(gn_state, box.xy), 0 },
+  { COL_xz, offsetof(gn_state, box.xz), 0 },
+  { COL_yz, offsetof(gn_state, box.yz), 0 },
+  { COL_eps_v, offsetof(gn_state, eps_v), 0 },
+  { COL_eps_dev, offsetof(gn_state, eps_dev), 0 },
   { COL_rmean, offsetof(gn_state, rmean), 0 },
   { COL_nu, offsetof(gn_state, nu), 0 },
   { COL_M, offsetof(gn_state, M), 0 },
@@ -306,6 +326,10 @@ group_value(const gn_state *st, size_t col, int *done)
       memcpy(&v, (const char *)st + members[m].offset, sizeof v);
       return members[m].frac ? frac(v, st->n_strong + st->n_weak) : v;
     }
+  if (in_group(col, COL_Lx, COL_Lz, &k))
+    return st->box.hi[k] - st->box.lo[k];
+  if (in_group(col, COL_exx, COL_eyz, &k))
+    return st->strain[k];
   if (in_group(col, COL_sxx, COL_syz, &k))
     return sym_value(st->sigma, k);
   if (in_group(col, COL_sxx_s, COL_syz_s, &k))

@@ -23,6 +23,7 @@ gn_state_opts_init(gn_state_opts *o)
   o->tension_positive = 0;
   o->k = NAN;
   gn_tensor_opts_init(&o->tensor);
+  o->strain_ref = NULL;
 }
 
 void
@@ -305,6 +306,15 @@ check_opts(const gn_state_opts *o, gn_errctx *e)
   if (!isnan(o->k) && !(o->k > 0 && isfinite(o->k)))
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "the stiffness k must be positive (or NaN)");
+  if (o->strain_ref)
+    for (int a = 0; a < 3; a++) {
+      double L = o->strain_ref->hi[a] - o->strain_ref->lo[a];
+      if (!(L > 0) || !isfinite(L))
+        return gn_error_set(e, GN_EINVAL, NULL, 0,
+                            "the strain's reference box has a length %g "
+                            "that is not positive",
+                            L);
+    }
   return GN_OK;
 }
 
@@ -648,6 +658,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   st->n = s->n;
   st->done = want;
   st->pnd = NAN;
+  st->box = s->box;
   double V = gn_box_volume(&s->box);
   st->volume = V;
   if (!(V > 0) || !isfinite(V))
@@ -688,5 +699,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
               &st->fabric_dec, st);
   if (want & GN_STATE_WANT_FABRIC_V_DEC)
     decompose(st->fabric_v, &o->tensor, 0, &st->fabric_v_dec, st);
+  if (want & GN_STATE_WANT_STRAIN)
+    gn_state_strain(st, o->strain_ref, &o->tensor); /* NaN without a ref */
   return GN_OK;
 }

@@ -250,4 +250,77 @@ run "$GRANUM" state --cmin 2 --single-pass --only N4,Cstar,phi_r "$TMPD/chains.d
 ok $? "--cmin 2 --single-pass: N4 27, C* = 2, phi_r 0, no note, no warning"
 run "$GRANUM" state --only Cstar "$ex"
 ! grep -q '^# note:' "$TMPD/out" && [ ! -s "$TMPD/err" ]; ok $? "no note where rattler-free particles are left"
+# ---- box and strain: boxes of known deformation (closed forms) ----------
+# Two spheres in a box deformed from 10 x 10 x 10: step 0 the reference,
+# 100 uniaxial along z to Lz = 9 (e_zz = ln(10/9)), 200 Lz = 8, 300 back to
+# Lz = 10 (0 again: the true strain returns), 400 isotropic to 9.5 (each
+# e = ln(10/9.5), eps_v = 3 ln(10/9.5), eps_dev 0), 500 D2 Lx = 10.5,
+# Lz = 10/1.05 (e = (-ln 1.05, 0, ln 1.05), eps_v 0, eps_dev sqrt(3) ln 1.05),
+# 600 a tilt xz = 1 on Lz = 10: simple shear g = 0.1, e_xz =
+# -asinh(g/2)/sqrt(1 + g^2/4) (gn_state.h).  The reference values are those
+# closed forms evaluated with Python's decimal module at 40 digits (when the
+# test was written), rounded to 17.
+sbox() { # step lx ly lz [xz]
+  printf 'ITEM: TIMESTEP\n%s\nITEM: BOX pp pp pp\n0 %s\n0 %s\n0 %s\n' "$1" "$2" "$3" "$4"
+  [ -n "$5" ] && printf 'ITEM: TILT xy xz yz\n0 %s 0\n' "$5"
+  printf 'ITEM: PARTICLES 2 id x y z radius\n1 1 1 1 0.6\n2 2 1 1 0.6\n'
+  printf 'ITEM: CONTACTS 1 id1 id2 fx fy fz\n2 1 1 0 0\n'
+}
+{ sbox 0 10 10 10; sbox 100 10 10 9; sbox 200 10 10 8; sbox 300 10 10 10
+  sbox 400 9.5 9.5 9.5; sbox 500 10.5 10 9.523809523809524; sbox 600 10 10 10 1; } > "$TMPD/box.dump"
+cols=step,nu,Lx,Lz,xz,exx,eyy,ezz,exz,eps_v,eps_dev
+run "$GRANUM" state --only $cols "$TMPD/box.dump"
+[ "$rc" -eq 0 ] && [ "$(value step 7 "$TMPD/out")" = 600 ]; ok $? "strain columns: 7 rows"
+near_abs "$(value ezz 1 "$TMPD/out")" 0 0 && near_abs "$(value eps_v 1 "$TMPD/out")" 0 0
+ok $? "the first snapshot is the default reference: strain 0"
+u=0.10536051565782630 # ln(10/9)
+near "$(value ezz 2 "$TMPD/out")" "$u" 4e-16 && near "$(value eps_v 2 "$TMPD/out")" "$u" 4e-16 &&
+  near "$(value eps_dev 2 "$TMPD/out")" "$u" 4e-16 && near_abs "$(value exx 2 "$TMPD/out")" 0 0
+ok $? "uniaxial Lz 10 -> 9: ezz = eps_v = eps_dev = ln(10/9), exx = 0"
+near "$(value eps_dev 3 "$TMPD/out")" 0.22314355131420976 4e-16 # ln(10/8)
+ok $? "Lz = 8: eps_dev = ln(10/8)"
+near_abs "$(value ezz 4 "$TMPD/out")" 0 0 && near_abs "$(value eps_dev 4 "$TMPD/out")" 0 0
+ok $? "back to Lz = 10: the true strain returns to 0"
+near "$(value exx 5 "$TMPD/out")" 0.051293294387550533 4e-16 && # ln(10/9.5)
+  near "$(value eps_v 5 "$TMPD/out")" 0.15387988316265160 4e-16 &&
+  near_abs "$(value eps_dev 5 "$TMPD/out")" 0 1e-17
+ok $? "isotropic 9.5: e = ln(10/9.5) each, eps_v = 3 e, eps_dev 0"
+# (Lz = 9.523809523809524 is 10/1.05 to 16 digits: 1e-15)
+near "$(value exx 6 "$TMPD/out")" -0.048790164169432003 1e-15 && # ln(1.05)
+  near "$(value ezz 6 "$TMPD/out")" 0.048790164169432003 1e-15 &&
+  near_abs "$(value eps_v 6 "$TMPD/out")" 0 4e-16 &&
+  near "$(value eps_dev 6 "$TMPD/out")" 0.084507043251082802 1e-15
+ok $? "D2: e = (-ln 1.05, 0, ln 1.05), eps_v 0, eps_dev = sqrt(3) ln 1.05"
+sh=-0.049916832976982327 # -asinh(0.05)/sqrt(1.0025)
+[ "$(value xz 7 "$TMPD/out")" = 1 ] && near "$(value exz 7 "$TMPD/out")" "$sh" 1e-14 && near_abs "$(value eps_v 7 "$TMPD/out")" 0 0
+ok $? "tilt xz = 1: simple shear 0.1, exz = -asinh(0.05)/sqrt(1.0025), eps_v 0"
+# eps_v = ln(nu/nu0) (the model's definition) from the table's own nu
+awk -F'\t' '/^#/ { next } !h { for (k = 1; k <= NF; k++) c[$k] = k; h = 1; next }
+  !n0 { n0 = $c["nu"] } { printf "%.17g %s\n", log($c["nu"] / n0), $c["eps_v"] }' "$TMPD/out" | near_rows 1e-14 1e-16
+ok $? "eps_v = ln(nu/nu0) on every row"
+grep -q '^# strain: true (Hencky) strain .* the first snapshot of the input, compression positive' "$TMPD/out"
+ok $? "the table names the strain's measure, reference and sign"
+# --strain-ref STEP: the rows before it come out after it is read, in order
+run "$GRANUM" state --strain-ref 100 --only $cols "$TMPD/box.dump"
+[ "$rc" -eq 0 ] && [ "$(column step "$TMPD/out" | tr '\n' ' ')" = "0 100 200 300 400 500 600 " ] &&
+  near "$(value ezz 1 "$TMPD/out")" "-$u" 4e-16 && near_abs "$(value ezz 2 "$TMPD/out")" 0 0 &&
+  near "$(value ezz 3 "$TMPD/out")" 0.11778303565638345 4e-16 # ln(9/8)
+ok $? "--strain-ref 100: rows in order, ezz = -ln(10/9), 0, ln(9/8)"
+grep -q 'against the snapshot at step 100' "$TMPD/out"; ok $? "--strain-ref STEP named in the table"
+run "$GRANUM" state --strain-ref 150 --only $cols "$TMPD/box.dump"
+[ "$rc" -eq 1 ] && grep -q '^granum state: --strain-ref 150: no snapshot at that step' "$TMPD/err" &&
+  ! grep -q '^[0-9]' "$TMPD/out" && tail -n 1 "$TMPD/out" | grep -q '^# incomplete:'
+ok $? "--strain-ref STEP not in the input: exit 1, no row, '# incomplete:'"
+# --strain-ref FILE: the first snapshot of another dump
+sbox 7 10 10 8 > "$TMPD/ref.dump"
+run "$GRANUM" state --strain-ref "$TMPD/ref.dump" --only $cols "$TMPD/box.dump"
+[ "$rc" -eq 0 ] && near "$(value ezz 1 "$TMPD/out")" -0.22314355131420976 4e-16 && # ln(8/10)
+  near_abs "$(value ezz 3 "$TMPD/out")" 0 0
+ok $? "--strain-ref FILE: Lz0 = 8 from its first snapshot"
+run "$GRANUM" state --strain-ref "$TMPD/nothere.dump" --only $cols "$TMPD/box.dump"
+[ "$rc" -eq 1 ] && grep -q 'nothere.dump.*--strain-ref' "$TMPD/err" && [ ! -s "$TMPD/out" ]
+ok $? "--strain-ref FILE missing: exit 1, the file named, no table"
+run "$GRANUM" state --only step,Lz,p "$TMPD/box.dump"
+! grep -q '^# strain:' "$TMPD/out"; ok $? "no strain column asked: no strain line"
+
 done_testing
