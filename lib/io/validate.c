@@ -229,6 +229,17 @@ idof(const gn_snapshot *s, size_t k)
   return k == GN_SNAPSHOT_NO_PARTICLE ? -1 : s->id[k];
 }
 
+/* "contact A-B" or "contact A-wall" into buf. */
+static const char *
+pair_name(char *buf, size_t len, long a, long b, int wall)
+{
+  if (wall)
+    snprintf(buf, len, "contact %ld-wall", a);
+  else
+    snprintf(buf, len, "contact %ld-%ld", a, b);
+  return buf;
+}
+
 static int
 check_contacts(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 {
@@ -243,15 +254,15 @@ check_contacts(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
     if (i == j)
       return fail(r, GNI_LOC_CONTACT, c, e,
                   "contact of particle %ld with itself", a);
+    /* the pair is named only in a message (an snprintf on every contact
+     * was a third of the reader's time) */
     char pair[64];
-    if (j == GN_SNAPSHOT_NO_PARTICLE)
-      snprintf(pair, sizeof pair, "contact %ld-wall", a);
-    else
-      snprintf(pair, sizeof pair, "contact %ld-%ld", a, b);
+    int wall = j == GN_SNAPSHOT_NO_PARTICLE;
     long k;
     if ((k = bad_value(s->f + 3 * c, 3)) >= 0)
-      return fail(r, GNI_LOC_CONTACT, c, e, "%s: f%s = %.17g: %s", pair,
-                  axis(k), s->f[3 * c + k], why(s->f[3 * c + k]));
+      return fail(r, GNI_LOC_CONTACT, c, e, "%s: f%s = %.17g: %s",
+                  pair_name(pair, sizeof pair, a, b, wall), axis(k),
+                  s->f[3 * c + k], why(s->f[3 * c + k]));
     static const struct {
       unsigned bit;
       const char *name;
@@ -268,9 +279,9 @@ check_contacts(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
         continue;
       const double *v = arr[q] + (size_t)opt[q].dim * c;
       if ((k = bad_value(v, (size_t)opt[q].dim)) >= 0)
-        return fail(r, GNI_LOC_CONTACT, c, e, "%s: %s%s = %.17g: %s", pair,
-                    opt[q].name, opt[q].dim == 3 ? axis(k) : "", v[k],
-                    why(v[k]));
+        return fail(r, GNI_LOC_CONTACT, c, e, "%s: %s%s = %.17g: %s",
+                    pair_name(pair, sizeof pair, a, b, wall), opt[q].name,
+                    opt[q].dim == 3 ? axis(k) : "", v[k], why(v[k]));
     }
   }
   return GN_OK;
