@@ -23,11 +23,15 @@ enum { GNI_LOC_SNAPSHOT, GNI_LOC_PARTICLE, GNI_LOC_CONTACT };
 
 /* Work memory of the validation layer, kept between snapshots. */
 typedef struct {
-  size_t *slot; /* open addressing: particle indices (ids) */
+  size_t *slot; /* ids: a direct table over a compact id range, else open
+                   addressing (particle indices) */
   size_t slot_cap;
-  uint64_t *pair;  /* open addressing: contact pairs (i << 32 | j) */
-  size_t *pair_at; /* the contact of each pair slot */
-  size_t pair_cap;
+  /* pairs: the contacts grouped by their lower particle index (a stable
+   * counting sort, CSR), and per particle the last group that named it */
+  size_t *start, *list, *stamp, *first;
+  size_t nstart_cap, list_cap;
+  unsigned char *dup; /* per contact: a later listing of a pair */
+  size_t dup_cap;
 } gni_io_check;
 
 struct gn_io_reader {

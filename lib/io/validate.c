@@ -35,8 +35,11 @@ void
 gni_io_check_free(gni_io_check *c)
 {
   free(c->slot);
-  free(c->pair_at);
-  free(c->pair);
+  free(c->start);
+  free(c->list);
+  free(c->stamp);
+  free(c->first);
+  free(c->dup);
   memset(c, 0, sizeof *c);
 }
 
@@ -161,6 +164,60 @@ check_box(gn_io_reader *r, const gn_snapshot *s, gn_errctx *e)
   return GN_OK;
 }
 
+/* The first particle (in order) whose id an earlier one has: *second, and
+ * that earlier one *first; 1 when found, 0 when every id is distinct, -1
+ * out of memory.  A direct table when the ids are compact (LAMMPS's 1..N:
+ * sequential access), else open addressing. */
+static int
+dup_id(gni_io_check *c, const gn_snapshot *s, size_t *first, size_t *second)
+{
+  size_t n = s->n;
+  long lo = s->id[0], hi = s->id[0];
+  for (size_t p = 1; p < n; p++) {
+    lo = s->id[p] < lo ? s->id[p] : lo;
+    hi = s->id[p] > hi ? s->id[p] : hi;
+  }
+  /* |id| < 2^53 (checked above): the span is exact in a double */
+  double span = (double)hi - (double)lo + 1;
+  if (span <= 4.0 * (double)n + 1024) {
+    size_t len = (size_t)span;
+    if (len > c->slot_cap) {
+      size_t *t = realloc(c->slot, len * sizeof *t);
+      if (!t)
+        return -1;
+      c->slot = t;
+      c->slot_cap = len;
+    }
+    memset(c->slot, 0xff, len * sizeof *c->slot); /* GN_SNAPSHOT_NO_PARTICLE */
+    for (size_t p = 0; p < n; p++) {
+      size_t *q = &c->slot[s->id[p] - lo];
+      if (*q != GN_SNAPSHOT_NO_PARTICLE) {
+        *first = *q;
+        *second = p;
+        return 1;
+      }
+      *q = p;
+    }
+    return 0;
+  }
+  if (table(&c->slot, &c->slot_cap, n) != GN_OK)
+    return -1;
+  size_t mask = c->slot_cap - 1;
+  for (size_t p = 0; p < n; p++) {
+    size_t q = mix((uint64_t)s->id[p], mask);
+    while (c->slot[q] != GN_SNAPSHOT_NO_PARTICLE) {
+      if (s->id[c->slot[q]] == s->id[p]) {
+        *first = c->slot[q];
+        *second = p;
+        return 1;
+      }
+      q = (q + 1) & mask;
+    }
+    c->slot[q] = p;
+  }
+  return 0;
+}
+
 static int
 check_particles(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 {
@@ -196,29 +253,21 @@ check_particles(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
                   s->mass[p]);
   }
   /* distinct ids: the second listing is the one reported */
-  gni_io_check *c = &r->check;
-  if (table(&c->slot, &c->slot_cap, n) != GN_OK)
+  size_t first, second;
+  int found = dup_id(&r->check, s, &first, &second);
+  if (found < 0)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  size_t mask = c->slot_cap - 1;
-  for (size_t p = 0; p < n; p++) {
-    size_t q = mix((uint64_t)s->id[p], mask);
-    while (c->slot[q] != GN_SNAPSHOT_NO_PARTICLE) {
-      size_t first = c->slot[q];
-      if (s->id[first] == s->id[p]) {
-        gni_io_loc at;
-        memset(&at, 0, sizeof at);
-        r->locate(r->state, GNI_LOC_PARTICLE, first, &at);
-        char where[128] = "";
-        if (at.line > 0)
-          snprintf(where, sizeof where, " (first at line %ld)", at.line);
-        else if (at.object[0])
-          snprintf(where, sizeof where, " (first at %s)", at.object);
-        return fail(r, GNI_LOC_PARTICLE, p, e,
-                    "particle id %ld appears twice%s", s->id[p], where);
-      }
-      q = (q + 1) & mask;
-    }
-    c->slot[q] = p;
+  if (found) {
+    gni_io_loc at;
+    memset(&at, 0, sizeof at);
+    r->locate(r->state, GNI_LOC_PARTICLE, first, &at);
+    char where[128] = "";
+    if (at.line > 0)
+      snprintf(where, sizeof where, " (first at line %ld)", at.line);
+    else if (at.object[0])
+      snprintf(where, sizeof where, " (first at %s)", at.object);
+    return fail(r, GNI_LOC_PARTICLE, second, e,
+                "particle id %ld appears twice%s", s->id[second], where);
   }
   return GN_OK;
 }
@@ -287,52 +336,112 @@ check_contacts(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   return GN_OK;
 }
 
+/* Make room for n entries of *p (kept between snapshots). */
+static int
+reserve(void **p, size_t *cap, size_t n, size_t elem)
+{
+  if (n <= *cap)
+    return GN_OK;
+  if (n > SIZE_MAX / elem)
+    return GN_ENOMEM;
+  void *q = realloc(*p, n * elem);
+  if (!q)
+    return GN_ENOMEM;
+  *p = q;
+  *cap = n;
+  return GN_OK;
+}
+
 /* Each particle pair once: (i, j) and (j, i) are the same pair.  Wall
- * contacts are not compared (a particle may touch several walls). */
+ * contacts are not compared (a particle may touch several walls).  The
+ * contacts are grouped by their lower particle index a (a stable counting
+ * sort: within a group in the order read); in group a, a partner b met
+ * before in the same group is a pair listed again.  Dump writers list the
+ * contacts particle by particle, so the passes run through memory in
+ * order (a hash table of the pairs cost a cache miss per contact). */
 static int
 check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 {
-  size_t m = s->m;
+  size_t m = s->m, n = s->n;
   gni_io_check *c = &r->check;
-  if (table(&c->pair_at, &c->pair_cap, m) != GN_OK)
+  if (m == 0)
+    return GN_OK;
+  int rc = GN_OK;
+  if (n + 1 > c->nstart_cap) {
+    size_t cap = c->nstart_cap;
+    rc = reserve((void **)&c->start, &cap, n + 1, sizeof(size_t));
+    cap = c->nstart_cap;
+    if (rc == GN_OK)
+      rc = reserve((void **)&c->stamp, &cap, n + 1, sizeof(size_t));
+    cap = c->nstart_cap;
+    if (rc == GN_OK)
+      rc = reserve((void **)&c->first, &cap, n + 1, sizeof(size_t));
+    if (rc == GN_OK)
+      c->nstart_cap = n + 1;
+  }
+  if (rc == GN_OK)
+    rc = reserve((void **)&c->list, &c->list_cap, m, sizeof(size_t));
+  if (rc == GN_OK)
+    rc = reserve((void **)&c->dup, &c->dup_cap, m, 1);
+  if (rc != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  size_t mask = c->pair_cap - 1, kept = 0;
-  unsigned h = s->has;
+  size_t *start = c->start, *list = c->list, *stamp = c->stamp;
+  size_t *first = c->first;
+  memset(start, 0, (n + 1) * sizeof *start);
   for (size_t k = 0; k < m; k++) {
     size_t i = s->i[k], j = s->j[k];
-    int dup = 0;
-    if (j != GN_SNAPSHOT_NO_PARTICLE) {
-      size_t a = i < j ? i : j, b = i ^ j ^ a;
-      size_t q
-          = mix(((uint64_t)a << 32) ^ (uint64_t)b ^ ((uint64_t)b >> 32), mask);
-      while (c->pair_at[q] != GN_SNAPSHOT_NO_PARTICLE) {
-        size_t f = c->pair_at[q];
-        size_t fa = s->i[f] < s->j[f] ? s->i[f] : s->j[f];
-        size_t fb = s->i[f] ^ s->j[f] ^ fa;
-        if (fa == a && fb == b) {
-          dup = 1;
-          if (!r->dedup) {
-            gni_io_loc at;
-            memset(&at, 0, sizeof at);
-            r->locate(r->state, GNI_LOC_CONTACT, f, &at);
-            char where[128] = "";
-            if (at.line > 0)
-              snprintf(where, sizeof where, " (first at line %ld)", at.line);
-            else if (at.object[0])
-              snprintf(where, sizeof where, " (first at %s)", at.object);
-            return fail(r, GNI_LOC_CONTACT, k, e,
-                        "contact %ld-%ld listed twice%s: each pair once "
-                        "(--dedup keeps the first listing)",
-                        idof(s, s->i[k]), idof(s, s->j[k]), where);
-          }
-          break;
+    if (j != GN_SNAPSHOT_NO_PARTICLE)
+      start[(i < j ? i : j) + 1]++;
+  }
+  for (size_t p = 0; p < n; p++)
+    start[p + 1] += start[p];
+  size_t *fill = first; /* the fill pointers, then the first listings */
+  memcpy(fill, start, n * sizeof *fill);
+  for (size_t k = 0; k < m; k++) {
+    size_t i = s->i[k], j = s->j[k];
+    if (j != GN_SNAPSHOT_NO_PARTICLE)
+      list[fill[i < j ? i : j]++] = k;
+  }
+  memset(stamp, 0xff, n * sizeof *stamp); /* no group yet */
+  unsigned char *dup = c->dup;
+  memset(dup, 0, m);
+  size_t ndup = 0, bad = GN_SNAPSHOT_NO_PARTICLE, bad_first = 0;
+  for (size_t a = 0; a < n; a++)
+    for (size_t q = start[a]; q < start[a + 1]; q++) {
+      size_t k = list[q], b = s->i[k] ^ s->j[k] ^ a;
+      if (stamp[b] == a) { /* listed before in this group, at first[b] */
+        dup[k] = 1;
+        ndup++;
+        if (k < bad) {
+          bad = k;
+          bad_first = first[b];
         }
-        q = (q + 1) & mask;
+      } else {
+        stamp[b] = a;
+        first[b] = k;
       }
-      if (!dup)
-        c->pair_at[q] = kept; /* the index it will have after compaction */
     }
-    if (dup) {
+  if (ndup == 0)
+    return GN_OK;
+  if (!r->dedup) {
+    /* the first listing (in the order read) that repeats an earlier one */
+    gni_io_loc at;
+    memset(&at, 0, sizeof at);
+    r->locate(r->state, GNI_LOC_CONTACT, bad_first, &at);
+    char where[128] = "";
+    if (at.line > 0)
+      snprintf(where, sizeof where, " (first at line %ld)", at.line);
+    else if (at.object[0])
+      snprintf(where, sizeof where, " (first at %s)", at.object);
+    return fail(r, GNI_LOC_CONTACT, bad, e,
+                "contact %ld-%ld listed twice%s: each pair once "
+                "(--dedup keeps the first listing)",
+                idof(s, s->i[bad]), idof(s, s->j[bad]), where);
+  }
+  unsigned h = s->has;
+  size_t kept = 0;
+  for (size_t k = 0; k < m; k++) {
+    if (dup[k]) {
       r->merged++;
       continue;
     }
