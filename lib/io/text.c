@@ -304,90 +304,71 @@ int
 gni_text_double(char **pp, double *v)
 {
   char *p = *pp, *start = p;
-  int neg = 0;
-  if (*p == '-') {
-    neg = 1;
-    p++;
-  } else if (*p == '+') {
-    p++;
-  }
+  int neg = *p == '-';
+  p += *p == '-' || *p == '+';
+  /* the scan takes up to 19 significant digits, one branch a digit; a
+   * longer mantissa (rare: %.17g prints 17) goes to strtod */
+  char *mant = p;
   uint64_t m = 0;
-  int nd = 0, any = 0, dropped = 0;
-  long long exp10 = 0; /* digit counts of a line of any length */
-  while (*p == '0') {
+  unsigned d;
+  long long exp10 = 0;
+  while (*p == '0')
     p++;
-    any = 1;
+  char *sig = p;
+  while ((d = (unsigned)(*p - '0')) < 10) {
+    m = m * 10 + d;
+    p++;
   }
-  while ((unsigned)(*p - '0') < 10) {
-    unsigned d = (unsigned)(*p - '0');
-    if (nd < 19) {
-      m = m * 10 + d;
-      nd++;
-    } else {
-      exp10++;
-      dropped |= d != 0;
-    }
+  ptrdiff_t nd = p - sig;
+  int dot = *p == '.';
+  if (dot) {
     p++;
-    any = 1;
-  }
-  if (*p == '.') {
-    p++;
-    if (nd == 0)
-      while (*p == '0') {
+    if (nd == 0) {
+      char *z = p;
+      while (*p == '0')
         p++;
-        exp10--;
-        any = 1;
-      }
-    while ((unsigned)(*p - '0') < 10) {
-      unsigned d = (unsigned)(*p - '0');
-      if (nd < 19) {
-        m = m * 10 + d;
-        nd++;
-        exp10--;
-      } else {
-        dropped |= d != 0;
-      }
-      p++;
-      any = 1;
+      exp10 = -(long long)(p - z);
     }
+    char *frac = p;
+    while ((d = (unsigned)(*p - '0')) < 10) {
+      m = m * 10 + d;
+      p++;
+    }
+    nd += p - frac;
+    exp10 -= (long long)(p - frac);
   }
-  if (!any)
+  if (p - mant == dot || nd > 19) /* no digit, or too many for m */
     return slow_double(start, pp, v);
   if (*p == 'e' || *p == 'E') {
     p++;
-    int eneg = 0;
-    if (*p == '-') {
-      eneg = 1;
-      p++;
-    } else if (*p == '+') {
-      p++;
-    }
+    int eneg = *p == '-';
+    p += *p == '-' || *p == '+';
     if ((unsigned)(*p - '0') >= 10)
       return slow_double(start, pp, v);
     long long ex = 0;
-    while ((unsigned)(*p - '0') < 10) {
+    while ((d = (unsigned)(*p - '0')) < 10) {
       if (ex < 100000)
-        ex = ex * 10 + (*p - '0');
+        ex = ex * 10 + d;
       p++;
     }
     exp10 += eneg ? -ex : ex;
   }
-  if (!is_end(*p) || dropped)
+  if (!is_end(*p))
     return slow_double(start, pp, v);
 #if !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0
   /* the fast paths assume that double arithmetic rounds once, to double
    * (not to x87 extended precision first) */
   return slow_double(start, pp, v);
 #endif
-  double d;
+  double x;
   if (m == 0) {
-    d = 0.0;
+    x = 0.0;
   } else if (m <= (UINT64_C(1) << 53) && exp10 >= -22 && exp10 <= 22) {
-    d = (double)m;
-    d = exp10 >= 0 ? d * p10d[exp10] : d / p10d[-exp10];
+    x = (double)m;
+    x = exp10 >= 0 ? x * p10d[exp10] : x / p10d[-exp10];
 #ifdef __SIZEOF_INT128__
   } else if (exp10 >= 0 && exp10 <= 19) {
-    d = (double)((u128)m * p10u[exp10]);
+    x = (double)((u128)m * p10u[exp10]);
   } else if (exp10 < 0 && exp10 >= -21) {
     int k = (int)-exp10;
     u128 D = k <= 19 ? (u128)p10u[k] : (u128)p10u[19] * p10u[k - 19];
@@ -395,12 +376,12 @@ gni_text_double(char **pp, double *v)
     u128 N = (u128)m << s;
     u128 Q = N / D;
     Q |= (N - Q * D) != 0; /* sticky bit: Q >= 2^54 (see io_text.h) */
-    d = (double)Q * pow2neg(s);
+    x = (double)Q * pow2neg(s);
 #endif
   } else {
     return slow_double(start, pp, v);
   }
-  *v = neg ? -d : d;
+  *v = neg ? -x : x;
   *pp = p;
   return 0;
 }
