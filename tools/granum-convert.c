@@ -169,11 +169,16 @@ main_convert(int argc, char **argv)
     cli_input_error(&c, &ec);
     status = cli_exit_status(rc);
   }
-  if (status == CLI_EXIT_OK && o.verbose)
+  if (status == CLI_EXIT_OK && o.verbose) {
     fprintf(stderr,
             "granum convert: %ld snapshots, %zu particles, %zu contacts "
-            "-> %s (%s); %zu repeated contact listings dropped (--dedup)\n",
+            "-> %s (%s)",
             o.loop.nsnap, job.npart, job.ncont, o.output ? o.output : "stdout",
-            gn_io_format_name(o.to), o.loop.merged);
+            gn_io_format_name(o.to));
+    if (o.loop.in.dedup)
+      fprintf(stderr, "; %zu repeated contact listings dropped (--dedup)",
+              o.loop.merged);
+    fputc('\n', stderr);
+  }
   return status;
 }

@@ -1,9 +1,20 @@
 #!/bin/sh
-# examples.sh -- the EXAMPLES of every man page are run: each line of the
-# EXAMPLES section that begins with "$ granum" is a command (man escapes
-# \- and \e undone), run from a scratch directory that holds share/ and
-# tests/data/ of the source tree; it must exit 0.  Every command page must
-# have at least one such example.
+# examples.sh -- the EXAMPLES of every command's man page are run and their
+# output compared with the page (the convention is HACKING's section 11):
+# inside .nf/.fi, a line "$ COMMAND" is run by sh from a scratch directory
+# that holds share/ and tests/data/ of the source tree (a command goes on
+# over lines that end in \e); the lines after it, up to the next "$ " line
+# or .fi, are what it prints -- standard output, then standard error --
+# compared by "numcheck output" (tests/tools/numcheck.c: fields, numbers
+# to the digits shown, "..." for lines left out).  A command shown without
+# output lines must print nothing.  A comment line before the command,
+#   .\" example: exit=N tol=RELTOL needs=PROGRAM fold
+# states another exit status (default 0), a relative tolerance for its
+# numbers (default 1e-12, beside one unit in the last digit shown), a
+# program it needs (the example is skipped, saying so, when it is absent),
+# or that its rows are folded (a line that begins with a blank goes on
+# the row before).
+# Every command page must have at least one example.
 . "$top_srcdir/tests/tools/lib.sh"
 work="$TMPD/work"
 mkdir -p "$work/tests"
@@ -11,26 +22,69 @@ ln -s "$top_srcdir/share" "$work/share"
 ln -s "$top_srcdir/tests/data" "$work/tests/data"
 bindir=$(dirname "$GRANUM")
 
+# man escapes undone in commands and outputs (\e last: \(aq\et is '\t')
+unescape() {
+  sed -e 's/\\-/-/g' -e 's/\\(aq/'"'"'/g' -e 's/\\(ha/^/g' -e 's/\\(dq/"/g' \
+    -e 's/\\(ti/~/g' -e 's/\\&//g' -e 's/\\e/\\/g' "$1" > "$1.u" && mv "$1.u" "$1"
+}
+
 for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit} on {print $1}'); do
   page="$top_srcdir/man/granum-$cmd.1"
   [ -f "$page" ] || continue
-  # a command may go on over lines that end in a backslash (\e in man)
-  awk '/^\.SH/ { on = ($0 ~ /EXAMPLES/); next }
-       on && (cont || /^\$ granum/) {
-         line = $0; if (!cont) sub(/^\$ /, "", line)
-         cont = (line ~ /(\\e|\\\\)$/)
-         if (cont) { sub(/(\\e|\\\\)$/, "", line); printf "%s ", line } else print line
-       }' "$page" |
-    sed -e 's/\\-/-/g' -e 's/\\e/\\/g' -e 's/\\(aq/'"'"'/g' > "$TMPD/ex-$cmd"
-  n=$(wc -l < "$TMPD/ex-$cmd")
+  dir="$TMPD/ex-$cmd"
+  mkdir -p "$dir"
+  awk -v dir="$dir" '
+    function close_ex() { if (cur != "") { close(cur ".cmd"); close(cur ".exp"); close(cur ".opt") } }
+    /^\.SH/ { on = ($0 ~ /EXAMPLES/); nf = 0; next }
+    !on { next }
+    /^\.nf/ { nf = 1; next }
+    /^\.fi/ { nf = 0; close_ex(); cur = ""; cont = 0; next }
+    /^\.\\" example:/ { opts = $0; sub(/^\.\\" example:[ \t]*/, "", opts); next }
+    /^\./ { next }
+    nf && cont {
+      line = $0; cont = (line ~ /\\e$/); if (cont) sub(/\\e$/, "", line)
+      printf "%s%s", line, (cont ? " " : "\n") > (cur ".cmd"); next
+    }
+    nf && /^\$ / {
+      close_ex(); k++; cur = dir "/" k
+      line = substr($0, 3); cont = (line ~ /\\e$/); if (cont) sub(/\\e$/, "", line)
+      printf "%s%s", line, (cont ? " " : "\n") > (cur ".cmd")
+      print opts > (cur ".opt"); opts = ""
+      printf "" > (cur ".exp"); next
+    }
+    nf && cur != "" { print > (cur ".exp") }' "$page"
+  n=$(ls "$dir" | grep -c '\.cmd$')
   [ "$n" -gt 0 ]; ok $? "granum-$cmd.1 has runnable examples ($n)"
   k=0
-  while IFS= read -r line; do
+  while [ $k -lt "$n" ]; do
     k=$((k + 1))
-    (cd "$work" && PATH="$bindir:$PATH" sh -c "$line" > "$TMPD/ex.out" 2> "$TMPD/ex.err")
+    ex="$dir/$k"
+    unescape "$ex.cmd"
+    unescape "$ex.exp"
+    line=$(cat "$ex.cmd")
+    want=0 tol=1e-12 needs= fold=
+    for o in $(cat "$ex.opt"); do
+      case $o in
+        exit=*) want=${o#exit=} ;;
+        tol=*) tol=${o#tol=} ;;
+        needs=*) needs=${o#needs=} ;;
+        fold) fold=fold ;;
+        *) echo "# granum-$cmd.1 example $k: unknown option '$o'" ;;
+      esac
+    done
+    if [ -n "$needs" ] && ! command -v "$needs" > /dev/null 2>&1; then
+      skip "granum-$cmd.1 example $k needs $needs: $line"
+      continue
+    fi
+    (cd "$work" && PATH="$bindir:$PATH" sh -c "$line" > "$ex.out" 2> "$ex.err")
     st=$?
-    ok $st "granum-$cmd.1 example $k exits 0: $line"
-    [ $st -eq 0 ] || diag "$TMPD/ex.err"
-  done < "$TMPD/ex-$cmd"
+    [ "$st" -eq "$want" ]
+    ok $? "granum-$cmd.1 example $k exits $want: $line"
+    [ "$st" -eq "$want" ] || diag "$ex.err"
+    cat "$ex.out" "$ex.err" > "$ex.got"
+    "$NUMCHECK" output "$tol" "$ex.exp" "$ex.got" $fold 2> "$ex.cmp"
+    ok $? "granum-$cmd.1 example $k prints what the page shows"
+    if [ -s "$ex.cmp" ]; then diag "$ex.cmp"; fi
+  done
 done
 done_testing

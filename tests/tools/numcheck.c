@@ -8,6 +8,9 @@
  *                              stdin has at least one line and every line is
  *                              two numbers A B with
  *                              |A - B| <= RELTOL * |B| + ABSTOL
+ *   numcheck output RELTOL EXPECTED GOT [fold]
+ *                              the text GOT is the text EXPECTED (a man
+ *                              page example's output, see below)
  *
  * Exit status 0 when the relation holds, 1 when it does not, 2 when an
  * argument is not a finite decimal number (NaN, Inf, empty, "abc", "1e",
@@ -16,6 +19,27 @@
  * inside any tolerance) and "" into 0 or a string, so a missing or broken
  * value could pass.  C's strtod and isfinite decide here, the same whatever
  * awk the machine has.
+ */
+/*
+ * numcheck output compares a command's output GOT with the output a man
+ * page shows for it, EXPECTED (tests/tools/examples.sh; the convention is
+ * in HACKING, section 11):
+ *   - lines are compared as blank-separated fields, so that a page may
+ *     align columns with spaces where the program writes TABs;
+ *   - with "fold", an expected line that begins with a blank continues
+ *     the line before (a row folded in the page);
+ *   - an expected line "..." stands for any number of lines (none too):
+ *     it skips output lines up to the first that matches the line after
+ *     it (or the rest of the output when it is the last line);
+ *   - an expected line whose last field is "..." matches a line that
+ *     begins with its other fields;
+ *   - two fields that are both finite decimal numbers match when
+ *     |G - E| <= RELTOL |E| + u, u one unit in the last printed digit of
+ *     the one with more digits (an integer written without a point or
+ *     exponent has none: two such integers -- counts, steps, ids -- must
+ *     be equal); any other field (nan, a name) must be the same text.
+ * Exit status 0 when they match, 1 when they do not (the first line that
+ * differs named on stderr), 2 on a usage error or unreadable file.
  */
 #include <config.h>
 
@@ -51,7 +75,7 @@ static int
 usage(void)
 {
   fputs("usage: numcheck near|abs A B TOL | lt|le|gt|ge A B | finite A... | "
-        "rows RELTOL ABSTOL <PAIRS\n",
+        "rows RELTOL ABSTOL <PAIRS | output RELTOL EXPECTED GOT [fold]\n",
         stderr);
   return 2;
 }
@@ -98,6 +122,237 @@ rows(double rel, double abst)
   return 0;
 }
 
+/* ---- numcheck output ---------------------------------------------------- */
+
+typedef struct {
+  char **f; /* fields */
+  int n;
+  int prefix; /* the last field was "...": match a line beginning so */
+  int skip;   /* the line "...": any number of lines */
+  long no;    /* line number in its file (the first of a folded row) */
+} text_line;
+
+typedef struct {
+  text_line *l;
+  int n;
+  char *buf;
+} text;
+
+static void
+text_free(text *t)
+{
+  for (int i = 0; i < t->n; i++)
+    free(t->l[i].f);
+  free(t->l);
+  free(t->buf);
+}
+
+/* reads the whole file into t->buf and splits it into lines of fields;
+ * expected: mark "..." lines and prefixes; fold: a line beginning with a
+ * blank continues the line before */
+static int
+text_read(const char *path, int expected, int fold, text *t)
+{
+  FILE *fp = fopen(path, "r");
+  t->l = NULL;
+  t->n = 0;
+  t->buf = NULL;
+  if (!fp) {
+    fprintf(stderr, "numcheck: cannot read %s\n", path);
+    return 0;
+  }
+  size_t cap = 4096, len = 0;
+  t->buf = malloc(cap);
+  size_t k;
+  while (t->buf && (k = fread(t->buf + len, 1, cap - len - 1, fp)) > 0) {
+    len += k;
+    if (cap - len < 2) {
+      char *b = realloc(t->buf, 2 * cap);
+      if (!b) {
+        free(t->buf);
+        t->buf = NULL;
+        break;
+      }
+      t->buf = b;
+      cap *= 2;
+    }
+  }
+  fclose(fp);
+  if (!t->buf) {
+    fputs("numcheck: out of memory\n", stderr);
+    return 0;
+  }
+  t->buf[len] = '\0';
+  int lcap = 0;
+  long no = 0;
+  char *p = t->buf;
+  while (*p) {
+    char *e = strchr(p, '\n');
+    if (e)
+      *e = '\0';
+    no++;
+    size_t lead = strspn(p, " \t");
+    int cont = fold && t->n > 0 && lead > 0 && strcmp(p + lead, "...") != 0;
+    /* the fields of this line */
+    char *save = NULL, *w;
+    int first = 1;
+    if (!cont) {
+      if (t->n == lcap) {
+        lcap = lcap ? 2 * lcap : 64;
+        text_line *nl = realloc(t->l, (size_t)lcap * sizeof *nl);
+        if (!nl) {
+          fputs("numcheck: out of memory\n", stderr);
+          return 0;
+        }
+        t->l = nl;
+      }
+      t->l[t->n] = (text_line){ NULL, 0, 0, 0, no };
+      t->n++;
+    }
+    text_line *L = &t->l[t->n - 1];
+    int fcap = L->n;
+    while ((w = strtok_r(first ? p : NULL, " \t\r", &save))) {
+      first = 0;
+      if (L->n == fcap) {
+        fcap = fcap ? 2 * fcap : 16;
+        char **nf = realloc(L->f, (size_t)fcap * sizeof *nf);
+        if (!nf) {
+          fputs("numcheck: out of memory\n", stderr);
+          return 0;
+        }
+        L->f = nf;
+      }
+      L->f[L->n++] = w;
+    }
+    if (!e)
+      break;
+    p = e + 1;
+  }
+  if (expected)
+    for (int i = 0; i < t->n; i++) {
+      text_line *L = &t->l[i];
+      if (L->n == 1 && strcmp(L->f[0], "...") == 0)
+        L->skip = 1;
+      else if (L->n > 0 && strcmp(L->f[L->n - 1], "...") == 0) {
+        L->prefix = 1;
+        L->n--;
+      }
+    }
+  return 1;
+}
+
+/* a finite decimal number, quietly; *unit: one unit in its last digit
+ * (0 for an integer written without a point or exponent) */
+static int
+decimal(const char *s, double *x, double *unit)
+{
+  char *end;
+  if (!s[0] || strpbrk(s, "xXpP"))
+    return 0;
+  errno = 0;
+  *x = strtod(s, &end);
+  if (*end || end == s || !isfinite(*x))
+    return 0;
+  const char *dot = strchr(s, '.'), *ex = strpbrk(s, "eE");
+  if (!dot && !ex) {
+    *unit = 0;
+    return 1;
+  }
+  int dec = 0;
+  if (dot)
+    for (const char *q = dot + 1; isdigit((unsigned char)*q); q++)
+      dec++;
+  long e10 = ex ? strtol(ex + 1, NULL, 10) : 0;
+  *unit = pow(10.0, (double)(e10 - dec));
+  return 1;
+}
+
+static int
+field_match(const char *e, const char *g, double rel)
+{
+  double x, y, ux, uy;
+  if (decimal(e, &x, &ux) && decimal(g, &y, &uy)) {
+    /* the unit of the text with more digits; both integers: exact */
+    double u = ux == 0 ? uy : uy == 0 ? ux : fmin(ux, uy);
+    return fabs(y - x) <= rel * fabs(x) + u;
+  }
+  return strcmp(e, g) == 0;
+}
+
+static int
+line_match(const text_line *e, const text_line *g, double rel)
+{
+  if (e->prefix ? g->n < e->n : g->n != e->n)
+    return 0;
+  for (int i = 0; i < e->n; i++)
+    if (!field_match(e->f[i], g->f[i], rel))
+      return 0;
+  return 1;
+}
+
+static void
+line_print(const char *what, const text_line *L)
+{
+  fprintf(stderr, "numcheck: %s line %ld:", what, L->no);
+  for (int i = 0; i < L->n; i++)
+    fprintf(stderr, " %s", L->f[i]);
+  fputs(L->prefix ? " ...\n" : "\n", stderr);
+}
+
+static int
+output(double rel, const char *exp_path, const char *got_path, int fold)
+{
+  text E, G;
+  if (!text_read(exp_path, 1, fold, &E)) {
+    text_free(&E);
+    return 2;
+  }
+  if (!text_read(got_path, 0, 0, &G)) {
+    text_free(&E);
+    text_free(&G);
+    return 2;
+  }
+  int i = 0, j = 0, st = 0;
+  while (i < E.n) {
+    if (E.l[i].skip) {
+      if (i + 1 == E.n) { /* the rest of the output */
+        j = G.n;
+        i++;
+        continue;
+      }
+      while (j < G.n && !line_match(&E.l[i + 1], &G.l[j], rel))
+        j++;
+      if (j == G.n) {
+        line_print("no output line after '...' matches expected", &E.l[i + 1]);
+        st = 1;
+        break;
+      }
+      i++;
+      continue;
+    }
+    if (j == G.n) {
+      line_print("the output ends before expected", &E.l[i]);
+      st = 1;
+      break;
+    }
+    if (!line_match(&E.l[i], &G.l[j], rel)) {
+      line_print("expected", &E.l[i]);
+      line_print("got     ", &G.l[j]);
+      st = 1;
+      break;
+    }
+    i++;
+    j++;
+  }
+  if (!st && j < G.n) {
+    line_print("the output goes on after the expected lines: got", &G.l[j]);
+    st = 1;
+  }
+  text_free(&E);
+  text_free(&G);
+  return st;
+}
+
 int
 main(int argc, char **argv)
 {
@@ -123,6 +378,17 @@ main(int argc, char **argv)
       return 2;
     }
     return rows(a, b);
+  }
+  if (strcmp(op, "output") == 0) {
+    if (argc != 5 && !(argc == 6 && strcmp(argv[5], "fold") == 0))
+      return usage();
+    if (!number(argv[2], &a))
+      return 2;
+    if (a < 0) {
+      fputs("numcheck: a tolerance is negative\n", stderr);
+      return 2;
+    }
+    return output(a, argv[3], argv[4], argc == 6);
   }
   if (strcmp(op, "near") == 0 || strcmp(op, "abs") == 0) {
     if (argc != 5)

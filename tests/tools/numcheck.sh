@@ -61,4 +61,49 @@ rows 2 "an empty field" 1 1 '1\t\n'
 rows 2 "a blank line" 1 1 '1 1\n\n'
 rows 2 "three fields" 1 1 '1 1 1\n'
 rows 2 "non-numeric" 1 1 'abc 1\n'
+# output: a man page example's output (EXPECTED, as the page shows it)
+# against a command's (GOT); the rules are numcheck.c's
+outp() { # outp STATUS NAME EXPECTED GOT [RELTOL [fold]]
+  want=$1 name=$2
+  printf "$3" > "$TMPD/exp"; printf "$4" > "$TMPD/got"
+  "$NUMCHECK" output "${5:-1e-12}" "$TMPD/exp" "$TMPD/got" $6 2>"$TMPD/err"; got=$?
+  [ "$got" -eq "$want" ]; ok $? "output, $name: status $got (want $want)"
+}
+outp 0 "same text" 'a\t1.5\n' 'a\t1.5\n'
+outp 0 "blanks for TABs" 'a   1.5  x\n' 'a\t1.5\tx\n'
+outp 1 "a field differs" 'a 1.5 x\n' 'a 1.5 y\n'
+outp 1 "a field more" 'a 1.5\n' 'a 1.5 x\n'
+outp 1 "a line more" 'a\n' 'a\nb\n'
+outp 1 "a line less" 'a\nb\n' 'a\n'
+outp 0 "nothing shown, nothing printed" '' ''
+outp 1 "nothing shown, something printed" '' 'a\n'
+outp 0 "one unit in the last digit shown" '1.2345\n' '1.2346\n'
+outp 1 "two units" '1.2345\n' '1.2347\n'
+outp 0 "the longer text's unit: 0.5 for 0.51" '0.5\n' '0.51\n'
+outp 1 "the longer text's unit: not 0.45 for 0.5" '0.5\n' '0.45\n'
+outp 1 "1e-05 is not 1.4e-05" '1e-05\n' '1.4e-05\n'
+outp 0 "exponent forms" '1.5e-3\n' '0.0015\n'
+outp 1 "integers exact" '200\n' '201\n'
+outp 0 "integers exact" '200\n' '200\n'
+outp 0 "17 digits, 1e-12 relative" '0.52359877559829882\n' '0.52359877559829771\n'
+outp 1 "17 digits, beyond 1e-12" '0.5235987755982988\n' '0.5235987755992988\n'
+outp 0 "a tolerance stated" '1435.3\n' '1436\n' 1e-3
+outp 0 "nan is nan" 'nan\n' 'nan\n'
+outp 1 "nan is not a number" 'nan\n' '0\n'
+outp 1 "a number is not nan" '0\n' 'nan\n'
+outp 1 "nor -nan" 'nan\n' '-nan\n'
+outp 1 "nor inf" '1e308\n' 'inf\n'
+outp 0 "... for lines left out" 'a\n...\nd\n' 'a\nb\nc\nd\n'
+outp 0 "... for no line" 'a\n...\nd\n' 'a\nd\n'
+outp 0 "... at the end" 'a\n ...\n' 'a\nb\nc\n'
+outp 0 "... at the start" '...\nc\n' 'a\nb\nc\n'
+outp 0 "an integer against a tiny number" '0\n' '1e-17\n'
+outp 1 "an integer against a fraction" '200\n' '200.5\n'
+outp 1 "... but the line after it is missing" 'a\n...\nz\n' 'a\nb\nc\n'
+outp 0 "a line ending in ..." 'a 1 ...\n' 'a 1 2 3\n'
+outp 1 "a line ending in ...: the start differs" 'a 2 ...\n' 'a 1 2 3\n'
+outp 1 "folded rows need fold" '1 2\n  3 4\n' '1 2 3 4\n'
+outp 0 "folded rows" '1 2\n  3 4\n' '1\t2\t3\t4\n' 1e-12 fold
+outp 0 "fold: ... is no continuation" 'a\n ...\n' 'a\nb\n' 1e-12 fold
+outp 2 "a missing file" 'a\n' 'a\n' 1e-12 foldx
 done_testing

@@ -198,32 +198,6 @@ run "$GRANUM" tensor "$T/range.tsv"
   near "$(column dev "$T/out")" 2e300 1e-15
 ok $? "1e300 entries: dev = 2e300, J2 = inf with flag 16"
 
-# The outputs printed in EXAMPLES of granum-tensor.1 are what the commands
-# print (examples.sh only runs them): each ".nf" block that starts with a
-# "$ granum" line holding no "-o" is run from the source tree, and its
-# output and the block's text must agree up to blanks (the page folds rows).
-page="$top_srcdir/man/granum-tensor.1"
-awk '/^\.SH/ { on = ($0 ~ /EXAMPLES/); next }
-     on && /^\.nf/ { blk++; inblk = 1; next } /^\.fi/ { inblk = 0; next }
-     on && inblk { print blk "\t" $0 }' "$page" |
-  sed -e 's/\\-/-/g' -e 's/\\e/\\/g' -e 's/\\(aq/'"'"'/g' >"$T/ex-blocks"
-nb=0
-for b in $(cut -f 1 "$T/ex-blocks" | sort -un); do
-  awk -F'\t' -v b="$b" '$1 == b { sub(/^[^\t]*\t/, ""); print }' "$T/ex-blocks" >"$T/ex-b"
-  cmd=$(head -1 "$T/ex-b")
-  case "$cmd" in '$ granum '*) ;; *) continue ;; esac
-  case "$cmd" in *' -o '*) continue ;; esac
-  nb=$((nb + 1))
-  (cd "$top_srcdir" && PATH="$(dirname "$GRANUM"):$PATH" sh -c "${cmd#\$ }") >"$T/ex-got" 2>&1
-  sed 1d "$T/ex-b" | tr -s ' \t\n' '   ' >"$T/ex-want"
-  tr -s ' \t\n' '   ' <"$T/ex-got" >"$T/ex-got1"
-  cmp -s "$T/ex-want" "$T/ex-got1"
-  st=$?
-  ok $st "granum-tensor.1 example $nb prints what the page shows: ${cmd#\$ }"
-  [ $st -eq 0 ] || diag "$T/ex-want" "$T/ex-got1"
-done
-[ "$nb" -ge 2 ]; ok $? "granum-tensor.1 shows the output of $nb examples (>= 2)"
-
 # usage errors: exit 2
 for args in "--mode sideways" "--solver fast" "--columns xx,yy" "--axis 0,0,0" \
             "--axis w" "--tol -1" "--tol 2" "--precision 0"; do
