@@ -25,7 +25,7 @@ lib_libgranum_la_LDFLAGS = -version-info 0:0:0 -export-symbols-regex '^gn_' \
 granumincludedir = $(includedir)/granum
 granuminclude_HEADERS = lib/granum/granum.h lib/granum/gn_error.h lib/granum/gn_common.h \
 	lib/granum/gn_table.h
-noinst_HEADERS = lib/core/outfile_impl.h lib/core/util_impl.h lib/core/gsl_impl.h bench/bench.h tests/testutil.h
+noinst_HEADERS = lib/core/outfile_impl.h lib/core/util_impl.h lib/core/gsl_impl.h lib/core/error_impl.h bench/bench.h tests/testutil.h
 
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = granum.pc

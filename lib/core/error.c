@@ -10,6 +10,8 @@
 #include <granum/gn_common.h>
 #include <granum/gn_error.h>
 
+#include "core/error_impl.h"
+
 const char *
 gn_strerror(int status)
 {
@@ -89,4 +91,22 @@ gn_errctx_format(const gn_errctx *e, char *buf, size_t len)
     snprintf(buf, len, "%s: %s", e->file, msg);
   else
     snprintf(buf, len, "%s", msg);
+}
+
+const char *
+gni_strerror(int err, char *buf, size_t len)
+{
+  if (!buf || len == 0)
+    return "system error";
+  buf[0] = '\0';
+#if defined(__GLIBC__) && defined(_GNU_SOURCE)
+  /* GNU strerror_r: returns the message, buf or a static string */
+  const char *m = strerror_r(err, buf, len);
+  return m ? m : buf;
+#else
+  /* POSIX strerror_r: 0 on success */
+  if (strerror_r(err, buf, len) != 0)
+    snprintf(buf, len, "system error %d", err);
+  return buf;
+#endif
 }

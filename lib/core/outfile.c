@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "core/outfile_impl.h"
+#include "core/error_impl.h"
 
 int
 gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e)
@@ -49,7 +50,7 @@ gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e)
     }
   }
   if (fd < 0) {
-    gn_error_set(e, GN_EIO, path, 0, "cannot write: %s", strerror(err));
+    gn_error_set(e, GN_EIO, path, 0, "cannot write: %s", GNI_STRERROR(err));
     free(o->path);
     free(o->tmp);
     o->path = o->tmp = NULL;
@@ -71,7 +72,7 @@ gni_outfile_finish(gni_outfile *o, int commit, gn_errctx *e)
     if (commit) {
       if (rename(o->tmp, o->path) != 0) {
         rc = gn_error_set(e, GN_EIO, o->path, 0, "cannot rename %s: %s", o->tmp,
-                          strerror(errno));
+                          GNI_STRERROR(errno));
         unlink(o->tmp);
       }
     } else {

@@ -11,6 +11,7 @@
 
 #include <granum/gn_table.h>
 #include "core/outfile_impl.h"
+#include "core/error_impl.h"
 
 /* ------------------------------------------------------------------ writer */
 
@@ -51,7 +52,7 @@ gn_table_writer_open(gn_table_writer **wp, const char *path,
       gni_outfile_finish(&w->out, 0, NULL);
       free(w);
       return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
-                          strerror(err));
+                          GNI_STRERROR(err));
     }
     w->to_file = 1;
   }
@@ -401,8 +402,8 @@ gn_table_reader_open(gn_table_reader **rp, const char *path, const char *label,
     r->fp = fopen(path, "r");
     r->own = 1;
     if (!r->fp) {
-      int status
-          = gn_error_set(e, GN_EIO, lab, 0, "cannot open: %s", strerror(errno));
+      int status = gn_error_set(e, GN_EIO, lab, 0, "cannot open: %s",
+                                GNI_STRERROR(errno));
       free(r->label);
       free(r);
       return status;

@@ -20,6 +20,7 @@
 #include "core/outfile_impl.h"
 #include "core/util_impl.h"
 #include "core/gsl_impl.h"
+#include "core/error_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -1833,7 +1834,7 @@ gn_dem_checkpoint_write(const gn_dem *d, const char *path, gn_errctx *e)
     close(fd);
     gni_outfile_finish(&o, 0, NULL);
     return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
-                        strerror(errno));
+                        GNI_STRERROR(errno));
   }
   const gn_dem_params *p = &d->p;
   fprintf(fp, "%s\n", CK_MAGIC);
@@ -1891,7 +1892,8 @@ gn_dem_checkpoint_write(const gn_dem *d, const char *path, gn_errctx *e)
     bad = 1;
   if (bad) {
     gni_outfile_finish(&o, 0, NULL);
-    return gn_error_set(e, GN_EIO, path, 0, "write error: %s", strerror(errno));
+    return gn_error_set(e, GN_EIO, path, 0, "write error: %s",
+                        GNI_STRERROR(errno));
   }
   return gni_outfile_finish(&o, 1, e);
 }
@@ -1997,7 +1999,8 @@ gn_dem_checkpoint_read(gn_dem **dp, const char *path, gn_errctx *e)
   *dp = NULL;
   FILE *fp = fopen(path, "r");
   if (!fp)
-    return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s", strerror(errno));
+    return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s",
+                        GNI_STRERROR(errno));
   struct stat sb;
   long long fsize = fstat(fileno(fp), &sb) == 0 ? (long long)sb.st_size : 0;
   ck_reader c = { fp, path, 1, { 0 }, e, GN_OK };

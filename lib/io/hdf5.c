@@ -36,6 +36,7 @@
 
 #include "io/io_impl.h"
 #include "core/outfile_impl.h"
+#include "core/error_impl.h"
 
 #define LAYOUT_VERSION 1
 
@@ -794,7 +795,7 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
     int err = errno;
     free(r);
     return gn_error_set(e, GN_EIO, o->path, 0, "cannot open: %s",
-                        strerror(err));
+                        GNI_STRERROR(err));
   }
   const char *why = superblock_check(r);
   if (why) {

@@ -37,6 +37,7 @@
 #include "io/io_impl.h"
 #include "core/outfile_impl.h"
 #include "io/text_impl.h"
+#include "core/error_impl.h"
 
 /* ------------------------------------------------------------ columns */
 
@@ -1126,7 +1127,8 @@ native_wclose(void *state, int commit, gn_errctx *e)
     w->failed = GN_EIO;
   }
   if (w->failed)
-    rc = gn_error_set(e, GN_EIO, name, 0, "write failed: %s", strerror(errno));
+    rc = gn_error_set(e, GN_EIO, name, 0, "write failed: %s",
+                      GNI_STRERROR(errno));
   if (w->path) {
     w->path = NULL; /* freed by gni_outfile_finish */
     int frc = gni_outfile_finish(&w->out, commit && rc == GN_OK, e);
@@ -1156,7 +1158,8 @@ writer_file(native_writer *w, const char *path, gn_errctx *e)
     close(fd);
     gni_outfile_finish(&w->out, 0, NULL);
     w->path = NULL;
-    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s", strerror(err));
+    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
+                        GNI_STRERROR(err));
   }
   return GN_OK;
 }

@@ -15,6 +15,7 @@
 #include <zlib.h>
 
 #include "io/text_impl.h"
+#include "core/error_impl.h"
 
 struct gni_text {
   gzFile gz;
@@ -50,7 +51,7 @@ gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
     int err = errno;
     free(t);
     return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s",
-                        err ? strerror(err) : "out of memory");
+                        err ? GNI_STRERROR(err) : "out of memory");
   }
   gzbuffer(t->gz, 1 << 18);
   t->cap = TEXT_BUF0;
@@ -149,14 +150,15 @@ fill(gni_text *t, gn_errctx *e)
     int zerr;
     const char *msg = gzerror(t->gz, &zerr);
     return gn_error_set(e, GN_EIO, t->path, t->lineno + 1, "read error: %s",
-                        zerr == Z_ERRNO ? strerror(errno) : zmsg(msg, t->path));
+                        zerr == Z_ERRNO ? GNI_STRERROR(errno)
+                                        : zmsg(msg, t->path));
   }
   if (got == 0) {
     int zerr;
     const char *msg = gzerror(t->gz, &zerr);
     if (zerr != Z_OK && zerr != Z_STREAM_END)
       return gn_error_set(e, GN_EIO, t->path, t->lineno + 1, "read error: %s",
-                          zerr == Z_ERRNO ? strerror(errno)
+                          zerr == Z_ERRNO ? GNI_STRERROR(errno)
                                           : zmsg(msg, t->path));
     t->eof = 1;
   }

@@ -4,7 +4,7 @@
 # library links with -export-symbols-regex '^gn_'; private cross-file
 # helpers are gni_*), and no declared function is missing.  And the
 # library calls no libc function with hidden state (the thread-safety
-# promise of gn_error.h): strtok, rand, localtime ...
+# promise of gn_error.h): strtok, strerror, rand, localtime ...
 . "$top_srcdir/tests/tools/lib.sh"
 so=$(ls "$top_builddir"/lib/.libs/libgranum.so 2>/dev/null)
 if [ -z "$so" ] || ! command -v nm >/dev/null 2>&1; then
@@ -27,7 +27,7 @@ LC_ALL=C comm -13 "$TMPD/exported" "$TMPD/declared" >"$TMPD/missing"
 [ ! -s "$TMPD/missing" ]; ok $? "every function of lib/granum/*.h is exported"
 diag "$TMPD/missing"
 nm -D --undefined-only "$so" | awk '{ print $2 }' | sed 's/@.*//' |
-  grep -xE 'strtok|rand|srand|random|drand48|localtime|gmtime|asctime|ctime|setlocale|getpwnam|readdir|tmpnam|gsl_set_error_handler_off' \
+  grep -xE 'strtok|strerror|rand|srand|random|drand48|localtime|gmtime|asctime|ctime|setlocale|getpwnam|readdir|tmpnam|gsl_set_error_handler_off' \
   >"$TMPD/unsafe" || true
 [ ! -s "$TMPD/unsafe" ]; ok $? "no libc function with hidden state is called"
 diag "$TMPD/unsafe"
