@@ -166,12 +166,12 @@ main(int argc, char **argv)
       o.nonlinear = 0;
       double t1 = bench_now();
       for (int rep = 0; rep < reps2; rep++)
-        gn_fit(GN_FIT_LAW_NUC_W, &d, &o, &rl);
+        gn_fit(GN_FIT_LAW_NUC_W, &d, &o, &rl, NULL);
       tl = fmin(tl, (bench_now() - t1) / reps2 * 1e6);
       o.nonlinear = 1;
       t1 = bench_now();
       for (int rep = 0; rep < reps2; rep++)
-        gn_fit(GN_FIT_LAW_NUC_W, &d, &o, &rn);
+        gn_fit(GN_FIT_LAW_NUC_W, &d, &o, &rn, NULL);
       tn = fmin(tn, (bench_now() - t1) / reps2 * 1e6);
     }
     /* accuracy: difference between the two solutions, relative to the

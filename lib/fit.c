@@ -170,6 +170,7 @@ typedef struct {
   double p[GN_FIT_MAXPAR]; /* full vector; free entries overwritten */
   int idx[GN_FIT_MAXPAR];  /* free parameter j -> index in p */
   size_t nfree;
+  gn_errctx *e; /* the caller's, may be NULL */
 } fitctx;
 
 static int
@@ -350,11 +351,18 @@ start_values(gn_fit_law law, const gn_fit_data *d, double *p, unsigned mask)
   return GN_OK;
 }
 
+/* a failed fit: the status and message into e (the datum r->bad_point,
+ * 1-based, as its line), NaN for every fitted value */
 static int
-fail(gn_fit_result *r, int status, const char *fmt, const char *arg)
+fail(gn_fit_result *r, gn_errctx *e, int status, const char *fmt,
+     const char *arg)
 {
+  char msg[GN_ERRCTX_MSGLEN];
   r->status = status;
-  snprintf(r->msg, sizeof r->msg, fmt, arg ? arg : "");
+  snprintf(msg, sizeof msg, fmt, arg ? arg : "");
+  gn_error_set(e, status, NULL,
+               r->bad_point == (size_t)-1 ? 0 : (long)r->bad_point + 1, "%s",
+               msg);
   for (size_t k = 0; k < GN_FIT_MAXPAR; k++) {
     if ((r->free_mask >> k) & 1u)
       r->par[k] = NAN;
@@ -406,7 +414,7 @@ fit_linear(fitctx *c, gn_fit_result *r)
   if (!A || !b) {
     free(A);
     free(b);
-    return fail(r, GN_ENOMEM, "out of memory%s", NULL);
+    return fail(r, c->e, GN_ENOMEM, "out of memory%s", NULL);
   }
   int st = GN_OK;
   for (size_t i = 0; i < n && st == GN_OK; i++) {
@@ -428,19 +436,20 @@ fit_linear(fitctx *c, gn_fit_result *r)
   if (st != GN_OK) {
     free(A);
     free(b);
-    return fail(r, GN_EDOM, "the law is not finite at a data point%s", NULL);
+    return fail(r, c->e, GN_EDOM, "the law is not finite at a data point%s",
+                NULL);
   }
   double chi2 = 0, x[GN_FIT_MAXPAR], cov[GN_FIT_MAXPAR * GN_FIT_MAXPAR];
   st = gn_fit_lsq(n, m, A, b, x, cov, &chi2);
   free(A);
   free(b);
   if (st == GN_ESING)
-    return fail(r, GN_ESING,
+    return fail(r, c->e, GN_ESING,
                 "the data do not determine the parameters (design matrix "
                 "numerically rank-deficient)%s",
                 NULL);
   if (st != GN_OK)
-    return fail(r, st, "linear least squares (LAPACKE) failed%s", NULL);
+    return fail(r, c->e, st, "linear least squares (LAPACKE) failed%s", NULL);
   r->chi2 = chi2;
   r->dof = n - m;
   r->chi2_dof = chi2 / (double)r->dof;
@@ -482,21 +491,21 @@ fit_nonlinear_gsl(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
       gsl_vector_free(x0);
     if (cov)
       gsl_matrix_free(cov);
-    return fail(r, GN_ENOMEM, "out of memory%s", NULL);
+    return fail(r, c->e, GN_ENOMEM, "out of memory%s", NULL);
   }
   for (size_t j = 0; j < m; j++)
     gsl_vector_set(x0, j, c->p[c->idx[j]]);
   int st = GN_OK;
   int gs = gsl_multifit_nlinear_init(x0, &fdf, w);
   if (gs == GSL_EDOM) {
-    st = fail(r, GN_EDOM,
+    st = fail(r, c->e, GN_EDOM,
               "the law is not finite at the starting point (give other "
               "starting values)%s",
               NULL);
     goto out;
   }
   if (gs != GSL_SUCCESS) {
-    st = fail(r, GN_ESOLVER, "gsl_multifit_nlinear_init failed%s", NULL);
+    st = fail(r, c->e, GN_ESOLVER, "gsl_multifit_nlinear_init failed%s", NULL);
     goto out;
   }
   int info = 0;
@@ -507,7 +516,7 @@ fit_nonlinear_gsl(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
   gsl_vector *fs = gsl_multifit_nlinear_residual(w);
   double chi2;
   if (gsl_blas_ddot(fs, fs, &chi2) != GSL_SUCCESS || !isfinite(chi2)) {
-    st = fail(r, GN_ESOLVER, "the residuals are not finite%s", NULL);
+    st = fail(r, c->e, GN_ESOLVER, "the residuals are not finite%s", NULL);
     goto out;
   }
   for (size_t j = 0; j < m; j++)
@@ -515,7 +524,7 @@ fit_nonlinear_gsl(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
   if (gs == GSL_EMAXITER) {
     char it[32];
     snprintf(it, sizeof it, "%zu", o->maxiter);
-    st = fail(r, GN_EMAXITER,
+    st = fail(r, c->e, GN_EMAXITER,
               "no convergence within %s iterations (try other starting "
               "values or more iterations)",
               it);
@@ -538,23 +547,24 @@ fit_nonlinear_gsl(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
     if (g)
       gsl_vector_free(g);
     if (!(gmax <= 1e-6 * fmax(chi2, DBL_MIN))) {
-      st = fail(r, GN_ESOLVER,
+      st = fail(r, c->e, GN_ESOLVER,
                 "the solver made no progress away from a non-stationary "
                 "point (try other starting values)%s",
                 NULL);
       goto out;
     }
   } else if (gs == GSL_EDOM) {
-    st = fail(r, GN_EDOM, "the law became undefined during the fit%s", NULL);
+    st = fail(r, c->e, GN_EDOM, "the law became undefined during the fit%s",
+              NULL);
     goto out;
   } else if (gs != GSL_SUCCESS) {
-    st = fail(r, GN_ESOLVER, "gsl_multifit_nlinear_driver: %s",
+    st = fail(r, c->e, GN_ESOLVER, "gsl_multifit_nlinear_driver: %s",
               gsl_strerror(gs));
     goto out;
   }
   const char *dom = out_of_domain(c->law, c->p);
   if (dom) {
-    st = fail(r, GN_EDOM,
+    st = fail(r, c->e, GN_EDOM,
               "the fit converged outside the law's domain: %s (try other "
               "starting values)",
               dom);
@@ -562,7 +572,7 @@ fit_nonlinear_gsl(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
   }
   gs = gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 1e-13, cov);
   if (gs != GSL_SUCCESS) {
-    st = fail(r, GN_ESOLVER, "gsl_multifit_nlinear_covar: %s",
+    st = fail(r, c->e, GN_ESOLVER, "gsl_multifit_nlinear_covar: %s",
               gsl_strerror(gs));
     goto out;
   }
@@ -573,7 +583,7 @@ fit_nonlinear_gsl(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
   for (size_t j = 0; j < m; j++) {
     double cjj = gsl_matrix_get(cov, j, j);
     if (!(cjj > 0) || !isfinite(cjj)) {
-      st = fail(r, GN_ESING,
+      st = fail(r, c->e, GN_ESING,
                 "the data do not determine parameter '%s' (singular J^T J)",
                 par_names[c->law][c->idx[j]]);
       goto out;
@@ -615,13 +625,14 @@ datum_outside(gn_fit_law law, double x, double z)
 
 int
 gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
-       gn_fit_result *r)
+       gn_fit_result *r, gn_errctx *e)
 {
   memset(r, 0, sizeof *r);
+  gn_errctx_clear(e);
   r->law = law;
   r->bad_point = (size_t)-1;
   if ((unsigned)law >= GN_FIT_NLAWS)
-    return fail(r, GN_EINVAL, "unknown law%s", NULL);
+    return fail(r, e, GN_EINVAL, "unknown law%s", NULL);
   size_t np = law_npar[law];
   r->npar = np;
   unsigned mask = o->free_mask & ((1u << np) - 1u);
@@ -631,41 +642,44 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
   fitctx c;
   c.law = law;
   c.d = d;
+  c.e = e;
   c.nfree = 0;
   for (size_t k = 0; k < np; k++)
     if ((mask >> k) & 1u)
       c.idx[c.nfree++] = (int)k;
   if (c.nfree == 0)
-    return fail(r, GN_EINVAL, "no free parameter%s", NULL);
+    return fail(r, e, GN_EINVAL, "no free parameter%s", NULL);
   if (d->n <= c.nfree)
-    return fail(r, GN_EINVAL,
+    return fail(r, e, GN_EINVAL,
                 "too few points: need more points than free parameters%s",
                 NULL);
   if (law == GN_FIT_LAW_PSTAR && !d->z)
-    return fail(r, GN_EINVAL, "pstar needs the coordination number C%s", NULL);
+    return fail(r, e, GN_EINVAL, "pstar needs the coordination number C%s",
+                NULL);
   for (size_t i = 0; i < d->n; i++) {
     r->bad_point = i;
     if (!isfinite(d->x[i]) || !isfinite(d->y[i])
         || (d->z && !isfinite(d->z[i])))
-      return fail(r, GN_EINVAL, "a datum is not finite%s", NULL);
+      return fail(r, e, GN_EINVAL, "a datum is not finite%s", NULL);
     if (d->sigma && !(d->sigma[i] > 0 && isfinite(d->sigma[i])))
-      return fail(r, GN_EINVAL, "a standard deviation is not > 0%s", NULL);
+      return fail(r, e, GN_EINVAL, "a standard deviation is not > 0%s", NULL);
     const char *why = datum_outside(law, d->x[i], d->z ? d->z[i] : 0.0);
     if (why)
-      return fail(r, GN_EINVAL, "a datum is outside the law's domain: %s", why);
+      return fail(r, e, GN_EINVAL, "a datum is outside the law's domain: %s",
+                  why);
   }
   r->bad_point = (size_t)-1;
   for (size_t k = 0; k < np; k++)
     if (!((mask >> k) & 1u) && !isfinite(r->par[k]))
-      return fail(r, GN_EINVAL, "parameter '%s' is held but not given",
+      return fail(r, e, GN_EINVAL, "parameter '%s' is held but not given",
                   par_names[law][k]);
   memcpy(c.p, r->par, sizeof c.p);
   int st = start_values(law, d, c.p, mask);
   if (st != GN_OK)
-    return fail(r, st, "out of memory%s", NULL);
+    return fail(r, e, st, "out of memory%s", NULL);
   for (size_t k = 0; k < np; k++)
     if (!isfinite(c.p[k]))
-      return fail(r, GN_EDOM, "no usable starting value for '%s'",
+      return fail(r, e, GN_EDOM, "no usable starting value for '%s'",
                   par_names[law][k]);
   r->weighted = d->sigma != NULL;
   st = is_linear(law, mask) && !o->nonlinear ? fit_linear(&c, r)
@@ -677,9 +691,8 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
     r->err[k] = ((mask >> k) & 1u) ? sqrt(r->cov[k][k]) : 0.0;
   }
   r->status = GN_OK;
-  snprintf(r->msg, sizeof r->msg, "%s",
-           r->linear ? "linear least squares (LAPACKE dgels)"
-                     : "converged (GSL multifit_nlinear, trust region LM)");
+  r->method = r->linear ? "linear least squares (LAPACKE dgels)"
+                        : "converged (GSL multifit_nlinear, trust region LM)";
   return GN_OK;
 }
 

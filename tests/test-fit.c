@@ -48,6 +48,9 @@ typedef struct {
   double x[N], y[N], z[N], s[N];
 } dataset;
 
+/* the error context of every fit here */
+static gn_errctx fe;
+
 static gn_fit_data
 as_data(dataset *d, size_t n, int with_z, int weighted)
 {
@@ -61,7 +64,8 @@ as_data(dataset *d, size_t n, int with_z, int weighted)
 static void
 check_recovery(const char *name, const gn_fit_result *r, const double *truth)
 {
-  tap_ok(r->status == GN_OK, "%s: fit succeeds (%s)", name, r->msg);
+  tap_ok(r->status == GN_OK && r->method, "%s: fit succeeds (%s)", name,
+         r->method ? r->method : fe.msg);
   for (size_t k = 0; k < r->npar; k++) {
     if (!((r->free_mask >> k) & 1u))
       continue;
@@ -93,7 +97,7 @@ test_synthetic(gsl_rng *rng)
   }
   fd = as_data(&d, N, 1, 1);
   gn_fit_opts_init(GN_FIT_LAW_PSTAR, &o);
-  gn_fit(GN_FIT_LAW_PSTAR, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_PSTAR, &fd, &o, &r, &fe);
   check_recovery("pstar", &r, tp);
   tap_ok(!r.linear && r.weighted, "pstar is a weighted nonlinear fit");
 
@@ -109,7 +113,7 @@ test_synthetic(gsl_rng *rng)
   }
   fd = as_data(&d, N, 1, 1);
   gn_fit_opts_init(GN_FIT_LAW_PSTAR, &o);
-  gn_fit(GN_FIT_LAW_PSTAR, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_PSTAR, &fd, &o, &r, &fe);
   check_recovery("pstar with unjammed points (p = 0)", &r, tp);
 
   /* Eq. 12: C1 and alpha free, nuc = 0.66 and C0 = 6 held */
@@ -124,19 +128,19 @@ test_synthetic(gsl_rng *rng)
   gn_fit_opts_init(GN_FIT_LAW_CSTAR, &o);
   o.value[0] = 0.66;
   o.free_mask |= 1u << 3;
-  gn_fit(GN_FIT_LAW_CSTAR, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_CSTAR, &fd, &o, &r, &fe);
   check_recovery("cstar (C1, alpha)", &r, tc);
   /* alpha held at 0.6: linear in C1 -> LAPACKE */
   gn_fit_opts_init(GN_FIT_LAW_CSTAR, &o);
   o.value[0] = 0.66;
-  gn_fit(GN_FIT_LAW_CSTAR, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_CSTAR, &fd, &o, &r, &fe);
   check_recovery("cstar (C1 only, linear)", &r, tc);
   tap_ok(r.linear, "cstar with nuc, alpha held is solved by linear LSQ");
   /* nuc free as well */
   gn_fit_opts_init(GN_FIT_LAW_CSTAR, &o);
   o.free_mask = 0xd; /* nuc, C1, alpha */
   o.value[0] = 0.655;
-  gn_fit(GN_FIT_LAW_CSTAR, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_CSTAR, &fd, &o, &r, &fe);
   check_recovery("cstar (nuc, C1, alpha)", &r, tc);
 
   /* Eq. 13 with nuc held */
@@ -150,7 +154,7 @@ test_synthetic(gsl_rng *rng)
   fd = as_data(&d, N, 0, 1);
   gn_fit_opts_init(GN_FIT_LAW_RATTLERS, &o);
   o.value[0] = 0.66;
-  gn_fit(GN_FIT_LAW_RATTLERS, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_RATTLERS, &fd, &o, &r, &fe);
   check_recovery("rattlers", &r, tr);
 
   /* Eqs. 16/17 */
@@ -162,7 +166,7 @@ test_synthetic(gsl_rng *rng)
   }
   fd = as_data(&d, N, 0, 1);
   gn_fit_opts_init(GN_FIT_LAW_EVOLUTION, &o);
-  gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r, &fe);
   check_recovery("evolution", &r, te);
   /* unweighted: errors from the scatter (chi2/dof scales cov); they must
    * then be close to the weighted ones (sigma is constant) */
@@ -170,7 +174,7 @@ test_synthetic(gsl_rng *rng)
     double werr = r.err[2];
     gn_fit_data fu = as_data(&d, N, 0, 0);
     gn_fit_result ru;
-    gn_fit(GN_FIT_LAW_EVOLUTION, &fu, &o, &ru);
+    gn_fit(GN_FIT_LAW_EVOLUTION, &fu, &o, &ru, &fe);
     tap_ok(ru.status == GN_OK && !ru.weighted
                && fabs(ru.par[2] - r.par[2]) < 1e-6 * r.par[2]
                && fabs(ru.err[2] / werr - sqrt(r.chi2_dof)) < 1e-4,
@@ -187,7 +191,7 @@ test_synthetic(gsl_rng *rng)
   fd = as_data(&d, N, 0, 1);
   gn_fit_opts_init(GN_FIT_LAW_QLAW, &o);
   o.value[0] = 0.6587;
-  gn_fit(GN_FIT_LAW_QLAW, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_QLAW, &fd, &o, &r, &fe);
   check_recovery("qlaw", &r, tq);
   /* and F_dev^max-like: Qmax held at 0 */
   gn_fit_opts_init(GN_FIT_LAW_QLAW, &o);
@@ -197,7 +201,7 @@ test_synthetic(gsl_rng *rng)
   double tf[4] = { 0.6587, 0, 0.1789, 4.8 };
   for (int i = 0; i < N; i++)
     d.y[i] = law_q(tf, d.x[i]) + gsl_ran_gaussian(rng, d.s[i]);
-  gn_fit(GN_FIT_LAW_QLAW, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_QLAW, &fd, &o, &r, &fe);
   check_recovery("qlaw (Qmax = 0 held)", &r, tf);
   tap_ok(r.par[1] == 0 && r.err[1] == 0,
          "a held parameter keeps its value, err 0");
@@ -222,7 +226,7 @@ test_coverage(gsl_rng *rng)
     gn_fit_opts o;
     gn_fit_result r;
     gn_fit_opts_init(GN_FIT_LAW_EVOLUTION, &o);
-    ok &= gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r) == GN_OK;
+    ok &= gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r, &fe) == GN_OK;
     inside += fabs(r.par[2] - te[2]) < r.err[2];
   }
   double frac = (double)inside / trials;
@@ -246,13 +250,13 @@ test_exact(void)
   gn_fit_data fd = { 20, d.x, d.y, NULL, NULL };
   gn_fit_opts_init(GN_FIT_LAW_QLAW, &o);
   o.value[0] = 0.65;
-  gn_fit(GN_FIT_LAW_QLAW, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_QLAW, &fd, &o, &r, &fe);
   tap_ok(r.status == GN_OK && fabs(r.par[1] - 0.1) < 1e-9
              && fabs(r.par[2] - 0.2) < 1e-9 && fabs(r.par[3] - 8) < 1e-7,
          "noise-free Eq. 18 data: exact parameters (nonlinear)");
   o.value[3] = 8;
   o.free_mask = 0x6;
-  gn_fit(GN_FIT_LAW_QLAW, &fd, &o, &r);
+  gn_fit(GN_FIT_LAW_QLAW, &fd, &o, &r, &fe);
   tap_ok(r.status == GN_OK && r.linear && fabs(r.par[1] - 0.1) < 1e-14
              && fabs(r.par[2] - 0.2) < 1e-14,
          "noise-free Eq. 18 data, alpha held: exact (linear LAPACKE)");
@@ -292,7 +296,7 @@ test_table_a1(void)
     gn_fit_opts o;
     gn_fit_result r;
     gn_fit_opts_init(GN_FIT_LAW_NUC_W, &o);
-    gn_fit(GN_FIT_LAW_NUC_W, &fd, &o, &r);
+    gn_fit(GN_FIT_LAW_NUC_W, &fd, &o, &r, &fe);
     tap_ok(r.status == GN_OK && r.linear, "%s: Eq. 11 refit to Table A1",
            mode[m]);
     tap_near(r.par[0], np_par[m][0], 2e-8, 0, "nuc0 equals numpy lstsq");
@@ -311,7 +315,7 @@ test_table_a1(void)
     /* the same fit by the nonlinear solver: same minimum and covariance */
     gn_fit_result rn;
     o.nonlinear = 1;
-    gn_fit(GN_FIT_LAW_NUC_W, &fd, &o, &rn);
+    gn_fit(GN_FIT_LAW_NUC_W, &fd, &o, &rn, &fe);
     tap_ok(rn.status == GN_OK && !rn.linear
                && fabs(rn.par[0] - r.par[0]) < 1e-10
                && fabs(rn.par[1] - r.par[1]) < 1e-10
@@ -334,19 +338,19 @@ test_failures(void)
   }
   gn_fit_data fd = { 2, d.x, d.y, NULL, NULL };
   gn_fit_opts_init(GN_FIT_LAW_EVOLUTION, &o);
-  tap_ok(gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r) == GN_EINVAL
-             && strstr(r.msg, "too few") && isnan(r.par[0]),
-         "2 points for 3 parameters: GN_EINVAL, '%s', par NaN", r.msg);
+  tap_ok(gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r, &fe) == GN_EINVAL
+             && strstr(fe.msg, "too few") && isnan(r.par[0]),
+         "2 points for 3 parameters: GN_EINVAL, '%s', par NaN", fe.msg);
   fd.n = 10;
   o.maxiter = 1;
   o.value[2] = 1e-3; /* a bad start far from beta = 20 */
-  int st = gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r);
-  tap_ok(st == GN_EMAXITER && strstr(r.msg, "iterations") && isnan(r.par[2])
+  int st = gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r, &fe);
+  tap_ok(st == GN_EMAXITER && strstr(fe.msg, "iterations") && isnan(r.par[2])
              && isnan(r.err[2]),
-         "one iteration from a bad start: GN_EMAXITER, '%s', par NaN", r.msg);
+         "one iteration from a bad start: GN_EMAXITER, '%s', par NaN", fe.msg);
   gn_fit_opts_init(GN_FIT_LAW_EVOLUTION, &o);
   o.value[2] = 1e-3;
-  st = gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r);
+  st = gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r, &fe);
   tap_ok(st == GN_OK && fabs(r.par[2] - 20) < 1e-6,
          "the same bad start converges with the default iterations");
   /* growing data: the least-squares beta is negative -> outside Eq. 16's
@@ -356,9 +360,9 @@ test_failures(void)
   /* exactly Qmax = 0.009, Q0 = 0.01, beta = -50; started on that side */
   o.value[0] = 0.0;
   o.value[2] = -10;
-  st = gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r);
-  tap_ok(st == GN_EDOM && strstr(r.msg, "beta"), "diverging data: GN_EDOM '%s'",
-         r.msg);
+  st = gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r, &fe);
+  tap_ok(st == GN_EDOM && strstr(fe.msg, "beta"),
+         "diverging data: GN_EDOM '%s'", fe.msg);
   /* starting point where the law is undefined */
   gn_fit_opts_init(GN_FIT_LAW_PSTAR, &o);
   o.value[0] = -0.5;
@@ -368,64 +372,77 @@ test_failures(void)
     C[i] = 6.5;
   }
   gn_fit_data fp = { 10, d.x, d.y, C, NULL };
-  st = gn_fit(GN_FIT_LAW_PSTAR, &fp, &o, &r);
-  tap_ok(st == GN_EDOM && strstr(r.msg, "starting point"),
-         "pstar started at nuc < 0: GN_EDOM '%s'", r.msg);
+  st = gn_fit(GN_FIT_LAW_PSTAR, &fp, &o, &r, &fe);
+  tap_ok(st == GN_EDOM && strstr(fe.msg, "starting point"),
+         "pstar started at nuc < 0: GN_EDOM '%s'", fe.msg);
   fp.z = NULL;
-  tap_ok(gn_fit(GN_FIT_LAW_PSTAR, &fp, &o, &r) == GN_EINVAL,
+  tap_ok(gn_fit(GN_FIT_LAW_PSTAR, &fp, &o, &r, &fe) == GN_EINVAL,
          "pstar without C: GN_EINVAL");
   /* held parameter missing */
   gn_fit_opts_init(GN_FIT_LAW_RATTLERS, &o);
   gn_fit_data fr = { 10, d.x, d.y, NULL, NULL };
-  st = gn_fit(GN_FIT_LAW_RATTLERS, &fr, &o, &r);
-  tap_ok(st == GN_EINVAL && strstr(r.msg, "nuc"),
-         "rattlers without nuc: GN_EINVAL '%s'", r.msg);
+  st = gn_fit(GN_FIT_LAW_RATTLERS, &fr, &o, &r, &fe);
+  tap_ok(st == GN_EINVAL && strstr(fe.msg, "nuc"),
+         "rattlers without nuc: GN_EINVAL '%s'", fe.msg);
   /* degenerate: all widths equal -> Eq. 11's two columns are dependent */
   double ww[5] = { 2, 2, 2, 2, 2 }, nn[5] = { 0.65, 0.651, 0.652, 0.65, 0.651 };
   gn_fit_data fw = { 5, ww, nn, NULL, NULL };
   gn_fit_opts_init(GN_FIT_LAW_NUC_W, &o);
-  st = gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r);
+  st = gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r, &fe);
   tap_ok(st == GN_ESING && isnan(r.par[0]), "one width only: GN_ESING '%s'",
-         r.msg);
+         fe.msg);
   /* non-finite datum, bad sigma */
   nn[2] = NAN;
   ww[2] = 3;
-  tap_ok(gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r) == GN_EINVAL && r.bad_point == 2,
+  tap_ok(gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r, &fe) == GN_EINVAL
+             && r.bad_point == 2,
          "NaN datum: GN_EINVAL, bad_point names it (%zu)", r.bad_point);
   nn[2] = 0.66;
   /* data outside the law's domain, named by index */
   ww[3] = 0.5;
-  st = gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r);
-  tap_ok(st == GN_EINVAL && r.bad_point == 3 && strstr(r.msg, "w < 1")
+  st = gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r, &fe);
+  tap_ok(st == GN_EINVAL && r.bad_point == 3 && strstr(fe.msg, "w < 1")
              && isnan(r.par[0]),
-         "w < 1 in the data: GN_EINVAL at point 3, '%s'", r.msg);
+         "w < 1 in the data: GN_EINVAL at point 3, '%s'", fe.msg);
+  /* the error context: status, the datum (1-based) as its line, no file;
+   * NULL is allowed; a good fit clears it */
+  tap_ok(fe.status == GN_EINVAL && fe.line == 4 && fe.file[0] == '\0'
+             && r.method == NULL,
+         "gn_errctx: status %d, line %ld (the 4th datum), no file, no method",
+         fe.status, fe.line);
+  tap_ok(gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r, NULL) == GN_EINVAL
+             && r.bad_point == 3,
+         "a NULL gn_errctx: the status alone");
   ww[3] = 2;
-  tap_ok(gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r) == GN_OK
-             && r.bad_point == (size_t)-1,
-         "a good fit has no bad_point");
+  tap_ok(gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r, &fe) == GN_OK
+             && r.bad_point == (size_t)-1 && fe.status == GN_OK
+             && fe.msg[0] == '\0' && r.method && strstr(r.method, "linear"),
+         "a good fit has no bad_point, a cleared gn_errctx and its method "
+         "(%s)",
+         r.method ? r.method : "NULL");
   {
     double ex[4] = { 0.0, 0.1, -0.05, 0.2 }, ey[4] = { 0.01, 0.05, 0.03, 0.1 };
-    gn_fit_data fe = { 4, ex, ey, NULL, NULL };
+    gn_fit_data fev = { 4, ex, ey, NULL, NULL };
     gn_fit_opts oe;
     gn_fit_opts_init(GN_FIT_LAW_EVOLUTION, &oe);
-    tap_ok(gn_fit(GN_FIT_LAW_EVOLUTION, &fe, &oe, &r) == GN_EINVAL
+    tap_ok(gn_fit(GN_FIT_LAW_EVOLUTION, &fev, &oe, &r, &fe) == GN_EINVAL
                && r.bad_point == 2,
-           "eps_dev < 0: GN_EINVAL at point 2 ('%s')", r.msg);
+           "eps_dev < 0: GN_EINVAL at point 2 ('%s')", fe.msg);
     double px[4] = { 0.66, 0.67, 0.0, 0.7 }, pc[4] = { 6, 6.5, 7, 7.5 };
     gn_fit_data fp0 = { 4, px, ey, pc, NULL };
     gn_fit_opts_init(GN_FIT_LAW_PSTAR, &oe);
-    tap_ok(gn_fit(GN_FIT_LAW_PSTAR, &fp0, &oe, &r) == GN_EINVAL
+    tap_ok(gn_fit(GN_FIT_LAW_PSTAR, &fp0, &oe, &r, &fe) == GN_EINVAL
                && r.bad_point == 2,
-           "pstar with nu = 0: GN_EINVAL at point 2 ('%s')", r.msg);
+           "pstar with nu = 0: GN_EINVAL at point 2 ('%s')", fe.msg);
     px[2] = 0.68;
     pc[1] = -1;
-    tap_ok(gn_fit(GN_FIT_LAW_PSTAR, &fp0, &oe, &r) == GN_EINVAL
+    tap_ok(gn_fit(GN_FIT_LAW_PSTAR, &fp0, &oe, &r, &fe) == GN_EINVAL
                && r.bad_point == 1,
-           "pstar with C < 0: GN_EINVAL at point 1 ('%s')", r.msg);
+           "pstar with C < 0: GN_EINVAL at point 1 ('%s')", fe.msg);
   }
   double sg[5] = { 1, 1, 0, 1, 1 };
   fw.sigma = sg;
-  tap_ok(gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r) == GN_EINVAL,
+  tap_ok(gn_fit(GN_FIT_LAW_NUC_W, &fw, &o, &r, &fe) == GN_EINVAL,
          "sigma = 0: GN_EINVAL");
   /* Eq. 12 with the data all below the fitted nuc: C1 undetermined */
   gn_fit_opts_init(GN_FIT_LAW_CSTAR, &o);
@@ -434,10 +451,10 @@ test_failures(void)
   for (int i = 0; i < 10; i++)
     d.y[i] = 6 + 0.1 * i;
   gn_fit_data fc = { 10, d.x, d.y, NULL, NULL };
-  st = gn_fit(GN_FIT_LAW_CSTAR, &fc, &o, &r);
+  st = gn_fit(GN_FIT_LAW_CSTAR, &fc, &o, &r, &fe);
   tap_ok(st != GN_OK && isnan(r.par[2]),
          "cstar with every nu below nuc: fails (%s: %s)", gn_strerror(st),
-         r.msg);
+         fe.msg);
   gn_fit_law law;
   tap_ok(gn_fit_law_parse("nuc-w", &law) == GN_OK && law == GN_FIT_LAW_NUC_W
              && gn_fit_law_parse("x", &law) == GN_EINVAL

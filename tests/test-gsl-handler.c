@@ -168,7 +168,7 @@ main(void)
   gn_fit_result fr;
   gn_fit_opts_init(GN_FIT_LAW_PSTAR, &fo);
   fo.nonlinear = 1;
-  s = gn_fit(GN_FIT_LAW_PSTAR, &fd, &fo, &fr);
+  s = gn_fit(GN_FIT_LAW_PSTAR, &fd, &fo, &fr, NULL);
   tap_ok(s != GN_OK && is_status(s), "fit pstar, every x equal: %d (%s)", s,
          gn_strerror(s));
   double x2[5] = { 0.65, 0.66, 0.67, 0.68, 0.69 };
@@ -177,7 +177,7 @@ main(void)
   fo.nonlinear = 1;
   fo.maxiter = 1;
   fo.xtol = fo.gtol = 1e-300;
-  s = gn_fit(GN_FIT_LAW_CSTAR, &fd, &fo, &fr);
+  s = gn_fit(GN_FIT_LAW_CSTAR, &fd, &fo, &fr, NULL);
   tap_ok(is_status(s), "fit cstar, one iteration, tol 1e-300: %d (%s)", s,
          gn_strerror(s));
 

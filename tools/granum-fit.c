@@ -420,15 +420,16 @@ main_fit(int argc, char **argv)
   }
   gn_fit_data fd = { d.n, d.x, d.y, zn ? d.z : NULL, o.scol ? d.s : NULL };
   gn_fit_result r;
-  int st = gn_fit(o.law, &fd, &fo, &r);
+  gn_errctx fe;
+  int st = gn_fit(o.law, &fd, &fo, &r, &fe);
   const char *label = o.input && strcmp(o.input, "-") ? o.input : "stdin";
   if (st != GN_OK) {
     if (r.bad_point < d.n)
       cli_error(&c, "%s:%ld: %s fit: %s", label, d.line[r.bad_point],
-                gn_fit_law_name(o.law), r.msg);
+                gn_fit_law_name(o.law), fe.msg);
     else
       cli_error(&c, "%s: %s fit failed (%zu points): %s", label,
-                gn_fit_law_name(o.law), d.n, r.msg);
+                gn_fit_law_name(o.law), d.n, fe.msg);
     columns_free(&d);
     return st == GN_EINVAL ? CLI_EXIT_INPUT : CLI_EXIT_NUMERIC;
   }
@@ -453,7 +454,7 @@ main_fit(int argc, char **argv)
                    o.scol ? o.scol : "");
   gn_table_comment(w, "points: %zu used, %zu skipped (missing values)", d.n,
                    d.skipped);
-  gn_table_comment(w, "method: %s; %s; %zu iterations", r.msg,
+  gn_table_comment(w, "method: %s; %s; %zu iterations", r.method,
                    r.weighted ? "weighted by 1/sigma^2, errors from sigma"
                               : "unweighted, errors scaled by chi2/dof",
                    r.iter);

@@ -18,8 +18,10 @@
  * law is not finite at the starting point, or the fit converged outside the
  * law's domain, e.g. beta < 0, nuc <= 0), GN_ESING (the data do not determine
  * the parameters: singular J^T J or R), GN_EMAXITER (no convergence within
- * maxiter), GN_ESOLVER (GSL/LAPACKE failure), with a one-line message in msg. A
- * failed fit never leaves plausible-looking numbers: par, err are NaN.
+ * maxiter), GN_ESOLVER (GSL/LAPACKE failure), with a one-line message in
+ * the caller's gn_errctx (the 1-based index of the datum a GN_EINVAL names
+ * as its line, no file: the data are in memory).  A failed fit never
+ * leaves plausible-looking numbers: par, err are NaN.
  */
 #ifndef GN_FIT_H
 #define GN_FIT_H
@@ -110,16 +112,20 @@ typedef struct {
   int linear;   /* 1: solved by LAPACKE linear LSQ */
   size_t iter;  /* iterations of the nonlinear solver */
   int status;
-  char msg[256];
+  /* how the fit was solved, a static string ("linear least squares
+   * (LAPACKE dgels)", "converged (GSL multifit_nlinear, trust region
+   * LM)"); NULL when it failed -- the reason is in the gn_errctx */
+  const char *method;
   /* index of the datum a GN_EINVAL names (not finite, sigma <= 0, or x
    * outside the law's domain: nu <= 0 or C < 0 for pstar, w < 1 for nuc-w,
    * eps_dev < 0 for evolution), else (size_t)-1 */
   size_t bad_point;
 } gn_fit_result;
 
-/* Fit `law` to `d`.  Returns (and stores in r->status) the status. */
+/* Fit `law` to `d`.  Returns (and stores in r->status) the status; on
+ * failure e (may be NULL) holds the status and a one-line message. */
 int gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
-           gn_fit_result *r);
+           gn_fit_result *r, gn_errctx *e);
 
 /* The fitted law at x (and z = C for pstar): GN_EDOM when the law is not
  * finite there. */
