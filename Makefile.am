@@ -123,12 +123,14 @@ include mk/model.am
 include mk/peers.am
 include mk/report.am
 include mk/cg.am
+include mk/libexamples.am
 # the demo's last step holds the DEM run against the theory (after all the
 # steps the modules add)
 DEMO_STEPS += share/examples/demo-report.sh
 EXTRA_DIST += share/examples/demo-report.sh
 EXTRA_DIST += mk/tensor.am mk/moduli.am mk/poly.am mk/jam.am \
-	mk/snapshot.am mk/io.am mk/dem.am mk/polar.am mk/model.am mk/peers.am mk/report.am mk/cg.am
+	mk/snapshot.am mk/io.am mk/dem.am mk/polar.am mk/model.am mk/peers.am mk/report.am mk/cg.am \
+	mk/libexamples.am
 
 # ---- lint and format -------------------------------------------------------
 # make lint: cppcheck over the library and the tools.  make format rewrites

@@ -14,7 +14,8 @@
 # program it needs (the example is skipped, saying so, when it is absent),
 # or that its rows are folded (a line that begins with a blank goes on
 # the row before).
-# Every command page must have at least one example.
+# Every command page must have at least one example; libgranum.3's
+# examples run its C programs (built by mk/libexamples.am).
 . "$top_srcdir/tests/tools/lib.sh"
 work="$TMPD/work"
 mkdir -p "$work/tests"
@@ -28,10 +29,10 @@ unescape() {
     -e 's/\\(ti/~/g' -e 's/\\&//g' -e 's/\\e/\\/g' "$1" > "$1.u" && mv "$1.u" "$1"
 }
 
-for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit} on {print $1}'); do
-  page="$top_srcdir/man/granum-$cmd.1"
-  [ -f "$page" ] || continue
-  dir="$TMPD/ex-$cmd"
+# run_page PAGE NAME: the examples of one page
+run_page() {
+  page=$1 name=$2
+  dir="$TMPD/ex-$name"
   mkdir -p "$dir"
   awk -v dir="$dir" '
     function close_ex() { if (cur != "") { close(cur ".cmd"); close(cur ".exp"); close(cur ".opt") } }
@@ -54,7 +55,7 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
     }
     nf && cur != "" { print > (cur ".exp") }' "$page"
   n=$(ls "$dir" | grep -c '\.cmd$')
-  [ "$n" -gt 0 ]; ok $? "granum-$cmd.1 has runnable examples ($n)"
+  [ "$n" -gt 0 ]; ok $? "$name has runnable examples ($n)"
   k=0
   while [ $k -lt "$n" ]; do
     k=$((k + 1))
@@ -69,22 +70,39 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
         tol=*) tol=${o#tol=} ;;
         needs=*) needs=${o#needs=} ;;
         fold) fold=fold ;;
-        *) echo "# granum-$cmd.1 example $k: unknown option '$o'" ;;
+        *) echo "# $name example $k: unknown option '$o'" ;;
       esac
     done
     if [ -n "$needs" ] && ! command -v "$needs" > /dev/null 2>&1; then
-      skip "granum-$cmd.1 example $k needs $needs: $line"
+      skip "$name example $k needs $needs: $line"
       continue
     fi
     (cd "$work" && PATH="$bindir:$PATH" sh -c "$line" > "$ex.out" 2> "$ex.err")
     st=$?
     [ "$st" -eq "$want" ]
-    ok $? "granum-$cmd.1 example $k exits $want: $line"
+    ok $? "$name example $k exits $want: $line"
     [ "$st" -eq "$want" ] || diag "$ex.err"
     cat "$ex.out" "$ex.err" > "$ex.got"
     "$NUMCHECK" output "$tol" "$ex.exp" "$ex.got" $fold 2> "$ex.cmp"
-    ok $? "granum-$cmd.1 example $k prints what the page shows"
+    ok $? "$name example $k prints what the page shows"
     if [ -s "$ex.cmp" ]; then diag "$ex.cmp"; fi
   done
+}
+
+for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit} on {print $1}'); do
+  [ -f "$top_srcdir/man/granum-$cmd.1" ] || continue
+  run_page "$top_srcdir/man/granum-$cmd.1" "granum-$cmd.1"
 done
+
+# libgranum(3): its C programs are built by make (mk/libexamples.am, from
+# the page: '.\" example program: NAME.c') and run here as ./NAME
+lib3="$top_srcdir/man/libgranum.3"
+progs=$(sed -n 's/^\.\\" example program: \(.*\)\.c$/\1/p' "$lib3")
+[ -n "$progs" ]; ok $? "libgranum.3 has example programs ($(echo $progs))"
+for p in $progs; do
+  [ -x "$top_builddir/tests/libex/$p" ]
+  ok $? "libgranum.3 example program $p.c is built (mk/libexamples.am)"
+  ln -sf "$top_builddir/tests/libex/$p" "$work/$p"
+done
+run_page "$lib3" libgranum.3
 done_testing
