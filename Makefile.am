@@ -15,7 +15,8 @@ AM_LDFLAGS = $(SAN_CFLAGS) -no-install
 
 # ---- the library -----------------------------------------------------------
 lib_LTLIBRARIES = lib/libgranum.la
-lib_libgranum_la_SOURCES = lib/core/error.c lib/core/table.c lib/core/outfile.c lib/core/gsl.c
+lib_libgranum_la_SOURCES = lib/core/error.c lib/core/table.c lib/core/outfile.c lib/core/gsl.c \
+	lib/core/enum.c
 lib_libgranum_la_LIBADD = $(GSL_LIBS) $(LAPACKE_LIBS) $(HDF5_LIBS) \
 	$(ZLIB_LIBS) $(SUNDIALS_LIBS) -lm
 # only the public names (gn_*): private cross-file helpers are gni_*
@@ -25,7 +26,7 @@ lib_libgranum_la_LDFLAGS = -version-info 0:0:0 -export-symbols-regex '^gn_' \
 granumincludedir = $(includedir)/granum
 granuminclude_HEADERS = lib/granum/granum.h lib/granum/gn_error.h lib/granum/gn_common.h \
 	lib/granum/gn_table.h
-noinst_HEADERS = lib/core/outfile_impl.h lib/core/util_impl.h lib/core/gsl_impl.h lib/core/error_impl.h bench/bench.h tests/testutil.h
+noinst_HEADERS = lib/core/outfile_impl.h lib/core/util_impl.h lib/core/gsl_impl.h lib/core/error_impl.h lib/core/enum_impl.h bench/bench.h tests/testutil.h
 
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = granum.pc
@@ -71,14 +72,16 @@ AM_TESTS_ENVIRONMENT = \
 	LMP='$(LMP)'; export LMP; \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
-check_PROGRAMS += tests/test-table tests/tools/numcheck tests/test-gsl-handler
+check_PROGRAMS += tests/test-table tests/tools/numcheck tests/test-gsl-handler \
+	tests/test-enum
+tests_test_enum_LDADD = $(GN_TESTLIBS)
 tests_test_gsl_handler_LDADD = $(GN_TESTLIBS)
 tests_test_table_LDADD = $(GN_TESTLIBS)
 # the shell tests' numeric checks (near, lt, ... of tests/tools/lib.sh)
 tests_tools_numcheck_LDADD = -lm
 TESTS = tests/tools/numcheck.sh tests/test-table tests/tools/front.sh tests/tools/manpages.sh tests/tools/examples.sh
 # the library contract: exported symbols = the headers; GSL never aborts
-TESTS += tests/tools/symbols.sh tests/test-gsl-handler
+TESTS += tests/tools/symbols.sh tests/test-gsl-handler tests/test-enum
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md HACKING .ci/run .ci/install tests/install/extern.c \
 	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm

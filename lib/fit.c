@@ -24,31 +24,16 @@
 
 #include <granum/gn_fit.h>
 #include "core/gsl_impl.h"
+#include "core/enum_impl.h"
 
-static const char *const law_names[GN_FIT_NLAWS]
-    = { "pstar", "cstar", "rattlers", "nuc-w", "evolution", "qlaw" };
 static const size_t law_npar[GN_FIT_NLAWS] = { 3, 4, 3, 2, 3, 4 };
 static const char *const par_names[GN_FIT_NLAWS][GN_FIT_MAXPAR]
     = { { "nuc", "p0", "gamma_p", NULL },  { "nuc", "C0", "C1", "alpha" },
         { "nuc", "phi_c", "phi_v", NULL }, { "nuc0", "nuc_inf", NULL, NULL },
         { "Qmax", "Q0", "beta", NULL },    { "nuc", "Qmax", "Qv", "alpha" } };
 
-int
-gn_fit_law_parse(const char *s, gn_fit_law *law)
-{
-  for (int k = 0; k < GN_FIT_NLAWS; k++)
-    if (s && strcasecmp(s, law_names[k]) == 0) {
-      *law = (gn_fit_law)k;
-      return GN_OK;
-    }
-  return GN_EINVAL;
-}
-
-const char *
-gn_fit_law_name(gn_fit_law law)
-{
-  return (unsigned)law < GN_FIT_NLAWS ? law_names[law] : "unknown";
-}
+GNI_ENUM_DEFINE(gn_fit_law, "pstar", "cstar", "rattlers", "nuc-w", "evolution",
+                "qlaw")
 
 size_t
 gn_fit_law_npar(gn_fit_law law)

@@ -21,6 +21,7 @@
 
 #include <granum/gn_jam.h>
 #include <granum/gn_table.h>
+#include "core/enum_impl.h"
 
 #define EPS DBL_EPSILON
 
@@ -66,7 +67,6 @@ gn_jam_nuc(double w, double nuc0, double nuc_inf)
   return gn_jam_nuc_e(w, nuc0, nuc_inf, &r) == GN_OK ? r.val : NAN;
 }
 
-static const char *const mode_names[] = { "iso", "uni", "dev", "ol2012" };
 /* kumar-2014 Table 2 */
 static const double table2[4][2] = {
   { 0.6453, 0.6710 }, /* ISO */
@@ -75,31 +75,7 @@ static const double table2[4][2] = {
   { 0.6500, 0.6828 }, /* Ogarko and Luding (2012) */
 };
 
-/* index of s in names[0..n-1] (case-insensitive), or -1 */
-static int
-name_index(const char *const *names, int n, const char *s)
-{
-  for (int k = 0; s && k < n; k++)
-    if (strcasecmp(s, names[k]) == 0)
-      return k;
-  return -1;
-}
-
-int
-gn_jam_mode_parse(const char *s, gn_jam_mode *m)
-{
-  int k = name_index(mode_names, 4, s);
-  if (k < 0)
-    return GN_EINVAL;
-  *m = (gn_jam_mode)k;
-  return GN_OK;
-}
-
-const char *
-gn_jam_mode_name(gn_jam_mode m)
-{
-  return ((unsigned)m < 4) ? mode_names[m] : "unknown";
-}
+GNI_ENUM_DEFINE(gn_jam_mode, "iso", "uni", "dev", "ol2012")
 
 int
 gn_jam_table2(gn_jam_mode m, double *nuc0, double *nuc_inf)
@@ -349,24 +325,7 @@ gn_jam_qlaw_e(const gn_jam_qcoef *q, double nu, double nuc, gn_result *r)
   return GN_OK;
 }
 
-static const char *const qparam_names[]
-    = { "sdevmax", "betas", "fdevmax", "betaf" };
-
-int
-gn_jam_qparam_parse(const char *s, gn_jam_qparam *q)
-{
-  int k = name_index(qparam_names, 4, s);
-  if (k < 0)
-    return GN_EINVAL;
-  *q = (gn_jam_qparam)k;
-  return GN_OK;
-}
-
-const char *
-gn_jam_qparam_name(gn_jam_qparam q)
-{
-  return ((unsigned)q < 4) ? qparam_names[q] : "unknown";
-}
+GNI_ENUM_DEFINE(gn_jam_qparam, "sdevmax", "betas", "fdevmax", "betaf")
 
 int
 gn_jam_eq19_coef(gn_jam_qparam which, double nuc, gn_jam_qcoef *q)

@@ -10,6 +10,7 @@
 
 #include <granum/gn_tensor.h>
 #include "core/util_impl.h"
+#include "core/enum_impl.h"
 
 #define EPS DBL_EPSILON
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -755,47 +756,5 @@ gn_tensor_deviator(const double t[6], double dev[6])
   return tv;
 }
 
-static const char *const solver_names[] = { "auto", "analytic", "lapack" };
-static const char *const mode_names[] = { "uniaxial", "deviatoric", "general" };
-
-/* The index of s among the three names, or -1. */
-static int
-name_index(const char *s, const char *const names[3])
-{
-  for (int i = 0; i < 3; i++)
-    if (s && strcmp(s, names[i]) == 0)
-      return i;
-  return -1;
-}
-
-int
-gn_tensor_solver_parse(const char *s, gn_tensor_solver *v)
-{
-  int i = name_index(s, solver_names);
-  if (i < 0)
-    return GN_EINVAL;
-  *v = (gn_tensor_solver)i;
-  return GN_OK;
-}
-
-int
-gn_tensor_mode_parse(const char *s, gn_tensor_mode *v)
-{
-  int i = name_index(s, mode_names);
-  if (i < 0)
-    return GN_EINVAL;
-  *v = (gn_tensor_mode)i;
-  return GN_OK;
-}
-
-const char *
-gn_tensor_solver_name(gn_tensor_solver v)
-{
-  return (unsigned)v < 3 ? solver_names[v] : "unknown";
-}
-
-const char *
-gn_tensor_mode_name(gn_tensor_mode v)
-{
-  return (unsigned)v < 3 ? mode_names[v] : "unknown";
-}
+GNI_ENUM_DEFINE(gn_tensor_solver, "auto", "analytic", "lapack")
+GNI_ENUM_DEFINE(gn_tensor_mode, "uniaxial", "deviatoric", "general")

@@ -25,6 +25,7 @@
 
 #include <granum/gn_wc.h>
 #include "core/gsl_impl.h"
+#include "core/enum_impl.h"
 
 void
 gn_wc_params_init(gn_wc_params *p)
@@ -53,24 +54,7 @@ gn_wc_params_check(const gn_wc_params *p)
   return GN_OK;
 }
 
-static const char *const fform_names[] = { "expinv", "oneexp" };
-
-int
-gn_wc_fform_parse(const char *s, gn_wc_fform *f)
-{
-  for (int k = 0; k < 2; k++)
-    if (s && strcasecmp(s, fform_names[k]) == 0) {
-      *f = (gn_wc_fform)k;
-      return GN_OK;
-    }
-  return GN_EINVAL;
-}
-
-const char *
-gn_wc_fform_name(gn_wc_fform f)
-{
-  return ((unsigned)f < 2) ? fform_names[f] : "unknown";
-}
+GNI_ENUM_DEFINE(gn_wc_fform, "expinv", "oneexp")
 
 int
 gn_wc_fraction(const gn_wc_params *p, double sigma, double *f, double *dfds)

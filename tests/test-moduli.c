@@ -345,9 +345,13 @@ test_domains(void)
            && strcmp(gn_hertz_method_name(m), names[k]) == 0;
   }
   gn_hertz_method m;
-  okp &= gn_hertz_method_parse("Quad", &m) == GN_EINVAL;
+  /* case-insensitive, as every enum name (HACKING, section 9) */
+  okp &= gn_hertz_method_parse("Quad", &m) == GN_OK
+         && m == GN_HERTZ_METHOD_QUAD;
+  okp &= gn_hertz_method_parse("quadx", &m) == GN_EINVAL;
   okp &= gn_hertz_method_name((gn_hertz_method)17) == NULL;
-  tap_ok(okp, "method names round-trip; unknown names are GN_EINVAL");
+  tap_ok(okp, "method names round-trip (Quad too); unknown names are "
+              "GN_EINVAL");
   tap_ok(gn_hertz_workspace_alloc(7) == NULL,
          "an odd Gauss-Legendre order is refused");
 }

@@ -9,6 +9,7 @@
 #include <granum/gn_cg.h>
 #include <granum/gn_state.h>
 #include "core/util_impl.h"
+#include "core/enum_impl.h"
 
 #define GN_PI 3.14159265358979323846
 #define CG_MAXW 128 /* cells a kernel may span along one axis */
@@ -48,33 +49,10 @@ gn_cg_opts_init(gn_cg_opts *o)
   o->n[0] = o->n[1] = o->n[2] = 1;
 }
 
-const char *
-gn_cg_kernel_name(gn_cg_kernel k)
-{
-  switch (k) {
-  case GN_CG_KERNEL_GAUSS:
-    return "gauss";
-  case GN_CG_KERNEL_LUCY:
-    return "lucy";
-  case GN_CG_KERNEL_HEAVISIDE:
-    return "heaviside";
-  }
-  return "unknown";
-}
-
-int
-gn_cg_kernel_parse(const char *name, gn_cg_kernel *k)
-{
-  if (strcmp(name, "gauss") == 0 || strcmp(name, "gaussian") == 0)
-    *k = GN_CG_KERNEL_GAUSS;
-  else if (strcmp(name, "lucy") == 0)
-    *k = GN_CG_KERNEL_LUCY;
-  else if (strcmp(name, "heaviside") == 0)
-    *k = GN_CG_KERNEL_HEAVISIDE;
-  else
-    return GN_EINVAL;
-  return GN_OK;
-}
+static const gni_enum_alias kernel_aliases[]
+    = { { "gaussian", GN_CG_KERNEL_GAUSS }, { NULL, 0 } };
+GNI_ENUM_DEFINE_ALIASES(gn_cg_kernel, kernel_aliases, "gauss", "lucy",
+                        "heaviside")
 
 /* ---- the 1D kernels ------------------------------------------------------ */
 

@@ -8,73 +8,15 @@
 #include <strings.h>
 
 #include <granum/gn_dem.h>
+#include "core/enum_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
 
-static const char *const wave_names[] = { "linear", "cos" };
-static const char *const cycle_names[] = { "load", "load-unload", "symmetric" };
-static const char *const axis_names[] = { "strain", "stress", "pressure" };
-
-static int
-find_name(const char *name, const char *const *names, int n)
-{
-  if (!name)
-    return -1;
-  for (int k = 0; k < n; k++)
-    if (strcasecmp(name, names[k]) == 0)
-      return k;
-  return -1;
-}
-
-int
-gn_dem_wave_parse(const char *name, gn_dem_wave *w)
-{
-  int k = find_name(name, wave_names, 2);
-  if (k < 0)
-    return GN_EINVAL;
-  *w = (gn_dem_wave)k;
-  return GN_OK;
-}
-
-const char *
-gn_dem_wave_name(gn_dem_wave w)
-{
-  return (unsigned)w < 2 ? wave_names[w] : NULL;
-}
-
-int
-gn_dem_cycle_parse(const char *name, gn_dem_cycle *c)
-{
-  int k = find_name(name, cycle_names, 3);
-  if (k < 0)
-    return GN_EINVAL;
-  *c = (gn_dem_cycle)k;
-  return GN_OK;
-}
-
-const char *
-gn_dem_cycle_name(gn_dem_cycle c)
-{
-  return (unsigned)c < 3 ? cycle_names[c] : NULL;
-}
-
-int
-gn_dem_axis_parse(const char *name, gn_dem_axis *a)
-{
-  int k = find_name(name, axis_names, 3);
-  if (k < 0)
-    return GN_EINVAL;
-  *a = (gn_dem_axis)k;
-  return GN_OK;
-}
-
-const char *
-gn_dem_axis_name(gn_dem_axis a)
-{
-  return (unsigned)a < 3 ? axis_names[a] : NULL;
-}
+GNI_ENUM_DEFINE(gn_dem_wave, "linear", "cos")
+GNI_ENUM_DEFINE(gn_dem_cycle, "load", "load-unload", "symmetric")
+GNI_ENUM_DEFINE(gn_dem_axis, "strain", "stress", "pressure")
 
 int
 gn_dem_mode_direction(const char *name, double D[3])
@@ -82,7 +24,7 @@ gn_dem_mode_direction(const char *name, double D[3])
   static const char *const names[] = { "iso", "uniaxial", "d2", "d3" };
   static const double dir[4][3]
       = { { -1, -1, -1 }, { 0, 0, -1 }, { 1, 0, -1 }, { 0.5, 0.5, -1 } };
-  int k = find_name(name, names, 4);
+  int k = gni_enum_parse(names, 4, NULL, name);
   if (k < 0)
     return GN_EINVAL;
   for (int a = 0; a < 3; a++)

@@ -21,6 +21,7 @@
 #include "core/util_impl.h"
 #include "core/gsl_impl.h"
 #include "core/error_impl.h"
+#include "core/enum_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -80,23 +81,7 @@ struct gn_dem {
   size_t ncontact, nslide;
 };
 
-int
-gn_dem_model_parse(const char *name, gn_dem_model *m)
-{
-  if (name && strcmp(name, "linear") == 0)
-    *m = GN_DEM_MODEL_LINEAR;
-  else if (name && strcmp(name, "hertz") == 0)
-    *m = GN_DEM_MODEL_HERTZ;
-  else
-    return GN_EINVAL;
-  return GN_OK;
-}
-
-const char *
-gn_dem_model_name(gn_dem_model m)
-{
-  return m == GN_DEM_MODEL_HERTZ ? "hertz" : "linear";
-}
+GNI_ENUM_DEFINE(gn_dem_model, "linear", "hertz")
 
 void
 gn_dem_params_init(gn_dem_params *p)

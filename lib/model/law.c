@@ -11,58 +11,13 @@
 #include <granum/gn_model.h>
 
 #include "model/model_impl.h"
+#include "core/enum_impl.h"
 
-static int
-pick(const char *const *names, int n, const char *s)
-{
-  for (int k = 0; s && k < n; k++)
-    if (strcasecmp(s, names[k]) == 0)
-      return k;
-  return -1;
-}
-
-static const char *const kind_names[] = { "full", "reduced" };
-static const char *const form_names[] = { "kumar2014", "luding" };
-static const char *const method_names[] = { "auto", "cvode", "closed" };
-static const char *const lmm_names[] = { "bdf", "adams" };
-static const char *const dir_names[] = { "iso", "uniaxial", "d2", "d3" };
-
-#define PARSER(fn, type, names, n)                                             \
-  int fn(const char *s, type *v)                                               \
-  {                                                                            \
-    int k = pick(names, n, s);                                                 \
-    if (k < 0)                                                                 \
-      return GN_EINVAL;                                                        \
-    *v = (type)k;                                                              \
-    return GN_OK;                                                              \
-  }
-PARSER(gn_model_kind_parse, gn_model_kind, kind_names, 2)
-PARSER(gn_model_form_parse, gn_model_form, form_names, 2)
-PARSER(gn_model_method_parse, gn_model_method, method_names, 3)
-PARSER(gn_model_lmm_parse, gn_model_lmm, lmm_names, 2)
-PARSER(gn_model_dirname_parse, gn_model_dirname, dir_names, 4)
-#undef PARSER
-
-const char *
-gn_model_kind_name(gn_model_kind k)
-{
-  return (unsigned)k < 2 ? kind_names[k] : "unknown";
-}
-const char *
-gn_model_form_name(gn_model_form f)
-{
-  return (unsigned)f < 2 ? form_names[f] : "unknown";
-}
-const char *
-gn_model_method_name(gn_model_method m)
-{
-  return (unsigned)m < 3 ? method_names[m] : "unknown";
-}
-const char *
-gn_model_lmm_name(gn_model_lmm l)
-{
-  return (unsigned)l < 2 ? lmm_names[l] : "unknown";
-}
+GNI_ENUM_DEFINE(gn_model_kind, "full", "reduced")
+GNI_ENUM_DEFINE(gn_model_form, "kumar2014", "luding")
+GNI_ENUM_DEFINE(gn_model_method, "auto", "cvode", "closed")
+GNI_ENUM_DEFINE(gn_model_lmm, "bdf", "adams")
+GNI_ENUM_PARSE(gn_model_dirname, "iso", "uniaxial", "d2", "d3")
 
 void
 gn_model_params_init(gn_model_params *p)

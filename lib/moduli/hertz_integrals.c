@@ -34,6 +34,7 @@
 #include <granum/gn_moduli.h>
 #include "moduli/moduli_impl.h"
 #include "core/gsl_impl.h"
+#include "core/enum_impl.h"
 
 typedef long double xr;
 
@@ -43,30 +44,8 @@ typedef long double xr;
  * at the branch switches, ~28 at r^2 = 1/2 in region C), with margin. */
 #define CLOSED_AMP 64.0
 
-static const char *const method_names[]
-    = { "auto", "paper", "closed", "series", "quad", "gauss" };
-#define N_METHODS (sizeof method_names / sizeof *method_names)
-
-const char *
-gn_hertz_method_name(gn_hertz_method m)
-{
-  if ((int)m < 0 || (size_t)m >= N_METHODS)
-    return NULL;
-  return method_names[m];
-}
-
-int
-gn_hertz_method_parse(const char *name, gn_hertz_method *m)
-{
-  if (!name)
-    return GN_EINVAL;
-  for (size_t k = 0; k < N_METHODS; k++)
-    if (strcmp(name, method_names[k]) == 0) {
-      *m = (gn_hertz_method)k;
-      return GN_OK;
-    }
-  return GN_EINVAL;
-}
+GNI_ENUM_DEFINE(gn_hertz_method, "auto", "paper", "closed", "series", "quad",
+                "gauss")
 
 static void
 set_nan(gn_result *r)

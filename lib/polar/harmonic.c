@@ -18,6 +18,7 @@
 
 #include "polar/polar_impl.h"
 #include "core/gsl_impl.h"
+#include "core/enum_impl.h"
 
 /* Y_l = c_l P_l, c_l = 2, 8, 16 (imole Eq. 25), and (2l+1)/c_l: the factor
  * of the moment estimate eps_l = ((2l+1)/c_l) <P_l> */
@@ -518,35 +519,7 @@ gn_polar_order_select(const gn_polar_fit *r, double alpha, int *order,
 
 /* ---- names ----------------------------------------------------------- */
 
-static const char *const method_names[] = { "moment", "m1", "m2", "m3" };
-static const char *const quantity_names[] = { "contacts", "fn", "ft", "psi" };
-static const char *const binning_names[] = { "width", "height" };
-static const char *const weight_names[] = { "paper", "counts" };
-
-static int
-parse_name(const char *s, const char *const *names, int n, int *v)
-{
-  for (int i = 0; i < n; i++)
-    if (s && strcmp(s, names[i]) == 0) {
-      *v = i;
-      return GN_OK;
-    }
-  return GN_EINVAL;
-}
-
-#define GN_POLAR_NAMES_(type, fn, arr, n)                                      \
-  const char *gn_polar_##fn##_name(type v)                                     \
-  {                                                                            \
-    return (unsigned)v < (n) ? arr[v] : "unknown";                             \
-  }                                                                            \
-  int gn_polar_##fn##_parse(const char *s, type *v)                            \
-  {                                                                            \
-    int i, st = parse_name(s, arr, (n), &i);                                   \
-    if (st == GN_OK)                                                           \
-      *v = (type)i;                                                            \
-    return st;                                                                 \
-  }
-GN_POLAR_NAMES_(gn_polar_method, method, method_names, 4)
-GN_POLAR_NAMES_(gn_polar_quantity, quantity, quantity_names, 4)
-GN_POLAR_NAMES_(gn_polar_binning, binning, binning_names, 2)
-GN_POLAR_NAMES_(gn_polar_weight, weight, weight_names, 2)
+GNI_ENUM_DEFINE(gn_polar_method, "moment", "m1", "m2", "m3")
+GNI_ENUM_DEFINE(gn_polar_quantity, "contacts", "fn", "ft", "psi")
+GNI_ENUM_DEFINE(gn_polar_binning, "width", "height")
+GNI_ENUM_DEFINE(gn_polar_weight, "paper", "counts")
