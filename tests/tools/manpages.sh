@@ -1,7 +1,9 @@
 #!/bin/sh
 # manpages.sh -- every subcommand has a man page that documents every long
 # option of its --help, renders without groff warnings, and has the sections
-# NAME SYNOPSIS DESCRIPTION OPTIONS OUTPUT EXIT STATUS EXAMPLES SEE ALSO.
+# NAME SYNOPSIS DESCRIPTION OPTIONS OUTPUT EXIT STATUS EXAMPLES SEE ALSO;
+# the pages that write out the dump formats name every format of the
+# registry; libgranum.3 names every public function.
 . "$top_srcdir/tests/tools/lib.sh"
 man="$top_srcdir/man"
 
@@ -32,6 +34,44 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
     skip "groff not installed"
   fi
 done
+# The dump formats: the registry (lib/io/io.c), as the tools print it in
+# their --help (built from it), against the pages that write the names out.
+# A format added to the registry fails here until every page that lists the
+# formats names it: granum-dump(5), each -F/--in-format paragraph that lists
+# names (others refer to granum-state(1)), and convert's --to for the
+# writable ones.
+readable=$("$GRANUM" state --help | tr '\n' ' ' |
+           sed -n 's/.*dump format: \([^[]*\)\[.*/\1/p')
+writable=$("$GRANUM" convert --help | sed -n 's/.*--to \([a-z0-9|]*\) .*/\1/p' | tr '|' ' ')
+[ -n "$readable" ] && [ -n "$writable" ]
+ok $? "the format registry's names from --help: $(echo $readable); writable: $(echo $writable)"
+# the text of a page with the man escapes undone, one paragraph (.TP/.PP/.SS
+# to the next) a line
+paragraphs() {
+  sed -e 's/\\-/-/g' -e 's/\\f[BIRP]//g' "$1" |
+    awk '/^\.(TP|PP|SS|SH|IP)/ { if (p != "") print p; p = ""; next }
+         { p = p " " $0 } END { if (p != "") print p }'
+}
+for page in "$man"/granum-*.1; do
+  paragraphs "$page" | grep -e '--in-format' | grep -iw lammps > "$TMPD/fmt-par" || continue
+  miss=""
+  for f in $readable; do grep -qw -- "$f" "$TMPD/fmt-par" || miss="$miss $f"; done
+  [ -z "$miss" ]; ok $? "$(basename "$page"): its -F paragraph names every format of the registry"
+  [ -z "$miss" ] || echo "# missing:$miss"
+done
+miss=""
+for f in $readable; do
+  [ "$f" = auto ] && continue
+  grep -qiw -- "$f" "$man/granum-dump.5" || miss="$miss $f"
+done
+[ -z "$miss" ]; ok $? "granum-dump.5 describes every format of the registry"
+[ -z "$miss" ] || echo "# missing:$miss"
+paragraphs "$man/granum-convert.1" | grep -e '-t.*--to' > "$TMPD/fmt-par"
+miss=""
+for f in $writable; do grep -qw -- "$f" "$TMPD/fmt-par" || miss="$miss $f"; done
+[ -s "$TMPD/fmt-par" ] && [ -z "$miss" ]
+ok $? "granum-convert.1: --to names every writable format of the registry"
+[ -z "$miss" ] || echo "# missing:$miss"
 # libgranum(3) documents the whole public API: every function declared in
 # lib/granum/*.h is named in the page
 missing=""
