@@ -391,6 +391,48 @@ ptable_read(const cli_ctx *c, const char *path, int compare, ptable *pt)
   return st;
 }
 
+/* --compare: how far the prediction is from the measured path, over the
+ * rows after the first (where both start from the same state): the rms and
+ * the largest |.| of dP_rel = (P - P_dem)/P_dem and of the absolute
+ * difference ds = s_dev - s_dev_dem (s_dev is a ratio already; its
+ * relative difference has no meaning where s_dev_dem crosses 0), over the
+ * rows where they are finite.  One '# deviation:' line. */
+static void
+deviation_line(gn_table_writer *w, const ptable *pt, const gn_model_point *out,
+               size_t n)
+{
+  double sp = 0, ss = 0, mp = -1, ms = -1, tp = NAN, ts = NAN;
+  size_t np = 0, ns = 0;
+  for (size_t k = 1; k < n; k++) {
+    double dp = pt->P[k] != 0 ? (out[k].P - pt->P[k]) / pt->P[k] : NAN;
+    double ds = out[k].s_dev - pt->s[k];
+    if (isfinite(dp)) {
+      sp += dp * dp;
+      np++;
+      if (fabs(dp) > mp) {
+        mp = fabs(dp);
+        tp = out[k].t;
+      }
+    }
+    if (isfinite(ds)) {
+      ss += ds * ds;
+      ns++;
+      if (fabs(ds) > ms) {
+        ms = fabs(ds);
+        ts = out[k].t;
+      }
+    }
+  }
+  gn_table_comment(
+      w,
+      "deviation: P: rms dP_rel %s, max |dP_rel| %s at t = %s (%zu rows); "
+      "s_dev: rms ds %s, max |ds| %s at t = %s (%zu rows); rows 2..%zu, "
+      "ds = s_dev - s_dev_dem",
+      cli_num(np ? sqrt(sp / (double)np) : NAN).s, cli_num(np ? mp : NAN).s,
+      cli_num(tp).s, np, cli_num(ns ? sqrt(ss / (double)ns) : NAN).s,
+      cli_num(ns ? ms : NAN).s, cli_num(ts).s, ns, n);
+}
+
 /* ---- parameters: set, FILE, options ------------------------------------- */
 typedef struct {
   gn_model_params m;
@@ -833,6 +875,8 @@ main_model(int argc, char **argv)
                    cli_num(in.fdev0).s,
                    o.compare ? " (from the first row unless given)" : "");
   provenance(w, &o, &mt, &stats);
+  if (o.compare)
+    deviation_line(w, &pt, out, nout);
   gn_table_comment(w, "strains true, compression positive; eps_v = "
                       "ln(nu/nu0), the full volumetric strain");
   gn_table_comment(w, "units: strains 1; P sdev_stress A B Goct Amax sxx "
@@ -842,12 +886,12 @@ main_model(int argc, char **argv)
           "s_dev",     "A",       "F_dev",   "S",       "B",     "Goct",
           "Amax",      "sdevmax", "betas",   "fdevmax", "betaf", "jammed",
           "d",         "sxx",     "syy",     "szz",     "P_dem", "s_dev_dem",
-          "F_dev_dem", "dP_rel",  "ds_rel" };
-  size_t ncol = o.compare ? 27 : 22;
+          "F_dev_dem", "dP_rel",  "ds_rel",  "ds" };
+  size_t ncol = o.compare ? 28 : 22;
   gn_table_columns(w, ncol, cols);
   for (size_t k = 0; k < nout; k++) {
     const gn_model_point *q = &out[k];
-    double row[27]
+    double row[28]
         = { q->t,           q->eps_v,   q->eps_dev,  q->nu,        q->P,
             q->sdev_stress, q->s_dev,   q->A,        q->F_dev,     q->S,
             q->m.B,         q->m.goct,  q->m.amax,   q->m.sdevmax, q->m.betas,
@@ -859,6 +903,7 @@ main_model(int argc, char **argv)
       row[24] = pt.F[k];
       row[25] = pt.P[k] != 0 ? (q->P - pt.P[k]) / pt.P[k] : NAN;
       row[26] = pt.s[k] != 0 ? (q->s_dev - pt.s[k]) / fabs(pt.s[k]) : NAN;
+      row[27] = q->s_dev - pt.s[k];
     }
     gn_table_row(w, ncol, row);
   }

@@ -73,12 +73,50 @@ run "$G" model --path cyclic --cycles 2 --points 41 --method cvode
 grep -q '^# cvode: .* 4 roots' "$TMPD/out"
 ok $? "cyclic, 2 cycles: 4 reversals found by CVODE's rootfinding"
 
-# --compare: the stand-in state table is the reduced model's own output
-run "$G" model --compare "$D/uniaxial-state.tsv" --model reduced --no-header
+# --compare on the reduced model's own prediction, its columns renamed as
+# granum state writes them (pnd = p = P, sqdev = sdev_stress, Fqdev =
+# F_dev): the reduced model must give it back (dP_rel = ds = 0 to the 8
+# digits kept)
+run "$G" model --path uniaxial --model reduced --strain 0.05 --points 11 --precision 8 --no-header
+awk -F'\t' 'BEGIN { OFS = "\t"; print "time", "eps_v", "eps_dev", "nu", "pnd", "p", "sqdev", "Fqdev" }
+  { print $1, $2, $3, $4, $5, $5, $6, $9 }' "$TMPD/out" > "$TMPD/self.tsv"
+run "$G" model --compare "$TMPD/self.tsv" --model reduced --no-header
+[ $rc -eq 0 ] && [ "$(wc -l < "$TMPD/out")" -eq 21 ]; ok $? "--compare on the reduced model's own path: 21 rows"
 awk -F'\t' '{print $26, 0}' "$TMPD/out" | near_rows 0 2e-8
 ok $? "--compare, reduced on its own prediction: dP_rel = 0 (8 digits kept)"
 awk -F'\t' 'NR > 1 {print $7, $24}' "$TMPD/out" | near_rows 1e-6 1e-9
 ok $? "--compare: s_dev = s_dev_dem (sqdev/p) along the path"
+
+# --compare on a real DEM run (tests/gen/model-uniaxial-dem.sh: granum dem
+# uniaxial cycle of 1000 spheres -> granum state --k 1e5): the table feeds
+# granum model as it is; the deviation line is there, finite, and equals
+# the rms and max recomputed here from the printed columns
+U="$D/uniaxial-state.tsv"
+awk -F'\t' '/^#/ { next } !h { for (k = 1; k <= NF; k++) c[$k] = k; h = 1; next }
+  !n0 { n0 = $c["nu"] } { printf "%.17g %s\n", log($c["nu"] / n0), $c["eps_v"] }' "$U" | near_rows 0 2e-10
+ok $? "DEM state table: eps_v = ln(nu/nu0) on every row (10 digits of nu: within 2e-10)"
+run "$G" model --compare "$U" --w 1.5 --state-params kumar2014:uni
+[ $rc -eq 0 ] && [ "$(grep -c '^[0-9]' "$TMPD/out")" -eq "$(grep -c '^[0-9]' "$U")" ]
+ok $? "--compare on the DEM table: exit 0, one row per snapshot"
+dev=$(grep '^# deviation: ' "$TMPD/out")
+[ -n "$dev" ]; ok $? "--compare: a '# deviation:' line"
+set -- $(echo "$dev" | sed 's/.*rms dP_rel \([^,]*\), max |dP_rel| \([^ ]*\) at.*rms ds \([^,]*\), max |ds| \([^ ]*\) at.*/\1 \2 \3 \4/')
+rp=$1 mp=$2 rs=$3 ms=$4
+awk -F'\t' '/^#/ { next } !h { for (k = 1; k <= NF; k++) c[$k] = k; h = 1; next }
+  ++r > 1 { p = $c["dP_rel"]; d = $c["ds"]; sp += p * p; ss += d * d; n++
+            if (p < 0) p = -p; if (d < 0) d = -d; if (p > mp) mp = p; if (d > ms) ms = d }
+  END { printf "%.17g %.17g %.17g %.17g\n", sqrt(sp / n), mp, sqrt(ss / n), ms }' "$TMPD/out" > "$TMPD/dev"
+read -r ap amp as ams < "$TMPD/dev"
+near "$rp" "$ap" 1e-12 && near "$mp" "$amp" 1e-12 && near "$rs" "$as" 1e-12 && near "$ms" "$ams" 1e-12
+ok $? "the deviation line = the rms and max of dP_rel and ds over rows 2.. ($rp $mp $rs $ms)"
+awk -F'\t' '/^#/ { next } !h { for (k = 1; k <= NF; k++) c[$k] = k; h = 1; next }
+  { printf "%s %.17g\n", $c["ds"], $c["s_dev"] - $c["s_dev_dem"] }' "$TMPD/out" | near_rows 1e-15 1e-15
+ok $? "ds = s_dev - s_dev_dem"
+# the physics, on this run (a regression bound, the figures are in
+# granum-model(1)): the pressure follows the DEM within 10 % everywhere,
+# s_dev within 0.1 (of a ratio of order 0.1)
+lt "$mp" 0.1 && lt "$ms" 0.1 && lt 0.001 "$rs"
+ok $? "DEM uniaxial cycle: max |dP_rel| < 0.1, max |ds| < 0.1, and the model is not the data (rms ds > 0.001)"
 run "$G" model --compare "$D/uniaxial-state.tsv" --path d2
 [ $rc -eq 2 ]; ok $? "--compare with --path: usage error"
 printf 'time\teps_v\teps_dev\n0\t0\t0\n1\t0\t0.1\n' > "$TMPD/nop.tsv"
