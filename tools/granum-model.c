@@ -108,6 +108,7 @@ typedef struct {
   long cycles, points;
   double w, nu0, P0, sdev0, fdev0;
   const char *state_set, *qset, *params_file, *compare;
+  const char *deviation; /* --deviation FILE */
   int interp;
   double given[P_COUNT]; /* from the command line; NaN: not given */
   cli_output out;
@@ -135,6 +136,7 @@ enum {
   O_INTERP,
   O_PARAMS,
   O_COMPARE,
+  O_DEVIATION,
   O_PARAM0 /* O_PARAM0 + k: the parameter k < P_Q0 */
 };
 
@@ -160,6 +162,7 @@ static const struct option longopts[]
         { "interp", no_argument, NULL, O_INTERP },
         { "params", required_argument, NULL, O_PARAMS },
         { "compare", required_argument, NULL, O_COMPARE },
+        { "deviation", required_argument, NULL, O_DEVIATION },
         { "nuc", required_argument, NULL, O_PARAM0 + P_NUC },
         { "p0", required_argument, NULL, O_PARAM0 + P_P0 },
         { "gamma-p", required_argument, NULL, O_PARAM0 + P_GAMMAP },
@@ -222,6 +225,9 @@ help(void)
       "path\n"
       "                         from its first row; print measured beside "
       "predicted\n"
+      "      --deviation FILE   with --compare: the deviation line as a "
+      "one-row\n"
+      "                         table in FILE\n"
       "Material:\n"
       "      --w X              width r_max/r_min of the size distribution "
       "[1.5]\n"
@@ -397,40 +403,82 @@ ptable_read(const cli_ctx *c, const char *path, int compare, ptable *pt)
  * difference ds = s_dev - s_dev_dem (s_dev is a ratio already; its
  * relative difference has no meaning where s_dev_dem crosses 0), over the
  * rows where they are finite.  One '# deviation:' line. */
+typedef struct {
+  size_t n, np, ns;  /* rows; of rows 2..n, those with finite values */
+  double rp, mp, tp; /* rms and max |dP_rel|, t at the max */
+  double rs, ms, ts; /* the same of ds */
+} deviation;
+
 static void
-deviation_line(gn_table_writer *w, const ptable *pt, const gn_model_point *out,
-               size_t n)
+deviation_of(const ptable *pt, const gn_model_point *out, size_t n,
+             deviation *d)
 {
-  double sp = 0, ss = 0, mp = -1, ms = -1, tp = NAN, ts = NAN;
-  size_t np = 0, ns = 0;
+  double sp = 0, ss = 0, mp = -1, ms = -1;
+  memset(d, 0, sizeof *d);
+  d->n = n;
+  d->tp = d->ts = NAN;
   for (size_t k = 1; k < n; k++) {
     double dp = pt->P[k] != 0 ? (out[k].P - pt->P[k]) / pt->P[k] : NAN;
     double ds = out[k].s_dev - pt->s[k];
     if (isfinite(dp)) {
       sp += dp * dp;
-      np++;
+      d->np++;
       if (fabs(dp) > mp) {
         mp = fabs(dp);
-        tp = out[k].t;
+        d->tp = out[k].t;
       }
     }
     if (isfinite(ds)) {
       ss += ds * ds;
-      ns++;
+      d->ns++;
       if (fabs(ds) > ms) {
         ms = fabs(ds);
-        ts = out[k].t;
+        d->ts = out[k].t;
       }
     }
   }
+  d->rp = d->np ? sqrt(sp / (double)d->np) : NAN;
+  d->mp = d->np ? mp : NAN;
+  d->rs = d->ns ? sqrt(ss / (double)d->ns) : NAN;
+  d->ms = d->ns ? ms : NAN;
+}
+
+static void
+deviation_line(gn_table_writer *w, const deviation *d)
+{
   gn_table_comment(
       w,
       "deviation: P: rms dP_rel %s, max |dP_rel| %s at t = %s (%zu rows); "
       "s_dev: rms ds %s, max |ds| %s at t = %s (%zu rows); rows 2..%zu, "
       "ds = s_dev - s_dev_dem",
-      cli_num(np ? sqrt(sp / (double)np) : NAN).s, cli_num(np ? mp : NAN).s,
-      cli_num(tp).s, np, cli_num(ns ? sqrt(ss / (double)ns) : NAN).s,
-      cli_num(ns ? ms : NAN).s, cli_num(ts).s, ns, n);
+      cli_num(d->rp).s, cli_num(d->mp).s, cli_num(d->tp).s, d->np,
+      cli_num(d->rs).s, cli_num(d->ms).s, cli_num(d->ts).s, d->ns, d->n);
+}
+
+/* --deviation FILE: the same numbers as a one-row table. */
+static int
+deviation_table(const cli_ctx *c, const cli_output *out, const char *file,
+                const char *path, const deviation *d)
+{
+  cli_output o = *out;
+  o.output = file;
+  gn_table_writer *w = cli_table_open(c, &o);
+  if (!w)
+    return CLI_EXIT_INPUT;
+  gn_table_comment(w,
+                   "the deviation of the model from the measured path %s "
+                   "over its rows 2..%zu (granum-model(1), --deviation)",
+                   path, d->n);
+  gn_table_comment(w, "units: 1 (dP_rel = (P - P_dem)/P_dem, ds = s_dev - "
+                      "s_dev_dem); t in the path's time");
+  static const char *const names[]
+      = { "rows", "n_P",    "rms_dP_rel", "max_dP_rel", "t_max_dP",
+          "n_s",  "rms_ds", "max_ds",     "t_max_ds" };
+  gn_table_columns(w, 9, names);
+  double row[9] = { (double)d->n,  (double)d->np, d->rp, d->mp, d->tp,
+                    (double)d->ns, d->rs,         d->ms, d->ts };
+  gn_table_row(w, 9, row);
+  return cli_table_close(c, &w, CLI_EXIT_OK);
 }
 
 /* ---- parameters: set, FILE, options ------------------------------------- */
@@ -708,6 +756,9 @@ main_model(int argc, char **argv)
     case O_COMPARE:
       o.compare = optarg;
       break;
+    case O_DEVIATION:
+      o.deviation = optarg;
+      break;
     default:
       break;
     }
@@ -722,6 +773,8 @@ main_model(int argc, char **argv)
     cli_usage(&c, "--compare takes its path from the state table: no --path");
   if (o.compare)
     o.named = 0;
+  if (o.deviation && !o.compare)
+    cli_usage(&c, "--deviation goes with --compare");
   if (seen_cycles && o.named != 2)
     cli_usage(&c, "--cycles applies to --path cyclic only");
   if (o.named == 0 && (seen_strain || o.load_only))
@@ -875,8 +928,11 @@ main_model(int argc, char **argv)
                    cli_num(in.fdev0).s,
                    o.compare ? " (from the first row unless given)" : "");
   provenance(w, &o, &mt, &stats);
-  if (o.compare)
-    deviation_line(w, &pt, out, nout);
+  deviation dv = { 0 };
+  if (o.compare) {
+    deviation_of(&pt, out, nout, &dv);
+    deviation_line(w, &dv);
+  }
   gn_table_comment(w, "strains true, compression positive; eps_v = "
                       "ln(nu/nu0), the full volumetric strain");
   gn_table_comment(w, "units: strains 1; P sdev_stress A B Goct Amax sxx "
@@ -908,6 +964,8 @@ main_model(int argc, char **argv)
     gn_table_row(w, ncol, row);
   }
   status = cli_table_close(&c, &w, status);
+  if (status == CLI_EXIT_OK && o.deviation)
+    status = deviation_table(&c, &o.out, o.deviation, o.compare, &dv);
   goto done;
 nomem:
   cli_error(&c, "out of memory");

@@ -112,6 +112,13 @@ ok $? "the deviation line = the rms and max of dP_rel and ds over rows 2.. ($rp 
 awk -F'\t' '/^#/ { next } !h { for (k = 1; k <= NF; k++) c[$k] = k; h = 1; next }
   { printf "%s %.17g\n", $c["ds"], $c["s_dev"] - $c["s_dev_dem"] }' "$TMPD/out" | near_rows 1e-15 1e-15
 ok $? "ds = s_dev - s_dev_dem"
+run "$G" model --compare "$U" --w 1.5 --state-params kumar2014:uni --deviation "$TMPD/dev.tsv" -o "$TMPD/cmp.tsv"
+[ $rc -eq 0 ] && [ "$(value rows 1 "$TMPD/dev.tsv")" = "$(grep -c '^[0-9]' "$U")" ] &&
+  near "$(value rms_dP_rel 1 "$TMPD/dev.tsv")" "$rp" 1e-15 && near "$(value max_dP_rel 1 "$TMPD/dev.tsv")" "$mp" 1e-15 &&
+  near "$(value rms_ds 1 "$TMPD/dev.tsv")" "$rs" 1e-15 && near "$(value max_ds 1 "$TMPD/dev.tsv")" "$ms" 1e-15
+ok $? "--deviation FILE: the line's numbers as a one-row table"
+run "$G" model --path d2 --deviation "$TMPD/dev2.tsv"
+[ $rc -eq 2 ] && [ ! -e "$TMPD/dev2.tsv" ]; ok $? "--deviation without --compare: usage error, no file"
 # the physics, on this run (a regression bound, the figures are in
 # granum-model(1)): the pressure follows the DEM within 10 % everywhere,
 # s_dev within 0.1 (of a ratio of order 0.1)
