@@ -146,8 +146,9 @@ pair(void)
   o.want = GN_STATE_WANT_NU;
   compute(&s, &o, &st);
   tap_ok(st.done == GN_STATE_WANT_NU && st.nu > 0 && st.contacts == 0
-             && st.flags == 0,
-         "pair: want = nu: no pass over the contacts (none counted, no flag)");
+             && st.flags == GN_STATE_FLAG_NONPERIODIC,
+         "pair: want = nu: no pass over the contacts (none counted, no flag "
+         "but 256: the box is not periodic)");
   gn_snapshot_free(&s);
 }
 

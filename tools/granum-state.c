@@ -241,6 +241,8 @@ typedef struct {
    * comes (their strain needs its box) */
   gn_state *pending;
   size_t npending, cap;
+  long nbox;       /* snapshots over a box not periodic along some axis */
+  int fixed[3];    /* the axes along which some snapshot's box is not */
 } row_job;
 
 static int
@@ -302,6 +304,11 @@ state_row(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
   if ((o->st.want & GN_STATE_WANT_RATTLERS)
       && (st.flags & GN_STATE_FLAG_NO_RATTLER_FREE) && job->nall++ == 0)
     job->first_step = s->step;
+  if (st.flags & GN_STATE_FLAG_NONPERIODIC) {
+    job->nbox++;
+    for (int a = 0; a < 3; a++)
+      job->fixed[a] |= !s->box.periodic[a];
+  }
   if (strain && !job->have_ref) {
     if (job->npending == job->cap) {
       size_t cap = job->cap ? 2 * job->cap : 64;
@@ -348,6 +355,28 @@ read_ref(const cli_ctx *c, const state_opts *o, gn_box *box)
   gn_io_reader_close(&rd);
   gn_snapshot_free(&s);
   return rc;
+}
+
+/* The '# note:' and the warning of flag 256: a box average over a box that
+ * is not periodic (walls, a free surface) is not a bulk value. */
+static void
+box_note(gn_table_writer *w, const row_job *job)
+{
+  char axes[8] = "";
+  for (int a = 0; a < 3; a++)
+    if (job->fixed[a])
+      strncat(axes, a == 0 ? "x" : a == 1 ? "y" : "z", 2);
+  char what[320];
+  snprintf(what, sizeof what,
+           "the box is not periodic along %s (LAMMPS boundary ff, fm, fs, sm "
+           "...) in %ld of %ld snapshots: V is the box volume and nu, C and "
+           "the stress are averages over the whole box, empty space and "
+           "walls included, not bulk values (flag 256)",
+           axes, job->nbox, job->nsnap);
+  const char *hint = "the fields along the depth: granum cg --profile "
+                     "(granum-state(1), Flags)";
+  gn_table_comment(w, "note: %s; %s", what, hint);
+  fprintf(stderr, "granum state: warning: %s; %s\n", what, hint);
 }
 
 int
@@ -466,5 +495,7 @@ main_state(int argc, char **argv)
     gn_table_comment(w, "note: %s; %s", what, hint);
     fprintf(stderr, "granum state: warning: %s; %s\n", what, hint);
   }
+  if (job.nbox > 0)
+    box_note(w, &job);
   return cli_table_close(&c, &w, status);
 }

@@ -99,7 +99,12 @@ enum {
   GN_STATE_FLAG_NO_RATTLER_FREE = 32, /* every particle is a rattler: C* NaN */
   GN_STATE_FLAG_SIGMA_DEGEN = 64,     /* two stress eigenvalues equal: their
                                          angles NaN (gn_tensor.h) */
-  GN_STATE_FLAG_FABRIC_DEGEN = 128    /* the same for the fabric of Eq. 16 */
+  GN_STATE_FLAG_FABRIC_DEGEN = 128,   /* the same for the fabric of Eq. 16 */
+  GN_STATE_FLAG_NONPERIODIC = 256     /* the box is not periodic along some
+                                         axis (LAMMPS ff, fm, fs, sm ...) and
+                                         the state is over the whole box:
+                                         V includes empty space, nu and the
+                                         stress are not bulk values */
 };
 
 typedef struct {

@@ -668,6 +668,8 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   if (s->n == 0)
     return gn_error_set(e, GN_EDOM, NULL, 0,
                         "empty snapshot (step %ld): no particles", s->step);
+  if (!(s->box.periodic[0] && s->box.periodic[1] && s->box.periodic[2]))
+    st->flags |= GN_STATE_FLAG_NONPERIODIC;
   if ((want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS))
       && work_reserve(w, s->n, (want & GN_STATE_WANT_RATTLERS) ? s->m : 0)
              != GN_OK)

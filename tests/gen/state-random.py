@@ -208,6 +208,8 @@ def reference(s, single_pass=False):
         l = mi(x[i] - x[np.where(wall, 0, j)], L, per)
         geom = ~wall
     flags = 0
+    if not all(per):
+        flags |= 256  # a box average over a box with walls
     # counts, rattlers (recounted among the survivors to a fixed point)
     use = closed
     count = np.bincount(i[use], minlength=n) + np.bincount(

@@ -69,9 +69,10 @@ ok $? "LAMMPS atoms on stdin without --contacts: the LAMMPS reader says what is 
 run "$GRANUM" state --only step --no-header "$TMPD/atoms-units.txt"
 grep -q 'needs the atom dump and the contact dump' "$TMPD/err"; ok $? "LAMMPS with ITEM: UNITS first: recognised"
 
-# MercuryDPM under .txt names (a --contacts alone would have meant LAMMPS)
+# MercuryDPM under .txt names (a --contacts alone would have meant LAMMPS);
+# the reference without stderr: its box has walls, granum state warns (flag 256)
 cp "$m/hand.data" "$TMPD/d.txt"; cp "$m/hand.fstat" "$TMPD/f.txt"
-"$GRANUM" state --only step,contacts,C --no-header "$m/hand.data" --contacts "$m/hand.fstat" > "$TMPD/ref" 2>&1
+"$GRANUM" state --only step,contacts,C --no-header "$m/hand.data" --contacts "$m/hand.fstat" > "$TMPD/ref" 2> /dev/null
 run "$GRANUM" state --only step,contacts,C --no-header "$TMPD/d.txt" --contacts "$TMPD/f.txt"
 same "MercuryDPM as .txt files"
 [ "$(wc -l < "$TMPD/ref")" -eq 2 ]; ok $? "MercuryDPM: two snapshots"

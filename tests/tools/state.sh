@@ -323,4 +323,18 @@ ok $? "--strain-ref FILE missing: exit 1, the file named, no table"
 run "$GRANUM" state --only step,Lz,p "$TMPD/box.dump"
 ! grep -q '^# strain:' "$TMPD/out"; ok $? "no strain column asked: no strain line"
 
+# a box that is not periodic along z (LAMMPS pp pp ff): flag 256, a
+# '# note:' naming the axis and a warning; the periodic example has neither
+# (the test above: no note, empty stderr)
+sed 's/^ITEM: BOX pp pp pp$/ITEM: BOX pp pp ff/' "$ex" > "$TMPD/fixed.dump"
+run "$GRANUM" state --only nu,flags "$TMPD/fixed.dump"
+[ "$rc" -eq 0 ] && [ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 256 ] &&
+  [ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 256 ]
+ok $? "box not periodic along z: flag 256 in every row"
+grep -q '^# note: the box is not periodic along z .* in 2 of 2 snapshots: V is the box volume' "$TMPD/out"
+ok $? "a '# note:' line names the axis and the snapshots"
+grep -q '^granum state: warning: the box is not periodic along z' "$TMPD/err"
+ok $? "and a warning on stderr"
+run "$GRANUM" state --only nu,flags "$ex"
+[ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 0 ]; ok $? "periodic box: no flag 256"
 done_testing
