@@ -30,6 +30,7 @@ typedef struct {
   long ref_step;          /* REF_STEP */
   int list;               /* --list-columns */
   size_t cols[MAXCOLS];   /* the columns to print (gn_state_column indices) */
+  gn_region region;       /* --region */
   size_t ncols;
 } state_opts;
 
@@ -71,6 +72,14 @@ usage(FILE *fp)
       "      --strain-ref REF   reference box of the strain columns: a step\n"
       "                         of the input (an integer) or the first\n"
       "                         snapshot of a dump FILE [the first snapshot]\n"
+      "      --region R         the state of a region: X0:X1,Y0:Y1,Z0:Z1 (an\n"
+      "                         empty range: the box's), slab:AXIS:LO:HI or\n"
+      "                         cylinder:AXIS:C1,C2:R[:LO:HI] [the box]\n"
+      "      --weight W         particles in the region by their volume\n"
+      "                         inside (exact) or by their centre: volume or\n"
+      "                         centre [volume]\n"
+      "      --volume V         divide by V instead of the box volume (no\n"
+      "                         --region)\n"
       "\n"
       "Output:\n" CLI_OUTPUT_HELP "\n"
       "Columns and equations: man granum-state.\n",
@@ -90,7 +99,10 @@ enum {
   OPT_TENSION,
   OPT_AXIS,
   OPT_MODE,
-  OPT_STRAIN_REF
+  OPT_STRAIN_REF,
+  OPT_REGION,
+  OPT_WEIGHT,
+  OPT_VOLUME
 };
 
 /* Returns -1 to continue, or an exit status. */
@@ -113,6 +125,9 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           { "axis", required_argument, NULL, OPT_AXIS },
           { "mode", required_argument, NULL, OPT_MODE },
           { "strain-ref", required_argument, NULL, OPT_STRAIN_REF },
+          { "region", required_argument, NULL, OPT_REGION },
+          { "weight", required_argument, NULL, OPT_WEIGHT },
+          { "volume", required_argument, NULL, OPT_VOLUME },
           { NULL, 0, NULL, 0 } };
   int opt;
   long l;
@@ -192,11 +207,33 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       else
         cli_usage(c, "--strain-ref: empty (a step or a dump file)");
       break;
+    case OPT_REGION: {
+      gn_errctx e;
+      gn_errctx_clear(&e);
+      if (gn_region_parse(optarg, &o->region, &e) != GN_OK)
+        cli_usage(c, "--region: %s", e.msg);
+      else
+        o->st.region = &o->region;
+      break;
+    }
+    case OPT_WEIGHT:
+      if (gn_region_weight_parse(optarg, &o->st.region_weight) != GN_OK)
+        cli_usage(c, "--weight: '%s' is not volume or centre", optarg);
+      break;
+    case OPT_VOLUME:
+      if (cli_parse_double(optarg, &x) || !(x > 0) || !isfinite(x))
+        cli_usage(c, "--volume: '%s' is not a positive number", optarg);
+      else
+        o->st.volume = x;
+      break;
     default:
       c->nerrors++;
       break;
     }
   }
+  if (o->st.region && !isnan(o->st.volume))
+    cli_usage(c, "--volume and --region exclude each other (the region has "
+                 "its own volume)");
   o->ncols = 0;
   if (o->only) {
     char **names;
@@ -241,8 +278,8 @@ typedef struct {
    * comes (their strain needs its box) */
   gn_state *pending;
   size_t npending, cap;
-  long nbox;       /* snapshots over a box not periodic along some axis */
-  int fixed[3];    /* the axes along which some snapshot's box is not */
+  long nbox;    /* snapshots over a box not periodic along some axis */
+  int fixed[3]; /* the axes along which some snapshot's box is not */
 } row_job;
 
 static int
@@ -373,8 +410,8 @@ box_note(gn_table_writer *w, const row_job *job)
            "the stress are averages over the whole box, empty space and "
            "walls included, not bulk values (flag 256)",
            axes, job->nbox, job->nsnap);
-  const char *hint = "the fields along the depth: granum cg --profile "
-                     "(granum-state(1), Flags)";
+  const char *hint = "give --region or --volume for the state of the "
+                     "material (granum-state(1), Regions)";
   gn_table_comment(w, "note: %s; %s", what, hint);
   fprintf(stderr, "granum state: warning: %s; %s\n", what, hint);
 }
@@ -427,6 +464,20 @@ main_state(int argc, char **argv)
   gn_table_comment(w, "axis: %.17g,%.17g,%.17g; sign mode: %s",
                    o.st.tensor.axis[0], o.st.tensor.axis[1],
                    o.st.tensor.axis[2], gn_tensor_mode_name(o.st.tensor.mode));
+  if (o.st.region) {
+    char spec[400];
+    gn_region_format(o.st.region, spec, sizeof spec);
+    gn_table_comment(w,
+                     "region: %s; V its volume; particles weighted by %s "
+                     "inside, contacts by the fraction of the branch vector "
+                     "inside",
+                     spec,
+                     o.st.region_weight == GN_REGION_WEIGHT_CENTRE
+                         ? "their centre"
+                         : "their volume");
+  } else if (!isnan(o.st.volume)) {
+    gn_table_comment(w, "volume: %.17g (--volume; V column)", o.st.volume);
+  }
   if (o.loop.in.dedup)
     gn_table_comment(w, "contacts: --dedup: a pair listed twice in a "
                         "snapshot is kept once (its first listing)");

@@ -334,32 +334,6 @@ ax_nbreak(const cg_axis *ax, double l)
   return 3 * ((size_t)(fabs(l) / ax->h) + 2);
 }
 
-/* ---- Gauss-Legendre nodes on [0,1] (Newton on P_n) ------------------------
- */
-
-static void
-gauss_legendre(int n, double *x, double *w)
-{
-  for (int i = 0; i < n; i++) {
-    double z = cos(GN_PI * (i + 0.75) / (n + 0.5)), dp = 1;
-    for (int it = 0; it < 100; it++) {
-      double p0 = 1, p1 = z; /* P_{n-1}, P_n after the loop */
-      for (int k = 2; k <= n; k++) {
-        double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1);
-      double dz = p1 / dp;
-      z -= dz;
-      if (fabs(dz) < 1e-16)
-        break;
-    }
-    x[i] = 0.5 * (1 - z);
-    w[i] = 1.0 / ((1 - z * z) * dp * dp);
-  }
-}
-
 /* ---- the grid ------------------------------------------------------------ */
 
 void
@@ -498,7 +472,7 @@ gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
       nq = 6;
   }
   g->nq = nq;
-  gauss_legendre(nq, g->gx, g->gw);
+  gni_gauss_legendre(nq, g->gx, g->gw);
   g->cell_volume = g->h[0] * g->h[1] * g->h[2];
   g->acc = calloc(ncell * GN_CG_NACC, sizeof *g->acc);
   g->cur = calloc(ncell * 4, sizeof *g->cur);

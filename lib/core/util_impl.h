@@ -1,9 +1,11 @@
 /* util_impl.h -- private: small 3-vector helpers shared by the library's
- * modules (contacts, dem, tensor), so that each does not define its own.
- * Header-only and static inline: they sit in the DEM kernel's inner loops,
+ * modules (contacts, dem, tensor, cg, region), so that each does not define its
+ * own. Header-only and static inline: they sit in the DEM kernel's inner loops,
  * where a call into another translation unit would cost (no LTO). */
 #ifndef GN_UTIL_IMPL_H
 #define GN_UTIL_IMPL_H
+
+#include <math.h>
 
 /* a . b */
 static inline double
@@ -19,6 +21,31 @@ gn_cross3(const double a[3], const double b[3], double c[3])
   c[0] = a[1] * b[2] - a[2] * b[1];
   c[1] = a[2] * b[0] - a[0] * b[2];
   c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Gauss-Legendre nodes x and weights w of order n on [0, 1] (Newton on
+ * P_n; shared by the cg line integrals and the region volumes). */
+static inline void
+gni_gauss_legendre(int n, double *x, double *w)
+{
+  for (int i = 0; i < n; i++) {
+    double z = cos(3.14159265358979323846 * (i + 0.75) / (n + 0.5)), dp = 1;
+    for (int it = 0; it < 100; it++) {
+      double p0 = 1, p1 = z; /* P_{n-1}, P_n after the loop */
+      for (int k = 2; k <= n; k++) {
+        double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (z * p1 - p0) / (z * z - 1);
+      double dz = p1 / dp;
+      z -= dz;
+      if (fabs(dz) < 1e-16)
+        break;
+    }
+    x[i] = 0.5 * (1 - z);
+    w[i] = 1.0 / ((1 - z * z) * dp * dp);
+  }
 }
 
 #endif

@@ -49,6 +49,27 @@
  * F_v = tr F^v (kumar-2014 Eq. 3 and below: F_v = g3 nu C), and the measured
  * g3 = F_v / (nu C).
  *
+ * Regions (opts.region): the state of the material in a region R of volume
+ * V_R (gn_region.h).  Particle p weighs w_p in R: the fraction of its
+ * volume inside (GN_REGION_WEIGHT_VOLUME, the default: exact, so that nu
+ * is right however small the region) or 1 when its centre is inside
+ * (GN_REGION_WEIGHT_CENTRE, the Heaviside coarse graining of gn_cg).
+ * Contact c weighs w_c, the fraction of its branch vector inside R (the
+ * weighting under which the stresses of sub-volumes add up to that of the
+ * whole, and the Heaviside limit of gn_cg's line integral).  Then
+ *     N = sum_p w_p,  nu = sum_p w_p V_p / V_R,  <r> = sum_p w_p r_p / N,
+ *     M = sum_p w_p C_p (C_p the contacts of p, all of them), C = M / N,
+ *     N4, M4, nu* the same over the non-rattlers (rattlers are found on
+ *     the whole network),
+ *     sigma = (1/V_R) [ sum_p w_p m_p v v + sum_c w_c f (x) l ],
+ *     F = sum_c w_c n n / sum_c w_c,
+ *     F^v = (1/V_R) sum_c (w_i V_i + w_j V_j) n n,
+ *     <f_n> and the classes with the contacts weighted by w_c;
+ * `contacts` and `walls` count the records with w_c > 0.  Without a region,
+ * opts.volume (when not NaN) replaces the box volume, all weights 1.  When
+ * neither is given and the box is not periodic along some axis, flag
+ * GN_STATE_FLAG_NONPERIODIC says that the state is a box average.
+ *
  * The work is one pass over the contacts for every quantity but two: the
  * strong/weak split needs <f_n> first (a second pass over the contacts,
  * only when the classes are asked; nothing is stored per contact), and the
@@ -62,6 +83,7 @@
 #include <stddef.h>
 
 #include "gn_error.h"
+#include "gn_region.h"
 #include "gn_snapshot.h"
 #include "gn_tensor.h"
 
@@ -100,11 +122,13 @@ enum {
   GN_STATE_FLAG_SIGMA_DEGEN = 64,     /* two stress eigenvalues equal: their
                                          angles NaN (gn_tensor.h) */
   GN_STATE_FLAG_FABRIC_DEGEN = 128,   /* the same for the fabric of Eq. 16 */
-  GN_STATE_FLAG_NONPERIODIC = 256     /* the box is not periodic along some
+  GN_STATE_FLAG_NONPERIODIC = 256,    /* the box is not periodic along some
                                          axis (LAMMPS ff, fm, fs, sm ...) and
                                          the state is over the whole box:
                                          V includes empty space, nu and the
                                          stress are not bulk values */
+  GN_STATE_FLAG_REGION_EMPTY = 512    /* no particle weighs in the region:
+                                         rmean, C, phi_r nan */
 };
 
 typedef struct {
@@ -120,9 +144,15 @@ typedef struct {
   double k;              /* normal stiffness for pnd; NaN = none [NaN] */
   gn_tensor_opts tensor; /* axis and sign mode of the decompositions
                             [gn_tensor_opts_init] */
-  const gn_box *strain_ref; /* the reference box of the strain (caller's;
-                               must outlive the call); NULL: no strain is
-                               computed, its columns are NaN [NULL] */
+  const gn_box *strain_ref;       /* the reference box of the strain (caller's;
+                                     must outlive the call); NULL: no strain is
+                                     computed, its columns are NaN [NULL] */
+  const gn_region *region;        /* the state of this region (gn_region.h; see
+                                     "Regions" above) [NULL: the whole box] */
+  gn_region_weight region_weight; /* how particles weigh in it
+                                     [GN_REGION_WEIGHT_VOLUME] */
+  double volume; /* without a region: V instead of the box volume (the
+                    material's volume, known to the caller) [NaN] */
 } gn_state_opts;
 
 void gn_state_opts_init(gn_state_opts *o);
@@ -139,7 +169,9 @@ typedef struct {
   size_t walls;            /* of which wall contacts */
   size_t open;             /* records skipped for delta < 0 (these three
                               when any bit but GN_STATE_WANT_NU is asked) */
-  double volume;           /* V, box volume */
+  double volume;           /* V: box volume, region volume or opts.volume */
+  double nw;               /* particles in the region, sum of their weights
+                              w_p (n without a region) */
   double rmean;            /* <r>, mean radius */
   double nu;               /* sum V_p / V */
   double M;                /* sum over particles of their contacts (a pair
@@ -175,7 +207,8 @@ typedef struct {
  * largest snapshot has been seen).  Zero-initialise it, free with
  * gn_state_work_free. */
 typedef struct {
-  size_t ncap, mcap;
+  size_t ncap, mcap, wcap;
+  double *w;     /* particle weights in the region */
   size_t *count; /* contacts per particle */
   size_t *start; /* CSR adjacency */
   size_t *adj;
@@ -192,8 +225,10 @@ int gn_state_branch(const gn_snapshot *s, size_t c, double l[3]);
 
 /* Compute the quantities in o->want (NULL: all, defaults).  Returns GN_OK,
  * GN_EINVAL for bad options (cmin < 1, slide_tol or strong_tol outside
- * [0, 1), k neither NaN nor positive), GN_EDOM for a box of non-positive
- * volume or no particles, GN_ENOMEM.  Quantities that are not defined for
+ * [0, 1), k neither NaN nor positive, a volume given with a region or not
+ * positive), GN_EDOM for a box of non-positive volume or no particles or
+ * a region that is not inside the box (gn_region_resolve), GN_ENOTSUP for
+ * a region in a triclinic box, GN_ENOMEM.  Quantities that are not defined for
  * the snapshot (fabric without contacts) are NaN with a flag.  (A bad
  * o->tensor is not an error: the decompositions are then NaN.) */
 int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,

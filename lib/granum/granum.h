@@ -12,6 +12,7 @@
 #include "gn_hertz.h"
 #include "gn_moduli.h"
 #include "gn_poly.h"
+#include "gn_region.h"
 #include "gn_state.h"
 #include "gn_jam.h"
 #include "gn_wc.h"

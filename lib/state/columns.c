@@ -27,11 +27,11 @@
 #define COLUMNS(X)                                                             \
   X(step, 0, "1", "timestep of the snapshot")                                  \
   X(time, 0, "T", "simulation time (nan when the dump has none)")              \
-  X(N, 0, "1", "particles")                                                    \
+  X(N, 0, "1", "particles (in a region: the sum of their weights)")            \
   X(contacts, COORD, "1", "closed contact records used (pairs + walls)")       \
   X(walls, COORD, "1", "of which with a wall")                                 \
   X(open, COORD, "1", "records skipped for a negative overlap")                \
-  X(V, 0, "L^3", "box volume")                                                 \
+  X(V, 0, "L^3", "volume: of the box, the region or --volume")                 \
   X(Lx, 0, "L", "box length hi - lo along x")                                  \
   X(Ly, 0, "L", "box length along y")                                          \
   X(Lz, 0, "L", "box length along z")                                          \
@@ -371,7 +371,7 @@ gn_state_column_value(const gn_state *st, size_t col)
   case COL_step:
     return (double)st->step;
   case COL_N:
-    return (double)st->n;
+    return st->nw;
   case COL_contacts:
     return (double)st->contacts;
   case COL_walls:

@@ -24,6 +24,9 @@ gn_state_opts_init(gn_state_opts *o)
   o->k = NAN;
   gn_tensor_opts_init(&o->tensor);
   o->strain_ref = NULL;
+  o->region = NULL;
+  o->region_weight = GN_REGION_WEIGHT_VOLUME;
+  o->volume = NAN;
 }
 
 void
@@ -34,6 +37,7 @@ gn_state_work_free(gn_state_work *w)
   free(w->adj);
   free(w->queue);
   free(w->gone);
+  free(w->w);
   memset(w, 0, sizeof *w);
 }
 
@@ -315,6 +319,13 @@ check_opts(const gn_state_opts *o, gn_errctx *e)
                             "that is not positive",
                             L);
     }
+  if (!isnan(o->volume)
+      && (o->region || !(o->volume > 0 && isfinite(o->volume))))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "the volume must be positive and not given with a "
+                        "region");
+  if (o->region && !gn_region_weight_name(o->region_weight))
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "bad region weight");
   return GN_OK;
 }
 
@@ -340,18 +351,33 @@ closure(unsigned want)
 
 static const double vol_k = 4.0 * GN_PI / 3.0;
 
+/* The weight of particle p in the region (1 without one). */
+static inline double
+pw(const double *w, size_t p)
+{
+  return w ? w[p] : 1.0;
+}
+
 /* GN_STATE_WANT_NU: <r> and nu. */
 static void
-particles(const gn_snapshot *s, gn_state *st)
+particles(const gn_snapshot *s, const double *w, gn_state *st)
 {
   double rs = 0, vs = 0;
   for (size_t p = 0; p < s->n; p++) {
-    double r = s->r[p];
-    rs += r;
-    vs += r * r * r;
+    double r = s->r[p], q = pw(w, p);
+    rs += q * r;
+    vs += q * r * r * r;
   }
-  st->rmean = rs / (double)s->n;
+  st->rmean = st->nw > 0 ? rs / st->nw : NAN;
   st->nu = vol_k * vs / st->volume;
+}
+
+/* The weight of contact c with branch vector l in the region R (1 without
+ * one): the fraction of l inside. */
+static inline double
+cw(const gn_snapshot *s, const gn_region *R, size_t c, const double l[3])
+{
+  return R ? gn_region_segment(R, s->x + 3 * s->i[c], l) : 1.0;
 }
 
 /* The sums of the one pass over the contacts. */
@@ -364,9 +390,10 @@ typedef struct {
  * coordination groups, the sums of stress, fabrics and <f_n>.  Returns 1
  * when it ran (0: nothing asked needs the contacts). */
 static int
-contact_pass(const gn_snapshot *s, unsigned want, gn_state_work *w,
-             gn_state *st, contact_sums *cs)
+contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
+             gn_state_work *w, gn_state *st, contact_sums *cs)
 {
+  const double *pwt = R ? w->w : NULL;
   int need_counts
       = (want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS)) != 0;
   int need_geom = (want
@@ -385,24 +412,29 @@ contact_pass(const gn_snapshot *s, unsigned want, gn_state_work *w,
       continue;
     }
     size_t i = s->i[c], j = s->j[c];
-    st->contacts++;
-    if (j == GN_SNAPSHOT_NO_PARTICLE)
-      st->walls++;
     if (need_counts) {
       w->count[i]++;
       if (j != GN_SNAPSHOT_NO_PARTICLE)
         w->count[j]++;
     }
+    double l[3], wc = 1.0;
+    int geom = gn_state_branch(s, c, l);
+    if (R) /* a contact without geometry weighs as its particle */
+      wc = geom ? cw(s, R, c, l) : (pwt[i] > 0);
+    if (wc > 0) {
+      st->contacts++;
+      if (j == GN_SNAPSHOT_NO_PARTICLE)
+        st->walls++;
+    }
     if (!need_geom)
       continue;
-    double l[3];
-    if (!gn_state_branch(s, c, l)) {
+    if (!geom) {
       st->flags |= GN_STATE_FLAG_WALL_NOGEOM;
       continue;
     }
     const double *f = s->f + 3 * c;
     if (want & GN_STATE_WANT_STRESS)
-      outer_add(cs->sig, f, l, 1.0);
+      outer_add(cs->sig, f, l, wc);
     if (!(want
           & (GN_STATE_WANT_FABRIC | GN_STATE_WANT_FABRIC_V
              | GN_STATE_WANT_CLASSES)))
@@ -413,17 +445,19 @@ contact_pass(const gn_snapshot *s, unsigned want, gn_state_work *w,
       continue;
     }
     if (want & GN_STATE_WANT_FABRIC) {
-      outer_add(cs->fab, nv, nv, 1.0);
-      cs->nfab += 1;
+      outer_add(cs->fab, nv, nv, wc);
+      cs->nfab += wc;
     }
     if (want & GN_STATE_WANT_FABRIC_V) {
       double ri = s->r[i];
       double rj = j == GN_SNAPSHOT_NO_PARTICLE ? 0.0 : s->r[j];
-      outer_add(cs->fabv, nv, nv, ri * ri * ri + rj * rj * rj);
+      double wj = j == GN_SNAPSHOT_NO_PARTICLE ? 0.0 : pw(pwt, j);
+      outer_add(cs->fabv, nv, nv,
+                pw(pwt, i) * ri * ri * ri + wj * rj * rj * rj);
     }
     if (want & GN_STATE_WANT_CLASSES) {
-      cs->fnsum += gn_dot3(f, nv);
-      cs->nfn += 1;
+      cs->fnsum += wc * gn_dot3(f, nv);
+      cs->nfn += wc;
     }
   }
   return 1;
@@ -431,19 +465,20 @@ contact_pass(const gn_snapshot *s, unsigned want, gn_state_work *w,
 
 /* GN_STATE_WANT_COORD: M and C from the counts. */
 static void
-coordination(const gn_snapshot *s, const gn_state_work *w, gn_state *st)
+coordination(const gn_snapshot *s, const double *pwt, const gn_state_work *w,
+             gn_state *st)
 {
   double M = 0;
   for (size_t p = 0; p < s->n; p++)
-    M += (double)w->count[p];
+    M += pw(pwt, p) * (double)w->count[p];
   st->M = M;
-  st->C = M / (double)s->n;
+  st->C = st->nw > 0 ? M / st->nw : NAN;
 }
 
 /* GN_STATE_WANT_RATTLERS: N4, M4, C*, phi_r, nu*. */
 static int
-rattler_group(const gn_snapshot *s, const gn_state_opts *o, gn_state_work *w,
-              gn_state *st, gn_errctx *e)
+rattler_group(const gn_snapshot *s, const double *pwt, const gn_state_opts *o,
+              gn_state_work *w, gn_state *st, gn_errctx *e)
 {
   size_t n = s->n;
   unsigned char *closed;
@@ -451,7 +486,17 @@ rattler_group(const gn_snapshot *s, const gn_state_opts *o, gn_state_work *w,
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   rattlers(s, closed, o->cmin, o->single_pass, w, w->gone, &st->N4, &st->M4);
   free(closed);
-  st->phi_r = ((double)n - st->N4) / (double)n;
+  if (pwt) { /* the same over the particles weighted in the region */
+    double a = 0, b = 0;
+    for (size_t p = 0; p < n; p++)
+      if (!w->gone[p]) {
+        a += pwt[p];
+        b += pwt[p] * (double)w->count[p];
+      }
+    st->N4 = a;
+    st->M4 = b;
+  }
+  st->phi_r = st->nw > 0 ? (st->nw - st->N4) / st->nw : NAN;
   if (st->N4 > 0) {
     st->Cstar = st->M4 / st->N4;
   } else {
@@ -461,7 +506,7 @@ rattler_group(const gn_snapshot *s, const gn_state_opts *o, gn_state_work *w,
   double vs = 0;
   for (size_t p = 0; p < n; p++)
     if (!w->gone[p])
-      vs += s->r[p] * s->r[p] * s->r[p];
+      vs += pw(pwt, p) * s->r[p] * s->r[p] * s->r[p];
   st->nustar = vol_k * vs / st->volume;
   return GN_OK;
 }
@@ -469,13 +514,13 @@ rattler_group(const gn_snapshot *s, const gn_state_opts *o, gn_state_work *w,
 /* GN_STATE_WANT_STRESS: contact + kinetic stress of Eq. 12 with the sign
  * sgn, and p* = 2<r>p/k when <r> and k are there. */
 static void
-stress(const gn_snapshot *s, const gn_state_opts *o, unsigned want,
-       const double sig[9], double sgn, gn_state *st)
+stress(const gn_snapshot *s, const double *pwt, const gn_state_opts *o,
+       unsigned want, const double sig[9], double sgn, gn_state *st)
 {
   double kin[9] = { 0 }, V = st->volume;
   if ((s->has & GN_SNAPSHOT_HAS_V) && (s->has & GN_SNAPSHOT_HAS_MASS)) {
     for (size_t p = 0; p < s->n; p++)
-      outer_add(kin, s->v + 3 * p, s->v + 3 * p, s->mass[p]);
+      outer_add(kin, s->v + 3 * p, s->v + 3 * p, s->mass[p] * pw(pwt, p));
   } else {
     st->flags |= GN_STATE_FLAG_NO_KINETIC;
   }
@@ -516,8 +561,8 @@ typedef struct {
 
 /* The second pass over the contacts, given <f_n>. */
 static void
-class_pass(const gn_snapshot *s, const gn_state_opts *o, unsigned want,
-           double mean, class_sums *k)
+class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
+           unsigned want, double mean, class_sums *k)
 {
   /* strong: f_n > <f_n> beyond rounding (imole Eq. 23); a contact whose
    * f_n equals the mean up to strong_tol |<f_n>| is weak, so that equal
@@ -533,16 +578,19 @@ class_pass(const gn_snapshot *s, const gn_state_opts *o, unsigned want,
     double l[3], nv[3];
     if (!gn_state_branch(s, c, l) || !unit(l, nv))
       continue;
+    double wc = cw(s, R, c, l);
+    if (!(wc > 0))
+      continue;
     const double *f = s->f + 3 * c;
     double fn = gn_dot3(f, nv);
     int strong = fn > strong_above;
     if (strong)
-      k->ns += 1;
+      k->ns += wc;
     else
-      k->nw += 1;
+      k->nw += wc;
     if (want & GN_STATE_WANT_SUBNET) {
-      outer_add(strong ? k->ss : k->sw, f, l, 1.0);
-      outer_add(strong ? k->fs : k->fw, nv, nv, 1.0);
+      outer_add(strong ? k->ss : k->sw, f, l, wc);
+      outer_add(strong ? k->fs : k->fw, nv, nv, wc);
     }
     if (!have_mu)
       continue;
@@ -555,17 +603,17 @@ class_pass(const gn_snapshot *s, const gn_state_opts *o, unsigned want,
     }
     double ftm = sqrt(gn_dot3(ftv, ftv));
     if (ftm >= o->mu * fn * thresh) { /* sliding */
-      k->nsl += 1;
+      k->nsl += wc;
       if (strong)
-        k->ssl += 1;
+        k->ssl += wc;
       else
-        k->wsl += 1;
+        k->wsl += wc;
     } else {
-      k->nst += 1;
+      k->nst += wc;
       if (strong)
-        k->sst += 1;
+        k->sst += wc;
       else
-        k->wst += 1;
+        k->wst += wc;
     }
   }
 }
@@ -583,8 +631,8 @@ subnet_fabric(double out[9], const double sum[9], double count)
 
 /* GN_STATE_WANT_CLASSES and GN_STATE_WANT_SUBNET (they need <f_n>). */
 static void
-classes(const gn_snapshot *s, const gn_state_opts *o, unsigned want,
-        const contact_sums *cs, double sgn, gn_state *st)
+classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
+        unsigned want, const contact_sums *cs, double sgn, gn_state *st)
 {
   int have_mu = !isnan(o->mu);
   if (!have_mu)
@@ -602,7 +650,7 @@ classes(const gn_snapshot *s, const gn_state_opts *o, unsigned want,
   st->fn_mean = cs->fnsum / cs->nfn;
   class_sums k;
   memset(&k, 0, sizeof k);
-  class_pass(s, o, want, st->fn_mean, &k);
+  class_pass(s, R, o, want, st->fn_mean, &k);
   st->n_strong = k.ns;
   st->n_weak = k.nw;
   if (have_mu) {
@@ -637,6 +685,38 @@ decompose(const double t9[9], const gn_tensor_opts *o, unsigned degen,
     st->flags |= degen;
 }
 
+/* The particle weights w->w[p] in the resolved region R and their sum. */
+static int
+region_weights(const gn_snapshot *s, const gn_region *R, gn_region_weight how,
+               gn_state_work *w, gn_state *st)
+{
+  if (s->n > w->wcap) {
+    double *q = realloc(w->w, s->n * sizeof *q);
+    if (!q)
+      return GN_ENOMEM;
+    w->w = q;
+    w->wcap = s->n;
+  }
+  double sum = 0;
+  for (size_t p = 0; p < s->n; p++) {
+    const double *x = s->x + 3 * p;
+    double q;
+    if (how == GN_REGION_WEIGHT_CENTRE) {
+      q = gn_region_contains(R, x);
+    } else {
+      double a = s->r[p];
+      q = gn_region_sphere_volume(R, x, a) / (vol_k * a * a * a);
+      q = q > 1 ? 1 : q < 0 ? 0 : q;
+    }
+    w->w[p] = q;
+    sum += q;
+  }
+  st->nw = sum;
+  if (!(sum > 0))
+    st->flags |= GN_STATE_FLAG_REGION_EMPTY;
+  return GN_OK;
+}
+
 int
 gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
                  gn_state_work *w, gn_state *st, gn_errctx *e)
@@ -668,31 +748,45 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   if (s->n == 0)
     return gn_error_set(e, GN_EDOM, NULL, 0,
                         "empty snapshot (step %ld): no particles", s->step);
-  if (!(s->box.periodic[0] && s->box.periodic[1] && s->box.periodic[2]))
-    st->flags |= GN_STATE_FLAG_NONPERIODIC;
   if ((want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS))
       && work_reserve(w, s->n, (want & GN_STATE_WANT_RATTLERS) ? s->m : 0)
              != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  gn_region reg, *R = NULL;
+  st->nw = (double)s->n;
+  if (o->region) {
+    R = &reg;
+    if ((rc = gn_region_resolve(o->region, &s->box, R, e)) != GN_OK)
+      return rc;
+    st->volume = gn_region_volume(R);
+    if ((rc = region_weights(s, R, o->region_weight, w, st)) != GN_OK)
+      return gn_error_set(e, rc, NULL, 0, "out of memory");
+  } else if (!isnan(o->volume)) {
+    st->volume = o->volume;
+  } else if (!(s->box.periodic[0] && s->box.periodic[1]
+               && s->box.periodic[2])) {
+    st->flags |= GN_STATE_FLAG_NONPERIODIC;
+  }
+  const double *pwt = R ? w->w : NULL;
 
   if (want & GN_STATE_WANT_NU)
-    particles(s, st);
+    particles(s, pwt, st);
   contact_sums cs;
   memset(&cs, 0, sizeof cs);
   /* without a pass, "no contacts" is known only when there are none */
-  if ((contact_pass(s, want, w, st, &cs) || s->m == 0) && st->contacts == 0)
+  if ((contact_pass(s, R, want, w, st, &cs) || s->m == 0) && st->contacts == 0)
     st->flags |= GN_STATE_FLAG_NO_CONTACTS;
   double sgn = o->tension_positive ? -1.0 : 1.0;
   if (want & GN_STATE_WANT_COORD)
-    coordination(s, w, st);
+    coordination(s, pwt, w, st);
   if ((want & GN_STATE_WANT_RATTLERS)
-      && (rc = rattler_group(s, o, w, st, e)) != GN_OK)
+      && (rc = rattler_group(s, pwt, o, w, st, e)) != GN_OK)
     return rc;
   if (want & GN_STATE_WANT_STRESS)
-    stress(s, o, want, cs.sig, sgn, st);
+    stress(s, pwt, o, want, cs.sig, sgn, st);
   fabrics(want, &cs, st);
   if (want & GN_STATE_WANT_CLASSES)
-    classes(s, o, want, &cs, sgn, st);
+    classes(s, R, o, want, &cs, sgn, st);
   if (want & GN_STATE_WANT_SIGMA_DEC)
     decompose(st->sigma, &o->tensor, GN_STATE_FLAG_SIGMA_DEGEN, &st->sigma_dec,
               st);

@@ -326,7 +326,8 @@ run "$GRANUM" state --only step,Lz,p "$TMPD/box.dump"
 # a box that is not periodic along z (LAMMPS pp pp ff): flag 256, a
 # '# note:' naming the axis and a warning; the periodic example has neither
 # (the test above: no note, empty stderr)
-sed 's/^ITEM: BOX pp pp pp$/ITEM: BOX pp pp ff/' "$ex" > "$TMPD/fixed.dump"
+fixed_dump="$TMPD/fixed.dump"
+sed 's/^ITEM: BOX pp pp pp$/ITEM: BOX pp pp ff/' "$ex" > "$fixed_dump"
 run "$GRANUM" state --only nu,flags "$TMPD/fixed.dump"
 [ "$rc" -eq 0 ] && [ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 256 ] &&
   [ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 256 ]
@@ -337,4 +338,88 @@ grep -q '^granum state: warning: the box is not periodic along z' "$TMPD/err"
 ok $? "and a warning on stderr"
 run "$GRANUM" state --only nu,flags "$ex"
 [ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 0 ]; ok $? "periodic box: no flag 256"
+
+# --region on the example lattice (spheres r = 1/2 at the integer points of
+# the periodic box [0,3)^3; forces 2, 1, 1 along x, y, z), by hand:
+#  - slab z 0:1: the layer z = 0 has half of each sphere inside (the other
+#    half below 0, i.e. at the top of the box), the layer z = 1 the lower
+#    half: N = 9 x (1/2 + 1/2) = 9, V = 9, nu = pi/6; by centre the 9 of
+#    the layer z = 0.  Contacts: the 9 z-branches 0 -> 1 inside, the x and
+#    y branches of the layer z = 0 inside (18), those of z = 1 not (hi is
+#    open), the 9 branches 2 -> 3 across the face touch 0 only: 27
+#    contacts, sxx = 9 x 2 x 1 / 9 = 2, syy = szz = 1: the global state;
+#  - slab z 0.5:1.5: N = 9 halves of two layers, nu = pi/6; the 18 z
+#    branches 0 -> 1 and 1 -> 2 half inside: szz = 18 x 1/2 / 9 = 1.
+pi6=0.52359877559829882
+for w in volume centre; do
+  run "$GRANUM" state --region slab:z:0:1 --weight $w \
+    --only N,V,nu,C,sxx,syy,szz,Fzz,contacts,flags "$ex"
+  [ "$rc" -eq 0 ] && near "$(value N 1 "$TMPD/out")" 9 1e-12 &&
+    near "$(value V 1 "$TMPD/out")" 9 0 && near "$(value nu 1 "$TMPD/out")" $pi6 1e-12 &&
+    near "$(value C 1 "$TMPD/out")" 6 1e-12 && near "$(value sxx 1 "$TMPD/out")" 2 1e-12 &&
+    near "$(value syy 1 "$TMPD/out")" 1 1e-12 && near "$(value szz 1 "$TMPD/out")" 1 1e-12 &&
+    near "$(value Fzz 1 "$TMPD/out")" 0.33333333333333333 1e-12 &&
+    [ "$(value contacts 1 "$TMPD/out")" = 27 ]
+  ok $? "--region slab:z:0:1 --weight $w: N 9, V 9, nu pi/6, C 6, sigma diag(2,1,1), 27 contacts"
+done
+grep -q '^# region: slab:z:0:1; V its volume; particles weighted by their centre' "$TMPD/out"
+ok $? "the region and the weighting in the provenance"
+run "$GRANUM" state --region :,:,0.5:1.5 --only N,nu,szz,sxx "$ex"
+near "$(value N 1 "$TMPD/out")" 9 1e-12 && near "$(value nu 1 "$TMPD/out")" $pi6 1e-12 &&
+  near "$(value szz 1 "$TMPD/out")" 1 1e-12 && near "$(value sxx 1 "$TMPD/out")" 2 1e-12
+ok $? "--region :,:,0.5:1.5: halves of two layers, branches half inside: the same state"
+run "$GRANUM" state --region 0.5:1.5,0.5:1.5,0.5:1.5 --only N,nu "$ex"
+# the cube around the lattice's cell centre: 8 spheres cut to an octant
+# each, the exact corner volume: N = 8/8 = 1, nu = (pi/6) / 1
+near "$(value N 1 "$TMPD/out")" 1 1e-12 && near "$(value nu 1 "$TMPD/out")" $pi6 1e-12
+ok $? "a unit cube around a cell centre: 8 octants, N = 1, nu = pi/6 (exact corners)"
+run "$GRANUM" state --region 0.2:0.8,0.2:0.8,0.2:0.8 --weight centre --only N,nu,C,flags "$ex"
+[ "$rc" -eq 0 ] && near_abs "$(value N 1 "$TMPD/out")" 0 0 && [ "$(value C 1 "$TMPD/out")" = nan ] &&
+  [ $(( $(value flags 1 "$TMPD/out") & 512 )) -eq 512 ] &&
+  [ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 0 ]
+ok $? "no centre in the region: N 0, C nan, flag 512 (and no flag 256)"
+run "$GRANUM" state --volume 54 --only V,nu,p "$ex"
+near "$(value V 1 "$TMPD/out")" 54 0 && near "$(value nu 1 "$TMPD/out")" 0.26179938779914941 1e-12 &&
+  near "$(value p 1 "$TMPD/out")" 0.66666666666666667 1e-12
+ok $? "--volume 54 (twice the box): V 54, nu pi/12, p 2/3"
+run "$GRANUM" state --volume 27 --only flags "$fixed_dump"
+[ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 0 ] && ! grep -q '^# note:' "$TMPD/out" && [ ! -s "$TMPD/err" ]
+ok $? "--volume on a box with walls: no flag 256, no note, no warning"
+run "$GRANUM" state --region slab:z:0:2 --only flags "$fixed_dump"
+[ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 0 ] && ! grep -q '^# note:' "$TMPD/out"
+ok $? "--region on a box with walls: no flag 256, no note"
+run "$GRANUM" state --region :,:,1:5 "$fixed_dump"
+[ "$rc" -eq 1 ] && grep -q 'not inside the box along z (1:5; the box 0:3)' "$TMPD/err"
+ok $? "a region beyond the walls: exit 1, the axis and both extents named"
+for bad in "--region 1:0,:,:" "--region slab:q:0:1" "--weight mass" "--volume -1" \
+           "--volume 5 --region slab:z:0:1"; do
+  run "$GRANUM" state $bad "$ex"
+  [ "$rc" -eq 2 ]; ok $? "usage error: $bad (exit 2)"
+done
+# against granum cg: Heaviside bins are the centre weighting with branch
+# fractions (gn_cg's line integral): slab k of granum state --weight centre
+# must equal cell k of granum cg --kernel heaviside --profile z:4 in nu, C,
+# the contact + boundary stress and the fabric of Eq. 15 (snapshot 20 of
+# the random dump: no velocities, so no kinetic part on either side)
+rd="$top_srcdir/tests/data/state-random.dump"
+"$GRANUM" cg --kernel heaviside --profile z:4 --only nu,C,sxx,szz,sxz,Fvxx,Fvxz "$rd" \
+  2> /dev/null | grep -v '^#' | grep -v '^$' | awk 'NR > 5 && NR <= 9' > "$TMPD/cg"
+[ "$(wc -l < "$TMPD/cg")" -eq 4 ]; ok $? "granum cg: the 4 cells of snapshot 20"
+: > "$TMPD/st"
+for k in 0 1 2 3; do
+  lo=$(awk -v k=$k 'BEGIN { printf "%.17g", k * 4.4000000000000004 / 4 }')
+  hi=$(awk -v k=$k 'BEGIN { printf "%.17g", (k + 1) * 4.4000000000000004 / 4 }')
+  "$GRANUM" state --region "slab:z:$lo:$hi" --weight centre \
+    --only nu,C,sxx,szz,sxz,Fvxx,Fvxz "$rd" 2> /dev/null | grep -v '^#' | sed -n 3p >> "$TMPD/st"
+done
+bad=0
+for k in 1 2 3 4; do
+  set -- $(sed -n "${k}p" "$TMPD/cg") $(sed -n "${k}p" "$TMPD/st")
+  [ $# -eq 14 ] || bad=$((bad + 1))
+  for c in 1 2 3 4 5 6 7; do
+    eval "a=\${$c} b=\${$((c + 7))}"
+    near_abs "$a" "$b" "$(awk -v x="$b" 'BEGIN { if (x < 0) x = -x; printf "%.17g", 1e-12 * (x + 1) }')" || bad=$((bad + 1))
+  done
+done
+[ "$bad" -eq 0 ]; ok $? "4 slabs: granum state --region = granum cg heaviside cells (nu, C, sxx, szz, sxz, Fvxx, Fvxz to 1e-12; $bad differ)"
 done_testing
