@@ -11,74 +11,79 @@
 #include "cli.h"
 #include <granum/gn_cg.h>
 #include <granum/gn_io.h>
+#include <granum/gn_state.h>
 #include <granum/gn_tensor.h>
 
 #define COLUMNS(X)                                                             \
-  X(x)                                                                         \
-  X(y)                                                                         \
-  X(z)                                                                         \
-  X(n)                                                                         \
-  X(rho)                                                                       \
-  X(nu)                                                                        \
-  X(vx)                                                                        \
-  X(vy)                                                                        \
-  X(vz)                                                                        \
-  X(jx)                                                                        \
-  X(jy)                                                                        \
-  X(jz)                                                                        \
-  X(C)                                                                         \
-  X(coord)                                                                     \
-  X(sxx)                                                                       \
-  X(syy)                                                                       \
-  X(szz)                                                                       \
-  X(sxy)                                                                       \
-  X(sxz)                                                                       \
-  X(syz)                                                                       \
-  X(p)                                                                         \
-  X(sigdev)                                                                    \
-  X(sdev)                                                                      \
-  X(skxx)                                                                      \
-  X(skyy)                                                                      \
-  X(skzz)                                                                      \
-  X(skxy)                                                                      \
-  X(skxz)                                                                      \
-  X(skyz)                                                                      \
-  X(pk)                                                                        \
-  X(scxx)                                                                      \
-  X(scyy)                                                                      \
-  X(sczz)                                                                      \
-  X(scxy)                                                                      \
-  X(scxz)                                                                      \
-  X(scyz)                                                                      \
-  X(pc)                                                                        \
-  X(sbxx)                                                                      \
-  X(sbyy)                                                                      \
-  X(sbzz)                                                                      \
-  X(sbxy)                                                                      \
-  X(sbxz)                                                                      \
-  X(sbyz)                                                                      \
-  X(pb)                                                                        \
-  X(Fvxx)                                                                      \
-  X(Fvyy)                                                                      \
-  X(Fvzz)                                                                      \
-  X(Fvxy)                                                                      \
-  X(Fvxz)                                                                      \
-  X(Fvyz)                                                                      \
-  X(Fv)                                                                        \
-  X(Fvdev)                                                                     \
-  X(bx)                                                                        \
-  X(by)                                                                        \
-  X(bz)                                                                        \
-  X(flags)
+  X(x, "L")                                                                    \
+  X(y, "L")                                                                    \
+  X(z, "L")                                                                    \
+  X(n, "1/L^3")                                                                \
+  X(rho, "M/L^3")                                                              \
+  X(nu, "1")                                                                   \
+  X(vx, "L/T")                                                                 \
+  X(vy, "L/T")                                                                 \
+  X(vz, "L/T")                                                                 \
+  X(jx, "M/(L^2 T)")                                                           \
+  X(jy, "M/(L^2 T)")                                                           \
+  X(jz, "M/(L^2 T)")                                                           \
+  X(C, "1")                                                                    \
+  X(coord, "1/L^3")                                                            \
+  X(sxx, "F/L^2")                                                              \
+  X(syy, "F/L^2")                                                              \
+  X(szz, "F/L^2")                                                              \
+  X(sxy, "F/L^2")                                                              \
+  X(sxz, "F/L^2")                                                              \
+  X(syz, "F/L^2")                                                              \
+  X(p, "F/L^2")                                                                \
+  X(sigdev, "F/L^2")                                                           \
+  X(sdev, "1")                                                                 \
+  X(skxx, "F/L^2")                                                             \
+  X(skyy, "F/L^2")                                                             \
+  X(skzz, "F/L^2")                                                             \
+  X(skxy, "F/L^2")                                                             \
+  X(skxz, "F/L^2")                                                             \
+  X(skyz, "F/L^2")                                                             \
+  X(pk, "F/L^2")                                                               \
+  X(scxx, "F/L^2")                                                             \
+  X(scyy, "F/L^2")                                                             \
+  X(sczz, "F/L^2")                                                             \
+  X(scxy, "F/L^2")                                                             \
+  X(scxz, "F/L^2")                                                             \
+  X(scyz, "F/L^2")                                                             \
+  X(pc, "F/L^2")                                                               \
+  X(sbxx, "F/L^2")                                                             \
+  X(sbyy, "F/L^2")                                                             \
+  X(sbzz, "F/L^2")                                                             \
+  X(sbxy, "F/L^2")                                                             \
+  X(sbxz, "F/L^2")                                                             \
+  X(sbyz, "F/L^2")                                                             \
+  X(pb, "F/L^2")                                                               \
+  X(Fvxx, "1")                                                                 \
+  X(Fvyy, "1")                                                                 \
+  X(Fvzz, "1")                                                                 \
+  X(Fvxy, "1")                                                                 \
+  X(Fvxz, "1")                                                                 \
+  X(Fvyz, "1")                                                                 \
+  X(Fv, "1")                                                                   \
+  X(Fvdev, "1")                                                                \
+  X(bx, "F/L^3")                                                               \
+  X(by, "F/L^3")                                                               \
+  X(bz, "F/L^3")                                                               \
+  X(flags, "1")
 
 enum {
-#define X(name) COL_##name,
+#define X(name, unit) COL_##name,
   COLUMNS(X)
 #undef X
       NCOLS
 };
-static const char *const col_name[NCOLS] = {
-#define X(name) #name,
+/* The columns in the form of the state column registry (gn_state.h), so
+ * that they are looked up the same way; the meaning of each is in
+ * granum-cg(1), OUTPUT. */
+static const gn_state_column columns[NCOLS] = {
+#define X(name, unit)                                                          \
+  { #name, 0, unit, "granum-cg(1), OUTPUT", COL_##name == COL_flags },
   COLUMNS(X)
 #undef X
 };
@@ -232,10 +237,9 @@ parse_average(const char *arg, long *first, long *last)
 static int
 find_col(const char *name)
 {
-  for (int k = 0; k < NCOLS; k++)
-    if (strcmp(name, col_name[k]) == 0)
-      return k;
-  return -1;
+  size_t k;
+  return gn_state_column_lookup(columns, NCOLS, name, &k) == GN_OK ? (int)k
+                                                                   : -1;
 }
 
 static int
@@ -635,7 +639,7 @@ main_cg(int argc, char **argv)
     return rc;
   if (o.list) {
     for (size_t k = 0; k < o.ncols; k++)
-      printf("%s\n", col_name[o.cols[k]]);
+      printf("%s\n", columns[o.cols[k]].name);
     return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_INPUT;
   }
   gn_table_writer *w = cli_table_open(&c, &o.out);
@@ -643,7 +647,7 @@ main_cg(int argc, char **argv)
     return CLI_EXIT_INPUT;
   const char *names[NCOLS];
   for (size_t k = 0; k < o.ncols; k++)
-    names[k] = col_name[o.cols[k]];
+    names[k] = columns[o.cols[k]].name;
   cg_job job;
   memset(&job, 0, sizeof job);
   job.o = &o;

@@ -291,6 +291,10 @@ size_t gn_state_column_count(void);
 const gn_state_column *gn_state_column_get(size_t k);
 /* The index of the column `name` into *k: GN_OK, or GN_EINVAL. */
 int gn_state_column_find(const char *name, size_t *k);
+/* The same in another table of n columns of this form (granum cg's): the
+ * registry's lookup for the columns of other analyses. */
+int gn_state_column_lookup(const gn_state_column *table, size_t n,
+                           const char *name, size_t *k);
 /* The value of column k of st; NaN when it is not defined (see its
  * flags) or st->done lacks a bit of its want, or k is out of range. */
 double gn_state_column_value(const gn_state *st, size_t k);

@@ -179,14 +179,21 @@ gn_state_column_get(size_t k)
 }
 
 int
-gn_state_column_find(const char *name, size_t *k)
+gn_state_column_lookup(const gn_state_column *table, size_t n, const char *name,
+                       size_t *k)
 {
-  for (size_t c = 0; c < NCOLS; c++)
-    if (strcmp(name, columns[c].name) == 0) {
+  for (size_t c = 0; c < n; c++)
+    if (strcmp(name, table[c].name) == 0) {
       *k = c;
       return GN_OK;
     }
   return GN_EINVAL;
+}
+
+int
+gn_state_column_find(const char *name, size_t *k)
+{
+  return gn_state_column_lookup(columns, NCOLS, name, k);
 }
 
 static double
