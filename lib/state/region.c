@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include <granum/gn_region.h>
+#include "core/enum_impl.h"
 #include "core/util_impl.h"
 
 #define GN_PI 3.14159265358979323846
@@ -179,30 +180,9 @@ gn_region_format(const gn_region *r, char *buf, size_t n)
   }
 }
 
-int
-gn_region_weight_parse(const char *name, gn_region_weight *w)
-{
-  if (!strcmp(name, "volume"))
-    *w = GN_REGION_WEIGHT_VOLUME;
-  else if (!strcmp(name, "centre") || !strcmp(name, "center"))
-    *w = GN_REGION_WEIGHT_CENTRE;
-  else
-    return GN_EINVAL;
-  return GN_OK;
-}
-
-const char *
-gn_region_weight_name(gn_region_weight w)
-{
-  switch (w) {
-  case GN_REGION_WEIGHT_VOLUME:
-    return "volume";
-  case GN_REGION_WEIGHT_CENTRE:
-    return "centre";
-  default:
-    return NULL;
-  }
-}
+/* "center" is read as "centre" (never printed) */
+static const gni_enum_alias weight_aliases[] = { { "center", 1 }, { NULL, 0 } };
+GNI_ENUM_DEFINE_ALIASES(gn_region_weight, weight_aliases, "volume", "centre")
 
 /* ---- resolving in a box ------------------------------------------------ */
 
