@@ -17,12 +17,16 @@ AM_LDFLAGS = $(SAN_CFLAGS) -no-install
 lib_LTLIBRARIES = lib/libgranum.la
 lib_libgranum_la_SOURCES = lib/core/error.c lib/core/table.c lib/core/outfile.c lib/core/gsl.c \
 	lib/core/enum.c
-lib_libgranum_la_LIBADD = $(GSL_LIBS) $(LAPACKE_LIBS) $(HDF5_LIBS) \
+lib_libgranum_la_LIBADD = $(GSL_LIBS) $(GN_LAPACKE_LINK) $(GN_HDF5_LINK) \
 	$(ZLIB_LIBS) $(SUNDIALS_LIBS) -lm
 # only the public names (gn_*): private cross-file helpers are gni_*
 lib_libgranum_la_LDFLAGS = -version-info 0:0:0 -export-symbols-regex '^gn_' \
 	$(SAN_CFLAGS)
 
+# liblapacke loaded at the first LAPACKE call (configure: GN_LAPACKE_SONAME)
+if GN_LAPACKE_LAZY
+lib_libgranum_la_SOURCES += lib/core/lapacke_load.c
+endif
 granumincludedir = $(includedir)/granum
 granuminclude_HEADERS = lib/granum/granum.h lib/granum/gn_error.h lib/granum/gn_common.h \
 	lib/granum/gn_table.h

@@ -31,6 +31,46 @@ PKG_CHECK_MODULES([LAPACKE], [lapacke], [],
 PKG_CHECK_MODULES([HDF5], [hdf5-serial], [],
   [PKG_CHECK_MODULES([HDF5], [hdf5], [],
      [AC_MSG_ERROR([HDF5 not found: install the Debian package libhdf5-dev])])])
+# libhdf5 and liblapacke are loaded at their first call (lib/io/hdf5_load.c,
+# lib/core/lapacke_load.c), not at start-up: libhdf5's dependencies (libcurl
+# and its TLS, Kerberos and LDAP libraries, for the S3 driver) were 9 ms of
+# every granum process, liblapacke's BLAS (OpenBLAS) some 7 more.  Each is
+# found by the soname that a program linked with its LIBS names; without
+# objdump or dlopen, libgranum links them as usual.
+AC_SEARCH_LIBS([dlopen], [dl])
+AC_CHECK_TOOL([OBJDUMP], [objdump], [])
+# GN_SONAME(VAR, LIBS, CFLAGS, HEADER, CALL, PATTERN): the NEEDED entry
+# matching PATTERN of a program linked with LIBS that makes CALL, or no.
+AC_DEFUN([GN_SONAME],
+  [AC_CACHE_CHECK([the soname of $6 to load at its first call], [$1],
+    [$1=no
+     save_LIBS=$LIBS; save_CPPFLAGS=$CPPFLAGS
+     LIBS="$2 $LIBS"; CPPFLAGS="$3 $CPPFLAGS"
+     AC_LINK_IFELSE([AC_LANG_PROGRAM([[#include <$4>]], [[$5;]])],
+       [AS_IF([test -n "$OBJDUMP" && test "x$ac_cv_search_dlopen" != xno],
+          [gn_so=`$OBJDUMP -p conftest$EXEEXT 2>/dev/null |
+             $AWK '$[]1 == "NEEDED" && $[]2 ~ /^$6/ { print $[]2; exit }'`
+           AS_IF([test -n "$gn_so"], [$1=$gn_so])])])
+     LIBS=$save_LIBS; CPPFLAGS=$save_CPPFLAGS])])
+GN_SONAME([gn_cv_hdf5_soname], [$HDF5_LIBS], [$HDF5_CFLAGS], [hdf5.h],
+  [return H5open()], [libhdf5])
+AS_IF([test "x$gn_cv_hdf5_soname" != xno],
+  [AC_DEFINE_UNQUOTED([GN_HDF5_SONAME], ["$gn_cv_hdf5_soname"],
+     [the libhdf5 loaded at the first HDF5 call])
+   GN_HDF5_LINK=""],
+  [GN_HDF5_LINK='$(HDF5_LIBS)'])
+AM_CONDITIONAL([GN_HDF5_LAZY], [test -z "$GN_HDF5_LINK"])
+AC_SUBST([GN_HDF5_LINK])
+GN_SONAME([gn_cv_lapacke_soname], [$LAPACKE_LIBS], [$LAPACKE_CFLAGS],
+  [lapacke.h], [return (int)LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', 0, 0, 0, 1, 0, 1)],
+  [liblapacke])
+AS_IF([test "x$gn_cv_lapacke_soname" != xno],
+  [AC_DEFINE_UNQUOTED([GN_LAPACKE_SONAME], ["$gn_cv_lapacke_soname"],
+     [the liblapacke loaded at the first LAPACKE call])
+   GN_LAPACKE_LINK=""],
+  [GN_LAPACKE_LINK='$(LAPACKE_LIBS)'])
+AM_CONDITIONAL([GN_LAPACKE_LAZY], [test -z "$GN_LAPACKE_LINK"])
+AC_SUBST([GN_LAPACKE_LINK])
 PKG_CHECK_MODULES([ZLIB], [zlib], [],
   [AC_MSG_ERROR([zlib not found: install the Debian package zlib1g-dev])])
 
