@@ -95,7 +95,7 @@ GN_BENCHES =
 EXTRA_PROGRAMS =
 GN_BENCH_SH =
 .PHONY: bench demo
-bench: $(GN_BENCHES) tools/granum
+bench: $(GN_BENCHES) tools/granum tests/granum
 	@mkdir -p bench/out
 	@for b in $(GN_BENCHES); do \
 	  echo "== $$b"; top_srcdir=$(abs_top_srcdir) \
