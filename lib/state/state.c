@@ -272,9 +272,17 @@ unit(const double l[3], double n[3])
   return 1;
 }
 
-static void
+/* t += w a (x) b.  With w = 1 (no region) w a[r] is a[r] exactly: the
+ * multiplication is skipped, the sums are the same to the bit. */
+static inline void
 outer_add(double t[9], const double *a, const double *b, double w)
 {
+  if (w == 1.0) {
+    for (int r = 0; r < 3; r++)
+      for (int q = 0; q < 3; q++)
+        t[3 * r + q] += a[r] * b[q];
+    return;
+  }
   for (int r = 0; r < 3; r++)
     for (int q = 0; q < 3; q++)
       t[3 * r + q] += w * a[r] * b[q];
