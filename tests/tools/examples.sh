@@ -23,18 +23,18 @@ ln -s "$top_srcdir/share" "$work/share"
 ln -s "$top_srcdir/tests/data" "$work/tests/data"
 bindir=$(dirname "$GRANUM")
 
-# man escapes undone in commands and outputs (\e last: \(aq\et is '\t')
-unescape() {
-  sed -e 's/\\-/-/g' -e 's/\\(aq/'"'"'/g' -e 's/\\(ha/^/g' -e 's/\\(dq/"/g' \
-    -e 's/\\(ti/~/g' -e 's/\\&//g' -e 's/\\e/\\/g' "$1" > "$1.u" && mv "$1.u" "$1"
-}
-
 # run_page PAGE NAME: the examples of one page
 run_page() {
   page=$1 name=$2
   dir="$TMPD/ex-$name"
   mkdir -p "$dir"
+  # man escapes undone in commands and outputs (\e last: \(aq\et is '\t')
   awk -v dir="$dir" '
+    function unesc(s) {
+      gsub(/\\-/, "-", s); gsub(/\\\(aq/, "\047", s); gsub(/\\\(ha/, "^", s)
+      gsub(/\\\(dq/, "\"", s); gsub(/\\\(ti/, "~", s); gsub(/\\&/, "", s)
+      gsub(/\\e/, "\\", s); return s
+    }
     function close_ex() { if (cur != "") { close(cur ".cmd"); close(cur ".exp"); close(cur ".opt") } }
     /^\.SH/ { on = ($0 ~ /EXAMPLES/); nf = 0; next }
     !on { next }
@@ -44,27 +44,26 @@ run_page() {
     /^\./ { next }
     nf && cont {
       line = $0; cont = (line ~ /\\e$/); if (cont) sub(/\\e$/, "", line)
-      printf "%s%s", line, (cont ? " " : "\n") > (cur ".cmd"); next
+      printf "%s%s", unesc(line), (cont ? " " : "\n") > (cur ".cmd"); next
     }
     nf && /^\$ / {
       close_ex(); k++; cur = dir "/" k
       line = substr($0, 3); cont = (line ~ /\\e$/); if (cont) sub(/\\e$/, "", line)
-      printf "%s%s", line, (cont ? " " : "\n") > (cur ".cmd")
+      printf "%s%s", unesc(line), (cont ? " " : "\n") > (cur ".cmd")
       print opts > (cur ".opt"); opts = ""
       printf "" > (cur ".exp"); next
     }
-    nf && cur != "" { print > (cur ".exp") }' "$page"
+    nf && cur != "" { print unesc($0) > (cur ".exp") }' "$page"
   n=$(ls "$dir" | grep -c '\.cmd$')
   [ "$n" -gt 0 ]; ok $? "$name has runnable examples ($n)"
   k=0
   while [ $k -lt "$n" ]; do
     k=$((k + 1))
     ex="$dir/$k"
-    unescape "$ex.cmd"
-    unescape "$ex.exp"
-    line=$(cat "$ex.cmd")
+    IFS= read -r line < "$ex.cmd"
+    read -r opts < "$ex.opt"
     want=0 tol=1e-12 needs= fold=
-    for o in $(cat "$ex.opt"); do
+    for o in $opts; do
       case $o in
         exit=*) want=${o#exit=} ;;
         tol=*) tol=${o#tol=} ;;

@@ -15,12 +15,13 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
   page="$man/granum-$cmd.1"
   [ -f "$page" ]; ok $? "granum-$cmd.1 exists"
   [ -f "$page" ] || continue
-  missing=""
-  for opt in $("$GRANUM" "$cmd" --help | grep -oE -- '--[a-z][a-z0-9-]*' | sort -u); do
-    # man pages write options as \-\-name or \fB\-\-name
-    esc=$(printf '%s' "$opt" | sed 's/-/\\\\-/g')
-    grep -q -- "$esc" "$page" || grep -q -- "$opt" "$page" || missing="$missing $opt"
-  done
+  # man pages write options as \-\-name or \fB\-\-name: each option of
+  # --help must be in the page's text, escaped or not (one awk a page)
+  missing=$("$GRANUM" "$cmd" --help | grep -oE -- '--[a-z][a-z0-9-]*' | sort -u |
+    awk -v page="$page" '
+      BEGIN { while ((getline l < page) > 0) t = t "\n" l }
+      { esc = $0; gsub(/-/, "\\-", esc)
+        if (!index(t, esc) && !index(t, $0)) printf " %s", $0 }')
   [ -z "$missing" ]; ok $? "granum-$cmd.1 documents every option of --help"
   [ -z "$missing" ] || echo "# missing:$missing"
   for sec in NAME SYNOPSIS DESCRIPTION OPTIONS OUTPUT "EXIT STATUS" EXAMPLES "SEE ALSO"; do
