@@ -109,6 +109,7 @@ typedef struct {
   double w, nu0, P0, sdev0, fdev0;
   const char *state_set, *qset, *params_file, *compare;
   const char *deviation; /* --deviation FILE */
+  int skip_unjammed;     /* --skip-unjammed */
   int interp;
   double given[P_COUNT]; /* from the command line; NaN: not given */
   cli_output out;
@@ -137,6 +138,7 @@ enum {
   O_PARAMS,
   O_COMPARE,
   O_DEVIATION,
+  O_SKIP_UNJAMMED,
   O_PARAM0 /* O_PARAM0 + k: the parameter k < P_Q0 */
 };
 
@@ -163,6 +165,7 @@ static const struct option longopts[]
         { "params", required_argument, NULL, O_PARAMS },
         { "compare", required_argument, NULL, O_COMPARE },
         { "deviation", required_argument, NULL, O_DEVIATION },
+        { "skip-unjammed", no_argument, NULL, O_SKIP_UNJAMMED },
         { "nuc", required_argument, NULL, O_PARAM0 + P_NUC },
         { "p0", required_argument, NULL, O_PARAM0 + P_P0 },
         { "gamma-p", required_argument, NULL, O_PARAM0 + P_GAMMAP },
@@ -228,6 +231,10 @@ help(void)
       "      --deviation FILE   with --compare: the deviation line as a "
       "one-row\n"
       "                         table in FILE\n"
+      "      --skip-unjammed    with --compare: start at the first row above "
+      "the\n"
+      "                         pressure law's nuc (the rows before are "
+      "left out)\n"
       "Material:\n"
       "      --w X              width r_max/r_min of the size distribution "
       "[1.5]\n"
@@ -260,6 +267,7 @@ typedef struct {
   size_t n;
   double *t, *ev, *ed;
   long *line;
+  size_t skipped; /* --skip-unjammed: the rows left out */
   /* measured (compare): nu, pnd, s_dev = sqdev/p, Fqdev; NaN when absent */
   double *nu, *P, *s, *F;
   char tcol[16];
@@ -555,6 +563,35 @@ params_file(const cli_ctx *c, const char *path, material *mt)
   return st;
 }
 
+/* --skip-unjammed: drop the leading rows at or below the pressure law's
+ * nuc (where the laws have the packing unjammed but the DEM may measure a
+ * pressure: gn_model refuses P0 > 0 there); at least 2 rows must remain. */
+static int
+skip_unjammed(const cli_ctx *c, const char *file, const material *mt,
+              ptable *pt)
+{
+  double nuc = mt->m.st.nuc;
+  size_t k = 0;
+  while (k < pt->n && !(pt->nu[k] > nuc))
+    k++;
+  if (pt->n - k < 2) {
+    cli_error(c,
+              "%s: --skip-unjammed: %zu of %zu rows above nuc = %.17g of the "
+              "pressure law: no path left",
+              file, pt->n - k, pt->n, nuc);
+    return GN_EFORMAT;
+  }
+  double **arr[8]
+      = { &pt->t, &pt->ev, &pt->ed, &pt->nu, &pt->P, &pt->s, &pt->F, NULL };
+  size_t m = pt->n - k;
+  for (int a = 0; arr[a]; a++)
+    memmove(*arr[a], *arr[a] + k, m * sizeof **arr[a]);
+  memmove(pt->line, pt->line + k, m * sizeof *pt->line);
+  pt->n = m;
+  pt->skipped = k;
+  return GN_OK;
+}
+
 static int
 load_material(const cli_ctx *c, const opts *o, material *mt)
 {
@@ -759,6 +796,9 @@ main_model(int argc, char **argv)
     case O_DEVIATION:
       o.deviation = optarg;
       break;
+    case O_SKIP_UNJAMMED:
+      o.skip_unjammed = 1;
+      break;
     default:
       break;
     }
@@ -775,6 +815,8 @@ main_model(int argc, char **argv)
     o.named = 0;
   if (o.deviation && !o.compare)
     cli_usage(&c, "--deviation goes with --compare");
+  if (o.skip_unjammed && !o.compare)
+    cli_usage(&c, "--skip-unjammed goes with --compare");
   if (seen_cycles && o.named != 2)
     cli_usage(&c, "--cycles applies to --path cyclic only");
   if (o.named == 0 && (seen_strain || o.load_only))
@@ -844,6 +886,10 @@ main_model(int argc, char **argv)
   } else {
     const char *file = o.compare ? o.compare : o.path_arg;
     if ((st = ptable_read(&c, file, o.compare != NULL, &pt)) != GN_OK) {
+      status = cli_exit_status(st);
+      goto done;
+    }
+    if (o.skip_unjammed && (st = skip_unjammed(&c, file, &mt, &pt)) != GN_OK) {
       status = cli_exit_status(st);
       goto done;
     }
@@ -919,10 +965,17 @@ main_model(int argc, char **argv)
                      "(compression positive)",
                      o.path_arg, cli_num(o.strain).s,
                      o.load_only ? "" : ", back to 0 at t = 2");
-  else
+  else {
     gn_table_comment(w, "path: %s (%zu rows; time column %s)",
                      o.compare ? o.compare : o.path_arg, pt.n,
                      pt.tcol[0] ? pt.tcol : "none: the row number");
+    if (o.skip_unjammed)
+      gn_table_comment(w,
+                       "--skip-unjammed: the first %zu rows left out (nu <= "
+                       "nuc = %s of the pressure law); the path starts at "
+                       "the row of line %ld",
+                       pt.skipped, cli_num(mt.m.st.nuc).s, pt.line[0]);
+  }
   gn_table_comment(w, "initial: nu0 = %s P0 = %s s_dev0 = %s F_dev0 = %s%s",
                    cli_num(in.nu0).s, cli_num(out[0].P).s, cli_num(in.sdev0).s,
                    cli_num(in.fdev0).s,

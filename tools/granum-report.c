@@ -775,9 +775,11 @@ section_read(report *R, const table *st, const table *poly, int poly_ok)
   link_table(R, "state.tsv", "granum state, one row per snapshot");
 }
 
-/* One evolution chart of state columns against step or time. */
+/* One chart of columns of the table `tab` (the directory's file tabfile)
+ * against its column x. */
 static void
-chart_state(report *R, const table *st, const char *name, const char *ylabel,
+chart_table(report *R, const table *st, const char *tabfile, const char *x,
+            const char *xlabel, const char *name, const char *ylabel,
             const char *const *cols, const char *const *titles,
             const char *caption)
 {
@@ -787,9 +789,8 @@ chart_state(report *R, const table *st, const char *name, const char *ylabel,
       n++;
   if (n == 0)
     return;
-  const char *x = state_x(st);
   chart ch = { 0 };
-  if (chart_begin(R, &ch, name, x, ylabel) != 0) {
+  if (chart_begin(R, &ch, name, xlabel, ylabel) != 0) {
     missing(R, "chart %s: cannot write its script", name);
     return;
   }
@@ -799,9 +800,10 @@ chart_state(report *R, const table *st, const char *name, const char *ylabel,
     if (table_col(st, cols[i]) < 0)
       continue;
     fprintf(ch.fp,
-            "%s'state.tsv' using '%s':'%s' with linespoints lw 1.5 pt %d "
+            "%s'%s' using '%s':'%s' with linespoints lw 1.5 pt %d "
             "ps 0.6 dt %d title '%s'",
-            k ? ", \\\n     " : "", x, cols[i], 4 + 2 * k, 1 + k, titles[i]);
+            k ? ", \\\n     " : "", tabfile, x, cols[i], 4 + 2 * k, 1 + k,
+            titles[i]);
     k++;
   }
   fputc('\n', ch.fp);
@@ -829,6 +831,16 @@ chart_state(report *R, const table *st, const char *name, const char *ylabel,
       }
     }
   figure(R, &ch, chart_end(R, &ch) == 0, full);
+}
+
+/* One evolution chart of state columns against step or time. */
+static void
+chart_state(report *R, const table *st, const char *name, const char *ylabel,
+            const char *const *cols, const char *const *titles,
+            const char *caption)
+{
+  const char *x = state_x(st);
+  chart_table(R, st, "state.tsv", x, x, name, ylabel, cols, titles, caption);
 }
 
 static void
@@ -1070,6 +1082,8 @@ section_theory(report *R, const table *st, double w)
               { "p (Eq. 10)", "pnd", "p" },
               { NULL, NULL, NULL } };
     for (int i = 0; q[i].label; i++) {
+      if (table_col(st, q[i].meas) < 0)
+        continue; /* a --from-state table without that column */
       row_begin(R, q[i].label);
       cell_num(R, "state.tsv", st, best, q[i].meas);
       cell_num(R, "theory-at-nu.tsv", &at, 0, q[i].law);
@@ -1394,6 +1408,236 @@ section_pdf(report *R, int have_polar)
              "granum polar pdf: normal-force PDFs in cones about the axes and "
              "for all contacts (imole-2014 §IV F), one block per snapshot");
   table_free(&t);
+}
+
+/* ---- the model ------------------------------------------------------------
+ * granum model --compare along the measured path (granum-report(1)). */
+
+/* Row i of the state: a jammed packing (pnd > 0 and C >= 4, as for the fit
+ * of Eq. 10) with every value the model's path needs. */
+static int
+model_row_ok(const table *st, size_t i)
+{
+  static const char *const need[]
+      = { "nu", "p", "sqdev", "eps_v", "eps_dev", NULL };
+  for (int k = 0; need[k]; k++)
+    if (!isfinite(table_get(st, i, need[k])))
+      return 0;
+  double p = table_get(st, i, "pnd"), c = table_get(st, i, "C");
+  return isfinite(p) && p > 0 && (table_col(st, "C") < 0 || c >= 4);
+}
+
+/* The rows first.. of the state as the path table: the state's own cells
+ * of the columns granum model --compare reads.  0 on success. */
+static int
+write_model_path(const report *R, const table *st, size_t first,
+                 const char *tcol)
+{
+  static const char *const cols[]
+      = { "nu", "pnd", "p", "sqdev", "Fqdev", "eps_v", "eps_dev", NULL };
+  char path[PATH_MAX];
+  in_dir(R, path, sizeof path, "model-path.tsv");
+  FILE *fp = fopen(path, "w");
+  if (!fp)
+    return -1;
+  fprintf(fp,
+          "# granum report: the rows of state.tsv from step %s on (the "
+          "last jammed stretch: pnd > 0 and C >= 4 from there to the end), "
+          "the columns granum model --compare reads\n",
+          table_str(st, first, "step"));
+  fputs(tcol, fp);
+  for (int k = 0; cols[k]; k++)
+    if (table_col(st, cols[k]) >= 0)
+      fprintf(fp, "\t%s", cols[k]);
+  fputc('\n', fp);
+  for (size_t i = first; i < st->nrows; i++) {
+    fputs(table_str(st, i, tcol), fp);
+    for (int k = 0; cols[k]; k++)
+      if (table_col(st, cols[k]) >= 0)
+        fprintf(fp, "\t%s", table_str(st, i, cols[k]));
+    fputc('\n', fp);
+  }
+  return fclose(fp) == 0 ? 0 : -1;
+}
+
+/* The last line of report.log that begins with "granum model:" (the
+ * child's error), or "" */
+static void
+model_error(const report *R, char *msg, size_t len)
+{
+  msg[0] = '\0';
+  FILE *log = fopen(R->logpath, "r");
+  if (!log)
+    return;
+  char line[1024];
+  while (fgets(line, sizeof line, log))
+    if (strncmp(line, "granum model: ", 14) == 0) {
+      line[strcspn(line, "\n")] = '\0';
+      snprintf(msg, len, "%s", line + 14);
+    }
+  fclose(log);
+}
+
+static void
+section_model(report *R, const table *st, double w)
+{
+  heading(R, "model", "The anisotropy model along the measured path");
+  if (!has_command(R, "model")) {
+    missing(R, "this granum has no model command");
+    return;
+  }
+  if (table_col(st, "eps_v") < 0 || table_col(st, "eps_dev") < 0
+      || table_col(st, "sqdev") < 0 || table_col(st, "p") < 0) {
+    missing(R, "the state table has no strain columns (eps_v, eps_dev) or "
+               "no stress (p, sqdev): the model needs the path and the "
+               "measured stress of every snapshot (granum-state(1))");
+    return;
+  }
+  int has_pnd = 0;
+  for (size_t i = 0; i < st->nrows; i++)
+    has_pnd |= isfinite(table_get(st, i, "pnd"));
+  if (!has_pnd) {
+    missing(R, "the model's pressure is in units of k/(2<r>): give --k "
+               "(the normal contact stiffness) for the state's "
+               "non-dimensional pressure pnd");
+    return;
+  }
+  if (!isfinite(w)) {
+    missing(R, "the model's laws need the width w of the size "
+               "distribution: the radii could not be read; give --w");
+    return;
+  }
+  size_t first = st->nrows;
+  while (first > 0 && model_row_ok(st, first - 1))
+    first--;
+  if (st->nrows - first < 2) {
+    missing(R, "the run does not end in a jammed stretch of at least two "
+               "snapshots (pnd > 0, C >= 4 and the strains finite on each): "
+               "no path to drive the model along");
+    return;
+  }
+  const char *tcol = state_x(st);
+  if (write_model_path(R, st, first, tcol) != 0) {
+    missing(R, "model-path.tsv could not be written");
+    return;
+  }
+  /* the laws of the theory section's set (kumar-2014 Table A1 at w) */
+  char pset[64], wbuf[32];
+  snprintf(pset, sizeof pset, "%s",
+           strcmp(R->theory, "none") ? R->theory : "kumar2014:dev");
+  cli_format_double(wbuf, sizeof wbuf, w);
+  args A;
+  args_granum(R, &A, "model");
+  arg(&A, "--compare");
+  arg(&A, "model-path.tsv");
+  arg(&A, "--skip-unjammed");
+  arg(&A, "--w");
+  arg(&A, wbuf);
+  arg(&A, "--state-params");
+  arg(&A, pset);
+  arg(&A, "--interp");
+  arg(&A, "--deviation");
+  arg(&A, "model-deviation.tsv");
+  arg(&A, "-o");
+  arg(&A, "model.tsv");
+  int rc = run(R, NULL, A.a);
+  table m = { 0 }, d = { 0 };
+  char path[PATH_MAX], path2[PATH_MAX];
+  in_dir(R, path, sizeof path, "model.tsv");
+  in_dir(R, path2, sizeof path2, "model-deviation.tsv");
+  if (rc != 0 || table_load(path, &m) != 0 || m.nrows < 2
+      || table_load(path2, &d) != 0 || d.nrows != 1) {
+    char msg[1024];
+    model_error(R, msg, sizeof msg);
+    missing(R,
+            "granum model --compare failed on the %zu snapshots from step "
+            "%s (exit %d)%s%s",
+            st->nrows - first, table_str(st, first, "step"), rc,
+            msg[0] ? ": " : "; see report.log", msg);
+    table_free(&m);
+    table_free(&d);
+    return;
+  }
+  para(R,
+       "granum model --compare drives the anisotropy model (kumar-2014 Eq. "
+       "15, the full model) along the strains eps_v, eps_dev of the last "
+       "jammed stretch of the run (%zu snapshots from step %s on, pnd > 0 "
+       "and C >= 4 on each), from its first snapshot above the pressure "
+       "law's jamming fraction nu_c on (%zu rows in model.tsv), starting "
+       "from the measured state there (nu0, P0 = pnd, s_dev0 = sqdev/p, "
+       "F_dev0 = Fqdev), with the laws %s at w = %s (kumar-2014 Tables A1 "
+       "and 3 interpolated in w). P is in units of k/(2<r>) (kumar-2014 Eq. "
+       "9), as the state's pnd.",
+       st->nrows - first, table_str(st, first, "step"), m.nrows, pset, wbuf);
+  static const char *const h1[] = { "quantity", "column", "value", "at t" };
+  numbers_begin(R, h1, 4);
+  static const struct {
+    const char *label, *col, *at;
+  } q[] = { { "rms of (P - P_dem)/P_dem", "rms_dP_rel", NULL },
+            { "largest |P - P_dem|/P_dem", "max_dP_rel", "t_max_dP" },
+            { "rms of s_dev - s_dev_dem", "rms_ds", NULL },
+            { "largest |s_dev - s_dev_dem|", "max_ds", "t_max_ds" },
+            { NULL, NULL, NULL } };
+  for (int i = 0; q[i].label; i++) {
+    row_begin(R, q[i].label);
+    cell_text(R, q[i].col);
+    cell_num(R, "model-deviation.tsv", &d, 0, q[i].col);
+    if (q[i].at)
+      cell_num(R, "model-deviation.tsv", &d, 0, q[i].at);
+    else
+      cell_text(R, "");
+    row_end(R);
+  }
+  numbers_end(R);
+  static const char *const h2[]
+      = { "quantity", "column", "first snapshot", "last snapshot" };
+  numbers_begin(R, h2, 4);
+  static const struct {
+    const char *label, *col;
+  } r[] = { { "time of the path", "t" },
+            { "volume fraction", "nu" },
+            { "volumetric strain", "eps_v" },
+            { "deviatoric strain", "eps_dev" },
+            { "pressure, model", "P" },
+            { "pressure, DEM", "P_dem" },
+            { "stress ratio, model", "s_dev" },
+            { "stress ratio, DEM", "s_dev_dem" },
+            { "deviatoric fabric, model", "F_dev" },
+            { "deviatoric fabric, DEM", "F_dev_dem" },
+            { NULL, NULL } };
+  for (int i = 0; r[i].label; i++) {
+    row_begin(R, r[i].label);
+    cell_text(R, r[i].col);
+    cell_num(R, "model.tsv", &m, 0, r[i].col);
+    cell_num(R, "model.tsv", &m, m.nrows - 1, r[i].col);
+    row_end(R);
+  }
+  numbers_end(R);
+  static const char *const c1[] = { "P", "P_dem", NULL };
+  static const char *const t1[]
+      = { "P, model (Eq. 15)", "P_dem = pnd, DEM", NULL };
+  chart_table(R, &m, "model.tsv", "t", tcol, "model-pressure",
+              "pressure in k/(2<r>)", c1, t1,
+              "The pressure along the measured path: the model's P against "
+              "the DEM's pnd (granum-model(1) --compare: P, P_dem).");
+  static const char *const c2[] = { "s_dev", "s_dev_dem", NULL };
+  static const char *const t2[]
+      = { "s_dev, model", "s_dev_dem = sqdev/p, DEM", NULL };
+  chart_table(R, &m, "model.tsv", "eps_dev", "deviatoric strain eps_dev",
+              "model-sdev", "signed stress ratio s_dev", c2, t2,
+              "The signed deviatoric stress ratio against the deviatoric "
+              "strain (kumar-2014 Fig. 12(a) axes): the model's s_dev against "
+              "the DEM's sqdev/p; points in the order of the path, so that a "
+              "loading-unloading cycle draws a loop.");
+  link_table(R, "model-path.tsv",
+             "the rows of state.tsv the model is driven along");
+  link_table(R, "model.tsv",
+             "granum model --compare: the prediction beside the measured "
+             "values, one row per snapshot");
+  link_table(R, "model-deviation.tsv",
+             "granum model --deviation: the rms and largest differences");
+  table_free(&m);
+  table_free(&d);
 }
 
 /* ---- the directory
@@ -1915,19 +2159,8 @@ main_report(int argc, char **argv)
     }
   }
   if (R.sections & SEC_MODEL) {
-    /* The model's prediction along the measured path needs each snapshot's
-     * strain, which granum state does not print yet: say so rather than
-     * drive the model along a path it cannot know. */
     progress(&R, "section model");
-    heading(&R, "model", "The anisotropy model along the measured path");
-    if (!has_command(&R, "model"))
-      missing(&R, "this granum has no model command");
-    else
-      missing(&R, "the model's prediction along the measured path needs the "
-                  "strain of every snapshot, and granum state prints no "
-                  "strain columns yet; granum model --compare STATE.tsv "
-                  "drives the model along a path given as a table "
-                  "(granum-model(1))");
+    section_model(&R, &st, w);
   }
   page_end(&R);
   table_free(&st);

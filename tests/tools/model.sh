@@ -119,6 +119,21 @@ run "$G" model --compare "$U" --w 1.5 --state-params kumar2014:uni --deviation "
 ok $? "--deviation FILE: the line's numbers as a one-row table"
 run "$G" model --path d2 --deviation "$TMPD/dev2.tsv"
 [ $rc -eq 2 ] && [ ! -e "$TMPD/dev2.tsv" ]; ok $? "--deviation without --compare: usage error, no file"
+# --skip-unjammed: with nuc = 0.75 the rows up to nu = 0.75 are left out
+# (the laws have no pressure there; the DEM's P0 > 0 would be refused)
+run "$G" model --compare "$U" --w 1.5 --nuc 0.75
+[ $rc -eq 3 ]; ok $? "--compare from a row below the laws' nuc with P0 > 0: exit 3"
+nskip=$(awk -F'\t' '/^#/ { next } !h { for (k = 1; k <= NF; k++) c[$k] = k; h = 1; next }
+  $c["nu"] > 0.75 { print n + 0; exit } { n++ }' "$U")
+run "$G" model --compare "$U" --w 1.5 --nuc 0.75 --skip-unjammed
+[ $rc -eq 0 ] && grep -q "^# --skip-unjammed: the first $nskip rows left out" "$TMPD/out" &&
+  [ "$(grep -c '^[0-9]' "$TMPD/out")" -eq $(( $(grep -c '^[0-9]' "$U") - nskip )) ] &&
+  lt 0.75 "$(value nu 1 "$TMPD/out")"
+ok $? "--skip-unjammed: the first $nskip rows (nu <= 0.75) left out, said, the path starts above nuc"
+run "$G" model --compare "$U" --w 1.5 --nuc 0.9 --skip-unjammed
+[ $rc -eq 1 ] && grep -q 'skip-unjammed: 0 of 37 rows above nuc' "$TMPD/err"; ok $? "--skip-unjammed with no row above nuc: exit 1, said"
+run "$G" model --path d2 --skip-unjammed
+[ $rc -eq 2 ]; ok $? "--skip-unjammed without --compare: usage error"
 # the physics, on this run (a regression bound, the figures are in
 # granum-model(1)): the pressure follows the DEM within 10 % everywhere,
 # s_dev within 0.1 (of a ratio of order 0.1)

@@ -38,8 +38,7 @@ near "$w" "$wref" 1e-12; ok $? "w = r_max/r_min of the first snapshot ($w, $wref
 # nothing refers outside the directory
 ! grep -E -q '(src|href)="(https?:|/)' rep/index.html; ok $? "no reference outside the directory"
 grep -q '<svg' rep/index.html; ok $? "charts inline as SVG"
-grep -q 'Not shown: the model.s prediction along the measured path needs the strain' rep/index.html
-ok $? "the model section says why it is not made"
+grep -q '<h2 id="model">' rep/index.html; ok $? "the page has the model section"
 grep -q '<li>dump run.dump (' rep/index.html; ok $? "the input named as given"
 
 # a broken page would be caught: a number changed by hand fails the checker
@@ -93,6 +92,45 @@ grep -q 'Not shown: the theory needs the width w' fs/index.html; ok $? "--from-s
 grep -q 'Not shown: the polar distribution needs the contacts' fs/index.html; ok $? "--from-state: polar says why"
 run "$GRANUM" report --from-state --w 1.5 st.tsv -o fs2
 grep -q 'data-table="theory.tsv\|data-table="theory-at-nu.tsv"' fs2/index.html; ok $? "--from-state --w: the theory is there"
+
+# the model section on a real DEM uniaxial cycle (tests/gen/model-uniaxial-dem.sh:
+# a granum state table with the strains and pnd; every snapshot is jammed)
+U="$top_srcdir/tests/data/model/uniaxial-state.tsv"
+run "$GRANUM" report --from-state --w 1.5 "$U" -o mod
+ok $rc "--from-state on the DEM uniaxial cycle: exit 0"
+sed -n '/<h2 id="model">/,$p' mod/index.html > model-part.html
+[ -s model-part.html ] && ! grep -q 'Not shown' model-part.html; ok $? "the model section is made"
+for f in model-path.tsv model.tsv model-deviation.tsv model-pressure.svg model-pressure.png \
+         model-pressure.gp model-sdev.svg model-sdev.png model-sdev.gp; do
+  [ -s "mod/$f" ]; ok $? "mod/$f written"
+done
+[ "$(grep -c '^[0-9]' mod/model-path.tsv)" -eq "$(grep -c '^[0-9]' "$U")" ]
+ok $? "model-path.tsv: every snapshot of the jammed run"
+for c in rms_dP_rel max_dP_rel rms_ds max_ds; do
+  grep -q "data-table=\"model-deviation.tsv\" data-col=\"$c\" data-row=\"0\">[0-9.e-]*<" model-part.html || break
+done
+ok $? "the page shows the deviation (rms and max of dP_rel and ds)"
+grep -q 'data-table="model.tsv" data-col="P_dem"' model-part.html && grep -q 'data-chart="model-sdev"' model-part.html
+ok $? "the page shows model.tsv's P_dem and the s_dev chart"
+"$PY" "$check" mod > check.out; ok $? "the model page checks out (report-check.py)"; diag check.out
+# model.tsv is granum model's: the same command by hand gives the same deviation
+run "$GRANUM" model --compare mod/model-path.tsv --skip-unjammed --w 1.5 --state-params kumar2014:iso --interp --deviation "$TMPD/dev.tsv"
+near "$(value rms_dP_rel 1 "$TMPD/dev.tsv")" "$(value rms_dP_rel 1 mod/model-deviation.tsv)" 1e-15 &&
+  near "$(value max_ds 1 "$TMPD/dev.tsv")" "$(value max_ds 1 mod/model-deviation.tsv)" 1e-15 &&
+  near "$(value P 37 mod/model.tsv)" "$(value P 37 "$TMPD/out")" 1e-15
+ok $? "model.tsv and model-deviation.tsv = granum model --compare by hand"
+# finite deviations, and the DEM's P is followed within 10 %
+lt "$(value max_dP_rel 1 mod/model-deviation.tsv)" 0.1 && lt 0 "$(value rms_ds 1 mod/model-deviation.tsv)"
+ok $? "the deviation is finite: max |dP_rel| < 0.1, rms ds > 0"
+# what the model section says when it cannot be made
+run "$GRANUM" state --k 1e5 --only step,nu,C,p,pnd,sqdev run.dump -o nostrain.tsv
+run "$GRANUM" report --from-state --w 1.5 nostrain.tsv -o ns
+grep -q 'Not shown: the state table has no strain columns' ns/index.html; ok $? "no strain columns: the model says why"
+"$GRANUM" state run.dump -o st-nok.tsv
+run "$GRANUM" report --from-state --w 1.5 st-nok.tsv -o nk
+grep -q 'Not shown: the model.s pressure is in units of k/(2&lt;r&gt;): give --k' nk/index.html; ok $? "no pnd: the model asks for --k"
+run "$GRANUM" report --from-state st.tsv -o fs3 --section model
+grep -q 'Not shown: the model.s laws need the width w' fs3/index.html; ok $? "no w: the model asks for --w"
 
 # DIR replaced only when complete: a failing run leaves the old one
 run "$GRANUM" report --k 1e5 no-such.dump -o rep
