@@ -616,3 +616,19 @@ cli_num(double x)
   cli_format_double(b.s, sizeof b.s, x);
   return b;
 }
+
+void
+cli_join_names(char *buf, size_t len, const char *const *names, size_t n)
+{
+  size_t o = 0;
+  if (len == 0)
+    return;
+  buf[0] = '\0';
+  for (size_t k = 0; k < n && o < len; k++) {
+    const char *sep = k == 0 ? "" : k + 1 == n ? " or " : ", ";
+    int w = snprintf(buf + o, len - o, "%s%s", sep, names[k]);
+    if (w < 0)
+      break;
+    o += (size_t)w;
+  }
+}

@@ -47,6 +47,20 @@ void cli_usage(cli_ctx *c, const char *fmt, ...)
     ;
 /* Print "Try 'granum CMD --help'." and return CLI_EXIT_USAGE. */
 int cli_usage_exit(const cli_ctx *c);
+
+/* The names of an enum's values for a message, "a, b or c": name_fn(0),
+ * name_fn(1), ... up to the first NULL (the library's gn_M_T_name, HACKING
+ * section 9), so that a message lists what the parser takes.  buf is an
+ * array. */
+void cli_join_names(char *buf, size_t len, const char *const *names, size_t n);
+#define CLI_ENUM_LIST(buf, name_fn)                                            \
+  do {                                                                         \
+    const char *n_[32];                                                        \
+    size_t k_ = 0;                                                             \
+    while (k_ < 32 && (n_[k_] = (name_fn)((int)k_)) != NULL)                   \
+      k_++;                                                                    \
+    cli_join_names((buf), sizeof(buf), n_, k_);                                \
+  } while (0)
 /* "granum CMD: FILE:LINE: message" from an error context. */
 void cli_input_error(const cli_ctx *c, const gn_errctx *e);
 /* Map a library status to an exit status (input/IO -> 1, numeric -> 3). */

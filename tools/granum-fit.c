@@ -324,12 +324,11 @@ main_fit(int argc, char **argv)
     case 'V':
       return cli_version(&c);
     case 'l':
-      if (gn_fit_law_parse(optarg, &o.law) != GN_OK)
-        cli_usage(&c,
-                  "--law: '%s' is not one of pstar cstar rattlers nuc-w "
-                  "evolution qlaw",
-                  optarg);
-      else
+      if (gn_fit_law_parse(optarg, &o.law) != GN_OK) {
+        char names[128];
+        CLI_ENUM_LIST(names, gn_fit_law_name);
+        cli_usage(&c, "--law: '%s' is not %s", optarg, names);
+      } else
         o.have_law = 1;
       break;
     case 'x':
