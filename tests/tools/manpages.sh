@@ -73,6 +73,27 @@ for f in $writable; do grep -qw -- "$f" "$TMPD/fmt-par" || miss="$miss $f"; done
 [ -s "$TMPD/fmt-par" ] && [ -z "$miss" ]
 ok $? "granum-convert.1: --to names every writable format of the registry"
 [ -z "$miss" ] || echo "# missing:$miss"
+# Enum-valued options: the names the library parses (as the usage error
+# lists them, from gn_M_T_name: tools/cli.h CLI_ENUM_LIST) must each be in
+# the option's paragraph of the page, so that a name added to an enum fails
+# here until the page has it.
+for spec in "jam|--mode|-q state --mode @" "jam|--f-form|-q wc-dst --phi 0.6 --f-form @" \
+            "fit|--law|--law @" "moduli|--method|hertz -g 0 --method @" \
+            "tensor|--mode|--mode @" "tensor|--solver|--solver @"; do
+  cmd=${spec%%|*} rest=${spec#*|}; opt=${rest%%|*} args=${rest#*|}
+  names=$("$GRANUM" $cmd $args < /dev/null 2>&1 | sed -n "s/.*'@' is not //p" |
+          sed -e 's/, / /g' -e 's/ or / /')
+  # the .TP item whose tag line holds the option, tag and text
+  sed -e 's/\\-/-/g' -e 's/\\f[BIRP]//g' "$man/granum-$cmd.1" |
+    awk -v opt="$opt" '/^\.(TP|PP|SS|SH|IP)/ { if (hit) exit; tag = ($0 ~ /^\.TP/); next }
+         tag == 1 { tag = 2; hit = index($0, opt " ") || index($0, opt "\"") }
+         hit { print }' > "$TMPD/enum-par"
+  miss=""
+  for n in $names; do grep -qw -- "$n" "$TMPD/enum-par" || miss="$miss $n"; done
+  [ -n "$names" ] && [ -s "$TMPD/enum-par" ] && [ -z "$miss" ]
+  ok $? "granum-$cmd.1: $opt names every value the library parses ($(echo $names))"
+  [ -z "$miss" ] || echo "# missing:$miss"
+done
 # libgranum(3) documents the whole public API: every function declared in
 # lib/granum/*.h is named in the page
 missing=""
