@@ -33,9 +33,9 @@ gt=$(awk -v m="$meff" 'BEGIN { printf "%.17g", m * 5 }')
 ns=1000
 for pair in gran/hooke/history gran/hertz/history; do
   case $pair in *hertz*) model=hertz kn=20000 kt=6000 ;; *) model=linear kn=1000 kt=400 ;; esac
-  "$LMP" -in in.scene -var pair $pair -var kn $kn -var kt $kt -var gamman 10 \
+  peer "$LMP" -in in.scene -var pair $pair -var kn $kn -var kt $kt -var gamman 10 \
     -var gammat 5 -var xmu 0.5 -var dt 0.001 -var nsteps $ns -log none \
-    -screen lmp.out >/dev/null 2>&1
+    -screen lmp.out >/dev/null
   ok $? "$pair: LAMMPS runs"
   plmp=$(awk '/^ *Step/ { s = 1; next } s && $1 == n { print $2; exit }' n=$ns lmp.out)
   run "$G" dem -i scene.dump --lammps --protocol gas --steps $ns --every $ns \
@@ -62,9 +62,9 @@ done
 awk -v seed=7 -v d=1.05 -v dw=0.15 -v rho=1 -f "$D/scene.awk"
 for pair in gran/hooke/history gran/hertz/history; do
   case $pair in *hertz*) model=hertz kn=20000 kt=6000 ;; *) model=linear kn=1000 kt=400 ;; esac
-  "$LMP" -in in.scene -var pair $pair -var kn $kn -var kt $kt -var gamman 10 \
+  peer "$LMP" -in in.scene -var pair $pair -var kn $kn -var kt $kt -var gamman 10 \
     -var gammat 5 -var xmu 0.5 -var dt 0.001 -var nsteps $ns -log none \
-    -screen lmp.out >/dev/null 2>&1
+    -screen lmp.out >/dev/null
   ok $? "$pair polydisperse: LAMMPS runs"
   plmp=$(awk '/^ *Step/ { s = 1; next } s && $1 == n { print $2; exit }' n=$ns lmp.out)
   run "$G" dem -i scene.dump --lammps --damping mass --protocol gas --steps $ns --every $ns \
@@ -124,7 +124,7 @@ variable dv equal vx[2]-vx[1]
 fix p all print 1 "${dx} ${dv}" file traj.txt screen no
 run 200
 EOD
-"$LMP" -in in.pair -var gl "$gl" -var dt "$dt" -log none -screen none >/dev/null 2>&1
+peer "$LMP" -in in.pair -var gl "$gl" -var dt "$dt" -log none -screen none >/dev/null
 ok $? "LAMMPS head-on collision runs"
 # restitution and duration from the trajectory: crossings of dx = 2
 lm=$(awk -v dt="$dt" '!/^#/ { n++; d = 2 - $1; if (p <= 0 && d > 0 && !tin) tin = (n - 1) * dt - dt * d / (d - p);

@@ -19,6 +19,17 @@ run() {
   rc=$?
 }
 diag() { sed 's/^/# /' "$@"; }
+# peer CMD...: runs a peer program (LAMMPS, LIGGGHTS); its stderr goes to
+# $TMPD/peer.err and is shown as TAP diagnostics when it fails.  A failed
+# run is tried once more: Open MPI's singleton start-up (Debian's lmp is an
+# MPI build) has been seen to fail before the program starts on a heavily
+# loaded machine; a second failure is reported.
+peer() {
+  "$@" 2>"$TMPD/peer.err" && return 0
+  echo "# peer failed ($*), status $?; its stderr:"; diag "$TMPD/peer.err"
+  "$@" 2>"$TMPD/peer.err" && return 0
+  peer_rc=$?; diag "$TMPD/peer.err"; return $peer_rc
+}
 skip() { tap_n=$((tap_n + 1)); echo "ok $tap_n # SKIP $1"; }
 done_testing() { echo "1..$tap_n"; [ "$tap_fail" -eq 0 ]; }
 # column NAME FILE: prints the values of the named column of a granum table
