@@ -33,6 +33,8 @@
 
 #include <granum/gn_common.h>
 
+#include <zlib.h>
+
 #include "cli.h"
 
 extern char **environ;
@@ -2010,15 +2012,21 @@ main_report(int argc, char **argv)
     FILE *out = fopen(path, "w");
     int ok = out != NULL;
     for (int i = 0; ok && i < R.nfiles; i++) {
-      FILE *in = fopen(R.files[i], "r");
+      /* plain or gzip'ed, a file or stdin ("-"), as every table reader */
+      int fd = strcmp(R.files[i], "-") ? -1 : dup(0);
+      gzFile in = strcmp(R.files[i], "-") ? gzopen(R.files[i], "rb")
+                  : fd >= 0               ? gzdopen(fd, "rb")
+                                          : NULL;
       if (!in) {
         cli_error(&R.c, "%s: %s", user_files[i], strerror(errno));
+        if (fd >= 0)
+          close(fd);
         ok = 0;
         break;
       }
       char line[65536];
       int names_seen = 0;
-      while (fgets(line, sizeof line, in)) {
+      while (gzgets(in, line, sizeof line)) {
         if (line[0] == '#') {
           if (i == 0)
             fputs(line, out);
@@ -2031,7 +2039,14 @@ main_report(int argc, char **argv)
         }
         fputs(line, out);
       }
-      fclose(in);
+      int zerr;
+      gzerror(in, &zerr);
+      gzclose(in);
+      if (zerr != Z_OK && zerr != Z_STREAM_END) {
+        cli_error(&R.c, "%s: read error (a damaged gzip file?)", user_files[i]);
+        ok = 0;
+        break;
+      }
     }
     if (out && fclose(out) != 0)
       ok = 0;

@@ -11,6 +11,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <zlib.h>
+
 #include "cli.h"
 #include <granum/gn_tensor.h>
 
@@ -188,12 +190,12 @@ header_line(const char *path, gn_table_reader *r)
   struct stat st;
   if (path && strcmp(path, "-") != 0 && stat(path, &st) == 0
       && S_ISREG(st.st_mode)) {
-    FILE *fp = fopen(path, "r");
+    gzFile fp = gzopen(path, "rb"); /* plain or gzip'ed, as the reader */
     if (fp) {
       int at_start = 1, blank = 1, comment = 0;
       int ch;
       line = 1;
-      while ((ch = getc(fp)) != EOF) {
+      while ((ch = gzgetc(fp)) != -1) {
         if (ch == '\n') {
           if (!blank && !comment)
             break;
@@ -210,7 +212,7 @@ header_line(const char *path, gn_table_reader *r)
         blank = 0;
         at_start = 0;
       }
-      fclose(fp);
+      gzclose(fp);
       return line;
     }
   }

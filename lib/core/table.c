@@ -9,6 +9,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <zlib.h>
+
 #include <granum/gn_table.h>
 #include "core/outfile_impl.h"
 #include "core/error_impl.h"
@@ -257,8 +259,7 @@ gn_table_writer_close(gn_table_writer **wp, int commit, gn_errctx *e)
 /* ------------------------------------------------------------------ reader */
 
 struct gn_table_reader {
-  FILE *fp;
-  int own; /* fclose at the end */
+  gzFile gz; /* plain or gzip'ed, a file or stdin (zlib reads both) */
   char *label;
   char *buf; /* current line */
   size_t cap;
@@ -274,13 +275,37 @@ struct gn_table_reader {
   size_t ncomments;
 };
 
-/* Read one line into r->buf; 0 on success, -1 at EOF, -2 on error. */
+/* Read one line into r->buf; 0 on success, -1 at EOF, -2 on a read error,
+ * -3 out of memory. */
 static int
 read_line(gn_table_reader *r)
 {
-  ssize_t n = getline(&r->buf, &r->cap, r->fp);
-  if (n < 0)
-    return ferror(r->fp) ? -2 : -1;
+  size_t n = 0;
+  for (;;) {
+    if (r->cap - n < 2) {
+      size_t nc = r->cap ? 2 * r->cap : 4096;
+      char *b = realloc(r->buf, nc);
+      if (!b)
+        return -3;
+      r->buf = b;
+      r->cap = nc;
+    }
+    size_t room = r->cap - n;
+    if (room > (size_t)1 << 30)
+      room = (size_t)1 << 30;
+    if (!gzgets(r->gz, r->buf + n, (int)room)) {
+      int zerr;
+      gzerror(r->gz, &zerr);
+      if (zerr != Z_OK && zerr != Z_STREAM_END)
+        return -2;
+      if (n == 0)
+        return -1;
+      break; /* a last line without its newline */
+    }
+    n += strlen(r->buf + n);
+    if (n > 0 && r->buf[n - 1] == '\n')
+      break;
+  }
   r->line++;
   while (n > 0 && (r->buf[n - 1] == '\n' || r->buf[n - 1] == '\r'))
     r->buf[--n] = '\0';
@@ -397,17 +422,20 @@ gn_table_reader_open(gn_table_reader **rp, const char *path, const char *label,
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
   if (is_stdin) {
-    r->fp = stdin;
+    int fd = dup(0);
+    r->gz = fd >= 0 ? gzdopen(fd, "rb") : NULL;
+    if (!r->gz && fd >= 0)
+      close(fd);
   } else {
-    r->fp = fopen(path, "r");
-    r->own = 1;
-    if (!r->fp) {
-      int status = gn_error_set(e, GN_EIO, lab, 0, "cannot open: %s",
-                                GNI_STRERROR(errno));
-      free(r->label);
-      free(r);
-      return status;
-    }
+    r->gz = gzopen(path, "rb");
+  }
+  if (!r->gz) {
+    int err = errno;
+    int status = gn_error_set(e, GN_EIO, lab, 0, "cannot open: %s",
+                              err ? GNI_STRERROR(err) : "out of memory");
+    free(r->label);
+    free(r);
+    return status;
   }
   /* find the first non-comment, non-blank line */
   int rc;
@@ -419,8 +447,11 @@ gn_table_reader_open(gn_table_reader **rp, const char *path, const char *label,
     if (!is_blank(r->buf))
       break;
   }
-  if (rc == -2) {
-    int status = gn_error_set(e, GN_EIO, lab, r->line, "read error");
+  if (rc == -2 || rc == -3) {
+    int status = rc == -3 ? gn_error_set(e, GN_ENOMEM, lab, r->line + 1,
+                                         "out of memory")
+                          : gn_error_set(e, GN_EIO, lab, r->line + 1,
+                                         "read error (a damaged gzip file?)");
     gn_table_reader_close(&r);
     return status;
   }
@@ -541,7 +572,7 @@ gn_table_reader_comments(const gn_table_reader *r)
 int
 gn_table_reader_next(gn_table_reader *r, double *row, gn_errctx *e)
 {
-  if (!r->fp)
+  if (!r->gz)
     return GN_EOF;
   if (!r->pending) {
     int rc;
@@ -551,7 +582,10 @@ gn_table_reader_next(gn_table_reader *r, double *row, gn_errctx *e)
     if (rc == -1)
       return GN_EOF;
     if (rc == -2)
-      return gn_error_set(e, GN_EIO, r->label, r->line, "read error");
+      return gn_error_set(e, GN_EIO, r->label, r->line + 1,
+                          "read error (a damaged gzip file?)");
+    if (rc == -3)
+      return gn_error_set(e, GN_ENOMEM, r->label, r->line + 1, "out of memory");
   }
   r->pending = 0;
   r->row_line = r->line;
@@ -606,8 +640,8 @@ gn_table_reader_close(gn_table_reader **rp)
   if (!r)
     return;
   *rp = NULL;
-  if (r->own && r->fp)
-    fclose(r->fp);
+  if (r->gz)
+    gzclose(r->gz);
   for (size_t k = 0; k < r->ncols; k++)
     free(r->names ? r->names[k] : NULL);
   free(r->names);

@@ -11,7 +11,8 @@
  * renames it into place only when closed with commit = 1, so a failed run
  * never leaves a half-written table under the requested name.
  *
- * The reader accepts TAB, blanks or ',' between fields, skips '#' lines and
+ * The reader reads plain or gzip'ed text (zlib), from a file or from stdin
+ * ("-"); it accepts TAB, blanks or ',' between fields, skips '#' lines and
  * blank lines, and takes the first other line as the column names when any
  * of its fields is not a number (otherwise the columns are named "1", "2",
  * ...).  Every error names the file and line.

@@ -87,4 +87,45 @@ run "$GRANUM" state "$TMPD/hello.txt"
 run "$GRANUM" state "$TMPD/none.dump"
 [ $rc -eq 1 ] && grep -q 'none.dump: cannot open' "$TMPD/err"; ok $? "missing file: cannot open ($(cat "$TMPD/err"))"
 
+# ---- tables (granum fit, tensor, model, report --from-state): plain or
+# gzip'ed, a file or stdin, the same rows as the plain file gives
+t="$top_srcdir/tests/data/tensor-example.tsv"
+"$GRANUM" tensor --no-header --keep time "$t" > "$TMPD/ref" 2>&1
+[ "$(wc -l < "$TMPD/ref")" -eq 2 ]; ok $? "tensor: reference rows ($(wc -l < "$TMPD/ref"))"
+gzip -c "$t" > "$TMPD/t.tsv.gz"
+run "$GRANUM" tensor --no-header --keep time "$TMPD/t.tsv.gz"
+same "tensor: a gzip'ed table"
+run sh -c "'$GRANUM' tensor --no-header --keep time - < '$TMPD/t.tsv.gz'"
+same "tensor: a gzip'ed table on stdin"
+run sh -c "'$GRANUM' tensor --no-header --keep time --columns xx,yy,zz,xy,xz,yzz - < '$TMPD/t.tsv.gz'"
+[ $rc -eq 1 ] && grep -q "(stdin):1: no column 'yzz'" "$TMPD/err"
+ok $? "tensor: a missing column of a gzip'ed stdin names the line of the names ($(cat "$TMPD/err"))"
+run "$GRANUM" tensor --columns xx,yy,zz,xy,xz,yzz "$TMPD/t.tsv.gz"
+[ $rc -eq 1 ] && grep -q "t.tsv.gz:1: no column 'yzz'" "$TMPD/err"
+ok $? "tensor: the same for a gzip'ed file ($(cat "$TMPD/err"))"
+# a gzip'ed table cut short: an error naming the file, exit 1
+"$GRANUM" jam -q state -p kumar2014:iso --w 2 --nu 0.6:0.85:0.001 > "$TMPD/st.tsv"
+gzip -c "$TMPD/st.tsv" > "$TMPD/st.tsv.gz"
+head -c $(($(wc -c < "$TMPD/st.tsv.gz") / 2)) "$TMPD/st.tsv.gz" > "$TMPD/cut.tsv.gz"
+run "$GRANUM" fit --law pstar --params-table "$TMPD/cut.tsv.gz"
+[ $rc -eq 1 ] && grep -q "cut.tsv.gz:[0-9]*: read error" "$TMPD/err"
+ok $? "fit: a gzip'ed table cut short is a read error, not fewer rows ($(cat "$TMPD/err"))"
+"$GRANUM" fit --law pstar --params-table "$TMPD/st.tsv" > "$TMPD/ref" 2>&1
+grep -q "^# points: 193 used, 58 skipped" "$TMPD/ref"; ok $? "fit: reference: 193 of the 251 rows (nu below jamming: no p)"
+run "$GRANUM" fit --law pstar --params-table "$TMPD/st.tsv.gz"
+grep -v '^# \(command\|input\)' "$TMPD/out" > "$TMPD/o1"; grep -v '^# \(command\|input\)' "$TMPD/ref" > "$TMPD/r1"
+cmp -s "$TMPD/o1" "$TMPD/r1"; ok $? "fit: a gzip'ed table gives the same fit"
+run sh -c "gzip -c '$TMPD/st.tsv' | '$GRANUM' fit --law pstar --params-table"
+grep -v '^# \(command\|input\)' "$TMPD/out" > "$TMPD/o1"
+cmp -s "$TMPD/o1" "$TMPD/r1"; ok $? "fit: a gzip'ed table on stdin gives the same fit"
+# granum report --from-state: its state.tsv is the rows of the table given
+"$GRANUM" state --preset lammps-hooke "$d/hooke-atoms.dump.gz" --contacts "$d/hooke-pairs.dump.gz" > "$TMPD/state.tsv"
+gzip -c "$TMPD/state.tsv" > "$TMPD/state.tsv.gz"
+run "$GRANUM" report --from-state --section state "$TMPD/state.tsv.gz" -o "$TMPD/rep"
+[ $rc -eq 0 ] && cmp -s "$TMPD/rep/state.tsv" "$TMPD/state.tsv"
+ok $? "report --from-state: a gzip'ed state table ($rc, $(head -c 200 "$TMPD/err"))"
+run sh -c "cd '$TMPD' && '$GRANUM' report --from-state --section state - -o rep2 < state.tsv.gz"
+[ $rc -eq 0 ] && cmp -s "$TMPD/rep2/state.tsv" "$TMPD/state.tsv"
+ok $? "report --from-state -: a gzip'ed state table on stdin ($rc, $(head -c 200 "$TMPD/err"))"
+
 done_testing
