@@ -376,6 +376,40 @@ cli_version(const cli_ctx *c)
   return CLI_EXIT_OK;
 }
 
+/* The --contacts arguments in the order given: a process-wide list (one
+ * command per process), freed at exit. */
+static const char **contacts_list;
+static int ncontacts_list;
+
+static void
+contacts_free(void)
+{
+  free(contacts_list);
+  contacts_list = NULL;
+  ncontacts_list = 0;
+}
+
+int
+cli_contacts_add(const char *arg)
+{
+  const char **l
+      = realloc(contacts_list, (size_t)(ncontacts_list + 1) * sizeof *l);
+  if (!l)
+    return -1;
+  if (!contacts_list)
+    atexit(contacts_free);
+  contacts_list = l;
+  contacts_list[ncontacts_list++] = arg;
+  return 0;
+}
+
+int
+cli_contacts(const char *const **list)
+{
+  *list = contacts_list;
+  return ncontacts_list;
+}
+
 int
 cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt, const char *arg)
 {
@@ -389,7 +423,12 @@ cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt, const char *arg)
     }
     return 1;
   case CLI_OPT_CONTACTS:
-    o->path2 = arg;
+    /* the first is the contact file; every one given is kept for a
+     * series (cli_loop_files pairs them with the particle files) */
+    if (!o->path2)
+      o->path2 = arg;
+    if (cli_contacts_add(arg) != 0)
+      cli_usage(c, "--contacts: out of memory");
     return 1;
   case CLI_OPT_MAP:
     o->map = arg;
@@ -453,7 +492,8 @@ cli_input_help(FILE *fp)
     fprintf(fp, " %s\n", tail);
   fputs(
       "      --contacts FILE    the contact file of two-file formats (LAMMPS\n"
-      "                         dump local, MercuryDPM .fstat)\n"
+      "                         dump local, MercuryDPM .fstat); a series: a\n"
+      "                         quoted wildcard or once per FILE, by step\n"
       "      --map KEY=COL,...  contact columns of a LAMMPS/LIGGGHTS dump "
       "local\n"
       "      --preset NAME      a named column map (e.g. lammps-hooke)\n"

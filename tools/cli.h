@@ -154,6 +154,12 @@ const char *cli_format_titles(char *buf, size_t len);
 int cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt,
                      const char *arg);
 
+/* Every --contacts argument given, in order (the option may be repeated
+ * for a file series): their number, the list in *list (valid until exit).
+ * cli_contacts_add appends one (0, or -1 out of memory). */
+int cli_contacts(const char *const **list);
+int cli_contacts_add(const char *arg);
+
 /* Print "granum CMD VERSION" to stdout; returns 0. */
 int cli_version(const cli_ctx *c);
 
@@ -243,6 +249,12 @@ typedef struct {
   gn_io_reader_opts in; /* -F, --contacts, --map, --preset (and .dedup) */
   int nfiles;           /* the operands; 0 = read stdin */
   char **files;
+  /* set by cli_loop_files: the contact file of each operand (a series:
+   * the --contacts files, wildcards expanded, paired one to one in step
+   * order), or NULL for in.path2 alone */
+  char **contacts;
+  /* a wildcard that matched no file (cli_loop_run reports it) */
+  const char *nomatch;
   int progress;           /* 0 none [default], 1 always, CLI_PROGRESS_AUTO:
                            * "\rgranum CMD: N snapshots, step S" on stderr
                            * at most every 0.5 s, ", done" at the end */
@@ -254,8 +266,15 @@ typedef struct {
 } cli_loop;
 
 void cli_loop_init(cli_loop *L);
-/* Take the operands (argc - optind, argv + optind) and collect the usage
- * error of --contacts with more than one particle file. */
+/* Take the operands (argc - optind, argv + optind).  An operand or a
+ * --contacts argument with a wildcard (* ? [) that names no file is
+ * expanded (glob(3)) in natural order -- digit runs compared as numbers, so
+ * that LAMMPS's `dump ... atoms.*.dump` series comes in step order.  With
+ * several particle files, the --contacts files (repeated options and
+ * expanded wildcards) pair with them one to one, both lists taken in
+ * natural order (so atoms.*.dump expanded by the shell is in step order
+ * too); different numbers of files are a usage error naming the first
+ * file without a partner; the reader checks that the steps agree. */
 void cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files);
 /* Read every snapshot of every file in turn and call fn on each; stops at
  * the first error (reported as above).  Returns the exit status: 0, 1 bad

@@ -1829,6 +1829,26 @@ parse_sections(const char *s)
   return bits ? bits : -1;
 }
 
+/* An absolute path for the children, which run in the report's directory:
+ * realpath(3), or for a wildcard (a file series the children expand) the
+ * working directory prepended.  malloc'ed; NULL with errno set. */
+static char *
+absolute(const char *path)
+{
+  char *p = realpath(path, NULL);
+  if (p || !strpbrk(path, "*?["))
+    return p;
+  char cwd[PATH_MAX];
+  if (path[0] == '/')
+    return strdup(path);
+  if (!getcwd(cwd, sizeof cwd))
+    return NULL;
+  size_t n = strlen(cwd) + strlen(path) + 2;
+  if ((p = malloc(n)))
+    snprintf(p, n, "%s/%s", cwd, path);
+  return p;
+}
+
 int
 main_report(int argc, char **argv)
 {
@@ -1975,14 +1995,14 @@ main_report(int argc, char **argv)
   for (int i = 0; i < R.nfiles; i++) {
     abs[i] = R.files[i][0] == '/' || strcmp(R.files[i], "-") == 0
                  ? strdup(R.files[i])
-                 : realpath(R.files[i], NULL);
+                 : absolute(R.files[i]);
     if (!abs[i]) {
       cli_error(&R.c, "%s: %s", R.files[i], strerror(errno));
       goto done;
     }
   }
   if (R.contacts) {
-    abs_contacts = realpath(R.contacts, NULL);
+    abs_contacts = absolute(R.contacts);
     if (!abs_contacts) {
       cli_error(&R.c, "%s: %s", R.contacts, strerror(errno));
       goto done;

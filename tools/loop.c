@@ -3,8 +3,11 @@
  * report and the "# incomplete:" line of a table (see cli.h). */
 #include <config.h>
 
+#include <glob.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -17,13 +20,232 @@ cli_loop_init(cli_loop *L)
   gn_io_reader_opts_init(&L->in);
 }
 
+/* Files for the whole run: the lists built here live until exit. */
+static char **held;
+static size_t nheld;
+
+static void
+held_free(void)
+{
+  for (size_t k = 0; k < nheld; k++)
+    free(held[k]);
+  free(held);
+  held = NULL;
+  nheld = 0;
+}
+
+static int
+hold(void *p)
+{
+  char **h = realloc(held, (nheld + 1) * sizeof *h);
+  if (!h) {
+    free(p);
+    return -1;
+  }
+  if (!held)
+    atexit(held_free);
+  held = h;
+  held[nheld++] = p;
+  return 0;
+}
+
+static int
+is_digit(char ch)
+{
+  return ch >= '0' && ch <= '9';
+}
+
+/* Natural order: runs of digits compare as numbers (atoms.900.dump before
+ * atoms.1000.dump), everything else byte by byte. */
+static int
+natural_cmp(const char *a, const char *b)
+{
+  while (*a && *b) {
+    if (is_digit(*a) && is_digit(*b)) {
+      while (*a == '0')
+        a++;
+      while (*b == '0')
+        b++;
+      size_t na = 0, nb = 0;
+      while (is_digit(a[na]))
+        na++;
+      while (is_digit(b[nb]))
+        nb++;
+      if (na != nb)
+        return na < nb ? -1 : 1;
+      int c = strncmp(a, b, na);
+      if (c)
+        return c;
+      a += na;
+      b += nb;
+      continue;
+    }
+    if (*a != *b)
+      return (unsigned char)*a < (unsigned char)*b ? -1 : 1;
+    a++;
+    b++;
+  }
+  return *a ? 1 : *b ? -1 : 0;
+}
+
+static int
+natural_qsort(const void *x, const void *y)
+{
+  return natural_cmp(*(char *const *)x, *(char *const *)y);
+}
+
+/* args[0..n) with every wildcard that names no file expanded into the
+ * files it matches, in natural order: a held list, its length in *nout.
+ * A wildcard matching nothing stays as it is and is noted in *nomatch. */
+static char **
+expand(cli_ctx *c, const char *const *args, int n, int *nout,
+       const char **nomatch)
+{
+  char **out = NULL;
+  size_t len = 0, cap = 0;
+  for (int k = 0; k < n; k++) {
+    const char *a = args[k];
+    struct stat st;
+    glob_t g;
+    memset(&g, 0, sizeof g);
+    int wild = strcmp(a, "-") != 0 && strpbrk(a, "*?[") && stat(a, &st) != 0;
+    int rc = wild ? glob(a, 0, NULL, &g) : GLOB_NOMATCH;
+    if (wild && rc != 0 && !*nomatch)
+      *nomatch = a;
+    size_t add = rc == 0 ? g.gl_pathc : 1;
+    if (len + add > cap) {
+      cap = 2 * (len + add) + 8;
+      char **o = realloc(out, cap * sizeof *o);
+      if (!o) {
+        globfree(&g);
+        cli_usage(c, "out of memory");
+        break;
+      }
+      out = o;
+    }
+    if (rc == 0) {
+      qsort(g.gl_pathv, g.gl_pathc, sizeof *g.gl_pathv, natural_qsort);
+      for (size_t q = 0; q < g.gl_pathc; q++) {
+        out[len] = strdup(g.gl_pathv[q]);
+        if (!out[len] || hold(out[len]) != 0) {
+          cli_usage(c, "out of memory");
+          break;
+        }
+        len++;
+      }
+    } else {
+      out[len++] = (char *)a; /* argv's: not held */
+    }
+    globfree(&g);
+  }
+  if (out && hold(out) != 0)
+    out = NULL;
+  *nout = out ? (int)len : 0;
+  return out;
+}
+
+/* The digit runs of a name as numbers (at most 16; saturating). */
+static int
+digit_runs(const char *s, unsigned long long *v)
+{
+  int n = 0;
+  while (*s && n < 16) {
+    if (!is_digit(*s)) {
+      s++;
+      continue;
+    }
+    unsigned long long x = 0;
+    for (; is_digit(*s); s++)
+      x = x > (~0ULL - 9) / 10 ? ~0ULL : 10 * x + (unsigned)(*s - '0');
+    v[n++] = x;
+  }
+  return n;
+}
+
+/* The step of list[k] read off the names: the first digit run whose value
+ * differs along the list (LAMMPS's `*`).  0, or -1 when the names do not
+ * show one (runs in different numbers, or nothing varies). */
+static int
+name_step(char *const *list, int n, int k, unsigned long long *step)
+{
+  unsigned long long a[16], b[16];
+  int na = digit_runs(list[0], a);
+  for (int r = 0; r < na; r++)
+    for (int q = 1; q < n; q++) {
+      if (digit_runs(list[q], b) != na)
+        return -1;
+      if (b[r] != a[r]) {
+        if (digit_runs(list[k], b) != na)
+          return -1;
+        *step = b[r];
+        return 0;
+      }
+    }
+  return -1;
+}
+
 void
 cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files)
 {
-  L->nfiles = nfiles;
-  L->files = files;
-  if (L->in.path2 && nfiles > 1)
-    cli_usage(c, "--contacts goes with one particle file, not %d", nfiles);
+  L->nomatch = NULL;
+  L->contacts = NULL;
+  L->files
+      = expand(c, (const char *const *)files, nfiles, &L->nfiles, &L->nomatch);
+  const char *const *given;
+  int ngiven = cli_contacts(&given), nc = 0;
+  char **cs = ngiven ? expand(c, given, ngiven, &nc, &L->nomatch) : NULL;
+  if (L->nomatch || nc == 0)
+    return; /* in.path2 alone, as given */
+  if (nc == 1 && L->nfiles <= 1) {
+    L->in.path2 = cs[0]; /* a wildcard that matched one file */
+    return;
+  }
+  int nf = L->nfiles ? L->nfiles : 1;
+  /* a series: both lists in step order, whatever order the shell gave */
+  char **fs = L->files;
+  if (L->nfiles > 1) {
+    fs = malloc((size_t)L->nfiles * sizeof *fs);
+    if (!fs || hold(fs) != 0) {
+      cli_usage(c, "out of memory");
+      return;
+    }
+    memcpy(fs, L->files, (size_t)L->nfiles * sizeof *fs);
+    qsort(fs, (size_t)L->nfiles, sizeof *fs, natural_qsort);
+    qsort(cs, (size_t)nc, sizeof *cs, natural_qsort);
+    L->files = fs;
+  }
+  /* the step in the names (the number that varies along each list), to
+   * name the file without a partner */
+  unsigned long long sf = 0, sc = 0;
+  int k = 0, by_step = L->nfiles > 1 && nc > 1;
+  for (; k < nf && k < nc; k++) {
+    if (by_step
+        && (name_step(fs, nf, k, &sf) != 0 || name_step(cs, nc, k, &sc) != 0))
+      by_step = 0;
+    if (by_step && sf != sc)
+      break;
+  }
+  if (k < nf || k < nc) {
+    int atoms = k < nf && (k >= nc || (by_step && sf < sc));
+    const char *lone = atoms ? (L->nfiles ? fs[k] : "<stdin>") : cs[k];
+    unsigned long long st = 0;
+    if (by_step && name_step(atoms ? fs : cs, atoms ? nf : nc, k, &st) != 0)
+      by_step = 0;
+    if (by_step)
+      cli_usage(c,
+                "%s: no %s file of its step %llu (%d particle and %d "
+                "contact files, paired by the step in their names)",
+                lone, atoms ? "contact" : "particle", st, nf, nc);
+    else
+      cli_usage(c,
+                "%d particle file%s but %d contact files: %s has no partner "
+                "(a series pairs the particle and --contacts files one to "
+                "one, in step order)",
+                nf, nf == 1 ? "" : "s", nc, lone);
+    return;
+  }
+  L->contacts = cs;
+  L->in.path2 = cs[0];
 }
 
 typedef struct {
@@ -110,9 +332,15 @@ cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
   gn_errctx_clear(&e);
   L->nsnap = 0;
   int rc = GN_OK, nf = L->nfiles ? L->nfiles : 1;
+  if (L->nomatch) {
+    rc = gn_error_set(&e, GN_EIO, L->nomatch, 0, "no file matches");
+    nf = 0;
+  }
   for (int f = 0; f < nf && rc != CLI_LOOP_STOP; f++) {
     gn_io_reader_opts in = L->in;
     in.path = L->nfiles ? L->files[f] : "-";
+    if (L->contacts)
+      in.path2 = L->contacts[f];
     cli_loop_pos pos = { strcmp(in.path, "-") ? in.path : "<stdin>", f, 0, 0 };
     rc = one_file(L, &in, &pos, &pg, fn, user, &s, &e);
     if (rc < 0)
