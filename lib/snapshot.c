@@ -33,6 +33,7 @@ gn_snapshot_free(gn_snapshot *s)
   free(s->cpoint);
   free(s->delta);
   free(s->delta_t);
+  free(s->normal);
   free(s->lookup);
   gn_snapshot_init(s);
 }
@@ -131,13 +132,15 @@ gn_snapshot_reserve_contacts(gn_snapshot *s, size_t m, unsigned has)
             cap);
     GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA), s->delta, sizeof *s->delta, cap);
     GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA_T), s->delta_t, sizeof *s->delta_t, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_NORMAL), s->normal, 3 * sizeof *s->normal,
+            cap);
 #undef WANT
     s->m_cap = cap;
   }
-  s->has
-      |= has
-         & (GN_SNAPSHOT_HAS_FT | GN_SNAPSHOT_HAS_BRANCH | GN_SNAPSHOT_HAS_CPOINT
-            | GN_SNAPSHOT_HAS_DELTA | GN_SNAPSHOT_HAS_DELTA_T);
+  s->has |= has
+            & (GN_SNAPSHOT_HAS_FT | GN_SNAPSHOT_HAS_BRANCH
+               | GN_SNAPSHOT_HAS_CPOINT | GN_SNAPSHOT_HAS_DELTA
+               | GN_SNAPSHOT_HAS_DELTA_T | GN_SNAPSHOT_HAS_NORMAL);
   return GN_OK;
 }
 
@@ -268,6 +271,7 @@ gn_snapshot_copy(gn_snapshot *dst, const gn_snapshot *src)
   rc |= dup_array(&dst->cpoint, src->cpoint, 3 * m * sizeof *src->cpoint);
   rc |= dup_array(&dst->delta, src->delta, m * sizeof *src->delta);
   rc |= dup_array(&dst->delta_t, src->delta_t, m * sizeof *src->delta_t);
+  rc |= dup_array(&dst->normal, src->normal, 3 * m * sizeof *src->normal);
   if (rc != GN_OK) {
     gn_snapshot_free(dst);
     return GN_ENOMEM;

@@ -64,6 +64,9 @@ usage(FILE *fp)
       "                         [none: pnd is nan]\n"
       "      --tension-positive stress with tension positive (LAMMPS, YADE)\n"
       "                         [compression positive]\n"
+      "      --normal dump|branch contact normal of the fabrics and f_n: the\n"
+      "                         dump's own (nx ny nz, YADE) or the branch\n"
+      "                         direction [branch]\n"
       "      --axis A           reference axis of angles and signs: x, y, z "
       "or\n"
       "                         a,b,c [z]\n"
@@ -97,6 +100,7 @@ enum {
   OPT_STRONG_TOL,
   OPT_K,
   OPT_TENSION,
+  OPT_NORMAL,
   OPT_AXIS,
   OPT_MODE,
   OPT_STRAIN_REF,
@@ -122,6 +126,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           { "strong-tol", required_argument, NULL, OPT_STRONG_TOL },
           { "k", required_argument, NULL, OPT_K },
           { "tension-positive", no_argument, NULL, OPT_TENSION },
+          { "normal", required_argument, NULL, OPT_NORMAL },
           { "axis", required_argument, NULL, OPT_AXIS },
           { "mode", required_argument, NULL, OPT_MODE },
           { "strain-ref", required_argument, NULL, OPT_STRAIN_REF },
@@ -187,6 +192,14 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       break;
     case OPT_TENSION:
       o->st.tension_positive = 1;
+      break;
+    case OPT_NORMAL:
+      if (!strcmp(optarg, "dump"))
+        o->st.normal = GN_STATE_NORMAL_DUMP;
+      else if (!strcmp(optarg, "branch"))
+        o->st.normal = GN_STATE_NORMAL_BRANCH;
+      else
+        cli_usage(c, "--normal: '%s' is not dump or branch", optarg);
       break;
     case OPT_AXIS:
       if (cli_parse_axis(optarg, o->st.tensor.axis))
@@ -461,6 +474,9 @@ main_state(int argc, char **argv)
                      o.st.strong_tol);
   if (!isnan(o.st.k))
     gn_table_comment(w, "k: %.17g", o.st.k);
+  if (o.st.normal == GN_STATE_NORMAL_DUMP)
+    gn_table_comment(w, "contact normal: the dump's own (nx ny nz) where it "
+                        "has them, else the branch direction");
   gn_table_comment(w, "axis: %.17g,%.17g,%.17g; sign mode: %s",
                    o.st.tensor.axis[0], o.st.tensor.axis[1],
                    o.st.tensor.axis[2], gn_tensor_mode_name(o.st.tensor.mode));

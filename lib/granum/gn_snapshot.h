@@ -34,17 +34,18 @@ extern "C" {
 
 /* Bits of gn_snapshot.has */
 enum {
-  GN_SNAPSHOT_HAS_V = 1u << 0,       /* particle velocities */
-  GN_SNAPSHOT_HAS_OMEGA = 1u << 1,   /* particle angular velocities */
-  GN_SNAPSHOT_HAS_MASS = 1u << 2,    /* particle masses */
-  GN_SNAPSHOT_HAS_IMAGE = 1u << 3,   /* periodic image flags */
-  GN_SNAPSHOT_HAS_FT = 1u << 4,      /* tangential part of the contact force */
-  GN_SNAPSHOT_HAS_BRANCH = 1u << 5,  /* contact branch vectors */
-  GN_SNAPSHOT_HAS_CPOINT = 1u << 6,  /* contact points */
-  GN_SNAPSHOT_HAS_DELTA = 1u << 7,   /* normal overlaps */
-  GN_SNAPSHOT_HAS_DELTA_T = 1u << 8, /* tangential overlaps */
-  GN_SNAPSHOT_HAS_TIME = 1u << 9,    /* `time` is set (else only `step`) */
-  GN_SNAPSHOT_HAS_SPECIES = 1u << 10 /* particle species */
+  GN_SNAPSHOT_HAS_V = 1u << 0,        /* particle velocities */
+  GN_SNAPSHOT_HAS_OMEGA = 1u << 1,    /* particle angular velocities */
+  GN_SNAPSHOT_HAS_MASS = 1u << 2,     /* particle masses */
+  GN_SNAPSHOT_HAS_IMAGE = 1u << 3,    /* periodic image flags */
+  GN_SNAPSHOT_HAS_FT = 1u << 4,       /* tangential part of the contact force */
+  GN_SNAPSHOT_HAS_BRANCH = 1u << 5,   /* contact branch vectors */
+  GN_SNAPSHOT_HAS_CPOINT = 1u << 6,   /* contact points */
+  GN_SNAPSHOT_HAS_DELTA = 1u << 7,    /* normal overlaps */
+  GN_SNAPSHOT_HAS_DELTA_T = 1u << 8,  /* tangential overlaps */
+  GN_SNAPSHOT_HAS_TIME = 1u << 9,     /* `time` is set (else only `step`) */
+  GN_SNAPSHOT_HAS_SPECIES = 1u << 10, /* particle species */
+  GN_SNAPSHOT_HAS_NORMAL = 1u << 11   /* the code's own contact normals */
 };
 
 typedef struct {
@@ -73,6 +74,8 @@ typedef struct {
   double *cpoint;  /* contact point, 3m (GN_SNAPSHOT_HAS_CPOINT) */
   double *delta;   /* normal overlap, m (GN_SNAPSHOT_HAS_DELTA) */
   double *delta_t; /* tangential overlap, m (GN_SNAPSHOT_HAS_DELTA_T) */
+  double *normal;  /* the DEM code's unit contact normal, pointing from j to
+                      i as the branch vector, 3m (GN_SNAPSHOT_HAS_NORMAL) */
 
   /* id -> index lookup (open addressing), built by gn_snapshot_index() */
   size_t *lookup;

@@ -131,6 +131,8 @@ enum {
                                          rmean, C, phi_r nan */
 };
 
+enum { GN_STATE_NORMAL_BRANCH = 0, GN_STATE_NORMAL_DUMP = 1 };
+
 typedef struct {
   unsigned want;         /* GN_STATE_* bits [GN_STATE_WANT_ALL] */
   int cmin;              /* rattler: fewer than cmin contacts [4] */
@@ -142,6 +144,11 @@ typedef struct {
                             [1e-9] */
   int tension_positive;  /* stress sign: 0 compression positive [0] */
   double k;              /* normal stiffness for pnd; NaN = none [NaN] */
+  int normal;            /* the contact normal n of the fabrics and of f_n:
+                            GN_STATE_NORMAL_BRANCH the unit branch vector
+                            [default], GN_STATE_NORMAL_DUMP the dump's own
+                            normals where it has them (YADE's geometric
+                            normal: utils.fabricTensor) */
   gn_tensor_opts tensor; /* axis and sign mode of the decompositions
                             [gn_tensor_opts_init] */
   const gn_box *strain_ref;       /* the reference box of the strain (caller's;

@@ -212,6 +212,8 @@ put_snapshot(h5w *w, const gn_snapshot *s)
         rc |= write_ds(gc, "delta", D, DF, m, 1, s->delta);
       if (s->has & GN_SNAPSHOT_HAS_DELTA_T)
         rc |= write_ds(gc, "delta_t", D, DF, m, 1, s->delta_t);
+      if (s->has & GN_SNAPSHOT_HAS_NORMAL)
+        rc |= write_ds(gc, "normal", D, DF, m, 3, s->normal);
     }
   }
   if (gc >= 0 && H5Gclose(gc) < 0)
@@ -620,6 +622,8 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
         rc |= read_f64(r, gc, "delta", mm, 1, s->delta);
       if (has & GN_SNAPSHOT_HAS_DELTA_T)
         rc |= read_f64(r, gc, "delta_t", mm, 1, s->delta_t);
+      if (has & GN_SNAPSHOT_HAS_NORMAL)
+        rc |= read_f64(r, gc, "normal", mm, 3, s->normal);
     }
     if (rc == 0)
       s->m = mm;

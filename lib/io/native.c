@@ -85,11 +85,15 @@ enum {
   C_CZ,
   C_DELTA,
   C_DELTAT,
+  C_NX,
+  C_NY,
+  C_NZ,
   C_NCOL
 };
 static const char *const ccol_name[C_NCOL]
-    = { "id1", "id2", "fx", "fy", "fz", "ftx", "fty", "ftz",   "fnx",   "fny",
-        "fnz", "lx",  "ly", "lz", "cx", "cy",  "cz",  "delta", "deltat" };
+    = { "id1", "id2",   "fx",     "fy", "fz", "ftx", "fty", "ftz",
+        "fnx", "fny",   "fnz",    "lx", "ly", "lz",  "cx",  "cy",
+        "cz",  "delta", "deltat", "nx", "ny", "nz" };
 
 #define MAX_COLS 64
 
@@ -544,7 +548,8 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
                      3, 1))
       || (rc = group(r, e, "CONTACTS", pr, ccol_name, C_FTX, 3, split_nt))
       || (rc = group(r, e, "CONTACTS", pr, ccol_name, C_LX, 3, 0))
-      || (rc = group(r, e, "CONTACTS", pr, ccol_name, C_CX, 3, 0)))
+      || (rc = group(r, e, "CONTACTS", pr, ccol_name, C_CX, 3, 0))
+      || (rc = group(r, e, "CONTACTS", pr, ccol_name, C_NX, 3, 0)))
     return rc;
   long header_line = r->line;
   unsigned has = 0;
@@ -558,6 +563,8 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     has |= GN_SNAPSHOT_HAS_DELTA;
   if (pr & (1u << C_DELTAT))
     has |= GN_SNAPSHOT_HAS_DELTA_T;
+  if (pr & (1u << C_NX))
+    has |= GN_SNAPSHOT_HAS_NORMAL;
   if (gn_snapshot_reserve_contacts(s, first_chunk(count), has) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
@@ -613,6 +620,11 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
         break;
       case C_DELTAT:
         s->delta_t[c] = v;
+        break;
+      case C_NX:
+      case C_NY:
+      case C_NZ:
+        s->normal[3 * c + (code - C_NX)] = v;
         break;
       default:
         break;
@@ -1050,6 +1062,8 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
     out_str(w, " delta");
   if (h & GN_SNAPSHOT_HAS_DELTA_T)
     out_str(w, " deltat");
+  if (h & GN_SNAPSHOT_HAS_NORMAL)
+    out_str(w, " nx ny nz");
   out_end(w);
   for (size_t c = 0; c < m; c++) {
     out_long(w, s->id[s->i[c]], 0);
@@ -1072,6 +1086,9 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
       out_num(w, s->delta[c], 1);
     if (h & GN_SNAPSHOT_HAS_DELTA_T)
       out_num(w, s->delta_t[c], 1);
+    if (h & GN_SNAPSHOT_HAS_NORMAL)
+      for (int a = 0; a < 3; a++)
+        out_num(w, s->normal[3 * c + a], 1);
     out_end(w);
   }
   out_flush(w);

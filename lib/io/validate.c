@@ -320,10 +320,11 @@ check_contacts(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
                 { GN_SNAPSHOT_HAS_BRANCH, "l", 3 },
                 { GN_SNAPSHOT_HAS_CPOINT, "c", 3 },
                 { GN_SNAPSHOT_HAS_DELTA, "delta", 1 },
-                { GN_SNAPSHOT_HAS_DELTA_T, "deltat", 1 } };
-    const double *arr[5]
-        = { s->ft, s->branch, s->cpoint, s->delta, s->delta_t };
-    for (int q = 0; q < 5; q++) {
+                { GN_SNAPSHOT_HAS_DELTA_T, "deltat", 1 },
+                { GN_SNAPSHOT_HAS_NORMAL, "n", 3 } };
+    const double *arr[6]
+        = { s->ft, s->branch, s->cpoint, s->delta, s->delta_t, s->normal };
+    for (int q = 0; q < 6; q++) {
       if (!(h & opt[q].bit))
         continue;
       const double *v = arr[q] + (size_t)opt[q].dim * c;
@@ -459,6 +460,8 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
         s->delta[kept] = s->delta[k];
       if (h & GN_SNAPSHOT_HAS_DELTA_T)
         s->delta_t[kept] = s->delta_t[k];
+      if (h & GN_SNAPSHOT_HAS_NORMAL)
+        memcpy(s->normal + 3 * kept, s->normal + 3 * k, 3 * sizeof *s->f);
     }
     kept++;
   }
@@ -535,7 +538,8 @@ gni_io_check_writable(const gn_snapshot *s, const char *name, gn_errctx *e)
            && (!(h & GN_SNAPSHOT_HAS_BRANCH) || all_finite(s->branch, 3 * m))
            && (!(h & GN_SNAPSHOT_HAS_CPOINT) || all_finite(s->cpoint, 3 * m))
            && (!(h & GN_SNAPSHOT_HAS_DELTA) || all_finite(s->delta, m))
-           && (!(h & GN_SNAPSHOT_HAS_DELTA_T) || all_finite(s->delta_t, m));
+           && (!(h & GN_SNAPSHOT_HAS_DELTA_T) || all_finite(s->delta_t, m))
+           && (!(h & GN_SNAPSHOT_HAS_NORMAL) || all_finite(s->normal, 3 * m));
   if (!ok)
     return gn_error_set(e, GN_EINVAL, name, 0,
                         "snapshot %ld holds a non-finite value", s->step);

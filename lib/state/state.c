@@ -22,6 +22,7 @@ gn_state_opts_init(gn_state_opts *o)
   o->strong_tol = 1e-9;
   o->tension_positive = 0;
   o->k = NAN;
+  o->normal = GN_STATE_NORMAL_BRANCH;
   gn_tensor_opts_init(&o->tensor);
   o->strain_ref = NULL;
   o->region = NULL;
@@ -399,7 +400,7 @@ typedef struct {
  * when it ran (0: nothing asked needs the contacts). */
 static int
 contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
-             gn_state_work *w, gn_state *st, contact_sums *cs)
+             int dump_normal, gn_state_work *w, gn_state *st, contact_sums *cs)
 {
   const double *pwt = R ? w->w : NULL;
   int need_counts
@@ -452,6 +453,8 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
       st->flags |= GN_STATE_FLAG_ZERO_BRANCH;
       continue;
     }
+    if (dump_normal)
+      memcpy(nv, s->normal + 3 * c, sizeof nv);
     if (want & GN_STATE_WANT_FABRIC) {
       outer_add(cs->fab, nv, nv, wc);
       cs->nfab += wc;
@@ -589,6 +592,8 @@ class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
     double wc = cw(s, R, c, l);
     if (!(wc > 0))
       continue;
+    if (o->normal == GN_STATE_NORMAL_DUMP && (s->has & GN_SNAPSHOT_HAS_NORMAL))
+      memcpy(nv, s->normal + 3 * c, sizeof nv);
     const double *f = s->f + 3 * c;
     double fn = gn_dot3(f, nv);
     int strong = fn > strong_above;
@@ -782,7 +787,10 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   contact_sums cs;
   memset(&cs, 0, sizeof cs);
   /* without a pass, "no contacts" is known only when there are none */
-  if ((contact_pass(s, R, want, w, st, &cs) || s->m == 0) && st->contacts == 0)
+  int dump_normal
+      = o->normal == GN_STATE_NORMAL_DUMP && (s->has & GN_SNAPSHOT_HAS_NORMAL);
+  if ((contact_pass(s, R, want, dump_normal, w, st, &cs) || s->m == 0)
+      && st->contacts == 0)
     st->flags |= GN_STATE_FLAG_NO_CONTACTS;
   double sgn = o->tension_positive ? -1.0 : 1.0;
   if (want & GN_STATE_WANT_COORD)

@@ -128,4 +128,36 @@ run sh -c "cd '$TMPD' && '$GRANUM' report --from-state --section state - -o rep2
 [ $rc -eq 0 ] && cmp -s "$TMPD/rep2/state.tsv" "$TMPD/state.tsv"
 ok $? "report --from-state -: a gzip'ed state table on stdin ($rc, $(head -c 200 "$TMPD/err"))"
 
+# ---- the contact normal columns nx ny nz (granum-dump(5)): kept through
+# HDF5 and back bit for bit; --normal dump takes the fabric from them
+cat > "$TMPD/nrm.dump" <<'DUMP'
+ITEM: FORMAT granum 1
+ITEM: TIMESTEP
+7
+ITEM: BOX pp pp pp
+0 10
+0 10
+0 10
+ITEM: PARTICLES 2 id x y z radius
+1 5.5 5 5 0.6
+2 4.5 5 5 0.6
+ITEM: CONTACTS 1 id1 id2 fx fy fz nx ny nz
+1 2 1 0 0 0.6 0.8 0
+DUMP
+run "$GRANUM" convert "$TMPD/nrm.dump" -o "$TMPD/nrm.h5"
+run "$GRANUM" convert "$TMPD/nrm.h5" -o "$TMPD/nrm2.dump"
+grep -q '^ITEM: CONTACTS 1 id1 id2 fx fy fz nx ny nz$' "$TMPD/nrm2.dump" && grep -q '^1 2 1 0 0 0.59999999999999998 0.80000000000000004 0$' "$TMPD/nrm2.dump"
+ok $? "nx ny nz: native -> HDF5 -> native keeps them ($(tail -1 "$TMPD/nrm2.dump"))"
+run "$GRANUM" state --only Fxx,Fyy,Fxy "$TMPD/nrm.dump"
+[ "$(grep -v '^#' "$TMPD/out" | tail -1)" = "$(printf '1\t0\t0')" ]; ok $? "--normal branch: F = l l/|l|^2 = e_x e_x"
+run "$GRANUM" state --normal dump --only Fxx,Fyy,Fxy "$TMPD/nrm2.dump"
+near "$(column Fxx "$TMPD/out")" 0.36 1e-15 && near "$(column Fyy "$TMPD/out")" 0.64 1e-15 && near "$(column Fxy "$TMPD/out")" 0.48 1e-15
+ok $? "--normal dump: F = n n with n = (0.6, 0.8, 0): 0.36 0.64 0.48"
+grep -q "^# contact normal: the dump's own" "$TMPD/out"; ok $? "--normal dump is said in the table"
+run "$GRANUM" state --normal dumpp "$TMPD/nrm.dump"
+[ $rc -eq 2 ] && grep -q "normal: 'dumpp' is not dump or branch" "$TMPD/err"; ok $? "--normal dumpp: usage error"
+printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 1\n0 1\n0 1\nITEM: PARTICLES 2 id x y z radius\n1 .2 .5 .5 .2\n2 .5 .5 .5 .2\nITEM: CONTACTS 1 id1 id2 fx fy fz nx ny\n1 2 1 0 0 1 0\n' > "$TMPD/nrm-bad.dump"
+run "$GRANUM" state "$TMPD/nrm-bad.dump"
+[ $rc -eq 1 ] && grep -q "nrm-bad.dump:10: ITEM: CONTACTS: column 'nz' missing" "$TMPD/err"; ok $? "nx ny without nz: FILE:LINE error ($(cat "$TMPD/err"))"
+
 done_testing
