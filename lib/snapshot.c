@@ -25,6 +25,7 @@ gn_snapshot_free(gn_snapshot *s)
   free(s->mass);
   free(s->image);
   free(s->species);
+  free(s->force);
   free(s->i);
   free(s->j);
   free(s->f);
@@ -104,12 +105,14 @@ gn_snapshot_reserve_particles(gn_snapshot *s, size_t n, unsigned has)
     GROW_IF(WANT(GN_SNAPSHOT_HAS_MASS), s->mass, sizeof *s->mass, cap);
     GROW_IF(WANT(GN_SNAPSHOT_HAS_IMAGE), s->image, 3 * sizeof *s->image, cap);
     GROW_IF(WANT(GN_SNAPSHOT_HAS_SPECIES), s->species, sizeof *s->species, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_FORCE), s->force, 3 * sizeof *s->force, cap);
 #undef WANT
     s->n_cap = cap;
   }
   s->has |= has
             & (GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_OMEGA | GN_SNAPSHOT_HAS_MASS
-               | GN_SNAPSHOT_HAS_IMAGE | GN_SNAPSHOT_HAS_SPECIES);
+               | GN_SNAPSHOT_HAS_IMAGE | GN_SNAPSHOT_HAS_SPECIES
+               | GN_SNAPSHOT_HAS_FORCE);
   return GN_OK;
 }
 
@@ -263,6 +266,7 @@ gn_snapshot_copy(gn_snapshot *dst, const gn_snapshot *src)
   rc |= dup_array(&dst->mass, src->mass, n * sizeof *src->mass);
   rc |= dup_array(&dst->image, src->image, 3 * n * sizeof *src->image);
   rc |= dup_array(&dst->species, src->species, n * sizeof *src->species);
+  rc |= dup_array(&dst->force, src->force, 3 * n * sizeof *src->force);
   rc |= dup_array(&dst->i, src->i, m * sizeof *src->i);
   rc |= dup_array(&dst->j, src->j, m * sizeof *src->j);
   rc |= dup_array(&dst->f, src->f, 3 * m * sizeof *src->f);

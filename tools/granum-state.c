@@ -83,6 +83,10 @@ usage(FILE *fp)
       "                         centre [volume]\n"
       "      --volume V         divide by V instead of the box volume (no\n"
       "                         --region)\n"
+      "      --external         add the residual of the per-particle forces\n"
+      "                         (fx fy fz) as a boundary stress (walls)\n"
+      "      --gravity GX,GY,GZ body force per mass taken out of that\n"
+      "                         residual [0,0,0]\n"
       "\n"
       "Output:\n" CLI_OUTPUT_HELP "\n"
       "Columns and equations: man granum-state.\n",
@@ -106,7 +110,9 @@ enum {
   OPT_STRAIN_REF,
   OPT_REGION,
   OPT_WEIGHT,
-  OPT_VOLUME
+  OPT_VOLUME,
+  OPT_EXTERNAL,
+  OPT_GRAVITY
 };
 
 /* Returns -1 to continue, or an exit status. */
@@ -133,6 +139,8 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           { "region", required_argument, NULL, OPT_REGION },
           { "weight", required_argument, NULL, OPT_WEIGHT },
           { "volume", required_argument, NULL, OPT_VOLUME },
+          { "external", no_argument, NULL, OPT_EXTERNAL },
+          { "gravity", required_argument, NULL, OPT_GRAVITY },
           { NULL, 0, NULL, 0 } };
   int opt;
   long l;
@@ -239,6 +247,22 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       else
         o->st.volume = x;
       break;
+    case OPT_EXTERNAL:
+      o->st.external = 1;
+      break;
+    case OPT_GRAVITY: {
+      char **v;
+      size_t n;
+      int bad = cli_parse_names(optarg, &v, &n) || n != 3;
+      for (size_t k = 0; !bad && k < 3; k++)
+        bad = cli_parse_double(v[k], &o->st.gravity[k])
+              || !isfinite(o->st.gravity[k]);
+      if (n)
+        cli_free_names(v, n);
+      if (bad)
+        cli_usage(c, "--gravity: '%s' is not three numbers GX,GY,GZ", optarg);
+      break;
+    }
     default:
       c->nerrors++;
       break;
@@ -491,7 +515,14 @@ main_state(int argc, char **argv)
                      o.st.region_weight == GN_REGION_WEIGHT_CENTRE
                          ? "their centre"
                          : "their volume");
-  } else if (!isnan(o.st.volume)) {
+  }
+  if (o.st.external)
+    gn_table_comment(w,
+                     "external: the residual f_i - sum_c f_ic - m_i g (g = "
+                     "%.17g,%.17g,%.17g) as a boundary stress, branch r_i "
+                     "along it from the surface (pext)",
+                     o.st.gravity[0], o.st.gravity[1], o.st.gravity[2]);
+  if (!o.st.region && !isnan(o.st.volume)) {
     gn_table_comment(w, "volume: %.17g (--volume; V column)", o.st.volume);
   }
   if (o.loop.in.dedup)

@@ -45,7 +45,8 @@ enum {
   GN_SNAPSHOT_HAS_DELTA_T = 1u << 8,  /* tangential overlaps */
   GN_SNAPSHOT_HAS_TIME = 1u << 9,     /* `time` is set (else only `step`) */
   GN_SNAPSHOT_HAS_SPECIES = 1u << 10, /* particle species */
-  GN_SNAPSHOT_HAS_NORMAL = 1u << 11   /* the code's own contact normals */
+  GN_SNAPSHOT_HAS_NORMAL = 1u << 11,  /* the code's own contact normals */
+  GN_SNAPSHOT_HAS_FORCE = 1u << 12    /* total force on each particle */
 };
 
 typedef struct {
@@ -64,6 +65,9 @@ typedef struct {
   double *mass;  /* masses, n (GN_SNAPSHOT_HAS_MASS) */
   int *image;    /* image flags, 3n (GN_SNAPSHOT_HAS_IMAGE) */
   int *species;  /* species, n (GN_SNAPSHOT_HAS_SPECIES) */
+  double *force; /* total force on each particle -- contacts, walls, body
+                    forces and fixes (LAMMPS fx fy fz) --, 3n
+                    (GN_SNAPSHOT_HAS_FORCE) */
 
   /* contacts */
   size_t m, m_cap;

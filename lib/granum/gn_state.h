@@ -70,6 +70,16 @@
  * neither is given and the box is not periodic along some axis, flag
  * GN_STATE_FLAG_NONPERIODIC says that the state is a box average.
  *
+ * External forces (opts.external): when the snapshot has the total force
+ * F_i on each particle (GN_SNAPSHOT_HAS_FORCE, LAMMPS fx fy fz), the
+ * residual r_i = F_i - sum_c f_ic - m_i g (the contacts of the snapshot on
+ * i, opts.gravity g) is the force of walls and fixes the dump does not
+ * list.  It enters the stress as a boundary contact at the particle's
+ * surface opposite to it: (1/V) sum_i w_i r_i (x) b_i, b_i = a_i r_i/|r_i|
+ * (the branch vector from that point to the centre; exact in direction
+ * for a frictionless wall, off by the overlap in length), w_i the
+ * fraction of b_i inside a region (1 without one).
+ *
  * The work is one pass over the contacts for every quantity but two: the
  * strong/weak split needs <f_n> first (a second pass over the contacts,
  * only when the classes are asked; nothing is stored per contact), and the
@@ -127,8 +137,10 @@ enum {
                                          the state is over the whole box:
                                          V includes empty space, nu and the
                                          stress are not bulk values */
-  GN_STATE_FLAG_REGION_EMPTY = 512    /* no particle weighs in the region:
+  GN_STATE_FLAG_REGION_EMPTY = 512,   /* no particle weighs in the region:
                                          rmean, C, phi_r nan */
+  GN_STATE_FLAG_NO_FORCE = 1024       /* external asked, but the snapshot
+                                         has no per-particle forces */
 };
 
 enum { GN_STATE_NORMAL_BRANCH = 0, GN_STATE_NORMAL_DUMP = 1 };
@@ -158,8 +170,12 @@ typedef struct {
                                      "Regions" above) [NULL: the whole box] */
   gn_region_weight region_weight; /* how particles weigh in it
                                      [GN_REGION_WEIGHT_VOLUME] */
-  double volume; /* without a region: V instead of the box volume (the
-                    material's volume, known to the caller) [NaN] */
+  double volume;     /* without a region: V instead of the box volume (the
+                        material's volume, known to the caller) [NaN] */
+  int external;      /* 1: add the boundary stress of the residual forces
+                        (see "External forces" above) [0] */
+  double gravity[3]; /* body force per unit mass taken out of the residual
+                        (needs masses when not 0) [0 0 0] */
 } gn_state_opts;
 
 void gn_state_opts_init(gn_state_opts *o);
@@ -190,6 +206,8 @@ typedef struct {
   double nustar;           /* volume fraction without rattlers */
   double sigma[9];         /* stress, contact + kinetic */
   double sigma_kin[9];     /* its kinetic part */
+  double sigma_ext[9];     /* its external part (opts.external) */
+  int ext;                 /* opts.external was set */
   double fabric[9];        /* Eq. 16 */
   double fabric_v[9];      /* Eq. 15 */
   double Fv;               /* tr F^v */
@@ -215,7 +233,9 @@ typedef struct {
  * gn_state_work_free. */
 typedef struct {
   size_t ncap, mcap, wcap;
-  double *w;     /* particle weights in the region */
+  double *w;   /* particle weights in the region */
+  double *res; /* residual forces (opts.external), 3 n */
+  size_t rescap;
   size_t *count; /* contacts per particle */
   size_t *start; /* CSR adjacency */
   size_t *adj;

@@ -630,6 +630,9 @@ enum {
   A_WY,
   A_WZ,
   A_TYPE,
+  A_FX,
+  A_FY,
+  A_FZ,
   A_N
 };
 
@@ -651,8 +654,9 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
   memset(a->unwrapped, 0, sizeof a->unwrapped);
   a->diameter = 0;
   static const char *const names[A_N]
-      = { "id",   "x",  "y",  "z",  "radius", "vx",     "vy",     "vz",
-          "mass", "ix", "iy", "iz", "omegax", "omegay", "omegaz", "type" };
+      = { "id",     "x",    "y",  "z",  "radius", "vx",     "vy",
+          "vz",     "mass", "ix", "iy", "iz",     "omegax", "omegay",
+          "omegaz", "type", "fx", "fy", "fz" };
   int *cs = realloc(*colslot, (h->ncol ? h->ncol : 1) * sizeof *cs);
   if (!cs)
     return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
@@ -706,6 +710,8 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
     a->has |= GN_SNAPSHOT_HAS_V;
   if (ALL3(A_WX))
     a->has |= GN_SNAPSHOT_HAS_OMEGA;
+  if (ALL3(A_FX))
+    a->has |= GN_SNAPSHOT_HAS_FORCE;
   if (ALL3(A_IX) || a->unwrapped[0] || a->unwrapped[1] || a->unwrapped[2])
     a->has |= GN_SNAPSHOT_HAS_IMAGE;
 #undef ALL3
@@ -1290,6 +1296,9 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       if (a->has & GN_SNAPSHOT_HAS_OMEGA)
         for (int d = 0; d < 3; d++)
           s->omega[3 * k + d] = v[A_WX + d];
+      if (a->has & GN_SNAPSHOT_HAS_FORCE)
+        for (int d = 0; d < 3; d++)
+          s->force[3 * k + d] = v[A_FX + d];
       if (a->has & GN_SNAPSHOT_HAS_IMAGE)
         memcpy(s->image + 3 * k, img, sizeof img);
       if (a->has & GN_SNAPSHOT_HAS_MASS) {

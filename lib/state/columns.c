@@ -67,6 +67,7 @@
   X(ayz, STRESS, "F/L^2", "antisymmetric stress (s_yz - s_zy)/2")              \
   X(p, STRESS, "F/L^2", "pressure tr(sigma)/3 (imole-2014 Eq. 13)")            \
   X(pkin, STRESS, "F/L^2", "kinetic part of p (nan without v and m)")          \
+  X(pext, STRESS, "F/L^2", "external part of p (--external; nan without)")     \
   X(pnd, STRESS | NU, "1", "2 <r> p / k (imole-2014 Eq. 21; nan without k)")   \
   X(sigdev, SDEC, "F/L^2", "deviatoric stress sqrt(3 J2) (imole-2014 Eq. 14)") \
   X(sdev, SDEC, "1", "deviatoric stress ratio sigdev/p")                       \
@@ -402,6 +403,10 @@ gn_state_column_value(const gn_state *st, size_t col)
     if (st->flags & GN_STATE_FLAG_NO_KINETIC)
       return NAN;
     return trace3(st->sigma_kin);
+  case COL_pext:
+    if (!st->ext || (st->flags & GN_STATE_FLAG_NO_FORCE))
+      return NAN;
+    return trace3(st->sigma_ext);
   case COL_sdev:
     return st->sigma_dec.sdev / trace3(S);
   case COL_p_s:

@@ -28,6 +28,8 @@ gn_state_opts_init(gn_state_opts *o)
   o->region = NULL;
   o->region_weight = GN_REGION_WEIGHT_VOLUME;
   o->volume = NAN;
+  o->external = 0;
+  o->gravity[0] = o->gravity[1] = o->gravity[2] = 0;
 }
 
 void
@@ -39,6 +41,7 @@ gn_state_work_free(gn_state_work *w)
   free(w->queue);
   free(w->gone);
   free(w->w);
+  free(w->res);
   memset(w, 0, sizeof *w);
 }
 
@@ -526,7 +529,8 @@ rattler_group(const gn_snapshot *s, const double *pwt, const gn_state_opts *o,
  * sgn, and p* = 2<r>p/k when <r> and k are there. */
 static void
 stress(const gn_snapshot *s, const double *pwt, const gn_state_opts *o,
-       unsigned want, const double sig[9], double sgn, gn_state *st)
+       unsigned want, const double sig[9], const double ext[9], double sgn,
+       gn_state *st)
 {
   double kin[9] = { 0 }, V = st->volume;
   if ((s->has & GN_SNAPSHOT_HAS_V) && (s->has & GN_SNAPSHOT_HAS_MASS)) {
@@ -537,7 +541,8 @@ stress(const gn_snapshot *s, const double *pwt, const gn_state_opts *o,
   }
   for (int q = 0; q < 9; q++) {
     st->sigma_kin[q] = sgn * kin[q] / V;
-    st->sigma[q] = sgn * (sig[q] + kin[q]) / V;
+    st->sigma_ext[q] = sgn * ext[q] / V;
+    st->sigma[q] = sgn * (sig[q] + kin[q] + ext[q]) / V;
   }
   double p = (st->sigma[0] + st->sigma[4] + st->sigma[8]) / 3.0;
   st->pnd = (want & GN_STATE_WANT_NU) && !isnan(o->k)
@@ -698,6 +703,59 @@ decompose(const double t9[9], const gn_tensor_opts *o, unsigned degen,
     st->flags |= degen;
 }
 
+/* The boundary stress sum of the residual forces (gn_state.h, "External
+ * forces") into ext (not divided by V). */
+static int
+external(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
+         gn_state_work *w, double ext[9], gn_state *st, gn_errctx *e)
+{
+  if (!(s->has & GN_SNAPSHOT_HAS_FORCE)) {
+    st->flags |= GN_STATE_FLAG_NO_FORCE;
+    return GN_OK;
+  }
+  const double *g = o->gravity;
+  int body = g[0] != 0 || g[1] != 0 || g[2] != 0;
+  if (body && !(s->has & GN_SNAPSHOT_HAS_MASS))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "snapshot %ld: the gravity needs the particles' "
+                        "masses",
+                        s->step);
+  if (3 * s->n > w->rescap) {
+    double *q = realloc(w->res, 3 * s->n * sizeof *q);
+    if (!q)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    w->res = q;
+    w->rescap = 3 * s->n;
+  }
+  double *res = w->res;
+  for (size_t p = 0; p < s->n; p++)
+    for (int a = 0; a < 3; a++)
+      res[3 * p + a] = s->force[3 * p + a] - (body ? s->mass[p] * g[a] : 0);
+  for (size_t c = 0; c < s->m; c++) {
+    if (!is_closed(s, c))
+      continue;
+    const double *f = s->f + 3 * c;
+    size_t i = s->i[c], j = s->j[c];
+    for (int a = 0; a < 3; a++) {
+      res[3 * i + a] -= f[a];
+      if (j != GN_SNAPSHOT_NO_PARTICLE)
+        res[3 * j + a] += f[a];
+    }
+  }
+  for (size_t p = 0; p < s->n; p++) {
+    const double *r = res + 3 * p;
+    double m = sqrt(gn_dot3(r, r));
+    if (!(m > 0))
+      continue;
+    double b[3];
+    for (int a = 0; a < 3; a++)
+      b[a] = s->r[p] * r[a] / m;
+    double wt = R ? gn_region_segment(R, s->x + 3 * p, b) : 1.0;
+    outer_add(ext, r, b, wt);
+  }
+  return GN_OK;
+}
+
 /* The particle weights w->w[p] in the resolved region R and their sum. */
 static int
 region_weights(const gn_snapshot *s, const gn_region *R, gn_region_weight how,
@@ -798,8 +856,13 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   if ((want & GN_STATE_WANT_RATTLERS)
       && (rc = rattler_group(s, pwt, o, w, st, e)) != GN_OK)
     return rc;
+  double ext[9] = { 0 };
+  st->ext = o->external != 0;
+  if ((want & GN_STATE_WANT_STRESS) && o->external
+      && (rc = external(s, R, o, w, ext, st, e)) != GN_OK)
+    return rc;
   if (want & GN_STATE_WANT_STRESS)
-    stress(s, pwt, o, want, cs.sig, sgn, st);
+    stress(s, pwt, o, want, cs.sig, ext, sgn, st);
   fabrics(want, &cs, st);
   if (want & GN_STATE_WANT_CLASSES)
     classes(s, R, o, want, &cs, sgn, st);

@@ -72,4 +72,31 @@ awk -v lo=4.5 -v hi="$top2" -v tol=$BAL_TOL '{ z[NR] = $1; r[NR] = $2; s[NR] = $
           if (e < 0) e = -e; if (e > m) m = e; n++ }
         printf "%d %.3g\n", n, m; exit !(n > 20 && m <= tol) }' "$TMPD/cg" > "$TMPD/bal"
 ok $? "d(szz)/dz = -rho g within $BAL_TOL of rho g in 4.5 < z < $top2 (points, worst: $(cat "$TMPD/bal"))"
+
+# --external: the residual of fx fy fz (walls; gravity taken out) as a
+# boundary stress.  Over the whole box the zz sums of a static bed on a
+# wall at z = 0 are, exactly, sum_pairs f_z l_z + sum_walls W_z (z_i - c_z)
+# = g sum_i m_i z_i (each particle's balance times its height); the
+# residual's lever a_i r/|r| stands for z_i - c_z (off by the overlap and
+# the wall friction): within EXT_TOL; without --external the wall's share
+# (4 %) is missing
+EXT_TOL=0.002
+gmz=$(awk '/^ITEM: ATOMS/ { f = 1; next } f { s += $6 * $4 } END { printf "%.17g", s }' "$atoms")
+run g --external --gravity 0,0,-1 --only V,szz,pext,flags
+[ "$rc" -eq 0 ] && near "$(awk -v s="$(value szz 1 "$TMPD/out")" -v V="$(value V 1 "$TMPD/out")" 'BEGIN { printf "%.17g", s * V }')" "$gmz" $EXT_TOL
+ok $? "--external --gravity 0,0,-1: szz V = g sum m z = $gmz within $EXT_TOL"
+grep -q '^# external: the residual' "$TMPD/out"; ok $? "--external named in the table"
+run g --only V,szz,pext
+lt "$(awk -v s="$(value szz 1 "$TMPD/out")" -v V="$(value V 1 "$TMPD/out")" -v r="$gmz" 'BEGIN { printf "%.17g", s * V / r }')" 0.97 &&
+  [ "$(value pext 1 "$TMPD/out")" = nan ]
+ok $? "without --external: the wall's share is missing (szz V < 0.97 g sum m z), pext nan"
+ex="$top_srcdir/tests/data/state-example.dump"
+run "$GRANUM" state --external --only p,pext,flags "$ex"
+[ "$rc" -eq 0 ] && [ "$(value pext 1 "$TMPD/out")" = nan ] && [ $(( $(value flags 1 "$TMPD/out") & 1024 )) -eq 1024 ] &&
+  near "$(value p 1 "$TMPD/out")" 1.3333333333333333 1e-15
+ok $? "--external on a dump without fx fy fz: flag 1024, pext nan, p unchanged"
+run "$GRANUM" state --external --gravity 0,0,-1 --only p "$ex"
+[ "$rc" -eq 0 ]; ok $? "(no forces: --gravity needs nothing)"
+run "$GRANUM" state --gravity 0,1 "$ex"
+[ "$rc" -eq 2 ]; ok $? "--gravity 0,1: usage error"
 done_testing
