@@ -62,6 +62,16 @@ run "$GRANUM" convert --dedup "$TMPD/dup.dump" -o "$TMPD/dd.dump"
 [ "$rc" -eq 0 ] && grep -q "^# granum convert --dedup" "$TMPD/dd.dump" \
   && grep -q "CONTACTS 2 " "$TMPD/dd.dump"
 ok $? "convert --dedup: the pair once, and a comment saying so"
+# two repeats, of pairs whose lower particles come in the other order: the
+# first repeat in the order read is named (line 15, not line 16), and
+# --dedup keeps the three first listings (C = 2 * 3 / 3 = 2, by hand)
+sed 's/CONTACTS 2/CONTACTS 5/' "$TMPD/good.dump" >"$TMPD/two.dump"
+printf '1 3 -1 0 0\n3 2 1 0 0\n2 1 1 0 0\n' >>"$TMPD/two.dump"
+refused "two repeats" "two.dump:15: contact 3-2 listed twice (first at line 13)" "$TMPD/two.dump"
+run "$GRANUM" state --dedup --only C "$TMPD/two.dump"
+[ "$rc" -eq 0 ] && near "$(value C 1 "$TMPD/out")" 2 0 \
+  && grep -q "2 repeated contact listings dropped" "$TMPD/out"
+ok $? "state --dedup on two repeats: C = 2 (the three first listings), 2 listings dropped said"
 
 # empty, blank and comment-only input (convert wrote an empty output before)
 : >"$TMPD/empty.dump"
