@@ -345,26 +345,47 @@ args_granum(const report *R, args *A, const char *cmd)
   arg(A, cmd);
 }
 
+/* Append the strings up to a NULL. */
+static void
+args_add(args *A, ...)
+{
+  va_list ap;
+  va_start(ap, A);
+  for (const char *s; (s = va_arg(ap, const char *)) != NULL;)
+    arg(A, s);
+  va_end(ap);
+}
+
+/* Start A as `granum CMD` followed by the strings up to a NULL. */
+static void
+args_cmd(const report *R, args *A, const char *cmd, ...)
+{
+  args_granum(R, A, cmd);
+  va_list ap;
+  va_start(ap, cmd);
+  for (const char *s; (s = va_arg(ap, const char *)) != NULL;)
+    arg(A, s);
+  va_end(ap);
+}
+
+/* Append "OPT VALUE" when the value was given. */
+static void
+arg_opt(args *A, const char *opt, const char *value)
+{
+  if (value) {
+    arg(A, opt);
+    arg(A, value);
+  }
+}
+
 /* The reader options and the input files, for the commands that read dumps. */
 static void
 args_input(const report *R, args *A)
 {
-  if (R->in_format) {
-    arg(A, "-F");
-    arg(A, R->in_format);
-  }
-  if (R->contacts) {
-    arg(A, "--contacts");
-    arg(A, R->contacts);
-  }
-  if (R->map) {
-    arg(A, "--map");
-    arg(A, R->map);
-  }
-  if (R->preset) {
-    arg(A, "--preset");
-    arg(A, R->preset);
-  }
+  arg_opt(A, "-F", R->in_format);
+  arg_opt(A, "--contacts", R->contacts);
+  arg_opt(A, "--map", R->map);
+  arg_opt(A, "--preset", R->preset);
   if (R->dedup)
     arg(A, "--dedup");
 }
@@ -991,18 +1012,8 @@ section_theory(report *R, const table *st, double w)
   char pset[64];
   snprintf(pset, sizeof pset, "kumar2014:%s", mode);
   args A;
-  args_granum(R, &A, "jam");
-  arg(&A, "-q");
-  arg(&A, "state");
-  arg(&A, "-p");
-  arg(&A, pset);
-  arg(&A, "--interp");
-  arg(&A, "--w");
-  arg(&A, wbuf);
-  arg(&A, "--nu");
-  arg(&A, range);
-  arg(&A, "-o");
-  arg(&A, "theory.tsv");
+  args_cmd(R, &A, "jam", "-q", "state", "-p", pset, "--interp", "--w", wbuf,
+           "--nu", range, "-o", "theory.tsv", NULL);
   int rc = run(R, NULL, A.a);
   table th = { 0 };
   char path[PATH_MAX];
@@ -1054,18 +1065,8 @@ section_theory(report *R, const table *st, double w)
       best = i;
   char nubuf[32];
   cli_format_double(nubuf, sizeof nubuf, table_get(st, best, "nu"));
-  args_granum(R, &A, "jam");
-  arg(&A, "-q");
-  arg(&A, "state");
-  arg(&A, "-p");
-  arg(&A, pset);
-  arg(&A, "--interp");
-  arg(&A, "--w");
-  arg(&A, wbuf);
-  arg(&A, "--nu");
-  arg(&A, nubuf);
-  arg(&A, "-o");
-  arg(&A, "theory-at-nu.tsv");
+  args_cmd(R, &A, "jam", "-q", "state", "-p", pset, "--interp", "--w", wbuf,
+           "--nu", nubuf, "-o", "theory-at-nu.tsv", NULL);
   table at = { 0 };
   in_dir(R, path, sizeof path, "theory-at-nu.tsv");
   if (run(R, NULL, A.a) == 0 && table_load(path, &at) == 0 && at.nrows == 1) {
@@ -1096,15 +1097,8 @@ section_theory(report *R, const table *st, double w)
   table_free(&at);
 
   /* nu_c: Eq. 11 beside the fit of Eq. 10 to the jammed snapshots */
-  args_granum(R, &A, "jam");
-  arg(&A, "-q");
-  arg(&A, "nuc");
-  arg(&A, "--mode");
-  arg(&A, mode);
-  arg(&A, "--w");
-  arg(&A, wbuf);
-  arg(&A, "-o");
-  arg(&A, "nuc.tsv");
+  args_cmd(R, &A, "jam", "-q", "nuc", "--mode", mode, "--w", wbuf, "-o",
+           "nuc.tsv", NULL);
   table nuc = { 0 };
   in_dir(R, path, sizeof path, "nuc.tsv");
   int nuc_ok
@@ -1117,23 +1111,10 @@ section_theory(report *R, const table *st, double w)
   /* Eq. 10 in full; where the snapshots do not determine gamma_p (a run
    * that stays near one nu), the linear law gamma_p = 0 */
   for (int attempt = 0; njam >= 4 && !fit_ok && attempt < 2; attempt++) {
-    args_granum(R, &A, "fit");
-    arg(&A, "--law");
-    arg(&A, "pstar");
-    arg(&A, "-x");
-    arg(&A, "nu");
-    arg(&A, "-y");
-    arg(&A, "pnd");
-    arg(&A, "-z");
-    arg(&A, "C");
-    if (attempt == 1) {
-      arg(&A, "--fix");
-      arg(&A, "gamma_p=0");
-    }
-    arg(&A, "--params-table");
-    arg(&A, "-o");
-    arg(&A, "fit-pstar.tsv");
-    arg(&A, "jammed.tsv");
+    args_cmd(R, &A, "fit", "--law", "pstar", "-x", "nu", "-y", "pnd", "-z", "C",
+             NULL);
+    arg_opt(&A, "--fix", attempt == 1 ? "gamma_p=0" : NULL);
+    args_add(&A, "--params-table", "-o", "fit-pstar.tsv", "jammed.tsv", NULL);
     fit_rc = run(R, NULL, A.a);
     in_dir(R, path, sizeof path, "fit-pstar.tsv");
     table_free(&fit);
@@ -1190,15 +1171,10 @@ section_polar(report *R, int have_polar)
   }
   /* the descriptors of every snapshot by the moment estimate */
   args A;
-  args_granum(R, &A, "polar");
-  arg(&A, "fit");
+  args_cmd(R, &A, "polar", "fit", NULL);
   args_input(R, &A);
-  if (R->axis) {
-    arg(&A, "--axis");
-    arg(&A, R->axis);
-  }
-  arg(&A, "-o");
-  arg(&A, "polar-fit.tsv");
+  arg_opt(&A, "--axis", R->axis);
+  args_add(&A, "-o", "polar-fit.tsv", NULL);
   args_files(R, &A);
   int rc = run(R, NULL, A.a);
   table pf = { 0 };
@@ -1245,15 +1221,10 @@ section_polar(report *R, int have_polar)
              "granum polar fit, one row per snapshot and "
              "method (the method column names it)");
   /* the rose of the last snapshot, with the density of the moment estimate */
-  args_granum(R, &A, "polar");
-  arg(&A, "rose");
+  args_cmd(R, &A, "polar", "rose", NULL);
   args_input(R, &A);
-  if (R->axis) {
-    arg(&A, "--axis");
-    arg(&A, R->axis);
-  }
-  arg(&A, "-o");
-  arg(&A, "polar-rose.tsv");
+  arg_opt(&A, "--axis", R->axis);
+  args_add(&A, "-o", "polar-rose.tsv", NULL);
   args_files(R, &A);
   table rose = { 0 };
   in_dir(R, path, sizeof path, "polar-rose.tsv");
@@ -1314,12 +1285,8 @@ section_polar(report *R, int have_polar)
       cli_format_double(b4, sizeof b4, isfinite(e4) ? e4 : 0);
       cli_format_double(b6, sizeof b6, isfinite(e6) ? e6 : 0);
       snprintf(leg, sizeof leg, "%s,%s,%s", b2, b4, b6);
-      args_granum(R, &A, "moduli");
-      arg(&A, "stiffness");
-      arg(&A, "--legendre");
-      arg(&A, leg);
-      arg(&A, "-o");
-      arg(&A, "stiffness.tsv");
+      args_cmd(R, &A, "moduli", "stiffness", "--legendre", leg, "-o",
+               "stiffness.tsv", NULL);
       table sf = { 0 };
       in_dir(R, path, sizeof path, "stiffness.tsv");
       if (run(R, NULL, A.a) == 0 && table_load(path, &sf) == 0
@@ -1365,11 +1332,9 @@ section_pdf(report *R, int have_polar)
     return;
   }
   args A;
-  args_granum(R, &A, "polar");
-  arg(&A, "pdf");
+  args_cmd(R, &A, "polar", "pdf", NULL);
   args_input(R, &A);
-  arg(&A, "-o");
-  arg(&A, "pdf.tsv");
+  args_add(&A, "-o", "pdf.tsv", NULL);
   args_files(R, &A);
   int rc = run(R, NULL, A.a);
   table t = { 0 };
@@ -1529,19 +1494,9 @@ section_model(report *R, const table *st, double w)
            strcmp(R->theory, "none") ? R->theory : "kumar2014:dev");
   cli_format_double(wbuf, sizeof wbuf, w);
   args A;
-  args_granum(R, &A, "model");
-  arg(&A, "--compare");
-  arg(&A, "model-path.tsv");
-  arg(&A, "--skip-unjammed");
-  arg(&A, "--w");
-  arg(&A, wbuf);
-  arg(&A, "--state-params");
-  arg(&A, pset);
-  arg(&A, "--interp");
-  arg(&A, "--deviation");
-  arg(&A, "model-deviation.tsv");
-  arg(&A, "-o");
-  arg(&A, "model.tsv");
+  args_cmd(R, &A, "model", "--compare", "model-path.tsv", "--skip-unjammed",
+           "--w", wbuf, "--state-params", pset, "--interp", "--deviation",
+           "model-deviation.tsv", "-o", "model.tsv", NULL);
   int rc = run(R, NULL, A.a);
   table m = { 0 }, d = { 0 };
   char path[PATH_MAX], path2[PATH_MAX];
@@ -2076,20 +2031,10 @@ main_report(int argc, char **argv)
     args A;
     args_granum(&R, &A, "state");
     args_input(&R, &A);
-    if (R.mu) {
-      arg(&A, "--mu");
-      arg(&A, R.mu);
-    }
-    if (R.k) {
-      arg(&A, "--k");
-      arg(&A, R.k);
-    }
-    if (R.axis) {
-      arg(&A, "--axis");
-      arg(&A, R.axis);
-    }
-    arg(&A, "-o");
-    arg(&A, "state.tsv");
+    arg_opt(&A, "--mu", R.mu);
+    arg_opt(&A, "--k", R.k);
+    arg_opt(&A, "--axis", R.axis);
+    args_add(&A, "-o", "state.tsv", NULL);
     args_files(&R, &A);
     int rc = run(&R, NULL, A.a);
     if (rc != 0) {
@@ -2129,12 +2074,9 @@ main_report(int argc, char **argv)
   if (!R.from_state) {
     progress(&R, "poly");
     args A;
-    args_granum(&R, &A, "poly");
-    arg(&A, "--dump");
-    arg(&A, R.files[0]);
+    args_cmd(&R, &A, "poly", "--dump", R.files[0], NULL);
     args_input(&R, &A);
-    arg(&A, "-o");
-    arg(&A, "poly.tsv");
+    args_add(&A, "-o", "poly.tsv", NULL);
     in_dir(&R, path, sizeof path, "poly.tsv");
     poly_ok = run(&R, NULL, A.a) == 0 && table_load(path, &poly) == 0
               && poly.nrows > 0;
