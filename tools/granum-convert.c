@@ -35,6 +35,8 @@ usage(void)
          "or\n"
          "                         .hdf5, else native]\n"
          "  -v, --verbose          a summary line on stderr at the end\n"
+         "      --progress         a progress line on stderr [when a "
+         "terminal]\n"
          "  -h, --help             print this help and exit\n"
          "  -V, --version          print the version and exit\n"
          "Input:\n");
@@ -92,11 +94,13 @@ main_convert(int argc, char **argv)
   convert_opts o;
   memset(&o, 0, sizeof o);
   cli_loop_init(&o.loop);
+  o.loop.progress = CLI_PROGRESS_AUTO; /* --progress: always */
   o.to = GN_IO_FORMAT_AUTO;
   static const struct option longopts[]
       = { { "output", required_argument, NULL, 'o' },
           { "to", required_argument, NULL, 't' },
           { "verbose", no_argument, NULL, 'v' },
+          { "progress", no_argument, NULL, 'P' },
           { "help", no_argument, NULL, 'h' },
           { "version", no_argument, NULL, 'V' },
           CLI_INPUT_LONGOPTS,
@@ -121,6 +125,9 @@ main_convert(int argc, char **argv)
       break;
     case 'v':
       o.verbose = 1;
+      break;
+    case 'P':
+      o.loop.progress = 1;
       break;
     case 'h':
       return usage();

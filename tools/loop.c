@@ -251,7 +251,10 @@ cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files)
 typedef struct {
   const cli_ctx *c;
   int on;
-  double last; /* time of the last report; 0 = none yet */
+  double start; /* when the reading began */
+  double last;  /* time of the last report; 0 = none yet */
+  int nfiles;   /* the files of the run, for the overall fraction */
+  int width;    /* of the last line printed, to blank what it leaves */
 } progress;
 
 static double
@@ -262,17 +265,39 @@ now(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* "\rgranum CMD: 42% read, 3.1 s left, 12 snapshots, step 1200" at most
+ * every 0.5 s: the fraction of the input read (files of known size: the
+ * bytes of the files before plus the fraction of this one, each file
+ * weighing the same) and the time left at the rate so far; for a pipe the
+ * snapshots and the step only. */
 static void
-progress_step(progress *p, long nsnap, long step)
+progress_step(progress *p, const gn_io_reader *rd, int file, long nsnap,
+              long step)
 {
   if (!p->on)
     return;
   double t = now();
-  if (t - p->last >= 0.5) {
-    fprintf(stderr, "\rgranum %s: %ld snapshots, step %ld", p->c->cmd, nsnap,
-            step);
-    p->last = t;
+  if (t - p->last < 0.5)
+    return;
+  p->last = t;
+  double f;
+  char line[160];
+  int n;
+  if (gn_io_reader_progress(rd, &f) == GN_OK) {
+    double all = ((double)file + f) / (double)(p->nfiles ? p->nfiles : 1);
+    double left = all > 0 ? (t - p->start) * (1 - all) / all : -1;
+    char eta[48] = "";
+    if (left >= 0 && all > 0.005)
+      snprintf(eta, sizeof eta, ", %.*f s left", left < 10 ? 1 : 0, left);
+    n = snprintf(line, sizeof line,
+                 "granum %s: %.0f%% read%s, %ld snapshots, step %ld", p->c->cmd,
+                 100 * all, eta, nsnap, step);
+  } else {
+    n = snprintf(line, sizeof line, "granum %s: %ld snapshots, step %ld",
+                 p->c->cmd, nsnap, step);
   }
+  fprintf(stderr, "\r%s%*s", line, p->width > n ? p->width - n : 0, "");
+  p->width = n;
 }
 
 /* Read one file to its end (or to the first error or stop): a status. */
@@ -299,7 +324,7 @@ one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
     }
     L->nsnap++;
     pos->file_index++;
-    progress_step(pg, L->nsnap, s->step);
+    progress_step(pg, rd, pos->file, L->nsnap, s->step);
     if (rc == CLI_LOOP_STOP)
       break;
   }
@@ -325,6 +350,9 @@ cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
   progress pg = { c,
                   L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
                                                    : L->progress != 0,
+                  now(),
+                  0,
+                  L->nfiles,
                   0 };
   gn_snapshot s;
   gn_snapshot_init(&s);
@@ -349,7 +377,8 @@ cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
   gn_snapshot_free(&s);
   if (rc >= 0) { /* GN_OK, GN_EOF or CLI_LOOP_STOP */
     if (pg.on && pg.last > 0)
-      fprintf(stderr, "\rgranum %s: %ld snapshots, done\n", c->cmd, L->nsnap);
+      fprintf(stderr, "\rgranum %s: %ld snapshots, done%*s\n", c->cmd, L->nsnap,
+              pg.width > 20 ? pg.width - 20 : 0, "");
     return CLI_EXIT_OK;
   }
   if (pg.on && pg.last > 0)

@@ -93,6 +93,11 @@ int gn_io_reader_open(gn_io_reader **r, const gn_io_reader_opts *o,
  * at all is an error (GN_EFORMAT), not GN_EOF.  After an error, s is empty
  * and every later call returns the same error. */
 int gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e);
+/* How much of the input has been read, as a fraction in [0, 1] into *f
+ * (text formats: the bytes of the files read, compressed or not; HDF5: the
+ * snapshots): GN_OK, or GN_ENOTSUP when it cannot be known (stdin, a pipe).
+ * For progress lines. */
+int gn_io_reader_progress(const gn_io_reader *r, double *f);
 /* The contact listings dropped so far as repeats of a pair (dedup = 1). */
 size_t gn_io_reader_merged(const gn_io_reader *r);
 void gn_io_reader_close(gn_io_reader **r);

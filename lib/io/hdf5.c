@@ -784,6 +784,17 @@ superblock_check(h5r *r)
   return NULL;
 }
 
+/* The snapshots read of those the file says it has. */
+static int
+hdf5_progress(void *st, double *f)
+{
+  const h5r *r = st;
+  if (r->nsnap <= 0)
+    return -1;
+  *f = (double)r->next / (double)r->nsnap;
+  return 0;
+}
+
 int
 gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
 {
@@ -861,5 +872,6 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   rd->next = hdf5_next;
   rd->close = hdf5_rclose;
   rd->locate = hdf5_locate;
+  rd->progress = hdf5_progress;
   return GN_OK;
 }

@@ -453,6 +453,19 @@ gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   return rc;
 }
 
+int
+gn_io_reader_progress(const gn_io_reader *r, double *f)
+{
+  *f = 0;
+  if (!r || !r->progress || r->progress(r->state, f) != 0)
+    return GN_ENOTSUP;
+  if (!(*f >= 0))
+    *f = 0;
+  if (*f > 1)
+    *f = 1;
+  return GN_OK;
+}
+
 size_t
 gn_io_reader_merged(const gn_io_reader *r)
 {

@@ -42,6 +42,9 @@ struct gn_io_reader {
   /* where object k (GNI_LOC_PARTICLE, GNI_LOC_CONTACT: index into the
    * snapshot just read; GNI_LOC_SNAPSHOT: k unused) was read */
   void (*locate)(void *state, int what, size_t k, gni_io_loc *loc);
+  /* the fraction of the input read, into *f: 0, or -1 when unknown (a
+   * pipe); NULL: unknown */
+  int (*progress)(void *state, double *f);
   /* the dispatcher's: options, sticky error, counts, validation memory */
   int dedup;
   int status;

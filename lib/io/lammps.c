@@ -1479,6 +1479,27 @@ lammps_next(void *st, gn_snapshot *s, gn_errctx *e)
   return read_contacts(L, s, e);
 }
 
+/* Both dumps, every piece: the bytes read of all their files. */
+static int
+lammps_progress(void *st, double *f)
+{
+  lammps_state *L = st;
+  double done = 0, total = 0;
+  const dstream *ds[2] = { &L->atoms, &L->contacts };
+  for (int q = 0; q < 2; q++)
+    for (size_t k = 0; k < ds[q]->npiece; k++) {
+      double d, t;
+      if (gni_text_bytes(ds[q]->piece[k], &d, &t) != 0)
+        return -1;
+      done += d;
+      total += t;
+    }
+  if (!(total > 0))
+    return -1;
+  *f = done / total;
+  return 0;
+}
+
 static int
 open_common(gn_io_reader *r, const gn_io_reader_opts *o,
             const char *default_preset, gn_errctx *e)
@@ -1528,6 +1549,7 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
   r->next = lammps_next;
   r->close = lammps_close;
   r->locate = lammps_locate;
+  r->progress = lammps_progress;
   return GN_OK;
 }
 

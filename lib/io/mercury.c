@@ -390,6 +390,18 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
   return GN_OK;
 }
 
+static int
+mercury_progress(void *st, double *f)
+{
+  mercury_state *M = st;
+  double d1, t1, d2, t2;
+  if (gni_text_bytes(M->data, &d1, &t1) != 0
+      || gni_text_bytes(M->fstat, &d2, &t2) != 0)
+    return -1;
+  *f = (d1 + d2) / (t1 + t2);
+  return 0;
+}
+
 int
 gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
 {
@@ -412,5 +424,6 @@ gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
   r->next = mercury_next;
   r->close = mercury_close;
   r->locate = mercury_locate;
+  r->progress = mercury_progress;
   return GN_OK;
 }

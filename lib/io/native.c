@@ -852,6 +852,17 @@ native_locate(void *state, int what, size_t k, gni_io_loc *loc)
     loc->line = r->snap_line;
 }
 
+static int
+native_progress(void *st, double *f)
+{
+  native_reader *r = st;
+  double done, total;
+  if (gni_text_bytes(r->t, &done, &total) != 0)
+    return -1;
+  *f = done / total;
+  return 0;
+}
+
 int
 gni_io_native_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
 {
@@ -876,6 +887,7 @@ gni_io_native_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   rd->next = native_next;
   rd->close = native_close;
   rd->locate = native_locate;
+  rd->progress = native_progress;
   return GN_OK;
 }
 

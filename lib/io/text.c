@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <zlib.h>
@@ -26,6 +27,7 @@ struct gni_text {
   char *last; /* the last line handed out, for gni_text_unget */
   size_t last_len;
   int pushed;
+  off_t size; /* bytes of a regular file (0: a pipe, unknown) */
   char path[256];
 };
 
@@ -53,6 +55,9 @@ gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
     return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s",
                         err ? GNI_STRERROR(err) : "out of memory");
   }
+  struct stat st;
+  if (strcmp(path, "-") != 0 && stat(path, &st) == 0 && S_ISREG(st.st_mode))
+    t->size = st.st_size;
   gzbuffer(t->gz, 1 << 18);
   t->cap = TEXT_BUF0;
   t->buf = malloc(t->cap);
@@ -223,6 +228,17 @@ gni_text_peek(gni_text *t, size_t want, const char **data, size_t *len,
   *data = t->buf + t->start;
   *len = t->end - t->start < want ? t->end - t->start : want;
   return GN_OK;
+}
+
+int
+gni_text_bytes(gni_text *t, double *done, double *total)
+{
+  if (t->size <= 0)
+    return -1;
+  z_off_t at = gzoffset(t->gz); /* of the file, compressed or not */
+  *done = at < 0 ? 0 : (double)at;
+  *total = (double)t->size;
+  return 0;
 }
 
 int

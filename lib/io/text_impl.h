@@ -56,6 +56,10 @@ int gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e);
  * NUL-terminated).  GN_OK or GN_EIO / GN_ENOMEM with e filled. */
 int gni_text_peek(gni_text *t, size_t want, const char **data, size_t *len,
                   gn_errctx *e);
+/* How far into a regular file the reading is: the bytes of the file read
+ * so far (compressed, for a gzip'ed one; buffered ahead included) and its
+ * size; -1 for a pipe or stdin. */
+int gni_text_bytes(gni_text *t, double *done, double *total);
 /* 1 when the input is gzip'ed (after a peek or a line). */
 int gni_text_compressed(gni_text *t);
 /* Push the last line back: the next gni_text_line returns it again. */

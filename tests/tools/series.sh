@@ -63,4 +63,19 @@ done
 run "$GRANUM" state --only step --no-header "$TMPD/n.*.dump"
 [ "$(tr '\n' ' ' < "$TMPD/out")" = "0 50 100 " ]; ok $? "native files by a quoted wildcard: in step order ($(tr '\n' ' ' < "$TMPD/out"))"
 
+# --progress: the fraction read and the time left (the first report comes
+# at the first snapshot, then at most twice a second): after the first of 5
+# one-snapshot files, 20 %; the last line says done
+run "$GRANUM" state --progress --preset lammps-hooke --only step --contacts "$d/series-pairs.*.dump.gz" "$d/series-atoms.*.dump.gz"
+tr '\r' '\n' < "$TMPD/err" | grep . > "$TMPD/prog"
+head -1 "$TMPD/prog" | grep -q '^granum state: 20% read, [0-9.]* s left, 1 snapshots, step 0 *$' \
+  && tail -1 "$TMPD/prog" | grep -q '^granum state: 5 snapshots, done *$'
+ok $? "state --progress: 20% read, time left, then done ($(head -1 "$TMPD/prog"))"
+run "$GRANUM" convert --progress "$TMPD/all.txt" -o "$TMPD/all.h5"
+tail -1 "$(printf '%s' "$TMPD/err")" | tr '\r' '\n' | grep -q 'granum convert: 5 snapshots, done'; ok $? "convert --progress ends with done"
+run "$GRANUM" state --progress --only step "$TMPD/all.h5"
+tr '\r' '\n' < "$TMPD/err" | grep -q '^granum state: 20% read, .*1 snapshots, step 0'; ok $? "HDF5: the fraction of the snapshots (20% after 1 of 5)"
+run sh -c "'$GRANUM' state --progress --only step < '$TMPD/all.txt'"
+tr '\r' '\n' < "$TMPD/err" | grep . | head -1 | grep -q '^granum state: 1 snapshots, step 0 *$'; ok $? "stdin: no fraction, the snapshots and the step"
+
 done_testing
