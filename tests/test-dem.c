@@ -1456,6 +1456,144 @@ test_servo(void)
   gn_dem_free(&d);
 }
 
+/* Haff's law: a homogeneous cooling granular gas of smooth inelastic
+ * spheres (restitution e, no background damping, mu = 0) cools as
+ *   T(t) = T0/(1 + t/tau)^2,   1/tau = (1 - e^2) omega_E(T0)/6,
+ *   omega_E = 4 sqrt(pi) n sigma^2 chi sqrt(T/m)
+ * (P. K. Haff, J. Fluid Mech. 134, 401 (1983); N. V. Brilliantov and
+ * T. Poeschel, Kinetic Theory of Granular Gases (OUP 2004) ch. 6:
+ * dT/dt = -(1 - e^2) omega_E T/3 for a Maxwellian, derived again here
+ * from the loss (m/4)(1 - e^2)(g.n)^2 per collision and <g^3> = (32/
+ * sqrt(pi)) (T/m)^(3/2); the luding slides' mean-field E/E0 = (1 + alpha
+ * (1 - r^2) v0 t)^-2 with alpha written out): T = m <v^2>/3, n = N/V,
+ * sigma the diameter, omega_E the Enskog collision frequency per particle,
+ * chi = (1 - nu/2)/(1 - nu)^3 the Carnahan-Starling contact value.
+ * Equivalently E^(-1/2) grows linearly in t at the rate
+ *   b = (1 - e^2) (2/3) sqrt(pi) n sigma^2 chi sqrt(2/(3 N m)),
+ * whatever T0 -- the quantity tested (a line fitted to the run, its slope
+ * against b, its residuals).
+ * Where it holds: a dilute gas (nu = 0.05, chi = 1.14), hard (instant)
+ * collisions, homogeneous (before clustering; here to t = tau, T/T0 =
+ * 1/4), the Sonine correction (1 + 3 a2/16), a2 = -0.013 at e = 0.8,
+ * neglected (0.2 %).  The linear dashpot (not clipped) gives every impact
+ * the same e, as the theory assumes.  Soft contacts dissipate less (the
+ * luding slides' I -> I exp(-c t_c/t_n)): measured with 2000 spheres to
+ * t = 2 tau, the slope was 5.1 % low at t_c omega_E = 0.039 and 2.2 % low
+ * at 0.015, going to 0 with t_c omega_E; this run starts at 0.016 (1000
+ * spheres; seeds 11, 12, 13 gave 4.6, 3.6, 2.0 % low; another build's
+ * rounding is another realisation), hence the tolerance of 8 % (chi
+ * left out would be 14 % off, 1 - e for 1 - e^2 80 %) and the one-sided
+ * check.  E is the kinetic plus
+ * elastic energy (the energy held in springs during contacts is kinetic
+ * energy of hard spheres); the comparison starts after 5 collisions per
+ * particle (the gas starts on a lattice). */
+typedef struct {
+  double t[400], E[400];
+  int n;
+} haff_probe;
+
+static int
+haff_cb(gn_dem *d, void *user)
+{
+  haff_probe *q = user;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  if (q->n < 400) {
+    q->t[q->n] = o.time;
+    q->E[q->n] = o.ekin + o.epot;
+    q->n++;
+  }
+  return 0;
+}
+
+static void
+test_haff(void)
+{
+  const size_t N = 1000;
+  const double e = 0.8, nu = 0.05, r = 1, sigma = 2 * r, rho = 2000;
+  double *rad = malloc(N * sizeof *rad);
+  for (size_t k = 0; k < N; k++)
+    rad[k] = r;
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.density = rho;
+  double m = rho * 4.0 / 3.0 * M_PI * r * r * r;
+  gn_dem_viscosity_for_restitution(p.kn, 0.5 * m, e, &p.gn);
+  p.gb = 0;
+  p.mu = 0;
+  double chi = (1 - nu / 2) / pow(1 - nu, 3);
+  /* omega_E = (24 nu chi/(sqrt(pi) sigma)) sqrt(T/m): t_c omega_E = 0.05
+   * at the start */
+  double tc;
+  gn_dem_contact_time(&p, 0.5 * m, 0.5 * r, &tc);
+  double tcw = 0.02;
+  double vrms = tcw / tc / (24 * nu * chi / (sqrt(M_PI) * sigma));
+  gn_dem_gas g = { N, 0, 1, rad, nu, vrms, 11 };
+  gn_dem *d;
+  gn_errctx er;
+  int rc = gn_dem_create_gas(&d, &p, &g, &er);
+  free(rad);
+  if (!tap_ok(rc == GN_OK, "Haff: gas (%s)", rc ? er.msg : "ok"))
+    return;
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  double n = (double)N / o.volume;
+  double omega0 = 4 * sqrt(M_PI) * n * sigma * sigma * chi * vrms;
+  /* 5 collisions per particle first */
+  gn_dem_stage warm = { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, 5 / omega0 };
+  gn_dem_run(d, &warm, 0, NULL, NULL, &er);
+  gn_dem_observe(d, &o);
+  double t1 = o.time, E1 = o.ekin + o.epot, T1 = 2 * E1 / (3.0 * N);
+  double om1 = 4 * sqrt(M_PI) * n * sigma * sigma * chi * sqrt(T1 / m);
+  double tau = 6 / ((1 - e * e) * om1);
+  haff_probe q;
+  q.n = 0;
+  gn_dem_stage run = { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, tau };
+  long steps = (long)ceil(tau / o.dt);
+  rc = gn_dem_run(d, &run, steps / 40, haff_cb, &q, &er);
+  tap_ok(rc == GN_OK && q.n >= 40, "Haff: %ld steps, %d samples (%s)", steps,
+         q.n, rc ? er.msg : "ok");
+  /* Haff's law is E^(-1/2) linear in t with the slope
+   *   b = (1 - e^2) (2/3) sqrt(pi) n sigma^2 chi sqrt(2/(3 N m))
+   * (T/E = 2/(3N)), whatever T1: a least-squares line through the
+   * samples (intercept free), its slope against b and its residuals */
+  double b = (1 - e * e) * (2.0 / 3.0) * sqrt(M_PI) * n * sigma * sigma * chi
+             * sqrt(2.0 / (3.0 * (double)N * m));
+  double st = 0, sy = 0, stt = 0, sty = 0;
+  for (int k = 0; k < q.n; k++) {
+    double t = q.t[k] - t1, y = 1 / sqrt(q.E[k]);
+    st += t;
+    sy += y;
+    stt += t * t;
+    sty += t * y;
+  }
+  double K = q.n;
+  double bfit = (K * sty - st * sy) / (K * stt - st * st);
+  double afit = (sy - bfit * st) / K;
+  double maxres = 0;
+  for (int k = 0; k < q.n; k++) {
+    double t = q.t[k] - t1, ref = 1 / pow(afit + bfit * t, 2);
+    double dev = fabs(q.E[k] / ref - 1);
+    maxres = isnan(dev) ? INFINITY : fmax(dev, maxres);
+  }
+  tap_diag("Haff: e %.2g, nu %.2g, N %zu, t_c omega_E %.3g at t1, tau %.6g; "
+           "slope of E^-1/2: %.6g, theory %.6g (ratio %.4f); T(end)/T1 "
+           "%.4f; largest |E/E_fit - 1| %.3g",
+           e, nu, N, tc * om1, tau, bfit, b, bfit / b, q.E[q.n - 1] / E1,
+           maxres);
+  tap_near(bfit, b, 0.08, 0,
+           "Haff: cooling rate d(E^-1/2)/dt = kinetic theory's within 8 "
+           "percent");
+  tap_ok(bfit < b * 1.005,
+         "Haff: not faster than the hard-sphere theory (soft contacts "
+         "dissipate less, I exp(-c t_c/t_n) of the luding slides)");
+  tap_ok(maxres < 0.02,
+         "Haff: E(t) = E0/(1 + t/tau)^2 fits the run within 2 percent "
+         "(%.3g)",
+         maxres);
+  gn_dem_free(&d);
+}
+
 int
 main(void)
 {
@@ -1483,5 +1621,6 @@ main(void)
   test_control_strain();
   test_deviatoric();
   test_servo();
+  test_haff();
   return tap_done();
 }
