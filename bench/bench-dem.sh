@@ -75,7 +75,8 @@ dtb=$(awk -v r="$rmin" -v rho=$rho 'BEGIN { pi = atan2(0, -1); m = 0.5 * rho * 4
 skin=$(awk -v r="$rmin" 'BEGIN { printf "%.17g", 0.2 / r }')
 grun() { # grun R STEPS [extra]: CPU seconds of granum on scene R
   r=$1 s=$2; shift 2
-  cpu "$GRANUM" dem -i "$W/s$r.dump" --lammps --damping mass --protocol gas --steps $s --every $s \
+  e=$s; [ "$e" -gt 0 ] || e=1 # --every >= 1 (0 steps: the start-up alone)
+  cpu "$GRANUM" dem -i "$W/s$r.dump" --lammps --damping mass --protocol gas --steps $s --every $e \
     --dt "$dtb" --kn 1e5 --kt "$kt" --gn 2 --gt 1 --mu 0.5 --gb 0 --density $rho --skin "$skin" \
     --max-overlap 0 --log /dev/null "$@"
 }
@@ -116,29 +117,39 @@ for rs in $sizes; do
 done
 cat "$speed"
 
-# 2. scaling: granum's cost per particle-step against N on the same
-# packing (R^3 replicas, particles in random order), with the particles
-# re-sorted along the Z curve (default) and in their given order
-# (--no-sort); start-up subtracted (a run of 0 steps).  One run each.
+# 2. scaling: granum's cost per particle-step against N, N = 1000 (its
+# own packing, prepared as the scene's) and the scene replicated R^3
+# times (9261, 74088, 250047; 1157625 with BENCH_DEM_BIG=1), particles in
+# random order, with the particles re-sorted along the Z curve (default)
+# and in their given order (--no-sort), LAMMPS beside them; start-up
+# subtracted (a run of 0 steps).  One run each; the last column is the
+# sorted cost over its median across N (flat within 20 %: 0.8 .. 1.2).
 scal="$out/bench-dem-scaling.tsv"
-{
-  echo "# bench-dem.sh: granum's ns per particle-step against N (scene of table 1 replicated R^3 times, random initial order); $clock, a 0-step run subtracted"
-  printf 'N\tsteps\tsorted_ns_per_particle_step\tgiven_order_ns_per_particle_step\tsorted_over_N9261\n'
-} >"$scal"
-rsz="1:2000 2:250 3:80"
+"$GRANUM" dem -n 1000 -w 1.5 --rmean 1 --nu 0.70 --rate 1e-2 --gas-time 5 --relax-time 20 \
+  --mu 0.5 --max-overlap 0 --every 1000000 -o "$W/pack1k.dump" --log /dev/null
+[ -s "$W/sk.dump" ] || awk -v R=1 -v seed=7 -v rho=$rho -v dump="$W/sk.dump" -v data="$W/sk.data" -f "$SCENE" "$W/pack1k.dump"
+rsz="k:20000 1:2000 2:250 3:80"
 [ -n "$BENCH_DEM_BIG" ] && rsz="$rsz 5:20"
-base=""
+: >"$W/scal"
 for rs in $rsz; do
   R=${rs%:*} S=${rs#*:}
-  scene $R
+  [ "$R" = k ] || scene $R
   N=$(awk '/^ITEM: PARTICLES/ { print $3; exit }' "$W/s$R.dump")
   t0=$(grun $R 0); t1=$(grun $R $S)
   u0=$(grun $R 0 --no-sort); u1=$(grun $R $S --no-sort)
+  l0=nan l1=nan
+  [ -n "$LMP" ] && { l0=$(lrun $R 0); l1=$(lrun $R $S); }
   a=$(awk -v a="$t0" -v b="$t1" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
   b=$(awk -v a="$u0" -v b="$u1" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
-  [ -z "$base" ] && base=$a
-  printf '%s\t%s\t%s\t%s\t%s\n' $N $S $a $b "$(awk -v a="$a" -v b="$base" 'BEGIN { printf "%.3f", a / b }')" >>"$scal"
+  c=$(awk -v a="$l0" -v b="$l1" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
+  printf '%s\t%s\t%s\t%s\t%s\n' $N $S $a $b $c >>"$W/scal"
 done
+med=$(cut -f3 "$W/scal" | sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }')
+{
+  echo "# bench-dem.sh: ns per particle-step against N (N 1000: its own packing prepared as the scene; larger: the scene of table 1 replicated R^3 times; random initial order); $clock, a 0-step run subtracted, one run each"
+  printf 'N\tsteps\tsorted_ns_per_particle_step\tgiven_order_ns_per_particle_step\tlammps_ns_per_particle_step\tsorted_over_median\tlammps_over_granum\n'
+  awk -F'\t' -v m="$med" -v OFS='\t' '{ print $0, sprintf("%.3f", $3 / m), sprintf("%.3f", $5 / $3) }' "$W/scal"
+} >"$scal"
 cat "$scal"
 
 # accuracy against dt
