@@ -49,6 +49,8 @@ struct gn_dem {
   size_t *nb_start, nb_cap, npairs;
   uint32_t *nb_j;
   double *pfn;      /* normal force of each pair at the last evaluation */
+  int save_pairs;   /* 1: the force loop stores pfn, pft (the steps a
+                     * callback or the caller may observe; not the others) */
   double *xi, *pft; /* tangential spring and force, 3 per pair (friction) */
   /* the springs carried through a build, keyed by the new row of the
    * pair's first particle */
@@ -769,9 +771,9 @@ forces_k(gn_dem *d, double dt, const int FR, const int HZ, const int LM,
   const double E0 = AF ? d->Edot[0] : 0.0, E1 = AF ? d->Edot[1] : 0.0,
                E2 = AF ? d->Edot[2] : 0.0;
   int stretch_half = FR && !LM && dt != 0;
-  memset(f, 0, 3 * n * sizeof *f);
-  if (FR)
-    memset(tq, 0, 3 * n * sizeof *tq);
+  const int save = d->save_pairs;
+  /* f and tq were zeroed by the first half of the step (kick_drift_k),
+   * or are zero at the start (gn_dem_create) */
   size_t nc = 0, nsl = 0;
   double maxdel = 0, W0 = 0, W1 = 0, W2 = 0;
   for (size_t i = 0; i < n; i++) {
@@ -859,11 +861,14 @@ forces_k(gn_dem *d, double dt, const int FR, const int HZ, const int LM,
       f[3 * j] -= F0;
       f[3 * j + 1] -= F1;
       f[3 * j + 2] -= F2;
-      pfn[k] = fnm;
+      if (save)
+        pfn[k] = fnm;
       if (FR) {
-        pft[3 * k] = ft[0];
-        pft[3 * k + 1] = ft[1];
-        pft[3 * k + 2] = ft[2];
+        if (save) {
+          pft[3 * k] = ft[0];
+          pft[3 * k + 1] = ft[1];
+          pft[3 * k + 2] = ft[2];
+        }
         double t[3];
         gn_cross3(nv, ft, t); /* n x ft */
         ti0 -= ai * t[0];
@@ -1189,6 +1194,7 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
   memcpy(d->vp, d->v, 3 * n * sizeof *d->vp);
   if (d->friction)
     memcpy(d->omp, d->om, 3 * n * sizeof *d->omp);
+  d->save_pairs = 1;
   forces(d, 1);
   *dp = d;
   return GN_OK;
@@ -1315,8 +1321,11 @@ kick_drift_k(gn_dem *d, const double s[3], double *sum, double *v2max,
   double dt = d->dt, h = 0.5 * dt;
   double *restrict x = d->x, *restrict v = d->v, *restrict du = d->du;
   double *restrict vp = d->vp, *restrict om = d->om, *restrict omp = d->omp;
-  const double *restrict f = d->f, *restrict tq = d->tq, *restrict m = d->m,
-                         *restrict in = d->inertia;
+  /* f, tq are read (the kick) and then zeroed for the next forces: one
+   * pointer each, no restrict between the two uses */
+  const double *f = d->f, *tq = d->tq;
+  double *fz = d->f, *tz = d->tq;
+  const double *restrict m = d->m, *restrict in = d->inertia;
   const double s0 = s[0], s1 = s[1], s2 = s[2];
   double maxdu2 = 0, acc = 0, vmax = 0;
   for (size_t i = 0; i < n; i++) {
@@ -1348,6 +1357,7 @@ kick_drift_k(gn_dem *d, const double s[3], double *sum, double *v2max,
       vp[3 * i + 1] = v1 + im * ff[1];
       vp[3 * i + 2] = v2 + im * ff[2];
     }
+    fz[3 * i] = fz[3 * i + 1] = fz[3 * i + 2] = 0; /* for the forces */
     if (q > maxdu2)
       maxdu2 = q;
     if (w > vmax)
@@ -1366,6 +1376,7 @@ kick_drift_k(gn_dem *d, const double s[3], double *sum, double *v2max,
         omp[3 * i + 1] = o1 + ii * tt[1];
         omp[3 * i + 2] = o2 + ii * tt[2];
       }
+      tz[3 * i] = tz[3 * i + 1] = tz[3 * i + 2] = 0;
     }
   }
   *sum = acc;
@@ -1527,7 +1538,9 @@ int
 gn_dem_step(gn_dem *d, long nsteps, gn_errctx *e)
 {
   for (long k = 0; k < nsteps; k++) {
+    d->save_pairs = k == nsteps - 1;
     int rc = one_step(d, e);
+    d->save_pairs = 1;
     if (rc != GN_OK)
       return rc;
   }
@@ -1564,9 +1577,13 @@ gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
     nsteps = 1;
   int rc = GN_OK;
   for (long k = 1; k <= nsteps; k++) {
-    if ((rc = one_step(d, e)) != GN_OK)
+    int obs = k == nsteps || (cb && every > 0 && k % every == 0);
+    d->save_pairs = obs;
+    rc = one_step(d, e);
+    d->save_pairs = 1;
+    if (rc != GN_OK)
       break;
-    if (cb && ((every > 0 && k % every == 0) || k == nsteps)) {
+    if (cb && obs) {
       rc = cb(d, user);
       if (rc != 0)
         break;
@@ -1624,9 +1641,13 @@ gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
     nsteps = 1;
   int rc = GN_OK;
   for (long k = 1; k <= nsteps; k++) {
-    if ((rc = one_step(d, e)) != GN_OK)
+    int obs = k == nsteps || (cb && every > 0 && k % every == 0);
+    d->save_pairs = obs;
+    rc = one_step(d, e);
+    d->save_pairs = 1;
+    if (rc != GN_OK)
       break;
-    if (cb && ((every > 0 && k % every == 0) || k == nsteps)) {
+    if (cb && obs) {
       rc = cb(d, user);
       if (rc != 0)
         break;
