@@ -345,7 +345,11 @@ args_granum(const report *R, args *A, const char *cmd)
   arg(A, cmd);
 }
 
-/* Append the strings up to a NULL. */
+/* The end of an args_add/args_cmd list: a pointer, not a bare NULL that may
+ * be an int in a variadic call. */
+#define END ((const char *)NULL)
+
+/* Append the strings up to END. */
 static void
 args_add(args *A, ...)
 {
@@ -1013,7 +1017,7 @@ section_theory(report *R, const table *st, double w)
   snprintf(pset, sizeof pset, "kumar2014:%s", mode);
   args A;
   args_cmd(R, &A, "jam", "-q", "state", "-p", pset, "--interp", "--w", wbuf,
-           "--nu", range, "-o", "theory.tsv", NULL);
+           "--nu", range, "-o", "theory.tsv", END);
   int rc = run(R, NULL, A.a);
   table th = { 0 };
   char path[PATH_MAX];
@@ -1066,7 +1070,7 @@ section_theory(report *R, const table *st, double w)
   char nubuf[32];
   cli_format_double(nubuf, sizeof nubuf, table_get(st, best, "nu"));
   args_cmd(R, &A, "jam", "-q", "state", "-p", pset, "--interp", "--w", wbuf,
-           "--nu", nubuf, "-o", "theory-at-nu.tsv", NULL);
+           "--nu", nubuf, "-o", "theory-at-nu.tsv", END);
   table at = { 0 };
   in_dir(R, path, sizeof path, "theory-at-nu.tsv");
   if (run(R, NULL, A.a) == 0 && table_load(path, &at) == 0 && at.nrows == 1) {
@@ -1098,7 +1102,7 @@ section_theory(report *R, const table *st, double w)
 
   /* nu_c: Eq. 11 beside the fit of Eq. 10 to the jammed snapshots */
   args_cmd(R, &A, "jam", "-q", "nuc", "--mode", mode, "--w", wbuf, "-o",
-           "nuc.tsv", NULL);
+           "nuc.tsv", END);
   table nuc = { 0 };
   in_dir(R, path, sizeof path, "nuc.tsv");
   int nuc_ok
@@ -1112,9 +1116,9 @@ section_theory(report *R, const table *st, double w)
    * that stays near one nu), the linear law gamma_p = 0 */
   for (int attempt = 0; njam >= 4 && !fit_ok && attempt < 2; attempt++) {
     args_cmd(R, &A, "fit", "--law", "pstar", "-x", "nu", "-y", "pnd", "-z", "C",
-             NULL);
+             END);
     arg_opt(&A, "--fix", attempt == 1 ? "gamma_p=0" : NULL);
-    args_add(&A, "--params-table", "-o", "fit-pstar.tsv", "jammed.tsv", NULL);
+    args_add(&A, "--params-table", "-o", "fit-pstar.tsv", "jammed.tsv", END);
     fit_rc = run(R, NULL, A.a);
     in_dir(R, path, sizeof path, "fit-pstar.tsv");
     table_free(&fit);
@@ -1171,10 +1175,10 @@ section_polar(report *R, int have_polar)
   }
   /* the descriptors of every snapshot by the moment estimate */
   args A;
-  args_cmd(R, &A, "polar", "fit", NULL);
+  args_cmd(R, &A, "polar", "fit", END);
   args_input(R, &A);
   arg_opt(&A, "--axis", R->axis);
-  args_add(&A, "-o", "polar-fit.tsv", NULL);
+  args_add(&A, "-o", "polar-fit.tsv", END);
   args_files(R, &A);
   int rc = run(R, NULL, A.a);
   table pf = { 0 };
@@ -1221,10 +1225,10 @@ section_polar(report *R, int have_polar)
              "granum polar fit, one row per snapshot and "
              "method (the method column names it)");
   /* the rose of the last snapshot, with the density of the moment estimate */
-  args_cmd(R, &A, "polar", "rose", NULL);
+  args_cmd(R, &A, "polar", "rose", END);
   args_input(R, &A);
   arg_opt(&A, "--axis", R->axis);
-  args_add(&A, "-o", "polar-rose.tsv", NULL);
+  args_add(&A, "-o", "polar-rose.tsv", END);
   args_files(R, &A);
   table rose = { 0 };
   in_dir(R, path, sizeof path, "polar-rose.tsv");
@@ -1286,7 +1290,7 @@ section_polar(report *R, int have_polar)
       cli_format_double(b6, sizeof b6, isfinite(e6) ? e6 : 0);
       snprintf(leg, sizeof leg, "%s,%s,%s", b2, b4, b6);
       args_cmd(R, &A, "moduli", "stiffness", "--legendre", leg, "-o",
-               "stiffness.tsv", NULL);
+               "stiffness.tsv", END);
       table sf = { 0 };
       in_dir(R, path, sizeof path, "stiffness.tsv");
       if (run(R, NULL, A.a) == 0 && table_load(path, &sf) == 0
@@ -1332,9 +1336,9 @@ section_pdf(report *R, int have_polar)
     return;
   }
   args A;
-  args_cmd(R, &A, "polar", "pdf", NULL);
+  args_cmd(R, &A, "polar", "pdf", END);
   args_input(R, &A);
-  args_add(&A, "-o", "pdf.tsv", NULL);
+  args_add(&A, "-o", "pdf.tsv", END);
   args_files(R, &A);
   int rc = run(R, NULL, A.a);
   table t = { 0 };
@@ -1496,7 +1500,7 @@ section_model(report *R, const table *st, double w)
   args A;
   args_cmd(R, &A, "model", "--compare", "model-path.tsv", "--skip-unjammed",
            "--w", wbuf, "--state-params", pset, "--interp", "--deviation",
-           "model-deviation.tsv", "-o", "model.tsv", NULL);
+           "model-deviation.tsv", "-o", "model.tsv", END);
   int rc = run(R, NULL, A.a);
   table m = { 0 }, d = { 0 };
   char path[PATH_MAX], path2[PATH_MAX];
@@ -2034,7 +2038,7 @@ main_report(int argc, char **argv)
     arg_opt(&A, "--mu", R.mu);
     arg_opt(&A, "--k", R.k);
     arg_opt(&A, "--axis", R.axis);
-    args_add(&A, "-o", "state.tsv", NULL);
+    args_add(&A, "-o", "state.tsv", END);
     args_files(&R, &A);
     int rc = run(&R, NULL, A.a);
     if (rc != 0) {
@@ -2074,9 +2078,9 @@ main_report(int argc, char **argv)
   if (!R.from_state) {
     progress(&R, "poly");
     args A;
-    args_cmd(&R, &A, "poly", "--dump", R.files[0], NULL);
+    args_cmd(&R, &A, "poly", "--dump", R.files[0], END);
     args_input(&R, &A);
-    args_add(&A, "-o", "poly.tsv", NULL);
+    args_add(&A, "-o", "poly.tsv", END);
     in_dir(&R, path, sizeof path, "poly.tsv");
     poly_ok = run(&R, NULL, A.a) == 0 && table_load(path, &poly) == 0
               && poly.nrows > 0;
