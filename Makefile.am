@@ -106,7 +106,7 @@ bench: $(GN_BENCHES) tools/granum tests/granum
 	  $(SHELL) $(srcdir)/$$s bench/out || exit 1; done
 CLEANFILES = $(GN_BENCHES)
 clean-local:
-	-rm -rf bench/out demo-out
+	-rm -rf bench/out demo-out fuzz
 
 # ---- the demo: the main job on the bundled example -------------------------
 DEMO_STEPS =

@@ -161,6 +161,21 @@ main(void)
   tap_ok(rc == GN_EFORMAT, "overflowing number rejected");
   gn_table_reader_close(&r);
 
+  /* fuzz finding (tests/data/fuzz/table-empty-field): a header with an
+   * empty field between two commas has three columns, not the two
+   * non-empty words it has -- the names array was sized by the words and
+   * read past its end (ASan: heap-buffer-overflow) */
+  tu_put(in, "a,,b\n1,2,3\n");
+  rc = gn_table_reader_open(&r, in, NULL, &e);
+  tap_ok(rc == GN_OK && gn_table_reader_ncols(r) == 3
+             && strcmp(gn_table_reader_colname(r, 0), "a") == 0
+             && strcmp(gn_table_reader_colname(r, 2), "b") == 0,
+         "header 'a,,b': three columns a, '', b");
+  rc = gn_table_reader_next(r, row, &e);
+  tap_ok(rc == GN_OK && row[0] == 1 && row[1] == 2 && row[2] == 3,
+         "... and its row of three");
+  gn_table_reader_close(&r);
+
   /* 6. headerless input: columns 1, 2; the first line is data */
   tu_put(in, "# only comments\n1.5\t2.5\n3.5\t4.5\n");
   gn_table_reader_open(&r, in, NULL, &e);

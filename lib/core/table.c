@@ -377,20 +377,6 @@ parse_number(const char *s, double *v)
   return 0;
 }
 
-static size_t
-count_fields(const char *s)
-{
-  size_t n = 0;
-  int in = 0;
-  for (; *s; s++) {
-    int isep = (*s == ' ' || *s == '\t' || *s == ',');
-    if (!isep && !in)
-      n++;
-    in = !isep;
-  }
-  return n;
-}
-
 static void
 append_comment(gn_table_reader *r, const char *s)
 {
@@ -459,17 +445,20 @@ gn_table_reader_open(gn_table_reader **rp, const char *path, const char *label,
     *rp = r;
     return GN_OK;
   }
-  size_t n = count_fields(r->buf);
+  /* the fields counted as split() counts them (an empty field between two
+   * commas is one), then split into an array of that size */
+  char *copy = strdup(r->buf);
+  if (!copy) {
+    gn_table_reader_close(&r);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  size_t n = split(copy, NULL, 0);
+  strcpy(copy, r->buf);
   char **fields = malloc((n ? n : 1) * sizeof *fields);
   r->names = calloc(n ? n : 1, sizeof *r->names);
   if (!fields || !r->names) {
     free(fields);
-    gn_table_reader_close(&r);
-    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  }
-  char *copy = strdup(r->buf);
-  if (!copy) {
-    free(fields);
+    free(copy);
     gn_table_reader_close(&r);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
@@ -489,7 +478,12 @@ gn_table_reader_open(gn_table_reader **rp, const char *path, const char *label,
       snprintf(tmp, sizeof tmp, "%zu", k + 1);
       nm = tmp;
     }
-    r->names[k] = strdup(nm);
+    if (!(r->names[k] = strdup(nm))) {
+      free(copy);
+      free(fields);
+      gn_table_reader_close(&r);
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    }
   }
   free(copy);
   free(fields);

@@ -31,7 +31,15 @@ struct gni_text {
   char path[256];
 };
 
-enum { TEXT_BUF0 = 1 << 20 };
+/* The line buffer's first size and zlib's buffer; the fuzz build
+ * (tests/fuzz/run.sh) makes them small, which exercises the growth paths
+ * and saves a large allocation per execution. */
+#ifndef GNI_TEXT_BUF0
+#define GNI_TEXT_BUF0 (1 << 20)
+#endif
+#ifndef GNI_TEXT_GZBUF
+#define GNI_TEXT_GZBUF (1 << 18)
+#endif
 
 int
 gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
@@ -58,8 +66,8 @@ gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
   struct stat st;
   if (strcmp(path, "-") != 0 && stat(path, &st) == 0 && S_ISREG(st.st_mode))
     t->size = st.st_size;
-  gzbuffer(t->gz, 1 << 18);
-  t->cap = TEXT_BUF0;
+  gzbuffer(t->gz, GNI_TEXT_GZBUF);
+  t->cap = GNI_TEXT_BUF0;
   t->buf = malloc(t->cap);
   if (!t->buf) {
     gzclose(t->gz);

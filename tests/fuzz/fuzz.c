@@ -1,6 +1,10 @@
 /* fuzz.c -- libFuzzer harnesses of the dump readers (make fuzz).
  *
- * One source, one harness per build: -DGN_FUZZ_HARNESS=N picks
+ * One source: -DGN_FUZZ_HARNESS=N builds the libFuzzer harness N of the
+ * table below (tests/fuzz/run.sh, make fuzz); -DGN_FUZZ_REPLAY builds
+ * tests/fuzz-replay, which runs files through a harness named on its
+ * command line (make check: the regression cases tests/data/fuzz/NAME-*,
+ * tests/fuzz/replay.sh).  The harnesses:
  *   1 native     the native text reader on the input as it is
  *   2 gzip       the native reader on a gzip'ed file: the input itself
  *                (first byte odd) or the input compressed by zlib (even)
@@ -12,6 +16,9 @@
  *   7 roundtrip  native input -> reader -> writer (native, then HDF5) ->
  *                reader: the snapshots read back must be the ones written,
  *                bit for bit (an abort() otherwise, which libFuzzer reports)
+ *   8 table      the text table reader (gn_table.h) on the input: every
+ *                row, the column names, the comments; non-finite fields
+ *                refused when the first byte is odd
  * The readers take file names, so each input is written to a file in
  * $TMPDIR (default /dev/shm when it exists: no disk I/O per execution).
  * A crash, a sanitizer report, a leak or a hang is a finding; an error
@@ -29,10 +36,7 @@
 #include <zlib.h>
 
 #include <granum/gn_io.h>
-
-#ifndef GN_FUZZ_HARNESS
-#error "build with -DGN_FUZZ_HARNESS=1..7"
-#endif
+#include <granum/gn_table.h>
 
 static char dir[512];
 
@@ -103,7 +107,6 @@ split2(const uint8_t *p, size_t n, const char *a, const char *b)
   put(b, p + rest, n - rest);
 }
 
-#if GN_FUZZ_HARNESS == 7
 static int
 same(const void *a, const void *b, size_t bytes)
 {
@@ -204,22 +207,25 @@ roundtrip(const char *in, const char *out, gn_io_format fmt)
   gn_snapshot_free(&t);
   unlink(out);
 }
-#endif
 
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
-
-int
-LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+static void
+h_native(const uint8_t *data, size_t size)
 {
-  char a[600], b[600];
+  char a[600];
   gn_io_reader_opts o;
   gn_io_reader_opts_init(&o);
-#if GN_FUZZ_HARNESS == 1
   put(path_of("in.dump", a, sizeof a), data, size);
   o.format = GN_IO_FORMAT_NATIVE;
   o.path = a;
   drain(&o);
-#elif GN_FUZZ_HARNESS == 2
+}
+
+static void
+h_gzip(const uint8_t *data, size_t size)
+{
+  char a[600];
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
   path_of("in.dump.gz", a, sizeof a);
   if (size > 0 && (data[0] & 1)) {
     put(a, data + 1, size - 1);
@@ -235,34 +241,166 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   o.format = GN_IO_FORMAT_NATIVE;
   o.path = a;
   drain(&o);
-#elif GN_FUZZ_HARNESS == 3 || GN_FUZZ_HARNESS == 4
-  split2(data, size, path_of("atoms.dump", a, sizeof a),
-         path_of("pairs.dump", b, sizeof b));
-#if GN_FUZZ_HARNESS == 3
-  o.format = GN_IO_FORMAT_LAMMPS;
-  o.preset = "lammps-hooke";
-#else
-  o.format = GN_IO_FORMAT_LIGGGHTS;
-#endif
+}
+
+static void
+two_files(const uint8_t *data, size_t size, gn_io_format fmt,
+          const char *preset, const char *na, const char *nb)
+{
+  char a[600], b[600];
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  split2(data, size, path_of(na, a, sizeof a), path_of(nb, b, sizeof b));
+  o.format = fmt;
+  o.preset = preset;
   o.path = a;
   o.path2 = b;
   drain(&o);
-#elif GN_FUZZ_HARNESS == 5
-  split2(data, size, path_of("m.data", a, sizeof a),
-         path_of("m.fstat", b, sizeof b));
-  o.format = GN_IO_FORMAT_MERCURY;
-  o.path = a;
-  o.path2 = b;
-  drain(&o);
-#elif GN_FUZZ_HARNESS == 6
+}
+
+static void
+h_lammps(const uint8_t *data, size_t size)
+{
+  two_files(data, size, GN_IO_FORMAT_LAMMPS, "lammps-hooke", "atoms.dump",
+            "pairs.dump");
+}
+
+static void
+h_liggghts(const uint8_t *data, size_t size)
+{
+  two_files(data, size, GN_IO_FORMAT_LIGGGHTS, NULL, "atoms.dump",
+            "pairs.dump");
+}
+
+static void
+h_mercury(const uint8_t *data, size_t size)
+{
+  two_files(data, size, GN_IO_FORMAT_MERCURY, NULL, "m.data", "m.fstat");
+}
+
+static void
+h_hdf5(const uint8_t *data, size_t size)
+{
+  char a[600];
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
   put(path_of("in.h5", a, sizeof a), data, size);
   o.format = GN_IO_FORMAT_HDF5;
   o.path = a;
   drain(&o);
-#elif GN_FUZZ_HARNESS == 7
+}
+
+static void
+h_roundtrip(const uint8_t *data, size_t size)
+{
+  char a[600], b[600];
   put(path_of("in.dump", a, sizeof a), data, size);
   roundtrip(a, path_of("out.dump", b, sizeof b), GN_IO_FORMAT_NATIVE);
   roundtrip(a, path_of("out.h5", b, sizeof b), GN_IO_FORMAT_HDF5);
-#endif
+}
+
+static void
+h_table(const uint8_t *data, size_t size)
+{
+  char a[600];
+  put(path_of("in.tsv", a, sizeof a), data, size);
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_table_reader *t;
+  if (gn_table_reader_open(&t, a, NULL, &e) != GN_OK)
+    return;
+  gn_table_reader_allow_nonfinite(t, !(size > 0 && (data[0] & 1)));
+  size_t nc = gn_table_reader_ncols(t);
+  for (size_t k = 0; k < nc; k++) {
+    const char *name = gn_table_reader_colname(t, k);
+    if (!name || gn_table_reader_find(t, name) < 0)
+      abort(); /* every column has a name that finds it */
+  }
+  (void)gn_table_reader_find(t, "x");
+  (void)gn_table_reader_comments(t);
+  double *row = malloc((nc ? nc : 1) * sizeof *row);
+  if (!row)
+    abort();
+  long rows = 0;
+  while (rows < 100000 && gn_table_reader_next(t, row, &e) == GN_OK) {
+    if (!(gn_table_reader_line(t) > gn_table_reader_names_line(t)))
+      abort();
+    rows++;
+  }
+  free(row);
+  gn_table_reader_close(&t);
+}
+
+typedef void (*harness_fn)(const uint8_t *, size_t);
+static const struct {
+  const char *name;
+  harness_fn fn;
+} harnesses[] = { { "native", h_native },       { "gzip", h_gzip },
+                  { "lammps", h_lammps },       { "liggghts", h_liggghts },
+                  { "mercury", h_mercury },     { "hdf5", h_hdf5 },
+                  { "roundtrip", h_roundtrip }, { "table", h_table } };
+
+#ifdef GN_FUZZ_REPLAY
+/* fuzz-replay NAME FILE...: each file through harness NAME once (make
+ * check, tests/fuzz/replay.sh); prints "ok FILE" after each. */
+int
+main(int argc, char **argv)
+{
+  if (argc < 2) {
+    fprintf(stderr, "usage: fuzz-replay NAME FILE...\n");
+    return 2;
+  }
+  harness_fn fn = NULL;
+  for (size_t k = 0; k < sizeof harnesses / sizeof *harnesses; k++)
+    if (strcmp(harnesses[k].name, argv[1]) == 0)
+      fn = harnesses[k].fn;
+  if (!fn) {
+    fprintf(stderr, "fuzz-replay: unknown harness %s\n", argv[1]);
+    return 2;
+  }
+  for (int k = 2; k < argc; k++) {
+    FILE *f = fopen(argv[k], "rb");
+    if (!f) {
+      fprintf(stderr, "fuzz-replay: cannot open %s\n", argv[k]);
+      return 2;
+    }
+    uint8_t *buf = NULL;
+    size_t n = 0, cap = 0, got;
+    do {
+      if (n == cap) {
+        cap = cap ? 2 * cap : 65536;
+        uint8_t *p = realloc(buf, cap);
+        if (!p)
+          abort();
+        buf = p;
+      }
+      got = fread(buf + n, 1, cap - n, f);
+      n += got;
+    } while (got > 0);
+    fclose(f);
+    fn(buf, n);
+    free(buf);
+    printf("ok %s\n", argv[k]);
+  }
+  static const char *names[]
+      = { "in.dump", "in.dump.gz", "atoms.dump", "pairs.dump", "m.data",
+          "m.fstat", "in.h5",      "out.dump",   "out.h5",     "in.tsv" };
+  char path[600];
+  for (size_t k = 0; k < sizeof names / sizeof *names; k++)
+    unlink(path_of(names[k], path, sizeof path));
+  rmdir(tmpdir());
   return 0;
 }
+#else
+#ifndef GN_FUZZ_HARNESS
+#error "build with -DGN_FUZZ_HARNESS=1..8 (or -DGN_FUZZ_REPLAY)"
+#endif
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int
+LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+  harnesses[GN_FUZZ_HARNESS - 1].fn(data, size);
+  return 0;
+}
+#endif

@@ -1,50 +1,84 @@
 #!/bin/sh
-# tests/fuzz/run.sh -- build the libFuzzer harnesses of tests/fuzz/fuzz.c and run each
-# for a bounded time (make fuzz; .ci/run).
+# tests/fuzz/run.sh -- build the libFuzzer harnesses of tests/fuzz/fuzz.c and
+# run each for a bounded time (make fuzz; .ci/run).
 #
 #   tests/fuzz/run.sh SRCDIR BUILDDIR SECONDS [HARNESS...]
 #
-# Needs clang with libFuzzer (Debian: clang, libclang-rt-14-dev); without
-# it, says so and exits 0 (77 with FUZZ_REQUIRE=1).  Each harness is built
-# with -fsanitize=fuzzer,address,undefined from the library's io sources
-# (separately from the normal build) into BUILDDIR/fuzz/, seeded from
-# tests/data (a corpus kept in BUILDDIR/fuzz/corpus-NAME grows over runs),
-# and run for SECONDS (-max_total_time) under `nice -n 19`.  A crash leaves
-# BUILDDIR/fuzz/crash-NAME-* and makes the script exit 1.  Prints for each
-# harness the executions, the time and the executions per second.
-# Environment: FUZZ_CC (clang), FUZZ_CFLAGS, FUZZ_LIBS (the HDF5 and zlib
-# flags of configure), FUZZ_JOBS (harnesses at once, 1).
-# NOT YET WIRED: neither make nor .ci/run builds or runs these harnesses,
-# and they have not been built yet (issue 9 stands open on it).
+# Harnesses: native gzip lammps liggghts mercury hdf5 table roundtrip (all
+# by default).  Needs clang with libFuzzer (Debian: clang, libclang-rt-14-dev);
+# without it, says so and exits 0 (77 with FUZZ_REQUIRE=1).  The library
+# sources the readers need are compiled once with
+# -fsanitize=fuzzer-no-link,address,undefined into BUILDDIR/fuzz/obj (again
+# only when a source under lib/ changed), each harness is linked with
+# -fsanitize=fuzzer,address,undefined into BUILDDIR/fuzz/fuzz-NAME, seeded
+# from tests/data and the regression cases tests/data/fuzz/NAME-* (the
+# corpus BUILDDIR/fuzz/corpus-NAME grows over runs), and run for SECONDS
+# (-max_total_time) under `nice -n 19`, one harness at a time.  A crash, a
+# sanitizer report, a leak, a hang (-timeout) or an allocation beyond
+# -rss_limit_mb leaves BUILDDIR/fuzz/crash-NAME-* (or leak-, timeout-, oom-)
+# and makes the script exit 1.  Prints for each harness the executions, the
+# time, the executions per second, and the total over every run recorded in
+# BUILDDIR/fuzz/execs-NAME.
+# Environment: FUZZ_CC (clang), FUZZ_CFLAGS (the HDF5 include flags of
+# configure), FUZZ_LIBS (the HDF5 and zlib link flags), FUZZ_GRANUM (a
+# granum binary: the HDF5 seeds are made with `granum convert`; without it
+# the hdf5 and roundtrip harnesses start from the text seeds only).
 set -u
 src=${1:?srcdir}; build=${2:?builddir}; secs=${3:-60}; shift 3 || shift $#
-names=${*:-native gzip lammps liggghts mercury hdf5 roundtrip}
+names=${*:-native gzip lammps liggghts mercury hdf5 table roundtrip}
 cc=${FUZZ_CC:-clang}
 out=$build/fuzz
-mkdir -p "$out" || exit 1
-if ! command -v "$cc" >/dev/null 2>&1; then
-  echo "fuzz: skipped: no $cc (Debian: apt-get install clang libclang-rt-14-dev)"
+mkdir -p "$out/obj" || exit 1
+skip() {
+  echo "fuzz: skipped: $*"
   [ "${FUZZ_REQUIRE:-0}" = 1 ] && exit 77
   exit 0
-fi
+}
+command -v "$cc" >/dev/null 2>&1 ||
+  skip "no $cc (Debian: apt-get install clang libclang-rt-14-dev)"
 echo 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n) { return 0; }' >"$out/probe.c"
-if ! "$cc" -fsanitize=fuzzer "$out/probe.c" -o "$out/probe" >/dev/null 2>&1; then
-  echo "fuzz: skipped: $cc cannot link -fsanitize=fuzzer (Debian: libclang-rt-14-dev)"
-  [ "${FUZZ_REQUIRE:-0}" = 1 ] && exit 77
-  exit 0
-fi
+"$cc" -fsanitize=fuzzer "$out/probe.c" -o "$out/probe" >/dev/null 2>&1 ||
+  skip "$cc cannot link -fsanitize=fuzzer (Debian: libclang-rt-14-dev)"
+[ -f "$build/config.h" ] || { echo "fuzz: no $build/config.h (configure first)"; exit 1; }
+
 libsrc="lib/io/io.c lib/io/validate.c lib/io/native.c lib/io/lammps.c
-  lib/io/mercury.c lib/io/hdf5.c lib/io/text.c lib/snapshot.c lib/core/error.c
-  lib/core/outfile.c"
+  lib/io/mercury.c lib/io/hdf5.c lib/io/text.c lib/snapshot.c lib/box.c
+  lib/core/error.c lib/core/outfile.c lib/core/table.c"
+san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+flags="-g -O1 -DGNI_TEXT_BUF0=256 -DGNI_TEXT_GZBUF=4096 -DGN_DATADIR=\"/nonexistent\" -I$src/lib -I$build ${FUZZ_CFLAGS:-}"
+
+# the library objects, once (again when a source or header under lib/ is
+# newer than the stamp)
+stamp=$out/obj/stamp
+if [ ! -f "$stamp" ] || [ -n "$(find "$src/lib" -newer "$stamp" -name '*.[ch]' | head -n 1)" ]; then
+  echo "fuzz: compiling the library sources"
+  rm -f "$out"/obj/*.o
+  for f in $libsrc; do
+    o=$out/obj/$(echo "$f" | tr / _ | sed 's/\.c$/.o/')
+    # shellcheck disable=SC2086
+    "$cc" $flags $san -fsanitize=fuzzer-no-link -c "$src/$f" -o "$o" ||
+      { echo "fuzz: $f: compile failed"; exit 1; }
+  done
+  touch "$stamp"
+fi
+
 number() {
   case $1 in
   native) echo 1 ;; gzip) echo 2 ;; lammps) echo 3 ;; liggghts) echo 4 ;;
-  mercury) echo 5 ;; hdf5) echo 6 ;; roundtrip) echo 7 ;; *) echo 0 ;;
+  mercury) echo 5 ;; hdf5) echo 6 ;; roundtrip) echo 7 ;; table) echo 8 ;;
+  *) echo 0 ;;
   esac
 }
 
 # seed corpora: valid inputs of each reader from the test data (the
 # two-file formats joined by a line "%%", as the harness splits them)
+h5seed() { # h5seed DIR: two small HDF5 dumps made by granum convert
+  g=${FUZZ_GRANUM:-}
+  [ -n "$g" ] && [ -x "$g" ] || return 0
+  "$g" convert -o "$1/example.h5" "$src/tests/data/state-example.dump" >/dev/null 2>&1
+  "$g" convert -o "$1/pair.h5" "$src/tests/data/dem/pair.dump" >/dev/null 2>&1
+  return 0
+}
 seed() { # seed NAME DIR
   d=$2; mkdir -p "$d"
   case $1 in
@@ -55,7 +89,7 @@ seed() { # seed NAME DIR
     { printf '\001'; gzip -c "$src/tests/data/dem/pair.dump"; } >"$d/gz" ;;
   lammps)
     for p in hooke granular; do
-      { gzip -dc "$src/tests/data/lammps/$p-atoms.dump.gz"; echo '%%'
+      { gzip -dc "$src/tests/data/lammps/$p-atoms.dump.gz" | head -n 120; echo '%%'
         gzip -dc "$src/tests/data/lammps/$p-pairs.dump.gz" | head -n 60; } >"$d/$p"
     done ;;
   liggghts)
@@ -65,8 +99,10 @@ seed() { # seed NAME DIR
     { cat "$src/tests/data/mercury/hand.data"; echo '%%'
       cat "$src/tests/data/mercury/hand.fstat"; } >"$d/hand" ;;
   hdf5)
-    for f in "$src"/tests/data/hdf5/*.h5; do
-      [ -f "$f" ] && cp "$f" "$d/"
+    h5seed "$d" ;;
+  table)
+    for f in tensor-example.tsv poly-radii.tsv moduli-bc.tsv state-random.ref; do
+      head -c 8000 "$src/tests/data/$f" >"$d/$f"
     done ;;
   esac
 }
@@ -77,25 +113,28 @@ for n in $names; do
   if [ "$k" = 0 ]; then echo "fuzz: unknown harness $n"; exit 2; fi
   bin=$out/fuzz-$n
   # shellcheck disable=SC2086
-  "$cc" -g -O1 -fsanitize=fuzzer,address,undefined \
-    -fno-sanitize-recover=undefined -DGN_FUZZ_HARNESS="$k" \
-    -I"$src/lib" -I"$build" ${FUZZ_CFLAGS:-} "$src/tests/fuzz/fuzz.c" \
-    $(for f in $libsrc; do echo "$src/$f"; done) \
-    ${FUZZ_LIBS:-} -lz -lm -o "$bin" || { echo "fuzz: $n: build failed"; exit 1; }
+  "$cc" $flags $san -fsanitize=fuzzer -DGN_FUZZ_HARNESS="$k" \
+    "$src/tests/fuzz/fuzz.c" "$out"/obj/*.o ${FUZZ_LIBS:-} -lz -lm -o "$bin" ||
+    { echo "fuzz: $n: build failed"; exit 1; }
   corpus=$out/corpus-$n
   seed "$n" "$corpus"
-  # the seeds of the regression cases too
+  # the regression cases too
   for f in "$src"/tests/data/fuzz/"$n"-*; do
     [ -f "$f" ] && cp "$f" "$corpus/"
   done
   log=$out/fuzz-$n.log
+  # a leak is reported at the end of an input, a hang after 10 s, an
+  # allocation above 1 GB as out-of-memory
   nice -n 19 "$bin" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
-    -max_len=65536 -print_final_stats=1 -artifact_prefix="$out/crash-$n-" \
-    "$corpus" >"$log" 2>&1
+    -malloc_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
+    -artifact_prefix="$out/$n-" "$corpus" >"$log" 2>&1
   rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
-  echo "fuzz: $n: ${execs:-?} executions in ${secs} s, ${rate:-?} exec/s (exit $rc)"
+  tot=$(cat "$out/execs-$n" 2>/dev/null || echo 0)
+  tot=$((tot + ${execs:-0}))
+  echo "$tot" >"$out/execs-$n"
+  echo "fuzz: $n: ${execs:-?} executions in ${secs} s, ${rate:-?} exec/s (exit $rc); $tot over every run in $out"
   if [ "$rc" != 0 ]; then
     status=1
     grep -E 'ERROR|SUMMARY|Test unit written|==[0-9]+==' "$log" | head -n 20
