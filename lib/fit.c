@@ -19,6 +19,7 @@
 
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
 #include <gsl/gsl_multifit_nlinear.h>
 #include <lapacke.h>
 
@@ -448,6 +449,43 @@ fit_linear(fitctx *c, gn_fit_result *r)
   return GN_OK;
 }
 
+/* The extreme singular values of J with its columns scaled to unit norm
+ * (a column of zeros stays zero); 0, or -1 without memory. */
+static int
+scaled_sv_ratio(const gsl_matrix *J, double *smin, double *smax)
+{
+  size_t n = J->size1, m = J->size2;
+  gsl_matrix *A = gsl_matrix_alloc(n, m);
+  gsl_matrix *V = gsl_matrix_alloc(m, m);
+  gsl_vector *S = gsl_vector_alloc(m);
+  gsl_vector *work = gsl_vector_alloc(m);
+  int rc = -1;
+  if (A && V && S && work) {
+    gsl_matrix_memcpy(A, J);
+    for (size_t j = 0; j < m; j++) {
+      gsl_vector_view col = gsl_matrix_column(A, j);
+      double nrm = gsl_blas_dnrm2(&col.vector);
+      if (nrm > 0 && isfinite(nrm))
+        gsl_vector_scale(&col.vector, 1.0 / nrm);
+    }
+    *smin = *smax = 0;
+    if (gsl_linalg_SV_decomp(A, V, S, work) == GSL_SUCCESS) {
+      *smax = gsl_vector_max(S);
+      *smin = gsl_vector_min(S);
+    }
+    rc = 0;
+  }
+  if (A)
+    gsl_matrix_free(A);
+  if (V)
+    gsl_matrix_free(V);
+  if (S)
+    gsl_vector_free(S);
+  if (work)
+    gsl_vector_free(work);
+  return rc;
+}
+
 static int
 fit_nonlinear_gsl(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
 {
@@ -554,6 +592,29 @@ fit_nonlinear_gsl(fitctx *c, const gn_fit_opts *o, gn_fit_result *r)
               "starting values)",
               dom);
     goto out;
+  }
+  /* the data must determine every free parameter: the Jacobian, its
+   * columns scaled to unit length, must have full rank.  Its smallest
+   * singular value over the largest is ~1e-8 for parameters the data
+   * cannot tell apart (the forward differences' noise: e.g. pstar on a
+   * constant nu, where only p0 x (1 - gamma_p x)/nuc is seen: 1.3e-9), >= 0.03
+   * in every nonlinear fit of the tests; 1e-6 is the line between. */
+  if (m > 1) {
+    double smin = 0, smax = 0;
+    if (scaled_sv_ratio(gsl_multifit_nlinear_jac(w), &smin, &smax) != 0) {
+      st = fail(r, c->e, GN_ENOMEM, "out of memory%s", NULL);
+      goto out;
+    }
+    if (!(smin > 1e-6 * smax)) {
+      char why[200];
+      snprintf(why, sizeof why,
+               "the data do not determine the %zu free parameters together "
+               "(the scaled Jacobian's singular values span %.3g: e.g. every "
+               "abscissa equal); hold some with --fix",
+               m, smax / fmax(smin, DBL_MIN));
+      st = fail(r, c->e, GN_ESING, "%s", why);
+      goto out;
+    }
   }
   gs = gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 1e-13, cov);
   if (gs != GSL_SUCCESS) {

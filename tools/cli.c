@@ -515,6 +515,10 @@ in_domain(double x, cli_domain d)
     return isfinite(x) && x >= 0;
   case CLI_WIDTH:
     return x >= 1.0; /* false for NaN; +inf allowed */
+  case CLI_FRACTION:
+    return x > 0 && x < 1; /* false for NaN */
+  case CLI_UNIT:
+    return x >= 0 && x <= 1;
   }
   return 0;
 }
@@ -531,6 +535,10 @@ domain_name(cli_domain d)
     return "a finite number >= 0";
   case CLI_WIDTH:
     return "a width >= 1 (inf allowed)";
+  case CLI_FRACTION:
+    return "a volume fraction 0 < x < 1";
+  case CLI_UNIT:
+    return "a number in [0, 1]";
   }
   return "a number";
 }

@@ -169,7 +169,9 @@ typedef enum {
   CLI_REAL,     /* any finite number */
   CLI_POSITIVE, /* finite, > 0 */
   CLI_NONNEG,   /* finite, >= 0 */
-  CLI_WIDTH     /* a width r_max/r_min: >= 1, +inf allowed */
+  CLI_WIDTH,    /* a width r_max/r_min: >= 1, +inf allowed */
+  CLI_FRACTION, /* a volume fraction: 0 < x < 1 */
+  CLI_UNIT      /* a fraction or probability: 0 <= x <= 1 */
 } cli_domain;
 /* The argument of --OPT as one number of the domain; otherwise a usage
  * error naming the option and the value is collected.  0 on success. */

@@ -758,7 +758,7 @@ main_jam(int argc, char **argv)
       cli_option_doubles(&c, "w", optarg, CLI_WIDTH, &o.w, &o.nw);
       break;
     case O_NU:
-      cli_option_doubles(&c, "nu", optarg, CLI_POSITIVE, &o.nu, &o.nnu);
+      cli_option_doubles(&c, "nu", optarg, CLI_FRACTION, &o.nu, &o.nnu);
       break;
     case 'p':
       o.params = optarg;
@@ -767,22 +767,22 @@ main_jam(int argc, char **argv)
       o.interp = 1;
       break;
     case O_NUC:
-      cli_option_double(&c, "nuc", optarg, CLI_POSITIVE, &o.nuc);
+      cli_option_double(&c, "nuc", optarg, CLI_FRACTION, &o.nuc);
       break;
     case O_NUC0:
-      cli_option_double(&c, "nuc0", optarg, CLI_POSITIVE, &o.nuc0);
+      cli_option_double(&c, "nuc0", optarg, CLI_FRACTION, &o.nuc0);
       break;
     case O_NUCINF:
-      cli_option_double(&c, "nuc-inf", optarg, CLI_POSITIVE, &o.nuc_inf);
+      cli_option_double(&c, "nuc-inf", optarg, CLI_FRACTION, &o.nuc_inf);
       break;
     case O_P0:
-      cli_option_double(&c, "p0", optarg, CLI_REAL, &o.p0);
+      cli_option_double(&c, "p0", optarg, CLI_POSITIVE, &o.p0);
       break;
     case O_GAMMAP:
       cli_option_double(&c, "gamma-p", optarg, CLI_REAL, &o.gamma_p);
       break;
     case O_C0:
-      cli_option_double(&c, "c0", optarg, CLI_REAL, &o.C0);
+      cli_option_double(&c, "c0", optarg, CLI_NONNEG, &o.C0);
       break;
     case O_C1:
       cli_option_double(&c, "c1", optarg, CLI_REAL, &o.C1);
@@ -791,7 +791,7 @@ main_jam(int argc, char **argv)
       cli_option_double(&c, "alpha", optarg, CLI_POSITIVE, &o.alpha);
       break;
     case O_PHIC:
-      cli_option_double(&c, "phi-c", optarg, CLI_NONNEG, &o.phi_c);
+      cli_option_double(&c, "phi-c", optarg, CLI_UNIT, &o.phi_c);
       break;
     case O_PHIV:
       cli_option_double(&c, "phi-v", optarg, CLI_REAL, &o.phi_v);
@@ -818,7 +818,7 @@ main_jam(int argc, char **argv)
       cli_option_double(&c, "fdev0", optarg, CLI_REAL, &o.fdev0);
       break;
     case O_PHI:
-      cli_option_doubles(&c, "phi", optarg, CLI_POSITIVE, &o.phi, &o.nphi);
+      cli_option_doubles(&c, "phi", optarg, CLI_FRACTION, &o.phi, &o.nphi);
       break;
     case O_SIGMA:
       cli_option_doubles(&c, "sigma", optarg, CLI_POSITIVE, &o.sigma,
@@ -831,10 +831,10 @@ main_jam(int argc, char **argv)
       cli_option_doubles(&c, "gdot", optarg, CLI_POSITIVE, &o.gdot, &o.ngdot);
       break;
     case O_PHI0:
-      cli_option_double(&c, "phi0", optarg, CLI_POSITIVE, &o.wc.phi0);
+      cli_option_double(&c, "phi0", optarg, CLI_FRACTION, &o.wc.phi0);
       break;
     case O_PHIM:
-      cli_option_double(&c, "phim", optarg, CLI_POSITIVE, &o.wc.phim);
+      cli_option_double(&c, "phim", optarg, CLI_FRACTION, &o.wc.phim);
       break;
     case O_SIGMASTAR:
       cli_option_double(&c, "sigma-star", optarg, CLI_POSITIVE,
@@ -860,7 +860,7 @@ main_jam(int argc, char **argv)
       cli_option_double(&c, "eta-scale", optarg, CLI_POSITIVE, &o.K);
       break;
     case O_MUVAL:
-      cli_option_doubles(&c, "mu", optarg, CLI_REAL, &o.mu, &o.nmu);
+      cli_option_doubles(&c, "mu", optarg, CLI_NONNEG, &o.mu, &o.nmu);
       break;
     }
     mark_seen(seen, opt);

@@ -409,6 +409,21 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
     }
     }
   }
+  /* Eq. 32 must give a finite state at every gamma (|gamma| ~ 1e154 and
+   * beyond overflow Delta/Delta0 = 1 - 0.8 gamma^2) */
+  for (size_t k = 0; k < o->ngamma; k++) {
+    double d, b, cc, d1, b1, c1;
+    gn_moduli_path_eq32(o->gamma[k], o->delta0, &d, &b, &cc);
+    gn_moduli_path_eq32(o->gamma[k], 1, &d1, &b1, &c1);
+    if (!isfinite(d) || !isfinite(b) || !isfinite(cc) || !isfinite(d1)
+        || !isfinite(b1) || !isfinite(c1)) {
+      cli_usage(c,
+                "--gamma: %g is outside the range of Eq. 32 (Delta/Delta0 = "
+                "1 - 0.8 gamma^2 and b = Delta - 2 gamma overflow)",
+                o->gamma[k]);
+      break;
+    }
+  }
   if (optind < argc) {
     for (size_t k = 0; k < sizeof mode_names / sizeof *mode_names; k++)
       if (strcmp(argv[optind], mode_names[k]) == 0)
@@ -541,6 +556,8 @@ static int
 hertz_row(gn_table_writer *w, const moduli_opts *o, double g, double dn)
 {
   double d0 = o->delta0, b = d0 * (dn - 2 * g), cc = 6 * g * d0;
+  if (!isfinite(b) || !isfinite(cc))
+    return GN_ERANGE; /* finite input, b or c overflows: not a state */
   gn_result i1, i2, a12, a13;
   int st = gn_hertz_integrals_e(b, cc, &i1, &i2);
   if (st == GN_OK)
@@ -548,6 +565,9 @@ hertz_row(gn_table_writer *w, const moduli_opts *o, double g, double dn)
   if (st != GN_OK)
     return st;
   const double v[8] = { g, dn, b, cc, i1.val, i2.val, a12.val, a13.val };
+  for (int k = 0; k < 8; k++)
+    if (!isfinite(v[k]))
+      return GN_ERANGE;
   return gn_table_row(w, 8, v);
 }
 

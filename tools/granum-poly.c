@@ -221,7 +221,7 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
       o->column = optarg;
       break;
     case OPT_CS:
-      cli_option_double(c, "cs", optarg, CLI_NONNEG, &o->cs);
+      cli_option_double(c, "cs", optarg, CLI_UNIT, &o->cs);
       break;
     case OPT_TOL:
       if (cli_parse_double(optarg, &o->tol) || !(o->tol >= 1.2e-14)

@@ -99,4 +99,14 @@ run "$GRANUM" fit --law evolution --maxiter 1 --start beta=0.001 "$TMPD/ev.tsv"
 printf 'eps_dev\tsdev\n0\t0.1\n0.1\t0.2\n' > "$TMPD/two.tsv"
 run "$GRANUM" fit --law evolution "$TMPD/two.tsv"
 [ $rc -eq 1 ] && grep -q "too few points" "$TMPD/err"; ok $? "too few points: exit 1"
+# issue 9: pstar on a constant nu used to report "converged" with exit 0
+# (errors 1e5 times the values): p0, gamma_p and nuc are not separable when
+# every x = ln(nu/nuc) is the same -- exit 3, the reason, no table
+printf 'nu\tp\tC\n0.70\t0.01\t6.1\n0.70\t0.011\t6.2\n0.70\t0.012\t6.3\n0.70\t0.0105\t6.2\n0.70\t0.0108\t6.25\n' > "$TMPD/const.tsv"
+run "$GRANUM" fit --law pstar "$TMPD/const.tsv"
+[ $rc -eq 3 ] && grep -q "do not determine" "$TMPD/err" && [ ! -s "$TMPD/out" ]
+ok $? "pstar on a constant nu: exit 3, 'do not determine', no table"
+run "$GRANUM" fit --law pstar --fix nuc=0.64,gamma_p=0 "$TMPD/const.tsv"
+[ $rc -eq 0 ] && finite "$(sed -n 's/^# param: p0 = \([^ ]*\) .*/\1/p' "$TMPD/out")"
+ok $? "... with nuc and gamma_p held, p0 alone is fitted (exit 0)"
 done_testing

@@ -152,4 +152,20 @@ n=$(grep -c '\\(\*h' "$top_srcdir/man/granum-jam.1")
 [ "$n" -eq 0 ]; ok $? "granum-jam.1 writes the viscosity as eta, never theta"
 n=$(grep -c '\\(\*y' "$top_srcdir/man/granum-jam.1")
 [ "$n" -ge 3 ]; ok $? "granum-jam.1 writes eta = K mu/(mu - muc)^2 and eta = sigma/gdot"
+# issue 9: the domain of every numeric option (a usage error, exit 2, one
+# line naming the option); before, --nu 2 and --p0 -1 printed numbers
+for args in "-q state --nuc 0.64 --nu 2" "-q state --nuc 0.64 --nu 0:0.5:0.1" \
+            "-q state --nuc 1.5" "-q state --nuc 0" "-q nuc --nuc0 3" "-q nuc --nuc-inf 1" \
+            "-q state --nuc 0.64 --p0 -1" "-q state --nuc 0.64 --p0 0" \
+            "-q state --nuc 0.64 --c0 -5" "-q state --nuc 0.64 --alpha 0" \
+            "-q state --nuc 0.64 --phi-c 1.5" "-q state --nuc 0.64 --phi-c -0.1" \
+            "-q state --nuc 0.64 --g3 0.5" "-q state --nuc 0.64 --nu nan" \
+            "-q wc-flow --phi 2" "-q wc-flow --phi0 1" "-q wc-flow --phim 0" \
+            "-q wc-flow --sigma-star -1" "-q wc-flow --lambda 0" "-q wc-flow --stress-ratio -1" \
+            "-q eta-mu --mu -1" "-q eta-mu --muc -0.1" "-q eta-mu --eta-scale 0" \
+            "-q evolution --nu 0.7 --eps-dev -0.1" "-q nuc --w 0.5" "-q wc-stress --gdot -1"; do
+  run "$GRANUM" jam $args
+  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && [ "$(grep -c "granum jam: --" "$TMPD/err")" -eq 1 ]
+  ok $? "out of its domain: jam $args (exit 2, one line naming the option)"
+done
 done_testing

@@ -117,6 +117,18 @@ run $G hertz --path "$TMPD/pinf.tsv"
 [ $rc -eq 1 ] && grep -q "pinf.tsv:3:" "$TMPD/err"; ok $? "hertz --path with delta = inf: exit 1 with FILE:LINE"
 run $G hertz -g 0.1,nan
 [ $rc -eq 2 ] && grep -q "gamma" "$TMPD/err"; ok $? "--gamma nan is a usage error"
+# issue 9: --gamma 1e300 printed a -inf row with exit 0 (Eq. 32 overflows)
+for m in hertz stiffness; do
+  run $G $m --gamma 1e300
+  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "gamma: 1e+300 is outside the range of Eq. 32" "$TMPD/err"
+  ok $? "$m --gamma 1e300: usage error naming Eq. 32, no table"
+done
+run $G hertz --gamma 0.1,1e10 --delta0 1e300
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ]; ok $? "hertz --delta0 1e300 --gamma 1e10 (b overflows): usage error"
+printf 'gamma delta\n0.1 0.99\n1e308 1e308\n' > "$TMPD/pbig.tsv"
+run $G hertz --path "$TMPD/pbig.tsv"
+[ $rc -eq 3 ] && grep -q "pbig.tsv:3:.*overflows" "$TMPD/err" && ! grep -q inf "$TMPD/out"
+ok $? "hertz --path with b overflowing at line 3: exit 3 with FILE:LINE, no inf row"
 run $G hertz -m quad
 [ $rc -eq 2 ] && grep -q "method is not an option of mode hertz" "$TMPD/err"; ok $? "an option of another mode is a usage error"
 run $G integrals --tol 1e-8 "$bc"

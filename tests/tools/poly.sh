@@ -114,7 +114,7 @@ near "$(val r 21)" 1.3333333333333333 1e-15; ok $? "--cr auto spans [rmin, rmax]
 for args in "--w 0.5" "--w 1,x" "--dist nosuch" "--tol 0" "--tol 1e-16" \
             "--dist lognormal" "--dist mixture" "--dist empirical" \
             "--dist mixture --sizes 1,-2" "--dist mixture --sizes 1,2 --fractions 1" \
-            "--sigma 0.1" "--cs -1" "--mean 0" "--power 2" "--dist lognormal --sigma 0.1 --w 2" \
+            "--sigma 0.1" "--cs -1" "--cs 1.5" "--cs 1e300" "--mean 0" "--power 2" "--dist lognormal --sigma 0.1 --w 2" \
             "--cr auto --w 1,2" "--cr 1 --w 1,2" "--w nan" "--w 2,nan" "--cs nan" \
             "--dist mixture --sizes 1,2 --mean 1" "extra-argument"; do
   run "$GRANUM" poly $args
