@@ -59,25 +59,46 @@ cli_init(cli_ctx *c, const char *cmd, int argc, char **argv)
 }
 
 void
+cli_fputs_quoted(const char *s, FILE *fp)
+{
+  for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    int c1 = p[0] == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f;
+    if (*p < 0x20 || *p == 0x7f || c1) {
+      fprintf(fp, "\\x%02x", *p);
+      if (c1)
+        fprintf(fp, "\\x%02x", *++p);
+    } else {
+      fputc(*p, fp);
+    }
+  }
+}
+
+static void
+vmessage(const cli_ctx *c, const char *fmt, va_list ap)
+{
+  char buf[4096];
+  vsnprintf(buf, sizeof buf, fmt, ap);
+  fprintf(stderr, "granum %s: ", c->cmd);
+  cli_fputs_quoted(buf, stderr);
+  fputc('\n', stderr);
+}
+
+void
 cli_error(const cli_ctx *c, const char *fmt, ...)
 {
   va_list ap;
-  fprintf(stderr, "granum %s: ", c->cmd);
   va_start(ap, fmt);
-  vfprintf(stderr, fmt, ap);
+  vmessage(c, fmt, ap);
   va_end(ap);
-  fputc('\n', stderr);
 }
 
 void
 cli_usage(cli_ctx *c, const char *fmt, ...)
 {
   va_list ap;
-  fprintf(stderr, "granum %s: ", c->cmd);
   va_start(ap, fmt);
-  vfprintf(stderr, fmt, ap);
+  vmessage(c, fmt, ap);
   va_end(ap);
-  fputc('\n', stderr);
   c->nerrors++;
 }
 
@@ -93,7 +114,9 @@ cli_input_error(const cli_ctx *c, const gn_errctx *e)
 {
   char buf[GN_ERRCTX_MSGLEN + 300];
   gn_errctx_format(e, buf, sizeof buf);
-  fprintf(stderr, "granum %s: %s\n", c->cmd, buf);
+  fprintf(stderr, "granum %s: ", c->cmd);
+  cli_fputs_quoted(buf, stderr); /* a hand-filled e may be raw */
+  fputc('\n', stderr);
 }
 
 int

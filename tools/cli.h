@@ -32,6 +32,10 @@ typedef struct {
 
 void cli_init(cli_ctx *c, const char *cmd, int argc, char **argv);
 
+/* s to fp with every control byte (below 0x20, 0x7f, the C1 controls)
+ * as \xNN, as gn_error_set does: input never reaches the terminal raw.
+ * cli_error, cli_usage and cli_input_error print through it. */
+void cli_fputs_quoted(const char *s, FILE *fp);
 /* "granum CMD: message" on stderr. */
 void cli_error(const cli_ctx *c, const char *fmt, ...)
 #if defined(__GNUC__)

@@ -2,12 +2,14 @@
  * subcommand's entry point (one file per subcommand, tools/granum-CMD.c). */
 #include <config.h>
 
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
 #include <gsl/gsl_errno.h>
 
 #include <granum/gn_common.h>
+#include "cli.h"
 
 #define GN_COMMAND(name, fn, summary) int fn(int argc, char **argv);
 #include "commands.def"
@@ -46,11 +48,39 @@ usage(FILE *fp)
   return 0;
 }
 
+/* SIGINT, SIGTERM, SIGHUP: the temporary files of the outputs being
+ * written are removed, then the signal ends the process as it would have
+ * (so the shell sees it).  A signal ignored at the start (nohup) stays
+ * ignored.  SIGKILL cannot be caught: then a FILE.tmpPID.* stays beside
+ * the output (granum(1), FILES). */
+static void
+on_signal(int sig)
+{
+  gn_tempfiles_unlink();
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+static void
+catch_signals(void)
+{
+  static const int sigs[] = { SIGINT, SIGTERM, SIGHUP };
+  for (size_t k = 0; k < sizeof sigs / sizeof *sigs; k++) {
+    struct sigaction old, sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    if (sigaction(sigs[k], NULL, &old) == 0 && old.sa_handler != SIG_IGN)
+      sigaction(sigs[k], &sa, NULL);
+  }
+}
+
 int
 main(int argc, char **argv)
 {
   /* The library checks every GSL status itself; GSL must not abort. */
   gsl_set_error_handler_off();
+  catch_signals();
   if (argc < 2) {
     usage(stdout);
     return 0;
@@ -66,7 +96,9 @@ main(int argc, char **argv)
   for (const command *c = commands; c->name; c++)
     if (strcmp(cmd, c->name) == 0)
       return c->fn(argc - 1, argv + 1);
-  fprintf(stderr, "granum: '%s' is not a granum command.\n", cmd);
+  fputs("granum: '", stderr);
+  cli_fputs_quoted(cmd, stderr);
+  fputs("' is not a granum command.\n", stderr);
   fprintf(stderr, "Try 'granum --help'.\n");
   return 2;
 }

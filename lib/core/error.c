@@ -50,6 +50,37 @@ gn_errctx_clear(gn_errctx *e)
   e->msg[0] = '\0';
 }
 
+/* Copy src into dst (cap bytes) with every control byte (below 0x20, 0x7f)
+ * and every C1 control (U+0080..U+009F, UTF-8 0xc2 0x80..0x9f) written as
+ * \xNN: a file name or a token from the input never reaches a terminal
+ * raw.  Other bytes, UTF-8 included, are copied; truncated to fit. */
+static void
+quote_into(char *dst, size_t cap, const char *src)
+{
+  static const char hex[] = "0123456789abcdef";
+  size_t n = 0;
+  for (const unsigned char *p = (const unsigned char *)src; *p; p++) {
+    int c1 = p[0] == 0xc2 && p[1] >= 0x80 && p[1] <= 0x9f;
+    if (*p < 0x20 || *p == 0x7f || c1) {
+      int k = c1 ? 2 : 1;
+      if (n + 4 * k >= cap)
+        break;
+      for (int j = 0; j < k; j++) {
+        dst[n++] = '\\';
+        dst[n++] = 'x';
+        dst[n++] = hex[p[j] >> 4];
+        dst[n++] = hex[p[j] & 15];
+      }
+      p += k - 1;
+    } else {
+      if (n + 1 >= cap)
+        break;
+      dst[n++] = (char)*p;
+    }
+  }
+  dst[n] = '\0';
+}
+
 int
 gn_error_set(gn_errctx *e, int status, const char *file, long line,
              const char *fmt, ...)
@@ -59,19 +90,21 @@ gn_error_set(gn_errctx *e, int status, const char *file, long line,
   e->status = status;
   e->line = line;
   if (file) {
-    strncpy(e->file, file, sizeof e->file - 1);
-    e->file[sizeof e->file - 1] = '\0';
-  } else {
+    char f[sizeof e->file]; /* file may be e->file itself */
+    snprintf(f, sizeof f, "%s", file);
+    quote_into(e->file, sizeof e->file, f);
+  } else
     e->file[0] = '\0';
-  }
+  char raw[GN_ERRCTX_MSGLEN];
   if (fmt) {
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(e->msg, sizeof e->msg, fmt, ap);
+    vsnprintf(raw, sizeof raw, fmt, ap);
     va_end(ap);
   } else {
-    snprintf(e->msg, sizeof e->msg, "%s", gn_strerror(status));
+    snprintf(raw, sizeof raw, "%s", gn_strerror(status));
   }
+  quote_into(e->msg, sizeof e->msg, raw);
   return status;
 }
 

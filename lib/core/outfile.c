@@ -2,6 +2,7 @@
 #include <config.h>
 
 #include <errno.h>
+#include <stdatomic.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -9,8 +10,51 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <granum/gn_common.h>
 #include "core/outfile_impl.h"
 #include "core/error_impl.h"
+
+/* The temporary files being written, for gn_tempfiles_unlink() (a signal
+ * handler's clean-up): the one process-wide state of the library besides
+ * the GSL handler (HACKING, section 6).  A slot holds a temporary name
+ * from its creation until it is renamed or removed; the handler only
+ * reads the slots and calls unlink(), both async-signal-safe. */
+enum { TMP_SLOTS = 64 };
+static _Atomic(char *) tmp_slot[TMP_SLOTS];
+
+static void
+tmp_register(char *name)
+{
+  for (int k = 0; k < TMP_SLOTS; k++) {
+    char *expect = NULL;
+    if (atomic_compare_exchange_strong(&tmp_slot[k], &expect, name))
+      return;
+  }
+  /* more than TMP_SLOTS outputs at once: this one is not cleaned up on a
+   * signal (a file left behind, nothing worse) */
+}
+
+static void
+tmp_unregister(char *name)
+{
+  for (int k = 0; k < TMP_SLOTS; k++) {
+    char *expect = name;
+    if (atomic_compare_exchange_strong(&tmp_slot[k], &expect, NULL))
+      return;
+  }
+}
+
+int
+gn_tempfiles_unlink(void)
+{
+  int n = 0;
+  for (int k = 0; k < TMP_SLOTS; k++) {
+    char *p = atomic_load(&tmp_slot[k]);
+    if (p && unlink(p) == 0)
+      n++;
+  }
+  return n;
+}
 
 int
 gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e)
@@ -38,6 +82,10 @@ gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e)
       gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
       return -1;
     }
+    /* an existing file's permission bits (not set-id) are kept on its
+     * replacement */
+    int keep = stat(o->path, &sb) == 0 && S_ISREG(sb.st_mode);
+    mode_t mode = keep ? (sb.st_mode & 0777) : 0;
     /* unique by pid, the object's address and the attempt; O_EXCL so an
      * existing file is never taken over; mode 0666 less the umask */
     for (int attempt = 0; attempt < 100 && fd < 0; attempt++) {
@@ -47,6 +95,11 @@ gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e)
       err = errno;
       if (fd < 0 && err != EEXIST)
         break;
+    }
+    if (fd >= 0) {
+      tmp_register(o->tmp);
+      if (keep)
+        (void)fchmod(fd, mode); /* best effort: e.g. not our file */
     }
   }
   if (fd < 0) {
@@ -78,6 +131,8 @@ gni_outfile_finish(gni_outfile *o, int commit, gn_errctx *e)
     } else {
       unlink(o->tmp);
     }
+    /* after the rename or unlink: a signal in between finds no file */
+    tmp_unregister(o->tmp);
   }
   free(o->path);
   free(o->tmp);

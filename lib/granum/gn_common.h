@@ -29,6 +29,14 @@ const char *gn_version(void);
  * string: do not free it. */
 const char *gn_datadir(void);
 
+/* Remove every temporary file of an output being written (the library
+ * writes each output file under a temporary name beside it and renames it
+ * into place when complete).  Async-signal-safe: meant for a handler of
+ * SIGINT, SIGTERM, SIGHUP that then ends the process; the writers'
+ * handles are not usable afterwards.  Returns the number removed.  Only
+ * the first 64 outputs open at once are tracked. */
+int gn_tempfiles_unlink(void);
+
 #ifdef __cplusplus
 }
 #endif

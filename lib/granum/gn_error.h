@@ -60,7 +60,9 @@ void gn_errctx_clear(gn_errctx *e);
 /* Record an error and return `status` (so `return gn_error_set(...)` reads
  * naturally).  `e` may be NULL: then only the status is returned.  `file`
  * may be NULL, `line` 0.  The message is printf-formatted and truncated to
- * the buffer. */
+ * the buffer.  In the file and the message every control byte (below 0x20,
+ * 0x7f, and the C1 controls U+0080..U+009F) is written as \xNN, so that a
+ * name or token from the input never reaches a terminal raw. */
 int gn_error_set(gn_errctx *e, int status, const char *file, long line,
                  const char *fmt, ...)
 #if defined(__GNUC__)
