@@ -140,6 +140,17 @@ h5_load(void)
 #undef RESOLVE
   herr_t (*open)(void) = NULL;
   *(void **)&open = dlsym(lib, "H5open");
+  /* no clean-up at exit (H5dont_atexit, before H5open): after a failed
+   * write (a full disk, a file size limit) the file stays open inside
+   * libhdf5 1.10.8 whatever H5Fclose returns, and its atexit handler
+   * (H5_term_library) flushed it again and crashed (SIGSEGV in
+   * H5F__close_cb; tests/tools/fulldisk.sh).  granum closes every handle
+   * it opens; the process's exit frees the rest.  (It does nothing when
+   * the program has initialised libhdf5 already.) */
+  herr_t (*no_atexit)(void) = NULL;
+  *(void **)&no_atexit = dlsym(lib, "H5dont_atexit");
+  if (no_atexit)
+    (void)no_atexit();
   if (!ok || !open || open() < 0)
     return;
   /* where the library keeps its variables: in a program that links

@@ -22,7 +22,8 @@
 # Environment: FUZZ_CC (clang), FUZZ_CFLAGS (the HDF5 include flags of
 # configure), FUZZ_LIBS (the HDF5 and zlib link flags), FUZZ_GRANUM (a
 # granum binary: the HDF5 seeds are made with `granum convert`; without it
-# the hdf5 and roundtrip harnesses start from the text seeds only).
+# the hdf5 harness starts from an empty corpus), FUZZ_NICE (the niceness of
+# the runs, 19: on a loaded machine that is a few per cent of a core).
 set -u
 src=${1:?srcdir}; build=${2:?builddir}; secs=${3:-60}; shift 3 || shift $#
 names=${*:-native gzip lammps liggghts mercury hdf5 table roundtrip}
@@ -125,7 +126,7 @@ for n in $names; do
   log=$out/fuzz-$n.log
   # a leak is reported at the end of an input, a hang after 10 s, an
   # allocation above 1 GB as out-of-memory
-  nice -n 19 "$bin" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
+  nice -n "${FUZZ_NICE:-19}" "$bin" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
     -malloc_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$out/$n-" "$corpus" >"$log" 2>&1
   rc=$?
