@@ -795,6 +795,277 @@ hdf5_progress(void *st, double *f)
   return 0;
 }
 
+/* The object structure of a version 0/1 superblock's file, walked by hand
+ * before libhdf5 opens it (libhdf5 1.10.8 leaks or worse on object headers
+ * and groups whose sizes or addresses are damaged; the format: HDF5 File
+ * Format Specification, sections III.A (B-tree v1), III.C (symbol table
+ * nodes), III.D (local heaps), IV.A.1.a (object headers v1), IV.A.2
+ * (messages)).  From the root group every object reachable through the
+ * symbol tables: its object header (version 1, inside the file, every
+ * message and continuation block inside it, no more messages than it
+ * says), the symbol table's local heap and B-tree (signatures, versions,
+ * entry counts within the node capacity of the superblock, children and
+ * names inside the file and the heap, depth at most 16), and the layout
+ * of datasets (contiguous or compact, the data inside the file).  Each
+ * address is visited once; at most WALK_MAX objects.  NULL when fine, else
+ * what is wrong, with the object in r->where. */
+enum { WALK_MAX = 1 << 20, WALK_DEPTH = 16 };
+
+typedef struct {
+  h5r *r;
+  unsigned leaf_k, node_k;
+  uint64_t *seen;
+  size_t nseen, cap;
+  char path[64];
+} walker;
+
+static int
+rd_at(walker *w, uint64_t off, void *buf, size_t n)
+{
+  if (off > w->r->fsize || n > w->r->fsize - off)
+    return -1;
+  return pread(w->r->fd, buf, n, (off_t)off) == (ssize_t)n ? 0 : -1;
+}
+
+/* 1 when a was visited before, 0 after adding it, -1 when full or out of
+ * memory (an open-addressing set of addresses + 1, so that 0 is empty). */
+static int
+seen_before(walker *w, uint64_t a)
+{
+  if (2 * (w->nseen + 1) > w->cap) {
+    size_t nc = w->cap ? 2 * w->cap : 256;
+    uint64_t *p = nc <= 2 * (size_t)WALK_MAX ? calloc(nc, sizeof *p) : NULL;
+    if (!p)
+      return -1;
+    for (size_t k = 0; k < w->cap; k++)
+      if (w->seen[k]) {
+        size_t h = (size_t)(w->seen[k] * 0x9e3779b97f4a7c15u) & (nc - 1);
+        while (p[h])
+          h = (h + 1) & (nc - 1);
+        p[h] = w->seen[k];
+      }
+    free(w->seen);
+    w->seen = p;
+    w->cap = nc;
+  }
+  uint64_t v = a + 1;
+  size_t h = (size_t)(v * 0x9e3779b97f4a7c15u) & (w->cap - 1);
+  while (w->seen[h]) {
+    if (w->seen[h] == v)
+      return 1;
+    h = (h + 1) & (w->cap - 1);
+  }
+  w->seen[h] = v;
+  w->nseen++;
+  return 0;
+}
+
+static const char *walk_object(walker *w, uint64_t addr, int depth);
+
+/* The messages of one block [at, at + len) of an object header. */
+static const char *
+walk_messages(walker *w, uint64_t at, uint64_t len, unsigned *nmsg,
+              uint64_t *btree, uint64_t *heap, uint64_t cont[][2], int *ncont)
+{
+  unsigned char *b = malloc(len ? len : 1);
+  if (!b)
+    return "out of memory";
+  if (rd_at(w, at, b, len) != 0) {
+    free(b);
+    return "an object header block lies beyond the end of the file";
+  }
+  const char *why = NULL;
+  uint64_t m = 0;
+  while (!why && m + 8 <= len) {
+    unsigned type = b[m] | (unsigned)b[m + 1] << 8;
+    uint64_t sz = b[m + 2] | (unsigned)b[m + 3] << 8;
+    const unsigned char *d = b + m + 8;
+    if (sz > len - m - 8) {
+      why = "a message runs past the end of its object header";
+      break;
+    }
+    if (*nmsg == 0) {
+      why = "more messages than the object header says";
+      break;
+    }
+    (*nmsg)--;
+    if (type == 0x0001 && (sz < 8 || d[1] > 32 || (uint64_t)d[1] * 8 > sz - 8))
+      why = "a dataspace message of a bad rank or size";
+    else if (type == 0x0008) { /* layout */
+      if (sz < 2 || d[0] != 3 || d[1] > 1)
+        why = "a dataset layout other than contiguous or compact";
+      else if (d[1] == 1 && sz >= 18) {
+        uint64_t a = le64(d + 2), n = le64(d + 10);
+        if (a != UINT64_MAX && (a > w->r->fsize || n > w->r->fsize - a))
+          why = "a dataset's data lies beyond the end of the file";
+      } else if (d[1] == 1 || sz < 4 || (uint64_t)(d[2] | d[3] << 8) > sz - 4)
+        why = "a truncated layout message";
+    } else if (type == 0x0010) { /* continuation */
+      if (sz < 16 || *ncont >= 64)
+        why = "a bad or too long chain of header continuations";
+      else {
+        cont[*ncont][0] = le64(d);
+        cont[*ncont][1] = le64(d + 8);
+        (*ncont)++;
+      }
+    } else if (type == 0x0011) { /* symbol table */
+      if (sz < 16)
+        why = "a truncated symbol table message";
+      else {
+        *btree = le64(d);
+        *heap = le64(d + 8);
+      }
+    }
+    m += 8 + sz;
+  }
+  free(b);
+  return why;
+}
+
+/* A group's symbol table: the local heap, then the B-tree from `node`. */
+static const char *
+walk_btree(walker *w, uint64_t node, uint64_t heapdata, uint64_t heapsize,
+           int level_above, int depth)
+{
+  if (depth > WALK_DEPTH)
+    return "groups or B-trees nested too deep";
+  unsigned char h[24];
+  if (rd_at(w, node, h, sizeof h) != 0)
+    return "a group's B-tree node lies beyond the end of the file";
+  if (memcmp(h, "TREE", 4) != 0 || h[4] != 0)
+    return "a group's B-tree node without its signature";
+  unsigned level = h[5], used = h[6] | (unsigned)h[7] << 8;
+  if ((level_above >= 0 && (int)level != level_above - 1) || level > 8)
+    return "a B-tree node at the wrong level";
+  if (used > 2 * w->node_k)
+    return "a B-tree node with more entries than it can hold";
+  size_t n = 8 + 16 * (size_t)used; /* keys and children after the header */
+  unsigned char *b = malloc(n);
+  if (!b)
+    return "out of memory";
+  const char *why = NULL;
+  if (rd_at(w, node + 24, b, n) != 0)
+    why = "a B-tree node runs past the end of the file";
+  for (unsigned k = 0; !why && k < used; k++) {
+    uint64_t key = le64(b + 16 * k), child = le64(b + 16 * k + 8);
+    if (key >= heapsize && !(k == 0 && key == 0))
+      why = "a B-tree key outside the group's heap";
+    else if (level > 0)
+      why = walk_btree(w, child, heapdata, heapsize, (int)level, depth + 1);
+    else {
+      unsigned char sn[8];
+      if (rd_at(w, child, sn, 8) != 0)
+        why = "a symbol table node lies beyond the end of the file";
+      else if (memcmp(sn, "SNOD", 4) != 0 || sn[4] != 1)
+        why = "a symbol table node without its signature";
+      else {
+        unsigned ns = sn[6] | (unsigned)sn[7] << 8;
+        if (ns > 2 * w->leaf_k)
+          why = "a symbol table node with more entries than it can hold";
+        unsigned char *en = why ? NULL : malloc(40 * (size_t)(ns ? ns : 1));
+        if (!why && !en)
+          why = "out of memory";
+        if (!why && rd_at(w, child + 8, en, 40 * (size_t)ns) != 0)
+          why = "a symbol table node runs past the end of the file";
+        for (unsigned j = 0; !why && j < ns; j++) {
+          uint64_t name = le64(en + 40 * j), oh = le64(en + 40 * j + 8);
+          if (name >= heapsize)
+            why = "a link name outside the group's heap";
+          else {
+            /* the name, for messages: up to the heap's end or NUL */
+            char nm[40];
+            size_t len = sizeof nm - 1;
+            if (len > heapsize - name)
+              len = (size_t)(heapsize - name);
+            memset(nm, 0, sizeof nm);
+            if (rd_at(w, heapdata + name, nm, len) != 0)
+              why = "a link name outside the file";
+            else {
+              char keep[64];
+              memcpy(keep, w->path, sizeof keep);
+              size_t pl = strlen(w->path);
+              snprintf(w->path + pl, sizeof w->path - pl, "%s%s",
+                       pl > 1 ? "/" : "", nm);
+              why = walk_object(w, oh, depth + 1);
+              if (!why)
+                memcpy(w->path, keep, sizeof keep);
+            }
+          }
+        }
+        free(en);
+      }
+    }
+  }
+  free(b);
+  return why;
+}
+
+static const char *
+walk_object(walker *w, uint64_t addr, int depth)
+{
+  if (depth > WALK_DEPTH)
+    return "groups nested too deep";
+  int sb = seen_before(w, addr);
+  if (sb < 0)
+    return "too many objects";
+  if (sb)
+    return NULL; /* a hard link to an object walked already */
+  unsigned char h[16];
+  if (rd_at(w, addr, h, sizeof h) != 0)
+    return "its object header lies beyond the end of the file";
+  if (h[0] != 1)
+    return "an object header of a version other than 1";
+  unsigned nmsg = h[2] | (unsigned)h[3] << 8;
+  uint64_t hsize = (uint64_t)h[8] | (uint64_t)h[9] << 8 | (uint64_t)h[10] << 16
+                   | (uint64_t)h[11] << 24;
+  uint64_t btree = UINT64_MAX, heap = UINT64_MAX, cont[64][2];
+  int ncont = 0;
+  const char *why
+      = walk_messages(w, addr + 16, hsize, &nmsg, &btree, &heap, cont, &ncont);
+  for (int k = 0; !why && k < ncont; k++)
+    why = walk_messages(w, cont[k][0], cont[k][1], &nmsg, &btree, &heap, cont,
+                        &ncont);
+  if (why || heap == UINT64_MAX)
+    return why; /* not a group (or an error) */
+  unsigned char lh[32];
+  if (rd_at(w, heap, lh, sizeof lh) != 0)
+    return "a group's heap lies beyond the end of the file";
+  if (memcmp(lh, "HEAP", 4) != 0 || lh[4] != 0)
+    return "a group's heap without its signature";
+  uint64_t hs = le64(lh + 8), hd = le64(lh + 24);
+  if (hd > w->r->fsize || hs > w->r->fsize - hd)
+    return "a group's heap data lies beyond the end of the file";
+  return walk_btree(w, btree, hd, hs, -1, depth);
+}
+
+static const char *
+structure_check(h5r *r)
+{
+  unsigned char b[96];
+  memset(b, 0, sizeof b);
+  if (pread(r->fd, b, sizeof b, 0) < 96)
+    return "truncated superblock";
+  if (b[8] > 1)
+    return NULL; /* superblocks 2 and 3: not walked here */
+  size_t at = b[8] == 0 ? 24 : 28;
+  if (le64(b + at + 16) != r->fsize)
+    return "the superblock's end of file is not the file's size (truncated "
+           "or extended)";
+  walker w;
+  memset(&w, 0, sizeof w);
+  w.r = r;
+  w.leaf_k = b[16] | (unsigned)b[17] << 8;
+  w.node_k = b[18] | (unsigned)b[19] << 8;
+  if (w.leaf_k == 0 || w.node_k == 0)
+    return "a B-tree node capacity of 0 in the superblock";
+  snprintf(w.path, sizeof w.path, "/");
+  const char *why = walk_object(&w, le64(b + at + 40), 0);
+  if (why)
+    snprintf(r->where, sizeof r->where, "%s", w.path);
+  free(w.seen);
+  return why;
+}
+
 int
 gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
 {
@@ -818,6 +1089,16 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
     free(r);
     return gn_error_set(e, GN_EFORMAT, o->path, 0, "not a granum HDF5 dump: %s",
                         why);
+  }
+  if ((why = structure_check(r))) {
+    int rc = r->where[0] ? gn_error_set(e, GN_EFORMAT, o->path, 0,
+                                        "damaged HDF5 structure at %s: %s",
+                                        r->where, why)
+                         : gn_error_set(e, GN_EFORMAT, o->path, 0,
+                                        "damaged HDF5 structure: %s", why);
+    close(r->fd);
+    free(r);
+    return rc;
   }
   quiet q;
   quiet_on(&q);

@@ -1,0 +1,192 @@
+#!/usr/bin/python3
+"""h5-corrupt.py -- structured corruptions of a granum HDF5 dump (issue 9).
+
+    /usr/bin/python3 tests/gen/h5-corrupt.py BASE.h5 OUTDIR
+
+Writes OUTDIR/NAME.h5 for each corruption of BASE.h5 (made by granum
+convert): not random byte flips, which hardly ever reach libhdf5's fragile
+paths, but the fields that drive its reads, each set to a value past the
+end of the file, to zero, or to a huge count:
+  trunc-N          the file cut to N bytes
+  sb-*             the superblock's end-of-file address, root object
+                   header, B-tree and heap addresses
+  tree-*           a v1 B-tree node (TREE): entries used, level, siblings,
+                   child addresses
+  heap-*           a local heap (HEAP): data segment size and address
+  snod-*           a symbol table node (SNOD): number of symbols, an
+                   entry's object header address
+  ohdr-*           an object header (v1): number of messages, header size,
+                   a message's size; dataspace rank and dimensions,
+                   datatype size, layout address and size, attribute sizes
+  addr-*           any 8-byte word that points at an object header, a
+                   TREE, HEAP or SNOD, moved past the end of the file
+The object headers are found with h5py (their addresses), the rest by
+their signatures.  The regression cases of tests/data/fuzz/hdf5-* were
+chosen from this corpus: those that crashed the reader before 7d1900d
+(granum convert at 4334e82: SIGSEGV, SIGABRT, or more than 10 s).
+"""
+import os
+import struct
+import sys
+
+import h5py
+
+base, out = sys.argv[1], sys.argv[2]
+data = open(base, 'rb').read()
+size = len(data)
+os.makedirs(out, exist_ok=True)
+made = {}
+
+
+def emit(name, buf):
+    if name in made or bytes(buf) == data:
+        return
+    made[name] = 1
+    with open(os.path.join(out, name + '.h5'), 'wb') as f:
+        f.write(bytes(buf))
+
+
+def put(name, off, fmt, val):
+    if off < 0 or off + struct.calcsize(fmt) > size:
+        return
+    b = bytearray(data)
+    struct.pack_into(fmt, b, off, val)
+    emit(name, b)
+
+
+PAST = size + 4096
+HUGE8 = (1 << 62)
+ADDRS = [('past', PAST), ('huge', HUGE8), ('last', size - 3), ('zero', 0)]
+
+# truncations
+for n in sorted({8, 40, 56, 96, 100, 136, 200, 300, 512, 800, 1024,
+                 size // 4, size // 3, size // 2, 2 * size // 3,
+                 3 * size // 4, size - 512, size - 100, size - 8, size - 1}):
+    if 0 < n < size:
+        emit('trunc-%d' % n, data[:n])
+
+# superblock v0 (h5py/libhdf5 default): eof address at 40, root entry at
+# 56: name offset 56, object header 64, cache type 72, scratch B-tree 80,
+# heap 88
+if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] == 0:
+    for tag, v in ADDRS + [('small', 200)]:
+        put('sb-eof-' + tag, 40, '<Q', v)
+        put('sb-root-' + tag, 64, '<Q', v)
+        put('sb-btree-' + tag, 80, '<Q', v)
+        put('sb-heap-' + tag, 88, '<Q', v)
+    put('sb-offsets-4', 13, '<B', 4)
+    put('sb-lengths-2', 14, '<B', 2)
+    put('sb-leafk-0', 16, '<H', 0)
+    put('sb-intk-0', 18, '<H', 0)
+
+
+def find_all(sig):
+    k = data.find(sig)
+    while k >= 0:
+        yield k
+        k = data.find(sig, k + 1)
+
+
+targets = set()
+for t in find_all(b'TREE'):
+    targets.add(t)
+    put('tree%d-used-ffff' % t, t + 6, '<H', 0xffff)
+    put('tree%d-used-0' % t, t + 6, '<H', 0)
+    put('tree%d-level-200' % t, t + 5, '<B', 200)
+    put('tree%d-type-7' % t, t + 4, '<B', 7)
+    for tag, v in ADDRS[:2]:
+        put('tree%d-left-%s' % (t, tag), t + 8, '<Q', v)
+        put('tree%d-right-%s' % (t, tag), t + 16, '<Q', v)
+    # group node (type 0): key (8 bytes, heap offset), child (8), key ...
+    for k in range(2):
+        put('tree%d-child%d-past' % (t, k), t + 24 + 8 + 16 * k, '<Q', PAST)
+        put('tree%d-key%d-huge' % (t, k), t + 24 + 16 * k, '<Q', HUGE8)
+for h in find_all(b'HEAP'):
+    targets.add(h)
+    put('heap%d-size-huge' % h, h + 8, '<Q', HUGE8)
+    put('heap%d-size-past' % h, h + 8, '<Q', PAST)
+    put('heap%d-free-huge' % h, h + 16, '<Q', HUGE8)
+    put('heap%d-addr-past' % h, h + 24, '<Q', PAST)
+    put('heap%d-addr-last' % h, h + 24, '<Q', size - 3)
+for s in find_all(b'SNOD'):
+    targets.add(s)
+    put('snod%d-n-ffff' % s, s + 6, '<H', 0xffff)
+    put('snod%d-n-0' % s, s + 6, '<H', 0)
+    for k in range(3):
+        e = s + 8 + 40 * k
+        put('snod%d-e%d-name-huge' % (s, k), e, '<Q', HUGE8)
+        put('snod%d-e%d-ohdr-past' % (s, k), e + 8, '<Q', PAST)
+        put('snod%d-e%d-ohdr-last' % (s, k), e + 8, '<Q', size - 3)
+        put('snod%d-e%d-cache-1' % (s, k), e + 16, '<I', 1)
+        put('snod%d-e%d-btree-past' % (s, k), e + 24, '<Q', PAST)
+
+# object headers (v1): version 1, reserved, nmessages (2), refcount (4),
+# header size (4), padding to 16; messages: type (2), size (2), flags (1),
+# reserved (3), data padded to 8
+ohdrs = {}
+
+
+def visit(name, obj):
+    ohdrs[h5py.h5o.get_info(obj.id).addr] = name
+
+
+with h5py.File(base, 'r') as f:
+    ohdrs[h5py.h5o.get_info(f.id).addr] = '/'
+    f.visititems(visit)
+for a in sorted(ohdrs):
+    targets.add(a)
+    if a + 16 > size or data[a] != 1:
+        continue
+    put('ohdr%d-nmsg-ffff' % a, a + 2, '<H', 0xffff)
+    put('ohdr%d-nmsg-0' % a, a + 2, '<H', 0)
+    put('ohdr%d-hsize-huge' % a, a + 8, '<I', 0xffffffff)
+    put('ohdr%d-hsize-0' % a, a + 8, '<I', 0)
+    put('ohdr%d-version-2' % a, a, '<B', 2)
+    nmsg, hsize = struct.unpack_from('<HxxxxI', data, a + 2)
+    m, end, k = a + 16, a + 16 + hsize, 0
+    while m + 8 <= min(end, size) and k < 40:
+        typ, msz = struct.unpack_from('<HH', data, m)
+        d = m + 8
+        tag = 'ohdr%d-m%d-t%d' % (a, k, typ)
+        put(tag + '-size-ffff', m + 2, '<H', 0xffff)
+        put(tag + '-type-ff', m, '<H', 0xff)
+        if typ == 0x0001:  # dataspace: version, rank, flags, ...
+            ver, rank = data[d], data[d + 1]
+            put(tag + '-rank-255', d + 1, '<B', 255)
+            put(tag + '-rank-33', d + 1, '<B', 33)
+            dims = d + (8 if ver == 1 else 4)
+            for j in range(rank):
+                put(tag + '-dim%d-huge' % j, dims + 8 * j, '<Q', HUGE8)
+                put(tag + '-dim%d-max' % j, dims + 8 * j, '<Q', (1 << 64) - 1)
+                put(tag + '-dim%d-big' % j, dims + 8 * j, '<Q', 1 << 31)
+        elif typ == 0x0003:  # datatype: class+version, bits (3), size (4)
+            put(tag + '-size-huge', d + 4, '<I', 0xffffffff)
+            put(tag + '-size-0', d + 4, '<I', 0)
+            put(tag + '-class-ff', d, '<B', 0x1f)
+        elif typ == 0x0008:  # layout v3: version, class, address, size
+            if data[d] == 3 and data[d + 1] == 1:
+                put(tag + '-addr-past', d + 2, '<Q', PAST)
+                put(tag + '-addr-last', d + 2, '<Q', size - 3)
+                put(tag + '-size-huge', d + 10, '<Q', HUGE8)
+            put(tag + '-class-2', d + 1, '<B', 2)
+            put(tag + '-version-9', d, '<B', 9)
+        elif typ == 0x000C:  # attribute v1: version, reserved, name size,
+            # datatype size, dataspace size (2 each)
+            put(tag + '-namesz-ffff', d + 2, '<H', 0xffff)
+            put(tag + '-typesz-ffff', d + 4, '<H', 0xffff)
+            put(tag + '-spacesz-ffff', d + 6, '<H', 0xffff)
+        elif typ == 0x0011:  # symbol table: B-tree address, heap address
+            put(tag + '-btree-past', d, '<Q', PAST)
+            put(tag + '-heap-past', d + 8, '<Q', PAST)
+            put(tag + '-btree-last', d, '<Q', size - 3)
+        m = d + msz
+        k += 1
+
+# any 8-byte word pointing at a structure: moved past the end
+for off in range(0, size - 7):
+    v = struct.unpack_from('<Q', data, off)[0]
+    if v in targets and off not in targets:
+        put('addr%d-past' % off, off, '<Q', PAST)
+        put('addr%d-next' % off, off, '<Q', v + 8)
+
+print('%d corruptions of %s (%d bytes) in %s' % (len(made), base, size, out))
