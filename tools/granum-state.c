@@ -324,6 +324,14 @@ print_row(row_job *job, const gn_state *st, gn_errctx *e)
 {
   const state_opts *o = job->o;
   gn_table_writer *w = job->w;
+  /* an infinite value is an overflow (each input value is within +-1e100,
+   * but products and sums of them need not be): never a number in a row */
+  for (size_t k = 0; k < o->ncols; k++)
+    if (isinf(gn_state_column_value(st, o->cols[k])))
+      return gn_error_set(e, GN_ERANGE, NULL, 0,
+                          "step %ld: %s overflows the range of a double "
+                          "(inf); no row written",
+                          st->step, gn_state_column_get(o->cols[k])->name);
   for (size_t k = 0; k < o->ncols; k++) {
     const gn_state_column *col = gn_state_column_get(o->cols[k]);
     double v = gn_state_column_value(st, o->cols[k]);
