@@ -23,7 +23,8 @@
 # configure), FUZZ_LIBS (the HDF5 and zlib link flags), FUZZ_GRANUM (a
 # granum binary: the HDF5 seeds are made with `granum convert`; without it
 # the hdf5 harness starts from an empty corpus), FUZZ_NICE (the niceness of
-# the runs, 19: on a loaded machine that is a few per cent of a core).
+# the runs, 19: on a loaded machine that is a few per cent of a core),
+# FUZZ_TIMEOUT (seconds of wall time that make an input a hang, 30).
 set -u
 src=${1:?srcdir}; build=${2:?builddir}; secs=${3:-60}; shift 3 || shift $#
 names=${*:-native gzip lammps liggghts mercury hdf5 table roundtrip}
@@ -124,9 +125,12 @@ for n in $names; do
     [ -f "$f" ] && cp "$f" "$corpus/"
   done
   log=$out/fuzz-$n.log
-  # a leak is reported at the end of an input, a hang after 10 s, an
-  # allocation above 1 GB as out-of-memory
-  nice -n "${FUZZ_NICE:-19}" "$bin" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 \
+  # a leak is reported at the end of an input, a hang after FUZZ_TIMEOUT s
+  # of wall time (30: an input takes milliseconds, but a run at nice 19 on
+  # a loaded machine may wait seconds for the CPU), an allocation above
+  # 1 GB as out-of-memory
+  nice -n "${FUZZ_NICE:-19}" "$bin" -max_total_time="$secs" \
+    -timeout="${FUZZ_TIMEOUT:-30}" -rss_limit_mb=2048 \
     -malloc_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$out/$n-" "$corpus" >"$log" 2>&1
   rc=$?
