@@ -867,6 +867,9 @@ static const char *
 walk_messages(walker *w, uint64_t at, uint64_t len, unsigned *nmsg,
               uint64_t *btree, uint64_t *heap, uint64_t cont[][2], int *ncont)
 {
+  /* the block inside the file before anything is allocated for it */
+  if (at > w->r->fsize || len > w->r->fsize - at)
+    return "an object header block lies beyond the end of the file";
   unsigned char *b = malloc(len ? len : 1);
   if (!b)
     return "out of memory";

@@ -21,7 +21,7 @@ obj() { # the object each case must name
   *ohdr16800-m1-t3*) echo "snapshot_0000001/contacts/i" ;;
   *ohdr6184-m3-t8*) echo "/snapshot_0000000/particles/x" ;;
   *ohdr952-hsize*) echo "/snapshot_0000000" ;;
-  *ohdr96-hsize*|*fuzz-leak-root*) echo "structure at /" ;;
+  *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*) echo "structure at /" ;;
   *sb-eof-small*) echo "end of file" ;;
   esac
 }
@@ -50,6 +50,18 @@ for f in "$cases"/hdf5-*.h5; do
     skip "no GNU time (/usr/bin/time): peak memory not measured"
   fi
 done
+
+# fuzz-oom-header (make fuzz: malloc(4294967295)): an object header of
+# 4 GB in a 23 KB file was allocated before it was checked against the
+# file; under a 600 MB address-space limit that was "out of memory"
+if (ulimit -v 600000; "$GRANUM" --version) >/dev/null 2>&1; then
+  (ulimit -v 600000; exec "$GRANUM" convert "$cases/hdf5-fuzz-oom-header.h5") >"$TMPD/out" 2>"$TMPD/err"
+  rc=$?
+  [ "$rc" -eq 1 ] && grep -q "beyond the end of the file" "$TMPD/err"
+  ok $? "a 4 GB object header in 23 KB: checked against the file, not allocated (exit $rc)"
+else
+  skip "the binary does not run under ulimit -v (a sanitizer build)"
+fi
 
 # the generated corpus
 if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
