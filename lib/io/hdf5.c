@@ -862,6 +862,47 @@ seen_before(walker *w, uint64_t a)
 
 static const char *walk_object(walker *w, uint64_t addr, int depth);
 
+/* An attribute message (versions 1 to 3) of sz bytes at d: its name,
+ * datatype and dataspace inside it, the name NUL-terminated, the dataspace
+ * of rank <= 32 with its dimensions inside it, and the data (the product
+ * of the dimensions times the datatype's size) inside the message --
+ * libhdf5 1.10.8 copies these sizes as given (heap-buffer-overflow found
+ * by make fuzz). */
+static const char *
+attr_check(const unsigned char *d, uint64_t sz)
+{
+  if (sz < 8 || d[0] < 1 || d[0] > 3)
+    return "an attribute message of an unknown version or too short";
+  unsigned ver = d[0];
+  uint64_t nsz = d[2] | (unsigned)d[3] << 8, tsz = d[4] | (unsigned)d[5] << 8,
+           ssz = d[6] | (unsigned)d[7] << 8;
+  uint64_t at = ver == 3 ? 9 : 8;
+#define PAD8(x) (ver == 1 ? ((x) + 7) / 8 * 8 : (x))
+  uint64_t name = at, type = name + PAD8(nsz), space = type + PAD8(tsz),
+           data = space + PAD8(ssz);
+#undef PAD8
+  if (nsz == 0 || tsz < 8 || ssz < 8 || data > sz)
+    return "an attribute message whose parts do not fit in it";
+  if (d[name + nsz - 1] != '\0')
+    return "an attribute name that is not terminated";
+  uint64_t esize = (uint64_t)d[type + 4] | (uint64_t)d[type + 5] << 8
+                   | (uint64_t)d[type + 6] << 16 | (uint64_t)d[type + 7] << 24;
+  unsigned sver = d[space], rank = d[space + 1];
+  uint64_t dims = space + (sver == 1 ? 8 : 4);
+  if (rank > 32 || dims + 8 * (uint64_t)rank > space + ssz)
+    return "an attribute dataspace of a bad rank or size";
+  uint64_t n = 1;
+  for (unsigned k = 0; k < rank; k++) {
+    uint64_t dk = le64(d + dims + 8 * k);
+    if (dk != 0 && n > (sz - data) / dk)
+      return "an attribute's data does not fit in its message";
+    n *= dk;
+  }
+  if (esize != 0 && n > (sz - data) / esize)
+    return "an attribute's data does not fit in its message";
+  return NULL;
+}
+
 /* The messages of one block [at, at + len) of an object header. */
 static const char *
 walk_messages(walker *w, uint64_t at, uint64_t len, unsigned *nmsg,
@@ -903,6 +944,8 @@ walk_messages(walker *w, uint64_t at, uint64_t len, unsigned *nmsg,
           why = "a dataset's data lies beyond the end of the file";
       } else if (d[1] == 1 || sz < 4 || (uint64_t)(d[2] | d[3] << 8) > sz - 4)
         why = "a truncated layout message";
+    } else if (type == 0x000C) { /* attribute */
+      why = attr_check(d, sz);
     } else if (type == 0x0010) { /* continuation */
       if (sz < 16 || *ncont >= 64)
         why = "a bad or too long chain of header continuations";
