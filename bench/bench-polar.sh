@@ -17,9 +17,14 @@ awk -v np="$np" -v nc="$nc" 'BEGIN {
   print "ITEM: BOX pp pp pp"; for (k = 0; k < 3; k++) print 0, L
   print "ITEM: PARTICLES", np, "id x y z radius"
   for (p = 1; p <= np; p++) printf "%d %.17g %.17g %.17g %.17g\n", p, L * rand(), L * rand(), L * rand(), 0.5 + rand() * 0.25
+  # each pair once (the readers refuse a repeated pair): contact c joins
+  # perm[c mod np] and perm[c mod np + 1 + c div np], perm a random
+  # permutation (random memory access, as random pairs were)
+  for (p = 0; p < np; p++) perm[p] = p + 1
+  for (p = np - 1; p > 0; p--) { q = int(rand() * (p + 1)); t = perm[p]; perm[p] = perm[q]; perm[q] = t }
   print "ITEM: CONTACTS", nc, "id1 id2 fx fy fz cx cy cz"
   for (c = 0; c < nc; c++) {
-    i = 1 + int(rand() * np); j = 1 + int(rand() * np); if (j == i) j = 1 + i % np
+    a = c % np; i = perm[a]; j = perm[(a + 1 + int(c / np)) % np]
     printf "%d %d %.17g %.17g %.17g %.17g %.17g %.17g\n", i, j, rand() - 0.5, rand() - 0.5, rand() + 0.1, L * rand(), L * rand(), L * rand()
   }
 }' > "$dump" || exit 1

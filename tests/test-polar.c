@@ -357,12 +357,6 @@ test_forces(gsl_rng *rng)
            r.eps_err[1], r.chi2, r.dof);
   }
   gn_polar_fit r;
-  o.method = GN_POLAR_METHOD_MOMENT;
-  o.quantity = GN_POLAR_QUANTITY_FN;
-  gn_polar_fit_compute(&hw, &o, &r);
-  tap_ok(r.status == GN_OK && (r.flags & GN_POLAR_FLAG_NOT_DEFINED)
-             && isnan(r.eps[0]),
-         "moment estimate of fn: not defined, NaN and flagged");
   o.method = GN_POLAR_METHOD_M1;
   o.quantity = GN_POLAR_QUANTITY_PSI;
   gn_polar_fit_compute(&hw, &o, &r);
@@ -382,6 +376,159 @@ test_forces(gsl_rng *rng)
   tap_ok((r.flags & GN_POLAR_FLAG_NO_MU) && isnan(r.eps[0]) && isnan(b.psi)
              && (b.flags & GN_POLAR_FLAG_NO_MU) && isfinite(b.fn),
          "mu = 0: psi NaN with NO_MU, fn still defined");
+  gn_polar_hist_free(&hw);
+  gn_polar_hist_free(&hh);
+}
+
+/* Force sets with known coefficients: contacts from the density
+ * (1/2)[1 + sum e_l Y_l] of eps_c (not isotropic, so that an estimator that
+ * ignored the density would be biased), forces with heteroscedastic noise
+ * (gamma, sd proportional to the mean):
+ *   set 0: fn = Fn(x) G1, ft = Ft(x) G2 (G1, G2 independent, mean 1)
+ *   set 1: fn = Fn(x) G1, ft = mu fn Psi(x) U (U uniform on [0.5, 1.5]),
+ *          so that psi = ft/(mu fn) has the conditional mean Psi(x)
+ * with F(x) = b0 [1 + sum eps_l Y_l(x)] of the coefficients below. */
+static const double fc_eps[3] = { 0.1, -0.02, 0.005 };
+static const double fn_true[4] = { 2.0, 0.15, -0.03, 0.01 };
+static const double ft_true[4] = { 0.5, -0.1, 0.04, -0.01 };
+static const double psi_true[4] = { 0.4, 0.12, 0.03, -0.008 };
+#define FORCE_MU 0.5
+
+static double
+eq25(const double c[4], double x)
+{
+  return c[0]
+         * (1 + c[1] * gn_polar_Y(2, x) + c[2] * gn_polar_Y(4, x)
+            + c[3] * gn_polar_Y(6, x));
+}
+
+static void
+fill_forces(gsl_rng *rng, int set, size_t N, gn_polar_hist *hw,
+            gn_polar_hist *hh)
+{
+  gn_polar_hist_reset(hw);
+  gn_polar_hist_reset(hh);
+  for (size_t k = 0; k < N; k++) {
+    double x = sample_x(rng, fc_eps), s = sqrt(1 - x * x);
+    double fn = eq25(fn_true, x) * gsl_ran_gamma(rng, 4.0, 0.25);
+    double ft = set == 0 ? eq25(ft_true, x) * gsl_ran_gamma(rng, 2.0, 0.5)
+                         : FORCE_MU * fn * eq25(psi_true, x)
+                               * (0.5 + gsl_rng_uniform(rng));
+    gn_polar_hist_add(hw, x, s, fn, ft);
+    gn_polar_hist_add(hh, x, s, fn, ft);
+  }
+}
+
+static int
+fit_q(const gn_polar_hist *hw, const gn_polar_hist *hh, gn_polar_quantity q,
+      gn_polar_method m, gn_polar_weight w, gn_polar_fit *r)
+{
+  gn_polar_fit_opts o;
+  gn_polar_fit_opts_init(&o);
+  o.quantity = q;
+  o.method = m;
+  o.weight = w;
+  o.order = 6;
+  return gn_polar_fit_compute(hist_for(m, hw, hh), &o, r);
+}
+
+/* one large set per quantity: every method recovers b0 and eps2, eps4,
+ * eps6 within 3 reported errors, and its chi2 is plausible */
+static void
+test_force_recovery(void)
+{
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 424242);
+  static const gn_polar_quantity qs[3]
+      = { GN_POLAR_QUANTITY_FN, GN_POLAR_QUANTITY_FT, GN_POLAR_QUANTITY_PSI };
+  const double *truth[3] = { fn_true, ft_true, psi_true };
+  gn_polar_hist hw, hh;
+  gn_polar_hist_init(&hw, 18, GN_POLAR_BINNING_WIDTH, 1, FORCE_MU);
+  gn_polar_hist_init(&hh, 18, GN_POLAR_BINNING_HEIGHT, 1, FORCE_MU);
+  for (int set = 0; set < 2; set++) {
+    fill_forces(rng, set, 60000, &hw, &hh);
+    for (int qi = set ? 2 : 0; qi < (set ? 3 : 2); qi++)
+      for (int wi = 0; wi < 2; wi++)
+        for (int k = 0; k < 4; k++) {
+          if (wi && k == 0)
+            continue; /* the moment method has no weights */
+          gn_polar_fit r;
+          int st = fit_q(&hw, &hh, qs[qi], methods[k], (gn_polar_weight)wi, &r);
+          const double *t = truth[qi];
+          double z = fabs(r.a0 - t[0]) / r.a0_err;
+          for (int l = 0; l < 3; l++)
+            z = fmax(z, fabs(r.eps[l] - t[l + 1]) / r.eps_err[l]);
+          if (isnan(z))
+            z = INFINITY;
+          double p = gsl_cdf_chisq_Q(r.chi2, r.dof);
+          tap_ok(st == GN_OK && r.flags == 0 && z <= 3 && p > 1e-4,
+                 "%s by %s, %s weights: b0 %.4f +- %.4f, eps2 %.4f +- %.4f, "
+                 "eps4 %.4f +- %.4f, eps6 %.4f +- %.4f within 3 errors of "
+                 "%g, %g, %g, %g (max %.2f); chi2 %.1f/%g",
+                 gn_polar_quantity_name(qs[qi]),
+                 gn_polar_method_name(methods[k]),
+                 gn_polar_weight_name((gn_polar_weight)wi), r.a0, r.a0_err,
+                 r.eps[0], r.eps_err[0], r.eps[1], r.eps_err[1], r.eps[2],
+                 r.eps_err[2], t[0], t[1], t[2], t[3], z, r.chi2, r.dof);
+        }
+  }
+  /* count weights: m1 and m3 are the same estimator for the forces too */
+  gn_polar_fit r1, r3;
+  fit_q(&hw, &hh, GN_POLAR_QUANTITY_FN, GN_POLAR_METHOD_M1,
+        GN_POLAR_WEIGHT_COUNTS, &r1);
+  fit_q(&hw, &hh, GN_POLAR_QUANTITY_FN, GN_POLAR_METHOD_M3,
+        GN_POLAR_WEIGHT_COUNTS, &r3);
+  double d = 0;
+  for (int l = 0; l < 3; l++)
+    d = fmax(d,
+             fabs(r1.eps[l] - r3.eps[l]) + fabs(r1.eps_err[l] - r3.eps_err[l]));
+  tap_ok(d <= 1e-10, "forces, count weights: m1 and m3 coincide (|d| = %.2g)",
+         d);
+  gn_polar_hist_free(&hw);
+  gn_polar_hist_free(&hh);
+  gsl_rng_free(rng);
+}
+
+/* the reported force errors are honest: ~68 % within one error */
+static void
+test_force_coverage(void)
+{
+  enum { SEEDS = 200 };
+  gn_polar_hist hw, hh;
+  gn_polar_hist_init(&hw, 12, GN_POLAR_BINNING_WIDTH, 1, FORCE_MU);
+  gn_polar_hist_init(&hh, 12, GN_POLAR_BINNING_HEIGHT, 1, FORCE_MU);
+  int within[2][4][2] = { { { 0 } } }, tot = 0;
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  for (int seed = 1; seed <= SEEDS; seed++) {
+    gsl_rng_set(rng, 5000 + seed);
+    fill_forces(rng, 1, 3000, &hw, &hh);
+    for (int qi = 0; qi < 2; qi++)
+      for (int k = 0; k < 4; k++) {
+        gn_polar_fit r;
+        gn_polar_quantity q = qi ? GN_POLAR_QUANTITY_PSI : GN_POLAR_QUANTITY_FN;
+        const double *t = qi ? psi_true : fn_true;
+        fit_q(&hw, &hh, q, methods[k], GN_POLAR_WEIGHT_PAPER, &r);
+        for (int l = 0; l < 3; l++) {
+          double z = fabs(r.eps[l] - t[l + 1]) / r.eps_err[l];
+          within[qi][k][0] += z <= 1;
+          within[qi][k][1] += z <= 2;
+        }
+      }
+    tot += 3;
+  }
+  gsl_rng_free(rng);
+  /* binomial sd of a fraction over 600: 0.019; the jackknife's 19 degrees
+   * of freedom (moment) put 67.0 % and 94.0 % within 1 and 2 errors */
+  for (int qi = 0; qi < 2; qi++)
+    for (int k = 0; k < 4; k++) {
+      double f1 = within[qi][k][0] / (double)tot;
+      double f2 = within[qi][k][1] / (double)tot;
+      tap_ok(fabs(f1 - 0.6827) <= 0.06 && fabs(f2 - 0.9545) <= 0.04,
+             "%s by %s: %.1f %% within 1 error, %.1f %% within 2 (expect "
+             "68.3, 95.4; %d seeds x 3 descriptors)",
+             qi ? "psi" : "fn", gn_polar_method_name(methods[k]), 100 * f1,
+             100 * f2, SEEDS);
+    }
   gn_polar_hist_free(&hw);
   gn_polar_hist_free(&hh);
 }
@@ -763,6 +910,8 @@ main(void)
   test_coverage();
   test_order(rng);
   test_forces(rng);
+  test_force_recovery();
+  test_force_coverage();
   test_failures();
   test_fabric(rng);
   test_pdf(rng);

@@ -561,9 +561,6 @@ fit_rows(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
     for (int m = 0; m < GN_POLAR_NMETHODS; m++) {
       if (!(o->methods & (1u << m)))
         continue;
-      if (q != GN_POLAR_QUANTITY_CONTACTS
-          && (m == GN_POLAR_METHOD_MOMENT || m == GN_POLAR_METHOD_M3))
-        continue; /* defined for the contact density only */
       gn_polar_fit_opts fo;
       gn_polar_fit_opts_init(&fo);
       fo.quantity = (gn_polar_quantity)q;

@@ -51,17 +51,37 @@
  * method.
  *
  * Forces.  fn(theta), ft(theta), psi(theta) = <f_t/(mu f_n)> (App. A.1)
- * are per-bin means; their fits (m1: width bins, m2: height bins) take
- * the same Eq. 25 form f(theta) = b0 [1 + sum eps_l Y_l] with b0 free,
- * weighted by the inverse squared standard error of each bin's mean (bins
- * with fewer than two contacts are left out); moment and m3 are defined
- * for the contact density only.
+ * are per-bin means; their fits take the same Eq. 25 form f(theta) =
+ * b0 [1 + sum eps_l Y_l] with b0 free (the a0 fields), by every method:
+ *   moment  no bins: least squares over the contacts of f = g0 + sum g_l
+ *           P_l(x), i.e. the moment equations <q (f - q'g)> = 0 with q =
+ *           (1, P_2, P_4, P_6), from sums kept beside the bins; b0 = g0,
+ *           eps_l = g_l/(c_l g0).  Unbiased for the conditional mean
+ *           whatever the contact density (with an isotropic density it is
+ *           eps_l = ((2l+1)/c_l) <f P_l>/<f>, the analogue of the density's
+ *           moment estimate).  Errors by the delete-a-group jackknife over
+ *           GN_POLAR_GROUPS groups of the contacts (no assumption on the
+ *           spread of f; with fewer than one contact per group: NaN and
+ *           FEW_CONTACTS);
+ *   m1, m2  the bin means of width (m1) or height (m2) bins, each bin's
+ *           model the average of Eq. 25 over the bin;
+ *   m3      the bin means times the bin's solid angle g dx (width bins)
+ *           against Eq. 25 times g dx.
+ * With GN_POLAR_WEIGHT_PAPER every bin has unit weight in its method's
+ * quantity, with GN_POLAR_WEIGHT_COUNTS the inverse squared standard
+ * error of its mean (m1 and m3 then coincide); bins with fewer than two
+ * values are left out.  The errors are the sandwich with the bins'
+ * squared standard errors; when a bin's values are equal up to rounding
+ * (se below 1e-12 of the largest |mean|) count weights fall back to unit
+ * weights and the errors to the scatter about the fit.
  *
  * Goodness of fit: chi2 is Pearson's sum (C_b - N p_b)^2 / (N p_b) of the
  * counts against the fitted bin probabilities p_b (for the moment method
  * on the width bins the caller supplies), dof = bins - 1 - (number of
- * eps); for the force fits the weighted residual sum, dof = bins used -
- * parameters.
+ * eps); for the force fits sum ((mean_b - <f>_b)/se_b)^2 of the bin means
+ * against the fitted function's bin averages (moment: on the histogram
+ * given), over the bins with two or more values and se_b above 1e-12 of
+ * the largest |mean_b|, dof = those bins - parameters.
  *
  * Order selection (gn_polar_order_select): the lowest order L in {2, 4,
  * 6} whose left-out coefficients eps_l, l > L, of the order-6 result are
@@ -128,16 +148,31 @@ enum {
   GN_POLAR_FLAG_ZERO_BRANCH = 256, /* contacts without a direction (|l| = 0,
                                       or a wall contact without geometry)
                                       were left out */
-  GN_POLAR_FLAG_NOT_DEFINED = 512  /* the method is not defined for the
-                                      quantity (moment, m3 of forces) */
+  GN_POLAR_FLAG_NOT_DEFINED = 512  /* not defined (sizes: equal radii) */
 };
 
 /* ---- the histogram: one pass over the contacts ---------------------- */
 
+/* The sums over the contacts that the unbinned (moment) estimates need,
+ * kept in GN_POLAR_GROUPS groups (contact k of a histogram goes to group
+ * k mod GN_POLAR_GROUPS) so that the force fits get jackknife errors.
+ * With q = (P_2, P_4, P_6)(cos theta): n, sum q, sum q_i q_j (upper
+ * triangle 22 24 26 44 46 66) over all contacts; per force quantity Q (f_n,
+ * f_t, psi): sum Q, sum Q q, sum Q^2; and n, sum q, sum q q over the
+ * contacts that enter psi (f_n > 0, f_t finite, mu > 0). */
+#define GN_POLAR_GROUPS 20
+typedef struct {
+  double n, p[3], pp[6];
+  double q[3][5]; /* [fn, ft, psi][sum Q, sum Q P2, Q P4, Q P6, sum Q^2] */
+  double psi_n, psi_p[3], psi_pp[6];
+} gn_polar_msum;
+
 /* Per-bin accumulators of one snapshot (caller-owned; init allocates, reset
- * empties for the next snapshot, free releases).  Means and variances by
- * Welford's update.  The moment sums of P_2, P_4, P_6 are kept beside the
- * bins for the unbinned estimate. */
+ * empties for the next snapshot, free releases).  The per-bin force sums
+ * are shifted by the first value k that entered the bin (the shifted-data
+ * algorithm: no division per contact, no loss when the mean is large
+ * against the spread): s1 = sum (v - k), s2 = sum (v - k)^2, so that the
+ * mean is k + s1/C and the sum of squared deviations s2 - s1^2/C. */
 typedef struct {
   size_t nbins;
   gn_polar_binning binning;
@@ -146,12 +181,14 @@ typedef struct {
   size_t n;       /* contacts added */
   size_t skipped; /* contacts without direction (gn_polar_hist_snapshot) */
   size_t *count;  /* contacts per bin */
-  double *fn_mean, *fn_m2; /* Welford: mean, sum of squared deviations */
-  double *ft_mean, *ft_m2;
-  double *psi_mean, *psi_m2;
-  size_t *psi_n;      /* contacts with f_n > 0 that enter psi */
-  double psum[3];     /* sum of P_l(x), l = 2, 4, 6 */
-  double pprod[3][3]; /* sum of P_l(x) P_k(x) */
+  double *fn_k, *fn_s1, *fn_s2; /* shifted sums, see above */
+  double *ft_k, *ft_s1, *ft_s2;
+  double *psi_k, *psi_s1, *psi_s2;
+  size_t *psi_n; /* contacts with f_n > 0 that enter psi */
+  gn_polar_msum msum[GN_POLAR_GROUPS]; /* the moment sums by group */
+  /* bin location (internal): cos and sin of the width bins' edges
+   * (nbins + 1 each), 1/dtheta or 1/dh */
+  double *edge_c, *edge_s, inv_w;
 } gn_polar_hist;
 
 /* nbins >= 1; GN_EINVAL (bad arguments) or GN_ENOMEM. */
@@ -228,10 +265,10 @@ typedef struct {
 /* Fit the descriptors.  For the contact density: moment needs h (any
  * binning; its bins give chi2) -- or NULL bins for no chi2, i.e. pass the
  * width histogram --, m1 and m3 a width histogram, m2 a height histogram;
- * for the forces m1 a width, m2 a height histogram.  A wrong binning is
- * GN_EINVAL.  A fit that cannot be done (no contacts, too few bins, the
- * method not defined for the quantity, psi without mu) returns GN_OK with
- * NaN results and the flag; GN_ESOLVER/GN_ENOMEM for failures. */
+ * the same for the forces (moment: any binning, its bins give chi2).  A
+ * wrong binning is GN_EINVAL.  A fit that cannot be done (no contacts, too
+ * few bins, psi without mu, a singular design) returns GN_OK with NaN
+ * results and the flag; GN_ESOLVER/GN_ENOMEM for failures. */
 int gn_polar_fit_compute(const gn_polar_hist *h, const gn_polar_fit_opts *o,
                          gn_polar_fit *r);
 

@@ -137,15 +137,34 @@ pearson(const gn_polar_hist *h, gn_polar_fit *r)
   r->dof = (double)h->nbins - 1.0 - (double)(r->order / 2);
 }
 
+/* index of P_i P_j (i <= j) in gn_polar_msum.pp */
+static const int pp_idx[3][3] = { { 0, 1, 2 }, { 1, 3, 4 }, { 2, 4, 5 } };
+
+/* the moment sums of all groups */
+static void
+msum_total(const gn_polar_hist *h, gn_polar_msum *t)
+{
+  memset(t, 0, sizeof *t);
+  double *d = (double *)t;
+  size_t n = sizeof *t / sizeof(double);
+  for (size_t g = 0; g < GN_POLAR_GROUPS; g++) {
+    const double *a = (const double *)&h->msum[g];
+    for (size_t i = 0; i < n; i++)
+      d[i] += a[i];
+  }
+}
+
 static int
 fit_moment(const gn_polar_hist *h, gn_polar_fit *r)
 {
   double N = (double)h->n;
+  gn_polar_msum t;
+  msum_total(h, &t);
   r->a0 = 0.5;
   double k[3], m[3];
   for (int l = 0; l < 3; l++) {
     k[l] = (4.0 * l + 5.0) / c_l[l]; /* (2l+1)/c_l with l -> 2l+2 */
-    m[l] = h->psum[l] / N;
+    m[l] = t.p[l] / N;
     r->eps[l] = k[l] * m[l];
   }
   for (int i = 0; i < 4; i++)
@@ -161,7 +180,7 @@ fit_moment(const gn_polar_hist *h, gn_polar_fit *r)
       for (int j = 0; j < 3; j++) {
         /* sample covariance of P_i, P_j over N: the covariance of the
          * means */
-        double s = (h->pprod[i][j] - N * m[i] * m[j]) / (N - 1.0);
+        double s = (t.pp[pp_idx[i][j]] - N * m[i] * m[j]) / (N - 1.0);
         if (i == j && !(s > 0))
           s = 0.0; /* identical values: rounding may leave s < 0 */
         r->cov[i + 1][j + 1] = k[i] * k[j] * s / N;
@@ -344,79 +363,257 @@ out:
   return st;
 }
 
-/* Fits of the per-bin means of f_n, f_t, psi: f = b0 [1 + sum eps_l Y_l],
- * the model of a bin its average over x, weights 1/se^2. */
+/* The bin's row of the force model f = b0 + sum b0 eps_l Y_l: its
+ * average over the bin in x (1, <Y_2>, <Y_4>, <Y_6>). */
+static void
+mean_row(const gn_polar_hist *h, size_t b, size_t ne, double *row, double *dx)
+{
+  double tl, th, xl, xh;
+  gni_polar_bin_edges(h, b, &tl, &th, &xl, &xh, dx);
+  row[0] = 1.0;
+  for (size_t l = 0; l < ne; l++)
+    row[l + 1] = (gn_polar_Y_int(2 * (int)l + 2, xh)
+                  - gn_polar_Y_int(2 * (int)l + 2, xl))
+                 / *dx;
+}
+
+/* chi2 of the bin means of h against the fitted force function of r:
+ * sum ((mean_b - <f>_b)/se_b)^2 over the bins with at least two values
+ * and se_b above 1e-12 of the largest |mean_b| (not equal up to
+ * rounding), dof = those bins - parameters. */
+static void
+means_chi2(const gn_polar_hist *h, gn_polar_quantity q, gn_polar_fit *r)
+{
+  size_t ne = (size_t)r->order / 2, used = 0;
+  double chi2 = 0, scale = 0;
+  for (size_t b = 0; b < h->nbins; b++) {
+    double mean, se, m2;
+    if (gni_polar_bin_stat(h, q, b, &mean, &se, &m2) >= 2 && isfinite(se))
+      scale = fmax(scale, fabs(mean));
+  }
+  for (size_t b = 0; b < h->nbins; b++) {
+    double mean, se, m2, row[4], dx;
+    if (gni_polar_bin_stat(h, q, b, &mean, &se, &m2) < 2
+        || !(se > 1e-12 * scale))
+      continue;
+    mean_row(h, b, ne, row, &dx);
+    double f = 1.0;
+    for (size_t l = 0; l < ne; l++)
+      f += r->eps[l] * row[l + 1];
+    double z = (mean - r->a0 * f) / se;
+    chi2 += z * z;
+    used++;
+  }
+  r->chi2 = chi2;
+  r->dof = (double)used - (double)(ne + 1);
+}
+
+/* Binned fits of the per-bin means of f_n, f_t, psi: f = b0 [1 + sum
+ * eps_l Y_l], the model of a bin its average over x; m1 (width) and m2
+ * (height bins) fit the means, m3 the means times the bin's solid angle
+ * g dx (width bins).  Weights: paper, unit in each method's quantity;
+ * counts, 1/variance (m1 = m3).  Errors by the sandwich with the bins'
+ * squared standard errors (= (A'WA)^-1 with count weights). */
 static int
 fit_means(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
 {
   size_t B = h->nbins, ne = (size_t)o->order / 2, np = ne + 1, used = 0;
-  int zero_se = 0;
-  if (o->quantity == GN_POLAR_QUANTITY_PSI && !(h->mu > 0)) {
-    r->flags |= GN_POLAR_FLAG_NO_MU;
-    return GN_OK;
-  }
-  const double *mean = o->quantity == GN_POLAR_QUANTITY_FN   ? h->fn_mean
-                       : o->quantity == GN_POLAR_QUANTITY_FT ? h->ft_mean
-                                                             : h->psi_mean;
-  const double *m2 = o->quantity == GN_POLAR_QUANTITY_FN   ? h->fn_m2
-                     : o->quantity == GN_POLAR_QUANTITY_FT ? h->ft_m2
-                                                           : h->psi_m2;
-  const size_t *cnt
-      = o->quantity == GN_POLAR_QUANTITY_PSI ? h->psi_n : h->count;
-  double *A = malloc(B * np * sizeof *A), *y = malloc(B * sizeof *y);
-  double *se = malloc(B * sizeof *se);
+  int zero_se = 0, counts = o->weight == GN_POLAR_WEIGHT_COUNTS;
+  double g = h->fold ? 2.0 : 1.0;
+  double *X = malloc(B * np * sizeof *X), *A = malloc(B * np * sizeof *A);
+  double *y = malloc(B * sizeof *y), *yw = malloc(B * sizeof *yw);
+  double *var = malloc(B * sizeof *var), *w = malloc(B * sizeof *w);
   int st = GN_OK;
-  if (!A || !y || !se) {
+  if (!X || !A || !y || !yw || !var || !w) {
     st = GN_ENOMEM;
     goto out;
   }
   for (size_t b = 0; b < B; b++) {
-    if (cnt[b] < 2 || !isfinite(mean[b]))
+    double mean, se, m2, dx;
+    if (gni_polar_bin_stat(h, o->quantity, b, &mean, &se, &m2) < 2
+        || !isfinite(mean) || !isfinite(se))
       continue;
-    double tl, th, xl, xh, dx;
-    gni_polar_bin_edges(h, b, &tl, &th, &xl, &xh, &dx);
-    double *row = A + used * np;
-    row[0] = 1.0;
-    for (size_t l = 0; l < ne; l++)
-      row[l + 1] = (gn_polar_Y_int(2 * (int)l + 2, xh)
-                    - gn_polar_Y_int(2 * (int)l + 2, xl))
-                   / dx;
-    y[used] = mean[b];
-    se[used] = sqrt(m2[b] / (double)(cnt[b] - 1) / (double)cnt[b]);
-    if (!(se[used] > 0))
-      zero_se = 1;
+    double *row = X + used * np;
+    mean_row(h, b, ne, row, &dx);
+    double t = o->method == GN_POLAR_METHOD_M3 ? g * dx : 1.0;
+    for (size_t j = 0; j < np; j++)
+      row[j] *= t;
+    y[used] = t * mean;
+    var[used] = t * t * se * se;
     used++;
   }
+  /* a bin whose values are equal up to rounding (se below 1e-12 of the
+   * quantity's scale) has no usable variance */
+  double scale = 0;
+  for (size_t i = 0; i < used; i++)
+    scale = fmax(scale, fabs(y[i]));
+  for (size_t i = 0; i < used; i++)
+    if (!(sqrt(var[i]) > 1e-12 * scale))
+      zero_se = 1;
   r->nbins = B;
   r->nbins_used = used;
   if (used < np) {
     r->flags |= GN_POLAR_FLAG_FEW_BINS;
     goto out;
   }
-  /* weights 1/se^2; a bin of identical values (se = 0) makes every weight
-   * 1 and the errors come from the scatter */
-  for (size_t i = 0; i < used && !zero_se; i++) {
+  /* count weights 1/var; a bin of identical values (var = 0) makes every
+   * weight 1 and the errors come from the scatter */
+  int scatter = counts && zero_se;
+  for (size_t i = 0; i < used; i++)
+    w[i] = counts && !scatter ? 1.0 / var[i] : 1.0;
+  for (size_t i = 0; i < used; i++) {
+    double sw = sqrt(w[i]);
     for (size_t j = 0; j < np; j++)
-      A[i * np + j] /= se[i];
-    y[i] /= se[i];
+      A[i * np + j] = sw * X[i * np + j];
+    yw[i] = sw * y[i];
   }
-  double x[4] = { 0 }, G[16] = { 0 }, rss = 0;
-  st = gn_fit_lsq(used, np, A, y, x, G, &rss);
+  double x[4] = { 0 }, G[16] = { 0 }, C[16] = { 0 }, rss = 0;
+  st = gn_fit_lsq(used, np, A, yw, x, G, &rss);
   if (st != GN_OK)
     goto out;
   double dof = (double)(used - np);
-  if (zero_se)
+  if (scatter)
     for (size_t i = 0; i < np * np; i++)
-      G[i] *= dof > 0 ? rss / dof : NAN;
-  to_eps(x, G, np, ne, 0, r);
+      C[i] = G[i] * (dof > 0 ? rss / dof : NAN);
+  else {
+    /* Cov = G (sum_b w_b^2 var_b x_b x_b') G */
+    double M[16] = { 0 };
+    for (size_t b = 0; b < used; b++) {
+      double k = w[b] * w[b] * var[b];
+      for (size_t i = 0; i < np; i++)
+        for (size_t j = 0; j < np; j++)
+          M[i * np + j] += k * X[b * np + i] * X[b * np + j];
+    }
+    for (size_t i = 0; i < np; i++)
+      for (size_t j = 0; j < np; j++) {
+        double v = 0;
+        for (size_t k = 0; k < np; k++)
+          for (size_t l = 0; l < np; l++)
+            v += G[i * np + k] * M[k * np + l] * G[l * np + j];
+        C[i * np + j] = v;
+      }
+  }
+  to_eps(x, C, np, ne, 0, r);
   finish(r);
-  r->chi2 = rss;
-  r->dof = dof;
+  means_chi2(h, o->quantity, r);
 out:
+  free(X);
   free(A);
   free(y);
-  free(se);
+  free(yw);
+  free(var);
+  free(w);
   return st;
+}
+
+/* The unbinned fit of a force quantity from the moment sums S: least
+ * squares over the contacts of Q = g0 + sum g_l P_l(x) (the moment
+ * equations <q (Q - q'g)> = 0), b0 = g0, eps_l = g_l/(c_l g0).  out[] =
+ * (b0, eps2, eps4, eps6), 0 beyond the order.  GN_ESING when the normal
+ * equations are singular (contacts at fewer angles than parameters). */
+static int
+force_moment_solve(const gn_polar_msum *S, int q, size_t ne, double out[4])
+{
+  size_t np = ne + 1;
+  const double n = q == 2 ? S->psi_n : S->n;
+  const double *p = q == 2 ? S->psi_p : S->p;
+  const double *pp = q == 2 ? S->psi_pp : S->pp;
+  double M[16], v[4];
+  for (size_t i = 0; i < np; i++) {
+    v[i] = S->q[q][i];
+    for (size_t j = 0; j < np; j++)
+      M[i * np + j] = i == 0 && j == 0 ? n
+                      : i == 0         ? p[j - 1]
+                      : j == 0         ? p[i - 1]
+                                       : pp[pp_idx[i - 1][j - 1]];
+  }
+  if (!(n >= (double)np))
+    return GN_ESING;
+  /* equilibrate so that a rank test is scale-free */
+  double d[4];
+  for (size_t i = 0; i < np; i++)
+    d[i] = M[i * np + i] > 0 ? 1.0 / sqrt(M[i * np + i]) : 0.0;
+  for (size_t i = 0; i < np; i++) {
+    if (d[i] == 0)
+      return GN_ESING;
+    v[i] *= d[i];
+    for (size_t j = 0; j < np; j++)
+      M[i * np + j] *= d[i] * d[j];
+  }
+  /* Cholesky factor and solve in one call (dposv leaves the factor U in
+   * M): the smallest pivot of the equilibrated matrix's factor, squared,
+   * bounds its smallest eigenvalue from above */
+  lapack_int info = LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', (lapack_int)np, 1, M,
+                                  (lapack_int)np, v, 1);
+  if (info != 0)
+    return GN_ESING;
+  for (size_t i = 0; i < np; i++)
+    if (!(M[i * np + i] * M[i * np + i] > 1e-12))
+      return GN_ESING;
+  for (size_t i = 0; i < np; i++)
+    v[i] *= d[i];
+  out[0] = v[0];
+  for (size_t l = 0; l < 3; l++)
+    out[l + 1] = l < ne ? v[l + 1] / (c_l[l] * v[0]) : 0.0;
+  return GN_OK;
+}
+
+/* The moment method for f_n, f_t, psi: the unbinned fit over the
+ * contacts, errors by the delete-a-group jackknife over the
+ * GN_POLAR_GROUPS groups of the histogram (contact k in group k mod G). */
+static int
+fit_force_moment(const gn_polar_hist *h, const gn_polar_fit_opts *o,
+                 gn_polar_fit *r)
+{
+  int q = o->quantity == GN_POLAR_QUANTITY_FN   ? 0
+          : o->quantity == GN_POLAR_QUANTITY_FT ? 1
+                                                : 2;
+  size_t ne = (size_t)o->order / 2, G = GN_POLAR_GROUPS;
+  gn_polar_msum t;
+  msum_total(h, &t);
+  r->nbins = h->nbins;
+  for (size_t b = 0; b < h->nbins; b++)
+    r->nbins_used
+        += (q == 2 ? h->psi_n[b] : h->count[b]) > 0 ? (size_t)1 : (size_t)0;
+  double full[4];
+  int st = force_moment_solve(&t, q, ne, full);
+  if (st != GN_OK)
+    return st;
+  r->a0 = full[0];
+  for (int l = 0; l < 3; l++)
+    r->eps[l] = full[l + 1];
+  /* jackknife: every group must hold contacts and leave a solvable rest */
+  double th[GN_POLAR_GROUPS][4], mean[4] = { 0 };
+  int ok = 1;
+  for (size_t g = 0; g < G && ok; g++) {
+    const gn_polar_msum *a = &h->msum[g];
+    if (!((q == 2 ? a->psi_n : a->n) > 0)) {
+      ok = 0;
+      break;
+    }
+    gn_polar_msum d = t;
+    double *dd = (double *)&d;
+    const double *aa = (const double *)a;
+    for (size_t i = 0; i < sizeof d / sizeof(double); i++)
+      dd[i] -= aa[i];
+    if (force_moment_solve(&d, q, ne, th[g]) != GN_OK)
+      ok = 0;
+    for (int i = 0; i < 4 && ok; i++)
+      mean[i] += th[g][i] / (double)G;
+  }
+  for (int i = 0; i < 4; i++)
+    for (int j = 0; j < 4; j++) {
+      double v = 0;
+      if (ok)
+        for (size_t g = 0; g < G; g++)
+          v += (th[g][i] - mean[i]) * (th[g][j] - mean[j]);
+      r->cov[i][j] = ok ? v * (double)(G - 1) / (double)G : NAN;
+    }
+  if (!ok)
+    r->flags |= GN_POLAR_FLAG_FEW_CONTACTS;
+  finish(r);
+  means_chi2(h, o->quantity, r);
+  return GN_OK;
 }
 
 int
@@ -443,12 +640,6 @@ gn_polar_fit_compute(const gn_polar_hist *h, const gn_polar_fit_opts *o,
           && o->weight != GN_POLAR_WEIGHT_COUNTS))
     return GN_EINVAL;
   int forces = o->quantity != GN_POLAR_QUANTITY_CONTACTS;
-  if (forces
-      && (o->method == GN_POLAR_METHOD_MOMENT
-          || o->method == GN_POLAR_METHOD_M3)) {
-    r->flags |= GN_POLAR_FLAG_NOT_DEFINED;
-    return r->status = GN_OK;
-  }
   gn_polar_binning need = o->method == GN_POLAR_METHOD_M2
                               ? GN_POLAR_BINNING_HEIGHT
                               : GN_POLAR_BINNING_WIDTH;
@@ -458,8 +649,14 @@ gn_polar_fit_compute(const gn_polar_hist *h, const gn_polar_fit_opts *o,
     r->flags |= GN_POLAR_FLAG_NO_CONTACTS;
     return r->status = GN_OK;
   }
+  if (o->quantity == GN_POLAR_QUANTITY_PSI && !(h->mu > 0)) {
+    r->flags |= GN_POLAR_FLAG_NO_MU;
+    return r->status = GN_OK;
+  }
   int st;
-  if (forces)
+  if (forces && o->method == GN_POLAR_METHOD_MOMENT)
+    st = fit_force_moment(h, o, r);
+  else if (forces)
     st = fit_means(h, o, r);
   else if (o->method == GN_POLAR_METHOD_MOMENT)
     st = fit_moment(h, r);

@@ -29,16 +29,34 @@ gn_polar_hist_init(gn_polar_hist *h, size_t nbins, gn_polar_binning binning,
   h->mu = mu;
   h->count = calloc(nbins, sizeof *h->count);
   h->psi_n = calloc(nbins, sizeof *h->psi_n);
-  h->fn_mean = calloc(6 * nbins, sizeof *h->fn_mean);
-  if (!h->count || !h->psi_n || !h->fn_mean) {
+  h->fn_k = calloc(9 * nbins, sizeof *h->fn_k);
+  if (binning == GN_POLAR_BINNING_WIDTH)
+    h->edge_c = malloc(2 * (nbins + 1) * sizeof *h->edge_c);
+  if (!h->count || !h->psi_n || !h->fn_k
+      || (binning == GN_POLAR_BINNING_WIDTH && !h->edge_c)) {
     gn_polar_hist_free(h);
     return GN_ENOMEM;
   }
-  h->fn_m2 = h->fn_mean + nbins;
-  h->ft_mean = h->fn_mean + 2 * nbins;
-  h->ft_m2 = h->fn_mean + 3 * nbins;
-  h->psi_mean = h->fn_mean + 4 * nbins;
-  h->psi_m2 = h->fn_mean + 5 * nbins;
+  double *a = h->fn_k;
+  h->fn_s1 = a + nbins;
+  h->fn_s2 = a + 2 * nbins;
+  h->ft_k = a + 3 * nbins;
+  h->ft_s1 = a + 4 * nbins;
+  h->ft_s2 = a + 5 * nbins;
+  h->psi_k = a + 6 * nbins;
+  h->psi_s1 = a + 7 * nbins;
+  h->psi_s2 = a + 8 * nbins;
+  double range = h->fold ? M_PI / 2 : M_PI;
+  if (binning == GN_POLAR_BINNING_WIDTH) {
+    h->edge_s = h->edge_c + nbins + 1;
+    for (size_t b = 0; b <= nbins; b++) {
+      double e = b == nbins ? range : (double)b * (range / (double)nbins);
+      h->edge_c[b] = cos(e);
+      h->edge_s[b] = sin(e);
+    }
+    h->inv_w = (double)nbins / range;
+  } else
+    h->inv_w = (double)nbins / (h->fold ? 1.0 : 2.0);
   return GN_OK;
 }
 
@@ -50,10 +68,9 @@ gn_polar_hist_reset(gn_polar_hist *h)
   if (h->count) {
     memset(h->count, 0, b * sizeof *h->count);
     memset(h->psi_n, 0, b * sizeof *h->psi_n);
-    memset(h->fn_mean, 0, 6 * b * sizeof *h->fn_mean);
+    memset(h->fn_k, 0, 9 * b * sizeof *h->fn_k);
   }
-  memset(h->psum, 0, sizeof h->psum);
-  memset(h->pprod, 0, sizeof h->pprod);
+  memset(h->msum, 0, sizeof h->msum);
 }
 
 void
@@ -61,56 +78,146 @@ gn_polar_hist_free(gn_polar_hist *h)
 {
   free(h->count);
   free(h->psi_n);
-  free(h->fn_mean);
+  free(h->fn_k);
+  free(h->edge_c);
   memset(h, 0, sizeof *h);
 }
 
-/* Welford's update of a running mean and sum of squared deviations. */
+/* the shifted sums of one value entering a bin that now holds k values */
 static inline void
-welford(double *mean, double *m2, size_t n, double v)
+shifted(double *k0, double *s1, double *s2, size_t k, double v)
 {
-  double d = v - *mean;
-  *mean += d / (double)n;
-  *m2 += d * (v - *mean);
+  if (k == 1)
+    *k0 = v;
+  double d = v - *k0;
+  *s1 += d;
+  *s2 += d * d;
 }
 
-/* the bin and the per-bin means of one contact (no moment sums) */
-static void
+/* atan(t) for 0 <= t <= 1 within 2e-8 (Abramowitz & Stegun 4.4.49): only
+ * a first guess of the bin, corrected by exact comparisons */
+static inline double
+atan01(double t)
+{
+  static const double k[9] = { 1.0,           -0.3333314528, 0.1999355085,
+                               -0.1420889944, 0.1065626393,  -0.0752896400,
+                               0.0429096138,  -0.0161657367, 0.0028662257 };
+  double u = t * t, v = k[8];
+  for (int i = 7; i >= 0; i--)
+    v = v * u + k[i];
+  return t * v;
+}
+
+/* The width bin of (c, s): theta in [e_b, e_b+1) without atan2.  A guess
+ * from theta = 2 atan(s/(1 + |c|)), then theta < e exactly when
+ * sin(theta - e) = s cos e - c sin e < 0 (theta and e in [0, pi]): the
+ * same bins as floor(atan2(s, c)/dtheta) but for contacts within rounding
+ * of an edge. */
+static inline size_t
+width_bin(const gn_polar_hist *h, double c, double s)
+{
+  size_t nb = h->nbins;
+  double th = 2.0 * atan01(s / (1.0 + fabs(c)));
+  if (c < 0)
+    th = M_PI - th;
+  double g = th * h->inv_w;
+  size_t b = g > 0 ? (size_t)g : 0;
+  if (b >= nb)
+    b = nb - 1;
+  const double *ec = h->edge_c, *es = h->edge_s;
+  while (b > 0 && s * ec[b] - c * es[b] < 0)
+    b--;
+  while (b + 1 < nb && !(s * ec[b + 1] - c * es[b + 1] < 0))
+    b++;
+  return b;
+}
+
+/* the bin and the per-bin sums of one contact (no moment sums) */
+static inline void
 add_bin(gn_polar_hist *h, double c, double s, double fn, double ft)
 {
   if (h->fold && c < 0)
     c = -c;
   size_t b, nb = h->nbins;
-  if (h->binning == GN_POLAR_BINNING_WIDTH) {
-    double dth = (h->fold ? M_PI / 2 : M_PI) / (double)nb;
-    double th = atan2(s, c);
-    b = th > 0 ? (size_t)(th / dth) : 0;
-  } else {
-    double dh = (h->fold ? 1.0 : 2.0) / (double)nb;
-    /* 1 - c without cancellation near the pole */
-    double u = c > 0 ? s * s / (1.0 + c) : 1.0 - c;
-    b = u > 0 ? (size_t)(u / dh) : 0;
+  if (h->binning == GN_POLAR_BINNING_WIDTH)
+    b = width_bin(h, c, s);
+  else {
+    /* u = 1 - cos theta: the subtraction is exact for c >= 1/2, and an
+     * absolute error of c of 1e-16 moves no contact at any bin count */
+    double g = (1.0 - c) * h->inv_w;
+    b = g > 0 ? (size_t)g : 0;
+    if (b >= nb)
+      b = nb - 1;
   }
-  if (b >= nb)
-    b = nb - 1;
   h->n++;
   size_t k = ++h->count[b];
-  welford(&h->fn_mean[b], &h->fn_m2[b], k, fn);
-  welford(&h->ft_mean[b], &h->ft_m2[b], k, ft);
+  shifted(&h->fn_k[b], &h->fn_s1[b], &h->fn_s2[b], k, fn);
+  shifted(&h->ft_k[b], &h->ft_s1[b], &h->ft_s2[b], k, ft);
   if (h->mu > 0 && fn > 0 && isfinite(ft)) {
     size_t q = ++h->psi_n[b];
-    welford(&h->psi_mean[b], &h->psi_m2[b], q, ft / (h->mu * fn));
+    shifted(&h->psi_k[b], &h->psi_s1[b], &h->psi_s2[b], q, ft / (h->mu * fn));
   }
 }
 
-/* the moment sums of P_2, P_4, P_6 at x */
-static void
-add_moments(gn_polar_hist *h, const double p[3])
+/* The moment sums of one contact with P_l(cos theta) = p[], forces fn, ft
+ * and r = ft/fn (r_ok: the contact enters psi; psi = r/mu is applied when
+ * the sums are added to a histogram). */
+static inline void
+msum_add(gn_polar_msum *a, const double p[3], double fn, double ft, int r_ok,
+         double r)
 {
-  for (int l = 0; l < 3; l++) {
-    h->psum[l] += p[l];
-    for (int m = 0; m < 3; m++)
-      h->pprod[l][m] += p[l] * p[m];
+  double pp[6] = { p[0] * p[0], p[0] * p[1], p[0] * p[2],
+                   p[1] * p[1], p[1] * p[2], p[2] * p[2] };
+  a->n += 1.0;
+  for (int l = 0; l < 3; l++)
+    a->p[l] += p[l];
+  for (int l = 0; l < 6; l++)
+    a->pp[l] += pp[l];
+  double v[3] = { fn, ft, r };
+  for (int q = 0; q < 2 + r_ok; q++) {
+    a->q[q][0] += v[q];
+    a->q[q][1] += v[q] * p[0];
+    a->q[q][2] += v[q] * p[1];
+    a->q[q][3] += v[q] * p[2];
+    a->q[q][4] += v[q] * v[q];
+  }
+  if (r_ok) {
+    a->psi_n += 1.0;
+    for (int l = 0; l < 3; l++)
+      a->psi_p[l] += p[l];
+    for (int l = 0; l < 6; l++)
+      a->psi_pp[l] += pp[l];
+  }
+}
+
+/* Add the group sums a[] of contacts counted from 0 to h, whose contacts
+ * before them were n0 (group g of a goes to group (n0 + g) mod G of h). */
+static void
+msum_merge(gn_polar_hist *h, const gn_polar_msum *a, size_t n0)
+{
+  int psi = h->mu > 0;
+  double im = psi ? 1.0 / h->mu : 0.0;
+  for (size_t g = 0; g < GN_POLAR_GROUPS; g++) {
+    gn_polar_msum *d = &h->msum[(n0 + g) % GN_POLAR_GROUPS];
+    const gn_polar_msum *s = &a[g];
+    d->n += s->n;
+    for (int l = 0; l < 3; l++)
+      d->p[l] += s->p[l];
+    for (int l = 0; l < 6; l++)
+      d->pp[l] += s->pp[l];
+    for (int q = 0; q < 2; q++)
+      for (int l = 0; l < 5; l++)
+        d->q[q][l] += s->q[q][l];
+    if (!psi)
+      continue;
+    for (int l = 0; l < 4; l++)
+      d->q[2][l] += s->q[2][l] * im;
+    d->q[2][4] += s->q[2][4] * im * im;
+    d->psi_n += s->psi_n;
+    for (int l = 0; l < 3; l++)
+      d->psi_p[l] += s->psi_p[l];
+    for (int l = 0; l < 6; l++)
+      d->psi_pp[l] += s->psi_pp[l];
   }
 }
 
@@ -118,14 +225,21 @@ void
 gn_polar_hist_add(gn_polar_hist *h, double c, double s, double fn, double ft)
 {
   double p[3];
-  add_bin(h, c, s, fn, ft);
+  gn_polar_msum a[GN_POLAR_GROUPS];
+  size_t n0 = h->n;
+  memset(a, 0, sizeof a);
   gni_polar_legendre(c, p);
-  add_moments(h, p);
+  int r_ok = fn > 0 && isfinite(ft);
+  msum_add(&a[0], p, fn, ft, r_ok, r_ok ? ft / fn : 0.0);
+  msum_merge(h, a, n0);
+  add_bin(h, c, s, fn, ft);
 }
 
-int
-gn_polar_contact(const gn_snapshot *s, size_t k, double n[3], double *fn,
-                 double *ft, int *open)
+/* The unit normal and the forces of contact k (gn_polar_contact without
+ * its argument checks) */
+static inline int
+contact(const gn_snapshot *s, size_t k, double n[3], double *fn, double *ft,
+        int *open)
 {
   *open = 0;
   if ((s->has & GN_SNAPSHOT_HAS_DELTA) && s->delta[k] < 0) {
@@ -139,14 +253,27 @@ gn_polar_contact(const gn_snapshot *s, size_t k, double n[3], double *fn,
   if (!(len > 0))
     return 0;
   const double *f = s->f + 3 * k;
+  double il = 1.0 / len;
   for (int a = 0; a < 3; a++)
-    n[a] = l[a] / len;
-  *fn = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
+    n[a] = l[a] * il;
+  double v = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
+  *fn = v;
   double t[3];
-  for (int a = 0; a < 3; a++)
-    t[a] = (s->has & GN_SNAPSHOT_HAS_FT) ? s->ft[3 * k + a] : f[a] - *fn * n[a];
+  if (s->has & GN_SNAPSHOT_HAS_FT)
+    for (int a = 0; a < 3; a++)
+      t[a] = s->ft[3 * k + a];
+  else
+    for (int a = 0; a < 3; a++)
+      t[a] = f[a] - v * n[a];
   *ft = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
   return 1;
+}
+
+int
+gn_polar_contact(const gn_snapshot *s, size_t k, double n[3], double *fn,
+                 double *ft, int *open)
+{
+  return contact(s, k, n, fn, ft, open);
 }
 
 int
@@ -155,22 +282,44 @@ gn_polar_hist_snapshot(gn_polar_hist *const *h, size_t nh, const gn_snapshot *s,
 {
   if (!(fabs(a[0] * a[0] + a[1] * a[1] + a[2] * a[2] - 1.0) <= 1e-12))
     return GN_EINVAL;
+  /* the moment sums do not depend on the binning: once per contact, into
+   * local groups merged into every histogram at the end */
+  gn_polar_msum acc[GN_POLAR_GROUPS];
+  size_t kept = 0, g = 0;
+  memset(acc, 0, sizeof acc);
+  /* the positions of the contacts' particles are read in the contacts'
+   * order, which need not follow the particles': fetch them PF contacts
+   * ahead (the branch vector itself when the dump gives it) */
+  enum { PF = 16 };
+  int pos = !(s->has & GN_SNAPSHOT_HAS_BRANCH);
   for (size_t k = 0; k < s->m; k++) {
     double n[3], fn, ft;
     int open;
-    if (!gn_polar_contact(s, k, n, &fn, &ft, &open)) {
+    if (pos && k + PF < s->m) {
+      size_t i = s->i[k + PF], j = s->j[k + PF];
+      __builtin_prefetch(s->x + 3 * i);
+      if (j != GN_SNAPSHOT_NO_PARTICLE)
+        __builtin_prefetch(s->x + 3 * j);
+    }
+    if (!contact(s, k, n, &fn, &ft, &open)) {
       for (size_t q = 0; q < nh && !open; q++)
         h[q]->skipped++;
       continue;
     }
     double c, sn, p[3];
     gni_polar_angle(n, a, &c, &sn);
-    gni_polar_legendre(c, p); /* once for all the histograms */
-    for (size_t q = 0; q < nh; q++) {
+    gni_polar_legendre(c, p);
+    int r_ok = fn > 0 && isfinite(ft);
+    msum_add(&acc[g], p, fn, ft, r_ok, r_ok ? ft / fn : 0.0);
+    if (++g == GN_POLAR_GROUPS)
+      g = 0;
+    kept++;
+    for (size_t q = 0; q < nh; q++)
       add_bin(h[q], c, sn, fn, ft);
-      add_moments(h[q], p);
-    }
   }
+  /* each histogram got the kept contacts after its h->n - kept before */
+  for (size_t q = 0; q < nh; q++)
+    msum_merge(h[q], acc, h[q]->n - kept);
   return GN_OK;
 }
 
@@ -234,23 +383,42 @@ gn_polar_hist_bin(const gn_polar_hist *h, size_t b, gn_polar_bin *o)
   o->P = o->frac / (g * o->dx);
   o->P_err = sqrt(o->frac * (1.0 - o->frac) / N) / (g * o->dx);
   o->P_sin = o->frac / (g * (o->theta_hi - o->theta_lo) * sin(o->theta));
-  if (c >= 1) {
-    o->fn = h->fn_mean[b];
-    o->ft = h->ft_mean[b];
-  }
-  if (c >= 2) {
-    o->fn_err = sqrt(h->fn_m2[b] / (double)(c - 1) / (double)c);
-    o->ft_err = sqrt(h->ft_m2[b] / (double)(c - 1) / (double)c);
-  } else
+  double m2;
+  gni_polar_bin_stat(h, GN_POLAR_QUANTITY_FN, b, &o->fn, &o->fn_err, &m2);
+  gni_polar_bin_stat(h, GN_POLAR_QUANTITY_FT, b, &o->ft, &o->ft_err, &m2);
+  if (c < 2)
     o->flags |= GN_POLAR_FLAG_FEW_CONTACTS;
   if (!(h->mu > 0))
     o->flags |= GN_POLAR_FLAG_NO_MU;
-  else {
-    size_t q = h->psi_n[b];
-    if (q >= 1)
-      o->psi = h->psi_mean[b];
-    if (q >= 2)
-      o->psi_err = sqrt(h->psi_m2[b] / (double)(q - 1) / (double)q);
-  }
+  else
+    gni_polar_bin_stat(h, GN_POLAR_QUANTITY_PSI, b, &o->psi, &o->psi_err, &m2);
   return GN_OK;
+}
+
+size_t
+gni_polar_bin_stat(const gn_polar_hist *h, gn_polar_quantity q, size_t b,
+                   double *mean, double *se, double *m2)
+{
+  const double *k0 = q == GN_POLAR_QUANTITY_FN   ? h->fn_k
+                     : q == GN_POLAR_QUANTITY_FT ? h->ft_k
+                                                 : h->psi_k;
+  const double *s1 = q == GN_POLAR_QUANTITY_FN   ? h->fn_s1
+                     : q == GN_POLAR_QUANTITY_FT ? h->ft_s1
+                                                 : h->psi_s1;
+  const double *s2 = q == GN_POLAR_QUANTITY_FN   ? h->fn_s2
+                     : q == GN_POLAR_QUANTITY_FT ? h->ft_s2
+                                                 : h->psi_s2;
+  size_t n = q == GN_POLAR_QUANTITY_PSI ? h->psi_n[b] : h->count[b];
+  *mean = *se = *m2 = NAN;
+  if (n >= 1) {
+    double C = (double)n;
+    *mean = k0[b] + s1[b] / C;
+    double v = s2[b] - s1[b] * s1[b] / C;
+    *m2 = v > 0 ? v : 0.0; /* rounding may leave v < 0 for equal values */
+    if (isnan(v))
+      *m2 = v;
+    if (n >= 2)
+      *se = sqrt(*m2 / (C - 1.0) / C);
+  }
+  return n;
 }

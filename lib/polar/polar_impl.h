@@ -25,4 +25,10 @@ void gni_polar_angle(const double n[3], const double a[3], double *c,
 void gni_polar_bin_edges(const gn_polar_hist *h, size_t b, double *th_lo,
                          double *th_hi, double *x_lo, double *x_hi, double *dx);
 
+/* The mean of quantity q (fn, ft or psi) in bin b of h, its standard
+ * error sd/sqrt(n) and the sum of squared deviations (NaN without values;
+ * se NaN with fewer than 2); returns the number of values n. */
+size_t gni_polar_bin_stat(const gn_polar_hist *h, gn_polar_quantity q, size_t b,
+                          double *mean, double *se, double *m2);
+
 #endif /* GN_POLAR_IMPL_H */

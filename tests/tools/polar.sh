@@ -31,7 +31,7 @@ near_rows 1e-12 1e-15 < "$TMPD/pairs"; ok $? "fit: moment eps2 = (15/4)(Fzz - 1/
 
 run "$GRANUM" polar fit --mu 0.3 --quantities contacts,fn,psi "$ex"
 ok $rc "fit with forces exits 0"
-[ "$(grep -v '^#' "$TMPD/out" | awk -F'\t' 'NR > 1' | wc -l)" -eq 24 ]; ok $? "fit: 3 snapshots x (4 methods + 2 x 2 force fits) rows"
+[ "$(grep -v '^#' "$TMPD/out" | awk -F'\t' 'NR > 1' | wc -l)" -eq 36 ]; ok $? "fit: 3 snapshots x 3 quantities x 4 methods rows"
 awk -F'\t' '/^#/ || $1 == "step" { next } $4 != $5 { bad = 1 } END { exit bad }' "$TMPD/out"; ok $? "fit --order auto: order = order_auto on every row"
 run "$GRANUM" polar fit --order 4 --methods m2 --only order,eps6,eps6_err --no-header "$ex"
 [ "$(sort -u "$TMPD/out")" = "$(printf '4\t0\t0')" ]; ok $? "fit --order 4: eps6 = 0 with error 0"
