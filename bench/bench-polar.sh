@@ -3,9 +3,9 @@
 # --only C` on the same dump: parsing should dominate, the fits must not
 # (issue 10: at most 1.3x).  The dump: one native snapshot of NP particles
 # and NC contacts (random positions, forces and contact points; written
-# by awk here), 10^6 contacts by default (GRANUM_BENCH_CONTACTS), sized
-# for a small machine.  Each command runs 3 times; min/median/max CPU
-# seconds and the ratio of the medians, into OUTDIR/bench-polar-throughput.tsv.
+# by awk here), 10^6 contacts by default (GRANUM_BENCH_CONTACTS; the issue
+# names 10^7, too large for a shared 2-core machine), into
+# OUTDIR/bench-polar-throughput.tsv.
 out=${1:-.}
 : "${GRANUM:?set GRANUM}"
 nc=${GRANUM_BENCH_CONTACTS:-1000000}
@@ -29,30 +29,46 @@ awk -v np="$np" -v nc="$nc" 'BEGIN {
   }
 }' > "$dump" || exit 1
 # CPU seconds (user + system, /usr/bin/time) of each run: on a shared
-# machine the wall time measures the other jobs; wall time without it
+# machine the wall time measures the other jobs; wall time without it.
+# The commands run in turn (state, fit, rose, state, fit, rose, ...) after
+# one warm-up each, RUNS times (GRANUM_BENCH_RUNS, 5), so that a drift of
+# the machine's speed hits all three alike; the ratios are taken run by
+# run (fit_k / state_k) and reported as min/median/max.
+runs=${GRANUM_BENCH_RUNS:-5}
 if [ -x /usr/bin/time ]; then clock="CPU (user + system)"; else clock="wall"; fi
-timeit() { # prints min med max of 3 runs of "$@"
-  for k in 1 2 3; do
-    if [ -x /usr/bin/time ]; then
-      /usr/bin/time -f '%U %S' -o "$out/.t" "$@" > /dev/null || return 1
-      awk '{ print $1 + $2 }' "$out/.t"
-    else
-      t0=$(date +%s.%N); "$@" > /dev/null || return 1; t1=$(date +%s.%N)
-      echo "$t1 - $t0" | bc -l
-    fi
-  done | sort -g | awk '{ t[NR] = $1 } END { printf "%.3f\t%.3f\t%.3f\n", t[1], t[2], t[3] }'
+t1() { # CPU (or wall) seconds of one run of "$@"
+  if [ -x /usr/bin/time ]; then
+    /usr/bin/time -f '%U %S' -o "$out/.t" "$@" > /dev/null || return 1
+    awk '{ printf "%.3f\n", $1 + $2 }' "$out/.t"
+  else
+    a=$(date +%s.%N); "$@" > /dev/null || return 1; b=$(date +%s.%N)
+    echo "$b - $a" | bc -l
+  fi
 }
-s=$(timeit "$GRANUM" state --only C "$dump") || exit 1
-f=$(timeit "$GRANUM" polar fit "$dump") || exit 1
-r=$(timeit "$GRANUM" polar rose "$dump") || exit 1
+"$GRANUM" state --only C "$dump" > /dev/null || exit 1
+"$GRANUM" polar fit "$dump" > /dev/null || exit 1
+"$GRANUM" polar rose "$dump" > /dev/null || exit 1
+: > "$out/.runs"
+k=0
+while [ $k -lt "$runs" ]; do
+  s=$(t1 "$GRANUM" state --only C "$dump") || exit 1
+  f=$(t1 "$GRANUM" polar fit "$dump") || exit 1
+  r=$(t1 "$GRANUM" polar rose "$dump") || exit 1
+  echo "$s $f $r" >> "$out/.runs"
+  k=$((k + 1))
+done
+stat() { # min med max of column $1 of the runs (ratio to column 1 if $2)
+  awk -v c="$1" -v r="${2:-0}" '{ print r ? $c / $1 : $c }' "$out/.runs" | sort -g |
+    awk '{ t[NR] = $1 } END { m = NR % 2 ? t[(NR + 1) / 2] : (t[NR / 2] + t[NR / 2 + 1]) / 2
+      printf "%.3f\t%.3f\t%.3f", t[1], m, t[NR] }'
+}
 tab="$out/bench-polar-throughput.tsv"
 {
-  echo "# granum polar fit / rose against granum state --only C on one snapshot of $nc contacts, $np particles; $clock seconds of 3 runs"
-  printf 'command\tt_min\tt_med\tt_max\tratio_state\n'
-  med=$(echo "$s" | cut -f2)
-  printf 'state --only C\t%s\t1\n' "$s"
-  printf 'polar fit\t%s\t%.3f\n' "$f" "$(echo "$(echo "$f" | cut -f2) / $med" | bc -l)"
-  printf 'polar rose\t%s\t%.3f\n' "$r" "$(echo "$(echo "$r" | cut -f2) / $med" | bc -l)"
+  echo "# granum polar fit / rose against granum state --only C on one snapshot of $nc contacts, $np particles (each pair once, random order); $clock seconds of $runs alternating runs after a warm-up; ratio: run by run to state"
+  printf 'command\tt_min\tt_med\tt_max\tratio_min\tratio_med\tratio_max\n'
+  printf 'state --only C\t%s\t1\t1\t1\n' "$(stat 1)"
+  printf 'polar fit\t%s\t%s\n' "$(stat 2)" "$(stat 2 1)"
+  printf 'polar rose\t%s\t%s\n' "$(stat 3)" "$(stat 3 1)"
 } > "$tab"
 cat "$tab"
-rm -f "$dump" "$out/.t"
+rm -f "$dump" "$out/.t" "$out/.runs"

@@ -533,6 +533,78 @@ test_force_coverage(void)
   gn_polar_hist_free(&hh);
 }
 
+/* where the force fits fail: too few contacts for the jackknife, every
+ * contact at one angle, psi without mu, a bin of equal values */
+static void
+test_force_failures(void)
+{
+  gn_polar_hist hw;
+  gn_polar_fit r;
+  gn_polar_fit_opts o;
+  gn_polar_fit_opts_init(&o);
+  o.quantity = GN_POLAR_QUANTITY_FN;
+  o.order = 2;
+  gn_polar_hist_init(&hw, 6, GN_POLAR_BINNING_WIDTH, 1, 0.5);
+  /* 12 contacts: fewer than the 20 jackknife groups */
+  for (int k = 0; k < 12; k++) {
+    double x = (k + 0.5) / 12.0;
+    gn_polar_hist_add(&hw, x, sqrt(1 - x * x), 1.0 + 0.5 * x * x, 0.1);
+  }
+  gn_polar_fit_compute(&hw, &o, &r);
+  tap_ok(r.status == GN_OK && isfinite(r.eps[0]) && isnan(r.eps_err[0])
+             && (r.flags & GN_POLAR_FLAG_FEW_CONTACTS),
+         "force moment fit of 12 contacts: values (eps2 %.4f), errors NaN "
+         "with FEW_CONTACTS (fewer than 20 groups)",
+         r.eps[0]);
+  /* fn = 1 + x^2/2 exactly: b0 [1 + eps2 (3x^2 - 1)] with b0 = 7/6,
+   * eps2 = 1/7 (1 + u/2 = 7/6 + (1/6)(3u - 1)) */
+  tap_near(r.eps[0], 1.0 / 7.0, 1e-13, 1e-15,
+           "an exact order-2 force: moment eps2 = 1/7");
+  tap_near(r.a0, 7.0 / 6.0, 1e-13, 1e-15, "and b0 = 7/6");
+  /* every contact at one angle: the design is singular */
+  gn_polar_hist_reset(&hw);
+  for (int k = 0; k < 100; k++)
+    gn_polar_hist_add(&hw, 0.6, 0.8, 1.0 + 0.01 * k, 0.1);
+  gn_polar_fit_compute(&hw, &o, &r);
+  tap_ok(r.status == GN_OK && (r.flags & GN_POLAR_FLAG_SINGULAR)
+             && isnan(r.eps[0]),
+         "force moment fit, all contacts at one angle: NaN with SINGULAR");
+  o.method = GN_POLAR_METHOD_M3;
+  gn_polar_fit_compute(&hw, &o, &r);
+  tap_ok(r.status == GN_OK && (r.flags & GN_POLAR_FLAG_FEW_BINS)
+             && isnan(r.eps[0]),
+         "force m3 fit, one non-empty bin: NaN with FEW_BINS");
+  gn_polar_hist_free(&hw);
+  /* psi without mu, by every method */
+  gn_polar_hist_init(&hw, 6, GN_POLAR_BINNING_WIDTH, 1, NAN);
+  for (int k = 0; k < 100; k++) {
+    double x = (k + 0.5) / 100.0;
+    gn_polar_hist_add(&hw, x, sqrt(1 - x * x), 1.0, 0.2);
+  }
+  o.quantity = GN_POLAR_QUANTITY_PSI;
+  int ok = 1;
+  for (int m = 0; m < 4; m++) {
+    if (methods[m] == GN_POLAR_METHOD_M2)
+      continue;
+    o.method = methods[m];
+    ok &= gn_polar_fit_compute(&hw, &o, &r) == GN_OK
+          && (r.flags & GN_POLAR_FLAG_NO_MU) && isnan(r.eps[0]);
+  }
+  tap_ok(ok, "psi without mu: NaN with NO_MU (moment, m1, m3)");
+  /* equal values in every bin (f_t = 0.2): count weights fall back to
+   * unit weights, eps = 0 with error 0 from the scatter */
+  o.quantity = GN_POLAR_QUANTITY_FT;
+  o.method = GN_POLAR_METHOD_M1;
+  o.weight = GN_POLAR_WEIGHT_COUNTS;
+  gn_polar_fit_compute(&hw, &o, &r);
+  tap_ok(r.status == GN_OK && fabs(r.a0 - 0.2) < 1e-14 && fabs(r.eps[0]) < 1e-12
+             && r.eps_err[0] < 1e-12,
+         "equal forces, count weights: b0 = 0.2, eps2 = 0 +- 0 (%.2g +- "
+         "%.2g)",
+         r.eps[0], r.eps_err[0]);
+  gn_polar_hist_free(&hw);
+}
+
 static void
 test_failures(void)
 {
@@ -913,6 +985,7 @@ main(void)
   test_force_recovery();
   test_force_coverage();
   test_failures();
+  test_force_failures();
   test_fabric(rng);
   test_pdf(rng);
   test_sizes(rng);

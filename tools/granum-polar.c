@@ -100,8 +100,9 @@ usage(FILE *fp)
         "      --axis A           x, y, z, a,b,c, fabric or stress (the "
         "major\n"
         "                         eigenvector of each snapshot's fabric or\n"
-        "                         stress) [z]; pdf: the cones about x, y, z\n"
-        "                         or about the three eigenvectors\n"
+        "                         stress) [z]; pdf: the cones about A and\n"
+        "                         two axes normal to it, or about the three\n"
+        "                         eigenvectors [x, y, z]\n"
         "      --bins N           angle bins (rose, fit) [18], force bins "
         "(pdf)\n"
         "                         [40], radius classes (sizes) [10]\n"
@@ -407,9 +408,6 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
       cli_usage(c, "--log needs --fmin > 0");
     if (!(o->pdf.fmax > o->pdf.fmin))
       cli_usage(c, "--fmax must exceed --fmin");
-    if (o->axis_arg && o->axis_kind == AXIS_FIXED)
-      cli_usage(c, "pdf takes the cones about x, y, z (the default) or "
-                   "about the eigenvectors: --axis fabric or stress");
   }
   if (o->mode == MODE_FIT && o->methods == 0)
     cli_usage(c, "--methods: no method");
@@ -437,6 +435,30 @@ typedef struct {
   gn_polar_sizes sizes;
   gn_state_work work;
 } job_t;
+
+/* The cone axes of pdf about a given unit axis a: a, then the coordinate
+ * axis least aligned with a (the first of equals) made orthogonal to a,
+ * then a x that (a right-handed orthonormal frame; x gives x, y, z). */
+static void
+pdf_frame(const double a[3], double f[3][3])
+{
+  int k = 0;
+  for (int q = 1; q < 3; q++)
+    if (fabs(a[q]) < fabs(a[k]))
+      k = q;
+  double e[3] = { 0, 0, 0 }, d = a[k];
+  e[k] = 1;
+  for (int q = 0; q < 3; q++)
+    e[q] -= d * a[q];
+  double ne = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  for (int q = 0; q < 3; q++) {
+    f[0][q] = a[q];
+    f[1][q] = e[q] / ne;
+  }
+  f[2][0] = a[1] * f[1][2] - a[2] * f[1][1];
+  f[2][1] = a[2] * f[1][0] - a[0] * f[1][2];
+  f[2][2] = a[0] * f[1][1] - a[1] * f[1][0];
+}
 
 /* The eigenvectors of the snapshot's fabric or stress (rows of n, major
  * first); 0 when the major one is not defined. */
@@ -704,6 +726,8 @@ polar_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
     }
   } else if (o->mode == MODE_ROSE || o->mode == MODE_FIT)
     memcpy(ax[0], o->axis, sizeof ax[0]);
+  else if (o->mode == MODE_PDF && o->axis_arg)
+    pdf_frame(o->axis, ax);
   if (o->mode == MODE_ROSE || o->mode == MODE_FIT) {
     gn_polar_hist *hs[2] = { &j->hw, &j->hh };
     gn_polar_hist_reset(&j->hw);
@@ -833,10 +857,21 @@ main_polar(int argc, char **argv)
                      o.order ? "as given" : "auto (order_auto)", o.alpha,
                      gn_polar_weight_name(o.weight));
   if (o.mode == MODE_PDF) {
-    gn_table_comment(w, "cones |n.a_k| > chi = %.17g about %s", o.pdf.chi,
-                     axis ? "the eigenvectors 1, 2, 3 (major first) of each "
-                            "snapshot's fabric or stress"
-                          : "x (1), y (2), z (3)");
+    if (axis || !o.axis_arg)
+      gn_table_comment(w, "cones |n.a_k| > chi = %.17g about %s", o.pdf.chi,
+                       axis ? "the eigenvectors 1, 2, 3 (major first) of "
+                              "each snapshot's fabric or stress"
+                            : "x (1), y (2), z (3)");
+    else {
+      double f[3][3];
+      pdf_frame(o.axis, f);
+      gn_table_comment(w,
+                       "cones |n.a_k| > chi = %.17g about a_1 = "
+                       "%.17g,%.17g,%.17g (--axis), a_2 = %.17g,%.17g,%.17g, "
+                       "a_3 = %.17g,%.17g,%.17g",
+                       o.pdf.chi, f[0][0], f[0][1], f[0][2], f[1][0], f[1][1],
+                       f[1][2], f[2][0], f[2][1], f[2][2]);
+    }
     gn_table_comment(w,
                      "f = f_n/<f_n> (Pn) and f_t/<f_t> (Pt) over all "
                      "contacts; %s bins",

@@ -48,6 +48,57 @@ run "$GRANUM" polar sizes --bins 3 "$iso"
 ok $rc "sizes of equal spheres exits 0"
 [ "$(awk -F'\t' '!/^#/ && NF && $1 != "step" { print $NF }' "$TMPD/out" | sort -u | tr '\n' ' ')" = "512 513 " ]; ok $? "equal radii: one class (flag 512), the others empty (513)"
 
+# pdf about a given axis: cone 1 about it, 2 and 3 normal to it
+run "$GRANUM" polar pdf --bins 4 --only Pn_1,Pt_1,frac_1 --no-header --axis z "$ex"
+cp "$TMPD/out" "$TMPD/pz"
+run "$GRANUM" polar pdf --bins 4 --only Pn_3,Pt_3,frac_3 --no-header "$ex"
+cmp -s "$TMPD/out" "$TMPD/pz"; ok $? "pdf --axis z: cone 1 is the default's cone 3 (z)"
+run "$GRANUM" polar pdf --bins 4 --only Pn_1,Pt_1,frac_1 --no-header --axis 0,0,2 "$ex"
+cmp -s "$TMPD/out" "$TMPD/pz"; ok $? "pdf --axis 0,0,2 = --axis z (the vector made unit)"
+run "$GRANUM" polar pdf --bins 4 --axis 1,1,0 "$ex"
+ok $rc "pdf --axis 1,1,0 exits 0"
+grep -q '^# cones .*a_1 = 0\.707106781186547[0-9]*,0\.707106781186547[0-9]*,0 (--axis), a_2 = 0,0,1, a_3 = 0\.707106781186547[0-9]*,-0\.707106781186547[0-9]*,0' "$TMPD/out"; ok $? "pdf --axis 1,1,0: the header names the frame a_1, a_2 = z, a_3 = a_1 x z"
+awk -F'\t' '/^#/ || NF == 0 || $1 == "step" { next } $2 == 0 { print $1, $14, $16 }' "$TMPD/out" > "$TMPD/c110"
+# the fraction in the cone |n.a| > 0.8 is the first of 5 constant-height
+# bins of the rose about the same axis (|cos theta| in (0.8, 1]): another
+# code path
+run "$GRANUM" polar rose --binning height --bins 5 --axis 1,1,0 --only step,bin,frac --no-header "$ex"
+awk '$2 == 0 { print $1, $3 }' "$TMPD/out" > "$TMPD/h110"
+awk '{ print $1, $2 }' "$TMPD/c110" | paste -d' ' - "$TMPD/h110" | awk '{ printf "%.17g %.17g\n", $2, $4 }' > "$TMPD/pairs"
+[ "$(wc -l < "$TMPD/pairs")" -eq 3 ] && near_rows 1e-15 0 < "$TMPD/pairs"; ok $? "pdf --axis 1,1,0: frac_1 = the rose's first height bin about 1,1,0 (3 snapshots)"
+run "$GRANUM" polar pdf --bins 4 --axis 1,-1,0 --only step,bin,frac_1 --no-header "$ex"
+awk '$2 == 0 { print $3 }' "$TMPD/out" > "$TMPD/f1m"
+awk '{ print $3 }' "$TMPD/c110" | paste -d' ' - "$TMPD/f1m" > "$TMPD/pairs"
+near_rows 0 0 < "$TMPD/pairs"; ok $? "pdf: cone 3 of --axis 1,1,0 is cone 1 of --axis 1,-1,0"
+run "$GRANUM" polar pdf --axis 0,0,0 "$ex"
+[ $rc -eq 2 ]; ok $? "pdf --axis 0,0,0: exit 2"
+
+# logarithmic force bins: geometric centres; sum P df over (1e-9, 1000]
+# plus the fraction below 1e-9 (one linear bin [0, 1e-9)) is 1
+run "$GRANUM" polar pdf --bins 1 --fmin 0 --fmax 1e-9 --only step,Pn_all,f_hi --no-header "$ex"
+awk 'NF { printf "%s\t%.17g\n", $1, $2 * $3 }' "$TMPD/out" > "$TMPD/below"
+run "$GRANUM" polar pdf --log --fmin 1e-9 --fmax 1000 --bins 24 "$ex"
+awk -F'\t' 'NR == FNR { b[$1] = $2; next } /^#/ || NF == 0 || $1 == "step" { next } { s[$1] += $6 * ($4 - $3); printf "%.17g %.17g\n", $5, sqrt($3 * $4) > "/dev/stderr" } END { for (k in s) print s[k] + b[k], 1 }' "$TMPD/below" "$TMPD/out" > "$TMPD/sums" 2> "$TMPD/mids"
+[ "$(wc -l < "$TMPD/sums")" -eq 3 ] && near_rows 1e-12 0 < "$TMPD/sums" && near_rows 1e-14 0 < "$TMPD/mids"; ok $? "pdf --log: sum of Pn_all df + the fraction below fmin = 1, f = sqrt(f_lo f_hi)"
+grep -q '^# f = .*logarithmic bins' "$TMPD/out"; ok $? "pdf --log: the header says logarithmic bins"
+
+# a snapshot without contacts: every mode exits 0 with flag 1 and nan
+sed -n '1,74p' "$ex" > "$TMPD/nocontacts.dump"
+echo 'ITEM: CONTACTS 0 id1 id2 fx fy fz' >> "$TMPD/nocontacts.dump"
+run "$GRANUM" polar fit --mu 0.3 --quantities contacts,fn,ft,psi --only flags,eps2 --no-header "$TMPD/nocontacts.dump"
+[ $rc -eq 0 ] && [ "$(sort -u "$TMPD/out" | tr '\t\n' ' ')" = "1 nan " ] && [ "$(wc -l < "$TMPD/out")" -eq 16 ]; ok $? "fit of a snapshot without contacts: 16 rows, nan with flag 1"
+run "$GRANUM" polar rose --bins 3 --only count,P,flags --no-header "$TMPD/nocontacts.dump"
+[ $rc -eq 0 ] && [ "$(grep -v '^#' "$TMPD/out" | sed '/^$/d' | sort -u | tr '\t\n' ' ')" = "0 nan 1 " ]; ok $? "rose of a snapshot without contacts: count 0, P nan, flag 1"
+run "$GRANUM" polar pdf --bins 3 --only Pn_all,frac_1,flags --no-header "$TMPD/nocontacts.dump"
+[ $rc -eq 0 ] && [ "$(grep -v '^#' "$TMPD/out" | sed '/^$/d' | sort -u | tr '\t\n' ' ')" = "nan nan 129 " ]; ok $? "pdf of a snapshot without contacts: nan, flags 1 + 128"
+
+# the pipeline of the man page: the moment descriptors into granum moduli
+e=$("$GRANUM" polar fit --methods moment --order 6 --only eps2,eps4,eps6 --no-header "$ex" | head -1 | tr '\t' ,)
+run "$GRANUM" moduli stiffness --model linear --legendre "$e"
+ok $rc "pipeline: granum moduli stiffness --legendre takes the fit's eps2,eps4,eps6"
+near "$(value eps 1 "$TMPD/out")" "$(echo "$e" | cut -d, -f1)" 1e-15; ok $? "pipeline: the stiffness row's eps is the fit's eps2"
+awk -F'\t' '/^#/ || $1 == "gamma" { next } { for (k = 7; k <= 12; k++) if (!($k + 0 > 0)) bad = 1 } END { exit bad }' "$TMPD/out"; ok $? "pipeline: C11 C33 C13 C44 C66 C12 positive"
+
 # usage and input errors
 run "$GRANUM" polar rose --mu 0 "$ex"
 [ $rc -eq 2 ] && grep -q "undefined for mu = 0" "$TMPD/err"; ok $? "--mu 0: exit 2, psi undefined"
