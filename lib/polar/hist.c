@@ -225,13 +225,11 @@ void
 gn_polar_hist_add(gn_polar_hist *h, double c, double s, double fn, double ft)
 {
   double p[3];
-  gn_polar_msum a[GN_POLAR_GROUPS];
-  size_t n0 = h->n;
-  memset(a, 0, sizeof a);
   gni_polar_legendre(c, p);
-  int r_ok = fn > 0 && isfinite(ft);
-  msum_add(&a[0], p, fn, ft, r_ok, r_ok ? ft / fn : 0.0);
-  msum_merge(h, a, n0);
+  /* straight into the contact's group, psi = ft/(mu fn) as it is */
+  int r_ok = h->mu > 0 && fn > 0 && isfinite(ft);
+  msum_add(&h->msum[h->n % GN_POLAR_GROUPS], p, fn, ft, r_ok,
+           r_ok ? ft / (h->mu * fn) : 0.0);
   add_bin(h, c, s, fn, ft);
 }
 
