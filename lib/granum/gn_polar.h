@@ -161,6 +161,7 @@ enum {
  * f_t, psi): sum Q, sum Q q, sum Q^2; and n, sum q, sum q q over the
  * contacts that enter psi (f_n > 0, f_t finite, mu > 0). */
 #define GN_POLAR_GROUPS 20
+#define GN_POLAR_GUESS 1024
 typedef struct {
   double n, p[3], pp[6];
   double q[3][5]; /* [fn, ft, psi][sum Q, sum Q P2, Q P4, Q P6, sum Q^2] */
@@ -187,8 +188,10 @@ typedef struct {
   size_t *psi_n; /* contacts with f_n > 0 that enter psi */
   gn_polar_msum msum[GN_POLAR_GROUPS]; /* the moment sums by group */
   /* bin location (internal): cos and sin of the width bins' edges
-   * (nbins + 1 each), 1/dtheta or 1/dh */
+   * (nbins + 1 each), 1/dh; width bins: a first guess of the bin in
+   * GN_POLAR_GUESS cells of cos theta, corrected against the edges */
   double *edge_c, *edge_s, inv_w;
+  unsigned *guess;
 } gn_polar_hist;
 
 /* nbins >= 1; GN_EINVAL (bad arguments) or GN_ENOMEM. */

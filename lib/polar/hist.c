@@ -30,10 +30,12 @@ gn_polar_hist_init(gn_polar_hist *h, size_t nbins, gn_polar_binning binning,
   h->count = calloc(nbins, sizeof *h->count);
   h->psi_n = calloc(nbins, sizeof *h->psi_n);
   h->fn_k = calloc(9 * nbins, sizeof *h->fn_k);
-  if (binning == GN_POLAR_BINNING_WIDTH)
+  if (binning == GN_POLAR_BINNING_WIDTH) {
     h->edge_c = malloc(2 * (nbins + 1) * sizeof *h->edge_c);
+    h->guess = malloc(GN_POLAR_GUESS * sizeof *h->guess);
+  }
   if (!h->count || !h->psi_n || !h->fn_k
-      || (binning == GN_POLAR_BINNING_WIDTH && !h->edge_c)) {
+      || (binning == GN_POLAR_BINNING_WIDTH && (!h->edge_c || !h->guess))) {
     gn_polar_hist_free(h);
     return GN_ENOMEM;
   }
@@ -54,7 +56,15 @@ gn_polar_hist_init(gn_polar_hist *h, size_t nbins, gn_polar_binning binning,
       h->edge_c[b] = cos(e);
       h->edge_s[b] = sin(e);
     }
-    h->inv_w = (double)nbins / range;
+    /* cell i holds x = cos theta (folded) or (1 + cos theta)/2 in
+     * [i, i+1)/GUESS: its guess is the bin of its largest theta */
+    for (size_t i = 0; i < GN_POLAR_GUESS; i++) {
+      double x = (double)i / GN_POLAR_GUESS;
+      double th = acos(h->fold ? x : 2.0 * x - 1.0);
+      size_t b = (size_t)(th / (range / (double)nbins));
+      h->guess[i] = (unsigned)(b < nbins ? b : nbins - 1);
+    }
+    h->inv_w = h->fold ? (double)GN_POLAR_GUESS : 0.5 * GN_POLAR_GUESS;
   } else
     h->inv_w = (double)nbins / (h->fold ? 1.0 : 2.0);
   return GN_OK;
@@ -80,6 +90,7 @@ gn_polar_hist_free(gn_polar_hist *h)
   free(h->psi_n);
   free(h->fn_k);
   free(h->edge_c);
+  free(h->guess);
   memset(h, 0, sizeof *h);
 }
 
@@ -94,36 +105,20 @@ shifted(double *k0, double *s1, double *s2, size_t k, double v)
   *s2 += d * d;
 }
 
-/* atan(t) for 0 <= t <= 1 within 2e-8 (Abramowitz & Stegun 4.4.49): only
- * a first guess of the bin, corrected by exact comparisons */
-static inline double
-atan01(double t)
-{
-  static const double k[9] = { 1.0,           -0.3333314528, 0.1999355085,
-                               -0.1420889944, 0.1065626393,  -0.0752896400,
-                               0.0429096138,  -0.0161657367, 0.0028662257 };
-  double u = t * t, v = k[8];
-  for (int i = 7; i >= 0; i--)
-    v = v * u + k[i];
-  return t * v;
-}
-
 /* The width bin of (c, s): theta in [e_b, e_b+1) without atan2.  A guess
- * from theta = 2 atan(s/(1 + |c|)), then theta < e exactly when
- * sin(theta - e) = s cos e - c sin e < 0 (theta and e in [0, pi]): the
- * same bins as floor(atan2(s, c)/dtheta) but for contacts within rounding
- * of an edge. */
+ * from the cell of cos theta, then theta < e exactly when sin(theta - e) =
+ * s cos e - c sin e < 0 (theta and e in [0, pi]): the same bins as
+ * floor(atan2(s, c)/dtheta) but for contacts within rounding of an edge.
+ * The guess is the bin of the cell's largest theta, so the walk is
+ * downwards, more than one step only where a cell spans bins (near the
+ * pole with many bins). */
 static inline size_t
 width_bin(const gn_polar_hist *h, double c, double s)
 {
   size_t nb = h->nbins;
-  double th = 2.0 * atan01(s / (1.0 + fabs(c)));
-  if (c < 0)
-    th = M_PI - th;
-  double g = th * h->inv_w;
-  size_t b = g > 0 ? (size_t)g : 0;
-  if (b >= nb)
-    b = nb - 1;
+  double g = (h->fold ? c : c + 1.0) * h->inv_w;
+  size_t i = g > 0 ? (size_t)g : 0;
+  size_t b = h->guess[i < GN_POLAR_GUESS ? i : GN_POLAR_GUESS - 1];
   const double *ec = h->edge_c, *es = h->edge_s;
   while (b > 0 && s * ec[b] - c * es[b] < 0)
     b--;
