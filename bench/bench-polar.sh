@@ -3,7 +3,9 @@
 # --only C` on the same dump: parsing should dominate, the fits must not
 # (issue 10: at most 1.3x).  The dump: one native snapshot of NP particles
 # and NC contacts (random positions, forces and contact points; written
-# by awk here), 10^6 contacts by default (GRANUM_BENCH_CONTACTS; the issue
+# by awk here; the pairs in random order, the worst case for the memory
+# traffic of reading two particles' positions per contact), 10^6 contacts
+# by default (GRANUM_BENCH_CONTACTS; the issue
 # names 10^7, too large for a shared 2-core machine), into
 # OUTDIR/bench-polar-throughput.tsv.
 out=${1:-.}
