@@ -22,7 +22,9 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_rng.h>
 
+#include <granum/gn_io.h>
 #include <granum/gn_polar.h>
+#include <granum/gn_state.h>
 
 #include "bench.h"
 
@@ -53,11 +55,117 @@ cmp(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
+/* bench-polar OUTDIR DUMP: the whole-command ratio of granum polar fit to
+ * granum state --only C estimated inside one process, where the best of
+ * several repetitions filters out the other jobs of a shared machine: the
+ * read of the dump's first snapshot (best of 2), gn_state_compute with
+ * the coordination only (what state --only C computes; best of 10), and
+ * polar fit's work (the width and height histograms in one pass, the four
+ * order-6 fits, the order test and the refit at the selected order; best
+ * of 10), in thread CPU seconds.  ratio = (read + polar)/(read + state);
+ * table OUTDIR/bench-polar-inprocess.tsv. */
+static double
+cpu_now(void)
+{
+  return bench_clock(CLOCK_THREAD_CPUTIME_ID);
+}
+
+static int
+inprocess(const char *outdir, const char *dump)
+{
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.path = dump;
+  gn_errctx e;
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  double t_read = INFINITY;
+  for (int rep = 0; rep < 2; rep++) {
+    gn_io_reader *r;
+    double t0 = cpu_now();
+    if (gn_io_reader_open(&r, &o, &e) != GN_OK)
+      return 1;
+    int rc = gn_io_reader_next(r, &s, &e);
+    gn_io_reader_close(&r);
+    t_read = fmin(t_read, cpu_now() - t0);
+    if (rc != GN_OK) {
+      fprintf(stderr, "bench-polar: %s: %s\n", dump, e.msg);
+      return 1;
+    }
+  }
+  gn_state_work w;
+  memset(&w, 0, sizeof w);
+  gn_state_opts so;
+  gn_state_opts_init(&so);
+  so.want = GN_STATE_WANT_COORD;
+  double t_state = INFINITY, t_polar = INFINITY;
+  for (int rep = 0; rep < 10; rep++) {
+    gn_state st;
+    double t0 = cpu_now();
+    gn_state_compute(&s, &so, &w, &st, &e);
+    t_state = fmin(t_state, cpu_now() - t0);
+  }
+  gn_polar_hist hw, hh;
+  if (gn_polar_hist_init(&hw, 18, GN_POLAR_BINNING_WIDTH, 1, NAN) != GN_OK
+      || gn_polar_hist_init(&hh, 18, GN_POLAR_BINNING_HEIGHT, 1, NAN) != GN_OK)
+    return 1;
+  gn_polar_hist *hs[2] = { &hw, &hh };
+  const double z[3] = { 0, 0, 1 };
+  double sink = 0;
+  for (int rep = 0; rep < 10; rep++) {
+    double t0 = cpu_now();
+    gn_polar_hist_reset(&hw);
+    gn_polar_hist_reset(&hh);
+    gn_polar_hist_snapshot(hs, 2, &s, z);
+    for (int m = 0; m < GN_POLAR_NMETHODS; m++) {
+      gn_polar_fit_opts fo;
+      gn_polar_fit_opts_init(&fo);
+      fo.method = (gn_polar_method)m;
+      gn_polar_fit r, r2;
+      const gn_polar_hist *h = m == GN_POLAR_METHOD_M2 ? &hh : &hw;
+      gn_polar_fit_compute(h, &fo, &r);
+      int order;
+      double pv;
+      gn_polar_order_select(&r, 0.05, &order, &pv);
+      fo.order = order ? order : 6;
+      gn_polar_fit_compute(h, &fo, &r2);
+      sink += r2.eps[0];
+    }
+    t_polar = fmin(t_polar, cpu_now() - t0);
+  }
+  char path[1024];
+  FILE *fp
+      = bench_fopen(path, sizeof path, outdir, "bench-polar-inprocess.tsv");
+  if (!fp)
+    return 1;
+  double M = (double)s.m;
+  fprintf(fp,
+          "# in one process, thread CPU seconds (best of 2 reads, 10 "
+          "analyses): %s, %zu particles, %zu contacts (eps2 sum %.3g)\n",
+          dump, s.n, s.m, sink);
+  fprintf(fp, "part\tseconds\tns_per_contact\n");
+  fprintf(fp, "read\t%.4f\t%.1f\n", t_read, 1e9 * t_read / M);
+  fprintf(fp, "state --only C analysis\t%.4f\t%.1f\n", t_state,
+          1e9 * t_state / M);
+  fprintf(fp, "polar fit analysis\t%.4f\t%.1f\n", t_polar, 1e9 * t_polar / M);
+  fprintf(fp, "# ratio (read + polar)/(read + state) = %.3f\n",
+          (t_read + t_polar) / (t_read + t_state));
+  fclose(fp);
+  printf("table: %s\n", path);
+  gn_polar_hist_free(&hw);
+  gn_polar_hist_free(&hh);
+  gn_state_work_free(&w);
+  gn_snapshot_free(&s);
+  return 0;
+}
+
 int
 main(int argc, char **argv)
 {
   const char *outdir = argc > 1 ? argv[1] : ".";
   gsl_set_error_handler_off();
+  if (argc > 2)
+    return inprocess(outdir, argv[2]);
   double *c = malloc((size_t)R * N * sizeof *c);
   double *s = malloc((size_t)R * N * sizeof *s);
   if (!c || !s)

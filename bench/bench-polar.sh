@@ -73,4 +73,10 @@ tab="$out/bench-polar-throughput.tsv"
   printf 'polar rose\t%s\t%s\n' "$(stat 3)" "$(stat 3 1)"
 } > "$tab"
 cat "$tab"
+# the same ratio inside one process (best of several repetitions: robust
+# to the other jobs of a loaded machine), when make bench built it
+b=${BENCH_POLAR:-bench/bench-polar}
+if [ -x "$b" ]; then
+  "$b" "$out" "$dump" > /dev/null && cat "$out/bench-polar-inprocess.tsv"
+fi
 rm -f "$dump" "$out/.t" "$out/.runs"
