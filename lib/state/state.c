@@ -429,8 +429,10 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
       if (j != GN_SNAPSHOT_NO_PARTICLE)
         w->count[j]++;
     }
+    /* the branch only where it is used: --only C and the rattler test
+       need the contact graph alone, not a minimum image per contact */
     double l[3], wc = 1.0;
-    int geom = gn_state_branch(s, c, l);
+    int geom = (need_geom || R) ? gn_state_branch(s, c, l) : 0;
     if (R) /* a contact without geometry weighs as its particle */
       wc = geom ? cw(s, R, c, l) : (pwt[i] > 0);
     if (wc > 0) {
