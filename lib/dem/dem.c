@@ -1547,6 +1547,30 @@ gn_dem_step(gn_dem *d, long nsteps, gn_errctx *e)
   return GN_OK;
 }
 
+/* The steps of one stage: the pair forces are stored only on the steps
+   that are observed (every EVERY-th, with a callback, and the last); the
+   callback's non-zero return or a failed step ends the stage. */
+static int
+run_steps(gn_dem *d, long nsteps, long every, gn_dem_callback cb, void *user,
+          gn_errctx *e)
+{
+  int rc = GN_OK;
+  for (long k = 1; k <= nsteps; k++) {
+    int obs = k == nsteps || (cb && every > 0 && k % every == 0);
+    d->save_pairs = obs;
+    rc = one_step(d, e);
+    d->save_pairs = 1;
+    if (rc != GN_OK)
+      break;
+    if (cb && obs) {
+      rc = cb(d, user);
+      if (rc != 0)
+        break;
+    }
+  }
+  return rc;
+}
+
 int
 gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
            void *user, gn_errctx *e)
@@ -1575,20 +1599,7 @@ gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
   long nsteps = (long)q;
   if (st->duration > 0 && nsteps < 1)
     nsteps = 1;
-  int rc = GN_OK;
-  for (long k = 1; k <= nsteps; k++) {
-    int obs = k == nsteps || (cb && every > 0 && k % every == 0);
-    d->save_pairs = obs;
-    rc = one_step(d, e);
-    d->save_pairs = 1;
-    if (rc != GN_OK)
-      break;
-    if (cb && obs) {
-      rc = cb(d, user);
-      if (rc != 0)
-        break;
-    }
-  }
+  int rc = run_steps(d, nsteps, every, cb, user, e);
   /* the stage is over: the box stays where it is */
   d->shape = GN_DEM_SHAPE_HOLD;
   memcpy(d->L0, d->L, sizeof d->L0);
@@ -1639,20 +1650,7 @@ gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
   long nsteps = (long)q;
   if (dur > 0 && nsteps < 1)
     nsteps = 1;
-  int rc = GN_OK;
-  for (long k = 1; k <= nsteps; k++) {
-    int obs = k == nsteps || (cb && every > 0 && k % every == 0);
-    d->save_pairs = obs;
-    rc = one_step(d, e);
-    d->save_pairs = 1;
-    if (rc != GN_OK)
-      break;
-    if (cb && obs) {
-      rc = cb(d, user);
-      if (rc != 0)
-        break;
-    }
-  }
+  int rc = run_steps(d, nsteps, every, cb, user, e);
   d->ctl = d->servo = 0;
   d->shape = GN_DEM_SHAPE_HOLD;
   memcpy(d->L0, d->L, sizeof d->L0);
