@@ -129,7 +129,9 @@ for n in $names; do
   # of wall time (30: an input takes milliseconds, but a run at nice 19 on
   # a loaded machine may wait seconds for the CPU), an allocation above
   # 1 GB as out-of-memory
-  nice -n "${FUZZ_NICE:-19}" "$bin" -max_total_time="$secs" \
+  # libhdf5's own leaks on its error paths: tests/fuzz/lsan.supp
+  LSAN_OPTIONS=suppressions=$src/tests/fuzz/lsan.supp \
+    nice -n "${FUZZ_NICE:-19}" "$bin" -max_total_time="$secs" \
     -timeout="${FUZZ_TIMEOUT:-30}" -rss_limit_mb=2048 \
     -malloc_limit_mb=1024 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$out/$n-" "$corpus" >"$log" 2>&1
