@@ -33,6 +33,7 @@
 #include <granum/gn_dem.h>
 #include <granum/gn_io.h>
 #include "tap.h"
+#include "testutil.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -887,8 +888,7 @@ test_packing(void)
   tap_near(stt.C, o.C, 0, 0, "state C = kernel C");
   double maxd = 0, scale = fabs(o.p);
   for (int k = 0; k < 9; k++)
-    if (fabs(stt.sigma[k] - o.sigma[k]) > maxd)
-      maxd = fabs(stt.sigma[k] - o.sigma[k]);
+    maxd = tu_maxerr(maxd, fabs(stt.sigma[k] - o.sigma[k]));
   tap_ok(maxd <= 1e-12 * scale,
          "state stress = kernel virial (max diff %.3g "
          "of p = %.6g)",
@@ -1130,18 +1130,15 @@ test_control_strain(void)
                 : f < 0.75 ? 0.1 * (2 - 4 * f)
                            : 0.4 * f - 0.4;
         gn_dem_control_strain(&c, t, &eps, &rate);
-        if (fabs(eps - ref) > maxerr)
-          maxerr = fabs(eps - ref);
-        if (fabs(rate) > scan)
-          scan = fabs(rate);
+        maxerr = tu_maxerr(maxerr, fabs(eps - ref));
+        scan = tu_maxerr(scan, fabs(rate));
         if (q > 0 && q < 4000 && fmod(4.0 * t / 2.0, 1.0) > 0.01
             && fmod(4.0 * t / 2.0, 1.0) < 0.99) {
           double h = 1e-6, ep, em, r2;
           gn_dem_control_strain(&c, t + h, &ep, &r2);
           gn_dem_control_strain(&c, t - h, &em, &r2);
           double fd = (ep - em) / (2 * h);
-          if (fabs(fd - rate) > maxrate_err)
-            maxrate_err = fabs(fd - rate);
+          maxrate_err = tu_maxerr(maxrate_err, fabs(fd - rate));
         }
       }
       double mr = gn_dem_control_max_rate(&c);
@@ -1371,8 +1368,7 @@ servo_cb(gn_dem *d, void *user)
   q->n++;
   double r[2] = { o.L[0] / o.L[2], o.L[1] / o.L[2] };
   for (int k = 0; k < 2; k++)
-    if (fabs(r[k] / q->r0[k] - 1) > q->ratio_err)
-      q->ratio_err = fabs(r[k] / q->r0[k] - 1);
+    q->ratio_err = tu_maxerr(q->ratio_err, fabs(r[k] / q->r0[k] - 1));
   if (q->n > q->from) {
     q->sum[0] += o.p;
     q->sum[1] += o.sigma[0];

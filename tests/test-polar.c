@@ -28,6 +28,7 @@
 #include <granum/gn_tensor.h>
 
 #include "tap.h"
+#include "testutil.h"
 
 /* one x = cos theta in [-1, 1] from (1/2)[1 + sum eps_l Y_l] */
 static double
@@ -457,7 +458,7 @@ test_force_recovery(void)
           const double *t = truth[qi];
           double z = fabs(r.a0 - t[0]) / r.a0_err;
           for (int l = 0; l < 3; l++)
-            z = fmax(z, fabs(r.eps[l] - t[l + 1]) / r.eps_err[l]);
+            z = tu_maxerr(z, fabs(r.eps[l] - t[l + 1]) / r.eps_err[l]);
           if (isnan(z))
             z = INFINITY;
           double p = gsl_cdf_chisq_Q(r.chi2, r.dof);

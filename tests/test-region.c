@@ -21,6 +21,7 @@
 
 #include <granum/gn_region.h>
 #include "tap.h"
+#include "testutil.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -288,7 +289,7 @@ test_axes(void)
         return;
       v[q] = gn_region_sphere_volume(&r, x, a);
     }
-    double d = fmax(fabs(v[0] - v[1]), fabs(v[0] - v[2])) / sphere(a);
+    double d = tu_maxerr(fabs(v[0] - v[1]), fabs(v[0] - v[2])) / sphere(a);
     if (!(d <= worst))
       worst = d;
   }

@@ -5,6 +5,7 @@
 #ifndef GN_TESTUTIL_H
 #define GN_TESTUTIL_H
 
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -63,6 +64,15 @@ tu_put(const char *path, const char *text)
   }
   fputs(text, f);
   fclose(f);
+}
+
+/* The larger of a running maximum M and a new error E, NaN once either is
+   NaN (fmax and `if (e > m) m = e` drop a NaN, so that a final
+   `m <= tol` would pass on NaN values). */
+static inline double
+tu_maxerr(double m, double e)
+{
+  return (isnan(m) || isnan(e)) ? NAN : (e > m ? e : m);
 }
 
 #endif
