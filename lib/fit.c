@@ -679,6 +679,11 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
   r->bad_point = (size_t)-1;
   if ((unsigned)law >= GN_FIT_NLAWS)
     return fail(r, e, GN_EINVAL, "unknown law%s", NULL);
+  gn_fit_opts defaults;
+  if (!o) { /* NULL options: the law's defaults (HACKING, section 5) */
+    gn_fit_opts_init(law, &defaults);
+    o = &defaults;
+  }
   size_t np = law_npar[law];
   r->npar = np;
   unsigned mask = o->free_mask & ((1u << np) - 1u);

@@ -168,6 +168,15 @@ test_synthetic(gsl_rng *rng)
   gn_fit_opts_init(GN_FIT_LAW_EVOLUTION, &o);
   gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r, &fe);
   check_recovery("evolution", &r, te);
+  /* NULL options are the defaults (HACKING, section 5): the same fit to
+   * the last bit */
+  {
+    gn_fit_result rn;
+    gn_fit(GN_FIT_LAW_EVOLUTION, &fd, NULL, &rn, &fe);
+    tap_ok(rn.status == GN_OK && rn.par[0] == r.par[0] && rn.par[1] == r.par[1]
+               && rn.par[2] == r.par[2] && rn.err[2] == r.err[2],
+           "gn_fit with NULL options = gn_fit_opts_init's defaults");
+  }
   /* unweighted: errors from the scatter (chi2/dof scales cov); they must
    * then be close to the weighted ones (sigma is constant) */
   {

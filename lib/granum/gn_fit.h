@@ -122,8 +122,9 @@ typedef struct {
   size_t bad_point;
 } gn_fit_result;
 
-/* Fit `law` to `d`.  Returns (and stores in r->status) the status; on
- * failure e (may be NULL) holds the status and a one-line message. */
+/* Fit `law` to `d` (o NULL: gn_fit_opts_init's defaults).  Returns (and
+ * stores in r->status) the status; on failure e (may be NULL) holds the
+ * status and a one-line message. */
 int gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
            gn_fit_result *r, gn_errctx *e);
 

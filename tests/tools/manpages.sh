@@ -3,7 +3,7 @@
 # option of its --help, renders without groff warnings, and has the sections
 # NAME SYNOPSIS DESCRIPTION OPTIONS OUTPUT EXIT STATUS EXAMPLES SEE ALSO;
 # the pages that write out the dump formats name every format of the
-# registry; libgranum.3 names every public function.
+# registry; libgranum.3 has the prototype and an entry of every public function.
 . "$top_srcdir/tests/tools/lib.sh"
 man="$top_srcdir/man"
 
@@ -95,14 +95,26 @@ for spec in "jam|--mode|-q state --mode @" "jam|--f-form|-q wc-dst --phi 0.6 --f
   [ -z "$miss" ] || echo "# missing:$miss"
 done
 # libgranum(3) documents the whole public API: every function declared in
-# lib/granum/*.h is named in the page
-missing=""
-for f in $(cat "$top_srcdir"/lib/granum/*.h | grep -oE '\bgn_[A-Za-z0-9_]+\(' |
-           sed 's/(//' | sort -u); do
-  grep -q "$f" "$man/libgranum.3" || missing="$missing $f"
-done
-[ -z "$missing" ]; ok $? "libgranum.3 names every function of lib/granum/*.h"
-[ -z "$missing" ] || echo "# missing:$missing"
+# lib/granum/*.h has its prototype in a .nf block of the page (the synopsis
+# of its header's section) and an entry, a .TP item whose tag names it
+# (arguments, what it returns, its errors) -- matched as whole names, so that
+# gn_fit_opts_init does not stand for gn_fit nor gn_poly_g3_e for gn_poly_g3
+cat "$top_srcdir"/lib/granum/*.h | grep -oE '\bgn_[A-Za-z0-9_]+\(' |
+  sed 's/(//' | LC_ALL=C sort -u >"$TMPD/api"
+awk '/^\.nf/ { nf = 1; next } /^\.fi/ { nf = 0; next }
+     nf { while (match($0, /gn_[A-Za-z0-9_]+\(/)) {
+            print substr($0, RSTART, RLENGTH - 1); $0 = substr($0, RSTART + RLENGTH) } }' \
+  "$man/libgranum.3" | LC_ALL=C sort -u >"$TMPD/proto"
+awk 'tag { while (match($0, /gn_[A-Za-z0-9_]+/)) {
+             print substr($0, RSTART, RLENGTH); $0 = substr($0, RSTART + RLENGTH) } }
+     { tag = /^\.TP/ }' "$man/libgranum.3" | LC_ALL=C sort -u >"$TMPD/entry"
+[ -s "$TMPD/api" ]; ok $? "the headers declare functions ($(wc -l <"$TMPD/api"))"
+missing=$(LC_ALL=C comm -23 "$TMPD/api" "$TMPD/proto" | tr '\n' ' ')
+[ -z "$missing" ]; ok $? "libgranum.3 has the prototype of every function of lib/granum/*.h"
+[ -z "$missing" ] || echo "# no prototype: $missing"
+missing=$(LC_ALL=C comm -23 "$TMPD/api" "$TMPD/entry" | tr '\n' ' ')
+[ -z "$missing" ]; ok $? "libgranum.3 has an entry (.TP) for every function of lib/granum/*.h"
+[ -z "$missing" ] || echo "# no entry: $missing"
 for h in "$top_srcdir"/lib/granum/gn_*.h; do
   b=$(basename "$h" | sed 's/\./\\./')
   grep -q "^\.SS $b " "$man/libgranum.3"; ok $? "libgranum.3 has a section for $(basename "$h")"
