@@ -77,8 +77,13 @@
  * list.  It enters the stress as a boundary contact at the particle's
  * surface opposite to it: (1/V) sum_i w_i r_i (x) b_i, b_i = a_i r_i/|r_i|
  * (the branch vector from that point to the centre; exact in direction
- * for a frictionless wall, off by the overlap in length), w_i the
- * fraction of b_i inside a region (1 without one).
+ * for a frictionless flat wall, off by the overlap in length; tilted with
+ * the force by wall friction, so that its normal part is a_i cos(theta),
+ * theta = atan(|f_t|/f_n), instead of a_i - delta: 1.7 % low on the wall
+ * term of tests/tools/lammps-bed.sh), w_i the fraction of b_i inside a
+ * region (1 without one).  Wall contacts in the snapshot (LAMMPS's fix
+ * wall/gran ... contacts columns) are exact and are not in the residual;
+ * prefer them (granum-state(1), Walls).
  *
  * The work is one pass over the contacts for every quantity but two: the
  * strong/weak split needs <f_n> first (a second pass over the contacts,

@@ -8,7 +8,9 @@
  *   ITEM: <label> col1 col2 ... / n rows
  * read one snapshot at a time from each (memory: one snapshot).  Atom
  * columns are found by their names (id, x|xs|xu|xsu, ..., radius or
- * diameter, vx vy vz, mass, ix iy iz, omegax omegay omegaz, type); contact
+ * diameter, vx vy vz, mass, ix iy iz, omegax omegay omegaz, type, fx fy
+ * fz, and the 8 columns f_ID[1..8] of fix wall/gran ... contacts, read as
+ * wall contacts: see plan_walls); contact
  * columns through a column map (a preset and/or "key=COLUMN,..."), since a
  * dump local names only compute references.  A path with '%' is the set of
  * per-processor files (% = 0, 1, ...); every piece of a snapshot is read.
@@ -636,17 +638,144 @@ enum {
   A_N
 };
 
+/* The per-atom array of LAMMPS's `fix wall/gran ... contacts` (and of
+ * fix wall/gran/region): 8 columns f_ID[1..8], dumped by `dump custom`.
+ * As fix_wall_gran.cpp (29Sep2021) fills them for an atom touching the
+ * wall (all 8 are 0 otherwise): [1] 1 (the atom's id in older
+ * versions), [2..4] the force of the wall on the atom (normal + tangential,
+ * the force the fix adds), [5..7] x - dx, the atom's centre less the vector
+ * from the wall to it: the point of the wall surface nearest the centre
+ * (the foot of the normal), [8] the atom's radius.  One contact per atom
+ * and fix.  WALL_SETS fixes per dump at most. */
+#define WALL_COLS 8
+#define WALL_SETS 16
+#define WALL_VALS 7 /* kept per atom and set: flag, force 3, point 3 */
+
 typedef struct {
   int slot[A_N]; /* column of each field, -1 when absent */
   int scaled[3]; /* xs / xsu */
   int unwrapped[3];
   int diameter; /* `diameter` instead of `radius` */
   unsigned has;
+  int nwall;                       /* sets of wall-contact columns */
+  int wslot[WALL_SETS][WALL_COLS]; /* their columns */
 } atom_plan;
 
+/* "f_ID[k]" with k a decimal integer >= 1: the length of "f_ID" and k;
+ * 0 when name is not of that form. */
+static size_t
+fix_column(const char *name, long *k)
+{
+  if (strncmp(name, "f_", 2) != 0)
+    return 0;
+  const char *br = strchr(name, '[');
+  if (!br || br == name + 2)
+    return 0;
+  const char *d = br + 1;
+  long v = 0;
+  int nd = 0;
+  while (*d >= '0' && *d <= '9' && nd < 9) {
+    v = 10 * v + (*d++ - '0');
+    nd++;
+  }
+  if (!nd || v < 1 || d[0] != ']' || d[1])
+    return 0;
+  *k = v;
+  return (size_t)(br - name);
+}
+
+/* Is the prefix p[0..n) ("f_3") one of the '+'-separated names of list? */
 static int
-plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
-           const char *path)
+in_list(const char *list, const char *p, size_t n)
+{
+  while (*list) {
+    size_t k = strcspn(list, "+");
+    if (k == n && !strncmp(list, p, n))
+      return 1;
+    list += k;
+    if (*list == '+')
+      list++;
+  }
+  return 0;
+}
+
+/* Find the wall-contact column sets of the ITEM line (after the named atom
+ * fields are placed in cs): those named by `want` ("f_3+f_4"; "none": no
+ * set), or, when it is NULL, every fix ID whose columns are exactly
+ * f_ID[1] .. f_ID[8], each once. */
+static int
+plan_walls(const dhead *h, const char *want, atom_plan *a, int *cs,
+           gn_errctx *e, const char *path)
+{
+  a->nwall = 0;
+  if (want && !strcmp(want, "none"))
+    return GN_OK;
+  /* the fix IDs met: column of their first column, prefix length, and
+   * whether their columns are not (only) 1..8 */
+  size_t first[WALL_SETS], plen[WALL_SETS];
+  int bad[WALL_SETS], nset = 0;
+  for (size_t c = 0; c < h->ncol; c++) {
+    long k;
+    size_t len = fix_column(h->colv[c], &k);
+    if (!len || cs[c] >= 0 || (want && !in_list(want, h->colv[c], len)))
+      continue;
+    int q = 0;
+    while (q < nset
+           && !(plen[q] == len && !strncmp(h->colv[first[q]], h->colv[c], len)))
+      q++;
+    if (q == nset) {
+      if (nset == WALL_SETS)
+        return gn_error_set(e, GN_EFORMAT, path, h->line,
+                            "more than %d fix arrays f_ID[k] to consider as "
+                            "fix wall/gran contacts (--map wall=...)",
+                            WALL_SETS);
+      first[q] = c;
+      plen[q] = len;
+      bad[q] = 0;
+      for (int j = 0; j < WALL_COLS; j++)
+        a->wslot[q][j] = -1;
+      nset++;
+    }
+    if (k > WALL_COLS || a->wslot[q][k - 1] >= 0)
+      bad[q] = 1;
+    else
+      a->wslot[q][k - 1] = (int)c;
+  }
+  for (int q = 0; q < nset; q++) {
+    for (int j = 0; j < WALL_COLS; j++)
+      bad[q] |= a->wslot[q][j] < 0;
+    if (bad[q] && want)
+      return gn_error_set(e, GN_EFORMAT, path, h->line,
+                          "map wall=%.*s: the columns %.*s[k] are not "
+                          "exactly k = 1 .. 8 (fix wall/gran contacts)",
+                          (int)plen[q], h->colv[first[q]], (int)plen[q],
+                          h->colv[first[q]]);
+    if (!bad[q])
+      memcpy(a->wslot[a->nwall++], a->wslot[q], sizeof a->wslot[q]);
+  }
+  for (const char *p = want; p && *p;) { /* every named prefix found */
+    size_t n = strcspn(p, "+");
+    int found = 0;
+    for (int q = 0; q < nset && !found; q++)
+      found = plen[q] == n && !strncmp(h->colv[first[q]], p, n);
+    if (!found)
+      return gn_error_set(e, GN_EFORMAT, path, h->line,
+                          "map wall=%.*s: no columns %.*s[1] .. %.*s[8] in "
+                          "the atom dump",
+                          (int)n, p, (int)n, p, (int)n, p);
+    p += n;
+    if (*p == '+')
+      p++;
+  }
+  for (int q = 0; q < a->nwall; q++)
+    for (int j = 0; j < WALL_COLS; j++)
+      cs[a->wslot[q][j]] = A_N + WALL_COLS * q + j;
+  return GN_OK;
+}
+
+static int
+plan_atoms(const dhead *h, const char *wall, atom_plan *a, int **colslot,
+           gn_errctx *e, const char *path)
 {
   for (int k = 0; k < A_N; k++)
     a->slot[k] = -1;
@@ -719,7 +848,7 @@ plan_atoms(const dhead *h, atom_plan *a, int **colslot, gn_errctx *e,
     a->has |= GN_SNAPSHOT_HAS_MASS;
   if (a->slot[A_TYPE] >= 0)
     a->has |= GN_SNAPSHOT_HAS_SPECIES;
-  return GN_OK;
+  return plan_walls(h, wall, a, cs, e, path);
 }
 
 /* Wrap an unwrapped coordinate into the periodic box, counting images.
@@ -806,6 +935,8 @@ static const struct {
 
 typedef struct {
   char *col[K_N]; /* the column named for each key, NULL when unmapped */
+  char *wall;     /* wall=: the atom dump's fix wall/gran arrays ("f_3+f_4",
+                     "none"); NULL: found by their names */
 } colmap;
 
 static void
@@ -815,12 +946,24 @@ colmap_free(colmap *m)
     free(m->col[k]);
     m->col[k] = NULL;
   }
+  free(m->wall);
+  m->wall = NULL;
 }
 
 static int
 set_key(colmap *m, const char *key, size_t klen, const char *val, size_t vlen,
         const char *what, gn_errctx *e)
 {
+  if (klen == 4 && !strncmp(key, "wall", 4)) {
+    char *v = malloc(vlen + 1);
+    if (!v)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    memcpy(v, val, vlen);
+    v[vlen] = '\0';
+    free(m->wall);
+    m->wall = v;
+    return GN_OK;
+  }
   for (int k = 0; k < K_N; k++)
     if (strlen(keynames[k]) == klen && !strncmp(keynames[k], key, klen)) {
       char *v = malloc(vlen + 1);
@@ -834,7 +977,7 @@ set_key(colmap *m, const char *key, size_t klen, const char *val, size_t vlen,
     }
   return gn_error_set(e, GN_EINVAL, NULL, 0,
                       "%s: unknown key '%.*s' (keys: id1 id2 fx fy fz fnx fny "
-                      "fnz ftx fty ftz lx ly lz cx cy cz delta dist)",
+                      "fnz ftx fty ftz lx ly lz cx cy cz delta dist wall)",
                       what, (int)klen, key);
 }
 
@@ -1033,6 +1176,7 @@ plan_contacts(const dhead *h, const colmap *m, contact_plan *c, int **colslot,
 typedef struct {
   size_t piece;
   long line;
+  int atoms; /* a wall contact: read from the atom dump */
 } row_at;
 
 /* What a count from a file may reserve up front: no more than this many
@@ -1057,6 +1201,9 @@ typedef struct {
   /* where each particle / kept contact row of the snapshot was read */
   row_at *at_a, *at_c;
   size_t at_a_cap, at_c_cap;
+  /* the wall contacts of the atom dump: WALL_VALS values per atom and set */
+  double *wallv;
+  size_t wallv_cap;
 } lammps_state;
 
 /* Note that row k of a snapshot came from piece pc, line `line`. */
@@ -1075,6 +1222,7 @@ note_row(row_at **a, size_t *cap, size_t k, size_t pc, long line)
   }
   (*a)[k].piece = pc;
   (*a)[k].line = line;
+  (*a)[k].atoms = 0;
   return GN_OK;
 }
 
@@ -1142,6 +1290,7 @@ lammps_close(void *st)
   free(L->dense);
   free(L->at_a);
   free(L->at_c);
+  free(L->wallv);
   free(L);
 }
 
@@ -1154,7 +1303,8 @@ lammps_locate(void *st, int what, size_t k, gni_io_loc *loc)
                                               : NULL;
   size_t cap = what == GNI_LOC_PARTICLE ? L->at_a_cap : L->at_c_cap;
   if (a && k < cap) {
-    const dstream *d = what == GNI_LOC_PARTICLE ? &L->atoms : &L->contacts;
+    const dstream *d
+        = what == GNI_LOC_PARTICLE || a[k].atoms ? &L->atoms : &L->contacts;
     loc->file = gni_text_path(d->piece[a[k].piece]);
     loc->line = a[k].line;
   } else {
@@ -1201,6 +1351,91 @@ field_of(const char *line, int col, const char **f)
   return (int)(q - p > 40 ? 40 : q - p);
 }
 
+/* Keep the wall-contact columns of atom k (id, radius rad) from the row's
+ * values v, after checking that they are what fix wall/gran writes: all 0
+ * without a contact, else column 8 the atom's radius (to the 6 digits of
+ * LAMMPS's default %g). */
+static int
+keep_walls(lammps_state *L, gni_text *t, size_t k, long id, double rad,
+           const double *v, gn_errctx *e)
+{
+  const atom_plan *a = &L->ap;
+  size_t nw = (size_t)a->nwall, need = (k + 1) * nw * WALL_VALS;
+  if (need > L->wallv_cap) {
+    size_t cap = L->wallv_cap ? 2 * L->wallv_cap : 1024 * WALL_VALS;
+    while (cap < need)
+      cap *= 2;
+    double *p = realloc(L->wallv, cap * sizeof *p);
+    if (!p)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    L->wallv = p;
+    L->wallv_cap = cap;
+  }
+  for (size_t q = 0; q < nw; q++) {
+    const double *w = v + A_N + WALL_COLS * q;
+    const char *c1 = L->ha.colv[a->wslot[q][0]];
+    if (w[0] == 0) {
+      for (int j = 1; j < WALL_COLS; j++)
+        if (w[j] != 0)
+          return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
+                              gni_text_lineno(t),
+                              "atom %ld: %s = 0 (no wall contact) but %s = "
+                              "%.17g: not the array of fix wall/gran ... "
+                              "contacts (--map wall=none reads no wall "
+                              "contacts)",
+                              id, c1, L->ha.colv[a->wslot[q][j]], w[j]);
+    } else if (!(fabs(w[7] - rad) <= 1e-6 * rad)) {
+      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
+                          "atom %ld: %s = %.10g is not its radius %.10g: not "
+                          "the array of fix wall/gran ... contacts "
+                          "(--map wall=none reads no wall contacts)",
+                          id, L->ha.colv[a->wslot[q][7]], w[7], rad);
+    }
+    double *kept = L->wallv + (k * nw + q) * WALL_VALS;
+    kept[0] = w[0] != 0;
+    memcpy(kept + 1, w + 1, 6 * sizeof *w);
+  }
+  return GN_OK;
+}
+
+/* The kept wall contacts as contacts of the snapshot (j a wall), after the
+ * pair contacts: for atom i, the wall's force f on it; the branch vector
+ * l = x_i - p from the wall point p (minimum image); where the contact
+ * dump gives them, the tangential part f - (f.n) n (n = l/|l|, the wall's
+ * normal), the contact point p and the overlap r_i - |l|. */
+static int
+add_walls(lammps_state *L, gn_snapshot *s, gn_errctx *e)
+{
+  size_t nw = (size_t)L->ap.nwall;
+  for (size_t k = 0; k < s->n; k++)
+    for (size_t q = 0; q < nw; q++) {
+      const double *w = L->wallv + (k * nw + q) * WALL_VALS;
+      if (w[0] == 0)
+        continue;
+      size_t m = s->m;
+      int rc = gn_snapshot_add_contact(s, k, GN_SNAPSHOT_NO_PARTICLE, w + 1);
+      if (rc == GN_OK)
+        rc = note_row(&L->at_c, &L->at_c_cap, m, L->at_a[k].piece,
+                      L->at_a[k].line);
+      if (rc != GN_OK)
+        return gn_error_set(e, rc, NULL, 0, "out of memory");
+      L->at_c[m].atoms = 1;
+      double *l = s->branch + 3 * m;
+      gn_box_min_image(&s->box, s->x + 3 * k, w + 4, l);
+      double d = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+      if (s->has & GN_SNAPSHOT_HAS_FT) {
+        double fn = d > 0 ? (w[1] * l[0] + w[2] * l[1] + w[3] * l[2]) / d : 0;
+        for (int a = 0; a < 3; a++)
+          s->ft[3 * m + a] = w[1 + a] - (d > 0 ? fn * l[a] / d : 0);
+      }
+      if (s->has & GN_SNAPSHOT_HAS_CPOINT)
+        memcpy(s->cpoint + 3 * m, w + 4, 3 * sizeof *w);
+      if (s->has & GN_SNAPSHOT_HAS_DELTA)
+        s->delta[m] = s->r[k] - d;
+    }
+  return GN_OK;
+}
+
 static int
 read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
 {
@@ -1209,8 +1444,8 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   if (ch < 0)
     return ch;
   if (ch) {
-    int rc
-        = plan_atoms(h, &L->ap, &L->aslot, e, gni_text_path(L->atoms.piece[0]));
+    int rc = plan_atoms(h, L->map.wall, &L->ap, &L->aslot, e,
+                        gni_text_path(L->atoms.piece[0]));
     if (rc != GN_OK)
       return rc;
   }
@@ -1225,7 +1460,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   int any_unwrapped = a->unwrapped[0] || a->unwrapped[1] || a->unwrapped[2];
   int has_iflags
       = a->slot[A_IX] >= 0 && a->slot[A_IY] >= 0 && a->slot[A_IZ] >= 0;
-  double v[A_N];
+  double v[A_N + WALL_COLS * WALL_SETS];
   for (size_t pc = 0; pc < L->atoms.npiece; pc++) {
     gni_text *t = L->atoms.piece[pc];
     for (size_t r = 0;; r++) {
@@ -1317,6 +1552,8 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
                               id, v[A_TYPE]);
         s->species[k] = (int)v[A_TYPE];
       }
+      if (a->nwall && (rc = keep_walls(L, t, k, id, rad, v, e)) != GN_OK)
+        return rc;
     }
   }
   gn_errctx ie;
@@ -1476,7 +1713,9 @@ lammps_next(void *st, gn_snapshot *s, gn_errctx *e)
   }
   if ((rc = read_atoms(L, s, e)) != GN_OK)
     return rc;
-  return read_contacts(L, s, e);
+  if ((rc = read_contacts(L, s, e)) != GN_OK)
+    return rc;
+  return L->ap.nwall ? add_walls(L, s, e) : GN_OK;
 }
 
 /* Both dumps, every piece: the bytes read of all their files. */
