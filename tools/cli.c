@@ -690,6 +690,34 @@ cli_num(double x)
 }
 
 void
+cli_help_item(FILE *fp, const char *opt, const char *fmt, ...)
+{
+  static const char indent[] = "                         "; /* 25 */
+  char text[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(text, sizeof text, fmt, ap);
+  va_end(ap);
+  int col;
+  if (strlen(opt) + 2 <= sizeof indent - 1)
+    col = fprintf(fp, "%-25s", opt);
+  else
+    col = fprintf(fp, "%s\n%s", opt, indent) - (int)strlen(opt) - 1;
+  char *save = NULL;
+  int first = 1;
+  for (char *w = strtok_r(text, " ", &save); w;
+       w = strtok_r(NULL, " ", &save)) {
+    int n = (int)strlen(w);
+    if (!first && col + 1 + n > 75)
+      col = fprintf(fp, "\n%s%s", indent, w) - 1;
+    else
+      col += fprintf(fp, first ? "%s" : " %s", w);
+    first = 0;
+  }
+  fputc('\n', fp);
+}
+
+void
 cli_join_names(char *buf, size_t len, const char *const *names, size_t n)
 {
   size_t o = 0;

@@ -65,6 +65,30 @@ void cli_join_names(char *buf, size_t len, const char *const *names, size_t n);
       k_++;                                                                    \
     cli_join_names((buf), sizeof(buf), n_, k_);                                \
   } while (0)
+/* One option of a --help text: opt (e.g. "      --binning B") in the
+ * first 25 columns, then the printf-formatted text wrapped at 75 columns
+ * under column 25. */
+void cli_help_item(FILE *fp, const char *opt, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* An enum-valued option's help, its names from the library's registry
+ * (CLI_ENUM_LIST): before + "a, b or c" + after. */
+#define CLI_HELP_ENUM(fp, opt, before, name_fn, after)                         \
+  do {                                                                         \
+    char l_[512];                                                              \
+    CLI_ENUM_LIST(l_, name_fn);                                                \
+    cli_help_item((fp), (opt), "%s%s%s", (before), l_, (after));               \
+  } while (0)
+/* The usage error of an enum-valued option: "OPT: 'ARG' is not " + what +
+ * "a, b or c" (CLI_ENUM_LIST; c a cli_ctx *). */
+#define CLI_USAGE_ENUM(c, opt, arg, what, name_fn)                             \
+  do {                                                                         \
+    char l_[512];                                                              \
+    CLI_ENUM_LIST(l_, name_fn);                                                \
+    cli_usage((c), "%s: '%s' is not %s%s", (opt), (arg), (what), l_);          \
+  } while (0)
 /* "granum CMD: FILE:LINE: message" from an error context. */
 void cli_input_error(const cli_ctx *c, const gn_errctx *e);
 /* Map a library status to an exit status (input/IO -> 1, numeric -> 3). */

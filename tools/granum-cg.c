@@ -120,10 +120,10 @@ usage(FILE *fp)
         "Input:\n",
         fp);
   cli_input_help(fp);
+  fputs("\nCoarse graining:\n", fp);
+  CLI_HELP_ENUM(fp, "      --kernel K", "", gn_cg_kernel_name,
+                " (heaviside: bins) [gauss]");
   fputs(
-      "\n"
-      "Coarse graining:\n"
-      "      --kernel K         gauss, lucy or heaviside (bins) [gauss]\n"
       "      --width W          Gaussian: standard deviation; Lucy: support\n"
       "                         radius (required but for heaviside)\n"
       "      --cutoff K         cut the Gaussian at K widths [3]\n"
@@ -276,7 +276,7 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
       return cli_version(c);
     case OPT_KERNEL:
       if (gn_cg_kernel_parse(optarg, &o->cg.kernel) != GN_OK)
-        cli_usage(c, "--kernel: '%s' is not gauss, lucy or heaviside", optarg);
+        CLI_USAGE_ENUM(c, "--kernel", optarg, "", gn_cg_kernel_name);
       break;
     case OPT_WIDTH:
       cli_option_double(c, "--width", optarg, CLI_POSITIVE, &o->cg.width);

@@ -110,8 +110,11 @@ usage(FILE *fp)
       "  -i, --input FILE       start from the last snapshot of this dump\n"
       "                         (periodic orthogonal box; positions, radii,\n"
       "                         velocities; masses from --density) [a gas]\n"
-      "Contacts:\n"
-      "      --model M          linear or hertz [linear]\n"
+      "Contacts:\n",
+      fp);
+  /* the names from the library's registries (HACKING, section 9) */
+  CLI_HELP_ENUM(fp, "      --model M", "", gn_dem_model_name, " [linear]");
+  fputs(
       "      --kn K             normal stiffness; hertz: (4/3) E* [1e5]\n"
       "      --gn G             normal viscosity [1000]\n"
       "      --restitution E    linear: the viscosity for restitution E of "
@@ -173,9 +176,12 @@ usage(FILE *fp)
       "                         [from --rate]\n"
       "      --load-only        uniaxial, d2, d3: loading only\n"
       "      --cycles N         d2, d3: loading-unloading cycles; cyclic:\n"
-      "                         cycles 0, X, 0, -X, 0 [1]\n"
-      "      --wave W           d2, d3, cyclic, triaxial: cos or linear\n"
-      "                         strain in time [cos]\n"
+      "                         cycles 0, X, 0, -X, 0 [1]\n",
+      fp);
+  CLI_HELP_ENUM(fp, "      --wave W",
+                "d2, d3, cyclic, triaxial: ", gn_dem_wave_name,
+                " strain in time [cos]");
+  fputs(
       "      --pressure P       pressure: target pressure; triaxial: the\n"
       "                         lateral stress [pressure after relaxation]\n"
       "      --servo-time T     pressure: servo stage, in units of t_c "
@@ -363,7 +369,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       break;
     case OPT_MODEL:
       if (gn_dem_model_parse(optarg, &o->p.model) != GN_OK)
-        cli_usage(c, "--model: '%s' is not linear or hertz", optarg);
+        CLI_USAGE_ENUM(c, "--model", optarg, "", gn_dem_model_name);
       break;
     case OPT_KN:
       num(c, "kn", optarg, &o->p.kn, 0, 1, 1e300);
@@ -448,7 +454,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       break;
     case OPT_WAVE:
       if (gn_dem_wave_parse(optarg, &o->wave) != GN_OK)
-        cli_usage(c, "--wave: '%s' is not cos or linear", optarg);
+        CLI_USAGE_ENUM(c, "--wave", optarg, "", gn_dem_wave_name);
       break;
     case OPT_PRESSURE:
       num(c, "pressure", optarg, &o->pressure, 0, 1, 1e300);

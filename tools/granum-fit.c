@@ -324,11 +324,9 @@ main_fit(int argc, char **argv)
     case 'V':
       return cli_version(&c);
     case 'l':
-      if (gn_fit_law_parse(optarg, &o.law) != GN_OK) {
-        char names[128];
-        CLI_ENUM_LIST(names, gn_fit_law_name);
-        cli_usage(&c, "--law: '%s' is not %s", optarg, names);
-      } else
+      if (gn_fit_law_parse(optarg, &o.law) != GN_OK)
+        CLI_USAGE_ENUM(&c, "--law", optarg, "", gn_fit_law_name);
+      else
         o.have_law = 1;
       break;
     case 'x':

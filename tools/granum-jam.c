@@ -748,11 +748,8 @@ main_jam(int argc, char **argv)
       break;
     }
     case 'm':
-      if (gn_jam_mode_parse(optarg, &o.mode) != GN_OK) {
-        char names[128];
-        CLI_ENUM_LIST(names, gn_jam_mode_name);
-        cli_usage(&c, "--mode: '%s' is not %s", optarg, names);
-      }
+      if (gn_jam_mode_parse(optarg, &o.mode) != GN_OK)
+        CLI_USAGE_ENUM(&c, "--mode", optarg, "", gn_jam_mode_name);
       break;
     case O_W:
       cli_option_doubles(&c, "w", optarg, CLI_WIDTH, &o.w, &o.nw);
@@ -847,11 +844,8 @@ main_jam(int argc, char **argv)
       cli_option_double(&c, "stress-ratio", optarg, CLI_POSITIVE, &o.wc.mu);
       break;
     case O_FFORM:
-      if (gn_wc_fform_parse(optarg, &o.wc.fform) != GN_OK) {
-        char names[128];
-        CLI_ENUM_LIST(names, gn_wc_fform_name);
-        cli_usage(&c, "--f-form: '%s' is not %s", optarg, names);
-      }
+      if (gn_wc_fform_parse(optarg, &o.wc.fform) != GN_OK)
+        CLI_USAGE_ENUM(&c, "--f-form", optarg, "", gn_wc_fform_name);
       break;
     case O_MUC:
       cli_option_double(&c, "muc", optarg, CLI_NONNEG, &o.muc);

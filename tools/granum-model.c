@@ -199,30 +199,32 @@ optname(int v)
 static void
 help(void)
 {
+  printf("Usage: granum model [OPTIONS]\n"
+         "granum model: the anisotropy model of kumar-2014 Eq. 15 (or its "
+         "reduced\n"
+         "form, Eqs. 16, 17) along a strain path, integrated with SUNDIALS "
+         "CVODE\n"
+         "or in closed form; with --compare beside a DEM run's granum state "
+         "table.\n"
+         "\n"
+         "Path and model:\n"
+         "      --path P           iso uniaxial d2 d3 cyclic, or a FILE of "
+         "strains [d2]\n"
+         "      --strain X         amplitude eps of E = eps (direction), "
+         "compression > 0 [0.1]\n"
+         "      --load-only        no unloading back to zero strain\n"
+         "      --cycles N         cycles of the cyclic path [1]\n"
+         "      --points N         output points per leg or per cycle [101]\n");
+  /* the names from the library's registries (HACKING, section 9) */
+  CLI_HELP_ENUM(stdout, "      --model M", "", gn_model_kind_name,
+                " [full]: Eq. 15, or its reduced form Eqs. 16, 17");
+  CLI_HELP_ENUM(stdout, "      --form F", "", gn_model_form_name,
+                ": where Eq. 15 puts D [kumar2014]");
+  CLI_HELP_ENUM(stdout, "      --method M", "", gn_model_method_name,
+                " [auto]");
+  CLI_HELP_ENUM(stdout, "      --lmm L",
+                "CVODE's multistep method: ", gn_model_lmm_name, " [bdf]");
   printf(
-      "Usage: granum model [OPTIONS]\n"
-      "granum model: the anisotropy model of kumar-2014 Eq. 15 (or its "
-      "reduced\n"
-      "form, Eqs. 16, 17) along a strain path, integrated with SUNDIALS "
-      "CVODE\n"
-      "or in closed form; with --compare beside a DEM run's granum state "
-      "table.\n"
-      "\n"
-      "Path and model:\n"
-      "      --path P           iso uniaxial d2 d3 cyclic, or a FILE of "
-      "strains [d2]\n"
-      "      --strain X         amplitude eps of E = eps (direction), "
-      "compression > 0 [0.1]\n"
-      "      --load-only        no unloading back to zero strain\n"
-      "      --cycles N         cycles of the cyclic path [1]\n"
-      "      --points N         output points per leg or per cycle [101]\n"
-      "      --model M          full (Eq. 15) or reduced (Eqs. 16, 17) "
-      "[full]\n"
-      "      --form F           kumar2014 or luding: where Eq. 15 puts D "
-      "[kumar2014]\n"
-      "      --method M         auto, cvode or closed [auto]\n"
-      "      --lmm L            CVODE's multistep method: bdf or adams "
-      "[bdf]\n"
       "      --rtol X, --atol X CVODE tolerances [1e-8, 1e-12]\n"
       "      --compare FILE     drive the model along a granum state table's "
       "path\n"
@@ -724,19 +726,19 @@ main_model(int argc, char **argv)
       break;
     case O_MODEL:
       if (gn_model_kind_parse(optarg, &o.mo.kind) != GN_OK)
-        cli_usage(&c, "--model: '%s' is not full or reduced", optarg);
+        CLI_USAGE_ENUM(&c, "--model", optarg, "", gn_model_kind_name);
       break;
     case O_FORM:
       if (gn_model_form_parse(optarg, &o.mo.form) != GN_OK)
-        cli_usage(&c, "--form: '%s' is not kumar2014 or luding", optarg);
+        CLI_USAGE_ENUM(&c, "--form", optarg, "", gn_model_form_name);
       break;
     case O_METHOD:
       if (gn_model_method_parse(optarg, &o.mo.method) != GN_OK)
-        cli_usage(&c, "--method: '%s' is not auto, cvode or closed", optarg);
+        CLI_USAGE_ENUM(&c, "--method", optarg, "", gn_model_method_name);
       break;
     case O_LMM:
       if (gn_model_lmm_parse(optarg, &o.mo.lmm) != GN_OK)
-        cli_usage(&c, "--lmm: '%s' is not bdf or adams", optarg);
+        CLI_USAGE_ENUM(&c, "--lmm", optarg, "", gn_model_lmm_name);
       break;
     case O_RTOL:
       cli_option_double(&c, "rtol", optarg, CLI_POSITIVE, &o.mo.rtol);

@@ -307,11 +307,8 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       *done = 1;
       return cli_version(c);
     case 'm':
-      if (gn_hertz_method_parse(optarg, &o->method) != GN_OK) {
-        char names[128];
-        CLI_ENUM_LIST(names, gn_hertz_method_name);
-        cli_usage(c, "--method: '%s' is not %s", optarg, names);
-      }
+      if (gn_hertz_method_parse(optarg, &o->method) != GN_OK)
+        CLI_USAGE_ENUM(c, "--method", optarg, "", gn_hertz_method_name);
       break;
     case OPT_TOL:
       if (cli_option_double(c, "tol", optarg, CLI_POSITIVE, &o->tol) == 0

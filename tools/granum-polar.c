@@ -111,15 +111,22 @@ usage(FILE *fp)
         "                         n and -n are one contact)\n"
         "      --mu X             friction coefficient (> 0) for psi = "
         "ft/(mu fn)\n"
-        "                         [none: psi is nan]\n"
-        "      --binning B        rose: width or height [width]\n"
-        "      --only NAMES       print only these columns (comma list)\n"
-        "      --methods LIST     fit: of moment,m1,m2,m3 [all]\n"
-        "      --quantities LIST  fit: of contacts,fn,ft,psi [contacts]\n"
-        "      --order K          fit: 2, 4, 6 or auto [auto]\n"
-        "      --alpha X          fit: level of the order test [0.05]\n"
-        "      --weights W        fit: paper or counts [paper]\n"
-        "      --chi X            pdf: cone cut-off in [0, 1] [0.8]\n"
+        "                         [none: psi is nan]\n",
+        fp);
+  /* the names from the library's registries (HACKING, section 9) */
+  CLI_HELP_ENUM(fp, "      --binning B", "rose: ", gn_polar_binning_name,
+                " [width]");
+  fputs("      --only NAMES       print only these columns (comma list)\n", fp);
+  CLI_HELP_ENUM(fp, "      --methods LIST", "fit: a comma list of ",
+                gn_polar_method_name, " [all]");
+  CLI_HELP_ENUM(fp, "      --quantities LIST", "fit: a comma list of ",
+                gn_polar_quantity_name, " [contacts]");
+  fputs("      --order K          fit: 2, 4, 6 or auto [auto]\n"
+        "      --alpha X          fit: level of the order test [0.05]\n",
+        fp);
+  CLI_HELP_ENUM(fp, "      --weights W", "fit: ", gn_polar_weight_name,
+                " [paper]");
+  fputs("      --chi X            pdf: cone cut-off in [0, 1] [0.8]\n"
         "      --fmax X           pdf: upper end of f/<f> [5]\n"
         "      --fmin X           pdf: lower end of f/<f> [0; 1e-3 with "
         "--log]\n"
@@ -336,22 +343,20 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
       break;
     case OPT_BINNING:
       if (gn_polar_binning_parse(optarg, &o->binning))
-        cli_usage(c, "--binning: '%s' is not width or height", optarg);
+        CLI_USAGE_ENUM(c, "--binning", optarg, "", gn_polar_binning_name);
       break;
     case OPT_ONLY:
       o->only = optarg;
       break;
     case OPT_METHODS:
       if (parse_set(optarg, parse_method, &o->methods))
-        cli_usage(c, "--methods: '%s' is not a list of moment, m1, m2, m3",
-                  optarg);
+        CLI_USAGE_ENUM(c, "--methods", optarg, "a comma list of ",
+                       gn_polar_method_name);
       break;
     case OPT_QUANTITIES:
       if (parse_set(optarg, parse_quantity, &o->quantities))
-        cli_usage(c,
-                  "--quantities: '%s' is not a list of contacts, fn, "
-                  "ft, psi",
-                  optarg);
+        CLI_USAGE_ENUM(c, "--quantities", optarg, "a comma list of ",
+                       gn_polar_quantity_name);
       break;
     case OPT_ORDER:
       if (strcmp(optarg, "auto") == 0)
@@ -369,7 +374,7 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
       break;
     case OPT_WEIGHTS:
       if (gn_polar_weight_parse(optarg, &o->weight))
-        cli_usage(c, "--weights: '%s' is not paper or counts", optarg);
+        CLI_USAGE_ENUM(c, "--weights", optarg, "", gn_polar_weight_name);
       break;
     case OPT_CHI:
       if (cli_parse_double(optarg, &x) || !(x >= 0 && x <= 1))

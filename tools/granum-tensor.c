@@ -154,18 +154,12 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
                   optarg);
       break;
     case 'm':
-      if (gn_tensor_mode_parse(optarg, &o->t.mode) != GN_OK) {
-        char names[128];
-        CLI_ENUM_LIST(names, gn_tensor_mode_name);
-        cli_usage(c, "--mode: '%s' is not %s", optarg, names);
-      }
+      if (gn_tensor_mode_parse(optarg, &o->t.mode) != GN_OK)
+        CLI_USAGE_ENUM(c, "--mode", optarg, "", gn_tensor_mode_name);
       break;
     case 's':
-      if (gn_tensor_solver_parse(optarg, &o->t.solver) != GN_OK) {
-        char names[128];
-        CLI_ENUM_LIST(names, gn_tensor_solver_name);
-        cli_usage(c, "--solver: '%s' is not %s", optarg, names);
-      }
+      if (gn_tensor_solver_parse(optarg, &o->t.solver) != GN_OK)
+        CLI_USAGE_ENUM(c, "--solver", optarg, "", gn_tensor_solver_name);
       break;
     case OPT_TOL:
       if (cli_parse_double(optarg, &o->t.tol) != 0 || !(o->t.tol > 0)

@@ -77,12 +77,39 @@ ok $? "granum-convert.1: --to names every writable format of the registry"
 # lists them, from gn_M_T_name: tools/cli.h CLI_ENUM_LIST) must each be in
 # the option's paragraph of the page, so that a name added to an enum fails
 # here until the page has it.
+# The --help of polar, model, cg and dem builds these lists from the same
+# names (tools/cli.h CLI_HELP_ENUM): the option's item of --help must hold
+# the usage error's list "a, b or c" whole, not after another name.
+helped="polar|--binning polar|--methods polar|--quantities polar|--weights model|--model"
+helped="$helped model|--form model|--method model|--lmm cg|--kernel dem|--model dem|--wave"
 for spec in "jam|--mode|-q state --mode @" "jam|--f-form|-q wc-dst --phi 0.6 --f-form @" \
             "fit|--law|--law @" "moduli|--method|hertz -g 0 --method @" \
-            "tensor|--mode|--mode @" "tensor|--solver|--solver @"; do
+            "tensor|--mode|--mode @" "tensor|--solver|--solver @" \
+            "polar|--binning|rose --binning @" "polar|--methods|fit --methods @" \
+            "polar|--quantities|fit --quantities @" "polar|--weights|fit --weights @" \
+            "model|--model|--model @" "model|--form|--form @" "model|--method|--method @" \
+            "model|--lmm|--lmm @" "cg|--kernel|--kernel @" "dem|--model|--model @" \
+            "dem|--wave|--wave @"; do
   cmd=${spec%%|*} rest=${spec#*|}; opt=${rest%%|*} args=${rest#*|}
-  names=$("$GRANUM" $cmd $args < /dev/null 2>&1 | sed -n "s/.*'@' is not //p" |
-          sed -e 's/, / /g' -e 's/ or / /')
+  list=$("$GRANUM" $cmd $args < /dev/null 2>&1 | sed -n "s/.*'@' is not //p" |
+         sed 's/^a comma list of //')
+  names=$(echo "$list" | sed -e 's/, / /g' -e 's/ or / /')
+  case " $helped " in *" $cmd|$opt "*)
+    # the item: the option's line and the lines under its text column
+    item=$("$GRANUM" $cmd --help | awk -v opt="$opt" '
+      hit && /^                         / { printf " %s", $0; next }
+      hit { exit }
+      index($0, opt " ") && $0 ~ "^ *(-[a-z], )?" opt " " { hit = 1; printf "%s", $0 }' |
+      tr -s ' ')
+    case "$item" in
+      *", $list"*) r=1 ;;
+      *" $list"*) r=0 ;;
+      *) r=1 ;;
+    esac
+    [ -n "$list" ]; ok $((r || $?)) "granum $cmd --help: $opt lists the library's names ($list)"
+    [ "$r" = 0 ] || echo "# help: $item"
+    ;;
+  esac
   # the .TP item whose tag line holds the option, tag and text
   sed -e 's/\\-/-/g' -e 's/\\f[BIRP]//g' "$man/granum-$cmd.1" |
     awk -v opt="$opt" '/^\.(TP|PP|SS|SH|IP)/ { if (hit) exit; tag = ($0 ~ /^\.TP/); next }
