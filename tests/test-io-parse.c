@@ -36,19 +36,71 @@ next(void)
 static long nbad = 0, nchecked = 0;
 static char firstbad[128];
 
+/* Both parsers, gni_text_double and gni_text_double_row (the 8-bytes-at-
+ * a-time scan of the readers' lines, given the zeros gni_text keeps after
+ * a line: buf is zeroed past the string), against strtod. */
 static void
 check(const char *s)
 {
-  char buf[128];
+  char buf[128], buf2[128];
+  memset(buf2, 0, sizeof buf2);
   snprintf(buf, sizeof buf, "%s", s);
-  char *p = buf, *end;
-  double got = 0, ref = strtod(s, &end);
+  snprintf(buf2, sizeof buf2 - 8, "%s", s);
+  char *p = buf, *p2 = buf2, *end;
+  double got = 0, got2 = 0, ref = strtod(s, &end);
   int rc = gni_text_double(&p, &got);
+  int rc2 = gni_text_double_row(&p2, &got2);
   nchecked++;
-  int ok = rc == 0 && memcmp(&got, &ref, sizeof got) == 0 && *p == '\0';
+  int ok = rc == 0 && memcmp(&got, &ref, sizeof got) == 0 && *p == '\0'
+           && rc2 == 0 && memcmp(&got2, &ref, sizeof got2) == 0 && *p2 == '\0';
   if (!ok && nbad++ == 0)
-    snprintf(firstbad, sizeof firstbad, "%s -> %.17g (strtod %.17g) rc %d", s,
-             got, ref, rc);
+    snprintf(firstbad, sizeof firstbad,
+             "%s -> %.17g rc %d, row %.17g rc %d (strtod %.17g)", s, got, rc,
+             got2, rc2, ref);
+}
+
+/* A random string of the characters numbers are made of (digits, sign,
+ * point, exponent, blank, a letter), parsed as a field by both parsers:
+ * where strtod takes the whole field (up to a blank or the end) as a
+ * finite number, both must give its bits and stop where it stops; where
+ * it is not finite, both must say non-finite; where strtod stops inside
+ * the field or takes nothing, both must refuse it; and the two parsers
+ * must agree on everything, the end of the field too.  0 when they do. */
+static long nnumbers = 0;
+static int
+check_random_string(char *why, size_t whylen)
+{
+  static const char alpha[] = "0123456789000000000011111.....--++eeEE  \tx";
+  char t[48], u[64];
+  int len = (int)(next() % 30);
+  for (int i = 0; i < len; i++)
+    t[i] = alpha[next() % (sizeof alpha - 1)];
+  t[len] = '\0';
+  if (t[0] == ' ' || t[0] == '\t') /* a field begins at a non-blank */
+    t[0] = '7';
+  memset(u, 0, sizeof u);
+  memcpy(u, t, (size_t)len + 1);
+  char *end;
+  double ref = strtod(t, &end);
+  const char *fe = t;
+  while (*fe && *fe != ' ' && *fe != '\t')
+    fe++;
+  int hex = strpbrk(t, "xX") != NULL && strpbrk(t, "xX") < fe;
+  int want = end == fe && end > t && !hex
+                 ? (isfinite(ref) ? 0 : GNI_TEXT_NONFINITE)
+                 : GNI_TEXT_NOTNUM;
+  char *p = t, *q = u;
+  double a = 0, b = 0;
+  int ra = gni_text_double(&p, &a), rb = gni_text_double_row(&q, &b);
+  int ok = ra == want && rb == want && p - t == q - u;
+  if (ok && want == 0)
+    ok = memcmp(&a, &ref, sizeof a) == 0 && memcmp(&b, &ref, sizeof b) == 0
+         && p == fe;
+  nnumbers += want == 0;
+  if (!ok)
+    snprintf(why, whylen, "'%s': rc %d/%d, want %d, %.17g/%.17g (strtod %.17g)",
+             t, ra, rb, want, a, b, ref);
+  return ok ? 0 : 1;
 }
 
 static void
@@ -65,6 +117,15 @@ check_random_digits(int ndig, int exp10)
   }
   snprintf(s + k, sizeof s - (size_t)k, "e%d", exp10);
   check(s);
+}
+
+static uint64_t
+p10(int k)
+{
+  uint64_t x = 1;
+  while (k-- > 0)
+    x *= 10;
+  return x;
 }
 
 int
@@ -191,6 +252,41 @@ main(void)
            "800-digit mantissa: the midpoint 1 + 2^-53 -> 1 (even), one unit "
            "in the 800th digit above it -> 1 + 2^-52");
   }
+
+  /* random strings of number characters, and the readers' field shapes:
+   * %.8f and %g of random doubles, fixed-point with 1..12 decimals,
+   * integers of 1..19 digits (the 8-digit chunks' edges) */
+  {
+    long bad = 0, n;
+    char why[200] = "";
+    for (n = 0; n < 400000; n++)
+      bad += check_random_string(why, bad ? 0 : sizeof why);
+    tap_ok(bad == 0,
+           "random strings of number characters: %ld of %ld (%ld of them "
+           "numbers) handled otherwise than strtod says%s%s",
+           bad, n, nnumbers, bad ? ": " : "", bad ? why : "");
+    tap_ok(nnumbers > n / 20 && nnumbers < n - n / 20,
+           "the random strings mix numbers (%ld) and non-numbers", nnumbers);
+  }
+  nbad = nchecked = 0;
+  for (int n = 0; n < 200000; n++) {
+    double d = ldexp((double)(next() >> 11), -(int)(next() % 60));
+    if (next() & 1)
+      d = -d;
+    snprintf(s, sizeof s, "%.8f", fmod(d, 1e10));
+    check(s);
+    snprintf(s, sizeof s, "%g", d);
+    check(s);
+    snprintf(s, sizeof s, "%.*f", 1 + (int)(next() % 12), fmod(d, 1e7));
+    check(s);
+    snprintf(s, sizeof s, "%llu",
+             (unsigned long long)(next() % p10(1 + (int)(next() % 19))));
+    check(s);
+  }
+  tap_ok(nbad == 0,
+         "%%.8f, %%g, fixed-point and 1..19-digit integer fields: %ld of %ld "
+         "differ from strtod%s%s",
+         nbad, nchecked, nbad ? ": " : "", nbad ? firstbad : "");
 
   /* edges, each against strtod */
   static const char *edges[]

@@ -591,7 +591,7 @@ parse_row(gni_text *t, char *line, const dhead *h, const int *slot,
                           h->ncol);
     if (slot[k] >= 0) {
       char *q = p;
-      int bad = gni_text_double(&q, &vals[slot[k]]);
+      int bad = gni_text_double_row(&q, &vals[slot[k]]);
       if (bad) {
         char *end = gni_text_skip_field(p);
         return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),

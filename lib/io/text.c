@@ -40,6 +40,9 @@ struct gni_text {
 #ifndef GNI_TEXT_GZBUF
 #define GNI_TEXT_GZBUF (1 << 18)
 #endif
+/* Zero bytes kept after the data in the buffer: a line's fields may be
+ * read 8 bytes at a time (gni_text_double_row), past the line's NUL. */
+#define GNI_TEXT_PAD 16
 
 int
 gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
@@ -68,7 +71,7 @@ gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
     t->size = st.st_size;
   gzbuffer(t->gz, GNI_TEXT_GZBUF);
   t->cap = GNI_TEXT_BUF0;
-  t->buf = malloc(t->cap);
+  t->buf = calloc(1, t->cap + GNI_TEXT_PAD);
   if (!t->buf) {
     gzclose(t->gz);
     free(t);
@@ -148,7 +151,7 @@ fill(gni_text *t, gn_errctx *e)
     if (t->cap > SIZE_MAX / 2)
       return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
                           "line too long");
-    char *b = realloc(t->buf, 2 * t->cap);
+    char *b = realloc(t->buf, 2 * t->cap + GNI_TEXT_PAD);
     if (!b)
       return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
                           "out of memory");
@@ -176,6 +179,7 @@ fill(gni_text *t, gn_errctx *e)
     t->eof = 1;
   }
   t->end += (size_t)got;
+  memset(t->buf + t->end, 0, GNI_TEXT_PAD);
   return GN_OK;
 }
 
@@ -326,45 +330,20 @@ slow_double(char *start, char **pp, double *v)
   return isfinite(d) ? 0 : GNI_TEXT_NONFINITE;
 }
 
-int
-gni_text_double(char **pp, double *v)
+/* The end of a field after its mantissa m (digits without the point,
+ * up to 19 significant ones) and the power of ten exp10 it is scaled by:
+ * the exponent part, the end of the field, the correctly rounded value
+ * (the cases of text_impl.h).  p is at the character after the mantissa. */
+#if defined(__GNUC__)
+#define GNI_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define GNI_ALWAYS_INLINE inline
+#endif
+static GNI_ALWAYS_INLINE int
+finish_double(char *start, char *p, int neg, uint64_t m, long long exp10,
+              char **pp, double *v)
 {
-  char *p = *pp, *start = p;
-  int neg = *p == '-';
-  p += *p == '-' || *p == '+';
-  /* the scan takes up to 19 significant digits, one branch a digit; a
-   * longer mantissa (rare: %.17g prints 17) goes to strtod */
-  char *mant = p;
-  uint64_t m = 0;
   unsigned d;
-  long long exp10 = 0;
-  while (*p == '0')
-    p++;
-  char *sig = p;
-  while ((d = (unsigned)(*p - '0')) < 10) {
-    m = m * 10 + d;
-    p++;
-  }
-  ptrdiff_t nd = p - sig;
-  int dot = *p == '.';
-  if (dot) {
-    p++;
-    if (nd == 0) {
-      char *z = p;
-      while (*p == '0')
-        p++;
-      exp10 = -(long long)(p - z);
-    }
-    char *frac = p;
-    while ((d = (unsigned)(*p - '0')) < 10) {
-      m = m * 10 + d;
-      p++;
-    }
-    nd += p - frac;
-    exp10 -= (long long)(p - frac);
-  }
-  if (p - mant == dot || nd > 19) /* no digit, or too many for m */
-    return slow_double(start, pp, v);
   if (*p == 'e' || *p == 'E') {
     p++;
     int eneg = *p == '-';
@@ -411,6 +390,124 @@ gni_text_double(char **pp, double *v)
   *pp = p;
   return 0;
 }
+
+int
+gni_text_double(char **pp, double *v)
+{
+  char *p = *pp, *start = p;
+  int neg = *p == '-';
+  p += *p == '-' || *p == '+';
+  /* the scan takes up to 19 significant digits, one branch a digit; a
+   * longer mantissa (rare: %.17g prints 17) goes to strtod */
+  char *mant = p;
+  uint64_t m = 0;
+  unsigned d;
+  long long exp10 = 0;
+  while (*p == '0')
+    p++;
+  char *sig = p;
+  while ((d = (unsigned)(*p - '0')) < 10) {
+    m = m * 10 + d;
+    p++;
+  }
+  ptrdiff_t nd = p - sig;
+  int dot = *p == '.';
+  if (dot) {
+    p++;
+    if (nd == 0) {
+      char *z = p;
+      while (*p == '0')
+        p++;
+      exp10 = -(long long)(p - z);
+    }
+    char *frac = p;
+    while ((d = (unsigned)(*p - '0')) < 10) {
+      m = m * 10 + d;
+      p++;
+    }
+    nd += p - frac;
+    exp10 -= (long long)(p - frac);
+  }
+  if (p - mant == dot || nd > 19) /* no digit, or too many for m */
+    return slow_double(start, pp, v);
+  return finish_double(start, p, neg, m, exp10, pp, v);
+}
+
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+/* The digits at p, eight bytes at once (SWAR): how many of the 8 bytes
+ * from p are decimal digits before the first other byte (0..8), and in
+ * *val the value of those digits.  Reads p[0..7]. */
+static GNI_ALWAYS_INLINE unsigned
+digits8(const char *p, uint64_t *val)
+{
+  const uint64_t hi = UINT64_C(0xF0F0F0F0F0F0F0F0),
+                 c30 = UINT64_C(0x3030303030303030);
+  uint64_t x;
+  memcpy(&x, p, 8);
+  /* a byte is a digit when its high nibble is 3 before and after adding
+   * 6 (0x30..0x39); a carry out of a byte >= 0xFA reaches only the bytes
+   * after it, beyond the first non-digit */
+  uint64_t bad
+      = ((x & hi) ^ c30) | (((x + UINT64_C(0x0606060606060606)) & hi) ^ c30);
+  unsigned k = bad ? (unsigned)__builtin_ctzll(bad) >> 3 : 8;
+  if (k == 0) {
+    *val = 0;
+    return 0;
+  }
+  /* the k digits into the top bytes (the first char is the lowest byte),
+   * zeros before them; then pairs, quads and the eight combined */
+  uint64_t y = (x - c30) << (8 * (8 - k));
+  y = y * 10 + (y >> 8);
+  y = ((y & UINT64_C(0x000000FF000000FF)) * (100 + (UINT64_C(1000000) << 32))
+       + ((y >> 16) & UINT64_C(0x000000FF000000FF))
+             * (1 + (UINT64_C(10000) << 32)))
+      >> 32;
+  *val = (uint32_t)y;
+  return k;
+}
+
+int
+gni_text_double_row(char **pp, double *v)
+{
+  char *p = *pp, *start = p;
+  int neg = *p == '-';
+  p += *p == '-' || *p == '+';
+  char *mant = p;
+  uint64_t m, part;
+  unsigned k = digits8(p, &m);
+  unsigned nd = k; /* every digit, leading zeros too */
+  p += k;
+  while (k == 8 && nd <= 19) {
+    k = digits8(p, &part);
+    m = m * p10u[k] + part;
+    nd += k;
+    p += k;
+  }
+  long long exp10 = 0;
+  int dot = *p == '.';
+  if (dot) {
+    p++;
+    do {
+      k = digits8(p, &part);
+      m = m * p10u[k] + part;
+      nd += k;
+      exp10 -= k;
+      p += k;
+    } while (k == 8 && nd <= 19);
+  }
+  /* no digit, or more than 19 (the scan of gni_text_double strips the
+   * leading zeros and goes to strtod beyond 19 significant digits) */
+  if (p - mant == dot || nd > 19)
+    return gni_text_double(pp, v);
+  return finish_double(start, p, neg, m, exp10, pp, v);
+}
+#else
+int
+gni_text_double_row(char **pp, double *v)
+{
+  return gni_text_double(pp, v);
+}
+#endif
 
 int
 gni_text_long(char **pp, long *v)

@@ -75,6 +75,12 @@ const char *gni_text_path(const gni_text *t);
  * is nan or inf (any spelling strtod takes; *v is then set). */
 enum { GNI_TEXT_NOTNUM = 1, GNI_TEXT_NONFINITE = 2 };
 int gni_text_double(char **p, double *v);
+/* The same for a field of a line from gni_text_line, the same result bit
+ * for bit: it reads the digits 8 bytes at a time, up to 7 bytes beyond the
+ * line's NUL, which gni_text's buffer keeps readable (zeros after the data;
+ * any other string needs gni_text_double).  Mantissas of up to 19 digits,
+ * leading zeros included, take this path; longer ones gni_text_double's. */
+int gni_text_double_row(char **p, double *v);
 /* A long integer field: decimal digits with an optional sign, exact over
  * the whole range of long (beyond it: GNI_TEXT_NOTNUM); a field such as
  * "17.0" or "1.7e1" whose nearest double is an integer below 2^53 in
