@@ -112,8 +112,27 @@ mi(const gn_box *b, const double *a, const double *c, double d[3])
   }
 }
 
+static int branch_other(const gn_snapshot *s, size_t c, double l[3]);
+
+/* gn_state_branch inside the passes: the stored branch without a call */
+static inline int
+branch_of(const gn_snapshot *s, size_t c, double l[3])
+{
+  if (s->has & GN_SNAPSHOT_HAS_BRANCH) {
+    memcpy(l, s->branch + 3 * c, 3 * sizeof *l);
+    return 1;
+  }
+  return branch_other(s, c, l);
+}
+
 int
 gn_state_branch(const gn_snapshot *s, size_t c, double l[3])
+{
+  return branch_of(s, c, l);
+}
+
+static int
+branch_other(const gn_snapshot *s, size_t c, double l[3])
 {
   if (s->has & GN_SNAPSHOT_HAS_BRANCH) {
     memcpy(l, s->branch + 3 * c, 3 * sizeof *l);
@@ -277,19 +296,46 @@ unit(const double l[3], double n[3])
 }
 
 /* t += w a (x) b.  With w = 1 (no region) w a[r] is a[r] exactly: the
- * multiplication is skipped, the sums are the same to the bit. */
+ * multiplication is skipped, the sums are the same to the bit.  Written out
+ * (a loop kept t in memory and was most of the contact pass); each t[q]
+ * gets the same product as the loop gave, (w a[r]) b[q], so the sums are
+ * the same to the bit.  t must not overlap a or b. */
 static inline void
 outer_add(double t[9], const double *a, const double *b, double w)
 {
-  if (w == 1.0) {
-    for (int r = 0; r < 3; r++)
-      for (int q = 0; q < 3; q++)
-        t[3 * r + q] += a[r] * b[q];
-    return;
+  double a0 = a[0], a1 = a[1], a2 = a[2], b0 = b[0], b1 = b[1], b2 = b[2];
+  if (w != 1.0) {
+    a0 = w * a0;
+    a1 = w * a1;
+    a2 = w * a2;
   }
-  for (int r = 0; r < 3; r++)
-    for (int q = 0; q < 3; q++)
-      t[3 * r + q] += w * a[r] * b[q];
+  t[0] += a0 * b0;
+  t[1] += a0 * b1;
+  t[2] += a0 * b2;
+  t[3] += a1 * b0;
+  t[4] += a1 * b1;
+  t[5] += a1 * b2;
+  t[6] += a2 * b0;
+  t[7] += a2 * b1;
+  t[8] += a2 * b2;
+}
+
+/* t += n (x) n (a fabric without weight): the same sums as outer_add(t,
+ * n, n, 1) -- n[r] n[q] and n[q] n[r] are one product -- with 6 of its 9
+ * multiplications. */
+static inline void
+outer_nn(double t[9], const double n[3])
+{
+  double x01 = n[0] * n[1], x02 = n[0] * n[2], x12 = n[1] * n[2];
+  t[0] += n[0] * n[0];
+  t[1] += x01;
+  t[2] += x02;
+  t[3] += x01;
+  t[4] += n[1] * n[1];
+  t[5] += x12;
+  t[6] += x02;
+  t[7] += x12;
+  t[8] += n[2] * n[2];
 }
 
 static void
@@ -432,7 +478,7 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
     /* the branch only where it is used: --only C and the rattler test
        need the contact graph alone, not a minimum image per contact */
     double l[3], wc = 1.0;
-    int geom = (need_geom || R) ? gn_state_branch(s, c, l) : 0;
+    int geom = (need_geom || R) ? branch_of(s, c, l) : 0;
     if (R) /* a contact without geometry weighs as its particle */
       wc = geom ? cw(s, R, c, l) : (pwt[i] > 0);
     if (wc > 0) {
@@ -461,7 +507,10 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
     if (dump_normal)
       memcpy(nv, s->normal + 3 * c, sizeof nv);
     if (want & GN_STATE_WANT_FABRIC) {
-      outer_add(cs->fab, nv, nv, wc);
+      if (wc == 1.0)
+        outer_nn(cs->fab, nv);
+      else
+        outer_add(cs->fab, nv, nv, wc);
       cs->nfab += wc;
     }
     if (want & GN_STATE_WANT_FABRIC_V) {
@@ -594,7 +643,7 @@ class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
     if (has_delta && s->delta[c] < 0)
       continue;
     double l[3], nv[3];
-    if (!gn_state_branch(s, c, l) || !unit(l, nv))
+    if (!branch_of(s, c, l) || !unit(l, nv))
       continue;
     double wc = cw(s, R, c, l);
     if (!(wc > 0))
@@ -610,7 +659,10 @@ class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
       k->nw += wc;
     if (want & GN_STATE_WANT_SUBNET) {
       outer_add(strong ? k->ss : k->sw, f, l, wc);
-      outer_add(strong ? k->fs : k->fw, nv, nv, wc);
+      if (wc == 1.0)
+        outer_nn(strong ? k->fs : k->fw, nv);
+      else
+        outer_add(strong ? k->fs : k->fw, nv, nv, wc);
     }
     if (!have_mu)
       continue;
