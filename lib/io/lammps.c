@@ -567,7 +567,8 @@ next_row(gni_text *t, char **line, size_t got, size_t want, long step,
          gn_errctx *e)
 {
   int rc = next_line(t, line, e);
-  if (rc == GN_EOF || (rc == GN_OK && strncmp(*line, "ITEM:", 5) == 0))
+  if (rc == GN_EOF
+      || (rc == GN_OK && (*line)[0] == 'I' && strncmp(*line, "ITEM:", 5) == 0))
     return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
                         "truncated snapshot: step %ld announces %zu rows, "
                         "%s after %zu",
@@ -1173,11 +1174,22 @@ plan_contacts(const dhead *h, const colmap *m, contact_plan *c, int **colslot,
 
 /* ------------------------------------------------------------ reader */
 
+/* Where the rows of a snapshot were read, as runs: rows k0, k0 + 1, ...
+ * of a run are lines line0, line0 + 1, ... of one piece.  A dump's rows
+ * are one run per piece (a new one only after a row that was not kept:
+ * a neighbour pair beyond contact), so this costs a few bytes a snapshot
+ * where a file position per row cost 16 bytes a row. */
 typedef struct {
-  size_t piece;
-  long line;
-  int atoms; /* a wall contact: read from the atom dump */
-} row_at;
+  size_t k0, piece;
+  long line0;
+  int atoms; /* wall contacts: rows of the atom dump */
+} row_run;
+
+typedef struct {
+  row_run *run;
+  size_t n, cap;
+  size_t rows; /* rows noted in this snapshot */
+} row_map;
 
 /* What a count from a file may reserve up front: no more than this many
  * rows (the arrays grow geometrically as rows come), so that a damaged
@@ -1199,31 +1211,57 @@ typedef struct {
   size_t dense_len, dense_cap;
   long dense_lo;
   /* where each particle / kept contact row of the snapshot was read */
-  row_at *at_a, *at_c;
-  size_t at_a_cap, at_c_cap;
+  row_map at_a, at_c;
   /* the wall contacts of the atom dump: WALL_VALS values per atom and set */
   double *wallv;
   size_t wallv_cap;
 } lammps_state;
 
-/* Note that row k of a snapshot came from piece pc, line `line`. */
+/* Note that row k of a snapshot came from piece pc, line `line` of the
+ * atom dump (atoms) or the other (rows are noted in order, k = 0 first). */
 static int
-note_row(row_at **a, size_t *cap, size_t k, size_t pc, long line)
+note_row(row_map *a, size_t k, size_t pc, long line, int atoms)
 {
-  if (k >= *cap) {
-    size_t c = *cap ? 2 * *cap : 1024;
-    while (c <= k)
-      c *= 2;
-    row_at *p = realloc(*a, c * sizeof *p);
+  if (k == 0)
+    a->n = 0;
+  a->rows = k + 1;
+  if (a->n > 0) {
+    const row_run *r = &a->run[a->n - 1];
+    if (r->piece == pc && r->atoms == atoms
+        && line - r->line0 == (long)(k - r->k0))
+      return GN_OK;
+  }
+  if (a->n == a->cap) {
+    size_t c = a->cap ? 2 * a->cap : 16;
+    row_run *p = realloc(a->run, c * sizeof *p);
     if (!p)
       return GN_ENOMEM;
-    *a = p;
-    *cap = c;
+    a->run = p;
+    a->cap = c;
   }
-  (*a)[k].piece = pc;
-  (*a)[k].line = line;
-  (*a)[k].atoms = 0;
+  a->run[a->n++] = (row_run){ k, pc, line, atoms };
   return GN_OK;
+}
+
+/* The piece and line of row k, and whether it is a row of the atom dump:
+ * 0, or -1 when k was not noted. */
+static int
+row_where(const row_map *a, size_t k, size_t *pc, long *line, int *atoms)
+{
+  if (k >= a->rows || a->n == 0)
+    return -1;
+  size_t lo = 0, hi = a->n; /* the last run with k0 <= k */
+  while (hi - lo > 1) {
+    size_t mid = lo + (hi - lo) / 2;
+    if (a->run[mid].k0 <= k)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  *pc = a->run[lo].piece;
+  *line = a->run[lo].line0 + (long)(k - a->run[lo].k0);
+  *atoms = a->run[lo].atoms;
+  return 0;
 }
 
 static void
@@ -1288,8 +1326,8 @@ lammps_close(void *st)
   free(L->acols_planned);
   free(L->ccols_planned);
   free(L->dense);
-  free(L->at_a);
-  free(L->at_c);
+  free(L->at_a.run);
+  free(L->at_c.run);
   free(L->wallv);
   free(L);
 }
@@ -1298,15 +1336,17 @@ static void
 lammps_locate(void *st, int what, size_t k, gni_io_loc *loc)
 {
   lammps_state *L = st;
-  const row_at *a = what == GNI_LOC_PARTICLE  ? L->at_a
-                    : what == GNI_LOC_CONTACT ? L->at_c
-                                              : NULL;
-  size_t cap = what == GNI_LOC_PARTICLE ? L->at_a_cap : L->at_c_cap;
-  if (a && k < cap) {
+  const row_map *a = what == GNI_LOC_PARTICLE  ? &L->at_a
+                     : what == GNI_LOC_CONTACT ? &L->at_c
+                                               : NULL;
+  size_t pc;
+  long line;
+  int atoms;
+  if (a && row_where(a, k, &pc, &line, &atoms) == 0) {
     const dstream *d
-        = what == GNI_LOC_PARTICLE || a[k].atoms ? &L->atoms : &L->contacts;
-    loc->file = gni_text_path(d->piece[a[k].piece]);
-    loc->line = a[k].line;
+        = what == GNI_LOC_PARTICLE || atoms ? &L->atoms : &L->contacts;
+    loc->file = gni_text_path(d->piece[pc]);
+    loc->line = line;
   } else {
     loc->file = gni_text_path(L->atoms.piece[0]);
     loc->line = L->ha.box_line > 0 ? L->ha.box_line : L->ha.line;
@@ -1414,12 +1454,14 @@ add_walls(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         continue;
       size_t m = s->m;
       int rc = gn_snapshot_add_contact(s, k, GN_SNAPSHOT_NO_PARTICLE, w + 1);
+      size_t pc = 0;
+      long line = 0;
+      int atoms;
+      row_where(&L->at_a, k, &pc, &line, &atoms);
       if (rc == GN_OK)
-        rc = note_row(&L->at_c, &L->at_c_cap, m, L->at_a[k].piece,
-                      L->at_a[k].line);
+        rc = note_row(&L->at_c, m, pc, line, 1);
       if (rc != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
-      L->at_c[m].atoms = 1;
       double *l = s->branch + 3 * m;
       gn_box_min_image(&s->box, s->x + 3 * k, w + 4, l);
       double d = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
@@ -1450,6 +1492,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       return rc;
   }
   const atom_plan *a = &L->ap;
+  L->at_a.n = L->at_a.rows = 0;
   int rc = gn_snapshot_reserve_particles(
       s, h->n < RESERVE_ROWS ? h->n : RESERVE_ROWS, a->has);
   if (rc != GN_OK)
@@ -1522,8 +1565,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
           memcpy(img, cnt, sizeof img);
       }
       if ((rc = gn_snapshot_add_particle(s, id, x, rad)) != GN_OK
-          || (rc = note_row(&L->at_a, &L->at_a_cap, k, pc, gni_text_lineno(t)))
-                 != GN_OK)
+          || (rc = note_row(&L->at_a, k, pc, gni_text_lineno(t), 0)) != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
       if (a->has & GN_SNAPSHOT_HAS_V)
         for (int d = 0; d < 3; d++)
@@ -1562,13 +1604,16 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   if (rc != GN_OK) {
     size_t first, second;
     if (rc == GN_EFORMAT && gni_io_find_duplicate(s, &first, &second)) {
-      const row_at *a1 = &L->at_a[first], *a2 = &L->at_a[second];
-      return gn_error_set(e, rc, gni_text_path(L->atoms.piece[a2->piece]),
-                          a2->line,
+      size_t p1 = 0, p2 = 0;
+      long l1 = 0, l2 = 0;
+      int atoms;
+      row_where(&L->at_a, first, &p1, &l1, &atoms);
+      row_where(&L->at_a, second, &p2, &l2, &atoms);
+      return gn_error_set(e, rc, gni_text_path(L->atoms.piece[p2]), l2,
                           "step %ld: atom id %ld appears twice (first at "
                           "%s:%ld)",
                           h->step, s->id[second],
-                          gni_text_path(L->atoms.piece[a1->piece]), a1->line);
+                          gni_text_path(L->atoms.piece[p1]), l1);
     }
     return gn_error_set(e, rc, gni_text_path(L->atoms.piece[0]), h->line,
                         "step %ld: %s", h->step, ie.msg);
@@ -1591,6 +1636,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       return rc;
   }
   const contact_plan *c = &L->cp;
+  L->at_c.n = L->at_c.rows = 0;
   int rc = gn_snapshot_reserve_contacts(
       s, h->n < RESERVE_ROWS ? h->n : RESERVE_ROWS, c->has);
   if (rc != GN_OK)
@@ -1653,8 +1699,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       }
       size_t m = s->m;
       if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK
-          || (rc = note_row(&L->at_c, &L->at_c_cap, m, pc, gni_text_lineno(t)))
-                 != GN_OK)
+          || (rc = note_row(&L->at_c, m, pc, gni_text_lineno(t), 0)) != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
       if (c->has & GN_SNAPSHOT_HAS_FT)
         memcpy(s->ft + 3 * m, ft, sizeof ft);
