@@ -1,6 +1,9 @@
 /* test-table.c -- the table writer and reader (lib/core/table.c).
  * References: bit equality with the written doubles (round trip), the
- * line numbers of hand-made inputs, and the file system (no half table). */
+ * line numbers of hand-made inputs, and the file system (no half table);
+ * the printed form of each double against glibc's: the shortest of
+ * snprintf %.15g, %.16g, %.17g that strtod reads back (the writer's own
+ * integer formatter must give the same bytes). */
 #include <config.h>
 
 #include <math.h>
@@ -28,6 +31,51 @@ random_double(void)
     if (isfinite(d))
       return d;
   }
+}
+
+/* The reference form: the shortest of %.15g, %.16g, %.17g reading back. */
+static void
+ref_shortest(char *buf, size_t len, double v)
+{
+  for (int d = 15; d <= 17; d++) {
+    snprintf(buf, len, "%.*g", d, v);
+    if (d == 17 || strtod(buf, NULL) == v)
+      return;
+  }
+}
+
+/* Doubles of every kind the formatter meets: random bits, uniform mantissas
+ * at decimal exponents -20..19, short decimals, dyadic values and
+ * half-integers (exact ties at 15 and 16 digits), neighbours of powers of
+ * ten. */
+static double
+format_case(long i)
+{
+  uint64_t u = tu_xorshift64(&rng);
+  double v;
+  switch (i % 6) {
+  case 0:
+    v = random_double();
+    break;
+  case 1:
+    v = (double)(u >> 11) / 9007199254740992.0
+        * pow(10, (int)(tu_xorshift64(&rng) % 40) - 20);
+    break;
+  case 2:
+    v = (double)(u % 100000) * pow(10, (int)(tu_xorshift64(&rng) % 30) - 15);
+    break;
+  case 3:
+    v = ldexp((double)(u % 1000000), -(int)(tu_xorshift64(&rng) % 40));
+    break;
+  case 4:
+    v = (double)(u % 10000000000000000u) + 0.5;
+    break;
+  default:
+    v = nextafter(pow(10, (int)(u % 30) - 12),
+                  (tu_xorshift64(&rng) & 1) ? 0 : 1e300);
+    break;
+  }
+  return (tu_xorshift64(&rng) & 1) ? -v : v;
 }
 
 int
@@ -235,6 +283,37 @@ main(void)
              && sb.st_size == (off_t)strlen("0.3333333333333333\n"),
          "writing through a link replaces its target, the link stays");
   unlink(link);
+
+  /* 9. the printed bytes of 600000 doubles equal glibc's shortest form */
+  enum { NFMT = 600000 };
+  gn_table_writer_open(&w, path2, GN_TABLE_FORMAT_TSV, &e);
+  uint64_t seed = rng;
+  for (long i = 0; i < NFMT; i++) {
+    double v = format_case(i);
+    gn_table_row(w, 1, &v);
+  }
+  gn_table_writer_close(&w, 1, &e);
+  rng = seed;
+  fp = fopen(path2, "r");
+  long nread = 0, ndiff = 0;
+  for (long i = 0; fp && i < NFMT; i++) {
+    double v = format_case(i);
+    char want[64];
+    ref_shortest(want, sizeof want, v);
+    strcat(want, "\n");
+    if (!fgets(line, sizeof line, fp))
+      break;
+    nread++;
+    if (strcmp(line, want) != 0 && ndiff++ < 5)
+      tap_diag("%a: printed %.40s, glibc %.40s", v, line, want);
+  }
+  if (fp)
+    fclose(fp);
+  tap_ok(nread == NFMT && ndiff == 0,
+         "%ld doubles printed as glibc's shortest of %%.15g..%%.17g (%ld "
+         "differ)",
+         nread, ndiff);
+  unlink(path2);
 
   unlink(in);
   unlink(path);

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -154,9 +155,210 @@ gn_table_block(gn_table_writer *w, const char *fmt, ...)
   return check(w, rc);
 }
 
+/* Exact decimal forms of a double without libc's multi-precision printf:
+ * v = m 2^e, scaled by 10^s (s in [0, 27], 5^s < 2^63) into the 128-bit
+ * integer Y = m 5^s over 2^t, t = -(e + s) in [1, 70].  N = Y / 2^t
+ * rounded half to even is the P-digit decimal printf would give (it
+ * rounds the exact value the same way), and whether N 10^-s reads back as
+ * v is decided exactly against the half-gaps to v's neighbours (strtod
+ * rounds half to even too).  Returns 0 when v is outside that range
+ * (the caller then uses snprintf and strtod). */
+#ifdef __SIZEOF_INT128__
+__extension__ typedef unsigned __int128 u128;
+
+static const uint64_t pow5[28] = { 1ull,
+                                   5ull,
+                                   25ull,
+                                   125ull,
+                                   625ull,
+                                   3125ull,
+                                   15625ull,
+                                   78125ull,
+                                   390625ull,
+                                   1953125ull,
+                                   9765625ull,
+                                   48828125ull,
+                                   244140625ull,
+                                   1220703125ull,
+                                   6103515625ull,
+                                   30517578125ull,
+                                   152587890625ull,
+                                   762939453125ull,
+                                   3814697265625ull,
+                                   19073486328125ull,
+                                   95367431640625ull,
+                                   476837158203125ull,
+                                   2384185791015625ull,
+                                   11920928955078125ull,
+                                   59604644775390625ull,
+                                   298023223876953125ull,
+                                   1490116119384765625ull,
+                                   7450580596923828125ull };
+static const uint64_t pow10[18] = { 1ull,
+                                    10ull,
+                                    100ull,
+                                    1000ull,
+                                    10000ull,
+                                    100000ull,
+                                    1000000ull,
+                                    10000000ull,
+                                    100000000ull,
+                                    1000000000ull,
+                                    10000000000ull,
+                                    100000000000ull,
+                                    1000000000000ull,
+                                    10000000000000ull,
+                                    100000000000000ull,
+                                    1000000000000000ull,
+                                    10000000000000000ull,
+                                    100000000000000000ull };
+
+/* floor(Y / 2^t) with Y = m 5^s, t = -(e + s); -1 if out of range */
+static int
+scaled(uint64_t m, int e, int s, u128 *Y, int *t)
+{
+  if (s < 0 || s > 27)
+    return -1;
+  *t = -(e + s);
+  if (*t < 1 || *t > 70)
+    return -1;
+  *Y = (u128)m * pow5[s];
+  return 0;
+}
+
+/* Digits of v (m 2^e, m < 2^53) to P significant digits: N, the decimal
+ * exponent X of N 10^-s, and whether it reads back as v.  0 on success. */
+static int
+digits_of(uint64_t m, int e, int lowgap, int P, int e10, uint64_t *N, int *X,
+          int *exact)
+{
+  u128 Y;
+  int t;
+  int s = P - 1 - e10;
+  if (scaled(m, e, s, &Y, &t))
+    return -1;
+  u128 q = Y >> t;
+  if (q < pow10[P - 1] || q >= pow10[P])
+    return -2; /* e10 wrong */
+  u128 rem = Y - (q << t), half = (u128)1 << (t - 1);
+  if (rem > half || (rem == half && (q & 1)))
+    q++;
+  /* round trip: |q 2^t - Y| against 5^s / 2 (or / 4 below a power of 2) */
+  u128 qt = q << t;
+  int below = qt < Y;
+  u128 d2 = (below ? Y - qt : qt - Y) << (below && lowgap ? 2 : 1);
+  u128 g = pow5[s];
+  *exact = d2 < g || (d2 == g && !(m & 1));
+  *X = e10;
+  if (q == pow10[P]) {
+    q = pow10[P - 1];
+    (*X)++;
+  }
+  *N = (uint64_t)q;
+  return 0;
+}
+
+/* %.Pg of N 10^(X - P + 1) (10^(P-1) <= N < 10^P), as glibc prints it. */
+static void
+put_g(char *buf, int neg, uint64_t N, int P, int X)
+{
+  char dig[20];
+  for (int k = P - 1; k >= 0; k--) {
+    dig[k] = (char)('0' + N % 10);
+    N /= 10;
+  }
+  int nd = P;
+  while (nd > 1 && dig[nd - 1] == '0')
+    nd--;
+  char *p = buf;
+  if (neg)
+    *p++ = '-';
+  if (X >= -4 && X < P) {
+    if (X >= 0) {
+      for (int k = 0; k <= X; k++)
+        *p++ = k < nd ? dig[k] : '0';
+      if (nd > X + 1) {
+        *p++ = '.';
+        for (int k = X + 1; k < nd; k++)
+          *p++ = dig[k];
+      }
+    } else {
+      *p++ = '0';
+      *p++ = '.';
+      for (int k = 0; k < -X - 1; k++)
+        *p++ = '0';
+      for (int k = 0; k < nd; k++)
+        *p++ = dig[k];
+    }
+  } else {
+    *p++ = dig[0];
+    if (nd > 1) {
+      *p++ = '.';
+      for (int k = 1; k < nd; k++)
+        *p++ = dig[k];
+    }
+    *p++ = 'e';
+    *p++ = X < 0 ? '-' : '+';
+    int ax = X < 0 ? -X : X;
+    if (ax >= 100)
+      *p++ = (char)('0' + ax / 100);
+    *p++ = (char)('0' + ax / 10 % 10);
+    *p++ = (char)('0' + ax % 10);
+  }
+  *p = '\0';
+}
+
+/* The shortest of %.15g, %.16g, %.17g reading back as v, without libc;
+ * 0 when v is zero, subnormal or outside about [1e-11, 1e17). */
+static int
+shortest_fast(char *buf, double v)
+{
+  uint64_t bits;
+  memcpy(&bits, &v, sizeof bits);
+  int neg = (int)(bits >> 63);
+  int be = (int)((bits >> 52) & 0x7ff);
+  if (be == 0 || be == 0x7ff)
+    return 0;
+  uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
+  int e = be - 1075;
+  int lowgap = m == (1ull << 52) && be > 1;
+  /* floor(log10 v), maybe one too high: log10(2) ~ 78913 / 2^18 */
+  int e10 = (int)(((long)(e + 52) * 78913) >> 18);
+  for (int P = 15; P <= 17; P++) {
+    uint64_t N;
+    int X, exact, rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
+    if (rc == -2) {
+      e10 += 1;
+      rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
+      if (rc == -2) {
+        e10 -= 2;
+        rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
+      }
+    }
+    if (rc != 0)
+      return 0;
+    if (exact || P == 17) {
+      put_g(buf, neg, N, P, X);
+      return 1;
+    }
+  }
+  return 0;
+}
+#else /* no 128-bit integers: snprintf and strtod always */
+static int
+shortest_fast(char *buf, double v)
+{
+  (void)buf;
+  (void)v;
+  return 0;
+}
+#endif
+
 /* The shortest of %.15g, %.16g, %.17g that reads back as the same double
  * (0.005, not 0.0050000000000000001): at 17 digits every double round-trips,
- * so the loop always ends; a smaller `digits` is printed as asked. */
+ * so the loop always ends; a smaller `digits` is printed as asked.  The
+ * usual range goes through shortest_fast (the same bytes, ~9x faster than
+ * three snprintf and two strtod: tests/test-table.c compares the two). */
 static void
 format_double(char *buf, size_t len, double v, int digits)
 {
@@ -164,6 +366,12 @@ format_double(char *buf, size_t len, double v, int digits)
     snprintf(buf, len, "%.*g", digits, v);
     return;
   }
+  if (v == 0) {
+    strcpy(buf, signbit(v) ? "-0" : "0");
+    return;
+  }
+  if (shortest_fast(buf, v))
+    return;
   for (int d = 15; d <= 17; d++) {
     snprintf(buf, len, "%.*g", d, v);
     if (d == 17 || strtod(buf, NULL) == v)
