@@ -9,6 +9,11 @@
  *  - the line integral of one contact against a composite Simpson rule of
  *    the kernel's cell weight along the branch vector (10^5 panels) and,
  *    for bins, the closed-form fraction of the segment inside each bin;
+ *  - the Gaussian's line integral on a 3D grid (cell means and point
+ *    values, pieces of up to 5.8 widths) against Simpson's rule with
+ *    Richardson extrapolation between every kink of the cell weights, the
+ *    weights from the kernel's erf form (gn_cg_kernel_cdf/value, not the
+ *    table of the code under test);
  *  - a lattice in affine shear: the imposed velocity gamma z and zero
  *    kinetic stress;
  *  - per-particle sums against gn_state (sum S_p = V sigma_contact, sum C_p
@@ -654,12 +659,138 @@ particles(void)
   gn_snapshot_free(&s);
 }
 
+/* One axis of the grid of 10 cells of 1 on [0, 10]: the weight of cell k
+ * at x (cell mean: the cdf difference; point: h phi(k + 1/2 - x)). */
+static double
+ref_axis_weight(const gn_cg_opts *o, int k, double x)
+{
+  if (o->sample == GN_CG_SAMPLE_POINT)
+    return gn_cg_kernel_value(o, k + 0.5 - x);
+  return gn_cg_kernel_cdf(o, k + 1 - x) - gn_cg_kernel_cdf(o, k - x);
+}
+
+/* ref[1000]: int_0^1 prod_a W_a(x0_a - s l_a) ds for every cell, by
+ * Simpson's rule on each piece between the kinks (x0_a - s l_a = an edge
+ * or node +- c), 2n and n panels combined by Richardson: O(panel^6). */
+static void
+ref_grid_weights(const gn_cg_opts *o, const double x0[3], const double l[3],
+                 double *ref)
+{
+  double c = o->width * o->cutoff, brk[200];
+  int nb = 0;
+  brk[nb++] = 0;
+  brk[nb++] = 1;
+  double off = o->sample == GN_CG_SAMPLE_POINT ? 0.5 : 0;
+  for (int a = 0; a < 3; a++)
+    for (int e = -1; e <= 11; e++)
+      for (int sg = -1; sg <= 1; sg += 2) {
+        double s = (x0[a] - (e + off + sg * c)) / l[a];
+        if (s > 0 && s < 1)
+          brk[nb++] = s;
+      }
+  for (int i = 1; i < nb; i++)
+    for (int j = i; j > 0 && brk[j - 1] > brk[j]; j--) {
+      double t = brk[j];
+      brk[j] = brk[j - 1];
+      brk[j - 1] = t;
+    }
+  memset(ref, 0, 1000 * sizeof *ref);
+  double *part = calloc(2000, sizeof *part);
+  for (int p = 0; p + 1 < nb; p++) {
+    double s0 = brk[p], len = brk[p + 1] - s0;
+    if (!(len > 0))
+      continue;
+    for (int r = 0; r < 2; r++) {
+      int n = r == 0 ? 1024 : 2048; /* panels, even */
+      double *S = part + 1000 * r;
+      memset(S, 0, 1000 * sizeof *S);
+      for (int q = 0; q <= n; q++) {
+        /* the ends just inside the piece: point values jump at the
+         * kinks, the limit from inside is wanted (the shift of 1e-11 of
+         * the piece changes its end values by ~1e-11, its sum by 1e-15) */
+        double u = q == 0 ? 1e-11 : q == n ? 1 - 1e-11 : (double)q / n;
+        double s = s0 + len * u, wq = q == 0 || q == n ? 1 : q % 2 ? 4 : 2;
+        double W[3][10];
+        for (int a = 0; a < 3; a++)
+          for (int k = 0; k < 10; k++)
+            W[a][k] = ref_axis_weight(o, k, x0[a] - s * l[a]);
+        for (int kz = 0; kz < 10; kz++)
+          for (int ky = 0; ky < 10; ky++)
+            for (int kx = 0; kx < 10; kx++)
+              S[kx + 10 * (ky + 10 * kz)]
+                  += wq * W[0][kx] * W[1][ky] * W[2][kz];
+      }
+      for (int k = 0; k < 1000; k++)
+        S[k] *= len / (3.0 * n);
+    }
+    for (int k = 0; k < 1000; k++)
+      ref[k] += (16 * part[1000 + k] - part[k]) / 15;
+  }
+  free(part);
+}
+
+/* The Gaussian's automatic quadrature on a grid against ref_grid_weights:
+ * every cell's weight within 1e-12 of the contact's total (the documented
+ * accuracy, gn_cg.h; 6 nodes a piece, the default before, err by 4.5e-12
+ * to 3.6e-8 here). */
+static void
+line_integral_grid(void)
+{
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  for (int a = 0; a < 3; a++) {
+    s.box.lo[a] = 0;
+    s.box.hi[a] = 10;
+  }
+  double xi[3] = { 5.13, 4.92, 6.3 }, l[3] = { 0.4, -0.2, 1.7 }, xj[3];
+  for (int a = 0; a < 3; a++)
+    xj[a] = xi[a] - l[a];
+  gn_snapshot_add_particle(&s, 1, xi, 0.9);
+  gn_snapshot_add_particle(&s, 2, xj, 0.9);
+  double f[3] = { 0, 0, 1 };
+  gn_snapshot_add_contact(&s, 0, 1, f);
+  static const double widths[2] = { 0.45, 0.3 };
+  double *ref = malloc(1000 * sizeof *ref);
+  for (int sm = 0; sm < 2; sm++)
+    for (int t = 0; t < 2; t++) {
+      gn_cg_opts o;
+      gn_cg_opts_init(&o);
+      o.n[0] = o.n[1] = o.n[2] = 10;
+      o.width = widths[t];
+      o.sample = sm ? GN_CG_SAMPLE_POINT : GN_CG_SAMPLE_CELL;
+      ref_grid_weights(&o, xi, l, ref);
+      gn_cg_grid g;
+      gn_errctx e;
+      int rc = gn_cg_grid_init(&g, &o, &s.box, &e);
+      if (rc == GN_OK)
+        rc = gn_cg_add(&g, &s, NULL, &e);
+      double err = 0, tot = 0;
+      for (size_t k = 0; rc == GN_OK && k < 1000; k++) {
+        gn_cg_cell c;
+        gn_cg_cell_get(&g, k, &c);
+        /* sc_zz = f_z l_z W / (cell volume 1) */
+        err = tu_maxerr(err, fabs(c.sc[8] / l[2] - ref[k]));
+        tot += ref[k];
+      }
+      tap_ok(rc == GN_OK && err <= 1e-12 && tot > 0.5,
+             "gauss w=%g grid, %s: line integral per cell within %.3g of "
+             "the contact's total (<= 1e-12; Simpson-Richardson between "
+             "the kinks)",
+             widths[t], sm ? "point values" : "cell means", err);
+      if (rc == GN_OK)
+        gn_cg_grid_free(&g);
+    }
+  free(ref);
+  gn_snapshot_free(&s);
+}
+
 int
 main(void)
 {
   kernels();
   integrals();
   line_integral();
+  line_integral_grid();
   shear();
   bad_input();
   particles();

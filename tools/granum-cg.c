@@ -135,7 +135,8 @@ usage(FILE *fp)
       "      --sample cell|point  cell means (exact integrals) or values at\n"
       "                         the cell centres [cell]\n"
       "      --quad N           Gauss-Legendre nodes per piece of a branch\n"
-      "                         vector [auto: exact for lucy, 6 for gauss]\n"
+      "                         vector [auto: exact for lucy, 3 to 10 by the\n"
+      "                         piece's length for gauss: within 1e-12]\n"
       "      --average FIRST:LAST  mean over the snapshots with FIRST <= step\n"
       "                         <= LAST (either may be empty) [one block per\n"
       "                         snapshot]\n"
@@ -573,13 +574,19 @@ grid_start(cg_job *job, const gn_snapshot *s, gn_errctx *e)
                                       : "values at the cell centres",
       go->geom == GN_CG_GEOM_PROFILE ? "profile," : "grid,", g->n[0], g->n[1],
       g->n[2], g->h[0], g->h[1], g->h[2]);
-  if (go->kernel != GN_CG_KERNEL_HEAVISIDE)
+  if (go->kernel != GN_CG_KERNEL_HEAVISIDE && g->nq > 0)
     gn_table_comment(
         w,
         "width: %.17g; %s%.17g; %d Gauss-Legendre nodes a piece "
         "of a branch vector",
         go->width, go->kernel == GN_CG_KERNEL_GAUSS ? "cutoff: " : "support: ",
         go->kernel == GN_CG_KERNEL_GAUSS ? go->cutoff : go->width, g->nq);
+  else if (go->kernel != GN_CG_KERNEL_HEAVISIDE)
+    gn_table_comment(w,
+                     "width: %.17g; cutoff: %.17g; 3 to 10 Gauss-Legendre "
+                     "nodes a piece of a branch vector by its length (within "
+                     "1e-12 of the contact)",
+                     go->width, go->cutoff);
   gn_table_comment(w,
                    "region: %.17g:%.17g,%.17g:%.17g,%.17g:%.17g; periodic: "
                    "%c%c%c",

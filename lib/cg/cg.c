@@ -15,6 +15,7 @@
 #define CG_MAXW 128 /* cells a kernel may span along one axis */
 #define CG_MAXQ 24  /* Gauss-Legendre nodes */
 #define GTAB 2048   /* intervals of the Gaussian's table on [-c, c] */
+#define CG_QTAB 110 /* rules of 1..10 nodes: x, w of k nodes at k(k-1) */
 
 /* accumulator layout (per cell); symmetric tensors xx yy zz xy xz yz */
 enum {
@@ -135,12 +136,12 @@ typedef struct {
   int wrap;   /* indices modulo n */
   int image;  /* periodic, region narrower than the period */
   long n;
-  double lo, h, L, centre;
+  double lo, h, hinv, L, centre;
   double c;          /* support half-width */
   double w, k;       /* Gauss */
   double gnorm;      /* Gauss: 1/erf(k/sqrt 2) */
   const double *tab; /* Gauss: cdf, pdf, pdf' at -c + k dx, k = 0..GTAB */
-  double tinv;       /* 1/dx */
+  double tinv, tdx;  /* 1/dx, dx */
 } cg_axis;
 
 static void
@@ -151,6 +152,7 @@ axis_setup(const gn_cg_grid *g, int a, cg_axis *ax)
   ax->n = (long)g->n[a];
   ax->lo = g->lo[a];
   ax->h = g->h[a];
+  ax->hinv = 1.0 / g->h[a];
   ax->L = g->period[a];
   ax->centre = 0.5 * (g->lo[a] + g->hi[a]);
   ax->wrap = g->wrap[a];
@@ -166,7 +168,23 @@ axis_setup(const gn_cg_grid *g, int a, cg_axis *ax)
     ax->gnorm = 1.0 / erf(o->cutoff / sqrt(2.0));
     ax->tab = g->gtab;
     ax->tinv = GTAB / (2 * ax->c);
+    ax->tdx = 1.0 / ax->tinv;
   }
+}
+
+/* floor and ceil without libm's calls (|t| < 2^62: cell indices) */
+static inline long
+ifloor(double t)
+{
+  long k = (long)t;
+  return k - (t < (double)k);
+}
+
+static inline long
+iceil(double t)
+{
+  long k = (long)t;
+  return k + (t > (double)k);
 }
 
 /* The image of x nearest the region (axes narrower than the period). */
@@ -184,7 +202,7 @@ axis_image(const cg_axis *ax, double x)
  * cdf and the pdf (tests/test-cg.c compares with erf and exp).  The table
  * ends at +-c with the cdf exactly 0 and 1, so the cell weights of a point
  * still telescope to exactly 1. */
-static double
+static inline double
 hermite(const cg_axis *ax, double u, int deriv)
 {
   double t = (u + ax->c) * ax->tinv;
@@ -193,7 +211,7 @@ hermite(const cg_axis *ax, double u, int deriv)
     k = GTAB - 1;
   if (k < 0)
     k = 0;
-  double th = t - (double)k, dx = 1.0 / ax->tinv;
+  double th = t - (double)k, dx = ax->tdx;
   const double *a = ax->tab + 3 * k + deriv, *b = a + 3;
   double y0 = a[0], y1 = b[0], d0 = a[1] * dx, d1 = b[1] * dx;
   double t2 = th * th, t3 = t2 * th;
@@ -201,7 +219,7 @@ hermite(const cg_axis *ax, double u, int deriv)
          + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * d1;
 }
 
-static double
+static inline double
 ax_cdf(const cg_axis *ax, double u)
 {
   if (ax->lucy)
@@ -255,38 +273,43 @@ ax_index(const cg_axis *ax, long k)
   return k >= 0 && k < ax->n ? k : -1;
 }
 
-/* The cells of axis ax that x (already imaged) weighs in: raw lattice
- * indices (map them with ax_index) and weights, summing to 1 over the
- * infinite lattice for bins and cell sampling.  Returns the count. */
-static int
-ax_weights(const cg_axis *ax, double x, long *idx, double *w)
+/* The cells of axis ax that x (already imaged) weighs in: the raw lattice
+ * indices *k0, *k0 + 1, ... (map them with ax_index) and their weights,
+ * summing to 1 over the infinite lattice for bins and cell sampling.
+ * Returns the count.  Cell sampling: the cells k0..k1 whose edges lo + k h
+ * lie within (x - c, x + c]; the outer edges' cdf are 0 and 1 without
+ * evaluating them, so the weights telescope to 1 and cost k1 - k0 kernel
+ * cdf (2 to 3 for a support 2c of two cells). */
+static inline int
+ax_weights(const cg_axis *ax, double x, long *k0p, double *w)
 {
-  double t = (x - ax->lo) / ax->h;
-  int m = 0;
   if (!ax->smooth) {
-    idx[0] = (long)floor(t);
+    *k0p = ifloor((x - ax->lo) / ax->h);
     w[0] = 1;
     return 1;
   }
+  int m = 0;
   if (ax->point) {
     /* nodes z_k = lo + (k + 1/2) h with |z_k - x| < c */
-    long k0 = (long)ceil((x - ax->c - ax->lo) / ax->h - 0.5);
-    long k1 = (long)floor((x + ax->c - ax->lo) / ax->h - 0.5);
-    for (long k = k0; k <= k1 && m < CG_MAXW; k++) {
-      idx[m] = k;
+    long k0 = iceil((x - ax->c - ax->lo) * ax->hinv - 0.5);
+    long k1 = ifloor((x + ax->c - ax->lo) * ax->hinv - 0.5);
+    *k0p = k0;
+    for (long k = k0; k <= k1 && m < CG_MAXW; k++)
       w[m++] = ax->h * ax_value(ax, ax->lo + ((double)k + 0.5) * ax->h - x);
-    }
     return m;
   }
-  long k0 = (long)floor((x - ax->c - ax->lo) / ax->h);
-  long k1 = (long)floor((x + ax->c - ax->lo) / ax->h);
-  double prev = ax_cdf(ax, ax->lo + (double)k0 * ax->h - x);
-  for (long k = k0; k <= k1 && m < CG_MAXW; k++) {
+  long k0 = ifloor((x - ax->c - ax->lo) * ax->hinv);
+  long k1 = ifloor((x + ax->c - ax->lo) * ax->hinv);
+  if (k1 - k0 >= CG_MAXW)
+    k1 = k0 + CG_MAXW - 1;
+  *k0p = k0;
+  double prev = 0;
+  for (long k = k0; k < k1; k++) {
     double next = ax_cdf(ax, ax->lo + (double)(k + 1) * ax->h - x);
-    idx[m] = k;
     w[m++] = next - prev;
     prev = next;
   }
+  w[m++] = 1 - prev;
   return m;
 }
 
@@ -297,7 +320,7 @@ ax_breaks(const cg_axis *ax, double x0, double l, double *brk)
 {
   if (l == 0)
     return 0;
-  double x1 = x0 - l;
+  double x1 = x0 - l, linv = 1.0 / l;
   double ymin = fmin(x0, x1), ymax = fmax(x0, x1);
   double offs[3];
   int no = 0;
@@ -315,10 +338,10 @@ ax_breaks(const cg_axis *ax, double x0, double l, double *brk)
   size_t nb = 0;
   for (int q = 0; q < no; q++) {
     double b = base + offs[q];
-    long m0 = (long)ceil((ymin - b) / ax->h);
-    long m1 = (long)floor((ymax - b) / ax->h);
+    long m0 = iceil((ymin - b) * ax->hinv);
+    long m1 = ifloor((ymax - b) * ax->hinv);
     for (long mm = m0; mm <= m1; mm++) {
-      double s = (x0 - (b + (double)mm * ax->h)) / l;
+      double s = (x0 - (b + (double)mm * ax->h)) * linv;
       if (s > 0 && s < 1)
         brk[nb++] = s;
     }
@@ -345,6 +368,7 @@ gn_cg_grid_free(gn_cg_grid *g)
   free(g->brk);
   free(g->seg);
   free(g->gtab);
+  free(g->qtab);
   free(g->ord);
   free(g->bucket);
   memset(g, 0, sizeof *g);
@@ -469,14 +493,18 @@ gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
       int deg = (o->sample == GN_CG_SAMPLE_POINT ? 4 : 5) * smooth_axes;
       nq = (deg + 2) / 2;
     } else
-      nq = 6;
+      nq = 0; /* adaptive: gauss_nodes */
   }
   g->nq = nq;
-  gni_gauss_legendre(nq, g->gx, g->gw);
+  if (nq > 0)
+    gni_gauss_legendre(nq, g->gx, g->gw);
   g->cell_volume = g->h[0] * g->h[1] * g->h[2];
   g->acc = calloc(ncell * GN_CG_NACC, sizeof *g->acc);
   g->cur = calloc(ncell * 4, sizeof *g->cur);
-  if (!g->acc || !g->cur
+  if (nq == 0 && (g->qtab = malloc(CG_QTAB * sizeof *g->qtab)) != NULL)
+    for (int k = 1; k <= 10; k++)
+      gni_gauss_legendre(k, g->qtab + k * (k - 1), g->qtab + k * k);
+  if (!g->acc || !g->cur || (nq == 0 && !g->qtab)
       || (o->kernel == GN_CG_KERNEL_GAUSS && gauss_table(g) != GN_OK)) {
     gn_cg_grid_free(g);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory (%zu cells)",
@@ -502,9 +530,10 @@ stencil(const cg_axis ax[3], const double x[3], cg_stencil *st)
   for (int a = 0; a < 3; a++) {
     long *idx = st->idx[a];
     double *w = st->w[a], lost = 0;
-    int m = ax_weights(&ax[a], axis_image(&ax[a], x[a]), idx, w), mm = 0;
+    long k0;
+    int m = ax_weights(&ax[a], axis_image(&ax[a], x[a]), &k0, w), mm = 0;
     for (int q = 0; q < m; q++) {
-      long k = ax_index(&ax[a], idx[q]);
+      long k = ax_index(&ax[a], k0 + q);
       if (k < 0) {
         lost += w[q];
       } else if (w[q] != 0) {
@@ -542,11 +571,34 @@ deposit(const gn_cg_grid *g, double *base, size_t stride, const cg_stencil *st,
   }
 }
 
-static int
-cmp_double(const void *a, const void *b)
+/* brk[0..n) in increasing order (a few values: insertion) */
+static void
+sort_breaks(double *brk, size_t n)
 {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
+  for (size_t i = 1; i < n; i++) {
+    double v = brk[i];
+    size_t j = i;
+    for (; j > 0 && brk[j - 1] > v; j--)
+      brk[j] = brk[j - 1];
+    brk[j] = v;
+  }
+}
+
+/* Gaussian, automatic quadrature: the nodes for a piece of length lam
+ * widths (|l| ds / w).  The bounds keep the Gauss-Legendre error of the
+ * product of three cell weights along the piece below 4e-14 of its length
+ * ds (checked against 24 nodes on 4 sub-pieces: 400 directions, axis-
+ * aligned to diagonal, cells of 0.5 to 6 widths); longer pieces are split
+ * (deposit_segment). */
+#define CG_LAM_MAX 2.8
+static int
+gauss_nodes(double lam)
+{
+  static const double bound[] = { 0.06, 0.22, 0.5, 0.9, 1.3, 1.8 };
+  for (int k = 0; k < 6; k++)
+    if (lam <= bound[k])
+      return 3 + k;
+  return 10;
 }
 
 /* The line integral of contact tensor T (9) along x0 - s l into off: the
@@ -593,27 +645,47 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
     nb += ax_breaks(&ax[a], x0[a], l[a], brk + nb);
   brk[nb++] = 1;
   if (nb > 3)
-    qsort(brk + 1, nb - 2, sizeof *brk, cmp_double);
-  long idx[3][CG_MAXW];
+    sort_breaks(brk + 1, nb - 2);
+  long k0[3];
   double w[3][CG_MAXW];
   int m[3];
+  /* adaptive nodes: the Gaussian with the automatic quadrature */
+  int adapt = g->nq == 0;
+  double lw = adapt ? sqrt(gn_dot3(l, l)) / g->o.width : 0;
   for (size_t p = 0; p + 1 < nb; p++) {
     double s0 = brk[p], ds = brk[p + 1] - s0;
     if (!(ds > 0))
       continue;
-    for (int q = 0; q < g->nq; q++) {
-      double s = s0 + ds * g->gx[q], wq = ds * g->gw[q];
-      for (int a = 0; a < 3; a++)
-        m[a] = ax_weights(&ax[a], x0[a] - s * l[a], idx[a], w[a]);
-      for (int c = 0; c < m[2]; c++) {
-        double wz = wq * w[2][c];
-        size_t bz = (size_t)(idx[2][c] - kmin[2]) * (size_t)nk[1];
-        for (int b = 0; b < m[1]; b++) {
-          double wyz = wz * w[1][b];
-          double *row
-              = blk + (bz + (size_t)(idx[1][b] - kmin[1])) * (size_t)nk[0];
-          for (int a = 0; a < m[0]; a++)
-            row[idx[0][a] - kmin[0]] += wyz * w[0][a];
+    int nq = g->nq, nsub = 1;
+    const double *gx = g->gx, *gw = g->gw;
+    if (adapt) {
+      double lam = lw * ds;
+      if (lam > CG_LAM_MAX) {
+        nsub = (int)ceil(lam / CG_LAM_MAX);
+        lam /= nsub;
+      }
+      nq = gauss_nodes(lam);
+      gx = g->qtab + nq * (nq - 1);
+      gw = gx + nq;
+    }
+    ds /= nsub;
+    for (int sub = 0; sub < nsub; sub++, s0 += ds) {
+      for (int q = 0; q < nq; q++) {
+        double s = s0 + ds * gx[q], wq = ds * gw[q];
+        for (int a = 0; a < 3; a++)
+          m[a] = ax_weights(&ax[a], x0[a] - s * l[a], &k0[a], w[a]);
+        const double *wx = w[0];
+        int mx = m[0];
+        for (int c = 0; c < m[2]; c++) {
+          double wz = wq * w[2][c];
+          size_t bz = (size_t)(k0[2] + c - kmin[2]) * (size_t)nk[1];
+          double *row = blk + (bz + (size_t)(k0[1] - kmin[1])) * (size_t)nk[0]
+                        + (k0[0] - kmin[0]);
+          for (int b = 0; b < m[1]; b++, row += nk[0]) {
+            double wyz = wz * w[1][b];
+            for (int a = 0; a < mx; a++)
+              row[a] += wyz * wx[a];
+          }
         }
       }
     }

@@ -63,9 +63,14 @@
  * piece, exact (the fraction of the branch vector inside each cell).
  * Lucy: exact for the default node counts (cell weights are polynomials of
  * degree 5 along a piece, 4 for point sampling: 3 nodes on a profile, 8 on
- * a grid).  Gaussian: not polynomial; the default of 6 nodes differs from
- * 24 nodes by 5e-11 (profile) and 9e-12 (grid) of the largest cell in
- * tests/test-cg.c.
+ * a grid).  Gaussian: not polynomial; by default (quad 0) the nodes of a
+ * piece follow its length lam = |l| ds / w in widths: 3 to 8 nodes up to
+ * lam = 1.8, 10 up to 2.8, longer pieces cut in equal parts of at most
+ * 2.8 -- each piece within 4e-14 of its length, so every cell's weight of
+ * a contact is within 1e-12 of the contact's total (tests/test-cg.c:
+ * 1e-14 for cell means, 1e-13 for point values, against Simpson's rule
+ * extrapolated between the kinks; a fixed 6 nodes erred there by 5e-12
+ * to 4e-8).
  *
  * Periodic images: along a periodic axis spanned by the grid the cells
  * wrap (a particle near one face also weighs in the cells of the other);
@@ -147,7 +152,7 @@ typedef struct {
   int wrap[3]; /* periodic axis spanned by the grid */
   int periodic[3];
   double period[3];
-  int nq;                /* quadrature nodes per piece */
+  int nq;                /* quadrature nodes per piece (0: adaptive) */
   double gx[24], gw[24]; /* Gauss-Legendre nodes/weights on [0,1] */
   size_t nsnap;          /* snapshots accumulated */
   unsigned flags;
@@ -162,6 +167,7 @@ typedef struct {
   double *seg; /* cell weights of a segment */
   size_t segcap;
   double *gtab;         /* Gaussian: tabulated cdf and pdf */
+  double *qtab;         /* Gauss-Legendre rules of 1..10 nodes */
   size_t *ord, *bucket; /* visiting orders, counting sort */
   size_t ord_cap, bucket_cap;
 } gn_cg_grid;
