@@ -68,6 +68,22 @@ fail(gn_io_reader *r, int what, size_t k, gn_errctx *e, const char *fmt, ...)
   return gn_error_set(e, GN_EFORMAT, loc.file, loc.line, "%s", msg);
 }
 
+/* " (first at line L)" or " (first at OBJECT)": where the earlier listing
+ * of a repeated id or pair is, for the message of the later one ("" when
+ * the reader cannot tell). */
+static void
+first_at(gn_io_reader *r, int what, size_t k, char *where, size_t len)
+{
+  gni_io_loc at;
+  memset(&at, 0, sizeof at);
+  r->locate(r->state, what, k, &at);
+  where[0] = '\0';
+  if (at.line > 0)
+    snprintf(where, len, " (first at line %ld)", at.line);
+  else if (at.object[0])
+    snprintf(where, len, " (first at %s)", at.object);
+}
+
 /* The first of v[0..n) that is not finite, else -1. */
 static long
 bad_value(const double *v, size_t n)
@@ -258,14 +274,8 @@ check_particles(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   if (found < 0)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   if (found) {
-    gni_io_loc at;
-    memset(&at, 0, sizeof at);
-    r->locate(r->state, GNI_LOC_PARTICLE, first, &at);
-    char where[128] = "";
-    if (at.line > 0)
-      snprintf(where, sizeof where, " (first at line %ld)", at.line);
-    else if (at.object[0])
-      snprintf(where, sizeof where, " (first at %s)", at.object);
+    char where[128];
+    first_at(r, GNI_LOC_PARTICLE, first, where, sizeof where);
     return fail(r, GNI_LOC_PARTICLE, second, e,
                 "particle id %ld appears twice%s", s->id[second], where);
   }
@@ -426,14 +436,8 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
     return GN_OK;
   if (!r->dedup) {
     /* the first listing (in the order read) that repeats an earlier one */
-    gni_io_loc at;
-    memset(&at, 0, sizeof at);
-    r->locate(r->state, GNI_LOC_CONTACT, bad_first, &at);
-    char where[128] = "";
-    if (at.line > 0)
-      snprintf(where, sizeof where, " (first at line %ld)", at.line);
-    else if (at.object[0])
-      snprintf(where, sizeof where, " (first at %s)", at.object);
+    char where[128];
+    first_at(r, GNI_LOC_CONTACT, bad_first, where, sizeof where);
     return fail(r, GNI_LOC_CONTACT, bad, e,
                 "contact %ld-%ld listed twice%s: each pair once "
                 "(--dedup keeps the first listing)",
