@@ -93,25 +93,19 @@ parse_box(char *s, gn_region *r)
   return 0;
 }
 
+/* After "slab:AXIS:": LO:HI. */
 static int
-parse_slab(char *s, gn_region *r)
+slab_rest(char *rest, gn_region *r)
 {
-  char *rest = cut_at(s, ':');
-  int a = axis_of(s);
-  if (a < 0 || !rest)
-    return -1;
-  r->axis = a;
+  int a = r->axis;
   return range(rest, &r->lo[a], &r->hi[a]) || isnan(r->lo[a]) ? -1 : 0;
 }
 
+/* After "cylinder:AXIS:": C1,C2:R[:LO:HI]. */
 static int
-parse_cyl(char *s, gn_region *r)
+cyl_rest(char *rest, gn_region *r)
 {
-  char *rest = cut_at(s, ':');
-  int a = axis_of(s);
-  if (a < 0 || !rest)
-    return -1;
-  r->axis = a;
+  int a = r->axis;
   char *rad = cut_at(rest, ':');
   char *c2 = cut_at(rest, ',');
   if (!rad || !c2 || num(rest, &r->c[0]) || num(c2, &r->c[1]))
@@ -122,6 +116,18 @@ parse_cyl(char *s, gn_region *r)
   if (bounds && (range(bounds, &r->lo[a], &r->hi[a]) || isnan(r->lo[a])))
     return -1;
   return 0;
+}
+
+/* "AXIS:REST" of a slab or cylinder: r->axis, then rest(REST, r). */
+static int
+parse_axial(char *s, gn_region *r, int (*rest)(char *, gn_region *))
+{
+  char *tail = cut_at(s, ':');
+  int a = axis_of(s);
+  if (a < 0 || !tail)
+    return -1;
+  r->axis = a;
+  return rest(tail, r);
 }
 
 int
@@ -136,11 +142,11 @@ gn_region_parse(const char *spec, gn_region *r, gn_errctx *e)
   const char *form;
   if (!strncmp(buf, "slab:", 5)) {
     r->shape = GN_REGION_SHAPE_SLAB;
-    bad = parse_slab(buf + 5, r);
+    bad = parse_axial(buf + 5, r, slab_rest);
     form = "slab:AXIS:LO:HI (AXIS x, y or z, LO < HI)";
   } else if (!strncmp(buf, "cylinder:", 9) || !strncmp(buf, "cyl:", 4)) {
     r->shape = GN_REGION_SHAPE_CYLINDER;
-    bad = parse_cyl(strchr(buf, ':') + 1, r);
+    bad = parse_axial(strchr(buf, ':') + 1, r, cyl_rest);
     form = "cylinder:AXIS:C1,C2:R[:LO:HI] (R > 0, LO < HI)";
   } else {
     r->shape = GN_REGION_SHAPE_BOX;
@@ -291,11 +297,16 @@ centre(const gn_region *r, int k)
   return 0.5 * (r->lo[k] + r->hi[k]);
 }
 
-/* The images of x to visit: base[k] the image nearest the region's
- * centre along a wrapped axis; n[k] = 3 images there (-L, 0, +L), 1 else. */
-static void
-images(const gn_region *r, const double x[3], double base[3], int n[3])
+/* The images of x to visit into y[0 .. n-1], the returned n: along a
+ * wrapped axis the image nearest the region's centre and the two one
+ * period away (-L, 0, +L), along another axis x itself; in the order of
+ * three nested loops over x, y, z (so that sums over them are always
+ * taken in one order). */
+static int
+images(const gn_region *r, const double x[3], double y[27][3])
 {
+  double base[3];
+  int n[3];
   for (int k = 0; k < 3; k++) {
     base[k] = x[k];
     n[k] = 1;
@@ -305,16 +316,15 @@ images(const gn_region *r, const double x[3], double base[3], int n[3])
       n[k] = 3;
     }
   }
-}
-
-/* The image (i0, i1, i2) of base into y. */
-static void
-image(const gn_region *r, const double base[3], const int n[3], int i0, int i1,
-      int i2, double y[3])
-{
-  int idx[3] = { i0, i1, i2 };
-  for (int k = 0; k < 3; k++)
-    y[k] = base[k] + (n[k] == 3 ? (idx[k] - 1) * r->period[k] : 0.0);
+  int m = 0;
+  for (int i0 = 0; i0 < n[0]; i0++)
+    for (int i1 = 0; i1 < n[1]; i1++)
+      for (int i2 = 0; i2 < n[2]; i2++, m++) {
+        int idx[3] = { i0, i1, i2 };
+        for (int k = 0; k < 3; k++)
+          y[m][k] = base[k] + (n[k] == 3 ? (idx[k] - 1) * r->period[k] : 0.0);
+      }
+  return m;
 }
 
 /* ---- containment ------------------------------------------------------- */
@@ -338,16 +348,11 @@ inside1(const gn_region *r, const double y[3])
 int
 gn_region_contains(const gn_region *r, const double x[3])
 {
-  double base[3], y[3];
-  int n[3];
-  images(r, x, base, n);
-  for (int i0 = 0; i0 < n[0]; i0++)
-    for (int i1 = 0; i1 < n[1]; i1++)
-      for (int i2 = 0; i2 < n[2]; i2++) {
-        image(r, base, n, i0, i1, i2, y);
-        if (inside1(r, y))
-          return 1;
-      }
+  double y[27][3];
+  int n = images(r, x, y);
+  for (int m = 0; m < n; m++)
+    if (inside1(r, y[m]))
+      return 1;
   return 0;
 }
 
@@ -566,16 +571,11 @@ sphere_cyl(const gn_region *r, const double y[3], double a)
 double
 gn_region_sphere_volume(const gn_region *r, const double x[3], double a)
 {
-  double base[3], y[3], v = 0;
-  int n[3];
-  images(r, x, base, n);
-  for (int i0 = 0; i0 < n[0]; i0++)
-    for (int i1 = 0; i1 < n[1]; i1++)
-      for (int i2 = 0; i2 < n[2]; i2++) {
-        image(r, base, n, i0, i1, i2, y);
-        v += r->shape == GN_REGION_SHAPE_CYLINDER ? sphere_cyl(r, y, a)
-                                                  : sphere_box(r, y, a);
-      }
+  double y[27][3], v = 0;
+  int n = images(r, x, y);
+  for (int m = 0; m < n; m++)
+    v += r->shape == GN_REGION_SHAPE_CYLINDER ? sphere_cyl(r, y[m], a)
+                                              : sphere_box(r, y[m], a);
   return v;
 }
 
@@ -646,16 +646,12 @@ segment1(const gn_region *r, const double p[3], const double d[3])
 double
 gn_region_segment(const gn_region *r, const double x[3], const double l[3])
 {
-  double base[3], y[3], p[3], f = 0;
-  int n[3];
-  images(r, x, base, n);
-  for (int i0 = 0; i0 < n[0]; i0++)
-    for (int i1 = 0; i1 < n[1]; i1++)
-      for (int i2 = 0; i2 < n[2]; i2++) {
-        image(r, base, n, i0, i1, i2, y);
-        for (int k = 0; k < 3; k++)
-          p[k] = y[k] - l[k];
-        f += segment1(r, p, l);
-      }
+  double y[27][3], p[3], f = 0;
+  int n = images(r, x, y);
+  for (int m = 0; m < n; m++) {
+    for (int k = 0; k < 3; k++)
+      p[k] = y[m][k] - l[k];
+    f += segment1(r, p, l);
+  }
   return f > 1 ? 1 : f;
 }
