@@ -228,6 +228,36 @@ to_eps(const double *x, const double *C, size_t np, size_t ne, int a0_held,
     }
 }
 
+/* The weighted rows of a least-squares problem: A = diag(sqrt w) X and
+ * yw = diag(sqrt w) y, n rows of np columns. */
+static void
+weigh(size_t n, size_t np, const double *X, const double *y, const double *w,
+      double *A, double *yw)
+{
+  for (size_t i = 0; i < n; i++) {
+    double sw = sqrt(w[i]);
+    for (size_t j = 0; j < np; j++)
+      A[i * np + j] = sw * X[i * np + j];
+    yw[i] = sw * y[i];
+  }
+}
+
+/* The sandwich covariance C = G M G of np x np matrices (G the unscaled
+ * covariance of the weighted fit, M the covariance of its normal
+ * equations' right-hand side). */
+static void
+sandwich(const double *G, const double *M, size_t np, double *C)
+{
+  for (size_t i = 0; i < np; i++)
+    for (size_t j = 0; j < np; j++) {
+      double v = 0;
+      for (size_t k = 0; k < np; k++)
+        for (size_t l = 0; l < np; l++)
+          v += G[i * np + k] * M[k * np + l] * G[l * np + j];
+      C[i * np + j] = v;
+    }
+}
+
 /* The binned density fits M1, M2, M3.  Rows are bins; the parameters are
  * (a0, a0 eps_l) for m1 and m3, eps_l for m2 (a0 = 1/2 held).  y = s phi
  * is the datum of each row (s = 1/(g dx) for m1, 1 else). */
@@ -290,12 +320,7 @@ fit_density(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
   double x[4] = { 0 }, G[16] = { 0 };
   int iters = o->weight == GN_POLAR_WEIGHT_COUNTS ? 3 : 1;
   for (int it = 0; it < iters; it++) {
-    for (size_t b = 0; b < B; b++) {
-      double sw = sqrt(w[b]);
-      for (size_t j = 0; j < np; j++)
-        A[b * np + j] = sw * X[b * np + j];
-      yw[b] = sw * y[b];
-    }
+    weigh(B, np, X, y, w, A, yw);
     st = gn_fit_lsq(B, np, A, yw, x, G, NULL);
     if (st != GN_OK)
       goto out;
@@ -341,14 +366,7 @@ fit_density(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
   for (size_t i = 0; i < np; i++)
     for (size_t j = 0; j < np; j++)
       M[i * np + j] = (M[i * np + j] - u[i] * u[j]) / N;
-  for (size_t i = 0; i < np; i++)
-    for (size_t j = 0; j < np; j++) {
-      double v = 0;
-      for (size_t k = 0; k < np; k++)
-        for (size_t l = 0; l < np; l++)
-          v += G[i * np + k] * M[k * np + l] * G[l * np + j];
-      C[i * np + j] = v;
-    }
+  sandwich(G, M, np, C);
   to_eps(x, C, np, ne, m2, r);
   finish(r);
   pearson(h, r);
@@ -461,12 +479,7 @@ fit_means(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
   int scatter = counts && zero_se;
   for (size_t i = 0; i < used; i++)
     w[i] = counts && !scatter ? 1.0 / var[i] : 1.0;
-  for (size_t i = 0; i < used; i++) {
-    double sw = sqrt(w[i]);
-    for (size_t j = 0; j < np; j++)
-      A[i * np + j] = sw * X[i * np + j];
-    yw[i] = sw * y[i];
-  }
+  weigh(used, np, X, y, w, A, yw);
   double x[4] = { 0 }, G[16] = { 0 }, C[16] = { 0 }, rss = 0;
   st = gn_fit_lsq(used, np, A, yw, x, G, &rss);
   if (st != GN_OK)
@@ -484,14 +497,7 @@ fit_means(const gn_polar_hist *h, const gn_polar_fit_opts *o, gn_polar_fit *r)
         for (size_t j = 0; j < np; j++)
           M[i * np + j] += k * X[b * np + i] * X[b * np + j];
     }
-    for (size_t i = 0; i < np; i++)
-      for (size_t j = 0; j < np; j++) {
-        double v = 0;
-        for (size_t k = 0; k < np; k++)
-          for (size_t l = 0; l < np; l++)
-            v += G[i * np + k] * M[k * np + l] * G[l * np + j];
-        C[i * np + j] = v;
-      }
+    sandwich(G, M, np, C);
   }
   to_eps(x, C, np, ne, 0, r);
   finish(r);
