@@ -14,10 +14,11 @@
  * A new LAPACKE call: one line in GNI_LAPACKE_FUNCS. */
 #include <config.h>
 
-#include <dlfcn.h>
 #include <pthread.h>
 
 #include <lapacke.h>
+
+#include "core/dl_impl.h"
 
 /* X(name, parameters, arguments) -- every one returns lapack_int */
 #define GNI_LAPACKE_FUNCS(X)                                                   \
@@ -49,22 +50,19 @@ static struct {
 #undef POINTER
 } lp;
 
+#define SYM(name, params, args) { #name, (void **)&lp.name },
+static const gni_dl_sym lp_syms[] = { GNI_LAPACKE_FUNCS(SYM) };
+#undef SYM
+
 static pthread_once_t lp_once = PTHREAD_ONCE_INIT;
 static int lp_ok; /* written once, inside pthread_once */
 
 static void
 lp_load(void)
 {
-  void *lib = dlopen(GN_LAPACKE_SONAME, RTLD_NOW | RTLD_LOCAL);
-  if (!lib)
-    return;
-  int ok = 1;
-#define RESOLVE(name, params, args)                                            \
-  if (!(*(void **)&lp.name = dlsym(lib, #name)))                               \
-    ok = 0;
-  GNI_LAPACKE_FUNCS(RESOLVE)
-#undef RESOLVE
-  lp_ok = ok; /* the handle stays open for the life of the process */
+  /* the handle stays open for the life of the process */
+  (void)gni_dl_load(GN_LAPACKE_SONAME, lp_syms,
+                    sizeof lp_syms / sizeof lp_syms[0], &lp_ok);
 }
 
 #define FORWARD(name, params, args)                                            \

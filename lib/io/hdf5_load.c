@@ -32,6 +32,8 @@
 
 #include <hdf5.h>
 
+#include "core/dl_impl.h"
+
 /* X(return type, name, parameters, arguments, value on failure) */
 #define GNI_H5_FUNCS(X)                                                        \
   X(herr_t, H5check_version, (unsigned a, unsigned b, unsigned c), (a, b, c),  \
@@ -122,22 +124,21 @@ static struct {
 #undef POINTER
 } h5;
 
+#define SYM(ret, name, params, args, fail) { #name, (void **)&h5.name },
+static const gni_dl_sym h5_syms[] = { GNI_H5_FUNCS(SYM) };
+#undef SYM
+
 static pthread_once_t h5_once = PTHREAD_ONCE_INIT;
 static int h5_ok; /* written once, inside pthread_once */
 
 static void
 h5_load(void)
 {
-  /* RTLD_LOCAL: nothing of the library enters the global namespace */
-  void *lib = dlopen(GN_HDF5_SONAME, RTLD_NOW | RTLD_LOCAL);
+  int ok;
+  void *lib = gni_dl_load(GN_HDF5_SONAME, h5_syms,
+                          sizeof h5_syms / sizeof h5_syms[0], &ok);
   if (!lib)
     return;
-  int ok = 1;
-#define RESOLVE(ret, name, params, args, fail)                                 \
-  if (!(*(void **)&h5.name = dlsym(lib, #name)))                               \
-    ok = 0;
-  GNI_H5_FUNCS(RESOLVE)
-#undef RESOLVE
   herr_t (*open)(void) = NULL;
   *(void **)&open = dlsym(lib, "H5open");
   /* no clean-up at exit (H5dont_atexit, before H5open): after a failed
