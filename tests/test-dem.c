@@ -735,6 +735,35 @@ overlap_cb(gn_dem *d, void *user)
   return 0;
 }
 
+/* Three spheres (centres x, radii r, velocities v or NULL) in a 12^3 box
+ * through the stages st[0 .. n-1], overlap_cb on every step into q:
+ * asserts that the stages ran (`what`) and that no overlap was missed by
+ * the neighbour list; 1 when the stages ran. */
+static int
+list_run(const char *what, const double x[9], const double r[3],
+         const double *v, const gn_dem_stage *st, size_t n, int q[2])
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  double L[3] = { 12, 12, 12 };
+  gn_dem *d;
+  gn_errctx e;
+  q[0] = q[1] = 0;
+  if (!tap_ok(gn_dem_create(&d, &p, 3, L, x, r, v, NULL, &e) == GN_OK,
+              "%s: create", what))
+    return 0;
+  int ok = 1;
+  for (size_t k = 0; k < n && ok; k++)
+    ok = gn_dem_run(d, &st[k], 1, overlap_cb, q, &e) == GN_OK;
+  tap_ok(ok, "%s", what);
+  gn_dem_obs o;
+  gn_dem_observe(d, &o);
+  tap_diag("%s: %.0f list builds", what, o.rebuilds);
+  tap_ok(q[0] == 0, "no overlap missed by the neighbour list (%d steps)", q[0]);
+  gn_dem_free(&d);
+  return ok;
+}
+
 /* The neighbour list after an expansion of the box.  The list is built at
  * L = 12 with two small spheres (r = 0.5) 1.16 apart, just outside their
  * cut-off r_i + r_j + skin = 1.15, and one large sphere (r = 1) far away;
@@ -745,29 +774,14 @@ overlap_cb(gn_dem *d, void *user)
 static void
 test_list_expansion(void)
 {
-  gn_dem_params p;
-  gn_dem_params_init(&p);
-  double L[3] = { 12, 12, 12 };
   double x[9] = { 2, 2, 2, 6 - 0.58, 6, 6, 6 + 0.58, 6, 6 };
   double r[3] = { 1, 0.5, 0.5 };
   double v[9] = { 0, 0, 0, 0.05, 0, 0, -0.05, 0, 0 };
-  gn_dem *d;
-  gn_errctx e;
-  if (!tap_ok(gn_dem_create(&d, &p, 3, L, x, r, v, NULL, &e) == GN_OK,
-              "expansion: create"))
-    return;
-  int q[2] = { 0, 0 };
-  gn_dem_stage grow = { GN_DEM_SHAPE_RATE, { 18, 18, 18 }, 0.2 };
-  gn_dem_stage hold = { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, 9.0 };
-  tap_ok(gn_dem_run(d, &grow, 1, overlap_cb, q, &e) == GN_OK
-             && gn_dem_run(d, &hold, 1, overlap_cb, q, &e) == GN_OK,
-         "expansion, then the pair closes");
-  gn_dem_obs o;
-  gn_dem_observe(d, &o);
-  tap_diag("expansion: %.0f list builds", o.rebuilds);
-  tap_ok(q[1] > 20, "the pair collided (%d steps in contact)", q[1]);
-  tap_ok(q[0] == 0, "no overlap missed by the neighbour list (%d steps)", q[0]);
-  gn_dem_free(&d);
+  gn_dem_stage st[2] = { { GN_DEM_SHAPE_RATE, { 18, 18, 18 }, 0.2 },
+                         { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, 9.0 } };
+  int q[2];
+  if (list_run("expansion, then the pair closes", x, r, v, st, 2, q))
+    tap_ok(q[1] > 20, "the pair collided (%d steps in contact)", q[1]);
 }
 
 /* The neighbour list under compression: two large spheres (r = 1) at rest
@@ -779,23 +793,12 @@ test_list_expansion(void)
 static void
 test_list_compression(void)
 {
-  gn_dem_params p;
-  gn_dem_params_init(&p);
-  double L[3] = { 12, 12, 12 };
   double x[9] = { 6 - 1.08, 6, 6, 6 + 1.08, 6, 6, 2, 2, 2 };
   double r[3] = { 1, 1, 0.5 };
-  gn_dem *d;
-  gn_errctx e;
-  if (!tap_ok(gn_dem_create(&d, &p, 3, L, x, r, NULL, NULL, &e) == GN_OK,
-              "compression: create"))
-    return;
-  int q[2] = { 0, 0 };
   gn_dem_stage st = { GN_DEM_SHAPE_RATE, { 10.8, 12, 12 }, 1.0 };
-  tap_ok(gn_dem_run(d, &st, 1, overlap_cb, q, &e) == GN_OK,
-         "compression along x");
-  tap_ok(q[1] > 0, "the pair was carried into contact (%d steps)", q[1]);
-  tap_ok(q[0] == 0, "no overlap missed by the neighbour list (%d steps)", q[0]);
-  gn_dem_free(&d);
+  int q[2];
+  if (list_run("compression along x", x, r, NULL, &st, 1, q))
+    tap_ok(q[1] > 0, "the pair was carried into contact (%d steps)", q[1]);
 }
 
 static void
@@ -841,34 +844,62 @@ test_errors(void)
          "model names");
 }
 
+/* A relaxed frictionless packing of 150 spheres at nu (w = 1.5): a gas
+ * compressed by Eq. 1 over 4000 steps, then relaxed for 3000.  With q,
+ * overlap_cb watches every 20th step of the compression.  GN_OK with *d,
+ * or the status with *d NULL and the message in e. */
+static int
+packing(double nu, double gb, int q[2], gn_dem **d, gn_errctx *e)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.gn = 1000;
+  p.gb = gb;
+  gn_dem_gas g = { 150, 1.0, 1.5, NULL, 0.2, 0.5, 3 };
+  int rc = gn_dem_create_gas(d, &p, &g, e);
+  if (rc != GN_OK)
+    return rc;
+  gn_dem_obs o;
+  gn_dem_observe(*d, &o);
+  double s = cbrt(o.nu / nu);
+  gn_dem_stage st = { GN_DEM_SHAPE_COSINE,
+                      { o.L[0] * s, o.L[1] * s, o.L[2] * s },
+                      4000 * o.dt };
+  gn_dem_stage relax = { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, 3000 * o.dt };
+  if ((rc = gn_dem_run(*d, &st, q ? 20 : 0, q ? overlap_cb : NULL, q, e))
+          != GN_OK
+      || (rc = gn_dem_run(*d, &relax, 0, NULL, NULL, e)) != GN_OK)
+    gn_dem_free(d);
+  return rc;
+}
+
+static gn_dem *
+make_packing(double nu, double gb)
+{
+  gn_dem *d = NULL;
+  gn_errctx e;
+  packing(nu, gb, NULL, &d, &e);
+  return d;
+}
+
 /* A tiny packing compressed isotropically above jamming: nu reached, C > 4,
  * and granum state's stress equals the kernel's. */
 static void
 test_packing(void)
 {
-  gn_dem_params p;
-  gn_dem_params_init(&p);
-  p.gn = 1000;
-  p.gb = 2000;
-  gn_dem_gas g = { 150, 1.0, 1.5, NULL, 0.2, 0.5, 3 };
-  gn_dem *d;
+  gn_dem *d = NULL;
   gn_errctx e;
-  if (!tap_ok(gn_dem_create_gas(&d, &p, &g, &e) == GN_OK, "packing gas"))
-    return;
-  gn_dem_obs o;
-  gn_dem_observe(d, &o);
-  double nu_t = 0.75, s = cbrt(o.nu / nu_t);
-  gn_dem_stage st = { GN_DEM_SHAPE_COSINE,
-                      { o.L[0] * s, o.L[1] * s, o.L[2] * s },
-                      4000 * o.dt };
   int q[2] = { 0, 0 };
-  int rc = gn_dem_run(d, &st, 20, overlap_cb, q, &e);
-  tap_ok(rc == GN_OK, "compression (%s)", rc ? e.msg : "ok");
+  double nu_t = 0.75;
+  int rc = packing(nu_t, 2000, q, &d, &e);
+  tap_ok(rc == GN_OK, "packing gas, compression, relaxation (%s)",
+         rc ? e.msg : "ok");
+  if (!d)
+    return;
   tap_ok(q[0] == 0 && q[1] > 0,
          "compression: no overlap missed by the neighbour list (%d of %d)",
          q[0], q[1]);
-  gn_dem_stage relax = { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, 3000 * o.dt };
-  gn_dem_run(d, &relax, 0, NULL, NULL, &e);
+  gn_dem_obs o;
   gn_dem_observe(d, &o);
   tap_near(o.nu, nu_t, 1e-12, 0, "target nu = 0.75 reached");
   tap_diag("packing: C = %.3f p = %.4g Ekin/Epot = %.3g", o.C, o.p,
@@ -1180,32 +1211,6 @@ test_control_strain(void)
              && ax == GN_DEM_AXIS_PRESSURE && gn_dem_axis_parse("x", &ax)
              && !gn_dem_cycle_name((gn_dem_cycle)7),
          "names of cycles, waves and axes");
-}
-
-/* A relaxed frictionless packing of 150 spheres at nu (w = 1.5). */
-static gn_dem *
-make_packing(double nu, double gb)
-{
-  gn_dem_params p;
-  gn_dem_params_init(&p);
-  p.gn = 1000;
-  p.gb = gb;
-  gn_dem_gas g = { 150, 1.0, 1.5, NULL, 0.2, 0.5, 3 };
-  gn_dem *d;
-  gn_errctx e;
-  if (gn_dem_create_gas(&d, &p, &g, &e) != GN_OK)
-    return NULL;
-  gn_dem_obs o;
-  gn_dem_observe(d, &o);
-  double s = cbrt(o.nu / nu);
-  gn_dem_stage st = { GN_DEM_SHAPE_COSINE,
-                      { o.L[0] * s, o.L[1] * s, o.L[2] * s },
-                      4000 * o.dt };
-  gn_dem_stage relax = { GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, 3000 * o.dt };
-  if (gn_dem_run(d, &st, 0, NULL, NULL, &e) != GN_OK
-      || gn_dem_run(d, &relax, 0, NULL, NULL, &e) != GN_OK)
-    gn_dem_free(&d);
-  return d;
 }
 
 typedef struct {
