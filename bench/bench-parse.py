@@ -8,31 +8,11 @@ periodic box, and sums S = sum f (x) l over every contact -- what
 bench-parse.c does with granum's reader.  Prints: contacts S_xx S_yy S_zz.
 Usage: bench-parse.py ATOMS PAIRS
 """
-import itertools
 import sys
 
 import numpy as np
 
-
-def snapshots(f):
-    """Yield (step, box lo, box hi, rows as a 2-D array) per snapshot."""
-    while True:
-        line = f.readline()
-        if not line:
-            return
-        if not line.startswith("ITEM: TIMESTEP"):
-            raise SystemExit("unexpected line: " + line)
-        step = int(f.readline())
-        f.readline()  # ITEM: NUMBER OF ...
-        n = int(f.readline())
-        f.readline()  # ITEM: BOX BOUNDS
-        lo, hi = np.empty(3), np.empty(3)
-        for k in range(3):
-            a, b = f.readline().split()[:2]
-            lo[k], hi[k] = float(a), float(b)
-        f.readline()  # ITEM: ATOMS / ENTRIES ...
-        rows = np.loadtxt(itertools.islice(f, n), ndmin=2)
-        yield step, lo, hi, rows
+from lammpsdump import branches, snapshots
 
 
 def main():
@@ -42,15 +22,7 @@ def main():
         for (sa, lo, hi, atoms), (sp, _, _, pairs) in zip(snapshots(fa), snapshots(fp)):
             if sa != sp:
                 raise SystemExit("timestep mismatch")
-            ids = atoms[:, 0].astype(np.int64)
-            index = np.full(ids.max() + 1, -1, dtype=np.int64)
-            index[ids] = np.arange(len(ids))
-            x = atoms[:, 1:4]
-            i = index[pairs[:, 1].astype(np.int64)]
-            j = index[pairs[:, 2].astype(np.int64)]
-            L = hi - lo
-            l = x[i] - x[j]
-            l -= L * np.rint(l / L)
+            l, _ = branches(atoms, pairs[:, 1], pairs[:, 2], lo, hi)
             f = pairs[:, 4:7]
             S += f.T @ l
             m += len(pairs)
