@@ -22,6 +22,7 @@
 #include <getopt.h>
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <spawn.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -29,6 +30,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <granum/gn_common.h>
@@ -47,18 +49,16 @@ enum {
   SEC_POLAR = 1 << 3,
   SEC_PDF = 1 << 4,
   SEC_MODEL = 1 << 5,
-  SEC_ALL = (1 << 6) - 1
+  SEC_CG = 1 << 6,
+  SEC_ALL = (1 << 7) - 1
 };
 static const struct {
   const char *name;
   int bit;
-} section_names[] = { { "read", SEC_READ },
-                      { "state", SEC_STATE },
-                      { "theory", SEC_THEORY },
-                      { "polar", SEC_POLAR },
-                      { "pdf", SEC_PDF },
-                      { "model", SEC_MODEL },
-                      { NULL, 0 } };
+} section_names[] = { { "read", SEC_READ },     { "state", SEC_STATE },
+                      { "theory", SEC_THEORY }, { "polar", SEC_POLAR },
+                      { "pdf", SEC_PDF },       { "cg", SEC_CG },
+                      { "model", SEC_MODEL },   { NULL, 0 } };
 
 enum { FMT_HTML, FMT_MD };
 
@@ -241,14 +241,20 @@ typedef struct {
   int from_state;
   const char *theory; /* "kumar2014:iso" ... or "none" */
   const char *mu, *k, *axis, *title, *w_opt;
-  const char *in_format, *contacts, *map, *preset;
-  const char *user_contacts; /* --contacts as given */
-  int dedup;  /* --dedup, passed to the commands that read dumps */
-  int format; /* FMT_HTML | FMT_MD */
-  int progress;
+  const char *in_format, *map, *preset;
+  const char *cg_width;             /* --cg-width as given, or NULL */
+  int ncontacts;                    /* --contacts, repeated for a series */
+  char **contacts;                  /* as the children see them (absolute) */
+  const char *const *user_contacts; /* as given (for the page) */
+  int dedup;    /* --dedup, passed to the commands that read dumps */
+  int format;   /* FMT_HTML | FMT_MD */
+  int progress; /* 0, 1 (--progress) or CLI_PROGRESS_AUTO (a terminal) */
   int nfiles;
-  char **files;      /* the inputs as the children see them (absolute) */
-  char **user_files; /* the inputs as given (for the page) */
+  char **files;         /* the inputs as the children see them (absolute) */
+  char **user_files;    /* the inputs as given (for the page) */
+  cli_loop L;           /* the inputs expanded and paired (series) */
+  char *first_dump;     /* the first particle file and its contact file, */
+  char *first_contacts; /* absolute (poly --dump reads one snapshot) */
   /* run time */
   char self[PATH_MAX];
   char tmp[PATH_MAX]; /* the directory being written */
@@ -256,19 +262,54 @@ typedef struct {
   int have_gnuplot;
   FILE *page;
   int nfigures;
+  /* progress: stage k of n since t0; the width of the last line */
+  int stage, nstages, pwidth;
+  double t0;
 } report;
 
+static double
+now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* "\rgranum report: 3/9 theory (22% done, 1.4 s)": the stage that begins,
+ * the fraction of the stages done and the time so far, on stderr (a
+ * terminal, or --progress). */
 static void
-progress(const report *R, const char *fmt, ...)
+progress(report *R, const char *stage)
 {
   if (!R->progress)
     return;
-  va_list ap;
-  va_start(ap, fmt);
-  fprintf(stderr, "granum report: ");
-  vfprintf(stderr, fmt, ap);
+  R->stage++;
+  char line[160];
+  int n = snprintf(line, sizeof line,
+                   "granum report: %d/%d %s (%.0f%% done, "
+                   "%.1f s)",
+                   R->stage, R->nstages, stage,
+                   100.0 * (R->stage - 1) / (R->nstages ? R->nstages : 1),
+                   now() - R->t0);
+  fprintf(stderr, "\r%s%*s", line, R->pwidth > n ? R->pwidth - n : 0, "");
+  fflush(stderr);
+  R->pwidth = n;
+}
+
+/* End the progress line: ", done" on success, else only the line (the
+ * error message follows on its own line). */
+static void
+progress_end(report *R, int ok)
+{
+  if (!R->progress || !R->pwidth)
+    return;
+  if (ok) {
+    int n = fprintf(stderr, "\rgranum report: %d stages, done in %.1f s",
+                    R->nstages, now() - R->t0);
+    fprintf(stderr, "%*s", R->pwidth > n - 1 ? R->pwidth - n + 1 : 0, "");
+  }
   fputc('\n', stderr);
-  va_end(ap);
+  R->pwidth = 0;
 }
 
 /* path = R->tmp/name */
@@ -280,16 +321,131 @@ in_dir(const report *R, char *path, size_t len, const char *name)
     path[0] = '\0'; /* too long: every open of "" fails, and says so */
 }
 
-/* Run argv (argv[0] = the program, found in PATH unless it holds a '/')
- * with stdout to /dev/null (or to `out` when given, relative to the report
- * directory) and stderr appended to the report's log; returns the exit
- * status, or -1 when the program could not be started. */
-static int
-run(const report *R, const char *out, char *const argv[])
+/* A growable argv (any number of input files and --contacts).  Out of
+ * memory, it stops growing and says so: run() then refuses it. */
+typedef struct {
+  char **a;
+  int n, cap, oom;
+} args;
+
+static void
+arg(args *A, const char *s)
 {
-  posix_spawn_file_actions_t fa;
-  if (posix_spawn_file_actions_init(&fa) != 0)
+  if (A->n + 2 > A->cap) {
+    int nc = A->cap ? 2 * A->cap : 32;
+    char **na = realloc(A->a, (size_t)nc * sizeof *na);
+    if (!na) {
+      A->oom = 1;
+      return;
+    }
+    A->a = na;
+    A->cap = nc;
+  }
+  A->a[A->n++] = (char *)s;
+  A->a[A->n] = NULL;
+}
+
+static void
+args_free(args *A)
+{
+  free(A->a);
+  memset(A, 0, sizeof *A);
+}
+
+/* ---- signals --------------------------------------------------------------
+ * SIGINT, SIGTERM and SIGHUP (those not ignored at the start: nohup) are
+ * held -- blocked in this process, not in the children -- from the
+ * moment the temporary directory exists until it has replaced DIR.  A
+ * child runs with the signals as they were, so that it is stopped by them
+ * and removes its own temporary files (granum.c's handler); run() waits
+ * for the child and for these signals at once (sigtimedwait), hands a
+ * signal on to the child, removes the temporary directory and then lets
+ * the signal go: granum.c's handler (gn_tempfiles_unlink, then the
+ * default action) ends the process, so the shell sees 128 + N.  A signal
+ * that comes while no child runs waits for the next run() or for the
+ * check before DIR is replaced.  The directory is removed outside any
+ * signal handler: nftw and remove are not async-signal-safe. */
+static sigset_t stop_sigs;  /* the signals that stop the report */
+static sigset_t wait_sigs;  /* those and SIGCHLD */
+static sigset_t saved_mask; /* the mask before signals_hold */
+static int sigs_held;
+
+static void rm_tree(const char *dir);
+
+static void
+signals_hold(void)
+{
+  static const int sigs[] = { SIGINT, SIGTERM, SIGHUP };
+  sigemptyset(&stop_sigs);
+  for (size_t k = 0; k < sizeof sigs / sizeof *sigs; k++) {
+    struct sigaction old;
+    if (sigaction(sigs[k], NULL, &old) == 0 && old.sa_handler != SIG_IGN)
+      sigaddset(&stop_sigs, sigs[k]);
+  }
+  wait_sigs = stop_sigs;
+  sigaddset(&wait_sigs, SIGCHLD);
+  sigs_held = sigprocmask(SIG_BLOCK, &wait_sigs, &saved_mask) == 0;
+}
+
+static void
+signals_release(void)
+{
+  if (sigs_held)
+    sigprocmask(SIG_SETMASK, &saved_mask, NULL);
+  sigs_held = 0;
+}
+
+/* Stop on signal sig: the temporary directory removed, then the signal
+ * delivered (it ends the process). */
+static void
+stop_on(const report *R, int sig)
+{
+  if (R->tmp[0])
+    rm_tree(R->tmp);
+  raise(sig); /* pending while held */
+  signals_release();
+  _exit(128 + sig); /* not reached: the signal's action ends the process */
+}
+
+/* Stop if one of the signals came (called between the steps). */
+static void
+stop_if_signalled(const report *R)
+{
+  if (!sigs_held)
+    return;
+  struct timespec now = { 0, 0 };
+  int sig = sigtimedwait(&stop_sigs, NULL, &now);
+  if (sig > 0)
+    stop_on(R, sig);
+}
+
+/* Run A (A->a[0] = the program, found in PATH unless it holds a '/') with
+ * stdout to /dev/null (or to `out` when given, relative to the report
+ * directory) and stderr appended to the report's log; returns the exit
+ * status, or -1 when the program could not be started.  A is freed. */
+static int
+run(const report *R, const char *out, args *A)
+{
+  if (A->oom || !A->a) {
+    args_free(A);
     return -1;
+  }
+  char *const *argv = A->a;
+  posix_spawn_file_actions_t fa;
+  if (posix_spawn_file_actions_init(&fa) != 0) {
+    args_free(A);
+    return -1;
+  }
+  posix_spawnattr_t at;
+  if (posix_spawnattr_init(&at) != 0) {
+    posix_spawn_file_actions_destroy(&fa);
+    args_free(A);
+    return -1;
+  }
+  if (sigs_held) {
+    posix_spawnattr_setsigmask(&at, &saved_mask);
+    posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGMASK);
+  }
   char outpath[PATH_MAX];
   if (out)
     in_dir(R, outpath, sizeof outpath, out);
@@ -309,38 +465,45 @@ run(const report *R, const char *out, char *const argv[])
   }
   pid_t pid;
   int rc = strchr(argv[0], '/')
-               ? posix_spawn(&pid, argv[0], &fa, NULL, argv, environ)
-               : posix_spawnp(&pid, argv[0], &fa, NULL, argv, environ);
+               ? posix_spawn(&pid, argv[0], &fa, &at, argv, environ)
+               : posix_spawnp(&pid, argv[0], &fa, &at, argv, environ);
   posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&at);
+  args_free(A);
   if (rc != 0)
     return -1;
-  int ws;
-  while (waitpid(pid, &ws, 0) < 0)
-    if (errno != EINTR)
+  int ws = 0;
+  for (;;) {
+    pid_t w = waitpid(pid, &ws, sigs_held ? WNOHANG : 0);
+    if (w == pid)
+      break;
+    if (w < 0 && errno != EINTR)
       return -1;
+    if (!sigs_held)
+      continue;
+    /* SIGCHLD wakes this at once; the second is a safety net */
+    struct timespec tick = { 1, 0 };
+    int sig = sigtimedwait(&wait_sigs, NULL, &tick);
+    if (sig > 0 && sig != SIGCHLD) {
+      kill(pid, sig);
+      while (waitpid(pid, &ws, 0) < 0 && errno == EINTR)
+        ;
+      stop_on(R, sig);
+    }
+  }
+  /* a signal to the whole process group (a terminal's ^C) ended the
+   * child and is pending here too */
+  stop_if_signalled(R);
   if (WIFEXITED(ws))
     return WEXITSTATUS(ws) == 127 ? -1 : WEXITSTATUS(ws);
   return 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
-}
-
-/* A growable argv. */
-typedef struct {
-  char *a[64];
-  int n;
-} args;
-
-static void
-arg(args *A, const char *s)
-{
-  if (A->n < 63)
-    A->a[A->n++] = (char *)s;
-  A->a[A->n] = NULL;
 }
 
 static void
 args_granum(const report *R, args *A, const char *cmd)
 {
   A->n = 0;
+  A->oom = 0;
   arg(A, R->self);
   arg(A, cmd);
 }
@@ -387,7 +550,8 @@ static void
 args_input(const report *R, args *A)
 {
   arg_opt(A, "-F", R->in_format);
-  arg_opt(A, "--contacts", R->contacts);
+  for (int i = 0; i < R->ncontacts; i++)
+    arg_opt(A, "--contacts", R->contacts[i]);
   arg_opt(A, "--map", R->map);
   arg_opt(A, "--preset", R->preset);
   if (R->dedup)
@@ -405,10 +569,10 @@ args_files(const report *R, args *A)
 static int
 has_command(const report *R, const char *cmd)
 {
-  args A;
+  args A = { 0 };
   args_granum(R, &A, cmd);
   arg(&A, "--help");
-  return run(R, NULL, A.a) == 0;
+  return run(R, NULL, &A) == 0;
 }
 
 /* The path of this program, so that the children are the same granum. */
@@ -639,10 +803,10 @@ chart_end(report *R, chart *ch)
     return -1;
   char gp[96];
   snprintf(gp, sizeof gp, "%s.gp", ch->name);
-  args A = { .n = 0 };
+  args A = { 0 };
   arg(&A, "gnuplot");
   arg(&A, gp);
-  if (run(R, NULL, A.a) != 0)
+  if (run(R, NULL, &A) != 0)
     return -1;
   char path[PATH_MAX], f[96];
   struct stat st;
@@ -745,10 +909,10 @@ section_read(report *R, const table *st, const table *poly, int poly_ok)
     put_text(R, buf);
     fputs(R->format == FMT_HTML ? "</li>\n" : "\n", R->page);
   }
-  if (R->contacts) {
+  for (int i = 0; i < R->ncontacts; i++) {
     fputs(R->format == FMT_HTML ? "<li>" : "- ", R->page);
     put_text(R, "contacts ");
-    put_text(R, R->user_contacts);
+    put_text(R, R->user_contacts[i]);
     fputs(R->format == FMT_HTML ? "</li>\n" : "\n", R->page);
   }
   if (R->format == FMT_HTML)
@@ -1015,10 +1179,10 @@ section_theory(report *R, const table *st, double w)
   snprintf(range, sizeof range, "%.4f:%.4f:%.4f", lo, hi, (hi - lo) / 200);
   char pset[64];
   snprintf(pset, sizeof pset, "kumar2014:%s", mode);
-  args A;
+  args A = { 0 };
   args_cmd(R, &A, "jam", "-q", "state", "-p", pset, "--interp", "--w", wbuf,
            "--nu", range, "-o", "theory.tsv", END);
-  int rc = run(R, NULL, A.a);
+  int rc = run(R, NULL, &A);
   table th = { 0 };
   char path[PATH_MAX];
   in_dir(R, path, sizeof path, "theory.tsv");
@@ -1073,7 +1237,7 @@ section_theory(report *R, const table *st, double w)
            "--nu", nubuf, "-o", "theory-at-nu.tsv", END);
   table at = { 0 };
   in_dir(R, path, sizeof path, "theory-at-nu.tsv");
-  if (run(R, NULL, A.a) == 0 && table_load(path, &at) == 0 && at.nrows == 1) {
+  if (run(R, NULL, &A) == 0 && table_load(path, &at) == 0 && at.nrows == 1) {
     char title[128];
     snprintf(title, sizeof title,
              "The densest snapshot (row %zu of state.tsv, nu = %s) against "
@@ -1106,7 +1270,7 @@ section_theory(report *R, const table *st, double w)
   table nuc = { 0 };
   in_dir(R, path, sizeof path, "nuc.tsv");
   int nuc_ok
-      = run(R, NULL, A.a) == 0 && table_load(path, &nuc) == 0 && nuc.nrows == 1;
+      = run(R, NULL, &A) == 0 && table_load(path, &nuc) == 0 && nuc.nrows == 1;
   size_t njam = write_jammed(R, st, "jammed.tsv");
   table fit = { 0 };
   int fit_ok = 0;
@@ -1119,7 +1283,7 @@ section_theory(report *R, const table *st, double w)
              END);
     arg_opt(&A, "--fix", attempt == 1 ? "gamma_p=0" : NULL);
     args_add(&A, "--params-table", "-o", "fit-pstar.tsv", "jammed.tsv", END);
-    fit_rc = run(R, NULL, A.a);
+    fit_rc = run(R, NULL, &A);
     in_dir(R, path, sizeof path, "fit-pstar.tsv");
     table_free(&fit);
     fit_ok = fit_rc == 0 && table_load(path, &fit) == 0 && fit.nrows == 1
@@ -1174,13 +1338,13 @@ section_polar(report *R, int have_polar)
     return;
   }
   /* the descriptors of every snapshot by the moment estimate */
-  args A;
+  args A = { 0 };
   args_cmd(R, &A, "polar", "fit", END);
   args_input(R, &A);
   arg_opt(&A, "--axis", R->axis);
   args_add(&A, "-o", "polar-fit.tsv", END);
   args_files(R, &A);
-  int rc = run(R, NULL, A.a);
+  int rc = run(R, NULL, &A);
   table pf = { 0 };
   char path[PATH_MAX];
   in_dir(R, path, sizeof path, "polar-fit.tsv");
@@ -1232,8 +1396,7 @@ section_polar(report *R, int have_polar)
   args_files(R, &A);
   table rose = { 0 };
   in_dir(R, path, sizeof path, "polar-rose.tsv");
-  if (run(R, NULL, A.a) == 0 && table_load(path, &rose) == 0
-      && rose.nrows > 0) {
+  if (run(R, NULL, &A) == 0 && table_load(path, &rose) == 0 && rose.nrows > 0) {
     chart ch = { 0 };
     if (chart_begin(R, &ch, "rose",
                     "theta: angle of the contact normal to the axis (degrees)",
@@ -1293,8 +1456,7 @@ section_polar(report *R, int have_polar)
                "stiffness.tsv", END);
       table sf = { 0 };
       in_dir(R, path, sizeof path, "stiffness.tsv");
-      if (run(R, NULL, A.a) == 0 && table_load(path, &sf) == 0
-          && sf.nrows > 0) {
+      if (run(R, NULL, &A) == 0 && table_load(path, &sf) == 0 && sf.nrows > 0) {
         para(R,
              "The transversely isotropic stiffness that the density of "
              "row %zu predicts (granum moduli stiffness --legendre, "
@@ -1323,6 +1485,46 @@ section_polar(report *R, int have_polar)
   table_free(&pf);
 }
 
+/* The axes of granum polar pdf's three cones, from its provenance line
+ * "# cones |n.a_k| > chi = ... about x (1), y (2), z (3)" or "... about
+ * a_1 = X,Y,Z (--axis), a_2 = ..., a_3 = ...": "x", "y", "z" or
+ * "a_1 = X,Y,Z (the axis)", "a_2 = ...", "a_3 = ..." (else "a_1" ...). */
+static void
+cones_of(const char *path, char cone[3][96])
+{
+  for (int k = 0; k < 3; k++)
+    snprintf(cone[k], sizeof cone[k], "a_%d", k + 1);
+  FILE *fp = fopen(path, "r");
+  if (!fp)
+    return;
+  char line[1024];
+  while (fgets(line, sizeof line, fp) && line[0] == '#') {
+    if (strncmp(line, "# cones ", 8) != 0)
+      continue;
+    line[strcspn(line, "\n")] = '\0';
+    if (strstr(line, "about x (1), y (2), z (3)")) {
+      for (int k = 0; k < 3; k++)
+        snprintf(cone[k], sizeof cone[k], "%c", 'x' + k);
+      break;
+    }
+    for (int k = 0; k < 3; k++) {
+      char key[8];
+      snprintf(key, sizeof key, "a_%d = ", k + 1);
+      const char *p = strstr(line, key);
+      if (!p)
+        continue;
+      p += strlen(key);
+      size_t n = strcspn(p, " ");
+      if (n > 0 && p[n - 1] == ',')
+        n--; /* "a_2 = 1,0,0, a_3 ..." */
+      snprintf(cone[k], sizeof cone[k], "a_%d = %.*s%s", k + 1, (int)n, p,
+               k == 0 && strstr(line, "(--axis)") ? " (the axis)" : "");
+    }
+    break;
+  }
+  fclose(fp);
+}
+
 static void
 section_pdf(report *R, int have_polar)
 {
@@ -1335,12 +1537,13 @@ section_pdf(report *R, int have_polar)
     missing(R, "this granum has no polar command");
     return;
   }
-  args A;
+  args A = { 0 };
   args_cmd(R, &A, "polar", "pdf", END);
   args_input(R, &A);
+  arg_opt(&A, "--axis", R->axis);
   args_add(&A, "-o", "pdf.tsv", END);
   args_files(R, &A);
-  int rc = run(R, NULL, A.a);
+  int rc = run(R, NULL, &A);
   table t = { 0 };
   char path[PATH_MAX];
   in_dir(R, path, sizeof path, "pdf.tsv");
@@ -1349,6 +1552,9 @@ section_pdf(report *R, int have_polar)
     table_free(&t);
     return;
   }
+  /* the cones' axes, as the table's provenance line names them */
+  char cone[3][96];
+  cones_of(path, cone);
   chart ch = { 0 };
   if (chart_begin(R, &ch, "pdf", "f_n/<f_n> (all contacts)", "PDF") == 0) {
     size_t last = count_blocks(&t) - 1;
@@ -1361,24 +1567,282 @@ section_pdf(report *R, int have_polar)
             "plot 'pdf.tsv' index %zu using %ld:%ld with linespoints pt 7 "
             "ps 0.6 lw 2 title 'all contacts', \\\n"
             "     '' index %zu using %ld:%ld with linespoints pt 4 ps 0.6 "
-            "dt 2 title 'cone about x', \\\n"
+            "dt 2 title 'cone about %s', \\\n"
             "     '' index %zu using %ld:%ld with linespoints pt 6 ps 0.6 "
-            "dt 3 title 'cone about y', \\\n"
+            "dt 3 title 'cone about %s', \\\n"
             "     '' index %zu using %ld:%ld with linespoints pt 8 ps 0.6 "
-            "dt 4 title 'cone about z'\n",
+            "dt 4 title 'cone about %s'\n",
             last, fc, table_col(&t, "Pn_all") + 1, last, fc,
-            table_col(&t, "Pn_1") + 1, last, fc, table_col(&t, "Pn_2") + 1,
-            last, fc, table_col(&t, "Pn_3") + 1);
+            table_col(&t, "Pn_1") + 1, cone[0], last, fc,
+            table_col(&t, "Pn_2") + 1, cone[1], last, fc,
+            table_col(&t, "Pn_3") + 1, cone[2]);
     figure(R, &ch, chart_end(R, &ch) == 0,
            "Normalised normal-force PDFs in the last snapshot, for all "
-           "contacts and for the contacts in the cones |n.a| > 0.8 about each "
-           "axis (imole-2014 §IV F; granum-polar(1) pdf). Bins without a "
-           "contact are not drawn (log scale).");
+           "contacts and for the contacts in the cones |n.a| > 0.8 about "
+           "three orthogonal axes: x, y, z, or with --axis the axis a_1 and "
+           "two normal to it (imole-2014 §IV F; granum-polar(1) pdf). Bins "
+           "without a contact are not drawn (log scale).");
   }
   link_table(R, "pdf.tsv",
              "granum polar pdf: normal-force PDFs in cones about the axes and "
              "for all contacts (imole-2014 §IV F), one block per snapshot");
   table_free(&t);
+}
+
+/* The last line of report.log that begins with "granum CMD: " (the
+ * child's error), or "" */
+static void
+child_error(const report *R, const char *cmd, char *msg, size_t len)
+{
+  msg[0] = '\0';
+  FILE *log = fopen(R->logpath, "r");
+  if (!log)
+    return;
+  char line[1024], head[64];
+  int nh = snprintf(head, sizeof head, "granum %s: ", cmd);
+  while (fgets(line, sizeof line, log))
+    if (strncmp(line, head, (size_t)nh) == 0) {
+      line[strcspn(line, "\n")] = '\0';
+      snprintf(msg, len, "%s", line + nh);
+    }
+  fclose(log);
+}
+
+/* ---- coarse-grained profiles ---------------------------------------------
+ * granum cg --profile along one axis of the last snapshot
+ * (granum-report(1), Coarse-grained profiles). */
+
+/* The slabs of the profile: one per kernel width across the box, at least
+ * 4 and at most 50. */
+enum { CG_MIN_SLABS = 4, CG_MAX_SLABS = 50 };
+
+/* cg-summary.tsv: the mean, smallest and largest value over the slabs of
+ * each of cols in the profile table, and the spread (max - min)/|mean|.
+ * 0 on success. */
+static int
+write_cg_summary(const report *R, const table *cg, const char *const *cols)
+{
+  char path[PATH_MAX];
+  in_dir(R, path, sizeof path, "cg-summary.tsv");
+  FILE *fp = fopen(path, "w");
+  if (!fp)
+    return -1;
+  fprintf(fp,
+          "# granum report: over the %zu slabs of cg.tsv, each column's "
+          "mean, min, max and spread = (max - min)/|mean| (0 when max = min)\n"
+          "quantity\tmean\tmin\tmax\tspread\n",
+          cg->nrows);
+  for (int k = 0; cols[k]; k++) {
+    double sum = 0, lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < cg->nrows; i++) {
+      double v = table_get(cg, i, cols[k]);
+      sum += v; /* a nan cell makes the mean nan: it is not hidden */
+      lo = fmin(lo, v);
+      hi = fmax(hi, v);
+    }
+    double mean = cg->nrows ? sum / (double)cg->nrows : NAN;
+    /* a profile that is exactly flat (C = 0 without contacts) has spread
+     * 0, not 0/0 */
+    fprintf(fp, "%s\t%.17g\t%.17g\t%.17g\t%.17g\n", cols[k], mean, lo, hi,
+            hi == lo ? 0 : (hi - lo) / fabs(mean));
+  }
+  return fclose(fp) == 0 ? 0 : -1;
+}
+
+static void
+section_cg(report *R, const table *st, const gn_box *box)
+{
+  heading(R, "cg", "Coarse-grained profiles");
+  if (R->from_state) {
+    missing(R, "the profiles need the particles and contacts of a dump, not "
+               "a state table");
+    return;
+  }
+  if (!has_command(R, "cg")) {
+    missing(R, "this granum has no cg command");
+    return;
+  }
+  if (!box) {
+    missing(R, "the box of the first snapshot could not be read");
+    return;
+  }
+  /* the axis: --axis, else the first one without periodicity (a wall or
+   * a free surface: where gravity points in a deposit or a chute), else z */
+  int ax = 2,
+      periodic = box->periodic[0] && box->periodic[1] && box->periodic[2];
+  const char *why;
+  if (R->axis && strlen(R->axis) == 1) {
+    ax = R->axis[0] - 'x';
+    why = "--axis";
+  } else if (R->axis) {
+    double a[3] = { 0, 0, 1 };
+    cli_parse_axis(R->axis, a);
+    ax = fabs(a[0]) >= fabs(a[1]) && fabs(a[0]) >= fabs(a[2]) ? 0
+         : fabs(a[1]) >= fabs(a[2])                           ? 1
+                                                              : 2;
+    why = "the coordinate axis nearest --axis: granum cg profiles along x, y "
+          "or z";
+  } else if (!periodic) {
+    ax = !box->periodic[0] ? 0 : !box->periodic[1] ? 1 : 2;
+    why = "the first axis along which the box is not periodic: a wall or a "
+          "free surface";
+  } else {
+    why = "the box is periodic along every axis: z, the reference axis of "
+          "the other sections";
+  }
+  char axc = (char)('x' + ax);
+  size_t last = st->nrows - 1;
+  double wv;
+  char wbuf[32];
+  if (R->cg_width) {
+    wv = strtod(R->cg_width, NULL);
+    snprintf(wbuf, sizeof wbuf, "%s", R->cg_width);
+  } else {
+    wv = table_get(st, last, "rmean");
+    cli_format_double(wbuf, sizeof wbuf, wv);
+  }
+  static const char *const lcol[] = { "Lx", "Ly", "Lz" };
+  double len = table_get(st, last, lcol[ax]);
+  if (!(wv > 0) || !(len > 0)) {
+    missing(R,
+            "the last snapshot has no mean radius rmean or no box length "
+            "%s in state.tsv: give --cg-width",
+            lcol[ax]);
+    return;
+  }
+  double ns = floor(len / wv);
+  int nslab = ns < CG_MIN_SLABS   ? CG_MIN_SLABS
+              : ns > CG_MAX_SLABS ? CG_MAX_SLABS
+                                  : (int)ns;
+  const char *step = table_str(st, last, "step");
+  char prof[32], avg[96], only[64], saa[8];
+  snprintf(prof, sizeof prof, "%c:%d", axc, nslab);
+  snprintf(avg, sizeof avg, "%s:%s", step, step);
+  snprintf(saa, sizeof saa, "s%c%c", axc, axc);
+  snprintf(only, sizeof only, "%c,nu,C,p,%s,flags", axc, saa);
+  args A = { 0 };
+  args_cmd(R, &A, "cg", END);
+  args_input(R, &A);
+  args_add(&A, "--width", wbuf, "--profile", prof, "--average", avg, "--only",
+           only, "-o", "cg.tsv", END);
+  args_files(R, &A);
+  int rc = run(R, NULL, &A);
+  table cg = { 0 };
+  char path[PATH_MAX];
+  in_dir(R, path, sizeof path, "cg.tsv");
+  if (rc != 0 || table_load(path, &cg) != 0 || cg.nrows == 0) {
+    char msg[1024];
+    child_error(R, "cg", msg, sizeof msg);
+    missing(R, "granum cg failed (exit %d)%s%s%s", rc,
+            msg[0] ? ": " : "; see report.log", msg,
+            msg[0] && strstr(msg, "wider") ? "; give a smaller --cg-width"
+                                           : "");
+    table_free(&cg);
+    return;
+  }
+  char posname[2] = { axc, '\0' };
+  const char *const scols[] = { "nu", "C", "p", saa, NULL };
+  int sum_ok = write_cg_summary(R, &cg, scols) == 0;
+  table sum = { 0 };
+  in_dir(R, path, sizeof path, "cg-summary.tsv");
+  sum_ok = sum_ok && table_load(path, &sum) == 0 && sum.nrows == 4;
+  para(R,
+       "The fields of the last snapshot (step %s) across the box along %c "
+       "(%s): granum cg on %d slabs across the box (each L%c/%d thick), "
+       "each slab's mean of the "
+       "coarse-grained fields (Goldhirsch 2010; Weinhart et al. 2012) with "
+       "a Gaussian kernel of standard deviation w = %s (%s), cut at 3w. "
+       "Volume fraction nu, coordination C (the mean number of contacts of "
+       "the particles weighing in the slab), pressure p = tr(sigma)/3 and "
+       "the normal stress %s on the slab's faces, in the dump's stress "
+       "units (compression positive).",
+       step, axc, why, nslab, axc, nslab, wbuf,
+       R->cg_width ? "--cg-width"
+                   : "the mean radius <r> = <d>/2 of that snapshot: the "
+                     "narrow end of the plateau of granum-cg(1), Choosing "
+                     "the width",
+       saa);
+  if (periodic)
+    para(R,
+         "The box is periodic along every axis, without walls: in a "
+         "homogeneous packing every profile is flat, and what varies "
+         "across the slabs is the sampling noise of a few particles a "
+         "slab. The spread below, (max - min)/|mean| over the slabs, says "
+         "within how much each profile is flat. With no external force "
+         "the momentum balance makes %s constant along %c (granum-cg(1): "
+         "the fields satisfy it exactly): its spread is the round-off "
+         "and the snapshot's residual accelerations.",
+         saa, axc);
+  else if (!box->periodic[ax])
+    para(R,
+         "Along %c the box is not periodic: in the slabs within 3w of a "
+         "face the kernel's mass beyond the box is lost (flag 8 of "
+         "cg.tsv), so that nu, C and the stress are low there.",
+         axc);
+  if (sum_ok) {
+    static const char *const h[]
+        = { "quantity", "column", "mean", "min", "max", "spread" };
+    numbers_begin(R, h, 6);
+    static const char *const labels[]
+        = { "volume fraction", "coordination number", "pressure",
+            "normal stress" };
+    for (size_t i = 0; i < 4; i++) {
+      row_begin(R, labels[i]);
+      cell_text(R, table_str(&sum, i, "quantity"));
+      cell_num(R, "cg-summary.tsv", &sum, i, "mean");
+      cell_num(R, "cg-summary.tsv", &sum, i, "min");
+      cell_num(R, "cg-summary.tsv", &sum, i, "max");
+      cell_num(R, "cg-summary.tsv", &sum, i, "spread");
+      row_end(R);
+    }
+    numbers_end(R);
+  }
+  char xlabel[96];
+  snprintf(xlabel, sizeof xlabel, "position %c (length units of the dump)",
+           axc);
+  static const char *const c1[] = { "nu", NULL };
+  static const char *const t1[] = { "volume fraction nu (granum cg)", NULL };
+  chart_table(R, &cg, "cg.tsv", posname, xlabel, "profile-nu",
+              "volume fraction", c1, t1,
+              "Volume fraction across the box, the slabs' means "
+              "(granum-cg(1): nu).");
+  static const char *const c2[] = { "C", NULL };
+  static const char *const t2[] = { "coordination number C (granum cg)", NULL };
+  chart_table(R, &cg, "cg.tsv", posname, xlabel, "profile-c",
+              "coordination number", c2, t2,
+              "Coordination number across the box (granum-cg(1): C).");
+  const char *const c3[] = { "p", saa, NULL };
+  char t3b[64];
+  snprintf(t3b, sizeof t3b, "normal stress %s", saa);
+  const char *const t3[] = { "pressure p = tr(sigma)/3", t3b, NULL };
+  chart_table(
+      R, &cg, "cg.tsv", posname, xlabel, "profile-stress",
+      "stress (stress units of the dump)", c3, t3,
+      "Pressure and the normal stress on the slabs' faces across the "
+      "box (granum-cg(1): p and the diagonal stress component along the "
+      "axis; Imole 2014 Eq. 13).");
+  {
+    const char *const h[] = { posname, "nu", "C", "p", saa, "flags" };
+    numbers_begin(R, h, 6);
+    for (size_t i = 0; i < cg.nrows; i++) {
+      if (R->format == FMT_HTML)
+        fputs("<tr>", R->page);
+      else
+        fputs("|", R->page);
+      for (int k = 0; k < 6; k++)
+        cell_num(R, "cg.tsv", &cg, i, h[k]);
+      row_end(R);
+    }
+    numbers_end(R);
+  }
+  link_table(R, "cg.tsv",
+             "granum cg, the profile of the last snapshot, one row per slab "
+             "(its command is its second line and in report.log)");
+  if (sum_ok)
+    link_table(R, "cg-summary.tsv",
+               "the mean, min, max and spread of each profile over the slabs");
+  table_free(&sum);
+  table_free(&cg);
 }
 
 /* ---- the model ------------------------------------------------------------
@@ -1431,24 +1895,6 @@ write_model_path(const report *R, const table *st, size_t first,
   return fclose(fp) == 0 ? 0 : -1;
 }
 
-/* The last line of report.log that begins with "granum model:" (the
- * child's error), or "" */
-static void
-model_error(const report *R, char *msg, size_t len)
-{
-  msg[0] = '\0';
-  FILE *log = fopen(R->logpath, "r");
-  if (!log)
-    return;
-  char line[1024];
-  while (fgets(line, sizeof line, log))
-    if (strncmp(line, "granum model: ", 14) == 0) {
-      line[strcspn(line, "\n")] = '\0';
-      snprintf(msg, len, "%s", line + 14);
-    }
-  fclose(log);
-}
-
 static void
 section_model(report *R, const table *st, double w)
 {
@@ -1497,11 +1943,11 @@ section_model(report *R, const table *st, double w)
   snprintf(pset, sizeof pset, "%s",
            strcmp(R->theory, "none") ? R->theory : "kumar2014:dev");
   cli_format_double(wbuf, sizeof wbuf, w);
-  args A;
+  args A = { 0 };
   args_cmd(R, &A, "model", "--compare", "model-path.tsv", "--skip-unjammed",
            "--w", wbuf, "--state-params", pset, "--interp", "--deviation",
            "model-deviation.tsv", "-o", "model.tsv", END);
-  int rc = run(R, NULL, A.a);
+  int rc = run(R, NULL, &A);
   table m = { 0 }, d = { 0 };
   char path[PATH_MAX], path2[PATH_MAX];
   in_dir(R, path, sizeof path, "model.tsv");
@@ -1509,7 +1955,7 @@ section_model(report *R, const table *st, double w)
   if (rc != 0 || table_load(path, &m) != 0 || m.nrows < 2
       || table_load(path2, &d) != 0 || d.nrows != 1) {
     char msg[1024];
-    model_error(R, msg, sizeof msg);
+    child_error(R, "model", msg, sizeof msg);
     missing(R,
             "granum model --compare failed on the %zu snapshots from step "
             "%s (exit %d)%s%s",
@@ -1735,18 +2181,23 @@ static const char usage_text[]
       "                         only when the new report is complete\n"
       "      --section LIST     sections to make: "
       "read,state,theory,polar,pdf,\n"
-      "                         model or all [all]\n"
+      "                         cg,model or all [all]\n"
       "      --theory SET       kumar2014:iso|uni|dev or none [kumar2014:iso]\n"
       "      --w W              width r_max/r_min for the theory [from the\n"
       "                         radii of the first snapshot]\n"
       "      --mu X             friction coefficient (granum state --mu)\n"
       "      --k X              normal stiffness for the non-dimensional\n"
       "                         pressure (granum state --k) [none]\n"
-      "      --axis A           reference axis x, y, z or a,b,c [z]\n"
+      "      --axis A           reference axis x, y, z or a,b,c [z]; the\n"
+      "                         profiles' axis [the box's first non-periodic\n"
+      "                         axis, else z]\n"
+      "      --cg-width W       the profiles' Gaussian width [<r> of the last\n"
+      "                         snapshot]\n"
       "      --title TEXT       the page's title [granum report]\n"
       "      --format html|md   the page: HTML with inline SVG, or Markdown\n"
       "                         with PNG images [html]\n"
-      "      --progress         say each step on stderr\n"
+      "      --progress         a progress line on stderr: the stage and the\n"
+      "                         fraction done [when a terminal]\n"
       "  -h, --help             print this help and exit\n"
       "  -V, --version          print the version and exit\n"
       "\n"
@@ -1760,6 +2211,7 @@ enum {
   OPT_MU,
   OPT_K,
   OPT_AXIS,
+  OPT_CG_WIDTH,
   OPT_TITLE,
   OPT_FORMAT,
   OPT_PROGRESS
@@ -1808,15 +2260,91 @@ absolute(const char *path)
   return p;
 }
 
+/* The state tables of --from-state, their rows in turn (the first's '#'
+ * lines and column names), into memory: read before the temporary
+ * directory exists, so that a slow pipe can be interrupted as any
+ * command.  0 on success. */
+static int
+read_state_tables(report *R, char **buf, size_t *len)
+{
+  size_t cap = 0;
+  *buf = NULL;
+  *len = 0;
+  for (int i = 0; i < R->nfiles; i++) {
+    /* plain or gzip'ed, a file or stdin ("-"), as every table reader */
+    int fd = strcmp(R->files[i], "-") ? -1 : dup(0);
+    gzFile in = strcmp(R->files[i], "-") ? gzopen(R->files[i], "rb")
+                : fd >= 0                ? gzdopen(fd, "rb")
+                                         : NULL;
+    if (!in) {
+      cli_error(&R->c, "%s: %s", R->files[i], strerror(errno));
+      if (fd >= 0)
+        close(fd);
+      return -1;
+    }
+    char line[65536];
+    int names_seen = 0;
+    while (gzgets(in, line, sizeof line)) {
+      /* the '#' lines and the names of the first table only */
+      if (line[0] == '#') {
+        if (i > 0)
+          continue;
+      } else if (!names_seen) {
+        names_seen = 1;
+        if (i > 0)
+          continue;
+      }
+      size_t n = strlen(line);
+      if (*len + n + 1 > cap) {
+        size_t nc = cap ? 2 * cap : 65536;
+        while (nc < *len + n + 1)
+          nc *= 2;
+        char *nb = realloc(*buf, nc);
+        if (!nb) {
+          gzclose(in);
+          cli_error(&R->c, "%s: out of memory", R->files[i]);
+          return -1;
+        }
+        *buf = nb;
+        cap = nc;
+      }
+      memcpy(*buf + *len, line, n + 1);
+      *len += n;
+    }
+    int zerr;
+    gzerror(in, &zerr);
+    gzclose(in);
+    if (zerr != Z_OK && zerr != Z_STREAM_END) {
+      cli_error(&R->c, "%s: read error (a damaged gzip file?)", R->files[i]);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+/* The first snapshot's box (for the profile's axis): stop after one. */
+static int
+box_of_first(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
+             gn_errctx *e)
+{
+  (void)pos;
+  (void)e;
+  *(gn_box *)user = s->box;
+  return CLI_LOOP_STOP;
+}
+
 int
 main_report(int argc, char **argv)
 {
   report R;
   memset(&R, 0, sizeof R);
   cli_init(&R.c, "report", argc, argv);
+  cli_loop_init(&R.L);
   R.sections = SEC_ALL;
   R.theory = "kumar2014:iso";
   R.format = FMT_HTML;
+  R.progress = CLI_PROGRESS_AUTO;
+  R.t0 = now();
   static const struct option longopts[]
       = { CLI_INPUT_LONGOPTS,
           { "from-state", no_argument, NULL, OPT_FROM_STATE },
@@ -1827,6 +2355,7 @@ main_report(int argc, char **argv)
           { "mu", required_argument, NULL, OPT_MU },
           { "k", required_argument, NULL, OPT_K },
           { "axis", required_argument, NULL, OPT_AXIS },
+          { "cg-width", required_argument, NULL, OPT_CG_WIDTH },
           { "title", required_argument, NULL, OPT_TITLE },
           { "format", required_argument, NULL, OPT_FORMAT },
           { "progress", no_argument, NULL, OPT_PROGRESS },
@@ -1848,18 +2377,19 @@ main_report(int argc, char **argv)
     case 'F':
     case CLI_OPT_INFORMAT:
       R.in_format = optarg;
+      cli_input_option(&R.c, &R.L.in, opt, optarg);
       break;
-    case CLI_OPT_CONTACTS:
-      R.contacts = optarg;
-      break;
+    case CLI_OPT_CONTACTS: /* kept in cli_contacts() in the order given */
     case CLI_OPT_MAP:
-      R.map = optarg;
-      break;
     case CLI_OPT_PRESET:
-      R.preset = optarg;
-      break;
     case CLI_OPT_DEDUP:
-      R.dedup = 1;
+      cli_input_option(&R.c, &R.L.in, opt, optarg);
+      if (opt == CLI_OPT_MAP)
+        R.map = optarg;
+      else if (opt == CLI_OPT_PRESET)
+        R.preset = optarg;
+      else if (opt == CLI_OPT_DEDUP)
+        R.dedup = 1;
       break;
     case OPT_FROM_STATE:
       R.from_state = 1;
@@ -1872,7 +2402,7 @@ main_report(int argc, char **argv)
       if (R.sections < 0)
         cli_usage(&R.c,
                   "--section: '%s' is not a list of read, state, "
-                  "theory, polar, pdf, model or all",
+                  "theory, polar, pdf, cg, model or all",
                   optarg);
       break;
     case OPT_THEORY:
@@ -1905,6 +2435,10 @@ main_report(int argc, char **argv)
       R.axis = optarg;
       break;
     }
+    case OPT_CG_WIDTH:
+      cli_option_double(&R.c, "--cg-width", optarg, CLI_POSITIVE, &x);
+      R.cg_width = optarg;
+      break;
     case OPT_TITLE:
       R.title = optarg;
       break;
@@ -1925,31 +2459,53 @@ main_report(int argc, char **argv)
   }
   R.nfiles = argc - optind;
   R.files = argv + optind;
+  R.ncontacts = cli_contacts(&R.user_contacts);
   if (!R.outdir)
     cli_usage(&R.c, "-o DIR is required (the report is a directory)");
   if (R.nfiles == 0)
     cli_usage(&R.c, "no input: give one or more dumps (or state tables "
                     "with --from-state)");
   if (R.from_state
-      && (R.contacts || R.map || R.preset || R.in_format || R.dedup))
+      && (R.ncontacts || R.map || R.preset || R.in_format || R.dedup))
     cli_usage(&R.c, "--from-state reads tables: the dump options -F, "
                     "--contacts, --map, --preset, --dedup do not apply");
+  /* the dumps expanded (wildcards) and paired with their contact files,
+   * as every command that reads them does: a series without partners is
+   * the same usage error here */
+  if (!R.from_state && R.nfiles > 0 && !R.c.nerrors)
+    cli_loop_files(&R.c, &R.L, R.nfiles, R.files);
   if (R.c.nerrors)
     return cli_usage_exit(&R.c);
+  if (R.progress == CLI_PROGRESS_AUTO)
+    R.progress = isatty(STDERR_FILENO);
+  /* the stages: state, poly (dumps), then one per section */
+  R.nstages = 1 + !R.from_state;
+  for (int i = 0; section_names[i].name; i++)
+    R.nstages += (R.sections & section_names[i].bit) != 0;
 
   find_self(&R, argv[0]);
-  /* the directory being written: a sibling of DIR */
+  char *stbuf = NULL;
+  size_t stlen = 0;
+  if (R.from_state && read_state_tables(&R, &stbuf, &stlen) != 0) {
+    free(stbuf);
+    return CLI_EXIT_INPUT;
+  }
+  /* the directory being written: a sibling of DIR; from here on a
+   * signal removes it (signals_hold) */
+  signals_hold();
   snprintf(R.tmp, sizeof R.tmp, "%s.tmp.XXXXXX", R.outdir);
   if (!mkdtemp(R.tmp)) {
     cli_error(&R.c, "%s: cannot make a directory beside it: %s", R.outdir,
               strerror(errno));
+    signals_release();
+    free(stbuf);
     return CLI_EXIT_INPUT;
   }
   /* the children get absolute input paths (they run in the directory) */
-  char **abs = calloc((size_t)R.nfiles, sizeof *abs);
-  char *abs_contacts = NULL;
+  char **abs = calloc((size_t)R.nfiles + 1, sizeof *abs);
+  char **abs_contacts = calloc((size_t)R.ncontacts + 1, sizeof *abs_contacts);
   int status = CLI_EXIT_INPUT;
-  if (!abs)
+  if (!abs || !abs_contacts)
     goto done;
   for (int i = 0; i < R.nfiles; i++) {
     abs[i] = R.files[i][0] == '/' || strcmp(R.files[i], "-") == 0
@@ -1960,25 +2516,34 @@ main_report(int argc, char **argv)
       goto done;
     }
   }
-  if (R.contacts) {
-    abs_contacts = absolute(R.contacts);
-    if (!abs_contacts) {
-      cli_error(&R.c, "%s: %s", R.contacts, strerror(errno));
+  for (int i = 0; i < R.ncontacts; i++) {
+    abs_contacts[i] = absolute(R.user_contacts[i]);
+    if (!abs_contacts[i]) {
+      cli_error(&R.c, "%s: %s", R.user_contacts[i], strerror(errno));
+      goto done;
+    }
+  }
+  if (!R.from_state) {
+    /* the first particle file and its partner, for poly --dump */
+    const char *f0 = R.L.nfiles ? R.L.files[0] : "-";
+    const char *c0 = R.L.contacts ? R.L.contacts[0] : R.L.in.path2;
+    R.first_dump = strcmp(f0, "-") ? absolute(f0) : strdup(f0);
+    R.first_contacts = c0 ? absolute(c0) : NULL;
+    if (!R.first_dump || (c0 && !R.first_contacts)) {
+      cli_error(&R.c, "%s: %s", R.first_dump ? c0 : f0, strerror(errno));
       goto done;
     }
   }
   char **user_files = R.files;
   R.user_files = user_files;
-  const char *user_contacts = R.contacts;
-  R.user_contacts = user_contacts;
   R.files = abs;
   R.contacts = abs_contacts;
   in_dir(&R, R.logpath, sizeof R.logpath, "report.log");
   {
-    args A = { .n = 0 };
+    args A = { 0 };
     arg(&A, "gnuplot");
     arg(&A, "--version");
-    R.have_gnuplot = run(&R, NULL, A.a) == 0;
+    R.have_gnuplot = run(&R, NULL, &A) == 0;
   }
 
   /* 1. the state of every snapshot */
@@ -1987,52 +2552,17 @@ main_report(int argc, char **argv)
   char path[PATH_MAX];
   in_dir(&R, path, sizeof path, "state.tsv");
   if (R.from_state) {
-    /* the first table is the state (several: their rows in turn) */
     FILE *out = fopen(path, "w");
-    int ok = out != NULL;
-    for (int i = 0; ok && i < R.nfiles; i++) {
-      /* plain or gzip'ed, a file or stdin ("-"), as every table reader */
-      int fd = strcmp(R.files[i], "-") ? -1 : dup(0);
-      gzFile in = strcmp(R.files[i], "-") ? gzopen(R.files[i], "rb")
-                  : fd >= 0               ? gzdopen(fd, "rb")
-                                          : NULL;
-      if (!in) {
-        cli_error(&R.c, "%s: %s", user_files[i], strerror(errno));
-        if (fd >= 0)
-          close(fd);
-        ok = 0;
-        break;
-      }
-      char line[65536];
-      int names_seen = 0;
-      while (gzgets(in, line, sizeof line)) {
-        if (line[0] == '#') {
-          if (i == 0)
-            fputs(line, out);
-          continue;
-        }
-        if (!names_seen) {
-          names_seen = 1;
-          if (i > 0)
-            continue;
-        }
-        fputs(line, out);
-      }
-      int zerr;
-      gzerror(in, &zerr);
-      gzclose(in);
-      if (zerr != Z_OK && zerr != Z_STREAM_END) {
-        cli_error(&R.c, "%s: read error (a damaged gzip file?)", user_files[i]);
-        ok = 0;
-        break;
-      }
-    }
+    int ok = out && fwrite(stbuf, 1, stlen, out) == stlen;
     if (out && fclose(out) != 0)
       ok = 0;
-    if (!ok)
+    if (!ok) {
+      progress_end(&R, 0);
+      cli_error(&R.c, "%s: %s", path, strerror(errno));
       goto done;
+    }
   } else {
-    args A;
+    args A = { 0 };
     args_granum(&R, &A, "state");
     args_input(&R, &A);
     arg_opt(&A, "--mu", R.mu);
@@ -2040,9 +2570,10 @@ main_report(int argc, char **argv)
     arg_opt(&A, "--axis", R.axis);
     args_add(&A, "-o", "state.tsv", END);
     args_files(&R, &A);
-    int rc = run(&R, NULL, A.a);
+    int rc = run(&R, NULL, &A);
     if (rc != 0) {
       /* the input is bad: say what granum state said */
+      progress_end(&R, 0);
       cli_error(&R.c,
                 "granum state failed on the input (exit %d); its "
                 "message:",
@@ -2062,11 +2593,13 @@ main_report(int argc, char **argv)
     }
   }
   if (table_load(path, &st) != 0 || st.nrows == 0) {
+    progress_end(&R, 0);
     cli_error(&R.c, "%s: no snapshot could be read", user_files[0]);
     table_free(&st);
     goto done;
   }
   if (table_col(&st, "step") < 0 || table_col(&st, "nu") < 0) {
+    progress_end(&R, 0);
     cli_error(&R.c, "%s: not a granum state table (no step or nu column)",
               user_files[0]);
     table_free(&st);
@@ -2077,12 +2610,17 @@ main_report(int argc, char **argv)
   int poly_ok = 0;
   if (!R.from_state) {
     progress(&R, "poly");
-    args A;
-    args_cmd(&R, &A, "poly", "--dump", R.files[0], END);
-    args_input(&R, &A);
+    args A = { 0 };
+    args_cmd(&R, &A, "poly", "--dump", R.first_dump, END);
+    arg_opt(&A, "-F", R.in_format);
+    arg_opt(&A, "--contacts", R.first_contacts);
+    arg_opt(&A, "--map", R.map);
+    arg_opt(&A, "--preset", R.preset);
+    if (R.dedup)
+      arg(&A, "--dedup");
     args_add(&A, "-o", "poly.tsv", END);
     in_dir(&R, path, sizeof path, "poly.tsv");
-    poly_ok = run(&R, NULL, A.a) == 0 && table_load(path, &poly) == 0
+    poly_ok = run(&R, NULL, &A) == 0 && table_load(path, &poly) == 0
               && poly.nrows > 0;
   }
   double w = isfinite(wval) || R.w_opt ? wval
@@ -2094,6 +2632,7 @@ main_report(int argc, char **argv)
          R.format == FMT_HTML ? "index.html" : "index.md");
   R.page = fopen(path, "w");
   if (!R.page) {
+    progress_end(&R, 0);
     cli_error(&R.c, "%s: %s", path, strerror(errno));
     table_free(&st);
     table_free(&poly);
@@ -2139,6 +2678,16 @@ main_report(int argc, char **argv)
       section_pdf(&R, have_polar);
     }
   }
+  if (R.sections & SEC_CG) {
+    progress(&R, "section cg");
+    gn_box box;
+    int box_ok = 0;
+    if (!R.from_state) {
+      R.L.progress = 0;
+      box_ok = cli_loop_run(&R.c, &R.L, box_of_first, &box) == CLI_EXIT_OK;
+    }
+    section_cg(&R, &st, box_ok ? &box : NULL);
+  }
   if (R.sections & SEC_MODEL) {
     progress(&R, "section model");
     section_model(&R, &st, w);
@@ -2148,24 +2697,37 @@ main_report(int argc, char **argv)
   table_free(&poly);
   if (ferror(R.page) | (fclose(R.page) != 0)) {
     R.page = NULL;
+    progress_end(&R, 0);
     cli_error(&R.c, "%s: write error", path);
     goto done;
   }
   R.page = NULL;
-  if (commit_dir(&R) != 0)
+  stop_if_signalled(&R);
+  if (commit_dir(&R) != 0) {
+    progress_end(&R, 0);
     goto done;
+  }
   R.tmp[0] = '\0';
+  progress_end(&R, 1);
   printf("%s/%s\n", R.outdir, R.format == FMT_HTML ? "index.html" : "index.md");
   status = fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_INPUT;
   R.files = user_files;
-  R.contacts = user_contacts;
 done:
+  if (R.page)
+    fclose(R.page);
   if (R.tmp[0])
     rm_tree(R.tmp);
+  signals_release();
   if (abs)
     for (int i = 0; i < R.nfiles; i++)
       free(abs[i]);
   free(abs);
+  if (abs_contacts)
+    for (int i = 0; i < R.ncontacts; i++)
+      free(abs_contacts[i]);
   free(abs_contacts);
+  free(R.first_dump);
+  free(R.first_contacts);
+  free(stbuf);
   return status;
 }

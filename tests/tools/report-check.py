@@ -12,6 +12,19 @@ when any check failed:
     that table, column and data row, printed to 6 significant digits
     ('%.6g', or 'nan'), the table read independently here (csv module);
   - no number cell is empty.
+With --table NAME=PATH the cells of table NAME are checked against PATH
+instead (a table made by hand with the same command).
+
+report-check.py --png-ink FILE.png -- "WIDTH HEIGHT INK": the size of a PNG
+(8-bit RGB or RGBA, not interlaced: what chromium writes) and the fraction
+of its pixels that are not white (any channel below 250), decoded here
+(zlib and the five PNG filters), so that a blank page's screenshot, which
+is all white, has INK 0.
+
+report-check.py --netlog FILE.json -- the requests that the page made, from
+chromium's --log-net-log: the URL_REQUEST_START_JOB events whose network
+isolation key is the page's (file://), one URL a line; exits 1 when one of
+them is not a file: URL (a request to the network).
 """
 import csv
 import html.parser
@@ -80,7 +93,78 @@ def fmt(v):
     return "nan" if math.isnan(x) else "%.6g" % x
 
 
+def png_ink(path):
+    import struct
+    import zlib
+    with open(path, "rb") as f:
+        data = f.read()
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        raise SystemExit("not ok %s: not a PNG" % path)
+    pos, idat, w = 8, b"", 0
+    while pos < len(data):
+        n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            if depth != 8 or colour not in (2, 6) or interlace:
+                raise SystemExit("not ok %s: not 8-bit RGB(A)" % path)
+            bpp = 3 if colour == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw, stride = zlib.decompress(idat), w * bpp
+    prev, ink, i = bytearray(stride), 0, 0
+    for _ in range(h):
+        ftype, line = raw[i], bytearray(raw[i + 1:i + 1 + stride])
+        i += 1 + stride
+        for x in range(stride):
+            a = line[x - bpp] if x >= bpp else 0
+            b = prev[x]
+            c = prev[x - bpp] if x >= bpp else 0
+            if ftype == 1:
+                line[x] = (line[x] + a) & 255
+            elif ftype == 2:
+                line[x] = (line[x] + b) & 255
+            elif ftype == 3:
+                line[x] = (line[x] + (a + b) // 2) & 255
+            elif ftype == 4:
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        for x in range(0, stride, bpp):
+            if min(line[x:x + 3]) < 250:
+                ink += 1
+        prev = line
+    print("%d %d %.6f" % (w, h, ink / float(w * h)))
+    return 0
+
+
+def netlog(path):
+    import json
+    with open(path) as f:
+        d = json.load(f)
+    names = {v: k for k, v in d["constants"]["logEventTypes"].items()}
+    bad = 0
+    for e in d["events"]:
+        p = e.get("params", {})
+        if names.get(e["type"]) != "URL_REQUEST_START_JOB" or "url" not in p:
+            continue
+        if not str(p.get("network_isolation_key", "")).startswith("file://"):
+            continue  # chromium's own (none reach out: --host-resolver-rules)
+        print(p["url"])
+        bad += not p["url"].startswith("file:")
+    return 1 if bad else 0
+
+
 def main():
+    if sys.argv[1] == "--png-ink":
+        return png_ink(sys.argv[2])
+    if sys.argv[1] == "--netlog":
+        return netlog(sys.argv[2])
+    subst = {}
+    while sys.argv[1] == "--table":
+        name, path = sys.argv[2].split("=", 1)
+        subst[name] = path
+        del sys.argv[1:3]
     d = sys.argv[1]
     fails = 0
 
@@ -106,7 +190,7 @@ def main():
     tables, wrong = {}, []
     for tab, col, row, text in p.cells:
         if tab not in tables:
-            tables[tab] = load(os.path.join(d, tab))
+            tables[tab] = load(subst.get(tab, os.path.join(d, tab)))
         names, rows = tables[tab]
         text = text.strip()
         if not text or col not in names or row >= len(rows):

@@ -3,8 +3,10 @@
 # checked by tests/tools/report-check.py (it parses, refers to nothing
 # outside the directory, every chart exists, every number equals its
 # table's cell), the sections that say why they are missing, the
-# replacement of DIR only when complete, and a headless browser's rendering
-# when chromium is installed.
+# replacement of DIR only when complete, the coarse-grained profiles
+# against granum cg run by hand, --axis, repeated --contacts, --progress,
+# signals mid-run, and a headless browser's rendering when chromium is
+# installed.
 . "$top_srcdir/tests/tools/lib.sh"
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
@@ -159,18 +161,183 @@ for args in "run.dump" "-o x" "--section nope run.dump -o x" \
   [ $rc -eq 2 ]; ok $? "usage error: granum report $args"
 done
 
-# a headless browser renders it (when chromium is installed)
-if command -v chromium >/dev/null 2>&1; then
-  timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic \
-    --no-first-run --disable-background-networking --disable-component-update \
-    --disable-sync --user-data-dir="$TMPD/chr" --window-size=1000,1400 \
-    --screenshot="$TMPD/shot.png" "file://$TMPD/rep/index.html" >/dev/null 2>&1
-  [ -s shot.png ]; ok $? "chromium renders the page"
-  # not blank: the PNG of a blank page compresses to a few kB
-  sz=$(wc -c < shot.png)
-  gt "$sz" 20000; ok $? "the screenshot is not blank ($sz bytes)"
+# the coarse-grained profiles (granum-report(1), Coarse-grained profiles):
+# the run's box is periodic along every axis, so the axis is z and the
+# width <r> of the last snapshot; the same granum cg command by hand (its
+# options derived here from state.tsv as the man page says) gives the same
+# table, and the page's numbers are that table's
+run "$GRANUM" report --section cg,pdf run.dump -o cgz
+ok $rc "--section cg,pdf exits 0"
+for f in cg.tsv cg-summary.tsv profile-nu.svg profile-c.svg profile-stress.svg profile-stress.gp; do
+  [ -s "cgz/$f" ]; ok $? "cgz/$f written"
+done
+last=$(grep -c '^[0-9]' cgz/state.tsv)
+wcg=$(value rmean "$last" cgz/state.tsv)
+lz=$(value Lz "$last" cgz/state.tsv)
+scg=$(value step "$last" cgz/state.tsv)
+ncg=$(awk -v l="$lz" -v w="$wcg" 'BEGIN { n = int(l / w); print (n < 4 ? 4 : (n > 50 ? 50 : n)) }')
+"$GRANUM" cg --width "$wcg" --profile "z:$ncg" --average "$scg:$scg" --only z,nu,C,p,szz,flags run.dump -o hand-cg.tsv
+grep -v '^#' cgz/cg.tsv > a.tsv; grep -v '^#' hand-cg.tsv > b.tsv
+[ -s b.tsv ] && cmp -s a.tsv b.tsv; ok $? "cg.tsv = granum cg --width <r> --profile z:$ncg --average $scg:$scg by hand"
+"$PY" "$check" --table cg.tsv="$TMPD/hand-cg.tsv" cgz > check.out; st=$?
+[ $st -eq 0 ] && grep -q 'data-table="cg.tsv" data-col="nu" data-row="0"' cgz/index.html
+ok $? "the page's profile table equals the table made by hand (report-check.py --table)"; diag check.out
+[ "$(grep -c 'data-table="cg.tsv" data-col="nu"' cgz/index.html)" -eq "$ncg" ]
+ok $? "the page shows every slab ($ncg)"
+# cg-summary.tsv: recomputed here from the hand-made table, pairs of
+# (report, awk) for the mean, min, max and spread of nu, C, p, szz
+awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  { for (k = 1; k <= 4; k++) { q = k == 1 ? "nu" : k == 2 ? "C" : k == 3 ? "p" : "szz"; v = $c[q];
+      s[q] += v; if (!(q in lo) || v < lo[q]) lo[q] = v; if (!(q in hi) || v > hi[q]) hi[q] = v } n++ }
+  END { split("nu C p szz", qs, " "); for (k = 1; k <= 4; k++) { q = qs[k];
+      m = s[q] / n; sp = hi[q] == lo[q] ? 0 : (hi[q] - lo[q]) / (m < 0 ? -m : m);
+      printf "%.17g\n%.17g\n%.17g\n%.17g\n", m, lo[q], hi[q], sp } }' hand-cg.tsv > ref-sum
+awk -F'\t' '/^#/ || /^quantity/ { next } { print $2; print $3; print $4; print $5 }' cgz/cg-summary.tsv > got-sum
+paste -d ' ' got-sum ref-sum > pairs
+[ "$(wc -l < pairs)" -eq 16 ] && near_rows 1e-12 0 < pairs
+ok $? "cg-summary.tsv = the mean, min, max and spread of the hand-made profile (awk)"
+# the slabs tile the periodic box: their mean nu is granum state's nu
+# (granum-cg(1), Sampling: the cell means sum to the integral)
+near "$(value mean 1 cgz/cg-summary.tsv)" "$(value nu "$last" cgz/state.tsv)" 1e-12
+ok $? "the mean of the nu profile = granum state's nu of the last snapshot"
+# no external force: szz is constant along z (the momentum balance), p is not
+lt "$(value spread 4 cgz/cg-summary.tsv)" 1e-3 && lt 1e-3 "$(value spread 3 cgz/cg-summary.tsv)"
+ok $? "szz is flat along z (spread $(value spread 4 cgz/cg-summary.tsv)), p is not ($(value spread 3 cgz/cg-summary.tsv))"
+grep -q 'The box is periodic along every axis, without walls' cgz/index.html; ok $? "the page says why the profile is flat"
+grep -q 'along z (the box is periodic along every axis' cgz/index.html; ok $? "the page says why the axis is z"
+# the axis: --axis, or the box's first non-periodic axis
+run "$GRANUM" report --section cg --axis x run.dump -o cgx
+grep -q -- '--profile x:' cgx/cg.tsv && grep -q 'data-table="cg.tsv" data-col="sxx"' cgx/index.html
+ok $? "--axis x: the profile along x, with sxx"
+run "$GRANUM" report --section cg --axis 0.2,0.9,0.1 run.dump -o cgy
+grep -q -- '--profile y:' cgy/cg.tsv; ok $? "--axis 0.2,0.9,0.1: the nearest coordinate axis, y"
+sed '/^ITEM: BOX/s/.*/ITEM: BOX pp ff pp/' run.dump > wall.dump
+run "$GRANUM" report --section cg wall.dump -o cgw
+grep -q -- '--profile y:' cgw/cg.tsv && grep -q 'the first axis along which the box is not periodic' cgw/index.html &&
+  grep -q 'Along y the box is not periodic' cgw/index.html
+ok $? "a box not periodic along y: the profile along y, and the page says why"
+run "$GRANUM" report --section cg --cg-width 0.5 run.dump -o cgw2
+grep -q -- '--width 0.5 ' cgw2/cg.tsv && grep -q -- "--profile z:$(awk -v l="$lz" 'BEGIN { print int(l / 0.5) }') " cgw2/cg.tsv
+ok $? "--cg-width 0.5: that width, L/0.5 slabs"
+run "$GRANUM" report --section cg --cg-width 100 run.dump -o cgbig
+[ $rc -eq 0 ] && grep -q 'Not shown: granum cg failed (exit 1): .*wider than the period.*give a smaller --cg-width' cgbig/index.html
+ok $? "a kernel wider than the box: the section says why (cg's message)"
+grep -q 'Not shown: the profiles need the particles' fs/index.html; ok $? "--from-state: the profiles say why"
+"$PY" "$check" gas > /dev/null && grep -q 'data-table="cg-summary.tsv" data-col="spread" data-row="1">0<' gas/index.html
+ok $? "no contacts: the C profile is 0 and its spread 0 (not 0/0)"
+
+# --axis reaches granum polar pdf: its cones about the axis and two normal
+run "$GRANUM" report --section pdf --axis 1,1,0 run.dump -o ax
+ok $rc "--axis 1,1,0 --section pdf"
+grep -q '^# command: .*polar pdf --axis 1,1,0' ax/pdf.tsv; ok $? "pdf.tsv is granum polar pdf --axis 1,1,0"
+"$GRANUM" polar pdf --axis 1,1,0 run.dump | grep -v '^#' > b.tsv; grep -v '^#' ax/pdf.tsv > a.tsv
+[ -s b.tsv ] && cmp -s a.tsv b.tsv; ok $? "pdf.tsv = granum polar pdf --axis 1,1,0 by hand"
+grep -v '^#' cgz/pdf.tsv > c.tsv
+! cmp -s a.tsv c.tsv; ok $? "and it differs from the cones about x, y, z"
+grep -q "title 'cone about a_1 = 0.70710678118654746,0.70710678118654746,0 (the axis)'" ax/pdf.gp &&
+  grep -q "title 'cone about x'" cgz/pdf.gp
+ok $? "the chart's legend names the cones' axes"
+
+# repeated --contacts (a LAMMPS series as matching lists), as the wildcard
+d="$top_srcdir/tests/data/lammps"
+set -- "$d"/series-pairs.*.dump.gz
+cargs=""; for f in "$@"; do cargs="$cargs --contacts $f"; done
+# shellcheck disable=SC2086
+run "$GRANUM" report --preset lammps-hooke --section read,state,polar $cargs "$d"/series-atoms.*.dump.gz -o ser
+ok $rc "--contacts repeated: exit 0"
+steps=$(column step ser/state.tsv | tr '\n' ' ')
+[ "$steps" = "0 50 100 150 200 " ]; ok $? "a state row per step ($steps)"
+[ "$(grep -c '<li>contacts ' ser/index.html)" -eq 5 ]; ok $? "the page lists the 5 contact files"
+"$GRANUM" poly --dump "$d/series-atoms.0.dump.gz" --contacts "$d/series-pairs.0.dump.gz" --preset lammps-hooke -o pref.tsv
+near "$(value w 1 ser/poly.tsv)" "$(value w 1 pref.tsv)" 0; ok $? "poly.tsv: the first file of the series and its partner (w = $(value w 1 pref.tsv))"
+steps=$(column step ser/polar-fit.tsv | uniq | tr '\n' ' ')
+[ "$steps" = "0 50 100 150 200 " ]; ok $? "polar fit over the series ($steps)"
+run "$GRANUM" report --preset lammps-hooke --section read --contacts "$d/series-pairs.*.dump.gz" "$d/series-atoms.*.dump.gz" -o ser2
+near "$(value w 1 ser2/poly.tsv)" "$(value w 1 pref.tsv)" 0; ok $? "a quoted wildcard: poly.tsv of the first pair too"
+run "$GRANUM" report --preset lammps-hooke --contacts "$d/series-pairs.0.dump.gz" "$d"/series-atoms.*.dump.gz -o ser3
+[ $rc -eq 2 ] && grep -q 'partner' "$TMPD/err"; ok $? "5 particle files and 1 contact file: a usage error"
+
+# --progress: the stages in turn with the fraction done, then done
+run "$GRANUM" report --progress --section read,state run.dump -o prog
+tr '\r' '\n' < "$TMPD/err" | grep . > prog.lines
+grep -q '^granum report: 1/4 state (0% done, [0-9.]* s)' prog.lines &&
+  grep -q '^granum report: 2/4 poly (25% done, [0-9.]* s)' prog.lines &&
+  grep -q '^granum report: 3/4 section read (50% done' prog.lines &&
+  grep -q '^granum report: 4/4 section state (75% done' prog.lines &&
+  grep -q '^granum report: 4 stages, done in [0-9.]* s *$' prog.lines &&
+  [ "$(wc -l < prog.lines)" -eq 5 ]
+ok $? "--progress: stages 1/4 .. 4/4 at 0, 25, 50, 75 %, then done"; diag prog.lines
+run "$GRANUM" report --section read run.dump -o prog
+[ ! -s "$TMPD/err" ]; ok $? "no progress line when stderr is not a terminal"
+if command -v script >/dev/null 2>&1; then
+  script -qec "'$GRANUM' report --section read run.dump -o prog2" /dev/null > tty.out 2>&1
+  grep -q "granum report: 3 stages, done" tty.out; ok $? "on a terminal (script(1)): the progress line"
 else
-  skip "chromium is not installed: the page is not rendered"
-  skip "chromium is not installed"
+  skip "script(1) is not installed: the terminal's progress is not tested"
+fi
+
+# a signal mid-run (SIGTERM, SIGHUP, SIGINT; and ^C: SIGINT to the process
+# group): the process ends by it (128 + N), the temporary directory is
+# removed, the existing DIR is untouched and the running child is stopped.
+# A gnuplot that waits stands for a long step; env --default-signal undoes
+# the SIGINT that sh ignores in a background job.
+mkdir -p slow
+printf '#!/bin/sh\n[ "$1" = --version ] && exit 0\necho $$ > "$MARK"\nexec sleep 60\n' > slow/gnuplot
+chmod +x slow/gnuplot
+cp -R rep rep-before
+for case in TERM:15 HUP:1 INT:2 group-INT:2; do
+  sig=${case%:*}; n=${case#*:}
+  rm -f mark
+  if [ "$sig" = group-INT ]; then
+    MARK="$TMPD/mark" PATH="$TMPD/slow:$PATH" setsid env --default-signal=INT "$GRANUM" report --section state run.dump -o rep > /dev/null 2>&1 &
+  else
+    MARK="$TMPD/mark" PATH="$TMPD/slow:$PATH" env --default-signal=INT "$GRANUM" report --section state run.dump -o rep > /dev/null 2>&1 &
+  fi
+  pid=$!
+  i=0; while [ ! -s mark ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i + 1)); done
+  child=$(cat mark 2>/dev/null)
+  if [ "$sig" = group-INT ]; then kill -INT "-$pid"; else kill "-$sig" "$pid"; fi ||
+    { kill -KILL "$pid" "$child"; echo "# kill failed"; }
+  wait "$pid"; st=$?
+  [ -n "$child" ] && [ $st -eq $((128 + n)) ]; ok $? "$sig mid-run: exit $st = 128 + $n"
+  ls -d rep.tmp.* >/dev/null 2>&1; [ $? -ne 0 ]; ok $? "$sig: no temporary directory left"
+  diff -r rep rep-before >/dev/null; ok $? "$sig: the existing DIR is untouched"
+  i=0; while [ -n "$child" ] && kill -0 "$child" 2>/dev/null && [ $i -lt 50 ]; do sleep 0.1; i=$((i + 1)); done
+  [ -n "$child" ] && ! kill -0 "$child" 2>/dev/null; ok $? "$sig: the running child is stopped"
+done
+
+# a headless browser renders it (when chromium is installed; .ci/run
+# installs it from deps.txt): as root it needs --no-sandbox; every host
+# name resolves to nothing (--host-resolver-rules), so that neither the
+# page nor chromium's own background services reach the network, and the
+# net log shows what the page asked for
+if command -v chromium >/dev/null 2>&1; then
+  shot() { # shot URL PNG NETLOG
+    rm -rf "$TMPD/chr"
+    timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic \
+      --no-first-run --disable-background-networking --disable-component-update \
+      --disable-sync --disable-default-apps --disable-extensions \
+      --host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir="$TMPD/chr" \
+      --window-size=1000,1400 --log-net-log="$3" --screenshot="$2" "$1" > chr.log 2>&1
+  }
+  shot "file://$TMPD/cgz/index.html" shot.png net.json
+  [ -s shot.png ]; st=$?; ok $st "chromium renders the page"; [ $st -eq 0 ] || diag chr.log
+  ink=$("$PY" "$check" --png-ink shot.png)
+  [ "${ink% *}" = "1000 1400" ] && gt "${ink##* }" 0.02
+  ok $? "the screenshot is 1000x1400 and not blank (w h ink: $ink; > 2 % of the pixels not white)"
+  "$PY" "$check" --netlog net.json > net.out; st=$?
+  [ $st -eq 0 ] && [ -s net.json ]; ok $? "the page made no network request (chromium's net log)"; diag net.out
+  # the checks can fail: a page with nothing but a remote image (a
+  # loopback port: nothing leaves the machine) is blank and makes a request
+  printf '<!DOCTYPE html><html><body><img src="http://127.0.0.1:9/x.png" alt=""></body></html>\n' > remote.html
+  shot "file://$TMPD/remote.html" remote.png net-remote.json
+  ink=$("$PY" "$check" --png-ink remote.png)
+  lt "${ink##* }" 0.001; ok $? "a blank page's screenshot has no ink ($ink)"
+  "$PY" "$check" --netlog net-remote.json > net.out; st=$?
+  [ $st -eq 1 ] && grep -q '^http://127.0.0.1:9/x.png$' net.out; ok $? "a remote image is caught in the net log"
+else
+  for t in "renders" "not blank" "no network request" "blank page" "remote image"; do
+    skip "chromium is not installed: the page is not rendered ($t)"
+  done
 fi
 done_testing
