@@ -477,7 +477,7 @@ gni_text_double_row(char **pp, double *v)
   unsigned k = digits8(p, &m);
   unsigned nd = k; /* every digit, leading zeros too */
   p += k;
-  while (k == 8 && nd <= 19) {
+  while (k == 8 && nd <= 19 && (unsigned)(*p - '0') < 10) {
     k = digits8(p, &part);
     m = m * p10u[k] + part;
     nd += k;
@@ -493,7 +493,7 @@ gni_text_double_row(char **pp, double *v)
       nd += k;
       exp10 -= k;
       p += k;
-    } while (k == 8 && nd <= 19);
+    } while (k == 8 && nd <= 19 && (unsigned)(*p - '0') < 10);
   }
   /* no digit, or more than 19 (the scan of gni_text_double strips the
    * leading zeros and goes to strtod beyond 19 significant digits) */
