@@ -94,6 +94,19 @@ bad_value(const double *v, size_t n)
   return -1;
 }
 
+/* 1 when every v[0..n) is finite: v - v is 0 for a finite v and NaN for
+ * inf or NaN, so the sum is 0 exactly when all are finite (one pass
+ * without a branch a value; the loops that name the offender run only
+ * when it is not). */
+static int
+all_finite(const double *v, size_t n)
+{
+  double acc = 0;
+  for (size_t k = 0; k < n; k++)
+    acc += v[k] - v[k];
+  return acc == 0;
+}
+
 static const char *
 axis(long k)
 {
@@ -234,12 +247,35 @@ dup_id(gni_io_check *c, const gn_snapshot *s, size_t *first, size_t *second)
   return 0;
 }
 
+/* 1 when the particles break none of the rules check_particles names. */
+static int
+particles_fine(const gn_snapshot *s)
+{
+  size_t n = s->n;
+  unsigned h = s->has;
+  int ok = all_finite(s->x, 3 * n) && all_finite(s->r, n);
+  for (size_t p = 0; p < n && ok; p++)
+    ok = fabs((double)s->id[p]) < ID_LIMIT && s->r[p] > 0;
+  if (ok && (h & GN_SNAPSHOT_HAS_V))
+    ok = all_finite(s->v, 3 * n);
+  if (ok && (h & GN_SNAPSHOT_HAS_OMEGA))
+    ok = all_finite(s->omega, 3 * n);
+  if (ok && (h & GN_SNAPSHOT_HAS_MASS)) {
+    ok = all_finite(s->mass, n);
+    for (size_t p = 0; p < n && ok; p++)
+      ok = s->mass[p] > 0;
+  }
+  return ok;
+}
+
 static int
 check_particles(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 {
   size_t n = s->n;
   unsigned h = s->has;
-  for (size_t p = 0; p < n; p++) {
+  /* the loop that names the first offender, when there is one */
+  int fine = particles_fine(s);
+  for (size_t p = 0; !fine && p < n; p++) {
     long id = s->id[p];
     if (!(fabs((double)id) < ID_LIMIT))
       return fail(r, GNI_LOC_PARTICLE, p, e,
@@ -299,12 +335,56 @@ pair_name(char *buf, size_t len, long a, long b, int wall)
   return buf;
 }
 
+/* The optional per-contact arrays that must be finite: bit, name, values
+ * per contact, the array. */
+typedef struct {
+  unsigned bit;
+  const char *name;
+  int dim;
+  const double *v;
+} contact_field;
+
+static void
+contact_fields(const gn_snapshot *s, contact_field f[6])
+{
+  const contact_field all[6]
+      = { { GN_SNAPSHOT_HAS_FT, "ft", 3, s->ft },
+          { GN_SNAPSHOT_HAS_BRANCH, "l", 3, s->branch },
+          { GN_SNAPSHOT_HAS_CPOINT, "c", 3, s->cpoint },
+          { GN_SNAPSHOT_HAS_DELTA, "delta", 1, s->delta },
+          { GN_SNAPSHOT_HAS_DELTA_T, "deltat", 1, s->delta_t },
+          { GN_SNAPSHOT_HAS_NORMAL, "n", 3, s->normal } };
+  memcpy(f, all, sizeof all);
+}
+
+/* 1 when the contacts break none of the rules check_contacts names. */
+static int
+contacts_fine(const gn_snapshot *s)
+{
+  size_t n = s->n, m = s->m;
+  int ok = 1;
+  for (size_t c = 0; c < m; c++) {
+    size_t i = s->i[c], j = s->j[c];
+    ok &= i < n && (j < n || j == GN_SNAPSHOT_NO_PARTICLE) && i != j;
+  }
+  if (!ok || !all_finite(s->f, 3 * m))
+    return 0;
+  contact_field f[6];
+  contact_fields(s, f);
+  for (int q = 0; q < 6; q++)
+    if ((s->has & f[q].bit) && !all_finite(f[q].v, (size_t)f[q].dim * m))
+      return 0;
+  return 1;
+}
+
 static int
 check_contacts(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 {
   size_t n = s->n, m = s->m;
   unsigned h = s->has;
-  for (size_t c = 0; c < m; c++) {
+  /* the loop that names the first offender, when there is one */
+  int fine = contacts_fine(s);
+  for (size_t c = 0; !fine && c < m; c++) {
     size_t i = s->i[c], j = s->j[c];
     if (i >= n || (j >= n && j != GN_SNAPSHOT_NO_PARTICLE))
       return fail(r, GNI_LOC_CONTACT, c, e,
@@ -322,22 +402,12 @@ check_contacts(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
       return fail(r, GNI_LOC_CONTACT, c, e, "%s: f%s = %.17g: %s",
                   pair_name(pair, sizeof pair, a, b, wall), axis(k),
                   s->f[3 * c + k], why(s->f[3 * c + k]));
-    static const struct {
-      unsigned bit;
-      const char *name;
-      int dim;
-    } opt[] = { { GN_SNAPSHOT_HAS_FT, "ft", 3 },
-                { GN_SNAPSHOT_HAS_BRANCH, "l", 3 },
-                { GN_SNAPSHOT_HAS_CPOINT, "c", 3 },
-                { GN_SNAPSHOT_HAS_DELTA, "delta", 1 },
-                { GN_SNAPSHOT_HAS_DELTA_T, "deltat", 1 },
-                { GN_SNAPSHOT_HAS_NORMAL, "n", 3 } };
-    const double *arr[6]
-        = { s->ft, s->branch, s->cpoint, s->delta, s->delta_t, s->normal };
+    contact_field opt[6];
+    contact_fields(s, opt);
     for (int q = 0; q < 6; q++) {
       if (!(h & opt[q].bit))
         continue;
-      const double *v = arr[q] + (size_t)opt[q].dim * c;
+      const double *v = opt[q].v + (size_t)opt[q].dim * c;
       if ((k = bad_value(v, (size_t)opt[q].dim)) >= 0)
         return fail(r, GNI_LOC_CONTACT, c, e, "%s: %s%s = %.17g: %s",
                     pair_name(pair, sizeof pair, a, b, wall), opt[q].name,
@@ -510,15 +580,6 @@ gni_io_find_duplicate(const gn_snapshot *s, size_t *first, size_t *second)
   }
   free(t);
   return found;
-}
-
-static int
-all_finite(const double *v, size_t n)
-{
-  for (size_t k = 0; k < n; k++)
-    if (!isfinite(v[k]))
-      return 0;
-  return 1;
 }
 
 int
