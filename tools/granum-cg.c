@@ -98,6 +98,10 @@ typedef struct {
   int average;
   long first, last;
   const char *vti;
+  int external;
+  double gravity[3];
+  double *res; /* the residual forces (--external) */
+  size_t rescap;
   const char *only;
   int list;
   int cols[NCOLS];
@@ -141,6 +145,10 @@ usage(FILE *fp)
       "                         <= LAST (either may be empty) [one block per\n"
       "                         snapshot]\n"
       "      --tension-positive stress with tension positive [compression]\n"
+      "      --external         the residual of the per-particle forces (fx\n"
+      "                         fy fz) as boundary stress and body force\n"
+      "      --gravity GX,GY,GZ body force per mass taken out of that\n"
+      "                         residual [0,0,0]\n"
       "      --vti FILE         also write the mean fields as VTK image data\n"
       "                         (ParaView); needs --average\n"
       "      --only NAMES       print only these columns (comma list)\n"
@@ -163,6 +171,8 @@ enum {
   OPT_AVERAGE,
   OPT_TENSION,
   OPT_VTI,
+  OPT_EXTERNAL,
+  OPT_GRAVITY,
   OPT_ONLY,
   OPT_LIST
 };
@@ -260,6 +270,8 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
           { "average", required_argument, NULL, OPT_AVERAGE },
           { "tension-positive", no_argument, NULL, OPT_TENSION },
           { "vti", required_argument, NULL, OPT_VTI },
+          { "external", no_argument, NULL, OPT_EXTERNAL },
+          { "gravity", required_argument, NULL, OPT_GRAVITY },
           { "only", required_argument, NULL, OPT_ONLY },
           { "list-columns", no_argument, NULL, OPT_LIST },
           { NULL, 0, NULL, 0 } };
@@ -373,6 +385,23 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
     case OPT_VTI:
       o->vti = optarg;
       break;
+    case OPT_EXTERNAL:
+      o->external = 1;
+      o->cg.fext_stress = 1;
+      break;
+    case OPT_GRAVITY: {
+      double *v = NULL;
+      size_t nv = 0;
+      int bad = cli_parse_doubles(optarg, &v, &nv) || nv != 3;
+      for (size_t k = 0; !bad && k < 3; k++)
+        bad = !isfinite(v[k]);
+      if (bad)
+        cli_usage(c, "--gravity: '%s' is not three numbers GX,GY,GZ", optarg);
+      else
+        memcpy(o->gravity, v, sizeof o->gravity);
+      free(v);
+      break;
+    }
     case OPT_ONLY:
       o->only = optarg;
       break;
@@ -593,6 +622,12 @@ grid_start(cg_job *job, const gn_snapshot *s, gn_errctx *e)
                    g->lo[0], g->hi[0], g->lo[1], g->hi[1], g->lo[2], g->hi[2],
                    g->periodic[0] ? 'p' : 'f', g->periodic[1] ? 'p' : 'f',
                    g->periodic[2] ? 'p' : 'f');
+  if (o->external)
+    gn_table_comment(w,
+                     "external: the residual f_i - sum_c f_ic - m_i g (g = "
+                     "%.17g,%.17g,%.17g) as a boundary stress (branch r_i "
+                     "along it from the surface) and the body force b",
+                     o->gravity[0], o->gravity[1], o->gravity[2]);
   gn_table_comment(w, "stress sign: %s",
                    go->tension_positive ? "tension positive"
                                         : "compression positive");
@@ -614,9 +649,22 @@ add_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
   if (o->average && (s->step < o->first || s->step > o->last))
     return GN_OK;
   int rc;
+  const double *fext = NULL;
+  if (o->external) {
+    if (3 * s->n > o->rescap) {
+      double *q = realloc(o->res, 3 * s->n * sizeof *q);
+      if (!q)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      o->res = q;
+      o->rescap = 3 * s->n;
+    }
+    if ((rc = gn_cg_residual(s, o->gravity, o->res, e)) != GN_OK)
+      return GN_EFORMAT; /* the dump lacks what --external needs */
+    fext = o->res;
+  }
   if (!job->have_grid && (rc = grid_start(job, s, e)) != GN_OK)
     return rc;
-  if ((rc = gn_cg_add(&job->g, s, NULL, e)) != GN_OK)
+  if ((rc = gn_cg_add(&job->g, s, fext, e)) != GN_OK)
     return rc == GN_ENOTSUP ? GN_EFORMAT : rc;
   if (job->nused == 0)
     job->step_lo = s->step;
@@ -686,5 +734,6 @@ main_cg(int argc, char **argv)
     }
   }
   gn_cg_grid_free(&job.g);
+  free(o.res);
   return cli_table_close(&c, &w, status);
 }

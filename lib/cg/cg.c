@@ -937,6 +937,23 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   g->contacts += used;
   if (used == 0)
     g->flags |= GN_CG_FLAG_NO_CONTACTS;
+  /* the external forces as wall contacts at r_p along them */
+  for (size_t pp = 0; fext && g->o.fext_stress && pp < n; pp++) {
+    size_t p = porder[pp];
+    const double *r = fext + 3 * p;
+    double fm = sqrt(gn_dot3(r, r));
+    if (!(fm > 0))
+      continue;
+    double b[3], T[9];
+    for (int a = 0; a < 3; a++)
+      b[a] = s->r[p] * r[a] / fm;
+    for (int a = 0; a < 3; a++)
+      for (int q = 0; q < 3; q++)
+        T[3 * a + q] = sgn * r[a] * b[q];
+    int rc = deposit_segment(g, ax, s->x + 3 * p, b, T, A_SB);
+    if (rc != GN_OK)
+      return gn_error_set(e, rc, NULL, 0, "out of memory");
+  }
 
   /* ---- particles */
   double *cur = g->cur;
@@ -1011,6 +1028,39 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     free(vel);
   }
   g->nsnap++;
+  return GN_OK;
+}
+
+int
+gn_cg_residual(const gn_snapshot *s, const double g[3], double *res,
+               gn_errctx *e)
+{
+  if (!(s->has & GN_SNAPSHOT_HAS_FORCE))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "snapshot %ld: no per-particle forces (fx fy fz) "
+                        "for the external residual",
+                        s->step);
+  int body = g && (g[0] != 0 || g[1] != 0 || g[2] != 0);
+  if (body && !(s->has & GN_SNAPSHOT_HAS_MASS))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "snapshot %ld: the gravity needs the particles' "
+                        "masses",
+                        s->step);
+  for (size_t p = 0; p < s->n; p++)
+    for (int a = 0; a < 3; a++)
+      res[3 * p + a] = s->force[3 * p + a] - (body ? s->mass[p] * g[a] : 0);
+  int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
+  for (size_t c = 0; c < s->m; c++) {
+    if (has_delta && s->delta[c] < 0)
+      continue;
+    const double *f = s->f + 3 * c;
+    size_t i = s->i[c], j = s->j[c];
+    for (int a = 0; a < 3; a++) {
+      res[3 * i + a] -= f[a];
+      if (j != GN_SNAPSHOT_NO_PARTICLE)
+        res[3 * j + a] += f[a];
+    }
+  }
   return GN_OK;
 }
 

@@ -129,6 +129,8 @@ typedef struct {
   double lo[3], hi[3];
   int quad;             /* Gauss-Legendre nodes per piece, 1..24; 0: auto */
   int tension_positive; /* stress sign [0: compression positive] */
+  int fext_stress;      /* 1: the external forces of gn_cg_add also enter
+                           the boundary stress [0] */
 } gn_cg_opts;
 
 void gn_cg_opts_init(gn_cg_opts *o);
@@ -188,11 +190,23 @@ void gn_cg_grid_reset(gn_cg_grid *g);
 /* Add one snapshot's fields (time averaging: the fields are the mean over
  * the snapshots added).  fext (3 s->n, or NULL): external forces on the
  * particles (walls, gravity, fixes), coarse-grained as the body force
- * density b(r) = sum_p f_ext,p phi(r - x_p).  GN_EDOM for a snapshot
- * without particles or whose box differs from the grid's along a wrapped
- * axis; GN_ENOMEM. */
+ * density b(r) = sum_p f_ext,p phi(r - x_p); with o.fext_stress each
+ * nonzero one also enters the boundary stress sigma^b as a wall contact
+ * at the particle's surface opposite to it: the line integral of
+ * f_ext,p (x) b_p along b_p = r_p f_ext,p / |f_ext,p| from the centre
+ * (the lever of gn_state's opts.external, gn_state.h; its box integral
+ * is gn_state's sigma_ext V).  GN_EDOM for a snapshot without particles
+ * or whose box differs from the grid's along a wrapped axis; GN_ENOMEM. */
 int gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext,
               gn_errctx *e);
+
+/* The residual force on each particle, res[3p..3p+2] = F_p - sum_c f_pc -
+ * m_p g (F the snapshot's total forces, GN_SNAPSHOT_HAS_FORCE; the closed
+ * contacts' forces on p; g the gravity, or NULL for none): the force of
+ * the walls and fixes the dump does not list, gn_state's opts.external.
+ * GN_EINVAL without the total forces, or with a gravity and no masses. */
+int gn_cg_residual(const gn_snapshot *s, const double g[3], double *res,
+                   gn_errctx *e);
 
 /* The fields of one cell (index (ix, iy, iz) -> ix + n0 (iy + n1 iz)),
  * averaged over the snapshots added.  Tensors full 3x3 row-major. */

@@ -30,7 +30,11 @@
 #    term against awk's sum of f_z (z_i - p_z) over the flagged rows, the
 #    static balance sigma_zz V = g sum m z with them, their vertical force
 #    sum (granum convert's wall rows) against the weight; --external
-#    without them, and its lever's 1.7 % deficit; the reader's refusals.
+#    without them, and its lever's 1.7 % deficit; the reader's refusals;
+#  - granum cg --external (the same residual as boundary stress along the
+#    lever): one Heaviside cell over the box gives state --external's
+#    stress times V to round-off (1e-12), the body force the weight;
+#    without fx fy fz an error naming the file.
 . "$top_srcdir/tests/tools/lib.sh"
 d="$top_srcdir/tests/data/lammps"
 atoms="$TMPD/bed-atoms.dump" pairs="$TMPD/bed-pairs.dump"
@@ -145,6 +149,37 @@ ok $? "--map wall=none --external --gravity 0,0,-1: szz V = $s_e = g sum m z wit
 ratio=$(awk -v e="$s_e" -v z="$s_0" -v w="$WZ" 'BEGIN { printf "%.17g", (e - z) / w }')
 le 0.97 "$ratio" && lt "$ratio" 0.99
 ok $? "--external's wall term / the exact one = $ratio (in [0.97, 0.99): the assumed branch)"
+
+# granum cg --external: the same residual as boundary stress, its line
+# integral from the centre along b_i = a_i r_i/|r_i|; one Heaviside cell
+# over the box (z from -2 to 78: the levers of the bottom layer end at the
+# wall, near z = 0) holds every branch vector and lever whole, so (sc + sb)
+# V_cell must equal state's contact + external stress times V to round-off
+# (both sums of the same terms; the kinetic parts differ, ~1e-14 of p here,
+# and are left out of cg's columns); and the body force b V_cell is the sum
+# of the residuals, the wall's force: the weight (WALL_TOL)
+run g --map wall=none --external --gravity 0,0,-1 --only V,sxx,syy,szz,sxy,sxz,syz --no-header
+awk 'NF && !/^#/' "$TMPD/out" > "$TMPD/st.row"
+"$GRANUM" cg --preset lammps-hooke --contacts "$pairs" --map wall=none --external --gravity 0,0,-1 \
+  --kernel heaviside --grid 1,1,1 --region :,:,-2:78 --average : --no-header \
+  --only scxx,scyy,sczz,scxy,scxz,scyz,sbxx,sbyy,sbzz,sbxy,sbxz,sbyz,bz "$atoms" > "$TMPD/cg.row" 2> "$TMPD/err"
+rc=$?
+paste "$TMPD/st.row" "$TMPD/cg.row" | awk '{ V = $1; Vc = 6 * 6 * 80
+  for (k = 0; k < 6; k++) { s = $(2 + k) * V; c = ($(8 + k) + $(14 + k)) * Vc; d = c - s
+    if (d < 0) d = -d; if (d > e) e = d; if (s < 0) s = -s; if (s > m) m = s; if ($(14 + k) != 0) nb++ }
+  printf "%.17g %.17g %d %.17g\n", (m > 0 ? e / m : "nan"), m, nb, $20 * Vc }' > "$TMPD/ext"
+read ERR MS NB BZ < "$TMPD/ext"
+[ "$rc" -eq 0 ] && [ "$NB" -ge 3 ] && lt "$ERR" 1e-12
+ok $? "cg --external --map wall=none: (sc + sb) V_cell = state's stress V to $ERR of the largest component ($MS)"
+near "$BZ" "$W" $WALL_TOL; ok $? "cg --external: bz V_cell = $BZ = the wall's force = the weight $W ($WALL_TOL)"
+"$GRANUM" cg --preset lammps-hooke --contacts "$pairs" --map wall=none --external --gravity 0,0,-1 \
+  --kernel heaviside --grid 1,1,1 --average : --only pb "$atoms" 2> "$TMPD/err" | grep -q '^# external: the residual'
+ok $? "cg --external named in the table"
+"$GRANUM" cg --external --kernel heaviside --profile z:3 "$top_srcdir/tests/data/state-example.dump" > "$TMPD/out" 2> "$TMPD/err"
+rc=$?
+[ "$rc" -eq 1 ] && ! grep -qv '^#' "$TMPD/out" && grep -q '^# incomplete' "$TMPD/out" &&
+  [ "$(wc -l < "$TMPD/err")" -eq 1 ] && grep -q 'state-example.dump: snapshot 0: no per-particle forces (fx fy fz)' "$TMPD/err"
+ok $? "cg --external without fx fy fz: exit 1, no row, one line naming the file ($(cat "$TMPD/err"))"
 
 # the reader's refusals: one-line errors naming the file and line
 gf() { f=$1; shift; "$GRANUM" state --preset lammps-hooke --contacts "$pairs" "$@" "$f"; }
