@@ -484,11 +484,14 @@ struct gn_table_reader {
 };
 
 /* Read one line into r->buf; 0 on success, -1 at EOF, -2 on a read error,
- * -3 out of memory. */
+ * -3 out of memory, -4 a NUL byte in the line (gzgets copies it, and a
+ * string ending at it would merge the line with the next: the bytes read,
+ * counted by gztell, differ from the string's length). */
 static int
 read_line(gn_table_reader *r)
 {
   size_t n = 0;
+  z_off_t at = gztell(r->gz);
   for (;;) {
     if (r->cap - n < 2) {
       size_t nc = r->cap ? 2 * r->cap : 4096;
@@ -510,7 +513,12 @@ read_line(gn_table_reader *r)
         return -1;
       break; /* a last line without its newline */
     }
-    n += strlen(r->buf + n);
+    size_t got = strlen(r->buf + n);
+    z_off_t now = gztell(r->gz);
+    if (at >= 0 && now >= 0 && (z_off_t)got != now - at)
+      return -4;
+    at = now;
+    n += got;
     if (n > 0 && r->buf[n - 1] == '\n')
       break;
   }
@@ -518,6 +526,20 @@ read_line(gn_table_reader *r)
   while (n > 0 && (r->buf[n - 1] == '\n' || r->buf[n - 1] == '\r'))
     r->buf[--n] = '\0';
   return 0;
+}
+
+/* The error of a read_line status -2, -3 or -4, at the line after the
+ * last one read. */
+static int
+line_error(const gn_table_reader *r, int rc, gn_errctx *e)
+{
+  if (rc == -3)
+    return gn_error_set(e, GN_ENOMEM, r->label, r->line + 1, "out of memory");
+  if (rc == -4)
+    return gn_error_set(e, GN_EFORMAT, r->label, r->line + 1,
+                        "a NUL byte (a binary or damaged file?)");
+  return gn_error_set(e, GN_EIO, r->label, r->line + 1,
+                      "read error (a damaged gzip file?)");
 }
 
 static int
@@ -641,11 +663,8 @@ gn_table_reader_open(gn_table_reader **rp, const char *path, const char *label,
     if (!is_blank(r->buf))
       break;
   }
-  if (rc == -2 || rc == -3) {
-    int status = rc == -3 ? gn_error_set(e, GN_ENOMEM, lab, r->line + 1,
-                                         "out of memory")
-                          : gn_error_set(e, GN_EIO, lab, r->line + 1,
-                                         "read error (a damaged gzip file?)");
+  if (rc <= -2) {
+    int status = line_error(r, rc, e);
     gn_table_reader_close(&r);
     return status;
   }
@@ -783,11 +802,8 @@ gn_table_reader_next(gn_table_reader *r, double *row, gn_errctx *e)
         break;
     if (rc == -1)
       return GN_EOF;
-    if (rc == -2)
-      return gn_error_set(e, GN_EIO, r->label, r->line + 1,
-                          "read error (a damaged gzip file?)");
-    if (rc == -3)
-      return gn_error_set(e, GN_ENOMEM, r->label, r->line + 1, "out of memory");
+    if (rc <= -2)
+      return line_error(r, rc, e);
   }
   r->pending = 0;
   r->row_line = r->line;

@@ -22,6 +22,7 @@ struct gni_text {
   gzFile gz;
   char *buf;
   size_t cap, start, end; /* unread data is buf[start, end) */
+  size_t nul; /* the first NUL byte of buf[start, end), SIZE_MAX: none */
   int eof;
   long lineno;
   char *last; /* the last line handed out, for gni_text_unget */
@@ -71,6 +72,7 @@ gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
     t->size = st.st_size;
   gzbuffer(t->gz, GNI_TEXT_GZBUF);
   t->cap = GNI_TEXT_BUF0;
+  t->nul = SIZE_MAX;
   t->buf = calloc(1, t->cap + GNI_TEXT_PAD);
   if (!t->buf) {
     gzclose(t->gz);
@@ -145,6 +147,8 @@ fill(gni_text *t, gn_errctx *e)
   if (t->start > 0) {
     memmove(t->buf, s, t->end - t->start);
     t->end -= t->start;
+    if (t->nul != SIZE_MAX)
+      t->nul -= t->start;
     t->start = 0;
   }
   if (t->end + 1 >= t->cap) {
@@ -178,9 +182,24 @@ fill(gni_text *t, gn_errctx *e)
                                           : zmsg(msg, t->path));
     t->eof = 1;
   }
+  if (t->nul == SIZE_MAX && got > 0) {
+    const char *z = memchr(t->buf + t->end, '\0', (size_t)got);
+    if (z)
+      t->nul = (size_t)(z - t->buf);
+  }
   t->end += (size_t)got;
   memset(t->buf + t->end, 0, GNI_TEXT_PAD);
   return GN_OK;
+}
+
+/* A NUL byte inside a line: the line's string would end there and drop
+ * what follows (a digit cut: "0.5\0" "7" read as 0.5), so the line is
+ * refused, gzip'ed or not. */
+static int
+nul_error(gni_text *t, gn_errctx *e)
+{
+  return gn_error_set(e, GN_EFORMAT, t->path, t->lineno + 1,
+                      "a NUL byte (a binary or damaged file?)");
 }
 
 int
@@ -197,6 +216,8 @@ gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e)
   for (;;) {
     char *s = t->buf + t->start;
     char *nl = memchr(s, '\n', t->end - t->start);
+    if (nl && t->nul < (size_t)(nl - t->buf))
+      return nul_error(t, e);
     if (nl) {
       *nl = '\0';
       t->start = (size_t)(nl - t->buf) + 1;
@@ -209,6 +230,8 @@ gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e)
          * lines, so this is a file cut short (a killed run, a full disk),
          * possibly inside a number ("1.25" -> "1.2"): refuse it rather
          * than read a wrong value.  Trailing blanks alone are ignored. */
+        if (t->nul < t->end)
+          return nul_error(t, e);
         size_t n = t->end - t->start;
         int blank = 1;
         for (size_t k = 0; k < n; k++)

@@ -121,6 +121,32 @@ refused "native: a count one too small" "short2.dump:13: a row beyond the 1 cont
 run "$GRANUM" state --no-header "$TMPD/short2.dump"
 [ "$rc" -eq 1 ] && [ ! -s "$TMPD/out" ]; ok $? "state --no-header: nothing at all on stdout"
 
+# a NUL byte inside a line (issue 9): the line's string ended there, so a
+# field cut by it was read short and exit 0 ("0\0007" read as fz = 0, the
+# LAMMPS radius "0.6\0005" as 0.6); the same refusal plain and gzip'ed
+nul() { # nul OUT SED-EXPR IN: IN with the line changed by SED-EXPR, '@' -> NUL
+  sed "$2" "$3" | tr '@' '\000' >"$TMPD/$1"
+  gzip -c "$TMPD/$1" >"$TMPD/$1.gz"
+}
+nul nul.dump 's/^2 3 -1 0 0$/2 3 -1 0 0@7/' "$TMPD/good.dump"
+refused "native: a NUL byte" "nul.dump:13: a NUL byte" "$TMPD/nul.dump"
+refused "native, gzip'ed: a NUL byte" "nul.dump.gz:13: a NUL byte" "$TMPD/nul.dump.gz"
+nul nula.dump 's/^2 2 1 1 0.6$/2 2 1 1 0.6@5/' "$TMPD/a.dump"
+refused "LAMMPS atoms: a NUL byte" "nula.dump:11: a NUL byte" \
+  -F lammps --map "$map" --contacts "$TMPD/p.dump" "$TMPD/nula.dump"
+refused "LAMMPS atoms, gzip'ed: a NUL byte" "nula.dump.gz:11: a NUL byte" \
+  -F lammps --map "$map" --contacts "$TMPD/p.dump" "$TMPD/nula.dump.gz"
+nul nulp.dump '$s/$/@1/' "$TMPD/p.dump"
+refused "LAMMPS pairs, gzip'ed: a NUL byte" "nulp.dump.gz:10: a NUL byte" \
+  -F lammps --map "$map" --contacts "$TMPD/nulp.dump.gz" "$TMPD/a.dump"
+m="$top_srcdir/tests/data/mercury"
+nul nulm.data '2s/$/@1/' "$m/hand.data"
+refused "MercuryDPM .data: a NUL byte" "nulm.data:2: a NUL byte" \
+  "$TMPD/nulm.data" --contacts "$m/hand.fstat"
+nul nulm.fstat '4s/0$/0@1/' "$m/hand.fstat"
+refused "MercuryDPM .fstat, gzip'ed: a NUL byte" "nulm.fstat.gz:4: a NUL byte" \
+  "$m/hand.data" --contacts "$TMPD/nulm.fstat.gz"
+
 # HDF5: what the text readers refuse, the HDF5 reader refuses too (it
 # took negative radii, NaN forces, self-contacts, duplicate ids before;
 # NaN gave exit 2 naming the output)

@@ -198,6 +198,17 @@ run "$GRANUM" tensor "$T/range.tsv"
   near "$(column dev "$T/out")" 2e300 1e-15
 ok $? "1e300 entries: dev = 2e300, J2 = inf with flag 16"
 
+# a NUL byte (issue 9): gzgets copied it and the line's string ended there,
+# so the table reader appended the next line: "0 2 2 5 \0" and "1 0 0"
+# became the one row 0 2 2 5 1 0 0, exit 0; refused now, plain or gzip'ed
+printf 'time xx yy zz xy xz yz\n0 2 2 5 @\n1 0 0\n' | tr '@' '\000' >"$T/nul.tsv"
+gzip -c "$T/nul.tsv" >"$T/nul.tsv.gz"
+for f in nul.tsv nul.tsv.gz; do
+  run "$GRANUM" tensor -k time "$T/$f"
+  [ $rc -eq 1 ] && grep -q "$f:2: a NUL byte" "$T/err" && ! grep -q '^[0-9]' "$T/out"
+  ok $? "$f: a NUL byte: exit 1 naming line 2, no row ($(cat "$T/err"))"
+done
+
 # usage errors: exit 2
 for args in "--mode sideways" "--solver fast" "--columns xx,yy" "--axis 0,0,0" \
             "--axis w" "--tol -1" "--tol 2" "--precision 0"; do
