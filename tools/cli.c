@@ -543,6 +543,10 @@ in_domain(double x, cli_domain d)
     return x > 0 && x < 1; /* false for NaN */
   case CLI_UNIT:
     return x >= 0 && x <= 1;
+  case CLI_EXPONENT:
+    return x > 0 && x <= 1;
+  case CLI_C1:
+    return x >= 0 && x <= 100;
   }
   return 0;
 }
@@ -563,8 +567,29 @@ domain_name(cli_domain d)
     return "a volume fraction 0 < x < 1";
   case CLI_UNIT:
     return "a number in [0, 1]";
+  case CLI_EXPONENT:
+    return "an exponent in (0, 1]";
+  case CLI_C1:
+    return "a number in [0, 100]";
   }
   return "a number";
+}
+
+int
+cli_check_gamma_p(const cli_ctx *c, double gamma_p, double nuc,
+                  const char *what)
+{
+  if (isnan(gamma_p) || !(nuc > 0 && nuc < 1))
+    return 0;
+  double xmax = -log(nuc); /* -eps_v at nu = 1 */
+  if (fabs(gamma_p) * xmax < 1)
+    return 0;
+  cli_error(c,
+            "%s: gamma_p = %g is outside Eq. 10's domain |gamma_p| < "
+            "1/ln(1/nuc) = %.4g for nuc = %g (the non-linear term of p* "
+            "would outgrow the linear one before nu = 1)",
+            what, gamma_p, 1 / xmax, nuc);
+  return -1;
 }
 
 int

@@ -199,8 +199,16 @@ typedef enum {
   CLI_NONNEG,   /* finite, >= 0 */
   CLI_WIDTH,    /* a width r_max/r_min: >= 1, +inf allowed */
   CLI_FRACTION, /* a volume fraction: 0 < x < 1 */
-  CLI_UNIT      /* a fraction or probability: 0 <= x <= 1 */
+  CLI_UNIT,     /* a fraction or probability: 0 <= x <= 1 */
+  CLI_EXPONENT, /* Eq. 12's alpha: 0 < x <= 1 */
+  CLI_C1        /* Eq. 12's C1: 0 <= x <= 100 */
 } cli_domain;
+/* Eq. 10's gamma_p for the jamming fraction nuc (either NaN: nothing to
+ * check): 0 when |gamma_p| ln(1/nuc) < 1, the non-linear term of p* below
+ * the linear one for every nu < 1; otherwise "granum CMD: WHAT: ..." on
+ * stderr and -1 (the caller exits 2). */
+int cli_check_gamma_p(const cli_ctx *c, double gamma_p, double nuc,
+                      const char *what);
 /* The argument of --OPT as one number of the domain; otherwise a usage
  * error naming the option and the value is collected.  0 on success. */
 int cli_option_double(cli_ctx *c, const char *opt, const char *arg,

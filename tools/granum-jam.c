@@ -264,8 +264,10 @@ help(void)
       "rows\n"
       "      --nuc X            jamming volume fraction (overrides the set)\n"
       "      --nuc0 X, --nuc-inf X  Eq. 11 parameters (override --mode)\n"
-      "      --p0 X, --gamma-p X    Eq. 10 parameters\n"
-      "      --c0 X, --c1 X, --alpha X  Eq. 12 parameters C0, C1, alpha\n"
+      "      --p0 X, --gamma-p X    Eq. 10 parameters (p0 > 0,\n"
+      "                         |gamma_p| < 1/ln(1/nuc))\n"
+      "      --c0 X, --c1 X, --alpha X  Eq. 12 parameters C0 >= 0,\n"
+      "                         C1 in [0, 100], alpha in (0, 1]\n"
       "                         [C0 6, alpha 0.60]\n"
       "      --phi-c X, --phi-v X   Eq. 13 parameters\n"
       "      --g3 X|exact|eq8   polydispersity factor of F_v = g3 nu C: a "
@@ -399,6 +401,11 @@ load_state(cli_ctx *c, const opts *o, gn_jam_state *s, char *note, size_t len)
   OVR(phi_v, o->phi_v);
   OVR(g3, o->g3);
 #undef OVR
+  if ((!isnan(o->gamma_p) || !isnan(o->nuc))
+      && cli_check_gamma_p(c, s->gamma_p, s->nuc,
+                           !isnan(o->gamma_p) ? "--gamma-p" : "--nuc")
+             != 0)
+    return GN_EINVAL;
   if (o->g3_mode) {
     gn_poly_dist d;
     gn_result g;
@@ -782,10 +789,10 @@ main_jam(int argc, char **argv)
       cli_option_double(&c, "c0", optarg, CLI_NONNEG, &o.C0);
       break;
     case O_C1:
-      cli_option_double(&c, "c1", optarg, CLI_REAL, &o.C1);
+      cli_option_double(&c, "c1", optarg, CLI_C1, &o.C1);
       break;
     case O_ALPHA:
-      cli_option_double(&c, "alpha", optarg, CLI_POSITIVE, &o.alpha);
+      cli_option_double(&c, "alpha", optarg, CLI_EXPONENT, &o.alpha);
       break;
     case O_PHIC:
       cli_option_double(&c, "phi-c", optarg, CLI_UNIT, &o.phi_c);

@@ -255,7 +255,9 @@ help(void)
       "      --p0 X, --gamma-p X, --c0 X, --c1 X, --alpha X, --phi-c X, "
       "--phi-v X\n"
       "                         laws of p* (Eq. 10), C* (Eq. 12), phi_r "
-      "(Eq. 13)\n"
+      "(Eq. 13);\n"
+      "                         |gamma_p| < 1/ln(1/nuc), C1 in [0, 100], "
+      "alpha in (0, 1]\n"
       "      --alpha0 X         A = alpha0 p0 nu C F_dev [1]\n"
       "      --bulk X, --goct X, --amax X  constant B, G^oct, A^max [laws]\n"
       "      --sdevmax X, --betas X, --fdevmax X, --betaf X, --beta-a X\n"
@@ -631,6 +633,9 @@ load_material(const cli_ctx *c, const opts *o, material *mt)
     }
   if (isnan(mt->m.q.nuc))
     mt->m.q.nuc = mt->m.st.nuc; /* imole2013's set names none */
+  if (cli_check_gamma_p(c, mt->m.st.gamma_p, mt->m.st.nuc, mt->src[P_GAMMAP])
+      != 0)
+    return GN_EINVAL;
   return GN_OK;
 }
 
@@ -709,7 +714,10 @@ main_model(int argc, char **argv)
     if (opt >= O_PARAM0 && opt < O_PARAM0 + P_Q0) {
       int k = opt - O_PARAM0;
       cli_option_double(&c, optname(opt), optarg,
-                        k == P_ALPHA0 || k == P_GAMMAP ? CLI_REAL : CLI_NONNEG,
+                        k == P_ALPHA0 || k == P_GAMMAP ? CLI_REAL
+                        : k == P_C1                    ? CLI_C1
+                        : k == P_ALPHA                 ? CLI_EXPONENT
+                                                       : CLI_NONNEG,
                         &o.given[k]);
       continue;
     }

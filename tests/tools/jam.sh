@@ -163,9 +163,20 @@ for args in "-q state --nuc 0.64 --nu 2" "-q state --nuc 0.64 --nu 0:0.5:0.1" \
             "-q wc-flow --phi 2" "-q wc-flow --phi0 1" "-q wc-flow --phim 0" \
             "-q wc-flow --sigma-star -1" "-q wc-flow --lambda 0" "-q wc-flow --stress-ratio -1" \
             "-q eta-mu --mu -1" "-q eta-mu --muc -0.1" "-q eta-mu --eta-scale 0" \
-            "-q evolution --nu 0.7 --eps-dev -0.1" "-q nuc --w 0.5" "-q wc-stress --gdot -1"; do
+            "-q evolution --nu 0.7 --eps-dev -0.1" "-q nuc --w 0.5" "-q wc-stress --gdot -1" \
+            "-q state --nuc 0.64 --gamma-p 2.25" "-q state --nuc 0.64 --gamma-p -1e300" \
+            "-q state --nuc 0.64 --c1 101" "-q state --nuc 0.64 --c1 -1" \
+            "-q state --nuc 0.64 --alpha 1.01" "-q state --nuc 0.64 --alpha 1e300"; do
   run "$GRANUM" jam $args
   [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && [ "$(grep -c "granum jam: --" "$TMPD/err")" -eq 1 ]
   ok $? "out of its domain: jam $args (exit 2, one line naming the option)"
 done
+# the upper bounds (issue 9: --gamma-p 1e300 printed p* = -3e299, --c1 1e300
+# C* = 2e299, exit 0): |gamma_p| < 1/ln(1/nuc) = 2.2408 for nuc = 0.64 (by
+# hand: ln 1.5625 = 0.44629), so 2.2 is taken and p* stays positive up to
+# nu = 0.99 (1 - 2.2 ln(0.99/0.64) = 0.040 > 0); C1 = 100, alpha = 1 taken
+run "$GRANUM" jam -q state --nuc 0.64 --p0 0.04 --gamma-p 2.2 --c1 100 --alpha 1 \
+  --phi-c 0.1 --phi-v 15 --nu 0.99
+ps=$(column pstar "$TMPD/out" | sed -n 1p)
+[ $rc -eq 0 ] && gt "$ps" 0; ok $? "gamma_p = 2.2, C1 = 100, alpha = 1 at nuc = 0.64: taken, p*(0.99) = $ps > 0"
 done_testing

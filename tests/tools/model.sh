@@ -171,7 +171,8 @@ run "$G" model --nu0 0.6 --P0 0.01
 # usage errors
 for bad in "--method closed" "--method closed --model reduced --path uniaxial" \
            "--model none" "--form x" "--lmm rk4" "--rtol 0" "--cycles 2" \
-           "--points 1" "--w 0.5" "--bogus"; do
+           "--points 1" "--w 0.5" "--bogus" "--gamma-p 2.3" "--gamma-p -1e300" \
+           "--c1 101" "--alpha 1.5" "--alpha 1e300"; do
   run "$G" model $bad
   [ $rc -eq 2 ] && grep -q "Try 'granum model --help'" "$TMPD/err"
   ok $? "usage error: $bad"
