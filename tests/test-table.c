@@ -224,6 +224,49 @@ main(void)
          "... and its row of three");
   gn_table_reader_close(&r);
 
+  /* a NUL byte (issue 9): refused at its line, not merged with the next */
+  {
+    FILE *f = fopen(in, "wb");
+    fwrite("x y z\n1 2 \0\n3\n", 1, 15, f);
+    fclose(f);
+    gn_errctx_clear(&e);
+    rc = gn_table_reader_open(&r, in, NULL, &e);
+    if (rc == GN_OK)
+      rc = gn_table_reader_next(r, row, &e);
+    tap_ok(rc == GN_EFORMAT && e.line == 2 && strstr(e.msg, "NUL byte"),
+           "a NUL byte: GN_EFORMAT at line 2 (was the row 1 2 3)");
+    gn_table_reader_close(&r);
+  }
+
+  /* held rows (gn_table_hold): kept or dropped whole, the first inf cell's
+   * column named; the file read back is the reference */
+  {
+    const char *names[3] = { "a", "b", "c" };
+    gn_table_writer_open(&w, path2, GN_TABLE_FORMAT_TSV, &e);
+    gn_table_writer_set_header(w, 0);
+    gn_table_columns(w, 3, names);
+    gn_table_hold(w);
+    gn_table_row(w, 3, (double[]){ 1, 2, 3 });
+    int none = gn_table_held_inf(w) == NULL;
+    gn_table_release(w, 1);
+    gn_table_hold(w);
+    gn_table_row(w, 3, (double[]){ 4, 5, 6 });
+    gn_table_row(w, 3, (double[]){ 7, -INFINITY, INFINITY });
+    const char *inf = gn_table_held_inf(w);
+    int named = inf && strcmp(inf, "b") == 0;
+    gn_table_release(w, 0);
+    gn_table_row(w, 3, (double[]){ 8, 9, 10 });
+    gn_table_writer_close(&w, 1, &e);
+    FILE *f = fopen(path2, "r");
+    char got[64] = "";
+    size_t n = f ? fread(got, 1, sizeof got - 1, f) : 0;
+    got[n] = '\0';
+    if (f)
+      fclose(f);
+    tap_ok(none && named && strcmp(got, "1\t2\t3\n8\t9\t10\n") == 0,
+           "held rows: kept, dropped whole, the first inf column 'b'");
+  }
+
   /* 6. headerless input: columns 1, 2; the first line is data */
   tu_put(in, "# only comments\n1.5\t2.5\n3.5\t4.5\n");
   gn_table_reader_open(&r, in, NULL, &e);

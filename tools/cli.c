@@ -576,6 +576,33 @@ domain_name(cli_domain d)
 }
 
 int
+cli_rows_begin(gn_table_writer *w, gn_errctx *e)
+{
+  int st = gn_table_hold(w);
+  if (st != GN_OK)
+    return gn_error_set(e, st, NULL, 0, "%s", gn_strerror(st));
+  return GN_OK;
+}
+
+int
+cli_rows_end(gn_table_writer *w, long step, const char *inf_col,
+             const char *out, gn_errctx *e)
+{
+  const char *inf = inf_col ? inf_col : gn_table_held_inf(w);
+  if (inf) {
+    int st = gn_error_set(e, GN_ERANGE, NULL, 0,
+                          "step %ld: %s overflows the range of a double "
+                          "(inf); no row written",
+                          step, inf);
+    gn_table_release(w, 0);
+    return st;
+  }
+  if (gn_table_release(w, 1) != GN_OK)
+    return gn_error_set(e, GN_EIO, out ? out : "<stdout>", 0, "write error");
+  return GN_OK;
+}
+
+int
 cli_check_gamma_p(const cli_ctx *c, double gamma_p, double nuc,
                   const char *what)
 {

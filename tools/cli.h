@@ -203,6 +203,18 @@ typedef enum {
   CLI_EXPONENT, /* Eq. 12's alpha: 0 < x <= 1 */
   CLI_C1        /* Eq. 12's C1: 0 <= x <= 100 */
 } cli_domain;
+/* The rows of one snapshot (state, cg, particles, polar, ...), issue 9:
+ * an infinite value is an overflow (each input value is within +-1e100,
+ * but sums and products of them need not be), never a number in a row.
+ * cli_rows_begin holds the rows that follow (gn_table_hold); cli_rows_end
+ * writes them, or, when a cell held is +-inf (or inf_col is not NULL: a
+ * column the caller found infinite outside the table cells), drops them
+ * and returns GN_ERANGE with "step S: COLUMN overflows the range of a
+ * double (inf); no row written" in e (the loop then exits 3 with the
+ * "# incomplete" line).  GN_ENOMEM / GN_EIO (naming out) otherwise. */
+int cli_rows_begin(gn_table_writer *w, gn_errctx *e);
+int cli_rows_end(gn_table_writer *w, long step, const char *inf_col,
+                 const char *out, gn_errctx *e);
 /* Eq. 10's gamma_p for the jamming fraction nuc (either NaN: nothing to
  * check): 0 when |gamma_p| ln(1/nuc) < 1, the non-linear term of p* below
  * the linear one for every nu < 1; otherwise "granum CMD: WHAT: ..." on

@@ -671,9 +671,14 @@ add_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
   job->step_hi = s->step;
   job->nused++;
   if (!o->average) {
+    /* the snapshot's block whole or not at all: an infinite cell is an
+     * overflow (cli_rows_end) */
+    if ((rc = cli_rows_begin(job->w, e)) != GN_OK)
+      return rc;
     gn_table_block(job->w, "step %ld", s->step);
-    if (print_grid(o, job->w, &job->g))
-      return gn_error_set(e, GN_EIO, "<stdout>", 0, "write error");
+    print_grid(o, job->w, &job->g);
+    if ((rc = cli_rows_end(job->w, s->step, NULL, o->out.output, e)) != GN_OK)
+      return rc;
     gn_cg_grid_reset(&job->g);
   }
   return GN_OK;
@@ -720,9 +725,15 @@ main_cg(int argc, char **argv)
     gn_table_comment(w, "averaged over %ld snapshots, steps %ld to %ld",
                      job.nused, job.step_lo, job.step_hi);
     gn_table_columns(w, o.ncols, names);
-    if (print_grid(&o, w, &job.g)) {
-      cli_error(&c, "write error");
-      status = CLI_EXIT_INPUT;
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    if ((rc = cli_rows_begin(w, &e)) == GN_OK) {
+      print_grid(&o, w, &job.g);
+      rc = cli_rows_end(w, job.step_hi, NULL, o.out.output, &e);
+    }
+    if (rc != GN_OK) {
+      cli_input_error(&c, &e);
+      status = cli_exit_status(rc);
     }
   }
   if (status == CLI_EXIT_OK && o.vti) {

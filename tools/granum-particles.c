@@ -149,6 +149,12 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
   int rc = gn_cg_particles_compute(s, &o->po, P, e);
   if (rc != GN_OK)
     return rc;
+  /* the snapshot whole or not at all: an infinite value is an overflow
+   * (cli_rows_end; the dump mode's values are checked here) */
+  if ((rc = cli_rows_begin(w, e)) != GN_OK)
+    return rc;
+  fp = gn_table_writer_stream(w);
+  const char *inf = NULL;
   double V = gn_box_volume(&s->box), vs = 0;
   for (size_t p = 0; p < s->n; p++)
     vs += 4.0 * M_PI / 3.0 * s->r[p] * s->r[p] * s->r[p];
@@ -191,6 +197,9 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
     v[20] = P->fsum[p];
     v[21] = P->mob_max[p];
     v[22] = P->mob_mean[p];
+    for (size_t k = 1; k < NCOL && !inf; k++)
+      if (isinf(v[k]))
+        inf = cols[k];
     if (o->table) {
       gn_table_cell_long(w, s->id[p]);
       for (size_t k = 1; k < NCOL; k++)
@@ -210,9 +219,11 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
       fputc('\n', fp);
     }
   }
-  if (ferror(fp))
+  if (ferror(fp)) {
+    gn_table_release(w, 0);
     return gn_error_set(e, GN_EIO, "<output>", 0, "write error");
-  return GN_OK;
+  }
+  return cli_rows_end(w, s->step, inf, o->out.output, e);
 }
 
 int

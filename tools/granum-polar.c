@@ -628,6 +628,10 @@ fit_rows(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
           gn_table_cell_long(j->w, noaxis ? 0 : oa);
         else if (col == 5)
           cell(j->w, noaxis ? NAN : pv);
+        else if (col == 14 && !noaxis && isinf(r.chi2)
+                 && (r.flags & GN_POLAR_FLAG_NEG_DENSITY))
+          gn_table_cell_str(j->w, "inf"); /* documented, flagged: not an
+                                             overflow (cli_rows_end) */
         else if (col >= 6 && col <= 15)
           cell(j->w, noaxis ? NAN : vals[col - 6]);
         else if (col == 16)
@@ -712,11 +716,8 @@ sizes_block(job_t *j, const gn_snapshot *s, gn_errctx *e)
 }
 
 static int
-polar_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
-               gn_errctx *e)
+snapshot_rows(job_t *j, const gn_snapshot *s, gn_errctx *e)
 {
-  (void)pos;
-  job_t *j = user;
   const polar_opts *o = j->o;
   unsigned sflags = 0;
   int rc = GN_OK;
@@ -764,6 +765,24 @@ polar_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
                                 &j->work, e);
     return rc != GN_OK ? rc : sizes_block(j, s, e);
   }
+}
+
+/* One snapshot (a cli_loop_fn): its rows whole or not at all, an infinite
+ * cell being an overflow (cli_rows_end). */
+static int
+polar_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
+               gn_errctx *e)
+{
+  (void)pos;
+  job_t *j = user;
+  int rc = cli_rows_begin(j->w, e);
+  if (rc != GN_OK)
+    return rc;
+  if ((rc = snapshot_rows(j, s, e)) != GN_OK) {
+    gn_table_release(j->w, 0);
+    return rc;
+  }
+  return cli_rows_end(j->w, s->step, NULL, j->o->out.output, e);
 }
 
 int

@@ -324,14 +324,10 @@ print_row(row_job *job, const gn_state *st, gn_errctx *e)
 {
   const state_opts *o = job->o;
   gn_table_writer *w = job->w;
-  /* an infinite value is an overflow (each input value is within +-1e100,
-   * but products and sums of them need not be): never a number in a row */
-  for (size_t k = 0; k < o->ncols; k++)
-    if (isinf(gn_state_column_value(st, o->cols[k])))
-      return gn_error_set(e, GN_ERANGE, NULL, 0,
-                          "step %ld: %s overflows the range of a double "
-                          "(inf); no row written",
-                          st->step, gn_state_column_get(o->cols[k])->name);
+  /* an infinite value is an overflow: no row (cli_rows_end) */
+  int rc = cli_rows_begin(w, e);
+  if (rc != GN_OK)
+    return rc;
   for (size_t k = 0; k < o->ncols; k++) {
     const gn_state_column *col = gn_state_column_get(o->cols[k]);
     double v = gn_state_column_value(st, o->cols[k]);
@@ -340,10 +336,8 @@ print_row(row_job *job, const gn_state *st, gn_errctx *e)
     else
       gn_table_cell_double(w, v);
   }
-  if (gn_table_endrow(w) != GN_OK)
-    return gn_error_set(e, GN_EIO, o->out.output ? o->out.output : "<stdout>",
-                        0, "write error");
-  return GN_OK;
+  gn_table_endrow(w);
+  return cli_rows_end(w, st->step, NULL, o->out.output, e);
 }
 
 /* The reference is known: the kept states get their strain and rows. */

@@ -28,6 +28,15 @@ struct gn_table_writer {
   int nblocks;
   int ncell; /* cells written in the current row */
   int failed;
+  /* gn_table_hold: the rows go to a memory stream until gn_table_release */
+  FILE *real;   /* the output while held (fp is then the memory) */
+  char *hbuf;   /* the memory stream's buffer */
+  size_t hlen;  /* and its length */
+  int hblocks;  /* nblocks when the hold began */
+  int inf_col;  /* the column of the first +-inf cell held, -1 */
+  char **names; /* the column names (gn_table_columns) */
+  size_t nnames;
+  char inf_name[32]; /* "column K" when the names are not known */
 };
 
 int
@@ -123,9 +132,28 @@ sep(const gn_table_writer *w)
   return w->fmt == GN_TABLE_FORMAT_CSV ? ',' : '\t';
 }
 
+static void
+free_names(gn_table_writer *w)
+{
+  for (size_t k = 0; k < w->nnames; k++)
+    free(w->names[k]);
+  free(w->names);
+  w->names = NULL;
+  w->nnames = 0;
+}
+
 int
 gn_table_columns(gn_table_writer *w, size_t n, const char *const *names)
 {
+  /* kept for gn_table_held_inf (a copy: an out-of-memory only costs the
+   * name in that message) */
+  free_names(w);
+  w->names = n ? calloc(n, sizeof *w->names) : NULL;
+  if (w->names) {
+    w->nnames = n;
+    for (size_t k = 0; k < n; k++)
+      w->names[k] = strdup(names[k]);
+  }
   if (!w->header)
     return GN_OK;
   int rc = 0;
@@ -395,9 +423,11 @@ gn_table_cell_double(gn_table_writer *w, double v)
   if (rc >= 0) {
     if (isnan(v))
       rc = fputs("nan", w->fp);
-    else if (isinf(v))
+    else if (isinf(v)) {
+      if (w->real && w->inf_col < 0)
+        w->inf_col = w->ncell - 1;
       rc = fputs(v > 0 ? "inf" : "-inf", w->fp);
-    else {
+    } else {
       char buf[40];
       format_double(buf, sizeof buf, v, w->digits);
       rc = fputs(buf, w->fp);
@@ -440,12 +470,64 @@ gn_table_row(gn_table_writer *w, size_t n, const double *vals)
 }
 
 int
+gn_table_hold(gn_table_writer *w)
+{
+  if (w->real)
+    return check(w, 0);
+  FILE *m = open_memstream(&w->hbuf, &w->hlen);
+  if (!m)
+    return GN_ENOMEM;
+  w->real = w->fp;
+  w->fp = m;
+  w->hblocks = w->nblocks;
+  w->inf_col = -1;
+  return check(w, 0);
+}
+
+const char *
+gn_table_held_inf(gn_table_writer *w)
+{
+  if (!w->real || w->inf_col < 0)
+    return NULL;
+  size_t k = (size_t)w->inf_col;
+  if (k < w->nnames && w->names[k])
+    return w->names[k];
+  snprintf(w->inf_name, sizeof w->inf_name, "column %zu", k + 1);
+  return w->inf_name;
+}
+
+int
+gn_table_release(gn_table_writer *w, int keep)
+{
+  if (!w->real)
+    return check(w, 0);
+  FILE *m = w->fp;
+  w->fp = w->real;
+  w->real = NULL;
+  int rc = fclose(m) == 0 ? 0 : -1; /* hbuf, hlen final only now */
+  if (rc >= 0 && keep && w->hlen > 0)
+    rc = fwrite(w->hbuf, 1, w->hlen, w->fp) == w->hlen ? 0 : -1;
+  if (!keep) {
+    w->nblocks = w->hblocks;
+    w->ncell = 0;
+  }
+  free(w->hbuf);
+  w->hbuf = NULL;
+  w->hlen = 0;
+  w->inf_col = -1;
+  return check(w, rc);
+}
+
+int
 gn_table_writer_close(gn_table_writer **wp, int commit, gn_errctx *e)
 {
   gn_table_writer *w = *wp;
   if (!w)
     return GN_OK;
   *wp = NULL;
+  if (w->real)
+    gn_table_release(w, commit);
+  free_names(w);
   int status = GN_OK;
   if (fflush(w->fp) != 0 || ferror(w->fp))
     w->failed = 1;

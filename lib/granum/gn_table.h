@@ -64,6 +64,17 @@ int gn_table_cell_double(gn_table_writer *w, double v);
 int gn_table_cell_long(gn_table_writer *w, long v);
 int gn_table_cell_str(gn_table_writer *w, const char *s);
 int gn_table_endrow(gn_table_writer *w);
+/* Rows held back (issue 9: an infinite value is an overflow, never a
+ * number in a row): after gn_table_hold everything written (rows, block
+ * lines, the stream's output) is kept in memory until gn_table_release,
+ * which writes it (keep = 1) or drops it (keep = 0, block numbering as
+ * before the hold).  gn_table_held_inf: the name of the column
+ * (gn_table_columns; "column K" without names) of the first +-inf cell
+ * written since the hold, NULL when none.  A writer closed while holding
+ * releases with keep = commit.  GN_ENOMEM / GN_EIO as the other calls. */
+int gn_table_hold(gn_table_writer *w);
+const char *gn_table_held_inf(gn_table_writer *w);
+int gn_table_release(gn_table_writer *w, int keep);
 /* The stream (for tools that need to write something else). */
 FILE *gn_table_writer_stream(gn_table_writer *w);
 /* Close; commit = 1 moves a file into place (after checking every write
