@@ -2484,6 +2484,13 @@ main_report(int argc, char **argv)
     R.nstages += (R.sections & section_names[i].bit) != 0;
 
   find_self(&R, argv[0]);
+  /* DIR a file, not a directory: said now, not after the whole report (the
+   * commit checks again: it may appear meanwhile) */
+  struct stat osb;
+  if (lstat(R.outdir, &osb) == 0 && !S_ISDIR(osb.st_mode)) {
+    cli_error(&R.c, "%s exists and is not a directory", R.outdir);
+    return CLI_EXIT_INPUT;
+  }
   char *stbuf = NULL;
   size_t stlen = 0;
   if (R.from_state && read_state_tables(&R, &stbuf, &stlen) != 0) {

@@ -88,11 +88,11 @@ grep -q 'Not shown: the fit of Eq. 10' gas/index.html; ok $? "no jammed snapshot
 
 # a state table without radii: the theory needs --w
 run "$GRANUM" state --k 1e5 run.dump -o st.tsv
-run "$GRANUM" report --from-state st.tsv -o fs
+run "$GRANUM" report --from-state st.tsv -o fs --section theory,polar,cg
 ok $rc "--from-state exits 0"
 grep -q 'Not shown: the theory needs the width w' fs/index.html; ok $? "--from-state without --w: the theory says why"
 grep -q 'Not shown: the polar distribution needs the contacts' fs/index.html; ok $? "--from-state: polar says why"
-run "$GRANUM" report --from-state --w 1.5 st.tsv -o fs2
+run "$GRANUM" report --from-state --w 1.5 st.tsv -o fs2 --section theory
 grep -q 'data-table="theory.tsv\|data-table="theory-at-nu.tsv"' fs2/index.html; ok $? "--from-state --w: the theory is there"
 
 # the model section on a real DEM uniaxial cycle (tests/gen/model-uniaxial-dem.sh:
@@ -126,10 +126,10 @@ lt "$(value max_dP_rel 1 mod/model-deviation.tsv)" 0.1 && lt 0 "$(value rms_ds 1
 ok $? "the deviation is finite: max |dP_rel| < 0.1, rms ds > 0"
 # what the model section says when it cannot be made
 run "$GRANUM" state --k 1e5 --only step,nu,C,p,pnd,sqdev run.dump -o nostrain.tsv
-run "$GRANUM" report --from-state --w 1.5 nostrain.tsv -o ns
+run "$GRANUM" report --from-state --w 1.5 nostrain.tsv -o ns --section model
 grep -q 'Not shown: the state table has no strain columns' ns/index.html; ok $? "no strain columns: the model says why"
 "$GRANUM" state run.dump -o st-nok.tsv
-run "$GRANUM" report --from-state --w 1.5 st-nok.tsv -o nk
+run "$GRANUM" report --from-state --w 1.5 st-nok.tsv -o nk --section model
 grep -q 'Not shown: the model.s pressure is in units of k/(2&lt;r&gt;): give --k' nk/index.html; ok $? "no pnd: the model asks for --k"
 run "$GRANUM" report --from-state st.tsv -o fs3 --section model
 grep -q 'Not shown: the model.s laws need the width w' fs3/index.html; ok $? "no w: the model asks for --w"
@@ -146,7 +146,9 @@ run "$GRANUM" report bad.dump -o rep
 grep -q 'bad.dump:2' "$TMPD/err"; ok $? "the message names the file and line"
 : > afile
 run "$GRANUM" report --k 1e5 run.dump -o afile
-[ $rc -eq 1 ]; ok $? "-o naming a file that is not a directory: exit 1"
+[ $rc -eq 1 ] && grep -q 'afile exists and is not a directory' "$TMPD/err" && [ ! -s "$TMPD/out" ] &&
+  [ "$(cat afile)" = "" ] && ! ls -d afile.tmp.* >/dev/null 2>&1
+ok $? "-o naming a file that is not a directory: exit 1 at once, the file untouched"
 # a re-run replaces the directory
 run "$GRANUM" report --section read run.dump -o rep
 ok $rc "a re-run into an existing DIR"
