@@ -11,13 +11,27 @@ for page in "$man/granum.1" "$man/libgranum.3"; do
   [ -f "$page" ]; ok $? "$(basename "$page") exists"
 done
 
-for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit} on {print $1}'); do
+cmds=$("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit} on {print $1}')
+# groff once over every page (its warnings name the page) and each
+# command's --help once, read by every check below
+pages=""
+for cmd in $cmds; do
+  "$GRANUM" "$cmd" --help >"$TMPD/help-$cmd"
+  [ -f "$man/granum-$cmd.1" ] && pages="$pages $man/granum-$cmd.1"
+done
+if command -v groff >/dev/null 2>&1; then
+  # shellcheck disable=SC2086
+  groff -man -ww -z $pages "$man/libgranum.3" >"$TMPD/groff" 2>&1
+  [ $? -eq 0 ] && [ -n "$pages" ] && ! grep -v -F -- "$man/" "$TMPD/groff" >/dev/null
+  ok $? "groff ran over the pages (every message it printed names its page)"
+fi
+for cmd in $cmds; do
   page="$man/granum-$cmd.1"
   [ -f "$page" ]; ok $? "granum-$cmd.1 exists"
   [ -f "$page" ] || continue
   # man pages write options as \-\-name or \fB\-\-name: each option of
   # --help must be in the page's text, escaped or not (one awk a page)
-  missing=$("$GRANUM" "$cmd" --help | grep -oE -- '--[a-z][a-z0-9-]*' | sort -u |
+  missing=$(grep -oE -- '--[a-z][a-z0-9-]*' "$TMPD/help-$cmd" | sort -u |
     awk -v page="$page" '
       BEGIN { while ((getline l < page) > 0) t = t "\n" l }
       { esc = $0; gsub(/-/, "\\-", esc)
@@ -28,7 +42,7 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
     grep -q "^\.SH \"*$sec" "$page"; ok $? "granum-$cmd.1 has section $sec"
   done
   if command -v groff >/dev/null 2>&1; then
-    w=$(groff -man -ww -z "$page" 2>&1)
+    w=$(grep -F -- "$page:" "$TMPD/groff")
     [ -z "$w" ]; ok $? "granum-$cmd.1 renders without groff warnings"
     [ -z "$w" ] || echo "# $w"
   else
@@ -41,9 +55,9 @@ done
 # formats names it: granum-dump(5), each -F/--in-format paragraph that lists
 # names (others refer to granum-state(1)), and convert's --to for the
 # writable ones.
-readable=$("$GRANUM" state --help | tr '\n' ' ' |
+readable=$(tr '\n' ' ' <"$TMPD/help-state" |
            sed -n 's/.*dump format: \([^[]*\)\[.*/\1/p')
-writable=$("$GRANUM" convert --help | sed -n 's/.*--to \([a-z0-9|]*\) .*/\1/p' | tr '|' ' ')
+writable=$(sed -n 's/.*--to \([a-z0-9|]*\) .*/\1/p' "$TMPD/help-convert" | tr '|' ' ')
 [ -n "$readable" ] && [ -n "$writable" ]
 ok $? "the format registry's names from --help: $(echo $readable); writable: $(echo $writable)"
 # the text of a page with the man escapes undone, one paragraph (.TP/.PP/.SS
@@ -96,10 +110,10 @@ for spec in "jam|--mode|-q state --mode @" "jam|--f-form|-q wc-dst --phi 0.6 --f
   names=$(echo "$list" | sed -e 's/, / /g' -e 's/ or / /')
   case " $helped " in *" $cmd|$opt "*)
     # the item: the option's line and the lines under its text column
-    item=$("$GRANUM" $cmd --help | awk -v opt="$opt" '
+    item=$(awk -v opt="$opt" '
       hit && /^                         / { printf " %s", $0; next }
       hit { exit }
-      index($0, opt " ") && $0 ~ "^ *(-[a-z], )?" opt " " { hit = 1; printf "%s", $0 }' |
+      index($0, opt " ") && $0 ~ "^ *(-[a-z], )?" opt " " { hit = 1; printf "%s", $0 }' "$TMPD/help-$cmd" |
       tr -s ' ')
     case "$item" in
       *", $list"*) r=1 ;;
@@ -147,7 +161,7 @@ for h in "$top_srcdir"/lib/granum/gn_*.h; do
   grep -q "^\.SS $b " "$man/libgranum.3"; ok $? "libgranum.3 has a section for $(basename "$h")"
 done
 if command -v groff >/dev/null 2>&1; then
-  w=$(groff -man -ww -z "$man/libgranum.3" 2>&1)
+  w=$(grep -F -- "$man/libgranum.3:" "$TMPD/groff")
   [ -z "$w" ]; ok $? "libgranum.3 renders without groff warnings"
   [ -z "$w" ] || echo "# $w"
 fi
