@@ -72,23 +72,31 @@ put(const char *path, const uint8_t *p, size_t n)
     abort();
 }
 
-/* Read every snapshot; returns the number read before EOF or an error. */
+/* Read every snapshot (at most 1000); returns the number read before EOF
+ * or an error, the last status in *st and its message in e. */
 static long
-drain(const gn_io_reader_opts *o)
+drain_st(const gn_io_reader_opts *o, gn_errctx *e, int *st)
 {
-  gn_errctx e;
-  gn_errctx_clear(&e);
+  gn_errctx_clear(e);
   gn_io_reader *r;
-  if (gn_io_reader_open(&r, o, &e) != GN_OK)
+  if ((*st = gn_io_reader_open(&r, o, e)) != GN_OK)
     return 0;
   gn_snapshot s;
   gn_snapshot_init(&s);
   long n = 0;
-  while (gn_io_reader_next(r, &s, &e) == GN_OK && n < 1000)
+  while ((*st = gn_io_reader_next(r, &s, e)) == GN_OK && n < 1000)
     n++;
   gn_snapshot_free(&s);
   gn_io_reader_close(&r);
   return n;
+}
+
+static long
+drain(const gn_io_reader_opts *o)
+{
+  gn_errctx e;
+  int st;
+  return drain_st(o, &e, &st);
 }
 
 /* The input up to the first line "%%" into a, the rest into b. */
@@ -341,14 +349,39 @@ static const struct {
                   { "roundtrip", h_roundtrip }, { "table", h_table } };
 
 #ifdef GN_FUZZ_REPLAY
+/* The HDF5 reader on FILE itself (not a copy): "FILE<TAB>STATUS<TAB>the
+ * message as gn_errctx_format writes it" after every snapshot is read,
+ * STATUS GN_EOF when the whole file was accepted.  What granum convert
+ * would print for it, without a process per file (h5corrupt.sh). */
+static void
+hdf5_message(const char *path)
+{
+  gn_errctx e;
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.format = GN_IO_FORMAT_HDF5;
+  o.path = path;
+  int st;
+  drain_st(&o, &e, &st);
+  char msg[GN_ERRCTX_MSGLEN + 300];
+  gn_errctx_format(&e, msg, sizeof msg);
+  printf("%s\t%d\t%s\n", path, st, st == GN_EOF ? "" : msg);
+}
+
 /* fuzz-replay NAME FILE...: each file through harness NAME once (make
- * check, tests/fuzz/replay.sh); prints "ok FILE" after each. */
+ * check, tests/fuzz/replay.sh); prints "ok FILE" after each.
+ * fuzz-replay hdf5-messages FILE...: hdf5_message() of each. */
 int
 main(int argc, char **argv)
 {
   if (argc < 2) {
     fprintf(stderr, "usage: fuzz-replay NAME FILE...\n");
     return 2;
+  }
+  if (strcmp(argv[1], "hdf5-messages") == 0) {
+    for (int k = 2; k < argc; k++)
+      hdf5_message(argv[k]);
+    return 0;
   }
   harness_fn fn = NULL;
   for (size_t k = 0; k < sizeof harnesses / sizeof *harnesses; k++)

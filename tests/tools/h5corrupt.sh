@@ -12,7 +12,8 @@
 # libhdf5 opens the file.  Each must give exit 1 with one line naming the
 # file and the object, in bounded memory; the whole generated corpus
 # (about 850 files, when /usr/bin/python3 has h5py) runs through the
-# reader without a crash, every refusal with exit 1 and the file named.
+# reader without a crash, every refusal an input error on one line naming
+# the file (in one process; every 32nd file through granum convert).
 . "$top_srcdir/tests/tools/lib.sh"
 cases="$top_srcdir/tests/data/fuzz"
 obj() { # the object each case must name
@@ -73,9 +74,22 @@ if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
   rc=$?
   [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
   ok $? "every corrupted file through the reader without a crash (exit $rc)"
-  # the messages, on every fourth file (granum convert is a process each)
+  # the messages of every file, as granum convert would print them, read
+  # in one process (fuzz-replay hdf5-messages: the reader on the file
+  # itself, its gn_errctx formatted as the tools print it): each refusal
+  # an input error (exit 1 in the tools: GN_EIO, GN_EFORMAT, GN_ENOMEM,
+  # GN_ENOTSUP) on one line naming the file
+  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages "$TMPD"/corp/*.h5 >"$TMPD/msgs" 2>&1
+  bad=$(awk -F '\t' -v n="$n" '
+    { f = $1; sub(/.*\//, "", f) }
+    NF != 3 || ($2 != 1 && ($2 !~ /^-(3|4|5|11)$/ || index($3, f) == 0)) {
+      bad++; if (bad <= 5) print "# " $0 > "/dev/stderr" }
+    END { if (NR != n) bad++; print bad + 0 }' "$TMPD/msgs")
+  [ "$bad" -eq 0 ]; ok $? "every refusal in the corpus: an input error, one line naming the file ($bad otherwise)"
+  # and through granum convert itself on every 32nd file (a process each):
+  # exit 1, one line naming the file
   bad=0
-  for f in $(ls "$TMPD"/corp/*.h5 | awk 'NR % 4 == 1'); do
+  for f in $(ls "$TMPD"/corp/*.h5 | awk 'NR % 32 == 1'); do
     "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
     rc=$?
     if [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || [ "$(wc -l < "$TMPD/err")" -ne 1 ] ||
@@ -84,8 +98,8 @@ if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
       [ $bad -le 5 ] && echo "# ${f##*/}: exit $rc: $(cat "$TMPD/err")"
     fi
   done
-  [ $bad -eq 0 ]; ok $? "every refusal (a quarter of the corpus): exit 1, one line naming the file ($bad otherwise)"
+  [ $bad -eq 0 ]; ok $? "granum convert on every 32nd file: each refusal exit 1, one line naming the file ($bad otherwise)"
 else
-  for k in 1 2 3; do skip "/usr/bin/python3 without h5py: the corpus is not generated"; done
+  for k in 1 2 3 4; do skip "/usr/bin/python3 without h5py: the corpus is not generated"; done
 fi
 done_testing
