@@ -31,4 +31,19 @@ nm -D --undefined-only "$so" | awk '{ print $2 }' | sed 's/@.*//' |
   >"$TMPD/unsafe" || true
 [ ! -s "$TMPD/unsafe" ]; ok $? "no libc function with hidden state is called"
 diag "$TMPD/unsafe"
+# the serial libhdf5 (issue 8: configure found Debian's Open MPI build
+# first, and every granum process loaded Open MPI): the libraries a
+# granum that writes and reads an HDF5 dump loads, by the dynamic
+# loader's own account (LD_DEBUG=files: the linked ones and the dlopen()ed)
+LD_DEBUG=files "$GRANUM" convert -o "$TMPD/s.h5" "$top_srcdir/tests/data/state-example.dump" \
+  >/dev/null 2>"$TMPD/ld" && LD_DEBUG=files "$GRANUM" state "$TMPD/s.h5" >/dev/null 2>>"$TMPD/ld"
+st=$?
+grep -oE 'file=[^ ]+' "$TMPD/ld" | sort -u >"$TMPD/libs"
+if [ $st -eq 0 ] && grep -q 'libhdf5' "$TMPD/libs"; then
+  ! grep -qi 'mpi' "$TMPD/libs"
+  ok $? "an HDF5 dump written and read with $(grep -o 'libhdf5[^ ]*' "$TMPD/libs" | head -n 1) and no MPI library"
+  grep -i 'mpi' "$TMPD/libs" | sed 's/^/# /'
+else
+  skip "the loader does not list the libraries (LD_DEBUG) or HDF5 failed (exit $st)"
+fi
 done_testing
