@@ -31,6 +31,19 @@ nm -D --undefined-only "$so" | awk '{ print $2 }' | sed 's/@.*//' |
   >"$TMPD/unsafe" || true
 [ ! -s "$TMPD/unsafe" ]; ok $? "no libc function with hidden state is called"
 diag "$TMPD/unsafe"
+# one prefix a header (HACKING section 1): every function declared in
+# lib/granum/gn_M.h is gn_M or gn_M_* (gn_error.h and gn_common.h, the
+# shared vocabulary, excepted); declarations are the lines that begin with
+# a type, not comments
+: >"$TMPD/prefix"
+for h in "$top_srcdir"/lib/granum/gn_*.h; do
+  m=$(basename "$h" .h)
+  case $m in gn_error | gn_common) continue ;; esac
+  grep -E '^[A-Za-z]' "$h" | grep -v '^#' | grep -oE '\bgn_[A-Za-z0-9_]+\(' | tr -d '(' |
+    grep -vE "^$m(_|\$)" | sed "s|^|$m.h: |" >>"$TMPD/prefix"
+done
+[ ! -s "$TMPD/prefix" ]; ok $? "every header declares only functions of its own prefix"
+diag "$TMPD/prefix"
 # the serial libhdf5 (issue 8: configure found Debian's Open MPI build
 # first, and every granum process loaded Open MPI): the libraries a
 # granum that writes and reads an HDF5 dump loads, by the dynamic
