@@ -75,6 +75,11 @@ main(void)
   gn_model_dirname d;
   tap_ok(gn_model_dirname_parse("D2", &d) == GN_OK && d == GN_MODEL_DIRNAME_D2,
          "gn_model_dirname (a parser alone): D2");
+  /* one concept, one numbering (HACKING section 1): the contact models of
+   * gn_moduli and gn_dem (GN_MODEL_HERTZ = 0 and GN_DEM_LINEAR = 0 once) */
+  tap_ok(GN_MODULI_MODEL_LINEAR == 0 && GN_DEM_MODEL_LINEAR == 0
+             && (int)GN_MODULI_MODEL_HERTZ == (int)GN_DEM_MODEL_HERTZ,
+         "the contact models: LINEAR = 0, HERTZ = 1 in gn_moduli and gn_dem");
   /* the format registry has its own table (gn_io_format_get) and the same
    * rule */
   gn_io_format f;
