@@ -135,6 +135,8 @@ include mk/libexamples.am
 # steps the modules add)
 DEMO_STEPS += share/examples/demo-report.sh
 EXTRA_DIST += share/examples/demo-report.sh
+# the README's screenshot of the demo's page, remade by hand after make demo
+EXTRA_DIST += share/examples/report-screenshot.sh share/examples/report-screenshot.png
 EXTRA_DIST += mk/tensor.am mk/moduli.am mk/poly.am mk/jam.am \
 	mk/snapshot.am mk/io.am mk/dem.am mk/polar.am mk/model.am mk/peers.am mk/report.am mk/cg.am \
 	mk/libexamples.am

@@ -50,15 +50,17 @@ enum {
   SEC_PDF = 1 << 4,
   SEC_MODEL = 1 << 5,
   SEC_CG = 1 << 6,
-  SEC_ALL = (1 << 7) - 1
+  SEC_SIZES = 1 << 7,
+  SEC_ALL = (1 << 8) - 1
 };
 static const struct {
   const char *name;
   int bit;
-} section_names[] = { { "read", SEC_READ },     { "state", SEC_STATE },
-                      { "theory", SEC_THEORY }, { "polar", SEC_POLAR },
-                      { "pdf", SEC_PDF },       { "cg", SEC_CG },
-                      { "model", SEC_MODEL },   { NULL, 0 } };
+} section_names[] = {
+  { "read", SEC_READ },   { "state", SEC_STATE }, { "theory", SEC_THEORY },
+  { "polar", SEC_POLAR }, { "pdf", SEC_PDF },     { "sizes", SEC_SIZES },
+  { "cg", SEC_CG },       { "model", SEC_MODEL }, { NULL, 0 }
+};
 
 enum { FMT_HTML, FMT_MD };
 
@@ -1608,6 +1610,107 @@ child_error(const report *R, const char *cmd, char *msg, size_t len)
   fclose(log);
 }
 
+/* ---- per size -------------------------------------------------------------
+ * granum polar sizes: the coordination of each size class of the last
+ * snapshot against the C(r) theory (granum-report(1), Per size). */
+static void
+section_sizes(report *R, int have_polar)
+{
+  heading(R, "sizes", "Coordination per particle size");
+  if (R->from_state) {
+    missing(R, "the size classes need the particles and contacts of a dump");
+    return;
+  }
+  if (!have_polar) {
+    missing(R, "this granum has no polar command");
+    return;
+  }
+  args A = { 0 };
+  args_cmd(R, &A, "polar", "sizes", END);
+  args_input(R, &A);
+  args_add(&A, "-o", "sizes.tsv", END);
+  args_files(R, &A);
+  int rc = run(R, NULL, &A);
+  table t = { 0 };
+  char path[PATH_MAX];
+  in_dir(R, path, sizeof path, "sizes.tsv");
+  if (rc != 0 || table_load(path, &t) != 0 || t.nrows == 0) {
+    char msg[1024];
+    child_error(R, "polar", msg, sizeof msg);
+    missing(R, "granum polar sizes failed (exit %d)%s%s", rc,
+            msg[0] ? ": " : "; see report.log", msg);
+    table_free(&t);
+    return;
+  }
+  /* the last snapshot's block: the rows of its step */
+  double laststep = table_get(&t, t.nrows - 1, "step");
+  size_t first = t.nrows;
+  while (first > 0 && table_get(&t, first - 1, "step") == laststep)
+    first--;
+  para(R,
+       "The particles of the last snapshot (step %s) in %zu classes of "
+       "equal width in r_sc = (r - r_min)/(r_max - r_min): the mean radius "
+       "r of each class, its particles N, the contacts per particle C and "
+       "per non-rattler C* (kumar-2014 Fig. 9), the theory C(r) = 4 pi "
+       "c_s/Omega(r) at the class's r with c_s from C* over Eq. 7, the mean "
+       "overlap <delta>/<r> (Fig. 4) and the deviator F_dev of the class's "
+       "fabric F(r) (Eq. 14) (granum-polar(1) sizes).",
+       table_str(&t, t.nrows - 1, "step"), t.nrows - first);
+  chart ch = { 0 };
+  if (chart_begin(R, &ch, "sizes", "mean radius r of the class (length)",
+                  "contacts per particle")
+      == 0) {
+    size_t b = count_blocks(&t) - 1;
+    long kr = table_col(&t, "r") + 1;
+    fprintf(ch.fp,
+            "# blocks after the first have no line of names: columns by "
+            "number\n"
+            "set datafile nocolumnheaders\n"
+            "plot 'sizes.tsv' index %zu using %ld:%ld with points pt 7 "
+            "ps 0.8 title 'C, measured', \\\n"
+            "     '' index %zu using %ld:%ld with points pt 4 ps 0.8 "
+            "title 'C*, measured (rattlers removed)', \\\n"
+            "     '' index %zu using %ld:%ld with linespoints pt 0 lw 2 "
+            "dt 1 title 'C(r), theory (kumar-2014)'\n",
+            b, kr, table_col(&t, "C") + 1, b, kr, table_col(&t, "Cstar") + 1, b,
+            kr, table_col(&t, "C_theory") + 1);
+    /* C* = C in a class without rattlers: the points fall on each other */
+    size_t same = 0, n = t.nrows - first;
+    for (size_t i = first; i < t.nrows; i++) {
+      double a = table_get(&t, i, "C"), c = table_get(&t, i, "Cstar");
+      same += isfinite(a) && isfinite(c)
+              && fabs(a - c) <= 5e-3 * fmax(fabs(a), fabs(c));
+    }
+    char cap[512];
+    snprintf(cap, sizeof cap,
+             "Contacts per particle against the particle size in the last "
+             "snapshot: measured C and C* of each size class (points; an "
+             "empty class is not drawn) and the theory C(r) (line; "
+             "granum-polar(1) sizes: C, Cstar, C_theory).");
+    if (same) {
+      size_t len = strlen(cap);
+      snprintf(cap + len, sizeof cap - len,
+               " C and C* coincide within 0.5 %% in %zu of %zu classes (no "
+               "rattler there): there one point hides the other.",
+               same, n);
+    }
+    figure(R, &ch, chart_end(R, &ch) == 0, cap);
+  }
+  static const char *const cols[]
+      = { "class", "r", "N", "C", "Cstar", "C_theory", "delta_r", "Fdev" };
+  numbers_begin(R, cols, 8);
+  for (size_t i = first; i < t.nrows; i++) {
+    fputs(R->format == FMT_HTML ? "<tr>" : "|", R->page);
+    for (int k = 0; k < 8; k++)
+      cell_num(R, "sizes.tsv", &t, i, cols[k]);
+    row_end(R);
+  }
+  numbers_end(R);
+  link_table(R, "sizes.tsv",
+             "granum polar sizes, one block of size classes per snapshot");
+  table_free(&t);
+}
+
 /* ---- coarse-grained profiles ---------------------------------------------
  * granum cg --profile along one axis of the last snapshot
  * (granum-report(1), Coarse-grained profiles). */
@@ -2181,7 +2284,7 @@ static const char usage_text[]
       "                         only when the new report is complete\n"
       "      --section LIST     sections to make: "
       "read,state,theory,polar,pdf,\n"
-      "                         cg,model or all [all]\n"
+      "                         sizes,cg,model or all [all]\n"
       "      --theory SET       kumar2014:iso|uni|dev or none [kumar2014:iso]\n"
       "      --w W              width r_max/r_min for the theory [from the\n"
       "                         radii of the first snapshot]\n"
@@ -2402,7 +2505,7 @@ main_report(int argc, char **argv)
       if (R.sections < 0)
         cli_usage(&R.c,
                   "--section: '%s' is not a list of read, state, "
-                  "theory, polar, pdf, cg, model or all",
+                  "theory, polar, pdf, sizes, cg, model or all",
                   optarg);
       break;
     case OPT_THEORY:
@@ -2662,8 +2765,8 @@ main_report(int argc, char **argv)
     progress(&R, "section theory");
     section_theory(&R, &st, w);
   }
-  int have_polar = (R.sections & (SEC_POLAR | SEC_PDF)) && !R.from_state
-                   && has_command(&R, "polar");
+  int have_polar = (R.sections & (SEC_POLAR | SEC_PDF | SEC_SIZES))
+                   && !R.from_state && has_command(&R, "polar");
   long ncontacts = 0;
   for (size_t i = 0; i < st.nrows; i++)
     ncontacts += (long)fmax(0, table_get(&st, i, "contacts"));
@@ -2683,6 +2786,15 @@ main_report(int argc, char **argv)
       missing(&R, "the dump has no contacts");
     } else {
       section_pdf(&R, have_polar);
+    }
+  }
+  if (R.sections & SEC_SIZES) {
+    progress(&R, "section sizes");
+    if (!R.from_state && ncontacts == 0) {
+      heading(&R, "sizes", "Coordination per particle size");
+      missing(&R, "the dump has no contacts");
+    } else {
+      section_sizes(&R, have_polar);
     }
   }
   if (R.sections & SEC_CG) {

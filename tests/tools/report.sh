@@ -88,7 +88,7 @@ grep -q 'Not shown: the fit of Eq. 10' gas/index.html; ok $? "no jammed snapshot
 
 # a state table without radii: the theory needs --w
 run "$GRANUM" state --k 1e5 run.dump -o st.tsv
-run "$GRANUM" report --from-state st.tsv -o fs --section theory,polar,cg
+run "$GRANUM" report --from-state st.tsv -o fs --section theory,polar,cg,sizes
 ok $rc "--from-state exits 0"
 grep -q 'Not shown: the theory needs the width w' fs/index.html; ok $? "--from-state without --w: the theory says why"
 grep -q 'Not shown: the polar distribution needs the contacts' fs/index.html; ok $? "--from-state: polar says why"
@@ -168,8 +168,8 @@ done
 # width <r> of the last snapshot; the same granum cg command by hand (its
 # options derived here from state.tsv as the man page says) gives the same
 # table, and the page's numbers are that table's
-run "$GRANUM" report --section cg,pdf run.dump -o cgz
-ok $rc "--section cg,pdf exits 0"
+run "$GRANUM" report --section cg,pdf,sizes run.dump -o cgz
+ok $rc "--section cg,pdf,sizes exits 0"
 for f in cg.tsv cg-summary.tsv profile-nu.svg profile-c.svg profile-stress.svg profile-stress.gp; do
   [ -s "cgz/$f" ]; ok $? "cgz/$f written"
 done
@@ -227,6 +227,23 @@ ok $? "a kernel wider than the box: the section says why (cg's message)"
 grep -q 'Not shown: the profiles need the particles' fs/index.html; ok $? "--from-state: the profiles say why"
 "$PY" "$check" gas > /dev/null && grep -q 'data-table="cg-summary.tsv" data-col="spread" data-row="1">0<' gas/index.html
 ok $? "no contacts: the C profile is 0 and its spread 0 (not 0/0)"
+
+# per size: sizes.tsv is granum polar sizes, the page's classes (those of
+# the last snapshot) are its cells
+"$GRANUM" polar sizes run.dump -o hand-sizes.tsv
+grep -v '^#' cgz/sizes.tsv > a.tsv; grep -v '^#' hand-sizes.tsv > b.tsv
+[ -s b.tsv ] && cmp -s a.tsv b.tsv; ok $? "sizes.tsv = granum polar sizes by hand"
+"$PY" "$check" --table sizes.tsv="$TMPD/hand-sizes.tsv" cgz > check.out; st=$?
+nlast=$(awk -F'\t' -v s="$scg" '$1 == s' hand-sizes.tsv | wc -l)
+[ $st -eq 0 ] && [ "$nlast" -eq 10 ] && [ "$(grep -c 'data-table="sizes.tsv" data-col="C_theory"' cgz/index.html)" -eq "$nlast" ]
+ok $? "the page's size classes are the last snapshot's $nlast rows of the hand-made table"; diag check.out
+[ -s cgz/sizes.svg ] && grep -q "'C(r), theory (kumar-2014)'" cgz/sizes.gp; ok $? "the sizes chart"
+nsame=$(awk -F'\t' -v s="$scg" '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  $1 == s { a = $c["C"]; b = $c["Cstar"]; d = a - b; if (d < 0) d = -d; m = (a > b ? a : b); if (d <= 5e-3 * m) n++ }
+  END { print n + 0 }' hand-sizes.tsv)
+grep -q "C and C\* coincide within 0.5 % in $nsame of $nlast classes" cgz/index.html
+ok $? "the caption says where C* hides C ($nsame of $nlast classes)"
+grep -q 'Not shown: the size classes need the particles' fs/index.html; ok $? "--from-state: the sizes say why"
 
 # --axis reaches granum polar pdf: its cones about the axis and two normal
 run "$GRANUM" report --section pdf --axis 1,1,0 run.dump -o ax
