@@ -109,11 +109,14 @@ clean-local:
 	-rm -rf bench/out demo-out fuzz
 
 # ---- the demo: the main job on the bundled example -------------------------
+# (the source tree's data tables unless GRANUM_DATADIR is set: the demo runs
+# before make install, and its report needs kumar-2014's tables)
 DEMO_STEPS =
 demo: tools/granum
 	@mkdir -p demo-out
 	@for s in $(DEMO_STEPS); do \
 	  GRANUM=$(abs_top_builddir)/tools/granum srcdir=$(abs_top_srcdir) \
+	  GRANUM_DATADIR="$${GRANUM_DATADIR:-$(abs_top_srcdir)/share/data}" \
 	  $(SHELL) $(srcdir)/$$s demo-out || exit 1; done
 	@echo "demo: done (the page: demo-out/report/index.html)"
 
