@@ -11,7 +11,17 @@
  *    of a cap, add up to the sphere or the cap whatever the point;
  *  - the volume of a sphere inside a coaxial cylinder of radius R < a is
  *    (4 pi/3)(a^3 - (a^2 - R^2)^{3/2}) (the sphere minus a napkin ring);
- *  - segment fractions by hand.
+ *  - segment fractions by hand;
+ *  - tilted (triclinic) periodic cells: the orthogonal box lo..hi is a
+ *    fundamental domain of the lattice of the edges A, B, C, so a partition
+ *    of it into sub-boxes or slabs must hold every sphere's volume, every
+ *    segment and every centre exactly once, wherever they are; a z-slab
+ *    in a cell tilted by xz, yz only (the images along C move z by Lz)
+ *    holds what it holds in the orthogonal box of the same lengths (the
+ *    caps of the untilted code); and Monte Carlo: points drawn in the
+ *    sphere, each reduced into the fundamental domain anchored at the
+ *    region's low corner (z by C, then y by B, then x by A) and tested
+ *    there -- a reduction, not the code's enumeration of images.
  */
 #include <config.h>
 
@@ -144,8 +154,249 @@ test_resolve(void)
   tap_ok(gn_region_volume(&r) == 2 * 10 * 5, "box volume, a free axis");
   gn_box t = b;
   t.xy = 0.5;
-  tap_ok(gn_region_resolve(&r, &t, &r, &e) == GN_ENOTSUP,
-         "triclinic: GN_ENOTSUP");
+  gn_region_parse("1:3,:,2:7", &r, &e);
+  tap_ok(gn_region_resolve(&r, &t, &r, &e) == GN_OK
+             && gn_region_volume(&r) == 2 * 10 * 5,
+         "triclinic: resolved, the volume of the extents");
+  t.periodic[0] = 0; /* x walls leaning with xy */
+  gn_errctx_clear(&e);
+  tap_ok(gn_region_resolve(&r, &t, &r, &e) == GN_ENOTSUP
+             && strstr(e.msg, "not periodic") != NULL,
+         "cut along a non-periodic x in a box tilted by xy: GN_ENOTSUP (%s)",
+         e.msg);
+  gn_region_parse(":,1:3,2:7", &r, &e);
+  tap_ok(gn_region_resolve(&r, &t, &r, &e) == GN_OK,
+         "... x free (uncut): fine");
+}
+
+/* ---- tilted cells ------------------------------------------------------ */
+
+static unsigned long long rng_state = 0x9e3779b97f4a7c15ull;
+
+/* A uniform double in [0, 1) (xorshift64*). */
+static double
+urand(void)
+{
+  rng_state ^= rng_state >> 12;
+  rng_state ^= rng_state << 25;
+  rng_state ^= rng_state >> 27;
+  return (double)((rng_state * 2685821657736338717ull) >> 11) * 0x1p-53;
+}
+
+static gn_box
+tilted_box(int pz)
+{
+  gn_box b;
+  memset(&b, 0, sizeof b);
+  double L[3] = { 4, 5, 6 };
+  for (int k = 0; k < 3; k++) {
+    b.lo[k] = -1;
+    b.hi[k] = -1 + L[k];
+    b.periodic[k] = 1;
+  }
+  b.periodic[2] = pz;
+  b.xy = 1.3;
+  b.xz = pz ? -0.9 : 0;
+  b.yz = pz ? 1.7 : 0;
+  return b;
+}
+
+/* Partitions of the tilted cell: sub-boxes, and slabs along each axis. */
+static void
+test_tilted_partition(void)
+{
+  gn_box b = tilted_box(1);
+  /* the cuts along each axis (the second crossing the periodic face) */
+  const double cut[3][3] = { { -1, 0.7, 3 }, { -1, 2.2, 4 }, { -1, 1.5, 5 } };
+  gn_region sub[8], slab[3][2];
+  int n = 0;
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++)
+      for (int k = 0; k < 2; k++) {
+        char spec[256];
+        /* the second interval of each axis wraps: [c1, c2) then [c2, c1 + L) */
+        double x0 = cut[0][1 + i], x1 = i ? cut[0][1] + 4 : cut[0][2];
+        double y0 = cut[1][1 + j], y1 = j ? cut[1][1] + 5 : cut[1][2];
+        double z0 = cut[2][1 + k], z1 = k ? cut[2][1] + 6 : cut[2][2];
+        snprintf(spec, sizeof spec, "%.17g:%.17g,%.17g:%.17g,%.17g:%.17g", x0,
+                 x1, y0, y1, z0, z1);
+        if (!region(spec, &b, &sub[n++]))
+          return;
+      }
+  for (int a = 0; a < 3; a++)
+    for (int h = 0; h < 2; h++) {
+      char spec[128];
+      double L = b.hi[a] - b.lo[a];
+      snprintf(spec, sizeof spec, "slab:%c:%.17g:%.17g", "xyz"[a],
+               cut[a][1 + h], h ? cut[a][1] + L : cut[a][2]);
+      if (!region(spec, &b, &slab[a][h]))
+        return;
+    }
+  double vsum = 0;
+  for (int q = 0; q < 8; q++)
+    vsum += gn_region_volume(&sub[q]);
+  tap_near(vsum, gn_box_volume(&b), 1e-15, 0,
+           "8 sub-boxes: their volumes add up to the cell's");
+  double worst_v = 0, worst_s = 0, worst_l = 0;
+  int bad_c = 0;
+  for (int t = 0; t < 400; t++) {
+    double x[3], l[3], a = 0.2 + 1.3 * urand();
+    for (int k = 0; k < 3; k++) {
+      x[k] = -3 + 10 * urand(); /* inside the cell and beyond it */
+      l[k] = 4 * urand() - 2;
+    }
+    double v = 0, f = 0;
+    int c = 0;
+    for (int q = 0; q < 8; q++) {
+      v += gn_region_sphere_volume(&sub[q], x, a);
+      f += gn_region_segment(&sub[q], x, l);
+      c += gn_region_contains(&sub[q], x);
+    }
+    worst_v = tu_maxerr(worst_v, fabs(v / sphere(a) - 1));
+    worst_l = tu_maxerr(worst_l, fabs(f - 1));
+    bad_c += c != 1;
+    for (int k = 0; k < 3; k++) {
+      double w = gn_region_sphere_volume(&slab[k][0], x, a)
+                 + gn_region_sphere_volume(&slab[k][1], x, a);
+      worst_s = tu_maxerr(worst_s, fabs(w / sphere(a) - 1));
+    }
+  }
+  tap_ok(worst_v < 1e-11,
+         "tilted cell (xy 1.3, xz -0.9, yz 1.7), 400 spheres of radius up to "
+         "1.5 anywhere: the 8 sub-boxes hold each sphere once (worst %.2g)",
+         worst_v);
+  tap_ok(worst_s < 1e-11,
+         "... and the two slabs along x, along y, along z (worst %.2g)",
+         worst_s);
+  tap_ok(worst_l < 1e-12,
+         "... the 8 sub-boxes hold each segment once (worst %.2g)", worst_l);
+  tap_ok(bad_c == 0, "... and each centre in exactly one (%d not)", bad_c);
+}
+
+/* A z-slab in a cell tilted by xz, yz only, against the orthogonal box. */
+static void
+test_tilted_slab(void)
+{
+  gn_box t = tilted_box(1), o = t;
+  t.xy = 0;
+  o.xy = o.xz = o.yz = 0;
+  gn_region rt, ro;
+  if (!region("slab:z:3.5:6.2", &t, &rt) || !region("slab:z:3.5:6.2", &o, &ro))
+    return;
+  double worst = 0;
+  for (int q = 0; q < 300; q++) {
+    double x[3], a = 0.2 + 1.3 * urand();
+    for (int k = 0; k < 3; k++)
+      x[k] = -3 + 10 * urand();
+    double vt = gn_region_sphere_volume(&rt, x, a);
+    double vo = gn_region_sphere_volume(&ro, x, a);
+    worst = tu_maxerr(worst, fabs(vt - vo) / sphere(a));
+  }
+  tap_ok(worst < 1e-11,
+         "z-slab, cell tilted by xz and yz: the orthogonal box's volumes "
+         "(worst %.2g of the sphere)",
+         worst);
+}
+
+/* Reduce p into the fundamental domain anchored at a (z by C, y by B, x by
+ * A along the periodic edges). */
+static void
+reduce(const gn_box *b, const double a[3], double p[3])
+{
+  double L[3];
+  for (int k = 0; k < 3; k++)
+    L[k] = b->hi[k] - b->lo[k];
+  if (b->periodic[2]) {
+    double n = floor((p[2] - a[2]) / L[2]);
+    p[0] -= n * b->xz;
+    p[1] -= n * b->yz;
+    p[2] -= n * L[2];
+  }
+  if (b->periodic[1]) {
+    double n = floor((p[1] - a[1]) / L[1]);
+    p[0] -= n * b->xy;
+    p[1] -= n * L[1];
+  }
+  if (b->periodic[0])
+    p[0] -= floor((p[0] - a[0]) / L[0]) * L[0];
+}
+
+/* Monte Carlo: the fraction of the sphere (x, a) inside the box lo..hi
+ * (cyl: the cylinder along z through (lo[0], lo[1]) of radius hi[0],
+ * z from lo[2] to hi[2]) of the tilted cell b. */
+static double
+mc_fraction(const gn_box *b, int cyl, const double lo[3], const double hi[3],
+            const double x[3], double a, int n)
+{
+  double anchor[3] = { lo[0], lo[1], lo[2] };
+  if (cyl) {
+    anchor[0] = lo[0] - hi[0];
+    anchor[1] = lo[1] - hi[0];
+  }
+  int in = 0;
+  for (int q = 0; q < n; q++) {
+    double p[3], r2;
+    do {
+      for (int k = 0; k < 3; k++)
+        p[k] = 2 * urand() - 1;
+      r2 = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+    } while (r2 > 1);
+    for (int k = 0; k < 3; k++)
+      p[k] = x[k] + a * p[k];
+    reduce(b, anchor, p);
+    if (cyl) {
+      double dx = p[0] - lo[0], dy = p[1] - lo[1];
+      in += dx * dx + dy * dy < hi[0] * hi[0] && p[2] >= lo[2] && p[2] < hi[2];
+    } else {
+      in += p[0] >= lo[0] && p[0] < hi[0] && p[1] >= lo[1] && p[1] < hi[1]
+            && p[2] >= lo[2] && p[2] < hi[2];
+    }
+  }
+  return (double)in / n;
+}
+
+static void
+test_tilted_mc(void)
+{
+  gn_box b = tilted_box(1);
+  /* a box across the faces x = 3, y = -1 and z = 5 of the cell, and a
+   * cylinder along z across x = 3 and z = 5 */
+  const double blo[3] = { 2.5, -2, 4 }, bhi[3] = { 4.5, 0.5, 6.5 };
+  const double clo[3] = { 2.6, 1, 4.2 }, chi[3] = { 1.3, 0, 6.9 };
+  gn_region rb, rc;
+  if (!region("2.5:4.5,-2:0.5,4:6.5", &b, &rb)
+      || !region("cyl:z:2.6,1:1.3:4.2:6.9", &b, &rc))
+    return;
+  /* spheres near those faces, and images one edge (A, B or C) away */
+  const double xs[2][4][3] = { { { 3.1, -1.2, 5.1 },
+                                 { 3.1 - 4, -1.2, 5.1 },
+                                 { 3.1 + 1.3, -1.2 + 5, 5.1 },
+                                 { 2.9, 0.8, 4.9 - 6 } },
+                               { { 3.4, 1.2, 4.8 },
+                                 { 3.4 - 4, 1.2, 4.8 },
+                                 { 3.4 - 0.9, 1.2 + 1.7, 4.8 + 6 },
+                                 { 2.0, 0.3, 6.7 - 6 } } };
+  const double as[4] = { 0.9, 0.7, 1.1, 0.8 };
+  int n = 200000, fails = 0;
+  double worst = 0;
+  for (int q = 0; q < 4; q++)
+    for (int cyl = 0; cyl < 2; cyl++) {
+      const double *x = xs[cyl][q];
+      double f
+          = gn_region_sphere_volume(cyl ? &rc : &rb, x, as[q]) / sphere(as[q]);
+      double m
+          = mc_fraction(&b, cyl, cyl ? clo : blo, cyl ? chi : bhi, x, as[q], n);
+      double sd = sqrt(fmax(m * (1 - m), 1.0 / n) / n);
+      double z = fabs(f - m) / sd;
+      worst = tu_maxerr(worst, z);
+      fails += !(z < 5) || !(m > 0.005);
+      tap_diag("%s, sphere %d: %.6f, Monte Carlo %.6f +- %.6f",
+               cyl ? "cylinder" : "box", q, f, m, sd);
+    }
+  tap_ok(fails == 0,
+         "tilted cell: 8 spheres across its faces, in a box and a cylinder "
+         "across them: Monte Carlo (2e5 points) within 5 sd (worst %.2g sd)",
+         worst);
 }
 
 static void
@@ -345,5 +596,8 @@ main(void)
   test_sphere();
   test_axes();
   test_segment();
+  test_tilted_partition();
+  test_tilted_slab();
+  test_tilted_mc();
   return tap_done();
 }

@@ -36,7 +36,25 @@
  * Periodic images: along a periodic axis that is cut, a point is taken at
  * its image nearest the region's centre and the images one period away
  * are added (a sphere or a branch vector across the periodic boundary
- * counts on both sides).  Triclinic boxes are not supported (GN_ENOTSUP).
+ * counts on both sides).
+ *
+ * Triclinic (tilted) boxes: the region is in Cartesian coordinates; the
+ * images are the lattice translations n_a A + n_b B + n_c C of the
+ * periodic edges (gn_box.h), all of those under which the object's
+ * bounding box meets the region's (the edge matrix is upper triangular,
+ * so the ranges of n_c, then n_b, then n_a follow from z, y, x).  A free
+ * periodic axis is cut at the box's bounds lo..hi: the orthogonal box
+ * lo..hi is a fundamental domain of that lattice (reduce z by C, then y by
+ * B, then x by A), so that with the images each particle is counted once
+ * and the regions of a partition of lo..hi add up to the cell -- an axis
+ * left uncut would count a particle again at each image of B or C that
+ * moves it along a cut axis (a y slab with yz != 0 would wrap around the
+ * cell forever).  The extents are checked as in an orthogonal box (not
+ * longer than L along a periodic axis: then R and R + t never overlap).
+ * Refused (GN_ENOTSUP): a cut along a non-periodic axis whose cell faces
+ * lean (x with xy or xz != 0, y with yz != 0), where "inside the box" along
+ * that axis has no Cartesian meaning.  An object more than about 2.5
+ * periods across gives NaN.
  *
  * Branch vector: the fraction of the segment from x - l to x (l from j to
  * i, x the centre of i; for a wall contact from its contact point to the
@@ -80,6 +98,9 @@ typedef struct {
   int cut[3];            /* 1: the bounds along k cut */
   int wrap[3];           /* cut and periodic: images along k */
   double period[3];      /* the box lengths */
+  int periodic[3];       /* the box's periodicity */
+  int tilted;            /* a triclinic box (a tilt not 0) */
+  double tilt[3];        /* its xy, xz, yz */
   double blo[3], bhi[3]; /* the box */
   double gx[48], gw[48]; /* Gauss-Legendre nodes and weights on [0, 1] */
 } gn_region;
@@ -100,7 +121,8 @@ int gn_region_format(const gn_region *r, char *buf, size_t n);
 
 /* Fix the region `in` in the box b into r (r may be in): free axes take the
  * box's bounds.  GN_EDOM when the region is not inside the box (beyond 1e-9 of
- * the box length) or has no volume, GN_ENOTSUP for a triclinic box. */
+ * the box length) or has no volume, GN_ENOTSUP for a cut along a
+ * non-periodic axis of a triclinic box whose faces across it lean. */
 int gn_region_resolve(const gn_region *in, const gn_box *b, gn_region *r,
                       gn_errctx *e);
 /* The volume of a resolved region. */

@@ -260,9 +260,10 @@ int gn_state_branch(const gn_snapshot *s, size_t c, double l[3]);
  * [0, 1), k neither NaN nor positive, a volume given with a region or not
  * positive), GN_EDOM for a box of non-positive volume or no particles or
  * a region that is not inside the box (gn_region_resolve), GN_ENOTSUP for
- * a region in a triclinic box, GN_ENOMEM.  Quantities that are not defined for
- * the snapshot (fabric without contacts) are NaN with a flag.  (A bad
- * o->tensor is not an error: the decompositions are then NaN.) */
+ * a region cut along a non-periodic axis of a triclinic box whose faces
+ * across it lean (gn_region_resolve), GN_ENOMEM.  Quantities that are not
+ * defined for the snapshot (fabric without contacts) are NaN with a flag.  (A
+ * bad o->tensor is not an error: the decompositions are then NaN.) */
 int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
                      gn_state_work *w, gn_state *st, gn_errctx *e);
 

@@ -231,33 +231,60 @@ gn_region_resolve(const gn_region *in, const gn_box *b, gn_region *r,
 {
   if (r != in)
     *r = *in;
-  if (b->xy != 0 || b->xz != 0 || b->yz != 0)
-    return gn_error_set(e, GN_ENOTSUP, NULL, 0,
-                        "regions in a triclinic box are not supported");
   int rc;
+  r->tilted = b->xy != 0 || b->xz != 0 || b->yz != 0;
+  r->tilt[0] = b->xy;
+  r->tilt[1] = b->xz;
+  r->tilt[2] = b->yz;
   for (int k = 0; k < 3; k++) {
     r->blo[k] = b->lo[k];
     r->bhi[k] = b->hi[k];
     r->period[k] = b->hi[k] - b->lo[k];
+    r->periodic[k] = b->periodic[k] != 0;
     if (!(r->period[k] > 0))
       return gn_error_set(e, GN_EDOM, NULL, 0, "the box has no volume");
     r->cut[k] = !isnan(r->lo[k]);
     if (r->shape == GN_REGION_SHAPE_SLAB && k != r->axis)
       r->cut[k] = 0;
+  }
+  int ax[2];
+  across(r->axis, &ax[0], &ax[1]);
+  if (r->shape == GN_REGION_SHAPE_CYLINDER)
+    r->cut[ax[0]] = r->cut[ax[1]] = 1;
+  /* in a tilted cell, a face of the cell across a non-periodic axis k is
+   * a Cartesian plane only when no edge leans along k (x: xy = xz = 0;
+   * y: yz = 0): else "inside the box" along k has no Cartesian meaning */
+  static const char *const lean[3] = { "xy, xz", "yz", "" };
+  int leans[3] = { b->xy != 0 || b->xz != 0, b->yz != 0, 0 };
+  for (int k = 0; k < 3; k++)
+    if (r->tilted && r->cut[k] && !b->periodic[k] && leans[k])
+      return gn_error_set(e, GN_ENOTSUP, NULL, 0,
+                          "a region cut along %c, which is not periodic, in "
+                          "a box tilted along it (%s): the box's faces "
+                          "across %c are not planes x_%c = const",
+                          axis_name[k], lean[k], axis_name[k], axis_name[k]);
+  for (int k = 0; k < 3; k++) {
+    if (r->shape == GN_REGION_SHAPE_CYLINDER && k != r->axis)
+      continue;
     if (r->cut[k] && (rc = check_extent(b, k, r->lo[k], r->hi[k], e)))
       return rc;
   }
-  if (r->shape == GN_REGION_SHAPE_CYLINDER) {
-    int ax[2];
-    across(r->axis, &ax[0], &ax[1]);
-    for (int q = 0; q < 2; q++) {
-      int k = ax[q];
-      r->cut[k] = 1;
-      if ((rc
-           = check_extent(b, k, r->c[q] - r->radius, r->c[q] + r->radius, e)))
+  if (r->shape == GN_REGION_SHAPE_CYLINDER)
+    for (int q = 0; q < 2; q++)
+      if ((rc = check_extent(b, ax[q], r->c[q] - r->radius, r->c[q] + r->radius,
+                             e)))
         return rc;
+  /* in a tilted cell a free periodic axis is cut at the box's bounds:
+   * the orthogonal box lo..hi is a fundamental domain of the lattice of
+   * the edges A, B, C (upper triangular), so that with the images every
+   * particle is counted once -- along such an axis the images of the other
+   * edges move a particle across it (B moves x by xy) */
+  for (int k = 0; k < 3; k++)
+    if (r->tilted && !r->cut[k] && b->periodic[k]) {
+      r->cut[k] = 1;
+      r->lo[k] = b->lo[k];
+      r->hi[k] = b->hi[k];
     }
-  }
   for (int k = 0; k < 3; k++)
     r->wrap[k] = r->cut[k] && b->periodic[k];
   gni_gauss_legendre(NQ, r->gx, r->gw);
@@ -327,6 +354,104 @@ images(const gn_region *r, const double x[3], double y[27][3])
   return m;
 }
 
+/* ---- images in a tilted cell ------------------------------------------ */
+
+/* The most lattice translations visited for one object: 7 per axis, an
+ * object up to about 2.5 periods across (a sphere or branch vector beyond
+ * that gives NaN, never a wrong count). */
+#define MAXT 343
+
+/* The region's bounding box along k (infinite along an uncut axis). */
+static void
+region_bounds(const gn_region *r, int k, double *lo, double *hi)
+{
+  if (r->shape == GN_REGION_SHAPE_CYLINDER && k != r->axis) {
+    int u, v;
+    across(r->axis, &u, &v);
+    double c = k == u ? r->c[0] : r->c[1];
+    *lo = c - r->radius;
+    *hi = c + r->radius;
+  } else if (r->cut[k]) {
+    *lo = r->lo[k];
+    *hi = r->hi[k];
+  } else {
+    *lo = -INFINITY;
+    *hi = INFINITY;
+  }
+}
+
+/* The integers n of the images along k (period L, the translation s of the
+ * outer edges already applied) that bring [omin, omax] to meet the
+ * region's [lo, hi]: n0..n1 (0..0 along a non-periodic or unbounded axis).
+ * 0 when they are too many. */
+static int
+lat_range(const gn_region *r, int k, double omin, double omax, double s,
+          long *n0, long *n1)
+{
+  double lo, hi;
+  region_bounds(r, k, &lo, &hi);
+  if (!r->periodic[k] || !isfinite(lo)) {
+    *n0 = *n1 = 0;
+    return 1;
+  }
+  double L = r->period[k];
+  double a = ceil((lo - omax - s) / L), b = floor((hi - omin - s) / L);
+  if (!(b - a < 7)) /* also NaN */
+    return 0;
+  *n0 = (long)a;
+  *n1 = (long)b;
+  return 1;
+}
+
+/* The lattice translations t (of the periodic edges A = (Lx,0,0),
+ * B = (xy,Ly,0), C = (xz,yz,Lz)) under which the object of bounding box
+ * [omin, omax] meets the region's bounding box, into t[3 k]: their number,
+ * or -1 when they are more than MAXT.  The edge matrix is upper
+ * triangular: C alone moves z, then B and C move y, all three x, so the
+ * ranges are found in the order z, y, x. */
+static int
+translations(const gn_region *r, const double omin[3], const double omax[3],
+             double *t)
+{
+  const double xy = r->tilt[0], xz = r->tilt[1], yz = r->tilt[2];
+  int nt = 0;
+  long c0, c1, b0, b1, a0, a1;
+  if (!lat_range(r, 2, omin[2], omax[2], 0, &c0, &c1))
+    return -1;
+  for (long nc = c0; nc <= c1; nc++) {
+    double sy = nc * yz;
+    if (!lat_range(r, 1, omin[1], omax[1], sy, &b0, &b1))
+      return -1;
+    for (long nb = b0; nb <= b1; nb++) {
+      double sx = nb * xy + nc * xz;
+      if (!lat_range(r, 0, omin[0], omax[0], sx, &a0, &a1))
+        return -1;
+      for (long na = a0; na <= a1; na++) {
+        if (nt == MAXT)
+          return -1;
+        double *q = t + 3 * nt++;
+        q[0] = (double)na * r->period[0] + sx;
+        q[1] = (double)nb * r->period[1] + sy;
+        q[2] = (double)nc * r->period[2];
+      }
+    }
+  }
+  return nt;
+}
+
+/* The translations for the object x +- ext along each axis (a sphere:
+ * ext = a; a point: 0). */
+static int
+translations_ball(const gn_region *r, const double x[3], double ext, double *t)
+{
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; k++) {
+    lo[k] = x[k] - ext;
+    hi[k] = x[k] + ext;
+  }
+  return translations(r, lo, hi, t);
+}
+
 /* ---- containment ------------------------------------------------------- */
 
 static int
@@ -348,6 +473,17 @@ inside1(const gn_region *r, const double y[3])
 int
 gn_region_contains(const gn_region *r, const double x[3])
 {
+  if (r->tilted) {
+    double t[3 * MAXT], y[3];
+    int nt = translations_ball(r, x, 0, t);
+    for (int q = 0; q < nt; q++) {
+      for (int k = 0; k < 3; k++)
+        y[k] = x[k] + t[3 * q + k];
+      if (inside1(r, y))
+        return 1;
+    }
+    return 0;
+  }
   double y[27][3];
   int n = images(r, x, y);
   for (int m = 0; m < n; m++)
@@ -571,6 +707,19 @@ sphere_cyl(const gn_region *r, const double y[3], double a)
 double
 gn_region_sphere_volume(const gn_region *r, const double x[3], double a)
 {
+  if (r->tilted) {
+    double t[3 * MAXT], y[3], v = 0;
+    int nt = translations_ball(r, x, a, t);
+    if (nt < 0)
+      return NAN;
+    for (int q = 0; q < nt; q++) {
+      for (int k = 0; k < 3; k++)
+        y[k] = x[k] + t[3 * q + k];
+      v += r->shape == GN_REGION_SHAPE_CYLINDER ? sphere_cyl(r, y, a)
+                                                : sphere_box(r, y, a);
+    }
+    return v;
+  }
   double y[27][3], v = 0;
   int n = images(r, x, y);
   for (int m = 0; m < n; m++)
@@ -646,6 +795,22 @@ segment1(const gn_region *r, const double p[3], const double d[3])
 double
 gn_region_segment(const gn_region *r, const double x[3], const double l[3])
 {
+  if (r->tilted) {
+    double t[3 * MAXT], lo[3], hi[3], p[3], f = 0;
+    for (int k = 0; k < 3; k++) {
+      lo[k] = fmin(x[k], x[k] - l[k]);
+      hi[k] = fmax(x[k], x[k] - l[k]);
+    }
+    int nt = translations(r, lo, hi, t);
+    if (nt < 0)
+      return NAN;
+    for (int q = 0; q < nt; q++) {
+      for (int k = 0; k < 3; k++)
+        p[k] = x[k] + t[3 * q + k] - l[k];
+      f += segment1(r, p, l);
+    }
+    return f > 1 ? 1 : f;
+  }
   double y[27][3], p[3], f = 0;
   int n = images(r, x, y);
   for (int m = 0; m < n; m++) {

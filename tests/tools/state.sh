@@ -430,4 +430,36 @@ run "$GRANUM" state "$TMPD/ov.dump"
 [ $rc -eq 3 ] && grep -q "ov.dump: step 0: .* overflows" "$TMPD/err" && ! grep -v '^#' "$TMPD/out" | grep -qi inf &&
   [ "$(grep -vc '^#' "$TMPD/out")" -eq 1 ]
 ok $? "a stress that overflows: exit 3, step and column named, no row (only the names line)"
+# --region in a triclinic periodic cell (tests/data/lammps/tri-*: LAMMPS
+# 29Sep2021, xy 0.7, xz -0.5, yz 0.6, 5 snapshots): two slabs along x, y
+# or z that wrap the period, and the 8 boxes of a 2 x 2 x 2 partition,
+# each partition of the cell: their N, nu V, M and sigma V add up to the
+# whole-cell state (computed without a region) to 1e-12, every snapshot
+d="$top_srcdir/tests/data/lammps"
+tri() { "$GRANUM" state --preset lammps-hooke --contacts "$d/tri-pairs.%.dump.gz" --no-header \
+  --only N,nu,M,szz,sxy,sxz,syz,V "$@" "$d/tri-atoms.%.dump.gz" | grep -v '^#'; }
+tri > "$TMPD/tri-all"
+[ "$(wc -l < "$TMPD/tri-all")" -eq 5 ]; ok $? "the triclinic dump: 5 snapshots"
+# the cell: 0..5 along each axis (the bounds less the tilts' bounding box)
+parts() { # a list of regions: the sums of their states against tri-all
+  : > "$TMPD/tri-parts"
+  for r in "$@"; do tri --region "$r" >> "$TMPD/tri-parts" || return 1; done
+  awk -v n=$# 'NR == FNR { for (k = 1; k <= NF; k++) a[FNR, k] = $k; rows = FNR; next }
+    { r = (FNR - 1) % rows + 1; V = $8; s[r, 1] += $1; s[r, 2] += $2 * V; s[r, 3] += $3
+      for (k = 4; k <= 7; k++) s[r, k] += $k * V }
+    END { bad = 0; for (r = 1; r <= rows; r++) { V = a[r, 8]
+      ref[1] = a[r, 1]; ref[2] = a[r, 2] * V; ref[3] = a[r, 3]
+      for (k = 4; k <= 7; k++) ref[k] = a[r, k] * V
+      for (k = 1; k <= 7; k++) { d = s[r, k] - ref[k]; if (d < 0) d = -d
+        t = ref[k] < 0 ? -ref[k] : ref[k]; if (!(d <= 1e-12 * (t > 1 ? t : 1))) bad++ } }
+      exit bad != 0 || FNR != n * rows }' "$TMPD/tri-all" - < "$TMPD/tri-parts"
+}
+parts slab:x:1:3.75 slab:x:3.75:6; ok $? "two x slabs across the periodic face: N, nu V, M, sigma V add up (1e-12)"
+parts slab:y:-1:2.5 slab:y:2.5:4; ok $? "two y slabs: the same"
+parts slab:z:1.5:4 slab:z:4:6.5; ok $? "two z slabs: the same"
+set --
+for x in 1:3.75 3.75:6; do for y in -1:2.5 2.5:4; do for z in 1.5:4 4:6.5; do set -- "$@" "$x,$y,$z"; done; done; done
+parts "$@"; ok $? "the 8 boxes of a 2 x 2 x 2 partition: the same"
+run "$GRANUM" state --preset lammps-hooke --contacts "$d/tri-pairs.%.dump.gz" --region slab:z:1:7 "$d/tri-atoms.%.dump.gz"
+[ "$rc" -eq 1 ] && grep -q "longer than the periodic box" "$TMPD/err"; ok $? "a slab longer than the period: refused"
 done_testing
