@@ -967,6 +967,102 @@ bad_inputs(void)
   gn_snapshot_free(&s);
 }
 
+/* ---------------------------------------------------------------- walls */
+
+/* Two fix wall/gran ... contacts arrays (f_3: a floor at z = 0, f_4: a
+ * ceiling at z = 10 and a wall whose point for atom 3 lies across the
+ * periodic x face), and a 3-column fix array f_5 that is not one. */
+static const char *wall_atoms
+    = "ITEM: TIMESTEP\n0\n"
+      "ITEM: NUMBER OF ATOMS\n3\n"
+      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+      "ITEM: ATOMS id x y z radius f_5[1] f_5[2] f_5[3] f_3[1] f_3[2] f_3[3] "
+      "f_3[4] f_3[5] f_3[6] f_3[7] f_3[8] f_4[1] f_4[2] f_4[3] f_4[4] f_4[5] "
+      "f_4[6] f_4[7] f_4[8]\n"
+      "1 0.3 5 0.45 0.5 7 7 7 1 0.2 0 3 0.3 5 0 0.5 0 0 0 0 0 0 0 0\n"
+      "2 9.8 5 9.6 0.5 7 7 7 0 0 0 0 0 0 0 0 1 0 0 -2 9.8 5 10 0.5\n"
+      "3 0.2 2 0.4 0.5 7 7 7 1 0 0 1 0.2 2 0 0.5 1 -1.5 0 0 9.9 2 0.4 0.5\n";
+
+static const char *wall_pairs
+    = "ITEM: TIMESTEP\n0\n"
+      "ITEM: NUMBER OF ENTRIES\n1\n"
+      "ITEM: BOX BOUNDS pp pp ff\n0 10\n0 10\n0 10\n"
+      "ITEM: ENTRIES c_c[1] c_c[2] c_d c_f[1] c_f[2] c_f[3] c_t[1] c_t[2] "
+      "c_t[3]\n"
+      "1 3 0.9 0.5 0 0 0 0.1 0\n";
+
+static void
+walls(void)
+{
+  tu_put(tmp("wa.dump"), wall_atoms);
+  tu_put(tmp("wp.dump"), wall_pairs);
+  const char *map = "id1=c_c[1],id2=c_c[2],dist=c_d,fnx=c_f[1],fny=c_f[2],"
+                    "fnz=c_f[3],ftx=c_t[1],fty=c_t[2],ftz=c_t[3]";
+  gn_io_reader *r;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  int rc = open_lammps(&r, tmp("wa.dump"), tmp("wp.dump"), NULL, map, &e);
+  if (rc == GN_OK)
+    rc = gn_io_reader_next(r, &s, &e);
+  gn_io_reader_close(&r);
+  if (!tap_ok(rc == GN_OK && s.m == 5,
+              "walls: 1 pair + 4 wall contacts of f_3 and f_4 (f_5 is not "
+              "one): %zu (%s)",
+              s.m, e.msg))
+    return;
+  /* expected, by hand: atom, force, branch x - p (minimum image), the
+   * tangential part f - (f.n) n, the overlap r - |l| */
+  const struct {
+    size_t i;
+    double f[3], l[3], ft[3], delta;
+  } w[4] = { { 0, { 0.2, 0, 3 }, { 0, 0, 0.45 }, { 0.2, 0, 0 }, 0.05 },
+             { 1, { 0, 0, -2 }, { 0, 0, -0.4 }, { 0, 0, 0 }, 0.1 },
+             { 2, { 0, 0, 1 }, { 0, 0, 0.4 }, { 0, 0, 0 }, 0.1 },
+             { 2, { -1.5, 0, 0 }, { 0.3, 0, 0 }, { 0, 0, 0 }, 0.2 } };
+  int bad = 0;
+  for (int k = 0; k < 4; k++) {
+    size_t c = 1 + (size_t)k;
+    bad += s.i[c] != w[k].i || s.j[c] != GN_SNAPSHOT_NO_PARTICLE;
+    for (int a = 0; a < 3; a++)
+      bad += !(fabs(s.f[3 * c + a] - w[k].f[a]) <= 1e-15)
+             + !(fabs(s.branch[3 * c + a] - w[k].l[a]) <= 1e-14)
+             + !(fabs(s.ft[3 * c + a] - w[k].ft[a]) <= 1e-15);
+    bad += !(fabs(s.delta[c] - w[k].delta) <= 1e-14);
+  }
+  tap_ok(bad == 0 && s.j[0] == 2 && s.i[0] == 0,
+         "walls: after the pair, in atom order and f_3 before f_4: force, "
+         "branch x - p (atom 3's wall point across the periodic x face: "
+         "(0.3, 0, 0)), tangential part, overlap r - |l| (%d wrong)",
+         bad);
+  rc = open_lammps(&r, tmp("wa.dump"), tmp("wp.dump"), NULL,
+                   "id1=c_c[1],id2=c_c[2],fx=c_f[1],fy=c_f[2],fz=c_f[3],"
+                   "wall=f_4",
+                   &e);
+  if (rc == GN_OK)
+    rc = gn_io_reader_next(r, &s, &e);
+  gn_io_reader_close(&r);
+  tap_ok(rc == GN_OK && s.m == 3 && s.i[1] == 1 && s.i[2] == 2
+             && s.f[3 * 2] == -1.5 && !(s.has & GN_SNAPSHOT_HAS_FT)
+             && !(s.has & GN_SNAPSHOT_HAS_DELTA),
+         "walls: wall=f_4 reads f_4 alone (2 walls); no ft, delta without "
+         "them in the contact map");
+  rc = open_lammps(&r, tmp("wa.dump"), tmp("wp.dump"), NULL,
+                   "id1=c_c[1],id2=c_c[2],fx=c_f[1],fy=c_f[2],fz=c_f[3],"
+                   "wall=f_5",
+                   &e);
+  if (rc == GN_OK)
+    rc = gn_io_reader_next(r, &s, &e);
+  gn_io_reader_close(&r);
+  tap_ok(rc == GN_EFORMAT && strstr(e.msg, "wall=f_5") && e.line == 1
+             && strstr(e.file, "wa.dump"),
+         "walls: wall=f_5 (3 columns): refused, the file and the snapshot's "
+         "line named, as for a missing atom column (%s)",
+         e.msg);
+  gn_snapshot_free(&s);
+}
+
 int
 main(void)
 {
@@ -985,6 +1081,7 @@ main(void)
   real_run("hookemp", "lammps-hooke", 1);
   triclinic_run();
   hand_made();
+  walls();
   bad_inputs();
   if (tu_rmtree(tmpdir))
     tap_diag("could not remove %s", tmpdir);
