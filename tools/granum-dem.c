@@ -200,7 +200,8 @@ usage(FILE *fp)
       "      --format tsv|csv   field separator of the log [tsv]\n"
       "      --precision N      significant digits, 1..17 [17]\n"
       "      --no-header        omit the # lines and the column-name line\n"
-      "      --progress         a progress line on stderr [when a terminal]\n"
+      "      --progress         a progress line on stderr: % done, time left,\n"
+      "                         stage, step [when a terminal]\n"
       "  -h, --help             print this help and exit\n"
       "  -V, --version          print the version and exit\n"
       "\n"
@@ -579,8 +580,13 @@ typedef struct {
   double t0;                 /* its start time */
   long last_step;            /* last step logged (no row twice) */
   int progress;
-  double last_report;
-  int failed; /* an output error (message printed) */
+  double last_report;   /* time of the last progress line; 0 = none yet */
+  double start;         /* wall time at the start of the run */
+  double time0;         /* simulated time at the start of the run */
+  double t_all;         /* ... and at the end of all the stages */
+  int k_stage, n_stage; /* the stage under way (1-based) of n */
+  int width;            /* of the last progress line, to blank its rest */
+  int failed;           /* an output error (message printed) */
   gn_errctx e;
 } run_ctx;
 
@@ -642,16 +648,32 @@ on_output(gn_dem *d, void *user)
       return 1;
     }
   }
-  if (r->progress) {
+  if (r->progress && ob.step > 0) {
+    /* "\rgranum dem: 42% done, 3.1 s left, stage 2/3 compress, step 1200,
+     * ..." at most every 0.5 s from the first output after the start: the
+     * fraction of the simulated time of all the stages and the time left
+     * at the rate so far (as tools/loop.c's progress for files) */
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     double t = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
     if (t - r->last_report >= 0.5) {
-      fprintf(stderr,
-              "\rgranum dem: %-8s step %ld  nu %.4f  C %.3f  p %.4g  "
-              "Ek/Ep %.2g   ",
-              stage_name[r->stage], ob.step, ob.nu, ob.C, ob.p,
-              ob.epot > 0 ? ob.ekin / ob.epot : 0.0);
+      double f = r->t_all > r->time0
+                     ? (ob.time - r->time0) / (r->t_all - r->time0)
+                     : 1;
+      f = f < 0 ? 0 : f > 1 ? 1 : f;
+      char eta[48] = "";
+      if (f > 0)
+        snprintf(eta, sizeof eta, ", %.*f s left",
+                 (t - r->start) * (1 - f) / f < 10 ? 1 : 0,
+                 (t - r->start) * (1 - f) / f);
+      char line[200];
+      int n = snprintf(line, sizeof line,
+                       "granum dem: %.0f%% done%s, stage %d/%d %s, step %ld, "
+                       "nu %.4f, C %.3f, p %.4g",
+                       100 * f, eta, r->k_stage, r->n_stage,
+                       stage_name[r->stage], ob.step, ob.nu, ob.C, ob.p);
+      fprintf(stderr, "\r%s%*s", line, r->width > n ? r->width - n : 0, "");
+      r->width = n;
       r->last_report = t;
     }
   }
@@ -971,9 +993,21 @@ main_dem(int argc, char **argv)
   }
   int status = CLI_EXIT_OK;
   r.stage = STAGE_GAS;
+  r.n_stage = nst;
+  r.k_stage = 1;
+  r.time0 = r.t_all = ob.time;
+  for (int k = 0; k < nst; k++)
+    r.t_all += st[k].controlled ? gn_dem_control_duration(&st[k].c)
+                                : st[k].st.duration;
+  {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    r.start = (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+  }
   on_output(d, &r); /* the initial state */
   for (int k = 0; k < nst && status == CLI_EXIT_OK && !r.failed; k++) {
     r.stage = st[k].id;
+    r.k_stage = k + 1;
     gn_dem_observe(d, &ob);
     r.Lz0 = ob.L[2];
     r.t0 = ob.time;
@@ -1002,7 +1036,8 @@ main_dem(int argc, char **argv)
   if (r.failed && status == CLI_EXIT_OK)
     status = CLI_EXIT_INPUT;
   if (r.progress && r.last_report > 0 && status == CLI_EXIT_OK)
-    fprintf(stderr, "\rgranum dem: done, %ld steps%40s\n", r.last_step, "");
+    fprintf(stderr, "\rgranum dem: %d stages, done, %ld steps%*s\n", nst,
+            r.last_step, r.width > 40 ? r.width - 40 : 0, "");
   if (status == CLI_EXIT_OK && o.checkpoint
       && gn_dem_checkpoint_write(d, o.checkpoint, &e) != GN_OK) {
     cli_input_error(&c, &e);

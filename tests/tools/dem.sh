@@ -140,8 +140,23 @@ near "$g" "$gref" 1e-14; ok $? "--restitution 0.8: gn = $g ($gref)"
 # progress: only with --progress when stderr is not a terminal
 run "$G" dem -n 8 --nu0 0.05 --protocol gas --steps 10
 [ ! -s "$TMPD/err" ]; ok $? "no progress line when stderr is not a terminal"
+cp "$TMPD/out" "$TMPD/noprog.tsv"
 run "$G" dem -n 8 --nu0 0.05 --protocol gas --steps 10 --progress
-grep -q "granum dem: done" "$TMPD/err"; ok $? "--progress: a progress line on stderr"
+tr '\r' '\n' < "$TMPD/err" | grep . | tail -1 | grep -q "^granum dem: 1 stages, done, 10 steps *$" \
+  && [ "$(grep -v '^# command:' "$TMPD/out")" = "$(grep -v '^# command:' "$TMPD/noprog.tsv")" ]
+ok $? "--progress: a progress line on stderr ending with done, stdout unchanged (but the command line)"
+# issue 15: the fraction of the simulated time done, the time left at the
+# rate so far, the stage and the step; the first report at the first output
+# after the start (step 50 of the gas stage's 99.5 dt: 50 %)
+run "$G" dem -n 8 --nu0 0.05 --protocol gas --steps 100 --every 50 --progress
+tr '\r' '\n' < "$TMPD/err" | grep . > "$TMPD/prog"
+head -1 "$TMPD/prog" | grep -q '^granum dem: 50% done, [0-9.]* s left, stage 1/1 gas, step 50, nu ' \
+  && [ "$(wc -l < "$TMPD/prog")" -eq 2 ]
+ok $? "--progress: 50% done, the time left, stage 1/1 gas, step 50 ($(head -1 "$TMPD/prog"))"
+cp "$TMPD/out" "$TMPD/prog.tsv"
+run "$G" dem -n 8 --nu0 0.05 --protocol gas --steps 100 --every 50
+[ "$(grep -v '^# command:' "$TMPD/out")" = "$(grep -v '^# command:' "$TMPD/prog.tsv")" ] && [ "$(grep -c . "$TMPD/out")" -gt 5 ]
+ok $? "--progress leaves the log on stdout unchanged (but the # command: line)"
 
 # usage errors and numerical failure
 run "$G" dem --gn 10 --restitution 0.9
