@@ -795,7 +795,9 @@ hdf5_progress(void *st, double *f)
   return 0;
 }
 
-/* The object structure of a version 0/1 superblock's file, walked by hand
+/* The object structure of the file (superblocks 0 and 1; 2 and 3 with
+ * version 2 object headers, new-style compact groups and checksums, see
+ * walk_ohdr2 and structure_check), walked by hand
  * before libhdf5 opens it (libhdf5 1.10.8 leaks or worse on object headers
  * and groups whose sizes or addresses are damaged; the format: HDF5 File
  * Format Specification, sections III.A (B-tree v1), III.C (symbol table
@@ -817,6 +819,9 @@ typedef struct {
   uint64_t *seen;
   size_t nseen, cap;
   char path[64];
+  int depth; /* of the object whose header is being walked */
+  int group; /* a symbol table or link info message seen in it */
+  uint64_t root_btree, root_heap; /* of the root group */
 } walker;
 
 static int
@@ -881,7 +886,7 @@ attr_check(const unsigned char *d, uint64_t sz)
   uint64_t name = at, type = name + PAD8(nsz), space = type + PAD8(tsz),
            data = space + PAD8(ssz);
 #undef PAD8
-  if (nsz == 0 || tsz < 8 || ssz < 8 || data > sz)
+  if (nsz == 0 || tsz < 8 || ssz < 4 || data > sz)
     return "an attribute message whose parts do not fit in it";
   if (d[name + nsz - 1] != '\0')
     return "an attribute name that is not terminated";
@@ -901,6 +906,65 @@ attr_check(const unsigned char *d, uint64_t sz)
   if (esize != 0 && n > (sz - data) / esize)
     return "an attribute's data does not fit in its message";
   return NULL;
+}
+
+static const char *one_message(walker *w, unsigned type, unsigned mflags,
+                               const unsigned char *d, uint64_t sz,
+                               uint64_t *btree, uint64_t *heap,
+                               uint64_t cont[][2], int *ncont);
+
+/* A link message (version 1): its name and link inside it; a hard link's
+ * object walked (under the link's name), a soft link (a path, resolved by
+ * libhdf5 to an object reached otherwise or to nothing) skipped, an
+ * external link (another file) refused. */
+static const char *
+link_message(walker *w, const unsigned char *d, uint64_t sz)
+{
+  if (sz < 2 || d[0] != 1)
+    return "a link message of an unknown version";
+  unsigned fl = d[1], ltype = 0;
+  uint64_t at = 2;
+  if (fl & 0x08) {
+    if (at + 1 > sz)
+      return "a truncated link message";
+    ltype = d[at++];
+  }
+  if (fl & 0x04)
+    at += 8; /* creation order */
+  if (fl & 0x10)
+    at += 1; /* character set */
+  unsigned lw = 1u << (fl & 3);
+  if (at + lw > sz)
+    return "a truncated link message";
+  uint64_t nlen = 0;
+  for (unsigned k = 0; k < lw; k++)
+    nlen |= (uint64_t)d[at + k] << (8 * k);
+  at += lw;
+  if (nlen == 0 || nlen > sz - at)
+    return "a link name that does not fit in its message";
+  const unsigned char *name = d + at;
+  at += nlen;
+  if (ltype == 1 || ltype == 64) { /* soft, external: a length and a value */
+    if (at + 2 > sz || (uint64_t)(d[at] | d[at + 1] << 8) > sz - at - 2)
+      return "a truncated link message";
+    if (ltype == 64)
+      return "an external link (another file; not walked, so refused)";
+    return NULL;
+  }
+  if (ltype != 0)
+    return "a link of an unknown type";
+  if (at + 8 > sz)
+    return "a truncated link message";
+  char keep[64];
+  memcpy(keep, w->path, sizeof keep);
+  size_t pl = strlen(w->path);
+  int nl = nlen > 38 ? 38 : (int)nlen;
+  snprintf(w->path + pl, sizeof w->path - pl, "%s%.*s", pl > 1 ? "/" : "", nl,
+           (const char *)name);
+  const char *why = walk_object(w, le64(d + at), w->depth + 1);
+  if (!why)
+    memcpy(w->path, keep, sizeof keep);
+  return why;
 }
 
 /* The messages of one block [at, at + len) of an object header. */
@@ -933,38 +997,84 @@ walk_messages(walker *w, uint64_t at, uint64_t len, unsigned *nmsg,
       break;
     }
     (*nmsg)--;
-    if (type == 0x0001 && (sz < 8 || d[1] > 32 || (uint64_t)d[1] * 8 > sz - 8))
-      why = "a dataspace message of a bad rank or size";
-    else if (type == 0x0008) { /* layout */
-      if (sz < 2 || d[0] != 3 || d[1] > 1)
-        why = "a dataset layout other than contiguous or compact";
-      else if (d[1] == 1 && sz >= 18) {
-        uint64_t a = le64(d + 2), n = le64(d + 10);
-        if (a != UINT64_MAX && (a > w->r->fsize || n > w->r->fsize - a))
-          why = "a dataset's data lies beyond the end of the file";
-      } else if (d[1] == 1 || sz < 4 || (uint64_t)(d[2] | d[3] << 8) > sz - 4)
-        why = "a truncated layout message";
-    } else if (type == 0x000C) { /* attribute */
-      why = attr_check(d, sz);
-    } else if (type == 0x0010) { /* continuation */
-      if (sz < 16 || *ncont >= 64)
-        why = "a bad or too long chain of header continuations";
-      else {
-        cont[*ncont][0] = le64(d);
-        cont[*ncont][1] = le64(d + 8);
-        (*ncont)++;
-      }
-    } else if (type == 0x0011) { /* symbol table */
-      if (sz < 16)
-        why = "a truncated symbol table message";
-      else {
-        *btree = le64(d);
-        *heap = le64(d + 8);
-      }
-    }
+    why = one_message(w, type, b[m + 4], d, sz, btree, heap, cont, ncont);
     m += 8 + sz;
   }
   free(b);
+  return why;
+}
+
+/* The checks of one message (type, its flags, its sz bytes at d) of an
+ * object header of either version; a link message's object is walked at
+ * once, a continuation and a symbol table message noted for the caller. */
+static const char *
+one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
+            uint64_t sz, uint64_t *btree, uint64_t *heap, uint64_t cont[][2],
+            int *ncont)
+{
+  const char *why = NULL;
+  /* a shared message's data is a reference, not the message: the checked
+   * kinds must be there (granum and h5py write none shared) */
+  if ((mflags & 0x02)
+      && (type == 0x0001 || type == 0x0008 || type == 0x000C || type == 0x0006
+          || type == 0x0002 || type == 0x0015))
+    return "a shared dataspace, layout, attribute or link message (not "
+           "walked)";
+  if (type == 0x0001) { /* dataspace: v1 8 bytes before the sizes, v2 4 */
+    uint64_t hdr = sz >= 1 && d[0] == 1 ? 8 : 4;
+    if (sz < hdr || d[0] < 1 || d[0] > 2 || d[1] > 32
+        || (uint64_t)d[1] * 8 > sz - hdr)
+      why = "a dataspace message of a bad rank or size";
+  } else if (type == 0x0008) { /* layout, version 3 or 4 */
+    if (sz < 2 || d[0] < 3 || d[0] > 4 || d[1] > 1)
+      why = "a dataset layout other than contiguous or compact";
+    else if (d[1] == 1 && sz >= 18) {
+      uint64_t a = le64(d + 2), n = le64(d + 10);
+      if (a != UINT64_MAX && (a > w->r->fsize || n > w->r->fsize - a))
+        why = "a dataset's data lies beyond the end of the file";
+    } else if (d[1] == 1 || sz < 4 || (uint64_t)(d[2] | d[3] << 8) > sz - 4)
+      why = "a truncated layout message";
+  } else if (type == 0x000C) { /* attribute */
+    why = attr_check(d, sz);
+  } else if (type == 0x0010) { /* continuation */
+    if (sz < 16 || *ncont >= 64)
+      why = "a bad or too long chain of header continuations";
+    else if (le64(d) == 0 || le64(d) == UINT64_MAX || le64(d + 8) == 0)
+      why = "a header continuation at address 0, undefined or empty";
+    else {
+      cont[*ncont][0] = le64(d);
+      cont[*ncont][1] = le64(d + 8);
+      (*ncont)++;
+    }
+  } else if (type == 0x0011) { /* symbol table */
+    if (sz < 16)
+      why = "a truncated symbol table message";
+    else {
+      *btree = le64(d);
+      *heap = le64(d + 8);
+      w->group = 1;
+    }
+  } else if (type == 0x0002 || type == 0x0015) { /* link or attribute info */
+    /* version 0, flags, [a creation index], the fractal heap of the
+     * dense storage: UNDEF for compact storage, the one walked */
+    uint64_t at = type == 0x0002 ? 8 : 2;
+    if (sz < 2 || d[0] != 0)
+      why = "a link or attribute info message of an unknown version";
+    else if (!(d[1] & 1))
+      at = 0;
+    if (!why && (sz < 2 + at + 8))
+      why = "a truncated link or attribute info message";
+    else if (!why && type == 0x0002)
+      w->group = 1;
+    if (!why && le64(d + 2 + at) != UINT64_MAX)
+      why = type == 0x0002 ? "a group with dense link storage (a fractal "
+                             "heap: more links than the compact limit; not "
+                             "walked, so refused)"
+                           : "an object with dense attribute storage (a "
+                             "fractal heap; not walked, so refused)";
+  } else if (type == 0x0006) { /* link */
+    why = link_message(w, d, sz);
+  }
   return why;
 }
 
@@ -1046,6 +1156,151 @@ walk_btree(walker *w, uint64_t node, uint64_t heapdata, uint64_t heapsize,
   return why;
 }
 
+/* Bob Jenkins' lookup3 hashlittle() with initval 0: the checksum of the
+ * version 2 structures (superblock 2 and 3, object header 2; HDF5 File
+ * Format Specification, Appendix C), little-endian byte order. */
+static uint32_t
+lookup3(const unsigned char *k, size_t len)
+{
+#define ROT(x, n) (((x) << (n)) | ((x) >> (32 - (n))))
+  uint32_t a, b, c;
+  a = b = c = 0xdeadbeefu + (uint32_t)len;
+  while (len > 12) {
+    a += k[0] | (uint32_t)k[1] << 8 | (uint32_t)k[2] << 16
+         | (uint32_t)k[3] << 24;
+    b += k[4] | (uint32_t)k[5] << 8 | (uint32_t)k[6] << 16
+         | (uint32_t)k[7] << 24;
+    c += k[8] | (uint32_t)k[9] << 8 | (uint32_t)k[10] << 16
+         | (uint32_t)k[11] << 24;
+    a -= c, a ^= ROT(c, 4), c += b;
+    b -= a, b ^= ROT(a, 6), a += c;
+    c -= b, c ^= ROT(b, 8), b += a;
+    a -= c, a ^= ROT(c, 16), c += b;
+    b -= a, b ^= ROT(a, 19), a += c;
+    c -= b, c ^= ROT(b, 4), b += a;
+    len -= 12;
+    k += 12;
+  }
+  switch (len) { /* the last 1 to 12 bytes; none: c as it is */
+  case 12:
+    c += (uint32_t)k[11] << 24; /* fall through */
+  case 11:
+    c += (uint32_t)k[10] << 16; /* fall through */
+  case 10:
+    c += (uint32_t)k[9] << 8; /* fall through */
+  case 9:
+    c += k[8]; /* fall through */
+  case 8:
+    b += (uint32_t)k[7] << 24; /* fall through */
+  case 7:
+    b += (uint32_t)k[6] << 16; /* fall through */
+  case 6:
+    b += (uint32_t)k[5] << 8; /* fall through */
+  case 5:
+    b += k[4]; /* fall through */
+  case 4:
+    a += (uint32_t)k[3] << 24; /* fall through */
+  case 3:
+    a += (uint32_t)k[2] << 16; /* fall through */
+  case 2:
+    a += (uint32_t)k[1] << 8; /* fall through */
+  case 1:
+    a += k[0];
+    break;
+  default:
+    return c;
+  }
+  c ^= b, c -= ROT(b, 14);
+  a ^= c, a -= ROT(c, 11);
+  b ^= a, b -= ROT(a, 25);
+  c ^= b, c -= ROT(b, 16);
+  a ^= c, a -= ROT(c, 4);
+  b ^= a, b -= ROT(a, 14);
+  c ^= b, c -= ROT(b, 24);
+#undef ROT
+  return c;
+}
+
+static uint32_t
+le32(const unsigned char *p)
+{
+  return p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16
+         | (uint32_t)p[3] << 24;
+}
+
+/* One block of a version 2 object header (the first, from its OHDR, or a
+ * continuation, from its OCHK), len bytes at `at` ending in the checksum:
+ * the block inside the file, the checksum right, the messages from m0 to
+ * the checksum each inside the block (a gap shorter than a message header
+ * may end it; hflags bit 2: two bytes of creation order per message). */
+static const char *
+walk_block2(walker *w, uint64_t at, uint64_t len, uint64_t m0, const char *sig,
+            unsigned hflags, uint64_t *btree, uint64_t *heap,
+            uint64_t cont[][2], int *ncont)
+{
+  if (at > w->r->fsize || len > w->r->fsize - at)
+    return "an object header block lies beyond the end of the file";
+  if (len < m0 + 4)
+    return "an object header block too short for its messages";
+  unsigned char *b = malloc(len);
+  if (!b)
+    return "out of memory";
+  const char *why = NULL;
+  if (rd_at(w, at, b, len) != 0)
+    why = "an object header block lies beyond the end of the file";
+  else if (memcmp(b, sig, 4) != 0)
+    why = "an object header block without its signature";
+  else if (lookup3(b, len - 4) != le32(b + len - 4))
+    why = "an object header block with a wrong checksum";
+  uint64_t m = m0, end = len - 4, mh = (hflags & 0x04) ? 6 : 4;
+  while (!why && m + mh <= end) {
+    unsigned type = b[m];
+    uint64_t sz = b[m + 1] | (unsigned)b[m + 2] << 8;
+    if (sz > end - m - mh) {
+      why = "a message runs past the end of its object header";
+      break;
+    }
+    why = one_message(w, type, b[m + 3], b + m + mh, sz, btree, heap, cont,
+                      ncont);
+    m += mh + sz;
+  }
+  free(b);
+  return why;
+}
+
+/* A version 2 object header at addr (IV.A.1.b): OHDR, version 2, flags,
+ * [times], [attribute phase change values], the size of its first block
+ * (1, 2, 4 or 8 bytes), the messages, the checksum; continuations OCHK. */
+static const char *
+walk_ohdr2(walker *w, uint64_t addr, uint64_t *btree, uint64_t *heap)
+{
+  unsigned char h[6 + 16 + 4 + 8];
+  if (rd_at(w, addr, h, 6) != 0)
+    return "its object header lies beyond the end of the file";
+  if (h[4] != 2)
+    return "an object header of a version other than 1 or 2";
+  unsigned fl = h[5];
+  if (fl & 0xC0)
+    return "an object header with unknown flags";
+  uint64_t pre = 6 + (fl & 0x20 ? 16 : 0) + (fl & 0x10 ? 4 : 0);
+  unsigned cw = 1u << (fl & 3);
+  if (rd_at(w, addr, h, (size_t)(pre + cw)) != 0)
+    return "its object header lies beyond the end of the file";
+  uint64_t c0 = 0;
+  for (unsigned k = 0; k < cw; k++)
+    c0 |= (uint64_t)h[pre + k] << (8 * k);
+  if (c0 > w->r->fsize)
+    return "an object header block lies beyond the end of the file";
+  uint64_t cont[64][2];
+  int ncont = 0;
+  const char *why = walk_block2(w, addr, pre + cw + c0 + 4, pre + cw, "OHDR",
+                                fl, btree, heap, cont, &ncont);
+  for (int k = 0; !why && k < ncont; k++)
+    why = walk_block2(w, cont[k][0], cont[k][1], 4, "OCHK", fl, btree, heap,
+                      cont, &ncont);
+  return why;
+}
+
 static const char *
 walk_object(walker *w, uint64_t addr, int depth)
 {
@@ -1059,18 +1314,36 @@ walk_object(walker *w, uint64_t addr, int depth)
   unsigned char h[16];
   if (rd_at(w, addr, h, sizeof h) != 0)
     return "its object header lies beyond the end of the file";
-  if (h[0] != 1)
-    return "an object header of a version other than 1";
-  unsigned nmsg = h[2] | (unsigned)h[3] << 8;
-  uint64_t hsize = (uint64_t)h[8] | (uint64_t)h[9] << 8 | (uint64_t)h[10] << 16
-                   | (uint64_t)h[11] << 24;
   uint64_t btree = UINT64_MAX, heap = UINT64_MAX, cont[64][2];
-  int ncont = 0;
-  const char *why
-      = walk_messages(w, addr + 16, hsize, &nmsg, &btree, &heap, cont, &ncont);
-  for (int k = 0; !why && k < ncont; k++)
-    why = walk_messages(w, cont[k][0], cont[k][1], &nmsg, &btree, &heap, cont,
+  int ncont = 0, depth0 = w->depth, group0 = w->group;
+  const char *why = NULL;
+  w->depth = depth;
+  w->group = 0;
+  if (memcmp(h, "OHDR", 4) == 0) {
+    why = walk_ohdr2(w, addr, &btree, &heap);
+  } else if (h[0] != 1) {
+    why = "an object header of a version other than 1 or 2";
+  } else {
+    unsigned nmsg = h[2] | (unsigned)h[3] << 8;
+    uint64_t hsize = (uint64_t)h[8] | (uint64_t)h[9] << 8
+                     | (uint64_t)h[10] << 16 | (uint64_t)h[11] << 24;
+    why = walk_messages(w, addr + 16, hsize, &nmsg, &btree, &heap, cont,
                         &ncont);
+    for (int k = 0; !why && k < ncont; k++)
+      why = walk_messages(w, cont[k][0], cont[k][1], &nmsg, &btree, &heap, cont,
+                          &ncont);
+    if (!why && nmsg != 0)
+      why = "fewer messages than the object header says";
+  }
+  int group = w->group;
+  w->depth = depth0;
+  w->group = group0;
+  if (!why && depth == 0 && !group)
+    why = "the root object is not a group";
+  if (!why && depth == 0 && w->root_heap != UINT64_MAX
+      && (btree != w->root_btree || heap != w->root_heap))
+    why = "the superblock's cached root symbol table is not the root "
+          "group's";
   if (why || heap == UINT64_MAX)
     return why; /* not a group (or an error) */
   unsigned char lh[32];
@@ -1087,25 +1360,54 @@ walk_object(walker *w, uint64_t addr, int depth)
 static const char *
 structure_check(h5r *r)
 {
-  unsigned char b[96];
+  unsigned char b[128];
   memset(b, 0, sizeof b);
   if (pread(r->fd, b, sizeof b, 0) < 96)
     return "truncated superblock";
-  if (b[8] > 1)
-    return NULL; /* superblocks 2 and 3: not walked here */
-  size_t at = b[8] == 0 ? 24 : 28;
-  if (le64(b + at + 16) != r->fsize)
-    return "the superblock's end of file is not the file's size (truncated "
-           "or extended)";
   walker w;
   memset(&w, 0, sizeof w);
   w.r = r;
-  w.leaf_k = b[16] | (unsigned)b[17] << 8;
-  w.node_k = b[18] | (unsigned)b[19] << 8;
-  if (w.leaf_k == 0 || w.node_k == 0)
-    return "a B-tree node capacity of 0 in the superblock";
-  snprintf(w.path, sizeof w.path, "/");
-  const char *why = walk_object(&w, le64(b + at + 40), 0);
+  w.root_btree = w.root_heap = UINT64_MAX;
+  const char *why = NULL;
+  uint64_t root;
+  if (b[8] >= 2) { /* superblocks 2 and 3 (II.A.2): 44 bytes, a checksum */
+    if (lookup3(b, 44) != le32(b + 44))
+      return "a superblock with a wrong checksum";
+    if (le64(b + 28) != r->fsize)
+      return "the superblock's end of file is not the file's size "
+             "(truncated or extended)";
+    /* group B-tree capacities are in the superblock extension (not read):
+     * the largest a node can say */
+    w.leaf_k = w.node_k = 32767;
+    root = le64(b + 36);
+    uint64_t ext = le64(b + 20);
+    if (ext != UINT64_MAX) {
+      snprintf(w.path, sizeof w.path, "(the superblock extension)");
+      why = walk_object(&w, ext, 0);
+    }
+  } else {
+    size_t at = b[8] == 0 ? 24 : 28;
+    if (le64(b + at + 16) != r->fsize)
+      return "the superblock's end of file is not the file's size "
+             "(truncated or extended)";
+    w.leaf_k = b[16] | (unsigned)b[17] << 8;
+    w.node_k = b[18] | (unsigned)b[19] << 8;
+    if (w.leaf_k == 0 || w.node_k == 0)
+      return "a B-tree node capacity of 0 in the superblock";
+    root = le64(b + at + 40);
+    /* the root entry's scratch pad: its symbol table (cache type 1) */
+    w.root_btree = w.root_heap = UINT64_MAX;
+    if ((b[at + 48] | b[at + 49] << 8 | b[at + 50] << 16
+         | (unsigned)b[at + 51] << 24)
+        == 1) {
+      w.root_btree = le64(b + at + 56);
+      w.root_heap = le64(b + at + 64);
+    }
+  }
+  if (!why) {
+    snprintf(w.path, sizeof w.path, "/");
+    why = walk_object(&w, root, 0);
+  }
   if (why)
     snprintf(r->where, sizeof r->where, "%s", w.path);
   free(w.seen);

@@ -189,4 +189,136 @@ for off in range(0, size - 7):
         put('addr%d-past' % off, off, '<Q', PAST)
         put('addr%d-next' % off, off, '<Q', v + 8)
 
+
+
+# superblock 2/3, object header 2 (a file of h5py libver='latest'; issue
+# 9): the structures carry a checksum (Jenkins' lookup3), so each field
+# corruption is written twice, with the old checksum (caught by it) and
+# with the checksum made right again (reaching the field's own check)
+def lookup3(k):
+    """Bob Jenkins' hashlittle() with initval 0 (HDF5 spec, Appendix C)."""
+    M = 0xffffffff
+
+    def rot(x, n):
+        return ((x << n) | (x >> (32 - n))) & M
+    n = len(k)
+    a = b = c = (0xdeadbeef + n) & M
+    i = 0
+    while n > 12:
+        a = (a + struct.unpack_from('<I', k, i)[0]) & M
+        b = (b + struct.unpack_from('<I', k, i + 4)[0]) & M
+        c = (c + struct.unpack_from('<I', k, i + 8)[0]) & M
+        a = (a - c) & M; a ^= rot(c, 4); c = (c + b) & M
+        b = (b - a) & M; b ^= rot(a, 6); a = (a + c) & M
+        c = (c - b) & M; c ^= rot(b, 8); b = (b + a) & M
+        a = (a - c) & M; a ^= rot(c, 16); c = (c + b) & M
+        b = (b - a) & M; b ^= rot(a, 19); a = (a + c) & M
+        c = (c - b) & M; c ^= rot(b, 4); b = (b + a) & M
+        n -= 12
+        i += 12
+    if n == 0:
+        return c
+    t = bytes(k[i:i + n]) + bytes(12 - n)
+    a = (a + struct.unpack_from('<I', t, 0)[0]) & M
+    b = (b + struct.unpack_from('<I', t, 4)[0]) & M
+    c = (c + struct.unpack_from('<I', t, 8)[0]) & M
+    c ^= b; c = (c - rot(b, 14)) & M
+    a ^= c; a = (a - rot(c, 11)) & M
+    b ^= a; b = (b - rot(a, 25)) & M
+    c ^= b; c = (c - rot(b, 16)) & M
+    a ^= c; a = (a - rot(c, 4)) & M
+    b ^= a; b = (b - rot(a, 14)) & M
+    c ^= b; c = (c - rot(b, 24)) & M
+    return c
+
+
+def put2(name, off, fmt, val, block):
+    """put, then again with the checksum of block (start, end) fixed."""
+    if off < 0 or off + struct.calcsize(fmt) > size:
+        return
+    b = bytearray(data)
+    struct.pack_into(fmt, b, off, val)
+    emit(name, b)
+    s0, e0 = block
+    struct.pack_into('<I', b, e0 - 4, lookup3(b[s0:e0 - 4]))
+    emit(name + '-ck', b)
+
+
+if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] in (2, 3):
+    sb = (0, 48)
+    put2('sb2-eof-small', 28, '<Q', size - 1, sb)
+    put2('sb2-eof-big', 28, '<Q', size + 1, sb)
+    put2('sb2-root-past', 36, '<Q', PAST, sb)
+    put2('sb2-root-zero', 36, '<Q', 0, sb)
+    put2('sb2-ext-past', 20, '<Q', PAST, sb)
+    put2('sb2-ext-root', 20, '<Q', struct.unpack_from('<Q', data, 36)[0], sb)
+    put2('sb2-sizes', 9, '<B', 4, sb)
+    blocks = []
+    for sig in (b'OHDR', b'OCHK'):
+        i = data.find(sig)
+        while i >= 0:
+            blocks.append((sig, i))
+            i = data.find(sig, i + 1)
+    for sig, st in blocks:
+        if sig == b'OHDR':
+            fl = data[st + 5]
+            pre = 6 + (16 if fl & 0x20 else 0) + (4 if fl & 0x10 else 0)
+            cw = 1 << (fl & 3)
+            c0 = int.from_bytes(data[st + pre:st + pre + cw], 'little')
+            m0, end = pre + cw, st + pre + cw + c0 + 4
+            tag = 'ohdr2-%d' % st
+            put2(tag + '-version', st + 4, '<B', 1, (st, end))
+            put2(tag + '-flags', st + 5, '<B', fl | 0xC0, (st, end))
+            put2(tag + '-chunk-huge', st + pre, '<B' if cw == 1 else '<H',
+                 0xff if cw == 1 else 0xffff, (st, end))
+        else:
+            # a continuation's length is in its parent's message: the block
+            # up to the next structure, its messages walked from 4
+            fl, m0 = 0, 4
+            nxt = [o for _, o in blocks if o > st]
+            end = min(nxt) if nxt else size
+            tag = 'ochk-%d' % st
+            m0 += st
+        if sig == b'OHDR':
+            m0 += st
+        if end > size or end - 4 <= m0:
+            continue
+        mh = 6 if fl & 0x04 else 4
+        m, k = m0, 0
+        while m + mh <= end - 4 and k < 64:
+            typ = data[m]
+            msz = struct.unpack_from('<H', data, m + 1)[0]
+            d = m + mh
+            t = '%s-m%d-t%d' % (tag, k, typ)
+            bl = (st, end)
+            put2(t + '-size-huge', m + 1, '<H', 0xffff, bl)
+            put2(t + '-shared', m + 3, '<B', data[m + 3] | 0x02, bl)
+            if typ == 0x01:  # dataspace: rank, a dimension
+                put2(t + '-rank', d + 1, '<B', 40, bl)
+                put2(t + '-dim-huge', d + 4, '<Q', HUGE8, bl)
+            elif typ == 0x08:  # layout: class, address, size
+                put2(t + '-class', d + 1, '<B', 2, bl)
+                put2(t + '-addr-past', d + 2, '<Q', PAST, bl)
+                put2(t + '-len-huge', d + 10, '<Q', HUGE8, bl)
+            elif typ == 0x0C:  # attribute v3: name, datatype, space sizes
+                put2(t + '-namesz', d + 2, '<H', 0xffff, bl)
+                put2(t + '-typesz', d + 4, '<H', 0xffff, bl)
+                put2(t + '-spacesz', d + 6, '<H', 0xffff, bl)
+            elif typ == 0x06:  # link: the address at its end, name length
+                put2(t + '-target-past', d + msz - 8, '<Q', PAST, bl)
+                put2(t + '-target-zero', d + msz - 8, '<Q', 0, bl)
+                put2(t + '-target-self', d + msz - 8, '<Q', st, bl)
+                put2(t + '-namelen', d + 2 + (1 if data[d + 1] & 8 else 0)
+                     + (8 if data[d + 1] & 4 else 0)
+                     + (1 if data[d + 1] & 16 else 0), '<B', 0xff, bl)
+            elif typ == 0x02:  # link info: the fractal heap address
+                at = d + 2 + (8 if data[d + 1] & 1 else 0)
+                put2(t + '-heap-past', at, '<Q', PAST, bl)
+            elif typ == 0x10:  # continuation: address, length
+                put2(t + '-addr-past', d, '<Q', PAST, bl)
+                put2(t + '-len-huge', d + 8, '<Q', HUGE8, bl)
+                put2(t + '-len-zero', d + 8, '<Q', 0, bl)
+            m = d + msz
+            k += 1
+
 print('%d corruptions of %s (%d bytes) in %s' % (len(made), base, size, out))

@@ -22,7 +22,7 @@ obj() { # the object each case must name
   *ohdr16800-m1-t3*) echo "snapshot_0000001/contacts/i" ;;
   *ohdr6184-m3-t8*) echo "/snapshot_0000000/particles/x" ;;
   *ohdr952-hsize*) echo "/snapshot_0000000" ;;
-  *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*) echo "structure at /" ;;
+  *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*|*fuzz-leak-mkroot*) echo "structure at /" ;;
   *sb-eof-small*) echo "end of file" ;;
   esac
 }
@@ -99,7 +99,61 @@ if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
     fi
   done
   [ $bad -eq 0 ]; ok $? "granum convert on every 32nd file: each refusal exit 1, one line naming the file ($bad otherwise)"
+  # superblock 3, object headers 2, compact new-style groups (h5py
+  # libver='latest'; issue 9: these went to libhdf5 unwalked): the valid
+  # file reads as the granum-written one; its corruptions (with the
+  # checksum kept and made right again) never crash the reader, and each
+  # refusal is exit 1 naming the file
+  /usr/bin/python3 - "$TMPD/base.h5" "$TMPD/v3.h5" "$TMPD/dense.h5" <<'PY'
+import sys, h5py
+src = h5py.File(sys.argv[1], 'r')
+def copy(out, extra):
+    f = h5py.File(out, 'w', libver='latest')
+    for k, v in src.attrs.items():
+        f.attrs[k] = v
+    def cp(name, obj):
+        if isinstance(obj, h5py.Group):
+            g = f.require_group(name)
+            for k, v in obj.attrs.items():
+                g.attrs[k] = v
+        else:
+            d = f.create_dataset(name, data=obj[()])
+            for k, v in obj.attrs.items():
+                d.attrs[k] = v
+    src.visititems(cp)
+    for k in range(extra):  # more links than the compact limit (8)
+        f.create_group('snapshot_0000000/extra%d' % k)
+    f.close()
+copy(sys.argv[2], 0)
+copy(sys.argv[3], 9)
+PY
+  "$GRANUM" state --no-header "$TMPD/base.h5" >"$TMPD/s0"
+  run "$GRANUM" state --no-header "$TMPD/v3.h5"
+  [ "$rc" -eq 0 ] && [ "$(head -c 9 "$TMPD/v3.h5" | tail -c 1 | od -An -tu1 | tr -d ' ')" = 3 ] &&
+    cmp -s "$TMPD/out" "$TMPD/s0"
+  ok $? "superblock 3 (h5py libver='latest'): walked, the same rows as the granum-written file"
+  run "$GRANUM" state "$TMPD/dense.h5"
+  [ "$rc" -eq 1 ] && grep -q "dense.h5: damaged HDF5 structure at /snapshot_0000000: a group with dense link storage" "$TMPD/err"
+  ok $? "a group with 9 more links (dense storage, a fractal heap): refused, named ($(cat "$TMPD/err"))"
+  /usr/bin/python3 "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/v3.h5" "$TMPD/corp3" >"$TMPD/gen" 2>&1
+  n=$(ls "$TMPD/corp3" | wc -l)
+  [ "$n" -gt 500 ]; ok $? "superblock 3 corpus generated ($n files)"
+  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$TMPD"/corp3/*.h5 >"$TMPD/replay" 2>&1
+  rc=$?
+  [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
+  ok $? "every corrupted superblock-3 file through the reader without a crash (exit $rc)"
+  bad=0
+  for f in $(ls "$TMPD"/corp3/*.h5 | awk 'NR % 4 == 1'); do
+    "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
+    rc=$?
+    if [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || [ "$(wc -l < "$TMPD/err")" -ne 1 ] ||
+         ! grep -q "${f##*/}" "$TMPD/err"; }; then
+      bad=$((bad + 1))
+      [ $bad -le 5 ] && echo "# ${f##*/}: exit $rc: $(cat "$TMPD/err")"
+    fi
+  done
+  [ $bad -eq 0 ]; ok $? "every superblock-3 refusal (a quarter): exit 1, one line naming the file ($bad otherwise)"
 else
-  for k in 1 2 3 4; do skip "/usr/bin/python3 without h5py: the corpus is not generated"; done
+  for k in 1 2 3 4 5 6 7 8 9; do skip "/usr/bin/python3 without h5py: the corpus is not generated"; done
 fi
 done_testing
