@@ -7,7 +7,7 @@ ACLOCAL_AMFLAGS = -I m4
 AM_CPPFLAGS = -I$(top_srcdir)/lib -I$(top_srcdir)/tools -I$(top_builddir) \
 	$(GSL_CFLAGS) $(LAPACKE_CFLAGS) $(HDF5_CFLAGS) $(ZLIB_CFLAGS) \
 	-DGN_DATADIR='"$(pkgdatadir)/data"'
-AM_CFLAGS = $(WARN_CFLAGS) $(SAN_CFLAGS)
+AM_CFLAGS = $(WARN_CFLAGS) $(SAN_CFLAGS) $(OPENMP_CFLAGS)
 # -no-install: the test and benchmark programs are linked to run in place
 # (an rpath to lib/.libs) instead of through a libtool wrapper script.  The
 # installed targets set their own LDFLAGS without it.

@@ -11,6 +11,11 @@ AM_SILENT_RULES([yes])
 
 AC_PROG_CC
 AC_USE_SYSTEM_EXTENSIONS
+# OpenMP for the DEM kernel's threads (granum dem --threads, lib/dem/dem.c):
+# on where the compiler has it, --disable-openmp for a serial build (then
+# --threads accepts 1 only).  OPENMP_CFLAGS goes into AM_CFLAGS (compile and
+# link); the code at one thread is the serial code either way.
+AC_OPENMP
 AM_PROG_AR
 LT_INIT
 PKG_PROG_PKG_CONFIG
@@ -128,6 +133,7 @@ AC_MSG_NOTICE([
   granum $PACKAGE_VERSION
   prefix:     $prefix
   CFLAGS:     $CFLAGS $WARN_CFLAGS $SAN_CFLAGS
+  OpenMP:     ${OPENMP_CFLAGS:-no (granum dem --threads 1 only)}
   gnuplot:    ${GNUPLOT:-no (charts skipped)}
   lmp:        ${LMP:-no (LAMMPS interop test skipped)}
 ])

@@ -1122,6 +1122,102 @@ test_sort(void)
   gn_dem_free(&b);
 }
 
+/* Threads (gn_dem_set_threads): the bounds refused; a frictional gas
+ * (800 particles) compressed from nu 0.2 to 0.62 and held (list builds,
+ * contacts, the affine instances of the force loop) with 3 threads twice
+ * from the same start repeats itself bit for bit (positions, velocities,
+ * angular velocities, forces, contact count); against the serial kernel
+ * (1 thread: the reference, the force sums in one order) the same state
+ * particle by particle to round-off, the same contacts and list builds;
+ * 2 threads likewise.  Without OpenMP only 1 is accepted. */
+static void
+test_threads(void)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  p.mu = 0.5;
+  p.gn = 1000;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_dem_gas g = { 800, 1.0, 1.5, NULL, 0.2, 0.2, 5 };
+  gn_dem *d[4] = { NULL, NULL, NULL, NULL };
+  static const int nt[4] = { 1, 3, 3, 2 };
+  for (int k = 0; k < 4; k++)
+    if (!tap_ok(gn_dem_create_gas(&d[k], &p, &g, &e) == GN_OK, "gas %d", k))
+      goto out;
+  tap_ok(gn_dem_set_threads(d[0], 0, &e) == GN_EINVAL
+             && gn_dem_set_threads(d[0], GN_DEM_MAX_THREADS + 1, &e)
+                    == GN_EINVAL
+             && gn_dem_get_threads(d[0]) == 1,
+         "threads 0 and max + 1 refused, 1 kept");
+  if (!gn_dem_threads_available()) {
+    tap_ok(gn_dem_set_threads(d[1], 2, &e) == GN_EINVAL,
+           "without OpenMP: 2 threads refused (%s)", e.msg);
+    tap_skip("built without OpenMP: no threaded runs");
+    goto out;
+  }
+  for (int k = 1; k < 4; k++)
+    if (!tap_ok(gn_dem_set_threads(d[k], nt[k], &e) == GN_OK
+                    && gn_dem_get_threads(d[k]) == nt[k],
+                "%d threads set", nt[k]))
+      goto out;
+  gn_dem_obs o[4];
+  for (int k = 0; k < 4; k++) {
+    gn_dem_observe(d[k], &o[k]);
+    gn_errctx_clear(&e);
+    gn_dem_stage st = { GN_DEM_SHAPE_RATE, { 0, 0, 0 }, 12.0 };
+    for (int a = 0; a < 3; a++)
+      st.L1[a] = o[k].L[a] * cbrt(0.2 / 0.62);
+    if (!tap_ok(gn_dem_run(d[k], &st, 0, NULL, NULL, &e) == GN_OK
+                    && gn_dem_step(d[k], 200, &e) == GN_OK,
+                "compressed and held, %d threads%s%s", nt[k],
+                e.msg[0] ? ": " : "", e.msg))
+      goto out;
+    gn_dem_observe(d[k], &o[k]);
+  }
+  size_t n = gn_dem_n(d[0]);
+  int same = o[1].contacts == o[2].contacts;
+  const double *(*view[4])(const gn_dem *)
+      = { gn_dem_x, gn_dem_v, gn_dem_omega, gn_dem_force };
+  for (int q = 0; q < 4; q++)
+    same = same
+           && memcmp(view[q](d[1]), view[q](d[2]), 3 * n * sizeof(double)) == 0;
+  tap_ok(same, "3 threads, twice: the same state bit for bit");
+  tap_ok(o[0].contacts > 1000 && o[0].rebuilds > 2,
+         "the scene has contacts (%g) and list builds (%g)", o[0].contacts,
+         o[0].rebuilds);
+  for (int k = 1; k < 4; k += 2) {
+    const size_t *ia = gn_dem_id(d[0]), *ib = gn_dem_id(d[k]);
+    const double *xa = gn_dem_x(d[0]), *xb = gn_dem_x(d[k]);
+    const double *wa = gn_dem_omega(d[0]), *wb = gn_dem_omega(d[k]);
+    size_t *row = malloc(n * sizeof *row);
+    if (!row)
+      break;
+    for (size_t i = 0; i < n; i++)
+      row[ib[i]] = i;
+    double dx = 0, dw = 0, L = o[0].L[0];
+    for (size_t i = 0; i < n; i++) {
+      size_t j = row[ia[i]];
+      for (int c = 0; c < 3; c++) {
+        double t = xa[3 * i + c] - xb[3 * j + c];
+        t -= L * nearbyint(t / L);
+        dx = tu_maxerr(dx, fabs(t));
+        dw = tu_maxerr(dw, fabs(wa[3 * i + c] - wb[3 * j + c]));
+      }
+    }
+    free(row);
+    tap_ok(dx < 1e-10 && dw < 1e-8,
+           "%d threads = 1 thread to round-off (dx %.2g, domega %.2g)", nt[k],
+           dx, dw);
+    tap_ok(o[k].contacts == o[0].contacts && o[k].rebuilds == o[0].rebuilds,
+           "%d threads: the same contacts (%g) and builds (%g) as 1", nt[k],
+           o[k].contacts, o[k].rebuilds);
+  }
+out:
+  for (int k = 0; k < 4; k++)
+    gn_dem_free(&d[k]);
+}
+
 /* ------------------------------------------------------ controlled stages */
 
 /* eps(t) of gn_dem_control_strain at chosen points against the formulas of
@@ -1619,6 +1715,7 @@ main(void)
   test_stability();
   test_mass_damping();
   test_sort();
+  test_threads();
   test_control_strain();
   test_deviatoric();
   test_servo();

@@ -80,6 +80,7 @@ typedef struct {
   long steps;             /* gas stage: exactly this many steps (-1: gas_tc) */
   const char *input;      /* start from the last snapshot of this dump */
   const char *restart;    /* start from this checkpoint */
+  int threads;            /* --threads */
   const char *checkpoint; /* write a checkpoint at the end */
   int progress;
 } dem_opts;
@@ -148,6 +149,9 @@ usage(FILE *fp)
       "[0.3]\n"
       "      --no-sort          keep the particles in their given order (no\n"
       "                         re-sorting along a space-filling curve)\n"
+      "      --threads N        OpenMP threads for the forces, the neighbour\n"
+      "                         search and the integration; a run repeats\n"
+      "                         itself bit for bit for the same N [1]\n"
       "Protocol:\n"
       "      --protocol P       gas, iso (gas, compression, relaxation),\n"
       "                         uniaxial (iso, then uniaxial), d2 or d3 (iso,\n"
@@ -245,6 +249,7 @@ enum {
   OPT_MAXOV,
   OPT_SKIN,
   OPT_NOSORT,
+  OPT_THREADS,
   OPT_RESTART,
   OPT_CKPT,
   OPT_CYCLES,
@@ -297,6 +302,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
           { "max-overlap", required_argument, NULL, OPT_MAXOV },
           { "skin", required_argument, NULL, OPT_SKIN },
           { "no-sort", no_argument, NULL, OPT_NOSORT },
+          { "threads", required_argument, NULL, OPT_THREADS },
           { "restart", required_argument, NULL, OPT_RESTART },
           { "checkpoint", required_argument, NULL, OPT_CKPT },
           { "dt-factor", required_argument, NULL, OPT_DTF },
@@ -421,6 +427,18 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       break;
     case OPT_NOSORT:
       o->p.sort = 0;
+      break;
+    case OPT_THREADS:
+      if (cli_parse_long(optarg, &l) || l < 1 || l > GN_DEM_MAX_THREADS)
+        cli_usage(c, "--threads: '%s' is not a whole number in 1 .. %d", optarg,
+                  GN_DEM_MAX_THREADS);
+      else if (l > 1 && !gn_dem_threads_available())
+        cli_usage(c,
+                  "--threads %ld: this granum was built without OpenMP "
+                  "(1 only)",
+                  l);
+      else
+        o->threads = (int)l;
       break;
     case OPT_RESTART:
       o->restart = optarg;
@@ -741,6 +759,7 @@ main_dem(int argc, char **argv)
   o.vrms = 0.05;
   o.restitution = NAN;
   o.seed = 1;
+  o.threads = 1;
   o.proto = PROTO_ISO;
   o.nu = 0.7;
   o.rate = 1e-3;
@@ -865,6 +884,11 @@ main_dem(int argc, char **argv)
       return cli_exit_status(rc);
   }
 
+  if ((rc = gn_dem_set_threads(d, o.threads, &e)) != GN_OK) {
+    cli_error(&c, "%s", e.msg);
+    gn_dem_free(&d);
+    return cli_exit_status(rc);
+  }
   gn_dem_obs ob;
   gn_dem_observe(d, &ob);
   run_ctx r;

@@ -13,6 +13,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
@@ -26,6 +30,26 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
+
+/* The loops over the threads' partitions: for (t = 0; t < nt; t++), one
+ * partition a thread when built with OpenMP, in turn without; each
+ * partition's work and where it goes do not depend on which thread does
+ * it, so that a run's result depends on nt alone (gn_dem_set_threads). */
+#ifdef _OPENMP
+#define PAR_FOR _Pragma("omp parallel for num_threads(nt) schedule(static, 1)")
+#else
+#define PAR_FOR
+#endif
+
+/* A force evaluation's sums over a partition of the rows (contacts,
+ * sliding contacts, largest overlap, diagonal virial); the first half of
+ * a step's (sum of coordinates and velocities, largest squared velocity
+ * and displacement). */
+struct force_acc {
+  size_t nc, nsl;
+  double maxdel, W[3];
+  double sum, v2max, du2max;
+};
 
 struct gn_dem {
   gn_dem_params p;
@@ -47,6 +71,7 @@ struct gn_dem {
    * box only at the builds, so that the image of a pair holds until the
    * next (it moves less than the skin) */
   size_t *nb_start, nb_cap, npairs;
+  size_t pair_cap; /* capacity of pfn, xi, pft (pairs) */
   uint32_t *nb_j;
   double *pfn;      /* normal force of each pair at the last evaluation */
   int save_pairs;   /* 1: the force loop stores pfn, pft (the steps a
@@ -81,6 +106,17 @@ struct gn_dem {
   double W[3];        /* diagonal contact virial sum f_a l_a (AF instance) */
   /* from the last force evaluation */
   size_t ncontact, nslide;
+  /* threads (gn_dem_set_threads): nthreads partitions of the rows, the
+   * force partition trow[0..nthreads] (equal numbers of list pairs; valid
+   * while part_ok), each partition's own force and torque arrays tf, ttq
+   * (partition 0 writes d->f, d->tq; partition t >= 1 the t-th 3n block),
+   * its pair-search buffer tb_j (tb_cap) and its partial sums tacc */
+  int nthreads, part_ok;
+  size_t *trow;
+  double *tf, *ttq;
+  uint32_t **tb_j;
+  size_t *tb_cap;
+  struct force_acc *tacc;
 };
 
 GNI_ENUM_DEFINE(gn_dem_model, "linear", "hertz")
@@ -400,18 +436,35 @@ path(const gn_dem *d, double t, double L[3], double Ldot[3])
 #define NB_J(w) ((size_t)((w) & ((1u << NB_SHIFT) - 1u)))
 #define NB_IMAGE(w) ((unsigned)((w) >> NB_SHIFT))
 
+/* Grow *a (capacity *cap) to hold at least need words. */
+static int
+grow_words(uint32_t **a, size_t *cap, size_t need)
+{
+  if (need <= *cap)
+    return GN_OK;
+  size_t nc = *cap ? *cap : 256;
+  while (nc < need)
+    nc *= 2;
+  uint32_t *t = realloc(*a, nc * sizeof *t);
+  if (!t)
+    return GN_ENOMEM;
+  *a = t;
+  *cap = nc;
+  return GN_OK;
+}
+
+/* Room for cap pairs: the list words (nb_cap) and the per-pair forces and
+ * springs (pair_cap). */
 static int
 reserve_pairs(gn_dem *d, size_t cap)
 {
-  if (cap <= d->nb_cap)
+  if (grow_words(&d->nb_j, &d->nb_cap, cap) != GN_OK)
+    return GN_ENOMEM;
+  if (cap <= d->pair_cap)
     return GN_OK;
-  size_t nc = d->nb_cap ? d->nb_cap : 256;
+  size_t nc = d->pair_cap ? d->pair_cap : 256;
   while (nc < cap)
     nc *= 2;
-  uint32_t *j = realloc(d->nb_j, nc * sizeof *j);
-  if (!j)
-    return GN_ENOMEM;
-  d->nb_j = j;
   double *fn = realloc(d->pfn, nc * sizeof *fn);
   if (!fn)
     return GN_ENOMEM;
@@ -426,7 +479,7 @@ reserve_pairs(gn_dem *d, size_t cap)
       return GN_ENOMEM;
     d->pft = pft;
   }
-  d->nb_cap = nc;
+  d->pair_cap = nc;
   return GN_OK;
 }
 
@@ -436,23 +489,21 @@ cut_max(const gn_dem *d)
   return 2.0 * d->rmax + d->skin;
 }
 
-/* Append pair (i, j) when within r_i + r_j + skin. */
-static inline int
-try_pair(gn_dem *d, size_t i, size_t j)
+/* The list word of pair (i, j), j > i, when within r_i + r_j + skin; else
+ * 0 (a word is never 0: j >= 1). */
+static inline uint32_t
+pair_word(const gn_dem *d, size_t i, size_t j)
 {
   double l[3];
   double c = d->r[i] + d->r[j] + d->skin;
   if (branch(d->x, d->L, i, j, l) >= c * c)
-    return GN_OK;
-  if (d->npairs == d->nb_cap && reserve_pairs(d, d->npairs + 1) != GN_OK)
-    return GN_ENOMEM;
+    return 0;
   unsigned code = 0, w = 1;
   for (int a = 0; a < 3; a++, w *= 3) {
     double sh = l[a] - (d->x[3 * i + a] - d->x[3 * j + a]);
     code += w * (sh > 0.5 * d->L[a] ? 2u : sh < -0.5 * d->L[a] ? 0u : 1u);
   }
-  d->nb_j[d->npairs++] = (uint32_t)j | ((uint32_t)code << NB_SHIFT);
-  return GN_OK;
+  return (uint32_t)j | ((uint32_t)code << NB_SHIFT);
 }
 
 /* Bits of a spread three apart (Morton code of 10-bit coordinates). */
@@ -596,6 +647,60 @@ stash_springs(gn_dem *d, const size_t *inv)
   return GN_OK;
 }
 
+/* The pairs (i, j > i) of rows i0..i1-1 in row order into *buf (capacity
+ * *cap, grown), start[i] the offset of row i's first pair in *buf, *count
+ * the number found: by cells (nc, the rows' cell order in cell_start,
+ * cell_order) or, brute = 1, against every later row.  The list does not
+ * depend on how the rows are split. */
+static int
+search_rows(const gn_dem *d, size_t i0, size_t i1, const size_t nc[3],
+            int brute, uint32_t **buf, size_t *cap, size_t *start,
+            size_t *count)
+{
+  size_t np = 0, n = d->n;
+  int rc = GN_OK;
+  const size_t *cs = d->cell_start, *ord = d->cell_order;
+#define PUSH(word)                                                             \
+  do {                                                                         \
+    if (np == *cap && (rc = grow_words(buf, cap, np + 1)) != GN_OK)            \
+      goto out;                                                                \
+    (*buf)[np++] = (word);                                                     \
+  } while (0)
+  for (size_t i = i0; i < i1; i++) {
+    start[i] = np;
+    if (brute) {
+      for (size_t j = i + 1; j < n; j++) {
+        uint32_t w = pair_word(d, i, j);
+        if (w)
+          PUSH(w);
+      }
+      continue;
+    }
+    size_t ci[3];
+    cell_of(d, i, nc, ci);
+    for (int dz = -1; dz <= 1; dz++)
+      for (int dy = -1; dy <= 1; dy++)
+        for (int dx = -1; dx <= 1; dx++) {
+          size_t cx = (ci[0] + nc[0] + (size_t)(long)dx) % nc[0];
+          size_t cy = (ci[1] + nc[1] + (size_t)(long)dy) % nc[1];
+          size_t cz = (ci[2] + nc[2] + (size_t)(long)dz) % nc[2];
+          size_t c = d->cell_rank[cx + nc[0] * (cy + nc[1] * cz)];
+          for (size_t q = cs[c]; q < cs[c + 1]; q++) {
+            size_t j = ord[q];
+            if (j > i) {
+              uint32_t w = pair_word(d, i, j);
+              if (w)
+                PUSH(w);
+            }
+          }
+        }
+  }
+#undef PUSH
+out:
+  *count = np;
+  return rc;
+}
+
 static int
 build_list(gn_dem *d, gn_errctx *e)
 {
@@ -684,49 +789,66 @@ build_list(gn_dem *d, gn_errctx *e)
     for (size_t k = 0; k < n; k++)
       d->cell_order[k] = k;
   }
-  d->npairs = 0;
-  if (brute) {
-    for (size_t i = 0; i < n; i++) {
-      d->nb_start[i] = d->npairs;
-      for (size_t j = i + 1; j < n; j++)
-        if (try_pair(d, i, j) != GN_OK)
-          return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    }
+  size_t np = 0;
+  int nt = d->nthreads;
+  if (nt <= 1) {
+    if (search_rows(d, 0, n, nc, brute, &d->nb_j, &d->nb_cap, d->nb_start, &np)
+        != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   } else {
-    const size_t *cs = d->cell_start, *ord = d->cell_order;
-    for (size_t i = 0; i < n; i++) {
-      d->nb_start[i] = d->npairs;
-      size_t ci[3];
-      cell_of(d, i, nc, ci);
-      for (int dz = -1; dz <= 1; dz++)
-        for (int dy = -1; dy <= 1; dy++)
-          for (int dx = -1; dx <= 1; dx++) {
-            size_t cx = (ci[0] + nc[0] + (size_t)(long)dx) % nc[0];
-            size_t cy = (ci[1] + nc[1] + (size_t)(long)dy) % nc[1];
-            size_t cz = (ci[2] + nc[2] + (size_t)(long)dz) % nc[2];
-            size_t c = d->cell_rank[cx + nc[0] * (cy + nc[1] * cz)];
-            for (size_t q = cs[c]; q < cs[c + 1]; q++) {
-              size_t j = ord[q];
-              if (j > i && try_pair(d, i, j) != GN_OK)
-                return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-            }
-          }
+    /* each partition of rows into its own buffer, then joined in order:
+     * the same list as one thread's */
+    size_t *cnt = d->trow; /* scratch: counts, the partition is redone */
+    PAR_FOR
+    for (int t = 0; t < nt; t++) {
+      size_t i0 = n * (size_t)t / (size_t)nt,
+             i1 = n * (size_t)(t + 1) / (size_t)nt;
+      if (search_rows(d, i0, i1, nc, brute, &d->tb_j[t], &d->tb_cap[t],
+                      d->nb_start, &cnt[t])
+          != GN_OK)
+        cnt[t] = SIZE_MAX;
+    }
+    for (int t = 0; t < nt; t++) {
+      if (cnt[t] == SIZE_MAX)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      np += cnt[t];
+    }
+    if (grow_words(&d->nb_j, &d->nb_cap, np) != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    size_t base = 0;
+    for (int t = 0; t < nt; t++) {
+      size_t i0 = n * (size_t)t / (size_t)nt,
+             i1 = n * (size_t)(t + 1) / (size_t)nt;
+      for (size_t i = i0; i < i1; i++)
+        d->nb_start[i] += base;
+      if (cnt[t])
+        memcpy(d->nb_j + base, d->tb_j[t], cnt[t] * sizeof *d->nb_j);
+      base += cnt[t];
     }
   }
-  d->nb_start[n] = d->npairs;
+  d->npairs = np;
+  d->nb_start[n] = np;
+  d->part_ok = 0;
+  if (reserve_pairs(d, np) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   if (d->friction) {
     /* carry the springs of the pairs that stay in the list */
-    for (size_t i = 0; i < n; i++)
-      for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
-        size_t j = NB_J(d->nb_j[k]);
-        double *xk = d->xi + 3 * k;
-        xk[0] = xk[1] = xk[2] = 0;
-        for (size_t q = d->old_start[i]; q < d->old_start[i + 1]; q++)
-          if (d->old_j[q] == j) {
-            memcpy(xk, d->old_xi + 3 * q, 3 * sizeof *xk);
-            break;
-          }
-      }
+    PAR_FOR
+    for (int t = 0; t < nt; t++) {
+      size_t i0 = n * (size_t)t / (size_t)nt,
+             i1 = n * (size_t)(t + 1) / (size_t)nt;
+      for (size_t i = i0; i < i1; i++)
+        for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
+          size_t j = NB_J(d->nb_j[k]);
+          double *xk = d->xi + 3 * k;
+          xk[0] = xk[1] = xk[2] = 0;
+          for (size_t q = d->old_start[i]; q < d->old_start[i + 1]; q++)
+            if (d->old_j[q] == j) {
+              memcpy(xk, d->old_xi + 3 * q, 3 * sizeof *xk);
+              break;
+            }
+        }
+    }
   }
   for (size_t k = 0; k < 3 * n; k++)
     d->du[k] = 0;
@@ -747,12 +869,11 @@ build_list(gn_dem *d, gn_errctx *e)
 __attribute__((always_inline))
 #endif
 static inline void
-forces_k(gn_dem *d, double dt, const int FR, const int HZ, const int LM,
-         const int MD, const int AF)
+forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
+         double *restrict tq, struct force_acc *acc, const int FR, const int HZ,
+         const int LM, const int MD, const int AF)
 {
-  size_t n = d->n;
   const gn_dem_params *p = &d->p;
-  double *restrict f = d->f, *restrict tq = d->tq;
   const double *restrict x = d->x, *restrict r = d->r, *restrict m = d->m;
   /* lammps: the forces take v(t + dt/2) itself */
   const double *restrict vp = LM ? d->v : d->vp;
@@ -776,7 +897,7 @@ forces_k(gn_dem *d, double dt, const int FR, const int HZ, const int LM,
    * or are zero at the start (gn_dem_create) */
   size_t nc = 0, nsl = 0;
   double maxdel = 0, W0 = 0, W1 = 0, W2 = 0;
-  for (size_t i = 0; i < n; i++) {
+  for (size_t i = i0; i < i1; i++) {
     const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
     const double ri = r[i], mi = MD ? m[i] : 0.0;
     double fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
@@ -890,27 +1011,27 @@ forces_k(gn_dem *d, double dt, const int FR, const int HZ, const int LM,
       tq[3 * i + 2] += ti2;
     }
   }
-  d->ncontact = nc;
-  d->nslide = nsl;
-  d->max_delta = maxdel;
-  d->W[0] = W0;
-  d->W[1] = W1;
-  d->W[2] = W2;
+  acc->nc = nc;
+  acc->nsl = nsl;
+  acc->maxdel = maxdel;
+  acc->W[0] = W0;
+  acc->W[1] = W1;
+  acc->W[2] = W2;
 }
 
 #define FORCES_CASE(c)                                                         \
   case c:                                                                      \
-    forces_k(d, dt, (c)&1, ((c) >> 1) & 1, ((c) >> 2) & 1, ((c) >> 3) & 1,     \
-             ((c) >> 4) & 1);                                                  \
+    forces_k(d, dt, i0, i1, f, tq, acc, (c)&1, ((c) >> 1) & 1, ((c) >> 2) & 1, \
+             ((c) >> 3) & 1, ((c) >> 4) & 1);                                  \
     break
 
-/* The forces; the tangential springs advance by v_t dt unless setup = 1
- * (the forces of the initial state, as LAMMPS's setup does). */
+/* The forces of rows i0..i1-1 and their partners into f, tq (zero where
+ * written, on entry), the partial sums into acc. */
 static void
-forces(gn_dem *d, int setup)
+forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
+            double *tq, struct force_acc *acc)
 {
   const gn_dem_params *p = &d->p;
-  double dt = setup ? 0.0 : d->dt;
   int affine = d->Edot[0] != 0 || d->Edot[1] != 0 || d->Edot[2] != 0
                || d->servo; /* the servo needs the virial */
   int key = (d->friction ? 1 : 0) | (p->model == GN_DEM_MODEL_HERTZ ? 2 : 0)
@@ -949,10 +1070,95 @@ forces(gn_dem *d, int setup)
     FORCES_CASE(29);
     FORCES_CASE(30);
   default:
-    forces_k(d, dt, 1, 1, 1, 1, 1);
+    forces_k(d, dt, i0, i1, f, tq, acc, 1, 1, 1, 1, 1);
     break;
   }
-  size_t n3 = 3 * d->n;
+}
+
+/* The force partition: trow[t] the first row of partition t, rows split
+ * where the list's pairs are split in nt equal parts. */
+static void
+partition(gn_dem *d)
+{
+  int nt = d->nthreads;
+  size_t i = 0;
+  d->trow[0] = 0;
+  for (int t = 1; t < nt; t++) {
+    size_t target = d->npairs / (size_t)nt * (size_t)t
+                    + d->npairs % (size_t)nt * (size_t)t / (size_t)nt;
+    while (i < d->n && d->nb_start[i] < target)
+      i++;
+    d->trow[t] = i;
+  }
+  d->trow[nt] = d->n;
+  d->part_ok = 1;
+}
+
+/* The forces; the tangential springs advance by v_t dt unless setup = 1
+ * (the forces of the initial state, as LAMMPS's setup does).  With nt > 1
+ * threads, partition t >= 1 sums into its own arrays, zeroed from its
+ * first row on (its pairs' partners j > i come after it), and these are
+ * added to partition 0's (d->f, d->tq) in the order t = 1, 2, ...: a
+ * fixed order, so that a run with the same threads repeats itself bit for
+ * bit (and one thread is the serial loop itself). */
+static void
+forces(gn_dem *d, int setup)
+{
+  const gn_dem_params *p = &d->p;
+  double dt = setup ? 0.0 : d->dt;
+  size_t n = d->n, n3 = 3 * n;
+  int nt = d->nthreads, fr = d->friction;
+  struct force_acc a;
+  if (nt <= 1) {
+    forces_rows(d, dt, 0, n, d->f, d->tq, &a);
+  } else {
+    if (!d->part_ok)
+      partition(d);
+    PAR_FOR
+    for (int t = 0; t < nt; t++) {
+      size_t i0 = d->trow[t], i1 = d->trow[t + 1];
+      double *f = d->f, *tq = d->tq;
+      if (t > 0) {
+        f = d->tf + (size_t)(t - 1) * n3;
+        memset(f + 3 * i0, 0, 3 * (n - i0) * sizeof *f);
+        if (fr) {
+          tq = d->ttq + (size_t)(t - 1) * n3;
+          memset(tq + 3 * i0, 0, 3 * (n - i0) * sizeof *tq);
+        }
+      }
+      forces_rows(d, dt, i0, i1, f, tq, &d->tacc[t]);
+    }
+    PAR_FOR
+    for (int t = 0; t < nt; t++) {
+      size_t k0 = 3 * (n * (size_t)t / (size_t)nt),
+             k1 = 3 * (n * (size_t)(t + 1) / (size_t)nt);
+      for (int u = 1; u < nt; u++) {
+        size_t b = 3 * d->trow[u] > k0 ? 3 * d->trow[u] : k0;
+        const double *src = d->tf + (size_t)(u - 1) * n3;
+        for (size_t k = b; k < k1; k++)
+          d->f[k] += src[k];
+        if (fr) {
+          src = d->ttq + (size_t)(u - 1) * n3;
+          for (size_t k = b; k < k1; k++)
+            d->tq[k] += src[k];
+        }
+      }
+    }
+    a = d->tacc[0];
+    for (int t = 1; t < nt; t++) {
+      const struct force_acc *b = &d->tacc[t];
+      a.nc += b->nc;
+      a.nsl += b->nsl;
+      if (b->maxdel > a.maxdel)
+        a.maxdel = b->maxdel;
+      for (int c = 0; c < 3; c++)
+        a.W[c] += b->W[c];
+    }
+  }
+  d->ncontact = a.nc;
+  d->nslide = a.nsl;
+  d->max_delta = a.maxdel;
+  memcpy(d->W, a.W, sizeof d->W);
   const double *vp = p->lammps ? d->v : d->vp;
   if (p->gb > 0)
     for (size_t k = 0; k < n3; k++)
@@ -1008,6 +1214,78 @@ contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
 
 /* ------------------------------------------------------------- create */
 
+static void
+free_threads(gn_dem *d)
+{
+  if (d->tb_j)
+    for (int t = 0; t < d->nthreads; t++)
+      free(d->tb_j[t]);
+  free(d->tb_j);
+  free(d->tb_cap);
+  free(d->trow);
+  free(d->tf);
+  free(d->ttq);
+  free(d->tacc);
+  d->tb_j = NULL;
+  d->tb_cap = NULL;
+  d->trow = NULL;
+  d->tf = d->ttq = NULL;
+  d->tacc = NULL;
+  d->nthreads = 1;
+  d->part_ok = 0;
+}
+
+int
+gn_dem_threads_available(void)
+{
+#ifdef _OPENMP
+  return 1;
+#else
+  return 0;
+#endif
+}
+
+int
+gn_dem_set_threads(gn_dem *d, int nthreads, gn_errctx *e)
+{
+  if (nthreads < 1 || nthreads > GN_DEM_MAX_THREADS)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "threads %d: must be in 1 .. %d",
+                        nthreads, GN_DEM_MAX_THREADS);
+  if (nthreads > 1 && !gn_dem_threads_available())
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "threads %d: granum was built without OpenMP "
+                        "(configure --enable-openmp)",
+                        nthreads);
+  if (nthreads == d->nthreads)
+    return GN_OK;
+  free_threads(d);
+  if (nthreads == 1)
+    return GN_OK;
+  size_t n3 = 3 * d->n, nt = (size_t)nthreads;
+  if (n3 > SIZE_MAX / sizeof(double) / nt)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  d->tb_j = calloc(nt, sizeof *d->tb_j);
+  d->tb_cap = calloc(nt, sizeof *d->tb_cap);
+  d->trow = calloc(nt + 1, sizeof *d->trow);
+  d->tacc = calloc(nt, sizeof *d->tacc);
+  d->tf = malloc((nt - 1) * n3 * sizeof *d->tf);
+  if (d->friction)
+    d->ttq = malloc((nt - 1) * n3 * sizeof *d->ttq);
+  if (!d->tb_j || !d->tb_cap || !d->trow || !d->tacc || !d->tf
+      || (d->friction && !d->ttq)) {
+    free_threads(d);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  d->nthreads = nthreads;
+  return GN_OK;
+}
+
+int
+gn_dem_get_threads(const gn_dem *d)
+{
+  return d->nthreads;
+}
+
 void
 gn_dem_free(gn_dem **dp)
 {
@@ -1042,6 +1320,7 @@ gn_dem_free(gn_dem **dp)
   free(d->scratch);
   free(d->scratch1);
   free(d->scratch_id);
+  free_threads(d);
   free(d);
   *dp = NULL;
 }
@@ -1108,6 +1387,7 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   d->p = p;
   d->n = n;
+  d->nthreads = 1;
   d->friction = p.mu > 0;
   memcpy(d->L, L, sizeof d->L);
   ALLOC(d->x, 3 * n);
@@ -1313,11 +1593,10 @@ gn_dem_create_gas(gn_dem **dp, const gn_dem_params *p, const gn_dem_gas *g,
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
-static inline double
-kick_drift_k(gn_dem *d, const double s[3], double *sum, double *v2max,
-             const int FR, const int LM, const int SC)
+static inline void
+kick_drift_k(const gn_dem *d, const double s[3], size_t i0, size_t i1,
+             struct force_acc *out, const int FR, const int LM, const int SC)
 {
-  size_t n = d->n;
   double dt = d->dt, h = 0.5 * dt;
   double *restrict x = d->x, *restrict v = d->v, *restrict du = d->du;
   double *restrict vp = d->vp, *restrict om = d->om, *restrict omp = d->omp;
@@ -1328,7 +1607,7 @@ kick_drift_k(gn_dem *d, const double s[3], double *sum, double *v2max,
   const double *restrict m = d->m, *restrict in = d->inertia;
   const double s0 = s[0], s1 = s[1], s2 = s[2];
   double maxdu2 = 0, acc = 0, vmax = 0;
-  for (size_t i = 0; i < n; i++) {
+  for (size_t i = i0; i < i1; i++) {
     double im = h / m[i];
     double *xx = x + 3 * i, *vv = v + 3 * i, *uu = du + 3 * i;
     const double *ff = f + 3 * i;
@@ -1379,28 +1658,51 @@ kick_drift_k(gn_dem *d, const double s[3], double *sum, double *v2max,
       tz[3 * i] = tz[3 * i + 1] = tz[3 * i + 2] = 0;
     }
   }
-  *sum = acc;
-  *v2max = vmax;
-  return maxdu2;
+  out->sum = acc;
+  out->v2max = vmax;
+  out->du2max = maxdu2;
+}
+
+/* The first half of a step over rows i0..i1-1 (the instance for the
+ * flags). */
+static void
+kick_drift_rows(const gn_dem *d, const double s[3], int scale, size_t i0,
+                size_t i1, struct force_acc *out)
+{
+  int fr = d->friction, lm = d->p.lammps;
+  if (fr) {
+    if (lm)
+      scale ? kick_drift_k(d, s, i0, i1, out, 1, 1, 1)
+            : kick_drift_k(d, s, i0, i1, out, 1, 1, 0);
+    else
+      scale ? kick_drift_k(d, s, i0, i1, out, 1, 0, 1)
+            : kick_drift_k(d, s, i0, i1, out, 1, 0, 0);
+  } else {
+    if (lm)
+      scale ? kick_drift_k(d, s, i0, i1, out, 0, 1, 1)
+            : kick_drift_k(d, s, i0, i1, out, 0, 1, 0);
+    else
+      scale ? kick_drift_k(d, s, i0, i1, out, 0, 0, 1)
+            : kick_drift_k(d, s, i0, i1, out, 0, 0, 0);
+  }
 }
 
 /* The second half: kick v += a dt/2. */
 static void
-kick(gn_dem *d)
+kick_rows(gn_dem *d, size_t i0, size_t i1)
 {
-  size_t n = d->n;
   double h = 0.5 * d->dt;
   double *restrict v = d->v, *restrict om = d->om;
   const double *restrict f = d->f, *restrict tq = d->tq, *restrict m = d->m,
                          *restrict in = d->inertia;
-  for (size_t i = 0; i < n; i++) {
+  for (size_t i = i0; i < i1; i++) {
     double im = h / m[i];
     v[3 * i] += im * f[3 * i];
     v[3 * i + 1] += im * f[3 * i + 1];
     v[3 * i + 2] += im * f[3 * i + 2];
   }
   if (d->friction)
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = i0; i < i1; i++) {
       double ii = h / in[i];
       om[3 * i] += ii * tq[3 * i];
       om[3 * i + 1] += ii * tq[3 * i + 1];
@@ -1473,18 +1775,25 @@ one_step(gn_dem *d, gn_errctx *e)
     if (s[a] != 1.0)
       scale = 1;
   }
-  double sum, v2max, maxdu2;
-  int fr = d->friction, lm = d->p.lammps;
-  if (fr)
-    maxdu2 = lm ? (scale ? kick_drift_k(d, s, &sum, &v2max, 1, 1, 1)
-                         : kick_drift_k(d, s, &sum, &v2max, 1, 1, 0))
-                : (scale ? kick_drift_k(d, s, &sum, &v2max, 1, 0, 1)
-                         : kick_drift_k(d, s, &sum, &v2max, 1, 0, 0));
-  else
-    maxdu2 = lm ? (scale ? kick_drift_k(d, s, &sum, &v2max, 0, 1, 1)
-                         : kick_drift_k(d, s, &sum, &v2max, 0, 1, 0))
-                : (scale ? kick_drift_k(d, s, &sum, &v2max, 0, 0, 1)
-                         : kick_drift_k(d, s, &sum, &v2max, 0, 0, 0));
+  int nt = d->nthreads;
+  struct force_acc ka;
+  if (nt <= 1) {
+    kick_drift_rows(d, s, scale, 0, n, &ka);
+  } else {
+    PAR_FOR
+    for (int t = 0; t < nt; t++)
+      kick_drift_rows(d, s, scale, n * (size_t)t / (size_t)nt,
+                      n * (size_t)(t + 1) / (size_t)nt, &d->tacc[t]);
+    ka = d->tacc[0];
+    for (int t = 1; t < nt; t++) {
+      ka.sum += d->tacc[t].sum;
+      if (d->tacc[t].v2max > ka.v2max)
+        ka.v2max = d->tacc[t].v2max;
+      if (d->tacc[t].du2max > ka.du2max)
+        ka.du2max = d->tacc[t].du2max;
+    }
+  }
+  double sum = ka.sum, v2max = ka.v2max, maxdu2 = ka.du2max;
   double lmin = INFINITY, lmax = 0;
   for (int a = 0; a < 3; a++) {
     d->L[a] = Lnew[a];
@@ -1521,7 +1830,14 @@ one_step(gn_dem *d, gn_errctx *e)
       return rc;
   }
   forces(d, 0);
-  kick(d);
+  if (nt <= 1) {
+    kick_rows(d, 0, n);
+  } else {
+    PAR_FOR
+    for (int t = 0; t < nt; t++)
+      kick_rows(d, n * (size_t)t / (size_t)nt,
+                n * (size_t)(t + 1) / (size_t)nt);
+  }
   if (d->servo)
     servo_update(d);
   if (d->p.max_overlap > 0 && d->max_delta > d->p.max_overlap * d->rmin)

@@ -215,6 +215,22 @@ int gn_dem_create_gas(gn_dem **d, const gn_dem_params *p, const gn_dem_gas *g,
 
 void gn_dem_free(gn_dem **d);
 
+/* Threads (OpenMP): the force loop, the neighbour search and the
+ * integration run in nthreads partitions of the rows, one a thread
+ * (default 1; at most GN_DEM_MAX_THREADS).  The force partitions hold
+ * equal numbers of list pairs; each partition after the first sums the
+ * forces and torques on its pairs' partners into arrays of its own, added
+ * to the first's in the order of the partitions after the loop (a fixed
+ * order, no atomics).  The neighbour list and the integration do not
+ * depend on nthreads; the force sums do, by round-off: a run repeats
+ * itself bit for bit for the same input and nthreads, and nthreads = 1 is
+ * the serial kernel.  GN_EINVAL for nthreads outside 1 .. max, or > 1 when
+ * built without OpenMP (gn_dem_threads_available() = 0); GN_ENOMEM. */
+#define GN_DEM_MAX_THREADS 256
+int gn_dem_set_threads(gn_dem *d, int nthreads, gn_errctx *e);
+int gn_dem_get_threads(const gn_dem *d);
+int gn_dem_threads_available(void);
+
 /* A deformation stage: the box goes from its current lengths L0 to L1 over
  * `duration` (then stays at L1):
  *   GN_DEM_SHAPE_HOLD      L1 = L0 (relaxation), duration as given;

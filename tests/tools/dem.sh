@@ -201,6 +201,34 @@ head -c 3000 "$TMPD/mid.ck" >"$TMPD/cut.ck"
 run "$G" dem --restart "$TMPD/cut.ck"
 [ $rc -eq 1 ] && grep -q "cut.ck:" "$TMPD/err"; ok $? "a truncated checkpoint: exit 1 with FILE:LINE"
 
+# threads: --threads 1 is the default run itself; with OpenMP, 2 threads
+# twice give the same dump and log rows byte for byte (a frictional packing
+# compressed and relaxed: contacts, list builds, sliding); its pressure
+# equals the serial run's to round-off; bounds refused
+thr="-n 400 --nu0 0.2 --rate 5e-3 --relax-time 100 --gas-time 20 --nu 0.66 --mu 0.5 --every 400"
+run "$G" dem $thr -o "$TMPD/t0.dump" --log "$TMPD/t0.tsv"
+ok $rc "frictional run, 1 thread (exit $rc)"
+run "$G" dem $thr --threads 1 -o "$TMPD/t1.dump" --log "$TMPD/t1.tsv"
+grep -v '^#' "$TMPD/t0.tsv" >"$TMPD/t0.rows"; grep -v '^#' "$TMPD/t1.tsv" >"$TMPD/t1.rows"
+cmp -s "$TMPD/t0.dump" "$TMPD/t1.dump" && cmp -s "$TMPD/t0.rows" "$TMPD/t1.rows"; ok $? "--threads 1 = the default run, byte for byte (dump, log rows)"
+run "$G" dem $thr --threads 0
+[ $rc -eq 2 ] && grep -q -- "--threads" "$TMPD/err"; ok $? "--threads 0: exit 2"
+run "$G" dem $thr --threads 257
+[ $rc -eq 2 ]; ok $? "--threads 257: exit 2"
+run "$G" dem $thr --threads 2 -o "$TMPD/t2.dump" --log "$TMPD/t2.tsv"
+if grep -q "without OpenMP" "$TMPD/err"; then
+  [ $rc -eq 2 ]; ok $? "built without OpenMP: --threads 2 is exit 2"
+  skip "built without OpenMP: no threaded runs"
+  skip "built without OpenMP: no threaded runs"
+else
+  ok $rc "2 threads (exit $rc)"
+  run "$G" dem $thr --threads 2 -o "$TMPD/t2b.dump" --log "$TMPD/t2b.tsv"
+  grep -v '^#' "$TMPD/t2.tsv" >"$TMPD/t2.rows"; grep -v '^#' "$TMPD/t2b.tsv" >"$TMPD/t2b.rows"
+  cmp -s "$TMPD/t2.dump" "$TMPD/t2b.dump" && cmp -s "$TMPD/t2.rows" "$TMPD/t2b.rows"; ok $? "2 threads twice: the same dump and log rows, byte for byte"
+  p1=$(column p "$TMPD/t0.tsv" | tail -1); p2=$(column p "$TMPD/t2.tsv" | tail -1)
+  near "$p2" "$p1" 1e-9; ok $? "2 threads: p $p2 = 1 thread's $p1 (1e-9)"
+fi
+
 # stability (issue 9): --dt beyond t_c/2 is a usage error; an unstable run
 # stops with exit 3 naming the step, the dump and log so far kept
 run "$G" dem -n 60 --dt 1e6
