@@ -39,7 +39,7 @@ pkgconfig_DATA = granum.pc
 bin_PROGRAMS = tools/granum
 tools_granum_SOURCES = tools/granum.c tools/cli.c tools/cli.h tools/loop.c \
 	tools/commands.def
-tools_granum_LDADD = lib/libgranum.la $(GSL_LIBS) $(ZLIB_LIBS) -lm
+tools_granum_LDADD = lib/libgranum.la $(GSL_LIBS) $(ZLIB_LIBS) -lpthread -lm
 tools_granum_LDFLAGS = $(SAN_CFLAGS)
 # the same program for the shell tests: linked -no-install, so that each of
 # their thousand-odd granum calls runs the binary itself, not libtool's

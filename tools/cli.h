@@ -331,4 +331,22 @@ void cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files);
  * input or I/O, 3 numerical failure (cli_exit_status of the error). */
 int cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user);
 
+/* The same loop with the work of a snapshot split in two: work(user,
+ * worker, s, result, e) computes into result (result_size bytes) on one of
+ * `jobs` threads (worker in [0, jobs): the index of its own workspace; it
+ * must touch nothing shared), emit(user, s, pos, result, e) takes the
+ * results on the calling thread in snapshot order (writes the rows).  The
+ * calling thread reads; at most 2 jobs snapshots are in memory.  Errors and
+ * the "# incomplete:" line as cli_loop_run: an error in snapshot k (read,
+ * work or emit) leaves the rows of the snapshots before k, none after.
+ * jobs 1: no thread, the same calls in turn. */
+typedef int (*cli_loop_work_fn)(void *user, int worker, const gn_snapshot *s,
+                                void *result, gn_errctx *e);
+typedef int (*cli_loop_emit_fn)(void *user, const gn_snapshot *s,
+                                const cli_loop_pos *pos, void *result,
+                                gn_errctx *e);
+int cli_loop_run_jobs(const cli_ctx *c, cli_loop *L, int jobs,
+                      size_t result_size, cli_loop_work_fn work,
+                      cli_loop_emit_fn emit, void *user);
+
 #endif /* GN_CLI_H */

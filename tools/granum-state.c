@@ -23,6 +23,7 @@ enum { REF_FIRST = 0, REF_STEP = 1, REF_FILE = 2 };
 typedef struct {
   cli_output out;
   cli_loop loop;          /* the dump options and FILE operands */
+  int jobs;               /* --jobs: analysing threads [1] */
   gn_state_opts st;       /* with --k, --axis, --mode */
   const char *only;       /* --only NAMES */
   const char *strain_ref; /* --strain-ref STEP|FILE */
@@ -54,6 +55,10 @@ usage(FILE *fp)
       "                         what they need is computed [all]\n"
       "      --list-columns     print the column names, one a line, and exit\n"
       "      --progress         a progress line on stderr [when a terminal]\n"
+      "      --jobs N           analyse the snapshots on N threads (one "
+      "reader,\n"
+      "                         N analysers, at most 2N snapshots in memory);\n"
+      "                         the same rows in the same order [1]\n"
       "      --cmin N           rattler: fewer than N contacts [4]\n"
       "      --single-pass      one rattler test, no iterative removal\n"
       "      --mu X             friction coefficient for sliding/sticking\n"
@@ -112,7 +117,8 @@ enum {
   OPT_WEIGHT,
   OPT_VOLUME,
   OPT_EXTERNAL,
-  OPT_GRAVITY
+  OPT_GRAVITY,
+  OPT_JOBS
 };
 
 /* Returns -1 to continue, or an exit status. */
@@ -125,6 +131,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           { "only", required_argument, NULL, OPT_ONLY },
           { "list-columns", no_argument, NULL, OPT_LIST },
           { "progress", no_argument, NULL, OPT_PROGRESS },
+          { "jobs", required_argument, NULL, OPT_JOBS },
           { "cmin", required_argument, NULL, OPT_CMIN },
           { "single-pass", no_argument, NULL, OPT_SINGLE },
           { "mu", required_argument, NULL, OPT_MU },
@@ -163,6 +170,12 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       break;
     case OPT_PROGRESS:
       o->loop.progress = 1;
+      break;
+    case OPT_JOBS:
+      if (cli_parse_long(optarg, &l) || l < 1 || l > 256)
+        cli_usage(c, "--jobs: '%s' is not a whole number in [1, 256]", optarg);
+      else
+        o->jobs = (int)l;
       break;
     case OPT_CMIN:
       if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
@@ -304,11 +317,11 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
 typedef struct {
   const state_opts *o;
   gn_table_writer *w;
-  gn_state_work *work;
-  long nsnap;      /* snapshots computed */
-  long nall;       /* of which the rattler rule removed every particle */
-  long first_step; /* the step of the first of those */
-  int have_ref;    /* the strain's reference box is known */
+  gn_state_work *work; /* one per thread */
+  long nsnap;          /* snapshots computed */
+  long nall;           /* of which the rattler rule removed every particle */
+  long first_step;     /* the step of the first of those */
+  int have_ref;        /* the strain's reference box is known */
   gn_box ref;
   long ref_step; /* the step it came from */
   /* --strain-ref STEP: the states read before that step, kept until it
@@ -353,14 +366,28 @@ flush_pending(row_job *job, gn_errctx *e)
   return rc;
 }
 
-/* The row of one snapshot (a cli_loop_fn). */
+/* The state of one snapshot, without its strain (a cli_loop_work_fn: on
+ * any thread, with that thread's workspace). */
 static int
-state_row(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
-          gn_errctx *e)
+state_work(void *user, int worker, const gn_snapshot *s, void *result,
+           gn_errctx *e)
+{
+  row_job *job = user;
+  gn_state_opts so = job->o->st;
+  so.strain_ref = NULL; /* state_emit adds it, in step order */
+  return gn_state_compute(s, &so, &job->work[worker], result, e);
+}
+
+/* The strain and the row of one computed state (a cli_loop_emit_fn: in
+ * snapshot order, on the reading thread). */
+static int
+state_emit(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
+           void *result, gn_errctx *e)
 {
   (void)pos;
   row_job *job = user;
   const state_opts *o = job->o;
+  gn_state *st = result;
   int strain = (o->st.want & GN_STATE_WANT_STRAIN) != 0, rc;
   if (strain && !job->have_ref
       && (o->ref_kind == REF_FIRST
@@ -371,16 +398,13 @@ state_row(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
     if ((rc = flush_pending(job, e)) != GN_OK)
       return rc;
   }
-  gn_state_opts so = o->st;
-  so.strain_ref = job->have_ref ? &job->ref : NULL;
-  gn_state st;
-  if ((rc = gn_state_compute(s, &so, job->work, &st, e)) != GN_OK)
-    return rc;
+  if (strain && job->have_ref)
+    gn_state_strain(st, &job->ref, &o->st.tensor);
   job->nsnap++;
   if ((o->st.want & GN_STATE_WANT_RATTLERS)
-      && (st.flags & GN_STATE_FLAG_NO_RATTLER_FREE) && job->nall++ == 0)
+      && (st->flags & GN_STATE_FLAG_NO_RATTLER_FREE) && job->nall++ == 0)
     job->first_step = s->step;
-  if (st.flags & GN_STATE_FLAG_NONPERIODIC) {
+  if (st->flags & GN_STATE_FLAG_NONPERIODIC) {
     job->nbox++;
     for (int a = 0; a < 3; a++)
       job->fixed[a] |= !s->box.periodic[a];
@@ -394,10 +418,10 @@ state_row(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
       job->pending = p;
       job->cap = cap;
     }
-    job->pending[job->npending++] = st;
+    job->pending[job->npending++] = *st;
     return GN_OK;
   }
-  return print_row(job, &st, e);
+  return print_row(job, st, e);
 }
 
 /* --strain-ref FILE: the box of its first snapshot, read with the input
@@ -551,20 +575,27 @@ main_state(int argc, char **argv)
     names[k] = gn_state_column_get(o.cols[k])->name;
   gn_table_columns(w, o.ncols, names);
 
-  gn_state_work work;
-  memset(&work, 0, sizeof work);
+  int jobs = o.jobs > 0 ? o.jobs : 1;
+  gn_state_work *work = calloc((size_t)jobs, sizeof *work);
+  if (!work) {
+    cli_error(&c, "out of memory");
+    return cli_table_close(&c, &w, CLI_EXIT_INPUT);
+  }
   row_job job;
   memset(&job, 0, sizeof job);
   job.o = &o;
   job.w = w;
-  job.work = &work;
+  job.work = work;
   if (o.ref_kind == REF_FILE) {
     job.ref = ref_box;
     job.have_ref = 1;
   }
   o.loop.table = w;
-  int status = cli_loop_run(&c, &o.loop, state_row, &job);
-  gn_state_work_free(&work);
+  int status = cli_loop_run_jobs(&c, &o.loop, jobs, sizeof(gn_state),
+                                 state_work, state_emit, &job);
+  for (int k = 0; k < jobs; k++)
+    gn_state_work_free(&work[k]);
+  free(work);
   free(job.pending);
   if (status == CLI_EXIT_OK && strain && !job.have_ref) {
     /* --strain-ref STEP never came: no row is printed without its strain */

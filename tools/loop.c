@@ -4,6 +4,7 @@
 #include <config.h>
 
 #include <glob.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -344,6 +345,9 @@ one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
   return rc;
 }
 
+static int loop_end(const cli_ctx *c, cli_loop *L, progress *pp, int rc,
+                    gn_errctx *ep);
+
 int
 cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
 {
@@ -375,6 +379,15 @@ cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
       break;
   }
   gn_snapshot_free(&s);
+  return loop_end(c, L, &pg, rc, &e);
+}
+
+/* The end of a run: the progress line closed, the error reported. */
+static int
+loop_end(const cli_ctx *c, cli_loop *L, progress *pp, int rc, gn_errctx *ep)
+{
+  progress pg = *pp;
+  gn_errctx e = *ep;
   if (rc >= 0) { /* GN_OK, GN_EOF or CLI_LOOP_STOP */
     if (pg.on && pg.last > 0)
       fprintf(stderr, "\rgranum %s: %ld snapshots, done%*s\n", c->cmd, L->nsnap,
@@ -393,4 +406,257 @@ cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
                      L->nsnap, L->nsnap == 1 ? "" : "s", msg);
   }
   return cli_exit_status(rc);
+}
+
+/* ---- cli_loop_run_jobs --------------------------------------------------
+ * A ring of 2 jobs slots.  Snapshot number q (counted over the run) goes to
+ * slot q % nslots.  The reading thread reads snapshot q into its slot once
+ * snapshot q - nslots has been emitted, and emits in order; the workers take
+ * the read snapshots in order and compute each into its slot's result. */
+
+typedef struct {
+  gn_snapshot s;
+  cli_loop_pos pos;
+  gn_errctx e;
+  int rc;   /* the work's status */
+  int done; /* the work is over */
+  void *result;
+} slot;
+
+typedef struct {
+  pthread_mutex_t mu;
+  pthread_cond_t cv; /* any change of nread, next or a slot's done */
+  slot *slots;
+  long nslots;
+  long nread; /* snapshots read (slots [nemit, nread) are in use) */
+  long next;  /* the next snapshot a worker takes */
+  int quit;
+  cli_loop_work_fn work;
+  void *user;
+} ring;
+
+typedef struct {
+  ring *r;
+  int worker;
+} worker_arg;
+
+static void *
+worker_main(void *p)
+{
+  worker_arg *a = p;
+  ring *r = a->r;
+  pthread_mutex_lock(&r->mu);
+  for (;;) {
+    while (!r->quit && r->next >= r->nread)
+      pthread_cond_wait(&r->cv, &r->mu);
+    if (r->next >= r->nread)
+      break; /* quit, nothing left */
+    slot *sl = &r->slots[r->next % r->nslots];
+    r->next++;
+    pthread_mutex_unlock(&r->mu);
+    gn_errctx_clear(&sl->e);
+    int rc = r->work(r->user, a->worker, &sl->s, sl->result, &sl->e);
+    pthread_mutex_lock(&r->mu);
+    sl->rc = rc;
+    sl->done = 1;
+    pthread_cond_broadcast(&r->cv);
+  }
+  pthread_mutex_unlock(&r->mu);
+  return NULL;
+}
+
+/* The status of a work or emit error, as cli_loop_run reports it. */
+static int
+snap_error(int rc, const cli_loop_pos *pos, gn_errctx *e)
+{
+  if (!e->file[0])
+    snprintf(e->file, sizeof e->file, "%s", pos->label);
+  return rc == GN_EDOM ? GN_EFORMAT : rc;
+}
+
+/* Emit the snapshots before `upto` (waiting for their work): GN_OK or the
+ * first error, in e. */
+static int
+emit_upto(cli_loop *L, ring *r, long *nemit, long upto, cli_loop_emit_fn emit,
+          void *user, gn_errctx *e)
+{
+  while (*nemit < upto) {
+    slot *sl = &r->slots[*nemit % r->nslots];
+    pthread_mutex_lock(&r->mu);
+    while (!sl->done)
+      pthread_cond_wait(&r->cv, &r->mu);
+    pthread_mutex_unlock(&r->mu);
+    int rc = sl->rc;
+    if (rc < 0) {
+      *e = sl->e;
+      return snap_error(rc, &sl->pos, e);
+    }
+    rc = emit(user, &sl->s, &sl->pos, sl->result, e);
+    if (rc < 0)
+      return snap_error(rc, &sl->pos, e);
+    L->nsnap++;
+    ++*nemit;
+    if (rc == CLI_LOOP_STOP)
+      return CLI_LOOP_STOP;
+  }
+  return GN_OK;
+}
+
+typedef struct {
+  cli_loop_work_fn work;
+  cli_loop_emit_fn emit;
+  void *user;
+  void *result;
+} serial;
+
+static int
+serial_fn(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
+          gn_errctx *e)
+{
+  serial *z = user;
+  int rc = z->work(z->user, 0, s, z->result, e);
+  return rc < 0 ? rc : z->emit(z->user, s, pos, z->result, e);
+}
+
+int
+cli_loop_run_jobs(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
+                  cli_loop_work_fn work, cli_loop_emit_fn emit, void *user)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  if (jobs <= 1) {
+    serial z = { work, emit, user, calloc(1, result_size ? result_size : 1) };
+    if (!z.result) {
+      cli_error(c, "out of memory");
+      return CLI_EXIT_INPUT;
+    }
+    int st = cli_loop_run(c, L, serial_fn, &z);
+    free(z.result);
+    return st;
+  }
+  progress pg = { c,
+                  L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
+                                                   : L->progress != 0,
+                  now(),
+                  0,
+                  L->nfiles,
+                  0 };
+  ring r;
+  memset(&r, 0, sizeof r);
+  r.nslots = 2L * jobs;
+  r.work = work;
+  r.user = user;
+  r.slots = calloc((size_t)r.nslots, sizeof *r.slots);
+  pthread_t *th = calloc((size_t)jobs, sizeof *th);
+  worker_arg *args = calloc((size_t)jobs, sizeof *args);
+  int rc = GN_OK, nth = 0;
+  if (!r.slots || !th || !args)
+    rc = gn_error_set(&e, GN_ENOMEM, NULL, 0, "out of memory");
+  for (long k = 0; rc == GN_OK && k < r.nslots; k++) {
+    gn_snapshot_init(&r.slots[k].s);
+    r.slots[k].result = calloc(1, result_size ? result_size : 1);
+    if (!r.slots[k].result)
+      rc = gn_error_set(&e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  pthread_mutex_init(&r.mu, NULL);
+  pthread_cond_init(&r.cv, NULL);
+  for (; rc == GN_OK && nth < jobs; nth++) {
+    args[nth].r = &r;
+    args[nth].worker = nth;
+    if (pthread_create(&th[nth], NULL, worker_main, &args[nth]) != 0) {
+      rc = gn_error_set(&e, GN_ENOMEM, NULL, 0, "cannot start a thread");
+      break;
+    }
+  }
+  L->nsnap = 0;
+  long nemit = 0;
+  int nf = L->nfiles ? L->nfiles : 1;
+  if (rc == GN_OK && L->nomatch) {
+    rc = gn_error_set(&e, GN_EIO, L->nomatch, 0, "no file matches");
+    nf = 0;
+  }
+  for (int f = 0; rc == GN_OK && f < nf; f++) {
+    gn_io_reader_opts in = L->in;
+    in.path = L->nfiles ? L->files[f] : "-";
+    if (L->contacts)
+      in.path2 = L->contacts[f];
+    cli_loop_pos pos = { strcmp(in.path, "-") ? in.path : "<stdin>", f, 0, 0 };
+    gn_io_reader *rd = NULL;
+    rc = gn_io_reader_open(&rd, &in, &e);
+    if (rc != GN_OK)
+      break;
+    for (;;) {
+      /* the slot of snapshot nread is free once nread - nslots is out */
+      rc = emit_upto(L, &r, &nemit, r.nread - r.nslots + 1, emit, user, &e);
+      if (rc != GN_OK)
+        break;
+      slot *sl = &r.slots[r.nread % r.nslots];
+      gn_errctx_clear(&e);
+      rc = gn_io_reader_next(rd, &sl->s, &e);
+      if (rc != GN_OK)
+        break;
+      pos.index = r.nread;
+      sl->pos = pos;
+      sl->done = 0;
+      pthread_mutex_lock(&r.mu);
+      r.nread++;
+      pthread_cond_broadcast(&r.cv);
+      pthread_mutex_unlock(&r.mu);
+      pos.file_index++;
+      progress_step(&pg, rd, f, r.nread, sl->s.step);
+    }
+    if (rc < 0 && rc != CLI_LOOP_STOP) {
+      /* a read error: the snapshots before it first (an earlier error in
+       * them is the one reported) */
+      gn_errctx re = e;
+      int r2 = emit_upto(L, &r, &nemit, r.nread, emit, user, &e);
+      if (r2 == GN_OK)
+        e = re;
+      else
+        rc = r2;
+    }
+    if (rc == GN_EOF && pos.file_index == 0 && !L->allow_empty) {
+      int r2 = emit_upto(L, &r, &nemit, r.nread, emit, user, &e);
+      rc = r2 != GN_OK ? r2
+                       : gn_error_set(&e, GN_EFORMAT, pos.label, 0,
+                                      "no snapshot in the input");
+    }
+    size_t merged = gn_io_reader_merged(rd);
+    L->merged += merged;
+    if (merged && L->table) {
+      /* the note after the rows of its file */
+      if (rc == GN_EOF) {
+        rc = emit_upto(L, &r, &nemit, r.nread, emit, user, &e);
+        rc = rc == GN_OK ? GN_EOF : rc;
+      }
+      if (rc != CLI_LOOP_STOP) {
+        gn_table_comment(L->table,
+                         "%s: %zu repeated contact listings dropped "
+                         "(--dedup)",
+                         pos.label, merged);
+      }
+    }
+    gn_io_reader_close(&rd);
+    if (rc == GN_EOF)
+      rc = GN_OK;
+  }
+  if (rc == GN_OK)
+    rc = emit_upto(L, &r, &nemit, r.nread, emit, user, &e);
+  pthread_mutex_lock(&r.mu);
+  r.quit = 1;
+  r.next = r.nread; /* what is not taken is dropped */
+  pthread_cond_broadcast(&r.cv);
+  pthread_mutex_unlock(&r.mu);
+  for (int k = 0; k < nth; k++)
+    pthread_join(th[k], NULL);
+  pthread_cond_destroy(&r.cv);
+  pthread_mutex_destroy(&r.mu);
+  for (long k = 0; r.slots && k < r.nslots; k++) {
+    gn_snapshot_free(&r.slots[k].s);
+    free(r.slots[k].result);
+  }
+  free(r.slots);
+  free(th);
+  free(args);
+  return loop_end(c, L, &pg, rc, &e);
 }
