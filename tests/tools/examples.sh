@@ -92,6 +92,8 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
   [ -f "$top_srcdir/man/granum-$cmd.1" ] || continue
   run_page "$top_srcdir/man/granum-$cmd.1" "granum-$cmd.1"
 done
+# granum(1): the front page's examples (MANY DUMPS)
+run_page "$top_srcdir/man/granum.1" "granum.1"
 
 # libgranum(3): its C programs are built by make (mk/libexamples.am, from
 # the page: '.\" example program: NAME.c') and run here as ./NAME
