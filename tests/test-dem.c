@@ -993,6 +993,22 @@ test_stability(void)
     tap_ok(rc == GN_EDOM && strstr(e.msg, "max_overlap") && strstr(e.msg, want)
                && o.max_overlap > 0.2 && o.max_overlap < 0.22,
            "overlap %.3g > 0.2 r_min stops the run: %s", o.max_overlap, e.msg);
+    /* the failed step's state is not written: its positions are of step
+     * N, the pair forces stored of an earlier one */
+    gn_snapshot sn;
+    gn_snapshot_init(&sn);
+    gn_errctx e2;
+    gn_errctx_clear(&e2);
+    snprintf(want, sizeof want, "step %ld failed", o.step);
+    tap_ok(gn_dem_snapshot(d, &sn, &e2) == GN_EDOM && strstr(e2.msg, want)
+               && sn.n == 0 && sn.m == 0,
+           "after the failed step no snapshot (nothing of it leaks): %s",
+           e2.msg);
+    gn_snapshot_free(&sn);
+    gn_errctx_clear(&e2);
+    tap_ok(gn_dem_checkpoint_write(d, "/nonexistent-dir/x.ck", &e2) == GN_EDOM
+               && strstr(e2.msg, want),
+           "... nor a checkpoint: %s", e2.msg);
     gn_dem_free(&d);
   } else {
     tap_ok(0, "overlap test: create");

@@ -74,6 +74,9 @@ struct gn_dem {
   size_t pair_cap; /* capacity of pfn, xi, pft (pairs) */
   uint32_t *nb_j;
   double *pfn;      /* normal force of each pair at the last evaluation */
+  long failed_step; /* > 0: a step failed (the state is left as it was,
+                     * its stored pair forces of an earlier step): not
+                     * written (gn_dem_snapshot, checkpoints) */
   int save_pairs;   /* 1: the force loop stores pfn, pft (the steps a
                      * callback or the caller may observe; not the others) */
   double *xi, *pft; /* tangential spring and force, 3 per pair (friction) */
@@ -1857,8 +1860,10 @@ gn_dem_step(gn_dem *d, long nsteps, gn_errctx *e)
     d->save_pairs = k == nsteps - 1;
     int rc = one_step(d, e);
     d->save_pairs = 1;
-    if (rc != GN_OK)
+    if (rc != GN_OK) {
+      d->failed_step = d->step;
       return rc;
+    }
   }
   return GN_OK;
 }
@@ -1876,8 +1881,10 @@ run_steps(gn_dem *d, long nsteps, long every, gn_dem_callback cb, void *user,
     d->save_pairs = obs;
     rc = one_step(d, e);
     d->save_pairs = 1;
-    if (rc != GN_OK)
+    if (rc != GN_OK) {
+      d->failed_step = d->step;
       break;
+    }
     if (cb && obs) {
       rc = cb(d, user);
       if (rc != 0)
@@ -2020,6 +2027,11 @@ int
 gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
 {
   gn_snapshot_clear(s);
+  if (d->failed_step > 0)
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "step %ld failed: its state is not written (the "
+                        "pair forces stored are of an earlier step)",
+                        d->failed_step);
   size_t n = d->n;
   unsigned ph = GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_MASS
                 | (d->friction ? GN_SNAPSHOT_HAS_OMEGA : 0u);
@@ -2145,6 +2157,10 @@ ck_d(FILE *fp, const char *name, double x)
 int
 gn_dem_checkpoint_write(const gn_dem *d, const char *path, gn_errctx *e)
 {
+  if (d->failed_step > 0)
+    return gn_error_set(e, GN_EDOM, path, 0,
+                        "step %ld failed: its state is not written",
+                        d->failed_step);
   gni_outfile o;
   int fd = gni_outfile_open(&o, path, e);
   if (fd < 0)

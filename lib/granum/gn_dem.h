@@ -374,7 +374,9 @@ int gn_dem_observe(const gn_dem *d, gn_dem_obs *o);
 
 /* The current state as a snapshot (particles with velocity, angular
  * velocity when mu > 0, mass; every contact with delta > 0 with f, ft,
- * branch, delta, delta_t = |xi|).  s is cleared first. */
+ * branch, delta, delta_t = |xi|).  s is cleared first.  GN_EDOM once a
+ * step has failed (its pair forces are of an earlier step: not written;
+ * gn_dem_checkpoint_write likewise). */
 int gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e);
 
 /* Read-only views (3n arrays, n for r and mass); f the total force on each

@@ -236,8 +236,20 @@ run "$G" dem -n 60 --dt 1e6
 run "$G" dem -n 60 --dt 1
 [ $rc -eq 2 ]; ok $? "--dt 1 (2 t_c): exit 2"
 run "$G" dem -i "$TMPD/d.dump" --protocol gas --steps 3000 --dt-factor 0.5 --gn 0 --gb 0 --every 5 -o "$TMPD/f.dump" --log "$TMPD/f.tsv"
+cp "$TMPD/err" "$TMPD/f.err"
 [ $rc -eq 3 ] && grep -q "step [0-9]*:" "$TMPD/err"; ok $? "unstable run (dt = t_c/2, undamped packing): exit 3, step named"
 run "$G" state --only step "$TMPD/f.dump"
 nd=$(column step "$TMPD/out" | wc -l); nl=$(column step "$TMPD/f.tsv" | wc -l)
 [ $rc -eq 0 ] && [ "$nd" -ge 1 ] && [ "$nd" = "$nl" ]; ok $? "the dump so far is valid ($nd snapshots, $nl log rows)"
+# ... and consistent: its last snapshot is the last row's step, before the
+# failed one (nothing of the failed step leaks), and the pressure granum
+# state recomputes from that snapshot's contact forces and branch vectors
+# (an independent sum over the dumped contacts) is the log's
+sfail=$(sed -n 's/.*step \([0-9]*\): .*/\1/p' "$TMPD/f.err" | head -1)
+run "$G" state --only step,p --no-header "$TMPD/f.dump"
+ld=$(tail -1 "$TMPD/out"); ll=$(grep -v '^#' "$TMPD/f.tsv" | grep -v '^step' | tail -1 | cut -f1,12)
+pd=$(printf '%s' "$ld" | cut -f2); pl=$(printf '%s' "$ll" | cut -f2)
+[ "$(printf '%s' "$ld" | cut -f1)" = "$(printf '%s' "$ll" | cut -f1)" ] \
+  && [ "$(printf '%s' "$ld" | cut -f1)" -lt "$sfail" ] && near "$pd" "$pl" 1e-12
+ok $? "the last snapshot (step $(printf '%s' "$ld" | cut -f1), failed at $sfail) is whole: p from its contacts $pd = the log's $pl"
 done_testing
