@@ -862,6 +862,12 @@ main_dem(int argc, char **argv)
         free(radii);
       return cli_usage_exit(&c);
     } else if (o.input) {
+      if (o.p.mu > 0 && o.p.kt != 0)
+        fprintf(stderr,
+                "granum dem: warning: -i starts every tangential spring at "
+                "zero (a dump holds their lengths only): the stresses of a "
+                "frictional packing drop at once; --restart from a "
+                "--checkpoint continues exactly\n");
       double L[3];
       for (int a = 0; a < 3; a++)
         L[a] = in.box.hi[a] - in.box.lo[a];

@@ -194,6 +194,13 @@ awk -F'\t' -v s0="$s0" '($1 - s0) % 100 == 0 && $1 - s0 >= 200' "$TMPD/C.tsv" >"
 [ "$(wc -l <"$TMPD/a")" -eq 3 ] && cmp -s "$TMPD/a" "$TMPD/c"; ok $? "interrupted at step +150 and restarted: rows +200..+400 bit for bit the same"
 tail -1 "$TMPD/B.tsv" | cut -f11- >"$TMPD/b1"; head -1 "$TMPD/C.tsv" | cut -f11- >"$TMPD/c1"
 cmp -s "$TMPD/b1" "$TMPD/c1"; ok $? "the restarted state: p, stresses and energies exactly those written (springs kept)"
+# -i from a dump starts the springs at zero: a frictional run says so
+run "$G" dem -i "$TMPD/prep.dump" --mu 0.5 --protocol gas --steps 1
+[ $rc -eq 0 ] && [ "$(grep -c 'warning: -i starts every tangential spring at zero' "$TMPD/err")" -eq 1 ] \
+  && grep -q -- '--restart' "$TMPD/err"
+ok $? "-i with --mu 0.5: the one-line warning naming --restart"
+run "$G" dem -i "$TMPD/prep.dump" --protocol gas --steps 1
+[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ]; ok $? "-i without friction: no warning"
 printf 'granum dem checkpoint 1\nmodel 7\n' >"$TMPD/bad.ck"
 run "$G" dem --restart "$TMPD/bad.ck"
 [ $rc -eq 1 ] && grep -q "bad.ck:2:" "$TMPD/err"; ok $? "a bad checkpoint: exit 1 with FILE:LINE"
