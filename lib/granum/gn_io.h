@@ -12,6 +12,9 @@
  *   GN_IO_FORMAT_LIGGGHTS  LIGGGHTS `dump custom` + `compute pair/gran/local`
  *   GN_IO_FORMAT_MERCURY   MercuryDPM .data (path) + .fstat (path2)
  *   GN_IO_FORMAT_HDF5      granum's HDF5 layout (one group per snapshot)
+ *   GN_IO_FORMAT_H5MD      H5MD 1.1 (HDF5 for molecular data: LAMMPS
+ *                          `dump h5md`, OVITO, MDAnalysis), granum's
+ *                          contacts in its /granum/contacts group
  *
  * GN_IO_FORMAT_AUTO looks into the particle file first (its first 64 KiB,
  * decompressed when gzip'ed, stdin too: each format's sniffer), then at the
@@ -35,7 +38,8 @@ typedef enum {
   GN_IO_FORMAT_LAMMPS,
   GN_IO_FORMAT_LIGGGHTS,
   GN_IO_FORMAT_MERCURY,
-  GN_IO_FORMAT_HDF5
+  GN_IO_FORMAT_HDF5,
+  GN_IO_FORMAT_H5MD
 } gn_io_format;
 
 /* The registry of the formats (lib/io/io.c, one row each), the one list
@@ -60,8 +64,8 @@ int gn_io_format_parse(const char *name, gn_io_format *fmt);
 const char *gn_io_format_name(gn_io_format fmt);
 
 /* The format a dump written to `path` gets by default: GN_IO_FORMAT_HDF5 for a
- * name ending in .h5 or .hdf5, GN_IO_FORMAT_NATIVE otherwise (also for NULL).
- */
+ * name ending in .h5 or .hdf5, GN_IO_FORMAT_H5MD for .h5md,
+ * GN_IO_FORMAT_NATIVE otherwise (also for NULL). */
 gn_io_format gn_io_format_for_output(const char *path);
 
 typedef struct {
@@ -104,14 +108,15 @@ void gn_io_reader_close(gn_io_reader **r);
 
 typedef struct gn_io_writer gn_io_writer;
 
-/* Writers exist for GN_IO_FORMAT_NATIVE and GN_IO_FORMAT_HDF5.  A named output
+/* Writers exist for GN_IO_FORMAT_NATIVE, GN_IO_FORMAT_HDF5 and
+ * GN_IO_FORMAT_H5MD (snapshots appended one by one).  A named output
  * file is complete only after gn_io_writer_close(..., commit = 1). */
 int gn_io_writer_open(gn_io_writer **w, gn_io_format fmt, const char *path,
                       gn_errctx *e);
 int gn_io_writer_put(gn_io_writer *w, const gn_snapshot *s, gn_errctx *e);
 /* A provenance note (one line of printable text): a "# TEXT" line in the
  * native format (its readers skip it), the root attribute comment_K (K =
- * 0, 1, ...) in HDF5. */
+ * 0, 1, ...) in HDF5, of /h5md in H5MD. */
 int gn_io_writer_comment(gn_io_writer *w, const char *text, gn_errctx *e);
 int gn_io_writer_close(gn_io_writer **w, int commit, gn_errctx *e);
 

@@ -35,6 +35,7 @@
 #include <hdf5.h>
 
 #include "io/io_impl.h"
+#include "io/hdf5_impl.h"
 #include "core/outfile_impl.h"
 #include "core/error_impl.h"
 
@@ -816,12 +817,25 @@ enum { WALK_MAX = 1 << 20, WALK_DEPTH = 16 };
 typedef struct {
   h5r *r;
   unsigned leaf_k, node_k;
+  unsigned chunk_k; /* the chunk B-trees' node capacity (superblock v1, else
+                       HDF5's fixed 32) */
   uint64_t *seen;
   size_t nseen, cap;
   char path[64];
   int depth; /* of the object whose header is being walked */
   int group; /* a symbol table or link info message seen in it */
   uint64_t root_btree, root_heap; /* of the root group */
+  struct chunkst {
+    /* the object being walked (saved around a link's walk): a chunked
+     * dataset's B-tree (UINT64_MAX: none) and chunk dimensions (the last
+     * one the element size) */
+    uint64_t ctree;
+    unsigned cdims;
+    uint32_t cdim[33];
+    unsigned erank; /* and its extent (the dataspace message) */
+    uint64_t ext[32];
+    uint64_t nchunks; /* the chunks found in its B-tree */
+  } c;
 } walker;
 
 static int
@@ -961,9 +975,159 @@ link_message(walker *w, const unsigned char *d, uint64_t sz)
   int nl = nlen > 38 ? 38 : (int)nlen;
   snprintf(w->path + pl, sizeof w->path - pl, "%s%.*s", pl > 1 ? "/" : "", nl,
            (const char *)name);
+  struct chunkst c0 = w->c; /* the linking object's, kept */
   const char *why = walk_object(w, le64(d + at), w->depth + 1);
+  w->c = c0;
   if (!why)
     memcpy(w->path, keep, sizeof keep);
+  return why;
+}
+
+/* A chunked layout message (version 3, class 2): the dimensionality (the
+ * dataset's rank + 1) in 2 .. 33, every chunk dimension > 0 and the chunk
+ * (their product) at most 4 GiB, as the format allows; the B-tree's
+ * address is walked after the header (walk_chunks). */
+static const char *
+chunk_layout(walker *w, const unsigned char *d, uint64_t sz)
+{
+  unsigned nd = sz >= 3 ? d[2] : 0;
+  if (nd < 2 || nd > 33 || sz < 11 + 4 * (uint64_t)nd)
+    return "a chunked layout of a bad dimensionality or size";
+  uint64_t bytes = 1;
+  for (unsigned k = 0; k < nd; k++) {
+    const unsigned char *p = d + 11 + 4 * k;
+    uint32_t c = p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16
+                 | (uint32_t)p[3] << 24;
+    if (c == 0 || bytes > UINT32_MAX / c)
+      return "a chunk of a zero dimension or larger than 4 GiB";
+    bytes *= c;
+    w->c.cdim[k] = c;
+  }
+  w->c.cdims = nd;
+  w->c.ctree = le64(d + 3);
+  return NULL;
+}
+
+/* A filter pipeline message (versions 1 and 2): at most 32 filters, each
+ * inside the message, and only deflate (1), shuffle (2) and fletcher32 (3):
+ * libhdf5 would look for any other in plugins named by the environment. */
+static const char *
+filters_check(const unsigned char *d, uint64_t sz)
+{
+  if (sz < 2 || d[0] < 1 || d[0] > 2 || d[1] > 32)
+    return "a filter pipeline of an unknown version or too many filters";
+  uint64_t at = d[0] == 1 ? 8 : 2;
+  for (unsigned f = 0; f < d[1]; f++) {
+    if (at + (d[0] == 1 ? 8 : 6) > sz)
+      return "a filter pipeline whose filters do not fit in it";
+    unsigned id = d[at] | (unsigned)d[at + 1] << 8;
+    if (id < 1 || id > 3)
+      return "a filter other than deflate, shuffle or fletcher32";
+    uint64_t nlen = 0, nval;
+    if (d[0] == 1) {
+      nlen = d[at + 2] | (unsigned)d[at + 3] << 8;
+      nval = d[at + 6] | (unsigned)d[at + 7] << 8;
+      at += 8 + (nlen + 7) / 8 * 8 + 4 * nval + (nval % 2 ? 4 : 0);
+    } else {
+      nval = d[at + 4] | (unsigned)d[at + 5] << 8;
+      at += 6 + 4 * nval;
+    }
+    if (at > sz)
+      return "a filter pipeline whose filters do not fit in it";
+  }
+  return NULL;
+}
+
+/* A fill value message (versions 1 to 3): a defined value inside it. */
+static const char *
+fill_check(const unsigned char *d, uint64_t sz)
+{
+  if (sz < 1 || d[0] < 1 || d[0] > 3)
+    return "a fill value message of an unknown version";
+  uint64_t at;
+  if (d[0] == 1)
+    at = 4;
+  else if (d[0] == 2) {
+    if (sz < 4 || !d[3])
+      return sz < 4 ? "a truncated fill value message" : NULL;
+    at = 4;
+  } else {
+    if (sz < 2 || !(d[1] & 0x20))
+      return sz < 2 ? "a truncated fill value message" : NULL;
+    at = 2;
+  }
+  if (at + 4 > sz)
+    return "a truncated fill value message";
+  uint64_t n = d[at] | (uint64_t)d[at + 1] << 8 | (uint64_t)d[at + 2] << 16
+               | (uint64_t)d[at + 3] << 24;
+  if (n > sz - at - 4)
+    return "a fill value that does not fit in its message";
+  return NULL;
+}
+
+/* A chunked dataset's B-tree (version 1, node type 1; HDF5 File Format
+ * Specification III.A.1): signature, levels decreasing by one, at most
+ * 2 K entries (K of the superblock), keys of chunk size, filter mask and
+ * offsets; every offset a multiple of the chunk dimension (the last, the
+ * element, 0) and every chunk inside the file. */
+static const char *
+walk_chunks(walker *w, uint64_t node, int level_above, int depth)
+{
+  if (depth > WALK_DEPTH)
+    return "a chunk B-tree nested too deep";
+  int sb = seen_before(w, node);
+  if (sb)
+    return sb < 0 ? "too many objects" : "a chunk B-tree node seen twice";
+  unsigned char h[24];
+  if (rd_at(w, node, h, sizeof h) != 0)
+    return "a chunk B-tree node lies beyond the end of the file";
+  if (memcmp(h, "TREE", 4) != 0 || h[4] != 1)
+    return "a chunk B-tree node without its signature";
+  unsigned level = h[5], used = h[6] | (unsigned)h[7] << 8;
+  if ((level_above >= 0 && (int)level != level_above - 1) || level > 16)
+    return "a chunk B-tree node at the wrong level";
+  if (used > 2 * w->chunk_k)
+    return "a chunk B-tree node with more entries than it can hold";
+  size_t ks = 8 + 8 * (size_t)w->c.cdims, n = (size_t)used * (ks + 8) + ks;
+  unsigned char *b = malloc(n);
+  if (!b)
+    return "out of memory";
+  const char *why = NULL;
+  if (rd_at(w, node + 24, b, n) != 0)
+    why = "a chunk B-tree node runs past the end of the file";
+  for (unsigned k = 0; !why && k < used; k++) {
+    const unsigned char *key = b + k * (ks + 8);
+    uint64_t child = le64(key + ks);
+    uint32_t csz = key[0] | (uint32_t)key[1] << 8 | (uint32_t)key[2] << 16
+                   | (uint32_t)key[3] << 24;
+    for (unsigned a = 0; !why && a < w->c.cdims; a++) {
+      uint64_t off = le64(key + 8 + 8 * a);
+      if (a + 1 == w->c.cdims ? off != 0 : off % w->c.cdim[a] != 0)
+        why = "a chunk offset that is not a multiple of the chunk";
+      else if (a + 1 < w->c.cdims && (a >= w->c.erank || off >= w->c.ext[a]))
+        why = "a chunk outside the dataset's extent";
+    }
+    /* the keys in increasing order (libhdf5 searches them) */
+    if (!why && k > 0) {
+      const unsigned char *prev = key - (ks + 8);
+      int cmp = 0;
+      for (unsigned a = 0; !cmp && a < w->c.cdims; a++) {
+        uint64_t x = le64(prev + 8 + 8 * a), y = le64(key + 8 + 8 * a);
+        cmp = x < y ? -1 : x > y;
+      }
+      if (cmp >= 0)
+        why = "chunk B-tree keys out of order";
+    }
+    if (why)
+      break;
+    if (level > 0)
+      why = walk_chunks(w, child, (int)level, depth + 1);
+    else if (child > w->r->fsize || csz > w->r->fsize - child)
+      why = "a chunk lies beyond the end of the file";
+    else
+      w->c.nchunks++;
+  }
+  free(b);
   return why;
 }
 
@@ -1017,23 +1181,41 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
    * kinds must be there (granum and h5py write none shared) */
   if ((mflags & 0x02)
       && (type == 0x0001 || type == 0x0008 || type == 0x000C || type == 0x0006
-          || type == 0x0002 || type == 0x0015))
-    return "a shared dataspace, layout, attribute or link message (not "
-           "walked)";
+          || type == 0x0002 || type == 0x0015 || type == 0x000B
+          || type == 0x0005))
+    return "a shared dataspace, layout, filter, fill value, attribute or "
+           "link message (not walked)";
+  if (type > 0x0018) /* libhdf5 skips unknown ones: a filter, a layout or a
+                        continuation would be lost unseen */
+    return "an object header message of an unknown type";
   if (type == 0x0001) { /* dataspace: v1 8 bytes before the sizes, v2 4 */
     uint64_t hdr = sz >= 1 && d[0] == 1 ? 8 : 4;
     if (sz < hdr || d[0] < 1 || d[0] > 2 || d[1] > 32
         || (uint64_t)d[1] * 8 > sz - hdr)
       why = "a dataspace message of a bad rank or size";
+    else { /* its extent, for the chunks' offsets */
+      w->c.erank = d[1];
+      for (unsigned k = 0; k < w->c.erank; k++)
+        w->c.ext[k] = le64(d + hdr + 8 * k);
+    }
   } else if (type == 0x0008) { /* layout, version 3 or 4 */
-    if (sz < 2 || d[0] < 3 || d[0] > 4 || d[1] > 1)
-      why = "a dataset layout other than contiguous or compact";
+    if (sz < 2 || d[0] < 3 || d[0] > 4 || d[1] > 2)
+      why = "a dataset layout other than contiguous, compact or chunked";
+    else if (d[1] == 2 && d[0] != 3)
+      why = "a chunked layout of version 4 (its chunk index is not walked, "
+            "so refused)";
+    else if (d[1] == 2) /* chunked (H5MD): a version 1 B-tree of chunks */
+      why = chunk_layout(w, d, sz);
     else if (d[1] == 1 && sz >= 18) {
       uint64_t a = le64(d + 2), n = le64(d + 10);
       if (a != UINT64_MAX && (a > w->r->fsize || n > w->r->fsize - a))
         why = "a dataset's data lies beyond the end of the file";
     } else if (d[1] == 1 || sz < 4 || (uint64_t)(d[2] | d[3] << 8) > sz - 4)
       why = "a truncated layout message";
+  } else if (type == 0x000B) { /* filter pipeline */
+    why = filters_check(d, sz);
+  } else if (type == 0x0005) { /* fill value */
+    why = fill_check(d, sz);
   } else if (type == 0x000C) { /* attribute */
     why = attr_check(d, sz);
   } else if (type == 0x0010) { /* continuation */
@@ -1319,6 +1501,9 @@ walk_object(walker *w, uint64_t addr, int depth)
   const char *why = NULL;
   w->depth = depth;
   w->group = 0;
+  w->c.ctree = UINT64_MAX;
+  w->c.cdims = 0;
+  w->c.erank = 0;
   if (memcmp(h, "OHDR", 4) == 0) {
     why = walk_ohdr2(w, addr, &btree, &heap);
   } else if (h[0] != 1) {
@@ -1334,6 +1519,20 @@ walk_object(walker *w, uint64_t addr, int depth)
                           &ncont);
     if (!why && nmsg != 0)
       why = "fewer messages than the object header says";
+  }
+  if (!why && w->c.cdims) {
+    /* every chunk of the extent present: a missing one would read as fill
+     * values, unseen (granum and LAMMPS write every chunk) */
+    uint64_t want = w->c.erank + 1 == w->c.cdims ? 1 : 0;
+    for (unsigned k = 0; want && k < w->c.erank; k++) {
+      uint64_t c = (w->c.ext[k] + w->c.cdim[k] - 1) / w->c.cdim[k];
+      want = c && want > UINT64_MAX / c ? UINT64_MAX : want * c;
+    }
+    w->c.nchunks = 0;
+    if (w->c.ctree != UINT64_MAX)
+      why = walk_chunks(w, w->c.ctree, -1, depth);
+    if (!why && w->c.nchunks != want)
+      why = "a chunked dataset whose chunks are not all in its B-tree";
   }
   int group = w->group;
   w->depth = depth0;
@@ -1376,9 +1575,9 @@ structure_check(h5r *r)
     if (le64(b + 28) != r->fsize)
       return "the superblock's end of file is not the file's size "
              "(truncated or extended)";
-    /* group B-tree capacities are in the superblock extension (not read):
-     * the largest a node can say */
-    w.leaf_k = w.node_k = 32767;
+    /* B-tree capacities are in the superblock extension (not read): the
+     * largest a node can say */
+    w.leaf_k = w.node_k = w.chunk_k = 32767;
     root = le64(b + 36);
     uint64_t ext = le64(b + 20);
     if (ext != UINT64_MAX) {
@@ -1392,11 +1591,11 @@ structure_check(h5r *r)
              "(truncated or extended)";
     w.leaf_k = b[16] | (unsigned)b[17] << 8;
     w.node_k = b[18] | (unsigned)b[19] << 8;
-    if (w.leaf_k == 0 || w.node_k == 0)
+    w.chunk_k = b[8] == 1 ? (b[24] | (unsigned)b[25] << 8) : 32;
+    if (w.leaf_k == 0 || w.node_k == 0 || w.chunk_k == 0)
       return "a B-tree node capacity of 0 in the superblock";
     root = le64(b + at + 40);
     /* the root entry's scratch pad: its symbol table (cache type 1) */
-    w.root_btree = w.root_heap = UINT64_MAX;
     if ((b[at + 48] | b[at + 49] << 8 | b[at + 50] << 16
          | (unsigned)b[at + 51] << 24)
         == 1) {
@@ -1469,10 +1668,12 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
       fmt[0] = '\0';
     if (a >= 0 && H5Aclose(a) < 0)
       fmt[0] = '\0';
-    if (strcmp(fmt, "granum-dump") != 0
-        || read_attr(r->file, "granum_layout", H5T_NATIVE_INT32, H5T_INTEGER, 4,
-                     1, &ver, 1)
-        || ver != LAYOUT_VERSION)
+    if (fmt[0] == '\0' && H5Lexists(r->file, "h5md", H5P_DEFAULT) > 0)
+      bad = 4; /* an H5MD file: read by its own reader */
+    else if (strcmp(fmt, "granum-dump") != 0
+             || read_attr(r->file, "granum_layout", H5T_NATIVE_INT32,
+                          H5T_INTEGER, 4, 1, &ver, 1)
+             || ver != LAYOUT_VERSION)
       bad = 2;
     /* the number of snapshots, bounded by what the file can hold */
     else if (read_attr(r->file, "nsnapshots", H5T_NATIVE_INT64, H5T_INTEGER, 8,
@@ -1486,6 +1687,8 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   if (bad) {
     close(r->fd);
     free(r);
+    if (bad == 4)
+      return gni_io_h5md_open(rd, o, e);
     if (bad == 3)
       return gn_error_set(e, GN_EFORMAT, o->path, 0,
                           "the root attribute nsnapshots is missing or not "
@@ -1503,4 +1706,52 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   rd->locate = hdf5_locate;
   rd->progress = hdf5_progress;
   return GN_OK;
+}
+
+/* ------------------------------------------------ shared with h5md.c */
+
+int
+gni_h5_write_attr(hid_t loc, const char *name, hid_t type, int rank,
+                  const hsize_t *dims, const void *val)
+{
+  return write_attr(loc, name, type, rank, dims, val);
+}
+
+int
+gni_h5_write_string_attr(hid_t loc, const char *name, const char *val)
+{
+  return write_string_attr(loc, name, val);
+}
+
+int
+gni_h5_check_file(const char *path, int *fd, uint64_t *fsize, gn_errctx *e)
+{
+  h5r *r = calloc(1, sizeof *r);
+  if (!r)
+    return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+  r->fd = open(path, O_RDONLY);
+  if (r->fd < 0) {
+    int err = errno;
+    free(r);
+    return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s",
+                        GNI_STRERROR(err));
+  }
+  int rc = GN_OK;
+  const char *why = superblock_check(r);
+  if (why)
+    rc = gn_error_set(e, GN_EFORMAT, path, 0, "not an HDF5 file: %s", why);
+  else if ((why = structure_check(r)))
+    rc = r->where[0]
+             ? gn_error_set(e, GN_EFORMAT, path, 0,
+                            "damaged HDF5 structure at %s: %s", r->where, why)
+             : gn_error_set(e, GN_EFORMAT, path, 0,
+                            "damaged HDF5 structure: %s", why);
+  if (rc != GN_OK)
+    close(r->fd);
+  else {
+    *fd = r->fd;
+    *fsize = r->fsize;
+  }
+  free(r);
+  return rc;
 }

@@ -98,10 +98,43 @@
   X(H5T_order_t, H5Tget_order, (hid_t a), (a), H5T_ORDER_ERROR)                \
   X(size_t, H5Tget_size, (hid_t a), (a), 0)                                    \
   X(herr_t, H5Tset_size, (hid_t a, size_t b), (a, b), -1)                      \
-  X(herr_t, H5Tset_strpad, (hid_t a, H5T_str_t b), (a, b), -1)
+  X(herr_t, H5Tset_strpad, (hid_t a, H5T_str_t b), (a, b), -1)                 \
+  X(herr_t, H5Dset_extent, (hid_t a, const hsize_t *b), (a, b), -1)            \
+  X(herr_t, H5Gget_info, (hid_t a, H5G_info_t * b), (a, b), -1)                \
+  X(herr_t, H5Lcreate_hard,                                                    \
+    (hid_t a, const char *b, hid_t c, const char *d, hid_t e, hid_t f),        \
+    (a, b, c, d, e, f), -1)                                                    \
+  X(ssize_t, H5Lget_name_by_idx,                                               \
+    (hid_t a, const char *b, H5_index_t c, H5_iter_order_t d, hsize_t e,       \
+     char *f, size_t g, hid_t h),                                              \
+    (a, b, c, d, e, f, g, h), -1)                                              \
+  X(H5I_type_t, H5Iget_type, (hid_t a), (a), H5I_BADID)                        \
+  X(herr_t, H5Oclose, (hid_t a), (a), -1)                                      \
+  X(hid_t, H5Oopen, (hid_t a, const char *b, hid_t c), (a, b, c),              \
+    H5I_INVALID_HID)                                                           \
+  X(hid_t, H5Pcreate, (hid_t a), (a), H5I_INVALID_HID)                         \
+  X(herr_t, H5Pfill_value_defined, (hid_t a, H5D_fill_value_t * b), (a, b),    \
+    -1)                                                                        \
+  X(int, H5Pget_chunk, (hid_t a, int b, hsize_t *c), (a, b, c), -1)            \
+  X(herr_t, H5Pget_fill_value, (hid_t a, hid_t b, void *c), (a, b, c), -1)     \
+  X(H5Z_filter_t, H5Pget_filter2,                                              \
+    (hid_t a, unsigned b, unsigned *c, size_t *d, unsigned *e, size_t f,       \
+     char *g, unsigned *h),                                                    \
+    (a, b, c, d, e, f, g, h), H5Z_FILTER_ERROR)                                \
+  X(herr_t, H5Pset_chunk, (hid_t a, int b, const hsize_t *c), (a, b, c), -1)   \
+  X(herr_t, H5Pset_deflate, (hid_t a, unsigned b), (a, b), -1)                 \
+  X(herr_t, H5Pset_fill_value, (hid_t a, hid_t b, const void *c), (a, b, c),   \
+    -1)                                                                        \
+  X(herr_t, H5Pset_shuffle, (hid_t a), (a), -1)                                \
+  X(herr_t, H5Sselect_hyperslab,                                               \
+    (hid_t a, H5S_seloper_t b, const hsize_t *c, const hsize_t *d,             \
+     const hsize_t *e, const hsize_t *f),                                      \
+    (a, b, c, d, e, f), -1)                                                    \
+  X(htri_t, H5Tis_variable_str, (hid_t a), (a), -1)
 
 /* the library's variables that the H5T_ and H5P_ macros read */
 #define GNI_H5_VARS(X)                                                         \
+  X(H5P_CLS_DATASET_CREATE_ID_g)                                               \
   X(H5T_C_S1_g)                                                                \
   X(H5T_IEEE_F64LE_g)                                                          \
   X(H5T_NATIVE_DOUBLE_g)                                                       \

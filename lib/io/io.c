@@ -195,6 +195,22 @@ sniff_hdf5(const peek *pk)
   return 0;
 }
 
+/* H5MD: an HDF5 file whose first bytes name its /h5md group (the root
+ * group's link names: in its local heap, or in link messages of a newer
+ * object header, near the start of every file HDF5 writes).  Only a guess:
+ * both HDF5 readers look for the /h5md group and read the layout they
+ * find. */
+static int
+sniff_h5md(const peek *pk)
+{
+  if (!sniff_hdf5(pk))
+    return 0;
+  for (size_t k = 0; k + 4 <= pk->len; k++)
+    if (memcmp(pk->data + k, "h5md", 4) == 0)
+      return 1;
+  return 0;
+}
+
 /* LAMMPS is the two-file text format the contact-column options are for. */
 static int
 options_lammps(const gn_io_reader_opts *o)
@@ -240,6 +256,12 @@ static const struct {
     NULL,
     gni_io_mercury_open,
     NULL },
+  { { GN_IO_FORMAT_H5MD, "h5md", "H5MD", ".h5md", 1 },
+    NULL,
+    sniff_h5md, /* before hdf5: an H5MD file is an HDF5 file */
+    NULL,
+    gni_io_h5md_open,
+    gni_io_h5md_writer },
   { { GN_IO_FORMAT_HDF5, "hdf5", "HDF5", ".h5 .hdf5", 1 },
     NULL,
     sniff_hdf5,
@@ -337,7 +359,8 @@ guess(gn_io_reader *r, const gn_io_reader_opts *o, gn_io_format *fmt,
         }
     }
     const char *label = gni_text_path(t);
-    if (*fmt == GN_IO_FORMAT_HDF5 && (pk.compressed || strcmp(p, "-") == 0)) {
+    int binary = *fmt == GN_IO_FORMAT_HDF5 || *fmt == GN_IO_FORMAT_H5MD;
+    if (binary && (pk.compressed || strcmp(p, "-") == 0)) {
       int rc = gn_error_set(e, GN_ENOTSUP, label, 0, "%s",
                             pk.compressed
                                 ? "a gzip'ed HDF5 file: gunzip it first (HDF5 "
@@ -347,7 +370,7 @@ guess(gn_io_reader *r, const gn_io_reader_opts *o, gn_io_format *fmt,
       gni_text_close(&t);
       return rc;
     }
-    if (*fmt != GN_IO_FORMAT_AUTO && *fmt != GN_IO_FORMAT_HDF5) {
+    if (*fmt != GN_IO_FORMAT_AUTO && !binary) {
       r->sniffed_path = strdup(p);
       if (r->sniffed_path)
         r->sniffed = t;

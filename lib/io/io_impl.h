@@ -95,8 +95,10 @@ int gni_io_liggghts_open(gn_io_reader *r, const gn_io_reader_opts *o,
 int gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o,
                         gn_errctx *e);
 int gni_io_hdf5_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e);
+int gni_io_h5md_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e);
 
 int gni_io_native_writer(gn_io_writer *w, const char *path, gn_errctx *e);
 int gni_io_hdf5_writer(gn_io_writer *w, const char *path, gn_errctx *e);
+int gni_io_h5md_writer(gn_io_writer *w, const char *path, gn_errctx *e);
 
 #endif /* GN_IO_IMPL_H */

@@ -44,7 +44,7 @@ echo 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n) { return 0; }' 
 [ -f "$build/config.h" ] || { echo "fuzz: no $build/config.h (configure first)"; exit 1; }
 
 libsrc="lib/io/io.c lib/io/validate.c lib/io/native.c lib/io/lammps.c
-  lib/io/mercury.c lib/io/hdf5.c lib/io/text.c lib/snapshot.c lib/box.c
+  lib/io/mercury.c lib/io/hdf5.c lib/io/h5md.c lib/io/text.c lib/snapshot.c lib/box.c
   lib/core/error.c lib/core/outfile.c lib/core/table.c"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
 flags="-g -O1 -DGNI_TEXT_BUF0=256 -DGNI_TEXT_GZBUF=4096 -DGN_DATADIR=\"/nonexistent\" -I$src/lib -I$build ${FUZZ_CFLAGS:-}"
@@ -74,11 +74,15 @@ number() {
 
 # seed corpora: valid inputs of each reader from the test data (the
 # two-file formats joined by a line "%%", as the harness splits them)
-h5seed() { # h5seed DIR: two small HDF5 dumps made by granum convert
+h5seed() { # h5seed DIR: small HDF5 dumps made by granum convert, in both
+  # layouts (granum's and H5MD: chunked, deflated, the hdf5 harness reads
+  # it too)
   g=${FUZZ_GRANUM:-}
   [ -n "$g" ] && [ -x "$g" ] || return 0
   "$g" convert -o "$1/example.h5" "$src/tests/data/state-example.dump" >/dev/null 2>&1
   "$g" convert -o "$1/pair.h5" "$src/tests/data/dem/pair.dump" >/dev/null 2>&1
+  "$g" convert -o "$1/example.h5md" "$src/tests/data/state-example.dump" >/dev/null 2>&1
+  "$g" convert -o "$1/pair.h5md" "$src/tests/data/dem/pair.dump" >/dev/null 2>&1
   return 0
 }
 seed() { # seed NAME DIR

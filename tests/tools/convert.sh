@@ -122,7 +122,7 @@ run "$GRANUM" convert --preset lammps-hooke "$TMPD/trunc.dump" --contacts "$d/ho
 run "$GRANUM" convert $in --to hdf5
 [ $rc -eq 2 ] && grep -q "needs a file" "$TMPD/err"; ok $? "HDF5 to stdout: exit 2"
 run "$GRANUM" convert $in --to xml -o "$TMPD/y"
-[ $rc -eq 2 ] && grep -q "not native or hdf5" "$TMPD/err"; ok $? "--to xml: exit 2"
+[ $rc -eq 2 ] && grep -q "not native or h5md or hdf5" "$TMPD/err"; ok $? "--to xml: exit 2"
 run "$GRANUM" convert --preset nosuch "$d/hooke-atoms.dump.gz" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/z.txt"
 [ $rc -eq 2 ] && grep -q "unknown preset" "$TMPD/err" && [ ! -e "$TMPD/z.txt" ]; ok $? "unknown preset: exit 2 (usage), no output"
 done_testing

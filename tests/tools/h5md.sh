@@ -1,0 +1,224 @@
+#!/bin/sh
+# h5md.sh -- the H5MD layout (issue 15; granum-dump(5), H5MD LAYOUT):
+# native -> H5MD -> native byte for byte (every double kept), a file of
+# several snapshots whose fields and particle count change (appended one by
+# one), granum state on the H5MD file = on the native file, the layout
+# checked by h5py against the requirements of the H5MD 1.1 specification
+# (tests/tools/h5md-check.py, written from the specification's text), the
+# virial from the H5MD file by numpy = LAMMPS's (tests/data/lammps/
+# hooke.thermo, an independent peer), a file laid out as LAMMPS's dump h5md
+# writes it (made by h5py from LAMMPS's src/H5MD/dump_h5md.cpp layout:
+# Debian's lmp has no H5MD package), and damaged H5MD files: exit 1 naming
+# the file and the object, never a silently different snapshot.
+. "$top_srcdir/tests/tools/lib.sh"
+d="$top_srcdir/tests/data/lammps"
+in="--preset lammps-hooke $d/hooke-atoms.dump.gz --contacts $d/hooke-pairs.dump.gz"
+PY=/usr/bin/python3
+have_h5py=0
+$PY -c 'import h5py, numpy' 2>/dev/null && have_h5py=1
+
+# --- one snapshot: LAMMPS -> native, native -> H5MD -> native
+run "$GRANUM" convert $in -o "$TMPD/a.txt"
+ok $rc "LAMMPS -> native exits 0"
+run "$GRANUM" convert "$TMPD/a.txt" -o "$TMPD/a.h5md"
+ok $rc "native -> H5MD (by the suffix .h5md) exits 0"
+run "$GRANUM" convert "$TMPD/a.h5md" -o "$TMPD/b.txt"
+ok $rc "H5MD -> native exits 0"
+cmp -s "$TMPD/a.txt" "$TMPD/b.txt"; ok $? "native -> H5MD -> native, byte for byte"
+run "$GRANUM" convert $in --to h5md -o "$TMPD/c.out"
+ok $rc "LAMMPS -> H5MD (--to h5md) exits 0"
+run "$GRANUM" convert -F h5md "$TMPD/c.out"
+cmp -s "$TMPD/out" "$TMPD/a.txt"; ok $? "LAMMPS -> H5MD -> native (-F h5md, stdout) = LAMMPS -> native"
+cp "$TMPD/a.h5md" "$TMPD/named.h5"
+run "$GRANUM" convert "$TMPD/named.h5"
+cmp -s "$TMPD/out" "$TMPD/a.txt"; ok $? "an H5MD file named .h5: recognised by its /h5md group"
+run "$GRANUM" convert -F hdf5 "$TMPD/a.h5md"
+cmp -s "$TMPD/out" "$TMPD/a.txt"; ok $? "-F hdf5 on an H5MD file reads it as H5MD"
+run "$GRANUM" convert "$TMPD/a.txt" -o "$TMPD/g.h5"
+run "$GRANUM" convert -F h5md "$TMPD/g.h5"
+[ "$rc" -eq 1 ] && grep -q "g.h5: .*h5md" "$TMPD/err"
+ok $? "-F h5md on granum's own HDF5 layout: exit 1, no /h5md group named ($rc)"
+
+# --- several snapshots: fields that come and go, a particle fewer
+# (tests/data/state-random.dump without its time, and its second snapshot
+# again at step 40 without particle 64 and its contacts)
+sed '4,5d' "$top_srcdir/tests/data/state-random.dump" |
+  awk '/^ITEM: TIMESTEP/ { s++ } s <= 2' > "$TMPD/m2.dump"
+awk '/^ITEM: TIMESTEP/ { s++ } s == 2' "$TMPD/m2.dump" | awk '
+/^ITEM: TIMESTEP/ { print; getline; print 40; next }
+/^ITEM: PARTICLES/ { sec = "p"; ph = $0; next }
+/^ITEM: CONTACTS/ { sec = "c"; ch = $0; next }
+/^ITEM:/ { sec = ""; print; next }
+sec == "" { print; next }
+sec == "p" && $1 != 64 { P[++np] = $0 }
+sec == "c" && $1 != 64 && $2 != 64 { C[++nc] = $0 }
+END {
+  n = split(ph, h, " "); h[3] = np; o = h[1]; for (k = 2; k <= n; k++) o = o " " h[k]
+  print o; for (k = 1; k <= np; k++) print P[k]
+  n = split(ch, h, " "); h[3] = nc; o = h[1]; for (k = 2; k <= n; k++) o = o " " h[k]
+  print o; for (k = 1; k <= nc; k++) print C[k]
+}' > "$TMPD/m3.dump"
+cat "$TMPD/m2.dump" "$TMPD/m3.dump" > "$TMPD/m.dump"
+run "$GRANUM" convert "$TMPD/m.dump" -o "$TMPD/m.txt"
+run "$GRANUM" convert "$TMPD/m.txt" -o "$TMPD/m.h5md"
+ok $rc "three snapshots (v, mass, contact points, overlaps only in the first; 64, 64, 63 particles) -> H5MD"
+run "$GRANUM" convert "$TMPD/m.h5md" -o "$TMPD/m2.txt"
+cmp -s "$TMPD/m.txt" "$TMPD/m2.txt"; ok $? "three snapshots: native -> H5MD -> native, byte for byte"
+n=$(awk '/^ITEM: PARTICLES/ { printf "%s ", $3 }' "$TMPD/m2.txt")
+[ "$n" = "64 64 63 " ]; ok $? "particle counts 64 64 63 ($n)"
+"$GRANUM" state "$TMPD/m.dump" 2>/dev/null | grep -v '^# command' > "$TMPD/s1"
+"$GRANUM" state "$TMPD/m.h5md" 2>/dev/null | grep -v '^# command' > "$TMPD/s2"
+[ "$(grep -c '^[0-9]' "$TMPD/s1")" -eq 3 ] && cmp -s "$TMPD/s1" "$TMPD/s2"
+ok $? "granum state: the H5MD file's three rows = the native file's"
+
+# the writer's refusals: a step that does not increase, a box that
+# changes its periodicity (both fixed by H5MD's layout)
+awk '/^ITEM: TIMESTEP/ { s++ } s == 1' "$TMPD/m2.dump" > "$TMPD/r1.dump"
+cat "$TMPD/r1.dump" "$TMPD/r1.dump" > "$TMPD/rr.dump"
+run "$GRANUM" convert "$TMPD/rr.dump" -o "$TMPD/rr.h5md"
+[ "$rc" -eq 1 ] && grep -q "rr.h5md: H5MD output: step 10 after step 10" "$TMPD/err" && [ ! -e "$TMPD/rr.h5md" ]
+ok $? "the same step twice: exit 1 naming the output and the steps, no file ($rc)"
+run "$GRANUM" convert "$top_srcdir/tests/data/state-random.dump" -o "$TMPD/rp.h5md"
+[ "$rc" -eq 1 ] && grep -q "rp.h5md: H5MD output: the snapshot of step 20 has a time" "$TMPD/err" && [ ! -e "$TMPD/rp.h5md" ]
+ok $? "a time in the first snapshot only: exit 1 naming the step, no file ($rc)"
+
+if [ $have_h5py = 1 ]; then
+  # --- the specification's requirements, by h5py
+  for f in a m; do
+    $PY "$top_srcdir/tests/tools/h5md-check.py" "$TMPD/$f.h5md" > "$TMPD/chk" 2>&1
+    ok $? "$f.h5md: every item H5MD 1.1 requires ($(tail -n 1 "$TMPD/chk"))"
+    grep FAIL "$TMPD/chk" | diag
+  done
+  # --- the virial from the H5MD file = LAMMPS's compute pressure NULL
+  # virial (the contacts' force x branch / V, V from box/edges)
+  $PY - "$TMPD/a.h5md" "$d/hooke.thermo" > "$TMPD/py" 2>&1 <<'PY'
+import sys, h5py, numpy as np
+ref = [float(v) for v in open(sys.argv[2]).read().split("\n")[1].split()[1:7]]
+with h5py.File(sys.argv[1], "r") as h:
+    c = h["granum/contacts"]
+    o, n = c["offset"][0], c["count"][0]
+    V = np.prod(h["particles/all/box/edges/value"][0])
+    S = np.einsum("ca,cb->ab", c["force"][o:o + n], c["branch"][o:o + n]) / V
+    got = [S[0, 0], S[1, 1], S[2, 2], S[1, 0], S[2, 0], S[2, 1]]
+    err = max(abs(a - b) for a, b in zip(got, ref)) / abs(ref[0])
+    print(err)
+    sys.exit(0 if err < 1e-13 else 1)
+PY
+  ok $? "h5py: the virial from the H5MD file = LAMMPS's ($(cat "$TMPD/py"))"
+
+  # --- a file as LAMMPS's dump h5md writes it (src/H5MD/dump_h5md.cpp,
+  # ch5md): particles sorted by id and no id element, position with step
+  # and time, box/edges [T][3] and image linked to them, velocity every
+  # second dump with its own step and time, species, no radius
+  $PY - "$TMPD/l.h5" "$TMPD/l.ref" <<'PY'
+import sys, h5py, numpy as np
+rng = np.random.default_rng(15)
+T, N = 4, 10
+x = rng.uniform(-2, 2, (T, N, 3))
+v = rng.normal(size=(T // 2, N, 3))
+with h5py.File(sys.argv[1], "w") as f:
+    h = f.create_group("h5md")
+    h.attrs["version"] = np.array([1, 0], dtype=np.int32)
+    h.create_group("author").attrs["name"] = np.bytes_("N/A")
+    c = h.create_group("creator")
+    c.attrs["name"] = np.bytes_("lammps")
+    c.attrs["version"] = np.bytes_("2Aug2023")
+    g = f.create_group("particles/all")
+    def elem(name, data, steps, like=None):
+        e = g.create_group(name)
+        if like is None:
+            e.create_dataset("step", data=np.array(steps, dtype=np.int32), maxshape=(None,))
+            e.create_dataset("time", data=0.005 * np.array(steps), maxshape=(None,))
+        else:
+            e["step"] = g[like + "/step"]
+            e["time"] = g[like + "/time"]
+        e.create_dataset("value", data=data, maxshape=(None,) + data.shape[1:],
+                         chunks=(1,) + data.shape[1:])
+    elem("position", x, [0, 100, 200, 300])
+    b = g.create_group("box")
+    b.attrs["dimension"] = np.int32(3)
+    b.attrs["boundary"] = np.array([b"periodic", b"periodic", b"none"], dtype="S9")
+    e = b.create_group("edges")
+    e["step"] = g["position/step"]
+    e["time"] = g["position/time"]
+    e.create_dataset("value", data=np.tile([4.0, 4.0, 4.0], (T, 1)), maxshape=(None, 3))
+    elem("image", np.zeros((T, N, 3), dtype=np.int32), None, like="position")
+    elem("velocity", v, [0, 200])
+    elem("species", np.ones((T, N), dtype=np.int32), [0, 100, 200, 300])
+# what granum must read: ids 1..N, the positions, v at steps 0 and 200
+with open(sys.argv[2], "w") as o:
+    for t in range(T):
+        for p in range(N):
+            o.write("%d %d %.17g %.17g %.17g %s\n" % (100 * t, p + 1, *x[t, p],
+                    " ".join("%.17g" % q for q in v[t // 2, p]) if t % 2 == 0 else "-"))
+PY
+  run "$GRANUM" convert "$TMPD/l.h5"
+  [ "$rc" -eq 1 ] && grep -q "l.h5: H5MD: /particles/all/radius: missing" "$TMPD/err"
+  ok $? "LAMMPS's layout: no radii, exit 1 naming the file and particles/all/radius ($rc)"
+  $PY -c '
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "a") as f:
+    f["particles/all/radius"] = np.full(10, 0.25)
+' "$TMPD/l.h5"
+  run "$GRANUM" convert "$TMPD/l.h5"
+  ok $rc "LAMMPS's layout with a fixed radius dataset [N]: read"
+  awk '/^ITEM: TIMESTEP/ { getline; step = $1 }
+       /^ITEM: PARTICLES/ { inp = 1; nv = ($0 ~ / vx /); next }
+       /^ITEM:/ { inp = 0 }
+       inp { printf "%s %s %s %s %s %s\n", step, $1, $2, $3, $4,
+             nv ? $6 " " $7 " " $8 : "-" }' "$TMPD/out" > "$TMPD/l.got"
+  [ "$(wc -l < "$TMPD/l.got")" -eq 40 ] && cmp -s "$TMPD/l.got" "$TMPD/l.ref"
+  ok $? "LAMMPS's layout: 4 steps, ids 1..10, positions and the velocities of steps 0 and 200 bit for bit"
+  grep -q '^ITEM: BOX pp pp ff' "$TMPD/out" && [ "$(awk '/^ITEM: BOX/ { getline; print; exit }' "$TMPD/out")" = "0 4" ]
+  ok $? "LAMMPS's layout: boundary periodic periodic none, box 0..4 from edges (no origin in H5MD)"
+
+  # --- damaged files: the structured corruptions of tests/gen/h5-corrupt.py
+  # on an H5MD file; each one exit 1 with the file named, or exit 0 with
+  # exactly the snapshot of the undamaged file (a field no reader uses)
+  "$GRANUM" convert -o "$TMPD/base.h5md" "$top_srcdir/tests/data/state-example.dump"
+  "$GRANUM" convert "$TMPD/base.h5md" > "$TMPD/base.txt"
+  $PY "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/base.h5md" "$TMPD/corp" > "$TMPD/gen" 2>&1
+  n=$(ls "$TMPD/corp" | wc -l)
+  [ "$n" -gt 500 ]; ok $? "corpus of damaged H5MD files generated ($n)"
+  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$TMPD"/corp/*.h5 > "$TMPD/replay" 2>&1
+  rc=$?
+  [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
+  ok $? "every damaged H5MD file through the reader without a crash (exit $rc)"
+  bad=0
+  for f in $(ls "$TMPD"/corp/*.h5 | awk 'NR % 3 == 1'); do
+    "$GRANUM" convert "$f" > "$TMPD/o" 2> "$TMPD/err"
+    rc=$?
+    if { [ "$rc" -eq 0 ] && ! cmp -s "$TMPD/o" "$TMPD/base.txt"; } ||
+       { [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || [ "$(wc -l < "$TMPD/err")" -ne 1 ] ||
+         ! grep -q "${f##*/}" "$TMPD/err"; }; }; then
+      bad=$((bad + 1))
+      [ $bad -le 5 ] && echo "# ${f##*/}: exit $rc: $(cat "$TMPD/err")"
+    fi
+  done
+  [ $bad -eq 0 ]; ok $? "a third of the corpus: exit 1 naming the file, or the undamaged snapshot ($bad otherwise)"
+  # two by hand: the deflate filter's id changed to 32001 (a plugin,
+  # blosc) and a chunk's offset moved beyond the dataset
+  $PY - "$TMPD/base.h5md" "$TMPD/x" <<'PY'
+import sys, h5py, struct
+data = bytearray(open(sys.argv[1], "rb").read())
+# the filter pipeline message of position/value: version 1, 2 filters,
+# shuffle (2) then deflate (1)
+with h5py.File(sys.argv[1], "r") as f:
+    addr = h5py.h5o.get_info(f["particles/all/position/value"].id).addr
+k = data.find(b"\x01\x02\x00\x00\x00\x00\x00\x00\x02\x00", addr) + 8
+u16 = lambda a: struct.unpack_from("<H", data, a)[0]
+nlen, nval = u16(k + 2), u16(k + 6)
+k += 8 + (nlen + 7) // 8 * 8 + 4 * nval + 4 * (nval % 2)
+assert u16(k) == 1  # deflate
+d1 = data[:]
+d1[k], d1[k + 1] = 0x01, 0x7d  # its id: 1 -> 32001
+open(sys.argv[2] + "-filter.h5", "wb").write(d1)
+PY
+  run "$GRANUM" convert "$TMPD/x-filter.h5"
+  [ "$rc" -eq 1 ] && grep -q "x-filter.h5: damaged HDF5 structure at /particles/all/position/value: a filter other than deflate" "$TMPD/err"
+  ok $? "a filter other than deflate, shuffle, fletcher32 (a plugin): exit 1 naming file and dataset ($rc)"
+  [ "$rc" -eq 1 ] || diag "$TMPD/err"
+else
+  for k in 1 2 3 4 5 6 7 8 9 10 11; do skip "/usr/bin/python3 without h5py"; done
+fi
+done_testing
