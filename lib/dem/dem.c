@@ -77,6 +77,9 @@ struct gn_dem {
   long failed_step; /* > 0: a step failed (the state is left as it was,
                      * its stored pair forces of an earlier step): not
                      * written (gn_dem_snapshot, checkpoints) */
+  double *pmeff;    /* m_i m_j/(m_i + m_j) of each pair (GN_DEM_DAMP_MASS;
+                     * valid while pm_ok): no division in the force loop */
+  int pm_ok;
   int save_pairs;   /* 1: the force loop stores pfn, pft (the steps a
                      * callback or the caller may observe; not the others) */
   double *xi, *pft; /* tangential spring and force, 3 per pair (friction) */
@@ -223,19 +226,26 @@ contact_law(const gn_dem_params *p, int friction, int hertz, int lammps,
    * vanish over a rolling contact's life), then stretch it by v_t dt;
    * lammps = 1 projects only, as gran/hooke/history does */
   double h0 = xi[0], h1 = xi[1], h2 = xi[2];
-  double x2 = h0 * h0 + h1 * h1 + h2 * h2;
-  if (x2 > 0) {
+  double x2 = lammps ? 0.0 : h0 * h0 + h1 * h1 + h2 * h2;
+  if (lammps) {
+    /* the projection of a zero spring is zero: no test */
     double xn = h0 * n0 + h1 * n1 + h2 * n2;
     h0 -= xn * n0;
     h1 -= xn * n1;
     h2 -= xn * n2;
-    if (!lammps) {
-      double p2 = h0 * h0 + h1 * h1 + h2 * h2;
-      double sc = p2 > 0 ? sqrt(x2 / p2) : 0.0;
-      h0 *= sc;
-      h1 *= sc;
-      h2 *= sc;
-    }
+    h0 += vh0 * dt;
+    h1 += vh1 * dt;
+    h2 += vh2 * dt;
+  } else if (x2 > 0) {
+    double xn = h0 * n0 + h1 * n1 + h2 * n2;
+    h0 -= xn * n0;
+    h1 -= xn * n1;
+    h2 -= xn * n2;
+    double p2 = h0 * h0 + h1 * h1 + h2 * h2;
+    double sc = p2 > 0 ? sqrt(x2 / p2) : 0.0;
+    h0 *= sc;
+    h1 *= sc;
+    h2 *= sc;
     h0 += vh0 * dt;
     h1 += vh1 * dt;
     h2 += vh2 * dt;
@@ -472,6 +482,10 @@ reserve_pairs(gn_dem *d, size_t cap)
   if (!fn)
     return GN_ENOMEM;
   d->pfn = fn;
+  double *pm = realloc(d->pmeff, nc * sizeof *pm);
+  if (!pm)
+    return GN_ENOMEM;
+  d->pmeff = pm;
   if (d->friction) {
     double *xi = realloc(d->xi, 3 * nc * sizeof *xi);
     if (!xi)
@@ -857,6 +871,7 @@ build_list(gn_dem *d, gn_errctx *e)
     d->du[k] = 0;
   memcpy(d->Lbuild, d->L, sizeof d->L);
   d->rebuilds++;
+  d->pm_ok = 0;
   return GN_OK;
 }
 
@@ -877,11 +892,12 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
          const int LM, const int MD, const int AF)
 {
   const gn_dem_params *p = &d->p;
-  const double *restrict x = d->x, *restrict r = d->r, *restrict m = d->m;
+  const double *restrict x = d->x, *restrict r = d->r;
   /* lammps: the forces take v(t + dt/2) itself */
   const double *restrict vp = LM ? d->v : d->vp;
   const double *restrict omp = LM ? d->om : d->omp;
   const double *restrict v = d->v, *restrict om = d->om;
+  const double *restrict pme = d->pmeff;
   const uint32_t *restrict nbj = d->nb_j;
   const size_t *restrict nbs = d->nb_start;
   double *restrict pfn = d->pfn, *restrict pft = d->pft, *restrict hist = d->xi;
@@ -902,7 +918,7 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
   double maxdel = 0, W0 = 0, W1 = 0, W2 = 0;
   for (size_t i = i0; i < i1; i++) {
     const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
-    const double ri = r[i], mi = MD ? m[i] : 0.0;
+    const double ri = r[i];
     double fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
     for (size_t k = nbs[i]; k < nbs[i + 1]; k++) {
       uint32_t w = nbj[k];
@@ -967,7 +983,7 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
         }
       }
       double rstar = HZ ? ri * rj / rs : 0.0;
-      double gs = MD ? mi * m[j] / (mi + m[j]) : 1.0;
+      double gs = MD ? pme[k] : 1.0;
       double fnm, ft[3];
       int sl;
       contact_law(p, FR, HZ, LM, gs, nv, delta, u, uh, rstar, dt,
@@ -1112,6 +1128,15 @@ forces(gn_dem *d, int setup)
   size_t n = d->n, n3 = 3 * n;
   int nt = d->nthreads, fr = d->friction;
   struct force_acc a;
+  if (p->damping == GN_DEM_DAMP_MASS && !d->pm_ok) {
+    /* the pairs' reduced masses, once a list */
+    for (size_t i = 0; i < n; i++)
+      for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
+        size_t j = NB_J(d->nb_j[k]);
+        d->pmeff[k] = d->m[i] * d->m[j] / (d->m[i] + d->m[j]);
+      }
+    d->pm_ok = 1;
+  }
   if (nt <= 1) {
     forces_rows(d, dt, 0, n, d->f, d->tq, &a);
   } else {
@@ -1309,6 +1334,7 @@ gn_dem_free(gn_dem **dp)
   free(d->nb_start);
   free(d->nb_j);
   free(d->pfn);
+  free(d->pmeff);
   free(d->xi);
   free(d->pft);
   free(d->old_start);
@@ -2434,6 +2460,7 @@ gn_dem_checkpoint_read(gn_dem **dp, const char *path, gn_errctx *e)
     d->ncontact = ncontact;
     d->nslide = nslide;
     d->max_delta = maxdel;
+    d->pm_ok = 0; /* the list is read below */
     size_t np
         = (size_t)ck_named_count(&c, "pairs", (unsigned long long)(fsize / 8));
     if (c.rc == GN_OK && reserve_pairs(d, np) != GN_OK)
