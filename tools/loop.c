@@ -110,7 +110,28 @@ expand(cli_ctx *c, const char *const *args, int n, int *nout,
     glob_t g;
     memset(&g, 0, sizeof g);
     int wild = strcmp(a, "-") != 0 && strpbrk(a, "*?[") && stat(a, &st) != 0;
-    int rc = wild ? glob(a, 0, NULL, &g) : GLOB_NOMATCH;
+    /* a per-processor series (LAMMPS `dump ... *` with `%`, the wildcard
+     * before the %): the steps are those of piece 0, each name given back
+     * with its % for the reader to gather the pieces */
+    const char *pct = wild ? strchr(a, '%') : NULL;
+    char *pat = NULL;
+    if (pct && !strpbrk(pct + 1, "*?[")) {
+      size_t np = (size_t)(pct - a), ns = strlen(pct + 1);
+      pat = malloc(np + ns + 2);
+      if (pat) {
+        memcpy(pat, a, np);
+        pat[np] = '0';
+        memcpy(pat + np + 1, pct + 1, ns + 1);
+      }
+    }
+    int rc = wild ? glob(pat ? pat : a, 0, NULL, &g) : GLOB_NOMATCH;
+    if (pat && rc == 0)
+      for (size_t q = 0; q < g.gl_pathc; q++) {
+        /* ...0SUFFIX -> ...%SUFFIX, in place (same length) */
+        char *m = g.gl_pathv[q];
+        m[strlen(m) - strlen(pct + 1) - 1] = '%';
+      }
+    free(pat);
     if (wild && rc != 0 && !*nomatch)
       *nomatch = a;
     size_t add = rc == 0 ? g.gl_pathc : 1;

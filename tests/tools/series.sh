@@ -78,4 +78,20 @@ tr '\r' '\n' < "$TMPD/err" | grep -q '^granum state: 20% read, .*1 snapshots, st
 run sh -c "'$GRANUM' state --progress --only step < '$TMPD/all.txt'"
 tr '\r' '\n' < "$TMPD/err" | grep . | head -1 | grep -q '^granum state: 1 snapshots, step 0 *$'; ok $? "stdin: no fraction, the snapshots and the step"
 
+# a per-processor series (dump ... * with %: STEP.PIECE): the quoted
+# wildcard before the % is expanded by the steps of piece 0, each step's
+# pieces gathered by the % reader into one snapshot.  The pieces are
+# tests/data/lammps/hookemp-*.{0,1}.dump.gz (2 MPI ranks, in.hookemp) copied
+# as steps 0 and 100; the reference is the % reading of one step.
+mkdir "$TMPD/pp"
+for s in 0 100; do for k in 0 1; do
+  cp "$d/hookemp-atoms.$k.dump.gz" "$TMPD/pp/atoms.$s.$k.dump.gz"
+  cp "$d/hookemp-pairs.$k.dump.gz" "$TMPD/pp/pairs.$s.$k.dump.gz"
+done; done
+"$GRANUM" $st --contacts "$d/hookemp-pairs.%.dump.gz" "$d/hookemp-atoms.%.dump.gz" > "$TMPD/one" 2>/dev/null
+cat "$TMPD/one" "$TMPD/one" > "$TMPD/ref"
+run "$GRANUM" $st --contacts "$TMPD/pp/pairs.*.%.dump.gz" "$TMPD/pp/atoms.*.%.dump.gz"
+[ $rc -eq 0 ] && [ "$(wc -l < "$TMPD/out")" -eq 2 ] && cmp -s "$TMPD/out" "$TMPD/ref"
+ok $? "a per-processor series 'atoms.*.%.dump.gz': one snapshot per step, its 2 pieces merged (the % reading of each step)"
+
 done_testing
