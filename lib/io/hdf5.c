@@ -187,6 +187,8 @@ put_snapshot(h5w *w, const gn_snapshot *s)
     if (s->has & GN_SNAPSHOT_HAS_SPECIES)
       rc |= write_ds(gp, "species", H5T_NATIVE_INT, H5T_STD_I32LE, n, 1,
                      s->species);
+    if (s->has & GN_SNAPSHOT_HAS_FORCE)
+      rc |= write_ds(gp, "force", D, DF, n, 3, s->force);
   }
   if (gp >= 0 && H5Gclose(gp) < 0)
     rc = -1;
@@ -553,6 +555,11 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
     return -1;
   if (step < LONG_MIN || step > LONG_MAX)
     return -1;
+  /* a bit of `has` this reader does not fill would leave its array as
+   * the last snapshot or the allocator left it */
+  _Static_assert(GN_SNAPSHOT_HAS_FORCE == 1u << 12, "the last bit of has");
+  if (has >> 13)
+    return -1;
   s->step = (long)step;
   s->box.xy = tilt[0];
   s->box.xz = tilt[1];
@@ -591,6 +598,8 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
       rc |= read_i32(r, gp, "image", nn, 3, s->image);
     if (has & GN_SNAPSHOT_HAS_SPECIES)
       rc |= read_i32(r, gp, "species", nn, 1, s->species);
+    if (has & GN_SNAPSHOT_HAS_FORCE)
+      rc |= read_f64(r, gp, "force", nn, 3, s->force);
     if (rc == 0)
       s->n = nn;
   }

@@ -146,6 +146,18 @@ run g --map wall=none --external --gravity 0,0,-1 --only V,szz,pext,flags
 s_e=$(szzV)
 [ "$rc" -eq 0 ] && near "$s_e" "$gmz" $EXT_TOL
 ok $? "--map wall=none --external --gravity 0,0,-1: szz V = $s_e = g sum m z within $EXT_TOL"
+cp "$TMPD/out" "$TMPD/ext-text"
+# the same through granum's HDF5 layout: the per-particle forces written and
+# read back (before, the layout dropped them while keeping their bit, and
+# --external read an array nobody had filled)
+if "$GRANUM" convert --map wall=none --preset lammps-hooke --contacts "$pairs" "$atoms" -o "$TMPD/bed.h5" 2> "$TMPD/err"; then
+  "$GRANUM" state --external --gravity 0,0,-1 --only V,szz,pext,flags "$TMPD/bed.h5" > "$TMPD/ext-h5" 2> "$TMPD/err"
+  [ $? -eq 0 ] && [ "$(value pext 1 "$TMPD/ext-h5")" = "$(value pext 1 "$TMPD/ext-text")" ] &&
+    [ "$(value szz 1 "$TMPD/ext-h5")" = "$(value szz 1 "$TMPD/ext-text")" ]
+  ok $? "--external on the HDF5 copy: pext and szz equal the text dump's, every digit"
+else
+  ok 1 "granum convert -o bed.h5: $(cat "$TMPD/err")"
+fi
 ratio=$(awk -v e="$s_e" -v z="$s_0" -v w="$WZ" 'BEGIN { printf "%.17g", (e - z) / w }')
 le 0.97 "$ratio" && lt "$ratio" 0.99
 ok $? "--external's wall term / the exact one = $ratio (in [0.97, 0.99): the assumed branch)"
