@@ -241,10 +241,10 @@ main(void)
   /* held rows (gn_table_hold): kept or dropped whole, the first inf cell's
    * column named; the file read back is the reference */
   {
-    const char *names[3] = { "a", "b", "c" };
+    const char *abc[3] = { "a", "b", "c" };
     gn_table_writer_open(&w, path2, GN_TABLE_FORMAT_TSV, &e);
     gn_table_writer_set_header(w, 0);
-    gn_table_columns(w, 3, names);
+    gn_table_columns(w, 3, abc);
     gn_table_hold(w);
     gn_table_row(w, 3, (double[]){ 1, 2, 3 });
     int none = gn_table_held_inf(w) == NULL;
