@@ -152,8 +152,13 @@ cp "$TMPD/out" "$TMPD/ext-text"
 # --external read an array nobody had filled)
 if "$GRANUM" convert --map wall=none --preset lammps-hooke --contacts "$pairs" "$atoms" -o "$TMPD/bed.h5" 2> "$TMPD/err"; then
   "$GRANUM" state --external --gravity 0,0,-1 --only V,szz,pext,flags "$TMPD/bed.h5" > "$TMPD/ext-h5" 2> "$TMPD/err"
-  [ $? -eq 0 ] && [ "$(value pext 1 "$TMPD/ext-h5")" = "$(value pext 1 "$TMPD/ext-text")" ] &&
-    [ "$(value szz 1 "$TMPD/ext-h5")" = "$(value szz 1 "$TMPD/ext-text")" ]
+  hrc=$?
+  # near ... 0 (numcheck) as well as string equality: an empty or nan
+  # value on both sides must not pass
+  h_p=$(value pext 1 "$TMPD/ext-h5"); t_p=$(value pext 1 "$TMPD/ext-text")
+  h_s=$(value szz 1 "$TMPD/ext-h5"); t_s=$(value szz 1 "$TMPD/ext-text")
+  [ "$hrc" -eq 0 ] && [ "$h_p" = "$t_p" ] && near "$h_p" "$t_p" 0 &&
+    [ "$h_s" = "$t_s" ] && near "$h_s" "$t_s" 0
   ok $? "--external on the HDF5 copy: pext and szz equal the text dump's, every digit"
 else
   ok 1 "granum convert -o bed.h5: $(cat "$TMPD/err")"
