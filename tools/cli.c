@@ -515,8 +515,9 @@ cli_input_help(FILE *fp)
     fprintf(fp, " %s\n", tail);
   fputs(
       "      --contacts FILE    the contact file of two-file formats (LAMMPS\n"
-      "                         dump local, MercuryDPM .fstat); a series: a\n"
-      "                         quoted wildcard or once per FILE, by step\n"
+      "                         dump local, also beside H5MD; MercuryDPM\n"
+      "                         .fstat); a series: a quoted wildcard or once\n"
+      "                         per FILE, by step\n"
       "      --map KEY=COL,...  contact columns of a LAMMPS/LIGGGHTS dump "
       "local;\n"
       "                         wall=f_ID|none: fix wall/gran contacts\n"

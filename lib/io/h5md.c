@@ -1733,11 +1733,6 @@ gni_io_h5md_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   if (!o->path || !strcmp(o->path, "-"))
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "H5MD input needs a file name, not stdin");
-  if (o->path2)
-    return gn_error_set(e, GN_ENOTSUP, o->path, 0,
-                        "H5MD input: contacts from a separate file "
-                        "(--contacts) are not read; granum's H5MD files "
-                        "carry them in /granum/contacts");
   h5mdr *r = calloc(1, sizeof *r);
   if (!r)
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");

@@ -218,6 +218,23 @@ options_lammps(const gn_io_reader_opts *o)
   return o->path2 || o->map || o->preset;
 }
 
+/* The HDF5 formats with a separate --contacts dump local (LAMMPS `dump
+ * h5md` + `dump local`): the particles by the format's reader, the
+ * contacts and the pairing by step by the LAMMPS reader. */
+static int
+open_h5md(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
+{
+  return o->path2 ? gni_io_lammps_particles_open(r, o, GN_IO_FORMAT_H5MD, e)
+                  : gni_io_h5md_open(r, o, e);
+}
+
+static int
+open_hdf5(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
+{
+  return o->path2 ? gni_io_lammps_particles_open(r, o, GN_IO_FORMAT_HDF5, e)
+                  : gni_io_hdf5_open(r, o, e);
+}
+
 /* The dump formats, one row each: everything format-specific outside its
  * reader (gn_io.h, gn_io_format_info).  GN_IO_FORMAT_AUTO picks the first
  * row whose sniffer accepts the first bytes of the particle file, else
@@ -260,13 +277,13 @@ static const struct {
     NULL,
     sniff_h5md, /* before hdf5: an H5MD file is an HDF5 file */
     NULL,
-    gni_io_h5md_open,
+    open_h5md,
     gni_io_h5md_writer },
   { { GN_IO_FORMAT_HDF5, "hdf5", "HDF5", ".h5 .hdf5", 1 },
     NULL,
     sniff_hdf5,
     NULL,
-    gni_io_hdf5_open,
+    open_hdf5,
     gni_io_hdf5_writer },
 };
 #define NFORMATS (sizeof formats / sizeof formats[0])

@@ -92,6 +92,11 @@ int gni_io_lammps_open(gn_io_reader *r, const gn_io_reader_opts *o,
                        gn_errctx *e);
 int gni_io_liggghts_open(gn_io_reader *r, const gn_io_reader_opts *o,
                          gn_errctx *e);
+/* The contacts of the LAMMPS dump local o->path2 (--map, --preset) with the
+ * particles of o->path read by the reader of `particles` (H5MD, HDF5),
+ * paired by step as an atom dump's. */
+int gni_io_lammps_particles_open(gn_io_reader *r, const gn_io_reader_opts *o,
+                                 gn_io_format particles, gn_errctx *e);
 int gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o,
                         gn_errctx *e);
 int gni_io_hdf5_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e);

@@ -1199,6 +1199,12 @@ typedef struct {
 
 typedef struct {
   dstream atoms, contacts;
+  /* the particles from a reader of another format (H5MD with a separate
+   * --contacts dump local: gni_io_lammps_particles_open), else NULL and
+   * the atom dump `atoms` */
+  gn_io_reader *inner;
+  char *inner_path;
+  long inner_step; /* of its last snapshot */
   dhead ha, hc;
   colmap map;
   atom_plan ap;
@@ -1312,6 +1318,8 @@ lammps_close(void *st)
   lammps_state *L = st;
   if (!L)
     return;
+  gn_io_reader_close(&L->inner);
+  free(L->inner_path);
   stream_close(&L->atoms);
   stream_close(&L->contacts);
   dhead *hs[2] = { &L->ha, &L->hc };
@@ -1342,6 +1350,10 @@ lammps_locate(void *st, int what, size_t k, gni_io_loc *loc)
   size_t pc;
   long line;
   int atoms;
+  if (L->inner && what != GNI_LOC_CONTACT) {
+    L->inner->locate(L->inner->state, what, k, loc);
+    return;
+  }
   if (a && row_where(a, k, &pc, &line, &atoms) == 0) {
     const dstream *d
         = what == GNI_LOC_PARTICLE || atoms ? &L->atoms : &L->contacts;
@@ -1721,10 +1733,51 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   return GN_OK;
 }
 
+/* lammps_next with the particles from L->inner: the snapshot of the
+ * particle file and the contacts of the dump local at the same step. */
+static int
+inner_next(lammps_state *L, gn_snapshot *s, gn_errctx *e)
+{
+  int rc = read_header(&L->contacts, &L->hc, e);
+  if (rc != GN_OK && rc != GN_EOF)
+    return rc;
+  gni_text *tc = L->contacts.piece[0];
+  int ra = gn_io_reader_next(L->inner, s, e);
+  if (ra != GN_OK && ra != GN_EOF)
+    return ra;
+  if (ra == GN_EOF && rc == GN_EOF)
+    return GN_EOF;
+  if (ra == GN_EOF)
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(tc), L->hc.line,
+                        "contacts at step %ld, but the particle file %s has "
+                        "no snapshot after step %ld",
+                        L->hc.step, L->inner_path, L->inner_step);
+  L->inner_step = s->step;
+  if (rc == GN_EOF)
+    return gn_error_set(e, GN_EFORMAT, L->inner_path, 0,
+                        "particles at step %ld, but the contact dump %s ends "
+                        "at line %ld",
+                        s->step, gni_text_path(tc), gni_text_lineno(tc));
+  if (s->step != L->hc.step)
+    return gn_error_set(e, GN_EFORMAT, gni_text_path(tc), L->hc.line,
+                        "timestep %ld, but the particle file %s is at step "
+                        "%ld",
+                        L->hc.step, L->inner_path, s->step);
+  if (s->m > 0)
+    return gn_error_set(e, GN_EFORMAT, L->inner_path, 0,
+                        "step %ld: the particle file carries contacts of its "
+                        "own (read it without --contacts)",
+                        s->step);
+  build_dense(L, s);
+  return read_contacts(L, s, e);
+}
+
 static int
 lammps_next(void *st, gn_snapshot *s, gn_errctx *e)
 {
   lammps_state *L = st;
+  if (L->inner)
+    return inner_next(L, s, e);
   int ra = read_header(&L->atoms, &L->ha, e);
   if (ra != GN_OK && ra != GN_EOF)
     return ra;
@@ -1769,6 +1822,15 @@ lammps_progress(void *st, double *f)
 {
   lammps_state *L = st;
   double done = 0, total = 0;
+  if (L->inner) {
+    /* the mean of the particle file's fraction and the contact dump's */
+    double f1, d, t;
+    if (gn_io_reader_progress(L->inner, &f1) != GN_OK
+        || gni_text_bytes(L->contacts.piece[0], &d, &t) != 0 || !(t > 0))
+      return -1;
+    *f = 0.5 * (f1 + d / t);
+    return 0;
+  }
   const dstream *ds[2] = { &L->atoms, &L->contacts };
   for (int q = 0; q < 2; q++)
     for (size_t k = 0; k < ds[q]->npiece; k++) {
@@ -1784,9 +1846,12 @@ lammps_progress(void *st, double *f)
   return 0;
 }
 
+/* particles: GN_IO_FORMAT_AUTO for the atom dump o->path, else the format
+ * of a particle file read by its own reader (contacts from the dump local
+ * o->path2 all the same). */
 static int
 open_common(gn_io_reader *r, const gn_io_reader_opts *o,
-            const char *default_preset, gn_errctx *e)
+            const char *default_preset, gn_io_format particles, gn_errctx *e)
 {
   if (!o->path || !o->path2)
     return gn_error_set(
@@ -1821,8 +1886,23 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
   }
   if (rc == GN_OK && o->map)
     rc = parse_map(&L->map, o->map, "--map", e);
-  if (rc == GN_OK)
+  if (rc == GN_OK && particles != GN_IO_FORMAT_AUTO) {
+    if (L->map.wall && strcmp(L->map.wall, "none"))
+      rc = gn_error_set(e, GN_EINVAL, o->path, 0,
+                        "--map wall=%s: wall contacts come from the columns "
+                        "of a LAMMPS atom dump, not from a %s file",
+                        L->map.wall, gn_io_format_name(particles));
+    gn_io_reader_opts io;
+    gn_io_reader_opts_init(&io);
+    io.format = particles;
+    io.path = o->path;
+    if (rc == GN_OK)
+      rc = gn_io_reader_open(&L->inner, &io, e);
+    if (rc == GN_OK && !(L->inner_path = strdup(o->path)))
+      rc = gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
+  } else if (rc == GN_OK) {
     rc = stream_open(r, &L->atoms, o->path, "atoms", e);
+  }
   if (rc == GN_OK)
     rc = stream_open(r, &L->contacts, o->path2, "contacts", e);
   if (rc != GN_OK) {
@@ -1840,11 +1920,18 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
 int
 gni_io_lammps_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
 {
-  return open_common(r, o, NULL, e);
+  return open_common(r, o, NULL, GN_IO_FORMAT_AUTO, e);
+}
+
+int
+gni_io_lammps_particles_open(gn_io_reader *r, const gn_io_reader_opts *o,
+                             gn_io_format particles, gn_errctx *e)
+{
+  return open_common(r, o, NULL, particles, e);
 }
 
 int
 gni_io_liggghts_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
 {
-  return open_common(r, o, "liggghts", e);
+  return open_common(r, o, "liggghts", GN_IO_FORMAT_AUTO, e);
 }
