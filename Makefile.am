@@ -69,7 +69,6 @@ SH_LOG_DRIVER = $(LOG_DRIVER)
 SH_LOG_COMPILER = $(SHELL)
 AM_TESTS_ENVIRONMENT = \
 	GRANUM='$(abs_top_builddir)/tests/granum'; export GRANUM; \
-	GRANUM_DATADIR='$(abs_top_srcdir)/share'; export GRANUM_DATADIR; \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
 	GRANUM_DATADIR='$(abs_top_srcdir)/share/data'; export GRANUM_DATADIR; \
