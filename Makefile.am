@@ -67,12 +67,17 @@ TEST_EXTENSIONS = .sh
 LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
 SH_LOG_DRIVER = $(LOG_DRIVER)
 SH_LOG_COMPILER = $(SHELL)
+# OMP_WAIT_POLICY=passive: libgomp's idle threads sleep instead of spinning
+# (the default spins ~300 000 times at every barrier: on a loaded 2-core
+# machine dem.sh's and test-dem's --threads 2/3 runs then took 52 s of CPU
+# instead of 10 s, the results bit for bit the same)
 AM_TESTS_ENVIRONMENT = \
 	GRANUM='$(abs_top_builddir)/tests/granum'; export GRANUM; \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
 	GRANUM_DATADIR='$(abs_top_srcdir)/share/data'; export GRANUM_DATADIR; \
 	LMP='$(LMP)'; export LMP; \
+	OMP_WAIT_POLICY=passive; export OMP_WAIT_POLICY; \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
 check_PROGRAMS += tests/test-table tests/tools/numcheck tests/test-gsl-handler \
