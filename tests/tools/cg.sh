@@ -117,39 +117,13 @@ f=$(value flags 1 "$TMPD/out"); v=$(value vx 1 "$TMPD/out")
 [ $((f & 2)) -eq 2 ] && [ "$v" = nan ]
 ok $? "an empty cell: flag 2, vx nan (flags $f, vx $v)"
 
-# issue 9: a finite input whose values overflow (forces 1e100 on a box of
-# 1e-104: stresses ~ f l / V > 1e308; radii 1e100 in a box of 1e-100:
-# volume fractions ~ 1e600) -- exit 3 naming the step and the column, the
-# first snapshot's rows kept, none of the second's (cli_rows_end); before,
-# inf was printed as a number with exit 0
-ovgood='ITEM: TIMESTEP
-0
-ITEM: BOX pp pp pp
-0 4
-0 4
-0 4
-ITEM: PARTICLES 3 id x y z radius
-1 1 2 2 0.5
-2 2 2 2 0.5
-3 3 2 2 0.5
-ITEM: CONTACTS 2 id1 id2 fx fy fz
-1 2 -1 0 0
-2 3 -1 0 0'
-{ echo "$ovgood"; printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 1e-104\n0 1e-104\n0 1e-104\nITEM: PARTICLES 2 id x y z radius\n1 0 0 0 3e-105\n2 5e-105 0 0 3e-105\nITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 1e100 1e100 1e100\n'; } >"$TMPD/ov.dump"
-{ echo "$ovgood"; printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 1e-100\n0 1e-100\n0 1e-100\nITEM: PARTICLES 3 id x y z radius\n1 0 0 0 1e100\n2 5e-101 0 0 1e100\n3 0 5e-101 0 1e99\nITEM: CONTACTS 2 id1 id2 fx fy fz\n1 2 1e100 1e100 1e100\n1 3 1 2 3\n'; } >"$TMPD/ov2.dump"
-# ovcheck NAME PATTERN: exit 3, the error naming step 1 and an overflow,
-# no inf in the output, its last line '# incomplete:', PATTERN (the first
-# snapshot's rows) found and no block or item of step 1
-ovcheck() {
-  [ $rc -eq 3 ] && grep -q "step 1: .* overflows the range of a double" "$TMPD/err" \
-    && ! grep -v '^#' "$TMPD/out" | grep -qi inf && tail -n 1 "$TMPD/out" | grep -q '^# incomplete:' \
-    && grep -q -e "$2" "$TMPD/out" && ! grep -q '^# block: step 1$' "$TMPD/out"
-  ok $? "$1: exit 3 naming step 1, the first snapshot's rows only, no inf ($(cat "$TMPD/err"))"
-}
+# issue 9: finite inputs whose values overflow (lib.sh's ov_stress) -- exit 3
+# naming the step and the column; before, inf was printed as a number with
+# exit 0
 # (cg: the grid is laid on the first box, and inside a box of 4 no value
 # can overflow; in the box of 1e-104 the number density n = 2/1e-312 does:
 # its snapshot alone)
-sed -n '14,$p' "$TMPD/ov.dump" >"$TMPD/ov1.dump"
+ov_stress 1 >"$TMPD/ov1.dump"
 run "$GRANUM" cg --grid 1,1,1 --kernel heaviside "$TMPD/ov1.dump"
 [ $rc -eq 3 ] && grep -q "step 1: n overflows the range of a double" "$TMPD/err" \
   && ! grep -v '^#' "$TMPD/out" | grep -qi inf && tail -n 1 "$TMPD/out" | grep -q '^# incomplete:' \

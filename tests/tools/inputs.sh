@@ -5,23 +5,8 @@
 # line (or HDF5 object), exit 1, no row and no output for a bad snapshot.
 . "$top_srcdir/tests/tools/lib.sh"
 
-# a native snapshot of three spheres in a row, two contacts (hand-made:
-# spheres 1-2 and 2-3 touch, r = 0.5 at distance 1)
-cat >"$TMPD/good.dump" <<'X'
-ITEM: TIMESTEP
-0
-ITEM: BOX pp pp pp
-0 4
-0 4
-0 4
-ITEM: PARTICLES 3 id x y z radius
-1 1 2 2 0.5
-2 2 2 2 0.5
-3 3 2 2 0.5
-ITEM: CONTACTS 2 id1 id2 fx fy fz
-1 2 -1 0 0
-2 3 -1 0 0
-X
+# a native snapshot of three spheres in a row, two contacts (lib.sh's snap3)
+snap3 0 >"$TMPD/good.dump"
 # both (convert, state) on one input: statuses in $rc_c, $rc_s
 both() {
   run "$GRANUM" convert "$@" -o "$TMPD/conv.dump"

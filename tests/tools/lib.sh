@@ -60,3 +60,37 @@ finite() { "$NUMCHECK" finite "$@"; }
 # near_rows RELTOL ABSTOL <PAIRS: at least one line, each "A B" (blank-
 # separated) with |A-B| <= RELTOL*|B| + ABSTOL
 near_rows() { "$NUMCHECK" rows "$@"; }
+
+# ---- hand-made native snapshots (granum-dump(5)) shared by the tests -------
+# snap3 STEP: three spheres in a row in a periodic box of 4, radius 0.5 at
+# distance 1 (spheres 1-2 and 2-3 touch: two contacts, forces -1 along x)
+snap3() {
+  printf 'ITEM: TIMESTEP\n%s\nITEM: BOX pp pp pp\n0 4\n0 4\n0 4\nITEM: PARTICLES 3 id x y z radius\n1 1 2 2 0.5\n2 2 2 2 0.5\n3 3 2 2 0.5\nITEM: CONTACTS 2 id1 id2 fx fy fz\n1 2 -1 0 0\n2 3 -1 0 0\n' "$1"
+}
+# Finite inputs whose values overflow a double (issue 9):
+# ov_stress STEP: forces 1e100 on a box of 1e-104 (stresses ~ f l / V
+# > 1e308; the number density 2/1e-312 as well)
+ov_stress() {
+  printf 'ITEM: TIMESTEP\n%s\nITEM: BOX pp pp pp\n0 1e-104\n0 1e-104\n0 1e-104\nITEM: PARTICLES 2 id x y z radius\n1 0 0 0 3e-105\n2 5e-105 0 0 3e-105\nITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 1e100 1e100 1e100\n' "$1"
+}
+# ov_fabric STEP: radii 1e100 in a box of 1e-100 (volume fractions ~ 1e600)
+ov_fabric() {
+  printf 'ITEM: TIMESTEP\n%s\nITEM: BOX pp pp pp\n0 1e-100\n0 1e-100\n0 1e-100\nITEM: PARTICLES 3 id x y z radius\n1 0 0 0 1e100\n2 5e-101 0 0 1e100\n3 0 5e-101 0 1e99\nITEM: CONTACTS 2 id1 id2 fx fy fz\n1 2 1e100 1e100 1e100\n1 3 1 2 3\n' "$1"
+}
+# overflow_dumps: a good snapshot (step 0) followed by one that overflows
+# (step 1): $TMPD/ov.dump (stresses), $TMPD/ov2.dump (volume fractions)
+overflow_dumps() {
+  { snap3 0; ov_stress 1; } >"$TMPD/ov.dump"
+  { snap3 0; ov_fabric 1; } >"$TMPD/ov2.dump"
+}
+# ovcheck NAME PATTERN, after `run` on one of them: exit 3, the error naming
+# step 1 and an overflow, no inf in the output, its last line
+# '# incomplete:', PATTERN (the first snapshot's rows) found and no block or
+# item of step 1 (the tools' overflow rule, cli_rows_end; before issue 9,
+# inf was printed as a number with exit 0)
+ovcheck() {
+  [ $rc -eq 3 ] && grep -q "step 1: .* overflows the range of a double" "$TMPD/err" \
+    && ! grep -v '^#' "$TMPD/out" | grep -qi inf && tail -n 1 "$TMPD/out" | grep -q '^# incomplete:' \
+    && grep -q -e "$2" "$TMPD/out" && ! grep -q '^# block: step 1$' "$TMPD/out"
+  ok $? "$1: exit 3 naming step 1, the first snapshot's rows only, no inf ($(cat "$TMPD/err"))"
+}

@@ -422,10 +422,10 @@ for k in 1 2 3 4; do
   done
 done
 [ "$bad" -eq 0 ]; ok $? "4 slabs: granum state --region = granum cg heaviside cells (nu, C, sxx, szz, sxz, Fvxx, Fvxz to 1e-12; $bad differ)"
-# issue 9: finite input whose stress overflows (forces 1e100 on a box of
-# 1e-104: sigma ~ f l / V > 1e308) -- exit 3 naming the step and the
-# column, no row with inf passed off as a number
-printf 'ITEM: FORMAT granum 1\nITEM: TIMESTEP\n0\nITEM: BOX pp pp pp\n0 1e-104\n0 1e-104\n0 1e-104\nITEM: PARTICLES 2 id x y z radius\n1 0 0 0 3e-105\n2 5e-105 0 0 3e-105\nITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 1e100 1e100 1e100\n' > "$TMPD/ov.dump"
+# issue 9: finite input whose stress overflows (lib.sh's ov_stress: forces
+# 1e100 on a box of 1e-104, sigma ~ f l / V > 1e308) -- exit 3 naming the
+# step and the column, no row with inf passed off as a number
+{ echo 'ITEM: FORMAT granum 1'; ov_stress 0; } >"$TMPD/ov.dump"
 run "$GRANUM" state "$TMPD/ov.dump"
 [ $rc -eq 3 ] && grep -q "ov.dump: step 0: .* overflows" "$TMPD/err" && ! grep -v '^#' "$TMPD/out" | grep -qi inf &&
   [ "$(grep -vc '^#' "$TMPD/out")" -eq 1 ]
