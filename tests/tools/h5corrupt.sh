@@ -65,31 +65,32 @@ else
 fi
 
 # the generated corpus
-if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
-  "$GRANUM" convert -o "$TMPD/base.h5" "$top_srcdir/tests/data/state-example.dump"
-  /usr/bin/python3 "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/base.h5" "$TMPD/corp" >"$TMPD/gen" 2>&1
-  n=$(ls "$TMPD/corp" | wc -l)
-  [ "$n" -gt 500 ]; ok $? "corpus generated ($n files)"
-  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$TMPD"/corp/*.h5 >"$TMPD/replay" 2>&1
+# corpus SRC DIR WHAT: the corruptions of SRC (tests/gen/h5-corrupt.py) in
+# DIR, more than 500, each through the reader without a crash
+# (fuzz-replay hdf5); the messages of every file, as granum convert would
+# print them, read in one process (fuzz-replay hdf5-messages: the reader on
+# the file itself, its gn_errctx formatted as the tools print it), each
+# refusal an input error (exit 1 in the tools: GN_EIO, GN_EFORMAT,
+# GN_ENOMEM, GN_ENOTSUP) on one line naming the file; and granum convert
+# itself on every 32nd file (a process each): exit 1, one line naming the
+# file.  4 tests.
+corpus() {
+  /usr/bin/python3 "$top_srcdir/tests/gen/h5-corrupt.py" "$1" "$2" >"$TMPD/gen" 2>&1
+  n=$(ls "$2" | wc -l)
+  [ "$n" -gt 500 ]; ok $? "$3 corpus generated ($n files)"
+  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$2"/*.h5 >"$TMPD/replay" 2>&1
   rc=$?
   [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
-  ok $? "every corrupted file through the reader without a crash (exit $rc)"
-  # the messages of every file, as granum convert would print them, read
-  # in one process (fuzz-replay hdf5-messages: the reader on the file
-  # itself, its gn_errctx formatted as the tools print it): each refusal
-  # an input error (exit 1 in the tools: GN_EIO, GN_EFORMAT, GN_ENOMEM,
-  # GN_ENOTSUP) on one line naming the file
-  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages "$TMPD"/corp/*.h5 >"$TMPD/msgs" 2>&1
+  ok $? "$3: every corrupted file through the reader without a crash (exit $rc)"
+  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages "$2"/*.h5 >"$TMPD/msgs" 2>&1
   bad=$(awk -F '\t' -v n="$n" '
     { f = $1; sub(/.*\//, "", f) }
     NF != 3 || ($2 != 1 && ($2 !~ /^-(3|4|5|11)$/ || index($3, f) == 0)) {
       bad++; if (bad <= 5) print "# " $0 > "/dev/stderr" }
     END { if (NR != n) bad++; print bad + 0 }' "$TMPD/msgs")
-  [ "$bad" -eq 0 ]; ok $? "every refusal in the corpus: an input error, one line naming the file ($bad otherwise)"
-  # and through granum convert itself on every 32nd file (a process each):
-  # exit 1, one line naming the file
+  [ "$bad" -eq 0 ]; ok $? "$3: every refusal an input error, one line naming the file ($bad otherwise)"
   bad=0
-  for f in $(ls "$TMPD"/corp/*.h5 | awk 'NR % 32 == 1'); do
+  for f in $(ls "$2"/*.h5 | awk 'NR % 32 == 1'); do
     "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
     rc=$?
     if [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || [ "$(wc -l < "$TMPD/err")" -ne 1 ] ||
@@ -98,7 +99,11 @@ if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
       [ $bad -le 5 ] && echo "# ${f##*/}: exit $rc: $(cat "$TMPD/err")"
     fi
   done
-  [ $bad -eq 0 ]; ok $? "granum convert on every 32nd file: each refusal exit 1, one line naming the file ($bad otherwise)"
+  [ $bad -eq 0 ]; ok $? "$3: granum convert on every 32nd file: each refusal exit 1, one line naming the file ($bad otherwise)"
+}
+if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
+  "$GRANUM" convert -o "$TMPD/base.h5" "$top_srcdir/tests/data/state-example.dump"
+  corpus "$TMPD/base.h5" "$TMPD/corp" "superblock 0"
   # superblock 3, object headers 2, compact new-style groups (h5py
   # libver='latest'; issue 9: these went to libhdf5 unwalked): the valid
   # file reads as the granum-written one; its corruptions (with the
@@ -135,25 +140,8 @@ PY
   run "$GRANUM" state "$TMPD/dense.h5"
   [ "$rc" -eq 1 ] && grep -q "dense.h5: damaged HDF5 structure at /snapshot_0000000: a group with dense link storage" "$TMPD/err"
   ok $? "a group with 9 more links (dense storage, a fractal heap): refused, named ($(cat "$TMPD/err"))"
-  /usr/bin/python3 "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/v3.h5" "$TMPD/corp3" >"$TMPD/gen" 2>&1
-  n=$(ls "$TMPD/corp3" | wc -l)
-  [ "$n" -gt 500 ]; ok $? "superblock 3 corpus generated ($n files)"
-  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$TMPD"/corp3/*.h5 >"$TMPD/replay" 2>&1
-  rc=$?
-  [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
-  ok $? "every corrupted superblock-3 file through the reader without a crash (exit $rc)"
-  bad=0
-  for f in $(ls "$TMPD"/corp3/*.h5 | awk 'NR % 4 == 1'); do
-    "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
-    rc=$?
-    if [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || [ "$(wc -l < "$TMPD/err")" -ne 1 ] ||
-         ! grep -q "${f##*/}" "$TMPD/err"; }; then
-      bad=$((bad + 1))
-      [ $bad -le 5 ] && echo "# ${f##*/}: exit $rc: $(cat "$TMPD/err")"
-    fi
-  done
-  [ $bad -eq 0 ]; ok $? "every superblock-3 refusal (a quarter): exit 1, one line naming the file ($bad otherwise)"
+  corpus "$TMPD/v3.h5" "$TMPD/corp3" "superblock 3"
 else
-  for k in 1 2 3 4 5 6 7 8 9; do skip "/usr/bin/python3 without h5py: the corpus is not generated"; done
+  for k in 1 2 3 4 5 6 7 8 9 10; do skip "/usr/bin/python3 without h5py: the corpus is not generated"; done
 fi
 done_testing
