@@ -98,6 +98,8 @@ GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
 GN_BENCHES =
 EXTRA_PROGRAMS =
 GN_BENCH_SH =
+# the shell benchmarks' helpers (timing, alternating runs, the lattice scene)
+EXTRA_DIST += bench/lib.sh
 .PHONY: bench demo
 bench: $(GN_BENCHES) tools/granum tests/granum
 	@mkdir -p bench/out
