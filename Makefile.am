@@ -16,7 +16,7 @@ AM_LDFLAGS = $(SAN_CFLAGS) -no-install
 # ---- the library -----------------------------------------------------------
 lib_LTLIBRARIES = lib/libgranum.la
 lib_libgranum_la_SOURCES = lib/core/error.c lib/core/table.c lib/core/outfile.c lib/core/gsl.c \
-	lib/core/enum.c lib/core/dl.c
+	lib/core/enum.c lib/core/dl.c lib/core/mem.c
 lib_libgranum_la_LIBADD = $(GSL_LIBS) $(GN_LAPACKE_LINK) $(GN_HDF5_LINK) \
 	$(ZLIB_LIBS) $(SUNDIALS_LIBS) -lm
 # only the public names (gn_*): private cross-file helpers are gni_*
@@ -30,7 +30,7 @@ endif
 granumincludedir = $(includedir)/granum
 granuminclude_HEADERS = lib/granum/granum.h lib/granum/gn_error.h lib/granum/gn_common.h \
 	lib/granum/gn_table.h
-noinst_HEADERS = lib/core/outfile_impl.h lib/core/util_impl.h lib/core/gsl_impl.h lib/core/error_impl.h lib/core/enum_impl.h lib/core/dl_impl.h bench/bench.h tests/testutil.h
+noinst_HEADERS = lib/core/outfile_impl.h lib/core/util_impl.h lib/core/gsl_impl.h lib/core/error_impl.h lib/core/enum_impl.h lib/core/dl_impl.h lib/core/mem_impl.h bench/bench.h tests/testutil.h
 
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = granum.pc

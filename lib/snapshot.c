@@ -8,6 +8,8 @@
 
 #include <granum/gn_snapshot.h>
 
+#include "core/mem_impl.h"
+
 void
 gn_snapshot_init(gn_snapshot *s)
 {
@@ -50,27 +52,22 @@ gn_snapshot_clear(gn_snapshot *s)
   memset(&s->box, 0, sizeof s->box);
 }
 
-/* Grow *p to hold cap elements of size elem (contents kept). */
+/* Grow *p from old to cap elements of size elem (contents kept; large
+ * arrays in huge pages, core/mem_impl.h). */
 static int
-grow(void *pp, size_t elem, size_t cap)
+grow(void *pp, size_t elem, size_t old, size_t cap)
 {
-  void **p = pp;
   if (cap > SIZE_MAX / elem)
     return GN_ENOMEM;
-  size_t bytes = cap * elem;
-  void *q = realloc(*p, bytes ? bytes : 1);
-  if (!q)
-    return GN_ENOMEM;
-  *p = q;
-  return GN_OK;
+  return gni_mem_grow(pp, *(void **)pp ? old * elem : 0, cap * elem);
 }
 
-/* Ensure array *p (present when `want`) holds cap elements.  A field whose
- * array is newly allocated at size cap is fine: its contents are defined by
- * the reader before use. */
-#define GROW_IF(want, ptr, elem, cap)                                          \
+/* Ensure array *p (present when `want`) holds cap elements (it held old:
+ * 0 when it is new).  A field whose array is newly allocated at size cap
+ * is fine: its contents are defined by the reader before use. */
+#define GROW_IF(want, ptr, elem, old, cap)                                     \
   do {                                                                         \
-    if ((want) && grow(&(ptr), (elem), (cap)) != GN_OK)                        \
+    if ((want) && grow(&(ptr), (elem), (old), (cap)) != GN_OK)                 \
       return GN_ENOMEM;                                                        \
   } while (0)
 
@@ -95,18 +92,28 @@ gn_snapshot_reserve_particles(gn_snapshot *s, size_t n, unsigned has)
   unsigned newbits = has & ~s->has;
   if (cap != s->n_cap || newbits) {
     int all = cap != s->n_cap;
-    GROW_IF(all, s->id, sizeof *s->id, cap);
-    GROW_IF(all, s->x, 3 * sizeof *s->x, cap);
-    GROW_IF(all, s->r, sizeof *s->r, cap);
+    GROW_IF(all, s->id, sizeof *s->id, s->n_cap, cap);
+    GROW_IF(all, s->x, 3 * sizeof *s->x, s->n_cap, cap);
+    GROW_IF(all, s->r, sizeof *s->r, s->n_cap, cap);
     unsigned h = has | s->has;
 #define WANT(bit) ((h & (bit)) && (all || (newbits & (bit))))
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_V), s->v, 3 * sizeof *s->v, cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_OMEGA), s->omega, 3 * sizeof *s->omega, cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_MASS), s->mass, sizeof *s->mass, cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_IMAGE), s->image, 3 * sizeof *s->image, cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_SPECIES), s->species, sizeof *s->species, cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_FORCE), s->force, 3 * sizeof *s->force, cap);
+/* an optional field's array holds the old capacity when the snapshot has
+ * the field; else its contents are not used (it may be older and smaller) */
+#define KEPT(bit, old) ((s->has & (bit)) ? (old) : 0)
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_V), s->v, 3 * sizeof *s->v,
+            KEPT(GN_SNAPSHOT_HAS_V, s->n_cap), cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_OMEGA), s->omega, 3 * sizeof *s->omega,
+            KEPT(GN_SNAPSHOT_HAS_OMEGA, s->n_cap), cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_MASS), s->mass, sizeof *s->mass,
+            KEPT(GN_SNAPSHOT_HAS_MASS, s->n_cap), cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_IMAGE), s->image, 3 * sizeof *s->image,
+            KEPT(GN_SNAPSHOT_HAS_IMAGE, s->n_cap), cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_SPECIES), s->species, sizeof *s->species,
+            KEPT(GN_SNAPSHOT_HAS_SPECIES, s->n_cap), cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_FORCE), s->force, 3 * sizeof *s->force,
+            KEPT(GN_SNAPSHOT_HAS_FORCE, s->n_cap), cap);
 #undef WANT
+#undef KEPT
     s->n_cap = cap;
   }
   s->has |= has
@@ -125,19 +132,24 @@ gn_snapshot_reserve_contacts(gn_snapshot *s, size_t m, unsigned has)
     int all = cap != s->m_cap;
     unsigned h = has | s->has;
 #define WANT(bit) ((h & (bit)) && (all || (newbits & (bit))))
-    GROW_IF(all, s->i, sizeof *s->i, cap);
-    GROW_IF(all, s->j, sizeof *s->j, cap);
-    GROW_IF(all, s->f, 3 * sizeof *s->f, cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_FT), s->ft, 3 * sizeof *s->ft, cap);
+#define KEPT(bit, old) ((s->has & (bit)) ? (old) : 0)
+    GROW_IF(all, s->i, sizeof *s->i, s->m_cap, cap);
+    GROW_IF(all, s->j, sizeof *s->j, s->m_cap, cap);
+    GROW_IF(all, s->f, 3 * sizeof *s->f, s->m_cap, cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_FT), s->ft, 3 * sizeof *s->ft,
+            KEPT(GN_SNAPSHOT_HAS_FT, s->m_cap), cap);
     GROW_IF(WANT(GN_SNAPSHOT_HAS_BRANCH), s->branch, 3 * sizeof *s->branch,
-            cap);
+            KEPT(GN_SNAPSHOT_HAS_BRANCH, s->m_cap), cap);
     GROW_IF(WANT(GN_SNAPSHOT_HAS_CPOINT), s->cpoint, 3 * sizeof *s->cpoint,
-            cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA), s->delta, sizeof *s->delta, cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA_T), s->delta_t, sizeof *s->delta_t, cap);
+            KEPT(GN_SNAPSHOT_HAS_CPOINT, s->m_cap), cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA), s->delta, sizeof *s->delta,
+            KEPT(GN_SNAPSHOT_HAS_DELTA, s->m_cap), cap);
+    GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA_T), s->delta_t, sizeof *s->delta_t,
+            KEPT(GN_SNAPSHOT_HAS_DELTA_T, s->m_cap), cap);
     GROW_IF(WANT(GN_SNAPSHOT_HAS_NORMAL), s->normal, 3 * sizeof *s->normal,
-            cap);
+            KEPT(GN_SNAPSHOT_HAS_NORMAL, s->m_cap), cap);
 #undef WANT
+#undef KEPT
     s->m_cap = cap;
   }
   s->has |= has

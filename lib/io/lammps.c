@@ -36,6 +36,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "core/mem_impl.h"
 #include "io/io_impl.h"
 #include "io/text_impl.h"
 
@@ -1197,6 +1198,29 @@ typedef struct {
  * file cannot fill. */
 #define RESERVE_ROWS ((size_t)4096)
 
+/* The rows to reserve for a snapshot announcing h->n: all of them when the
+ * stream's files could hold them (plain regular files: a row of ncol
+ * fields takes at least 2 ncol bytes, so the files' sizes bound the rows
+ * a count can make room for), else RESERVE_ROWS.  Reserving them all
+ * saves the growth's copies (a tenth of the reading of 10^6 contacts);
+ * pages not filled are never touched. */
+static size_t
+reserve_rows(const dstream *d, const dhead *h)
+{
+  if (h->n <= RESERVE_ROWS)
+    return h->n;
+  double bytes = 0;
+  for (size_t k = 0; k < d->npiece; k++) {
+    double done, total;
+    if (gni_text_compressed(d->piece[k])
+        || gni_text_bytes(d->piece[k], &done, &total) != 0)
+      return RESERVE_ROWS;
+    bytes += total;
+  }
+  double most = bytes / (2.0 * (double)(h->ncol ? h->ncol : 1));
+  return (double)h->n <= most ? h->n : RESERVE_ROWS;
+}
+
 typedef struct {
   dstream atoms, contacts;
   /* the particles from a reader of another format (H5MD with a separate
@@ -1286,8 +1310,9 @@ build_dense(lammps_state *L, const gn_snapshot *s)
     return; /* sparse ids: the hash table of gn_snapshot_index */
   size_t len = (size_t)span;
   if (len > L->dense_cap) {
-    size_t *d = realloc(L->dense, len * sizeof *d);
-    if (!d)
+    void *d = L->dense;
+    if (len > SIZE_MAX / sizeof *L->dense
+        || gni_mem_grow(&d, 0, len * sizeof *L->dense) != GN_OK)
       return; /* fall back to the hash table */
     L->dense = d;
     L->dense_cap = len;
@@ -1505,8 +1530,7 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   }
   const atom_plan *a = &L->ap;
   L->at_a.n = L->at_a.rows = 0;
-  int rc = gn_snapshot_reserve_particles(
-      s, h->n < RESERVE_ROWS ? h->n : RESERVE_ROWS, a->has);
+  int rc = gn_snapshot_reserve_particles(s, reserve_rows(&L->atoms, h), a->has);
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   const gn_box *b = &s->box;
@@ -1649,8 +1673,8 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   }
   const contact_plan *c = &L->cp;
   L->at_c.n = L->at_c.rows = 0;
-  int rc = gn_snapshot_reserve_contacts(
-      s, h->n < RESERVE_ROWS ? h->n : RESERVE_ROWS, c->has);
+  int rc
+      = gn_snapshot_reserve_contacts(s, reserve_rows(&L->contacts, h), c->has);
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   double v[K_N];

@@ -26,6 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/mem_impl.h"
 #include "io/io_impl.h"
 
 /* 2^53: above it a double does not hold every integer */
@@ -425,10 +426,9 @@ reserve(void **p, size_t *cap, size_t n, size_t elem)
     return GN_OK;
   if (n > SIZE_MAX / elem)
     return GN_ENOMEM;
-  void *q = realloc(*p, n * elem);
-  if (!q)
+  /* contents not kept: every pass writes its arrays before reading them */
+  if (gni_mem_grow(p, 0, n * elem) != GN_OK)
     return GN_ENOMEM;
-  *p = q;
   *cap = n;
   return GN_OK;
 }

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include <granum/gn_state.h>
+#include "core/mem_impl.h"
 #include "core/util_impl.h"
 
 #define GN_PI 3.14159265358979323846
@@ -45,25 +46,29 @@ gn_state_work_free(gn_state_work *w)
   memset(w, 0, sizeof *w);
 }
 
-/* Grow the workspace to n particles and m contacts. */
+/* Grow the workspace to n particles and m contacts (contents not kept:
+ * each pass writes its arrays before reading them; large ones in huge
+ * pages, core/mem_impl.h). */
 static int
 work_reserve(gn_state_work *w, size_t n, size_t m)
 {
   if (n + 1 > w->ncap) {
     size_t cap = n + 1;
-    size_t *c = realloc(w->count, cap * sizeof *c);
-    if (c)
-      w->count = c;
-    size_t *st = realloc(w->start, (cap + 1) * sizeof *st);
-    if (st)
-      w->start = st;
-    size_t *q = realloc(w->queue, cap * sizeof *q);
-    if (q)
-      w->queue = q;
-    unsigned char *g = realloc(w->gone, cap);
-    if (g)
-      w->gone = g;
-    if (!c || !st || !q || !g)
+    if (cap > SIZE_MAX / sizeof(size_t) - 1)
+      return GN_ENOMEM;
+    void *c = w->count, *st = w->start, *q = w->queue, *g = w->gone;
+    int rc = gni_mem_grow(&c, 0, cap * sizeof *w->count);
+    w->count = c;
+    if (rc == GN_OK)
+      rc = gni_mem_grow(&st, 0, (cap + 1) * sizeof *w->start);
+    w->start = st;
+    if (rc == GN_OK)
+      rc = gni_mem_grow(&q, 0, cap * sizeof *w->queue);
+    w->queue = q;
+    if (rc == GN_OK)
+      rc = gni_mem_grow(&g, 0, cap);
+    w->gone = g;
+    if (rc != GN_OK)
       return GN_ENOMEM;
     w->ncap = cap;
   }
@@ -71,8 +76,8 @@ work_reserve(gn_state_work *w, size_t n, size_t m)
     return GN_ENOMEM;
   if (2 * m + 1 > w->mcap) {
     size_t cap = 2 * m + 1;
-    size_t *a = realloc(w->adj, cap * sizeof *a);
-    if (!a)
+    void *a = w->adj;
+    if (gni_mem_grow(&a, 0, cap * sizeof *w->adj) != GN_OK)
       return GN_ENOMEM;
     w->adj = a;
     w->mcap = cap;
