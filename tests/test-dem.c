@@ -1087,11 +1087,39 @@ test_mass_damping(void)
   tap_near(em, eref, 2e-3, 0, "e near exp(-pi eta/omega) with eta = gamma_n/2");
 }
 
-/* The particles' order does not change the physics: a frictional gas run
- * with re-sorting (the default) and without gives the same state, particle
- * by particle (through gn_dem_id), to round-off (the force sums in another
- * order); the sorted run's rows follow the Z curve (its rows are permuted:
- * some row k holds a particle other than k). */
+/* Mean min-image distance between rows k and k + 1 over the box length
+ * (cubic box L). */
+static double
+row_gap(const gn_dem *d, double L)
+{
+  const double *x = gn_dem_x(d);
+  size_t n = gn_dem_n(d);
+  double sum = 0;
+  for (size_t k = 0; k + 1 < n; k++) {
+    double s2 = 0;
+    for (int c = 0; c < 3; c++) {
+      double t = x[3 * k + c] - x[3 * (k + 1) + c];
+      t -= L * nearbyint(t / L);
+      s2 += t * t;
+    }
+    sum += sqrt(s2);
+  }
+  return sum / (double)(n - 1) / L;
+}
+
+/* The particles' order does not change the physics, and the sort does
+ * order them.  A frictional gas (400 particles, shuffled lattice sites)
+ * compressed from nu 0.2 to 0.62 and held, with re-sorting at each list
+ * build (the default) and without: the scene must have contacts, sliding
+ * and spinning particles and list builds (so that a sort that dropped or
+ * misplaced a velocity, spin or carried spring would show); then the same
+ * state particle by particle (through gn_dem_id) to round-off (the force
+ * sums in another order).  Order: the mean distance between consecutive
+ * rows over L is 0.4803 for rows in random order (the mean |x| of x
+ * uniform in the cube [-1/2, 1/2]^3, 0.480295978 by mpmath quadrature):
+ * the unsorted run must stay near it, the sorted one (rows along the Z
+ * curve of cells >= 2 r_max + skin, L/5 here: 0.19 L measured) below
+ * half of it (the random order's mean has a standard error 0.008 L). */
 static void
 test_sort(void)
 {
@@ -1099,43 +1127,72 @@ test_sort(void)
   gn_dem_params_init(&p);
   p.mu = 0.5;
   p.gn = 1000;
-  gn_dem *a, *b;
+  gn_dem *d[2] = { NULL, NULL };
   gn_errctx e;
-  gn_dem_gas g = { 400, 1.0, 1.5, NULL, 0.2, 1.0, 3 };
-  if (!tap_ok(gn_dem_create_gas(&a, &p, &g, &e) == GN_OK, "sorted gas"))
-    return;
-  p.sort = 0;
-  if (!tap_ok(gn_dem_create_gas(&b, &p, &g, &e) == GN_OK, "unsorted gas")) {
-    gn_dem_free(&a);
-    return;
+  gn_errctx_clear(&e);
+  gn_dem_gas g = { 400, 1.0, 1.5, NULL, 0.2, 0.2, 3 };
+  gn_dem_obs o[2];
+  double maxw[2] = { 0, 0 };
+  for (int k = 0; k < 2; k++) {
+    p.sort = k == 0;
+    if (!tap_ok(gn_dem_create_gas(&d[k], &p, &g, &e) == GN_OK, "%s gas",
+                k ? "unsorted" : "sorted"))
+      goto out;
+    gn_dem_observe(d[k], &o[k]);
+    gn_dem_stage st = { GN_DEM_SHAPE_RATE, { 0, 0, 0 }, 12.0 };
+    for (int a = 0; a < 3; a++)
+      st.L1[a] = o[k].L[a] * cbrt(0.2 / 0.62);
+    if (!tap_ok(gn_dem_run(d[k], &st, 0, NULL, NULL, &e) == GN_OK
+                    && gn_dem_step(d[k], 200, &e) == GN_OK,
+                "compressed and held, %s%s%s", k ? "unsorted" : "sorted",
+                e.msg[0] ? ": " : "", e.msg))
+      goto out;
+    gn_dem_observe(d[k], &o[k]);
+    const double *w = gn_dem_omega(d[k]);
+    for (size_t i = 0; i < 3 * gn_dem_n(d[k]); i++)
+      maxw[k] = tu_maxerr(maxw[k], fabs(w[i]));
   }
-  gn_dem_step(a, 300, &e);
-  gn_dem_step(b, 300, &e);
-  const size_t *id = gn_dem_id(a), *idb = gn_dem_id(b);
-  const double *xa = gn_dem_x(a), *xb = gn_dem_x(b), *oa = gn_dem_omega(a),
-               *ob = gn_dem_omega(b);
-  double L, dx = 0, dw = 0;
-  gn_dem_obs o;
-  gn_dem_observe(a, &o);
-  L = o.L[0];
-  size_t moved = 0, badid = 0;
-  for (size_t k = 0; k < gn_dem_n(a); k++) {
+  tap_ok(o[0].contacts > 500 && o[0].sliding > 0 && o[0].rebuilds > 2
+             && maxw[0] > 1e-3 && isfinite(maxw[0]),
+         "the scene has contacts (%g), sliding (%g), spin (%.3g) and builds "
+         "(%g)",
+         o[0].contacts, o[0].sliding, maxw[0], o[0].rebuilds);
+  double L = o[0].L[0];
+  const size_t *id = gn_dem_id(d[0]), *idb = gn_dem_id(d[1]);
+  const double *xa = gn_dem_x(d[0]), *xb = gn_dem_x(d[1]), *va = gn_dem_v(d[0]),
+               *vb = gn_dem_v(d[1]), *oa = gn_dem_omega(d[0]),
+               *ob = gn_dem_omega(d[1]);
+  double dx = 0, dv = 0, dw = 0;
+  size_t moved = 0, badid = 0, n = gn_dem_n(d[0]);
+  for (size_t k = 0; k < n; k++) {
     size_t q = id[k];
     moved += q != k;
     badid += idb[k] != k;
     for (int c = 0; c < 3; c++) {
       double t = xa[3 * k + c] - xb[3 * q + c];
       t -= L * nearbyint(t / L);
-      dx = fmax(dx, fabs(t));
-      dw = fmax(dw, fabs(oa[3 * k + c] - ob[3 * q + c]));
+      dx = tu_maxerr(dx, fabs(t));
+      dv = tu_maxerr(dv, fabs(va[3 * k + c] - vb[3 * q + c]));
+      dw = tu_maxerr(dw, fabs(oa[3 * k + c] - ob[3 * q + c]));
     }
   }
-  tap_ok(moved > 0 && badid == 0, "rows re-sorted (%zu moved), unsorted kept",
-         moved);
-  tap_ok(dx < 1e-10 && dw < 1e-8 && isfinite(dx) && isfinite(dw),
-         "same state sorted and unsorted (dx %.2g, domega %.2g)", dx, dw);
-  gn_dem_free(&a);
-  gn_dem_free(&b);
+  tap_ok(moved > n / 2 && badid == 0,
+         "rows re-sorted (%zu of %zu moved), unsorted kept", moved, n);
+  tap_ok(dx < 1e-10 && dv < 1e-8 && dw < 1e-8,
+         "same state sorted and unsorted (dx %.2g, dv %.2g, domega %.2g)", dx,
+         dv, dw);
+  tap_ok(o[1].contacts == o[0].contacts && o[1].rebuilds == o[0].rebuilds,
+         "the same contacts (%g) and builds (%g) sorted and unsorted",
+         o[1].contacts, o[1].rebuilds);
+  double gs = row_gap(d[0], L), gu = row_gap(d[1], L);
+  tap_ok(fabs(gu - 0.480295978) < 0.048,
+         "unsorted: consecutive rows %.4f L apart (random order 0.4803 L)", gu);
+  tap_ok(gs < 0.25 && gs > 0,
+         "sorted: consecutive rows %.4f L apart (< 0.25 L, half of random)",
+         gs);
+out:
+  for (int k = 0; k < 2; k++)
+    gn_dem_free(&d[k]);
 }
 
 /* Threads (gn_dem_set_threads): the bounds refused; a frictional gas

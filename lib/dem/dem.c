@@ -77,9 +77,9 @@ struct gn_dem {
   long failed_step; /* > 0: a step failed (the state is left as it was,
                      * its stored pair forces of an earlier step): not
                      * written (gn_dem_snapshot, checkpoints) */
-  double *pmeff;    /* m_i m_j/(m_i + m_j) of each pair (GN_DEM_DAMP_MASS;
-                     * valid while pm_ok): no division in the force loop */
-  int pm_ok;
+  double *pmeff;    /* m_i m_j/(m_i + m_j) of each pair (GN_DEM_DAMP_MASS),
+                     * filled with the list (list_meff): no division in
+                     * the force loop */
   int save_pairs;   /* 1: the force loop stores pfn, pft (the steps a
                      * callback or the caller may observe; not the others) */
   double *xi, *pft; /* tangential spring and force, 3 per pair (friction) */
@@ -718,6 +718,22 @@ out:
   return rc;
 }
 
+/* The pairs' reduced masses m_i m_j/(m_i + m_j) (GN_DEM_DAMP_MASS's
+ * dashpots), once a list: at each build and when a checkpoint's list is
+ * read. */
+static void
+list_meff(gn_dem *d)
+{
+  if (d->p.damping != GN_DEM_DAMP_MASS)
+    return;
+  const double *m = d->m;
+  for (size_t i = 0; i < d->n; i++)
+    for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
+      size_t j = NB_J(d->nb_j[k]);
+      d->pmeff[k] = m[i] * m[j] / (m[i] + m[j]);
+    }
+}
+
 static int
 build_list(gn_dem *d, gn_errctx *e)
 {
@@ -869,9 +885,9 @@ build_list(gn_dem *d, gn_errctx *e)
   }
   for (size_t k = 0; k < 3 * n; k++)
     d->du[k] = 0;
+  list_meff(d);
   memcpy(d->Lbuild, d->L, sizeof d->L);
   d->rebuilds++;
-  d->pm_ok = 0;
   return GN_OK;
 }
 
@@ -1128,15 +1144,6 @@ forces(gn_dem *d, int setup)
   size_t n = d->n, n3 = 3 * n;
   int nt = d->nthreads, fr = d->friction;
   struct force_acc a;
-  if (p->damping == GN_DEM_DAMP_MASS && !d->pm_ok) {
-    /* the pairs' reduced masses, once a list */
-    for (size_t i = 0; i < n; i++)
-      for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
-        size_t j = NB_J(d->nb_j[k]);
-        d->pmeff[k] = d->m[i] * d->m[j] / (d->m[i] + d->m[j]);
-      }
-    d->pm_ok = 1;
-  }
   if (nt <= 1) {
     forces_rows(d, dt, 0, n, d->f, d->tq, &a);
   } else {
@@ -2460,7 +2467,6 @@ gn_dem_checkpoint_read(gn_dem **dp, const char *path, gn_errctx *e)
     d->ncontact = ncontact;
     d->nslide = nslide;
     d->max_delta = maxdel;
-    d->pm_ok = 0; /* the list is read below */
     size_t np
         = (size_t)ck_named_count(&c, "pairs", (unsigned long long)(fsize / 8));
     if (c.rc == GN_OK && reserve_pairs(d, np) != GN_OK)
@@ -2488,6 +2494,8 @@ gn_dem_checkpoint_read(gn_dem **dp, const char *path, gn_errctx *e)
     d->npairs = k;
     if (c.rc == GN_OK && (!ck_word(&c) || strcmp(c.tok, "end") != 0))
       ck_fail(&c, "'end' expected");
+    if (c.rc == GN_OK)
+      list_meff(d); /* the list read */
   }
   free(buf);
   free(ids);
