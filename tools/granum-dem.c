@@ -24,35 +24,6 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-typedef enum {
-  PROTO_GAS = 0,
-  PROTO_ISO,
-  PROTO_UNIAXIAL,
-  PROTO_D2,
-  PROTO_D3,
-  PROTO_CYCLIC,
-  PROTO_TRIAXIAL,
-  PROTO_PRESSURE
-} protocol;
-static const char *const proto_name[] = { "gas",      "iso",     "uniaxial",
-                                          "d2",       "d3",      "cyclic",
-                                          "triaxial", "pressure" };
-#define NPROTO (sizeof proto_name / sizeof proto_name[0])
-/* stage numbers of the log's `stage` column */
-enum {
-  STAGE_GAS = 0,
-  STAGE_COMPRESS,
-  STAGE_RELAX,
-  STAGE_UNIAXIAL,
-  STAGE_DEVIATORIC,
-  STAGE_CYCLIC,
-  STAGE_TRIAXIAL,
-  STAGE_PRESSURE
-};
-static const char *const stage_name[]
-    = { "gas",        "compress", "relax",    "uniaxial",
-        "deviatoric", "cyclic",   "triaxial", "pressure" };
-
 typedef struct {
   cli_output out; /* the log table: out.output is --log */
   const char *dump;
@@ -63,21 +34,8 @@ typedef struct {
   double restitution; /* NaN: --gn given or default */
   int gn_given;
   unsigned long seed;
-  protocol proto;
-  double nu;               /* target of the isotropic compression */
-  double rate;             /* largest strain rate of compression and uniaxial */
-  gn_dem_shape shape;      /* of the isotropic compression */
-  double gas_tc, relax_tc; /* gas and relaxation times, in units of t_c */
-  double strain;           /* uniaxial: largest engineering strain */
-  double period;           /* uniaxial: period T (NaN: from the rate) */
-  int load_only;           /* uniaxial: half a period */
-  long cycles;             /* d2, d3: load-unload cycles; cyclic: cycles */
-  gn_dem_wave wave;        /* strain wave of the controlled stages */
-  double pressure;         /* target (pressure, triaxial); NaN: none */
-  double servo_tc;         /* pressure: servo stage, in units of t_c */
-  double wall_mass, wall_damping; /* the servo's m_w, gamma_w */
+  gn_dem_protocol_opts pr; /* the protocol (gn_dem_protocol_build) */
   long every;
-  long steps;             /* gas stage: exactly this many steps (-1: gas_tc) */
   const char *input;      /* start from the last snapshot of this dump */
   const char *restart;    /* start from this checkpoint */
   int threads;            /* --threads */
@@ -131,14 +89,15 @@ usage(FILE *fp)
       "[0.01]\n"
       "      --lammps           LAMMPS conventions (half-step velocity in the\n"
       "                         dashpots, lever arm = radius, spring only\n"
-      "                         projected when the contact turns)\n"
-      "      --damping D        viscosity (--gn, --gt in M/T) or mass (rates\n"
-      "                         in 1/T times each pair's m*, as LAMMPS's\n"
-      "                         gamma_n, gamma_t) [viscosity]\n"
-      "      --max-overlap X    stop when an overlap exceeds X r_min; 0: "
-      "never\n"
-      "                         [0.5]\n",
+      "                         projected when the contact turns)\n",
       fp);
+  CLI_HELP_ENUM(fp, "      --damping D", "", gn_dem_damping_name,
+                ": --gn, --gt viscosities in M/T, or rates in 1/T times "
+                "each pair's m* (as LAMMPS's gamma_n, gamma_t) [viscosity]");
+  fputs("      --max-overlap X    stop when an overlap exceeds X r_min; 0: "
+        "never\n"
+        "                         [0.5]\n",
+        fp);
   fputs(
       "Time step:\n"
       "      --dt-factor F      dt = F t_c of the smallest pair [0.02]\n"
@@ -152,23 +111,25 @@ usage(FILE *fp)
       "      --threads N        OpenMP threads for the forces, the neighbour\n"
       "                         search and the integration; a run repeats\n"
       "                         itself bit for bit for the same N [1]\n"
-      "Protocol:\n"
-      "      --protocol P       gas, iso (gas, compression, relaxation),\n"
-      "                         uniaxial (iso, then uniaxial), d2 or d3 (iso,\n"
-      "                         then volume-conserving deviatoric loading\n"
-      "                         and unloading), cyclic (iso, then cyclic pure\n"
-      "                         shear D2), triaxial (iso, then z compressed\n"
-      "                         with x, y held at --pressure), pressure (iso,\n"
-      "                         then the pressure servo to --pressure) "
-      "[iso]\n"
-      "      --nu X             target volume fraction of the compression "
-      "[0.7]\n"
-      "      --rate R           largest strain rate of the compression and "
-      "of\n"
-      "                         the uniaxial test [1e-3]\n"
-      "      --shape S          compression path: cos (Eq. 1) or rate "
-      "(constant\n"
-      "                         true strain rate) [cos]\n"
+      "Protocol:\n",
+      fp);
+  CLI_HELP_ENUM(fp, "      --protocol P", "", gn_dem_protocol_name,
+                " [iso]: the gas; iso: gas, compression, relaxation; "
+                "uniaxial: iso, then uniaxial; d2, d3: iso, then "
+                "volume-conserving deviatoric loading and unloading; cyclic: "
+                "iso, then cyclic pure shear D2; triaxial: iso, then z "
+                "compressed with x, y held at --pressure; pressure: iso, "
+                "then the pressure servo to --pressure");
+  fputs("      --nu X             target volume fraction of the compression "
+        "[0.7]\n"
+        "      --rate R           largest strain rate of the compression and "
+        "of\n"
+        "                         the uniaxial test [1e-3]\n",
+        fp);
+  CLI_HELP_ENUM(fp, "      --shape S",
+                "compression path: ", gn_dem_compression_name,
+                " (Eq. 1, or constant true strain rate) [cos]");
+  fputs(
       "      --gas-time T       gas stage, in units of t_c [50]\n"
       "      --steps N          gas stage: exactly N steps (overrides\n"
       "                         --gas-time)\n"
@@ -412,12 +373,8 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       o->p.lammps = 1;
       break;
     case OPT_DAMPING:
-      if (strcmp(optarg, "viscosity") == 0)
-        o->p.damping = GN_DEM_DAMP_VISCOSITY;
-      else if (strcmp(optarg, "mass") == 0)
-        o->p.damping = GN_DEM_DAMP_MASS;
-      else
-        cli_usage(c, "--damping: '%s' is not viscosity or mass", optarg);
+      if (gn_dem_damping_parse(optarg, &o->p.damping) != GN_OK)
+        CLI_USAGE_ENUM(c, "--damping", optarg, "", gn_dem_damping_name);
       break;
     case OPT_MAXOV:
       num(c, "max-overlap", optarg, &o->p.max_overlap, 0, 0, 2);
@@ -452,75 +409,62 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     case OPT_DT:
       num(c, "dt", optarg, &o->p.dt, 0, 1, 1e300);
       break;
-    case OPT_PROTO: {
-      size_t k = 0;
-      while (k < NPROTO && strcmp(optarg, proto_name[k]) != 0)
-        k++;
-      if (k < NPROTO)
-        o->proto = (protocol)k;
-      else
-        cli_usage(c,
-                  "--protocol: '%s' is not gas, iso, uniaxial, d2, d3, "
-                  "cyclic, triaxial or pressure",
-                  optarg);
+    case OPT_PROTO:
+      if (gn_dem_protocol_parse(optarg, &o->pr.protocol) != GN_OK)
+        CLI_USAGE_ENUM(c, "--protocol", optarg, "", gn_dem_protocol_name);
       break;
-    }
     case OPT_CYCLES:
       if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
         cli_usage(c, "--cycles: '%s' is not a whole number >= 1", optarg);
       else
-        o->cycles = l;
+        o->pr.cycles = l;
       break;
     case OPT_WAVE:
-      if (gn_dem_wave_parse(optarg, &o->wave) != GN_OK)
+      if (gn_dem_wave_parse(optarg, &o->pr.wave) != GN_OK)
         CLI_USAGE_ENUM(c, "--wave", optarg, "", gn_dem_wave_name);
       break;
     case OPT_PRESSURE:
-      num(c, "pressure", optarg, &o->pressure, 0, 1, 1e300);
+      num(c, "pressure", optarg, &o->pr.pressure, 0, 1, 1e300);
       break;
     case OPT_SERVO_TIME:
-      num(c, "servo-time", optarg, &o->servo_tc, 0, 1, 1e12);
+      num(c, "servo-time", optarg, &o->pr.servo_time, 0, 1, 1e12);
       break;
     case OPT_WALL_MASS:
-      num(c, "wall-mass", optarg, &o->wall_mass, 0, 1, 1e300);
+      num(c, "wall-mass", optarg, &o->pr.wall_mass, 0, 1, 1e300);
       break;
     case OPT_WALL_DAMPING:
-      num(c, "wall-damping", optarg, &o->wall_damping, 0, 0, 1e300);
+      num(c, "wall-damping", optarg, &o->pr.wall_damping, 0, 0, 1e300);
       break;
     case OPT_NU:
-      num(c, "nu", optarg, &o->nu, 0, 1, 0.99);
+      num(c, "nu", optarg, &o->pr.nu, 0, 1, 0.99);
       break;
     case OPT_RATE:
-      num(c, "rate", optarg, &o->rate, 0, 1, 1e300);
+      num(c, "rate", optarg, &o->pr.rate, 0, 1, 1e300);
       break;
     case OPT_SHAPE:
-      if (strcmp(optarg, "cos") == 0)
-        o->shape = GN_DEM_SHAPE_COSINE;
-      else if (strcmp(optarg, "rate") == 0)
-        o->shape = GN_DEM_SHAPE_RATE;
-      else
-        cli_usage(c, "--shape: '%s' is not cos or rate", optarg);
+      if (gn_dem_compression_parse(optarg, &o->pr.compression) != GN_OK)
+        CLI_USAGE_ENUM(c, "--shape", optarg, "", gn_dem_compression_name);
       break;
     case OPT_GAS_TIME:
-      num(c, "gas-time", optarg, &o->gas_tc, 0, 0, 1e12);
+      num(c, "gas-time", optarg, &o->pr.gas_time, 0, 0, 1e12);
       break;
     case OPT_STEPS:
       if (cli_parse_long(optarg, &l) || l < 0)
         cli_usage(c, "--steps: '%s' is not a whole number >= 0", optarg);
       else
-        o->steps = l;
+        o->pr.gas_steps = l;
       break;
     case OPT_RELAX_TIME:
-      num(c, "relax-time", optarg, &o->relax_tc, 0, 0, 1e12);
+      num(c, "relax-time", optarg, &o->pr.relax_time, 0, 0, 1e12);
       break;
     case OPT_STRAIN:
-      num(c, "strain", optarg, &o->strain, 0, 1, 0.9);
+      num(c, "strain", optarg, &o->pr.strain, 0, 1, 0.9);
       break;
     case OPT_PERIOD:
-      num(c, "period", optarg, &o->period, 0, 1, 1e300);
+      num(c, "period", optarg, &o->pr.period, 0, 1, 1e300);
       break;
     case OPT_LOAD_ONLY:
-      o->load_only = 1;
+      o->pr.load_only = 1;
       break;
     case 'o':
       o->dump = optarg;
@@ -562,11 +506,12 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       cli_usage(c, "--restitution is for the linear model (the Hertz "
                    "restitution depends on the impact speed): give --gn");
   }
-  if (o->proto != PROTO_GAS && !o->input && !o->restart && !(o->nu > o->nu0))
-    cli_usage(c, "--nu %g must exceed --nu0 %g", o->nu, o->nu0);
-  if (o->proto == PROTO_PRESSURE && isnan(o->pressure))
+  if (o->pr.protocol != GN_DEM_PROTOCOL_GAS && !o->input && !o->restart
+      && !(o->pr.nu > o->nu0))
+    cli_usage(c, "--nu %g must exceed --nu0 %g", o->pr.nu, o->nu0);
+  if (o->pr.protocol == GN_DEM_PROTOCOL_PRESSURE && isnan(o->pr.pressure))
     cli_usage(c, "--protocol pressure needs --pressure P");
-  if (o->load_only && o->cycles > 1)
+  if (o->pr.load_only && o->pr.cycles > 1)
     cli_usage(c, "--load-only and --cycles exclude each other");
   if (!kt_given)
     o->p.kt = -1; /* 0.2 kn */
@@ -592,7 +537,7 @@ typedef struct {
   gn_table_writer *log;
   gn_io_writer *dump;
   gn_snapshot snap;
-  int stage;
+  gn_dem_phase stage;
   double Lz0;                /* Lz at the start of the uniaxial stage */
   const gn_dem_control *ctl; /* the controlled stage under way, or NULL */
   double t0;                 /* its start time */
@@ -617,7 +562,7 @@ on_output(gn_dem *d, void *user)
   if (ob.step == r->last_step)
     return 0;
   r->last_step = ob.step;
-  double ezz = r->stage >= STAGE_UNIAXIAL ? 1.0 - ob.L[2] / r->Lz0 : 0.0;
+  double ezz = r->stage >= GN_DEM_PHASE_UNIAXIAL ? 1.0 - ob.L[2] / r->Lz0 : 0.0;
   double eps = 0, rate;
   if (r->ctl)
     gn_dem_control_strain(r->ctl, ob.time - r->t0, &eps, &rate);
@@ -689,7 +634,7 @@ on_output(gn_dem *d, void *user)
                        "granum dem: %.0f%% done%s, stage %d/%d %s, step %ld, "
                        "nu %.4f, C %.3f, p %.4g",
                        100 * f, eta, r->k_stage, r->n_stage,
-                       stage_name[r->stage], ob.step, ob.nu, ob.C, ob.p);
+                       gn_dem_phase_name(r->stage), ob.step, ob.nu, ob.C, ob.p);
       fprintf(stderr, "\r%s%*s", line, r->width > n ? r->width - n : 0, "");
       r->width = n;
       r->last_report = t;
@@ -760,21 +705,8 @@ main_dem(int argc, char **argv)
   o.restitution = NAN;
   o.seed = 1;
   o.threads = 1;
-  o.proto = PROTO_ISO;
-  o.nu = 0.7;
-  o.rate = 1e-3;
-  o.shape = GN_DEM_SHAPE_COSINE;
-  o.gas_tc = 50;
-  o.relax_tc = 500;
-  o.strain = 0.05;
-  o.period = NAN;
-  o.cycles = 1;
-  o.wave = GN_DEM_WAVE_COSINE;
-  o.pressure = NAN;
-  o.servo_tc = 2000;
-  o.wall_damping = -1; /* critical, estimated (gn_dem.h) */
+  gn_dem_protocol_opts_init(&o.pr);
   o.every = 1000;
-  o.steps = -1;
   int rc = parse(&c, &o, argc, argv);
   if (rc >= 0)
     return rc;
@@ -926,10 +858,15 @@ main_dem(int argc, char **argv)
                      "gas: w %.17g, <r> %.17g, nu0 %.17g, vrms %.17g, "
                      "seed %lu",
                      o.w, o.rmean, o.nu0, o.vrms, o.seed);
-  gn_table_comment(r.log, "stages: 0 gas, 1 compress, 2 relax, 3 uniaxial, "
-                          "4 deviatoric, 5 cyclic, 6 triaxial, 7 pressure; "
-                          "stress "
-                          "compression positive");
+  {
+    /* "stages: 0 gas, 1 compress, ..." from the library's names */
+    char l[256];
+    size_t m = 0;
+    for (int k = 0; gn_dem_phase_name((gn_dem_phase)k) && m < sizeof l; k++)
+      m += (size_t)snprintf(l + m, sizeof l - m, "%s%d %s", k ? ", " : "", k,
+                            gn_dem_phase_name((gn_dem_phase)k));
+    gn_table_comment(r.log, "stages: %s; stress compression positive", l);
+  }
   gn_table_comment(r.log, "units: those of the options (kumar-2014 Table 1: "
                           "mm, microseconds, micrograms)");
   gn_table_columns(r.log, NLOG, log_names);
@@ -940,95 +877,24 @@ main_dem(int argc, char **argv)
     return CLI_EXIT_INPUT;
   }
 
-  /* the stages: gn_dem_stage paths (gas, compression, relaxation,
-   * uniaxial) or controlled stages (gn_dem_control) */
-  struct {
-    int id, controlled;
-    gn_dem_stage st;
-    gn_dem_control c;
-  } st[4];
+  /* the stages (gn_dem_protocol_build: lib/dem/protocol.c) */
+  gn_dem_protocol_stage st[GN_DEM_PROTOCOL_MAX_STAGES];
   int nst = 0;
-  memset(st, 0, sizeof st);
-  st[nst].id = STAGE_GAS;
-  st[nst++].st = (gn_dem_stage){ GN_DEM_SHAPE_HOLD,
-                                 { 0, 0, 0 },
-                                 o.steps >= 0 ? ((double)o.steps - 0.5) * ob.dt
-                                              : o.gas_tc * tc };
-  double L1[3] = { ob.L[0], ob.L[1], ob.L[2] };
-  if (o.proto != PROTO_GAS) {
-    double s = cbrt(ob.nu / o.nu);
-    for (int a = 0; a < 3; a++)
-      L1[a] = ob.L[a] * s;
-    /* largest strain rate R: constant rate ln(L0/L1)/D; Eq. 1 pi/(2D)
-     * (L0 - L1)/L0 (imole-2014 §II B 1) */
-    double D = o.shape == GN_DEM_SHAPE_RATE
-                   ? fabs(log(s)) / o.rate
-                   : M_PI * fabs(1.0 - s) / (2.0 * o.rate);
-    st[nst].id = STAGE_COMPRESS;
-    st[nst++].st = (gn_dem_stage){ o.shape, { L1[0], L1[1], L1[2] }, D };
-    st[nst].id = STAGE_RELAX;
-    st[nst++].st
-        = (gn_dem_stage){ GN_DEM_SHAPE_HOLD, { 0, 0, 0 }, o.relax_tc * tc };
-  }
-  if (o.proto == PROTO_PRESSURE) {
-    /* the servo takes the relaxed packing to --pressure, the box's shape
-     * kept (imole-2014 §II B 2) */
-    gn_dem_control *cc = &st[nst].c;
-    gn_dem_control_init(cc);
-    cc->cycle = GN_DEM_CYCLE_LOAD;
-    cc->period = o.servo_tc * tc;
-    for (int a = 0; a < 3; a++)
-      cc->axis[a] = GN_DEM_AXIS_PRESSURE;
-    cc->pressure = o.pressure;
-    cc->wall_mass = o.wall_mass;
-    cc->wall_damping = o.wall_damping;
-    st[nst].controlled = 1;
-    st[nst++].id = STAGE_PRESSURE;
-  } else if (o.proto == PROTO_UNIAXIAL) {
-    double T = isnan(o.period) ? M_PI * o.strain / o.rate : o.period;
-    double Lz1 = L1[2] * (1.0 - o.strain);
-    st[nst].id = STAGE_UNIAXIAL;
-    st[nst++].st = (gn_dem_stage){ o.load_only ? GN_DEM_SHAPE_COSINE
-                                               : GN_DEM_SHAPE_CYCLE,
-                                   { L1[0], L1[1], Lz1 },
-                                   o.load_only ? 0.5 * T : T };
-  } else if (o.proto == PROTO_D2 || o.proto == PROTO_D3
-             || o.proto == PROTO_CYCLIC || o.proto == PROTO_TRIAXIAL) {
-    gn_dem_control *cc = &st[nst].c;
-    gn_dem_control_init(cc);
-    gn_dem_mode_direction(o.proto == PROTO_D3         ? "d3"
-                          : o.proto == PROTO_TRIAXIAL ? "uniaxial"
-                                                      : "d2",
-                          cc->D);
-    cc->amplitude = o.strain;
-    cc->wave = o.wave;
-    cc->cycle = o.proto == PROTO_CYCLIC ? GN_DEM_CYCLE_SYMMETRIC
-                : o.load_only           ? GN_DEM_CYCLE_LOAD
-                                        : GN_DEM_CYCLE_LOAD_UNLOAD;
-    cc->cycles = o.load_only ? 1 : o.cycles;
-    cc->period = 1;
-    /* the period that makes the largest strain rate --rate */
-    cc->period
-        = isnan(o.period) ? gn_dem_control_max_rate(cc) / o.rate : o.period;
-    if (o.proto == PROTO_TRIAXIAL) {
-      cc->axis[0] = cc->axis[1] = GN_DEM_AXIS_STRESS;
-      cc->target[0] = cc->target[1] = o.pressure; /* NaN: set at the start */
-      cc->wall_mass = o.wall_mass;
-      cc->wall_damping = o.wall_damping;
-    }
-    st[nst].controlled = 1;
-    st[nst++].id = o.proto == PROTO_CYCLIC     ? STAGE_CYCLIC
-                   : o.proto == PROTO_TRIAXIAL ? STAGE_TRIAXIAL
-                                               : STAGE_DEVIATORIC;
+  if ((rc = gn_dem_protocol_build(&o.pr, ob.L, ob.nu, tc, ob.dt, st, &nst, &e))
+      != GN_OK) {
+    cli_usage(&c, "%s", e.msg);
+    gn_io_writer_close(&r.dump, 0, NULL);
+    gn_table_writer_close(&r.log, 0, NULL);
+    gn_dem_free(&d);
+    return cli_usage_exit(&c);
   }
   int status = CLI_EXIT_OK;
-  r.stage = STAGE_GAS;
+  r.stage = GN_DEM_PHASE_GAS;
   r.n_stage = nst;
   r.k_stage = 1;
   r.time0 = r.t_all = ob.time;
   for (int k = 0; k < nst; k++)
-    r.t_all += st[k].controlled ? gn_dem_control_duration(&st[k].c)
-                                : st[k].st.duration;
+    r.t_all += gn_dem_protocol_stage_duration(&st[k]);
   {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -1036,30 +902,21 @@ main_dem(int argc, char **argv)
   }
   on_output(d, &r); /* the initial state */
   for (int k = 0; k < nst && status == CLI_EXIT_OK && !r.failed; k++) {
-    r.stage = st[k].id;
+    r.stage = st[k].phase;
     r.k_stage = k + 1;
     gn_dem_observe(d, &ob);
     r.Lz0 = ob.L[2];
     r.t0 = ob.time;
-    r.ctl = NULL;
-    if (st[k].controlled) {
-      gn_dem_control *cc = &st[k].c;
-      if (isnan(cc->target[0]))
-        cc->target[0] = cc->target[1] = ob.p; /* triaxial: hold the pressure */
-      if (o.proto == PROTO_TRIAXIAL && r.stage == STAGE_TRIAXIAL)
-        gn_table_comment(r.log, "triaxial: sigma_xx = sigma_yy = %.17g held",
-                         cc->target[0]);
-      r.ctl = cc;
-      rc = gn_dem_run_control(d, cc, o.every, on_output, &r, &e);
-    } else {
-      if (st[k].st.duration <= 0)
-        continue;
-      rc = gn_dem_run(d, &st[k].st, o.every, on_output, &r, &e);
-    }
+    r.ctl = st[k].controlled ? &st[k].control : NULL;
+    gn_dem_protocol_begin(d, &st[k]); /* triaxial: the pressure now held */
+    if (r.stage == GN_DEM_PHASE_TRIAXIAL)
+      gn_table_comment(r.log, "triaxial: sigma_xx = sigma_yy = %.17g held",
+                       st[k].control.target[0]);
+    rc = gn_dem_protocol_run_stage(d, &st[k], o.every, on_output, &r, &e);
     if (rc != GN_OK && !r.failed) {
       if (r.progress && r.last_report > 0)
         fputc('\n', stderr);
-      cli_error(&c, "%s stage: %s", stage_name[r.stage], e.msg);
+      cli_error(&c, "%s stage: %s", gn_dem_phase_name(r.stage), e.msg);
       status = cli_exit_status(rc);
     }
   }

@@ -117,6 +117,9 @@ const char *gn_dem_model_name(gn_dem_model m);
  *                          dashpot of a pair is m* gamma (F = m* gamma v),
  *                          as LAMMPS's gamma_n, gamma_t. */
 typedef enum { GN_DEM_DAMP_VISCOSITY = 0, GN_DEM_DAMP_MASS = 1 } gn_dem_damping;
+/* "viscosity", "mass" <-> enum (case-insensitive); GN_EINVAL, NULL. */
+int gn_dem_damping_parse(const char *name, gn_dem_damping *m);
+const char *gn_dem_damping_name(gn_dem_damping m);
 
 typedef struct {
   gn_dem_model model; /* [GN_DEM_MODEL_LINEAR] */
@@ -353,6 +356,124 @@ double gn_dem_control_max_rate(const gn_dem_control *c);
  * gn_dem_run (box too small, blow-up). */
 int gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
                        gn_dem_callback cb, void *user, gn_errctx *e);
+
+/* Protocols (kumar-2014 §3, imole-2014 §II): the sequence of stages of a
+ * named protocol, built from named parameters and the state it starts
+ * from (box lengths L, volume fraction nu, contact time t_c, time step
+ * dt):
+ *   gas       GAS: gas_steps steps exactly (duration (N - 1/2) dt, so that
+ *             ceil(duration/dt) = N) or, when gas_steps < 0, gas_time t_c;
+ *   iso       GAS, COMPRESS, RELAX: every length scaled by
+ *             s = (nu_now/nu)^(1/3) to the target nu, over
+ *               D = pi |1 - s| / (2 rate)   (COSINE: imole-2014 Eq. 1,
+ *                     largest rate of |dL/dt|/L0 = pi (L0 - L1)/(2 D L0))
+ *               D = |ln s| / rate           (RATE: constant true rate),
+ *             then relax_time t_c at rest (HOLD);
+ *   uniaxial  iso, then UNIAXIAL: L_z to L_z (1 - strain) and back by
+ *             Eq. 1 over one period T = pi strain / rate (its largest
+ *             rate of |dL_z/dt|/L_z0 is rate) unless period is given;
+ *             load_only: half a period (COSINE shape);
+ *   d2, d3    iso, then DEVIATORIC: a controlled stage along
+ *             gn_dem_mode_direction "d2" or "d3" (kumar-2014 §3.4, volume
+ *             conserving), amplitude strain, LOAD_UNLOAD cycles (LOAD when
+ *             load_only), the period that makes the largest |deps/dt|
+ *             (gn_dem_control_max_rate) equal to rate unless given;
+ *   cyclic    iso, then CYCLIC: the same along d2, SYMMETRIC (pure shear
+ *             0, A, 0, -A, 0 per cycle);
+ *   triaxial  iso, then TRIAXIAL: z strain-controlled along "uniaxial", x
+ *             and y STRESS axes held at `pressure` (NaN: the pressure at
+ *             the stage's start, gn_dem_protocol_begin), the servo's
+ *             wall_mass, wall_damping;
+ *   pressure  iso, then PRESSURE: all three axes PRESSURE-controlled to
+ *             `pressure` (required) for servo_time t_c (one LOAD period).
+ * Times gas_time, relax_time, servo_time are in units of t_c. */
+typedef enum {
+  GN_DEM_PROTOCOL_GAS = 0,
+  GN_DEM_PROTOCOL_ISO,
+  GN_DEM_PROTOCOL_UNIAXIAL,
+  GN_DEM_PROTOCOL_D2,
+  GN_DEM_PROTOCOL_D3,
+  GN_DEM_PROTOCOL_CYCLIC,
+  GN_DEM_PROTOCOL_TRIAXIAL,
+  GN_DEM_PROTOCOL_PRESSURE
+} gn_dem_protocol;
+/* The stages' kinds, in this order the numbers of granum dem's `stage`
+ * column. */
+typedef enum {
+  GN_DEM_PHASE_GAS = 0,
+  GN_DEM_PHASE_COMPRESS,
+  GN_DEM_PHASE_RELAX,
+  GN_DEM_PHASE_UNIAXIAL,
+  GN_DEM_PHASE_DEVIATORIC,
+  GN_DEM_PHASE_CYCLIC,
+  GN_DEM_PHASE_TRIAXIAL,
+  GN_DEM_PHASE_PRESSURE
+} gn_dem_phase;
+/* The path of the isotropic compression: Eq. 1 or constant true rate. */
+typedef enum {
+  GN_DEM_COMPRESSION_COSINE = 0,
+  GN_DEM_COMPRESSION_RATE = 1
+} gn_dem_compression;
+/* "gas", "iso", "uniaxial", "d2", "d3", "cyclic", "triaxial",
+ * "pressure"; "gas", "compress", "relax", "uniaxial", "deviatoric",
+ * "cyclic", "triaxial", "pressure"; "cos", "rate" <-> enum
+ * (case-insensitive); GN_EINVAL, NULL. */
+int gn_dem_protocol_parse(const char *name, gn_dem_protocol *v);
+const char *gn_dem_protocol_name(gn_dem_protocol v);
+int gn_dem_phase_parse(const char *name, gn_dem_phase *v);
+const char *gn_dem_phase_name(gn_dem_phase v);
+int gn_dem_compression_parse(const char *name, gn_dem_compression *v);
+const char *gn_dem_compression_name(gn_dem_compression v);
+
+typedef struct {
+  gn_dem_protocol protocol;       /* [GN_DEM_PROTOCOL_ISO] */
+  double nu;                      /* target of the compression, (0, 1) [0.7] */
+  double rate;                    /* largest strain rate, 1/T [1e-3] */
+  gn_dem_compression compression; /* [GN_DEM_COMPRESSION_COSINE] */
+  double gas_time;                /* in t_c, >= 0 [50] */
+  long gas_steps;                 /* >= 0: the gas stage's steps [-1] */
+  double relax_time;              /* in t_c, >= 0 [500] */
+  double strain;                  /* uniaxial: 1 - Lz/Lz0 at the largest;
+                                   * the others: amplitude of eps, (0, 1)
+                                   * [0.05] */
+  double period;                  /* > 0; NaN: from rate [NaN] */
+  int load_only;                  /* uniaxial, d2, d3: loading only [0] */
+  long cycles;                    /* d2, d3, cyclic: >= 1 [1] */
+  gn_dem_wave wave;               /* d2, d3, cyclic, triaxial [COSINE] */
+  double pressure;                /* > 0; NaN: none [NaN] */
+  double servo_time;              /* pressure: in t_c, > 0 [2000] */
+  double wall_mass, wall_damping; /* the servo's (gn_dem_control) [0, -1] */
+} gn_dem_protocol_opts;
+void gn_dem_protocol_opts_init(gn_dem_protocol_opts *o);
+
+/* One stage: a box path (controlled = 0: gn_dem_run) or a controlled
+ * stage (controlled = 1: gn_dem_run_control). */
+#define GN_DEM_PROTOCOL_MAX_STAGES 4
+typedef struct {
+  gn_dem_phase phase;
+  int controlled;
+  gn_dem_stage path;
+  gn_dem_control control;
+} gn_dem_protocol_stage;
+/* Fill st[0 .. *nstages - 1] for the protocol o started from L, nu, tc,
+ * dt.  GN_EINVAL with a message naming the parameter for a value out of
+ * its domain (brackets above), a pressure protocol without a pressure,
+ * load_only with cycles > 1, or L, nu, tc, dt not > 0 (nu < 1);
+ * *nstages = 0 then. */
+int gn_dem_protocol_build(const gn_dem_protocol_opts *o, const double L[3],
+                          double nu, double tc, double dt,
+                          gn_dem_protocol_stage st[GN_DEM_PROTOCOL_MAX_STAGES],
+                          int *nstages, gn_errctx *e);
+/* A stage's simulated time (a path's duration, 0 when not > 0; a
+ * controlled stage's gn_dem_control_duration); NaN for NULL. */
+double gn_dem_protocol_stage_duration(const gn_dem_protocol_stage *s);
+/* Set the targets left NaN (triaxial: sigma_xx = sigma_yy = the pressure
+ * of d now; a NaN pressure likewise).  GN_EINVAL for NULL. */
+int gn_dem_protocol_begin(const gn_dem *d, gn_dem_protocol_stage *s);
+/* gn_dem_protocol_begin, then the stage by gn_dem_run_control or
+ * gn_dem_run (a path of duration 0 is not run: GN_OK); returns theirs. */
+int gn_dem_protocol_run_stage(gn_dem *d, gn_dem_protocol_stage *s, long every,
+                              gn_dem_callback cb, void *user, gn_errctx *e);
 
 /* Observables after the last step. */
 typedef struct {
