@@ -70,6 +70,7 @@ main(void)
   CHECK_ENUM(gn_model_form, 2, "kumar2014");
   CHECK_ENUM(gn_model_method, 3, "auto");
   CHECK_ENUM(gn_model_lmm, 2, "bdf");
+  CHECK_ENUM(gn_model_pathname, 5, "iso");
   CHECK_ENUM(gn_cg_kernel, 3, "gauss");
   /* an alias parses, and is never printed */
   gn_cg_kernel k = GN_CG_KERNEL_LUCY;

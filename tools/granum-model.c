@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include <granum/gn_jam.h>
@@ -207,10 +208,10 @@ help(void)
          "or in closed form; with --compare beside a DEM run's granum state "
          "table.\n"
          "\n"
-         "Path and model:\n"
-         "      --path P           iso uniaxial d2 d3 cyclic, or a FILE of "
-         "strains [d2]\n"
-         "      --strain X         amplitude eps of E = eps (direction), "
+         "Path and model:\n");
+  CLI_HELP_ENUM(stdout, "      --path P", "", gn_model_pathname_name,
+                ", or a FILE of strains [d2]");
+  printf("      --strain X         amplitude eps of E = eps (direction), "
          "compression > 0 [0.1]\n"
          "      --load-only        no unloading back to zero strain\n"
          "      --cycles N         cycles of the cyclic path [1]\n"
@@ -815,10 +816,13 @@ main_model(int argc, char **argv)
   }
   if (optind < argc)
     cli_usage(&c, "unexpected argument '%s'", argv[optind]);
-  if (strcmp(o.path_arg, "cyclic") == 0)
-    o.named = 2;
-  else if (gn_model_dirname_parse(o.path_arg, &o.dir) == GN_OK)
-    o.named = 1;
+  gn_model_pathname pn;
+  if (gn_model_pathname_parse(o.path_arg, &pn) == GN_OK) {
+    o.named = pn == GN_MODEL_PATHNAME_CYCLIC ? 2 : 1;
+    o.dir = (gn_model_dirname)pn; /* the same numbers (gn_model.h) */
+  } else if (!o.compare && access(o.path_arg, F_OK) != 0)
+    CLI_USAGE_ENUM(&c, "--path", o.path_arg, "a file, and not ",
+                   gn_model_pathname_name);
   if (o.compare && seen_path)
     cli_usage(&c, "--compare takes its path from the state table: no --path");
   if (o.compare)

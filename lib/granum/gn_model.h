@@ -148,6 +148,19 @@ int gn_model_direction(gn_model_dirname d, double *dv, double *dd,
                        double dir[3]);
 /* "iso", "uniaxial", "d2", "d3" -> direction; GN_EINVAL. */
 int gn_model_dirname_parse(const char *s, gn_model_dirname *d);
+/* The named paths (granum model --path): loading (and unloading) along
+ * the direction of the same number (ISO .. D3 = GN_MODEL_DIRNAME_ISO ..
+ * D3), or cyclic pure shear along d2 (CYCLIC).  "iso", "uniaxial", "d2",
+ * "d3", "cyclic" <-> enum (case-insensitive); GN_EINVAL, NULL. */
+typedef enum {
+  GN_MODEL_PATHNAME_ISO = 0,
+  GN_MODEL_PATHNAME_UNIAXIAL = 1,
+  GN_MODEL_PATHNAME_D2 = 2,
+  GN_MODEL_PATHNAME_D3 = 3,
+  GN_MODEL_PATHNAME_CYCLIC = 4
+} gn_model_pathname;
+int gn_model_pathname_parse(const char *s, gn_model_pathname *p);
+const char *gn_model_pathname_name(gn_model_pathname p);
 
 /* GN_EINVAL with the node's index (0-based) in e->line = index + 1 and a
  * message when: fewer than 2 nodes, non-finite values, t not strictly

@@ -18,6 +18,7 @@ GNI_ENUM_DEFINE(gn_model_form, "kumar2014", "luding")
 GNI_ENUM_DEFINE(gn_model_method, "auto", "cvode", "closed")
 GNI_ENUM_DEFINE(gn_model_lmm, "bdf", "adams")
 GNI_ENUM_PARSE(gn_model_dirname, "iso", "uniaxial", "d2", "d3")
+GNI_ENUM_DEFINE(gn_model_pathname, "iso", "uniaxial", "d2", "d3", "cyclic")
 
 void
 gn_model_params_init(gn_model_params *p)

@@ -96,7 +96,7 @@ ok $? "granum-convert.1: --to names every writable format of the registry"
 # the usage error's list "a, b or c" whole, not after another name.
 helped="polar|--binning polar|--methods polar|--quantities polar|--weights model|--model"
 helped="$helped model|--form model|--method model|--lmm cg|--kernel dem|--model dem|--wave"
-helped="$helped dem|--protocol dem|--shape dem|--damping"
+helped="$helped dem|--protocol dem|--shape dem|--damping model|--path"
 for spec in "jam|--mode|-q state --mode @" "jam|--f-form|-q wc-dst --phi 0.6 --f-form @" \
             "fit|--law|--law @" "moduli|--method|hertz -g 0 --method @" \
             "tensor|--mode|--mode @" "tensor|--solver|--solver @" \
@@ -105,10 +105,10 @@ for spec in "jam|--mode|-q state --mode @" "jam|--f-form|-q wc-dst --phi 0.6 --f
             "model|--model|--model @" "model|--form|--form @" "model|--method|--method @" \
             "model|--lmm|--lmm @" "cg|--kernel|--kernel @" "dem|--model|--model @" \
             "dem|--wave|--wave @" "dem|--protocol|--protocol @" "dem|--shape|--shape @" \
-            "dem|--damping|--damping @"; do
+            "dem|--damping|--damping @" "model|--path|--path @"; do
   cmd=${spec%%|*} rest=${spec#*|}; opt=${rest%%|*} args=${rest#*|}
   list=$("$GRANUM" $cmd $args < /dev/null 2>&1 | sed -n "s/.*'@' is not //p" |
-         sed 's/^a comma list of //')
+         sed -e 's/^a comma list of //' -e 's/^a file, and not //')
   names=$(echo "$list" | sed -e 's/, / /g' -e 's/ or / /')
   case " $helped " in *" $cmd|$opt "*)
     # the item: the option's line and the lines under its text column
