@@ -40,6 +40,8 @@ typedef struct {
   const char *restart;    /* start from this checkpoint */
   int threads;            /* --threads */
   const char *checkpoint; /* write a checkpoint at the end */
+  const char *probe;      /* the stiffness probe's table */
+  gn_dem_probe_opts po;
   int progress;
 } dem_opts;
 
@@ -162,6 +164,13 @@ usage(FILE *fp)
       "      --log FILE         the log table (default: stdout)\n"
       "      --checkpoint FILE  write the complete final state (for "
       "--restart)\n"
+      "      --probe FILE       after the stages: the stiffness probe's table\n"
+      "                         C11 C22 C33 C12 C13 C23 (C44 C55 C66 nan) "
+      "with\n"
+      "                         errors, from +-X strains along x, y, z\n"
+      "      --probe-strain X   the probe's strain increment [1e-4]\n"
+      "      --probe-relax N    steps of relaxation after each increment "
+      "[2000]\n"
       "      --format tsv|csv   field separator of the log [tsv]\n"
       "      --precision N      significant digits, 1..17 [17]\n"
       "      --no-header        omit the # lines and the column-name line\n"
@@ -218,7 +227,10 @@ enum {
   OPT_PRESSURE,
   OPT_SERVO_TIME,
   OPT_WALL_MASS,
-  OPT_WALL_DAMPING
+  OPT_WALL_DAMPING,
+  OPT_PROBE,
+  OPT_PROBE_STRAIN,
+  OPT_PROBE_RELAX
 };
 
 /* A number option: parsed into *dst when within [lo, hi] (open at lo when
@@ -266,6 +278,9 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
           { "threads", required_argument, NULL, OPT_THREADS },
           { "restart", required_argument, NULL, OPT_RESTART },
           { "checkpoint", required_argument, NULL, OPT_CKPT },
+          { "probe", required_argument, NULL, OPT_PROBE },
+          { "probe-strain", required_argument, NULL, OPT_PROBE_STRAIN },
+          { "probe-relax", required_argument, NULL, OPT_PROBE_RELAX },
           { "dt-factor", required_argument, NULL, OPT_DTF },
           { "dt", required_argument, NULL, OPT_DT },
           { "protocol", required_argument, NULL, OPT_PROTO },
@@ -402,6 +417,18 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       break;
     case OPT_CKPT:
       o->checkpoint = optarg;
+      break;
+    case OPT_PROBE:
+      o->probe = optarg;
+      break;
+    case OPT_PROBE_STRAIN:
+      num(c, "probe-strain", optarg, &o->po.delta, 0, 1, 0.01);
+      break;
+    case OPT_PROBE_RELAX:
+      if (cli_parse_long(optarg, &l) || l < 0)
+        cli_usage(c, "--probe-relax: '%s' is not a whole number >= 0", optarg);
+      else
+        o->po.relax_steps = l;
       break;
     case OPT_DTF:
       num(c, "dt-factor", optarg, &o->p.dt_factor, 0, 1, 0.5);
@@ -686,6 +713,48 @@ read_input(cli_ctx *c, const char *path, gn_snapshot *in)
   return GN_OK;
 }
 
+/* --probe: the stiffness probe of the final state, a one-row table
+ * (granum-dem(1), "Stiffness probe"). */
+static int
+probe(cli_ctx *c, const dem_opts *o, const gn_dem *d)
+{
+  static const char *const names[]
+      = { "nu",      "p",       "C11",     "C22",     "C33",
+          "C12",     "C13",     "C23",     "C44",     "C55",
+          "C66",     "err_C11", "err_C22", "err_C33", "err_C12",
+          "err_C13", "err_C23", "err_C44", "err_C55", "err_C66" };
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_dem_stiffness s;
+  int rc = gn_dem_probe_stiffness(d, &o->po, &s, &e);
+  if (rc != GN_OK) {
+    cli_error(c, "stiffness probe: %s", e.msg);
+    return cli_exit_status(rc);
+  }
+  cli_output out = o->out;
+  out.output = o->probe;
+  gn_table_writer *w = cli_table_open(c, &out);
+  if (!w)
+    return CLI_EXIT_INPUT;
+  gn_dem_obs ob;
+  gn_dem_observe(d, &ob);
+  gn_table_comment(w,
+                   "stiffness probe at step %ld: true strains +-%.17g along "
+                   "x, y, z over %ld steps, each relaxed %ld steps; C_ab = "
+                   "d sigma_aa/d eps_bb (compression positive), err the +- "
+                   "asymmetry; C44 C55 C66: no shear of the orthogonal box",
+                   ob.step, o->po.delta, o->po.ramp_steps, o->po.relax_steps);
+  gn_table_columns(w, sizeof names / sizeof names[0], names);
+  gn_table_cell_double(w, ob.nu);
+  gn_table_cell_double(w, (s.sigma0[0] + s.sigma0[4] + s.sigma0[8]) / 3);
+  for (int k = 0; k < 9; k++)
+    gn_table_cell_double(w, s.C[k]);
+  for (int k = 0; k < 9; k++)
+    gn_table_cell_double(w, s.err[k]);
+  int st = gn_table_endrow(w) == GN_OK ? CLI_EXIT_OK : CLI_EXIT_INPUT;
+  return cli_table_close(c, &w, st);
+}
+
 int
 main_dem(int argc, char **argv)
 {
@@ -706,6 +775,7 @@ main_dem(int argc, char **argv)
   o.seed = 1;
   o.threads = 1;
   gn_dem_protocol_opts_init(&o.pr);
+  gn_dem_probe_opts_init(&o.po);
   o.every = 1000;
   int rc = parse(&c, &o, argc, argv);
   if (rc >= 0)
@@ -925,6 +995,8 @@ main_dem(int argc, char **argv)
   if (r.progress && r.last_report > 0 && status == CLI_EXIT_OK)
     fprintf(stderr, "\rgranum dem: %d stages, done, %ld steps%*s\n", nst,
             r.last_step, r.width > 40 ? r.width - 40 : 0, "");
+  if (status == CLI_EXIT_OK && o.probe)
+    status = probe(&c, &o, d);
   if (status == CLI_EXIT_OK && o.checkpoint
       && gn_dem_checkpoint_write(d, o.checkpoint, &e) != GN_OK) {
     cli_input_error(&c, &e);

@@ -2187,24 +2187,10 @@ ck_d(FILE *fp, const char *name, double x)
   fprintf(fp, "%s %a\n", name, x);
 }
 
-int
-gn_dem_checkpoint_write(const gn_dem *d, const char *path, gn_errctx *e)
+/* The checkpoint of d onto fp (not closed). */
+static void
+ck_write(const gn_dem *d, FILE *fp)
 {
-  if (d->failed_step > 0)
-    return gn_error_set(e, GN_EDOM, path, 0,
-                        "step %ld failed: its state is not written",
-                        d->failed_step);
-  gni_outfile o;
-  int fd = gni_outfile_open(&o, path, e);
-  if (fd < 0)
-    return e ? e->status : GN_EIO;
-  FILE *fp = fdopen(fd, "w");
-  if (!fp) {
-    close(fd);
-    gni_outfile_finish(&o, 0, NULL);
-    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
-                        GNI_STRERROR(errno));
-  }
   const gn_dem_params *p = &d->p;
   fprintf(fp, "%s\n", CK_MAGIC);
   fprintf(fp, "model %d\nlammps %d\ndamping %d\nsort %d\n", (int)p->model,
@@ -2256,6 +2242,27 @@ gn_dem_checkpoint_write(const gn_dem *d, const char *path, gn_errctx *e)
     }
   }
   fprintf(fp, "end\n");
+}
+
+int
+gn_dem_checkpoint_write(const gn_dem *d, const char *path, gn_errctx *e)
+{
+  if (d->failed_step > 0)
+    return gn_error_set(e, GN_EDOM, path, 0,
+                        "step %ld failed: its state is not written",
+                        d->failed_step);
+  gni_outfile o;
+  int fd = gni_outfile_open(&o, path, e);
+  if (fd < 0)
+    return e ? e->status : GN_EIO;
+  FILE *fp = fdopen(fd, "w");
+  if (!fp) {
+    close(fd);
+    gni_outfile_finish(&o, 0, NULL);
+    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
+                        GNI_STRERROR(errno));
+  }
+  ck_write(d, fp);
   int bad = ferror(fp);
   if (fclose(fp) != 0)
     bad = 1;
@@ -2362,16 +2369,11 @@ ck_named_count(ck_reader *c, const char *name, unsigned long long max)
   return ck_count(c, max);
 }
 
-int
-gn_dem_checkpoint_read(gn_dem **dp, const char *path, gn_errctx *e)
+/* A kernel from the checkpoint on fp of fsize bytes (not closed); path
+ * names it in messages. */
+static int
+ck_read(gn_dem **dp, FILE *fp, long long fsize, const char *path, gn_errctx *e)
 {
-  *dp = NULL;
-  FILE *fp = fopen(path, "r");
-  if (!fp)
-    return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s",
-                        GNI_STRERROR(errno));
-  struct stat sb;
-  long long fsize = fstat(fileno(fp), &sb) == 0 ? (long long)sb.st_size : 0;
   ck_reader c = { fp, path, 1, { 0 }, e, GN_OK };
   char head[64] = { 0 };
   if (!fgets(head, sizeof head, fp)
@@ -2500,11 +2502,54 @@ gn_dem_checkpoint_read(gn_dem **dp, const char *path, gn_errctx *e)
   free(buf);
   free(ids);
   free(seen);
-  fclose(fp);
   if (c.rc != GN_OK) {
     gn_dem_free(&d);
     return c.rc;
   }
   *dp = d;
   return GN_OK;
+}
+
+int
+gn_dem_checkpoint_read(gn_dem **dp, const char *path, gn_errctx *e)
+{
+  *dp = NULL;
+  FILE *fp = fopen(path, "r");
+  if (!fp)
+    return gn_error_set(e, GN_EIO, path, 0, "cannot open: %s",
+                        GNI_STRERROR(errno));
+  struct stat sb;
+  long long fsize = fstat(fileno(fp), &sb) == 0 ? (long long)sb.st_size : 0;
+  int rc = ck_read(dp, fp, fsize, path, e);
+  fclose(fp);
+  return rc;
+}
+
+int
+gn_dem_clone(gn_dem **copy, const gn_dem *d, gn_errctx *e)
+{
+  *copy = NULL;
+  if (d->failed_step > 0)
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "step %ld failed: its state is not copied",
+                        d->failed_step);
+  /* the checkpoint, in memory */
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *fp = open_memstream(&buf, &len);
+  if (!fp)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  ck_write(d, fp);
+  int bad = ferror(fp);
+  if (fclose(fp) != 0 || bad || !buf) {
+    free(buf);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  fp = fmemopen(buf, len, "r");
+  int rc = fp ? ck_read(copy, fp, (long long)len, "(copy)", e)
+              : gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  if (fp)
+    fclose(fp);
+  free(buf);
+  return rc;
 }

@@ -525,6 +525,40 @@ int gn_dem_checkpoint_read(gn_dem **d, const char *path, gn_errctx *e);
 /* Row k of the arrays above holds particle id[k] (its index at creation). */
 const size_t *gn_dem_id(const gn_dem *d);
 
+/* A copy of d that runs the next steps bit for bit as d (the checkpoint's
+ * state, kept in memory: a deformation stage under way is not kept).
+ * GN_EDOM once a step of d has failed, GN_ENOMEM; *copy NULL then. */
+int gn_dem_clone(gn_dem **copy, const gn_dem *d, gn_errctx *e);
+
+/* Stiffness probe (kumar-2014 §3.1, la-ragione-2016's question of
+ * simulation): from a relaxed state d (left untouched), 7 copies
+ * (gn_dem_clone): a reference, and for each axis b the box strained by
+ * the true strain eps_b = -ln(L_b/L_b0) = +delta and -delta (compression
+ * positive) at a constant rate over ramp_steps steps, each then relaxed
+ * for relax_steps steps at rest (the reference for as many steps, no
+ * strain).  With s+, s-, s0 their sigma_aa (gn_dem_observe),
+ *   C_ab = (s+ - s-) / (2 delta)              (central difference)
+ *   err_ab = |s+ + s- - 2 s0| / (2 delta)     (the +- asymmetry)
+ * C11 C22 C33 are C_aa; C12 C13 C23 the mean of C_ab and C_ba, their
+ * error the larger of the two asymmetries and |C_ab - C_ba|/2.  C44 C55
+ * C66 need a shear of the box, which the orthogonal box cannot take: NaN.
+ * Units: stress (F/L^2). */
+typedef struct {
+  double delta;     /* strain increment, (0, 0.1) [1e-4] */
+  long ramp_steps;  /* >= 1 [200] */
+  long relax_steps; /* >= 0 [2000] */
+} gn_dem_probe_opts;
+void gn_dem_probe_opts_init(gn_dem_probe_opts *o);
+typedef struct {
+  double C[9];      /* C11 C22 C33 C12 C13 C23 C44 C55 C66 (Voigt) */
+  double err[9];    /* their error estimates */
+  double sigma0[9]; /* the reference's stress, row-major */
+} gn_dem_stiffness;
+/* GN_EINVAL (message) for bad options; else the status of the copies'
+ * runs (GN_EDOM on a blow-up, GN_ENOMEM).  NULL options: the defaults. */
+int gn_dem_probe_stiffness(const gn_dem *d, const gn_dem_probe_opts *o,
+                           gn_dem_stiffness *s, gn_errctx *e);
+
 #ifdef __cplusplus
 }
 #endif

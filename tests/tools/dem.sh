@@ -194,6 +194,24 @@ awk -F'\t' -v s0="$s0" '($1 - s0) % 100 == 0 && $1 - s0 >= 200' "$TMPD/C.tsv" >"
 [ "$(wc -l <"$TMPD/a")" -eq 3 ] && cmp -s "$TMPD/a" "$TMPD/c"; ok $? "interrupted at step +150 and restarted: rows +200..+400 bit for bit the same"
 tail -1 "$TMPD/B.tsv" | cut -f11- >"$TMPD/b1"; head -1 "$TMPD/C.tsv" | cut -f11- >"$TMPD/c1"
 cmp -s "$TMPD/b1" "$TMPD/c1"; ok $? "the restarted state: p, stresses and energies exactly those written (springs kept)"
+# the stiffness probe of the relaxed frictional packing: C11 C22 C33 > 0
+# with finite errors, C12 between 0 and C11, C44 C55 C66 nan; the copies
+# leave the run itself alone (log and checkpoint as without --probe)
+run "$G" dem --restart "$TMPD/prep.ck" --protocol gas --steps 10 --every 10 \
+  --probe "$TMPD/probe.tsv" --probe-relax 300 --checkpoint "$TMPD/p1.ck"
+grep -v '^#' "$TMPD/out" >"$TMPD/p1.tsv"
+ok $rc "--probe runs"
+run "$G" dem --restart "$TMPD/prep.ck" --protocol gas --steps 10 --every 10 --checkpoint "$TMPD/p2.ck"
+grep -v '^#' "$TMPD/out" | cmp -s - "$TMPD/p1.tsv" && cmp -s "$TMPD/p1.ck" "$TMPD/p2.ck"
+ok $? "--probe: the log and the checkpoint as without it"
+C11=$(column C11 "$TMPD/probe.tsv"); C22=$(column C22 "$TMPD/probe.tsv"); C33=$(column C33 "$TMPD/probe.tsv")
+C12=$(column C12 "$TMPD/probe.tsv"); e11=$(column err_C11 "$TMPD/probe.tsv"); C44=$(column C44 "$TMPD/probe.tsv")
+gt "$C11" 0 && gt "$C22" 0 && gt "$C33" 0 && gt "$C12" 0 && lt "$C12" "$C11" && lt "$e11" "$C11" && [ "$C44" = nan ]
+ok $? "--probe: C11 $C11, C22 $C22, C33 $C33 > 0, 0 < C12 $C12 < C11, err_C11 $e11 < C11, C44 $C44"
+[ "$(grep -v '^#' "$TMPD/probe.tsv" | wc -l)" -eq 2 ] && grep -q '^# stiffness probe at step' "$TMPD/probe.tsv"
+ok $? "--probe: one row under the names and its comment"
+run "$G" dem --protocol gas --steps 1 --probe-strain 0
+[ $rc -eq 2 ]; ok $? "--probe-strain 0: usage error"
 # -i from a dump starts the springs at zero: a frictional run says so
 run "$G" dem -i "$TMPD/prep.dump" --mu 0.5 --protocol gas --steps 1
 [ $rc -eq 0 ] && [ "$(grep -c 'warning: -i starts every tangential spring at zero' "$TMPD/err")" -eq 1 ] \

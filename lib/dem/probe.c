@@ -1,0 +1,116 @@
+/* probe.c -- the stiffness probe (gn_dem.h, "Stiffness probe"): small
+ * strain increments +-delta along each axis of the box, each from a copy
+ * of the relaxed state (gn_dem_clone), relaxed, C_ab = d sigma_aa / d
+ * eps_bb by central differences, with an error estimate from the
+ * asymmetry of the +delta and -delta responses. */
+#include <config.h>
+
+#include <math.h>
+#include <stddef.h>
+
+#include <granum/gn_dem.h>
+
+void
+gn_dem_probe_opts_init(gn_dem_probe_opts *o)
+{
+  o->delta = 1e-4;
+  o->ramp_steps = 200;
+  o->relax_steps = 2000;
+}
+
+/* One increment: a copy of d, the box along axis b by the true strain
+ * -eps (compression positive: L_b -> L_b exp(-eps)) over ramp steps at a
+ * constant rate, then relax steps at rest; its stress.  b < 0: no
+ * increment (the reference, relaxed as long). */
+static int
+one(const gn_dem *d, const gn_dem_probe_opts *o, int b, double eps,
+    double sigma[9], gn_errctx *e)
+{
+  gn_dem *c = NULL;
+  int rc = gn_dem_clone(&c, d, e);
+  if (rc != GN_OK)
+    return rc;
+  gn_dem_obs ob;
+  gn_dem_observe(c, &ob);
+  /* a step's forces take the strain rate at its end (dem.c, one_step),
+   * which is 0 once the path has stopped: the tangential springs would
+   * miss the affine increment of the step in which the path ends (an
+   * error of 1/ramp_steps in the springs' part of C).  The path ends
+   * 1e-9 of a step into one more step, so that the springs see every
+   * step of the ramp. */
+  gn_dem_stage st = { GN_DEM_SHAPE_RATE,
+                      { ob.L[0], ob.L[1], ob.L[2] },
+                      (double)o->ramp_steps * ob.dt * (1 + 1e-9) };
+  if (b >= 0)
+    st.L1[b] = ob.L[b] * exp(-eps);
+  else
+    st.shape = GN_DEM_SHAPE_HOLD;
+  if (o->ramp_steps > 0)
+    rc = gn_dem_run(c, &st, 0, NULL, NULL, e);
+  if (rc == GN_OK && o->relax_steps > 0)
+    rc = gn_dem_step(c, o->relax_steps, e);
+  if (rc == GN_OK) {
+    gn_dem_observe(c, &ob);
+    for (int k = 0; k < 9; k++)
+      sigma[k] = ob.sigma[k];
+  }
+  gn_dem_free(&c);
+  return rc;
+}
+
+int
+gn_dem_probe_stiffness(const gn_dem *d, const gn_dem_probe_opts *o,
+                       gn_dem_stiffness *s, gn_errctx *e)
+{
+  gn_dem_probe_opts def;
+  if (!o) {
+    gn_dem_probe_opts_init(&def);
+    o = &def;
+  }
+  for (int k = 0; k < 9; k++)
+    s->C[k] = s->err[k] = NAN;
+  if (!d || !(o->delta > 0 && o->delta < 0.1) || o->ramp_steps < 1
+      || o->relax_steps < 0)
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "stiffness probe: delta must be in (0, 0.1), the "
+                        "ramp at least 1 step, the relaxation >= 0 steps");
+  double ref[9], sp[3][9], sm[3][9];
+  int rc = one(d, o, -1, 0, ref, e);
+  for (int b = 0; b < 3 && rc == GN_OK; b++) {
+    rc = one(d, o, b, o->delta, sp[b], e);
+    if (rc == GN_OK)
+      rc = one(d, o, b, -o->delta, sm[b], e);
+  }
+  if (rc != GN_OK)
+    return rc;
+  for (int k = 0; k < 9; k++)
+    s->sigma0[k] = ref[k];
+  /* M[a][b] = d sigma_aa / d eps_bb (central), A[a][b] its asymmetry
+   * |(s+ - s0) - (s0 - s-)| / (2 delta) */
+  double M[3][3], A[3][3], h = o->delta;
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      double p = sp[b][4 * a], m = sm[b][4 * a], z = ref[4 * a];
+      M[a][b] = (p - m) / (2 * h);
+      A[a][b] = fabs(p + m - 2 * z) / (2 * h);
+    }
+  /* C11 C22 C33 C12 C13 C23: the diagonal with its asymmetry; the
+   * off-diagonal the mean of the two measurements, its error the larger
+   * of their asymmetries and half their difference */
+  static const int ia[6] = { 0, 1, 2, 0, 0, 1 }, ib[6] = { 0, 1, 2, 1, 2, 2 };
+  for (int k = 0; k < 6; k++) {
+    int a = ia[k], b = ib[k];
+    if (a == b) {
+      s->C[k] = M[a][a];
+      s->err[k] = A[a][a];
+    } else {
+      s->C[k] = 0.5 * (M[a][b] + M[b][a]);
+      double er = A[a][b] > A[b][a] ? A[a][b] : A[b][a];
+      double dif = 0.5 * fabs(M[a][b] - M[b][a]);
+      s->err[k] = er > dif ? er : dif;
+    }
+  }
+  /* C44 C55 C66 need a shear of the box, which the kernel's orthogonal
+   * box cannot take: left NaN */
+  return GN_OK;
+}

@@ -1,0 +1,240 @@
+/* test-dem-probe.c -- the stiffness probe (gn_dem_probe_stiffness) and
+ * the kernel copy it starts each increment from (gn_dem_clone), against
+ * the closed forms of a simple cubic lattice.
+ *
+ * The lattice: equal spheres of radius r on a simple cubic lattice of
+ * spacing a = 2r - delta0 (each sphere pressed by delta0 into its six
+ * neighbours), linear normal springs k_n, tangential springs k_t (friction
+ * on, mu large enough that nothing slides), at rest.  One sphere per cell
+ * of volume a^3 and three contacts per sphere (along x, y, z).  With
+ * sigma = (1/V) sum_c f (x) l (compression positive, gn_dem.h) and the
+ * true strains eps_b = -ln(L_b/L_b0) (compression positive), the lattice
+ * deforms affinely (a Bravais lattice: every sphere is a centre of
+ * symmetry, no non-affine motion, no rotation), so that exactly
+ *   sigma_xx = k_n (2r - a_x) a_x / (a_x a_y a_z) = k_n (2r - a_x)/(a_y a_z)
+ * and, at a_x = a_y = a_z = a,
+ *   C11 = d sigma_xx / d eps_x = k_n a_x/(a_y a_z) = k_n / a
+ *       (= k_n/(2r) for delta0 -> 0),
+ *   C12 = d sigma_xx / d eps_y = k_n (2r - a)/a^2 = sigma0,
+ * the prestress (0 for delta0 -> 0).  The probe's error estimate, the
+ * asymmetry |s(+d) + s(-d) - 2 s(0)|/(2d) of s(eps) = k_n (2r - a
+ * exp(-eps))/a^2, is (k_n/a)(2 cosh d - 2)/(2d) = C11 d/2 to O(d^3).
+ *
+ * C44, derived here: shear is not a deformation of the kernel's
+ * orthogonal box, so it is measured on the same lattice turned by 45
+ * degrees about z, where a diagonal strain e = diag(e1, e2, 0) (extension
+ * positive) is a pure shear of the lattice.  Contacts l = a n1,
+ * n1 = (1, 1, 0)/sqrt 2, and l = a n2, n2 = (-1, 1, 0)/sqrt 2 (and z).
+ * For n1 the relative displacement e.l = a (e1, e2, 0)/sqrt 2 has the
+ * normal part a (e1 + e2)/2 and, along t1 = (1, -1, 0)/sqrt 2, the
+ * tangential part a (e1 - e2)/2, so the force increment is
+ *   df = -k_n a (e1 + e2)/2 n1 - k_t a (e1 - e2)/2 t1
+ * and df_x l_x = -(a^2/4) [k_n (e1 + e2) + k_t (e1 - e2)]; n2 gives the
+ * same; per sphere V = a^3, so with eps = -e
+ *   d sigma_xx = (1/(2a)) [(k_n + k_t) eps1 + (k_n - k_t) eps2]:
+ *   C'11 = (k_n + k_t)/(2a),  C'12 = (k_n - k_t)/(2a),  C'33 = k_n/a,
+ * plus the prestress's geometric terms: with f0 = k_n (2r - a) the force
+ * of each contact, n1's normal force contributes f_n l_x^2/(|l| V) with
+ * |l| = a (1 + (e1 + e2)/2), l_x^2 = (a^2/2)(1 + 2 e1), V = a^3 (1 + e1)
+ * (1 + e2) to first order: (1/(2a^2)) f0 (1 + e1/2 - 3 e2/2) for each of
+ * n1, n2, so that
+ *   C'11 = (k_n + k_t)/(2a) - f0/(2a^2),  C'12 = (k_n - k_t)/(2a)
+ *   + 3 f0/(2a^2),  C'13 = f0/a^2 (the in-plane forces over V(e3)).
+ * The cubic tensor turned by 45 degrees has C'11 = (C11 + C12)/2 + C44,
+ * so that C'11 - (C11 + C12)/2 = k_t/(2a) - f0/a^2, and
+ *   C44 = k_t/(2a) = k_t/(4r) for delta0 -> 0.
+ * The tangential springs are the only source of C44: with normal springs
+ * alone the simple cubic lattice has no shear stiffness. */
+#include <config.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <granum/granum.h>
+
+#include "tap.h"
+
+#define NEAR(got, ref, rel, abs, ...)                                          \
+  do {                                                                         \
+    char nm_[200];                                                             \
+    snprintf(nm_, sizeof nm_, __VA_ARGS__);                                    \
+    tap_near((got), (ref), (rel), (abs), nm_);                                 \
+  } while (0)
+
+static const double R = 1, A = 1.9999, KN = 1e5, KT = 4e4;
+
+static void
+params(gn_dem_params *p)
+{
+  gn_dem_params_init(p);
+  p->kn = KN;
+  p->kt = KT;
+  p->gn = 50;
+  p->gt = 10;
+  p->mu = 10; /* nothing slides */
+  p->gb = 20;
+}
+
+/* 3 x 3 x 3 cells of the lattice along the axes */
+static int
+cubic(gn_dem **d, gn_errctx *e)
+{
+  enum { M = 3 };
+  double x[3 * M * M * M], r[M * M * M], L[3] = { M * A, M * A, M * A };
+  size_t n = 0;
+  for (int i = 0; i < M; i++)
+    for (int j = 0; j < M; j++)
+      for (int k = 0; k < M; k++, n++) {
+        x[3 * n] = (i + 0.5) * A;
+        x[3 * n + 1] = (j + 0.5) * A;
+        x[3 * n + 2] = (k + 0.5) * A;
+        r[n] = R;
+      }
+  gn_dem_params p;
+  params(&p);
+  return gn_dem_create(d, &p, n, L, x, r, NULL, NULL, e);
+}
+
+/* the lattice turned by 45 degrees about z: sites (u, w) a/sqrt 2 with
+ * u + w even, u, w in 0 .. 2M-1 (the box M a sqrt 2 wide), 3 layers */
+static int
+turned(gn_dem **d, gn_errctx *e)
+{
+  enum { M = 2, MZ = 3, N = 2 * M * M * MZ };
+  double s = A / sqrt(2.0);
+  double x[3 * N], r[N], L[3] = { 2 * M * s, 2 * M * s, MZ * A };
+  size_t n = 0;
+  for (int u = 0; u < 2 * M; u++)
+    for (int w = 0; w < 2 * M; w++)
+      if ((u + w) % 2 == 0)
+        for (int k = 0; k < MZ; k++, n++) {
+          x[3 * n] = (u + 0.5) * s;
+          x[3 * n + 1] = (w + 0.5) * s;
+          x[3 * n + 2] = (k + 0.5) * A;
+          r[n] = R;
+        }
+  gn_dem_params p;
+  params(&p);
+  return gn_dem_create(d, &p, n, L, x, r, NULL, NULL, e);
+}
+
+int
+main(void)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_dem *d = NULL;
+  int rc = cubic(&d, &e);
+  tap_ok(rc == GN_OK, "the simple cubic lattice (27 spheres): %s",
+         rc ? e.msg : "made");
+  if (rc != GN_OK)
+    return tap_done();
+  gn_dem_obs ob;
+  gn_dem_observe(d, &ob);
+  tap_ok(ob.contacts == 81, "81 contacts (3 a sphere), %g", ob.contacts);
+
+  /* gn_dem_clone: the copy runs the next steps bit for bit as the original */
+  {
+    gn_dem *c = NULL;
+    /* shake it first, so that the state is not trivial */
+    gn_dem_stage st
+        = { GN_DEM_SHAPE_RATE, { 3 * A * 0.999, 3 * A, 3 * A }, 20.5 * ob.dt };
+    gn_dem_run(d, &st, 0, NULL, NULL, &e);
+    rc = gn_dem_clone(&c, d, &e);
+    gn_dem_step(d, 50, &e);
+    if (rc == GN_OK)
+      gn_dem_step(c, 50, &e);
+    gn_dem_obs o1, o2;
+    gn_dem_observe(d, &o1);
+    if (rc == GN_OK)
+      gn_dem_observe(c, &o2);
+    tap_ok(
+        rc == GN_OK && o1.step == o2.step
+            && memcmp(o1.sigma, o2.sigma, sizeof o1.sigma) == 0
+            && memcmp(gn_dem_x(d), gn_dem_x(c), 3 * 27 * sizeof(double)) == 0
+            && memcmp(gn_dem_omega(d), gn_dem_omega(c), 3 * 27 * sizeof(double))
+                   == 0,
+        "gn_dem_clone: 50 steps of the copy = the original's, bit for bit");
+    gn_dem_free(&c);
+    gn_dem_free(&d);
+    cubic(&d, &e);
+    gn_dem_observe(d, &ob);
+  }
+
+  gn_dem_probe_opts po;
+  gn_dem_probe_opts_init(&po);
+  tap_ok(po.delta == 1e-4 && po.ramp_steps == 200 && po.relax_steps == 2000,
+         "gn_dem_probe_opts_init: the header's defaults");
+  po.delta = 1e-5;
+  po.relax_steps = 500;
+  gn_dem_stiffness s;
+  rc = gn_dem_probe_stiffness(d, &po, &s, &e);
+  tap_ok(rc == GN_OK, "probe of the cubic lattice: %s", rc ? e.msg : "ok");
+  double C11 = KN / A, sigma0 = KN * (2 * R - A) / (A * A);
+  NEAR(ob.p, sigma0, 1e-9, 0, "the lattice's prestress k_n (2r - a)/a^2");
+  for (int k = 0; k < 3; k++)
+    NEAR(s.C[k], C11, 1e-6, 0, "C%d%d = k_n/a = %g (%g +- %g)", k + 1, k + 1,
+         C11, s.C[k], s.err[k]);
+  for (int k = 3; k < 6; k++)
+    NEAR(s.C[k], sigma0, 0, 1e-6 * C11,
+         "C%s = sigma0 = %g, 0 as delta0 -> 0 "
+         "(%g +- %g)",
+         k == 3   ? "12"
+         : k == 4 ? "13"
+                  : "23",
+         sigma0, s.C[k], s.err[k]);
+  for (int k = 0; k < 3; k++)
+    NEAR(s.err[k], C11 * po.delta / 2, 1e-3, 0,
+         "err_C%d%d = C11 delta/2, the curvature of s(eps) (%g)", k + 1, k + 1,
+         s.err[k]);
+  int err_ok = 1;
+  for (int k = 3; k < 6; k++)
+    err_ok &= s.err[k] >= 0 && s.err[k] < 1e-6 * C11;
+  tap_ok(err_ok, "err_C12 C13 C23 finite, below 1e-6 C11");
+  tap_ok(isnan(s.C[6]) && isnan(s.C[7]) && isnan(s.C[8]) && isnan(s.err[6]),
+         "C44 C55 C66 NaN (no shear of the orthogonal box)");
+  double C12 = s.C[3], C11m = s.C[0];
+  gn_dem_free(&d);
+
+  rc = turned(&d, &e);
+  tap_ok(rc == GN_OK, "the lattice turned by 45 degrees (24 spheres): %s",
+         rc ? e.msg : "made");
+  if (rc == GN_OK) {
+    gn_dem_observe(d, &ob);
+    tap_ok(ob.contacts == 72, "72 contacts (3 a sphere), %g", ob.contacts);
+    rc = gn_dem_probe_stiffness(d, &po, &s, &e);
+    tap_ok(rc == GN_OK, "probe of the turned lattice: %s", rc ? e.msg : "ok");
+    double f0 = KN * (2 * R - A), c11 = (KN + KT) / (2 * A) - f0 / (2 * A * A);
+    NEAR(s.C[0], c11, 1e-7, 0,
+         "C'11 = (k_n + k_t)/(2a) - f0/(2a^2) = %.10g (%.10g)", c11, s.C[0]);
+    NEAR(s.C[1], c11, 1e-7, 0, "C'22 = C'11 (%.10g)", s.C[1]);
+    NEAR(s.C[2], KN / A, 1e-7, 0, "C'33 = k_n/a (%.10g)", s.C[2]);
+    double c12 = (KN - KT) / (2 * A) + 1.5 * f0 / (A * A);
+    NEAR(s.C[3], c12, 1e-7, 0,
+         "C'12 = (k_n - k_t)/(2a) + 3 f0/(2a^2) = %.10g (%.10g)", c12, s.C[3]);
+    NEAR(s.C[4], f0 / (A * A), 0, 1e-7 * KN / A, "C'13 = f0/a^2 (%.10g)",
+         s.C[4]);
+    double c44 = KT / (2 * A) - f0 / (A * A);
+    NEAR(s.C[0] - 0.5 * (C11m + C12), c44, 1e-6, 0,
+         "C'11 - (C11 + C12)/2 = k_t/(2a) - f0/a^2 = %.10g (C44 = k_t/(4r) "
+         "at delta0 -> 0; %.10g)",
+         c44, s.C[0] - 0.5 * (C11m + C12));
+    gn_dem_free(&d);
+  }
+
+  /* bad parameters */
+  cubic(&d, &e);
+  po.delta = 0;
+  gn_errctx_clear(&e);
+  rc = gn_dem_probe_stiffness(d, &po, &s, &e);
+  tap_ok(rc == GN_EINVAL && e.msg[0] && isnan(s.C[0]), "delta 0 refused: %s",
+         e.msg);
+  gn_dem_probe_opts_init(&po);
+  po.ramp_steps = 0;
+  rc = gn_dem_probe_stiffness(d, &po, &s, &e);
+  tap_ok(rc == GN_EINVAL, "a ramp of 0 steps refused");
+  gn_dem_free(&d);
+  return tap_done();
+}
