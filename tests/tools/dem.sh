@@ -194,6 +194,16 @@ awk -F'\t' -v s0="$s0" '($1 - s0) % 100 == 0 && $1 - s0 >= 200' "$TMPD/C.tsv" >"
 [ "$(wc -l <"$TMPD/a")" -eq 3 ] && cmp -s "$TMPD/a" "$TMPD/c"; ok $? "interrupted at step +150 and restarted: rows +200..+400 bit for bit the same"
 tail -1 "$TMPD/B.tsv" | cut -f11- >"$TMPD/b1"; head -1 "$TMPD/C.tsv" | cut -f11- >"$TMPD/c1"
 cmp -s "$TMPD/b1" "$TMPD/c1"; ok $? "the restarted state: p, stresses and energies exactly those written (springs kept)"
+# ... and the dumps: the restarted run's dump (from its first snapshot, the
+# state read back at +150) is the uninterrupted run's from +150, byte for byte
+run "$G" dem --restart "$TMPD/prep.ck" --protocol gas --steps 400 --every 50 --log /dev/null -o "$TMPD/A.dump"
+run "$G" dem --restart "$TMPD/mid.ck" --protocol gas --steps 250 --every 50 --log /dev/null -o "$TMPD/C.dump"
+awk -v s=$((s0 + 150)) '/^ITEM: TIMESTEP/ { getline t; if (t == s) on = 1
+       if (on) { print "ITEM: TIMESTEP"; print t }; next } on' "$TMPD/A.dump" >"$TMPD/a.tail"
+tail -n +2 "$TMPD/C.dump" >"$TMPD/c.tail"
+[ "$(grep -c '^ITEM: TIMESTEP' "$TMPD/c.tail")" -eq 6 ] && [ "$(grep -c '^ITEM: CONTACTS [1-9]' "$TMPD/c.tail")" -eq 6 ] \
+  && cmp -s "$TMPD/a.tail" "$TMPD/c.tail"
+ok $? "interrupted at +150 and restarted: the dump's 6 snapshots +150..+400 (with contacts) byte for byte the uninterrupted run's"
 # the stiffness probe of the relaxed frictional packing: C11 C22 C33 > 0
 # with finite errors, C12 between 0 and C11, C44 C55 C66 nan; the copies
 # leave the run itself alone (log and checkpoint as without --probe)
