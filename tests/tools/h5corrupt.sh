@@ -38,8 +38,7 @@ for f in "$cases"/hdf5-*.h5; do
     run "$GRANUM" convert -o "$TMPD/c.dump" "$f"
   fi
   o=$(obj "$b")
-  [ "$rc" -eq 1 ] && [ "$(wc -l < "$TMPD/err")" -eq 1 ] && grep -q "$b" "$TMPD/err" &&
-    grep -qF "$o" "$TMPD/err" && [ ! -e "$TMPD/c.dump" ]
+  [ "$rc" -eq 1 ] && oneline "$TMPD/err" "$b" && grep -qF "$o" "$TMPD/err" && [ ! -e "$TMPD/c.dump" ]
   ok $? "$b: exit 1, one line naming the file and $o, no output"
   [ "$rc" -eq 1 ] || diag "$TMPD/err"
   if [ $have_time = 1 ]; then
@@ -93,8 +92,7 @@ corpus() {
   for f in $(ls "$2"/*.h5 | awk 'NR % 32 == 1'); do
     "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
     rc=$?
-    if [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || [ "$(wc -l < "$TMPD/err")" -ne 1 ] ||
-         ! grep -q "${f##*/}" "$TMPD/err"; }; then
+    if [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || ! oneline "$TMPD/err" "${f##*/}"; }; then
       bad=$((bad + 1))
       [ $bad -le 5 ] && echo "# ${f##*/}: exit $rc: $(cat "$TMPD/err")"
     fi

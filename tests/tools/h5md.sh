@@ -197,8 +197,7 @@ with h5py.File(sys.argv[1], "a") as f:
     "$GRANUM" convert "$f" > "$TMPD/o" 2> "$TMPD/err"
     rc=$?
     if { [ "$rc" -eq 0 ] && ! cmp -s "$TMPD/o" "$TMPD/base.txt"; } ||
-       { [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || [ "$(wc -l < "$TMPD/err")" -ne 1 ] ||
-         ! grep -q "${f##*/}" "$TMPD/err"; }; }; then
+       { [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || ! oneline "$TMPD/err" "${f##*/}"; }; }; then
       bad=$((bad + 1))
       [ $bad -le 5 ] && echo "# ${f##*/}: exit $rc: $(cat "$TMPD/err")"
     fi

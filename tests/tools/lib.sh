@@ -19,6 +19,13 @@ run() {
   rc=$?
 }
 diag() { sed 's/^/# /' "$@"; }
+# oneline FILE STRING: FILE holds exactly one line, and it contains STRING
+# (shell builtins only: the damaged-file loops call it a thousand times)
+oneline() {
+  { IFS= read -r ol_1 && ! IFS= read -r ol_2 && [ -z "$ol_2" ]; } <"$1" || return 1
+  case $ol_1 in *"$2"*) return 0 ;; esac
+  return 1
+}
 # peer CMD...: runs a peer program (LAMMPS, LIGGGHTS); its stderr goes to
 # $TMPD/peer.err and is shown as TAP diagnostics when it fails.  A failed
 # run is tried once more: Open MPI's singleton start-up (Debian's lmp is an
@@ -41,7 +48,14 @@ column() {
     { print $c }' "$2"
 }
 # value NAME ROW FILE: the value in row ROW (1-based) of the named column
-value() { column "$1" "$3" | sed -n "${2}p"; }
+# (column's rule, in one process: a test looks up hundreds of values)
+value() {
+  awk -F'\t' -v name="$1" -v row="$2" '
+    /^#/ || NF == 0 { next }
+    !hdr { for (i = 1; i <= NF; i++) if ($i == name) c = i; hdr = 1;
+           if (!c) { print "no column " name > "/dev/stderr"; exit 1 } next }
+    ++n == row { print $c; exit }' "$3"
+}
 # Numeric checks (tests/tools/numcheck.c): status 0 when true, 1 when false,
 # 2 when a value is not a finite decimal number -- NaN, Inf, empty and
 # non-numeric values never pass.
