@@ -87,7 +87,13 @@ tests_test_gsl_handler_LDADD = $(GN_TESTLIBS)
 tests_test_table_LDADD = $(GN_TESTLIBS)
 # the shell tests' numeric checks (near, lt, ... of tests/tools/lib.sh)
 tests_tools_numcheck_LDADD = -lm
-TESTS = tests/tools/numcheck.sh tests/test-table tests/tools/front.sh tests/tools/manpages.sh tests/tools/examples.sh
+# make -jN starts the tests in the order of TESTS: the longest first, so
+# that none of them runs alone at the end.  A module adds its long ones
+# (more than ~3 s of CPU: gnuplot and chromium, a corpus of damaged files,
+# DEM runs) to GN_TESTS_LONG, the others to TESTS.
+GN_TESTS_LONG = tests/tools/examples.sh
+TESTS = $(GN_TESTS_LONG) tests/tools/numcheck.sh tests/test-table tests/tools/front.sh \
+	tests/tools/manpages.sh
 # the library contract: exported symbols = the headers; GSL never aborts
 TESTS += tests/tools/symbols.sh tests/test-gsl-handler tests/test-enum
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md HACKING .ci/run .ci/install tests/install/extern.c \
