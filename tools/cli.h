@@ -225,6 +225,11 @@ int cli_check_gamma_p(const cli_ctx *c, double gamma_p, double nuc,
  * error naming the option and the value is collected.  0 on success. */
 int cli_option_double(cli_ctx *c, const char *opt, const char *arg,
                       cli_domain d, double *v);
+/* The argument of --OPT as a whole number in [lo, hi] into *v; otherwise
+ * "--OPT: 'ARG' is not a whole number in [LO, HI]" is collected.  0 on
+ * success. */
+int cli_option_int(cli_ctx *c, const char *opt, const char *arg, long lo,
+                   long hi, int *v);
 /* The same for a list or range (cli_parse_doubles); the previous *v is
  * freed and replaced (NULL, 0 on error). */
 int cli_option_doubles(cli_ctx *c, const char *opt, const char *arg,

@@ -75,7 +75,6 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
           { "table", no_argument, NULL, OPT_TABLE },
           { NULL, 0, NULL, 0 } };
   int opt;
-  long l;
   while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg)
         || cli_input_option(c, &o->loop.in, opt, optarg))
@@ -87,11 +86,7 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
     case 'V':
       return cli_version(c);
     case OPT_CMIN:
-      if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
-        cli_usage(c, "--cmin: '%s' is not a whole number in [1, 1000000]",
-                  optarg);
-      else
-        o->po.cmin = (int)l;
+      cli_option_int(c, "cmin", optarg, 1, 1000000, &o->po.cmin);
       break;
     case OPT_SINGLE:
       o->po.single_pass = 1;

@@ -393,11 +393,7 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
       o->pdf.log = 1;
       break;
     case OPT_CMIN:
-      if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
-        cli_usage(c, "--cmin: '%s' is not a whole number in [1, 1000000]",
-                  optarg);
-      else
-        o->cmin = (int)l;
+      cli_option_int(c, "cmin", optarg, 1, 1000000, &o->cmin);
       break;
     case OPT_PROGRESS:
       o->loop.progress = 1;

@@ -150,7 +150,6 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           { "gravity", required_argument, NULL, OPT_GRAVITY },
           { NULL, 0, NULL, 0 } };
   int opt;
-  long l;
   double x;
   while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
     if (cli_output_option(c, &o->out, opt, optarg)
@@ -172,17 +171,10 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       o->loop.progress = 1;
       break;
     case OPT_JOBS:
-      if (cli_parse_long(optarg, &l) || l < 1 || l > 256)
-        cli_usage(c, "--jobs: '%s' is not a whole number in [1, 256]", optarg);
-      else
-        o->jobs = (int)l;
+      cli_option_int(c, "jobs", optarg, 1, 256, &o->jobs);
       break;
     case OPT_CMIN:
-      if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
-        cli_usage(c, "--cmin: '%s' is not a whole number in [1, 1000000]",
-                  optarg);
-      else
-        o->st.cmin = (int)l;
+      cli_option_int(c, "cmin", optarg, 1, 1000000, &o->st.cmin);
       break;
     case OPT_SINGLE:
       o->st.single_pass = 1;
