@@ -292,10 +292,10 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
         CLI_USAGE_ENUM(c, "--kernel", optarg, "", gn_cg_kernel_name);
       break;
     case OPT_WIDTH:
-      cli_option_double(c, "--width", optarg, CLI_POSITIVE, &o->cg.width);
+      cli_option_double(c, "width", optarg, CLI_POSITIVE, &o->cg.width);
       break;
     case OPT_CUTOFF:
-      if (cli_option_double(c, "--cutoff", optarg, CLI_POSITIVE, &o->cg.cutoff)
+      if (cli_option_double(c, "cutoff", optarg, CLI_POSITIVE, &o->cg.cutoff)
               == 0
           && !(o->cg.cutoff >= 1 && o->cg.cutoff <= 10))
         cli_usage(c, "--cutoff: '%s' is not in [1, 10]", optarg);
@@ -365,10 +365,7 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
         cli_usage(c, "--sample: '%s' is not cell or point", optarg);
       break;
     case OPT_QUAD:
-      if (cli_parse_long(optarg, &l) || l < 1 || l > 24)
-        cli_usage(c, "--quad: '%s' is not a whole number in [1, 24]", optarg);
-      else
-        o->cg.quad = (int)l;
+      cli_option_int(c, "quad", optarg, 1, 24, &o->cg.quad);
       break;
     case OPT_AVERAGE:
       if (parse_average(optarg, &o->first, &o->last))

@@ -95,6 +95,13 @@ fi
 # bad input and usage
 run "$GRANUM" cg --profile z:3 "$ex"
 [ $rc -eq 2 ] && grep -q 'width is required' "$TMPD/err"; ok $? "no --width: exit 2"
+# a bad value: one line naming the option as given (--width and --cutoff
+# were printed as '----width')
+for a in "--width -1" "--cutoff 0" "--quad 25"; do
+  run "$GRANUM" cg --grid 1,1,1 $a "$ex"
+  [ $rc -eq 2 ] && grep -q -- "^granum cg: ${a% *}: '${a#* }' is not" "$TMPD/err"
+  ok $? "cg $a: exit 2 naming ${a% *} ($(head -n 1 "$TMPD/err"))"
+done
 run "$GRANUM" cg --kernel heaviside "$ex"
 [ $rc -eq 2 ] && grep -q 'profile' "$TMPD/err"; ok $? "no --profile/--grid: exit 2"
 run "$GRANUM" cg --kernel heaviside --grid 0,1,1 "$ex"
