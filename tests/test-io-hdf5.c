@@ -145,10 +145,7 @@ int
 main(void)
 {
   char dir[256], path[300], path2[300];
-  const char *td = getenv("TMPDIR");
-  snprintf(dir, sizeof dir, "%s/test-io-hdf5.XXXXXX", td && *td ? td : "/tmp");
-  if (!mkdtemp(dir))
-    return 99;
+  tu_scratch(dir, sizeof dir, "test-io-hdf5");
   snprintf(path, sizeof path, "%s/t.h5", dir);
   snprintf(path2, sizeof path2, "%s/u.h5", dir);
 

@@ -1066,13 +1066,7 @@ walls(void)
 int
 main(void)
 {
-  const char *td = getenv("TMPDIR");
-  snprintf(tmpdir, sizeof tmpdir, "%s/test-io-lammps.XXXXXX",
-           td && *td ? td : "/tmp");
-  if (!mkdtemp(tmpdir)) {
-    perror("mkdtemp");
-    return 99;
-  }
+  tu_scratch(tmpdir, sizeof tmpdir, "test-io-lammps");
   const char *src = getenv("top_srcdir");
   snprintf(data, sizeof data, "%s/tests/data/lammps", src && *src ? src : ".");
   real_run("hooke", "lammps-hooke", 0);

@@ -229,11 +229,7 @@ bad(void)
 int
 main(void)
 {
-  const char *td = getenv("TMPDIR");
-  snprintf(dir, sizeof dir, "%s/test-io-mercury.XXXXXX",
-           td && *td ? td : "/tmp");
-  if (!mkdtemp(dir))
-    return 99;
+  tu_scratch(dir, sizeof dir, "test-io-mercury");
   good();
   bad();
   if (tu_rmtree(dir))

@@ -295,12 +295,7 @@ bad(const char *name, const char *text, int want_read, long line,
 int
 main(void)
 {
-  snprintf(tmpdir, sizeof tmpdir, "%s/test-io-native.XXXXXX",
-           getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-  if (!mkdtemp(tmpdir)) {
-    perror("mkdtemp");
-    return 1;
-  }
+  tu_scratch(tmpdir, sizeof tmpdir, "test-io-native");
 
   /* ---- round trips */
   unsigned all = GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_OMEGA

@@ -81,9 +81,8 @@ format_case(long i)
 int
 main(void)
 {
-  char dir[] = "/tmp/granum-test-table.XXXXXX";
-  if (!mkdtemp(dir))
-    return 99;
+  char dir[256];
+  tu_scratch(dir, sizeof dir, "granum-test-table");
   char path[512], in[512];
   snprintf(path, sizeof path, "%s/t.tsv", dir);
   snprintf(in, sizeof in, "%s/in.tsv", dir);

@@ -1,6 +1,6 @@
 /* testutil.h -- helpers shared by the C tests (and, for the generator, the
  * benchmarks): seeded xorshift generators, the files of a scratch
- * directory (their names, writing one, removing the directory).
+ * directory (making it, the names of its files, writing one, removing it).
  * Header-only, static inline; next to tap.h, independent of it. */
 #ifndef GN_TESTUTIL_H
 #define GN_TESTUTIL_H
@@ -41,6 +41,20 @@ tu_path(const char *dir, const char *name)
   k = (k + 1) % 8;
   snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
   return buf[k];
+}
+
+/* A new scratch directory $TMPDIR/NAME.XXXXXX (/tmp when TMPDIR is unset or
+ * empty) into dir[len]; one that cannot be made is a hard error of the test
+ * itself (exit 99, the TAP driver's ERROR).  tu_rmtree removes it. */
+static inline void
+tu_scratch(char *dir, size_t len, const char *name)
+{
+  const char *td = getenv("TMPDIR");
+  snprintf(dir, len, "%s/%s.XXXXXX", td && *td ? td : "/tmp", name);
+  if (!mkdtemp(dir)) {
+    perror(dir);
+    exit(99);
+  }
 }
 
 /* rm -rf DIR (a mkdtemp'ed scratch directory); 0 when it went. */
