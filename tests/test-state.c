@@ -11,7 +11,10 @@
  *   5. a graph in which removing a rattler makes its neighbour a rattler
  *      (iterative vs single pass);
  *   6. walls, open contacts, kinetic stress, the sign convention, zero
- *      contacts, bad options.
+ *      contacts, bad options;
+ *   7. gn_snapshot_residual (the residual forces of opts.external and
+ *      granum cg --external) on three particles, a pair contact, an open
+ *      one and a wall contact under gravity, against the sums by hand.
  * Tolerances: results that are sums of exact binary products are compared
  * exactly or within a few ulps; the ones through sqrt or pi within
  * 8 DBL_EPSILON relative. */
@@ -810,6 +813,61 @@ strain(void)
   gn_snapshot_free(&s);
 }
 
+/* 7.  Particles 0, 1, 2 of masses 2, 3, 4; contact 0-1 with f = (1,2,3) on
+ * 0, contact 1-2 open (delta < 0: left out), a wall contact on 2 with
+ * f = (0,0,5); g = (0,0,-10).  By hand, res = F - sum f - m g:
+ *   res0 = F0 - (1,2,3) + (0,0,20),  res1 = F1 + (1,2,3) + (0,0,30),
+ *   res2 = F2 - (0,0,5) + (0,0,40);
+ * with F0 = (1,2,-17), F1 = (0.5,-2,-33), F2 = (0,0,-35) that is
+ * res = (0,0,0), (1.5,0,0), (0,0,0), exactly (sums of small binary
+ * numbers).  Without g, res1 = (1.5,0,-30), res0_z = -20. */
+static void
+residual(void)
+{
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  box(&s, -5, 5, 0, 0, 0);
+  add_p(&s, 1, 0, 0, 0, 0.5);
+  add_p(&s, 2, 1, 0, 0, 0.5);
+  add_p(&s, 3, 2, 0, 0, 0.5);
+  add_c(&s, 0, 1, 1, 2, 3);
+  add_c(&s, 1, 2, -1, 0, 1);
+  add_c(&s, 2, GN_SNAPSHOT_NO_PARTICLE, 0, 0, 5);
+  double g[3] = { 0, 0, -10 }, res[9];
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  tap_ok(gn_snapshot_residual(&s, g, res, &e) == GN_EINVAL
+             && strstr(e.msg, "fx fy fz") != NULL,
+         "residual without total forces: GN_EINVAL naming fx fy fz");
+  gn_snapshot_reserve_particles(&s, 3, s.has | GN_SNAPSHOT_HAS_FORCE);
+  static const double F[9] = { 1, 2, -17, 0.5, -2, -33, 0, 0, -35 };
+  memcpy(s.force, F, sizeof F);
+  gn_errctx_clear(&e);
+  tap_ok(gn_snapshot_residual(&s, g, res, &e) == GN_EINVAL
+             && strstr(e.msg, "masses") != NULL,
+         "residual with gravity and no masses: GN_EINVAL");
+  gn_snapshot_reserve_particles(&s, 3, s.has | GN_SNAPSHOT_HAS_MASS);
+  s.mass[0] = 2;
+  s.mass[1] = 3;
+  s.mass[2] = 4;
+  gn_snapshot_reserve_contacts(&s, 3, s.has | GN_SNAPSHOT_HAS_DELTA);
+  s.delta[0] = 0.01;
+  s.delta[1] = -0.1;
+  s.delta[2] = 0.02;
+  static const double want[9] = { 0, 0, 0, 1.5, 0, 0, 0, 0, 0 };
+  int ok = gn_snapshot_residual(&s, g, res, &e) == GN_OK;
+  double d = 0;
+  for (int k = 0; k < 9; k++)
+    d = fmax(d, fabs(res[k] - want[k]));
+  tap_ok(ok && d == 0 && isfinite(res[3]),
+         "residual under gravity: by hand exactly (max diff %g)", d);
+  ok = gn_snapshot_residual(&s, NULL, res, &e) == GN_OK;
+  tap_ok(ok && res[3] == 1.5 && res[5] == -30 && res[2] == -20 && res[8] == -40,
+         "residual without gravity: res1 = (1.5,0,-30), res0_z = -20, "
+         "res2_z = -40");
+  gn_snapshot_free(&s);
+}
+
 int
 main(void)
 {
@@ -823,6 +881,7 @@ main(void)
   cascade();
   walls_and_more();
   strain();
+  residual();
   gn_state_work_free(&work);
   (void)tap_ulps;
   (void)tap_skip;

@@ -655,7 +655,7 @@ add_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
       o->res = q;
       o->rescap = 3 * s->n;
     }
-    if ((rc = gn_cg_residual(s, o->gravity, o->res, e)) != GN_OK)
+    if ((rc = gn_snapshot_residual(s, o->gravity, o->res, e)) != GN_OK)
       return GN_EFORMAT; /* the dump lacks what --external needs */
     fext = o->res;
   }

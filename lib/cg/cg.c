@@ -1031,39 +1031,6 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   return GN_OK;
 }
 
-int
-gn_cg_residual(const gn_snapshot *s, const double g[3], double *res,
-               gn_errctx *e)
-{
-  if (!(s->has & GN_SNAPSHOT_HAS_FORCE))
-    return gn_error_set(e, GN_EINVAL, NULL, 0,
-                        "snapshot %ld: no per-particle forces (fx fy fz) "
-                        "for the external residual",
-                        s->step);
-  int body = g && (g[0] != 0 || g[1] != 0 || g[2] != 0);
-  if (body && !(s->has & GN_SNAPSHOT_HAS_MASS))
-    return gn_error_set(e, GN_EINVAL, NULL, 0,
-                        "snapshot %ld: the gravity needs the particles' "
-                        "masses",
-                        s->step);
-  for (size_t p = 0; p < s->n; p++)
-    for (int a = 0; a < 3; a++)
-      res[3 * p + a] = s->force[3 * p + a] - (body ? s->mass[p] * g[a] : 0);
-  int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
-  for (size_t c = 0; c < s->m; c++) {
-    if (has_delta && s->delta[c] < 0)
-      continue;
-    const double *f = s->f + 3 * c;
-    size_t i = s->i[c], j = s->j[c];
-    for (int a = 0; a < 3; a++) {
-      res[3 * i + a] -= f[a];
-      if (j != GN_SNAPSHOT_NO_PARTICLE)
-        res[3 * j + a] += f[a];
-    }
-  }
-  return GN_OK;
-}
-
 static void
 sym_to9(const double *s6, double k, double t[9])
 {

@@ -200,14 +200,6 @@ void gn_cg_grid_reset(gn_cg_grid *g);
 int gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext,
               gn_errctx *e);
 
-/* The residual force on each particle, res[3p..3p+2] = F_p - sum_c f_pc -
- * m_p g (F the snapshot's total forces, GN_SNAPSHOT_HAS_FORCE; the closed
- * contacts' forces on p; g the gravity, or NULL for none): the force of
- * the walls and fixes the dump does not list, gn_state's opts.external.
- * GN_EINVAL without the total forces, or with a gravity and no masses. */
-int gn_cg_residual(const gn_snapshot *s, const double g[3], double *res,
-                   gn_errctx *e);
-
 /* The fields of one cell (index (ix, iy, iz) -> ix + n0 (iy + n1 iz)),
  * averaged over the snapshots added.  Tensors full 3x3 row-major. */
 typedef struct {

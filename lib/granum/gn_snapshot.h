@@ -116,6 +116,17 @@ size_t gn_snapshot_find(const gn_snapshot *s, long id);
 /* Deep copy (dst is freed first). */
 int gn_snapshot_copy(gn_snapshot *dst, const gn_snapshot *src);
 
+/* The residual force on each particle, res[3p..3p+2] = F_p - sum_c f_pc -
+ * m_p g: F the snapshot's total forces (GN_SNAPSHOT_HAS_FORCE), f_pc the
+ * forces of its closed contacts on p (a contact with delta < 0 is open and
+ * left out; f on i, -f on j), g the gravity (NULL or zero for none).  It
+ * is the force of the walls and fixes the dump does not list as contacts:
+ * gn_state's opts.external and granum cg --external use it.  GN_EINVAL
+ * (message naming the step) without the total forces, or with a nonzero
+ * gravity and no masses. */
+int gn_snapshot_residual(const gn_snapshot *s, const double g[3], double *res,
+                         gn_errctx *e);
+
 #ifdef __cplusplus
 }
 #endif

@@ -772,13 +772,6 @@ external(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
     st->flags |= GN_STATE_FLAG_NO_FORCE;
     return GN_OK;
   }
-  const double *g = o->gravity;
-  int body = g[0] != 0 || g[1] != 0 || g[2] != 0;
-  if (body && !(s->has & GN_SNAPSHOT_HAS_MASS))
-    return gn_error_set(e, GN_EINVAL, NULL, 0,
-                        "snapshot %ld: the gravity needs the particles' "
-                        "masses",
-                        s->step);
   if (3 * s->n > w->rescap) {
     double *q = realloc(w->res, 3 * s->n * sizeof *q);
     if (!q)
@@ -787,20 +780,9 @@ external(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
     w->rescap = 3 * s->n;
   }
   double *res = w->res;
-  for (size_t p = 0; p < s->n; p++)
-    for (int a = 0; a < 3; a++)
-      res[3 * p + a] = s->force[3 * p + a] - (body ? s->mass[p] * g[a] : 0);
-  for (size_t c = 0; c < s->m; c++) {
-    if (!is_closed(s, c))
-      continue;
-    const double *f = s->f + 3 * c;
-    size_t i = s->i[c], j = s->j[c];
-    for (int a = 0; a < 3; a++) {
-      res[3 * i + a] -= f[a];
-      if (j != GN_SNAPSHOT_NO_PARTICLE)
-        res[3 * j + a] += f[a];
-    }
-  }
+  int rc = gn_snapshot_residual(s, o->gravity, res, e);
+  if (rc != GN_OK)
+    return rc;
   for (size_t p = 0; p < s->n; p++) {
     const double *r = res + 3 * p;
     double m = sqrt(gn_dot3(r, r));
