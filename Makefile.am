@@ -107,16 +107,20 @@ GN_BENCH_SH =
 # the shell benchmarks' helpers (timing, alternating runs, the lattice scene)
 EXTRA_DIST += bench/lib.sh
 .PHONY: bench demo
-bench: $(GN_BENCHES) tools/granum tests/granum
+bench: $(GN_BENCHES) bench/bench-time tools/granum tests/granum
 	@mkdir -p bench/out
 	@for b in $(GN_BENCHES); do \
 	  echo "== $$b"; top_srcdir=$(abs_top_srcdir) \
 	  GRANUM_DATADIR=$(abs_top_srcdir)/share/data ./$$b bench/out || exit 1; done
 	@for s in $(GN_BENCH_SH); do \
-	  echo "== $$s"; GRANUM=$(abs_top_builddir)/tools/granum \
+	  echo "== $$s"; GRANUM=$(abs_top_builddir)/tests/granum \
+	  BENCH_TIME=$(abs_top_builddir)/bench/bench-time \
+	  BENCH_THROUGHPUT=$(abs_top_builddir)/bench/bench-throughput \
 	  GRANUM_DATADIR=$(abs_top_srcdir)/share/data \
 	  $(SHELL) $(srcdir)/$$s bench/out || exit 1; done
-CLEANFILES = $(GN_BENCHES)
+# the whole-process timer of the shell benchmarks (bench/bench-time.c)
+EXTRA_PROGRAMS += bench/bench-time
+CLEANFILES = $(GN_BENCHES) bench/bench-time
 clean-local:
 	-rm -rf bench/out demo-out fuzz
 

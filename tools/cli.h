@@ -340,8 +340,11 @@ int cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user);
  * worker, s, result, e) computes into result (result_size bytes) on one of
  * `jobs` threads (worker in [0, jobs): the index of its own workspace; it
  * must touch nothing shared), emit(user, s, pos, result, e) takes the
- * results on the calling thread in snapshot order (writes the rows).  The
- * calling thread reads; at most 2 jobs snapshots are in memory.  Errors and
+ * results on the calling thread in snapshot order (writes the rows).  One
+ * file or stdin: the calling thread reads, at most 2 jobs snapshots in
+ * memory; several files (a series): each thread takes the next file and
+ * reads it with its own reader (HDF5 calls one thread at a time), at most
+ * 3 jobs snapshots in memory.  Errors, the --dedup notes and
  * the "# incomplete:" line as cli_loop_run: an error in snapshot k (read,
  * work or emit) leaves the rows of the snapshots before k, none after.
  * jobs 1: no thread, the same calls in turn. */

@@ -293,8 +293,7 @@ now(void)
  * weighing the same) and the time left at the rate so far; for a pipe the
  * snapshots and the step only. */
 static void
-progress_step(progress *p, const gn_io_reader *rd, int file, long nsnap,
-              long step)
+progress_at(progress *p, int file, double f, long nsnap, long step)
 {
   if (!p->on)
     return;
@@ -302,10 +301,9 @@ progress_step(progress *p, const gn_io_reader *rd, int file, long nsnap,
   if (t - p->last < 0.5)
     return;
   p->last = t;
-  double f;
   char line[160];
   int n;
-  if (gn_io_reader_progress(rd, &f) == GN_OK) {
+  if (f >= 0) {
     double all = ((double)file + f) / (double)(p->nfiles ? p->nfiles : 1);
     double left = all > 0 ? (t - p->start) * (1 - all) / all : -1;
     char eta[48] = "";
@@ -320,6 +318,17 @@ progress_step(progress *p, const gn_io_reader *rd, int file, long nsnap,
   }
   fprintf(stderr, "\r%s%*s", line, p->width > n ? p->width - n : 0, "");
   p->width = n;
+}
+
+/* The same with the fraction of the current file from its reader. */
+static void
+progress_step(progress *p, const gn_io_reader *rd, int file, long nsnap,
+              long step)
+{
+  double f;
+  if (p->on)
+    progress_at(p, file, gn_io_reader_progress(rd, &f) == GN_OK ? f : -1, nsnap,
+                step);
 }
 
 /* Read one file to its end (or to the first error or stop): a status. */
@@ -539,12 +548,319 @@ serial_fn(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
   return rc < 0 ? rc : z->emit(z->user, s, pos, z->result, e);
 }
 
+/* ---- a file series on jobs threads ---------------------------------------
+ * Each worker takes the next file of the series (in order), opens its own
+ * reader, and reads and computes its snapshots into a queue of QSLOTS
+ * slots of its own, ending with an END slot (the file's read status); the
+ * calling thread takes the files in order, each from the queue of the
+ * worker that took it, and emits its snapshots in order.  Files are taken
+ * in increasing order, so that the worker of the next file to emit is
+ * never waiting for a file that comes after it: no deadlock.  libhdf5 (a
+ * serial build) is called by one thread at a time: a worker reading an
+ * HDF5 file holds h5_mu around each reader call. */
+
+enum { QSLOTS = 3 };
+enum { SLOT_SNAP, SLOT_END };
+
+typedef struct {
+  int kind;
+  int rc; /* SLOT_SNAP: the work's status; SLOT_END: the read's (GN_EOF) */
+  gn_snapshot s;
+  cli_loop_pos pos; /* pos.index set when emitted */
+  gn_errctx e;
+  double frac;   /* the reader's fraction of its file after this, or -1 */
+  size_t merged; /* the reader's --dedup count after this */
+  void *result;
+} fslot;
+
+typedef struct {
+  fslot q[QSLOTS];
+  long head, tail; /* slots [head, tail) filled, oldest first */
+} fqueue;
+
+typedef struct {
+  pthread_mutex_t mu, h5_mu;
+  pthread_cond_t cv; /* any change of next_file, owner, a queue */
+  const cli_loop *L;
+  int nf;
+  int next_file; /* the next file a worker takes */
+  int *owner;    /* per file: the worker that took it, -1 none yet */
+  fqueue *qs;    /* per worker */
+  int quit;
+  cli_loop_work_fn work;
+  void *user;
+} fring;
+
+typedef struct {
+  fring *r;
+  int worker;
+} fworker_arg;
+
+/* Is `path` an HDF5 file (its signature at 0, 512, 1024, ... within the
+ * first 64 KiB, as the format sniffer looks)?  A file that cannot be read
+ * is not: its reader says why, without libhdf5. */
+static int
+is_hdf5(const cli_loop *L, const char *path)
+{
+  if (L->in.format == GN_IO_FORMAT_HDF5 || L->in.format == GN_IO_FORMAT_H5MD)
+    return 1;
+  if (L->in.format != GN_IO_FORMAT_AUTO)
+    return 0;
+  static const unsigned char magic[8]
+      = { 0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n' };
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return 0;
+  unsigned char b[8];
+  int yes = 0;
+  for (long off = 0; off < 65536 && !yes; off = off ? 2 * off : 512)
+    yes = fseek(f, off, SEEK_SET) == 0 && fread(b, 1, 8, f) == 8
+          && memcmp(b, magic, 8) == 0;
+  fclose(f);
+  return yes;
+}
+
+/* A free slot at the tail of worker w's queue (waiting for one), or NULL
+ * on quit. */
+static fslot *
+fslot_take(fring *r, int w)
+{
+  fqueue *q = &r->qs[w];
+  pthread_mutex_lock(&r->mu);
+  while (!r->quit && q->tail - q->head == QSLOTS)
+    pthread_cond_wait(&r->cv, &r->mu);
+  fslot *sl = r->quit ? NULL : &q->q[q->tail % QSLOTS];
+  pthread_mutex_unlock(&r->mu);
+  return sl;
+}
+
+static void
+fslot_put(fring *r, int w)
+{
+  pthread_mutex_lock(&r->mu);
+  r->qs[w].tail++;
+  pthread_cond_broadcast(&r->cv);
+  pthread_mutex_unlock(&r->mu);
+}
+
+/* One file on worker w, as one_file reads it. */
+static void
+fworker_file(fring *r, int w, int f)
+{
+  const cli_loop *L = r->L;
+  gn_io_reader_opts in = L->in;
+  in.path = L->files[f];
+  if (L->contacts)
+    in.path2 = L->contacts[f];
+  cli_loop_pos pos = { strcmp(in.path, "-") ? in.path : "<stdin>", f, 0, 0 };
+  int h5 = strcmp(in.path, "-") && is_hdf5(L, in.path);
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_io_reader *rd = NULL;
+  if (h5)
+    pthread_mutex_lock(&r->h5_mu);
+  int rc = gn_io_reader_open(&rd, &in, &e);
+  if (h5)
+    pthread_mutex_unlock(&r->h5_mu);
+  for (;;) {
+    fslot *sl = fslot_take(r, w);
+    if (!sl)
+      break; /* quit */
+    if (rc == GN_OK) {
+      gn_errctx_clear(&sl->e);
+      if (h5)
+        pthread_mutex_lock(&r->h5_mu);
+      rc = gn_io_reader_next(rd, &sl->s, &sl->e);
+      if (gn_io_reader_progress(rd, &sl->frac) != GN_OK)
+        sl->frac = -1;
+      sl->merged = gn_io_reader_merged(rd);
+      if (h5)
+        pthread_mutex_unlock(&r->h5_mu);
+    } else {
+      sl->e = e;
+      sl->frac = -1;
+      sl->merged = gn_io_reader_merged(rd);
+    }
+    sl->pos = pos;
+    if (rc == GN_OK) {
+      sl->kind = SLOT_SNAP;
+      gn_errctx e2;
+      gn_errctx_clear(&e2);
+      sl->rc = r->work(r->user, w, &sl->s, sl->result, &e2);
+      if (sl->rc < 0)
+        sl->e = e2;
+      fslot_put(r, w);
+      pos.file_index++;
+      if (sl->rc < 0)
+        break; /* the run ends there */
+      continue;
+    }
+    /* the end of the file: GN_EOF or an error */
+    if (rc == GN_EOF && pos.file_index == 0 && !L->allow_empty)
+      rc = gn_error_set(&sl->e, GN_EFORMAT, pos.label, 0,
+                        "no snapshot in the input");
+    sl->kind = SLOT_END;
+    sl->rc = rc;
+    fslot_put(r, w);
+    break;
+  }
+  if (h5)
+    pthread_mutex_lock(&r->h5_mu);
+  gn_io_reader_close(&rd);
+  if (h5)
+    pthread_mutex_unlock(&r->h5_mu);
+}
+
+static void *
+fworker_main(void *p)
+{
+  fworker_arg *a = p;
+  fring *r = a->r;
+  for (;;) {
+    pthread_mutex_lock(&r->mu);
+    int f = r->quit || r->next_file >= r->nf ? -1 : r->next_file++;
+    if (f >= 0)
+      r->owner[f] = a->worker;
+    pthread_cond_broadcast(&r->cv);
+    pthread_mutex_unlock(&r->mu);
+    if (f < 0)
+      break;
+    fworker_file(r, a->worker, f);
+  }
+  return NULL;
+}
+
+/* The --dedup note of a file, after its rows, as one_file writes it. */
+static void
+note_merged(cli_loop *L, const cli_loop_pos *pos, size_t merged)
+{
+  L->merged += merged;
+  if (merged && L->table)
+    gn_table_comment(L->table,
+                     "%s: %zu repeated contact listings dropped "
+                     "(--dedup)",
+                     pos->label, merged);
+}
+
+static int
+run_files(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
+          cli_loop_work_fn work, cli_loop_emit_fn emit, void *user)
+{
+  progress pg = { c,
+                  L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
+                                                   : L->progress != 0,
+                  now(),
+                  0,
+                  L->nfiles,
+                  0 };
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  fring r;
+  memset(&r, 0, sizeof r);
+  r.L = L;
+  r.nf = L->nfiles;
+  r.work = work;
+  r.user = user;
+  if (jobs > r.nf)
+    jobs = r.nf; /* a worker per file at most */
+  r.owner = malloc((size_t)r.nf * sizeof *r.owner);
+  r.qs = calloc((size_t)jobs, sizeof *r.qs);
+  pthread_t *th = calloc((size_t)jobs, sizeof *th);
+  fworker_arg *args = calloc((size_t)jobs, sizeof *args);
+  int rc = GN_OK, nth = 0;
+  if (!r.owner || !r.qs || !th || !args)
+    rc = gn_error_set(&e, GN_ENOMEM, NULL, 0, "out of memory");
+  for (int f = 0; rc == GN_OK && f < r.nf; f++)
+    r.owner[f] = -1;
+  for (int w = 0; rc == GN_OK && w < jobs; w++)
+    for (int k = 0; k < QSLOTS; k++) {
+      gn_snapshot_init(&r.qs[w].q[k].s);
+      r.qs[w].q[k].result = calloc(1, result_size ? result_size : 1);
+      if (!r.qs[w].q[k].result)
+        rc = gn_error_set(&e, GN_ENOMEM, NULL, 0, "out of memory");
+    }
+  pthread_mutex_init(&r.mu, NULL);
+  pthread_mutex_init(&r.h5_mu, NULL);
+  pthread_cond_init(&r.cv, NULL);
+  for (; rc == GN_OK && nth < jobs; nth++) {
+    args[nth].r = &r;
+    args[nth].worker = nth;
+    if (pthread_create(&th[nth], NULL, fworker_main, &args[nth]) != 0) {
+      rc = gn_error_set(&e, GN_ENOMEM, NULL, 0, "cannot start a thread");
+      break;
+    }
+  }
+  L->nsnap = 0;
+  for (int f = 0; rc == GN_OK && f < r.nf; f++) {
+    pthread_mutex_lock(&r.mu);
+    while (r.owner[f] < 0)
+      pthread_cond_wait(&r.cv, &r.mu);
+    fqueue *q = &r.qs[r.owner[f]];
+    pthread_mutex_unlock(&r.mu);
+    for (int end = 0; !end && rc == GN_OK;) {
+      pthread_mutex_lock(&r.mu);
+      while (q->head == q->tail)
+        pthread_cond_wait(&r.cv, &r.mu);
+      fslot *sl = &q->q[q->head % QSLOTS];
+      pthread_mutex_unlock(&r.mu);
+      if (sl->kind == SLOT_END) {
+        end = 1;
+        note_merged(L, &sl->pos, sl->merged);
+        rc = sl->rc == GN_EOF ? GN_OK : sl->rc;
+        if (rc < 0)
+          e = sl->e;
+      } else if (sl->rc < 0) {
+        note_merged(L, &sl->pos, sl->merged);
+        e = sl->e;
+        rc = snap_error(sl->rc, &sl->pos, &e);
+      } else {
+        sl->pos.index = L->nsnap;
+        gn_errctx_clear(&e);
+        int er = emit(user, &sl->s, &sl->pos, sl->result, &e);
+        if (er >= 0) {
+          L->nsnap++;
+          progress_at(&pg, f, sl->frac, L->nsnap, sl->s.step);
+        }
+        if (er < 0 || er == CLI_LOOP_STOP) {
+          note_merged(L, &sl->pos, sl->merged);
+          rc = er < 0 ? snap_error(er, &sl->pos, &e) : CLI_LOOP_STOP;
+        }
+      }
+      pthread_mutex_lock(&r.mu);
+      q->head++;
+      pthread_cond_broadcast(&r.cv);
+      pthread_mutex_unlock(&r.mu);
+    }
+  }
+  pthread_mutex_lock(&r.mu);
+  r.quit = 1;
+  pthread_cond_broadcast(&r.cv);
+  pthread_mutex_unlock(&r.mu);
+  for (int k = 0; k < nth; k++)
+    pthread_join(th[k], NULL);
+  pthread_cond_destroy(&r.cv);
+  pthread_mutex_destroy(&r.h5_mu);
+  pthread_mutex_destroy(&r.mu);
+  for (int w = 0; r.qs && w < jobs; w++)
+    for (int k = 0; k < QSLOTS; k++) {
+      gn_snapshot_free(&r.qs[w].q[k].s);
+      free(r.qs[w].q[k].result);
+    }
+  free(r.qs);
+  free(r.owner);
+  free(th);
+  free(args);
+  return loop_end(c, L, &pg, rc, &e);
+}
+
 int
 cli_loop_run_jobs(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
                   cli_loop_work_fn work, cli_loop_emit_fn emit, void *user)
 {
   gn_errctx e;
   gn_errctx_clear(&e);
+  if (jobs > 1 && L->nfiles > 1 && !L->nomatch)
+    return run_files(c, L, jobs, result_size, work, emit, user);
   if (jobs <= 1) {
     serial z = { work, emit, user, calloc(1, result_size ? result_size : 1) };
     if (!z.result) {

@@ -56,6 +56,60 @@ ok $? "--jobs 2 on a series with an error in file 3: its 8 rows before, the inco
 run "$GRANUM" state --jobs 2 -o "$TMPD/none.tsv" "$TMPD/bad.dump"
 [ $rc -eq 1 ] && [ ! -e "$TMPD/none.tsv" ]; ok $? "--jobs 2 -o FILE: no file on an error"
 
+# a series is read by one reader per worker, each over whole files: the
+# bytes of --jobs 1 (rows, '# incomplete:' and '--dedup' lines, message,
+# exit status) whatever the number of threads
+same_as_serial() { # NAME ARGS...: --jobs 2, 3 and 8 against --jobs 1
+  name=$1; shift
+  run "$GRANUM" state "$@"; nocmd "$TMPD/ser"; cp "$TMPD/err" "$TMPD/sere"; rcs=$rc
+  for j in 2 3 8; do
+    run "$GRANUM" state --jobs $j "$@"; nocmd "$TMPD/par"
+    [ $rc -eq $rcs ] && [ -s "$TMPD/par" ] && cmp -s "$TMPD/par" "$TMPD/ser" && cmp -s "$TMPD/err" "$TMPD/sere"
+    ok $? "$name: --jobs $j = --jobs 1 byte for byte (exit $rcs)"
+  done
+}
+for k in 1 2 3 4 5 6 7; do cp "$d/state-random.dump" "$TMPD/f.$k.dump"; done
+same_as_serial "a series of 7 files of 3 snapshots" "$TMPD/f.*.dump"
+[ $rcs -eq 0 ] && [ "$(grep -c '^[0-9]' "$TMPD/ser")" -eq 21 ]; ok $? "  21 rows"
+cp "$TMPD/bad.dump" "$TMPD/f.4.dump"
+same_as_serial "an error in snapshot 3 of file 4 of 7" "$TMPD/f.*.dump"
+[ $rcs -eq 1 ] && [ "$(grep -c '^[0-9]' "$TMPD/ser")" -eq 11 ] \
+  && grep -q '^# incomplete: error after 11 snapshots: .*f.4.dump:600' "$TMPD/ser"
+ok $? "  11 rows, then the incomplete line naming f.4.dump:600"
+cp "$d/state-random.dump" "$TMPD/f.4.dump"; : > "$TMPD/f.5.dump"
+same_as_serial "an empty file 5 of 7" "$TMPD/f.*.dump"
+[ $rcs -eq 1 ] && grep -q '^# incomplete: error after 12 snapshots: .*f.5.dump: no snapshot' "$TMPD/ser"
+ok $? "  12 rows, then 'f.5.dump: no snapshot'"
+cp "$d/state-random.dump" "$TMPD/f.5.dump"
+# a computation error (GN_EDOM: the --region outside the box) in file 6:
+# the work of a worker fails
+awk '/^ITEM: BOX/ { print; for (a = 0; a < 3; a++) { getline; print $1 + 1000, $2 + 1000 } next } 1' \
+  "$d/state-random.dump" > "$TMPD/f.6.dump"
+same_as_serial "--region outside the box of file 6 of 7" --region 1:2,1:2,1:2 "$TMPD/f.*.dump"
+[ $rcs -eq 1 ] && [ "$(grep -c '^[0-9]' "$TMPD/ser")" -eq 15 ] \
+  && grep -q '^# incomplete: error after 15 snapshots: .*f.6.dump: the region is not inside the box' "$TMPD/ser"
+ok $? "  15 rows, then the region's error naming f.6.dump"
+# a stress that overflows (tests/tools/state.sh's file) as file 6: the
+# error of the row writer (exit 3), on the calling thread
+printf 'ITEM: FORMAT granum 1\nITEM: TIMESTEP\n0\nITEM: BOX pp pp pp\n0 1e-104\n0 1e-104\n0 1e-104\nITEM: PARTICLES 2 id x y z radius\n1 0 0 0 3e-105\n2 5e-105 0 0 3e-105\nITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 1e100 1e100 1e100\n' > "$TMPD/f.6.dump"
+same_as_serial "a stress that overflows in file 6 of 7" "$TMPD/f.*.dump"
+[ $rcs -eq 3 ] && [ "$(grep -c '^[0-9]' "$TMPD/ser")" -eq 15 ]; ok $? "  15 rows, then exit 3"
+cp "$d/state-random.dump" "$TMPD/f.6.dump"
+# --dedup: a contact listed twice in file 3's first snapshot; the note after
+# that file's rows
+awk 'NR == 75 { $3 = 195 } { print } NR == 76 { print }' "$d/state-random.dump" > "$TMPD/f.3.dump"
+same_as_serial "--dedup, a repeat in file 3" --dedup "$TMPD/f.*.dump"
+[ $rcs -eq 0 ] && [ "$(awk '/^#.*f.3.dump: 1 repeated contact listings dropped/ { print n } /^[0-9]/ { n++ }' "$TMPD/ser")" = 9 ]
+ok $? "  the --dedup note of file 3 after its 9th row"
+# HDF5 files (libhdf5 called by one thread at a time)
+# (the first two snapshots of state-random.dump without the time of the
+# first, as h5md.sh: H5MD keeps the first's periodicity and time fields)
+sed '4,5d' "$d/state-random.dump" | awk '/^ITEM: TIMESTEP/ { s++ } s <= 2' > "$TMPD/nt.dump"
+for k in 1 2 3 4; do "$GRANUM" convert "$TMPD/nt.dump" -o "$TMPD/h.$k.h5md"; done
+"$GRANUM" convert "$TMPD/nt.dump" -o "$TMPD/h.5.h5"
+same_as_serial "an H5MD series and an HDF5 file" "$TMPD/h.*"
+[ $rcs -eq 0 ] && [ "$(grep -c '^[0-9]' "$TMPD/ser")" -eq 10 ]; ok $? "  10 rows"
+
 run "$GRANUM" state --jobs 0 "$d/state-random.dump"
 [ $rc -eq 2 ] && grep -q -- "--jobs: '0' is not a whole number" "$TMPD/err"; ok $? "--jobs 0: usage error"
 done_testing
