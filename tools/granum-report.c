@@ -257,6 +257,10 @@ typedef struct {
   cli_loop L;           /* the inputs expanded and paired (series) */
   char *first_dump;     /* the first particle file and its contact file, */
   char *first_contacts; /* absolute (poly --dump reads one snapshot) */
+  /* an input "-": where its data begin on fd 0, a regular file (stdin
+   * itself, or stdin copied into an unlinked file), rewound there before
+   * each reading of it; -1: no input from stdin */
+  off_t stdin_at;
   /* run time */
   char self[PATH_MAX];
   char tmp[PATH_MAX]; /* the directory being written */
@@ -421,6 +425,78 @@ stop_if_signalled(const report *R)
     stop_on(R, sig);
 }
 
+/* Every command of a report reads its input anew: an input "-" that is
+ * not a regular file (a pipe) is copied first into a file beside DIR,
+ * unlinked at once (nothing left behind, on a signal neither), that
+ * becomes fd 0; R->stdin_at where the data begin.  0, or -1 after an
+ * error said. */
+static int
+stdin_keep(report *R)
+{
+  struct stat sb;
+  off_t at = lseek(STDIN_FILENO, 0, SEEK_CUR);
+  if (fstat(STDIN_FILENO, &sb) == 0 && S_ISREG(sb.st_mode) && at >= 0) {
+    R->stdin_at = at;
+    return 0;
+  }
+  char name[PATH_MAX];
+  if (snprintf(name, sizeof name, "%s.stdin.XXXXXX", R->outdir)
+      >= (int)sizeof name) {
+    cli_error(&R->c, "%s: name too long", R->outdir);
+    return -1;
+  }
+  int fd = mkstemp(name);
+  if (fd < 0) {
+    cli_error(&R->c,
+              "%s: cannot make a file beside it for the standard "
+              "input: %s",
+              R->outdir, strerror(errno));
+    return -1;
+  }
+  unlink(name);
+  static char buf[1 << 16];
+  for (;;) {
+    ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n < 0) {
+      cli_error(&R->c, "<stdin>: read error: %s", strerror(errno));
+      close(fd);
+      return -1;
+    }
+    if (n == 0)
+      break;
+    for (ssize_t w = 0; w < n;) {
+      ssize_t k = write(fd, buf + w, (size_t)(n - w));
+      if (k < 0 && errno == EINTR)
+        continue;
+      if (k < 0) {
+        cli_error(&R->c, "%s: the copy of the standard input beside it: %s",
+                  R->outdir, strerror(errno));
+        close(fd);
+        return -1;
+      }
+      w += k;
+    }
+  }
+  if (dup2(fd, STDIN_FILENO) < 0) {
+    cli_error(&R->c, "<stdin>: %s", strerror(errno));
+    close(fd);
+    return -1;
+  }
+  close(fd);
+  R->stdin_at = 0;
+  return 0;
+}
+
+/* Before a reading of the input "-": back to where its data begin. */
+static void
+stdin_rewind(const report *R)
+{
+  if (R->stdin_at >= 0)
+    lseek(STDIN_FILENO, R->stdin_at, SEEK_SET);
+}
+
 /* Run A (A->a[0] = the program, found in PATH unless it holds a '/') with
  * stdout to /dev/null (or to `out` when given, relative to the report
  * directory) and stderr appended to the report's log; returns the exit
@@ -465,6 +541,7 @@ run(const report *R, const char *out, args *A)
     fputc('\n', log);
     fclose(log);
   }
+  stdin_rewind(R);
   pid_t pid;
   int rc = strchr(argv[0], '/')
                ? posix_spawn(&pid, argv[0], &fa, &at, argv, environ)
@@ -901,7 +978,11 @@ section_read(report *R, const table *st, const table *poly, int poly_ok)
   for (int i = 0; i < R->nfiles; i++) {
     struct stat sb;
     char buf[PATH_MAX + 64];
-    if (stat(R->files[i], &sb) == 0)
+    if (!strcmp(R->files[i], "-") && R->stdin_at >= 0
+        && fstat(STDIN_FILENO, &sb) == 0)
+      snprintf(buf, sizeof buf, "- (standard input, %lld bytes)",
+               (long long)(sb.st_size - R->stdin_at));
+    else if (stat(R->files[i], &sb) == 0)
       snprintf(buf, sizeof buf, "%s (%lld bytes)", R->user_files[i],
                (long long)sb.st_size);
     else
@@ -2594,6 +2675,12 @@ main_report(int argc, char **argv)
     cli_error(&R.c, "%s exists and is not a directory", R.outdir);
     return CLI_EXIT_INPUT;
   }
+  R.stdin_at = -1;
+  int from_stdin = 0;
+  for (int i = 0; i < R.L.nfiles; i++)
+    from_stdin |= strcmp(R.L.files[i], "-") == 0;
+  if (!R.from_state && from_stdin && stdin_keep(&R) != 0)
+    return CLI_EXIT_INPUT;
   char *stbuf = NULL;
   size_t stlen = 0;
   if (R.from_state && read_state_tables(&R, &stbuf, &stlen) != 0) {
@@ -2803,6 +2890,7 @@ main_report(int argc, char **argv)
     int box_ok = 0;
     if (!R.from_state) {
       R.L.progress = 0;
+      stdin_rewind(&R);
       box_ok = cli_loop_run(&R.c, &R.L, box_of_first, &box) == CLI_EXIT_OK;
     }
     section_cg(&R, &st, box_ok ? &box : NULL);

@@ -49,6 +49,32 @@ mkdir -p bad && cp rep/*.tsv rep/*.svg rep/*.png rep/*.gp rep/report.log bad/ &&
 "$PY" "$check" bad > /dev/null; [ $? -ne 0 ]; ok $? "the checker fails on a wrong number"
 
 # Markdown
+# the dump on standard input ("-"): every command of the report reads it
+# again, from one copy (a pipe) or in place (a regular file); the tables
+# (but their provenance lines) are those of the report on the file itself
+same_tables() { # DIR: every table of rep/ in DIR, '#' lines aside
+  n=0
+  for t in rep/*.tsv; do
+    grep -v '^#' "$t" > t1; grep -v '^#' "$1/${t#rep/}" > t2 2>/dev/null || return 1
+    cmp -s t1 t2 || return 1; n=$((n + 1))
+  done
+  [ $n -ge 5 ]
+}
+size=$(wc -c < run.dump)
+run sh -c "cat run.dump | '$GRANUM' report --k 1e5 --mu 0.5 -o pipe -"
+[ $rc -eq 0 ] && [ "$(cat "$TMPD/out")" = "pipe/index.html" ] && same_tables pipe
+ok $? "a pipe on standard input: exit 0, the tables of the report on the file"
+grep -q "<li>dump - (standard input, $size bytes)</li>" pipe/index.html
+ok $? "  the page lists it as standard input of $size bytes"
+[ -z "$(ls -a | grep stdin)" ]; ok $? "  no copy of the input left behind"
+run sh -c "gzip -c run.dump | '$GRANUM' report --k 1e5 --mu 0.5 -o gz -"
+[ $rc -eq 0 ] && same_tables gz; ok $? "a gzip'ed pipe: the same tables"
+run sh -c "'$GRANUM' report --k 1e5 --mu 0.5 -o redir - < run.dump"
+[ $rc -eq 0 ] && same_tables redir; ok $? "standard input a regular file (< run.dump): the same tables"
+run sh -c "printf '' | '$GRANUM' report -o empty -"
+[ $rc -eq 1 ] && [ ! -e empty ] && grep -q '<stdin>' "$TMPD/err" && [ -z "$(ls -a | grep stdin)" ]
+ok $? "an empty pipe: exit 1 naming <stdin>, no DIR, no copy left ($(head -1 "$TMPD/err"))"
+
 run "$GRANUM" report --format md --section state --k 1e5 run.dump -o md
 ok $rc "--format md exits 0"
 grep -q '^!\[coordination\](coordination.png)' md/index.md; ok $? "index.md shows the PNG charts"
