@@ -104,6 +104,7 @@ typedef struct {
   size_t rescap;
   const char *only;
   int list;
+  int progress; /* --progress */
   int cols[NCOLS];
   size_t ncols;
 } cg_cli;
@@ -153,6 +154,7 @@ usage(FILE *fp)
       "                         (ParaView); needs --average\n"
       "      --only NAMES       print only these columns (comma list)\n"
       "      --list-columns     print the column names and exit\n"
+      "      --progress         a progress line on stderr [when a terminal]\n"
       "\n"
       "Output:\n" CLI_OUTPUT_HELP "\n"
       "Columns, equations and the choice of the width: man granum-cg.\n",
@@ -174,7 +176,8 @@ enum {
   OPT_EXTERNAL,
   OPT_GRAVITY,
   OPT_ONLY,
-  OPT_LIST
+  OPT_LIST,
+  OPT_PROGRESS
 };
 
 static int
@@ -274,6 +277,7 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
           { "gravity", required_argument, NULL, OPT_GRAVITY },
           { "only", required_argument, NULL, OPT_ONLY },
           { "list-columns", no_argument, NULL, OPT_LIST },
+          { "progress", no_argument, NULL, OPT_PROGRESS },
           { NULL, 0, NULL, 0 } };
   int opt;
   long l;
@@ -404,6 +408,9 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
       break;
     case OPT_LIST:
       o->list = 1;
+      break;
+    case OPT_PROGRESS:
+      o->progress = 1;
       break;
     default: /* cli_getopt reported it */
       break;
@@ -711,7 +718,7 @@ main_cg(int argc, char **argv)
   job.w = w;
   job.names = names;
   o.loop.table = w;
-  o.loop.progress = CLI_PROGRESS_AUTO;
+  o.loop.progress = o.progress ? 1 : CLI_PROGRESS_AUTO;
   int status = cli_loop_run(&c, &o.loop, add_snapshot, &job);
   if (status == CLI_EXIT_OK && job.nused == 0) {
     cli_error(&c, "no snapshot with a step in %ld:%ld (of %ld read)", o.first,
