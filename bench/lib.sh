@@ -1,4 +1,5 @@
-# lib.sh -- helpers of the shell benchmarks (bench-cg.sh, bench-jobs.sh):
+# lib.sh -- helpers of the shell benchmarks (bench-cg.sh, bench-jobs.sh,
+# bench-h5md.sh, bench-startup.sh):
 # timing one process, alternating two commands, min/median/max, the
 # lattice scene.  Source it with W set to a scratch directory:
 #   . "$(dirname "$0")/lib.sh"
