@@ -734,6 +734,13 @@ hdf5_rclose(void *st)
   free(r);
 }
 
+static uint32_t
+le32(const unsigned char *p)
+{
+  return p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16
+         | (uint32_t)p[3] << 24;
+}
+
 static uint64_t
 le64(const unsigned char *p)
 {
@@ -843,6 +850,7 @@ typedef struct {
     uint32_t cdim[33];
     unsigned erank; /* and its extent (the dataspace message) */
     uint64_t ext[32];
+    uint64_t tsize;   /* its datatype's element size (0: none, or shared) */
     uint64_t nchunks; /* the chunks found in its B-tree */
   } c;
 } walker;
@@ -1197,7 +1205,15 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
   if (type > 0x0018) /* libhdf5 skips unknown ones: a filter, a layout or a
                         continuation would be lost unseen */
     return "an object header message of an unknown type";
-  if (type == 0x0001) { /* dataspace: v1 8 bytes before the sizes, v2 4 */
+  if (type == 0x0003 && !(mflags & 0x02)) { /* datatype (not a shared one,
+                                                a reference): version 1 to
+                                                3, a known class, a size */
+    if (sz < 8 || (d[0] >> 4) < 1 || (d[0] >> 4) > 3 || (d[0] & 15) > 10)
+      why = "a datatype of an unknown version or class";
+    else if ((w->c.tsize = le32(d + 4)) == 0)
+      why = "a datatype of size 0";
+  } else if (type
+             == 0x0001) { /* dataspace: v1 8 bytes before the sizes, v2 4 */
     uint64_t hdr = sz >= 1 && d[0] == 1 ? 8 : 4;
     if (sz < hdr || d[0] < 1 || d[0] > 2 || d[1] > 32
         || (uint64_t)d[1] * 8 > sz - hdr)
@@ -1412,13 +1428,6 @@ lookup3(const unsigned char *k, size_t len)
   return c;
 }
 
-static uint32_t
-le32(const unsigned char *p)
-{
-  return p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16
-         | (uint32_t)p[3] << 24;
-}
-
 /* One block of a version 2 object header (the first, from its OHDR, or a
  * continuation, from its OCHK), len bytes at `at` ending in the checksum:
  * the block inside the file, the checksum right, the messages from m0 to
@@ -1513,6 +1522,7 @@ walk_object(walker *w, uint64_t addr, int depth)
   w->c.ctree = UINT64_MAX;
   w->c.cdims = 0;
   w->c.erank = 0;
+  w->c.tsize = 0;
   if (memcmp(h, "OHDR", 4) == 0) {
     why = walk_ohdr2(w, addr, &btree, &heap);
   } else if (h[0] != 1) {
@@ -1529,6 +1539,14 @@ walk_object(walker *w, uint64_t addr, int depth)
     if (!why && nmsg != 0)
       why = "fewer messages than the object header says";
   }
+  /* a chunked layout's element size (its last dimension) is the
+   * datatype's: libhdf5 1.10.8 sets up the chunk cache before it compares
+   * them and, when the chunk it then computes is too large, fails the open
+   * without freeing the cache (4176 bytes a dataset, LeakSanitizer on the
+   * damaged-H5MD corpus of h5md.sh) */
+  if (!why && w->c.cdims && w->c.tsize
+      && w->c.tsize != w->c.cdim[w->c.cdims - 1])
+    why = "a chunked dataset whose element size is not its datatype's";
   if (!why && w->c.cdims) {
     /* every chunk of the extent present: a missing one would read as fill
      * values, unseen (granum and LAMMPS write every chunk) */

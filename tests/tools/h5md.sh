@@ -180,18 +180,35 @@ with h5py.File(sys.argv[1], "a") as f:
   $PY "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/base.h5md" "$TMPD/corp" > "$TMPD/gen" 2>&1
   n=$(ls "$TMPD/corp" | wc -l)
   [ "$n" -gt 500 ]; ok $? "corpus of damaged H5MD files generated ($n)"
-  # Under LeakSanitizer (CI's sanitizer build) a few damaged files leave
-  # blocks allocated by libhdf5 unreleased at exit (84 blocks, 111 KB over
-  # the 1324 files, every frame inside libhdf5_serial): suppressed here with
-  # the fuzz harnesses' tests/fuzz/lsan.supp. Whether they are libhdf5's own
-  # error-path leaks (as tests/fuzz/known's) or an id the H5MD reader leaves
-  # open on an error path is not yet known (issue 9); memory errors are
-  # still reported
-  LSAN_OPTIONS="suppressions=$top_srcdir/tests/fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}" \
-    TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$TMPD"/corp/*.h5 > "$TMPD/replay" 2>&1
+  # Under LeakSanitizer (CI's sanitizer build) this replay found 84 blocks
+  # (111 KB) that libhdf5 1.10.8 lost: a chunked dataset whose datatype
+  # size was damaged made H5Dopen2 set up the chunk cache (4176 bytes),
+  # then fail without freeing it.  The structure walk now refuses a chunked
+  # layout whose element size is not the datatype's, so the replay runs
+  # with no suppression; that the readers leave no id open is checked
+  # below (h5-open-ids)
+  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$TMPD"/corp/*.h5 > "$TMPD/replay" 2>&1
   rc=$?
   [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
   ok $? "every damaged H5MD file through the reader without a crash (exit $rc)"
+  # a chunked dataset whose datatype size was damaged (libhdf5 1.10.8 lost
+  # its chunk cache on the failed H5Dopen2): refused by the walk, named
+  addr=$($PY -c '
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    print(h5py.h5o.get_info(f["particles/all/position/value"].id).addr)' "$TMPD/base.h5md")
+  f=$(ls "$TMPD"/corp/ohdr$addr-m*-t3-size-huge.h5 2>/dev/null | head -n 1)
+  run "$GRANUM" convert "${f:-none}"
+  [ "$rc" -eq 1 ] && grep -q "${f##*/}: damaged HDF5 structure at /particles/all/position/value: a chunked dataset whose element size is not its datatype's" "$TMPD/err"
+  ok $? "a chunked dataset's datatype of 4 GB: refused before libhdf5, naming file and dataset ($rc)"
+  [ "$rc" -eq 1 ] || diag "$TMPD/err"
+  # every libhdf5 id the reader opened is closed again, whatever the error
+  "$top_builddir/tests/h5-open-ids" "$TMPD"/corp/*.h5 > "$TMPD/ids" 2>&1
+  rc=$?
+  k=$(awk -F '\t' 'NF == 3 && $3 == 0' "$TMPD/ids" | wc -l)
+  [ "$rc" -eq 0 ] && [ "$k" -eq "$n" ]
+  ok $? "no libhdf5 id left open after any damaged H5MD file ($k of $n, exit $rc)"
+  [ "$rc" -eq 0 ] || awk -F '\t' '$3 != 0' "$TMPD/ids" | head -n 5 | diag
   bad=0
   for f in $(ls "$TMPD"/corp/*.h5 | awk 'NR % 3 == 1'); do
     "$GRANUM" convert "$f" > "$TMPD/o" 2> "$TMPD/err"
@@ -226,6 +243,6 @@ PY
   ok $? "a filter other than deflate, shuffle, fletcher32 (a plugin): exit 1 naming file and dataset ($rc)"
   [ "$rc" -eq 1 ] || diag "$TMPD/err"
 else
-  for k in 1 2 3 4 5 6 7 8 9 10 11; do skip "/usr/bin/python3 without h5py"; done
+  for k in $(seq 13); do skip "/usr/bin/python3 without h5py"; done
 fi
 done_testing
