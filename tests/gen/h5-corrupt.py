@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """h5-corrupt.py -- structured corruptions of a granum HDF5 dump (issue 9).
 
-    /usr/bin/python3 tests/gen/h5-corrupt.py BASE.h5 OUTDIR
+    /usr/bin/python3 tests/gen/h5-corrupt.py BASE.h5 OUTDIR [OBJECTS]
 
 Writes OUTDIR/NAME.h5 for each corruption of BASE.h5 (made by granum
-convert): not random byte flips, which hardly ever reach libhdf5's fragile
+convert), and with OBJECTS a file of lines "NAME<TAB>PATH": the object
+whose header (its first block, or a continuation block of a version 2
+header) each ohdr*- and ochk- corruption damages, the path that a refusal
+must name (h5corrupt.sh): not random byte flips, which hardly ever reach libhdf5's fragile
 paths, but the fields that drive its reads, each set to a value past the
 end of the file, to zero, or to a huge count:
   trunc-N          the file cut to N bytes
@@ -32,6 +35,7 @@ import sys
 import h5py
 
 base, out = sys.argv[1], sys.argv[2]
+objects = sys.argv[3] if len(sys.argv) > 3 else None
 data = open(base, 'rb').read()
 size = len(data)
 os.makedirs(out, exist_ok=True)
@@ -320,5 +324,43 @@ if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] in (2, 3):
                 put2(t + '-len-zero', d + 8, '<Q', 0, bl)
             m = d + msz
             k += 1
+
+# the object of each header corruption: the header's address (h5py), or a
+# continuation block's, found in the continuation messages (0x10) of the
+# version 2 headers, whose blocks carry their owner's path
+if objects:
+    owner = dict(ohdrs)
+    ochk_end, ochk_mh = {}, {}
+    todo = [a for a in ohdrs if data[a:a + 4] == b'OHDR']
+    while todo:
+        st = todo.pop()
+        if data[st:st + 4] == b'OHDR':
+            fl = data[st + 5]
+            pre = 6 + (16 if fl & 0x20 else 0) + (4 if fl & 0x10 else 0)
+            cw = 1 << (fl & 3)
+            c0 = int.from_bytes(data[st + pre:st + pre + cw], 'little')
+            m, end = st + pre + cw, st + pre + cw + c0
+            mh = 6 if fl & 0x04 else 4
+        else:
+            m, end, mh = st + 4, ochk_end[st], ochk_mh[st]
+        while m + mh <= end:
+            typ = data[m]
+            msz = struct.unpack_from('<H', data, m + 1)[0]
+            if typ == 0x10 and m + mh + 16 <= end:
+                a, ln = struct.unpack_from('<QQ', data, m + mh)
+                if a not in owner and a + 4 <= size:
+                    owner[a] = owner[st]
+                    ochk_end[a] = a + ln - 4
+                    ochk_mh[a] = mh
+                    todo.append(a)
+            m += mh + msz
+    with open(objects, 'w') as o:
+        for name in sorted(made):
+            for pfx in ('ohdr2-', 'ochk-', 'ohdr'):
+                if name.startswith(pfx):
+                    a = int(name[len(pfx):].split('-')[0])
+                    if a in owner:
+                        o.write('%s\t%s\n' % (name, owner[a]))
+                    break
 
 print('%d corruptions of %s (%d bytes) in %s' % (len(made), base, size, out))

@@ -10,10 +10,10 @@
 # libhdf5 (LeakSanitizer), as the reader of 7d1900d still did -- the
 # object headers, groups, heaps and B-trees are now walked by hand before
 # libhdf5 opens the file.  Each must give exit 1 with one line naming the
-# file and the object, in bounded memory; the whole generated corpus
-# (about 850 files, when /usr/bin/python3 has h5py) runs through the
-# reader without a crash, every refusal an input error on one line naming
-# the file (in one process; every 32nd file through granum convert).
+# file and the object, in bounded memory.  The generated corpora (when
+# /usr/bin/python3 has h5py) of the granum-written file (superblock 0,
+# about 850 files) and of its h5py libver='latest' copy (superblock 3,
+# about 1100) are checked alike: see corpus() below.
 . "$top_srcdir/tests/tools/lib.sh"
 cases="$top_srcdir/tests/data/fuzz"
 obj() { # the object each case must name
@@ -21,7 +21,7 @@ obj() { # the object each case must name
   *ohdr3536-m1-t3*) echo "snapshot_0000000/particles/id" ;;
   *ohdr16800-m1-t3*) echo "snapshot_0000001/contacts/i" ;;
   *ohdr6184-m3-t8*) echo "/snapshot_0000000/particles/x" ;;
-  *ohdr952-hsize*) echo "/snapshot_0000000" ;;
+  *ohdr952-hsize*|*fuzz-attr-overflow*) echo "/snapshot_0000000" ;;
   *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*|*fuzz-leak-mkroot*) echo "structure at /" ;;
   *sb-eof-small*) echo "end of file" ;;
   esac
@@ -38,7 +38,8 @@ for f in "$cases"/hdf5-*.h5; do
     run "$GRANUM" convert -o "$TMPD/c.dump" "$f"
   fi
   o=$(obj "$b")
-  [ "$rc" -eq 1 ] && oneline "$TMPD/err" "$b" && grep -qF "$o" "$TMPD/err" && [ ! -e "$TMPD/c.dump" ]
+  [ "$rc" -eq 1 ] && oneline "$TMPD/err" "$b" && [ -n "$o" ] && grep -qF "$o" "$TMPD/err" &&
+    [ ! -e "$TMPD/c.dump" ]
   ok $? "$b: exit 1, one line naming the file and $o, no output"
   [ "$rc" -eq 1 ] || diag "$TMPD/err"
   if [ $have_time = 1 ]; then
@@ -63,50 +64,103 @@ else
   skip "the binary does not run under ulimit -v (a sanitizer build)"
 fi
 
-# the generated corpus
-# corpus SRC DIR WHAT: the corruptions of SRC (tests/gen/h5-corrupt.py) in
-# DIR, more than 500, each through the reader without a crash
-# (fuzz-replay hdf5); the messages of every file, as granum convert would
-# print them, read in one process (fuzz-replay hdf5-messages: the reader on
-# the file itself, its gn_errctx formatted as the tools print it), each
-# refusal an input error (exit 1 in the tools: GN_EIO, GN_EFORMAT,
-# GN_ENOMEM, GN_ENOTSUP) on one line naming the file; and granum convert
-# itself on every 32nd file (a process each): exit 1, one line naming the
-# file.  4 tests.
+# the generated corpora: each through the reader in one process without a
+# crash; every refusal an input error on one line naming the file and, for
+# a damaged object header, that object (or one below it: a damaged link
+# names its target) -- the map of tests/gen/h5-corrupt.py, from the
+# undamaged file's object addresses (h5py); no libhdf5 id left open after
+# any file (tests/h5-open-ids); the peak memory of the whole corpus in one
+# process (so of each file) < 256 MB (GNU time) and no "out of memory"
+# under a 600 MB address-space limit; and every STRIDE-th file through
+# granum convert: exit 1, one line naming the file and its object, peak
+# memory < 256 MB.  corpus NAME BASE STRIDE
+have_ulimit=0
+(ulimit -v 600000; "$top_builddir/tests/fuzz-replay" 2>/dev/null; [ $? -eq 2 ]) && have_ulimit=1
 corpus() {
-  /usr/bin/python3 "$top_srcdir/tests/gen/h5-corrupt.py" "$1" "$2" >"$TMPD/gen" 2>&1
-  n=$(ls "$2" | wc -l)
-  [ "$n" -gt 500 ]; ok $? "$3 corpus generated ($n files)"
-  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$2"/*.h5 >"$TMPD/replay" 2>&1
+  c=$TMPD/corp-$1
+  /usr/bin/python3 "$top_srcdir/tests/gen/h5-corrupt.py" "$2" "$c" "$c.obj" >"$TMPD/gen" 2>&1
+  n=$(ls "$c" | wc -l)
+  [ "$n" -gt 500 ] && [ "$(wc -l < "$c.obj")" -gt 300 ]
+  ok $? "$1: corpus generated ($n files, $(wc -l < "$c.obj") of them with an object header damaged)"
+  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$c"/*.h5 >"$TMPD/replay" 2>&1
   rc=$?
   [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
-  ok $? "$3: every corrupted file through the reader without a crash (exit $rc)"
-  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages "$2"/*.h5 >"$TMPD/msgs" 2>&1
+  ok $? "$1: every corrupted file through the reader without a crash (exit $rc)"
+  # the messages of every file, as granum convert would print them, read
+  # in one process (fuzz-replay hdf5-messages: the reader on the file
+  # itself, its gn_errctx formatted as the tools print it): each refusal
+  # an input error (exit 1 in the tools: GN_EIO, GN_EFORMAT, GN_ENOMEM,
+  # GN_ENOTSUP) on one line naming the file
+  if [ $have_time = 1 ]; then
+    TMPDIR=$TMPD /usr/bin/time -f %M -o "$TMPD/rss" "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5 >"$c.msgs" 2>&1
+  else
+    TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5 >"$c.msgs" 2>&1
+  fi
   bad=$(awk -F '\t' -v n="$n" '
     { f = $1; sub(/.*\//, "", f) }
     NF != 3 || ($2 != 1 && ($2 !~ /^-(3|4|5|11)$/ || index($3, f) == 0)) {
       bad++; if (bad <= 5) print "# " $0 > "/dev/stderr" }
-    END { if (NR != n) bad++; print bad + 0 }' "$TMPD/msgs")
-  [ "$bad" -eq 0 ]; ok $? "$3: every refusal an input error, one line naming the file ($bad otherwise)"
-  bad=0
-  for f in $(ls "$2"/*.h5 | awk 'NR % 32 == 1'); do
-    "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
+    END { if (NR != n) bad++; print bad + 0 }' "$c.msgs")
+  [ "$bad" -eq 0 ]; ok $? "$1: every refusal an input error, one line naming the file ($bad otherwise)"
+  bad=$(awk -F '\t' '
+    NR == FNR { obj[$1] = $2; next }
+    { f = $1; sub(/.*\//, "", f); sub(/\.h5$/, "", f) }
+    (f in obj) && $2 != 1 { k++; o = obj[f]
+      if (o != "/" && index($3, o) == 0) {
+        bad++; if (bad <= 5) print "# " f " must name " o ": " $3 > "/dev/stderr" } }
+    END { print (k > 300 ? bad + 0 : "none") }' "$c.obj" "$c.msgs")
+  [ "$bad" = 0 ]; ok $? "$1: every refusal of a damaged object header names that object ($bad otherwise)"
+  if [ $have_time = 1 ]; then
+    rss=$(tail -n 1 "$TMPD/rss")
+    lt "$rss" 262144; ok $? "$1: peak memory over the whole corpus in one process $rss KB < 256 MB"
+  else
+    skip "no GNU time (/usr/bin/time): peak memory not measured"
+  fi
+  if [ $have_ulimit = 1 ]; then
+    (ulimit -v 600000; TMPDIR=$TMPD exec "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5) >"$TMPD/lim" 2>&1
     rc=$?
-    if [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || ! oneline "$TMPD/err" "${f##*/}"; }; then
+    k=$(awk -F '\t' '$2 == -3' "$TMPD/lim" | wc -l)
+    [ "$rc" -eq 0 ] && [ "$(wc -l < "$TMPD/lim")" -eq "$n" ] && [ "$k" -eq 0 ]
+    ok $? "$1: under a 600 MB address-space limit no file asks for more (exit $rc, $k out of memory)"
+  else
+    skip "the binary does not run under ulimit -v (a sanitizer build)"
+  fi
+  "$top_builddir/tests/h5-open-ids" "$c"/*.h5 >"$TMPD/ids" 2>&1
+  rc=$?
+  k=$(awk -F '\t' 'NF == 3 && $3 == 0' "$TMPD/ids" | wc -l)
+  [ "$rc" -eq 0 ] && [ "$k" -eq "$n" ]
+  ok $? "$1: no libhdf5 id left open after any file ($k of $n files, exit $rc)"
+  [ "$rc" -eq 0 ] || awk -F '\t' '$3 != 0' "$TMPD/ids" | head -n 5 | diag
+  # through granum convert itself on every STRIDE-th file (a process each)
+  bad=0
+  for f in $(ls "$c"/*.h5 | awk -v s="$3" 'NR % s == 1'); do
+    b=${f##*/}
+    if [ $have_time = 1 ]; then
+      /usr/bin/time -f %M -o "$TMPD/rss" "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
+      rc=$?
+      rss=$(tail -n 1 "$TMPD/rss")
+    else
+      "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
+      rc=$?
+      rss=0
+    fi
+    o=$(awk -F '\t' -v f="${b%.h5}" '$1 == f && $2 != "/" { print $2 }' "$c.obj")
+    if { [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || ! oneline "$TMPD/err" "$b" ||
+         { [ -n "$o" ] && ! grep -qF "$o" "$TMPD/err"; }; }; } ||
+       ! lt "$rss" 262144; then
       bad=$((bad + 1))
-      [ $bad -le 5 ] && echo "# ${f##*/}: exit $rc: $(cat "$TMPD/err")"
+      [ $bad -le 5 ] && echo "# $b: exit $rc, $rss KB${o:+, must name $o}: $(cat "$TMPD/err")"
     fi
   done
-  [ $bad -eq 0 ]; ok $? "$3: granum convert on every 32nd file: each refusal exit 1, one line naming the file ($bad otherwise)"
+  [ $bad -eq 0 ]; ok $? "$1: granum convert on 1 file in $3: each refusal exit 1, one line naming the file and its object, < 256 MB ($bad otherwise)"
 }
 if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
   "$GRANUM" convert -o "$TMPD/base.h5" "$top_srcdir/tests/data/state-example.dump"
-  corpus "$TMPD/base.h5" "$TMPD/corp" "superblock 0"
+  corpus v0 "$TMPD/base.h5" 32
   # superblock 3, object headers 2, compact new-style groups (h5py
   # libver='latest'; issue 9: these went to libhdf5 unwalked): the valid
   # file reads as the granum-written one; its corruptions (with the
-  # checksum kept and made right again) never crash the reader, and each
-  # refusal is exit 1 naming the file
+  # checksum kept and made right again) as above
   /usr/bin/python3 - "$TMPD/base.h5" "$TMPD/v3.h5" "$TMPD/dense.h5" <<'PY'
 import sys, h5py
 src = h5py.File(sys.argv[1], 'r')
@@ -138,8 +192,8 @@ PY
   run "$GRANUM" state "$TMPD/dense.h5"
   [ "$rc" -eq 1 ] && grep -q "dense.h5: damaged HDF5 structure at /snapshot_0000000: a group with dense link storage" "$TMPD/err"
   ok $? "a group with 9 more links (dense storage, a fractal heap): refused, named ($(cat "$TMPD/err"))"
-  corpus "$TMPD/v3.h5" "$TMPD/corp3" "superblock 3"
+  corpus v3 "$TMPD/v3.h5" 32
 else
-  for k in 1 2 3 4 5 6 7 8 9 10; do skip "/usr/bin/python3 without h5py: the corpus is not generated"; done
+  for k in $(seq 20); do skip "/usr/bin/python3 without h5py: the corpora are not generated"; done
 fi
 done_testing
