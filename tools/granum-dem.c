@@ -558,6 +558,7 @@ static const char *const log_names[]
         "szz",   "sxy",      "sxz",    "syz",     "Ekin", "Erot", "Epot",
         "ratio", "maxov",    "meanov", "eps" };
 #define NLOG (sizeof log_names / sizeof log_names[0])
+#define LOG_RATIO 21 /* log_names[LOG_RATIO] is "ratio" */
 
 typedef struct {
   cli_ctx *c;
@@ -576,7 +577,8 @@ typedef struct {
   double t_all;         /* ... and at the end of all the stages */
   int k_stage, n_stage; /* the stage under way (1-based) of n */
   int width;            /* of the last progress line, to blank its rest */
-  int failed;           /* an output error (message printed) */
+  int failed; /* 1: an output error, 2: a non-finite log value (message
+                printed; exit 1 or 3) */
   gn_errctx e;
 } run_ctx;
 
@@ -619,15 +621,42 @@ on_output(gn_dem *d, void *user)
                        ob.max_overlap,
                        ob.mean_overlap,
                        eps };
-  gn_table_cell_long(r->log, ob.step);
-  for (size_t k = 1; k < NLOG; k++)
-    if (k == 2)
-      gn_table_cell_long(r->log, r->stage);
-    else
-      gn_table_cell_double(r->log, row[k]);
-  if (gn_table_endrow(r->log) != GN_OK) {
-    cli_error(r->c, "write error on the log");
-    r->failed = 1;
+  /* issue 9: a non-finite value is an overflow or a blown-up run, never a
+   * number in a row; the one documented nan is ratio without contact
+   * energy.  The row goes through the overflow helper as every table's
+   * (cli_rows_end): no row, exit 3 naming the step and the column. */
+  const char *bad = NULL;
+  int bad_nan = 0;
+  for (size_t k = 1; k < NLOG && !bad; k++)
+    if (!isfinite(row[k])
+        && !(k == LOG_RATIO && isnan(row[k]) && !(ob.epot > 0))) {
+      bad = log_names[k];
+      bad_nan = isnan(row[k]);
+    }
+  int rc = cli_rows_begin(r->log, &r->e);
+  if (rc == GN_OK) {
+    gn_table_cell_long(r->log, ob.step);
+    for (size_t k = 1; k < NLOG; k++)
+      if (k == 2)
+        gn_table_cell_long(r->log, r->stage);
+      else
+        gn_table_cell_double(r->log, row[k]);
+    if (gn_table_endrow(r->log) != GN_OK)
+      rc = gn_error_set(&r->e, GN_EIO, NULL, 0, "write error on the log");
+    else if (bad_nan) {
+      gn_table_release(r->log, 0);
+      rc = gn_error_set(&r->e, GN_ERANGE, NULL, 0,
+                        "step %ld: %s is nan (the run became unstable); no "
+                        "row written",
+                        ob.step, bad);
+    } else
+      rc = cli_rows_end(r->log, ob.step, bad, NULL, &r->e);
+  }
+  if (rc != GN_OK) {
+    if (r->progress && r->last_report > 0)
+      fputc('\n', stderr);
+    cli_error(r->c, "%s", r->e.msg);
+    r->failed = rc == GN_ERANGE ? 2 : 1;
     return 1;
   }
   if (r->dump) {
@@ -991,7 +1020,7 @@ main_dem(int argc, char **argv)
     }
   }
   if (r.failed && status == CLI_EXIT_OK)
-    status = CLI_EXIT_INPUT;
+    status = r.failed == 2 ? CLI_EXIT_NUMERIC : CLI_EXIT_INPUT;
   if (r.progress && r.last_report > 0 && status == CLI_EXIT_OK)
     fprintf(stderr, "\rgranum dem: %d stages, done, %ld steps%*s\n", nst,
             r.last_step, r.width > 40 ? r.width - 40 : 0, "");

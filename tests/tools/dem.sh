@@ -287,4 +287,17 @@ pd=$(printf '%s' "$ld" | cut -f2); pl=$(printf '%s' "$ll" | cut -f2)
 [ "$(printf '%s' "$ld" | cut -f1)" = "$(printf '%s' "$ll" | cut -f1)" ] \
   && [ "$(printf '%s' "$ld" | cut -f1)" -lt "$sfail" ] && near "$pd" "$pl" 1e-12
 ok $? "the last snapshot (step $(printf '%s' "$ld" | cut -f1), failed at $sfail) is whole: p from its contacts $pd = the log's $pl"
+# a non-finite log value (issue 9): two spheres at +-1e160 (finite input,
+# moving 1e-15 a step at --dt 1e-175) give Ekin = m v^2 and p = inf: the
+# row goes through the overflow helper as every table's (no row, exit 3
+# naming the step and the column), never an inf row with exit 0
+printf 'ITEM: TIMESTEP\n0\nITEM: BOX pp pp pp\n0 20\n0 20\n0 20\nITEM: PARTICLES 2 id x y z radius vx vy vz\n1 5 10 10 1 %s 0 0\n2 15 10 10 1 -%s 0 0\nITEM: CONTACTS 0 id1 id2 fx fy fz\n' 1e160 1e160 >"$TMPD/fast.dump"
+run "$G" dem -i "$TMPD/fast.dump" --protocol gas --steps 2 --every 1 --dt 1e-175 --no-header
+[ $rc -eq 3 ] && grep -q "step 0: p overflows the range of a double (inf); no row written" "$TMPD/err" \
+  && [ ! -s "$TMPD/out" ]; ok $? "log value inf (p at v = 1e160): exit 3 naming step 0 and p, no row (exit $rc)"
+# ... while the documented nan (ratio without contacts) stays a row
+printf 'ITEM: TIMESTEP\n0\nITEM: BOX pp pp pp\n0 20\n0 20\n0 20\nITEM: PARTICLES 2 id x y z radius vx vy vz\n1 5 10 10 1 %s 0 0\n2 15 10 10 1 -%s 0 0\nITEM: CONTACTS 0 id1 id2 fx fy fz\n' 0.05 0.05 >"$TMPD/slow.dump"
+run "$G" dem -i "$TMPD/slow.dump" --protocol gas --steps 2 --every 1
+[ $rc -eq 0 ] && [ "$(column ratio "$TMPD/out" | sort -u)" = nan ] \
+  && [ "$(column step "$TMPD/out" | wc -l)" -eq 3 ]; ok $? "no contacts: ratio nan in every row, exit 0 (exit $rc)"
 done_testing
