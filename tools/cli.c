@@ -528,8 +528,8 @@ cli_input_help(FILE *fp)
       fp);
 }
 
-static int
-in_domain(double x, cli_domain d)
+int
+cli_in_domain(double x, cli_domain d)
 {
   switch (d) {
   case CLI_REAL:
@@ -552,8 +552,8 @@ in_domain(double x, cli_domain d)
   return 0;
 }
 
-static const char *
-domain_name(cli_domain d)
+const char *
+cli_domain_name(cli_domain d)
 {
   switch (d) {
   case CLI_REAL:
@@ -625,8 +625,9 @@ cli_option_double(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
                   double *v)
 {
   double x;
-  if (cli_parse_double(arg, &x) != 0 || !in_domain(x, d)) {
-    cli_usage(c, "--%s: '%s' is not %s", opt, arg ? arg : "", domain_name(d));
+  if (cli_parse_double(arg, &x) != 0 || !cli_in_domain(x, d)) {
+    cli_usage(c, "--%s: '%s' is not %s", opt, arg ? arg : "",
+              cli_domain_name(d));
     return -1;
   }
   *v = x;
@@ -662,12 +663,12 @@ cli_option_doubles(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
     return -1;
   }
   for (size_t k = 0; k < m; k++)
-    if (!in_domain(x[k], d)) {
+    if (!cli_in_domain(x[k], d)) {
       if (m == 1)
-        cli_usage(c, "--%s: '%s' is not %s", opt, arg, domain_name(d));
+        cli_usage(c, "--%s: '%s' is not %s", opt, arg, cli_domain_name(d));
       else
         cli_usage(c, "--%s: %g (in '%s') is not %s", opt, x[k], arg,
-                  domain_name(d));
+                  cli_domain_name(d));
       free(x);
       return -1;
     }

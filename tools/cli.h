@@ -221,6 +221,10 @@ int cli_rows_end(gn_table_writer *w, long step, const char *inf_col,
  * stderr and -1 (the caller exits 2). */
 int cli_check_gamma_p(const cli_ctx *c, double gamma_p, double nuc,
                       const char *what);
+/* 1 when x is in domain d (NaN never is; +inf only for CLI_WIDTH); its
+ * description for messages ("a number in [0, 100]"). */
+int cli_in_domain(double x, cli_domain d);
+const char *cli_domain_name(cli_domain d);
 /* The argument of --OPT as one number of the domain; otherwise a usage
  * error naming the option and the value is collected.  0 on success. */
 int cli_option_double(cli_ctx *c, const char *opt, const char *arg,

@@ -53,6 +53,21 @@ param_name(int k, char *buf, size_t len)
     snprintf(buf, len, "%s_%s", qpar[(k - P_Q0) / 3], qcoef[(k - P_Q0) % 3]);
 }
 
+/* The values parameter k may take, from an option or a --params FILE:
+ * nuc a volume fraction, C1 and alpha Eq. 12's bounds, gamma_p and alpha0
+ * any finite number (gamma_p's bound: cli_check_gamma_p), the Eq. 18
+ * coefficients any finite number (Eq. 19's Q_max = -1 + 1.7 nuc may be
+ * negative), the others >= 0. */
+static cli_domain
+param_domain(int k)
+{
+  return k == P_NUC                                    ? CLI_FRACTION
+         : k == P_C1                                   ? CLI_C1
+         : k == P_ALPHA                                ? CLI_EXPONENT
+         : k == P_ALPHA0 || k == P_GAMMAP || k >= P_Q0 ? CLI_REAL
+                                                       : CLI_NONNEG;
+}
+
 static double *
 param_ptr(gn_model_params *m, int k)
 {
@@ -252,7 +267,7 @@ help(void)
       "      --interp           interpolate Table A1/3 linearly in w\n"
       "      --params FILE      parameters from a table (one row, columns by "
       "name)\n"
-      "      --nuc X            jamming volume fraction (every law)\n"
+      "      --nuc X            jamming volume fraction, 0..1 (every law)\n"
       "      --p0 X, --gamma-p X, --c0 X, --c1 X, --alpha X, --phi-c X, "
       "--phi-v X\n"
       "                         laws of p* (Eq. 10), C* (Eq. 12), phi_r "
@@ -554,6 +569,13 @@ params_file(const cli_ctx *c, const char *path, material *mt)
       st = GN_EFORMAT;
       break;
     }
+    if (!cli_in_domain(row[j], param_domain(k))) {
+      cli_error(c, "%s:%ld: parameter %s = %g is not %s", path,
+                gn_table_reader_line(r), name, row[j],
+                cli_domain_name(param_domain(k)));
+      st = GN_EFORMAT;
+      break;
+    }
     *param_ptr(&mt->m, k) = row[j];
     char s[160];
     snprintf(s, sizeof s, "%s:%ld", path, gn_table_reader_line(r));
@@ -714,12 +736,7 @@ main_model(int argc, char **argv)
       continue;
     if (opt >= O_PARAM0 && opt < O_PARAM0 + P_Q0) {
       int k = opt - O_PARAM0;
-      cli_option_double(&c, optname(opt), optarg,
-                        k == P_ALPHA0 || k == P_GAMMAP ? CLI_REAL
-                        : k == P_C1                    ? CLI_C1
-                        : k == P_ALPHA                 ? CLI_EXPONENT
-                                                       : CLI_NONNEG,
-                        &o.given[k]);
+      cli_option_double(&c, optname(opt), optarg, param_domain(k), &o.given[k]);
       continue;
     }
     long v;

@@ -62,6 +62,19 @@ printf 'p0\tbogus\n0.05\t1\n' > "$TMPD/bad.tsv"
 run "$G" model --params "$TMPD/bad.tsv"
 [ $rc -eq 1 ] && grep -q "unknown parameter column 'bogus'" "$TMPD/err" && [ ! -s "$TMPD/out" ]
 ok $? "--params FILE with an unknown column: exit 1, no output"
+# every value of --params FILE in its option's domain (issue 9: C1 and
+# alpha were taken as they were; the bounds are the options', man page)
+for case in "C1 200 C1 \[0, 100\]" "alpha 3 alpha (0, 1\]" "alpha nan alpha (0, 1\]" \
+  "nuc 1.5 nuc 0 < x < 1" "sdevmax_alpha inf sdevmax_alpha finite"; do
+  set -- $case
+  printf 'p0\t%s\n0.05\t%s\n' "$1" "$2" >"$TMPD/dom.tsv"
+  run "$G" model --params "$TMPD/dom.tsv" --points 3
+  [ $rc -eq 1 ] && [ "$(wc -l <"$TMPD/err")" -eq 1 ] && [ ! -s "$TMPD/out" ] \
+    && grep -q "dom.tsv:2: parameter $1 = $2 is not .*$4" "$TMPD/err"
+  ok $? "--params FILE with $1 = $2: exit 1, one line naming FILE:2 and $1 ($(cat "$TMPD/err"))"
+done
+run "$G" model --nuc 1.5 --points 3
+[ $rc -eq 2 ] && grep -q "nuc.*volume fraction" "$TMPD/err"; ok $? "--nuc 1.5: usage error"
 # an override changes the result: --alpha0 0 makes the full model reduced on d2
 "$G" model --alpha0 0 --points 11 --rtol 1e-12 --atol 1e-14 --no-header | cut -f 7 > "$TMPD/a0"
 "$G" model --model reduced --points 11 --no-header | cut -f 7 > "$TMPD/red"
