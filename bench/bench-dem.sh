@@ -2,10 +2,12 @@
 # bench-dem.sh -- granum's reference DEM kernel (`make bench`; run as
 # sh bench/bench-dem.sh OUTDIR with $GRANUM set):
 #  1. speed against LAMMPS (lmp -in, one process, pair gran/hooke/history,
-#     fix nve/sphere) on the scene of issue 12 (see below), N = 9261 and
-#     74088 (and 1157625 with BENCH_DEM_BIG=1), three alternating runs,
-#     min/median/max; the scaling of granum's cost with N, sorted and in
-#     the given (random) order;
+#     fix nve/sphere) on the scene of issue 12 (see below), N = 1000,
+#     9261, 111132 and 1000188, three rounds, min/median/max of the
+#     whole-process and the step-only ratios (bench-dem-speed.tsv); the
+#     scaling of granum's cost per particle-step with N, sorted and in the
+#     given (random) order (bench-dem-scaling.tsv); the speed-up of 2
+#     threads over 1 (bench-dem-threads.tsv);
 #  2. accuracy against the time step: the largest relative energy error of
 #     the undamped frictionless packing over 20 t_c (second order), and the
 #     error of the restitution coefficient of a damped head-on collision
@@ -19,34 +21,21 @@ LMP=${LMP:-$(command -v lmp || true)}
 mkdir -p "$out"
 W=$(mktemp -d "${TMPDIR:-/tmp}/bench-dem.XXXXXX")
 trap 'rm -rf "$W"' EXIT
-cpu() { # cpu CMD...: CPU seconds (user + sys) of CMD (GNU time, Debian
-  # package `time`); wall seconds when it is missing (said in the table)
-  if [ -x /usr/bin/time ]; then
-    /usr/bin/time -f '%U %S' -o "$W/time" "$@" >/dev/null 2>"$W/stderr" || { cat "$W/stderr" >&2; return 1; }
-    awk '{ printf "%.3f", $1 + $2 }' "$W/time"
-  else
-    t0=$(date +%s.%N); "$@" >/dev/null 2>"$W/stderr" || { cat "$W/stderr" >&2; return 1; }
-    awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }'
-  fi
-}
-clock=$([ -x /usr/bin/time ] && echo "CPU seconds (GNU time)" || echo "wall seconds (no /usr/bin/time)")
+. "$(dirname "$0")/lib.sh"
+cpu() { bench_time cpu /dev/null "$@"; } # CPU seconds of one run
 rho=2000
 meff=$(awk -v rho=$rho 'BEGIN { pi = atan2(0, -1); printf "%.17g", 0.5 * rho * 4 / 3 * pi }')
-gn=1000; gt=200
-gl=$(awk -v m="$meff" -v g=$gn 'BEGIN { printf "%.17g", g / m }')
-gtl=$(awk -v m="$meff" -v g=$gt 'BEGIN { printf "%.17g", g / m }')
 dt=$(awk -v m="$meff" 'BEGIN { pi = atan2(0, -1); eta = 1000 / (2 * m); printf "%.17g", pi / sqrt(1e5 / m - eta * eta) / 50 }')
 
-# 1. speed against LAMMPS on the scene of issue 12: N = 9261 spheres, radii
-# uniform in [0.8, 1.2], rho 2000, k_n 1e5, k_t 2 k_n/7, gamma_n 2,
-# gamma_t 1 (LAMMPS's mass-scaled dashpots: granum --damping mass), mu 0.5,
-# compressed and relaxed to nu 0.70 by granum dem, neighbour skin 0.2
-# (LAMMPS `neighbor 0.2 bin`, granum --skin 0.2/r_min), dt = t_c/50 of the
-# lightest pair, no output; both programs start from the same positions,
-# velocities and angular velocities (tests/../bench/dem-scene.awk writes
-# the scene for both, the particles in a random order); larger N: the
-# same packing replicated R^3 times.  Three alternating runs of each,
-# CPU seconds of the whole process (start-up and reading included).
+# The scene of issue 12: N = 9261 spheres, radii uniform in [0.8, 1.2],
+# rho 2000, k_n 1e5, k_t 2 k_n/7, gamma_n 2, gamma_t 1 (LAMMPS's
+# mass-scaled dashpots: granum --damping mass), mu 0.5, compressed and
+# relaxed to nu 0.70 by granum dem, neighbour skin 0.2 (LAMMPS `neighbor
+# 0.2 bin`, granum --skin 0.2/r_min), dt = t_c/50 of the lightest pair, no
+# output; both programs start from the same positions, velocities and
+# angular velocities (bench/dem-scene.awk writes the scene for both, the
+# particles in a random order); larger N: the packing replicated RX x RY x
+# RZ times.
 SCENE="$(dirname "$0")/dem-scene.awk"
 "$GRANUM" dem -n 9261 -w 1.5 --rmean 1 --nu 0.70 --rate 1e-2 --gas-time 5 --relax-time 20 \
   --mu 0.5 --max-overlap 0 --every 1000000 -o "$W/pack.dump" --log "$W/pack.tsv"
@@ -66,91 +55,125 @@ thermo ${nsteps}
 run ${nsteps}
 EOD
 kt=$(awk 'BEGIN { printf "%.17g", 2e5 / 7 }')
-scene() { # scene R: $W/sR.dump and $W/sR.data
-  [ -s "$W/s$1.dump" ] || awk -v R=$1 -v seed=$1 -v rho=$rho -v dump="$W/s$1.dump" -v data="$W/s$1.data" -f "$SCENE" "$W/pack.dump"
-}
-scene 1
-rmin=$(awk '/^ITEM: PARTICLES/ { p = 1; next } /^ITEM:/ { p = 0 } p { if (m == "" || $5 < m) m = $5 } END { printf "%.17g", m }' "$W/s1.dump")
+awk -v R=1 -v seed=1 -v rho=$rho -v dump="$W/s1x1x1.dump" -v data="$W/s1x1x1.data" -f "$SCENE" "$W/pack.dump"
+rmin=$(awk '/^ITEM: PARTICLES/ { p = 1; next } /^ITEM:/ { p = 0 } p { if (m == "" || $5 < m) m = $5 } END { printf "%.17g", m }' "$W/s1x1x1.dump")
 dtb=$(awk -v r="$rmin" -v rho=$rho 'BEGIN { pi = atan2(0, -1); m = 0.5 * rho * 4 / 3 * pi * r ^ 3; printf "%.17g", pi / sqrt(1e5 / m - 1) / 50 }')
 skin=$(awk -v r="$rmin" 'BEGIN { printf "%.17g", 0.2 / r }')
-grun() { # grun R STEPS [extra]: CPU seconds of granum on scene R
-  r=$1 s=$2; shift 2
-  e=$s; [ "$e" -gt 0 ] || e=1 # --every >= 1 (0 steps: the start-up alone)
-  cpu "$GRANUM" dem -i "$W/s$r.dump" --lammps --damping mass --protocol gas --steps $s --every $e \
-    --dt "$dtb" --kn 1e5 --kt "$kt" --gn 2 --gt 1 --mu 0.5 --gb 0 --density $rho --skin "$skin" \
-    --max-overlap 0 --log /dev/null "$@"
+gcmd() { # gcmd S STEPS: the granum command on scene S (one string)
+  e=$2; [ "$e" -gt 0 ] || e=1 # --every >= 1 (0 steps: the start-up alone)
+  echo "'$GRANUM' dem -i '$W/$1.dump' --lammps --damping mass --protocol gas --steps $2 --every $e" \
+    "--dt $dtb --kn 1e5 --kt $kt --gn 2 --gt 1 --mu 0.5 --gb 0 --density $rho --skin $skin" \
+    "--max-overlap 0 --log /dev/null"
 }
-lrun() { # lrun R STEPS: CPU seconds of LAMMPS on scene R
-  cpu "$LMP" -in "$W/in.bench" -var data "$W/s$1.data" -var kt "$kt" -var dt "$dtb" -var nsteps $2 \
+grun() { # grun S STEPS [extra]: CPU seconds of granum on scene S
+  g1=$1 g2=$2; shift 2
+  cpu sh -c "exec $(gcmd $g1 $g2) $* </dev/null"
+}
+lrun() { # lrun S STEPS: CPU seconds of LAMMPS on scene S
+  cpu "$LMP" -in "$W/in.bench" -var data "$W/$1.data" -var kt "$kt" -var dt "$dtb" -var nsteps $2 \
     -log none -screen none
 }
-stats() { # stats V1 V2 ...: min median max
-  printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { printf "%s\t%s\t%s", v[1], v[int((NR + 1) / 2)], v[NR] }'
-}
-speed="$out/bench-dem-speed.tsv"
-sizes="1:5000 2:500"
-[ -n "$BENCH_DEM_BIG" ] && sizes="$sizes 5:20"
-{
-  echo "# bench-dem.sh: the scene of issue 12 (N 9261 jammed at nu 0.70, w 1.5, hooke/history mu 0.5, gamma_n 2, gamma_t 1, skin 0.2, dt = t_c/50 = $dtb); larger N: R^3 replicas"
-  echo "# granum: $("$GRANUM" --version 2>/dev/null | head -1) (--lammps --damping mass); LAMMPS: ${LMP:-none}; $clock of the whole process, start-up included; 3 alternating runs"
-  echo "# ratio = LAMMPS time / granum time (granum's particle-steps/s over LAMMPS's), run by run"
-  printf 'N\tsteps\tgranum_min_s\tgranum_median_s\tgranum_max_s\tlammps_min_s\tlammps_median_s\tlammps_max_s\tratio_min\tratio_median\tratio_max\tgranum_ns_per_particle_step\tlammps_ns_per_particle_step\n'
-} >"$speed"
-for rs in $sizes; do
-  R=${rs%:*} S=${rs#*:}
-  scene $R
-  N=$(awk '/^ITEM: PARTICLES/ { print $3; exit }' "$W/s$R.dump")
-  tg="" tl="" rr=""
-  for k in 1 2 3; do
-    a=$(grun $R $S)
-    b=nan
-    [ -n "$LMP" ] && b=$(lrun $R $S)
-    tg="$tg $a" tl="$tl $b"
-    rr="$rr $(awk -v a="$a" -v b="$b" 'BEGIN { printf "%.3f", b / a }')"
-  done
-  set -- $(stats $tg); g1=$1 g2=$2 g3=$3
-  set -- $(stats $tl); l1=$1 l2=$2 l3=$3
-  set -- $(stats $rr); r1=$1 r2=$2 r3=$3
-  ng=$(awk -v t="$g2" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * t / (n * s) }')
-  nl=$(awk -v t="$l2" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * t / (n * s) }')
-  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $S $g1 $g2 $g3 $l1 $l2 $l3 $r1 $r2 $r3 $ng $nl >>"$speed"
-done
-cat "$speed"
 
-# 2. scaling: granum's cost per particle-step against N, N = 1000 (its
-# own packing, prepared as the scene's) and the scene replicated R^3
-# times (9261, 74088, 250047; 1157625 with BENCH_DEM_BIG=1), particles in
-# random order, with the particles re-sorted along the Z curve (default)
-# and in their given order (--no-sort), LAMMPS beside them; start-up
-# subtracted (a run of 0 steps).  One run each; the last column is the
-# sorted cost over its median across N (flat within 20 %: 0.8 .. 1.2).
-scal="$out/bench-dem-scaling.tsv"
+# Table 1: granum against LAMMPS.  Sizes RX x RY x RZ replicas of the
+# 9261 scene (N 1000: its own packing, prepared as the scene), steps
+# fewer at the large sizes (the whole table about 5 CPU minutes here);
+# BENCH_DEM_SIZES="RX RY RZ:STEPS ..." (k for the N 1000 packing)
+# overrides.  Per size three rounds, each granum 0 steps, LAMMPS 0 steps,
+# granum STEPS, LAMMPS STEPS in turn: whole-process ratios (start-up and
+# reading included, the issue's figure) and step-only ratios (each
+# program's STEPS run less its 0-step run of the same round: the cost of
+# the steps alone), min/median/max over the rounds.
 "$GRANUM" dem -n 1000 -w 1.5 --rmean 1 --nu 0.70 --rate 1e-2 --gas-time 5 --relax-time 20 \
   --mu 0.5 --max-overlap 0 --every 1000000 -o "$W/pack1k.dump" --log /dev/null
 [ -s "$W/sk.dump" ] || awk -v R=1 -v seed=7 -v rho=$rho -v dump="$W/sk.dump" -v data="$W/sk.data" -f "$SCENE" "$W/pack1k.dump"
-rsz="k:20000 1:2000 2:250 3:80"
-[ -n "$BENCH_DEM_BIG" ] && rsz="$rsz 5:20"
-: >"$W/scal"
-for rs in $rsz; do
-  R=${rs%:*} S=${rs#*:}
-  [ "$R" = k ] || scene $R
-  N=$(awk '/^ITEM: PARTICLES/ { print $3; exit }' "$W/s$R.dump")
-  t0=$(grun $R 0); t1=$(grun $R $S)
-  u0=$(grun $R 0 --no-sort); u1=$(grun $R $S --no-sort)
-  l0=nan l1=nan
-  [ -n "$LMP" ] && { l0=$(lrun $R 0); l1=$(lrun $R $S); }
-  a=$(awk -v a="$t0" -v b="$t1" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
-  b=$(awk -v a="$u0" -v b="$u1" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
-  c=$(awk -v a="$l0" -v b="$l1" -v n=$N -v s=$S 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
-  printf '%s\t%s\t%s\t%s\t%s\n' $N $S $a $b $c >>"$W/scal"
-done
-med=$(cut -f3 "$W/scal" | sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }')
+scene3() { # scene3 RX RY RZ: $W/sRXxRYxRZ.dump and .data; sets S (its name)
+  S=s$1x$2x$3
+  [ -s "$W/$S.dump" ] || awk -v RX=$1 -v RY=$2 -v RZ=$3 -v seed=$1$2$3 -v rho=$rho \
+    -v dump="$W/$S.dump" -v data="$W/$S.data" -f "$SCENE" "$W/pack.dump"
+}
+sizes=${BENCH_DEM_SIZES:-"k:20000 1x1x1:5000 2x2x3:400 6x6x3:40"}
+speed="$out/bench-dem-speed.tsv"
+scal="$out/bench-dem-scaling.tsv"
 {
-  echo "# bench-dem.sh: ns per particle-step against N (N 1000: its own packing prepared as the scene; larger: the scene of table 1 replicated R^3 times; random initial order); $clock, a 0-step run subtracted, one run each"
-  printf 'N\tsteps\tsorted_ns_per_particle_step\tgiven_order_ns_per_particle_step\tlammps_ns_per_particle_step\tsorted_over_median\tlammps_over_granum\n'
-  awk -F'\t' -v m="$med" -v OFS='\t' '{ print $0, sprintf("%.3f", $3 / m), sprintf("%.3f", $5 / $3) }' "$W/scal"
+  echo "# bench-dem.sh: the scene of issue 12 (N 9261 jammed at nu 0.70, w 1.5, hooke/history mu 0.5, gamma_n 2, gamma_t 1, skin 0.2, dt = t_c/50 = $dtb); larger N: RX x RY x RZ replicas; N 1000: its own packing"
+  echo "# granum: $("$GRANUM" --version 2>/dev/null | head -1) (--lammps --damping mass, 1 thread); LAMMPS: ${LMP:-none} (1 process); $(bench_clock cpu) of the whole process; 3 rounds (granum 0 steps, LAMMPS 0 steps, granum, LAMMPS in turn)"
+  echo "# ratio = LAMMPS time / granum time round by round (granum's particle-steps/s over LAMMPS's): whole process, and steps only (each run less the 0-step run of its round); ns per particle-step of the steps only (medians)"
+  printf 'N\treplicas\tsteps\tgranum_min_s\tgranum_median_s\tgranum_max_s\tlammps_min_s\tlammps_median_s\tlammps_max_s\tratio_min\tratio_median\tratio_max\tgranum_setup_s\tlammps_setup_s\tstep_ratio_min\tstep_ratio_median\tstep_ratio_max\tgranum_ns_per_particle_step\tlammps_ns_per_particle_step\n'
+} >"$speed"
+: >"$W/scal"
+for rs in $sizes; do
+  rep=${rs%:*} NS=${rs#*:}
+  if [ "$rep" = k ]; then S=sk; else
+    IFS=x read -r RX RY RZ <<EOR
+$rep
+EOR
+    scene3 $RX $RY $RZ
+  fi
+  N=$(awk '/^ITEM: PARTICLES/ { print $3; exit }' "$W/$S.dump")
+  tg="" tl="" t0g="" t0l="" rr="" sr="" pg="" pl=""
+  for k in 1 2 3; do
+    a0=$(grun $S 0); b0=nan
+    [ -n "$LMP" ] && b0=$(lrun $S 0)
+    a=$(grun $S $NS); b=nan
+    [ -n "$LMP" ] && b=$(lrun $S $NS)
+    tg="$tg $a" tl="$tl $b" t0g="$t0g $a0" t0l="$t0l $b0"
+    rr="$rr $(awk -v a="$a" -v b="$b" 'BEGIN { printf "%.3f", b / a }')"
+    sr="$sr $(awk -v a="$a" -v b="$b" -v c="$a0" -v d="$b0" 'BEGIN { printf "%.3f", (b - d) / (a - c) }')"
+    pg="$pg $(awk -v a="$a" -v c="$a0" -v n=$N -v s=$NS 'BEGIN { printf "%.1f", 1e9 * (a - c) / (n * s) }')"
+    pl="$pl $(awk -v b="$b" -v d="$b0" -v n=$N -v s=$NS 'BEGIN { printf "%.1f", 1e9 * (b - d) / (n * s) }')"
+  done
+  g=$(echo $tg | bench_stats) l=$(echo $tl | bench_stats) r=$(echo $rr | bench_stats)
+  g0=$(echo $t0g | bench_stats | cut -f2) l0=$(echo $t0l | bench_stats | cut -f2)
+  q=$(echo $sr | bench_stats) ng=$(echo $pg | bench_stats | cut -f2) nl=$(echo $pl | bench_stats | cut -f2)
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep $NS "$g" "$l" "$r" $g0 $l0 "$q" $ng $nl >>"$speed"
+  printf '%s\t%s\t%s\t%s\t%s\n' $N $rep $NS $ng $nl >>"$W/scal"
+done
+cat "$speed"
+
+# Table 2: scaling, granum's ns per particle-step (steps only, the medians
+# of table 1) against N, with the rows re-sorted along the Z curve at each
+# list build (the default) and in the scene's random order (--no-sort, one
+# round: a 0-step and a STEPS run); flat within 20 % is the issue's aim:
+# the last columns are the sorted cost over its median across N and the
+# largest over the smallest.
+med=$(cut -f4 "$W/scal" | bench_stats | cut -f2)
+{
+  echo "# bench-dem.sh: ns per particle-step against N (steps only: a 0-step run subtracted; $(bench_clock cpu)); sorted: table 1's medians; given order: --no-sort, the scene's random order, one round"
+  printf 'N\treplicas\tsteps\tsorted_ns_per_particle_step\tgiven_order_ns_per_particle_step\tlammps_ns_per_particle_step\tsorted_over_median\tlammps_over_granum\n'
+  while IFS='	' read -r N rep NS ng nl; do
+    if [ "$rep" = k ]; then S=sk; else S=s$rep; fi
+    u0=$(grun $S 0 --no-sort) u1=$(grun $S $NS --no-sort)
+    nu=$(awk -v a="$u0" -v b="$u1" -v n=$N -v s=$NS 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep $NS $ng $nu $nl \
+      "$(awk -v a=$ng -v m=$med 'BEGIN { printf "%.3f", a / m }')" "$(awk -v a=$ng -v b=$nl 'BEGIN { printf "%.3f", b / a }')"
+  done <"$W/scal"
+  echo "# sorted: largest over smallest ns per particle-step $(cut -f4 "$W/scal" | sort -g | awk 'NR == 1 { a = $1 } { b = $1 } END { printf "%.3f", b / a }') (flat within 20 %: <= 1.2)"
 } >"$scal"
 cat "$scal"
+
+# Table 3: threads.  granum --threads 1 against --threads 2, wall seconds
+# of the whole process (start-up included), OMP_WAIT_POLICY=passive (the
+# setting granum-dem(1) gives for shared machines: idle threads sleep), 3
+# alternating runs each; speed-up = 1-thread time / 2-thread time run by
+# run.  BENCH_DEM_THREADS="RX RY RZ:STEPS ..." overrides the sizes.
+thr="$out/bench-dem-threads.tsv"
+{
+  echo "# bench-dem.sh: granum --threads 1 and 2 on the scene of table 1, wall seconds of the whole process, OMP_WAIT_POLICY=passive, 3 alternating runs; $(nproc 2>/dev/null || echo '?') processors, load average $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)"
+  printf 'N\treplicas\tsteps\tthreads1_min_s\tthreads1_median_s\tthreads1_max_s\tthreads2_min_s\tthreads2_median_s\tthreads2_max_s\tspeedup_min\tspeedup_median\tspeedup_max\n'
+} >"$thr"
+tsizes=${BENCH_DEM_THREADS:-"1x1x1:2000 2x2x3:200"}
+for rs in $tsizes; do
+  rep=${rs%:*} NS=${rs#*:}
+  IFS=x read -r RX RY RZ <<EOR
+$rep
+EOR
+  scene3 $RX $RY $RZ
+  N=$(awk '/^ITEM: PARTICLES/ { print $3; exit }' "$W/$S.dump")
+  bench_alternate wall 3 env OMP_WAIT_POLICY=passive sh -c "$(gcmd $S $NS) --threads 1" -- \
+    env OMP_WAIT_POLICY=passive sh -c "$(gcmd $S $NS) --threads 2"
+  printf '%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep $NS "$(echo $ta | bench_stats)" "$(echo $tb | bench_stats)" "$(echo $tr | bench_stats)" >>"$thr"
+done
+cat "$thr"
 
 # accuracy against dt
 acc="$out/bench-dem-dt.tsv"
