@@ -320,8 +320,14 @@ typedef struct {
   int allow_empty;        /* 0 [default]: an input without a snapshot is an
                            * error "FILE: no snapshot in the input"; 1: not */
   gn_table_writer *table; /* where "# incomplete: ..." goes, or NULL */
-  long nsnap;             /* out: snapshots the callback accepted */
-  size_t merged;          /* out: contact listings dropped (--dedup) */
+  /* > 0: each snapshot read by gn_io_reader_next_blocks, its contacts in
+   * blocks of this size to block_fn(block_user, ...) before the callback
+   * sees the snapshot (with its last block only); 0 [default]: whole */
+  size_t block;
+  gn_io_block_fn block_fn;
+  void *block_user;
+  long nsnap;    /* out: snapshots the callback accepted */
+  size_t merged; /* out: contact listings dropped (--dedup) */
 } cli_loop;
 
 void cli_loop_init(cli_loop *L);

@@ -322,7 +322,36 @@ typedef struct {
   size_t npending, cap;
   long nbox;    /* snapshots over a box not periodic along some axis */
   int fixed[3]; /* the axes along which some snapshot's box is not */
+  /* --jobs 1 and columns that are sums: the contacts streamed in blocks
+   * (peak memory the particles + a block); the first failure of
+   * gn_state_begin/add, reported when the snapshot has been read */
+  gn_state_stream *stream;
+  int stream_rc;
+  gn_errctx stream_err;
 } row_job;
+
+/* The contacts streamed in blocks (gn_io_reader_next_blocks; the --jobs 1
+ * loop): a block into the state of its snapshot.  A computation's error
+ * waits for the end of the snapshot (a read error there comes first). */
+static int
+state_block(void *user, const gn_snapshot *s, size_t first, gn_errctx *e)
+{
+  (void)e;
+  row_job *job = user;
+  gn_state_opts so = job->o->st;
+  so.strain_ref = NULL; /* state_emit adds it, in step order */
+  if (first == 0) {
+    gn_errctx_clear(&job->stream_err);
+    job->stream_rc = gn_state_begin(job->stream, s, &so, &job->stream_err);
+  }
+  if (job->stream_rc == GN_OK)
+    job->stream_rc = gn_state_add(job->stream, s, &job->stream_err);
+  return GN_OK;
+}
+
+/* Contacts per block when they stream (--jobs 1, sums only): 64 Ki, a
+ * few MB of arrays, reused from block to block. */
+#define STATE_BLOCK ((size_t)65536)
 
 static int
 print_row(row_job *job, const gn_state *st, gn_errctx *e)
@@ -365,6 +394,13 @@ state_work(void *user, int worker, const gn_snapshot *s, void *result,
            gn_errctx *e)
 {
   row_job *job = user;
+  if (job->stream) {
+    if (job->stream_rc != GN_OK) {
+      *e = job->stream_err;
+      return job->stream_rc;
+    }
+    return gn_state_end(job->stream, s, result, e);
+  }
   gn_state_opts so = job->o->st;
   so.strain_ref = NULL; /* state_emit adds it, in step order */
   return gn_state_compute(s, &so, &job->work[worker], result, e);
@@ -583,8 +619,21 @@ main_state(int argc, char **argv)
     job.have_ref = 1;
   }
   o.loop.table = w;
+  if (jobs == 1 && gn_state_streams(&o.st)) {
+    gn_errctx se;
+    gn_errctx_clear(&se);
+    if (gn_state_stream_create(&job.stream, &se) != GN_OK) {
+      cli_error(&c, "out of memory");
+      free(work);
+      return cli_table_close(&c, &w, CLI_EXIT_INPUT);
+    }
+    o.loop.block = STATE_BLOCK;
+    o.loop.block_fn = state_block;
+    o.loop.block_user = &job;
+  }
   int status = cli_loop_run_jobs(&c, &o.loop, jobs, sizeof(gn_state),
                                  state_work, state_emit, &job);
+  gn_state_stream_free(&job.stream);
   for (int k = 0; k < jobs; k++)
     gn_state_work_free(&work[k]);
   free(work);

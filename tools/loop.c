@@ -341,7 +341,10 @@ one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
   if (rc != GN_OK)
     return rc;
   pos->file_index = 0;
-  while ((rc = gn_io_reader_next(rd, s, e)) == GN_OK) {
+  while ((rc = L->block ? gn_io_reader_next_blocks(rd, s, L->block, L->block_fn,
+                                                   L->block_user, e)
+                        : gn_io_reader_next(rd, s, e))
+         == GN_OK) {
     pos->index = L->nsnap;
     rc = fn(user, s, pos, e);
     if (rc < 0) {

@@ -97,6 +97,30 @@ int gn_io_reader_open(gn_io_reader **r, const gn_io_reader_opts *o,
  * at all is an error (GN_EFORMAT), not GN_EOF.  After an error, s is empty
  * and every later call returns the same error. */
 int gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e);
+/* The consumer of gn_io_reader_next_blocks: s holds every particle of the
+ * snapshot and s->m of its contacts, those numbered first .. first + s->m
+ * - 1 in the order read.  Not GN_OK: the reading stops with that status
+ * (and e), as after a read error. */
+typedef int (*gn_io_block_fn)(void *user, const gn_snapshot *s, size_t first,
+                              gn_errctx *e);
+/* gn_io_reader_next with the contacts handed to fn in blocks of at most
+ * `block` (> 0), so that no more than a block of them is held: for a
+ * LAMMPS or LIGGGHTS pair of dumps without wall columns, unless dedup is
+ * set.  Every other input, and a snapshot of at most `block` contacts,
+ * is read whole and handed to fn once (first 0, all its contacts).  fn is
+ * called at least once per snapshot, first 0 the first time.  A snapshot
+ * is accepted or refused as by gn_io_reader_next, with the same message
+ * (the same checks in the same order: a read error first, then box,
+ * particles, each contact, each pair once); but blocks are handed to fn
+ * as they pass, before the whole snapshot has been read, so fn may have
+ * seen blocks of a snapshot that is then refused -- discard what it made
+ * of them.  A block that fails a check is not handed out, nor are those
+ * after it.  Each pair once is checked on a list of the snapshot's pairs
+ * kept while reading, 12 bytes a contact (fewer than 2^32 particles and
+ * contacts; more: GN_ENOMEM).  Returns as gn_io_reader_next; on GN_OK s
+ * holds the particles and the last block. */
+int gn_io_reader_next_blocks(gn_io_reader *r, gn_snapshot *s, size_t block,
+                             gn_io_block_fn fn, void *user, gn_errctx *e);
 /* How much of the input has been read, as a fraction in [0, 1] into *f
  * (text formats: the bytes of the files read, compressed or not; HDF5: the
  * snapshots): GN_OK, or GN_ENOTSUP when it cannot be known (stdin, a pipe).

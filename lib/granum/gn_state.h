@@ -267,6 +267,40 @@ int gn_state_branch(const gn_snapshot *s, size_t c, double l[3]);
 int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
                      gn_state_work *w, gn_state *st, gn_errctx *e);
 
+/* ---- Streaming: the state of a snapshot whose contacts come in blocks --
+ * (gn_io_reader_next_blocks), so that no more than a block of them is
+ * held: begin with the particles, add each block of contacts in the
+ * order read, end.  The result is gn_state_compute's on the whole snapshot
+ * bit for bit (the same sums in the same order).  Only sums stream: the
+ * classes and sub-networks (GN_STATE_WANT_CLASSES, _SUBNET: <f_n> first,
+ * then a second pass) and opts.external (a residual per particle after
+ * all the contacts) need the whole snapshot; gn_state_streams says
+ * whether o asks for neither.  The rattler test keeps the closed pair
+ * contacts' two particle indices (16 bytes a contact, unless single_pass);
+ * everything else is O(N).  The stream object holds its own workspace and
+ * is reused across snapshots. */
+typedef struct gn_state_stream gn_state_stream;
+
+/* 1 when the state o asks for can be computed from blocks of contacts. */
+int gn_state_streams(const gn_state_opts *o);
+/* A stream object into *ss (GN_ENOMEM); freed by gn_state_stream_free,
+ * which takes NULL and sets *ss = NULL. */
+int gn_state_stream_create(gn_state_stream **ss, gn_errctx *e);
+void gn_state_stream_free(gn_state_stream **ss);
+/* Start the state of snapshot s (its particles, box, step; s->m is not
+ * read) with options o (not NULL; copied, but o->region and o->strain_ref
+ * must outlive gn_state_end): gn_state_compute's errors, and GN_EINVAL
+ * when !gn_state_streams(o). */
+int gn_state_begin(gn_state_stream *ss, const gn_snapshot *s,
+                   const gn_state_opts *o, gn_errctx *e);
+/* Add the s->m contacts s holds now (the next block; s's particles the
+ * same as at begin).  GN_OK, GN_ENOMEM, or GN_EINVAL without a begin. */
+int gn_state_add(gn_state_stream *ss, const gn_snapshot *s, gn_errctx *e);
+/* The state into *st (s: the particles of begin; its contacts are not
+ * read); as gn_state_compute's return.  The next snapshot begins again. */
+int gn_state_end(gn_state_stream *ss, const gn_snapshot *s, gn_state *st,
+                 gn_errctx *e);
+
 /* Rattler removal alone: gone[p] = 1 for the rattlers of s (fewer than
  * cmin contacts; iterated to a fixed point unless single_pass), *n4 and
  * *m4 as in gn_state.  gone has s->n entries (caller-allocated). */

@@ -494,6 +494,52 @@ gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 }
 
 int
+gn_io_reader_next_blocks(gn_io_reader *r, gn_snapshot *s, size_t block,
+                         gn_io_block_fn fn, void *user, gn_errctx *e)
+{
+  if (r->status != GN_OK) {
+    if (e && r->status != GN_EOF)
+      *e = r->err;
+    return r->status;
+  }
+  if (block == 0 || !fn)
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "gn_io_reader_next_blocks: a block size and a "
+                        "consumer");
+  gn_errctx_clear(&r->err);
+  r->block = r->dedup ? 0 : block; /* dedup compacts the whole snapshot */
+  r->block_fn = fn;
+  r->block_user = user;
+  r->first = 0;
+  r->began = 0;
+  r->deferred = 0;
+  int rc = r->next(r->state, s, &r->err);
+  if (rc == GN_OK && r->began) /* streamed: the last block, the checks */
+    rc = gni_io_flush_end(r, s, &r->err);
+  else if (rc == GN_OK && (rc = gni_io_validate(r, s, &r->err)) == GN_OK)
+    rc = fn(user, s, 0, &r->err); /* read whole */
+  r->block = 0;
+  r->first = 0;
+  if (rc == GN_EOF && r->snapshots == 0) {
+    gni_io_loc loc;
+    memset(&loc, 0, sizeof loc);
+    r->locate(r->state, GNI_LOC_SNAPSHOT, 0, &loc);
+    rc = gn_error_set(&r->err, GN_EFORMAT, loc.file, 0,
+                      "no snapshot in the input (empty, or only blank lines "
+                      "and comments)");
+  }
+  if (rc == GN_OK) {
+    r->snapshots++;
+    return GN_OK;
+  }
+  r->status = rc;
+  gn_snapshot_clear(s);
+  if (e && rc != GN_EOF)
+    *e = r->err;
+  return rc;
+}
+
+int
 gn_io_reader_progress(const gn_io_reader *r, double *f)
 {
   *f = 0;
@@ -522,6 +568,8 @@ gn_io_reader_close(gn_io_reader **rp)
   if (r->close)
     r->close(r->state);
   gni_io_check_free(&r->check);
+  free(r->key);
+  free(r->klist);
   free(r);
 }
 

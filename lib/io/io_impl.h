@@ -52,6 +52,21 @@ struct gn_io_reader {
   long snapshots;
   size_t merged;
   gni_io_check check;
+  /* gn_io_reader_next_blocks: a format that can hand out its contacts in
+   * blocks calls gni_io_flush whenever s holds `block` of them (block 0:
+   * never), then reuses the contact arrays from s->m = 0 on, numbering
+   * its rows for locate() from the snapshot's first contact */
+  size_t block;
+  gn_io_block_fn block_fn;
+  void *block_user;
+  size_t first; /* the snapshot's index of s's contact 0 */
+  int began;    /* the box and particles were checked at a flush */
+  int deferred; /* the first failed check (reported after the reading) */
+  gn_errctx deferred_err;
+  uint32_t *key; /* the pairs read so far, 2 indices each */
+  size_t key_cap;
+  uint32_t *klist;
+  size_t klist_cap;
   /* the input the format sniffer opened and looked into, handed to the
    * reader by gni_io_text_open (a pipe cannot be opened twice) */
   gni_text *sniffed;
@@ -69,6 +84,13 @@ int gni_io_text_open(gn_io_reader *r, const char *path, gni_text **t,
  * the first offending row in e.  With r->dedup, a contact pair listed again
  * is dropped (the first listing kept) and counted in r->merged. */
 int gni_io_validate(gn_io_reader *r, gn_snapshot *s, gn_errctx *e);
+/* For a format in gn_io_reader_next_blocks: hand the s->m contacts of s
+ * (checked) to the consumer; then s->m may be set to 0.  GN_OK, or the
+ * consumer's failure / GN_ENOMEM (stop reading). */
+int gni_io_flush(gn_io_reader *r, gn_snapshot *s, gn_errctx *e);
+/* After the reading of a streamed snapshot: the last block flushed, the
+ * deferred failure or the pairs' check.  GN_OK or the error. */
+int gni_io_flush_end(gn_io_reader *r, gn_snapshot *s, gn_errctx *e);
 void gni_io_check_free(gni_io_check *c);
 /* What a writer checks before writing (both formats alike): particles, all
  * values finite, contact indices in range.  GN_EINVAL naming the output. */

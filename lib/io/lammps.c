@@ -1245,6 +1245,7 @@ typedef struct {
   /* the wall contacts of the atom dump: WALL_VALS values per atom and set */
   double *wallv;
   size_t wallv_cap;
+  gn_io_reader *owner; /* its block size and gni_io_flush */
 } lammps_state;
 
 /* Note that row k of a snapshot came from piece pc, line `line` of the
@@ -1673,8 +1674,13 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   }
   const contact_plan *c = &L->cp;
   L->at_c.n = L->at_c.rows = 0;
-  int rc
-      = gn_snapshot_reserve_contacts(s, reserve_rows(&L->contacts, h), c->has);
+  /* streamed (gn_io_reader_next_blocks; not with wall contacts, which
+   * are added after the pairs): blocks of `block` contacts, numbered from
+   * base on */
+  size_t block = L->ap.nwall ? 0 : L->owner->block, base = 0;
+  size_t want = reserve_rows(&L->contacts, h);
+  int rc = gn_snapshot_reserve_contacts(s, block && want > block ? block : want,
+                                        c->has);
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   double v[K_N];
@@ -1733,9 +1739,16 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
           f[d] = v[K_FNX + d];
         }
       }
+      if (block && s->m == block) {
+        if ((rc = gni_io_flush(L->owner, s, e)) != GN_OK)
+          return rc;
+        base += s->m;
+        s->m = 0;
+      }
       size_t m = s->m;
       if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK
-          || (rc = note_row(&L->at_c, m, pc, gni_text_lineno(t), 0)) != GN_OK)
+          || (rc = note_row(&L->at_c, base + m, pc, gni_text_lineno(t), 0))
+                 != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
       if (c->has & GN_SNAPSHOT_HAS_FT)
         memcpy(s->ft + 3 * m, ft, sizeof ft);
@@ -1933,6 +1946,7 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
     lammps_close(L);
     return rc;
   }
+  L->owner = r;
   r->state = L;
   r->next = lammps_next;
   r->close = lammps_close;

@@ -57,7 +57,9 @@ fail(gn_io_reader *r, int what, size_t k, gn_errctx *e, const char *fmt, ...)
 {
   gni_io_loc loc;
   memset(&loc, 0, sizeof loc);
-  r->locate(r->state, what, k, &loc);
+  /* a block of a streamed snapshot: contact k of s is the snapshot's
+   * first + k */
+  r->locate(r->state, what, what == GNI_LOC_CONTACT ? r->first + k : k, &loc);
   char msg[GN_ERRCTX_MSGLEN];
   va_list ap;
   va_start(ap, fmt);
@@ -77,7 +79,7 @@ first_at(gn_io_reader *r, int what, size_t k, char *where, size_t len)
 {
   gni_io_loc at;
   memset(&at, 0, sizeof at);
-  r->locate(r->state, what, k, &at);
+  r->locate(r->state, what, what == GNI_LOC_CONTACT ? r->first + k : k, &at);
   where[0] = '\0';
   if (at.line > 0)
     snprintf(where, len, " (first at line %ld)", at.line);
@@ -389,7 +391,8 @@ check_contacts(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
     size_t i = s->i[c], j = s->j[c];
     if (i >= n || (j >= n && j != GN_SNAPSHOT_NO_PARTICLE))
       return fail(r, GNI_LOC_CONTACT, c, e,
-                  "contact %zu names a particle not in the snapshot", c);
+                  "contact %zu names a particle not in the snapshot",
+                  r->first + c);
     long a = s->id[i], b = j == GN_SNAPSHOT_NO_PARTICLE ? 0 : s->id[j];
     if (i == j)
       return fail(r, GNI_LOC_CONTACT, c, e,
@@ -541,6 +544,154 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   }
   s->m = kept;
   return GN_OK;
+}
+
+/* The pairs of a streamed snapshot, r->key[2k], r->key[2k + 1] for its
+ * contacts k < m in the order read (a wall: UINT32_MAX): check_pairs's
+ * test and message (no dedup: gn_io_reader_next_blocks reads a snapshot
+ * whole when it is asked), on 12 bytes a contact. */
+static int
+check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
+{
+  size_t n = s->n;
+  gni_io_check *c = &r->check;
+  const uint32_t *key = r->key;
+  if (m == 0)
+    return GN_OK;
+  int rc = GN_OK;
+  if (n + 1 > c->nstart_cap) {
+    size_t cap = c->nstart_cap;
+    rc = reserve((void **)&c->start, &cap, n + 1, sizeof(size_t));
+    cap = c->nstart_cap;
+    if (rc == GN_OK)
+      rc = reserve((void **)&c->stamp, &cap, n + 1, sizeof(size_t));
+    cap = c->nstart_cap;
+    if (rc == GN_OK)
+      rc = reserve((void **)&c->first, &cap, n + 1, sizeof(size_t));
+    if (rc == GN_OK)
+      c->nstart_cap = n + 1;
+  }
+  if (rc == GN_OK)
+    rc = reserve((void **)&r->klist, &r->klist_cap, m, sizeof *r->klist);
+  if (rc != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  size_t *start = c->start, *stamp = c->stamp, *first = c->first;
+  uint32_t *list = r->klist;
+  memset(start, 0, (n + 1) * sizeof *start);
+  for (size_t k = 0; k < m; k++) {
+    uint32_t i = key[2 * k], j = key[2 * k + 1];
+    if (j != UINT32_MAX)
+      start[(i < j ? i : j) + 1]++;
+  }
+  for (size_t p = 0; p < n; p++)
+    start[p + 1] += start[p];
+  size_t *fill = first;
+  memcpy(fill, start, n * sizeof *fill);
+  for (size_t k = 0; k < m; k++) {
+    uint32_t i = key[2 * k], j = key[2 * k + 1];
+    if (j != UINT32_MAX)
+      list[fill[i < j ? i : j]++] = (uint32_t)k;
+  }
+  memset(stamp, 0xff, n * sizeof *stamp);
+  size_t bad = GN_SNAPSHOT_NO_PARTICLE, bad_first = 0;
+  for (size_t a = 0; a < n; a++)
+    for (size_t q = start[a]; q < start[a + 1]; q++) {
+      size_t k = list[q], b = (size_t)(key[2 * k] ^ key[2 * k + 1]) ^ a;
+      if (stamp[b] == a) {
+        if (k < bad) {
+          bad = k;
+          bad_first = first[b];
+        }
+      } else {
+        stamp[b] = a;
+        first[b] = k;
+      }
+    }
+  if (bad == GN_SNAPSHOT_NO_PARTICLE)
+    return GN_OK;
+  char where[128];
+  first_at(r, GNI_LOC_CONTACT, bad_first, where, sizeof where);
+  return fail(r, GNI_LOC_CONTACT, bad, e,
+              "contact %ld-%ld listed twice%s: each pair once "
+              "(--dedup keeps the first listing)",
+              s->id[key[2 * bad]], s->id[key[2 * bad + 1]], where);
+}
+
+/* A failed check of a streamed snapshot: kept for the end (a read error
+ * later in the snapshot comes first, as when it is read whole). */
+static void
+defer(gn_io_reader *r, int rc, const gn_errctx *e)
+{
+  if (!r->deferred) {
+    r->deferred = rc;
+    r->deferred_err = *e;
+  }
+}
+
+int
+gni_io_flush(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
+{
+  gn_errctx ce;
+  gn_errctx_clear(&ce);
+  int rc;
+  if (!r->began) {
+    r->began = 1;
+    if (s->n == 0)
+      rc = fail(r, GNI_LOC_SNAPSHOT, 0, &ce, "empty snapshot: no particles");
+    else if (s->n >= UINT32_MAX)
+      rc = gn_error_set(&ce, GN_ENOMEM, NULL, 0,
+                        "2^32 particles or more: read the snapshot whole");
+    else if ((rc = check_box(r, s, &ce)) == GN_OK)
+      rc = check_particles(r, s, &ce);
+    if (rc != GN_OK)
+      defer(r, rc, &ce);
+  }
+  if (!r->deferred && (rc = check_contacts(r, s, &ce)) != GN_OK)
+    defer(r, rc, &ce);
+  if (!r->deferred) {
+    size_t m = r->first + s->m;
+    if (m >= UINT32_MAX / 2)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0,
+                          "2^31 contacts or more: read the snapshot whole");
+    if (2 * m > r->key_cap) { /* grown keeping the pairs read */
+      size_t cap = r->key_cap ? r->key_cap : 8192;
+      while (cap < 2 * m)
+        cap *= 2;
+      void *p = r->key;
+      if (gni_mem_grow(&p, 2 * r->first * sizeof *r->key, cap * sizeof *r->key)
+          != GN_OK)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      r->key = p;
+      r->key_cap = cap;
+    }
+  }
+  if (!r->deferred) {
+    uint32_t *k = r->key + 2 * r->first;
+    for (size_t c = 0; c < s->m; c++) {
+      k[2 * c] = (uint32_t)s->i[c];
+      k[2 * c + 1]
+          = s->j[c] == GN_SNAPSHOT_NO_PARTICLE ? UINT32_MAX : (uint32_t)s->j[c];
+    }
+    if ((rc = r->block_fn(r->block_user, s, r->first, e)) != GN_OK)
+      return rc;
+  }
+  r->first += s->m;
+  return GN_OK;
+}
+
+int
+gni_io_flush_end(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
+{
+  int rc = gni_io_flush(r, s, e);
+  if (rc != GN_OK)
+    return rc;
+  size_t m = r->first;
+  r->first = 0; /* the pairs' indices are the snapshot's */
+  if (r->deferred) {
+    *e = r->deferred_err;
+    return r->deferred;
+  }
+  return check_pair_keys(r, s, m, e);
 }
 
 int

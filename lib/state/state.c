@@ -466,8 +466,6 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
   /* nothing asked that needs the contacts (e.g. nu alone): no pass */
   if (!need_counts && !need_geom)
     return 0;
-  if (need_counts)
-    memset(w->count, 0, s->n * sizeof *w->count);
   int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
   for (size_t c = 0; c < s->m; c++) {
     if (has_delta && s->delta[c] < 0) {
@@ -547,14 +545,16 @@ coordination(const gn_snapshot *s, const double *pwt, const gn_state_work *w,
 
 /* GN_STATE_WANT_RATTLERS: N4, M4, C*, phi_r, nu*. */
 static int
-rattler_group(const gn_snapshot *s, const double *pwt, const gn_state_opts *o,
-              gn_state_work *w, gn_state *st, gn_errctx *e)
+rattler_group(const gn_snapshot *s, const gn_snapshot *graph, const double *pwt,
+              const gn_state_opts *o, gn_state_work *w, gn_state *st,
+              gn_errctx *e)
 {
   size_t n = s->n;
   unsigned char *closed;
-  if (closed_mask(s, &closed) != GN_OK)
+  if (closed_mask(graph, &closed) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  rattlers(s, closed, o->cmin, o->single_pass, w, w->gone, &st->N4, &st->M4);
+  rattlers(graph, closed, o->cmin, o->single_pass, w, w->gone, &st->N4,
+           &st->M4);
   free(closed);
   if (pwt) { /* the same over the particles weighted in the region */
     double a = 0, b = 0;
@@ -829,16 +829,13 @@ region_weights(const gn_snapshot *s, const gn_region *R, gn_region_weight how,
   return GN_OK;
 }
 
-int
-gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
-                 gn_state_work *w, gn_state *st, gn_errctx *e)
+/* The part of gn_state_compute before the contacts: the options checked,
+ * st set up, the region resolved into *reg (*R = reg, or NULL), the
+ * particles' sums; m contacts to make room for in the workspace. */
+static int
+setup(const gn_snapshot *s, const gn_state_opts *o, size_t m, gn_state_work *w,
+      gn_state *st, gn_region *reg, gn_region **R, gn_errctx *e)
 {
-  gn_state_opts def;
-  if (!oin) {
-    gn_state_opts_init(&def);
-    oin = &def;
-  }
-  const gn_state_opts *o = oin;
   int rc = check_opts(o, e);
   if (rc != GN_OK)
     return rc;
@@ -853,6 +850,7 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   st->box = s->box;
   double V = gn_box_volume(&s->box);
   st->volume = V;
+  *R = NULL;
   if (!(V > 0) || !isfinite(V))
     return gn_error_set(e, GN_EDOM, NULL, 0,
                         "snapshot %ld: the box volume %g is not positive",
@@ -861,17 +859,16 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
     return gn_error_set(e, GN_EDOM, NULL, 0,
                         "empty snapshot (step %ld): no particles", s->step);
   if ((want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS))
-      && work_reserve(w, s->n, (want & GN_STATE_WANT_RATTLERS) ? s->m : 0)
+      && work_reserve(w, s->n, (want & GN_STATE_WANT_RATTLERS) ? m : 0)
              != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  gn_region reg, *R = NULL;
   st->nw = (double)s->n;
   if (o->region) {
-    R = &reg;
-    if ((rc = gn_region_resolve(o->region, &s->box, R, e)) != GN_OK)
+    *R = reg;
+    if ((rc = gn_region_resolve(o->region, &s->box, reg, e)) != GN_OK)
       return rc;
-    st->volume = gn_region_volume(R);
-    if ((rc = region_weights(s, R, o->region_weight, w, st)) != GN_OK)
+    st->volume = gn_region_volume(reg);
+    if ((rc = region_weights(s, reg, o->region_weight, w, st)) != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   } else if (!isnan(o->volume)) {
     st->volume = o->volume;
@@ -879,23 +876,33 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
                && s->box.periodic[2])) {
     st->flags |= GN_STATE_FLAG_NONPERIODIC;
   }
-  const double *pwt = R ? w->w : NULL;
-
+  const double *pwt = *R ? w->w : NULL;
   if (want & GN_STATE_WANT_NU)
     particles(s, pwt, st);
-  contact_sums cs;
-  memset(&cs, 0, sizeof cs);
+  if (want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS))
+    memset(w->count, 0, s->n * sizeof *w->count);
+  return GN_OK;
+}
+
+/* The part after the contact pass (cs, st->contacts ... from it; `ran`
+ * whether it ran, m the snapshot's contacts); the rattler test on the
+ * contacts of `graph` (s itself, or the closed pairs a stream kept). */
+static int
+finish(const gn_snapshot *s, const gn_snapshot *graph, const gn_state_opts *o,
+       const gn_region *R, int ran, size_t m, gn_state_work *w,
+       const contact_sums *cs, gn_state *st, gn_errctx *e)
+{
+  unsigned want = closure(o->want);
+  const double *pwt = R ? w->w : NULL;
+  int rc;
   /* without a pass, "no contacts" is known only when there are none */
-  int dump_normal
-      = o->normal == GN_STATE_NORMAL_DUMP && (s->has & GN_SNAPSHOT_HAS_NORMAL);
-  if ((contact_pass(s, R, want, dump_normal, w, st, &cs) || s->m == 0)
-      && st->contacts == 0)
+  if ((ran || m == 0) && st->contacts == 0)
     st->flags |= GN_STATE_FLAG_NO_CONTACTS;
   double sgn = o->tension_positive ? -1.0 : 1.0;
   if (want & GN_STATE_WANT_COORD)
     coordination(s, pwt, w, st);
   if ((want & GN_STATE_WANT_RATTLERS)
-      && (rc = rattler_group(s, pwt, o, w, st, e)) != GN_OK)
+      && (rc = rattler_group(s, graph, pwt, o, w, st, e)) != GN_OK)
     return rc;
   double ext[9] = { 0 };
   st->ext = o->external != 0;
@@ -903,10 +910,10 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
       && (rc = external(s, R, o, w, ext, st, e)) != GN_OK)
     return rc;
   if (want & GN_STATE_WANT_STRESS)
-    stress(s, pwt, o, want, cs.sig, ext, sgn, st);
-  fabrics(want, &cs, st);
+    stress(s, pwt, o, want, cs->sig, ext, sgn, st);
+  fabrics(want, cs, st);
   if (want & GN_STATE_WANT_CLASSES)
-    classes(s, R, o, want, &cs, sgn, st);
+    classes(s, R, o, want, cs, sgn, st);
   if (want & GN_STATE_WANT_SIGMA_DEC)
     decompose(st->sigma, &o->tensor, GN_STATE_FLAG_SIGMA_DEGEN, &st->sigma_dec,
               st);
@@ -918,4 +925,152 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   if (want & GN_STATE_WANT_STRAIN)
     gn_state_strain(st, o->strain_ref, &o->tensor); /* NaN without a ref */
   return GN_OK;
+}
+
+int
+gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
+                 gn_state_work *w, gn_state *st, gn_errctx *e)
+{
+  gn_state_opts def;
+  if (!oin) {
+    gn_state_opts_init(&def);
+    oin = &def;
+  }
+  const gn_state_opts *o = oin;
+  gn_region reg, *R;
+  int rc = setup(s, o, s->m, w, st, &reg, &R, e);
+  if (rc != GN_OK)
+    return rc;
+  contact_sums cs;
+  memset(&cs, 0, sizeof cs);
+  int dump_normal
+      = o->normal == GN_STATE_NORMAL_DUMP && (s->has & GN_SNAPSHOT_HAS_NORMAL);
+  int ran = contact_pass(s, R, closure(o->want), dump_normal, w, st, &cs);
+  return finish(s, s, o, R, ran, s->m, w, &cs, st, e);
+}
+
+/* ---- the state of a snapshot whose contacts come in blocks ------------ */
+
+struct gn_state_stream {
+  gn_state_opts o;
+  gn_region reg, *R;
+  gn_state_work w;
+  contact_sums cs;
+  gn_state st;
+  int ran, dump_normal, begun;
+  size_t m; /* contacts added */
+  /* the closed pair contacts, for the rattler test: graph.n, .m, .i, .j
+   * and nothing else (16 bytes a contact, only with the rattlers asked) */
+  gn_snapshot graph;
+};
+
+int
+gn_state_streams(const gn_state_opts *o)
+{
+  if (!o)
+    return 0;
+  unsigned want = closure(o->want);
+  return !(want & (GN_STATE_WANT_CLASSES | GN_STATE_WANT_SUBNET))
+         && !o->external;
+}
+
+int
+gn_state_stream_create(gn_state_stream **out, gn_errctx *e)
+{
+  *out = calloc(1, sizeof **out);
+  if (!*out)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  gn_snapshot_init(&(*out)->graph);
+  return GN_OK;
+}
+
+void
+gn_state_stream_free(gn_state_stream **p)
+{
+  if (!p || !*p)
+    return;
+  gn_state_work_free(&(*p)->w);
+  free((*p)->graph.i);
+  free((*p)->graph.j);
+  free(*p);
+  *p = NULL;
+}
+
+int
+gn_state_begin(gn_state_stream *ss, const gn_snapshot *s,
+               const gn_state_opts *o, gn_errctx *e)
+{
+  ss->begun = 0;
+  if (!gn_state_streams(o))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "the classes, sub-networks and external forces "
+                        "need the whole snapshot (gn_state_compute)");
+  ss->o = *o;
+  int rc = setup(s, &ss->o, 0, &ss->w, &ss->st, &ss->reg, &ss->R, e);
+  if (rc != GN_OK)
+    return rc;
+  memset(&ss->cs, 0, sizeof ss->cs);
+  ss->ran = 0;
+  ss->m = 0;
+  ss->dump_normal
+      = o->normal == GN_STATE_NORMAL_DUMP && (s->has & GN_SNAPSHOT_HAS_NORMAL);
+  ss->graph.n = s->n;
+  ss->graph.m = 0;
+  ss->begun = 1;
+  return GN_OK;
+}
+
+int
+gn_state_add(gn_state_stream *ss, const gn_snapshot *s, gn_errctx *e)
+{
+  if (!ss->begun)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "gn_state_add before begin");
+  unsigned want = closure(ss->o.want);
+  ss->ran |= contact_pass(s, ss->R, want, ss->dump_normal, &ss->w, &ss->st,
+                          &ss->cs);
+  ss->m += s->m;
+  if (!(want & GN_STATE_WANT_RATTLERS) || ss->o.single_pass)
+    return GN_OK;
+  gn_snapshot *g = &ss->graph;
+  if (g->m + s->m > g->m_cap) {
+    size_t cap = g->m_cap ? g->m_cap : 4096;
+    while (cap < g->m + s->m)
+      cap *= 2;
+    if (cap > SIZE_MAX / sizeof *g->i)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    void *gi = g->i, *gj = g->j;
+    int rc = gni_mem_grow(&gi, g->m * sizeof *g->i, cap * sizeof *g->i);
+    g->i = gi;
+    if (rc == GN_OK)
+      rc = gni_mem_grow(&gj, g->m * sizeof *g->j, cap * sizeof *g->j);
+    g->j = gj;
+    if (rc != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    g->m_cap = cap;
+  }
+  for (size_t c = 0; c < s->m; c++)
+    if (is_closed(s, c) && s->j[c] != GN_SNAPSHOT_NO_PARTICLE) {
+      g->i[g->m] = s->i[c];
+      g->j[g->m] = s->j[c];
+      g->m++;
+    }
+  return GN_OK;
+}
+
+int
+gn_state_end(gn_state_stream *ss, const gn_snapshot *s, gn_state *st,
+             gn_errctx *e)
+{
+  if (!ss->begun)
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "gn_state_end before begin");
+  ss->begun = 0;
+  unsigned want = closure(ss->o.want);
+  if ((want & GN_STATE_WANT_RATTLERS)
+      && work_reserve(&ss->w, s->n, ss->graph.m) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  ss->graph.n = s->n;
+  int rc = finish(s, &ss->graph, &ss->o, ss->R, ss->ran, ss->m, &ss->w, &ss->cs,
+                  &ss->st, e);
+  *st = ss->st;
+  return rc;
 }
