@@ -357,6 +357,45 @@ main(void)
          nread, ndiff);
   unlink(path2);
 
+  /* 10. with a precision below 17, the printed bytes of 100000 doubles
+   * at each of 1..16 digits equal glibc's %.Pg */
+  long nfix = 0, nfixdiff = 0;
+  for (int P = 1; P <= 16; P++) {
+    enum { NFIX = 100000 };
+    gn_table_writer_open(&w, path2, GN_TABLE_FORMAT_TSV, &e);
+    gn_table_writer_set_precision(w, P);
+    seed = rng;
+    for (long i = 0; i < NFIX; i++) {
+      double v = format_case(i);
+      gn_table_row(w, 1, &v);
+    }
+    gn_table_writer_close(&w, 1, &e);
+    rng = seed;
+    fp = fopen(path2, "r");
+    for (long i = 0; fp && i < NFIX; i++) {
+      double v = format_case(i);
+      char want[64];
+      if (isnan(v))
+        strcpy(want, "nan");
+      else if (isinf(v))
+        strcpy(want, v > 0 ? "inf" : "-inf");
+      else
+        snprintf(want, sizeof want, "%.*g", P, v);
+      strcat(want, "\n");
+      if (!fgets(line, sizeof line, fp))
+        break;
+      nfix++;
+      if (strcmp(line, want) != 0 && nfixdiff++ < 5)
+        tap_diag("%%.%dg of %a: printed %.40s, glibc %.40s", P, v, line, want);
+    }
+    if (fp)
+      fclose(fp);
+  }
+  tap_ok(nfix == 16 * 100000 && nfixdiff == 0,
+         "%ld doubles at 1..16 digits printed as glibc's %%.Pg (%ld differ)",
+         nfix, nfixdiff);
+  unlink(path2);
+
   unlink(in);
   unlink(path);
   snprintf(path2, sizeof path2, "%s/u.tsv", dir);

@@ -372,12 +372,53 @@ shortest_fast(char *buf, double v)
   }
   return 0;
 }
+
+/* %.Pg of v (P < 17) without libc: digits_of's N rounded half to even is
+ * what printf prints; 0 outside its range (zero, subnormals, about
+ * [10^(P-28), 10^(P-1))): the caller uses snprintf. */
+static int
+fixed_fast(char *buf, double v, int P)
+{
+  uint64_t bits;
+  memcpy(&bits, &v, sizeof bits);
+  int neg = (int)(bits >> 63);
+  int be = (int)((bits >> 52) & 0x7ff);
+  if (be == 0 || be == 0x7ff)
+    return 0;
+  uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
+  int e = be - 1075;
+  int lowgap = m == (1ull << 52) && be > 1;
+  int e10 = (int)(((long)(e + 52) * 78913) >> 18);
+  uint64_t N;
+  int X, exact, rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
+  if (rc == -2) {
+    e10 += 1;
+    rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
+    if (rc == -2) {
+      e10 -= 2;
+      rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
+    }
+  }
+  if (rc != 0)
+    return 0;
+  put_g(buf, neg, N, P, X);
+  return 1;
+}
 #else /* no 128-bit integers: snprintf and strtod always */
 static int
 shortest_fast(char *buf, double v)
 {
   (void)buf;
   (void)v;
+  return 0;
+}
+
+static int
+fixed_fast(char *buf, double v, int P)
+{
+  (void)buf;
+  (void)v;
+  (void)P;
   return 0;
 }
 #endif
@@ -391,7 +432,8 @@ static void
 format_double(char *buf, size_t len, double v, int digits)
 {
   if (digits < 17) {
-    snprintf(buf, len, "%.*g", digits, v);
+    if (!fixed_fast(buf, v, digits))
+      snprintf(buf, len, "%.*g", digits, v);
     return;
   }
   if (v == 0) {
@@ -461,12 +503,45 @@ gn_table_endrow(gn_table_writer *w)
   return check(w, fputc('\n', w->fp));
 }
 
+/* The row formatted in a local buffer and written in pieces of about 4 kB
+ * (one stdio call instead of two a cell). */
 int
 gn_table_row(gn_table_writer *w, size_t n, const double *vals)
 {
-  for (size_t k = 0; k < n; k++)
-    gn_table_cell_double(w, vals[k]);
-  return gn_table_endrow(w);
+  char buf[4096];
+  size_t len = 0;
+  int rc = 0;
+  char sp = sep(w);
+  for (size_t k = 0; k < n && rc >= 0; k++) {
+    if (len > sizeof buf - 48) {
+      rc = fwrite(buf, 1, len, w->fp) == len ? 0 : -1;
+      len = 0;
+    }
+    if (w->ncell++ > 0)
+      buf[len++] = sp;
+    double v = vals[k];
+    const char *word = NULL;
+    if (isnan(v)) {
+      word = "nan";
+    } else if (isinf(v)) {
+      if (w->real && w->inf_col < 0)
+        w->inf_col = w->ncell - 1;
+      word = v > 0 ? "inf" : "-inf";
+    }
+    if (word) {
+      size_t wl = strlen(word);
+      memcpy(buf + len, word, wl);
+      len += wl;
+    } else {
+      format_double(buf + len, 40, v, w->digits);
+      len += strlen(buf + len);
+    }
+  }
+  buf[len++] = '\n';
+  w->ncell = 0;
+  if (rc >= 0)
+    rc = fwrite(buf, 1, len, w->fp) == len ? 0 : -1;
+  return check(w, rc);
 }
 
 int
