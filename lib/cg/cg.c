@@ -28,11 +28,12 @@ enum {
   A_FAB = 13,
   A_B = 19,
   A_KIN = 22,
-  A_SC = 28,
-  A_SB = 37,
-  A_END = 46
+  A_END = 28
 };
 _Static_assert(A_END == GN_CG_NACC, "accumulator layout");
+/* sacc layout: contact stress (full 3x3), boundary stress */
+enum { S_SC = 0, S_SB = 9, S_END = 18 };
+_Static_assert(S_END == GN_CG_NSACC, "stress accumulator layout");
 
 static const int sym_a[6] = { 0, 1, 2, 0, 0, 1 };
 static const int sym_b[6] = { 0, 1, 2, 1, 2, 2 };
@@ -137,11 +138,14 @@ typedef struct {
   int image;  /* periodic, region narrower than the period */
   long n;
   double lo, h, hinv, L, centre;
-  double c;          /* support half-width */
-  double w, k;       /* Gauss */
-  double gnorm;      /* Gauss: 1/erf(k/sqrt 2) */
-  const double *tab; /* Gauss: cdf, pdf, pdf' at -c + k dx, k = 0..GTAB */
-  double tinv, tdx;  /* 1/dx, dx */
+  double c;           /* support half-width */
+  double w, k;        /* Gauss */
+  double gnorm;       /* Gauss: 1/erf(k/sqrt 2) */
+  const double *tab;  /* Gauss: cdf, pdf, pdf' at -c + k dx, k = 0..GTAB */
+  const double *ptab; /* Gauss: the cdf's cubic on each interval */
+  int gcell;          /* Gauss, cell sampling: ax_weights by ptab */
+  double tinv, tdx;   /* 1/dx, dx */
+  int mmax;           /* most cells a point weighs in (ax_weights) */
 } cg_axis;
 
 static void
@@ -167,9 +171,14 @@ axis_setup(const gn_cg_grid *g, int a, cg_axis *ax)
     ax->c = ax->lucy ? o->width : o->width * o->cutoff;
     ax->gnorm = 1.0 / erf(o->cutoff / sqrt(2.0));
     ax->tab = g->gtab;
+    ax->ptab = g->gtab ? g->gtab + 3 * (GTAB + 2) : NULL;
+    ax->gcell = !ax->lucy && !ax->point && ax->ptab;
     ax->tinv = GTAB / (2 * ax->c);
     ax->tdx = 1.0 / ax->tinv;
   }
+  /* ax_weights: k1 - k0 <= 2c/h + 1 cells plus the last one */
+  double span = ax->smooth ? 2 * ax->c * ax->hinv : 0;
+  ax->mmax = span + 3 < CG_MAXW ? (int)span + 3 : CG_MAXW;
 }
 
 /* floor and ceil without libm's calls (|t| < 2^62: cell indices) */
@@ -231,6 +240,24 @@ ax_cdf(const cg_axis *ax, double u)
   return hermite(ax, u, 0);
 }
 
+/* The Gaussian's cdf from the cubics of the table: the Hermite
+ * interpolant of hermite() in Horner form (3 multiply-adds). */
+static inline double
+gauss_cdf_fast(const cg_axis *ax, double u)
+{
+  if (u >= ax->c)
+    return 1;
+  if (u <= -ax->c)
+    return 0;
+  double t = (u + ax->c) * ax->tinv;
+  long k = (long)t;
+  if (k >= GTAB)
+    k = GTAB - 1;
+  double th = t - (double)k;
+  const double *P = ax->ptab + 4 * k;
+  return ((P[3] * th + P[2]) * th + P[1]) * th + P[0];
+}
+
 static double
 ax_value(const cg_axis *ax, double u)
 {
@@ -245,7 +272,7 @@ static int
 gauss_table(gn_cg_grid *g)
 {
   double w = g->o.width, kc = g->o.cutoff, c = w * kc;
-  double *t = malloc(3 * (GTAB + 2) * sizeof *t);
+  double *t = malloc((3 * (GTAB + 2) + 4 * GTAB) * sizeof *t);
   if (!t)
     return GN_ENOMEM;
   double gnorm = 1.0 / erf(kc / sqrt(2.0));
@@ -258,6 +285,16 @@ gauss_table(gn_cg_grid *g)
   }
   t[0] = 0;
   t[3 * GTAB] = 1;
+  /* the same cubic on each interval in powers of th (gauss_cdf) */
+  double dx = 2 * c / GTAB, *P = t + 3 * (GTAB + 2);
+  for (int k = 0; k < GTAB; k++) {
+    double y0 = t[3 * k], y1 = t[3 * k + 3];
+    double d0 = t[3 * k + 1] * dx, d1 = t[3 * k + 4] * dx;
+    P[4 * k] = y0;
+    P[4 * k + 1] = d0;
+    P[4 * k + 2] = 3 * (y1 - y0) - 2 * d0 - d1;
+    P[4 * k + 3] = 2 * (y0 - y1) + d0 + d1;
+  }
   g->gtab = t;
   return GN_OK;
 }
@@ -304,6 +341,15 @@ ax_weights(const cg_axis *ax, double x, long *k0p, double *w)
     k1 = k0 + CG_MAXW - 1;
   *k0p = k0;
   double prev = 0;
+  if (ax->gcell) {
+    for (long k = k0; k < k1; k++) {
+      double next = gauss_cdf_fast(ax, ax->lo + (double)(k + 1) * ax->h - x);
+      w[m++] = next - prev;
+      prev = next;
+    }
+    w[m++] = 1 - prev;
+    return m;
+  }
   for (long k = k0; k < k1; k++) {
     double next = ax_cdf(ax, ax->lo + (double)(k + 1) * ax->h - x);
     w[m++] = next - prev;
@@ -311,6 +357,41 @@ ax_weights(const cg_axis *ax, double x, long *k0p, double *w)
   }
   w[m++] = 1 - prev;
   return m;
+}
+
+/* ax_weights of a Gaussian cell-mean axis at the nn points x0 - s[k] l,
+ * in one loop: weights at w + k mm, first raw cell k0[k], count m[k];
+ * the lowest first cell and the highest last one into *lo, *hi. */
+static void
+gcell_weights(const cg_axis *ax, double x0, double l, const double *s,
+              size_t nn, int mm, double *w, long *k0, long *m, long *lo,
+              long *hi)
+{
+  long kl = 0, kh = -1;
+  const double c = ax->c, hinv = ax->hinv, h = ax->h, base = ax->lo;
+  for (size_t k = 0; k < nn; k++) {
+    double x = x0 - s[k] * l, *wk = w + k * (size_t)mm;
+    long a = ifloor((x - c - base) * hinv);
+    long b = ifloor((x + c - base) * hinv);
+    if (b - a >= CG_MAXW)
+      b = a + CG_MAXW - 1;
+    double prev = 0;
+    int q = 0;
+    for (long e = a; e < b; e++) {
+      double next = gauss_cdf_fast(ax, base + (double)(e + 1) * h - x);
+      wk[q++] = next - prev;
+      prev = next;
+    }
+    wk[q++] = 1 - prev;
+    k0[k] = a;
+    m[k] = q;
+    if (k == 0 || a < kl)
+      kl = a;
+    if (k == 0 || b > kh)
+      kh = b;
+  }
+  *lo = kl;
+  *hi = kh;
 }
 
 /* Breakpoints of the weights of axis ax along x(s) = x0 - s l, s in (0,1),
@@ -363,6 +444,9 @@ void
 gn_cg_grid_free(gn_cg_grid *g)
 {
   free(g->acc);
+  free(g->sacc);
+  free(g->nbuf);
+  free(g->ibuf);
   free(g->cur);
   free(g->pdata);
   free(g->brk);
@@ -379,6 +463,8 @@ gn_cg_grid_reset(gn_cg_grid *g)
 {
   if (g->acc)
     memset(g->acc, 0, g->ncell * GN_CG_NACC * sizeof *g->acc);
+  if (g->sacc)
+    memset(g->sacc, 0, g->ncell * GN_CG_NSACC * sizeof *g->sacc);
   g->nsnap = 0;
   g->flags = 0;
   g->contacts = g->walls = 0;
@@ -423,7 +509,8 @@ gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
     if (n == 0)
       return gn_error_set(e, GN_EINVAL, NULL, 0, "zero cells along %c",
                           axis_name[a]);
-    if (n > 100000000 || ncell > SIZE_MAX / GN_CG_NACC / sizeof(double) / n)
+    if (n > 100000000
+        || ncell > SIZE_MAX / (GN_CG_NACC + GN_CG_NSACC) / sizeof(double) / n)
       return gn_error_set(e, GN_EINVAL, NULL, 0, "too many cells");
     ncell *= n;
     g->n[a] = n;
@@ -500,11 +587,12 @@ gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
     gni_gauss_legendre(nq, g->gx, g->gw);
   g->cell_volume = g->h[0] * g->h[1] * g->h[2];
   g->acc = calloc(ncell * GN_CG_NACC, sizeof *g->acc);
+  g->sacc = calloc(ncell * GN_CG_NSACC, sizeof *g->sacc);
   g->cur = calloc(ncell * 4, sizeof *g->cur);
   if (nq == 0 && (g->qtab = malloc(CG_QTAB * sizeof *g->qtab)) != NULL)
     for (int k = 1; k <= 10; k++)
       gni_gauss_legendre(k, g->qtab + k * (k - 1), g->qtab + k * k);
-  if (!g->acc || !g->cur || (nq == 0 && !g->qtab)
+  if (!g->acc || !g->sacc || !g->cur || (nq == 0 && !g->qtab)
       || (o->kernel == GN_CG_KERNEL_GAUSS && gauss_table(g) != GN_OK)) {
     gn_cg_grid_free(g);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory (%zu cells)",
@@ -571,6 +659,28 @@ deposit(const gn_cg_grid *g, double *base, size_t stride, const cg_stencil *st,
   }
 }
 
+/* deposit of the fields act[0..na) of val only (the others are zero) */
+static void
+deposit_sel(const gn_cg_grid *g, const cg_stencil *st, const double *val,
+            const int *act, int na)
+{
+  size_t n0 = g->n[0], n1 = g->n[1];
+  for (int c = 0; c < st->m[2]; c++) {
+    double wz = st->w[2][c];
+    size_t kz = (size_t)st->idx[2][c] * n1;
+    for (int b = 0; b < st->m[1]; b++) {
+      double wyz = wz * st->w[1][b];
+      size_t kyz = (kz + (size_t)st->idx[1][b]) * n0;
+      for (int a = 0; a < st->m[0]; a++) {
+        double ww = wyz * st->w[0][a];
+        double *p = g->acc + (kyz + (size_t)st->idx[0][a]) * GN_CG_NACC;
+        for (int q = 0; q < na; q++)
+          p[act[q]] += ww * val[act[q]];
+      }
+    }
+  }
+}
+
 /* brk[0..n) in increasing order (a few values: insertion) */
 static void
 sort_breaks(double *brk, size_t n)
@@ -601,43 +711,39 @@ gauss_nodes(double lam)
   return 10;
 }
 
-/* The line integral of contact tensor T (9) along x0 - s l into off: the
- * scalar weights of the cells are summed over the quadrature nodes in a
- * local block of raw lattice indices, then T is added once per cell. */
+static int
+grow(void **p, size_t *cap, size_t need, size_t size)
+{
+  if (need <= *cap)
+    return GN_OK;
+  size_t c = need * 2;
+  void *q = realloc(*p, c * size);
+  if (!q)
+    return GN_ENOMEM;
+  *p = q;
+  *cap = c;
+  return GN_OK;
+}
+
+/* The line integral of contact tensor T (9) along x0 - s l into sacc at
+ * off.  Three passes: the quadrature nodes of the pieces between the
+ * breakpoints; per axis, the cell weights at every node (once: an axis
+ * the segment does not move along has one set for all nodes); the scalar
+ * weight of each cell of the block the nodes reach, summed over the nodes;
+ * then T is added once per cell, the block's raw indices mapped to the
+ * grid's once per axis. */
 static int
 deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
                 const double l[3], const double T[9], int off)
 {
   double x0[3];
   size_t need = 2;
-  long kmin[3], nk[3];
-  size_t nblock = 1;
   for (int a = 0; a < 3; a++) {
     x0[a] = axis_image(&ax[a], x0in[a]);
     need += ax_nbreak(&ax[a], l[a]);
-    double xlo = fmin(x0[a], x0[a] - l[a]), xhi = fmax(x0[a], x0[a] - l[a]);
-    kmin[a] = (long)floor((xlo - ax[a].c - ax[a].lo) / ax[a].h) - 1;
-    nk[a] = (long)floor((xhi + ax[a].c - ax[a].lo) / ax[a].h) + 2 - kmin[a];
-    nblock *= (size_t)nk[a];
   }
-  if (need > g->bcap) {
-    size_t cap = need * 2;
-    double *b = realloc(g->brk, cap * sizeof *b);
-    if (!b)
-      return GN_ENOMEM;
-    g->brk = b;
-    g->bcap = cap;
-  }
-  if (nblock > g->segcap) {
-    size_t cap = nblock * 2;
-    double *b = realloc(g->seg, cap * sizeof *b);
-    if (!b)
-      return GN_ENOMEM;
-    g->seg = b;
-    g->segcap = cap;
-  }
-  double *blk = g->seg;
-  memset(blk, 0, nblock * sizeof *blk);
+  if (grow((void **)&g->brk, &g->bcap, need, sizeof *g->brk) != GN_OK)
+    return GN_ENOMEM;
   double *brk = g->brk;
   size_t nb = 0;
   brk[nb++] = 0;
@@ -646,12 +752,34 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   brk[nb++] = 1;
   if (nb > 3)
     sort_breaks(brk + 1, nb - 2);
-  long k0[3];
-  double w[3][CG_MAXW];
-  int m[3];
-  /* adaptive nodes: the Gaussian with the automatic quadrature */
+  /* pass 1: the nodes (s, weight) of every piece */
   int adapt = g->nq == 0;
   double lw = adapt ? sqrt(gn_dot3(l, l)) / g->o.width : 0;
+  size_t nn = 0;
+  for (size_t p = 0; p + 1 < nb; p++) {
+    double ds = brk[p + 1] - brk[p];
+    if (!(ds > 0))
+      continue;
+    if (!adapt) {
+      nn += (size_t)g->nq;
+      continue;
+    }
+    double lam = lw * ds;
+    size_t nsub = 1;
+    if (lam > CG_LAM_MAX) {
+      nsub = (size_t)ceil(lam / CG_LAM_MAX);
+      lam /= (double)nsub;
+    }
+    nn += nsub * (size_t)gauss_nodes(lam);
+  }
+  size_t wn = 2 * nn;
+  for (int a = 0; a < 3; a++)
+    wn += nn * (size_t)ax[a].mmax;
+  if (grow((void **)&g->nbuf, &g->ncap, wn, sizeof *g->nbuf) != GN_OK
+      || grow((void **)&g->ibuf, &g->icap, 6 * nn, sizeof *g->ibuf) != GN_OK)
+    return GN_ENOMEM;
+  double *ns = g->nbuf, *nw = ns + nn;
+  size_t q = 0;
   for (size_t p = 0; p + 1 < nb; p++) {
     double s0 = brk[p], ds = brk[p + 1] - s0;
     if (!(ds > 0))
@@ -669,49 +797,108 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
       gw = gx + nq;
     }
     ds /= nsub;
-    for (int sub = 0; sub < nsub; sub++, s0 += ds) {
-      for (int q = 0; q < nq; q++) {
-        double s = s0 + ds * gx[q], wq = ds * gw[q];
-        for (int a = 0; a < 3; a++)
-          m[a] = ax_weights(&ax[a], x0[a] - s * l[a], &k0[a], w[a]);
-        const double *wx = w[0];
-        int mx = m[0];
-        for (int c = 0; c < m[2]; c++) {
-          double wz = wq * w[2][c];
-          size_t bz = (size_t)(k0[2] + c - kmin[2]) * (size_t)nk[1];
-          double *row = blk + (bz + (size_t)(k0[1] - kmin[1])) * (size_t)nk[0]
-                        + (k0[0] - kmin[0]);
-          for (int b = 0; b < m[1]; b++, row += nk[0]) {
-            double wyz = wz * w[1][b];
-            for (int a = 0; a < mx; a++)
-              row[a] += wyz * wx[a];
-          }
-        }
+    for (int sub = 0; sub < nsub; sub++, s0 += ds)
+      for (int k = 0; k < nq; k++, q++) {
+        ns[q] = s0 + ds * gx[k];
+        nw[q] = ds * gw[k];
+      }
+  }
+  /* pass 2: per axis the cells' weights at each node, and the block */
+  double *wa[3];
+  long *k0a[3], *ma[3], kmin[3], nk[3];
+  int fixed[3];
+  size_t nblock = 1, nmap = 0;
+  double *wp = nw + nn;
+  for (int a = 0; a < 3; a++) {
+    int mm = ax[a].mmax;
+    wa[a] = wp;
+    wp += nn * (size_t)mm;
+    k0a[a] = g->ibuf + 2 * (size_t)a * nn;
+    ma[a] = k0a[a] + nn;
+    fixed[a] = l[a] == 0;
+    size_t nq = fixed[a] ? (nn > 0) : nn;
+    long lo = 0, hi = -1;
+    if (ax[a].gcell)
+      gcell_weights(&ax[a], x0[a], l[a], ns, nq, mm, wa[a], k0a[a], ma[a], &lo,
+                    &hi);
+    else
+      for (size_t k = 0; k < nq; k++) {
+        long k0;
+        int m = ax_weights(&ax[a], x0[a] - ns[k] * l[a], &k0, wa[a] + k * mm);
+        k0a[a][k] = k0;
+        ma[a][k] = m;
+        if (k == 0 || k0 < lo)
+          lo = k0;
+        if (k == 0 || k0 + m - 1 > hi)
+          hi = k0 + m - 1;
+      }
+    kmin[a] = lo;
+    nk[a] = hi - lo + 1;
+    nblock *= (size_t)(nk[a] > 0 ? nk[a] : 0);
+    nmap += (size_t)(nk[a] > 0 ? nk[a] : 0);
+  }
+  if (nblock == 0)
+    return GN_OK;
+  if (grow((void **)&g->seg, &g->segcap, nblock, sizeof *g->seg) != GN_OK
+      || grow((void **)&g->ibuf, &g->icap, 6 * nn + nmap, sizeof *g->ibuf)
+             != GN_OK)
+    return GN_ENOMEM;
+  for (int a = 0; a < 3; a++) { /* ibuf may have moved */
+    k0a[a] = g->ibuf + 2 * (size_t)a * nn;
+    ma[a] = k0a[a] + nn;
+  }
+  double *blk = g->seg;
+  memset(blk, 0, nblock * sizeof *blk);
+  int mm0 = ax[0].mmax, mm1 = ax[1].mmax, mm2 = ax[2].mmax;
+  for (size_t k = 0; k < nn; k++) {
+    size_t kx = fixed[0] ? 0 : k, ky = fixed[1] ? 0 : k, kz = fixed[2] ? 0 : k;
+    const double *wx = wa[0] + kx * (size_t)mm0, *wy = wa[1] + ky * (size_t)mm1,
+                 *wz = wa[2] + kz * (size_t)mm2;
+    long mx = ma[0][kx], my = ma[1][ky], mz = ma[2][kz];
+    long ox = k0a[0][kx] - kmin[0], oy = k0a[1][ky] - kmin[1],
+         oz = k0a[2][kz] - kmin[2];
+    double wq = nw[k];
+    for (long c = 0; c < mz; c++) {
+      double wzq = wq * wz[c];
+      double *row
+          = blk
+            + ((size_t)(oz + c) * (size_t)nk[1] + (size_t)oy) * (size_t)nk[0]
+            + ox;
+      for (long b = 0; b < my; b++, row += nk[0]) {
+        double wyz = wzq * wy[b];
+        for (long a = 0; a < mx; a++)
+          row[a] += wyz * wx[a];
       }
     }
   }
+  /* pass 3: the block into the grid */
+  long *map[3];
+  map[0] = g->ibuf + 6 * nn;
+  map[1] = map[0] + nk[0];
+  map[2] = map[1] + nk[1];
+  for (int a = 0; a < 3; a++)
+    for (long k = 0; k < nk[a]; k++)
+      map[a][k] = ax_index(&ax[a], kmin[a] + k);
   size_t n0 = g->n[0], n1 = g->n[1];
+  const double *row = blk;
   for (long c = 0; c < nk[2]; c++) {
-    long kz = ax_index(&ax[2], kmin[2] + c);
-    if (kz < 0)
+    long kz = map[2][c];
+    if (kz < 0) {
+      row += (size_t)nk[1] * (size_t)nk[0];
       continue;
-    for (long b = 0; b < nk[1]; b++) {
-      long ky = ax_index(&ax[1], kmin[1] + b);
+    }
+    for (long b = 0; b < nk[1]; b++, row += nk[0]) {
+      long ky = map[1][b];
       if (ky < 0)
         continue;
-      const double *row
-          = blk + ((size_t)c * (size_t)nk[1] + (size_t)b) * (size_t)nk[0];
+      double *base
+          = g->sacc + n0 * ((size_t)ky + n1 * (size_t)kz) * GN_CG_NSACC + off;
       for (long a = 0; a < nk[0]; a++) {
         double ww = row[a];
-        if (ww == 0)
+        long kx = map[0][a];
+        if (ww == 0 || kx < 0)
           continue;
-        long kx = ax_index(&ax[0], kmin[0] + a);
-        if (kx < 0)
-          continue;
-        double *acc
-            = g->acc
-              + ((size_t)kx + n0 * ((size_t)ky + n1 * (size_t)kz)) * GN_CG_NACC
-              + off;
+        double *acc = base + (size_t)kx * GN_CG_NSACC;
         for (int t = 0; t < 9; t++)
           acc[t] += ww * T[t];
       }
@@ -930,7 +1117,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
       for (int b = 0; b < 3; b++)
         T[3 * a + b] = sgn * f[a] * l[b];
     int rc = deposit_segment(g, ax, s->x + 3 * i, l, T,
-                             j == GN_SNAPSHOT_NO_PARTICLE ? A_SB : A_SC);
+                             j == GN_SNAPSHOT_NO_PARTICLE ? S_SB : S_SC);
     if (rc != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   }
@@ -950,7 +1137,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     for (int a = 0; a < 3; a++)
       for (int q = 0; q < 3; q++)
         T[3 * a + q] = sgn * r[a] * b[q];
-    int rc = deposit_segment(g, ax, s->x + 3 * p, b, T, A_SB);
+    int rc = deposit_segment(g, ax, s->x + 3 * p, b, T, S_SB);
     if (rc != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   }
@@ -961,6 +1148,14 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   const double vk = 4.0 * GN_PI / 3.0;
   double inside = 0;
   cg_stencil st;
+  /* the fields that can be nonzero in this snapshot */
+  int act[A_KIN], nact = 0;
+  for (int q = 0; q < A_KIN; q++)
+    if ((has_mass
+         || (q != A_MASS && !(q >= A_MOM && q < A_MOM + 3)
+             && !(q >= A_FLUX && q < A_FLUX + 6)))
+        && (fext || !(q >= A_B && q < A_B + 3)))
+      act[nact++] = q;
   for (size_t pp = 0; pp < n; pp++) {
     size_t p = porder[pp];
     stencil(ax, s->x + 3 * p, &st);
@@ -984,7 +1179,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     }
     for (int q = 0; q < 3; q++)
       val[A_B + q] = fext ? fext[3 * p + q] : 0;
-    deposit(g, g->acc, GN_CG_NACC, &st, 1.0, val, 22);
+    deposit_sel(g, &st, val, act, nact);
     if (has_mass) {
       double mv[4] = { mp, val[A_MOM], val[A_MOM + 1], val[A_MOM + 2] };
       deposit(g, cur, 4, &st, 1.0, mv, 4);
@@ -1054,6 +1249,7 @@ gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
   for (int a = 0; a < 3; a++)
     c->x[a] = g->lo[a] + ((double)id[a] + 0.5) * g->h[a];
   const double *A = g->acc + cell * GN_CG_NACC;
+  const double *S = g->sacc + cell * GN_CG_NSACC;
   double k = 1.0 / (g->cell_volume * (double)g->nsnap);
   int nomass = (g->flags & GN_CG_FLAG_NO_MASS) != 0;
   c->number = k * A[A_NUM];
@@ -1076,8 +1272,8 @@ gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
       c->flux[q] = NAN;
       c->sk[q] = 0;
     }
-    c->sc[q] = k * A[A_SC + q];
-    c->sb[q] = k * A[A_SB + q];
+    c->sc[q] = k * S[S_SC + q];
+    c->sb[q] = k * S[S_SB + q];
     c->s[q] = c->sk[q] + c->sc[q] + c->sb[q];
   }
   c->flags |= g->flags & ~(unsigned)GN_CG_FLAG_EMPTY;

@@ -143,8 +143,11 @@ int gn_cg_kernel_parse(const char *name, gn_cg_kernel *k);
 double gn_cg_kernel_value(const gn_cg_opts *o, double x);
 double gn_cg_kernel_cdf(const gn_cg_opts *o, double x);
 
-/* Number of accumulators per cell (raw sums; private layout). */
-#define GN_CG_NACC 46
+/* Number of accumulators per cell (raw sums; private layout): the
+ * particles' fields in acc, the contact and boundary stresses (9 + 9) in
+ * sacc, apart so that the contacts' deposits touch 72 bytes a cell. */
+#define GN_CG_NACC 28
+#define GN_CG_NSACC 18
 
 typedef struct {
   gn_cg_opts o;
@@ -160,6 +163,7 @@ typedef struct {
   unsigned flags;
   size_t contacts, walls; /* contact records used (all snapshots) */
   double *acc;            /* ncell * GN_CG_NACC */
+  double *sacc;           /* ncell * GN_CG_NSACC */
   /* workspace (reused across snapshots) */
   double *cur;   /* this snapshot's mass, momentum: 4 ncell */
   double *pdata; /* per particle: count, fabric 6 */
@@ -168,6 +172,11 @@ typedef struct {
   size_t bcap;
   double *seg; /* cell weights of a segment */
   size_t segcap;
+  double *nbuf; /* a segment's nodes, weights and cell weights per axis */
+  size_t ncap;
+  long *ibuf; /* a segment's first cell and count per node and axis, and
+                 the grid index of each raw one */
+  size_t icap;
   double *gtab;         /* Gaussian: tabulated cdf and pdf */
   double *qtab;         /* Gauss-Legendre rules of 1..10 nodes */
   size_t *ord, *bucket; /* visiting orders, counting sort */
