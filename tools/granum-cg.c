@@ -540,35 +540,6 @@ value(const gn_cg_cell *c, const gn_tensor_decomp *sd, int sd_ok, double fvdev,
   return sym(T, a, b);
 }
 
-/* One block of rows: every cell of the grid. */
-static int
-print_grid(cg_cli *o, gn_table_writer *w, const gn_cg_grid *g)
-{
-  gn_tensor_opts to;
-  gn_tensor_opts_init(&to);
-  for (size_t k = 0; k < g->ncell; k++) {
-    gn_cg_cell c;
-    gn_cg_cell_get(g, k, &c);
-    double t6[6];
-    gn_tensor_decomp sd;
-    gn_tensor_sym_from9(c.s, t6);
-    int sd_ok = gn_tensor_decompose(t6, &to, &sd) == GN_OK;
-    gn_tensor_decomp fd;
-    gn_tensor_sym_from9(c.fabric, t6);
-    double fvdev = gn_tensor_decompose(t6, &to, &fd) == GN_OK ? fd.sdev : NAN;
-    for (size_t q = 0; q < o->ncols; q++) {
-      int col = o->cols[q];
-      if (col == COL_flags)
-        gn_table_cell_long(w, (long)c.flags);
-      else
-        gn_table_cell_double(w, value(&c, &sd, sd_ok, fvdev, col));
-    }
-    if (gn_table_endrow(w) != GN_OK)
-      return -1;
-  }
-  return 0;
-}
-
 typedef struct {
   cg_cli *o;
   gn_table_writer *w;
@@ -577,6 +548,91 @@ typedef struct {
   int have_grid;
   long nused, step_lo, step_hi;
 } cg_job;
+
+/* One block of rows: every cell of the grid.  With w NULL nothing is
+ * written: *inf is set to the name of the first column with an infinite
+ * value (an overflow, cli_rows_end), or left NULL. */
+static int
+print_grid(cg_cli *o, gn_table_writer *w, const gn_cg_grid *g, const char **inf,
+           double *dev)
+{
+  gn_tensor_opts to;
+  gn_tensor_opts_init(&to);
+  /* the eigen decompositions only for the columns that print them */
+  int want_sd = 0, want_fd = 0;
+  for (size_t q = 0; q < o->ncols; q++) {
+    want_sd |= o->cols[q] == COL_sigdev || o->cols[q] == COL_sdev;
+    want_fd |= o->cols[q] == COL_Fvdev;
+  }
+  for (size_t k = 0; k < g->ncell; k++) {
+    gn_cg_cell c;
+    gn_cg_cell_get(g, k, &c);
+    /* the decompositions of the scan (w NULL) kept in dev for the rows */
+    double t6[6];
+    gn_tensor_decomp sd;
+    int sd_ok = 0;
+    if (want_sd && !w) {
+      gn_tensor_sym_from9(c.s, t6);
+      sd_ok = gn_tensor_decompose(t6, &to, &sd) == GN_OK;
+      dev[2 * k] = sd_ok ? sd.sdev : NAN;
+    } else if (want_sd) {
+      sd.sdev = dev[2 * k];
+      sd_ok = !isnan(sd.sdev);
+    }
+    gn_tensor_decomp fd;
+    double fvdev = NAN;
+    if (want_fd && !w) {
+      gn_tensor_sym_from9(c.fabric, t6);
+      fvdev = gn_tensor_decompose(t6, &to, &fd) == GN_OK ? fd.sdev : NAN;
+      dev[2 * k + 1] = fvdev;
+    } else if (want_fd) {
+      fvdev = dev[2 * k + 1];
+    }
+    /* one row of numbers (the flags, a small integer, print as one) */
+    double row[NCOLS];
+    for (size_t q = 0; q < o->ncols; q++) {
+      int col = o->cols[q];
+      row[q] = col == COL_flags ? (double)c.flags
+                                : value(&c, &sd, sd_ok, fvdev, col);
+    }
+    if (!w) {
+      for (size_t q = 0; q < o->ncols; q++)
+        if (isinf(row[q])) {
+          *inf = columns[o->cols[q]].name;
+          return 0;
+        }
+      continue;
+    }
+    if (gn_table_row(w, o->ncols, row) != GN_OK)
+      return -1;
+  }
+  return 0;
+}
+
+/* The grid's block whole or not at all: the rows' values are computed
+ * once without writing (the eigen decompositions kept for the second
+ * pass), and an infinite one is an overflow (cli_rows_end's error,
+ * nothing written); then they are written straight to the output (no copy
+ * held in memory: 170 MB for 64^3 cells). */
+static int
+emit_grid(cg_job *job, long step, int block, gn_errctx *e)
+{
+  cg_cli *o = job->o;
+  const char *inf = NULL;
+  double *dev = malloc(2 * job->g.ncell * sizeof *dev);
+  if (!dev)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  print_grid(o, NULL, &job->g, &inf, dev);
+  if (inf) {
+    free(dev);
+    return cli_rows_end(job->w, step, inf, o->out.output, e);
+  }
+  if (block)
+    gn_table_block(job->w, "step %ld", step);
+  print_grid(o, job->w, &job->g, NULL, dev);
+  free(dev);
+  return cli_rows_end(job->w, step, NULL, o->out.output, e);
+}
 
 /* Lay the grid on the first snapshot used and write the provenance. */
 static int
@@ -675,13 +731,7 @@ add_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
   job->step_hi = s->step;
   job->nused++;
   if (!o->average) {
-    /* the snapshot's block whole or not at all: an infinite cell is an
-     * overflow (cli_rows_end) */
-    if ((rc = cli_rows_begin(job->w, e)) != GN_OK)
-      return rc;
-    gn_table_block(job->w, "step %ld", s->step);
-    print_grid(o, job->w, &job->g);
-    if ((rc = cli_rows_end(job->w, s->step, NULL, o->out.output, e)) != GN_OK)
+    if ((rc = emit_grid(job, s->step, 1, e)) != GN_OK)
       return rc;
     gn_cg_grid_reset(&job->g);
   }
@@ -731,10 +781,7 @@ main_cg(int argc, char **argv)
     gn_table_columns(w, o.ncols, names);
     gn_errctx e;
     gn_errctx_clear(&e);
-    if ((rc = cli_rows_begin(w, &e)) == GN_OK) {
-      print_grid(&o, w, &job.g);
-      rc = cli_rows_end(w, job.step_hi, NULL, o.out.output, &e);
-    }
+    rc = emit_grid(&job, job.step_hi, 0, &e);
     if (rc != GN_OK) {
       cli_input_error(&c, &e);
       status = cli_exit_status(rc);
