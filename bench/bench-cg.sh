@@ -14,12 +14,13 @@
 # says whether the median ratio is within the 3x.  Accuracy: the
 # mean over the cells of the contact pressure against granum state's p
 # (exact for cell means, gn_cg.h).
-# N = 10^4 and 10^5 by default; BENCH_CG_NMAX=1000000 adds 10^6 (a 250 MB
-# dump; minutes on a busy machine).
+# N = 10^4, 10^5 and 10^6 (the size: a 166 MB dump, a 170 MB
+# table; minutes on a busy machine) by default; BENCH_CG_NMAX=100000 stops
+# at 10^5.
 set -e
 out=${1:?usage: bench-cg.sh OUTDIR}
 : "${GRANUM:=granum}"
-NMAX=${BENCH_CG_NMAX:-100000}
+NMAX=${BENCH_CG_NMAX:-1000000}
 RUNS=${BENCH_CG_RUNS:-3}
 mkdir -p "$out"
 W=$(mktemp -d "${TMPDIR:-/tmp}/bench-cg.XXXXXX")
