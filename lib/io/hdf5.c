@@ -1580,6 +1580,23 @@ walk_object(walker *w, uint64_t addr, int depth)
   uint64_t hs = le64(lh + 8), hd = le64(lh + 24);
   if (hd > w->r->fsize || hs > w->r->fsize - hd)
     return "a group's heap data lies beyond the end of the file";
+  /* the heap's free list (III.D: from the offset at byte 16, blocks of
+   * "next offset, size" inside the data segment, 1 = the end): libhdf5
+   * 1.10.8 follows it without a bound, so a block naming itself as the
+   * next made it allocate a list entry per turn until memory ran out
+   * (tests/data/fuzz/hdf5-heap-freelist-loop.h5).  Each block at least
+   * its own 16 bytes and inside the segment; at most hs / 16 of them. */
+  uint64_t fl = le64(lh + 16);
+  for (uint64_t n = 0; fl != 1; n++) {
+    unsigned char fb[16];
+    if (n >= hs / 16 || fl > hs || hs - fl < 16
+        || rd_at(w, hd + fl, fb, sizeof fb) != 0)
+      return "a group's heap with a damaged free list";
+    uint64_t size = le64(fb + 8);
+    if (size < 16 || size > hs - fl)
+      return "a group's heap with a damaged free list";
+    fl = le64(fb);
+  }
   return walk_btree(w, btree, hd, hs, -1, depth);
 }
 
