@@ -19,8 +19,22 @@
  *   8 table      the text table reader (gn_table.h) on the input: every
  *                row, the column names, the comments; non-finite fields
  *                refused when the first byte is odd
+ *   9 h5walk     granum's own HDF5 structure walk alone (gni_h5_check_file,
+ *                lib/io/hdf5.c: the superblock and every object reachable
+ *                from the root, before libhdf5 sees the file) -- what
+ *                stands between untrusted bytes and libhdf5, without
+ *                libhdf5's cost per file (about 20 times as many
+ *                executions a second as harness 6; tests/fuzz/TALLY).  In
+ *                tests/fuzz-replay (which links only libgranum's gn_*
+ *                symbols) its cases run through harness 6, whose reader
+ *                walks the file first.
  * The readers take file names, so each input is written to a file in
  * $TMPDIR (default /dev/shm when it exists: no disk I/O per execution).
+ * libhdf5 keeps more of what it frees on its own free lists
+ * (H5set_free_list_limits, LLVMFuzzerInitialize): otherwise each H5Fopen
+ * and H5Fcreate allocated its ~0.5 MB metadata cache afresh, which under
+ * ASan is a new mmap and ~130 page faults per file (about 40 % of the
+ * hdf5 harness's time and 55 % of the roundtrip's, perf).
  * A crash, a sanitizer report, a leak or a hang is a finding; an error
  * status is not (damaged input must be refused, not crash).
  */
@@ -37,6 +51,12 @@
 
 #include <granum/gn_io.h>
 #include <granum/gn_table.h>
+
+#ifndef GN_FUZZ_REPLAY
+#include <hdf5.h>
+
+#include "io/hdf5_impl.h"
+#endif
 
 static char dir[512];
 
@@ -298,6 +318,27 @@ h_hdf5(const uint8_t *data, size_t size)
   drain(&o);
 }
 
+#ifndef GN_FUZZ_REPLAY
+static void
+h_h5walk(const uint8_t *data, size_t size)
+{
+  char a[600];
+  put(path_of("in.h5", a, sizeof a), data, size);
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  int fd = -1;
+  uint64_t fsize = 0;
+  if (gni_h5_check_file(a, &fd, &fsize, &e) == GN_OK) {
+    if (fd < 0 || fsize != size)
+      abort(); /* accepted: the descriptor and the size of this file */
+    close(fd);
+  } else if (!e.msg[0])
+    abort(); /* refused: with a message */
+}
+#else
+#define h_h5walk h_hdf5 /* the reader walks the file first */
+#endif
+
 static void
 h_roundtrip(const uint8_t *data, size_t size)
 {
@@ -346,7 +387,8 @@ static const struct {
 } harnesses[] = { { "native", h_native },       { "gzip", h_gzip },
                   { "lammps", h_lammps },       { "liggghts", h_liggghts },
                   { "mercury", h_mercury },     { "hdf5", h_hdf5 },
-                  { "roundtrip", h_roundtrip }, { "table", h_table } };
+                  { "roundtrip", h_roundtrip }, { "table", h_table },
+                  { "h5walk", h_h5walk } };
 
 #ifdef GN_FUZZ_REPLAY
 /* The HDF5 reader on FILE itself (not a copy): "FILE<TAB>STATUS<TAB>the
@@ -426,9 +468,25 @@ main(int argc, char **argv)
 }
 #else
 #ifndef GN_FUZZ_HARNESS
-#error "build with -DGN_FUZZ_HARNESS=1..8 (or -DGN_FUZZ_REPLAY)"
+#error "build with -DGN_FUZZ_HARNESS=1..9 (or -DGN_FUZZ_REPLAY)"
 #endif
+int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int
+LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+  (void)argc;
+  (void)argv;
+  /* the regular free lists hold up to 16 MB each, 64 MB in all (libhdf5
+   * 1.10's defaults 64 KB and 1 MB: less than one metadata cache; see
+   * the top); the array and block lists keep libhdf5's defaults */
+  if (H5set_free_list_limits(64 << 20, 16 << 20, 4 << 20, 256 << 10, 16 << 20,
+                             1 << 20)
+      < 0)
+    abort();
+  return 0;
+}
 
 int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

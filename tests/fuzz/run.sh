@@ -4,8 +4,8 @@
 #
 #   tests/fuzz/run.sh SRCDIR BUILDDIR SECONDS [HARNESS...]
 #
-# Harnesses: native gzip lammps liggghts mercury hdf5 table roundtrip (all
-# by default).  Needs clang with libFuzzer (Debian: clang, libclang-rt-14-dev);
+# Harnesses: native gzip lammps liggghts mercury hdf5 h5walk table roundtrip
+# (all by default).  Needs clang with libFuzzer (Debian: clang, libclang-rt-14-dev);
 # without it, says so and exits 0 (77 with FUZZ_REQUIRE=1).  The library
 # sources the readers need are compiled once with
 # -fsanitize=fuzzer-no-link,address,undefined into BUILDDIR/fuzz/obj (again
@@ -18,7 +18,8 @@
 # -rss_limit_mb leaves BUILDDIR/fuzz/crash-NAME-* (or leak-, timeout-, oom-)
 # and makes the script exit 1.  Prints for each harness the executions, the
 # time, the executions per second, and the total over every run recorded in
-# BUILDDIR/fuzz/execs-NAME.
+# BUILDDIR/fuzz/execs-NAME; each run is a line of BUILDDIR/fuzz/runs.tsv
+# (what tests/fuzz/TALLY, the campaign's record, is made of).
 # Environment: FUZZ_CC (clang), FUZZ_CFLAGS (the HDF5 include flags of
 # configure), FUZZ_LIBS (the HDF5 and zlib link flags), FUZZ_GRANUM (a
 # granum binary: the HDF5 seeds are made with `granum convert`; without it
@@ -27,7 +28,7 @@
 # FUZZ_TIMEOUT (seconds of wall time that make an input a hang, 30).
 set -u
 src=${1:?srcdir}; build=${2:?builddir}; secs=${3:-60}; shift 3 || shift $#
-names=${*:-native gzip lammps liggghts mercury hdf5 table roundtrip}
+names=${*:-native gzip lammps liggghts mercury hdf5 h5walk table roundtrip}
 cc=${FUZZ_CC:-clang}
 out=$build/fuzz
 mkdir -p "$out/obj" || exit 1
@@ -45,7 +46,7 @@ echo 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n) { return 0; }' 
 
 libsrc="lib/io/io.c lib/io/validate.c lib/io/native.c lib/io/lammps.c
   lib/io/mercury.c lib/io/hdf5.c lib/io/h5md.c lib/io/text.c lib/snapshot.c lib/box.c
-  lib/core/error.c lib/core/outfile.c lib/core/table.c"
+  lib/core/error.c lib/core/mem.c lib/core/outfile.c lib/core/table.c"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
 flags="-g -O1 -DGNI_TEXT_BUF0=256 -DGNI_TEXT_GZBUF=4096 -DGN_DATADIR=\"/nonexistent\" -I$src/lib -I$build ${FUZZ_CFLAGS:-}"
 
@@ -68,6 +69,7 @@ number() {
   case $1 in
   native) echo 1 ;; gzip) echo 2 ;; lammps) echo 3 ;; liggghts) echo 4 ;;
   mercury) echo 5 ;; hdf5) echo 6 ;; roundtrip) echo 7 ;; table) echo 8 ;;
+  h5walk) echo 9 ;;
   *) echo 0 ;;
   esac
 }
@@ -104,7 +106,7 @@ seed() { # seed NAME DIR
   mercury)
     { cat "$src/tests/data/mercury/hand.data"; echo '%%'
       cat "$src/tests/data/mercury/hand.fstat"; } >"$d/hand" ;;
-  hdf5)
+  hdf5|h5walk)
     h5seed "$d" ;;
   table)
     for f in tensor-example.tsv poly-radii.tsv moduli-bc.tsv state-random.ref; do
@@ -124,9 +126,9 @@ for n in $names; do
     { echo "fuzz: $n: build failed"; exit 1; }
   corpus=$out/corpus-$n
   seed "$n" "$corpus"
-  # the regression cases too
-  for f in "$src"/tests/data/fuzz/"$n"-*; do
-    [ -f "$f" ] && cp "$f" "$corpus/"
+  # the regression cases too (h5walk: the hdf5 ones, HDF5 files all)
+  for f in "$src"/tests/data/fuzz/"$n"-* "$src"/tests/data/fuzz/hdf5-*; do
+    case $n:${f##*/} in h5walk:hdf5-* | "$n:$n"-*) [ -f "$f" ] && cp "$f" "$corpus/" ;; esac
   done
   log=$out/fuzz-$n.log
   # a leak is reported at the end of an input, a hang after FUZZ_TIMEOUT s
@@ -145,6 +147,10 @@ for n in $names; do
   tot=$(cat "$out/execs-$n" 2>/dev/null || echo 0)
   tot=$((tot + ${execs:-0}))
   echo "$tot" >"$out/execs-$n"
+  # one line a run (date, harness, executions, exec/s, exit status) for
+  # tests/fuzz/TALLY
+  printf '%s\t%s\t%s\t%s\t%s\n' "$(date -u +%Y-%m-%dT%H:%MZ)" "$n" \
+    "${execs:-0}" "${rate:-0}" "$rc" >>"$out/runs.tsv"
   echo "fuzz: $n: ${execs:-?} executions in ${secs} s, ${rate:-?} exec/s (exit $rc); $tot over every run in $out"
   if [ "$rc" != 0 ]; then
     status=1
