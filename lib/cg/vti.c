@@ -82,6 +82,30 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
 {
   if (g->nsnap == 0)
     return gn_error_set(e, GN_EDOM, path, 0, "no snapshot added to the grid");
+  /* issue 9: before the file is opened, every value written is finite or
+   * a documented nan (written as 0): a field of a cell without mass (its
+   * flags say so), C of a cell without particles (number 0); an infinite
+   * value (an overflow) or any other nan is refused, never written as 0 */
+  for (size_t k = 0; k < g->ncell; k++) {
+    gn_cg_cell c;
+    gn_cg_cell_get(g, k, &c);
+    int massless = (c.flags & (GN_CG_FLAG_NO_MASS | GN_CG_FLAG_EMPTY)) != 0;
+    for (int f = 0; f < F_N; f++) {
+      double tmp;
+      const double *v = field(&c, f, &tmp);
+      for (int q = 0; q < fcomp[f]; q++)
+        if (!isfinite(v[q])
+            && !(isnan(v[q]) && (massless || (f == F_C && !(c.number > 0)))))
+          return gn_error_set(
+              e, GN_ERANGE, path, 0,
+              "cell %zu (%zu,%zu,%zu), %s: %s (%s); no file "
+              "written",
+              k, k % g->n[0], k / g->n[0] % g->n[1], k / g->n[0] / g->n[1],
+              fname[f], isnan(v[q]) ? "nan" : "inf",
+              isnan(v[q]) ? "not finite where mass and particles are"
+                          : "overflows the range of a double");
+    }
+  }
   gni_outfile of;
   int fd = gni_outfile_open(&of, path, e);
   if (fd < 0)

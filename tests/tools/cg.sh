@@ -139,4 +139,10 @@ ok $? "cg: a density that overflows: exit 3 naming step 1 and n, the names line 
 run "$GRANUM" cg --grid 1,1,1 --kernel heaviside --average : "$TMPD/ov1.dump"
 [ $rc -eq 3 ] && grep -q "overflows" "$TMPD/err" && ! grep -v '^#' "$TMPD/out" | grep -qi inf
 ok $? "cg --average over it: exit 3, no row with inf ($(cat "$TMPD/err"))"
+# --vti with an overflow outside the printed columns (issue 9): before, the
+# stress inf of a 1e-104 box was written as 0 in the .vti (exit 0)
+printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 1e-104\n0 1e-104\n0 1e-104\nITEM: PARTICLES 2 id x y z radius\n1 0 0 0 3e-105\n2 5e-105 0 0 3e-105\nITEM: CONTACTS 1 id1 id2 fx fy fz\n1 2 1e100 1e100 1e100\n' >"$TMPD/vov.dump"
+run "$GRANUM" cg --grid 1,1,1 --kernel heaviside --average : --only C --vti "$TMPD/vov.vti" "$TMPD/vov.dump"
+[ $rc -eq 3 ] && grep -q "vov.vti: cell 0 (0,0,0), .*: inf (overflows the range of a double); no file written" "$TMPD/err" \
+  && [ ! -e "$TMPD/vov.vti" ]; ok $? "--vti: an infinite field refused, no file ($(cat "$TMPD/err"))"
 done_testing
