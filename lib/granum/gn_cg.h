@@ -236,11 +236,13 @@ int gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c);
  * VisIt read it): one cell of the image per grid cell, origin the region's
  * low corner, spacing the cell sizes, CellData arrays rho, nu, number, C,
  * velocity (3), stress, kinetic_stress, contact_stress, boundary_stress,
- * fabric (9 each), p, body_force (3), flags; values that are not finite
- * (the velocity of an empty cell) are written as 0 (VTK's ASCII reader
- * takes no nan), the flags say which.  The file appears only
- * complete (granum's output files).  GN_EIO, GN_ENOMEM, GN_EDOM (nothing
- * added yet). */
+ * fabric (9 each), p, body_force (3), flags; the documented nan values
+ * (the fields of a cell without mass, C of a cell without particles) are
+ * written as 0 (VTK's ASCII reader takes no nan), the flags say which;
+ * any other non-finite value (an overflow) is refused before the file is
+ * opened.  The file appears only complete (granum's output files).
+ * GN_ERANGE (a non-finite value, naming the cell and the array), GN_EIO,
+ * GN_ENOMEM, GN_EDOM (nothing added yet). */
 int gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e);
 
 /* ---- per-particle quantities (granum particles) ----------------------
