@@ -67,27 +67,6 @@
 #define DEFLATE_LEVEL 4
 #define DEFLATE_RATIO 1032 /* deflate's largest decompression ratio */
 
-typedef struct {
-  H5E_auto2_t func;
-  void *data;
-} quiet;
-
-static void
-quiet_on(quiet *q)
-{
-  q->func = NULL;
-  q->data = NULL;
-  if (H5Eget_auto2(H5E_DEFAULT, &q->func, &q->data) < 0)
-    q->func = NULL;
-  (void)H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-}
-
-static void
-quiet_off(const quiet *q)
-{
-  (void)H5Eset_auto2(H5E_DEFAULT, q->func, q->data);
-}
-
 /* The particle elements, in the order written. */
 enum {
   P_POS,
@@ -211,11 +190,7 @@ typedef struct {
 } wel;
 
 typedef struct {
-  hid_t file;
-  const char *path; /* final name, owned by out */
-  gni_outfile out;
-  size_t count;
-  int ncomment;
+  gni_h5w b; /* the file, its name, the snapshots and comments written */
   int timed; /* the snapshots have a time */
   int tri, per[3];
   long last_step;
@@ -273,6 +248,31 @@ app_create(app *a, hid_t loc, const char *name, hid_t ftype, size_t esize,
   return rc;
 }
 
+/* The block start[0..] + count[0..] of dataset d (total elements) written
+ * from or read into buf as memtype, through a one-dimensional memory
+ * space. */
+static int
+slab(hid_t d, hid_t memtype, const hsize_t *start, const hsize_t *count,
+     hsize_t total, const void *wbuf, void *rbuf)
+{
+  if (total == 0)
+    return 0;
+  hid_t fs = H5Dget_space(d);
+  hid_t ms = H5Screate_simple(1, &total, NULL);
+  int rc = 0;
+  if (fs < 0 || ms < 0
+      || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0
+      || (wbuf ? H5Dwrite(d, memtype, ms, fs, H5P_DEFAULT, wbuf)
+               : H5Dread(d, memtype, ms, fs, H5P_DEFAULT, rbuf))
+             < 0)
+    rc = -1;
+  if (ms >= 0 && H5Sclose(ms) < 0)
+    rc = -1;
+  if (fs >= 0 && H5Sclose(fs) < 0)
+    rc = -1;
+  return rc;
+}
+
 /* Write `rows` rows of memtype data from row `start` of a (extending it);
  * a particle element (grow): one row of n particles, dimension 1 extended
  * to n when larger (the rest of the row keeps the fill value). */
@@ -297,20 +297,7 @@ app_write(app *a, hid_t memtype, hsize_t start0, hsize_t rows, hsize_t n,
     return -1;
   for (int k = 0; k < a->rank; k++)
     a->dims[k] = ext[k];
-  if (total == 0)
-    return 0;
-  hid_t fs = H5Dget_space(a->d);
-  hid_t ms = H5Screate_simple(1, &total, NULL);
-  int rc = 0;
-  if (fs < 0 || ms < 0
-      || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0
-      || H5Dwrite(a->d, memtype, ms, fs, H5P_DEFAULT, data) < 0)
-    rc = -1;
-  if (ms >= 0 && H5Sclose(ms) < 0)
-    rc = -1;
-  if (fs >= 0 && H5Sclose(fs) < 0)
-    rc = -1;
-  return rc;
+  return slab(a->d, memtype, start, count, total, data, NULL);
 }
 
 /* ... at its end */
@@ -346,13 +333,13 @@ close_group(hid_t g)
 static int
 link_time(h5mdw *w, hid_t g)
 {
-  int rc = H5Lcreate_hard(w->file, "/particles/all/position/step", g, "step",
+  int rc = H5Lcreate_hard(w->b.file, "/particles/all/position/step", g, "step",
                           H5P_DEFAULT, H5P_DEFAULT)
                    < 0
                ? -1
                : 0;
   if (rc == 0 && w->timed
-      && H5Lcreate_hard(w->file, "/particles/all/position/time", g, "time",
+      && H5Lcreate_hard(w->b.file, "/particles/all/position/time", g, "time",
                         H5P_DEFAULT, H5P_DEFAULT)
              < 0)
     rc = -1;
@@ -365,7 +352,7 @@ static int
 make_element(h5mdw *w, int k, const gn_snapshot *s, int linked)
 {
   wel *e = &w->p[k];
-  hid_t g = H5Gopen2(w->file, "/particles/all", H5P_DEFAULT);
+  hid_t g = H5Gopen2(w->b.file, "/particles/all", H5P_DEFAULT);
   hid_t eg = g < 0 ? -1 : new_group(g, pel[k].name);
   int rc = eg < 0 ? -1 : 0;
   hsize_t none[1] = { 0 };
@@ -401,7 +388,7 @@ h5md_layout(h5mdw *w, const gn_snapshot *s)
   for (int k = 0; k < 3; k++)
     w->per[k] = s->box.periodic[k];
   int rc = 0;
-  hid_t gpart = new_group(w->file, "particles");
+  hid_t gpart = new_group(w->b.file, "particles");
   hid_t gall = gpart < 0 ? -1 : new_group(gpart, "all");
   rc |= close_group(gall);
   rc |= close_group(gpart);
@@ -414,7 +401,7 @@ h5md_layout(h5mdw *w, const gn_snapshot *s)
   if (rc == 0 && (s->has & GN_SNAPSHOT_HAS_IMAGE))
     rc = make_element(w, P_IMAGE, s, 1);
   /* box */
-  gall = rc ? -1 : H5Gopen2(w->file, "/particles/all", H5P_DEFAULT);
+  gall = rc ? -1 : H5Gopen2(w->b.file, "/particles/all", H5P_DEFAULT);
   hid_t gb = gall < 0 ? -1 : new_group(gall, "box");
   rc |= close_group(gall);
   if (gb < 0)
@@ -452,7 +439,7 @@ h5md_layout(h5mdw *w, const gn_snapshot *s)
   rc |= close_group(gb);
   /* contacts: chunks of the first snapshot's contacts (at least 1024 and
    * at most CHUNK_BYTES of vectors) */
-  hid_t gg = rc ? -1 : new_group(w->file, "granum");
+  hid_t gg = rc ? -1 : new_group(w->b.file, "granum");
   hid_t gc = gg < 0 ? -1 : new_group(gg, "contacts");
   if (gc < 0)
     rc = -1;
@@ -503,7 +490,7 @@ static int
 make_contact_field(h5mdw *w, int k)
 {
   int cols = cel[k].cols;
-  hid_t gc = H5Gopen2(w->file, "/granum/contacts", H5P_DEFAULT);
+  hid_t gc = H5Gopen2(w->b.file, "/granum/contacts", H5P_DEFAULT);
   hsize_t d3[2] = { 0, 3 };
   int rc = gc < 0 ? -1
                   : app_create(&w->c[k], gc, cel[k].name, H5T_IEEE_F64LE, 8,
@@ -526,7 +513,7 @@ static int
 h5md_put_snapshot(h5mdw *w, const gn_snapshot *s)
 {
   int rc = 0;
-  if (w->count == 0)
+  if (w->b.count == 0)
     rc = h5md_layout(w, s);
   if (rc)
     return rc;
@@ -590,11 +577,11 @@ static int
 h5md_put(void *st, const gn_snapshot *s, gn_errctx *e)
 {
   h5mdw *w = st;
-  int rc = gni_io_check_writable(s, w->path, e);
+  int rc = gni_io_check_writable(s, w->b.path, e);
   if (rc != GN_OK)
     return rc;
   /* what H5MD fixes at the first snapshot, and its increasing steps */
-  if (w->count > 0) {
+  if (w->b.count > 0) {
     const char *why = NULL;
     if (!w->timed != !(s->has & GN_SNAPSHOT_HAS_TIME))
       why = "has a time and the first not, or the reverse (one time "
@@ -608,103 +595,70 @@ h5md_put(void *st, const gn_snapshot *s, gn_errctx *e)
     else if (!w->tri && (s->box.xy != 0 || s->box.xz != 0 || s->box.yz != 0))
       why = "is triclinic, the first was not (box/edges holds vectors)";
     if (why)
-      return gn_error_set(e, GN_ENOTSUP, w->path, 0,
+      return gn_error_set(e, GN_ENOTSUP, w->b.path, 0,
                           "H5MD output: the snapshot of step %ld %s", s->step,
                           why);
     if (s->step <= w->last_step)
-      return gn_error_set(e, GN_ENOTSUP, w->path, 0,
+      return gn_error_set(e, GN_ENOTSUP, w->b.path, 0,
                           "H5MD output: step %ld after step %ld (H5MD steps "
                           "increase)",
                           s->step, w->last_step);
   }
   for (size_t k = 0; k < s->n; k++)
     if ((int64_t)s->id[k] == ID_FILL)
-      return gn_error_set(e, GN_ENOTSUP, w->path, 0,
+      return gn_error_set(e, GN_ENOTSUP, w->b.path, 0,
                           "H5MD output: particle id %ld is the fill value "
                           "of id",
                           s->id[k]);
-  quiet q;
-  quiet_on(&q);
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
   rc = h5md_put_snapshot(w, s);
-  quiet_off(&q);
-  if (rc == -2)
-    return gn_error_set(e, GN_ENOMEM, w->path, 0, "out of memory");
-  if (rc)
-    return gn_error_set(e, GN_EIO, w->path, 0,
-                        "HDF5 error writing snapshot %zu (step %ld)", w->count,
-                        s->step);
-  w->count++;
-  w->last_step = s->step;
-  return GN_OK;
+  gni_h5_quiet_off(&q);
+  if ((rc = gni_h5w_put_status(&w->b, rc, s, e)) == GN_OK)
+    w->last_step = s->step;
+  return rc;
 }
 
 static int
 h5md_comment(void *st, const char *text, gn_errctx *e)
 {
   h5mdw *w = st;
-  char name[32];
-  snprintf(name, sizeof name, "comment_%d", w->ncomment);
-  quiet q;
-  quiet_on(&q);
-  hid_t g = H5Gopen2(w->file, "h5md", H5P_DEFAULT);
-  int rc = g < 0 ? -1 : gni_h5_write_string_attr(g, name, text);
-  if (g >= 0 && H5Gclose(g) < 0)
-    rc = -1;
-  quiet_off(&q);
-  if (rc)
-    return gn_error_set(e, GN_EIO, w->path, 0, "HDF5 error writing %s", name);
-  w->ncomment++;
-  return GN_OK;
+  return gni_h5w_comment(&w->b, "h5md", text, e);
 }
 
-static void
-h5mdw_init(h5mdw *w)
+/* Every dataset the writer keeps open, into all (at most NAPP). */
+enum { NAPP = 7 + 3 * NP + NC };
+static size_t
+h5mdw_apps(h5mdw *w, app **all)
 {
-  app *all[] = { &w->offset, &w->ccount, &w->cfields, &w->edges,
-                 &w->bounds, &w->ci,     &w->cj };
-  for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
-    all[k]->d = -1;
-  for (int k = 0; k < NP; k++)
-    w->p[k].v.d = w->p[k].st.d = w->p[k].tm.d = -1;
-  for (int k = 0; k < NC; k++)
-    w->c[k].d = -1;
-  w->file = -1;
-}
-
-static int
-h5mdw_close_all(h5mdw *w)
-{
-  int bad = 0;
-  app *all[] = { &w->offset, &w->ccount, &w->cfields, &w->edges,
-                 &w->bounds, &w->ci,     &w->cj };
-  for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
-    bad |= app_close(all[k]);
+  app *fixed[] = { &w->offset, &w->ccount, &w->cfields, &w->edges,
+                   &w->bounds, &w->ci,     &w->cj };
+  size_t n = 0;
+  for (size_t k = 0; k < sizeof fixed / sizeof fixed[0]; k++)
+    all[n++] = fixed[k];
   for (int k = 0; k < NP; k++) {
-    bad |= app_close(&w->p[k].v);
-    bad |= app_close(&w->p[k].st);
-    bad |= app_close(&w->p[k].tm);
+    all[n++] = &w->p[k].v;
+    all[n++] = &w->p[k].st;
+    all[n++] = &w->p[k].tm;
   }
   for (int k = 0; k < NC; k++)
-    bad |= app_close(&w->c[k]);
-  return bad;
+    all[n++] = &w->c[k];
+  return n;
 }
 
 static int
 h5md_wclose(void *st, int commit, gn_errctx *e)
 {
   h5mdw *w = st;
-  quiet q;
-  quiet_on(&q);
-  int bad = h5mdw_close_all(w);
-  if (H5Fclose(w->file) < 0)
-    bad = 1;
-  quiet_off(&q);
-  int rc = GN_OK;
-  if (commit && bad)
-    rc = gn_error_set(e, GN_EIO, w->path, 0, "HDF5 error closing the file");
-  int frc = gni_outfile_finish(&w->out, commit && rc == GN_OK, e);
-  if (rc == GN_OK)
-    rc = frc;
+  app *all[NAPP];
+  size_t n = h5mdw_apps(w, all);
+  int bad = 0;
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
+  for (size_t k = 0; k < n; k++)
+    bad |= app_close(all[k]);
+  gni_h5_quiet_off(&q);
+  int rc = gni_h5w_close(&w->b, bad, commit, e);
   free(w->tmp);
   free(w);
   return rc;
@@ -713,30 +667,21 @@ h5md_wclose(void *st, int commit, gn_errctx *e)
 int
 gni_io_h5md_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
 {
-  if (!path || !strcmp(path, "-"))
-    return gn_error_set(e, GN_EINVAL, NULL, 0,
-                        "H5MD output needs a file name (-o FILE)");
   h5mdw *w = calloc(1, sizeof *w);
   if (!w)
     return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
-  h5mdw_init(w);
-  int fd = gni_outfile_open(&w->out, path, e);
-  if (fd < 0) {
-    free(w);
-    return e ? e->status : GN_EIO;
-  }
-  close(fd);
-  w->path = w->out.path;
-  quiet q;
-  quiet_on(&q);
-  w->file = H5Fcreate(gni_outfile_name(&w->out), H5F_ACC_TRUNC, H5P_DEFAULT,
-                      H5P_DEFAULT);
-  int bad = w->file < 0;
-  if (!bad) {
-    hid_t g = new_group(w->file, "h5md");
+  app *all[NAPP];
+  size_t n = h5mdw_apps(w, all);
+  for (size_t k = 0; k < n; k++)
+    all[k]->d = -1;
+  int rc = gni_h5w_create(&w->b, path, "H5MD", e);
+  if (rc == GN_OK) {
+    gni_h5_quiet q;
+    gni_h5_quiet_on(&q);
+    hid_t g = new_group(w->b.file, "h5md");
     int32_t ver[2] = { 1, 1 };
     hsize_t two = 2;
-    bad |= g < 0;
+    int bad = g < 0;
     if (!bad)
       bad |= gni_h5_write_attr(g, "version", H5T_NATIVE_INT32, 1, &two, ver);
     hid_t ga = bad ? -1 : new_group(g, "author");
@@ -747,13 +692,10 @@ gni_io_h5md_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
            || gni_h5_write_string_attr(gc, "version", PACKAGE_VERSION);
     bad |= close_group(gc);
     bad |= close_group(g);
-    if (bad)
-      (void)H5Fclose(w->file); /* failing anyway; the file is removed */
+    gni_h5_quiet_off(&q);
+    rc = gni_h5w_setup_done(&w->b, bad, path, e);
   }
-  quiet_off(&q);
-  if (bad) {
-    gni_outfile_finish(&w->out, 0, NULL);
-    int rc = gn_error_set(e, GN_EIO, path, 0, "cannot create the HDF5 file");
+  if (rc != GN_OK) {
     free(w);
     return rc;
   }
@@ -898,20 +840,7 @@ read_rows(hid_t d, hid_t memtype, int rank, const hsize_t *dims, hsize_t row,
     cnt[k] = dims[k];
     total *= dims[k];
   }
-  if (total == 0)
-    return 0;
-  hid_t fs = H5Dget_space(d);
-  hid_t ms = H5Screate_simple(1, &total, NULL);
-  int rc = 0;
-  if (fs < 0 || ms < 0
-      || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) < 0
-      || H5Dread(d, memtype, ms, fs, H5P_DEFAULT, buf) < 0)
-    rc = -1;
-  if (ms >= 0 && H5Sclose(ms) < 0)
-    rc = -1;
-  if (fs >= 0 && H5Sclose(fs) < 0)
-    rc = -1;
-  return rc;
+  return slab(d, memtype, start, cnt, total, NULL, buf);
 }
 
 /* A whole rank-1 dataset loc/name of integers (kind 1) or floats (kind 0)
@@ -1115,21 +1044,8 @@ static int
 read_boundary(h5mdr *r, hid_t gb, const char **why)
 {
   int32_t dim = 0;
-  hid_t a = H5Aexists(gb, "dimension") > 0
-                ? H5Aopen(gb, "dimension", H5P_DEFAULT)
-                : -1;
-  hid_t t = a < 0 ? -1 : H5Aget_type(a);
-  hid_t sp = a < 0 ? -1 : H5Aget_space(a);
-  int bad = t < 0 || sp < 0 || H5Tget_class(t) != H5T_INTEGER
-            || H5Tget_size(t) > 8 || H5Sget_simple_extent_npoints(sp) != 1
-            || H5Aread(a, H5T_NATIVE_INT32, &dim) < 0;
-  if (t >= 0)
-    (void)H5Tclose(t);
-  if (sp >= 0)
-    (void)H5Sclose(sp);
-  if (a >= 0)
-    (void)H5Aclose(a);
-  if (bad) {
+  if (gni_h5_read_attr(gb, "dimension", H5T_NATIVE_INT32, H5T_INTEGER, 1, 8, 1,
+                       0, &dim)) {
     *why = "no integer attribute dimension";
     return -1;
   }
@@ -1137,40 +1053,26 @@ read_boundary(h5mdr *r, hid_t gb, const char **why)
     *why = "a dimension other than 3 (granum reads 3-D boxes)";
     return -1;
   }
-  a = H5Aexists(gb, "boundary") > 0 ? H5Aopen(gb, "boundary", H5P_DEFAULT) : -1;
-  t = a < 0 ? -1 : H5Aget_type(a);
-  sp = a < 0 ? -1 : H5Aget_space(a);
-  size_t sz = t < 0 ? 0 : H5Tget_size(t);
-  char buf[3 * 32 + 1];
+  /* three fixed-length strings of at most 32 bytes, read as
+   * NUL-terminated strings of 33 */
+  char buf[3][33];
   memset(buf, 0, sizeof buf);
-  hid_t mt = -1;
-  bad = t < 0 || sp < 0 || H5Tget_class(t) != H5T_STRING
-        || H5Tis_variable_str(t) != 0 || sz < 1 || sz > 32
-        || H5Sget_simple_extent_ndims(sp) != 1
-        || H5Sget_simple_extent_npoints(sp) != 3;
-  if (!bad) {
-    mt = H5Tcopy(t);
-    bad = mt < 0 || H5Aread(a, mt, buf) < 0;
-  }
-  if (mt >= 0)
-    (void)H5Tclose(mt);
-  if (t >= 0)
-    (void)H5Tclose(t);
-  if (sp >= 0)
-    (void)H5Sclose(sp);
-  if (a >= 0)
-    (void)H5Aclose(a);
+  hid_t mt = H5Tcopy(H5T_C_S1);
+  int bad = mt < 0 || H5Tset_size(mt, sizeof buf[0]) < 0
+            || H5Tset_strpad(mt, H5T_STR_NULLTERM) < 0
+            || gni_h5_read_attr(gb, "boundary", mt, H5T_STRING, 1, 32, 3,
+                                GNI_H5_ATTR_VECTOR, buf);
+  if (mt >= 0 && H5Tclose(mt) < 0)
+    bad = 1;
   if (bad) {
     *why = "no attribute boundary of 3 fixed-length strings";
     return -1;
   }
   for (int k = 0; k < 3; k++) {
-    char one[33];
-    memcpy(one, buf + k * sz, sz);
-    one[sz] = '\0';
-    if (!strcmp(one, "periodic"))
+    buf[k][32] = '\0';
+    if (!strcmp(buf[k], "periodic"))
       r->per[k] = 1;
-    else if (!strcmp(one, "none"))
+    else if (!strcmp(buf[k], "none"))
       r->per[k] = 0;
     else {
       *why = "a boundary other than periodic or none";
@@ -1327,20 +1229,9 @@ h5md_setup(h5mdr *r, const char **why)
     return -1;
   }
   int32_t ver[2] = { 0, 0 };
-  hid_t a
-      = H5Aexists(g, "version") > 0 ? H5Aopen(g, "version", H5P_DEFAULT) : -1;
-  hid_t t = a < 0 ? -1 : H5Aget_type(a);
-  hid_t sp = a < 0 ? -1 : H5Aget_space(a);
-  int bad = t < 0 || sp < 0 || H5Tget_class(t) != H5T_INTEGER
-            || H5Tget_size(t) > 8 || H5Sget_simple_extent_ndims(sp) != 1
-            || H5Sget_simple_extent_npoints(sp) != 2
-            || H5Aread(a, H5T_NATIVE_INT32, ver) < 0;
-  if (t >= 0)
-    (void)H5Tclose(t);
-  if (sp >= 0)
-    (void)H5Sclose(sp);
-  if (a >= 0)
-    (void)H5Aclose(a);
+  int bad = gni_h5_read_attr(g, "version", H5T_NATIVE_INT32, H5T_INTEGER, 1, 8,
+                             2, GNI_H5_ATTR_VECTOR, ver)
+            != 0;
   (void)H5Gclose(g);
   if (bad || ver[0] != 1) {
     *why = bad ? "no attribute version of two integers"
@@ -1669,21 +1560,12 @@ h5md_next(void *st, gn_snapshot *s, gn_errctx *e)
   if (r->next >= r->T)
     return GN_EOF;
   gn_snapshot_clear(s);
-  quiet q;
-  quiet_on(&q);
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
   int rc = get_snapshot(r, r->next, s);
-  quiet_off(&q);
-  if (rc == -2)
-    return gn_error_set(e, GN_ENOMEM, r->path, 0, "out of memory");
-  if (rc == -3)
-    return gn_error_set(e, GN_EFORMAT, r->path, 0,
-                        "%s: a contact index is outside the particles",
-                        r->where);
+  gni_h5_quiet_off(&q);
   if (rc)
-    return gn_error_set(e, GN_EFORMAT, r->path, 0,
-                        "%s: missing, misshapen or unreadable "
-                        "(granum-dump(5), H5MD LAYOUT)",
-                        r->where);
+    return gni_h5r_status(rc, r->path, r->where, "H5MD LAYOUT", e);
   r->next++;
   return GN_OK;
 }
@@ -1721,10 +1603,10 @@ h5md_rclose(void *st)
 {
   if (!st)
     return;
-  quiet q;
-  quiet_on(&q);
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
   h5mdr_free(st);
-  quiet_off(&q);
+  gni_h5_quiet_off(&q);
 }
 
 int
@@ -1745,17 +1627,17 @@ gni_io_h5md_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
     r->p[k].d = -1;
   r->edges.d = r->bounds.d = -1;
   snprintf(r->path, sizeof r->path, "%s", o->path);
-  int rc = gni_h5_check_file(o->path, &r->fd, &r->fsize, e);
+  int rc = gni_h5_check_file(o->path, "an HDF5 file", &r->fd, &r->fsize, e);
   if (rc != GN_OK) {
     free(r);
     return rc;
   }
-  quiet q;
-  quiet_on(&q);
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
   r->file = H5Fopen(o->path, H5F_ACC_RDONLY, H5P_DEFAULT);
   const char *why = "cannot open as an HDF5 file";
   int bad = r->file < 0 ? -1 : h5md_setup(r, &why);
-  quiet_off(&q);
+  gni_h5_quiet_off(&q);
   if (bad == -2) {
     h5md_rclose(r);
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");

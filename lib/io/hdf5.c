@@ -41,16 +41,9 @@
 
 #define LAYOUT_VERSION 1
 
-/* Silence HDF5's own error printing for the duration of a call. */
-typedef struct {
-  H5E_auto2_t func;
-  void *data;
-} quiet;
-
-/* (If these fail, HDF5 may print its error stack; nothing else changes,
- * every status below is still checked.) */
-static void
-quiet_on(quiet *q)
+/* libhdf5's error printing off for the duration of a call (h5md.c too) */
+void
+gni_h5_quiet_on(gni_h5_quiet *q)
 {
   q->func = NULL;
   q->data = NULL;
@@ -59,25 +52,19 @@ quiet_on(quiet *q)
   (void)H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 }
 
-static void
-quiet_off(const quiet *q)
+void
+gni_h5_quiet_off(const gni_h5_quiet *q)
 {
   (void)H5Eset_auto2(H5E_DEFAULT, q->func, q->data);
 }
 
 /* ------------------------------------------------------------ writer */
 
-typedef struct {
-  hid_t file;
-  const char *path; /* final name, owned by out */
-  gni_outfile out;  /* complete under its name only after a commit */
-  size_t count;
-  int ncomment;
-} h5w;
+typedef gni_h5w h5w;
 
-static int
-write_attr(hid_t loc, const char *name, hid_t type, int rank,
-           const hsize_t *dims, const void *val)
+int
+gni_h5_write_attr(hid_t loc, const char *name, hid_t type, int rank,
+                  const hsize_t *dims, const void *val)
 {
   hid_t sp = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR);
   if (sp < 0)
@@ -91,8 +78,8 @@ write_attr(hid_t loc, const char *name, hid_t type, int rank,
   return st < 0 ? -1 : 0;
 }
 
-static int
-write_string_attr(hid_t loc, const char *name, const char *val)
+int
+gni_h5_write_string_attr(hid_t loc, const char *name, const char *val)
 {
   hid_t t = H5Tcopy(H5T_C_S1);
   if (t < 0)
@@ -102,7 +89,7 @@ write_string_attr(hid_t loc, const char *name, const char *val)
       || H5Tset_strpad(t, H5T_STR_NULLTERM) < 0)
     rc = -1;
   if (rc == 0)
-    rc = write_attr(loc, name, t, 0, NULL, val);
+    rc = gni_h5_write_attr(loc, name, t, 0, NULL, val);
   if (H5Tclose(t) < 0)
     rc = -1;
   return rc;
@@ -156,14 +143,14 @@ put_snapshot(h5w *w, const gn_snapshot *s)
   unsigned has = s->has;
   int per[3] = { s->box.periodic[0], s->box.periodic[1], s->box.periodic[2] };
   double tilt[3] = { s->box.xy, s->box.xz, s->box.yz };
-  rc |= write_attr(g, "step", H5T_NATIVE_INT64, 0, NULL, &step);
+  rc |= gni_h5_write_attr(g, "step", H5T_NATIVE_INT64, 0, NULL, &step);
   if (s->has & GN_SNAPSHOT_HAS_TIME)
-    rc |= write_attr(g, "time", H5T_NATIVE_DOUBLE, 0, NULL, &s->time);
-  rc |= write_attr(g, "has", H5T_NATIVE_UINT, 0, NULL, &has);
-  rc |= write_attr(g, "box_lo", H5T_NATIVE_DOUBLE, 1, &three, s->box.lo);
-  rc |= write_attr(g, "box_hi", H5T_NATIVE_DOUBLE, 1, &three, s->box.hi);
-  rc |= write_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, 1, &three, tilt);
-  rc |= write_attr(g, "box_periodic", H5T_NATIVE_INT, 1, &three, per);
+    rc |= gni_h5_write_attr(g, "time", H5T_NATIVE_DOUBLE, 0, NULL, &s->time);
+  rc |= gni_h5_write_attr(g, "has", H5T_NATIVE_UINT, 0, NULL, &has);
+  rc |= gni_h5_write_attr(g, "box_lo", H5T_NATIVE_DOUBLE, 1, &three, s->box.lo);
+  rc |= gni_h5_write_attr(g, "box_hi", H5T_NATIVE_DOUBLE, 1, &three, s->box.hi);
+  rc |= gni_h5_write_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, 1, &three, tilt);
+  rc |= gni_h5_write_attr(g, "box_periodic", H5T_NATIVE_INT, 1, &three, per);
   hid_t gp
       = rc ? -1
            : H5Gcreate2(g, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -223,8 +210,6 @@ put_snapshot(h5w *w, const gn_snapshot *s)
     rc = -1;
   if (H5Gclose(g) < 0)
     rc = -1;
-  if (rc == 0)
-    w->count++;
   return rc;
 }
 
@@ -235,101 +220,56 @@ hdf5_put(void *st, const gn_snapshot *s, gn_errctx *e)
   int rc = gni_io_check_writable(s, w->path, e);
   if (rc != GN_OK)
     return rc;
-  quiet q;
-  quiet_on(&q);
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
   rc = put_snapshot(w, s);
-  quiet_off(&q);
-  if (rc == -2)
-    return gn_error_set(e, GN_ENOMEM, w->path, 0, "out of memory");
-  if (rc)
-    return gn_error_set(e, GN_EIO, w->path, 0,
-                        "HDF5 error writing snapshot %zu (step %ld)", w->count,
-                        s->step);
-  return GN_OK;
+  gni_h5_quiet_off(&q);
+  return gni_h5w_put_status(w, rc, s, e);
 }
 
 static int
 hdf5_comment(void *st, const char *text, gn_errctx *e)
 {
-  h5w *w = st;
-  char name[32];
-  snprintf(name, sizeof name, "comment_%d", w->ncomment);
-  quiet q;
-  quiet_on(&q);
-  int rc = write_string_attr(w->file, name, text);
-  quiet_off(&q);
-  if (rc)
-    return gn_error_set(e, GN_EIO, w->path, 0, "HDF5 error writing %s", name);
-  w->ncomment++;
-  return GN_OK;
-}
-
-static void
-h5w_free(h5w *w)
-{
-  free(w);
+  return gni_h5w_comment(st, NULL, text, e);
 }
 
 static int
 hdf5_wclose(void *st, int commit, gn_errctx *e)
 {
   h5w *w = st;
-  quiet q;
-  quiet_on(&q);
   int bad = 0;
   if (commit) {
     int64_t n = (int64_t)w->count;
-    bad |= write_attr(w->file, "nsnapshots", H5T_NATIVE_INT64, 0, NULL, &n);
+    gni_h5_quiet q;
+    gni_h5_quiet_on(&q);
+    bad = gni_h5_write_attr(w->file, "nsnapshots", H5T_NATIVE_INT64, 0, NULL,
+                            &n);
+    gni_h5_quiet_off(&q);
   }
-  if (H5Fclose(w->file) < 0)
-    bad = 1;
-  quiet_off(&q);
-  int rc = GN_OK;
-  if (commit && bad)
-    rc = gn_error_set(e, GN_EIO, w->path, 0, "HDF5 error closing the file");
-  int frc = gni_outfile_finish(&w->out, commit && rc == GN_OK, e);
-  if (rc == GN_OK)
-    rc = frc;
-  h5w_free(w);
+  int rc = gni_h5w_close(w, bad, commit, e);
+  free(w);
   return rc;
 }
 
 int
 gni_io_hdf5_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
 {
-  if (!path || !strcmp(path, "-"))
-    return gn_error_set(e, GN_EINVAL, NULL, 0,
-                        "HDF5 output needs a file name (-o FILE)");
   h5w *w = calloc(1, sizeof *w);
   if (!w)
     return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
-  /* the shared output-file mechanism makes the empty temporary file (mode
-   * 0666 less the umask); HDF5 then truncates and writes it */
-  int fd = gni_outfile_open(&w->out, path, e);
-  if (fd < 0) {
-    h5w_free(w);
-    return e ? e->status : GN_EIO;
-  }
-  close(fd);
-  w->path = w->out.path;
-  quiet q;
-  quiet_on(&q);
-  w->file = H5Fcreate(gni_outfile_name(&w->out), H5F_ACC_TRUNC, H5P_DEFAULT,
-                      H5P_DEFAULT);
-  int bad = w->file < 0;
-  if (!bad) {
+  int rc = gni_h5w_create(w, path, "HDF5", e);
+  if (rc == GN_OK) {
     int32_t ver = LAYOUT_VERSION;
-    bad |= write_string_attr(w->file, "granum_format", "granum-dump");
-    bad |= write_attr(w->file, "granum_layout", H5T_NATIVE_INT32, 0, NULL,
-                      &ver);
-    if (bad)
-      (void)H5Fclose(w->file); /* failing anyway; the file is removed */
+    gni_h5_quiet q;
+    gni_h5_quiet_on(&q);
+    int bad = gni_h5_write_string_attr(w->file, "granum_format", "granum-dump")
+              | gni_h5_write_attr(w->file, "granum_layout", H5T_NATIVE_INT32, 0,
+                                  NULL, &ver);
+    gni_h5_quiet_off(&q);
+    rc = gni_h5w_setup_done(w, bad, path, e);
   }
-  quiet_off(&q);
-  if (bad) {
-    gni_outfile_finish(&w->out, 0, NULL);
-    int rc = gn_error_set(e, GN_EIO, path, 0, "cannot create the HDF5 file");
-    h5w_free(w);
+  if (rc != GN_OK) {
+    free(w);
     return rc;
   }
   wr->state = w;
@@ -337,6 +277,92 @@ gni_io_hdf5_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
   wr->comment = hdf5_comment;
   wr->close = hdf5_wclose;
   return GN_OK;
+}
+
+/* ------------------------------------------------ writers' common part */
+
+int
+gni_h5w_create(gni_h5w *w, const char *path, const char *what, gn_errctx *e)
+{
+  if (!path || !strcmp(path, "-"))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "%s output needs a file name (-o FILE)", what);
+  /* the shared output-file mechanism makes the empty temporary file (mode
+   * 0666 less the umask); HDF5 then truncates and writes it */
+  int fd = gni_outfile_open(&w->out, path, e);
+  if (fd < 0)
+    return e ? e->status : GN_EIO;
+  close(fd);
+  w->path = w->out.path;
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
+  w->file = H5Fcreate(gni_outfile_name(&w->out), H5F_ACC_TRUNC, H5P_DEFAULT,
+                      H5P_DEFAULT);
+  gni_h5_quiet_off(&q);
+  if (w->file < 0) {
+    gni_outfile_finish(&w->out, 0, NULL);
+    return gn_error_set(e, GN_EIO, path, 0, "cannot create the HDF5 file");
+  }
+  return GN_OK;
+}
+
+int
+gni_h5w_setup_done(gni_h5w *w, int bad, const char *path, gn_errctx *e)
+{
+  if (!bad)
+    return GN_OK;
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
+  (void)H5Fclose(w->file); /* failing anyway; the file is removed */
+  gni_h5_quiet_off(&q);
+  gni_outfile_finish(&w->out, 0, NULL);
+  return gn_error_set(e, GN_EIO, path, 0, "cannot create the HDF5 file");
+}
+
+int
+gni_h5w_put_status(gni_h5w *w, int rc, const gn_snapshot *s, gn_errctx *e)
+{
+  if (rc == -2)
+    return gn_error_set(e, GN_ENOMEM, w->path, 0, "out of memory");
+  if (rc)
+    return gn_error_set(e, GN_EIO, w->path, 0,
+                        "HDF5 error writing snapshot %zu (step %ld)", w->count,
+                        s->step);
+  w->count++;
+  return GN_OK;
+}
+
+int
+gni_h5w_comment(gni_h5w *w, const char *group, const char *text, gn_errctx *e)
+{
+  char name[32];
+  snprintf(name, sizeof name, "comment_%d", w->ncomment);
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
+  hid_t g = group ? H5Gopen2(w->file, group, H5P_DEFAULT) : w->file;
+  int rc = g < 0 ? -1 : gni_h5_write_string_attr(g, name, text);
+  if (group && g >= 0 && H5Gclose(g) < 0)
+    rc = -1;
+  gni_h5_quiet_off(&q);
+  if (rc)
+    return gn_error_set(e, GN_EIO, w->path, 0, "HDF5 error writing %s", name);
+  w->ncomment++;
+  return GN_OK;
+}
+
+int
+gni_h5w_close(gni_h5w *w, int bad, int commit, gn_errctx *e)
+{
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
+  if (H5Fclose(w->file) < 0)
+    bad = 1;
+  gni_h5_quiet_off(&q);
+  int rc = GN_OK;
+  if (commit && bad)
+    rc = gn_error_set(e, GN_EIO, w->path, 0, "HDF5 error closing the file");
+  int frc = gni_outfile_finish(&w->out, commit && rc == GN_OK, e);
+  return rc == GN_OK ? frc : rc;
 }
 
 /* ------------------------------------------------------------ reader */
@@ -363,25 +389,28 @@ typedef struct {
  * code).  Only the metadata (object headers, group indices) still goes
  * through libhdf5. */
 
-/* The attribute `name` of loc: its class and element size must be
- * (cls, size), little-endian, with `count` elements; then it is read into
- * val as memtype.  1 when absent (and !required), 0 read, -1 error. */
-static int
-read_attr(hid_t loc, const char *name, hid_t memtype, H5T_class_t cls,
-          size_t size, size_t count, void *val, int required)
+int
+gni_h5_read_attr(hid_t loc, const char *name, hid_t memtype, H5T_class_t cls,
+                 size_t minsize, size_t maxsize, size_t count, unsigned flags,
+                 void *val)
 {
   htri_t ex = H5Aexists(loc, name);
   if (ex < 0)
     return -1;
   if (ex == 0)
-    return required ? -1 : 1;
+    return 1;
   hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
   if (a < 0)
     return -1;
   int rc = 0;
   hid_t t = H5Aget_type(a);
-  if (t < 0 || H5Tget_class(t) != cls || H5Tget_size(t) != size
-      || H5Tget_order(t) != H5T_ORDER_LE)
+  size_t sz = t < 0 ? 0 : H5Tget_size(t);
+  if (t < 0 || H5Tget_class(t) != cls || sz < minsize || sz > maxsize
+      || ((flags & GNI_H5_ATTR_LE) && H5Tget_order(t) != H5T_ORDER_LE)
+      || (cls == H5T_STRING && H5Tis_variable_str(t) != 0))
+    rc = -1;
+  hid_t mt = rc || memtype >= 0 ? -1 : H5Tcopy(t);
+  if (rc == 0 && memtype < 0 && mt < 0)
     rc = -1;
   if (t >= 0 && H5Tclose(t) < 0)
     rc = -1;
@@ -391,14 +420,29 @@ read_attr(hid_t loc, const char *name, hid_t memtype, H5T_class_t cls,
     int rank = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
     hssize_t np = sp < 0 ? -1 : H5Sget_simple_extent_npoints(sp);
     if ((sc != H5S_SCALAR && sc != H5S_SIMPLE) || rank < 0 || rank > 1
-        || np != (hssize_t)count || H5Aread(a, memtype, val) < 0)
+        || ((flags & GNI_H5_ATTR_VECTOR) && rank != 1) || np != (hssize_t)count
+        || H5Aread(a, memtype >= 0 ? memtype : mt, val) < 0)
       rc = -1;
   }
+  if (mt >= 0 && H5Tclose(mt) < 0)
+    rc = -1;
   if (sp >= 0 && H5Sclose(sp) < 0)
     rc = -1;
   if (H5Aclose(a) < 0)
     rc = -1;
   return rc;
+}
+
+/* An attribute of granum's layout: exactly the class and size the writer
+ * writes, little-endian, `count` elements; required.  0 or -1. */
+static int
+read_attr(hid_t loc, const char *name, hid_t memtype, H5T_class_t cls,
+          size_t size, size_t count, void *val)
+{
+  return gni_h5_read_attr(loc, name, memtype, cls, size, size, count,
+                          GNI_H5_ATTR_LE, val)
+             ? -1
+             : 0;
 }
 
 static int
@@ -545,13 +589,12 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
   double tilt[3];
   snprintf(r->where, sizeof r->where, "snapshot_%07zu", r->next);
   const H5T_class_t I = H5T_INTEGER, F = H5T_FLOAT;
-  if (read_attr(g, "step", H5T_NATIVE_INT64, I, 8, 1, &step, 1)
-      || read_attr(g, "has", H5T_NATIVE_UINT, I, sizeof has, 1, &has, 1)
-      || read_attr(g, "box_lo", H5T_NATIVE_DOUBLE, F, 8, 3, s->box.lo, 1)
-      || read_attr(g, "box_hi", H5T_NATIVE_DOUBLE, F, 8, 3, s->box.hi, 1)
-      || read_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, F, 8, 3, tilt, 1)
-      || read_attr(g, "box_periodic", H5T_NATIVE_INT, I, sizeof(int), 3, per,
-                   1))
+  if (read_attr(g, "step", H5T_NATIVE_INT64, I, 8, 1, &step)
+      || read_attr(g, "has", H5T_NATIVE_UINT, I, sizeof has, 1, &has)
+      || read_attr(g, "box_lo", H5T_NATIVE_DOUBLE, F, 8, 3, s->box.lo)
+      || read_attr(g, "box_hi", H5T_NATIVE_DOUBLE, F, 8, 3, s->box.hi)
+      || read_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, F, 8, 3, tilt)
+      || read_attr(g, "box_periodic", H5T_NATIVE_INT, I, sizeof(int), 3, per))
     return -1;
   if (step < LONG_MIN || step > LONG_MAX)
     return -1;
@@ -567,7 +610,7 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
   for (int k = 0; k < 3; k++)
     s->box.periodic[k] = per[k];
   if (has & GN_SNAPSHOT_HAS_TIME) {
-    if (read_attr(g, "time", H5T_NATIVE_DOUBLE, F, 8, 1, &s->time, 1))
+    if (read_attr(g, "time", H5T_NATIVE_DOUBLE, F, 8, 1, &s->time))
       return -1;
     s->has |= GN_SNAPSHOT_HAS_TIME;
   }
@@ -651,8 +694,8 @@ hdf5_next(void *st, gn_snapshot *s, gn_errctx *e)
   char name[64];
   snprintf(name, sizeof name, "snapshot_%07zu", r->next);
   snprintf(r->where, sizeof r->where, "%s", name);
-  quiet q;
-  quiet_on(&q);
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
   htri_t ex = H5Lexists(r->file, name, H5P_DEFAULT);
   int rc = 0, last = (int64_t)r->next >= r->nsnap;
   if (ex > 0 && !last) {
@@ -666,7 +709,7 @@ hdf5_next(void *st, gn_snapshot *s, gn_errctx *e)
         rc = -1;
     }
   }
-  quiet_off(&q);
+  gni_h5_quiet_off(&q);
   if (ex < 0)
     return gn_error_set(e, GN_EIO, r->path, 0, "HDF5 error looking up %s",
                         name);
@@ -684,17 +727,8 @@ hdf5_next(void *st, gn_snapshot *s, gn_errctx *e)
                         "%s: missing (the root attribute nsnapshots says "
                         "%lld)",
                         name, (long long)r->nsnap);
-  if (rc == -2)
-    return gn_error_set(e, GN_ENOMEM, r->path, 0, "out of memory");
-  if (rc == -3)
-    return gn_error_set(e, GN_EFORMAT, r->path, 0,
-                        "%s: a contact index is outside the particles",
-                        r->where);
   if (rc)
-    return gn_error_set(e, GN_EFORMAT, r->path, 0,
-                        "%s: missing, misshapen or unreadable object "
-                        "(granum-dump(5), HDF5 LAYOUT)",
-                        r->where);
+    return gni_h5r_status(rc, r->path, r->where, "HDF5 LAYOUT", e);
   r->next++;
   return GN_OK;
 }
@@ -723,12 +757,12 @@ hdf5_rclose(void *st)
   h5r *r = st;
   if (!r)
     return;
-  quiet q;
-  quiet_on(&q);
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
   /* a read-only file: a failing close loses nothing, and close() has no
    * way to report (gn_io_reader_close returns void) */
   (void)H5Fclose(r->file);
-  quiet_off(&q);
+  gni_h5_quiet_off(&q);
   if (r->fd >= 0)
     close(r->fd);
   free(r);
@@ -1205,15 +1239,14 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
   if (type > 0x0018) /* libhdf5 skips unknown ones: a filter, a layout or a
                         continuation would be lost unseen */
     return "an object header message of an unknown type";
-  if (type == 0x0003 && !(mflags & 0x02)) { /* datatype (not a shared one,
-                                                a reference): version 1 to
-                                                3, a known class, a size */
+  /* datatype (not a shared one, a reference): version 1 to 3, a known
+   * class, a size; dataspace: v1 8 bytes before the sizes, v2 4 */
+  if (type == 0x0003 && !(mflags & 0x02)) {
     if (sz < 8 || (d[0] >> 4) < 1 || (d[0] >> 4) > 3 || (d[0] & 15) > 10)
       why = "a datatype of an unknown version or class";
     else if ((w->c.tsize = le32(d + 4)) == 0)
       why = "a datatype of size 0";
-  } else if (type
-             == 0x0001) { /* dataspace: v1 8 bytes before the sizes, v2 4 */
+  } else if (type == 0x0001) {
     uint64_t hdr = sz >= 1 && d[0] == 1 ? 8 : 4;
     if (sz < hdr || d[0] < 1 || d[0] > 2 || d[1] > 32
         || (uint64_t)d[1] * 8 > sz - hdr)
@@ -1667,67 +1700,39 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   if (!r)
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
   snprintf(r->path, sizeof r->path, "%s", o->path);
-  r->fd = open(o->path, O_RDONLY);
-  if (r->fd < 0) {
-    int err = errno;
-    free(r);
-    return gn_error_set(e, GN_EIO, o->path, 0, "cannot open: %s",
-                        GNI_STRERROR(err));
-  }
-  const char *why = superblock_check(r);
-  if (why) {
-    close(r->fd);
-    free(r);
-    return gn_error_set(e, GN_EFORMAT, o->path, 0, "not a granum HDF5 dump: %s",
-                        why);
-  }
-  if ((why = structure_check(r))) {
-    int rc = r->where[0] ? gn_error_set(e, GN_EFORMAT, o->path, 0,
-                                        "damaged HDF5 structure at %s: %s",
-                                        r->where, why)
-                         : gn_error_set(e, GN_EFORMAT, o->path, 0,
-                                        "damaged HDF5 structure: %s", why);
-    close(r->fd);
+  int rc
+      = gni_h5_check_file(o->path, "a granum HDF5 dump", &r->fd, &r->fsize, e);
+  if (rc != GN_OK) {
     free(r);
     return rc;
   }
-  quiet q;
-  quiet_on(&q);
+  gni_h5_quiet q;
+  gni_h5_quiet_on(&q);
   r->file = H5Fopen(o->path, H5F_ACC_RDONLY, H5P_DEFAULT);
   char fmt[32] = "";
   int32_t ver = 0;
   int bad = r->file < 0 ? 1 : 0;
   if (!bad) {
-    hid_t a = H5Aopen(r->file, "granum_format", H5P_DEFAULT);
-    hid_t t = a < 0 ? -1 : H5Aget_type(a);
-    if (t >= 0 && H5Tget_class(t) == H5T_STRING
-        && H5Tget_size(t) < sizeof fmt) {
-      hid_t mt = H5Tcopy(t);
-      if (mt < 0 || H5Aread(a, mt, fmt) < 0)
-        fmt[0] = '\0';
-      if (mt >= 0 && H5Tclose(mt) < 0)
-        fmt[0] = '\0';
-    }
-    if (t >= 0 && H5Tclose(t) < 0)
-      fmt[0] = '\0';
-    if (a >= 0 && H5Aclose(a) < 0)
+    if (gni_h5_read_attr(r->file, "granum_format", H5I_INVALID_HID, H5T_STRING,
+                         1, sizeof fmt - 1, 1, 0, fmt)
+        != 0)
       fmt[0] = '\0';
     if (fmt[0] == '\0' && H5Lexists(r->file, "h5md", H5P_DEFAULT) > 0)
       bad = 4; /* an H5MD file: read by its own reader */
     else if (strcmp(fmt, "granum-dump") != 0
              || read_attr(r->file, "granum_layout", H5T_NATIVE_INT32,
-                          H5T_INTEGER, 4, 1, &ver, 1)
+                          H5T_INTEGER, 4, 1, &ver)
              || ver != LAYOUT_VERSION)
       bad = 2;
     /* the number of snapshots, bounded by what the file can hold */
     else if (read_attr(r->file, "nsnapshots", H5T_NATIVE_INT64, H5T_INTEGER, 8,
-                       1, &r->nsnap, 1)
+                       1, &r->nsnap)
              || r->nsnap < 0 || (uint64_t)r->nsnap > r->fsize / 64)
       bad = 3;
     if (bad)
       (void)H5Fclose(r->file); /* failing anyway: the first error is kept */
   }
-  quiet_off(&q);
+  gni_h5_quiet_off(&q);
   if (bad) {
     close(r->fd);
     free(r);
@@ -1755,20 +1760,23 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
 /* ------------------------------------------------ shared with h5md.c */
 
 int
-gni_h5_write_attr(hid_t loc, const char *name, hid_t type, int rank,
-                  const hsize_t *dims, const void *val)
+gni_h5r_status(int rc, const char *path, const char *where, const char *layout,
+               gn_errctx *e)
 {
-  return write_attr(loc, name, type, rank, dims, val);
+  if (rc == -2)
+    return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+  if (rc == -3)
+    return gn_error_set(e, GN_EFORMAT, path, 0,
+                        "%s: a contact index is outside the particles", where);
+  return gn_error_set(e, GN_EFORMAT, path, 0,
+                      "%s: missing, misshapen or unreadable object "
+                      "(granum-dump(5), %s)",
+                      where, layout);
 }
 
 int
-gni_h5_write_string_attr(hid_t loc, const char *name, const char *val)
-{
-  return write_string_attr(loc, name, val);
-}
-
-int
-gni_h5_check_file(const char *path, int *fd, uint64_t *fsize, gn_errctx *e)
+gni_h5_check_file(const char *path, const char *what, int *fd, uint64_t *fsize,
+                  gn_errctx *e)
 {
   h5r *r = calloc(1, sizeof *r);
   if (!r)
@@ -1783,7 +1791,7 @@ gni_h5_check_file(const char *path, int *fd, uint64_t *fsize, gn_errctx *e)
   int rc = GN_OK;
   const char *why = superblock_check(r);
   if (why)
-    rc = gn_error_set(e, GN_EFORMAT, path, 0, "not an HDF5 file: %s", why);
+    rc = gn_error_set(e, GN_EFORMAT, path, 0, "not %s: %s", what, why);
   else if ((why = structure_check(r)))
     rc = r->where[0]
              ? gn_error_set(e, GN_EFORMAT, path, 0,
