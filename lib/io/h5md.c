@@ -781,9 +781,9 @@ check_dataset(const h5mdr *r, hid_t d, int kind, const int *ranks, int *rank,
     *why = "an unreadable dataspace";
     return -1;
   }
-  /* the decompressed size, in doubles, at most DEFLATE_RATIO times the
+  /* the decompressed size, in doubles, at most GNI_H5_DEFLATE_RATIO times the
    * file's */
-  uint64_t n = 1, cap = r->fsize * (uint64_t)DEFLATE_RATIO / 8 + 1;
+  uint64_t n = 1, cap = r->fsize * (uint64_t)GNI_H5_DEFLATE_RATIO / 8 + 1;
   for (int k = 0; k < rk; k++) {
     if (dims[k] != 0 && n > cap / dims[k]) {
       *why = "larger than the file could hold compressed";

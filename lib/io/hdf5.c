@@ -884,8 +884,17 @@ typedef struct {
     uint32_t cdim[33];
     unsigned erank; /* and its extent (the dataspace message) */
     uint64_t ext[32];
-    uint64_t tsize;   /* its datatype's element size (0: none, or shared) */
-    uint64_t nchunks; /* the chunks found in its B-tree */
+    uint64_t tsize;    /* its datatype's element size (0: none, or shared) */
+    uint64_t nchunks;  /* the chunks found in its index */
+    uint64_t emax[32]; /* its maximum extent (the extent when not given) */
+    int filtered;      /* a filter pipeline message seen */
+    /* a version 4 layout's chunk index (HDF5 File Format Specification
+     * IV.A.2.i): 0 none (version 3: ctree, a v1 B-tree), 1 single chunk,
+     * 2 implicit, 3 fixed array (4 extensible array, 5 v2 B-tree:
+     * refused); the layout's flags, its address (ctree), the filtered
+     * single chunk's size, the fixed array's page bits */
+    unsigned itype, iflags, pagebits;
+    uint64_t ssize;
   } c;
 } walker;
 
@@ -931,6 +940,7 @@ seen_before(walker *w, uint64_t a)
 }
 
 static const char *walk_object(walker *w, uint64_t addr, int depth);
+static uint32_t lookup3(const unsigned char *k, size_t len);
 
 /* An attribute message (versions 1 to 3) of sz bytes at d: its name,
  * datatype and dataspace inside it, the name NUL-terminated, the dataspace
@@ -1059,6 +1069,55 @@ chunk_layout(walker *w, const unsigned char *d, uint64_t sz)
   return NULL;
 }
 
+/* A chunked layout message of version 4 (IV.A.2.i): flags (bit 0: edge
+ * chunks unfiltered, bit 1: a filtered single chunk), the dimensionality
+ * (rank + 1) in 2 .. 33, the chunk dimensions in 1 to 8 bytes each (the
+ * last the element size), every one > 0 and the chunk at most 4 GiB, the
+ * index type and its parameters, the index's address; the index itself is
+ * walked after the header (walk_index4). */
+static const char *
+chunk_layout4(walker *w, const unsigned char *d, uint64_t sz)
+{
+  if (sz < 5 || (d[2] & ~3u) || d[3] < 2 || d[3] > 33 || d[4] < 1 || d[4] > 8)
+    return "a chunked layout of a bad dimensionality or size";
+  unsigned nd = d[3], enc = d[4];
+  uint64_t at = 5 + (uint64_t)nd * enc, bytes = 1;
+  if (at + 1 > sz)
+    return "a truncated layout message";
+  for (unsigned k = 0; k < nd; k++) {
+    uint64_t c = 0;
+    for (unsigned b = 0; b < enc; b++)
+      c |= (uint64_t)d[5 + k * enc + b] << (8 * b);
+    if (c == 0 || c > UINT32_MAX || bytes > UINT32_MAX / c)
+      return "a chunk of a zero dimension or larger than 4 GiB";
+    bytes *= c;
+    w->c.cdim[k] = (uint32_t)c;
+  }
+  unsigned it = d[at++];
+  static const unsigned npar[6] = { 0, 0, 0, 1, 5, 6 };
+  if (it < 1 || it > 5)
+    return "a chunk index of an unknown type";
+  uint64_t par = npar[it] + (it == 1 && (d[2] & 2) ? 12 : 0);
+  if (at + par + 8 > sz)
+    return "a truncated layout message";
+  if (it == 1 && (d[2] & 2))
+    w->c.ssize = le64(d + at);
+  if (it == 3)
+    w->c.pagebits = d[at];
+  if (it == 3 && (d[at] < 1 || d[at] > 32))
+    return "a fixed array chunk index of bad page bits";
+  if (it == 4 || it == 5)
+    return it == 4 ? "a chunked dataset indexed by an extensible array (not "
+                     "walked, so refused)"
+                   : "a chunked dataset indexed by a version 2 B-tree (not "
+                     "walked, so refused)";
+  w->c.cdims = nd;
+  w->c.itype = it;
+  w->c.iflags = d[2];
+  w->c.ctree = le64(d + at + par);
+  return NULL;
+}
+
 /* A filter pipeline message (versions 1 and 2): at most 32 filters, each
  * inside the message, and only deflate (1), shuffle (2) and fletcher32 (3):
  * libhdf5 would look for any other in plugins named by the environment. */
@@ -1182,6 +1241,180 @@ walk_chunks(walker *w, uint64_t node, int level_above, int depth)
   return why;
 }
 
+/* The chunks along each axis of the dataset's extent (n_ext) and of its
+ * maximum extent (n_max; 0 when unlimited), and their products (want:
+ * the chunks that must be present; nmax; UINT64_MAX on overflow). */
+static void
+chunk_grid(const walker *w, uint64_t *n_ext, uint64_t *n_max, uint64_t *want,
+           uint64_t *nmax)
+{
+  *want = *nmax = 1;
+  for (unsigned k = 0; k < w->c.erank; k++) {
+    uint64_t c = w->c.cdim[k];
+    n_ext[k] = w->c.ext[k] / c + (w->c.ext[k] % c != 0);
+    n_max[k] = w->c.emax[k] == UINT64_MAX
+                   ? 0
+                   : w->c.emax[k] / c + (w->c.emax[k] % c != 0);
+    *want = n_ext[k] && *want > UINT64_MAX / n_ext[k] ? UINT64_MAX
+                                                      : *want * n_ext[k];
+    *nmax = n_max[k] == 0 || (*nmax > UINT64_MAX / n_max[k]) ? UINT64_MAX
+                                                             : *nmax * n_max[k];
+  }
+}
+
+/* A fixed array's elements e[0 .. n) (the chunk addresses, and filtered
+ * their sizes, of the linear chunk indices first .. first + n of the
+ * maximum extent's grid, last axis fastest): each chunk inside the file,
+ * those of the extent counted in w->c.nchunks. */
+static const char *
+fa_elements(walker *w, const unsigned char *e, uint64_t first, uint64_t n,
+            unsigned esize, const uint64_t *n_ext, const uint64_t *n_max,
+            uint64_t cbytes)
+{
+  unsigned L = esize > 8 ? esize - 12 : 0;
+  for (uint64_t j = 0; j < n; j++, e += esize) {
+    uint64_t idx = first + j, in = 1;
+    for (unsigned k = w->c.erank; k-- > 0;) {
+      in &= idx % n_max[k] < n_ext[k];
+      idx /= n_max[k];
+    }
+    uint64_t a = le64(e), size = L ? 0 : cbytes;
+    for (unsigned b = 0; b < L; b++)
+      size |= (uint64_t)e[8 + b] << (8 * b);
+    if (a == UINT64_MAX)
+      continue; /* not allocated: counted missing below when in the extent */
+    if (a > w->r->fsize || size > w->r->fsize - a || size == 0)
+      return "a chunk lies beyond the end of the file";
+    w->c.nchunks += in;
+  }
+  return NULL;
+}
+
+/* A fixed array chunk index (HDF5 File Format Specification III.H): the
+ * header FAHD (version 0, the client of filtered chunks or not as the
+ * dataset, element size, page bits as the layout's, as many elements as
+ * the maximum extent has chunks, its checksum) and its data block FADB
+ * (signature, header address, checksum; paged when it holds more than
+ * 2^page bits elements: a bitmap of the pages written, each page with its
+ * checksum); every block inside the file before anything is allocated for
+ * it. */
+static const char *
+walk_fixed_array(walker *w, const uint64_t *n_ext, const uint64_t *n_max,
+                 uint64_t nmax, uint64_t cbytes)
+{
+  unsigned char h[28];
+  uint64_t fs = w->r->fsize;
+  if (nmax == UINT64_MAX)
+    return "a fixed array chunk index of a dataset without a fixed maximum "
+           "extent";
+  if (rd_at(w, w->c.ctree, h, sizeof h) != 0)
+    return "a fixed array chunk index lies beyond the end of the file";
+  if (memcmp(h, "FAHD", 4) != 0 || h[4] != 0)
+    return "a fixed array header without its signature";
+  if (lookup3(h, 24) != le32(h + 24))
+    return "a fixed array header with a wrong checksum";
+  unsigned client = h[5], esize = h[6];
+  if (client != (unsigned)(w->c.filtered != 0)
+      || (client == 0 ? esize != 8 : esize < 13 || esize > 20))
+    return "a fixed array of another kind of element than its dataset's";
+  if (h[7] != w->c.pagebits || le64(h + 8) != nmax)
+    return "a fixed array whose size or pages are not its dataset's";
+  if (nmax > fs / esize)
+    return "a fixed array larger than the file";
+  uint64_t db = le64(h + 16);
+  if (db == UINT64_MAX)
+    return NULL; /* nothing written: every chunk missing */
+  uint64_t page = (uint64_t)1 << w->c.pagebits;
+  uint64_t npages = nmax > page ? (nmax + page - 1) / page : 0;
+  uint64_t pre = 14 + (npages + 7) / 8 + (npages ? 4 : 0);
+  uint64_t len = npages ? pre : pre + nmax * esize + 4;
+  if (db > fs || len > fs - db)
+    return "a fixed array data block lies beyond the end of the file";
+  unsigned char *b = malloc((size_t)len);
+  if (!b)
+    return "out of memory";
+  const char *why = NULL;
+  if (rd_at(w, db, b, (size_t)len) != 0)
+    why = "a fixed array data block lies beyond the end of the file";
+  else if (memcmp(b, "FADB", 4) != 0 || b[4] != 0 || b[5] != client
+           || le64(b + 6) != w->c.ctree)
+    why = "a fixed array data block without its signature or header";
+  else if (lookup3(b, (size_t)len - 4) != le32(b + len - 4))
+    why = "a fixed array data block with a wrong checksum";
+  else if (!npages)
+    why = fa_elements(w, b + 14, 0, nmax, esize, n_ext, n_max, cbytes);
+  /* the pages after the block's prefix, each its elements and a checksum */
+  uint64_t at = db + pre, plen = page * esize + 4;
+  unsigned char *pg = why || !npages ? NULL : malloc((size_t)plen);
+  if (!why && npages && !pg)
+    why = "out of memory";
+  for (uint64_t k = 0; !why && k < npages; k++) {
+    uint64_t n = k + 1 < npages ? page : nmax - k * page;
+    uint64_t l = n * esize + 4;
+    if (!(b[14 + k / 8] & (0x80u >> (k % 8))))
+      continue; /* a page not written: its chunks missing */
+    if (at > fs || l > fs - at || rd_at(w, at, pg, (size_t)l) != 0)
+      why = "a fixed array page lies beyond the end of the file";
+    else if (lookup3(pg, (size_t)l - 4) != le32(pg + l - 4))
+      why = "a fixed array page with a wrong checksum";
+    else
+      why = fa_elements(w, pg, k * page, n, esize, n_ext, n_max, cbytes);
+    at += plen;
+  }
+  free(pg);
+  free(b);
+  return why;
+}
+
+/* A version 4 layout's chunk index after the object header: the chunk
+ * (dimensions x element size) at most what the file could hold deflated,
+ * then by index type: a single chunk (the extent within it, the chunk
+ * inside the file, of its stored size when filtered), implicit (unfiltered
+ * chunks side by side from the address, as many as the maximum extent
+ * has, inside the file), a fixed array.  Counts the chunks of the extent
+ * present in w->c.nchunks; `want` is their number. */
+static const char *
+walk_index4(walker *w, uint64_t want)
+{
+  uint64_t n_ext[32], n_max[32], want2, nmax, fs = w->r->fsize;
+  chunk_grid(w, n_ext, n_max, &want2, &nmax);
+  uint64_t cbytes = 1;
+  for (unsigned k = 0; k < w->c.cdims; k++)
+    cbytes *= w->c.cdim[k]; /* at most 4 GiB: chunk_layout4 */
+  if (cbytes / GNI_H5_DEFLATE_RATIO > fs)
+    return "a chunk larger than the file could hold compressed";
+  uint64_t a = w->c.ctree;
+  if (want == 0)
+    return NULL; /* nothing to read */
+  if (w->c.itype == 1) {
+    uint64_t size = (w->c.iflags & 2) ? w->c.ssize : cbytes;
+    if (!(w->c.iflags & 2) != !w->c.filtered)
+      return "a single chunk filtered or not unlike its dataset";
+    if (want != 1)
+      return "a single-chunk index of a dataset of several chunks";
+    if (a == UINT64_MAX)
+      return NULL;
+    if (a > fs || size == 0 || size > fs - a)
+      return "a chunk lies beyond the end of the file";
+    w->c.nchunks = 1;
+    return NULL;
+  }
+  if (w->c.itype == 2) {
+    if (w->c.filtered)
+      return "an implicit chunk index of a filtered dataset";
+    if (nmax == UINT64_MAX)
+      return "an implicit chunk index of a dataset without a fixed maximum "
+             "extent";
+    if (a == UINT64_MAX)
+      return NULL;
+    if (a > fs || nmax > (fs - a) / cbytes)
+      return "a dataset's chunks lie beyond the end of the file";
+    w->c.nchunks = want;
+    return NULL;
+  }
+  return walk_fixed_array(w, n_ext, n_max, nmax, cbytes);
+}
+
 /* The messages of one block [at, at + len) of an object header. */
 static const char *
 walk_messages(walker *w, uint64_t at, uint64_t len, unsigned *nmsg,
@@ -1228,14 +1461,10 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
             int *ncont)
 {
   const char *why = NULL;
-  /* a shared message's data is a reference, not the message: the checked
-   * kinds must be there (granum and h5py write none shared) */
-  if ((mflags & 0x02)
-      && (type == 0x0001 || type == 0x0008 || type == 0x000C || type == 0x0006
-          || type == 0x0002 || type == 0x0015 || type == 0x000B
-          || type == 0x0005))
-    return "a shared dataspace, layout, filter, fill value, attribute or "
-           "link message (not walked)";
+  /* a shared message's data is a reference, not the message (granum and
+   * h5py write none shared): not walked, so refused */
+  if (mflags & 0x02)
+    return "a shared object header message (not walked)";
   if (type > 0x0018) /* libhdf5 skips unknown ones: a filter, a layout or a
                         continuation would be lost unseen */
     return "an object header message of an unknown type";
@@ -1251,17 +1480,23 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
     if (sz < hdr || d[0] < 1 || d[0] > 2 || d[1] > 32
         || (uint64_t)d[1] * 8 > sz - hdr)
       why = "a dataspace message of a bad rank or size";
-    else { /* its extent, for the chunks' offsets */
+    else if ((d[2] & 1) && (uint64_t)d[1] * 16 > sz - hdr)
+      why = "a dataspace message of a bad rank or size";
+    else { /* its extent (and maximum), for the chunks' offsets */
       w->c.erank = d[1];
-      for (unsigned k = 0; k < w->c.erank; k++)
+      for (unsigned k = 0; k < w->c.erank; k++) {
         w->c.ext[k] = le64(d + hdr + 8 * k);
+        w->c.emax[k]
+            = (d[2] & 1) ? le64(d + hdr + 8 * (d[1] + k)) : w->c.ext[k];
+        if (w->c.ext[k] > w->c.emax[k])
+          why = "a dataspace whose extent exceeds its maximum";
+      }
     }
   } else if (type == 0x0008) { /* layout, version 3 or 4 */
     if (sz < 2 || d[0] < 3 || d[0] > 4 || d[1] > 2)
       why = "a dataset layout other than contiguous, compact or chunked";
-    else if (d[1] == 2 && d[0] != 3)
-      why = "a chunked layout of version 4 (its chunk index is not walked, "
-            "so refused)";
+    else if (d[1] == 2 && d[0] == 4) /* chunked, a version 4 index */
+      why = chunk_layout4(w, d, sz);
     else if (d[1] == 2) /* chunked (H5MD): a version 1 B-tree of chunks */
       why = chunk_layout(w, d, sz);
     else if (d[1] == 1 && sz >= 18) {
@@ -1272,6 +1507,7 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
       why = "a truncated layout message";
   } else if (type == 0x000B) { /* filter pipeline */
     why = filters_check(d, sz);
+    w->c.filtered = sz >= 2 && d[1] > 0;
   } else if (type == 0x0005) { /* fill value */
     why = fill_check(d, sz);
   } else if (type == 0x000C) { /* attribute */
@@ -1556,6 +1792,8 @@ walk_object(walker *w, uint64_t addr, int depth)
   w->c.cdims = 0;
   w->c.erank = 0;
   w->c.tsize = 0;
+  w->c.filtered = 0;
+  w->c.itype = 0;
   if (memcmp(h, "OHDR", 4) == 0) {
     why = walk_ohdr2(w, addr, &btree, &heap);
   } else if (h[0] != 1) {
@@ -1589,10 +1827,14 @@ walk_object(walker *w, uint64_t addr, int depth)
       want = c && want > UINT64_MAX / c ? UINT64_MAX : want * c;
     }
     w->c.nchunks = 0;
-    if (w->c.ctree != UINT64_MAX)
+    if (w->c.erank + 1 != w->c.cdims)
+      why = "a chunked layout of another rank than its dataspace";
+    else if (w->c.itype)
+      why = walk_index4(w, want);
+    else if (w->c.ctree != UINT64_MAX)
       why = walk_chunks(w, w->c.ctree, -1, depth);
     if (!why && w->c.nchunks != want)
-      why = "a chunked dataset whose chunks are not all in its B-tree";
+      why = "a chunked dataset whose chunks are not all in its chunk index";
   }
   int group = w->group;
   w->depth = depth0;

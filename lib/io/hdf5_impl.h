@@ -13,6 +13,9 @@
 
 #include "core/outfile_impl.h"
 
+/* deflate's largest decompression ratio: what a file's bytes can hold */
+#define GNI_H5_DEFLATE_RATIO 1032
+
 /* libhdf5's error printer switched off around a call into it (and
  * restored), so that the library never prints.  (If these fail, libhdf5
  * may print its error stack; every status is still checked.) */

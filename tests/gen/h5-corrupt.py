@@ -6,8 +6,9 @@
 Writes OUTDIR/NAME.h5 for each corruption of BASE.h5 (made by granum
 convert), and with OBJECTS a file of lines "NAME<TAB>PATH": the object
 whose header (its first block, or a continuation block of a version 2
-header) each ohdr*- and ochk- corruption damages, the path that a refusal
-must name (h5corrupt.sh): not random byte flips, which hardly ever reach libhdf5's fragile
+header) or fixed array chunk index each ohdr*-, ochk-, fahd*- and fadb*-
+corruption damages, the path that a refusal must name (h5corrupt.sh,
+h5md.sh): not random byte flips, which hardly ever reach libhdf5's fragile
 paths, but the fields that drive its reads, each set to a value past the
 end of the file, to zero, or to a huge count:
   trunc-N          the file cut to N bytes
@@ -21,6 +22,8 @@ end of the file, to zero, or to a huge count:
   ohdr-*           an object header (v1): number of messages, header size,
                    a message's size; dataspace rank and dimensions,
                    datatype size, layout address and size, attribute sizes
+  fahd*-, fadb*-   a fixed array chunk index (layout version 4; h5py
+                   libver='latest'): its header's and data block's fields
   addr-*           any 8-byte word that points at an object header, a
                    TREE, HEAP or SNOD, moved past the end of the file
 The object headers are found with h5py (their addresses), the rest by
@@ -300,6 +303,27 @@ if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] in (2, 3):
             if typ == 0x01:  # dataspace: rank, a dimension
                 put2(t + '-rank', d + 1, '<B', 40, bl)
                 put2(t + '-dim-huge', d + 4, '<Q', HUGE8, bl)
+            elif typ == 0x08 and data[d] == 4 and data[d + 1] == 2:
+                # layout v4, chunked: flags, rank + 1, the dimensions'
+                # width, the dimensions, the index type, its parameters,
+                # its address (the message's last 8 bytes)
+                nd, enc = data[d + 3], data[d + 4]
+                it = d + 5 + nd * enc
+                put2(t + '-ndims', d + 3, '<B', 40, bl)
+                put2(t + '-enc', d + 4, '<B', 9, bl)
+                put2(t + '-dim0-huge', d + 5, '<B', 0xff, bl)
+                put2(t + '-dim0-zero', d + 5, '<B', 0, bl)
+                put2(t + '-itype-earray', it, '<B', 4, bl)
+                put2(t + '-itype-9', it, '<B', 9, bl)
+                put2(t + '-itype-single', it, '<B', 1, bl)
+                put2(t + '-itype-implicit', it, '<B', 2, bl)
+                put2(t + '-index-past', d + msz - 8, '<Q', PAST, bl)
+                put2(t + '-index-last', d + msz - 8, '<Q', size - 3, bl)
+                if data[it] == 1 and data[d + 2] & 2:  # filtered single chunk
+                    put2(t + '-csize-huge', it + 1, '<Q', HUGE8, bl)
+                    put2(t + '-csize-past', it + 1, '<Q', size, bl)
+                if data[it] == 3:
+                    put2(t + '-pagebits', it + 1, '<B', 0, bl)
             elif typ == 0x08:  # layout: class, address, size
                 put2(t + '-class', d + 1, '<B', 2, bl)
                 put2(t + '-addr-past', d + 2, '<Q', PAST, bl)
@@ -325,6 +349,46 @@ if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] in (2, 3):
             m = d + msz
             k += 1
 
+# fixed array chunk indices (layout v4; III.H): the header FAHD (version,
+# client, element size, page bits, number of elements, data block
+# address, checksum) and its data block FADB (signature, version, client,
+# header address, [page bitmap], elements: chunk address [, size, filter
+# mask], checksum), each field corrupted with the checksum kept and fixed
+fahd = list(find_all(b'FAHD')) if data[8] in (2, 3) else []
+for h in fahd:
+    bl = (h, h + 28)
+    put2('fahd%d-version' % h, h + 4, '<B', 1, bl)
+    put2('fahd%d-client' % h, h + 5, '<B', data[h + 5] ^ 1, bl)
+    put2('fahd%d-esize' % h, h + 6, '<B', 255, bl)
+    put2('fahd%d-pagebits' % h, h + 7, '<B', 1, bl)
+    put2('fahd%d-n-huge' % h, h + 8, '<Q', HUGE8, bl)
+    put2('fahd%d-n-1' % h, h + 8, '<Q', 1, bl)
+    put2('fahd%d-dblk-past' % h, h + 16, '<Q', PAST, bl)
+    put2('fahd%d-dblk-last' % h, h + 16, '<Q', size - 3, bl)
+    put2('fahd%d-dblk-undef' % h, h + 16, '<Q', (1 << 64) - 1, bl)
+    n, db = struct.unpack_from('<QQ', data, h + 8)
+    es, pb = data[h + 6], data[h + 7]
+    if db + 14 > size or data[db:db + 4] != b'FADB':
+        continue
+    npages = (n + (1 << pb) - 1) >> pb if n > (1 << pb) else 0
+    pre = 14 + (npages + 7) // 8 + (4 if npages else 0)
+    bl = (db, db + (pre if npages else pre + n * es + 4))
+    put2('fadb%d-header' % db, db + 6, '<Q', h + 8, bl)
+    put2('fadb%d-client' % db, db + 5, '<B', data[db + 5] ^ 1, bl)
+    if npages:
+        put2('fadb%d-bitmap-0' % db, db + 14, '<B', 0, bl)
+        e0, bl = db + pre, (db + pre, db + pre + (1 << pb) * es + 4)
+    else:
+        e0 = db + 14
+    for k in range(min(n, 3)):
+        e = e0 + k * es
+        put2('fadb%d-e%d-addr-past' % (db, k), e, '<Q', PAST, bl)
+        put2('fadb%d-e%d-addr-last' % (db, k), e, '<Q', size - 3, bl)
+        put2('fadb%d-e%d-addr-undef' % (db, k), e, '<Q', (1 << 64) - 1, bl)
+        if es > 8:
+            put2('fadb%d-e%d-size-huge' % (db, k), e + 8, '<B', 0xff, bl)
+            put2('fadb%d-e%d-size-0' % (db, k), e + 8, '<%s' % {1: 'B', 2: 'H', 4: 'I'}.get(es - 12, 'B'), 0, bl)
+
 # the object of each header corruption: the header's address (h5py), or a
 # continuation block's, found in the continuation messages (0x10) of the
 # version 2 headers, whose blocks carry their owner's path
@@ -346,6 +410,14 @@ if objects:
         while m + mh <= end:
             typ = data[m]
             msz = struct.unpack_from('<H', data, m + 1)[0]
+            d = m + mh
+            if typ == 0x08 and data[d] == 4 and data[d + 1] == 2:
+                # a fixed array index: its header and data block
+                it = d + 5 + data[d + 3] * data[d + 4]
+                ia = struct.unpack_from('<Q', data, d + msz - 8)[0]
+                if data[it] == 3 and data[ia:ia + 4] == b'FAHD':
+                    owner[ia] = owner[st]
+                    owner[struct.unpack_from('<Q', data, ia + 16)[0]] = owner[st]
             if typ == 0x10 and m + mh + 16 <= end:
                 a, ln = struct.unpack_from('<QQ', data, m + mh)
                 if a not in owner and a + 4 <= size:
@@ -356,7 +428,7 @@ if objects:
             m += mh + msz
     with open(objects, 'w') as o:
         for name in sorted(made):
-            for pfx in ('ohdr2-', 'ochk-', 'ohdr'):
+            for pfx in ('ohdr2-', 'ochk-', 'ohdr', 'fahd', 'fadb'):
                 if name.startswith(pfx):
                     a = int(name[len(pfx):].split('-')[0])
                     if a in owner:

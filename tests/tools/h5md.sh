@@ -242,7 +242,64 @@ PY
   [ "$rc" -eq 1 ] && grep -q "x-filter.h5: damaged HDF5 structure at /particles/all/position/value: a filter other than deflate" "$TMPD/err"
   ok $? "a filter other than deflate, shuffle, fletcher32 (a plugin): exit 1 naming file and dataset ($rc)"
   [ "$rc" -eq 1 ] || diag "$TMPD/err"
+
+  # --- the version 4 chunk indices of h5py libver='latest' (issue 9;
+  # tests/gen/h5-latest.py): the H5MD file copied with fixed arrays (one
+  # page, and two pages), single chunks, implicit indices, each read to the
+  # numbers of granum's own layout (superblock 0, contiguous) of the same
+  # dump; each one's corpus (h5-corrupt.py: header fields, the layout
+  # message's index fields, the fixed array header and data block fields,
+  # truncations, addresses moved past the end) through the reader without
+  # a crash, every refusal an input error on one line naming the file and,
+  # for a damaged object header or chunk index, its dataset; no id left
+  # open; every accepted file the undamaged snapshot
+  "$GRANUM" convert -o "$TMPD/v0.h5" "$top_srcdir/tests/data/state-example.dump"
+  "$GRANUM" convert "$TMPD/v0.h5" > "$TMPD/v0.txt"
+  for kt in fixed:"1 3" paged:3 single:1 implicit:"1 2"; do
+    k=${kt%%:*}
+    t=$($PY "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-$k.h5" "$k")
+    run "$GRANUM" convert "$TMPD/L-$k.h5"
+    [ "$rc" -eq 0 ] && [ "$t" = "${kt#*:}" ] && cmp -s "$TMPD/out" "$TMPD/v0.txt"
+    ok $? "$k: chunk index types $t (${kt#*:} wanted), read to the numbers of the superblock-0 contiguous file ($rc)"
+    [ "$rc" -eq 0 ] || diag "$TMPD/err"
+    c=$TMPD/c4-$k
+    $PY "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/L-$k.h5" "$c" "$c.obj" > "$TMPD/gen" 2>&1
+    n=$(ls "$c" | wc -l)
+    TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$c"/*.h5 > "$TMPD/replay" 2>&1
+    rc=$?
+    [ "$n" -gt 1000 ] && [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
+    ok $? "$k: $n damaged files through the reader without a crash (exit $rc)"
+    TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5 > "$c.msgs" 2>&1
+    bad=$(awk -F '\t' -v n="$n" '
+      NR == FNR { obj[$1] = $2; next }
+      { f = $1; sub(/.*\//, "", f); b = f; sub(/\.h5$/, "", b) }
+      NF != 3 || ($2 != 1 && ($2 !~ /^-(3|4|5|11)$/ || index($3, f) == 0)) ||
+      ($2 != 1 && (b in obj) && obj[b] != "/" && index($3, obj[b]) == 0) {
+        bad++; if (bad <= 5) print "# " $0 > "/dev/stderr" }
+      END { if (FNR != n) bad++; print bad + 0 }' "$c.obj" "$c.msgs")
+    [ "$bad" -eq 0 ]; ok $? "$k: every refusal an input error, one line naming the file and the damaged object ($bad otherwise)"
+    bad=0
+    for f in $(awk -F '\t' '$2 == 1 { print $1 }' "$c.msgs"); do
+      "$GRANUM" convert "$f" 2>/dev/null | cmp -s - "$TMPD/v0.txt" || bad=$((bad + 1))
+    done
+    [ $bad -eq 0 ]; ok $? "$k: each accepted damaged file reads the undamaged snapshot ($bad otherwise)"
+    "$top_builddir/tests/h5-open-ids" "$c"/*.h5 > "$TMPD/ids" 2>&1
+    ok $? "$k: no libhdf5 id left open after any damaged file"
+  done
+  # sizes beyond the file and a missing page, named
+  for cm in fixed:fadb*-e0-addr-past-ck:"/value: a chunk lies beyond the end of the file" \
+            fixed:fahd*-n-huge-ck:"a fixed array whose size or pages are not its dataset's" \
+            paged:fadb*-bitmap-0-ck:"/pad: a chunked dataset whose chunks are not all in its chunk index" \
+            single:ohdr2-*-csize-huge-ck:"a chunk lies beyond the end of the file" \
+            implicit:ohdr2-*-index-last-ck:"beyond the end of the file"; do
+    k=${cm%%:*}; m=${cm#*:}; pat=${m%%:*}; m=${m#*:}
+    f=$(ls "$TMPD"/c4-$k/$pat.h5 2>/dev/null | head -n 1)
+    run "$GRANUM" convert "${f:-none}"
+    [ -n "$f" ] && [ "$rc" -eq 1 ] && [ "$(wc -l < "$TMPD/err")" -eq 1 ] &&
+      grep -q "${f##*/}: damaged HDF5 structure at .*$m" "$TMPD/err"
+    ok $? "$k, ${f##*/}: exit 1, '$m' ($(cat "$TMPD/err"))"
+  done
 else
-  for k in $(seq 13); do skip "/usr/bin/python3 without h5py"; done
+  for k in $(seq 38); do skip "/usr/bin/python3 without h5py"; done
 fi
 done_testing
