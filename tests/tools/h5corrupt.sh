@@ -21,7 +21,7 @@ obj() { # the object each case must name
   *ohdr3536-m1-t3*) echo "snapshot_0000000/particles/id" ;;
   *ohdr16800-m1-t3*) echo "snapshot_0000001/contacts/i" ;;
   *ohdr6184-m3-t8*) echo "/snapshot_0000000/particles/x" ;;
-  *ohdr952-hsize*|*fuzz-attr-overflow*) echo "/snapshot_0000000" ;;
+  *ohdr952-hsize*|*fuzz-attr-overflow*|*heap-freelist-loop*) echo "/snapshot_0000000" ;;
   *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*|*fuzz-leak-mkroot*) echo "structure at /" ;;
   *sb-eof-small*) echo "end of file" ;;
   esac
