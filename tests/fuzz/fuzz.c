@@ -328,7 +328,7 @@ h_h5walk(const uint8_t *data, size_t size)
   gn_errctx_clear(&e);
   int fd = -1;
   uint64_t fsize = 0;
-  if (gni_h5_check_file(a, &fd, &fsize, &e) == GN_OK) {
+  if (gni_h5_check_file(a, "an HDF5 file", &fd, &fsize, &e) == GN_OK) {
     if (fd < 0 || fsize != size)
       abort(); /* accepted: the descriptor and the size of this file */
     close(fd);
