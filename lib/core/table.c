@@ -336,6 +336,24 @@ put_g(char *buf, int neg, uint64_t N, int P, int X)
   *p = '\0';
 }
 
+/* digits_of at P digits with the decimal exponent estimate e10 corrected
+ * (*e10 one too low or too high: -2 from digits_of, tried again). */
+static int
+digits_near(uint64_t m, int e, int lowgap, int P, int *e10, uint64_t *N, int *X,
+            int *exact)
+{
+  int rc = digits_of(m, e, lowgap, P, *e10, N, X, exact);
+  if (rc == -2) {
+    *e10 += 1;
+    rc = digits_of(m, e, lowgap, P, *e10, N, X, exact);
+    if (rc == -2) {
+      *e10 -= 2;
+      rc = digits_of(m, e, lowgap, P, *e10, N, X, exact);
+    }
+  }
+  return rc;
+}
+
 /* The shortest of %.15g, %.16g, %.17g reading back as v, without libc;
  * 0 when v is zero, subnormal or outside about [1e-11, 1e17). */
 static int
@@ -354,15 +372,7 @@ shortest_fast(char *buf, double v)
   int e10 = (int)(((long)(e + 52) * 78913) >> 18);
   for (int P = 15; P <= 17; P++) {
     uint64_t N;
-    int X, exact, rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
-    if (rc == -2) {
-      e10 += 1;
-      rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
-      if (rc == -2) {
-        e10 -= 2;
-        rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
-      }
-    }
+    int X, exact, rc = digits_near(m, e, lowgap, P, &e10, &N, &X, &exact);
     if (rc != 0)
       return 0;
     if (exact || P == 17) {
@@ -390,15 +400,7 @@ fixed_fast(char *buf, double v, int P)
   int lowgap = m == (1ull << 52) && be > 1;
   int e10 = (int)(((long)(e + 52) * 78913) >> 18);
   uint64_t N;
-  int X, exact, rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
-  if (rc == -2) {
-    e10 += 1;
-    rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
-    if (rc == -2) {
-      e10 -= 2;
-      rc = digits_of(m, e, lowgap, P, e10, &N, &X, &exact);
-    }
-  }
+  int X, exact, rc = digits_near(m, e, lowgap, P, &e10, &N, &X, &exact);
   if (rc != 0)
     return 0;
   put_g(buf, neg, N, P, X);

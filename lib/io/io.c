@@ -460,21 +460,14 @@ gn_io_reader_open(gn_io_reader **rp, const gn_io_reader_opts *o, gn_errctx *e)
   return GN_OK;
 }
 
-int
-gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
+/* The end of a reader's next call, whole or in blocks: an input of no
+ * snapshot at all (empty, blank or comments only) is an error for every
+ * reader and every tool alike; an error (or the end) is sticky and hands
+ * out no half-read snapshot. */
+static int
+next_done(gn_io_reader *r, gn_snapshot *s, int rc, gn_errctx *e)
 {
-  if (r->status != GN_OK) { /* sticky: an error (or the end) stays */
-    if (e && r->status != GN_EOF)
-      *e = r->err;
-    return r->status;
-  }
-  gn_errctx_clear(&r->err);
-  int rc = r->next(r->state, s, &r->err);
-  if (rc == GN_OK)
-    rc = gni_io_validate(r, s, &r->err);
   if (rc == GN_EOF && r->snapshots == 0) {
-    /* an input of no snapshot at all (empty, blank or comments only) is
-     * an error for every reader and every tool alike */
     gni_io_loc loc;
     memset(&loc, 0, sizeof loc);
     r->locate(r->state, GNI_LOC_SNAPSHOT, 0, &loc);
@@ -487,10 +480,25 @@ gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
     return GN_OK;
   }
   r->status = rc;
-  gn_snapshot_clear(s); /* no half-read snapshot is handed out */
+  gn_snapshot_clear(s);
   if (e && rc != GN_EOF)
     *e = r->err;
   return rc;
+}
+
+int
+gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
+{
+  if (r->status != GN_OK) { /* sticky: an error (or the end) stays */
+    if (e && r->status != GN_EOF)
+      *e = r->err;
+    return r->status;
+  }
+  gn_errctx_clear(&r->err);
+  int rc = r->next(r->state, s, &r->err);
+  if (rc == GN_OK)
+    rc = gni_io_validate(r, s, &r->err);
+  return next_done(r, s, rc, e);
 }
 
 int
@@ -520,23 +528,7 @@ gn_io_reader_next_blocks(gn_io_reader *r, gn_snapshot *s, size_t block,
     rc = fn(user, s, 0, &r->err); /* read whole */
   r->block = 0;
   r->first = 0;
-  if (rc == GN_EOF && r->snapshots == 0) {
-    gni_io_loc loc;
-    memset(&loc, 0, sizeof loc);
-    r->locate(r->state, GNI_LOC_SNAPSHOT, 0, &loc);
-    rc = gn_error_set(&r->err, GN_EFORMAT, loc.file, 0,
-                      "no snapshot in the input (empty, or only blank lines "
-                      "and comments)");
-  }
-  if (rc == GN_OK) {
-    r->snapshots++;
-    return GN_OK;
-  }
-  r->status = rc;
-  gn_snapshot_clear(s);
-  if (e && rc != GN_EOF)
-    *e = r->err;
-  return rc;
+  return next_done(r, s, rc, e);
 }
 
 int

@@ -436,6 +436,27 @@ reserve(void **p, size_t *cap, size_t n, size_t elem)
   return GN_OK;
 }
 
+/* The pair checks' per-particle arrays start, stamp and first, n + 1
+ * each (one capacity for the three). */
+static int
+reserve_starts(gni_io_check *c, size_t n)
+{
+  int rc = GN_OK;
+  if (n + 1 > c->nstart_cap) {
+    size_t cap = c->nstart_cap;
+    rc = reserve((void **)&c->start, &cap, n + 1, sizeof(size_t));
+    cap = c->nstart_cap;
+    if (rc == GN_OK)
+      rc = reserve((void **)&c->stamp, &cap, n + 1, sizeof(size_t));
+    cap = c->nstart_cap;
+    if (rc == GN_OK)
+      rc = reserve((void **)&c->first, &cap, n + 1, sizeof(size_t));
+    if (rc == GN_OK)
+      c->nstart_cap = n + 1;
+  }
+  return rc;
+}
+
 /* Each particle pair once: (i, j) and (j, i) are the same pair.  Wall
  * contacts are not compared (a particle may touch several walls).  The
  * contacts are grouped by their lower particle index a (a stable counting
@@ -450,19 +471,7 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   gni_io_check *c = &r->check;
   if (m == 0)
     return GN_OK;
-  int rc = GN_OK;
-  if (n + 1 > c->nstart_cap) {
-    size_t cap = c->nstart_cap;
-    rc = reserve((void **)&c->start, &cap, n + 1, sizeof(size_t));
-    cap = c->nstart_cap;
-    if (rc == GN_OK)
-      rc = reserve((void **)&c->stamp, &cap, n + 1, sizeof(size_t));
-    cap = c->nstart_cap;
-    if (rc == GN_OK)
-      rc = reserve((void **)&c->first, &cap, n + 1, sizeof(size_t));
-    if (rc == GN_OK)
-      c->nstart_cap = n + 1;
-  }
+  int rc = reserve_starts(c, n);
   if (rc == GN_OK)
     rc = reserve((void **)&c->list, &c->list_cap, m, sizeof(size_t));
   if (rc == GN_OK)
@@ -558,19 +567,7 @@ check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
   const uint32_t *key = r->key;
   if (m == 0)
     return GN_OK;
-  int rc = GN_OK;
-  if (n + 1 > c->nstart_cap) {
-    size_t cap = c->nstart_cap;
-    rc = reserve((void **)&c->start, &cap, n + 1, sizeof(size_t));
-    cap = c->nstart_cap;
-    if (rc == GN_OK)
-      rc = reserve((void **)&c->stamp, &cap, n + 1, sizeof(size_t));
-    cap = c->nstart_cap;
-    if (rc == GN_OK)
-      rc = reserve((void **)&c->first, &cap, n + 1, sizeof(size_t));
-    if (rc == GN_OK)
-      c->nstart_cap = n + 1;
-  }
+  int rc = reserve_starts(c, n);
   if (rc == GN_OK)
     rc = reserve((void **)&r->klist, &r->klist_cap, m, sizeof *r->klist);
   if (rc != GN_OK)
