@@ -1043,7 +1043,7 @@ test_stability(void)
   }
 }
 
-/* Mass-scaled damping (GN_DEM_DAMP_MASS): a head-on collision of unequal
+/* Mass-scaled damping (GN_DEM_DAMPING_MASS): a head-on collision of unequal
  * spheres (r 1 and 0.6) with gamma_n = 2 is the same collision as with the
  * viscosity g_n = m* gamma_n of that pair (to round-off: the dashpot
  * m* gamma_n computed per pair), and its restitution is near the closed
@@ -1075,10 +1075,10 @@ test_mass_damping(void)
   double w = sqrt(p.kn / ms - eta * eta), eref = exp(-M_PI * eta / w);
   p.sort = 0;
   p.dt = M_PI / w / 100;
-  p.damping = GN_DEM_DAMP_MASS;
+  p.damping = GN_DEM_DAMPING_MASS;
   p.gn = 2;
   double em = unequal_pair(&p, NULL);
-  p.damping = GN_DEM_DAMP_VISCOSITY;
+  p.damping = GN_DEM_DAMPING_VISCOSITY;
   p.gn = 2 * ms;
   double ev = unequal_pair(&p, NULL);
   tap_diag("e = %.12f (mass), %.12f (viscosity m* gamma), closed form %.8f", em,

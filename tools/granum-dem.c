@@ -872,7 +872,7 @@ main_dem(int argc, char **argv)
                   || gn_dem_viscosity_for_restitution(o.p.kn, mstar,
                                                       o.restitution, &o.p.gn)
                          == GN_OK;
-    if (rest_ok && !isnan(o.restitution) && o.p.damping == GN_DEM_DAMP_MASS)
+    if (rest_ok && !isnan(o.restitution) && o.p.damping == GN_DEM_DAMPING_MASS)
       o.p.gn /= mstar; /* the rate gamma_n = g_n/m* of the smallest pair */
     if (!rest_ok) {
       cli_error(&c, "no viscosity for --restitution %g (k_n %g, m* %g)",

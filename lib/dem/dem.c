@@ -77,7 +77,7 @@ struct gn_dem {
   long failed_step; /* > 0: a step failed (the state is left as it was,
                      * its stored pair forces of an earlier step): not
                      * written (gn_dem_snapshot, checkpoints) */
-  double *pmeff;    /* m_i m_j/(m_i + m_j) of each pair (GN_DEM_DAMP_MASS),
+  double *pmeff;    /* m_i m_j/(m_i + m_j) of each pair (GN_DEM_DAMPING_MASS),
                      * filled with the list (list_meff): no division in
                      * the force loop */
   int save_pairs;   /* 1: the force loop stores pfn, pft (the steps a
@@ -143,7 +143,7 @@ gn_dem_params_init(gn_dem_params *p)
   p->hertz_overlap = 0.01;
   p->skin = 0.3;
   p->lammps = 0;
-  p->damping = GN_DEM_DAMP_VISCOSITY;
+  p->damping = GN_DEM_DAMPING_VISCOSITY;
   p->sort = 1;
   p->max_overlap = 0.5;
 }
@@ -166,8 +166,8 @@ gn_dem_contact_time(const gn_dem_params *p, double mstar, double rstar,
   if (!(mstar > 0) || !(rstar > 0) || !(p->kn > 0))
     return GN_EDOM;
   if (p->model == GN_DEM_MODEL_LINEAR) {
-    double eta
-        = p->damping == GN_DEM_DAMP_MASS ? 0.5 * p->gn : p->gn / (2.0 * mstar);
+    double eta = p->damping == GN_DEM_DAMPING_MASS ? 0.5 * p->gn
+                                                   : p->gn / (2.0 * mstar);
     double w2 = p->kn / mstar - eta * eta;
     if (!(w2 > 0))
       return GN_EDOM; /* overdamped: no rebound */
@@ -184,7 +184,7 @@ gn_dem_contact_time(const gn_dem_params *p, double mstar, double rstar,
 
 /* The contact law (gn_dem.h).  friction, hertz and lammps are the
  * parameters' flags, passed apart so that the force loop's instances fold
- * them as constants; gs multiplies g_n and g_t (m* for GN_DEM_DAMP_MASS,
+ * them as constants; gs multiplies g_n and g_t (m* for GN_DEM_DAMPING_MASS,
  * else 1). */
 #if defined(__GNUC__)
 __attribute__((always_inline))
@@ -718,13 +718,13 @@ out:
   return rc;
 }
 
-/* The pairs' reduced masses m_i m_j/(m_i + m_j) (GN_DEM_DAMP_MASS's
+/* The pairs' reduced masses m_i m_j/(m_i + m_j) (GN_DEM_DAMPING_MASS's
  * dashpots), once a list: at each build and when a checkpoint's list is
  * read. */
 static void
 list_meff(gn_dem *d)
 {
-  if (d->p.damping != GN_DEM_DAMP_MASS)
+  if (d->p.damping != GN_DEM_DAMPING_MASS)
     return;
   const double *m = d->m;
   for (size_t i = 0; i < d->n; i++)
@@ -1070,7 +1070,7 @@ forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
   int affine = d->Edot[0] != 0 || d->Edot[1] != 0 || d->Edot[2] != 0
                || d->servo; /* the servo needs the virial */
   int key = (d->friction ? 1 : 0) | (p->model == GN_DEM_MODEL_HERTZ ? 2 : 0)
-            | (p->lammps ? 4 : 0) | (p->damping == GN_DEM_DAMP_MASS ? 8 : 0)
+            | (p->lammps ? 4 : 0) | (p->damping == GN_DEM_DAMPING_MASS ? 8 : 0)
             | (affine ? 16 : 0);
   switch (key) {
     FORCES_CASE(0);
@@ -1380,7 +1380,8 @@ check_params(const gn_dem_params *p, gn_errctx *e)
   BAD(!(p->dt >= 0) || !isfinite(p->dt), "dt must be >= 0");
   BAD(!(p->dt_factor > 0 && p->dt_factor <= 0.5), "dt_factor not in (0, 0.5]");
   BAD(!(p->skin > 0) || !isfinite(p->skin), "skin must be positive");
-  BAD(p->damping != GN_DEM_DAMP_VISCOSITY && p->damping != GN_DEM_DAMP_MASS,
+  BAD(p->damping != GN_DEM_DAMPING_VISCOSITY
+          && p->damping != GN_DEM_DAMPING_MASS,
       "unknown damping");
   BAD(!(p->max_overlap >= 0) || !isfinite(p->max_overlap),
       "max_overlap must be >= 0");

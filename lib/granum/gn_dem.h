@@ -51,7 +51,7 @@
  * Time step: dt = dt_factor * t_c with t_c the contact duration of the
  * smallest pair (m* = m_min/2, R* = r_min/2): linear t_c = pi/omega,
  * omega = sqrt(k_n/m* - eta^2), eta = g_n/(2 m*) (gamma_n/2 with
- * GN_DEM_DAMP_MASS); hertz the linearised
+ * GN_DEM_DAMPING_MASS); hertz the linearised
  * duration at the expected overlap delta_e (hertz_overlap, a fraction of
  * r_min): t_c = pi/sqrt(k_eff/m*), k_eff = df_n/ddelta = (3/2) k_n
  * sqrt(R* delta_e).  gn_dem_contact_time() gives these.
@@ -111,12 +111,16 @@ const char *gn_dem_model_name(gn_dem_model m);
 /* The dashpots' coefficients (kumar-2014 §2 uses fixed viscosities;
  * LAMMPS gran/hooke/history and gran/hertz/history scale them by the
  * pair's reduced mass):
- *   GN_DEM_DAMP_VISCOSITY  g_n, g_t are viscosities (M/T), the same for
- *                          every pair;
- *   GN_DEM_DAMP_MASS       g_n, g_t are rates gamma_n, gamma_t (1/T) and the
- *                          dashpot of a pair is m* gamma (F = m* gamma v),
- *                          as LAMMPS's gamma_n, gamma_t. */
-typedef enum { GN_DEM_DAMP_VISCOSITY = 0, GN_DEM_DAMP_MASS = 1 } gn_dem_damping;
+ *   GN_DEM_DAMPING_VISCOSITY  g_n, g_t are viscosities (M/T), the same
+ *                             for every pair;
+ *   GN_DEM_DAMPING_MASS       g_n, g_t are rates gamma_n, gamma_t (1/T)
+ *                             and the dashpot of a pair is m* gamma
+ *                             (F = m* gamma v), as LAMMPS's gamma_n,
+ *                             gamma_t. */
+typedef enum {
+  GN_DEM_DAMPING_VISCOSITY = 0,
+  GN_DEM_DAMPING_MASS = 1
+} gn_dem_damping;
 /* "viscosity", "mass" <-> enum (case-insensitive); GN_EINVAL, NULL. */
 int gn_dem_damping_parse(const char *name, gn_dem_damping *m);
 const char *gn_dem_damping_name(gn_dem_damping m);
@@ -136,7 +140,7 @@ typedef struct {
   double hertz_overlap;   /* hertz: expected overlap / r_min for t_c [0.01] */
   double skin;            /* neighbour-list skin as a fraction of r_min [0.3] */
   int lammps;             /* 1: LAMMPS conventions (see above) [0] */
-  gn_dem_damping damping; /* what gn, gt mean [GN_DEM_DAMP_VISCOSITY] */
+  gn_dem_damping damping; /* what gn, gt mean [GN_DEM_DAMPING_VISCOSITY] */
   double max_overlap;     /* a run stops (GN_EDOM) when an overlap exceeds this
                            * fraction of r_min; 0: never [0.5] */
   int sort; /* 1: re-order the particles along a space-filling curve at

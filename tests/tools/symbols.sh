@@ -44,6 +44,31 @@ for h in "$top_srcdir"/lib/granum/gn_*.h; do
 done
 [ ! -s "$TMPD/prefix" ]; ok $? "every header declares only functions of its own prefix"
 diag "$TMPD/prefix"
+# an enum's constants carry its name (HACKING section 1): every constant of
+# a "typedef enum { ... } gn_M_T;" in lib/granum/*.h is GN_M_T_* (comments
+# stripped; the anonymous enums of bit sets and axis indices are not typed)
+cat "$top_srcdir"/lib/granum/gn_*.h | awk '
+  { s = s $0 "\n" }
+  END {
+    gsub(/\/\*([^*]|\*+[^*\/])*\*+\//, " ", s)
+    n = 0
+    while (match(s, /typedef[ \t\n]+enum[^{;]*\{[^}]*\}[ \t\n]*gn_[A-Za-z0-9_]+/)) {
+      t = substr(s, RSTART, RLENGTH); s = substr(s, RSTART + RLENGTH)
+      name = t; sub(/.*\}[ \t\n]*/, "", name); pre = toupper(name) "_"
+      body = t; sub(/^[^{]*\{/, "", body); sub(/\}.*/, "", body)
+      k = split(body, c, ",")
+      for (i = 1; i <= k; i++) {
+        v = c[i]; sub(/=.*/, "", v); gsub(/[ \t\n]/, "", v)
+        if (v == "") continue
+        n++
+        if (index(v, pre) != 1) print name ": " v
+      }
+    }
+    print n > "/dev/stderr"
+  }' >"$TMPD/enums" 2>"$TMPD/nenum"
+[ "$(cat "$TMPD/nenum")" -gt 100 ] && [ ! -s "$TMPD/enums" ]
+ok $? "each of the $(cat "$TMPD/nenum") constants of the typed enums is named GN_M_T_* after its enum gn_M_T"
+diag "$TMPD/enums"
 # the serial libhdf5 (issue 8: configure found Debian's Open MPI build
 # first, and every granum process loaded Open MPI): the libraries a
 # granum that writes and reads an HDF5 dump loads, by the dynamic
