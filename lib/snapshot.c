@@ -2,6 +2,7 @@
 #include <config.h>
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,27 +17,56 @@ gn_snapshot_init(gn_snapshot *s)
   memset(s, 0, sizeof *s);
 }
 
+/* The arrays of one side of a snapshot: where the pointer is, the size of
+ * an element (a particle's or a contact's share) and the GN_SNAPSHOT_HAS_*
+ * bit that makes the array present (0: always there). */
+typedef struct {
+  size_t off, elem;
+  unsigned bit;
+} array_field;
+
+#define FIELD(name, k, bit)                                                    \
+  {                                                                            \
+    offsetof(gn_snapshot, name), (k) * sizeof *((gn_snapshot *)0)->name, bit   \
+  }
+static const array_field particle_fields[] = {
+  FIELD(id, 1, 0),
+  FIELD(x, 3, 0),
+  FIELD(r, 1, 0),
+  FIELD(v, 3, GN_SNAPSHOT_HAS_V),
+  FIELD(omega, 3, GN_SNAPSHOT_HAS_OMEGA),
+  FIELD(mass, 1, GN_SNAPSHOT_HAS_MASS),
+  FIELD(image, 3, GN_SNAPSHOT_HAS_IMAGE),
+  FIELD(species, 1, GN_SNAPSHOT_HAS_SPECIES),
+  FIELD(force, 3, GN_SNAPSHOT_HAS_FORCE),
+};
+static const array_field contact_fields[] = {
+  FIELD(i, 1, 0),
+  FIELD(j, 1, 0),
+  FIELD(f, 3, 0),
+  FIELD(ft, 3, GN_SNAPSHOT_HAS_FT),
+  FIELD(branch, 3, GN_SNAPSHOT_HAS_BRANCH),
+  FIELD(cpoint, 3, GN_SNAPSHOT_HAS_CPOINT),
+  FIELD(delta, 1, GN_SNAPSHOT_HAS_DELTA),
+  FIELD(delta_t, 1, GN_SNAPSHOT_HAS_DELTA_T),
+  FIELD(normal, 3, GN_SNAPSHOT_HAS_NORMAL),
+};
+#undef FIELD
+#define NFIELDS(a) (sizeof(a) / sizeof *(a))
+
+static void **
+field_ptr(gn_snapshot *s, const array_field *f)
+{
+  return (void **)((char *)s + f->off);
+}
+
 void
 gn_snapshot_free(gn_snapshot *s)
 {
-  free(s->id);
-  free(s->x);
-  free(s->r);
-  free(s->v);
-  free(s->omega);
-  free(s->mass);
-  free(s->image);
-  free(s->species);
-  free(s->force);
-  free(s->i);
-  free(s->j);
-  free(s->f);
-  free(s->ft);
-  free(s->branch);
-  free(s->cpoint);
-  free(s->delta);
-  free(s->delta_t);
-  free(s->normal);
+  for (size_t k = 0; k < NFIELDS(particle_fields); k++)
+    free(*field_ptr(s, &particle_fields[k]));
+  for (size_t k = 0; k < NFIELDS(contact_fields); k++)
+    free(*field_ptr(s, &contact_fields[k]));
   free(s->lookup);
   gn_snapshot_init(s);
 }
@@ -62,15 +92,6 @@ grow(void *pp, size_t elem, size_t old, size_t cap)
   return gni_mem_grow(pp, *(void **)pp ? old * elem : 0, cap * elem);
 }
 
-/* Ensure array *p (present when `want`) holds cap elements (it held old:
- * 0 when it is new).  A field whose array is newly allocated at size cap
- * is fine: its contents are defined by the reader before use. */
-#define GROW_IF(want, ptr, elem, old, cap)                                     \
-  do {                                                                         \
-    if ((want) && grow(&(ptr), (elem), (old), (cap)) != GN_OK)                 \
-      return GN_ENOMEM;                                                        \
-  } while (0)
-
 /* The capacity for n elements: cap itself when it holds them, else cap (64
  * when 0) doubled until it does. */
 static size_t
@@ -84,79 +105,45 @@ grown_cap(size_t cap, size_t n)
   return cap;
 }
 
+/* Grow one side's arrays (fields[0 .. nf), capacity *capp) to hold n
+ * elements, the optional ones that `has` or the snapshot has; an array
+ * newly allocated at the new capacity is fine: its contents are defined by
+ * the reader before use. */
+static int
+reserve(gn_snapshot *s, const array_field *fields, size_t nf, size_t *capp,
+        size_t n, unsigned has)
+{
+  /* fields asked for now must exist at the current capacity too */
+  size_t cap = grown_cap(*capp, n);
+  unsigned newbits = has & ~s->has, h = has | s->has, optional = 0;
+  int all = cap != *capp;
+  for (size_t k = 0; k < nf; k++) {
+    unsigned bit = fields[k].bit;
+    optional |= bit;
+    /* an optional field's array holds the old capacity when the snapshot
+     * has the field; else its contents are not used (it may be older and
+     * smaller) */
+    int want = bit ? (h & bit) && (all || (newbits & bit)) : all;
+    size_t old = !bit || (s->has & bit) ? *capp : 0;
+    if (want && grow(field_ptr(s, &fields[k]), fields[k].elem, old, cap))
+      return GN_ENOMEM;
+  }
+  *capp = cap;
+  s->has |= has & optional;
+  return GN_OK;
+}
+
 int
 gn_snapshot_reserve_particles(gn_snapshot *s, size_t n, unsigned has)
 {
-  /* fields asked for now must exist at the current capacity too */
-  size_t cap = grown_cap(s->n_cap, n);
-  unsigned newbits = has & ~s->has;
-  if (cap != s->n_cap || newbits) {
-    int all = cap != s->n_cap;
-    GROW_IF(all, s->id, sizeof *s->id, s->n_cap, cap);
-    GROW_IF(all, s->x, 3 * sizeof *s->x, s->n_cap, cap);
-    GROW_IF(all, s->r, sizeof *s->r, s->n_cap, cap);
-    unsigned h = has | s->has;
-#define WANT(bit) ((h & (bit)) && (all || (newbits & (bit))))
-/* an optional field's array holds the old capacity when the snapshot has
- * the field; else its contents are not used (it may be older and smaller) */
-#define KEPT(bit, old) ((s->has & (bit)) ? (old) : 0)
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_V), s->v, 3 * sizeof *s->v,
-            KEPT(GN_SNAPSHOT_HAS_V, s->n_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_OMEGA), s->omega, 3 * sizeof *s->omega,
-            KEPT(GN_SNAPSHOT_HAS_OMEGA, s->n_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_MASS), s->mass, sizeof *s->mass,
-            KEPT(GN_SNAPSHOT_HAS_MASS, s->n_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_IMAGE), s->image, 3 * sizeof *s->image,
-            KEPT(GN_SNAPSHOT_HAS_IMAGE, s->n_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_SPECIES), s->species, sizeof *s->species,
-            KEPT(GN_SNAPSHOT_HAS_SPECIES, s->n_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_FORCE), s->force, 3 * sizeof *s->force,
-            KEPT(GN_SNAPSHOT_HAS_FORCE, s->n_cap), cap);
-#undef WANT
-#undef KEPT
-    s->n_cap = cap;
-  }
-  s->has |= has
-            & (GN_SNAPSHOT_HAS_V | GN_SNAPSHOT_HAS_OMEGA | GN_SNAPSHOT_HAS_MASS
-               | GN_SNAPSHOT_HAS_IMAGE | GN_SNAPSHOT_HAS_SPECIES
-               | GN_SNAPSHOT_HAS_FORCE);
-  return GN_OK;
+  return reserve(s, particle_fields, NFIELDS(particle_fields), &s->n_cap, n,
+                 has);
 }
 
 int
 gn_snapshot_reserve_contacts(gn_snapshot *s, size_t m, unsigned has)
 {
-  size_t cap = grown_cap(s->m_cap, m);
-  unsigned newbits = has & ~s->has;
-  if (cap != s->m_cap || newbits) {
-    int all = cap != s->m_cap;
-    unsigned h = has | s->has;
-#define WANT(bit) ((h & (bit)) && (all || (newbits & (bit))))
-#define KEPT(bit, old) ((s->has & (bit)) ? (old) : 0)
-    GROW_IF(all, s->i, sizeof *s->i, s->m_cap, cap);
-    GROW_IF(all, s->j, sizeof *s->j, s->m_cap, cap);
-    GROW_IF(all, s->f, 3 * sizeof *s->f, s->m_cap, cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_FT), s->ft, 3 * sizeof *s->ft,
-            KEPT(GN_SNAPSHOT_HAS_FT, s->m_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_BRANCH), s->branch, 3 * sizeof *s->branch,
-            KEPT(GN_SNAPSHOT_HAS_BRANCH, s->m_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_CPOINT), s->cpoint, 3 * sizeof *s->cpoint,
-            KEPT(GN_SNAPSHOT_HAS_CPOINT, s->m_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA), s->delta, sizeof *s->delta,
-            KEPT(GN_SNAPSHOT_HAS_DELTA, s->m_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_DELTA_T), s->delta_t, sizeof *s->delta_t,
-            KEPT(GN_SNAPSHOT_HAS_DELTA_T, s->m_cap), cap);
-    GROW_IF(WANT(GN_SNAPSHOT_HAS_NORMAL), s->normal, 3 * sizeof *s->normal,
-            KEPT(GN_SNAPSHOT_HAS_NORMAL, s->m_cap), cap);
-#undef WANT
-#undef KEPT
-    s->m_cap = cap;
-  }
-  s->has |= has
-            & (GN_SNAPSHOT_HAS_FT | GN_SNAPSHOT_HAS_BRANCH
-               | GN_SNAPSHOT_HAS_CPOINT | GN_SNAPSHOT_HAS_DELTA
-               | GN_SNAPSHOT_HAS_DELTA_T | GN_SNAPSHOT_HAS_NORMAL);
-  return GN_OK;
+  return reserve(s, contact_fields, NFIELDS(contact_fields), &s->m_cap, m, has);
 }
 
 int
