@@ -354,29 +354,48 @@ digits_near(uint64_t m, int e, int lowgap, int P, int *e10, uint64_t *N, int *X,
   return rc;
 }
 
+/* A normal double v = (-1)^neg m 2^e with m's 53 bits, lowgap when the
+ * next double below is nearer than the next above (m = 2^52), e10 =
+ * floor(log10 |v|), maybe one too high (log10(2) ~ 78913 / 2^18); 0 when v
+ * is zero, subnormal, infinite or nan. */
+typedef struct {
+  int neg;
+  uint64_t m;
+  int e, lowgap, e10;
+} decoded;
+
+static int
+decode(double v, decoded *d)
+{
+  uint64_t bits;
+  memcpy(&bits, &v, sizeof bits);
+  int be = (int)((bits >> 52) & 0x7ff);
+  if (be == 0 || be == 0x7ff)
+    return 0;
+  d->neg = (int)(bits >> 63);
+  d->m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
+  d->e = be - 1075;
+  d->lowgap = d->m == (1ull << 52) && be > 1;
+  d->e10 = (int)(((long)(d->e + 52) * 78913) >> 18);
+  return 1;
+}
+
 /* The shortest of %.15g, %.16g, %.17g reading back as v, without libc;
  * 0 when v is zero, subnormal or outside about [1e-11, 1e17). */
 static int
 shortest_fast(char *buf, double v)
 {
-  uint64_t bits;
-  memcpy(&bits, &v, sizeof bits);
-  int neg = (int)(bits >> 63);
-  int be = (int)((bits >> 52) & 0x7ff);
-  if (be == 0 || be == 0x7ff)
+  decoded d;
+  if (!decode(v, &d))
     return 0;
-  uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
-  int e = be - 1075;
-  int lowgap = m == (1ull << 52) && be > 1;
-  /* floor(log10 v), maybe one too high: log10(2) ~ 78913 / 2^18 */
-  int e10 = (int)(((long)(e + 52) * 78913) >> 18);
   for (int P = 15; P <= 17; P++) {
     uint64_t N;
-    int X, exact, rc = digits_near(m, e, lowgap, P, &e10, &N, &X, &exact);
+    int X, exact,
+        rc = digits_near(d.m, d.e, d.lowgap, P, &d.e10, &N, &X, &exact);
     if (rc != 0)
       return 0;
     if (exact || P == 17) {
-      put_g(buf, neg, N, P, X);
+      put_g(buf, d.neg, N, P, X);
       return 1;
     }
   }
@@ -389,21 +408,14 @@ shortest_fast(char *buf, double v)
 static int
 fixed_fast(char *buf, double v, int P)
 {
-  uint64_t bits;
-  memcpy(&bits, &v, sizeof bits);
-  int neg = (int)(bits >> 63);
-  int be = (int)((bits >> 52) & 0x7ff);
-  if (be == 0 || be == 0x7ff)
+  decoded d;
+  if (!decode(v, &d))
     return 0;
-  uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
-  int e = be - 1075;
-  int lowgap = m == (1ull << 52) && be > 1;
-  int e10 = (int)(((long)(e + 52) * 78913) >> 18);
   uint64_t N;
-  int X, exact, rc = digits_near(m, e, lowgap, P, &e10, &N, &X, &exact);
+  int X, exact, rc = digits_near(d.m, d.e, d.lowgap, P, &d.e10, &N, &X, &exact);
   if (rc != 0)
     return 0;
-  put_g(buf, neg, N, P, X);
+  put_g(buf, d.neg, N, P, X);
   return 1;
 }
 #else /* no 128-bit integers: snprintf and strtod always */
