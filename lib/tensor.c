@@ -325,6 +325,18 @@ finite6(const double t[6])
   return 1;
 }
 
+/* The core of an isotropic T (C = 0: every direction an eigenvector). */
+static int
+zero_deviator(core *s)
+{
+  s->j = 0;
+  memset(s->c, 0, sizeof s->c);
+  s->isotropic = 1;
+  s->dl[0] = s->dl[1] = s->dl[2] = 0.0;
+  identity(s->n);
+  return GN_OK;
+}
+
 static int
 eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
            int want_check, core *s)
@@ -336,14 +348,9 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
   double m = max_abs6(t);
   if (m == 0.0) {
     s->k = 0;
-    s->j = 0;
     s->qa = 0.0;
     s->nfa = 0.0;
-    memset(s->c, 0, sizeof s->c);
-    s->isotropic = 1;
-    s->dl[0] = s->dl[1] = s->dl[2] = 0.0;
-    identity(s->n);
-    return GN_OK;
+    return zero_deviator(s);
   }
   s->k = scale_exp(m);
   double a[6];
@@ -353,14 +360,8 @@ eigen_core(const double t[6], gn_tensor_solver solver, double check_tol,
   s->qa = (a[0] + a[1] + a[2]) / 3.0;
   double b[6] = { a[0] - s->qa, a[1] - s->qa, a[2] - s->qa, a[3], a[4], a[5] };
   double mb = max_abs6(b);
-  if (mb == 0.0) {
-    s->j = 0;
-    memset(s->c, 0, sizeof s->c);
-    s->isotropic = 1;
-    s->dl[0] = s->dl[1] = s->dl[2] = 0.0;
-    identity(s->n);
-    return GN_OK;
-  }
+  if (mb == 0.0)
+    return zero_deviator(s);
   s->isotropic = 0;
   s->j = scale_exp(mb);
   for (int i = 0; i < 6; i++)
