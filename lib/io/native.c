@@ -97,6 +97,37 @@ static const char *const ccol_name[C_NCOL]
 
 #define MAX_COLS 64
 
+/* The optional fields of the snapshot: the first column of each and the
+ * GN_SNAPSHOT_HAS_* bit it sets. */
+typedef struct {
+  int col;
+  unsigned has;
+} col_has;
+static const col_has pcol_has[] = {
+  { P_VX, GN_SNAPSHOT_HAS_V },
+  { P_WX, GN_SNAPSHOT_HAS_OMEGA },
+  { P_MASS, GN_SNAPSHOT_HAS_MASS },
+  { P_IX, GN_SNAPSHOT_HAS_IMAGE },
+  { P_SPECIES, GN_SNAPSHOT_HAS_SPECIES },
+};
+static const col_has ccol_has[] = {
+  { C_FTX, GN_SNAPSHOT_HAS_FT },         { C_LX, GN_SNAPSHOT_HAS_BRANCH },
+  { C_CX, GN_SNAPSHOT_HAS_CPOINT },      { C_DELTA, GN_SNAPSHOT_HAS_DELTA },
+  { C_DELTAT, GN_SNAPSHOT_HAS_DELTA_T }, { C_NX, GN_SNAPSHOT_HAS_NORMAL },
+};
+#define NGROUPS(a) (sizeof(a) / sizeof *(a))
+
+/* The fields of the columns `present` (a bit per column). */
+static unsigned
+has_bits(unsigned present, const col_has *map, size_t n)
+{
+  unsigned has = 0;
+  for (size_t k = 0; k < n; k++)
+    if (present & (1u << map[k].col))
+      has |= map[k].has;
+  return has;
+}
+
 /* ------------------------------------------------------------- reader */
 
 typedef struct {
@@ -372,6 +403,30 @@ next_row(native_reader *r, gn_errctx *e, const char *what, long count,
   return GN_OK;
 }
 
+/* Row k of the particle (contacts 0) or contact section: next_row, then
+ * room for it in the snapshot (fields `has`) and its line recorded. */
+static int
+section_row(native_reader *r, gn_errctx *e, gn_snapshot *s, int contacts,
+            long count, long header_line, long k, char **tok, size_t ncols,
+            unsigned has)
+{
+  int rc = next_row(r, e, contacts ? "contact" : "particle", count, header_line,
+                    k, tok, ncols);
+  if (rc)
+    return rc;
+  size_t q = (size_t)k;
+  if (contacts)
+    rc = q < s->m_cap ? GN_OK : gn_snapshot_reserve_contacts(s, q + 1, has);
+  else
+    rc = q < s->n_cap ? GN_OK : gn_snapshot_reserve_particles(s, q + 1, has);
+  long **line = contacts ? &r->cline : &r->pline;
+  if (rc != GN_OK
+      || line_slot(line, contacts ? &r->cline_cap : &r->pline_cap, q) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
+  (*line)[q] = r->line;
+  return GN_OK;
+}
+
 static int
 read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
 {
@@ -394,28 +449,14 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "empty snapshot: no particles");
   long header_line = r->line;
-  unsigned has = 0;
-  if (pr & (1u << P_VX))
-    has |= GN_SNAPSHOT_HAS_V;
-  if (pr & (1u << P_WX))
-    has |= GN_SNAPSHOT_HAS_OMEGA;
-  if (pr & (1u << P_MASS))
-    has |= GN_SNAPSHOT_HAS_MASS;
-  if (pr & (1u << P_IX))
-    has |= GN_SNAPSHOT_HAS_IMAGE;
-  if (pr & (1u << P_SPECIES))
-    has |= GN_SNAPSHOT_HAS_SPECIES;
+  unsigned has = has_bits(pr, pcol_has, NGROUPS(pcol_has));
   if (gn_snapshot_reserve_particles(s, first_chunk(count), has) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
   for (long k = 0; k < count; k++) {
-    if ((rc = next_row(r, e, "particle", count, header_line, k, tok, ncols)))
+    if ((rc = section_row(r, e, s, 0, count, header_line, k, tok, ncols, has)))
       return rc;
     size_t p = (size_t)k;
-    if ((p >= s->n_cap && gn_snapshot_reserve_particles(s, p + 1, has) != GN_OK)
-        || line_slot(&r->pline, &r->pline_cap, p) != GN_OK)
-      return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
-    r->pline[p] = r->line;
     for (size_t c = 0; c < ncols; c++) {
       int code = cols[c];
       const char *name = pcol_name[code];
@@ -552,30 +593,14 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
       || (rc = group(r, e, "CONTACTS", pr, ccol_name, C_NX, 3, 0)))
     return rc;
   long header_line = r->line;
-  unsigned has = 0;
-  if (pr & (1u << C_FTX))
-    has |= GN_SNAPSHOT_HAS_FT;
-  if (pr & (1u << C_LX))
-    has |= GN_SNAPSHOT_HAS_BRANCH;
-  if (pr & (1u << C_CX))
-    has |= GN_SNAPSHOT_HAS_CPOINT;
-  if (pr & (1u << C_DELTA))
-    has |= GN_SNAPSHOT_HAS_DELTA;
-  if (pr & (1u << C_DELTAT))
-    has |= GN_SNAPSHOT_HAS_DELTA_T;
-  if (pr & (1u << C_NX))
-    has |= GN_SNAPSHOT_HAS_NORMAL;
+  unsigned has = has_bits(pr, ccol_has, NGROUPS(ccol_has));
   if (gn_snapshot_reserve_contacts(s, first_chunk(count), has) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
   for (long k = 0; k < count; k++) {
-    if ((rc = next_row(r, e, "contact", count, header_line, k, tok, ncols)))
+    if ((rc = section_row(r, e, s, 1, count, header_line, k, tok, ncols, has)))
       return rc;
     size_t c = (size_t)k;
-    if ((c >= s->m_cap && gn_snapshot_reserve_contacts(s, c + 1, has) != GN_OK)
-        || line_slot(&r->cline, &r->cline_cap, c) != GN_OK)
-      return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
-    r->cline[c] = r->line;
     double fn[3] = { 0, 0, 0 };
     for (size_t q = 0; q < ncols; q++) {
       int code = cols[q];
