@@ -25,6 +25,7 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -1007,6 +1008,63 @@ out_end(native_writer *w)
     out_flush(w);
 }
 
+/* The optional fields in the order the writer puts them: the bit, the
+ * header's column names, where the array is, its values per row, whether
+ * they are ints (else doubles). */
+typedef struct {
+  unsigned bit;
+  const char *names;
+  size_t off;
+  int k, ints;
+} out_field;
+#define OUT_FIELD(bit, names, name, k, ints)                                   \
+  {                                                                            \
+    bit, names, offsetof(gn_snapshot, name), k, ints                           \
+  }
+static const out_field particle_out[] = {
+  OUT_FIELD(GN_SNAPSHOT_HAS_V, " vx vy vz", v, 3, 0),
+  OUT_FIELD(GN_SNAPSHOT_HAS_OMEGA, " omegax omegay omegaz", omega, 3, 0),
+  OUT_FIELD(GN_SNAPSHOT_HAS_MASS, " mass", mass, 1, 0),
+  OUT_FIELD(GN_SNAPSHOT_HAS_IMAGE, " ix iy iz", image, 3, 1),
+  OUT_FIELD(GN_SNAPSHOT_HAS_SPECIES, " species", species, 1, 1),
+};
+static const out_field contact_out[] = {
+  OUT_FIELD(GN_SNAPSHOT_HAS_FT, " ftx fty ftz", ft, 3, 0),
+  OUT_FIELD(GN_SNAPSHOT_HAS_BRANCH, " lx ly lz", branch, 3, 0),
+  OUT_FIELD(GN_SNAPSHOT_HAS_CPOINT, " cx cy cz", cpoint, 3, 0),
+  OUT_FIELD(GN_SNAPSHOT_HAS_DELTA, " delta", delta, 1, 0),
+  OUT_FIELD(GN_SNAPSHOT_HAS_DELTA_T, " deltat", delta_t, 1, 0),
+  OUT_FIELD(GN_SNAPSHOT_HAS_NORMAL, " nx ny nz", normal, 3, 0),
+};
+#undef OUT_FIELD
+
+/* The header names of the fields h holds. */
+static void
+out_names(native_writer *w, unsigned h, const out_field *f, size_t nf)
+{
+  for (size_t k = 0; k < nf; k++)
+    if (h & f[k].bit)
+      out_str(w, f[k].names);
+}
+
+/* Row `row`'s values of the fields h holds. */
+static void
+out_fields(native_writer *w, const gn_snapshot *s, unsigned h,
+           const out_field *f, size_t nf, size_t row)
+{
+  for (size_t k = 0; k < nf; k++) {
+    if (!(h & f[k].bit))
+      continue;
+    const void *a = *(const void *const *)((const char *)s + f[k].off);
+    size_t at = (size_t)f[k].k * row;
+    for (int c = 0; c < f[k].k; c++)
+      if (f[k].ints)
+        out_long(w, ((const int *)a)[at + c], 1);
+      else
+        out_num(w, ((const double *)a)[at + c], 1);
+  }
+}
+
 static int
 native_put(void *state, const gn_snapshot *s, gn_errctx *e)
 {
@@ -1055,52 +1113,20 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
   out_str(w, "ITEM: PARTICLES ");
   out_long(w, (long)n, 0);
   out_str(w, " id x y z radius");
-  if (h & GN_SNAPSHOT_HAS_V)
-    out_str(w, " vx vy vz");
-  if (h & GN_SNAPSHOT_HAS_OMEGA)
-    out_str(w, " omegax omegay omegaz");
-  if (h & GN_SNAPSHOT_HAS_MASS)
-    out_str(w, " mass");
-  if (h & GN_SNAPSHOT_HAS_IMAGE)
-    out_str(w, " ix iy iz");
-  if (h & GN_SNAPSHOT_HAS_SPECIES)
-    out_str(w, " species");
+  out_names(w, h, particle_out, NGROUPS(particle_out));
   out_end(w);
   for (size_t p = 0; p < n; p++) {
     out_long(w, s->id[p], 0);
     for (int a = 0; a < 3; a++)
       out_num(w, s->x[3 * p + a], 1);
     out_num(w, s->r[p], 1);
-    if (h & GN_SNAPSHOT_HAS_V)
-      for (int a = 0; a < 3; a++)
-        out_num(w, s->v[3 * p + a], 1);
-    if (h & GN_SNAPSHOT_HAS_OMEGA)
-      for (int a = 0; a < 3; a++)
-        out_num(w, s->omega[3 * p + a], 1);
-    if (h & GN_SNAPSHOT_HAS_MASS)
-      out_num(w, s->mass[p], 1);
-    if (h & GN_SNAPSHOT_HAS_IMAGE)
-      for (int a = 0; a < 3; a++)
-        out_long(w, s->image[3 * p + a], 1);
-    if (h & GN_SNAPSHOT_HAS_SPECIES)
-      out_long(w, s->species[p], 1);
+    out_fields(w, s, h, particle_out, NGROUPS(particle_out), p);
     out_end(w);
   }
   out_str(w, "ITEM: CONTACTS ");
   out_long(w, (long)m, 0);
   out_str(w, " id1 id2 fx fy fz");
-  if (h & GN_SNAPSHOT_HAS_FT)
-    out_str(w, " ftx fty ftz");
-  if (h & GN_SNAPSHOT_HAS_BRANCH)
-    out_str(w, " lx ly lz");
-  if (h & GN_SNAPSHOT_HAS_CPOINT)
-    out_str(w, " cx cy cz");
-  if (h & GN_SNAPSHOT_HAS_DELTA)
-    out_str(w, " delta");
-  if (h & GN_SNAPSHOT_HAS_DELTA_T)
-    out_str(w, " deltat");
-  if (h & GN_SNAPSHOT_HAS_NORMAL)
-    out_str(w, " nx ny nz");
+  out_names(w, h, contact_out, NGROUPS(contact_out));
   out_end(w);
   for (size_t c = 0; c < m; c++) {
     out_long(w, s->id[s->i[c]], 0);
@@ -1110,22 +1136,7 @@ native_put(void *state, const gn_snapshot *s, gn_errctx *e)
       out_long(w, s->id[s->j[c]], 1);
     for (int a = 0; a < 3; a++)
       out_num(w, s->f[3 * c + a], 1);
-    if (h & GN_SNAPSHOT_HAS_FT)
-      for (int a = 0; a < 3; a++)
-        out_num(w, s->ft[3 * c + a], 1);
-    if (h & GN_SNAPSHOT_HAS_BRANCH)
-      for (int a = 0; a < 3; a++)
-        out_num(w, s->branch[3 * c + a], 1);
-    if (h & GN_SNAPSHOT_HAS_CPOINT)
-      for (int a = 0; a < 3; a++)
-        out_num(w, s->cpoint[3 * c + a], 1);
-    if (h & GN_SNAPSHOT_HAS_DELTA)
-      out_num(w, s->delta[c], 1);
-    if (h & GN_SNAPSHOT_HAS_DELTA_T)
-      out_num(w, s->delta_t[c], 1);
-    if (h & GN_SNAPSHOT_HAS_NORMAL)
-      for (int a = 0; a < 3; a++)
-        out_num(w, s->normal[3 * c + a], 1);
+    out_fields(w, s, h, contact_out, NGROUPS(contact_out), c);
     out_end(w);
   }
   out_flush(w);
