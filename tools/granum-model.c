@@ -590,6 +590,14 @@ params_file(const cli_ctx *c, const char *path, material *mt)
   return st;
 }
 
+/* Whether a parameter's source (set_src) is a line of --params FILE. */
+static int
+from_file(const opts *o, const char *src)
+{
+  size_t n = o->params_file ? strlen(o->params_file) : 0;
+  return n > 0 && strncmp(src, o->params_file, n) == 0 && src[n] == ':';
+}
+
 /* --skip-unjammed: drop the leading rows at or below the pressure law's
  * nuc (where the laws have the packing unjammed but the DEM may measure a
  * pressure: gn_model refuses P0 > 0 there); at least 2 rows must remain. */
@@ -658,7 +666,11 @@ load_material(const cli_ctx *c, const opts *o, material *mt)
     mt->m.q.nuc = mt->m.st.nuc; /* imole2013's set names none */
   if (cli_check_gamma_p(c, mt->m.st.gamma_p, mt->m.st.nuc, mt->src[P_GAMMAP])
       != 0)
-    return GN_EINVAL;
+    /* a bad value of --params FILE is an input error (exit 1) as every
+     * other parameter of the file; of the options, a usage error */
+    return from_file(o, mt->src[P_GAMMAP]) || from_file(o, mt->src[P_NUC])
+               ? GN_EFORMAT
+               : GN_EINVAL;
   return GN_OK;
 }
 

@@ -73,6 +73,13 @@ for case in "C1 200 C1 \[0, 100\]" "alpha 3 alpha (0, 1\]" "alpha nan alpha (0, 
     && grep -q "dom.tsv:2: parameter $1 = $2 is not .*$4" "$TMPD/err"
   ok $? "--params FILE with $1 = $2: exit 1, one line naming FILE:2 and $1 ($(cat "$TMPD/err"))"
 done
+# gamma_p's bound depends on nuc (cli_check_gamma_p): out of it in the
+# file, an input error as the others (it was exit 2, a usage error)
+printf 'nuc\tgamma_p\n0.6444\t2.3\n' >"$TMPD/dom.tsv"
+run "$G" model --params "$TMPD/dom.tsv" --points 3
+[ $rc -eq 1 ] && [ "$(wc -l <"$TMPD/err")" -eq 1 ] && [ ! -s "$TMPD/out" ] \
+  && grep -q "dom.tsv:2: gamma_p = 2.3 is outside" "$TMPD/err"
+ok $? "--params FILE with gamma_p 2.3 beyond 1/ln(1/nuc) = 2.27: exit 1 naming FILE:2 ($(cat "$TMPD/err"))"
 run "$G" model --nuc 1.5 --points 3
 [ $rc -eq 2 ] && grep -q "nuc.*volume fraction" "$TMPD/err"; ok $? "--nuc 1.5: usage error"
 # an override changes the result: --alpha0 0 makes the full model reduced on d2
