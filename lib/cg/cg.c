@@ -1252,15 +1252,19 @@ gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
   const double *S = g->sacc + cell * GN_CG_NSACC;
   double k = 1.0 / (g->cell_volume * (double)g->nsnap);
   int nomass = (g->flags & GN_CG_FLAG_NO_MASS) != 0;
+  /* gni_overflowed: a sum that overflowed in both signs is +inf, never
+   * taken for a documented nan (a cell without mass or particles) */
   c->number = k * A[A_NUM];
   c->rho = nomass ? NAN : k * A[A_MASS];
   c->nu = k * A[A_VOL];
   c->coord = k * A[A_COORD];
   c->C = A[A_NUM] > 0 ? A[A_COORD] / A[A_NUM] : NAN;
   for (int q = 0; q < 3; q++) {
-    c->mom[q] = nomass ? NAN : k * A[A_MOM + q];
-    c->v[q] = !nomass && A[A_MASS] > 0 ? A[A_MOM + q] / A[A_MASS] : NAN;
-    c->b[q] = k * A[A_B + q];
+    c->mom[q] = nomass ? NAN : gni_overflowed(k * A[A_MOM + q]);
+    c->v[q] = !nomass && A[A_MASS] > 0
+                  ? gni_overflowed(A[A_MOM + q] / A[A_MASS])
+                  : NAN;
+    c->b[q] = gni_overflowed(k * A[A_B + q]);
   }
   if (!nomass && !(A[A_MASS] > 0))
     c->flags |= GN_CG_FLAG_EMPTY;
@@ -1272,9 +1276,12 @@ gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
       c->flux[q] = NAN;
       c->sk[q] = 0;
     }
-    c->sc[q] = k * S[S_SC + q];
-    c->sb[q] = k * S[S_SB + q];
-    c->s[q] = c->sk[q] + c->sc[q] + c->sb[q];
+    c->sc[q] = gni_overflowed(k * S[S_SC + q]);
+    c->sb[q] = gni_overflowed(k * S[S_SB + q]);
+    c->s[q] = gni_overflowed(c->sk[q] + c->sc[q] + c->sb[q]);
+    if (!nomass)
+      c->flux[q] = gni_overflowed(c->flux[q]);
+    c->fabric[q] = gni_overflowed(c->fabric[q]);
   }
   c->flags |= g->flags & ~(unsigned)GN_CG_FLAG_EMPTY;
   return GN_OK;

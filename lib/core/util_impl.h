@@ -23,6 +23,16 @@ gn_cross3(const double a[3], const double b[3], double c[3])
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
+/* A sum of finite terms (every reader bounds its values, gn_snapshot_check)
+ * is nan only when terms of both signs overflowed (inf - inf): returned as
+ * +inf, so that an overflow is never taken for the documented nan of a
+ * missing value (the tools refuse an inf row, issue 9). */
+static inline double
+gni_overflowed(double x)
+{
+  return isnan(x) ? INFINITY : x;
+}
+
 /* Gauss-Legendre nodes x and weights w of order n on [0, 1] (Newton on
  * P_n; shared by the cg line integrals and the region volumes). */
 static inline void

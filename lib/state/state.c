@@ -596,9 +596,9 @@ stress(const gn_snapshot *s, const double *pwt, const gn_state_opts *o,
     st->flags |= GN_STATE_FLAG_NO_KINETIC;
   }
   for (int q = 0; q < 9; q++) {
-    st->sigma_kin[q] = sgn * kin[q] / V;
-    st->sigma_ext[q] = sgn * ext[q] / V;
-    st->sigma[q] = sgn * (sig[q] + kin[q] + ext[q]) / V;
+    st->sigma_kin[q] = gni_overflowed(sgn * kin[q] / V);
+    st->sigma_ext[q] = gni_overflowed(sgn * ext[q] / V);
+    st->sigma[q] = gni_overflowed(sgn * (sig[q] + kin[q] + ext[q]) / V);
   }
   double p = (st->sigma[0] + st->sigma[4] + st->sigma[8]) / 3.0;
   st->pnd = (want & GN_STATE_WANT_NU) && !isnan(o->k)
@@ -620,6 +620,8 @@ fabrics(unsigned want, const contact_sums *cs, gn_state *st)
   if (want & GN_STATE_WANT_FABRIC_V) {
     memcpy(st->fabric_v, cs->fabv, sizeof cs->fabv);
     scale9(st->fabric_v, vol_k / st->volume);
+    for (int q = 0; q < 9; q++)
+      st->fabric_v[q] = gni_overflowed(st->fabric_v[q]);
     st->Fv = st->fabric_v[0] + st->fabric_v[4] + st->fabric_v[8];
     st->g3 = st->nu * st->C > 0 ? st->Fv / (st->nu * st->C) : NAN;
   }
@@ -740,8 +742,8 @@ classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
   }
   if (want & GN_STATE_WANT_SUBNET) {
     for (int q = 0; q < 9; q++) {
-      st->sigma_strong[q] = sgn * k.ss[q] / st->volume;
-      st->sigma_weak[q] = sgn * k.sw[q] / st->volume;
+      st->sigma_strong[q] = gni_overflowed(sgn * k.ss[q] / st->volume);
+      st->sigma_weak[q] = gni_overflowed(sgn * k.sw[q] / st->volume);
     }
     subnet_fabric(st->fabric_strong, k.fs, k.ns);
     subnet_fabric(st->fabric_weak, k.fw, k.nw);

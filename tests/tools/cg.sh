@@ -145,4 +145,40 @@ printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 1e-104\n0 1e-104\n0 1e-104\nITE
 run "$GRANUM" cg --grid 1,1,1 --kernel heaviside --average : --only C --vti "$TMPD/vov.vti" "$TMPD/vov.dump"
 [ $rc -eq 3 ] && grep -q "vov.vti: cell 0 (0,0,0), .*: inf (overflows the range of a double); no file written" "$TMPD/err" \
   && [ ! -e "$TMPD/vov.vti" ]; ok $? "--vti: an infinite field refused, no file ($(cat "$TMPD/err"))"
+# a stress sum that overflows in both signs (lib.sh's ov_cancel, inf - inf):
+# before, sxx and p printed nan with exit 0 and flags 0, as a missing value
+{ snap3 0; ov_cancel 1; } >"$TMPD/ovc.dump"
+run "$GRANUM" cg --grid 1,1,1 --kernel heaviside --only sxx,p,flags "$TMPD/ovc.dump"
+ovcheck "cg: a stress sum that overflows in both signs" '^# block: step 0$'
+ov_cancel 1 >"$TMPD/ovc1.dump"
+run "$GRANUM" cg --grid 1,1,1 --kernel heaviside --average : --only C --vti "$TMPD/ovc.vti" "$TMPD/ovc1.dump"
+[ $rc -eq 3 ] && grep -q "ovc.vti: cell 0 (0,0,0), .*: inf (overflows the range of a double); no file written" "$TMPD/err" \
+  && [ ! -e "$TMPD/ovc.vti" ]; ok $? "--vti: inf - inf refused as an overflow, no file ($(cat "$TMPD/err"))"
+# the documented nan of --vti (cells without mass: flag 2) written as 0,
+# the flags array saying which; the other cells as printed
+run "$GRANUM" cg --kernel heaviside --grid 1,1,2 --average 10:10 \
+  --region ,,4.0:4.4 --vti "$TMPD/e.vti" --only vx,flags --no-header "$rnd"
+if [ $rc -eq 0 ] && command -v python3 >/dev/null 2>&1; then
+  python3 - "$TMPD/e.vti" "$TMPD/out" <<'PY' >"$TMPD/py" 2>&1
+import sys, math, xml.etree.ElementTree as ET
+img = ET.parse(sys.argv[1]).getroot().find('ImageData')
+a = {d.get('Name'): d.text.split() for d in img.iter('DataArray')}
+rows = [l.split() for l in open(sys.argv[2]) if not l.startswith('#')]
+assert len(rows) == 2 and len(a['flags']) == 2, (rows, a['flags'])
+empty = 0
+for k, (vx, fl) in enumerate(rows):
+    f = int(fl)
+    assert int(float(a['flags'][k])) == f, (k, a['flags'][k], f)
+    v = float(a['velocity'][3 * k])
+    if f & 2:
+        empty += 1
+        assert vx == 'nan' and v == 0.0, (k, vx, v)
+    else:
+        assert math.isfinite(float(vx)) and v == float(vx), (k, vx, v)
+assert empty == 1, empty
+PY
+  ok $? "--vti: a cell without mass (flag 2, vx nan) written as velocity 0, the other as printed ($(head -c 300 "$TMPD/py"))"
+else
+  [ $rc -eq 0 ]; ok $? "--vti on a half-empty region runs (python3 not found for the file check)"
+fi
 done_testing

@@ -91,6 +91,13 @@ ov_stress() {
 ov_fabric() {
   printf 'ITEM: TIMESTEP\n%s\nITEM: BOX pp pp pp\n0 1e-100\n0 1e-100\n0 1e-100\nITEM: PARTICLES 3 id x y z radius\n1 0 0 0 1e100\n2 5e-101 0 0 1e100\n3 0 5e-101 0 1e99\nITEM: CONTACTS 2 id1 id2 fx fy fz\n1 2 1e100 1e100 1e100\n1 3 1 2 3\n' "$1"
 }
+# ov_cancel STEP: two contacts whose f l terms overflow in both signs (fx
+# +-1.5e308 on branches of x length 1.5: f l > 1.8e308): the stress sum is
+# inf - inf = nan, which must be taken for an overflow, never for a
+# documented missing value
+ov_cancel() {
+  printf 'ITEM: TIMESTEP\n%s\nITEM: BOX pp pp pp\n0 4\n0 4\n0 4\nITEM: PARTICLES 3 id x y z radius mass vx vy vz\n1 1 1 1 0.8 1 0 0 0\n2 2.5 1 1 0.8 1 0 0 0\n3 2.5 2 1 0.8 1 0 0 0\nITEM: CONTACTS 2 id1 id2 fx fy fz\n1 2 1.5e308 0 0\n1 3 -1.5e308 0 0\n' "$1"
+}
 # overflow_dumps: a good snapshot (step 0) followed by one that overflows
 # (step 1): $TMPD/ov.dump (stresses), $TMPD/ov2.dump (volume fractions)
 overflow_dumps() {

@@ -430,6 +430,11 @@ run "$GRANUM" state "$TMPD/ov.dump"
 [ $rc -eq 3 ] && grep -q "ov.dump: step 0: .* overflows" "$TMPD/err" && ! grep -v '^#' "$TMPD/out" | grep -qi inf &&
   [ "$(grep -vc '^#' "$TMPD/out")" -eq 1 ]
 ok $? "a stress that overflows: exit 3, step and column named, no row (only the names line)"
+# ... and one that overflows in both signs (lib.sh's ov_cancel: inf - inf):
+# before, sxx and p printed nan with exit 0, as a missing value
+{ snap3 0; ov_cancel 1; } >"$TMPD/ovc.dump"
+run "$GRANUM" state --only step,sxx,p "$TMPD/ovc.dump"
+ovcheck "state: a stress sum that overflows in both signs (inf - inf)" '^0	'
 # --region in a triclinic periodic cell (tests/data/lammps/tri-*: LAMMPS
 # 29Sep2021, xy 0.7, xz -0.5, yz 0.6, 5 snapshots): two slabs along x, y
 # or z that wrap the period, and the 8 boxes of a 2 x 2 x 2 partition,
