@@ -1405,7 +1405,7 @@ gn_cg_particles_compute(const gn_snapshot *s, const gn_cg_particle_opts *o,
         for (int a = 0; a < 3; a++)
           ftv[a] = f[a] - fn * nv[a];
       if (fn > 0) {
-        double mob = sqrt(gn_dot3(ftv, ftv)) / fn;
+        double mob = gni_norm3(ftv) / fn;
         size_t pp[2] = { i, j };
         for (int q = 0; q < (pair ? 2 : 1); q++) {
           size_t p = pp[q];

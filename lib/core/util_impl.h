@@ -23,6 +23,21 @@ gn_cross3(const double a[3], const double b[3], double c[3])
   c[2] = a[0] * b[1] - a[1] * b[0];
 }
 
+/* |a| without overflow or underflow of the squares (a force of 1e200 has a
+ * finite length; hypot's scaling, taken only beyond 1e150 or below 1e-150) */
+static inline double
+gni_norm3(const double a[3])
+{
+  double s = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+  if (s < 1e300 && s > 1e-300)
+    return sqrt(s);
+  double m = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
+  if (!(m > 0) || isinf(m))
+    return m > 0 ? m : sqrt(s);
+  double x = a[0] / m, y = a[1] / m, z = a[2] / m;
+  return m * sqrt(x * x + y * y + z * z);
+}
+
 /* A sum of finite terms (every reader bounds its values, gn_snapshot_check)
  * is nan only when terms of both signs overflowed (inf - inf): returned as
  * +inf, so that an overflow is never taken for the documented nan of a

@@ -13,6 +13,7 @@
 #include <granum/gn_polar.h>
 
 #include "polar/polar_impl.h"
+#include "core/util_impl.h"
 
 int
 gn_polar_hist_init(gn_polar_hist *h, size_t nbins, gn_polar_binning binning,
@@ -258,7 +259,7 @@ contact(const gn_snapshot *s, size_t k, double n[3], double *fn, double *ft,
   else
     for (int a = 0; a < 3; a++)
       t[a] = f[a] - v * n[a];
-  *ft = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  *ft = gni_norm3(t);
   return 1;
 }
 
@@ -405,11 +406,11 @@ gni_polar_bin_stat(const gn_polar_hist *h, gn_polar_quantity q, size_t b,
   *mean = *se = *m2 = NAN;
   if (n >= 1) {
     double C = (double)n;
-    *mean = k0[b] + s1[b] / C;
-    double v = s2[b] - s1[b] * s1[b] / C;
+    /* the sums of finite values overflow only for forces beyond ~1e154
+     * (the squares): +inf then, never nan (gni_overflowed) */
+    *mean = gni_overflowed(k0[b] + s1[b] / C);
+    double v = gni_overflowed(s2[b] - s1[b] * s1[b] / C);
     *m2 = v > 0 ? v : 0.0; /* rounding may leave v < 0 for equal values */
-    if (isnan(v))
-      *m2 = v;
     if (n >= 2)
       *se = sqrt(*m2 / (C - 1.0) / C);
   }

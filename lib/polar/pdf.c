@@ -89,8 +89,25 @@ gn_polar_pdf_snapshot(gn_polar_pdf *p, const gn_snapshot *s,
       sft += ft;
     }
   }
-  p->fn_mean = p->n ? sfn / (double)p->n : NAN;
-  p->ft_mean = p->n ? sft / (double)p->n : NAN;
+  if (!isfinite(sfn) || !isfinite(sft)) {
+    /* the sum overflowed (forces near DBL_MAX): the mean of finite values
+     * is finite, summed as fn/n (not used otherwise: the same rounding as
+     * before for every representable sum) */
+    sfn = sft = 0;
+    for (size_t k = 0; k < s->m; k++) {
+      double n[3], fn, ft;
+      int open;
+      if (gn_polar_contact(s, k, n, &fn, &ft, &open)) {
+        sfn += fn / (double)p->n;
+        sft += ft / (double)p->n;
+      }
+    }
+    p->fn_mean = sfn;
+    p->ft_mean = sft;
+  } else {
+    p->fn_mean = p->n ? sfn / (double)p->n : NAN;
+    p->ft_mean = p->n ? sft / (double)p->n : NAN;
+  }
   if (p->n == 0) {
     p->flags |= GN_POLAR_FLAG_NO_CONTACTS | GN_POLAR_FLAG_EMPTY_CONE;
     return GN_OK;

@@ -680,7 +680,7 @@ class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
       for (int a = 0; a < 3; a++)
         ftv[a] = f[a] - fn * nv[a];
     }
-    double ftm = sqrt(gn_dot3(ftv, ftv));
+    double ftm = gni_norm3(ftv);
     if (ftm >= o->mu * fn * thresh) { /* sliding */
       k->nsl += wc;
       if (strong)

@@ -119,6 +119,23 @@ run "$GRANUM" polar fit -o "$TMPD/fit.tsv" "$TMPD/cut.dump"
 [ $rc -eq 1 ] && grep -q "cut.dump:" "$TMPD/err" && [ ! -e "$TMPD/fit.tsv" ]; ok $? "a truncated dump: exit 1 with FILE:LINE, -o not written"
 run "$GRANUM" polar fit "$TMPD/cut.dump"
 tail -1 "$TMPD/out" | grep -q '^# incomplete:'; ok $? "a truncated dump: stdout ends with # incomplete:"
+# issue 9: forces of ~1e180 (the dump's times 2^600, exact): f_t was
+# sqrt(t.t) with t.t > 1e308 = inf, and pdf printed nan with only the
+# empty-cone flag; |t| is now scaled (gni_norm3), so pdf and fit (ratios
+# and directions) are those of the unscaled dump bit for bit, and rose's
+# second moments, which do overflow, exit 3 naming the column
+awk 'BEGIN { s = 2 ^ 600 }
+  /^ITEM: CONTACTS/ { c = 1; delete f; for (k = 5; k <= NF; k++) if ($k ~ /^f/) f[k - 3] = 1; print; next }
+  /^ITEM:/ { c = 0 } c { for (k in f) $k = sprintf("%.17g", $k * s) } { print }' "$ex" >"$TMPD/big.dump"
+for m in pdf fit; do
+  "$GRANUM" polar $m "$ex" | grep -v '^#' >"$TMPD/small.$m"
+  run "$GRANUM" polar $m "$TMPD/big.dump"
+  [ $rc -eq 0 ] && [ -s "$TMPD/small.$m" ] && grep -v '^#' "$TMPD/out" | cmp -s - "$TMPD/small.$m"
+  ok $? "polar $m on forces x 2^600 = on the dump's forces, byte for byte (exit $rc)"
+done
+run "$GRANUM" polar rose "$TMPD/big.dump"
+[ $rc -eq 3 ] && grep -q "step [0-9]*: f[nt]_err overflows the range of a double" "$TMPD/err"
+ok $? "polar rose on forces x 2^600: the squared forces overflow: exit 3 naming the column ($(cat "$TMPD/err"))"
 # issue 9: a good snapshot, then one whose volume fractions overflow
 # (lib.sh's overflow_dumps, ovcheck)
 overflow_dumps
