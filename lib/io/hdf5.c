@@ -1175,6 +1175,20 @@ fill_check(const unsigned char *d, uint64_t sz)
   return NULL;
 }
 
+/* The bytes of one chunk of the layout (the product of its dimensions, the
+ * last the element size); UINT64_MAX beyond 4 GiB, no chunk's size. */
+static uint64_t
+chunk_bytes(const walker *w)
+{
+  uint64_t n = 1;
+  for (unsigned k = 0; k < w->c.cdims; k++) {
+    if (w->c.cdim[k] && n > UINT32_MAX / w->c.cdim[k])
+      return UINT64_MAX;
+    n *= w->c.cdim[k];
+  }
+  return n;
+}
+
 /* A chunked dataset's B-tree (version 1, node type 1; HDF5 File Format
  * Specification III.A.1): signature, levels decreasing by one, at most
  * 2 K entries (K of the superblock), keys of chunk size, filter mask and
@@ -1234,6 +1248,13 @@ walk_chunks(walker *w, uint64_t node, int level_above, int depth)
       why = walk_chunks(w, child, (int)level, depth + 1);
     else if (child > w->r->fsize || csz > w->r->fsize - child)
       why = "a chunk lies beyond the end of the file";
+    else if (w->c.filtered ? csz == 0 : csz != chunk_bytes(w))
+      /* libhdf5 1.10.8 copies a whole chunk out of an unfiltered one's
+       * stored bytes: 12 stored for a 16-byte chunk was a heap overflow
+       * in H5VM_memcpyvv (fuzz, tests/data/fuzz/hdf5-chunk-short.h5) */
+      why = w->c.filtered ? "a filtered chunk of size 0"
+                          : "an unfiltered chunk whose stored size is not "
+                            "the chunk's";
     else
       w->c.nchunks++;
   }

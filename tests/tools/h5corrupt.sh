@@ -24,6 +24,7 @@ obj() { # the object each case must name
   *ohdr952-hsize*|*fuzz-attr-overflow*|*heap-freelist-loop*) echo "/snapshot_0000000" ;;
   *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*|*fuzz-leak-mkroot*) echo "structure at /" ;;
   *sb-eof-small*) echo "end of file" ;;
+  *chunk-short*) echo "/particles/all/id/value" ;;
   esac
 }
 have_time=0
@@ -52,6 +53,8 @@ for f in "$cases"/hdf5-*.h5; do
   fi
 done
 
+# chunk-short (make fuzz, an H5MD file: heap-buffer-overflow in libhdf5's
+# H5VM_memcpyvv under ASan): an unfiltered chunk of 16 bytes stored in 12
 # fuzz-oom-header (make fuzz: malloc(4294967295)): an object header of
 # 4 GB in a 23 KB file was allocated before it was checked against the
 # file; under a 600 MB address-space limit that was "out of memory"
