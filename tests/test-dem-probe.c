@@ -100,7 +100,7 @@ cubic(gn_dem **d, gn_errctx *e)
 /* the lattice turned by 45 degrees about z: sites (u, w) a/sqrt 2 with
  * u + w even, u, w in 0 .. 2M-1 (the box M a sqrt 2 wide), 3 layers */
 static int
-turned(gn_dem **d, gn_errctx *e)
+turned(gn_dem **d, int lammps, gn_errctx *e)
 {
   enum { M = 2, MZ = 3, N = 2 * M * M * MZ };
   double s = A / sqrt(2.0);
@@ -117,6 +117,7 @@ turned(gn_dem **d, gn_errctx *e)
         }
   gn_dem_params p;
   params(&p);
+  p.lammps = lammps;
   return gn_dem_create(d, &p, n, L, x, r, NULL, NULL, e);
 }
 
@@ -198,7 +199,7 @@ main(void)
   double C12 = s.C[3], C11m = s.C[0];
   gn_dem_free(&d);
 
-  rc = turned(&d, &e);
+  rc = turned(&d, 0, &e);
   tap_ok(rc == GN_OK, "the lattice turned by 45 degrees (24 spheres): %s",
          rc ? e.msg : "made");
   if (rc == GN_OK) {
@@ -221,6 +222,82 @@ main(void)
          "C'11 - (C11 + C12)/2 = k_t/(2a) - f0/a^2 = %.10g (C44 = k_t/(4r) "
          "at delta0 -> 0; %.10g)",
          c44, s.C[0] - 0.5 * (C11m + C12));
+    gn_dem_free(&d);
+  }
+
+  /* The springs take every step's affine increment, the last one's too
+   * (one_step once took the strain rate at the end of a step, 0 in the
+   * step where a path stops, so that the springs missed 1/ramp of the
+   * ramp).  The turned lattice in pure shear, L_x e^eps, L_y e^-eps
+   * (true strains; the overlaps change only at O(eps^2)) over NR steps,
+   * then held one step: it stays at rest (a Bravais lattice, the in-plane
+   * torques of the n1 and n2 contacts cancel), so each in-plane contact's
+   * spring is the tangential part of the affine motion of its branch
+   * l = (b e^e, b e^-e, 0), b = a/sqrt 2 (n1; n2 alike), kept at its
+   * length as the contact turns (gn_dem.h): with t = (b e^-e, -b e^e,
+   * 0)/|l|, |l| = b sqrt(2 cosh 2e), dl = (b e^e, -b e^-e, 0) de,
+   *   |xi| = int t.dl = a int_0^eps de / sqrt(cosh 2e)
+   *        = a (eps - eps^3/3 + 7 eps^5/30 - ...)
+   * (1/sqrt(cosh 2e) = 1 - e^2 + 7e^4/6 - ...), and the force
+   * |f_t| = k_t |xi| once at rest (the dashpot sees no velocity in the
+   * held step).  The discrete increments are exact to O(de^2) a step:
+   * within 1e-6 at NR = 10, eps = 1e-3; the missing step was 1/NR = 10%.
+   * lammps = 1 (LAMMPS's fix deform remap x: its pair styles see no
+   * affine velocity): the springs stay 0 and the map follows the forces,
+   * the box at L1 after the stage either way. */
+  for (int lm = 0; lm < 2; lm++) {
+    enum { NR = 10 };
+    double eps = 1e-3;
+    rc = turned(&d, lm, &e);
+    tap_ok(rc == GN_OK, "lammps %d: turned lattice %s", lm,
+           rc ? e.msg : "made");
+    if (rc != GN_OK)
+      break;
+    gn_dem_observe(d, &ob);
+    double L1x = ob.L[0] * exp(eps);
+    gn_dem_stage st = { GN_DEM_SHAPE_RATE,
+                        { L1x, ob.L[1] * exp(-eps), ob.L[2] },
+                        NR * ob.dt };
+    rc = gn_dem_run(d, &st, 0, NULL, NULL, &e);
+    if (rc == GN_OK)
+      rc = gn_dem_step(d, 1, &e);
+    gn_snapshot sn;
+    gn_snapshot_init(&sn);
+    if (rc == GN_OK)
+      rc = gn_dem_snapshot(d, &sn, &e);
+    gn_dem_observe(d, &ob);
+    tap_ok(rc == GN_OK && ob.step == NR + 1 && ob.L[0] == L1x,
+           "lammps %d: %d ramp steps and one held, the box at L1 (%s)", lm, NR,
+           rc ? e.msg : "ok");
+    double ref
+        = lm ? 0.0 : A * (eps - eps * eps * eps / 3 + 7 * pow(eps, 5) / 30);
+    double wx = 0, wf = 0, vmax = 0;
+    size_t nin = 0;
+    for (size_t c = 0; c < sn.m; c++) {
+      if (fabs(sn.branch[3 * c + 2]) > 0.5 * A) {
+        /* along z: no tangential motion */
+        wx = fmax(wx, sn.delta_t[c]);
+        continue;
+      }
+      nin++;
+      const double *ft = sn.ft + 3 * c;
+      double fm = sqrt(ft[0] * ft[0] + ft[1] * ft[1] + ft[2] * ft[2]);
+      double ex = fabs(sn.delta_t[c] - ref), ef = fabs(fm - KT * ref);
+      if (!(ex <= wx))
+        wx = ex;
+      if (!(ef <= wf))
+        wf = ef;
+    }
+    for (size_t q = 0; q < 3 * sn.n; q++)
+      vmax = fmax(vmax, fabs(sn.v[q]));
+    double tol = lm ? 1e-15 : 1e-6 * ref;
+    tap_ok(nin == 48 && wx <= tol && wf <= KT * tol && vmax < 1e-12,
+           "lammps %d: each of the 48 in-plane springs |xi| = %s = %.12g, "
+           "|f_t| = k_t |xi| (largest differences %.3g, %.3g; 0 along z; "
+           "|v| < %.3g)",
+           lm, lm ? "0 (no affine velocity)" : "a (eps - eps^3/3 + 7 eps^5/30)",
+           ref, wx, wf, vmax);
+    gn_snapshot_free(&sn);
     gn_dem_free(&d);
   }
 

@@ -100,7 +100,11 @@ struct gn_dem {
   /* the deformation stage */
   gn_dem_shape shape;
   double L0[3], L1[3], t0, D;
-  double Edot[3]; /* diagonal strain rate dL/dt / L */
+  double Edot[3]; /* diagonal strain rate dL/dt / L at the step's end (the
+                   * dashpots', with the predicted velocities there) */
+  double Eh[3];   /* the step's affine rate (1 - 1/s_a)/dt of its map
+                   * x_a -> s_a x_a: Eh_a l_a dt is exactly the affine part
+                   * of the step's relative displacement (the springs') */
   /* a controlled stage (gn_dem_run_control): ctl = 1 while it runs,
    * servo = 1 when an axis is stress- or pressure-controlled */
   int ctl, servo;
@@ -926,6 +930,8 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
   }
   const double E0 = AF ? d->Edot[0] : 0.0, E1 = AF ? d->Edot[1] : 0.0,
                E2 = AF ? d->Edot[2] : 0.0;
+  const double H0 = AF ? d->Eh[0] : 0.0, H1 = AF ? d->Eh[1] : 0.0,
+               H2 = AF ? d->Eh[2] : 0.0;
   int stretch_half = FR && !LM && dt != 0;
   const int save = d->save_pairs;
   /* f and tq were zeroed by the first half of the step (kick_drift_k),
@@ -948,6 +954,13 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
         if (FR) {
           double *h = hist + 3 * k;
           h[0] = h[1] = h[2] = 0;
+        }
+        if (save) {
+          /* no stale force for a pair that the observables find in
+           * contact at other positions (lammps = 1: after the map) */
+          pfn[k] = 0;
+          if (FR)
+            pft[3 * k] = pft[3 * k + 1] = pft[3 * k + 2] = 0;
         }
         continue;
       }
@@ -991,9 +1004,11 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
           uhb[1] = v[3 * i + 1] - v[3 * j + 1] - wn[1];
           uhb[2] = v[3 * i + 2] - v[3 * j + 2] - wn[2];
           if (AF) {
-            uhb[0] += E0 * l[0];
-            uhb[1] += E1 * l[1];
-            uhb[2] += E2 * l[2];
+            /* the affine part of the step's displacement (not the rate at
+             * its end, which is 0 in the step where a path stops) */
+            uhb[0] += H0 * l[0];
+            uhb[1] += H1 * l[1];
+            uhb[2] += H2 * l[2];
           }
           uh = uhb;
         }
@@ -1068,6 +1083,7 @@ forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
 {
   const gn_dem_params *p = &d->p;
   int affine = d->Edot[0] != 0 || d->Edot[1] != 0 || d->Edot[2] != 0
+               || d->Eh[0] != 0 || d->Eh[1] != 0 || d->Eh[2] != 0
                || d->servo; /* the servo needs the virial */
   int key = (d->friction ? 1 : 0) | (p->model == GN_DEM_MODEL_HERTZ ? 2 : 0)
             | (p->lammps ? 4 : 0) | (p->damping == GN_DEM_DAMPING_MASS ? 8 : 0)
@@ -1747,6 +1763,19 @@ kick_rows(gn_dem *d, size_t i0, size_t i1)
     }
 }
 
+/* The box's map x_a -> s_a x_a at the end of a step (lammps = 1). */
+static void
+map_rows(gn_dem *d, const double s[3])
+{
+  double *restrict x = d->x;
+  const double s0 = s[0], s1 = s[1], s2 = s[2];
+  for (size_t i = 0; i < d->n; i++) {
+    x[3 * i] *= s0;
+    x[3 * i + 1] *= s1;
+    x[3 * i + 2] *= s2;
+  }
+}
+
 /* A run-time failure at the current step (GN_EDOM): the state is left as
  * it is, the message names the step. */
 static int
@@ -1812,14 +1841,19 @@ one_step(gn_dem *d, gn_errctx *e)
     if (s[a] != 1.0)
       scale = 1;
   }
-  int nt = d->nthreads;
+  /* lammps = 1: LAMMPS's fix deform (remap x) maps the positions at the
+   * end of the step, after the forces, and its pair styles see no affine
+   * velocity: the map comes after the second kick (map_rows), the forces
+   * are those of the box before it */
+  int lm = d->p.lammps, nt = d->nthreads;
+  int scale_now = lm ? 0 : scale;
   struct force_acc ka;
   if (nt <= 1) {
-    kick_drift_rows(d, s, scale, 0, n, &ka);
+    kick_drift_rows(d, s, scale_now, 0, n, &ka);
   } else {
     PAR_FOR
     for (int t = 0; t < nt; t++)
-      kick_drift_rows(d, s, scale, n * (size_t)t / (size_t)nt,
+      kick_drift_rows(d, s, scale_now, n * (size_t)t / (size_t)nt,
                       n * (size_t)(t + 1) / (size_t)nt, &d->tacc[t]);
     ka = d->tacc[0];
     for (int t = 1; t < nt; t++) {
@@ -1833,9 +1867,14 @@ one_step(gn_dem *d, gn_errctx *e)
   double sum = ka.sum, v2max = ka.v2max, maxdu2 = ka.du2max;
   double lmin = INFINITY, lmax = 0;
   for (int a = 0; a < 3; a++) {
-    d->L[a] = Lnew[a];
-    d->Edot[a] = Ldot[a] / Lnew[a];
-    double lam = Lnew[a] / d->Lbuild[a];
+    if (lm) {
+      d->Edot[a] = d->Eh[a] = 0;
+    } else {
+      d->L[a] = Lnew[a];
+      d->Edot[a] = Ldot[a] / Lnew[a];
+      d->Eh[a] = s[a] != 1.0 ? (s[a] - 1.0) / (s[a] * dt) : 0.0;
+    }
+    double lam = d->L[a] / d->Lbuild[a];
     if (lam < lmin)
       lmin = lam;
     if (lam > lmax)
@@ -1874,6 +1913,10 @@ one_step(gn_dem *d, gn_errctx *e)
     for (int t = 0; t < nt; t++)
       kick_rows(d, n * (size_t)t / (size_t)nt,
                 n * (size_t)(t + 1) / (size_t)nt);
+  }
+  if (lm && scale) {
+    map_rows(d, s);
+    memcpy(d->L, Lnew, sizeof d->L);
   }
   if (d->servo)
     servo_update(d);
@@ -1962,6 +2005,7 @@ gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
   memcpy(d->L0, d->L, sizeof d->L0);
   memcpy(d->L1, d->L, sizeof d->L1);
   d->Edot[0] = d->Edot[1] = d->Edot[2] = 0;
+  d->Eh[0] = d->Eh[1] = d->Eh[2] = 0;
   return rc;
 }
 
@@ -2013,6 +2057,7 @@ gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
   memcpy(d->L0, d->L, sizeof d->L0);
   memcpy(d->L1, d->L, sizeof d->L1);
   d->Edot[0] = d->Edot[1] = d->Edot[2] = 0;
+  d->Eh[0] = d->Eh[1] = d->Eh[2] = 0;
   return rc;
 }
 

@@ -32,15 +32,10 @@ one(const gn_dem *d, const gn_dem_probe_opts *o, int b, double eps,
     return rc;
   gn_dem_obs ob;
   gn_dem_observe(c, &ob);
-  /* a step's forces take the strain rate at its end (dem.c, one_step),
-   * which is 0 once the path has stopped: the tangential springs would
-   * miss the affine increment of the step in which the path ends (an
-   * error of 1/ramp_steps in the springs' part of C).  The path ends
-   * 1e-9 of a step into one more step, so that the springs see every
-   * step of the ramp. */
+  /* ramp_steps steps exactly (gn_dem_run: ceil(duration/dt - 1e-9)) */
   gn_dem_stage st = { GN_DEM_SHAPE_RATE,
                       { ob.L[0], ob.L[1], ob.L[2] },
-                      (double)o->ramp_steps * ob.dt * (1 + 1e-9) };
+                      (double)o->ramp_steps * ob.dt };
   if (b >= 0)
     st.L1[b] = ob.L[b] * exp(-eps);
   else

@@ -11,8 +11,23 @@
  * controlled"): dx/dt = v + E.x, m dv/dt = F.  The term -m E.v of the SLLOD
  * equations is neglected (it is of order E v, negligible in the quasistatic
  * regime these protocols are for).  Contact relative velocities include the
- * affine part E.l of the branch vector l.  Kinetic energy and the kinetic
- * stress use v.
+ * affine part of the branch vector l's motion: in the dashpots E(t+dt).l,
+ * the rate at the step's end with the predicted velocities there; in the
+ * tangential springs' stretch the step's own affine increment
+ * (1 - 1/s_a) l_a with s_a = L_a(t+dt)/L_a(t) the step's map, that is
+ * the rate (1 - 1/s_a)/dt = E_a(t + dt/2) + O(dt^2) of the step's
+ * midpoint, with the midpoint velocities v(t + dt/2): the springs stretch
+ * by exactly the relative displacement of the positions in the step
+ * (also in the step where a path stops, whose end rate is 0).  lammps = 1
+ * follows LAMMPS's fix deform ... remap x instead: the positions are
+ * mapped at the END of the step, after the forces (which are those of the
+ * box before the step's map), and the contacts see no affine velocity at
+ * all (LAMMPS's pair styles take v_i - v_j; remap x leaves v alone), so
+ * that its springs stretch by the fluctuating motion only (the
+ * observables of a step then pair the forces of the box before its map
+ * with the branch vectors after it; a pair in contact at only one of the
+ * two counts with zero force).  Kinetic
+ * energy and the kinetic stress use v.
  *
  * Contacts (pair i, j; l = x_i - x_j by minimum image, d = |l|, n = l/d
  * from j to i, overlap delta = r_i + r_j - d > 0, m* = m_i m_j/(m_i + m_j),

@@ -45,7 +45,7 @@ for pair in gran/hooke/history gran/hertz/history; do
     --dt 0.001 --model $model --kn $kn --kt $kt --gn "$gn" --gt "$gt" --mu 0.5 \
     --gb 0 --density 1 --log g10.tsv
   ok $rc "$pair: granum dem runs the same scene"
-  set -- $(awk -v L=3 -f "$D/compare.awk" g.dump lmp.dump)
+  set -- $(awk -f "$D/compare.awk" g.dump lmp.dump)
   diag_line="dx $1 dv $2 dw $3"
   lt "$1" 1e-10 && lt "$2" 1e-9 && lt "$3" 1e-9
   ok $? "$pair: same trajectory after $ns steps ($diag_line)"
@@ -71,13 +71,46 @@ for pair in gran/hooke/history gran/hertz/history; do
     --dt 0.001 --model $model --kn $kn --kt $kt --gn 10 --gt 5 --mu 0.5 \
     --gb 0 --density 1 -o g.dump --log g.tsv
   ok $rc "$pair polydisperse: granum dem --damping mass runs"
-  set -- $(awk -v L=3 -f "$D/compare.awk" g.dump lmp.dump)
+  set -- $(awk -f "$D/compare.awk" g.dump lmp.dump)
   diag_line="dx $1 dv $2 dw $3"
   awk -v a="$1" -v b="$2" -v c="$3" 'BEGIN { exit !(a < 1e-10 && b < 1e-9 && c < 1e-9) }'
   ok $? "$pair polydisperse: same trajectory after $ns steps ($diag_line)"
   run "$G" state --only p,pkin g.dump
   pg=$(awk -F'\t' '/^#/ { next } !h { h = 1; next } { v = $1 - $2 } END { printf "%.17g", v }' "$TMPD/out")
   near "$pg" "$plmp" 1e-9; ok $? "$pair polydisperse: virial pressure $pg = LAMMPS $plmp"
+done
+
+# 1c. the monodisperse scene compressed while it runs: LAMMPS fix deform
+#     trate -0.05 along x, y, z with remap x for 1000 steps (nu 0.606 ->
+#     0.606 e^0.15), granum --lammps --protocol iso --shape rate at the
+#     same rate to the same nu (duration 1 = 1000 steps).  LAMMPS maps the
+#     positions at the end of each step, after the forces, and its pair
+#     styles see no affine velocity (remap x leaves v alone); granum
+#     --lammps does the same (gn_dem.h).  Positions are compared from each
+#     box's lo (LAMMPS keeps the box's centre).  Before that convention
+#     (the map before the forces, E.l in the contacts) the two differed by
+#     1e-4 in positions, 9e-4 in angular velocities.
+awk -v seed=5 -v d=1.05 -v rho=1 -f "$D/scene.awk"
+cp "$D/in.deform" .
+nu=$(awk 'BEGIN { pi = atan2(0, -1); printf "%.17g", pi / 6 * 1.05 ^ 3 * exp(0.15) }')
+for pair in gran/hooke/history gran/hertz/history; do
+  case $pair in *hertz*) model=hertz kn=20000 kt=6000 ;; *) model=linear kn=1000 kt=400 ;; esac
+  peer "$LMP" -in in.deform -var pair $pair -var kn $kn -var kt $kt -var gamman 10 \
+    -var gammat 5 -var xmu 0.5 -var dt 0.001 -var nsteps $ns -var rate -0.05 \
+    -log none -screen none >/dev/null
+  ok $? "$pair fix deform: LAMMPS runs"
+  run "$G" dem -i scene.dump --lammps --protocol iso --shape rate --rate 0.05 \
+    --nu "$nu" --steps 0 --relax-time 0 --every $ns --dt 0.001 --model $model \
+    --kn $kn --kt $kt --gn "$gn" --gt "$gt" --mu 0.5 --gb 0 --density 1 \
+    -o g.dump --log g.tsv
+  ok $rc "$pair fix deform: granum dem --lammps --shape rate runs"
+  Lg=$(column Lx g.tsv | tail -1)
+  Ll=$(awk '/^ITEM: BOX BOUNDS/ { getline; v = $2 - $1 } END { printf "%.17g", v }' lmp.dump)
+  near "$Lg" "$Ll" 1e-14; ok $? "$pair fix deform: the same box $Lg = $Ll = 3 e^-0.05"
+  set -- $(awk -f "$D/compare.awk" g.dump lmp.dump)
+  diag_line="dx $1 dv $2 dw $3"
+  lt "$1" 1e-10 && lt "$2" 1e-9 && lt "$3" 1e-9
+  ok $? "$pair fix deform: same trajectory after $ns steps ($diag_line)"
 done
 
 # 2. head-on collision, gran/hooke, dt = t_c/50

@@ -239,7 +239,11 @@ run "$G" dem --restart "$TMPD/cut.ck"
 # threads: --threads 1 is the default run itself; with OpenMP, 2 threads
 # twice give the same dump and log rows byte for byte (a frictional packing
 # compressed and relaxed: contacts, list builds, sliding); its pressure
-# equals the serial run's to round-off; bounds refused
+# equals the serial run's to round-off amplified by the packing's chaos
+# (the force sums' order differs: measured 1.3e-12 relative at the end of
+# the compression, growing to 1.5e-9 over the 5000 steps of relaxation;
+# 1e-8), while a real difference between the two is of order 1; bounds
+# refused
 thr="-n 400 --nu0 0.2 --rate 5e-3 --relax-time 100 --gas-time 20 --nu 0.66 --mu 0.5 --every 400"
 run "$G" dem $thr -o "$TMPD/t0.dump" --log "$TMPD/t0.tsv"
 ok $rc "frictional run, 1 thread (exit $rc)"
@@ -261,7 +265,7 @@ else
   grep -v '^#' "$TMPD/t2.tsv" >"$TMPD/t2.rows"; grep -v '^#' "$TMPD/t2b.tsv" >"$TMPD/t2b.rows"
   cmp -s "$TMPD/t2.dump" "$TMPD/t2b.dump" && cmp -s "$TMPD/t2.rows" "$TMPD/t2b.rows"; ok $? "2 threads twice: the same dump and log rows, byte for byte"
   p1=$(column p "$TMPD/t0.tsv" | tail -1); p2=$(column p "$TMPD/t2.tsv" | tail -1)
-  near "$p2" "$p1" 1e-9; ok $? "2 threads: p $p2 = 1 thread's $p1 (1e-9)"
+  near "$p2" "$p1" 1e-8; ok $? "2 threads: p $p2 = 1 thread's $p1 (1e-8)"
 fi
 
 # stability (issue 9): --dt beyond t_c/2 is a usage error; an unstable run
