@@ -136,7 +136,8 @@ usage(FILE *fp)
       "      --grid NX,NY,NZ    a 3D grid of cells\n"
       "      --region X0:X1,Y0:Y1,Z0:Z1  the region (an empty range: the "
       "box)\n"
-      "                         [the box]\n"
+      "                         [the box]; a triclinic box: its lattice\n"
+      "                         coordinates (grid, region, kernel)\n"
       "      --sample cell|point  cell means (exact integrals) or values at\n"
       "                         the cell centres [cell]\n"
       "      --quad N           Gauss-Legendre nodes per piece of a branch\n"
@@ -151,7 +152,8 @@ usage(FILE *fp)
       "      --gravity GX,GY,GZ body force per mass taken out of that\n"
       "                         residual [0,0,0]\n"
       "      --vti FILE         also write the mean fields as VTK image data\n"
-      "                         (ParaView); needs --average\n"
+      "                         (ParaView); needs --average; not for a\n"
+      "                         triclinic box\n"
       "      --only NAMES       print only these columns (comma list)\n"
       "      --list-columns     print the column names and exit\n"
       "      --progress         a progress line on stderr [when a terminal]\n"
@@ -654,6 +656,12 @@ grid_start(cg_job *job, const gn_snapshot *s, gn_errctx *e)
   if (rc != GN_OK) /* the options against the snapshot's box: bad input */
     return rc == GN_ENOMEM ? rc : GN_EFORMAT;
   job->have_grid = 1;
+  if (g->tilted && o->vti)
+    return gn_error_set(e, GN_EFORMAT, NULL, 0,
+                        "--vti: the box of step %ld is triclinic (xy %g, xz "
+                        "%g, yz %g) and VTK image data holds only an "
+                        "orthogonal grid; nothing written",
+                        s->step, s->box.xy, s->box.xz, s->box.yz);
   const gn_cg_opts *go = &g->o;
   gn_table_comment(
       w, "kernel: %s%s; %s; %s %zux%zux%zu cells of %.17g x %.17g x %.17g",
@@ -682,6 +690,13 @@ grid_start(cg_job *job, const gn_snapshot *s, gn_errctx *e)
                    g->lo[0], g->hi[0], g->lo[1], g->hi[1], g->lo[2], g->hi[2],
                    g->periodic[0] ? 'p' : 'f', g->periodic[1] ? 'p' : 'f',
                    g->periodic[2] ? 'p' : 'f');
+  if (g->tilted)
+    gn_table_comment(w,
+                     "triclinic box: tilt xy %.17g, xz %.17g, yz %.17g; the "
+                     "grid, region and kernel in its lattice coordinates "
+                     "(parallelepiped cells of volume %.17g); x y z the "
+                     "Cartesian cell centres",
+                     g->tilt[0], g->tilt[1], g->tilt[2], g->cell_volume);
   if (o->external)
     gn_table_comment(w,
                      "external: the residual f_i - sum_c f_ic - m_i g (g = "

@@ -455,6 +455,7 @@ gn_cg_grid_free(gn_cg_grid *g)
   free(g->qtab);
   free(g->ord);
   free(g->bucket);
+  free(g->qx);
   memset(g, 0, sizeof *g);
 }
 
@@ -498,10 +499,17 @@ gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
                         "the quadrature nodes must be 0 (auto) to %d", CG_MAXQ);
   if (o->sample != GN_CG_SAMPLE_CELL && o->sample != GN_CG_SAMPLE_POINT)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "unknown sampling");
-  if (box->xy != 0 || box->xz != 0 || box->yz != 0)
-    return gn_error_set(e, GN_ENOTSUP, NULL, 0,
-                        "triclinic boxes are not supported by coarse "
-                        "graining");
+  g->tilted = box->xy != 0 || box->xz != 0 || box->yz != 0;
+  g->tilt[0] = box->xy;
+  g->tilt[1] = box->xz;
+  g->tilt[2] = box->yz;
+  for (int a = 0; a < 3; a++)
+    g->origin[a] = box->lo[a];
+  if (g->tilted
+      && !(isfinite(box->xy) && isfinite(box->xz) && isfinite(box->yz)))
+    return gn_error_set(e, GN_EDOM, NULL, 0,
+                        "the box's tilt is not finite (%g %g %g)", box->xy,
+                        box->xz, box->yz);
   size_t ncell = 1;
   for (int a = 0; a < 3; a++) {
     size_t n = o->geom == GN_CG_GEOM_PROFILE ? (a == o->axis ? o->n[a] : 1)
@@ -971,6 +979,18 @@ velocity_at(const gn_cg_grid *g, const cg_axis ax[3], const double xin[3],
   }
 }
 
+/* A vector d in lattice coordinates, D H^-1 d (gn_cg.h, triclinic
+ * boxes): H's columns A = (Lx,0,0), B = (xy,Ly,0), C = (xz,yz,Lz). */
+static void
+lattice_vec(const gn_cg_grid *g, const double d[3], double q[3])
+{
+  double sz = d[2] / g->period[2];
+  double qy = d[1] - g->tilt[2] * sz;
+  q[0] = d[0] - g->tilt[0] * qy / g->period[1] - g->tilt[1] * sz;
+  q[1] = qy;
+  q[2] = d[2];
+}
+
 /* The cell of x (ncell when outside the grid): the sort key. */
 static size_t
 home_cell(const gn_cg_grid *g, const cg_axis ax[3], const double x[3])
@@ -1018,12 +1038,19 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   if (s->n == 0)
     return gn_error_set(e, GN_EDOM, NULL, 0,
                         "empty snapshot (step %ld): no particles", s->step);
+  const double stilt[3] = { s->box.xy, s->box.xz, s->box.yz };
+  static const char *const tilt_name[3] = { "xy", "xz", "yz" };
+  for (int t = 0; t < 3; t++) {
+    int ta = t == 2 ? 1 : 0; /* xy, xz lean along x, yz along y */
+    double L = s->box.hi[ta] - s->box.lo[ta];
+    if (!(fabs(stilt[t] - g->tilt[t]) <= 1e-12 * L))
+      return gn_error_set(e, GN_EDOM, NULL, 0,
+                          "snapshot %ld: the box's tilt %s = %g is not the "
+                          "grid's (%g)",
+                          s->step, tilt_name[t], stilt[t], g->tilt[t]);
+  }
   for (int a = 0; a < 3; a++) {
     double L = s->box.hi[a] - s->box.lo[a];
-    if (s->box.xy != 0 || s->box.xz != 0 || s->box.yz != 0)
-      return gn_error_set(e, GN_ENOTSUP, NULL, 0,
-                          "triclinic boxes are not supported by coarse "
-                          "graining");
     if ((s->box.periodic[a] != 0) != g->periodic[a]
         || (g->periodic[a] && fabs(L - g->period[a]) > 1e-12 * g->period[a])
         || (g->wrap[a] && fabs(s->box.lo[a] - g->lo[a]) > 1e-12 * L
@@ -1046,6 +1073,26 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   cg_axis ax[3];
   for (int a = 0; a < 3; a++)
     axis_setup(g, a, &ax[a]);
+  /* the positions the kernel sees: Cartesian, or lattice coordinates */
+  const double *X = s->x;
+  if (g->tilted) {
+    if (n > g->qcap) {
+      double *q = realloc(g->qx, 3 * n * sizeof *q);
+      if (!q)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      g->qx = q;
+      g->qcap = n;
+    }
+    for (size_t p = 0; p < n; p++) {
+      double d[3];
+      for (int a = 0; a < 3; a++)
+        d[a] = s->x[3 * p + a] - g->origin[a];
+      lattice_vec(g, d, g->qx + 3 * p);
+      for (int a = 0; a < 3; a++)
+        g->qx[3 * p + a] += g->origin[a];
+    }
+    X = g->qx;
+  }
   /* visiting orders: particles, then contacts, by the cell of (their i) */
   size_t need = 2 * (n + m);
   if (need > g->ord_cap) {
@@ -1058,7 +1105,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   size_t *pkey = g->ord, *porder = pkey + n, *ckey = porder + n,
          *corder = ckey + m;
   for (size_t p = 0; p < n; p++)
-    pkey[p] = home_cell(g, ax, s->x + 3 * p);
+    pkey[p] = home_cell(g, ax, X + 3 * p);
   for (size_t c = 0; c < m; c++)
     ckey[c] = pkey[s->i[c]];
   if (sort_by_cell(g, pkey, n, porder) != GN_OK
@@ -1116,7 +1163,10 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     for (int a = 0; a < 3; a++)
       for (int b = 0; b < 3; b++)
         T[3 * a + b] = sgn * f[a] * l[b];
-    int rc = deposit_segment(g, ax, s->x + 3 * i, l, T,
+    double lq[3];
+    if (g->tilted)
+      lattice_vec(g, l, lq);
+    int rc = deposit_segment(g, ax, X + 3 * i, g->tilted ? lq : l, T,
                              j == GN_SNAPSHOT_NO_PARTICLE ? S_SB : S_SC);
     if (rc != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
@@ -1137,7 +1187,10 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     for (int a = 0; a < 3; a++)
       for (int q = 0; q < 3; q++)
         T[3 * a + q] = sgn * r[a] * b[q];
-    int rc = deposit_segment(g, ax, s->x + 3 * p, b, T, S_SB);
+    double bq[3];
+    if (g->tilted)
+      lattice_vec(g, b, bq);
+    int rc = deposit_segment(g, ax, X + 3 * p, g->tilted ? bq : b, T, S_SB);
     if (rc != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   }
@@ -1158,7 +1211,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
       act[nact++] = q;
   for (size_t pp = 0; pp < n; pp++) {
     size_t p = porder[pp];
-    stencil(ax, s->x + 3 * p, &st);
+    stencil(ax, X + 3 * p, &st);
     double r = s->r[p], Vp = vk * r * r * r;
     if (st.partial)
       lost = 1;
@@ -1208,11 +1261,11 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     }
     for (size_t pp = 0; pp < n; pp++) {
       size_t p = porder[pp];
-      stencil(ax, s->x + 3 * p, &st);
+      stencil(ax, X + 3 * p, &st);
       if (!st.inside)
         continue;
       double V[3], d[3], val[6];
-      velocity_at(g, ax, s->x + 3 * p, vel, ok, V);
+      velocity_at(g, ax, X + 3 * p, vel, ok, V);
       for (int q = 0; q < 3; q++)
         d[q] = isnan(V[q]) ? 0 : s->v[3 * p + q] - V[q];
       for (int q = 0; q < 6; q++)
@@ -1248,6 +1301,15 @@ gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
   size_t id[3] = { ix, iy, iz };
   for (int a = 0; a < 3; a++)
     c->x[a] = g->lo[a] + ((double)id[a] + 0.5) * g->h[a];
+  if (g->tilted) { /* the centre in q to x = o + H D^-1 (q - o) */
+    double u[3];
+    for (int a = 0; a < 3; a++)
+      u[a] = c->x[a] - g->origin[a];
+    c->x[2] = g->origin[2] + u[2];
+    c->x[1] = g->origin[1] + u[1] + g->tilt[2] * u[2] / g->period[2];
+    c->x[0] = g->origin[0] + u[0] + g->tilt[0] * u[1] / g->period[1]
+              + g->tilt[1] * u[2] / g->period[2];
+  }
   const double *A = g->acc + cell * GN_CG_NACC;
   const double *S = g->sacc + cell * GN_CG_NSACC;
   double k = 1.0 / (g->cell_volume * (double)g->nsnap);

@@ -82,6 +82,11 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
 {
   if (g->nsnap == 0)
     return gn_error_set(e, GN_EDOM, path, 0, "no snapshot added to the grid");
+  if (g->tilted)
+    return gn_error_set(e, GN_ENOTSUP, path, 0,
+                        "the grid is in a triclinic box's lattice "
+                        "coordinates: VTK image data holds only an "
+                        "orthogonal grid, no file written (use the table)");
   /* issue 9: before the file is opened, every value written is finite or
    * a documented nan (written as 0): a field of a cell without mass (its
    * flags say so), C of a cell without particles (number 0); an infinite

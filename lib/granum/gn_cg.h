@@ -72,6 +72,34 @@
  * extrapolated between the kinks; a fixed 6 nodes erred there by 5e-12
  * to 4e-8).
  *
+ * Triclinic (tilted) boxes, edge vectors A, B, C of gn_box.h: the grid
+ * lies in the box's lattice coordinates q = o + D H^-1 (x - o), H the
+ * edge matrix (columns A, B, C), D = diag(Lx, Ly, Lz), o the box's low
+ * corner in the first snapshot added:
+ *     q_z = z,  q_y = y - yz (z - o_z)/Lz,
+ *     q_x = x - xy (q_y - o_y)/Ly - xz (z - o_z)/Lz ,
+ * so that the box is the orthogonal box lo..hi in q, its periodic images
+ * the translations by Lx, Ly, Lz along q (the triclinic minimum image),
+ * and each cell a parallelepiped with the box's tilt (cell volume = box
+ * volume / cells: det D H^-1 = 1, so densities in q are densities in x).
+ * The region lo..hi (o.use_region) is in q: a parallelepiped leaning as
+ * the box (a z range is the Cartesian z slab; a y range the slab between
+ * two planes parallel to A and C; an x range between two parallel to B
+ * and C).  A profile along axis a is along the lattice direction: bins
+ * between planes spanned by the two other edges.  The kernel is the
+ * product kernel in q (the Cartesian kernel for an orthogonal box): for
+ * a tilted box it is the Cartesian one sheared with the box,
+ * phi(D H^-1 d) -- a tilt of xy/Ly = 0.1 moves its Gaussian's principal
+ * widths by about 5 % -- its width w measured along the lattice
+ * coordinates; it has unit integral in x.  Positions and branch vectors
+ * are mapped to q for the kernel only; every vector and tensor field
+ * (velocity, forces, f l, v v, n n) stays Cartesian.  An affine velocity
+ * V = V0 + G x is linear in q too, so the kinetic stress of an affinely
+ * sheared lattice is zero (linear interpolation in q).  Integrals over
+ * the whole periodic box are gn_state's exactly as for orthogonal boxes.
+ * Every snapshot must have the first one's tilt (and periods); cell
+ * centres (gn_cg_cell.x) are Cartesian, x = o + H D^-1 (q - o).
+ *
  * Periodic images: along a periodic axis spanned by the grid the cells
  * wrap (a particle near one face also weighs in the cells of the other);
  * a region narrower than the period takes each point at its image nearest
@@ -154,7 +182,10 @@ typedef struct {
   size_t n[3], ncell;
   double lo[3], hi[3], h[3]; /* region and cell sizes */
   double cell_volume;
-  int wrap[3]; /* periodic axis spanned by the grid */
+  int wrap[3];      /* periodic axis spanned by the grid */
+  int tilted;       /* a triclinic box: the grid in lattice coordinates */
+  double tilt[3];   /* its xy, xz, yz */
+  double origin[3]; /* its low corner (the map's o) */
   int periodic[3];
   double period[3];
   int nq;                /* quadrature nodes per piece (0: adaptive) */
@@ -181,6 +212,8 @@ typedef struct {
   double *qtab;         /* Gauss-Legendre rules of 1..10 nodes */
   size_t *ord, *bucket; /* visiting orders, counting sort */
   size_t ord_cap, bucket_cap;
+  double *qx; /* tilted box: the particles' lattice coordinates, 3 n */
+  size_t qcap;
 } gn_cg_grid;
 
 /* Lay the grid: the region is o->lo..hi when o->use_region, else box.
@@ -189,7 +222,8 @@ typedef struct {
  * GN_EDOM for a region of no volume, a region outside the box, a region
  * longer than the period along a periodic axis, a kernel support (2 c)
  * wider than the region or the period, a kernel spanning more than 120
- * cells; GN_ENOTSUP for a triclinic box.  Messages say which. */
+ * cells.  A triclinic box lays the grid in its lattice coordinates
+ * (above).  Messages say which. */
 int gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
                     gn_errctx *e);
 void gn_cg_grid_free(gn_cg_grid *g);
@@ -205,14 +239,16 @@ void gn_cg_grid_reset(gn_cg_grid *g);
  * f_ext,p (x) b_p along b_p = r_p f_ext,p / |f_ext,p| from the centre
  * (the lever of gn_state's opts.external, gn_state.h; its box integral
  * is gn_state's sigma_ext V).  GN_EDOM for a snapshot without particles
- * or whose box differs from the grid's along a wrapped axis; GN_ENOMEM. */
+ * or whose box differs from the grid's along a wrapped axis or in its
+ * tilt; GN_ENOMEM. */
 int gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext,
               gn_errctx *e);
 
 /* The fields of one cell (index (ix, iy, iz) -> ix + n0 (iy + n1 iz)),
  * averaged over the snapshots added.  Tensors full 3x3 row-major. */
 typedef struct {
-  double x[3];      /* cell centre (profile: the region's centre across) */
+  double x[3];      /* cell centre, Cartesian (profile: the region's
+                       centre across) */
   double number;    /* number density sum phi, 1/length^3 */
   double rho;       /* mass density, mass/length^3 */
   double nu;        /* volume fraction */
@@ -242,7 +278,9 @@ int gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c);
  * any other non-finite value (an overflow) is refused before the file is
  * opened.  The file appears only complete (granum's output files).
  * GN_ERANGE (a non-finite value, naming the cell and the array), GN_EIO,
- * GN_ENOMEM, GN_EDOM (nothing added yet). */
+ * GN_ENOMEM, GN_EDOM (nothing added yet), GN_ENOTSUP for a grid of a
+ * triclinic box (image data is an orthogonal lattice: its parallelepiped
+ * cells have no place in it; nothing is written). */
 int gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e);
 
 /* ---- per-particle quantities (granum particles) ----------------------
