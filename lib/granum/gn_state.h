@@ -246,6 +246,7 @@ typedef struct {
   size_t *adj;
   size_t *queue;
   unsigned char *gone;
+  size_t gcap; /* start, queue, gone: only for the rattler test */
 } gn_state_work;
 
 void gn_state_work_free(gn_state_work *w);

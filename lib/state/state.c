@@ -46,21 +46,30 @@ gn_state_work_free(gn_state_work *w)
   memset(w, 0, sizeof *w);
 }
 
-/* Grow the workspace to n particles and m contacts (contents not kept:
- * each pass writes its arrays before reading them; large ones in huge
- * pages, core/mem_impl.h). */
+/* Grow the workspace to n particles (the counts) and, for the rattler
+ * test (`graph`), its start, queue, gone and the adjacency of m contacts
+ * (contents not kept: each pass writes its arrays before reading them;
+ * large ones in huge pages, core/mem_impl.h).  C alone needs the counts,
+ * 8 bytes a particle, not the 25 of the graph. */
 static int
-work_reserve(gn_state_work *w, size_t n, size_t m)
+work_reserve(gn_state_work *w, size_t n, size_t m, int graph)
 {
-  if (n + 1 > w->ncap) {
-    size_t cap = n + 1;
-    if (cap > SIZE_MAX / sizeof(size_t) - 1)
-      return GN_ENOMEM;
-    void *c = w->count, *st = w->start, *q = w->queue, *g = w->gone;
+  if (n + 1 > SIZE_MAX / sizeof(size_t) - 1)
+    return GN_ENOMEM;
+  size_t cap = n + 1;
+  if (cap > w->ncap) {
+    void *c = w->count;
     int rc = gni_mem_grow(&c, 0, cap * sizeof *w->count);
     w->count = c;
-    if (rc == GN_OK)
-      rc = gni_mem_grow(&st, 0, (cap + 1) * sizeof *w->start);
+    if (rc != GN_OK)
+      return GN_ENOMEM;
+    w->ncap = cap;
+  }
+  if (!graph)
+    return GN_OK;
+  if (cap > w->gcap) {
+    void *st = w->start, *q = w->queue, *g = w->gone;
+    int rc = gni_mem_grow(&st, 0, (cap + 1) * sizeof *w->start);
     w->start = st;
     if (rc == GN_OK)
       rc = gni_mem_grow(&q, 0, cap * sizeof *w->queue);
@@ -70,17 +79,17 @@ work_reserve(gn_state_work *w, size_t n, size_t m)
     w->gone = g;
     if (rc != GN_OK)
       return GN_ENOMEM;
-    w->ncap = cap;
+    w->gcap = cap;
   }
   if (m > SIZE_MAX / 2 / sizeof(size_t))
     return GN_ENOMEM;
   if (2 * m + 1 > w->mcap) {
-    size_t cap = 2 * m + 1;
+    size_t mc = 2 * m + 1;
     void *a = w->adj;
-    if (gni_mem_grow(&a, 0, cap * sizeof *w->adj) != GN_OK)
+    if (gni_mem_grow(&a, 0, mc * sizeof *w->adj) != GN_OK)
       return GN_ENOMEM;
     w->adj = a;
-    w->mcap = cap;
+    w->mcap = mc;
   }
   return GN_OK;
 }
@@ -276,7 +285,7 @@ gn_state_rattlers(const gn_snapshot *s, int cmin, int single_pass,
 {
   if (cmin < 1)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "cmin must be at least 1");
-  if (work_reserve(w, s->n, s->m) != GN_OK)
+  if (work_reserve(w, s->n, s->m, 1) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   count_contacts(s, w);
   unsigned char *closed;
@@ -861,7 +870,7 @@ setup(const gn_snapshot *s, const gn_state_opts *o, size_t m, gn_state_work *w,
     return gn_error_set(e, GN_EDOM, NULL, 0,
                         "empty snapshot (step %ld): no particles", s->step);
   if ((want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS))
-      && work_reserve(w, s->n, (want & GN_STATE_WANT_RATTLERS) ? m : 0)
+      && work_reserve(w, s->n, m, (want & GN_STATE_WANT_RATTLERS) != 0)
              != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   st->nw = (double)s->n;
@@ -1068,7 +1077,7 @@ gn_state_end(gn_state_stream *ss, const gn_snapshot *s, gn_state *st,
   ss->begun = 0;
   unsigned want = closure(ss->o.want);
   if ((want & GN_STATE_WANT_RATTLERS)
-      && work_reserve(&ss->w, s->n, ss->graph.m) != GN_OK)
+      && work_reserve(&ss->w, s->n, ss->graph.m, 1) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   ss->graph.n = s->n;
   int rc = finish(s, &ss->graph, &ss->o, ss->R, ss->ran, ss->m, &ss->w, &ss->cs,
