@@ -38,6 +38,9 @@
 #include "testutil.h"
 
 static char tmpdir[256];
+/* the snapshots compared whose classes split both ways (strong and weak,
+ * sliding and sticking): the classes were exercised, not all NaN or 0 */
+static long split_both;
 static char data[512];
 
 static const char *
@@ -96,6 +99,19 @@ same_state(const gn_state *a, const gn_state *b, const char **what)
     { "sigma_dec.e", offsetof(gn_state, sigma_dec.e), 3 },
     { "fabric_dec.e", offsetof(gn_state, fabric_dec.e), 3 },
     { "fabric_v_dec.e", offsetof(gn_state, fabric_v_dec.e), 3 },
+    { "fn_mean", offsetof(gn_state, fn_mean), 1 },
+    { "n_strong", offsetof(gn_state, n_strong), 1 },
+    { "n_weak", offsetof(gn_state, n_weak), 1 },
+    { "n_sliding", offsetof(gn_state, n_sliding), 1 },
+    { "n_sticking", offsetof(gn_state, n_sticking), 1 },
+    { "n_wsl", offsetof(gn_state, n_wsl), 1 },
+    { "n_wst", offsetof(gn_state, n_wst), 1 },
+    { "n_ssl", offsetof(gn_state, n_ssl), 1 },
+    { "n_sst", offsetof(gn_state, n_sst), 1 },
+    { "sigma_strong", offsetof(gn_state, sigma_strong), 9 },
+    { "sigma_weak", offsetof(gn_state, sigma_weak), 9 },
+    { "fabric_strong", offsetof(gn_state, fabric_strong), 9 },
+    { "fabric_weak", offsetof(gn_state, fabric_weak), 9 },
   };
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++)
     if (!same((const double *)((const char *)a + f[k].off),
@@ -203,6 +219,9 @@ compare(const char *atoms, const char *pairs, const char *preset,
       ok = 0;
       break;
     }
+    if (a.n_strong > 0 && a.n_weak > 0 && a.n_sliding > 0 && a.n_sticking > 0
+        && a.sigma_strong[0] != 0 && a.fabric_weak[0] > 0)
+      split_both++;
     if (c.maxm > block) {
       snprintf(msg, msglen, "a block of %zu contacts > %zu", c.maxm, block);
       ok = 0;
@@ -220,12 +239,14 @@ compare(const char *atoms, const char *pairs, const char *preset,
   return ok;
 }
 
+/* every column but the external forces: the classes and sub-networks
+ * too, with a friction coefficient (the sliding counts) */
 static void
 streamable_opts(gn_state_opts *o)
 {
   gn_state_opts_init(o);
-  o->want = GN_STATE_WANT_ALL & ~(GN_STATE_WANT_CLASSES | GN_STATE_WANT_SUBNET);
   o->k = 1e5;
+  o->mu = 0.3;
 }
 
 static void
@@ -387,14 +408,17 @@ generated(void)
   static const size_t blocks[] = { 1, 64, 333, 1000000 };
   gn_state_opts o;
   streamable_opts(&o);
+  o.mu = 0.005; /* |f_t| / f_n of these forces is up to ~0.01 */
   for (int k = 0; k < 2; k++) {
     generate(tmp("ga.dump"), tmp("gp.dump"), fmts[k], 0);
+    split_both = 0;
     for (size_t q = 0; q < sizeof blocks / sizeof blocks[0]; q++) {
       long n, nb;
       char msg[2000];
       int ok = compare(tmp("ga.dump"), tmp("gp.dump"), NULL, gmap, &o,
                        blocks[q], &n, &nb, msg, sizeof msg);
-      tap_ok(ok && n == GSNAP && (blocks[q] > 1000 || nb > 1),
+      tap_ok(ok && n == GSNAP && (blocks[q] > 1000 || nb > 1)
+                 && split_both == (long)(q + 1) * GSNAP,
              "generated %s fields, blocks of %zu: %ld snapshots (up to %ld "
              "blocks) = whole bit for bit %s",
              fmts[k], blocks[q], n, nb, msg);
@@ -421,19 +445,140 @@ generated(void)
                msg, sizeof msg);
   tap_ok(ok && n == GSNAP, "single-pass rattlers, cmin 2, blocks of 50 %s",
          msg);
+  /* the classes without the sub-networks (no f, l, n kept), without mu
+   * (no |f_t|), and with the dumped normal */
+  gn_state_opts ok2 = o;
+  ok2.want = GN_STATE_WANT_ALL & ~GN_STATE_WANT_SUBNET;
+  ok2.mu = NAN;
+  ok = compare(tmp("ga.dump"), tmp("gp.dump"), NULL, gmap, &ok2, 64, &n, &nb,
+               msg, sizeof msg);
+  tap_ok(ok && n == GSNAP,
+         "the classes without sub-networks or mu, blocks of 64 = whole %s",
+         msg);
   gn_state_opts oc = o;
-  oc.want = GN_STATE_WANT_ALL;
+  oc.external = 1;
   tap_ok(!gn_state_streams(&oc) && gn_state_streams(&o),
-         "the classes need the whole snapshot, the sums do not");
+         "the external forces need the whole snapshot, the classes do not");
   gn_state_stream *ss = NULL;
   gn_state_stream_create(&ss, NULL);
   gn_snapshot s;
   gn_snapshot_init(&s);
   tap_ok(gn_state_begin(ss, &s, &oc, NULL) == GN_EINVAL,
-         "gn_state_begin refuses the classes (GN_EINVAL)");
+         "gn_state_begin refuses the external forces (GN_EINVAL)");
   gn_state_stream_free(&ss);
   gn_state_stream_free(&ss);
   tap_ok(ss == NULL, "gn_state_stream_free sets NULL, takes NULL");
+}
+
+/* ---- a snapshot in memory, added in pieces -------------------------- */
+
+/* The contacts a..b of s as a snapshot of their own (the same particles):
+ * the view gn_state_add gets of a block. */
+static gn_snapshot
+piece(const gn_snapshot *s, size_t a, size_t b)
+{
+  gn_snapshot v = *s;
+  v.m = b - a;
+  v.i = s->i + a;
+  v.j = s->j + a;
+  v.f = s->f + 3 * a;
+  v.ft = s->ft + 3 * a;
+  v.normal = s->normal + 3 * a;
+  v.delta = s->delta + a;
+  return v;
+}
+
+/* 300 spheres in a periodic box of 8^3, 1500 random pairs (some at a
+ * negative overlap, some across the box) with a force, a tangential force
+ * and a dumped normal that is not l/|l| (tilted): the streamed state with
+ * the dump's normal, mu and a region = gn_state_compute's bit for bit.
+ * (The LAMMPS reader gives no normal, so the files above cannot.) */
+static void
+in_memory(void)
+{
+  enum { N = 300, M = 1500 };
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.n = N;
+  s.m = M;
+  s.has = GN_SNAPSHOT_HAS_DELTA | GN_SNAPSHOT_HAS_NORMAL | GN_SNAPSHOT_HAS_FT;
+  for (int k = 0; k < 3; k++) {
+    s.box.lo[k] = 0;
+    s.box.hi[k] = 8;
+    s.box.periodic[k] = 1;
+  }
+  s.id = calloc(N, sizeof *s.id);
+  s.x = calloc(3 * N, sizeof *s.x);
+  s.r = calloc(N, sizeof *s.r);
+  s.i = calloc(M, sizeof *s.i);
+  s.j = calloc(M, sizeof *s.j);
+  s.f = calloc(3 * M, sizeof *s.f);
+  s.ft = calloc(3 * M, sizeof *s.ft);
+  s.normal = calloc(3 * M, sizeof *s.normal);
+  s.delta = calloc(M, sizeof *s.delta);
+  if (!s.id || !s.x || !s.r || !s.i || !s.j || !s.f || !s.ft || !s.normal
+      || !s.delta)
+    exit(99);
+  uint64_t rng = 777;
+#define U01() ((double)(tu_xorshift64(&rng) >> 11) * 0x1p-53)
+  for (size_t p = 0; p < N; p++) {
+    s.id[p] = (long)p + 1;
+    for (int d = 0; d < 3; d++)
+      s.x[3 * p + d] = 8 * U01();
+    s.r[p] = 0.4 + 0.2 * U01();
+  }
+  for (size_t c = 0; c < M; c++) {
+    s.i[c] = tu_xorshift64(&rng) % N;
+    s.j[c] = (s.i[c] + 1 + tu_xorshift64(&rng) % (N - 1)) % N;
+    double n2 = 0;
+    for (int d = 0; d < 3; d++) {
+      s.f[3 * c + d] = 10 * (U01() - 0.3);
+      s.ft[3 * c + d] = U01() - 0.5;
+      s.normal[3 * c + d] = U01() - 0.5;
+      n2 += s.normal[3 * c + d] * s.normal[3 * c + d];
+    }
+    for (int d = 0; d < 3; d++)
+      s.normal[3 * c + d] /= sqrt(n2);
+    s.delta[c] = U01() - 0.1; /* a tenth open */
+  }
+#undef U01
+  gn_region reg;
+  int rrc = gn_region_parse("slab:z:2:5", &reg, NULL);
+  static const size_t blocks[] = { 1, 37, 1500 };
+  for (int variant = 0; variant < 2; variant++)
+    for (size_t q = 0; q < sizeof blocks / sizeof blocks[0]; q++) {
+      gn_state_opts o;
+      gn_state_opts_init(&o);
+      o.normal = GN_STATE_NORMAL_DUMP;
+      o.mu = 0.1;
+      if (variant == 1)
+        o.region = rrc == GN_OK ? &reg : NULL;
+      gn_state_work w;
+      memset(&w, 0, sizeof w);
+      gn_state a, b;
+      gn_state_stream *ss = NULL;
+      gn_state_stream_create(&ss, NULL);
+      int ra = gn_state_compute(&s, &o, &w, &a, NULL);
+      int rb = gn_state_begin(ss, &s, &o, NULL);
+      for (size_t k = 0; k < M && rb == GN_OK; k += blocks[q]) {
+        gn_snapshot v = piece(&s, k, k + blocks[q] < M ? k + blocks[q] : M);
+        rb = gn_state_add(ss, &v, NULL);
+      }
+      if (rb == GN_OK)
+        rb = gn_state_end(ss, &s, &b, NULL);
+      const char *what = "";
+      int ok = ra == GN_OK && rb == GN_OK && same_state(&a, &b, &what);
+      tap_ok(ok && a.open > 0 && a.n_strong > 0 && a.n_weak > 0
+                 && a.n_sliding > 0 && a.n_sticking > 0
+                 && (variant == 0 || o.region),
+             "in memory, the dump's normal, mu%s, blocks of %zu: streamed = "
+             "whole bit for bit %s (%g strong, %g sliding, %zu open)",
+             variant ? ", a region" : "", blocks[q], what, a.n_strong,
+             a.n_sliding, a.open);
+      gn_state_stream_free(&ss);
+      gn_state_work_free(&w);
+    }
+  gn_snapshot_free(&s);
 }
 
 static void
@@ -508,6 +653,7 @@ main(void)
   snprintf(data, sizeof data, "%s/tests/data/lammps", src && *src ? src : ".");
   real_data();
   generated();
+  in_memory();
   bad_inputs();
   if (tu_rmtree(tmpdir))
     tap_diag("could not remove %s", tmpdir);

@@ -619,7 +619,13 @@ main_state(int argc, char **argv)
     job.have_ref = 1;
   }
   o.loop.table = w;
-  if (jobs == 1 && gn_state_streams(&o.st)) {
+  /* the classes and sub-networks could stream too (gn_state_streams), but
+   * their per-contact records (8 to 48 bytes) and the rattler graph kept
+   * beside them cost more fresh pages than the whole snapshot's arrays:
+   * 1.11x the CPU, +10 MiB at 2e6 contacts (farm-bench --vs, issue 15),
+   * so every column is read whole */
+  if (jobs == 1 && gn_state_streams(&o.st)
+      && !(o.st.want & (GN_STATE_WANT_CLASSES | GN_STATE_WANT_SUBNET))) {
     gn_errctx se;
     gn_errctx_clear(&se);
     if (gn_state_stream_create(&job.stream, &se) != GN_OK) {

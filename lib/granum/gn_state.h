@@ -272,17 +272,19 @@ int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
  * (gn_io_reader_next_blocks), so that no more than a block of them is
  * held: begin with the particles, add each block of contacts in the
  * order read, end.  The result is gn_state_compute's on the whole snapshot
- * bit for bit (the same sums in the same order).  Only sums stream: the
- * classes and sub-networks (GN_STATE_WANT_CLASSES, _SUBNET: <f_n> first,
- * then a second pass) and opts.external (a residual per particle after
- * all the contacts) need the whole snapshot; gn_state_streams says
- * whether o asks for neither.  The rattler test keeps the closed pair
- * contacts' two particle indices (16 bytes a contact, unless single_pass);
- * everything else is O(N).  The stream object holds its own workspace and
- * is reused across snapshots. */
+ * bit for bit (the same sums in the same order).  opts.external (a
+ * residual per particle after all the contacts) needs the whole snapshot;
+ * gn_state_streams says whether o asks for it.  The rattler test keeps the
+ * closed pair contacts' two particle indices (16 bytes a contact, unless
+ * single_pass); the classes (GN_STATE_WANT_CLASSES: <f_n> first, then a
+ * second pass) f_n, the weight and |f_t| of each contact they count (24
+ * bytes), the sub-networks (_SUBNET) its force, branch and normal too (72
+ * more); everything else is O(N).  The stream object holds its own workspace
+ * and is reused across snapshots. */
 typedef struct gn_state_stream gn_state_stream;
 
-/* 1 when the state o asks for can be computed from blocks of contacts. */
+/* 1 when the state o asks for can be computed from blocks of contacts
+ * (o not NULL and no o->external). */
 int gn_state_streams(const gn_state_opts *o);
 /* A stream object into *ss (GN_ENOMEM); freed by gn_state_stream_free,
  * which takes NULL and sets *ss = NULL. */

@@ -309,6 +309,21 @@ unit(const double l[3], double n[3])
   return 1;
 }
 
+/* |f_t| of a contact (f, unit normal nv, f_n = f.nv; ft the dumped
+ * tangential force or NULL): the one formula of both passes. */
+static inline double
+ft_mag(const double *f, const double nv[3], double fn, const double *ft)
+{
+  double ftv[3];
+  if (ft) {
+    memcpy(ftv, ft, sizeof ftv);
+  } else {
+    for (int a = 0; a < 3; a++)
+      ftv[a] = f[a] - fn * nv[a];
+  }
+  return gni_norm3(ftv);
+}
+
 /* t += w a (x) b.  With w = 1 (no region) w a[r] is a[r] exactly: the
  * multiplication is skipped, the sums are the same to the bit.  Written out
  * (a loop kept t in memory and was most of the contact pass); each t[q]
@@ -458,13 +473,41 @@ typedef struct {
   double nfab, fnsum, nfn;
 } contact_sums;
 
+/* The second pass's inputs kept by a stream (gn_state_add), one record
+ * of `stride` doubles a contact that the pass counts (closed, with a
+ * branch, weight > 0), in the order read: with the sub-networks f and l
+ * (n = l/|l| and f_n = f.n recomputed, the same bits), and n too with the
+ * dump's normal; without them f_n; then the weight with a region, |f_t|
+ * with mu.  Without a region or mu: 48 bytes a contact with the
+ * sub-networks, 8 without. */
+typedef struct {
+  double **chunk;    /* REC_CHUNK records each, allocated as needed, kept */
+  size_t *chunk_len; /* the doubles each holds */
+  size_t nchunk, chunk_cap;
+  size_t n, stride;
+  int subnet, dump_normal, region, have_mu;
+} class_rec;
+
+/* Records a chunk: a chunked list, not one array grown by doubling, so
+ * that the peak is the records and a chunk, not twice them during a copy
+ * (a fresh page costs its clearing, the largest kernel time here). */
+#define REC_CHUNK ((size_t)131072)
+
+static inline double *
+rec_at(const class_rec *rec, size_t c)
+{
+  return rec->chunk[c / REC_CHUNK] + rec->stride * (c % REC_CHUNK);
+}
+
 /* The one pass over the contacts: the counts (into w->count) for the
  * coordination groups, the sums of stress, fabrics and <f_n>.  Returns 1
  * when it ran (0: nothing asked needs the contacts). */
 static int
 contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
-             int dump_normal, gn_state_work *w, gn_state *st, contact_sums *cs)
+             int dump_normal, gn_state_work *w, gn_state *st, contact_sums *cs,
+             class_rec *rec)
 {
+  int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
   const double *pwt = R ? w->w : NULL;
   int need_counts
       = (want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS)) != 0;
@@ -533,8 +576,28 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
                 pw(pwt, i) * ri * ri * ri + wj * rj * rj * rj);
     }
     if (want & GN_STATE_WANT_CLASSES) {
-      cs->fnsum += wc * gn_dot3(f, nv);
+      double fn = gn_dot3(f, nv);
+      cs->fnsum += wc * fn;
       cs->nfn += wc;
+      if (rec && wc > 0) { /* room made by gn_state_add */
+        double *d = rec_at(rec, rec->n);
+        if (rec->subnet) {
+          memcpy(d, f, 3 * sizeof *d);
+          memcpy(d + 3, l, 3 * sizeof *d);
+          d += 6;
+          if (rec->dump_normal) {
+            memcpy(d, nv, 3 * sizeof *d);
+            d += 3;
+          }
+        } else {
+          *d++ = fn;
+        }
+        if (rec->region)
+          *d++ = wc;
+        if (rec->have_mu)
+          *d = ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL);
+        rec->n++;
+      }
     }
   }
   return 1;
@@ -642,17 +705,68 @@ typedef struct {
   double ns, nw, nsl, nst, wsl, wst, ssl, sst;
 } class_sums;
 
+/* The thresholds of the second pass, given <f_n>: strong when f_n >
+ * <f_n> beyond rounding (imole Eq. 23); a contact whose f_n equals the
+ * mean up to strong_tol |<f_n>| is weak, so that equal forces (a lattice)
+ * are not split by the last bits of f.n; sliding when |f_t| >= mu f_n (1 -
+ * slide_tol). */
+typedef struct {
+  double strong_above, mu, thresh;
+  int have_mu, subnet;
+} class_rule;
+
+static class_rule
+class_rule_of(const gn_state_opts *o, unsigned want, double mean)
+{
+  class_rule cr;
+  cr.strong_above = mean + o->strong_tol * fabs(mean);
+  cr.mu = o->mu;
+  cr.thresh = 1.0 - o->slide_tol;
+  cr.have_mu = !isnan(o->mu);
+  cr.subnet = (want & GN_STATE_WANT_SUBNET) != 0;
+  return cr;
+}
+
+/* One contact of the second pass: f_n, weight wc > 0, |f_t| (read only
+ * with mu); f, l, nv only for the sub-networks. */
+static inline void
+class_add(const class_rule *cr, class_sums *k, double fn, double wc, double ftm,
+          const double *f, const double *l, const double *nv)
+{
+  int strong = fn > cr->strong_above;
+  if (strong)
+    k->ns += wc;
+  else
+    k->nw += wc;
+  if (cr->subnet) {
+    outer_add(strong ? k->ss : k->sw, f, l, wc);
+    if (wc == 1.0)
+      outer_nn(strong ? k->fs : k->fw, nv);
+    else
+      outer_add(strong ? k->fs : k->fw, nv, nv, wc);
+  }
+  if (!cr->have_mu)
+    return;
+  if (ftm >= cr->mu * fn * cr->thresh) { /* sliding */
+    k->nsl += wc;
+    if (strong)
+      k->ssl += wc;
+    else
+      k->wsl += wc;
+  } else {
+    k->nst += wc;
+    if (strong)
+      k->sst += wc;
+    else
+      k->wst += wc;
+  }
+}
+
 /* The second pass over the contacts, given <f_n>. */
 static void
 class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
-           unsigned want, double mean, class_sums *k)
+           const class_rule *cr, class_sums *k)
 {
-  /* strong: f_n > <f_n> beyond rounding (imole Eq. 23); a contact whose
-   * f_n equals the mean up to strong_tol |<f_n>| is weak, so that equal
-   * forces (a lattice) are not split by the last bits of f.n */
-  double strong_above = mean + o->strong_tol * fabs(mean);
-  double thresh = 1.0 - o->slide_tol;
-  int have_mu = !isnan(o->mu);
   int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
   int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
   for (size_t c = 0; c < s->m; c++) {
@@ -668,41 +782,9 @@ class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
       memcpy(nv, s->normal + 3 * c, sizeof nv);
     const double *f = s->f + 3 * c;
     double fn = gn_dot3(f, nv);
-    int strong = fn > strong_above;
-    if (strong)
-      k->ns += wc;
-    else
-      k->nw += wc;
-    if (want & GN_STATE_WANT_SUBNET) {
-      outer_add(strong ? k->ss : k->sw, f, l, wc);
-      if (wc == 1.0)
-        outer_nn(strong ? k->fs : k->fw, nv);
-      else
-        outer_add(strong ? k->fs : k->fw, nv, nv, wc);
-    }
-    if (!have_mu)
-      continue;
-    double ftv[3];
-    if (has_ft) {
-      memcpy(ftv, s->ft + 3 * c, sizeof ftv);
-    } else {
-      for (int a = 0; a < 3; a++)
-        ftv[a] = f[a] - fn * nv[a];
-    }
-    double ftm = gni_norm3(ftv);
-    if (ftm >= o->mu * fn * thresh) { /* sliding */
-      k->nsl += wc;
-      if (strong)
-        k->ssl += wc;
-      else
-        k->wsl += wc;
-    } else {
-      k->nst += wc;
-      if (strong)
-        k->sst += wc;
-      else
-        k->wst += wc;
-    }
+    double ftm
+        = cr->have_mu ? ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL) : 0;
+    class_add(cr, k, fn, wc, ftm, f, l, nv);
   }
 }
 
@@ -720,7 +802,8 @@ subnet_fabric(double out[9], const double sum[9], double count)
 /* GN_STATE_WANT_CLASSES and GN_STATE_WANT_SUBNET (they need <f_n>). */
 static void
 classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
-        unsigned want, const contact_sums *cs, double sgn, gn_state *st)
+        unsigned want, const contact_sums *cs, const class_rec *rec, double sgn,
+        gn_state *st)
 {
   int have_mu = !isnan(o->mu);
   if (!have_mu)
@@ -738,7 +821,33 @@ classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
   st->fn_mean = cs->fnsum / cs->nfn;
   class_sums k;
   memset(&k, 0, sizeof k);
-  class_pass(s, R, o, want, st->fn_mean, &k);
+  class_rule cr = class_rule_of(o, want, st->fn_mean);
+  if (rec) { /* streamed: the records of the contacts, in their order */
+    for (size_t c = 0; c < rec->n; c++) {
+      const double *d = rec_at(rec, c), *f = NULL, *l = NULL;
+      double nb[3], fn;
+      const double *nv = nb;
+      if (rec->subnet) {
+        f = d;
+        l = d + 3;
+        d += 6;
+        if (rec->dump_normal) {
+          nv = d;
+          d += 3;
+        } else {
+          unit(l, nb); /* |l| > 0: it was counted */
+        }
+        fn = gn_dot3(f, nv);
+      } else {
+        fn = *d++;
+      }
+      double wc = rec->region ? *d++ : 1.0;
+      double ftm = rec->have_mu ? *d : 0;
+      class_add(&cr, &k, fn, wc, ftm, f, l, nv);
+    }
+  } else {
+    class_pass(s, R, o, &cr, &k);
+  }
   st->n_strong = k.ns;
   st->n_weak = k.nw;
   if (have_mu) {
@@ -901,7 +1010,7 @@ setup(const gn_snapshot *s, const gn_state_opts *o, size_t m, gn_state_work *w,
 static int
 finish(const gn_snapshot *s, const gn_snapshot *graph, const gn_state_opts *o,
        const gn_region *R, int ran, size_t m, gn_state_work *w,
-       const contact_sums *cs, gn_state *st, gn_errctx *e)
+       const contact_sums *cs, const class_rec *rec, gn_state *st, gn_errctx *e)
 {
   unsigned want = closure(o->want);
   const double *pwt = R ? w->w : NULL;
@@ -924,7 +1033,7 @@ finish(const gn_snapshot *s, const gn_snapshot *graph, const gn_state_opts *o,
     stress(s, pwt, o, want, cs->sig, ext, sgn, st);
   fabrics(want, cs, st);
   if (want & GN_STATE_WANT_CLASSES)
-    classes(s, R, o, want, cs, sgn, st);
+    classes(s, R, o, want, cs, rec, sgn, st);
   if (want & GN_STATE_WANT_SIGMA_DEC)
     decompose(st->sigma, &o->tensor, GN_STATE_FLAG_SIGMA_DEGEN, &st->sigma_dec,
               st);
@@ -956,8 +1065,8 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   memset(&cs, 0, sizeof cs);
   int dump_normal
       = o->normal == GN_STATE_NORMAL_DUMP && (s->has & GN_SNAPSHOT_HAS_NORMAL);
-  int ran = contact_pass(s, R, closure(o->want), dump_normal, w, st, &cs);
-  return finish(s, s, o, R, ran, s->m, w, &cs, st, e);
+  int ran = contact_pass(s, R, closure(o->want), dump_normal, w, st, &cs, NULL);
+  return finish(s, s, o, R, ran, s->m, w, &cs, NULL, st, e);
 }
 
 /* ---- the state of a snapshot whose contacts come in blocks ------------ */
@@ -973,16 +1082,52 @@ struct gn_state_stream {
   /* the closed pair contacts, for the rattler test: graph.n, .m, .i, .j
    * and nothing else (16 bytes a contact, only with the rattlers asked) */
   gn_snapshot graph;
+  /* the classes' second pass (8 to 80 bytes a counted contact) */
+  class_rec rec;
 };
+
+/* Room for n records: chunks allocated (or grown for a longer record)
+ * as needed, kept across snapshots. */
+static int
+rec_reserve(class_rec *rec, size_t n)
+{
+  size_t need = n / REC_CHUNK + 1, len = REC_CHUNK * rec->stride;
+  if (need > rec->chunk_cap) {
+    size_t cap = 2 * need;
+    double **c = realloc(rec->chunk, cap * sizeof *c);
+    if (!c)
+      return GN_ENOMEM;
+    rec->chunk = c;
+    size_t *cl = realloc(rec->chunk_len, cap * sizeof *cl);
+    if (!cl)
+      return GN_ENOMEM;
+    rec->chunk_len = cl;
+    rec->chunk_cap = cap;
+  }
+  for (size_t k = 0; k < need; k++) {
+    if (k < rec->nchunk && rec->chunk_len[k] >= len)
+      continue;
+    if (k < rec->nchunk) { /* a longer record than it was made for */
+      free(rec->chunk[k]);
+      rec->chunk[k] = NULL;
+    } else {
+      rec->chunk[k] = NULL;
+      rec->nchunk = k + 1;
+    }
+    rec->chunk_len[k] = 0;
+    void *q = NULL;
+    if (gni_mem_grow(&q, 0, len * sizeof(double)) != GN_OK)
+      return GN_ENOMEM;
+    rec->chunk[k] = q;
+    rec->chunk_len[k] = len;
+  }
+  return GN_OK;
+}
 
 int
 gn_state_streams(const gn_state_opts *o)
 {
-  if (!o)
-    return 0;
-  unsigned want = closure(o->want);
-  return !(want & (GN_STATE_WANT_CLASSES | GN_STATE_WANT_SUBNET))
-         && !o->external;
+  return o && !o->external;
 }
 
 int
@@ -1003,6 +1148,10 @@ gn_state_stream_free(gn_state_stream **p)
   gn_state_work_free(&(*p)->w);
   free((*p)->graph.i);
   free((*p)->graph.j);
+  for (size_t k = 0; k < (*p)->rec.nchunk; k++)
+    free((*p)->rec.chunk[k]);
+  free((*p)->rec.chunk);
+  free((*p)->rec.chunk_len);
   free(*p);
   *p = NULL;
 }
@@ -1014,8 +1163,8 @@ gn_state_begin(gn_state_stream *ss, const gn_snapshot *s,
   ss->begun = 0;
   if (!gn_state_streams(o))
     return gn_error_set(e, GN_EINVAL, NULL, 0,
-                        "the classes, sub-networks and external forces "
-                        "need the whole snapshot (gn_state_compute)");
+                        "the external forces need the whole snapshot "
+                        "(gn_state_compute)");
   ss->o = *o;
   int rc = setup(s, &ss->o, 0, &ss->w, &ss->st, &ss->reg, &ss->R, e);
   if (rc != GN_OK)
@@ -1027,6 +1176,15 @@ gn_state_begin(gn_state_stream *ss, const gn_snapshot *s,
       = o->normal == GN_STATE_NORMAL_DUMP && (s->has & GN_SNAPSHOT_HAS_NORMAL);
   ss->graph.n = s->n;
   ss->graph.m = 0;
+  unsigned want = closure(o->want);
+  class_rec *rec = &ss->rec;
+  rec->n = 0;
+  rec->subnet = (want & GN_STATE_WANT_SUBNET) != 0;
+  rec->dump_normal = ss->dump_normal;
+  rec->region = ss->R != NULL;
+  rec->have_mu = !isnan(o->mu);
+  rec->stride = (rec->subnet ? 6 + 3 * (size_t)rec->dump_normal : 1)
+                + (size_t)rec->region + (size_t)rec->have_mu;
   ss->begun = 1;
   return GN_OK;
 }
@@ -1037,8 +1195,14 @@ gn_state_add(gn_state_stream *ss, const gn_snapshot *s, gn_errctx *e)
   if (!ss->begun)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "gn_state_add before begin");
   unsigned want = closure(ss->o.want);
+  class_rec *rec = NULL;
+  if (want & GN_STATE_WANT_CLASSES) {
+    rec = &ss->rec;
+    if (rec_reserve(rec, rec->n + s->m) != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
   ss->ran |= contact_pass(s, ss->R, want, ss->dump_normal, &ss->w, &ss->st,
-                          &ss->cs);
+                          &ss->cs, rec);
   ss->m += s->m;
   if (!(want & GN_STATE_WANT_RATTLERS) || ss->o.single_pass)
     return GN_OK;
@@ -1081,7 +1245,7 @@ gn_state_end(gn_state_stream *ss, const gn_snapshot *s, gn_state *st,
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   ss->graph.n = s->n;
   int rc = finish(s, &ss->graph, &ss->o, ss->R, ss->ran, ss->m, &ss->w, &ss->cs,
-                  &ss->st, e);
+                  (want & GN_STATE_WANT_CLASSES) ? &ss->rec : NULL, &ss->st, e);
   *st = ss->st;
   return rc;
 }
