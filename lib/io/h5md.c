@@ -728,6 +728,7 @@ typedef struct {
   uint64_t fsize;
   size_t next; /* the row of position to read */
   char where[160];
+  char pbase[80]; /* the particle group, /particles/NAME */
   int64_t *steps; /* position's steps, T */
   double *times;  /* position's times or NULL */
   size_t T, N;
@@ -919,6 +920,14 @@ h5mdr_free(h5mdr *r)
   free(r);
 }
 
+/* s appended to r->where (a dataset of the element it names). */
+static void
+where_add(h5mdr *r, const char *s)
+{
+  size_t l = strlen(r->where);
+  snprintf(r->where + l, sizeof r->where - l, "%s", s);
+}
+
 /* An element of group g: `name` a time-dependent group (step, value) or a
  * fixed dataset.  cols: the data's last dimension (1: none).  For the
  * particles (N > 0) dimension 1 (timed) or 0 (fixed) must be N.  0 (absent
@@ -952,6 +961,8 @@ open_element(h5mdr *r, hid_t g, const char *name, int kind, int cols,
     int64_t *st = NULL;
     size_t ns = 0;
     int rc = read_vector(r, eg, "step", 1, (void **)&st, &ns, why);
+    if (rc == -1) /* the dataset, for the message */
+      where_add(r, "/step");
     if (rc == 1) {
       *why = "a time-dependent element without its step dataset (or with "
              "fixed step storage, which granum does not read)";
@@ -965,6 +976,7 @@ open_element(h5mdr *r, hid_t g, const char *name, int kind, int cols,
     vd = rc ? -1 : H5Dopen2(eg, "value", H5P_DEFAULT);
     if (rc == 0 && vd < 0) {
       *why = "a time-dependent element without its value dataset";
+      where_add(r, "/value");
       rc = -1;
     }
     if (H5Gclose(eg) < 0 && rc == 0) {
@@ -1243,6 +1255,7 @@ h5md_setup(h5mdr *r, const char **why)
     return -1;
   char base[80];
   snprintf(base, sizeof base, "%.79s", r->where);
+  memcpy(r->pbase, base, sizeof base);
   int rc = 0;
   /* position first: it sets T and N */
   snprintf(r->where, sizeof r->where, "%s/position", base);
@@ -1455,12 +1468,12 @@ get_snapshot(h5mdr *r, size_t t, gn_snapshot *s)
   s->step = (long)r->steps[t];
   if (r->times)
     s->time = r->times[t];
-  const char *base = "/particles";
+  const char *base = r->pbase;
   for (int k = 0; k < NP; k++) {
     if (k != P_ID && k >= 3 && !(has & pel[k].bit))
       continue;
-    snprintf(r->where, sizeof r->where, "%s/%s (step %ld)", base, pel[k].name,
-             s->step);
+    snprintf(r->where, sizeof r->where, "%s/%s%s (step %ld)", base, pel[k].name,
+             r->p[k].timed ? "/value" : "", s->step);
     int got
         = read_element(r, &r->p[k], t, mem_type(pel[k].kind), pel_data(s, k));
     if (got < 0)
@@ -1491,7 +1504,8 @@ get_snapshot(h5mdr *r, size_t t, gn_snapshot *s)
     compact(r, s, N);
   /* the box */
   double m[9];
-  snprintf(r->where, sizeof r->where, "%s/box/edges (step %ld)", base, s->step);
+  snprintf(r->where, sizeof r->where, "%s/box/edges%s (step %ld)", base,
+           r->edges.timed ? "/value" : "", s->step);
   if (read_element(r, &r->edges, t, H5T_NATIVE_DOUBLE, m) != 1)
     return -1;
   int tri = r->edges.rank == r->edges.timed + 2;
@@ -1499,8 +1513,8 @@ get_snapshot(h5mdr *r, size_t t, gn_snapshot *s)
     return -1; /* a general triclinic box: not LAMMPS's restricted form */
   double L[3] = { tri ? m[0] : m[0], tri ? m[4] : m[1], tri ? m[8] : m[2] };
   double bd[6];
-  snprintf(r->where, sizeof r->where, "%s/box/granum_bounds (step %ld)", base,
-           s->step);
+  snprintf(r->where, sizeof r->where, "%s/box/granum_bounds%s (step %ld)", base,
+           r->bounds.timed ? "/value" : "", s->step);
   int gotb = read_element(r, &r->bounds, t, H5T_NATIVE_DOUBLE, bd);
   if (gotb < 0)
     return -1;

@@ -372,6 +372,7 @@ typedef struct {
   char path[256];
   size_t next;
   char where[64]; /* the object an error is about */
+  char why[96];   /* a structure walk's message made for the case */
   int fd;         /* the same file, for the raw reads of the data */
   uint64_t fsize; /* its size in bytes */
   int64_t nsnap;  /* the root attribute nsnapshots */
@@ -875,6 +876,8 @@ typedef struct {
   int depth; /* of the object whose header is being walked */
   int group; /* a symbol table or link info message seen in it */
   uint64_t root_btree, root_heap; /* of the root group */
+  uint64_t (*span)[2]; /* the chunks of the dataset walked: address, size */
+  size_t nspan, capspan;
   struct chunkst {
     /* the object being walked (saved around a link's walk): a chunked
      * dataset's B-tree (UINT64_MAX: none) and chunk dimensions (the last
@@ -890,11 +893,13 @@ typedef struct {
     int filtered;      /* a filter pipeline message seen */
     /* a version 4 layout's chunk index (HDF5 File Format Specification
      * IV.A.2.i): 0 none (version 3: ctree, a v1 B-tree), 1 single chunk,
-     * 2 implicit, 3 fixed array (4 extensible array, 5 v2 B-tree:
-     * refused); the layout's flags, its address (ctree), the filtered
-     * single chunk's size, the fixed array's page bits */
+     * 2 implicit, 3 fixed array, 4 extensible array, 5 v2 B-tree; the
+     * layout's flags, its address (ctree), the filtered single chunk's
+     * size, the fixed array's page bits, the extensible array's and the
+     * B-tree's parameters as the layout gives them */
     unsigned itype, iflags, pagebits;
     uint64_t ssize;
+    unsigned char ipar[6];
   } c;
 } walker;
 
@@ -941,6 +946,44 @@ seen_before(walker *w, uint64_t a)
 
 static const char *walk_object(walker *w, uint64_t addr, int depth);
 static uint32_t lookup3(const unsigned char *k, size_t len);
+
+/* A chunk of the dataset being walked, [a, a + size) (inside the file):
+ * noted, for chunks_apart.  NULL or "out of memory". */
+static const char *
+note_chunk(walker *w, uint64_t a, uint64_t size)
+{
+  if (w->nspan == w->capspan) {
+    size_t nc = w->capspan ? 2 * w->capspan : 64;
+    void *p = nc < SIZE_MAX / 16 ? realloc(w->span, nc * 16) : NULL;
+    if (!p)
+      return "out of memory";
+    w->span = p;
+    w->capspan = nc;
+  }
+  w->span[w->nspan][0] = a;
+  w->span[w->nspan++][1] = size;
+  return NULL;
+}
+
+static int
+span_cmp(const void *x, const void *y)
+{
+  uint64_t a = *(const uint64_t *)x, b = *(const uint64_t *)y;
+  return a < b ? -1 : a > b;
+}
+
+/* The dataset's chunks apart from each other in the file: an index whose
+ * checksums were made right again can name one chunk twice, and libhdf5
+ * would read its data for both (a silently wrong number). */
+static const char *
+chunks_apart(walker *w)
+{
+  qsort(w->span, w->nspan, sizeof *w->span, span_cmp);
+  for (size_t k = 1; k < w->nspan; k++)
+    if (w->span[k - 1][1] > w->span[k][0] - w->span[k - 1][0])
+      return "chunks that overlap in the file (a chunk named twice)";
+  return NULL;
+}
 
 /* An attribute message (versions 1 to 3) of sz bytes at d: its name,
  * datatype and dataspace inside it, the name NUL-terminated, the dataspace
@@ -1106,11 +1149,7 @@ chunk_layout4(walker *w, const unsigned char *d, uint64_t sz)
     w->c.pagebits = d[at];
   if (it == 3 && (d[at] < 1 || d[at] > 32))
     return "a fixed array chunk index of bad page bits";
-  if (it == 4 || it == 5)
-    return it == 4 ? "a chunked dataset indexed by an extensible array (not "
-                     "walked, so refused)"
-                   : "a chunked dataset indexed by a version 2 B-tree (not "
-                     "walked, so refused)";
+  memcpy(w->c.ipar, d + at, npar[it]);
   w->c.cdims = nd;
   w->c.itype = it;
   w->c.iflags = d[2];
@@ -1255,8 +1294,10 @@ walk_chunks(walker *w, uint64_t node, int level_above, int depth)
       why = w->c.filtered ? "a filtered chunk of size 0"
                           : "an unfiltered chunk whose stored size is not "
                             "the chunk's";
-    else
+    else {
       w->c.nchunks++;
+      why = note_chunk(w, child, csz);
+    }
   }
   free(b);
   return why;
@@ -1283,22 +1324,40 @@ chunk_grid(const walker *w, uint64_t *n_ext, uint64_t *n_max, uint64_t *want,
   }
 }
 
-/* A fixed array's elements e[0 .. n) (the chunk addresses, and filtered
- * their sizes, of the linear chunk indices first .. first + n of the
- * maximum extent's grid, last axis fastest): each chunk inside the file,
- * those of the extent counted in w->c.nchunks. */
+/* The chunk grid in the order of a chunk index's linear indices (last
+ * axis fastest): n[k] the chunks along axis k of the maximum extent (n[0]
+ * unused: the slowest axis may be unlimited), ext[k] along the extent. */
+typedef struct {
+  unsigned rank;
+  uint64_t n[32], ext[32];
+} cgrid;
+
+/* The elements of a fixed or extensible array (III.H, III.I: a chunk's
+ * address, and filtered its size in esize - 12 bytes and a filter mask)
+ * of client 0 (unfiltered: 8 bytes) or 1 (filtered: 13 to 20) as the
+ * dataset is filtered or not. */
+static int
+element_kind_ok(const walker *w, unsigned client, unsigned esize)
+{
+  return client == (unsigned)(w->c.filtered != 0)
+         && (client == 0 ? esize == 8 : esize >= 13 && esize <= 20);
+}
+
+/* An array's elements e[0 .. n) (of the linear chunk indices first ..
+ * first + n of grid g): each chunk inside the file, those of the extent
+ * counted in w->c.nchunks. */
 static const char *
-fa_elements(walker *w, const unsigned char *e, uint64_t first, uint64_t n,
-            unsigned esize, const uint64_t *n_ext, const uint64_t *n_max,
-            uint64_t cbytes)
+chunk_elements(walker *w, const unsigned char *e, uint64_t first, uint64_t n,
+               unsigned esize, const cgrid *g, uint64_t cbytes)
 {
   unsigned L = esize > 8 ? esize - 12 : 0;
   for (uint64_t j = 0; j < n; j++, e += esize) {
     uint64_t idx = first + j, in = 1;
-    for (unsigned k = w->c.erank; k-- > 0;) {
-      in &= idx % n_max[k] < n_ext[k];
-      idx /= n_max[k];
+    for (unsigned k = g->rank; k-- > 1;) {
+      in &= idx % g->n[k] < g->ext[k];
+      idx /= g->n[k];
     }
+    in &= idx < g->ext[0];
     uint64_t a = le64(e), size = L ? 0 : cbytes;
     for (unsigned b = 0; b < L; b++)
       size |= (uint64_t)e[8 + b] << (8 * b);
@@ -1307,6 +1366,41 @@ fa_elements(walker *w, const unsigned char *e, uint64_t first, uint64_t n,
     if (a > w->r->fsize || size > w->r->fsize - a || size == 0)
       return "a chunk lies beyond the end of the file";
     w->c.nchunks += in;
+    if (note_chunk(w, a, size))
+      return "out of memory";
+  }
+  return NULL;
+}
+
+/* One block of a chunk index, `what` (len bytes at a, read into a new
+ * buffer): visited once, inside the file, its signature and version 0,
+ * its checksum the last 4 bytes; NULL and *why set when not. */
+static unsigned char *
+index_block(walker *w, uint64_t a, uint64_t len, const char *sig,
+            const char *what, const char **why)
+{
+  int sb = seen_before(w, a);
+  unsigned char *b = NULL;
+  const char *m = NULL;
+  if (sb)
+    m = sb < 0 ? NULL : "seen twice";
+  else if (a > w->r->fsize || len < 10 || len > w->r->fsize - a
+           || !(b = malloc((size_t)len)) || rd_at(w, a, b, (size_t)len) != 0)
+    m = b || len < 10 || a > w->r->fsize || len > w->r->fsize - a
+            ? "lies beyond the end of the file"
+            : NULL;
+  else if (memcmp(b, sig, 4) != 0 || b[4] != 0)
+    m = "without its signature";
+  else if (lookup3(b, (size_t)len - 4) != le32(b + len - 4))
+    m = "with a wrong checksum";
+  else
+    return b;
+  free(b);
+  if (!m)
+    *why = sb < 0 ? "too many objects" : "out of memory";
+  else {
+    snprintf(w->r->why, sizeof w->r->why, "%s %s", what, m);
+    *why = w->r->why;
   }
   return NULL;
 }
@@ -1320,58 +1414,48 @@ fa_elements(walker *w, const unsigned char *e, uint64_t first, uint64_t n,
  * checksum); every block inside the file before anything is allocated for
  * it. */
 static const char *
-walk_fixed_array(walker *w, const uint64_t *n_ext, const uint64_t *n_max,
-                 uint64_t nmax, uint64_t cbytes)
+walk_fixed_array(walker *w, const cgrid *g, uint64_t nmax, uint64_t cbytes)
 {
-  unsigned char h[28];
   uint64_t fs = w->r->fsize;
+  const char *why = NULL;
   if (nmax == UINT64_MAX)
     return "a fixed array chunk index of a dataset without a fixed maximum "
            "extent";
-  if (rd_at(w, w->c.ctree, h, sizeof h) != 0)
-    return "a fixed array chunk index lies beyond the end of the file";
-  if (memcmp(h, "FAHD", 4) != 0 || h[4] != 0)
-    return "a fixed array header without its signature";
-  if (lookup3(h, 24) != le32(h + 24))
-    return "a fixed array header with a wrong checksum";
+  unsigned char *h
+      = index_block(w, w->c.ctree, 28, "FAHD", "a fixed array header", &why);
+  if (!h)
+    return why;
   unsigned client = h[5], esize = h[6];
-  if (client != (unsigned)(w->c.filtered != 0)
-      || (client == 0 ? esize != 8 : esize < 13 || esize > 20))
+  uint64_t n = le64(h + 8), db = le64(h + 16);
+  unsigned pb = h[7];
+  free(h);
+  if (!element_kind_ok(w, client, esize))
     return "a fixed array of another kind of element than its dataset's";
-  if (h[7] != w->c.pagebits || le64(h + 8) != nmax)
+  if (pb != w->c.pagebits || n != nmax)
     return "a fixed array whose size or pages are not its dataset's";
   if (nmax > fs / esize)
     return "a fixed array larger than the file";
-  uint64_t db = le64(h + 16);
   if (db == UINT64_MAX)
     return NULL; /* nothing written: every chunk missing */
   uint64_t page = (uint64_t)1 << w->c.pagebits;
   uint64_t npages = nmax > page ? (nmax + page - 1) / page : 0;
   uint64_t pre = 14 + (npages + 7) / 8 + (npages ? 4 : 0);
-  uint64_t len = npages ? pre : pre + nmax * esize + 4;
-  if (db > fs || len > fs - db)
-    return "a fixed array data block lies beyond the end of the file";
-  unsigned char *b = malloc((size_t)len);
+  unsigned char *b = index_block(w, db, npages ? pre : pre + nmax * esize + 4,
+                                 "FADB", "a fixed array data block", &why);
   if (!b)
-    return "out of memory";
-  const char *why = NULL;
-  if (rd_at(w, db, b, (size_t)len) != 0)
-    why = "a fixed array data block lies beyond the end of the file";
-  else if (memcmp(b, "FADB", 4) != 0 || b[4] != 0 || b[5] != client
-           || le64(b + 6) != w->c.ctree)
-    why = "a fixed array data block without its signature or header";
-  else if (lookup3(b, (size_t)len - 4) != le32(b + len - 4))
-    why = "a fixed array data block with a wrong checksum";
+    return why;
+  if (b[5] != client || le64(b + 6) != w->c.ctree)
+    why = "a fixed array data block of another header";
   else if (!npages)
-    why = fa_elements(w, b + 14, 0, nmax, esize, n_ext, n_max, cbytes);
+    why = chunk_elements(w, b + 14, 0, nmax, esize, g, cbytes);
   /* the pages after the block's prefix, each its elements and a checksum */
   uint64_t at = db + pre, plen = page * esize + 4;
   unsigned char *pg = why || !npages ? NULL : malloc((size_t)plen);
   if (!why && npages && !pg)
     why = "out of memory";
   for (uint64_t k = 0; !why && k < npages; k++) {
-    uint64_t n = k + 1 < npages ? page : nmax - k * page;
-    uint64_t l = n * esize + 4;
+    uint64_t m = k + 1 < npages ? page : nmax - k * page;
+    uint64_t l = m * esize + 4;
     if (!(b[14 + k / 8] & (0x80u >> (k % 8))))
       continue; /* a page not written: its chunks missing */
     if (at > fs || l > fs - at || rd_at(w, at, pg, (size_t)l) != 0)
@@ -1379,7 +1463,7 @@ walk_fixed_array(walker *w, const uint64_t *n_ext, const uint64_t *n_max,
     else if (lookup3(pg, (size_t)l - 4) != le32(pg + l - 4))
       why = "a fixed array page with a wrong checksum";
     else
-      why = fa_elements(w, pg, k * page, n, esize, n_ext, n_max, cbytes);
+      why = chunk_elements(w, pg, k * page, m, esize, g, cbytes);
     at += plen;
   }
   free(pg);
@@ -1387,12 +1471,346 @@ walk_fixed_array(walker *w, const uint64_t *n_ext, const uint64_t *n_max,
   return why;
 }
 
+/* An extensible array (III.I) of a dataset of one unlimited axis: the
+ * parameters of its header EAHD and the sizes they imply.  The linear
+ * chunk index runs over the grid with the unlimited axis moved first
+ * (libhdf5's swizzle); super block u has 2^(u/2) data blocks of
+ * 2^((u+1)/2) dmin elements each, after the index block's own elements. */
+typedef struct {
+  unsigned client, esize, bits, iblk, dmin, smin, pagebits, aos;
+  unsigned nsblks, ib_sblks; /* super blocks; those the index block holds */
+  uint64_t maxset;           /* the elements ever set: the rest fill */
+  const cgrid *g;
+  uint64_t cbytes;
+} eainfo;
+
+/* An extensible array data block (EADB) at a of n elements from `first`:
+ * its header, checksum and elements (unpaged; a paged one refused). */
+static const char *
+ea_dblock(walker *w, const eainfo *ea, uint64_t a, uint64_t first, uint64_t n)
+{
+  if (a == UINT64_MAX || first >= ea->maxset)
+    return NULL; /* not allocated, or never set: fill values */
+  if (n > ((uint64_t)1 << ea->pagebits))
+    return "an extensible array with paged data blocks (not walked, so "
+           "refused)";
+  const char *why = NULL;
+  uint64_t pre = 14 + ea->aos;
+  if (n > w->r->fsize / ea->esize)
+    return "an extensible array data block lies beyond the end of the file";
+  unsigned char *b = index_block(w, a, pre + n * ea->esize + 4, "EADB",
+                                 "an extensible array data block", &why);
+  if (!b)
+    return why;
+  if (b[5] != ea->client || le64(b + 6) != w->c.ctree)
+    why = "an extensible array data block of another header";
+  else
+    why = chunk_elements(w, b + pre, first,
+                         n < ea->maxset - first ? n : ea->maxset - first,
+                         ea->esize, ea->g, ea->cbytes);
+  free(b);
+  return why;
+}
+
+/* Super block u's data blocks: how many, their elements, the first's
+ * linear index. */
+static void
+ea_sblock_info(const eainfo *ea, unsigned u, uint64_t *nd, uint64_t *ne,
+               uint64_t *first)
+{
+  *nd = (uint64_t)1 << (u / 2);
+  *ne = ((uint64_t)1 << ((u + 1) / 2)) * ea->dmin;
+  *first = ea->iblk + (((uint64_t)1 << u) - 1) * ea->dmin;
+}
+
+/* An extensible array super block (EASB) at a, super block u. */
+static const char *
+ea_sblock(walker *w, const eainfo *ea, uint64_t a, unsigned u)
+{
+  uint64_t nd, ne, first;
+  ea_sblock_info(ea, u, &nd, &ne, &first);
+  if (a == UINT64_MAX || first >= ea->maxset)
+    return NULL;
+  if (ne > ((uint64_t)1 << ea->pagebits))
+    return "an extensible array with paged data blocks (not walked, so "
+           "refused)";
+  if (nd > w->r->fsize / 8)
+    return "an extensible array super block lies beyond the end of the file";
+  const char *why = NULL;
+  uint64_t pre = 14 + ea->aos;
+  unsigned char *b = index_block(w, a, pre + 8 * nd + 4, "EASB",
+                                 "an extensible array super block", &why);
+  if (!b)
+    return why;
+  if (b[5] != ea->client || le64(b + 6) != w->c.ctree)
+    why = "an extensible array super block of another header";
+  for (uint64_t j = 0; !why && j < nd; j++)
+    why = ea_dblock(w, ea, le64(b + pre + 8 * j), first + j * ne, ne);
+  free(b);
+  return why;
+}
+
+/* An extensible array chunk index: the header EAHD (version 0, client and
+ * element size as the dataset's, the parameters the layout's, checksum),
+ * its index block EAIB (elements, data block and super block addresses,
+ * checksum), their super blocks EASB and data blocks EADB (each with the
+ * header's address and a checksum); every block inside the file, visited
+ * once, before anything is allocated for it; the elements beyond the
+ * largest index ever set (fill values to libhdf5) not counted. */
+static const char *
+walk_earray(walker *w, const uint64_t *n_ext, const uint64_t *n_max,
+            uint64_t cbytes)
+{
+  cgrid g;
+  unsigned u = 32, nunlim = 0;
+  for (unsigned k = 0; k < w->c.erank; k++)
+    if (n_max[k] == 0)
+      u = k, nunlim++;
+  if (nunlim != 1)
+    return "an extensible array chunk index of a dataset without exactly "
+           "one unlimited dimension";
+  g.rank = w->c.erank;
+  g.n[0] = 0;
+  g.ext[0] = n_ext[u];
+  for (unsigned k = 0, j = 1; k < w->c.erank; k++)
+    if (k != u) {
+      g.n[j] = n_max[k];
+      g.ext[j++] = n_ext[k];
+    }
+  const char *why = NULL;
+  unsigned char *h = index_block(w, w->c.ctree, 72, "EAHD",
+                                 "an extensible array header", &why);
+  if (!h)
+    return why;
+  /* the layout gives max bits, index block elements, super block minimum
+   * pointers, data block minimum elements, page bits; the header the
+   * minima the other way round */
+  const unsigned char *p = w->c.ipar;
+  eainfo ea = { h[5], h[6], h[7], h[8],         h[9], h[10], h[11],
+                0,    0,    0,    le64(h + 44), &g,   cbytes };
+  uint64_t ib = le64(h + 60);
+  free(h);
+  unsigned ld = 0, ls = 0;
+  while (ld < 31 && (1u << ld) < ea.dmin)
+    ld++;
+  while (ls < 31 && (1u << ls) < ea.smin)
+    ls++;
+  if (!element_kind_ok(w, ea.client, ea.esize))
+    return "an extensible array of another kind of element than its "
+           "dataset's";
+  if (ea.bits != p[0] || ea.iblk != p[1] || ea.smin != p[2] || ea.dmin != p[3]
+      || ea.pagebits != p[4])
+    return "an extensible array whose parameters are not its layout's";
+  if (ea.bits < 1 || ea.bits > 56 || ea.iblk < 1 || ea.dmin != (1u << ld)
+      || ea.smin != (1u << ls) || ld > ea.bits || ea.pagebits > 32
+      || 2 * ls > 1 + ea.bits - ld)
+    return "an extensible array of parameters libhdf5 cannot use";
+  ea.aos = (ea.bits + 7) / 8;
+  ea.nsblks = 1 + ea.bits - ld;
+  ea.ib_sblks = 2 * ls;
+  if (ib == UINT64_MAX)
+    return NULL; /* nothing written: every chunk missing */
+  /* the index block: its elements, the data blocks of the super blocks
+   * before ib_sblks, the addresses of the other super blocks */
+  uint64_t ndb = 2 * ((uint64_t)ea.smin - 1), nsb = ea.nsblks - ea.ib_sblks;
+  uint64_t pre = 14, len = pre + ea.iblk * ea.esize + 8 * (ndb + nsb) + 4;
+  unsigned char *b = index_block(w, ib, len, "EAIB",
+                                 "an extensible array index block", &why);
+  if (!b)
+    return why;
+  if (b[5] != ea.client || le64(b + 6) != w->c.ctree)
+    why = "an extensible array index block of another header";
+  else
+    why = chunk_elements(w, b + pre, 0,
+                         ea.iblk < ea.maxset ? ea.iblk : ea.maxset, ea.esize,
+                         &g, cbytes);
+  const unsigned char *da = b + pre + ea.iblk * ea.esize, *sa = da + 8 * ndb;
+  for (unsigned s = 0; !why && s < ea.ib_sblks; s++) {
+    uint64_t nd, ne, first;
+    ea_sblock_info(&ea, s, &nd, &ne, &first);
+    for (uint64_t j = 0; !why && j < nd; j++, da += 8)
+      why = ea_dblock(w, &ea, le64(da), first + j * ne, ne);
+  }
+  for (uint64_t s = 0; !why && s < nsb; s++)
+    why = ea_sblock(w, &ea, le64(sa + 8 * s), ea.ib_sblks + (unsigned)s);
+  free(b);
+  return why;
+}
+
+/* A version 2 B-tree of chunks (III.A.2, record types 10 and 11): the
+ * header's node size, record size and depth, and the sizes libhdf5
+ * derives from them (H5B2 node info): the records a node of each depth
+ * holds, and the widths of an internal node's child pointers (address,
+ * the child's records, below depth 1 the records of its subtree). */
+typedef struct {
+  unsigned type, rrec, L, depth, mnr_size, cum_size[WALK_DEPTH + 1];
+  uint64_t nsize, maxn[WALK_DEPTH + 1], cum[WALK_DEPTH + 1], cbytes;
+  const uint64_t *n_ext;
+  uint64_t last[32]; /* the previous record's chunk (scaled offsets) */
+  int have_last;
+} bt2info;
+
+/* The bytes an unsigned up to l takes (libhdf5's H5VM_limit_enc_size). */
+static unsigned
+enc_size(uint64_t l)
+{
+  unsigned b = 0;
+  while (l >>= 1)
+    b++;
+  return b / 8 + 1;
+}
+
+static uint64_t
+le_n(const unsigned char *p, unsigned n)
+{
+  uint64_t v = 0;
+  for (unsigned k = 0; k < n; k++)
+    v |= (uint64_t)p[k] << (8 * k);
+  return v;
+}
+
+/* One chunk record: the chunk inside the file, of its stored size when
+ * filtered, inside the extent, after the previous one (libhdf5 searches
+ * the records by their scaled offsets). */
+static const char *
+bt2_record(walker *w, bt2info *bt, const unsigned char *r)
+{
+  uint64_t a = le64(r), size = bt->L ? le_n(r + 8, bt->L) : bt->cbytes;
+  const unsigned char *sc = r + 8 + (bt->L ? bt->L + 4 : 0);
+  int cmp = bt->have_last ? 0 : 1;
+  for (unsigned k = 0; k < w->c.erank; k++) {
+    uint64_t x = le64(sc + 8 * k);
+    if (x >= bt->n_ext[k])
+      return "a chunk outside the dataset's extent";
+    if (!cmp)
+      cmp = x > bt->last[k] ? 1 : x < bt->last[k] ? -1 : 0;
+    bt->last[k] = x;
+  }
+  if (cmp <= 0)
+    return "chunk B-tree records out of order";
+  bt->have_last = 1;
+  if (a > w->r->fsize || size == 0 || size > w->r->fsize - a)
+    return "a chunk lies beyond the end of the file";
+  w->c.nchunks++;
+  return note_chunk(w, a, size);
+}
+
+/* A node (BTIN at depth d > 0, BTLF at 0) of nrec records and `total` in
+ * its subtree: the records and children in order, each child's counts
+ * its pointer's. */
+static const char *
+bt2_node(walker *w, bt2info *bt, uint64_t a, unsigned d, uint64_t nrec,
+         uint64_t total)
+{
+  if (nrec > bt->maxn[d])
+    return "a chunk B-tree node with more records than it can hold";
+  if (a > w->r->fsize || bt->nsize > w->r->fsize - a) /* libhdf5 reads it all */
+    return "a chunk B-tree node lies beyond the end of the file";
+  unsigned pw = d ? 8 + bt->mnr_size + (d > 1 ? bt->cum_size[d - 1] : 0) : 0;
+  uint64_t len = 6 + nrec * bt->rrec + (d ? (nrec + 1) * pw : 0) + 4;
+  const char *why = NULL;
+  unsigned char *b = index_block(w, a, len, d ? "BTIN" : "BTLF",
+                                 "a chunk B-tree node", &why);
+  if (!b)
+    return why;
+  if (b[5] != bt->type)
+    why = "a chunk B-tree node of another record type";
+  uint64_t sum = nrec;
+  const unsigned char *ptr = b + 6 + nrec * bt->rrec;
+  for (uint64_t k = 0; !why && k <= nrec; k++) {
+    if (d) {
+      const unsigned char *p = ptr + k * pw;
+      uint64_t cn = le_n(p + 8, bt->mnr_size);
+      uint64_t ct
+          = d > 1 ? le_n(p + 8 + bt->mnr_size, bt->cum_size[d - 1]) : cn;
+      if (ct > total - (sum < total ? sum : total) || ct < cn)
+        why = "a chunk B-tree node whose counts do not add up";
+      else {
+        sum += ct;
+        why = bt2_node(w, bt, le64(p), d - 1, cn, ct);
+      }
+    }
+    if (!why && k < nrec)
+      why = bt2_record(w, bt, b + 6 + k * bt->rrec);
+  }
+  if (!why && sum != total)
+    why = "a chunk B-tree node whose counts do not add up";
+  free(b);
+  return why;
+}
+
+/* A version 2 B-tree chunk index: the header BTHD (version 0, record type
+ * 10 unfiltered or 11 filtered as the dataset, node size, split and merge
+ * percentages the layout's, the record size of the dataset's rank, depth
+ * at most 16, as many records as the file could hold, checksum), then
+ * from its root every node inside the file, visited once, with its
+ * checksum, and every record a chunk of the extent inside the file, in
+ * increasing order. */
+static const char *
+walk_bt2(walker *w, const uint64_t *n_ext, uint64_t cbytes)
+{
+  const char *why = NULL;
+  unsigned char *h
+      = index_block(w, w->c.ctree, 38, "BTHD", "a chunk B-tree header", &why);
+  if (!h)
+    return why;
+  bt2info bt;
+  memset(&bt, 0, sizeof bt);
+  bt.type = h[5];
+  bt.nsize = le32(h + 6);
+  bt.rrec = h[10] | (unsigned)h[11] << 8;
+  bt.depth = h[12] | (unsigned)h[13] << 8;
+  bt.cbytes = cbytes;
+  bt.n_ext = n_ext;
+  int par = memcmp(h + 6, w->c.ipar, 4) == 0 && h[14] == w->c.ipar[4]
+            && h[15] == w->c.ipar[5];
+  uint64_t root = le64(h + 16), rootn = h[24] | (unsigned)h[25] << 8,
+           total = le64(h + 26);
+  free(h);
+  uint64_t base = 8 + 8 * (uint64_t)w->c.erank;
+  bt.L = bt.rrec > base + 4 ? (unsigned)(bt.rrec - base - 4) : 0;
+  if (bt.type != (w->c.filtered ? 11u : 10u)
+      || bt.rrec != (w->c.filtered ? base + 4 + bt.L : base)
+      || (w->c.filtered && (bt.L < 1 || bt.L > 8)))
+    return "a chunk B-tree of another kind of record than its dataset's";
+  if (!par)
+    return "a chunk B-tree whose parameters are not its layout's";
+  if (bt.depth > WALK_DEPTH)
+    return "a chunk B-tree nested too deep";
+  if (bt.nsize > w->r->fsize || total > w->r->fsize / bt.rrec)
+    return "a chunk B-tree larger than the file";
+  /* the node info (H5B2__hdr_init): 10 bytes of signature, version, type
+   * and checksum in every node */
+  bt.maxn[0] = bt.nsize > 10 ? (bt.nsize - 10) / bt.rrec : 0;
+  bt.cum[0] = bt.maxn[0];
+  bt.mnr_size = enc_size(bt.maxn[0]);
+  for (unsigned d = 1; d <= bt.depth; d++) {
+    uint64_t pw = 8 + bt.mnr_size + (d > 1 ? bt.cum_size[d - 1] : 0);
+    bt.maxn[d] = bt.nsize > 10 + pw ? (bt.nsize - 10 - pw) / (bt.rrec + pw) : 0;
+    bt.cum[d] = bt.cum[d - 1] > UINT64_MAX / (bt.maxn[d] + 2)
+                    ? UINT64_MAX
+                    : (bt.maxn[d] + 1) * bt.cum[d - 1] + bt.maxn[d];
+    bt.cum_size[d] = enc_size(bt.cum[d]);
+    if (bt.cum_size[d] > 8)
+      bt.cum_size[d] = 8;
+  }
+  for (unsigned d = 0; d <= bt.depth; d++)
+    if (bt.maxn[d] == 0)
+      return "a chunk B-tree whose nodes cannot hold a record";
+  if (root == UINT64_MAX)
+    return total ? "a chunk B-tree without a root and with records" : NULL;
+  if (bt.depth == 0 && rootn != total)
+    return "a chunk B-tree node whose counts do not add up";
+  return bt2_node(w, &bt, root, bt.depth, rootn, total);
+}
+
 /* A version 4 layout's chunk index after the object header: the chunk
  * (dimensions x element size) at most what the file could hold deflated,
  * then by index type: a single chunk (the extent within it, the chunk
  * inside the file, of its stored size when filtered), implicit (unfiltered
  * chunks side by side from the address, as many as the maximum extent
- * has, inside the file), a fixed array.  Counts the chunks of the extent
+ * has, inside the file), a fixed array, an extensible array, a version
+ * 2 B-tree.  Counts the chunks of the extent
  * present in w->c.nchunks; `want` is their number. */
 static const char *
 walk_index4(walker *w, uint64_t want)
@@ -1433,7 +1851,17 @@ walk_index4(walker *w, uint64_t want)
     w->c.nchunks = want;
     return NULL;
   }
-  return walk_fixed_array(w, n_ext, n_max, nmax, cbytes);
+  if (w->c.itype == 4)
+    return walk_earray(w, n_ext, n_max, cbytes);
+  if (w->c.itype == 5)
+    return walk_bt2(w, n_ext, cbytes);
+  cgrid g;
+  g.rank = w->c.erank;
+  for (unsigned k = 0; k < w->c.erank; k++) {
+    g.n[k] = n_max[k];
+    g.ext[k] = n_ext[k];
+  }
+  return walk_fixed_array(w, &g, nmax, cbytes);
 }
 
 /* The messages of one block [at, at + len) of an object header. */
@@ -1848,6 +2276,7 @@ walk_object(walker *w, uint64_t addr, int depth)
       want = c && want > UINT64_MAX / c ? UINT64_MAX : want * c;
     }
     w->c.nchunks = 0;
+    w->nspan = 0;
     if (w->c.erank + 1 != w->c.cdims)
       why = "a chunked layout of another rank than its dataspace";
     else if (w->c.itype)
@@ -1856,6 +2285,8 @@ walk_object(walker *w, uint64_t addr, int depth)
       why = walk_chunks(w, w->c.ctree, -1, depth);
     if (!why && w->c.nchunks != want)
       why = "a chunked dataset whose chunks are not all in its chunk index";
+    if (!why)
+      why = chunks_apart(w);
   }
   int group = w->group;
   w->depth = depth0;
@@ -1950,6 +2381,7 @@ structure_check(h5r *r)
   if (why)
     snprintf(r->where, sizeof r->where, "%s", w.path);
   free(w.seen);
+  free(w.span);
   return why;
 }
 

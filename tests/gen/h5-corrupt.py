@@ -5,10 +5,10 @@
 
 Writes OUTDIR/NAME.h5 for each corruption of BASE.h5 (made by granum
 convert), and with OBJECTS a file of lines "NAME<TAB>PATH": the object
-whose header (its first block, or a continuation block of a version 2
-header) or fixed array chunk index each ohdr*-, ochk-, fahd*- and fadb*-
-corruption damages, the path that a refusal must name (h5corrupt.sh,
-h5md.sh): not random byte flips, which hardly ever reach libhdf5's fragile
+(every path of it, '|' between them) whose header (its first block, or a
+continuation block of a version 2 header) or chunk index each ohdr*-,
+ochk-, fahd*-, fadb*-, ea*- and bt*- corruption damages, the path that a
+refusal must name (h5corrupt.sh, h5md.sh): not random byte flips, which hardly ever reach libhdf5's fragile
 paths, but the fields that drive its reads, each set to a value past the
 end of the file, to zero, or to a huge count:
   trunc-N          the file cut to N bytes
@@ -24,6 +24,17 @@ end of the file, to zero, or to a huge count:
                    datatype size, layout address and size, attribute sizes
   fahd*-, fadb*-   a fixed array chunk index (layout version 4; h5py
                    libver='latest'): its header's and data block's fields
+  eahd*-, eaib*-, easb*-, eadb*-
+                   an extensible array chunk index (one unlimited axis):
+                   its header's, index block's, super blocks' and data
+                   blocks' fields (element addresses, sizes, block
+                   addresses: past the end, undefined, the block itself,
+                   repeated)
+  bthd*-, btin*-, btlf*-
+                   a version 2 B-tree of chunks (two unlimited axes): its
+                   header's and nodes' fields (record counts, chunk
+                   addresses and sizes, scaled offsets, a record repeated,
+                   child pointers)
   addr-*           any 8-byte word that points at an object header, a
                    TREE, HEAP or SNOD, moved past the end of the file
 The object headers are found with h5py (their addresses), the rest by
@@ -133,13 +144,23 @@ for s in find_all(b'SNOD'):
 ohdrs = {}
 
 
-def visit(name, obj):
-    ohdrs[h5py.h5o.get_info(obj.id).addr] = name
+def visit(g, prefix):
+    # every path of each object: an object of several hard links (H5MD's
+    # shared step and time datasets) is named by whichever one the reader
+    # reaches first, so every one is allowed ('|' between them)
+    for k in g:
+        if g.get(k, getlink=True).__class__ is not h5py.HardLink:
+            continue
+        o = g[k]
+        a = h5py.h5o.get_info(o.id).addr
+        ohdrs[a] = ohdrs[a] + '|' + prefix + k if a in ohdrs else prefix + k
+        if isinstance(o, h5py.Group):
+            visit(o, prefix + k + '/')
 
 
 with h5py.File(base, 'r') as f:
     ohdrs[h5py.h5o.get_info(f.id).addr] = '/'
-    f.visititems(visit)
+    visit(f, '')
 for a in sorted(ohdrs):
     targets.add(a)
     if a + 16 > size or data[a] != 1:
@@ -260,6 +281,29 @@ if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] in (2, 3):
     put2('sb2-ext-past', 20, '<Q', PAST, sb)
     put2('sb2-ext-root', 20, '<Q', struct.unpack_from('<Q', data, 36)[0], sb)
     put2('sb2-sizes', 9, '<B', 4, sb)
+    # the continuation blocks' lengths and header flags: from the
+    # continuation messages (0x10) of every header block, OCHK's included
+    ochk_of, todo = {}, [i for i in find_all(b'OHDR')]
+    while todo:
+        st = todo.pop()
+        if data[st:st + 4] == b'OHDR':
+            fl = data[st + 5]
+            pre = 6 + (16 if fl & 0x20 else 0) + (4 if fl & 0x10 else 0)
+            cw = 1 << (fl & 3)
+            c0 = int.from_bytes(data[st + pre:st + pre + cw], 'little')
+            m, end = st + pre + cw, st + pre + cw + c0
+        else:
+            fl, ln = ochk_of[st]
+            m, end = st + 4, st + ln - 4
+        mh = 6 if fl & 0x04 else 4
+        while m + mh <= min(end, size):
+            typ, msz = data[m], struct.unpack_from('<H', data, m + 1)[0]
+            if typ == 0x10 and m + mh + 16 <= size:
+                a, ln = struct.unpack_from('<QQ', data, m + mh)
+                if a not in ochk_of and data[a:a + 4] == b'OCHK':
+                    ochk_of[a] = (fl, ln)
+                    todo.append(a)
+            m += mh + msz
     blocks = []
     for sig in (b'OHDR', b'OCHK'):
         i = data.find(sig)
@@ -279,11 +323,13 @@ if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] in (2, 3):
             put2(tag + '-chunk-huge', st + pre, '<B' if cw == 1 else '<H',
                  0xff if cw == 1 else 0xffff, (st, end))
         else:
-            # a continuation's length is in its parent's message: the block
-            # up to the next structure, its messages walked from 4
-            fl, m0 = 0, 4
+            # a continuation's length is in its parent's message (one of
+            # the continuation messages of the headers; the flags those of
+            # its header); else the block up to the next structure
+            fl, m0 = ochk_of.get(st, (0, 0))
             nxt = [o for _, o in blocks if o > st]
-            end = min(nxt) if nxt else size
+            end = st + m0 if m0 else min(nxt) if nxt else size
+            m0 = 4
             tag = 'ochk-%d' % st
             m0 += st
         if sig == b'OHDR':
@@ -389,6 +435,183 @@ for h in fahd:
             put2('fadb%d-e%d-size-huge' % (db, k), e + 8, '<B', 0xff, bl)
             put2('fadb%d-e%d-size-0' % (db, k), e + 8, '<%s' % {1: 'B', 2: 'H', 4: 'I'}.get(es - 12, 'B'), 0, bl)
 
+
+# extensible array chunk indices (III.I) and version 2 B-trees of chunks
+# (III.A.2), the indices of datasets with unlimited axes: each found from
+# its header (EAHD, BTHD) by walking it as libhdf5 does, so that every
+# block's length (and so its checksum) is known; the fields of the header,
+# of the index block, and of the first three and last two super blocks,
+# data blocks and B-tree nodes corrupted, checksums kept and fixed
+U64 = lambda a: struct.unpack_from('<Q', data, a)[0]
+UNDEF = (1 << 64) - 1
+index_of = {}  # a block's address -> its header's
+
+
+def le(a, n):
+    return int.from_bytes(data[a:a + n], 'little')
+
+
+def earray(h):
+    """The blocks of the extensible array of header h: (sig, addr, len,
+    first element's offset, element size, elements)."""
+    es, bits, iblk, dmin, smin = data[h + 6:h + 11]
+    ib = U64(h + 60)
+    if ib == UNDEF or ib + 14 > size or data[ib:ib + 4] != b'EAIB':
+        return []
+    aos, ld, ls = (bits + 7) // 8, dmin.bit_length() - 1, smin.bit_length() - 1
+    nsblks, ibs = 1 + bits - ld, 2 * ls
+    ndb, nsb = 2 * (smin - 1), nsblks - ibs
+    out = [('EAIB', ib, 14 + iblk * es + 8 * (ndb + nsb) + 4, 14, es, iblk)]
+    da = ib + 14 + iblk * es
+    info = lambda u: (1 << (u // 2), (1 << ((u + 1) // 2)) * dmin)
+    for u in range(ibs):
+        nd, ne = info(u)
+        for j in range(nd):
+            a = U64(da)
+            da += 8
+            if a != UNDEF and a < size:
+                out.append(('EADB', a, 14 + aos + ne * es + 4, 14 + aos, es, ne))
+    for k in range(nsb):
+        a = U64(ib + 14 + iblk * es + 8 * ndb + 8 * k)
+        if a == UNDEF or a >= size:
+            continue
+        nd, ne = info(ibs + k)
+        out.append(('EASB', a, 14 + aos + 8 * nd + 4, 14 + aos, 8, nd))
+        for j in range(nd):
+            b = U64(a + 14 + aos + 8 * j)
+            if b != UNDEF and b < size:
+                out.append(('EADB', b, 14 + aos + ne * es + 4, 14 + aos, es, ne))
+    return out
+
+
+def enc(n):
+    return n.bit_length() // 8 + 1 if n else 1
+
+
+def btree2(h):
+    """The nodes of the v2 B-tree of header h: (sig, addr, len, records,
+    depth, child pointer width)."""
+    nsize, rrec, depth = struct.unpack_from('<IHH', data, h + 6)
+    root, rootn = U64(h + 16), struct.unpack_from('<H', data, h + 24)[0]
+    maxn = [(nsize - 10) // rrec]
+    cum, mnr, cums = [maxn[0]], enc(maxn[0]), [0]
+    for d in range(1, depth + 1):
+        pw = 8 + mnr + (cums[d - 1] if d > 1 else 0)
+        maxn.append((nsize - 10 - pw) // (rrec + pw))
+        cum.append((maxn[d] + 1) * cum[d - 1] + maxn[d])
+        cums.append(enc(cum[d]))
+    out, todo = [], [(root, depth, rootn)]
+    while todo:
+        a, d, n = todo.pop()
+        if a == UNDEF or a + 10 > size:
+            continue
+        pw = 8 + mnr + (cums[d - 1] if d > 1 else 0) if d else 0
+        out.append(('BTIN' if d else 'BTLF', a, 6 + n * rrec
+                    + ((n + 1) * pw if d else 0) + 4, n, d, pw))
+        for k in range(n + 1 if d else 0):
+            p = a + 6 + n * rrec + k * pw
+            todo.append((U64(p), d - 1, le(p + 8, mnr)))
+    return sorted(out, key=lambda b: b[1])
+
+
+def pick(blocks):
+    return blocks if len(blocks) <= 5 else blocks[:3] + blocks[-2:]
+
+
+for h in (find_all(b'EAHD') if data[8] in (2, 3) else []):
+    bl = (h, h + 72)
+    index_of[h] = h
+    for tag, off, fmt, v in [
+            ('version', 4, '<B', 1), ('client', 5, '<B', data[h + 5] ^ 1),
+            ('esize', 6, '<B', 255), ('bits-0', 7, '<B', 0),
+            ('bits-64', 7, '<B', 64), ('iblk-0', 8, '<B', 0),
+            ('dmin-3', 9, '<B', 3), ('smin-0', 10, '<B', 0),
+            ('pagebits-0', 11, '<B', 0), ('maxset-huge', 44, '<Q', HUGE8),
+            ('maxset-0', 44, '<Q', 0), ('maxset-1', 44, '<Q', 1),
+            ('iblock-past', 60, '<Q', PAST), ('iblock-last', 60, '<Q', size - 3),
+            ('iblock-undef', 60, '<Q', UNDEF), ('iblock-self', 60, '<Q', h)]:
+        put2('eahd%d-%s' % (h, tag), h + off, fmt, v, bl)
+    blocks = earray(h)
+    for b in blocks:
+        index_of[b[1]] = h
+    chosen = [b for b in blocks if b[0] == 'EAIB'] + pick(
+        [b for b in blocks if b[0] == 'EASB']) + pick(
+        [b for b in blocks if b[0] == 'EADB'])
+    for sig, a, ln, e0, es, n in chosen:
+        if a + ln > size:
+            continue
+        bl, t = (a, a + ln), '%s%d-' % (sig.lower(), a)
+        put2(t + 'client', a + 5, '<B', data[a + 5] ^ 1, bl)
+        put2(t + 'header-past', a + 6, '<Q', PAST, bl)
+        put2(t + 'header-other', a + 6, '<Q', h + 8, bl)
+        for k in range(min(n, 2)):
+            e = a + e0 + k * es
+            put2(t + 'e%d-addr-past' % k, e, '<Q', PAST, bl)
+            put2(t + 'e%d-addr-last' % k, e, '<Q', size - 3, bl)
+            put2(t + 'e%d-addr-undef' % k, e, '<Q', UNDEF, bl)
+            put2(t + 'e%d-addr-self' % k, e, '<Q', a, bl)
+            if es > 8:
+                put2(t + 'e%d-size-huge' % k, e + 8, '<B', 0xff, bl)
+                put2(t + 'e%d-size-0' % k, e + 8, '<B', 0, bl)
+            if n > 1 and k == 0:  # a pointer repeated (a block twice)
+                put2(t + 'e0-dup', e, '<Q', U64(e + es), bl)
+        if sig == 'EAIB':  # the data and super block addresses
+            d0 = a + 14 + n * es
+            for k, tag in ((0, 'dblk0'), (6, 'sblk0')):
+                if d0 + 8 * k + 8 <= a + ln - 4:
+                    put2(t + tag + '-past', d0 + 8 * k, '<Q', PAST, bl)
+                    put2(t + tag + '-undef', d0 + 8 * k, '<Q', UNDEF, bl)
+                    put2(t + tag + '-self', d0 + 8 * k, '<Q', a, bl)
+
+for h in (find_all(b'BTHD') if data[8] in (2, 3) else []):
+    bl = (h, h + 38)
+    index_of[h] = h
+    nsize, rrec, depth = struct.unpack_from('<IHH', data, h + 6)
+    rootn, total = struct.unpack_from('<HQ', data, h + 24)
+    for tag, off, fmt, v in [
+            ('version', 4, '<B', 1), ('type', 5, '<B', data[h + 5] ^ 1),
+            ('nsize-0', 6, '<I', 0), ('nsize-huge', 6, '<I', 0xffffffff),
+            ('nsize-small', 6, '<I', 12), ('rrec-0', 10, '<H', 0),
+            ('rrec-1', 10, '<H', rrec + 1), ('depth-1', 12, '<H', depth + 1),
+            ('depth-huge', 12, '<H', 0xffff), ('split-0', 14, '<B', 0),
+            ('root-past', 16, '<Q', PAST), ('root-last', 16, '<Q', size - 3),
+            ('root-undef', 16, '<Q', UNDEF), ('root-self', 16, '<Q', h),
+            ('rootn-ffff', 24, '<H', 0xffff), ('rootn-1', 24, '<H', rootn + 1),
+            ('rootn-0', 24, '<H', 0), ('total-huge', 26, '<Q', HUGE8),
+            ('total-1', 26, '<Q', total + 1)]:
+        put2('bthd%d-%s' % (h, tag), h + off, fmt, v, bl)
+    nodes = btree2(h)
+    for b in nodes:
+        index_of[b[1]] = h
+    for sig, a, ln, n, d, pw in pick([b for b in nodes if b[0] == 'BTIN'])\
+            + pick([b for b in nodes if b[0] == 'BTLF']):
+        if a + ln > size or n == 0:
+            continue
+        bl, t = (a, a + ln), '%s%d-' % (sig.lower(), a)
+        put2(t + 'type', a + 5, '<B', data[a + 5] ^ 1, bl)
+        for k in range(min(n, 2)):
+            r = a + 6 + k * rrec
+            put2(t + 'r%d-addr-past' % k, r, '<Q', PAST, bl)
+            put2(t + 'r%d-addr-last' % k, r, '<Q', size - 3, bl)
+            put2(t + 'r%d-addr-undef' % k, r, '<Q', UNDEF, bl)
+            if data[h + 5] == 11:
+                put2(t + 'r%d-size-huge' % k, r + 8, '<B', 0xff, bl)
+                put2(t + 'r%d-size-0' % k, r + 8, '<B', 0, bl)
+            # the last scaled offset of the record (its fastest axis)
+            put2(t + 'r%d-scaled-huge' % k, r + rrec - 8, '<Q', HUGE8, bl)
+            if n > 1 and k == 0:  # the second record's chunk again
+                b2 = bytearray(data)
+                b2[r:r + rrec] = data[r + rrec:r + 2 * rrec]
+                emit(t + 'r0-dup', b2)
+                struct.pack_into('<I', b2, a + ln - 4, lookup3(b2[a:a + ln - 4]))
+                emit(t + 'r0-dup-ck', b2)
+        if d:  # the first child pointer: address, records
+            p = a + 6 + n * rrec
+            put2(t + 'c0-past', p, '<Q', PAST, bl)
+            put2(t + 'c0-self', p, '<Q', a, bl)
+            put2(t + 'c0-n-1', p + 8, '<B', data[p + 8] + 1, bl)
+            put2(t + 'c0-n-0', p + 8, '<B', 0, bl)
+
 # the object of each header corruption: the header's address (h5py), or a
 # continuation block's, found in the continuation messages (0x10) of the
 # version 2 headers, whose blocks carry their owner's path
@@ -418,6 +641,9 @@ if objects:
                 if data[it] == 3 and data[ia:ia + 4] == b'FAHD':
                     owner[ia] = owner[st]
                     owner[struct.unpack_from('<Q', data, ia + 16)[0]] = owner[st]
+                for b, hd in index_of.items():  # EA and B-tree blocks
+                    if hd == ia:
+                        owner[b] = owner[st]
             if typ == 0x10 and m + mh + 16 <= end:
                 a, ln = struct.unpack_from('<QQ', data, m + mh)
                 if a not in owner and a + 4 <= size:
@@ -428,7 +654,8 @@ if objects:
             m += mh + msz
     with open(objects, 'w') as o:
         for name in sorted(made):
-            for pfx in ('ohdr2-', 'ochk-', 'ohdr', 'fahd', 'fadb'):
+            for pfx in ('ohdr2-', 'ochk-', 'ohdr', 'fahd', 'fadb', 'eahd',
+                        'eaib', 'easb', 'eadb', 'bthd', 'btin', 'btlf'):
                 if name.startswith(pfx):
                     a = int(name[len(pfx):].split('-')[0])
                     if a in owner:

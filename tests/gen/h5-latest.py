@@ -13,6 +13,17 @@ KIND: fixed     chunks as in SRC (cut to the extent), shuffle and deflate as
                 2000 of them: a fixed array of two pages
       single    one chunk, the whole dataset, filtered: single chunk
       implicit  unfiltered, allocated early: implicit
+      appendable  chunks and maximum extents as in SRC (granum's H5MD:
+                the first axis unlimited, and the particles' second too):
+                extensible arrays (one unlimited axis, III.I) and version 2
+                B-trees (two, III.A.2), with datasets /pad (300 filtered
+                chunks: a super block and its data blocks), /pad2 (3 x 50
+                of at most 4 x unlimited: the chunk order swizzled, a
+                quarter of the index's elements unused),
+                /pad3 (100 x 2 of two unlimited axes, filtered: a B-tree
+                of depth 1) and /pad4 (5 x 2, two unlimited, unfiltered)
+      dense     as fixed, with a group /many of 12 datasets: dense link
+                storage (a fractal heap and a B-tree of name hashes)
 Every group, attribute and hard link is copied (the H5MD step and time
 links stay links).  Prints the chunk index types the file holds (1 single
 chunk, 2 implicit, 3 fixed array, 4 extensible array, 5 v2 B-tree), read
@@ -67,7 +78,9 @@ def copy(name, obj):
         ch = (1,) * data.ndim
     elif kind == 'single':
         ch = data.shape
-    d = f.create_dataset(name, data=data, chunks=ch, fillvalue=fill, **filt)
+    mx = obj.maxshape if kind == 'appendable' else None
+    d = f.create_dataset(name, data=data, chunks=ch, fillvalue=fill,
+                         maxshape=mx, **filt)
     attrs(obj, d)
 
 
@@ -83,6 +96,19 @@ walk(src, '')
 if kind == 'paged':
     f.create_dataset('pad', data=np.arange(2000.0), chunks=(1,),
                      compression='gzip', shuffle=True)
+if kind == 'appendable':
+    f.create_dataset('pad', data=np.arange(300.0), chunks=(1,),
+                     maxshape=(None,), compression='gzip', shuffle=True)
+    f.create_dataset('pad2', data=np.arange(150.0).reshape(3, 50),
+                     chunks=(1, 1), maxshape=(4, None))
+    f.create_dataset('pad3', data=np.arange(200.0).reshape(100, 2),
+                     chunks=(1, 1), maxshape=(None, None), compression='gzip')
+    f.create_dataset('pad4', data=np.arange(10.0).reshape(5, 2),
+                     chunks=(1, 1), maxshape=(None, None))
+if kind == 'dense':
+    g = f.create_group('many')
+    for k in range(12):
+        g['d%d' % k] = np.arange(3.0) + k
 f.close()
 
 # the index types: the layout messages (type 8, version 4, class 2) of

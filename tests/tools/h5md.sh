@@ -245,17 +245,19 @@ PY
 
   # --- the version 4 chunk indices of h5py libver='latest' (issue 9;
   # tests/gen/h5-latest.py): the H5MD file copied with fixed arrays (one
-  # page, and two pages), single chunks, implicit indices, each read to the
+  # page, and two pages), single chunks, implicit indices, and as it is
+  # (appendable: extensible arrays and version 2 B-trees), each read to the
   # numbers of granum's own layout (superblock 0, contiguous) of the same
   # dump; each one's corpus (h5-corrupt.py: header fields, the layout
   # message's index fields, the fixed array header and data block fields,
+  # the extensible array's blocks' and the B-tree's nodes' fields,
   # truncations, addresses moved past the end) through the reader without
   # a crash, every refusal an input error on one line naming the file and,
   # for a damaged object header or chunk index, its dataset; no id left
   # open; every accepted file the undamaged snapshot
   "$GRANUM" convert -o "$TMPD/v0.h5" "$top_srcdir/tests/data/state-example.dump"
   "$GRANUM" convert "$TMPD/v0.h5" > "$TMPD/v0.txt"
-  for kt in fixed:"1 3" paged:3 single:1 implicit:"1 2"; do
+  for kt in fixed:"1 3" paged:3 single:1 implicit:"1 2" appendable:"4 5"; do
     k=${kt%%:*}
     t=$($PY "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-$k.h5" "$k")
     run "$GRANUM" convert "$TMPD/L-$k.h5"
@@ -271,10 +273,13 @@ PY
     ok $? "$k: $n damaged files through the reader without a crash (exit $rc)"
     TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5 > "$c.msgs" 2>&1
     bad=$(awk -F '\t' -v n="$n" '
+      function named(m, o,  k, p) {  # o: the paths of one object, a|b|c
+        k = split(o, p, "|"); for (; k > 0; k--) if (index(m, p[k])) return 1
+        return 0 }
       NR == FNR { obj[$1] = $2; next }
       { f = $1; sub(/.*\//, "", f); b = f; sub(/\.h5$/, "", b) }
       NF != 3 || ($2 != 1 && ($2 !~ /^-(3|4|5|11)$/ || index($3, f) == 0)) ||
-      ($2 != 1 && (b in obj) && obj[b] != "/" && index($3, obj[b]) == 0) {
+      ($2 != 1 && (b in obj) && obj[b] != "/" && !named($3, obj[b])) {
         bad++; if (bad <= 5) print "# " $0 > "/dev/stderr" }
       END { if (FNR != n) bad++; print bad + 0 }' "$c.obj" "$c.msgs")
     [ "$bad" -eq 0 ]; ok $? "$k: every refusal an input error, one line naming the file and the damaged object ($bad otherwise)"
@@ -291,7 +296,15 @@ PY
             fixed:fahd*-n-huge-ck:"a fixed array whose size or pages are not its dataset's" \
             paged:fadb*-bitmap-0-ck:"/pad: a chunked dataset whose chunks are not all in its chunk index" \
             single:ohdr2-*-csize-huge-ck:"a chunk lies beyond the end of the file" \
-            implicit:ohdr2-*-index-last-ck:"beyond the end of the file"; do
+            implicit:ohdr2-*-index-last-ck:"beyond the end of the file" \
+            appendable:eahd*-maxset-0-ck:"a chunked dataset whose chunks are not all in its chunk index" \
+            appendable:eahd*-iblock-self-ck:"an extensible array index block seen twice" \
+            appendable:eadb*-e0-dup-ck:"/pad: chunks that overlap in the file (a chunk named twice)" \
+            appendable:easb*-e0-addr-past-ck:"/pad: an extensible array data block lies beyond the end of the file" \
+            appendable:btlf*-r0-dup-ck:"chunk B-tree records out of order" \
+            appendable:bthd*-total-1-ck:"a chunk B-tree node whose counts do not add up" \
+            appendable:btin*-c0-self-ck:"/pad3: a chunk B-tree node seen twice" \
+            appendable:bthd*-depth-huge-ck:"a chunk B-tree nested too deep"; do
     k=${cm%%:*}; m=${cm#*:}; pat=${m%%:*}; m=${m#*:}
     f=$(ls "$TMPD"/c4-$k/$pat.h5 2>/dev/null | head -n 1)
     run "$GRANUM" convert "${f:-none}"
@@ -299,7 +312,15 @@ PY
       grep -q "${f##*/}: damaged HDF5 structure at .*$m" "$TMPD/err"
     ok $? "$k, ${f##*/}: exit 1, '$m' ($(cat "$TMPD/err"))"
   done
+  # dense link storage (a group of more than 8 links in a file of
+  # libver='latest': a fractal heap and a B-tree of name hashes) is not
+  # walked: refused by name, naming the group
+  $PY "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-dense.h5" dense > /dev/null
+  run "$GRANUM" convert "$TMPD/L-dense.h5"
+  [ "$rc" -eq 1 ] && [ "$(wc -l < "$TMPD/err")" -eq 1 ] &&
+    grep -q "L-dense.h5: damaged HDF5 structure at /many: a group with dense link storage" "$TMPD/err"
+  ok $? "dense link storage: refused by name, naming file and group ($(cat "$TMPD/err"))"
 else
-  for k in $(seq 38); do skip "/usr/bin/python3 without h5py"; done
+  for k in $(seq 52); do skip "/usr/bin/python3 without h5py"; done
 fi
 done_testing
