@@ -272,6 +272,17 @@ def put2(name, off, fmt, val, block):
     emit(name + '-ck', b)
 
 
+def ohdr2(st):
+    """The first block of the version 2 object header at st: its flags,
+    the offset and width of its size field, where its messages start and
+    end (the checksum after them)."""
+    fl = data[st + 5]
+    pre = 6 + (16 if fl & 0x20 else 0) + (4 if fl & 0x10 else 0)
+    cw = 1 << (fl & 3)
+    c0 = int.from_bytes(data[st + pre:st + pre + cw], 'little')
+    return fl, pre, cw, st + pre + cw, st + pre + cw + c0
+
+
 if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] in (2, 3):
     sb = (0, 48)
     put2('sb2-eof-small', 28, '<Q', size - 1, sb)
@@ -287,11 +298,7 @@ if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] in (2, 3):
     while todo:
         st = todo.pop()
         if data[st:st + 4] == b'OHDR':
-            fl = data[st + 5]
-            pre = 6 + (16 if fl & 0x20 else 0) + (4 if fl & 0x10 else 0)
-            cw = 1 << (fl & 3)
-            c0 = int.from_bytes(data[st + pre:st + pre + cw], 'little')
-            m, end = st + pre + cw, st + pre + cw + c0
+            fl, _, _, m, end = ohdr2(st)
         else:
             fl, ln = ochk_of[st]
             m, end = st + 4, st + ln - 4
@@ -312,11 +319,8 @@ if data[:8] == b'\x89HDF\r\n\x1a\n' and data[8] in (2, 3):
             i = data.find(sig, i + 1)
     for sig, st in blocks:
         if sig == b'OHDR':
-            fl = data[st + 5]
-            pre = 6 + (16 if fl & 0x20 else 0) + (4 if fl & 0x10 else 0)
-            cw = 1 << (fl & 3)
-            c0 = int.from_bytes(data[st + pre:st + pre + cw], 'little')
-            m0, end = pre + cw, st + pre + cw + c0 + 4
+            fl, pre, cw, m0, end = ohdr2(st)
+            m0, end = m0 - st, end + 4
             tag = 'ohdr2-%d' % st
             put2(tag + '-version', st + 4, '<B', 1, (st, end))
             put2(tag + '-flags', st + 5, '<B', fl | 0xC0, (st, end))
@@ -622,11 +626,7 @@ if objects:
     while todo:
         st = todo.pop()
         if data[st:st + 4] == b'OHDR':
-            fl = data[st + 5]
-            pre = 6 + (16 if fl & 0x20 else 0) + (4 if fl & 0x10 else 0)
-            cw = 1 << (fl & 3)
-            c0 = int.from_bytes(data[st + pre:st + pre + cw], 'little')
-            m, end = st + pre + cw, st + pre + cw + c0
+            fl, _, _, m, end = ohdr2(st)
             mh = 6 if fl & 0x04 else 4
         else:
             m, end, mh = st + 4, ochk_end[st], ochk_mh[st]
