@@ -195,8 +195,19 @@ roundtrip(const char *in, const char *out, gn_io_format fmt)
   long n = 0;
   int rc;
   while ((rc = gn_io_reader_next(r, &s, &e)) == GN_OK && n < 100) {
-    /* every snapshot the reader accepts, the writer must take */
-    if (gn_io_writer_put(w, &s, &e) != GN_OK) {
+    /* every snapshot the reader accepts, the writer must take -- but an
+     * H5MD series has one layout for all its snapshots (a time in every
+     * one or in none, the same particle elements): a series that changes
+     * is refused by the writer, and nothing is compared */
+    int put = gn_io_writer_put(w, &s, &e);
+    if (put != GN_OK && fmt == GN_IO_FORMAT_H5MD) {
+      gn_io_reader_close(&r);
+      (void)gn_io_writer_close(&w, 0, &e);
+      gn_snapshot_free(&s);
+      unlink(out);
+      return;
+    }
+    if (put != GN_OK) {
       fprintf(stderr, "writer refused a snapshot the reader took: %s\n", e.msg);
       abort();
     }
@@ -346,6 +357,7 @@ h_roundtrip(const uint8_t *data, size_t size)
   put(path_of("in.dump", a, sizeof a), data, size);
   roundtrip(a, path_of("out.dump", b, sizeof b), GN_IO_FORMAT_NATIVE);
   roundtrip(a, path_of("out.h5", b, sizeof b), GN_IO_FORMAT_HDF5);
+  roundtrip(a, path_of("out.h5md", b, sizeof b), GN_IO_FORMAT_H5MD);
 }
 
 static void
