@@ -287,6 +287,21 @@ now(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The progress of L's run, started now: on for --progress, or with
+ * CLI_PROGRESS_AUTO when stderr is a terminal. */
+static progress
+progress_start(const cli_ctx *c, const cli_loop *L)
+{
+  progress p = { c,
+                 L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
+                                                  : L->progress != 0,
+                 now(),
+                 0,
+                 L->nfiles,
+                 0 };
+  return p;
+}
+
 /* "\rgranum CMD: 42% read, 3.1 s left, 12 snapshots, step 1200" at most
  * every 0.5 s: the fraction of the input read (files of known size: the
  * bytes of the files before plus the fraction of this one, each file
@@ -331,6 +346,19 @@ progress_step(progress *p, const gn_io_reader *rd, int file, long nsnap,
                 step);
 }
 
+/* The --dedup note of a file, after its rows: its count added to the
+ * run's, a comment in the table. */
+static void
+note_merged(cli_loop *L, const cli_loop_pos *pos, size_t merged)
+{
+  L->merged += merged;
+  if (merged && L->table)
+    gn_table_comment(L->table,
+                     "%s: %zu repeated contact listings dropped "
+                     "(--dedup)",
+                     pos->label, merged);
+}
+
 /* Read one file to its end (or to the first error or stop): a status. */
 static int
 one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
@@ -367,13 +395,7 @@ one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
   if (rc == GN_EOF && pos->file_index == 0 && !L->allow_empty)
     rc = gn_error_set(e, GN_EFORMAT, pos->label, 0, "no snapshot in the input");
   /* --dedup: say in the table how many listings were dropped */
-  size_t merged = gn_io_reader_merged(rd);
-  L->merged += merged;
-  if (merged && L->table)
-    gn_table_comment(L->table,
-                     "%s: %zu repeated contact listings dropped "
-                     "(--dedup)",
-                     pos->label, merged);
+  note_merged(L, pos, gn_io_reader_merged(rd));
   gn_io_reader_close(&rd);
   return rc;
 }
@@ -384,13 +406,7 @@ static int loop_end(const cli_ctx *c, cli_loop *L, progress *pp, int rc,
 int
 cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
 {
-  progress pg = { c,
-                  L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
-                                                   : L->progress != 0,
-                  now(),
-                  0,
-                  L->nfiles,
-                  0 };
+  progress pg = progress_start(c, L);
   gn_snapshot s;
   gn_snapshot_init(&s);
   gn_errctx e;
@@ -468,10 +484,27 @@ typedef struct {
   void *user;
 } ring;
 
+/* What a worker thread is started with: its ring (ring or fring) and its
+ * number. */
 typedef struct {
-  ring *r;
+  void *r;
   int worker;
 } worker_arg;
+
+/* Start `jobs` threads fn(&args[k]) on ring r; *nth of them started (all,
+ * or those before the one that failed: GN_ENOMEM, the error in e). */
+static int
+start_workers(pthread_t *th, worker_arg *args, int jobs, void *r,
+              void *(*fn)(void *), int *nth, gn_errctx *e)
+{
+  for (*nth = 0; *nth < jobs; ++*nth) {
+    args[*nth].r = r;
+    args[*nth].worker = *nth;
+    if (pthread_create(&th[*nth], NULL, fn, &args[*nth]) != 0)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "cannot start a thread");
+  }
+  return GN_OK;
+}
 
 static void *
 worker_main(void *p)
@@ -594,11 +627,6 @@ typedef struct {
   void *user;
 } fring;
 
-typedef struct {
-  fring *r;
-  int worker;
-} fworker_arg;
-
 /* Is `path` an HDF5 file (its signature at 0, 512, 1024, ... within the
  * first 64 KiB, as the format sniffer looks)?  A file that cannot be read
  * is not: its reader says why, without libhdf5. */
@@ -717,7 +745,7 @@ fworker_file(fring *r, int w, int f)
 static void *
 fworker_main(void *p)
 {
-  fworker_arg *a = p;
+  worker_arg *a = p;
   fring *r = a->r;
   for (;;) {
     pthread_mutex_lock(&r->mu);
@@ -733,29 +761,11 @@ fworker_main(void *p)
   return NULL;
 }
 
-/* The --dedup note of a file, after its rows, as one_file writes it. */
-static void
-note_merged(cli_loop *L, const cli_loop_pos *pos, size_t merged)
-{
-  L->merged += merged;
-  if (merged && L->table)
-    gn_table_comment(L->table,
-                     "%s: %zu repeated contact listings dropped "
-                     "(--dedup)",
-                     pos->label, merged);
-}
-
 static int
 run_files(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
           cli_loop_work_fn work, cli_loop_emit_fn emit, void *user)
 {
-  progress pg = { c,
-                  L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
-                                                   : L->progress != 0,
-                  now(),
-                  0,
-                  L->nfiles,
-                  0 };
+  progress pg = progress_start(c, L);
   gn_errctx e;
   gn_errctx_clear(&e);
   fring r;
@@ -769,7 +779,7 @@ run_files(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
   r.owner = malloc((size_t)r.nf * sizeof *r.owner);
   r.qs = calloc((size_t)jobs, sizeof *r.qs);
   pthread_t *th = calloc((size_t)jobs, sizeof *th);
-  fworker_arg *args = calloc((size_t)jobs, sizeof *args);
+  worker_arg *args = calloc((size_t)jobs, sizeof *args);
   int rc = GN_OK, nth = 0;
   if (!r.owner || !r.qs || !th || !args)
     rc = gn_error_set(&e, GN_ENOMEM, NULL, 0, "out of memory");
@@ -785,14 +795,8 @@ run_files(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
   pthread_mutex_init(&r.mu, NULL);
   pthread_mutex_init(&r.h5_mu, NULL);
   pthread_cond_init(&r.cv, NULL);
-  for (; rc == GN_OK && nth < jobs; nth++) {
-    args[nth].r = &r;
-    args[nth].worker = nth;
-    if (pthread_create(&th[nth], NULL, fworker_main, &args[nth]) != 0) {
-      rc = gn_error_set(&e, GN_ENOMEM, NULL, 0, "cannot start a thread");
-      break;
-    }
-  }
+  if (rc == GN_OK)
+    rc = start_workers(th, args, jobs, &r, fworker_main, &nth, &e);
   L->nsnap = 0;
   for (int f = 0; rc == GN_OK && f < r.nf; f++) {
     pthread_mutex_lock(&r.mu);
@@ -874,13 +878,7 @@ cli_loop_run_jobs(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
     free(z.result);
     return st;
   }
-  progress pg = { c,
-                  L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
-                                                   : L->progress != 0,
-                  now(),
-                  0,
-                  L->nfiles,
-                  0 };
+  progress pg = progress_start(c, L);
   ring r;
   memset(&r, 0, sizeof r);
   r.nslots = 2L * jobs;
@@ -900,14 +898,8 @@ cli_loop_run_jobs(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
   }
   pthread_mutex_init(&r.mu, NULL);
   pthread_cond_init(&r.cv, NULL);
-  for (; rc == GN_OK && nth < jobs; nth++) {
-    args[nth].r = &r;
-    args[nth].worker = nth;
-    if (pthread_create(&th[nth], NULL, worker_main, &args[nth]) != 0) {
-      rc = gn_error_set(&e, GN_ENOMEM, NULL, 0, "cannot start a thread");
-      break;
-    }
-  }
+  if (rc == GN_OK)
+    rc = start_workers(th, args, jobs, &r, worker_main, &nth, &e);
   L->nsnap = 0;
   long nemit = 0;
   int nf = L->nfiles ? L->nfiles : 1;
@@ -962,20 +954,15 @@ cli_loop_run_jobs(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
                                       "no snapshot in the input");
     }
     size_t merged = gn_io_reader_merged(rd);
-    L->merged += merged;
-    if (merged && L->table) {
+    if (merged && L->table && rc == GN_EOF) {
       /* the note after the rows of its file */
-      if (rc == GN_EOF) {
-        rc = emit_upto(L, &r, &nemit, r.nread, emit, user, &e);
-        rc = rc == GN_OK ? GN_EOF : rc;
-      }
-      if (rc != CLI_LOOP_STOP) {
-        gn_table_comment(L->table,
-                         "%s: %zu repeated contact listings dropped "
-                         "(--dedup)",
-                         pos.label, merged);
-      }
+      rc = emit_upto(L, &r, &nemit, r.nread, emit, user, &e);
+      rc = rc == GN_OK ? GN_EOF : rc;
     }
+    if (rc == CLI_LOOP_STOP)
+      L->merged += merged; /* counted, no note */
+    else
+      note_merged(L, &pos, merged);
     gn_io_reader_close(&rd);
     if (rc == GN_EOF)
       rc = GN_OK;
