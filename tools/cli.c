@@ -399,6 +399,19 @@ cli_version(const cli_ctx *c)
   return CLI_EXIT_OK;
 }
 
+int
+cli_dump_option(cli_ctx *c, cli_output *out, gn_io_reader_opts *in, int opt,
+                const char *arg, void (*usage)(FILE *))
+{
+  if (cli_output_option(c, out, opt, arg) || cli_input_option(c, in, opt, arg))
+    return CLI_OPT_TAKEN;
+  if (opt == 'h') {
+    usage(stdout);
+    return CLI_EXIT_OK;
+  }
+  return opt == 'V' ? cli_version(c) : CLI_OPT_OTHER;
+}
+
 /* The --contacts arguments in the order given: a process-wide list (one
  * command per process), freed at exit. */
 static const char **contacts_list;

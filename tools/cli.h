@@ -191,6 +191,15 @@ int cli_contacts_add(const char *arg);
 /* Print "granum CMD VERSION" to stdout; returns 0. */
 int cli_version(const cli_ctx *c);
 
+/* The options a dump-reading, table-writing command (state, particles,
+ * polar, cg) shares, for the top of its cli_getopt loop: cli_output_option,
+ * cli_input_option, -h (usage(stdout)) and -V.  CLI_OPT_TAKEN when opt was
+ * an output or input option, CLI_OPT_OTHER when it is none of these, else
+ * the exit status -h or -V ends the command with (0). */
+enum { CLI_OPT_OTHER = -1, CLI_OPT_TAKEN = -2 };
+int cli_dump_option(cli_ctx *c, cli_output *out, gn_io_reader_opts *in, int opt,
+                    const char *arg, void (*usage)(FILE *));
+
 /* ---- option values with a domain, unknown options, columns by name ------
  * (shared by the subcommands so that they word these errors alike) */
 typedef enum {
@@ -341,6 +350,10 @@ void cli_loop_init(cli_loop *L);
  * too); different numbers of files are a usage error naming the first
  * file without a partner; the reader checks that the steps agree. */
 void cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files);
+/* The end of a command's option parsing: the operands after the options
+ * (argv[optind] ...) as L's files, then the exit status of the usage errors
+ * collected (cli_usage_exit) when there are any, else -1 (go on). */
+int cli_loop_args(cli_ctx *c, cli_loop *L, int argc, char **argv);
 /* Read every snapshot of every file in turn and call fn on each; stops at
  * the first error (reported as above).  Returns the exit status: 0, 1 bad
  * input or I/O, 3 numerical failure (cli_exit_status of the error). */

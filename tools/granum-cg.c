@@ -284,15 +284,12 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
   int opt;
   long l;
   while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
-    if (cli_output_option(c, &o->out, opt, optarg)
-        || cli_input_option(c, &o->loop.in, opt, optarg))
+    int st = cli_dump_option(c, &o->out, &o->loop.in, opt, optarg, usage);
+    if (st == CLI_OPT_TAKEN)
       continue;
+    if (st != CLI_OPT_OTHER)
+      return st;
     switch (opt) {
-    case 'h':
-      usage(stdout);
-      return CLI_EXIT_OK;
-    case 'V':
-      return cli_version(c);
     case OPT_KERNEL:
       if (gn_cg_kernel_parse(optarg, &o->cg.kernel) != GN_OK)
         CLI_USAGE_ENUM(c, "--kernel", optarg, "", gn_cg_kernel_name);
@@ -449,10 +446,7 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
                 "choosing the width)",
                 gn_cg_kernel_name(o->cg.kernel));
   }
-  cli_loop_files(c, &o->loop, argc - optind, argv + optind);
-  if (c->nerrors)
-    return cli_usage_exit(c);
-  return -1;
+  return cli_loop_args(c, &o->loop, argc, argv);
 }
 
 static double

@@ -76,15 +76,12 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
           { NULL, 0, NULL, 0 } };
   int opt;
   while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
-    if (cli_output_option(c, &o->out, opt, optarg)
-        || cli_input_option(c, &o->loop.in, opt, optarg))
+    int st = cli_dump_option(c, &o->out, &o->loop.in, opt, optarg, usage);
+    if (st == CLI_OPT_TAKEN)
       continue;
+    if (st != CLI_OPT_OTHER)
+      return st;
     switch (opt) {
-    case 'h':
-      usage(stdout);
-      return CLI_EXIT_OK;
-    case 'V':
-      return cli_version(c);
     case OPT_CMIN:
       cli_option_int(c, "cmin", optarg, 1, 1000000, &o->po.cmin);
       break;
@@ -112,10 +109,7 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
       break;
     }
   }
-  cli_loop_files(c, &o->loop, argc - optind, argv + optind);
-  if (c->nerrors)
-    return cli_usage_exit(c);
-  return -1;
+  return cli_loop_args(c, &o->loop, argc, argv);
 }
 
 static const char *const cols[]

@@ -291,9 +291,11 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
   long l;
   double x;
   while ((opt = cli_getopt(c, argc, argv, ":ho:VF:", longopts)) != -1) {
-    if (cli_output_option(c, &o->out, opt, optarg)
-        || cli_input_option(c, &o->loop.in, opt, optarg))
+    int st = cli_dump_option(c, &o->out, &o->loop.in, opt, optarg, usage);
+    if (st == CLI_OPT_TAKEN)
       continue;
+    if (st != CLI_OPT_OTHER)
+      return st;
     unsigned m = opt_modes(opt);
     if (m && o->mode >= 0 && !(m & (1u << o->mode))) {
       const struct option *lo = longopts;
@@ -303,11 +305,6 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
                 lo->name ? lo->name : "?", mode_names[o->mode]);
     }
     switch (opt) {
-    case 'h':
-      usage(stdout);
-      return CLI_EXIT_OK;
-    case 'V':
-      return cli_version(c);
     case OPT_AXIS:
       o->axis_arg = optarg;
       if (strcmp(optarg, "fabric") == 0)
@@ -422,8 +419,7 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
     o->bins = dflt[o->mode];
   o->pdf.nbins = (size_t)o->bins;
   select_columns(c, o);
-  cli_loop_files(c, &o->loop, argc - optind, argv + optind);
-  return c->nerrors ? cli_usage_exit(c) : -1;
+  return cli_loop_args(c, &o->loop, argc, argv);
 }
 
 /* ---- per snapshot ------------------------------------------------------ */

@@ -152,15 +152,12 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
   int opt;
   double x;
   while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
-    if (cli_output_option(c, &o->out, opt, optarg)
-        || cli_input_option(c, &o->loop.in, opt, optarg))
+    int st = cli_dump_option(c, &o->out, &o->loop.in, opt, optarg, usage);
+    if (st == CLI_OPT_TAKEN)
       continue;
+    if (st != CLI_OPT_OTHER)
+      return st;
     switch (opt) {
-    case 'h':
-      usage(stdout);
-      return CLI_EXIT_OK;
-    case 'V':
-      return cli_version(c);
     case OPT_ONLY:
       o->only = optarg;
       break;
@@ -299,10 +296,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
     for (size_t k = 0; k < gn_state_column_count() && k < MAXCOLS; k++)
       o->cols[o->ncols++] = k;
   }
-  cli_loop_files(c, &o->loop, argc - optind, argv + optind);
-  if (c->nerrors)
-    return cli_usage_exit(c);
-  return -1;
+  return cli_loop_args(c, &o->loop, argc, argv);
 }
 
 /* What the rows of one run share. */

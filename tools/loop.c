@@ -270,6 +270,13 @@ cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files)
   L->in.path2 = cs[0];
 }
 
+int
+cli_loop_args(cli_ctx *c, cli_loop *L, int argc, char **argv)
+{
+  cli_loop_files(c, L, argc - optind, argv + optind);
+  return c->nerrors ? cli_usage_exit(c) : -1;
+}
+
 typedef struct {
   const cli_ctx *c;
   int on;
