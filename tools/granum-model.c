@@ -71,47 +71,22 @@ param_domain(int k)
 static double *
 param_ptr(gn_model_params *m, int k)
 {
-  switch (k) {
-  case P_NUC:
-    return &m->st.nuc;
-  case P_P0:
-    return &m->st.p0;
-  case P_GAMMAP:
-    return &m->st.gamma_p;
-  case P_C0:
-    return &m->st.C0;
-  case P_C1:
-    return &m->st.C1;
-  case P_ALPHA:
-    return &m->st.alpha;
-  case P_PHIC:
-    return &m->st.phi_c;
-  case P_PHIV:
-    return &m->st.phi_v;
-  case P_ALPHA0:
-    return &m->alpha0;
-  case P_BULK:
-    return &m->B;
-  case P_GOCT:
-    return &m->goct;
-  case P_SDEVMAX:
-    return &m->sdevmax;
-  case P_BETAS:
-    return &m->betas;
-  case P_FDEVMAX:
-    return &m->fdevmax;
-  case P_BETAF:
-    return &m->betaf;
-  case P_BETAA:
-    return &m->betaA;
-  case P_AMAX:
-    return &m->amax;
-  default: {
-    gn_jam_qcoef *q = &m->q.q[(k - P_Q0) / 3];
-    int j = (k - P_Q0) % 3;
-    return j == 0 ? &q->Qmax : j == 1 ? &q->Qv : &q->alpha;
+  if (k < P_Q0) {
+    double *const at[P_Q0]
+        = { [P_NUC] = &m->st.nuc,        [P_P0] = &m->st.p0,
+            [P_GAMMAP] = &m->st.gamma_p, [P_C0] = &m->st.C0,
+            [P_C1] = &m->st.C1,          [P_ALPHA] = &m->st.alpha,
+            [P_PHIC] = &m->st.phi_c,     [P_PHIV] = &m->st.phi_v,
+            [P_ALPHA0] = &m->alpha0,     [P_BULK] = &m->B,
+            [P_GOCT] = &m->goct,         [P_SDEVMAX] = &m->sdevmax,
+            [P_BETAS] = &m->betas,       [P_FDEVMAX] = &m->fdevmax,
+            [P_BETAF] = &m->betaf,       [P_BETAA] = &m->betaA,
+            [P_AMAX] = &m->amax };
+    return at[k];
   }
-  }
+  gn_jam_qcoef *q = &m->q.q[(k - P_Q0) / 3];
+  int j = (k - P_Q0) % 3;
+  return j == 0 ? &q->Qmax : j == 1 ? &q->Qv : &q->alpha;
 }
 
 typedef struct {
