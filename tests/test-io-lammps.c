@@ -56,20 +56,6 @@ put_gz(const char *path, const char *text)
   gzclose(g);
 }
 
-static int
-open_lammps(gn_io_reader **r, const char *atoms, const char *pairs,
-            const char *preset, const char *map, gn_errctx *e)
-{
-  gn_io_reader_opts o;
-  gn_io_reader_opts_init(&o);
-  o.format = GN_IO_FORMAT_LAMMPS;
-  o.path = atoms;
-  o.path2 = pairs;
-  o.preset = preset;
-  o.map = map;
-  return gn_io_reader_open(r, &o, e);
-}
-
 /* sigma_ab = (1/V) sum f_a l_b; LAMMPS's pxy = (1/V) sum l_x f_y etc. */
 static void
 virial(const gn_snapshot *s, double p[6])
@@ -115,7 +101,7 @@ real_run(const char *name, const char *preset, int pieces)
   gn_errctx_clear(&e);
   gn_snapshot s;
   gn_snapshot_init(&s);
-  int rc = open_lammps(&r, atoms, pairs, preset, NULL, &e);
+  int rc = tu_open_lammps(&r, atoms, pairs, preset, NULL, &e);
   if (rc == GN_OK)
     rc = gn_io_reader_next(r, &s, &e);
   if (!tap_ok(rc == GN_OK, "%s: snapshot read (%s)", name, e.msg))
@@ -212,9 +198,9 @@ triclinic_run(void)
   gn_snapshot sw, su;
   gn_snapshot_init(&sw);
   gn_snapshot_init(&su);
-  int rc = open_lammps(&rw, atoms, pairs, "lammps-hooke", NULL, &e);
+  int rc = tu_open_lammps(&rw, atoms, pairs, "lammps-hooke", NULL, &e);
   if (rc == GN_OK)
-    rc = open_lammps(&ru, unwrapped, pairs, "lammps-hooke", NULL, &e);
+    rc = tu_open_lammps(&ru, unwrapped, pairs, "lammps-hooke", NULL, &e);
   if (!tap_ok(rc == GN_OK, "triclinic: readers open (%s)", e.msg)) {
     gn_io_reader_close(&rw);
     return;
@@ -378,7 +364,7 @@ hand_made(void)
   gn_errctx_clear(&e);
   gn_snapshot s;
   gn_snapshot_init(&s);
-  int rc = open_lammps(&r, tmp("a.dump"), tmp("p.dump"), NULL, hand_map, &e);
+  int rc = tu_open_lammps(&r, tmp("a.dump"), tmp("p.dump"), NULL, hand_map, &e);
   if (rc == GN_OK)
     rc = gn_io_reader_next(r, &s, &e);
   if (!tap_ok(rc == GN_OK, "hand: first snapshot (%s)", e.msg))
@@ -478,11 +464,12 @@ hand_made(void)
     gn_snapshot s1, s2;
     gn_snapshot_init(&s1);
     gn_snapshot_init(&s2);
-    int ok = open_lammps(&r1, tmp("a.dump"), tmp("p.dump"), NULL, hand_map, &e)
-                 == GN_OK
-             && open_lammps(&r2, variants[v][0], variants[v][1], NULL, hand_map,
+    int ok
+        = tu_open_lammps(&r1, tmp("a.dump"), tmp("p.dump"), NULL, hand_map, &e)
+              == GN_OK
+          && tu_open_lammps(&r2, variants[v][0], variants[v][1], NULL, hand_map,
                             &e)
-                    == GN_OK;
+                 == GN_OK;
     int nsnap = 0;
     while (ok) {
       int a = gn_io_reader_next(r1, &s1, &e),
@@ -698,7 +685,7 @@ bad_inputs(void)
     gn_errctx_clear(&e);
     gn_snapshot s;
     gn_snapshot_init(&s);
-    int rc = open_lammps(&r, tmp("bad-a"), tmp("bad-p"), NULL, hand_map, &e);
+    int rc = tu_open_lammps(&r, tmp("bad-a"), tmp("bad-p"), NULL, hand_map, &e);
     int last = GN_OK;
     while (rc == GN_OK && (last = gn_io_reader_next(r, &s, &e)) == GN_OK)
       ;
@@ -725,7 +712,7 @@ bad_inputs(void)
     gn_errctx e;
     gn_snapshot s;
     gn_snapshot_init(&s);
-    int rc = open_lammps(&r, tmp("pc.%"), tmp("pc-p"), NULL, hand_map, &e);
+    int rc = tu_open_lammps(&r, tmp("pc.%"), tmp("pc-p"), NULL, hand_map, &e);
     if (rc == GN_OK) {
       rc = gn_io_reader_next(r, &s, &e);
       gn_io_reader_close(&r);
@@ -747,7 +734,7 @@ bad_inputs(void)
       fwrite(buf, 1, n / 2, f);
       fclose(f);
     }
-    rc = open_lammps(&r, tmp("z.gz"), tmp("p.dump"), NULL, hand_map, &e);
+    rc = tu_open_lammps(&r, tmp("z.gz"), tmp("p.dump"), NULL, hand_map, &e);
     int last = rc;
     while (rc == GN_OK && (last = gn_io_reader_next(r, &s, &e)) == GN_OK)
       ;
@@ -785,7 +772,7 @@ bad_inputs(void)
     gn_snapshot s;
     gn_snapshot_init(&s);
     gn_errctx_clear(&e);
-    int rc = open_lammps(&r, tmp("hl-a"), tmp("hl-p.%"), NULL, hand_map, &e);
+    int rc = tu_open_lammps(&r, tmp("hl-a"), tmp("hl-p.%"), NULL, hand_map, &e);
     int r1 = rc, r2 = rc, r3 = rc;
     size_t m1 = 0, m2 = 0;
     double f2 = 0, f3 = 0;
@@ -809,7 +796,7 @@ bad_inputs(void)
     tu_put(tmp("hl-q.0"), P_HEAD(100, 1) "1 2 1.0 1 0 0\n");
     tu_put(tmp("hl-q.1"), "1 2 1.0 1 0 0\n");
     tu_put(tmp("hl-b"), TWO_ATOMS);
-    rc = open_lammps(&r, tmp("hl-b"), tmp("hl-q.%"), NULL, hand_map, &e);
+    rc = tu_open_lammps(&r, tmp("hl-b"), tmp("hl-q.%"), NULL, hand_map, &e);
     if (rc == GN_OK) {
       rc = gn_io_reader_next(r, &s, &e);
       gn_io_reader_close(&r);
@@ -911,7 +898,7 @@ bad_inputs(void)
     gn_errctx_clear(&e);
     gn_snapshot s;
     gn_snapshot_init(&s);
-    int rc = open_lammps(&r, tmp("tu-a"), tmp("tu-p"), NULL, hand_map, &e);
+    int rc = tu_open_lammps(&r, tmp("tu-a"), tmp("tu-p"), NULL, hand_map, &e);
     if (rc == GN_OK) {
       rc = gn_io_reader_next(r, &s, &e);
       gn_io_reader_close(&r);
@@ -932,7 +919,7 @@ bad_inputs(void)
   gn_errctx e;
   gn_snapshot s;
   gn_snapshot_init(&s);
-  int rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, hand_map, &e);
+  int rc = tu_open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, hand_map, &e);
   if (rc == GN_OK) {
     rc = gn_io_reader_next(r, &s, &e);
     int rc2 = gn_io_reader_next(r, &s, &e);
@@ -944,24 +931,25 @@ bad_inputs(void)
     tap_ok(0, "empty snapshot: %s", e.msg);
   }
   /* map errors are reported at open or at the first header */
-  rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, "id1=c_c[1],foo=c_d", &e);
+  rc = tu_open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, "id1=c_c[1],foo=c_d",
+                      &e);
   tap_ok(rc == GN_EINVAL && strstr(e.msg, "unknown key 'foo'"),
          "--map with an unknown key: %s", e.msg);
-  rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), "nosuch", NULL, &e);
+  rc = tu_open_lammps(&r, tmp("e-a"), tmp("e-p"), "nosuch", NULL, &e);
   tap_ok(rc == GN_EINVAL && strstr(e.msg, "unknown preset"),
          "unknown preset: %s", e.msg);
-  rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, NULL, &e);
+  rc = tu_open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, NULL, &e);
   tap_ok(rc == GN_EINVAL && strstr(e.msg, "--preset"), "no map at all: %s",
          e.msg);
-  rc = open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, "id1=c_c[1],id2=c_c[2]",
-                   &e);
+  rc = tu_open_lammps(&r, tmp("e-a"), tmp("e-p"), NULL, "id1=c_c[1],id2=c_c[2]",
+                      &e);
   if (rc == GN_OK) {
     rc = gn_io_reader_next(r, &s, &e);
     gn_io_reader_close(&r);
   }
   tap_ok(rc == GN_EINVAL && strstr(e.msg, "must give the force"),
          "a map without a force: %s", e.msg);
-  rc = open_lammps(&r, tmp("nofile"), tmp("e-p"), NULL, hand_map, &e);
+  rc = tu_open_lammps(&r, tmp("nofile"), tmp("e-p"), NULL, hand_map, &e);
   tap_ok(rc == GN_EIO && strstr(e.msg, "cannot open"), "missing file: %s",
          e.msg);
   gn_snapshot_free(&s);
@@ -1003,7 +991,7 @@ walls(void)
   gn_errctx_clear(&e);
   gn_snapshot s;
   gn_snapshot_init(&s);
-  int rc = open_lammps(&r, tmp("wa.dump"), tmp("wp.dump"), NULL, map, &e);
+  int rc = tu_open_lammps(&r, tmp("wa.dump"), tmp("wp.dump"), NULL, map, &e);
   if (rc == GN_OK)
     rc = gn_io_reader_next(r, &s, &e);
   gn_io_reader_close(&r);
@@ -1036,10 +1024,10 @@ walls(void)
          "branch x - p (atom 3's wall point across the periodic x face: "
          "(0.3, 0, 0)), tangential part, overlap r - |l| (%d wrong)",
          bad);
-  rc = open_lammps(&r, tmp("wa.dump"), tmp("wp.dump"), NULL,
-                   "id1=c_c[1],id2=c_c[2],fx=c_f[1],fy=c_f[2],fz=c_f[3],"
-                   "wall=f_4",
-                   &e);
+  rc = tu_open_lammps(&r, tmp("wa.dump"), tmp("wp.dump"), NULL,
+                      "id1=c_c[1],id2=c_c[2],fx=c_f[1],fy=c_f[2],fz=c_f[3],"
+                      "wall=f_4",
+                      &e);
   if (rc == GN_OK)
     rc = gn_io_reader_next(r, &s, &e);
   gn_io_reader_close(&r);
@@ -1048,10 +1036,10 @@ walls(void)
              && !(s.has & GN_SNAPSHOT_HAS_DELTA),
          "walls: wall=f_4 reads f_4 alone (2 walls); no ft, delta without "
          "them in the contact map");
-  rc = open_lammps(&r, tmp("wa.dump"), tmp("wp.dump"), NULL,
-                   "id1=c_c[1],id2=c_c[2],fx=c_f[1],fy=c_f[2],fz=c_f[3],"
-                   "wall=f_5",
-                   &e);
+  rc = tu_open_lammps(&r, tmp("wa.dump"), tmp("wp.dump"), NULL,
+                      "id1=c_c[1],id2=c_c[2],fx=c_f[1],fy=c_f[2],fz=c_f[3],"
+                      "wall=f_5",
+                      &e);
   if (rc == GN_OK)
     rc = gn_io_reader_next(r, &s, &e);
   gn_io_reader_close(&r);

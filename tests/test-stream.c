@@ -49,20 +49,6 @@ tmp(const char *name)
   return tu_path(tmpdir, name);
 }
 
-static int
-open_pair(gn_io_reader **r, const char *atoms, const char *pairs,
-          const char *preset, const char *map, gn_errctx *e)
-{
-  gn_io_reader_opts o;
-  gn_io_reader_opts_init(&o);
-  o.format = GN_IO_FORMAT_LAMMPS;
-  o.path = atoms;
-  o.path2 = pairs;
-  o.preset = preset;
-  o.map = map;
-  return gn_io_reader_open(r, &o, e);
-}
-
 /* the bits of n doubles equal */
 static int
 same(const double *a, const double *b, size_t n)
@@ -165,8 +151,8 @@ compare(const char *atoms, const char *pairs, const char *preset,
   gn_errctx e1, e2;
   gn_errctx_clear(&e1);
   gn_errctx_clear(&e2);
-  if (open_pair(&r1, atoms, pairs, preset, map, &e1) != GN_OK
-      || open_pair(&r2, atoms, pairs, preset, map, &e2) != GN_OK) {
+  if (tu_open_lammps(&r1, atoms, pairs, preset, map, &e1) != GN_OK
+      || tu_open_lammps(&r2, atoms, pairs, preset, map, &e2) != GN_OK) {
     gn_io_reader_close(&r1);
     snprintf(msg, msglen, "open: %s", e1.msg[0] ? e1.msg : e2.msg);
     return 0;
@@ -620,7 +606,7 @@ bad_inputs(void)
   streamable_opts(&oo);
   consumer c = { NULL, &oo, GN_OK, 0, 0, 3 };
   gn_state_stream_create(&c.ss, NULL);
-  int rc = open_pair(&r, tmp("ba.dump"), tmp("bp.dump"), NULL, gmap, &e);
+  int rc = tu_open_lammps(&r, tmp("ba.dump"), tmp("bp.dump"), NULL, gmap, &e);
   if (rc == GN_OK)
     rc = gn_io_reader_next_blocks(r, &s, 100, take, &c, &e);
   int rc2 = gn_io_reader_next_blocks(r, &s, 100, take, &c, &e);
@@ -630,7 +616,7 @@ bad_inputs(void)
          "emptied): %d %d after %ld blocks: %s",
          rc, rc2, c.seen, e.msg);
   gn_io_reader_close(&r);
-  rc = open_pair(&r, tmp("ba.dump"), tmp("bp.dump"), NULL, gmap, &e);
+  rc = tu_open_lammps(&r, tmp("ba.dump"), tmp("bp.dump"), NULL, gmap, &e);
   tap_ok(rc == GN_OK
              && gn_io_reader_next_blocks(r, &s, 0, take, &c, &e) == GN_EINVAL,
          "a block size 0 refused (GN_EINVAL)");

@@ -1,6 +1,7 @@
 /* testutil.h -- helpers shared by the C tests (and, for the generator, the
  * benchmarks): seeded xorshift generators, the files of a scratch
- * directory (making it, the names of its files, writing one, removing it).
+ * directory (making it, the names of its files, writing one, removing it),
+ * a LAMMPS dump reader (after <granum/gn_io.h>).
  * Header-only, static inline; next to tap.h, independent of it. */
 #ifndef GN_TESTUTIL_H
 #define GN_TESTUTIL_H
@@ -88,5 +89,23 @@ tu_maxerr(double m, double e)
 {
   return (isnan(m) || isnan(e)) ? NAN : (e > m ? e : m);
 }
+
+#ifdef GN_IO_H /* after <granum/gn_io.h> */
+/* A LAMMPS reader of the dump atoms (and pairs, the dump local, may be
+ * NULL) with a preset or a --map text (each may be NULL). */
+static inline int
+tu_open_lammps(gn_io_reader **r, const char *atoms, const char *pairs,
+               const char *preset, const char *map, gn_errctx *e)
+{
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.format = GN_IO_FORMAT_LAMMPS;
+  o.path = atoms;
+  o.path2 = pairs;
+  o.preset = preset;
+  o.map = map;
+  return gn_io_reader_open(r, &o, e);
+}
+#endif
 
 #endif
