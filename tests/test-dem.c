@@ -1107,6 +1107,53 @@ row_gap(const gn_dem *d, double L)
   return sum / (double)(n - 1) / L;
 }
 
+/* Compress d from nu 0.2 to 0.62 (a constant-rate stage of 12 time
+ * units) and hold it 200 steps; *o observed after. */
+static int
+compress_hold(gn_dem *d, gn_dem_obs *o, gn_errctx *e)
+{
+  gn_dem_observe(d, o);
+  gn_dem_stage st = { GN_DEM_SHAPE_RATE, { 0, 0, 0 }, 12.0 };
+  for (int a = 0; a < 3; a++)
+    st.L1[a] = o->L[a] * cbrt(0.2 / 0.62);
+  int rc = gn_dem_run(d, &st, 0, NULL, NULL, e);
+  if (rc == GN_OK)
+    rc = gn_dem_step(d, 200, e);
+  gn_dem_observe(d, o);
+  return rc;
+}
+
+/* The largest differences of position (periodic, box side L), velocity and
+ * angular velocity between the same particles (by gn_dem_id) of a and b;
+ * -1 (nothing set) when out of memory. */
+static int
+state_diff(const gn_dem *a, const gn_dem *b, double L, double *dx, double *dv,
+           double *dw)
+{
+  size_t n = gn_dem_n(a);
+  const size_t *ia = gn_dem_id(a), *ib = gn_dem_id(b);
+  const double *xa = gn_dem_x(a), *xb = gn_dem_x(b), *va = gn_dem_v(a),
+               *vb = gn_dem_v(b), *wa = gn_dem_omega(a), *wb = gn_dem_omega(b);
+  size_t *row = malloc(n * sizeof *row);
+  if (!row)
+    return -1;
+  for (size_t i = 0; i < n; i++)
+    row[ib[i]] = i;
+  *dx = *dv = *dw = 0;
+  for (size_t i = 0; i < n; i++) {
+    size_t j = row[ia[i]];
+    for (int c = 0; c < 3; c++) {
+      double t = xa[3 * i + c] - xb[3 * j + c];
+      t -= L * nearbyint(t / L);
+      *dx = tu_maxerr(*dx, fabs(t));
+      *dv = tu_maxerr(*dv, fabs(va[3 * i + c] - vb[3 * j + c]));
+      *dw = tu_maxerr(*dw, fabs(wa[3 * i + c] - wb[3 * j + c]));
+    }
+  }
+  free(row);
+  return 0;
+}
+
 /* The particles' order does not change the physics, and the sort does
  * order them.  A frictional gas (400 particles, shuffled lattice sites)
  * compressed from nu 0.2 to 0.62 and held, with re-sorting at each list
@@ -1138,16 +1185,10 @@ test_sort(void)
     if (!tap_ok(gn_dem_create_gas(&d[k], &p, &g, &e) == GN_OK, "%s gas",
                 k ? "unsorted" : "sorted"))
       goto out;
-    gn_dem_observe(d[k], &o[k]);
-    gn_dem_stage st = { GN_DEM_SHAPE_RATE, { 0, 0, 0 }, 12.0 };
-    for (int a = 0; a < 3; a++)
-      st.L1[a] = o[k].L[a] * cbrt(0.2 / 0.62);
-    if (!tap_ok(gn_dem_run(d[k], &st, 0, NULL, NULL, &e) == GN_OK
-                    && gn_dem_step(d[k], 200, &e) == GN_OK,
+    if (!tap_ok(compress_hold(d[k], &o[k], &e) == GN_OK,
                 "compressed and held, %s%s%s", k ? "unsorted" : "sorted",
                 e.msg[0] ? ": " : "", e.msg))
       goto out;
-    gn_dem_observe(d[k], &o[k]);
     const double *w = gn_dem_omega(d[k]);
     for (size_t i = 0; i < 3 * gn_dem_n(d[k]); i++)
       maxw[k] = tu_maxerr(maxw[k], fabs(w[i]));
@@ -1159,25 +1200,15 @@ test_sort(void)
          o[0].contacts, o[0].sliding, maxw[0], o[0].rebuilds);
   double L = o[0].L[0];
   const size_t *id = gn_dem_id(d[0]), *idb = gn_dem_id(d[1]);
-  const double *xa = gn_dem_x(d[0]), *xb = gn_dem_x(d[1]), *va = gn_dem_v(d[0]),
-               *vb = gn_dem_v(d[1]), *oa = gn_dem_omega(d[0]),
-               *ob = gn_dem_omega(d[1]);
-  double dx = 0, dv = 0, dw = 0;
   size_t moved = 0, badid = 0, n = gn_dem_n(d[0]);
   for (size_t k = 0; k < n; k++) {
-    size_t q = id[k];
-    moved += q != k;
+    moved += id[k] != k;
     badid += idb[k] != k;
-    for (int c = 0; c < 3; c++) {
-      double t = xa[3 * k + c] - xb[3 * q + c];
-      t -= L * nearbyint(t / L);
-      dx = tu_maxerr(dx, fabs(t));
-      dv = tu_maxerr(dv, fabs(va[3 * k + c] - vb[3 * q + c]));
-      dw = tu_maxerr(dw, fabs(oa[3 * k + c] - ob[3 * q + c]));
-    }
   }
   tap_ok(moved > n / 2 && badid == 0,
          "rows re-sorted (%zu of %zu moved), unsorted kept", moved, n);
+  double dx = NAN, dv = NAN, dw = NAN;
+  state_diff(d[0], d[1], L, &dx, &dv, &dw);
   tap_ok(dx < 1e-10 && dv < 1e-8 && dw < 1e-8,
          "same state sorted and unsorted (dx %.2g, dv %.2g, domega %.2g)", dx,
          dv, dw);
@@ -1236,17 +1267,11 @@ test_threads(void)
       goto out;
   gn_dem_obs o[4];
   for (int k = 0; k < 4; k++) {
-    gn_dem_observe(d[k], &o[k]);
     gn_errctx_clear(&e);
-    gn_dem_stage st = { GN_DEM_SHAPE_RATE, { 0, 0, 0 }, 12.0 };
-    for (int a = 0; a < 3; a++)
-      st.L1[a] = o[k].L[a] * cbrt(0.2 / 0.62);
-    if (!tap_ok(gn_dem_run(d[k], &st, 0, NULL, NULL, &e) == GN_OK
-                    && gn_dem_step(d[k], 200, &e) == GN_OK,
+    if (!tap_ok(compress_hold(d[k], &o[k], &e) == GN_OK,
                 "compressed and held, %d threads%s%s", nt[k],
                 e.msg[0] ? ": " : "", e.msg))
       goto out;
-    gn_dem_observe(d[k], &o[k]);
   }
   size_t n = gn_dem_n(d[0]);
   int same = o[1].contacts == o[2].contacts;
@@ -1260,25 +1285,9 @@ test_threads(void)
          "the scene has contacts (%g) and list builds (%g)", o[0].contacts,
          o[0].rebuilds);
   for (int k = 1; k < 4; k += 2) {
-    const size_t *ia = gn_dem_id(d[0]), *ib = gn_dem_id(d[k]);
-    const double *xa = gn_dem_x(d[0]), *xb = gn_dem_x(d[k]);
-    const double *wa = gn_dem_omega(d[0]), *wb = gn_dem_omega(d[k]);
-    size_t *row = malloc(n * sizeof *row);
-    if (!row)
+    double dx = NAN, dv = NAN, dw = NAN;
+    if (state_diff(d[0], d[k], o[0].L[0], &dx, &dv, &dw) != 0)
       break;
-    for (size_t i = 0; i < n; i++)
-      row[ib[i]] = i;
-    double dx = 0, dw = 0, L = o[0].L[0];
-    for (size_t i = 0; i < n; i++) {
-      size_t j = row[ia[i]];
-      for (int c = 0; c < 3; c++) {
-        double t = xa[3 * i + c] - xb[3 * j + c];
-        t -= L * nearbyint(t / L);
-        dx = tu_maxerr(dx, fabs(t));
-        dw = tu_maxerr(dw, fabs(wa[3 * i + c] - wb[3 * j + c]));
-      }
-    }
-    free(row);
     tap_ok(dx < 1e-10 && dw < 1e-8,
            "%d threads = 1 thread to round-off (dx %.2g, domega %.2g)", nt[k],
            dx, dw);
