@@ -312,6 +312,12 @@ typedef int (*cli_loop_fn)(void *user, const gn_snapshot *s,
                            const cli_loop_pos *pos, gn_errctx *e);
 enum { CLI_LOOP_STOP = 2 };      /* not GN_OK (0) nor GN_EOF (1) */
 enum { CLI_PROGRESS_AUTO = -1 }; /* a progress line when stderr is a tty */
+/* The progress lines' clock: seconds of CLOCK_MONOTONIC. */
+double cli_now(void);
+/* Put line (n characters) over the progress line on stderr: "\r", the
+ * line, blanks over what the last one (*width characters) leaves; *width
+ * becomes n. */
+void cli_progress_line(const char *line, int n, int *width);
 
 typedef struct {
   gn_io_reader_opts in; /* -F, --contacts, --map, --preset (and .dedup) */

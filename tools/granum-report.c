@@ -266,20 +266,13 @@ typedef struct {
   char tmp[PATH_MAX]; /* the directory being written */
   char logpath[PATH_MAX];
   int have_gnuplot;
+  long total_contacts; /* the contacts of all snapshots (state.tsv) */
   FILE *page;
   int nfigures;
   /* progress: stage k of n since t0; the width of the last line */
   int stage, nstages, pwidth;
   double t0;
 } report;
-
-static double
-now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* "\rgranum report: 3/9 theory (22% done, 1.4 s)": the stage that begins,
  * the fraction of the stages done and the time so far, on stderr (a
@@ -296,10 +289,8 @@ progress(report *R, const char *stage)
                    "%.1f s)",
                    R->stage, R->nstages, stage,
                    100.0 * (R->stage - 1) / (R->nstages ? R->nstages : 1),
-                   now() - R->t0);
-  fprintf(stderr, "\r%s%*s", line, R->pwidth > n ? R->pwidth - n : 0, "");
-  fflush(stderr);
-  R->pwidth = n;
+                   cli_now() - R->t0);
+  cli_progress_line(line, n, &R->pwidth);
 }
 
 /* End the progress line: ", done" on success, else only the line (the
@@ -311,7 +302,7 @@ progress_end(report *R, int ok)
     return;
   if (ok) {
     int n = fprintf(stderr, "\rgranum report: %d stages, done in %.1f s",
-                    R->nstages, now() - R->t0);
+                    R->nstages, cli_now() - R->t0);
     fprintf(stderr, "%*s", R->pwidth > n - 1 ? R->pwidth - n + 1 : 0, "");
   }
   fputc('\n', stderr);
@@ -809,6 +800,34 @@ numbers_end(const report *R)
   fputs(R->format == FMT_HTML ? "</tbody></table>\n" : "\n", R->page);
 }
 
+/* A quantity of a table: its label on the page and its column. */
+typedef struct {
+  const char *label, *col;
+} quantity;
+
+/* A table of the values of the columns q (up to a NULL label; those t
+ * lacks left out) in t's first and last rows: quantity, the column under
+ * the head col_head, first, last; file names t for the values' links. */
+static void
+first_last(const report *R, const char *col_head, const char *file,
+           const table *t, const quantity *q)
+{
+  const char *const heads[]
+      = { "quantity", col_head, "first snapshot", "last snapshot" };
+  numbers_begin(R, heads, 4);
+  size_t last = t->nrows ? t->nrows - 1 : 0;
+  for (; q->label; q++) {
+    if (table_col(t, q->col) < 0)
+      continue;
+    row_begin(R, q->label);
+    cell_text(R, q->col);
+    cell_num(R, file, t, 0, q->col);
+    cell_num(R, file, t, last, q->col);
+    row_end(R);
+  }
+  numbers_end(R);
+}
+
 /* A link to a table of the directory. */
 static void
 link_table(const report *R, const char *name, const char *what)
@@ -1003,25 +1022,11 @@ section_read(report *R, const table *st, const table *poly, int poly_ok)
   else
     fputc('\n', R->page);
 
-  static const char *const heads[]
-      = { "quantity", "symbol", "first snapshot", "last snapshot" };
-  numbers_begin(R, heads, 4);
-  size_t last = st->nrows ? st->nrows - 1 : 0;
-  static const struct {
-    const char *label, *col;
-  } q[] = { { "step", "step" },         { "particles", "N" },
-            { "contacts", "contacts" }, { "box volume", "V" },
-            { "mean radius", "rmean" }, { NULL, NULL } };
-  for (int i = 0; q[i].label; i++) {
-    if (table_col(st, q[i].col) < 0)
-      continue;
-    row_begin(R, q[i].label);
-    cell_text(R, q[i].col);
-    cell_num(R, "state.tsv", st, 0, q[i].col);
-    cell_num(R, "state.tsv", st, last, q[i].col);
-    row_end(R);
-  }
-  numbers_end(R);
+  static const quantity q[]
+      = { { "step", "step" },         { "particles", "N" },
+          { "contacts", "contacts" }, { "box volume", "V" },
+          { "mean radius", "rmean" }, { NULL, NULL } };
+  first_last(R, "symbol", "state.tsv", st, q);
   para(R, "%zu snapshots.", st->nrows);
   if (poly_ok && poly->nrows > 0) {
     static const char *const h2[] = { "quantity", "symbol", "value" };
@@ -1124,78 +1129,81 @@ section_state(report *R, const table *st)
   if (st->nrows < 2)
     para(R, "One snapshot: the charts show a single point; the table below "
             "holds its values.");
-  static const char *const c1[] = { "C", "Cstar", NULL };
-  static const char *const t1[]
-      = { "C = M/N (Eq. 3)", "C* = M4/N4, rattlers removed", NULL };
-  chart_state(R, st, "coordination", "coordination number", c1, t1,
-              "Coordination number C and C* without rattlers "
-              "(granum-state(1): C, Cstar).");
-  static const char *const c2[] = { "nu", "phi_r", NULL };
-  static const char *const t2[]
-      = { "volume fraction nu", "fraction of rattlers phi_r", NULL };
-  chart_state(R, st, "density", "fraction", c2, t2,
-              "Volume fraction and rattler fraction (granum-state(1): nu, "
-              "phi_r).");
   int has_pnd = table_col(st, "pnd") >= 0 && st->nrows
                 && !isnan(table_get(st, st->nrows - 1, "pnd"));
-  static const char *const c3a[] = { "pnd", NULL };
-  static const char *const t3a[] = { "p = 2<r> tr(sigma)/(3k)", NULL };
-  static const char *const c3b[] = { "p", NULL };
-  static const char *const t3b[] = { "p = tr(sigma)/3 (Eq. 12)", NULL };
-  chart_state(R, st, "pressure",
-              has_pnd ? "non-dimensional pressure" : "pressure (stress units)",
-              has_pnd ? c3a : c3b, has_pnd ? t3a : t3b,
-              has_pnd ? "Non-dimensional pressure p = 2<r> tr(sigma)/(3k) "
-                        "(kumar-2014 Eq. 9; granum-state(1): pnd)."
-                      : "Pressure tr(sigma)/3 of the contact and kinetic "
-                        "stress (imole-2014 Eq. 12; granum-state(1): p); "
-                        "give --k for the non-dimensional p.");
-  static const char *const c4[] = { "sdev", "Fdev", NULL };
-  static const char *const t4[]
-      = { "stress deviator ratio s_dev", "fabric anisotropy F_dev", NULL };
-  chart_state(R, st, "anisotropy", "ratio", c4, t4,
-              "Deviatoric stress ratio s_dev = sqrt(3 J2)/p and fabric "
-              "anisotropy F_dev (imole-2014 Eqs. 18-19; granum-state(1)).");
-  static const char *const c5[] = { "sshape", "Fshape", NULL };
-  static const char *const t5[]
-      = { "stress shape factor", "fabric shape factor", NULL };
-  chart_state(R, st, "shape", "shape factor d2/d1", c5, t5,
-              "Shape factors of the stress and fabric deviators, d2/d1 of "
-              "the sorted deviatoric eigenvalues (imole-2014 Eq. 14).");
-  static const char *const c6[] = { "stheta1", "Ftheta1", NULL };
-  static const char *const t6[]
-      = { "stress major axis", "fabric major axis", NULL };
-  chart_state(R, st, "angles", "angle to the axis (degrees)", c6, t6,
-              "Angle between the major eigenvector and the reference axis "
-              "(imole-2014 Eq. 20; granum-state(1): stheta1, Ftheta1).");
-
-  static const char *const heads[]
-      = { "quantity", "column", "first snapshot", "last snapshot" };
-  numbers_begin(R, heads, 4);
+  /* the charts, in order; pnd: 1 drawn only with pnd, -1 only without */
   static const struct {
-    const char *label, *col;
-  } q[] = { { "volume fraction", "nu" },
-            { "coordination number", "C" },
-            { "coordination without rattlers", "Cstar" },
-            { "rattler fraction", "phi_r" },
-            { "pressure", "p" },
-            { "non-dimensional pressure", "pnd" },
-            { "deviatoric stress ratio", "sdev" },
-            { "fabric anisotropy", "Fdev" },
-            { "stress shape factor", "sshape" },
-            { "fabric shape factor", "Fshape" },
-            { NULL, NULL } };
-  size_t last = st->nrows ? st->nrows - 1 : 0;
-  for (int i = 0; q[i].label; i++) {
-    if (table_col(st, q[i].col) < 0)
-      continue;
-    row_begin(R, q[i].label);
-    cell_text(R, q[i].col);
-    cell_num(R, "state.tsv", st, 0, q[i].col);
-    cell_num(R, "state.tsv", st, last, q[i].col);
-    row_end(R);
-  }
-  numbers_end(R);
+    const char *name, *ylabel, *const cols[3], *const titles[3], *caption;
+    int pnd;
+  } charts[] = {
+    { "coordination",
+      "coordination number",
+      { "C", "Cstar", NULL },
+      { "C = M/N (Eq. 3)", "C* = M4/N4, rattlers removed", NULL },
+      "Coordination number C and C* without rattlers "
+      "(granum-state(1): C, Cstar).",
+      0 },
+    { "density",
+      "fraction",
+      { "nu", "phi_r", NULL },
+      { "volume fraction nu", "fraction of rattlers phi_r", NULL },
+      "Volume fraction and rattler fraction (granum-state(1): nu, "
+      "phi_r).",
+      0 },
+    { "pressure",
+      "non-dimensional pressure",
+      { "pnd", NULL },
+      { "p = 2<r> tr(sigma)/(3k)", NULL },
+      "Non-dimensional pressure p = 2<r> tr(sigma)/(3k) "
+      "(kumar-2014 Eq. 9; granum-state(1): pnd).",
+      1 },
+    { "pressure",
+      "pressure (stress units)",
+      { "p", NULL },
+      { "p = tr(sigma)/3 (Eq. 12)", NULL },
+      "Pressure tr(sigma)/3 of the contact and kinetic "
+      "stress (imole-2014 Eq. 12; granum-state(1): p); "
+      "give --k for the non-dimensional p.",
+      -1 },
+    { "anisotropy",
+      "ratio",
+      { "sdev", "Fdev", NULL },
+      { "stress deviator ratio s_dev", "fabric anisotropy F_dev", NULL },
+      "Deviatoric stress ratio s_dev = sqrt(3 J2)/p and fabric "
+      "anisotropy F_dev (imole-2014 Eqs. 18-19; granum-state(1)).",
+      0 },
+    { "shape",
+      "shape factor d2/d1",
+      { "sshape", "Fshape", NULL },
+      { "stress shape factor", "fabric shape factor", NULL },
+      "Shape factors of the stress and fabric deviators, d2/d1 of "
+      "the sorted deviatoric eigenvalues (imole-2014 Eq. 14).",
+      0 },
+    { "angles",
+      "angle to the axis (degrees)",
+      { "stheta1", "Ftheta1", NULL },
+      { "stress major axis", "fabric major axis", NULL },
+      "Angle between the major eigenvector and the reference axis "
+      "(imole-2014 Eq. 20; granum-state(1): stheta1, Ftheta1).",
+      0 },
+  };
+  for (size_t k = 0; k < sizeof charts / sizeof *charts; k++)
+    if (charts[k].pnd == 0 || (charts[k].pnd > 0) == has_pnd)
+      chart_state(R, st, charts[k].name, charts[k].ylabel, charts[k].cols,
+                  charts[k].titles, charts[k].caption);
+
+  static const quantity q[] = { { "volume fraction", "nu" },
+                                { "coordination number", "C" },
+                                { "coordination without rattlers", "Cstar" },
+                                { "rattler fraction", "phi_r" },
+                                { "pressure", "p" },
+                                { "non-dimensional pressure", "pnd" },
+                                { "deviatoric stress ratio", "sdev" },
+                                { "fabric anisotropy", "Fdev" },
+                                { "stress shape factor", "sshape" },
+                                { "fabric shape factor", "Fshape" },
+                                { NULL, NULL } };
+  first_last(R, "column", "state.tsv", st, q);
 }
 
 /* Write the jammed snapshots of st -- pnd > 0 and C >= 4, a contact
@@ -1407,19 +1415,63 @@ section_theory(report *R, const table *st, double w)
   table_free(&th);
 }
 
-static void
-section_polar(report *R, int have_polar)
+/* The start of a section drawn by granum polar from a dump's contacts:
+ * its heading, then 0; or -1 after the line saying why it is missing
+ * (needs: what a state table lacks; a dump without contacts; no polar
+ * command). */
+static int
+polar_section(report *R, int have_polar, const char *id, const char *title,
+              const char *needs)
 {
-  heading(R, "polar", "The fabric's polar distribution");
+  heading(R, id, title);
   if (R->from_state) {
-    missing(R, "the polar distribution needs the contacts of a dump, not a "
-               "state table");
-    return;
+    missing(R, "%s", needs);
+    return -1;
+  }
+  if (R->total_contacts == 0) {
+    missing(R, "the dump has no contacts");
+    return -1;
   }
   if (!have_polar) {
     missing(R, "this granum has no polar command");
-    return;
+    return -1;
   }
+  return 0;
+}
+
+static void child_error(const report *R, const char *cmd, char *msg,
+                        size_t len);
+
+/* Run the child A (granum CMD ...), which writes the table OUT, and load
+ * it into t (its path in path[PATH_MAX]): 0; or -1 after the line saying
+ * that "granum WHAT" failed, with the child's error from report.log (and
+ * the hint when that error contains key), t freed. */
+static int
+run_table(report *R, args *A, const char *cmd, const char *what,
+          const char *out, table *t, char *path, const char *key,
+          const char *hint)
+{
+  int rc = run(R, NULL, A);
+  in_dir(R, path, PATH_MAX, out);
+  if (rc == 0 && table_load(path, t) == 0 && t->nrows > 0)
+    return 0;
+  char msg[1024];
+  child_error(R, cmd, msg, sizeof msg);
+  missing(R, "granum %s failed (exit %d)%s%s%s", what, rc,
+          msg[0] ? ": " : "; see report.log", msg,
+          msg[0] && key && strstr(msg, key) ? hint : "");
+  table_free(t);
+  return -1;
+}
+
+static void
+section_polar(report *R, int have_polar)
+{
+  if (polar_section(R, have_polar, "polar", "The fabric's polar distribution",
+                    "the polar distribution needs the contacts of a dump, "
+                    "not a state table")
+      != 0)
+    return;
   /* the descriptors of every snapshot by the moment estimate */
   args A = { 0 };
   args_cmd(R, &A, "polar", "fit", END);
@@ -1427,15 +1479,12 @@ section_polar(report *R, int have_polar)
   arg_opt(&A, "--axis", R->axis);
   args_add(&A, "-o", "polar-fit.tsv", END);
   args_files(R, &A);
-  int rc = run(R, NULL, &A);
   table pf = { 0 };
   char path[PATH_MAX];
-  in_dir(R, path, sizeof path, "polar-fit.tsv");
-  if (rc != 0 || table_load(path, &pf) != 0 || pf.nrows == 0) {
-    missing(R, "granum polar fit failed (exit %d; see report.log)", rc);
-    table_free(&pf);
+  if (run_table(R, &A, "polar", "polar fit", "polar-fit.tsv", &pf, path, NULL,
+                NULL)
+      != 0)
     return;
-  }
   para(R, "The anisotropy descriptors eps2, eps4, eps6 of the contact "
           "normals' density (imole-2014 Eq. 25) in the last snapshot, by "
           "each method of granum-polar(1):");
@@ -1611,30 +1660,21 @@ cones_of(const char *path, char cone[3][96])
 static void
 section_pdf(report *R, int have_polar)
 {
-  heading(R, "pdf", "Force distributions");
-  if (R->from_state) {
-    missing(R, "force distributions need the contacts of a dump");
+  if (polar_section(R, have_polar, "pdf", "Force distributions",
+                    "force distributions need the contacts of a dump")
+      != 0)
     return;
-  }
-  if (!have_polar) {
-    missing(R, "this granum has no polar command");
-    return;
-  }
   args A = { 0 };
   args_cmd(R, &A, "polar", "pdf", END);
   args_input(R, &A);
   arg_opt(&A, "--axis", R->axis);
   args_add(&A, "-o", "pdf.tsv", END);
   args_files(R, &A);
-  int rc = run(R, NULL, &A);
   table t = { 0 };
   char path[PATH_MAX];
-  in_dir(R, path, sizeof path, "pdf.tsv");
-  if (rc != 0 || table_load(path, &t) != 0 || t.nrows == 0) {
-    missing(R, "granum polar pdf failed (exit %d; see report.log)", rc);
-    table_free(&t);
+  if (run_table(R, &A, "polar", "polar pdf", "pdf.tsv", &t, path, NULL, NULL)
+      != 0)
     return;
-  }
   /* the cones' axes, as the table's provenance line names them */
   char cone[3][96];
   cones_of(path, cone);
@@ -1697,32 +1737,22 @@ child_error(const report *R, const char *cmd, char *msg, size_t len)
 static void
 section_sizes(report *R, int have_polar)
 {
-  heading(R, "sizes", "Coordination per particle size");
-  if (R->from_state) {
-    missing(R, "the size classes need the particles and contacts of a dump");
+  if (polar_section(R, have_polar, "sizes", "Coordination per particle size",
+                    "the size classes need the particles and contacts of a "
+                    "dump")
+      != 0)
     return;
-  }
-  if (!have_polar) {
-    missing(R, "this granum has no polar command");
-    return;
-  }
   args A = { 0 };
   args_cmd(R, &A, "polar", "sizes", END);
   args_input(R, &A);
   args_add(&A, "-o", "sizes.tsv", END);
   args_files(R, &A);
-  int rc = run(R, NULL, &A);
   table t = { 0 };
   char path[PATH_MAX];
-  in_dir(R, path, sizeof path, "sizes.tsv");
-  if (rc != 0 || table_load(path, &t) != 0 || t.nrows == 0) {
-    char msg[1024];
-    child_error(R, "polar", msg, sizeof msg);
-    missing(R, "granum polar sizes failed (exit %d)%s%s", rc,
-            msg[0] ? ": " : "; see report.log", msg);
-    table_free(&t);
+  if (run_table(R, &A, "polar", "polar sizes", "sizes.tsv", &t, path, NULL,
+                NULL)
+      != 0)
     return;
-  }
   /* the last snapshot's block: the rows of its step */
   double laststep = table_get(&t, t.nrows - 1, "step");
   size_t first = t.nrows;
@@ -1910,20 +1940,12 @@ section_cg(report *R, const table *st, const gn_box *box)
   args_add(&A, "--width", wbuf, "--profile", prof, "--average", avg, "--only",
            only, "-o", "cg.tsv", END);
   args_files(R, &A);
-  int rc = run(R, NULL, &A);
   table cg = { 0 };
   char path[PATH_MAX];
-  in_dir(R, path, sizeof path, "cg.tsv");
-  if (rc != 0 || table_load(path, &cg) != 0 || cg.nrows == 0) {
-    char msg[1024];
-    child_error(R, "cg", msg, sizeof msg);
-    missing(R, "granum cg failed (exit %d)%s%s%s", rc,
-            msg[0] ? ": " : "; see report.log", msg,
-            msg[0] && strstr(msg, "wider") ? "; give a smaller --cg-width"
-                                           : "");
-    table_free(&cg);
+  if (run_table(R, &A, "cg", "cg", "cg.tsv", &cg, path, "wider",
+                "; give a smaller --cg-width")
+      != 0)
     return;
-  }
   char posname[2] = { axc, '\0' };
   const char *const scols[] = { "nu", "C", "p", saa, NULL };
   int sum_ok = write_cg_summary(R, &cg, scols) == 0;
@@ -2180,30 +2202,18 @@ section_model(report *R, const table *st, double w)
     row_end(R);
   }
   numbers_end(R);
-  static const char *const h2[]
-      = { "quantity", "column", "first snapshot", "last snapshot" };
-  numbers_begin(R, h2, 4);
-  static const struct {
-    const char *label, *col;
-  } r[] = { { "time of the path", "t" },
-            { "volume fraction", "nu" },
-            { "volumetric strain", "eps_v" },
-            { "deviatoric strain", "eps_dev" },
-            { "pressure, model", "P" },
-            { "pressure, DEM", "P_dem" },
-            { "stress ratio, model", "s_dev" },
-            { "stress ratio, DEM", "s_dev_dem" },
-            { "deviatoric fabric, model", "F_dev" },
-            { "deviatoric fabric, DEM", "F_dev_dem" },
-            { NULL, NULL } };
-  for (int i = 0; r[i].label; i++) {
-    row_begin(R, r[i].label);
-    cell_text(R, r[i].col);
-    cell_num(R, "model.tsv", &m, 0, r[i].col);
-    cell_num(R, "model.tsv", &m, m.nrows - 1, r[i].col);
-    row_end(R);
-  }
-  numbers_end(R);
+  static const quantity r[] = { { "time of the path", "t" },
+                                { "volume fraction", "nu" },
+                                { "volumetric strain", "eps_v" },
+                                { "deviatoric strain", "eps_dev" },
+                                { "pressure, model", "P" },
+                                { "pressure, DEM", "P_dem" },
+                                { "stress ratio, model", "s_dev" },
+                                { "stress ratio, DEM", "s_dev_dem" },
+                                { "deviatoric fabric, model", "F_dev" },
+                                { "deviatoric fabric, DEM", "F_dev_dem" },
+                                { NULL, NULL } };
+  first_last(R, "column", "model.tsv", &m, r);
   static const char *const c1[] = { "P", "P_dem", NULL };
   static const char *const t1[]
       = { "P, model (Eq. 15)", "P_dem = pnd, DEM", NULL };
@@ -2528,7 +2538,7 @@ main_report(int argc, char **argv)
   R.theory = "kumar2014:iso";
   R.format = FMT_HTML;
   R.progress = CLI_PROGRESS_AUTO;
-  R.t0 = now();
+  R.t0 = cli_now();
   static const struct option longopts[]
       = { CLI_INPUT_LONGOPTS,
           { "from-state", no_argument, NULL, OPT_FROM_STATE },
@@ -2854,35 +2864,19 @@ main_report(int argc, char **argv)
   }
   int have_polar = (R.sections & (SEC_POLAR | SEC_PDF | SEC_SIZES))
                    && !R.from_state && has_command(&R, "polar");
-  long ncontacts = 0;
   for (size_t i = 0; i < st.nrows; i++)
-    ncontacts += (long)fmax(0, table_get(&st, i, "contacts"));
+    R.total_contacts += (long)fmax(0, table_get(&st, i, "contacts"));
   if (R.sections & SEC_POLAR) {
     progress(&R, "section polar");
-    if (!R.from_state && ncontacts == 0) {
-      heading(&R, "polar", "The fabric's polar distribution");
-      missing(&R, "the dump has no contacts");
-    } else {
-      section_polar(&R, have_polar);
-    }
+    section_polar(&R, have_polar);
   }
   if (R.sections & SEC_PDF) {
     progress(&R, "section pdf");
-    if (!R.from_state && ncontacts == 0) {
-      heading(&R, "pdf", "Force distributions");
-      missing(&R, "the dump has no contacts");
-    } else {
-      section_pdf(&R, have_polar);
-    }
+    section_pdf(&R, have_polar);
   }
   if (R.sections & SEC_SIZES) {
     progress(&R, "section sizes");
-    if (!R.from_state && ncontacts == 0) {
-      heading(&R, "sizes", "Coordination per particle size");
-      missing(&R, "the dump has no contacts");
-    } else {
-      section_sizes(&R, have_polar);
-    }
+    section_sizes(&R, have_polar);
   }
   if (R.sections & SEC_CG) {
     progress(&R, "section cg");

@@ -286,8 +286,8 @@ typedef struct {
   int width;    /* of the last line printed, to blank what it leaves */
 } progress;
 
-static double
-now(void)
+double
+cli_now(void)
 {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -302,11 +302,19 @@ progress_start(const cli_ctx *c, const cli_loop *L)
   progress p = { c,
                  L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
                                                   : L->progress != 0,
-                 now(),
+                 cli_now(),
                  0,
                  L->nfiles,
                  0 };
   return p;
+}
+
+void
+cli_progress_line(const char *line, int n, int *width)
+{
+  fprintf(stderr, "\r%s%*s", line, *width > n ? *width - n : 0, "");
+  fflush(stderr);
+  *width = n;
 }
 
 /* "\rgranum CMD: 42% read, 3.1 s left, 12 snapshots, step 1200" at most
@@ -319,7 +327,7 @@ progress_at(progress *p, int file, double f, long nsnap, long step)
 {
   if (!p->on)
     return;
-  double t = now();
+  double t = cli_now();
   if (t - p->last < 0.5)
     return;
   p->last = t;
@@ -338,8 +346,7 @@ progress_at(progress *p, int file, double f, long nsnap, long step)
     n = snprintf(line, sizeof line, "granum %s: %ld snapshots, step %ld",
                  p->c->cmd, nsnap, step);
   }
-  fprintf(stderr, "\r%s%*s", line, p->width > n ? p->width - n : 0, "");
-  p->width = n;
+  cli_progress_line(line, n, &p->width);
 }
 
 /* The same with the fraction of the current file from its reader. */
