@@ -286,8 +286,9 @@ digits_of(uint64_t m, int e, int lowgap, int P, int e10, uint64_t *N, int *X,
   return 0;
 }
 
-/* %.Pg of N 10^(X - P + 1) (10^(P-1) <= N < 10^P), as glibc prints it. */
-static void
+/* %.Pg of N 10^(X - P + 1) (10^(P-1) <= N < 10^P), as glibc prints it;
+ * returns its length. */
+static size_t
 put_g(char *buf, int neg, uint64_t N, int P, int X)
 {
   char dig[20];
@@ -334,6 +335,7 @@ put_g(char *buf, int neg, uint64_t N, int P, int X)
     *p++ = (char)('0' + ax % 10);
   }
   *p = '\0';
+  return (size_t)(p - buf);
 }
 
 /* digits_of at P digits with the decimal exponent estimate e10 corrected
@@ -380,8 +382,8 @@ decode(double v, decoded *d)
   return 1;
 }
 
-/* The shortest of %.15g, %.16g, %.17g reading back as v, without libc;
- * 0 when v is zero, subnormal or outside about [1e-11, 1e17). */
+/* The shortest of %.15g, %.16g, %.17g reading back as v, without libc:
+ * its length; 0 when v is zero, subnormal or outside about [1e-11, 1e17). */
 static int
 shortest_fast(char *buf, double v)
 {
@@ -394,17 +396,15 @@ shortest_fast(char *buf, double v)
         rc = digits_near(d.m, d.e, d.lowgap, P, &d.e10, &N, &X, &exact);
     if (rc != 0)
       return 0;
-    if (exact || P == 17) {
-      put_g(buf, d.neg, N, P, X);
-      return 1;
-    }
+    if (exact || P == 17)
+      return (int)put_g(buf, d.neg, N, P, X);
   }
   return 0;
 }
 
 /* %.Pg of v (P < 17) without libc: digits_of's N rounded half to even is
- * what printf prints; 0 outside its range (zero, subnormals, about
- * [10^(P-28), 10^(P-1))): the caller uses snprintf. */
+ * what printf prints: its length; 0 outside its range (zero, subnormals,
+ * about [10^(P-28), 10^(P-1))): the caller uses snprintf. */
 static int
 fixed_fast(char *buf, double v, int P)
 {
@@ -415,8 +415,7 @@ fixed_fast(char *buf, double v, int P)
   int X, exact, rc = digits_near(d.m, d.e, d.lowgap, P, &d.e10, &N, &X, &exact);
   if (rc != 0)
     return 0;
-  put_g(buf, d.neg, N, P, X);
-  return 1;
+  return (int)put_g(buf, d.neg, N, P, X);
 }
 #else /* no 128-bit integers: snprintf and strtod always */
 static int
@@ -441,26 +440,30 @@ fixed_fast(char *buf, double v, int P)
  * (0.005, not 0.0050000000000000001): at 17 digits every double round-trips,
  * so the loop always ends; a smaller `digits` is printed as asked.  The
  * usual range goes through shortest_fast (the same bytes, ~9x faster than
- * three snprintf and two strtod: tests/test-table.c compares the two). */
-static void
+ * three snprintf and two strtod: tests/test-table.c compares the two).
+ * Returns the length written (the row writer needs no strlen). */
+static size_t
 format_double(char *buf, size_t len, double v, int digits)
 {
+  int n;
   if (digits < 17) {
-    if (!fixed_fast(buf, v, digits))
-      snprintf(buf, len, "%.*g", digits, v);
-    return;
+    if ((n = fixed_fast(buf, v, digits)) > 0)
+      return (size_t)n;
+    snprintf(buf, len, "%.*g", digits, v);
+    return strlen(buf);
   }
   if (v == 0) {
     strcpy(buf, signbit(v) ? "-0" : "0");
-    return;
+    return strlen(buf);
   }
-  if (shortest_fast(buf, v))
-    return;
+  if ((n = shortest_fast(buf, v)) > 0)
+    return (size_t)n;
   for (int d = 15; d <= 17; d++) {
     snprintf(buf, len, "%.*g", d, v);
     if (d == 17 || strtod(buf, NULL) == v)
-      return;
+      break;
   }
+  return strlen(buf);
 }
 
 static int
@@ -547,8 +550,7 @@ gn_table_row(gn_table_writer *w, size_t n, const double *vals)
       memcpy(buf + len, word, wl);
       len += wl;
     } else {
-      format_double(buf + len, 40, v, w->digits);
-      len += strlen(buf + len);
+      len += format_double(buf + len, 40, v, w->digits);
     }
   }
   buf[len++] = '\n';
