@@ -73,12 +73,17 @@ struct gn_dem {
   size_t *nb_start, nb_cap, npairs;
   size_t pair_cap; /* capacity of pfn, xi, pft (pairs) */
   uint32_t *nb_j;
+  uint32_t *nb_i;   /* the row i of each pair (list_pairs) */
+  size_t row_max;   /* the most pairs of a row */
+  double *geo;      /* GEO_N per pair of a block of pairs (forces_k) */
+  size_t geo_cap;   /* its capacity in pairs, a block */
+  size_t geo_len;   /* its length in doubles, all blocks */
   double *pfn;      /* normal force of each pair at the last evaluation */
   long failed_step; /* > 0: a step failed (the state is left as it was,
                      * its stored pair forces of an earlier step): not
                      * written (gn_dem_snapshot, checkpoints) */
   double *pmeff;    /* m_i m_j/(m_i + m_j) of each pair (GN_DEM_DAMPING_MASS),
-                     * filled with the list (list_meff): no division in
+                     * filled with the list (list_pairs): no division in
                      * the force loop */
   int save_pairs;   /* 1: the force loop stores pfn, pft (the steps a
                      * callback or the caller may observe; not the others) */
@@ -486,6 +491,10 @@ reserve_pairs(gn_dem *d, size_t cap)
   if (!fn)
     return GN_ENOMEM;
   d->pfn = fn;
+  uint32_t *ni = realloc(d->nb_i, nc * sizeof *ni);
+  if (!ni)
+    return GN_ENOMEM;
+  d->nb_i = ni;
   double *pm = realloc(d->pmeff, nc * sizeof *pm);
   if (!pm)
     return GN_ENOMEM;
@@ -722,20 +731,52 @@ out:
   return rc;
 }
 
-/* The pairs' reduced masses m_i m_j/(m_i + m_j) (GN_DEM_DAMPING_MASS's
- * dashpots), once a list: at each build and when a checkpoint's list is
- * read. */
-static void
-list_meff(gn_dem *d)
+/* The force loop's block buffer (forces_k): GEO_N doubles per pair of a
+ * block of at least GEO_BLOCK pairs and of any row, a block per thread. */
+#define GEO_N 8
+#define GEO_BLOCK 128
+static int
+reserve_geo(gn_dem *d)
 {
+  size_t cap = d->row_max > GEO_BLOCK ? d->row_max : GEO_BLOCK;
+  size_t need = cap * GEO_N * (size_t)d->nthreads;
+  if (need > d->geo_len) {
+    double *g = realloc(d->geo, need * sizeof *g);
+    if (!g)
+      return GN_ENOMEM;
+    d->geo = g;
+    d->geo_len = need;
+  }
+  d->geo_cap = cap;
+  return GN_OK;
+}
+
+/* What the force loop reads of each pair besides its word, once a list
+ * (at each build and when a checkpoint's list is read): its row i, the
+ * most pairs of a row and the block buffer for them, and the reduced
+ * mass m_i m_j/(m_i + m_j) (GN_DEM_DAMPING_MASS's dashpots). */
+static int
+list_pairs(gn_dem *d)
+{
+  d->row_max = 0;
+  for (size_t i = 0; i < d->n; i++) {
+    size_t c = d->nb_start[i + 1] - d->nb_start[i];
+    if (c > d->row_max)
+      d->row_max = c;
+    for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++)
+      d->nb_i[k] = (uint32_t)i;
+  }
+  if (reserve_geo(d) != GN_OK)
+    return GN_ENOMEM;
   if (d->p.damping != GN_DEM_DAMPING_MASS)
-    return;
+    return GN_OK;
   const double *m = d->m;
   for (size_t i = 0; i < d->n; i++)
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
       size_t j = NB_J(d->nb_j[k]);
       d->pmeff[k] = m[i] * m[j] / (m[i] + m[j]);
     }
+  return GN_OK;
 }
 
 static int
@@ -889,7 +930,8 @@ build_list(gn_dem *d, gn_errctx *e)
   }
   for (size_t k = 0; k < 3 * n; k++)
     d->du[k] = 0;
-  list_meff(d);
+  if (list_pairs(d) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   memcpy(d->Lbuild, d->L, sizeof d->L);
   d->rebuilds++;
   return GN_OK;
@@ -902,15 +944,19 @@ build_list(gn_dem *d, gn_errctx *e)
  * and torques, the tangential springs advanced by v_t dt (dt = 0: the
  * forces of the initial state, as LAMMPS's setup does), the contact
  * counts and the largest overlap.  Newton's third law on a half list;
- * particle i's sums in registers. */
+ * particle i's sums in registers.  By blocks of rows: the pairs'
+ * geometry (branch vector, normal, overlap, contact) into gbuf (GEO_N
+ * per pair), then the contact laws row by row. */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
 static inline void
 forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
-         double *restrict tq, struct force_acc *acc, const int FR, const int HZ,
-         const int LM, const int MD, const int AF)
+         double *restrict tq, double *restrict gbuf, struct force_acc *acc,
+         const int FR, const int HZ, const int LM, const int MD, const int AF)
 {
+  const size_t cap = d->geo_cap;
+  const uint32_t *restrict nbi = d->nb_i;
   const gn_dem_params *p = &d->p;
   const double *restrict x = d->x, *restrict r = d->r;
   /* lammps: the forces take v(t + dt/2) itself */
@@ -938,127 +984,156 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
    * or are zero at the start (gn_dem_create) */
   size_t nc = 0, nsl = 0;
   double maxdel = 0, W0 = 0, W1 = 0, W2 = 0;
-  for (size_t i = i0; i < i1; i++) {
-    const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
-    const double ri = r[i];
-    double fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
-    for (size_t k = nbs[i]; k < nbs[i + 1]; k++) {
+  for (size_t ib = i0, ie; ib < i1; ib = ie) {
+    /* a block of rows of at most geo_cap pairs (a row has at most
+     * row_max <= geo_cap) */
+    const size_t kb = nbs[ib];
+    ie = ib + 1;
+    while (ie < i1 && nbs[ie + 1] - kb <= cap)
+      ie++;
+    const size_t ke = nbs[ie];
+    /* first the geometry of the block's pairs, in a loop of its own: the
+     * square root and division of one pair do not wait for the contact
+     * law of the one before (a chain too long for the processor to
+     * overlap two pairs of one loop) */
+    for (size_t k = kb; k < ke; k++) {
+      const size_t i = nbi[k];
       uint32_t w = nbj[k];
       size_t j = NB_J(w);
       const double *sh = T[NB_IMAGE(w)];
-      double l[3] = { xi0 - x[3 * j] + sh[0], xi1 - x[3 * j + 1] + sh[1],
-                      xi2 - x[3 * j + 2] + sh[2] };
-      double d2 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
-      double rj = r[j], rs = ri + rj;
-      if (d2 >= rs * rs) {
-        if (FR) {
-          double *h = hist + 3 * k;
-          h[0] = h[1] = h[2] = 0;
-        }
-        if (save) {
-          /* no stale force for a pair that the observables find in
-           * contact at other positions (lammps = 1: after the map) */
-          pfn[k] = 0;
-          if (FR)
-            pft[3 * k] = pft[3 * k + 1] = pft[3 * k + 2] = 0;
-        }
-        continue;
+      if (save) {
+        /* no stale force for a pair that the observables find in
+         * contact at other positions (lammps = 1: after the map) */
+        pfn[k] = 0;
+        if (FR)
+          pft[3 * k] = pft[3 * k + 1] = pft[3 * k + 2] = 0;
       }
+      double l0 = x[3 * i] - x[3 * j] + sh[0],
+             l1 = x[3 * i + 1] - x[3 * j + 1] + sh[1],
+             l2 = x[3 * i + 2] - x[3 * j + 2] + sh[2];
+      double d2 = l0 * l0 + l1 * l1 + l2 * l2;
+      double rs = r[i] + r[j];
       double dist = sqrt(d2);
       double idist = 1.0 / dist;
-      double nv[3] = { l[0] * idist, l[1] * idist, l[2] * idist };
-      double delta = rs - dist;
-      if (delta > maxdel)
-        maxdel = delta;
-      double u[3] = { vp[3 * i] - vp[3 * j], vp[3 * i + 1] - vp[3 * j + 1],
-                      vp[3 * i + 2] - vp[3 * j + 2] };
-      if (AF) {
-        u[0] += E0 * l[0];
-        u[1] += E1 * l[1];
-        u[2] += E2 * l[2];
-      }
-      double ai = ri, aj = rj;
-      double uhb[3];
-      const double *uh = u;
-      if (FR) {
-        if (!LM) {
-          ai -= 0.5 * delta;
-          aj -= 0.5 * delta;
-        }
-        const double *oi = omp + 3 * i, *oj = omp + 3 * j;
-        double wr[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
-                         ai * oi[2] + aj * oj[2] };
-        double wn[3];
-        gn_cross3(wr, nv, wn);
-        u[0] -= wn[0];
-        u[1] -= wn[1];
-        u[2] -= wn[2];
-        if (stretch_half) {
-          /* the spring stretches with v(t + dt/2) (contact_law); else
-           * vp = v, or no stretch */
-          const double *hi = om + 3 * i, *hj = om + 3 * j;
-          double wh[3] = { ai * hi[0] + aj * hj[0], ai * hi[1] + aj * hj[1],
-                           ai * hi[2] + aj * hj[2] };
-          gn_cross3(wh, nv, wn);
-          uhb[0] = v[3 * i] - v[3 * j] - wn[0];
-          uhb[1] = v[3 * i + 1] - v[3 * j + 1] - wn[1];
-          uhb[2] = v[3 * i + 2] - v[3 * j + 2] - wn[2];
-          if (AF) {
-            /* the affine part of the step's displacement (not the rate at
-             * its end, which is 0 in the step where a path stops) */
-            uhb[0] += H0 * l[0];
-            uhb[1] += H1 * l[1];
-            uhb[2] += H2 * l[2];
-          }
-          uh = uhb;
-        }
-      }
-      double rstar = HZ ? ri * rj / rs : 0.0;
-      double gs = MD ? pme[k] : 1.0;
-      double fnm, ft[3];
-      int sl;
-      contact_law(p, FR, HZ, LM, gs, nv, delta, u, uh, rstar, dt,
-                  FR ? hist + 3 * k : NULL, &fnm, ft, &sl);
-      double F0 = fnm * nv[0] + ft[0], F1 = fnm * nv[1] + ft[1],
-             F2 = fnm * nv[2] + ft[2];
-      fi0 += F0;
-      fi1 += F1;
-      fi2 += F2;
-      if (AF) {
-        W0 += F0 * l[0];
-        W1 += F1 * l[1];
-        W2 += F2 * l[2];
-      }
-      f[3 * j] -= F0;
-      f[3 * j + 1] -= F1;
-      f[3 * j + 2] -= F2;
-      if (save)
-        pfn[k] = fnm;
-      if (FR) {
-        if (save) {
-          pft[3 * k] = ft[0];
-          pft[3 * k + 1] = ft[1];
-          pft[3 * k + 2] = ft[2];
-        }
-        double t[3];
-        gn_cross3(nv, ft, t); /* n x ft */
-        ti0 -= ai * t[0];
-        ti1 -= ai * t[1];
-        ti2 -= ai * t[2];
-        tq[3 * j] -= aj * t[0];
-        tq[3 * j + 1] -= aj * t[1];
-        tq[3 * j + 2] -= aj * t[2];
-        nsl += (size_t)sl;
-      }
-      nc++;
+      double *g = gbuf + GEO_N * (k - kb);
+      g[0] = l0 * idist;
+      g[1] = l1 * idist;
+      g[2] = l2 * idist;
+      g[3] = rs - dist;
+      g[4] = l0;
+      g[5] = l1;
+      g[6] = l2;
+      g[7] = d2 < rs * rs ? 1.0 : 0.0;
     }
-    f[3 * i] += fi0;
-    f[3 * i + 1] += fi1;
-    f[3 * i + 2] += fi2;
-    if (FR) {
-      tq[3 * i] += ti0;
-      tq[3 * i + 1] += ti1;
-      tq[3 * i + 2] += ti2;
+    for (size_t i = ib; i < ie; i++) {
+      const double ri = r[i];
+      double fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
+      for (size_t k = nbs[i]; k < nbs[i + 1]; k++) {
+        const double *g = gbuf + GEO_N * (k - kb);
+        size_t j = NB_J(nbj[k]);
+        double rj = r[j];
+        if (g[7] == 0) {
+          if (FR) {
+            double *h = hist + 3 * k;
+            h[0] = h[1] = h[2] = 0;
+          }
+          continue;
+        }
+        const double l[3] = { g[4], g[5], g[6] };
+        const double nv[3] = { g[0], g[1], g[2] };
+        double delta = g[3];
+        if (delta > maxdel)
+          maxdel = delta;
+        double u[3] = { vp[3 * i] - vp[3 * j], vp[3 * i + 1] - vp[3 * j + 1],
+                        vp[3 * i + 2] - vp[3 * j + 2] };
+        if (AF) {
+          u[0] += E0 * l[0];
+          u[1] += E1 * l[1];
+          u[2] += E2 * l[2];
+        }
+        double ai = ri, aj = rj;
+        double uhb[3];
+        const double *uh = u;
+        if (FR) {
+          if (!LM) {
+            ai -= 0.5 * delta;
+            aj -= 0.5 * delta;
+          }
+          const double *oi = omp + 3 * i, *oj = omp + 3 * j;
+          double wr[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
+                           ai * oi[2] + aj * oj[2] };
+          double wn[3];
+          gn_cross3(wr, nv, wn);
+          u[0] -= wn[0];
+          u[1] -= wn[1];
+          u[2] -= wn[2];
+          if (stretch_half) {
+            /* the spring stretches with v(t + dt/2) (contact_law); else
+             * vp = v, or no stretch */
+            const double *hi = om + 3 * i, *hj = om + 3 * j;
+            double wh[3] = { ai * hi[0] + aj * hj[0], ai * hi[1] + aj * hj[1],
+                             ai * hi[2] + aj * hj[2] };
+            gn_cross3(wh, nv, wn);
+            uhb[0] = v[3 * i] - v[3 * j] - wn[0];
+            uhb[1] = v[3 * i + 1] - v[3 * j + 1] - wn[1];
+            uhb[2] = v[3 * i + 2] - v[3 * j + 2] - wn[2];
+            if (AF) {
+              /* the affine part of the step's displacement (not the rate
+               * at its end, which is 0 in the step where a path stops) */
+              uhb[0] += H0 * l[0];
+              uhb[1] += H1 * l[1];
+              uhb[2] += H2 * l[2];
+            }
+            uh = uhb;
+          }
+        }
+        double rstar = HZ ? ri * rj / (ri + rj) : 0.0;
+        double gs = MD ? pme[k] : 1.0;
+        double fnm, ft[3];
+        int sl;
+        contact_law(p, FR, HZ, LM, gs, nv, delta, u, uh, rstar, dt,
+                    FR ? hist + 3 * k : NULL, &fnm, ft, &sl);
+        double F0 = fnm * nv[0] + ft[0], F1 = fnm * nv[1] + ft[1],
+               F2 = fnm * nv[2] + ft[2];
+        fi0 += F0;
+        fi1 += F1;
+        fi2 += F2;
+        if (AF) {
+          W0 += F0 * l[0];
+          W1 += F1 * l[1];
+          W2 += F2 * l[2];
+        }
+        f[3 * j] -= F0;
+        f[3 * j + 1] -= F1;
+        f[3 * j + 2] -= F2;
+        if (save)
+          pfn[k] = fnm;
+        if (FR) {
+          if (save) {
+            pft[3 * k] = ft[0];
+            pft[3 * k + 1] = ft[1];
+            pft[3 * k + 2] = ft[2];
+          }
+          double t[3];
+          gn_cross3(nv, ft, t); /* n x ft */
+          ti0 -= ai * t[0];
+          ti1 -= ai * t[1];
+          ti2 -= ai * t[2];
+          tq[3 * j] -= aj * t[0];
+          tq[3 * j + 1] -= aj * t[1];
+          tq[3 * j + 2] -= aj * t[2];
+          nsl += (size_t)sl;
+        }
+        nc++;
+      }
+      f[3 * i] += fi0;
+      f[3 * i + 1] += fi1;
+      f[3 * i + 2] += fi2;
+      if (FR) {
+        tq[3 * i] += ti0;
+        tq[3 * i + 1] += ti1;
+        tq[3 * i + 2] += ti2;
+      }
     }
   }
   acc->nc = nc;
@@ -1071,15 +1146,15 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
 
 #define FORCES_CASE(c)                                                         \
   case c:                                                                      \
-    forces_k(d, dt, i0, i1, f, tq, acc, (c)&1, ((c) >> 1) & 1, ((c) >> 2) & 1, \
-             ((c) >> 3) & 1, ((c) >> 4) & 1);                                  \
+    forces_k(d, dt, i0, i1, f, tq, g, acc, (c)&1, ((c) >> 1) & 1,              \
+             ((c) >> 2) & 1, ((c) >> 3) & 1, ((c) >> 4) & 1);                  \
     break
 
 /* The forces of rows i0..i1-1 and their partners into f, tq (zero where
  * written, on entry), the partial sums into acc. */
 static void
 forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
-            double *tq, struct force_acc *acc)
+            double *tq, double *g, struct force_acc *acc)
 {
   const gn_dem_params *p = &d->p;
   int affine = d->Edot[0] != 0 || d->Edot[1] != 0 || d->Edot[2] != 0
@@ -1121,7 +1196,7 @@ forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
     FORCES_CASE(29);
     FORCES_CASE(30);
   default:
-    forces_k(d, dt, i0, i1, f, tq, acc, 1, 1, 1, 1, 1);
+    forces_k(d, dt, i0, i1, f, tq, g, acc, 1, 1, 1, 1, 1);
     break;
   }
 }
@@ -1161,7 +1236,7 @@ forces(gn_dem *d, int setup)
   int nt = d->nthreads, fr = d->friction;
   struct force_acc a;
   if (nt <= 1) {
-    forces_rows(d, dt, 0, n, d->f, d->tq, &a);
+    forces_rows(d, dt, 0, n, d->f, d->tq, d->geo, &a);
   } else {
     if (!d->part_ok)
       partition(d);
@@ -1177,7 +1252,8 @@ forces(gn_dem *d, int setup)
           memset(tq + 3 * i0, 0, 3 * (n - i0) * sizeof *tq);
         }
       }
-      forces_rows(d, dt, i0, i1, f, tq, &d->tacc[t]);
+      forces_rows(d, dt, i0, i1, f, tq, d->geo + (size_t)t * GEO_N * d->geo_cap,
+                  &d->tacc[t]);
     }
     PAR_FOR
     for (int t = 0; t < nt; t++) {
@@ -1328,6 +1404,10 @@ gn_dem_set_threads(gn_dem *d, int nthreads, gn_errctx *e)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
   d->nthreads = nthreads;
+  if (reserve_geo(d) != GN_OK) {
+    free_threads(d);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
   return GN_OK;
 }
 
@@ -1356,6 +1436,8 @@ gn_dem_free(gn_dem **dp)
   free(d->du);
   free(d->nb_start);
   free(d->nb_j);
+  free(d->nb_i);
+  free(d->geo);
   free(d->pfn);
   free(d->pmeff);
   free(d->xi);
@@ -2542,8 +2624,8 @@ ck_read(gn_dem **dp, FILE *fp, long long fsize, const char *path, gn_errctx *e)
     d->npairs = k;
     if (c.rc == GN_OK && (!ck_word(&c) || strcmp(c.tok, "end") != 0))
       ck_fail(&c, "'end' expected");
-    if (c.rc == GN_OK)
-      list_meff(d); /* the list read */
+    if (c.rc == GN_OK && list_pairs(d) != GN_OK) /* the list read */
+      c.rc = gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
   free(buf);
   free(ids);
