@@ -480,6 +480,29 @@ cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt, const char *arg)
   }
 }
 
+void
+cli_walls_help(FILE *fp)
+{
+  fputs("      --walls FILE       wall contacts: the dump local of LIGGGHTS's\n"
+        "                         compute wall/gran/local, paired by step\n"
+        "      --walls-keys KEYS  the keywords of that compute, comma list\n"
+        "                         (pos, id, force needed; delta used)\n"
+        "                         [pos,vel,id,force: no keywords]\n",
+        fp);
+}
+
+int
+cli_walls_option(cli_loop *L, int opt, const char *arg)
+{
+  if (opt == CLI_OPT_WALLS)
+    L->walls = arg;
+  else if (opt == CLI_OPT_WALLS_KEYS)
+    L->walls_keys = arg;
+  else
+    return 0;
+  return 1;
+}
+
 /* The registry's names (titles = 0) or titles joined by sep, after
  * `first` (may be ""). */
 static const char *

@@ -126,6 +126,8 @@ enum {
   CLI_OPT_MAP,
   CLI_OPT_PRESET,
   CLI_OPT_DEDUP,
+  CLI_OPT_WALLS,
+  CLI_OPT_WALLS_KEYS,
   CLI_OPT_FIRST_FREE = 1100 /* subcommands number their own from here */
 };
 #define CLI_OUTPUT_LONGOPTS                                                    \
@@ -181,6 +183,14 @@ const char *cli_format_titles(char *buf, size_t len);
  * handled. */
 int cli_input_option(cli_ctx *c, gn_io_reader_opts *o, int opt,
                      const char *arg);
+
+/* --walls FILE and --walls-keys KEYS (state and cg): LIGGGHTS's compute
+ * wall/gran/local dumped beside the contacts (cli_loop.walls). */
+#define CLI_WALLS_LONGOPTS                                                     \
+  { "walls", required_argument, NULL, CLI_OPT_WALLS },                         \
+  {                                                                            \
+    "walls-keys", required_argument, NULL, CLI_OPT_WALLS_KEYS                  \
+  }
 
 /* Every --contacts argument given, in order (the option may be repeated
  * for a file series): their number, the list in *list (valid until exit).
@@ -341,11 +351,19 @@ typedef struct {
   size_t block;
   gn_io_block_fn block_fn;
   void *block_user;
+  /* --walls FILE, --walls-keys KEYS (state, cg): wall contacts of a
+   * second local stream (gn_io_walls_*) appended to each snapshot before
+   * the callback sees it; the snapshots then read whole, on one thread */
+  const char *walls, *walls_keys;
   long nsnap;    /* out: snapshots the callback accepted */
   size_t merged; /* out: contact listings dropped (--dedup) */
 } cli_loop;
 
 void cli_loop_init(cli_loop *L);
+/* --walls, --walls-keys (CLI_WALLS_LONGOPTS): their help lines; 1 when
+ * opt was one of them (kept in L). */
+void cli_walls_help(FILE *fp);
+int cli_walls_option(cli_loop *L, int opt, const char *arg);
 /* Take the operands (argc - optind, argv + optind).  An operand or a
  * --contacts argument with a wildcard (* ? [) that names no file is
  * expanded (glob(3)) in natural order -- digit runs compared as numbers, so

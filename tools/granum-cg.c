@@ -125,6 +125,7 @@ usage(FILE *fp)
         "Input:\n",
         fp);
   cli_input_help(fp);
+  cli_walls_help(fp);
   fputs("\nCoarse graining:\n", fp);
   CLI_HELP_ENUM(fp, "      --kernel K", "", gn_cg_kernel_name,
                 " (heaviside: bins) [gauss]");
@@ -264,6 +265,7 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
   static const struct option longopts[]
       = { CLI_OUTPUT_LONGOPTS,
           CLI_INPUT_LONGOPTS,
+          CLI_WALLS_LONGOPTS,
           { "kernel", required_argument, NULL, OPT_KERNEL },
           { "width", required_argument, NULL, OPT_WIDTH },
           { "cutoff", required_argument, NULL, OPT_CUTOFF },
@@ -289,6 +291,8 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
       continue;
     if (st != CLI_OPT_OTHER)
       return st;
+    if (cli_walls_option(&o->loop, opt, optarg))
+      continue;
     switch (opt) {
     case OPT_KERNEL:
       if (gn_cg_kernel_parse(optarg, &o->cg.kernel) != GN_OK)

@@ -48,6 +48,7 @@ usage(FILE *fp)
       "Input:\n",
       fp);
   cli_input_help(fp);
+  cli_walls_help(fp);
   fputs(
       "\n"
       "Analysis:\n"
@@ -128,6 +129,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
   static const struct option longopts[]
       = { CLI_OUTPUT_LONGOPTS,
           CLI_INPUT_LONGOPTS,
+          CLI_WALLS_LONGOPTS,
           { "only", required_argument, NULL, OPT_ONLY },
           { "list-columns", no_argument, NULL, OPT_LIST },
           { "progress", no_argument, NULL, OPT_PROGRESS },
@@ -157,6 +159,8 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       continue;
     if (st != CLI_OPT_OTHER)
       return st;
+    if (cli_walls_option(&o->loop, opt, optarg))
+      continue;
     switch (opt) {
     case OPT_ONLY:
       o->only = optarg;
@@ -619,7 +623,8 @@ main_state(int argc, char **argv)
    * 1.11x the CPU, +10 MiB at 2e6 contacts (farm-bench --vs, issue 15),
    * so every column is read whole */
   if (jobs == 1 && gn_state_streams(&o.st)
-      && !(o.st.want & (GN_STATE_WANT_CLASSES | GN_STATE_WANT_SUBNET))) {
+      && !(o.st.want & (GN_STATE_WANT_CLASSES | GN_STATE_WANT_SUBNET))
+      && !o.loop.walls) {
     gn_errctx se;
     gn_errctx_clear(&se);
     if (gn_state_stream_create(&job.stream, &se) != GN_OK) {

@@ -376,7 +376,8 @@ note_merged(cli_loop *L, const cli_loop_pos *pos, size_t merged)
 /* Read one file to its end (or to the first error or stop): a status. */
 static int
 one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
-         cli_loop_fn fn, void *user, gn_snapshot *s, gn_errctx *e)
+         cli_loop_fn fn, void *user, gn_snapshot *s, gn_io_walls *wr,
+         gn_errctx *e)
 {
   gn_io_reader *rd = NULL;
   int rc = gn_io_reader_open(&rd, in, e);
@@ -388,6 +389,8 @@ one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
                         : gn_io_reader_next(rd, s, e))
          == GN_OK) {
     pos->index = L->nsnap;
+    if (wr && (rc = gn_io_walls_add(wr, s, e)) != GN_OK)
+      break; /* e names the wall file and its line */
     rc = fn(user, s, pos, e);
     if (rc < 0) {
       if (!e->file[0])
@@ -431,16 +434,23 @@ cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
     rc = gn_error_set(&e, GN_EIO, L->nomatch, 0, "no file matches");
     nf = 0;
   }
+  gn_io_walls *wr = NULL;
+  if (rc == GN_OK && L->walls) {
+    L->block = 0; /* the wall contacts join the whole snapshot */
+    if ((rc = gn_io_walls_open(&wr, L->walls, L->walls_keys, &e)) != GN_OK)
+      nf = 0;
+  }
   for (int f = 0; f < nf && rc != CLI_LOOP_STOP; f++) {
     gn_io_reader_opts in = L->in;
     in.path = L->nfiles ? L->files[f] : "-";
     if (L->contacts)
       in.path2 = L->contacts[f];
     cli_loop_pos pos = { strcmp(in.path, "-") ? in.path : "<stdin>", f, 0, 0 };
-    rc = one_file(L, &in, &pos, &pg, fn, user, &s, &e);
+    rc = one_file(L, &in, &pos, &pg, fn, user, &s, wr, &e);
     if (rc < 0)
       break;
   }
+  gn_io_walls_close(&wr);
   gn_snapshot_free(&s);
   return loop_end(c, L, &pg, rc, &e);
 }
@@ -880,6 +890,8 @@ cli_loop_run_jobs(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
 {
   gn_errctx e;
   gn_errctx_clear(&e);
+  if (L->walls) /* one wall stream, read in step with the snapshots */
+    jobs = 1;
   if (jobs > 1 && L->nfiles > 1 && !L->nomatch)
     return run_files(c, L, jobs, result_size, work, emit, user);
   if (jobs <= 1) {

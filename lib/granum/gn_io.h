@@ -130,6 +130,34 @@ int gn_io_reader_progress(const gn_io_reader *r, double *f);
 size_t gn_io_reader_merged(const gn_io_reader *r);
 void gn_io_reader_close(gn_io_reader **r);
 
+/* Wall contacts from a second local stream: the dump local of LIGGGHTS's
+ * `compute wall/gran/local` (one file, snapshots in step order), paired
+ * with the particles' snapshots step by step as the contacts are.  keys:
+ * the compute's keywords (LIGGGHTS writes its columns in a fixed order
+ * whatever the order given: pos 6 = the contact point on the wall then
+ * the particle's centre, vel 6, id 3 = mesh id, triangle id, particle id,
+ * force 3 = the wall's force on the particle, force_normal 3,
+ * force_tangential 3, torque 3, history=N, contactArea 1, delta 1,
+ * contactPoint 3, heatFlux 1); pos, id and force are needed, delta used
+ * when given; NULL: "pos,vel,id,force" (the compute without keywords).
+ * GN_EINVAL (a bad keyword list), GN_EIO, GN_ENOMEM. */
+typedef struct gn_io_walls gn_io_walls;
+int gn_io_walls_open(gn_io_walls **w, const char *path, const char *keys,
+                     gn_errctx *e);
+/* Read the next wall snapshot, which must be of step s->step, and append
+ * its rows to s as wall contacts (j = GN_SNAPSHOT_NO_PARTICLE): i the
+ * particle of the id, f the wall's force on it, the branch vector
+ * l = x_i - p from the contact point p (minimum image; stored for every
+ * contact: s gains GN_SNAPSHOT_HAS_BRANCH, the pairs' from positions or
+ * contact points as gn_state_branch takes them), and where s has them the
+ * contact point p, the overlap (delta, else r_i - |l|), the tangential
+ * part f - (f.n) n and the normal n = l/|l|.  GN_EFORMAT with file and
+ * line: another step, a file that ends, a malformed row, an unknown id,
+ * a particle's centre more than r/2 from the snapshot's (not the same
+ * step), a contact point at the centre; GN_ENOMEM. */
+int gn_io_walls_add(gn_io_walls *w, gn_snapshot *s, gn_errctx *e);
+void gn_io_walls_close(gn_io_walls **w);
+
 typedef struct gn_io_writer gn_io_writer;
 
 /* Writers exist for GN_IO_FORMAT_NATIVE, GN_IO_FORMAT_HDF5 and
