@@ -141,12 +141,14 @@ same(const void *a, const void *b, size_t bytes)
   return (!a && !b) || bytes == 0 || (a && b && memcmp(a, b, bytes) == 0);
 }
 
-static void
-check_same(const gn_snapshot *x, const gn_snapshot *y)
+/* 1 when y holds x's snapshot bit for bit: counts, step, box, time and
+ * every array x has (the has bits equal). */
+static int
+same_snapshot(const gn_snapshot *x, const gn_snapshot *y)
 {
   size_t n = x->n, m = x->m;
   unsigned h = x->has;
-  if (y->n != n || y->m != m || y->has != h || y->step != x->step
+  return !(y->n != n || y->m != m || y->has != h || y->step != x->step
       || memcmp(&x->box, &y->box, sizeof x->box) != 0
       || ((h & GN_SNAPSHOT_HAS_TIME)
           && memcmp(&x->time, &y->time, sizeof x->time))
@@ -167,7 +169,15 @@ check_same(const gn_snapshot *x, const gn_snapshot *y)
           && !same(x->cpoint, y->cpoint, 3 * m * 8))
       || ((h & GN_SNAPSHOT_HAS_DELTA) && !same(x->delta, y->delta, m * 8))
       || ((h & GN_SNAPSHOT_HAS_DELTA_T)
-          && !same(x->delta_t, y->delta_t, m * 8))) {
+          && !same(x->delta_t, y->delta_t, m * 8))
+      || ((h & GN_SNAPSHOT_HAS_NORMAL) && !same(x->normal, y->normal, 3 * m * 8))
+      || ((h & GN_SNAPSHOT_HAS_FORCE) && !same(x->force, y->force, 3 * n * 8)));
+}
+
+static void
+check_same(const gn_snapshot *x, const gn_snapshot *y)
+{
+  if (!same_snapshot(x, y)) {
     fprintf(stderr, "round trip changed snapshot step %ld\n", x->step);
     abort();
   }
@@ -403,28 +413,78 @@ static const struct {
                   { "h5walk", h_h5walk } };
 
 #ifdef GN_FUZZ_REPLAY
-/* The HDF5 reader on FILE itself (not a copy): "FILE<TAB>STATUS<TAB>the
- * message as gn_errctx_format writes it" after every snapshot is read,
- * STATUS GN_EOF when the whole file was accepted.  What granum convert
- * would print for it, without a process per file (h5corrupt.sh). */
-static void
-hdf5_message(const char *path)
+/* The snapshots of an HDF5 file (at most 1000) in ref[0..*nref): 0, or
+ * the reader's status. */
+static int
+read_all(const char *path, gn_snapshot *ref, size_t max, size_t *nref,
+         gn_errctx *e)
 {
-  gn_errctx e;
+  gn_errctx_clear(e);
   gn_io_reader_opts o;
   gn_io_reader_opts_init(&o);
   o.format = GN_IO_FORMAT_HDF5;
   o.path = path;
-  int st;
-  drain_st(&o, &e, &st);
+  gn_io_reader *r;
+  *nref = 0;
+  int st = gn_io_reader_open(&r, &o, e);
+  if (st != GN_OK)
+    return st;
+  while (st == GN_OK && *nref < max) {
+    gn_snapshot_init(&ref[*nref]);
+    if ((st = gn_io_reader_next(r, &ref[*nref], e)) == GN_OK)
+      (*nref)++;
+    else
+      gn_snapshot_free(&ref[*nref]);
+  }
+  gn_io_reader_close(&r);
+  return st == GN_OK || st == GN_EOF ? GN_OK : st;
+}
+
+enum { MAXREF = 1000 };
+
+/* The HDF5 reader on FILE itself (not a copy): "FILE<TAB>STATUS<TAB>the
+ * message as gn_errctx_format writes it" after every snapshot is read,
+ * STATUS GN_EOF when the whole file was accepted.  What granum convert
+ * would print for it, without a process per file (h5corrupt.sh).  With
+ * nref >= 0 an accepted file's third column is "same" when it read ref's
+ * snapshots bit for bit (what granum convert would write for ref), else
+ * "differs". */
+static void
+hdf5_message(const char *path, const gn_snapshot *ref, size_t nref)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.format = GN_IO_FORMAT_HDF5;
+  o.path = path;
+  gn_io_reader *r;
+  int st = gn_io_reader_open(&r, &o, &e);
+  int same = 1;
+  size_t k = 0;
+  if (st == GN_OK) {
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    while ((st = gn_io_reader_next(r, &s, &e)) == GN_OK && k < MAXREF) {
+      same &= ref && k < nref && same_snapshot(&ref[k], &s);
+      k++;
+    }
+    gn_snapshot_free(&s);
+    gn_io_reader_close(&r);
+  }
+  same &= k == nref;
   char msg[GN_ERRCTX_MSGLEN + 300];
   gn_errctx_format(&e, msg, sizeof msg);
-  printf("%s\t%d\t%s\n", path, st, st == GN_EOF ? "" : msg);
+  printf("%s\t%d\t%s\n", path, st,
+         st != GN_EOF ? msg
+         : ref        ? (same ? "same" : "differs")
+                      : "");
 }
 
 /* fuzz-replay NAME FILE...: each file through harness NAME once (make
  * check, tests/fuzz/replay.sh); prints "ok FILE" after each.
- * fuzz-replay hdf5-messages FILE...: hdf5_message() of each. */
+ * fuzz-replay hdf5-messages [--same REF] FILE...: hdf5_message() of each
+ * (with REF's snapshots to compare with). */
 int
 main(int argc, char **argv)
 {
@@ -433,8 +493,23 @@ main(int argc, char **argv)
     return 2;
   }
   if (strcmp(argv[1], "hdf5-messages") == 0) {
-    for (int k = 2; k < argc; k++)
-      hdf5_message(argv[k]);
+    static gn_snapshot ref[MAXREF];
+    size_t nref = 0;
+    int a = 2, have_ref = 0;
+    if (argc > 3 && strcmp(argv[2], "--same") == 0) {
+      gn_errctx e;
+      if (read_all(argv[3], ref, MAXREF, &nref, &e) != GN_OK || nref == 0) {
+        fprintf(stderr, "fuzz-replay: %s: no snapshot to compare with (%s)\n",
+                argv[3], e.msg);
+        return 2;
+      }
+      a = 4;
+      have_ref = 1;
+    }
+    for (; a < argc; a++)
+      hdf5_message(argv[a], have_ref ? ref : NULL, nref);
+    for (size_t k = 0; k < nref; k++)
+      gn_snapshot_free(&ref[k]);
     return 0;
   }
   harness_fn fn = NULL;

@@ -186,10 +186,14 @@ with h5py.File(sys.argv[1], "a") as f:
   # then fail without freeing it.  The structure walk now refuses a chunked
   # layout whose element size is not the datatype's, so the replay runs
   # with no suppression; that the readers leave no id open is checked
-  # below (h5-open-ids)
-  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$TMPD"/corp/*.h5 > "$TMPD/replay" 2>&1
+  # below (h5-open-ids).  One process reads them all (fuzz-replay
+  # hdf5-messages: the reader's status and message, what granum convert
+  # prints, and for an accepted file whether it read the undamaged file's
+  # snapshot bit for bit): a granum convert a file cost ~9 s of the check
+  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages --same "$TMPD/base.h5md" \
+    "$TMPD"/corp/*.h5 > "$TMPD/corp.msgs" 2>&1
   rc=$?
-  [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
+  [ "$rc" -eq 0 ] && [ "$(wc -l < "$TMPD/corp.msgs")" -eq "$n" ]
   ok $? "every damaged H5MD file through the reader without a crash (exit $rc)"
   # a chunked dataset whose datatype size was damaged (libhdf5 1.10.8 lost
   # its chunk cache on the failed H5Dopen2): refused by the walk, named
@@ -209,17 +213,16 @@ with h5py.File(sys.argv[1], "r") as f:
   [ "$rc" -eq 0 ] && [ "$k" -eq "$n" ]
   ok $? "no libhdf5 id left open after any damaged H5MD file ($k of $n, exit $rc)"
   [ "$rc" -eq 0 ] || awk -F '\t' '$3 != 0' "$TMPD/ids" | head -n 5 | diag
-  bad=0
-  for f in $(ls "$TMPD"/corp/*.h5 | awk 'NR % 3 == 1'); do
-    "$GRANUM" convert "$f" > "$TMPD/o" 2> "$TMPD/err"
-    rc=$?
-    if { [ "$rc" -eq 0 ] && ! cmp -s "$TMPD/o" "$TMPD/base.txt"; } ||
-       { [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || ! oneline "$TMPD/err" "${f##*/}"; }; }; then
-      bad=$((bad + 1))
-      [ $bad -le 5 ] && echo "# ${f##*/}: exit $rc: $(cat "$TMPD/err")"
-    fi
-  done
-  [ $bad -eq 0 ]; ok $? "a third of the corpus: exit 1 naming the file, or the undamaged snapshot ($bad otherwise)"
+  # each file refused by an input error (GN_ENOMEM, GN_EIO, GN_EFORMAT,
+  # GN_ENOTSUP: granum's exit 1, cli_exit_status) on one line naming the
+  # file, or read to the undamaged snapshot (base.h5md's, bit for bit)
+  bad=$(awk -F '\t' -v n="$n" '
+    { f = $1; sub(/.*\//, "", f) }
+    NF != 3 || ($2 == 1 && $3 != "same") ||
+    ($2 != 1 && ($2 !~ /^-(3|4|5|11)$/ || index($3, f) == 0)) {
+      bad++; if (bad <= 5) print "# " $0 > "/dev/stderr" }
+    END { if (NR != n) bad++; print bad + 0 }' "$TMPD/corp.msgs")
+  [ "$bad" -eq 0 ]; ok $? "the whole corpus: an input error on one line naming the file, or the undamaged snapshot ($bad otherwise)"
   # two by hand: the deflate filter's id changed to 32001 (a plugin,
   # blosc) and a chunk's offset moved beyond the dataset
   $PY - "$TMPD/base.h5md" "$TMPD/x" <<'PY'
@@ -267,11 +270,11 @@ PY
     c=$TMPD/c4-$k
     $PY "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/L-$k.h5" "$c" "$c.obj" > "$TMPD/gen" 2>&1
     n=$(ls "$c" | wc -l)
-    TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5 "$c"/*.h5 > "$TMPD/replay" 2>&1
+    TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages --same "$TMPD/L-$k.h5" \
+      "$c"/*.h5 > "$c.msgs" 2>&1
     rc=$?
-    [ "$n" -gt 1000 ] && [ "$rc" -eq 0 ] && [ "$(grep -c '^ok ' "$TMPD/replay")" -eq "$n" ]
+    [ "$n" -gt 1000 ] && [ "$rc" -eq 0 ] && [ "$(wc -l < "$c.msgs")" -eq "$n" ]
     ok $? "$k: $n damaged files through the reader without a crash (exit $rc)"
-    TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5 > "$c.msgs" 2>&1
     bad=$(awk -F '\t' -v n="$n" '
       function named(m, o,  k, p) {  # o: the paths of one object, a|b|c
         k = split(o, p, "|"); for (; k > 0; k--) if (index(m, p[k])) return 1
@@ -283,11 +286,9 @@ PY
         bad++; if (bad <= 5) print "# " $0 > "/dev/stderr" }
       END { if (FNR != n) bad++; print bad + 0 }' "$c.obj" "$c.msgs")
     [ "$bad" -eq 0 ]; ok $? "$k: every refusal an input error, one line naming the file and the damaged object ($bad otherwise)"
-    bad=0
-    for f in $(awk -F '\t' '$2 == 1 { print $1 }' "$c.msgs"); do
-      "$GRANUM" convert "$f" 2>/dev/null | cmp -s - "$TMPD/v0.txt" || bad=$((bad + 1))
-    done
-    [ $bad -eq 0 ]; ok $? "$k: each accepted damaged file reads the undamaged snapshot ($bad otherwise)"
+    # (the undamaged L-$k.h5 reads to v0.txt's numbers: tested above)
+    bad=$(awk -F '\t' '$2 == 1 && $3 != "same" { bad++ } END { print bad + 0 }' "$c.msgs")
+    [ "$bad" -eq 0 ]; ok $? "$k: each accepted damaged file reads the undamaged snapshot bit for bit ($bad otherwise)"
     "$top_builddir/tests/h5-open-ids" "$c"/*.h5 > "$TMPD/ids" 2>&1
     ok $? "$k: no libhdf5 id left open after any damaged file"
   done
