@@ -985,6 +985,36 @@ chunks_apart(walker *w)
   return NULL;
 }
 
+/* A datatype's properties (HDF5 File Format Specification IV.A.2.d) of
+ * sz bytes at d: a fixed-point or floating-point type's bit offset and
+ * precision within its size, a float's sign, exponent and mantissa fields
+ * within the precision -- libhdf5 1.10.8 converts by these bit positions
+ * as given (a bit offset of 64768 in an 8-byte integer attribute: SEGV in
+ * H5T__bit_find, make fuzz).  Other classes: NULL (not read as numbers). */
+static const char *
+dtype_check(const unsigned char *d, uint64_t sz)
+{
+  unsigned cls = d[0] & 15;
+  if (cls > 1)
+    return NULL;
+  if (sz < (cls == 0 ? 12u : 20u))
+    return "a truncated datatype message";
+  uint64_t bits = 8 * (uint64_t)le32(d + 4);
+  unsigned off = d[8] | (unsigned)d[9] << 8,
+           prec = d[10] | (unsigned)d[11] << 8;
+  if (prec == 0 || off + (uint64_t)prec > bits)
+    return "a numeric datatype whose bits do not fit in its size";
+  if (cls == 1) {
+    unsigned sign = d[2], epos = d[12], esize = d[13], mpos = d[14],
+             msize = d[15], hi = off + prec;
+    if (esize == 0 || msize == 0 || epos < off || epos + esize > hi
+        || mpos < off || mpos + msize > hi || sign < off || sign >= hi)
+      return "a floating-point datatype whose fields do not fit in its "
+             "precision";
+  }
+  return NULL;
+}
+
 /* An attribute message (versions 1 to 3) of sz bytes at d: its name,
  * datatype and dataspace inside it, the name NUL-terminated, the dataspace
  * of rank <= 32 with its dimensions inside it, and the data (the product
@@ -1008,6 +1038,9 @@ attr_check(const unsigned char *d, uint64_t sz)
     return "an attribute message whose parts do not fit in it";
   if (d[name + nsz - 1] != '\0')
     return "an attribute name that is not terminated";
+  const char *why = dtype_check(d + type, tsz);
+  if (why)
+    return why;
   uint64_t esize = (uint64_t)d[type + 4] | (uint64_t)d[type + 5] << 8
                    | (uint64_t)d[type + 6] << 16 | (uint64_t)d[type + 7] << 24;
   unsigned sver = d[space], rank = d[space + 1];
@@ -1924,6 +1957,8 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
       why = "a datatype of an unknown version or class";
     else if ((w->c.tsize = le32(d + 4)) == 0)
       why = "a datatype of size 0";
+    else
+      why = dtype_check(d, sz);
   } else if (type == 0x0001) {
     uint64_t hdr = sz >= 1 && d[0] == 1 ? 8 : 4;
     if (sz < hdr || d[0] < 1 || d[0] > 2 || d[1] > 32

@@ -22,7 +22,7 @@ obj() { # the object each case must name
   *ohdr16800-m1-t3*) echo "snapshot_0000001/contacts/i" ;;
   *ohdr6184-m3-t8*) echo "/snapshot_0000000/particles/x" ;;
   *ohdr952-hsize*|*fuzz-attr-overflow*|*heap-freelist-loop*) echo "/snapshot_0000000" ;;
-  *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*|*fuzz-leak-mkroot*) echo "structure at /" ;;
+  *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*|*fuzz-leak-mkroot*|*attr-bitfield*) echo "structure at /" ;;
   *sb-eof-small*) echo "end of file" ;;
   *chunk-short*) echo "/particles/all/id/value" ;;
   esac
@@ -53,6 +53,9 @@ for f in "$cases"/hdf5-*.h5; do
   fi
 done
 
+# attr-bitfield (make fuzz: SEGV in libhdf5's H5T__bit_find under H5Aread):
+# the root attribute nsnapshots, an 8-byte integer, with a bit offset of
+# 64768
 # chunk-short (make fuzz, an H5MD file: heap-buffer-overflow in libhdf5's
 # H5VM_memcpyvv under ASan): an unfiltered chunk of 16 bytes stored in 12
 # fuzz-oom-header (make fuzz: malloc(4294967295)): an object header of
