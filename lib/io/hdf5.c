@@ -978,6 +978,9 @@ span_cmp(const void *x, const void *y)
 static const char *
 chunks_apart(walker *w)
 {
+  if (w->nspan < 2)
+    return NULL; /* none noted yet: w->span may be NULL, and qsort's base
+                    must not be (UBSan, nonnull attribute) */
   qsort(w->span, w->nspan, sizeof *w->span, span_cmp);
   for (size_t k = 1; k < w->nspan; k++)
     if (w->span[k - 1][1] > w->span[k][0] - w->span[k - 1][0])
