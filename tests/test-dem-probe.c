@@ -194,8 +194,15 @@ main(void)
   for (int k = 3; k < 6; k++)
     err_ok &= s.err[k] >= 0 && s.err[k] < 1e-6 * C11;
   tap_ok(err_ok, "err_C12 C13 C23 finite, below 1e-6 C11");
-  tap_ok(isnan(s.C[6]) && isnan(s.C[7]) && isnan(s.C[8]) && isnan(s.err[6]),
-         "C44 C55 C66 NaN (no shear of the orthogonal box)");
+  {
+    /* simple shear of the sheared box (derivation in the header): C44 =
+     * k_t/(2a) - f0/a^2, the same along the three axes */
+    double f0 = KN * (2 * R - A), c44 = KT / (2 * A) - f0 / (A * A);
+    for (int k = 6; k < 9; k++)
+      NEAR(s.C[k], c44, 1e-6, 0,
+           "C%d%d = k_t/(2a) - f0/a^2 = %.10g from the tilt (%.10g +- %.3g)",
+           k - 2, k - 2, c44, s.C[k], s.err[k]);
+  }
   double C12 = s.C[3], C11m = s.C[0];
   gn_dem_free(&d);
 
@@ -218,6 +225,15 @@ main(void)
     NEAR(s.C[4], f0 / (A * A), 0, 1e-7 * KN / A, "C'13 = f0/a^2 (%.10g)",
          s.C[4]);
     double c44 = KT / (2 * A) - f0 / (A * A);
+    NEAR(s.C[6], c44, 1e-6, 0, "C'44 = C44 (about z) = %.10g (%.10g +- %.3g)",
+         c44, s.C[6], s.err[6]);
+    NEAR(s.C[7], c44, 1e-6, 0, "C'55 = C44 = %.10g (%.10g +- %.3g)", c44,
+         s.C[7], s.err[7]);
+    double c66 = KN / (2 * A) - f0 / (2 * A * A);
+    NEAR(s.C[8], c66, 1e-6, 0,
+         "C'66 = (C11 - C12)/2 = k_n/(2a) - f0/(2a^2) = %.10g (%.10g +- "
+         "%.3g)",
+         c66, s.C[8], s.err[8]);
     NEAR(s.C[0] - 0.5 * (C11m + C12), c44, 1e-6, 0,
          "C'11 - (C11 + C12)/2 = k_t/(2a) - f0/a^2 = %.10g (C44 = k_t/(4r) "
          "at delta0 -> 0; %.10g)",
@@ -298,6 +314,98 @@ main(void)
            lm, lm ? "0 (no affine velocity)" : "a (eps - eps^3/3 + 7 eps^5/30)",
            ref, wx, wf, vmax);
     gn_snapshot_free(&sn);
+    gn_dem_free(&d);
+  }
+
+  /* The sheared box: the cubic lattice under a simple shear gamma_xy =
+   * 1e-5 over 40 steps stays at rest in the fluctuating velocities (the
+   * total velocity is the affine profile u = E.x: u_x = gamma-dot y),
+   * the box's tilt xy = gamma L_y at the stage's end (to round-off); a copy
+   * (gn_dem_clone: the checkpoint's text, tilt included) runs the next 50
+   * steps bit for bit as the original. */
+  {
+    rc = cubic(&d, &e);
+    gn_dem_observe(d, &ob);
+    double g = 1e-5, sh[3] = { g, 0, 0 };
+    gn_dem_stage st
+        = { GN_DEM_SHAPE_RATE, { ob.L[0], ob.L[1], ob.L[2] }, 40 * ob.dt };
+    if (rc == GN_OK)
+      rc = gn_dem_run_shear(d, &st, sh, 0, NULL, NULL, &e);
+    gn_dem_observe(d, &ob);
+    double vmax = 0;
+    for (size_t q = 0; q < 3 * 27; q++)
+      vmax = fmax(vmax, fabs(gn_dem_v(d)[q]));
+    tap_ok(rc == GN_OK && fabs(ob.tilt[0] - g * 3 * A) <= 1e-15 * g * 3 * A
+               && ob.tilt[1] == 0 && ob.tilt[2] == 0 && vmax < 1e-12,
+           "simple shear of the lattice: tilt xy = gamma L_y = %.6g (%.6g), "
+           "fluctuating |v| %.3g (the affine profile alone): %s",
+           g * 3 * A, ob.tilt[0], vmax, rc ? e.msg : "ok");
+    gn_dem *c = NULL;
+    rc = gn_dem_clone(&c, d, &e);
+    gn_dem_step(d, 50, &e);
+    if (rc == GN_OK)
+      gn_dem_step(c, 50, &e);
+    gn_dem_obs o1, o2;
+    gn_dem_observe(d, &o1);
+    if (rc == GN_OK)
+      gn_dem_observe(c, &o2);
+    tap_ok(
+        rc == GN_OK && memcmp(o1.sigma, o2.sigma, sizeof o1.sigma) == 0
+            && memcmp(o1.tilt, o2.tilt, sizeof o1.tilt) == 0
+            && memcmp(gn_dem_x(d), gn_dem_x(c), 3 * 27 * sizeof(double)) == 0
+            && memcmp(gn_dem_omega(d), gn_dem_omega(c), 3 * 27 * sizeof(double))
+                   == 0,
+        "the tilted box's copy: 50 steps = the original's, bit for bit");
+    gn_snapshot sn;
+    gn_snapshot_init(&sn);
+    rc = gn_dem_snapshot(d, &sn, &e);
+    tap_ok(rc == GN_OK && sn.box.xy == ob.tilt[0] && sn.box.xz == 0
+               && sn.box.yz == 0,
+           "the snapshot carries the tilt (box.xy %.6g)", sn.box.xy);
+    gn_snapshot_free(&sn);
+    gn_dem_free(&c);
+    gn_dem_free(&d);
+  }
+
+  /* Momentum across the sheared images: a frictional gas (200 spheres,
+   * nu 0.3, no background damping) sheared by gamma_xy 0.3 and gamma_yz
+   * 0.2 over 3000 steps, then 2000 steps in the tilted box: pair forces
+   * cancel (the affine terms too), so the total fluctuating momentum
+   * stays 0 to round-off, while contacts across the tilted images come
+   * and go. */
+  {
+    gn_dem_params p;
+    params(&p);
+    p.gb = 0;
+    p.mu = 0.5;
+    gn_dem_gas g = { 200, 1, 1.2, NULL, 0.3, 0.5, 3 };
+    rc = gn_dem_create_gas(&d, &p, &g, &e);
+    if (rc == GN_OK) {
+      gn_dem_observe(d, &ob);
+      double sh[3] = { 0.3, 0, 0.2 };
+      gn_dem_stage st
+          = { GN_DEM_SHAPE_RATE, { ob.L[0], ob.L[1], ob.L[2] }, 3000 * ob.dt };
+      rc = gn_dem_run_shear(d, &st, sh, 0, NULL, NULL, &e);
+      if (rc == GN_OK)
+        rc = gn_dem_step(d, 2000, &e);
+    }
+    double P[3] = { 0, 0, 0 }, Ps = 0;
+    if (rc == GN_OK) {
+      const double *v = gn_dem_v(d), *m = gn_dem_mass(d);
+      for (size_t i = 0; i < 200; i++)
+        for (int a = 0; a < 3; a++) {
+          P[a] += m[i] * v[3 * i + a];
+          Ps += m[i] * fabs(v[3 * i + a]);
+        }
+      gn_dem_observe(d, &ob);
+    }
+    double pe = fmax(fabs(P[0]), fmax(fabs(P[1]), fabs(P[2])));
+    tap_ok(rc == GN_OK && Ps > 0 && pe <= 1e-12 * Ps && ob.rebuilds > 2
+               && fabs(ob.tilt[0] - 0.3 * ob.L[1]) < 1e-12 * ob.L[1]
+               && fabs(ob.tilt[2] - 0.2 * ob.L[2]) < 1e-12 * ob.L[2],
+           "sheared gas: total momentum %.3g of sum m|v| %.3g (<= 1e-12), "
+           "%g list builds, tilt %.4g %.4g: %s",
+           pe, Ps, ob.rebuilds, ob.tilt[0], ob.tilt[2], rc ? e.msg : "ok");
     gn_dem_free(&d);
   }
 

@@ -165,9 +165,9 @@ usage(FILE *fp)
       "      --checkpoint FILE  write the complete final state (for "
       "--restart)\n"
       "      --probe FILE       after the stages: the stiffness probe's table\n"
-      "                         C11 C22 C33 C12 C13 C23 (C44 C55 C66 nan) "
-      "with\n"
-      "                         errors, from +-X strains along x, y, z\n"
+      "                         C11 C22 C33 C12 C13 C23 C44 C55 C66 with\n"
+      "                         errors, from +-X strains along x, y, z and\n"
+      "                         +-X simple shears yz, xz, xy\n"
       "      --probe-strain X   the probe's strain increment [1e-4]\n"
       "      --probe-relax N    steps of relaxation after each increment "
       "[2000]\n"
@@ -771,7 +771,8 @@ probe(cli_ctx *c, const dem_opts *o, const gn_dem *d)
                    "stiffness probe at step %ld: true strains +-%.17g along "
                    "x, y, z over %ld steps, each relaxed %ld steps; C_ab = "
                    "d sigma_aa/d eps_bb (compression positive), err the +- "
-                   "asymmetry; C44 C55 C66: no shear of the orthogonal box",
+                   "asymmetry; C44 C55 C66 = -d sigma_ab/d gamma_ab of simple "
+                   "shears +-delta (the symmetric part of sigma)",
                    ob.step, o->po.delta, o->po.ramp_steps, o->po.relax_steps);
   gn_table_columns(w, sizeof names / sizeof names[0], names);
   gn_table_cell_double(w, ob.nu);

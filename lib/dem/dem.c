@@ -56,6 +56,9 @@ struct gn_dem {
   size_t n;
   int friction; /* mu > 0: tangential forces, history, rotation */
   double L[3];
+  double T[3]; /* tilt factors xy, xz, yz: edges A = (L_x, 0, 0), B = (xy,
+                * L_y, 0), C = (xz, yz, L_z) (gn_box.h, LAMMPS) */
+  int tilted;  /* some T != 0 (now or at the last build) */
   double *x, *v, *f, *r, *m; /* 3n, 3n, 3n, n, n */
   size_t *id;                /* particle number of each row */
   double *om, *tq, *inertia; /* 3n, 3n, n (friction only) */
@@ -93,7 +96,7 @@ struct gn_dem {
   size_t *old_start, old_cap;
   uint32_t *old_j;
   double *old_xi;
-  double Lbuild[3];
+  double Lbuild[3], Tbuild[3];
   long rebuilds;
   /* cells: Morton rank of each cell, particles by rank (cell_start), rows
    * in that order (cell_order); scratch for the re-ordering */
@@ -105,11 +108,14 @@ struct gn_dem {
   /* the deformation stage */
   gn_dem_shape shape;
   double L0[3], L1[3], t0, D;
-  double Edot[3]; /* diagonal strain rate dL/dt / L at the step's end (the
-                   * dashpots', with the predicted velocities there) */
-  double Eh[3];   /* the step's affine rate (1 - 1/s_a)/dt of its map
-                   * x_a -> s_a x_a: Eh_a l_a dt is exactly the affine part
-                   * of the step's relative displacement (the springs') */
+  double T0[3], T1[3]; /* the stage's tilts at its start and end */
+  double Edot[3];      /* diagonal strain rate dL/dt / L at the step's end (the
+                        * dashpots', with the predicted velocities there) */
+  double Eo[3];        /* its off-diagonal part E_xy, E_xz, E_yz (a shear) */
+  double Eho[3];       /* likewise of Eh */
+  double Eh[3];        /* the step's affine rate (1 - 1/s_a)/dt of its map
+                        * x_a -> s_a x_a: Eh_a l_a dt is exactly the affine part
+                        * of the step's relative displacement (the springs') */
   /* a controlled stage (gn_dem_run_control): ctl = 1 while it runs,
    * servo = 1 when an axis is stress- or pressure-controlled */
   int ctl, servo;
@@ -365,23 +371,141 @@ wrap(double x, double L)
   return x;
 }
 
-/* The branch vector l = x_i - x_j by minimum image in the box L; returns
- * |l|^2.  x and L are passed (not d) so that the hot loops can keep them
- * in registers across their stores to d's arrays. */
+/* The minimum image of l (in place) in the box L with tilt T: along z
+ * (the edge C), then y (B), then x (A), LAMMPS's order for its restricted
+ * triclinic boxes; c[3] the multiples of A, B, C added.  With T = 0 the
+ * orthogonal min_image per axis. */
+static inline void
+min_image_h(double l[3], const double L[3], const double T[3], int c[3])
+{
+  int cz = l[2] > 0.5 * L[2] ? -1 : l[2] < -0.5 * L[2] ? 1 : 0;
+  if (cz) {
+    l[2] += cz * L[2];
+    l[1] += cz * T[2];
+    l[0] += cz * T[1];
+  }
+  int cy = l[1] > 0.5 * L[1] ? -1 : l[1] < -0.5 * L[1] ? 1 : 0;
+  if (cy) {
+    l[1] += cy * L[1];
+    l[0] += cy * T[0];
+  }
+  int cx = 0;
+  while (l[0] > 0.5 * L[0]) {
+    l[0] -= L[0];
+    cx--;
+  }
+  while (l[0] < -0.5 * L[0]) {
+    l[0] += L[0];
+    cx++;
+  }
+  c[0] = cx;
+  c[1] = cy;
+  c[2] = cz;
+}
+
+/* The branch vector l = x_i - x_j by minimum image in the box L (tilt T);
+ * returns |l|^2.  x and L are passed (not d) so that the hot loops can
+ * keep them in registers across their stores to d's arrays. */
 static inline double
-branch(const double *x, const double L[3], size_t i, size_t j, double l[3])
+branch(const double *x, const double L[3], const double T[3], size_t i,
+       size_t j, double l[3])
 {
   const double *xi = x + 3 * i, *xj = x + 3 * j;
-  /* written out: GCC -O2 keeps a loop over a (6% of a frictionless run) */
-  l[0] = min_image(xi[0] - xj[0], L[0]);
-  l[1] = min_image(xi[1] - xj[1], L[1]);
-  l[2] = min_image(xi[2] - xj[2], L[2]);
+  l[0] = xi[0] - xj[0];
+  l[1] = xi[1] - xj[1];
+  l[2] = xi[2] - xj[2];
+  int c[3];
+  min_image_h(l, L, T, c);
   return gn_dot3(l, l);
 }
 
-/* Box path of the current stage at time t (since the stage began). */
+/* A position wrapped into the box L with tilt T (fractional coordinates
+ * in [0, 1)): z, then y, then x, as min_image_h. */
 static void
-path(const gn_dem *d, double t, double L[3], double Ldot[3])
+wrap_h(double *p, const double L[3], const double T[3])
+{
+  if (p[2] >= L[2] || p[2] < 0) {
+    double k = floor(p[2] / L[2]);
+    p[2] -= k * L[2];
+    p[1] -= k * T[2];
+    p[0] -= k * T[1];
+    if (p[2] >= L[2] || p[2] < 0)
+      p[2] = 0;
+  }
+  double y = p[1] - T[2] * (p[2] / L[2]);
+  if (y >= L[1] || y < 0) {
+    double k = floor(y / L[1]);
+    p[1] -= k * L[1];
+    p[0] -= k * T[0];
+    y = p[1] - T[2] * (p[2] / L[2]);
+    if (y >= L[1] || y < 0)
+      p[1] = T[2] * (p[2] / L[2]);
+  }
+  double x = p[0] - T[0] * (y / L[1]) - T[1] * (p[2] / L[2]);
+  if (x >= L[0] || x < 0) {
+    double k = floor(x / L[0]);
+    p[0] -= k * L[0];
+    x = p[0] - T[0] * (y / L[1]) - T[1] * (p[2] / L[2]);
+    if (x >= L[0] || x < 0)
+      p[0] = T[0] * (y / L[1]) + T[1] * (p[2] / L[2]);
+  }
+}
+
+/* The fractional coordinates of p in the box L, tilt T (x = s_x A + s_y B
+ * + s_z C). */
+static inline void
+frac_h(const double *p, const double L[3], const double T[3], double sf[3])
+{
+  sf[2] = p[2] / L[2];
+  double y = p[1] - T[2] * sf[2];
+  sf[1] = y / L[1];
+  sf[0] = (p[0] - T[0] * sf[1] - T[1] * sf[2]) / L[0];
+}
+
+/* Box path of the current stage at time t (since the stage began). */
+static void path_lengths(const gn_dem *d, double t, double L[3],
+                         double Ldot[3]);
+
+/* Box path of the current stage at time t: lengths, tilts and their
+ * rates.  The tilts go from T0 to T1 as phi(t): RATE t/D (a constant shear
+ * rate, LAMMPS's erate for a tilt), COSINE (1 - cos(pi t/D))/2, CYCLE (1 -
+ * cos(2 pi t/D))/2 (back to T0 at D); held in a controlled stage. */
+static void
+path(const gn_dem *d, double t, double L[3], double Ldot[3], double T[3],
+     double Tdot[3])
+{
+  path_lengths(d, t, L, Ldot);
+  double D = d->D, ph = 0, dph = 0;
+  if (!d->ctl && t < D && D > 0) {
+    switch (d->shape) {
+    case GN_DEM_SHAPE_RATE:
+      ph = t / D;
+      dph = 1 / D;
+      break;
+    case GN_DEM_SHAPE_COSINE:
+      ph = 0.5 * (1 - cos(M_PI * t / D));
+      dph = 0.5 * M_PI / D * sin(M_PI * t / D);
+      break;
+    case GN_DEM_SHAPE_CYCLE:
+      ph = 0.5 * (1 - cos(2 * M_PI * t / D));
+      dph = M_PI / D * sin(2 * M_PI * t / D);
+      break;
+    default:
+      break;
+    }
+  } else if (!d->ctl && d->shape != GN_DEM_SHAPE_HOLD
+             && d->shape != GN_DEM_SHAPE_CYCLE) {
+    ph = 1;
+  }
+  for (int a = 0; a < 3; a++) {
+    double dT = d->T1[a] - d->T0[a];
+    T[a] = dT != 0 ? d->T0[a] + dT * ph : d->T0[a];
+    Tdot[a] = dT * dph;
+  }
+}
+
+static void
+path_lengths(const gn_dem *d, double t, double L[3], double Ldot[3])
 {
   if (d->ctl) {
     double eps, rate;
@@ -520,18 +644,29 @@ cut_max(const gn_dem *d)
 }
 
 /* The list word of pair (i, j), j > i, when within r_i + r_j + skin; else
- * 0 (a word is never 0: j >= 1). */
+ * 0 (a word is never 0: j >= 1).  *far = 1 when the pair's image is more
+ * than one edge away along some edge (a box tilted too far for its size:
+ * the 27 codes cannot hold it). */
 static inline uint32_t
-pair_word(const gn_dem *d, size_t i, size_t j)
+pair_word(const gn_dem *d, size_t i, size_t j, int *far)
 {
   double l[3];
   double c = d->r[i] + d->r[j] + d->skin;
-  if (branch(d->x, d->L, i, j, l) >= c * c)
+  const double *xi = d->x + 3 * i, *xj = d->x + 3 * j;
+  l[0] = xi[0] - xj[0];
+  l[1] = xi[1] - xj[1];
+  l[2] = xi[2] - xj[2];
+  int cs[3];
+  min_image_h(l, d->L, d->T, cs);
+  if (gn_dot3(l, l) >= c * c)
     return 0;
   unsigned code = 0, w = 1;
   for (int a = 0; a < 3; a++, w *= 3) {
-    double sh = l[a] - (d->x[3 * i + a] - d->x[3 * j + a]);
-    code += w * (sh > 0.5 * d->L[a] ? 2u : sh < -0.5 * d->L[a] ? 0u : 1u);
+    if (cs[a] < -1 || cs[a] > 1) {
+      *far = 1;
+      return 0;
+    }
+    code += w * (unsigned)(cs[a] + 1);
   }
   return (uint32_t)j | ((uint32_t)code << NB_SHIFT);
 }
@@ -584,8 +719,11 @@ rank_cells(gn_dem *d, const size_t nc[3])
 static inline size_t
 cell_of(const gn_dem *d, size_t i, const size_t nc[3], size_t ci[3])
 {
+  double sf[3];
+  frac_h(d->x + 3 * i, d->L, d->T, sf);
   for (int a = 0; a < 3; a++) {
-    size_t q = (size_t)(d->x[3 * i + a] / d->L[a] * (double)nc[a]);
+    double qd = sf[a] * (double)nc[a];
+    size_t q = qd > 0 ? (size_t)qd : 0;
     ci[a] = q >= nc[a] ? nc[a] - 1 : q;
   }
   return ci[0] + nc[0] * (ci[1] + nc[1] * ci[2]);
@@ -688,7 +826,7 @@ search_rows(const gn_dem *d, size_t i0, size_t i1, const size_t nc[3],
             size_t *count)
 {
   size_t np = 0, n = d->n;
-  int rc = GN_OK;
+  int rc = GN_OK, far = 0;
   const size_t *cs = d->cell_start, *ord = d->cell_order;
 #define PUSH(word)                                                             \
   do {                                                                         \
@@ -700,7 +838,7 @@ search_rows(const gn_dem *d, size_t i0, size_t i1, const size_t nc[3],
     start[i] = np;
     if (brute) {
       for (size_t j = i + 1; j < n; j++) {
-        uint32_t w = pair_word(d, i, j);
+        uint32_t w = pair_word(d, i, j, &far);
         if (w)
           PUSH(w);
       }
@@ -718,7 +856,7 @@ search_rows(const gn_dem *d, size_t i0, size_t i1, const size_t nc[3],
           for (size_t q = cs[c]; q < cs[c + 1]; q++) {
             size_t j = ord[q];
             if (j > i) {
-              uint32_t w = pair_word(d, i, j);
+              uint32_t w = pair_word(d, i, j, &far);
               if (w)
                 PUSH(w);
             }
@@ -728,6 +866,8 @@ search_rows(const gn_dem *d, size_t i0, size_t i1, const size_t nc[3],
 #undef PUSH
 out:
   *count = np;
+  if (rc == GN_OK && far)
+    rc = GN_EDOM;
   return rc;
 }
 
@@ -780,6 +920,16 @@ list_pairs(gn_dem *d)
 }
 
 static int
+far_error(const gn_dem *d, gn_errctx *e)
+{
+  return gn_error_set(e, GN_EDOM, NULL, 0,
+                      "the box (%.6g %.6g %.6g, tilt %.6g %.6g %.6g) is "
+                      "tilted too far for its size: a pair's image is more "
+                      "than one edge away",
+                      d->L[0], d->L[1], d->L[2], d->T[0], d->T[1], d->T[2]);
+}
+
+static int
 build_list(gn_dem *d, gn_errctx *e)
 {
   double cut = cut_max(d);
@@ -790,12 +940,22 @@ build_list(gn_dem *d, gn_errctx *e)
                           "skin) = %.6g",
                           d->L[a], "xyz"[a], 2.0 * cut);
   size_t n = d->n;
-  for (size_t k = 0; k < 3 * n; k++)
-    d->x[k] = wrap(d->x[k], d->L[k % 3]);
+  if (d->T[0] != 0 || d->T[1] != 0 || d->T[2] != 0) {
+    for (size_t i = 0; i < n; i++)
+      wrap_h(d->x + 3 * i, d->L, d->T);
+  } else {
+    for (size_t k = 0; k < 3 * n; k++)
+      d->x[k] = wrap(d->x[k], d->L[k % 3]);
+  }
+  /* the cells are in fractional coordinates: a pair within cut spans at
+   * most cut f_a / L_a of them along a (f = 1 untilted) */
+  double fz = 1, fy = 1 + fabs(d->T[2]) / d->L[2],
+         fx = 1 + fabs(d->T[0]) * fy / d->L[1] + fabs(d->T[1]) / d->L[2];
+  double fa[3] = { fx, fy, fz };
   size_t nc[3];
   int brute = 0;
   for (int a = 0; a < 3; a++) {
-    double q = floor(d->L[a] / cut);
+    double q = floor(d->L[a] / (cut * fa[a]));
     nc[a] = q > 1000 ? 1000 : (size_t)q;
     if (nc[a] < 3)
       brute = 1;
@@ -870,8 +1030,11 @@ build_list(gn_dem *d, gn_errctx *e)
   size_t np = 0;
   int nt = d->nthreads;
   if (nt <= 1) {
-    if (search_rows(d, 0, n, nc, brute, &d->nb_j, &d->nb_cap, d->nb_start, &np)
-        != GN_OK)
+    int src = search_rows(d, 0, n, nc, brute, &d->nb_j, &d->nb_cap, d->nb_start,
+                          &np);
+    if (src == GN_EDOM)
+      return far_error(d, e);
+    if (src != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   } else {
     /* each partition of rows into its own buffer, then joined in order:
@@ -881,12 +1044,14 @@ build_list(gn_dem *d, gn_errctx *e)
     for (int t = 0; t < nt; t++) {
       size_t i0 = n * (size_t)t / (size_t)nt,
              i1 = n * (size_t)(t + 1) / (size_t)nt;
-      if (search_rows(d, i0, i1, nc, brute, &d->tb_j[t], &d->tb_cap[t],
-                      d->nb_start, &cnt[t])
-          != GN_OK)
-        cnt[t] = SIZE_MAX;
+      int src = search_rows(d, i0, i1, nc, brute, &d->tb_j[t], &d->tb_cap[t],
+                            d->nb_start, &cnt[t]);
+      if (src != GN_OK)
+        cnt[t] = src == GN_EDOM ? SIZE_MAX - 1 : SIZE_MAX;
     }
     for (int t = 0; t < nt; t++) {
+      if (cnt[t] == SIZE_MAX - 1)
+        return far_error(d, e);
       if (cnt[t] == SIZE_MAX)
         return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
       np += cnt[t];
@@ -933,6 +1098,7 @@ build_list(gn_dem *d, gn_errctx *e)
   if (list_pairs(d) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   memcpy(d->Lbuild, d->L, sizeof d->L);
+  memcpy(d->Tbuild, d->T, sizeof d->T);
   d->rebuilds++;
   return GN_OK;
 }
@@ -970,14 +1136,23 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
   /* the image shifts c L of the 27 codes */
   double T[27][3];
   for (unsigned c = 0; c < 27; c++) {
-    T[c][0] = ((double)(c % 3) - 1.0) * d->L[0];
-    T[c][1] = ((double)((c / 3) % 3) - 1.0) * d->L[1];
-    T[c][2] = ((double)(c / 9) - 1.0) * d->L[2];
+    double cx = (double)(c % 3) - 1.0, cy = (double)((c / 3) % 3) - 1.0,
+           cz = (double)(c / 9) - 1.0;
+    /* cx A + cy B + cz C; with no tilt the terms added are 0 */
+    T[c][0] = cx * d->L[0] + cy * d->T[0] + cz * d->T[1];
+    T[c][1] = cy * d->L[1] + cz * d->T[2];
+    T[c][2] = cz * d->L[2];
   }
   const double E0 = AF ? d->Edot[0] : 0.0, E1 = AF ? d->Edot[1] : 0.0,
                E2 = AF ? d->Edot[2] : 0.0;
   const double H0 = AF ? d->Eh[0] : 0.0, H1 = AF ? d->Eh[1] : 0.0,
                H2 = AF ? d->Eh[2] : 0.0;
+  /* the off-diagonal (shear) parts: E.l = (E00 l0 + E01 l1 + E02 l2,
+   * E11 l1 + E12 l2, E22 l2) */
+  const double E01 = AF ? d->Eo[0] : 0.0, E02 = AF ? d->Eo[1] : 0.0,
+               E12 = AF ? d->Eo[2] : 0.0;
+  const double H01 = AF ? d->Eho[0] : 0.0, H02 = AF ? d->Eho[1] : 0.0,
+               H12 = AF ? d->Eho[2] : 0.0;
   int stretch_half = FR && !LM && dt != 0;
   const int save = d->save_pairs;
   /* f and tq were zeroed by the first half of the step (kick_drift_k),
@@ -1047,8 +1222,8 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
         double u[3] = { vp[3 * i] - vp[3 * j], vp[3 * i + 1] - vp[3 * j + 1],
                         vp[3 * i + 2] - vp[3 * j + 2] };
         if (AF) {
-          u[0] += E0 * l[0];
-          u[1] += E1 * l[1];
+          u[0] += E0 * l[0] + E01 * l[1] + E02 * l[2];
+          u[1] += E1 * l[1] + E12 * l[2];
           u[2] += E2 * l[2];
         }
         double ai = ri, aj = rj;
@@ -1080,8 +1255,8 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
             if (AF) {
               /* the affine part of the step's displacement (not the rate
                * at its end, which is 0 in the step where a path stops) */
-              uhb[0] += H0 * l[0];
-              uhb[1] += H1 * l[1];
+              uhb[0] += H0 * l[0] + H01 * l[1] + H02 * l[2];
+              uhb[1] += H1 * l[1] + H12 * l[2];
               uhb[2] += H2 * l[2];
             }
             uh = uhb;
@@ -1159,6 +1334,8 @@ forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
   const gn_dem_params *p = &d->p;
   int affine = d->Edot[0] != 0 || d->Edot[1] != 0 || d->Edot[2] != 0
                || d->Eh[0] != 0 || d->Eh[1] != 0 || d->Eh[2] != 0
+               || d->Eo[0] != 0 || d->Eo[1] != 0 || d->Eo[2] != 0
+               || d->Eho[0] != 0 || d->Eho[1] != 0 || d->Eho[2] != 0
                || d->servo; /* the servo needs the virial */
   int key = (d->friction ? 1 : 0) | (p->model == GN_DEM_MODEL_HERTZ ? 2 : 0)
             | (p->lammps ? 4 : 0) | (p->damping == GN_DEM_DAMPING_MASS ? 8 : 0)
@@ -1311,7 +1488,7 @@ contact_sums(const gn_dem *d, double S[9], double *epot, double *maxov,
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
       size_t j = NB_J(d->nb_j[k]);
       double l[3];
-      double d2 = branch(d->x, d->L, i, j, l);
+      double d2 = branch(d->x, d->L, d->T, i, j, l);
       double rs = d->r[i] + d->r[j];
       if (d2 >= rs * rs)
         continue;
@@ -1729,7 +1906,7 @@ gn_dem_create_gas(gn_dem **dp, const gn_dem_params *p, const gn_dem_gas *g,
 __attribute__((always_inline))
 #endif
 static inline void
-kick_drift_k(const gn_dem *d, const double s[3], size_t i0, size_t i1,
+kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
              struct force_acc *out, const int FR, const int LM, const int SC)
 {
   double dt = d->dt, h = 0.5 * dt;
@@ -1752,7 +1929,13 @@ kick_drift_k(const gn_dem *d, const double s[3], size_t i0, size_t i1,
     vv[1] = v1;
     vv[2] = v2;
     double x0 = xx[0] + v0 * dt, x1 = xx[1] + v1 * dt, x2 = xx[2] + v2 * dt;
-    if (SC) {
+    if (SC == 2) {
+      /* a sheared map: x -> M x, M upper triangular (s[3..5] = M01 M02
+       * M12) */
+      x0 = s0 * x0 + s[3] * x1 + s[4] * x2;
+      x1 = s1 * x1 + s[5] * x2;
+      x2 *= s2;
+    } else if (SC) {
       x0 *= s0;
       x1 *= s1;
       x2 *= s2;
@@ -1801,10 +1984,20 @@ kick_drift_k(const gn_dem *d, const double s[3], size_t i0, size_t i1,
 /* The first half of a step over rows i0..i1-1 (the instance for the
  * flags). */
 static void
-kick_drift_rows(const gn_dem *d, const double s[3], int scale, size_t i0,
+kick_drift_rows(const gn_dem *d, const double s[6], int scale, size_t i0,
                 size_t i1, struct force_acc *out)
 {
   int fr = d->friction, lm = d->p.lammps;
+  if (scale == 2) {
+    /* a sheared map (rare: the shear stages) */
+    if (fr)
+      lm ? kick_drift_k(d, s, i0, i1, out, 1, 1, 2)
+         : kick_drift_k(d, s, i0, i1, out, 1, 0, 2);
+    else
+      lm ? kick_drift_k(d, s, i0, i1, out, 0, 1, 2)
+         : kick_drift_k(d, s, i0, i1, out, 0, 0, 2);
+    return;
+  }
   if (fr) {
     if (lm)
       scale ? kick_drift_k(d, s, i0, i1, out, 1, 1, 1)
@@ -1845,17 +2038,84 @@ kick_rows(gn_dem *d, size_t i0, size_t i1)
     }
 }
 
-/* The box's map x_a -> s_a x_a at the end of a step (lammps = 1). */
+/* The box's map x -> M x at the end of a step (lammps = 1): M diagonal
+ * s[0..2], its off-diagonal M01 M02 M12 in s[3..5]. */
 static void
-map_rows(gn_dem *d, const double s[3])
+map_rows(gn_dem *d, const double s[6])
 {
   double *restrict x = d->x;
   const double s0 = s[0], s1 = s[1], s2 = s[2];
+  if (s[3] != 0 || s[4] != 0 || s[5] != 0) {
+    for (size_t i = 0; i < d->n; i++) {
+      double *p = x + 3 * i;
+      p[0] = s0 * p[0] + s[3] * p[1] + s[4] * p[2];
+      p[1] = s1 * p[1] + s[5] * p[2];
+      p[2] *= s2;
+    }
+    return;
+  }
   for (size_t i = 0; i < d->n; i++) {
     x[3 * i] *= s0;
     x[3 * i + 1] *= s1;
     x[3 * i + 2] *= s2;
   }
+}
+
+/* Upper-triangular 3x3 matrices as (d0, d1, d2, o01, o02, o12).  The box
+ * h = (L0 T0 T1; 0 L1 T2; 0 0 L2) (columns A, B, C). */
+static void
+tri_mul(const double a[6], const double b[6], double c[6])
+{
+  c[0] = a[0] * b[0];
+  c[1] = a[1] * b[1];
+  c[2] = a[2] * b[2];
+  c[3] = a[0] * b[3] + a[3] * b[1];
+  c[4] = a[0] * b[4] + a[3] * b[5] + a[4] * b[2];
+  c[5] = a[1] * b[5] + a[5] * b[2];
+}
+
+static void
+tri_inv(const double a[6], double c[6])
+{
+  c[0] = 1 / a[0];
+  c[1] = 1 / a[1];
+  c[2] = 1 / a[2];
+  c[3] = -a[3] / (a[0] * a[1]);
+  c[5] = -a[5] / (a[1] * a[2]);
+  c[4] = (a[3] * a[5] - a[4] * a[1]) / (a[0] * a[1] * a[2]);
+}
+
+static void
+box_h(const double L[3], const double T[3], double h[6])
+{
+  h[0] = L[0];
+  h[1] = L[1];
+  h[2] = L[2];
+  h[3] = T[0];
+  h[4] = T[1];
+  h[5] = T[2];
+}
+
+/* Bounds of the singular values of the upper-triangular a: sigma_max <=
+ * sqrt(|a|_1 |a|_inf), sigma_min >= 1/sqrt(|a^-1|_1 |a^-1|_inf). */
+static void
+tri_sv_bounds(const double a[6], double *smin, double *smax)
+{
+  double ai[6];
+  tri_inv(a, ai);
+  const double *m[2] = { a, ai };
+  double nrm[2];
+  for (int q = 0; q < 2; q++) {
+    const double *t = m[q];
+    double c0 = fabs(t[0]), c1 = fabs(t[3]) + fabs(t[1]),
+           c2 = fabs(t[4]) + fabs(t[5]) + fabs(t[2]);
+    double r0 = fabs(t[0]) + fabs(t[3]) + fabs(t[4]),
+           r1 = fabs(t[1]) + fabs(t[5]), r2 = fabs(t[2]);
+    double n1 = fmax(c0, fmax(c1, c2)), ni = fmax(r0, fmax(r1, r2));
+    nrm[q] = sqrt(n1 * ni);
+  }
+  *smax = nrm[0];
+  *smin = 1 / nrm[1];
 }
 
 /* A run-time failure at the current step (GN_EDOM): the state is left as
@@ -1915,13 +2175,35 @@ one_step(gn_dem *d, gn_errctx *e)
   double dt = d->dt;
   d->step++;
   d->time += dt;
-  double Lnew[3], Ldot[3], s[3];
-  path(d, d->time - d->t0, Lnew, Ldot);
+  double Lnew[3], Ldot[3], s[6] = { 1, 1, 1, 0, 0, 0 }, Tnew[3], Tdot[3];
+  path(d, d->time - d->t0, Lnew, Ldot, Tnew, Tdot);
   int scale = 0;
   for (int a = 0; a < 3; a++) {
     s[a] = Lnew[a] / d->L[a];
     if (s[a] != 1.0)
       scale = 1;
+  }
+  /* a tilted box: the map M = h_new h_old^-1 (upper triangular; its
+   * diagonal the s_a above), the affine rates E = hdot h^-1 at the step's
+   * end and Eh = (1 - M^-1)/dt of the step */
+  int shear = Tnew[0] != d->T[0] || Tnew[1] != d->T[1] || Tnew[2] != d->T[2];
+  double Mi[6] = { 0 }, Eof[3] = { 0, 0, 0 };
+  if (shear || d->tilted) {
+    double ho[6], hn[6], hoi[6], hni[6], M[6], hd[6], E[6];
+    box_h(d->L, d->T, ho);
+    box_h(Lnew, Tnew, hn);
+    tri_inv(ho, hoi);
+    tri_inv(hn, hni);
+    tri_mul(hn, hoi, M);
+    tri_mul(ho, hni, Mi);
+    box_h(Ldot, Tdot, hd);
+    tri_mul(hd, hni, E);
+    for (int q = 0; q < 3; q++) {
+      s[3 + q] = M[3 + q];
+      Eof[q] = E[3 + q];
+    }
+    if (s[3] != 0 || s[4] != 0 || s[5] != 0)
+      scale = 2;
   }
   /* lammps = 1: LAMMPS's fix deform (remap x) maps the positions at the
    * end of the step, after the forces, and its pair styles see no affine
@@ -1950,17 +2232,32 @@ one_step(gn_dem *d, gn_errctx *e)
   double lmin = INFINITY, lmax = 0;
   for (int a = 0; a < 3; a++) {
     if (lm) {
-      d->Edot[a] = d->Eh[a] = 0;
+      d->Edot[a] = d->Eh[a] = d->Eo[a] = d->Eho[a] = 0;
     } else {
       d->L[a] = Lnew[a];
+      d->T[a] = Tnew[a];
       d->Edot[a] = Ldot[a] / Lnew[a];
       d->Eh[a] = s[a] != 1.0 ? (s[a] - 1.0) / (s[a] * dt) : 0.0;
+      d->Eo[a] = Eof[a];
+      d->Eho[a] = -Mi[3 + a] / dt;
     }
     double lam = d->L[a] / d->Lbuild[a];
     if (lam < lmin)
       lmin = lam;
     if (lam > lmax)
       lmax = lam;
+  }
+  d->tilted = d->T[0] != 0 || d->T[1] != 0 || d->T[2] != 0 || d->Tbuild[0] != 0
+              || d->Tbuild[1] != 0 || d->Tbuild[2] != 0 || shear;
+  if (d->tilted) {
+    /* the affine map since the build, h h_build^-1: the bounds of its
+     * singular values for the list's margin */
+    double hb[6], hbi[6], hc[6], Mb[6];
+    box_h(d->Lbuild, d->Tbuild, hb);
+    box_h(d->L, d->T, hc);
+    tri_inv(hb, hbi);
+    tri_mul(hc, hbi, Mb);
+    tri_sv_bounds(Mb, &lmin, &lmax);
   }
   if (!isfinite(sum)) {
     for (size_t k = 0; k < 3 * n; k++)
@@ -1999,6 +2296,7 @@ one_step(gn_dem *d, gn_errctx *e)
   if (lm && scale) {
     map_rows(d, s);
     memcpy(d->L, Lnew, sizeof d->L);
+    memcpy(d->T, Tnew, sizeof d->T);
   }
   if (d->servo)
     servo_update(d);
@@ -2057,6 +2355,13 @@ int
 gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
            void *user, gn_errctx *e)
 {
+  return gn_dem_run_shear(d, st, NULL, every, cb, user, e);
+}
+
+int
+gn_dem_run_shear(gn_dem *d, const gn_dem_stage *st, const double shear[3],
+                 long every, gn_dem_callback cb, void *user, gn_errctx *e)
+{
   if (!(st->duration >= 0) || !isfinite(st->duration) || every < 0)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "bad stage duration or every");
   if (st->shape != GN_DEM_SHAPE_HOLD)
@@ -2067,8 +2372,30 @@ gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
   if (st->shape != GN_DEM_SHAPE_HOLD && st->shape != GN_DEM_SHAPE_RATE
       && st->shape != GN_DEM_SHAPE_COSINE && st->shape != GN_DEM_SHAPE_CYCLE)
     return gn_error_set(e, GN_EINVAL, NULL, 0, "unknown stage shape");
+  double T1[3] = { d->T[0], d->T[1], d->T[2] };
+  if (st->shape != GN_DEM_SHAPE_HOLD) {
+    /* simple shears: xy by shear[0] L_y, xz by shear[1] L_z, yz by
+     * shear[2] L_z, within LAMMPS's restricted triclinic limits */
+    const double *L1 = st->L1;
+    for (int a = 0; a < 3 && shear; a++)
+      if (!isfinite(shear[a]))
+        return gn_error_set(e, GN_EINVAL, NULL, 0, "stage shear not finite");
+    if (shear) {
+      T1[0] += shear[0] * d->L[1];
+      T1[1] += shear[1] * d->L[2];
+      T1[2] += shear[2] * d->L[2];
+    }
+    if (!(fabs(T1[0]) <= 0.5 * L1[0] && fabs(T1[1]) <= 0.5 * L1[0]
+          && fabs(T1[2]) <= 0.5 * L1[1]))
+      return gn_error_set(e, GN_EINVAL, NULL, 0,
+                          "stage tilt %.6g %.6g %.6g beyond half the box "
+                          "(|xy|, |xz| <= L_x/2, |yz| <= L_y/2)",
+                          T1[0], T1[1], T1[2]);
+  }
   d->shape = st->shape;
   memcpy(d->L0, d->L, sizeof d->L0);
+  memcpy(d->T0, d->T, sizeof d->T0);
+  memcpy(d->T1, T1, sizeof d->T1);
   if (st->shape == GN_DEM_SHAPE_HOLD)
     memcpy(d->L1, d->L, sizeof d->L1);
   else
@@ -2086,8 +2413,12 @@ gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
   d->shape = GN_DEM_SHAPE_HOLD;
   memcpy(d->L0, d->L, sizeof d->L0);
   memcpy(d->L1, d->L, sizeof d->L1);
+  memcpy(d->T0, d->T, sizeof d->T0);
+  memcpy(d->T1, d->T, sizeof d->T1);
   d->Edot[0] = d->Edot[1] = d->Edot[2] = 0;
   d->Eh[0] = d->Eh[1] = d->Eh[2] = 0;
+  d->Eo[0] = d->Eo[1] = d->Eo[2] = 0;
+  d->Eho[0] = d->Eho[1] = d->Eho[2] = 0;
   return rc;
 }
 
@@ -2138,8 +2469,12 @@ gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
   d->shape = GN_DEM_SHAPE_HOLD;
   memcpy(d->L0, d->L, sizeof d->L0);
   memcpy(d->L1, d->L, sizeof d->L1);
+  memcpy(d->T0, d->T, sizeof d->T0);
+  memcpy(d->T1, d->T, sizeof d->T1);
   d->Edot[0] = d->Edot[1] = d->Edot[2] = 0;
   d->Eh[0] = d->Eh[1] = d->Eh[2] = 0;
+  d->Eo[0] = d->Eo[1] = d->Eo[2] = 0;
+  d->Eho[0] = d->Eho[1] = d->Eho[2] = 0;
   return rc;
 }
 
@@ -2153,6 +2488,7 @@ gn_dem_observe(const gn_dem *d, gn_dem_obs *o)
   o->time = d->time;
   o->dt = d->dt;
   memcpy(o->L, d->L, sizeof o->L);
+  memcpy(o->tilt, d->T, sizeof o->tilt);
   o->volume = d->L[0] * d->L[1] * d->L[2];
   double vs = 0, ek = 0, er = 0;
   double K[9] = { 0 };
@@ -2209,7 +2545,9 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
     s->box.hi[a] = d->L[a];
     s->box.periodic[a] = 1;
   }
-  s->box.xy = s->box.xz = s->box.yz = 0;
+  s->box.xy = d->T[0];
+  s->box.xz = d->T[1];
+  s->box.yz = d->T[2];
   /* by particle number: row of each number */
   size_t *row = malloc(n * sizeof *row);
   if (!row)
@@ -2233,7 +2571,7 @@ gn_dem_snapshot(const gn_dem *d, gn_snapshot *s, gn_errctx *e)
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
       size_t j = NB_J(d->nb_j[k]);
       double l[3];
-      double d2 = branch(d->x, d->L, i, j, l);
+      double d2 = branch(d->x, d->L, d->T, i, j, l);
       double rs = d->r[i] + d->r[j];
       if (d2 >= rs * rs)
         continue;
@@ -2307,7 +2645,8 @@ gn_dem_id(const gn_dem *d)
 
 /* The file (gn_dem.h): a header line, then "name value" pairs and arrays,
  * every double as a C99 hexadecimal float (%a: exact). */
-#define CK_MAGIC "granum dem checkpoint 1"
+#define CK_MAGIC "granum dem checkpoint 2"
+#define CK_MAGIC1 "granum dem checkpoint 1" /* read: no tilt */
 
 static void
 ck_d(FILE *fp, const char *name, double x)
@@ -2343,6 +2682,10 @@ ck_write(const gn_dem *d, FILE *fp)
     ck_d(fp, "L", d->L[a]);
     ck_d(fp, "Lbuild", d->Lbuild[a]);
     ck_d(fp, "Edot", d->Edot[a]);
+  }
+  for (int a = 0; a < 3; a++) {
+    ck_d(fp, "tilt", d->T[a]);
+    ck_d(fp, "Tbuild", d->Tbuild[a]);
   }
   fprintf(fp, "ncontact %zu\nnslide %zu\n", d->ncontact, d->nslide);
   ck_d(fp, "max_delta", d->max_delta);
@@ -2504,8 +2847,10 @@ ck_read(gn_dem **dp, FILE *fp, long long fsize, const char *path, gn_errctx *e)
 {
   ck_reader c = { fp, path, 1, { 0 }, e, GN_OK };
   char head[64] = { 0 };
+  int v1 = 0;
   if (!fgets(head, sizeof head, fp)
-      || strncmp(head, CK_MAGIC, strlen(CK_MAGIC)))
+      || (strncmp(head, CK_MAGIC, strlen(CK_MAGIC))
+          && !(v1 = !strncmp(head, CK_MAGIC1, strlen(CK_MAGIC1)))))
     c.rc = gn_error_set(e, GN_EFORMAT, path, 1, "not a granum dem checkpoint");
   c.line = 2; /* after the header line */
   gn_dem_params p;
@@ -2537,6 +2882,11 @@ ck_read(gn_dem **dp, FILE *fp, long long fsize, const char *path, gn_errctx *e)
     L[a] = ck_named(&c, "L");
     Lb[a] = ck_named(&c, "Lbuild");
     Ed[a] = ck_named(&c, "Edot");
+  }
+  double Tt[3] = { 0, 0, 0 }, Tb[3] = { 0, 0, 0 };
+  for (int a = 0; a < 3 && !v1; a++) {
+    Tt[a] = ck_named(&c, "tilt");
+    Tb[a] = ck_named(&c, "Tbuild");
   }
   size_t ncontact = (size_t)ck_named_count(&c, "ncontact", SIZE_MAX);
   size_t nslide = (size_t)ck_named_count(&c, "nslide", SIZE_MAX);
@@ -2585,6 +2935,12 @@ ck_read(gn_dem **dp, FILE *fp, long long fsize, const char *path, gn_errctx *e)
     memcpy(d->L1, L, sizeof L);
     memcpy(d->Lbuild, Lb, sizeof Lb);
     memcpy(d->Edot, Ed, sizeof Ed);
+    memcpy(d->T, Tt, sizeof Tt);
+    memcpy(d->T0, Tt, sizeof Tt);
+    memcpy(d->T1, Tt, sizeof Tt);
+    memcpy(d->Tbuild, Tb, sizeof Tb);
+    d->tilted = Tt[0] != 0 || Tt[1] != 0 || Tt[2] != 0 || Tb[0] != 0
+                || Tb[1] != 0 || Tb[2] != 0;
     memcpy(d->id, ids, n * sizeof *ids);
     memcpy(d->x, buf + n, 3 * n * sizeof *buf);
     memcpy(d->v, buf + 4 * n, 3 * n * sizeof *buf);

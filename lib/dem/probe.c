@@ -20,8 +20,10 @@ gn_dem_probe_opts_init(gn_dem_probe_opts *o)
 
 /* One increment: a copy of d, the box along axis b by the true strain
  * -eps (compression positive: L_b -> L_b exp(-eps)) over ramp steps at a
- * constant rate, then relax steps at rest; its stress.  b < 0: no
- * increment (the reference, relaxed as long). */
+ * constant rate, then relax steps at rest; its stress.  b = 3, 4, 5: the
+ * simple shear gamma_yz, gamma_xz, gamma_xy = eps instead (gn_dem_run_shear
+ * shear[2], [1], [0]).  b < 0: no increment (the reference, relaxed as
+ * long). */
 static int
 one(const gn_dem *d, const gn_dem_probe_opts *o, int b, double eps,
     double sigma[9], gn_errctx *e)
@@ -36,12 +38,15 @@ one(const gn_dem *d, const gn_dem_probe_opts *o, int b, double eps,
   gn_dem_stage st = { GN_DEM_SHAPE_RATE,
                       { ob.L[0], ob.L[1], ob.L[2] },
                       (double)o->ramp_steps * ob.dt };
-  if (b >= 0)
+  double shear[3] = { 0, 0, 0 };
+  if (b >= 3)
+    shear[5 - b] = eps;
+  else if (b >= 0)
     st.L1[b] = ob.L[b] * exp(-eps);
   else
     st.shape = GN_DEM_SHAPE_HOLD;
   if (o->ramp_steps > 0)
-    rc = gn_dem_run(c, &st, 0, NULL, NULL, e);
+    rc = gn_dem_run_shear(c, &st, b >= 3 ? shear : NULL, 0, NULL, NULL, e);
   if (rc == GN_OK && o->relax_steps > 0)
     rc = gn_dem_step(c, o->relax_steps, e);
   if (rc == GN_OK) {
@@ -69,9 +74,9 @@ gn_dem_probe_stiffness(const gn_dem *d, const gn_dem_probe_opts *o,
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "stiffness probe: delta must be in (0, 0.1), the "
                         "ramp at least 1 step, the relaxation >= 0 steps");
-  double ref[9], sp[3][9], sm[3][9];
+  double ref[9], sp[6][9], sm[6][9];
   int rc = one(d, o, -1, 0, ref, e);
-  for (int b = 0; b < 3 && rc == GN_OK; b++) {
+  for (int b = 0; b < 6 && rc == GN_OK; b++) {
     rc = one(d, o, b, o->delta, sp[b], e);
     if (rc == GN_OK)
       rc = one(d, o, b, -o->delta, sm[b], e);
@@ -105,7 +110,21 @@ gn_dem_probe_stiffness(const gn_dem *d, const gn_dem_probe_opts *o,
       s->err[k] = er > dif ? er : dif;
     }
   }
-  /* C44 C55 C66 need a shear of the box, which the kernel's orthogonal
-   * box cannot take: left NaN */
+  /* C44 C55 C66: tension-positive shear stress -sigma_ab (sigma is
+   * compression positive) against the engineering shear strain gamma_ab
+   * of the tilt, C = -(s+ - s-)/(2 delta) with s the symmetric part
+   * (sigma_ab + sigma_ba)/2 of sigma_yz, sigma_xz, sigma_xy (row-major 5
+   * and 7, 2 and 6, 1 and 3) of gamma_yz, gamma_xz, gamma_xy = +-delta
+   * (the antisymmetric part, the spheres' torques not yet balanced,
+   * relaxes far more slowly than the rest); the error the asymmetry, as
+   * above */
+  static const int comp[3] = { 5, 2, 1 }, tr[3] = { 7, 6, 3 };
+  for (int k = 0; k < 3; k++) {
+    int b = 3 + k, q = comp[k], u = tr[k];
+    double p = 0.5 * (sp[b][q] + sp[b][u]), m = 0.5 * (sm[b][q] + sm[b][u]),
+           z = 0.5 * (ref[q] + ref[u]);
+    s->C[6 + k] = -(p - m) / (2 * h);
+    s->err[6 + k] = fabs(p + m - 2 * z) / (2 * h);
+  }
   return GN_OK;
 }

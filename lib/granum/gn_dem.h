@@ -260,7 +260,21 @@ int gn_dem_threads_available(void);
  *   GN_DEM_SHAPE_COSINE    imole-2014 Eq. 1 over half a period T = 2D:
  *                    L(t) = L1 + (L0 - L1)/2 (1 + cos(pi t/D));
  *   GN_DEM_SHAPE_CYCLE     Eq. 1 over a whole period T = D: to L1 at D/2 and
- *                    back to L0 at D (loading and unloading). */
+ *                    back to L0 at D (loading and unloading).
+ * Simple shear (gn_dem_run_shear; not with HOLD): the tilt factors (gn_box.h:
+ * edges A = (L_x, 0, 0), B = (xy, L_y, 0), C = (xz, yz, L_z), LAMMPS's
+ * restricted triclinic box) change over the stage by
+ *   xy += shear[0] L_y,  xz += shear[1] L_z,  yz += shear[2] L_z
+ * (L at the stage's start; shear[k] the engineering shear strains
+ * gamma_xy = du_x/dy, gamma_xz = du_x/dz, gamma_yz = du_y/dz) as phi(t):
+ * RATE t/D (a constant shear rate, LAMMPS's fix deform erate for a tilt),
+ * COSINE (1 - cos(pi t/D))/2, CYCLE (1 - cos(2 pi t/D))/2 (back at D).
+ * The positions follow the map x -> h(t+dt) h(t)^-1 x of the box matrix h
+ * = (A B C); the contacts see the affine velocity E.l with E = hdot h^-1
+ * (the springs the step's (1 - h(t) h(t+dt)^-1) l, as for the lengths).
+ * The tilts must stay within |xy|, |xz| <= L_x/2, |yz| <= L_y/2 (GN_EINVAL;
+ * there is no flip of the box).  The neighbour list, the images and the
+ * minimum image (z, then y, then x, as LAMMPS) take the tilt. */
 typedef enum {
   GN_DEM_SHAPE_HOLD = 0,
   GN_DEM_SHAPE_RATE,
@@ -284,6 +298,11 @@ typedef int (*gn_dem_callback)(gn_dem *d, void *user);
  * position non-finite (blow-up), GN_ENOMEM. */
 int gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every,
                gn_dem_callback cb, void *user, gn_errctx *e);
+/* gn_dem_run with simple shears shear[3] = gamma_xy, gamma_xz, gamma_yz
+ * over the stage (above; NULL: none).  GN_EINVAL also for a non-finite
+ * shear or a tilt beyond the limits. */
+int gn_dem_run_shear(gn_dem *d, const gn_dem_stage *st, const double shear[3],
+                     long every, gn_dem_callback cb, void *user, gn_errctx *e);
 /* nsteps steps in the current (fixed) box. */
 int gn_dem_step(gn_dem *d, long nsteps, gn_errctx *e);
 
@@ -509,6 +528,7 @@ typedef struct {
   double p;        /* tr(sigma)/3 */
   double max_overlap, mean_overlap; /* over the contacts, L */
   double rebuilds;                  /* neighbour-list builds so far */
+  double tilt[3];                   /* the box's xy, xz, yz (gn_box.h) */
 } gn_dem_obs;
 int gn_dem_observe(const gn_dem *d, gn_dem_obs *o);
 
@@ -550,7 +570,7 @@ const size_t *gn_dem_id(const gn_dem *d);
 int gn_dem_clone(gn_dem **copy, const gn_dem *d, gn_errctx *e);
 
 /* Stiffness probe (kumar-2014 §3.1, la-ragione-2016's question of
- * simulation): from a relaxed state d (left untouched), 7 copies
+ * simulation): from a relaxed state d (left untouched), 13 copies
  * (gn_dem_clone): a reference, and for each axis b the box strained by
  * the true strain eps_b = -ln(L_b/L_b0) = +delta and -delta (compression
  * positive) at a constant rate over ramp_steps steps, each then relaxed
@@ -560,7 +580,13 @@ int gn_dem_clone(gn_dem **copy, const gn_dem *d, gn_errctx *e);
  *   err_ab = |s+ + s- - 2 s0| / (2 delta)     (the +- asymmetry)
  * C11 C22 C33 are C_aa; C12 C13 C23 the mean of C_ab and C_ba, their
  * error the larger of the two asymmetries and |C_ab - C_ba|/2.  C44 C55
- * C66 need a shear of the box, which the orthogonal box cannot take: NaN.
+ * C66 from simple shears gamma_yz, gamma_xz, gamma_xy = +-delta of the
+ * box's tilt (gn_dem_run_shear, the same ramp and relaxation), against
+ * the tension-positive shear stresses -sigma_yz, -sigma_xz, -sigma_xy:
+ *   C44 = -(s+ - s-)/(2 delta) with s = (sigma_yz + sigma_zy)/2 (C55
+ *   of sigma_xz, C66 of sigma_xy), err = |s+ + s- - 2 s0|/(2 delta)
+ * (the symmetric part: the antisymmetric one, the spheres' torques not
+ * yet balanced, relaxes far more slowly than the rest).
  * Units: stress (F/L^2). */
 typedef struct {
   double delta;     /* strain increment, (0, 0.1) [1e-4] */

@@ -205,7 +205,8 @@ tail -n +2 "$TMPD/C.dump" >"$TMPD/c.tail"
   && cmp -s "$TMPD/a.tail" "$TMPD/c.tail"
 ok $? "interrupted at +150 and restarted: the dump's 6 snapshots +150..+400 (with contacts) byte for byte the uninterrupted run's"
 # the stiffness probe of the relaxed frictional packing: C11 C22 C33 > 0
-# with finite errors, C12 between 0 and C11, C44 C55 C66 nan; the copies
+# with finite errors, C12 between 0 and C11, C44 C55 C66 > 0 (the tangential
+# springs and the packing's shear stiffness) below C11; the copies
 # leave the run itself alone (log and checkpoint as without --probe)
 run "$G" dem --restart "$TMPD/prep.ck" --protocol gas --steps 10 --every 10 \
   --probe "$TMPD/probe.tsv" --probe-relax 300 --checkpoint "$TMPD/p1.ck"
@@ -216,8 +217,8 @@ grep -v '^#' "$TMPD/out" | cmp -s - "$TMPD/p1.tsv" && cmp -s "$TMPD/p1.ck" "$TMP
 ok $? "--probe: the log and the checkpoint as without it"
 C11=$(column C11 "$TMPD/probe.tsv"); C22=$(column C22 "$TMPD/probe.tsv"); C33=$(column C33 "$TMPD/probe.tsv")
 C12=$(column C12 "$TMPD/probe.tsv"); e11=$(column err_C11 "$TMPD/probe.tsv"); C44=$(column C44 "$TMPD/probe.tsv")
-gt "$C11" 0 && gt "$C22" 0 && gt "$C33" 0 && gt "$C12" 0 && lt "$C12" "$C11" && lt "$e11" "$C11" && [ "$C44" = nan ]
-ok $? "--probe: C11 $C11, C22 $C22, C33 $C33 > 0, 0 < C12 $C12 < C11, err_C11 $e11 < C11, C44 $C44"
+gt "$C11" 0 && gt "$C22" 0 && gt "$C33" 0 && gt "$C12" 0 && lt "$C12" "$C11" && lt "$e11" "$C11" && gt "$C44" 0 && lt "$C44" "$C11"
+ok $? "--probe: C11 $C11, C22 $C22, C33 $C33 > 0, 0 < C12 $C12 < C11, err_C11 $e11 < C11, 0 < C44 $C44 < C11"
 [ "$(grep -v '^#' "$TMPD/probe.tsv" | wc -l)" -eq 2 ] && grep -q '^# stiffness probe at step' "$TMPD/probe.tsv"
 ok $? "--probe: one row under the names and its comment"
 run "$G" dem --protocol gas --steps 1 --probe-strain 0
