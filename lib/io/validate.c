@@ -135,8 +135,13 @@ mix(uint64_t z, size_t mask)
   return (size_t)z & mask;
 }
 
+/* An open-addressing table of 2^k >= 2n empty slots in *t (grown when
+ * *cap is smaller; *cap may be any size, the buffer being shared with
+ * dup_id's direct table): *mask = 2^k - 1, the probe's mask.  (The mask was
+ * *cap - 1: after a direct table of 513 slots, 512, two reachable slots
+ * for three ids -- an endless probe, found by make fuzz.) */
 static int
-table(size_t **t, size_t *cap, size_t n)
+table(size_t **t, size_t *cap, size_t n, size_t *mask)
 {
   size_t c = 16;
   while (c < 2 * n)
@@ -148,8 +153,9 @@ table(size_t **t, size_t *cap, size_t n)
     *t = p;
     *cap = c;
   }
-  for (size_t k = 0; k < *cap; k++)
+  for (size_t k = 0; k < c; k++)
     (*t)[k] = GN_SNAPSHOT_NO_PARTICLE;
+  *mask = c - 1;
   return GN_OK;
 }
 
@@ -232,9 +238,9 @@ dup_id(gni_io_check *c, const gn_snapshot *s, size_t *first, size_t *second)
     }
     return 0;
   }
-  if (table(&c->slot, &c->slot_cap, n) != GN_OK)
+  size_t mask;
+  if (table(&c->slot, &c->slot_cap, n, &mask) != GN_OK)
     return -1;
-  size_t mask = c->slot_cap - 1;
   for (size_t p = 0; p < n; p++) {
     size_t q = mix((uint64_t)s->id[p], mask);
     while (c->slot[q] != GN_SNAPSHOT_NO_PARTICLE) {
@@ -709,9 +715,9 @@ int
 gni_io_find_duplicate(const gn_snapshot *s, size_t *first, size_t *second)
 {
   size_t *t = NULL, cap = 0;
-  if (table(&t, &cap, s->n) != GN_OK)
+  size_t mask;
+  if (table(&t, &cap, s->n, &mask) != GN_OK)
     return 0;
-  size_t mask = cap - 1;
   int found = 0;
   for (size_t p = 0; p < s->n && !found; p++) {
     size_t q = mix((uint64_t)s->id[p], mask);

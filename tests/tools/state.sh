@@ -435,6 +435,19 @@ ok $? "a stress that overflows: exit 3, step and column named, no row (only the 
 { snap3 0; ov_cancel 1; } >"$TMPD/ovc.dump"
 run "$GRANUM" state --only step,sxx,p "$TMPD/ovc.dump"
 ovcheck "state: a stress sum that overflows in both signs (inf - inf)" '^0	'
+# issue 9 (make fuzz, an HDF5 file that hung): the duplicate-id check's
+# hash probe took its mask from the buffer's size, which a compact-id
+# snapshot before had set to 513 (mask 512: two reachable slots) -- three
+# spread ids then probed for ever; each snapshot's ids checked, in bounded
+# time (timeout 60 s)
+printf 'ITEM: TIMESTEP\n0\nITEM: BOX pp pp pp\n0 10\n0 10\n0 10\nITEM: PARTICLES 2 id x y z radius\n1 1 1 1 0.5\n513 5 5 5 0.5\nITEM: CONTACTS 0 id1 id2 fx fy fz\nITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 10\n0 10\n0 10\nITEM: PARTICLES 3 id x y z radius\n1 1 1 1 0.5\n5000 5 5 5 0.5\n10000 8 8 8 0.5\nITEM: CONTACTS 0 id1 id2 fx fy fz\n' >"$TMPD/mask.dump"
+if command -v timeout >/dev/null 2>&1; then
+  run timeout 60 "$GRANUM" state --only step,N --no-header "$TMPD/mask.dump"
+  [ $rc -eq 0 ] && [ "$(printf '0\t2\n1\t3')" = "$(cat "$TMPD/out")" ]
+  ok $? "ids 1, 513 then 1, 5000, 10000: both snapshots, no endless probe (exit $rc)"
+else
+  skip "no timeout(1)"
+fi
 # --region in a triclinic periodic cell (tests/data/lammps/tri-*: LAMMPS
 # 29Sep2021, xy 0.7, xz -0.5, yz 0.6, 5 snapshots): two slabs along x, y
 # or z that wrap the period, and the 8 boxes of a 2 x 2 x 2 partition,
