@@ -21,6 +21,35 @@ typedef struct {
 
 enum { GNI_LOC_SNAPSHOT, GNI_LOC_PARTICLE, GNI_LOC_CONTACT };
 
+/* LIGGGHTS's local computes (pair/gran/local, wall/gran/local) write their
+ * columns in a fixed order whatever order the keywords were given in:
+ * pos 6, vel 6, id 3, force 3, force_normal 3, force_tangential 3, torque
+ * 3, history N, contactArea 1, delta 1, contactPoint 3, heatFlux 1 (as
+ * LIGGGHTS 3.8.0 wrote them in tests/data/liggghts).  gni_liggghts_layout
+ * parses the comma list kw ("history=N" gives N) and sets start[k] to the
+ * first 0-based column of keyword k of that order (GNI_LIG_*), -1 when it
+ * is not given, -2 when it lies beyond a history of unknown width; *end
+ * the column after the last placed one.  Errors (GN_EINVAL, "WHAT: ..."):
+ * an unknown keyword, history=N not an integer 0..1000. */
+enum {
+  GNI_LIG_POS,
+  GNI_LIG_VEL,
+  GNI_LIG_ID,
+  GNI_LIG_FORCE,
+  GNI_LIG_FN,
+  GNI_LIG_FT,
+  GNI_LIG_TORQUE,
+  GNI_LIG_HISTORY,
+  GNI_LIG_AREA,
+  GNI_LIG_DELTA,
+  GNI_LIG_CP,
+  GNI_LIG_HEAT,
+  GNI_LIG_N
+};
+int gni_liggghts_layout(const char *kw, const char *what, int start[GNI_LIG_N],
+                        int *end, gn_errctx *e);
+const char *gni_liggghts_keyword(int k);
+
 /* Work memory of the validation layer, kept between snapshots. */
 typedef struct {
   size_t *slot; /* ids: a direct table over a compact id range, else open

@@ -983,85 +983,103 @@ set_key(colmap *m, const char *key, size_t klen, const char *val, size_t vlen,
                       what, (int)klen, key);
 }
 
-/* LIGGGHTS compute pair/gran/local: the columns come in a fixed order
- * (pos 6, vel 6, id 3, force 3, force_normal 3, force_tangential 3,
- * torque 3, history N, contactArea 1, delta 1, contactPoint 3, heatFlux 1)
- * whatever order the keywords were given in -- as LIGGGHTS 3.8.0 wrote
- * them in tests/data/liggghts (delta before contactPoint). */
-static int
-liggghts_map(colmap *m, const char *kw, gn_errctx *e)
+static const struct {
+  const char *name;
+  int width; /* -1: history=N */
+} lig_order[GNI_LIG_N]
+    = { { "pos", 6 },    { "vel", 6 },          { "id", 3 },
+        { "force", 3 },  { "force_normal", 3 }, { "force_tangential", 3 },
+        { "torque", 3 }, { "history", -1 },     { "contactArea", 1 },
+        { "delta", 1 },  { "contactPoint", 3 }, { "heatFlux", 1 } };
+
+const char *
+gni_liggghts_keyword(int k)
 {
-  static const struct {
-    const char *name;
-    int width;
-  } order[]
-      = { { "pos", 6 },    { "vel", 6 },          { "id", 3 },
-          { "force", 3 },  { "force_normal", 3 }, { "force_tangential", 3 },
-          { "torque", 3 }, { "history", -1 },     { "contactArea", 1 },
-          { "delta", 1 },  { "contactPoint", 3 }, { "heatFlux", 1 } };
-  enum { NORD = sizeof order / sizeof order[0] };
-  int on[NORD] = { 0 }, hist = -1;
+  return k >= 0 && k < GNI_LIG_N ? lig_order[k].name : "";
+}
+
+int
+gni_liggghts_layout(const char *kw, const char *what, int start[GNI_LIG_N],
+                    int *end, gn_errctx *e)
+{
+  int on[GNI_LIG_N] = { 0 }, hist = -1;
   const char *p = kw;
   while (*p) {
     size_t n = strcspn(p, ",");
     int found = 0;
-    for (int k = 0; k < NORD; k++) {
-      size_t l = strlen(order[k].name);
-      if (n >= l && !strncmp(p, order[k].name, l)
-          && (n == l || (k == 7 && p[l] == '='))) {
+    for (int k = 0; k < GNI_LIG_N; k++) {
+      size_t l = strlen(lig_order[k].name);
+      if (n >= l && !strncmp(p, lig_order[k].name, l)
+          && (n == l || (k == GNI_LIG_HISTORY && p[l] == '='))) {
         on[k] = found = 1;
-        if (k == 7 && n > l) {
+        if (k == GNI_LIG_HISTORY && n > l) {
           /* history=N: N digits up to the next comma, nothing else */
           const char *v = p + l + 1, *ve = p + n;
           char *q = NULL;
           long h = (v < ve && *v >= '0' && *v <= '9') ? strtol(v, &q, 10) : -1;
           if (h < 0 || q != ve || h > 1000)
             return gn_error_set(e, GN_EINVAL, NULL, 0,
-                                "liggghts: history=%.*s: expected the number "
+                                "%s: history=%.*s: expected the number "
                                 "of history values (an integer 0..1000)",
-                                (int)(ve - v), v);
+                                what, (int)(ve - v), v);
           hist = (int)h;
         }
       }
     }
     if (!found)
       return gn_error_set(e, GN_EINVAL, NULL, 0,
-                          "liggghts: unknown keyword '%.*s'", (int)n, p);
+                          "%s: unknown keyword '%.*s' (pos vel id force "
+                          "force_normal force_tangential torque history=N "
+                          "contactArea delta contactPoint heatFlux)",
+                          what, (int)n, p);
     p += n;
     if (*p == ',')
       p++;
   }
-  int col = 1;
-  char buf[32];
-  for (int k = 0; k < NORD; k++) {
-    if (!on[k])
+  int col = 0, placed = 1;
+  for (int k = 0; k < GNI_LIG_N; k++) {
+    start[k] = !on[k] ? -1 : placed ? col : -2;
+    if (!on[k] || !placed)
       continue;
-    int w = order[k].width;
-    if (w < 0) {
-      if (hist < 0) { /* unknown width: later columns cannot be placed */
-        for (int j = k + 1; j < NORD; j++)
-          if (on[j])
-            return gn_error_set(e, GN_EINVAL, NULL, 0,
-                                "liggghts: give history=N (the number of "
-                                "history values) to place %s",
-                                order[j].name);
-        break;
-      }
-      w = hist;
+    int w = lig_order[k].width;
+    if (w < 0 && hist < 0) /* unknown width: later columns cannot be placed */
+      placed = 0;
+    else
+      col += w < 0 ? hist : w;
+  }
+  *end = col;
+  return GN_OK;
+}
+
+/* LIGGGHTS compute pair/gran/local (gni_liggghts_layout): the columns of
+ * the keys granum reads. */
+static int
+liggghts_map(colmap *m, const char *kw, gn_errctx *e)
+{
+  int start[GNI_LIG_N], end,
+      rc = gni_liggghts_layout(kw, "liggghts", start, &end, e);
+  if (rc != GN_OK)
+    return rc;
+  static const int first_key[GNI_LIG_N]
+      = { -1, -1, K_ID1, K_FX, K_FNX, K_FTX, -1, -1, -1, K_DELTA, K_CX, -1 };
+  static const int nkeys[GNI_LIG_N] = { 0, 0, 2, 3, 3, 3, 0, 0, 0, 1, 3, 0 };
+  char buf[32];
+  for (int k = 0; k < GNI_LIG_N; k++) {
+    if (start[k] == -2)
+      return gn_error_set(e, GN_EINVAL, NULL, 0,
+                          "liggghts: give history=N (the number of "
+                          "history values) to place %s",
+                          lig_order[k].name);
+    if (start[k] < 0 || first_key[k] < 0)
+      continue;
+    for (int j = 0; j < nkeys[k]; j++) {
+      snprintf(buf, sizeof buf, "c_*[%d]", start[k] + 1 + j);
+      rc = set_key(m, keynames[first_key[k] + j],
+                   strlen(keynames[first_key[k] + j]), buf, strlen(buf),
+                   "liggghts", e);
+      if (rc != GN_OK)
+        return rc;
     }
-    static const int first_key[NORD]
-        = { -1, -1, K_ID1, K_FX, K_FNX, K_FTX, -1, -1, -1, K_DELTA, K_CX, -1 };
-    int nk = k == 2 ? 2 : w;
-    if (first_key[k] >= 0)
-      for (int j = 0; j < nk; j++) {
-        snprintf(buf, sizeof buf, "c_*[%d]", col + j);
-        int rc = set_key(m, keynames[first_key[k] + j],
-                         strlen(keynames[first_key[k] + j]), buf, strlen(buf),
-                         "liggghts", e);
-        if (rc != GN_OK)
-          return rc;
-      }
-    col += w;
   }
   return GN_OK;
 }

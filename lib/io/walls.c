@@ -6,7 +6,7 @@
  *     ITEM: BOX BOUNDS ... (3 lines) / ITEM: ENTRIES names... / n rows
  * (dump local; one file, not per-processor pieces).  The columns come in
  * LIGGGHTS's fixed order whatever the order of the compute's keywords,
- * as for pair/gran/local (lammps.c liggghts_map): pos 6 (the contact
+ * as for pair/gran/local (io_impl.h gni_liggghts_layout): pos 6 (the contact
  * point on the wall, then the particle's centre), vel 6, id 3 (mesh id,
  * triangle id, particle id), force 3 (the wall's force on the particle),
  * force_normal 3, force_tangential 3, torque 3, history N, contactArea 1,
@@ -20,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "io/io_impl.h"
 #include "io/text_impl.h"
 #include <granum/gn_io.h>
 #include <granum/gn_state.h>
@@ -37,78 +38,32 @@ struct gn_io_walls {
 static int
 walls_layout(gn_io_walls *w, const char *keys, gn_errctx *e)
 {
-  static const struct {
-    const char *name;
-    int width;
-  } order[]
-      = { { "pos", 6 },    { "vel", 6 },          { "id", 3 },
-          { "force", 3 },  { "force_normal", 3 }, { "force_tangential", 3 },
-          { "torque", 3 }, { "history", -1 },     { "contactArea", 1 },
-          { "delta", 1 },  { "contactPoint", 3 }, { "heatFlux", 1 } };
-  enum { NORD = sizeof order / sizeof order[0] };
-  int on[NORD] = { 0 }, hist = -1;
-  const char *p = keys;
-  while (*p) {
-    size_t n = strcspn(p, ",");
-    int found = 0;
-    for (int k = 0; k < NORD; k++) {
-      size_t l = strlen(order[k].name);
-      if (n >= l && !strncmp(p, order[k].name, l)
-          && (n == l || (k == 7 && p[l] == '='))) {
-        found = on[k] = 1;
-        if (k == 7 && n > l) {
-          char *q = NULL;
-          long h = strtol(p + l + 1, &q, 10);
-          if (q != p + n || h < 0 || h > 1000)
-            return gn_error_set(e, GN_EINVAL, NULL, 0,
-                                "--walls-keys: history=%.*s: expected the "
-                                "number of history values (0..1000)",
-                                (int)(n - l - 1), p + l + 1);
-          hist = (int)h;
-        }
-      }
-    }
-    if (!found)
-      return gn_error_set(e, GN_EINVAL, NULL, 0,
-                          "--walls-keys: unknown keyword '%.*s' (pos vel id "
-                          "force force_normal force_tangential torque "
-                          "history=N contactArea delta contactPoint heatFlux)",
-                          (int)n, p);
-    p += n;
-    if (*p == ',')
-      p++;
-  }
-  if (!on[0] || !on[2] || !on[3])
+  int start[GNI_LIG_N], end;
+  int rc = gni_liggghts_layout(keys, "--walls-keys", start, &end, e);
+  if (rc != GN_OK)
+    return rc;
+  if (start[GNI_LIG_POS] < 0 || start[GNI_LIG_ID] < 0
+      || start[GNI_LIG_FORCE] < 0)
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "--walls-keys: pos, id and force are needed (the "
                         "contact point, the particle id, the force)");
-  w->col_delta = w->col_fn = w->col_ft = -1;
-  int col = 0;
-  for (int k = 0; k < NORD; k++) {
-    if (!on[k])
-      continue;
-    int width = order[k].width;
-    if (width < 0) {
-      if (hist < 0 && on[9]) /* delta lies beyond it */
-        return gn_error_set(e, GN_EINVAL, NULL, 0,
-                            "--walls-keys: give history=N (the number of "
-                            "history values) to place delta");
-      width = hist < 0 ? 0 : hist;
-    }
-    if (k == 0) {
-      w->col_cp = col;
-      w->col_x = col + 3;
-    } else if (k == 2) {
-      w->col_id = col + 2;
-    } else if (k == 3) {
-      w->col_f = col;
-    } else if (k == 9) {
-      w->col_delta = col;
-    }
-    col += width;
-    if (k == 3 || k == 9 || k == 0 || k == 2)
-      w->need = col;
-  }
+  if (start[GNI_LIG_DELTA] == -2) /* beyond a history of unknown width */
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "--walls-keys: give history=N (the number of "
+                        "history values) to place delta");
+  w->col_fn = w->col_ft = -1;
+  w->col_cp = start[GNI_LIG_POS]; /* the contact point, then the centre */
+  w->col_x = start[GNI_LIG_POS] + 3;
+  w->col_id = start[GNI_LIG_ID] + 2; /* mesh, triangle, particle */
+  w->col_f = start[GNI_LIG_FORCE];
+  w->col_delta = start[GNI_LIG_DELTA];
+  w->need = w->col_x + 3;
+  if (w->col_id + 1 > w->need)
+    w->need = w->col_id + 1;
+  if (w->col_f + 3 > w->need)
+    w->need = w->col_f + 3;
+  if (w->col_delta + 1 > w->need)
+    w->need = w->col_delta + 1;
   if (w->need > WALL_MAXCOL)
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "--walls-keys: the columns used end at %d, beyond "
