@@ -17,7 +17,13 @@
  *    T = pi A/R, 2A/R, pi A/(2R), A/R, 2 pi A/R, 4A/R (A = 0.02, R = 0.05:
  *    the decimal values written below);
  *  - the directions of kumar-2014 §3.2-3.4: d2 (1, 0, -1), d3 (1/2, 1/2,
- *    -1), uniaxial (0, 0, -1). */
+ *    -1), uniaxial (0, 0, -1);
+ *  - simple shear (protocol shear): a leg's largest rate of gamma_xy =
+ *    A t/D is A/D, of A (1 - cos pi t/D)/2 it is pi A/(2D) (by hand: D =
+ *    0.4 and 0.6283185307179586 for A = 0.02, R = 0.05), 1, 2 or 4 legs a
+ *    cycle; on a kernel the tilt xy reaches +-A L_y at a leg's end and
+ *    returns to 0 after whole cycles, to round-off of the accumulated
+ *    time (1e-14 here), the lengths untouched (exactly). */
 #include <config.h>
 
 #include <math.h>
@@ -66,6 +72,27 @@ build(const gn_dem_protocol_opts *o, gn_dem_protocol_stage *st, int *n,
 {
   static const double L[3] = { 20, 21, 22 };
   return gn_dem_protocol_build(o, L, 0.3, 0.5, 0.01, st, n, e);
+}
+
+/* the extreme tilts xy seen by a callback, and whether a length moved */
+struct shear_track {
+  double min, max;
+  int lengths_moved;
+  long calls;
+};
+static int
+track_tilt(gn_dem *d, void *user)
+{
+  struct shear_track *t = user;
+  gn_dem_obs ob;
+  gn_dem_observe(d, &ob);
+  static double L0[3];
+  if (t->calls++ == 0)
+    memcpy(L0, ob.L, sizeof L0);
+  t->min = ob.tilt[0] < t->min ? ob.tilt[0] : t->min;
+  t->max = ob.tilt[0] > t->max ? ob.tilt[0] : t->max;
+  t->lengths_moved |= ob.L[0] != L0[0] || ob.L[1] != L0[1] || ob.L[2] != L0[2];
+  return 0;
 }
 
 int
@@ -287,6 +314,102 @@ main(void)
              && st[3].control.pressure == 100
              && gn_dem_protocol_stage_duration(&st[3]) == 40 * tc,
          "pressure: three PRESSURE axes to 100 over 40 t_c");
+
+  /* shear: iso, then legs of simple shear gamma_xy, RATE (linear) or
+   * COSINE, of duration D from the largest rate, 1, 2 or 4 legs a cycle */
+  static const struct {
+    gn_dem_wave w;
+    int load_only, symmetric;
+    long cycles;
+    gn_dem_shape shape;
+    double D, legs; /* by hand, A = 0.02, R = 0.05 */
+  } sh[] = {
+    { GN_DEM_WAVE_LINEAR, 1, 0, 1, GN_DEM_SHAPE_RATE, 0.4, 1 },
+    { GN_DEM_WAVE_COSINE, 0, 0, 3, GN_DEM_SHAPE_COSINE, 0.6283185307179586, 6 },
+    { GN_DEM_WAVE_LINEAR, 0, 1, 2, GN_DEM_SHAPE_RATE, 0.4, 8 },
+  };
+  for (size_t k = 0; k < sizeof sh / sizeof sh[0]; k++) {
+    gn_dem_protocol_opts_init(&o);
+    o.protocol = GN_DEM_PROTOCOL_SHEAR;
+    o.rate = 0.05;
+    o.strain = 0.02;
+    o.wave = sh[k].w;
+    o.load_only = sh[k].load_only;
+    o.symmetric = sh[k].symmetric;
+    o.cycles = sh[k].cycles;
+    rc = build(&o, st, &n, &e);
+    tap_ok(rc == GN_OK && n == 4 && st[3].phase == GN_DEM_PHASE_SHEAR
+               && !st[3].controlled && st[3].path.shape == sh[k].shape
+               && st[3].shear[0] == 0.02 && st[3].shear[1] == 0
+               && st[3].shear[2] == 0 && st[3].path.L1[0] == st[1].path.L1[0]
+               && st[3].path.L1[1] == st[1].path.L1[1]
+               && st[3].path.L1[2] == st[1].path.L1[2],
+           "shear, %s%s%s: stage shear, gamma_xy legs in the relaxed box",
+           gn_dem_wave_name(sh[k].w), sh[k].load_only ? ", load only" : "",
+           sh[k].symmetric ? ", symmetric" : "");
+    NEAR(st[3].path.duration, sh[k].D, 1e-15, "  a leg lasts %.17g", sh[k].D);
+    NEAR(gn_dem_protocol_stage_duration(&st[3]), sh[k].legs * sh[k].D, 1e-15,
+         "  the stage lasts %g legs", sh[k].legs);
+  }
+  o.period = 7;
+  build(&o, st, &n, &e);
+  tap_ok(st[3].path.duration == 7.0 / 4 && st[3].control.period == 7,
+         "shear --symmetric --period 7: legs of T/4");
+  /* the tilt limit xy <= L_x/2: A <= L_x/(2 L_y) = 20/42 of the box */
+  o.period = NAN;
+  o.strain = 0.47;
+  rc = build(&o, st, &n, &e);
+  o.strain = 0.48;
+  int rs = build(&o, st, &n, &e);
+  tap_ok(rc == GN_OK && rs == GN_EINVAL && n == 0
+             && strstr(e.msg, "tilt limit") != NULL,
+         "shear: strain 0.47 within L_x/(2 L_y) = 0.476, 0.48 refused (%s)",
+         e.msg);
+  gn_errctx_clear(&e);
+  o.strain = 0.02;
+  o.load_only = 1;
+  rs = build(&o, st, &n, &e);
+  tap_ok(rs == GN_EINVAL && strstr(e.msg, "exclude") != NULL,
+         "shear: loading only and symmetric exclude each other");
+  gn_errctx_clear(&e);
+
+  /* a shear stage on a kernel: the tilt at +-A L_y at the legs' ends, 0
+   * after two symmetric cycles, the lengths untouched */
+  {
+    gn_dem_params p;
+    gn_dem_params_init(&p);
+    gn_dem *d = NULL;
+    gn_dem_gas g = { 64, 1, 1.2, NULL, 0.3, 0.1, 5 };
+    rc = gn_dem_create_gas(&d, &p, &g, &e);
+    gn_dem_obs ob;
+    gn_dem_observe(d, &ob);
+    gn_dem_protocol_opts_init(&o);
+    o.protocol = GN_DEM_PROTOCOL_SHEAR;
+    o.symmetric = 1;
+    o.cycles = 2;
+    o.strain = 0.1;
+    o.wave = GN_DEM_WAVE_LINEAR;
+    o.period = 40 * ob.dt;
+    gn_dem_protocol_build(&o, ob.L, ob.nu, 1, ob.dt, st, &n, &e);
+    for (int a = 0; a < 3; a++) /* the stage alone, in the box as it is */
+      st[3].path.L1[a] = ob.L[a];
+    struct shear_track t = { 0, 0, 0, 0 };
+    rs = gn_dem_protocol_run_stage(d, &st[3], 1, track_tilt, &t, &e);
+    gn_dem_obs ob2;
+    gn_dem_observe(d, &ob2);
+    double AL = 0.1 * ob.L[1];
+    tap_ok(rc == GN_OK && rs == GN_OK && fabs(t.max - AL) <= 1e-14 * AL
+               && fabs(t.min + AL) <= 1e-14 * AL
+               && fabs(ob2.tilt[0]) <= 1e-14 * AL && ob2.tilt[1] == 0
+               && ob2.tilt[2] == 0 && ob2.L[0] == ob.L[0] && ob2.L[1] == ob.L[1]
+               && ob2.L[2] == ob.L[2] && t.lengths_moved == 0,
+           "shear stage on a kernel: xy from %.17g to %.17g (+-A L_y = %.17g), "
+           "0 after 2 cycles (%g), lengths kept",
+           t.min, t.max, AL, ob2.tilt[0]);
+    tap_ok(ob2.step - ob.step == 80 && t.calls == 80,
+           "shear stage: 8 legs of 10 steps (%ld)", ob2.step - ob.step);
+    gn_dem_free(&d);
+  }
 
   /* gn_dem_protocol_begin on a kernel: the NaN targets become its p */
   {

@@ -58,8 +58,8 @@ main(void)
   CHECK_ENUM(gn_dem_wave, 2, "linear");
   CHECK_ENUM(gn_dem_cycle, 3, "load");
   CHECK_ENUM(gn_dem_axis, 3, "strain");
-  CHECK_ENUM(gn_dem_protocol, 8, "gas");
-  CHECK_ENUM(gn_dem_phase, 8, "gas");
+  CHECK_ENUM(gn_dem_protocol, 9, "gas");
+  CHECK_ENUM(gn_dem_phase, 9, "gas");
   CHECK_ENUM(gn_dem_compression, 2, "cos");
   CHECK_ENUM(gn_dem_damping, 2, "viscosity");
   CHECK_ENUM(gn_polar_method, 4, "moment");

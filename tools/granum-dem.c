@@ -121,7 +121,8 @@ usage(FILE *fp)
                 "volume-conserving deviatoric loading and unloading; cyclic: "
                 "iso, then cyclic pure shear D2; triaxial: iso, then z "
                 "compressed with x, y held at --pressure; pressure: iso, "
-                "then the pressure servo to --pressure");
+                "then the pressure servo to --pressure; shear: iso, then "
+                "simple shear gamma_xy (the tilt xy)");
   fputs("      --nu X             target volume fraction of the compression "
         "[0.7]\n"
         "      --rate R           largest strain rate of the compression and "
@@ -138,15 +139,17 @@ usage(FILE *fp)
       "      --relax-time T     relaxation, in units of t_c [500]\n"
       "      --strain X         uniaxial: largest strain 1 - Lz/Lz0; d2, d3,\n"
       "                         cyclic, triaxial: amplitude of the true\n"
-      "                         strain eps [0.05]\n"
+      "                         strain eps; shear: of gamma_xy [0.05]\n"
       "      --period T         period of Eq. 1 (uniaxial) or of one cycle\n"
       "                         [from --rate]\n"
-      "      --load-only        uniaxial, d2, d3: loading only\n"
-      "      --cycles N         d2, d3: loading-unloading cycles; cyclic:\n"
-      "                         cycles 0, X, 0, -X, 0 [1]\n",
+      "      --load-only        uniaxial, d2, d3, shear: loading only\n"
+      "      --cycles N         d2, d3, shear: loading-unloading cycles;\n"
+      "                         cyclic, shear --symmetric: cycles 0, X, 0,\n"
+      "                         -X, 0 [1]\n"
+      "      --symmetric        shear: cyclic simple shear 0, X, 0, -X, 0\n",
       fp);
   CLI_HELP_ENUM(fp, "      --wave W",
-                "d2, d3, cyclic, triaxial: ", gn_dem_wave_name,
+                "d2, d3, cyclic, triaxial, shear: ", gn_dem_wave_name,
                 " strain in time [cos]");
   fputs(
       "      --pressure P       pressure: target pressure; triaxial: the\n"
@@ -223,6 +226,7 @@ enum {
   OPT_RESTART,
   OPT_CKPT,
   OPT_CYCLES,
+  OPT_SYMMETRIC,
   OPT_WAVE,
   OPT_PRESSURE,
   OPT_SERVO_TIME,
@@ -294,6 +298,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
           { "period", required_argument, NULL, OPT_PERIOD },
           { "load-only", no_argument, NULL, OPT_LOAD_ONLY },
           { "cycles", required_argument, NULL, OPT_CYCLES },
+          { "symmetric", no_argument, NULL, OPT_SYMMETRIC },
           { "wave", required_argument, NULL, OPT_WAVE },
           { "pressure", required_argument, NULL, OPT_PRESSURE },
           { "servo-time", required_argument, NULL, OPT_SERVO_TIME },
@@ -493,6 +498,9 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     case OPT_LOAD_ONLY:
       o->pr.load_only = 1;
       break;
+    case OPT_SYMMETRIC:
+      o->pr.symmetric = 1;
+      break;
     case 'o':
       o->dump = optarg;
       break;
@@ -540,6 +548,10 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     cli_usage(c, "--protocol pressure needs --pressure P");
   if (o->pr.load_only && o->pr.cycles > 1)
     cli_usage(c, "--load-only and --cycles exclude each other");
+  if (o->pr.load_only && o->pr.symmetric)
+    cli_usage(c, "--load-only and --symmetric exclude each other");
+  if (o->pr.symmetric && o->pr.protocol != GN_DEM_PROTOCOL_SHEAR)
+    cli_usage(c, "--symmetric goes with --protocol shear");
   if (!kt_given)
     o->p.kt = -1; /* 0.2 kn */
   if (!gt_given)
@@ -595,6 +607,8 @@ on_output(gn_dem *d, void *user)
   double eps = 0, rate;
   if (r->ctl)
     gn_dem_control_strain(r->ctl, ob.time - r->t0, &eps, &rate);
+  else if (r->stage == GN_DEM_PHASE_SHEAR)
+    eps = ob.tilt[0] / ob.L[1]; /* gamma_xy */
   const double *S = ob.sigma;
   double row[NLOG] = { (double)ob.step,
                        ob.time,
@@ -929,6 +943,16 @@ main_dem(int argc, char **argv)
   }
   gn_dem_obs ob;
   gn_dem_observe(d, &ob);
+  /* the stages (gn_dem_protocol_build: lib/dem/protocol.c), before any
+   * output: a parameter out of its domain writes nothing */
+  gn_dem_protocol_stage st[GN_DEM_PROTOCOL_MAX_STAGES];
+  int nst = 0;
+  if ((rc = gn_dem_protocol_build(&o.pr, ob.L, ob.nu, tc, ob.dt, st, &nst, &e))
+      != GN_OK) {
+    cli_usage(&c, "%s", e.msg);
+    gn_dem_free(&d);
+    return cli_usage_exit(&c);
+  }
   run_ctx r;
   memset(&r, 0, sizeof r);
   r.c = &c;
@@ -977,17 +1001,6 @@ main_dem(int argc, char **argv)
     return CLI_EXIT_INPUT;
   }
 
-  /* the stages (gn_dem_protocol_build: lib/dem/protocol.c) */
-  gn_dem_protocol_stage st[GN_DEM_PROTOCOL_MAX_STAGES];
-  int nst = 0;
-  if ((rc = gn_dem_protocol_build(&o.pr, ob.L, ob.nu, tc, ob.dt, st, &nst, &e))
-      != GN_OK) {
-    cli_usage(&c, "%s", e.msg);
-    gn_io_writer_close(&r.dump, 0, NULL);
-    gn_table_writer_close(&r.log, 0, NULL);
-    gn_dem_free(&d);
-    return cli_usage_exit(&c);
-  }
   int status = CLI_EXIT_OK;
   r.stage = GN_DEM_PHASE_GAS;
   r.n_stage = nst;

@@ -1,8 +1,9 @@
 /* protocol.c -- the papers' loading protocols as sequences of stages
  * (gn_dem.h, "Protocols"): the stage durations of kumar-2014 §3 and
  * imole-2014 §II from named parameters, the compression's scale, the
- * uniaxial period, the deviatoric, cyclic, triaxial and pressure stages.
- * The stages themselves run in dem.c (gn_dem_run, gn_dem_run_control). */
+ * uniaxial period, the deviatoric, cyclic, triaxial, pressure and simple
+ * shear stages.  The stages themselves run in dem.c (gn_dem_run,
+ * gn_dem_run_shear, gn_dem_run_control). */
 #include <config.h>
 
 #include <math.h>
@@ -16,9 +17,9 @@
 #endif
 
 GNI_ENUM_DEFINE(gn_dem_protocol, "gas", "iso", "uniaxial", "d2", "d3", "cyclic",
-                "triaxial", "pressure")
+                "triaxial", "pressure", "shear")
 GNI_ENUM_DEFINE(gn_dem_phase, "gas", "compress", "relax", "uniaxial",
-                "deviatoric", "cyclic", "triaxial", "pressure")
+                "deviatoric", "cyclic", "triaxial", "pressure", "shear")
 GNI_ENUM_DEFINE(gn_dem_compression, "cos", "rate")
 GNI_ENUM_DEFINE(gn_dem_damping, "viscosity", "mass")
 
@@ -35,6 +36,7 @@ gn_dem_protocol_opts_init(gn_dem_protocol_opts *o)
   o->strain = 0.05;
   o->period = NAN;
   o->load_only = 0;
+  o->symmetric = 0;
   o->cycles = 1;
   o->wave = GN_DEM_WAVE_COSINE;
   o->pressure = NAN;
@@ -77,6 +79,8 @@ opts_bad(const gn_dem_protocol_opts *o)
     return "the number of cycles is not >= 1";
   if (o->load_only && o->cycles > 1)
     return "loading only and more than one cycle exclude each other";
+  if (o->load_only && o->symmetric)
+    return "loading only and symmetric cycles exclude each other";
   if (!isnan(o->pressure) && !pos(o->pressure))
     return "the pressure is not > 0";
   if (o->protocol == GN_DEM_PROTOCOL_PRESSURE && isnan(o->pressure))
@@ -120,6 +124,7 @@ gn_dem_protocol_build(const gn_dem_protocol_opts *o, const double L[3],
     st[k].path.L1[0] = st[k].path.L1[1] = st[k].path.L1[2] = 0;
     st[k].path.duration = 0;
     gn_dem_control_init(&st[k].control);
+    st[k].shear[0] = st[k].shear[1] = st[k].shear[2] = 0;
   }
   /* the gas: gas_steps steps exactly (ceil((N - 1/2) dt / dt) = N), or
    * gas_time t_c */
@@ -209,6 +214,38 @@ gn_dem_protocol_build(const gn_dem_protocol_opts *o, const double L[3],
                         ? GN_DEM_PHASE_TRIAXIAL
                         : GN_DEM_PHASE_DEVIATORIC;
     break;
+  case GN_DEM_PROTOCOL_SHEAR: {
+    /* simple shear gamma_xy in legs 0 -> A (-> 0 ...): the path of a
+     * controlled stage in gamma_xy, each leg RATE or COSINE over D */
+    if (!(o->strain * L1[1] <= 0.5 * L1[0]))
+      return gn_error_set(e, GN_EINVAL, NULL, 0,
+                          "protocol shear: the shear strain %g exceeds the "
+                          "tilt limit L_x/(2 L_y) = %.6g",
+                          o->strain, 0.5 * L1[0] / L1[1]);
+    cc->amplitude = o->strain;
+    cc->wave = o->wave;
+    cc->cycle = o->load_only   ? GN_DEM_CYCLE_LOAD
+                : o->symmetric ? GN_DEM_CYCLE_SYMMETRIC
+                               : GN_DEM_CYCLE_LOAD_UNLOAD;
+    cc->cycles = o->load_only ? 1 : o->cycles;
+    int legs = cc->cycle == GN_DEM_CYCLE_LOAD          ? 1
+               : cc->cycle == GN_DEM_CYCLE_LOAD_UNLOAD ? 2
+                                                       : 4;
+    /* a leg's largest rate: A/D linear, pi A/(2D) cosine */
+    double D = o->wave == GN_DEM_WAVE_LINEAR ? o->strain / o->rate
+                                             : M_PI * o->strain / (2 * o->rate);
+    if (!isnan(o->period))
+      D = o->period / legs;
+    cc->period = D * legs;
+    st[n].phase = GN_DEM_PHASE_SHEAR;
+    st[n].path.shape = o->wave == GN_DEM_WAVE_LINEAR ? GN_DEM_SHAPE_RATE
+                                                     : GN_DEM_SHAPE_COSINE;
+    for (int a = 0; a < 3; a++)
+      st[n].path.L1[a] = L1[a];
+    st[n].path.duration = D;
+    st[n++].shear[0] = o->strain;
+    break;
+  }
   default:
     break;
   }
@@ -216,11 +253,26 @@ gn_dem_protocol_build(const gn_dem_protocol_opts *o, const double L[3],
   return GN_OK;
 }
 
+/* The legs of a shear stage: 1, 2 or 4 a cycle (LOAD, LOAD_UNLOAD,
+ * SYMMETRIC), control.cycles cycles. */
+static long
+shear_legs(const gn_dem_protocol_stage *s)
+{
+  const gn_dem_control *c = &s->control;
+  long per = c->cycle == GN_DEM_CYCLE_LOAD          ? 1
+             : c->cycle == GN_DEM_CYCLE_LOAD_UNLOAD ? 2
+                                                    : 4;
+  return c->cycle == GN_DEM_CYCLE_LOAD ? 1
+                                       : per * (c->cycles > 0 ? c->cycles : 1);
+}
+
 double
 gn_dem_protocol_stage_duration(const gn_dem_protocol_stage *s)
 {
   if (!s)
     return NAN;
+  if (s->phase == GN_DEM_PHASE_SHEAR && !s->controlled)
+    return s->path.duration > 0 ? (double)shear_legs(s) * s->path.duration : 0;
   if (s->controlled) {
     /* a target still to be set does not change the duration */
     gn_dem_control c = s->control;
@@ -267,5 +319,18 @@ gn_dem_protocol_run_stage(gn_dem *d, gn_dem_protocol_stage *s, long every,
     return gn_dem_run_control(d, &s->control, every, cb, user, e);
   if (!(s->path.duration > 0))
     return GN_OK;
-  return gn_dem_run(d, &s->path, every, cb, user, e);
+  if (s->phase != GN_DEM_PHASE_SHEAR)
+    return gn_dem_run(d, &s->path, every, cb, user, e);
+  /* the legs: + (LOAD), + - (LOAD_UNLOAD), + - - + (SYMMETRIC), each from
+   * where the last ended (whole cycles end at the tilt they began at, to
+   * the round-off of the stage's clock) */
+  long legs = shear_legs(s);
+  for (long k = 0; k < legs && rc == GN_OK; k++) {
+    double sg = s->control.cycle == GN_DEM_CYCLE_SYMMETRIC
+                    ? (k % 4 == 0 || k % 4 == 3 ? 1.0 : -1.0)
+                    : (k % 2 == 0 ? 1.0 : -1.0);
+    double g[3] = { sg * s->shear[0], sg * s->shear[1], sg * s->shear[2] };
+    rc = gn_dem_run_shear(d, &s->path, g, every, cb, user, e);
+  }
+  return rc;
 }

@@ -423,7 +423,18 @@ int gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
  *             the stage's start, gn_dem_protocol_begin), the servo's
  *             wall_mass, wall_damping;
  *   pressure  iso, then PRESSURE: all three axes PRESSURE-controlled to
- *             `pressure` (required) for servo_time t_c (one LOAD period).
+ *             `pressure` (required) for servo_time t_c (one LOAD period);
+ *   shear     iso, then SHEAR: simple shear gamma_xy = du_x/dy (the box's
+ *             tilt xy = gamma_xy L_y, flow along x, gradient along y; the
+ *             lengths and the volume kept) of amplitude `strain`, in legs
+ *             of gn_dem_run_shear from 0 to A (LOAD_UNLOAD: and back;
+ *             `cycles` times; SYMMETRIC, cyclic simple shear: 0, A, 0, -A,
+ *             0), each leg RATE (wave LINEAR: constant shear rate) or
+ *             COSINE (phi = (1 - cos(pi t/D))/2, smooth start and stop)
+ *             over D; D from the largest shear rate `rate` (A/D linear,
+ *             pi A/(2D) cosine) or from `period` (one cycle: 1, 2 or 4
+ *             legs); A L_y <= L_x/2 (LAMMPS's restricted triclinic
+ *             limit; GN_EINVAL).
  * Times gas_time, relax_time, servo_time are in units of t_c. */
 typedef enum {
   GN_DEM_PROTOCOL_GAS = 0,
@@ -433,7 +444,8 @@ typedef enum {
   GN_DEM_PROTOCOL_D3,
   GN_DEM_PROTOCOL_CYCLIC,
   GN_DEM_PROTOCOL_TRIAXIAL,
-  GN_DEM_PROTOCOL_PRESSURE
+  GN_DEM_PROTOCOL_PRESSURE,
+  GN_DEM_PROTOCOL_SHEAR
 } gn_dem_protocol;
 /* The stages' kinds, in this order the numbers of granum dem's `stage`
  * column. */
@@ -445,7 +457,8 @@ typedef enum {
   GN_DEM_PHASE_DEVIATORIC,
   GN_DEM_PHASE_CYCLIC,
   GN_DEM_PHASE_TRIAXIAL,
-  GN_DEM_PHASE_PRESSURE
+  GN_DEM_PHASE_PRESSURE,
+  GN_DEM_PHASE_SHEAR
 } gn_dem_phase;
 /* The path of the isotropic compression: Eq. 1 or constant true rate. */
 typedef enum {
@@ -453,8 +466,9 @@ typedef enum {
   GN_DEM_COMPRESSION_RATE = 1
 } gn_dem_compression;
 /* "gas", "iso", "uniaxial", "d2", "d3", "cyclic", "triaxial",
- * "pressure"; "gas", "compress", "relax", "uniaxial", "deviatoric",
- * "cyclic", "triaxial", "pressure"; "cos", "rate" <-> enum
+ * "pressure", "shear"; "gas", "compress", "relax", "uniaxial",
+ * "deviatoric", "cyclic", "triaxial", "pressure", "shear"; "cos", "rate"
+ * <-> enum
  * (case-insensitive); GN_EINVAL, NULL. */
 int gn_dem_protocol_parse(const char *name, gn_dem_protocol *v);
 const char *gn_dem_protocol_name(gn_dem_protocol v);
@@ -475,23 +489,32 @@ typedef struct {
                                    * the others: amplitude of eps, (0, 1)
                                    * [0.05] */
   double period;                  /* > 0; NaN: from rate [NaN] */
-  int load_only;                  /* uniaxial, d2, d3: loading only [0] */
-  long cycles;                    /* d2, d3, cyclic: >= 1 [1] */
-  gn_dem_wave wave;               /* d2, d3, cyclic, triaxial [COSINE] */
+  int load_only;                  /* uniaxial, d2, d3, shear: loading only
+                                   * [0] */
+  int symmetric;                  /* shear: 0, A, 0, -A, 0 per cycle [0] */
+  long cycles;                    /* d2, d3, cyclic, shear: >= 1 [1] */
+  gn_dem_wave wave;               /* d2, d3, cyclic, triaxial, shear
+                                   * [COSINE] */
   double pressure;                /* > 0; NaN: none [NaN] */
   double servo_time;              /* pressure: in t_c, > 0 [2000] */
   double wall_mass, wall_damping; /* the servo's (gn_dem_control) [0, -1] */
 } gn_dem_protocol_opts;
 void gn_dem_protocol_opts_init(gn_dem_protocol_opts *o);
 
-/* One stage: a box path (controlled = 0: gn_dem_run) or a controlled
- * stage (controlled = 1: gn_dem_run_control). */
+/* One stage: a box path (controlled = 0: gn_dem_run), a controlled
+ * stage (controlled = 1: gn_dem_run_control), or a simple-shear stage
+ * (phase SHEAR, controlled = 0: legs of gn_dem_run_shear along `path`,
+ * each of duration path.duration, of shear +shear or -shear in the
+ * pattern of control.cycle -- LOAD +, LOAD_UNLOAD + -, SYMMETRIC + - - +
+ * -- repeated control.cycles times; control.amplitude, wave and period
+ * describe the same path as gamma_xy(t)). */
 #define GN_DEM_PROTOCOL_MAX_STAGES 4
 typedef struct {
   gn_dem_phase phase;
   int controlled;
   gn_dem_stage path;
   gn_dem_control control;
+  double shear[3]; /* SHEAR: gamma_xy, gamma_xz, gamma_yz of a leg [0 0 0] */
 } gn_dem_protocol_stage;
 /* Fill st[0 .. *nstages - 1] for the protocol o started from L, nu, tc,
  * dt.  GN_EINVAL with a message naming the parameter for a value out of
@@ -503,13 +526,15 @@ int gn_dem_protocol_build(const gn_dem_protocol_opts *o, const double L[3],
                           gn_dem_protocol_stage st[GN_DEM_PROTOCOL_MAX_STAGES],
                           int *nstages, gn_errctx *e);
 /* A stage's simulated time (a path's duration, 0 when not > 0; a
- * controlled stage's gn_dem_control_duration); NaN for NULL. */
+ * shear stage's legs times theirs; a controlled stage's
+ * gn_dem_control_duration); NaN for NULL. */
 double gn_dem_protocol_stage_duration(const gn_dem_protocol_stage *s);
 /* Set the targets left NaN (triaxial: sigma_xx = sigma_yy = the pressure
  * of d now; a NaN pressure likewise).  GN_EINVAL for NULL. */
 int gn_dem_protocol_begin(const gn_dem *d, gn_dem_protocol_stage *s);
-/* gn_dem_protocol_begin, then the stage by gn_dem_run_control or
- * gn_dem_run (a path of duration 0 is not run: GN_OK); returns theirs. */
+/* gn_dem_protocol_begin, then the stage by gn_dem_run_control,
+ * gn_dem_run or (SHEAR) its legs by gn_dem_run_shear (a path of duration 0
+ * is not run: GN_OK); returns theirs. */
 int gn_dem_protocol_run_stage(gn_dem *d, gn_dem_protocol_stage *s, long every,
                               gn_dem_callback cb, void *user, gn_errctx *e);
 

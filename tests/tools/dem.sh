@@ -109,6 +109,49 @@ lo=$(column eps "$TMPD/out" | sort -g | head -1); hi=$(column eps "$TMPD/out" | 
 ge "$hi" 0.019 && le "$hi" 0.02 && le "$lo" -0.019 && ge "$lo" -0.02; ok $? "cyclic: eps from $lo to $hi"
 st=$(column stage "$TMPD/out" | tail -1); ez=$(column ezz "$TMPD/out" | tail -1)
 [ "$st" = 5 ] && near_abs "$ez" 0 1e-14; ok $? "cyclic: stage 5, ends at Lz0 ($ez)"
+# simple shear (--protocol shear): gamma_xy = xy/L_y along the closed form
+# of a linear leg, gamma = rate (t - t0) up to the amplitude (t0 the end of
+# the relaxation), the lengths and the volume kept; the tilted dump read
+# back by granum state gives the log's stress
+run "$G" dem $small --nu 0.68 --protocol shear --strain 0.1 --rate 1e-2 --wave linear --load-only --every 20 -o "$TMPD/sh.dump"
+ok $rc "simple shear, linear loading"
+cp "$TMPD/out" "$TMPD/sh.tsv"
+awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  $c["stage"] == 2 { t0 = $c["time"]; x0 = $c["Lx"]; y0 = $c["Ly"]; z0 = $c["Lz"]; nu0 = $c["nu"] }
+  $c["stage"] == 8 { n++; g = 0.01 * ($c["time"] - t0); if (g > 0.1) g = 0.1
+    d = $c["eps"] - g; if (d < 0) d = -d; if (d > m) m = d
+    if ($c["Lx"] != x0 || $c["Ly"] != y0 || $c["Lz"] != z0) bad++
+    d = $c["nu"] / nu0 - 1; if (d < 0) d = -d; if (d > mv) mv = d
+    e = $c["eps"]; s = $c["sxy"]; p = $c["p"]; if (n == 1) s0 = s }
+  END { printf "%d %.3g %d %.3g %.17g %.17g %.17g %.17g\n", n, m, bad, mv, e, s0, s, p }' "$TMPD/sh.tsv" >"$TMPD/sh.chk"
+read n m bad mv e s0 s p <"$TMPD/sh.chk"
+[ "$n" -gt 5 ] && lt "$m" 1e-12 && [ "$bad" = 0 ]; ok $? "shear: gamma_xy = rate (t - t0), lengths fixed ($n rows, $m)"
+lt "$mv" 1e-13; ok $? "shear: volume fraction constant ($mv)"
+near "$e" 0.1 1e-12; ok $? "shear: ends at gamma_xy = 0.1 ($e)"
+lt "$s" "$s0"; ok $? "shear: the shear stress resists (sxy $s0 -> $s, compression positive)"
+run "$G" dem $small --nu 0.68 --protocol shear --strain 0.1 --rate 1e-2 --wave linear --load-only --every 100000
+tail -1 "$TMPD/out" >"$TMPD/sh.last"; tail -1 "$TMPD/sh.tsv" >"$TMPD/sh.last2"
+cmp -s "$TMPD/sh.last" "$TMPD/sh.last2"; ok $? "shear: the same final row whatever --every"
+grep -q "^ITEM: TILT xy xz yz" "$TMPD/sh.dump"; ok $? "shear: the dump carries the tilt"
+run "$G" state --only p,sxy --no-header "$TMPD/sh.dump"
+ok $rc "state reads the sheared dump"
+read sp ssxy <<EOF2
+$(tail -1 "$TMPD/out")
+EOF2
+near "$sp" "$p" 1e-12 && near "$ssxy" "$s" 1e-12; ok $? "state on the tilted dump: p $sp, sxy $ssxy as the log's"
+# cyclic simple shear, two symmetric cycles of cosine legs: gamma from -A
+# to A, back to 0
+run "$G" dem $small --nu 0.68 --protocol shear --symmetric --cycles 2 --strain 0.05 --rate 1e-2 --every 10
+ok $rc "cyclic simple shear, 2 cycles"
+lo=$(column eps "$TMPD/out" | sort -g | head -1); hi=$(column eps "$TMPD/out" | sort -g | tail -1)
+near "$hi" 0.05 1e-12 && near "$lo" -0.05 1e-12; ok $? "cyclic shear: gamma from $lo to $hi"
+st=$(column stage "$TMPD/out" | tail -1); e=$(column eps "$TMPD/out" | tail -1)
+[ "$st" = 8 ] && near_abs "$e" 0 1e-14; ok $? "cyclic shear: stage 8, ends at gamma 0 ($e)"
+# the tilt limit xy <= Lx/2 (a cubic box: gamma <= 0.5), before any output
+run "$G" dem $small --nu 0.68 --protocol shear --strain 0.6
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "tilt limit" "$TMPD/err"; ok $? "shear --strain 0.6: exit 2, nothing written"
+run "$G" dem --protocol d2 --symmetric
+[ $rc -eq 2 ] && grep -q "symmetric" "$TMPD/err"; ok $? "--symmetric without --protocol shear: exit 2"
 # triaxial: z compressed, x and y at the target held by the servo
 run "$G" dem $small --nu 0.72 --protocol triaxial --strain 0.03 --rate 1e-2 --load-only --pressure 2000 --every 50
 ok $rc "triaxial test"
