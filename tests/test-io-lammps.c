@@ -33,6 +33,7 @@
 #include <zlib.h>
 
 #include <granum/gn_io.h>
+#include <granum/gn_state.h>
 #pragma GCC diagnostic ignored "-Wunused-function" /* tap.h: static helpers */
 #include "tap.h"
 #include "testutil.h"
@@ -336,6 +337,120 @@ static const char *hand_pairs
 
 static const char *hand_map
     = "id1=c_c[1],id2=c_c[2],dist=c_d,fx=c_f[1],fy=c_f[2],fz=c_f[3]";
+
+/* ------------------------------------------------------- omit_branch */
+
+/* gn_io_reader_opts.omit_branch (issue 15): the same files read with and
+ * without it.  With it a dump local without lx ly lz gives no branch array
+ * and gn_state_branch must give the reader's minimum image bit for bit
+ * (the reference: the reader's own stored branch, without the option),
+ * so that gn_state_compute's every sum is the same; a dump with lx ly lz
+ * keeps its branch.  Returns the snapshots compared. */
+static int
+omit_pair(const char *what, const char *atoms, const char *pairs,
+          const char *preset, const char *map, int dumped)
+{
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.format = GN_IO_FORMAT_LAMMPS;
+  o.path = atoms;
+  o.path2 = pairs;
+  o.preset = preset;
+  o.map = map;
+  gn_io_reader *r0 = NULL, *r1 = NULL;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  int rc = gn_io_reader_open(&r0, &o, &e);
+  o.omit_branch = 1;
+  if (rc == GN_OK)
+    rc = gn_io_reader_open(&r1, &o, &e);
+  if (!tap_ok(rc == GN_OK, "omit_branch %s: readers open (%s)", what, e.msg)) {
+    gn_io_reader_close(&r0);
+    return 0;
+  }
+  gn_snapshot s0, s1;
+  gn_snapshot_init(&s0);
+  gn_snapshot_init(&s1);
+  gn_state_work w0 = { 0 }, w1 = { 0 };
+  int nsnap = 0, bits_ok = 1, branch_ok = 1, state_ok = 1;
+  size_t ncontacts = 0;
+  while ((rc = gn_io_reader_next(r0, &s0, &e)) == GN_OK) {
+    if ((rc = gn_io_reader_next(r1, &s1, &e)) != GN_OK)
+      break;
+    nsnap++;
+    unsigned want
+        = dumped ? s0.has : s0.has & ~(unsigned)GN_SNAPSHOT_HAS_BRANCH;
+    bits_ok &= (s0.has & GN_SNAPSHOT_HAS_BRANCH) && s1.has == want
+               && s0.m == s1.m && s0.n == s1.n
+               && !memcmp(s0.x, s1.x, 3 * s0.n * sizeof *s0.x);
+    for (size_t c = 0; c < s0.m && c < s1.m; c++) {
+      double l[3];
+      branch_ok &= gn_state_branch(&s1, c, l) == 1
+                   && !memcmp(l, s0.branch + 3 * c, sizeof l)
+                   && s0.i[c] == s1.i[c] && s0.j[c] == s1.j[c];
+      ncontacts++;
+    }
+    gn_state a, b;
+    if (gn_state_compute(&s0, NULL, &w0, &a, &e) != GN_OK
+        || gn_state_compute(&s1, NULL, &w1, &b, &e) != GN_OK) {
+      state_ok = 0;
+      continue;
+    }
+    state_ok
+        &= !memcmp(a.sigma, b.sigma, sizeof a.sigma)
+           && !memcmp(a.fabric, b.fabric, sizeof a.fabric)
+           && !memcmp(a.fabric_v, b.fabric_v, sizeof a.fabric_v)
+           && !memcmp(a.sigma_strong, b.sigma_strong, sizeof a.sigma_strong)
+           && !memcmp(a.sigma_weak, b.sigma_weak, sizeof a.sigma_weak)
+           && !memcmp(a.fabric_strong, b.fabric_strong, sizeof a.fabric_strong)
+           && !memcmp(&a.fn_mean, &b.fn_mean, sizeof a.fn_mean)
+           && a.n_strong == b.n_strong && a.contacts == b.contacts && a.C == b.C
+           && !memcmp(&a.Cstar, &b.Cstar, sizeof a.Cstar) && a.flags == b.flags;
+  }
+  int ended = rc == GN_EOF && gn_io_reader_next(r1, &s1, &e) == GN_EOF;
+  tap_ok(ended && nsnap > 0 && bits_ok,
+         "omit_branch %s: %d snapshots, the same particles and contacts, %s "
+         "(%s)",
+         what, nsnap, dumped ? "the dumped branch kept" : "no branch array",
+         ended ? "" : e.msg);
+  tap_ok(ncontacts > 0 && branch_ok,
+         "omit_branch %s: gn_state_branch = the reader's minimum image bit "
+         "for bit, %zu contacts",
+         what, ncontacts);
+  tap_ok(state_ok,
+         "omit_branch %s: gn_state_compute the same bits (stress, fabrics, "
+         "sub-networks, <f_n>, C, C*, flags)",
+         what);
+  gn_state_work_free(&w0);
+  gn_state_work_free(&w1);
+  gn_io_reader_close(&r0);
+  gn_io_reader_close(&r1);
+  gn_snapshot_free(&s0);
+  gn_snapshot_free(&s1);
+  return nsnap;
+}
+
+static void
+omit_branch(void)
+{
+  char atoms[600], pairs[600];
+  snprintf(atoms, sizeof atoms, "%s/hooke-atoms.dump.gz", data);
+  snprintf(pairs, sizeof pairs, "%s/hooke-pairs.dump.gz", data);
+  omit_pair("hooke (orthogonal periodic, LAMMPS)", atoms, pairs, "lammps-hooke",
+            NULL, 0);
+  snprintf(atoms, sizeof atoms, "%s/tri-atoms.%%.dump.gz", data);
+  snprintf(pairs, sizeof pairs, "%s/tri-pairs.%%.dump.gz", data);
+  omit_pair("tri (triclinic, 2 ranks, LAMMPS)", atoms, pairs, "lammps-hooke",
+            NULL, 0);
+  snprintf(atoms, sizeof atoms, "%s/granular-atoms.dump.gz", data);
+  snprintf(pairs, sizeof pairs, "%s/granular-pairs.dump.gz", data);
+  omit_pair("granular (lx ly lz dumped)", atoms, pairs, "lammps-granular", NULL,
+            1);
+  tu_put(tmp("ob-a.dump"), hand_atoms);
+  tu_put(tmp("ob-p.dump"), hand_pairs);
+  omit_pair("hand (across x, tilted scaled box, unwrapped)", tmp("ob-a.dump"),
+            tmp("ob-p.dump"), NULL, hand_map, 0);
+}
 
 static int
 same_snapshot(const gn_snapshot *a, const gn_snapshot *b)
@@ -1062,6 +1177,7 @@ main(void)
   /* the same scene on 2 MPI ranks: per-processor files hookemp-*.%.dump.gz */
   real_run("hookemp", "lammps-hooke", 1);
   triclinic_run();
+  omit_branch();
   hand_made();
   walls();
   bad_inputs();

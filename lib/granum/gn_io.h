@@ -80,6 +80,14 @@ typedef struct {
                          gn_io_reader_merged).  MercuryDPM's .fstat lists
                          each pair from both sides by design: that reader
                          always keeps one side. [0] */
+  int omit_branch;    /* 1: where the reader would compute the branch
+                         vectors itself, as the minimum image of the
+                         centres (a LAMMPS or LIGGGHTS dump local without
+                         lx ly lz, no wall columns), it leaves them out
+                         (no GN_SNAPSHOT_HAS_BRANCH): gn_state_branch gives
+                         the same vectors bit for bit from the centres,
+                         and 24 bytes a contact of fresh memory are saved.
+                         Branch vectors the dump gives are kept. [0] */
 } gn_io_reader_opts;
 
 void gn_io_reader_opts_init(gn_io_reader_opts *o);

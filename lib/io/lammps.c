@@ -1264,6 +1264,7 @@ typedef struct {
   double *wallv;
   size_t wallv_cap;
   gn_io_reader *owner; /* its block size and gni_io_flush */
+  int omit_branch;     /* gn_io_reader_opts.omit_branch */
 } lammps_state;
 
 /* Note that row k of a snapshot came from piece pc, line `line` of the
@@ -1697,8 +1698,14 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
    * base on */
   size_t block = L->ap.nwall ? 0 : L->owner->block, base = 0;
   size_t want = reserve_rows(&L->contacts, h);
+  /* the minimum images of the centres left to gn_state_branch when asked
+   * (omit_branch): 24 bytes a contact of fresh pages not cleared; wall
+   * contacts, added after the pairs, need the array */
+  unsigned has = c->has;
+  if (c->slot[K_LX] < 0 && L->omit_branch && !L->ap.nwall)
+    has &= ~(unsigned)GN_SNAPSHOT_HAS_BRANCH;
   int rc = gn_snapshot_reserve_contacts(s, block && want > block ? block : want,
-                                        c->has);
+                                        has);
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   double v[K_N];
@@ -1773,7 +1780,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       if (c->slot[K_LX] >= 0) {
         for (int d = 0; d < 3; d++)
           s->branch[3 * m + d] = v[K_LX + d];
-      } else {
+      } else if (has & GN_SNAPSHOT_HAS_BRANCH) {
         gn_box_min_image(&s->box, s->x + 3 * i, s->x + 3 * j,
                          s->branch + 3 * m);
       }
@@ -1965,6 +1972,7 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
     return rc;
   }
   L->owner = r;
+  L->omit_branch = o->omit_branch != 0;
   r->state = L;
   r->next = lammps_next;
   r->close = lammps_close;

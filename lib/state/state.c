@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include <granum/gn_state.h>
+#include "core/box_impl.h"
 #include "core/mem_impl.h"
 #include "core/util_impl.h"
 
@@ -128,12 +129,18 @@ mi(const gn_box *b, const double *a, const double *c, double d[3])
 
 static int branch_other(const gn_snapshot *s, size_t c, double l[3]);
 
-/* gn_state_branch inside the passes: the stored branch without a call */
+/* gn_state_branch inside the passes: the stored branch, or the minimum
+ * image of a pair's centres, without a call */
 static inline int
 branch_of(const gn_snapshot *s, size_t c, double l[3])
 {
   if (s->has & GN_SNAPSHOT_HAS_BRANCH) {
     memcpy(l, s->branch + 3 * c, 3 * sizeof *l);
+    return 1;
+  }
+  size_t j = s->j[c];
+  if (!(s->has & GN_SNAPSHOT_HAS_CPOINT) && j != GN_SNAPSHOT_NO_PARTICLE) {
+    gni_box_min_image(&s->box, s->x + 3 * s->i[c], s->x + 3 * j, l);
     return 1;
   }
   return branch_other(s, c, l);
@@ -168,7 +175,9 @@ branch_other(const gn_snapshot *s, size_t c, double l[3])
     l[0] = l[1] = l[2] = NAN;
     return 0;
   }
-  mi(&s->box, xi, s->x + 3 * j, l);
+  /* the readers' minimum image (gn_io_reader_opts.omit_branch: the same
+   * bits as the branch they would have stored) */
+  gni_box_min_image(&s->box, xi, s->x + 3 * j, l);
   return 1;
 }
 
