@@ -13,9 +13,14 @@
  *   4 liggghts   the same with the LIGGGHTS reader's default columns
  *   5 mercury    MercuryDPM .data and .fstat, split at "%%"
  *   6 hdf5       the HDF5 reader on the input as a .h5 file
- *   7 roundtrip  native input -> reader -> writer (native, then HDF5) ->
- *                reader: the snapshots read back must be the ones written,
- *                bit for bit (an abort() otherwise, which libFuzzer reports)
+ *   7 roundtrip  native input -> reader -> writer (native, HDF5, then
+ *                H5MD) -> reader: the snapshots read back must be the ones
+ *                written, bit for bit, and no more (an abort() otherwise,
+ *                which libFuzzer reports).  The input is read once; an
+ *                input refused at its first snapshot (about 99 % of the
+ *                mutations) writes nothing -- before, it created and
+ *                closed three empty files, the same for every input, at
+ *                ~15 times the cost of the reading (tests/fuzz/TALLY)
  *   8 table      the text table reader (gn_table.h) on the input: every
  *                row, the column names, the comments; non-finite fields
  *                refused when the first byte is odd
@@ -29,7 +34,8 @@
  *                symbols) its cases run through harness 6, whose reader
  *                walks the file first.
  * The readers take file names, so each input is written to a file in
- * $TMPDIR (default /dev/shm when it exists: no disk I/O per execution).
+ * $TMPDIR (default /dev/shm when it exists: no disk I/O per execution),
+ * over the previous input through a descriptor kept open (put()).
  * libhdf5 keeps more of what it frees on its own free lists
  * (H5set_free_list_limits, LLVMFuzzerInitialize): otherwise each H5Fopen
  * and H5Fcreate allocated its ~0.5 MB metadata cache afresh, which under
@@ -44,6 +50,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -80,15 +87,39 @@ path_of(const char *name, char *buf, size_t len)
   return buf;
 }
 
+/* The input files stay open between executions (one descriptor a name):
+ * each input is written over the last one and the file cut to its size,
+ * instead of an fopen (O_TRUNC: every page of the file freed), a stdio
+ * buffer and an fclose per file and execution.  The readers still open
+ * the file by its name. */
+static struct {
+  char path[600];
+  int fd;
+} held_files[8];
+
 static void
 put(const char *path, const uint8_t *p, size_t n)
 {
-  FILE *f = fopen(path, "wb");
-  if (!f)
-    abort(); /* the harness itself is broken */
-  if (n && fwrite(p, 1, n, f) != n)
-    abort();
-  if (fclose(f) != 0)
+  size_t k = 0;
+  while (k < sizeof held_files / sizeof *held_files && held_files[k].path[0]
+         && strcmp(held_files[k].path, path) != 0)
+    k++;
+  if (k == sizeof held_files / sizeof *held_files)
+    abort(); /* the harness itself is broken: more names than slots */
+  if (!held_files[k].path[0]) {
+    held_files[k].fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (held_files[k].fd < 0)
+      abort();
+    snprintf(held_files[k].path, sizeof held_files[k].path, "%s", path);
+  }
+  int fd = held_files[k].fd;
+  for (size_t got = 0; got < n;) {
+    ssize_t w = pwrite(fd, p + got, n - got, (off_t)got);
+    if (w <= 0)
+      abort();
+    got += (size_t)w;
+  }
+  if (ftruncate(fd, (off_t)n) != 0)
     abort();
 }
 
@@ -183,37 +214,56 @@ check_same(const gn_snapshot *x, const gn_snapshot *y)
   }
 }
 
-/* Write every snapshot of `in` to `out` (format fmt), read `out` back and
- * compare snapshot by snapshot. */
-static void
-roundtrip(const char *in, const char *out, gn_io_format fmt)
+enum { RT_MAX = 100 };
+
+/* The snapshots of the input (at most RT_MAX), read once: each format is
+ * written from them and compared with them. */
+static gn_snapshot held[RT_MAX];
+
+/* Read `path` (format fmt) into held[0..n), at most max snapshots: n. */
+static size_t
+hold(const char *path, gn_io_format fmt, size_t max)
 {
   gn_errctx e;
   gn_errctx_clear(&e);
   gn_io_reader_opts o;
   gn_io_reader_opts_init(&o);
-  o.format = GN_IO_FORMAT_NATIVE;
-  o.path = in;
+  o.format = fmt;
+  o.path = path;
   gn_io_reader *r;
   if (gn_io_reader_open(&r, &o, &e) != GN_OK)
-    return;
+    return 0;
+  size_t n = 0;
+  while (n < max) {
+    gn_snapshot_init(&held[n]);
+    if (gn_io_reader_next(r, &held[n], &e) != GN_OK) {
+      gn_snapshot_free(&held[n]);
+      break;
+    }
+    n++;
+  }
+  gn_io_reader_close(&r);
+  return n;
+}
+
+/* Write held[0..n) to `out` (format fmt), read `out` back and compare
+ * snapshot by snapshot: the same snapshots bit for bit, then the end. */
+static void
+roundtrip(size_t n, const char *out, gn_io_format fmt)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
   gn_io_writer *w;
   if (gn_io_writer_open(&w, fmt, out, &e) != GN_OK)
     abort();
-  gn_snapshot s;
-  gn_snapshot_init(&s);
-  long n = 0;
-  int rc;
-  while ((rc = gn_io_reader_next(r, &s, &e)) == GN_OK && n < 100) {
+  for (size_t k = 0; k < n; k++) {
     /* every snapshot the reader accepts, the writer must take -- but an
      * H5MD series has one layout for all its snapshots (a time in every
      * one or in none, the same particle elements): a series that changes
      * is refused by the writer, and nothing is compared */
-    int put = gn_io_writer_put(w, &s, &e);
+    int put = gn_io_writer_put(w, &held[k], &e);
     if (put != GN_OK && fmt == GN_IO_FORMAT_H5MD) {
-      gn_io_reader_close(&r);
       (void)gn_io_writer_close(&w, 0, &e);
-      gn_snapshot_free(&s);
       unlink(out);
       return;
     }
@@ -221,38 +271,32 @@ roundtrip(const char *in, const char *out, gn_io_format fmt)
       fprintf(stderr, "writer refused a snapshot the reader took: %s\n", e.msg);
       abort();
     }
-    n++;
   }
-  gn_io_reader_close(&r);
   if (gn_io_writer_close(&w, 1, &e) != GN_OK)
     abort();
-  if (n == 0) {
-    gn_snapshot_free(&s);
-    unlink(out);
-    return;
-  }
-  /* read both again, side by side */
-  gn_io_reader *r1, *r2;
-  gn_io_reader_opts o2 = o;
-  o2.format = fmt;
-  o2.path = out;
-  if (gn_io_reader_open(&r1, &o, &e) != GN_OK
-      || gn_io_reader_open(&r2, &o2, &e) != GN_OK)
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.format = fmt;
+  o.path = out;
+  gn_io_reader *r;
+  if (gn_io_reader_open(&r, &o, &e) != GN_OK) {
+    fprintf(stderr, "written file not read back: %s\n", e.msg);
     abort();
+  }
   gn_snapshot t;
   gn_snapshot_init(&t);
-  for (long k = 0; k < n; k++) {
-    if (gn_io_reader_next(r1, &s, &e) != GN_OK)
-      abort();
-    if (gn_io_reader_next(r2, &t, &e) != GN_OK) {
-      fprintf(stderr, "written snapshot %ld not read back: %s\n", k, e.msg);
+  for (size_t k = 0; k < n; k++) {
+    if (gn_io_reader_next(r, &t, &e) != GN_OK) {
+      fprintf(stderr, "written snapshot %zu not read back: %s\n", k, e.msg);
       abort();
     }
-    check_same(&s, &t);
+    check_same(&held[k], &t);
   }
-  gn_io_reader_close(&r1);
-  gn_io_reader_close(&r2);
-  gn_snapshot_free(&s);
+  if (gn_io_reader_next(r, &t, &e) != GN_EOF) {
+    fprintf(stderr, "more than the %zu snapshots written read back\n", n);
+    abort();
+  }
+  gn_io_reader_close(&r);
   gn_snapshot_free(&t);
   unlink(out);
 }
@@ -360,14 +404,23 @@ h_h5walk(const uint8_t *data, size_t size)
 #define h_h5walk h_hdf5 /* the reader walks the file first */
 #endif
 
+/* The input is read once (held); the snapshots the native reader accepts
+ * go through each writer and its reader.  Nothing is written for an input
+ * the reader refuses at its first snapshot (most mutations): the writers
+ * on no snapshot are the same for every input. */
 static void
 h_roundtrip(const uint8_t *data, size_t size)
 {
   char a[600], b[600];
   put(path_of("in.dump", a, sizeof a), data, size);
-  roundtrip(a, path_of("out.dump", b, sizeof b), GN_IO_FORMAT_NATIVE);
-  roundtrip(a, path_of("out.h5", b, sizeof b), GN_IO_FORMAT_HDF5);
-  roundtrip(a, path_of("out.h5md", b, sizeof b), GN_IO_FORMAT_H5MD);
+  size_t n = hold(a, GN_IO_FORMAT_NATIVE, RT_MAX);
+  if (n == 0)
+    return;
+  roundtrip(n, path_of("out.dump", b, sizeof b), GN_IO_FORMAT_NATIVE);
+  roundtrip(n, path_of("out.h5", b, sizeof b), GN_IO_FORMAT_HDF5);
+  roundtrip(n, path_of("out.h5md", b, sizeof b), GN_IO_FORMAT_H5MD);
+  for (size_t k = 0; k < n; k++)
+    gn_snapshot_free(&held[k]);
 }
 
 static void
