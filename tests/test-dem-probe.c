@@ -121,6 +121,30 @@ turned(gn_dem **d, int lammps, gn_errctx *e)
   return gn_dem_create(d, &p, n, L, x, r, NULL, NULL, e);
 }
 
+/* gn_dem_clone: a copy of the 27-sphere D runs the next 50 steps bit for
+ * bit as D (step, stress, tilt, positions, spins); D has run them too. */
+static int
+clone_same(gn_dem *d, gn_errctx *e)
+{
+  gn_dem *c = NULL;
+  int rc = gn_dem_clone(&c, d, e);
+  gn_dem_step(d, 50, e);
+  if (rc != GN_OK)
+    return 0;
+  gn_dem_step(c, 50, e);
+  gn_dem_obs o1, o2;
+  gn_dem_observe(d, &o1);
+  gn_dem_observe(c, &o2);
+  int same
+      = o1.step == o2.step && memcmp(o1.sigma, o2.sigma, sizeof o1.sigma) == 0
+        && memcmp(o1.tilt, o2.tilt, sizeof o1.tilt) == 0
+        && memcmp(gn_dem_x(d), gn_dem_x(c), 3 * 27 * sizeof(double)) == 0
+        && memcmp(gn_dem_omega(d), gn_dem_omega(c), 3 * 27 * sizeof(double))
+               == 0;
+  gn_dem_free(&c);
+  return same;
+}
+
 int
 main(void)
 {
@@ -138,27 +162,12 @@ main(void)
 
   /* gn_dem_clone: the copy runs the next steps bit for bit as the original */
   {
-    gn_dem *c = NULL;
     /* shake it first, so that the state is not trivial */
     gn_dem_stage st
         = { GN_DEM_SHAPE_RATE, { 3 * A * 0.999, 3 * A, 3 * A }, 20.5 * ob.dt };
     gn_dem_run(d, &st, 0, NULL, NULL, &e);
-    rc = gn_dem_clone(&c, d, &e);
-    gn_dem_step(d, 50, &e);
-    if (rc == GN_OK)
-      gn_dem_step(c, 50, &e);
-    gn_dem_obs o1, o2;
-    gn_dem_observe(d, &o1);
-    if (rc == GN_OK)
-      gn_dem_observe(c, &o2);
-    tap_ok(
-        rc == GN_OK && o1.step == o2.step
-            && memcmp(o1.sigma, o2.sigma, sizeof o1.sigma) == 0
-            && memcmp(gn_dem_x(d), gn_dem_x(c), 3 * 27 * sizeof(double)) == 0
-            && memcmp(gn_dem_omega(d), gn_dem_omega(c), 3 * 27 * sizeof(double))
-                   == 0,
-        "gn_dem_clone: 50 steps of the copy = the original's, bit for bit");
-    gn_dem_free(&c);
+    tap_ok(clone_same(d, &e),
+           "gn_dem_clone: 50 steps of the copy = the original's, bit for bit");
     gn_dem_free(&d);
     cubic(&d, &e);
     gn_dem_observe(d, &ob);
@@ -340,22 +349,8 @@ main(void)
            "simple shear of the lattice: tilt xy = gamma L_y = %.6g (%.6g), "
            "fluctuating |v| %.3g (the affine profile alone): %s",
            g * 3 * A, ob.tilt[0], vmax, rc ? e.msg : "ok");
-    gn_dem *c = NULL;
-    rc = gn_dem_clone(&c, d, &e);
-    gn_dem_step(d, 50, &e);
-    if (rc == GN_OK)
-      gn_dem_step(c, 50, &e);
-    gn_dem_obs o1, o2;
-    gn_dem_observe(d, &o1);
-    if (rc == GN_OK)
-      gn_dem_observe(c, &o2);
-    tap_ok(
-        rc == GN_OK && memcmp(o1.sigma, o2.sigma, sizeof o1.sigma) == 0
-            && memcmp(o1.tilt, o2.tilt, sizeof o1.tilt) == 0
-            && memcmp(gn_dem_x(d), gn_dem_x(c), 3 * 27 * sizeof(double)) == 0
-            && memcmp(gn_dem_omega(d), gn_dem_omega(c), 3 * 27 * sizeof(double))
-                   == 0,
-        "the tilted box's copy: 50 steps = the original's, bit for bit");
+    tap_ok(clone_same(d, &e),
+           "the tilted box's copy: 50 steps = the original's, bit for bit");
     gn_snapshot sn;
     gn_snapshot_init(&sn);
     rc = gn_dem_snapshot(d, &sn, &e);
@@ -363,7 +358,6 @@ main(void)
                && sn.box.yz == 0,
            "the snapshot carries the tilt (box.xy %.6g)", sn.box.xy);
     gn_snapshot_free(&sn);
-    gn_dem_free(&c);
     gn_dem_free(&d);
   }
 
