@@ -75,27 +75,35 @@ run "$GRANUM" cg $tri --kernel heaviside --grid 2,2,2 --average : --vti "$TMPD/f
 ok $? "--vti on a triclinic box: one-line error, exit 1, no file ($(cat "$TMPD/err"))"
 
 # ---- an affinely sheared lattice ------------------------------------------
-# box 0..4 x 0..3 x 0..5, tilts xy 1.1, xz -0.7, yz 0.9; one sphere at the
-# centre s = ((i+1/2)/4, (j+1/2)/3, (k+1/2)/5) of each cell of a 4x3x5
-# lattice grid; v = G (x - o), G full; mass 2
-awk -v OFMT=%.17g 'BEGIN {
-  Lx = 4; Ly = 3; Lz = 5; xy = 1.1; xz = -0.7; yz = 0.9
+# sheared_lattice OFFSETS VELOCITY: box 0..4 x 0..3 x 0..5, tilts xy 1.1,
+# xz -0.7, yz 0.9; one sphere at s = ((i+oa)/4, (j+ob)/3, (k+oc)/5) in
+# each cell of a 4x3x5 lattice grid (OFFSETS "oa ob oc"); mass 2; VELOCITY
+# G: v = G (x - o), G full; qy: v_x = 0.5 (y - yz z/Lz), which is 0.5 q_y
+sheared_lattice() {
+  awk -v OFMT=%.17g -v off="$1" -v vel="$2" 'BEGIN {
+  Lx = 4; Ly = 3; Lz = 5; xy = 1.1; xz = -0.7; yz = 0.9; g = 0.5
   split("0.3 -0.2 0.5 0.1 0.4 -0.6 0.25 0.15 -0.35", G, " ")
+  split(off, o, " ")
   print "ITEM: FORMAT granum 1"; print "ITEM: TIMESTEP"; print 0
   print "ITEM: BOX pp pp pp"; print 0, Lx; print 0, Ly; print 0, Lz
   print "ITEM: TILT xy xz yz"; print xy, xz, yz
   print "ITEM: PARTICLES 60 id x y z radius vx vy vz mass"
   id = 0
   for (k = 0; k < 5; k++) for (j = 0; j < 3; j++) for (i = 0; i < 4; i++) {
-    a = (i + 0.5) / 4; b = (j + 0.5) / 3; c = (k + 0.5) / 5
+    a = (i + o[1]) / 4; b = (j + o[2]) / 3; c = (k + o[3]) / 5
     x = Lx * a + xy * b + xz * c; y = Ly * b + yz * c; z = Lz * c
-    vx = G[1] * x + G[2] * y + G[3] * z
-    vy = G[4] * x + G[5] * y + G[6] * z
-    vz = G[7] * x + G[8] * y + G[9] * z
-    printf "%d %.17g %.17g %.17g 0.2 %.17g %.17g %.17g 2\n", ++id, x, y, z, vx, vy, vz
+    if (vel == "G") {
+      vx = G[1] * x + G[2] * y + G[3] * z
+      vy = G[4] * x + G[5] * y + G[6] * z
+      vz = G[7] * x + G[8] * y + G[9] * z
+      printf "%d %.17g %.17g %.17g 0.2 %.17g %.17g %.17g 2\n", ++id, x, y, z, vx, vy, vz
+    } else
+      printf "%d %.17g %.17g %.17g 0.2 %.17g 0 0 2\n", ++id, x, y, z, g * (y - yz * z / Lz)
   }
   print "ITEM: CONTACTS 0 id1 id2 fx fy fz"
-}' >"$TMPD/shear.dump"
+}'
+}
+sheared_lattice "0.5 0.5 0.5" G >"$TMPD/shear.dump"
 run "$GRANUM" cg --kernel heaviside --grid 4,3,5 --only x,y,z,vx,vy,vz,rho,skxx,skyy,skzz,skxy,skxz,skyz,pk "$TMPD/shear.dump"
 ok $rc "cg on the sheared lattice"
 awk -v OFMT=%.17g -F'\t' 'BEGIN { split("0.3 -0.2 0.5 0.1 0.4 -0.6 0.25 0.15 -0.35", G, " ") }
@@ -113,20 +121,7 @@ ok $? "sheared lattice: zero kinetic stress in every cell (|sk| <= 1e-13, rho v^
 # the profile along the lattice direction y: v_x of a lattice plane of
 # constant q_y varies with z by G_xz and G_xy yz, so a profile along y with
 # a gradient only across it: G with v depending on q_y alone
-awk -v OFMT=%.17g 'BEGIN {
-  Lx = 4; Ly = 3; Lz = 5; xy = 1.1; xz = -0.7; yz = 0.9; g = 0.5
-  print "ITEM: FORMAT granum 1"; print "ITEM: TIMESTEP"; print 0
-  print "ITEM: BOX pp pp pp"; print 0, Lx; print 0, Ly; print 0, Lz
-  print "ITEM: TILT xy xz yz"; print xy, xz, yz
-  print "ITEM: PARTICLES 60 id x y z radius vx vy vz mass"
-  id = 0
-  for (k = 0; k < 5; k++) for (j = 0; j < 3; j++) for (i = 0; i < 4; i++) {
-    a = (i + 0.25) / 4; b = (j + 0.5) / 3; c = (k + 0.75) / 5
-    x = Lx * a + xy * b + xz * c; y = Ly * b + yz * c; z = Lz * c
-    printf "%d %.17g %.17g %.17g 0.2 %.17g 0 0 2\n", ++id, x, y, z, g * (y - yz * z / Lz)
-  }
-  print "ITEM: CONTACTS 0 id1 id2 fx fy fz"
-}' >"$TMPD/shear2.dump"
+sheared_lattice "0.25 0.5 0.75" qy >"$TMPD/shear2.dump"
 run "$GRANUM" cg --kernel heaviside --profile y:3 --only x,y,z,vx,skxx,pk "$TMPD/shear2.dump"
 awk -v OFMT=%.17g -F'\t' '/^#/ || NF == 0 { next } !h { h = 1; next }
   { k++; print $4, 0.5 * ($2 - 0.9 * $3 / 5); print $5, 0; print $6, 0 }
