@@ -41,13 +41,14 @@ tools_granum_SOURCES = tools/granum.c tools/cli.c tools/cli.h tools/loop.c \
 	tools/commands.def
 tools_granum_LDADD = lib/libgranum.la $(GSL_LIBS) $(ZLIB_LIBS) -lpthread -lm
 tools_granum_LDFLAGS = $(SAN_CFLAGS)
-# the same program for the shell tests: linked -no-install, so that each of
-# their thousand-odd granum calls runs the binary itself, not libtool's
-# wrapper script (a shell that execs it: 3 processes a call).  The objects
-# are tools/granum's.
+# the same program for the shell tests: linked like the check programs
+# (GN_CHECKLINK, below), so that each of their thousand-odd granum calls
+# runs the binary itself, not libtool's wrapper script (a shell that execs
+# it: 3 processes a call).  The objects are tools/granum's.
 check_PROGRAMS = tests/granum
 tests_granum_SOURCES = $(tools_granum_SOURCES)
-tests_granum_LDADD = $(tools_granum_LDADD)
+tests_granum_LDADD = $(GN_CHECKLIBS) -lpthread
+tests_granum_LINK = $(GN_CHECKLINK)
 
 # ---- man pages, data -------------------------------------------------------
 dist_man1_MANS = man/granum.1
@@ -82,11 +83,15 @@ AM_TESTS_ENVIRONMENT = \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
 check_PROGRAMS += tests/test-table tests/tools/numcheck tests/test-gsl-handler \
 	tests/test-enum
-tests_test_enum_LDADD = $(GN_TESTLIBS)
-tests_test_gsl_handler_LDADD = $(GN_TESTLIBS)
-tests_test_table_LDADD = $(GN_TESTLIBS)
+tests_test_enum_LDADD = $(GN_CHECKLIBS)
+tests_test_enum_LINK = $(GN_CHECKLINK)
+tests_test_gsl_handler_LDADD = $(GN_CHECKLIBS)
+tests_test_gsl_handler_LINK = $(GN_CHECKLINK)
+tests_test_table_LDADD = $(GN_CHECKLIBS)
+tests_test_table_LINK = $(GN_CHECKLINK)
 # the shell tests' numeric checks (near, lt, ... of tests/tools/lib.sh)
 tests_tools_numcheck_LDADD = -lm
+tests_tools_numcheck_LINK = $(GN_CHECKLINK)
 # make -jN starts the tests in the order of TESTS: the longest first, so
 # that none of them runs alone at the end.  A module adds its long ones
 # (more than ~3 s of CPU: gnuplot and chromium, a corpus of damaged files,
@@ -99,6 +104,17 @@ TESTS += tests/tools/symbols.sh tests/test-gsl-handler tests/test-enum
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md HACKING .ci/run .ci/install tests/install/extern.c \
 	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
+# The check programs are linked by the compiler itself against the static
+# archive that libtool makes of the library (lib/.libs/libgranum.a, built
+# unless configure --disable-static), not through libtool's link mode: its
+# shell script took 0.43 s of CPU a link here, the compiler's link 0.08 s
+# (28 programs: 12 s of make check's CPU).  The man page's example programs
+# (tests/libex, linked as a user's) and the benchmarks keep GN_TESTLIBS,
+# the shared library through libtool.
+GN_CHECKLIBS = lib/.libs/libgranum.a $(lib_libgranum_la_LIBADD) $(LAPACKE_LIBS)
+GN_CHECKLINK = $(CCLD) $(AM_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@
+lib/.libs/libgranum.a: lib/libgranum.la
+	@test -f $@ || { echo "$@ missing: make check links its programs against the static library (configure without --disable-static)" >&2; exit 1; }
 
 # ---- benchmarks (never part of make check) ---------------------------------
 GN_BENCHES =
