@@ -22,12 +22,14 @@
 #include <getopt.h>
 #include <limits.h>
 #include <math.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -394,9 +396,12 @@ signals_release(void)
 
 /* Stop on signal sig: the temporary directory removed, then the signal
  * delivered (it ends the process). */
+static void gp_kill(void);
+
 static void
 stop_on(const report *R, int sig)
 {
+  gp_kill();
   if (R->tmp[0])
     rm_tree(R->tmp);
   raise(sig); /* pending while held */
@@ -567,6 +572,186 @@ run(const report *R, const char *out, args *A)
   if (WIFEXITED(ws))
     return WEXITSTATUS(ws) == 127 ? -1 : WEXITSTATUS(ws);
   return 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+}
+
+/* ---- one gnuplot for the report -----------------------------------------
+ * The charts are made by one gnuplot process, started where the report
+ * begins and fed each chart's script through its standard input (`load
+ * 'NAME.gp'`); after each script it prints a line with GPVAL_ERRNO (0 when
+ * the script ran without an error) on its standard output, which the
+ * report reads; its stderr goes to the log.  One process instead of one a
+ * chart: report.sh's 156 gnuplot processes (cairo, pango and fontconfig
+ * started each time) took 8.4 s of CPU, 58 ms a chart; a chart in a
+ * running gnuplot takes 28 ms.  Before each script `reset session`
+ * forgets the last one's settings and an empty page on the svg terminal
+ * (`clear`, to /dev/null) resets that terminal's stroke state, so that
+ * every SVG and PNG is byte for byte the one a fresh `gnuplot NAME.gp`
+ * writes.  Its standard input is a socket, written with MSG_NOSIGNAL: a
+ * gnuplot that died is an error return, not a SIGPIPE. */
+static struct {
+  pid_t pid; /* 0: not running */
+  int in;    /* its standard input */
+  int out;   /* its standard output */
+} gplot = { 0, -1, -1 };
+
+/* Stop it: end of input, then wait (a signal's stop: SIGTERM first). */
+static void
+gp_end(int term)
+{
+  if (gplot.in >= 0)
+    close(gplot.in);
+  if (gplot.out >= 0)
+    close(gplot.out);
+  gplot.in = gplot.out = -1;
+  if (gplot.pid > 0) {
+    if (term)
+      kill(gplot.pid, SIGTERM);
+    while (waitpid(gplot.pid, NULL, 0) < 0 && errno == EINTR)
+      ;
+  }
+  gplot.pid = 0;
+}
+
+static void
+gp_kill(void)
+{
+  gp_end(1);
+}
+
+/* Send the commands S to it: 0, or -1 when it is gone. */
+static int
+gp_send(const char *s)
+{
+  size_t n = strlen(s);
+  while (n > 0 && gplot.in >= 0) {
+    ssize_t k = send(gplot.in, s, n, MSG_NOSIGNAL);
+    if (k < 0 && errno == EINTR)
+      continue;
+    if (k < 0)
+      return -1;
+    s += k;
+    n -= (size_t)k;
+  }
+  return gplot.in >= 0 ? 0 : -1;
+}
+
+/* Wait for its line "granum-gnuplot N" and return N (GPVAL_ERRNO), or -1
+ * when it ended first; a stop signal meanwhile stops the report (and it). */
+static int
+gp_reply(const report *R)
+{
+  char line[256];
+  size_t len = 0;
+  for (;;) {
+    struct pollfd pf = { gplot.out, POLLIN, 0 };
+    int pr = poll(&pf, 1, sigs_held ? 100 : -1);
+    if (sigs_held) {
+      struct timespec now = { 0, 0 };
+      int sig = sigtimedwait(&stop_sigs, NULL, &now);
+      if (sig > 0)
+        stop_on(R, sig);
+    }
+    if (pr < 0 && errno != EINTR)
+      return -1;
+    if (pr <= 0)
+      continue;
+    char c;
+    ssize_t k = read(gplot.out, &c, 1);
+    if (k < 0 && errno == EINTR)
+      continue;
+    if (k <= 0)
+      return -1;
+    if (c != '\n') {
+      if (len < sizeof line - 1)
+        line[len++] = c;
+      continue;
+    }
+    line[len] = '\0';
+    len = 0;
+    int n;
+    if (sscanf(line, "granum-gnuplot %d", &n) == 1)
+      return n;
+  }
+}
+
+/* Start it in the directory being written: 0 when it answers. */
+static int
+gp_start(const report *R)
+{
+  int in[2], out[2];
+  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, in) != 0)
+    return -1;
+  if (pipe2(out, O_CLOEXEC) != 0) {
+    close(in[0]);
+    close(in[1]);
+    return -1;
+  }
+  posix_spawn_file_actions_t fa;
+  posix_spawnattr_t at;
+  int rc = posix_spawn_file_actions_init(&fa);
+  if (rc == 0 && (rc = posix_spawnattr_init(&at)) != 0)
+    posix_spawn_file_actions_destroy(&fa);
+  if (rc == 0) {
+    if (sigs_held) {
+      posix_spawnattr_setsigmask(&at, &saved_mask);
+      posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGMASK);
+    }
+    posix_spawn_file_actions_adddup2(&fa, in[1], 0);
+    posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+    posix_spawn_file_actions_addopen(&fa, 2, R->logpath,
+                                     O_WRONLY | O_CREAT | O_APPEND, 0666);
+    posix_spawn_file_actions_addchdir_np(&fa, R->tmp);
+    FILE *log = fopen(R->logpath, "a");
+    if (log) {
+      fputs("$ gnuplot (the charts' scripts on its standard input)\n", log);
+      fclose(log);
+    }
+    char *argv[] = { "gnuplot", NULL };
+    rc = posix_spawnp(&gplot.pid, "gnuplot", &fa, &at, argv, environ);
+    posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&at);
+  }
+  close(in[1]);
+  close(out[1]);
+  gplot.in = in[0];
+  gplot.out = out[0];
+  if (rc != 0) {
+    gplot.pid = 0;
+    gp_end(0);
+    return -1;
+  }
+  if (gp_send("set print '-'\nprint 'granum-gnuplot 0'\n") != 0
+      || gp_reply(R) != 0) {
+    gp_end(1);
+    return -1;
+  }
+  return 0;
+}
+
+/* Run the chart script NAME.gp in it: 0 when it ran without an error. */
+static int
+gp_load(const report *R, const char *name)
+{
+  FILE *log = fopen(R->logpath, "a");
+  if (log) {
+    fprintf(log, "gnuplot> load '%s.gp'\n", name);
+    fclose(log);
+  }
+  char cmd[512];
+  snprintf(cmd, sizeof cmd,
+           "unset output\n"
+           "reset session\n"
+           "reset errors\n"
+           "set terminal svg\n"
+           "set output '/dev/null'\n"
+           "clear\n"
+           "unset output\n"
+           "load '%s.gp'\n"
+           "print sprintf('granum-gnuplot %%d', GPVAL_ERRNO)\n",
+           name);
+  if (gp_send(cmd) != 0)
+    return -1;
+  return gp_reply(R) == 0 ? 0 : -1;
 }
 
 static void
@@ -899,12 +1084,7 @@ chart_end(report *R, chart *ch)
   ch->fp = NULL;
   if (!R->have_gnuplot)
     return -1;
-  char gp[96];
-  snprintf(gp, sizeof gp, "%s.gp", ch->name);
-  args A = { 0 };
-  arg(&A, "gnuplot");
-  arg(&A, gp);
-  if (run(R, NULL, &A) != 0)
+  if (gp_load(R, ch->name) != 0)
     return -1;
   char path[PATH_MAX], f[96];
   struct stat st;
@@ -2746,12 +2926,7 @@ main_report(int argc, char **argv)
   R.files = abs;
   R.contacts = abs_contacts;
   in_dir(&R, R.logpath, sizeof R.logpath, "report.log");
-  {
-    args A = { 0 };
-    arg(&A, "gnuplot");
-    arg(&A, "--version");
-    R.have_gnuplot = run(&R, NULL, &A) == 0;
-  }
+  R.have_gnuplot = gp_start(&R) == 0;
 
   /* 1. the state of every snapshot */
   progress(&R, "state");
@@ -2903,6 +3078,7 @@ main_report(int argc, char **argv)
     goto done;
   }
   R.page = NULL;
+  gp_end(0);
   stop_if_signalled(&R);
   if (commit_dir(&R) != 0) {
     progress_end(&R, 0);
@@ -2914,6 +3090,7 @@ main_report(int argc, char **argv)
   status = fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_INPUT;
   R.files = user_files;
 done:
+  gp_end(0);
   if (R.page)
     fclose(R.page);
   if (R.tmp[0])

@@ -42,6 +42,13 @@ near "$w" "$wref" 1e-12; ok $? "w = r_max/r_min of the first snapshot ($w, $wref
 grep -q '<svg' rep/index.html; ok $? "charts inline as SVG"
 grep -q '<h2 id="model">' rep/index.html; ok $? "the page has the model section"
 grep -q '<li>dump run.dump (' rep/index.html; ok $? "the input named as given"
+# the charts come from one gnuplot fed every script (granum-report(1)):
+# each SVG and PNG is the one a fresh gnuplot makes from its script
+mkdir fresh && cp rep/*.tsv rep/*.gp fresh/
+(cd fresh && for g in *.gp; do gnuplot "$g" || exit 1; done) 2>fresh.err; st=$?
+n=0; for f in rep/*.svg rep/*.png; do n=$((n + 1)); cmp -s "$f" "fresh/${f#rep/}" || { echo "# $f differs"; st=1; }; done
+[ $n -ge 20 ] || st=1
+ok $st "each of the $n images = a fresh gnuplot's from its script, byte for byte"; diag fresh.err
 
 # a broken page would be caught: a number changed by hand fails the checker
 sed 's/data-col="N" data-row="0">[0-9]*</data-col="N" data-row="0">12345</' rep/index.html > bad.html
