@@ -353,15 +353,53 @@ slow_double(char *start, char **pp, double *v)
   return isfinite(d) ? 0 : GNI_TEXT_NONFINITE;
 }
 
-/* The end of a field after its mantissa m (digits without the point,
- * up to 19 significant ones) and the power of ten exp10 it is scaled by:
- * the exponent part, the end of the field, the correctly rounded value
- * (the cases of text_impl.h).  p is at the character after the mantissa. */
 #if defined(__GNUC__)
 #define GNI_ALWAYS_INLINE __attribute__((always_inline)) inline
 #else
 #define GNI_ALWAYS_INLINE inline
 #endif
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__SIZEOF_INT128__)
+#define GNI_DIVQ 1
+/* m / 10^k correctly rounded (m > 2^53 or so, 1 <= k <= 19: the
+ * 17-digit fields of %.17g), with one 128/64 hardware division where the
+ * u128 path below calls libgcc's 128-bit division and conversion (9 % and
+ * 5 % of granum state on %.17g dumps, issue 15).  m and D = 10^k are
+ * shifted to their top bit 63 (mt, Dt); N = mt 2^64, or mt 2^63 when mt >=
+ * Dt, so that Q = N / Dt lies in [2^63, 2^64) and N's high word is below
+ * Dt (the quotient fits: one divq).  N / Dt is the rational m 2^s / D with
+ * s = e + cm - cd (3 <= s <= 127), so Q with a sticky bit for a non-zero
+ * remainder, converted once (64 bits, the sticky bit far below the
+ * rounding bit, text_impl.h) and scaled by 2^-s exactly, is the correctly
+ * rounded m / 10^k. */
+static GNI_ALWAYS_INLINE double
+div_pow10(uint64_t m, int k)
+{
+  uint64_t D = p10u[k];
+  int cm = __builtin_clzll(m), cd = __builtin_clzll(D);
+  uint64_t mt = m << cm, Dt = D << cd, hi, lo;
+  int e;
+  if (mt < Dt) {
+    hi = mt;
+    lo = 0;
+    e = 64;
+  } else {
+    hi = mt >> 1;
+    lo = mt << 63;
+    e = 63;
+  }
+  uint64_t q, r;
+  __asm__("divq %4" : "=a"(q), "=d"(r) : "a"(lo), "d"(hi), "rm"(Dt) : "cc");
+  q |= r != 0;
+  return (double)q * pow2neg(e + cm - cd);
+}
+#else
+#define GNI_DIVQ 0
+#endif
+
+/* The end of a field after its mantissa m (digits without the point,
+ * up to 19 significant ones) and the power of ten exp10 it is scaled by:
+ * the exponent part, the end of the field, the correctly rounded value
+ * (the cases of text_impl.h).  p is at the character after the mantissa. */
 static GNI_ALWAYS_INLINE int
 finish_double(char *start, char *p, int neg, uint64_t m, long long exp10,
               char **pp, double *v)
@@ -397,6 +435,10 @@ finish_double(char *start, char *p, int neg, uint64_t m, long long exp10,
 #ifdef __SIZEOF_INT128__
   } else if (exp10 >= 0 && exp10 <= 19) {
     x = (double)((u128)m * p10u[exp10]);
+#if GNI_DIVQ
+  } else if (exp10 < 0 && exp10 >= -19) {
+    x = div_pow10(m, (int)-exp10);
+#endif
   } else if (exp10 < 0 && exp10 >= -21) {
     int k = (int)-exp10;
     u128 D = k <= 19 ? (u128)p10u[k] : (u128)p10u[19] * p10u[k - 19];

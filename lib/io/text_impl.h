@@ -14,7 +14,8 @@
  *   - m < 2^64, -21 <= q < 0: N = m*2^s (top bit 127), Q = N / 10^-q with a
  *     sticky bit for a non-zero remainder; Q >= 2^54 so the sticky bit lies
  *     below the rounding bit and one conversion rounds correctly; the
- *     scaling by 2^-s is exact;
+ *     scaling by 2^-s is exact (on x86-64 for -19 <= q < 0 with s chosen so
+ *     that Q lies in [2^63, 2^64): one 128/64 divq, text.c div_pow10);
  *   - anything else (more than 19 significant digits, larger exponents,
  *     or a platform whose double arithmetic is not rounded once to double,
  *     FLT_EVAL_METHOD != 0, nan/inf spellings): strtod.
