@@ -1264,6 +1264,22 @@ chunk_bytes(const walker *w)
   return n;
 }
 
+/* A filtered chunk stored in `size` bytes that cannot be the chunk:
+ * deflate expands at most GNI_H5_DEFLATE_RATIO = 1032 : 1 (zlib's bound),
+ * shuffle and fletcher32 not at all, so a chunk of more than 1032 (size +
+ * 1) bytes is a damaged index or layout (walk_index4 bounds the chunk by
+ * the whole file; this by its own stored bytes).  libhdf5 1.10.8 reads
+ * such a chunk (its decompressed bytes, whatever it claims:
+ * tests/data/fuzz/hdf5-chunk-inflate.h5, 400 MB in 40 bytes), so this
+ * only refuses what no writer can have made. */
+static int
+chunk_inflates_too_far(const walker *w, uint64_t size)
+{
+  uint64_t cb = chunk_bytes(w);
+  return size < UINT64_MAX / GNI_H5_DEFLATE_RATIO - 1
+         && cb > GNI_H5_DEFLATE_RATIO * (size + 1);
+}
+
 /* A chunked dataset's B-tree (version 1, node type 1; HDF5 File Format
  * Specification III.A.1): signature, levels decreasing by one, at most
  * 2 K entries (K of the superblock), keys of chunk size, filter mask and
@@ -1330,6 +1346,8 @@ walk_chunks(walker *w, uint64_t node, int level_above, int depth)
       why = w->c.filtered ? "a filtered chunk of size 0"
                           : "an unfiltered chunk whose stored size is not "
                             "the chunk's";
+    else if (w->c.filtered && chunk_inflates_too_far(w, csz))
+      why = "a filtered chunk too small for its chunk size";
     else {
       w->c.nchunks++;
       why = note_chunk(w, child, csz);
@@ -1401,6 +1419,8 @@ chunk_elements(walker *w, const unsigned char *e, uint64_t first, uint64_t n,
       continue; /* not allocated: counted missing below when in the extent */
     if (a > w->r->fsize || size > w->r->fsize - a || size == 0)
       return "a chunk lies beyond the end of the file";
+    if (L && chunk_inflates_too_far(w, size))
+      return "a filtered chunk too small for its chunk size";
     w->c.nchunks += in;
     if (note_chunk(w, a, size))
       return "out of memory";
@@ -1871,6 +1891,8 @@ walk_index4(walker *w, uint64_t want)
       return NULL;
     if (a > fs || size == 0 || size > fs - a)
       return "a chunk lies beyond the end of the file";
+    if ((w->c.iflags & 2) && chunk_inflates_too_far(w, size))
+      return "a filtered chunk too small for its chunk size";
     w->c.nchunks = 1;
     return NULL;
   }
@@ -2317,6 +2339,16 @@ walk_object(walker *w, uint64_t addr, int depth)
     w->nspan = 0;
     if (w->c.erank + 1 != w->c.cdims)
       why = "a chunked layout of another rank than its dataspace";
+    /* no chunk beyond a fixed maximum dimension (HDF5's rule, H5Pset_chunk):
+     * 256 x 524291 doubles for the box edges of maximum (inf, 3) was a SEGV
+     * in libhdf5 1.10.8's H5VM_memcpyvv under H5Dread (fuzz,
+     * tests/data/fuzz/hdf5-chunk-beyond-max.h5) */
+    for (unsigned k = 0; !why && k < w->c.erank; k++)
+      if (w->c.emax[k] != UINT64_MAX && w->c.emax[k] > 0
+          && w->c.cdim[k] > w->c.emax[k])
+        why = "a chunk larger than its dataset's fixed maximum extent";
+    if (why)
+      ; /* reported below */
     else if (w->c.itype)
       why = walk_index4(w, want);
     else if (w->c.ctree != UINT64_MAX)

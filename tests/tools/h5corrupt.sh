@@ -25,6 +25,7 @@ obj() { # the object each case must name
   *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*|*fuzz-leak-mkroot*|*attr-bitfield*) echo "structure at /" ;;
   *sb-eof-small*) echo "end of file" ;;
   *chunk-short*) echo "/particles/all/id/value" ;;
+  *chunk-beyond-max*|*chunk-inflate*) echo "/particles/all/box/edges/value" ;;
   esac
 }
 have_time=0
@@ -58,6 +59,14 @@ done
 # 64768
 # chunk-short (make fuzz, an H5MD file: heap-buffer-overflow in libhdf5's
 # H5VM_memcpyvv under ASan): an unfiltered chunk of 16 bytes stored in 12
+# chunk-beyond-max (make fuzz, an H5MD file: SEGV in libhdf5's
+# H5VM_memcpyvv under H5Dread, also in the plain build): the box edges'
+# chunk of 256 x 524291 doubles in a dataset of fixed second dimension 3
+# (HDF5 allows no chunk beyond a fixed maximum dimension)
+# chunk-inflate (made by hand from granum convert's H5MD file of
+# state-example.dump, the edges' chunk dimension 256 patched to 2^24): a
+# 400 MB chunk stored in 40 deflated bytes, beyond deflate's 1032:1 --
+# libhdf5 1.10.8 reads it, but such a chunk is no chunk of its dataset
 # fuzz-oom-header (make fuzz: malloc(4294967295)): an object header of
 # 4 GB in a 23 KB file was allocated before it was checked against the
 # file; under a 600 MB address-space limit that was "out of memory"
