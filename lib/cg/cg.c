@@ -310,13 +310,32 @@ ax_index(const cg_axis *ax, long k)
   return k >= 0 && k < ax->n ? k : -1;
 }
 
+/* The cell-mean weights of axis ax at x between the raw cells k0..k1,
+ * whose edges lo + k h lie within (x - c, x + c]: the outer edges' cdf are
+ * 0 and 1 without evaluating them, so the weights telescope to 1 and cost
+ * k1 - k0 kernel cdf.  fast (a constant at every call, so that the branch
+ * folds away): the Gaussian's cdf from the Horner cubics (gauss_cdf_fast),
+ * else ax_cdf.  Returns the count k1 - k0 + 1. */
+static inline int
+cell_weights(const cg_axis *ax, double x, long k0, long k1, double *w, int fast)
+{
+  double prev = 0;
+  int m = 0;
+  for (long k = k0; k < k1; k++) {
+    double u = ax->lo + (double)(k + 1) * ax->h - x;
+    double next = fast ? gauss_cdf_fast(ax, u) : ax_cdf(ax, u);
+    w[m++] = next - prev;
+    prev = next;
+  }
+  w[m++] = 1 - prev;
+  return m;
+}
+
 /* The cells of axis ax that x (already imaged) weighs in: the raw lattice
  * indices *k0, *k0 + 1, ... (map them with ax_index) and their weights,
  * summing to 1 over the infinite lattice for bins and cell sampling.
- * Returns the count.  Cell sampling: the cells k0..k1 whose edges lo + k h
- * lie within (x - c, x + c]; the outer edges' cdf are 0 and 1 without
- * evaluating them, so the weights telescope to 1 and cost k1 - k0 kernel
- * cdf (2 to 3 for a support 2c of two cells). */
+ * Returns the count.  Cell sampling: cell_weights (2 to 3 kernel cdf for a
+ * support 2c of two cells). */
 static inline int
 ax_weights(const cg_axis *ax, double x, long *k0p, double *w)
 {
@@ -340,23 +359,9 @@ ax_weights(const cg_axis *ax, double x, long *k0p, double *w)
   if (k1 - k0 >= CG_MAXW)
     k1 = k0 + CG_MAXW - 1;
   *k0p = k0;
-  double prev = 0;
-  if (ax->gcell) {
-    for (long k = k0; k < k1; k++) {
-      double next = gauss_cdf_fast(ax, ax->lo + (double)(k + 1) * ax->h - x);
-      w[m++] = next - prev;
-      prev = next;
-    }
-    w[m++] = 1 - prev;
-    return m;
-  }
-  for (long k = k0; k < k1; k++) {
-    double next = ax_cdf(ax, ax->lo + (double)(k + 1) * ax->h - x);
-    w[m++] = next - prev;
-    prev = next;
-  }
-  w[m++] = 1 - prev;
-  return m;
+  if (ax->gcell)
+    return cell_weights(ax, x, k0, k1, w, 1);
+  return cell_weights(ax, x, k0, k1, w, 0);
 }
 
 /* ax_weights of a Gaussian cell-mean axis at the nn points x0 - s[k] l,
@@ -368,23 +373,15 @@ gcell_weights(const cg_axis *ax, double x0, double l, const double *s,
               long *hi)
 {
   long kl = 0, kh = -1;
-  const double c = ax->c, hinv = ax->hinv, h = ax->h, base = ax->lo;
+  const double c = ax->c, hinv = ax->hinv, base = ax->lo;
   for (size_t k = 0; k < nn; k++) {
-    double x = x0 - s[k] * l, *wk = w + k * (size_t)mm;
+    double x = x0 - s[k] * l;
     long a = ifloor((x - c - base) * hinv);
     long b = ifloor((x + c - base) * hinv);
     if (b - a >= CG_MAXW)
       b = a + CG_MAXW - 1;
-    double prev = 0;
-    int q = 0;
-    for (long e = a; e < b; e++) {
-      double next = gauss_cdf_fast(ax, base + (double)(e + 1) * h - x);
-      wk[q++] = next - prev;
-      prev = next;
-    }
-    wk[q++] = 1 - prev;
     k0[k] = a;
-    m[k] = q;
+    m[k] = cell_weights(ax, x, a, b, w + k * (size_t)mm, 1);
     if (k == 0 || a < kl)
       kl = a;
     if (k == 0 || b > kh)
