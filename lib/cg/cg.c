@@ -1004,11 +1004,14 @@ home_cell(const gn_cg_grid *g, const cg_axis ax[3], const double x[3])
   return k;
 }
 
-/* order[0..n) = the indices 0..n-1 sorted by key (counting sort, stable):
- * particles and contacts are visited cell by cell, so that the cells'
- * accumulators stay in cache (a dump's order is by id, not by place). */
+/* order[0..n) = the indices 0..n-1 sorted by key[via[p]] (via NULL: by
+ * key[p]; counting sort, stable): particles and contacts are visited cell
+ * by cell, so that the cells' accumulators stay in cache (a dump's order
+ * is by id, not by place).  Contacts sort by their particle i's key, read
+ * through via = s->i, without an array of their own. */
 static int
-sort_by_cell(gn_cg_grid *g, const size_t *key, size_t n, size_t *order)
+sort_by_cell(gn_cg_grid *g, const size_t *key, const size_t *via, size_t n,
+             size_t *order)
 {
   size_t nb = g->ncell + 2;
   if (nb > g->bucket_cap) {
@@ -1021,11 +1024,11 @@ sort_by_cell(gn_cg_grid *g, const size_t *key, size_t n, size_t *order)
   size_t *cnt = g->bucket;
   memset(cnt, 0, nb * sizeof *cnt);
   for (size_t p = 0; p < n; p++)
-    cnt[key[p] + 1]++;
+    cnt[key[via ? via[p] : p] + 1]++;
   for (size_t k = 1; k < nb; k++)
     cnt[k] += cnt[k - 1];
   for (size_t p = 0; p < n; p++)
-    order[cnt[key[p]]++] = p;
+    order[cnt[key[via ? via[p] : p]]++] = p;
   return GN_OK;
 }
 
@@ -1091,7 +1094,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     X = g->qx;
   }
   /* visiting orders: particles, then contacts, by the cell of (their i) */
-  size_t need = 2 * (n + m);
+  size_t need = 2 * n + m;
   if (need > g->ord_cap) {
     size_t *o = realloc(g->ord, need * sizeof *o);
     if (!o)
@@ -1099,14 +1102,11 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     g->ord = o;
     g->ord_cap = need;
   }
-  size_t *pkey = g->ord, *porder = pkey + n, *ckey = porder + n,
-         *corder = ckey + m;
+  size_t *pkey = g->ord, *porder = pkey + n, *corder = porder + n;
   for (size_t p = 0; p < n; p++)
     pkey[p] = home_cell(g, ax, X + 3 * p);
-  for (size_t c = 0; c < m; c++)
-    ckey[c] = pkey[s->i[c]];
-  if (sort_by_cell(g, pkey, n, porder) != GN_OK
-      || sort_by_cell(g, ckey, m, corder) != GN_OK)
+  if (sort_by_cell(g, pkey, NULL, n, porder) != GN_OK
+      || sort_by_cell(g, pkey, s->i, m, corder) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   double sgn = g->o.tension_positive ? -1.0 : 1.0;
   int has_mass
