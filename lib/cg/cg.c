@@ -700,18 +700,23 @@ sort_breaks(double *brk, size_t n)
 }
 
 /* Gaussian, automatic quadrature: the nodes for a piece of length lam
- * widths (|l| ds / w).  The bounds keep the Gauss-Legendre error of the
- * product of three cell weights along the piece below 4e-14 of its length
- * ds (checked against 24 nodes on 4 sub-pieces: 400 directions, axis-
- * aligned to diagonal, cells of 0.5 to 6 widths); longer pieces are split
- * (deposit_segment). */
-#define CG_LAM_MAX 2.8
+ * widths (|l| ds / w), 3 to 10; longer pieces are split in equal parts
+ * (deposit_segment) of at most the last bound.  The bounds keep the Gauss-
+ * Legendre error of the product of three cell weights along the piece
+ * below 5e-13 of its length ds, so that the pieces' errors sum to less
+ * than 1e-12 of a contact's total: bench/bench-cg-nodes's calibration
+ * against 24 nodes on 4 sub-pieces (random branch vectors, axis-aligned to
+ * diagonal, cells of 0.5 to 6 widths), 2 to 7 % below its bounds.  Point
+ * values (h times the pdf) need more nodes than cell means. */
+static const double gauss_bound[2][8]
+    = { { 0.09, 0.31, 0.67, 1.1, 1.58, 2.18, 2.7, 2.8 },
+        { 0.05, 0.2, 0.46, 0.8, 1.22, 1.68, 2.2, 2.7 } };
+
 static int
-gauss_nodes(double lam)
+gauss_nodes(double lam, int point)
 {
-  static const double bound[] = { 0.06, 0.22, 0.5, 0.9, 1.3, 1.8 };
-  for (int k = 0; k < 6; k++)
-    if (lam <= bound[k])
+  for (int k = 0; k < 7; k++)
+    if (lam <= gauss_bound[point][k])
       return 3 + k;
   return 10;
 }
@@ -758,8 +763,9 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   if (nb > 3)
     sort_breaks(brk + 1, nb - 2);
   /* pass 1: the nodes (s, weight) of every piece */
-  int adapt = g->nq == 0;
+  int adapt = g->nq == 0, point = g->o.sample == GN_CG_SAMPLE_POINT;
   double lw = adapt ? sqrt(gn_dot3(l, l)) / g->o.width : 0;
+  double lmax = gauss_bound[point][7];
   size_t nn = 0;
   for (size_t p = 0; p + 1 < nb; p++) {
     double ds = brk[p + 1] - brk[p];
@@ -771,11 +777,11 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
     }
     double lam = lw * ds;
     size_t nsub = 1;
-    if (lam > CG_LAM_MAX) {
-      nsub = (size_t)ceil(lam / CG_LAM_MAX);
+    if (lam > lmax) {
+      nsub = (size_t)ceil(lam / lmax);
       lam /= (double)nsub;
     }
-    nn += nsub * (size_t)gauss_nodes(lam);
+    nn += nsub * (size_t)gauss_nodes(lam, point);
   }
   size_t wn = 2 * nn;
   for (int a = 0; a < 3; a++)
@@ -793,11 +799,11 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
     const double *gx = g->gx, *gw = g->gw;
     if (adapt) {
       double lam = lw * ds;
-      if (lam > CG_LAM_MAX) {
-        nsub = (int)ceil(lam / CG_LAM_MAX);
+      if (lam > lmax) {
+        nsub = (int)ceil(lam / lmax);
         lam /= nsub;
       }
-      nq = gauss_nodes(lam);
+      nq = gauss_nodes(lam, point);
       gx = g->qtab + nq * (nq - 1);
       gw = gx + nq;
     }

@@ -64,13 +64,13 @@
  * Lucy: exact for the default node counts (cell weights are polynomials of
  * degree 5 along a piece, 4 for point sampling: 3 nodes on a profile, 8 on
  * a grid).  Gaussian: not polynomial; by default (quad 0) the nodes of a
- * piece follow its length lam = |l| ds / w in widths: 3 to 8 nodes up to
- * lam = 1.8, 10 up to 2.8, longer pieces cut in equal parts of at most
- * 2.8 -- each piece within 4e-14 of its length, so every cell's weight of
- * a contact is within 1e-12 of the contact's total (tests/test-cg.c:
- * 1e-14 for cell means, 1e-13 for point values, against Simpson's rule
- * extrapolated between the kinks; a fixed 6 nodes erred there by 5e-12
- * to 4e-8).
+ * piece follow its length lam = |l| ds / w in widths: 3 to 10 nodes up to
+ * lam = 2.8 for cell means, 2.7 for point values, longer pieces cut in
+ * equal parts -- each piece within 5e-13 of its length (calibrated by
+ * bench/bench-cg-nodes), so every cell's weight of a contact is within
+ * 1e-12 of the contact's total (tests/test-cg.c: 3e-14 for cell means,
+ * 1e-13 for point values, against Simpson's rule extrapolated between the
+ * kinks; a fixed 6 nodes erred there by 5e-12 to 4e-8).
  *
  * Triclinic (tilted) boxes, edge vectors A, B, C of gn_box.h: the grid
  * lies in the box's lattice coordinates q = o + D H^-1 (x - o), H the
