@@ -732,56 +732,83 @@ ref_grid_weights(const gn_cg_opts *o, const double x0[3], const double l[3],
 /* The Gaussian's automatic quadrature on a grid against ref_grid_weights:
  * every cell's weight within 1e-12 of the contact's total (the documented
  * accuracy, gn_cg.h; 6 nodes a piece, the default before, err by 4.5e-12
- * to 3.6e-8 here). */
+ * to 3.6e-8 here).  The first branch vector is the one that found that;
+ * the others: one along x tilted by 3 and 2 hundredths (bench-cg.sh's
+ * lattice bonds), one along the diagonal, one 2.3 long (pieces cut at the
+ * rule's longest), four in random directions of random lengths 0.2 to 2.5
+ * (xorshift, seed 13): up to 8 widths of 0.3.  With gauss_nodes' bounds
+ * 1.5 times larger all four fail (1.7e-12 to 7.5e-12). */
 static void
 line_integral_grid(void)
 {
-  gn_snapshot s;
-  gn_snapshot_init(&s);
-  for (int a = 0; a < 3; a++) {
-    s.box.lo[a] = 0;
-    s.box.hi[a] = 10;
+  double ls[8][3] = { { 0.4, -0.2, 1.7 },
+                      { 0.98, 0.03, -0.02 },
+                      { 0.7, 0.7, 0.7 },
+                      { -1.3, 1.6, 0.9 } };
+  uint64_t seed = 13;
+  for (int v = 4; v < 8; v++) {
+    double len = 0.2 + 2.3 * (double)(tu_xorshift64(&seed) >> 11) / 0x1p53, n2;
+    do {
+      n2 = 0;
+      for (int a = 0; a < 3; a++) {
+        ls[v][a] = 2 * (double)(tu_xorshift64(&seed) >> 11) / 0x1p53 - 1;
+        n2 += ls[v][a] * ls[v][a];
+      }
+    } while (!(n2 > 0.01 && n2 <= 1));
+    for (int a = 0; a < 3; a++)
+      ls[v][a] *= len / sqrt(n2);
   }
-  double xi[3] = { 5.13, 4.92, 6.3 }, l[3] = { 0.4, -0.2, 1.7 }, xj[3];
-  for (int a = 0; a < 3; a++)
-    xj[a] = xi[a] - l[a];
-  gn_snapshot_add_particle(&s, 1, xi, 0.9);
-  gn_snapshot_add_particle(&s, 2, xj, 0.9);
-  double f[3] = { 0, 0, 1 };
-  gn_snapshot_add_contact(&s, 0, 1, f);
   static const double widths[2] = { 0.45, 0.3 };
   double *ref = malloc(1000 * sizeof *ref);
   for (int sm = 0; sm < 2; sm++)
     for (int t = 0; t < 2; t++) {
-      gn_cg_opts o;
-      gn_cg_opts_init(&o);
-      o.n[0] = o.n[1] = o.n[2] = 10;
-      o.width = widths[t];
-      o.sample = sm ? GN_CG_SAMPLE_POINT : GN_CG_SAMPLE_CELL;
-      ref_grid_weights(&o, xi, l, ref);
-      gn_cg_grid g;
-      gn_errctx e;
-      int rc = gn_cg_grid_init(&g, &o, &s.box, &e);
-      if (rc == GN_OK)
-        rc = gn_cg_add(&g, &s, NULL, &e);
-      double err = 0, tot = 0;
-      for (size_t k = 0; rc == GN_OK && k < 1000; k++) {
-        gn_cg_cell c;
-        gn_cg_cell_get(&g, k, &c);
-        /* sc_zz = f_z l_z W / (cell volume 1) */
-        err = tu_maxerr(err, fabs(c.sc[8] / l[2] - ref[k]));
-        tot += ref[k];
+      double err = 0, tot = 1;
+      int rc = GN_OK;
+      for (int v = 0; v < 8 && rc == GN_OK; v++) {
+        gn_snapshot s;
+        gn_snapshot_init(&s);
+        for (int a = 0; a < 3; a++) {
+          s.box.lo[a] = 0;
+          s.box.hi[a] = 10;
+        }
+        double xi[3] = { 5.13, 4.92, 6.3 }, *l = ls[v], xj[3];
+        for (int a = 0; a < 3; a++)
+          xj[a] = xi[a] - l[a];
+        gn_snapshot_add_particle(&s, 1, xi, 0.9);
+        gn_snapshot_add_particle(&s, 2, xj, 0.9);
+        double f[3] = { 0, 0, 1 };
+        gn_snapshot_add_contact(&s, 0, 1, f);
+        gn_cg_opts o;
+        gn_cg_opts_init(&o);
+        o.n[0] = o.n[1] = o.n[2] = 10;
+        o.width = widths[t];
+        o.sample = sm ? GN_CG_SAMPLE_POINT : GN_CG_SAMPLE_CELL;
+        ref_grid_weights(&o, xi, l, ref);
+        gn_cg_grid g;
+        gn_errctx e;
+        rc = gn_cg_grid_init(&g, &o, &s.box, &e);
+        if (rc == GN_OK)
+          rc = gn_cg_add(&g, &s, NULL, &e);
+        double sum = 0;
+        for (size_t k = 0; rc == GN_OK && k < 1000; k++) {
+          gn_cg_cell c;
+          gn_cg_cell_get(&g, k, &c);
+          /* sc_zz = f_z l_z W / (cell volume 1) */
+          err = tu_maxerr(err, fabs(c.sc[8] / l[2] - ref[k]));
+          sum += ref[k];
+        }
+        tot = fmin(tot, sum);
+        if (rc == GN_OK)
+          gn_cg_grid_free(&g);
+        gn_snapshot_free(&s);
       }
       tap_ok(rc == GN_OK && err <= 1e-12 && tot > 0.5,
-             "gauss w=%g grid, %s: line integral per cell within %.3g of "
-             "the contact's total (<= 1e-12; Simpson-Richardson between "
-             "the kinks)",
+             "gauss w=%g grid, %s, 8 branch vectors: line integral per "
+             "cell within %.3g of the contact's total (<= 1e-12; Simpson-"
+             "Richardson between the kinks)",
              widths[t], sm ? "point values" : "cell means", err);
-      if (rc == GN_OK)
-        gn_cg_grid_free(&g);
     }
   free(ref);
-  gn_snapshot_free(&s);
 }
 
 int
