@@ -474,6 +474,51 @@ cascade(void)
 }
 
 static void
+deep_cascade(int tail)
+{
+  /* A ring of 10 particles (0-9, each with its two neighbours) and a path
+   * of `tail` particles hanging from particle 0 (10 joined to 0, 11 to 10,
+   * ...).  cmin 2: the free end has 1 contact, goes, and its neighbour
+   * then has 1: the whole path peels, one particle a round (deeper than
+   * the 16 sweeps before the adjacency when tail > 16); the ring is left
+   * with 2 contacts each.  Closed form: N4 = 10, M4 = 20, C* = 2, phi_r =
+   * tail / (10 + tail). */
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.step = 6;
+  box(&s, 0, 100, 0, 0, 0);
+  int n = 10 + tail;
+  for (int p = 0; p < n; p++)
+    add_p(&s, p + 1, 1 + p, 50, 50, 0.4);
+  for (size_t a = 0; a < 10; a++)
+    add_c(&s, a, (a + 1) % 10, 1, 0, 0);
+  for (size_t a = 10; a < (size_t)n; a++)
+    add_c(&s, a, a == 10 ? 0 : a - 1, 1, 0, 0);
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.cmin = 2;
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_ok(st.N4 == 10 && st.M4 == 20 && st.Cstar == 2
+             && st.phi_r == (double)tail / n,
+         "rattler path of %d on a ring, cmin 2: the path peels, N4 = 10, "
+         "M4 = 20, C* = 2, phi_r = %d/%d (N4 %g, M4 %g)",
+         tail, tail, n, st.N4, st.M4);
+  unsigned char gone[80];
+  double n4, m4;
+  gn_errctx e;
+  int rc = gn_state_rattlers(&s, 2, 0, &work, gone, &n4, &m4, &e);
+  int ok = rc == GN_OK && n4 == 10 && m4 == 20;
+  for (int p = 0; p < n; p++)
+    ok &= gone[p] == (p >= 10);
+  tap_ok(ok,
+         "gn_state_rattlers, path of %d: gone = 1 for the path, 0 for "
+         "the ring",
+         tail);
+  gn_snapshot_free(&s);
+}
+
+static void
 walls_and_more(void)
 {
   /* One particle r = 1/2 at (0,0,0.5) on a wall z = 0 (contact point at the
@@ -879,6 +924,8 @@ main(void)
   triangle();
   across();
   cascade();
+  deep_cascade(10);
+  deep_cascade(50);
   walls_and_more();
   strain();
   residual();

@@ -181,7 +181,53 @@ branch_other(const gn_snapshot *s, size_t c, double l[3])
   return 1;
 }
 
-/* Iterative (or single-pass) rattler removal on the counts in w->count. */
+/* The rattler test's sweeps before the adjacency: states of gone[p] */
+enum { ALIVE = 0, PENDING = 1, DONE = 2, NEXT = 3 };
+#define RATTLER_SWEEPS 16
+
+/* One sweep of the removal over the closed pair contacts: a contact of a
+ * PENDING particle (removed, its contacts not yet taken off) with an ALIVE
+ * one takes one off the alive one's count, which is NEXT (pending in the
+ * next sweep) when it falls below cm.  Then PENDING -> DONE, NEXT ->
+ * PENDING; the particles pending now. */
+static size_t
+rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
+              size_t *count, unsigned char *gone)
+{
+  for (size_t c = 0; c < s->m; c++) {
+    if (closed && !closed[c])
+      continue;
+    size_t i = s->i[c], j = s->j[c];
+    if (j == GN_SNAPSHOT_NO_PARTICLE)
+      continue;
+    if (gone[i] == PENDING && gone[j] == ALIVE) {
+      if (--count[j] < cm)
+        gone[j] = NEXT;
+    } else if (gone[j] == PENDING && gone[i] == ALIVE) {
+      if (--count[i] < cm)
+        gone[i] = NEXT;
+    }
+  }
+  size_t pending = 0;
+  for (size_t p = 0; p < s->n; p++) {
+    if (gone[p] == PENDING)
+      gone[p] = DONE;
+    else if (gone[p] == NEXT) {
+      gone[p] = PENDING;
+      pending++;
+    }
+  }
+  return pending;
+}
+
+/* Iterative (or single-pass) rattler removal on the counts in w->count:
+ * gone[p] 1 for the particles removed, count[p] of the others their
+ * contacts with the others.  The removal is the fixed point (the k-core
+ * of the contact graph, k = cmin: unique, whatever the order of removal):
+ * first up to RATTLER_SWEEPS sweeps over the contacts, which touch no
+ * memory but the counts and gone (the CSR adjacency is 16 bytes a contact
+ * of fresh pages, issue 15); a cascade deeper than that is finished on
+ * the adjacency, from the particles still pending. */
 static void
 rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
          int single_pass, gn_state_work *w, unsigned char *gone, double *n4,
@@ -190,9 +236,14 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
   size_t n = s->n;
   size_t cm = (size_t)cmin;
   size_t *count = w->count;
-  for (size_t p = 0; p < n; p++)
-    gone[p] = count[p] < cm;
-  if (!single_pass) {
+  size_t pending = 0;
+  for (size_t p = 0; p < n; p++) {
+    gone[p] = count[p] < cm ? PENDING : ALIVE;
+    pending += gone[p] == PENDING;
+  }
+  for (int k = 0; !single_pass && pending > 0 && k < RATTLER_SWEEPS; k++)
+    pending = rattler_sweep(s, closed, cm, count, gone);
+  if (!single_pass && pending > 0) {
     /* CSR adjacency of the pair contacts */
     size_t *start = w->start, *adj = w->adj;
     memset(start, 0, (n + 1) * sizeof *start);
@@ -219,22 +270,24 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
     }
     size_t head = 0, tail = 0, *queue = w->queue;
     for (size_t p = 0; p < n; p++)
-      if (gone[p])
+      if (gone[p] == PENDING)
         queue[tail++] = p;
     while (head < tail) {
       size_t p = queue[head++];
       for (size_t k = start[p]; k < start[p + 1]; k++) {
         size_t q = adj[k];
-        if (gone[q])
+        if (gone[q] != ALIVE)
           continue;
         count[q]--; /* its contact with the rattler p no longer counts */
         if (count[q] < cm) {
-          gone[q] = 1;
+          gone[q] = PENDING;
           queue[tail++] = q;
         }
       }
     }
   }
+  for (size_t p = 0; p < n; p++)
+    gone[p] = gone[p] != ALIVE;
   double a = 0, b = 0;
   for (size_t p = 0; p < n; p++)
     if (!gone[p]) {
