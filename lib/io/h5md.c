@@ -1629,9 +1629,28 @@ gni_io_h5md_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
   if (!o->path || !strcmp(o->path, "-"))
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "H5MD input needs a file name, not stdin");
+  int fd = -1;
+  uint64_t fsize = 0;
+  int rc = gni_h5_check_file(o->path, "an HDF5 file", &fd, &fsize, e);
+  if (rc != GN_OK)
+    return rc;
+  return gni_h5md_open_checked(rd, o, fd, fsize, H5I_INVALID_HID, e);
+}
+
+int
+gni_h5md_open_checked(gn_io_reader *rd, const gn_io_reader_opts *o, int fd,
+                      uint64_t fsize, hid_t file, gn_errctx *e)
+{
   h5mdr *r = calloc(1, sizeof *r);
-  if (!r)
+  if (!r) {
+    gni_h5_quiet q;
+    gni_h5_quiet_on(&q);
+    if (file >= 0)
+      (void)H5Fclose(file); /* failing anyway */
+    gni_h5_quiet_off(&q);
+    close(fd);
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
+  }
   r->file = -1;
   r->fd = -1;
   r->ci = r->cj = -1;
@@ -1641,14 +1660,12 @@ gni_io_h5md_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
     r->p[k].d = -1;
   r->edges.d = r->bounds.d = -1;
   snprintf(r->path, sizeof r->path, "%s", o->path);
-  int rc = gni_h5_check_file(o->path, "an HDF5 file", &r->fd, &r->fsize, e);
-  if (rc != GN_OK) {
-    free(r);
-    return rc;
-  }
+  r->fd = fd;
+  r->fsize = fsize;
+  int rc;
   gni_h5_quiet q;
   gni_h5_quiet_on(&q);
-  r->file = H5Fopen(o->path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  r->file = file >= 0 ? file : H5Fopen(o->path, H5F_ACC_RDONLY, H5P_DEFAULT);
   const char *why = "cannot open as an HDF5 file";
   int bad = r->file < 0 ? -1 : h5md_setup(r, &why);
   gni_h5_quiet_off(&q);

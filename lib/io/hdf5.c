@@ -376,6 +376,9 @@ typedef struct {
   int fd;         /* the same file, for the raw reads of the data */
   uint64_t fsize; /* its size in bytes */
   int64_t nsnap;  /* the root attribute nsnapshots */
+  /* the structure walk's copy of the whole file when it has at most
+   * WALK_IMAGE bytes (NULL: each read is a pread) */
+  const unsigned char *img;
 } h5r;
 
 /* A damaged file must not reach libhdf5's fragile paths (issue 9: with
@@ -863,7 +866,7 @@ hdf5_progress(void *st, double *f)
  * of datasets (contiguous or compact, the data inside the file).  Each
  * address is visited once; at most WALK_MAX objects.  NULL when fine, else
  * what is wrong, with the object in r->where. */
-enum { WALK_MAX = 1 << 20, WALK_DEPTH = 16 };
+enum { WALK_MAX = 1 << 20, WALK_DEPTH = 16, WALK_IMAGE = 1 << 20 };
 
 typedef struct {
   h5r *r;
@@ -908,6 +911,10 @@ rd_at(walker *w, uint64_t off, void *buf, size_t n)
 {
   if (off > w->r->fsize || n > w->r->fsize - off)
     return -1;
+  if (w->r->img) {
+    memcpy(buf, w->r->img + off, n);
+    return 0;
+  }
   return pread(w->r->fd, buf, n, (off_t)off) == (ssize_t)n ? 0 : -1;
 }
 
@@ -2402,8 +2409,10 @@ structure_check(h5r *r)
 {
   unsigned char b[128];
   memset(b, 0, sizeof b);
-  if (pread(r->fd, b, sizeof b, 0) < 96)
+  if (r->img ? r->fsize < 96 : pread(r->fd, b, sizeof b, 0) < 96)
     return "truncated superblock";
+  if (r->img)
+    memcpy(b, r->img, r->fsize < sizeof b ? r->fsize : sizeof b);
   walker w;
   memset(&w, 0, sizeof w);
   w.r = r;
@@ -2494,15 +2503,21 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
                        1, &r->nsnap)
              || r->nsnap < 0 || (uint64_t)r->nsnap > r->fsize / 64)
       bad = 3;
-    if (bad)
+    if (bad && bad != 4)
       (void)H5Fclose(r->file); /* failing anyway: the first error is kept */
   }
   gni_h5_quiet_off(&q);
+  if (bad == 4) {
+    /* walked and open already: the H5MD reader takes both over */
+    int fd = r->fd;
+    uint64_t fsize = r->fsize;
+    hid_t file = r->file;
+    free(r);
+    return gni_h5md_open_checked(rd, o, fd, fsize, file, e);
+  }
   if (bad) {
     close(r->fd);
     free(r);
-    if (bad == 4)
-      return gni_io_h5md_open(rd, o, e);
     if (bad == 3)
       return gn_error_set(e, GN_EFORMAT, o->path, 0,
                           "the root attribute nsnapshots is missing or not "
@@ -2555,6 +2570,12 @@ gni_h5_check_file(const char *path, const char *what, int *fd, uint64_t *fsize,
   }
   int rc = GN_OK;
   const char *why = superblock_check(r);
+  /* a small file is walked in memory: one read instead of one a header,
+   * node and heap (the walk of a 48 KB H5MD file made ~300 preads) */
+  unsigned char *img = NULL;
+  if (!why && r->fsize <= WALK_IMAGE && (img = malloc(r->fsize ? r->fsize : 1))
+      && read_raw(r, 0, r->fsize, 1, img) == 0)
+    r->img = img;
   if (why)
     rc = gn_error_set(e, GN_EFORMAT, path, 0, "not %s: %s", what, why);
   else if ((why = structure_check(r)))
@@ -2563,6 +2584,7 @@ gni_h5_check_file(const char *path, const char *what, int *fd, uint64_t *fsize,
                             "damaged HDF5 structure at %s: %s", r->where, why)
              : gn_error_set(e, GN_EFORMAT, path, 0,
                             "damaged HDF5 structure: %s", why);
+  free(img);
   if (rc != GN_OK)
     close(r->fd);
   else {

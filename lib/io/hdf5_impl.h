@@ -9,6 +9,7 @@
 #include <hdf5.h>
 
 #include <granum/gn_error.h>
+#include <granum/gn_io.h>
 #include <granum/gn_snapshot.h>
 
 #include "core/outfile_impl.h"
@@ -34,6 +35,15 @@ void gni_h5_quiet_off(const gni_h5_quiet *q);
  * superblock error ("not WHAT: ..."). */
 int gni_h5_check_file(const char *path, const char *what, int *fd,
                       uint64_t *fsize, gn_errctx *e);
+
+/* The H5MD reader (h5md.c) on a file that gni_h5_check_file accepted
+ * (fd, fsize) and that libhdf5 has open read-only (file, or
+ * H5I_INVALID_HID: opened here by o->path): what gni_io_h5md_open does
+ * after its own check, for granum's HDF5 reader when it finds an H5MD
+ * file (one walk and one H5Fopen, not two).  Takes fd and file over,
+ * also on failure. */
+int gni_h5md_open_checked(gn_io_reader *rd, const gn_io_reader_opts *o, int fd,
+                          uint64_t fsize, hid_t file, gn_errctx *e);
 
 /* A reader's failed snapshot (rc != 0): -2 out of memory, -3 a contact
  * index outside the particles, else a missing, misshapen or unreadable

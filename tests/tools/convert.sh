@@ -118,6 +118,33 @@ cp "$TMPD/a.txt" "$TMPD/keep.txt"
 run "$GRANUM" convert --preset lammps-hooke "$TMPD/trunc.dump" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/keep.txt"
 [ $rc -eq 1 ] && cmp -s "$TMPD/keep.txt" "$TMPD/a.txt"; ok $? "a failed run leaves an existing output untouched"
 
+# files above 1 MiB: the HDF5 structure walk reads them by pread, the
+# smaller ones above from a copy in memory (lib/io/hdf5.c, WALK_IMAGE);
+# both layouts read back to the native text byte for byte (a 32^3 lattice
+# with centres moved by up to 1e-3 and 31744 contacts along x, pseudo-random
+# digits so that deflate leaves the H5MD file above 1 MiB too)
+awk 'BEGIN { n = 32; srand(7)
+  print "ITEM: TIMESTEP"; print 5; print "ITEM: BOX ff ff ff"
+  for (k = 0; k < 3; k++) print "-0.5 " n - 0.5
+  print "ITEM: PARTICLES " n * n * n " id x y z radius"
+  for (i = 0; i < n; i++) for (j = 0; j < n; j++) for (k = 0; k < n; k++)
+    printf "%d %.17g %.17g %.17g 0.5\n", i * n * n + j * n + k + 1,
+      i + 1e-3 * rand(), j + 1e-3 * rand(), k + 1e-3 * rand()
+  print "ITEM: CONTACTS " (n - 1) * n * n " id1 id2 fx fy fz"
+  for (i = 0; i < n - 1; i++) for (j = 0; j < n; j++) for (k = 0; k < n; k++)
+    printf "%d %d %.17g %.17g %.17g\n", i * n * n + j * n + k + 1,
+      (i + 1) * n * n + j * n + k + 1, rand(), rand() - 0.5, rand() - 0.5 }' \
+  > "$TMPD/big.dump"
+run "$GRANUM" convert -F native "$TMPD/big.dump" -o "$TMPD/big.txt"
+ok $rc "a 32768-particle native dump -> native exits 0"
+for f in h5 h5md; do
+  run "$GRANUM" convert -F native "$TMPD/big.dump" -o "$TMPD/big.$f"
+  sz=$(wc -c < "$TMPD/big.$f")
+  [ $rc -eq 0 ] && [ "$sz" -gt 1048576 ]; ok $? "native -> .$f of more than 1 MiB ($sz bytes)"
+  run "$GRANUM" convert "$TMPD/big.$f" -o "$TMPD/big-$f.txt"
+  [ $rc -eq 0 ] && cmp -s "$TMPD/big.txt" "$TMPD/big-$f.txt"; ok $? ".$f of more than 1 MiB -> native = native -> native, byte for byte"
+done
+
 # usage errors
 run "$GRANUM" convert $in --to hdf5
 [ $rc -eq 2 ] && grep -q "needs a file" "$TMPD/err"; ok $? "HDF5 to stdout: exit 2"
