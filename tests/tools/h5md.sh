@@ -260,15 +260,23 @@ PY
   # open; every accepted file the undamaged snapshot
   "$GRANUM" convert -o "$TMPD/v0.h5" "$top_srcdir/tests/data/state-example.dump"
   "$GRANUM" convert "$TMPD/v0.h5" > "$TMPD/v0.txt"
+  # the five copies and their corpora made in one Python (tests/gen/pyrun.py:
+  # h5py and numpy imported once, not ten times); h5-latest.py's output
+  # (the index types) in L-KIND.types, h5-corrupt.py's in gen-KIND
+  set --
+  for k in fixed paged single implicit appendable; do
+    set -- "$@" "$TMPD/L-$k.types" "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-$k.h5" "$k" :: \
+      "$TMPD/gen-$k" "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/L-$k.h5" "$TMPD/c4-$k" "$TMPD/c4-$k.obj" ::
+  done
+  $PY "$top_srcdir/tests/gen/pyrun.py" "$@"
   for kt in fixed:"1 3" paged:3 single:1 implicit:"1 2" appendable:"4 5"; do
     k=${kt%%:*}
-    t=$($PY "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-$k.h5" "$k")
+    t=$(cat "$TMPD/L-$k.types")
     run "$GRANUM" convert "$TMPD/L-$k.h5"
     [ "$rc" -eq 0 ] && [ "$t" = "${kt#*:}" ] && cmp -s "$TMPD/out" "$TMPD/v0.txt"
     ok $? "$k: chunk index types $t (${kt#*:} wanted), read to the numbers of the superblock-0 contiguous file ($rc)"
     [ "$rc" -eq 0 ] || diag "$TMPD/err"
     c=$TMPD/c4-$k
-    $PY "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/L-$k.h5" "$c" "$c.obj" > "$TMPD/gen" 2>&1
     n=$(ls "$c" | wc -l)
     TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages --same "$TMPD/L-$k.h5" \
       "$c"/*.h5 > "$c.msgs" 2>&1
