@@ -16,6 +16,9 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
@@ -78,7 +81,8 @@ struct gn_dem {
   uint32_t *nb_j;
   uint32_t *nb_i;   /* the row i of each pair (list_pairs) */
   size_t row_max;   /* the most pairs of a row */
-  double *geo;      /* GEO_N per pair of a block of pairs (forces_k) */
+  double *geo;      /* GEO_N per contact of a block of pairs (forces_k) */
+  uint32_t *geo_k;  /* each such contact's pair, its offset in the block */
   size_t geo_cap;   /* its capacity in pairs, a block */
   size_t geo_len;   /* its length in doubles, all blocks */
   double *pfn;      /* normal force of each pair at the last evaluation */
@@ -871,10 +875,12 @@ out:
   return rc;
 }
 
-/* The force loop's block buffer (forces_k): GEO_N doubles per pair of a
- * block of at least GEO_BLOCK pairs and of any row, a block per thread. */
+/* The force loop's block buffer (forces_k): GEO_N doubles and an offset
+ * per contact of a block of at most GEO_ROWS rows and at least GEO_BLOCK
+ * pairs and of any row, a block per thread. */
 #define GEO_N 8
 #define GEO_BLOCK 128
+#define GEO_ROWS 64
 static int
 reserve_geo(gn_dem *d)
 {
@@ -885,6 +891,10 @@ reserve_geo(gn_dem *d)
     if (!g)
       return GN_ENOMEM;
     d->geo = g;
+    uint32_t *gk = realloc(d->geo_k, cap * (size_t)d->nthreads * sizeof *gk);
+    if (!gk)
+      return GN_ENOMEM;
+    d->geo_k = gk;
     d->geo_len = need;
   }
   d->geo_cap = cap;
@@ -1105,22 +1115,73 @@ build_list(gn_dem *d, gn_errctx *e)
 
 /* ------------------------------------------------------------- forces */
 
+/* The fields of the force loop's block buffer (forces_k), each a column
+ * of geo_cap doubles: the branch vector l, |l|^2, r_i + r_j, then the
+ * unit normal l/|l| and the overlap r_i + r_j - |l| (over |l|^2). */
+enum { G_L0, G_L1, G_L2, G_D2, G_RS, G_N0, G_N1, G_N2 };
+#define G_DEL G_D2
+
+/* The normals and overlaps of the ncb contacts of a block buffer (cap its
+ * column length). */
+static inline void
+geo_normals(double *restrict g, size_t cap, size_t ncb)
+{
+  double *restrict l0 = g + G_L0 * cap, *restrict l1 = g + G_L1 * cap,
+                   *restrict l2 = g + G_L2 * cap, *restrict d2 = g + G_D2 * cap,
+                   *restrict rs = g + G_RS * cap, *restrict n0 = g + G_N0 * cap,
+                   *restrict n1 = g + G_N1 * cap, *restrict n2 = g + G_N2 * cap;
+  size_t q = 0;
+#ifdef __SSE2__
+  for (; q + 2 <= ncb; q += 2) {
+    __m128d dist = _mm_sqrt_pd(_mm_loadu_pd(d2 + q));
+    __m128d idist = _mm_div_pd(_mm_set1_pd(1.0), dist);
+    _mm_storeu_pd(n0 + q, _mm_mul_pd(_mm_loadu_pd(l0 + q), idist));
+    _mm_storeu_pd(n1 + q, _mm_mul_pd(_mm_loadu_pd(l1 + q), idist));
+    _mm_storeu_pd(n2 + q, _mm_mul_pd(_mm_loadu_pd(l2 + q), idist));
+    _mm_storeu_pd(d2 + q, _mm_sub_pd(_mm_loadu_pd(rs + q), dist));
+  }
+#endif
+  for (; q < ncb; q++) {
+    double dist = sqrt(d2[q]);
+    double idist = 1.0 / dist;
+    n0[q] = l0[q] * idist;
+    n1[q] = l1[q] * idist;
+    n2[q] = l2[q] * idist;
+    d2[q] = rs[q] - dist;
+  }
+}
+
+/* x where the mask is all ones, +0 where it is 0: a select without a
+ * branch (GCC makes a ?: on doubles a branch) */
+static inline double
+sel(double x, uint64_t mask)
+{
+  uint64_t b;
+  memcpy(&b, &x, sizeof b);
+  b &= mask;
+  memcpy(&x, &b, sizeof x);
+  return x;
+}
+
 /* One instance of the force loop per combination of friction, hertz,
  * lammps and mass damping (the flags are constants in each): the forces
  * and torques, the tangential springs advanced by v_t dt (dt = 0: the
  * forces of the initial state, as LAMMPS's setup does), the contact
  * counts and the largest overlap.  Newton's third law on a half list;
  * particle i's sums in registers.  By blocks of rows: the pairs'
- * geometry (branch vector, normal, overlap, contact) into gbuf (GEO_N
- * per pair), then the contact laws row by row. */
+ * geometry (branch vector, contact) with the pairs in contact kept in
+ * gbuf and gk, their normals and overlaps (geo_normals), then their
+ * contact laws in one loop. */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
 static inline void
 forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
-         double *restrict tq, double *restrict gbuf, struct force_acc *acc,
-         const int FR, const int HZ, const int LM, const int MD, const int AF)
+         double *restrict tq, double *restrict gbuf, uint32_t *restrict gk,
+         struct force_acc *acc, const int FR, const int HZ, const int LM,
+         const int MD, const int AF)
 {
+  double fb[3 * GEO_ROWS], tb[3 * GEO_ROWS]; /* the block's rows' own sums */
   const size_t cap = d->geo_cap;
   const uint32_t *restrict nbi = d->nb_i;
   const gn_dem_params *p = &d->p;
@@ -1160,17 +1221,20 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
   size_t nc = 0, nsl = 0;
   double maxdel = 0, W0 = 0, W1 = 0, W2 = 0;
   for (size_t ib = i0, ie; ib < i1; ib = ie) {
-    /* a block of rows of at most geo_cap pairs (a row has at most
-     * row_max <= geo_cap) */
+    /* a block of at most GEO_ROWS rows and geo_cap pairs (a row has at
+     * most row_max <= geo_cap) */
     const size_t kb = nbs[ib];
     ie = ib + 1;
-    while (ie < i1 && nbs[ie + 1] - kb <= cap)
+    while (ie < i1 && ie - ib < GEO_ROWS && nbs[ie + 1] - kb <= cap)
       ie++;
     const size_t ke = nbs[ie];
     /* first the geometry of the block's pairs, in a loop of its own: the
      * square root and division of one pair do not wait for the contact
      * law of the one before (a chain too long for the processor to
-     * overlap two pairs of one loop) */
+     * overlap two pairs of one loop); the pairs in contact are kept, in
+     * order, without a branch (gk their offsets, gbuf their geometry), and
+     * the springs of the others set to 0 */
+    size_t ncb = 0;
     for (size_t k = kb; k < ke; k++) {
       const size_t i = nbi[k];
       uint32_t w = nbj[k];
@@ -1188,126 +1252,152 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
              l2 = x[3 * i + 2] - x[3 * j + 2] + sh[2];
       double d2 = l0 * l0 + l1 * l1 + l2 * l2;
       double rs = r[i] + r[j];
-      double dist = sqrt(d2);
-      double idist = 1.0 / dist;
-      double *g = gbuf + GEO_N * (k - kb);
-      g[0] = l0 * idist;
-      g[1] = l1 * idist;
-      g[2] = l2 * idist;
-      g[3] = rs - dist;
-      g[4] = l0;
-      g[5] = l1;
-      g[6] = l2;
-      g[7] = d2 < rs * rs ? 1.0 : 0.0;
-    }
-    for (size_t i = ib; i < ie; i++) {
-      const double ri = r[i];
-      double fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
-      for (size_t k = nbs[i]; k < nbs[i + 1]; k++) {
-        const double *g = gbuf + GEO_N * (k - kb);
-        size_t j = NB_J(nbj[k]);
-        double rj = r[j];
-        if (g[7] == 0) {
-          if (FR) {
-            double *h = hist + 3 * k;
-            h[0] = h[1] = h[2] = 0;
-          }
-          continue;
-        }
-        const double l[3] = { g[4], g[5], g[6] };
-        const double nv[3] = { g[0], g[1], g[2] };
-        double delta = g[3];
-        if (delta > maxdel)
-          maxdel = delta;
-        double u[3] = { vp[3 * i] - vp[3 * j], vp[3 * i + 1] - vp[3 * j + 1],
-                        vp[3 * i + 2] - vp[3 * j + 2] };
-        if (AF) {
-          u[0] += E0 * l[0] + E01 * l[1] + E02 * l[2];
-          u[1] += E1 * l[1] + E12 * l[2];
-          u[2] += E2 * l[2];
-        }
-        double ai = ri, aj = rj;
-        double uhb[3];
-        const double *uh = u;
-        if (FR) {
-          if (!LM) {
-            ai -= 0.5 * delta;
-            aj -= 0.5 * delta;
-          }
-          const double *oi = omp + 3 * i, *oj = omp + 3 * j;
-          double wr[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
-                           ai * oi[2] + aj * oj[2] };
-          double wn[3];
-          gn_cross3(wr, nv, wn);
-          u[0] -= wn[0];
-          u[1] -= wn[1];
-          u[2] -= wn[2];
-          if (stretch_half) {
-            /* the spring stretches with v(t + dt/2) (contact_law); else
-             * vp = v, or no stretch */
-            const double *hi = om + 3 * i, *hj = om + 3 * j;
-            double wh[3] = { ai * hi[0] + aj * hj[0], ai * hi[1] + aj * hj[1],
-                             ai * hi[2] + aj * hj[2] };
-            gn_cross3(wh, nv, wn);
-            uhb[0] = v[3 * i] - v[3 * j] - wn[0];
-            uhb[1] = v[3 * i + 1] - v[3 * j + 1] - wn[1];
-            uhb[2] = v[3 * i + 2] - v[3 * j + 2] - wn[2];
-            if (AF) {
-              /* the affine part of the step's displacement (not the rate
-               * at its end, which is 0 in the step where a path stops) */
-              uhb[0] += H0 * l[0] + H01 * l[1] + H02 * l[2];
-              uhb[1] += H1 * l[1] + H12 * l[2];
-              uhb[2] += H2 * l[2];
-            }
-            uh = uhb;
-          }
-        }
-        double rstar = HZ ? ri * rj / (ri + rj) : 0.0;
-        double gs = MD ? pme[k] : 1.0;
-        double fnm, ft[3];
-        int sl;
-        contact_law(p, FR, HZ, LM, gs, nv, delta, u, uh, rstar, dt,
-                    FR ? hist + 3 * k : NULL, &fnm, ft, &sl);
-        double F0 = fnm * nv[0] + ft[0], F1 = fnm * nv[1] + ft[1],
-               F2 = fnm * nv[2] + ft[2];
-        fi0 += F0;
-        fi1 += F1;
-        fi2 += F2;
-        if (AF) {
-          W0 += F0 * l[0];
-          W1 += F1 * l[1];
-          W2 += F2 * l[2];
-        }
-        f[3 * j] -= F0;
-        f[3 * j + 1] -= F1;
-        f[3 * j + 2] -= F2;
-        if (save)
-          pfn[k] = fnm;
-        if (FR) {
-          if (save) {
-            pft[3 * k] = ft[0];
-            pft[3 * k + 1] = ft[1];
-            pft[3 * k + 2] = ft[2];
-          }
-          double t[3];
-          gn_cross3(nv, ft, t); /* n x ft */
-          ti0 -= ai * t[0];
-          ti1 -= ai * t[1];
-          ti2 -= ai * t[2];
-          tq[3 * j] -= aj * t[0];
-          tq[3 * j + 1] -= aj * t[1];
-          tq[3 * j + 2] -= aj * t[2];
-          nsl += (size_t)sl;
-        }
-        nc++;
-      }
-      f[3 * i] += fi0;
-      f[3 * i + 1] += fi1;
-      f[3 * i + 2] += fi2;
+      const int in = d2 < rs * rs;
       if (FR) {
-        tq[3 * i] += ti0;
-        tq[3 * i + 1] += ti1;
-        tq[3 * i + 2] += ti2;
+        const uint64_t keep = -(uint64_t)in;
+        double *h = hist + 3 * k;
+        h[0] = sel(h[0], keep);
+        h[1] = sel(h[1], keep);
+        h[2] = sel(h[2], keep);
+      }
+      gbuf[G_L0 * cap + ncb] = l0;
+      gbuf[G_L1 * cap + ncb] = l1;
+      gbuf[G_L2 * cap + ncb] = l2;
+      gbuf[G_D2 * cap + ncb] = d2;
+      gbuf[G_RS * cap + ncb] = rs;
+      gk[ncb] = (uint32_t)(k - kb);
+      ncb += (size_t)in;
+    }
+    /* the contacts' distance, normal and overlap (two at a time where
+     * the processor has SSE2: the same roundings as one by one) */
+    geo_normals(gbuf, cap, ncb);
+    /* then the contact laws, in one loop over the block's contacts: row
+     * i's own sums run over its contacts in order and are stored at each
+     * into fb, tb (the last store is the row's sum, added to f, tq after
+     * the loop: the sums of a loop per row, without the mispredicted
+     * branch at the end of each row's few contacts) */
+    size_t icur = SIZE_MAX; /* the row of the last contact */
+    double fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
+    memset(fb, 0, 3 * (ie - ib) * sizeof *fb);
+    if (FR)
+      memset(tb, 0, 3 * (ie - ib) * sizeof *tb);
+    for (size_t q = 0; q < ncb; q++) {
+      const size_t k = kb + gk[q];
+      const size_t i = nbi[k];
+      size_t j = NB_J(nbj[k]);
+      const double ri = r[i], rj = r[j];
+      /* all ones but at the first contact of a row */
+      const uint64_t more = -(uint64_t)(i == icur);
+      icur = i;
+      const double l[3] = { gbuf[G_L0 * cap + q], gbuf[G_L1 * cap + q],
+                            gbuf[G_L2 * cap + q] };
+      const double nv[3] = { gbuf[G_N0 * cap + q], gbuf[G_N1 * cap + q],
+                             gbuf[G_N2 * cap + q] };
+      double delta = gbuf[G_DEL * cap + q];
+      if (delta > maxdel)
+        maxdel = delta;
+      double u[3] = { vp[3 * i] - vp[3 * j], vp[3 * i + 1] - vp[3 * j + 1],
+                      vp[3 * i + 2] - vp[3 * j + 2] };
+      if (AF) {
+        u[0] += E0 * l[0] + E01 * l[1] + E02 * l[2];
+        u[1] += E1 * l[1] + E12 * l[2];
+        u[2] += E2 * l[2];
+      }
+      double ai = ri, aj = rj;
+      double uhb[3];
+      const double *uh = u;
+      if (FR) {
+        if (!LM) {
+          ai -= 0.5 * delta;
+          aj -= 0.5 * delta;
+        }
+        const double *oi = omp + 3 * i, *oj = omp + 3 * j;
+        double wr[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
+                         ai * oi[2] + aj * oj[2] };
+        double wn[3];
+        gn_cross3(wr, nv, wn);
+        u[0] -= wn[0];
+        u[1] -= wn[1];
+        u[2] -= wn[2];
+        if (stretch_half) {
+          /* the spring stretches with v(t + dt/2) (contact_law); else
+           * vp = v, or no stretch */
+          const double *hi = om + 3 * i, *hj = om + 3 * j;
+          double wh[3] = { ai * hi[0] + aj * hj[0], ai * hi[1] + aj * hj[1],
+                           ai * hi[2] + aj * hj[2] };
+          gn_cross3(wh, nv, wn);
+          uhb[0] = v[3 * i] - v[3 * j] - wn[0];
+          uhb[1] = v[3 * i + 1] - v[3 * j + 1] - wn[1];
+          uhb[2] = v[3 * i + 2] - v[3 * j + 2] - wn[2];
+          if (AF) {
+            /* the affine part of the step's displacement (not the rate
+             * at its end, which is 0 in the step where a path stops) */
+            uhb[0] += H0 * l[0] + H01 * l[1] + H02 * l[2];
+            uhb[1] += H1 * l[1] + H12 * l[2];
+            uhb[2] += H2 * l[2];
+          }
+          uh = uhb;
+        }
+      }
+      double rstar = HZ ? ri * rj / (ri + rj) : 0.0;
+      double gs = MD ? pme[k] : 1.0;
+      double fnm, ft[3];
+      int sl;
+      contact_law(p, FR, HZ, LM, gs, nv, delta, u, uh, rstar, dt,
+                  FR ? hist + 3 * k : NULL, &fnm, ft, &sl);
+      double F0 = fnm * nv[0] + ft[0], F1 = fnm * nv[1] + ft[1],
+             F2 = fnm * nv[2] + ft[2];
+      double *fr = fb + 3 * (i - ib);
+      fi0 = sel(fi0, more) + F0;
+      fi1 = sel(fi1, more) + F1;
+      fi2 = sel(fi2, more) + F2;
+      fr[0] = fi0;
+      fr[1] = fi1;
+      fr[2] = fi2;
+      if (AF) {
+        W0 += F0 * l[0];
+        W1 += F1 * l[1];
+        W2 += F2 * l[2];
+      }
+      f[3 * j] -= F0;
+      f[3 * j + 1] -= F1;
+      f[3 * j + 2] -= F2;
+      if (save)
+        pfn[k] = fnm;
+      if (FR) {
+        if (save) {
+          pft[3 * k] = ft[0];
+          pft[3 * k + 1] = ft[1];
+          pft[3 * k + 2] = ft[2];
+        }
+        double t[3];
+        gn_cross3(nv, ft, t); /* n x ft */
+        double *tr = tb + 3 * (i - ib);
+        ti0 = sel(ti0, more) - ai * t[0];
+        ti1 = sel(ti1, more) - ai * t[1];
+        ti2 = sel(ti2, more) - ai * t[2];
+        tr[0] = ti0;
+        tr[1] = ti1;
+        tr[2] = ti2;
+        tq[3 * j] -= aj * t[0];
+        tq[3 * j + 1] -= aj * t[1];
+        tq[3 * j + 2] -= aj * t[2];
+        nsl += (size_t)sl;
+      }
+    }
+    nc += ncb;
+    /* the rows' own sums: their partners j > i of this block and the
+     * blocks before have all been added */
+    for (size_t i = ib; i < ie; i++) {
+      const double *fr = fb + 3 * (i - ib);
+      f[3 * i] += fr[0];
+      f[3 * i + 1] += fr[1];
+      f[3 * i + 2] += fr[2];
+      if (FR) {
+        const double *tr = tb + 3 * (i - ib);
+        tq[3 * i] += tr[0];
+        tq[3 * i + 1] += tr[1];
+        tq[3 * i + 2] += tr[2];
       }
     }
   }
@@ -1321,7 +1411,7 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
 
 #define FORCES_CASE(c)                                                         \
   case c:                                                                      \
-    forces_k(d, dt, i0, i1, f, tq, g, acc, (c)&1, ((c) >> 1) & 1,              \
+    forces_k(d, dt, i0, i1, f, tq, g, gk, acc, (c)&1, ((c) >> 1) & 1,          \
              ((c) >> 2) & 1, ((c) >> 3) & 1, ((c) >> 4) & 1);                  \
     break
 
@@ -1329,7 +1419,7 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
  * written, on entry), the partial sums into acc. */
 static void
 forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
-            double *tq, double *g, struct force_acc *acc)
+            double *tq, double *g, uint32_t *gk, struct force_acc *acc)
 {
   const gn_dem_params *p = &d->p;
   int affine = d->Edot[0] != 0 || d->Edot[1] != 0 || d->Edot[2] != 0
@@ -1373,7 +1463,7 @@ forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
     FORCES_CASE(29);
     FORCES_CASE(30);
   default:
-    forces_k(d, dt, i0, i1, f, tq, g, acc, 1, 1, 1, 1, 1);
+    forces_k(d, dt, i0, i1, f, tq, g, gk, acc, 1, 1, 1, 1, 1);
     break;
   }
 }
@@ -1413,7 +1503,7 @@ forces(gn_dem *d, int setup)
   int nt = d->nthreads, fr = d->friction;
   struct force_acc a;
   if (nt <= 1) {
-    forces_rows(d, dt, 0, n, d->f, d->tq, d->geo, &a);
+    forces_rows(d, dt, 0, n, d->f, d->tq, d->geo, d->geo_k, &a);
   } else {
     if (!d->part_ok)
       partition(d);
@@ -1430,7 +1520,7 @@ forces(gn_dem *d, int setup)
         }
       }
       forces_rows(d, dt, i0, i1, f, tq, d->geo + (size_t)t * GEO_N * d->geo_cap,
-                  &d->tacc[t]);
+                  d->geo_k + (size_t)t * d->geo_cap, &d->tacc[t]);
     }
     PAR_FOR
     for (int t = 0; t < nt; t++) {
@@ -1615,6 +1705,7 @@ gn_dem_free(gn_dem **dp)
   free(d->nb_j);
   free(d->nb_i);
   free(d->geo);
+  free(d->geo_k);
   free(d->pfn);
   free(d->pmeff);
   free(d->xi);
