@@ -881,6 +881,10 @@ out:
 #define GEO_N 8
 #define GEO_BLOCK 128
 #define GEO_ROWS 64
+/* the force loop's prefetches: from this many particles on (their
+ * arrays beyond a core's L2 cache), the position PF_AHEAD pairs on */
+#define PF_MIN_N 32768
+#define PF_AHEAD 16
 static int
 reserve_geo(gn_dem *d)
 {
@@ -1216,6 +1220,9 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
                H12 = AF ? d->Eho[2] : 0.0;
   int stretch_half = FR && !LM && dt != 0;
   const int save = d->save_pairs;
+  /* software prefetches when the particles outgrow the caches */
+  const int pf = d->n >= PF_MIN_N;
+  const size_t kall = nbs[i1];
   /* f and tq were zeroed by the first half of the step (kick_drift_k),
    * or are zero at the start (gn_dem_create) */
   size_t nc = 0, nsl = 0;
@@ -1253,6 +1260,21 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
       double d2 = l0 * l0 + l1 * l1 + l2 * l2;
       double rs = r[i] + r[j];
       const int in = d2 < rs * rs;
+#if defined(__GNUC__)
+      if (pf) {
+        /* what the contact laws read and write of j, asked for now, and
+         * the position of a pair PF_AHEAD on (j is often far from i in
+         * memory at large N: a cache miss each) */
+        __builtin_prefetch(vp + 3 * j);
+        __builtin_prefetch(f + 3 * j, 1);
+        if (FR) {
+          __builtin_prefetch(omp + 3 * j);
+          __builtin_prefetch(tq + 3 * j, 1);
+        }
+        if (k + PF_AHEAD < kall)
+          __builtin_prefetch(x + 3 * NB_J(nbj[k + PF_AHEAD]));
+      }
+#endif
       if (FR) {
         const uint64_t keep = -(uint64_t)in;
         double *h = hist + 3 * k;
