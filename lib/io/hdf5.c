@@ -25,6 +25,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -129,6 +130,97 @@ write_index(hid_t g, const char *name, const size_t *v, size_t m)
   return rc;
 }
 
+/* The optional datasets of granum's layout (LAYOUT_VERSION), a row each,
+ * shared by the writer and the reader, in the order both take them: the
+ * GN_SNAPSHOT_HAS_* bit that makes the dataset present, its name in its
+ * group (particles or contacts), its columns, int32 (int arrays) or else
+ * float64 (double arrays), and where its array is in gn_snapshot. */
+typedef struct {
+  unsigned bit;
+  const char *name;
+  int cols, i32;
+  size_t off;
+} opt_field;
+
+#define OPT(has, name, cols)                                                   \
+  {                                                                            \
+    GN_SNAPSHOT_HAS_##has, #name, cols, sizeof *((gn_snapshot *)0)->name == 4, \
+        offsetof(gn_snapshot, name)                                            \
+  }
+static const opt_field particle_opt[] = {
+  OPT(V, v, 3),         OPT(OMEGA, omega, 3),     OPT(MASS, mass, 1),
+  OPT(IMAGE, image, 3), OPT(SPECIES, species, 1), OPT(FORCE, force, 3),
+};
+static const opt_field contact_opt[] = {
+  OPT(FT, ft, 3),       OPT(BRANCH, branch, 3),   OPT(CPOINT, cpoint, 3),
+  OPT(DELTA, delta, 1), OPT(DELTA_T, delta_t, 1), OPT(NORMAL, normal, 3),
+};
+#undef OPT
+#define NOPT(a) (sizeof(a) / sizeof *(a))
+_Static_assert(sizeof(int) == 4, "int32 datasets are int arrays");
+
+/* The datasets of fields[0 .. nf) that s->has names, n rows each, into
+ * group g (each written even after one failed: the file is dropped). */
+static int
+write_opt(hid_t g, const gn_snapshot *s, const opt_field *fields, size_t nf,
+          size_t n)
+{
+  int rc = 0;
+  for (size_t k = 0; k < nf; k++) {
+    const opt_field *f = &fields[k];
+    const void *data = *(void *const *)((const char *)s + f->off);
+    if (!(s->has & f->bit))
+      continue;
+    if (f->i32)
+      rc |= write_ds(g, f->name, H5T_NATIVE_INT, H5T_STD_I32LE, n, f->cols,
+                     data);
+    else
+      rc |= write_ds(g, f->name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, n, f->cols,
+                     data);
+  }
+  return rc;
+}
+
+static int
+put_particles(hid_t gp, const gn_snapshot *s)
+{
+  size_t n = s->n;
+  hid_t D = H5T_NATIVE_DOUBLE, DF = H5T_IEEE_F64LE;
+  int rc = write_ds(gp, "id", H5T_NATIVE_LONG, H5T_STD_I64LE, n, 1, s->id);
+  rc |= write_ds(gp, "x", D, DF, n, 3, s->x);
+  rc |= write_ds(gp, "r", D, DF, n, 1, s->r);
+  return rc | write_opt(gp, s, particle_opt, NOPT(particle_opt), n);
+}
+
+static int
+put_contacts(hid_t gc, const gn_snapshot *s)
+{
+  size_t m = s->m;
+  int rc = write_index(gc, "i", s->i, m);
+  if (rc == 0)
+    rc = write_index(gc, "j", s->j, m);
+  if (rc == 0) {
+    rc |= write_ds(gc, "f", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, m, 3, s->f);
+    rc |= write_opt(gc, s, contact_opt, NOPT(contact_opt), m);
+  }
+  return rc;
+}
+
+/* Group `name` of g, its datasets written by put.  0, -1 or -2 (out of
+ * memory). */
+static int
+put_group(hid_t g, const char *name, const gn_snapshot *s,
+          int (*put)(hid_t, const gn_snapshot *))
+{
+  hid_t h = H5Gcreate2(g, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (h < 0)
+    return -1;
+  int rc = put(h, s);
+  if (H5Gclose(h) < 0)
+    rc = -1;
+  return rc;
+}
+
 static int
 put_snapshot(h5w *w, const gn_snapshot *s)
 {
@@ -151,63 +243,10 @@ put_snapshot(h5w *w, const gn_snapshot *s)
   rc |= gni_h5_write_attr(g, "box_hi", H5T_NATIVE_DOUBLE, 1, &three, s->box.hi);
   rc |= gni_h5_write_attr(g, "box_tilt", H5T_NATIVE_DOUBLE, 1, &three, tilt);
   rc |= gni_h5_write_attr(g, "box_periodic", H5T_NATIVE_INT, 1, &three, per);
-  hid_t gp
-      = rc ? -1
-           : H5Gcreate2(g, "particles", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (gp < 0)
-    rc = -1;
-  if (rc == 0) {
-    size_t n = s->n;
-    hid_t D = H5T_NATIVE_DOUBLE, DF = H5T_IEEE_F64LE;
-    rc |= write_ds(gp, "id", H5T_NATIVE_LONG, H5T_STD_I64LE, n, 1, s->id);
-    rc |= write_ds(gp, "x", D, DF, n, 3, s->x);
-    rc |= write_ds(gp, "r", D, DF, n, 1, s->r);
-    if (s->has & GN_SNAPSHOT_HAS_V)
-      rc |= write_ds(gp, "v", D, DF, n, 3, s->v);
-    if (s->has & GN_SNAPSHOT_HAS_OMEGA)
-      rc |= write_ds(gp, "omega", D, DF, n, 3, s->omega);
-    if (s->has & GN_SNAPSHOT_HAS_MASS)
-      rc |= write_ds(gp, "mass", D, DF, n, 1, s->mass);
-    if (s->has & GN_SNAPSHOT_HAS_IMAGE)
-      rc |= write_ds(gp, "image", H5T_NATIVE_INT, H5T_STD_I32LE, n, 3,
-                     s->image);
-    if (s->has & GN_SNAPSHOT_HAS_SPECIES)
-      rc |= write_ds(gp, "species", H5T_NATIVE_INT, H5T_STD_I32LE, n, 1,
-                     s->species);
-    if (s->has & GN_SNAPSHOT_HAS_FORCE)
-      rc |= write_ds(gp, "force", D, DF, n, 3, s->force);
-  }
-  if (gp >= 0 && H5Gclose(gp) < 0)
-    rc = -1;
-  hid_t gc
-      = rc ? -1
-           : H5Gcreate2(g, "contacts", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (gc < 0)
-    rc = -1;
-  if (rc == 0) {
-    size_t m = s->m;
-    hid_t D = H5T_NATIVE_DOUBLE, DF = H5T_IEEE_F64LE;
-    int r1 = write_index(gc, "i", s->i, m);
-    int r2 = r1 ? r1 : write_index(gc, "j", s->j, m);
-    rc = r2;
-    if (rc == 0) {
-      rc |= write_ds(gc, "f", D, DF, m, 3, s->f);
-      if (s->has & GN_SNAPSHOT_HAS_FT)
-        rc |= write_ds(gc, "ft", D, DF, m, 3, s->ft);
-      if (s->has & GN_SNAPSHOT_HAS_BRANCH)
-        rc |= write_ds(gc, "branch", D, DF, m, 3, s->branch);
-      if (s->has & GN_SNAPSHOT_HAS_CPOINT)
-        rc |= write_ds(gc, "cpoint", D, DF, m, 3, s->cpoint);
-      if (s->has & GN_SNAPSHOT_HAS_DELTA)
-        rc |= write_ds(gc, "delta", D, DF, m, 1, s->delta);
-      if (s->has & GN_SNAPSHOT_HAS_DELTA_T)
-        rc |= write_ds(gc, "delta_t", D, DF, m, 1, s->delta_t);
-      if (s->has & GN_SNAPSHOT_HAS_NORMAL)
-        rc |= write_ds(gc, "normal", D, DF, m, 3, s->normal);
-    }
-  }
-  if (gc >= 0 && H5Gclose(gc) < 0)
-    rc = -1;
+  if (rc == 0)
+    rc = put_group(g, "particles", s, put_particles);
+  if (rc == 0)
+    rc = put_group(g, "contacts", s, put_contacts);
   if (H5Gclose(g) < 0)
     rc = -1;
   return rc;
@@ -556,12 +595,24 @@ read_f64(h5r *r, hid_t g, const char *name, size_t n, int cols, double *buf)
   return check_ds(r, g, name, H5T_IEEE_F64LE, 8, cols, 0, &n, buf);
 }
 
-/* An int32 dataset of n rows of cols into buf. */
+/* The datasets of fields[0 .. nf) that `has` names, n rows each, from
+ * group g into s's arrays (each read even after one failed, as the
+ * writer writes them). */
 static int
-read_i32(h5r *r, hid_t g, const char *name, size_t n, int cols, int *buf)
+read_opt(h5r *r, hid_t g, gn_snapshot *s, unsigned has, const opt_field *fields,
+         size_t nf, size_t n)
 {
-  _Static_assert(sizeof(int) == 4, "int32 datasets are read into int");
-  return check_ds(r, g, name, H5T_STD_I32LE, 4, cols, 0, &n, buf);
+  int rc = 0;
+  for (size_t k = 0; k < nf; k++) {
+    const opt_field *f = &fields[k];
+    size_t nk = n;
+    if (!(has & f->bit))
+      continue;
+    rc |= check_ds(r, g, f->name, f->i32 ? H5T_STD_I32LE : H5T_IEEE_F64LE,
+                   f->i32 ? 4 : 8, f->cols, 0, &nk,
+                   *(void **)((char *)s + f->off));
+  }
+  return rc;
 }
 
 static int
@@ -635,18 +686,7 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
     rc |= check_ds(r, gp, "id", H5T_STD_I64LE, 8, 1, 0, &nn, s->id);
     rc |= read_f64(r, gp, "x", nn, 3, s->x);
     rc |= read_f64(r, gp, "r", nn, 1, s->r);
-    if (has & GN_SNAPSHOT_HAS_V)
-      rc |= read_f64(r, gp, "v", nn, 3, s->v);
-    if (has & GN_SNAPSHOT_HAS_OMEGA)
-      rc |= read_f64(r, gp, "omega", nn, 3, s->omega);
-    if (has & GN_SNAPSHOT_HAS_MASS)
-      rc |= read_f64(r, gp, "mass", nn, 1, s->mass);
-    if (has & GN_SNAPSHOT_HAS_IMAGE)
-      rc |= read_i32(r, gp, "image", nn, 3, s->image);
-    if (has & GN_SNAPSHOT_HAS_SPECIES)
-      rc |= read_i32(r, gp, "species", nn, 1, s->species);
-    if (has & GN_SNAPSHOT_HAS_FORCE)
-      rc |= read_f64(r, gp, "force", nn, 3, s->force);
+    rc |= read_opt(r, gp, s, has, particle_opt, NOPT(particle_opt), nn);
     if (rc == 0)
       s->n = nn;
   }
@@ -669,18 +709,7 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
       rc = read_indices(r, gc, "j", mm, s->n, s->j, 1);
     if (rc == 0) {
       rc |= read_f64(r, gc, "f", mm, 3, s->f);
-      if (has & GN_SNAPSHOT_HAS_FT)
-        rc |= read_f64(r, gc, "ft", mm, 3, s->ft);
-      if (has & GN_SNAPSHOT_HAS_BRANCH)
-        rc |= read_f64(r, gc, "branch", mm, 3, s->branch);
-      if (has & GN_SNAPSHOT_HAS_CPOINT)
-        rc |= read_f64(r, gc, "cpoint", mm, 3, s->cpoint);
-      if (has & GN_SNAPSHOT_HAS_DELTA)
-        rc |= read_f64(r, gc, "delta", mm, 1, s->delta);
-      if (has & GN_SNAPSHOT_HAS_DELTA_T)
-        rc |= read_f64(r, gc, "delta_t", mm, 1, s->delta_t);
-      if (has & GN_SNAPSHOT_HAS_NORMAL)
-        rc |= read_f64(r, gc, "normal", mm, 3, s->normal);
+      rc |= read_opt(r, gc, s, has, contact_opt, NOPT(contact_opt), mm);
     }
     if (rc == 0)
       s->m = mm;
@@ -2158,12 +2187,9 @@ lookup3(const unsigned char *k, size_t len)
   uint32_t a, b, c;
   a = b = c = 0xdeadbeefu + (uint32_t)len;
   while (len > 12) {
-    a += k[0] | (uint32_t)k[1] << 8 | (uint32_t)k[2] << 16
-         | (uint32_t)k[3] << 24;
-    b += k[4] | (uint32_t)k[5] << 8 | (uint32_t)k[6] << 16
-         | (uint32_t)k[7] << 24;
-    c += k[8] | (uint32_t)k[9] << 8 | (uint32_t)k[10] << 16
-         | (uint32_t)k[11] << 24;
+    a += le32(k);
+    b += le32(k + 4);
+    c += le32(k + 8);
     a -= c, a ^= ROT(c, 4), c += b;
     b -= a, b ^= ROT(a, 6), a += c;
     c -= b, c ^= ROT(b, 8), b += a;
@@ -2173,35 +2199,13 @@ lookup3(const unsigned char *k, size_t len)
     len -= 12;
     k += 12;
   }
-  switch (len) { /* the last 1 to 12 bytes; none: c as it is */
-  case 12:
-    c += (uint32_t)k[11] << 24; /* fall through */
-  case 11:
-    c += (uint32_t)k[10] << 16; /* fall through */
-  case 10:
-    c += (uint32_t)k[9] << 8; /* fall through */
-  case 9:
-    c += k[8]; /* fall through */
-  case 8:
-    b += (uint32_t)k[7] << 24; /* fall through */
-  case 7:
-    b += (uint32_t)k[6] << 16; /* fall through */
-  case 6:
-    b += (uint32_t)k[5] << 8; /* fall through */
-  case 5:
-    b += k[4]; /* fall through */
-  case 4:
-    a += (uint32_t)k[3] << 24; /* fall through */
-  case 3:
-    a += (uint32_t)k[2] << 16; /* fall through */
-  case 2:
-    a += (uint32_t)k[1] << 8; /* fall through */
-  case 1:
-    a += k[0];
-    break;
-  default:
+  /* the last 1 to 12 bytes, byte i into word i / 4 at bit 8 (i % 4)
+   * (the specification's fall-through switch); none: c as it is */
+  if (len == 0)
     return c;
-  }
+  uint32_t *word[3] = { &a, &b, &c };
+  for (size_t i = 0; i < len; i++)
+    *word[i / 4] += (uint32_t)k[i] << (8 * (i % 4));
   c ^= b, c -= ROT(b, 14);
   a ^= c, a -= ROT(c, 11);
   b ^= a, b -= ROT(a, 25);
