@@ -664,6 +664,27 @@ h5md_wclose(void *st, int commit, gn_errctx *e)
   return rc;
 }
 
+/* the /h5md group: version, author, creator */
+static int
+h5md_wsetup(hid_t file)
+{
+  hid_t g = new_group(file, "h5md");
+  int32_t ver[2] = { 1, 1 };
+  hsize_t two = 2;
+  int bad = g < 0;
+  if (!bad)
+    bad |= gni_h5_write_attr(g, "version", H5T_NATIVE_INT32, 1, &two, ver);
+  hid_t ga = bad ? -1 : new_group(g, "author");
+  bad |= ga < 0 || gni_h5_write_string_attr(ga, "name", "N/A");
+  bad |= close_group(ga);
+  hid_t gc = bad ? -1 : new_group(g, "creator");
+  bad |= gc < 0 || gni_h5_write_string_attr(gc, "name", "granum")
+         || gni_h5_write_string_attr(gc, "version", PACKAGE_VERSION);
+  bad |= close_group(gc);
+  bad |= close_group(g);
+  return bad;
+}
+
 int
 gni_io_h5md_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
 {
@@ -674,27 +695,7 @@ gni_io_h5md_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
   size_t n = h5mdw_apps(w, all);
   for (size_t k = 0; k < n; k++)
     all[k]->d = -1;
-  int rc = gni_h5w_create(&w->b, path, "H5MD", e);
-  if (rc == GN_OK) {
-    gni_h5_quiet q;
-    gni_h5_quiet_on(&q);
-    hid_t g = new_group(w->b.file, "h5md");
-    int32_t ver[2] = { 1, 1 };
-    hsize_t two = 2;
-    int bad = g < 0;
-    if (!bad)
-      bad |= gni_h5_write_attr(g, "version", H5T_NATIVE_INT32, 1, &two, ver);
-    hid_t ga = bad ? -1 : new_group(g, "author");
-    bad |= ga < 0 || gni_h5_write_string_attr(ga, "name", "N/A");
-    bad |= close_group(ga);
-    hid_t gc = bad ? -1 : new_group(g, "creator");
-    bad |= gc < 0 || gni_h5_write_string_attr(gc, "name", "granum")
-           || gni_h5_write_string_attr(gc, "version", PACKAGE_VERSION);
-    bad |= close_group(gc);
-    bad |= close_group(g);
-    gni_h5_quiet_off(&q);
-    rc = gni_h5w_setup_done(&w->b, bad, path, e);
-  }
+  int rc = gni_h5w_open(&w->b, path, "H5MD", h5md_wsetup, e);
   if (rc != GN_OK) {
     free(w);
     return rc;

@@ -290,23 +290,23 @@ hdf5_wclose(void *st, int commit, gn_errctx *e)
   return rc;
 }
 
+/* granum's layout's root attributes */
+static int
+hdf5_setup(hid_t file)
+{
+  int32_t ver = LAYOUT_VERSION;
+  return gni_h5_write_string_attr(file, "granum_format", "granum-dump")
+         | gni_h5_write_attr(file, "granum_layout", H5T_NATIVE_INT32, 0, NULL,
+                             &ver);
+}
+
 int
 gni_io_hdf5_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
 {
   h5w *w = calloc(1, sizeof *w);
   if (!w)
     return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
-  int rc = gni_h5w_create(w, path, "HDF5", e);
-  if (rc == GN_OK) {
-    int32_t ver = LAYOUT_VERSION;
-    gni_h5_quiet q;
-    gni_h5_quiet_on(&q);
-    int bad = gni_h5_write_string_attr(w->file, "granum_format", "granum-dump")
-              | gni_h5_write_attr(w->file, "granum_layout", H5T_NATIVE_INT32, 0,
-                                  NULL, &ver);
-    gni_h5_quiet_off(&q);
-    rc = gni_h5w_setup_done(w, bad, path, e);
-  }
+  int rc = gni_h5w_open(w, path, "HDF5", hdf5_setup, e);
   if (rc != GN_OK) {
     free(w);
     return rc;
@@ -321,7 +321,8 @@ gni_io_hdf5_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
 /* ------------------------------------------------ writers' common part */
 
 int
-gni_h5w_create(gni_h5w *w, const char *path, const char *what, gn_errctx *e)
+gni_h5w_open(gni_h5w *w, const char *path, const char *what,
+             int (*setup)(hid_t file), gn_errctx *e)
 {
   if (!path || !strcmp(path, "-"))
     return gn_error_set(e, GN_EINVAL, NULL, 0,
@@ -337,25 +338,15 @@ gni_h5w_create(gni_h5w *w, const char *path, const char *what, gn_errctx *e)
   gni_h5_quiet_on(&q);
   w->file = H5Fcreate(gni_outfile_name(&w->out), H5F_ACC_TRUNC, H5P_DEFAULT,
                       H5P_DEFAULT);
+  int bad = w->file < 0 || setup(w->file);
+  if (bad && w->file >= 0)
+    (void)H5Fclose(w->file); /* failing anyway; the file is removed */
   gni_h5_quiet_off(&q);
-  if (w->file < 0) {
+  if (bad) {
     gni_outfile_finish(&w->out, 0, NULL);
     return gn_error_set(e, GN_EIO, path, 0, "cannot create the HDF5 file");
   }
   return GN_OK;
-}
-
-int
-gni_h5w_setup_done(gni_h5w *w, int bad, const char *path, gn_errctx *e)
-{
-  if (!bad)
-    return GN_OK;
-  gni_h5_quiet q;
-  gni_h5_quiet_on(&q);
-  (void)H5Fclose(w->file); /* failing anyway; the file is removed */
-  gni_h5_quiet_off(&q);
-  gni_outfile_finish(&w->out, 0, NULL);
-  return gn_error_set(e, GN_EIO, path, 0, "cannot create the HDF5 file");
 }
 
 int

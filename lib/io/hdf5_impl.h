@@ -13,6 +13,7 @@
 #include <granum/gn_snapshot.h>
 
 #include "core/outfile_impl.h"
+#include "io/io_impl.h"
 
 /* deflate's largest decompression ratio: what a file's bytes can hold */
 #define GNI_H5_DEFLATE_RATIO 1032
@@ -80,15 +81,13 @@ typedef struct {
   int ncomment;
 } gni_h5w;
 
-/* The output file of `path` made (a temporary name, renamed on a commit)
- * and created by libhdf5; `what` names the layout in the message for
- * stdin ("WHAT output needs a file name").  GN_OK, else an error and
- * nothing left behind. */
-int gni_h5w_create(gni_h5w *w, const char *path, const char *what,
-                   gn_errctx *e);
-/* The file given up after a failed set-up (bad != 0: closed, removed, an
- * error naming path, returned); GN_OK when bad is 0. */
-int gni_h5w_setup_done(gni_h5w *w, int bad, const char *path, gn_errctx *e);
+/* The output file of `path` made (a temporary name, renamed on a commit),
+ * created by libhdf5 and set up by setup(file), quietly (the layout's root
+ * attributes and groups; non-zero: failed); `what` names the layout in
+ * the message for stdin ("WHAT output needs a file name").  GN_OK, else
+ * an error and nothing left behind. */
+int gni_h5w_open(gni_h5w *w, const char *path, const char *what,
+                 int (*setup)(hid_t file), gn_errctx *e);
 /* The status of writing a snapshot: rc 0 GN_OK (counted), -2 out of
  * memory, else an HDF5 error naming the snapshot. */
 int gni_h5w_put_status(gni_h5w *w, int rc, const gn_snapshot *s, gn_errctx *e);
