@@ -399,19 +399,6 @@ cli_version(const cli_ctx *c)
   return CLI_EXIT_OK;
 }
 
-int
-cli_dump_option(cli_ctx *c, cli_output *out, gn_io_reader_opts *in, int opt,
-                const char *arg, void (*usage)(FILE *))
-{
-  if (cli_output_option(c, out, opt, arg) || cli_input_option(c, in, opt, arg))
-    return CLI_OPT_TAKEN;
-  if (opt == 'h') {
-    usage(stdout);
-    return CLI_EXIT_OK;
-  }
-  return opt == 'V' ? cli_version(c) : CLI_OPT_OTHER;
-}
-
 /* The --contacts arguments in the order given: a process-wide list (one
  * command per process), freed at exit. */
 static const char **contacts_list;
@@ -501,6 +488,31 @@ cli_walls_option(cli_loop *L, int opt, const char *arg)
   else
     return 0;
   return 1;
+}
+
+int
+cli_dump_getopt(cli_ctx *c, int argc, char **argv, const char *optstring,
+                const struct option *longopts, cli_output *out, cli_loop *L,
+                void (*usage)(FILE *), int *done)
+{
+  int opt;
+  while ((opt = cli_getopt(c, argc, argv, optstring, longopts)) != -1) {
+    if (cli_output_option(c, out, opt, optarg)
+        || cli_input_option(c, &L->in, opt, optarg)
+        || cli_walls_option(L, opt, optarg))
+      continue;
+    if (opt == 'h') {
+      usage(stdout);
+      *done = CLI_EXIT_OK;
+      return -1;
+    }
+    if (opt == 'V') {
+      *done = cli_version(c);
+      return -1;
+    }
+    return opt;
+  }
+  return -1;
 }
 
 /* The registry's names (titles = 0) or titles joined by sep, after

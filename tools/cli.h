@@ -201,15 +201,6 @@ int cli_contacts_add(const char *arg);
 /* Print "granum CMD VERSION" to stdout; returns 0. */
 int cli_version(const cli_ctx *c);
 
-/* The options a dump-reading, table-writing command (state, particles,
- * polar, cg) shares, for the top of its cli_getopt loop: cli_output_option,
- * cli_input_option, -h (usage(stdout)) and -V.  CLI_OPT_TAKEN when opt was
- * an output or input option, CLI_OPT_OTHER when it is none of these, else
- * the exit status -h or -V ends the command with (0). */
-enum { CLI_OPT_OTHER = -1, CLI_OPT_TAKEN = -2 };
-int cli_dump_option(cli_ctx *c, cli_output *out, gn_io_reader_opts *in, int opt,
-                    const char *arg, void (*usage)(FILE *));
-
 /* ---- option values with a domain, unknown options, columns by name ------
  * (shared by the subcommands so that they word these errors alike) */
 typedef enum {
@@ -364,6 +355,16 @@ void cli_loop_init(cli_loop *L);
  * opt was one of them (kept in L). */
 void cli_walls_help(FILE *fp);
 int cli_walls_option(cli_loop *L, int opt, const char *arg);
+/* The option loop of a dump-reading, table-writing command (state,
+ * particles, polar, cg): cli_getopt's next option that is not one they
+ * share, -1 at the end.  Shared: cli_output_option's (kept in out),
+ * cli_input_option's (L->in), cli_walls_option's (L; for the commands
+ * whose longopts have CLI_WALLS_LONGOPTS), -h (usage(stdout)) and -V.
+ * After -h or -V it returns -1 with *done the exit status the command ends
+ * with (0); else *done is left as it was (-1 before the loop). */
+int cli_dump_getopt(cli_ctx *c, int argc, char **argv, const char *optstring,
+                    const struct option *longopts, cli_output *out, cli_loop *L,
+                    void (*usage)(FILE *), int *done);
 /* Take the operands (argc - optind, argv + optind).  An operand or a
  * --contacts argument with a wildcard (* ? [) that names no file is
  * expanded (glob(3)) in natural order -- digit runs compared as numbers, so

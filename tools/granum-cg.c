@@ -283,16 +283,11 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
           { "list-columns", no_argument, NULL, OPT_LIST },
           { "progress", no_argument, NULL, OPT_PROGRESS },
           { NULL, 0, NULL, 0 } };
-  int opt;
+  int opt, done = -1;
   long l;
-  while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
-    int st = cli_dump_option(c, &o->out, &o->loop.in, opt, optarg, usage);
-    if (st == CLI_OPT_TAKEN)
-      continue;
-    if (st != CLI_OPT_OTHER)
-      return st;
-    if (cli_walls_option(&o->loop, opt, optarg))
-      continue;
+  while ((opt = cli_dump_getopt(c, argc, argv, "ho:VF:", longopts, &o->out,
+                                &o->loop, usage, &done))
+         != -1) {
     switch (opt) {
     case OPT_KERNEL:
       if (gn_cg_kernel_parse(optarg, &o->cg.kernel) != GN_OK)
@@ -419,6 +414,8 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
       break;
     }
   }
+  if (done >= 0)
+    return done;
   if (o->only) {
     char **names;
     size_t n;

@@ -74,13 +74,10 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
           { "tension-positive", no_argument, NULL, OPT_TENSION },
           { "table", no_argument, NULL, OPT_TABLE },
           { NULL, 0, NULL, 0 } };
-  int opt;
-  while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
-    int st = cli_dump_option(c, &o->out, &o->loop.in, opt, optarg, usage);
-    if (st == CLI_OPT_TAKEN)
-      continue;
-    if (st != CLI_OPT_OTHER)
-      return st;
+  int opt, done = -1;
+  while ((opt = cli_dump_getopt(c, argc, argv, "ho:VF:", longopts, &o->out,
+                                &o->loop, usage, &done))
+         != -1) {
     switch (opt) {
     case OPT_CMIN:
       cli_option_int(c, "cmin", optarg, 1, 1000000, &o->po.cmin);
@@ -109,6 +106,8 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
       break;
     }
   }
+  if (done >= 0)
+    return done;
   return cli_loop_args(c, &o->loop, argc, argv);
 }
 

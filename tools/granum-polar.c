@@ -287,15 +287,12 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
           { "cmin", required_argument, NULL, OPT_CMIN },
           { "progress", no_argument, NULL, OPT_PROGRESS },
           { NULL, 0, NULL, 0 } };
-  int opt;
+  int opt, done = -1;
   long l;
   double x;
-  while ((opt = cli_getopt(c, argc, argv, ":ho:VF:", longopts)) != -1) {
-    int st = cli_dump_option(c, &o->out, &o->loop.in, opt, optarg, usage);
-    if (st == CLI_OPT_TAKEN)
-      continue;
-    if (st != CLI_OPT_OTHER)
-      return st;
+  while ((opt = cli_dump_getopt(c, argc, argv, ":ho:VF:", longopts, &o->out,
+                                &o->loop, usage, &done))
+         != -1) {
     unsigned m = opt_modes(opt);
     if (m && o->mode >= 0 && !(m & (1u << o->mode))) {
       const struct option *lo = longopts;
@@ -397,6 +394,8 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
       break;
     }
   }
+  if (done >= 0)
+    return done;
   if (o->mode < 0)
     return -1;
   if (o->mode == MODE_PDF) {

@@ -151,16 +151,11 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           { "external", no_argument, NULL, OPT_EXTERNAL },
           { "gravity", required_argument, NULL, OPT_GRAVITY },
           { NULL, 0, NULL, 0 } };
-  int opt;
+  int opt, done = -1;
   double x;
-  while ((opt = cli_getopt(c, argc, argv, "ho:VF:", longopts)) != -1) {
-    int st = cli_dump_option(c, &o->out, &o->loop.in, opt, optarg, usage);
-    if (st == CLI_OPT_TAKEN)
-      continue;
-    if (st != CLI_OPT_OTHER)
-      return st;
-    if (cli_walls_option(&o->loop, opt, optarg))
-      continue;
+  while ((opt = cli_dump_getopt(c, argc, argv, "ho:VF:", longopts, &o->out,
+                                &o->loop, usage, &done))
+         != -1) {
     switch (opt) {
     case OPT_ONLY:
       o->only = optarg;
@@ -274,6 +269,8 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       break;
     }
   }
+  if (done >= 0)
+    return done;
   if (o->st.region && !isnan(o->st.volume))
     cli_usage(c, "--volume and --region exclude each other (the region has "
                  "its own volume)");
