@@ -463,6 +463,33 @@ reserve_starts(gni_io_check *c, size_t n)
   return rc;
 }
 
+/* The error of a pair listed again: contact bad, ids idi-idj, whose first
+ * listing was contact bad_first. */
+static int
+pair_twice(gn_io_reader *r, size_t bad, size_t bad_first, long idi, long idj,
+           gn_errctx *e)
+{
+  char where[128];
+  first_at(r, GNI_LOC_CONTACT, bad_first, where, sizeof where);
+  return fail(r, GNI_LOC_CONTACT, bad, e,
+              "contact %ld-%ld listed twice%s: each pair once "
+              "(--dedup keeps the first listing)",
+              idi, idj, where);
+}
+
+/* The group scan's step (check_pairs): partner b of contact k in group a.
+ * 1 when b was met before in the group (its first listing is first[b]),
+ * else 0 with b marked as met at k. */
+static inline int
+met_before(size_t *stamp, size_t *first, size_t a, size_t b, size_t k)
+{
+  if (stamp[b] == a)
+    return 1;
+  stamp[b] = a;
+  first[b] = k;
+  return 0;
+}
+
 /* Each particle pair once: (i, j) and (j, i) are the same pair.  Wall
  * contacts are not compared (a particle may touch several walls).  The
  * contacts are grouped by their lower particle index a (a stable counting
@@ -508,29 +535,20 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   for (size_t a = 0; a < n; a++)
     for (size_t q = start[a]; q < start[a + 1]; q++) {
       size_t k = list[q], b = s->i[k] ^ s->j[k] ^ a;
-      if (stamp[b] == a) { /* listed before in this group, at first[b] */
+      if (met_before(stamp, first, a, b, k)) { /* listed before, first[b] */
         dup[k] = 1;
         ndup++;
         if (k < bad) {
           bad = k;
           bad_first = first[b];
         }
-      } else {
-        stamp[b] = a;
-        first[b] = k;
       }
     }
   if (ndup == 0)
     return GN_OK;
-  if (!r->dedup) {
-    /* the first listing (in the order read) that repeats an earlier one */
-    char where[128];
-    first_at(r, GNI_LOC_CONTACT, bad_first, where, sizeof where);
-    return fail(r, GNI_LOC_CONTACT, bad, e,
-                "contact %ld-%ld listed twice%s: each pair once "
-                "(--dedup keeps the first listing)",
-                idof(s, s->i[bad]), idof(s, s->j[bad]), where);
-  }
+  if (!r->dedup) /* the first listing (in the order read) that repeats */
+    return pair_twice(r, bad, bad_first, idof(s, s->i[bad]), idof(s, s->j[bad]),
+                      e);
   unsigned h = s->has;
   size_t kept = 0;
   for (size_t k = 0; k < m; k++) {
@@ -564,7 +582,13 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 /* The pairs of a streamed snapshot, r->key[2k], r->key[2k + 1] for its
  * contacts k < m in the order read (a wall: UINT32_MAX): check_pairs's
  * test and message (no dedup: gn_io_reader_next_blocks reads a snapshot
- * whole when it is asked), on 12 bytes a contact. */
+ * whole when it is asked), on 12 bytes a contact.  Its three loops are
+ * check_pairs's on the packed uint32 keys and a uint32 order list instead
+ * of the snapshot's size_t i, j and a size_t list: kept as a second body
+ * on purpose (duplicates lists the pair), because one body for both would
+ * need either a representation switch inside the per-contact loops of the
+ * reader's hot path or a type-generic macro; the message is shared
+ * (pair_twice). */
 static int
 check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
 {
@@ -600,24 +624,15 @@ check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
   for (size_t a = 0; a < n; a++)
     for (size_t q = start[a]; q < start[a + 1]; q++) {
       size_t k = list[q], b = (size_t)(key[2 * k] ^ key[2 * k + 1]) ^ a;
-      if (stamp[b] == a) {
-        if (k < bad) {
-          bad = k;
-          bad_first = first[b];
-        }
-      } else {
-        stamp[b] = a;
-        first[b] = k;
+      if (met_before(stamp, first, a, b, k) && k < bad) {
+        bad = k;
+        bad_first = first[b];
       }
     }
   if (bad == GN_SNAPSHOT_NO_PARTICLE)
     return GN_OK;
-  char where[128];
-  first_at(r, GNI_LOC_CONTACT, bad_first, where, sizeof where);
-  return fail(r, GNI_LOC_CONTACT, bad, e,
-              "contact %ld-%ld listed twice%s: each pair once "
-              "(--dedup keeps the first listing)",
-              s->id[key[2 * bad]], s->id[key[2 * bad + 1]], where);
+  return pair_twice(r, bad, bad_first, s->id[key[2 * bad]],
+                    s->id[key[2 * bad + 1]], e);
 }
 
 /* A failed check of a streamed snapshot: kept for the end (a read error
