@@ -870,6 +870,17 @@ hdf5_progress(void *st, double *f)
   return 0;
 }
 
+/* A chunk's filter mask (HDF5 File Format Specification III.A.1, III.H,
+ * III.I, IV.A.2.i) marks filters of the pipeline that were not applied to
+ * it: libhdf5 1.10.8 then reads the chunk without them, and a deflated
+ * chunk read as if stored plain is shorter than the chunk -- a
+ * heap-buffer-overflow read in H5VM_memcpyvv under H5Dread (fuzz,
+ * tests/data/fuzz/hdf5-filter-mask.h5: mask 0x6172 on the 69-byte chunk of
+ * a 24 KB chunk).  No writer granum reads skips a filter (HDF5 does only
+ * for an optional filter that fails), so every nonzero mask is refused. */
+#define SKIPPED_FILTERS                                                        \
+  "a chunk stored with filters skipped (a nonzero filter mask)"
+
 /* The object structure of the file (superblocks 0 and 1; 2 and 3 with
  * version 2 object headers, new-style compact groups and checksums, see
  * walk_ohdr2 and structure_check), walked by hand
@@ -1206,8 +1217,11 @@ chunk_layout4(walker *w, const unsigned char *d, uint64_t sz)
   uint64_t par = npar[it] + (it == 1 && (d[2] & 2) ? 12 : 0);
   if (at + par + 8 > sz)
     return "a truncated layout message";
-  if (it == 1 && (d[2] & 2))
+  if (it == 1 && (d[2] & 2)) {
     w->c.ssize = le64(d + at);
+    if (le32(d + at + 8) != 0)
+      return SKIPPED_FILTERS;
+  }
   if (it == 3)
     w->c.pagebits = d[at];
   if (it == 3 && (d[at] < 1 || d[at] > 32))
@@ -1366,6 +1380,8 @@ walk_chunks(walker *w, uint64_t node, int level_above, int depth)
       why = walk_chunks(w, child, (int)level, depth + 1);
     else if (child > w->r->fsize || csz > w->r->fsize - child)
       why = "a chunk lies beyond the end of the file";
+    else if (le32(key + 4) != 0)
+      why = SKIPPED_FILTERS;
     else if (w->c.filtered ? csz == 0 : csz != chunk_bytes(w))
       /* libhdf5 1.10.8 copies a whole chunk out of an unfiltered one's
        * stored bytes: 12 stored for a 16-byte chunk was a heap overflow
@@ -1444,6 +1460,8 @@ chunk_elements(walker *w, const unsigned char *e, uint64_t first, uint64_t n,
       size |= (uint64_t)e[8 + b] << (8 * b);
     if (a == UINT64_MAX)
       continue; /* not allocated: counted missing below when in the extent */
+    if (L && le32(e + 8 + L) != 0)
+      return SKIPPED_FILTERS;
     if (a > w->r->fsize || size > w->r->fsize - a || size == 0)
       return "a chunk lies beyond the end of the file";
     if (L && chunk_inflates_too_far(w, size))
@@ -1771,6 +1789,8 @@ bt2_record(walker *w, bt2info *bt, const unsigned char *r)
   }
   if (cmp <= 0)
     return "chunk B-tree records out of order";
+  if (bt->L && le32(r + 8 + bt->L) != 0)
+    return SKIPPED_FILTERS;
   bt->have_last = 1;
   if (a > w->r->fsize || size == 0 || size > w->r->fsize - a)
     return "a chunk lies beyond the end of the file";
