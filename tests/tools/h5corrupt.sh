@@ -25,6 +25,7 @@ obj() { # the object each case must name
   *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*|*fuzz-leak-mkroot*|*attr-bitfield*) echo "structure at /" ;;
   *sb-eof-small*) echo "end of file" ;;
   *chunk-short*) echo "/particles/all/id/value" ;;
+  *filter-mask*) echo "/granum/contacts/force" ;;
   *chunk-beyond-max*|*chunk-inflate*) echo "/particles/all/box/edges/value" ;;
   esac
 }
@@ -59,6 +60,10 @@ done
 # 64768
 # chunk-short (make fuzz, an H5MD file: heap-buffer-overflow in libhdf5's
 # H5VM_memcpyvv under ASan): an unfiltered chunk of 16 bytes stored in 12
+# filter-mask (make fuzz, an H5MD file: heap-buffer-overflow in libhdf5's
+# H5VM_memcpyvv under H5Dread, ASan): the deflated 69-byte chunk of
+# /granum/contacts/force (1024 x 3 doubles) with filter mask 0x6172 (two
+# bytes of granum convert's file of state-example.dump), read undeflated
 # chunk-beyond-max (make fuzz, an H5MD file: SEGV in libhdf5's
 # H5VM_memcpyvv under H5Dread, also in the plain build): the box edges'
 # chunk of 256 x 524291 doubles in a dataset of fixed second dimension 3
