@@ -74,6 +74,21 @@ build(const gn_dem_protocol_opts *o, gn_dem_protocol_stage *st, int *n,
   return gn_dem_protocol_build(o, L, 0.3, 0.5, 0.01, st, n, e);
 }
 
+/* a kernel of 64 spheres of the default parameters, a gas at nu 0.3 (seed
+ * as given), and its observables */
+static int
+small_gas(unsigned long seed, gn_dem **d, gn_dem_obs *ob, gn_errctx *e)
+{
+  gn_dem_params p;
+  gn_dem_params_init(&p);
+  gn_dem_gas g = { 64, 1, 1.2, NULL, 0.3, 0.1, seed };
+  memset(ob, 0, sizeof *ob);
+  int rc = gn_dem_create_gas(d, &p, &g, e);
+  if (rc == GN_OK)
+    gn_dem_observe(*d, ob);
+  return rc;
+}
+
 /* the extreme tilts xy seen by a callback, and whether a length moved */
 struct shear_track {
   double min, max;
@@ -376,13 +391,9 @@ main(void)
   /* a shear stage on a kernel: the tilt at +-A L_y at the legs' ends, 0
    * after two symmetric cycles, the lengths untouched */
   {
-    gn_dem_params p;
-    gn_dem_params_init(&p);
     gn_dem *d = NULL;
-    gn_dem_gas g = { 64, 1, 1.2, NULL, 0.3, 0.1, 5 };
-    rc = gn_dem_create_gas(&d, &p, &g, &e);
     gn_dem_obs ob;
-    gn_dem_observe(d, &ob);
+    rc = small_gas(5, &d, &ob, &e);
     gn_dem_protocol_opts_init(&o);
     o.protocol = GN_DEM_PROTOCOL_SHEAR;
     o.symmetric = 1;
@@ -413,13 +424,9 @@ main(void)
 
   /* gn_dem_protocol_begin on a kernel: the NaN targets become its p */
   {
-    gn_dem_params p;
-    gn_dem_params_init(&p);
     gn_dem *d = NULL;
-    gn_dem_gas g = { 64, 1, 1.2, NULL, 0.3, 0.1, 3 };
-    rc = gn_dem_create_gas(&d, &p, &g, &e);
     gn_dem_obs ob;
-    gn_dem_observe(d, &ob);
+    rc = small_gas(3, &d, &ob, &e);
     gn_dem_protocol_opts_init(&o);
     o.protocol = GN_DEM_PROTOCOL_TRIAXIAL;
     gn_dem_protocol_build(&o, ob.L, ob.nu, 1, ob.dt, st, &n, &e);

@@ -351,12 +351,7 @@ omit_pair(const char *what, const char *atoms, const char *pairs,
           const char *preset, const char *map, int dumped)
 {
   gn_io_reader_opts o;
-  gn_io_reader_opts_init(&o);
-  o.format = GN_IO_FORMAT_LAMMPS;
-  o.path = atoms;
-  o.path2 = pairs;
-  o.preset = preset;
-  o.map = map;
+  tu_lammps_opts(&o, atoms, pairs, preset, map);
   gn_io_reader *r0 = NULL, *r1 = NULL;
   gn_errctx e;
   gn_errctx_clear(&e);

@@ -93,17 +93,23 @@ tu_maxerr(double m, double e)
 #ifdef GN_IO_H /* after <granum/gn_io.h> */
 /* A LAMMPS reader of the dump atoms (and pairs, the dump local, may be
  * NULL) with a preset or a --map text (each may be NULL). */
+static inline void
+tu_lammps_opts(gn_io_reader_opts *o, const char *atoms, const char *pairs,
+               const char *preset, const char *map)
+{
+  gn_io_reader_opts_init(o);
+  o->format = GN_IO_FORMAT_LAMMPS;
+  o->path = atoms;
+  o->path2 = pairs;
+  o->preset = preset;
+  o->map = map;
+}
 static inline int
 tu_open_lammps(gn_io_reader **r, const char *atoms, const char *pairs,
                const char *preset, const char *map, gn_errctx *e)
 {
   gn_io_reader_opts o;
-  gn_io_reader_opts_init(&o);
-  o.format = GN_IO_FORMAT_LAMMPS;
-  o.path = atoms;
-  o.path2 = pairs;
-  o.preset = preset;
-  o.map = map;
+  tu_lammps_opts(&o, atoms, pairs, preset, map);
   return gn_io_reader_open(r, &o, e);
 }
 #endif

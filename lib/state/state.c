@@ -185,6 +185,14 @@ branch_other(const gn_snapshot *s, size_t c, double l[3])
 enum { ALIVE = 0, PENDING = 1, DONE = 2, NEXT = 3 };
 #define RATTLER_SWEEPS 16
 
+/* Contact c between two particles (not a wall's) and, when closed is
+ * given, closed: the contacts the rattler test counts. */
+static inline int
+particle_pair(const gn_snapshot *s, const unsigned char *closed, size_t c)
+{
+  return (!closed || closed[c]) && s->j[c] != GN_SNAPSHOT_NO_PARTICLE;
+}
+
 /* One sweep of the removal over the closed pair contacts: a contact of a
  * PENDING particle (removed, its contacts not yet taken off) with an ALIVE
  * one takes one off the alive one's count, which is NEXT (pending in the
@@ -195,11 +203,9 @@ rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
               size_t *count, unsigned char *gone)
 {
   for (size_t c = 0; c < s->m; c++) {
-    if (closed && !closed[c])
+    if (!particle_pair(s, closed, c))
       continue;
     size_t i = s->i[c], j = s->j[c];
-    if (j == GN_SNAPSHOT_NO_PARTICLE)
-      continue;
     if (gone[i] == PENDING && gone[j] == ALIVE) {
       if (--count[j] < cm)
         gone[j] = NEXT;
@@ -248,9 +254,7 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
     size_t *start = w->start, *adj = w->adj;
     memset(start, 0, (n + 1) * sizeof *start);
     for (size_t c = 0; c < s->m; c++) {
-      if (closed && !closed[c])
-        continue;
-      if (s->j[c] == GN_SNAPSHOT_NO_PARTICLE)
+      if (!particle_pair(s, closed, c))
         continue;
       start[s->i[c] + 1]++;
       start[s->j[c] + 1]++;
@@ -260,11 +264,9 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
     size_t *fill = w->queue; /* reused as the fill pointer, then queue */
     memcpy(fill, start, n * sizeof *fill);
     for (size_t c = 0; c < s->m; c++) {
-      if (closed && !closed[c])
+      if (!particle_pair(s, closed, c))
         continue;
       size_t i = s->i[c], j = s->j[c];
-      if (j == GN_SNAPSHOT_NO_PARTICLE)
-        continue;
       adj[fill[i]++] = j;
       adj[fill[j]++] = i;
     }
