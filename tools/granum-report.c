@@ -363,34 +363,70 @@ args_free(args *A)
  * default action) ends the process, so the shell sees 128 + N.  A signal
  * that comes while no child runs waits for the next run() or for the
  * check before DIR is replaced.  The directory is removed outside any
- * signal handler: nftw and remove are not async-signal-safe. */
+ * signal handler: nftw and remove are not async-signal-safe.  Blocking
+ * holds a signal only in this thread: a thread a library started before
+ * main (OpenBLAS's workers, when LAPACKE is linked rather than loaded
+ * lazily) takes a process-directed signal it does not block, so while
+ * they are held the signals also have a handler that only notes them
+ * (stop_noted), which the waits read besides sigtimedwait. */
 static sigset_t stop_sigs;  /* the signals that stop the report */
 static sigset_t wait_sigs;  /* those and SIGCHLD */
 static sigset_t saved_mask; /* the mask before signals_hold */
 static int sigs_held;
+static volatile sig_atomic_t stop_noted; /* a signal taken by another thread */
+static struct sigaction saved_act[3];    /* SIGINT, SIGTERM, SIGHUP's before */
+static const int stop_list[3] = { SIGINT, SIGTERM, SIGHUP };
+
+static void
+note_stop(int sig)
+{
+  stop_noted = sig;
+}
+
+/* The stop signal that came (sigtimedwait with timeout `wait`, or noted
+ * by another thread), or 0. */
+static int
+stop_signal(const sigset_t *set, const struct timespec *wait)
+{
+  int sig = sigtimedwait(set, NULL, wait);
+  if (sig <= 0 && stop_noted)
+    sig = stop_noted;
+  return sig;
+}
 
 static void rm_tree(const char *dir);
 
 static void
 signals_hold(void)
 {
-  static const int sigs[] = { SIGINT, SIGTERM, SIGHUP };
   sigemptyset(&stop_sigs);
-  for (size_t k = 0; k < sizeof sigs / sizeof *sigs; k++) {
-    struct sigaction old;
-    if (sigaction(sigs[k], NULL, &old) == 0 && old.sa_handler != SIG_IGN)
-      sigaddset(&stop_sigs, sigs[k]);
-  }
+  for (size_t k = 0; k < 3; k++)
+    if (sigaction(stop_list[k], NULL, &saved_act[k]) == 0
+        && saved_act[k].sa_handler != SIG_IGN)
+      sigaddset(&stop_sigs, stop_list[k]);
   wait_sigs = stop_sigs;
   sigaddset(&wait_sigs, SIGCHLD);
   sigs_held = sigprocmask(SIG_BLOCK, &wait_sigs, &saved_mask) == 0;
+  if (sigs_held) {
+    struct sigaction a;
+    memset(&a, 0, sizeof a);
+    a.sa_handler = note_stop;
+    sigemptyset(&a.sa_mask);
+    for (size_t k = 0; k < 3; k++)
+      if (sigismember(&stop_sigs, stop_list[k]) == 1)
+        sigaction(stop_list[k], &a, NULL);
+  }
 }
 
 static void
 signals_release(void)
 {
-  if (sigs_held)
+  if (sigs_held) {
+    for (size_t k = 0; k < 3; k++)
+      if (sigismember(&stop_sigs, stop_list[k]) == 1)
+        sigaction(stop_list[k], &saved_act[k], NULL);
     sigprocmask(SIG_SETMASK, &saved_mask, NULL);
+  }
   sigs_held = 0;
 }
 
@@ -404,8 +440,9 @@ stop_on(const report *R, int sig)
   gp_kill();
   if (R->tmp[0])
     rm_tree(R->tmp);
-  raise(sig); /* pending while held */
+  raise(sig); /* pending while held (or noted once more) */
   signals_release();
+  raise(sig);       /* noted by another thread: its own action now */
   _exit(128 + sig); /* not reached: the signal's action ends the process */
 }
 
@@ -416,7 +453,7 @@ stop_if_signalled(const report *R)
   if (!sigs_held)
     return;
   struct timespec now = { 0, 0 };
-  int sig = sigtimedwait(&stop_sigs, NULL, &now);
+  int sig = stop_signal(&stop_sigs, &now);
   if (sig > 0)
     stop_on(R, sig);
 }
@@ -557,8 +594,8 @@ run(const report *R, const char *out, args *A)
     if (!sigs_held)
       continue;
     /* SIGCHLD wakes this at once; the second is a safety net */
-    struct timespec tick = { 1, 0 };
-    int sig = sigtimedwait(&wait_sigs, NULL, &tick);
+    struct timespec tick = { 0, 100000000 };
+    int sig = stop_signal(&wait_sigs, &tick);
     if (sig > 0 && sig != SIGCHLD) {
       kill(pid, sig);
       while (waitpid(pid, &ws, 0) < 0 && errno == EINTR)
@@ -647,7 +684,7 @@ gp_reply(const report *R)
     int pr = poll(&pf, 1, sigs_held ? 100 : -1);
     if (sigs_held) {
       struct timespec now = { 0, 0 };
-      int sig = sigtimedwait(&stop_sigs, NULL, &now);
+      int sig = stop_signal(&stop_sigs, &now);
       if (sig > 0)
         stop_on(R, sig);
     }
