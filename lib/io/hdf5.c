@@ -922,6 +922,7 @@ typedef struct {
     unsigned erank; /* and its extent (the dataspace message) */
     uint64_t ext[32];
     uint64_t tsize;    /* its datatype's element size (0: none, or shared) */
+    uint64_t fsize;    /* its defined fill value's size (0: none) */
     uint64_t nchunks;  /* the chunks found in its index */
     uint64_t emax[32]; /* its maximum extent (the extent when not given) */
     int filtered;      /* a filter pipeline message seen */
@@ -1264,10 +1265,12 @@ filters_check(const unsigned char *d, uint64_t sz)
   return NULL;
 }
 
-/* A fill value message (versions 1 to 3): a defined value inside it. */
+/* A fill value message (versions 1 to 3): a defined value inside it, its
+ * size in *fsize (0 when none is defined). */
 static const char *
-fill_check(const unsigned char *d, uint64_t sz)
+fill_check(const unsigned char *d, uint64_t sz, uint64_t *fsize)
 {
+  *fsize = 0;
   if (sz < 1 || d[0] < 1 || d[0] > 3)
     return "a fill value message of an unknown version";
   uint64_t at;
@@ -1288,6 +1291,7 @@ fill_check(const unsigned char *d, uint64_t sz)
                | (uint64_t)d[at + 3] << 24;
   if (n > sz - at - 4)
     return "a fill value that does not fit in its message";
+  *fsize = n;
   return NULL;
 }
 
@@ -2065,7 +2069,13 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
     why = filters_check(d, sz);
     w->c.filtered = sz >= 2 && d[1] > 0;
   } else if (type == 0x0005) { /* fill value */
-    why = fill_check(d, sz);
+    why = fill_check(d, sz, &w->c.fsize);
+  } else if (type == 0x0004) { /* the old fill value: a size, the value */
+    uint64_t n = sz >= 4 ? le32(d) : 0;
+    if (sz < 4 || n > sz - 4)
+      why = "a fill value that does not fit in its message";
+    else if (!w->c.fsize)
+      w->c.fsize = n;
   } else if (type == 0x000C) { /* attribute */
     why = attr_check(d, sz);
   } else if (type == 0x0010) { /* continuation */
@@ -2323,6 +2333,7 @@ walk_object(walker *w, uint64_t addr, int depth)
   w->c.cdims = 0;
   w->c.erank = 0;
   w->c.tsize = 0;
+  w->c.fsize = 0;
   w->c.filtered = 0;
   w->c.itype = 0;
   if (memcmp(h, "OHDR", 4) == 0) {
@@ -2349,6 +2360,11 @@ walk_object(walker *w, uint64_t addr, int depth)
   if (!why && w->c.cdims && w->c.tsize
       && w->c.tsize != w->c.cdim[w->c.cdims - 1])
     why = "a chunked dataset whose element size is not its datatype's";
+  /* a defined fill value of its datatype's size: H5Pget_fill_value copied
+   * 8 bytes out of a 1-byte one (heap-buffer-overflow read in libhdf5
+   * 1.10.8's H5P_get_fill_value; fuzz, tests/data/fuzz/hdf5-fill-size.h5) */
+  if (!why && w->c.fsize && w->c.tsize && w->c.fsize != w->c.tsize)
+    why = "a fill value of another size than its datatype";
   if (!why && w->c.cdims) {
     /* every chunk of the extent present: a missing one would read as fill
      * values, unseen (granum and LAMMPS write every chunk) */

@@ -26,6 +26,7 @@ obj() { # the object each case must name
   *sb-eof-small*) echo "end of file" ;;
   *chunk-short*) echo "/particles/all/id/value" ;;
   *filter-mask*) echo "/granum/contacts/force" ;;
+  *fill-size*) echo "/particles/all/id/value" ;;
   *chunk-beyond-max*|*chunk-inflate*) echo "/particles/all/box/edges/value" ;;
   esac
 }
@@ -64,6 +65,9 @@ done
 # H5VM_memcpyvv under H5Dread, ASan): the deflated 69-byte chunk of
 # /granum/contacts/force (1024 x 3 doubles) with filter mask 0x6172 (two
 # bytes of granum convert's file of state-example.dump), read undeflated
+# fill-size (make fuzz, an H5MD file: heap-buffer-overflow in libhdf5's
+# H5P_get_fill_value under H5Pget_fill_value, ASan): the particle ids'
+# defined fill value of another size than their 8-byte datatype
 # chunk-beyond-max (make fuzz, an H5MD file: SEGV in libhdf5's
 # H5VM_memcpyvv under H5Dread, also in the plain build): the box edges'
 # chunk of 256 x 524291 doubles in a dataset of fixed second dimension 3
