@@ -440,9 +440,10 @@ stop_on(const report *R, int sig)
   gp_kill();
   if (R->tmp[0])
     rm_tree(R->tmp);
-  raise(sig); /* pending while held (or noted once more) */
+  /* pending in this thread, where it is held (also when another thread
+   * noted it), until signals_release restores its action */
+  raise(sig);
   signals_release();
-  raise(sig);       /* noted by another thread: its own action now */
   _exit(128 + sig); /* not reached: the signal's action ends the process */
 }
 

@@ -94,6 +94,13 @@ opts_bad(const gn_dem_protocol_opts *o)
   return NULL;
 }
 
+/* A shear stage's legs a cycle: 1, 2 or 4 (LOAD, LOAD_UNLOAD, SYMMETRIC). */
+static long
+legs_per_cycle(gn_dem_cycle c)
+{
+  return c == GN_DEM_CYCLE_LOAD ? 1 : c == GN_DEM_CYCLE_LOAD_UNLOAD ? 2 : 4;
+}
+
 int
 gn_dem_protocol_build(const gn_dem_protocol_opts *o, const double L[3],
                       double nu, double tc, double dt,
@@ -228,15 +235,13 @@ gn_dem_protocol_build(const gn_dem_protocol_opts *o, const double L[3],
                 : o->symmetric ? GN_DEM_CYCLE_SYMMETRIC
                                : GN_DEM_CYCLE_LOAD_UNLOAD;
     cc->cycles = o->load_only ? 1 : o->cycles;
-    int legs = cc->cycle == GN_DEM_CYCLE_LOAD          ? 1
-               : cc->cycle == GN_DEM_CYCLE_LOAD_UNLOAD ? 2
-                                                       : 4;
+    long legs = legs_per_cycle(cc->cycle);
     /* a leg's largest rate: A/D linear, pi A/(2D) cosine */
     double D = o->wave == GN_DEM_WAVE_LINEAR ? o->strain / o->rate
                                              : M_PI * o->strain / (2 * o->rate);
     if (!isnan(o->period))
-      D = o->period / legs;
-    cc->period = D * legs;
+      D = o->period / (double)legs;
+    cc->period = D * (double)legs;
     st[n].phase = GN_DEM_PHASE_SHEAR;
     st[n].path.shape = o->wave == GN_DEM_WAVE_LINEAR ? GN_DEM_SHAPE_RATE
                                                      : GN_DEM_SHAPE_COSINE;
@@ -253,17 +258,14 @@ gn_dem_protocol_build(const gn_dem_protocol_opts *o, const double L[3],
   return GN_OK;
 }
 
-/* The legs of a shear stage: 1, 2 or 4 a cycle (LOAD, LOAD_UNLOAD,
- * SYMMETRIC), control.cycles cycles. */
+/* The legs of a shear stage: control.cycles cycles (1 when LOAD) of
+ * legs_per_cycle. */
 static long
 shear_legs(const gn_dem_protocol_stage *s)
 {
   const gn_dem_control *c = &s->control;
-  long per = c->cycle == GN_DEM_CYCLE_LOAD          ? 1
-             : c->cycle == GN_DEM_CYCLE_LOAD_UNLOAD ? 2
-                                                    : 4;
-  return c->cycle == GN_DEM_CYCLE_LOAD ? 1
-                                       : per * (c->cycles > 0 ? c->cycles : 1);
+  long cycles = c->cycle == GN_DEM_CYCLE_LOAD || c->cycles < 1 ? 1 : c->cycles;
+  return legs_per_cycle(c->cycle) * cycles;
 }
 
 double
