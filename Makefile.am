@@ -183,7 +183,7 @@ EXTRA_DIST += mk/tensor.am mk/moduli.am mk/poly.am mk/jam.am \
 # reference tables (tests/*-ref.h) are left as their generators write them.
 GN_FORMAT_FILES = $(filter-out %-ref.h,$(wildcard $(srcdir)/lib/*.[ch] \
 	$(srcdir)/lib/*/*.[ch] $(srcdir)/tools/*.[ch] $(srcdir)/tests/*.[ch] \
-	$(srcdir)/tests/tools/*.c $(srcdir)/bench/*.[ch]))
+	$(srcdir)/tests/tools/*.c $(srcdir)/tests/fuzz/*.c $(srcdir)/bench/*.[ch]))
 GN_CLANG_FORMAT_VERSION = 14
 .PHONY: lint format format-check format-version
 lint:
