@@ -228,6 +228,31 @@ main(void)
            "a dataset removed: error names the group (%s)", e.msg);
   }
 
+  /* two optional datasets of snapshot 0 removed: the reader goes on to
+   * omega after v failed, and the error names the first, v (it named
+   * "particles/v/omega", an object that is not in any file, before) */
+  {
+    hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    herr_t st
+        = fid < 0 ? -1
+                  : H5Ldelete(fid, "snapshot_0000000/particles/v", H5P_DEFAULT);
+    if (st >= 0)
+      st = H5Ldelete(fid, "snapshot_0000000/particles/omega", H5P_DEFAULT);
+    if (fid >= 0 && H5Fclose(fid) < 0)
+      st = -1;
+    o.path = path;
+    rc = st < 0 ? GN_EIO : gn_io_reader_open(&r, &o, &e);
+    int r0 = GN_EIO;
+    if (rc == GN_OK) {
+      r0 = gn_io_reader_next(r, &s, &e);
+      gn_io_reader_close(&r);
+    }
+    tap_ok(st >= 0 && r0 == GN_EFORMAT && !strcmp(e.file, path)
+               && strstr(e.msg, "snapshot_0000000/particles/v: missing")
+               && !strstr(e.msg, "omega"),
+           "v and omega removed: the error names the first, v (%s)", e.msg);
+  }
+
   /* a damaged granum file: snapshot 0's particles/id replaced by a dataset
    * of rank 4: refused, naming the group.  (The overflow this case found --
    * H5Sget_simple_extent_dims writing 4 dimensions into room for 2 -- is

@@ -402,6 +402,7 @@ typedef struct {
   char path[256];
   size_t next;
   char where[64]; /* the object an error is about */
+  int named;      /* where names a dataset that failed: kept (check_ds) */
   char why[96];   /* a structure walk's message made for the case */
   int fd;         /* the same file, for the raw reads of the data */
   uint64_t fsize; /* its size in bytes */
@@ -520,12 +521,17 @@ static int
 check_ds(h5r *r, hid_t g, const char *name, hid_t ftype, size_t size, int cols,
          int any_n, size_t *n, void *buf)
 {
-  /* an error names the dataset: "snapshot_0000003/particles/x" */
+  /* an error names the dataset: "snapshot_0000003/particles/x", the first
+   * that failed (the reads of a group go on after a failure: r->named
+   * keeps that name until the next snapshot) */
   size_t wl = strlen(r->where);
-  snprintf(r->where + wl, sizeof r->where - wl, "/%s", name);
+  if (!r->named)
+    snprintf(r->where + wl, sizeof r->where - wl, "/%s", name);
   hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-  if (d < 0)
+  if (d < 0) {
+    r->named = 1;
     return -1;
+  }
   int rc = 0;
   hid_t t = H5Dget_type(d);
   if (t < 0 || H5Tequal(t, ftype) <= 0)
@@ -576,6 +582,8 @@ check_ds(h5r *r, hid_t g, const char *name, hid_t ftype, size_t size, int cols,
   }
   if (rc == 0)
     r->where[wl] = '\0';
+  else
+    r->named = 1;
   return rc;
 }
 
@@ -718,6 +726,7 @@ hdf5_next(void *st, gn_snapshot *s, gn_errctx *e)
   char name[64];
   snprintf(name, sizeof name, "snapshot_%07zu", r->next);
   snprintf(r->where, sizeof r->where, "%s", name);
+  r->named = 0;
   gni_h5_quiet q;
   gni_h5_quiet_on(&q);
   htri_t ex = H5Lexists(r->file, name, H5P_DEFAULT);
