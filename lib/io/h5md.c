@@ -700,11 +700,7 @@ gni_io_h5md_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
     free(w);
     return rc;
   }
-  wr->state = w;
-  wr->put = h5md_put;
-  wr->comment = h5md_comment;
-  wr->close = h5md_wclose;
-  return GN_OK;
+  return gni_io_writer_set(wr, w, h5md_put, h5md_comment, h5md_wclose);
 }
 
 /* ------------------------------------------------------------ reader */
@@ -1681,10 +1677,6 @@ gni_h5md_open_checked(gn_io_reader *rd, const gn_io_reader_opts *o, int fd,
     h5md_rclose(r);
     return rc;
   }
-  rd->state = r;
-  rd->next = h5md_next;
-  rd->close = h5md_rclose;
-  rd->locate = h5md_locate;
-  rd->progress = h5md_progress;
-  return GN_OK;
+  return gni_io_reader_set(rd, r, h5md_next, h5md_rclose, h5md_locate,
+                           h5md_progress);
 }

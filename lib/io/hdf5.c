@@ -311,11 +311,7 @@ gni_io_hdf5_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
     free(w);
     return rc;
   }
-  wr->state = w;
-  wr->put = hdf5_put;
-  wr->comment = hdf5_comment;
-  wr->close = hdf5_wclose;
-  return GN_OK;
+  return gni_io_writer_set(wr, w, hdf5_put, hdf5_comment, hdf5_wclose);
 }
 
 /* ------------------------------------------------ writers' common part */
@@ -2569,12 +2565,8 @@ gni_io_hdf5_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
                                    "\"granum-dump\", layout %d)",
                                    LAYOUT_VERSION);
   }
-  rd->state = r;
-  rd->next = hdf5_next;
-  rd->close = hdf5_rclose;
-  rd->locate = hdf5_locate;
-  rd->progress = hdf5_progress;
-  return GN_OK;
+  return gni_io_reader_set(rd, r, hdf5_next, hdf5_rclose, hdf5_locate,
+                           hdf5_progress);
 }
 
 /* ------------------------------------------------ shared with h5md.c */

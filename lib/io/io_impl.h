@@ -136,7 +136,37 @@ struct gn_io_writer {
   int (*close)(void *state, int commit, gn_errctx *e);
 };
 
-/* Per-format open functions: fill r->state, r->next, r->close. */
+/* The end of every format's open function: its state and functions into
+ * the reader (writer); GN_OK. */
+static inline int
+gni_io_reader_set(gn_io_reader *r, void *state,
+                  int (*next)(void *, gn_snapshot *, gn_errctx *),
+                  void (*close)(void *),
+                  void (*locate)(void *, int, size_t, gni_io_loc *),
+                  int (*progress)(void *, double *))
+{
+  r->state = state;
+  r->next = next;
+  r->close = close;
+  r->locate = locate;
+  r->progress = progress;
+  return GN_OK;
+}
+static inline int
+gni_io_writer_set(gn_io_writer *w, void *state,
+                  int (*put)(void *, const gn_snapshot *, gn_errctx *),
+                  int (*comment)(void *, const char *, gn_errctx *),
+                  int (*close)(void *, int, gn_errctx *))
+{
+  w->state = state;
+  w->put = put;
+  w->comment = comment;
+  w->close = close;
+  return GN_OK;
+}
+
+/* Per-format open functions: fill r->state and its functions
+ * (gni_io_reader_set). */
 int gni_io_native_open(gn_io_reader *r, const gn_io_reader_opts *o,
                        gn_errctx *e);
 int gni_io_lammps_open(gn_io_reader *r, const gn_io_reader_opts *o,

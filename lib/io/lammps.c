@@ -1973,12 +1973,8 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
   }
   L->owner = r;
   L->omit_branch = o->omit_branch != 0;
-  r->state = L;
-  r->next = lammps_next;
-  r->close = lammps_close;
-  r->locate = lammps_locate;
-  r->progress = lammps_progress;
-  return GN_OK;
+  return gni_io_reader_set(r, L, lammps_next, lammps_close, lammps_locate,
+                           lammps_progress);
 }
 
 int

@@ -420,10 +420,6 @@ gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
     mercury_close(M);
     return rc;
   }
-  r->state = M;
-  r->next = mercury_next;
-  r->close = mercury_close;
-  r->locate = mercury_locate;
-  r->progress = mercury_progress;
-  return GN_OK;
+  return gni_io_reader_set(r, M, mercury_next, mercury_close, mercury_locate,
+                           mercury_progress);
 }

@@ -909,12 +909,8 @@ gni_io_native_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
     native_close(r);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
-  rd->state = r;
-  rd->next = native_next;
-  rd->close = native_close;
-  rd->locate = native_locate;
-  rd->progress = native_progress;
-  return GN_OK;
+  return gni_io_reader_set(rd, r, native_next, native_close, native_locate,
+                           native_progress);
 }
 
 /* ------------------------------------------------------------- writer */
@@ -1244,9 +1240,5 @@ gni_io_native_writer(gn_io_writer *wr, const char *path, gn_errctx *e)
       return rc;
     }
   }
-  wr->state = w;
-  wr->put = native_put;
-  wr->comment = native_comment;
-  wr->close = native_wclose;
-  return GN_OK;
+  return gni_io_writer_set(wr, w, native_put, native_comment, native_wclose);
 }
