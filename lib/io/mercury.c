@@ -107,17 +107,26 @@ field_error(gni_text *t, int rc, char *bad, gn_errctx *e)
                       (int)(end - bad > 40 ? 40 : end - bad), bad);
 }
 
+/* The first line of a step of either file: its next content line, and
+ * that line's number into *hline. */
 static int
-read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
+step_line(gni_text *t, char **line, long *hline, gn_errctx *e)
+{
+  int rc = gni_text_next_content(t, line, 0, e);
+  if (rc == GN_OK)
+    *hline = gni_text_lineno(t);
+  return rc;
+}
+
+/* The .data step whose header is `line` (line hline). */
+static int
+read_data(mercury_state *M, gn_snapshot *s, char *line, long hline,
+          gn_errctx *e)
 {
   gni_text *t = M->data;
-  char *line, *bad = NULL;
-  int rc = gni_text_next_content(t, &line, 0, e);
-  if (rc != GN_OK)
-    return rc;
-  *hline = gni_text_lineno(t);
+  char *bad = NULL;
   double h[8];
-  int n = parse_numbers(line, h, 8, &bad);
+  int rc, n = parse_numbers(line, h, 8, &bad);
   if (n < 0)
     return field_error(t, n, bad, e);
   int dim = n == 8 ? 3 : n == 6 ? 2 : 0;
@@ -149,7 +158,7 @@ read_data(mercury_state *M, gn_snapshot *s, long *hline, gn_errctx *e)
           e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
           "truncated step: the header at line %ld announces "
           "%zu particles, %s after %zu",
-          *hline, np, rc == GN_EOF ? "the file ends" : "a blank line comes", k);
+          hline, np, rc == GN_EOF ? "the file ends" : "a blank line comes", k);
     if (rc != GN_OK)
       return rc;
     n = parse_numbers(line, v, ncol, &bad);
@@ -224,17 +233,15 @@ seen_check(mercury_state *M, uint64_t key)
   return 0;
 }
 
+/* The .fstat step whose first '#' line is `line`. */
 static int
-read_fstat(mercury_state *M, gn_snapshot *s, double *time, long *hline,
+read_fstat(mercury_state *M, gn_snapshot *s, char *line, double *time,
            gn_errctx *e)
 {
   gni_text *t = M->fstat;
-  char *line, *bad = NULL;
-  int rc = gni_text_next_content(t, &line, 0, e);
-  if (rc != GN_OK)
-    return rc;
-  *hline = gni_text_lineno(t);
+  char *bad = NULL;
   double h[8];
+  int rc;
   for (int k = 0; k < 3; k++) {
     if (k > 0) {
       rc = gni_text_line(t, &line, &(size_t){ 0 }, e);
@@ -354,14 +361,15 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
   mercury_state *M = st;
   gn_snapshot_clear(s);
   long dline = 0, fline = 0;
-  int rd = read_data(M, s, &dline, e);
+  char *line;
+  int rd = step_line(M->data, &line, &dline, e);
+  if (rd == GN_OK)
+    rd = read_data(M, s, line, dline, e);
   M->dline = dline;
   if (rd != GN_OK && rd != GN_EOF)
     return rd;
   double tf = 0;
-  int rf = rd == GN_EOF
-               ? gni_text_next_content(M->fstat, &(char *){ NULL }, 0, e)
-               : GN_OK;
+  int rf = step_line(M->fstat, &line, &fline, e);
   if (rd == GN_EOF) {
     if (rf == GN_EOF)
       return GN_EOF;
@@ -372,13 +380,14 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
         "a contact step, but the .data file %s ends at line %ld",
         gni_text_path(M->data), gni_text_lineno(M->data));
   }
-  rf = read_fstat(M, s, &tf, &fline, e);
   if (rf == GN_EOF)
     return gn_error_set(e, GN_EFORMAT, gni_text_path(M->data), dline,
                         "a particle step at time %.17g, but the .fstat file "
                         "%s ends at line %ld",
                         s->time, gni_text_path(M->fstat),
                         gni_text_lineno(M->fstat));
+  if (rf == GN_OK)
+    rf = read_fstat(M, s, line, &tf, e);
   if (rf != GN_OK)
     return rf;
   if (fabs(tf - s->time) > 1e-9 * fmax(fabs(tf), fabs(s->time)))
