@@ -23,6 +23,7 @@
 
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -811,11 +812,111 @@ line_integral_grid(void)
   free(ref);
 }
 
+/* ---- gn_cg_opts.want ------------------------------------------------------
+ * Each bit alone (and the three stress bits of s together): its fields bit
+ * for bit those of a grid with every bit (the skipped passes add nothing to
+ * them), every other field nan; a grid of fewer fields refused by the
+ * .vti writer before it opens its file. */
+static const struct {
+  const char *name;
+  unsigned want;
+  size_t off, n;
+} want_fields[] = {
+  { "number", GN_CG_WANT_NUMBER, offsetof(gn_cg_cell, number), 1 },
+  { "rho", GN_CG_WANT_MASS, offsetof(gn_cg_cell, rho), 1 },
+  { "nu", GN_CG_WANT_VOLUME, offsetof(gn_cg_cell, nu), 1 },
+  { "mom", GN_CG_WANT_MASS, offsetof(gn_cg_cell, mom), 3 },
+  { "v", GN_CG_WANT_MASS, offsetof(gn_cg_cell, v), 3 },
+  { "C", GN_CG_WANT_COORD, offsetof(gn_cg_cell, C), 1 },
+  { "coord", GN_CG_WANT_COORD, offsetof(gn_cg_cell, coord), 1 },
+  { "flux", GN_CG_WANT_FLUX, offsetof(gn_cg_cell, flux), 9 },
+  { "sk", GN_CG_WANT_KINETIC, offsetof(gn_cg_cell, sk), 9 },
+  { "sc", GN_CG_WANT_CONTACT, offsetof(gn_cg_cell, sc), 9 },
+  { "sb", GN_CG_WANT_BOUNDARY, offsetof(gn_cg_cell, sb), 9 },
+  { "s", GN_CG_WANT_KINETIC | GN_CG_WANT_CONTACT | GN_CG_WANT_BOUNDARY,
+    offsetof(gn_cg_cell, s), 9 },
+  { "fabric", GN_CG_WANT_FABRIC, offsetof(gn_cg_cell, fabric), 9 },
+  { "b", GN_CG_WANT_BODY, offsetof(gn_cg_cell, b), 3 },
+};
+
+static void
+want_bits(void)
+{
+  double L[3] = { 5, 6, 7 }, fext[3 * 80];
+  gn_snapshot s;
+  random_snapshot(&s, 80, 200, 6, L);
+  for (size_t p = 0; p < 3 * s.n; p++) /* body forces of +-0.5 */
+    fext[p] = (double)((p * 37) % 11) / 10 - 0.5;
+  gn_cg_opts o;
+  gn_cg_opts_init(&o);
+  o.width = 0.6;
+  o.fext_stress = 1;
+  o.n[0] = 4;
+  o.n[1] = 5;
+  o.n[2] = 6;
+  gn_cg_grid full;
+  gn_errctx e;
+  int rc = gn_cg_grid_init(&full, &o, &s.box, &e);
+  if (rc == GN_OK)
+    rc = gn_cg_add(&full, &s, fext, &e);
+  if (!tap_ok(rc == GN_OK && o.want == GN_CG_WANT_ALL,
+              "want: the default is GN_CG_WANT_ALL, the full grid runs")) {
+    gn_snapshot_free(&s);
+    return;
+  }
+  const unsigned sall
+      = GN_CG_WANT_KINETIC | GN_CG_WANT_CONTACT | GN_CG_WANT_BOUNDARY;
+  for (int b = 0; b <= 10; b++) {
+    o.want = b < 10 ? 1u << b : sall;
+    gn_cg_grid g;
+    rc = gn_cg_grid_init(&g, &o, &s.box, &e);
+    if (rc == GN_OK)
+      rc = gn_cg_add(&g, &s, fext, &e);
+    size_t same = 0, nans = 0, bad = 0, nonzero = 0;
+    const char *first = NULL;
+    for (size_t k = 0; rc == GN_OK && k < g.ncell; k++) {
+      gn_cg_cell cf, cw;
+      gn_cg_cell_get(&full, k, &cf);
+      gn_cg_cell_get(&g, k, &cw);
+      for (size_t f = 0; f < sizeof want_fields / sizeof *want_fields; f++) {
+        const double *a
+            = (const double *)((const char *)&cf + want_fields[f].off),
+            *w = (const double *)((const char *)&cw + want_fields[f].off);
+        int in = (want_fields[f].want & o.want) == want_fields[f].want;
+        for (size_t q = 0; q < want_fields[f].n; q++) {
+          int ok = in ? memcmp(&a[q], &w[q], sizeof *a) == 0 : isnan(w[q]);
+          same += in && ok;
+          nans += !in && ok;
+          nonzero += in && ok && a[q] != 0 && !isnan(a[q]);
+          if (!ok && !bad++)
+            first = want_fields[f].name;
+        }
+      }
+    }
+    tap_ok(rc == GN_OK && bad == 0 && same > 0 && nonzero > 0 && nans > 0,
+           "want 0x%x alone: %zu values bit for bit the full grid's (%zu not "
+           "0 or nan), %zu others nan%s%s",
+           o.want, same, nonzero, nans, bad ? "; differs: " : "",
+           bad ? first : "");
+    if (b == 10) {
+      rc = gn_cg_write_vti(&g, "/nonexistent-granum-dir/x.vti", &e);
+      tap_ok(rc == GN_ENOTSUP,
+             "gn_cg_write_vti of a grid without every field: GN_ENOTSUP "
+             "before the file (%d: %s)",
+             rc, e.msg);
+    }
+    gn_cg_grid_free(&g);
+  }
+  gn_cg_grid_free(&full);
+  gn_snapshot_free(&s);
+}
+
 int
 main(void)
 {
   kernels();
   integrals();
+  want_bits();
   line_integral();
   line_integral_grid();
   shear();

@@ -251,6 +251,37 @@ parse_average(const char *arg, long *first, long *last)
   return *last >= *first ? 0 : -1;
 }
 
+/* The fields (gn_cg_opts.want) a column is computed from. */
+static unsigned
+column_want(int col)
+{
+  const unsigned stress
+      = GN_CG_WANT_KINETIC | GN_CG_WANT_CONTACT | GN_CG_WANT_BOUNDARY;
+  if (col <= COL_z)
+    return 0;
+  if (col == COL_n)
+    return GN_CG_WANT_NUMBER;
+  if (col == COL_rho || (col >= COL_vx && col <= COL_jz))
+    return GN_CG_WANT_MASS;
+  if (col == COL_nu)
+    return GN_CG_WANT_VOLUME;
+  if (col == COL_C || col == COL_coord)
+    return GN_CG_WANT_COORD;
+  if (col >= COL_sxx && col <= COL_sdev)
+    return stress;
+  if (col >= COL_skxx && col <= COL_pk)
+    return GN_CG_WANT_KINETIC;
+  if (col >= COL_scxx && col <= COL_pc)
+    return GN_CG_WANT_CONTACT;
+  if (col >= COL_sbxx && col <= COL_pb)
+    return GN_CG_WANT_BOUNDARY;
+  if (col >= COL_Fvxx && col <= COL_Fvdev)
+    return GN_CG_WANT_FABRIC;
+  if (col >= COL_bx && col <= COL_bz)
+    return GN_CG_WANT_BODY;
+  return GN_CG_WANT_ALL; /* flags: those of every pass */
+}
+
 static int
 find_col(const char *name)
 {
@@ -435,6 +466,12 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
     for (int k = 0; k < NCOLS; k++)
       o->cols[o->ncols++] = k;
   }
+  /* compute only what the columns print (the .vti file holds everything) */
+  o->cg.want = 0;
+  for (size_t k = 0; k < o->ncols; k++)
+    o->cg.want |= column_want(o->cols[k]);
+  if (o->vti)
+    o->cg.want = GN_CG_WANT_ALL;
   if (!o->list) {
     if (!o->have_geom)
       cli_usage(c, "give --profile AXIS:N or --grid NX,NY,NZ");

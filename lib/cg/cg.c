@@ -42,6 +42,7 @@ void
 gn_cg_opts_init(gn_cg_opts *o)
 {
   memset(o, 0, sizeof *o);
+  o->want = GN_CG_WANT_ALL;
   o->kernel = GN_CG_KERNEL_GAUSS;
   o->width = NAN;
   o->cutoff = 3.0;
@@ -1109,40 +1110,74 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     g->ord_cap = need;
   }
   size_t *pkey = g->ord, *porder = pkey + n, *corder = porder + n;
-  for (size_t p = 0; p < n; p++)
-    pkey[p] = home_cell(g, ax, X + 3 * p);
-  if (sort_by_cell(g, pkey, NULL, n, porder) != GN_OK
-      || sort_by_cell(g, pkey, s->i, m, corder) != GN_OK)
-    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   double sgn = g->o.tension_positive ? -1.0 : 1.0;
   int has_mass
       = (s->has & GN_SNAPSHOT_HAS_MASS) && (s->has & GN_SNAPSHOT_HAS_V);
   if (!has_mass)
     g->flags |= GN_CG_FLAG_NO_MASS;
   int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
+  /* the passes o.want needs: the per-particle contact sums (coordination,
+   * fabric), the contacts' line integrals, the particles' deposits (the
+   * fields in act below), the kinetic stress */
+  unsigned want = g->o.want;
+  int want_pd = (want & (GN_CG_WANT_COORD | GN_CG_WANT_FABRIC)) != 0;
+  int want_pair = (want & GN_CG_WANT_CONTACT) != 0;
+  int want_wall = (want & GN_CG_WANT_BOUNDARY) != 0;
+  int want_contacts = want_pd || want_pair || want_wall;
+  int want_kin = has_mass && (want & GN_CG_WANT_KINETIC);
+  int act[A_KIN], nact = 0;
+  for (int q = 0; q < A_KIN; q++) {
+    unsigned bit = q == A_MASS || (q >= A_MOM && q < A_MOM + 3)
+                       ? GN_CG_WANT_MASS
+                   : q == A_VOL   ? GN_CG_WANT_VOLUME
+                   : q == A_NUM   ? GN_CG_WANT_NUMBER | GN_CG_WANT_COORD
+                   : q == A_COORD ? GN_CG_WANT_COORD
+                   : q >= A_FLUX && q < A_FAB ? GN_CG_WANT_FLUX
+                   : q >= A_FAB && q < A_B    ? GN_CG_WANT_FABRIC
+                                              : GN_CG_WANT_BODY;
+    /* the fields that can be nonzero in this snapshot */
+    if ((want & bit)
+        && (has_mass
+            || (q != A_MASS && !(q >= A_MOM && q < A_MOM + 3)
+                && !(q >= A_FLUX && q < A_FLUX + 6)))
+        && (fext || !(q >= A_B && q < A_B + 3)))
+      act[nact++] = q;
+  }
+  int want_particles = nact > 0 || want_kin;
+  int want_fext = fext && g->o.fext_stress && want_wall;
+  for (size_t p = 0; (want_particles || want_contacts || want_fext) && p < n;
+       p++)
+    pkey[p] = home_cell(g, ax, X + 3 * p);
+  if (((want_particles || want_fext)
+       && sort_by_cell(g, pkey, NULL, n, porder) != GN_OK)
+      || (want_contacts && sort_by_cell(g, pkey, s->i, m, corder) != GN_OK))
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
 
   /* ---- contacts: per-particle counts and sum n n; the stresses */
   double *pd = g->pdata;
-  memset(pd, 0, 7 * n * sizeof *pd);
+  if (want_pd)
+    memset(pd, 0, 7 * n * sizeof *pd);
   size_t used = 0;
   int lost = 0;
-  for (size_t c = 0; c < m; c++) {
+  for (size_t c = 0; want_contacts && c < m; c++) {
     if (has_delta && s->delta[c] < 0)
       continue;
     size_t i = s->i[c], j = s->j[c];
     used++;
-    pd[7 * i] += 1;
-    if (j != GN_SNAPSHOT_NO_PARTICLE)
-      pd[7 * j] += 1;
-    else
+    if (j == GN_SNAPSHOT_NO_PARTICLE)
       g->walls++;
+    if (want_pd) {
+      pd[7 * i] += 1;
+      if (j != GN_SNAPSHOT_NO_PARTICLE)
+        pd[7 * j] += 1;
+    }
     double l[3];
     if (!gn_state_branch(s, c, l)) {
       g->flags |= GN_CG_FLAG_WALL_NOGEOM;
       continue;
     }
     double l2 = gn_dot3(l, l);
-    if (l2 > 0) {
+    if (want_pd && l2 > 0) {
       double inv = 1.0 / l2, nn[6];
       for (int q = 0; q < 6; q++)
         nn[q] = l[sym_a[q]] * l[sym_b[q]] * inv;
@@ -1153,11 +1188,13 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
       }
     }
   }
-  for (size_t cc = 0; cc < m; cc++) {
+  for (size_t cc = 0; (want_pair || want_wall) && cc < m; cc++) {
     size_t c = corder[cc];
     if (has_delta && s->delta[c] < 0)
       continue;
     size_t i = s->i[c], j = s->j[c];
+    if (!(j == GN_SNAPSHOT_NO_PARTICLE ? want_wall : want_pair))
+      continue;
     double l[3];
     if (!gn_state_branch(s, c, l))
       continue;
@@ -1175,10 +1212,10 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   }
   g->contacts += used;
-  if (used == 0)
+  if (want_contacts && used == 0)
     g->flags |= GN_CG_FLAG_NO_CONTACTS;
   /* the external forces as wall contacts at r_p along them */
-  for (size_t pp = 0; fext && g->o.fext_stress && pp < n; pp++) {
+  for (size_t pp = 0; want_fext && pp < n; pp++) {
     size_t p = porder[pp];
     const double *r = fext + 3 * p;
     double fm = sqrt(gn_dot3(r, r));
@@ -1204,15 +1241,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   const double vk = 4.0 * GN_PI / 3.0;
   double inside = 0;
   cg_stencil st;
-  /* the fields that can be nonzero in this snapshot */
-  int act[A_KIN], nact = 0;
-  for (int q = 0; q < A_KIN; q++)
-    if ((has_mass
-         || (q != A_MASS && !(q >= A_MOM && q < A_MOM + 3)
-             && !(q >= A_FLUX && q < A_FLUX + 6)))
-        && (fext || !(q >= A_B && q < A_B + 3)))
-      act[nact++] = q;
-  for (size_t pp = 0; pp < n; pp++) {
+  for (size_t pp = 0; want_particles && pp < n; pp++) {
     size_t p = porder[pp];
     stencil(ax, X + 3 * p, &st);
     double r = s->r[p], Vp = vk * r * r * r;
@@ -1228,26 +1257,26 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     val[A_NUM] = 1;
     for (int q = 0; q < 3; q++)
       val[A_MOM + q] = has_mass ? mp * v[q] : 0;
-    val[A_COORD] = pd[7 * p];
+    val[A_COORD] = want_pd ? pd[7 * p] : 0;
     for (int q = 0; q < 6; q++) {
       val[A_FLUX + q] = has_mass ? sgn * mp * v[sym_a[q]] * v[sym_b[q]] : 0;
-      val[A_FAB + q] = Vp * pd[7 * p + 1 + q];
+      val[A_FAB + q] = want_pd ? Vp * pd[7 * p + 1 + q] : 0;
     }
     for (int q = 0; q < 3; q++)
       val[A_B + q] = fext ? fext[3 * p + q] : 0;
     deposit_sel(g, &st, val, act, nact);
-    if (has_mass) {
+    if (want_kin) {
       double mv[4] = { mp, val[A_MOM], val[A_MOM + 1], val[A_MOM + 2] };
       deposit(g, cur, 4, &st, 1.0, mv, 4);
     }
   }
-  if (!(inside > 0))
+  if (want_particles && !(inside > 0))
     g->flags |= GN_CG_FLAG_EMPTY;
   if (lost)
     g->flags |= GN_CG_FLAG_EDGE_LOSS;
 
   /* ---- kinetic stress: fluctuations about V(x_p) of this snapshot */
-  if (has_mass) {
+  if (want_kin) {
     /* velocity per cell in place of the momentum; ok = mass > 0 */
     unsigned char *ok = malloc(ncell);
     double *vel = malloc(3 * ncell * sizeof *vel);
@@ -1291,6 +1320,41 @@ sym_to9(const double *s6, double k, double t[9])
   }
 }
 
+/* The fields of c outside want: nan (gn_cg_opts.want). */
+static void
+not_wanted(unsigned want, gn_cg_cell *c)
+{
+  if (!(want & GN_CG_WANT_NUMBER))
+    c->number = NAN;
+  if (!(want & GN_CG_WANT_MASS)) {
+    c->rho = NAN;
+    for (int q = 0; q < 3; q++)
+      c->mom[q] = c->v[q] = NAN;
+  }
+  if (!(want & GN_CG_WANT_VOLUME))
+    c->nu = NAN;
+  if (!(want & GN_CG_WANT_COORD))
+    c->C = c->coord = NAN;
+  if (!(want & GN_CG_WANT_BODY))
+    for (int q = 0; q < 3; q++)
+      c->b[q] = NAN;
+  unsigned sall = GN_CG_WANT_KINETIC | GN_CG_WANT_CONTACT | GN_CG_WANT_BOUNDARY;
+  for (int q = 0; q < 9; q++) {
+    if (!(want & GN_CG_WANT_FLUX))
+      c->flux[q] = NAN;
+    if (!(want & GN_CG_WANT_KINETIC))
+      c->sk[q] = NAN;
+    if (!(want & GN_CG_WANT_CONTACT))
+      c->sc[q] = NAN;
+    if (!(want & GN_CG_WANT_BOUNDARY))
+      c->sb[q] = NAN;
+    if ((want & sall) != sall)
+      c->s[q] = NAN;
+    if (!(want & GN_CG_WANT_FABRIC))
+      c->fabric[q] = NAN;
+  }
+}
+
 int
 gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
 {
@@ -1331,7 +1395,8 @@ gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
                   : NAN;
     c->b[q] = gni_overflowed(k * A[A_B + q]);
   }
-  if (!nomass && !(A[A_MASS] > 0))
+  unsigned want = g->o.want;
+  if (!nomass && (want & GN_CG_WANT_MASS) && !(A[A_MASS] > 0))
     c->flags |= GN_CG_FLAG_EMPTY;
   sym_to9(A + A_FLUX, k, c->flux);
   sym_to9(A + A_KIN, k, c->sk);
@@ -1349,6 +1414,8 @@ gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
     c->fabric[q] = gni_overflowed(c->fabric[q]);
   }
   c->flags |= g->flags & ~(unsigned)GN_CG_FLAG_EMPTY;
+  if ((want & GN_CG_WANT_ALL) != GN_CG_WANT_ALL)
+    not_wanted(want, c);
   return GN_OK;
 }
 

@@ -87,6 +87,11 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
                         "the grid is in a triclinic box's lattice "
                         "coordinates: VTK image data holds only an "
                         "orthogonal grid, no file written (use the table)");
+  if ((g->o.want & GN_CG_WANT_ALL) != GN_CG_WANT_ALL)
+    return gn_error_set(e, GN_ENOTSUP, path, 0,
+                        "the grid has not every field (want 0x%x): the "
+                        "image data holds them all, no file written",
+                        g->o.want);
   /* issue 9: before the file is opened, every value written is finite or
    * a documented nan (written as 0): a field of a cell without mass (its
    * flags say so), C of a cell without particles (number 0); an infinite

@@ -144,7 +144,28 @@ enum {
   GN_CG_FLAG_NO_CONTACTS = 16 /* no closed contact in a snapshot */
 };
 
+/* What to compute (gn_cg_opts.want): the fields of gn_cg_cell that each
+ * bit brings in.  A field outside o.want is nan in gn_cg_cell_get, and its
+ * pass is skipped in gn_cg_add: without CONTACT and BOUNDARY the contacts'
+ * line integrals (most of the cost), without KINETIC the second particle
+ * pass; s (and p) needs KINETIC, CONTACT and BOUNDARY.  The flags of a
+ * cell are those of the passes that ran (every bit: all of them). */
+enum {
+  GN_CG_WANT_NUMBER = 1u << 0,   /* number */
+  GN_CG_WANT_MASS = 1u << 1,     /* rho, mom, v; the cell flag EMPTY */
+  GN_CG_WANT_VOLUME = 1u << 2,   /* nu */
+  GN_CG_WANT_COORD = 1u << 3,    /* coord, C */
+  GN_CG_WANT_FLUX = 1u << 4,     /* flux */
+  GN_CG_WANT_FABRIC = 1u << 5,   /* fabric */
+  GN_CG_WANT_BODY = 1u << 6,     /* b */
+  GN_CG_WANT_KINETIC = 1u << 7,  /* sk */
+  GN_CG_WANT_CONTACT = 1u << 8,  /* sc */
+  GN_CG_WANT_BOUNDARY = 1u << 9, /* sb */
+  GN_CG_WANT_ALL = (1u << 10) - 1
+};
+
 typedef struct {
+  unsigned want;       /* GN_CG_WANT_* bits [GN_CG_WANT_ALL] */
   gn_cg_kernel kernel; /* [GN_CG_KERNEL_GAUSS] */
   double width;        /* Gauss: standard deviation w; Lucy: support radius
                           c; Heaviside: unused.  > 0 (not Heaviside) */
@@ -280,7 +301,8 @@ int gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c);
  * GN_ERANGE (a non-finite value, naming the cell and the array), GN_EIO,
  * GN_ENOMEM, GN_EDOM (nothing added yet), GN_ENOTSUP for a grid of a
  * triclinic box (image data is an orthogonal lattice: its parallelepiped
- * cells have no place in it; nothing is written). */
+ * cells have no place in it; nothing is written) or of fewer fields than
+ * GN_CG_WANT_ALL (o.want). */
 int gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e);
 
 /* ---- per-particle quantities (granum particles) ----------------------

@@ -181,4 +181,42 @@ PY
 else
   [ $rc -eq 0 ]; ok $? "--vti on a half-empty region runs (python3 not found for the file check)"
 fi
+# --only computes only the fields of its columns (gn_cg_opts.want: without
+# stress columns no line integrals, ...): each group of columns, printed
+# alone, byte for byte the full run's same columns.  The LAMMPS bed of
+# lammps-bed.sh (masses, velocities, wall contacts, per-atom forces for
+# --external), so that every group has values that are not 0 or nan
+bed="$top_srcdir/tests/data/lammps"
+gzip -dc "$bed/bed-atoms.dump.gz" >"$TMPD/ba" && gzip -dc "$bed/bed-pairs.dump.gz" >"$TMPD/bp"
+cgbed() { "$GRANUM" cg --preset lammps-hooke --contacts "$TMPD/bp" --external --gravity 0,0,-1 \
+  --width 0.5 --grid 2,2,8 "$@" "$TMPD/ba"; }
+cgbed >"$TMPD/full" 2>"$TMPD/err"
+ok $? "cg on the LAMMPS bed with --external runs ($(head -c 200 "$TMPD/err"))"
+# the columns of the full run by name, in the order asked
+pick() {
+  awk -F'\t' -v cols="$1" 'BEGIN { nc = split(cols, want, ",") }
+    /^#/ { next }
+    !h { for (i = 1; i <= NF; i++) at[$i] = i; h = 1 }
+    { s = $at[want[1]]; for (k = 2; k <= nc; k++) s = s "\t" $at[want[k]]; print s }' "$TMPD/full"
+}
+nz=""
+for c in n rho nu C pk pc pb Fv bz sdev; do
+  pick $c | awk 'NR > 1 && $1 != 0 && $1 != "nan" { f = 1 } END { exit !f }' || nz="$nz $c"
+done
+[ -z "$nz" ]; ok $? "the full run has values other than 0 and nan in every group${nz:+ (not:$nz)}"
+bad="" rows=0
+for cols in x,y,z n rho,vx,vy,vz,jx,jy,jz nu C,coord \
+    sxx,syy,szz,sxy,sxz,syz,p,sigdev,sdev skxx,skyy,skzz,skxy,skxz,skyz,pk \
+    scxx,scyy,sczz,scxy,scxz,scyz,pc sbxx,sbyy,sbzz,sbxy,sbxz,sbyz,pb \
+    Fvxx,Fvyy,Fvzz,Fvxy,Fvxz,Fvyz,Fv,Fvdev bx,by,bz flags x,rho pc,x,nu,C; do
+  if cgbed --only "$cols" >"$TMPD/part" 2>"$TMPD/err"; then
+    pick "$cols" >"$TMPD/want"
+    grep -v '^#' "$TMPD/part" | cmp -s - "$TMPD/want" || bad="$bad $cols"
+    rows=$((rows + $(wc -l <"$TMPD/want")))
+  else
+    bad="$bad $cols(exit)"
+  fi
+done
+[ -z "$bad" ] && [ "$rows" -eq $((14 * 33)) ]
+ok $? "--only: each of 14 column lists as the full run's columns, byte for byte ($rows rows${bad:+; differ:$bad})"
 done_testing
