@@ -10,7 +10,12 @@
  * neighbours one unit in the last digit away), the ends of the range
  * (subnormals, underflow, DBL_MAX), 19-20 digit integers, an 800-digit
  * mantissa, hexadecimal forms (refused, although strtod takes them), and
- * hand-picked edges.
+ * hand-picked edges.  The short fields of %g and fixed-point dumps (at most
+ * 15 bytes, [+-]digits[.digits], up to 8 digits either side: the 16-byte
+ * path of gni_text_double_row) once more inside rows: each field followed
+ * by a blank or the line's end and more text within its 16 bytes, against
+ * strtod on the field alone, with every other byte value put into fields to
+ * see them refused as the general scan refuses them.
  */
 #include <config.h>
 
@@ -45,7 +50,7 @@ check(const char *s)
   char buf[128], buf2[128];
   memset(buf2, 0, sizeof buf2);
   snprintf(buf, sizeof buf, "%s", s);
-  snprintf(buf2, sizeof buf2 - 8, "%s", s);
+  snprintf(buf2, sizeof buf2 - 16, "%s", s); /* 16 zero bytes after it */
   char *p = buf, *p2 = buf2, *end;
   double got = 0, got2 = 0, ref = strtod(s, &end);
   int rc = gni_text_double(&p, &got);
@@ -57,6 +62,75 @@ check(const char *s)
     snprintf(firstbad, sizeof firstbad,
              "%s -> %.17g rc %d, row %.17g rc %d (strtod %.17g)", s, got, rc,
              got2, rc2, ref);
+}
+
+/* A short field as the 16-byte path of gni_text_double_row takes them: a
+ * sign or none, 0..8 digits, a point or none, 0..8 digits (leading and
+ * trailing zeros likely), at most 15 bytes; into f (NUL-terminated). */
+static void
+short_field(char *f)
+{
+  static const char dig[] = "0123456789000111999";
+  int k = 0;
+  uint64_t u = next();
+  if (u & 1)
+    f[k++] = (u & 2) ? '-' : '+';
+  int ni = (int)(next() % 9), nf = (int)(next() % 9);
+  for (int i = 0; i < ni; i++)
+    f[k++] = dig[next() % (sizeof dig - 1)];
+  if (nf > 0 || ni == 0 || (next() & 1))
+    f[k++] = '.';
+  for (int i = 0; i < nf; i++)
+    f[k++] = dig[next() % (sizeof dig - 1)];
+  if (ni == 0 && nf == 0)
+    f[k++] = '7';
+  if (k > 15)
+    k = 15;
+  f[k] = '\0';
+}
+
+/* Field f inside a row: f, then a blank (or the line's end) and random
+ * text after it, in a buffer with 16 zero bytes after the line (as
+ * gni_text keeps them).  gni_text_double_row must give what strtod gives
+ * on f alone -- the same bits and the end of f when strtod takes all of f
+ * as a finite number; GNI_TEXT_NONFINITE for nan/inf; otherwise
+ * GNI_TEXT_NOTNUM -- and the same as gni_text_double on f.  0 when it
+ * does; the fault into why. */
+static int
+check_in_row(const char *f, char *why, size_t whylen)
+{
+  static const char tail[] = "0123456789.-+eE x\t";
+  char line[96];
+  size_t n = strlen(f);
+  memset(line, 0, sizeof line);
+  memcpy(line, f, n);
+  int sep = (int)(next() % 3);
+  if (sep < 2) { /* ' ' or '\t', then more fields; else the line ends */
+    line[n] = sep ? '\t' : ' ';
+    size_t more = next() % 30;
+    for (size_t k = 0; k < more; k++)
+      line[n + 1 + k] = tail[next() % (sizeof tail - 1)];
+  }
+  char alone[64], *end;
+  snprintf(alone, sizeof alone, "%s", f);
+  double ref = strtod(alone, &end);
+  int hex = strpbrk(alone, "xX") != NULL;
+  int want = end == alone + n && n > 0 && !hex
+                 ? (isfinite(ref) ? 0 : GNI_TEXT_NONFINITE)
+                 : GNI_TEXT_NOTNUM;
+  char *p = line, *q = alone;
+  double a = 0, b = 0;
+  int ra = gni_text_double_row(&p, &a), rb = gni_text_double(&q, &b);
+  int ok = ra == want && rb == want;
+  if (ok && want == 0)
+    ok = memcmp(&a, &ref, sizeof a) == 0 && memcmp(&b, &ref, sizeof b) == 0
+         && p == line + n;
+  if (!ok)
+    snprintf(why, whylen,
+             "'%s' + '%s': rc %d/%d, want %d, %.17g/%.17g "
+             "(strtod %.17g)",
+             f, line + n, ra, rb, want, a, b, ref);
+  return ok ? 0 : 1;
 }
 
 /* A random string of the characters numbers are made of (digits, sign,
@@ -268,6 +342,103 @@ main(void)
     tap_ok(nnumbers > n / 20 && nnumbers < n - n / 20,
            "the random strings mix numbers (%ld) and non-numbers", nnumbers);
   }
+  /* the short fields inside rows (check_in_row): random short fields; the
+   * same with one byte replaced by any byte value 1..255 (a digit, sign,
+   * point or blank may make another number or end the field early; 0x80
+   * and above are not digits); %g and %.8f of random doubles, whose
+   * exponents ("1e-05") and 17+ digit forms take the other paths; edges */
+  {
+    long bad = 0, n = 0, nnum = 0, nrand = 0;
+    char why[240] = "", f[64];
+    for (int r = 0; r < 300000; r++) {
+      short_field(f);
+      if (r % 3 == 1) {
+        size_t len = strlen(f);
+        f[next() % len] = (char)(1 + next() % 255);
+        f[strcspn(f, " \t")] = '\0'; /* a blank ends the field */
+      }
+      if (!f[0])
+        continue;
+      char *end;
+      double v = strtod(f, &end);
+      nnum += *end == '\0' && isfinite(v);
+      nrand++;
+      n++;
+      bad += check_in_row(f, why, bad ? 0 : sizeof why);
+    }
+    for (int r = 0; r < 100000; r++, n += 2) {
+      double d = ldexp((double)(next() >> 11), -(int)(next() % 80) + 10);
+      if (next() & 1)
+        d = -d;
+      snprintf(f, sizeof f, "%g", d);
+      bad += check_in_row(f, why, bad ? 0 : sizeof why);
+      snprintf(f, sizeof f, "%.8f", fmod(d, 1e6));
+      bad += check_in_row(f, why, bad ? 0 : sizeof why);
+    }
+    static const char *const redges[] = { "0",
+                                          "-0",
+                                          "+0",
+                                          "0.",
+                                          ".0",
+                                          "-.0",
+                                          "+.5",
+                                          "5.",
+                                          "-0.00000000",
+                                          "99999999.99999999",
+                                          "999999.99999999",
+                                          "12345678.1234567",
+                                          "00000000.00000001",
+                                          "-1.5",
+                                          "1234567",
+                                          "12345678",
+                                          "123456789",
+                                          "123456789012345",
+                                          "1234567890123456",
+                                          "0.000000001",
+                                          "1e5",
+                                          "1.5e-300",
+                                          "4.9406564584124654e-324",
+                                          "2.2250738585072014e-308",
+                                          "1.7976931348623157e308",
+                                          "1.00000000000000011102230246251565",
+                                          "12345678901234567890",
+                                          "-",
+                                          "+",
+                                          ".",
+                                          "-.",
+                                          "..5",
+                                          "1..5",
+                                          "1.2.3",
+                                          "--1",
+                                          "+-1",
+                                          "1-",
+                                          "1+",
+                                          "nan",
+                                          "-nan",
+                                          "inf",
+                                          "-inf",
+                                          "Infinity",
+                                          "1e400",
+                                          "1e",
+                                          "0x10",
+                                          "1,5",
+                                          "\xb9"
+                                          "1",
+                                          "1\xb9",
+                                          "9\x80",
+                                          "1.5\r",
+                                          NULL };
+    for (int k = 0; redges[k]; k++, n++)
+      bad += check_in_row(redges[k], why, bad ? 0 : sizeof why);
+    tap_ok(bad == 0,
+           "short fields inside rows, %%g and %%.8f fields, edges: %ld of "
+           "%ld differ from strtod%s%s",
+           bad, n, bad ? ": " : "", bad ? why : "");
+    tap_ok(nnum > nrand / 2 && nnum < nrand - nrand / 10,
+           "the random short fields mix numbers (%ld of %ld) and non-numbers",
+           nnum, nrand);
+  }
+
   nbad = nchecked = 0;
   for (int n = 0; n < 200000; n++) {
     double d = ldexp((double)(next() >> 11), -(int)(next() % 60));

@@ -15,6 +15,10 @@
 
 #include <zlib.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "io/text_impl.h"
 #include "core/error_impl.h"
 
@@ -42,7 +46,8 @@ struct gni_text {
 #define GNI_TEXT_GZBUF (1 << 18)
 #endif
 /* Zero bytes kept after the data in the buffer: a line's fields may be
- * read 8 bytes at a time (gni_text_double_row), past the line's NUL. */
+ * read 16 bytes at a time (gni_text_double_row), up to 15 past the line's
+ * NUL, which lies before the data's end. */
 #define GNI_TEXT_PAD 16
 
 int
@@ -531,8 +536,76 @@ digits8(const char *p, uint64_t *val)
   return k;
 }
 
-int
-gni_text_double_row(char **pp, double *v)
+/* The value of the n digits at p (1 <= n <= 8, all decimal digits, as
+ * the caller found them).  Reads p[0..7]. */
+static GNI_ALWAYS_INLINE uint64_t
+digits_n(const char *p, unsigned n)
+{
+  const uint64_t c30 = UINT64_C(0x3030303030303030);
+  uint64_t x;
+  memcpy(&x, p, 8);
+  uint64_t y = (x - c30) << (8 * (8 - n));
+  y = y * 10 + (y >> 8);
+  y = ((y & UINT64_C(0x000000FF000000FF)) * (100 + (UINT64_C(1000000) << 32))
+       + ((y >> 16) & UINT64_C(0x000000FF000000FF))
+             * (1 + (UINT64_C(10000) << 32)))
+      >> 32;
+  return (uint32_t)y;
+}
+
+#if defined(__SSE2__)
+/* The short fields of LAMMPS's %g and of fixed-point forms, [+-]digits
+ * [.digits] of at most 15 bytes with at most 8 digits on either side of
+ * the point and no exponent (most fields of such dumps): the field's end,
+ * its point and the test that every other byte is a digit from one 16-byte
+ * load, then the two digit runs from two independent 8-byte loads (the
+ * 8-byte scan below finds where the digits end before it reads on, one
+ * load after the other); m = the digits without the point (at most 15:
+ * m < 10^15 < 2^53, exactly a double) and m / 10^nf, nf <= 8, by one
+ * division of two exact doubles, correctly rounded (Clinger's case,
+ * text_impl.h).  Returns 0 with *pp and *v set, or -1 when the field has
+ * another form (nothing set).  Reads p[0..15]. */
+static GNI_ALWAYS_INLINE int
+short_double(char **pp, double *v)
+{
+  const char *p = *pp;
+  __m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
+  __m128i endb
+      = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(x, _mm_setzero_si128()),
+                                  _mm_cmpeq_epi8(x, _mm_set1_epi8(' '))),
+                     _mm_cmpeq_epi8(x, _mm_set1_epi8('\t')));
+  unsigned endm = (unsigned)_mm_movemask_epi8(endb);
+  /* bytes 0x80..0xff are negative here: not digits */
+  __m128i dig = _mm_and_si128(_mm_cmpgt_epi8(x, _mm_set1_epi8('0' - 1)),
+                              _mm_cmpgt_epi8(_mm_set1_epi8('9' + 1), x));
+  unsigned digm = (unsigned)_mm_movemask_epi8(dig);
+  unsigned dotm
+      = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(x, _mm_set1_epi8('.')));
+  if (endm == 0)
+    return -1; /* 16 bytes or more */
+  unsigned len = (unsigned)__builtin_ctz(endm), below = (1u << len) - 1;
+  unsigned sgn = p[0] == '-' || p[0] == '+';
+  digm &= below;
+  dotm &= below;
+  /* a sign first, digits, at most one point, at least one digit */
+  if ((digm | dotm | sgn) != below || (dotm & (dotm - 1)) != 0 || digm == 0)
+    return -1;
+  unsigned d = dotm ? (unsigned)__builtin_ctz(dotm) : len; /* the point */
+  unsigned ni = d - sgn, nf = dotm ? len - d - 1 : 0;
+  if (ni > 8 || nf > 8)
+    return -1;
+  uint64_t ip = ni ? digits_n(p + sgn, ni) : 0;
+  uint64_t fp = nf ? digits_n(p + d + 1, nf) : 0;
+  uint64_t m = ip * p10u[nf] + fp; /* < 10^15: len <= 15 */
+  double y = (double)m / p10d[nf];
+  *v = p[0] == '-' ? -y : y;
+  *pp = (char *)p + len;
+  return 0;
+}
+#endif
+
+static int
+row_double(char **pp, double *v)
 {
   char *p = *pp, *start = p;
   int neg = *p == '-';
@@ -565,6 +638,16 @@ gni_text_double_row(char **pp, double *v)
   if (p - mant == dot || nd > 19)
     return gni_text_double(pp, v);
   return finish_double(start, p, neg, m, exp10, pp, v);
+}
+
+int
+gni_text_double_row(char **pp, double *v)
+{
+#if defined(__SSE2__) && (!defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD == 0)
+  if (short_double(pp, v) == 0) /* the short fields first */
+    return 0;
+#endif
+  return row_double(pp, v);
 }
 #else
 int

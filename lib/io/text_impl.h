@@ -77,10 +77,15 @@ const char *gni_text_path(const gni_text *t);
 enum { GNI_TEXT_NOTNUM = 1, GNI_TEXT_NONFINITE = 2 };
 int gni_text_double(char **p, double *v);
 /* The same for a field of a line from gni_text_line, the same result bit
- * for bit: it reads the digits 8 bytes at a time, up to 7 bytes beyond the
- * line's NUL, which gni_text's buffer keeps readable (zeros after the data;
- * any other string needs gni_text_double).  Mantissas of up to 19 digits,
- * leading zeros included, take this path; longer ones gni_text_double's. */
+ * for bit: it reads the field 16 bytes and the digits 8 bytes at a time,
+ * up to 15 bytes beyond the line's NUL, which gni_text's buffer keeps
+ * readable (zeros after the data; any other string needs gni_text_double).
+ * A short field ([+-]digits[.digits] in at most 15 bytes, at most 8 digits
+ * either side of the point, no exponent: LAMMPS's %g and fixed-point
+ * forms) is classified by one 16-byte load and read as m / 10^k with m <
+ * 10^15 (Clinger's case above, text.c short_double); other mantissas of up
+ * to 19 digits, leading zeros included, by the 8-byte scan; longer ones
+ * by gni_text_double's. */
 int gni_text_double_row(char **p, double *v);
 /* A long integer field: decimal digits with an optional sign, exact over
  * the whole range of long (beyond it: GNI_TEXT_NOTNUM); a field such as
