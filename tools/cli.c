@@ -754,6 +754,18 @@ cli_getopt(cli_ctx *c, int argc, char *const *argv, const char *optstring,
   }
 }
 
+int
+cli_table_reader_open(const cli_ctx *c, gn_table_reader **r, const char *path,
+                      const char *label)
+{
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  int st = gn_table_reader_open(r, path, label, &e);
+  if (st != GN_OK)
+    cli_input_error(c, &e);
+  return st;
+}
+
 long
 cli_find_column(const cli_ctx *c, const gn_table_reader *r, const char *label,
                 const char *name, const char *hint)

@@ -261,6 +261,10 @@ int cli_getopt(cli_ctx *c, int argc, char *const *argv, const char *optstring,
  * has no line at all -- and returns -1. */
 long cli_find_column(const cli_ctx *c, const gn_table_reader *r,
                      const char *label, const char *name, const char *hint);
+/* gn_table_reader_open(r, path, label): GN_OK, or its status after the
+ * error is printed (cli_input_error). */
+int cli_table_reader_open(const cli_ctx *c, gn_table_reader **r,
+                          const char *path, const char *label);
 
 /* The shortest of %.15g, %.16g, %.17g that reads back as v, into buf
  * (len >= 32): parameters and kept input values show as given (0.6453,

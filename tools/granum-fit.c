@@ -229,11 +229,9 @@ read_columns(cli_ctx *c, const opts *o, const char *xn, const char *yn,
   gn_table_reader *r;
   const char *path = o->input ? o->input : "-";
   int st
-      = gn_table_reader_open(&r, path, strcmp(path, "-") ? path : "stdin", &e);
-  if (st != GN_OK) {
-    cli_input_error(c, &e);
+      = cli_table_reader_open(c, &r, path, strcmp(path, "-") ? path : "stdin");
+  if (st != GN_OK)
     return CLI_EXIT_INPUT;
-  }
   const char *names[4] = { xn, yn, zn, sn };
   static const char *const hints[4]
       = { "choose one with --x", "choose one with --y", "choose one with --z",

@@ -292,11 +292,9 @@ ptable_read(const cli_ctx *c, const char *path, int compare, ptable *pt)
   gn_errctx_clear(&e);
   memset(pt, 0, sizeof *pt);
   gn_table_reader *r;
-  int st = gn_table_reader_open(&r, path, NULL, &e);
-  if (st != GN_OK) {
-    cli_input_error(c, &e);
+  int st = cli_table_reader_open(c, &r, path, NULL);
+  if (st != GN_OK)
     return st;
-  }
   size_t nc = gn_table_reader_ncols(r);
   long ct = -1;
   const char *tn[3] = { "t", "time", "step" };
@@ -503,11 +501,9 @@ params_file(const cli_ctx *c, const char *path, material *mt)
   gn_errctx e;
   gn_errctx_clear(&e);
   gn_table_reader *r;
-  int st = gn_table_reader_open(&r, path, NULL, &e);
-  if (st != GN_OK) {
-    cli_input_error(c, &e);
+  int st = cli_table_reader_open(c, &r, path, NULL);
+  if (st != GN_OK)
     return st;
-  }
   size_t nc = gn_table_reader_ncols(r);
   double *row = malloc((nc ? nc : 1) * sizeof *row);
   if (!row) {

@@ -480,8 +480,7 @@ run_integrals(const cli_ctx *c, const moduli_opts *o)
     gn_table_reader *r;
     gn_errctx e;
     gn_errctx_clear(&e);
-    if (gn_table_reader_open(&r, path, label, &e) != GN_OK) {
-      cli_input_error(c, &e);
+    if (cli_table_reader_open(c, &r, path, label) != GN_OK) {
       status = CLI_EXIT_INPUT;
       break;
     }
@@ -578,10 +577,8 @@ run_hertz(const cli_ctx *c, const moduli_opts *o)
   gn_errctx e;
   gn_errctx_clear(&e);
   if (o->path) {
-    if (gn_table_reader_open(&r, o->path, NULL, &e) != GN_OK) {
-      cli_input_error(c, &e);
+    if (cli_table_reader_open(c, &r, o->path, NULL) != GN_OK)
       return CLI_EXIT_INPUT;
-    }
     const char *hint = "columns needed: gamma, delta";
     kg = cli_find_column(c, r, o->path, "gamma", hint);
     kd = kg < 0 ? -1 : cli_find_column(c, r, o->path, "delta", hint);

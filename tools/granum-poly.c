@@ -303,11 +303,9 @@ read_radii(const cli_ctx *c, const poly_opts *o, double **rp, size_t *np)
   gn_errctx_clear(&e);
   gn_table_reader *r = NULL;
   const char *label = strcmp(o->radii, "-") == 0 ? "(stdin)" : o->radii;
-  int st = gn_table_reader_open(&r, o->radii, label, &e);
-  if (st != GN_OK) {
-    cli_input_error(c, &e);
+  int st = cli_table_reader_open(c, &r, o->radii, label);
+  if (st != GN_OK)
     return CLI_EXIT_INPUT;
-  }
   const char *name = o->column ? o->column : "radius";
   long col = cli_find_column(c, r, label, name,
                              o->column ? NULL : "choose one with --column");

@@ -350,10 +350,8 @@ process(const cli_ctx *c, const tensor_opts *o, const char *path,
   gn_errctx_clear(&e);
   gn_table_reader *r;
   const char *label = (!path || strcmp(path, "-") == 0) ? "(stdin)" : path;
-  if (gn_table_reader_open(&r, path, label, &e) != GN_OK) {
-    cli_input_error(c, &e);
+  if (cli_table_reader_open(c, &r, path, label) != GN_OK)
     return CLI_EXIT_INPUT;
-  }
   int status = CLI_EXIT_OK;
   size_t nc = gn_table_reader_ncols(r);
   double *row = malloc((nc ? nc : 1) * sizeof *row);
