@@ -410,6 +410,22 @@ typedef struct {
   double rs, ms, ts; /* the same of ds */
 } deviation;
 
+/* A finite v (at t) into one deviation's sum of squares, count, largest
+ * |v| and the t of that. */
+static void
+deviation_add(double v, double t, double *sq, size_t *n, double *max,
+              double *tmax)
+{
+  if (!isfinite(v))
+    return;
+  *sq += v * v;
+  (*n)++;
+  if (fabs(v) > *max) {
+    *max = fabs(v);
+    *tmax = t;
+  }
+}
+
 static void
 deviation_of(const ptable *pt, const gn_model_point *out, size_t n,
              deviation *d)
@@ -421,22 +437,8 @@ deviation_of(const ptable *pt, const gn_model_point *out, size_t n,
   for (size_t k = 1; k < n; k++) {
     double dp = pt->P[k] != 0 ? (out[k].P - pt->P[k]) / pt->P[k] : NAN;
     double ds = out[k].s_dev - pt->s[k];
-    if (isfinite(dp)) {
-      sp += dp * dp;
-      d->np++;
-      if (fabs(dp) > mp) {
-        mp = fabs(dp);
-        d->tp = out[k].t;
-      }
-    }
-    if (isfinite(ds)) {
-      ss += ds * ds;
-      d->ns++;
-      if (fabs(ds) > ms) {
-        ms = fabs(ds);
-        d->ts = out[k].t;
-      }
-    }
+    deviation_add(dp, out[k].t, &sp, &d->np, &mp, &d->tp);
+    deviation_add(ds, out[k].t, &ss, &d->ns, &ms, &d->ts);
   }
   d->rp = d->np ? sqrt(sp / (double)d->np) : NAN;
   d->mp = d->np ? mp : NAN;
@@ -733,22 +735,18 @@ main_model(int argc, char **argv)
       o.path_arg = optarg;
       seen_path = 1;
       break;
-    case O_MODEL:
-      if (gn_model_kind_parse(optarg, &o.mo.kind) != GN_OK)
-        CLI_USAGE_ENUM(&c, "--model", optarg, "", gn_model_kind_name);
-      break;
-    case O_FORM:
-      if (gn_model_form_parse(optarg, &o.mo.form) != GN_OK)
-        CLI_USAGE_ENUM(&c, "--form", optarg, "", gn_model_form_name);
-      break;
-    case O_METHOD:
-      if (gn_model_method_parse(optarg, &o.mo.method) != GN_OK)
-        CLI_USAGE_ENUM(&c, "--method", optarg, "", gn_model_method_name);
-      break;
-    case O_LMM:
-      if (gn_model_lmm_parse(optarg, &o.mo.lmm) != GN_OK)
-        CLI_USAGE_ENUM(&c, "--lmm", optarg, "", gn_model_lmm_name);
-      break;
+      /* the enum-valued fields F of gn_model_opts: gn_model_F_parse, the
+       * usage error from gn_model_F_name */
+#define ENUM_OPTION(opt_, name_, field_)                                       \
+  case opt_:                                                                   \
+    if (gn_model_##field_##_parse(optarg, &o.mo.field_) != GN_OK)              \
+      CLI_USAGE_ENUM(&c, name_, optarg, "", gn_model_##field_##_name);         \
+    break;
+      ENUM_OPTION(O_MODEL, "--model", kind)
+      ENUM_OPTION(O_FORM, "--form", form)
+      ENUM_OPTION(O_METHOD, "--method", method)
+      ENUM_OPTION(O_LMM, "--lmm", lmm)
+#undef ENUM_OPTION
     case O_RTOL:
       cli_option_double(&c, "rtol", optarg, CLI_POSITIVE, &o.mo.rtol);
       break;
