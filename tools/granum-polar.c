@@ -488,10 +488,40 @@ write_error(const polar_opts *o, gn_errctx *e)
                       "write error");
 }
 
-static void
-cell(gn_table_writer *w, double v)
+/* One cell of an output row: a whole number, a double or a string. */
+typedef struct {
+  enum { CELL_LONG, CELL_DOUBLE, CELL_STR } kind;
+  long l;
+  double d;
+  const char *s;
+} pcell;
+#define CL(v) ((pcell){ .kind = CELL_LONG, .l = (v) })
+#define CD(v) ((pcell){ .kind = CELL_DOUBLE, .d = (v) })
+#define CS(v) ((pcell){ .kind = CELL_STR, .s = (v) })
+
+/* v, or NaN when the snapshot has no axis (GN_POLAR_FLAG_NO_AXIS). */
+static double
+on_axis(int noaxis, double v)
 {
-  gn_table_cell_double(w, v);
+  return noaxis ? NAN : v;
+}
+
+/* The columns --only selects of one row (row[k]: column k of the mode's
+ * list), then the end of the row. */
+static int
+put_row(job_t *j, const pcell *row, gn_errctx *e)
+{
+  const polar_opts *o = j->o;
+  for (size_t k = 0; k < o->ncols; k++) {
+    const pcell *c = &row[o->cols[k]];
+    if (c->kind == CELL_LONG)
+      gn_table_cell_long(j->w, c->l);
+    else if (c->kind == CELL_STR)
+      gn_table_cell_str(j->w, c->s);
+    else
+      gn_table_cell_double(j->w, c->d);
+  }
+  return gn_table_endrow(j->w) != GN_OK ? write_error(o, e) : GN_OK;
 }
 
 static int
@@ -500,73 +530,33 @@ rose_block(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
   const polar_opts *o = j->o;
   const gn_polar_hist *h
       = o->binning == GN_POLAR_BINNING_WIDTH ? &j->hw : &j->hh;
-  for (size_t b = 0; b < h->nbins; b++) {
+  int noaxis = sflags & GN_POLAR_FLAG_NO_AXIS, rc = GN_OK;
+  double deg = 180.0 / M_PI;
+  for (size_t b = 0; rc == GN_OK && b < h->nbins; b++) {
     gn_polar_bin r;
     gn_polar_hist_bin(h, b, &r);
-    int noaxis = sflags & GN_POLAR_FLAG_NO_AXIS;
-    for (size_t k = 0; k < o->ncols; k++) {
-      double deg = 180.0 / M_PI;
-      switch (o->cols[k]) {
-      case 0:
-        gn_table_cell_long(j->w, s->step);
-        break;
-      case 1:
-        gn_table_cell_long(j->w, (long)b);
-        break;
-      case 2:
-        cell(j->w, r.theta_lo * deg);
-        break;
-      case 3:
-        cell(j->w, r.theta_hi * deg);
-        break;
-      case 4:
-        cell(j->w, r.theta * deg);
-        break;
-      case 5:
-        cell(j->w, noaxis ? NAN : (double)r.count);
-        break;
-      case 6:
-        cell(j->w, noaxis ? NAN : r.frac);
-        break;
-      case 7:
-        cell(j->w, noaxis ? NAN : r.P);
-        break;
-      case 8:
-        cell(j->w, noaxis ? NAN : r.P_err);
-        break;
-      case 9:
-        cell(j->w, noaxis ? NAN : r.P_sin);
-        break;
-      case 10:
-        cell(j->w, noaxis ? NAN : r.fn);
-        break;
-      case 11:
-        cell(j->w, noaxis ? NAN : r.fn_err);
-        break;
-      case 12:
-        cell(j->w, noaxis ? NAN : r.ft);
-        break;
-      case 13:
-        cell(j->w, noaxis ? NAN : r.ft_err);
-        break;
-      case 14:
-        cell(j->w, noaxis ? NAN : r.psi);
-        break;
-      case 15:
-        cell(j->w, noaxis ? NAN : r.psi_err);
-        break;
-      case 16:
-        cell(j->w, noaxis ? NAN : (double)r.psi_n);
-        break;
-      default:
-        gn_table_cell_long(j->w, (long)(r.flags | sflags));
-        break;
-      }
-    }
-    if (gn_table_endrow(j->w) != GN_OK)
-      return write_error(o, e);
+    const pcell row[] = { CL(s->step),
+                          CL((long)b),
+                          CD(r.theta_lo * deg),
+                          CD(r.theta_hi * deg),
+                          CD(r.theta * deg),
+                          CD(on_axis(noaxis, (double)r.count)),
+                          CD(on_axis(noaxis, r.frac)),
+                          CD(on_axis(noaxis, r.P)),
+                          CD(on_axis(noaxis, r.P_err)),
+                          CD(on_axis(noaxis, r.P_sin)),
+                          CD(on_axis(noaxis, r.fn)),
+                          CD(on_axis(noaxis, r.fn_err)),
+                          CD(on_axis(noaxis, r.ft)),
+                          CD(on_axis(noaxis, r.ft_err)),
+                          CD(on_axis(noaxis, r.psi)),
+                          CD(on_axis(noaxis, r.psi_err)),
+                          CD(on_axis(noaxis, (double)r.psi_n)),
+                          CL((long)(r.flags | sflags)) };
+    _Static_assert(NCOLS_(row) == NCOLS_(rose_cols), "a cell per column");
+    rc = put_row(j, row, e);
   }
-  return GN_OK;
+  return rc;
 }
 
 static int
@@ -600,42 +590,36 @@ fit_rows(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
       r = r6;
       if (fo.order != 6 && (st = gn_polar_fit_compute(h, &fo, &r)) != GN_OK)
         return gn_error_set(e, st, NULL, 0, "fit failed: %s", gn_strerror(st));
-      unsigned flags = r.flags | sflags;
       int noaxis = sflags & GN_POLAR_FLAG_NO_AXIS;
-      double vals[]
-          = { r.a0,         r.a0_err, r.eps[0],     r.eps_err[0], r.eps[1],
-              r.eps_err[1], r.eps[2], r.eps_err[2], r.chi2,       r.dof };
-      for (size_t k = 0; k < o->ncols; k++) {
-        int col = o->cols[k];
-        if (col == 0)
-          gn_table_cell_long(j->w, s->step);
-        else if (col == 1)
-          gn_table_cell_str(j->w, gn_polar_quantity_name(fo.quantity));
-        else if (col == 2)
-          gn_table_cell_str(j->w, gn_polar_method_name(fo.method));
-        else if (col == 3)
-          gn_table_cell_long(j->w, fo.order);
-        else if (col == 4)
-          gn_table_cell_long(j->w, noaxis ? 0 : oa);
-        else if (col == 5)
-          cell(j->w, noaxis ? NAN : pv);
-        else if (col == 14 && !noaxis && isinf(r.chi2)
-                 && (r.flags & GN_POLAR_FLAG_NEG_DENSITY))
-          gn_table_cell_str(j->w, "inf"); /* documented, flagged: not an
-                                             overflow (cli_rows_end) */
-        else if (col >= 6 && col <= 15)
-          cell(j->w, noaxis ? NAN : vals[col - 6]);
-        else if (col == 16)
-          gn_table_cell_long(j->w, (long)r.n);
-        else if (col == 17)
-          gn_table_cell_long(j->w, (long)r.nbins);
-        else if (col == 18)
-          gn_table_cell_long(j->w, (long)r.nbins_used);
-        else
-          gn_table_cell_long(j->w, (long)flags);
-      }
-      if (gn_table_endrow(j->w) != GN_OK)
-        return write_error(o, e);
+      /* an infinite chi2 of a negative density: documented, flagged, not
+       * an overflow (cli_rows_end) */
+      pcell chi2
+          = !noaxis && isinf(r.chi2) && (r.flags & GN_POLAR_FLAG_NEG_DENSITY)
+                ? CS("inf")
+                : CD(on_axis(noaxis, r.chi2));
+      const pcell row[] = { CL(s->step),
+                            CS(gn_polar_quantity_name(fo.quantity)),
+                            CS(gn_polar_method_name(fo.method)),
+                            CL(fo.order),
+                            CL(noaxis ? 0 : oa),
+                            CD(on_axis(noaxis, pv)),
+                            CD(on_axis(noaxis, r.a0)),
+                            CD(on_axis(noaxis, r.a0_err)),
+                            CD(on_axis(noaxis, r.eps[0])),
+                            CD(on_axis(noaxis, r.eps_err[0])),
+                            CD(on_axis(noaxis, r.eps[1])),
+                            CD(on_axis(noaxis, r.eps_err[1])),
+                            CD(on_axis(noaxis, r.eps[2])),
+                            CD(on_axis(noaxis, r.eps_err[2])),
+                            chi2,
+                            CD(on_axis(noaxis, r.dof)),
+                            CL((long)r.n),
+                            CL((long)r.nbins),
+                            CL((long)r.nbins_used),
+                            CL((long)(r.flags | sflags)) };
+      _Static_assert(NCOLS_(row) == NCOLS_(fit_cols), "a cell per column");
+      if ((st = put_row(j, row, e)) != GN_OK)
+        return st;
     }
   }
   return GN_OK;
@@ -644,66 +628,59 @@ fit_rows(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
 static int
 pdf_block(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
 {
-  const polar_opts *o = j->o;
   const gn_polar_pdf *p = &j->pdf;
-  int noaxis = sflags & GN_POLAR_FLAG_NO_AXIS;
-  for (size_t b = 0; b < p->o.nbins; b++) {
+  int noaxis = sflags & GN_POLAR_FLAG_NO_AXIS, rc = GN_OK;
+  /* the cones' shares of the contacts */
+  double fr[3];
+  for (int k = 0; k < 3; k++)
+    fr[k] = noaxis || p->n == 0 ? NAN : (double)p->n_cone[k] / (double)p->n;
+  for (size_t b = 0; rc == GN_OK && b < p->o.nbins; b++) {
     double lo, hi, mid, P[GN_POLAR_PDF_NSETS];
     gn_polar_pdf_bin(p, b, &lo, &hi, &mid, P);
-    for (size_t k = 0; k < o->ncols; k++) {
-      int col = o->cols[k];
-      if (col == 0)
-        gn_table_cell_long(j->w, s->step);
-      else if (col == 1)
-        gn_table_cell_long(j->w, (long)b);
-      else if (col == 2)
-        cell(j->w, lo);
-      else if (col == 3)
-        cell(j->w, hi);
-      else if (col == 4)
-        cell(j->w, mid);
-      else if (col >= 5 && col <= 12)
-        cell(j->w, noaxis && col != 5 && col != 9 ? NAN : P[col - 5]);
-      else if (col >= 13 && col <= 15)
-        cell(j->w, noaxis || p->n == 0
-                       ? NAN
-                       : (double)p->n_cone[col - 13] / (double)p->n);
-      else
-        gn_table_cell_long(j->w, (long)(p->flags | sflags));
-    }
-    if (gn_table_endrow(j->w) != GN_OK)
-      return write_error(o, e);
+    /* Pn_all and Pt_all need no axis */
+    const pcell row[] = { CL(s->step),
+                          CL((long)b),
+                          CD(lo),
+                          CD(hi),
+                          CD(mid),
+                          CD(P[0]),
+                          CD(on_axis(noaxis, P[1])),
+                          CD(on_axis(noaxis, P[2])),
+                          CD(on_axis(noaxis, P[3])),
+                          CD(P[4]),
+                          CD(on_axis(noaxis, P[5])),
+                          CD(on_axis(noaxis, P[6])),
+                          CD(on_axis(noaxis, P[7])),
+                          CD(fr[0]),
+                          CD(fr[1]),
+                          CD(fr[2]),
+                          CL((long)(p->flags | sflags)) };
+    _Static_assert(NCOLS_(row) == NCOLS_(pdf_cols), "a cell per column");
+    rc = put_row(j, row, e);
   }
-  return GN_OK;
+  return rc;
 }
 
 static int
 sizes_block(job_t *j, const gn_snapshot *s, gn_errctx *e)
 {
-  const polar_opts *o = j->o;
   const gn_polar_sizes *z = &j->sizes;
-  for (size_t b = 0; b < z->nbins; b++) {
+  int rc = GN_OK;
+  for (size_t b = 0; rc == GN_OK && b < z->nbins; b++) {
     const gn_polar_size_class *c = &z->cls[b];
-    double v[]
-        = { c->rsc_lo,     c->rsc_hi, c->rsc,     c->r,       (double)c->N,
-            (double)c->N4, c->C,      c->Cstar,   c->delta_r, c->F[0],
-            c->F[1],       c->F[2],   c->F[3],    c->F[4],    c->F[5],
-            c->Fv,         c->Fdev,   c->C_theory };
-    for (size_t k = 0; k < o->ncols; k++) {
-      int col = o->cols[k];
-      if (col == 0)
-        gn_table_cell_long(j->w, s->step);
-      else if (col == 1)
-        gn_table_cell_long(j->w, (long)b);
-      else if (col == 20)
-        gn_table_cell_long(j->w, (long)(c->flags | z->flags));
-      else
-        cell(j->w, v[col - 2]);
-    }
-    if (gn_table_endrow(j->w) != GN_OK)
-      return write_error(o, e);
+    const pcell row[] = {
+      CL(s->step),      CL((long)b),       CD(c->rsc_lo),
+      CD(c->rsc_hi),    CD(c->rsc),        CD(c->r),
+      CD((double)c->N), CD((double)c->N4), CD(c->C),
+      CD(c->Cstar),     CD(c->delta_r),    CD(c->F[0]),
+      CD(c->F[1]),      CD(c->F[2]),       CD(c->F[3]),
+      CD(c->F[4]),      CD(c->F[5]),       CD(c->Fv),
+      CD(c->Fdev),      CD(c->C_theory),   CL((long)(c->flags | z->flags))
+    };
+    _Static_assert(NCOLS_(row) == NCOLS_(sizes_cols), "a cell per column");
+    rc = put_row(j, row, e);
   }
-  return GN_OK;
+  return rc;
 }
 
 static int
