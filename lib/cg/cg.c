@@ -5,6 +5,9 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include <granum/gn_cg.h>
 #include <granum/gn_state.h>
@@ -893,6 +896,10 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
       map[a][k] = ax_index(&ax[a], kmin[a] + k);
   size_t n0 = g->n[0], n1 = g->n[1];
   const double *row = blk;
+#ifdef __SSE2__
+  const __m128d t01 = _mm_loadu_pd(T), t23 = _mm_loadu_pd(T + 2),
+                t45 = _mm_loadu_pd(T + 4), t67 = _mm_loadu_pd(T + 6);
+#endif
   for (long c = 0; c < nk[2]; c++) {
     long kz = map[2][c];
     if (kz < 0) {
@@ -911,8 +918,20 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
         if (ww == 0 || kx < 0)
           continue;
         double *acc = base + (size_t)kx * GN_CG_NSACC;
+#ifdef __SSE2__ /* two at a time: the same products and sums */
+        __m128d w2 = _mm_set1_pd(ww);
+        _mm_storeu_pd(acc, _mm_add_pd(_mm_loadu_pd(acc), _mm_mul_pd(w2, t01)));
+        _mm_storeu_pd(acc + 2,
+                      _mm_add_pd(_mm_loadu_pd(acc + 2), _mm_mul_pd(w2, t23)));
+        _mm_storeu_pd(acc + 4,
+                      _mm_add_pd(_mm_loadu_pd(acc + 4), _mm_mul_pd(w2, t45)));
+        _mm_storeu_pd(acc + 6,
+                      _mm_add_pd(_mm_loadu_pd(acc + 6), _mm_mul_pd(w2, t67)));
+        acc[8] += ww * T[8];
+#else
         for (int t = 0; t < 9; t++)
           acc[t] += ww * T[t];
+#endif
       }
     }
   }
