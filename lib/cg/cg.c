@@ -460,13 +460,13 @@ gn_cg_grid_free(gn_cg_grid *g)
   memset(g, 0, sizeof *g);
 }
 
+/* The sums are cleared by the next gn_cg_add (stale): granum cg resets the
+ * grid after each snapshot's rows, and after the last one 96 MB of a 64^3
+ * grid were cleared for nothing. */
 void
 gn_cg_grid_reset(gn_cg_grid *g)
 {
-  if (g->acc)
-    memset(g->acc, 0, g->ncell * GN_CG_NACC * sizeof *g->acc);
-  if (g->sacc)
-    memset(g->sacc, 0, g->ncell * GN_CG_NSACC * sizeof *g->sacc);
+  g->stale = 1;
   g->nsnap = 0;
   g->flags = 0;
   g->contacts = g->walls = 0;
@@ -598,6 +598,7 @@ gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
   g->acc = calloc(ncell * GN_CG_NACC, sizeof *g->acc);
   g->sacc = calloc(ncell * GN_CG_NSACC, sizeof *g->sacc);
   g->cur = calloc(ncell * 4, sizeof *g->cur);
+  g->cur_zero = 1;
   if (nq == 0 && (g->qtab = malloc(CG_QTAB * sizeof *g->qtab)) != NULL)
     for (int k = 1; k <= 10; k++)
       gni_gauss_legendre(k, g->qtab + k * (k - 1), g->qtab + k * k);
@@ -1089,12 +1090,18 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
                           g->hi[a], g->periodic[a] ? ", periodic" : "");
   }
   size_t n = s->n, m = s->m, ncell = g->ncell;
-  if (n > g->pcap) {
-    double *p = realloc(g->pdata, 7 * n * sizeof *p);
-    if (!p)
+  if (n > g->pcap) { /* calloc: the kernel's zero pages, no memset */
+    free(g->pdata);
+    g->pcap = 0;
+    if (!(g->pdata = calloc(7 * n, sizeof *g->pdata)))
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    g->pdata = p;
     g->pcap = n;
+    g->pdata_zero = 1;
+  }
+  if (g->stale) {
+    memset(g->acc, 0, g->ncell * GN_CG_NACC * sizeof *g->acc);
+    memset(g->sacc, 0, g->ncell * GN_CG_NSACC * sizeof *g->sacc);
+    g->stale = 0;
   }
   cg_axis ax[3];
   for (int a = 0; a < 3; a++)
@@ -1174,8 +1181,10 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
 
   /* ---- contacts: per-particle counts and sum n n; the stresses */
   double *pd = g->pdata;
-  if (want_pd)
+  if (want_pd && !g->pdata_zero)
     memset(pd, 0, 7 * n * sizeof *pd);
+  if (want_pd)
+    g->pdata_zero = 0;
   size_t used = 0;
   int lost = 0;
   for (size_t c = 0; want_contacts && c < m; c++) {
@@ -1256,7 +1265,10 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
 
   /* ---- particles */
   double *cur = g->cur;
-  memset(cur, 0, 4 * ncell * sizeof *cur);
+  if (want_kin && !g->cur_zero)
+    memset(cur, 0, 4 * ncell * sizeof *cur);
+  if (want_kin)
+    g->cur_zero = 0;
   const double vk = 4.0 * GN_PI / 3.0;
   double inside = 0;
   cg_stencil st;

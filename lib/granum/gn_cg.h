@@ -235,6 +235,8 @@ typedef struct {
   size_t ord_cap, bucket_cap;
   double *qx; /* tilted box: the particles' lattice coordinates, 3 n */
   size_t qcap;
+  int stale;                /* acc, sacc to be cleared (gn_cg_grid_reset) */
+  int pdata_zero, cur_zero; /* still zero as allocated */
 } gn_cg_grid;
 
 /* Lay the grid: the region is o->lo..hi when o->use_region, else box.
