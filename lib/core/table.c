@@ -288,14 +288,33 @@ digits_of(uint64_t m, int e, int lowgap, int P, int e10, uint64_t *N, int *X,
 
 /* %.Pg of N 10^(X - P + 1) (10^(P-1) <= N < 10^P), as glibc prints it;
  * returns its length. */
+static const char two_digits[201] = "0001020304050607080910111213141516171819"
+                                    "2021222324252627282930313233343536373839"
+                                    "4041424344454647484950515253545556575859"
+                                    "6061626364656667686970717273747576777879"
+                                    "8081828384858687888990919293949596979899";
+
+/* the 8 decimal digits of x < 10^8 at d[0..8) */
+static inline void
+put8(char *d, uint32_t x)
+{
+  uint32_t hi = x / 10000, lo = x % 10000;
+  memcpy(d, two_digits + 2 * (hi / 100), 2);
+  memcpy(d + 2, two_digits + 2 * (hi % 100), 2);
+  memcpy(d + 4, two_digits + 2 * (lo / 100), 2);
+  memcpy(d + 6, two_digits + 2 * (lo % 100), 2);
+}
+
 static size_t
 put_g(char *buf, int neg, uint64_t N, int P, int X)
 {
-  char dig[20];
-  for (int k = P - 1; k >= 0; k--) {
-    dig[k] = (char)('0' + N % 10);
-    N /= 10;
-  }
+  /* N's P digits (P <= 17) right-aligned in 24: three groups of 8 */
+  char d24[24];
+  put8(d24 + 16, (uint32_t)(N % 100000000));
+  N /= 100000000;
+  put8(d24 + 8, (uint32_t)(N % 100000000));
+  put8(d24, (uint32_t)(N / 100000000));
+  const char *dig = d24 + 24 - P;
   int nd = P;
   while (nd > 1 && dig[nd - 1] == '0')
     nd--;
@@ -304,27 +323,29 @@ put_g(char *buf, int neg, uint64_t N, int P, int X)
     *p++ = '-';
   if (X >= -4 && X < P) {
     if (X >= 0) {
-      for (int k = 0; k <= X; k++)
-        *p++ = k < nd ? dig[k] : '0';
       if (nd > X + 1) {
+        memcpy(p, dig, (size_t)X + 1);
+        p += X + 1;
         *p++ = '.';
-        for (int k = X + 1; k < nd; k++)
-          *p++ = dig[k];
+        memcpy(p, dig + X + 1, (size_t)(nd - X - 1));
+        p += nd - X - 1;
+      } else {
+        memcpy(p, dig, (size_t)nd);
+        memset(p + nd, '0', (size_t)(X + 1 - nd));
+        p += X + 1;
       }
     } else {
-      *p++ = '0';
-      *p++ = '.';
-      for (int k = 0; k < -X - 1; k++)
-        *p++ = '0';
-      for (int k = 0; k < nd; k++)
-        *p++ = dig[k];
+      memcpy(p, "0.000", (size_t)(1 - X));
+      p += 1 - X;
+      memcpy(p, dig, (size_t)nd);
+      p += nd;
     }
   } else {
     *p++ = dig[0];
     if (nd > 1) {
       *p++ = '.';
-      for (int k = 1; k < nd; k++)
-        *p++ = dig[k];
+      memcpy(p, dig + 1, (size_t)(nd - 1));
+      p += nd - 1;
     }
     *p++ = 'e';
     *p++ = X < 0 ? '-' : '+';
@@ -382,6 +403,53 @@ decode(double v, decoded *d)
   return 1;
 }
 
+/* The shortest of %.15g, %.16g, %.17g from one product: v 10^s = Y / 2^t
+ * at 17 digits (s = 16 - e10), the 15 and 16 digits the quotients of its
+ * floor by 100 and 10 rounded half to even with the exact remainder (as
+ * digits_of at their own s); each reads back as v when |N 10^k 2^t - Y|
+ * (k = 17 - P) is below half of 5^s (a quarter for a decimal below a
+ * power of two), the same half-gap at every P: 2 |N 10^k 2^t - Y| < 5^s
+ * is |N 10^(s-k)... - v| < 2^(e-1).  Its length; 0 outside scaled()'s
+ * range at 17 digits (the caller tries digits_of, then snprintf). */
+static int
+shortest_one(char *buf, const decoded *d)
+{
+  int e10 = d->e10, s = 0, t = 0;
+  u128 Y = 0, q = 0;
+  for (int k = 0;; k++) { /* e10 may be one off (digits_near) */
+    s = 16 - e10;
+    if (scaled(d->m, d->e, s, &Y, &t))
+      return 0;
+    q = Y >> t;
+    if (q >= pow10[16] && q < pow10[17])
+      break;
+    if (k == 1)
+      return 0;
+    e10 += q < pow10[16] ? -1 : 1;
+  }
+  u128 rem = Y - (q << t), g = pow5[s];
+  uint64_t q17 = (uint64_t)q;
+  static const uint64_t div[2] = { 100, 10 };
+  for (int P = 15; P <= 17; P++) {
+    uint64_t k10 = P < 17 ? div[P - 15] : 1, N = q17 / k10;
+    u128 r = ((u128)(q17 - N * k10) << t) + rem, half = (u128)k10 << (t - 1);
+    if (r > half || (r == half && (N & 1)))
+      N++;
+    u128 nt = ((u128)N * k10) << t;
+    int below = nt < Y;
+    u128 d2 = (below ? Y - nt : nt - Y) << (below && d->lowgap ? 2 : 1);
+    if (P == 17 || d2 < g || (d2 == g && !(d->m & 1))) {
+      int X = e10;
+      if (N == pow10[P]) {
+        N = pow10[P - 1];
+        X++;
+      }
+      return (int)put_g(buf, d->neg, N, P, X);
+    }
+  }
+  return 0;
+}
+
 /* The shortest of %.15g, %.16g, %.17g reading back as v, without libc:
  * its length; 0 when v is zero, subnormal or outside about [1e-11, 1e17). */
 static int
@@ -390,6 +458,9 @@ shortest_fast(char *buf, double v)
   decoded d;
   if (!decode(v, &d))
     return 0;
+  int n = shortest_one(buf, &d);
+  if (n > 0)
+    return n;
   for (int P = 15; P <= 17; P++) {
     uint64_t N;
     int X, exact,
