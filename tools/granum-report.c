@@ -1107,6 +1107,20 @@ chart_begin(report *R, chart *ch, const char *name, const char *xlabel,
   return 0;
 }
 
+/* Remove the chart's images: a script gnuplot failed on leaves no partial
+ * SVG or PNG in the directory (its script stays). */
+static void
+chart_unlink(const report *R, const chart *ch)
+{
+  char path[PATH_MAX], f[96];
+  snprintf(f, sizeof f, "%s.svg", ch->name);
+  in_dir(R, path, sizeof path, f);
+  unlink(path);
+  snprintf(f, sizeof f, "%s.png", ch->name);
+  in_dir(R, path, sizeof path, f);
+  unlink(path);
+}
+
 /* Close the script and run gnuplot on it; 0 when both images exist. */
 static int
 chart_end(report *R, chart *ch)
@@ -1122,19 +1136,18 @@ chart_end(report *R, chart *ch)
   ch->fp = NULL;
   if (!R->have_gnuplot)
     return -1;
-  if (gp_load(R, ch->name) != 0)
-    return -1;
   char path[PATH_MAX], f[96];
   struct stat st;
+  int ok = gp_load(R, ch->name) == 0;
   snprintf(f, sizeof f, "%s.svg", ch->name);
   in_dir(R, path, sizeof path, f);
-  if (stat(path, &st) != 0 || st.st_size == 0)
-    return -1;
+  ok = ok && stat(path, &st) == 0 && st.st_size > 0;
   snprintf(f, sizeof f, "%s.png", ch->name);
   in_dir(R, path, sizeof path, f);
-  if (stat(path, &st) != 0 || st.st_size == 0)
-    return -1;
-  return 0;
+  ok = ok && stat(path, &st) == 0 && st.st_size > 0;
+  if (!ok)
+    chart_unlink(R, ch);
+  return ok ? 0 : -1;
 }
 
 /* Put the chart on the page: the SVG inline (HTML) or the PNG (Markdown),

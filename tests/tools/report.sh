@@ -118,6 +118,20 @@ grep -q 'One snapshot' gas/index.html; ok $? "one snapshot: said"
 grep -q 'Not shown: the dump has no contacts' gas/index.html; ok $? "no contacts: said"
 grep -q 'Not shown: the fit of Eq. 10' gas/index.html; ok $? "no jammed snapshot: the fit of nu_c said missing"
 "$PY" "$check" gas > check.out; ok $? "the gas page checks out"; diag check.out
+# a chart gnuplot fails on (GPVAL_ERRNO != 0): without contacts every
+# s_dev and F_dev is nan, and gnuplot stops the anisotropy chart's plot
+# with "x range is invalid"; the report is still complete (exit 0 above,
+# granum-report(1)), its page says so in one line naming the chart, the
+# log has gnuplot's error, no partial image is left, and the next chart
+# (shape, after "reset errors") is made
+[ "$(grep -c 'Not shown: chart anisotropy (.*): gnuplot failed on it (see report.log)' gas/index.html)" -eq 1 ] &&
+  grep -q '"anisotropy.gp" line [0-9]*: x range is invalid' gas/report.log
+ok $? "a chart gnuplot fails on: one line on the page naming it, gnuplot's error in report.log"
+[ ! -e gas/anisotropy.svg ] && [ ! -e gas/anisotropy.png ] && [ -s gas/anisotropy.gp ] &&
+  ! ls -d gas.tmp.* >/dev/null 2>&1
+ok $? "  no partial image of it left (its script kept), no temporary directory"
+[ -s gas/shape.svg ] && [ -s gas/shape.png ] && grep -q 'data-chart="shape"' gas/index.html
+ok $? "  the chart after it is made (gnuplot's error state reset)"
 
 # a state table without radii: the theory needs --w
 run "$GRANUM" state --k 1e5 run.dump -o st.tsv
