@@ -13,8 +13,10 @@ PY=/usr/bin/python3
 check="$top_srcdir/tests/tools/report-check.py"
 cd "$TMPD" || exit 1
 
-# a small DEM run: compression to nu = 0.68 and relaxation, 64 spheres
-run "$GRANUM" dem -n 64 -w 1.5 --nu 0.68 --every 500 -o run.dump
+# a small DEM run: compression to nu = 0.68 and relaxation, 64 spheres, a
+# snapshot every 1000 steps (86 snapshots, 2.2 MB; every command of each
+# report reads them all: every 500 steps gave the same sections and 4.3 MB)
+run "$GRANUM" dem -n 64 -w 1.5 --nu 0.68 --every 1000 -o run.dump
 ok $rc "granum dem makes the test run"
 
 run "$GRANUM" report --k 1e5 --mu 0.5 run.dump -o rep
@@ -56,6 +58,16 @@ mkdir -p bad && cp rep/*.tsv rep/*.svg rep/*.png rep/*.gp rep/report.log bad/ &&
 "$PY" "$check" bad > /dev/null; [ $? -ne 0 ]; ok $? "the checker fails on a wrong number"
 
 # Markdown
+# The runs below whose checks are on the tables and the page's text, not
+# the charts, are made without gnuplot (nognu CMD...: CMD with a PATH of
+# sh, awk, sed, cat and gzip only; granum report runs its commands by their
+# path): gnuplot's rendering was half of each report's CPU time.  Whether
+# charts are drawn changes no table (the tables are granum's, written
+# before gnuplot reads them); the charts are checked on rep, gas, md, mod
+# and cgz.
+mkdir -p nognu
+for t in sh awk sed cat gzip; do p=$(command -v $t) && ln -sf "$p" nognu/$t; done
+nognu() { env PATH="$TMPD/nognu" "$@"; }
 # the dump on standard input ("-"): every command of the report reads it
 # again, from one copy (a pipe) or in place (a regular file); the tables
 # (but their provenance lines) are those of the report on the file itself
@@ -68,15 +80,15 @@ same_tables() { # DIR: every table of rep/ in DIR, '#' lines aside
   [ $n -ge 5 ]
 }
 size=$(wc -c < run.dump)
-run sh -c "cat run.dump | '$GRANUM' report --k 1e5 --mu 0.5 -o pipe -"
+run nognu sh -c "cat run.dump | '$GRANUM' report --k 1e5 --mu 0.5 -o pipe -"
 [ $rc -eq 0 ] && [ "$(cat "$TMPD/out")" = "pipe/index.html" ] && same_tables pipe
 ok $? "a pipe on standard input: exit 0, the tables of the report on the file"
 grep -q "<li>dump - (standard input, $size bytes)</li>" pipe/index.html
 ok $? "  the page lists it as standard input of $size bytes"
 [ -z "$(ls -a | grep stdin)" ]; ok $? "  no copy of the input left behind"
-run sh -c "gzip -c run.dump | '$GRANUM' report --k 1e5 --mu 0.5 -o gz -"
+run nognu sh -c "gzip -c run.dump | '$GRANUM' report --k 1e5 --mu 0.5 -o gz -"
 [ $rc -eq 0 ] && same_tables gz; ok $? "a gzip'ed pipe: the same tables"
-run sh -c "'$GRANUM' report --k 1e5 --mu 0.5 -o redir - < run.dump"
+run nognu sh -c "'$GRANUM' report --k 1e5 --mu 0.5 -o redir - < run.dump"
 [ $rc -eq 0 ] && same_tables redir; ok $? "standard input a regular file (< run.dump): the same tables"
 run sh -c "printf '' | '$GRANUM' report -o empty -"
 [ $rc -eq 1 ] && [ ! -e empty ] && grep -q '<stdin>' "$TMPD/err" && [ -z "$(ls -a | grep stdin)" ]
@@ -88,9 +100,7 @@ grep -q '^!\[coordination\](coordination.png)' md/index.md; ok $? "index.md show
 [ ! -e md/index.html ]; ok $? "no index.html with --format md"
 
 # without gnuplot: the tables and the page, and a line saying so
-mkdir -p nognu
-for t in sh awk sed cat; do p=$(command -v $t) && ln -sf "$p" nognu/$t; done
-PATH="$TMPD/nognu" run "$GRANUM" report --k 1e5 run.dump -o rep-nognu
+run nognu "$GRANUM" report --k 1e5 run.dump -o rep-nognu
 ok $rc "without gnuplot: exit 0"
 [ -s rep-nognu/index.html ] && [ -s rep-nognu/state.tsv ] && [ -s rep-nognu/coordination.gp ]
 ok $? "without gnuplot: the page, the tables and the charts' scripts"
@@ -135,11 +145,11 @@ ok $? "  the chart after it is made (gnuplot's error state reset)"
 
 # a state table without radii: the theory needs --w
 run "$GRANUM" state --k 1e5 run.dump -o st.tsv
-run "$GRANUM" report --from-state st.tsv -o fs --section theory,polar,cg,sizes
+run nognu "$GRANUM" report --from-state st.tsv -o fs --section theory,polar,cg,sizes
 ok $rc "--from-state exits 0"
 grep -q 'Not shown: the theory needs the width w' fs/index.html; ok $? "--from-state without --w: the theory says why"
 grep -q 'Not shown: the polar distribution needs the contacts' fs/index.html; ok $? "--from-state: polar says why"
-run "$GRANUM" report --from-state --w 1.5 st.tsv -o fs2 --section theory
+run nognu "$GRANUM" report --from-state --w 1.5 st.tsv -o fs2 --section theory
 grep -q 'data-table="theory.tsv\|data-table="theory-at-nu.tsv"' fs2/index.html; ok $? "--from-state --w: the theory is there"
 
 # the model section on a real DEM uniaxial cycle (tests/gen/model-uniaxial-dem.sh:
@@ -173,12 +183,12 @@ lt "$(value max_dP_rel 1 mod/model-deviation.tsv)" 0.1 && lt 0 "$(value rms_ds 1
 ok $? "the deviation is finite: max |dP_rel| < 0.1, rms ds > 0"
 # what the model section says when it cannot be made
 run "$GRANUM" state --k 1e5 --only step,nu,C,p,pnd,sqdev run.dump -o nostrain.tsv
-run "$GRANUM" report --from-state --w 1.5 nostrain.tsv -o ns --section model
+run nognu "$GRANUM" report --from-state --w 1.5 nostrain.tsv -o ns --section model
 grep -q 'Not shown: the state table has no strain columns' ns/index.html; ok $? "no strain columns: the model says why"
 "$GRANUM" state run.dump -o st-nok.tsv
-run "$GRANUM" report --from-state --w 1.5 st-nok.tsv -o nk --section model
+run nognu "$GRANUM" report --from-state --w 1.5 st-nok.tsv -o nk --section model
 grep -q 'Not shown: the model.s pressure is in units of k/(2&lt;r&gt;): give --k' nk/index.html; ok $? "no pnd: the model asks for --k"
-run "$GRANUM" report --from-state st.tsv -o fs3 --section model
+run nognu "$GRANUM" report --from-state st.tsv -o fs3 --section model
 grep -q 'Not shown: the model.s laws need the width w' fs3/index.html; ok $? "no w: the model asks for --w"
 
 # DIR replaced only when complete: a failing run leaves the old one
@@ -197,7 +207,7 @@ run "$GRANUM" report --k 1e5 run.dump -o afile
   [ "$(cat afile)" = "" ] && ! ls -d afile.tmp.* >/dev/null 2>&1
 ok $? "-o naming a file that is not a directory: exit 1 at once, the file untouched"
 # a re-run replaces the directory
-run "$GRANUM" report --section read run.dump -o rep
+run nognu "$GRANUM" report --section read run.dump -o rep
 ok $rc "a re-run into an existing DIR"
 ! grep -q 'id="theory"' rep/index.html; ok $? "it replaced the old report"
 
@@ -255,20 +265,20 @@ ok $? "szz is flat along z (spread $(value spread 4 cgz/cg-summary.tsv)), p is n
 grep -q 'The box is periodic along every axis, without walls' cgz/index.html; ok $? "the page says why the profile is flat"
 grep -q 'along z (the box is periodic along every axis' cgz/index.html; ok $? "the page says why the axis is z"
 # the axis: --axis, or the box's first non-periodic axis
-run "$GRANUM" report --section cg --axis x run.dump -o cgx
+run nognu "$GRANUM" report --section cg --axis x run.dump -o cgx
 grep -q -- '--profile x:' cgx/cg.tsv && grep -q 'data-table="cg.tsv" data-col="sxx"' cgx/index.html
 ok $? "--axis x: the profile along x, with sxx"
-run "$GRANUM" report --section cg --axis 0.2,0.9,0.1 run.dump -o cgy
+run nognu "$GRANUM" report --section cg --axis 0.2,0.9,0.1 run.dump -o cgy
 grep -q -- '--profile y:' cgy/cg.tsv; ok $? "--axis 0.2,0.9,0.1: the nearest coordinate axis, y"
 sed '/^ITEM: BOX/s/.*/ITEM: BOX pp ff pp/' run.dump > wall.dump
-run "$GRANUM" report --section cg wall.dump -o cgw
+run nognu "$GRANUM" report --section cg wall.dump -o cgw
 grep -q -- '--profile y:' cgw/cg.tsv && grep -q 'the first axis along which the box is not periodic' cgw/index.html &&
   grep -q 'Along y the box is not periodic' cgw/index.html
 ok $? "a box not periodic along y: the profile along y, and the page says why"
-run "$GRANUM" report --section cg --cg-width 0.5 run.dump -o cgw2
+run nognu "$GRANUM" report --section cg --cg-width 0.5 run.dump -o cgw2
 grep -q -- '--width 0.5 ' cgw2/cg.tsv && grep -q -- "--profile z:$(awk -v l="$lz" 'BEGIN { print int(l / 0.5) }') " cgw2/cg.tsv
 ok $? "--cg-width 0.5: that width, L/0.5 slabs"
-run "$GRANUM" report --section cg --cg-width 100 run.dump -o cgbig
+run nognu "$GRANUM" report --section cg --cg-width 100 run.dump -o cgbig
 [ $rc -eq 0 ] && grep -q 'Not shown: granum cg failed (exit 1): .*wider than the period.*give a smaller --cg-width' cgbig/index.html
 ok $? "a kernel wider than the box: the section says why (cg's message)"
 grep -q 'Not shown: the profiles need the particles' fs/index.html; ok $? "--from-state: the profiles say why"
@@ -293,7 +303,7 @@ ok $? "the caption says where C* hides C ($nsame of $nlast classes)"
 grep -q 'Not shown: the size classes need the particles' fs/index.html; ok $? "--from-state: the sizes say why"
 
 # --axis reaches granum polar pdf: its cones about the axis and two normal
-run "$GRANUM" report --section pdf --axis 1,1,0 run.dump -o ax
+run nognu "$GRANUM" report --section pdf --axis 1,1,0 run.dump -o ax
 ok $rc "--axis 1,1,0 --section pdf"
 grep -q '^# command: .*polar pdf --axis 1,1,0' ax/pdf.tsv; ok $? "pdf.tsv is granum polar pdf --axis 1,1,0"
 "$GRANUM" polar pdf --axis 1,1,0 run.dump | grep -v '^#' > b.tsv; grep -v '^#' ax/pdf.tsv > a.tsv
@@ -309,7 +319,7 @@ d="$top_srcdir/tests/data/lammps"
 set -- "$d"/series-pairs.*.dump.gz
 cargs=""; for f in "$@"; do cargs="$cargs --contacts $f"; done
 # shellcheck disable=SC2086
-run "$GRANUM" report --preset lammps-hooke --section read,state,polar $cargs "$d"/series-atoms.*.dump.gz -o ser
+run nognu "$GRANUM" report --preset lammps-hooke --section read,state,polar $cargs "$d"/series-atoms.*.dump.gz -o ser
 ok $rc "--contacts repeated: exit 0"
 steps=$(column step ser/state.tsv | tr '\n' ' ')
 [ "$steps" = "0 50 100 150 200 " ]; ok $? "a state row per step ($steps)"
@@ -318,7 +328,7 @@ steps=$(column step ser/state.tsv | tr '\n' ' ')
 near "$(value w 1 ser/poly.tsv)" "$(value w 1 pref.tsv)" 0; ok $? "poly.tsv: the first file of the series and its partner (w = $(value w 1 pref.tsv))"
 steps=$(column step ser/polar-fit.tsv | uniq | tr '\n' ' ')
 [ "$steps" = "0 50 100 150 200 " ]; ok $? "polar fit over the series ($steps)"
-run "$GRANUM" report --preset lammps-hooke --section read --contacts "$d/series-pairs.*.dump.gz" "$d/series-atoms.*.dump.gz" -o ser2
+run nognu "$GRANUM" report --preset lammps-hooke --section read --contacts "$d/series-pairs.*.dump.gz" "$d/series-atoms.*.dump.gz" -o ser2
 near "$(value w 1 ser2/poly.tsv)" "$(value w 1 pref.tsv)" 0; ok $? "a quoted wildcard: poly.tsv of the first pair too"
 run "$GRANUM" report --preset lammps-hooke --contacts "$d/series-pairs.0.dump.gz" "$d"/series-atoms.*.dump.gz -o ser3
 [ $rc -eq 2 ] && grep -q 'partner' "$TMPD/err"; ok $? "5 particle files and 1 contact file: a usage error"
