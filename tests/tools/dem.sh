@@ -285,10 +285,12 @@ run "$G" dem --restart "$TMPD/cut.ck"
 # compressed and relaxed: contacts, list builds, sliding); its pressure
 # equals the serial run's to round-off amplified by the packing's chaos
 # (the force sums' order differs: measured 1.3e-12 relative at the end of
-# the compression, growing to 1.5e-9 over the 5000 steps of relaxation;
-# 1e-8), while a real difference between the two is of order 1; bounds
-# refused
-thr="-n 400 --nu0 0.2 --rate 5e-3 --relax-time 100 --gas-time 20 --nu 0.66 --mu 0.5 --every 400"
+# the compression, 3.5e-12 after the 1000 steps of relaxation, 1.5e-9
+# after 5000; 1e-8), while a real difference between the two is of order
+# 1; bounds refused.  The relaxation is 20 time units and a snapshot is
+# dumped every 1000 steps (15 snapshots; 1329 contacts at the end, up to
+# 190 sliding): the four runs took 4.1 s of CPU with 100 and every 400
+thr="-n 400 --nu0 0.2 --rate 5e-3 --relax-time 20 --gas-time 20 --nu 0.66 --mu 0.5 --every 1000"
 run "$G" dem $thr -o "$TMPD/t0.dump" --log "$TMPD/t0.tsv"
 ok $rc "frictional run, 1 thread (exit $rc)"
 run "$G" dem $thr --threads 1 -o "$TMPD/t1.dump" --log "$TMPD/t1.tsv"
