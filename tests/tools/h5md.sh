@@ -14,8 +14,6 @@
 d="$top_srcdir/tests/data/lammps"
 in="--preset lammps-hooke $d/hooke-atoms.dump.gz --contacts $d/hooke-pairs.dump.gz"
 PY=/usr/bin/python3
-have_h5py=0
-$PY -c 'import h5py, numpy' 2>/dev/null && have_h5py=1
 
 # --- one snapshot: LAMMPS -> native, native -> H5MD -> native
 run "$GRANUM" convert $in -o "$TMPD/a.txt"
@@ -82,16 +80,22 @@ run "$GRANUM" convert "$top_srcdir/tests/data/state-random.dump" -o "$TMPD/rp.h5
 [ "$rc" -eq 1 ] && grep -q "rp.h5md: H5MD output: the snapshot of step 20 has a time" "$TMPD/err" && [ ! -e "$TMPD/rp.h5md" ]
 ok $? "a time in the first snapshot only: exit 1 naming the step, no file ($rc)"
 
-if [ $have_h5py = 1 ]; then
-  # --- the specification's requirements, by h5py
-  for f in a m; do
-    $PY "$top_srcdir/tests/tools/h5md-check.py" "$TMPD/$f.h5md" > "$TMPD/chk" 2>&1
-    ok $? "$f.h5md: every item H5MD 1.1 requires ($(tail -n 1 "$TMPD/chk"))"
-    grep FAIL "$TMPD/chk" | diag
-  done
-  # --- the virial from the H5MD file = LAMMPS's compute pressure NULL
-  # virial (the contacts' force x branch / V, V from box/edges)
-  $PY - "$TMPD/a.h5md" "$d/hooke.thermo" > "$TMPD/py" 2>&1 <<'PY'
+# --- the part by h5py.  Every Python step of it runs in one interpreter
+# (tests/gen/pyrun.py: h5py and numpy imported once, not eleven times; each
+# script as its own __main__, its output in a file, its exit status in
+# py.status), so the inputs the scripts read are made first: base.h5md and
+# v0.h5 from tests/data/state-example.dump (granum convert), and the
+# scripts written below from the heredocs
+"$GRANUM" convert -o "$TMPD/base.h5md" "$top_srcdir/tests/data/state-example.dump"
+"$GRANUM" convert "$TMPD/base.h5md" > "$TMPD/base.txt"
+"$GRANUM" convert -o "$TMPD/v0.h5" "$top_srcdir/tests/data/state-example.dump"
+"$GRANUM" convert "$TMPD/v0.h5" > "$TMPD/v0.txt"
+# pystatus OUT: the exit status of the script whose output is OUT
+pystatus() { awk -F '\t' -v f="$1" '$1 == f { s = $2 } END { print s == "" ? 9 : s }' "$TMPD/py.status"; }
+printf 'import h5py, numpy\n' > "$TMPD/probe.py"
+# the virial from the H5MD file = LAMMPS's compute pressure NULL virial
+# (the contacts' force x branch / V, V from box/edges)
+cat > "$TMPD/virial.py" <<'PY'
 import sys, h5py, numpy as np
 ref = [float(v) for v in open(sys.argv[2]).read().split("\n")[1].split()[1:7]]
 with h5py.File(sys.argv[1], "r") as h:
@@ -104,13 +108,11 @@ with h5py.File(sys.argv[1], "r") as h:
     print(err)
     sys.exit(0 if err < 1e-13 else 1)
 PY
-  ok $? "h5py: the virial from the H5MD file = LAMMPS's ($(cat "$TMPD/py"))"
-
-  # --- a file as LAMMPS's dump h5md writes it (src/H5MD/dump_h5md.cpp,
-  # ch5md): particles sorted by id and no id element, position with step
-  # and time, box/edges [T][3] and image linked to them, velocity every
-  # second dump with its own step and time, species, no radius
-  $PY - "$TMPD/l.h5" "$TMPD/l.ref" <<'PY'
+# a file as LAMMPS's dump h5md writes it (src/H5MD/dump_h5md.cpp, ch5md):
+# particles sorted by id and no id element, position with step and time,
+# box/edges [T][3] and image linked to them, velocity every second dump with
+# its own step and time, species, no radius
+cat > "$TMPD/lammps-layout.py" <<'PY'
 import sys, h5py, numpy as np
 rng = np.random.default_rng(15)
 T, N = 4, 10
@@ -152,15 +154,73 @@ with open(sys.argv[2], "w") as o:
             o.write("%d %d %.17g %.17g %.17g %s\n" % (100 * t, p + 1, *x[t, p],
                     " ".join("%.17g" % q for q in v[t // 2, p]) if t % 2 == 0 else "-"))
 PY
+# the same with a fixed radius dataset [N] (l-r.h5: a copy of l.h5)
+cat > "$TMPD/radius.py" <<'PY'
+import shutil, sys, h5py, numpy as np
+shutil.copyfile(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "a") as f:
+    f["particles/all/radius"] = np.full(10, 0.25)
+PY
+# the address of position/value's object header in base.h5md
+cat > "$TMPD/addr.py" <<'PY'
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    print(h5py.h5o.get_info(f["particles/all/position/value"].id).addr)
+PY
+# base.h5md with the deflate filter's id changed to 32001 (a plugin, blosc)
+cat > "$TMPD/filter.py" <<'PY'
+import sys, h5py, struct
+data = bytearray(open(sys.argv[1], "rb").read())
+# the filter pipeline message of position/value: version 1, 2 filters,
+# shuffle (2) then deflate (1)
+with h5py.File(sys.argv[1], "r") as f:
+    addr = h5py.h5o.get_info(f["particles/all/position/value"].id).addr
+k = data.find(b"\x01\x02\x00\x00\x00\x00\x00\x00\x02\x00", addr) + 8
+u16 = lambda a: struct.unpack_from("<H", data, a)[0]
+nlen, nval = u16(k + 2), u16(k + 6)
+k += 8 + (nlen + 7) // 8 * 8 + 4 * nval + 4 * (nval % 2)
+assert u16(k) == 1  # deflate
+d1 = data[:]
+d1[k], d1[k + 1] = 0x01, 0x7d  # its id: 1 -> 32001
+open(sys.argv[2] + "-filter.h5", "wb").write(d1)
+PY
+# the groups of pyrun.py: OUT SCRIPT ARG... (h5-latest.py's output, the
+# index types, in L-KIND.types; h5-corrupt.py's in gen-KIND)
+set -- "$TMPD/probe.out" "$TMPD/probe.py" :: \
+  "$TMPD/chk-a" "$top_srcdir/tests/tools/h5md-check.py" "$TMPD/a.h5md" :: \
+  "$TMPD/chk-m" "$top_srcdir/tests/tools/h5md-check.py" "$TMPD/m.h5md" :: \
+  "$TMPD/py" "$TMPD/virial.py" "$TMPD/a.h5md" "$d/hooke.thermo" :: \
+  "$TMPD/l.out" "$TMPD/lammps-layout.py" "$TMPD/l.h5" "$TMPD/l.ref" :: \
+  "$TMPD/l-r.out" "$TMPD/radius.py" "$TMPD/l.h5" "$TMPD/l-r.h5" :: \
+  "$TMPD/gen" "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/base.h5md" "$TMPD/corp" :: \
+  "$TMPD/addr" "$TMPD/addr.py" "$TMPD/base.h5md" :: \
+  "$TMPD/x.out" "$TMPD/filter.py" "$TMPD/base.h5md" "$TMPD/x" :: \
+  "$TMPD/L-dense.out" "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-dense.h5" dense ::
+for k in fixed paged single implicit appendable; do
+  set -- "$@" "$TMPD/L-$k.types" "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-$k.h5" "$k" :: \
+    "$TMPD/gen-$k" "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/L-$k.h5" "$TMPD/c4-$k" "$TMPD/c4-$k.obj" ::
+done
+$PY "$top_srcdir/tests/gen/pyrun.py" "$@" > "$TMPD/py.status" 2> "$TMPD/py.err"
+have_h5py=0
+[ "$(pystatus "$TMPD/probe.out")" = 0 ] && have_h5py=1
+
+if [ $have_h5py = 1 ]; then
+  # --- the specification's requirements, by h5py
+  for f in a m; do
+    [ "$(pystatus "$TMPD/chk-$f")" = 0 ]
+    ok $? "$f.h5md: every item H5MD 1.1 requires ($(tail -n 1 "$TMPD/chk-$f"))"
+    grep FAIL "$TMPD/chk-$f" | diag
+  done
+  [ "$(pystatus "$TMPD/py")" = 0 ]
+  ok $? "h5py: the virial from the H5MD file = LAMMPS's ($(cat "$TMPD/py"))"
+  [ "$(grep -c . "$TMPD/py.status")" -eq 20 ] && [ "$(awk -F '\t' '$2 != 0' "$TMPD/py.status" | wc -l)" -eq 0 ] ||
+    { echo "# pyrun.py:"; diag "$TMPD/py.status" "$TMPD/py.err"; }
+
+  # --- LAMMPS's layout (lammps-layout.py above)
   run "$GRANUM" convert "$TMPD/l.h5"
   [ "$rc" -eq 1 ] && grep -q "l.h5: H5MD: /particles/all/radius: missing" "$TMPD/err"
   ok $? "LAMMPS's layout: no radii, exit 1 naming the file and particles/all/radius ($rc)"
-  $PY -c '
-import sys, h5py, numpy as np
-with h5py.File(sys.argv[1], "a") as f:
-    f["particles/all/radius"] = np.full(10, 0.25)
-' "$TMPD/l.h5"
-  run "$GRANUM" convert "$TMPD/l.h5"
+  run "$GRANUM" convert "$TMPD/l-r.h5"
   ok $rc "LAMMPS's layout with a fixed radius dataset [N]: read"
   awk '/^ITEM: TIMESTEP/ { getline; step = $1 }
        /^ITEM: PARTICLES/ { inp = 1; nv = ($0 ~ / vx /); next }
@@ -175,9 +235,6 @@ with h5py.File(sys.argv[1], "a") as f:
   # --- damaged files: the structured corruptions of tests/gen/h5-corrupt.py
   # on an H5MD file; each one exit 1 with the file named, or exit 0 with
   # exactly the snapshot of the undamaged file (a field no reader uses)
-  "$GRANUM" convert -o "$TMPD/base.h5md" "$top_srcdir/tests/data/state-example.dump"
-  "$GRANUM" convert "$TMPD/base.h5md" > "$TMPD/base.txt"
-  $PY "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/base.h5md" "$TMPD/corp" > "$TMPD/gen" 2>&1
   n=$(ls "$TMPD/corp" | wc -l)
   [ "$n" -gt 500 ]; ok $? "corpus of damaged H5MD files generated ($n)"
   # Under LeakSanitizer (CI's sanitizer build) this replay found 84 blocks
@@ -197,10 +254,7 @@ with h5py.File(sys.argv[1], "a") as f:
   ok $? "every damaged H5MD file through the reader without a crash (exit $rc)"
   # a chunked dataset whose datatype size was damaged (libhdf5 1.10.8 lost
   # its chunk cache on the failed H5Dopen2): refused by the walk, named
-  addr=$($PY -c '
-import sys, h5py
-with h5py.File(sys.argv[1], "r") as f:
-    print(h5py.h5o.get_info(f["particles/all/position/value"].id).addr)' "$TMPD/base.h5md")
+  addr=$(cat "$TMPD/addr")
   f=$(ls "$TMPD"/corp/ohdr$addr-m*-t3-size-huge.h5 2>/dev/null | head -n 1)
   run "$GRANUM" convert "${f:-none}"
   [ "$rc" -eq 1 ] && grep -q "${f##*/}: damaged HDF5 structure at /particles/all/position/value: a chunked dataset whose element size is not its datatype's" "$TMPD/err"
@@ -223,24 +277,7 @@ with h5py.File(sys.argv[1], "r") as f:
       bad++; if (bad <= 5) print "# " $0 > "/dev/stderr" }
     END { if (NR != n) bad++; print bad + 0 }' "$TMPD/corp.msgs")
   [ "$bad" -eq 0 ]; ok $? "the whole corpus: an input error on one line naming the file, or the undamaged snapshot ($bad otherwise)"
-  # two by hand: the deflate filter's id changed to 32001 (a plugin,
-  # blosc) and a chunk's offset moved beyond the dataset
-  $PY - "$TMPD/base.h5md" "$TMPD/x" <<'PY'
-import sys, h5py, struct
-data = bytearray(open(sys.argv[1], "rb").read())
-# the filter pipeline message of position/value: version 1, 2 filters,
-# shuffle (2) then deflate (1)
-with h5py.File(sys.argv[1], "r") as f:
-    addr = h5py.h5o.get_info(f["particles/all/position/value"].id).addr
-k = data.find(b"\x01\x02\x00\x00\x00\x00\x00\x00\x02\x00", addr) + 8
-u16 = lambda a: struct.unpack_from("<H", data, a)[0]
-nlen, nval = u16(k + 2), u16(k + 6)
-k += 8 + (nlen + 7) // 8 * 8 + 4 * nval + 4 * (nval % 2)
-assert u16(k) == 1  # deflate
-d1 = data[:]
-d1[k], d1[k + 1] = 0x01, 0x7d  # its id: 1 -> 32001
-open(sys.argv[2] + "-filter.h5", "wb").write(d1)
-PY
+  # by hand: the deflate filter's id changed to 32001 (a plugin, blosc)
   run "$GRANUM" convert "$TMPD/x-filter.h5"
   [ "$rc" -eq 1 ] && grep -q "x-filter.h5: damaged HDF5 structure at /particles/all/position/value: a filter other than deflate" "$TMPD/err"
   ok $? "a filter other than deflate, shuffle, fletcher32 (a plugin): exit 1 naming file and dataset ($rc)"
@@ -258,17 +295,7 @@ PY
   # a crash, every refusal an input error on one line naming the file and,
   # for a damaged object header or chunk index, its dataset; no id left
   # open; every accepted file the undamaged snapshot
-  "$GRANUM" convert -o "$TMPD/v0.h5" "$top_srcdir/tests/data/state-example.dump"
-  "$GRANUM" convert "$TMPD/v0.h5" > "$TMPD/v0.txt"
-  # the five copies and their corpora made in one Python (tests/gen/pyrun.py:
-  # h5py and numpy imported once, not ten times); h5-latest.py's output
-  # (the index types) in L-KIND.types, h5-corrupt.py's in gen-KIND
-  set --
-  for k in fixed paged single implicit appendable; do
-    set -- "$@" "$TMPD/L-$k.types" "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-$k.h5" "$k" :: \
-      "$TMPD/gen-$k" "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/L-$k.h5" "$TMPD/c4-$k" "$TMPD/c4-$k.obj" ::
-  done
-  $PY "$top_srcdir/tests/gen/pyrun.py" "$@"
+  # (the five copies and their corpora: made by the one Python above)
   for kt in fixed:"1 3" paged:3 single:1 implicit:"1 2" appendable:"4 5"; do
     k=${kt%%:*}
     t=$(cat "$TMPD/L-$k.types")
@@ -324,7 +351,7 @@ PY
   # dense link storage (a group of more than 8 links in a file of
   # libver='latest': a fractal heap and a B-tree of name hashes) is not
   # walked: refused by name, naming the group
-  $PY "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-dense.h5" dense > /dev/null
+  # (L-dense.h5: made by the one Python above)
   run "$GRANUM" convert "$TMPD/L-dense.h5"
   [ "$rc" -eq 1 ] && [ "$(wc -l < "$TMPD/err")" -eq 1 ] &&
     grep -q "L-dense.h5: damaged HDF5 structure at /many: a group with dense link storage" "$TMPD/err"
