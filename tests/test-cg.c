@@ -560,6 +560,7 @@ bad_input(void)
   o.lo[2] = s.box.lo[2] + 1;
   o.hi[2] = s.box.lo[2] + 1.5;
   gn_snapshot t;
+  gn_snapshot_init(&t); /* gn_snapshot_copy frees dst's arrays first */
   gn_snapshot_copy(&t, &s);
   for (size_t p = 0; p < t.n; p++)
     t.x[3 * p + 2] = s.box.lo[2] + 3 + 0.5 * unif();
