@@ -822,11 +822,12 @@ stash_springs(gn_dem *d, const size_t *inv)
 /* The pairs (i, j > i) of rows i0..i1-1 in row order into *buf (capacity
  * *cap, grown), start[i] the offset of row i's first pair in *buf, *count
  * the number found: by cells (nc, the rows' cell order in cell_start,
- * cell_order) or, brute = 1, against every later row.  The list does not
- * depend on how the rows are split. */
+ * cell_order; ident = 1: cell_order is the identity, the rows sorted) or,
+ * brute = 1, against every later row.  The list does not depend on how
+ * the rows are split. */
 static int
 search_rows(const gn_dem *d, size_t i0, size_t i1, const size_t nc[3],
-            int brute, uint32_t **buf, size_t *cap, size_t *start,
+            int brute, int ident, uint32_t **buf, size_t *cap, size_t *start,
             size_t *count)
 {
   size_t np = 0, n = d->n;
@@ -848,16 +849,32 @@ search_rows(const gn_dem *d, size_t i0, size_t i1, const size_t nc[3],
       }
       continue;
     }
-    size_t ci[3];
+    size_t ci[3], nb[3][3];
     cell_of(d, i, nc, ci);
-    for (int dz = -1; dz <= 1; dz++)
-      for (int dy = -1; dy <= 1; dy++)
-        for (int dx = -1; dx <= 1; dx++) {
-          size_t cx = (ci[0] + nc[0] + (size_t)(long)dx) % nc[0];
-          size_t cy = (ci[1] + nc[1] + (size_t)(long)dy) % nc[1];
-          size_t cz = (ci[2] + nc[2] + (size_t)(long)dz) % nc[2];
-          size_t c = d->cell_rank[cx + nc[0] * (cy + nc[1] * cz)];
-          for (size_t q = cs[c]; q < cs[c + 1]; q++) {
+    /* the cells -1, 0, +1 along each axis, periodic (nc >= 3), the
+     * strides of y and z folded in */
+    for (int a = 0; a < 3; a++) {
+      size_t s = a == 0 ? 1 : a == 1 ? nc[0] : nc[0] * nc[1];
+      nb[a][0] = (ci[a] == 0 ? nc[a] - 1 : ci[a] - 1) * s;
+      nb[a][1] = ci[a] * s;
+      nb[a][2] = (ci[a] + 1 == nc[a] ? 0 : ci[a] + 1) * s;
+    }
+    for (int dz = 0; dz < 3; dz++)
+      for (int dy = 0; dy < 3; dy++)
+        for (int dx = 0; dx < 3; dx++) {
+          size_t c = d->cell_rank[nb[0][dx] + nb[1][dy] + nb[2][dz]];
+          size_t q = cs[c], qe = cs[c + 1];
+          if (ident) {
+            /* rows in cell order (row q is the q-th of cell_order): the
+             * partners j > i are the cell's rows from i + 1 on */
+            for (q = q > i ? q : i + 1; q < qe; q++) {
+              uint32_t w = pair_word(d, i, q, &far);
+              if (w)
+                PUSH(w);
+            }
+            continue;
+          }
+          for (; q < qe; q++) {
             size_t j = ord[q];
             if (j > i) {
               uint32_t w = pair_word(d, i, j, &far);
@@ -1044,8 +1061,8 @@ build_list(gn_dem *d, gn_errctx *e)
   size_t np = 0;
   int nt = d->nthreads;
   if (nt <= 1) {
-    int src = search_rows(d, 0, n, nc, brute, &d->nb_j, &d->nb_cap, d->nb_start,
-                          &np);
+    int src = search_rows(d, 0, n, nc, brute, sorted, &d->nb_j, &d->nb_cap,
+                          d->nb_start, &np);
     if (src == GN_EDOM)
       return far_error(d, e);
     if (src != GN_OK)
@@ -1058,8 +1075,8 @@ build_list(gn_dem *d, gn_errctx *e)
     for (int t = 0; t < nt; t++) {
       size_t i0 = n * (size_t)t / (size_t)nt,
              i1 = n * (size_t)(t + 1) / (size_t)nt;
-      int src = search_rows(d, i0, i1, nc, brute, &d->tb_j[t], &d->tb_cap[t],
-                            d->nb_start, &cnt[t]);
+      int src = search_rows(d, i0, i1, nc, brute, sorted, &d->tb_j[t],
+                            &d->tb_cap[t], d->nb_start, &cnt[t]);
       if (src != GN_OK)
         cnt[t] = src == GN_EDOM ? SIZE_MAX - 1 : SIZE_MAX;
     }
