@@ -1330,6 +1330,67 @@ chunk_inflates_too_far(const walker *w, uint64_t size)
          && cb > GNI_H5_DEFLATE_RATIO * (size + 1);
 }
 
+/* The two kinds of version 1 B-tree node the walk reads (HDF5 File Format
+ * Specification III.A.1): its node type, the deepest level it accepts, and
+ * the messages of the checks of btree_node, in order (the node beyond the
+ * end of the file, its signature, its level, its number of entries, its
+ * keys and children beyond the end of the file). */
+typedef struct {
+  unsigned type, max_level;
+  const char *why[5];
+} btree_kind;
+static const btree_kind chunk_btree
+    = { 1,
+        16,
+        { "a chunk B-tree node lies beyond the end of the file",
+          "a chunk B-tree node without its signature",
+          "a chunk B-tree node at the wrong level",
+          "a chunk B-tree node with more entries than it can hold",
+          "a chunk B-tree node runs past the end of the file" } };
+static const btree_kind group_btree
+    = { 0,
+        8,
+        { "a group's B-tree node lies beyond the end of the file",
+          "a group's B-tree node without its signature",
+          "a B-tree node at the wrong level",
+          "a B-tree node with more entries than it can hold",
+          "a B-tree node runs past the end of the file" } };
+
+/* The version 1 B-tree node of kind bk at `node`: signature "TREE", its
+ * node type, one level below level_above (any level at the root, -1), at
+ * most 2 k entries; then its used keys of ks bytes and children (8 bytes)
+ * and the last key into *body (malloc'ed, the caller frees it).  NULL, or
+ * what is wrong (*body NULL). */
+static const char *
+btree_node(walker *w, uint64_t node, const btree_kind *bk, int level_above,
+           unsigned k, size_t ks, unsigned *level, unsigned *used,
+           unsigned char **body)
+{
+  *body = NULL;
+  unsigned char h[24];
+  if (rd_at(w, node, h, sizeof h) != 0)
+    return bk->why[0];
+  if (memcmp(h, "TREE", 4) != 0 || h[4] != bk->type)
+    return bk->why[1];
+  *level = h[5];
+  *used = h[6] | (unsigned)h[7] << 8;
+  if ((level_above >= 0 && (int)*level != level_above - 1)
+      || *level > bk->max_level)
+    return bk->why[2];
+  if (*used > 2 * k)
+    return bk->why[3];
+  size_t n = (size_t)*used * (ks + 8) + ks;
+  unsigned char *b = malloc(n);
+  if (!b)
+    return "out of memory";
+  if (rd_at(w, node + 24, b, n) != 0) {
+    free(b);
+    return bk->why[4];
+  }
+  *body = b;
+  return NULL;
+}
+
 /* A chunked dataset's B-tree (version 1, node type 1; HDF5 File Format
  * Specification III.A.1): signature, levels decreasing by one, at most
  * 2 K entries (K of the superblock), keys of chunk size, filter mask and
@@ -1343,23 +1404,13 @@ walk_chunks(walker *w, uint64_t node, int level_above, int depth)
   int sb = seen_before(w, node);
   if (sb)
     return sb < 0 ? "too many objects" : "a chunk B-tree node seen twice";
-  unsigned char h[24];
-  if (rd_at(w, node, h, sizeof h) != 0)
-    return "a chunk B-tree node lies beyond the end of the file";
-  if (memcmp(h, "TREE", 4) != 0 || h[4] != 1)
-    return "a chunk B-tree node without its signature";
-  unsigned level = h[5], used = h[6] | (unsigned)h[7] << 8;
-  if ((level_above >= 0 && (int)level != level_above - 1) || level > 16)
-    return "a chunk B-tree node at the wrong level";
-  if (used > 2 * w->chunk_k)
-    return "a chunk B-tree node with more entries than it can hold";
-  size_t ks = 8 + 8 * (size_t)w->c.cdims, n = (size_t)used * (ks + 8) + ks;
-  unsigned char *b = malloc(n);
-  if (!b)
-    return "out of memory";
-  const char *why = NULL;
-  if (rd_at(w, node + 24, b, n) != 0)
-    why = "a chunk B-tree node runs past the end of the file";
+  size_t ks = 8 + 8 * (size_t)w->c.cdims; /* chunk size, mask, offsets */
+  unsigned level, used;
+  unsigned char *b;
+  const char *why = btree_node(w, node, &chunk_btree, level_above, w->chunk_k,
+                               ks, &level, &used, &b);
+  if (why)
+    return why;
   for (unsigned k = 0; !why && k < used; k++) {
     const unsigned char *key = b + k * (ks + 8);
     uint64_t child = le64(key + ks);
@@ -2132,23 +2183,12 @@ walk_btree(walker *w, uint64_t node, uint64_t heapdata, uint64_t heapsize,
 {
   if (depth > WALK_DEPTH)
     return "groups or B-trees nested too deep";
-  unsigned char h[24];
-  if (rd_at(w, node, h, sizeof h) != 0)
-    return "a group's B-tree node lies beyond the end of the file";
-  if (memcmp(h, "TREE", 4) != 0 || h[4] != 0)
-    return "a group's B-tree node without its signature";
-  unsigned level = h[5], used = h[6] | (unsigned)h[7] << 8;
-  if ((level_above >= 0 && (int)level != level_above - 1) || level > 8)
-    return "a B-tree node at the wrong level";
-  if (used > 2 * w->node_k)
-    return "a B-tree node with more entries than it can hold";
-  size_t n = 8 + 16 * (size_t)used; /* keys and children after the header */
-  unsigned char *b = malloc(n);
-  if (!b)
-    return "out of memory";
-  const char *why = NULL;
-  if (rd_at(w, node + 24, b, n) != 0)
-    why = "a B-tree node runs past the end of the file";
+  unsigned level, used;
+  unsigned char *b; /* keys: offsets into the group's heap (8 bytes) */
+  const char *why = btree_node(w, node, &group_btree, level_above, w->node_k, 8,
+                               &level, &used, &b);
+  if (why)
+    return why;
   for (unsigned k = 0; !why && k < used; k++) {
     uint64_t key = le64(b + 16 * k), child = le64(b + 16 * k + 8);
     if (key >= heapsize && !(k == 0 && key == 0))
