@@ -630,6 +630,25 @@ read_indices(h5r *r, hid_t g, const char *name, size_t m, size_t n, size_t *out,
   return rc;
 }
 
+/* Group `side` of snapshot group g into *gs (< 0: it did not open) and
+ * its row count into *n: the extent of its int64 dataset `first` (the ids,
+ * the i), checked against the file's size before reserve(s, *n, has)
+ * makes room for the rows.  0, -1 or -2 (out of memory). */
+static int
+open_side(h5r *r, hid_t g, const char *side, const char *first,
+          int (*reserve)(gn_snapshot *, size_t, unsigned), gn_snapshot *s,
+          unsigned has, hid_t *gs, size_t *n)
+{
+  *n = 0;
+  *gs = H5Gopen2(g, side, H5P_DEFAULT);
+  if (*gs < 0)
+    return -1;
+  snprintf(r->where, sizeof r->where, "snapshot_%07zu/%s", r->next, side);
+  if (check_ds(r, *gs, first, H5T_STD_I64LE, 8, 1, 1, n, NULL))
+    return -1;
+  return reserve(s, *n, has) != GN_OK ? -2 : 0;
+}
+
 static int
 get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
 {
@@ -664,19 +683,13 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
       return -1;
     s->has |= GN_SNAPSHOT_HAS_TIME;
   }
-  hid_t gp = H5Gopen2(g, "particles", H5P_DEFAULT);
-  if (gp < 0)
-    return -1;
-  snprintf(r->where, sizeof r->where, "snapshot_%07zu/particles", r->next);
-  int rc = 0;
-  /* the count from the id dataset's extent, checked against the file's
-   * size before anything is reserved for it */
-  size_t nn = 0;
   _Static_assert(sizeof(long) == 8, "int64 ids are read into long");
-  if (check_ds(r, gp, "id", H5T_STD_I64LE, 8, 1, 1, &nn, NULL))
-    rc = -1;
-  if (rc == 0 && gn_snapshot_reserve_particles(s, nn, has) != GN_OK)
-    rc = -2;
+  hid_t gp;
+  size_t nn;
+  int rc = open_side(r, g, "particles", "id", gn_snapshot_reserve_particles, s,
+                     has, &gp, &nn);
+  if (gp < 0)
+    return rc;
   if (rc == 0) {
     rc |= check_ds(r, gp, "id", H5T_STD_I64LE, 8, 1, 0, &nn, s->id);
     rc |= read_f64(r, gp, "x", nn, 3, s->x);
@@ -689,15 +702,12 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
     rc = -1;
   if (rc)
     return rc;
-  hid_t gc = H5Gopen2(g, "contacts", H5P_DEFAULT);
+  hid_t gc;
+  size_t mm;
+  rc = open_side(r, g, "contacts", "i", gn_snapshot_reserve_contacts, s, has,
+                 &gc, &mm);
   if (gc < 0)
-    return -1;
-  snprintf(r->where, sizeof r->where, "snapshot_%07zu/contacts", r->next);
-  size_t mm = 0;
-  if (check_ds(r, gc, "i", H5T_STD_I64LE, 8, 1, 1, &mm, NULL))
-    rc = -1;
-  if (rc == 0 && gn_snapshot_reserve_contacts(s, mm, has) != GN_OK)
-    rc = -2;
+    return rc;
   if (rc == 0) {
     rc = read_indices(r, gc, "i", mm, s->n, s->i, 0);
     if (rc == 0)
