@@ -377,7 +377,7 @@ slow_double(char *start, char **pp, double *v)
  * rounding bit, text_impl.h) and scaled by 2^-s exactly, is the correctly
  * rounded m / 10^k. */
 static GNI_ALWAYS_INLINE double
-div_pow10(uint64_t m, int k)
+div_pow10_exact(uint64_t m, int k)
 {
   uint64_t D = p10u[k];
   int cm = __builtin_clzll(m), cd = __builtin_clzll(D);
@@ -396,6 +396,72 @@ div_pow10(uint64_t m, int k)
   __asm__("divq %4" : "=a"(q), "=d"(r) : "a"(lo), "d"(hi), "rm"(Dt) : "cc");
   q |= r != 0;
   return (double)q * pow2neg(e + cm - cd);
+}
+
+/* 10^-k = (R + delta) 2^-(63 + t) for 1 <= k <= 19, 0 <= delta < 1: R =
+ * floor(2^(63 + t) / 10^k) in [2^63, 2^64) (t the bit length of 10^k),
+ * each a constant expression of 128-bit integers folded by the compiler. */
+#define R10(t, p)                                                              \
+  {                                                                            \
+    (uint64_t)(((u128)1 << (63 + (t))) / (u128)UINT64_C(p)), (t)               \
+  }
+static const struct {
+  uint64_t r;
+  int t;
+} r10[20] = {
+  { 0, 0 },
+  R10(4, 10),
+  R10(7, 100),
+  R10(10, 1000),
+  R10(14, 10000),
+  R10(17, 100000),
+  R10(20, 1000000),
+  R10(24, 10000000),
+  R10(27, 100000000),
+  R10(30, 1000000000),
+  R10(34, 10000000000),
+  R10(37, 100000000000),
+  R10(40, 1000000000000),
+  R10(44, 10000000000000),
+  R10(47, 100000000000000),
+  R10(50, 1000000000000000),
+  R10(54, 10000000000000000),
+  R10(57, 100000000000000000),
+  R10(60, 1000000000000000000),
+  R10(64, 10000000000000000000),
+};
+#undef R10
+
+/* RN((u + f) / 2) as a double, for u >= 2^62 and a fraction 0 <= f < 1
+ * that is nonzero exactly when s is: u / 2 with the bit it drops and s as
+ * a sticky bit 0 (the rounding bit lies at bit 8 or above), one signed
+ * conversion without a branch. */
+static GNI_ALWAYS_INLINE double
+half_sticky(uint64_t u, int s)
+{
+  return (double)(int64_t)((u >> 1) | (u & 1) | (uint64_t)(s != 0));
+}
+
+/* m / 10^k correctly rounded (m > 2^53, 1 <= k <= 19) without a division
+ * for all but about one in 500 of them: mt = m shifted to top bit 63, A =
+ * mt R (one 64x64 -> 128 multiply; R of r10).  The exact mt 10^-k 2^(63 +
+ * t) = A + mt delta lies in [A, A + 2^64), between the 128-bit numbers
+ * (h, l) and (h + 1, l) of A's words (2^62 <= h < 2^64 - 1: A <= (2^64 -
+ * 1)^2).  Rounding is monotonic: when both ends round to the same double
+ * (half_sticky, each exact), so does the exact value, scaled by 2^-(t + lz
+ * - 2) exactly (a normal double: m 10^-k > 2^53 10^-19).  Otherwise -- a
+ * midpoint between two doubles within one unit of h -- div_pow10_exact's
+ * division. */
+static GNI_ALWAYS_INLINE double
+div_pow10(uint64_t m, int k)
+{
+  int lz = __builtin_clzll(m);
+  u128 A = (u128)(m << lz) * r10[k].r;
+  uint64_t h = (uint64_t)(A >> 64), l = (uint64_t)A;
+  double y0 = half_sticky(h, l != 0), y1 = half_sticky(h + 1, l != 0);
+  if (y0 == y1)
+    return y0 * pow2neg(r10[k].t + lz - 2);
+  return div_pow10_exact(m, k);
 }
 #else
 #define GNI_DIVQ 0

@@ -15,7 +15,11 @@
  *     sticky bit for a non-zero remainder; Q >= 2^54 so the sticky bit lies
  *     below the rounding bit and one conversion rounds correctly; the
  *     scaling by 2^-s is exact (on x86-64 for -19 <= q < 0 with s chosen so
- *     that Q lies in [2^63, 2^64): one 128/64 divq, text.c div_pow10);
+ *     that Q lies in [2^63, 2^64): one 128/64 divq, text.c
+ *     div_pow10_exact; before it, for all but about one in 500, the
+ *     product of m and a 64-bit 2^(63 + t) / 10^-q rounded down brackets
+ *     the exact value within one unit of its top word, and when both ends
+ *     round to the same double, that is the result: text.c div_pow10);
  *   - anything else (more than 19 significant digits, larger exponents,
  *     or a platform whose double arithmetic is not rounded once to double,
  *     FLT_EVAL_METHOD != 0, nan/inf spellings): strtod.
