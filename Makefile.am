@@ -113,6 +113,16 @@ GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
 # the shared library through libtool.
 GN_CHECKLIBS = lib/.libs/libgranum.a $(lib_libgranum_la_LIBADD) $(LAPACKE_LIBS)
 GN_CHECKLINK = $(CCLD) $(AM_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@
+# The check programs' own sources (tests/**/*.c: the test drivers and the
+# man page's example programs; the library and the tools they test keep
+# CFLAGS as given) are compiled with -Og after CFLAGS (the last -O wins):
+# compiling the 28 of them took 11.3 s of CPU at -O2, 7.0 s at -Og, and
+# their run times are the same but test-cg's (its reference quadrature is
+# the test's own code: 0.42 -> 1.0 s), which keeps -O2.  -Og keeps the
+# warnings that need the optimiser (-Wmaybe-uninitialized; all compile
+# with -Werror).  CFLAGS given on make's command line is used as given.
+tests/%.o: CFLAGS += -Og
+tests/test-cg.o: CFLAGS += -O2
 lib/.libs/libgranum.a: lib/libgranum.la
 	@test -f $@ || { echo "$@ missing: make check links its programs against the static library (configure without --disable-static)" >&2; exit 1; }
 
