@@ -101,8 +101,7 @@ fi
 have_ulimit=0
 (ulimit -v 600000; "$top_builddir/tests/fuzz-replay" 2>/dev/null; [ $? -eq 2 ]) && have_ulimit=1
 corpus() {
-  c=$TMPD/corp-$1
-  /usr/bin/python3 "$top_srcdir/tests/gen/h5-corrupt.py" "$2" "$c" "$c.obj" >"$TMPD/gen" 2>&1
+  c=$TMPD/corp-$1  # made from $2 by h5-corrupt.py in the one Python below
   n=$(ls "$c" | wc -l)
   [ "$n" -gt 500 ] && [ "$(wc -l < "$c.obj")" -gt 300 ]
   ok $? "$1: corpus generated ($n files, $(wc -l < "$c.obj") of them with an object header damaged)"
@@ -178,14 +177,14 @@ corpus() {
   done
   [ $bad -eq 0 ]; ok $? "$1: granum convert on 1 file in $3: each refusal exit 1, one line naming the file and its object, < 256 MB ($bad otherwise)"
 }
-if /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
-  "$GRANUM" convert -o "$TMPD/base.h5" "$top_srcdir/tests/data/state-example.dump"
-  corpus v0 "$TMPD/base.h5" 32
-  # superblock 3, object headers 2, compact new-style groups (h5py
-  # libver='latest'; issue 9: these went to libhdf5 unwalked): the valid
-  # file reads as the granum-written one; its corruptions (with the
-  # checksum kept and made right again) as above
-  /usr/bin/python3 - "$TMPD/base.h5" "$TMPD/v3.h5" "$TMPD/dense.h5" <<'PY'
+# the Python steps in one interpreter (tests/gen/pyrun.py: h5py imported
+# once, not four times): whether h5py is there, the v0 corpus, the copies of
+# superblock 3 (v3.h5, and dense.h5 with 9 more links) and their corpus
+"$GRANUM" convert -o "$TMPD/base.h5" "$top_srcdir/tests/data/state-example.dump"
+printf 'import h5py\n' > "$TMPD/probe.py"
+# superblock 3, object headers 2, compact new-style groups (h5py
+# libver='latest'; issue 9: these went to libhdf5 unwalked)
+cat > "$TMPD/v3.py" <<'PY'
 import sys, h5py
 src = h5py.File(sys.argv[1], 'r')
 def copy(out, extra):
@@ -208,6 +207,15 @@ def copy(out, extra):
 copy(sys.argv[2], 0)
 copy(sys.argv[3], 9)
 PY
+/usr/bin/python3 "$top_srcdir/tests/gen/pyrun.py" "$TMPD/probe.out" "$TMPD/probe.py" :: \
+  "$TMPD/gen-v0" "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/base.h5" "$TMPD/corp-v0" "$TMPD/corp-v0.obj" :: \
+  "$TMPD/v3.out" "$TMPD/v3.py" "$TMPD/base.h5" "$TMPD/v3.h5" "$TMPD/dense.h5" :: \
+  "$TMPD/gen-v3" "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/v3.h5" "$TMPD/corp-v3" "$TMPD/corp-v3.obj" \
+  > "$TMPD/py.status" 2> "$TMPD/py.err"
+if grep -q "^$TMPD/probe.out	0\$" "$TMPD/py.status"; then
+  corpus v0 "$TMPD/base.h5" 32
+  # the valid superblock-3 file reads as the granum-written one; its
+  # corruptions (with the checksum kept and made right again) as above
   "$GRANUM" state --no-header "$TMPD/base.h5" >"$TMPD/s0"
   run "$GRANUM" state --no-header "$TMPD/v3.h5"
   [ "$rc" -eq 0 ] && [ "$(head -c 9 "$TMPD/v3.h5" | tail -c 1 | od -An -tu1 | tr -d ' ')" = 3 ] &&
@@ -218,6 +226,6 @@ PY
   ok $? "a group with 9 more links (dense storage, a fractal heap): refused, named ($(cat "$TMPD/err"))"
   corpus v3 "$TMPD/v3.h5" 32
 else
-  for k in $(seq 20); do skip "/usr/bin/python3 without h5py: the corpora are not generated"; done
+  for k in $(seq 18); do skip "/usr/bin/python3 without h5py: the corpora are not generated"; done
 fi
 done_testing
