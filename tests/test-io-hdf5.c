@@ -141,6 +141,23 @@ identical(const gn_snapshot *a, const gn_snapshot *b)
          && (!(h & GN_SNAPSHOT_HAS_DELTA_T) || SAME(delta_t, m));
 }
 
+/* Reads the first n snapshots of o's file into status[0..n-1] (every one
+ * GN_EIO when the damage could not be made, made == 0, or the file does not
+ * open): the damaged-file cases below read what a reader gives them. */
+static void
+read_statuses(int made, const gn_io_reader_opts *o, gn_snapshot *s,
+              gn_errctx *e, int n, int *status)
+{
+  gn_io_reader *r;
+  for (int k = 0; k < n; k++)
+    status[k] = GN_EIO;
+  if (!made || gn_io_reader_open(&r, o, e) != GN_OK)
+    return;
+  for (int k = 0; k < n; k++)
+    status[k] = gn_io_reader_next(r, s, e);
+  gn_io_reader_close(&r);
+}
+
 int
 main(void)
 {
@@ -216,13 +233,9 @@ main(void)
     if (fid >= 0 && H5Fclose(fid) < 0)
       st = -1;
     o.path = path;
-    rc = st < 0 ? GN_EIO : gn_io_reader_open(&r, &o, &e);
-    int r0 = GN_EIO, r1 = GN_EIO;
-    if (rc == GN_OK) {
-      r0 = gn_io_reader_next(r, &s, &e);
-      r1 = gn_io_reader_next(r, &s, &e);
-      gn_io_reader_close(&r);
-    }
+    int rr[2];
+    read_statuses(st >= 0, &o, &s, &e, 2, rr);
+    int r0 = rr[0], r1 = rr[1];
     tap_ok(st >= 0 && r0 == GN_OK && r1 == GN_EFORMAT && !strcmp(e.file, path)
                && strstr(e.msg, "snapshot_0000001/particles/x: missing"),
            "a dataset removed: error names the group (%s)", e.msg);
@@ -241,12 +254,8 @@ main(void)
     if (fid >= 0 && H5Fclose(fid) < 0)
       st = -1;
     o.path = path;
-    rc = st < 0 ? GN_EIO : gn_io_reader_open(&r, &o, &e);
-    int r0 = GN_EIO;
-    if (rc == GN_OK) {
-      r0 = gn_io_reader_next(r, &s, &e);
-      gn_io_reader_close(&r);
-    }
+    int r0;
+    read_statuses(st >= 0, &o, &s, &e, 1, &r0);
     tap_ok(st >= 0 && r0 == GN_EFORMAT && !strcmp(e.file, path)
                && strstr(e.msg, "snapshot_0000000/particles/v: missing")
                && !strstr(e.msg, "omega"),
@@ -274,12 +283,8 @@ main(void)
     if (fid >= 0 && H5Fclose(fid) < 0)
       st = -1;
     o.path = path;
-    rc = st < 0 ? GN_EIO : gn_io_reader_open(&r, &o, &e);
-    int r0 = GN_EIO;
-    if (rc == GN_OK) {
-      r0 = gn_io_reader_next(r, &s, &e);
-      gn_io_reader_close(&r);
-    }
+    int r0;
+    read_statuses(st >= 0, &o, &s, &e, 1, &r0);
     tap_ok(st >= 0 && r0 == GN_EFORMAT && !strcmp(e.file, path)
                && strstr(e.msg, "snapshot_0000000/particles"),
            "particles/id of rank 4: refused, naming the group (%s)", e.msg);
