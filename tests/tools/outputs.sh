@@ -16,18 +16,16 @@ sigcase() { # sigcase SIG NUMBER
   d=$TMPD/sig-$1
   mkdir -p "$d"
   mkfifo "$d/in"
-  # a background job of a non-interactive shell starts with SIGINT ignored
-  # (and would keep it so): env --default-signal resets it (coreutils 8.31)
-  if [ "$1" = INT ]; then
-    if env --default-signal=INT true 2>/dev/null; then
-      env --default-signal=INT "$GRANUM" convert -F native -o "$d/out.dump" "$d/in" 2>"$d/err" &
-    else
-      skip "SIGINT: env --default-signal is missing (coreutils < 8.31)"
-      skip "SIGINT: env --default-signal is missing (coreutils < 8.31)"
-      return
-    fi
+  # a background job of a non-interactive shell starts with SIGINT ignored,
+  # and make check run under nohup with SIGHUP ignored (either would be
+  # kept, as granum keeps an ignored signal): env --default-signal resets
+  # the signal sent (coreutils 8.31)
+  if env --default-signal="$1" true 2>/dev/null; then
+    env --default-signal="$1" "$GRANUM" convert -F native -o "$d/out.dump" "$d/in" 2>"$d/err" &
   else
-    "$GRANUM" convert -F native -o "$d/out.dump" "$d/in" 2>"$d/err" &
+    skip "SIG$1: env --default-signal is missing (coreutils < 8.31)"
+    skip "SIG$1: env --default-signal is missing (coreutils < 8.31)"
+    return
   fi
   pid=$!
   exec 3>"$d/in"
@@ -39,6 +37,13 @@ sigcase() { # sigcase SIG NUMBER
   ls "$d"/out.dump.tmp* >/dev/null 2>&1
   ok $? "SIG$1: the temporary output exists while the run writes"
   kill -"$1" "$pid"
+  # never a hang: a run the signal did not end within 10 s is killed (and
+  # the case fails on its exit status)
+  k=0
+  while kill -0 "$pid" 2>/dev/null && [ $k -lt 200 ]; do
+    sleep 0.05; k=$((k + 1))
+  done
+  kill -0 "$pid" 2>/dev/null && { echo "# SIG$1 did not end the run in 10 s: killed"; kill -KILL "$pid"; }
   wait "$pid"
   st=$?
   exec 3>&-

@@ -356,7 +356,8 @@ fi
 # group): the process ends by it (128 + N), the temporary directory is
 # removed, the existing DIR is untouched and the running child is stopped.
 # A gnuplot that waits stands for a long step; env --default-signal undoes
-# the SIGINT that sh ignores in a background job.
+# the SIGINT that sh ignores in a background job, and a SIGHUP or SIGTERM
+# ignored by whoever started make check (nohup), which granum keeps.
 mkdir -p slow
 printf '#!/bin/sh\n[ "$1" = --version ] && exit 0\necho $$ > "$MARK"\nexec sleep 60\n' > slow/gnuplot
 chmod +x slow/gnuplot
@@ -365,9 +366,9 @@ for case in TERM:15 HUP:1 INT:2 group-INT:2; do
   sig=${case%:*}; n=${case#*:}
   rm -f mark
   if [ "$sig" = group-INT ]; then
-    MARK="$TMPD/mark" PATH="$TMPD/slow:$PATH" setsid env --default-signal=INT "$GRANUM" report --section state run.dump -o rep > /dev/null 2>&1 &
+    MARK="$TMPD/mark" PATH="$TMPD/slow:$PATH" setsid env --default-signal=INT,TERM,HUP "$GRANUM" report --section state run.dump -o rep > /dev/null 2>&1 &
   else
-    MARK="$TMPD/mark" PATH="$TMPD/slow:$PATH" env --default-signal=INT "$GRANUM" report --section state run.dump -o rep > /dev/null 2>&1 &
+    MARK="$TMPD/mark" PATH="$TMPD/slow:$PATH" env --default-signal=INT,TERM,HUP "$GRANUM" report --section state run.dump -o rep > /dev/null 2>&1 &
   fi
   pid=$!
   i=0; while [ ! -s mark ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i + 1)); done
