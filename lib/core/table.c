@@ -379,8 +379,11 @@ digits_near(uint64_t m, int e, int lowgap, int P, int *e10, uint64_t *N, int *X,
 
 /* A normal double v = (-1)^neg m 2^e with m's 53 bits, lowgap when the
  * next double below is nearer than the next above (m = 2^52), e10 =
- * floor(log10 |v|), maybe one too high (log10(2) ~ 78913 / 2^18); 0 when v
- * is zero, subnormal, infinite or nan. */
+ * floor(log10 |v|) or one less: floor((e + 52) log10(2)) from the binary
+ * exponent alone (2^(e+52) <= |v| < 2^(e+53); log10(2) ~ 78913 / 2^18,
+ * just below it, never rounds the estimate up: checked exactly for all
+ * 2046 exponents, 615 of which can give one less); 0 when v is zero,
+ * subnormal, infinite or nan. */
 typedef struct {
   int neg;
   uint64_t m;
