@@ -18,8 +18,12 @@
 # -rss_limit_mb leaves BUILDDIR/fuzz/crash-NAME-* (or leak-, timeout-, oom-)
 # and makes the script exit 1.  Prints for each harness the executions, the
 # time, the executions per second, and the total over every run recorded in
-# BUILDDIR/fuzz/execs-NAME; each run is a line of BUILDDIR/fuzz/runs.tsv
-# (what tests/fuzz/TALLY, the campaign's record, is made of).
+# BUILDDIR/fuzz/runs.tsv (one line a run, appended: what tests/fuzz/TALLY,
+# the campaign's record, is made of; the total is also left in
+# BUILDDIR/fuzz/execs-NAME).  Several runs of one harness may share a
+# BUILDDIR at once (a campaign's loops): each builds its binary and writes
+# its libFuzzer log under its own name and moves them into place, and the
+# total is summed from runs.tsv, so that no run reads another's figures.
 # Environment: FUZZ_CC (clang), FUZZ_CFLAGS (the HDF5 include flags of
 # configure), FUZZ_LIBS (the HDF5 and zlib link flags), FUZZ_GRANUM (a
 # granum binary: the HDF5 seeds are made with `granum convert`; without it
@@ -122,15 +126,16 @@ for n in $names; do
   bin=$out/fuzz-$n
   # shellcheck disable=SC2086
   "$cc" $flags $san -fsanitize=fuzzer -DGN_FUZZ_HARNESS="$k" \
-    "$src/tests/fuzz/fuzz.c" "$out"/obj/*.o ${FUZZ_LIBS:-} -lz -lm -o "$bin" ||
-    { echo "fuzz: $n: build failed"; exit 1; }
+    "$src/tests/fuzz/fuzz.c" "$out"/obj/*.o ${FUZZ_LIBS:-} -lz -lm -o "$bin.$$" &&
+    mv -f "$bin.$$" "$bin" ||
+    { rm -f "$bin.$$"; echo "fuzz: $n: build failed"; exit 1; }
   corpus=$out/corpus-$n
   seed "$n" "$corpus"
   # the regression cases too (h5walk: the hdf5 ones, HDF5 files all)
   for f in "$src"/tests/data/fuzz/"$n"-* "$src"/tests/data/fuzz/hdf5-*; do
     case $n:${f##*/} in h5walk:hdf5-* | "$n:$n"-*) [ -f "$f" ] && cp "$f" "$corpus/" ;; esac
   done
-  log=$out/fuzz-$n.log
+  log=$out/fuzz-$n.log.$$
   # a leak is reported at the end of an input, a hang after FUZZ_TIMEOUT s
   # of wall time (30: an input takes milliseconds, but a run at nice 19 on
   # a loaded machine may wait seconds for the CPU), an allocation above
@@ -144,17 +149,17 @@ for n in $names; do
   rc=$?
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
-  tot=$(cat "$out/execs-$n" 2>/dev/null || echo 0)
-  tot=$((tot + ${execs:-0}))
-  echo "$tot" >"$out/execs-$n"
   # one line a run (date, harness, executions, exec/s, exit status) for
-  # tests/fuzz/TALLY
+  # tests/fuzz/TALLY, appended in one write; the total summed from them
   printf '%s\t%s\t%s\t%s\t%s\n' "$(date -u +%Y-%m-%dT%H:%MZ)" "$n" \
     "${execs:-0}" "${rate:-0}" "$rc" >>"$out/runs.tsv"
+  tot=$(awk -F '\t' -v n="$n" '$2 == n { t += $3 } END { printf "%.0f", t }' "$out/runs.tsv")
+  echo "$tot" >"$out/execs-$n.$$" && mv -f "$out/execs-$n.$$" "$out/execs-$n"
   echo "fuzz: $n: ${execs:-?} executions in ${secs} s, ${rate:-?} exec/s (exit $rc); $tot over every run in $out"
   if [ "$rc" != 0 ]; then
     status=1
     grep -E 'ERROR|SUMMARY|Test unit written|==[0-9]+==' "$log" | head -n 20
   fi
+  mv -f "$log" "$out/fuzz-$n.log"
 done
 exit $status
