@@ -229,8 +229,17 @@ app_create(app *a, hid_t loc, const char *name, hid_t ftype, size_t esize,
   int rc = 0;
   hid_t sp = H5Screate_simple(rank, cur, max);
   hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
+  /* grow: every chunk allocated and filled when the extent grows (early
+   * allocation, fill at allocation), so that a row of fewer particles than
+   * the width, or the earlier rows when a later snapshot widens it, hold
+   * the fill value in chunks the file has: granum's HDF5 walk refuses a
+   * chunk index without every chunk of the extent (the roundtrip fuzz
+   * harness: 2 then 27 particles wrote a file granum refused) */
   if (sp < 0 || pl < 0 || H5Pset_chunk(pl, rank, chunk) < 0
       || H5Pset_shuffle(pl) < 0 || H5Pset_deflate(pl, DEFLATE_LEVEL) < 0
+      || (grow
+          && (H5Pset_alloc_time(pl, H5D_ALLOC_TIME_EARLY) < 0
+              || H5Pset_fill_time(pl, H5D_FILL_TIME_ALLOC) < 0))
       || (fill && H5Pset_fill_value(pl, H5T_NATIVE_INT64, fill) < 0))
     rc = -1;
   a->d = rc ? -1

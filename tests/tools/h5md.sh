@@ -359,4 +359,26 @@ if [ $have_h5py = 1 ]; then
 else
   for k in $(seq 52); do skip "/usr/bin/python3 without h5py"; done
 fi
+
+# a particle count that grows between snapshots (a pour with insertion):
+# 2 then 27 particles.  The first row's new columns are chunks the writer
+# must allocate (with the fill id): granum refused its own file before
+# ("a chunked dataset whose chunks are not all in its chunk index"; the
+# roundtrip fuzz harness, stop 22).  Read back row for row as the dump.
+awk 'function snap(step, n,  k) {
+       print "ITEM: TIMESTEP"; print step; print "ITEM: BOX pp pp pp"
+       print "0 10"; print "0 10"; print "0 10"
+       print "ITEM: PARTICLES " n " id x y z radius"
+       for (k = 0; k < n; k++)
+         print k + 1, k % 3 * 3 + 1, int(k / 3) % 3 * 3 + 1, int(k / 9) * 3 + 1, 0.5
+       print "ITEM: CONTACTS 0 id1 id2 fx fy fz" }
+     BEGIN { print "ITEM: FORMAT granum 1"; snap(0, 2); snap(5, 27) }' > "$TMPD/grow.dump"
+"$GRANUM" convert -o "$TMPD/grow.h5md" "$TMPD/grow.dump" &&
+  "$GRANUM" state --no-header "$TMPD/grow.h5md" > "$TMPD/grow-h5md.tsv" 2>/dev/null &&
+  "$GRANUM" state --no-header "$TMPD/grow.dump" > "$TMPD/grow-dump.tsv" 2>/dev/null &&
+  [ "$(wc -l < "$TMPD/grow-dump.tsv")" -eq 2 ] && cmp -s "$TMPD/grow-h5md.tsv" "$TMPD/grow-dump.tsv"
+ok $? "a particle count growing 2 -> 27: the H5MD file reads back, state rows identical to the dump's"
+"$GRANUM" convert -o "$TMPD/grow2.dump" "$TMPD/grow.h5md" &&
+  cmp -s "$TMPD/grow2.dump" "$TMPD/grow.dump"
+ok $? "... and converts back to the same dump"
 done_testing
