@@ -29,11 +29,14 @@
  *                          carried tangential_force, branch, contact_point,
  *                          normal [R][3], overlap, tangential_overlap [R]
  *
- * A particle count that changes: value is [T][Nmax](...), the rows of a
- * snapshot with fewer particles have the id fill value INT64_MIN (H5MD:
- * "the particle is considered non-existing").  Every dataset is chunked
- * (one snapshot's rows, at most ~1 MiB a chunk), shuffled and deflated, and
- * extended snapshot by snapshot.  No units: granum's dumps carry none.
+ * A particle count that changes: value is [T][Nmax](...), Nmax the widest
+ * snapshot's count for every element (also one with its own steps that the
+ * widest snapshot does not carry: row p of every element at a step is the
+ * particle of id row p), the rows of a snapshot with fewer particles have
+ * the id fill value INT64_MIN (H5MD: "the particle is considered
+ * non-existing") and the other elements' fill value, 0.  Every dataset is
+ * chunked (one snapshot's rows, at most ~1 MiB a chunk), shuffled and deflated,
+ * and extended snapshot by snapshot.  No units: granum's dumps carry none.
  *
  * The reader takes granum's files and those of other writers (LAMMPS:
  * particles sorted by id, no id element -- ids are then 1 + the row --, no
@@ -309,6 +312,27 @@ app_write(app *a, hid_t memtype, hsize_t start0, hsize_t rows, hsize_t n,
   return slab(a->d, memtype, start, count, total, data, NULL);
 }
 
+/* Dimension 1 of a particle element widened to n when narrower: every
+ * element of the group is as wide as the widest snapshot written so far
+ * (position's [N]), also one the current snapshot does not carry, so that
+ * row p of every element is the particle of id row p at that step (H5MD:
+ * the particle index is the second dimension).  The new columns hold the
+ * fill value. */
+static int
+app_widen(app *a, hsize_t n)
+{
+  if (a->d < 0 || !a->grow || a->dims[1] >= n)
+    return 0;
+  hsize_t ext[3];
+  for (int k = 0; k < a->rank; k++)
+    ext[k] = a->dims[k];
+  ext[1] = n;
+  if (H5Dset_extent(a->d, ext) < 0)
+    return -1;
+  a->dims[1] = n;
+  return 0;
+}
+
 /* ... at its end */
 static int
 app_put(app *a, hid_t memtype, hsize_t rows, hsize_t n, const void *data)
@@ -355,10 +379,11 @@ link_time(h5mdw *w, hid_t g)
   return rc;
 }
 
-/* Particle element k, at its first snapshot s: a group with the value
- * dataset and step and time (own ones, or links to position's). */
+/* Particle element k, at its first snapshot: a group with the value
+ * dataset, `width` particles wide (the group's, position's), and step and
+ * time (own ones, or links to position's). */
 static int
-make_element(h5mdw *w, int k, const gn_snapshot *s, int linked)
+make_element(h5mdw *w, int k, hsize_t width, int linked)
 {
   wel *e = &w->p[k];
   hid_t g = H5Gopen2(w->b.file, "/particles/all", H5P_DEFAULT);
@@ -374,7 +399,7 @@ make_element(h5mdw *w, int k, const gn_snapshot *s, int linked)
       rc |= app_create(&e->tm, eg, "time", H5T_IEEE_F64LE, 8, 1, none, 0, 1024,
                        NULL);
   }
-  hsize_t dims[3] = { 0, s->n, (hsize_t)pel[k].cols };
+  hsize_t dims[3] = { 0, width, (hsize_t)pel[k].cols };
   int64_t fill = ID_FILL;
   if (rc == 0)
     rc = app_create(&e->v, eg, "value", file_type(pel[k].kind),
@@ -403,12 +428,12 @@ h5md_layout(h5mdw *w, const gn_snapshot *s)
   rc |= close_group(gpart);
   if (gall < 0)
     return -1;
-  rc |= make_element(w, P_POS, s, 0);
-  rc |= make_element(w, P_ID, s, 1);
-  rc |= make_element(w, P_R, s, 1);
+  rc |= make_element(w, P_POS, s->n, 0);
+  rc |= make_element(w, P_ID, s->n, 1);
+  rc |= make_element(w, P_R, s->n, 1);
   /* image: its step and time must be position's (H5MD 1.1) */
   if (rc == 0 && (s->has & GN_SNAPSHOT_HAS_IMAGE))
-    rc = make_element(w, P_IMAGE, s, 1);
+    rc = make_element(w, P_IMAGE, s->n, 1);
   /* box */
   gall = rc ? -1 : H5Gopen2(w->b.file, "/particles/all", H5P_DEFAULT);
   hid_t gb = gall < 0 ? -1 : new_group(gall, "box");
@@ -530,12 +555,21 @@ h5md_put_snapshot(h5mdw *w, const gn_snapshot *s)
   rc |= app_put(&w->p[P_POS].st, H5T_NATIVE_INT64, 1, 0, &step);
   if (w->timed)
     rc |= app_put(&w->p[P_POS].tm, H5T_NATIVE_DOUBLE, 1, 0, &s->time);
+  /* one width for every element: the widest snapshot's (the fuzz
+   * harness's roundtrip: velocity in a 2-particle snapshot only, then 27
+   * particles without, was a velocity/value 2 wide beside a position 27
+   * wide, which the reader refuses) */
+  hsize_t width = w->p[P_POS].v.dims[1];
+  if (s->n > width)
+    width = s->n;
+  for (int k = 0; rc == 0 && k < NP; k++)
+    rc = app_widen(&w->p[k].v, width);
   for (int k = 0; rc == 0 && k < NP; k++) {
     wel *e = &w->p[k];
     if (pel[k].bit && !(s->has & pel[k].bit))
       continue;
     if (!e->made)
-      rc = make_element(w, k, s, 0);
+      rc = make_element(w, k, width, 0);
     if (rc == 0 && !e->linked && k != P_POS) {
       rc |= app_put(&e->st, H5T_NATIVE_INT64, 1, 0, &step);
       if (w->timed)

@@ -360,25 +360,39 @@ else
   for k in $(seq 52); do skip "/usr/bin/python3 without h5py"; done
 fi
 
-# a particle count that grows between snapshots (a pour with insertion):
-# 2 then 27 particles.  The first row's new columns are chunks the writer
-# must allocate (with the fill id): granum refused its own file before
+# a particle count that changes between snapshots (a pour with insertion),
+# STEP:N:V each (V 1: with velocities, which the other snapshots lack).
+# grow, 2 then 27 particles: the first row's new columns are chunks the
+# writer must allocate (with the fill id): granum refused its own file
 # ("a chunked dataset whose chunks are not all in its chunk index"; the
-# roundtrip fuzz harness, stop 22).  Read back row for row as the dump.
-awk 'function snap(step, n,  k) {
+# roundtrip fuzz harness, stop 22).  vfirst, velocities in the 2-particle
+# snapshot only (the harness's tests/data/fuzz/roundtrip-h5md-v-narrow*):
+# velocity/value stayed 2 wide beside position's 27, and granum refused
+# the file ("/particles/all/velocity: another number of particles than
+# position"); vnarrow, 27 then 3 with velocities: velocity/value made 3
+# wide, the same refusal.  Each element is now as wide as the widest
+# snapshot (granum-dump(5), H5MD LAYOUT).  Each file read back: state rows
+# identical to the dump's, and converted back to the same dump.
+for c in grow:0:2:0,5:27:0 vfirst:0:2:1,5:27:0 vnarrow:0:27:0,5:3:1,9:2:0; do
+  name=${c%%:*}
+  awk -v snaps="${c#*:}" 'function snap(step, n, v,  k) {
        print "ITEM: TIMESTEP"; print step; print "ITEM: BOX pp pp pp"
        print "0 10"; print "0 10"; print "0 10"
-       print "ITEM: PARTICLES " n " id x y z radius"
+       print "ITEM: PARTICLES " n " id x y z radius" (v ? " vx vy vz" : "")
        for (k = 0; k < n; k++)
-         print k + 1, k % 3 * 3 + 1, int(k / 3) % 3 * 3 + 1, int(k / 9) * 3 + 1, 0.5
+         print k + 1, k % 3 * 3 + 1, int(k / 3) % 3 * 3 + 1, int(k / 9) * 3 + 1, 0.5 \
+           (v ? " " k / 4 " " (1 - k) " 0.5" : "")
        print "ITEM: CONTACTS 0 id1 id2 fx fy fz" }
-     BEGIN { print "ITEM: FORMAT granum 1"; snap(0, 2); snap(5, 27) }' > "$TMPD/grow.dump"
-"$GRANUM" convert -o "$TMPD/grow.h5md" "$TMPD/grow.dump" &&
-  "$GRANUM" state --no-header "$TMPD/grow.h5md" > "$TMPD/grow-h5md.tsv" 2>/dev/null &&
-  "$GRANUM" state --no-header "$TMPD/grow.dump" > "$TMPD/grow-dump.tsv" 2>/dev/null &&
-  [ "$(wc -l < "$TMPD/grow-dump.tsv")" -eq 2 ] && cmp -s "$TMPD/grow-h5md.tsv" "$TMPD/grow-dump.tsv"
-ok $? "a particle count growing 2 -> 27: the H5MD file reads back, state rows identical to the dump's"
-"$GRANUM" convert -o "$TMPD/grow2.dump" "$TMPD/grow.h5md" &&
-  cmp -s "$TMPD/grow2.dump" "$TMPD/grow.dump"
-ok $? "... and converts back to the same dump"
+     BEGIN { print "ITEM: FORMAT granum 1"; ns = split(snaps, sn, ",")
+             for (t = 1; t <= ns; t++) { split(sn[t], f, ":"); snap(f[1], f[2], f[3]) } }' > "$TMPD/$name.dump"
+  "$GRANUM" convert -o "$TMPD/$name.h5md" "$TMPD/$name.dump" &&
+    "$GRANUM" state --no-header "$TMPD/$name.h5md" > "$TMPD/$name-h5md.tsv" 2>/dev/null &&
+    "$GRANUM" state --no-header "$TMPD/$name.dump" > "$TMPD/$name-dump.tsv" 2>/dev/null &&
+    [ "$(wc -l < "$TMPD/$name-dump.tsv")" -eq "$(grep -c TIMESTEP "$TMPD/$name.dump")" ] &&
+    cmp -s "$TMPD/$name-h5md.tsv" "$TMPD/$name-dump.tsv"
+  ok $? "particle counts ${c#*:} (step:N:velocities): the H5MD file reads back, state rows identical to the dump's"
+  "$GRANUM" convert -o "$TMPD/$name-2.dump" "$TMPD/$name.h5md" &&
+    cmp -s "$TMPD/$name-2.dump" "$TMPD/$name.dump"
+  ok $? "... and converts back to the same dump"
+done
 done_testing
