@@ -141,21 +141,26 @@ identical(const gn_snapshot *a, const gn_snapshot *b)
          && (!(h & GN_SNAPSHOT_HAS_DELTA_T) || SAME(delta_t, m));
 }
 
-/* Reads the first n snapshots of o's file into status[0..n-1] (every one
- * GN_EIO when the damage could not be made, made == 0, or the file does not
- * open): the damaged-file cases below read what a reader gives them. */
-static void
-read_statuses(int made, const gn_io_reader_opts *o, gn_snapshot *s,
+/* The damaged-file cases below: fid, o's file opened read-write, was
+ * damaged with the HDF5 API (st < 0: that failed); closes fid, then reads
+ * the first n snapshots of the file into status[0..n-1] (every one GN_EIO
+ * when the damage was not made or the file does not open).  1 when the
+ * damage was made. */
+static int
+read_statuses(hid_t fid, herr_t st, const gn_io_reader_opts *o, gn_snapshot *s,
               gn_errctx *e, int n, int *status)
 {
+  if (fid < 0 || H5Fclose(fid) < 0)
+    st = -1;
   gn_io_reader *r;
   for (int k = 0; k < n; k++)
     status[k] = GN_EIO;
-  if (!made || gn_io_reader_open(&r, o, e) != GN_OK)
-    return;
+  if (st < 0 || gn_io_reader_open(&r, o, e) != GN_OK)
+    return st >= 0;
   for (int k = 0; k < n; k++)
     status[k] = gn_io_reader_next(r, s, e);
   gn_io_reader_close(&r);
+  return 1;
 }
 
 int
@@ -230,13 +235,11 @@ main(void)
     herr_t st
         = fid < 0 ? -1
                   : H5Ldelete(fid, "snapshot_0000001/particles/x", H5P_DEFAULT);
-    if (fid >= 0 && H5Fclose(fid) < 0)
-      st = -1;
     o.path = path;
     int rr[2];
-    read_statuses(st >= 0, &o, &s, &e, 2, rr);
+    int made = read_statuses(fid, st, &o, &s, &e, 2, rr);
     int r0 = rr[0], r1 = rr[1];
-    tap_ok(st >= 0 && r0 == GN_OK && r1 == GN_EFORMAT && !strcmp(e.file, path)
+    tap_ok(made && r0 == GN_OK && r1 == GN_EFORMAT && !strcmp(e.file, path)
                && strstr(e.msg, "snapshot_0000001/particles/x: missing"),
            "a dataset removed: error names the group (%s)", e.msg);
   }
@@ -251,12 +254,10 @@ main(void)
                   : H5Ldelete(fid, "snapshot_0000000/particles/v", H5P_DEFAULT);
     if (st >= 0)
       st = H5Ldelete(fid, "snapshot_0000000/particles/omega", H5P_DEFAULT);
-    if (fid >= 0 && H5Fclose(fid) < 0)
-      st = -1;
     o.path = path;
     int r0;
-    read_statuses(st >= 0, &o, &s, &e, 1, &r0);
-    tap_ok(st >= 0 && r0 == GN_EFORMAT && !strcmp(e.file, path)
+    int made = read_statuses(fid, st, &o, &s, &e, 1, &r0);
+    tap_ok(made && r0 == GN_EFORMAT && !strcmp(e.file, path)
                && strstr(e.msg, "snapshot_0000000/particles/v: missing")
                && !strstr(e.msg, "omega"),
            "v and omega removed: the error names the first, v (%s)", e.msg);
@@ -280,12 +281,10 @@ main(void)
                                   H5P_DEFAULT);
     if (d < 0 || H5Dclose(d) < 0 || H5Sclose(sp) < 0)
       st = -1;
-    if (fid >= 0 && H5Fclose(fid) < 0)
-      st = -1;
     o.path = path;
     int r0;
-    read_statuses(st >= 0, &o, &s, &e, 1, &r0);
-    tap_ok(st >= 0 && r0 == GN_EFORMAT && !strcmp(e.file, path)
+    int made = read_statuses(fid, st, &o, &s, &e, 1, &r0);
+    tap_ok(made && r0 == GN_EFORMAT && !strcmp(e.file, path)
                && strstr(e.msg, "snapshot_0000000/particles"),
            "particles/id of rank 4: refused, naming the group (%s)", e.msg);
   }
