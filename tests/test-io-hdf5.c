@@ -244,9 +244,9 @@ main(void)
            "a dataset removed: error names the group (%s)", e.msg);
   }
 
-  /* two optional datasets of snapshot 0 removed: the reader goes on to
-   * omega after v failed, and the error names the first, v (it named
-   * "particles/v/omega", an object that is not in any file, before) */
+  /* two optional datasets of snapshot 0 removed: the reading stops at v,
+   * and the error names it (it named "particles/v/omega", an object that
+   * is not in any file, when the reading went on to omega) */
   {
     hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
     herr_t st
@@ -261,6 +261,22 @@ main(void)
                && strstr(e.msg, "snapshot_0000000/particles/v: missing")
                && !strstr(e.msg, "omega"),
            "v and omega removed: the error names the first, v (%s)", e.msg);
+  }
+
+  /* then x removed too: the reading of snapshot 0 stops at x, the first
+   * dataset that fails, and the error names it (not v, which follows) */
+  {
+    hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    herr_t st
+        = fid < 0 ? -1
+                  : H5Ldelete(fid, "snapshot_0000000/particles/x", H5P_DEFAULT);
+    o.path = path;
+    int r0;
+    int made = read_statuses(fid, st, &o, &s, &e, 1, &r0);
+    tap_ok(made && r0 == GN_EFORMAT && !strcmp(e.file, path)
+               && strstr(e.msg, "snapshot_0000000/particles/x: missing")
+               && !strstr(e.msg, "/v"),
+           "x, v and omega removed: the error names the first, x (%s)", e.msg);
   }
 
   /* a damaged granum file: snapshot 0's particles/id replaced by a dataset

@@ -398,7 +398,6 @@ typedef struct {
   char path[256];
   size_t next;
   char where[64]; /* the object an error is about */
-  int named;      /* where names a dataset that failed: kept (check_ds) */
   char why[96];   /* a structure walk's message made for the case */
   int fd;         /* the same file, for the raw reads of the data */
   uint64_t fsize; /* its size in bytes */
@@ -517,17 +516,13 @@ static int
 check_ds(h5r *r, hid_t g, const char *name, hid_t ftype, size_t size, int cols,
          int any_n, size_t *n, void *buf)
 {
-  /* an error names the dataset: "snapshot_0000003/particles/x", the first
-   * that failed (the reads of a group go on after a failure: r->named
-   * keeps that name until the next snapshot) */
+  /* an error names the dataset: "snapshot_0000003/particles/x" (the
+   * snapshot's reading stops at the first that fails) */
   size_t wl = strlen(r->where);
-  if (!r->named)
-    snprintf(r->where + wl, sizeof r->where - wl, "/%s", name);
+  snprintf(r->where + wl, sizeof r->where - wl, "/%s", name);
   hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
-  if (d < 0) {
-    r->named = 1;
+  if (d < 0)
     return -1;
-  }
   int rc = 0;
   hid_t t = H5Dget_type(d);
   if (t < 0 || H5Tequal(t, ftype) <= 0)
@@ -578,8 +573,6 @@ check_ds(h5r *r, hid_t g, const char *name, hid_t ftype, size_t size, int cols,
   }
   if (rc == 0)
     r->where[wl] = '\0';
-  else
-    r->named = 1;
   return rc;
 }
 
@@ -591,21 +584,20 @@ read_f64(h5r *r, hid_t g, const char *name, size_t n, int cols, double *buf)
 }
 
 /* The datasets of fields[0 .. nf) that `has` names, n rows each, from
- * group g into s's arrays (each read even after one failed, as the
- * writer writes them). */
+ * group g into s's arrays, up to the first that fails. */
 static int
 read_opt(h5r *r, hid_t g, gn_snapshot *s, unsigned has, const opt_field *fields,
          size_t nf, size_t n)
 {
   int rc = 0;
-  for (size_t k = 0; k < nf; k++) {
+  for (size_t k = 0; rc == 0 && k < nf; k++) {
     const opt_field *f = &fields[k];
     size_t nk = n;
     if (!(has & f->bit))
       continue;
-    rc |= check_ds(r, g, f->name, f->i32 ? H5T_STD_I32LE : H5T_IEEE_F64LE,
-                   f->i32 ? 4 : 8, f->cols, 0, &nk,
-                   *(void **)((char *)s + f->off));
+    rc = check_ds(r, g, f->name, f->i32 ? H5T_STD_I32LE : H5T_IEEE_F64LE,
+                  f->i32 ? 4 : 8, f->cols, 0, &nk,
+                  *(void **)((char *)s + f->off));
   }
   return rc;
 }
@@ -691,10 +683,13 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
   if (gp < 0)
     return rc;
   if (rc == 0) {
-    rc |= check_ds(r, gp, "id", H5T_STD_I64LE, 8, 1, 0, &nn, s->id);
-    rc |= read_f64(r, gp, "x", nn, 3, s->x);
-    rc |= read_f64(r, gp, "r", nn, 1, s->r);
-    rc |= read_opt(r, gp, s, has, particle_opt, NOPT(particle_opt), nn);
+    rc = check_ds(r, gp, "id", H5T_STD_I64LE, 8, 1, 0, &nn, s->id);
+    if (rc == 0)
+      rc = read_f64(r, gp, "x", nn, 3, s->x);
+    if (rc == 0)
+      rc = read_f64(r, gp, "r", nn, 1, s->r);
+    if (rc == 0)
+      rc = read_opt(r, gp, s, has, particle_opt, NOPT(particle_opt), nn);
     if (rc == 0)
       s->n = nn;
   }
@@ -713,8 +708,9 @@ get_snapshot(h5r *r, hid_t g, gn_snapshot *s)
     if (rc == 0)
       rc = read_indices(r, gc, "j", mm, s->n, s->j, 1);
     if (rc == 0) {
-      rc |= read_f64(r, gc, "f", mm, 3, s->f);
-      rc |= read_opt(r, gc, s, has, contact_opt, NOPT(contact_opt), mm);
+      rc = read_f64(r, gc, "f", mm, 3, s->f);
+      if (rc == 0)
+        rc = read_opt(r, gc, s, has, contact_opt, NOPT(contact_opt), mm);
     }
     if (rc == 0)
       s->m = mm;
@@ -732,7 +728,6 @@ hdf5_next(void *st, gn_snapshot *s, gn_errctx *e)
   char name[64];
   snprintf(name, sizeof name, "snapshot_%07zu", r->next);
   snprintf(r->where, sizeof r->where, "%s", name);
-  r->named = 0;
   gni_h5_quiet q;
   gni_h5_quiet_on(&q);
   htri_t ex = H5Lexists(r->file, name, H5P_DEFAULT);
