@@ -22,26 +22,18 @@
 enum { TMP_SLOTS = 64 };
 static _Atomic(char *) tmp_slot[TMP_SLOTS];
 
+/* The first slot holding `from` now holds `to`: register is NULL -> name,
+ * unregister name -> NULL. */
 static void
-tmp_register(char *name)
+tmp_swap(char *from, char *to)
 {
   for (int k = 0; k < TMP_SLOTS; k++) {
-    char *expect = NULL;
-    if (atomic_compare_exchange_strong(&tmp_slot[k], &expect, name))
+    char *expect = from;
+    if (atomic_compare_exchange_strong(&tmp_slot[k], &expect, to))
       return;
   }
-  /* more than TMP_SLOTS outputs at once: this one is not cleaned up on a
-   * signal (a file left behind, nothing worse) */
-}
-
-static void
-tmp_unregister(char *name)
-{
-  for (int k = 0; k < TMP_SLOTS; k++) {
-    char *expect = name;
-    if (atomic_compare_exchange_strong(&tmp_slot[k], &expect, NULL))
-      return;
-  }
+  /* registering more than TMP_SLOTS outputs at once: this one is not
+   * cleaned up on a signal (a file left behind, nothing worse) */
 }
 
 int
@@ -97,7 +89,7 @@ gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e)
         break;
     }
     if (fd >= 0) {
-      tmp_register(o->tmp);
+      tmp_swap(NULL, o->tmp);
       if (keep)
         (void)fchmod(fd, mode); /* best effort: e.g. not our file */
     }
@@ -132,7 +124,7 @@ gni_outfile_finish(gni_outfile *o, int commit, gn_errctx *e)
       unlink(o->tmp);
     }
     /* after the rename or unlink: a signal in between finds no file */
-    tmp_unregister(o->tmp);
+    tmp_swap(o->tmp, NULL);
   }
   free(o->path);
   free(o->tmp);
