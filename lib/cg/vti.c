@@ -117,15 +117,10 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
     }
   }
   gni_outfile of;
-  int fd = gni_outfile_open(&of, path, e);
-  if (fd < 0)
-    return e ? e->status : GN_EIO;
-  FILE *fp = fdopen(fd, "w");
-  if (!fp) {
-    close(fd);
-    gni_outfile_finish(&of, 0, NULL);
-    return gn_error_set(e, GN_EIO, path, 0, "cannot open for writing");
-  }
+  FILE *fp;
+  int rc = gni_outfile_fopen(&of, path, &fp, e);
+  if (rc != GN_OK)
+    return rc;
   fprintf(fp, "<?xml version=\"1.0\"?>\n"
               "<VTKFile type=\"ImageData\" version=\"0.1\" "
               "byte_order=\"LittleEndian\">\n");
@@ -159,7 +154,7 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
               "</VTKFile>\n");
   int bad = ferror(fp) != 0;
   bad |= fclose(fp) != 0;
-  int rc = gni_outfile_finish(&of, !bad, e);
+  rc = gni_outfile_finish(&of, !bad, e);
   if (bad)
     return gn_error_set(e, GN_EIO, path, 0, "write error");
   return rc;

@@ -103,6 +103,23 @@ gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e)
   return fd;
 }
 
+int
+gni_outfile_fopen(gni_outfile *o, const char *path, FILE **fp, gn_errctx *e)
+{
+  *fp = NULL;
+  int fd = gni_outfile_open(o, path, e);
+  if (fd < 0)
+    return e ? e->status : GN_EIO;
+  if (!(*fp = fdopen(fd, "w"))) {
+    int err = errno;
+    close(fd);
+    gni_outfile_finish(o, 0, NULL);
+    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
+                        GNI_STRERROR(err));
+  }
+  return GN_OK;
+}
+
 const char *
 gni_outfile_name(const gni_outfile *o)
 {

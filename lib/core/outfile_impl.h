@@ -10,6 +10,8 @@
 #ifndef GN_OUTFILE_IMPL_H
 #define GN_OUTFILE_IMPL_H
 
+#include <stdio.h>
+
 #include <granum/gn_error.h>
 
 typedef struct {
@@ -20,6 +22,11 @@ typedef struct {
 /* Open for writing; returns an fd (>= 0) or -1 with e filled (GN_EIO or
  * GN_ENOMEM).  `o` needs no initialisation. */
 int gni_outfile_open(gni_outfile *o, const char *path, gn_errctx *e);
+/* gni_outfile_open, then fdopen(fd, "w"): GN_OK with *fp, or a status with
+ * e filled ("cannot write: ..." naming `path`) and nothing left behind (the
+ * fd closed, the temporary file removed). */
+int gni_outfile_fopen(gni_outfile *o, const char *path, FILE **fp,
+                      gn_errctx *e);
 /* The name being written now (the temporary one, or the final one). */
 const char *gni_outfile_name(const gni_outfile *o);
 /* After the fd is closed: commit = 1 renames into place, 0 removes the

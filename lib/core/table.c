@@ -53,18 +53,10 @@ gn_table_writer_open(gn_table_writer **wp, const char *path,
   if (!path || strcmp(path, "-") == 0) {
     w->fp = stdout;
   } else {
-    int fd = gni_outfile_open(&w->out, path, e);
-    if (fd < 0) {
+    int rc = gni_outfile_fopen(&w->out, path, &w->fp, e);
+    if (rc != GN_OK) {
       free(w);
-      return e ? e->status : GN_EIO;
-    }
-    if (!(w->fp = fdopen(fd, "w"))) {
-      int err = errno;
-      close(fd);
-      gni_outfile_finish(&w->out, 0, NULL);
-      free(w);
-      return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
-                          GNI_STRERROR(err));
+      return rc;
     }
     w->to_file = 1;
   }

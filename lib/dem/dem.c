@@ -2853,16 +2853,10 @@ gn_dem_checkpoint_write(const gn_dem *d, const char *path, gn_errctx *e)
                         "step %ld failed: its state is not written",
                         d->failed_step);
   gni_outfile o;
-  int fd = gni_outfile_open(&o, path, e);
-  if (fd < 0)
-    return e ? e->status : GN_EIO;
-  FILE *fp = fdopen(fd, "w");
-  if (!fp) {
-    close(fd);
-    gni_outfile_finish(&o, 0, NULL);
-    return gn_error_set(e, GN_EIO, path, 0, "cannot write: %s",
-                        GNI_STRERROR(errno));
-  }
+  FILE *fp;
+  int rc = gni_outfile_fopen(&o, path, &fp, e);
+  if (rc != GN_OK)
+    return rc;
   ck_write(d, fp);
   int bad = ferror(fp);
   if (fclose(fp) != 0)

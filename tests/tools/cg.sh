@@ -75,6 +75,11 @@ ok $? "lucy grid on the lattice: mean nu = pi/6, mean p = 4/3"
 # VTK image data: well-formed XML, one value per cell of each scalar array
 run "$GRANUM" cg --width 0.5 --grid 3,2,2 --average : --vti "$TMPD/f.vti" --only nu "$ex"
 ok $rc "--vti runs"
+# the .vti opened through gni_outfile_fopen (shared with the tables and the
+# DEM checkpoints): a file that cannot be made is one line naming it, exit 1
+run "$GRANUM" cg --width 0.5 --grid 3,2,2 --average : --vti "$TMPD/none/f.vti" --only nu "$ex"
+[ $rc -eq 1 ] && oneline "$TMPD/err" "none/f.vti: cannot write: " && [ ! -e "$TMPD/none" ]
+ok $? "--vti into a missing directory: exit 1, one line naming the file ($(cat "$TMPD/err"))"
 if command -v python3 >/dev/null 2>&1; then
   python3 - "$TMPD/f.vti" <<'PY' >"$TMPD/py" 2>&1
 import sys, xml.etree.ElementTree as ET

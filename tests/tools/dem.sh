@@ -223,6 +223,9 @@ run "$G" dem -i /nonexistent.dump
 # as the uninterrupted run (frictional packing, so that the springs count)
 run "$G" dem $small --nu 0.66 --mu 0.5 --every 100000 --checkpoint "$TMPD/prep.ck" -o "$TMPD/prep.dump" --log /dev/null
 ok $rc "checkpoint written"
+run "$G" dem $small --nu 0.66 --mu 0.5 --every 100000 --checkpoint "$TMPD/none/x.ck" -o "$TMPD/ckd.dump" --log /dev/null
+[ $rc -eq 1 ] && oneline "$TMPD/err" "none/x.ck: cannot write: " && [ ! -e "$TMPD/ckd.dump" ]
+ok $? "unwritable checkpoint: exit 1, one line naming it, no dump ($(cat "$TMPD/err"))"
 run "$G" dem --restart "$TMPD/prep.ck" --protocol gas --steps 400 --every 100 --no-header
 cp "$TMPD/out" "$TMPD/A.tsv"
 run "$G" dem --restart "$TMPD/prep.ck" --protocol gas --steps 150 --every 150 --no-header --checkpoint "$TMPD/mid.ck"
