@@ -30,7 +30,7 @@ endif
 granumincludedir = $(includedir)/granum
 granuminclude_HEADERS = lib/granum/granum.h lib/granum/gn_error.h lib/granum/gn_common.h \
 	lib/granum/gn_table.h
-noinst_HEADERS = lib/core/outfile_impl.h lib/core/util_impl.h lib/core/gsl_impl.h lib/core/error_impl.h lib/core/enum_impl.h lib/core/dl_impl.h lib/core/mem_impl.h lib/core/box_impl.h bench/bench.h tests/testutil.h
+noinst_HEADERS = lib/core/gzin_impl.h lib/core/outfile_impl.h lib/core/util_impl.h lib/core/gsl_impl.h lib/core/error_impl.h lib/core/enum_impl.h lib/core/dl_impl.h lib/core/mem_impl.h lib/core/box_impl.h bench/bench.h tests/testutil.h
 
 pkgconfigdir = $(libdir)/pkgconfig
 pkgconfig_DATA = granum.pc

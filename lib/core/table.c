@@ -13,6 +13,7 @@
 #include <zlib.h>
 
 #include <granum/gn_table.h>
+#include "core/gzin_impl.h"
 #include "core/outfile_impl.h"
 #include "core/error_impl.h"
 
@@ -876,14 +877,7 @@ gn_table_reader_open(gn_table_reader **rp, const char *path, const char *label,
     free(r);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
-  if (is_stdin) {
-    int fd = dup(0);
-    r->gz = fd >= 0 ? gzdopen(fd, "rb") : NULL;
-    if (!r->gz && fd >= 0)
-      close(fd);
-  } else {
-    r->gz = gzopen(path, "rb");
-  }
+  r->gz = gni_gzin_open(path);
   if (!r->gz) {
     int err = errno;
     int status = gn_error_set(e, GN_EIO, lab, 0, "cannot open: %s",

@@ -20,6 +20,7 @@
 #endif
 
 #include "io/text_impl.h"
+#include "core/gzin_impl.h"
 #include "core/error_impl.h"
 
 struct gni_text {
@@ -58,14 +59,7 @@ gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
   if (!t)
     return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
   snprintf(t->path, sizeof t->path, "%s", strcmp(path, "-") ? path : "<stdin>");
-  if (strcmp(path, "-") == 0) {
-    int fd = dup(0);
-    t->gz = fd >= 0 ? gzdopen(fd, "rb") : NULL;
-    if (!t->gz && fd >= 0)
-      close(fd);
-  } else {
-    t->gz = gzopen(path, "rb");
-  }
+  t->gz = gni_gzin_open(path);
   if (!t->gz) {
     int err = errno;
     free(t);
