@@ -235,6 +235,34 @@ cli_parse_doubles(const char *s, double **vp, size_t *np)
   return 0;
 }
 
+void
+cli_only_columns(cli_ctx *c, const char *only,
+                 int (*find)(const char *name, void *ctx, size_t *k), void *ctx,
+                 size_t all, const char *hint, size_t *cols, size_t max,
+                 size_t *n)
+{
+  *n = 0;
+  if (!only) {
+    for (size_t k = 0; k < all && k < max; k++)
+      cols[(*n)++] = k;
+    return;
+  }
+  char **names;
+  size_t nn;
+  if (cli_parse_names(only, &names, &nn)) {
+    cli_usage(c, "--only: '%s' is not a comma list of column names", only);
+    return;
+  }
+  for (size_t q = 0; q < nn; q++) {
+    size_t k;
+    if (find(names[q], ctx, &k) != 0)
+      cli_usage(c, "--only: no column '%s'%s", names[q], hint);
+    else if (*n < max)
+      cols[(*n)++] = k;
+  }
+  cli_free_names(names, nn);
+}
+
 int
 cli_parse_names(const char *s, char ***namesp, size_t *np)
 {

@@ -103,6 +103,15 @@ int cli_parse_doubles(const char *s, double **v, size_t *n);
 /* "a,b,c" split into malloc'ed strings (free with cli_free_names). */
 int cli_parse_names(const char *s, char ***names, size_t *n);
 void cli_free_names(char **names, size_t n);
+/* --only NAMES of state, cg and polar: the index find() gives each name
+ * (0 when it names a column, its index in *k) into cols, at most max of
+ * them, *n their number; only NULL: the `all` columns 0, 1, ... (at most
+ * max).  A list that is not one, or a name find() does not know (its
+ * message ends with `hint`), is a usage error in c. */
+void cli_only_columns(cli_ctx *c, const char *only,
+                      int (*find)(const char *name, void *ctx, size_t *k),
+                      void *ctx, size_t all, const char *hint, size_t *cols,
+                      size_t max, size_t *n);
 /* "x,y,z" -> a unit vector; 0 on success. */
 int cli_parse_axis(const char *s, double axis[3]);
 

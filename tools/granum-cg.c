@@ -105,7 +105,7 @@ typedef struct {
   const char *only;
   int list;
   int progress; /* --progress */
-  int cols[NCOLS];
+  size_t cols[NCOLS];
   size_t ncols;
 } cg_cli;
 
@@ -282,12 +282,12 @@ column_want(int col)
   return GN_CG_WANT_ALL; /* flags: those of every pass */
 }
 
+/* a column of the table above (cli_only_columns) */
 static int
-find_col(const char *name)
+find_col(const char *name, void *ctx, size_t *k)
 {
-  size_t k;
-  return gn_state_column_lookup(columns, NCOLS, name, &k) == GN_OK ? (int)k
-                                                                   : -1;
+  (void)ctx;
+  return gn_state_column_lookup(columns, NCOLS, name, k) == GN_OK ? 0 : -1;
 }
 
 static int
@@ -447,25 +447,8 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
   }
   if (done >= 0)
     return done;
-  if (o->only) {
-    char **names;
-    size_t n;
-    if (cli_parse_names(o->only, &names, &n) || n == 0) {
-      cli_usage(c, "--only: '%s' is not a list of column names", o->only);
-    } else {
-      for (size_t k = 0; k < n; k++) {
-        int col = find_col(names[k]);
-        if (col < 0)
-          cli_usage(c, "--only: no column '%s' (see --list-columns)", names[k]);
-        else if (o->ncols < NCOLS)
-          o->cols[o->ncols++] = col;
-      }
-      cli_free_names(names, n);
-    }
-  } else {
-    for (int k = 0; k < NCOLS; k++)
-      o->cols[o->ncols++] = k;
-  }
+  cli_only_columns(c, o->only, find_col, NULL, NCOLS, " (see --list-columns)",
+                   o->cols, NCOLS, &o->ncols);
   /* compute only what the columns print (the .vti file holds everything) */
   o->cg.want = 0;
   for (size_t k = 0; k < o->ncols; k++)

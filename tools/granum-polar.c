@@ -65,7 +65,7 @@ typedef struct {
   int fmin_set;
   int cmin;
   const char *only;
-  int cols[MAXCOLS];
+  size_t cols[MAXCOLS];
   size_t ncols;
   unsigned mode_only; /* options given that belong to one mode (bits) */
 } polar_opts;
@@ -232,34 +232,24 @@ parse_quantity(const char *s, int *i)
   return st;
 }
 
+/* a column of the mode *ctx (cli_only_columns) */
+static int
+find_col(const char *name, void *ctx, size_t *k)
+{
+  int mode = *(const int *)ctx;
+  for (*k = 0; *k < mode_ncols[mode]; (*k)++)
+    if (strcmp(name, mode_cols[mode][*k]) == 0)
+      return 0;
+  return -1;
+}
+
 static void
 select_columns(cli_ctx *c, polar_opts *o)
 {
-  const char *const *names = mode_cols[o->mode];
-  size_t n = mode_ncols[o->mode];
-  o->ncols = 0;
-  if (!o->only) {
-    for (size_t k = 0; k < n; k++)
-      o->cols[o->ncols++] = (int)k;
-    return;
-  }
-  char **want;
-  size_t nw;
-  if (cli_parse_names(o->only, &want, &nw) || nw == 0) {
-    cli_usage(c, "--only: '%s' is not a comma list of column names", o->only);
-    return;
-  }
-  for (size_t k = 0; k < nw; k++) {
-    size_t j = 0;
-    while (j < n && strcmp(want[k], names[j]) != 0)
-      j++;
-    if (j == n)
-      cli_usage(c, "--only: no column '%s' in granum polar %s", want[k],
-                mode_names[o->mode]);
-    else if (o->ncols < MAXCOLS)
-      o->cols[o->ncols++] = (int)j;
-  }
-  cli_free_names(want, nw);
+  char hint[64];
+  snprintf(hint, sizeof hint, " in granum polar %s", mode_names[o->mode]);
+  cli_only_columns(c, o->only, find_col, &o->mode, mode_ncols[o->mode], hint,
+                   o->cols, MAXCOLS, &o->ncols);
 }
 
 /* Returns -1 to continue, or an exit status. */

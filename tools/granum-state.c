@@ -122,6 +122,14 @@ enum {
   OPT_JOBS
 };
 
+/* a column of gn_state's registry (cli_only_columns) */
+static int
+find_col(const char *name, void *ctx, size_t *k)
+{
+  (void)ctx;
+  return gn_state_column_find(name, k) == GN_OK ? 0 : -1;
+}
+
 /* Returns -1 to continue, or an exit status. */
 static int
 parse(cli_ctx *c, state_opts *o, int argc, char **argv)
@@ -274,29 +282,8 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
   if (o->st.region && !isnan(o->st.volume))
     cli_usage(c, "--volume and --region exclude each other (the region has "
                  "its own volume)");
-  o->ncols = 0;
-  if (o->only) {
-    char **names;
-    size_t n;
-    if (cli_parse_names(o->only, &names, &n)) {
-      cli_usage(c, "--only: '%s' is not a comma list of column names", o->only);
-    } else {
-      for (size_t k = 0; k < n; k++) {
-        size_t col;
-        if (gn_state_column_find(names[k], &col) != GN_OK)
-          cli_usage(c, "--only: no column '%s' (--list-columns lists them)",
-                    names[k]);
-        else
-          o->cols[o->ncols++] = col;
-        if (o->ncols == MAXCOLS)
-          break;
-      }
-      cli_free_names(names, n);
-    }
-  } else {
-    for (size_t k = 0; k < gn_state_column_count() && k < MAXCOLS; k++)
-      o->cols[o->ncols++] = k;
-  }
+  cli_only_columns(c, o->only, find_col, NULL, gn_state_column_count(),
+                   " (--list-columns lists them)", o->cols, MAXCOLS, &o->ncols);
   return cli_loop_args(c, &o->loop, argc, argv);
 }
 

@@ -224,4 +224,12 @@ for cols in x,y,z n rho,vx,vy,vz,jx,jy,jz nu C,coord \
 done
 [ -z "$bad" ] && [ "$rows" -eq $((14 * 33)) ]
 ok $? "--only: each of 14 column lists as the full run's columns, byte for byte ($rows rows${bad:+; differ:$bad})"
+# --only's names (cli_only_columns, shared with state and polar): an unknown name and a
+# list with an empty name are usage errors naming them, nothing on stdout
+run "$GRANUM" cg --only p,nope --width 0.5 --grid 1,1,1 "$ex"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum cg: --only: no column 'nope' (see --list-columns)" "$TMPD/err"
+ok $? "--only p,nope: exit 2 naming nope ($(head -1 "$TMPD/err"))"
+run "$GRANUM" cg --only "p,,nu" --width 0.5 --grid 1,1,1 "$ex"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum cg: --only: 'p,,nu' is not a comma list of column names" "$TMPD/err"
+ok $? "--only p,,nu: exit 2 naming the list ($(head -1 "$TMPD/err"))"
 done_testing

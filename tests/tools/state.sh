@@ -480,4 +480,12 @@ for x in 1:3.75 3.75:6; do for y in -1:2.5 2.5:4; do for z in 1.5:4 4:6.5; do se
 parts "$@"; ok $? "the 8 boxes of a 2 x 2 x 2 partition: the same"
 run "$GRANUM" state --preset lammps-hooke --contacts "$d/tri-pairs.%.dump.gz" --region slab:z:1:7 "$d/tri-atoms.%.dump.gz"
 [ "$rc" -eq 1 ] && grep -q "longer than the periodic box" "$TMPD/err"; ok $? "a slab longer than the period: refused"
+# --only's names (cli_only_columns, shared with cg and polar): an unknown name and a
+# list with an empty name are usage errors naming them, nothing on stdout
+run "$GRANUM" state --only p,nope "$ex"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum state: --only: no column 'nope' (--list-columns lists them)" "$TMPD/err"
+ok $? "--only p,nope: exit 2 naming nope ($(head -1 "$TMPD/err"))"
+run "$GRANUM" state --only "p,,nu" "$ex"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum state: --only: 'p,,nu' is not a comma list of column names" "$TMPD/err"
+ok $? "--only p,,nu: exit 2 naming the list ($(head -1 "$TMPD/err"))"
 done_testing
