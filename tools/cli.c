@@ -725,6 +725,27 @@ cli_option_int(cli_ctx *c, const char *opt, const char *arg, long lo, long hi,
 }
 
 int
+cli_option_vec3(cli_ctx *c, const char *opt, const char *arg, const char *what,
+                double v[3])
+{
+  char **s;
+  size_t n;
+  double x[3];
+  int bad = cli_parse_names(arg, &s, &n) || n != 3;
+  for (size_t k = 0; !bad && k < 3; k++)
+    bad = cli_parse_double(s[k], &x[k]) || !isfinite(x[k]);
+  if (n)
+    cli_free_names(s, n);
+  if (bad) {
+    cli_usage(c, "--%s: '%s' is not three numbers %s", opt, arg ? arg : "",
+              what);
+    return -1;
+  }
+  memcpy(v, x, sizeof x);
+  return 0;
+}
+
+int
 cli_option_doubles(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
                    double **v, size_t *n)
 {

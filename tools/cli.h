@@ -253,6 +253,11 @@ int cli_option_double(cli_ctx *c, const char *opt, const char *arg,
  * success. */
 int cli_option_int(cli_ctx *c, const char *opt, const char *arg, long lo,
                    long hi, int *v);
+/* The argument of --OPT as three finite numbers X,Y,Z into v (a vector:
+ * --gravity); otherwise "--OPT: 'ARG' is not three numbers WHAT" is
+ * collected and v is left as it was.  0 on success. */
+int cli_option_vec3(cli_ctx *c, const char *opt, const char *arg,
+                    const char *what, double v[3]);
 /* The same for a list or range (cli_parse_doubles); the previous *v is
  * freed and replaced (NULL, 0 on error). */
 int cli_option_doubles(cli_ctx *c, const char *opt, const char *arg,

@@ -419,19 +419,9 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
       o->external = 1;
       o->cg.fext_stress = 1;
       break;
-    case OPT_GRAVITY: {
-      double *v = NULL;
-      size_t nv = 0;
-      int bad = cli_parse_doubles(optarg, &v, &nv) || nv != 3;
-      for (size_t k = 0; !bad && k < 3; k++)
-        bad = !isfinite(v[k]);
-      if (bad)
-        cli_usage(c, "--gravity: '%s' is not three numbers GX,GY,GZ", optarg);
-      else
-        memcpy(o->gravity, v, sizeof o->gravity);
-      free(v);
+    case OPT_GRAVITY:
+      cli_option_vec3(c, "gravity", optarg, "GX,GY,GZ", o->gravity);
       break;
-    }
     case OPT_ONLY:
       o->only = optarg;
       break;

@@ -259,19 +259,9 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
     case OPT_EXTERNAL:
       o->st.external = 1;
       break;
-    case OPT_GRAVITY: {
-      char **v;
-      size_t n;
-      int bad = cli_parse_names(optarg, &v, &n) || n != 3;
-      for (size_t k = 0; !bad && k < 3; k++)
-        bad = cli_parse_double(v[k], &o->st.gravity[k])
-              || !isfinite(o->st.gravity[k]);
-      if (n)
-        cli_free_names(v, n);
-      if (bad)
-        cli_usage(c, "--gravity: '%s' is not three numbers GX,GY,GZ", optarg);
+    case OPT_GRAVITY:
+      cli_option_vec3(c, "gravity", optarg, "GX,GY,GZ", o->st.gravity);
       break;
-    }
     default:
       c->nerrors++;
       break;

@@ -232,4 +232,11 @@ ok $? "--only p,nope: exit 2 naming nope ($(head -1 "$TMPD/err"))"
 run "$GRANUM" cg --only "p,,nu" --width 0.5 --grid 1,1,1 "$ex"
 [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum cg: --only: 'p,,nu' is not a comma list of column names" "$TMPD/err"
 ok $? "--only p,,nu: exit 2 naming the list ($(head -1 "$TMPD/err"))"
+# --gravity through cli_option_vec3 (shared with granum state): three finite
+# numbers X,Y,Z; a range lo:hi:step that makes three was taken before
+for g in 0:2:1 1,2 1,2,nan; do
+  run "$GRANUM" cg --width 0.5 --grid 1,1,1 --external --gravity "$g" --only p "$ex"
+  [ $rc -eq 2 ] && grep -q "^granum cg: --gravity: '$g' is not three numbers GX,GY,GZ" "$TMPD/err"
+  ok $? "--gravity $g: exit 2 naming it ($(head -1 "$TMPD/err"))"
+done
 done_testing
