@@ -711,15 +711,30 @@ cli_option_double(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
 }
 
 int
+cli_option_long(cli_ctx *c, const char *opt, const char *arg, long lo, long hi,
+                long *v)
+{
+  long l;
+  if (cli_parse_long(arg, &l) != 0 || l < lo || l > hi) {
+    if (hi == LONG_MAX)
+      cli_usage(c, "--%s: '%s' is not a whole number >= %ld", opt,
+                arg ? arg : "", lo);
+    else
+      cli_usage(c, "--%s: '%s' is not a whole number in [%ld, %ld]", opt,
+                arg ? arg : "", lo, hi);
+    return -1;
+  }
+  *v = l;
+  return 0;
+}
+
+int
 cli_option_int(cli_ctx *c, const char *opt, const char *arg, long lo, long hi,
                int *v)
 {
   long l;
-  if (cli_parse_long(arg, &l) != 0 || l < lo || l > hi) {
-    cli_usage(c, "--%s: '%s' is not a whole number in [%ld, %ld]", opt,
-              arg ? arg : "", lo, hi);
+  if (cli_option_long(c, opt, arg, lo, hi, &l) != 0)
     return -1;
-  }
   *v = (int)l;
   return 0;
 }

@@ -5,6 +5,7 @@
 #define GN_CLI_H
 
 #include <getopt.h>
+#include <limits.h> /* LONG_MAX: cli_option_long without an upper limit */
 #include <stddef.h>
 #include <stdio.h>
 
@@ -249,8 +250,11 @@ const char *cli_domain_name(cli_domain d);
 int cli_option_double(cli_ctx *c, const char *opt, const char *arg,
                       cli_domain d, double *v);
 /* The argument of --OPT as a whole number in [lo, hi] into *v; otherwise
- * "--OPT: 'ARG' is not a whole number in [LO, HI]" is collected.  0 on
- * success. */
+ * "--OPT: 'ARG' is not a whole number in [LO, HI]" (">= LO" when hi is
+ * LONG_MAX) is collected and *v is left as it was.  0 on success. */
+int cli_option_long(cli_ctx *c, const char *opt, const char *arg, long lo,
+                    long hi, long *v);
+/* The same into an int (hi <= INT_MAX). */
 int cli_option_int(cli_ctx *c, const char *opt, const char *arg, long lo,
                    long hi, int *v);
 /* The argument of --OPT as three finite numbers X,Y,Z into v (a vector:

@@ -326,9 +326,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     case 'V':
       return cli_version(c);
     case 'n':
-      if (cli_parse_long(optarg, &l) || l < 1 || l > 100000000)
-        cli_usage(c, "--particles: '%s' is not a whole number >= 1", optarg);
-      else
+      if (cli_option_long(c, "particles", optarg, 1, 100000000, &l) == 0)
         o->n = (size_t)l;
       break;
     case 'w':
@@ -347,9 +345,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       num(c, "vrms", optarg, &o->vrms, 0, 0, 1e300);
       break;
     case OPT_SEED:
-      if (cli_parse_long(optarg, &l) || l < 0)
-        cli_usage(c, "--seed: '%s' is not a whole number >= 0", optarg);
-      else
+      if (cli_option_long(c, "seed", optarg, 0, LONG_MAX, &l) == 0)
         o->seed = (unsigned long)l;
       break;
     case 'i':
@@ -406,10 +402,9 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       o->p.sort = 0;
       break;
     case OPT_THREADS:
-      if (cli_parse_long(optarg, &l) || l < 1 || l > GN_DEM_MAX_THREADS)
-        cli_usage(c, "--threads: '%s' is not a whole number in 1 .. %d", optarg,
-                  GN_DEM_MAX_THREADS);
-      else if (l > 1 && !gn_dem_threads_available())
+      if (cli_option_long(c, "threads", optarg, 1, GN_DEM_MAX_THREADS, &l) != 0)
+        break;
+      if (l > 1 && !gn_dem_threads_available())
         cli_usage(c,
                   "--threads %ld: this granum was built without OpenMP "
                   "(1 only)",
@@ -430,10 +425,8 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       num(c, "probe-strain", optarg, &o->po.delta, 0, 1, 0.01);
       break;
     case OPT_PROBE_RELAX:
-      if (cli_parse_long(optarg, &l) || l < 0)
-        cli_usage(c, "--probe-relax: '%s' is not a whole number >= 0", optarg);
-      else
-        o->po.relax_steps = l;
+      cli_option_long(c, "probe-relax", optarg, 0, LONG_MAX,
+                      &o->po.relax_steps);
       break;
     case OPT_DTF:
       num(c, "dt-factor", optarg, &o->p.dt_factor, 0, 1, 0.5);
@@ -446,10 +439,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
         CLI_USAGE_ENUM(c, "--protocol", optarg, "", gn_dem_protocol_name);
       break;
     case OPT_CYCLES:
-      if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
-        cli_usage(c, "--cycles: '%s' is not a whole number >= 1", optarg);
-      else
-        o->pr.cycles = l;
+      cli_option_long(c, "cycles", optarg, 1, 1000000, &o->pr.cycles);
       break;
     case OPT_WAVE:
       if (gn_dem_wave_parse(optarg, &o->pr.wave) != GN_OK)
@@ -481,10 +471,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       num(c, "gas-time", optarg, &o->pr.gas_time, 0, 0, 1e12);
       break;
     case OPT_STEPS:
-      if (cli_parse_long(optarg, &l) || l < 0)
-        cli_usage(c, "--steps: '%s' is not a whole number >= 0", optarg);
-      else
-        o->pr.gas_steps = l;
+      cli_option_long(c, "steps", optarg, 0, LONG_MAX, &o->pr.gas_steps);
       break;
     case OPT_RELAX_TIME:
       num(c, "relax-time", optarg, &o->pr.relax_time, 0, 0, 1e12);
@@ -513,10 +500,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
         cli_usage(c, "--dump-format: '%s' is not native or hdf5", optarg);
       break;
     case 'k':
-      if (cli_parse_long(optarg, &l) || l < 1)
-        cli_usage(c, "--every: '%s' is not a whole number >= 1", optarg);
-      else
-        o->every = l;
+      cli_option_long(c, "every", optarg, 1, LONG_MAX, &o->every);
       break;
     case OPT_LOG:
       o->out.output = optarg;

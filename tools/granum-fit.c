@@ -349,12 +349,10 @@ main_fit(int argc, char **argv)
       o.start = optarg;
       break;
     case O_MAXITER:
-      if (cli_parse_long(optarg, &o.maxiter) || o.maxiter < 1)
-        cli_usage(&c, "--maxiter: '%s' is not a whole number >= 1", optarg);
+      cli_option_long(&c, "maxiter", optarg, 1, LONG_MAX, &o.maxiter);
       break;
     case O_CURVE:
-      if (cli_parse_long(optarg, &o.curve) || o.curve < 2 || o.curve > 10000000)
-        cli_usage(&c, "--curve: '%s' is not a whole number >= 2", optarg);
+      cli_option_long(&c, "curve", optarg, 2, 10000000, &o.curve);
       break;
     case O_PTABLE:
       o.params_table = 1;

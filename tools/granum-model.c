@@ -724,7 +724,6 @@ main_model(int argc, char **argv)
       cli_option_double(&c, optname(opt), optarg, param_domain(k), &o.given[k]);
       continue;
     }
-    long v;
     switch (opt) {
     case 'h':
       help();
@@ -761,16 +760,11 @@ main_model(int argc, char **argv)
       o.load_only = 1;
       break;
     case O_CYCLES:
-      if (cli_parse_long(optarg, &v) || v < 1 || v > 100000)
-        cli_usage(&c, "--cycles: '%s' is not a whole number in 1..100000",
-                  optarg);
-      o.cycles = v;
+      cli_option_long(&c, "cycles", optarg, 1, 100000, &o.cycles);
       seen_cycles = 1;
       break;
     case O_POINTS:
-      if (cli_parse_long(optarg, &v) || v < 2 || v > 10000000)
-        cli_usage(&c, "--points: '%s' is not a whole number >= 2", optarg);
-      o.points = v;
+      cli_option_long(&c, "points", optarg, 2, 10000000, &o.points);
       break;
     case O_W:
       cli_option_double(&c, "w", optarg, CLI_WIDTH, &o.w);

@@ -345,9 +345,7 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       o->exact = 1;
       break;
     case 'n':
-      if (cli_parse_long(optarg, &o->points) != 0 || o->points < 2
-          || o->points > 1000000)
-        cli_usage(c, "--points: '%s' is not a number in 2..1000000", optarg);
+      cli_option_long(c, "points", optarg, 2, 1000000, &o->points);
       break;
     case OPT_MODEL:
       if (strcmp(optarg, "hertz") == 0)

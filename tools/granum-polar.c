@@ -307,10 +307,7 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
         o->axis_kind = AXIS_FIXED;
       break;
     case OPT_BINS:
-      if (cli_parse_long(optarg, &l) || l < 1 || l > 1000000)
-        cli_usage(c, "--bins: '%s' is not a whole number in [1, 1000000]",
-                  optarg);
-      else
+      if (cli_option_long(c, "bins", optarg, 1, 1000000, &l) == 0)
         o->bins = l;
       break;
     case OPT_NOFOLD:

@@ -43,4 +43,20 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
     skip "granum $cmd: no long option with an argument in --help"
   fi
 done
+# whole-number options through cli_option_long: the range named as checked
+# (before, --cycles 2000000 said ">= 1" and moduli's --points "a number in")
+while read -r cmd opt arg want; do
+  run "$GRANUM" $cmd "$opt" "$arg"
+  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] \
+    && grep -qxF -- "granum $cmd: $opt: '$arg' is not a whole number $want" "$TMPD/err"
+  ok $? "granum $cmd $opt $arg: exit 2, 'is not a whole number $want' ($(head -n 1 "$TMPD/err"))"
+done <<'EOF2'
+dem --cycles 2000000 in [1, 1000000]
+dem --steps -1 >= 0
+dem --threads 0 in [1, 256]
+fit --maxiter 0 >= 1
+model --points 1 in [2, 10000000]
+moduli --points x in [2, 1000000]
+polar --bins 0 in [1, 1000000]
+EOF2
 done_testing
