@@ -442,6 +442,21 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
   return CLI_EXIT_OK;
 }
 
+/* The values of a list option, or when it was not given (v NULL) its default
+ * 0, 0.01, ..., 0.01 (n - 1) in def[n]; *count their number. */
+static const double *
+list_or_steps(const double *v, size_t nv, double *def, size_t n, size_t *count)
+{
+  if (v) {
+    *count = nv;
+    return v;
+  }
+  for (size_t k = 0; k < n; k++)
+    def[k] = (double)k * 0.01;
+  *count = n;
+  return def;
+}
+
 /* ---- integrals ---------------------------------------------------------*/
 static int
 run_integrals(const cli_ctx *c, const moduli_opts *o)
@@ -638,14 +653,8 @@ run_hertz(const cli_ctx *c, const moduli_opts *o)
     gn_table_reader_close(&r);
   } else {
     double def[61];
-    const double *g = o->gamma;
-    size_t n = o->ngamma;
-    if (!g) {
-      for (int k = 0; k <= 60; k++)
-        def[k] = k * 0.01;
-      g = def;
-      n = 61;
-    }
+    size_t n;
+    const double *g = list_or_steps(o->gamma, o->ngamma, def, 61, &n);
     for (size_t k = 0; k < n; k++) {
       double dn, bb, cc; /* Eq. 32 with Delta0 = 1: dn = Delta/Delta0 */
       gn_moduli_path_eq32(g[k], 1, &dn, &bb, &cc);
@@ -674,14 +683,8 @@ run_linear(const cli_ctx *c, const moduli_opts *o)
   gn_table_comment(w, "units: all columns 1");
   gn_table_columns(w, 6, cols);
   double def[16];
-  const double *e = o->eps;
-  size_t n = o->neps;
-  if (!e) {
-    for (int k = 0; k <= 15; k++)
-      def[k] = k * 0.01;
-    e = def;
-    n = 16;
-  }
+  size_t n;
+  const double *e = list_or_steps(o->eps, o->neps, def, 16, &n);
   for (size_t k = 0; k < n; k++) {
     double b12, b13, f11, f33, fd;
     gn_moduli_linear_normalised(e[k], o->kratio, o->exact, &b12, &b13);
