@@ -624,6 +624,10 @@ cli_in_domain(double x, cli_domain d)
     return x > 0 && x <= 1;
   case CLI_C1:
     return x >= 0 && x <= 100;
+  case CLI_OPEN01:
+    return x > 0 && x < 1;
+  case CLI_TOL01:
+    return x >= 0 && x < 1;
   }
   return 0;
 }
@@ -648,6 +652,10 @@ cli_domain_name(cli_domain d)
     return "an exponent in (0, 1]";
   case CLI_C1:
     return "a number in [0, 100]";
+  case CLI_OPEN01:
+    return "a number in (0, 1)";
+  case CLI_TOL01:
+    return "a number in [0, 1)";
   }
   return "a number";
 }

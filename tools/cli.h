@@ -221,7 +221,9 @@ typedef enum {
   CLI_FRACTION, /* a volume fraction: 0 < x < 1 */
   CLI_UNIT,     /* a fraction or probability: 0 <= x <= 1 */
   CLI_EXPONENT, /* Eq. 12's alpha: 0 < x <= 1 */
-  CLI_C1        /* Eq. 12's C1: 0 <= x <= 100 */
+  CLI_C1,       /* Eq. 12's C1: 0 <= x <= 100 */
+  CLI_OPEN01,   /* a significance level, a tolerance: 0 < x < 1 */
+  CLI_TOL01     /* a relative tolerance that may be 0: 0 <= x < 1 */
 } cli_domain;
 /* The rows of one snapshot (state, cg, particles, polar, ...), issue 9:
  * an infinite value is an overflow (each input value is within +-1e100,

@@ -348,20 +348,14 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
         o->order = (int)l;
       break;
     case OPT_ALPHA:
-      if (cli_parse_double(optarg, &x) || !(x > 0 && x < 1))
-        cli_usage(c, "--alpha: '%s' is not a number in (0, 1)", optarg);
-      else
-        o->alpha = x;
+      cli_option_double(c, "alpha", optarg, CLI_OPEN01, &o->alpha);
       break;
     case OPT_WEIGHTS:
       if (gn_polar_weight_parse(optarg, &o->weight))
         CLI_USAGE_ENUM(c, "--weights", optarg, "", gn_polar_weight_name);
       break;
     case OPT_CHI:
-      if (cli_parse_double(optarg, &x) || !(x >= 0 && x <= 1))
-        cli_usage(c, "--chi: '%s' is not a number in [0, 1]", optarg);
-      else
-        o->pdf.chi = x;
+      cli_option_double(c, "chi", optarg, CLI_UNIT, &o->pdf.chi);
       break;
     case OPT_FMAX:
       cli_option_double(c, "fmax", optarg, CLI_POSITIVE, &o->pdf.fmax);

@@ -160,7 +160,6 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
           { "gravity", required_argument, NULL, OPT_GRAVITY },
           { NULL, 0, NULL, 0 } };
   int opt, done = -1;
-  double x;
   while ((opt = cli_dump_getopt(c, argc, argv, "ho:VF:", longopts, &o->out,
                                 &o->loop, usage, &done))
          != -1) {
@@ -184,28 +183,16 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       o->st.single_pass = 1;
       break;
     case OPT_MU:
-      if (cli_parse_double(optarg, &x) || !(x >= 0) || !isfinite(x))
-        cli_usage(c, "--mu: '%s' is not a number >= 0", optarg);
-      else
-        o->st.mu = x;
+      cli_option_double(c, "mu", optarg, CLI_NONNEG, &o->st.mu);
       break;
     case OPT_SLIDE_TOL:
-      if (cli_parse_double(optarg, &x) || !(x >= 0 && x < 1))
-        cli_usage(c, "--slide-tol: '%s' is not a number in [0, 1)", optarg);
-      else
-        o->st.slide_tol = x;
+      cli_option_double(c, "slide-tol", optarg, CLI_TOL01, &o->st.slide_tol);
       break;
     case OPT_STRONG_TOL:
-      if (cli_parse_double(optarg, &x) || !(x >= 0 && x < 1))
-        cli_usage(c, "--strong-tol: '%s' is not a number in [0, 1)", optarg);
-      else
-        o->st.strong_tol = x;
+      cli_option_double(c, "strong-tol", optarg, CLI_TOL01, &o->st.strong_tol);
       break;
     case OPT_K:
-      if (cli_parse_double(optarg, &x) || !(x > 0) || !isfinite(x))
-        cli_usage(c, "--k: '%s' is not a positive number", optarg);
-      else
-        o->st.k = x;
+      cli_option_double(c, "k", optarg, CLI_POSITIVE, &o->st.k);
       break;
     case OPT_TENSION:
       o->st.tension_positive = 1;
@@ -251,10 +238,7 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
         cli_usage(c, "--weight: '%s' is not volume or centre", optarg);
       break;
     case OPT_VOLUME:
-      if (cli_parse_double(optarg, &x) || !(x > 0) || !isfinite(x))
-        cli_usage(c, "--volume: '%s' is not a positive number", optarg);
-      else
-        o->st.volume = x;
+      cli_option_double(c, "volume", optarg, CLI_POSITIVE, &o->st.volume);
       break;
     case OPT_EXTERNAL:
       o->st.external = 1;

@@ -162,9 +162,7 @@ parse(cli_ctx *c, tensor_opts *o, int argc, char **argv, int *done)
         CLI_USAGE_ENUM(c, "--solver", optarg, "", gn_tensor_solver_name);
       break;
     case OPT_TOL:
-      if (cli_parse_double(optarg, &o->t.tol) != 0 || !(o->t.tol > 0)
-          || !(o->t.tol < 1))
-        cli_usage(c, "--tol: '%s' is not a number in (0, 1)", optarg);
+      cli_option_double(c, "tol", optarg, CLI_OPEN01, &o->t.tol);
       break;
     }
   }

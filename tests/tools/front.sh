@@ -59,4 +59,21 @@ model --points 1 in [2, 10000000]
 moduli --points x in [2, 1000000]
 polar --bins 0 in [1, 1000000]
 EOF2
+# number options through cli_option_double and its domains (state's, polar's
+# and tensor's were hand-written checks): exit 2 naming the domain
+while read -r cmd opt arg want; do
+  run "$GRANUM" $cmd "$opt" "$arg"
+  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] \
+    && grep -qxF -- "granum ${cmd%% *}: $opt: '$arg' is not $want" "$TMPD/err"
+  ok $? "granum $cmd $opt $arg: exit 2, 'is not $want' ($(head -n 1 "$TMPD/err"))"
+done <<'EOF2'
+state --mu inf a finite number >= 0
+state --slide-tol 1 a number in [0, 1)
+state --k 0 a finite number > 0
+state --volume nan a finite number > 0
+tensor --tol 0 a number in (0, 1)
+EOF2
+run "$GRANUM" polar fit --alpha 1
+[ $rc -eq 2 ] && grep -qxF -- "granum polar: --alpha: '1' is not a number in (0, 1)" "$TMPD/err"
+ok $? "granum polar fit --alpha 1: exit 2, 'is not a number in (0, 1)' ($(head -n 1 "$TMPD/err"))"
 done_testing
