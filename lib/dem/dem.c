@@ -2481,6 +2481,22 @@ run_steps(gn_dem *d, long nsteps, long every, gn_dem_callback cb, void *user,
   return rc;
 }
 
+/* A stage is over (gn_dem_run_shear, gn_dem_run_control): the box stays
+ * where it is, its length and tilt rates zero. */
+static void
+hold_box(gn_dem *d)
+{
+  d->shape = GN_DEM_SHAPE_HOLD;
+  memcpy(d->L0, d->L, sizeof d->L0);
+  memcpy(d->L1, d->L, sizeof d->L1);
+  memcpy(d->T0, d->T, sizeof d->T0);
+  memcpy(d->T1, d->T, sizeof d->T1);
+  d->Edot[0] = d->Edot[1] = d->Edot[2] = 0;
+  d->Eh[0] = d->Eh[1] = d->Eh[2] = 0;
+  d->Eo[0] = d->Eo[1] = d->Eo[2] = 0;
+  d->Eho[0] = d->Eho[1] = d->Eho[2] = 0;
+}
+
 int
 gn_dem_run(gn_dem *d, const gn_dem_stage *st, long every, gn_dem_callback cb,
            void *user, gn_errctx *e)
@@ -2539,16 +2555,7 @@ gn_dem_run_shear(gn_dem *d, const gn_dem_stage *st, const double shear[3],
   if (st->duration > 0 && nsteps < 1)
     nsteps = 1;
   int rc = run_steps(d, nsteps, every, cb, user, e);
-  /* the stage is over: the box stays where it is */
-  d->shape = GN_DEM_SHAPE_HOLD;
-  memcpy(d->L0, d->L, sizeof d->L0);
-  memcpy(d->L1, d->L, sizeof d->L1);
-  memcpy(d->T0, d->T, sizeof d->T0);
-  memcpy(d->T1, d->T, sizeof d->T1);
-  d->Edot[0] = d->Edot[1] = d->Edot[2] = 0;
-  d->Eh[0] = d->Eh[1] = d->Eh[2] = 0;
-  d->Eo[0] = d->Eo[1] = d->Eo[2] = 0;
-  d->Eho[0] = d->Eho[1] = d->Eho[2] = 0;
+  hold_box(d);
   return rc;
 }
 
@@ -2596,15 +2603,7 @@ gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
     nsteps = 1;
   int rc = run_steps(d, nsteps, every, cb, user, e);
   d->ctl = d->servo = 0;
-  d->shape = GN_DEM_SHAPE_HOLD;
-  memcpy(d->L0, d->L, sizeof d->L0);
-  memcpy(d->L1, d->L, sizeof d->L1);
-  memcpy(d->T0, d->T, sizeof d->T0);
-  memcpy(d->T1, d->T, sizeof d->T1);
-  d->Edot[0] = d->Edot[1] = d->Edot[2] = 0;
-  d->Eh[0] = d->Eh[1] = d->Eh[2] = 0;
-  d->Eo[0] = d->Eo[1] = d->Eo[2] = 0;
-  d->Eho[0] = d->Eho[1] = d->Eho[2] = 0;
+  hold_box(d);
   return rc;
 }
 
