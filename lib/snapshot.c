@@ -185,19 +185,73 @@ hash_id(long id, size_t mask)
   return (size_t)z & mask;
 }
 
+/* The ids' range [*lo, *lo + *span) is compact enough for a direct table
+ * (the readers' rule: at most 4n + 1024 slots); 0 when it is not. */
+static int
+compact_ids(const gn_snapshot *s, long *lo, size_t *span)
+{
+  long a = s->id[0], b = s->id[0];
+  for (size_t k = 1; k < s->n; k++) {
+    a = s->id[k] < a ? s->id[k] : a;
+    b = s->id[k] > b ? s->id[k] : b;
+  }
+  /* in doubles: b - a may overflow a long */
+  double d = (double)b - (double)a + 1;
+  if (!(d <= 4.0 * (double)s->n + 1024))
+    return 0;
+  *lo = a;
+  *span = (size_t)((unsigned long)b - (unsigned long)a) + 1;
+  return 1;
+}
+
+/* Room for cap slots of the lookup (a block that holds them is kept). */
+static int
+lookup_room(gn_snapshot *s, size_t cap)
+{
+  if (cap > SIZE_MAX / sizeof *s->lookup)
+    return GN_ENOMEM;
+  void *p = s->lookup;
+  if (gni_mem_grow(&p, 0, cap * sizeof *s->lookup) != GN_OK)
+    return GN_ENOMEM;
+  s->lookup = p;
+  return GN_OK;
+}
+
+static int
+twice(gn_snapshot *s, size_t k, gn_errctx *e)
+{
+  s->lookup_cap = 0; /* no half-built table is used */
+  return gn_error_set(e, GN_EFORMAT, NULL, 0, "particle id %ld appears twice",
+                      s->id[k]);
+}
+
 int
 gn_snapshot_index(gn_snapshot *s, gn_errctx *e)
 {
+  s->lookup_cap = 0;
+  s->lookup_direct = 0;
+  long lo = 0;
+  size_t span = 0;
+  if (s->n > 0 && compact_ids(s, &lo, &span)) {
+    if (lookup_room(s, span) != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+    memset(s->lookup, 0xff, span * sizeof *s->lookup); /* NO_PARTICLE */
+    for (size_t k = 0; k < s->n; k++) {
+      size_t *q = &s->lookup[(unsigned long)s->id[k] - (unsigned long)lo];
+      if (*q != GN_SNAPSHOT_NO_PARTICLE)
+        return twice(s, k, e);
+      *q = k;
+    }
+    s->lookup_lo = lo;
+    s->lookup_direct = 1;
+    s->lookup_cap = span;
+    return GN_OK;
+  }
   size_t cap = 16;
   while (cap < 2 * s->n)
     cap *= 2;
-  if (cap != s->lookup_cap) {
-    size_t *t = realloc(s->lookup, cap * sizeof *t);
-    if (!t)
-      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    s->lookup = t;
-    s->lookup_cap = cap;
-  }
+  if (lookup_room(s, cap) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   for (size_t k = 0; k < cap; k++)
     s->lookup[k] = GN_SNAPSHOT_NO_PARTICLE;
   size_t mask = cap - 1;
@@ -205,12 +259,12 @@ gn_snapshot_index(gn_snapshot *s, gn_errctx *e)
     size_t h = hash_id(s->id[k], mask);
     while (s->lookup[h] != GN_SNAPSHOT_NO_PARTICLE) {
       if (s->id[s->lookup[h]] == s->id[k])
-        return gn_error_set(e, GN_EFORMAT, NULL, 0,
-                            "particle id %ld appears twice", s->id[k]);
+        return twice(s, k, e);
       h = (h + 1) & mask;
     }
     s->lookup[h] = k;
   }
+  s->lookup_cap = cap;
   return GN_OK;
 }
 
@@ -219,6 +273,12 @@ gn_snapshot_find(const gn_snapshot *s, long id)
 {
   if (!s->lookup || s->lookup_cap == 0)
     return GN_SNAPSHOT_NO_PARTICLE;
+  if (s->lookup_direct) {
+    if (id < s->lookup_lo)
+      return GN_SNAPSHOT_NO_PARTICLE;
+    unsigned long k = (unsigned long)id - (unsigned long)s->lookup_lo;
+    return k < s->lookup_cap ? s->lookup[k] : GN_SNAPSHOT_NO_PARTICLE;
+  }
   size_t mask = s->lookup_cap - 1;
   size_t h = hash_id(id, mask);
   while (s->lookup[h] != GN_SNAPSHOT_NO_PARTICLE) {

@@ -14,12 +14,14 @@
  *      contacts, bad options;
  *   7. gn_snapshot_residual (the residual forces of opts.external and
  *      granum cg --external) on three particles, a pair contact, an open
- *      one and a wall contact under gravity, against the sums by hand.
+ *      one and a wall contact under gravity, against the sums by hand;
+ *   8. gn_snapshot_index / gn_snapshot_find over compact and sparse ids.
  * Tolerances: results that are sums of exact binary products are compared
  * exactly or within a few ulps; the ones through sqrt or pi within
  * 8 DBL_EPSILON relative. */
 #include <config.h>
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -913,6 +915,50 @@ residual(void)
   gn_snapshot_free(&s);
 }
 
+/* gn_snapshot_index and gn_snapshot_find against the ids as added: a
+ * compact range (the direct table: ids 5..104 shuffled), a sparse one
+ * (open addressing: multiples of 2^40, which a table over the range could
+ * not hold), each with ids below, between and above the range absent and
+ * a repeated id refused. */
+static void
+snapshot_index(void)
+{
+  for (int sparse = 0; sparse < 2; sparse++) {
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    long scale = sparse ? 1L << 40 : 1;
+    for (long k = 0; k < 100; k++) /* 37 is coprime with 100: a shuffle */
+      add_p(&s, (5 + (37 * k) % 100) * scale, (double)k, 0, 0, 0.5);
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    int rc = gn_snapshot_index(&s, &e);
+    int ok = rc == GN_OK && s.lookup_direct == !sparse;
+    for (long k = 0; k < 100; k++)
+      ok &= gn_snapshot_find(&s, (5 + (37 * k) % 100) * scale) == (size_t)k;
+    /* absent: next to the range (times the scale), and far outside it */
+    const long near[] = { 4, 105, 0, 1000 }, far[] = { -1, LONG_MIN, LONG_MAX };
+    for (size_t q = 0; q < 4; q++)
+      ok &= gn_snapshot_find(&s, near[q] * scale) == GN_SNAPSHOT_NO_PARTICLE;
+    for (size_t q = 0; q < 3; q++)
+      ok &= gn_snapshot_find(&s, far[q]) == GN_SNAPSHOT_NO_PARTICLE;
+    if (sparse)
+      ok &= gn_snapshot_find(&s, 5 * scale + 1) == GN_SNAPSHOT_NO_PARTICLE;
+    tap_ok(ok,
+           "gn_snapshot_index, %s ids: every id found at its index, "
+           "ids outside the set not",
+           sparse ? "sparse (hash)" : "compact (direct table)");
+    add_p(&s, 42 * scale, 0, 0, 0, 0.5);
+    gn_errctx_clear(&e);
+    rc = gn_snapshot_index(&s, &e);
+    tap_ok(rc == GN_EFORMAT && strstr(e.msg, "appears twice")
+               && gn_snapshot_find(&s, 42 * scale) == GN_SNAPSHOT_NO_PARTICLE,
+           "gn_snapshot_index, %s ids: a repeated id refused (%s), no table "
+           "left",
+           sparse ? "sparse" : "compact", e.msg);
+    gn_snapshot_free(&s);
+  }
+}
+
 int
 main(void)
 {
@@ -929,6 +975,7 @@ main(void)
   walls_and_more();
   strain();
   residual();
+  snapshot_index();
   gn_state_work_free(&work);
   (void)tap_ulps;
   (void)tap_skip;

@@ -81,9 +81,14 @@ typedef struct {
   double *normal;  /* the DEM code's unit contact normal, pointing from j to
                       i as the branch vector, 3m (GN_SNAPSHOT_HAS_NORMAL) */
 
-  /* id -> index lookup (open addressing), built by gn_snapshot_index() */
+  /* id -> index lookup, built by gn_snapshot_index(): when lookup_direct,
+   * a direct table lookup[id - lookup_lo] over the lookup_cap ids from
+   * lookup_lo on (compact ids, LAMMPS's 1..N: no hash, sequential
+   * access), else open addressing over lookup_cap slots (a power of 2) */
   size_t *lookup;
   size_t lookup_cap;
+  long lookup_lo;
+  int lookup_direct;
 } gn_snapshot;
 
 /* An empty snapshot (no allocation). */

@@ -495,6 +495,7 @@ gn_io_reader_next(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
     return r->status;
   }
   gn_errctx_clear(&r->err);
+  r->ids_distinct = 0;
   int rc = r->next(r->state, s, &r->err);
   if (rc == GN_OK)
     rc = gni_io_validate(r, s, &r->err);
@@ -521,6 +522,7 @@ gn_io_reader_next_blocks(gn_io_reader *r, gn_snapshot *s, size_t block,
   r->first = 0;
   r->began = 0;
   r->deferred = 0;
+  r->ids_distinct = 0;
   int rc = r->next(r->state, s, &r->err);
   if (rc == GN_OK && r->began) /* streamed: the last block, the checks */
     rc = gni_io_flush_end(r, s, &r->err);

@@ -76,6 +76,10 @@ struct gn_io_reader {
   int (*progress)(void *state, double *f);
   /* the dispatcher's: options, sticky error, counts, validation memory */
   int dedup;
+  /* set by a reader whose snapshot's ids it found distinct itself
+   * (gn_snapshot_index), so that the validation does not look again;
+   * cleared before each snapshot */
+  int ids_distinct;
   int status;
   gn_errctx err;
   long snapshots;

@@ -1253,11 +1253,6 @@ typedef struct {
   contact_plan cp;
   int *aslot, *cslot;
   char *acols_planned, *ccols_planned; /* column lines the plans are for */
-  /* id -> index as a direct table when the ids are compact (LAMMPS's
-   * 1..N): one load instead of a hash probe per contact end */
-  size_t *dense;
-  size_t dense_len, dense_cap;
-  long dense_lo;
   /* where each particle / kept contact row of the snapshot was read */
   row_map at_a, at_c;
   /* the wall contacts of the atom dump: WALL_VALS values per atom and set */
@@ -1314,45 +1309,17 @@ row_where(const row_map *a, size_t k, size_t *pc, long *line, int *atoms)
   return 0;
 }
 
-static void
-build_dense(lammps_state *L, const gn_snapshot *s)
-{
-  L->dense_len = 0;
-  if (s->n == 0)
-    return;
-  long lo = s->id[0], hi = s->id[0];
-  for (size_t k = 1; k < s->n; k++) {
-    lo = s->id[k] < lo ? s->id[k] : lo;
-    hi = s->id[k] > hi ? s->id[k] : hi;
-  }
-  double span = (double)hi - (double)lo + 1;
-  if (span > 4.0 * (double)s->n + 1024)
-    return; /* sparse ids: the hash table of gn_snapshot_index */
-  size_t len = (size_t)span;
-  if (len > L->dense_cap) {
-    void *d = L->dense;
-    if (len > SIZE_MAX / sizeof *L->dense
-        || gni_mem_grow(&d, 0, len * sizeof *L->dense) != GN_OK)
-      return; /* fall back to the hash table */
-    L->dense = d;
-    L->dense_cap = len;
-  }
-  for (size_t k = 0; k < len; k++)
-    L->dense[k] = GN_SNAPSHOT_NO_PARTICLE;
-  for (size_t k = 0; k < s->n; k++)
-    L->dense[s->id[k] - lo] = k;
-  L->dense_lo = lo;
-  L->dense_len = len;
-}
-
+/* The index of particle `id`: gn_snapshot_index's table, direct when the
+ * ids are compact (LAMMPS's 1..N: one load, no hash probe per contact end,
+ * inline here). */
 static size_t
-find_id(const lammps_state *L, const gn_snapshot *s, long id)
+find_id(const gn_snapshot *s, long id)
 {
-  if (L->dense_len) {
-    if (id < L->dense_lo
-        || (double)id - (double)L->dense_lo >= (double)L->dense_len)
+  if (s->lookup_direct && s->lookup_cap) {
+    if (id < s->lookup_lo)
       return GN_SNAPSHOT_NO_PARTICLE;
-    return L->dense[id - L->dense_lo];
+    unsigned long k = (unsigned long)id - (unsigned long)s->lookup_lo;
+    return k < s->lookup_cap ? s->lookup[k] : GN_SNAPSHOT_NO_PARTICLE;
   }
   return gn_snapshot_find(s, id);
 }
@@ -1378,7 +1345,6 @@ lammps_close(void *st)
   free(L->cslot);
   free(L->acols_planned);
   free(L->ccols_planned);
-  free(L->dense);
   free(L->at_a.run);
   free(L->at_c.run);
   free(L->wallv);
@@ -1674,7 +1640,8 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
     return gn_error_set(e, rc, gni_text_path(L->atoms.piece[0]), h->line,
                         "step %ld: %s", h->step, ie.msg);
   }
-  build_dense(L, s);
+  /* the ids were checked here: the validation need not look again */
+  L->owner->ids_distinct = 1;
   return GN_OK;
 }
 
@@ -1738,7 +1705,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
           return gn_error_set(
               e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
               "%s %.17g is not an integer atom id", keynames[K_ID1 + q], idv);
-        ij[q] = find_id(L, s, id);
+        ij[q] = find_id(s, id);
         if (ij[q] == GN_SNAPSHOT_NO_PARTICLE)
           return gn_error_set(e, GN_EFORMAT, gni_text_path(t),
                               gni_text_lineno(t),
@@ -1830,7 +1797,14 @@ inner_next(lammps_state *L, gn_snapshot *s, gn_errctx *e)
                         "step %ld: the particle file carries contacts of its "
                         "own (read it without --contacts)",
                         s->step);
-  build_dense(L, s);
+  /* the inner reader checked that the ids are distinct: only memory can
+   * fail here */
+  gn_errctx ie;
+  gn_errctx_clear(&ie);
+  if ((rc = gn_snapshot_index(s, &ie)) != GN_OK)
+    return gn_error_set(e, rc, L->inner_path, 0, "step %ld: %s", s->step,
+                        ie.msg);
+  L->owner->ids_distinct = 1;
   return read_contacts(L, s, e);
 }
 

@@ -313,9 +313,10 @@ check_particles(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
                   "particle %ld: mass %.17g is not positive and finite", id,
                   s->mass[p]);
   }
-  /* distinct ids: the second listing is the one reported */
+  /* distinct ids: the second listing is the one reported (a reader that
+   * indexed the ids has refused a repeated one with its own message) */
   size_t first, second;
-  int found = dup_id(&r->check, s, &first, &second);
+  int found = r->ids_distinct ? 0 : dup_id(&r->check, s, &first, &second);
   if (found < 0)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   if (found) {
