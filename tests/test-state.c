@@ -15,7 +15,8 @@
  *   7. gn_snapshot_residual (the residual forces of opts.external and
  *      granum cg --external) on three particles, a pair contact, an open
  *      one and a wall contact under gravity, against the sums by hand;
- *   8. gn_snapshot_index / gn_snapshot_find over compact and sparse ids.
+ *   8. the strong/weak classes against their definition computed here;
+ *   9. gn_snapshot_index / gn_snapshot_find over compact and sparse ids.
  * Tolerances: results that are sums of exact binary products are compared
  * exactly or within a few ulps; the ones through sqrt or pi within
  * 8 DBL_EPSILON relative. */
@@ -23,6 +24,7 @@
 
 #include <limits.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -915,6 +917,159 @@ residual(void)
   gn_snapshot_free(&s);
 }
 
+/* A deterministic uniform in [0, 1) (xorshift64*). */
+static double
+u01(uint64_t *z)
+{
+  *z ^= *z >> 12;
+  *z ^= *z << 25;
+  *z ^= *z >> 27;
+  return (double)((*z * 0x2545f4914f6cdd1dULL) >> 11) * 0x1.0p-53;
+}
+
+/* The classes by their definition, two passes in the order read: the
+ * mean f_n, then each contact strong when f_n > <f_n> (1 + tol) (Eq. 23,
+ * strong_tol = tol, <f_n> > 0 here), sliding when |f_t| >= mu f_n (1 -
+ * 1e-9); the sums of the sub-networks (f (x) l and n (x) n) and of their
+ * magnitudes (the scale of their rounding). */
+typedef struct {
+  double ns, nw, nsl, nst, ssl, wsl;
+  double ss[9], sw[9], fs[9], fw[9], as[9], af[9];
+} direct_cls;
+
+static void
+direct_classes(const gn_snapshot *s, double mu, double tol, direct_cls *d)
+{
+  memset(d, 0, sizeof *d);
+  double sum = 0;
+  for (int pass = 0; pass < 2; pass++)
+    for (size_t c = 0; c < s->m; c++) {
+      const double *xi = s->x + 3 * s->i[c], *xj = s->x + 3 * s->j[c];
+      const double *f = s->f + 3 * c;
+      double l[3] = { xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2] };
+      double inv = 1.0 / sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+      double n[3] = { l[0] * inv, l[1] * inv, l[2] * inv };
+      double fn = f[0] * n[0] + f[1] * n[1] + f[2] * n[2];
+      if (pass == 0) {
+        sum += fn;
+        continue;
+      }
+      double mean = sum / (double)s->m;
+      int strong = fn > mean + tol * fabs(mean);
+      double t[3] = { f[0] - fn * n[0], f[1] - fn * n[1], f[2] - fn * n[2] };
+      int slide = sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2])
+                  >= mu * fn * (1.0 - 1e-9);
+      *(strong ? &d->ns : &d->nw) += 1;
+      *(slide ? &d->nsl : &d->nst) += 1;
+      if (slide)
+        *(strong ? &d->ssl : &d->wsl) += 1;
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+          (strong ? d->ss : d->sw)[3 * a + b] += f[a] * l[b];
+          (strong ? d->fs : d->fw)[3 * a + b] += n[a] * n[b];
+          d->as[3 * a + b] += fabs(f[a] * l[b]);
+          d->af[3 * a + b] += fabs(n[a] * n[b]);
+        }
+    }
+}
+
+/* got within the rounding of two sums of m terms of magnitudes abs (each
+ * at most (m - 1) u abs, Higham 2002 eq. 4.4) and of one division. */
+static int
+within_sum(double got, double ref, double abs, size_t m)
+{
+  return fabs(got - ref)
+         <= 2.0 * (double)m * DBL_EPSILON * abs + 4 * DBL_EPSILON * fabs(ref);
+}
+
+static void
+classes_check(const gn_snapshot *s, const char *what)
+{
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  o.mu = 0.5;
+  gn_state st;
+  compute(s, &o, &st);
+  direct_cls d;
+  direct_classes(s, o.mu, o.strong_tol, &d);
+  tap_ok(st.n_strong == d.ns && st.n_weak == d.nw && st.n_sliding == d.nsl
+             && st.n_sticking == d.nst && st.n_ssl == d.ssl
+             && st.n_wsl == d.wsl,
+         "%s: strong %g weak %g, sliding %g (strong %g, weak %g), each "
+         "contact as by its own test",
+         what, st.n_strong, st.n_weak, st.n_sliding, st.n_ssl, st.n_wsl);
+  int ok = 1;
+  double V = st.volume;
+  for (int q = 0; q < 9; q++) {
+    ok &= within_sum(st.sigma_strong[q] * V, d.ss[q], d.as[q], s->m);
+    ok &= within_sum(st.sigma_weak[q] * V, d.sw[q], d.as[q], s->m);
+    ok &= d.ns == 0
+          || within_sum(st.fabric_strong[q] * d.ns, d.fs[q], d.af[q], s->m);
+    ok &= d.nw == 0
+          || within_sum(st.fabric_weak[q] * d.nw, d.fw[q], d.af[q], s->m);
+  }
+  tap_ok(ok && isfinite(st.sigma_strong[0]) && isfinite(st.fabric_weak[0]),
+         "%s: the strong and weak stresses and fabrics = the sums in the "
+         "order read, within their rounding",
+         what);
+}
+
+static void
+classes_direct(void)
+{
+  /* 1. 4000 contacts between random particles in random directions, f_n
+   * from -50 to 150 (tension and compression: buckets of both signs) and a
+   * tangential part; some with f along the tangent only (f_n about 0) */
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  box(&s, -100, 100, 0, 0, 0);
+  uint64_t z = 0x9e3779b97f4a7c15ULL;
+  for (long p = 0; p < 1500; p++)
+    add_p(&s, p + 1, 100 * u01(&z) - 50, 100 * u01(&z) - 50, 100 * u01(&z) - 50,
+          1);
+  for (size_t c = 0; c < 4000; c++) {
+    size_t i = (size_t)(1500 * u01(&z)), j = (size_t)(1500 * u01(&z));
+    if (i == j)
+      j = (i + 1) % 1500;
+    const double *xi = s.x + 3 * i, *xj = s.x + 3 * j;
+    double l[3] = { xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2] };
+    double L = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+    double a = c % 97 == 0 ? 0 : 200 * u01(&z) - 50;
+    double t[3] = { u01(&z) - 0.5, u01(&z) - 0.5, u01(&z) - 0.5 };
+    double tl = (t[0] * l[0] + t[1] * l[1] + t[2] * l[2]) / (L * L);
+    add_c(&s, i, j, a * l[0] / L + 20 * (t[0] - tl * l[0]),
+          a * l[1] / L + 20 * (t[1] - tl * l[1]),
+          a * l[2] / L + 20 * (t[2] - tl * l[2]));
+  }
+  classes_check(&s, "4000 random contacts");
+  gn_snapshot_free(&s);
+
+  /* 2. the threshold inside a crowded bucket: contacts along x (l = (1, 0,
+   * 0), n exact, f_n = fx exactly): 300 at f_n 1, 300 at 3, 395 at 2 and
+   * five next to the threshold 2 (1 + 1e-9) (+ the mean's own shift): 2 +
+   * 4e-9 and 2 + 3e-9 strong, 2 + 1e-9 and 2 + 1e-10 weak, 2 weak; the
+   * buckets of 1 and 3 whole.  The mean: (300 + 900 + 2 * 400 +
+   * 8.1e-9)/1000 = 2 + 8.1e-12, the threshold 2 + 2.0081e-9. */
+  gn_snapshot_init(&s);
+  box(&s, -2000, 2000, 0, 0, 0);
+  const double near[5] = { 2 + 4e-9, 2 + 3e-9, 2 + 1e-9, 2 + 1e-10, 2 };
+  for (size_t c = 0; c < 1000; c++) {
+    double y = (double)c;
+    add_p(&s, 2 * (long)c + 1, 1, y, 0, 0.6);
+    add_p(&s, 2 * (long)c + 2, 0, y, 0, 0.6);
+    double fx = c < 300 ? 1 : c < 600 ? 3 : c < 995 ? 2 : near[c - 995];
+    add_c(&s, 2 * c, 2 * c + 1, fx, 0.5 * (double)(c % 7) - 1.5, 0);
+  }
+  classes_check(&s, "the threshold among 400 equal f_n");
+  gn_state st;
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  compute(&s, &o, &st);
+  tap_ok(st.n_strong == 302 && st.n_weak == 698,
+         "the threshold among 400 equal f_n: 300 + 2 strong, by hand");
+  gn_snapshot_free(&s);
+}
+
 /* gn_snapshot_index and gn_snapshot_find against the ids as added: a
  * compact range (the direct table: ids 5..104 shuffled), a sparse one
  * (open addressing: multiples of 2^40, which a table over the range could
@@ -965,6 +1120,7 @@ main(void)
   pair();
   columns();
   cubic();
+  classes_direct();
   lattice(0, 3);
   lattice(1, 4);
   triangle();

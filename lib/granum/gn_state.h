@@ -86,10 +86,12 @@
  * prefer them (granum-state(1), Walls).
  *
  * The work is one pass over the contacts for every quantity but two: the
- * strong/weak split needs <f_n> first (a second pass over the contacts,
- * only when the classes are asked; nothing is stored per contact), and the
- * iterative rattler removal walks the contact graph (O(N + M), adjacency
- * in the workspace).  Only what o->want asks for is computed; the
+ * strong/weak split needs <f_n> first (the classes' contacts are summed in
+ * buckets of f_n during the pass, a 2-byte key each in the workspace, and
+ * only those of the bucket the threshold falls in are taken one by one
+ * again: exact classes, sums that differ from the order read by rounding),
+ * and the iterative rattler removal walks the contact graph (O(N + M),
+ * adjacency in the workspace).  Only what o->want asks for is computed; the
  * workspace holds O(N + M) indices and only when rattlers are asked.
  */
 #ifndef GN_STATE_H
@@ -247,6 +249,7 @@ typedef struct {
   size_t *queue;
   unsigned char *gone;
   size_t gcap; /* start, queue, gone: only for the rattler test */
+  void *fnb;   /* the classes' sums by f_n (private to gn_state) */
 } gn_state_work;
 
 void gn_state_work_free(gn_state_work *w);

@@ -34,9 +34,12 @@ gn_state_opts_init(gn_state_opts *o)
   o->gravity[0] = o->gravity[1] = o->gravity[2] = 0;
 }
 
+static void fn_free(void *fnb);
+
 void
 gn_state_work_free(gn_state_work *w)
 {
+  fn_free(w->fnb);
   free(w->count);
   free(w->start);
   free(w->adj);
@@ -563,9 +566,160 @@ rec_at(const class_rec *rec, size_t c)
   return rec->chunk[c / REC_CHUNK] + rec->stride * (c % REC_CHUNK);
 }
 
+/* ---- the classes without a second pass over the contacts ------------
+ * Their threshold, <f_n> (up to strong_tol), is known only after the pass.
+ * Instead of a second pass (a third of granum state's time on 10^6
+ * contacts: the branch, normal and force of every contact again, issue
+ * 15), the contacts the classes count are summed as they come in buckets
+ * of f_n: the key of a bucket is the sign, the binary exponent and the
+ * first FN_SUB_BITS bits of the mantissa of f_n (a monotone key: a larger
+ * key, a larger or equal f_n), each bucket holding what class_add would add
+ * for its contacts and their least and largest f_n.  Given the threshold
+ * T, a bucket whose least f_n is above T is strong whole, one whose
+ * largest is not is weak whole, and only the contacts of the buckets T
+ * falls in (one, or two at a sign change of zero; a few percent of the
+ * contacts) are added one by one, in the order read.  The bucket sums are
+ * taken in the order of their keys; the classes are exact (each contact
+ * is strong or weak as by its own test), the sums of the sub-networks
+ * the same up to the order of the additions. */
+#define FN_SUB_BITS 4
+#define FN_SUB (1u << FN_SUB_BITS)
+#define FN_TOP (1u << (16 - FN_SUB_BITS)) /* sign and exponent: 4096 */
+#define FN_NONE 0xffffu /* a contact the classes do not count */
+
+typedef struct {
+  double s[9], f[9];  /* sums of w f (x) l and of w n (x) n (sub-networks) */
+  double w, wsl, wst; /* sums of the weights: all, sliding, sticking */
+  double lo, hi;      /* the least and the largest f_n */
+  size_t cnt;         /* contacts */
+  int odd;            /* a NaN f_n, or the threshold inside: added one by one */
+} fn_bucket;
+
+typedef struct gni_state_fnb {
+  int map[FN_TOP]; /* sign and exponent -> block of FN_SUB buckets, or -1 */
+  fn_bucket *pool;
+  size_t nblock, cap; /* blocks in use, allocated */
+  /* gn_state_compute: each contact's key, or FN_NONE (a stream keeps
+   * records instead, class_rec) */
+  uint16_t *key;
+  size_t keycap;
+  int subnet, have_mu, use_key;
+  double mu, thresh;
+} gni_state_fnb;
+
+static inline unsigned
+fn_key(double fn)
+{
+  uint64_t u;
+  memcpy(&u, &fn, sizeof u);
+  u = (u >> 63) ? ~u : u | ((uint64_t)1 << 63);
+  unsigned k = (unsigned)(u >> 48);
+  return k == FN_NONE ? FN_NONE - 1 : k; /* FN_NONE: a NaN's key */
+}
+
+static fn_bucket *
+fn_block_new(gni_state_fnb *fb, unsigned top)
+{
+  if (fb->nblock == fb->cap) {
+    size_t cap = fb->cap ? 2 * fb->cap : 16;
+    fn_bucket *p = realloc(fb->pool, cap * FN_SUB * sizeof *p);
+    if (!p)
+      return NULL;
+    fb->pool = p;
+    fb->cap = cap;
+  }
+  fn_bucket *b = fb->pool + fb->nblock * FN_SUB;
+  memset(b, 0, FN_SUB * sizeof *b);
+  for (unsigned q = 0; q < FN_SUB; q++) {
+    b[q].lo = INFINITY;
+    b[q].hi = -INFINITY;
+  }
+  fb->map[top] = (int)fb->nblock++;
+  return b;
+}
+
+/* The bucket of key k (made when it is the first; NULL: out of memory). */
+static inline fn_bucket *
+fn_bucket_of(gni_state_fnb *fb, unsigned k)
+{
+  int b = fb->map[k >> FN_SUB_BITS];
+  fn_bucket *blk = b >= 0 ? fb->pool + (size_t)b * FN_SUB
+                          : fn_block_new(fb, k >> FN_SUB_BITS);
+  return blk ? blk + (k & (FN_SUB - 1)) : NULL;
+}
+
+/* A counted contact into bucket b: what class_add adds, the same
+ * products. */
+static inline void
+fn_add(const gni_state_fnb *fb, fn_bucket *b, double fn, double wc, double ftm,
+       const double *f, const double *l, const double *nv)
+{
+  b->cnt++;
+  b->w += wc;
+  b->lo = fn < b->lo ? fn : b->lo;
+  b->hi = fn > b->hi ? fn : b->hi;
+  b->odd |= fn != fn;
+  if (fb->subnet) {
+    outer_add(b->s, f, l, wc);
+    if (wc == 1.0)
+      outer_nn(b->f, nv);
+    else
+      outer_add(b->f, nv, nv, wc);
+  }
+  if (!fb->have_mu)
+    return;
+  if (ftm >= fb->mu * fn * fb->thresh)
+    b->wsl += wc;
+  else
+    b->wst += wc;
+}
+
+/* The buckets emptied for a snapshot of m contacts (keys kept for
+ * gn_state_compute when use_key), with the options' mu and tolerance. */
+static int
+fn_reset(gn_state_work *w, const gn_state_opts *o, unsigned want, size_t m,
+         int use_key)
+{
+  gni_state_fnb *fb = w->fnb;
+  if (!fb) {
+    fb = calloc(1, sizeof *fb);
+    if (!fb)
+      return GN_ENOMEM;
+    w->fnb = fb;
+  }
+  memset(fb->map, 0xff, sizeof fb->map); /* -1 */
+  fb->nblock = 0;
+  fb->subnet = (want & GN_STATE_WANT_SUBNET) != 0;
+  fb->have_mu = !isnan(o->mu);
+  fb->mu = o->mu;
+  fb->thresh = 1.0 - o->slide_tol;
+  fb->use_key = use_key;
+  if (use_key && m > fb->keycap) {
+    void *k = fb->key;
+    if (m > SIZE_MAX / sizeof *fb->key
+        || gni_mem_grow(&k, 0, m * sizeof *fb->key) != GN_OK)
+      return GN_ENOMEM;
+    fb->key = k;
+    fb->keycap = m;
+  }
+  return GN_OK;
+}
+
+static void
+fn_free(void *fnb)
+{
+  gni_state_fnb *fb = fnb;
+  if (!fb)
+    return;
+  free(fb->pool);
+  free(fb->key);
+  free(fb);
+}
+
 /* The one pass over the contacts: the counts (into w->count) for the
- * coordination groups, the sums of stress, fabrics and <f_n>.  Returns 1
- * when it ran (0: nothing asked needs the contacts). */
+ * coordination groups, the sums of stress, fabrics and <f_n>, the
+ * classes' buckets.  Returns 1 when it ran (0: nothing asked needs the
+ * contacts; -1: out of memory). */
 static int
 contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
              int dump_normal, gn_state_work *w, gn_state *st, contact_sums *cs,
@@ -583,9 +737,23 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
   if (!need_counts && !need_geom)
     return 0;
   int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
+  /* the per-contact scalars in locals (through st and cs, which the
+   * count stores may alias, each was a store and a reload a contact) */
+  size_t open = st->open, contacts = st->contacts, walls = st->walls;
+  unsigned flags = st->flags;
+  double nfab = cs->nfab, fnsum = cs->fnsum, nfn = cs->nfn;
+  double sig[9], fab[9], fabv[9];
+  memcpy(sig, cs->sig, sizeof sig);
+  memcpy(fab, cs->fab, sizeof fab);
+  memcpy(fabv, cs->fabv, sizeof fabv);
+  /* the classes' buckets, and each contact's key (gn_state_compute) */
+  gni_state_fnb *fb = (want & GN_STATE_WANT_CLASSES) ? w->fnb : NULL;
+  uint16_t *key = fb && fb->use_key ? fb->key : NULL;
   for (size_t c = 0; c < s->m; c++) {
+    if (key)
+      key[c] = FN_NONE;
     if (has_delta && s->delta[c] < 0) {
-      st->open++;
+      open++;
       continue;
     }
     size_t i = s->i[c], j = s->j[c];
@@ -601,48 +769,59 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
     if (R) /* a contact without geometry weighs as its particle */
       wc = geom ? cw(s, R, c, l) : (pwt[i] > 0);
     if (wc > 0) {
-      st->contacts++;
+      contacts++;
       if (j == GN_SNAPSHOT_NO_PARTICLE)
-        st->walls++;
+        walls++;
     }
     if (!need_geom)
       continue;
     if (!geom) {
-      st->flags |= GN_STATE_FLAG_WALL_NOGEOM;
+      flags |= GN_STATE_FLAG_WALL_NOGEOM;
       continue;
     }
     const double *f = s->f + 3 * c;
     if (want & GN_STATE_WANT_STRESS)
-      outer_add(cs->sig, f, l, wc);
+      outer_add(sig, f, l, wc);
     if (!(want
           & (GN_STATE_WANT_FABRIC | GN_STATE_WANT_FABRIC_V
              | GN_STATE_WANT_CLASSES)))
       continue;
     double nv[3];
     if (!unit(l, nv)) {
-      st->flags |= GN_STATE_FLAG_ZERO_BRANCH;
+      flags |= GN_STATE_FLAG_ZERO_BRANCH;
       continue;
     }
     if (dump_normal)
       memcpy(nv, s->normal + 3 * c, sizeof nv);
     if (want & GN_STATE_WANT_FABRIC) {
       if (wc == 1.0)
-        outer_nn(cs->fab, nv);
+        outer_nn(fab, nv);
       else
-        outer_add(cs->fab, nv, nv, wc);
-      cs->nfab += wc;
+        outer_add(fab, nv, nv, wc);
+      nfab += wc;
     }
     if (want & GN_STATE_WANT_FABRIC_V) {
       double ri = s->r[i];
       double rj = j == GN_SNAPSHOT_NO_PARTICLE ? 0.0 : s->r[j];
       double wj = j == GN_SNAPSHOT_NO_PARTICLE ? 0.0 : pw(pwt, j);
-      outer_add(cs->fabv, nv, nv,
-                pw(pwt, i) * ri * ri * ri + wj * rj * rj * rj);
+      outer_add(fabv, nv, nv, pw(pwt, i) * ri * ri * ri + wj * rj * rj * rj);
     }
     if (want & GN_STATE_WANT_CLASSES) {
       double fn = gn_dot3(f, nv);
-      cs->fnsum += wc * fn;
-      cs->nfn += wc;
+      fnsum += wc * fn;
+      nfn += wc;
+      double ftm = 0;
+      if (wc > 0 && (fb->have_mu || (rec && rec->have_mu)))
+        ftm = ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL);
+      if (wc > 0) {
+        unsigned k = fn_key(fn);
+        fn_bucket *b = fn_bucket_of(fb, k);
+        if (!b)
+          return -1;
+        if (key)
+          key[c] = (uint16_t)k;
+        fn_add(fb, b, fn, wc, ftm, f, l, nv);
+      }
       if (rec && wc > 0) { /* room made by gn_state_add */
         double *d = rec_at(rec, rec->n);
         if (rec->subnet) {
@@ -659,11 +838,21 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
         if (rec->region)
           *d++ = wc;
         if (rec->have_mu)
-          *d = ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL);
+          *d = ftm;
         rec->n++;
       }
     }
   }
+  st->open = open;
+  st->contacts = contacts;
+  st->walls = walls;
+  st->flags = flags;
+  cs->nfab = nfab;
+  cs->fnsum = fnsum;
+  cs->nfn = nfn;
+  memcpy(cs->sig, sig, sizeof sig);
+  memcpy(cs->fab, fab, sizeof fab);
+  memcpy(cs->fabv, fabv, sizeof fabv);
   return 1;
 }
 
@@ -763,10 +952,18 @@ fabrics(unsigned want, const contact_sums *cs, gn_state *st)
   }
 }
 
+/* The counts of the second pass: a struct of its own, whose address the
+ * passes do not let escape, so that the compiler keeps them in registers
+ * (in one struct with the tensors, selected by pointer, each was a store
+ * and a reload a contact: a third of the pass's time, issue 15). */
+typedef struct {
+  double ns, nw, nsl, nst, wsl, wst, ssl, sst;
+} class_counts;
+
 /* The counts and sums of the second pass. */
 typedef struct {
   double ss[9], sw[9], fs[9], fw[9]; /* stress and fabric, strong/weak */
-  double ns, nw, nsl, nst, wsl, wst, ssl, sst;
+  class_counts c;
 } class_sums;
 
 /* The thresholds of the second pass, given <f_n>: strong when f_n >
@@ -794,14 +991,15 @@ class_rule_of(const gn_state_opts *o, unsigned want, double mean)
 /* One contact of the second pass: f_n, weight wc > 0, |f_t| (read only
  * with mu); f, l, nv only for the sub-networks. */
 static inline void
-class_add(const class_rule *cr, class_sums *k, double fn, double wc, double ftm,
-          const double *f, const double *l, const double *nv)
+class_add(const class_rule *cr, class_counts *n, class_sums *k, double fn,
+          double wc, double ftm, const double *f, const double *l,
+          const double *nv)
 {
   int strong = fn > cr->strong_above;
   if (strong)
-    k->ns += wc;
+    n->ns += wc;
   else
-    k->nw += wc;
+    n->nw += wc;
   if (cr->subnet) {
     outer_add(strong ? k->ss : k->sw, f, l, wc);
     if (wc == 1.0)
@@ -812,28 +1010,91 @@ class_add(const class_rule *cr, class_sums *k, double fn, double wc, double ftm,
   if (!cr->have_mu)
     return;
   if (ftm >= cr->mu * fn * cr->thresh) { /* sliding */
-    k->nsl += wc;
+    n->nsl += wc;
     if (strong)
-      k->ssl += wc;
+      n->ssl += wc;
     else
-      k->wsl += wc;
+      n->wsl += wc;
   } else {
-    k->nst += wc;
+    n->nst += wc;
     if (strong)
-      k->sst += wc;
+      n->sst += wc;
     else
-      k->wst += wc;
+      n->wst += wc;
   }
 }
 
-/* The second pass over the contacts, given <f_n>. */
+/* 1 when contact key k (FN_NONE: not counted) is in a bucket whose
+ * contacts are added one by one. */
+static inline int
+fn_odd(const gni_state_fnb *fb, unsigned k)
+{
+  if (k == FN_NONE)
+    return 0;
+  int b = fb->map[k >> FN_SUB_BITS];
+  return fb->pool[(size_t)b * FN_SUB + (k & (FN_SUB - 1))].odd;
+}
+
+/* The bucket sums into the classes, given the threshold: each bucket that
+ * is strong or weak whole (in the order of the keys); the others marked
+ * odd.  1 when some are. */
+static int
+fn_sums(gni_state_fnb *fb, const class_rule *cr, class_counts *n, class_sums *k)
+{
+  int odd = 0;
+  double T = cr->strong_above;
+  for (unsigned top = 0; top < FN_TOP; top++) {
+    if (fb->map[top] < 0)
+      continue;
+    fn_bucket *blk = fb->pool + (size_t)fb->map[top] * FN_SUB;
+    for (unsigned q = 0; q < FN_SUB; q++) {
+      fn_bucket *b = blk + q;
+      if (b->cnt == 0)
+        continue;
+      int strong = b->lo > T;
+      if (b->odd || !(strong || !(b->hi > T))) {
+        b->odd = 1;
+        odd = 1;
+        continue;
+      }
+      if (strong)
+        n->ns += b->w;
+      else
+        n->nw += b->w;
+      if (cr->subnet) {
+        double *ts = strong ? k->ss : k->sw, *tf = strong ? k->fs : k->fw;
+        for (int r = 0; r < 9; r++) {
+          ts[r] += b->s[r];
+          tf[r] += b->f[r];
+        }
+      }
+      if (!cr->have_mu)
+        continue;
+      n->nsl += b->wsl;
+      n->nst += b->wst;
+      if (strong) {
+        n->ssl += b->wsl;
+        n->sst += b->wst;
+      } else {
+        n->wsl += b->wsl;
+        n->wst += b->wst;
+      }
+    }
+  }
+  return odd;
+}
+
+/* The second pass over the contacts of the odd buckets, given <f_n>. */
 static void
 class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
-           const class_rule *cr, class_sums *k)
+           const gni_state_fnb *fb, const class_rule *cr, class_sums *k)
 {
+  class_counts n = k->c; /* in registers: see class_counts */
   int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
   int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
   for (size_t c = 0; c < s->m; c++) {
+    if (!fn_odd(fb, fb->key[c]))
+      continue;
     if (has_delta && s->delta[c] < 0)
       continue;
     double l[3], nv[3];
@@ -848,8 +1109,9 @@ class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
     double fn = gn_dot3(f, nv);
     double ftm
         = cr->have_mu ? ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL) : 0;
-    class_add(cr, k, fn, wc, ftm, f, l, nv);
+    class_add(cr, &n, k, fn, wc, ftm, f, l, nv);
   }
+  k->c = n;
 }
 
 /* A fabric of one sub-network: the sum normalised by its count. */
@@ -866,8 +1128,8 @@ subnet_fabric(double out[9], const double sum[9], double count)
 /* GN_STATE_WANT_CLASSES and GN_STATE_WANT_SUBNET (they need <f_n>). */
 static void
 classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
-        unsigned want, const contact_sums *cs, const class_rec *rec, double sgn,
-        gn_state *st)
+        unsigned want, gn_state_work *w, const contact_sums *cs,
+        const class_rec *rec, double sgn, gn_state *st)
 {
   int have_mu = !isnan(o->mu);
   if (!have_mu)
@@ -886,7 +1148,14 @@ classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
   class_sums k;
   memset(&k, 0, sizeof k);
   class_rule cr = class_rule_of(o, want, st->fn_mean);
-  if (rec) { /* streamed: the records of the contacts, in their order */
+  gni_state_fnb *fb = w->fnb;
+  class_counts nb0 = k.c;
+  int odd = fn_sums(fb, &cr, &nb0, &k);
+  k.c = nb0;
+  if (!odd) {
+    /* every bucket strong or weak whole */
+  } else if (rec) { /* streamed: the records of the contacts, in order */
+    class_counts n = k.c;
     for (size_t c = 0; c < rec->n; c++) {
       const double *d = rec_at(rec, c), *f = NULL, *l = NULL;
       double nb[3], fn;
@@ -905,30 +1174,33 @@ classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
       } else {
         fn = *d++;
       }
+      if (!fn_odd(fb, fn_key(fn)))
+        continue;
       double wc = rec->region ? *d++ : 1.0;
       double ftm = rec->have_mu ? *d : 0;
-      class_add(&cr, &k, fn, wc, ftm, f, l, nv);
+      class_add(&cr, &n, &k, fn, wc, ftm, f, l, nv);
     }
+    k.c = n;
   } else {
-    class_pass(s, R, o, &cr, &k);
+    class_pass(s, R, o, fb, &cr, &k);
   }
-  st->n_strong = k.ns;
-  st->n_weak = k.nw;
+  st->n_strong = k.c.ns;
+  st->n_weak = k.c.nw;
   if (have_mu) {
-    st->n_sliding = k.nsl;
-    st->n_sticking = k.nst;
-    st->n_wsl = k.wsl;
-    st->n_wst = k.wst;
-    st->n_ssl = k.ssl;
-    st->n_sst = k.sst;
+    st->n_sliding = k.c.nsl;
+    st->n_sticking = k.c.nst;
+    st->n_wsl = k.c.wsl;
+    st->n_wst = k.c.wst;
+    st->n_ssl = k.c.ssl;
+    st->n_sst = k.c.sst;
   }
   if (want & GN_STATE_WANT_SUBNET) {
     for (int q = 0; q < 9; q++) {
       st->sigma_strong[q] = gni_overflowed(sgn * k.ss[q] / st->volume);
       st->sigma_weak[q] = gni_overflowed(sgn * k.sw[q] / st->volume);
     }
-    subnet_fabric(st->fabric_strong, k.fs, k.ns);
-    subnet_fabric(st->fabric_weak, k.fw, k.nw);
+    subnet_fabric(st->fabric_strong, k.fs, k.c.ns);
+    subnet_fabric(st->fabric_weak, k.fw, k.c.nw);
   }
 }
 
@@ -1065,6 +1337,10 @@ setup(const gn_snapshot *s, const gn_state_opts *o, size_t m, gn_state_work *w,
     particles(s, pwt, st);
   if (want & (GN_STATE_WANT_COORD | GN_STATE_WANT_RATTLERS))
     memset(w->count, 0, s->n * sizeof *w->count);
+  /* the contacts' keys for gn_state_compute's m > 0 (a stream, m = 0,
+   * keeps records) */
+  if ((want & GN_STATE_WANT_CLASSES) && fn_reset(w, o, want, m, m > 0) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   return GN_OK;
 }
 
@@ -1097,7 +1373,7 @@ finish(const gn_snapshot *s, const gn_snapshot *graph, const gn_state_opts *o,
     stress(s, pwt, o, want, cs->sig, ext, sgn, st);
   fabrics(want, cs, st);
   if (want & GN_STATE_WANT_CLASSES)
-    classes(s, R, o, want, cs, rec, sgn, st);
+    classes(s, R, o, want, w, cs, rec, sgn, st);
   if (want & GN_STATE_WANT_SIGMA_DEC)
     decompose(st->sigma, &o->tensor, GN_STATE_FLAG_SIGMA_DEGEN, &st->sigma_dec,
               st);
@@ -1130,6 +1406,8 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   int dump_normal
       = o->normal == GN_STATE_NORMAL_DUMP && (s->has & GN_SNAPSHOT_HAS_NORMAL);
   int ran = contact_pass(s, R, closure(o->want), dump_normal, w, st, &cs, NULL);
+  if (ran < 0)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   return finish(s, s, o, R, ran, s->m, w, &cs, NULL, st, e);
 }
 
@@ -1265,8 +1543,11 @@ gn_state_add(gn_state_stream *ss, const gn_snapshot *s, gn_errctx *e)
     if (rec_reserve(rec, rec->n + s->m) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
-  ss->ran |= contact_pass(s, ss->R, want, ss->dump_normal, &ss->w, &ss->st,
-                          &ss->cs, rec);
+  int ran = contact_pass(s, ss->R, want, ss->dump_normal, &ss->w, &ss->st,
+                         &ss->cs, rec);
+  if (ran < 0)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  ss->ran |= ran;
   ss->m += s->m;
   if (!(want & GN_STATE_WANT_RATTLERS) || ss->o.single_pass)
     return GN_OK;
