@@ -34,9 +34,11 @@
  * widest snapshot does not carry: row p of every element at a step is the
  * particle of id row p), the rows of a snapshot with fewer particles have
  * the id fill value INT64_MIN (H5MD: "the particle is considered
- * non-existing") and the other elements' fill value, 0.  Every dataset is
- * chunked (one snapshot's rows, at most ~1 MiB a chunk), shuffled and deflated,
- * and extended snapshot by snapshot.  No units: granum's dumps carry none.
+ * non-existing") and the other elements' fill value, 0, in chunks that are
+ * all written (app_fill).  Every dataset is chunked (one snapshot's rows,
+ * as wide as the element's first, at most ~1 MiB a chunk), shuffled and
+ * deflated, and extended snapshot by snapshot.  No units: granum's dumps
+ * carry none.
  *
  * The reader takes granum's files and those of other writers (LAMMPS:
  * particles sorted by id, no id element -- ids are then 1 + the row --, no
@@ -183,6 +185,12 @@ typedef struct {
   int rank;
   int grow; /* dimension 1 is the particle count: extended as it grows */
   hsize_t dims[3];
+  /* grow: the file type and its size, the id's fill value (else 0), the
+   * chunk's dimension 1 (for the fill writes, app_fill) */
+  hid_t ftype;
+  size_t esize;
+  int fill_id;
+  hsize_t chunk1;
 } app;
 
 /* A particle element: its value and, unless it shares position's (linked),
@@ -232,17 +240,12 @@ app_create(app *a, hid_t loc, const char *name, hid_t ftype, size_t esize,
   int rc = 0;
   hid_t sp = H5Screate_simple(rank, cur, max);
   hid_t pl = H5Pcreate(H5P_DATASET_CREATE);
-  /* grow: every chunk allocated and filled when the extent grows (early
-   * allocation, fill at allocation), so that a row of fewer particles than
-   * the width, or the earlier rows when a later snapshot widens it, hold
-   * the fill value in chunks the file has: granum's HDF5 walk refuses a
-   * chunk index without every chunk of the extent (the roundtrip fuzz
-   * harness: 2 then 27 particles wrote a file granum refused) */
+  /* grow: a chunk's part that no write covers holds the fill value (fill
+   * at allocation, the chunks allocated as they are written); the chunks
+   * that no row's data reach are written with it by app_fill */
   if (sp < 0 || pl < 0 || H5Pset_chunk(pl, rank, chunk) < 0
       || H5Pset_shuffle(pl) < 0 || H5Pset_deflate(pl, DEFLATE_LEVEL) < 0
-      || (grow
-          && (H5Pset_alloc_time(pl, H5D_ALLOC_TIME_EARLY) < 0
-              || H5Pset_fill_time(pl, H5D_FILL_TIME_ALLOC) < 0))
+      || (grow && H5Pset_fill_time(pl, H5D_FILL_TIME_ALLOC) < 0)
       || (fill && H5Pset_fill_value(pl, H5T_NATIVE_INT64, fill) < 0))
     rc = -1;
   a->d = rc ? -1
@@ -257,6 +260,10 @@ app_create(app *a, hid_t loc, const char *name, hid_t ftype, size_t esize,
   a->grow = grow;
   for (int k = 0; k < rank; k++)
     a->dims[k] = cur[k];
+  a->ftype = ftype;
+  a->esize = esize;
+  a->fill_id = fill != NULL;
+  a->chunk1 = rank > 1 ? chunk[1] : 1;
   return rc;
 }
 
@@ -312,32 +319,86 @@ app_write(app *a, hid_t memtype, hsize_t start0, hsize_t rows, hsize_t n,
   return slab(a->d, memtype, start, count, total, data, NULL);
 }
 
+/* Particle element a: rows [row0, row0 + rows), columns (dimension 1)
+ * from col0 rounded up to a chunk's boundary to dims[1] written with the
+ * fill value (the id's, else 0).  Those are whole chunks that no data
+ * write reaches -- the new columns of the earlier rows when a snapshot
+ * widens the element, the columns past a narrower snapshot's particles --
+ * and granum's HDF5 walk refuses a chunk index without every chunk of the
+ * extent (the roundtrip fuzz harness: 2 then 27 particles wrote a file
+ * granum refused).  The chunk that holds col0 - 1 was written with the
+ * data before col0, its rest at the fill value (fill at allocation).
+ * Rows in blocks of at most CHUNK_BYTES of fill values in memory.  0, -1,
+ * -2 out of memory. */
+static int
+app_fill(app *a, hsize_t row0, hsize_t rows, hsize_t col0)
+{
+  hsize_t c0 = (col0 + a->chunk1 - 1) / a->chunk1 * a->chunk1;
+  if (rows == 0 || c0 >= a->dims[1])
+    return 0;
+  hsize_t cols = a->dims[1] - c0;
+  size_t per = a->esize * (a->rank > 2 ? (size_t)a->dims[2] : 1);
+  size_t rowb = (size_t)cols * per; /* one row's bytes */
+  hsize_t block = rowb >= CHUNK_BYTES ? 1 : CHUNK_BYTES / rowb;
+  if (block > rows)
+    block = rows;
+  size_t nb = (size_t)block * rowb;
+  unsigned char *buf = a->fill_id ? malloc(nb) : calloc(nb, 1);
+  if (!buf)
+    return -2;
+  if (a->fill_id) {
+    int64_t f = ID_FILL;
+    for (size_t k = 0; k < nb / 8; k++)
+      memcpy(buf + 8 * k, &f, 8);
+  }
+  /* the file type as the memory type: the bytes are already its own */
+  hid_t mt = a->fill_id ? H5T_NATIVE_INT64 : a->ftype;
+  int rc = 0;
+  for (hsize_t r = 0; rc == 0 && r < rows; r += block) {
+    hsize_t k = rows - r < block ? rows - r : block;
+    hsize_t start[3] = { row0 + r, c0, 0 }, count[3] = { k, cols, 0 };
+    hsize_t total = k * cols;
+    if (a->rank > 2) {
+      count[2] = a->dims[2];
+      total *= a->dims[2];
+    }
+    rc = slab(a->d, mt, start, count, total, buf, NULL);
+  }
+  free(buf);
+  return rc;
+}
+
 /* Dimension 1 of a particle element widened to n when narrower: every
  * element of the group is as wide as the widest snapshot written so far
  * (position's [N]), also one the current snapshot does not carry, so that
  * row p of every element is the particle of id row p at that step (H5MD:
- * the particle index is the second dimension).  The new columns hold the
- * fill value. */
+ * the particle index is the second dimension).  The new columns of the
+ * rows written hold the fill value. */
 static int
 app_widen(app *a, hsize_t n)
 {
   if (a->d < 0 || !a->grow || a->dims[1] >= n)
     return 0;
-  hsize_t ext[3];
+  hsize_t ext[3], old = a->dims[1];
   for (int k = 0; k < a->rank; k++)
     ext[k] = a->dims[k];
   ext[1] = n;
   if (H5Dset_extent(a->d, ext) < 0)
     return -1;
   a->dims[1] = n;
-  return 0;
+  return app_fill(a, 0, a->dims[0], old);
 }
 
-/* ... at its end */
+/* ... at its end; a particle element's row of fewer particles than its
+ * width: the chunks past them written with the fill value */
 static int
 app_put(app *a, hid_t memtype, hsize_t rows, hsize_t n, const void *data)
 {
-  return app_write(a, memtype, a->dims[0], rows, n, data);
+  hsize_t at = a->dims[0];
+  int rc = app_write(a, memtype, at, rows, n, data);
+  if (rc == 0 && a->grow && n < a->dims[1])
+    rc = app_fill(a, at, rows, n);
+  return rc;
 }
 
 static int

@@ -121,7 +121,6 @@
     (hid_t a, unsigned b, unsigned *c, size_t *d, unsigned *e, size_t f,       \
      char *g, unsigned *h),                                                    \
     (a, b, c, d, e, f, g, h), H5Z_FILTER_ERROR)                                \
-  X(herr_t, H5Pset_alloc_time, (hid_t a, H5D_alloc_time_t b), (a, b), -1)      \
   X(herr_t, H5Pset_chunk, (hid_t a, int b, const hsize_t *c), (a, b, c), -1)   \
   X(herr_t, H5Pset_deflate, (hid_t a, unsigned b), (a, b), -1)                 \
   X(herr_t, H5Pset_fill_time, (hid_t a, H5D_fill_time_t b), (a, b), -1)        \

@@ -369,11 +369,13 @@ fi
 # snapshot only (the harness's tests/data/fuzz/roundtrip-h5md-v-narrow*):
 # velocity/value stayed 2 wide beside position's 27, and granum refused
 # the file ("/particles/all/velocity: another number of particles than
-# position"); vnarrow, 27 then 3 with velocities: velocity/value made 3
-# wide, the same refusal.  Each element is now as wide as the widest
+# position"); then 3 particles with velocities in chunks 2 wide: the
+# chunks past them are written with the fill value, no data write reaches
+# them (the same refusal as grow's when they were not); vnarrow, 27 then 3
+# with velocities: velocity/value made 3 wide, refused as vfirst.  Each element is now as wide as the widest
 # snapshot (granum-dump(5), H5MD LAYOUT).  Each file read back: state rows
 # identical to the dump's, and converted back to the same dump.
-for c in grow:0:2:0,5:27:0 vfirst:0:2:1,5:27:0 vnarrow:0:27:0,5:3:1,9:2:0; do
+for c in grow:0:2:0,5:27:0 vfirst:0:2:1,5:27:0,9:3:1 vnarrow:0:27:0,5:3:1,9:2:0; do
   name=${c%%:*}
   awk -v snaps="${c#*:}" 'function snap(step, n, v,  k) {
        print "ITEM: TIMESTEP"; print step; print "ITEM: BOX pp pp pp"
