@@ -11,6 +11,16 @@
 # whole process, min/median/max, the input's MB per CPU second, and the
 # ratio of each to the H5MD run round by round.  The rows of the three are
 # checked byte-identical (the copies keep every double).
+# Then the writer on many small snapshots (bench-h5md-write.tsv): granum
+# convert native -> H5MD of BENCH_H5MD_SERIES (2000) snapshots of a 5^3
+# lattice (125 particles, 375 contacts: bench_lattice) and of
+# BENCH_H5MD_GROW (400) snapshots of a growing one (a pour with insertion:
+# snapshot t has the first 8 + 992 t / 399 particles of a 10^3 lattice and
+# their +x, +y, +z neighbour contacts), BENCH_H5MD_RUNS rounds: CPU seconds
+# min/median/max, the file's MB and bytes per particle row.
+# BENCH_H5MD_VS, the path of another granum (an older build), alternates
+# with $GRANUM round by round: its CPU and file, and the CPU ratio
+# GRANUM / VS of each round.
 set -e
 out=${1:?usage: bench-h5md.sh OUTDIR}
 : "${GRANUM:=granum}"
@@ -59,3 +69,64 @@ tab="$out/bench-h5md.tsv"
   printf 'h5md\t%s\t%s\t%s\t%s\t1\t1\t1\t%s\n' "$mb_h" "$(echo $ch | bench_stats)" "$(echo $wh | bench_stats)" "$(rate "$mb_h" "$(med "$ch")")" "$same"
 } >"$tab"
 cat "$tab"
+
+# --- the writer on many small snapshots
+SERIES=${BENCH_H5MD_SERIES:-2000}
+GROW=${BENCH_H5MD_GROW:-400}
+bench_lattice 5 "$SERIES" "ITEM: FORMAT granum 1" >"$W/series.dump"
+awk -v T="$GROW" 'BEGIN {
+  srand(7); print "ITEM: FORMAT granum 1"
+  for (t = 0; t < T; t++) {
+    n = int(8 + 992 * t / (T > 1 ? T - 1 : 1))
+    print "ITEM: TIMESTEP"; print 100 * t
+    print "ITEM: BOX pp pp pp"; for (a = 0; a < 3; a++) print 0, 10
+    print "ITEM: PARTICLES", n, "id x y z radius"
+    for (k = 0; k < n; k++)
+      printf "%d %.6f %.6f %.6f 0.5\n", k + 1, k % 10 + 0.5 + 0.1 * (rand() - 0.5),
+        int(k / 10) % 10 + 0.5 + 0.1 * (rand() - 0.5), int(k / 100) + 0.5 + 0.1 * (rand() - 0.5)
+    m = 0
+    for (k = 0; k < n; k++) {
+      if (k % 10 < 9 && k + 1 < n) c[m++] = (k + 1) " " (k + 2)
+      if (int(k / 10) % 10 < 9 && k + 10 < n) c[m++] = (k + 1) " " (k + 11)
+      if (k + 100 < n) c[m++] = (k + 1) " " (k + 101)
+    }
+    print "ITEM: CONTACTS", m, "id1 id2 fx fy fz"
+    for (q = 0; q < m; q++) printf "%s %.6f %.6f %.6f\n", c[q], 1 + rand(), 0.1 * (rand() - 0.5), 0.1 * (rand() - 0.5)
+  } }' >"$W/grow.dump"
+rows() { awk '/^ITEM: PARTICLES/ { n += $3 } END { print n }' "$1"; }
+size() { wc -c <"$1" | tr -d ' '; }
+wtab="$out/bench-h5md-write.tsv"
+{
+  echo "# bench-h5md.sh: granum convert native -> H5MD, $SERIES snapshots of 125 particles (series) and $GROW snapshots growing from 8 to 1000 (grow); $RUNS alternating rounds${BENCH_H5MD_VS:+ against $BENCH_H5MD_VS}"
+  echo "# cpu = user + sys of the whole process (s); MB the H5MD file; B_per_row its bytes / the particle rows of all snapshots (the contacts included); vs_cpu, vs_MB: the other granum's; cpu_ratio: GRANUM / VS, round by round"
+  printf 'dump\tsnapshots\trows\tcpu_min\tcpu_med\tcpu_max\tMB\tB_per_row\tvs_cpu_min\tvs_cpu_med\tvs_cpu_max\tvs_MB\tcpu_ratio_min\tcpu_ratio_med\tcpu_ratio_max\n'
+} >"$wtab"
+for kind in series grow; do
+  f="$W/$kind.dump"
+  nrow=$(rows "$f")
+  nsnap=$(grep -c '^ITEM: TIMESTEP' "$f")
+  ca="" cb="" cr=""
+  r=0
+  while [ $r -lt "$RUNS" ]; do
+    rm -f "$W/a.h5md" "$W/b.h5md"
+    set -- $("$BENCH_TIME" 1 "$W/o.w" "$GRANUM" convert -o "$W/a.h5md" "$f")
+    [ "$6" = 0 ] || { echo "bench-h5md: granum convert of the $kind dump failed" >&2; exit 1; }
+    ca="$ca $2"; a=$2
+    if [ -n "${BENCH_H5MD_VS:-}" ]; then
+      set -- $("$BENCH_TIME" 1 "$W/o.w" "$BENCH_H5MD_VS" convert -o "$W/b.h5md" "$f")
+      [ "$6" = 0 ] || { echo "bench-h5md: $BENCH_H5MD_VS convert of the $kind dump failed" >&2; exit 1; }
+      cb="$cb $2"
+      cr="$cr $(awk -v a="$a" -v b="$2" 'BEGIN { printf "%.3f", (b > 0 ? a / b : 0) }')"
+    fi
+    r=$((r + 1))
+  done
+  mb_a=$(mb "$W/a.h5md")
+  bpr=$(awk -v b="$(size "$W/a.h5md")" -v n="$nrow" 'BEGIN { printf "%.1f", b / n }')
+  if [ -n "${BENCH_H5MD_VS:-}" ]; then
+    vs="$(echo $cb | bench_stats)	$(mb "$W/b.h5md")	$(echo $cr | bench_stats)"
+  else
+    vs="-	-	-	-	-	-	-"
+  fi
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$kind" "$nsnap" "$nrow" "$(echo $ca | bench_stats)" "$mb_a" "$bpr" "$vs" >>"$wtab"
+done
+cat "$wtab"
