@@ -65,13 +65,22 @@ dist_gnexamples_DATA =
 
 # ---- tests (TAP: every assertion is counted) -------------------------------
 TEST_EXTENSIONS = .sh
-LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(SHELL) $(top_srcdir)/build-aux/tap-driver.sh
+# The shell tests and the TAP driver are POSIX sh scripts (#!/bin/sh) and
+# run under /bin/sh, not $(SHELL) (configure's choice, bash here): most of
+# a shell test's own CPU time is forking itself for each command, and
+# dash's forks and start-up are cheaper than bash's (state.sh 5.4 -> 3.8 s
+# of CPU, manpages.sh 5.4 -> 4.0 s; the same assertions, all pass).
+GN_TEST_SHELL = /bin/sh
+LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(GN_TEST_SHELL) $(top_srcdir)/build-aux/tap-driver.sh
 SH_LOG_DRIVER = $(LOG_DRIVER)
-SH_LOG_COMPILER = $(SHELL)
+SH_LOG_COMPILER = $(GN_TEST_SHELL)
 # OMP_WAIT_POLICY=passive: libgomp's idle threads sleep instead of spinning
 # (the default spins ~300 000 times at every barrier: on a loaded 2-core
 # machine dem.sh's and test-dem's --threads 2/3 runs then took 52 s of CPU
-# instead of 10 s, the results bit for bit the same)
+# instead of 10 s, the results bit for bit the same).  OMPI_MCA_ess_singleton_isolated=1: the
+# peers (Debian's lmp and liggghts are Open MPI builds) start as an MPI
+# singleton without forking an orted daemon (0.21 -> 0.10 s of CPU and
+# 1.3 -> 0.6 s of wall a start here; they run one process either way)
 AM_TESTS_ENVIRONMENT = \
 	GRANUM='$(abs_top_builddir)/tests/granum'; export GRANUM; \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
@@ -79,6 +88,7 @@ AM_TESTS_ENVIRONMENT = \
 	GRANUM_DATADIR='$(abs_top_srcdir)/share/data'; export GRANUM_DATADIR; \
 	LMP='$(LMP)'; export LMP; \
 	OMP_WAIT_POLICY=passive; export OMP_WAIT_POLICY; \
+	OMPI_MCA_ess_singleton_isolated=1; export OMPI_MCA_ess_singleton_isolated; \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
 check_PROGRAMS += tests/test-table tests/tools/numcheck tests/test-gsl-handler \
@@ -95,10 +105,13 @@ tests_tools_numcheck_LINK = $(GN_CHECKLINK)
 # make -jN starts the tests in the order of TESTS: the longest first, so
 # that none of them runs alone at the end.  A module adds its long ones
 # (more than ~3 s of CPU: gnuplot and chromium, a corpus of damaged files,
-# DEM runs) to GN_TESTS_LONG, the others to TESTS.
-GN_TESTS_LONG = tests/tools/examples.sh
-TESTS = $(GN_TESTS_LONG) tests/tools/numcheck.sh tests/test-table tests/tools/front.sh \
-	tests/tools/manpages.sh
+# DEM runs) to GN_TESTS_LONG, the others to TESTS; the longest of all
+# (report.sh: 12-16 s of CPU and of wall, chromium's and the signal cases'
+# waits) is GN_TESTS_FIRST.
+GN_TESTS_FIRST =
+GN_TESTS_LONG = tests/tools/examples.sh tests/tools/manpages.sh
+TESTS = $(GN_TESTS_FIRST) $(GN_TESTS_LONG) tests/tools/numcheck.sh tests/test-table \
+	tests/tools/front.sh
 # the library contract: exported symbols = the headers; GSL never aborts
 TESTS += tests/tools/symbols.sh tests/test-gsl-handler tests/test-enum
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md HACKING .ci/run .ci/install tests/install/extern.c \
