@@ -1037,25 +1037,25 @@ home_cell(const gn_cg_grid *g, const cg_axis ax[3], const double x[3])
  * is by id, not by place).  Contacts sort by their particle i's key, read
  * through via = s->i, without an array of their own. */
 static int
-sort_by_cell(gn_cg_grid *g, const size_t *key, const size_t *via, size_t n,
-             size_t *order)
+sort_by_cell(gn_cg_grid *g, const uint32_t *key, const size_t *via, size_t n,
+             uint32_t *order)
 {
   size_t nb = g->ncell + 2;
   if (nb > g->bucket_cap) {
-    size_t *b = realloc(g->bucket, nb * sizeof *b);
+    uint32_t *b = realloc(g->bucket, nb * sizeof *b);
     if (!b)
       return GN_ENOMEM;
     g->bucket = b;
     g->bucket_cap = nb;
   }
-  size_t *cnt = g->bucket;
+  uint32_t *cnt = g->bucket;
   memset(cnt, 0, nb * sizeof *cnt);
   for (size_t p = 0; p < n; p++)
     cnt[key[via ? via[p] : p] + 1]++;
   for (size_t k = 1; k < nb; k++)
     cnt[k] += cnt[k - 1];
   for (size_t p = 0; p < n; p++)
-    order[cnt[key[via ? via[p] : p]]++] = p;
+    order[cnt[key[via ? via[p] : p]]++] = (uint32_t)p;
   return GN_OK;
 }
 
@@ -1126,16 +1126,22 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     }
     X = g->qx;
   }
-  /* visiting orders: particles, then contacts, by the cell of (their i) */
+  /* visiting orders: particles, then contacts, by the cell of (their i),
+   * in 32 bits (20 MB less at 10^6 particles than size_t) */
+  if (n >= UINT32_MAX || m >= UINT32_MAX || ncell >= UINT32_MAX - 2)
+    return gn_error_set(e, GN_ERANGE, NULL, 0,
+                        "snapshot %ld: %zu particles, %zu contacts and %zu "
+                        "cells: more than 2^32 - 3 of one",
+                        s->step, n, m, ncell);
   size_t need = 2 * n + m;
   if (need > g->ord_cap) {
-    size_t *o = realloc(g->ord, need * sizeof *o);
+    uint32_t *o = realloc(g->ord, need * sizeof *o);
     if (!o)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
     g->ord = o;
     g->ord_cap = need;
   }
-  size_t *pkey = g->ord, *porder = pkey + n, *corder = porder + n;
+  uint32_t *pkey = g->ord, *porder = pkey + n, *corder = porder + n;
   double sgn = g->o.tension_positive ? -1.0 : 1.0;
   int has_mass
       = (s->has & GN_SNAPSHOT_HAS_MASS) && (s->has & GN_SNAPSHOT_HAS_V);
@@ -1173,7 +1179,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   int want_fext = fext && g->o.fext_stress && want_wall;
   for (size_t p = 0; (want_particles || want_contacts || want_fext) && p < n;
        p++)
-    pkey[p] = home_cell(g, ax, X + 3 * p);
+    pkey[p] = (uint32_t)home_cell(g, ax, X + 3 * p);
   if (((want_particles || want_fext)
        && sort_by_cell(g, pkey, NULL, n, porder) != GN_OK)
       || (want_contacts && sort_by_cell(g, pkey, s->i, m, corder) != GN_OK))
@@ -1187,16 +1193,20 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     g->pdata_zero = 0;
   size_t used = 0;
   int lost = 0;
-  for (size_t c = 0; want_contacts && c < m; c++) {
+  /* one pass over the contacts, cell by cell of i: the counts and n n of
+   * both particles, then the contact's line integral */
+  for (size_t cc = 0; want_contacts && cc < m; cc++) {
+    size_t c = corder[cc];
     if (has_delta && s->delta[c] < 0)
       continue;
     size_t i = s->i[c], j = s->j[c];
+    int wall = j == GN_SNAPSHOT_NO_PARTICLE;
     used++;
-    if (j == GN_SNAPSHOT_NO_PARTICLE)
+    if (wall)
       g->walls++;
     if (want_pd) {
       pd[7 * i] += 1;
-      if (j != GN_SNAPSHOT_NO_PARTICLE)
+      if (!wall)
         pd[7 * j] += 1;
     }
     double l[3];
@@ -1211,20 +1221,11 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
         nn[q] = l[sym_a[q]] * l[sym_b[q]] * inv;
       for (int q = 0; q < 6; q++) {
         pd[7 * i + 1 + q] += nn[q];
-        if (j != GN_SNAPSHOT_NO_PARTICLE)
+        if (!wall)
           pd[7 * j + 1 + q] += nn[q];
       }
     }
-  }
-  for (size_t cc = 0; (want_pair || want_wall) && cc < m; cc++) {
-    size_t c = corder[cc];
-    if (has_delta && s->delta[c] < 0)
-      continue;
-    size_t i = s->i[c], j = s->j[c];
-    if (!(j == GN_SNAPSHOT_NO_PARTICLE ? want_wall : want_pair))
-      continue;
-    double l[3];
-    if (!gn_state_branch(s, c, l))
+    if (!(wall ? want_wall : want_pair))
       continue;
     const double *f = s->f + 3 * c;
     double T[9];
@@ -1235,7 +1236,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     if (g->tilted)
       lattice_vec(g, l, lq);
     int rc = deposit_segment(g, ax, X + 3 * i, g->tilted ? lq : l, T,
-                             j == GN_SNAPSHOT_NO_PARTICLE ? S_SB : S_SC);
+                             wall ? S_SB : S_SC);
     if (rc != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   }

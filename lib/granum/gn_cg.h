@@ -112,6 +112,7 @@
 #define GN_CG_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "gn_error.h"
 #include "gn_snapshot.h"
@@ -229,9 +230,9 @@ typedef struct {
   long *ibuf; /* a segment's first cell and count per node and axis, and
                  the grid index of each raw one */
   size_t icap;
-  double *gtab;         /* Gaussian: tabulated cdf and pdf */
-  double *qtab;         /* Gauss-Legendre rules of 1..10 nodes */
-  size_t *ord, *bucket; /* visiting orders, counting sort */
+  double *gtab;           /* Gaussian: tabulated cdf and pdf */
+  double *qtab;           /* Gauss-Legendre rules of 1..10 nodes */
+  uint32_t *ord, *bucket; /* visiting orders, counting sort (32-bit) */
   size_t ord_cap, bucket_cap;
   double *qx; /* tilted box: the particles' lattice coordinates, 3 n */
   size_t qcap;
@@ -263,7 +264,8 @@ void gn_cg_grid_reset(gn_cg_grid *g);
  * (the lever of gn_state's opts.external, gn_state.h; its box integral
  * is gn_state's sigma_ext V).  GN_EDOM for a snapshot without particles
  * or whose box differs from the grid's along a wrapped axis or in its
- * tilt; GN_ENOMEM. */
+ * tilt; GN_ERANGE for 2^32 - 3 or more particles, contacts or cells (the
+ * visiting orders are 32-bit); GN_ENOMEM. */
 int gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext,
               gn_errctx *e);
 
