@@ -13,7 +13,11 @@
 # min/median/max of each and of the ratio cg/state taken run by run; "met"
 # says whether the median ratio is within the issue's 3x.  Accuracy: the
 # mean over the cells of the contact pressure against granum state's p
-# (exact for cell means, gn_cg.h).
+# (exact for cell means, gn_cg.h), and of nu against state's nu.
+# The rest: granum cg --only with every column but the stresses (and
+# flags, which asks for every field) against state in turn as well: the
+# time without the contacts' line integrals (and 31 fewer columns
+# printed), so that the table says how much of cg's time they take.
 # N = 10^4, 10^5 and 10^6 (the issue's size: a 166 MB dump, a 170 MB
 # table; minutes on a busy machine) by default; BENCH_CG_NMAX=100000 stops
 # at 10^5.
@@ -31,8 +35,15 @@ tab="$out/bench-cg.tsv"
 {
   echo "# bench-cg.sh: granum cg (gauss w = <r>, G^3 cells, every field) vs granum state (every column) on the same native dump"
   echo "# time: $clock of the whole command; cg and state in turn, $RUNS runs each; ratio cg/state run by run; met: median ratio <= 3"
-  printf 'N\tcontacts\tG\tstate_min\tstate_med\tstate_max\tcg_min\tcg_med\tcg_max\tratio_min\tratio_med\tratio_max\tmet\tp_err\n'
+  echo "# p_err, nu_err: |mean over cells - state's| / state's; rest: cg --only without the stress columns (no line integrals), its median and median ratio to state"
+  printf 'N\tcontacts\tG\tstate_min\tstate_med\tstate_max\tcg_min\tcg_med\tcg_max\tratio_min\tratio_med\tratio_max\tmet\tp_err\tnu_err\trest_med\trest_ratio_med\n'
 } >"$tab"
+# the mean over the cells of cg's column $2 against state's column $1
+cell_err() {
+  ref=$(awk -F'\t' -v col="$1" '/^#/ { next } !h { for (i = 1; i <= NF; i++) if ($i == col) c = i; h = 1; next } { print $c }' "$W/b.out")
+  awk -F'\t' -v p="$ref" -v col="$2" '/^#/ || NF == 0 { next } !h { for (i = 1; i <= NF; i++) if ($i == col) c = i; h = 1; next }
+    { s += $c; k++ } END { d = s / k - p; if (d < 0) d = -d; printf "%.2g", d / p }' "$W/a.out"
+}
 for k in 22 46 100; do
   n=$((k * k * k))
   [ "$n" -le "$NMAX" ] || continue
@@ -40,11 +51,14 @@ for k in 22 46 100; do
   g=$(awk -v n=$n 'BEGIN { g = int(64 * (n / 1e6) ^ (1 / 3) + 0.5); print g < 1 ? 1 : g }')
   bench_alternate cpu "$RUNS" "$GRANUM" cg --width 0.5 --grid $g,$g,$g "$W/l.dump" \
     -- "$GRANUM" state "$W/l.dump"
-  p=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) if ($i == "p") c = i; h = 1; next } { print $c }' "$W/b.out")
-  err=$(awk -F'\t' -v p="$p" '/^#/ || NF == 0 { next } !h { for (i = 1; i <= NF; i++) if ($i == "pc") c = i; h = 1; next }
-    { s += $c; k++ } END { d = s / k - p; if (d < 0) d = -d; printf "%.2g", d / p }' "$W/a.out")
+  err=$(cell_err p pc)
+  nerr=$(cell_err nu nu)
   s3=$(echo $tb | bench_stats); c3=$(echo $ta | bench_stats); r3=$(echo $tr | bench_stats)
   met=$(echo "$r3" | awk -F'\t' '{ print ($2 <= 3 ? "yes" : "no") }')
-  printf '%d\t%d\t%d\t%s\t%s\t%s\t%s\t%s\n' $n $((3 * n)) $g "$s3" "$c3" "$r3" "$met" "$err" >>"$tab"
+  bench_alternate cpu "$RUNS" "$GRANUM" cg --width 0.5 --grid $g,$g,$g \
+    --only x,y,z,n,rho,nu,vx,vy,vz,jx,jy,jz,C,coord,Fvxx,Fvyy,Fvzz,Fvxy,Fvxz,Fvyz,Fv,Fvdev,bx,by,bz \
+    "$W/l.dump" -- "$GRANUM" state "$W/l.dump"
+  rest=$(echo $ta | bench_stats | cut -f2); rr=$(echo $tr | bench_stats | cut -f2)
+  printf '%d\t%d\t%d\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $n $((3 * n)) $g "$s3" "$c3" "$r3" "$met" "$err" "$nerr" "$rest" "$rr" >>"$tab"
 done
 cat "$tab"
