@@ -80,8 +80,11 @@ ok $rc "--vti runs"
 run "$GRANUM" cg --width 0.5 --grid 3,2,2 --average : --vti "$TMPD/none/f.vti" --only nu "$ex"
 [ $rc -eq 1 ] && oneline "$TMPD/err" "none/f.vti: cannot write: " && [ ! -e "$TMPD/none" ]
 ok $? "--vti into a missing directory: exit 1, one line naming the file ($(cat "$TMPD/err"))"
-if command -v python3 >/dev/null 2>&1; then
-  python3 - "$TMPD/f.vti" <<'PY' >"$TMPD/py" 2>&1
+# the .vti checks: the system python3 (stdlib only) before a python3 of
+# PATH (a pyenv shim there costs 0.35 s of CPU a start, /usr/bin/python3 0.035)
+PY=/usr/bin/python3; [ -x "$PY" ] || PY=$(command -v python3)
+if [ -n "$PY" ]; then
+  "$PY" - "$TMPD/f.vti" <<'PY' >"$TMPD/py" 2>&1
 import sys, xml.etree.ElementTree as ET
 r = ET.parse(sys.argv[1]).getroot()
 img = r.find('ImageData')
@@ -163,8 +166,8 @@ run "$GRANUM" cg --grid 1,1,1 --kernel heaviside --average : --only C --vti "$TM
 # the flags array saying which; the other cells as printed
 run "$GRANUM" cg --kernel heaviside --grid 1,1,2 --average 10:10 \
   --region ,,4.0:4.4 --vti "$TMPD/e.vti" --only vx,flags --no-header "$rnd"
-if [ $rc -eq 0 ] && command -v python3 >/dev/null 2>&1; then
-  python3 - "$TMPD/e.vti" "$TMPD/out" <<'PY' >"$TMPD/py" 2>&1
+if [ $rc -eq 0 ] && [ -n "$PY" ]; then
+  "$PY" - "$TMPD/e.vti" "$TMPD/out" <<'PY' >"$TMPD/py" 2>&1
 import sys, math, xml.etree.ElementTree as ET
 img = ET.parse(sys.argv[1]).getroot().find('ImageData')
 a = {d.get('Name'): d.text.split() for d in img.iter('DataArray')}
