@@ -34,6 +34,7 @@
 #include <unistd.h>
 
 #include <hdf5.h>
+#include <zlib.h>
 
 #include "io/io_impl.h"
 #include "io/hdf5_impl.h"
@@ -936,6 +937,8 @@ typedef struct {
     uint64_t nchunks;  /* the chunks found in its index */
     uint64_t emax[32]; /* its maximum extent (the extent when not given) */
     int filtered;      /* a filter pipeline message seen */
+    unsigned nfilt;    /* its filters' ids in pipeline (writing) order */
+    unsigned char filt[32];
     /* a version 4 layout's chunk index (HDF5 File Format Specification
      * IV.A.2.i): 0 none (version 3: ctree, a v1 B-tree), 1 single chunk,
      * 2 implicit, 3 fixed array, 4 extensible array, 5 v2 B-tree; the
@@ -1249,8 +1252,9 @@ chunk_layout4(walker *w, const unsigned char *d, uint64_t sz)
  * inside the message, and only deflate (1), shuffle (2) and fletcher32 (3):
  * libhdf5 would look for any other in plugins named by the environment. */
 static const char *
-filters_check(const unsigned char *d, uint64_t sz)
+filters_check(walker *w, const unsigned char *d, uint64_t sz)
 {
+  w->c.nfilt = 0;
   if (sz < 2 || d[0] < 1 || d[0] > 2 || d[1] > 32)
     return "a filter pipeline of an unknown version or too many filters";
   uint64_t at = d[0] == 1 ? 8 : 2;
@@ -1260,6 +1264,7 @@ filters_check(const unsigned char *d, uint64_t sz)
     unsigned id = d[at] | (unsigned)d[at + 1] << 8;
     if (id < 1 || id > 3)
       return "a filter other than deflate, shuffle or fletcher32";
+    w->c.filt[w->c.nfilt++] = (unsigned char)id;
     uint64_t nlen = 0, nval;
     if (d[0] == 1) {
       nlen = d[at + 2] | (unsigned)d[at + 3] << 8;
@@ -1272,6 +1277,17 @@ filters_check(const unsigned char *d, uint64_t sz)
     if (at > sz)
       return "a filter pipeline whose filters do not fit in it";
   }
+  /* the pipeline unfilter_check can follow without undoing it: one deflate
+   * at most, and nothing but fletcher32 applied after it (its checksum
+   * comes off the end of the stored bytes); h5py, H5MD writers and the
+   * HDF5 tools order shuffle, deflate, fletcher32 */
+  unsigned ndeflate = 0, shuffled_after = 0;
+  for (unsigned f = 0; f < w->c.nfilt; f++) {
+    ndeflate += w->c.filt[f] == 1;
+    shuffled_after |= ndeflate && w->c.filt[f] == 2;
+  }
+  if (ndeflate > 1 || shuffled_after)
+    return "a filter pipeline with deflate twice or shuffle after deflate";
   return NULL;
 }
 
@@ -1333,6 +1349,91 @@ chunk_inflates_too_far(const walker *w, uint64_t size)
   uint64_t cb = chunk_bytes(w);
   return size < UINT64_MAX / GNI_H5_DEFLATE_RATIO - 1
          && cb > GNI_H5_DEFLATE_RATIO * (size + 1);
+}
+
+/* The bytes the deflate stream stored in [a, a + n) of the file inflates
+ * to, counted up to bound + 1 (the stream is not followed further); -1
+ * when the stream is damaged or does not end within the n bytes. */
+static int64_t
+inflated_size(const walker *w, uint64_t a, uint64_t n, uint64_t bound)
+{
+  unsigned char in[16384], out[16384];
+  z_stream z;
+  memset(&z, 0, sizeof z);
+  if (inflateInit(&z) != Z_OK)
+    return -1;
+  uint64_t done = 0, got = 0;
+  int st = Z_OK;
+  while (st == Z_OK && got <= bound) {
+    if (z.avail_in == 0) {
+      size_t k = n - done < sizeof in ? (size_t)(n - done) : sizeof in;
+      if (k == 0 || rd_at((walker *)w, a + done, in, k) != 0)
+        break;
+      z.next_in = in;
+      z.avail_in = (uInt)k;
+      done += k;
+    }
+    z.next_out = out;
+    z.avail_out = sizeof out;
+    st = inflate(&z, Z_NO_FLUSH);
+    got += sizeof out - z.avail_out;
+    if (st == Z_BUF_ERROR && z.avail_in == 0)
+      st = Z_OK; /* more input wanted: the next piece, or the end */
+  }
+  inflateEnd(&z);
+  return st == Z_STREAM_END || got > bound ? (int64_t)got : -1;
+}
+
+/* A filtered chunk of `size` stored bytes at a that does not unfilter to
+ * its chunk's bytes: libhdf5 1.10.8 copies the whole chunk out of what its
+ * pipeline returns, whatever its length, so a deflate stream of fewer
+ * bytes (tests/data/fuzz/hdf5-deflate-short.h5: 100 bytes for a 24 KB
+ * chunk) or a pipeline without its deflate (hdf5-pipeline-no-deflate.h5:
+ * the 69 deflated bytes read as shuffled ones) was a heap-buffer-overflow
+ * read in H5VM_memcpyvv under H5Dread (fuzz).  The pipeline's sizes
+ * followed backwards (filters_check allows no other): fletcher32 takes 4
+ * bytes, shuffle none, deflate is inflated here and counted. */
+static const char *
+unfilter_check(const walker *w, uint64_t a, uint64_t size)
+{
+  uint64_t cb = chunk_bytes(w), n = size;
+  if (cb == UINT64_MAX)
+    return "a chunk of more than 4 GiB";
+  unsigned f = w->c.nfilt;
+  for (; f > 0 && w->c.filt[f - 1] != 1; f--)
+    if (w->c.filt[f - 1] == 3) {
+      if (n < 4)
+        return "a filtered chunk shorter than its checksum";
+      n -= 4;
+    }
+  if (f > 0) { /* deflate, then what was applied before it */
+    uint64_t before = 0;
+    for (unsigned g = 0; g + 1 < f; g++)
+      before += w->c.filt[g] == 3 ? 4 : 0;
+    int64_t got = inflated_size(w, a, n, cb + before);
+    if (got < 0)
+      return "a compressed chunk whose deflate stream is damaged";
+    if ((uint64_t)got < before)
+      return "a filtered chunk shorter than its checksum";
+    n = (uint64_t)got - before;
+  }
+  return n == cb ? NULL
+                 : "a filtered chunk that does not unfilter to its chunk's "
+                   "size";
+}
+
+/* Every filtered chunk noted (w->span) as unfilter_check wants it. */
+static const char *
+chunks_unfilter(const walker *w)
+{
+  if (!w->c.filtered)
+    return NULL;
+  for (size_t k = 0; k < w->nspan; k++) {
+    const char *why = unfilter_check(w, w->span[k][0], w->span[k][1]);
+    if (why)
+      return why;
+  }
+  return NULL;
 }
 
 /* The two kinds of version 1 B-tree node the walk reads (HDF5 File Format
@@ -2006,7 +2107,7 @@ walk_index4(walker *w, uint64_t want)
     if ((w->c.iflags & 2) && chunk_inflates_too_far(w, size))
       return "a filtered chunk too small for its chunk size";
     w->c.nchunks = 1;
-    return NULL;
+    return note_chunk(w, a, size);
   }
   if (w->c.itype == 2) {
     if (w->c.filtered)
@@ -2127,7 +2228,7 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
     } else if (d[1] == 1 || sz < 4 || (uint64_t)(d[2] | d[3] << 8) > sz - 4)
       why = "a truncated layout message";
   } else if (type == 0x000B) { /* filter pipeline */
-    why = filters_check(d, sz);
+    why = filters_check(w, d, sz);
     w->c.filtered = sz >= 2 && d[1] > 0;
   } else if (type == 0x0005) { /* fill value */
     why = fill_check(d, sz, &w->c.fsize);
@@ -2385,6 +2486,7 @@ walk_object(walker *w, uint64_t addr, int depth)
   w->c.tsize = 0;
   w->c.fsize = 0;
   w->c.filtered = 0;
+  w->c.nfilt = 0;
   w->c.itype = 0;
   if (memcmp(h, "OHDR", 4) == 0) {
     why = walk_ohdr2(w, addr, &btree, &heap);
@@ -2445,6 +2547,8 @@ walk_object(walker *w, uint64_t addr, int depth)
       why = "a chunked dataset whose chunks are not all in its chunk index";
     if (!why)
       why = chunks_apart(w);
+    if (!why)
+      why = chunks_unfilter(w);
   }
   int group = w->group;
   w->depth = depth0;

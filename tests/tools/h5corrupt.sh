@@ -25,7 +25,7 @@ obj() { # the object each case must name
   *ohdr96-hsize*|*fuzz-leak-root*|*fuzz-oom-header*|*fuzz-leak-mkroot*|*attr-bitfield*) echo "structure at /" ;;
   *sb-eof-small*) echo "end of file" ;;
   *chunk-short*) echo "/particles/all/id/value" ;;
-  *filter-mask*) echo "/granum/contacts/force" ;;
+  *filter-mask*|*pipeline-no-deflate*|*deflate-short*) echo "/granum/contacts/force" ;;
   *fill-size*) echo "/particles/all/id/value" ;;
   *chunk-beyond-max*|*chunk-inflate*) echo "/particles/all/box/edges/value" ;;
   esac
@@ -65,9 +65,22 @@ done
 # H5VM_memcpyvv under H5Dread, ASan): the deflated 69-byte chunk of
 # /granum/contacts/force (1024 x 3 doubles) with filter mask 0x6172 (two
 # bytes of granum convert's file of state-example.dump), read undeflated
+# pipeline-no-deflate (make fuzz, an H5MD file: heap-buffer-overflow in
+# libhdf5's H5VM_memcpyvv under H5Dread, ASan): filter-mask's chunk with its
+# mask right but the pipeline's filter count 2 made 1 (shuffle only), so the
+# 69 deflated bytes are read as shuffled ones of a 24 KB chunk
+# deflate-short (made by hand in the same way from the same fuzz corpus
+# file: that chunk replaced by zlib's level-4 stream of 100 zero bytes,
+# padded to 69 bytes; the same overflow): a deflate stream that inflates to
+# less than its chunk -- both refused since the walk inflates every
+# filtered chunk (lib/io/hdf5.c unfilter_check)
 # fill-size (make fuzz, an H5MD file: heap-buffer-overflow in libhdf5's
 # H5P_get_fill_value under H5Pget_fill_value, ASan): the particle ids'
-# defined fill value of another size than their 8-byte datatype
+# defined fill value of another size than their 8-byte datatype (the same
+# input's second mutation, the chunk address of /granum/contacts/j 2 bytes
+# past its deflate stream, set back to it at file offset 42168 since
+# unfilter_check refuses such a chunk first: the case still reaches the
+# fill value check)
 # chunk-beyond-max (make fuzz, an H5MD file: SEGV in libhdf5's
 # H5VM_memcpyvv under H5Dread, also in the plain build): the box edges'
 # chunk of 256 x 524291 doubles in a dataset of fixed second dimension 3
