@@ -57,7 +57,7 @@ typedef struct {
   size_t slot_cap;
   /* pairs: the contacts grouped by their lower particle index (a stable
    * counting sort, CSR), and per particle the last group that named it */
-  size_t *start, *list, *stamp, *first;
+  uint32_t *start, *list, *stamp, *first; /* (n, m < 2^32) */
   size_t nstart_cap, list_cap;
   unsigned char *dup; /* per contact: a later listing of a pair */
   size_t dup_cap;

@@ -451,13 +451,13 @@ reserve_starts(gni_io_check *c, size_t n)
   int rc = GN_OK;
   if (n + 1 > c->nstart_cap) {
     size_t cap = c->nstart_cap;
-    rc = reserve((void **)&c->start, &cap, n + 1, sizeof(size_t));
+    rc = reserve((void **)&c->start, &cap, n + 1, sizeof *c->start);
     cap = c->nstart_cap;
     if (rc == GN_OK)
-      rc = reserve((void **)&c->stamp, &cap, n + 1, sizeof(size_t));
+      rc = reserve((void **)&c->stamp, &cap, n + 1, sizeof *c->stamp);
     cap = c->nstart_cap;
     if (rc == GN_OK)
-      rc = reserve((void **)&c->first, &cap, n + 1, sizeof(size_t));
+      rc = reserve((void **)&c->first, &cap, n + 1, sizeof *c->first);
     if (rc == GN_OK)
       c->nstart_cap = n + 1;
   }
@@ -482,12 +482,12 @@ pair_twice(gn_io_reader *r, size_t bad, size_t bad_first, long idi, long idj,
  * 1 when b was met before in the group (its first listing is first[b]),
  * else 0 with b marked as met at k. */
 static inline int
-met_before(size_t *stamp, size_t *first, size_t a, size_t b, size_t k)
+met_before(uint32_t *stamp, uint32_t *first, size_t a, size_t b, size_t k)
 {
   if (stamp[b] == a)
     return 1;
-  stamp[b] = a;
-  first[b] = k;
+  stamp[b] = (uint32_t)a;
+  first[b] = (uint32_t)k;
   return 0;
 }
 
@@ -498,6 +498,33 @@ met_before(size_t *stamp, size_t *first, size_t a, size_t b, size_t k)
  * before in the same group is a pair listed again.  Dump writers list the
  * contacts particle by particle, so the passes run through memory in
  * order (a hash table of the pairs cost a cache miss per contact). */
+/* The group scan of check_pairs: the first contact (in the order read)
+ * that repeats a pair, *bad (GN_SNAPSHOT_NO_PARTICLE: none) with its
+ * first listing *bad_first; with dup, every later listing marked. */
+static void
+pair_scan(const gn_snapshot *s, gni_io_check *c, unsigned char *dup,
+          size_t *bad, size_t *bad_first)
+{
+  size_t n = s->n;
+  const uint32_t *start = c->start, *list = c->list;
+  uint32_t *stamp = c->stamp, *first = c->first;
+  memset(stamp, 0xff, n * sizeof *stamp); /* no group yet */
+  *bad = GN_SNAPSHOT_NO_PARTICLE;
+  *bad_first = 0;
+  for (size_t a = 0; a < n; a++)
+    for (size_t q = start[a]; q < start[a + 1]; q++) {
+      size_t k = list[q], b = s->i[k] ^ s->j[k] ^ a;
+      if (met_before(stamp, first, a, b, k)) { /* listed before, first[b] */
+        if (dup)
+          dup[k] = 1;
+        if (k < *bad) {
+          *bad = k;
+          *bad_first = first[b];
+        }
+      }
+    }
+}
+
 static int
 check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 {
@@ -505,15 +532,18 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   gni_io_check *c = &r->check;
   if (m == 0)
     return GN_OK;
+  /* 32-bit indices: half the memory of size_t, fresh pages the first
+   * time (2^32 particles or contacts would be 170 GB of snapshot) */
+  if (n >= UINT32_MAX || m >= UINT32_MAX)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0,
+                        "2^32 particles or contacts or more in one snapshot: "
+                        "more than the pair check holds");
   int rc = reserve_starts(c, n);
   if (rc == GN_OK)
-    rc = reserve((void **)&c->list, &c->list_cap, m, sizeof(size_t));
-  if (rc == GN_OK)
-    rc = reserve((void **)&c->dup, &c->dup_cap, m, 1);
+    rc = reserve((void **)&c->list, &c->list_cap, m, sizeof *c->list);
   if (rc != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  size_t *start = c->start, *list = c->list, *stamp = c->stamp;
-  size_t *first = c->first;
+  uint32_t *start = c->start, *list = c->list, *first = c->first;
   memset(start, 0, (n + 1) * sizeof *start);
   for (size_t k = 0; k < m; k++) {
     size_t i = s->i[k], j = s->j[k];
@@ -522,34 +552,26 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   }
   for (size_t p = 0; p < n; p++)
     start[p + 1] += start[p];
-  size_t *fill = first; /* the fill pointers, then the first listings */
+  uint32_t *fill = first; /* the fill pointers, then the first listings */
   memcpy(fill, start, n * sizeof *fill);
   for (size_t k = 0; k < m; k++) {
     size_t i = s->i[k], j = s->j[k];
     if (j != GN_SNAPSHOT_NO_PARTICLE)
-      list[fill[i < j ? i : j]++] = k;
+      list[fill[i < j ? i : j]++] = (uint32_t)k;
   }
-  memset(stamp, 0xff, n * sizeof *stamp); /* no group yet */
-  unsigned char *dup = c->dup;
-  memset(dup, 0, m);
-  size_t ndup = 0, bad = GN_SNAPSHOT_NO_PARTICLE, bad_first = 0;
-  for (size_t a = 0; a < n; a++)
-    for (size_t q = start[a]; q < start[a + 1]; q++) {
-      size_t k = list[q], b = s->i[k] ^ s->j[k] ^ a;
-      if (met_before(stamp, first, a, b, k)) { /* listed before, first[b] */
-        dup[k] = 1;
-        ndup++;
-        if (k < bad) {
-          bad = k;
-          bad_first = first[b];
-        }
-      }
-    }
-  if (ndup == 0)
+  size_t bad, bad_first;
+  pair_scan(s, c, NULL, &bad, &bad_first);
+  if (bad == GN_SNAPSHOT_NO_PARTICLE)
     return GN_OK;
   if (!r->dedup) /* the first listing (in the order read) that repeats */
     return pair_twice(r, bad, bad_first, idof(s, s->i[bad]), idof(s, s->j[bad]),
                       e);
+  /* --dedup: the later listings marked (a second scan, only now) */
+  if (reserve((void **)&c->dup, &c->dup_cap, m, 1) != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  unsigned char *dup = c->dup;
+  memset(dup, 0, m);
+  pair_scan(s, c, dup, &bad, &bad_first);
   unsigned h = s->has;
   size_t kept = 0;
   for (size_t k = 0; k < m; k++) {
@@ -584,8 +606,8 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
  * contacts k < m in the order read (a wall: UINT32_MAX): check_pairs's
  * test and message (no dedup: gn_io_reader_next_blocks reads a snapshot
  * whole when it is asked), on 12 bytes a contact.  Its three loops are
- * check_pairs's on the packed uint32 keys and a uint32 order list instead
- * of the snapshot's size_t i, j and a size_t list: kept as a second body
+ * check_pairs's on the packed uint32 keys instead of the snapshot's
+ * size_t i, j (and without its dedup): kept as a second body
  * on purpose (duplicates lists the pair), because one body for both would
  * need either a representation switch inside the per-contact loops of the
  * reader's hot path or a type-generic macro; the message is shared
@@ -603,7 +625,7 @@ check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
     rc = reserve((void **)&r->klist, &r->klist_cap, m, sizeof *r->klist);
   if (rc != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  size_t *start = c->start, *stamp = c->stamp, *first = c->first;
+  uint32_t *start = c->start, *stamp = c->stamp, *first = c->first;
   uint32_t *list = r->klist;
   memset(start, 0, (n + 1) * sizeof *start);
   for (size_t k = 0; k < m; k++) {
@@ -613,7 +635,7 @@ check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
   }
   for (size_t p = 0; p < n; p++)
     start[p + 1] += start[p];
-  size_t *fill = first;
+  uint32_t *fill = first;
   memcpy(fill, start, n * sizeof *fill);
   for (size_t k = 0; k < m; k++) {
     uint32_t i = key[2 * k], j = key[2 * k + 1];
