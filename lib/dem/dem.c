@@ -899,7 +899,8 @@ out:
 #define GEO_BLOCK 128
 #define GEO_ROWS 64
 /* the force loop's prefetches: from this many particles on (their
- * arrays beyond a core's L2 cache), the position PF_AHEAD pairs on */
+ * arrays beyond a core's L2 cache), the position and radius PF_AHEAD
+ * pairs on */
 #define PF_MIN_N 32768
 #define PF_AHEAD 16
 static int
@@ -1280,16 +1281,19 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
 #if defined(__GNUC__)
       if (pf) {
         /* what the contact laws read and write of j, asked for now, and
-         * the position of a pair PF_AHEAD on (j is often far from i in
-         * memory at large N: a cache miss each) */
+         * the position and radius of a pair PF_AHEAD on (j is often far
+         * from i in memory at large N: a cache miss each) */
         __builtin_prefetch(vp + 3 * j);
         __builtin_prefetch(f + 3 * j, 1);
         if (FR) {
           __builtin_prefetch(omp + 3 * j);
           __builtin_prefetch(tq + 3 * j, 1);
         }
-        if (k + PF_AHEAD < kall)
-          __builtin_prefetch(x + 3 * NB_J(nbj[k + PF_AHEAD]));
+        if (k + PF_AHEAD < kall) {
+          const size_t ja = NB_J(nbj[k + PF_AHEAD]);
+          __builtin_prefetch(x + 3 * ja);
+          __builtin_prefetch(r + ja);
+        }
       }
 #endif
       if (FR) {
