@@ -480,6 +480,18 @@ table_col(const table *t, const char *name)
   return -1;
 }
 
+/* The columns names[0..n) of t into c[]: GN_OK, or GN_EFORMAT naming the
+ * first one missing. */
+static int
+table_cols(const table *t, const char *const *names, int n, long *c,
+           const char *path, gn_errctx *e)
+{
+  for (int k = 0; k < n; k++)
+    if ((c[k] = table_col(t, names[k])) < 0)
+      return gn_error_set(e, GN_EFORMAT, path, 0, "no column '%s'", names[k]);
+  return GN_OK;
+}
+
 /* Find the row(s) for w: exact row (i0 = i1) or, when interpolating, the
  * bracketing rows and the weight of i1.  Rows sorted by w ascending. */
 static int
@@ -573,11 +585,8 @@ gn_jam_state_load(const char *datadir, const char *spec, double w,
     const char *cols[]
         = { "w", "nuc", "p0", "gamma_p", "C1", "phi_c", "phi_v" };
     long c[7];
-    for (int k = 0; k < 7; k++)
-      if ((c[k] = table_col(&t, cols[k])) < 0) {
-        st = gn_error_set(e, GN_EFORMAT, path, 0, "no column '%s'", cols[k]);
-        goto done;
-      }
+    if ((st = table_cols(&t, cols, 7, c, path, e)) != GN_OK)
+      goto done;
     size_t i0, i1;
     double th;
     if ((st = table_w(&t, c[0], w, interpolate, path, &i0, &i1, &th, e))
@@ -610,11 +619,8 @@ gn_jam_state_load(const char *datadir, const char *spec, double w,
     const char *cols[] = { "mode",  "C1", "alpha",   "nuc_C", "phi_c",
                            "phi_v", "p0", "gamma_p", "nuc_p" };
     long c[9];
-    for (int k = 0; k < 9; k++)
-      if ((c[k] = table_col(&t, cols[k])) < 0) {
-        st = gn_error_set(e, GN_EFORMAT, path, 0, "no column '%s'", cols[k]);
-        goto done;
-      }
+    if ((st = table_cols(&t, cols, 9, c, path, e)) != GN_OK)
+      goto done;
     size_t i;
     for (i = 0; i < t.nrows; i++)
       if (t.v[i * t.ncols + (size_t)c[0]] == code)
@@ -694,11 +700,8 @@ gn_jam_qset_load(const char *datadir, const char *spec, double w,
     return st;
   long c[4][3];
   for (int k = 0; k < 4; k++)
-    for (int j = 0; j < 3; j++)
-      if ((c[k][j] = table_col(&t, cols[k][j])) < 0) {
-        st = gn_error_set(e, GN_EFORMAT, path, 0, "no column '%s'", cols[k][j]);
-        goto done;
-      }
+    if ((st = table_cols(&t, cols[k], 3, c[k], path, e)) != GN_OK)
+      goto done;
   size_t i0 = 0, i1 = 0;
   double th = 0;
   if (kumar) {

@@ -179,4 +179,26 @@ run "$GRANUM" jam -q state --nuc 0.64 --p0 0.04 --gamma-p 2.2 --c1 100 --alpha 1
   --phi-c 0.1 --phi-v 15 --nu 0.99
 ps=$(column pstar "$TMPD/out" | sed -n 1p)
 [ $rc -eq 0 ] && gt "$ps" 0; ok $? "gamma_p = 2.2, C1 = 100, alpha = 1 at nuc = 0.64: taken, p*(0.99) = $ps > 0"
+# a data table without one of the columns a parameter set reads (jam.c
+# table_cols, shared by the three loaders): exit 1, one line naming the
+# file and the column
+mkdir "$TMPD/data" && cp "$top_srcdir"/share/data/*.tsv "$TMPD/data/"
+dropcol() { # dropcol FILE NAME: FILE without its column NAME
+  awk -F'\t' -v OFS='\t' -v name="$2" '
+    /^#/ { print; next }
+    !c { for (i = 1; i <= NF; i++) if ($i == name) c = i }
+    { s = ""; n = 0
+      for (i = 1; i <= NF; i++) if (i != c) s = s (n++ ? OFS : "") $i
+      print s }' "$1" >"$1.new" && mv "$1.new" "$1"
+}
+while read -r file col args; do
+  dropcol "$TMPD/data/$file" "$col"
+  run env GRANUM_DATADIR="$TMPD/data" "$GRANUM" jam $args
+  [ $rc -eq 1 ] && oneline "$TMPD/err" "data/$file: no column '$col'"
+  ok $? "$file without $col: exit 1, one line naming both ($(cat "$TMPD/err"))"
+done <<'EOF2'
+kumar2014-tableA1-iso.tsv gamma_p -q state -p kumar2014:iso --w 2 --nu 0.7
+imole2013-state.tsv phi_v -q state -p imole2013:iso --nu 0.7
+kumar2014-table3.tsv betas_Qv -q qlaws --qparams kumar2014 --w 3 --nu 0.7
+EOF2
 done_testing
