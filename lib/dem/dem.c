@@ -2939,32 +2939,31 @@ ck_count(ck_reader *c, unsigned long long max)
   return x;
 }
 
-static double
-ck_named(ck_reader *c, const char *name)
+/* The next word is `name` (1); else the reading fails (0). */
+static int
+ck_expect(ck_reader *c, const char *name)
 {
   if (c->rc != GN_OK)
-    return NAN;
+    return 0;
   if (!ck_word(c) || strcmp(c->tok, name) != 0) {
     char m[64];
     snprintf(m, sizeof m, "'%s' expected", name);
     ck_fail(c, m);
-    return NAN;
+    return 0;
   }
-  return ck_num(c);
+  return 1;
+}
+
+static double
+ck_named(ck_reader *c, const char *name)
+{
+  return ck_expect(c, name) ? ck_num(c) : NAN;
 }
 
 static unsigned long long
 ck_named_count(ck_reader *c, const char *name, unsigned long long max)
 {
-  if (c->rc != GN_OK)
-    return 0;
-  if (!ck_word(c) || strcmp(c->tok, name) != 0) {
-    char m[64];
-    snprintf(m, sizeof m, "'%s' expected", name);
-    ck_fail(c, m);
-    return 0;
-  }
-  return ck_count(c, max);
+  return ck_expect(c, name) ? ck_count(c, max) : 0;
 }
 
 /* A kernel from the checkpoint on fp of fsize bytes (not closed); path
@@ -3018,8 +3017,7 @@ ck_read(gn_dem **dp, FILE *fp, long long fsize, const char *path, gn_errctx *e)
   size_t ncontact = (size_t)ck_named_count(&c, "ncontact", SIZE_MAX);
   size_t nslide = (size_t)ck_named_count(&c, "nslide", SIZE_MAX);
   double maxdel = ck_named(&c, "max_delta");
-  if (c.rc == GN_OK && (!ck_word(&c) || strcmp(c.tok, "particles") != 0))
-    ck_fail(&c, "'particles' expected");
+  ck_expect(&c, "particles");
   if (c.rc == GN_OK && n < 1)
     ck_fail(&c, "no particles");
   int fr = p.mu > 0;
@@ -3105,8 +3103,7 @@ ck_read(gn_dem **dp, FILE *fp, long long fsize, const char *path, gn_errctx *e)
       ck_fail(&c, "pair count");
     d->nb_start[n] = k;
     d->npairs = k;
-    if (c.rc == GN_OK && (!ck_word(&c) || strcmp(c.tok, "end") != 0))
-      ck_fail(&c, "'end' expected");
+    ck_expect(&c, "end");
     if (c.rc == GN_OK && list_pairs(d) != GN_OK) /* the list read */
       c.rc = gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }

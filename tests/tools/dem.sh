@@ -282,6 +282,15 @@ run "$G" dem --restart "$TMPD/bad.ck"
 head -c 3000 "$TMPD/mid.ck" >"$TMPD/cut.ck"
 run "$G" dem --restart "$TMPD/cut.ck"
 [ $rc -eq 1 ] && grep -q "cut.ck:" "$TMPD/err"; ok $? "a truncated checkpoint: exit 1 with FILE:LINE"
+# a field name, the particles' heading and the end line each misspelt (the
+# reader's one name check, ck_expect): exit 1, FILE:LINE naming the word
+for w in skin ncontact particles end; do
+  awk -v w="$w" '$1 == w && !done { sub(w, w "x"); done = 1 } { print }' "$TMPD/prep.ck" >"$TMPD/w.ck"
+  ln=$(grep -n "^${w}x" "$TMPD/w.ck" | cut -d: -f1)
+  run "$G" dem --restart "$TMPD/w.ck"
+  [ $rc -eq 1 ] && oneline "$TMPD/err" "w.ck:$ln: checkpoint: '$w' expected (at '${w}x')"
+  ok $? "checkpoint with ${w}x: exit 1 naming line $ln and '$w' ($(cat "$TMPD/err"))"
+done
 
 # threads: --threads 1 is the default run itself; with OpenMP, 2 threads
 # twice give the same dump and log rows byte for byte (a frictional packing
