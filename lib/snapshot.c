@@ -80,6 +80,10 @@ gn_snapshot_clear(gn_snapshot *s)
   s->step = 0;
   s->time = 0.0;
   memset(&s->box, 0, sizeof s->box);
+  /* the id table describes the particles it was built from: none now (its
+   * memory kept for the next gn_snapshot_index) */
+  s->lookup_cap = 0;
+  s->lookup_direct = 0;
 }
 
 /* Grow *p from old to cap elements of size elem (contents kept; large

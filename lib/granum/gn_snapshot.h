@@ -95,7 +95,9 @@ typedef struct {
 void gn_snapshot_init(gn_snapshot *s);
 /* Free every array; the snapshot is left empty and may be reused. */
 void gn_snapshot_free(gn_snapshot *s);
-/* Forget particles and contacts but keep the memory (for the next read). */
+/* Forget particles, contacts and the id table (gn_snapshot_find finds
+ * nothing until gn_snapshot_index runs again) but keep the memory (for the
+ * next read). */
 void gn_snapshot_clear(gn_snapshot *s);
 
 /* Make room for n particles / m contacts with the optional fields in

@@ -183,7 +183,11 @@ gn_io_walls_add(gn_io_walls *w, gn_snapshot *s, gn_errctx *e)
     return gn_error_set(e, GN_EFORMAT, w->path, gni_text_lineno(w->t),
                         "%zu columns, the keywords of --walls-keys need %d",
                         ncol, w->need);
-  if (!s->lookup && (rc = gn_snapshot_index(s, e)) != GN_OK)
+  /* the snapshot's own id table (the LAMMPS and native readers built it;
+   * gn_snapshot_clear drops a table of an earlier snapshot: the HDF5, H5MD
+   * and MercuryDPM readers' second snapshot looked its ids up in the
+   * first's before) */
+  if (s->lookup_cap == 0 && (rc = gn_snapshot_index(s, e)) != GN_OK)
     return rc;
   /* the pair contacts' branch vectors stored (the same values gn_state
    * takes from positions or contact points), so that the walls' can be */

@@ -49,6 +49,26 @@ ok $? "one wall row: walls 1, szz = 1 + f_z l_z/V, sxz its symmetric part, syy u
 run "$GRANUM" cg --walls "$TMPD/w1" --walls-keys pos,id,force,delta --kernel heaviside --grid 1,1,1 --only pb,sbzz "$ex"
 near "$(value sbzz 1 "$TMPD/out")" "$(awk 'BEGIN { printf "%.17g", 1.5 * 0.375 / 27 }')" 1e-15
 ok $? "cg --walls: the boundary stress of the wall row"
+# two snapshots through the HDF5 and H5MD readers, the second's particles in
+# reverse order: the wall row of particle 1 in each must find particle 1 of
+# its own snapshot (before, the readers' second snapshot looked its ids up
+# in the first's table: exit 1, 'particle 1 is at 0 0 0 here but at 2 2 2';
+# the reference is the native dump, whose reader indexes every snapshot)
+awk '/^ITEM: TIMESTEP/ { n++ } n == 2 && /^ITEM: PARTICLES/ { print; p = 1; k = 0; next }
+     p && /^ITEM:/ { for (i = k; i > 0; i--) print b[i]; p = 0 }
+     p { b[++k] = $0; next } { print }' "$top_srcdir/tests/data/state-example.dump" >"$TMPD/rev.dump"
+{ cat "$TMPD/w1"; sed '2s/.*/100/' "$TMPD/w1"; } >"$TMPD/w100"
+run "$GRANUM" state --walls "$TMPD/w100" --walls-keys pos,id,force,delta --no-header "$TMPD/rev.dump"
+cp "$TMPD/out" "$TMPD/rev.ref"
+[ $rc -eq 0 ] && [ "$(grep -c . "$TMPD/rev.ref")" = 2 ]
+ok $? "the reversed second snapshot, native dump: two rows with their wall contact (exit $rc)"
+for fmt in h5md h5; do
+  "$GRANUM" convert -o "$TMPD/rev.$fmt" "$TMPD/rev.dump" 2>"$TMPD/err"
+  run "$GRANUM" state --walls "$TMPD/w100" --walls-keys pos,id,force,delta --no-header "$TMPD/rev.$fmt"
+  [ $rc -eq 0 ] && cmp -s "$TMPD/out" "$TMPD/rev.ref"
+  ok $? "the reversed second snapshot as .$fmt: the native dump's rows, each snapshot's own ids (exit $rc)"
+  [ $rc -eq 0 ] || diag "$TMPD/err"
+done
 # errors: another step; an unknown id; a bad keyword
 sed '2s/.*/5/' "$TMPD/w1" >"$TMPD/w2"
 run "$GRANUM" state --walls "$TMPD/w2" "$ex"
