@@ -71,6 +71,20 @@ fail(gn_io_reader *r, int what, size_t k, gn_errctx *e, const char *fmt, ...)
   return gn_error_set(e, GN_EFORMAT, loc.file, loc.line, "%s", msg);
 }
 
+/* A snapshot too large for the checks' 32-bit indices (2^32 - 1 particles
+ * or contacts or more): GN_ENOMEM, naming the snapshot's file and line. */
+static int
+too_large(gn_io_reader *r, gn_errctx *e, const char *what)
+{
+  gni_io_loc loc;
+  memset(&loc, 0, sizeof loc);
+  r->locate(r->state, GNI_LOC_SNAPSHOT, 0, &loc);
+  return gn_error_set(e, GN_ENOMEM, loc.file, loc.line,
+                      "2^32 - 1 %s or more in one snapshot: more than the "
+                      "checks' 32-bit indices hold",
+                      what);
+}
+
 /* " (first at line L)" or " (first at OBJECT)": where the earlier listing
  * of a repeated id or pair is, for the message of the later one ("" when
  * the reader cannot tell). */
@@ -535,9 +549,7 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   /* 32-bit indices: half the memory of size_t, fresh pages the first
    * time (2^32 particles or contacts would be 170 GB of snapshot) */
   if (n >= UINT32_MAX || m >= UINT32_MAX)
-    return gn_error_set(e, GN_ENOMEM, NULL, 0,
-                        "2^32 particles or contacts or more in one snapshot: "
-                        "more than the pair check holds");
+    return too_large(r, e, n >= UINT32_MAX ? "particles" : "contacts");
   int rc = reserve_starts(c, n);
   if (rc == GN_OK)
     rc = reserve((void **)&c->list, &c->list_cap, m, sizeof *c->list);
@@ -680,8 +692,7 @@ gni_io_flush(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
     if (s->n == 0)
       rc = fail(r, GNI_LOC_SNAPSHOT, 0, &ce, "empty snapshot: no particles");
     else if (s->n >= UINT32_MAX)
-      rc = gn_error_set(&ce, GN_ENOMEM, NULL, 0,
-                        "2^32 particles or more: read the snapshot whole");
+      rc = too_large(r, &ce, "particles");
     else if ((rc = check_box(r, s, &ce)) == GN_OK)
       rc = check_particles(r, s, &ce);
     if (rc != GN_OK)
