@@ -263,8 +263,10 @@ main(void)
            "v and omega removed: the error names the first, v (%s)", e.msg);
   }
 
-  /* then x removed too: the reading of snapshot 0 stops at x, the first
-   * dataset that fails, and the error names it (not v, which follows) */
+  /* then x removed too: the error names x, the first dataset that fails,
+   * not v, which follows (what a reader that went on past x would report
+   * last; that the reading stops at x, rather than keeping the first error,
+   * is not visible from here) */
   {
     hid_t fid = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
     herr_t st

@@ -1068,6 +1068,41 @@ classes_direct(void)
   tap_ok(st.n_strong == 302 && st.n_weak == 698,
          "the threshold among 400 equal f_n: 300 + 2 strong, by hand");
   gn_snapshot_free(&s);
+
+  /* 3. and 4. (the second reading of 1537afd): along x as in 2.  A mean
+   * of exactly 0, so the threshold is 0 itself, with f_n = 0 of both signs
+   * and the smallest subnormals on both sides (multiples of 2^-1074, whose
+   * sums are exact in any order): +2d x 5, -2d x 5, +d x 4, -d x 4, +0 x
+   * 3, -0 x 3 -- strong are the 9 above 0, by hand.  A negative mean -2
+   * (tension): -2 x 20 (equal to the mean, below the threshold -2 + 2e-9),
+   * -1 x 10, -3 x 10 -- strong are the 10 at -1, by hand. */
+  const double d = 4.9406564584124654e-324; /* 2^-1074 (C11 DBL_TRUE_MIN) */
+  const double zero[6] = { 2 * d, -2 * d, d, -d, 0.0, -0.0 };
+  const size_t zcount[6] = { 5, 5, 4, 4, 3, 3 };
+  const double neg[3] = { -2, -1, -3 };
+  const size_t ncount[3] = { 20, 10, 10 };
+  for (int which = 0; which < 2; which++) {
+    gn_snapshot_init(&s);
+    box(&s, -2000, 2000, 0, 0, 0);
+    size_t c = 0, nv = which ? 3 : 6;
+    for (size_t v = 0; v < nv; v++)
+      for (size_t k = 0; k < (which ? ncount[v] : zcount[v]); k++, c++) {
+        double y = (double)c;
+        add_p(&s, 2 * (long)c + 1, 1, y, 0, 0.6);
+        add_p(&s, 2 * (long)c + 2, 0, y, 0, 0.6);
+        add_c(&s, 2 * c, 2 * c + 1, which ? neg[v] : zero[v], 0, 0);
+      }
+    const char *what = which ? "a negative mean -2 with 20 f_n equal to it"
+                             : "a mean of 0 with f_n of +-0 and subnormals";
+    if (which) /* subnormal forces' stresses underflow: 3. counts only */
+      classes_check(&s, what);
+    compute(&s, &o, &st);
+    size_t want = which ? 10 : 9;
+    tap_ok(st.n_strong == (double)want && st.n_weak == (double)(c - want),
+           "%s: %zu strong, %zu weak, by hand (%g, %g)", what, want, c - want,
+           st.n_strong, st.n_weak);
+    gn_snapshot_free(&s);
+  }
 }
 
 /* gn_snapshot_index and gn_snapshot_find against the ids as added: a

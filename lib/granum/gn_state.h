@@ -92,7 +92,8 @@
  * again: exact classes, sums that differ from the order read by rounding),
  * and the iterative rattler removal walks the contact graph (O(N + M),
  * adjacency in the workspace).  Only what o->want asks for is computed; the
- * workspace holds O(N + M) indices and only when rattlers are asked.
+ * workspace holds O(N + M) indices when rattlers are asked, and a 2-byte
+ * key a contact with the f_n buckets when the strong/weak classes are.
  */
 #ifndef GN_STATE_H
 #define GN_STATE_H
