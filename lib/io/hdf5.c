@@ -1363,9 +1363,9 @@ inflated_size(const walker *w, uint64_t a, uint64_t n, uint64_t bound)
   if (inflateInit(&z) != Z_OK)
     return -1;
   uint64_t done = 0, got = 0;
-  int st = Z_OK;
+  int st = Z_OK, full = 0; /* full: the last call filled out (more may wait) */
   while (st == Z_OK && got <= bound) {
-    if (z.avail_in == 0) {
+    if (z.avail_in == 0 && !full) {
       size_t k = n - done < sizeof in ? (size_t)(n - done) : sizeof in;
       if (k == 0 || rd_at((walker *)w, a + done, in, k) != 0)
         break;
@@ -1377,6 +1377,7 @@ inflated_size(const walker *w, uint64_t a, uint64_t n, uint64_t bound)
     z.avail_out = sizeof out;
     st = inflate(&z, Z_NO_FLUSH);
     got += sizeof out - z.avail_out;
+    full = z.avail_out == 0;
     if (st == Z_BUF_ERROR && z.avail_in == 0)
       st = Z_OK; /* more input wanted: the next piece, or the end */
   }
