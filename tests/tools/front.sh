@@ -44,29 +44,22 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
   fi
 done
 # whole-number options through cli_option_long: the range named as checked
-# (before, --cycles 2000000 said ">= 1" and moduli's --points "a number in")
+# (before, --cycles 2000000 said ">= 1" and moduli's --points "a number
+# in"); number options through cli_option_double and its domains (state's,
+# polar's and tensor's were hand-written checks): exit 2 naming the domain
 while read -r cmd opt arg want; do
   run "$GRANUM" $cmd "$opt" "$arg"
   [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] \
-    && grep -qxF -- "granum $cmd: $opt: '$arg' is not a whole number $want" "$TMPD/err"
-  ok $? "granum $cmd $opt $arg: exit 2, 'is not a whole number $want' ($(head -n 1 "$TMPD/err"))"
-done <<'EOF2'
-dem --cycles 2000000 in [1, 1000000]
-dem --steps -1 >= 0
-dem --threads 0 in [1, 256]
-fit --maxiter 0 >= 1
-model --points 1 in [2, 10000000]
-moduli --points x in [2, 1000000]
-polar --bins 0 in [1, 1000000]
-EOF2
-# number options through cli_option_double and its domains (state's, polar's
-# and tensor's were hand-written checks): exit 2 naming the domain
-while read -r cmd opt arg want; do
-  run "$GRANUM" $cmd "$opt" "$arg"
-  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] \
-    && grep -qxF -- "granum ${cmd%% *}: $opt: '$arg' is not $want" "$TMPD/err"
+    && grep -qxF -- "granum $cmd: $opt: '$arg' is not $want" "$TMPD/err"
   ok $? "granum $cmd $opt $arg: exit 2, 'is not $want' ($(head -n 1 "$TMPD/err"))"
 done <<'EOF2'
+dem --cycles 2000000 a whole number in [1, 1000000]
+dem --steps -1 a whole number >= 0
+dem --threads 0 a whole number in [1, 256]
+fit --maxiter 0 a whole number >= 1
+model --points 1 a whole number in [2, 10000000]
+moduli --points x a whole number in [2, 1000000]
+polar --bins 0 a whole number in [1, 1000000]
 state --mu inf a finite number >= 0
 state --slide-tol 1 a number in [0, 1)
 state --k 0 a finite number > 0
