@@ -936,9 +936,8 @@ typedef struct {
     uint64_t fsize;    /* its defined fill value's size (0: none) */
     uint64_t nchunks;  /* the chunks found in its index */
     uint64_t emax[32]; /* its maximum extent (the extent when not given) */
-    int filtered;      /* a filter pipeline message seen */
-    unsigned nfilt;    /* its filters' ids in pipeline (writing) order */
-    unsigned char filt[32];
+    unsigned nfilt;    /* its filter pipeline's filters (0: none), their ids */
+    unsigned char filt[32]; /* in pipeline (writing) order */
     /* a version 4 layout's chunk index (HDF5 File Format Specification
      * IV.A.2.i): 0 none (version 3: ctree, a v1 B-tree), 1 single chunk,
      * 2 implicit, 3 fixed array, 4 extensible array, 5 v2 B-tree; the
@@ -952,7 +951,7 @@ typedef struct {
 } walker;
 
 static int
-rd_at(walker *w, uint64_t off, void *buf, size_t n)
+rd_at(const walker *w, uint64_t off, void *buf, size_t n)
 {
   if (off > w->r->fsize || n > w->r->fsize - off)
     return -1;
@@ -1367,7 +1366,7 @@ inflated_size(const walker *w, uint64_t a, uint64_t n, uint64_t bound)
   while (st == Z_OK && got <= bound) {
     if (z.avail_in == 0 && !full) {
       size_t k = n - done < sizeof in ? (size_t)(n - done) : sizeof in;
-      if (k == 0 || rd_at((walker *)w, a + done, in, k) != 0)
+      if (k == 0 || rd_at(w, a + done, in, k) != 0)
         break;
       z.next_in = in;
       z.avail_in = (uInt)k;
@@ -1427,7 +1426,7 @@ unfilter_check(const walker *w, uint64_t a, uint64_t size)
 static const char *
 chunks_unfilter(const walker *w)
 {
-  if (!w->c.filtered)
+  if (!w->c.nfilt)
     return NULL;
   for (size_t k = 0; k < w->nspan; k++) {
     const char *why = unfilter_check(w, w->span[k][0], w->span[k][1]);
@@ -1549,14 +1548,14 @@ walk_chunks(walker *w, uint64_t node, int level_above, int depth)
       why = "a chunk lies beyond the end of the file";
     else if (le32(key + 4) != 0)
       why = SKIPPED_FILTERS;
-    else if (w->c.filtered ? csz == 0 : csz != chunk_bytes(w))
+    else if (w->c.nfilt ? csz == 0 : csz != chunk_bytes(w))
       /* libhdf5 1.10.8 copies a whole chunk out of an unfiltered one's
        * stored bytes: 12 stored for a 16-byte chunk was a heap overflow
        * in H5VM_memcpyvv (fuzz, tests/data/fuzz/hdf5-chunk-short.h5) */
-      why = w->c.filtered ? "a filtered chunk of size 0"
-                          : "an unfiltered chunk whose stored size is not "
-                            "the chunk's";
-    else if (w->c.filtered && chunk_inflates_too_far(w, csz))
+      why = w->c.nfilt ? "a filtered chunk of size 0"
+                       : "an unfiltered chunk whose stored size is not "
+                         "the chunk's";
+    else if (w->c.nfilt && chunk_inflates_too_far(w, csz))
       why = "a filtered chunk too small for its chunk size";
     else {
       w->c.nchunks++;
@@ -1603,7 +1602,7 @@ typedef struct {
 static int
 element_kind_ok(const walker *w, unsigned client, unsigned esize)
 {
-  return client == (unsigned)(w->c.filtered != 0)
+  return client == (unsigned)(w->c.nfilt != 0)
          && (client == 0 ? esize == 8 : esize >= 13 && esize <= 20);
 }
 
@@ -2039,9 +2038,9 @@ walk_bt2(walker *w, const uint64_t *n_ext, uint64_t cbytes)
   free(h);
   uint64_t base = 8 + 8 * (uint64_t)w->c.erank;
   bt.L = bt.rrec > base + 4 ? (unsigned)(bt.rrec - base - 4) : 0;
-  if (bt.type != (w->c.filtered ? 11u : 10u)
-      || bt.rrec != (w->c.filtered ? base + 4 + bt.L : base)
-      || (w->c.filtered && (bt.L < 1 || bt.L > 8)))
+  if (bt.type != (w->c.nfilt ? 11u : 10u)
+      || bt.rrec != (w->c.nfilt ? base + 4 + bt.L : base)
+      || (w->c.nfilt && (bt.L < 1 || bt.L > 8)))
     return "a chunk B-tree of another kind of record than its dataset's";
   if (!par)
     return "a chunk B-tree whose parameters are not its layout's";
@@ -2097,7 +2096,7 @@ walk_index4(walker *w, uint64_t want)
     return NULL; /* nothing to read */
   if (w->c.itype == 1) {
     uint64_t size = (w->c.iflags & 2) ? w->c.ssize : cbytes;
-    if (!(w->c.iflags & 2) != !w->c.filtered)
+    if (!(w->c.iflags & 2) != !w->c.nfilt)
       return "a single chunk filtered or not unlike its dataset";
     if (want != 1)
       return "a single-chunk index of a dataset of several chunks";
@@ -2111,7 +2110,7 @@ walk_index4(walker *w, uint64_t want)
     return note_chunk(w, a, size);
   }
   if (w->c.itype == 2) {
-    if (w->c.filtered)
+    if (w->c.nfilt)
       return "an implicit chunk index of a filtered dataset";
     if (nmax == UINT64_MAX)
       return "an implicit chunk index of a dataset without a fixed maximum "
@@ -2230,7 +2229,6 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
       why = "a truncated layout message";
   } else if (type == 0x000B) { /* filter pipeline */
     why = filters_check(w, d, sz);
-    w->c.filtered = sz >= 2 && d[1] > 0;
   } else if (type == 0x0005) { /* fill value */
     why = fill_check(d, sz, &w->c.fsize);
   } else if (type == 0x0004) { /* the old fill value: a size, the value */
@@ -2486,7 +2484,6 @@ walk_object(walker *w, uint64_t addr, int depth)
   w->c.erank = 0;
   w->c.tsize = 0;
   w->c.fsize = 0;
-  w->c.filtered = 0;
   w->c.nfilt = 0;
   w->c.itype = 0;
   if (memcmp(h, "OHDR", 4) == 0) {
