@@ -569,6 +569,98 @@ main(void)
            "beyond either end refused; 1e15 taken; 9007199254740993.0 (2^53 "
            "+ 1, which a double rounds to 2^53) refused");
   }
+  {
+    /* gni_text_row: rows of 1..12 fields in the forms dumps print (%g,
+     * %.17g, %.8f, %.6e, integers), blanks of 1..3 spaces or tabs before,
+     * between and after them, some columns skipped (slot -1), into a
+     * buffer with the 16 zero bytes gni_text keeps; against strtod on each
+     * field alone (split at blanks by hand), bit for bit, the skipped
+     * slots left untouched.  Then the faults: one field fewer (FEW, *col
+     * the fields there), one more (MANY, *p at it), a field made
+     * non-numeric or "nan" (NOTNUM / NONFINITE, *col its column and *p at
+     * its first byte). */
+    static const char *const fmt[] = { "%g", "%.17g", "%.8f", "%.6e" };
+    long rows = 0, rbad = 0;
+    char why[200] = "";
+    for (int it = 0; it < 100000; it++) {
+      char line[600], *fld[12];
+      size_t off[12], len[12];
+      memset(line, 0, sizeof line);
+      size_t ncol = 1 + next() % 12, n = 0;
+      int slot[12];
+      double want[12], vals[12];
+      for (size_t q = 0; q < ncol; q++) {
+        size_t nb = (q == 0 ? 0 : 1) + next() % 3;
+        for (size_t b = 0; b < nb; b++)
+          line[n++] = (next() & 3) ? ' ' : '\t';
+        off[q] = n;
+        uint64_t u = next();
+        double x = (double)(int64_t)next() / 9.2233720368547758e18
+                   * pow(10.0, (double)(next() % 16) - 8.0);
+        if (u % 5 == 4)
+          n += (size_t)sprintf(line + n, "%ld", (long)(next() % 100000));
+        else
+          n += (size_t)sprintf(line + n, fmt[u % 4], x);
+        len[q] = n - off[q];
+        slot[q] = (next() % 4) ? (int)(ncol - 1 - q) : -1;
+        vals[q] = -7.5; /* untouched where slot is -1 */
+      }
+      for (size_t b = next() % 3; b > 0; b--)
+        line[n++] = ' ';
+      for (size_t q = 0; q < ncol; q++) {
+        char f[64];
+        memcpy(f, line + off[q], len[q]);
+        f[len[q]] = '\0';
+        want[q] = strtod(f, NULL);
+        fld[q] = line + off[q];
+      }
+      rows++;
+      char *p = line;
+      size_t col = 99;
+      int rc = gni_text_row(&p, ncol, slot, vals, &col);
+      int ok = rc == 0 && col == ncol && *p == '\0';
+      for (size_t q = 0; q < ncol && ok; q++)
+        ok = slot[q] < 0
+                 ? vals[ncol - 1 - q] == -7.5
+                 : memcmp(&vals[slot[q]], &want[q], sizeof want[q]) == 0;
+      /* one column more than the fields: FEW with the count */
+      if (ncol < 12) {
+        p = line;
+        int r2 = gni_text_row(&p, ncol + 1, slot, vals, &col);
+        ok = ok && r2 == GNI_TEXT_FEW && col == ncol;
+      }
+      /* one column fewer: MANY, *p at the last field */
+      if (ncol > 1) {
+        p = line;
+        int r3 = gni_text_row(&p, ncol - 1, slot, vals, &col);
+        ok = ok && r3 == GNI_TEXT_MANY && p == fld[ncol - 1];
+      }
+      /* a field spoiled (in a copy): its column and its first byte */
+      size_t kb = next() % ncol;
+      if (slot[kb] >= 0) {
+        char spoilt[600];
+        memcpy(spoilt, line, sizeof spoilt);
+        int nan = (next() & 1) && len[kb] >= 3;
+        if (nan)
+          memcpy(spoilt + off[kb], len[kb] == 3 ? "nan" : "nan ",
+                 len[kb] == 3 ? 3 : 4);
+        else
+          spoilt[off[kb]] = 'x';
+        p = spoilt;
+        int r4 = gni_text_row(&p, ncol, slot, vals, &col);
+        ok = ok && r4 == (nan ? GNI_TEXT_NONFINITE : GNI_TEXT_NOTNUM)
+             && col == kb && p == spoilt + off[kb];
+      }
+      if (!ok && rbad++ == 0)
+        snprintf(why, sizeof why, "'%.150s' (%zu columns): rc %d col %zu", line,
+                 ncol, rc, col);
+    }
+    tap_ok(rbad == 0,
+           "%ld rows by gni_text_row: strtod's bits, skipped "
+           "columns untouched, FEW/MANY/NOTNUM/NONFINITE with their column "
+           "and field%s%s",
+           rows, rbad ? ": " : "", why);
+  }
   tap_ok(gni_text_count_fields("  a b\t c  ") == 3
              && gni_text_count_fields("") == 0,
          "field count");

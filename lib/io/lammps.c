@@ -585,34 +585,21 @@ static int
 parse_row(gni_text *t, char *line, const dhead *h, const int *slot,
           double *vals, gn_errctx *e)
 {
-  char *p = gni_text_skip_blanks(line);
-  for (size_t k = 0; k < h->ncol; k++) {
-    if (!*p)
-      return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
-                          "%zu fields, the header names %zu columns", k,
-                          h->ncol);
-    if (slot[k] >= 0) {
-      char *q = p;
-      int bad = gni_text_double_row(&q, &vals[slot[k]]);
-      if (bad) {
-        char *end = gni_text_skip_field(p);
-        return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
-                            "column %s: %s field '%.*s'", h->colv[k],
-                            bad == GNI_TEXT_NONFINITE ? "non-finite"
-                                                      : "non-numeric",
-                            (int)(end - p > 40 ? 40 : end - p), p);
-      }
-      p = q;
-    } else {
-      p = gni_text_skip_field(p);
-    }
-    p = gni_text_skip_blanks(p);
-  }
-  if (*p)
-    return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
-                        "%zu fields, the header names %zu columns",
-                        h->ncol + gni_text_count_fields(p), h->ncol);
-  return GN_OK;
+  char *p = line;
+  size_t k;
+  int bad = gni_text_row(&p, h->ncol, slot, vals, &k);
+  if (!bad)
+    return GN_OK;
+  if (bad == GNI_TEXT_FEW || bad == GNI_TEXT_MANY)
+    return gn_error_set(
+        e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
+        "%zu fields, the header names %zu columns",
+        bad == GNI_TEXT_FEW ? k : h->ncol + gni_text_count_fields(p), h->ncol);
+  char *end = gni_text_skip_field(p);
+  return gn_error_set(e, GN_EFORMAT, gni_text_path(t), gni_text_lineno(t),
+                      "column %s: %s field '%.*s'", h->colv[k],
+                      bad == GNI_TEXT_NONFINITE ? "non-finite" : "non-numeric",
+                      (int)(end - p > 40 ? 40 : end - p), p);
 }
 
 /* ------------------------------------------------------------ atoms */

@@ -700,8 +700,8 @@ row_double(char **pp, double *v)
   return finish_double(start, p, neg, m, exp10, pp, v);
 }
 
-int
-gni_text_double_row(char **pp, double *v)
+static GNI_ALWAYS_INLINE int
+double_row(char **pp, double *v)
 {
 #if defined(__SSE2__) && (!defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD == 0)
   if (short_double(pp, v) == 0) /* the short fields first */
@@ -710,12 +710,43 @@ gni_text_double_row(char **pp, double *v)
   return row_double(pp, v);
 }
 #else
-int
-gni_text_double_row(char **pp, double *v)
+static GNI_ALWAYS_INLINE int
+double_row(char **pp, double *v)
 {
   return gni_text_double(pp, v);
 }
 #endif
+
+int
+gni_text_double_row(char **pp, double *v)
+{
+  return double_row(pp, v);
+}
+
+int
+gni_text_row(char **pp, size_t ncol, const int *slot, double *vals, size_t *col)
+{
+  char *p = gni_text_skip_blanks(*pp);
+  for (size_t k = 0; k < ncol; k++) {
+    *pp = p;
+    *col = k;
+    if (!*p)
+      return GNI_TEXT_FEW;
+    if (slot[k] >= 0) {
+      char *q = p; /* p stays at the field when it fails */
+      int bad = double_row(&q, &vals[slot[k]]);
+      if (bad)
+        return bad;
+      p = q;
+    } else {
+      p = gni_text_skip_field(p);
+    }
+    p = gni_text_skip_blanks(p);
+  }
+  *pp = p;
+  *col = ncol;
+  return *p ? GNI_TEXT_MANY : 0;
+}
 
 int
 gni_text_long(char **pp, long *v)

@@ -78,7 +78,12 @@ const char *gni_text_path(const gni_text *t);
  * blank (' ', '\t') or the end of the string.  Return 0 on success,
  * GNI_TEXT_NOTNUM when the field is not a number, GNI_TEXT_NONFINITE when it
  * is nan or inf (any spelling strtod takes; *v is then set). */
-enum { GNI_TEXT_NOTNUM = 1, GNI_TEXT_NONFINITE = 2 };
+enum {
+  GNI_TEXT_NOTNUM = 1,
+  GNI_TEXT_NONFINITE = 2,
+  GNI_TEXT_FEW = 3, /* gni_text_row: fewer fields than columns */
+  GNI_TEXT_MANY = 4 /* gni_text_row: more fields than columns */
+};
 int gni_text_double(char **p, double *v);
 /* The same for a field of a line from gni_text_line, the same result bit
  * for bit: it reads the field 16 bytes and the digits 8 bytes at a time,
@@ -91,6 +96,14 @@ int gni_text_double(char **p, double *v);
  * to 19 digits, leading zeros included, by the 8-byte scan; longer ones
  * by gni_text_double's. */
 int gni_text_double_row(char **p, double *v);
+/* The ncol fields of a line from gni_text_line (leading blanks skipped),
+ * those with slot[k] >= 0 by gni_text_double_row into vals[slot[k]], the
+ * others skipped: one call a row, the field parser inlined in its loop.
+ * 0, or on failure the field's code (GNI_TEXT_NOTNUM, GNI_TEXT_NONFINITE)
+ * with *col its column and *p its first character, GNI_TEXT_FEW (*col the
+ * fields found) or GNI_TEXT_MANY (*p at the first field beyond ncol). */
+int gni_text_row(char **p, size_t ncol, const int *slot, double *vals,
+                 size_t *col);
 /* A long integer field: decimal digits with an optional sign, exact over
  * the whole range of long (beyond it: GNI_TEXT_NOTNUM); a field such as
  * "17.0" or "1.7e1" whose nearest double is an integer below 2^53 in
