@@ -185,7 +185,12 @@ branch_other(const gn_snapshot *s, size_t c, double l[3])
 }
 
 /* The rattler test's sweeps before the adjacency: states of gone[p] */
-enum { ALIVE = 0, PENDING = 1, DONE = 2, NEXT = 3 };
+enum {
+  ALIVE = 0,
+  PENDING = 1,
+  DONE = 2,
+  NEXT = 3
+}; /* ALIVE 0: rattler_sweep */
 #define RATTLER_SWEEPS 16
 
 /* Contact c between two particles (not a wall's) and, when closed is
@@ -205,20 +210,28 @@ static size_t
 rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
               size_t *count, unsigned char *gone)
 {
-  for (size_t c = 0; c < s->m; c++) {
-    if (!particle_pair(s, closed, c))
+  /* the arrays and the count in locals: a store to gone[] (unsigned char)
+   * may alias *s, which would reload them every contact */
+  const size_t *si = s->i, *sj = s->j, m = s->m;
+  for (size_t c = 0; c < m; c++) {
+    size_t i = si[c], j = sj[c];
+    if (j == GN_SNAPSHOT_NO_PARTICLE)
+      continue; /* particle_pair */
+    unsigned gi = gone[i], gj = gone[j];
+    if ((gi | gj) == ALIVE) /* ALIVE is 0: both alive, most contacts */
       continue;
-    size_t i = s->i[c], j = s->j[c];
-    if (gone[i] == PENDING && gone[j] == ALIVE) {
+    if (closed && !closed[c])
+      continue; /* particle_pair */
+    if (gi == PENDING && gj == ALIVE) {
       if (--count[j] < cm)
         gone[j] = NEXT;
-    } else if (gone[j] == PENDING && gone[i] == ALIVE) {
+    } else if (gj == PENDING && gi == ALIVE) {
       if (--count[i] < cm)
         gone[i] = NEXT;
     }
   }
-  size_t pending = 0;
-  for (size_t p = 0; p < s->n; p++) {
+  size_t pending = 0, n = s->n;
+  for (size_t p = 0; p < n; p++) {
     if (gone[p] == PENDING)
       gone[p] = DONE;
     else if (gone[p] == NEXT) {
