@@ -1251,18 +1251,26 @@ typedef struct {
 
 /* Note that row k of a snapshot came from piece pc, line `line` of the
  * atom dump (atoms) or the other (rows are noted in order, k = 0 first). */
-static int
+static int note_run(row_map *a, size_t k, size_t pc, long line, int atoms);
+static inline int
 note_row(row_map *a, size_t k, size_t pc, long line, int atoms)
 {
   if (k == 0)
     a->n = 0;
   a->rows = k + 1;
-  if (a->n > 0) {
+  if (a->n > 0) { /* the row continues the last run: no call */
     const row_run *r = &a->run[a->n - 1];
     if (r->piece == pc && r->atoms == atoms
         && line - r->line0 == (long)(k - r->k0))
       return GN_OK;
   }
+  return note_run(a, k, pc, line, atoms);
+}
+
+/* note_row's new run (row k begins it) */
+static int
+note_run(row_map *a, size_t k, size_t pc, long line, int atoms)
+{
   if (a->n == a->cap) {
     size_t c = a->cap ? 2 * a->cap : 16;
     row_run *p = realloc(a->run, c * sizeof *p);
@@ -1663,6 +1671,9 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   if (rc != GN_OK)
     return gn_error_set(e, rc, NULL, 0, "out of memory");
   double v[K_N];
+  /* the total force and no tangential part: f copied (the loop below for
+   * the other forms) */
+  int f_only = c->mode_f == 0 && c->slot[K_FTX] < 0 && c->slot[K_FNX] < 0;
   size_t nrows = 0; /* rows of the snapshot so far (kept or not) */
   for (size_t pc = 0; pc < L->contacts.npiece; pc++) {
     gni_text *t = L->contacts.piece[pc];
@@ -1704,20 +1715,23 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
       if (c->slot[K_DIST] >= 0 && v[K_DIST] >= s->r[i] + s->r[j])
         continue; /* a neighbour pair, not a contact */
       double f[3], ft[3] = { 0, 0, 0 };
-      for (int d = 0; d < 3; d++) {
-        if (c->mode_f == 0) {
-          f[d] = v[K_FX + d];
-          if (c->slot[K_FTX] >= 0)
+      if (f_only) /* the total force alone (the bench's columns) */
+        memcpy(f, v + K_FX, sizeof f);
+      else
+        for (int d = 0; d < 3; d++) {
+          if (c->mode_f == 0) {
+            f[d] = v[K_FX + d];
+            if (c->slot[K_FTX] >= 0)
+              ft[d] = v[K_FTX + d];
+            else if (c->slot[K_FNX] >= 0)
+              ft[d] = f[d] - v[K_FNX + d];
+          } else if (c->mode_f == 1) {
             ft[d] = v[K_FTX + d];
-          else if (c->slot[K_FNX] >= 0)
-            ft[d] = f[d] - v[K_FNX + d];
-        } else if (c->mode_f == 1) {
-          ft[d] = v[K_FTX + d];
-          f[d] = v[K_FNX + d] + ft[d];
-        } else {
-          f[d] = v[K_FNX + d];
+            f[d] = v[K_FNX + d] + ft[d];
+          } else {
+            f[d] = v[K_FNX + d];
+          }
         }
-      }
       if (block && s->m == block) {
         if ((rc = gni_io_flush(L->owner, s, e)) != GN_OK)
           return rc;
