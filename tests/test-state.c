@@ -30,6 +30,7 @@
 
 #include <granum/gn_state.h>
 #include "tap.h"
+#include "testutil.h"
 
 #define EPS8 (8 * DBL_EPSILON)
 static const double PI = 3.14159265358979323846;
@@ -1149,6 +1150,85 @@ snapshot_index(void)
   }
 }
 
+/* The contact pass's minimum-image shortcut (state.c branch_near: the
+ * difference of the centres itself when every component is non-zero and
+ * within half a periodic edge) against gni_box_min_image's bits: each
+ * snapshot computed twice, from the centres (the shortcut) and with the
+ * branch array filled by the public gn_box_min_image (no shortcut: the
+ * pass copies it), every sum compared bit for bit.  Boxes: each
+ * combination of periodic axes, orthogonal, and one tilted (no shortcut);
+ * pairs within half an edge, at exactly half an edge, beyond it, more
+ * than one edge apart, with one component 0 or -0 (the sign a subtraction
+ * of -0 would change), random forces.  A mutation letting pairs up to a
+ * whole edge take the shortcut fails it. */
+static void
+near_images(void)
+{
+  uint64_t rng = 0x243f6a8885a308d3u;
+  int bad = 0, cases = 0;
+  for (int pm = 0; pm < 9; pm++) {
+    gn_snapshot a, b;
+    gn_snapshot_init(&a);
+    gn_snapshot_init(&b);
+    a.step = pm;
+    box(&a, 0, 4, pm & 1, (pm >> 1) & 1, (pm >> 2) & 1);
+    if (pm == 8) { /* tilted, all periodic */
+      box(&a, 0, 4, 1, 1, 1);
+      a.box.xy = 0.5;
+      a.box.yz = -0.25;
+    }
+    size_t n = 64;
+    static const double edge[] = { 0.0, -0.0, 2.0, 4.0, 0.5, 3.5, 6.0, -2.5 };
+    for (size_t p = 0; p < n; p++) {
+      double x[3];
+      for (int k = 0; k < 3; k++) {
+        uint64_t u = tu_xorshift64star(&rng);
+        x[k] = (u & 3) == 0 ? edge[(u >> 2) % 8]
+                            : 4.0 * (double)(u >> 11) / 9007199254740992.0;
+      }
+      add_p(&a, (long)p + 1, x[0], x[1], x[2], 0.3);
+    }
+    for (size_t c = 0; c < 400; c++) {
+      size_t i = tu_xorshift64star(&rng) % n, j = tu_xorshift64star(&rng) % n;
+      if (i == j)
+        j = (j + 1) % n;
+      double f[3];
+      for (int k = 0; k < 3; k++)
+        f[k] = (double)(tu_xorshift64star(&rng) >> 11) / 4503599627370496.0
+               - 1.0;
+      add_c(&a, i, j, f[0], f[1], f[2]);
+    }
+    gn_snapshot_copy(&b, &a);
+    gn_snapshot_reserve_contacts(&b, b.m, b.has | GN_SNAPSHOT_HAS_BRANCH);
+    for (size_t c = 0; c < b.m; c++)
+      gn_box_min_image(&b.box, b.x + 3 * b.i[c], b.x + 3 * b.j[c],
+                       b.branch + 3 * c);
+    gn_state_opts o;
+    gn_state_opts_init(&o);
+    gn_state sa, sb;
+    compute(&a, &o, &sa);
+    compute(&b, &o, &sb);
+    cases++;
+    if (memcmp(sa.sigma, sb.sigma, sizeof sa.sigma)
+        || memcmp(sa.fabric, sb.fabric, sizeof sa.fabric)
+        || memcmp(sa.fabric_v, sb.fabric_v, sizeof sa.fabric_v)
+        || memcmp(sa.sigma_strong, sb.sigma_strong, sizeof sa.sigma_strong)
+        || memcmp(sa.fabric_weak, sb.fabric_weak, sizeof sa.fabric_weak)
+        || sa.contacts != sb.contacts || sa.n_strong != sb.n_strong) {
+      if (!bad++)
+        tap_diag("box %d: sxx %.17g vs %.17g, Fxx %.17g vs %.17g", pm,
+                 sa.sigma[0], sb.sigma[0], sa.fabric[0], sb.fabric[0]);
+    }
+    gn_snapshot_free(&a);
+    gn_snapshot_free(&b);
+  }
+  tap_ok(bad == 0 && cases == 9,
+         "minimum images from the centres (the shortcut within half an "
+         "edge) = gn_box_min_image's branch array, bit for bit in every sum: "
+         "%d of %d boxes differ",
+         bad, cases);
+}
+
 int
 main(void)
 {
@@ -1167,6 +1247,7 @@ main(void)
   strain();
   residual();
   snapshot_index();
+  near_images();
   gn_state_work_free(&work);
   (void)tap_ulps;
   (void)tap_skip;

@@ -155,6 +155,50 @@ gn_state_branch(const gn_snapshot *s, size_t c, double l[3])
   return branch_of(s, c, l);
 }
 
+/* The contact pass's branch vectors from the centres: gni_box_min_image's
+ * bits, with a shortcut for a pair nearer than half an edge along every
+ * periodic axis (nearly every contact).  There the image counts are all
+ * +-0 and gni_box_min_image subtracts +-0 (n L, n yz, ...) from each
+ * component, which leaves a non-zero finite component as it is: the
+ * difference a - c itself, when no component is 0 (whose sign the
+ * subtractions may change) and 2|d_k| <= lim[k] for every k.  lim[k] is
+ * the edge of a periodic axis, +inf along the others; near_limits
+ * returns 0 (no shortcut) for a tilted box or a periodic edge that is not
+ * finite and positive. */
+static int
+near_limits(const gn_box *b, double lim[3])
+{
+  if (b->xy != 0 || b->xz != 0 || b->yz != 0)
+    return 0;
+  for (int k = 0; k < 3; k++) {
+    double L = b->hi[k] - b->lo[k];
+    if (b->periodic[k] && !(L > 0 && L < INFINITY))
+      return 0;
+    lim[k] = b->periodic[k] ? L : INFINITY;
+  }
+  return 1;
+}
+
+static inline int
+branch_near(const gn_snapshot *s, size_t c, const double *lim, double l[3])
+{
+  if (lim && !(s->has & (GN_SNAPSHOT_HAS_BRANCH | GN_SNAPSHOT_HAS_CPOINT))) {
+    size_t j = s->j[c];
+    if (j != GN_SNAPSHOT_NO_PARTICLE) {
+      const double *a = s->x + 3 * s->i[c], *b = s->x + 3 * j;
+      double d0 = a[0] - b[0], d1 = a[1] - b[1], d2 = a[2] - b[2];
+      if (d0 != 0 && d1 != 0 && d2 != 0 && 2 * fabs(d0) <= lim[0]
+          && 2 * fabs(d1) <= lim[1] && 2 * fabs(d2) <= lim[2]) {
+        l[0] = d0;
+        l[1] = d1;
+        l[2] = d2;
+        return 1;
+      }
+    }
+  }
+  return branch_of(s, c, l);
+}
+
 static int
 branch_other(const gn_snapshot *s, size_t c, double l[3])
 {
@@ -762,6 +806,8 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
   /* the classes' buckets, and each contact's key (gn_state_compute) */
   gni_state_fnb *fb = (want & GN_STATE_WANT_CLASSES) ? w->fnb : NULL;
   uint16_t *key = fb && fb->use_key ? fb->key : NULL;
+  double lim[3];
+  const double *near = near_limits(&s->box, lim) ? lim : NULL;
   for (size_t c = 0; c < s->m; c++) {
     if (key)
       key[c] = FN_NONE;
@@ -778,7 +824,7 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
     /* the branch only where it is used: --only C and the rattler test
        need the contact graph alone, not a minimum image per contact */
     double l[3], wc = 1.0;
-    int geom = (need_geom || R) ? branch_of(s, c, l) : 0;
+    int geom = (need_geom || R) ? branch_near(s, c, near, l) : 0;
     if (R) /* a contact without geometry weighs as its particle */
       wc = geom ? cw(s, R, c, l) : (pwt[i] > 0);
     if (wc > 0) {
