@@ -467,8 +467,7 @@ sym(const double *t, int a, int b)
 }
 
 static double
-value(const gn_cg_cell *c, const gn_tensor_decomp *sd, int sd_ok, double fvdev,
-      int col)
+value(const gn_cg_cell *c, double sdev, double fvdev, int col)
 {
   const double *T = NULL;
   int a = 0, b = 0;
@@ -506,10 +505,10 @@ value(const gn_cg_cell *c, const gn_tensor_decomp *sd, int sd_ok, double fvdev,
   case COL_pb:
     return (c->sb[0] + c->sb[4] + c->sb[8]) / 3;
   case COL_sigdev:
-    return sd_ok ? sd->sdev : NAN;
+    return sdev;
   case COL_sdev: {
     double p = (c->s[0] + c->s[4] + c->s[8]) / 3;
-    return sd_ok && p != 0 ? sd->sdev / p : NAN;
+    return p != 0 ? sdev / p : NAN;
   }
   case COL_Fv:
     return c->fabric[0] + c->fabric[4] + c->fabric[8];
@@ -556,16 +555,44 @@ typedef struct {
   long nused, step_lo, step_hi;
 } cg_job;
 
+/* sqrt(3 J2) of the symmetric part of t9 (sigdev, Fvdev): NaN when
+ * gn_tensor_decompose fails.  Its sdev is sqrt(3 j2) of the deviator
+ * scaled by powers of two, which are exact while every nonzero component
+ * lies in [2^-300, 2^300]: there the same operations unscaled give the
+ * same bits (every intermediate is normal; a square of a difference below
+ * 2^-511 of the largest is under half an ulp of the sum either way), and
+ * the eigenvectors the decomposition also finds (4 % of granum cg's time
+ * on 64^3 cells) are not needed; outside it, gn_tensor_decompose. */
+static double
+sqrt3j2(const double t9[9], const gn_tensor_opts *to)
+{
+  double t[6];
+  gn_tensor_sym_from9(t9, t);
+  int plain = 1;
+  for (int i = 0; i < 6; i++) {
+    double a = fabs(t[i]);
+    plain &= a == 0 || (a >= 0x1p-300 && a <= 0x1p300);
+  }
+  if (!plain) {
+    gn_tensor_decomp d;
+    return gn_tensor_decompose(t, to, &d) == GN_OK ? d.sdev : NAN;
+  }
+  double q = (t[0] + t[1] + t[2]) / 3.0;
+  double b0 = t[0] - q, b1 = t[1] - q, b2 = t[2] - q;
+  double j2 = 0.5 * (b0 * b0 + b1 * b1 + b2 * b2) + t[3] * t[3] + t[4] * t[4]
+              + t[5] * t[5];
+  return sqrt(3.0 * j2);
+}
+
 /* One block of rows: every cell of the grid.  With w NULL nothing is
  * written: *inf is set to the name of the first column with an infinite
  * value (an overflow, cli_rows_end), or left NULL. */
 static int
-print_grid(cg_cli *o, gn_table_writer *w, const gn_cg_grid *g, const char **inf,
-           double *dev)
+print_grid(cg_cli *o, gn_table_writer *w, const gn_cg_grid *g, const char **inf)
 {
   gn_tensor_opts to;
   gn_tensor_opts_init(&to);
-  /* the eigen decompositions only for the columns that print them */
+  /* sqrt(3 J2) only for the columns that print it */
   int want_sd = 0, want_fd = 0;
   for (size_t q = 0; q < o->ncols; q++) {
     want_sd |= o->cols[q] == COL_sigdev || o->cols[q] == COL_sdev;
@@ -574,33 +601,13 @@ print_grid(cg_cli *o, gn_table_writer *w, const gn_cg_grid *g, const char **inf,
   for (size_t k = 0; k < g->ncell; k++) {
     gn_cg_cell c;
     gn_cg_cell_get(g, k, &c);
-    /* the decompositions of the scan (w NULL) kept in dev for the rows */
-    double t6[6];
-    gn_tensor_decomp sd;
-    int sd_ok = 0;
-    if (want_sd && !w) {
-      gn_tensor_sym_from9(c.s, t6);
-      sd_ok = gn_tensor_decompose(t6, &to, &sd) == GN_OK;
-      dev[2 * k] = sd_ok ? sd.sdev : NAN;
-    } else if (want_sd) {
-      sd.sdev = dev[2 * k];
-      sd_ok = !isnan(sd.sdev);
-    }
-    gn_tensor_decomp fd;
-    double fvdev = NAN;
-    if (want_fd && !w) {
-      gn_tensor_sym_from9(c.fabric, t6);
-      fvdev = gn_tensor_decompose(t6, &to, &fd) == GN_OK ? fd.sdev : NAN;
-      dev[2 * k + 1] = fvdev;
-    } else if (want_fd) {
-      fvdev = dev[2 * k + 1];
-    }
+    double sdev = want_sd ? sqrt3j2(c.s, &to) : NAN;
+    double fvdev = want_fd ? sqrt3j2(c.fabric, &to) : NAN;
     /* one row of numbers (the flags, a small integer, print as one) */
     double row[NCOLS];
     for (size_t q = 0; q < o->ncols; q++) {
       int col = o->cols[q];
-      row[q] = col == COL_flags ? (double)c.flags
-                                : value(&c, &sd, sd_ok, fvdev, col);
+      row[q] = col == COL_flags ? (double)c.flags : value(&c, sdev, fvdev, col);
     }
     if (!w) {
       for (size_t q = 0; q < o->ncols; q++)
@@ -617,27 +624,21 @@ print_grid(cg_cli *o, gn_table_writer *w, const gn_cg_grid *g, const char **inf,
 }
 
 /* The grid's block whole or not at all: the rows' values are computed
- * once without writing (the eigen decompositions kept for the second
- * pass), and an infinite one is an overflow (cli_rows_end's error,
- * nothing written); then they are written straight to the output (no copy
- * held in memory: 170 MB for 64^3 cells). */
+ * once without writing, and an infinite one is an overflow (cli_rows_end's
+ * error, nothing written); then they are computed again and written
+ * straight to the output (no copy held in memory: 170 MB for 64^3
+ * cells). */
 static int
 emit_grid(cg_job *job, long step, int block, gn_errctx *e)
 {
   cg_cli *o = job->o;
   const char *inf = NULL;
-  double *dev = malloc(2 * job->g.ncell * sizeof *dev);
-  if (!dev)
-    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  print_grid(o, NULL, &job->g, &inf, dev);
-  if (inf) {
-    free(dev);
+  print_grid(o, NULL, &job->g, &inf);
+  if (inf)
     return cli_rows_end(job->w, step, inf, o->out.output, e);
-  }
   if (block)
     gn_table_block(job->w, "step %ld", step);
-  print_grid(o, job->w, &job->g, NULL, dev);
-  free(dev);
+  print_grid(o, job->w, &job->g, NULL);
   return cli_rows_end(job->w, step, NULL, o->out.output, e);
 }
 

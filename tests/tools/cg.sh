@@ -35,6 +35,15 @@ for r in 1 2 3; do
   near "$(value sxy $r "$TMPD/lat")" 0 1e-15 || good=1
 done
 ok $good "lattice slabs: n = 1, nu = pi/6, C = 6, stress diag(2,1,1)"
+# sigdev = sqrt(3 J2) of s = diag(2, 1, 1) (by hand: deviator (2, -1, -1)/3,
+# J2 = 1/3): 1, sdev = 1/p = 3/4; the simple cubic fabric is isotropic: Fvdev 0
+good=0
+for r in 1 2 3; do
+  near "$(value sigdev $r "$TMPD/lat")" 1 1e-15 || good=1
+  near "$(value sdev $r "$TMPD/lat")" 0.75 1e-15 || good=1
+  near_abs "$(value Fvdev $r "$TMPD/lat")" 0 1e-15 || good=1
+done
+ok $good "lattice slabs: sigdev = 1, sdev = 3/4, Fvdev = 0 (by hand)"
 grep -q '^# averaged over 1 snapshots, steps 0 to 0' "$TMPD/lat"
 ok $? "the number of snapshots averaged is in the provenance"
 
@@ -227,6 +236,32 @@ for cols in x,y,z n rho,vx,vy,vz,jx,jy,jz nu C,coord \
 done
 [ -z "$bad" ] && [ "$rows" -eq $((14 * 33)) ]
 ok $? "--only: each of 14 column lists as the full run's columns, byte for byte ($rows rows${bad:+; differ:$bad})"
+# sigdev and Fvdev (sqrt(3 J2), Eq. 14) against awk's own arithmetic from
+# the printed components of s and F^v, cell by cell (state-random.dump,
+# 8 cells of a Gaussian); again with the first snapshot's forces times
+# 2^400 (stresses beyond 2^300, which granum cg takes through the scaled
+# deviator of gn_tensor_decompose)
+dev_cols=sxx,syy,szz,sxy,sxz,syz,sigdev,Fvxx,Fvyy,Fvzz,Fvxy,Fvxz,Fvyz,Fvdev
+j2() { awk -F'\t' -v o="$1" '/^#/ { next } !h { h = 1; next }
+  { q = ($(o+1) + $(o+2) + $(o+3)) / 3; a = $(o+1) - q; b = $(o+2) - q; c = $(o+3) - q
+    printf "%.17g %.17g\n", $(o+7), sqrt(3 * (0.5 * (a*a + b*b + c*c) + $(o+4)^2 + $(o+5)^2 + $(o+6)^2)) }' "$2"; }
+awk 'BEGIN { k = 2 ^ 400 } /^ITEM: CONTACTS/ { c = (++nc == 1); print; next }
+  /^ITEM:/ { c = 0 } c { $3 *= k; $4 *= k; $5 *= k; printf "%s %s", $1, $2; for (i = 3; i <= NF; i++) printf " %.17g", $i; print ""; next } { print }' \
+  "$rnd" >"$TMPD/big.dump"
+for d in "$rnd" "$TMPD/big.dump"; do
+  run "$GRANUM" cg --width 0.6 --grid 2,2,2 --average 10:10 --only $dev_cols "$d"
+  good=$rc nrow=0
+  for o in 0 7; do
+    while read -r got want; do
+      nrow=$((nrow + 1))
+      near "$got" "$want" 1e-13 || good=1
+    done <<EOF2
+$(j2 $o "$TMPD/out")
+EOF2
+  done
+  [ "$nrow" -eq 16 ] || good=1
+  ok $good "sigdev and Fvdev: sqrt(3 J2) of the printed s and F^v in $nrow cells (awk; $(value sigdev 1 "$TMPD/out"))"
+done
 # --only's names (cli_only_columns, shared with state and polar): an unknown name and a
 # list with an empty name are usage errors naming them, nothing on stdout
 run "$GRANUM" cg --only p,nope --width 0.5 --grid 1,1,1 "$ex"
