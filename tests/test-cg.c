@@ -912,6 +912,111 @@ want_bits(void)
   gn_snapshot_free(&s);
 }
 
+/* ---- the sums' layout: fields added by a later snapshot ------------------ */
+
+/* Snapshot A (masses, pairs only) then B (wall contacts and external
+ * forces, which A lacks: the sums widen after A's deposits) against the
+ * same two in the other order (B first: no widening).  Every field of
+ * every cell agrees to round-off (the mean of two snapshots in another
+ * order of addition). */
+static double
+diff_n(const double *pa, const double *pb, int n, double *scale)
+{
+  double d = 0;
+  for (int q = 0; q < n; q++) {
+    if (isnan(pa[q]) && isnan(pb[q]))
+      continue;
+    d = fmax(d, isnan(pa[q] - pb[q]) ? INFINITY : fabs(pa[q] - pb[q]));
+    *scale = fmax(*scale, fabs(pb[q]));
+  }
+  return d;
+}
+
+static double
+cell_diff(const gn_cg_cell *a, const gn_cg_cell *b, double *scale)
+{
+  double d = diff_n(&a->number, &b->number, 1, scale);
+  d = fmax(d, diff_n(&a->rho, &b->rho, 1, scale));
+  d = fmax(d, diff_n(&a->nu, &b->nu, 1, scale));
+  d = fmax(d, diff_n(a->mom, b->mom, 3, scale));
+  d = fmax(d, diff_n(a->v, b->v, 3, scale));
+  d = fmax(d, diff_n(&a->C, &b->C, 1, scale));
+  d = fmax(d, diff_n(&a->coord, &b->coord, 1, scale));
+  d = fmax(d, diff_n(a->flux, b->flux, 9, scale));
+  d = fmax(d, diff_n(a->sk, b->sk, 9, scale));
+  d = fmax(d, diff_n(a->sc, b->sc, 9, scale));
+  d = fmax(d, diff_n(a->sb, b->sb, 9, scale));
+  d = fmax(d, diff_n(a->s, b->s, 9, scale));
+  d = fmax(d, diff_n(a->fabric, b->fabric, 9, scale));
+  return fmax(d, diff_n(a->b, b->b, 3, scale));
+}
+
+static void
+layout_widen(void)
+{
+  double L[3] = { 3.0, 3.2, 3.4 };
+  gn_snapshot A, B;
+  random_snapshot(&A, 60, 150, 0, L);
+  random_snapshot(&B, 60, 150, 12, L);
+  B.step = 8;
+  double *fext = malloc(3 * B.n * sizeof *fext);
+  for (size_t k = 0; fext && k < 3 * B.n; k++)
+    fext[k] = unif() - 0.5;
+  gn_cg_opts o;
+  gn_cg_opts_init(&o);
+  o.width = 0.35;
+  o.n[0] = 5;
+  o.n[1] = 4;
+  o.n[2] = 6;
+  gn_cg_grid g1, g2;
+  gn_errctx e;
+  int rc = fext ? GN_OK : GN_ENOMEM;
+  if (rc == GN_OK)
+    rc = gn_cg_grid_init(&g1, &o, &A.box, &e);
+  if (rc == GN_OK)
+    rc = gn_cg_grid_init(&g2, &o, &A.box, &e);
+  int n1 = 0, s1 = 0;
+  if (rc == GN_OK)
+    rc = gn_cg_add(&g1, &A, NULL, &e);
+  n1 = g1.acc_n;
+  s1 = g1.sacc_n;
+  if (rc == GN_OK)
+    rc = gn_cg_add(&g1, &B, fext, &e);
+  if (rc == GN_OK)
+    rc = gn_cg_add(&g2, &B, fext, &e);
+  if (rc == GN_OK)
+    rc = gn_cg_add(&g2, &A, NULL, &e);
+  if (!tap_ok(rc == GN_OK, "layout: two grids, two snapshots each")) {
+    tap_diag("%s", e.msg);
+    free(fext);
+    return;
+  }
+  /* A: 22 particle fields with masses (no b), kinetic 6; the contact
+   * stress; B adds b (3) and the boundary stress */
+  tap_ok(n1 == 25 && s1 == 9 && g1.acc_n == 28 && g1.sacc_n == 18
+             && g2.acc_n == 28 && g2.sacc_n == 18,
+         "layout: A's sums are 25 + 9 doubles a cell, A and B's 28 + 18 "
+         "(%d %d %d %d)",
+         n1, s1, g1.acc_n, g1.sacc_n);
+  double d = 0, scale = 0, sb = 0;
+  for (size_t k = 0; k < g1.ncell; k++) {
+    gn_cg_cell c1, c2;
+    gn_cg_cell_get(&g1, k, &c1);
+    gn_cg_cell_get(&g2, k, &c2);
+    d = fmax(d, cell_diff(&c1, &c2, &scale));
+    sb = fmax(sb, fabs(c2.sb[0]) + fabs(c2.b[0]));
+  }
+  tap_ok(d <= 1e-13 * scale && scale > 0 && sb > 0,
+         "layout: A then B (the sums widened) = B then A in every field of "
+         "%zu cells (max diff %.3g of %.3g)",
+         g1.ncell, d, scale);
+  gn_cg_grid_free(&g1);
+  gn_cg_grid_free(&g2);
+  gn_snapshot_free(&A);
+  gn_snapshot_free(&B);
+  free(fext);
+}
+
 int
 main(void)
 {
@@ -920,6 +1025,7 @@ main(void)
   want_bits();
   line_integral();
   line_integral_grid();
+  layout_widen();
   shear();
   bad_input();
   particles();

@@ -595,14 +595,15 @@ gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
   if (nq > 0)
     gni_gauss_legendre(nq, g->gx, g->gw);
   g->cell_volume = g->h[0] * g->h[1] * g->h[2];
-  g->acc = calloc(ncell * GN_CG_NACC, sizeof *g->acc);
-  g->sacc = calloc(ncell * GN_CG_NSACC, sizeof *g->sacc);
+  for (int q = 0; q < GN_CG_NACC; q++)
+    g->acc_slot[q] = -1;
+  g->sacc_slot[0] = g->sacc_slot[1] = -1;
   g->cur = calloc(ncell * 4, sizeof *g->cur);
   g->cur_zero = 1;
   if (nq == 0 && (g->qtab = malloc(CG_QTAB * sizeof *g->qtab)) != NULL)
     for (int k = 1; k <= 10; k++)
       gni_gauss_legendre(k, g->qtab + k * (k - 1), g->qtab + k * k);
-  if (!g->acc || !g->sacc || !g->cur || (nq == 0 && !g->qtab)
+  if (!g->cur || (nq == 0 && !g->qtab)
       || (o->kernel == GN_CG_KERNEL_GAUSS && gauss_table(g) != GN_OK)) {
     gn_cg_grid_free(g);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory (%zu cells)",
@@ -669,11 +670,13 @@ deposit(const gn_cg_grid *g, double *base, size_t stride, const cg_stencil *st,
   }
 }
 
-/* deposit of the fields act[0..na) of val only (the others are zero) */
+/* deposit of the fields act[0..na) of val only (the others are zero),
+ * field act[q] at slot[q] of a cell's acc_n */
 static void
 deposit_sel(const gn_cg_grid *g, const cg_stencil *st, const double *val,
-            const int *act, int na)
+            const int *act, const int *slot, int na)
 {
+  size_t an = (size_t)g->acc_n;
   size_t n0 = g->n[0], n1 = g->n[1];
   for (int c = 0; c < st->m[2]; c++) {
     double wz = st->w[2][c];
@@ -683,9 +686,9 @@ deposit_sel(const gn_cg_grid *g, const cg_stencil *st, const double *val,
       size_t kyz = (kz + (size_t)st->idx[1][b]) * n0;
       for (int a = 0; a < st->m[0]; a++) {
         double ww = wyz * st->w[0][a];
-        double *p = g->acc + (kyz + (size_t)st->idx[0][a]) * GN_CG_NACC;
+        double *p = g->acc + (kyz + (size_t)st->idx[0][a]) * an;
         for (int q = 0; q < na; q++)
-          p[act[q]] += ww * val[act[q]];
+          p[slot[q]] += ww * val[act[q]];
       }
     }
   }
@@ -895,7 +898,7 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   for (int a = 0; a < 3; a++)
     for (long k = 0; k < nk[a]; k++)
       map[a][k] = ax_index(&ax[a], kmin[a] + k);
-  size_t n0 = g->n[0], n1 = g->n[1];
+  size_t n0 = g->n[0], n1 = g->n[1], sn = (size_t)g->sacc_n;
   const double *row = blk;
 #ifdef __SSE2__
   const __m128d t01 = _mm_loadu_pd(T), t23 = _mm_loadu_pd(T + 2),
@@ -912,13 +915,13 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
       if (ky < 0)
         continue;
       double *base
-          = g->sacc + n0 * ((size_t)ky + n1 * (size_t)kz) * GN_CG_NSACC + off;
+          = g->sacc + n0 * ((size_t)ky + n1 * (size_t)kz) * sn + (size_t)off;
       for (long a = 0; a < nk[0]; a++) {
         double ww = row[a];
         long kx = map[0][a];
         if (ww == 0 || kx < 0)
           continue;
-        double *acc = base + (size_t)kx * GN_CG_NSACC;
+        double *acc = base + (size_t)kx * sn;
 #ifdef __SSE2__ /* two at a time: the same products and sums */
         __m128d w2 = _mm_set1_pd(ww);
         _mm_storeu_pd(acc, _mm_add_pd(_mm_loadu_pd(acc), _mm_mul_pd(w2, t01)));
@@ -1059,6 +1062,38 @@ sort_by_cell(gn_cg_grid *g, const uint32_t *key, const size_t *via, size_t n,
   return GN_OK;
 }
 
+/* Widen a cell's record of *arr (*n doubles a cell, unit k at slot[k] or
+ * -1 when absent) by the absent units of want[0..nw), each of width
+ * doubles, appended in that order; the sums so far moved to the new
+ * places (none when stale: then all are cleared anyway). */
+static int
+widen(gn_cg_grid *g, double **arr, int *slot, int *n, const int *want, int nw,
+      int width)
+{
+  int add = 0;
+  for (int k = 0; k < nw; k++)
+    add += slot[want[k]] < 0;
+  if (add == 0)
+    return GN_OK;
+  size_t nn = (size_t)*n + (size_t)add * (size_t)width, ncell = g->ncell;
+  double *a = calloc(ncell * nn, sizeof *a);
+  if (!a)
+    return GN_ENOMEM;
+  int next = *n;
+  for (int k = 0; k < nw; k++)
+    if (slot[want[k]] < 0) {
+      slot[want[k]] = next;
+      next += width;
+    }
+  if (*arr && !g->stale && *n > 0)
+    for (size_t c = 0; c < ncell; c++)
+      memcpy(a + c * nn, *arr + c * (size_t)*n, (size_t)*n * sizeof *a);
+  free(*arr);
+  *arr = a;
+  *n = (int)nn;
+  return GN_OK;
+}
+
 int
 gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
 {
@@ -1099,8 +1134,10 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     g->pdata_zero = 1;
   }
   if (g->stale) {
-    memset(g->acc, 0, g->ncell * GN_CG_NACC * sizeof *g->acc);
-    memset(g->sacc, 0, g->ncell * GN_CG_NSACC * sizeof *g->sacc);
+    if (g->acc)
+      memset(g->acc, 0, g->ncell * (size_t)g->acc_n * sizeof *g->acc);
+    if (g->sacc)
+      memset(g->sacc, 0, g->ncell * (size_t)g->sacc_n * sizeof *g->sacc);
     g->stale = 0;
   }
   cg_axis ax[3];
@@ -1157,7 +1194,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   int want_wall = (want & GN_CG_WANT_BOUNDARY) != 0;
   int want_contacts = want_pd || want_pair || want_wall;
   int want_kin = has_mass && (want & GN_CG_WANT_KINETIC);
-  int act[A_KIN], nact = 0;
+  int act[A_KIN] = { 0 }, nact = 0;
   for (int q = 0; q < A_KIN; q++) {
     unsigned bit = q == A_MASS || (q >= A_MOM && q < A_MOM + 3)
                        ? GN_CG_WANT_MASS
@@ -1177,6 +1214,25 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   }
   int want_particles = nact > 0 || want_kin;
   int want_fext = fext && g->o.fext_stress && want_wall;
+  /* the sums this snapshot adds to (the boundary stress of wall contacts
+   * when the first one comes) */
+  int fields[A_END], nfields = 0;
+  for (int q = 0; q < nact; q++)
+    fields[nfields++] = act[q];
+  for (int q = 0; want_kin && q < 6; q++)
+    fields[nfields++] = A_KIN + q;
+  static const int grp_sc = 0, grp_sb = 1;
+  if (widen(g, &g->acc, g->acc_slot, &g->acc_n, fields, nfields, 1) != GN_OK
+      || (want_pair
+          && widen(g, &g->sacc, g->sacc_slot, &g->sacc_n, &grp_sc, 1, 9)
+                 != GN_OK)
+      || (want_fext
+          && widen(g, &g->sacc, g->sacc_slot, &g->sacc_n, &grp_sb, 1, 9)
+                 != GN_OK))
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  int slot[A_KIN];
+  for (int q = 0; q < nact; q++)
+    slot[q] = g->acc_slot[act[q]];
   for (size_t p = 0; (want_particles || want_contacts || want_fext) && p < n;
        p++)
     pkey[p] = (uint32_t)home_cell(g, ax, X + 3 * p);
@@ -1235,8 +1291,11 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     double lq[3];
     if (g->tilted)
       lattice_vec(g, l, lq);
+    if (wall && g->sacc_slot[1] < 0
+        && widen(g, &g->sacc, g->sacc_slot, &g->sacc_n, &grp_sb, 1, 9) != GN_OK)
+      return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
     int rc = deposit_segment(g, ax, X + 3 * i, g->tilted ? lq : l, T,
-                             wall ? S_SB : S_SC);
+                             g->sacc_slot[wall]);
     if (rc != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   }
@@ -1259,7 +1318,8 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     double bq[3];
     if (g->tilted)
       lattice_vec(g, b, bq);
-    int rc = deposit_segment(g, ax, X + 3 * p, g->tilted ? bq : b, T, S_SB);
+    int rc = deposit_segment(g, ax, X + 3 * p, g->tilted ? bq : b, T,
+                             g->sacc_slot[1]);
     if (rc != GN_OK)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   }
@@ -1296,7 +1356,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     }
     for (int q = 0; q < 3; q++)
       val[A_B + q] = fext ? fext[3 * p + q] : 0;
-    deposit_sel(g, &st, val, act, nact);
+    deposit_sel(g, &st, val, act, slot, nact);
     if (want_kin) {
       double mv[4] = { mp, val[A_MOM], val[A_MOM + 1], val[A_MOM + 2] };
       deposit(g, cur, 4, &st, 1.0, mv, 4);
@@ -1334,7 +1394,8 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
         d[q] = isnan(V[q]) ? 0 : s->v[3 * p + q] - V[q];
       for (int q = 0; q < 6; q++)
         val[q] = sgn * s->mass[p] * d[sym_a[q]] * d[sym_b[q]];
-      deposit(g, g->acc + A_KIN, GN_CG_NACC, &st, 1.0, val, 6);
+      deposit(g, g->acc + g->acc_slot[A_KIN], (size_t)g->acc_n, &st, 1.0, val,
+              6);
     }
     free(ok);
     free(vel);
@@ -1409,8 +1470,16 @@ gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
     c->x[0] = g->origin[0] + u[0] + g->tilt[0] * u[1] / g->period[1]
               + g->tilt[1] * u[2] / g->period[2];
   }
-  const double *A = g->acc + cell * GN_CG_NACC;
-  const double *S = g->sacc + cell * GN_CG_NSACC;
+  /* the cell's sums in the full layout, 0 for those never added */
+  double A[A_END] = { 0 }, S[S_END] = { 0 };
+  const double *ra = g->acc ? g->acc + cell * (size_t)g->acc_n : NULL;
+  for (int q = 0; ra && q < A_END; q++)
+    if (g->acc_slot[q] >= 0)
+      A[q] = ra[g->acc_slot[q]];
+  const double *rs = g->sacc ? g->sacc + cell * (size_t)g->sacc_n : NULL;
+  for (int q = 0; rs && q < 2; q++)
+    if (g->sacc_slot[q] >= 0)
+      memcpy(S + 9 * q, rs + g->sacc_slot[q], 9 * sizeof *S);
   double k = 1.0 / (g->cell_volume * (double)g->nsnap);
   int nomass = (g->flags & GN_CG_FLAG_NO_MASS) != 0;
   /* gni_overflowed: a sum that overflowed in both signs is +inf, never

@@ -195,7 +195,10 @@ double gn_cg_kernel_cdf(const gn_cg_opts *o, double x);
 
 /* Number of accumulators per cell (raw sums; private layout): the
  * particles' fields in acc, the contact and boundary stresses (9 + 9) in
- * sacc, apart so that the contacts' deposits touch 72 bytes a cell. */
+ * sacc, apart so that the contacts' deposits touch 72 bytes a cell.  Each
+ * holds only the fields some snapshot added so far (acc_slot, sacc_slot;
+ * a field made later widens the arrays), so that a dump without masses or
+ * wall contacts costs 9 + 9 doubles a cell, not 28 + 18. */
 #define GN_CG_NACC 28
 #define GN_CG_NSACC 18
 
@@ -214,9 +217,12 @@ typedef struct {
   double gx[24], gw[24]; /* Gauss-Legendre nodes/weights on [0,1] */
   size_t nsnap;          /* snapshots accumulated */
   unsigned flags;
-  size_t contacts, walls; /* contact records used (all snapshots) */
-  double *acc;            /* ncell * GN_CG_NACC */
-  double *sacc;           /* ncell * GN_CG_NSACC */
+  size_t contacts, walls;   /* contact records used (all snapshots) */
+  double *acc;              /* ncell * acc_n (NULL before the first) */
+  double *sacc;             /* ncell * sacc_n (NULL before the first) */
+  int acc_slot[GN_CG_NACC]; /* a field's place in a cell's acc_n, or -1 */
+  int sacc_slot[2];         /* contact, boundary stress: offset, or -1 */
+  int acc_n, sacc_n;        /* doubles a cell */
   /* workspace (reused across snapshots) */
   double *cur;   /* this snapshot's mass, momentum: 4 ncell */
   double *pdata; /* per particle: count, fabric 6 */
