@@ -56,6 +56,39 @@ value() {
            if (!c) { print "no column " name > "/dev/stderr"; exit 1 } next }
     ++n == row { print $c; exit }' "$3"
 }
+# columns_missing FILE NAME...: prints " NAME" for each NAME that is not a
+# column of the granum table FILE (column's rule: its header line, the
+# first line that is neither '#' nor empty), all in one process
+columns_missing() {
+  cm_f=$1; shift
+  printf '%s\n' "$@" | awk -F'\t' -v file="$cm_f" '
+    BEGIN { while ((getline l < file) > 0) { if (l ~ /^#/ || l == "") continue
+              n = split(l, h, "\t"); for (i = 1; i <= n; i++) have[h[i]] = 1; break } }
+    !($0 in have) { printf " %s", $0 }'
+}
+# words_missing [-i] FILE WORD...: prints " WORD" for each WORD that FILE
+# does not hold as a whole word -- grep -w's rule: an occurrence neither
+# preceded nor followed by a letter, digit or underscore; -i: any case
+# (grep -iw) -- all WORDs in one process instead of a grep each
+words_missing() {
+  wm_i=0
+  [ "$1" = -i ] && { wm_i=1; shift; }
+  wm_f=$1; shift
+  printf '%s\n' "$@" | awk -v ci="$wm_i" -v file="$wm_f" '
+    BEGIN { while ((getline l < file) > 0) t[++n] = ci ? tolower(l) : l }
+    function found(w,  k, s, p, b, a) {
+      for (k = 1; k <= n; k++) {
+        s = t[k]; b = ""
+        while ((p = index(s, w)) > 0) {
+          if (p > 1) b = substr(s, p - 1, 1)
+          a = substr(s, p + length(w), 1)
+          if (b !~ /[A-Za-z0-9_]/ && a !~ /[A-Za-z0-9_]/) return 1
+          b = substr(s, p, 1); s = substr(s, p + 1)
+        }
+      }
+      return 0 }
+    $0 != "" && !found(ci ? tolower($0) : $0) { printf " %s", $0 }'
+}
 # Numeric checks (tests/tools/numcheck.c): status 0 when true, 1 when false,
 # 2 when a value is not a finite decimal number -- NaN, Inf, empty and
 # non-numeric values never pass.

@@ -38,11 +38,17 @@ for cmd in $cmds; do
         if (!index(t, esc) && !index(t, $0)) printf " %s", $0 }')
   [ -z "$missing" ]; ok $? "granum-$cmd.1 documents every option of --help"
   [ -z "$missing" ] || echo "# missing:$missing"
+  # the page's .SH lines, without ".SH " and leading quotes, one awk a
+  # page: section SEC is there when one of them starts with SEC (as grep
+  # '^\.SH "*SEC' would find)
+  heads=$(awk '/^\.SH / { h = substr($0, 5); sub(/^"*/, "", h); printf "|%s", h }' "$page")
   for sec in NAME SYNOPSIS DESCRIPTION OPTIONS OUTPUT "EXIT STATUS" EXAMPLES "SEE ALSO"; do
-    grep -q "^\.SH \"*$sec" "$page"; ok $? "granum-$cmd.1 has section $sec"
+    case $heads in *"|$sec"*) r=0 ;; *) r=1 ;; esac
+    ok $r "granum-$cmd.1 has section $sec"
   done
   if command -v groff >/dev/null 2>&1; then
-    w=$(grep -F -- "$page:" "$TMPD/groff")
+    # (no grep when groff printed nothing at all)
+    w=""; [ -s "$TMPD/groff" ] && w=$(grep -F -- "$page:" "$TMPD/groff")
     [ -z "$w" ]; ok $? "granum-$cmd.1 renders without groff warnings"
     [ -z "$w" ] || echo "# $w"
   else
@@ -69,21 +75,18 @@ paragraphs() {
 }
 for page in "$man"/granum-*.1; do
   paragraphs "$page" | grep -e '--in-format' | grep -iw lammps > "$TMPD/fmt-par" || continue
-  miss=""
-  for f in $readable; do grep -qw -- "$f" "$TMPD/fmt-par" || miss="$miss $f"; done
+  # shellcheck disable=SC2086
+  miss=$(words_missing "$TMPD/fmt-par" $readable)
   [ -z "$miss" ]; ok $? "$(basename "$page"): its -F paragraph names every format of the registry"
   [ -z "$miss" ] || echo "# missing:$miss"
 done
-miss=""
-for f in $readable; do
-  [ "$f" = auto ] && continue
-  grep -qiw -- "$f" "$man/granum-dump.5" || miss="$miss $f"
-done
+# shellcheck disable=SC2046
+miss=$(words_missing -i "$man/granum-dump.5" $(for f in $readable; do [ "$f" = auto ] || echo "$f"; done))
 [ -z "$miss" ]; ok $? "granum-dump.5 describes every format of the registry"
 [ -z "$miss" ] || echo "# missing:$miss"
 paragraphs "$man/granum-convert.1" | grep -e '-t.*--to' > "$TMPD/fmt-par"
-miss=""
-for f in $writable; do grep -qw -- "$f" "$TMPD/fmt-par" || miss="$miss $f"; done
+# shellcheck disable=SC2086
+miss=$(words_missing "$TMPD/fmt-par" $writable)
 [ -s "$TMPD/fmt-par" ] && [ -z "$miss" ]
 ok $? "granum-convert.1: --to names every writable format of the registry"
 [ -z "$miss" ] || echo "# missing:$miss"
@@ -131,8 +134,8 @@ for spec in "jam|--mode|-q state --mode @" "jam|--f-form|-q wc-dst --phi 0.6 --f
     awk -v opt="$opt" '/^\.(TP|PP|SS|SH|IP)/ { if (hit) exit; tag = ($0 ~ /^\.TP/); next }
          tag == 1 { tag = 2; hit = index($0, opt " ") || index($0, opt "\"") }
          hit { print }' > "$TMPD/enum-par"
-  miss=""
-  for n in $names; do grep -qw -- "$n" "$TMPD/enum-par" || miss="$miss $n"; done
+  # shellcheck disable=SC2086
+  miss=$(words_missing "$TMPD/enum-par" $names)
   [ -n "$names" ] && [ -s "$TMPD/enum-par" ] && [ -z "$miss" ]
   ok $? "granum-$cmd.1: $opt names every value the library parses ($(echo $names))"
   [ -z "$miss" ] || echo "# missing:$miss"

@@ -22,11 +22,8 @@ rows=$(grep -vc '^#' "$TMPD/all")
 [ "$rows" -eq 3 ]; ok $? "a header line and one row per snapshot ($rows lines)"
 
 # the column names the issue fixes
-missing=""
-for c in step N M nu C Cstar phi_r sxx syy szz sxy sxz syz p sdev Fxx Fyy Fzz \
-         Fxy Fxz Fyz Fdev; do
-  column "$c" "$TMPD/all" >/dev/null 2>&1 || missing="$missing $c"
-done
+missing=$(columns_missing "$TMPD/all" step N M nu C Cstar phi_r sxx syy szz sxy sxz syz p sdev \
+         Fxx Fyy Fzz Fxy Fxz Fyz Fdev)
 [ -z "$missing" ]; ok $? "every required column is there${missing:+ (missing:$missing)}"
 
 val() { value "$1" "$2" "$TMPD/all"; } # val COLUMN ROW(1-based)
@@ -219,9 +216,8 @@ ok $? "--progress: a progress line on stderr"
 missing=""
 sed -n '/^\.SH OUTPUT/,/^\.SH "EXIT/p' "$top_srcdir/man/granum-state.1" |
   sed 's/\\f[BIRP]//g; s/\\-/-/g' | grep -E '^\.(B|BR|TP) ' > "$TMPD/outsec"
-for c in $("$GRANUM" state --list-columns); do
-  grep -qw -- "$c" "$TMPD/outsec" || missing="$missing $c"
-done
+# shellcheck disable=SC2046
+missing=$(words_missing "$TMPD/outsec" $("$GRANUM" state --list-columns))
 [ -z "$missing" ]; ok $? "granum-state.1 OUTPUT names every column${missing:+ (missing:$missing)}"
 run "$GRANUM" state --list-columns
 [ "$rc" -eq 0 ] && [ "$(head -n 1 "$TMPD/out")" = step ]; ok $? "--list-columns"
