@@ -21,10 +21,21 @@ of its pixels that are not white (any channel below 250), decoded here
 (zlib and the five PNG filters), so that a blank page's screenshot, which
 is all white, has INK 0.
 
-report-check.py --netlog FILE.json -- the requests that the page made, from
-chromium's --log-net-log: the URL_REQUEST_START_JOB events whose network
-isolation key is the page's (file://), one URL a line; exits 1 when one of
-them is not a file: URL (a request to the network).
+report-check.py --shots CHROMIUM PROFILE LOG URL PNG REQS [URL PNG REQS]...
+-- one headless chromium (as root: --no-sandbox; every host name resolves
+to nothing, --host-resolver-rules) driven over its DevTools pipe
+(--remote-debugging-pipe: JSON messages ending in NUL on its fds 3 and 4)
+renders each URL in a tab of its own at 1000x1400 and device scale 1 (what
+--window-size=1000,1400 --screenshot gives, byte for byte) once the page's
+load event fired, writes the screenshot to PNG and to REQS the URL of every
+request the tab made (DevTools' Network.requestWillBeSent, the page itself
+first), one a line; chromium's messages go to LOG.  One chromium for
+several pages: a start costs ~3.5 s of CPU (its zygote, GPU, network and
+storage processes), a page ~0.5 s.
+
+report-check.py --requests REQS -- prints the requests REQS lists, one a
+line, and exits 1 when one of them is not a file: URL (a request to the
+network).
 """
 import csv
 import html.parser
@@ -113,53 +124,162 @@ def png_ink(path):
             idat += body
         pos += 12 + n
     raw, stride = zlib.decompress(idat), w * bpp
+    # Up (2) on whole rows at once: byte-wise sums modulo 256 of two rows
+    # read as integers, the bytes' low 7 bits added (no carry leaves a
+    # byte) and their top bits by exclusive or; Sub (1), Average (3) and
+    # Paeth (4) byte by byte, each byte after its left neighbour
+    low7 = int.from_bytes(b"\x7f" * stride, "big")
+    top = int.from_bytes(b"\x80" * stride, "big")
+    under = bytes(1 if v < 250 else 0 for v in range(256))
     prev, ink, i = bytearray(stride), 0, 0
     for _ in range(h):
         ftype, line = raw[i], bytearray(raw[i + 1:i + 1 + stride])
         i += 1 + stride
-        for x in range(stride):
-            a = line[x - bpp] if x >= bpp else 0
-            b = prev[x]
-            c = prev[x - bpp] if x >= bpp else 0
-            if ftype == 1:
-                line[x] = (line[x] + a) & 255
-            elif ftype == 2:
-                line[x] = (line[x] + b) & 255
-            elif ftype == 3:
-                line[x] = (line[x] + (a + b) // 2) & 255
-            elif ftype == 4:
+        if ftype == 2:
+            u, v = int.from_bytes(line, "big"), int.from_bytes(prev, "big")
+            line = bytearray((((u & low7) + (v & low7)) ^ ((u ^ v) & top)).to_bytes(stride, "big"))
+        elif ftype == 1:
+            for x in range(bpp, stride):
+                line[x] = (line[x] + line[x - bpp]) & 255
+        elif ftype == 3:
+            for x in range(stride):
+                line[x] = (line[x] + ((line[x - bpp] if x >= bpp else 0) + prev[x]) // 2) & 255
+        elif ftype == 4:
+            for x in range(stride):
+                if x >= bpp:
+                    a, b, c = line[x - bpp], prev[x], prev[x - bpp]
+                else:
+                    a, b, c = 0, prev[x], 0
                 pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
                 line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        for x in range(0, stride, bpp):
-            if min(line[x:x + 3]) < 250:
-                ink += 1
+        elif ftype != 0:
+            raise SystemExit("not ok %s: PNG filter %d" % (path, ftype))
+        # a pixel is ink when one of its R, G, B is below 250: each byte
+        # mapped to 1 (below) or 0, the three channels' maps or'ed
+        flags = line.translate(under)
+        m = (int.from_bytes(flags[0::bpp], "big") | int.from_bytes(flags[1::bpp], "big")
+             | int.from_bytes(flags[2::bpp], "big"))
+        ink += bin(m).count("1")
         prev = line
     print("%d %d %.6f" % (w, h, ink / float(w * h)))
     return 0
 
 
-def netlog(path):
-    import json
-    with open(path) as f:
-        d = json.load(f)
-    names = {v: k for k, v in d["constants"]["logEventTypes"].items()}
+def requests(path):
     bad = 0
-    for e in d["events"]:
-        p = e.get("params", {})
-        if names.get(e["type"]) != "URL_REQUEST_START_JOB" or "url" not in p:
-            continue
-        if not str(p.get("network_isolation_key", "")).startswith("file://"):
-            continue  # chromium's own (none reach out: --host-resolver-rules)
-        print(p["url"])
-        bad += not p["url"].startswith("file:")
+    with open(path) as f:
+        for url in f.read().split("\n")[:-1]:
+            print(url)
+            bad += not url.startswith("file:")
     return 1 if bad else 0
+
+
+def shots(chromium, profile, logpath, jobs):
+    import base64
+    import fcntl
+    import json
+    import select
+    import subprocess
+    import time
+    # chromium reads the commands on its fd 3 and writes on its fd 4: the
+    # pipe ends moved above 10 first, so that dup2 always copies (and so
+    # clears close-on-exec)
+    cmd_r, cmd_w = os.pipe()
+    res_r, res_w = os.pipe()
+    ends = [fcntl.fcntl(fd, fcntl.F_DUPFD_CLOEXEC, 10) for fd in (cmd_r, res_w)]
+    os.close(cmd_r)
+    os.close(res_w)
+
+    def child():
+        os.dup2(ends[0], 3)
+        os.dup2(ends[1], 4)
+    args = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+            "--no-first-run", "--disable-background-networking",
+            "--disable-component-update", "--disable-sync", "--disable-default-apps",
+            "--disable-extensions", "--host-resolver-rules=MAP * ~NOTFOUND",
+            "--user-data-dir=" + profile, "--remote-debugging-pipe", "about:blank"]
+    with open(logpath, "w") as log:
+        proc = subprocess.Popen(args, preexec_fn=child, close_fds=False,
+                                stdin=subprocess.DEVNULL, stdout=log, stderr=log)
+    for fd in ends:
+        os.close(fd)
+    buf, events, last = b"", [], [0]
+
+    def recv(deadline):
+        nonlocal buf
+        while b"\0" not in buf:
+            left = deadline - time.time()
+            if left <= 0 or not select.select([res_r], [], [], left)[0]:
+                raise RuntimeError("no answer from chromium in time")
+            data = os.read(res_r, 1 << 20)
+            if not data:
+                raise RuntimeError("chromium closed its DevTools pipe")
+            buf += data
+        msg, buf = buf.split(b"\0", 1)
+        return json.loads(msg)
+
+    def send(method, params=None, session=None, timeout=100):
+        last[0] += 1
+        msg = {"id": last[0], "method": method, "params": params or {}}
+        if session:
+            msg["sessionId"] = session
+        os.write(cmd_w, json.dumps(msg).encode() + b"\0")
+        deadline = time.time() + timeout
+        while True:
+            r = recv(deadline)
+            if r.get("id") == last[0]:
+                if "error" in r:
+                    raise RuntimeError("%s: %s" % (method, r["error"]))
+                return r["result"]
+            events.append(r)
+
+    def wait_event(session, method, timeout=100):
+        deadline = time.time() + timeout
+        seen = 0
+        while True:
+            for e in events[seen:]:
+                if e.get("sessionId") == session and e.get("method") == method:
+                    return
+            seen = len(events)
+            events.append(recv(deadline))
+    try:
+        for url, png, reqs in jobs:
+            target = send("Target.createTarget", {"url": "about:blank"})["targetId"]
+            s = send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
+            send("Page.enable", session=s)
+            send("Network.enable", session=s)
+            send("Emulation.setDeviceMetricsOverride", {"width": 1000, "height": 1400,
+                 "deviceScaleFactor": 1, "mobile": False}, session=s)
+            send("Page.navigate", {"url": url}, session=s)
+            wait_event(s, "Page.loadEventFired")
+            img = send("Page.captureScreenshot", {"format": "png"}, session=s)["data"]
+            with open(png, "wb") as f:
+                f.write(base64.b64decode(img))
+            with open(reqs, "w") as f:
+                f.write("".join(e["params"]["request"]["url"] + "\n" for e in events
+                                if e.get("sessionId") == s
+                                and e.get("method") == "Network.requestWillBeSent"))
+            send("Target.closeTarget", {"targetId": target})
+    except RuntimeError as e:
+        print("report-check.py --shots: %s" % e, file=sys.stderr)
+        proc.kill()
+        proc.wait()
+        return 1
+    try:
+        send("Browser.close", timeout=30)
+    except RuntimeError:
+        pass  # chromium may close the pipe before it answers
+    return 1 if proc.wait() not in (0, -15) else 0
 
 
 def main():
     if sys.argv[1] == "--png-ink":
         return png_ink(sys.argv[2])
-    if sys.argv[1] == "--netlog":
-        return netlog(sys.argv[2])
+    if sys.argv[1] == "--requests":
+        return requests(sys.argv[2])
+    if sys.argv[1] == "--shots":
+        a = sys.argv[2:]
+        return shots(a[0], a[1], a[2], [tuple(a[i:i + 3]) for i in range(3, len(a), 3)])
     subst = {}
     while sys.argv[1] == "--table":
         name, path = sys.argv[2].split("=", 1)

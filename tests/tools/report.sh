@@ -384,34 +384,31 @@ for case in TERM:15 HUP:1 INT:2 group-INT:2; do
 done
 
 # a headless browser renders it (when chromium is installed; .ci/run
-# installs it from deps.txt): as root it needs --no-sandbox; every host
-# name resolves to nothing (--host-resolver-rules), so that neither the
-# page nor chromium's own background services reach the network, and the
-# net log shows what the page asked for
+# installs it from deps.txt): one chromium (report-check.py --shots, over
+# its DevTools pipe; as root it needs --no-sandbox; every host name
+# resolves to nothing, --host-resolver-rules, so that neither the page nor
+# chromium's own background services reach the network) takes the
+# screenshot of each page in a tab of its own and lists the requests the
+# tab made.  The checks can fail: a page with nothing but a remote image (a
+# loopback port: nothing leaves the machine) is blank and makes a request.
 if command -v chromium >/dev/null 2>&1; then
-  shot() { # shot URL PNG NETLOG
-    rm -rf "$TMPD/chr"
-    timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-quic \
-      --no-first-run --disable-background-networking --disable-component-update \
-      --disable-sync --disable-default-apps --disable-extensions \
-      --host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir="$TMPD/chr" \
-      --window-size=1000,1400 --log-net-log="$3" --screenshot="$2" "$1" > chr.log 2>&1
-  }
-  shot "file://$TMPD/cgz/index.html" shot.png net.json
-  [ -s shot.png ]; st=$?; ok $st "chromium renders the page"; [ $st -eq 0 ] || diag chr.log
+  printf '<!DOCTYPE html><html><body><img src="http://127.0.0.1:9/x.png" alt=""></body></html>\n' > remote.html
+  timeout 120 "$PY" "$check" --shots chromium "$TMPD/chr" chr.log \
+    "file://$TMPD/cgz/index.html" shot.png req.txt \
+    "file://$TMPD/remote.html" remote.png req-remote.txt > shots.out 2>&1
+  st=$?
+  [ $st -eq 0 ] && [ -s shot.png ]; st=$?; ok $st "chromium renders the page"
+  [ $st -eq 0 ] || diag shots.out chr.log
   ink=$("$PY" "$check" --png-ink shot.png)
   [ "${ink% *}" = "1000 1400" ] && gt "${ink##* }" 0.02
   ok $? "the screenshot is 1000x1400 and not blank (w h ink: $ink; > 2 % of the pixels not white)"
-  "$PY" "$check" --netlog net.json > net.out; st=$?
-  [ $st -eq 0 ] && [ -s net.json ]; ok $? "the page made no network request (chromium's net log)"; diag net.out
-  # the checks can fail: a page with nothing but a remote image (a
-  # loopback port: nothing leaves the machine) is blank and makes a request
-  printf '<!DOCTYPE html><html><body><img src="http://127.0.0.1:9/x.png" alt=""></body></html>\n' > remote.html
-  shot "file://$TMPD/remote.html" remote.png net-remote.json
+  "$PY" "$check" --requests req.txt > req.out; st=$?
+  [ $st -eq 0 ] && [ "$(head -n 1 req.txt)" = "file://$TMPD/cgz/index.html" ]
+  ok $? "the page made no network request (its tab's requests: the page itself, file: URLs only)"; diag req.out
   ink=$("$PY" "$check" --png-ink remote.png)
   lt "${ink##* }" 0.001; ok $? "a blank page's screenshot has no ink ($ink)"
-  "$PY" "$check" --netlog net-remote.json > net.out; st=$?
-  [ $st -eq 1 ] && grep -q '^http://127.0.0.1:9/x.png$' net.out; ok $? "a remote image is caught in the net log"
+  "$PY" "$check" --requests req-remote.txt > req.out; st=$?
+  [ $st -eq 1 ] && grep -q '^http://127.0.0.1:9/x.png$' req.out; ok $? "a remote image is caught in the tab's requests"
 else
   for t in "renders" "not blank" "no network request" "blank page" "remote image"; do
     skip "chromium is not installed: the page is not rendered ($t)"
