@@ -27,18 +27,22 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
   [ $rc -eq 2 ]; ok $? "granum $cmd --no-such-option exits 2"
   grep -q "Try 'granum $cmd --help'" "$TMPD/err"; ok $? "granum $cmd: usage error points at --help"
   # the message is granum's own, not getopt's ("CMD: unrecognized option")
-  [ "$(head -n 1 "$TMPD/err")" = "granum $cmd: unknown option '--no-such-option'" ]
-  ok $? "granum $cmd --no-such-option: 'granum $cmd: unknown option' ($(head -n 1 "$TMPD/err"))"
+  # (first: the first line of stderr, read by the shell)
+  first "$TMPD/err"
+  [ "$first" = "granum $cmd: unknown option '--no-such-option'" ]
+  ok $? "granum $cmd --no-such-option: 'granum $cmd: unknown option' ($first)"
   run "$GRANUM" "$cmd" -Z
-  [ $rc -eq 2 ] && [ "$(head -n 1 "$TMPD/err")" = "granum $cmd: unknown option '-Z'" ]
-  ok $? "granum $cmd -Z: exit 2 ($rc), 'granum $cmd: unknown option' ($(head -n 1 "$TMPD/err"))"
+  first "$TMPD/err"
+  [ $rc -eq 2 ] && [ "$first" = "granum $cmd: unknown option '-Z'" ]
+  ok $? "granum $cmd -Z: exit 2 ($rc), 'granum $cmd: unknown option' ($first)"
   ! grep -q "^$cmd: " "$TMPD/err"; ok $? "granum $cmd: no getopt message"
   # the first long option of --help that takes an argument, given without it
   lopt=$("$GRANUM" "$cmd" --help | grep -oE -- '--[a-z][a-z0-9-]*[ =][A-Z]' | head -n 1 | sed 's/[ =].*//')
   if [ -n "$lopt" ]; then
     run "$GRANUM" "$cmd" "$lopt"
-    [ $rc -eq 2 ] && [ "$(head -n 1 "$TMPD/err")" = "granum $cmd: option '$lopt' needs an argument" ]
-    ok $? "granum $cmd $lopt without its argument: exit 2 ($rc), 'granum $cmd: option '$lopt' needs an argument' ($(head -n 1 "$TMPD/err"))"
+    first "$TMPD/err"
+    [ $rc -eq 2 ] && [ "$first" = "granum $cmd: option '$lopt' needs an argument" ]
+    ok $? "granum $cmd $lopt without its argument: exit 2 ($rc), 'granum $cmd: option '$lopt' needs an argument' ($first)"
   else
     skip "granum $cmd: no long option with an argument in --help"
   fi
@@ -49,9 +53,10 @@ done
 # polar's and tensor's were hand-written checks): exit 2 naming the domain
 while read -r cmd opt arg want; do
   run "$GRANUM" $cmd "$opt" "$arg"
+  first "$TMPD/err"
   [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] \
     && grep -qxF -- "granum $cmd: $opt: '$arg' is not $want" "$TMPD/err"
-  ok $? "granum $cmd $opt $arg: exit 2, 'is not $want' ($(head -n 1 "$TMPD/err"))"
+  ok $? "granum $cmd $opt $arg: exit 2, 'is not $want' ($first)"
 done <<'EOF2'
 dem --cycles 2000000 a whole number in [1, 1000000]
 dem --steps -1 a whole number >= 0

@@ -135,19 +135,35 @@ refused "MercuryDPM .fstat, gzip'ed: a NUL byte" "nulm.fstat.gz:4: a NUL byte" \
 # HDF5: what the text readers refuse, the HDF5 reader refuses too (it
 # took negative radii, NaN forces, self-contacts, duplicate ids before;
 # NaN gave exit 2 naming the output)
-if /usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null; then
-  run "$GRANUM" convert "$TMPD/good.dump" -o "$TMPD/g.h5"
-  h5() { # h5 NAME PYTHON-STATEMENT: a copy of g.h5 changed by the statement
-    cp "$TMPD/g.h5" "$TMPD/$1.h5"
-    /usr/bin/python3 -c "import h5py, numpy; f = h5py.File('$TMPD/$1.h5', 'r+'); g = f['snapshot_0000000']; $2; f.close()"
-  }
-  h5 negr "g['particles/r'][0] = -0.5"
+# The four damaged copies of g.h5 are made by one Python (importing h5py
+# and numpy costs ~0.25 s of CPU a process): each NAME=STATEMENT argument
+# copies g.h5 to NAME.h5 and runs the statement on it; exit 77 without h5py
+run "$GRANUM" convert "$TMPD/good.dump" -o "$TMPD/g.h5"
+/usr/bin/python3 - "$TMPD" \
+  "negr=g['particles/r'][0] = -0.5" \
+  "nanf=g['contacts/f'][1, 0] = numpy.nan" \
+  "selfc=g['contacts/j'][0] = 0" \
+  "dupid=g['particles/id'][2] = 1" > "$TMPD/h5.out" 2>&1 <<'PY'
+import shutil, sys
+try:
+    import h5py, numpy
+except ImportError:
+    sys.exit(77)
+d = sys.argv[1]
+for a in sys.argv[2:]:
+    name, stmt = a.split("=", 1)
+    shutil.copyfile(d + "/g.h5", "%s/%s.h5" % (d, name))
+    f = h5py.File("%s/%s.h5" % (d, name), "r+")
+    g = f["snapshot_0000000"]
+    exec(stmt)
+    f.close()
+PY
+py=$?
+if [ $py -ne 77 ]; then
+  [ $py -eq 0 ] || { echo "# h5py failed on the damaged copies (exit $py):"; diag "$TMPD/h5.out"; }
   refused "HDF5: a negative radius" "negr.h5: snapshot_0000000/particles row 0: particle 1: radius -0.5" "$TMPD/negr.h5"
-  h5 nanf "g['contacts/f'][1, 0] = numpy.nan"
   refused "HDF5: a NaN force" "nanf.h5: snapshot_0000000/contacts row 1: contact 2-3: fx = nan" "$TMPD/nanf.h5"
-  h5 selfc "g['contacts/j'][0] = 0"
   refused "HDF5: a self-contact" "selfc.h5: snapshot_0000000/contacts row 0: contact of particle 1 with itself" "$TMPD/selfc.h5"
-  h5 dupid "g['particles/id'][2] = 1"
   refused "HDF5: a duplicate id" "dupid.h5: snapshot_0000000/particles row 2: particle id 1 appears twice (first at snapshot_0000000/particles row 0)" "$TMPD/dupid.h5"
 else
   for t in "negative radius" "NaN force" "self-contact" "duplicate id"; do

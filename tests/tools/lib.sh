@@ -19,6 +19,12 @@ run() {
   rc=$?
 }
 diag() { sed 's/^/# /' "$@"; }
+# first FILE: sets $first to the first line of FILE ("" when FILE is
+# empty), as $(head -n 1 FILE) would, with the shell's read (no process)
+first() {
+  first=""
+  IFS= read -r first <"$1" || :
+}
 # oneline FILE STRING: FILE holds exactly one line, and it contains STRING
 # (shell builtins only: the damaged-file loops call it a thousand times)
 oneline() {
