@@ -1123,7 +1123,8 @@ static const char *one_message(walker *w, unsigned type, unsigned mflags,
  * libhdf5 to an object reached otherwise or to nothing) skipped, an
  * external link (another file) refused. */
 static const char *
-link_message(walker *w, const unsigned char *d, uint64_t sz)
+link_message_h(walker *w, const unsigned char *d, uint64_t sz, uint32_t *hash,
+               int walk)
 {
   if (sz < 2 || d[0] != 1)
     return "a link message of an unknown version";
@@ -1148,6 +1149,8 @@ link_message(walker *w, const unsigned char *d, uint64_t sz)
   if (nlen == 0 || nlen > sz - at)
     return "a link name that does not fit in its message";
   const unsigned char *name = d + at;
+  if (hash) /* the name's hash, a dense group's name index's key */
+    *hash = lookup3(name, (size_t)nlen);
   at += nlen;
   if (ltype == 1 || ltype == 64) { /* soft, external: a length and a value */
     if (at + 2 > sz || (uint64_t)(d[at] | d[at + 1] << 8) > sz - at - 2)
@@ -1160,6 +1163,8 @@ link_message(walker *w, const unsigned char *d, uint64_t sz)
     return "a link of an unknown type";
   if (at + 8 > sz)
     return "a truncated link message";
+  if (!walk)
+    return NULL;
   char keep[64];
   memcpy(keep, w->path, sizeof keep);
   size_t pl = strlen(w->path);
@@ -1172,6 +1177,12 @@ link_message(walker *w, const unsigned char *d, uint64_t sz)
   if (!why)
     memcpy(w->path, keep, sizeof keep);
   return why;
+}
+
+static const char *
+link_message(walker *w, const unsigned char *d, uint64_t sz)
+{
+  return link_message_h(w, d, sz, NULL, 1);
 }
 
 /* A chunked layout message (version 3, class 2): the dimensionality (the
@@ -1904,18 +1915,38 @@ walk_earray(walker *w, const uint64_t *n_ext, const uint64_t *n_max,
   return why;
 }
 
-/* A version 2 B-tree of chunks (III.A.2, record types 10 and 11): the
- * header's node size, record size and depth, and the sizes libhdf5
- * derives from them (H5B2 node info): the records a node of each depth
- * holds, and the widths of an internal node's child pointers (address,
- * the child's records, below depth 1 the records of its subtree). */
-typedef struct {
+/* A version 2 B-tree (III.A.2): the header's node size, record size and
+ * depth, and the sizes libhdf5 derives from them (H5B2 node info): the
+ * records a node of each depth holds, and the widths of an internal
+ * node's child pointers (address, the child's records, below depth 1 the
+ * records of its subtree).  Its records are checked by rec: chunks (record
+ * types 10 and 11, n_ext and cbytes, last the previous chunk's scaled
+ * offsets) or a dense group's or object's links and attributes (types 5,
+ * 6, 8, 9: the objects in the fractal heap fh, lastkey the previous
+ * record's hash or creation order).  what names the tree in messages. */
+typedef struct fheap fheap;
+typedef struct bt2info bt2info;
+struct bt2info {
   unsigned type, rrec, L, depth, mnr_size, cum_size[WALK_DEPTH + 1];
   uint64_t nsize, maxn[WALK_DEPTH + 1], cum[WALK_DEPTH + 1], cbytes;
   const uint64_t *n_ext;
   uint64_t last[32]; /* the previous record's chunk (scaled offsets) */
   int have_last;
-} bt2info;
+  const char *what;
+  const char *(*rec)(walker *w, bt2info *bt, const unsigned char *r);
+  fheap *fh;
+  uint64_t lastkey, objbytes; /* the heap objects' bytes read (<= file) */
+  uint64_t *ids; /* the heap offsets of the objects of its records */
+  size_t nids, capids;
+};
+
+/* "what tail" in w->r->why. */
+static const char *
+bt2_why(walker *w, const bt2info *bt, const char *tail)
+{
+  snprintf(w->r->why, sizeof w->r->why, "%s %s", bt->what, tail);
+  return w->r->why;
+}
 
 /* The bytes an unsigned up to l takes (libhdf5's H5VM_limit_enc_size). */
 static unsigned
@@ -1972,18 +2003,19 @@ bt2_node(walker *w, bt2info *bt, uint64_t a, unsigned d, uint64_t nrec,
          uint64_t total)
 {
   if (nrec > bt->maxn[d])
-    return "a chunk B-tree node with more records than it can hold";
+    return bt2_why(w, bt, "node with more records than it can hold");
   if (a > w->r->fsize || bt->nsize > w->r->fsize - a) /* libhdf5 reads it all */
-    return "a chunk B-tree node lies beyond the end of the file";
+    return bt2_why(w, bt, "node lies beyond the end of the file");
   unsigned pw = d ? 8 + bt->mnr_size + (d > 1 ? bt->cum_size[d - 1] : 0) : 0;
   uint64_t len = 6 + nrec * bt->rrec + (d ? (nrec + 1) * pw : 0) + 4;
   const char *why = NULL;
-  unsigned char *b = index_block(w, a, len, d ? "BTIN" : "BTLF",
-                                 "a chunk B-tree node", &why);
+  char what[64];
+  snprintf(what, sizeof what, "%s node", bt->what);
+  unsigned char *b = index_block(w, a, len, d ? "BTIN" : "BTLF", what, &why);
   if (!b)
     return why;
   if (b[5] != bt->type)
-    why = "a chunk B-tree node of another record type";
+    why = bt2_why(w, bt, "node of another record type");
   uint64_t sum = nrec;
   const unsigned char *ptr = b + 6 + nrec * bt->rrec;
   for (uint64_t k = 0; !why && k <= nrec; k++) {
@@ -1993,49 +2025,103 @@ bt2_node(walker *w, bt2info *bt, uint64_t a, unsigned d, uint64_t nrec,
       uint64_t ct
           = d > 1 ? le_n(p + 8 + bt->mnr_size, bt->cum_size[d - 1]) : cn;
       if (ct > total - (sum < total ? sum : total) || ct < cn)
-        why = "a chunk B-tree node whose counts do not add up";
+        why = bt2_why(w, bt, "node whose counts do not add up");
       else {
         sum += ct;
         why = bt2_node(w, bt, le64(p), d - 1, cn, ct);
       }
     }
     if (!why && k < nrec)
-      why = bt2_record(w, bt, b + 6 + k * bt->rrec);
+      why = bt->rec(w, bt, b + 6 + k * bt->rrec);
   }
   if (!why && sum != total)
-    why = "a chunk B-tree node whose counts do not add up";
+    why = bt2_why(w, bt, "node whose counts do not add up");
   free(b);
   return why;
 }
 
-/* A version 2 B-tree chunk index: the header BTHD (version 0, record type
- * 10 unfiltered or 11 filtered as the dataset, node size, split and merge
- * percentages the layout's, the record size of the dataset's rank, depth
- * at most 16, as many records as the file could hold, checksum), then
- * from its root every node inside the file, visited once, with its
- * checksum, and every record a chunk of the extent inside the file, in
- * increasing order. */
+/* A version 2 B-tree's header BTHD at a (version 0, checksum): its record
+ * type, node size, record size, depth into bt, its root, the root's
+ * records and the tree's; *par: its node size, split and merge
+ * percentages are those of p (6 bytes, a layout's; NULL: not compared). */
+static const char *
+bt2_header(walker *w, uint64_t a, bt2info *bt, const unsigned char *p, int *par,
+           uint64_t *root, uint64_t *rootn, uint64_t *total)
+{
+  const char *why = NULL;
+  char what[64];
+  snprintf(what, sizeof what, "%s header", bt->what);
+  unsigned char *h = index_block(w, a, 38, "BTHD", what, &why);
+  if (!h)
+    return why;
+  bt->type = h[5];
+  bt->nsize = le32(h + 6);
+  bt->rrec = h[10] | (unsigned)h[11] << 8;
+  bt->depth = h[12] | (unsigned)h[13] << 8;
+  *par = !p || (memcmp(h + 6, p, 4) == 0 && h[14] == p[4] && h[15] == p[5]);
+  *root = le64(h + 16);
+  *rootn = h[24] | (unsigned)h[25] << 8;
+  *total = le64(h + 26);
+  free(h);
+  return NULL;
+}
+
+/* From the header's fields: the node info, then from the root every node
+ * inside the file, visited once, with its checksum, and every record. */
+static const char *
+bt2_walk(walker *w, bt2info *bt, uint64_t root, uint64_t rootn, uint64_t total)
+{
+  if (bt->depth > WALK_DEPTH)
+    return bt2_why(w, bt, "nested too deep");
+  if (bt->rrec == 0 || bt->nsize > w->r->fsize
+      || total > w->r->fsize / bt->rrec)
+    return bt2_why(w, bt, "larger than the file");
+  /* the node info (H5B2__hdr_init): 10 bytes of signature, version, type
+   * and checksum in every node */
+  bt->maxn[0] = bt->nsize > 10 ? (bt->nsize - 10) / bt->rrec : 0;
+  bt->cum[0] = bt->maxn[0];
+  bt->mnr_size = enc_size(bt->maxn[0]);
+  for (unsigned d = 1; d <= bt->depth; d++) {
+    uint64_t pw = 8 + bt->mnr_size + (d > 1 ? bt->cum_size[d - 1] : 0);
+    bt->maxn[d]
+        = bt->nsize > 10 + pw ? (bt->nsize - 10 - pw) / (bt->rrec + pw) : 0;
+    bt->cum[d] = bt->cum[d - 1] > UINT64_MAX / (bt->maxn[d] + 2)
+                     ? UINT64_MAX
+                     : (bt->maxn[d] + 1) * bt->cum[d - 1] + bt->maxn[d];
+    bt->cum_size[d] = enc_size(bt->cum[d]);
+    if (bt->cum_size[d] > 8)
+      bt->cum_size[d] = 8;
+  }
+  for (unsigned d = 0; d <= bt->depth; d++)
+    if (bt->maxn[d] == 0)
+      return bt2_why(w, bt, "whose nodes cannot hold a record");
+  if (root == UINT64_MAX)
+    return total ? bt2_why(w, bt, "without a root and with records") : NULL;
+  if (bt->depth == 0 && rootn != total)
+    return bt2_why(w, bt, "node whose counts do not add up");
+  return bt2_node(w, bt, root, bt->depth, rootn, total);
+}
+
+/* A version 2 B-tree chunk index: the header (record type 10 unfiltered
+ * or 11 filtered as the dataset, node size, split and merge percentages
+ * the layout's, the record size of the dataset's rank, depth at most 16,
+ * as many records as the file could hold), then every node and every
+ * record a chunk of the extent inside the file, in increasing order. */
 static const char *
 walk_bt2(walker *w, const uint64_t *n_ext, uint64_t cbytes)
 {
-  const char *why = NULL;
-  unsigned char *h
-      = index_block(w, w->c.ctree, 38, "BTHD", "a chunk B-tree header", &why);
-  if (!h)
-    return why;
   bt2info bt;
   memset(&bt, 0, sizeof bt);
-  bt.type = h[5];
-  bt.nsize = le32(h + 6);
-  bt.rrec = h[10] | (unsigned)h[11] << 8;
-  bt.depth = h[12] | (unsigned)h[13] << 8;
+  bt.what = "a chunk B-tree";
+  bt.rec = bt2_record;
   bt.cbytes = cbytes;
   bt.n_ext = n_ext;
-  int par = memcmp(h + 6, w->c.ipar, 4) == 0 && h[14] == w->c.ipar[4]
-            && h[15] == w->c.ipar[5];
-  uint64_t root = le64(h + 16), rootn = h[24] | (unsigned)h[25] << 8,
-           total = le64(h + 26);
-  free(h);
+  int par;
+  uint64_t root, rootn, total;
+  const char *why
+      = bt2_header(w, w->c.ctree, &bt, w->c.ipar, &par, &root, &rootn, &total);
+  if (why)
+    return why;
   uint64_t base = 8 + 8 * (uint64_t)w->c.erank;
   bt.L = bt.rrec > base + 4 ? (unsigned)(bt.rrec - base - 4) : 0;
   if (bt.type != (w->c.nfilt ? 11u : 10u)
@@ -2044,33 +2130,445 @@ walk_bt2(walker *w, const uint64_t *n_ext, uint64_t cbytes)
     return "a chunk B-tree of another kind of record than its dataset's";
   if (!par)
     return "a chunk B-tree whose parameters are not its layout's";
-  if (bt.depth > WALK_DEPTH)
-    return "a chunk B-tree nested too deep";
-  if (bt.nsize > w->r->fsize || total > w->r->fsize / bt.rrec)
-    return "a chunk B-tree larger than the file";
-  /* the node info (H5B2__hdr_init): 10 bytes of signature, version, type
-   * and checksum in every node */
-  bt.maxn[0] = bt.nsize > 10 ? (bt.nsize - 10) / bt.rrec : 0;
-  bt.cum[0] = bt.maxn[0];
-  bt.mnr_size = enc_size(bt.maxn[0]);
-  for (unsigned d = 1; d <= bt.depth; d++) {
-    uint64_t pw = 8 + bt.mnr_size + (d > 1 ? bt.cum_size[d - 1] : 0);
-    bt.maxn[d] = bt.nsize > 10 + pw ? (bt.nsize - 10 - pw) / (bt.rrec + pw) : 0;
-    bt.cum[d] = bt.cum[d - 1] > UINT64_MAX / (bt.maxn[d] + 2)
-                    ? UINT64_MAX
-                    : (bt.maxn[d] + 1) * bt.cum[d - 1] + bt.maxn[d];
-    bt.cum_size[d] = enc_size(bt.cum[d]);
-    if (bt.cum_size[d] > 8)
-      bt.cum_size[d] = 8;
+  return bt2_walk(w, &bt, root, rootn, total);
+}
+
+/* A fractal heap (HDF5 File Format Specification III.G) of a group's
+ * links or an object's attributes (dense storage): its header FRHP, and
+ * its blocks, walked from the root before any object is read: the
+ * doubling table of `width` blocks a row, row 0 and 1 of the starting
+ * size, each next row twice the last, direct blocks up to the maximum
+ * direct size, rows beyond that indirect blocks of fewer rows.  Every
+ * direct block (FHDB: signature, version 0, the header's address, its
+ * offset in the heap, its checksum when the header says so) noted in
+ * blk (heap offset, file address, size; in increasing offset), so that a
+ * heap id's object is found inside one of them. */
+enum { FH_MAXROWS = 64 };
+struct fheap {
+  uint64_t addr, start, maxdirect, nobj, maxman;
+  unsigned idlen, offbytes, lenbytes, width, lgwidth, lgstart, drows, sum;
+  unsigned maxbits;
+  uint64_t (*blk)[3];
+  size_t nblk, capblk;
+  uint64_t bytes; /* of its blocks read so far: at most the file's size */
+  const char *what;
+};
+
+static const char *
+fh_why(walker *w, const fheap *fh, const char *tail)
+{
+  snprintf(w->r->why, sizeof w->r->why, "%s %s", fh->what, tail);
+  return w->r->why;
+}
+
+/* log2 of v when a power of two, else -1. */
+static int
+lg2(uint64_t v)
+{
+  if (v == 0 || (v & (v - 1)))
+    return -1;
+  int k = 0;
+  while (v >>= 1)
+    k++;
+  return k;
+}
+
+/* Row r's block size (the starting size in rows 0 and 1). */
+static uint64_t
+fh_rowsize(const fheap *fh, unsigned r)
+{
+  return r < 2 ? fh->start : fh->start << (r - 1);
+}
+
+/* Reads len bytes of the heap's blocks at a, counted against the file's
+ * size; NULL and *why when outside the file or beyond that count. */
+static unsigned char *
+fh_read(walker *w, fheap *fh, uint64_t a, uint64_t len, const char *what,
+        const char **why)
+{
+  unsigned char *b = NULL;
+  if (a > w->r->fsize || len > w->r->fsize - a
+      || len > w->r->fsize - fh->bytes) {
+    snprintf(w->r->why, sizeof w->r->why,
+             "%s %s lies beyond the end of the file", fh->what, what);
+    *why = w->r->why;
+    return NULL;
   }
-  for (unsigned d = 0; d <= bt.depth; d++)
-    if (bt.maxn[d] == 0)
-      return "a chunk B-tree whose nodes cannot hold a record";
+  int sb = seen_before(w, a);
+  if (sb) {
+    if (sb < 0)
+      *why = "too many objects";
+    else {
+      snprintf(w->r->why, sizeof w->r->why, "%s %s seen twice", fh->what, what);
+      *why = w->r->why;
+    }
+    return NULL;
+  }
+  if (!(b = malloc(len ? (size_t)len : 1))) {
+    *why = "out of memory";
+    return NULL;
+  }
+  if (rd_at(w, a, b, (size_t)len) != 0) {
+    free(b);
+    snprintf(w->r->why, sizeof w->r->why,
+             "%s %s lies beyond the end of the file", fh->what, what);
+    *why = w->r->why;
+    return NULL;
+  }
+  fh->bytes += len;
+  return b;
+}
+
+/* The heap's block header common to both kinds: signature, version 0,
+ * the heap header's address, the block's offset in the heap (offbytes). */
+static const char *
+fh_block_head(walker *w, const fheap *fh, const unsigned char *b,
+              const char *sig, uint64_t off, const char *what)
+{
+  if (memcmp(b, sig, 4) != 0 || b[4] != 0) {
+    snprintf(w->r->why, sizeof w->r->why, "%s %s without its signature",
+             fh->what, what);
+    return w->r->why;
+  }
+  if (le64(b + 5) != fh->addr || le_n(b + 13, fh->offbytes) != off) {
+    snprintf(w->r->why, sizeof w->r->why, "%s %s of another heap or offset",
+             fh->what, what);
+    return w->r->why;
+  }
+  return NULL;
+}
+
+static const char *
+fh_direct(walker *w, fheap *fh, uint64_t a, uint64_t off, uint64_t size)
+{
+  const char *why = NULL;
+  uint64_t pre = 13 + fh->offbytes + (fh->sum ? 4 : 0);
+  if (size < pre)
+    return fh_why(w, fh, "direct block smaller than its header");
+  unsigned char *b = fh_read(w, fh, a, size, "direct block", &why);
+  if (!b)
+    return why;
+  why = fh_block_head(w, fh, b, "FHDB", off, "direct block");
+  if (!why && fh->sum) {
+    /* the checksum of the whole block with its own field as zeros */
+    unsigned char *ck = b + 13 + fh->offbytes;
+    uint32_t want = le32(ck);
+    memset(ck, 0, 4);
+    if (lookup3(b, (size_t)size) != want)
+      why = fh_why(w, fh, "direct block with a wrong checksum");
+  }
+  free(b);
+  if (why)
+    return why;
+  if (fh->nblk == fh->capblk) {
+    size_t nc = fh->capblk ? 2 * fh->capblk : 16;
+    void *p = nc < SIZE_MAX / 24 ? realloc(fh->blk, nc * 24) : NULL;
+    if (!p)
+      return "out of memory";
+    fh->blk = p;
+    fh->capblk = nc;
+  }
+  fh->blk[fh->nblk][0] = off;
+  fh->blk[fh->nblk][1] = a;
+  fh->blk[fh->nblk++][2] = size;
+  return NULL;
+}
+
+/* An indirect block (FHIB) of nrows rows at a, heap offset off: its
+ * header, checksum, and each child: direct blocks in the rows below the
+ * maximum direct size, indirect blocks of fewer rows beyond it. */
+static const char *
+fh_indirect(walker *w, fheap *fh, uint64_t a, uint64_t off, unsigned nrows,
+            int depth)
+{
+  if (depth > WALK_DEPTH)
+    return fh_why(w, fh, "nested too deep");
+  const char *why = NULL;
+  uint64_t pre = 13 + fh->offbytes;
+  uint64_t len = pre + 8 * (uint64_t)nrows * fh->width + 4;
+  unsigned char *b = fh_read(w, fh, a, len, "indirect block", &why);
+  if (!b)
+    return why;
+  why = fh_block_head(w, fh, b, "FHIB", off, "indirect block");
+  if (!why && lookup3(b, (size_t)len - 4) != le32(b + len - 4))
+    why = fh_why(w, fh, "indirect block with a wrong checksum");
+  const unsigned char *e = b + pre;
+  for (unsigned r = 0; !why && r < nrows; r++) {
+    uint64_t rs = fh_rowsize(fh, r);
+    for (unsigned c = 0; !why && c < fh->width; c++, e += 8, off += rs) {
+      uint64_t ca = le64(e);
+      if (ca == UINT64_MAX)
+        continue; /* not allocated */
+      if (r < fh->drows)
+        why = fh_direct(w, fh, ca, off, rs);
+      else if (r <= fh->lgwidth) /* spans less than a row 0 */
+        why = fh_why(w, fh, "indirect block where none can be");
+      else /* a block of rs bytes of heap: rows r - log2(width) */
+        why = fh_indirect(w, fh, ca, off, r - fh->lgwidth, depth + 1);
+    }
+  }
+  free(b);
+  return why;
+}
+
+/* The header at a and every block of the heap; fh->what names it. */
+static const char *
+fh_open(walker *w, fheap *fh, uint64_t a)
+{
+  const char *why = NULL;
+  char what[64];
+  snprintf(what, sizeof what, "%s header", fh->what);
+  unsigned char *h = index_block(w, a, 146, "FRHP", what, &why);
+  if (!h)
+    return why;
+  fh->addr = a;
+  fh->idlen = h[5] | (unsigned)h[6] << 8;
+  unsigned filt = h[7] | (unsigned)h[8] << 8, flags = h[9];
+  fh->maxman = le32(h + 10);
+  fh->nobj = le64(h + 70);
+  uint64_t nhuge = le64(h + 86), ntiny = le64(h + 102);
+  fh->width = h[110] | (unsigned)h[111] << 8;
+  fh->start = le64(h + 112);
+  fh->maxdirect = le64(h + 120);
+  fh->maxbits = h[128] | (unsigned)h[129] << 8;
+  uint64_t root = le64(h + 132);
+  unsigned rows = h[140] | (unsigned)h[141] << 8;
+  free(h);
+  fh->sum = (flags & 2) != 0;
+  int lw = lg2(fh->width), ls = lg2(fh->start), ld = lg2(fh->maxdirect);
+  if (filt != 0)
+    return fh_why(w, fh, "with filters (not walked, so refused)");
+  if (nhuge || ntiny)
+    return fh_why(w, fh, "with huge or tiny objects (not walked, so refused)");
+  if (lw < 0 || lw > 16 || ls < 0 || ld < ls || fh->maxbits > 63
+      || fh->maxbits < (unsigned)ld || (unsigned)(lw + ls) > fh->maxbits)
+    return fh_why(w, fh, "whose doubling table libhdf5 cannot use");
+  fh->lgwidth = (unsigned)lw;
+  fh->lgstart = (unsigned)ls;
+  fh->drows = (unsigned)(ld - ls) + 2;
+  fh->offbytes = (fh->maxbits + 7) / 8;
+  unsigned dl = ((unsigned)ld + 7) / 8, ml = enc_size(fh->maxman);
+  fh->lenbytes = dl < ml ? dl : ml;
+  if (fh->idlen < 1 + fh->offbytes + fh->lenbytes || fh->idlen > 64)
+    return fh_why(w, fh, "whose heap ids cannot hold an offset and a length");
+  /* the rows the heap's offsets allow: an indirect block of n rows spans
+   * width x start x 2^(n-1) bytes, at most 2^maxbits */
+  unsigned maxrows = fh->maxbits - (unsigned)(lw + ls) + 1;
+  if (rows > maxrows || rows > FH_MAXROWS)
+    return fh_why(w, fh, "root block of more rows than its offsets allow");
   if (root == UINT64_MAX)
-    return total ? "a chunk B-tree without a root and with records" : NULL;
-  if (bt.depth == 0 && rootn != total)
-    return "a chunk B-tree node whose counts do not add up";
-  return bt2_node(w, &bt, root, bt.depth, rootn, total);
+    return fh->nobj ? fh_why(w, fh, "without a root block and with objects")
+                    : NULL;
+  return rows == 0 ? fh_direct(w, fh, root, 0, fh->start)
+                   : fh_indirect(w, fh, root, 0, rows, 0);
+}
+
+/* The object of the heap id at id: a managed object (type 0; huge and
+ * tiny ones refused by fh_open), inside one direct block after its
+ * header, read into a new buffer (*len bytes), counted in bt->objbytes
+ * (at most the file's size); NULL and *why when not. */
+static unsigned char *
+fh_object(walker *w, bt2info *bt, const unsigned char *id, uint64_t *len,
+          const char **why)
+{
+  fheap *fh = bt->fh;
+  *why = NULL;
+  if (id[0] != 0) {
+    *why = fh_why(w, fh, "id of an unknown version or type");
+    return NULL;
+  }
+  uint64_t off = le_n(id + 1, fh->offbytes);
+  uint64_t n = le_n(id + 1 + fh->offbytes, fh->lenbytes);
+  size_t lo = 0, hi = fh->nblk;
+  while (hi - lo > 1) { /* the last block starting at or before off */
+    size_t mid = lo + (hi - lo) / 2;
+    if (fh->blk[mid][0] <= off)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  uint64_t pre = 13 + fh->offbytes + (fh->sum ? 4 : 0);
+  uint64_t in = fh->nblk ? off - fh->blk[lo][0] : 0; /* into its block */
+  if (fh->nblk == 0 || fh->blk[lo][0] > off || in < pre || in >= fh->blk[lo][2]
+      || n == 0 || n > fh->maxman || n > fh->blk[lo][2] - in) {
+    *why = fh_why(w, fh, "object outside its blocks");
+    return NULL;
+  }
+  if (n > w->r->fsize - bt->objbytes) {
+    *why = fh_why(w, fh, "whose objects add up to more than the file");
+    return NULL;
+  }
+  bt->objbytes += n;
+  if (bt->nids == bt->capids) {
+    size_t nc = bt->capids ? 2 * bt->capids : 64;
+    void *p = nc < SIZE_MAX / 8 ? realloc(bt->ids, nc * 8) : NULL;
+    if (!p) {
+      *why = "out of memory";
+      return NULL;
+    }
+    bt->ids = p;
+    bt->capids = nc;
+  }
+  bt->ids[bt->nids++] = off;
+  unsigned char *b = malloc((size_t)n);
+  if (!b || rd_at(w, fh->blk[lo][1] + in, b, (size_t)n)) {
+    free(b);
+    *why = b ? fh_why(w, fh, "object outside its blocks") : "out of memory";
+    return NULL;
+  }
+  *len = n;
+  return b;
+}
+
+/* The name hash of a record (4 bytes at h) in non-decreasing order. */
+static const char *
+bt2_hash_order(walker *w, bt2info *bt, const unsigned char *h)
+{
+  uint64_t v = le32(h);
+  if (bt->have_last && v < bt->lastkey)
+    return bt2_why(w, bt, "records out of order");
+  bt->have_last = 1;
+  bt->lastkey = v;
+  return NULL;
+}
+
+/* A creation order (8 or 4 bytes) in increasing order. */
+static const char *
+bt2_corder(walker *w, bt2info *bt, uint64_t v)
+{
+  if (bt->have_last && v <= bt->lastkey)
+    return bt2_why(w, bt, "records out of order");
+  bt->have_last = 1;
+  bt->lastkey = v;
+  return NULL;
+}
+
+/* A link name record (type 5: the name's hash, the heap id): the link
+ * message in the heap (and its object walked), its name's hash the
+ * record's. */
+static const char *
+rec_link_name(walker *w, bt2info *bt, const unsigned char *r)
+{
+  const char *why = bt2_hash_order(w, bt, r);
+  uint64_t n;
+  unsigned char *m = why ? NULL : fh_object(w, bt, r + 4, &n, &why);
+  if (!m)
+    return why;
+  uint32_t hash = 0;
+  why = link_message_h(w, m, n, &hash, 1);
+  free(m);
+  if (!why && hash != le32(r))
+    why = bt2_why(w, bt, "record whose hash is not its link name's");
+  return why;
+}
+
+/* A link creation order record (type 6: the order, the heap id): a link
+ * message in the heap (its object walked through the name index). */
+static const char *
+rec_link_corder(walker *w, bt2info *bt, const unsigned char *r)
+{
+  const char *why = bt2_corder(w, bt, le64(r));
+  uint64_t n;
+  unsigned char *m = why ? NULL : fh_object(w, bt, r + 8, &n, &why);
+  if (!m)
+    return why;
+  why = link_message_h(w, m, n, NULL, 0);
+  free(m);
+  return why;
+}
+
+/* An attribute name record (type 8: heap id, message flags, creation
+ * order, the name's hash): an attribute message in the heap, not shared,
+ * its name's hash the record's. */
+static const char *
+rec_attr_name(walker *w, bt2info *bt, const unsigned char *r)
+{
+  const char *why = bt2_hash_order(w, bt, r + 13);
+  if (!why && (r[8] & 0x02))
+    why = "a shared object header message (not walked)";
+  uint64_t n;
+  unsigned char *m = why ? NULL : fh_object(w, bt, r, &n, &why);
+  if (!m)
+    return why;
+  why = attr_check(m, n);
+  if (!why) { /* the name: after 8 bytes (versions 1, 2) or 9 (3) */
+    uint64_t at = m[0] == 3 ? 9 : 8, nsz = m[2] | (unsigned)m[3] << 8;
+    if (lookup3(m + at, (size_t)nsz - 1) != le32(r + 13))
+      why = bt2_why(w, bt, "record whose hash is not its attribute name's");
+  }
+  free(m);
+  return why;
+}
+
+/* An attribute creation order record (type 9: heap id, message flags,
+ * creation order): an attribute message in the heap. */
+static const char *
+rec_attr_corder(walker *w, bt2info *bt, const unsigned char *r)
+{
+  const char *why = bt2_corder(w, bt, le32(r + 9));
+  if (!why && (r[8] & 0x02))
+    why = "a shared object header message (not walked)";
+  uint64_t n;
+  unsigned char *m = why ? NULL : fh_object(w, bt, r, &n, &why);
+  if (!m)
+    return why;
+  why = attr_check(m, n);
+  free(m);
+  return why;
+}
+
+/* Dense storage (IV.A.2.c link info, IV.A.2.v attribute info): the
+ * fractal heap at heap, the name index B-tree at name (record type 5 for
+ * links, 8 for attributes) and, when indexed, the creation order B-tree
+ * at corder (6, 9; UINT64_MAX: none), each with exactly the heap's
+ * objects; every object checked (links: their objects walked). */
+static const char *
+walk_dense(walker *w, int links, uint64_t heap, uint64_t name, uint64_t corder)
+{
+  fheap fh;
+  memset(&fh, 0, sizeof fh);
+  fh.what = links ? "a dense group's heap" : "a dense attribute heap";
+  const char *why = fh_open(w, &fh, heap);
+  for (int k = 0; !why && k < 2; k++) {
+    uint64_t a = k ? corder : name;
+    if (k && a == UINT64_MAX)
+      break;
+    bt2info bt;
+    memset(&bt, 0, sizeof bt);
+    bt.fh = &fh;
+    bt.what = links
+                  ? (k ? "a link creation order B-tree" : "a link name B-tree")
+                  : (k ? "an attribute creation order B-tree"
+                       : "an attribute name B-tree");
+    bt.rec = links ? (k ? rec_link_corder : rec_link_name)
+                   : (k ? rec_attr_corder : rec_attr_name);
+    unsigned want_type = links ? 5u + (unsigned)k : 8u + (unsigned)k;
+    uint64_t want_rec
+        = links ? (k ? 8 : 4) + (uint64_t)fh.idlen : (k ? 13u : 17u);
+    int par;
+    uint64_t root, rootn, total;
+    why = bt2_header(w, a, &bt, NULL, &par, &root, &rootn, &total);
+    if (why)
+      break;
+    if (bt.type != want_type || bt.rrec != want_rec
+        || (!links && fh.idlen != 8))
+      why = bt2_why(w, &bt, "of another kind of record");
+    else if (total != fh.nobj)
+      why = bt2_why(w, &bt, "of another number of records than its heap");
+    else
+      why = bt2_walk(w, &bt, root, rootn, total);
+    /* each object named once: a record repeated in place of another
+     * would hide a link or attribute from libhdf5's lookups */
+    if (!why && bt.nids > 1) {
+      qsort(bt.ids, bt.nids, sizeof *bt.ids, span_cmp);
+      for (size_t j = 1; !why && j < bt.nids; j++)
+        if (bt.ids[j] == bt.ids[j - 1])
+          why = bt2_why(w, &bt, "of records naming one heap object twice");
+    }
+    free(bt.ids);
+  }
+  free(fh.blk);
+  return why;
 }
 
 /* A version 4 layout's chunk index after the object header: the chunk
@@ -2258,23 +2756,25 @@ one_message(walker *w, unsigned type, unsigned mflags, const unsigned char *d,
       w->group = 1;
     }
   } else if (type == 0x0002 || type == 0x0015) { /* link or attribute info */
-    /* version 0, flags, [a creation index], the fractal heap of the
-     * dense storage: UNDEF for compact storage, the one walked */
-    uint64_t at = type == 0x0002 ? 8 : 2;
-    if (sz < 2 || d[0] != 0)
+    /* version 0, flags (bit 0: creation order tracked, bit 1: indexed),
+     * [the largest creation index], the fractal heap and name index of
+     * dense storage (both UNDEF for compact storage), [the creation order
+     * index]: dense storage walked */
+    uint64_t at = 2;
+    if (sz >= 2 && (d[1] & 1))
+      at += type == 0x0002 ? 8 : 2;
+    if (sz < 2 || d[0] != 0 || (d[1] & ~3u))
       why = "a link or attribute info message of an unknown version";
-    else if (!(d[1] & 1))
-      at = 0;
-    if (!why && (sz < 2 + at + 8))
+    else if (sz < at + 16 + ((d[1] & 2) ? 8 : 0))
       why = "a truncated link or attribute info message";
-    else if (!why && type == 0x0002)
-      w->group = 1;
-    if (!why && le64(d + 2 + at) != UINT64_MAX)
-      why = type == 0x0002 ? "a group with dense link storage (a fractal "
-                             "heap: more links than the compact limit; not "
-                             "walked, so refused)"
-                           : "an object with dense attribute storage (a "
-                             "fractal heap; not walked, so refused)";
+    else {
+      if (type == 0x0002)
+        w->group = 1;
+      uint64_t fha = le64(d + at), name = le64(d + at + 8),
+               co = (d[1] & 2) ? le64(d + at + 16) : UINT64_MAX;
+      if (fha != UINT64_MAX || name != UINT64_MAX || co != UINT64_MAX)
+        why = walk_dense(w, type == 0x0002, fha, name, co);
+    }
   } else if (type == 0x0006) { /* link */
     why = link_message(w, d, sz);
   }

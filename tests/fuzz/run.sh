@@ -89,6 +89,13 @@ h5seed() { # h5seed DIR: small HDF5 dumps made by granum convert, in both
   "$g" convert -o "$1/pair.h5" "$src/tests/data/dem/pair.dump" >/dev/null 2>&1
   "$g" convert -o "$1/example.h5md" "$src/tests/data/state-example.dump" >/dev/null 2>&1
   "$g" convert -o "$1/pair.h5md" "$src/tests/data/dem/pair.dump" >/dev/null 2>&1
+  # and copies as h5py writes them with libver='latest' (tests/gen/h5-latest.py:
+  # extensible arrays and v2 B-trees of chunks; dense link and attribute
+  # storage, fractal heaps), when /usr/bin/python3 has h5py
+  for k in appendable dense; do
+    /usr/bin/python3 "$src/tests/gen/h5-latest.py" "$1/pair.h5md" "$1/latest-$k.h5" $k \
+      >/dev/null 2>&1 || rm -f "$1/latest-$k.h5"
+  done
   return 0
 }
 seed() { # seed NAME DIR

@@ -31,10 +31,17 @@ end of the file, to zero, or to a huge count:
                    addresses: past the end, undefined, the block itself,
                    repeated)
   bthd*-, btin*-, btlf*-
-                   a version 2 B-tree of chunks (two unlimited axes): its
+                   a version 2 B-tree of chunks (two unlimited axes) or of
+                   dense storage's names and creation orders: its
                    header's and nodes' fields (record counts, chunk
                    addresses and sizes, scaled offsets, a record repeated,
-                   child pointers)
+                   child pointers; heap ids, name hashes, two records
+                   swapped)
+  frhp*-, fhib*-, fhdb*-
+                   a fractal heap of dense link or attribute storage: its
+                   header's fields (sizes of its doubling table, counts,
+                   the root block), its blocks' (header address, offset,
+                   children, checksum) and a direct block's first object
   addr-*           any 8-byte word that points at an object header, a
                    TREE, HEAP or SNOD, moved past the end of the file
 The object headers are found with h5py (their addresses), the rest by
@@ -567,7 +574,12 @@ for h in (find_all(b'EAHD') if data[8] in (2, 3) else []):
                     put2(t + tag + '-undef', d0 + 8 * k, '<Q', UNDEF, bl)
                     put2(t + tag + '-self', d0 + 8 * k, '<Q', a, bl)
 
+# (of the B-trees of dense storage, the first three and last two)
+dense_bt = set(pick([h for h in (find_all(b'BTHD') if data[8] in (2, 3) else [])
+                     if data[h + 5] in (5, 6, 8, 9)]))
 for h in (find_all(b'BTHD') if data[8] in (2, 3) else []):
+    if data[h + 5] in (5, 6, 8, 9) and h not in dense_bt:
+        continue
     bl = (h, h + 38)
     index_of[h] = h
     nsize, rrec, depth = struct.unpack_from('<IHH', data, h + 6)
@@ -616,6 +628,142 @@ for h in (find_all(b'BTHD') if data[8] in (2, 3) else []):
             put2(t + 'c0-n-1', p + 8, '<B', data[p + 8] + 1, bl)
             put2(t + 'c0-n-0', p + 8, '<B', 0, bl)
 
+# fractal heaps (III.G) of dense link and attribute storage (h5py
+# libver='latest' or track_order=True: more than 8 links or attributes):
+# the header FRHP's fields, and of the first three and last two of its
+# direct (FHDB) and indirect (FHIB) blocks, found by walking the doubling
+# table from the root: signature and version, the header's address, the
+# block's offset, a child's address (past the end, the block itself,
+# undefined), a direct block's checksum and its first object's bytes (the
+# checksum made right again: lookup3 of the whole block with its field as
+# zeros); and of the first leaf of each B-tree of the dense storage (record
+# types 5, 6, 8, 9) its first record's heap id: offset, length, type
+def fheap(h):
+    """The blocks of the fractal heap of header h: (sig, addr, len)."""
+    width, start, maxd, bits = struct.unpack_from('<HQQH', data, h + 110)
+    root, rows = U64(h + 132), struct.unpack_from('<H', data, h + 140)[0]
+    ob = (bits + 7) // 8
+    drows = maxd.bit_length() - start.bit_length() + 2
+    rs = lambda r: start if r < 2 else start << (r - 1)
+    out, todo = [], [(root, rows)]
+    while todo and len(out) < 10000:
+        a, n = todo.pop()
+        if a == UNDEF or a + 13 > size:
+            continue
+        if n == 0:
+            out.append(('FHDB', a, start if a == root else n))
+            continue
+        ln = 13 + ob + 8 * n * width + 4
+        out.append(('FHIB', a, ln))
+        for r in range(n):
+            for c in range(width):
+                e = a + 13 + ob + 8 * (r * width + c)
+                if e + 8 > size:
+                    continue
+                ca = U64(e)
+                if ca == UNDEF or ca + 13 > size:
+                    continue
+                if r < drows:
+                    out.append(('FHDB', ca, rs(r)))
+                else:
+                    todo.append((ca, r - (width.bit_length() - 1)))
+    return sorted(out, key=lambda b: b[1]), ob
+
+
+def put_fhdb(name, a, ln, ob, off, fmt, val):
+    """put in direct block (a, ln), then with its checksum made right."""
+    if off < 0 or off + struct.calcsize(fmt) > size or a + ln > size:
+        return
+    b = bytearray(data)
+    struct.pack_into(fmt, b, off, val)
+    emit(name, b)
+    ck = a + 13 + ob
+    b[ck:ck + 4] = b'\0\0\0\0'
+    struct.pack_into('<I', b, ck, lookup3(b[a:a + ln]))
+    emit(name + '-ck', b)
+
+
+for h in pick(list(find_all(b'FRHP')) if data[8] in (2, 3) else []):
+    if h + 146 > size:
+        continue
+    bl = (h, h + 146)
+    index_of[h] = h
+    nobj = U64(h + 70)
+    for tag, off, fmt, v in [
+            ('version', 4, '<B', 1), ('idlen-0', 5, '<H', 0),
+            ('idlen-huge', 5, '<H', 0xffff), ('filters', 7, '<H', 8),
+            ('flags-sum', 9, '<B', data[h + 9] ^ 2), ('maxman-0', 10, '<I', 0),
+            ('nobj-1', 70, '<Q', nobj + 1), ('nobj-huge', 70, '<Q', HUGE8),
+            ('nhuge-1', 86, '<Q', 1), ('ntiny-1', 102, '<Q', 1),
+            ('width-0', 110, '<H', 0), ('width-3', 110, '<H', 3),
+            ('width-huge', 110, '<H', 0x8000), ('start-0', 112, '<Q', 0),
+            ('start-3', 112, '<Q', 3), ('start-huge', 112, '<Q', HUGE8),
+            ('maxd-small', 120, '<Q', 256), ('maxd-huge', 120, '<Q', 1 << 62),
+            ('bits-0', 128, '<H', 0), ('bits-64', 128, '<H', 64),
+            ('bits-huge', 128, '<H', 0xffff), ('root-past', 132, '<Q', PAST),
+            ('root-last', 132, '<Q', size - 3), ('root-undef', 132, '<Q', UNDEF),
+            ('root-self', 132, '<Q', h), ('rows-1', 140, '<H', 1),
+            ('rows-0', 140, '<H', 0), ('rows-huge', 140, '<H', 0xffff)]:
+        put2('frhp%d-%s' % (h, tag), h + off, fmt, v, bl)
+    blocks, ob = fheap(h)
+    for sig, a, ln in pick([b for b in blocks if b[0] == 'FHIB']) + pick(
+            [b for b in blocks if b[0] == 'FHDB']):
+        if a + ln > size or ln < 13 + ob + 4:
+            continue
+        t = '%s%d-' % (sig.lower(), a)
+        if sig == 'FHIB':
+            bl = (a, a + ln)
+            put2(t + 'version', a + 4, '<B', 1, bl)
+            put2(t + 'header-other', a + 5, '<Q', h + 8, bl)
+            put2(t + 'offset-1', a + 13, '<B', data[a + 13] + 1, bl)
+            put2(t + 'c0-past', a + 13 + ob, '<Q', PAST, bl)
+            put2(t + 'c0-self', a + 13 + ob, '<Q', a, bl)
+            put2(t + 'c0-last', a + 13 + ob, '<Q', size - 3, bl)
+            put2(t + 'c0-undef', a + 13 + ob, '<Q', UNDEF, bl)
+        else:
+            put_fhdb(t + 'version', a, ln, ob, a + 4, '<B', 1)
+            put_fhdb(t + 'header-other', a, ln, ob, a + 5, '<Q', h + 8)
+            put_fhdb(t + 'offset-1', a, ln, ob, a + 13, '<B', data[a + 13] + 1)
+            put(t + 'sum', a + 13 + ob, '<I', U64(a + 13 + ob) & 0xffffffff ^ 1)
+            o = a + 13 + ob + 4  # the first object: a link or attribute message
+            put_fhdb(t + 'o0-version', a, ln, ob, o, '<B', 7)
+            # its name's length (a link message: after the flags' optional
+            # fields; an attribute message: bytes 2-3)
+            fl, k = data[o + 1], o + 2
+            if data[o] == 1:
+                k += (fl & 8 != 0) + 8 * (fl & 4 != 0) + (fl & 16 != 0)
+            put_fhdb(t + 'o0-namelen-huge', a, ln, ob, k, '<B', 0xff)
+            put_fhdb(t + 'o0-namelen-0', a, ln, ob, k, '<B', 0)
+            put_fhdb(t + 'o0-b6', a, ln, ob, o + 6, '<B', 0xff)
+    # the B-trees of the dense storage: their first leaf's first record's
+    # heap id (record types 5 and 6: after a 4- or 8-byte key; 8 and 9:
+    # first), offset and length
+for h in (find_all(b'BTHD') if data[8] in (2, 3) else []):
+    typ = data[h + 5]
+    if typ not in (5, 6, 8, 9) or h not in dense_bt:
+        continue
+    rrec = struct.unpack_from('<H', data, h + 10)[0]
+    leaves = [b for b in btree2(h) if b[0] == 'BTLF' and b[3] > 0]
+    for sig, a, ln, n, d, pw in leaves[:1]:
+        if a + ln > size:
+            continue
+        bl, t = (a, a + ln), 'btlf%d-' % a
+        i = a + 6 + {5: 4, 6: 8, 8: 0, 9: 0}[typ]
+        put2(t + 'id-type', i, '<B', 0x20, bl)
+        put2(t + 'id-off-huge', i + 1, '<I', 0xffffffff, bl)
+        put2(t + 'id-off-0', i + 1, '<I', 0, bl)
+        put2(t + 'id-len-huge', i + 5, '<H', 0xffff, bl)
+        put2(t + 'id-len-0', i + 5, '<H', 0, bl)
+        if typ in (5, 8):
+            k = a + 6 + (0 if typ == 5 else 13)
+            put2(t + 'hash', k, '<I', le(k, 4) ^ 1, bl)
+        if n > 1:  # the second record's key before the first's
+            b2 = bytearray(data)
+            b2[a + 6:a + 6 + rrec] = data[a + 6 + rrec:a + 6 + 2 * rrec]
+            b2[a + 6 + rrec:a + 6 + 2 * rrec] = data[a + 6:a + 6 + rrec]
+            struct.pack_into('<I', b2, a + ln - 4, lookup3(b2[a:a + ln - 4]))
+            emit(t + 'swap-ck', b2)
+
 # the object of each header corruption: the header's address (h5py), or a
 # continuation block's, found in the continuation messages (0x10) of the
 # version 2 headers, whose blocks carry their owner's path
@@ -644,6 +792,23 @@ if objects:
                 for b, hd in index_of.items():  # EA and B-tree blocks
                     if hd == ia:
                         owner[b] = owner[st]
+            if typ in (0x02, 0x15) and data[d] == 0:
+                # dense storage: its heap, its blocks and its B-trees'
+                # nodes are the object's
+                at = d + 2 + ((8 if typ == 0x02 else 2) if data[d + 1] & 1 else 0)
+                for k in range(3 if data[d + 1] & 2 else 2):
+                    if at + 8 * k + 8 > size:
+                        break
+                    x = U64(at + 8 * k)
+                    if x == UNDEF or x + 146 > size:
+                        continue
+                    owner[x] = owner[st]
+                    if k == 0 and data[x:x + 4] == b'FRHP':
+                        for b in fheap(x)[0]:
+                            owner.setdefault(b[1], owner[st])
+                    if k > 0 and data[x:x + 4] == b'BTHD':
+                        for b in btree2(x):
+                            owner.setdefault(b[1], owner[st])
             if typ == 0x10 and m + mh + 16 <= end:
                 a, ln = struct.unpack_from('<QQ', data, m + mh)
                 if a not in owner and a + 4 <= size:
@@ -655,7 +820,8 @@ if objects:
     with open(objects, 'w') as o:
         for name in sorted(made):
             for pfx in ('ohdr2-', 'ochk-', 'ohdr', 'fahd', 'fadb', 'eahd',
-                        'eaib', 'easb', 'eadb', 'bthd', 'btin', 'btlf'):
+                        'eaib', 'easb', 'eadb', 'bthd', 'btin', 'btlf',
+                        'frhp', 'fhib', 'fhdb'):
                 if name.startswith(pfx):
                     a = int(name[len(pfx):].split('-')[0])
                     if a in owner:

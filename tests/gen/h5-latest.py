@@ -22,8 +22,15 @@ KIND: fixed     chunks as in SRC (cut to the extent), shuffle and deflate as
                 quarter of the index's elements unused),
                 /pad3 (100 x 2 of two unlimited axes, filtered: a B-tree
                 of depth 1) and /pad4 (5 x 2, two unlimited, unfiltered)
-      dense     as fixed, with a group /many of 12 datasets: dense link
-                storage (a fractal heap and a B-tree of name hashes)
+      dense     as fixed, every group made with track_order=True, the
+                root, particles/all/box and particles/all/position/value
+                given 12 more attributes (dense attribute storage: a
+                fractal heap, B-trees of name hashes and, in groups, of
+                creation order; box's boundary and dimension, which granum
+                reads, among them), a group /many of 12 datasets (dense link
+                storage: a fractal heap and B-trees of name hashes and of
+                creation order) and /many2 of 60 links to one dataset (the
+                heap's root an indirect block, the B-trees of depth 1)
 Every group, attribute and hard link is copied (the H5MD step and time
 links stay links).  Prints the chunk index types the file holds (1 single
 chunk, 2 implicit, 3 fixed array, 4 extensible array, 5 v2 B-tree), read
@@ -52,7 +59,10 @@ def copy(name, obj):
         return
     done[addr] = name
     if isinstance(obj, h5py.Group):
-        attrs(obj, f.require_group(name))
+        if kind == 'dense':
+            attrs(obj, f.create_group(name, track_order=True))
+        else:
+            attrs(obj, f.require_group(name))
         return
     data = obj[()]
     if obj.chunks is None or data.size == 0:
@@ -106,9 +116,16 @@ if kind == 'appendable':
     f.create_dataset('pad4', data=np.arange(10.0).reshape(5, 2),
                      chunks=(1, 1), maxshape=(None, None))
 if kind == 'dense':
-    g = f.create_group('many')
+    g = f.create_group('many', track_order=True)
     for k in range(12):
         g['d%d' % k] = np.arange(3.0) + k
+    g = f.create_group('many2', track_order=True)
+    g['dataset0'] = np.arange(2.0)
+    for k in range(1, 60):  # hard links to one dataset: one object header
+        g['dataset%d' % k] = g['dataset0']
+    for o in (f, f['particles/all/box'], f['particles/all/position/value']):
+        for k in range(12):
+            o.attrs['pad%d' % k] = np.arange(k + 1.0)
 f.close()
 
 # the index types: the layout messages (type 8, version 4, class 2) of

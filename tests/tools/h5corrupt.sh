@@ -234,9 +234,11 @@ if grep -q "^$TMPD/probe.out	0\$" "$TMPD/py.status"; then
   [ "$rc" -eq 0 ] && [ "$(head -c 9 "$TMPD/v3.h5" | tail -c 1 | od -An -tu1 | tr -d ' ')" = 3 ] &&
     cmp -s "$TMPD/out" "$TMPD/s0"
   ok $? "superblock 3 (h5py libver='latest'): walked, the same rows as the granum-written file"
-  run "$GRANUM" state "$TMPD/dense.h5"
-  [ "$rc" -eq 1 ] && grep -q "dense.h5: damaged HDF5 structure at /snapshot_0000000: a group with dense link storage" "$TMPD/err"
-  ok $? "a group with 9 more links (dense storage, a fractal heap): refused, named ($(cat "$TMPD/err"))"
+  # (refused by name before issue 15's walk of dense storage)
+  run "$GRANUM" state --no-header "$TMPD/dense.h5"
+  [ "$rc" -eq 0 ] && cmp -s "$TMPD/out" "$TMPD/s0"
+  ok $? "a group with 9 more links (dense storage, a fractal heap): walked, the same rows as the granum-written file ($rc)"
+  [ "$rc" -eq 0 ] || diag "$TMPD/err"
   corpus v3 "$TMPD/v3.h5" 32
 else
   for k in $(seq 18); do skip "/usr/bin/python3 without h5py: the corpora are not generated"; done

@@ -118,7 +118,13 @@ rng = np.random.default_rng(15)
 T, N = 4, 10
 x = rng.uniform(-2, 2, (T, N, 3))
 v = rng.normal(size=(T // 2, N, 3))
-with h5py.File(sys.argv[1], "w") as f:
+# (with a third argument: libver='latest' and every group track_order=True,
+# a radius [N] and three more elements, force, charge and dipole, so that
+# particles/all holds 9 links, and 12 more attributes on box: dense link
+# and attribute storage, as h5py writes it)
+latest = len(sys.argv) > 3
+kw = dict(libver="latest", track_order=True) if latest else {}
+with h5py.File(sys.argv[1], "w", **kw) as f:
     h = f.create_group("h5md")
     h.attrs["version"] = np.array([1, 0], dtype=np.int32)
     h.create_group("author").attrs["name"] = np.bytes_("N/A")
@@ -147,6 +153,13 @@ with h5py.File(sys.argv[1], "w") as f:
     elem("image", np.zeros((T, N, 3), dtype=np.int32), None, like="position")
     elem("velocity", v, [0, 200])
     elem("species", np.ones((T, N), dtype=np.int32), [0, 100, 200, 300])
+    if latest:
+        g["radius"] = np.full(N, 0.25)
+        elem("force", rng.normal(size=(T, N, 3)), None, like="position")
+        elem("charge", rng.normal(size=(T, N)), None, like="position")
+        elem("dipole", rng.normal(size=(T, N, 3)), None, like="position")
+        for k in range(12):
+            b.attrs["pad%d" % k] = np.arange(k + 1.0)
 # what granum must read: ids 1..N, the positions, v at steps 0 and 200
 with open(sys.argv[2], "w") as o:
     for t in range(T):
@@ -191,12 +204,12 @@ set -- "$TMPD/probe.out" "$TMPD/probe.py" :: \
   "$TMPD/chk-m" "$top_srcdir/tests/tools/h5md-check.py" "$TMPD/m.h5md" :: \
   "$TMPD/py" "$TMPD/virial.py" "$TMPD/a.h5md" "$d/hooke.thermo" :: \
   "$TMPD/l.out" "$TMPD/lammps-layout.py" "$TMPD/l.h5" "$TMPD/l.ref" :: \
+  "$TMPD/ll.out" "$TMPD/lammps-layout.py" "$TMPD/ll.h5" "$TMPD/ll.ref" latest :: \
   "$TMPD/l-r.out" "$TMPD/radius.py" "$TMPD/l.h5" "$TMPD/l-r.h5" :: \
   "$TMPD/gen" "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/base.h5md" "$TMPD/corp" :: \
   "$TMPD/addr" "$TMPD/addr.py" "$TMPD/base.h5md" :: \
-  "$TMPD/x.out" "$TMPD/filter.py" "$TMPD/base.h5md" "$TMPD/x" :: \
-  "$TMPD/L-dense.out" "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-dense.h5" dense ::
-for k in fixed paged single implicit appendable; do
+  "$TMPD/x.out" "$TMPD/filter.py" "$TMPD/base.h5md" "$TMPD/x" ::
+for k in fixed paged single implicit appendable dense; do
   set -- "$@" "$TMPD/L-$k.types" "$top_srcdir/tests/gen/h5-latest.py" "$TMPD/base.h5md" "$TMPD/L-$k.h5" "$k" :: \
     "$TMPD/gen-$k" "$top_srcdir/tests/gen/h5-corrupt.py" "$TMPD/L-$k.h5" "$TMPD/c4-$k" "$TMPD/c4-$k.obj" ::
 done
@@ -213,7 +226,7 @@ if [ $have_h5py = 1 ]; then
   done
   [ "$(pystatus "$TMPD/py")" = 0 ]
   ok $? "h5py: the virial from the H5MD file = LAMMPS's ($(cat "$TMPD/py"))"
-  [ "$(grep -c . "$TMPD/py.status")" -eq 20 ] && [ "$(awk -F '\t' '$2 != 0' "$TMPD/py.status" | wc -l)" -eq 0 ] ||
+  [ "$(grep -c . "$TMPD/py.status")" -eq 22 ] && [ "$(awk -F '\t' '$2 != 0' "$TMPD/py.status" | wc -l)" -eq 0 ] ||
     { echo "# pyrun.py:"; diag "$TMPD/py.status" "$TMPD/py.err"; }
 
   # --- LAMMPS's layout (lammps-layout.py above)
@@ -231,6 +244,19 @@ if [ $have_h5py = 1 ]; then
   ok $? "LAMMPS's layout: 4 steps, ids 1..10, positions and the velocities of steps 0 and 200 bit for bit"
   grep -q '^ITEM: BOX pp pp ff' "$TMPD/out" && [ "$(awk '/^ITEM: BOX/ { getline; print; exit }' "$TMPD/out")" = "0 4" ]
   ok $? "LAMMPS's layout: boundary periodic periodic none, box 0..4 from edges (no origin in H5MD)"
+  # the same written by h5py with libver='latest' and track_order=True
+  # (dense link storage in particles/all, dense attributes on box): the
+  # numbers h5py wrote (ll.ref), bit for bit
+  run "$GRANUM" convert "$TMPD/ll.h5"
+  awk '/^ITEM: TIMESTEP/ { getline; step = $1 }
+       /^ITEM: PARTICLES/ { inp = 1; nv = ($0 ~ / vx /); next }
+       /^ITEM:/ { inp = 0 }
+       inp { printf "%s %s %s %s %s %s\n", step, $1, $2, $3, $4,
+             nv ? $6 " " $7 " " $8 : "-" }' "$TMPD/out" > "$TMPD/ll.got"
+  [ "$rc" -eq 0 ] && [ "$(wc -l < "$TMPD/ll.got")" -eq 40 ] && cmp -s "$TMPD/ll.got" "$TMPD/ll.ref" &&
+    grep -q '^ITEM: BOX pp pp ff' "$TMPD/out"
+  ok $? "LAMMPS's layout by h5py libver='latest', track_order (dense links and attributes): positions, velocities and boundary as h5py wrote them ($rc)"
+  [ "$rc" -eq 0 ] || diag "$TMPD/err"
 
   # --- damaged files: the structured corruptions of tests/gen/h5-corrupt.py
   # on an H5MD file; each one exit 1 with the file named, or exit 0 with
@@ -285,18 +311,22 @@ if [ $have_h5py = 1 ]; then
 
   # --- the version 4 chunk indices of h5py libver='latest' (issue 9;
   # tests/gen/h5-latest.py): the H5MD file copied with fixed arrays (one
-  # page, and two pages), single chunks, implicit indices, and as it is
-  # (appendable: extensible arrays and version 2 B-trees), each read to the
+  # page, and two pages), single chunks, implicit indices, as it is
+  # (appendable: extensible arrays and version 2 B-trees), and with dense
+  # link and attribute storage (dense: track_order=True groups, more than
+  # 8 links in particles/all, granum/contacts, /many, /many2 and more than
+  # 8 attributes on /, box and position/value; issue 15), each read to the
   # numbers of granum's own layout (superblock 0, contiguous) of the same
   # dump; each one's corpus (h5-corrupt.py: header fields, the layout
   # message's index fields, the fixed array header and data block fields,
-  # the extensible array's blocks' and the B-tree's nodes' fields,
+  # the extensible array's blocks' and the B-tree's nodes' fields, the
+  # fractal heaps' headers and blocks, the dense B-trees' heap ids,
   # truncations, addresses moved past the end) through the reader without
   # a crash, every refusal an input error on one line naming the file and,
   # for a damaged object header or chunk index, its dataset; no id left
   # open; every accepted file the undamaged snapshot
   # (the five copies and their corpora: made by the one Python above)
-  for kt in fixed:"1 3" paged:3 single:1 implicit:"1 2" appendable:"4 5"; do
+  for kt in fixed:"1 3" paged:3 single:1 implicit:"1 2" appendable:"4 5" dense:"1 3"; do
     k=${kt%%:*}
     t=$(cat "$TMPD/L-$k.types")
     run "$GRANUM" convert "$TMPD/L-$k.h5"
@@ -340,7 +370,22 @@ if [ $have_h5py = 1 ]; then
             appendable:btlf*-r0-dup-ck:"chunk B-tree records out of order" \
             appendable:bthd*-total-1-ck:"a chunk B-tree node whose counts do not add up" \
             appendable:btin*-c0-self-ck:"/pad3: a chunk B-tree node seen twice" \
-            appendable:bthd*-depth-huge-ck:"a chunk B-tree nested too deep"; do
+            appendable:bthd*-depth-huge-ck:"a chunk B-tree nested too deep" \
+            dense:frhp*-nobj-1-ck:"B-tree of another number of records than its heap" \
+            dense:frhp*-ntiny-1-ck:"heap with huge or tiny objects (not walked, so refused)" \
+            dense:frhp*-rows-huge-ck:"heap root block of more rows than its offsets allow" \
+            dense:frhp*-width-3-ck:"heap whose doubling table libhdf5 cannot use" \
+            dense:frhp*-root-past-ck:"heap [a-z]* block lies beyond the end of the file" \
+            dense:frhp*-filters-ck:"heap with filters (not walked, so refused)" \
+            dense:fhdb*-sum:"heap direct block with a wrong checksum" \
+            dense:fhdb*-offset-1-ck:"heap direct block of another heap or offset" \
+            dense:fhdb*-o0-namelen-huge-ck:"\(a link name that does not fit in its message\|an attribute message whose parts do not fit in it\)" \
+            dense:fhib*-c0-self-ck:"heap direct block seen twice" \
+            dense:fhib*-c0-past-ck:"heap direct block lies beyond the end of the file" \
+            dense:btlf*-id-off-huge-ck:"heap object outside its blocks" \
+            dense:btlf*-id-type-ck:"heap id of an unknown version or type" \
+            dense:btlf*-hash-ck:"record whose hash is not its" \
+            dense:btlf*-r0-dup-ck:"records naming one heap object twice"; do
     k=${cm%%:*}; m=${cm#*:}; pat=${m%%:*}; m=${m#*:}
     f=$(ls "$TMPD"/c4-$k/$pat.h5 2>/dev/null | head -n 1)
     run "$GRANUM" convert "${f:-none}"
@@ -348,16 +393,8 @@ if [ $have_h5py = 1 ]; then
       grep -q "${f##*/}: damaged HDF5 structure at .*$m" "$TMPD/err"
     ok $? "$k, ${f##*/}: exit 1, '$m' ($(cat "$TMPD/err"))"
   done
-  # dense link storage (a group of more than 8 links in a file of
-  # libver='latest': a fractal heap and a B-tree of name hashes) is not
-  # walked: refused by name, naming the group
-  # (L-dense.h5: made by the one Python above)
-  run "$GRANUM" convert "$TMPD/L-dense.h5"
-  [ "$rc" -eq 1 ] && [ "$(wc -l < "$TMPD/err")" -eq 1 ] &&
-    grep -q "L-dense.h5: damaged HDF5 structure at /many: a group with dense link storage" "$TMPD/err"
-  ok $? "dense link storage: refused by name, naming file and group ($(cat "$TMPD/err"))"
 else
-  for k in $(seq 52); do skip "/usr/bin/python3 without h5py"; done
+  for k in $(seq 72); do skip "/usr/bin/python3 without h5py"; done
 fi
 
 # a particle count that changes between snapshots (a pour with insertion),
