@@ -820,6 +820,7 @@ typedef struct {
   hsize_t dims[4];
   int64_t fill; /* id: the fill value (when fill_set) */
   int fill_set;
+  int narrow; /* a timed particle element less wide than position */
 } rel;
 
 typedef struct {
@@ -1035,9 +1036,10 @@ where_add(h5mdr *r, const char *s)
  * leaves e->d = -1), -1 (why), -2 memory. */
 static int
 open_element(h5mdr *r, hid_t g, const char *name, int kind, int cols,
-             int matrix, size_t N, rel *e, const char **why)
+             int matrix, size_t N, int narrow, rel *e, const char **why)
 {
   e->d = -1;
+  e->narrow = 0;
   htri_t ex = H5Lexists(g, name, H5P_DEFAULT);
   if (ex == 0)
     return 0;
@@ -1117,10 +1119,17 @@ open_element(h5mdr *r, hid_t g, const char *name, int kind, int cols,
     *why = "a value dataset whose first dimension is not the number of steps";
     return -1;
   }
-  if (N && e->dims[at++] != N) {
+  /* narrow: a time-dependent particle element of fewer columns than
+   * position (granum before 378e853 wrote an element that only some
+   * snapshots carry as wide as the widest of those; its rows are read
+   * only when the snapshot's particles fit in it, get_snapshot) */
+  if (N && e->dims[at] != N
+      && !(narrow && e->timed && e->dims[at] > 0 && e->dims[at] < N)) {
     *why = "another number of particles than position";
     return -1;
   }
+  if (N)
+    e->narrow = e->dims[at++] != N;
   if (cols > 1 && e->dims[at] != (hsize_t)cols) {
     *why = "vectors of another dimension than 3 (granum reads 3-D data)";
     return -1;
@@ -1389,7 +1398,7 @@ h5md_setup(h5mdr *r, const char **why)
     }
   }
   if (rc == 0)
-    rc = open_element(r, gp, "position", 0, 3, 0, r->N, &r->p[P_POS], why);
+    rc = open_element(r, gp, "position", 0, 3, 0, r->N, 0, &r->p[P_POS], why);
   if (rc == 0) {
     r->steps = r->p[P_POS].steps;
     r->T = r->p[P_POS].nsteps;
@@ -1411,7 +1420,7 @@ h5md_setup(h5mdr *r, const char **why)
   for (int k = 1; rc == 0 && k < NP; k++) {
     snprintf(r->where, sizeof r->where, "%s/%s", base, pel[k].name);
     rc = open_element(r, gp, pel[k].name, pel[k].kind, pel[k].cols, 0, r->N,
-                      &r->p[k], why);
+                      k != P_ID, &r->p[k], why);
     if (rc == 0 && k == P_ID && r->p[k].d >= 0) {
       hid_t pl = H5Dget_create_plist(r->p[k].d);
       H5D_fill_value_t fv;
@@ -1452,12 +1461,12 @@ h5md_setup(h5mdr *r, const char **why)
   if (rc == 0) {
     snprintf(r->where, sizeof r->where, "%s/box/edges", base);
     /* a vector or, triclinic, a matrix (the rank tells which) */
-    rc = open_element(r, gb, "edges", 0, 3, 0, 0, &r->edges, why);
+    rc = open_element(r, gb, "edges", 0, 3, 0, 0, 0, &r->edges, why);
     if (rc == -1 && r->edges.d >= 0) {
       (void)H5Dclose(r->edges.d);
       free(r->edges.steps);
       memset(&r->edges, 0, sizeof r->edges);
-      rc = open_element(r, gb, "edges", 0, 3, 1, 0, &r->edges, why);
+      rc = open_element(r, gb, "edges", 0, 3, 1, 0, 0, &r->edges, why);
     }
     if (rc == 0 && r->edges.d < 0) {
       *why = "missing";
@@ -1467,7 +1476,7 @@ h5md_setup(h5mdr *r, const char **why)
   if (rc == 0) {
     snprintf(r->where, sizeof r->where, "%s/box/granum_bounds", base);
     /* [T][2][3]: lo and hi as two "particles" of a vector element */
-    rc = open_element(r, gb, "granum_bounds", 0, 3, 0, 2, &r->bounds, why);
+    rc = open_element(r, gb, "granum_bounds", 0, 3, 0, 2, 0, &r->bounds, why);
   }
   rel *bx[2] = { &r->edges, &r->bounds };
   for (int k = 0; rc == 0 && k < 2; k++)
@@ -1548,7 +1557,8 @@ compact(h5mdr *r, gn_snapshot *s, size_t N)
 }
 
 /* The snapshot of position row t.  0, -1 (the object in r->where), -2
- * memory, -3 a contact index outside the particles. */
+ * memory, -3 a contact index outside the particles, -4 a narrow element
+ * without the rows of one of the snapshot's particles. */
 static int
 get_snapshot(h5mdr *r, size_t t, gn_snapshot *s)
 {
@@ -1570,6 +1580,7 @@ get_snapshot(h5mdr *r, size_t t, gn_snapshot *s)
   if (r->times)
     s->time = r->times[t];
   const char *base = r->pbase;
+  int got_narrow[NP] = { 0 };
   for (int k = 0; k < NP; k++) {
     if (k != P_ID && k >= 3 && !(has & pel[k].bit))
       continue;
@@ -1579,6 +1590,7 @@ get_snapshot(h5mdr *r, size_t t, gn_snapshot *s)
         = read_element(r, &r->p[k], t, mem_type(pel[k].kind), pel_data(s, k));
     if (got < 0)
       return -1;
+    got_narrow[k] = got == 1 && r->p[k].narrow;
     if (got == 0 && k == P_R)
       return -1;               /* radii at every step */
     if (got == 0 && k == P_ID) /* LAMMPS: sorted by id, none written */
@@ -1599,6 +1611,15 @@ get_snapshot(h5mdr *r, size_t t, gn_snapshot *s)
     r->keep[p] = fill ? SIZE_MAX : p;
     holes |= fill;
   }
+  /* a narrow element's rows: every particle of the snapshot among them
+   * (the rows past its width, not read, fill rows only) */
+  for (int k = 0; k < NP; k++)
+    for (size_t p = got_narrow[k] ? (size_t)r->p[k].dims[1] : N; p < N; p++)
+      if (r->keep[p] != SIZE_MAX) {
+        snprintf(r->where, sizeof r->where, "%s/%s/value (step %ld)", base,
+                 pel[k].name, s->step);
+        return -4;
+      }
   s->has = phas; /* the contacts' bits: by gn_snapshot_reserve_contacts */
   s->n = N;
   if (holes)

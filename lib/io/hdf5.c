@@ -3227,6 +3227,11 @@ gni_h5r_status(int rc, const char *path, const char *where, const char *layout,
   if (rc == -3)
     return gn_error_set(e, GN_EFORMAT, path, 0,
                         "%s: a contact index is outside the particles", where);
+  if (rc == -4)
+    return gn_error_set(e, GN_EFORMAT, path, 0,
+                        "%s: fewer columns than the snapshot's particles "
+                        "(granum-dump(5), %s)",
+                        where, layout);
   return gn_error_set(e, GN_EFORMAT, path, 0,
                       "%s: missing, misshapen or unreadable object "
                       "(granum-dump(5), %s)",

@@ -434,4 +434,39 @@ for c in grow:0:2:0,5:27:0 vfirst:0:2:1,5:27:0,9:3:1 vnarrow:0:27:0,5:3:1,9:2:0;
     cmp -s "$TMPD/$name-2.dump" "$TMPD/$name.dump"
   ok $? "... and converts back to the same dump"
 done
+# granum's files from before 378e853: an element that only some snapshots
+# carry (velocity) as wide as the widest of those, not as position; made
+# from vfirst.h5md and vnarrow.h5md by h5py (velocity/value cut to 3
+# columns: vfirst's velocities are in its snapshots of 2 and 3 particles,
+# vnarrow's in that of 3), each read to its dump; cut to 2 columns, vfirst's
+# snapshot of 3 particles with velocities does not fit: refused, naming the
+# dataset and the step
+cat > "$TMPD/old-narrow.py" <<'PY'
+import shutil, sys, h5py
+src, out, w = sys.argv[1], sys.argv[2], int(sys.argv[3])
+shutil.copyfile(src, out)
+with h5py.File(out, "a") as f:
+    g = f["particles/all/velocity"]
+    v = g["value"][:, :w]
+    del g["value"]
+    g.create_dataset("value", data=v, maxshape=(None, None, 3),
+                     chunks=(1, w, 3), compression="gzip", shuffle=True)
+PY
+if [ $have_h5py = 1 ]; then
+  for nw in vfirst:3 vnarrow:3; do
+    name=${nw%%:*}
+    /usr/bin/python3 "$TMPD/old-narrow.py" "$TMPD/$name.h5md" "$TMPD/$name-old.h5md" "${nw#*:}"
+    run "$GRANUM" convert -o "$TMPD/$name-old.dump" "$TMPD/$name-old.h5md"
+    [ "$rc" -eq 0 ] && cmp -s "$TMPD/$name-old.dump" "$TMPD/$name.dump"
+    ok $? "$name as granum wrote it before 378e853 (velocity/value 3 columns beside position's 27): reads to its dump ($rc)"
+    [ "$rc" -eq 0 ] || diag "$TMPD/err"
+  done
+  /usr/bin/python3 "$TMPD/old-narrow.py" "$TMPD/vfirst.h5md" "$TMPD/vfirst-cut2.h5md" 2
+  run "$GRANUM" convert -o "$TMPD/vfirst-cut2.dump" "$TMPD/vfirst-cut2.h5md"
+  [ "$rc" -eq 1 ] && [ "$(wc -l < "$TMPD/err")" -eq 1 ] && [ ! -e "$TMPD/vfirst-cut2.dump" ] &&
+    grep -q "vfirst-cut2.h5md: /particles/all/velocity/value (step 9): fewer columns than the snapshot's particles" "$TMPD/err"
+  ok $? "velocity/value of 2 columns, a snapshot of 3 particles with velocities: exit 1 naming the file, the dataset and the step ($(cat "$TMPD/err"))"
+else
+  for k in 1 2 3; do skip "/usr/bin/python3 without h5py"; done
+fi
 done_testing
