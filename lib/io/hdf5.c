@@ -950,6 +950,17 @@ typedef struct {
   } c;
 } walker;
 
+/* The structures' checksums compared (SUM_OK), except in the h5walk fuzz
+ * harness's build (tests/fuzz/run.sh: GN_FUZZ_BUILD), which sets
+ * gni_h5_walk_nosum so that its mutations reach the checks behind the
+ * checksums; that harness runs the walk alone, never libhdf5. */
+#ifdef GN_FUZZ_BUILD
+int gni_h5_walk_nosum;
+#define SUM_OK(a, b) (gni_h5_walk_nosum || (a) == (b))
+#else
+#define SUM_OK(a, b) ((a) == (b))
+#endif
+
 static int
 rd_at(const walker *w, uint64_t off, void *buf, size_t n)
 {
@@ -1669,7 +1680,7 @@ index_block(walker *w, uint64_t a, uint64_t len, const char *sig,
             : NULL;
   else if (memcmp(b, sig, 4) != 0 || b[4] != 0)
     m = "without its signature";
-  else if (lookup3(b, (size_t)len - 4) != le32(b + len - 4))
+  else if (!SUM_OK(lookup3(b, (size_t)len - 4), le32(b + len - 4)))
     m = "with a wrong checksum";
   else
     return b;
@@ -1738,7 +1749,7 @@ walk_fixed_array(walker *w, const cgrid *g, uint64_t nmax, uint64_t cbytes)
       continue; /* a page not written: its chunks missing */
     if (at > fs || l > fs - at || rd_at(w, at, pg, (size_t)l) != 0)
       why = "a fixed array page lies beyond the end of the file";
-    else if (lookup3(pg, (size_t)l - 4) != le32(pg + l - 4))
+    else if (!SUM_OK(lookup3(pg, (size_t)l - 4), le32(pg + l - 4)))
       why = "a fixed array page with a wrong checksum";
     else
       why = chunk_elements(w, pg, k * page, m, esize, g, cbytes);
@@ -2254,7 +2265,7 @@ fh_direct(walker *w, fheap *fh, uint64_t a, uint64_t off, uint64_t size)
     unsigned char *ck = b + 13 + fh->offbytes;
     uint32_t want = le32(ck);
     memset(ck, 0, 4);
-    if (lookup3(b, (size_t)size) != want)
+    if (!SUM_OK(lookup3(b, (size_t)size), want))
       why = fh_why(w, fh, "direct block with a wrong checksum");
   }
   free(b);
@@ -2290,7 +2301,7 @@ fh_indirect(walker *w, fheap *fh, uint64_t a, uint64_t off, unsigned nrows,
   if (!b)
     return why;
   why = fh_block_head(w, fh, b, "FHIB", off, "indirect block");
-  if (!why && lookup3(b, (size_t)len - 4) != le32(b + len - 4))
+  if (!why && !SUM_OK(lookup3(b, (size_t)len - 4), le32(b + len - 4)))
     why = fh_why(w, fh, "indirect block with a wrong checksum");
   const unsigned char *e = b + pre;
   for (unsigned r = 0; !why && r < nrows; r++) {
@@ -2910,7 +2921,7 @@ walk_block2(walker *w, uint64_t at, uint64_t len, uint64_t m0, const char *sig,
     why = "an object header block lies beyond the end of the file";
   else if (memcmp(b, sig, 4) != 0)
     why = "an object header block without its signature";
-  else if (lookup3(b, len - 4) != le32(b + len - 4))
+  else if (!SUM_OK(lookup3(b, len - 4), le32(b + len - 4)))
     why = "an object header block with a wrong checksum";
   uint64_t m = m0, end = len - 4, mh = (hflags & 0x04) ? 6 : 4;
   while (!why && m + mh <= end) {
@@ -3103,7 +3114,7 @@ structure_check(h5r *r)
   const char *why = NULL;
   uint64_t root;
   if (b[8] >= 2) { /* superblocks 2 and 3 (II.A.2): 44 bytes, a checksum */
-    if (lookup3(b, 44) != le32(b + 44))
+    if (!SUM_OK(lookup3(b, 44), le32(b + 44)))
       return "a superblock with a wrong checksum";
     if (le64(b + 28) != r->fsize)
       return "the superblock's end of file is not the file's size "

@@ -32,7 +32,12 @@
  *                executions a second as harness 6; tests/fuzz/TALLY).  In
  *                tests/fuzz-replay (which links only libgranum's gn_*
  *                symbols) its cases run through harness 6, whose reader
- *                walks the file first.
+ *                walks the file first.  Its build does not compare the
+ *                walk's checksums (gni_h5_walk_nosum): a mutation of a
+ *                checksummed block (object headers, chunk indexes,
+ *                fractal heaps) reaches the checks behind the checksum;
+ *                a finding is made a regression case with its checksums
+ *                made right.
  * The readers take file names, so each input is written to a file in
  * $TMPDIR (default /dev/shm when it exists: no disk I/O per execution),
  * over the previous input through a descriptor kept open (put()).
@@ -388,10 +393,15 @@ h_hdf5(const uint8_t *data, size_t size)
 }
 
 #ifndef GN_FUZZ_REPLAY
+/* lib/io/hdf5.c in run.sh's build: the walk's checksums not compared (the
+ * mutations of a checksummed block reach the checks behind them) */
+extern int gni_h5_walk_nosum;
+
 static void
 h_h5walk(const uint8_t *data, size_t size)
 {
   char a[600];
+  gni_h5_walk_nosum = 1;
   put(path_of("in.h5", a, sizeof a), data, size);
   gn_errctx e;
   gn_errctx_clear(&e);

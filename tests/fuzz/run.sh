@@ -52,7 +52,7 @@ libsrc="lib/io/io.c lib/io/validate.c lib/io/native.c lib/io/lammps.c
   lib/io/mercury.c lib/io/hdf5.c lib/io/h5md.c lib/io/text.c lib/snapshot.c lib/box.c
   lib/core/error.c lib/core/mem.c lib/core/outfile.c lib/core/table.c"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
-flags="-g -O1 -DGNI_TEXT_BUF0=256 -DGNI_TEXT_GZBUF=4096 -DGN_DATADIR=\"/nonexistent\" -I$src/lib -I$build ${FUZZ_CFLAGS:-}"
+flags="-g -O1 -DGN_FUZZ_BUILD -DGNI_TEXT_BUF0=256 -DGNI_TEXT_GZBUF=4096 -DGN_DATADIR=\"/nonexistent\" -I$src/lib -I$build ${FUZZ_CFLAGS:-}"
 
 # the library objects, once (again when a source or header under lib/ is
 # newer than the stamp)
