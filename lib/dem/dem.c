@@ -1315,12 +1315,11 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
      * the processor has SSE2: the same roundings as one by one) */
     geo_normals(gbuf, cap, ncb);
     /* then the contact laws, in one loop over the block's contacts: row
-     * i's own sums run over its contacts in order and are stored at each
-     * into fb, tb (the last store is the row's sum, added to f, tq after
-     * the loop: the sums of a loop per row, without the mispredicted
-     * branch at the end of each row's few contacts) */
-    size_t icur = SIZE_MAX; /* the row of the last contact */
-    double fi0 = 0, fi1 = 0, fi2 = 0, ti0 = 0, ti1 = 0, ti2 = 0;
+     * i's own sums are added in order into its slot of fb, tb (zero at
+     * the block's start) and added to f, tq after the loop: the sums of
+     * a loop per row, without the mispredicted branch at the end of each
+     * row's few contacts (and without six running sums in registers,
+     * which the loop has too few of: they were spilled) */
     memset(fb, 0, 3 * (ie - ib) * sizeof *fb);
     if (FR)
       memset(tb, 0, 3 * (ie - ib) * sizeof *tb);
@@ -1329,9 +1328,6 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
       const size_t i = nbi[k];
       size_t j = NB_J(nbj[k]);
       const double ri = r[i], rj = r[j];
-      /* all ones but at the first contact of a row */
-      const uint64_t more = -(uint64_t)(i == icur);
-      icur = i;
       const double l[3] = { gbuf[G_L0 * cap + q], gbuf[G_L1 * cap + q],
                             gbuf[G_L2 * cap + q] };
       const double nv[3] = { gbuf[G_N0 * cap + q], gbuf[G_N1 * cap + q],
@@ -1391,12 +1387,9 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
       double F0 = fnm * nv[0] + ft[0], F1 = fnm * nv[1] + ft[1],
              F2 = fnm * nv[2] + ft[2];
       double *fr = fb + 3 * (i - ib);
-      fi0 = sel(fi0, more) + F0;
-      fi1 = sel(fi1, more) + F1;
-      fi2 = sel(fi2, more) + F2;
-      fr[0] = fi0;
-      fr[1] = fi1;
-      fr[2] = fi2;
+      fr[0] += F0;
+      fr[1] += F1;
+      fr[2] += F2;
       if (AF) {
         W0 += F0 * l[0];
         W1 += F1 * l[1];
@@ -1416,12 +1409,9 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
         double t[3];
         gn_cross3(nv, ft, t); /* n x ft */
         double *tr = tb + 3 * (i - ib);
-        ti0 = sel(ti0, more) - ai * t[0];
-        ti1 = sel(ti1, more) - ai * t[1];
-        ti2 = sel(ti2, more) - ai * t[2];
-        tr[0] = ti0;
-        tr[1] = ti1;
-        tr[2] = ti2;
+        tr[0] -= ai * t[0];
+        tr[1] -= ai * t[1];
+        tr[2] -= ai * t[2];
         tq[3 * j] -= aj * t[0];
         tq[3 * j + 1] -= aj * t[1];
         tq[3 * j + 2] -= aj * t[2];
