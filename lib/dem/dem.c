@@ -82,7 +82,8 @@ struct gn_dem {
   uint32_t *nb_i;   /* the row i of each pair (list_pairs) */
   size_t row_max;   /* the most pairs of a row */
   double *geo;      /* GEO_N per contact of a block of pairs (forces_k) */
-  uint32_t *geo_k;  /* each such contact's pair, its offset in the block */
+  uint32_t *geo_k;  /* each such contact's pair, its offset in the block,
+                     * then (from geo_cap on) each pair not in contact's */
   size_t geo_cap;   /* its capacity in pairs, a block */
   size_t geo_len;   /* its length in doubles, all blocks */
   double *pfn;      /* normal force of each pair at the last evaluation */
@@ -913,7 +914,8 @@ reserve_geo(gn_dem *d)
     if (!g)
       return GN_ENOMEM;
     d->geo = g;
-    uint32_t *gk = realloc(d->geo_k, cap * (size_t)d->nthreads * sizeof *gk);
+    uint32_t *gk
+        = realloc(d->geo_k, 2 * cap * (size_t)d->nthreads * sizeof *gk);
     if (!gk)
       return GN_ENOMEM;
     d->geo_k = gk;
@@ -1144,9 +1146,9 @@ enum { G_L0, G_L1, G_L2, G_D2, G_RS, G_N0, G_N1, G_N2 };
 #define G_DEL G_D2
 
 /* The normals and overlaps of the ncb contacts of a block buffer (cap its
- * column length). */
-static inline void
-geo_normals(double *restrict g, size_t cap, size_t ncb)
+ * column length); returns the largest overlap, or m if none is larger. */
+static inline double
+geo_normals(double *restrict g, size_t cap, size_t ncb, double m)
 {
   double *restrict l0 = g + G_L0 * cap, *restrict l1 = g + G_L1 * cap,
                    *restrict l2 = g + G_L2 * cap, *restrict d2 = g + G_D2 * cap,
@@ -1154,14 +1156,22 @@ geo_normals(double *restrict g, size_t cap, size_t ncb)
                    *restrict n1 = g + G_N1 * cap, *restrict n2 = g + G_N2 * cap;
   size_t q = 0;
 #ifdef __SSE2__
+  /* maxpd(a, b) is a > b ? a : b lane by lane, as the scalar test below
+   * (a NaN overlap is not taken) */
+  __m128d mx = _mm_set1_pd(m);
   for (; q + 2 <= ncb; q += 2) {
     __m128d dist = _mm_sqrt_pd(_mm_loadu_pd(d2 + q));
     __m128d idist = _mm_div_pd(_mm_set1_pd(1.0), dist);
     _mm_storeu_pd(n0 + q, _mm_mul_pd(_mm_loadu_pd(l0 + q), idist));
     _mm_storeu_pd(n1 + q, _mm_mul_pd(_mm_loadu_pd(l1 + q), idist));
     _mm_storeu_pd(n2 + q, _mm_mul_pd(_mm_loadu_pd(l2 + q), idist));
-    _mm_storeu_pd(d2 + q, _mm_sub_pd(_mm_loadu_pd(rs + q), dist));
+    __m128d del = _mm_sub_pd(_mm_loadu_pd(rs + q), dist);
+    _mm_storeu_pd(d2 + q, del);
+    mx = _mm_max_pd(del, mx);
   }
+  double mv[2];
+  _mm_storeu_pd(mv, mx);
+  m = mv[1] > mv[0] ? mv[1] : mv[0];
 #endif
   for (; q < ncb; q++) {
     double dist = sqrt(d2[q]);
@@ -1170,30 +1180,231 @@ geo_normals(double *restrict g, size_t cap, size_t ncb)
     n1[q] = l1[q] * idist;
     n2[q] = l2[q] * idist;
     d2[q] = rs[q] - dist;
+    if (d2[q] > m)
+      m = d2[q];
   }
+  return m;
 }
 
-/* x where the mask is all ones, +0 where it is 0: a select without a
- * branch (GCC makes a ?: on doubles a branch) */
-static inline double
-sel(double x, uint64_t mask)
+/* What the force loop's two halves (geo_block, laws_block) read: the
+ * particles' and pairs' arrays and the step's constants, filled once a
+ * call of forces_k. */
+struct force_ctx {
+  const gn_dem_params *p;
+  const double *x, *r, *vp, *omp, *v, *om, *pme;
+  const uint32_t *nbi, *nbj;
+  double *f, *tq, *pfn, *pft, *hist;
+  double dt;
+  int stretch_half;
+  double E0, E1, E2, E01, E02, E12; /* the rate at the step's end */
+  double H0, H1, H2, H01, H02, H12; /* the step's affine rate */
+  double T[27][3];                  /* the image shifts c L of the codes */
+};
+
+/* The sums of a force evaluation's contact laws. */
+struct law_sums {
+  size_t nsl;
+  double W0, W1, W2;
+};
+
+/* The geometry of pairs kb..ke-1 (a block; kall the end of the call's
+ * pairs): those in contact kept in order, without a branch, gk their
+ * offsets k - kb, gbuf their geometry; the others' offsets in gk + cap,
+ * their springs set to 0 after the loop; returns the number in
+ * contact.  PF: software prefetches of
+ * what the contact laws read and write of j, and of the position and
+ * radius PF_AHEAD pairs on (j is often far from i in memory at large N:
+ * a cache miss each). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline size_t
+geo_block(const struct force_ctx *restrict c, size_t kb, size_t ke, size_t kall,
+          double *restrict gbuf, size_t cap, uint32_t *restrict gk,
+          const int FR, const int PF)
 {
-  uint64_t b;
-  memcpy(&b, &x, sizeof b);
-  b &= mask;
-  memcpy(&x, &b, sizeof x);
-  return x;
+  const double *restrict x = c->x, *restrict r = c->r;
+  const uint32_t *restrict nbi = c->nbi, *restrict nbj = c->nbj;
+  uint32_t *restrict gkn = gk + cap; /* the pairs not in contact */
+  size_t ncb = 0;
+  for (size_t k = kb; k < ke; k++) {
+    const size_t i = nbi[k];
+    uint32_t w = nbj[k];
+    size_t j = NB_J(w);
+    const double *sh = c->T[NB_IMAGE(w)];
+    double l0 = x[3 * i] - x[3 * j] + sh[0],
+           l1 = x[3 * i + 1] - x[3 * j + 1] + sh[1],
+           l2 = x[3 * i + 2] - x[3 * j + 2] + sh[2];
+    double d2 = l0 * l0 + l1 * l1 + l2 * l2;
+    double rs = r[i] + r[j];
+    const size_t in = d2 < rs * rs;
+#if defined(__GNUC__)
+    if (PF) {
+      __builtin_prefetch(c->vp + 3 * j);
+      __builtin_prefetch(c->f + 3 * j, 1);
+      if (FR) {
+        __builtin_prefetch(c->omp + 3 * j);
+        __builtin_prefetch(c->tq + 3 * j, 1);
+      }
+      if (k + PF_AHEAD < kall) {
+        const size_t ja = NB_J(nbj[k + PF_AHEAD]);
+        __builtin_prefetch(x + 3 * ja);
+        __builtin_prefetch(r + ja);
+      }
+    }
+#endif
+    gbuf[G_L0 * cap + ncb] = l0;
+    gbuf[G_L1 * cap + ncb] = l1;
+    gbuf[G_L2 * cap + ncb] = l2;
+    gbuf[G_D2 * cap + ncb] = d2;
+    gbuf[G_RS * cap + ncb] = rs;
+    const uint32_t off = (uint32_t)(k - kb);
+    /* both stored: the one not taken is overwritten by the next pair of
+     * its kind, or is past the end */
+    if (FR)
+      gkn[off - ncb] = off; /* off - ncb: the pairs not in contact so far */
+    gk[ncb] = off;
+    ncb += in;
+  }
+  if (FR)
+    /* the springs of the pairs not in contact */
+    for (size_t m = 0; m < ke - kb - ncb; m++) {
+      double *h = c->hist + 3 * (kb + gkn[m]);
+      h[0] = h[1] = h[2] = 0;
+    }
+  return ncb;
+}
+/* The contact laws of the ncb contacts of a block (its geometry in gbuf,
+ * their offsets from kb in gk, rows from ib): the forces and torques on
+ * j into c->f, c->tq, row i's own into its slot of fb, tb, the springs
+ * advanced, the sums into s; SV: the pair forces stored (pfn, pft). */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline void
+laws_block(const struct force_ctx *restrict c, size_t kb, size_t ib, size_t ncb,
+           const double *restrict gbuf, size_t cap, const uint32_t *restrict gk,
+           double *restrict fb, double *restrict tb,
+           struct law_sums *restrict s, const int FR, const int HZ,
+           const int LM, const int MD, const int AF, const int SV)
+{
+  const gn_dem_params *p = c->p;
+  const double *restrict r = c->r, *restrict vp = c->vp, *restrict omp = c->omp,
+                         *restrict v = c->v, *restrict om = c->om,
+                         *restrict pme = c->pme;
+  const uint32_t *restrict nbi = c->nbi, *restrict nbj = c->nbj;
+  double *restrict f = c->f, *restrict tq = c->tq, *restrict pfn = c->pfn,
+                   *restrict pft = c->pft, *restrict hist = c->hist;
+  const double dt = c->dt;
+  for (size_t q = 0; q < ncb; q++) {
+    const size_t k = kb + gk[q];
+    const size_t i = nbi[k];
+    size_t j = NB_J(nbj[k]);
+    const double ri = r[i], rj = r[j];
+    const double l[3]
+        = { gbuf[G_L0 * cap + q], gbuf[G_L1 * cap + q], gbuf[G_L2 * cap + q] };
+    const double nv[3]
+        = { gbuf[G_N0 * cap + q], gbuf[G_N1 * cap + q], gbuf[G_N2 * cap + q] };
+    double delta = gbuf[G_DEL * cap + q];
+    double u[3] = { vp[3 * i] - vp[3 * j], vp[3 * i + 1] - vp[3 * j + 1],
+                    vp[3 * i + 2] - vp[3 * j + 2] };
+    if (AF) {
+      u[0] += c->E0 * l[0] + c->E01 * l[1] + c->E02 * l[2];
+      u[1] += c->E1 * l[1] + c->E12 * l[2];
+      u[2] += c->E2 * l[2];
+    }
+    double ai = ri, aj = rj;
+    double uhb[3];
+    const double *uh = u;
+    if (FR) {
+      if (!LM) {
+        ai -= 0.5 * delta;
+        aj -= 0.5 * delta;
+      }
+      const double *oi = omp + 3 * i, *oj = omp + 3 * j;
+      double wr[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
+                       ai * oi[2] + aj * oj[2] };
+      double wn[3];
+      gn_cross3(wr, nv, wn);
+      u[0] -= wn[0];
+      u[1] -= wn[1];
+      u[2] -= wn[2];
+      if (c->stretch_half) {
+        /* the spring stretches with v(t + dt/2) (contact_law); else
+         * vp = v, or no stretch */
+        const double *hi = om + 3 * i, *hj = om + 3 * j;
+        double wh[3] = { ai * hi[0] + aj * hj[0], ai * hi[1] + aj * hj[1],
+                         ai * hi[2] + aj * hj[2] };
+        gn_cross3(wh, nv, wn);
+        uhb[0] = v[3 * i] - v[3 * j] - wn[0];
+        uhb[1] = v[3 * i + 1] - v[3 * j + 1] - wn[1];
+        uhb[2] = v[3 * i + 2] - v[3 * j + 2] - wn[2];
+        if (AF) {
+          /* the affine part of the step's displacement (not the rate
+           * at its end, which is 0 in the step where a path stops) */
+          uhb[0] += c->H0 * l[0] + c->H01 * l[1] + c->H02 * l[2];
+          uhb[1] += c->H1 * l[1] + c->H12 * l[2];
+          uhb[2] += c->H2 * l[2];
+        }
+        uh = uhb;
+      }
+    }
+    double rstar = HZ ? ri * rj / (ri + rj) : 0.0;
+    double gs = MD ? pme[k] : 1.0;
+    double fnm, ft[3];
+    int sl;
+    contact_law(p, FR, HZ, LM, gs, nv, delta, u, uh, rstar, dt,
+                FR ? hist + 3 * k : NULL, &fnm, ft, &sl);
+    double F0 = fnm * nv[0] + ft[0], F1 = fnm * nv[1] + ft[1],
+           F2 = fnm * nv[2] + ft[2];
+    double *fr = fb + 3 * (i - ib);
+    fr[0] += F0;
+    fr[1] += F1;
+    fr[2] += F2;
+    if (AF) {
+      s->W0 += F0 * l[0];
+      s->W1 += F1 * l[1];
+      s->W2 += F2 * l[2];
+    }
+    f[3 * j] -= F0;
+    f[3 * j + 1] -= F1;
+    f[3 * j + 2] -= F2;
+    if (SV)
+      pfn[k] = fnm;
+    if (FR) {
+      if (SV) {
+        pft[3 * k] = ft[0];
+        pft[3 * k + 1] = ft[1];
+        pft[3 * k + 2] = ft[2];
+      }
+      double t[3];
+      gn_cross3(nv, ft, t); /* n x ft */
+      double *tr = tb + 3 * (i - ib);
+      tr[0] -= ai * t[0];
+      tr[1] -= ai * t[1];
+      tr[2] -= ai * t[2];
+      tq[3 * j] -= aj * t[0];
+      tq[3 * j + 1] -= aj * t[1];
+      tq[3 * j + 2] -= aj * t[2];
+      s->nsl += (size_t)sl;
+    }
+  }
 }
 
 /* One instance of the force loop per combination of friction, hertz,
  * lammps and mass damping (the flags are constants in each): the forces
  * and torques, the tangential springs advanced by v_t dt (dt = 0: the
  * forces of the initial state, as LAMMPS's setup does), the contact
- * counts and the largest overlap.  Newton's third law on a half list;
- * particle i's sums in registers.  By blocks of rows: the pairs'
- * geometry (branch vector, contact) with the pairs in contact kept in
- * gbuf and gk, their normals and overlaps (geo_normals), then their
- * contact laws in one loop. */
+ * counts and the largest overlap.  Newton's third law on a half list.
+ * By blocks of rows: the pairs' geometry (branch vector, contact) with
+ * the pairs in contact kept in gbuf and gk (geo_block), their normals and
+ * overlaps (geo_normals), then their contact laws in one loop
+ * (laws_block), each in a loop of its own: the square root and division
+ * of one pair do not wait for the contact law of the one before (a chain
+ * too long for the processor to overlap two pairs of one loop).  Each
+ * half in two copies, with and without the prefetches (large N) and the
+ * stores of the pair forces (observed steps), so that neither test is in
+ * a loop. */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
@@ -1205,46 +1416,57 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
 {
   double fb[3 * GEO_ROWS], tb[3 * GEO_ROWS]; /* the block's rows' own sums */
   const size_t cap = d->geo_cap;
-  const uint32_t *restrict nbi = d->nb_i;
-  const gn_dem_params *p = &d->p;
-  const double *restrict x = d->x, *restrict r = d->r;
+  struct force_ctx c;
+  c.p = &d->p;
+  c.x = d->x;
+  c.r = d->r;
   /* lammps: the forces take v(t + dt/2) itself */
-  const double *restrict vp = LM ? d->v : d->vp;
-  const double *restrict omp = LM ? d->om : d->omp;
-  const double *restrict v = d->v, *restrict om = d->om;
-  const double *restrict pme = d->pmeff;
-  const uint32_t *restrict nbj = d->nb_j;
-  const size_t *restrict nbs = d->nb_start;
-  double *restrict pfn = d->pfn, *restrict pft = d->pft, *restrict hist = d->xi;
-  /* the image shifts c L of the 27 codes */
-  double T[27][3];
-  for (unsigned c = 0; c < 27; c++) {
-    double cx = (double)(c % 3) - 1.0, cy = (double)((c / 3) % 3) - 1.0,
-           cz = (double)(c / 9) - 1.0;
+  c.vp = LM ? d->v : d->vp;
+  c.omp = LM ? d->om : d->omp;
+  c.v = d->v;
+  c.om = d->om;
+  c.pme = d->pmeff;
+  c.nbi = d->nb_i;
+  c.nbj = d->nb_j;
+  c.f = f;
+  c.tq = tq;
+  c.pfn = d->pfn;
+  c.pft = d->pft;
+  c.hist = d->xi;
+  c.dt = dt;
+  c.stretch_half = FR && !LM && dt != 0;
+  for (unsigned m = 0; m < 27; m++) {
+    double cx = (double)(m % 3) - 1.0, cy = (double)((m / 3) % 3) - 1.0,
+           cz = (double)(m / 9) - 1.0;
     /* cx A + cy B + cz C; with no tilt the terms added are 0 */
-    T[c][0] = cx * d->L[0] + cy * d->T[0] + cz * d->T[1];
-    T[c][1] = cy * d->L[1] + cz * d->T[2];
-    T[c][2] = cz * d->L[2];
+    c.T[m][0] = cx * d->L[0] + cy * d->T[0] + cz * d->T[1];
+    c.T[m][1] = cy * d->L[1] + cz * d->T[2];
+    c.T[m][2] = cz * d->L[2];
   }
-  const double E0 = AF ? d->Edot[0] : 0.0, E1 = AF ? d->Edot[1] : 0.0,
-               E2 = AF ? d->Edot[2] : 0.0;
-  const double H0 = AF ? d->Eh[0] : 0.0, H1 = AF ? d->Eh[1] : 0.0,
-               H2 = AF ? d->Eh[2] : 0.0;
+  c.E0 = AF ? d->Edot[0] : 0.0;
+  c.E1 = AF ? d->Edot[1] : 0.0;
+  c.E2 = AF ? d->Edot[2] : 0.0;
+  c.H0 = AF ? d->Eh[0] : 0.0;
+  c.H1 = AF ? d->Eh[1] : 0.0;
+  c.H2 = AF ? d->Eh[2] : 0.0;
   /* the off-diagonal (shear) parts: E.l = (E00 l0 + E01 l1 + E02 l2,
    * E11 l1 + E12 l2, E22 l2) */
-  const double E01 = AF ? d->Eo[0] : 0.0, E02 = AF ? d->Eo[1] : 0.0,
-               E12 = AF ? d->Eo[2] : 0.0;
-  const double H01 = AF ? d->Eho[0] : 0.0, H02 = AF ? d->Eho[1] : 0.0,
-               H12 = AF ? d->Eho[2] : 0.0;
-  int stretch_half = FR && !LM && dt != 0;
+  c.E01 = AF ? d->Eo[0] : 0.0;
+  c.E02 = AF ? d->Eo[1] : 0.0;
+  c.E12 = AF ? d->Eo[2] : 0.0;
+  c.H01 = AF ? d->Eho[0] : 0.0;
+  c.H02 = AF ? d->Eho[1] : 0.0;
+  c.H12 = AF ? d->Eho[2] : 0.0;
   const int save = d->save_pairs;
   /* software prefetches when the particles outgrow the caches */
   const int pf = d->n >= PF_MIN_N;
+  const size_t *restrict nbs = d->nb_start;
   const size_t kall = nbs[i1];
   /* f and tq were zeroed by the first half of the step (kick_drift_k),
    * or are zero at the start (gn_dem_create) */
-  size_t nc = 0, nsl = 0;
-  double maxdel = 0, W0 = 0, W1 = 0, W2 = 0;
+  size_t nc = 0;
+  double maxdel = 0;
+  struct law_sums s = { 0, 0, 0, 0 };
   for (size_t ib = i0, ie; ib < i1; ib = ie) {
     /* a block of at most GEO_ROWS rows and geo_cap pairs (a row has at
      * most row_max <= geo_cap) */
@@ -1253,171 +1475,33 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
     while (ie < i1 && ie - ib < GEO_ROWS && nbs[ie + 1] - kb <= cap)
       ie++;
     const size_t ke = nbs[ie];
-    /* first the geometry of the block's pairs, in a loop of its own: the
-     * square root and division of one pair do not wait for the contact
-     * law of the one before (a chain too long for the processor to
-     * overlap two pairs of one loop); the pairs in contact are kept, in
-     * order, without a branch (gk their offsets, gbuf their geometry), and
-     * the springs of the others set to 0 */
-    size_t ncb = 0;
-    for (size_t k = kb; k < ke; k++) {
-      const size_t i = nbi[k];
-      uint32_t w = nbj[k];
-      size_t j = NB_J(w);
-      const double *sh = T[NB_IMAGE(w)];
-      if (save) {
-        /* no stale force for a pair that the observables find in
-         * contact at other positions (lammps = 1: after the map) */
-        pfn[k] = 0;
-        if (FR)
-          pft[3 * k] = pft[3 * k + 1] = pft[3 * k + 2] = 0;
-      }
-      double l0 = x[3 * i] - x[3 * j] + sh[0],
-             l1 = x[3 * i + 1] - x[3 * j + 1] + sh[1],
-             l2 = x[3 * i + 2] - x[3 * j + 2] + sh[2];
-      double d2 = l0 * l0 + l1 * l1 + l2 * l2;
-      double rs = r[i] + r[j];
-      const int in = d2 < rs * rs;
-#if defined(__GNUC__)
-      if (pf) {
-        /* what the contact laws read and write of j, asked for now, and
-         * the position and radius of a pair PF_AHEAD on (j is often far
-         * from i in memory at large N: a cache miss each) */
-        __builtin_prefetch(vp + 3 * j);
-        __builtin_prefetch(f + 3 * j, 1);
-        if (FR) {
-          __builtin_prefetch(omp + 3 * j);
-          __builtin_prefetch(tq + 3 * j, 1);
-        }
-        if (k + PF_AHEAD < kall) {
-          const size_t ja = NB_J(nbj[k + PF_AHEAD]);
-          __builtin_prefetch(x + 3 * ja);
-          __builtin_prefetch(r + ja);
-        }
-      }
-#endif
-      if (FR) {
-        const uint64_t keep = -(uint64_t)in;
-        double *h = hist + 3 * k;
-        h[0] = sel(h[0], keep);
-        h[1] = sel(h[1], keep);
-        h[2] = sel(h[2], keep);
-      }
-      gbuf[G_L0 * cap + ncb] = l0;
-      gbuf[G_L1 * cap + ncb] = l1;
-      gbuf[G_L2 * cap + ncb] = l2;
-      gbuf[G_D2 * cap + ncb] = d2;
-      gbuf[G_RS * cap + ncb] = rs;
-      gk[ncb] = (uint32_t)(k - kb);
-      ncb += (size_t)in;
+    if (save) {
+      /* no stale force for a pair that the observables find in contact
+       * at other positions (lammps = 1: after the map) */
+      memset(c.pfn + kb, 0, (ke - kb) * sizeof *c.pfn);
+      if (FR)
+        memset(c.pft + 3 * kb, 0, 3 * (ke - kb) * sizeof *c.pft);
     }
+    size_t ncb = pf ? geo_block(&c, kb, ke, kall, gbuf, cap, gk, FR, 1)
+                    : geo_block(&c, kb, ke, kall, gbuf, cap, gk, FR, 0);
     /* the contacts' distance, normal and overlap (two at a time where
      * the processor has SSE2: the same roundings as one by one) */
-    geo_normals(gbuf, cap, ncb);
-    /* then the contact laws, in one loop over the block's contacts: row
-     * i's own sums are added in order into its slot of fb, tb (zero at
-     * the block's start) and added to f, tq after the loop: the sums of
-     * a loop per row, without the mispredicted branch at the end of each
-     * row's few contacts (and without six running sums in registers,
-     * which the loop has too few of: they were spilled) */
+    maxdel = geo_normals(gbuf, cap, ncb, maxdel);
+    /* then the contact laws: row i's own sums are added in order into
+     * its slot of fb, tb (zero at the block's start) and added to f, tq
+     * after the loop: the sums of a loop per row, without the
+     * mispredicted branch at the end of each row's few contacts (and
+     * without six running sums in registers, which the loop has too few
+     * of: they were spilled) */
     memset(fb, 0, 3 * (ie - ib) * sizeof *fb);
     if (FR)
       memset(tb, 0, 3 * (ie - ib) * sizeof *tb);
-    for (size_t q = 0; q < ncb; q++) {
-      const size_t k = kb + gk[q];
-      const size_t i = nbi[k];
-      size_t j = NB_J(nbj[k]);
-      const double ri = r[i], rj = r[j];
-      const double l[3] = { gbuf[G_L0 * cap + q], gbuf[G_L1 * cap + q],
-                            gbuf[G_L2 * cap + q] };
-      const double nv[3] = { gbuf[G_N0 * cap + q], gbuf[G_N1 * cap + q],
-                             gbuf[G_N2 * cap + q] };
-      double delta = gbuf[G_DEL * cap + q];
-      if (delta > maxdel)
-        maxdel = delta;
-      double u[3] = { vp[3 * i] - vp[3 * j], vp[3 * i + 1] - vp[3 * j + 1],
-                      vp[3 * i + 2] - vp[3 * j + 2] };
-      if (AF) {
-        u[0] += E0 * l[0] + E01 * l[1] + E02 * l[2];
-        u[1] += E1 * l[1] + E12 * l[2];
-        u[2] += E2 * l[2];
-      }
-      double ai = ri, aj = rj;
-      double uhb[3];
-      const double *uh = u;
-      if (FR) {
-        if (!LM) {
-          ai -= 0.5 * delta;
-          aj -= 0.5 * delta;
-        }
-        const double *oi = omp + 3 * i, *oj = omp + 3 * j;
-        double wr[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
-                         ai * oi[2] + aj * oj[2] };
-        double wn[3];
-        gn_cross3(wr, nv, wn);
-        u[0] -= wn[0];
-        u[1] -= wn[1];
-        u[2] -= wn[2];
-        if (stretch_half) {
-          /* the spring stretches with v(t + dt/2) (contact_law); else
-           * vp = v, or no stretch */
-          const double *hi = om + 3 * i, *hj = om + 3 * j;
-          double wh[3] = { ai * hi[0] + aj * hj[0], ai * hi[1] + aj * hj[1],
-                           ai * hi[2] + aj * hj[2] };
-          gn_cross3(wh, nv, wn);
-          uhb[0] = v[3 * i] - v[3 * j] - wn[0];
-          uhb[1] = v[3 * i + 1] - v[3 * j + 1] - wn[1];
-          uhb[2] = v[3 * i + 2] - v[3 * j + 2] - wn[2];
-          if (AF) {
-            /* the affine part of the step's displacement (not the rate
-             * at its end, which is 0 in the step where a path stops) */
-            uhb[0] += H0 * l[0] + H01 * l[1] + H02 * l[2];
-            uhb[1] += H1 * l[1] + H12 * l[2];
-            uhb[2] += H2 * l[2];
-          }
-          uh = uhb;
-        }
-      }
-      double rstar = HZ ? ri * rj / (ri + rj) : 0.0;
-      double gs = MD ? pme[k] : 1.0;
-      double fnm, ft[3];
-      int sl;
-      contact_law(p, FR, HZ, LM, gs, nv, delta, u, uh, rstar, dt,
-                  FR ? hist + 3 * k : NULL, &fnm, ft, &sl);
-      double F0 = fnm * nv[0] + ft[0], F1 = fnm * nv[1] + ft[1],
-             F2 = fnm * nv[2] + ft[2];
-      double *fr = fb + 3 * (i - ib);
-      fr[0] += F0;
-      fr[1] += F1;
-      fr[2] += F2;
-      if (AF) {
-        W0 += F0 * l[0];
-        W1 += F1 * l[1];
-        W2 += F2 * l[2];
-      }
-      f[3 * j] -= F0;
-      f[3 * j + 1] -= F1;
-      f[3 * j + 2] -= F2;
-      if (save)
-        pfn[k] = fnm;
-      if (FR) {
-        if (save) {
-          pft[3 * k] = ft[0];
-          pft[3 * k + 1] = ft[1];
-          pft[3 * k + 2] = ft[2];
-        }
-        double t[3];
-        gn_cross3(nv, ft, t); /* n x ft */
-        double *tr = tb + 3 * (i - ib);
-        tr[0] -= ai * t[0];
-        tr[1] -= ai * t[1];
-        tr[2] -= ai * t[2];
-        tq[3 * j] -= aj * t[0];
-        tq[3 * j + 1] -= aj * t[1];
-        tq[3 * j + 2] -= aj * t[2];
-        nsl += (size_t)sl;
-      }
-    }
+    if (save)
+      laws_block(&c, kb, ib, ncb, gbuf, cap, gk, fb, tb, &s, FR, HZ, LM, MD, AF,
+                 1);
+    else
+      laws_block(&c, kb, ib, ncb, gbuf, cap, gk, fb, tb, &s, FR, HZ, LM, MD, AF,
+                 0);
     nc += ncb;
     /* the rows' own sums: their partners j > i of this block and the
      * blocks before have all been added */
@@ -1435,11 +1519,11 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
     }
   }
   acc->nc = nc;
-  acc->nsl = nsl;
+  acc->nsl = s.nsl;
   acc->maxdel = maxdel;
-  acc->W[0] = W0;
-  acc->W[1] = W1;
-  acc->W[2] = W2;
+  acc->W[0] = s.W0;
+  acc->W[1] = s.W1;
+  acc->W[2] = s.W2;
 }
 
 #define FORCES_CASE(c)                                                         \
@@ -1553,7 +1637,7 @@ forces(gn_dem *d, int setup)
         }
       }
       forces_rows(d, dt, i0, i1, f, tq, d->geo + (size_t)t * GEO_N * d->geo_cap,
-                  d->geo_k + (size_t)t * d->geo_cap, &d->tacc[t]);
+                  d->geo_k + (size_t)t * 2 * d->geo_cap, &d->tacc[t]);
     }
     PAR_FOR
     for (int t = 0; t < nt; t++) {
