@@ -1147,6 +1147,9 @@ enum { G_L0, G_L1, G_L2, G_D2, G_RS, G_N0, G_N1, G_N2 };
 
 /* The normals and overlaps of the ncb contacts of a block buffer (cap its
  * column length); returns the largest overlap, or m if none is larger. */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
 static inline double
 geo_normals(double *restrict g, size_t cap, size_t ncb, double m)
 {
@@ -1306,8 +1309,11 @@ laws_block(const struct force_ctx *restrict c, size_t kb, size_t ib, size_t ncb,
     const double nv[3]
         = { gbuf[G_N0 * cap + q], gbuf[G_N1 * cap + q], gbuf[G_N2 * cap + q] };
     double delta = gbuf[G_DEL * cap + q];
-    double u[3] = { vp[3 * i] - vp[3 * j], vp[3 * i + 1] - vp[3 * j + 1],
-                    vp[3 * i + 2] - vp[3 * j + 2] };
+    /* each particle's arrays by a pointer to its row (GCC otherwise shares
+     * the offsets 3 j + 1, 3 j + 2 between arrays, a register each) */
+    const double *vi = vp + 3 * i, *vj = vp + 3 * j;
+    double *fj = f + 3 * j;
+    double u[3] = { vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2] };
     if (AF) {
       u[0] += c->E0 * l[0] + c->E01 * l[1] + c->E02 * l[2];
       u[1] += c->E1 * l[1] + c->E12 * l[2];
@@ -1366,9 +1372,9 @@ laws_block(const struct force_ctx *restrict c, size_t kb, size_t ib, size_t ncb,
       s->W1 += F1 * l[1];
       s->W2 += F2 * l[2];
     }
-    f[3 * j] -= F0;
-    f[3 * j + 1] -= F1;
-    f[3 * j + 2] -= F2;
+    fj[0] -= F0;
+    fj[1] -= F1;
+    fj[2] -= F2;
     if (SV)
       pfn[k] = fnm;
     if (FR) {
@@ -1383,9 +1389,10 @@ laws_block(const struct force_ctx *restrict c, size_t kb, size_t ib, size_t ncb,
       tr[0] -= ai * t[0];
       tr[1] -= ai * t[1];
       tr[2] -= ai * t[2];
-      tq[3 * j] -= aj * t[0];
-      tq[3 * j + 1] -= aj * t[1];
-      tq[3 * j + 2] -= aj * t[2];
+      double *tj = tq + 3 * j;
+      tj[0] -= aj * t[0];
+      tj[1] -= aj * t[1];
+      tj[2] -= aj * t[2];
       s->nsl += (size_t)sl;
     }
   }
@@ -1412,10 +1419,12 @@ static inline void
 forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
          double *restrict tq, double *restrict gbuf, uint32_t *restrict gk,
          struct force_acc *acc, const int FR, const int HZ, const int LM,
-         const int MD, const int AF)
+         const int MD, const int AF, const size_t CAP)
 {
   double fb[3 * GEO_ROWS], tb[3 * GEO_ROWS]; /* the block's rows' own sums */
-  const size_t cap = d->geo_cap;
+  /* CAP: the block buffer's column length as a constant (the columns at
+   * fixed offsets from one register), or 0: d->geo_cap */
+  const size_t cap = CAP ? CAP : d->geo_cap;
   struct force_ctx c;
   c.p = &d->p;
   c.x = d->x;
@@ -1529,11 +1538,14 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
 #define FORCES_CASE(c)                                                         \
   case c:                                                                      \
     forces_k(d, dt, i0, i1, f, tq, g, gk, acc, (c)&1, ((c) >> 1) & 1,          \
-             ((c) >> 2) & 1, ((c) >> 3) & 1, ((c) >> 4) & 1);                  \
+             ((c) >> 2) & 1, ((c) >> 3) & 1, ((c) >> 4) & 1, GEO_BLOCK);       \
     break
 
 /* The forces of rows i0..i1-1 and their partners into f, tq (zero where
- * written, on entry), the partial sums into acc. */
+ * written, on entry), the partial sums into acc: by the instance of the
+ * flags when no row has more than GEO_BLOCK pairs (the block buffer's
+ * columns GEO_BLOCK long), else by one instance that tests the flags
+ * (the same operations: the same results). */
 static void
 forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
             double *tq, double *g, uint32_t *gk, struct force_acc *acc)
@@ -1547,6 +1559,11 @@ forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
   int key = (d->friction ? 1 : 0) | (p->model == GN_DEM_MODEL_HERTZ ? 2 : 0)
             | (p->lammps ? 4 : 0) | (p->damping == GN_DEM_DAMPING_MASS ? 8 : 0)
             | (affine ? 16 : 0);
+  if (d->geo_cap != GEO_BLOCK) {
+    forces_k(d, dt, i0, i1, f, tq, g, gk, acc, key & 1, (key >> 1) & 1,
+             (key >> 2) & 1, (key >> 3) & 1, (key >> 4) & 1, 0);
+    return;
+  }
   switch (key) {
     FORCES_CASE(0);
     FORCES_CASE(1);
@@ -1580,7 +1597,7 @@ forces_rows(const gn_dem *d, double dt, size_t i0, size_t i1, double *f,
     FORCES_CASE(29);
     FORCES_CASE(30);
   default:
-    forces_k(d, dt, i0, i1, f, tq, g, gk, acc, 1, 1, 1, 1, 1);
+    forces_k(d, dt, i0, i1, f, tq, g, gk, acc, 1, 1, 1, 1, 1, GEO_BLOCK);
     break;
   }
 }
