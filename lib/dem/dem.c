@@ -65,9 +65,12 @@ struct gn_dem {
   double *x, *v, *f, *r, *m; /* 3n, 3n, 3n, n, n */
   size_t *id;                /* particle number of each row */
   double *om, *tq, *inertia; /* 3n, 3n, n (friction only) */
-  double *vp, *omp;          /* velocities used by the forces */
-  double *du;                /* fluctuating displacement since build */
-  double rmin, rmax, skin;   /* skin in length units */
+  double *khm, *khi;         /* the kicks' dt/(2 m_i), dt/(2 I_i) (n, n: the
+                              * second with friction), of the step kick_dt */
+  double kick_dt;
+  double *vp, *omp;        /* velocities used by the forces */
+  double *du;              /* fluctuating displacement since build */
+  double rmin, rmax, skin; /* skin in length units */
   long step;
   double time, dt;
   /* neighbour list: pairs (i, NB_J(nb_j[k])) for k in
@@ -1048,10 +1051,12 @@ build_list(gn_dem *d, gn_errctx *e)
     permute3(d, &d->vp);
     permute1(d, &d->r);
     permute1(d, &d->m);
+    permute1(d, &d->khm);
     if (d->friction) {
       permute3(d, &d->om);
       permute3(d, &d->omp);
       permute1(d, &d->inertia);
+      permute1(d, &d->khi);
     }
     size_t *t = d->scratch_id;
     for (size_t k = 0; k < n; k++)
@@ -1832,6 +1837,8 @@ gn_dem_free(gn_dem **dp)
   free(d->om);
   free(d->tq);
   free(d->inertia);
+  free(d->khm);
+  free(d->khi);
   free(d->vp);
   free(d->omp);
   free(d->du);
@@ -1934,6 +1941,7 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
   ALLOC(d->du, 3 * n);
   ALLOC(d->r, n);
   ALLOC(d->m, n);
+  ALLOC(d->khm, n);
   ALLOC(d->nb_start, n + 1);
   ALLOC(d->old_start, n + 1);
   ALLOC(d->id, n);
@@ -1950,6 +1958,7 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
     ALLOC(d->omp, 3 * n);
     ALLOC(d->tq, 3 * n);
     ALLOC(d->inertia, n);
+    ALLOC(d->khi, n);
   }
   d->rmin = INFINITY;
   d->rmax = 0;
@@ -2119,6 +2128,21 @@ gn_dem_create_gas(gn_dem **dp, const gn_dem_params *p, const gn_dem_gas *g,
 
 /* --------------------------------------------------------------- step */
 
+/* The kicks' per-particle constants dt/(2 m_i), dt/(2 I_i) for the step
+ * d->dt: made when the step changes (not a division a particle and kick;
+ * a list build re-orders them with the particles). */
+static void
+kick_consts(gn_dem *d)
+{
+  double h = 0.5 * d->dt;
+  for (size_t i = 0; i < d->n; i++)
+    d->khm[i] = h / d->m[i];
+  if (d->friction)
+    for (size_t i = 0; i < d->n; i++)
+      d->khi[i] = h / d->inertia[i];
+  d->kick_dt = d->dt;
+}
+
 /* The first half of a step: kick v += a dt/2, drift x += v dt, the box's
  * affine map by s[a] (SC = 1 when some s[a] != 1), the predicted
  * velocities (vp = v + a dt/2; not with lammps), the displacement since
@@ -2134,18 +2158,18 @@ static inline void
 kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
              struct force_acc *out, const int FR, const int LM, const int SC)
 {
-  double dt = d->dt, h = 0.5 * dt;
+  double dt = d->dt;
   double *restrict x = d->x, *restrict v = d->v, *restrict du = d->du;
   double *restrict vp = d->vp, *restrict om = d->om, *restrict omp = d->omp;
+  const double *restrict khm = d->khm, *restrict khi = d->khi;
   /* f, tq are read (the kick) and then zeroed for the next forces: one
    * pointer each, no restrict between the two uses */
   const double *f = d->f, *tq = d->tq;
   double *fz = d->f, *tz = d->tq;
-  const double *restrict m = d->m, *restrict in = d->inertia;
   const double s0 = s[0], s1 = s[1], s2 = s[2];
   double maxdu2 = 0, acc = 0, vmax = 0;
   for (size_t i = i0; i < i1; i++) {
-    double im = h / m[i];
+    double im = khm[i];
     double *xx = x + 3 * i, *vv = v + 3 * i, *uu = du + 3 * i;
     const double *ff = f + 3 * i;
     double v0 = vv[0] + im * ff[0], v1 = vv[1] + im * ff[1],
@@ -2185,7 +2209,7 @@ kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
     if (w > vmax)
       vmax = w;
     if (FR) {
-      double ii = h / in[i];
+      double ii = khi[i];
       double *oo = om + 3 * i;
       const double *tt = tq + 3 * i;
       double o0 = oo[0] + ii * tt[0], o1 = oo[1] + ii * tt[1],
@@ -2244,19 +2268,18 @@ kick_drift_rows(const gn_dem *d, const double s[6], int scale, size_t i0,
 static void
 kick_rows(gn_dem *d, size_t i0, size_t i1)
 {
-  double h = 0.5 * d->dt;
   double *restrict v = d->v, *restrict om = d->om;
-  const double *restrict f = d->f, *restrict tq = d->tq, *restrict m = d->m,
-                         *restrict in = d->inertia;
+  const double *restrict f = d->f, *restrict tq = d->tq, *restrict khm = d->khm,
+                         *restrict khi = d->khi;
   for (size_t i = i0; i < i1; i++) {
-    double im = h / m[i];
+    double im = khm[i];
     v[3 * i] += im * f[3 * i];
     v[3 * i + 1] += im * f[3 * i + 1];
     v[3 * i + 2] += im * f[3 * i + 2];
   }
   if (d->friction)
     for (size_t i = i0; i < i1; i++) {
-      double ii = h / in[i];
+      double ii = khi[i];
       om[3 * i] += ii * tq[3 * i];
       om[3 * i + 1] += ii * tq[3 * i + 1];
       om[3 * i + 2] += ii * tq[3 * i + 2];
@@ -2436,6 +2459,8 @@ one_step(gn_dem *d, gn_errctx *e)
    * are those of the box before it */
   int lm = d->p.lammps, nt = d->nthreads;
   int scale_now = lm ? 0 : scale;
+  if (d->kick_dt != dt)
+    kick_consts(d);
   struct force_acc ka;
   if (nt <= 1) {
     kick_drift_rows(d, s, scale_now, 0, n, &ka);
