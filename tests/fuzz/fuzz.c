@@ -64,6 +64,8 @@
 #include <granum/gn_io.h>
 #include <granum/gn_table.h>
 
+#include "../snapsame.h"
+
 #ifndef GN_FUZZ_REPLAY
 #include <hdf5.h>
 
@@ -169,49 +171,6 @@ split2(const uint8_t *p, size_t n, const char *a, const char *b)
     }
   put(a, p, cut);
   put(b, p + rest, n - rest);
-}
-
-static int
-same(const void *a, const void *b, size_t bytes)
-{
-  return (!a && !b) || bytes == 0 || (a && b && memcmp(a, b, bytes) == 0);
-}
-
-/* same() for an optional array: 1 when x lacks it (has == 0). */
-static int
-same_if(unsigned has, const void *a, const void *b, size_t bytes)
-{
-  return !has || same(a, b, bytes);
-}
-
-/* 1 when y holds x's snapshot bit for bit: counts, step, box, time and
- * every array x has (the has bits equal). */
-static int
-same_snapshot(const gn_snapshot *x, const gn_snapshot *y)
-{
-  size_t n = x->n, m = x->m;
-  unsigned h = x->has;
-  if (y->n != n || y->m != m || y->has != h || y->step != x->step
-      || memcmp(&x->box, &y->box, sizeof x->box) != 0)
-    return 0;
-  return same_if(h & GN_SNAPSHOT_HAS_TIME, &x->time, &y->time, sizeof x->time)
-         && same(x->id, y->id, n * sizeof *x->id)
-         && same(x->x, y->x, 3 * n * sizeof *x->x)
-         && same(x->r, y->r, n * sizeof *x->r)
-         && same_if(h & GN_SNAPSHOT_HAS_V, x->v, y->v, 3 * n * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_OMEGA, x->omega, y->omega, 3 * n * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_MASS, x->mass, y->mass, n * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_IMAGE, x->image, y->image, 3 * n * 4)
-         && same_if(h & GN_SNAPSHOT_HAS_SPECIES, x->species, y->species, n * 4)
-         && same(x->i, y->i, m * sizeof *x->i)
-         && same(x->j, y->j, m * sizeof *x->j) && same(x->f, y->f, 3 * m * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_FT, x->ft, y->ft, 3 * m * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_BRANCH, x->branch, y->branch, 3 * m * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_CPOINT, x->cpoint, y->cpoint, 3 * m * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_DELTA, x->delta, y->delta, m * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_DELTA_T, x->delta_t, y->delta_t, m * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_NORMAL, x->normal, y->normal, 3 * m * 8)
-         && same_if(h & GN_SNAPSHOT_HAS_FORCE, x->force, y->force, 3 * n * 8);
 }
 
 static void

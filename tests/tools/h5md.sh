@@ -269,15 +269,20 @@ if [ $have_h5py = 1 ]; then
   # then fail without freeing it.  The structure walk now refuses a chunked
   # layout whose element size is not the datatype's, so the replay runs
   # with no suppression; that the readers leave no id open is checked
-  # below (h5-open-ids).  One process reads them all (fuzz-replay
-  # hdf5-messages: the reader's status and message, what granum convert
-  # prints, and for an accepted file whether it read the undamaged file's
-  # snapshot bit for bit): a granum convert a file cost ~9 s of the check
-  TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages --same "$TMPD/base.h5md" \
-    "$TMPD"/corp/*.h5 > "$TMPD/corp.msgs" 2>&1
-  rc=$?
-  [ "$rc" -eq 0 ] && [ "$(wc -l < "$TMPD/corp.msgs")" -eq "$n" ]
-  ok $? "every damaged H5MD file through the reader without a crash (exit $rc)"
+  # below.  One process reads them all (h5-open-ids --same: the reader's
+  # status and message, what granum convert prints, for an accepted file
+  # whether it read the undamaged file's snapshot bit for bit -- the
+  # columns of fuzz-replay hdf5-messages --same -- and the libhdf5 ids left
+  # open after the file, from the one reading): a granum convert a file
+  # cost ~9 s of the check, and a second pass over the corpus for the ids
+  # ~1.5 s.  ids: the whole lines; msgs: their first three columns
+  "$top_builddir/tests/h5-open-ids" --same "$TMPD/base.h5md" \
+    "$TMPD"/corp/*.h5 > "$TMPD/ids" 2>&1
+  idrc=$?
+  awk -F '\t' -v OFS='\t' 'NF == 4 { print $1, $2, $3; next } { print }' "$TMPD/ids" > "$TMPD/corp.msgs"
+  # (exit 1: an id left open, judged below; anything else: no reading)
+  [ "$idrc" -le 1 ] && [ "$(wc -l < "$TMPD/corp.msgs")" -eq "$n" ]
+  ok $? "every damaged H5MD file through the reader without a crash (exit $idrc)"
   # a chunked dataset whose datatype size was damaged (libhdf5 1.10.8 lost
   # its chunk cache on the failed H5Dopen2): refused by the walk, named
   addr=$(cat "$TMPD/addr")
@@ -287,12 +292,12 @@ if [ $have_h5py = 1 ]; then
   ok $? "a chunked dataset's datatype of 4 GB: refused before libhdf5, naming file and dataset ($rc)"
   [ "$rc" -eq 1 ] || diag "$TMPD/err"
   # every libhdf5 id the reader opened is closed again, whatever the error
-  "$top_builddir/tests/h5-open-ids" "$TMPD"/corp/*.h5 > "$TMPD/ids" 2>&1
-  rc=$?
-  k=$(awk -F '\t' 'NF == 3 && $3 == 0' "$TMPD/ids" | wc -l)
+  # (the fourth column of the reading above)
+  rc=$idrc
+  k=$(awk -F '\t' 'NF == 4 && $4 == 0' "$TMPD/ids" | wc -l)
   [ "$rc" -eq 0 ] && [ "$k" -eq "$n" ]
   ok $? "no libhdf5 id left open after any damaged H5MD file ($k of $n, exit $rc)"
-  [ "$rc" -eq 0 ] || awk -F '\t' '$3 != 0' "$TMPD/ids" | head -n 5 | diag
+  [ "$rc" -eq 0 ] || awk -F '\t' 'NF != 4 || $4 != 0' "$TMPD/ids" | head -n 5 | diag
   # each file refused by an input error (GN_ENOMEM, GN_EIO, GN_EFORMAT,
   # GN_ENOTSUP: granum's exit 1, cli_exit_status) on one line naming the
   # file, or read to the undamaged snapshot (base.h5md's, bit for bit)
@@ -335,11 +340,13 @@ if [ $have_h5py = 1 ]; then
     [ "$rc" -eq 0 ] || diag "$TMPD/err"
     c=$TMPD/c4-$k
     n=$(ls "$c" | wc -l)
-    TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages --same "$TMPD/L-$k.h5" \
-      "$c"/*.h5 > "$c.msgs" 2>&1
-    rc=$?
-    [ "$n" -gt 1000 ] && [ "$rc" -eq 0 ] && [ "$(wc -l < "$c.msgs")" -eq "$n" ]
-    ok $? "$k: $n damaged files through the reader without a crash (exit $rc)"
+    # (one reading of each file for its message and its ids: h5-open-ids
+    # --same, as above)
+    "$top_builddir/tests/h5-open-ids" --same "$TMPD/L-$k.h5" "$c"/*.h5 > "$c.ids" 2>&1
+    idrc=$?
+    awk -F '\t' -v OFS='\t' 'NF == 4 { print $1, $2, $3; next } { print }' "$c.ids" > "$c.msgs"
+    [ "$n" -gt 1000 ] && [ "$idrc" -le 1 ] && [ "$(wc -l < "$c.msgs")" -eq "$n" ]
+    ok $? "$k: $n damaged files through the reader without a crash (exit $idrc)"
     bad=$(awk -F '\t' -v n="$n" '
       function named(m, o,  k, p) {  # o: the paths of one object, a|b|c
         k = split(o, p, "|"); for (; k > 0; k--) if (index(m, p[k])) return 1
@@ -354,7 +361,7 @@ if [ $have_h5py = 1 ]; then
     # (the undamaged L-$k.h5 reads to v0.txt's numbers: tested above)
     bad=$(awk -F '\t' '$2 == 1 && $3 != "same" { bad++ } END { print bad + 0 }' "$c.msgs")
     [ "$bad" -eq 0 ]; ok $? "$k: each accepted damaged file reads the undamaged snapshot bit for bit ($bad otherwise)"
-    "$top_builddir/tests/h5-open-ids" "$c"/*.h5 > "$TMPD/ids" 2>&1
+    [ "$idrc" -eq 0 ] && [ "$(awk -F '\t' 'NF == 4 && $4 == 0' "$c.ids" | wc -l)" -eq "$n" ]
     ok $? "$k: no libhdf5 id left open after any damaged file"
   done
   # sizes beyond the file and a missing page, named
