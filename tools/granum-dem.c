@@ -549,12 +549,13 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
 
 /* The log columns (granum-dem(1), OUTPUT). */
 static const char *const log_names[]
-    = { "step",  "time",     "stage",  "Lx",      "Ly",   "Lz",   "ezz",
-        "nu",    "contacts", "C",      "sliding", "p",    "sxx",  "syy",
-        "szz",   "sxy",      "sxz",    "syz",     "Ekin", "Erot", "Epot",
-        "ratio", "maxov",    "meanov", "eps" };
+    = { "step",  "time",     "stage",  "Lx",      "Ly",    "Lz",   "ezz",
+        "nu",    "contacts", "C",      "sliding", "p",     "sxx",  "syy",
+        "szz",   "sxy",      "sxz",    "syz",     "Ekin",  "Erot", "Epot",
+        "ratio", "maxov",    "meanov", "eps",     "builds" };
 #define NLOG (sizeof log_names / sizeof log_names[0])
-#define LOG_RATIO 21 /* log_names[LOG_RATIO] is "ratio" */
+#define LOG_RATIO 21  /* log_names[LOG_RATIO] is "ratio" */
+#define LOG_BUILDS 25 /* ... and [LOG_BUILDS] "builds" (a whole number) */
 
 typedef struct {
   cli_ctx *c;
@@ -618,7 +619,8 @@ on_output(gn_dem *d, void *user)
                        ob.epot > 0 ? ob.ekin / ob.epot : NAN,
                        ob.max_overlap,
                        ob.mean_overlap,
-                       eps };
+                       eps,
+                       ob.rebuilds };
   /* issue 9: a non-finite value is an overflow or a blown-up run, never a
    * number in a row; the one documented nan is ratio without contact
    * energy.  The row goes through the overflow helper as every table's
@@ -637,6 +639,8 @@ on_output(gn_dem *d, void *user)
     for (size_t k = 1; k < NLOG; k++)
       if (k == 2)
         gn_table_cell_long(r->log, r->stage);
+      else if (k == LOG_BUILDS)
+        gn_table_cell_long(r->log, (long)ob.rebuilds);
       else
         gn_table_cell_double(r->log, row[k]);
     if (gn_table_endrow(r->log) != GN_OK)

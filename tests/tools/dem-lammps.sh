@@ -54,6 +54,19 @@ for pair in gran/hooke/history gran/hertz/history; do
   near "$pg" "$plmp" 1e-9; ok $? "$pair: virial pressure $pg = LAMMPS $plmp"
   sl=$(column sliding g10.tsv | sort -g | tail -1)
   gt "$sl" 0; ok $? "$pair: friction is mobilised ($sl sliding)"
+  # the log's builds column against LAMMPS's own count of the same run
+  # ("Neighbor list builds", the builds after its setup one): the same
+  # skin (LAMMPS's 0.2 = --skin 0.2/r_min) and criterion (a sphere moved
+  # more than half the skin), so granum's count is LAMMPS's + 1 (its
+  # first build); measured 2 = 1 + 1 (the scene moves little in 1000 steps)
+  if [ $model = linear ]; then
+    run "$G" dem -i scene.dump --lammps --protocol gas --steps $ns --every $ns \
+      --dt 0.001 --model $model --kn $kn --kt $kt --gn "$gn" --gt "$gt" --mu 0.5 \
+      --gb 0 --density 1 --skin "$(awk 'BEGIN { printf "%.17g", 0.2 / 0.525 }')" --log gs.tsv
+    bg=$(column builds gs.tsv | tail -1) bl=$(awk '/^Neighbor list builds/ { print $NF }' lmp.out)
+    [ "$rc" -eq 0 ] && [ "${bl:-0}" -ge 1 ] && [ "${bg:-x}" = $((bl + 1)) ]
+    ok $? "$pair: the log's builds $bg = LAMMPS's neighbor list builds $bl + 1"
+  fi
 done
 
 # 1b. the same on a polydisperse scene (diameters 1.05 (1 +- 0.15)) with
