@@ -3,11 +3,19 @@
 # sh bench/bench-dem.sh OUTDIR with $GRANUM set):
 #  1. speed against LAMMPS (lmp -in, one process, pair gran/hooke/history,
 #     fix nve/sphere) on the scene of issue 12 (see below), N = 1000,
-#     9261, 111132 and 1000188, three rounds, min/median/max of the
-#     whole-process and the step-only ratios (bench-dem-speed.tsv); the
-#     scaling of granum's cost per particle-step with N, sorted and in the
-#     given (random) order (bench-dem-scaling.tsv); the speed-up of 2
-#     threads over 1 (bench-dem-threads.tsv);
+#     9261, 111132 and 1000188 from the same positions, 3 alternating
+#     rounds, min/median/max of the whole-process and the step-only ratios
+#     and each program's list builds (bench-dem-speed.tsv); the scaling of
+#     granum's cost per particle-step with N at equal phases (every N the
+#     same warm-up to a checkpoint, then the same timed steps from it),
+#     sorted and in the given (random) order, with the list builds of the
+#     timed steps (bench-dem-scaling.tsv); the speed-up of 2 threads over
+#     1 at N 9261, 111132 and 1000188 from the same checkpoints, with the
+#     machine's load (bench-dem-threads.tsv).  The whole takes about 10
+#     CPU minutes here, most of it at N 1000188 (its rows: one warm-up of
+#     1000 steps, 200-step runs, 40 steps against LAMMPS); the BENCH_DEM_*
+#     variables below choose the sizes and steps (BENCH_DEM_ACCURACY=0
+#     skips part 2);
 #  2. accuracy against the time step: the largest relative energy error of
 #     the undamped frictionless packing over 20 t_c (second order), and the
 #     error of the restitution coefficient of a damped head-on collision
@@ -59,123 +67,234 @@ awk -v R=1 -v seed=1 -v rho=$rho -v dump="$W/s1x1x1.dump" -v data="$W/s1x1x1.dat
 rmin=$(awk '/^ITEM: PARTICLES/ { p = 1; next } /^ITEM:/ { p = 0 } p { if (m == "" || $5 < m) m = $5 } END { printf "%.17g", m }' "$W/s1x1x1.dump")
 dtb=$(awk -v r="$rmin" -v rho=$rho 'BEGIN { pi = atan2(0, -1); m = 0.5 * rho * 4 / 3 * pi * r ^ 3; printf "%.17g", pi / sqrt(1e5 / m - 1) / 50 }')
 skin=$(awk -v r="$rmin" 'BEGIN { printf "%.17g", 0.2 / r }')
-gcmd() { # gcmd S STEPS: the granum command on scene S (one string)
-  e=$2; [ "$e" -gt 0 ] || e=1 # --every >= 1 (0 steps: the start-up alone)
-  echo "'$GRANUM' dem -i '$W/$1.dump' --lammps --damping mass --protocol gas --steps $2 --every $e" \
-    "--dt $dtb --kn 1e5 --kt $kt --gn 2 --gt 1 --mu 0.5 --gb 0 --density $rho --skin $skin" \
-    "--max-overlap 0 --log /dev/null"
-}
-grun() { # grun S STEPS [extra]: CPU seconds of granum on scene S
-  g1=$1 g2=$2; shift 2
-  cpu sh -c "exec $(gcmd $g1 $g2) $* </dev/null"
-}
-lrun() { # lrun S STEPS: CPU seconds of LAMMPS on scene S
-  cpu "$LMP" -in "$W/in.bench" -var data "$W/$1.data" -var kt "$kt" -var dt "$dtb" -var nsteps $2 \
-    -log none -screen none
-}
 
-# Table 1: granum against LAMMPS.  Sizes RX x RY x RZ replicas of the
-# 9261 scene (N 1000: its own packing, prepared as the scene), steps
-# fewer at the large sizes (the whole table about 5 CPU minutes here);
-# BENCH_DEM_SIZES="RX RY RZ:STEPS ..." (k for the N 1000 packing)
-# overrides.  Per size three rounds, each granum 0 steps, LAMMPS 0 steps,
-# granum STEPS, LAMMPS STEPS in turn: whole-process ratios (start-up and
-# reading included, the issue's figure) and step-only ratios (each
-# program's STEPS run less its 0-step run of the same round: the cost of
-# the steps alone), min/median/max over the rounds.
+# Timing.  tm CMD...: one run of CMD (its stdout in $W/run.out, stderr in
+# $W/run.err), sets Tw and Tc, the wall and CPU seconds of the whole
+# process (bench/bench-time: wait4's user + system, threads included;
+# GNU time when $BENCH_TIME is not set).
+tm() {
+  if [ -n "${BENCH_TIME:-}" ]; then
+    set -- $("$BENCH_TIME" 1 - sh -c 'exec "$@" >"$0.out" 2>"$0.err"' "$W/run" "$@")
+    Tw=$1 Tc=$2 st=$6
+  else
+    st=0
+    /usr/bin/time -f '%e %U %S' -o "$W/time" "$@" >"$W/run.out" 2>"$W/run.err" || st=1
+    read -r Tw tu ts <"$W/time"
+    Tc=$(awk -v u="$tu" -v s="$ts" 'BEGIN { printf "%.3f", u + s }')
+  fi
+  [ "$st" = 0 ] || { cat "$W/run.err" >&2; echo "bench-dem: failed: $*" >&2; exit 1; }
+}
+clock=$([ -n "${BENCH_TIME:-}" ] && echo "bench/bench-time (wait4 user + system)" || bench_clock cpu)
+# lastcol FILE COL: column COL (by name) of the last row of a granum log
+lastcol() {
+  awk -F'\t' -v col="$2" '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+    { if (!n++) a = $c[col]; b = $c[col] } END { print b }' "$1"
+}
+# builds FILE: the list builds between the first and the last row of a log
+builds() {
+  awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+    { if (!n++) a = $c["builds"]; b = $c["builds"] } END { print b - a }' "$1"
+}
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a / b }'; }
+nsps() { # nsps T T0 N STEPS: ns per particle-step of T less T0
+  awk -v a="$1" -v c="$2" -v n="$3" -v s="$4" 'BEGIN { printf "%.1f", 1e9 * (a - c) / (n * s) }'
+}
+med() { bench_stats | cut -f2; }
+# idle share of the machine's processors between two reads of /proc/stat
+cpustat() { awk '/^cpu / { print $2 + $3 + $4 + $5 + $6 + $7 + $8 + $9, $5 + $6; exit }' /proc/stat 2>/dev/null || echo "0 0"; }
+idle() { # idle "TOTAL0 IDLE0" "TOTAL1 IDLE1": percent idle
+  echo "$1 $2" | awk '{ d = $3 - $1; printf "%.0f", (d > 0 ? 100 * ($4 - $2) / d : -1) }'
+}
+loadavg() { cut -d' ' -f1 /proc/loadavg 2>/dev/null || echo '?'; }
+# LAMMPS without an orted daemon (one process: Open MPI's singleton)
+OMPI_MCA_ess_singleton_isolated=1
+export OMPI_MCA_ess_singleton_isolated
+
+GOPT="--lammps --damping mass --protocol gas --dt $dtb --kn 1e5 --kt $kt --gn 2 --gt 1 --mu 0.5 --gb 0 --density $rho --skin $skin --max-overlap 0"
+grun() { # grun S STEPS [extra]: granum on scene S from its dump (log $W/g.tsv)
+  g1=$1 g2=$2; shift 2
+  e=$g2; [ "$e" -gt 0 ] || e=1 # --every >= 1 (0 steps: the start-up alone)
+  tm "$GRANUM" dem -i "$W/$g1.dump" $GOPT --steps $g2 --every $e --log "$W/g.tsv" "$@"
+}
+rrun() { # rrun CK STEPS [extra]: granum from checkpoint CK (log $W/g.tsv)
+  g1=$1 g2=$2; shift 2
+  e=$g2; [ "$e" -gt 0 ] || e=1
+  tm "$GRANUM" dem --restart "$g1" --protocol gas --steps $g2 --every $e --log "$W/g.tsv" "$@"
+}
+lrun() { # lrun S STEPS: LAMMPS on scene S (log $W/l.log)
+  tm "$LMP" -in "$W/in.bench" -var data "$W/$1.data" -var kt "$kt" -var dt "$dtb" -var nsteps $2 \
+    -log "$W/l.log" -screen none
+}
+lbuilds() { awk '/^Neighbor list builds/ { print $NF }' "$W/l.log"; }
+
 "$GRANUM" dem -n 1000 -w 1.5 --rmean 1 --nu 0.70 --rate 1e-2 --gas-time 5 --relax-time 20 \
   --mu 0.5 --max-overlap 0 --every 1000000 -o "$W/pack1k.dump" --log /dev/null
-[ -s "$W/sk.dump" ] || awk -v R=1 -v seed=7 -v rho=$rho -v dump="$W/sk.dump" -v data="$W/sk.data" -f "$SCENE" "$W/pack1k.dump"
-scene3() { # scene3 RX RY RZ: $W/sRXxRYxRZ.dump and .data; sets S (its name)
-  S=s$1x$2x$3
-  [ -s "$W/$S.dump" ] || awk -v RX=$1 -v RY=$2 -v RZ=$3 -v seed=$1$2$3 -v rho=$rho \
-    -v dump="$W/$S.dump" -v data="$W/$S.data" -f "$SCENE" "$W/pack.dump"
-}
-sizes=${BENCH_DEM_SIZES:-"k:20000 1x1x1:5000 2x2x3:400 6x6x3:40"}
-speed="$out/bench-dem-speed.tsv"
-scal="$out/bench-dem-scaling.tsv"
-{
-  echo "# bench-dem.sh: the scene of issue 12 (N 9261 jammed at nu 0.70, w 1.5, hooke/history mu 0.5, gamma_n 2, gamma_t 1, skin 0.2, dt = t_c/50 = $dtb); larger N: RX x RY x RZ replicas; N 1000: its own packing"
-  echo "# granum: $("$GRANUM" --version 2>/dev/null | head -1) (--lammps --damping mass, 1 thread); LAMMPS: ${LMP:-none} (1 process); $(bench_clock cpu) of the whole process; 3 rounds (granum 0 steps, LAMMPS 0 steps, granum, LAMMPS in turn)"
-  echo "# ratio = LAMMPS time / granum time round by round (granum's particle-steps/s over LAMMPS's): whole process, and steps only (each run less the 0-step run of its round); ns per particle-step of the steps only (medians)"
-  printf 'N\treplicas\tsteps\tgranum_min_s\tgranum_median_s\tgranum_max_s\tlammps_min_s\tlammps_median_s\tlammps_max_s\tratio_min\tratio_median\tratio_max\tgranum_setup_s\tlammps_setup_s\tstep_ratio_min\tstep_ratio_median\tstep_ratio_max\tgranum_ns_per_particle_step\tlammps_ns_per_particle_step\n'
-} >"$speed"
-: >"$W/scal"
-for rs in $sizes; do
-  rep=${rs%:*} NS=${rs#*:}
-  if [ "$rep" = k ]; then S=sk; else
+awk -v R=1 -v seed=7 -v rho=$rho -v dump="$W/sk.dump" -v data="$W/sk.data" -f "$SCENE" "$W/pack1k.dump"
+scene() { # scene k | RXxRYxRZ: $W/S.dump and .data made; sets S (its name) and N
+  if [ "$1" = k ]; then S=sk; else
+    S=s$1
     IFS=x read -r RX RY RZ <<EOR
-$rep
+$1
 EOR
-    scene3 $RX $RY $RZ
+    [ -s "$W/$S.dump" ] || awk -v RX=$RX -v RY=$RY -v RZ=$RZ -v seed=$RX$RY$RZ -v rho=$rho \
+      -v dump="$W/$S.dump" -v data="$W/$S.data" -f "$SCENE" "$W/pack.dump"
   fi
   N=$(awk '/^ITEM: PARTICLES/ { print $3; exit }' "$W/$S.dump")
-  tg="" tl="" t0g="" t0l="" rr="" sr="" pg="" pl=""
-  for k in 1 2 3; do
-    a0=$(grun $S 0); b0=nan
-    [ -n "$LMP" ] && b0=$(lrun $S 0)
-    a=$(grun $S $NS); b=nan
-    [ -n "$LMP" ] && b=$(lrun $S $NS)
+}
+R=${BENCH_DEM_ROUNDS:-3}
+
+# Table 1: granum against LAMMPS, both from the same scene (positions,
+# velocities, angular velocities; no tangential springs in either), the
+# same steps.  Sizes: RX x RY x RZ replicas of the 9261 scene (k: the N
+# 1000 packing prepared as the scene), steps fewer at the large sizes;
+# BENCH_DEM_SIZES="REP:STEPS ..." overrides (default below: about 4 CPU
+# minutes here, 1000188 the most of it), BENCH_DEM_ROUNDS the rounds [3].
+# Per size each round runs granum 0 steps, LAMMPS 0 steps, granum STEPS,
+# LAMMPS STEPS in turn: whole-process ratios (start-up and reading
+# included, the issue's figure) and step-only ratios (each program's STEPS
+# run less its 0-step run of the same round: the steps alone), min/median/
+# max over the rounds; the list builds of each program during the steps
+# (granum's log column builds less its first build; LAMMPS's "Neighbor
+# list builds"), so that a reader sees both ran the same phase; the
+# issue's target (1.5 at 9261, 1 elsewhere) beside them.
+sizes=${BENCH_DEM_SIZES:-"k:20000 1x1x1:5000 2x2x3:400 6x6x3:40"}
+speed="$out/bench-dem-speed.tsv"
+{
+  echo "# bench-dem.sh: the scene of issue 12 (N 9261 jammed at nu 0.70, w 1.5, hooke/history mu 0.5, gamma_n 2, gamma_t 1, skin 0.2, dt = t_c/50 = $dtb); larger N: RX x RY x RZ replicas; N 1000: its own packing"
+  echo "# granum: $("$GRANUM" --version 2>/dev/null | head -1) (--lammps --damping mass, 1 thread); LAMMPS: ${LMP:-none} (1 process); CPU seconds of the whole process, $clock; $R rounds (granum 0 steps, LAMMPS 0 steps, granum, LAMMPS in turn); load average $(loadavg) at the start"
+  echo "# ratio = LAMMPS time / granum time round by round (granum's particle-steps/s over LAMMPS's): whole process, and steps only (each run less the 0-step run of its round); ns per particle-step of the steps only (medians); builds: neighbour-list builds during the steps; target: the issue's least ratio"
+  printf 'N\treplicas\tsteps\tgranum_min_s\tgranum_median_s\tgranum_max_s\tlammps_min_s\tlammps_median_s\tlammps_max_s\tratio_min\tratio_median\tratio_max\tgranum_setup_s\tlammps_setup_s\tstep_ratio_min\tstep_ratio_median\tstep_ratio_max\tgranum_ns_per_particle_step\tlammps_ns_per_particle_step\tgranum_builds\tlammps_builds\ttarget\n'
+} >"$speed"
+for rs in $sizes; do
+  rep=${rs%:*} NS=${rs#*:}
+  scene $rep
+  tg="" tl="" t0g="" t0l="" rr="" sr="" pg="" pl="" k=0
+  while [ $k -lt $R ]; do
+    grun $S 0; a0=$Tc; b0=nan
+    [ -n "$LMP" ] && { lrun $S 0; b0=$Tc; }
+    grun $S $NS; a=$Tc; b=nan bg=$(($(lastcol "$W/g.tsv" builds) - 1)) bl=-
+    [ -n "$LMP" ] && { lrun $S $NS; b=$Tc bl=$(lbuilds); }
     tg="$tg $a" tl="$tl $b" t0g="$t0g $a0" t0l="$t0l $b0"
-    rr="$rr $(awk -v a="$a" -v b="$b" 'BEGIN { printf "%.3f", b / a }')"
+    rr="$rr $(ratio $b $a)"
     sr="$sr $(awk -v a="$a" -v b="$b" -v c="$a0" -v d="$b0" 'BEGIN { printf "%.3f", (b - d) / (a - c) }')"
-    pg="$pg $(awk -v a="$a" -v c="$a0" -v n=$N -v s=$NS 'BEGIN { printf "%.1f", 1e9 * (a - c) / (n * s) }')"
-    pl="$pl $(awk -v b="$b" -v d="$b0" -v n=$N -v s=$NS 'BEGIN { printf "%.1f", 1e9 * (b - d) / (n * s) }')"
+    pg="$pg $(nsps $a $a0 $N $NS)" pl="$pl $(nsps $b $b0 $N $NS)"
+    k=$((k + 1))
   done
-  g=$(echo $tg | bench_stats) l=$(echo $tl | bench_stats) r=$(echo $rr | bench_stats)
-  g0=$(echo $t0g | bench_stats | cut -f2) l0=$(echo $t0l | bench_stats | cut -f2)
-  q=$(echo $sr | bench_stats) ng=$(echo $pg | bench_stats | cut -f2) nl=$(echo $pl | bench_stats | cut -f2)
-  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep $NS "$g" "$l" "$r" $g0 $l0 "$q" $ng $nl >>"$speed"
-  printf '%s\t%s\t%s\t%s\t%s\n' $N $rep $NS $ng $nl >>"$W/scal"
+  target=1; [ "$N" = 9261 ] && target=1.5
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep $NS "$(echo $tg | bench_stats)" \
+    "$(echo $tl | bench_stats)" "$(echo $rr | bench_stats)" $(echo $t0g | med) $(echo $t0l | med) \
+    "$(echo $sr | bench_stats)" $(echo $pg | med) $(echo $pl | med) $bg $bl $target >>"$speed"
 done
 cat "$speed"
 
-# Table 2: scaling, granum's ns per particle-step (steps only, the medians
-# of table 1) against N, with the rows re-sorted along the Z curve at each
-# list build (the default) and in the scene's random order (--no-sort, one
-# round: a 0-step and a STEPS run); flat within 20 % is the issue's aim:
-# the last columns are the sorted cost over its median across N and the
-# largest over the smallest.
-med=$(cut -f4 "$W/scal" | bench_stats | cut -f2)
+# Table 2: scaling, granum's ns per particle-step against N at equal
+# phases.  Every N runs the same protocol: WARM steps from its scene
+# (no springs yet: the packing rearranges and the list is rebuilt often
+# at first, every ~80 steps at N 9261 against ~500 after 1000 steps),
+# which write a checkpoint (springs included); then from that checkpoint
+# (--restart: exact) a 0-step run and a STEPS run in turn, ROUNDS times;
+# ns per particle-step = (STEPS run - 0-step run) / (N STEPS), min/median/
+# max over the rounds, and the list builds in those STEPS (the same in
+# every round: the restart is exact).  Sorted: the default (re-sorted
+# along the Z curve at every build); given order: the same protocol with
+# --no-sort from the scene's random order (warm-up included), one round,
+# for N <= BENCH_DEM_GIVEN_MAX [200000].  Flat within 20 % is the issue's
+# aim: each sorted row over the rows' median, and the largest over the
+# smallest.  The rounds are R ceil(NREF / N) below N NREF (a 200-step
+# run at N 1000 is 20 ms against a start-up of 80: the median of many
+# differences), R above; the given order takes one in R of them.
+# BENCH_DEM_SCALING="REP ..." (default k 1x1x1 2x2x3 6x6x3: N 1000 to
+# 1000188), BENCH_DEM_WARM [1000], BENCH_DEM_STEPS [200],
+# BENCH_DEM_NREF [20000].
+ssizes=${BENCH_DEM_SCALING:-"k 1x1x1 2x2x3 6x6x3"}
+WARM=${BENCH_DEM_WARM:-1000}
+NS=${BENCH_DEM_STEPS:-200}
+GMAX=${BENCH_DEM_GIVEN_MAX:-200000}
+NREF=${BENCH_DEM_NREF:-20000}
+scal="$out/bench-dem-scaling.tsv"
+: >"$W/scal"
+for rep in $ssizes; do
+  scene $rep
+  tm "$GRANUM" dem -i "$W/$S.dump" $GOPT --steps $WARM --every $WARM --log /dev/null --checkpoint "$W/$S.ck"
+  tw=$Tc pg="" k=0
+  # more rounds where a run is short (N < NREF): R ceil(NREF / N)
+  RN=$(awk -v r=$R -v n=$N -v m=$NREF 'BEGIN { k = int((m + n - 1) / n); print r * (k > 1 ? k : 1) }')
+  while [ $k -lt $RN ]; do
+    rrun "$W/$S.ck" 0; a0=$Tc
+    rrun "$W/$S.ck" $NS; a=$Tc
+    pg="$pg $(nsps $a $a0 $N $NS)" b=$(builds "$W/g.tsv")
+    k=$((k + 1))
+  done
+  gv=- gb=-
+  if [ "$N" -le "$GMAX" ]; then
+    tm "$GRANUM" dem -i "$W/$S.dump" $GOPT --no-sort --steps $WARM --every $WARM --log /dev/null \
+      --checkpoint "$W/$S.ckg"
+    pv="" k=0
+    while [ $k -lt $((RN / R)) ]; do
+      rrun "$W/$S.ckg" 0; a0=$Tc
+      rrun "$W/$S.ckg" $NS; pv="$pv $(nsps $Tc $a0 $N $NS)" gb=$(builds "$W/g.tsv")
+      k=$((k + 1))
+    done
+    gv=$(echo $pv | med)
+    rm -f "$W/$S.ckg"
+  fi
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep "$(echo $pg | bench_stats)" $b $gv $gb $tw $RN >>"$W/scal"
+done
+m=$(cut -f4 "$W/scal" | med)
 {
-  echo "# bench-dem.sh: ns per particle-step against N (steps only: a 0-step run subtracted; $(bench_clock cpu)); sorted: table 1's medians; given order: --no-sort, the scene's random order, one round"
-  printf 'N\treplicas\tsteps\tsorted_ns_per_particle_step\tgiven_order_ns_per_particle_step\tlammps_ns_per_particle_step\tsorted_over_median\tlammps_over_granum\n'
-  while IFS='	' read -r N rep NS ng nl; do
-    if [ "$rep" = k ]; then S=sk; else S=s$rep; fi
-    u0=$(grun $S 0 --no-sort) u1=$(grun $S $NS --no-sort)
-    nu=$(awk -v a="$u0" -v b="$u1" -v n=$N -v s=$NS 'BEGIN { printf "%.1f", 1e9 * (b - a) / (n * s) }')
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep $NS $ng $nu $nl \
-      "$(awk -v a=$ng -v m=$med 'BEGIN { printf "%.3f", a / m }')" "$(awk -v a=$ng -v b=$nl 'BEGIN { printf "%.3f", b / a }')"
+  echo "# bench-dem.sh: ns per particle-step against N at equal phases: every N $WARM warm-up steps from its scene to a checkpoint, then rounds (R ceil($NREF/N), R = $R) of a 0-step and a $NS-step run from it (--restart), the difference over N x $NS; $clock; load average $(loadavg) at the end"
+  echo "# sorted: the default order (Z curve at every build); given: --no-sort from the scene's random order (the same protocol, one round; - above N $GMAX); builds: neighbour-list builds in the $NS timed steps; over_median: the sorted median over the rows' median"
+  printf 'N\treplicas\tsorted_min_ns\tsorted_median_ns\tsorted_max_ns\tbuilds\tgiven_order_ns\tgiven_builds\twarmup_cpu_s\trounds\tover_median\n'
+  while IFS='	' read -r N rep a b c bd gv gb tw rn; do
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep $a $b $c $bd $gv $gb $tw $rn "$(ratio $b $m)"
   done <"$W/scal"
-  echo "# sorted: largest over smallest ns per particle-step $(cut -f4 "$W/scal" | sort -g | awk 'NR == 1 { a = $1 } { b = $1 } END { printf "%.3f", b / a }') (flat within 20 %: <= 1.2)"
+  cut -f4 "$W/scal" | sort -g | awk 'NR == 1 { a = $1 } { b = $1 } END { r = b / a
+    printf "# sorted medians: largest over smallest %.3f (flat within 20 %%: <= 1.2: %s)\n", r, r <= 1.2 ? "yes" : "no" }'
 } >"$scal"
 cat "$scal"
 
-# Table 3: threads.  granum --threads 1 against --threads 2, wall seconds
-# of the whole process (start-up included), OMP_WAIT_POLICY=passive (the
-# setting granum-dem(1) gives for shared machines: idle threads sleep), 3
-# alternating runs each; speed-up = 1-thread time / 2-thread time run by
-# run.  BENCH_DEM_THREADS="RX RY RZ:STEPS ..." overrides the sizes.
+# Table 3: threads.  granum --threads 1 against --threads 2 from table 2's
+# checkpoints (the same phase), OMP_WAIT_POLICY=passive (the setting
+# granum-dem(1) gives for shared machines: idle threads sleep); per round
+# a 0-step and a STEPS run at 1 thread, then at 2; wall seconds; speed-up
+# = 1-thread over 2-thread time round by round, of the whole process and
+# of the steps alone (less the 0-step runs), min/median/max; the CPU
+# seconds of the 2-thread steps over the 1-thread ones; the load average
+# before and after each row and the share of the machine's processors
+# idle during it (other work on the second core makes the figure
+# meaningless: read it on a quiet machine).  BENCH_DEM_THREADS="REP ..."
+# (among table 2's sizes) [1x1x1 2x2x3 6x6x3], the steps BENCH_DEM_STEPS.
 thr="$out/bench-dem-threads.tsv"
 {
-  echo "# bench-dem.sh: granum --threads 1 and 2 on the scene of table 1, wall seconds of the whole process, OMP_WAIT_POLICY=passive, 3 alternating runs; $(nproc 2>/dev/null || echo '?') processors, load average $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)"
-  printf 'N\treplicas\tsteps\tthreads1_min_s\tthreads1_median_s\tthreads1_max_s\tthreads2_min_s\tthreads2_median_s\tthreads2_max_s\tspeedup_min\tspeedup_median\tspeedup_max\n'
+  echo "# bench-dem.sh: granum --threads 1 and 2 from table 2's checkpoints ($NS steps), OMP_WAIT_POLICY=passive, $R rounds; wall seconds; $(nproc 2>/dev/null || echo '?') processors; speed-up = 1-thread time / 2-thread time: whole process and steps only (0-step runs subtracted); cpu_ratio: 2-thread CPU of the steps over 1-thread's; idle: percent of the machine's processor time idle during the row"
+  printf 'N\treplicas\tsteps\tthreads1_median_s\tthreads2_median_s\tspeedup_min\tspeedup_median\tspeedup_max\tstep_speedup_min\tstep_speedup_median\tstep_speedup_max\tcpu_ratio\tload_before\tload_after\tidle_percent\n'
 } >"$thr"
-tsizes=${BENCH_DEM_THREADS:-"1x1x1:2000 2x2x3:200"}
-for rs in $tsizes; do
-  rep=${rs%:*} NS=${rs#*:}
-  IFS=x read -r RX RY RZ <<EOR
-$rep
-EOR
-  scene3 $RX $RY $RZ
-  N=$(awk '/^ITEM: PARTICLES/ { print $3; exit }' "$W/$S.dump")
-  bench_alternate wall 3 env OMP_WAIT_POLICY=passive sh -c "$(gcmd $S $NS) --threads 1" -- \
-    env OMP_WAIT_POLICY=passive sh -c "$(gcmd $S $NS) --threads 2"
-  printf '%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep $NS "$(echo $ta | bench_stats)" "$(echo $tb | bench_stats)" "$(echo $tr | bench_stats)" >>"$thr"
+tsizes=${BENCH_DEM_THREADS:-"1x1x1 2x2x3 6x6x3"}
+OMP_WAIT_POLICY=passive
+export OMP_WAIT_POLICY
+for rep in $tsizes; do
+  scene $rep
+  [ -s "$W/$S.ck" ] || { echo "bench-dem: threads: $rep is not among BENCH_DEM_SCALING's sizes" >&2; continue; }
+  l0=$(loadavg) c0=$(cpustat) w1="" w2="" sp="" ss="" cr="" k=0
+  while [ $k -lt $R ]; do
+    rrun "$W/$S.ck" 0 --threads 1; a0=$Tw c10=$Tc
+    rrun "$W/$S.ck" $NS --threads 1; a=$Tw c1=$Tc
+    rrun "$W/$S.ck" 0 --threads 2; b0=$Tw c20=$Tc
+    rrun "$W/$S.ck" $NS --threads 2; b=$Tw c2=$Tc
+    w1="$w1 $a" w2="$w2 $b" sp="$sp $(ratio $a $b)"
+    ss="$ss $(awk -v a=$a -v c=$a0 -v b=$b -v d=$b0 'BEGIN { printf "%.3f", (a - c) / (b - d) }')"
+    cr="$cr $(awk -v a=$c1 -v c=$c10 -v b=$c2 -v d=$c20 'BEGIN { printf "%.3f", (b - d) / (a - c) }')"
+    k=$((k + 1))
+  done
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' $N $rep $NS $(echo $w1 | med) $(echo $w2 | med) \
+    "$(echo $sp | bench_stats)" "$(echo $ss | bench_stats)" $(echo $cr | med) $l0 $(loadavg) "$(idle "$c0" "$(cpustat)")" >>"$thr"
 done
 cat "$thr"
+unset OMP_WAIT_POLICY
+for rep in $ssizes; do scene $rep; rm -f "$W/$S.ck"; done
 
-# accuracy against dt
+# accuracy against dt (BENCH_DEM_ACCURACY=0 skips it)
+[ "${BENCH_DEM_ACCURACY:-1}" != 0 ] || exit 0
 acc="$out/bench-dem-dt.tsv"
 "$GRANUM" dem -n 1000 --nu 0.70 --rate 1e-2 --gas-time 5 --relax-time 50 --every 1000000 \
   -o "$W/acc.dump" --log /dev/null
