@@ -921,6 +921,12 @@ typedef struct {
   int depth; /* of the object whose header is being walked */
   int group; /* a symbol table or link info message seen in it */
   uint64_t root_btree, root_heap; /* of the root group */
+  /* dense storage's fractal heap blocks and heap objects read so far, in
+   * every heap of the file: at most the file's size and twice it (its
+   * blocks lie apart; each object is named once in each of two indexes),
+   * so that many heaps of blocks that overlap cannot make the walk read
+   * the file many times over */
+  uint64_t fh_bytes, fh_objbytes;
   uint64_t (*span)[2]; /* the chunks of the dataset walked: address, size */
   size_t nspan, capspan;
   struct chunkst {
@@ -1946,7 +1952,7 @@ struct bt2info {
   const char *what;
   const char *(*rec)(walker *w, bt2info *bt, const unsigned char *r);
   fheap *fh;
-  uint64_t lastkey, objbytes; /* the heap objects' bytes read (<= file) */
+  uint64_t lastkey;
   uint64_t *ids; /* the heap offsets of the objects of its records */
   size_t nids, capids;
 };
@@ -2161,7 +2167,6 @@ struct fheap {
   unsigned maxbits;
   uint64_t (*blk)[3];
   size_t nblk, capblk;
-  uint64_t bytes; /* of its blocks read so far: at most the file's size */
   const char *what;
 };
 
@@ -2198,8 +2203,14 @@ fh_read(walker *w, fheap *fh, uint64_t a, uint64_t len, const char *what,
         const char **why)
 {
   unsigned char *b = NULL;
-  if (a > w->r->fsize || len > w->r->fsize - a
-      || len > w->r->fsize - fh->bytes) {
+  if (len > w->r->fsize - w->fh_bytes) {
+    snprintf(w->r->why, sizeof w->r->why,
+             "%s %s: the heaps' blocks add up to more than the file", fh->what,
+             what);
+    *why = w->r->why;
+    return NULL;
+  }
+  if (a > w->r->fsize || len > w->r->fsize - a) {
     snprintf(w->r->why, sizeof w->r->why,
              "%s %s lies beyond the end of the file", fh->what, what);
     *why = w->r->why;
@@ -2226,7 +2237,7 @@ fh_read(walker *w, fheap *fh, uint64_t a, uint64_t len, const char *what,
     *why = w->r->why;
     return NULL;
   }
-  fh->bytes += len;
+  w->fh_bytes += len;
   return b;
 }
 
@@ -2376,7 +2387,7 @@ fh_open(walker *w, fheap *fh, uint64_t a)
 
 /* The object of the heap id at id: a managed object (type 0; huge and
  * tiny ones refused by fh_open), inside one direct block after its
- * header, read into a new buffer (*len bytes), counted in bt->objbytes
+ * header, read into a new buffer (*len bytes), counted in w->fh_objbytes
  * (at most the file's size); NULL and *why when not. */
 static unsigned char *
 fh_object(walker *w, bt2info *bt, const unsigned char *id, uint64_t *len,
@@ -2405,11 +2416,12 @@ fh_object(walker *w, bt2info *bt, const unsigned char *id, uint64_t *len,
     *why = fh_why(w, fh, "object outside its blocks");
     return NULL;
   }
-  if (n > w->r->fsize - bt->objbytes) {
-    *why = fh_why(w, fh, "whose objects add up to more than the file");
+  if (n > 2 * w->r->fsize - w->fh_objbytes) {
+    *why = fh_why(w, fh,
+                  "whose objects read add up to more than twice the file");
     return NULL;
   }
-  bt->objbytes += n;
+  w->fh_objbytes += n;
   if (bt->nids == bt->capids) {
     size_t nc = bt->capids ? 2 * bt->capids : 64;
     void *p = nc < SIZE_MAX / 8 ? realloc(bt->ids, nc * 8) : NULL;

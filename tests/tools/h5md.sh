@@ -400,8 +400,81 @@ if [ $have_h5py = 1 ]; then
       grep -q "${f##*/}: damaged HDF5 structure at .*$m" "$TMPD/err"
     ok $? "$k, ${f##*/}: exit 1, '$m' ($(cat "$TMPD/err"))"
   done
+  # the fractal heaps' blocks of the whole file at most its size (their
+  # blocks lie apart in a valid file): 40 datasets of 9 attributes (40
+  # heaps) whose root direct blocks, each made 16 KB (its checksums made
+  # right; blocks that overlap) add up to 25 x 16 KB of a 94 KB file:
+  # refused (each heap alone within the file was accepted before, and the
+  # walk read the file many times over); made 1 KB each (40 KB): read
+  cat > "$TMPD/budget.py" <<'PY'
+import struct, sys, h5py, numpy as np
+out, big = sys.argv[1], int(sys.argv[2])
+M = 0xffffffff
+def rot(x, n):
+    return ((x << n) | (x >> (32 - n))) & M
+def lookup3(k):  # hashlittle, initval 0 (HDF5 File Format Specification)
+    n, i = len(k), 0
+    a = b = c = (0xdeadbeef + n) & M
+    while n > 12:
+        a, b, c = [(v + struct.unpack_from('<I', k, i + 4 * j)[0]) & M
+                   for j, v in enumerate((a, b, c))]
+        a = (a - c) & M; a ^= rot(c, 4); c = (c + b) & M
+        b = (b - a) & M; b ^= rot(a, 6); a = (a + c) & M
+        c = (c - b) & M; c ^= rot(b, 8); b = (b + a) & M
+        a = (a - c) & M; a ^= rot(c, 16); c = (c + b) & M
+        b = (b - a) & M; b ^= rot(a, 19); a = (a + c) & M
+        c = (c - b) & M; c ^= rot(b, 4); b = (b + a) & M
+        n -= 12; i += 12
+    if n == 0:
+        return c
+    t = bytes(k[i:i + n]) + bytes(12 - n)
+    a, b, c = [(v + struct.unpack_from('<I', t, 4 * j)[0]) & M
+               for j, v in enumerate((a, b, c))]
+    c ^= b; c = (c - rot(b, 14)) & M
+    a ^= c; a = (a - rot(c, 11)) & M
+    b ^= a; b = (b - rot(a, 25)) & M
+    c ^= b; c = (c - rot(b, 16)) & M
+    a ^= c; a = (a - rot(c, 4)) & M
+    b ^= a; b = (b - rot(a, 14)) & M
+    c ^= b; c = (c - rot(b, 24)) & M
+    return c
+with h5py.File(out, "w", libver="latest") as f:
+    for k in range(40):
+        d = f.create_dataset("d%02d" % k, data=np.arange(3.0))
+        for j in range(9):
+            d.attrs["a%d" % j] = j
+data = bytearray(open(out, "rb").read())
+size, n = len(data), 0
+h = data.find(b"FRHP")
+while h >= 0:
+    root, rows = struct.unpack_from("<QH", data, h + 132)
+    ob = (struct.unpack_from("<H", data, h + 128)[0] + 7) // 8
+    # the root direct block made `big` bytes (the starting block size;
+    # its objects still in its first 512), checksums made right
+    if rows == 0 and root + big <= size and data[root:root + 4] == b"FHDB":
+        struct.pack_into("<Q", data, h + 112, big)
+        struct.pack_into("<I", data, h + 142, lookup3(data[h:h + 142]))
+        ck = root + 13 + ob
+        data[ck:ck + 4] = bytes(4)
+        struct.pack_into("<I", data, ck, lookup3(data[root:root + big]))
+        n += 1
+    h = data.find(b"FRHP", h + 1)
+open(out, "wb").write(data)
+print(n, size)
+PY
+  for bb in 16384:1 1024:0; do
+    /usr/bin/python3 "$TMPD/budget.py" "$TMPD/bud-${bb%%:*}.h5" "${bb%%:*}" > /dev/null
+    run "$GRANUM" convert -F hdf5 "$TMPD/bud-${bb%%:*}.h5"
+    if [ "${bb#*:}" = 1 ]; then
+      [ "$rc" -eq 1 ] && grep -q "bud-16384.h5: damaged HDF5 structure at /d[0-9]*: a dense attribute heap direct block: the heaps' blocks add up to more than the file" "$TMPD/err"
+      ok $? "fractal heaps whose blocks add up to more than the file: refused, naming file and dataset ($(cat "$TMPD/err"))"
+    else
+      [ "$rc" -eq 1 ] && grep -q "bud-1024.h5: not a granum HDF5 dump" "$TMPD/err"
+      ok $? "the same heaps of 1 KB blocks (40 KB in all): walked (then not a granum dump: $(cat "$TMPD/err"))"
+    fi
+  done
 else
-  for k in $(seq 72); do skip "/usr/bin/python3 without h5py"; done
+  for k in $(seq 74); do skip "/usr/bin/python3 without h5py"; done
 fi
 
 # a particle count that changes between snapshots (a pour with insertion),
