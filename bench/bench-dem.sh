@@ -11,11 +11,11 @@
 #     sorted and in the given (random) order, with the list builds of the
 #     timed steps (bench-dem-scaling.tsv); the speed-up of 2 threads over
 #     1 at N 9261, 111132 and 1000188 from the same checkpoints, with the
-#     machine's load (bench-dem-threads.tsv).  The whole takes about 10
-#     CPU minutes here, most of it at N 1000188 (its rows: one warm-up of
-#     1000 steps, 200-step runs, 40 steps against LAMMPS); the BENCH_DEM_*
-#     variables below choose the sizes and steps (BENCH_DEM_ACCURACY=0
-#     skips part 2);
+#     machine's load (bench-dem-threads.tsv).  The whole took 16 CPU
+#     minutes here (49 wall at load 10-22), most of it at N 1000188 (its
+#     rows: one warm-up of 1000 steps, 200-step runs, 40 steps against
+#     LAMMPS); the BENCH_DEM_* variables below choose the sizes and steps
+#     (BENCH_DEM_ACCURACY=0 skips part 2);
 #  2. accuracy against the time step: the largest relative energy error of
 #     the undamped frictionless packing over 20 t_c (second order), and the
 #     error of the restitution coefficient of a damped head-on collision
