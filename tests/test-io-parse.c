@@ -661,6 +661,64 @@ main(void)
            "and field%s%s",
            rows, rbad ? ": " : "", why);
   }
+  {
+    /* gni_text_line's newline search (16 bytes at a time, text.c find_nl)
+     * over a 3 MB file of random lines of 0..200 bytes (the lengths around
+     * 16 and 32 more often; printable bytes, blanks and tabs; some ending
+     * in \r\n), so that lines cross the 1 MB buffer's refills: every line
+     * back as written (the \r dropped), the count, then GN_EOF.  The
+     * reference is the list of lines the test wrote. */
+    char dir[512];
+    tu_scratch(dir, sizeof dir, "test-io-parse");
+    const char *path = tu_path(dir, "lines.txt");
+    FILE *f = fopen(path, "w");
+    if (!f)
+      return 99;
+    size_t nlines = 0, total = 0;
+    uint64_t seed = rng;
+    while (total < 3000000) {
+      char l[256];
+      size_t n = next() % 4 ? next() % 201 : 14 + next() % 20;
+      for (size_t q = 0; q < n; q++) {
+        uint64_t u = next() % 100;
+        l[q] = u < 10 ? ' ' : u < 12 ? '\t' : (char)('!' + u % 94);
+      }
+      fwrite(l, 1, n, f);
+      fputs(next() % 8 ? "\n" : "\r\n", f);
+      total += n + 1;
+      nlines++;
+    }
+    fclose(f);
+    rng = seed; /* the same lines again, to compare */
+    gni_text *t;
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    size_t got = 0, wrong = 0, first = 0;
+    int rc = gni_text_open(&t, path, &e);
+    if (rc == GN_OK) {
+      char *line;
+      size_t len;
+      while ((rc = gni_text_line(t, &line, &len, &e)) == GN_OK) {
+        char l[256];
+        size_t n = next() % 4 ? next() % 201 : 14 + next() % 20;
+        for (size_t q = 0; q < n; q++) {
+          uint64_t u = next() % 100;
+          l[q] = u < 10 ? ' ' : u < 12 ? '\t' : (char)('!' + u % 94);
+        }
+        (void)next();
+        got++;
+        if ((len != n || memcmp(line, l, n) != 0 || line[n] != '\0')
+            && !wrong++)
+          first = got;
+      }
+      gni_text_close(&t);
+    }
+    tap_ok(got == nlines && wrong == 0 && rc == GN_EOF,
+           "%zu of %zu random lines (0..200 bytes, 3 MB: across the buffer's "
+           "refills) read back as written; %zu differ (the first: line %zu)",
+           got, nlines, wrong, first);
+    tu_rmtree(dir);
+  }
   tap_ok(gni_text_count_fields("  a b\t c  ") == 3
              && gni_text_count_fields("") == 0,
          "field count");

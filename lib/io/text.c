@@ -201,6 +201,29 @@ nul_error(gni_text *t, gn_errctx *e)
                       "a NUL byte (a binary or damaged file?)");
 }
 
+/* memchr(s, '\n', n) for a line of the buffer: 16 bytes at a time inline
+ * (a dump's line is some 30 to 100 bytes; memchr was a call a line).  It
+ * reads up to 15 bytes beyond s + n, which the buffer's GNI_TEXT_PAD
+ * bytes after the data keep readable. */
+static inline char *
+find_nl(char *s, size_t n)
+{
+#if defined(__SSE2__)
+  const __m128i nlv = _mm_set1_epi8('\n');
+  for (size_t off = 0; off < n; off += 16) {
+    __m128i x = _mm_loadu_si128((const __m128i *)(const void *)(s + off));
+    unsigned m = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(x, nlv));
+    if (n - off < 16)
+      m &= (1u << (n - off)) - 1; /* the bytes of the data only */
+    if (m)
+      return s + off + (unsigned)__builtin_ctz(m);
+  }
+  return NULL;
+#else
+  return memchr(s, '\n', n);
+#endif
+}
+
 int
 gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e)
 {
@@ -214,7 +237,7 @@ gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e)
   t->last = NULL;
   for (;;) {
     char *s = t->buf + t->start;
-    char *nl = memchr(s, '\n', t->end - t->start);
+    char *nl = find_nl(s, t->end - t->start);
     if (nl && t->nul < (size_t)(nl - t->buf))
       return nul_error(t, e);
     if (nl) {
@@ -723,6 +746,28 @@ gni_text_double_row(char **pp, double *v)
   return double_row(pp, v);
 }
 
+/* gni_text_skip_field on a line from gni_text_line: the end of a field
+ * of up to 15 bytes (a LAMMPS index column) from one 16-byte load, longer
+ * ones byte by byte from there.  Reads p[0..15] (p is before the line's
+ * NUL: the buffer's zeros after it keep them readable). */
+static GNI_ALWAYS_INLINE char *
+skip_field(char *p)
+{
+#if defined(__SSE2__)
+  __m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
+  __m128i endb
+      = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(x, _mm_setzero_si128()),
+                                  _mm_cmpeq_epi8(x, _mm_set1_epi8(' '))),
+                     _mm_cmpeq_epi8(x, _mm_set1_epi8('\t')));
+  unsigned endm = (unsigned)_mm_movemask_epi8(endb);
+  if (endm)
+    return p + __builtin_ctz(endm);
+  return gni_text_skip_field(p + 16);
+#else
+  return gni_text_skip_field(p);
+#endif
+}
+
 int
 gni_text_row(char **pp, size_t ncol, const int *slot, double *vals, size_t *col)
 {
@@ -739,7 +784,7 @@ gni_text_row(char **pp, size_t ncol, const int *slot, double *vals, size_t *col)
         return bad;
       p = q;
     } else {
-      p = gni_text_skip_field(p);
+      p = skip_field(p);
     }
     p = gni_text_skip_blanks(p);
   }
