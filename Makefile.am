@@ -104,13 +104,14 @@ tests_tools_numcheck_LDADD = -lm
 tests_tools_numcheck_LINK = $(GN_CHECKLINK)
 # make -jN starts the tests in the order of TESTS: the longest first, so
 # that none of them runs alone at the end.  A module adds its long ones
-# (more than ~3 s of CPU: gnuplot and chromium, a corpus of damaged files,
-# DEM runs) to GN_TESTS_LONG, the others to TESTS; the longest of all
+# (more than ~1.5 s of CPU: gnuplot and chromium, a corpus of damaged
+# files, DEM runs, the C tests that hold 1e5 random values against glibc)
+# to GN_TESTS_LONG, the others to TESTS; the longest of all
 # (report.sh: 12-16 s of CPU and of wall, chromium's and the signal cases'
 # waits) is GN_TESTS_FIRST.
 GN_TESTS_FIRST =
-GN_TESTS_LONG = tests/tools/examples.sh tests/tools/manpages.sh
-TESTS = $(GN_TESTS_FIRST) $(GN_TESTS_LONG) tests/tools/numcheck.sh tests/test-table \
+GN_TESTS_LONG = tests/tools/examples.sh tests/tools/manpages.sh tests/test-table
+TESTS = $(GN_TESTS_FIRST) $(GN_TESTS_LONG) tests/tools/numcheck.sh \
 	tests/tools/front.sh
 # the library contract: exported symbols = the headers; GSL never aborts
 TESTS += tests/tools/symbols.sh tests/test-gsl-handler tests/test-enum
@@ -136,8 +137,12 @@ GN_CHECKLINK = $(CCLD) $(AM_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@
 # with -Werror).  CFLAGS given on make's command line is used as given.
 tests/%.o: CFLAGS += -Og
 tests/test-cg.o: CFLAGS += -O2
+# libtool writes the archive before the .la: given the .la's time, the
+# archive is up to date and this recipe does not run on every make (a
+# pending recipe holds the C tests behind all the shell tests under -jN).
 lib/.libs/libgranum.a: lib/libgranum.la
 	@test -f $@ || { echo "$@ missing: make check links its programs against the static library (configure without --disable-static)" >&2; exit 1; }
+	@touch -r lib/libgranum.la $@
 
 # ---- benchmarks (never part of make check) ---------------------------------
 GN_BENCHES =

@@ -127,6 +127,12 @@ AS_IF([test -n "$SAN_CFLAGS"], [SAN_CFLAGS="$SAN_CFLAGS -g -O1"])
 AC_SUBST([SAN_CFLAGS])
 
 AC_CONFIG_FILES([Makefile granum.pc])
+# config.status writes stamp-h1 after config.h, so that stamp-h1 is the
+# newer and make runs config.h's rule (a no-op) on every invocation; under
+# make -jN that pending recipe holds every C test behind all the shell
+# tests, whatever TESTS's order (the long ones then run last, alone).
+# The stamp takes config.h's time: equal times are up to date.
+AC_CONFIG_COMMANDS([stamp-h1-time], [if test -f stamp-h1; then touch -r config.h stamp-h1; fi])
 AC_OUTPUT
 
 AC_MSG_NOTICE([
