@@ -57,32 +57,6 @@ static const char *const kind_name[NKIND]
 
 enum { MAXSNAP = 1000 };
 
-/* REF's snapshots (at most MAXSNAP) in ref[0..*nref): 0, or the reader's
- * status. */
-static int
-read_ref(const char *path, gn_snapshot *ref, size_t *nref, gn_errctx *e)
-{
-  gn_errctx_clear(e);
-  gn_io_reader_opts o;
-  gn_io_reader_opts_init(&o);
-  o.format = GN_IO_FORMAT_HDF5;
-  o.path = path;
-  gn_io_reader *r;
-  *nref = 0;
-  int st = gn_io_reader_open(&r, &o, e);
-  if (st != GN_OK)
-    return st;
-  while (st == GN_OK && *nref < MAXSNAP) {
-    gn_snapshot_init(&ref[*nref]);
-    if ((st = gn_io_reader_next(r, &ref[*nref], e)) == GN_OK)
-      (*nref)++;
-    else
-      gn_snapshot_free(&ref[*nref]);
-  }
-  gn_io_reader_close(&r);
-  return st == GN_OK || st == GN_EOF ? GN_OK : st;
-}
-
 int
 main(int argc, char **argv)
 {
@@ -91,7 +65,7 @@ main(int argc, char **argv)
   int first = 1, have_ref = 0;
   if (argc > 2 && strcmp(argv[1], "--same") == 0) {
     gn_errctx e;
-    if (read_ref(argv[2], ref, &nref, &e) != GN_OK || nref == 0) {
+    if (read_hdf5_all(argv[2], ref, MAXSNAP, &nref, &e) != GN_OK || nref == 0) {
       fprintf(stderr, "h5-open-ids: %s: no snapshot to compare with (%s)\n",
               argv[2], e.msg);
       return 2;

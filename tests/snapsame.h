@@ -1,12 +1,14 @@
 /* snapsame.h -- same_snapshot(): two snapshots equal bit for bit (the
  * fuzz harnesses' round trip, fuzz-replay hdf5-messages --same and
- * h5-open-ids --same).  Static functions: include it in one file of a
- * program. */
+ * h5-open-ids --same), and read_hdf5_all(): the snapshots of the
+ * reference file those two compare with.  Static functions: include it in
+ * one file of a program. */
 #ifndef GN_TESTS_SNAPSAME_H
 #define GN_TESTS_SNAPSAME_H
 
 #include <string.h>
 
+#include <granum/gn_io.h>
 #include <granum/gn_snapshot.h>
 
 static int
@@ -50,6 +52,34 @@ same_snapshot(const gn_snapshot *x, const gn_snapshot *y)
          && same_if(h & GN_SNAPSHOT_HAS_DELTA_T, x->delta_t, y->delta_t, m * 8)
          && same_if(h & GN_SNAPSHOT_HAS_NORMAL, x->normal, y->normal, 3 * m * 8)
          && same_if(h & GN_SNAPSHOT_HAS_FORCE, x->force, y->force, 3 * n * 8);
+}
+
+/* The snapshots of the HDF5 file PATH (at most MAX) in ref[0..*nref): 0,
+ * or the reader's status.  Inline: the fuzz harnesses include this file
+ * without calling it. */
+static inline int
+read_hdf5_all(const char *path, gn_snapshot *ref, size_t max, size_t *nref,
+              gn_errctx *e)
+{
+  gn_errctx_clear(e);
+  gn_io_reader_opts o;
+  gn_io_reader_opts_init(&o);
+  o.format = GN_IO_FORMAT_HDF5;
+  o.path = path;
+  gn_io_reader *r;
+  *nref = 0;
+  int st = gn_io_reader_open(&r, &o, e);
+  if (st != GN_OK)
+    return st;
+  while (st == GN_OK && *nref < max) {
+    gn_snapshot_init(&ref[*nref]);
+    if ((st = gn_io_reader_next(r, &ref[*nref], e)) == GN_OK)
+      (*nref)++;
+    else
+      gn_snapshot_free(&ref[*nref]);
+  }
+  gn_io_reader_close(&r);
+  return st == GN_OK || st == GN_EOF ? GN_OK : st;
 }
 
 #endif

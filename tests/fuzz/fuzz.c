@@ -439,33 +439,6 @@ static const struct {
                   { "h5walk", h_h5walk } };
 
 #ifdef GN_FUZZ_REPLAY
-/* The snapshots of an HDF5 file (at most 1000) in ref[0..*nref): 0, or
- * the reader's status. */
-static int
-read_all(const char *path, gn_snapshot *ref, size_t max, size_t *nref,
-         gn_errctx *e)
-{
-  gn_errctx_clear(e);
-  gn_io_reader_opts o;
-  gn_io_reader_opts_init(&o);
-  o.format = GN_IO_FORMAT_HDF5;
-  o.path = path;
-  gn_io_reader *r;
-  *nref = 0;
-  int st = gn_io_reader_open(&r, &o, e);
-  if (st != GN_OK)
-    return st;
-  while (st == GN_OK && *nref < max) {
-    gn_snapshot_init(&ref[*nref]);
-    if ((st = gn_io_reader_next(r, &ref[*nref], e)) == GN_OK)
-      (*nref)++;
-    else
-      gn_snapshot_free(&ref[*nref]);
-  }
-  gn_io_reader_close(&r);
-  return st == GN_OK || st == GN_EOF ? GN_OK : st;
-}
-
 enum { MAXREF = 1000 };
 
 /* The HDF5 reader on FILE itself (not a copy): "FILE<TAB>STATUS<TAB>the
@@ -524,7 +497,8 @@ main(int argc, char **argv)
     int a = 2, have_ref = 0;
     if (argc > 3 && strcmp(argv[2], "--same") == 0) {
       gn_errctx e;
-      if (read_all(argv[3], ref, MAXREF, &nref, &e) != GN_OK || nref == 0) {
+      if (read_hdf5_all(argv[3], ref, MAXREF, &nref, &e) != GN_OK
+          || nref == 0) {
         fprintf(stderr, "fuzz-replay: %s: no snapshot to compare with (%s)\n",
                 argv[3], e.msg);
         return 2;
