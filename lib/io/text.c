@@ -637,6 +637,18 @@ digits_n(const char *p, unsigned n)
 }
 
 #if defined(__SSE2__)
+/* The bytes of x that end a field (NUL, blank, tab) as the low 16 bits'
+ * mask, byte 0 the lowest. */
+static GNI_ALWAYS_INLINE unsigned
+field_end_mask(__m128i x)
+{
+  __m128i endb
+      = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(x, _mm_setzero_si128()),
+                                  _mm_cmpeq_epi8(x, _mm_set1_epi8(' '))),
+                     _mm_cmpeq_epi8(x, _mm_set1_epi8('\t')));
+  return (unsigned)_mm_movemask_epi8(endb);
+}
+
 /* The short fields of LAMMPS's %g and of fixed-point forms, [+-]digits
  * [.digits] of at most 15 bytes with at most 8 digits on either side of
  * the point and no exponent (most fields of such dumps): the field's end,
@@ -653,11 +665,7 @@ short_double(char **pp, double *v)
 {
   const char *p = *pp;
   __m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
-  __m128i endb
-      = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(x, _mm_setzero_si128()),
-                                  _mm_cmpeq_epi8(x, _mm_set1_epi8(' '))),
-                     _mm_cmpeq_epi8(x, _mm_set1_epi8('\t')));
-  unsigned endm = (unsigned)_mm_movemask_epi8(endb);
+  unsigned endm = field_end_mask(x);
   /* bytes 0x80..0xff are negative here: not digits */
   __m128i dig = _mm_and_si128(_mm_cmpgt_epi8(x, _mm_set1_epi8('0' - 1)),
                               _mm_cmpgt_epi8(_mm_set1_epi8('9' + 1), x));
@@ -755,11 +763,7 @@ skip_field(char *p)
 {
 #if defined(__SSE2__)
   __m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
-  __m128i endb
-      = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(x, _mm_setzero_si128()),
-                                  _mm_cmpeq_epi8(x, _mm_set1_epi8(' '))),
-                     _mm_cmpeq_epi8(x, _mm_set1_epi8('\t')));
-  unsigned endm = (unsigned)_mm_movemask_epi8(endb);
+  unsigned endm = field_end_mask(x);
   if (endm)
     return p + __builtin_ctz(endm);
   return gni_text_skip_field(p + 16);
