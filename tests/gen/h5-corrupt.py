@@ -55,6 +55,10 @@ import sys
 
 import h5py
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from jenkins import lookup3  # noqa: E402
+
 base, out = sys.argv[1], sys.argv[2]
 objects = sys.argv[3] if len(sys.argv) > 3 else None
 data = open(base, 'rb').read()
@@ -229,44 +233,8 @@ for off in range(0, size - 7):
 # superblock 2/3, object header 2 (a file of h5py libver='latest'; issue
 # 9): the structures carry a checksum (Jenkins' lookup3), so each field
 # corruption is written twice, with the old checksum (caught by it) and
-# with the checksum made right again (reaching the field's own check)
-def lookup3(k):
-    """Bob Jenkins' hashlittle() with initval 0 (HDF5 spec, Appendix C)."""
-    M = 0xffffffff
-
-    def rot(x, n):
-        return ((x << n) | (x >> (32 - n))) & M
-    n = len(k)
-    a = b = c = (0xdeadbeef + n) & M
-    i = 0
-    while n > 12:
-        a = (a + struct.unpack_from('<I', k, i)[0]) & M
-        b = (b + struct.unpack_from('<I', k, i + 4)[0]) & M
-        c = (c + struct.unpack_from('<I', k, i + 8)[0]) & M
-        a = (a - c) & M; a ^= rot(c, 4); c = (c + b) & M
-        b = (b - a) & M; b ^= rot(a, 6); a = (a + c) & M
-        c = (c - b) & M; c ^= rot(b, 8); b = (b + a) & M
-        a = (a - c) & M; a ^= rot(c, 16); c = (c + b) & M
-        b = (b - a) & M; b ^= rot(a, 19); a = (a + c) & M
-        c = (c - b) & M; c ^= rot(b, 4); b = (b + a) & M
-        n -= 12
-        i += 12
-    if n == 0:
-        return c
-    t = bytes(k[i:i + n]) + bytes(12 - n)
-    a = (a + struct.unpack_from('<I', t, 0)[0]) & M
-    b = (b + struct.unpack_from('<I', t, 4)[0]) & M
-    c = (c + struct.unpack_from('<I', t, 8)[0]) & M
-    c ^= b; c = (c - rot(b, 14)) & M
-    a ^= c; a = (a - rot(c, 11)) & M
-    b ^= a; b = (b - rot(a, 25)) & M
-    c ^= b; c = (c - rot(b, 16)) & M
-    a ^= c; a = (a - rot(c, 4)) & M
-    b ^= a; b = (b - rot(a, 14)) & M
-    c ^= b; c = (c - rot(b, 24)) & M
-    return c
-
-
+# with the checksum made right again (reaching the field's own check;
+# lookup3 of tests/gen/jenkins.py)
 def put2(name, off, fmt, val, block):
     """put, then again with the checksum of block (start, end) fixed."""
     if off < 0 or off + struct.calcsize(fmt) > size:

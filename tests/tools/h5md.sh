@@ -409,35 +409,9 @@ if [ $have_h5py = 1 ]; then
   cat > "$TMPD/budget.py" <<'PY'
 import struct, sys, h5py, numpy as np
 out, big = sys.argv[1], int(sys.argv[2])
-M = 0xffffffff
-def rot(x, n):
-    return ((x << n) | (x >> (32 - n))) & M
-def lookup3(k):  # hashlittle, initval 0 (HDF5 File Format Specification)
-    n, i = len(k), 0
-    a = b = c = (0xdeadbeef + n) & M
-    while n > 12:
-        a, b, c = [(v + struct.unpack_from('<I', k, i + 4 * j)[0]) & M
-                   for j, v in enumerate((a, b, c))]
-        a = (a - c) & M; a ^= rot(c, 4); c = (c + b) & M
-        b = (b - a) & M; b ^= rot(a, 6); a = (a + c) & M
-        c = (c - b) & M; c ^= rot(b, 8); b = (b + a) & M
-        a = (a - c) & M; a ^= rot(c, 16); c = (c + b) & M
-        b = (b - a) & M; b ^= rot(a, 19); a = (a + c) & M
-        c = (c - b) & M; c ^= rot(b, 4); b = (b + a) & M
-        n -= 12; i += 12
-    if n == 0:
-        return c
-    t = bytes(k[i:i + n]) + bytes(12 - n)
-    a, b, c = [(v + struct.unpack_from('<I', t, 4 * j)[0]) & M
-               for j, v in enumerate((a, b, c))]
-    c ^= b; c = (c - rot(b, 14)) & M
-    a ^= c; a = (a - rot(c, 11)) & M
-    b ^= a; b = (b - rot(a, 25)) & M
-    c ^= b; c = (c - rot(b, 16)) & M
-    a ^= c; a = (a - rot(c, 4)) & M
-    b ^= a; b = (b - rot(a, 14)) & M
-    c ^= b; c = (c - rot(b, 24)) & M
-    return c
+sys.dont_write_bytecode = True
+sys.path.insert(0, sys.argv[3])
+from jenkins import lookup3  # tests/gen/jenkins.py
 with h5py.File(out, "w", libver="latest") as f:
     for k in range(40):
         d = f.create_dataset("d%02d" % k, data=np.arange(3.0))
@@ -463,7 +437,7 @@ open(out, "wb").write(data)
 print(n, size)
 PY
   for bb in 16384:1 1024:0; do
-    /usr/bin/python3 "$TMPD/budget.py" "$TMPD/bud-${bb%%:*}.h5" "${bb%%:*}" > /dev/null
+    /usr/bin/python3 "$TMPD/budget.py" "$TMPD/bud-${bb%%:*}.h5" "${bb%%:*}" "$top_srcdir/tests/gen" > /dev/null
     run "$GRANUM" convert -F hdf5 "$TMPD/bud-${bb%%:*}.h5"
     if [ "${bb#*:}" = 1 ]; then
       [ "$rc" -eq 1 ] && grep -q "bud-16384.h5: damaged HDF5 structure at /d[0-9]*: a dense attribute heap direct block: the heaps' blocks add up to more than the file" "$TMPD/err"
