@@ -1957,11 +1957,13 @@ struct bt2info {
   size_t nids, capids;
 };
 
-/* "what tail" in w->r->why. */
+/* "what tail" in w->r->why (the version-2 B-trees' and the fractal
+ * heaps' messages: what names the structure, e.g. "a dense link name
+ * index"). */
 static const char *
-bt2_why(walker *w, const bt2info *bt, const char *tail)
+what_why(walker *w, const char *what, const char *tail)
 {
-  snprintf(w->r->why, sizeof w->r->why, "%s %s", bt->what, tail);
+  snprintf(w->r->why, sizeof w->r->why, "%s %s", what, tail);
   return w->r->why;
 }
 
@@ -2020,9 +2022,9 @@ bt2_node(walker *w, bt2info *bt, uint64_t a, unsigned d, uint64_t nrec,
          uint64_t total)
 {
   if (nrec > bt->maxn[d])
-    return bt2_why(w, bt, "node with more records than it can hold");
+    return what_why(w, bt->what, "node with more records than it can hold");
   if (a > w->r->fsize || bt->nsize > w->r->fsize - a) /* libhdf5 reads it all */
-    return bt2_why(w, bt, "node lies beyond the end of the file");
+    return what_why(w, bt->what, "node lies beyond the end of the file");
   unsigned pw = d ? 8 + bt->mnr_size + (d > 1 ? bt->cum_size[d - 1] : 0) : 0;
   uint64_t len = 6 + nrec * bt->rrec + (d ? (nrec + 1) * pw : 0) + 4;
   const char *why = NULL;
@@ -2032,7 +2034,7 @@ bt2_node(walker *w, bt2info *bt, uint64_t a, unsigned d, uint64_t nrec,
   if (!b)
     return why;
   if (b[5] != bt->type)
-    why = bt2_why(w, bt, "node of another record type");
+    why = what_why(w, bt->what, "node of another record type");
   uint64_t sum = nrec;
   const unsigned char *ptr = b + 6 + nrec * bt->rrec;
   for (uint64_t k = 0; !why && k <= nrec; k++) {
@@ -2042,7 +2044,7 @@ bt2_node(walker *w, bt2info *bt, uint64_t a, unsigned d, uint64_t nrec,
       uint64_t ct
           = d > 1 ? le_n(p + 8 + bt->mnr_size, bt->cum_size[d - 1]) : cn;
       if (ct > total - (sum < total ? sum : total) || ct < cn)
-        why = bt2_why(w, bt, "node whose counts do not add up");
+        why = what_why(w, bt->what, "node whose counts do not add up");
       else {
         sum += ct;
         why = bt2_node(w, bt, le64(p), d - 1, cn, ct);
@@ -2052,7 +2054,7 @@ bt2_node(walker *w, bt2info *bt, uint64_t a, unsigned d, uint64_t nrec,
       why = bt->rec(w, bt, b + 6 + k * bt->rrec);
   }
   if (!why && sum != total)
-    why = bt2_why(w, bt, "node whose counts do not add up");
+    why = what_why(w, bt->what, "node whose counts do not add up");
   free(b);
   return why;
 }
@@ -2089,10 +2091,10 @@ static const char *
 bt2_walk(walker *w, bt2info *bt, uint64_t root, uint64_t rootn, uint64_t total)
 {
   if (bt->depth > WALK_DEPTH)
-    return bt2_why(w, bt, "nested too deep");
+    return what_why(w, bt->what, "nested too deep");
   if (bt->rrec == 0 || bt->nsize > w->r->fsize
       || total > w->r->fsize / bt->rrec)
-    return bt2_why(w, bt, "larger than the file");
+    return what_why(w, bt->what, "larger than the file");
   /* the node info (H5B2__hdr_init): 10 bytes of signature, version, type
    * and checksum in every node */
   bt->maxn[0] = bt->nsize > 10 ? (bt->nsize - 10) / bt->rrec : 0;
@@ -2111,11 +2113,12 @@ bt2_walk(walker *w, bt2info *bt, uint64_t root, uint64_t rootn, uint64_t total)
   }
   for (unsigned d = 0; d <= bt->depth; d++)
     if (bt->maxn[d] == 0)
-      return bt2_why(w, bt, "whose nodes cannot hold a record");
+      return what_why(w, bt->what, "whose nodes cannot hold a record");
   if (root == UINT64_MAX)
-    return total ? bt2_why(w, bt, "without a root and with records") : NULL;
+    return total ? what_why(w, bt->what, "without a root and with records")
+                 : NULL;
   if (bt->depth == 0 && rootn != total)
-    return bt2_why(w, bt, "node whose counts do not add up");
+    return what_why(w, bt->what, "node whose counts do not add up");
   return bt2_node(w, bt, root, bt->depth, rootn, total);
 }
 
@@ -2169,13 +2172,6 @@ struct fheap {
   size_t nblk, capblk;
   const char *what;
 };
-
-static const char *
-fh_why(walker *w, const fheap *fh, const char *tail)
-{
-  snprintf(w->r->why, sizeof w->r->why, "%s %s", fh->what, tail);
-  return w->r->why;
-}
 
 /* log2 of v when a power of two, else -1. */
 static int
@@ -2266,7 +2262,7 @@ fh_direct(walker *w, fheap *fh, uint64_t a, uint64_t off, uint64_t size)
   const char *why = NULL;
   uint64_t pre = 13 + fh->offbytes + (fh->sum ? 4 : 0);
   if (size < pre)
-    return fh_why(w, fh, "direct block smaller than its header");
+    return what_why(w, fh->what, "direct block smaller than its header");
   unsigned char *b = fh_read(w, fh, a, size, "direct block", &why);
   if (!b)
     return why;
@@ -2277,7 +2273,7 @@ fh_direct(walker *w, fheap *fh, uint64_t a, uint64_t off, uint64_t size)
     uint32_t want = le32(ck);
     memset(ck, 0, 4);
     if (!SUM_OK(lookup3(b, (size_t)size), want))
-      why = fh_why(w, fh, "direct block with a wrong checksum");
+      why = what_why(w, fh->what, "direct block with a wrong checksum");
   }
   free(b);
   if (why)
@@ -2304,7 +2300,7 @@ fh_indirect(walker *w, fheap *fh, uint64_t a, uint64_t off, unsigned nrows,
             int depth)
 {
   if (depth > WALK_DEPTH)
-    return fh_why(w, fh, "nested too deep");
+    return what_why(w, fh->what, "nested too deep");
   const char *why = NULL;
   uint64_t pre = 13 + fh->offbytes;
   uint64_t len = pre + 8 * (uint64_t)nrows * fh->width + 4;
@@ -2313,7 +2309,7 @@ fh_indirect(walker *w, fheap *fh, uint64_t a, uint64_t off, unsigned nrows,
     return why;
   why = fh_block_head(w, fh, b, "FHIB", off, "indirect block");
   if (!why && !SUM_OK(lookup3(b, (size_t)len - 4), le32(b + len - 4)))
-    why = fh_why(w, fh, "indirect block with a wrong checksum");
+    why = what_why(w, fh->what, "indirect block with a wrong checksum");
   const unsigned char *e = b + pre;
   for (unsigned r = 0; !why && r < nrows; r++) {
     uint64_t rs = fh_rowsize(fh, r);
@@ -2324,7 +2320,7 @@ fh_indirect(walker *w, fheap *fh, uint64_t a, uint64_t off, unsigned nrows,
       if (r < fh->drows)
         why = fh_direct(w, fh, ca, off, rs);
       else if (r <= fh->lgwidth) /* spans less than a row 0 */
-        why = fh_why(w, fh, "indirect block where none can be");
+        why = what_why(w, fh->what, "indirect block where none can be");
       else /* a block of rs bytes of heap: rows r - log2(width) */
         why = fh_indirect(w, fh, ca, off, r - fh->lgwidth, depth + 1);
     }
@@ -2359,12 +2355,13 @@ fh_open(walker *w, fheap *fh, uint64_t a)
   fh->sum = (flags & 2) != 0;
   int lw = lg2(fh->width), ls = lg2(fh->start), ld = lg2(fh->maxdirect);
   if (filt != 0)
-    return fh_why(w, fh, "with filters (not walked, so refused)");
+    return what_why(w, fh->what, "with filters (not walked, so refused)");
   if (nhuge || ntiny)
-    return fh_why(w, fh, "with huge or tiny objects (not walked, so refused)");
+    return what_why(w, fh->what,
+                    "with huge or tiny objects (not walked, so refused)");
   if (lw < 0 || lw > 16 || ls < 0 || ld < ls || fh->maxbits > 63
       || fh->maxbits < (unsigned)ld || (unsigned)(lw + ls) > fh->maxbits)
-    return fh_why(w, fh, "whose doubling table libhdf5 cannot use");
+    return what_why(w, fh->what, "whose doubling table libhdf5 cannot use");
   fh->lgwidth = (unsigned)lw;
   fh->lgstart = (unsigned)ls;
   fh->drows = (unsigned)(ld - ls) + 2;
@@ -2372,15 +2369,18 @@ fh_open(walker *w, fheap *fh, uint64_t a)
   unsigned dl = ((unsigned)ld + 7) / 8, ml = enc_size(fh->maxman);
   fh->lenbytes = dl < ml ? dl : ml;
   if (fh->idlen < 1 + fh->offbytes + fh->lenbytes || fh->idlen > 64)
-    return fh_why(w, fh, "whose heap ids cannot hold an offset and a length");
+    return what_why(w, fh->what,
+                    "whose heap ids cannot hold an offset and a length");
   /* the rows the heap's offsets allow: an indirect block of n rows spans
    * width x start x 2^(n-1) bytes, at most 2^maxbits */
   unsigned maxrows = fh->maxbits - (unsigned)(lw + ls) + 1;
   if (rows > maxrows || rows > FH_MAXROWS)
-    return fh_why(w, fh, "root block of more rows than its offsets allow");
+    return what_why(w, fh->what,
+                    "root block of more rows than its offsets allow");
   if (root == UINT64_MAX)
-    return fh->nobj ? fh_why(w, fh, "without a root block and with objects")
-                    : NULL;
+    return fh->nobj
+               ? what_why(w, fh->what, "without a root block and with objects")
+               : NULL;
   return rows == 0 ? fh_direct(w, fh, root, 0, fh->start)
                    : fh_indirect(w, fh, root, 0, rows, 0);
 }
@@ -2396,7 +2396,7 @@ fh_object(walker *w, bt2info *bt, const unsigned char *id, uint64_t *len,
   fheap *fh = bt->fh;
   *why = NULL;
   if (id[0] != 0) {
-    *why = fh_why(w, fh, "id of an unknown version or type");
+    *why = what_why(w, fh->what, "id of an unknown version or type");
     return NULL;
   }
   uint64_t off = le_n(id + 1, fh->offbytes);
@@ -2413,12 +2413,12 @@ fh_object(walker *w, bt2info *bt, const unsigned char *id, uint64_t *len,
   uint64_t in = fh->nblk ? off - fh->blk[lo][0] : 0; /* into its block */
   if (fh->nblk == 0 || fh->blk[lo][0] > off || in < pre || in >= fh->blk[lo][2]
       || n == 0 || n > fh->maxman || n > fh->blk[lo][2] - in) {
-    *why = fh_why(w, fh, "object outside its blocks");
+    *why = what_why(w, fh->what, "object outside its blocks");
     return NULL;
   }
   if (n > 2 * w->r->fsize - w->fh_objbytes) {
-    *why = fh_why(w, fh,
-                  "whose objects read add up to more than twice the file");
+    *why = what_why(w, fh->what,
+                    "whose objects read add up to more than twice the file");
     return NULL;
   }
   w->fh_objbytes += n;
@@ -2436,7 +2436,8 @@ fh_object(walker *w, bt2info *bt, const unsigned char *id, uint64_t *len,
   unsigned char *b = malloc((size_t)n);
   if (!b || rd_at(w, fh->blk[lo][1] + in, b, (size_t)n)) {
     free(b);
-    *why = b ? fh_why(w, fh, "object outside its blocks") : "out of memory";
+    *why = b ? what_why(w, fh->what, "object outside its blocks")
+             : "out of memory";
     return NULL;
   }
   *len = n;
@@ -2449,7 +2450,7 @@ bt2_hash_order(walker *w, bt2info *bt, const unsigned char *h)
 {
   uint64_t v = le32(h);
   if (bt->have_last && v < bt->lastkey)
-    return bt2_why(w, bt, "records out of order");
+    return what_why(w, bt->what, "records out of order");
   bt->have_last = 1;
   bt->lastkey = v;
   return NULL;
@@ -2460,7 +2461,7 @@ static const char *
 bt2_corder(walker *w, bt2info *bt, uint64_t v)
 {
   if (bt->have_last && v <= bt->lastkey)
-    return bt2_why(w, bt, "records out of order");
+    return what_why(w, bt->what, "records out of order");
   bt->have_last = 1;
   bt->lastkey = v;
   return NULL;
@@ -2481,7 +2482,7 @@ rec_link_name(walker *w, bt2info *bt, const unsigned char *r)
   why = link_message_h(w, m, n, &hash, 1);
   free(m);
   if (!why && hash != le32(r))
-    why = bt2_why(w, bt, "record whose hash is not its link name's");
+    why = what_why(w, bt->what, "record whose hash is not its link name's");
   return why;
 }
 
@@ -2517,7 +2518,8 @@ rec_attr_name(walker *w, bt2info *bt, const unsigned char *r)
   if (!why) { /* the name: after 8 bytes (versions 1, 2) or 9 (3) */
     uint64_t at = m[0] == 3 ? 9 : 8, nsz = m[2] | (unsigned)m[3] << 8;
     if (lookup3(m + at, (size_t)nsz - 1) != le32(r + 13))
-      why = bt2_why(w, bt, "record whose hash is not its attribute name's");
+      why = what_why(w, bt->what,
+                     "record whose hash is not its attribute name's");
   }
   free(m);
   return why;
@@ -2575,9 +2577,9 @@ walk_dense(walker *w, int links, uint64_t heap, uint64_t name, uint64_t corder)
       break;
     if (bt.type != want_type || bt.rrec != want_rec
         || (!links && fh.idlen != 8))
-      why = bt2_why(w, &bt, "of another kind of record");
+      why = what_why(w, bt.what, "of another kind of record");
     else if (total != fh.nobj)
-      why = bt2_why(w, &bt, "of another number of records than its heap");
+      why = what_why(w, bt.what, "of another number of records than its heap");
     else
       why = bt2_walk(w, &bt, root, rootn, total);
     /* each object named once: a record repeated in place of another
@@ -2586,7 +2588,7 @@ walk_dense(walker *w, int links, uint64_t heap, uint64_t name, uint64_t corder)
       qsort(bt.ids, bt.nids, sizeof *bt.ids, span_cmp);
       for (size_t j = 1; !why && j < bt.nids; j++)
         if (bt.ids[j] == bt.ids[j - 1])
-          why = bt2_why(w, &bt, "of records naming one heap object twice");
+          why = what_why(w, bt.what, "of records naming one heap object twice");
     }
     free(bt.ids);
   }
