@@ -138,7 +138,10 @@ refused "MercuryDPM .fstat, gzip'ed: a NUL byte" "nulm.fstat.gz:4: a NUL byte" \
 # The four damaged copies of g.h5 are made by one Python (importing h5py
 # and numpy costs ~0.25 s of CPU a process): each NAME=STATEMENT argument
 # copies g.h5 to NAME.h5 and runs the statement on it; exit 77 without h5py
+# (and 77 without /usr/bin/python3 at all: python3 is optional, configure.ac)
 run "$GRANUM" convert "$TMPD/good.dump" -o "$TMPD/g.h5"
+py=77
+if [ -x /usr/bin/python3 ]; then
 /usr/bin/python3 - "$TMPD" \
   "negr=g['particles/r'][0] = -0.5" \
   "nanf=g['contacts/f'][1, 0] = numpy.nan" \
@@ -159,6 +162,7 @@ for a in sys.argv[2:]:
     f.close()
 PY
 py=$?
+fi
 if [ $py -ne 77 ]; then
   [ $py -eq 0 ] || { echo "# h5py failed on the damaged copies (exit $py):"; diag "$TMPD/h5.out"; }
   refused "HDF5: a negative radius" "negr.h5: snapshot_0000000/particles row 0: particle 1: radius -0.5" "$TMPD/negr.h5"
