@@ -29,7 +29,8 @@ renders each URL in a tab of its own at 1000x1400 and device scale 1 (what
 --window-size=1000,1400 --screenshot gives, byte for byte) once the page's
 load event fired, writes the screenshot to PNG and to REQS the URL of every
 request the tab made (DevTools' Network.requestWillBeSent, the page itself
-first), one a line; chromium's messages go to LOG.  One chromium for
+first, and Network.webSocketCreated: a WebSocket's handshake is no
+requestWillBeSent, chromium's net log had it), one a line; chromium's messages go to LOG.  One chromium for
 several pages: a start costs ~3.5 s of CPU (its zygote, GPU, network and
 storage processes), a page ~0.5 s.
 
@@ -256,9 +257,13 @@ def shots(chromium, profile, logpath, jobs):
             with open(png, "wb") as f:
                 f.write(base64.b64decode(img))
             with open(reqs, "w") as f:
-                f.write("".join(e["params"]["request"]["url"] + "\n" for e in events
-                                if e.get("sessionId") == s
-                                and e.get("method") == "Network.requestWillBeSent"))
+                for e in events:
+                    if e.get("sessionId") != s:
+                        continue
+                    if e.get("method") == "Network.requestWillBeSent":
+                        f.write(e["params"]["request"]["url"] + "\n")
+                    elif e.get("method") == "Network.webSocketCreated":
+                        f.write(e["params"]["url"] + "\n")
             send("Target.closeTarget", {"targetId": target})
     except RuntimeError as e:
         print("report-check.py --shots: %s" % e, file=sys.stderr)

@@ -392,7 +392,7 @@ done
 # tab made.  The checks can fail: a page with nothing but a remote image (a
 # loopback port: nothing leaves the machine) is blank and makes a request.
 if command -v chromium >/dev/null 2>&1; then
-  printf '<!DOCTYPE html><html><body><img src="http://127.0.0.1:9/x.png" alt=""></body></html>\n' > remote.html
+  printf '<!DOCTYPE html><html><body><img src="http://127.0.0.1:9/x.png" alt=""><script>new WebSocket("ws://127.0.0.1:9/ws");</script></body></html>\n' > remote.html
   timeout 120 "$PY" "$check" --shots chromium "$TMPD/chr" chr.log \
     "file://$TMPD/cgz/index.html" shot.png req.txt \
     "file://$TMPD/remote.html" remote.png req-remote.txt > shots.out 2>&1
@@ -408,7 +408,8 @@ if command -v chromium >/dev/null 2>&1; then
   ink=$("$PY" "$check" --png-ink remote.png)
   lt "${ink##* }" 0.001; ok $? "a blank page's screenshot has no ink ($ink)"
   "$PY" "$check" --requests req-remote.txt > req.out; st=$?
-  [ $st -eq 1 ] && grep -q '^http://127.0.0.1:9/x.png$' req.out; ok $? "a remote image is caught in the tab's requests"
+  [ $st -eq 1 ] && grep -q '^http://127.0.0.1:9/x.png$' req.out && grep -q '^ws://127.0.0.1:9/ws$' req.out
+  ok $? "a remote image and a WebSocket are caught in the tab's requests"
 else
   for t in "renders" "not blank" "no network request" "blank page" "remote image"; do
     skip "chromium is not installed: the page is not rendered ($t)"
