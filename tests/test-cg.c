@@ -1017,6 +1017,77 @@ layout_widen(void)
   free(fext);
 }
 
+/* The widening inside the contact pass: B's first wall contact, with no
+ * external forces, widens the sums mid-pass (A then B, fext NULL) -- the
+ * same sums as when B's external forces (all zero, fext_stress on) widen
+ * them before the pass: every stress part bit for bit (the reviewer's
+ * case of stop 24: the widening of layout_widen happens up front only). */
+static void
+layout_widen_walls(void)
+{
+  double L[3] = { 3.0, 3.2, 3.4 };
+  gn_snapshot A, B;
+  random_snapshot(&A, 60, 150, 0, L);
+  random_snapshot(&B, 60, 150, 12, L);
+  B.step = 8;
+  double *zero = calloc(3 * B.n, sizeof *zero);
+  gn_cg_opts o, o2;
+  gn_cg_opts_init(&o);
+  o.width = 0.35;
+  o.n[0] = 5;
+  o.n[1] = 4;
+  o.n[2] = 6;
+  o2 = o;
+  o2.fext_stress = 1;
+  gn_cg_grid g1, g2;
+  gn_errctx e;
+  int rc = zero ? GN_OK : GN_ENOMEM, s1 = 0;
+  if (rc == GN_OK)
+    rc = gn_cg_grid_init(&g1, &o, &A.box, &e);
+  if (rc == GN_OK)
+    rc = gn_cg_grid_init(&g2, &o2, &A.box, &e);
+  if (rc == GN_OK)
+    rc = gn_cg_add(&g1, &A, NULL, &e);
+  if (rc == GN_OK) {
+    s1 = g1.sacc_n;
+    rc = gn_cg_add(&g1, &B, NULL, &e);
+  }
+  if (rc == GN_OK)
+    rc = gn_cg_add(&g2, &A, NULL, &e);
+  if (rc == GN_OK)
+    rc = gn_cg_add(&g2, &B, zero, &e);
+  if (!tap_ok(rc == GN_OK, "layout, walls: two grids, two snapshots each")) {
+    tap_diag("%s", e.msg);
+    free(zero);
+    return;
+  }
+  size_t same = 0, bad = 0, nonzero = 0;
+  for (size_t k = 0; k < g1.ncell; k++) {
+    gn_cg_cell a, b;
+    gn_cg_cell_get(&g1, k, &a);
+    gn_cg_cell_get(&g2, k, &b);
+    const double *pa[4] = { a.sk, a.sc, a.sb, a.s },
+                 *pb[4] = { b.sk, b.sc, b.sb, b.s };
+    for (int t = 0; t < 4; t++)
+      for (int q = 0; q < 9; q++) {
+        int ok = isfinite(pb[t][q]) && memcmp(&pa[t][q], &pb[t][q], 8) == 0;
+        same += ok;
+        bad += !ok;
+        nonzero += ok && t == 2 && pb[t][q] != 0;
+      }
+  }
+  tap_ok(bad == 0 && same > 0 && nonzero > 0 && s1 > 0 && g1.sacc_n > s1,
+         "layout, walls: the sums widened by B's first wall contact (%d -> "
+         "%d doubles) = widened before the pass: %zu stress values bit for "
+         "bit (%zu boundary ones not 0), %zu differ",
+         s1, g1.sacc_n, same, nonzero, bad);
+  gn_cg_grid_free(&g1);
+  gn_cg_grid_free(&g2);
+  gn_snapshot_free(&A);
+  gn_snapshot_free(&B);
+  free(zero);
+}
+
 int
 main(void)
 {
@@ -1026,6 +1097,7 @@ main(void)
   line_integral();
   line_integral_grid();
   layout_widen();
+  layout_widen_walls();
   shear();
   bad_input();
   particles();
