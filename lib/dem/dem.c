@@ -1489,9 +1489,10 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
     while (ie < i1 && ie - ib < GEO_ROWS && nbs[ie + 1] - kb <= cap)
       ie++;
     const size_t ke = nbs[ie];
-    if (save) {
+    if (save && ke > kb) {
       /* no stale force for a pair that the observables find in contact
-       * at other positions (lammps = 1: after the map) */
+       * at other positions (lammps = 1: after the map; ke > kb: the
+       * arrays are NULL while the list has no pair) */
       memset(c.pfn + kb, 0, (ke - kb) * sizeof *c.pfn);
       if (FR)
         memset(c.pft + 3 * kb, 0, 3 * (ke - kb) * sizeof *c.pft);
