@@ -1015,19 +1015,30 @@ seen_before(walker *w, uint64_t a)
 static const char *walk_object(walker *w, uint64_t addr, int depth);
 static uint32_t lookup3(const unsigned char *k, size_t len);
 
+/* Room for one more element of ELEM bytes in p (n of *cap used): p, or
+ * p moved with its capacity doubled (FIRST at first) when full; NULL out
+ * of memory (p kept). */
+static void *
+grow_one(void *p, size_t n, size_t *cap, size_t elem, size_t first)
+{
+  if (n < *cap)
+    return p;
+  size_t nc = *cap ? 2 * *cap : first;
+  void *q = nc < SIZE_MAX / elem ? realloc(p, nc * elem) : NULL;
+  if (q)
+    *cap = nc;
+  return q;
+}
+
 /* A chunk of the dataset being walked, [a, a + size) (inside the file):
  * noted, for chunks_apart.  NULL or "out of memory". */
 static const char *
 note_chunk(walker *w, uint64_t a, uint64_t size)
 {
-  if (w->nspan == w->capspan) {
-    size_t nc = w->capspan ? 2 * w->capspan : 64;
-    void *p = nc < SIZE_MAX / 16 ? realloc(w->span, nc * 16) : NULL;
-    if (!p)
-      return "out of memory";
-    w->span = p;
-    w->capspan = nc;
-  }
+  void *p = grow_one(w->span, w->nspan, &w->capspan, 16, 64);
+  if (!p)
+    return "out of memory";
+  w->span = p;
   w->span[w->nspan][0] = a;
   w->span[w->nspan++][1] = size;
   return NULL;
@@ -2278,14 +2289,10 @@ fh_direct(walker *w, fheap *fh, uint64_t a, uint64_t off, uint64_t size)
   free(b);
   if (why)
     return why;
-  if (fh->nblk == fh->capblk) {
-    size_t nc = fh->capblk ? 2 * fh->capblk : 16;
-    void *p = nc < SIZE_MAX / 24 ? realloc(fh->blk, nc * 24) : NULL;
-    if (!p)
-      return "out of memory";
-    fh->blk = p;
-    fh->capblk = nc;
-  }
+  void *p = grow_one(fh->blk, fh->nblk, &fh->capblk, 24, 16);
+  if (!p)
+    return "out of memory";
+  fh->blk = p;
   fh->blk[fh->nblk][0] = off;
   fh->blk[fh->nblk][1] = a;
   fh->blk[fh->nblk++][2] = size;
@@ -2422,16 +2429,12 @@ fh_object(walker *w, bt2info *bt, const unsigned char *id, uint64_t *len,
     return NULL;
   }
   w->fh_objbytes += n;
-  if (bt->nids == bt->capids) {
-    size_t nc = bt->capids ? 2 * bt->capids : 64;
-    void *p = nc < SIZE_MAX / 8 ? realloc(bt->ids, nc * 8) : NULL;
-    if (!p) {
-      *why = "out of memory";
-      return NULL;
-    }
-    bt->ids = p;
-    bt->capids = nc;
+  void *ids = grow_one(bt->ids, bt->nids, &bt->capids, 8, 64);
+  if (!ids) {
+    *why = "out of memory";
+    return NULL;
   }
+  bt->ids = ids;
   bt->ids[bt->nids++] = off;
   unsigned char *b = malloc((size_t)n);
   if (!b || rd_at(w, fh->blk[lo][1] + in, b, (size_t)n)) {
