@@ -1088,6 +1088,94 @@ layout_widen_walls(void)
   free(zero);
 }
 
+/* The branch vectors from the centres (a pair dump without branch or
+ * contact-point columns: cg's inline minimum image) against the same
+ * snapshot carrying gn_box_min_image's vectors as stored branches (the
+ * public function, through gn_state_branch): every contact-stress sum bit
+ * for bit, in an orthogonal and a tilted box, with pairs at random across
+ * the box (most beyond half an edge along some axis) and some components
+ * exactly 0 (particles sharing a coordinate). */
+static void
+branch_inline(void)
+{
+  for (int tilt = 0; tilt < 2; tilt++) {
+    double L[3] = { 3.0, 3.2, 3.4 };
+    gn_snapshot A, B;
+    uint64_t seed = rng;
+    random_snapshot(&A, 60, 300, 0, L);
+    rng = seed; /* B: the same snapshot */
+    random_snapshot(&B, 60, 300, 0, L);
+    if (tilt) {
+      A.box.xy = B.box.xy = 0.4;
+      A.box.xz = B.box.xz = -0.3;
+      A.box.yz = B.box.yz = 0.25;
+    }
+    size_t zeros = 0, far = 0;
+    for (size_t c = 0; c < A.m; c++) {
+      size_t i = A.i[c], j = A.j[c];
+      if (c % 7 == 0) /* share coordinate c % 3 */
+        A.x[3 * j + c % 3] = B.x[3 * j + c % 3] = A.x[3 * i + c % 3];
+    }
+    for (size_t c = 0; c < A.m; c++) {
+      const double *xi = A.x + 3 * A.i[c], *xj = A.x + 3 * A.j[c];
+      gn_box_min_image(&A.box, xi, xj, A.branch + 3 * c);
+      int f = 0, z = 0;
+      for (int a = 0; a < 3; a++) {
+        f |= 2 * fabs(xi[a] - xj[a]) > L[a];
+        z |= xi[a] == xj[a];
+      }
+      far += f;
+      zeros += z;
+    }
+    B.has &= ~(unsigned)GN_SNAPSHOT_HAS_BRANCH;
+    gn_cg_opts o;
+    gn_cg_opts_init(&o);
+    o.width = 0.3;
+    o.n[0] = 5;
+    o.n[1] = 4;
+    o.n[2] = 6;
+    o.want = GN_CG_WANT_CONTACT;
+    gn_cg_grid ga, gb;
+    gn_errctx e;
+    int rc = gn_cg_grid_init(&ga, &o, &A.box, &e);
+    if (rc == GN_OK)
+      rc = gn_cg_grid_init(&gb, &o, &B.box, &e);
+    if (rc == GN_OK)
+      rc = gn_cg_add(&ga, &A, NULL, &e);
+    if (rc == GN_OK)
+      rc = gn_cg_add(&gb, &B, NULL, &e);
+    if (!tap_ok(rc == GN_OK, "branch, %s box: two grids",
+                tilt ? "tilted" : "orthogonal")) {
+      tap_diag("%s", e.msg);
+      gn_snapshot_free(&A);
+      gn_snapshot_free(&B);
+      continue;
+    }
+    size_t same = 0, bad = 0, nonzero = 0;
+    for (size_t k = 0; k < ga.ncell; k++) {
+      gn_cg_cell a, b;
+      gn_cg_cell_get(&ga, k, &a);
+      gn_cg_cell_get(&gb, k, &b);
+      for (int q = 0; q < 9; q++) {
+        int ok = isfinite(b.sc[q]) && memcmp(&a.sc[q], &b.sc[q], 8) == 0;
+        same += ok;
+        bad += !ok;
+        nonzero += ok && b.sc[q] != 0;
+      }
+    }
+    tap_ok(bad == 0 && nonzero > 0 && far > 50 && zeros > 20,
+           "branch, %s box: the contact stress from the centres = from "
+           "gn_box_min_image's stored vectors, %zu values bit for bit (%zu "
+           "not 0; %zu of %zu pairs beyond half an edge, %zu with a 0 "
+           "component), %zu differ",
+           tilt ? "tilted" : "orthogonal", same, nonzero, far, A.m, zeros, bad);
+    gn_cg_grid_free(&ga);
+    gn_cg_grid_free(&gb);
+    gn_snapshot_free(&A);
+    gn_snapshot_free(&B);
+  }
+}
+
 int
 main(void)
 {
@@ -1098,6 +1186,7 @@ main(void)
   line_integral_grid();
   layout_widen();
   layout_widen_walls();
+  branch_inline();
   shear();
   bad_input();
   particles();

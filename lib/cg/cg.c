@@ -11,6 +11,7 @@
 
 #include <granum/gn_cg.h>
 #include <granum/gn_state.h>
+#include "core/box_impl.h"
 #include "core/util_impl.h"
 #include "core/enum_impl.h"
 
@@ -1062,6 +1063,21 @@ sort_by_cell(gn_cg_grid *g, const uint32_t *key, const size_t *via, size_t n,
   return GN_OK;
 }
 
+/* gn_state_branch inline for a pair without stored branch vectors or
+ * contact points (nearly every contact of a pair dump): the minimum image
+ * of the centres by gni_box_min_image, the function gn_state_branch calls
+ * there, so the same bits; the rest through gn_state_branch. */
+static inline int
+cg_branch(const gn_snapshot *s, size_t c, size_t i, size_t j, double l[3])
+{
+  if (!(s->has & (GN_SNAPSHOT_HAS_BRANCH | GN_SNAPSHOT_HAS_CPOINT))
+      && j != GN_SNAPSHOT_NO_PARTICLE) {
+    gni_box_min_image(&s->box, s->x + 3 * i, s->x + 3 * j, l);
+    return 1;
+  }
+  return gn_state_branch(s, c, l);
+}
+
 /* Widen a cell's record of *arr (*n doubles a cell, unit k at slot[k] or
  * -1 when absent) by the absent units of want[0..nw), each of width
  * doubles, appended in that order; the sums so far moved to the new
@@ -1266,7 +1282,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
         pd[7 * j] += 1;
     }
     double l[3];
-    if (!gn_state_branch(s, c, l)) {
+    if (!cg_branch(s, c, i, j, l)) {
       g->flags |= GN_CG_FLAG_WALL_NOGEOM;
       continue;
     }
