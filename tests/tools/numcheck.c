@@ -3,6 +3,11 @@
  *   numcheck near A B RELTOL   |A - B| <= RELTOL * max(|B|, 1e-300)
  *   numcheck abs A B TOL       |A - B| <= TOL
  *   numcheck lt|le|gt|ge A B   A < B, A <= B, A > B, A >= B
+ *                              (near, abs: A B TOL may be repeated, lt ...
+ *                              ge: A B; every one must hold, checked in
+ *                              turn: the status of the first that does
+ *                              not, as `CHECK A B && CHECK C D` -- one
+ *                              process for a list of values)
  *   numcheck finite A...       every A is a finite number
  *   numcheck rows RELTOL ABSTOL
  *                              stdin has at least one line and every line is
@@ -74,7 +79,8 @@ number(const char *s, double *x)
 static int
 usage(void)
 {
-  fputs("usage: numcheck near|abs A B TOL | lt|le|gt|ge A B | finite A... | "
+  fputs("usage: numcheck near|abs A B TOL... | lt|le|gt|ge A B... | finite "
+        "A... | "
         "rows RELTOL ABSTOL <PAIRS | output RELTOL EXPECTED GOT [fold]\n",
         stderr);
   return 2;
@@ -391,34 +397,48 @@ main(int argc, char **argv)
     return output(a, argv[3], argv[4], argc == 6);
   }
   if (strcmp(op, "near") == 0 || strcmp(op, "abs") == 0) {
-    if (argc != 5)
+    if (argc < 5 || (argc - 2) % 3 != 0)
       return usage();
-    if (!number(argv[2], &a) || !number(argv[3], &b) || !number(argv[4], &t))
-      return 2;
-    if (t < 0) {
-      fprintf(stderr, "numcheck: tolerance '%s' is negative\n", argv[4]);
-      return 2;
+    for (int i = 2; i < argc; i += 3) { /* A B TOL, in turn */
+      if (!number(argv[i], &a) || !number(argv[i + 1], &b)
+          || !number(argv[i + 2], &t))
+        return 2;
+      if (t < 0) {
+        fprintf(stderr, "numcheck: tolerance '%s' is negative\n", argv[i + 2]);
+        return 2;
+      }
+      double d = fabs(a - b);
+      double m = op[0] == 'n' ? fmax(fabs(b), 1e-300) : 1;
+      if (!(d <= t * m)) {
+        fprintf(stderr,
+                "numcheck: %s and %s differ by %.3g (%s tolerance %s)\n",
+                argv[i], argv[i + 1], op[0] == 'n' ? d / m : d,
+                op[0] == 'n' ? "relative" : "absolute", argv[i + 2]);
+        return 1;
+      }
     }
-    double d = fabs(a - b);
-    double m = op[0] == 'n' ? fmax(fabs(b), 1e-300) : 1;
-    if (d <= t * m)
-      return 0;
-    fprintf(stderr, "numcheck: %s and %s differ by %.3g (%s tolerance %s)\n",
-            argv[2], argv[3], op[0] == 'n' ? d / m : d,
-            op[0] == 'n' ? "relative" : "absolute", argv[4]);
-    return 1;
+    return 0;
   }
-  if (argc != 4)
+  int rel = strcmp(op, "lt") == 0   ? 0
+            : strcmp(op, "le") == 0 ? 1
+            : strcmp(op, "gt") == 0 ? 2
+            : strcmp(op, "ge") == 0 ? 3
+                                    : -1;
+  if (rel < 0 || argc < 4 || (argc - 2) % 2 != 0)
     return usage();
-  if (!number(argv[2], &a) || !number(argv[3], &b))
-    return 2;
-  if (strcmp(op, "lt") == 0)
-    return !(a < b);
-  if (strcmp(op, "le") == 0)
-    return !(a <= b);
-  if (strcmp(op, "gt") == 0)
-    return !(a > b);
-  if (strcmp(op, "ge") == 0)
-    return !(a >= b);
-  return usage();
+  for (int i = 2; i < argc; i += 2) { /* A B, in turn */
+    if (!number(argv[i], &a) || !number(argv[i + 1], &b))
+      return 2;
+    int holds = rel == 0   ? a < b
+                : rel == 1 ? a <= b
+                : rel == 2 ? a > b
+                           : a >= b;
+    if (!holds) {
+      if (argc > 4) /* which pair, when there are several */
+        fprintf(stderr, "numcheck: %s %s %s does not hold\n", argv[i], op,
+                argv[i + 1]);
+      return 1;
+    }
+  }
+  return 0;
 }

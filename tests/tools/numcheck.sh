@@ -44,6 +44,19 @@ expect 0 "ge equal" ge -0 0
 expect 1 "ge" ge -1 0
 expect 0 "finite" finite 1 -2.5e-300 0
 expect 0 "an underflow is a number" near 1e-400 0 0
+# lists (one process for several values): every pair or triple must hold,
+# in turn; the status of the first that does not (as CHECK A B && CHECK C D)
+expect 0 "lt list" lt 1 2 3 4
+expect 1 "lt list, the second pair false" lt 1 2 4 3
+expect 2 "lt list, nan in the second pair" lt 1 2 nan 3
+expect 1 "lt list, false before a nan: the first decides" lt 2 1 nan 3
+expect 2 "lt list, a value short" lt 1 2 3
+expect 0 "ge list" ge 2 2 3 -3
+expect 0 "near list" near 1 1 0 2 2.000000001 1e-9
+expect 1 "near list, the second triple outside" near 1 1 0 2 2.1 0.01
+expect 2 "near list, empty in the second triple" near 1 1 0 '' 0 1
+expect 2 "near list, a tolerance short" near 1 1 0 2 2
+expect 1 "abs list, the second triple outside" near_abs 0 1e-13 1e-12 0 2e-12 1e-12
 # rows: a table of pairs on stdin
 rows() { # rows STATUS NAME RELTOL ABSTOL TEXT
   want=$1 name=$2
