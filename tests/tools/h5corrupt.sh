@@ -49,7 +49,7 @@ for f in "$cases"/hdf5-*.h5; do
   if [ $have_time = 1 ]; then
     # peak RSS in KB, the last line (GNU time writes "Command exited with
     # non-zero status 1" before it); the old reader: 3.6 to 4.2 GB on t3
-    rss=$(tail -n 1 "$TMPD/rss")
+    last "$TMPD/rss"; rss=$last
     lt "$rss" 262144; ok $? "$b: peak memory $rss KB < 256 MB"
   else
     skip "no GNU time (/usr/bin/time): peak memory not measured"
@@ -126,12 +126,18 @@ corpus() {
   # in one process (fuzz-replay hdf5-messages: the reader on the file
   # itself, its gn_errctx formatted as the tools print it): each refusal
   # an input error (exit 1 in the tools: GN_EIO, GN_EFORMAT, GN_ENOMEM,
-  # GN_ENOTSUP) on one line naming the file
-  if [ $have_time = 1 ]; then
-    TMPDIR=$TMPD /usr/bin/time -f %M -o "$TMPD/rss" "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5 >"$c.msgs" 2>&1
+  # GN_ENOTSUP) on one line naming the file.  One reading gives the
+  # messages, the peak memory (GNU time) and the run under the 600 MB
+  # address-space limit below (no file asks for more: the same messages
+  # as without the limit), where ulimit works
+  tm=
+  [ $have_time = 1 ] && tm="/usr/bin/time -f %M -o $TMPD/rss"
+  if [ $have_ulimit = 1 ]; then
+    (ulimit -v 600000; TMPDIR=$TMPD exec $tm "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5) >"$c.msgs" 2>&1
   else
-    TMPDIR=$TMPD "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5 >"$c.msgs" 2>&1
+    TMPDIR=$TMPD $tm "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5 >"$c.msgs" 2>&1
   fi
+  msgs_rc=$?
   bad=$(awk -F '\t' -v n="$n" '
     { f = $1; sub(/.*\//, "", f) }
     NF != 3 || ($2 != 1 && ($2 !~ /^-(3|4|5|11)$/ || index($3, f) == 0)) {
@@ -147,16 +153,15 @@ corpus() {
     END { print (k > 300 ? bad + 0 : "none") }' "$c.obj" "$c.msgs")
   [ "$bad" = 0 ]; ok $? "$1: every refusal of a damaged object header names that object ($bad otherwise)"
   if [ $have_time = 1 ]; then
-    rss=$(tail -n 1 "$TMPD/rss")
+    last "$TMPD/rss"; rss=$last
     lt "$rss" 262144; ok $? "$1: peak memory over the whole corpus in one process $rss KB < 256 MB"
   else
     skip "no GNU time (/usr/bin/time): peak memory not measured"
   fi
   if [ $have_ulimit = 1 ]; then
-    (ulimit -v 600000; TMPDIR=$TMPD exec "$top_builddir/tests/fuzz-replay" hdf5-messages "$c"/*.h5) >"$TMPD/lim" 2>&1
-    rc=$?
-    k=$(awk -F '\t' '$2 == -3' "$TMPD/lim" | wc -l)
-    [ "$rc" -eq 0 ] && [ "$(wc -l < "$TMPD/lim")" -eq "$n" ] && [ "$k" -eq 0 ]
+    rc=$msgs_rc
+    k=$(awk -F '\t' '$2 == -3' "$c.msgs" | wc -l)
+    [ "$rc" -eq 0 ] && [ "$(wc -l < "$c.msgs")" -eq "$n" ] && [ "$k" -eq 0 ]
     ok $? "$1: under a 600 MB address-space limit no file asks for more (exit $rc, $k out of memory)"
   else
     skip "the binary does not run under ulimit -v (a sanitizer build)"
@@ -167,27 +172,34 @@ corpus() {
   [ "$rc" -eq 0 ] && [ "$k" -eq "$n" ]
   ok $? "$1: no libhdf5 id left open after any file ($k of $n files, exit $rc)"
   [ "$rc" -eq 0 ] || awk -F '\t' '$3 != 0' "$TMPD/ids" | head -n 5 | diag
-  # through granum convert itself on every STRIDE-th file (a process each)
-  bad=0
-  for f in $(ls "$c"/*.h5 | awk -v s="$3" 'NR % s == 1'); do
+  # through granum convert itself on every STRIDE-th file (a process each;
+  # the files and the objects they must name listed by one awk, the peak
+  # memories checked by one numcheck after the loop)
+  bad=0 rsslist=
+  ls "$c"/*.h5 | awk -F '\t' -v s="$3" -v objs="$c.obj" '
+    BEGIN { while ((getline l < objs) > 0) { split(l, a, "\t"); if (a[2] != "/") obj[a[1]] = a[2] } }
+    NR % s == 1 { f = $0; sub(/.*\//, "", f); sub(/\.h5$/, "", f); print $0 "\t" obj[f] }' >"$TMPD/stride"
+  while IFS='	' read -r f o <&3; do
     b=${f##*/}
     if [ $have_time = 1 ]; then
       /usr/bin/time -f %M -o "$TMPD/rss" "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
       rc=$?
-      rss=$(tail -n 1 "$TMPD/rss")
+      last "$TMPD/rss"; rss=$last # its last line (lib.sh)
+      rsslist="$rsslist $rss 262144"
     else
       "$GRANUM" convert "$f" >/dev/null 2>"$TMPD/err"
       rc=$?
       rss=0
     fi
-    o=$(awk -F '\t' -v f="${b%.h5}" '$1 == f && $2 != "/" { print $2 }' "$c.obj")
-    if { [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || ! oneline "$TMPD/err" "$b" ||
-         { [ -n "$o" ] && ! grep -qF "$o" "$TMPD/err"; }; }; } ||
-       ! lt "$rss" 262144; then
+    if [ "$rc" -ne 0 ] && { [ "$rc" -ne 1 ] || ! oneline "$TMPD/err" "$b" ||
+         { [ -n "$o" ] && ! grep -qF "$o" "$TMPD/err"; }; }; then
       bad=$((bad + 1))
       [ $bad -le 5 ] && echo "# $b: exit $rc, $rss KB${o:+, must name $o}: $(cat "$TMPD/err")"
     fi
-  done
+  done 3<"$TMPD/stride"
+  if [ -n "$rsslist" ] && ! lt $rsslist 2>"$TMPD/err"; then
+    bad=$((bad + 1)); echo "# peak memory: $(cat "$TMPD/err")"
+  fi
   [ $bad -eq 0 ]; ok $? "$1: granum convert on 1 file in $3: each refusal exit 1, one line naming the file and its object, < 256 MB ($bad otherwise)"
 }
 # the Python steps in one interpreter (tests/gen/pyrun.py: h5py imported

@@ -25,6 +25,12 @@ first() {
   first=""
   IFS= read -r first <"$1" || :
 }
+# last FILE: sets $last to the last line of FILE ("" when FILE is empty),
+# as $(tail -n 1 FILE) would, with the shell's read (no process)
+last() {
+  last=""
+  while IFS= read -r last_l || [ -n "$last_l" ]; do last=$last_l; done <"$1"
+}
 # oneline FILE STRING: FILE holds exactly one line, and it contains STRING
 # (shell builtins only: the damaged-file loops call it a thousand times)
 oneline() {
