@@ -42,8 +42,7 @@ grep -q '^0 1 -2 0.5 0 ' "$TMPD/out"; ok $? "MercuryDPM: force on particle 0 by 
 
 # h5py (python3-h5py) reads the layout: the virial from the HDF5 file
 # equals LAMMPS's compute pressure NULL virial (tests/data/lammps/hooke.thermo)
-if /usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null; then
-  /usr/bin/python3 - "$TMPD/a.h5" "$d/hooke.thermo" > "$TMPD/py" 2>&1 <<'PY'
+cat > "$TMPD/virial.py" <<'PY'
 import sys, h5py, numpy as np
 ref = [float(v) for v in open(sys.argv[2]).read().split("\n")[1].split()[1:7]]
 with h5py.File(sys.argv[1], "r") as h:
@@ -56,20 +55,12 @@ with h5py.File(sys.argv[1], "r") as h:
     print(err)
     sys.exit(0 if err < 1e-13 else 1)
 PY
-  ok $? "h5py: the virial from the HDF5 file = LAMMPS's ($(cat "$TMPD/py"))"
-else
-  skip "h5py not installed (Debian python3-h5py)"
-fi
-
 # the command line a user would type for a triclinic run on 2 ranks
 # (tests/data/lammps/in.triclinic: % per-processor files, gzip'ed, five
 # snapshots): h5py reads every object of the documented layout with its
 # documented type and shape, and the virial of every snapshot, all six
 # components, from the HDF5 file equals LAMMPS's (tri.virial)
-run "$GRANUM" convert --preset lammps-hooke "$d/tri-atoms.%.dump.gz" --contacts "$d/tri-pairs.%.dump.gz" -o "$TMPD/tri.h5"
-ok $rc "triclinic LAMMPS run on 2 ranks (% files, gzip) -> HDF5 exits 0"
-if /usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null; then
-  /usr/bin/python3 - "$TMPD/tri.h5" "$d/tri.virial" > "$TMPD/py" 2>&1 <<'PY'
+cat > "$TMPD/layout.py" <<'PY'
 import sys, h5py, numpy as np
 ref = [[float(v) for v in l.split()] for l in open(sys.argv[2]) if l.strip()]
 with h5py.File(sys.argv[1], "r") as h:
@@ -102,10 +93,31 @@ with h5py.File(sys.argv[1], "r") as h:
     print(worst)
     sys.exit(0 if worst < 1e-13 else 1)
 PY
-  ok $? "h5py: documented layout, types and shapes; virial of 5 triclinic snapshots = LAMMPS's ($(tail -1 "$TMPD/py"))"
+run "$GRANUM" convert --preset lammps-hooke "$d/tri-atoms.%.dump.gz" --contacts "$d/tri-pairs.%.dump.gz" -o "$TMPD/tri.h5"
+tri_rc=$rc
+# whether h5py is there and both checks in one interpreter
+# (tests/gen/pyrun.py: h5py and numpy imported once, not four times)
+printf 'import h5py, numpy\n' > "$TMPD/probe.py"
+/usr/bin/python3 "$top_srcdir/tests/gen/pyrun.py" "$TMPD/probe.out" "$TMPD/probe.py" :: \
+  "$TMPD/py1" "$TMPD/virial.py" "$TMPD/a.h5" "$d/hooke.thermo" :: \
+  "$TMPD/py2" "$TMPD/layout.py" "$TMPD/tri.h5" "$d/tri.virial" \
+  > "$TMPD/py.status" 2> "$TMPD/py.err"
+have_h5py=0
+grep -q "^$TMPD/probe.out	0\$" "$TMPD/py.status" && have_h5py=1
+if [ $have_h5py = 1 ]; then
+  grep -q "^$TMPD/py1	0\$" "$TMPD/py.status"
+  ok $? "h5py: the virial from the HDF5 file = LAMMPS's ($(cat "$TMPD/py1"))"
 else
   skip "h5py not installed (Debian python3-h5py)"
 fi
+ok $tri_rc "triclinic LAMMPS run on 2 ranks (% files, gzip) -> HDF5 exits 0"
+if [ $have_h5py = 1 ]; then
+  grep -q "^$TMPD/py2	0\$" "$TMPD/py.status"
+  ok $? "h5py: documented layout, types and shapes; virial of 5 triclinic snapshots = LAMMPS's ($(tail -1 "$TMPD/py2"))"
+else
+  skip "h5py not installed (Debian python3-h5py)"
+fi
+[ -s "$TMPD/py.err" ] && diag "$TMPD/py.err"
 
 # a failure leaves no file, and an existing file as it was
 zcat "$d/hooke-atoms.dump.gz" | head -20 > "$TMPD/trunc.dump"

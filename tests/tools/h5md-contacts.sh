@@ -70,9 +70,7 @@ ok $? "--map wall= with H5MD particles: refused ($(cat "$TMPD/err"))"
 # a fixed [N] dataset), made by h5py from tests/data/lammps/hooke-atoms,
 # with LAMMPS's own dump local of the same step
 PY=/usr/bin/python3
-if $PY -c 'import h5py, numpy' 2>/dev/null; then
-  zcat "$d/hooke-atoms.dump.gz" > "$TMPD/h.dump"
-  $PY - "$TMPD/h.dump" "$TMPD/l.h5" <<'PY'
+cat > "$TMPD/l.py" <<'PY'
 import sys, h5py, numpy as np
 rows = [l.split() for l in open(sys.argv[1]) if l[:1].isdigit() and len(l.split()) == 12]
 a = np.array(sorted(rows, key=lambda r: int(r[0])), dtype=float)
@@ -102,6 +100,14 @@ with h5py.File(sys.argv[2], "w") as f:
     e.create_dataset("value", data=a[None, :, 9:12].astype(np.int32), maxshape=(None, len(a), 3))
     g["radius"] = a[:, 4]
 PY
+# whether h5py is there and the file in one interpreter (tests/gen/pyrun.py:
+# h5py and numpy imported once, not twice)
+zcat "$d/hooke-atoms.dump.gz" > "$TMPD/h.dump"
+printf 'import h5py, numpy\n' > "$TMPD/probe.py"
+$PY "$top_srcdir/tests/gen/pyrun.py" "$TMPD/probe.out" "$TMPD/probe.py" :: \
+  "$TMPD/l.out" "$TMPD/l.py" "$TMPD/h.dump" "$TMPD/l.h5" > "$TMPD/py.status" 2>"$TMPD/py.err"
+if grep -q "^$TMPD/probe.out	0\$" "$TMPD/py.status"; then
+  [ -s "$TMPD/py.err" ] && diag "$TMPD/py.err"
   # (the text dump has velocities and masses, so its stress has a kinetic
   # part: the fabric, counts and forces are compared there)
   cols=step,N,contacts,C,M,Fxx,Fyy,Fzz,Fxy,Fxz,Fyz,fnmean,strong

@@ -436,8 +436,11 @@ while h >= 0:
 open(out, "wb").write(data)
 print(n, size)
 PY
+  # both files made in one interpreter (tests/gen/pyrun.py: h5py imported once)
+  /usr/bin/python3 "$top_srcdir/tests/gen/pyrun.py" \
+    /dev/null "$TMPD/budget.py" "$TMPD/bud-16384.h5" 16384 "$top_srcdir/tests/gen" :: \
+    /dev/null "$TMPD/budget.py" "$TMPD/bud-1024.h5" 1024 "$top_srcdir/tests/gen" > /dev/null
   for bb in 16384:1 1024:0; do
-    /usr/bin/python3 "$TMPD/budget.py" "$TMPD/bud-${bb%%:*}.h5" "${bb%%:*}" "$top_srcdir/tests/gen" > /dev/null
     run "$GRANUM" convert -F hdf5 "$TMPD/bud-${bb%%:*}.h5"
     if [ "${bb#*:}" = 1 ]; then
       [ "$rc" -eq 1 ] && grep -q "bud-16384.h5: damaged HDF5 structure at /d[0-9]*: a dense attribute heap direct block: the heaps' blocks add up to more than the file" "$TMPD/err"
@@ -507,15 +510,19 @@ with h5py.File(out, "a") as f:
                      chunks=(1, w, 3), compression="gzip", shuffle=True)
 PY
 if [ $have_h5py = 1 ]; then
+  # the three files made in one interpreter (tests/gen/pyrun.py: h5py
+  # imported once, not three times)
+  /usr/bin/python3 "$top_srcdir/tests/gen/pyrun.py" \
+    /dev/null "$TMPD/old-narrow.py" "$TMPD/vfirst.h5md" "$TMPD/vfirst-old.h5md" 3 :: \
+    /dev/null "$TMPD/old-narrow.py" "$TMPD/vnarrow.h5md" "$TMPD/vnarrow-old.h5md" 3 :: \
+    /dev/null "$TMPD/old-narrow.py" "$TMPD/vfirst.h5md" "$TMPD/vfirst-cut2.h5md" 2 > /dev/null
   for nw in vfirst:3 vnarrow:3; do
     name=${nw%%:*}
-    /usr/bin/python3 "$TMPD/old-narrow.py" "$TMPD/$name.h5md" "$TMPD/$name-old.h5md" "${nw#*:}"
     run "$GRANUM" convert -o "$TMPD/$name-old.dump" "$TMPD/$name-old.h5md"
     [ "$rc" -eq 0 ] && cmp -s "$TMPD/$name-old.dump" "$TMPD/$name.dump"
     ok $? "$name as granum wrote it before 378e853 (velocity/value 3 columns beside position's 27): reads to its dump ($rc)"
     [ "$rc" -eq 0 ] || diag "$TMPD/err"
   done
-  /usr/bin/python3 "$TMPD/old-narrow.py" "$TMPD/vfirst.h5md" "$TMPD/vfirst-cut2.h5md" 2
   run "$GRANUM" convert -o "$TMPD/vfirst-cut2.dump" "$TMPD/vfirst-cut2.h5md"
   [ "$rc" -eq 1 ] && [ "$(wc -l < "$TMPD/err")" -eq 1 ] && [ ! -e "$TMPD/vfirst-cut2.dump" ] &&
     grep -q "vfirst-cut2.h5md: /particles/all/velocity/value (step 9): fewer columns than the snapshot's particles" "$TMPD/err"
