@@ -8,7 +8,7 @@
 man="$top_srcdir/man"
 
 for page in "$man/granum.1" "$man/libgranum.3"; do
-  [ -f "$page" ]; ok $? "$(basename "$page") exists"
+  [ -f "$page" ]; ok $? "${page##*/} exists"
 done
 
 cmds=$("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit} on {print $1}')
@@ -77,7 +77,7 @@ for page in "$man"/granum-*.1; do
   paragraphs "$page" | grep -e '--in-format' | grep -iw lammps > "$TMPD/fmt-par" || continue
   # shellcheck disable=SC2086
   miss=$(words_missing "$TMPD/fmt-par" $readable)
-  [ -z "$miss" ]; ok $? "$(basename "$page"): its -F paragraph names every format of the registry"
+  [ -z "$miss" ]; ok $? "${page##*/}: its -F paragraph names every format of the registry"
   [ -z "$miss" ] || echo "# missing:$miss"
 done
 # shellcheck disable=SC2046
@@ -162,8 +162,8 @@ missing=$(LC_ALL=C comm -23 "$TMPD/api" "$TMPD/entry" | tr '\n' ' ')
 [ -z "$missing" ]; ok $? "libgranum.3 has an entry (.TP) for every function of lib/granum/*.h"
 [ -z "$missing" ] || echo "# no entry: $missing"
 for h in "$top_srcdir"/lib/granum/gn_*.h; do
-  b=$(basename "$h" | sed 's/\./\\./')
-  grep -q "^\.SS $b " "$man/libgranum.3"; ok $? "libgranum.3 has a section for $(basename "$h")"
+  b=${h##*/} # its name, the first '.' escaped for grep (no basename, sed)
+  grep -q "^\.SS ${b%%.*}\\.${b#*.} " "$man/libgranum.3"; ok $? "libgranum.3 has a section for $b"
 done
 if command -v groff >/dev/null 2>&1; then
   w=$(grep -F -- "$man/libgranum.3:" "$TMPD/groff")

@@ -37,7 +37,7 @@ diag "$TMPD/unsafe"
 # a type, not comments
 : >"$TMPD/prefix"
 for h in "$top_srcdir"/lib/granum/gn_*.h; do
-  m=$(basename "$h" .h)
+  m=${h##*/}; m=${m%.h} # basename "$h" .h
   case $m in gn_error | gn_common) continue ;; esac
   grep -E '^[A-Za-z]' "$h" | grep -v '^#' | grep -oE '\bgn_[A-Za-z0-9_]+\(' | tr -d '(' |
     grep -vE "^$m(_|\$)" | sed "s|^|$m.h: |" >>"$TMPD/prefix"
