@@ -34,20 +34,26 @@ g() { # g PRESET PAIRS ATOMS: granum state, the columns compared
     --only N,contacts,C,p,sxx,syy,szz,sxy,sxz,syz,axy,axz,ayz "$3"
 }
 cmp_tensor() { # cmp_tensor LABEL PREFIX (c_pr or c_pt); values in $sxx...
+  # LAMMPS's six components (each the last thermo row's, lmp's rule), the
+  # differences s - a and the tolerance 1e-12 |p| from one awk, a line each
+  awk -v k="$2" -v sxy="$sxy" -v axy="$axy" -v sxz="$sxz" -v axz="$axz" \
+    -v syz="$syz" -v ayz="$ayz" -v p="$p" '
+    { for (i = 1; i <= 6; i++) if ($1 == k "[" i "]") r[i] = $2 }
+    END { for (i = 1; i <= 6; i++) print r[i]
+          printf "%.17g\n%.17g\n%.17g\n", sxy - axy, sxz - axz, syz - ayz
+          if (p < 0) p = -p; printf "%.17g\n", 1e-12 * p }' thermo >"$TMPD/lmp.ref"
+  { read -r ref1; read -r ref2; read -r ref3; read -r ref4; read -r ref5
+    read -r ref6; read -r d4; read -r d5; read -r d6; read -r tol; } <"$TMPD/lmp.ref"
   for k in 1:sxx 2:syy 3:szz; do
     i=${k%%:*} cname=${k#*:}
-    eval "v=\$$cname"
-    ref=$(lmp "$2[$i]")
+    eval "v=\$$cname ref=\$ref$i"
     near "$v" "$ref" 1e-12; ok $? "$1: $cname = $v vs LAMMPS $ref (1e-12)"
   done
   for k in 4:sxy:axy 5:sxz:axz 6:syz:ayz; do
     i=${k%%:*} rest=${k#*:}
     s=${rest%%:*} a=${rest#*:}
-    eval "sv=\$$s av=\$$a"
-    ref=$(lmp "$2[$i]")
-    finite "$sv" "$av" "$p" &&
-      near_abs "$(awk -v s="$sv" -v a="$av" 'BEGIN { printf "%.17g", s - a }')" "$ref" \
-        "$(awk -v p="$p" 'BEGIN { if (p < 0) p = -p; printf "%.17g", 1e-12 * p }')"
+    eval "sv=\$$s av=\$$a ref=\$ref$i d=\$d$i"
+    finite "$sv" "$av" "$p" && near_abs "$d" "$ref" "$tol"
     ok $? "$1: $s - $a = sigma_ba vs LAMMPS $2[$i] = $ref (1e-12 p)"
   done
 }
