@@ -68,6 +68,26 @@ value() {
            if (!c) { print "no column " name > "/dev/stderr"; exit 1 } next }
     ++n == row { print $c; exit }' "$3"
 }
+# table_values FILE: reads the granum table FILE once (column's rule: the
+# header is the first line neither '#' nor empty, the rows the other such
+# lines) for tv; tv NAME ROW: sets $tv to what `value NAME ROW FILE` prints
+# ("" when there is no such column or row), without a process -- for a
+# test that looks up many values of one table that does not change
+table_values() {
+  tv_file=$1
+  eval "$(awk -F'\t' '
+    /^#/ || NF == 0 { next }
+    !hdr { for (i = 1; i <= NF; i++) if ($i ~ /^[A-Za-z_][A-Za-z0-9_]*$/) c[$i] = i
+           hdr = 1; for (k in c) name[c[k]] = k; next }
+    { n++; for (i in name) { v = $i; gsub(/\047/, "\047\\\047\047", v)
+        printf "tv_%s_%d=\047%s\047\n", name[i], n, v } }' "$1")"
+}
+tv() {
+  case $1$2 in
+    *[!A-Za-z0-9_]* | "") tv=$(value "$1" "$2" "$tv_file") ;; # not a shell name
+    *) eval "tv=\${tv_$1_$2-}" ;;
+  esac
+}
 # columns_missing FILE NAME...: prints " NAME" for each NAME that is not a
 # column of the granum table FILE (column's rule: its header line, the
 # first line that is neither '#' nor empty), all in one process

@@ -26,9 +26,10 @@ missing=$(columns_missing "$TMPD/all" step N M nu C Cstar phi_r sxx syy szz sxy 
          Fxx Fyy Fzz Fxy Fxz Fyz Fdev)
 [ -z "$missing" ]; ok $? "every required column is there${missing:+ (missing:$missing)}"
 
-val() { value "$1" "$2" "$TMPD/all"; } # val COLUMN ROW(1-based)
+table_values "$TMPD/all" # read once for val and check (lib.sh tv)
+val() { tv "$1" "$2"; printf '%s\n' "$tv"; } # val COLUMN ROW(1-based)
 check() { # check NAME ROW REF RELTOL
-  v=$(val "$1" "$2")
+  tv "$1" "$2"; v=$tv
   near "$v" "$3" "$4"; ok $? "$1 (snapshot $2) = $3 (got $v)"
 }
 pi=$(awk 'BEGIN { printf "%.17g", atan2(0, -1) }')

@@ -35,8 +35,9 @@ run "$GRANUM" tensor --keep time "$T/k.tsv"
 ok $? "kept values keep their shortest round-trip form (0.005, 0.1)"
 
 o="$T/a.out"
+table_values "$o" # read once for chk (lib.sh tv)
 chk() { # chk NAME ROW EXPECTED TOL MESSAGE
-  v=$(value "$1" "$2" "$o")
+  tv "$1" "$2"; v=$tv
   if [ "$3" = 0 ]; then
     near_abs "$v" 0 "$4"
   else
