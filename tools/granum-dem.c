@@ -69,8 +69,10 @@ usage(FILE *fp)
       "      --restart FILE     continue exactly from a checkpoint (all state\n"
       "                         and parameters from it) [a gas]\n"
       "  -i, --input FILE       start from the last snapshot of this dump\n"
-      "                         (periodic orthogonal box; positions, radii,\n"
-      "                         velocities; masses from --density) [a gas]\n"
+      "                         (periodic box, orthogonal or tilted; "
+      "positions,\n"
+      "                         radii, velocities, angular velocities; masses\n"
+      "                         from --density) [a gas]\n"
       "Contacts:\n",
       fp);
   /* the names from the library's registries (HACKING, section 9) */
@@ -701,7 +703,8 @@ on_output(gn_dem *d, void *user)
   return 0;
 }
 
-/* The last snapshot of a dump, shifted to lo = 0. */
+/* The last snapshot of a dump, shifted to lo = 0: a periodic box,
+ * orthogonal or tilted within LAMMPS's limits (gn_dem_create_tilted). */
 static int
 read_input(cli_ctx *c, const char *path, gn_snapshot *in)
 {
@@ -728,10 +731,20 @@ read_input(cli_ctx *c, const char *path, gn_snapshot *in)
     gn_io_reader_close(&rd);
   }
   if (rc == GN_OK
-      && (!in->box.periodic[0] || !in->box.periodic[1] || !in->box.periodic[2]
-          || in->box.xy != 0 || in->box.xz != 0 || in->box.yz != 0))
+      && (!in->box.periodic[0] || !in->box.periodic[1] || !in->box.periodic[2]))
     rc = gn_error_set(&e, GN_EFORMAT, path, 0,
-                      "the box must be periodic and orthogonal");
+                      "step %ld: the box must be periodic along x, y and z "
+                      "(granum dem's box is)",
+                      in->step);
+  const double *lo = in->box.lo, *hi = in->box.hi;
+  if (rc == GN_OK
+      && !(fabs(in->box.xy) <= 0.5 * (hi[0] - lo[0])
+           && fabs(in->box.xz) <= 0.5 * (hi[0] - lo[0])
+           && fabs(in->box.yz) <= 0.5 * (hi[1] - lo[1])))
+    rc = gn_error_set(&e, GN_EFORMAT, path, 0,
+                      "step %ld: tilt xy %.17g xz %.17g yz %.17g beyond "
+                      "LAMMPS's limits (|xy|, |xz| <= L_x/2, |yz| <= L_y/2)",
+                      in->step, in->box.xy, in->box.xz, in->box.yz);
   if (rc != GN_OK) {
     if (!e.file[0])
       snprintf(e.file, sizeof e.file, "%s", path);
@@ -905,10 +918,11 @@ main_dem(int argc, char **argv)
       double L[3];
       for (int a = 0; a < 3; a++)
         L[a] = in.box.hi[a] - in.box.lo[a];
-      rc = gn_dem_create(&d, &o.p, n, L, in.x, in.r,
-                         (in.has & GN_SNAPSHOT_HAS_V) ? in.v : NULL,
-                         (in.has & GN_SNAPSHOT_HAS_OMEGA) ? in.omega : NULL,
-                         &e);
+      double tilt[3] = { in.box.xy, in.box.xz, in.box.yz };
+      rc = gn_dem_create_tilted(
+          &d, &o.p, n, L, tilt, in.x, in.r,
+          (in.has & GN_SNAPSHOT_HAS_V) ? in.v : NULL,
+          (in.has & GN_SNAPSHOT_HAS_OMEGA) ? in.omega : NULL, &e);
       if (rc != GN_OK)
         cli_error(&c, "%s: %s", o.input, e.msg);
     } else {

@@ -1914,6 +1914,15 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
               const double L[3], const double *x, const double *r,
               const double *v, const double *omega, gn_errctx *e)
 {
+  return gn_dem_create_tilted(dp, pin, n, L, NULL, x, r, v, omega, e);
+}
+
+int
+gn_dem_create_tilted(gn_dem **dp, const gn_dem_params *pin, size_t n,
+                     const double L[3], const double tilt[3], const double *x,
+                     const double *r, const double *v, const double *omega,
+                     gn_errctx *e)
+{
   *dp = NULL;
   gn_dem_params p = *pin;
   resolve_params(&p);
@@ -1927,6 +1936,17 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
   for (int a = 0; a < 3; a++)
     if (!(L[a] > 0) || !isfinite(L[a]))
       return gn_error_set(e, GN_EINVAL, NULL, 0, "box lengths must be > 0");
+  double T[3] = { 0, 0, 0 };
+  if (tilt) {
+    memcpy(T, tilt, sizeof T);
+    /* LAMMPS's restricted triclinic limits, as gn_dem_run_shear's */
+    if (!(fabs(T[0]) <= 0.5 * L[0] && fabs(T[1]) <= 0.5 * L[0]
+          && fabs(T[2]) <= 0.5 * L[1]))
+      return gn_error_set(e, GN_EINVAL, NULL, 0,
+                          "tilt %.6g %.6g %.6g beyond half the box (|xy|, "
+                          "|xz| <= L_x/2, |yz| <= L_y/2)",
+                          T[0], T[1], T[2]);
+  }
   gn_dem *d = calloc(1, sizeof *d);
   if (!d)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
@@ -1935,6 +1955,10 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
   d->nthreads = 1;
   d->friction = p.mu > 0;
   memcpy(d->L, L, sizeof d->L);
+  memcpy(d->T, T, sizeof d->T);
+  memcpy(d->T0, T, sizeof d->T0);
+  memcpy(d->T1, T, sizeof d->T1);
+  d->tilted = T[0] != 0 || T[1] != 0 || T[2] != 0;
   ALLOC(d->x, 3 * n);
   ALLOC(d->v, 3 * n);
   ALLOC(d->f, 3 * n);
@@ -1983,7 +2007,8 @@ gn_dem_create(gn_dem **dp, const gn_dem_params *pin, size_t n,
         return gn_error_set(e, GN_EINVAL, NULL, 0,
                             "particle %zu: non-finite position or velocity", i);
       }
-      d->x[3 * i + a] = wrap(x[3 * i + a], L[a]);
+      /* a tilted box: wrapped by build_list (wrap_h) */
+      d->x[3 * i + a] = d->tilted ? x[3 * i + a] : wrap(x[3 * i + a], L[a]);
       d->v[3 * i + a] = v ? v[3 * i + a] : 0.0;
       if (d->friction)
         d->om[3 * i + a] = omega ? omega[3 * i + a] : 0.0;

@@ -215,6 +215,16 @@ typedef struct gn_dem gn_dem;
 int gn_dem_create(gn_dem **d, const gn_dem_params *p, size_t n,
                   const double L[3], const double *x, const double *r,
                   const double *v, const double *omega, gn_errctx *e);
+/* gn_dem_create in a tilted (triclinic) periodic box: tilt[3] = xy, xz, yz
+ * (gn_box.h: edges A = (L_x, 0, 0), B = (xy, L_y, 0), C = (xz, yz, L_z),
+ * LAMMPS's restricted triclinic box with lo = 0), within |xy|, |xz| <=
+ * L_x/2, |yz| <= L_y/2 (GN_EINVAL beyond); positions wrapped into it
+ * (z, then y, then x, as the minimum image of gn_dem_run_shear).  tilt
+ * NULL or zero: gn_dem_create. */
+int gn_dem_create_tilted(gn_dem **d, const gn_dem_params *p, size_t n,
+                         const double L[3], const double tilt[3],
+                         const double *x, const double *r, const double *v,
+                         const double *omega, gn_errctx *e);
 
 /* A random gas (imole-2014 §II A (i)): n particles with radii r (or, when r
  * is NULL, uniform in radius of width w and mean rmean, drawn with seed + 1)

@@ -93,6 +93,38 @@ for pair in gran/hooke/history gran/hertz/history; do
   near "$pg" "$plmp" 1e-9; ok $? "$pair polydisperse: virial pressure $pg = LAMMPS $plmp"
 done
 
+# 1b'. the polydisperse scene in a tilted box (LAMMPS's restricted
+#      triclinic box, xy 0.6, xz -0.4, yz 0.3: the lattice sheared with it,
+#      scene.awk), read by granum from its native dump's ITEM: TILT and by
+#      LAMMPS from the data file's xy xz yz line: the minimum image, the
+#      neighbour list and the image shifts take the tilt.  300 steps: the
+#      round-off grows about tenfold every 100-150 steps in this fast scene (hertz
+#      dw 6e-13 after 100, 1e-11 after 300, 2e-9 after 1000; the
+#      orthogonal one 3e-10 after 1000); measured after 300: hooke dx
+#      3e-14 dv 3e-13 dw 1e-12, hertz 1e-13, 5e-12, 1e-11
+nt=300
+awk -v seed=7 -v d=1.05 -v dw=0.15 -v rho=1 -v xy=0.6 -v xz=-0.4 -v yz=0.3 -f "$D/scene.awk"
+for pair in gran/hooke/history gran/hertz/history; do
+  case $pair in *hertz*) model=hertz kn=20000 kt=6000 ;; *) model=linear kn=1000 kt=400 ;; esac
+  peer "$LMP" -in in.scene -var pair $pair -var kn $kn -var kt $kt -var gamman 10 \
+    -var gammat 5 -var xmu 0.5 -var dt 0.001 -var nsteps $nt -log none \
+    -screen lmp.out >/dev/null
+  ok $? "$pair tilted: LAMMPS runs"
+  grep -q '^ITEM: BOX BOUNDS xy xz yz pp pp pp' lmp.dump; ok $? "$pair tilted: LAMMPS's dump is triclinic"
+  plmp=$(awk '/^ *Step/ { s = 1; next } s && $1 == n { print $2; exit }' n=$nt lmp.out)
+  run "$G" dem -i scene.dump --lammps --damping mass --protocol gas --steps $nt --every $nt \
+    --dt 0.001 --model $model --kn $kn --kt $kt --gn 10 --gt 5 --mu 0.5 \
+    --gb 0 --density 1 -o g.dump --log g.tsv
+  ok $rc "$pair tilted: granum dem -i a tilted native dump runs"
+  set -- $(awk -f "$D/compare.awk" g.dump lmp.dump)
+  diag_line="dx $1 dv $2 dw $3"
+  lt "$1" 1e-10 && lt "$2" 1e-9 && lt "$3" 1e-9
+  ok $? "$pair tilted: same trajectory after $nt steps ($diag_line)"
+  run "$G" state --only p,pkin g.dump
+  pg=$(awk -F'\t' '/^#/ { next } !h { h = 1; next } { v = $1 - $2 } END { printf "%.17g", v }' "$TMPD/out")
+  near "$pg" "$plmp" 1e-9; ok $? "$pair tilted: virial pressure $pg = LAMMPS $plmp"
+done
+
 # 1c. the monodisperse scene compressed while it runs: LAMMPS fix deform
 #     trate -0.05 along x, y, z with remap x for 1000 steps (nu 0.606 ->
 #     0.606 e^0.15), granum --lammps --protocol iso --shape rate at the
