@@ -24,6 +24,9 @@
 #define M_PI 3.14159265358979323846
 #endif
 
+/* --springs: where -i takes the tangential springs from */
+enum { SPRINGS_AUTO = -1, SPRINGS_ZERO = 0, SPRINGS_FORCES = 1 };
+
 typedef struct {
   cli_output out; /* the log table: out.output is --log */
   const char *dump;
@@ -37,6 +40,8 @@ typedef struct {
   gn_dem_protocol_opts pr; /* the protocol (gn_dem_protocol_build) */
   long every;
   const char *input;      /* start from the last snapshot of this dump */
+  gn_io_reader_opts in;   /* its reader: -F, --contacts, --map, --preset */
+  int springs;            /* --springs: SPRINGS_* */
   const char *restart;    /* start from this checkpoint */
   int threads;            /* --threads */
   const char *checkpoint; /* write a checkpoint at the end */
@@ -73,6 +78,16 @@ usage(FILE *fp)
       "positions,\n"
       "                         radii, velocities, angular velocities; masses\n"
       "                         from --density) [a gas]\n"
+      "  -F, --in-format FMT    -i's format (granum-dump(5)) [auto]\n"
+      "      --contacts FILE    -i's contacts, for a LAMMPS dump local\n"
+      "      --map KEY=COL,...  their columns (ftx fty ftz: tangential force)\n"
+      "      --preset NAME      a named column map (lammps-hooke)\n"
+      "      --dedup            keep a pair listed twice once [an error]\n"
+      "      --springs S        -i's tangential springs: forces (each contact\n"
+      "                         law solved for the spring that gives its\n"
+      "                         tangential force ft at the snapshot's state) "
+      "or\n"
+      "                         zero [forces when the contacts carry ft]\n"
       "Contacts:\n",
       fp);
   /* the names from the library's registries (HACKING, section 9) */
@@ -236,7 +251,8 @@ enum {
   OPT_WALL_DAMPING,
   OPT_PROBE,
   OPT_PROBE_STRAIN,
-  OPT_PROBE_RELAX
+  OPT_PROBE_RELAX,
+  OPT_SPRINGS
 };
 
 /* A number option: parsed into *dst when within [lo, hi] (open at lo when
@@ -266,6 +282,8 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
           { "vrms", required_argument, NULL, OPT_VRMS },
           { "seed", required_argument, NULL, OPT_SEED },
           { "input", required_argument, NULL, 'i' },
+          CLI_INPUT_LONGOPTS,
+          { "springs", required_argument, NULL, OPT_SPRINGS },
           { "model", required_argument, NULL, OPT_MODEL },
           { "kn", required_argument, NULL, OPT_KN },
           { "gn", required_argument, NULL, OPT_GN },
@@ -320,7 +338,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
   int opt;
   long l;
   int kt_given = 0, gt_given = 0;
-  while ((opt = cli_getopt(c, argc, argv, "hVn:w:o:k:i:", longopts)) != -1) {
+  while ((opt = cli_getopt(c, argc, argv, "hVn:w:o:k:i:F:", longopts)) != -1) {
     switch (opt) {
     case 'h':
       usage(stdout);
@@ -352,6 +370,14 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       break;
     case 'i':
       o->input = optarg;
+      break;
+    case OPT_SPRINGS:
+      if (strcmp(optarg, "forces") == 0)
+        o->springs = SPRINGS_FORCES;
+      else if (strcmp(optarg, "zero") == 0)
+        o->springs = SPRINGS_ZERO;
+      else
+        cli_usage(c, "--springs: '%s' is not forces or zero", optarg);
       break;
     case OPT_MODEL:
       if (gn_dem_model_parse(optarg, &o->p.model) != GN_OK)
@@ -511,7 +537,8 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       o->progress = 1;
       break;
     default:
-      if (!cli_output_option(c, &o->out, opt, optarg))
+      if (!cli_output_option(c, &o->out, opt, optarg)
+          && !cli_input_option(c, &o->in, opt, optarg))
         c->nerrors++;
       break;
     }
@@ -520,6 +547,15 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     cli_usage(c, "unexpected argument '%s'", argv[optind]);
   if (o->restart && o->input)
     cli_usage(c, "--restart and --input exclude each other");
+  if (!o->input
+      && (o->in.format != GN_IO_FORMAT_AUTO || o->in.path2 || o->in.map
+          || o->in.preset || o->in.dedup || o->springs != SPRINGS_AUTO))
+    cli_usage(c, "-F, --contacts, --map, --preset, --dedup and --springs go "
+                 "with -i");
+  if (o->springs == SPRINGS_FORCES && !(o->p.mu > 0))
+    cli_usage(c, "--springs forces needs friction (--mu > 0)");
+  if (o->springs == SPRINGS_FORCES && kt_given && o->p.kt == 0)
+    cli_usage(c, "--springs forces needs a tangential stiffness (--kt > 0)");
   if (!isnan(o->restitution)) {
     if (o->gn_given)
       cli_usage(c, "--gn and --restitution exclude each other");
@@ -706,13 +742,12 @@ on_output(gn_dem *d, void *user)
 /* The last snapshot of a dump, shifted to lo = 0: a periodic box,
  * orthogonal or tilted within LAMMPS's limits (gn_dem_create_tilted). */
 static int
-read_input(cli_ctx *c, const char *path, gn_snapshot *in)
+read_input(cli_ctx *c, const gn_io_reader_opts *opts, gn_snapshot *in)
 {
   gn_errctx e;
   gn_errctx_clear(&e);
-  gn_io_reader_opts ro;
-  gn_io_reader_opts_init(&ro);
-  ro.path = path;
+  gn_io_reader_opts ro = *opts;
+  const char *path = ro.path;
   gn_io_reader *rd;
   int rc = gn_io_reader_open(&rd, &ro, &e);
   if (rc == GN_OK) {
@@ -755,6 +790,76 @@ read_input(cli_ctx *c, const char *path, gn_snapshot *in)
     for (int a = 0; a < 3; a++)
       in->x[3 * k + a] -= in->box.lo[a];
   return GN_OK;
+}
+
+/* -i's tangential springs (--springs): from the contacts' tangential
+ * forces, or zero with a warning when the packing is frictional. */
+static int
+input_springs(cli_ctx *c, const dem_opts *o, const gn_snapshot *in, gn_dem *d)
+{
+  const char *file = o->in.path2 ? o->in.path2 : o->input;
+  int has_ft = (in->has & GN_SNAPSHOT_HAS_FT) != 0;
+  int use = o->springs == SPRINGS_AUTO ? has_ft && o->p.mu > 0 && o->p.kt != 0
+                                       : o->springs == SPRINGS_FORCES;
+  if (!use) {
+    if (o->p.mu > 0 && o->p.kt != 0 && in->m > 0 && o->springs != SPRINGS_ZERO)
+      fprintf(stderr,
+              "granum dem: warning: -i starts every tangential spring at "
+              "zero (%s gives no tangential contact forces ftx fty ftz): "
+              "the stresses of a frictional packing drop at once; "
+              "--restart from a --checkpoint continues exactly\n",
+              file);
+    return GN_OK;
+  }
+  if (!has_ft) {
+    cli_error(c,
+              "%s: step %ld: --springs forces: the contacts carry no "
+              "tangential forces (ftx fty ftz; LAMMPS: --preset lammps-hooke "
+              "or --map)",
+              file, in->step);
+    return GN_EFORMAT;
+  }
+  /* the particle contacts (walls have no spring in the kernel) */
+  size_t m = 0;
+  size_t *ij = malloc((in->m ? in->m : 1) * 2 * sizeof *ij);
+  size_t *row = malloc((in->m ? in->m : 1) * sizeof *row);
+  double *ft = malloc((in->m ? in->m : 1) * 3 * sizeof *ft);
+  if (!ij || !row || !ft) {
+    free(ij);
+    free(row);
+    free(ft);
+    cli_error(c, "out of memory");
+    return GN_ENOMEM;
+  }
+  for (size_t k = 0; k < in->m; k++) {
+    if (in->j[k] == GN_SNAPSHOT_NO_PARTICLE)
+      continue;
+    ij[m] = in->i[k];
+    ij[in->m + m] = in->j[k];
+    memcpy(ft + 3 * m, in->ft + 3 * k, 3 * sizeof *ft);
+    row[m++] = k;
+  }
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  size_t missing = 0;
+  int rc = gn_dem_springs_from_forces(d, m, ij, ij + in->m, ft, &missing, &e);
+  if (rc != GN_OK && e.line > 0 && (size_t)e.line <= m) {
+    size_t k = row[e.line - 1];
+    cli_error(c, "%s: step %ld: contact %zu (ids %ld %ld): %s", file, in->step,
+              k + 1, in->id[in->i[k]], in->id[in->j[k]], e.msg);
+  } else if (rc != GN_OK) {
+    cli_error(c, "%s: %s", file, e.msg);
+  } else if (missing > 0) {
+    fprintf(stderr,
+            "granum dem: warning: %zu contacts of %s's step %ld are not "
+            "listed in %s: their springs start at zero\n",
+            missing, o->input, in->step, file);
+  }
+  free(ij);
+  free(row);
+  free(ft);
+  /* the input's fault (exit 1), or out of memory */
+  return rc == GN_OK || rc == GN_ENOMEM ? rc : GN_EFORMAT;
 }
 
 /* --probe: the stiffness probe of the final state, a one-row table
@@ -821,6 +926,8 @@ main_dem(int argc, char **argv)
   o.threads = 1;
   gn_dem_protocol_opts_init(&o.pr);
   gn_dem_probe_opts_init(&o.po);
+  gn_io_reader_opts_init(&o.in);
+  o.springs = SPRINGS_AUTO;
   o.every = 1000;
   int rc = parse(&c, &o, argc, argv);
   if (rc >= 0)
@@ -856,7 +963,8 @@ main_dem(int argc, char **argv)
     double *radii = NULL;
     n = o.n;
     if (o.input) {
-      if (read_input(&c, o.input, &in) != GN_OK) {
+      o.in.path = o.input;
+      if (read_input(&c, &o.in, &in) != GN_OK) {
         gn_snapshot_free(&in);
         return CLI_EXIT_INPUT;
       }
@@ -909,12 +1017,6 @@ main_dem(int argc, char **argv)
         free(radii);
       return cli_usage_exit(&c);
     } else if (o.input) {
-      if (o.p.mu > 0 && o.p.kt != 0)
-        fprintf(stderr,
-                "granum dem: warning: -i starts every tangential spring at "
-                "zero (a dump holds their lengths only): the stresses of a "
-                "frictional packing drop at once; --restart from a "
-                "--checkpoint continues exactly\n");
       double L[3];
       for (int a = 0; a < 3; a++)
         L[a] = in.box.hi[a] - in.box.lo[a];
@@ -925,6 +1027,10 @@ main_dem(int argc, char **argv)
           (in.has & GN_SNAPSHOT_HAS_OMEGA) ? in.omega : NULL, &e);
       if (rc != GN_OK)
         cli_error(&c, "%s: %s", o.input, e.msg);
+      else
+        rc = input_springs(&c, &o, &in, d);
+      if (rc != GN_OK)
+        gn_dem_free(&d);
     } else {
       gn_dem_gas g = { n, o.rmean, o.w, radii, o.nu0, o.vrms, o.seed };
       if ((rc = gn_dem_create_gas(&d, &o.p, &g, &e)) != GN_OK)

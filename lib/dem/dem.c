@@ -3303,3 +3303,156 @@ gn_dem_clone(gn_dem **copy, const gn_dem *d, gn_errctx *e)
   free(buf);
   return rc;
 }
+
+/* ------------------------------------------------- springs from a dump */
+
+/* Row k's branch vector l = x_i - x_j + c of list pair k (i its row, j
+ * NB_J, c its image's shift): as the force loop's geo_block. */
+static double
+pair_branch(const gn_dem *d, size_t k, double l[3])
+{
+  size_t i = d->nb_i[k], j = NB_J(d->nb_j[k]);
+  unsigned m = NB_IMAGE(d->nb_j[k]);
+  double cx = (double)(m % 3) - 1.0, cy = (double)((m / 3) % 3) - 1.0,
+         cz = (double)(m / 9) - 1.0;
+  double sh[3] = { cx * d->L[0] + cy * d->T[0] + cz * d->T[1],
+                   cy * d->L[1] + cz * d->T[2], cz * d->L[2] };
+  for (int a = 0; a < 3; a++)
+    l[a] = d->x[3 * i + a] - d->x[3 * j + a] + sh[a];
+  return l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
+}
+
+int
+gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
+                           const size_t *pj, const double *ft, size_t *missing,
+                           gn_errctx *e)
+{
+  if (missing)
+    *missing = 0;
+  if (!d->friction)
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "no tangential springs without friction (mu = 0)");
+  if (!(d->p.kt > 0))
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "no tangential springs with k_t = 0");
+  if (d->step != 0 || d->shape != GN_DEM_SHAPE_HOLD)
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "springs are set before the first step only");
+  size_t n = d->n;
+  size_t *row = malloc(n * sizeof *row);
+  unsigned char *set = calloc(d->npairs ? d->npairs : 1, 1);
+  double *xi = malloc((d->npairs ? d->npairs : 1) * 3 * sizeof *xi);
+  if (!row || !set || !xi) {
+    free(row);
+    free(set);
+    free(xi);
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  }
+  for (size_t k = 0; k < n; k++)
+    row[d->id[k]] = k;
+  if (d->npairs > 0) /* d->xi is NULL while the list has no pair */
+    memcpy(xi, d->xi, d->npairs * 3 * sizeof *xi);
+  int rc = GN_OK;
+  const gn_dem_params *p = &d->p;
+  for (size_t c = 0; c < m && rc == GN_OK; c++) {
+    const double *fc = ft + 3 * c;
+    if (!isfinite(fc[0]) || !isfinite(fc[1]) || !isfinite(fc[2])) {
+      rc = gn_error_set(e, GN_EINVAL, NULL, c + 1,
+                        "tangential force not finite");
+      break;
+    }
+    if (pi[c] >= n || pj[c] >= n || pi[c] == pj[c]) {
+      rc = gn_error_set(e, GN_EINVAL, NULL, c + 1,
+                        "no such pair of particles (%zu, %zu)", pi[c], pj[c]);
+      break;
+    }
+    int zero = fc[0] == 0 && fc[1] == 0 && fc[2] == 0;
+    size_t a = row[pi[c]], b = row[pj[c]];
+    size_t lo = a < b ? a : b, hi = a < b ? b : a;
+    double sg = a == lo ? 1.0 : -1.0; /* the force on lo */
+    size_t k = d->nb_start[lo + 1];
+    for (size_t q = d->nb_start[lo]; q < d->nb_start[lo + 1]; q++)
+      if (NB_J(d->nb_j[q]) == hi) {
+        k = q;
+        break;
+      }
+    double l[3], rs = d->r[lo] + d->r[hi];
+    /* a pair out of the list: its gap by minimum image, for the message */
+    double d2 = k < d->nb_start[lo + 1] ? pair_branch(d, k, l)
+                                        : branch(d->x, d->L, d->T, lo, hi, l);
+    if (k == d->nb_start[lo + 1] || !(d2 < rs * rs)) {
+      if (zero)
+        continue; /* a listed pair out of contact (LAMMPS pair/local) */
+      rc = gn_error_set(e, GN_EINVAL, NULL, c + 1,
+                        "a tangential force for a pair not in contact "
+                        "(gap %.6g)",
+                        sqrt(d2) - rs);
+      break;
+    }
+    if (set[k]) {
+      rc = gn_error_set(e, GN_EINVAL, NULL, c + 1, "the pair given twice");
+      break;
+    }
+    set[k] = 1;
+    double *h = xi + 3 * k;
+    if (zero) {
+      /* no spring (LAMMPS: a zero spring with the dashpot over the limit
+       * gives no tangential force) */
+      h[0] = h[1] = h[2] = 0;
+      continue;
+    }
+    /* the force loop's geometry and contact velocity (laws_block) with
+     * the velocities of the state, v and omega (the setup evaluation) */
+    double dist = sqrt(d2), idist = 1.0 / dist;
+    double nv[3] = { l[0] * idist, l[1] * idist, l[2] * idist };
+    double delta = rs - dist;
+    const double *vi = d->v + 3 * lo, *vj = d->v + 3 * hi;
+    double u[3] = { vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2] };
+    double ai = d->r[lo], aj = d->r[hi];
+    if (!p->lammps) {
+      ai -= 0.5 * delta;
+      aj -= 0.5 * delta;
+    }
+    const double *oi = d->om + 3 * lo, *oj = d->om + 3 * hi;
+    double wr[3] = { ai * oi[0] + aj * oj[0], ai * oi[1] + aj * oj[1],
+                     ai * oi[2] + aj * oj[2] };
+    double wn[3];
+    gn_cross3(wr, nv, wn);
+    for (int q = 0; q < 3; q++)
+      u[q] -= wn[q];
+    double vn = u[0] * nv[0] + u[1] * nv[1] + u[2] * nv[2];
+    double s = p->model == GN_DEM_MODEL_HERTZ
+                   ? sqrt(d->r[lo] * d->r[hi] / (d->r[lo] + d->r[hi]) * delta)
+                   : 1.0;
+    double gs = p->damping == GN_DEM_DAMPING_MASS ? d->pmeff[k] : 1.0;
+    double kt = s * p->kt, gt = s * gs * p->gt;
+    for (int q = 0; q < 3; q++)
+      h[q] = -(sg * fc[q] + gt * (u[q] - vn * nv[q])) / kt;
+    if (!isfinite(h[0]) || !isfinite(h[1]) || !isfinite(h[2])) {
+      rc = gn_error_set(e, GN_EINVAL, NULL, c + 1, "the spring is not finite");
+      break;
+    }
+  }
+  if (rc == GN_OK) {
+    size_t miss = 0;
+    for (size_t k = 0; k < d->npairs; k++) {
+      double l[3], rs = d->r[d->nb_i[k]] + d->r[NB_J(d->nb_j[k])];
+      if (!set[k] && pair_branch(d, k, l) < rs * rs)
+        miss++;
+    }
+    if (missing)
+      *missing = miss;
+    if (d->npairs > 0)
+      memcpy(d->xi, xi, d->npairs * 3 * sizeof *xi);
+    /* the forces of the state with its springs (dt = 0: not advanced),
+     * from zero as at creation */
+    memset(d->f, 0, 3 * n * sizeof *d->f);
+    memset(d->tq, 0, 3 * n * sizeof *d->tq);
+    d->save_pairs = 1;
+    forces(d, 1);
+  }
+  free(row);
+  free(set);
+  free(xi);
+  return rc;
+}

@@ -226,6 +226,30 @@ int gn_dem_create_tilted(gn_dem **d, const gn_dem_params *p, size_t n,
                          const double *x, const double *r, const double *v,
                          const double *omega, gn_errctx *e);
 
+/* The tangential springs of a state read from a dump, from its contacts'
+ * tangential forces (before the first step; mu > 0, k_t > 0): contact c
+ * joins particles pi[c] and pj[c] (their numbers at creation) with ft[3c..]
+ * the tangential force on pi[c] by pj[c], computed at the state the kernel
+ * was created with (its positions, velocities v and angular velocities:
+ * LAMMPS's compute pair/local p1 p2 p3 of gran/hooke/history or
+ * gran/hertz/history at a dump).  Each spring is the contact law solved
+ * for it at that state:
+ *   xi = -(ft/s + g_t v_t)/k_t
+ * (s = 1 linear, sqrt(R* delta) hertz; g_t m* with GN_DEM_DAMPING_MASS;
+ * v_t the tangential relative velocity at the contact point with the
+ * kernel's lever arms, from v and omega), so that the forces of the state,
+ * evaluated again at the end (as at creation, the springs not advanced),
+ * give back ft; a zero ft gives a zero spring.  A pair with ft = 0 that
+ * is not in contact is skipped (LAMMPS's pair/local lists every pair
+ * within the cutoff); GN_EINVAL, with e->line the contact's number
+ * (1-based), for a non-zero ft of a pair not in contact, a pair given
+ * twice, a particle number >= n, a non-finite ft or spring.  *missing
+ * (may be NULL): the contacts of the kernel the list did not give (their
+ * springs stay 0).  On an error no spring is changed.  GN_ENOMEM. */
+int gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
+                               const size_t *pj, const double *ft,
+                               size_t *missing, gn_errctx *e);
+
 /* A random gas (imole-2014 §II A (i)): n particles with radii r (or, when r
  * is NULL, uniform in radius of width w and mean rmean, drawn with seed + 1)
  * on the sites of the smallest cubic lattice of ns^3 >= n sites, chosen at

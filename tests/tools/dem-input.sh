@@ -1,10 +1,109 @@
 #!/bin/sh
-# dem-input.sh -- granum dem -i: tilted (triclinic) boxes against a closed
-# form; the bad boxes.  (LAMMPS's tilted box: dem-lammps.sh.)
+# dem-input.sh -- granum dem -i: the tangential springs from a dump's
+# tangential contact forces (--springs, gn_dem_springs_from_forces) and
+# tilted (triclinic) boxes, against closed forms and against the exact
+# --restart; the bad inputs.  (LAMMPS's own continuation:
+# dem-lammps-restart.sh.)
 . "$top_srcdir/tests/tools/lib.sh"
 G=$GRANUM
+D=$top_srcdir/tests/data/dem
 cd "$TMPD" || exit 1
-# 1. a tilted box: a head-on collision through the tilted y face.  Sphere
+# two.dump FT V OMEGA X2: spheres of radius 1 at x = 5 and X2 (overlap
+# 2 - (X2 - 5) along x), sphere 1 with velocity (0, V, 0) and angular
+# velocity (0, 0, OMEGA), the contact's tangential force (0, 3, 4) x FT
+two() {
+  cat >two.dump <<EOD
+ITEM: TIMESTEP
+7
+ITEM: BOX ${5:-pp pp pp}
+0 20
+0 20
+0 20
+ITEM: PARTICLES 2 id x y z radius vx vy vz omegax omegay omegaz
+1 5 10 10 1 0 $2 0 0 0 $3
+2 $4 10 10 1 0 0 0 0 0 0
+ITEM: CONTACTS 1 id1 id2 fx fy fz ftx fty ftz
+1 2 -10000 $(awk -v f="$1" 'BEGIN { printf "%.17g %.17g 0 %.17g %.17g", 3 * f, 4 * f, 3 * f, 4 * f }')
+EOD
+}
+opts="--mu 0.5 --kn 1e5 --gn 1000 --kt 1000 --gt 10 --gb 0 --protocol gas --steps 0"
+# the step-0 contact of the dump written: ftx fty ftz deltat
+contact0() { awk '/^ITEM: CONTACTS/ { getline; print $6, $7, $8, $13; exit }' "$1"; }
+
+# 1. closed forms.  xi = -(ft/s + g_t v_t)/k_t with v_t the tangential
+# relative velocity at the contact point: v1 - (a1 omega1) x n, n = (-1,
+# 0, 0) from 2 to 1, a1 = r - delta/2 (granum) or r (--lammps): (omega1 e_z)
+# x n = -omega1 e_y, so v_t = (0, V + a1 OMEGA, 0); the spring's length
+# (the dump's deltat) |xi| = |(0, 3 + g_t v_t, 4)|/k_t, and the first
+# evaluation gives back ft (the springs not advanced).
+two 1 0 0 6.9
+rm -f o.dump; run "$G" dem -i two.dump $opts -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+ok $rc "-i two spheres in contact with a tangential force runs"
+near "$2" 3 1e-12 && near "$3" 4 1e-12 && near_abs "$1" 0 1e-12
+ok $? "at rest: the first evaluation gives back ft = (0, 3, 4) ($1 $2 $3)"
+near "$4" 0.005 1e-12; ok $? "at rest: |xi| = |ft|/k_t = 5/1000 ($4)"
+[ ! -s err ]; ok $? "no warning"
+two 1 0.01 1 6.9
+rm -f o.dump; run "$G" dem -i two.dump $opts -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+ref=$(awk 'BEGIN { d = 2 - (6.9 - 5); a = 1 - d / 2; vt = 0.01 + a * 1
+  printf "%.17g", sqrt((3 + 10 * vt) ^ 2 + 16) / 1000 }')
+near "$4" "$ref" 1e-12 && near "$2" 3 1e-12 && near "$3" 4 1e-12
+ok $? "moving and spinning: |xi| = |ft + g_t v_t|/k_t, lever r - delta/2 ($4 = $ref), ft given back"
+rm -f o.dump; run "$G" dem -i two.dump $opts --lammps -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+ref=$(awk 'BEGIN { vt = 0.01 + 1 * 1; printf "%.17g", sqrt((3 + 10 * vt) ^ 2 + 16) / 1000 }')
+near "$4" "$ref" 1e-12 && near "$2" 3 1e-12 && near "$3" 4 1e-12
+ok $? "--lammps: lever r ($4 = $ref), ft given back"
+rm -f o.dump; run "$G" dem -i two.dump $opts --model hertz --kn 1e6 -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+ref=$(awk 'BEGIN { d = 2 - (6.9 - 5); a = 1 - d / 2; vt = 0.01 + a; s = sqrt(0.5 * d)
+  printf "%.17g", sqrt((3 / s + 10 * vt) ^ 2 + (4 / s) ^ 2) / 1000 }')
+near "$4" "$ref" 1e-12 && near "$2" 3 1e-12 && near "$3" 4 1e-12
+ok $? "hertz: |xi| = |ft/sqrt(R* delta) + g_t v_t|/k_t ($4 = $ref), ft given back"
+rm -f o.dump; run "$G" dem -i two.dump $opts --damping mass --gn 0.1 --gt 0.05 -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+ref=$(awk 'BEGIN { pi = atan2(0, -1); m = 2000 * 4 / 3 * pi; ms = m / 2; d = 2 - (6.9 - 5)
+  vt = 0.01 + (1 - d / 2); printf "%.17g", sqrt((3 + 0.05 * ms * vt) ^ 2 + 16) / 1000 }')
+[ $rc -eq 0 ] && near "$4" "$ref" 1e-12; ok $? "--damping mass: g_t = m* gamma_t ($4 = $ref)"
+rm -f o.dump; run "$G" dem -i two.dump $opts --springs zero -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+near_abs "$4" 0 0 && [ ! -s err ]; ok $? "--springs zero: no spring, no warning ($4)"
+# a zero tangential force: a zero spring; for a pair out of contact: skipped
+two 0 0.01 1 6.9
+rm -f o.dump; run "$G" dem -i two.dump $opts -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+near_abs "$4" 0 0; ok $? "zero ft: zero spring ($4)"
+two 0 0 0 8
+run "$G" dem -i two.dump $opts --log /dev/null
+ok $rc "zero ft for a pair out of contact: skipped"
+
+# 2. a frictional packing continued from its dump against the exact
+# --restart from its checkpoint: with the springs from the dump's ft the
+# pressure and shear stress follow the restart (measured: p within 6e-10,
+# sxy within 2e-10 p over 500 steps, 60 spheres; not exactly: the dump's ft
+# are of the predicted velocity, the dump holds v(t)); with --springs zero
+# p drops at once (measured -7.6 %; -9.6 % within 100 steps on 500)
+small="-n 60 --nu0 0.2 --rate 5e-3 --relax-time 200 --gas-time 20"
+run "$G" dem $small --nu 0.66 --mu 0.5 --every 100000 --checkpoint prep.ck -o prep.dump --log /dev/null
+ok $rc "frictional packing, checkpoint and dump"
+run "$G" dem --restart prep.ck --protocol gas --steps 500 --every 100 --log r.tsv
+run "$G" dem -i prep.dump --mu 0.5 --protocol gas --steps 500 --every 100 --log i.tsv
+ok $rc "-i from the dump, the springs from its tangential forces"
+run "$G" dem -i prep.dump --mu 0.5 --springs zero --protocol gas --steps 500 --every 100 --log z.tsv
+set -- $(awk -F'\t' 'function ab(u) { return u < 0 ? -u : u }
+  FNR == 1 { f++; h = 0 } /^#/ { next } !h { h = 1; next }
+  { q = n[f]++; p[f, q] = $12; s[f, q] = $16 }
+  END { for (q = 0; q < n[1]; q++) { a = ab(p[2, q] - p[1, q]) / p[1, q]; if (a > dp) dp = a
+          b = ab(s[2, q] - s[1, q]) / p[1, q]; if (b > ds) ds = b
+          c = (p[3, q] - p[1, q]) / p[1, q]; if (c < dz) dz = c }
+        printf "%.3g %.3g %.3g %d\n", dp, ds, dz, n[1] }' r.tsv i.tsv z.tsv)
+[ "$4" -eq 6 ] && lt "$1" 1e-8 && lt "$2" 1e-7
+ok $? "-i with the springs follows the exact restart: p within $1, sxy within $2 p over $4 rows"
+lt "$3" -1e-2; ok $? "--springs zero: p drops ($3 of p)"
+
+# 3. a tilted box: a head-on collision through the tilted y face.  Sphere
 # 2's image below the box is shifted by -xy along x, onto sphere 1: they
 # collide only if the tilt is taken (orthogonally they are xy = 5 apart in
 # x and pass); restitution e = exp(-pi eta/omega) (dem-lammps.sh's closed
@@ -35,7 +134,7 @@ near "$e" "$eref" 1e-3; ok $? "the collision through the tilted face: e = $e = e
 t=$(awk '/^ITEM: TILT/ { getline; t = $0 } END { print t }' t.dump)
 [ "$t" = "5 0 0" ]; ok $? "the dump keeps the tilt ($t)"
 
-# 2. bad boxes: one line naming the file and step, exit 1
+# 4. bad boxes: one line naming the file and step, exit 1
 sed 's/^ITEM: BOX pp pp pp$/ITEM: BOX ff pp pp/' tilt.dump >ff.dump
 run "$G" dem -i ff.dump --log /dev/null
 [ $rc -eq 1 ] && oneline err "ff.dump: step 0: the box must be periodic along x, y and z"
@@ -44,4 +143,59 @@ sed 's/^5 0 0$/11 0 0/' tilt.dump >tilt11.dump
 run "$G" dem -i tilt11.dump --log /dev/null
 [ $rc -eq 1 ] && oneline err "tilt11.dump: step 0: tilt xy 11 xz 0 yz 0 beyond LAMMPS's limits"
 ok $? "a tilt beyond L_x/2: exit 1, one line naming file and step ($(cat err))"
+# 5. bad input: one line naming the file (and step, contact, ids), exit 1,
+# no dump written
+two 1 0 0 8
+run "$G" dem -i two.dump $opts -o bad.dump --log /dev/null
+[ $rc -eq 1 ] && [ ! -e bad.dump ] && oneline err "two.dump: step 7: contact 1 (ids 1 2): a tangential force for a pair not in contact (gap 1)"
+ok $? "a tangential force for a pair not in contact: exit 1, one line, no dump ($(cat err))"
+two 1 0 0 6.9
+sed 's/^1 2 -10000 3 4 0 3 4$/1 2 -10000 3 4 0 nan 4/' two.dump >nan.dump
+run "$G" dem -i nan.dump $opts --log /dev/null
+[ $rc -eq 1 ] && oneline err "nan.dump:11: column fty: non-finite value"
+ok $? "a non-finite tangential force: the reader's one line with file and line ($(cat err))"
+sed 's/^1 2 -10000/1 9 -10000/' two.dump >id.dump
+run "$G" dem -i id.dump $opts --log /dev/null
+[ $rc -eq 1 ] && oneline err "id.dump:11: column id2: particle id 9 is not among the particles"
+ok $? "a contact naming a missing id: file and line ($(cat err))"
+sed 's/^ITEM: CONTACTS 1 /ITEM: CONTACTS 2 /' two.dump >twice.dump; echo "2 1 10000 -3 -4 0 -3 -4" >>twice.dump
+run "$G" dem -i twice.dump $opts --log /dev/null
+[ $rc -eq 1 ] && oneline err "twice.dump:12: contact 2-1 listed twice"
+ok $? "a pair listed twice: file and line ($(cat err))"
+run "$G" dem -i twice.dump $opts --dedup --log /dev/null
+ok $rc "--dedup keeps its first listing"
+run "$G" dem -i two.dump $opts --springs forces --mu 0 --log /dev/null
+[ $rc -eq 2 ] && grep -q -- "--springs forces needs friction" err; ok $? "--springs forces with --mu 0: usage error"
+run "$G" dem -i two.dump $opts --springs sideways --log /dev/null
+[ $rc -eq 2 ] && grep -q "is not forces or zero" err; ok $? "--springs sideways: usage error"
+run "$G" dem $opts --contacts two.dump --log /dev/null
+[ $rc -eq 2 ] && grep -q "go with -i" err; ok $? "--contacts without -i: usage error"
+run "$G" dem -i prep.dump --mu 0.5 --kt 0 --springs forces --protocol gas --steps 0 --log /dev/null
+[ $rc -eq 2 ] && grep -q -- "--springs forces needs a tangential stiffness" err; ok $? "--springs forces with --kt 0: usage error"
+# no tangential forces: springs at zero, with the warning naming the file
+awk '/^ITEM: CONTACTS/ { print "ITEM: CONTACTS 1 id1 id2 fx fy fz"; getline; print $1, $2, $3, $4, $5; next } { print }' two.dump >noft.dump
+run "$G" dem -i noft.dump $opts --log /dev/null
+[ $rc -eq 0 ] && oneline err "warning: -i starts every tangential spring at zero (noft.dump gives no tangential"
+ok $? "no ft columns: springs at zero, the warning names the file ($(cat err))"
+run "$G" dem -i noft.dump $opts --springs forces --log /dev/null
+[ $rc -eq 1 ] && oneline err "noft.dump: step 7: --springs forces: the contacts carry no tangential forces"
+ok $? "--springs forces without ft columns: exit 1, one line ($(cat err))"
+# a kernel contact the dump does not list: its spring at zero, a warning
+cat >three.dump <<'EOD'
+ITEM: TIMESTEP
+3
+ITEM: BOX pp pp pp
+0 20
+0 20
+0 20
+ITEM: PARTICLES 3 id x y z radius
+1 5 10 10 1
+2 6.9 10 10 1
+3 8.8 10 10 1
+ITEM: CONTACTS 1 id1 id2 fx fy fz ftx fty ftz
+1 2 -10000 3 4 0 3 4
+EOD
+run "$G" dem -i three.dump $opts --log /dev/null
+[ $rc -eq 0 ] && oneline err "warning: 1 contacts of three.dump's step 3 are not listed in three.dump"
+ok $? "a contact not listed: its spring at zero, with a warning ($(cat err))"
 done_testing

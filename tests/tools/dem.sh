@@ -269,11 +269,11 @@ ok $? "--probe: C11 $C11, C22 $C22, C33 $C33 > 0, 0 < C12 $C12 < C11, err_C11 $e
 ok $? "--probe: one row under the names and its comment"
 run "$G" dem --protocol gas --steps 1 --probe-strain 0
 [ $rc -eq 2 ]; ok $? "--probe-strain 0: usage error"
-# -i from a dump starts the springs at zero: a frictional run says so
+# -i from a granum dump takes the springs from its tangential forces, no
+# warning (the warning without them: dem-input.sh)
 run "$G" dem -i "$TMPD/prep.dump" --mu 0.5 --protocol gas --steps 1
-[ $rc -eq 0 ] && [ "$(grep -c 'warning: -i starts every tangential spring at zero' "$TMPD/err")" -eq 1 ] \
-  && grep -q -- '--restart' "$TMPD/err"
-ok $? "-i with --mu 0.5: the one-line warning naming --restart"
+[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ]
+ok $? "-i with --mu 0.5 from a granum dump: springs from its forces, no warning"
 run "$G" dem -i "$TMPD/prep.dump" --protocol gas --steps 1
 [ $rc -eq 0 ] && [ ! -s "$TMPD/err" ]; ok $? "-i without friction: no warning"
 printf 'granum dem checkpoint 1\nmodel 7\n' >"$TMPD/bad.ck"
