@@ -16,33 +16,33 @@ rnd="$top_srcdir/tests/data/state-random.dump"
 run "$GRANUM" cg --kernel heaviside --profile z:3 --average 0:0 "$ex"
 ok $rc "heaviside profile runs (exit 0)"
 cp "$TMPD/out" "$TMPD/lat"
-missing=""
-for c in x y z rho nu vx vy vz sxx syy szz sxy sxz syz p skxx scxx sbxx pk pc pb \
-         Fvxx C flags; do
-  column "$c" "$TMPD/lat" >/dev/null 2>&1 || missing="$missing $c"
-done
+missing=$(columns_missing "$TMPD/lat" x y z rho nu vx vy vz sxx syy szz sxy sxz syz p \
+         skxx scxx sbxx pk pc pb Fvxx C flags)
 [ -z "$missing" ]; ok $? "the issue's columns are there${missing:+ (missing:$missing)}"
 [ "$(column z "$TMPD/lat" | wc -l)" -eq 3 ]; ok $? "three rows, one a slab"
 pi6=0.52359877559829887
-good=0
+# (the table read once, lib.sh table_values; the 21 values in one numcheck)
+table_values "$TMPD/lat"
+set --
 for r in 1 2 3; do
-  near "$(value nu $r "$TMPD/lat")" $pi6 1e-15 || good=1
-  near "$(value n $r "$TMPD/lat")" 1 1e-15 || good=1
-  near "$(value C $r "$TMPD/lat")" 6 1e-15 || good=1
-  near "$(value sxx $r "$TMPD/lat")" 2 1e-15 || good=1
-  near "$(value syy $r "$TMPD/lat")" 1 1e-15 || good=1
-  near "$(value szz $r "$TMPD/lat")" 1 1e-15 || good=1
-  near "$(value sxy $r "$TMPD/lat")" 0 1e-15 || good=1
+  for q in nu:$pi6 n:1 C:6 sxx:2 syy:1 szz:1 sxy:0; do
+    tv "${q%%:*}" $r; set -- "$@" "$tv" "${q#*:}" 1e-15
+  done
 done
+near "$@"; good=$?
 ok $good "lattice slabs: n = 1, nu = pi/6, C = 6, stress diag(2,1,1)"
 # sigdev = sqrt(3 J2) of s = diag(2, 1, 1) (by hand: deviator (2, -1, -1)/3,
 # J2 = 1/3): 1, sdev = 1/p = 3/4; the simple cubic fabric is isotropic: Fvdev 0
-good=0
+set --; fv=
 for r in 1 2 3; do
-  near "$(value sigdev $r "$TMPD/lat")" 1 1e-15 || good=1
-  near "$(value sdev $r "$TMPD/lat")" 0.75 1e-15 || good=1
-  near_abs "$(value Fvdev $r "$TMPD/lat")" 0 1e-15 || good=1
+  tv sigdev $r; set -- "$@" "$tv" 1 1e-15
+  tv sdev $r; set -- "$@" "$tv" 0.75 1e-15
+  tv Fvdev $r; fv="$fv $tv 0 1e-15"
 done
+good=0
+near "$@" || good=1
+# shellcheck disable=SC2086
+near_abs $fv || good=1
 ok $good "lattice slabs: sigdev = 1, sdev = 3/4, Fvdev = 0 (by hand)"
 grep -q '^# averaged over 1 snapshots, steps 0 to 0' "$TMPD/lat"
 ok $? "the number of snapshots averaged is in the provenance"
@@ -251,14 +251,16 @@ awk 'BEGIN { k = 2 ^ 400 } /^ITEM: CONTACTS/ { c = (++nc == 1); print; next }
 for d in "$rnd" "$TMPD/big.dump"; do
   run "$GRANUM" cg --width 0.6 --grid 2,2,2 --average 10:10 --only $dev_cols "$d"
   good=$rc nrow=0
+  set --
   for o in 0 7; do
     while read -r got want; do
       nrow=$((nrow + 1))
-      near "$got" "$want" 1e-13 || good=1
+      set -- "$@" "$got" "$want" 1e-13
     done <<EOF2
 $(j2 $o "$TMPD/out")
 EOF2
   done
+  [ "$nrow" -gt 0 ] && { near "$@" || good=1; } # the 16 cells in one numcheck
   [ "$nrow" -eq 16 ] || good=1
   ok $good "sigdev and Fvdev: sqrt(3 J2) of the printed s and F^v in $nrow cells (awk; $(value sigdev 1 "$TMPD/out"))"
 done
