@@ -11,7 +11,12 @@ run $G integrals "$bc"
 ok $rc "integrals exits 0 on the region table"
 column I1 "$TMPD/out" > "$TMPD/i1"; column I2 "$TMPD/out" > "$TMPD/i2"
 column status "$TMPD/out" > "$TMPD/st"
-row() { sed -n "$1p" "$2"; }
+row() { # row N FILE: its Nth line, as sed -n Np (the shell's read, no process)
+  rw_k=0
+  while IFS= read -r rw_l || [ -n "$rw_l" ]; do
+    rw_k=$((rw_k + 1)); [ "$rw_k" -eq "$1" ] && { printf '%s\n' "$rw_l"; return 0; }
+  done <"$2"
+}
 near "$(row 1 "$TMPD/i1")" 1.3333333333333333 1e-15; ok $? "c = 0: I1 = 4 sqrt(b)/3"
 near "$(row 1 "$TMPD/i2")" 0.66666666666666667 1e-15; ok $? "c = 0: I2 = 2 sqrt(b)/3"
 near "$(row 2 "$TMPD/i1")" 0.5 1e-15; ok $? "b = 0: I1 = sqrt(c)/2"
@@ -44,7 +49,12 @@ column b "$TMPD/out" > "$TMPD/hb"
 near "$(row 1 "$TMPD/a12")" 1 1e-15 && near "$(row 1 "$TMPD/a13")" 1 1e-15; ok $? "hertz: A/G = 1 at gamma = 0"
 nneg=$(awk '$1 < 0' "$TMPD/hb" | wc -l)
 [ "$nneg" -ge 10 ]; ok $? "hertz: the path reaches b < 0 ($nneg rows)"
-nbad=0; for a in $(cat "$TMPD/a12" "$TMPD/a13"); do gt "$a" 0 || nbad=$((nbad + 1)); done
+# (all in one numcheck; counted one by one only when that fails)
+set --; for a in $(cat "$TMPD/a12" "$TMPD/a13"); do set -- "$@" "$a" 0; done
+nbad=0
+if [ $# -gt 0 ] && ! gt "$@" 2>/dev/null; then
+  for a in $(cat "$TMPD/a12" "$TMPD/a13"); do gt "$a" 0 || nbad=$((nbad + 1)); done
+fi
 [ "$nbad" -eq 0 ] && [ -s "$TMPD/a12" ]; ok $? "hertz: finite positive moduli on the whole path ($nbad not)"
 # the Eq. 32 path as a --path table gives the same rows
 awk 'BEGIN { print "gamma\tdelta"; for (k = 0; k <= 20; k++) { g = k * 0.05; printf "%.17g\t%.17g\n", g, 1 - 0.8 * g * g } }' > "$TMPD/path.tsv"
