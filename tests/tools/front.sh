@@ -22,10 +22,10 @@ grep -q "'no-such-command' is not a granum command" "$TMPD/err"; ok $? "and says
 for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit} on {print $1}'); do
   run "$GRANUM" "$cmd" --help
   ok $rc "granum $cmd --help exits 0"
-  grep -q "granum $cmd" "$TMPD/out"; ok $? "granum $cmd --help names the command"
+  has "$TMPD/out" "*granum $cmd*"; ok $? "granum $cmd --help names the command"
   run "$GRANUM" "$cmd" --no-such-option
   [ $rc -eq 2 ]; ok $? "granum $cmd --no-such-option exits 2"
-  grep -q "Try 'granum $cmd --help'" "$TMPD/err"; ok $? "granum $cmd: usage error points at --help"
+  has "$TMPD/err" "*Try 'granum $cmd --help'*"; ok $? "granum $cmd: usage error points at --help"
   # the message is granum's own, not getopt's ("CMD: unrecognized option")
   # (first: the first line of stderr, read by the shell)
   first "$TMPD/err"
@@ -35,7 +35,7 @@ for cmd in $("$GRANUM" --help | awk '/^Commands:/ {on=1; next} on && NF==0 {exit
   first "$TMPD/err"
   [ $rc -eq 2 ] && [ "$first" = "granum $cmd: unknown option '-Z'" ]
   ok $? "granum $cmd -Z: exit 2 ($rc), 'granum $cmd: unknown option' ($first)"
-  ! grep -q "^$cmd: " "$TMPD/err"; ok $? "granum $cmd: no getopt message"
+  ! has "$TMPD/err" "$cmd: *"; ok $? "granum $cmd: no getopt message"
   # the first long option of --help that takes an argument, given without it
   lopt=$("$GRANUM" "$cmd" --help | grep -oE -- '--[a-z][a-z0-9-]*[ =][A-Z]' | head -n 1 | sed 's/[ =].*//')
   if [ -n "$lopt" ]; then

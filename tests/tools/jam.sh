@@ -30,7 +30,7 @@ for args in "--w nan" "--w 2,nan" "-q state --nuc 0.65 --nu 0.7,nan" "-q evoluti
             "-q qlaws --qparams imole2013 --nuc 0.66 --w 3" "-q wc-flow --sigma 1 --sigma-log 1:2:3" \
             "-x" "--nu"; do
   run "$GRANUM" jam $args
-  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum jam: " "$TMPD/err" && grep -q "Try 'granum jam --help'" "$TMPD/err"
+  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && has "$TMPD/err" "granum jam: *" "*Try 'granum jam --help'*"
   ok $? "usage error exits 2 with a message: jam $args"
 done
 run "$GRANUM" jam -q nuc --phi 0.5 --p0 1
@@ -168,7 +168,8 @@ for args in "-q state --nuc 0.64 --nu 2" "-q state --nuc 0.64 --nu 0:0.5:0.1" \
             "-q state --nuc 0.64 --c1 101" "-q state --nuc 0.64 --c1 -1" \
             "-q state --nuc 0.64 --alpha 1.01" "-q state --nuc 0.64 --alpha 1e300"; do
   run "$GRANUM" jam $args
-  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && [ "$(grep -c "granum jam: --" "$TMPD/err")" -eq 1 ]
+  nlines "$TMPD/err" "*granum jam: --*"
+  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && [ "$nlines" -eq 1 ]
   ok $? "out of its domain: jam $args (exit 2, one line naming the option)"
 done
 # the upper bounds (issue 9: --gamma-p 1e300 printed p* = -3e299, --c1 1e300

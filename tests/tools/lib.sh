@@ -31,6 +31,26 @@ last() {
   last=""
   while IFS= read -r last_l || [ -n "$last_l" ]; do last=$last_l; done <"$1"
 }
+# has FILE PATTERN...: FILE has, for each PATTERN, a line that matches it
+# as a shell pattern (case's rules: grep -q STRING is *STRING*, grep -q
+# '^STRING' is STRING*; the patterns here hold no regular expression), with
+# the shell's read (no process: the usage-error loops call it hundreds of
+# times); nlines FILE PATTERN: sets $nlines to the number of lines of FILE
+# that match PATTERN (grep -c's count)
+has() {
+  hs_f=$1; shift
+  for hs_p in "$@"; do
+    nlines "$hs_f" "$hs_p" 1
+    [ "$nlines" -gt 0 ] || return 1
+  done
+}
+nlines() { # nlines FILE PATTERN [MAX]: MAX, stop counting there
+  nlines=0
+  while IFS= read -r nl_l || [ -n "$nl_l" ]; do
+    # shellcheck disable=SC2254
+    case $nl_l in $2) nlines=$((nlines + 1)); [ "$nlines" = "${3-}" ] && break ;; esac
+  done <"$1"
+}
 # oneline FILE STRING: FILE holds exactly one line, and it contains STRING
 # (shell builtins only: the damaged-file loops call it a thousand times)
 oneline() {
