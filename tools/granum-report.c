@@ -940,6 +940,46 @@ missing(const report *R, const char *fmt, ...)
   fputs(R->format == FMT_HTML ? "</p>\n" : "\n\n", R->page);
 }
 
+/* granum state's warnings about the whole table -- the "# note:" lines at
+ * its end (a box not periodic along some axis, flag 256: nu, C and the
+ * stress are box averages; every particle a rattler, flag 32) -- repeated
+ * on the page and on stderr: the state command's own stderr goes to
+ * report.log, and a state table given with --from-state keeps its notes
+ * in its text.  Without this a bed's nu of 0.15 (box average) stood on the
+ * page as its volume fraction with no word. */
+static void
+state_notes(const report *R)
+{
+  char path[PATH_MAX];
+  in_dir(R, path, sizeof path, "state.tsv");
+  FILE *fp = fopen(path, "r");
+  if (!fp)
+    return;
+  char line[4096];
+  int bol = 1; /* line holds the beginning of a line of the file */
+  while (fgets(line, sizeof line, fp)) {
+    size_t len = strlen(line);
+    int whole = len > 0 && line[len - 1] == '\n';
+    if (bol && strncmp(line, "# note: ", 8) == 0) {
+      if (whole)
+        line[--len] = '\0';
+      fprintf(stderr, "granum report: warning: state.tsv: %s%s\n", line + 8,
+              whole ? "" : " ...");
+      /* the options the notes advise (--cmin, --single-pass, --region,
+       * --volume) are granum state's, not the report's */
+      int advice = strstr(line, " --") != NULL && !R->from_state;
+      para(R, "Note (granum state, state.tsv): %s%s%s", line + 8,
+           whole ? "" : " ...",
+           advice ? " The report runs granum state without those options: "
+                    "give them to granum state, and its table to granum "
+                    "report --from-state."
+                  : "");
+    }
+    bol = whole;
+  }
+  fclose(fp);
+}
+
 /* The number as the page prints it: 6 significant digits (the tables keep
  * every digit). */
 static void
@@ -3073,6 +3113,7 @@ main_report(int argc, char **argv)
   }
   page_begin(&R);
   page_provenance(&R);
+  state_notes(&R);
   if (!R.have_gnuplot)
     missing(&R, "every chart: gnuplot was not found (the tables and the "
                 "charts' scripts are written all the same)");

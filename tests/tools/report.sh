@@ -275,6 +275,13 @@ run nognu "$GRANUM" report --section cg wall.dump -o cgw
 grep -q -- '--profile y:' cgw/cg.tsv && grep -q 'the first axis along which the box is not periodic' cgw/index.html &&
   grep -q 'Along y the box is not periodic' cgw/index.html
 ok $? "a box not periodic along y: the profile along y, and the page says why"
+# granum state's warning (flag 256: nu, C, stress are box averages) was
+# only in report.log: now on the page below the command and on stderr,
+# with the route to the options it advises (--region: --from-state)
+grep -q 'Note (granum state, state.tsv): the box is not periodic along y .*(flag 256).*granum report --from-state' cgw/index.html &&
+  grep -q '^granum report: warning: state.tsv: the box is not periodic along y ' "$TMPD/err"
+ok $? "  and granum state's note of it (flag 256) is on the page and on stderr"
+! grep -q 'Note (granum state, state.tsv): the box is not periodic' cgz/index.html; ok $? "  no such note for the periodic box"
 run nognu "$GRANUM" report --section cg --cg-width 0.5 run.dump -o cgw2
 grep -q -- '--width 0.5 ' cgw2/cg.tsv && grep -q -- "--profile z:$(awk -v l="$lz" 'BEGIN { print int(l / 0.5) }') " cgw2/cg.tsv
 ok $? "--cg-width 0.5: that width, L/0.5 slabs"
@@ -344,7 +351,10 @@ grep -q '^granum report: 1/4 state (0% done, [0-9.]* s)' prog.lines &&
   [ "$(wc -l < prog.lines)" -eq 5 ]
 ok $? "--progress: stages 1/4 .. 4/4 at 0, 25, 50, 75 %, then done"; diag prog.lines
 run "$GRANUM" report --section read run.dump -o prog
-[ ! -s "$TMPD/err" ]; ok $? "no progress line when stderr is not a terminal"
+# (granum state's notes of the gas snapshots, every particle a rattler, are
+# warnings on stderr: granum-report(1))
+! grep -v '^granum report: warning: state.tsv: ' "$TMPD/err" | grep -q .
+ok $? "no progress line when stderr is not a terminal"
 if command -v script >/dev/null 2>&1; then
   script -qec "'$GRANUM' report --section read run.dump -o prog2" /dev/null > tty.out 2>&1
   grep -q "granum report: 3 stages, done" tty.out; ok $? "on a terminal (script(1)): the progress line"
