@@ -151,10 +151,28 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
   } else {
     fprintf(fp, "ITEM: TIMESTEP\n%ld\nITEM: NUMBER OF ATOMS\n%zu\n", s->step,
             s->n);
-    fprintf(fp, "ITEM: BOX BOUNDS %s %s %s\n", s->box.periodic[0] ? "pp" : "ff",
-            s->box.periodic[1] ? "pp" : "ff", s->box.periodic[2] ? "pp" : "ff");
-    for (int a = 0; a < 3; a++)
-      fprintf(fp, "%.*g %.*g\n", prec, s->box.lo[a], prec, s->box.hi[a]);
+    const gn_box *b = &s->box;
+    /* a triclinic cell as LAMMPS writes it (Howto triclinic), so that
+     * OVITO and read_dump get the tilted cell: the bounding box of the
+     * cell and the tilt factors as a third column (granum-dump(5), whose
+     * reader takes the cell back from them) */
+    int tilted = b->xy != 0 || b->xz != 0 || b->yz != 0 || signbit(b->xy)
+                 || signbit(b->xz) || signbit(b->yz);
+    fprintf(fp, "ITEM: BOX BOUNDS %s%s %s %s\n", tilted ? "xy xz yz " : "",
+            b->periodic[0] ? "pp" : "ff", b->periodic[1] ? "pp" : "ff",
+            b->periodic[2] ? "pp" : "ff");
+    if (tilted) {
+      double xy = b->xy, xz = b->xz, yz = b->yz;
+      fprintf(fp, "%.*g %.*g %.*g\n", prec,
+              b->lo[0] + fmin(fmin(0.0, xy), fmin(xz, xy + xz)), prec,
+              b->hi[0] + fmax(fmax(0.0, xy), fmax(xz, xy + xz)), prec, xy);
+      fprintf(fp, "%.*g %.*g %.*g\n", prec, b->lo[1] + fmin(0.0, yz), prec,
+              b->hi[1] + fmax(0.0, yz), prec, xz);
+      fprintf(fp, "%.*g %.*g %.*g\n", prec, b->lo[2], prec, b->hi[2], prec, yz);
+    } else {
+      for (int a = 0; a < 3; a++)
+        fprintf(fp, "%.*g %.*g\n", prec, b->lo[a], prec, b->hi[a]);
+    }
     fputs("ITEM: ATOMS", fp);
     for (size_t k = 0; k < NCOL; k++)
       fprintf(fp, " %s", cols[k]);

@@ -34,6 +34,21 @@ awk -F'\t' 'NR == FNR { ref = $2 * ($3 - $4); next }
         exit !(n == 64 && m > 0 && d <= 1e-13 * m) }' "$TMPD/st" "$TMPD/out" >"$TMPD/res"
 ok $? "sum of tr(S_p)/3 = V (p - pkin) of granum state ($(cat "$TMPD/res"))"
 
+# a triclinic cell (LAMMPS's run on 2 ranks, tilts 0.7 -0.5 0.6): the box
+# written as LAMMPS wrote it (ITEM: BOX BOUNDS xy xz yz, the bounding box
+# and the tilts), not the untilted bounds, which OVITO took for an
+# orthogonal cell
+lmp="$top_srcdir/tests/data/lammps"
+run "$GRANUM" particles --preset lammps-hooke --contacts "$lmp/tri-pairs.%.dump.gz" "$lmp/tri-atoms.%.dump.gz"
+gzip -dc "$lmp/tri-atoms.0.dump.gz" | sed -n 5,8p >"$TMPD/box.ref"
+sed -n 5,8p "$TMPD/out" >"$TMPD/box.got"
+first "$TMPD/box.got"
+{ sed 1d "$TMPD/box.got" | tr ' ' '\n'; } >"$TMPD/b1"
+{ sed 1d "$TMPD/box.ref" | tr ' ' '\n'; } >"$TMPD/b2"
+[ $rc -eq 0 ] && [ "$first" = "ITEM: BOX BOUNDS xy xz yz pp pp pp" ] &&
+  [ "$(wc -l <"$TMPD/b1")" -eq 9 ] && paste -d ' ' "$TMPD/b1" "$TMPD/b2" | near_rows 1e-15 1e-15
+ok $? "a triclinic cell: BOX BOUNDS xy xz yz, the bounding box and tilts of LAMMPS's own dump"
+
 run "$GRANUM" particles --volume box "$ex"
 [ $rc -eq 2 ]; ok $? "--volume box: exit 2"
 printf '' >"$TMPD/empty.dump"
