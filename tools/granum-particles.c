@@ -122,6 +122,10 @@ typedef struct {
   particles_cli *o;
   gn_table_writer *w;
   gn_cg_particles P;
+  long nsnap, nbox; /* snapshots; of which over a box not periodic */
+  int fixed[3];     /* the axes along which some box is not periodic */
+  long step0;       /* the first of them */
+  double nu0;       /* and its box's nu */
 } particles_job;
 
 static int
@@ -146,6 +150,15 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
   double V = gn_box_volume(&s->box), vs = 0;
   for (size_t p = 0; p < s->n; p++)
     vs += 4.0 * M_PI / 3.0 * s->r[p] * s->r[p] * s->r[p];
+  job->nsnap++;
+  if (!s->box.periodic[0] || !s->box.periodic[1] || !s->box.periodic[2]) {
+    if (job->nbox++ == 0) {
+      job->step0 = s->step;
+      job->nu0 = vs / V;
+    }
+    for (int a = 0; a < 3; a++)
+      job->fixed[a] |= !s->box.periodic[a];
+  }
   if (o->table) {
     gn_table_block(w, "step %ld", s->step);
   } else {
@@ -266,6 +279,23 @@ main_particles(int argc, char **argv)
   job.w = w;
   o.loop.table = o.table ? w : NULL;
   int status = cli_loop_run(&c, &o.loop, put, &job);
+  /* the share V_p / nu takes nu of the whole box: over a box with walls or
+   * a free surface (a bed: the box's nu 0.15 for a bed of 0.58) s is the
+   * bed's stress times nu_box / nu_bed, as granum state's flag 256 says of
+   * its box averages */
+  if (job.nbox && !o.sphere_volume) {
+    char axes[4] = "";
+    for (int a = 0; a < 3; a++)
+      if (job.fixed[a])
+        strncat(axes, a == 0 ? "x" : a == 1 ? "y" : "z", 2);
+    fprintf(stderr,
+            "granum particles: warning: the box is not periodic along %s in "
+            "%ld of %ld snapshots: s = S/(V_p/nu) takes nu of the whole box "
+            "(%.6g at step %ld), empty space and walls included, not the "
+            "packing's; --volume sphere divides by the sphere's volume "
+            "(granum-particles(1))\n",
+            axes, job.nbox, job.nsnap, job.nu0, job.step0);
+  }
   gn_cg_particles_free(&job.P);
   return cli_table_close(&c, &w, status);
 }

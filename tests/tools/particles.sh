@@ -48,6 +48,19 @@ first "$TMPD/box.got"
 [ $rc -eq 0 ] && [ "$first" = "ITEM: BOX BOUNDS xy xz yz pp pp pp" ] &&
   [ "$(wc -l <"$TMPD/b1")" -eq 9 ] && paste -d ' ' "$TMPD/b1" "$TMPD/b2" | near_rows 1e-15 1e-15
 ok $? "a triclinic cell: BOX BOUNDS xy xz yz, the bounding box and tilts of LAMMPS's own dump"
+# a box with walls (the LAMMPS bed, pp pp ff): s = S/(V_p/nu) takes the
+# box's nu, so a warning names the axis and that nu (awk from the dump)
+gzip -dc "$lmp/bed-atoms.dump.gz" >"$TMPD/bed-atoms.dump"
+gzip -dc "$lmp/bed-pairs.dump.gz" >"$TMPD/bed-pairs.dump"
+nuref=$(awk '/^ITEM: BOX/ { getline a; getline b; getline c; split(a, A); split(b, B); split(c, C)
+  V = (A[2] - A[1]) * (B[2] - B[1]) * (C[2] - C[1]); next }
+  /^ITEM: ATOMS/ { on = 1; next } on { s += 4 * atan2(0, -1) / 3 * $5 ^ 3 }
+  END { printf "%.6g\n", s / V }' "$TMPD/bed-atoms.dump")
+run "$GRANUM" particles --preset lammps-hooke --contacts "$TMPD/bed-pairs.dump" "$TMPD/bed-atoms.dump"
+[ $rc -eq 0 ] && oneline "$TMPD/err" "granum particles: warning: the box is not periodic along z in 1 of 1 snapshots: s = S/(V_p/nu) takes nu of the whole box ($nuref at step 70000)"
+ok $? "a box not periodic along z: one warning naming z and the box's nu $nuref ($(cat "$TMPD/err"))"
+run "$GRANUM" particles --volume sphere --preset lammps-hooke --contacts "$TMPD/bed-pairs.dump" "$TMPD/bed-atoms.dump"
+[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ]; ok $? "  none with --volume sphere"
 
 run "$GRANUM" particles --volume box "$ex"
 [ $rc -eq 2 ]; ok $? "--volume box: exit 2"
