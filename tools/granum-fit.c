@@ -420,6 +420,13 @@ main_fit(int argc, char **argv)
     if (r.bad_point < d.n)
       cli_error(&c, "%s:%ld: %s fit: %s", label, d.line[r.bad_point],
                 gn_fit_law_name(o.law), fe.msg);
+    else if (d.skipped) /* say why there are so few: nan rows */
+      cli_error(&c,
+                "%s: %s fit failed (%zu points; %zu rows skipped for a "
+                "missing value, nan, in %s%s%s%s%s%s%s): %s",
+                label, gn_fit_law_name(o.law), d.n, d.skipped, xn, ", ", yn,
+                zn ? ", " : "", zn ? zn : "", o.scol ? ", " : "",
+                o.scol ? o.scol : "", fe.msg);
     else
       cli_error(&c, "%s: %s fit failed (%zu points): %s", label,
                 gn_fit_law_name(o.law), d.n, fe.msg);

@@ -109,4 +109,10 @@ ok $? "pstar on a constant nu: exit 3, 'do not determine', no table"
 run "$GRANUM" fit --law pstar --fix nuc=0.64,gamma_p=0 "$TMPD/const.tsv"
 [ $rc -eq 0 ] && finite "$(sed -n 's/^# param: p0 = \([^ ]*\) .*/\1/p' "$TMPD/out")"
 ok $? "... with nuc and gamma_p held, p0 alone is fitted (exit 0)"
+# a granum state table without --k: its pnd is nan in every row, so every
+# row is skipped; the message says so instead of only "too few points"
+printf 'step\tnu\tC\tp\tpnd\n0\t0.64\t6\t3.8\tnan\n1\t0.65\t6.2\t4.1\tnan\n2\t0.66\t6.4\t4.3\tnan\n3\t0.67\t6.5\t4.6\tnan\n' >"$TMPD/st-nok.tsv"
+run "$GRANUM" fit --law pstar --y pnd "$TMPD/st-nok.tsv"
+[ $rc -eq 1 ] && oneline "$TMPD/err" "pstar fit failed (0 points; 4 rows skipped for a missing value, nan, in nu, pnd, C): too few points"
+ok $? "every row nan in pnd: exit 1, the message counts the 4 skipped rows and names the columns ($(cat "$TMPD/err"))"
 done_testing
