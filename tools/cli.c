@@ -499,7 +499,8 @@ void
 cli_walls_help(FILE *fp)
 {
   fputs("      --walls FILE       wall contacts: the dump local of LIGGGHTS's\n"
-        "                         compute wall/gran/local, paired by step\n"
+        "                         compute wall/gran/local, paired by step;\n"
+        "                         a series: a quoted wildcard, by step\n"
         "      --walls-keys KEYS  the keywords of that compute, comma list\n"
         "                         (pos, id, force needed; delta used)\n"
         "                         [pos,vel,id,force: no keywords]\n",

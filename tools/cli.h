@@ -370,6 +370,11 @@ typedef struct {
    * second local stream (gn_io_walls_*) appended to each snapshot before
    * the callback sees it; the snapshots then read whole, on one thread */
   const char *walls, *walls_keys;
+  /* --walls as a series (a quoted wildcard matching several files, one per
+   * step, as LIGGGHTS's dump local ... * writes them): walls_files[f] is
+   * read beside files[f], paired by the step in the names
+   * (cli_loop_files); NULL for one wall file */
+  char **walls_files;
   long nsnap;    /* out: snapshots the callback accepted */
   size_t merged; /* out: contact listings dropped (--dedup) */
 } cli_loop;

@@ -206,8 +206,84 @@ name_step(char *const *list, int n, int k, unsigned long long *step)
   return -1;
 }
 
+/* Pair the particle files fs[0..nf) with the files cs[0..nc) of a series
+ * (both in step order) one to one, by the step in their names when both
+ * lists show one: 0, or -1 after a usage error naming the file without a
+ * partner (what: "contact" or "--walls" files, opt: the option that gives
+ * them; stdin: the particle input is standard input). */
+static int
+pair_series(cli_ctx *c, char *const *fs, int nf, int stdin_in, char *const *cs,
+            int nc, const char *what, const char *opt)
+{
+  unsigned long long sf = 0, sc = 0;
+  int k = 0, by_step = !stdin_in && nf > 1 && nc > 1;
+  for (; k < nf && k < nc; k++) {
+    if (by_step
+        && (name_step(fs, nf, k, &sf) != 0 || name_step(cs, nc, k, &sc) != 0))
+      by_step = 0;
+    if (by_step && sf != sc)
+      break;
+  }
+  if (k == nf && k == nc)
+    return 0;
+  int atoms = k < nf && (k >= nc || (by_step && sf < sc));
+  const char *lone = atoms ? (stdin_in ? "<stdin>" : fs[k]) : cs[k];
+  unsigned long long st = 0;
+  if (by_step && name_step(atoms ? fs : cs, atoms ? nf : nc, k, &st) != 0)
+    by_step = 0;
+  if (by_step)
+    cli_usage(c,
+              "%s: no %s file of its step %llu (%d particle and %d %s "
+              "files, paired by the step in their names)",
+              lone, atoms ? what : "particle", st, nf, nc, what);
+  else
+    cli_usage(c,
+              "%d particle file%s but %d %s files: %s has no partner (a "
+              "series pairs the particle and %s files one to one, in step "
+              "order)",
+              nf, nf == 1 ? "" : "s", nc, what, lone, opt);
+  return -1;
+}
+
+/* --walls as a quoted wildcard: one file is that file; several, a series
+ * beside the particle files (already in step order), paired one to one by
+ * the step in their names as the contact files are. */
+static void
+walls_files(cli_ctx *c, cli_loop *L)
+{
+  L->walls_files = NULL;
+  if (!L->walls)
+    return;
+  int nw = 0;
+  const char *nomatch = NULL;
+  char **ws = expand(c, &L->walls, 1, &nw, &nomatch);
+  if (nomatch) {
+    if (!L->nomatch)
+      L->nomatch = nomatch;
+    return;
+  }
+  if (nw == 1)
+    L->walls = ws[0];
+  else if (nw > 1
+           && pair_series(c, L->files, L->nfiles ? L->nfiles : 1, !L->nfiles,
+                          ws, nw, "--walls", "--walls")
+                  == 0)
+    L->walls_files = ws;
+}
+
+static void cli_loop_files_pairs(cli_ctx *c, cli_loop *L, int nfiles,
+                                 char **files);
+
 void
 cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files)
+{
+  cli_loop_files_pairs(c, L, nfiles, files);
+  if (!c->nerrors && !L->nomatch)
+    walls_files(c, L);
+}
+
+static void
+cli_loop_files_pairs(cli_ctx *c, cli_loop *L, int nfiles, char **files)
 {
   L->nomatch = NULL;
   L->contacts = NULL;
@@ -238,34 +314,8 @@ cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files)
   }
   /* the step in the names (the number that varies along each list), to
    * name the file without a partner */
-  unsigned long long sf = 0, sc = 0;
-  int k = 0, by_step = L->nfiles > 1 && nc > 1;
-  for (; k < nf && k < nc; k++) {
-    if (by_step
-        && (name_step(fs, nf, k, &sf) != 0 || name_step(cs, nc, k, &sc) != 0))
-      by_step = 0;
-    if (by_step && sf != sc)
-      break;
-  }
-  if (k < nf || k < nc) {
-    int atoms = k < nf && (k >= nc || (by_step && sf < sc));
-    const char *lone = atoms ? (L->nfiles ? fs[k] : "<stdin>") : cs[k];
-    unsigned long long st = 0;
-    if (by_step && name_step(atoms ? fs : cs, atoms ? nf : nc, k, &st) != 0)
-      by_step = 0;
-    if (by_step)
-      cli_usage(c,
-                "%s: no %s file of its step %llu (%d particle and %d "
-                "contact files, paired by the step in their names)",
-                lone, atoms ? "contact" : "particle", st, nf, nc);
-    else
-      cli_usage(c,
-                "%d particle file%s but %d contact files: %s has no partner "
-                "(a series pairs the particle and --contacts files one to "
-                "one, in step order)",
-                nf, nf == 1 ? "" : "s", nc, lone);
+  if (pair_series(c, fs, nf, !L->nfiles, cs, nc, "contact", "--contacts") != 0)
     return;
-  }
   L->contacts = cs;
   L->in.path2 = cs[0];
 }
@@ -437,7 +487,8 @@ cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
   gn_io_walls *wr = NULL;
   if (rc == GN_OK && L->walls) {
     L->block = 0; /* the wall contacts join the whole snapshot */
-    if ((rc = gn_io_walls_open(&wr, L->walls, L->walls_keys, &e)) != GN_OK)
+    if (!L->walls_files
+        && (rc = gn_io_walls_open(&wr, L->walls, L->walls_keys, &e)) != GN_OK)
       nf = 0;
   }
   for (int f = 0; f < nf && rc != CLI_LOOP_STOP; f++) {
@@ -445,8 +496,15 @@ cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
     in.path = L->nfiles ? L->files[f] : "-";
     if (L->contacts)
       in.path2 = L->contacts[f];
+    /* a --walls series: the wall file of this particle file's step */
+    if (L->walls_files
+        && (rc = gn_io_walls_open(&wr, L->walls_files[f], L->walls_keys, &e))
+               != GN_OK)
+      break;
     cli_loop_pos pos = { strcmp(in.path, "-") ? in.path : "<stdin>", f, 0, 0 };
     rc = one_file(L, &in, &pos, &pg, fn, user, &s, wr, &e);
+    if (L->walls_files)
+      gn_io_walls_close(&wr);
     if (rc < 0)
       break;
   }

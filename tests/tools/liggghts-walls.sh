@@ -69,6 +69,31 @@ for fmt in h5md h5; do
   ok $? "the reversed second snapshot as .$fmt: the native dump's rows, each snapshot's own ids (exit $rc)"
   [ $rc -eq 0 ] || diag "$TMPD/err"
 done
+# a --walls series (LIGGGHTS's dump local ... walls.*.dump, one file per
+# step) beside a particle series: each wall file read with the particle
+# file of its step; the rows are those of the one-file run above on the
+# same two snapshots, and step 0's szz is the by-hand 1 + f_z l_z/V
+awk '/^ITEM: TIMESTEP/ { n++ } n == 1' "$top_srcdir/tests/data/state-example.dump" >"$TMPD/exs.0.dump"
+awk '/^ITEM: TIMESTEP/ { n++ } n == 2' "$top_srcdir/tests/data/state-example.dump" >"$TMPD/exs.100.dump"
+cp "$TMPD/w1" "$TMPD/ws.0.dump"; sed '2s/.*/100/' "$TMPD/w1" >"$TMPD/ws.100.dump"
+"$GRANUM" state --walls "$TMPD/w100" --walls-keys pos,id,force,delta --no-header \
+  --only step,walls,szz,sxz "$top_srcdir/tests/data/state-example.dump" >"$TMPD/ws.ref"
+run "$GRANUM" state --walls "$TMPD/ws.*.dump" --walls-keys pos,id,force,delta --no-header \
+  --only step,walls,szz,sxz "$TMPD/exs.*.dump"
+[ $rc -eq 0 ] && [ "$(grep -c . "$TMPD/out")" -eq 2 ] && cmp -s "$TMPD/out" "$TMPD/ws.ref" &&
+  near "$(awk -F'\t' '$1 == 0 { print $3 }' "$TMPD/out")" "$(awk 'BEGIN { printf "%.17g", 1 + 1.5 * 0.375 / 27 }')" 1e-15
+ok $? "--walls 'ws.*.dump' with a particle series: each step's wall file, the one-file rows (exit $rc)"; diag "$TMPD/err"
+sed '2s/.*/200/' "$TMPD/exs.100.dump" >"$TMPD/exs.200.dump"
+run "$GRANUM" state --walls "$TMPD/ws.*.dump" --walls-keys pos,id,force,delta "$TMPD/exs.*.dump"
+[ $rc -eq 2 ] && grep -q "exs.200.dump: no --walls file of its step 200 (3 particle and 2 --walls files" "$TMPD/err" && [ ! -s "$TMPD/out" ]
+ok $? "  a particle file without a wall file of its step: usage error naming it, nothing read ($(head -n 1 "$TMPD/err"))"
+rm "$TMPD/exs.200.dump" "$TMPD/ws.100.dump"
+run "$GRANUM" state --walls "$TMPD/ws.*.dump" --walls-keys pos,id,force,delta "$TMPD/exs.*.dump"
+[ $rc -eq 1 ] && grep -q "ws.0.dump:10: no wall snapshot for step 100 (the file ends)" "$TMPD/err"
+ok $? "  a wildcard matching one file: that file for every snapshot, its end named ($(head -n 1 "$TMPD/err"))"
+run "$GRANUM" state --walls "$TMPD/nows.*.dump" "$TMPD/exs.*.dump"
+[ $rc -eq 1 ] && grep -q "nows.\*.dump: no file matches" "$TMPD/err"
+ok $? "  a --walls wildcard matching no file: an error naming it ($(head -n 1 "$TMPD/err"))"
 # errors: another step; an unknown id; a bad keyword
 sed '2s/.*/5/' "$TMPD/w1" >"$TMPD/w2"
 run "$GRANUM" state --walls "$TMPD/w2" "$ex"
