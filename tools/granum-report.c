@@ -1855,14 +1855,17 @@ section_polar(report *R, int have_polar)
       cli_format_double(b4, sizeof b4, isfinite(e4) ? e4 : 0);
       cli_format_double(b6, sizeof b6, isfinite(e6) ? e6 : 0);
       snprintf(leg, sizeof leg, "%s,%s,%s", b2, b4, b6);
-      args_cmd(R, &A, "moduli", "stiffness", "--legendre", leg, "-o",
-               "stiffness.tsv", END);
+      /* the linear model: the fabric's anisotropy alone (the Hertz
+       * model's default -g 0.2 adds that of an unmeasured strain) */
+      args_cmd(R, &A, "moduli", "stiffness", "--model", "linear", "--legendre",
+               leg, "-o", "stiffness.tsv", END);
       table sf = { 0 };
       in_dir(R, path, sizeof path, "stiffness.tsv");
       if (run(R, NULL, &A) == 0 && table_load(path, &sf) == 0 && sf.nrows > 0) {
         para(R,
              "The transversely isotropic stiffness that the density of "
-             "row %zu predicts (granum moduli stiffness --legendre, "
+             "row %zu predicts (granum moduli stiffness --model linear "
+             "--legendre, the contact network's anisotropy alone, "
              "la-ragione-2016; in units of the contact stiffness "
              "scale of granum-moduli(1)):",
              moment_row);

@@ -44,6 +44,18 @@ near "$w" "$wref" 1e-12; ok $? "w = r_max/r_min of the first snapshot ($w, $wref
 grep -q '<svg' rep/index.html; ok $? "charts inline as SVG"
 grep -q '<h2 id="model">' rep/index.html; ok $? "the page has the model section"
 grep -q '<li>dump run.dump (' rep/index.html; ok $? "the input named as given"
+# the stiffness the measured fabric predicts: the linear model, whose only
+# anisotropy is the network's (the Hertz default -g 0.2 added that of an
+# unmeasured strain: C33/C11 1.27 for an isotropic fabric); stiffness.tsv
+# = granum moduli stiffness --model linear --legendre run by hand with the
+# last snapshot's moment descriptors of polar-fit.tsv
+leg=$(awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+  $c["quantity"] == "contacts" && $c["method"] == "moment" { l = $c["eps2"] "," $c["eps4"] "," $c["eps6"] }
+  END { print l }' rep/polar-fit.tsv)
+"$GRANUM" moduli stiffness --model linear --legendre "$leg" > hand-stiff.tsv
+grep -v '^#' rep/stiffness.tsv > a.tsv; grep -v '^#' hand-stiff.tsv > b.tsv
+grep -q '^# model: linear ' rep/stiffness.tsv && [ -s b.tsv ] && cmp -s a.tsv b.tsv
+ok $? "stiffness.tsv: the linear model of the moment descriptors ($leg), as by hand"
 # the charts come from one gnuplot fed every script (granum-report(1)):
 # each SVG and PNG is the one a fresh gnuplot makes from its script
 mkdir fresh && cp rep/*.tsv rep/*.gp fresh/
