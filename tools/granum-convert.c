@@ -43,6 +43,7 @@ usage(void)
          "  -V, --version          print the version and exit\n"
          "Input:\n");
   cli_input_help(stdout);
+  cli_walls_help(stdout);
   printf("\n"
          "The output is complete only on success: a named FILE is written\n"
          "beside its place and renamed into it after the last snapshot.\n"
@@ -106,10 +107,12 @@ main_convert(int argc, char **argv)
           { "help", no_argument, NULL, 'h' },
           { "version", no_argument, NULL, 'V' },
           CLI_INPUT_LONGOPTS,
+          CLI_WALLS_LONGOPTS,
           { NULL, 0, NULL, 0 } };
   int opt;
   while ((opt = cli_getopt(&c, argc, argv, "o:t:vhVF:", longopts)) != -1) {
-    if (cli_input_option(&c, &o.loop.in, opt, optarg))
+    if (cli_input_option(&c, &o.loop.in, opt, optarg)
+        || cli_walls_option(&o.loop, opt, optarg))
       continue;
     switch (opt) {
     case 'o':

@@ -33,6 +33,7 @@ usage(FILE *fp)
       "Input:\n",
       fp);
   cli_input_help(fp);
+  cli_walls_help(fp);
   fputs(
       "\n"
       "Analysis:\n"
@@ -67,6 +68,7 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
   static const struct option longopts[]
       = { CLI_OUTPUT_LONGOPTS,
           CLI_INPUT_LONGOPTS,
+          CLI_WALLS_LONGOPTS,
           { "cmin", required_argument, NULL, OPT_CMIN },
           { "single-pass", no_argument, NULL, OPT_SINGLE },
           { "half-split", no_argument, NULL, OPT_HALF },

@@ -95,6 +95,7 @@ usage(FILE *fp)
         "Input:\n",
         fp);
   cli_input_help(fp);
+  cli_walls_help(fp);
   fputs("\n"
         "Analysis:\n"
         "      --axis A           x, y, z, a,b,c, fabric or stress (the "
@@ -259,6 +260,7 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
   static const struct option longopts[]
       = { CLI_OUTPUT_LONGOPTS,
           CLI_INPUT_LONGOPTS,
+          CLI_WALLS_LONGOPTS,
           { "axis", required_argument, NULL, OPT_AXIS },
           { "bins", required_argument, NULL, OPT_BINS },
           { "no-fold", no_argument, NULL, OPT_NOFOLD },

@@ -69,6 +69,22 @@ for fmt in h5md h5; do
   ok $? "the reversed second snapshot as .$fmt: the native dump's rows, each snapshot's own ids (exit $rc)"
   [ $rc -eq 0 ] || diag "$TMPD/err"
 done
+# convert and particles take --walls too: the converted dump carries the
+# wall contact (granum state on it = state --walls on the input), and
+# particle 1's C gains it and its S_zz the wall's -f_z (x_c - x_p)_z =
+# 1.5 * 0.375 on the lattice's 1 (by hand)
+run "$GRANUM" convert --walls "$TMPD/w1" --walls-keys pos,id,force,delta -o "$TMPD/wconv.dump" "$ex"
+"$GRANUM" state --only step,walls,szz,sxz --no-header "$TMPD/wconv.dump" >"$TMPD/wconv.st" 2>/dev/null
+"$GRANUM" state --walls "$TMPD/w1" --walls-keys pos,id,force,delta --only step,walls,szz,sxz --no-header "$ex" >"$TMPD/wconv.ref"
+[ $rc -eq 0 ] && grep -q '^1 wall ' "$TMPD/wconv.dump" && [ -s "$TMPD/wconv.ref" ] && cmp -s "$TMPD/wconv.st" "$TMPD/wconv.ref"
+ok $? "convert --walls: the wall contact in the native dump, its state that of state --walls (exit $rc)"
+run "$GRANUM" particles --walls "$TMPD/w1" --walls-keys pos,id,force,delta "$ex"
+p1=$(awk '/^ITEM: ATOMS/ { on = 1; next } on && $1 == 1 { print $6, $10 }' "$TMPD/out")
+[ $rc -eq 0 ] && [ "${p1% *}" = 7 ] && near "${p1#* }" "$(awk 'BEGIN { printf "%.17g", 1 + 1.5 * 0.375 }')" 1e-15
+ok $? "particles --walls: particle 1 has C 7 and S_zz 1 + 1.5*0.375 ($p1)"
+run "$GRANUM" polar rose --walls "$TMPD/w1" --walls-keys pos,id,force,delta --no-header --only count "$ex"
+[ $rc -eq 0 ] && [ "$(awk '{ n += $1 } END { print n }' "$TMPD/out")" = 82 ]
+ok $? "polar rose --walls: the 81 pairs and the wall row in the bins (exit $rc)"
 # a --walls series (LIGGGHTS's dump local ... walls.*.dump, one file per
 # step) beside a particle series: each wall file read with the particle
 # file of its step; the rows are those of the one-file run above on the
