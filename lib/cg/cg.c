@@ -564,17 +564,26 @@ gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
       continue;
     smooth_axes++;
     double len = g->hi[a] - g->lo[a];
-    if (2 * ax.c > (g->periodic[a] ? g->period[a] : len))
-      return gn_error_set(
-          e, GN_EDOM, NULL, 0,
-          "the kernel's support 2c = %g is wider than the %s along %c (%g)",
-          2 * ax.c, g->periodic[a] ? "period" : "region", axis_name[a],
-          g->periodic[a] ? g->period[a] : len);
+    /* the support named as the user sets it: Lucy's 2c (c the width),
+     * the Gaussian's 2 K w (K the cutoff, w the width) */
+    double lim = g->periodic[a] ? g->period[a] : len;
+    const char *what = g->periodic[a] ? "period" : "region";
+    if (2 * ax.c > lim && ax.lucy)
+      return gn_error_set(e, GN_EDOM, NULL, 0,
+                          "the kernel's support 2c = %g (c the width %g) is "
+                          "wider than the %s along %c (%g)",
+                          2 * ax.c, ax.w, what, axis_name[a], lim);
+    if (2 * ax.c > lim)
+      return gn_error_set(e, GN_EDOM, NULL, 0,
+                          "the kernel's support 2Kw = %g (cutoff K %g, width "
+                          "w %g) is wider than the %s along %c (%g)",
+                          2 * ax.c, ax.k, ax.w, what, axis_name[a], lim);
     if (ax.image && len + 2 * ax.c > g->period[a])
       return gn_error_set(e, GN_EDOM, NULL, 0,
-                          "the region %g:%g and the kernel's support 2c = %g "
+                          "the region %g:%g and the kernel's support %s = %g "
                           "overlap their own periodic image along %c",
-                          g->lo[a], g->hi[a], 2 * ax.c, axis_name[a]);
+                          g->lo[a], g->hi[a], ax.lucy ? "2c" : "2Kw", 2 * ax.c,
+                          axis_name[a]);
     if (2 * ax.c / g->h[a] + 3 > CG_MAXW)
       return gn_error_set(e, GN_EDOM, NULL, 0,
                           "the kernel spans more than %d cells along %c: "
