@@ -26,6 +26,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <granum/gn_state.h>
@@ -485,7 +486,7 @@ deep_cascade(int tail)
    * of `tail` particles hanging from particle 0 (10 joined to 0, 11 to 10,
    * ...).  cmin 2: the free end has 1 contact, goes, and its neighbour
    * then has 1: the whole path peels, one particle a round (deeper than
-   * the 16 sweeps before the adjacency when tail > 16); the ring is left
+   * the one sweep before the adjacency when tail > 1); the ring is left
    * with 2 contacts each.  Closed form: N4 = 10, M4 = 20, C* = 2, phi_r =
    * tail / (10 + tail). */
   gn_snapshot s;
@@ -521,6 +522,95 @@ deep_cascade(int tail)
          "the ring",
          tail);
   gn_snapshot_free(&s);
+}
+
+static uint64_t kc_rng = 0x2545f4914f6cdd1du;
+
+/* The k-core by its definition, slowly: remove every particle with fewer
+ * than cmin contacts among those left, all at once, until none is removed
+ * (one full scan of the contacts a round, no adjacency); the reference of
+ * random_cores.  gone[p] 1 for the removed; *m4 the contacts among the
+ * others counted from both ends. */
+static size_t
+naive_core(const gn_snapshot *s, size_t cmin, unsigned char *gone, double *m4)
+{
+  size_t n = s->n, left = n;
+  size_t *deg = calloc(n ? n : 1, sizeof *deg);
+  memset(gone, 0, n);
+  for (int more = 1; more;) {
+    memset(deg, 0, n * sizeof *deg);
+    for (size_t c = 0; c < s->m; c++)
+      if (!gone[s->i[c]] && !gone[s->j[c]]) {
+        deg[s->i[c]]++;
+        deg[s->j[c]]++;
+      }
+    more = 0;
+    for (size_t p = 0; p < n; p++)
+      if (!gone[p] && deg[p] < cmin) {
+        gone[p] = 1;
+        left--;
+        more = 1;
+      }
+  }
+  double m = 0;
+  for (size_t c = 0; c < s->m; c++)
+    if (!gone[s->i[c]] && !gone[s->j[c]])
+      m += 2;
+  *m4 = m;
+  free(deg);
+  return left;
+}
+
+static void
+random_cores(void)
+{
+  /* Random contact graphs of 300..3000 particles with cmin + 0.5 to cmin
+   * + 3.5 contacts a particle on average, cmin 2..5 (the k-core peels in
+   * cascades from one to dozens of rounds deep, through the sweep and the
+   * 32-bit adjacency of state.c rattlers), some pairs repeated:
+   * gn_state_rattlers' gone, N4 and M4 against naive_core, the
+   * definition's repeated removal. */
+  int bad = 0, graphs = 0, deep = 0;
+  char why[160] = "";
+  for (int g = 0; g < 60; g++) {
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    s.step = g;
+    box(&s, 0, 100, 0, 0, 0);
+    size_t n = 300 + tu_xorshift64star(&kc_rng) % 2700;
+    size_t cmin = 2 + (size_t)g % 4;
+    double per = (double)cmin + 0.5
+                 + 3.0 * (double)(tu_xorshift64star(&kc_rng) % 1000) / 1000;
+    for (size_t p = 0; p < n; p++)
+      add_p(&s, (long)p + 1, 1 + 0.01 * (double)p, 50, 50, 0.4);
+    size_t m = (size_t)(per * (double)n / 2);
+    for (size_t c = 0; c < m; c++) {
+      size_t i = tu_xorshift64star(&kc_rng) % n;
+      size_t j = (i + 1 + tu_xorshift64star(&kc_rng) % (n - 1)) % n;
+      add_c(&s, i, j, 1, 0, 0);
+    }
+    unsigned char *gone = malloc(n), *ref = malloc(n);
+    double n4, m4, rm4;
+    gn_errctx e;
+    int rc = gn_state_rattlers(&s, (int)cmin, 0, &work, gone, &n4, &m4, &e);
+    size_t left = naive_core(&s, cmin, ref, &rm4);
+    int ok = rc == GN_OK && n4 == (double)left && m4 == rm4
+             && memcmp(gone, ref, n) == 0;
+    deep += left > 0 && left < n;
+    graphs++;
+    if (!ok && bad++ == 0)
+      snprintf(why, sizeof why,
+               ": graph %d (n %zu, m %zu, cmin %zu): N4 %g vs %zu, M4 %g vs "
+               "%g",
+               g, n, m, cmin, n4, left, m4, rm4);
+    free(gone);
+    free(ref);
+    gn_snapshot_free(&s);
+  }
+  tap_ok(bad == 0 && deep > 10,
+         "%d random graphs (%d with a core and rattlers): gn_state_rattlers' "
+         "gone, N4, M4 = the repeated removal's%s",
+         graphs, deep, why);
 }
 
 static void
@@ -1243,6 +1333,7 @@ main(void)
   cascade();
   deep_cascade(10);
   deep_cascade(50);
+  random_cores();
   walls_and_more();
   strain();
   residual();

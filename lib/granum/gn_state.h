@@ -99,6 +99,7 @@
 #define GN_STATE_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "gn_error.h"
 #include "gn_region.h"
@@ -244,10 +245,10 @@ typedef struct {
   double *w;   /* particle weights in the region */
   double *res; /* residual forces (opts.external), 3 n */
   size_t rescap;
-  size_t *count; /* contacts per particle */
-  size_t *start; /* CSR adjacency */
-  size_t *adj;
-  size_t *queue;
+  size_t *count;   /* contacts per particle */
+  uint32_t *start; /* CSR adjacency of the rattler test (32-bit) */
+  uint32_t *adj;
+  uint32_t *queue;
   unsigned char *gone;
   size_t gcap; /* start, queue, gone: only for the rattler test */
   void *fnb;   /* the classes' sums by f_n (private to gn_state) */

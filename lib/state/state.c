@@ -50,11 +50,20 @@ gn_state_work_free(gn_state_work *w)
   memset(w, 0, sizeof *w);
 }
 
+/* The rattler test's CSR adjacency is 32-bit: its offsets go up to 2m,
+ * its entries and queue up to n.  A graph beyond that (4 10^9 contact
+ * ends) is swept to the end instead. */
+static int
+csr_fits(size_t n, size_t m)
+{
+  return n < UINT32_MAX - 1 && m < (UINT32_MAX - 1) / 2;
+}
+
 /* Grow the workspace to n particles (the counts) and, for the rattler
- * test (`graph`), its start, queue, gone and the adjacency of m contacts
- * (contents not kept: each pass writes its arrays before reading them;
- * large ones in huge pages, core/mem_impl.h).  C alone needs the counts,
- * 8 bytes a particle, not the 25 of the graph. */
+ * test (`graph`), its gone and, when they fit in 32 bits (csr_fits), the
+ * start, queue and adjacency of m contacts (contents not kept: each pass
+ * writes its arrays before reading them; large ones in huge pages,
+ * core/mem_impl.h).  C alone needs the counts, 8 bytes a particle. */
 static int
 work_reserve(gn_state_work *w, size_t n, size_t m, int graph)
 {
@@ -71,23 +80,23 @@ work_reserve(gn_state_work *w, size_t n, size_t m, int graph)
   }
   if (!graph)
     return GN_OK;
+  int csr = csr_fits(n, m);
   if (cap > w->gcap) {
     void *st = w->start, *q = w->queue, *g = w->gone;
-    int rc = gni_mem_grow(&st, 0, (cap + 1) * sizeof *w->start);
+    int rc = gni_mem_grow(&g, 0, cap);
+    w->gone = g;
+    if (rc == GN_OK && csr)
+      rc = gni_mem_grow(&st, 0, (cap + 1) * sizeof *w->start);
     w->start = st;
-    if (rc == GN_OK)
+    if (rc == GN_OK && csr)
       rc = gni_mem_grow(&q, 0, cap * sizeof *w->queue);
     w->queue = q;
-    if (rc == GN_OK)
-      rc = gni_mem_grow(&g, 0, cap);
-    w->gone = g;
     if (rc != GN_OK)
       return GN_ENOMEM;
-    w->gcap = cap;
+    if (csr)
+      w->gcap = cap;
   }
-  if (m > SIZE_MAX / 2 / sizeof(size_t))
-    return GN_ENOMEM;
-  if (2 * m + 1 > w->mcap) {
+  if (csr && 2 * m + 1 > w->mcap) {
     size_t mc = 2 * m + 1;
     void *a = w->adj;
     if (gni_mem_grow(&a, 0, mc * sizeof *w->adj) != GN_OK)
@@ -235,7 +244,7 @@ enum {
   DONE = 2,
   NEXT = 3
 }; /* ALIVE 0: rattler_sweep */
-#define RATTLER_SWEEPS 16
+#define RATTLER_SWEEPS 1
 
 /* Contact c between two particles (not a wall's) and, when closed is
  * given, closed: the contacts the rattler test counts. */
@@ -291,9 +300,13 @@ rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
  * contacts with the others.  The removal is the fixed point (the k-core
  * of the contact graph, k = cmin: unique, whatever the order of removal):
  * first up to RATTLER_SWEEPS sweeps over the contacts, which touch no
- * memory but the counts and gone (the CSR adjacency is 16 bytes a contact
- * of fresh pages, issue 15); a cascade deeper than that is finished on
- * the adjacency, from the particles still pending. */
+ * memory but the counts and gone; a cascade deeper than that is finished
+ * on a 32-bit CSR adjacency (8 bytes a contact, 8 a particle), from the
+ * particles still pending: each sweep reads every contact's ends and
+ * their states to find the few hundred contacts of the pending particles
+ * (~9 sweeps a snapshot of the bench's packing: 18 instructions a contact
+ * each), the adjacency is built in about two such passes.  Beyond 32 bits
+ * (csr_fits) the sweeps go on to the end. */
 static void
 rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
          int single_pass, gn_state_work *w, unsigned char *gone, double *n4,
@@ -307,33 +320,38 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
     gone[p] = count[p] < cm ? PENDING : ALIVE;
     pending += gone[p] == PENDING;
   }
-  for (int k = 0; !single_pass && pending > 0 && k < RATTLER_SWEEPS; k++)
+  int csr = csr_fits(n, s->m) && w->adj && w->mcap >= 2 * s->m + 1
+            && w->gcap >= n + 1;
+  size_t sweeps = csr ? RATTLER_SWEEPS : SIZE_MAX;
+  for (size_t k = 0; !single_pass && pending > 0 && k < sweeps; k++)
     pending = rattler_sweep(s, closed, cm, count, gone);
   if (!single_pass && pending > 0) {
     /* CSR adjacency of the pair contacts */
-    size_t *start = w->start, *adj = w->adj;
+    uint32_t *start = w->start, *adj = w->adj;
+    const size_t *si = s->i, *sj = s->j, m = s->m;
     memset(start, 0, (n + 1) * sizeof *start);
-    for (size_t c = 0; c < s->m; c++) {
+    for (size_t c = 0; c < m; c++) {
       if (!particle_pair(s, closed, c))
         continue;
-      start[s->i[c] + 1]++;
-      start[s->j[c] + 1]++;
+      start[si[c] + 1]++;
+      start[sj[c] + 1]++;
     }
     for (size_t p = 0; p < n; p++)
       start[p + 1] += start[p];
-    size_t *fill = w->queue; /* reused as the fill pointer, then queue */
+    uint32_t *fill = w->queue; /* reused as the fill pointer, then queue */
     memcpy(fill, start, n * sizeof *fill);
-    for (size_t c = 0; c < s->m; c++) {
+    for (size_t c = 0; c < m; c++) {
       if (!particle_pair(s, closed, c))
         continue;
-      size_t i = s->i[c], j = s->j[c];
-      adj[fill[i]++] = j;
-      adj[fill[j]++] = i;
+      size_t i = si[c], j = sj[c];
+      adj[fill[i]++] = (uint32_t)j;
+      adj[fill[j]++] = (uint32_t)i;
     }
-    size_t head = 0, tail = 0, *queue = w->queue;
+    size_t head = 0, tail = 0;
+    uint32_t *queue = w->queue;
     for (size_t p = 0; p < n; p++)
       if (gone[p] == PENDING)
-        queue[tail++] = p;
+        queue[tail++] = (uint32_t)p;
     while (head < tail) {
       size_t p = queue[head++];
       for (size_t k = start[p]; k < start[p + 1]; k++) {
@@ -343,7 +361,7 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
         count[q]--; /* its contact with the rattler p no longer counts */
         if (count[q] < cm) {
           gone[q] = PENDING;
-          queue[tail++] = q;
+          queue[tail++] = (uint32_t)q;
         }
       }
     }
