@@ -447,6 +447,77 @@ omit_branch(void)
             tmp("ob-p.dump"), NULL, hand_map, 0);
 }
 
+/* gn_io_reader_opts.omit_species (issue 15): the hand-made atoms (types 1
+ * and 2 in their type column) read with and without it: without it the
+ * species are the column's; with it no species array, the type column
+ * skipped as an unread one (a type "x7" is then no error, as in any
+ * column no field reads; without the option it is refused), and every
+ * other array the same bits. */
+static void
+omit_species(void)
+{
+  tu_put(tmp("os-a.dump"), hand_atoms);
+  tu_put(tmp("os-p.dump"), hand_pairs);
+  gn_io_reader_opts o;
+  tu_lammps_opts(&o, tmp("os-a.dump"), tmp("os-p.dump"), NULL, hand_map);
+  gn_io_reader *r0 = NULL, *r1 = NULL;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  int rc = gn_io_reader_open(&r0, &o, &e);
+  o.omit_species = 1;
+  if (rc == GN_OK)
+    rc = gn_io_reader_open(&r1, &o, &e);
+  gn_snapshot s0, s1;
+  gn_snapshot_init(&s0);
+  gn_snapshot_init(&s1);
+  int ok = rc == GN_OK && gn_io_reader_next(r0, &s0, &e) == GN_OK
+           && gn_io_reader_next(r1, &s1, &e) == GN_OK;
+  int types = ok && (s0.has & GN_SNAPSHOT_HAS_SPECIES) && s0.n == 4
+              && s0.species[0] == 1 && s0.species[2] == 2 && s0.species[3] == 2;
+  unsigned want = s0.has & ~(unsigned)GN_SNAPSHOT_HAS_SPECIES;
+  int same = ok && s1.has == want && s1.n == s0.n && s1.m == s0.m
+             && !memcmp(s0.x, s1.x, 3 * s0.n * sizeof *s0.x)
+             && !memcmp(s0.r, s1.r, s0.n * sizeof *s0.r)
+             && !memcmp(s0.v, s1.v, 3 * s0.n * sizeof *s0.v)
+             && !memcmp(s0.mass, s1.mass, s0.n * sizeof *s0.mass)
+             && !memcmp(s0.f, s1.f, 3 * s0.m * sizeof *s0.f)
+             && !memcmp(s0.i, s1.i, s0.m * sizeof *s0.i);
+  tap_ok(types && same,
+         "omit_species: without it the species 1 1 2 2 of the type column; "
+         "with it no species, the same positions, radii, velocities, masses "
+         "and contacts (%s)",
+         e.msg);
+  gn_io_reader_close(&r0);
+  gn_io_reader_close(&r1);
+  /* a type that is no number: refused without the option, skipped with */
+  char bad[2048] = "";
+  const char *at = strstr(hand_atoms, "\n3 2 0.5 6 5");
+  if (at)
+    snprintf(bad, sizeof bad, "%.*s\n3 x7%s", (int)(at - hand_atoms),
+             hand_atoms, at + 4);
+  tu_put(tmp("os-bad.dump"), bad);
+  tu_lammps_opts(&o, tmp("os-bad.dump"), tmp("os-p.dump"), NULL, hand_map);
+  gn_errctx e0, e1;
+  gn_errctx_clear(&e0);
+  gn_errctx_clear(&e1);
+  int r0rc = gn_io_reader_open(&r0, &o, &e0);
+  if (r0rc == GN_OK)
+    r0rc = gn_io_reader_next(r0, &s0, &e0);
+  o.omit_species = 1;
+  int r1rc = gn_io_reader_open(&r1, &o, &e1);
+  if (r1rc == GN_OK)
+    r1rc = gn_io_reader_next(r1, &s1, &e1);
+  tap_ok(at && r0rc == GN_EFORMAT && strstr(e0.msg, "x7") && r1rc == GN_OK
+             && s1.n == 4 && !(s1.has & GN_SNAPSHOT_HAS_SPECIES),
+         "omit_species: a type 'x7' refused without it (%s), skipped with "
+         "it (%s)",
+         e0.msg, r1rc == GN_OK ? "read" : e1.msg);
+  gn_io_reader_close(&r0);
+  gn_io_reader_close(&r1);
+  gn_snapshot_free(&s0);
+  gn_snapshot_free(&s1);
+}
+
 static int
 same_snapshot(const gn_snapshot *a, const gn_snapshot *b)
 {
@@ -1173,6 +1244,7 @@ main(void)
   real_run("hookemp", "lammps-hooke", 1);
   triclinic_run();
   omit_branch();
+  omit_species();
   hand_made();
   walls();
   bad_inputs();

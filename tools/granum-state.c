@@ -579,6 +579,8 @@ main_state(int argc, char **argv)
    * by gn_state_branch from the centres, the same bits: 24 bytes a contact
    * of fresh pages not cleared (issue 15) */
   o.loop.in.omit_branch = 1;
+  /* no column uses the particle types: the type column is skipped */
+  o.loop.in.omit_species = 1;
   /* the classes and sub-networks could stream too (gn_state_streams), but
    * their per-contact records (8 to 48 bytes) and the rattler graph kept
    * beside them cost more fresh pages than the whole snapshot's arrays:

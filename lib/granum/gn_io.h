@@ -88,6 +88,11 @@ typedef struct {
                          the same vectors bit for bit from the centres,
                          and 24 bytes a contact of fresh memory are saved.
                          Branch vectors the dump gives are kept. [0] */
+  int omit_species;   /* 1: the caller needs no species (particle types):
+                         the LAMMPS and LIGGGHTS readers skip the type
+                         column as any column they do not read (not
+                         parsed, not checked; no GN_SNAPSHOT_HAS_SPECIES).
+                         Other readers may still fill them. [0] */
 } gn_io_reader_opts;
 
 void gn_io_reader_opts_init(gn_io_reader_opts *o);

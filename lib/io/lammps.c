@@ -1247,6 +1247,7 @@ typedef struct {
   size_t wallv_cap;
   gn_io_reader *owner; /* its block size and gni_io_flush */
   int omit_branch;     /* gn_io_reader_opts.omit_branch */
+  int omit_species;    /* gn_io_reader_opts.omit_species */
 } lammps_state;
 
 /* Note that row k of a snapshot came from piece pc, line `line` of the
@@ -1508,6 +1509,13 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
                         gni_text_path(L->atoms.piece[0]));
     if (rc != GN_OK)
       return rc;
+    /* omit_species: the type column skipped as an unread one (a field
+     * less to parse a row, and no species array) */
+    if (L->omit_species && L->ap.slot[A_TYPE] >= 0) {
+      L->aslot[L->ap.slot[A_TYPE]] = -1;
+      L->ap.slot[A_TYPE] = -1;
+      L->ap.has &= ~(unsigned)GN_SNAPSHOT_HAS_SPECIES;
+    }
   }
   const atom_plan *a = &L->ap;
   L->at_a.n = L->at_a.rows = 0;
@@ -1948,6 +1956,7 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
   }
   L->owner = r;
   L->omit_branch = o->omit_branch != 0;
+  L->omit_species = o->omit_species != 0;
   return gni_io_reader_set(r, L, lammps_next, lammps_close, lammps_locate,
                            lammps_progress);
 }
