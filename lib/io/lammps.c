@@ -1589,8 +1589,15 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         if (!has_iflags)
           memcpy(img, cnt, sizeof img);
       }
-      if ((rc = gn_snapshot_add_particle(s, id, x, rad)) != GN_OK
-          || (rc = note_row(&L->at_a, k, pc, gni_text_lineno(t), 0)) != GN_OK)
+      if (k < s->n_cap) { /* gn_snapshot_add_particle's stores, no call */
+        s->id[k] = id;
+        memcpy(s->x + 3 * k, x, sizeof x);
+        s->r[k] = rad;
+        s->n = k + 1;
+      } else if ((rc = gn_snapshot_add_particle(s, id, x, rad)) != GN_OK) {
+        return gn_error_set(e, rc, NULL, 0, "out of memory");
+      }
+      if ((rc = note_row(&L->at_a, k, pc, gni_text_lineno(t), 0)) != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
       if (a->has & GN_SNAPSHOT_HAS_V)
         for (int d = 0; d < 3; d++)
@@ -1747,9 +1754,16 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
         s->m = 0;
       }
       size_t m = s->m;
-      if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK
-          || (rc = note_row(&L->at_c, base + m, pc, gni_text_lineno(t), 0))
-                 != GN_OK)
+      if (m < s->m_cap) { /* gn_snapshot_add_contact's stores, no call */
+        s->i[m] = i;
+        s->j[m] = j;
+        memcpy(s->f + 3 * m, f, sizeof f);
+        s->m = m + 1;
+      } else if ((rc = gn_snapshot_add_contact(s, i, j, f)) != GN_OK) {
+        return gn_error_set(e, rc, NULL, 0, "out of memory");
+      }
+      if ((rc = note_row(&L->at_c, base + m, pc, gni_text_lineno(t), 0))
+          != GN_OK)
         return gn_error_set(e, rc, NULL, 0, "out of memory");
       if (c->has & GN_SNAPSHOT_HAS_FT)
         memcpy(s->ft + 3 * m, ft, sizeof ft);
