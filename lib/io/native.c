@@ -144,7 +144,8 @@ typedef struct {
   long id0;
   long *pline, *cline; /* the line of each particle / contact row */
   size_t pline_cap, cline_cap;
-  long snap_line; /* the line of the snapshot's ITEM: TIMESTEP */
+  long snap_line;      /* the line of the snapshot's ITEM: TIMESTEP */
+  gn_io_reader *owner; /* its ids_distinct */
 } native_reader;
 
 /* Room for k + 1 entries in a line array. */
@@ -533,6 +534,9 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
                           s->id[second], r->pline[first]);
     return gn_error_set(e, rc, r->label, header_line, "%s", ie.msg);
   }
+  /* the ids were checked here (gn_snapshot_index refuses a repeated
+   * one): the validation need not look again */
+  r->owner->ids_distinct = 1;
   r->id0 = s->id[0];
   r->dense = s->id[0] <= LONG_MAX - (long)(s->n - 1);
   for (size_t p = 1; p < s->n && r->dense; p++)
@@ -909,6 +913,7 @@ gni_io_native_open(gn_io_reader *rd, const gn_io_reader_opts *o, gn_errctx *e)
     native_close(r);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
+  r->owner = rd;
   return gni_io_reader_set(rd, r, native_next, native_close, native_locate,
                            native_progress);
 }
