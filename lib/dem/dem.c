@@ -903,10 +903,11 @@ out:
 #define GEO_BLOCK 128
 #define GEO_ROWS 64
 /* the force loop's prefetches: from this many particles on (their
- * arrays beyond a core's L2 cache), the position and radius PF_AHEAD
- * pairs on */
+ * arrays beyond a core's L2 cache), what the contact laws and geometry
+ * read and write of the partners of the pairs up to PF_LEAD past the
+ * block (prefetch_partners) */
 #define PF_MIN_N 32768
-#define PF_AHEAD 16
+#define PF_LEAD 128
 static int
 reserve_geo(gn_dem *d)
 {
@@ -1215,21 +1216,69 @@ struct law_sums {
   double W0, W1, W2;
 };
 
-/* The geometry of pairs kb..ke-1 (a block; kall the end of the call's
- * pairs): those in contact kept in order, without a branch, gk their
- * offsets k - kb, gbuf their geometry; the others' offsets in gk + cap,
- * their springs set to 0 after the loop; returns the number in
- * contact.  PF: software prefetches of
- * what the contact laws read and write of j, and of the position and
- * radius PF_AHEAD pairs on (j is often far from i in memory at large N:
- * a cache miss each). */
+/* Software prefetches of what the force loop reads and writes of the
+ * partners j of pairs kp..kt-1: position, radius, velocities, force and
+ * torque (the pair's spring and reduced mass too), both ends of each 3-vector
+ * (a 24-byte row crosses a cache line in one row of four).  A partner j > i is
+ * often first touched in a step as the partner of an earlier row, ahead of the
+ * hardware's prefetch of the rows' own streams (a cache miss each at large N);
+ * issued for the pairs up to PF_LEAD past a block before its geometry, each
+ * pair once, in a loop of its own (in the geometry loop the prefetches' base
+ * pointers were spilled: measured, N 1000188, 119.4 -> 110.3 ns a
+ * particle-step against the position and radius 16 pairs on and the rest
+ * at the pair).  Returns kt. */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
 static inline size_t
-geo_block(const struct force_ctx *restrict c, size_t kb, size_t ke, size_t kall,
+prefetch_partners(const struct force_ctx *restrict c, size_t kp, size_t kt,
+                  const int FR, const int MD)
+{
+#if defined(__GNUC__)
+  const double *x = c->x, *r = c->r, *vp = c->vp, *omp = c->omp;
+  double *f = c->f, *tq = c->tq;
+  for (; kp < kt; kp++) {
+    const size_t j3 = 3 * NB_J(c->nbj[kp]);
+    __builtin_prefetch(x + j3);
+    __builtin_prefetch(x + j3 + 2);
+    __builtin_prefetch(r + j3 / 3);
+    __builtin_prefetch(vp + j3);
+    __builtin_prefetch(vp + j3 + 2);
+    __builtin_prefetch(f + j3, 1);
+    __builtin_prefetch(f + j3 + 2, 1);
+    if (FR) {
+      __builtin_prefetch(omp + j3);
+      __builtin_prefetch(omp + j3 + 2);
+      __builtin_prefetch(tq + j3, 1);
+      __builtin_prefetch(tq + j3 + 2, 1);
+    }
+    /* and the pair's own spring and reduced mass (streams, but one of
+     * many the hardware follows: 110.7 -> 107.1 ns at N 1000188) */
+    if (FR)
+      __builtin_prefetch(c->hist + 3 * kp, 1);
+    if (MD)
+      __builtin_prefetch(c->pme + kp);
+  }
+#else
+  (void)c;
+  (void)kp;
+  (void)FR;
+  (void)MD;
+#endif
+  return kt;
+}
+
+/* The geometry of pairs kb..ke-1 (a block): those in contact kept in
+ * order, without a branch, gk their offsets k - kb, gbuf their geometry;
+ * the others' offsets in gk + cap, their springs set to 0 after the loop;
+ * returns the number in contact. */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+static inline size_t
+geo_block(const struct force_ctx *restrict c, size_t kb, size_t ke,
           double *restrict gbuf, size_t cap, uint32_t *restrict gk,
-          const int FR, const int PF)
+          const int FR)
 {
   const double *restrict x = c->x, *restrict r = c->r;
   const uint32_t *restrict nbi = c->nbi, *restrict nbj = c->nbj;
@@ -1246,21 +1295,6 @@ geo_block(const struct force_ctx *restrict c, size_t kb, size_t ke, size_t kall,
     double d2 = l0 * l0 + l1 * l1 + l2 * l2;
     double rs = r[i] + r[j];
     const size_t in = d2 < rs * rs;
-#if defined(__GNUC__)
-    if (PF) {
-      __builtin_prefetch(c->vp + 3 * j);
-      __builtin_prefetch(c->f + 3 * j, 1);
-      if (FR) {
-        __builtin_prefetch(c->omp + 3 * j);
-        __builtin_prefetch(c->tq + 3 * j, 1);
-      }
-      if (k + PF_AHEAD < kall) {
-        const size_t ja = NB_J(nbj[k + PF_AHEAD]);
-        __builtin_prefetch(x + 3 * ja);
-        __builtin_prefetch(r + ja);
-      }
-    }
-#endif
     gbuf[G_L0 * cap + ncb] = l0;
     gbuf[G_L1 * cap + ncb] = l1;
     gbuf[G_L2 * cap + ncb] = l2;
@@ -1413,10 +1447,10 @@ laws_block(const struct force_ctx *restrict c, size_t kb, size_t ib, size_t ncb,
  * overlaps (geo_normals), then their contact laws in one loop
  * (laws_block), each in a loop of its own: the square root and division
  * of one pair do not wait for the contact law of the one before (a chain
- * too long for the processor to overlap two pairs of one loop).  Each
- * half in two copies, with and without the prefetches (large N) and the
- * stores of the pair forces (observed steps), so that neither test is in
- * a loop. */
+ * too long for the processor to overlap two pairs of one loop).  The
+ * contact laws in two copies, with and without the stores of the pair
+ * forces (observed steps), so that the test is not in the loop; at large
+ * N the partners' rows prefetched a block ahead (prefetch_partners). */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
@@ -1476,6 +1510,7 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
   const int pf = d->n >= PF_MIN_N;
   const size_t *restrict nbs = d->nb_start;
   const size_t kall = nbs[i1];
+  size_t kp = nbs[i0]; /* the next pair to prefetch */
   /* f and tq were zeroed by the first half of the step (kick_drift_k),
    * or are zero at the start (gn_dem_create) */
   size_t nc = 0;
@@ -1497,8 +1532,10 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
       if (FR)
         memset(c.pft + 3 * kb, 0, 3 * (ke - kb) * sizeof *c.pft);
     }
-    size_t ncb = pf ? geo_block(&c, kb, ke, kall, gbuf, cap, gk, FR, 1)
-                    : geo_block(&c, kb, ke, kall, gbuf, cap, gk, FR, 0);
+    if (pf)
+      kp = prefetch_partners(&c, kp, ke + PF_LEAD < kall ? ke + PF_LEAD : kall,
+                             FR, MD);
+    size_t ncb = geo_block(&c, kb, ke, gbuf, cap, gk, FR);
     /* the contacts' distance, normal and overlap (two at a time where
      * the processor has SSE2: the same roundings as one by one) */
     maxdel = geo_normals(gbuf, cap, ncb, maxdel);
