@@ -802,7 +802,11 @@ input_springs(cli_ctx *c, const dem_opts *o, const gn_snapshot *in, gn_dem *d)
   int use = o->springs == SPRINGS_AUTO ? has_ft && o->p.mu > 0 && o->p.kt != 0
                                        : o->springs == SPRINGS_FORCES;
   if (!use) {
-    if (o->p.mu > 0 && o->p.kt != 0 && in->m > 0 && o->springs != SPRINGS_ZERO)
+    /* the kernel's contacts, not the snapshot's: an atom dump without
+     * contacts (no --contacts) has springs to lose too */
+    gn_dem_obs ob;
+    if (o->p.mu > 0 && o->p.kt != 0 && o->springs != SPRINGS_ZERO
+        && gn_dem_observe(d, &ob) == GN_OK && ob.contacts > 0)
       fprintf(stderr,
               "granum dem: warning: -i starts every tangential spring at "
               "zero (%s gives no tangential contact forces ftx fty ftz): "

@@ -177,6 +177,15 @@ awk '/^ITEM: CONTACTS/ { print "ITEM: CONTACTS 1 id1 id2 fx fy fz"; getline; pri
 run "$G" dem -i noft.dump $opts --log /dev/null
 [ $rc -eq 0 ] && oneline err "warning: -i starts every tangential spring at zero (noft.dump gives no tangential"
 ok $? "no ft columns: springs at zero, the warning names the file ($(cat err))"
+# no contacts in the dump at all (an atom dump without --contacts) but
+# one in the kernel: the same warning (fails before review25's fix: the
+# warning looked at the snapshot's contacts only)
+awk '/^ITEM: CONTACTS/ { print "ITEM: CONTACTS 0 id1 id2 fx fy fz"; exit } { print }' two.dump >nocont.dump
+run "$G" dem -i nocont.dump $opts --log /dev/null
+[ $rc -eq 0 ] && oneline err "warning: -i starts every tangential spring at zero (nocont.dump gives no tangential"
+ok $? "no contacts in the dump, one in the kernel: springs at zero, the warning ($(cat err))"
+run "$G" dem -i nocont.dump $opts --mu 0 --log /dev/null
+[ $rc -eq 0 ] && [ ! -s err ]; ok $? "  none without friction"
 run "$G" dem -i noft.dump $opts --springs forces --log /dev/null
 [ $rc -eq 1 ] && oneline err "noft.dump: step 7: --springs forces: the contacts carry no tangential forces"
 ok $? "--springs forces without ft columns: exit 1, one line ($(cat err))"
