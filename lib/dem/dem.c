@@ -1937,6 +1937,15 @@ check_params(const gn_dem_params *p, gn_errctx *e)
   return GN_OK;
 }
 
+/* LAMMPS's restricted triclinic limits on the tilts T = (xy, xz, yz) of a
+ * box of edges L: |xy|, |xz| <= L_x/2, |yz| <= L_y/2 (false for NaN) */
+static int
+tilt_within(const double T[3], const double L[3])
+{
+  return fabs(T[0]) <= 0.5 * L[0] && fabs(T[1]) <= 0.5 * L[0]
+         && fabs(T[2]) <= 0.5 * L[1];
+}
+
 #define ALLOC(ptr, count)                                                      \
   do {                                                                         \
     (ptr) = calloc((count) > 0 ? (count) : 1, sizeof *(ptr));                  \
@@ -1977,8 +1986,7 @@ gn_dem_create_tilted(gn_dem **dp, const gn_dem_params *pin, size_t n,
   if (tilt) {
     memcpy(T, tilt, sizeof T);
     /* LAMMPS's restricted triclinic limits, as gn_dem_run_shear's */
-    if (!(fabs(T[0]) <= 0.5 * L[0] && fabs(T[1]) <= 0.5 * L[0]
-          && fabs(T[2]) <= 0.5 * L[1]))
+    if (!tilt_within(T, L))
       return gn_error_set(e, GN_EINVAL, NULL, 0,
                           "tilt %.6g %.6g %.6g beyond half the box (|xy|, "
                           "|xz| <= L_x/2, |yz| <= L_y/2)",
@@ -2714,8 +2722,7 @@ gn_dem_run_shear(gn_dem *d, const gn_dem_stage *st, const double shear[3],
       T1[1] += shear[1] * d->L[2];
       T1[2] += shear[2] * d->L[2];
     }
-    if (!(fabs(T1[0]) <= 0.5 * L1[0] && fabs(T1[1]) <= 0.5 * L1[0]
-          && fabs(T1[2]) <= 0.5 * L1[1]))
+    if (!tilt_within(T1, L1))
       return gn_error_set(e, GN_EINVAL, NULL, 0,
                           "stage tilt %.6g %.6g %.6g beyond half the box "
                           "(|xy|, |xz| <= L_x/2, |yz| <= L_y/2)",
