@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cli.h"
 #include <granum/gn_common.h>
@@ -369,12 +370,15 @@ cli_output_option(cli_ctx *c, cli_output *o, int opt, const char *arg)
     o->output = arg;
     return 1;
   case CLI_OPT_FORMAT:
-    if (strcmp(arg, "tsv") == 0)
+    switch (cli_option_pick(c, "format", arg,
+                            (const char *const[]){ "tsv", "csv", NULL })) {
+    case 0:
       o->format = GN_TABLE_FORMAT_TSV;
-    else if (strcmp(arg, "csv") == 0)
+      break;
+    case 1:
       o->format = GN_TABLE_FORMAT_CSV;
-    else
-      cli_usage(c, "--format: '%s' is not tsv or csv", arg);
+      break;
+    }
     return 1;
   case CLI_OPT_PRECISION:
     if (cli_parse_long(arg, &p) || p < 1 || p > 17)
@@ -735,6 +739,20 @@ cli_option_long(cli_ctx *c, const char *opt, const char *arg, long lo, long hi,
   }
   *v = l;
   return 0;
+}
+
+int
+cli_option_pick(cli_ctx *c, const char *opt, const char *arg,
+                const char *const *names)
+{
+  size_t n = 0;
+  for (; names[n]; n++)
+    if (arg && strcasecmp(arg, names[n]) == 0)
+      return (int)n;
+  char list[256];
+  cli_join_names(list, sizeof list, names, n);
+  cli_usage(c, "--%s: '%s' is not %s", opt, arg ? arg : "", list);
+  return -1;
 }
 
 int

@@ -256,6 +256,12 @@ int cli_option_double(cli_ctx *c, const char *opt, const char *arg,
  * LONG_MAX) is collected and *v is left as it was.  0 on success. */
 int cli_option_long(cli_ctx *c, const char *opt, const char *arg, long lo,
                     long hi, long *v);
+/* The index of --OPT's argument among the NULL-terminated names (a
+ * tool's own choices, e.g. --sample cell|point; case-insensitive, as the
+ * library's gn_M_T_parse, HACKING section 9); otherwise "--OPT: 'ARG' is
+ * not a, b or c" is collected and -1 returned. */
+int cli_option_pick(cli_ctx *c, const char *opt, const char *arg,
+                    const char *const *names);
 /* The same into an int (hi <= INT_MAX). */
 int cli_option_int(cli_ctx *c, const char *opt, const char *arg, long lo,
                    long hi, int *v);

@@ -390,12 +390,15 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
         o->have_region = 1;
       break;
     case OPT_SAMPLE:
-      if (strcmp(optarg, "cell") == 0)
+      switch (cli_option_pick(c, "sample", optarg,
+                              (const char *const[]){ "cell", "point", NULL })) {
+      case 0:
         o->cg.sample = GN_CG_SAMPLE_CELL;
-      else if (strcmp(optarg, "point") == 0)
+        break;
+      case 1:
         o->cg.sample = GN_CG_SAMPLE_POINT;
-      else
-        cli_usage(c, "--sample: '%s' is not cell or point", optarg);
+        break;
+      }
       break;
     case OPT_QUAD:
       cli_option_int(c, "quad", optarg, 1, 24, &o->cg.quad);

@@ -372,12 +372,16 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       o->input = optarg;
       break;
     case OPT_SPRINGS:
-      if (strcmp(optarg, "forces") == 0)
+      switch (
+          cli_option_pick(c, "springs", optarg,
+                          (const char *const[]){ "forces", "zero", NULL })) {
+      case 0:
         o->springs = SPRINGS_FORCES;
-      else if (strcmp(optarg, "zero") == 0)
+        break;
+      case 1:
         o->springs = SPRINGS_ZERO;
-      else
-        cli_usage(c, "--springs: '%s' is not forces or zero", optarg);
+        break;
+      }
       break;
     case OPT_MODEL:
       if (gn_dem_model_parse(optarg, &o->p.model) != GN_OK)
@@ -520,12 +524,16 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
       o->dump = optarg;
       break;
     case OPT_DUMP_FMT:
-      if (strcmp(optarg, "native") == 0)
+      switch (
+          cli_option_pick(c, "dump-format", optarg,
+                          (const char *const[]){ "native", "hdf5", NULL })) {
+      case 0:
         o->dump_fmt = GN_IO_FORMAT_NATIVE;
-      else if (strcmp(optarg, "hdf5") == 0)
+        break;
+      case 1:
         o->dump_fmt = GN_IO_FORMAT_HDF5;
-      else
-        cli_usage(c, "--dump-format: '%s' is not native or hdf5", optarg);
+        break;
+      }
       break;
     case 'k':
       cli_option_long(c, "every", optarg, 1, LONG_MAX, &o->every);

@@ -348,12 +348,16 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
       cli_option_long(c, "points", optarg, 2, 1000000, &o->points);
       break;
     case OPT_MODEL:
-      if (strcmp(optarg, "hertz") == 0)
+      switch (
+          cli_option_pick(c, "model", optarg,
+                          (const char *const[]){ "hertz", "linear", NULL })) {
+      case 0:
         o->model = GN_MODULI_MODEL_HERTZ;
-      else if (strcmp(optarg, "linear") == 0)
+        break;
+      case 1:
         o->model = GN_MODULI_MODEL_LINEAR;
-      else
-        cli_usage(c, "--model: '%s' is not hertz or linear", optarg);
+        break;
+      }
       break;
     case OPT_STATE: {
       double *v = NULL;

@@ -91,12 +91,16 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
       o->po.half_split = 1;
       break;
     case OPT_VOLUME:
-      if (strcmp(optarg, "sphere") == 0)
+      switch (
+          cli_option_pick(c, "volume", optarg,
+                          (const char *const[]){ "sphere", "share", NULL })) {
+      case 0:
         o->sphere_volume = 1;
-      else if (strcmp(optarg, "share") == 0)
+        break;
+      case 1:
         o->sphere_volume = 0;
-      else
-        cli_usage(c, "--volume: '%s' is not sphere or share", optarg);
+        break;
+      }
       break;
     case OPT_TENSION:
       o->po.tension_positive = 1;

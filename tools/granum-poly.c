@@ -204,12 +204,15 @@ parse(cli_ctx *c, poly_opts *o, int argc, char **argv)
       }
       break;
     case OPT_BY:
-      if (strcmp(optarg, "number") == 0)
+      switch (cli_option_pick(
+          c, "by", optarg, (const char *const[]){ "number", "volume", NULL })) {
+      case 0:
         o->by_volume = 0;
-      else if (strcmp(optarg, "volume") == 0)
+        break;
+      case 1:
         o->by_volume = 1;
-      else
-        cli_usage(c, "--by: '%s' is not number or volume", optarg);
+        break;
+      }
       break;
     case OPT_RADII:
       o->radii = optarg;

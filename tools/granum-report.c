@@ -2911,12 +2911,15 @@ main_report(int argc, char **argv)
       R.title = optarg;
       break;
     case OPT_FORMAT:
-      if (strcmp(optarg, "html") == 0)
+      switch (cli_option_pick(&R.c, "format", optarg,
+                              (const char *const[]){ "html", "md", NULL })) {
+      case 0:
         R.format = FMT_HTML;
-      else if (strcmp(optarg, "md") == 0)
+        break;
+      case 1:
         R.format = FMT_MD;
-      else
-        cli_usage(&R.c, "--format: '%s' is not html or md", optarg);
+        break;
+      }
       break;
     case OPT_PROGRESS:
       R.progress = 1;

@@ -198,12 +198,16 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
       o->st.tension_positive = 1;
       break;
     case OPT_NORMAL:
-      if (!strcmp(optarg, "dump"))
+      switch (
+          cli_option_pick(c, "normal", optarg,
+                          (const char *const[]){ "dump", "branch", NULL })) {
+      case 0:
         o->st.normal = GN_STATE_NORMAL_DUMP;
-      else if (!strcmp(optarg, "branch"))
+        break;
+      case 1:
         o->st.normal = GN_STATE_NORMAL_BRANCH;
-      else
-        cli_usage(c, "--normal: '%s' is not dump or branch", optarg);
+        break;
+      }
       break;
     case OPT_AXIS:
       if (cli_parse_axis(optarg, o->st.tensor.axis))

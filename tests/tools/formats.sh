@@ -156,6 +156,10 @@ ok $? "--normal dump: F = n n with n = (0.6, 0.8, 0): 0.36 0.64 0.48"
 grep -q "^# contact normal: the dump's own" "$TMPD/out"; ok $? "--normal dump is said in the table"
 run "$GRANUM" state --normal dumpp "$TMPD/nrm.dump"
 [ $rc -eq 2 ] && grep -q "normal: 'dumpp' is not dump or branch" "$TMPD/err"; ok $? "--normal dumpp: usage error"
+# a tool's own choices are case-insensitive, as the library's enum names
+# (HACKING section 9; tools/cli.c cli_option_pick)
+run "$GRANUM" state --normal DUMP --only Fxx "$TMPD/nrm2.dump"
+[ $rc -eq 0 ] && near "$(column Fxx "$TMPD/out")" 0.36 1e-15; ok $? "--normal DUMP = --normal dump (Fxx 0.36)"
 printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 1\n0 1\n0 1\nITEM: PARTICLES 2 id x y z radius\n1 .2 .5 .5 .2\n2 .5 .5 .5 .2\nITEM: CONTACTS 1 id1 id2 fx fy fz nx ny\n1 2 1 0 0 1 0\n' > "$TMPD/nrm-bad.dump"
 run "$GRANUM" state "$TMPD/nrm-bad.dump"
 [ $rc -eq 1 ] && grep -q "nrm-bad.dump:10: ITEM: CONTACTS: column 'nz' missing" "$TMPD/err"; ok $? "nx ny without nz: FILE:LINE error ($(cat "$TMPD/err"))"
