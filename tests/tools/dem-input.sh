@@ -92,12 +92,13 @@ run "$G" dem --restart prep.ck --protocol gas --steps 500 --every 100 --log r.ts
 run "$G" dem -i prep.dump --mu 0.5 --protocol gas --steps 500 --every 100 --log i.tsv
 ok $rc "-i from the dump, the springs from its tangential forces"
 run "$G" dem -i prep.dump --mu 0.5 --springs zero --protocol gas --steps 500 --every 100 --log z.tsv
+# the largest differences, a NaN kept (!(a <= dp)), so that lt fails on it
 set -- $(awk -F'\t' 'function ab(u) { return u < 0 ? -u : u }
   FNR == 1 { f++; h = 0 } /^#/ { next } !h { h = 1; next }
   { q = n[f]++; p[f, q] = $12; s[f, q] = $16 }
-  END { for (q = 0; q < n[1]; q++) { a = ab(p[2, q] - p[1, q]) / p[1, q]; if (a > dp) dp = a
-          b = ab(s[2, q] - s[1, q]) / p[1, q]; if (b > ds) ds = b
-          c = (p[3, q] - p[1, q]) / p[1, q]; if (c < dz) dz = c }
+  END { for (q = 0; q < n[1]; q++) { a = ab(p[2, q] - p[1, q]) / p[1, q]; if (!(a <= dp)) dp = a
+          b = ab(s[2, q] - s[1, q]) / p[1, q]; if (!(b <= ds)) ds = b
+          c = (p[3, q] - p[1, q]) / p[1, q]; if (!(c >= dz)) dz = c }
         printf "%.3g %.3g %.3g %d\n", dp, ds, dz, n[1] }' r.tsv i.tsv z.tsv)
 [ "$4" -eq 6 ] && lt "$1" 1e-8 && lt "$2" 1e-7
 ok $? "-i with the springs follows the exact restart: p within $1, sxy within $2 p over $4 rows"
