@@ -95,12 +95,17 @@ value() {
 # test that looks up many values of one table that does not change
 table_values() {
   tv_file=$1
+  # the values of an earlier table are unset first: a column or row the
+  # new table lacks must give "", not the old table's value
+  # shellcheck disable=SC2086
+  [ -z "${tv_names-}" ] || unset $tv_names
   eval "$(awk -F'\t' '
     /^#/ || NF == 0 { next }
     !hdr { for (i = 1; i <= NF; i++) if ($i ~ /^[A-Za-z_][A-Za-z0-9_]*$/) c[$i] = i
            hdr = 1; for (k in c) name[c[k]] = k; next }
     { n++; for (i in name) { v = $i; gsub(/\047/, "\047\\\047\047", v)
-        printf "tv_%s_%d=\047%s\047\n", name[i], n, v } }' "$1")"
+        printf "tv_%s_%d=\047%s\047\n", name[i], n, v; l = l " tv_" name[i] "_" n } }
+    END { printf "tv_names=\047%s\047\n", l }' "$1")"
 }
 tv() {
   case $1$2 in

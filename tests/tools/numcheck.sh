@@ -119,4 +119,14 @@ outp 1 "folded rows need fold" '1 2\n  3 4\n' '1 2 3 4\n'
 outp 0 "folded rows" '1 2\n  3 4\n' '1\t2\t3\t4\n' 1e-12 fold
 outp 0 "fold: ... is no continuation" 'a\n ...\n' 'a\nb\n' 1e-12 fold
 outp 2 "a missing file" 'a\n' 'a\n' 1e-12 foldx
+
+# lib.sh's table_values/tv: a later table's lookups never see an earlier
+# table's values (a column or row it lacks gives "")
+printf '# a note\np\tq\n1.5\t2\n3\t4\n' >"$TMPD/tva.tsv"
+printf 'q\n7\n' >"$TMPD/tvb.tsv"
+table_values "$TMPD/tva.tsv"; tv p 2; tvp=$tv; tv q 1; tvq=$tv
+[ "$tvp" = 3 ] && [ "$tvq" = 2 ]; ok $? "tv: row 2 of p = 3, row 1 of q = 2 ($tvp, $tvq)"
+table_values "$TMPD/tvb.tsv"; tv p 2; tvp=$tv; tv q 1; tvq=$tv; tv q 2
+[ -z "$tvp" ] && [ "$tvq" = 7 ] && [ -z "$tv" ]
+ok $? "tv after a second table_values: p and row 2 gone, q = 7 ('$tvp', $tvq, '$tv')"
 done_testing
