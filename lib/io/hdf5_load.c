@@ -195,8 +195,16 @@ h5_load(void)
    * library's (and not another HDF5's) */
   void *scope
       = dlsym(RTLD_DEFAULT, "H5open") == *(void **)&open ? RTLD_DEFAULT : lib;
+  /* A program that links libgranum statically and libhdf5 too exports
+   * the variables below itself (the libhdf5 it links refers to them):
+   * the library's references then bind to these very variables, H5open
+   * has just set them, and the library's own copies stay unset -- copying
+   * those would undo it (every H5T_ type an invalid id: "cannot create
+   * the HDF5 file" in a --disable-shared build's tests).  This file's
+   * H5open is then the global one, so scope is lib: the variable found
+   * first in the global scope says which case it is. */
 #define COPY_VAR(v)                                                            \
-  {                                                                            \
+  if (dlsym(RTLD_DEFAULT, #v) != (void *)&v) {                                 \
     const hid_t *p = dlsym(scope, #v);                                         \
     if (!p)                                                                    \
       return;                                                                  \
