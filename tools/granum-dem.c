@@ -800,6 +800,56 @@ read_input(cli_ctx *c, const gn_io_reader_opts *opts, gn_snapshot *in)
   return GN_OK;
 }
 
+/* The significant digits a snapshot's numbers were printed with: the most
+ * that any of the first 1000 particles' coordinates and radii needs to
+ * be read back (%.*g; 17 for binary doubles), at least 6 (LAMMPS's %g:
+ * short numbers, 7 or 6.9, do not say how they were rounded). */
+static int
+print_digits(const gn_snapshot *s)
+{
+  int most = 6;
+  size_t n = s->n < 1000 ? s->n : 1000;
+  char buf[40];
+  for (size_t i = 0; i < n && most < 17; i++)
+    for (int a = 0; a < 4 && most < 17; a++) {
+      double v = a < 3 ? s->x[3 * i + a] : s->r[i];
+      if (!isfinite(v))
+        continue;
+      int p = most;
+      for (; p < 17; p++) {
+        snprintf(buf, sizeof buf, "%.*g", p, v);
+        if (strtod(buf, NULL) == v)
+          break;
+      }
+      most = p;
+    }
+  return most;
+}
+
+/* How far apart two particles' surfaces can seem from the rounding of
+ * their printed centres and radii at this many digits (half a unit of
+ * the last digit of the largest coordinate along each axis and of the
+ * largest radius, for both particles): a bound on the change of the gap
+ * |x_i - x_j| - r_i - r_j by the triangle inequality. */
+static double
+gap_tolerance(const gn_snapshot *s, int digits)
+{
+  double rmax = 0;
+  for (size_t i = 0; i < s->n; i++)
+    if (s->r[i] > rmax)
+      rmax = s->r[i];
+  double M[4]
+      = { fmax(fabs(s->box.lo[0]), fabs(s->box.hi[0])) + fabs(s->box.xy)
+              + fabs(s->box.xz),
+          fmax(fabs(s->box.lo[1]), fabs(s->box.hi[1])) + fabs(s->box.yz),
+          fmax(fabs(s->box.lo[2]), fabs(s->box.hi[2])), rmax };
+  double tol = 0;
+  for (int a = 0; a < 4; a++)
+    if (M[a] > 0 && isfinite(M[a]))
+      tol += 2 * 0.5 * pow(10, floor(log10(M[a])) + 1 - digits);
+  return tol;
+}
+
 /* -i's tangential springs (--springs): from the contacts' tangential
  * forces, or zero with a warning when the packing is frictional. */
 static int
@@ -853,19 +903,45 @@ input_springs(cli_ctx *c, const dem_opts *o, const gn_snapshot *in, gn_dem *d)
   }
   gn_errctx e;
   gn_errctx_clear(&e);
-  size_t missing = 0;
-  int rc = gn_dem_springs_from_forces(d, m, ij, ij + in->m, ft, &missing, &e);
+  gn_dem_springs_info info;
+  int digits = print_digits(in);
+  double tol = gap_tolerance(in, digits);
+  int rc = gn_dem_springs_from_forces(d, m, ij, ij + in->m, ft, tol, &info, &e);
   if (rc != GN_OK && e.line > 0 && (size_t)e.line <= m) {
     size_t k = row[e.line - 1];
     cli_error(c, "%s: step %ld: contact %zu (ids %ld %ld): %s", file, in->step,
               k + 1, in->id[in->i[k]], in->id[in->j[k]], e.msg);
   } else if (rc != GN_OK) {
     cli_error(c, "%s: %s", file, e.msg);
-  } else if (missing > 0) {
-    fprintf(stderr,
-            "granum dem: warning: %zu contacts of %s's step %ld are not "
-            "listed in %s: their springs start at zero\n",
-            missing, o->input, in->step, file);
+  } else {
+    if (info.missing > 0)
+      fprintf(stderr,
+              "granum dem: warning: %zu contacts of %s's step %ld are not "
+              "listed in %s: their springs start at zero\n",
+              info.missing, o->input, in->step, file);
+    if (info.apart > 0) {
+      size_t k = row[info.apart_at - 1];
+      fprintf(stderr,
+              "granum dem: warning: %s: step %ld: %zu contacts with a "
+              "tangential force are apart in the printed numbers, within "
+              "their rounding (%d significant digits: %.3g; the largest gap "
+              "%.3g, contact %zu, ids %ld %ld): taken as no contact, no "
+              "spring\n",
+              file, in->step, info.apart, digits, tol, info.max_gap, k + 1,
+              in->id[in->i[k]], in->id[in->j[k]]);
+    }
+    if (info.capped > 0) {
+      size_t k = row[info.capped_at - 1];
+      fprintf(stderr,
+              "granum dem: warning: %s: step %ld: %zu contacts' tangential "
+              "forces exceed the Coulomb limit mu f_n of --mu %g and --model "
+              "%s and are capped to it (a lower --mu or another --model than "
+              "the run's, or the dump's rounding; the largest: contact %zu, "
+              "ids %ld %ld, |ft| %.6g -> %.6g, %.3g relative)\n",
+              file, in->step, info.capped, o->p.mu,
+              gn_dem_model_name(o->p.model), k + 1, in->id[in->i[k]],
+              in->id[in->j[k]], info.ft_given, info.ft_eval, info.max_diff);
+    }
   }
   free(ij);
   free(row);

@@ -3368,11 +3368,15 @@ pair_branch(const gn_dem *d, size_t k, double l[3])
 
 int
 gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
-                           const size_t *pj, const double *ft, size_t *missing,
-                           gn_errctx *e)
+                           const size_t *pj, const double *ft, double gap_tol,
+                           gn_dem_springs_info *info, gn_errctx *e)
 {
-  if (missing)
-    *missing = 0;
+  gn_dem_springs_info in;
+  memset(&in, 0, sizeof in);
+  if (info)
+    *info = in;
+  if (!(gap_tol >= 0))
+    return gn_error_set(e, GN_EINVAL, NULL, 0, "gap tolerance not >= 0");
   if (!d->friction)
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "no tangential springs without friction (mu = 0)");
@@ -3386,10 +3390,13 @@ gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
   size_t *row = malloc(n * sizeof *row);
   unsigned char *set = calloc(d->npairs ? d->npairs : 1, 1);
   double *xi = malloc((d->npairs ? d->npairs : 1) * 3 * sizeof *xi);
-  if (!row || !set || !xi) {
+  /* the pair of each contact (SIZE_MAX: skipped), for the comparison */
+  size_t *kc = malloc((m ? m : 1) * sizeof *kc);
+  if (!row || !set || !xi || !kc) {
     free(row);
     free(set);
     free(xi);
+    free(kc);
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
   for (size_t k = 0; k < n; k++)
@@ -3411,6 +3418,7 @@ gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
       break;
     }
     int zero = fc[0] == 0 && fc[1] == 0 && fc[2] == 0;
+    kc[c] = SIZE_MAX;
     size_t a = row[pi[c]], b = row[pj[c]];
     size_t lo = a < b ? a : b, hi = a < b ? b : a;
     double sg = a == lo ? 1.0 : -1.0; /* the force on lo */
@@ -3427,10 +3435,20 @@ gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
     if (k == d->nb_start[lo + 1] || !(d2 < rs * rs)) {
       if (zero)
         continue; /* a listed pair out of contact (LAMMPS pair/local) */
+      double gap = sqrt(d2) - rs;
+      if (gap <= gap_tol) {
+        /* apart only by the rounding of the printed numbers */
+        in.apart++;
+        if (!in.apart_at || gap > in.max_gap) {
+          in.max_gap = gap;
+          in.apart_at = c + 1;
+        }
+        continue;
+      }
       rc = gn_error_set(e, GN_EINVAL, NULL, c + 1,
                         "a tangential force for a pair not in contact "
-                        "(gap %.6g)",
-                        sqrt(d2) - rs);
+                        "(gap %.6g, beyond the tolerance %.3g)",
+                        gap, gap_tol);
       break;
     }
     if (set[k]) {
@@ -3438,6 +3456,7 @@ gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
       break;
     }
     set[k] = 1;
+    kc[c] = k;
     double *h = xi + 3 * k;
     if (zero) {
       /* no spring (LAMMPS: a zero spring with the dashpot over the limit
@@ -3484,8 +3503,7 @@ gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
       if (!set[k] && pair_branch(d, k, l) < rs * rs)
         miss++;
     }
-    if (missing)
-      *missing = miss;
+    in.missing = miss;
     if (d->npairs > 0)
       memcpy(d->xi, xi, d->npairs * 3 * sizeof *xi);
     /* the forces of the state with its springs (dt = 0: not advanced),
@@ -3494,7 +3512,39 @@ gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
     memset(d->tq, 0, 3 * n * sizeof *d->tq);
     d->save_pairs = 1;
     forces(d, 1);
+    /* the evaluated tangential forces against the given: a difference is
+     * the law's cap at mu f_n (solved exactly otherwise) */
+    for (size_t c = 0; c < m; c++) {
+      size_t k = kc[c];
+      if (k == SIZE_MAX)
+        continue;
+      size_t lo = d->nb_i[k];
+      double sg = d->id[lo] == pi[c] ? 1.0 : -1.0;
+      const double *fc = ft + 3 * c, *fe = d->pft + 3 * k;
+      double g2 = 0, d2 = 0, e2 = 0;
+      for (int q = 0; q < 3; q++) {
+        double g = sg * fc[q];
+        g2 += g * g;
+        e2 += fe[q] * fe[q];
+        d2 += (fe[q] - g) * (fe[q] - g);
+      }
+      if (!(g2 > 0))
+        continue;
+      double rel = sqrt(d2 / g2);
+      if (!(rel <= 1e-9)) {
+        in.capped++;
+        if (!(rel <= in.max_diff)) {
+          in.max_diff = rel;
+          in.capped_at = c + 1;
+          in.ft_given = sqrt(g2);
+          in.ft_eval = sqrt(e2);
+        }
+      }
+    }
+    if (info)
+      *info = in;
   }
+  free(kc);
   free(row);
   free(set);
   free(xi);

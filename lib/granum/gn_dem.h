@@ -239,16 +239,37 @@ int gn_dem_create_tilted(gn_dem **d, const gn_dem_params *p, size_t n,
  * v_t the tangential relative velocity at the contact point with the
  * kernel's lever arms, from v and omega), so that the forces of the state,
  * evaluated again at the end (as at creation, the springs not advanced),
- * give back ft; a zero ft gives a zero spring.  A pair with ft = 0 that
- * is not in contact is skipped (LAMMPS's pair/local lists every pair
- * within the cutoff); GN_EINVAL, with e->line the contact's number
- * (1-based), for a non-zero ft of a pair not in contact, a pair given
- * twice, a particle number >= n, a non-finite ft or spring.  *missing
- * (may be NULL): the contacts of the kernel the list did not give (their
- * springs stay 0).  On an error no spring is changed.  GN_ENOMEM. */
+ * give back ft; a zero ft gives a zero spring.  A pair that is not in
+ * contact at the state is skipped when its ft is 0 (LAMMPS's pair/local
+ * lists every pair within the cutoff) or when its gap is at most gap_tol
+ * (>= 0: the rounding of a dump's printed positions and radii -- a pair
+ * barely touching in the run that wrote a %g dump can lie a little apart
+ * in the numbers printed; it has no spring, as no contact); GN_EINVAL,
+ * with e->line the contact's number (1-based), for a non-zero ft of a
+ * pair apart by more, a pair given twice, a particle number >= n, a
+ * non-finite ft or spring.  After the evaluation each contact's tangential
+ * force is compared with the given one: it differs when the given |ft|
+ * exceeds the Coulomb limit mu f_n of the kernel's parameters (a lower mu,
+ * another model than the run's, or the rounding of a dump's normal
+ * overlaps), where the law caps it.  info (may be NULL) says what was
+ * found.  On an error no spring is changed.  GN_ENOMEM. */
+typedef struct {
+  size_t missing;   /* the kernel's contacts the list did not give (their
+                     * springs stay 0) */
+  size_t apart;     /* pairs with a non-zero ft apart by at most gap_tol:
+                     * skipped */
+  double max_gap;   /* the largest of their gaps (0: none) */
+  size_t apart_at;  /* the contact (1-based) of that gap, 0: none */
+  size_t capped;    /* contacts whose evaluated ft differs from the given
+                     * one by more than 1e-9 |ft| (a non-zero ft) */
+  double max_diff;  /* the largest |ft_evaluated - ft|/|ft| of those */
+  size_t capped_at; /* its contact (1-based), 0: none */
+  double ft_given, ft_eval; /* that contact's |ft| given and evaluated */
+} gn_dem_springs_info;
 int gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
                                const size_t *pj, const double *ft,
-                               size_t *missing, gn_errctx *e);
+                               double gap_tol, gn_dem_springs_info *info,
+                               gn_errctx *e);
 
 /* A random gas (imole-2014 §II A (i)): n particles with radii r (or, when r
  * is NULL, uniform in radius of width w and mean rmean, drawn with seed + 1)

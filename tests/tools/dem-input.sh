@@ -148,7 +148,7 @@ ok $? "a tilt beyond L_x/2: exit 1, one line naming file and step ($(cat err))"
 # no dump written
 two 1 0 0 8
 run "$G" dem -i two.dump $opts -o bad.dump --log /dev/null
-[ $rc -eq 1 ] && [ ! -e bad.dump ] && oneline err "two.dump: step 7: contact 1 (ids 1 2): a tangential force for a pair not in contact (gap 1)"
+[ $rc -eq 1 ] && [ ! -e bad.dump ] && oneline err "two.dump: step 7: contact 1 (ids 1 2): a tangential force for a pair not in contact (gap 1, beyond the tolerance 0.00031)"
 ok $? "a tangential force for a pair not in contact: exit 1, one line, no dump ($(cat err))"
 two 1 0 0 6.9
 sed 's/^1 2 -10000 3 4 0 3 4$/1 2 -10000 3 4 0 nan 4/' two.dump >nan.dump
@@ -208,4 +208,47 @@ EOD
 run "$G" dem -i three.dump $opts --log /dev/null
 [ $rc -eq 0 ] && oneline err "warning: 1 contacts of three.dump's step 3 are not listed in three.dump"
 ok $? "a contact not listed: its spring at zero, with a warning ($(cat err))"
+# 6. a dumped ft above the kernel's Coulomb limit (a lower --mu, another
+# --model than the run's): capped at the first evaluation, with one warning
+# line naming the file, the count and the largest (the reviewer's
+# reproducer: ft (6000, 8000), f_n 1e4 at overlap 0.1, --mu 0.5: mu f_n =
+# 5000, so |ft| 10000 -> 5000, 0.5 relative; silent before)
+two 2000 0 0 6.9
+rm -f o.dump; run "$G" dem -i two.dump $opts -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+[ $rc -eq 0 ] && near "$2" 3000 1e-12 && near "$3" 4000 1e-12
+ok $? "ft above mu f_n: capped to mu f_n = 5000 along ft ($2 $3)"
+oneline err "warning: two.dump: step 7: 1 contacts' tangential forces exceed the Coulomb limit mu f_n of --mu 0.5 and --model linear and are capped" \
+  && grep -q "contact 1, ids 1 2, |ft| 10000 -> 5000, 0.5 relative" err
+ok $? "  one warning line: file, step, count, the largest ($(cat err))"
+# exactly at the limit (|ft| = mu f_n = 5000): no warning
+two 1000 0 0 6.9
+run "$G" dem -i two.dump $opts --log /dev/null
+[ $rc -eq 0 ] && [ ! -s err ]; ok $? "  |ft| = mu f_n exactly: no warning ($(cat err))"
+
+# 7. a %g dump (LAMMPS's default format): a pair touching by less than the
+# printed digits resolve, with a tangential force, reads as apart (here
+# its centres 2 - 4e-7 apart print as 7 at %g, gap 0): not a contact, no
+# spring, one warning naming file, step and the rounding (6 digits: the
+# bound 2 (3 x 5e-5 + 5e-6) = 3.1e-4 from the box's 20 and the radius 1);
+# failed the whole -i before ("not in contact (gap 0)")
+x2=$(awk 'BEGIN { printf "%g", 5 + 2 - 4e-7 }')
+two 1 0 0 "$x2"
+rm -f o.dump; run "$G" dem -i two.dump $opts -o o.dump --log /dev/null
+[ $rc -eq 0 ] && [ "$x2" = 7 ] && oneline err "warning: two.dump: step 7: 1 contacts with a tangential force are apart in the printed numbers, within their rounding (6 significant digits: 0.00031; the largest gap 0, contact 1, ids 1 2)"
+ok $? "a %g dump, a contact's overlap below print precision: no contact, a warning ($(cat err))"
+n=$(awk '/^ITEM: CONTACTS/ { print $3; exit }' o.dump)
+[ "$n" = 0 ]; ok $? "  no contact written (${n:-none})"
+# a gap beyond that rounding is still an error
+two 1 0 0 7.001
+run "$G" dem -i two.dump $opts --log /dev/null
+[ $rc -eq 1 ] && oneline err "two.dump: step 7: contact 1 (ids 1 2): a tangential force for a pair not in contact (gap 0.001, beyond the tolerance 0.00031)"
+ok $? "  a gap of 1e-3 beyond it: exit 1, one line ($(cat err))"
+# a %.17g dump resolves the same pair: a contact with its spring
+# (ft 5e-3 below mu f_n = 0.5 x 1e5 x 4e-7 = 0.02)
+x2=$(awk 'BEGIN { printf "%.17g", 5 + 2 - 4e-7 }')
+two 0.001 0 0 "$x2"
+rm -f o.dump; run "$G" dem -i two.dump $opts -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+[ $rc -eq 0 ] && [ ! -s err ] && near "$4" 5e-6 1e-9; ok $? "  at %.17g: the contact and its spring |ft|/k_t = 5e-6 ($4)"
 done_testing
