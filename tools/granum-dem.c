@@ -1149,6 +1149,26 @@ main_dem(int argc, char **argv)
     gn_dem_free(&d);
     return cli_usage_exit(&c);
   }
+  if (o.input && o.pr.protocol == GN_DEM_PROTOCOL_SHEAR
+      && (ob.tilt[0] != 0 || ob.tilt[1] != 0 || ob.tilt[2] != 0)) {
+    /* the shear adds to the tilt read: within LAMMPS's limits at the
+     * legs' ends (0 -> A, and -A with --symmetric), checked before any
+     * output */
+    double a = o.pr.strain * ob.L[1], h = 0.5 * ob.L[0], xy = ob.tilt[0];
+    double lo = o.pr.symmetric ? xy - a : xy, hi = xy + a;
+    if (!(hi <= h) || !(lo >= -h)) {
+      cli_usage(&c,
+                "--protocol shear --strain %g: the box of -i %s is tilted "
+                "already (xy %.6g, L_x %.6g, L_y %.6g) and the shear adds "
+                "to it: xy would reach %.6g, beyond LAMMPS's limit |xy| <= "
+                "L_x/2 = %.6g (granum does not flip the box): a --strain of "
+                "at most %.6g",
+                o.pr.strain, o.input, xy, ob.L[0], ob.L[1], hi > h ? hi : lo, h,
+                (h - (o.pr.symmetric ? fabs(xy) : xy)) / ob.L[1]);
+      gn_dem_free(&d);
+      return cli_usage_exit(&c);
+    }
+  }
   run_ctx r;
   memset(&r, 0, sizeof r);
   r.c = &c;

@@ -505,10 +505,23 @@ path(const gn_dem *d, double t, double L[3], double Ldot[3], double T[3],
              && d->shape != GN_DEM_SHAPE_CYCLE) {
     ph = 1;
   }
+  /* the tilts follow the box as an affine map diag(L/L0) does (xy, xz
+   * with L_x, yz with L_y: a tilted box compressed stays the same shape
+   * of cell, its shear strains xy/L_y ... scaled by L_x/L_y ...), plus the
+   * stage's shear, T1 - T0 L1/L0, as phi(t) */
   for (int a = 0; a < 3; a++) {
-    double dT = d->T1[a] - d->T0[a];
-    T[a] = dT != 0 ? d->T0[a] + dT * ph : d->T0[a];
-    Tdot[a] = dT * dph;
+    int ax = a < 2 ? 0 : 1;
+    if (d->T0[a] == 0) {
+      double dT = d->T1[a];
+      T[a] = dT != 0 ? dT * ph : 0.0;
+      Tdot[a] = dT * dph;
+      continue;
+    }
+    double L0 = d->L0[ax], T0 = d->T0[a];
+    double Ts = L[ax] == L0 ? T0 : T0 * (L[ax] / L0);
+    double dT = d->T1[a] - (d->L1[ax] == L0 ? T0 : T0 * (d->L1[ax] / L0));
+    T[a] = dT != 0 ? Ts + dT * ph : Ts;
+    Tdot[a] = T0 * (Ldot[ax] / L0) + dT * dph;
   }
 }
 
@@ -2711,9 +2724,13 @@ gn_dem_run_shear(gn_dem *d, const gn_dem_stage *st, const double shear[3],
     return gn_error_set(e, GN_EINVAL, NULL, 0, "unknown stage shape");
   double T1[3] = { d->T[0], d->T[1], d->T[2] };
   if (st->shape != GN_DEM_SHAPE_HOLD) {
-    /* simple shears: xy by shear[0] L_y, xz by shear[1] L_z, yz by
-     * shear[2] L_z, within LAMMPS's restricted triclinic limits */
+    /* the tilt scaled with the box (affinely: xy, xz as L_x, yz as L_y;
+     * path), then simple shears: xy by shear[0] L_y, xz by shear[1] L_z,
+     * yz by shear[2] L_z, within LAMMPS's restricted triclinic limits */
     const double *L1 = st->L1;
+    for (int a = 0; a < 3; a++)
+      if (T1[a] != 0)
+        T1[a] *= L1[a < 2 ? 0 : 1] / d->L[a < 2 ? 0 : 1];
     for (int a = 0; a < 3 && shear; a++)
       if (!isfinite(shear[a]))
         return gn_error_set(e, GN_EINVAL, NULL, 0, "stage shear not finite");
@@ -2785,6 +2802,10 @@ gn_dem_run_control(gn_dem *d, const gn_dem_control *c, long every,
     d->gw = 2 * sqrt(d->mw * (6 / M_PI) * k * Lm / rm);
   }
   memcpy(d->cL0, d->L, sizeof d->cL0);
+  /* the tilts scale with the controlled lengths from here (path) */
+  memcpy(d->L0, d->L, sizeof d->L0);
+  memcpy(d->T0, d->T, sizeof d->T0);
+  memcpy(d->T1, d->T, sizeof d->T1);
   d->ct0 = d->time;
   d->Lw[0] = d->Lw[1] = d->Lw[2] = d->Lwp = 0;
   d->ctl = 1;

@@ -251,4 +251,18 @@ two 0.001 0 0 "$x2"
 rm -f o.dump; run "$G" dem -i two.dump $opts -o o.dump --log /dev/null
 set -- $(contact0 o.dump)
 [ $rc -eq 0 ] && [ ! -s err ] && near "$4" 5e-6 1e-9; ok $? "  at %.17g: the contact and its spring |ft|/k_t = 5e-6 ($4)"
+
+# 8. a tilted box compressed: the tilt scales with the box (xy with L_x),
+# as an affine map diag(L/L0) takes the cell, so xy/L_x = 5/20 stays; the
+# absolute tilt kept made L_x 8.9 < 2 xy = 10 an error (exit 2) before
+rm -f c.dump; run "$G" dem -i tilt.dump --protocol iso --nu 0.012 --every 100000 -o c.dump --log /dev/null
+set -- $(awk '/^ITEM: BOX/ { getline; lx = $2 - $1 } /^ITEM: TILT/ { getline; t = $1 } END { printf "%.17g %.17g", t / lx, lx }' c.dump)
+[ $rc -eq 0 ] && near "$1" 0.25 1e-13 && lt "$2" 10; ok $? "a tilted box compressed to L_x $2 < 2 xy: xy/L_x = $1 = 0.25 kept ($(cat err))"
+# a shear on top of the tilt read beyond the limit: a usage error naming
+# -i's file and the largest --strain, before any output
+rm -f s.dump; run "$G" dem -i tilt.dump --protocol shear --strain 0.3 -o s.dump --log /dev/null
+[ $rc -eq 2 ] && [ ! -e s.dump ] && grep -q "the box of -i tilt.dump is tilted already (xy 5, L_x 20, L_y 20) and the shear adds to it: xy would reach 11, .*a --strain of at most 0.25" err
+ok $? "--protocol shear past the limit from a tilted -i: usage error naming the file ($(head -1 err))"
+run "$G" dem -i tilt.dump --protocol shear --nu 0.005 --strain 0.2 --rate 1e-2 --load-only --log /dev/null
+ok $rc "  --strain 0.2 within it runs"
 done_testing
