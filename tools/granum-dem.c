@@ -560,6 +560,15 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
           || o->in.preset || o->in.dedup || o->springs != SPRINGS_AUTO))
     cli_usage(c, "-F, --contacts, --map, --preset, --dedup and --springs go "
                  "with -i");
+  {
+    const char *const *cl;
+    int ncl = cli_contacts(&cl);
+    if (ncl > 1)
+      cli_usage(c,
+                "--contacts given %d times ('%s', '%s'%s): -i starts from one "
+                "snapshot, its contacts from one file",
+                ncl, cl[0], cl[1], ncl > 2 ? ", ..." : "");
+  }
   if (o->springs == SPRINGS_FORCES && !(o->p.mu > 0))
     cli_usage(c, "--springs forces needs friction (--mu > 0)");
   if (o->springs == SPRINGS_FORCES && kt_given && o->p.kt == 0)

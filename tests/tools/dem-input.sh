@@ -265,4 +265,39 @@ rm -f s.dump; run "$G" dem -i tilt.dump --protocol shear --strain 0.3 -o s.dump 
 ok $? "--protocol shear past the limit from a tilted -i: usage error naming the file ($(head -1 err))"
 run "$G" dem -i tilt.dump --protocol shear --nu 0.005 --strain 0.2 --rate 1e-2 --load-only --log /dev/null
 ok $rc "  --strain 0.2 within it runs"
+
+# 9. a second --contacts: a usage error (the second was ignored): a LAMMPS
+# atoms dump and its dump local (the pair of two.dump at step 7)
+cat >atoms.dump <<'EOD'
+ITEM: TIMESTEP
+7
+ITEM: NUMBER OF ATOMS
+2
+ITEM: BOX BOUNDS pp pp pp
+0 20
+0 20
+0 20
+ITEM: ATOMS id radius x y z
+1 1 5 10 10
+2 1 6.9 10 10
+EOD
+cat >a.dump <<'EOD'
+ITEM: TIMESTEP
+7
+ITEM: NUMBER OF ENTRIES
+1
+ITEM: BOX BOUNDS pp pp pp
+0 20
+0 20
+0 20
+ITEM: ENTRIES index c_pp[1] c_pp[2] c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6] c_pl[7] c_pl[8]
+1 1 2 1.9 10000 -10000 0 0 0 3 4
+EOD
+sed 's/ 0 3 4$/ 0 6 8/' a.dump >b.dump
+rm -f o.dump; run "$G" dem -i atoms.dump --contacts a.dump --preset lammps-hooke $opts -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+[ $rc -eq 0 ] && near "$2" 3 1e-12 && near "$3" 4 1e-12; ok $? "-i a LAMMPS atoms dump, --contacts its dump local: ft (0, 3, 4) ($2 $3)"
+run "$G" dem -i atoms.dump --contacts a.dump --contacts b.dump --preset lammps-hooke $opts --log /dev/null
+[ $rc -eq 2 ] && grep -q "^granum dem: --contacts given 2 times ('a.dump', 'b.dump'): -i starts from one snapshot" err
+ok $? "--contacts twice: usage error ($(head -1 err))"
 done_testing
