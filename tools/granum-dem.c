@@ -809,30 +809,40 @@ read_input(cli_ctx *c, const gn_io_reader_opts *opts, gn_snapshot *in)
   return GN_OK;
 }
 
-/* The significant digits a snapshot's numbers were printed with: the most
- * that any of the first 1000 particles' coordinates and radii needs to
- * be read back (%.*g; 17 for binary doubles), at least 6 (LAMMPS's %g:
- * short numbers, 7 or 6.9, do not say how they were rounded). */
+/* The significant digits numbers were printed with: the most that any of
+ * v[0..n) needs to be read back (%.*g; 17 for binary doubles), from at
+ * least `most`. */
 static int
-print_digits(const gn_snapshot *s)
+digits_of(const double *v, size_t n, int most)
 {
-  int most = 6;
-  size_t n = s->n < 1000 ? s->n : 1000;
   char buf[40];
-  for (size_t i = 0; i < n && most < 17; i++)
-    for (int a = 0; a < 4 && most < 17; a++) {
-      double v = a < 3 ? s->x[3 * i + a] : s->r[i];
-      if (!isfinite(v))
-        continue;
-      int p = most;
-      for (; p < 17; p++) {
-        snprintf(buf, sizeof buf, "%.*g", p, v);
-        if (strtod(buf, NULL) == v)
-          break;
-      }
-      most = p;
+  for (size_t i = 0; i < n && most < 17; i++) {
+    if (!isfinite(v[i]))
+      continue;
+    int p = most;
+    for (; p < 17; p++) {
+      snprintf(buf, sizeof buf, "%.*g", p, v[i]);
+      if (strtod(buf, NULL) == v[i])
+        break;
     }
+    most = p;
+  }
   return most;
+}
+
+/* The digits of a snapshot's particles (contacts = 0) or contact forces
+ * (1): the most that the first 1000 particles' coordinates and radii (the
+ * first 1000 contacts' f and ft) need, at least 6 (LAMMPS's %g: short
+ * numbers, 7 or 6.9, do not say how they were rounded). */
+static int
+print_digits(const gn_snapshot *s, int contacts)
+{
+  if (contacts) {
+    size_t m = s->m < 1000 ? s->m : 1000;
+    return digits_of(s->ft, 3 * m, digits_of(s->f, 3 * m, 6));
+  }
+  size_t n = s->n < 1000 ? s->n : 1000;
+  return digits_of(s->r, n, digits_of(s->x, 3 * n, 6));
 }
 
 /* How far apart two particles' surfaces can seem from the rounding of
@@ -857,6 +867,51 @@ gap_tolerance(const gn_snapshot *s, int digits)
     if (M[a] > 0 && isfinite(M[a]))
       tol += 2 * 0.5 * pow(10, floor(log10(M[a])) + 1 - digits);
   return tol;
+}
+
+/* After the kernel capped a contact (gn_dem_springs_info.capped): the
+ * contacts whose dumped |ft| exceeds mu |f_n|, f_n = f - ft their dumped
+ * normal force, by more than the dump's rounding (1e-9, or 2 units of the
+ * last printed digit of the contact forces): the options' Coulomb limit
+ * below the run's.  A contact sliding in the run that wrote the dump,
+ * capped again at the first evaluation only because its f_n there takes
+ * v(t) in the dashpot (granum's own dumps: the run took the predicted
+ * velocity), is not counted. */
+static void
+coulomb_warning(const dem_opts *o, const gn_snapshot *in, const char *file)
+{
+  double rtol = fmax(1e-9, 2 * pow(10, 1 - print_digits(in, 1)));
+  size_t over = 0, worst = 0;
+  double wrel = 0, wft = 0, wlim = 0;
+  for (size_t k = 0; k < in->m; k++) {
+    if (in->j[k] == GN_SNAPSHOT_NO_PARTICLE)
+      continue;
+    const double *f = in->f + 3 * k, *t = in->ft + 3 * k;
+    double t2 = 0, n2 = 0;
+    for (int q = 0; q < 3; q++) {
+      t2 += t[q] * t[q];
+      n2 += (f[q] - t[q]) * (f[q] - t[q]);
+    }
+    double lim = o->p.mu * sqrt(n2), ftm = sqrt(t2);
+    if (!(ftm > lim * (1 + rtol)))
+      continue;
+    double rel = lim > 0 ? ftm / lim - 1 : INFINITY;
+    if (over++ == 0 || rel > wrel) {
+      worst = k;
+      wrel = rel;
+      wft = ftm;
+      wlim = lim;
+    }
+  }
+  if (over > 0)
+    fprintf(stderr,
+            "granum dem: warning: %s: step %ld: %zu contacts' tangential "
+            "forces exceed the Coulomb limit mu |f_n| of --mu %g (f_n their "
+            "dumped normal forces) and are capped to it (a lower --mu than "
+            "the run's?; the largest: contact %zu, ids %ld %ld, |ft| %.6g > "
+            "mu |f_n| %.6g by %.3g relative)\n",
+            file, in->step, over, o->p.mu, worst + 1, in->id[in->i[worst]],
+            in->id[in->j[worst]], wft, wlim, wrel);
 }
 
 /* -i's tangential springs (--springs): from the contacts' tangential
@@ -913,7 +968,7 @@ input_springs(cli_ctx *c, const dem_opts *o, const gn_snapshot *in, gn_dem *d)
   gn_errctx e;
   gn_errctx_clear(&e);
   gn_dem_springs_info info;
-  int digits = print_digits(in);
+  int digits = print_digits(in, 0);
   double tol = gap_tolerance(in, digits);
   int rc = gn_dem_springs_from_forces(d, m, ij, ij + in->m, ft, tol, &info, &e);
   if (rc != GN_OK && e.line > 0 && (size_t)e.line <= m) {
@@ -939,18 +994,8 @@ input_springs(cli_ctx *c, const dem_opts *o, const gn_snapshot *in, gn_dem *d)
               file, in->step, info.apart, digits, tol, info.max_gap, k + 1,
               in->id[in->i[k]], in->id[in->j[k]]);
     }
-    if (info.capped > 0) {
-      size_t k = row[info.capped_at - 1];
-      fprintf(stderr,
-              "granum dem: warning: %s: step %ld: %zu contacts' tangential "
-              "forces exceed the Coulomb limit mu f_n of --mu %g and --model "
-              "%s and are capped to it (a lower --mu or another --model than "
-              "the run's, or the dump's rounding; the largest: contact %zu, "
-              "ids %ld %ld, |ft| %.6g -> %.6g, %.3g relative)\n",
-              file, in->step, info.capped, o->p.mu,
-              gn_dem_model_name(o->p.model), k + 1, in->id[in->i[k]],
-              in->id[in->j[k]], info.ft_given, info.ft_eval, info.max_diff);
-    }
+    if (info.capped > 0)
+      coulomb_warning(o, in, file);
   }
   free(ij);
   free(row);

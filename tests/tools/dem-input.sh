@@ -218,8 +218,8 @@ rm -f o.dump; run "$G" dem -i two.dump $opts -o o.dump --log /dev/null
 set -- $(contact0 o.dump)
 [ $rc -eq 0 ] && near "$2" 3000 1e-12 && near "$3" 4000 1e-12
 ok $? "ft above mu f_n: capped to mu f_n = 5000 along ft ($2 $3)"
-oneline err "warning: two.dump: step 7: 1 contacts' tangential forces exceed the Coulomb limit mu f_n of --mu 0.5 and --model linear and are capped" \
-  && grep -q "contact 1, ids 1 2, |ft| 10000 -> 5000, 0.5 relative" err
+oneline err "warning: two.dump: step 7: 1 contacts' tangential forces exceed the Coulomb limit mu |f_n| of --mu 0.5 (f_n their dumped normal forces) and are capped" \
+  && grep -q "contact 1, ids 1 2, |ft| 10000 > mu |f_n| 5000 by 1 relative" err
 ok $? "  one warning line: file, step, count, the largest ($(cat err))"
 # exactly at the limit (|ft| = mu f_n = 5000): no warning
 two 1000 0 0 6.9
