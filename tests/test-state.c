@@ -1319,6 +1319,87 @@ near_images(void)
          bad, cases);
 }
 
+/* The contact pass's plain loop (every sum asked, no region, overlaps,
+ * branches or dumped normals, a box without tilt: state.c) against its
+ * general loop, which takes the same snapshot when one of the sums is not
+ * asked: random pairs in boxes periodic along some axes, centres on the
+ * box's edges and coincident ones (|l| = 0), a wall contact in the middle
+ * of half of them (the plain loop stops there, the general one goes on),
+ * mu set in half (the sliding test's |f_t|).  Every sum the two runs
+ * share, bit for bit: ALL against ALL without FABRIC_V (stress, fabric,
+ * classes, counts) and against ALL without CLASSES (F^v). */
+static void
+plain_pass(void)
+{
+  uint64_t rng = 0x13198a2e03707344u;
+  int bad = 0, cases = 0;
+  for (int pm = 0; pm < 16; pm++) {
+    gn_snapshot a;
+    gn_snapshot_init(&a);
+    a.step = pm;
+    box(&a, 0, 4, pm & 1, (pm >> 1) & 1, (pm >> 2) & 1);
+    size_t n = 64;
+    static const double edge[] = { 0.0, -0.0, 2.0, 4.0, 0.5, 3.5, 6.0, -2.5 };
+    for (size_t p = 0; p < n; p++) {
+      double x[3];
+      for (int k = 0; k < 3; k++) {
+        uint64_t u = tu_xorshift64star(&rng);
+        x[k] = (u & 3) == 0 ? edge[(u >> 2) % 8]
+                            : 4.0 * (double)(u >> 11) / 9007199254740992.0;
+      }
+      add_p(&a, (long)p + 1, x[0], x[1], x[2], 0.2 + 0.01 * (double)(p % 7));
+    }
+    for (size_t c = 0; c < 400; c++) {
+      size_t i = tu_xorshift64star(&rng) % n, j = tu_xorshift64star(&rng) % n;
+      if (i == j)
+        j = (j + 1) % n;
+      if ((pm & 8) && c == 200)
+        j = GN_SNAPSHOT_NO_PARTICLE;
+      double f[3];
+      for (int k = 0; k < 3; k++)
+        f[k] = (double)(tu_xorshift64star(&rng) >> 11) / 4503599627370496.0
+               - 1.0;
+      add_c(&a, i, j, f[0], f[1], f[2]);
+    }
+    gn_state_opts o;
+    gn_state_opts_init(&o);
+    if (pm & 4)
+      o.mu = 0.4;
+    gn_state s0, s1, s2;
+    o.want = GN_STATE_WANT_ALL;
+    compute(&a, &o, &s0);
+    o.want = GN_STATE_WANT_ALL & ~GN_STATE_WANT_FABRIC_V;
+    compute(&a, &o, &s1);
+    o.want = GN_STATE_WANT_ALL & ~GN_STATE_WANT_CLASSES & ~GN_STATE_WANT_SUBNET;
+    compute(&a, &o, &s2);
+    cases++;
+    unsigned fl = GN_STATE_FLAG_WALL_NOGEOM | GN_STATE_FLAG_ZERO_BRANCH;
+    if (memcmp(s0.sigma, s1.sigma, sizeof s0.sigma)
+        || memcmp(s0.fabric, s1.fabric, sizeof s0.fabric)
+        || memcmp(s0.fabric_v, s2.fabric_v, sizeof s0.fabric_v)
+        || memcmp(s0.sigma_strong, s1.sigma_strong, sizeof s0.sigma_strong)
+        || memcmp(s0.fabric_weak, s1.fabric_weak, sizeof s0.fabric_weak)
+        || memcmp(&s0.fn_mean, &s1.fn_mean, sizeof s0.fn_mean)
+        || memcmp(&s0.n_sliding, &s1.n_sliding, sizeof s0.n_sliding)
+        || memcmp(&s0.N4, &s1.N4, sizeof s0.N4) || s0.M != s1.M
+        || s0.contacts != s1.contacts || s0.walls != s1.walls
+        || s0.n_strong != s1.n_strong || (s0.flags & fl) != (s1.flags & fl)
+        || (s0.flags & fl) != (s2.flags & fl) || !isfinite(s0.sigma[0])
+        || !isfinite(s0.fabric_v[0]) || s0.contacts != 400
+        || s0.walls != (pm & 8 ? 1u : 0u)) {
+      if (!bad++)
+        tap_diag("box %d: sxx %.17g vs %.17g, Fvxx %.17g vs %.17g", pm,
+                 s0.sigma[0], s1.sigma[0], s0.fabric_v[0], s2.fabric_v[0]);
+    }
+    gn_snapshot_free(&a);
+  }
+  tap_ok(bad == 0 && cases == 16,
+         "the contact pass's plain loop (all sums asked) = its general loop, "
+         "bit for bit in every sum, with walls, mu, |l| = 0: %d of %d boxes "
+         "differ",
+         bad, cases);
+}
+
 int
 main(void)
 {
@@ -1339,6 +1420,7 @@ main(void)
   residual();
   snapshot_index();
   near_images();
+  plain_pass();
   gn_state_work_free(&work);
   (void)tap_ulps;
   (void)tap_skip;

@@ -826,7 +826,64 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
   uint16_t *key = fb && fb->use_key ? fb->key : NULL;
   double lim[3];
   const double *near = near_limits(&s->box, lim) ? lim : NULL;
-  for (size_t c = 0; c < s->m; c++) {
+  size_t c = 0;
+  /* the plain case, every sum asked (granum state's default columns): no
+   * region, overlaps, dumped normals, branches or contact points, no
+   * record, a box without tilt; the loop below with its tests decided
+   * once, the same operations in the same order (the same bits).  It
+   * stops at the first wall contact, which the loop below takes on. */
+  const unsigned all = GN_STATE_WANT_STRESS | GN_STATE_WANT_FABRIC
+                       | GN_STATE_WANT_FABRIC_V | GN_STATE_WANT_CLASSES;
+  if (!R && !has_delta && !dump_normal && !rec && near && need_counts
+      && (want & all) == all
+      && !(s->has & (GN_SNAPSHOT_HAS_BRANCH | GN_SNAPSHOT_HAS_CPOINT))) {
+    const size_t *si = s->i, *sj = s->j;
+    const double *x = s->x, *r = s->r, *sf = s->f;
+    size_t *count = w->count;
+    const double lx = lim[0], ly = lim[1], lz = lim[2];
+    int have_mu = fb->have_mu;
+    for (; c < s->m; c++) {
+      size_t i = si[c], j = sj[c];
+      if (j == GN_SNAPSHOT_NO_PARTICLE)
+        break;
+      if (key)
+        key[c] = FN_NONE;
+      count[i]++;
+      count[j]++;
+      const double *a = x + 3 * i, *b = x + 3 * j;
+      double l[3] = { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
+      if (!(l[0] != 0 && l[1] != 0 && l[2] != 0 && 2 * fabs(l[0]) <= lx
+            && 2 * fabs(l[1]) <= ly && 2 * fabs(l[2]) <= lz))
+        gni_box_min_image(&s->box, a, b, l);
+      contacts++;
+      const double *f = sf + 3 * c;
+      outer_add(sig, f, l, 1.0);
+      double l2 = gn_dot3(l, l); /* unit(), inline */
+      if (!(l2 > 0)) {
+        flags |= GN_STATE_FLAG_ZERO_BRANCH;
+        continue;
+      }
+      double inv = 1.0 / sqrt(l2);
+      double nv[3] = { l[0] * inv, l[1] * inv, l[2] * inv };
+      outer_nn(fab, nv);
+      nfab += 1.0;
+      double ri = r[i], rj = r[j];
+      outer_add(fabv, nv, nv, ri * ri * ri + rj * rj * rj);
+      double fn = gn_dot3(f, nv);
+      fnsum += fn;
+      nfn += 1.0;
+      double ftm
+          = have_mu ? ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL) : 0;
+      unsigned k = fn_key(fn);
+      fn_bucket *bk = fn_bucket_of(fb, k);
+      if (!bk)
+        return -1;
+      if (key)
+        key[c] = (uint16_t)k;
+      fn_add(fb, bk, fn, 1.0, ftm, f, l, nv);
+    }
+  }
+  for (; c < s->m; c++) {
     if (key)
       key[c] = FN_NONE;
     if (has_delta && s->delta[c] < 0) {
