@@ -64,6 +64,8 @@ typedef struct {
   gn_polar_pdf_opts pdf;
   int fmin_set;
   int cmin;
+  int single_pass; /* sizes: one rattler test */
+  int normal;      /* 1: the dump's contact normals where it has them */
   const char *only;
   size_t cols[MAXCOLS];
   size_t ncols;
@@ -133,6 +135,10 @@ usage(FILE *fp)
         "--log]\n"
         "      --log              pdf: logarithmic force bins\n"
         "      --cmin N           sizes: rattler: fewer than N contacts [4]\n"
+        "      --single-pass      sizes: one rattler test, no iterative\n"
+        "                         removal\n"
+        "      --normal dump|branch contact normal: the dump's own (nx ny\n"
+        "                         nz, YADE) or the branch direction [branch]\n"
         "      --progress         a progress line on stderr [when a "
         "terminal]\n"
         "\n"
@@ -158,6 +164,8 @@ enum {
   OPT_FMIN,
   OPT_LOG,
   OPT_CMIN,
+  OPT_SINGLE,
+  OPT_NORMAL,
   OPT_PROGRESS
 };
 
@@ -182,6 +190,7 @@ opt_modes(int opt)
   case OPT_LOG:
     return 1u << MODE_PDF;
   case OPT_CMIN:
+  case OPT_SINGLE:
     return 1u << MODE_SIZES;
   case OPT_NOFOLD:
   case OPT_MU:
@@ -277,6 +286,8 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
           { "fmin", required_argument, NULL, OPT_FMIN },
           { "log", no_argument, NULL, OPT_LOG },
           { "cmin", required_argument, NULL, OPT_CMIN },
+          { "single-pass", no_argument, NULL, OPT_SINGLE },
+          { "normal", required_argument, NULL, OPT_NORMAL },
           { "progress", no_argument, NULL, OPT_PROGRESS },
           { NULL, 0, NULL, 0 } };
   int opt, done = -1;
@@ -372,6 +383,15 @@ parse(cli_ctx *c, polar_opts *o, int argc, char **argv)
     case OPT_CMIN:
       cli_option_int(c, "cmin", optarg, 1, 1000000, &o->cmin);
       break;
+    case OPT_SINGLE:
+      o->single_pass = 1;
+      break;
+    case OPT_NORMAL:
+      o->normal
+          = cli_option_pick(c, "normal", optarg,
+                            (const char *const[]){ "dump", "branch", NULL })
+            == 0;
+      break;
     case OPT_PROGRESS:
       o->loop.progress = 1;
       break;
@@ -413,6 +433,15 @@ typedef struct {
   gn_polar_pdf pdf;
   gn_polar_sizes sizes;
   gn_state_work work;
+  /* --normal dump: the branch vectors turned onto the dump's normals */
+  double *view;
+  size_t view_cap;
+  /* for the notes at the end: snapshots, those in a box not periodic along
+   * some axis (and which), those without the normals --normal dump asks
+   * for; the closed contacts and of them the wall contacts */
+  long nsnap, nbox, nnonormal;
+  int fixed[3];
+  size_t contacts, walls;
 } job_t;
 
 /* The cone axes of pdf about a given unit axis a: a, then the coordinate
@@ -447,6 +476,8 @@ eigen_axes(job_t *j, const gn_snapshot *s, double n[3][3], gn_errctx *e,
 {
   gn_state_opts so;
   gn_state_opts_init(&so);
+  if (j->o->normal)
+    so.normal = GN_STATE_NORMAL_DUMP;
   so.want = j->o->axis_kind == AXIS_FABRIC ? GN_STATE_WANT_FABRIC
                                            : GN_STATE_WANT_STRESS;
   gn_state st;
@@ -645,36 +676,50 @@ pdf_block(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
 }
 
 static int
-sizes_block(job_t *j, const gn_snapshot *s, gn_errctx *e)
+sizes_block(job_t *j, const gn_snapshot *s, unsigned sflags, gn_errctx *e)
 {
   const gn_polar_sizes *z = &j->sizes;
   int rc = GN_OK;
   for (size_t b = 0; rc == GN_OK && b < z->nbins; b++) {
     const gn_polar_size_class *c = &z->cls[b];
-    const pcell row[] = {
-      CL(s->step),      CL((long)b),       CD(c->rsc_lo),
-      CD(c->rsc_hi),    CD(c->rsc),        CD(c->r),
-      CD((double)c->N), CD((double)c->N4), CD(c->C),
-      CD(c->Cstar),     CD(c->delta_r),    CD(c->F[0]),
-      CD(c->F[1]),      CD(c->F[2]),       CD(c->F[3]),
-      CD(c->F[4]),      CD(c->F[5]),       CD(c->Fv),
-      CD(c->Fdev),      CD(c->C_theory),   CL((long)(c->flags | z->flags))
-    };
+    const pcell row[] = { CL(s->step),
+                          CL((long)b),
+                          CD(c->rsc_lo),
+                          CD(c->rsc_hi),
+                          CD(c->rsc),
+                          CD(c->r),
+                          CD((double)c->N),
+                          CD((double)c->N4),
+                          CD(c->C),
+                          CD(c->Cstar),
+                          CD(c->delta_r),
+                          CD(c->F[0]),
+                          CD(c->F[1]),
+                          CD(c->F[2]),
+                          CD(c->F[3]),
+                          CD(c->F[4]),
+                          CD(c->F[5]),
+                          CD(c->Fv),
+                          CD(c->Fdev),
+                          CD(c->C_theory),
+                          CL((long)(c->flags | z->flags | sflags)) };
     _Static_assert(NCOLS_(row) == NCOLS_(sizes_cols), "a cell per column");
     rc = put_row(j, row, e);
   }
   return rc;
 }
 
+/* The statistics of the snapshot s (eigen-axes from s0: the same with the
+ * dump's branch vectors, for the stress) */
 static int
-snapshot_rows(job_t *j, const gn_snapshot *s, gn_errctx *e)
+snapshot_rows(job_t *j, const gn_snapshot *s0, const gn_snapshot *s,
+              unsigned sflags, gn_errctx *e)
 {
   const polar_opts *o = j->o;
-  unsigned sflags = 0;
   int rc = GN_OK;
   double ax[3][3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
   if (o->mode != MODE_SIZES && o->axis_kind != AXIS_FIXED) {
-    if (!eigen_axes(j, s, ax, e, &rc)) {
+    if (!eigen_axes(j, s0, ax, e, &rc)) {
       if (rc != GN_OK)
         return rc;
       sflags |= GN_POLAR_FLAG_NO_AXIS;
@@ -712,9 +757,10 @@ snapshot_rows(job_t *j, const gn_snapshot *s, gn_errctx *e)
       return gn_error_set(e, rc, NULL, 0, "bad cone axes");
     return pdf_block(j, s, sflags, e);
   default:
+    j->sizes.single_pass = o->single_pass;
     rc = gn_polar_sizes_compute(&j->sizes, s, (size_t)o->bins, o->cmin,
                                 &j->work, e);
-    return rc != GN_OK ? rc : sizes_block(j, s, e);
+    return rc != GN_OK ? rc : sizes_block(j, s, sflags, e);
   }
 }
 
@@ -726,14 +772,98 @@ polar_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
 {
   (void)pos;
   job_t *j = user;
+  unsigned sflags = 0;
+  j->nsnap++;
+  if (!(s->box.periodic[0] && s->box.periodic[1] && s->box.periodic[2])) {
+    sflags |= GN_POLAR_FLAG_OPEN_BOX;
+    j->nbox++;
+    for (int a = 0; a < 3; a++)
+      j->fixed[a] |= !s->box.periodic[a];
+  }
+  int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
+  for (size_t k = 0; k < s->m; k++)
+    if (!has_delta || !(s->delta[k] < 0)) {
+      j->contacts++;
+      j->walls += s->j[k] == GN_SNAPSHOT_NO_PARTICLE;
+    }
+  /* --normal dump: a view of s whose branch vectors lie along the dump's
+   * normals, their lengths kept (the overlaps of sizes), so that every
+   * mode takes its directions from the normals */
+  gn_snapshot v;
+  const gn_snapshot *sv = s;
+  if (j->o->normal && !(s->has & GN_SNAPSHOT_HAS_NORMAL))
+    j->nnonormal++;
+  else if (j->o->normal && s->m) {
+    if (s->m > j->view_cap) {
+      double *nv = realloc(j->view, 3 * s->m * sizeof *nv);
+      if (!nv)
+        return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+      j->view = nv;
+      j->view_cap = s->m;
+    }
+    for (size_t k = 0; k < s->m; k++) {
+      double l[3] = { 0, 0, 0 }, len = 0;
+      if (gn_state_branch(s, k, l))
+        len = sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+      for (int a = 0; a < 3; a++)
+        j->view[3 * k + a] = s->normal[3 * k + a] * len;
+    }
+    v = *s;
+    v.branch = j->view;
+    v.has |= GN_SNAPSHOT_HAS_BRANCH;
+    sv = &v;
+  }
   int rc = cli_rows_begin(j->w, e);
   if (rc != GN_OK)
     return rc;
-  if ((rc = snapshot_rows(j, s, e)) != GN_OK) {
+  if ((rc = snapshot_rows(j, s, sv, sflags, e)) != GN_OK) {
     gn_table_release(j->w, 0);
     return rc;
   }
   return cli_rows_end(j->w, s->step, NULL, j->o->out.output, e);
+}
+
+/* The '# note:' lines at the end of the table: a box not periodic along
+ * some axis (flag 1024), the wall contacts counted, --normal dump on a
+ * dump without normals (also a warning on stderr: what was asked for was
+ * not done). */
+static void
+polar_notes(gn_table_writer *w, const job_t *j)
+{
+  char what[512];
+  if (j->nbox > 0) {
+    char axes[8] = "";
+    for (int a = 0; a < 3; a++)
+      if (j->fixed[a])
+        strncat(axes, a == 0 ? "x" : a == 1 ? "y" : "z", 2);
+    snprintf(what, sizeof what,
+             "the box is not periodic along %s (LAMMPS boundary ff, fm, fs, "
+             "sm ...) in %ld of %ld snapshots: the statistics are over "
+             "every contact in the box, those of the layers at the walls "
+             "and at a free surface included, not bulk values (flag 1024); "
+             "granum state --region gives the fabric of a region "
+             "(granum-polar(1), Boxes and walls)",
+             axes, j->nbox, j->nsnap);
+    gn_table_comment(w, "note: %s", what);
+  }
+  if (j->walls > 0) {
+    snprintf(what, sizeof what,
+             "%zu of the %zu closed contacts are wall contacts (a particle "
+             "and a wall): counted in the distributions as the pairs are, "
+             "as granum state counts them in C and the fabric; --map "
+             "wall=none (the fix wall/gran columns of a LAMMPS dump) or no "
+             "--walls leaves them out (granum-polar(1), Boxes and walls)",
+             j->walls, j->contacts);
+    gn_table_comment(w, "note: %s", what);
+  }
+  if (j->nnonormal > 0) {
+    snprintf(what, sizeof what,
+             "--normal dump: the dump has no contact normals (nx ny nz) in "
+             "%ld of %ld snapshots: the branch direction was used there",
+             j->nnonormal, j->nsnap);
+    gn_table_comment(w, "note: %s", what);
+    fprintf(stderr, "granum polar: warning: %s\n", what);
+  }
 }
 
 int
@@ -855,8 +985,12 @@ main_polar(int argc, char **argv)
   if (o.mode == MODE_SIZES)
     gn_table_comment(w,
                      "r_sc = (r - r_min)/(r_max - r_min) in %ld classes; "
-                     "rattlers: fewer than %d contacts",
-                     o.bins, o.cmin);
+                     "rattlers: fewer than %d contacts, %s",
+                     o.bins, o.cmin,
+                     o.single_pass ? "single pass" : "removed iteratively");
+  if (o.normal)
+    gn_table_comment(w, "contact normal: the dump's own (nx ny nz) where it "
+                        "has them, else the branch direction");
   gn_table_comment(w, "units: lengths and forces of the dump; theta degrees");
   const char *names[MAXCOLS];
   for (size_t k = 0; k < o.ncols; k++)
@@ -864,6 +998,9 @@ main_polar(int argc, char **argv)
   gn_table_columns(w, o.ncols, names);
   o.loop.table = w;
   int status = cli_loop_run(&c, &o.loop, polar_snapshot, &j);
+  if (status == CLI_EXIT_OK)
+    polar_notes(w, &j);
+  free(j.view);
   gn_polar_hist_free(&j.hw);
   gn_polar_hist_free(&j.hh);
   gn_polar_pdf_free(&j.pdf);

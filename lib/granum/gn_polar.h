@@ -148,7 +148,11 @@ enum {
   GN_POLAR_FLAG_ZERO_BRANCH = 256, /* contacts without a direction (|l| = 0,
                                       or a wall contact without geometry)
                                       were left out */
-  GN_POLAR_FLAG_NOT_DEFINED = 512  /* not defined (sizes: equal radii) */
+  GN_POLAR_FLAG_NOT_DEFINED = 512, /* not defined (sizes: equal radii) */
+  GN_POLAR_FLAG_OPEN_BOX = 1024    /* granum polar: the box is not periodic
+                                      along some axis (walls, a free
+                                      surface): the statistics are over
+                                      every contact in the box */
 };
 
 /* ---- the histogram: one pass over the contacts ---------------------- */
@@ -360,7 +364,10 @@ typedef struct {
 
 typedef struct {
   size_t nbins;
-  int cmin; /* rattlers: fewer than cmin contacts [4] */
+  int cmin;        /* rattlers: fewer than cmin contacts [4] */
+  int single_pass; /* in, set by the caller (zero-initialised: 0): 1 one
+                      rattler test, no iterative removal (gn_state's
+                      single_pass) */
   double rmin, rmax, rmean;
   double Cstar; /* M4/N4 of the snapshot */
   double cs;    /* compacity of the theory curve (see below) */

@@ -98,8 +98,9 @@ gn_polar_sizes_compute(gn_polar_sizes *z, const gn_snapshot *s, size_t nbins,
   if (!(z->rmax > z->rmin))
     z->flags |= GN_POLAR_FLAG_NOT_DEFINED;
   double n4 = 0, m4 = 0;
-  int st
-      = s->n ? gn_state_rattlers(s, cmin, 0, w, z->gone, &n4, &m4, e) : GN_OK;
+  int st = s->n ? gn_state_rattlers(s, cmin, z->single_pass != 0, w, z->gone,
+                                    &n4, &m4, e)
+                : GN_OK;
   if (st != GN_OK)
     goto out;
   z->Cstar = n4 > 0 ? m4 / n4 : NAN;

@@ -40,7 +40,8 @@ run "$GRANUM" polar fit --order 4 --methods m2 --only order,eps6,eps6_err --no-h
 run "$GRANUM" polar fit --axis fabric --methods moment --only flags,eps2 --no-header "$iso"
 [ "$(cut -f1 "$TMPD/out")" = 64 ] && grep -q nan "$TMPD/out"; ok $? "isotropic fabric: no major axis, nan with flag 64"
 run "$GRANUM" polar pdf --chi 1 --bins 3 --only Pn_all,Pn_3,frac_3,flags --no-header "$ex"
-awk -F'\t' 'NF == 0 || /^#/ { next } $2 != "nan" || $3 != 0 || $4 != 128 || $1 == "nan" { bad = 1 } END { exit bad }' "$TMPD/out"; ok $? "pdf --chi 1: empty cones (nan, fraction 0, flag 128), all contacts still counted"
+# (flag 1024: the box of the first two snapshots is pp pp ff)
+awk -F'\t' 'NF == 0 || /^#/ { next } $2 != "nan" || $3 != 0 || $4 % 1024 != 128 || $1 == "nan" { bad = 1 } END { exit bad }' "$TMPD/out"; ok $? "pdf --chi 1: empty cones (nan, fraction 0, flag 128), all contacts still counted"
 run "$GRANUM" polar pdf --bins 50 --fmax 1000 "$ex"
 awk -F'\t' '/^#/ || NF == 0 || $1 == "step" { next } { s[$1] += $6 * ($4 - $3) } END { for (k in s) print s[k], 1 }' "$TMPD/out" > "$TMPD/sums"
 near_rows 1e-12 0 < "$TMPD/sums"; ok $? "pdf: sum of Pn_all df = 1 when the range holds every force"
@@ -83,14 +84,15 @@ awk -F'\t' 'NR == FNR { b[$1] = $2; next } /^#/ || NF == 0 || $1 == "step" { nex
 grep -q '^# f = .*logarithmic bins' "$TMPD/out"; ok $? "pdf --log: the header says logarithmic bins"
 
 # a snapshot without contacts: every mode exits 0 with flag 1 and nan
+# (and 1024: the box of that snapshot is pp pp ff)
 sed -n '1,74p' "$ex" > "$TMPD/nocontacts.dump"
 echo 'ITEM: CONTACTS 0 id1 id2 fx fy fz' >> "$TMPD/nocontacts.dump"
 run "$GRANUM" polar fit --mu 0.3 --quantities contacts,fn,ft,psi --only flags,eps2 --no-header "$TMPD/nocontacts.dump"
-[ $rc -eq 0 ] && [ "$(sort -u "$TMPD/out" | tr '\t\n' ' ')" = "1 nan " ] && [ "$(wc -l < "$TMPD/out")" -eq 16 ]; ok $? "fit of a snapshot without contacts: 16 rows, nan with flag 1"
+[ $rc -eq 0 ] && [ "$(sort -u "$TMPD/out" | tr '\t\n' ' ')" = "1025 nan " ] && [ "$(wc -l < "$TMPD/out")" -eq 16 ]; ok $? "fit of a snapshot without contacts: 16 rows, nan with flag 1"
 run "$GRANUM" polar rose --bins 3 --only count,P,flags --no-header "$TMPD/nocontacts.dump"
-[ $rc -eq 0 ] && [ "$(grep -v '^#' "$TMPD/out" | sed '/^$/d' | sort -u | tr '\t\n' ' ')" = "0 nan 1 " ]; ok $? "rose of a snapshot without contacts: count 0, P nan, flag 1"
+[ $rc -eq 0 ] && [ "$(grep -v '^#' "$TMPD/out" | sed '/^$/d' | sort -u | tr '\t\n' ' ')" = "0 nan 1025 " ]; ok $? "rose of a snapshot without contacts: count 0, P nan, flag 1"
 run "$GRANUM" polar pdf --bins 3 --only Pn_all,frac_1,flags --no-header "$TMPD/nocontacts.dump"
-[ $rc -eq 0 ] && [ "$(grep -v '^#' "$TMPD/out" | sed '/^$/d' | sort -u | tr '\t\n' ' ')" = "nan nan 129 " ]; ok $? "pdf of a snapshot without contacts: nan, flags 1 + 128"
+[ $rc -eq 0 ] && [ "$(grep -v '^#' "$TMPD/out" | sed '/^$/d' | sort -u | tr '\t\n' ' ')" = "nan nan 1153 " ]; ok $? "pdf of a snapshot without contacts: nan, flags 1 + 128"
 
 # the pipeline of the man page: the moment descriptors into granum moduli
 e=$("$GRANUM" polar fit --methods moment --order 6 --only eps2,eps4,eps6 --no-header "$ex" | head -1 | tr '\t' ,)
@@ -141,4 +143,70 @@ ok $? "polar rose on forces x 2^600: the squared forces overflow: exit 3 naming 
 overflow_dumps
 run "$GRANUM" polar sizes "$TMPD/ov2.dump"
 ovcheck "polar sizes: a fabric that overflows" '^# block: step 0$'
+# --normal dump (trialA): the third snapshot of the test dump (pp pp pp)
+# with a random unit normal nx ny nz per contact (awk's srand(7)), unrelated
+# to its branch vector.  The moment estimate of eps2 is (15/4)(<nz^2> - 1/3)
+# of those normals (imole-2014 Eq. 25 with c_2 = 2: the reference computed
+# by awk from the normals alone); --normal branch keeps the branch's eps2.
+{ echo '# granum native dump'; sed -n '523,593p' "$ex"
+  echo 'ITEM: CONTACTS 201 id1 id2 fx fy fz ftx fty ftz lx ly lz nx ny nz'
+  sed -n '595,795p' "$ex" | awk 'BEGIN { srand(7) } {
+    do { x = 2 * rand() - 1; y = 2 * rand() - 1; z = 2 * rand() - 1; q = x * x + y * y + z * z } while (q > 1 || q < 1e-4)
+    q = sqrt(q); printf "%s %.17g %.17g %.17g\n", $0, x / q, y / q, z / q }'
+} > "$TMPD/nrm.dump"
+ref=$(awk '/^ITEM: CONTACTS/ { f = 1; next } f { s += $NF * $NF; n++ } END { printf "%.17g", 15 / 4 * (s / n - 1 / 3) }' "$TMPD/nrm.dump")
+run "$GRANUM" polar fit --normal dump --methods moment --order 6 --only eps2 --no-header "$TMPD/nrm.dump"
+near "$(cat "$TMPD/out")" "$ref" 1e-12; ok $? "fit --normal dump: eps2 = (15/4)(<nz^2> - 1/3) of the dump's normals ($(cat "$TMPD/out") vs $ref)"
+run "$GRANUM" polar fit --methods moment --order 6 --only eps2 --no-header "$TMPD/nrm.dump"
+b=$(cat "$TMPD/out")
+run "$GRANUM" polar fit --normal branch --methods moment --order 6 --only eps2 --no-header "$ex"
+[ "$b" = "$(sed -n 3p "$TMPD/out")" ] && ! near "$b" "$ref" 1e-3; ok $? "--normal branch (the default): the branch's eps2 ($b), not the normals'"
+run "$GRANUM" polar rose --normal dump --bins 2 --only count "$TMPD/nrm.dump"
+ref=$(awk '/^ITEM: CONTACTS/ { f = 1; next } f { z = $NF < 0 ? -$NF : $NF; if (z > sqrt(0.5)) n++ } END { print n }' "$TMPD/nrm.dump")
+[ "$(grep -v '^#' "$TMPD/out" | sed -n 2p)" = "$ref" ]; ok $? "rose --normal dump: the first 45-degree bin holds the $ref normals with |nz| > cos 45"
+grep -q "^# contact normal: the dump's own" "$TMPD/out"; ok $? "--normal dump is said in the table"
+run "$GRANUM" polar pdf --normal dump "$ex"
+[ $rc -eq 0 ] && grep -q "^# note: --normal dump: the dump has no contact normals (nx ny nz) in 3 of 3 snapshots" "$TMPD/out" && grep -q 'warning: --normal dump' "$TMPD/err"
+ok $? "--normal dump on a dump without normals: the branch, a note and a warning"
+run "$GRANUM" polar fit --normal dumpp "$ex"
+[ $rc -eq 2 ] && grep -q "normal: 'dumpp' is not dump or branch" "$TMPD/err"; ok $? "--normal dumpp: usage error"
+
+# a box not periodic along some axis (trialA): flag 1024 on the rows of
+# the snapshots whose box is (the first two of the test dump: pp pp ff),
+# not on the third (pp pp pp), and a note at the end of the table
+run "$GRANUM" polar rose --bins 2 --only step,flags "$ex"
+[ "$(grep -v '^#' "$TMPD/out" | awk -F'\t' 'NF && $1 != "step" { print $1, int($2 / 1024) % 2 }' | sort -u | tr '\n' ' ')" = "10 1 20 1 30 0 " ]
+ok $? "flag 1024 on the snapshots of a box not periodic along z (10, 20), not on 30"
+grep -q '^# note: the box is not periodic along z (LAMMPS boundary ff, fm, fs, sm ...) in 2 of 3 snapshots' "$TMPD/out"
+ok $? "the note: not periodic along z in 2 of 3 snapshots"
+run "$GRANUM" polar sizes --bins 2 --only flags --no-header "$ex"
+[ "$(grep -v '^#' "$TMPD/out" | awk 'NF { print int($1 / 1024) % 2 }' | tr -d '\n')" = "111100" ]; ok $? "sizes: flag 1024 too"
+
+# wall contacts counted, and said (trialA): the LAMMPS bed's fix wall/gran
+# contacts (f_3[1] = 1 in the atom dump: counted by awk)
+gzip -dc "$top_srcdir/tests/data/lammps/bed-atoms.dump.gz" > "$TMPD/bed-atoms.dump"
+gzip -dc "$top_srcdir/tests/data/lammps/bed-pairs.dump.gz" > "$TMPD/bed-pairs.dump"
+nw=$(awk '/^ITEM: ATOMS/ { f = 1; next } f && $13 == 1 { n++ } END { print n }' "$TMPD/bed-atoms.dump")
+run "$GRANUM" polar fit --methods moment --only contacts --preset lammps-hooke --contacts "$TMPD/bed-pairs.dump" "$TMPD/bed-atoms.dump"
+m=$(grep -v '^#' "$TMPD/out" | sed 1d)
+grep -q "^# note: $nw of the $m closed contacts are wall contacts" "$TMPD/out"; ok $? "the note: $nw of the $m contacts are wall contacts (awk: $nw)"
+run "$GRANUM" polar fit --methods moment --only contacts --no-header --preset lammps-hooke --map wall=none --contacts "$TMPD/bed-pairs.dump" "$TMPD/bed-atoms.dump"
+[ "$(grep -v '^#' "$TMPD/out")" -eq $((m - nw)) ] && ! grep -q 'wall contacts' "$TMPD/out"; ok $? "--map wall=none leaves them out: $((m - nw)) contacts, no note"
+
+for m in "" "--map wall=none"; do
+  run "$GRANUM" polar fit --methods moment --order 6 --only eps2 --no-header --preset lammps-hooke $m --contacts "$TMPD/bed-pairs.dump" "$TMPD/bed-atoms.dump"
+  e=$(cat "$TMPD/out")
+  f=$("$GRANUM" state --only Fzz --no-header --preset lammps-hooke $m --contacts "$TMPD/bed-pairs.dump" "$TMPD/bed-atoms.dump" 2>/dev/null | awk '{ printf "%.17g", 15 / 4 * ($1 - 1 / 3) }')
+  near "$e" "$f" 1e-12; ok $? "the bed ${m:-with its walls}: eps2 = granum state's (15/4)(Fzz - 1/3) ($e, $f)"
+done
+
+# sizes --single-pass (trialA): the classes' N4 add up to granum state's
+# N4 with the same rule, snapshot by snapshot (on the test dump the rules
+# differ: --cmin 5 leaves 6 13 27, --cmin 5 --single-pass 42 46 53)
+for r in "--cmin 5 --single-pass" "--cmin 5" "--single-pass"; do
+  run "$GRANUM" polar sizes $r --only step,N4 --no-header "$ex"
+  n4=$(awk '!/^#/ && NF { s[$1] += $2 } END { for (k = 10; k <= 30; k += 10) printf "%s ", s[k] }' "$TMPD/out")
+  "$GRANUM" state $r --only N4 --no-header "$ex" > "$TMPD/st" 2>/dev/null
+  [ -n "$n4" ] && [ "$n4" = "$(grep -v '^#' "$TMPD/st" | tr '\n' ' ')" ]; ok $? "sizes $r: the sum of N4 = granum state's N4 ($n4)"
+done
 done_testing
