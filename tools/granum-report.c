@@ -246,9 +246,16 @@ typedef struct {
   const char *theory; /* "kumar2014:iso" ... or "none" */
   const char *mu, *k, *axis, *title, *w_opt;
   const char *in_format, *map, *preset;
-  const char *cg_width;             /* --cg-width as given, or NULL */
-  int ncontacts;                    /* --contacts, repeated for a series */
-  char **contacts;                  /* as the children see them (absolute) */
+  const char *cg_width; /* --cg-width as given, or NULL */
+  int cg_axis;          /* --cg-axis: 0, 1, 2, or -1 (default) */
+  /* the options of granum state passed through (NULL / 0: not given) */
+  const char *cmin, *normal, *region, *weight, *volume, *gravity;
+  int single_pass, external;
+  const char *walls_keys; /* --walls-keys, to every command reading dumps */
+  char *walls;            /* --walls, absolute (the children run in DIR) */
+  const char *user_walls; /* --walls as given */
+  int ncontacts;          /* --contacts, repeated for a series */
+  char **contacts;        /* as the children see them (absolute) */
   const char *const *user_contacts; /* as given (for the page) */
   int dedup;    /* --dedup, passed to the commands that read dumps */
   int format;   /* FMT_HTML | FMT_MD */
@@ -849,6 +856,21 @@ args_input(const report *R, args *A)
   arg_opt(A, "--preset", R->preset);
   if (R->dedup)
     arg(A, "--dedup");
+  arg_opt(A, "--walls", R->walls);
+  arg_opt(A, "--walls-keys", R->walls_keys);
+}
+
+/* The contact options of granum state that granum polar shares: the
+ * normal (every mode), the rattler rule (sizes). */
+static void
+args_polar(const report *R, args *A, int sizes)
+{
+  arg_opt(A, "--normal", R->normal);
+  if (sizes) {
+    arg_opt(A, "--cmin", R->cmin);
+    if (R->single_pass)
+      arg(A, "--single-pass");
+  }
 }
 
 static void
@@ -966,13 +988,12 @@ state_notes(const report *R)
       fprintf(stderr, "granum report: warning: state.tsv: %s%s\n", line + 8,
               whole ? "" : " ...");
       /* the options the notes advise (--cmin, --single-pass, --region,
-       * --volume) are granum state's, not the report's */
+       * --volume) are the report's too: it passes them to granum state */
       int advice = strstr(line, " --") != NULL && !R->from_state;
       para(R, "Note (granum state, state.tsv): %s%s%s", line + 8,
            whole ? "" : " ...",
-           advice ? " The report runs granum state without those options: "
-                    "give them to granum state, and its table to granum "
-                    "report --from-state."
+           advice ? " Those options are granum report's too: it passes "
+                    "them to granum state (granum-report(1), State)."
                   : "");
     }
     bol = whole;
@@ -1707,6 +1728,12 @@ polar_section(report *R, int have_polar, const char *id, const char *title,
     missing(R, "this granum has no polar command");
     return -1;
   }
+  if (R->region || R->volume)
+    para(R,
+         "Over every contact of each snapshot: %s applies to granum "
+         "state only (granum polar has no region; granum-polar(1), "
+         "Boxes and walls).",
+         R->region ? "--region" : "--volume");
   return 0;
 }
 
@@ -1747,6 +1774,7 @@ section_polar(report *R, int have_polar)
   args A = { 0 };
   args_cmd(R, &A, "polar", "fit", END);
   args_input(R, &A);
+  args_polar(R, &A, 0);
   arg_opt(&A, "--axis", R->axis);
   args_add(&A, "-o", "polar-fit.tsv", END);
   args_files(R, &A);
@@ -1794,6 +1822,7 @@ section_polar(report *R, int have_polar)
   /* the rose of the last snapshot, with the density of the moment estimate */
   args_cmd(R, &A, "polar", "rose", END);
   args_input(R, &A);
+  args_polar(R, &A, 0);
   arg_opt(&A, "--axis", R->axis);
   args_add(&A, "-o", "polar-rose.tsv", END);
   args_files(R, &A);
@@ -1941,6 +1970,7 @@ section_pdf(report *R, int have_polar)
   args A = { 0 };
   args_cmd(R, &A, "polar", "pdf", END);
   args_input(R, &A);
+  args_polar(R, &A, 0);
   arg_opt(&A, "--axis", R->axis);
   args_add(&A, "-o", "pdf.tsv", END);
   args_files(R, &A);
@@ -2019,6 +2049,7 @@ section_sizes(report *R, int have_polar)
   args A = { 0 };
   args_cmd(R, &A, "polar", "sizes", END);
   args_input(R, &A);
+  args_polar(R, &A, 1);
   args_add(&A, "-o", "sizes.tsv", END);
   args_files(R, &A);
   table t = { 0 };
@@ -2154,12 +2185,17 @@ section_cg(report *R, const table *st, const gn_box *box)
     missing(R, "the box of the first snapshot could not be read");
     return;
   }
-  /* the axis: --axis, else the first one without periodicity (a wall or
-   * a free surface: where gravity points in a deposit or a chute), else z */
+  /* the axis: --cg-axis; else that of --axis; else z when the box is not
+   * periodic along z (a floor, a free surface: LAMMPS's gravity is along
+   * -z in nearly every deposit, silo and chute, and the dumps do not carry
+   * it); else the first axis without periodicity; else z */
   int ax = 2,
       periodic = box->periodic[0] && box->periodic[1] && box->periodic[2];
   const char *why;
-  if (R->axis && strlen(R->axis) == 1) {
+  if (R->cg_axis >= 0) {
+    ax = R->cg_axis;
+    why = "--cg-axis";
+  } else if (R->axis && strlen(R->axis) == 1) {
     ax = R->axis[0] - 'x';
     why = "--axis";
   } else if (R->axis) {
@@ -2170,10 +2206,14 @@ section_cg(report *R, const table *st, const gn_box *box)
                                                               : 2;
     why = "the coordinate axis nearest --axis: granum cg profiles along x, y "
           "or z";
+  } else if (!box->periodic[2]) {
+    why = "the box is not periodic along z: a floor or a free surface, "
+          "across the depth of a bed under gravity along z; --cg-axis "
+          "chooses another";
   } else if (!periodic) {
-    ax = !box->periodic[0] ? 0 : !box->periodic[1] ? 1 : 2;
+    ax = !box->periodic[0] ? 0 : 1;
     why = "the first axis along which the box is not periodic: a wall or a "
-          "free surface";
+          "free surface; --cg-axis chooses another";
   } else {
     why = "the box is periodic along every axis: z, the reference axis of "
           "the other sections";
@@ -2211,6 +2251,9 @@ section_cg(report *R, const table *st, const gn_box *box)
   args A = { 0 };
   args_cmd(R, &A, "cg", END);
   args_input(R, &A);
+  if (R->external)
+    arg(&A, "--external");
+  arg_opt(&A, "--gravity", R->gravity);
   args_add(&A, "--width", wbuf, "--profile", prof, "--average", avg, "--only",
            only, "-o", "cg.tsv", END);
   args_files(R, &A);
@@ -2253,7 +2296,12 @@ section_cg(report *R, const table *st, const gn_box *box)
          "the fields satisfy it exactly): its spread is the round-off "
          "and the snapshot's residual accelerations.",
          saa, axc);
-  else if (!box->periodic[ax])
+  if (R->region || R->volume)
+    para(R,
+         "The profile runs across the whole box: %s applies to granum "
+         "state only.",
+         R->region ? "--region" : "--volume");
+  if (!box->periodic[ax])
     para(R,
          "Along %c the box is not periodic: in the slabs within 3w of a "
          "face the kernel's mass beyond the box is lost (flag 8 of "
@@ -2642,7 +2690,23 @@ static const char usage_head[]
       "\n"
       "Input:\n";
 static const char usage_text[]
-    = "      --from-state       the FILEs are granum state tables, not dumps\n"
+    = "      --walls FILE       wall contacts: LIGGGHTS's compute\n"
+      "                         wall/gran/local (granum state --walls)\n"
+      "      --walls-keys KEYS  that compute's keywords (--walls-keys)\n"
+      "      --from-state       the FILEs are granum state tables, not dumps\n"
+      "\n"
+      "State (passed to granum state; granum-state(1)):\n"
+      "      --cmin N           rattler: fewer than N contacts [4] (also\n"
+      "                         polar sizes)\n"
+      "      --single-pass      one rattler test (also polar sizes)\n"
+      "      --normal dump|branch contact normal (also granum polar)\n"
+      "                         [branch]\n"
+      "      --region R         the state of a region [the box]\n"
+      "      --weight W         volume or centre [volume]\n"
+      "      --volume V         divide by V instead of the box volume\n"
+      "      --external         the per-particle force residual as a\n"
+      "                         boundary stress (also granum cg)\n"
+      "      --gravity GX,GY,GZ taken out of that residual (also cg)\n"
       "\n"
       "Report:\n"
       "  -o, --output DIR       the report's directory (required); replaced\n"
@@ -2656,9 +2720,11 @@ static const char usage_text[]
       "      --mu X             friction coefficient (granum state --mu)\n"
       "      --k X              normal stiffness for the non-dimensional\n"
       "                         pressure (granum state --k) [none]\n"
-      "      --axis A           reference axis x, y, z or a,b,c [z]; the\n"
-      "                         profiles' axis [the box's first non-periodic\n"
-      "                         axis, else z]\n"
+      "      --axis A           reference axis x, y, z or a,b,c [z]\n"
+      "      --cg-axis A        the profiles' axis x, y or z [z when the box\n"
+      "                         is not periodic along z, else the first\n"
+      "                         non-periodic axis, else that of --axis, else\n"
+      "                         z]\n"
       "      --cg-width W       the profiles' Gaussian width [<r> of the last\n"
       "                         snapshot]\n"
       "      --title TEXT       the page's title [granum report]\n"
@@ -2680,6 +2746,15 @@ enum {
   OPT_K,
   OPT_AXIS,
   OPT_CG_WIDTH,
+  OPT_CG_AXIS,
+  OPT_CMIN,
+  OPT_SINGLE,
+  OPT_NORMAL,
+  OPT_REGION,
+  OPT_WEIGHT,
+  OPT_VOLUME,
+  OPT_EXTERNAL,
+  OPT_GRAVITY,
   OPT_TITLE,
   OPT_FORMAT,
   OPT_PROGRESS
@@ -2813,8 +2888,10 @@ main_report(int argc, char **argv)
   R.format = FMT_HTML;
   R.progress = CLI_PROGRESS_AUTO;
   R.t0 = cli_now();
+  R.cg_axis = -1;
   static const struct option longopts[]
       = { CLI_INPUT_LONGOPTS,
+          CLI_WALLS_LONGOPTS,
           { "from-state", no_argument, NULL, OPT_FROM_STATE },
           { "output", required_argument, NULL, 'o' },
           { "section", required_argument, NULL, OPT_SECTION },
@@ -2824,6 +2901,15 @@ main_report(int argc, char **argv)
           { "k", required_argument, NULL, OPT_K },
           { "axis", required_argument, NULL, OPT_AXIS },
           { "cg-width", required_argument, NULL, OPT_CG_WIDTH },
+          { "cg-axis", required_argument, NULL, OPT_CG_AXIS },
+          { "cmin", required_argument, NULL, OPT_CMIN },
+          { "single-pass", no_argument, NULL, OPT_SINGLE },
+          { "normal", required_argument, NULL, OPT_NORMAL },
+          { "region", required_argument, NULL, OPT_REGION },
+          { "weight", required_argument, NULL, OPT_WEIGHT },
+          { "volume", required_argument, NULL, OPT_VOLUME },
+          { "external", no_argument, NULL, OPT_EXTERNAL },
+          { "gravity", required_argument, NULL, OPT_GRAVITY },
           { "title", required_argument, NULL, OPT_TITLE },
           { "format", required_argument, NULL, OPT_FORMAT },
           { "progress", no_argument, NULL, OPT_PROGRESS },
@@ -2862,6 +2948,51 @@ main_report(int argc, char **argv)
     case OPT_FROM_STATE:
       R.from_state = 1;
       break;
+    case CLI_OPT_WALLS:
+      R.user_walls = optarg;
+      break;
+    case CLI_OPT_WALLS_KEYS:
+      R.walls_keys = optarg;
+      break;
+    case OPT_CG_AXIS:
+      R.cg_axis = cli_option_pick(&R.c, "cg-axis", optarg,
+                                  (const char *const[]){ "x", "y", "z", NULL });
+      break;
+    case OPT_CMIN: {
+      int n;
+      cli_option_int(&R.c, "cmin", optarg, 1, 1000000, &n);
+      R.cmin = optarg;
+      break;
+    }
+    case OPT_SINGLE:
+      R.single_pass = 1;
+      break;
+    case OPT_NORMAL:
+      cli_option_pick(&R.c, "normal", optarg,
+                      (const char *const[]){ "dump", "branch", NULL });
+      R.normal = optarg;
+      break;
+    case OPT_REGION:
+      R.region = optarg;
+      break;
+    case OPT_WEIGHT:
+      cli_option_pick(&R.c, "weight", optarg,
+                      (const char *const[]){ "volume", "centre", NULL });
+      R.weight = optarg;
+      break;
+    case OPT_VOLUME:
+      cli_option_double(&R.c, "--volume", optarg, CLI_POSITIVE, &x);
+      R.volume = optarg;
+      break;
+    case OPT_EXTERNAL:
+      R.external = 1;
+      break;
+    case OPT_GRAVITY: {
+      double g[3];
+      cli_option_vec3(&R.c, "gravity", optarg, "GX,GY,GZ", g);
+      R.gravity = optarg;
+      break;
+    }
     case 'o':
       R.outdir = optarg;
       break;
@@ -2937,9 +3068,18 @@ main_report(int argc, char **argv)
     cli_usage(&R.c, "no input: give one or more dumps (or state tables "
                     "with --from-state)");
   if (R.from_state
-      && (R.ncontacts || R.map || R.preset || R.in_format || R.dedup))
+      && (R.ncontacts || R.map || R.preset || R.in_format || R.dedup
+          || R.user_walls || R.walls_keys))
     cli_usage(&R.c, "--from-state reads tables: the dump options -F, "
-                    "--contacts, --map, --preset, --dedup do not apply");
+                    "--contacts, --map, --preset, --dedup, --walls, "
+                    "--walls-keys do not apply");
+  if (R.from_state
+      && (R.cmin || R.single_pass || R.normal || R.region || R.weight
+          || R.volume || R.external || R.gravity))
+    cli_usage(&R.c, "--from-state reads tables: the state options --cmin, "
+                    "--single-pass, --normal, --region, --weight, --volume, "
+                    "--external, --gravity go to granum state, whose table "
+                    "the report reads");
   /* the dumps expanded (wildcards) and paired with their contact files,
    * as every command that reads them does: a series without partners is
    * the same usage error here */
@@ -3007,6 +3147,10 @@ main_report(int argc, char **argv)
       goto done;
     }
   }
+  if (R.user_walls && !(R.walls = absolute(R.user_walls))) {
+    cli_error(&R.c, "%s: %s", R.user_walls, strerror(errno));
+    goto done;
+  }
   if (!R.from_state) {
     /* the first particle file and its partner, for poly --dump */
     const char *f0 = R.L.nfiles ? R.L.files[0] : "-";
@@ -3047,6 +3191,16 @@ main_report(int argc, char **argv)
     arg_opt(&A, "--mu", R.mu);
     arg_opt(&A, "--k", R.k);
     arg_opt(&A, "--axis", R.axis);
+    arg_opt(&A, "--cmin", R.cmin);
+    if (R.single_pass)
+      arg(&A, "--single-pass");
+    arg_opt(&A, "--normal", R.normal);
+    arg_opt(&A, "--region", R.region);
+    arg_opt(&A, "--weight", R.weight);
+    arg_opt(&A, "--volume", R.volume);
+    if (R.external)
+      arg(&A, "--external");
+    arg_opt(&A, "--gravity", R.gravity);
     args_add(&A, "-o", "state.tsv", END);
     args_files(&R, &A);
     int rc = run(&R, NULL, &A);
@@ -3204,6 +3358,7 @@ done:
   free(abs_contacts);
   free(R.first_dump);
   free(R.first_contacts);
+  free(R.walls);
   free(stbuf);
   return status;
 }

@@ -289,8 +289,9 @@ grep -q -- '--profile y:' cgw/cg.tsv && grep -q 'the first axis along which the 
 ok $? "a box not periodic along y: the profile along y, and the page says why"
 # granum state's warning (flag 256: nu, C, stress are box averages) was
 # only in report.log: now on the page below the command and on stderr,
-# with the route to the options it advises (--region: --from-state)
-grep -q 'Note (granum state, state.tsv): the box is not periodic along y .*(flag 256).*granum report --from-state' cgw/index.html &&
+# with the route to the options it advises (--region: the report's own
+# options since trialA, passed to granum state)
+grep -q "Note (granum state, state.tsv): the box is not periodic along y .*(flag 256).*Those options are granum report's too: it passes them to granum state" cgw/index.html &&
   grep -q '^granum report: warning: state.tsv: the box is not periodic along y ' "$TMPD/err"
 ok $? "  and granum state's note of it (flag 256) is on the page and on stderr"
 ! grep -q 'Note (granum state, state.tsv): the box is not periodic' cgz/index.html; ok $? "  no such note for the periodic box"
@@ -437,4 +438,68 @@ else
     skip "chromium is not installed: the page is not rendered ($t)"
   done
 fi
+# ---- trialA: the options of granum state passed through --------------------
+# the LAMMPS bed of lammps-bed.sh (950 spheres on a floor, fix wall/gran
+# contacts in the atom dump, frictional: the default rattler rule removes
+# every particle); the report's state.tsv must be, row for row, granum
+# state's own table with the same options, and its polar sizes take the
+# rattler rule too
+gzip -dc "$top_srcdir/tests/data/lammps/bed-atoms.dump.gz" > bed-atoms.dump
+gzip -dc "$top_srcdir/tests/data/lammps/bed-pairs.dump.gz" > bed-pairs.dump
+so="--cmin 2 --single-pass --normal branch --region :,:,3:12 --weight centre --external"
+run "$GRANUM" report --preset lammps-hooke --contacts bed-pairs.dump $so --section state,sizes,cg bed-atoms.dump -o repso
+ok $rc "report with --cmin --single-pass --normal --region --weight --external exits 0"
+"$GRANUM" state --preset lammps-hooke --contacts bed-pairs.dump $so bed-atoms.dump 2>/dev/null | grep -v '^#' > st-direct.tsv
+grep -v '^#' repso/state.tsv > st-rep.tsv
+[ -s st-direct.tsv ] && cmp -s st-direct.tsv st-rep.tsv; ok $? "its state.tsv is granum state $so, row for row"
+n4=$(value N4 1 repso/state.tsv) nr=$(value N 1 repso/state.tsv)
+gt "$n4" "$(awk -v n="$nr" 'BEGIN { print 0.95 * n }')" && lt "$nr" 500; ok $? "the region's frictional bed keeps its non-rattlers under --cmin 2 --single-pass (N4 = $n4 of N = $nr)"
+s4=$(awk -F'\t' '/^#/ || $1 == "step" || NF == 0 { next } { s += $8 } END { print s }' repso/sizes.tsv)
+"$GRANUM" state --preset lammps-hooke --contacts bed-pairs.dump --cmin 2 --single-pass --only N4 --no-header bed-atoms.dump > n4.txt 2>/dev/null
+[ -n "$s4" ] && [ "$s4" = "$(cat n4.txt)" ]; ok $? "polar sizes took --cmin 2 --single-pass: its classes' N4 add up to state's over the box ($s4)"
+grep -q 'granum cg .*--external' repso/report.log && ! grep -q 'granum cg .*--region' repso/report.log && ! grep -q 'polar sizes .*--region' repso/report.log
+ok $? "cg takes --external, neither cg nor polar --region (report.log)"
+grep -q 'The profile runs across the whole box: --region applies to granum state only' repso/index.html; ok $? "the page says the profile is not the region's"
+"$PY" "$check" repso > check.out; ok $? "the page checks out (report-check.py)"; diag check.out
+
+# --walls (LIGGGHTS's compute wall/gran/local) to state, polar and cg: the
+# hand-made wall row of liggghts-walls.sh on the lattice example, given as
+# a relative path (the commands run in the report's directory)
+awk '/^ITEM: TIMESTEP/ { n++ } n <= 1' "$top_srcdir/tests/data/state-example.dump" > wex.dump
+printf '%s\n' 'ITEM: TIMESTEP' 0 'ITEM: NUMBER OF ENTRIES' 1 'ITEM: BOX BOUNDS pp pp pp' '0 3' '0 3' '0 3' \
+  'ITEM: ENTRIES c_w[1] c_w[2] c_w[3] c_w[4] c_w[5] c_w[6] c_w[7] c_w[8] c_w[9] c_w[10] c_w[11] c_w[12] c_w[13]' \
+  '0.25 0 -0.375 0 0 0 0 0 1 0.5 0 1.5 0.125' > w1
+wk=pos,id,force,delta
+run "$GRANUM" report --walls w1 --walls-keys $wk --section state,polar,cg wex.dump -o repw
+ok $rc "report --walls exits 0"
+"$GRANUM" state --walls w1 --walls-keys $wk wex.dump 2>/dev/null | grep -v '^#' > stw-direct.tsv
+grep -v '^#' repw/state.tsv > stw-rep.tsv
+[ "$(value walls 1 repw/state.tsv)" = 1 ] && cmp -s stw-direct.tsv stw-rep.tsv; ok $? "state.tsv has the wall contact (walls 1), as granum state --walls"
+grep -q '^# note: 1 of the [0-9]* closed contacts are wall contacts' repw/polar-fit.tsv; ok $? "polar fit counted it (its note)"
+grep -q "granum cg .*--walls $TMPD/w1 --walls-keys $wk" repw/report.log; ok $? "cg got --walls as an absolute path"
+run "$GRANUM" report --from-state --cmin 2 repw/state.tsv -o repx
+[ $rc -eq 2 ] && grep -q 'the state options --cmin' "$TMPD/err"; ok $? "--from-state with --cmin: usage error"
+run "$GRANUM" report --from-state --walls w1 repw/state.tsv -o repx
+[ $rc -eq 2 ] && grep -q -- '--walls' "$TMPD/err"; ok $? "--from-state with --walls: usage error"
+run "$GRANUM" report --cmin 0 wex.dump -o repx
+[ $rc -eq 2 ] && grep -q "cmin: '0'" "$TMPD/err"; ok $? "--cmin 0: usage error"
+run "$GRANUM" report --cg-axis w wex.dump -o repx
+[ $rc -eq 2 ] && grep -q "cg-axis: 'w' is not x, y or z" "$TMPD/err"; ok $? "--cg-axis w: usage error"
+
+# the profile's axis (trialA): a bed with side walls and a floor (the
+# bed's box made ff pp ff: LAMMPS boundary f p f) is profiled along z, its
+# depth, not along x, the first axis that is not periodic; --cg-axis x
+# chooses x
+sed 's/^ITEM: BOX BOUNDS pp pp ff/ITEM: BOX BOUNDS ff pp ff/' bed-atoms.dump > bedx-atoms.dump
+sed 's/^ITEM: BOX BOUNDS pp pp ff/ITEM: BOX BOUNDS ff pp ff/' bed-pairs.dump > bedx-pairs.dump
+run "$GRANUM" report --preset lammps-hooke --contacts bedx-pairs.dump --section cg bedx-atoms.dump -o repz
+[ $rc -eq 0 ] && [ "$(grep -v '^#' repz/cg.tsv | head -1 | cut -f1)" = z ] && grep -q 'not periodic along z: a floor or a free surface' repz/index.html
+ok $? "box f p f: the profile is along z, and the page says why"
+# the bed: nu high at the bottom, 0 above the surface (H < 13 of 76)
+nlo=$(awk -F'\t' '/^#/ || $1 == "z" { next } $1 > 3 && $1 < 8 { print $2; exit }' repz/cg.tsv)
+nhi=$(awk -F'\t' '/^#/ || $1 == "z" { next } $1 > 30 { print $2; exit }' repz/cg.tsv)
+gt "$nlo" 0.5 && lt "$nhi" 1e-9; ok $? "that profile shows the bed: nu = $nlo inside, $nhi above it"
+run "$GRANUM" report --preset lammps-hooke --contacts bedx-pairs.dump --section cg --cg-axis x bedx-atoms.dump -o repx
+[ $rc -eq 0 ] && [ "$(grep -v '^#' repx/cg.tsv | head -1 | cut -f1)" = x ] && grep -q 'along x (--cg-axis)' repx/index.html
+ok $? "--cg-axis x: along x"
 done_testing
