@@ -42,6 +42,8 @@ typedef struct {
   const char *input;      /* start from the last snapshot of this dump */
   gn_io_reader_opts in;   /* its reader: -F, --contacts, --map, --preset */
   int springs;            /* --springs: SPRINGS_* */
+  int total_v;            /* --total-velocities given */
+  double hrate[3];        /* its tilt rates d(xy, xz, yz)/dt */
   const char *restart;    /* start from this checkpoint */
   int threads;            /* --threads */
   const char *checkpoint; /* write a checkpoint at the end */
@@ -88,6 +90,11 @@ usage(FILE *fp)
       "                         tangential force ft at the snapshot's state) "
       "or\n"
       "                         zero [forces when the contacts carry ft]\n"
+      "      --total-velocities XY,XZ,YZ\n"
+      "                         -i's velocities are total ones (LAMMPS fix\n"
+      "                         deform ... remap v) with the stream of these\n"
+      "                         tilt rates d(xy)/dt, d(xz)/dt, d(yz)/dt\n"
+      "                         [peculiar]\n"
       "Contacts:\n",
       fp);
   /* the names from the library's registries (HACKING, section 9) */
@@ -252,7 +259,8 @@ enum {
   OPT_PROBE,
   OPT_PROBE_STRAIN,
   OPT_PROBE_RELAX,
-  OPT_SPRINGS
+  OPT_SPRINGS,
+  OPT_TOTALV
 };
 
 /* A number option: parsed into *dst when within [lo, hi] (open at lo when
@@ -284,6 +292,7 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
           { "input", required_argument, NULL, 'i' },
           CLI_INPUT_LONGOPTS,
           { "springs", required_argument, NULL, OPT_SPRINGS },
+          { "total-velocities", required_argument, NULL, OPT_TOTALV },
           { "model", required_argument, NULL, OPT_MODEL },
           { "kn", required_argument, NULL, OPT_KN },
           { "gn", required_argument, NULL, OPT_GN },
@@ -371,6 +380,31 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     case 'i':
       o->input = optarg;
       break;
+    case OPT_TOTALV: {
+      /* three rates XY,XZ,YZ */
+      char buf[256];
+      snprintf(buf, sizeof buf, "%s", optarg);
+      char *f[3] = { buf, NULL, NULL }, *q = buf;
+      int nf = 1;
+      for (; *q && nf <= 3; q++)
+        if (*q == ',') {
+          *q = 0;
+          if (nf < 3)
+            f[nf] = q + 1;
+          nf++;
+        }
+      int bad = nf != 3 || strlen(optarg) >= sizeof buf;
+      for (int a = 0; a < 3 && !bad; a++)
+        if (cli_parse_double(f[a], &o->hrate[a]) || !isfinite(o->hrate[a]))
+          bad = 1;
+      if (bad)
+        cli_usage(c,
+                  "--total-velocities: '%s' is not three numbers XY,XZ,YZ "
+                  "(the tilt rates d(xy)/dt, d(xz)/dt, d(yz)/dt)",
+                  optarg);
+      o->total_v = 1;
+      break;
+    }
     case OPT_SPRINGS:
       switch (
           cli_option_pick(c, "springs", optarg,
@@ -557,9 +591,10 @@ parse(cli_ctx *c, dem_opts *o, int argc, char **argv)
     cli_usage(c, "--restart and --input exclude each other");
   if (!o->input
       && (o->in.format != GN_IO_FORMAT_AUTO || o->in.path2 || o->in.map
-          || o->in.preset || o->in.dedup || o->springs != SPRINGS_AUTO))
-    cli_usage(c, "-F, --contacts, --map, --preset, --dedup and --springs go "
-                 "with -i");
+          || o->in.preset || o->in.dedup || o->springs != SPRINGS_AUTO
+          || o->total_v))
+    cli_usage(c, "-F, --contacts, --map, --preset, --dedup, --springs and "
+                 "--total-velocities go with -i");
   {
     const char *const *cl;
     int ncl = cli_contacts(&cl);
@@ -809,6 +844,27 @@ read_input(cli_ctx *c, const gn_io_reader_opts *opts, gn_snapshot *in)
   return GN_OK;
 }
 
+/* --total-velocities: the snapshot's total velocities (LAMMPS's fix
+ * deform ... remap v) made peculiar, as the kernel keeps them: the
+ * streaming velocity of the tilt rates h = d(xy, xz, yz)/dt at each
+ * position as dumped, with LAMMPS's fractional coordinates lambda of the
+ * box (compute temp/deform's h_rate lambda, the lengths held),
+ *   u = (h_xy lambda_y + h_xz lambda_z, h_yz lambda_z, 0),
+ * subtracted. */
+static void
+peculiar_velocities(gn_snapshot *s, const double h[3])
+{
+  const gn_box *b = &s->box;
+  double Ly = b->hi[1] - b->lo[1], Lz = b->hi[2] - b->lo[2];
+  for (size_t i = 0; i < s->n; i++) {
+    const double *x = s->x + 3 * i;
+    double lz = (x[2] - b->lo[2]) / Lz;
+    double ly = (x[1] - b->lo[1] - b->yz * lz) / Ly;
+    s->v[3 * i] -= h[0] * ly + h[1] * lz;
+    s->v[3 * i + 1] -= h[2] * lz;
+  }
+}
+
 /* The significant digits numbers were printed with: the most that any of
  * v[0..n) needs to be read back (%.*g; 17 for binary doubles), from at
  * least `most`. */
@@ -970,7 +1026,8 @@ input_springs(cli_ctx *c, const dem_opts *o, const gn_snapshot *in, gn_dem *d)
   gn_dem_springs_info info;
   int digits = print_digits(in, 0);
   double tol = gap_tolerance(in, digits);
-  int rc = gn_dem_springs_from_forces(d, m, ij, ij + in->m, ft, tol, &info, &e);
+  int rc = gn_dem_springs_from_forces(
+      d, m, ij, ij + in->m, ft, o->total_v ? o->hrate : NULL, tol, &info, &e);
   if (rc != GN_OK && e.line > 0 && (size_t)e.line <= m) {
     size_t k = row[e.line - 1];
     cli_error(c, "%s: step %ld: contact %zu (ids %ld %ld): %s", file, in->step,
@@ -1163,6 +1220,14 @@ main_dem(int argc, char **argv)
       for (int a = 0; a < 3; a++)
         L[a] = in.box.hi[a] - in.box.lo[a];
       double tilt[3] = { in.box.xy, in.box.xz, in.box.yz };
+      if (o.total_v && !(in.has & GN_SNAPSHOT_HAS_V)) {
+        cli_error(&c, "%s: step %ld: --total-velocities: no velocities",
+                  o.input, in.step);
+        gn_snapshot_free(&in);
+        return CLI_EXIT_INPUT;
+      }
+      if (o.total_v)
+        peculiar_velocities(&in, o.hrate);
       rc = gn_dem_create_tilted(
           &d, &o.p, n, L, tilt, in.x, in.r,
           (in.has & GN_SNAPSHOT_HAS_V) ? in.v : NULL,

@@ -3389,7 +3389,8 @@ pair_branch(const gn_dem *d, size_t k, double l[3])
 
 int
 gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
-                           const size_t *pj, const double *ft, double gap_tol,
+                           const size_t *pj, const double *ft,
+                           const double *tilt_rate, double gap_tol,
                            gn_dem_springs_info *info, gn_errctx *e)
 {
   gn_dem_springs_info in;
@@ -3398,6 +3399,17 @@ gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
     *info = in;
   if (!(gap_tol >= 0))
     return gn_error_set(e, GN_EINVAL, NULL, 0, "gap tolerance not >= 0");
+  /* the affine rate E = hdot h^-1 of the tilt rates, the lengths held:
+   * E l = (E01 l1 + E02 l2, E12 l2, 0) */
+  double E01 = 0, E02 = 0, E12 = 0;
+  if (tilt_rate) {
+    for (int a = 0; a < 3; a++)
+      if (!isfinite(tilt_rate[a]))
+        return gn_error_set(e, GN_EINVAL, NULL, 0, "tilt rate not finite");
+    E01 = tilt_rate[0] / d->L[1];
+    E02 = tilt_rate[1] / d->L[2] - tilt_rate[0] * d->T[2] / (d->L[1] * d->L[2]);
+    E12 = tilt_rate[2] / d->L[2];
+  }
   if (!d->friction)
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "no tangential springs without friction (mu = 0)");
@@ -3504,6 +3516,8 @@ gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
     gn_cross3(wr, nv, wn);
     for (int q = 0; q < 3; q++)
       u[q] -= wn[q];
+    u[0] += E01 * l[1] + E02 * l[2];
+    u[1] += E12 * l[2];
     double vn = u[0] * nv[0] + u[1] * nv[1] + u[2] * nv[2];
     double s = p->model == GN_DEM_MODEL_HERTZ
                    ? sqrt(d->r[lo] * d->r[hi] / (d->r[lo] + d->r[hi]) * delta)
@@ -3532,7 +3546,13 @@ gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
     memset(d->f, 0, 3 * n * sizeof *d->f);
     memset(d->tq, 0, 3 * n * sizeof *d->tq);
     d->save_pairs = 1;
+    /* the state's affine rate in the contacts for this evaluation only */
+    double Eo[3] = { E01, E02, E12 };
+    memcpy(d->Eo, Eo, sizeof Eo);
+    memcpy(d->Eho, Eo, sizeof Eo);
     forces(d, 1);
+    memset(d->Eo, 0, sizeof d->Eo);
+    memset(d->Eho, 0, sizeof d->Eho);
     /* the evaluated tangential forces against the given: a difference is
      * the law's cap at mu f_n (solved exactly otherwise) */
     for (size_t c = 0; c < m; c++) {

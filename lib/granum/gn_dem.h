@@ -251,8 +251,14 @@ int gn_dem_create_tilted(gn_dem **d, const gn_dem_params *p, size_t n,
  * force is compared with the given one: it differs when the given |ft|
  * exceeds the Coulomb limit mu f_n of the kernel's parameters (a lower mu,
  * another model than the run's, or the rounding of a dump's normal
- * overlaps), where the law caps it.  info (may be NULL) says what was
- * found.  On an error no spring is changed.  GN_ENOMEM. */
+ * overlaps), where the law caps it.  tilt_rate (NULL: none): the tilt
+ * rates d(xy, xz, yz)/dt of a box sheared at that state with its lengths
+ * held, when the run's contacts saw total velocities (LAMMPS's fix deform
+ * ... remap v) and v are the peculiar ones: the relative velocities then
+ * carry the affine part E l (E = hdot h^-1, l the branch vector) in the
+ * solve and in the evaluation, as that run's pair forces saw them.  info
+ * (may be NULL) says what was found.  On an error no spring is changed.
+ * GN_ENOMEM. */
 typedef struct {
   size_t missing;   /* the kernel's contacts the list did not give (their
                      * springs stay 0) */
@@ -268,8 +274,8 @@ typedef struct {
 } gn_dem_springs_info;
 int gn_dem_springs_from_forces(gn_dem *d, size_t m, const size_t *pi,
                                const size_t *pj, const double *ft,
-                               double gap_tol, gn_dem_springs_info *info,
-                               gn_errctx *e);
+                               const double *tilt_rate, double gap_tol,
+                               gn_dem_springs_info *info, gn_errctx *e);
 
 /* A random gas (imole-2014 §II A (i)): n particles with radii r (or, when r
  * is NULL, uniform in radius of width w and mean rmean, drawn with seed + 1)

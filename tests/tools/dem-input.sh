@@ -300,4 +300,46 @@ set -- $(contact0 o.dump)
 run "$G" dem -i atoms.dump --contacts a.dump --contacts b.dump --preset lammps-hooke $opts --log /dev/null
 [ $rc -eq 2 ] && grep -q "^granum dem: --contacts given 2 times ('a.dump', 'b.dump'): -i starts from one snapshot" err
 ok $? "--contacts twice: usage error ($(head -1 err))"
+# 10. --total-velocities XY,XZ,YZ: total velocities (LAMMPS's fix deform
+# ... remap v) with the streaming part of the tilt rates h = d(xy, xz,
+# yz)/dt, u = (h_xy lambda_y + h_xz lambda_z, h_yz lambda_z, 0).  Two
+# spheres moving with the stream of h_xy = 0.2 in a box of 20 (vx = 0.2
+# y/20), touching across the y face: 1 at y 0.5, 2 at y 19.4 (its image at
+# -0.6, l = x1 - x2 = (0, 1.1, 0)).  Peculiar velocities 0; the contact's
+# relative velocity is the stream's E l = (0.2/20) 1.1 = 0.011 along x
+# (LAMMPS's ghost of 2 carries vx - h_xy), so the spring is
+# |xi| = |(3 + g_t 0.011, 0, 4)|/k_t; without the option the velocities are
+# taken as peculiar, relative 0.005 - 0.194 across the face:
+# |(3 - 1.89, 0, 4)|/k_t
+cat >tv.dump <<'EOD'
+ITEM: TIMESTEP
+7
+ITEM: BOX pp pp pp
+0 20
+0 20
+0 20
+ITEM: PARTICLES 2 id x y z radius vx vy vz
+1 10 0.5 10 1 0.005 0 0
+2 10 19.4 10 1 0.194 0 0
+ITEM: CONTACTS 1 id1 id2 fx fy fz ftx fty ftz
+1 2 3 10000 4 3 0 4
+EOD
+rm -f o.dump; run "$G" dem -i tv.dump $opts --total-velocities 0.2,0,0 -o o.dump --log v.tsv
+set -- $(contact0 o.dump)
+ref=$(awk 'BEGIN { printf "%.17g", sqrt(3.11 ^ 2 + 16) / 1000 }')
+[ $rc -eq 0 ] && [ ! -s err ] && near "$4" "$ref" 1e-12 && near "$1" 3 1e-12 && near "$3" 4 1e-12
+ok $? "--total-velocities: the spring of a contact across the sheared face takes the stream's E l ($4 = $ref), ft given back"
+ek=$(value Ekin 1 v.tsv)
+near_abs "$ek" 0 1e-15; ok $? "  the peculiar velocities are 0: Ekin $ek"
+v=$(awk '/^ITEM: PARTICLES/ { getline; print $6; exit }' o.dump)
+near_abs "$v" 0 1e-15; ok $? "  the dump's vx is peculiar ($v)"
+rm -f o.dump; run "$G" dem -i tv.dump $opts -o o.dump --log /dev/null
+set -- $(contact0 o.dump)
+ref=$(awk 'BEGIN { printf "%.17g", sqrt(1.11 ^ 2 + 16) / 1000 }')
+near "$4" "$ref" 1e-12; ok $? "  without it the velocities are peculiar ($4 = $ref)"
+run "$G" dem -i tv.dump $opts --total-velocities 0.2,0 --log /dev/null
+[ $rc -eq 2 ] && grep -q "^granum dem: --total-velocities: '0.2,0' is not three numbers XY,XZ,YZ" err
+ok $? "--total-velocities 0.2,0: usage error ($(head -1 err))"
+run "$G" dem $opts --total-velocities 0.2,0,0 --log /dev/null
+[ $rc -eq 2 ] && grep -q "go with -i" err; ok $? "--total-velocities without -i: usage error"
 done_testing

@@ -120,4 +120,60 @@ granum_run linear 1000 400 zero
 set -- $(awk -f "$D/compare.awk" g.dump lmp.dump); dx0=$1
 lt "$dxs" 1e-3 && lt "$(awk -v a="$dxs" 'BEGIN { printf "%.17g", 100 * a }')" "$dx0"
 ok $? "mid-run dumps: within 1e-3 of LAMMPS's continuation and 100 times closer than without springs (dx $dxs; without $dx0)"
+# --total-velocities: a LAMMPS run sheared by fix deform ... remap v (its
+# velocities total: the streaming part included; the tilted scene, all
+# three tilts at engineering rates 0.5, -0.3, 0.2 of the box's 3, so
+# d(xy, xz, yz)/dt = 1.5, -0.9, 0.6; the velocities given the streaming
+# ramps first), dumped at the end of step 500.  The reference: LAMMPS's
+# own compute temp/deform there (extra/dof 0: T = sum m (v - u)^2/(3N),
+# u = h_rate lambda), against granum's first-state translational kinetic
+# energy Ekin - Erot = (3N/2) T; without the option granum takes the total
+# velocities as peculiar: LAMMPS's compute temp.
+awk -v seed=7 -v d=1.05 -v dw=0.15 -v rho=1 -v xy=0.6 -v xz=-0.4 -v yz=0.3 -f "$D/scene.awk"
+cat >in.remapv <<'EOI'
+units lj
+atom_style sphere
+boundary p p p
+read_data scene.data
+pair_style gran/hooke/history 1000 400 10 5 0.5 1
+pair_coeff * *
+comm_modify vel yes
+neighbor 0.2 bin
+timestep 0.001
+fix 1 all nve/sphere
+velocity all ramp vx 0 1.5 y 0 3 sum yes
+velocity all ramp vy 0 0.6 z 0 3 sum yes
+fix 2 all deform 1 xy erate 0.5 xz erate -0.3 yz erate 0.2 remap v
+compute tdef all temp/deform
+compute_modify tdef extra/dof 0
+compute tt all temp
+compute_modify tt extra/dof 0
+thermo_style custom step c_tdef c_tt
+thermo_modify format float %.17g
+thermo 500
+compute pp all property/local patom1 patom2
+compute pl all pair/local dist force fx fy fz p1 p2 p3
+dump a all custom 500 mid.dump id radius x y z vx vy vz omegax omegay omegaz
+dump_modify a format float %.17g sort id
+dump l all local 500 pair.dump index c_pp[1] c_pp[2] c_pl[*]
+dump_modify l format float %.17g
+run 500
+EOI
+peer "$LMP" -in in.remapv -log none -screen lmp.out >/dev/null
+ok $? "remap v: LAMMPS runs the shear"
+set -- $(awk '/^ *Step/ { b = 1; next } b && $1 == 500 { print $2, $3 }' lmp.out)
+tdef=$1 ttot=$2
+# granum's first state (no step) from that dump
+ke0() {
+  run "$G" dem -i mid.dump --contacts pair.dump --preset lammps-hooke "$@" --lammps --damping mass \
+    --kn 1000 --kt 400 --gn 10 --gt 5 --mu 0.5 --gb 0 --density 1 --protocol gas --steps 0 --log v.tsv
+  awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; next }
+    { printf "%.17g", ($c["Ekin"] - $c["Erot"]) / (1.5 * 27); exit }' v.tsv
+}
+k=$(ke0 --total-velocities 1.5,-0.9,0.6)
+[ $rc -eq 0 ] && [ ! -s err ] && near "$k" "$tdef" 1e-12
+ok $? "--total-velocities 1.5,-0.9,0.6: the peculiar kinetic energy = LAMMPS's temp/deform ($k, $tdef), the dumped ft given back (no warning: $(head -c 200 err))"
+k=$(ke0)
+near "$k" "$ttot" 1e-12 && gt "$(awk -v a="$ttot" -v b="$tdef" 'BEGIN { printf "%.17g", a / b }')" 1.2
+ok $? "  without it: LAMMPS's total temp ($k, $ttot; temp/deform $tdef)"
 done_testing
