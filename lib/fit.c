@@ -27,6 +27,10 @@
 #include "core/gsl_impl.h"
 #include "core/enum_impl.h"
 
+/* the variance inflation factor above which a parameter with an error
+ * larger than max_rel_err x |value| is ill-determined (gn_fit) */
+#define VIF_MAX 100.0
+
 static const size_t law_npar[GN_FIT_NLAWS] = { 3, 4, 3, 2, 3, 4 };
 static const char *const par_names[GN_FIT_NLAWS][GN_FIT_MAXPAR]
     = { { "nuc", "p0", "gamma_p", NULL },  { "nuc", "C0", "C1", "alpha" },
@@ -64,6 +68,7 @@ gn_fit_opts_init(gn_fit_law law, gn_fit_opts *o)
   for (int k = 0; k < GN_FIT_MAXPAR; k++)
     o->value[k] = NAN;
   o->maxiter = 200;
+  o->max_rel_err = 1.0;
   o->xtol = 1e-12;
   o->gtol = 1e-12;
   o->nonlinear = 0;
@@ -669,6 +674,49 @@ datum_outside(gn_fit_law law, double x, double z)
   }
 }
 
+/* The variance inflation factors of the m free parameters idx[] of the
+ * covariance r->cov: vif[j] = (P^-1)_jj of their correlation matrix P (1: the
+ * parameter is uncorrelated with the others; cov_jj / vif[j] is its
+ * variance with the others held).  Cholesky P = L L^T, (P^-1)_jj =
+ * |L^-1 e_j|^2; a P that is not numerically positive definite gives
+ * INFINITY. */
+static void
+variance_inflation(const gn_fit_result *r, const int *idx, size_t m,
+                   double *vif)
+{
+  double L[GN_FIT_MAXPAR][GN_FIT_MAXPAR] = { { 0 } };
+  int pd = 1;
+  for (size_t i = 0; i < m && pd; i++)
+    for (size_t j = 0; j <= i && pd; j++) {
+      double pij = r->cov[idx[i]][idx[j]]
+                   / sqrt(r->cov[idx[i]][idx[i]] * r->cov[idx[j]][idx[j]]);
+      for (size_t k = 0; k < j; k++)
+        pij -= L[i][k] * L[j][k];
+      if (i == j) {
+        if (!(pij > 1e-15)) /* P = 1 on the diagonal: pivots relative to 1 */
+          pd = 0;
+        else
+          L[i][i] = sqrt(pij);
+      } else
+        L[i][j] = pij / L[j][j];
+    }
+  for (size_t j = 0; j < m; j++) {
+    if (!pd) {
+      vif[j] = INFINITY;
+      continue;
+    }
+    double y[GN_FIT_MAXPAR], s = 0; /* L y = e_j */
+    for (size_t i = 0; i < m; i++) {
+      double v = i == j ? 1.0 : 0.0;
+      for (size_t k = 0; k < i; k++)
+        v -= L[i][k] * y[k];
+      y[i] = v / L[i][i];
+      s += y[i] * y[i];
+    }
+    vif[j] = s;
+  }
+}
+
 int
 gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
        gn_fit_result *r, gn_errctx *e)
@@ -700,6 +748,8 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
       c.idx[c.nfree++] = (int)k;
   if (c.nfree == 0)
     return fail(r, e, GN_EINVAL, "no free parameter%s", NULL);
+  if (!(o->max_rel_err > 0))
+    return fail(r, e, GN_EINVAL, "max_rel_err is not > 0%s", NULL);
   if (d->n <= c.nfree)
     return fail(r, e, GN_EINVAL,
                 "too few points: need more points than free parameters%s",
@@ -740,6 +790,30 @@ gn_fit(gn_fit_law law, const gn_fit_data *d, const gn_fit_opts *o,
   for (size_t k = 0; k < np; k++) {
     r->par[k] = c.p[k];
     r->err[k] = ((mask >> k) & 1u) ? sqrt(r->cov[k][k]) : 0.0;
+  }
+  /* ill-determined: a free parameter whose standard error exceeds
+   * max_rel_err x |value| (the data do not fix its sign) because the data
+   * cannot tell it from the other free parameters: its variance inflation
+   * factor above VIF_MAX (its error more than 10 times the error it
+   * would have with the others held).  A parameter near 0 that the data
+   * see on its own (VIF small) is determined to be small, not failed. */
+  double vif[GN_FIT_MAXPAR];
+  variance_inflation(r, c.idx, c.nfree, vif);
+  for (size_t j = 0; j < c.nfree; j++) {
+    int k = c.idx[j];
+    if (o->max_rel_err < INFINITY
+        && !(r->err[k] <= o->max_rel_err * fabs(r->par[k]))
+        && !(vif[j] <= VIF_MAX)) {
+      char why[GN_ERRCTX_MSGLEN];
+      snprintf(why, sizeof why,
+               "the data do not determine parameter '%s' = %.6g +- %.3g (the "
+               "error exceeds %g x |value|, %.3g times what it would be with "
+               "the other parameters held: hold some with --fix or add points "
+               "over a wider range)",
+               par_names[law][k], r->par[k], r->err[k], o->max_rel_err,
+               sqrt(vif[j]));
+      return fail(r, e, GN_ESING, "%s", why);
+    }
   }
   r->status = GN_OK;
   r->method = r->linear ? "linear least squares (LAPACKE dgels)"

@@ -471,6 +471,85 @@ test_failures(void)
          "law and parameter names");
 }
 
+/* Ill-determined fits (granum-fit(1), EXIT STATUS 3): a free parameter
+ * whose standard error exceeds max_rel_err (1) x |value| while its
+ * variance inflation factor is above 100 fails with GN_ESING.  Five points
+ * of Eq. 11 within dw = 1e-5 with a scatter of 1e-5: nuc0 and nuc_inf are
+ * determined only together (correlation -1 + 1e-10); the errors are
+ * checked against the closed form of a straight-line regression of nuc on
+ * f = 3 w^-2 - 2 w^-3 (nuc = nuc_inf + (nuc0 - nuc_inf) f: nuc0 is the
+ * line at f = 1, var = s^2 (1/n + (1 - fbar)^2/Sff)). */
+static void
+test_ill_determined(void)
+{
+  dataset d;
+  const size_t n = 5;
+  double fb = 0, yb = 0, f[5];
+  for (size_t i = 0; i < n; i++) {
+    d.x[i] = 2 + 2.5e-6 * (double)i;
+    f[i] = 3 / (d.x[i] * d.x[i]) - 2 / (d.x[i] * d.x[i] * d.x[i]);
+    d.y[i] = 0.67 - 0.03 * f[i] + (i % 2 ? -1e-5 : 1e-5);
+    fb += f[i] / (double)n;
+    yb += d.y[i] / (double)n;
+  }
+  double sff = 0, sfy = 0, rss = 0;
+  for (size_t i = 0; i < n; i++) {
+    sff += (f[i] - fb) * (f[i] - fb);
+    sfy += (f[i] - fb) * (d.y[i] - yb);
+  }
+  double b = sfy / sff, a = yb - b * fb;
+  for (size_t i = 0; i < n; i++)
+    rss += (d.y[i] - a - b * f[i]) * (d.y[i] - a - b * f[i]);
+  double err0 = sqrt(rss / (double)(n - 2)
+                     * (1.0 / (double)n + (1 - fb) * (1 - fb) / sff));
+  gn_fit_data fd = as_data(&d, n, 0, 0);
+  gn_fit_opts o;
+  gn_fit_result r;
+  gn_fit_opts_init(GN_FIT_LAW_NUC_W, &o);
+  tap_ok(o.max_rel_err == 1, "gn_fit_opts_init: max_rel_err = 1");
+  int st = gn_fit(GN_FIT_LAW_NUC_W, &fd, &o, &r, &fe);
+  tap_ok(st == GN_ESING && strstr(fe.msg, "parameter 'nuc0'")
+             && isnan(r.par[0]),
+         "nuc-w on 5 points within dw 1e-5: GN_ESING, nuc0 named (%s)", fe.msg);
+  o.max_rel_err = INFINITY;
+  st = gn_fit(GN_FIT_LAW_NUC_W, &fd, &o, &r, &fe);
+  tap_ok(st == GN_OK && fabs(r.err[0] / err0 - 1) < 1e-6 && r.err[0] > r.par[0],
+         "... max_rel_err = inf: GN_OK, nuc0 = %.6g +- %.6g (closed form "
+         "+- %.6g)",
+         r.par[0], r.err[0], err0);
+  o.max_rel_err = 0;
+  st = gn_fit(GN_FIT_LAW_NUC_W, &fd, &o, &r, &fe);
+  tap_ok(st == GN_EINVAL, "max_rel_err = 0: GN_EINVAL");
+  o.max_rel_err = NAN;
+  st = gn_fit(GN_FIT_LAW_NUC_W, &fd, &o, &r, &fe);
+  tap_ok(st == GN_EINVAL, "max_rel_err = NaN: GN_EINVAL");
+  /* the nonlinear path: Eq. 12 with alpha free on 5 points within
+   * dnu 1e-5, scatter 1e-3: C1 and alpha confounded */
+  for (size_t i = 0; i < n; i++) {
+    d.x[i] = 0.70 + 2.5e-6 * (double)i;
+    d.y[i] = 6 + 8 * pow(d.x[i] / 0.64 - 1, 0.6) + (i % 2 ? -1e-3 : 1e-3);
+  }
+  gn_fit_opts_init(GN_FIT_LAW_CSTAR, &o);
+  o.value[0] = 0.64;
+  o.free_mask |= 1u << 3;
+  st = gn_fit(GN_FIT_LAW_CSTAR, &fd, &o, &r, &fe);
+  tap_ok(st == GN_ESING && strstr(fe.msg, "do not determine parameter"),
+         "cstar, C1 and alpha on 5 points within dnu 1e-5: GN_ESING (%s)",
+         fe.msg);
+  /* a parameter consistent with 0 that the data see on its own is
+   * determined (small), not failed: Eq. 16 from Q0 = 0, 30 points over
+   * eps_dev 0..0.3, a deterministic scatter of 0.004 */
+  for (int i = 0; i < 30; i++) {
+    d.x[i] = 0.3 * i / 29.0;
+    d.y[i] = 0.12 - 0.12 * exp(-25 * d.x[i]) + 0.004 * sin(7.3 * i);
+  }
+  fd = as_data(&d, 30, 0, 0);
+  gn_fit_opts_init(GN_FIT_LAW_EVOLUTION, &o);
+  st = gn_fit(GN_FIT_LAW_EVOLUTION, &fd, &o, &r, &fe);
+  tap_ok(st == GN_OK && r.err[1] > fabs(r.par[1]) && r.err[1] < 0.01,
+         "evolution with Q0 = 0: GN_OK, Q0 = %.3g +- %.3g", r.par[1], r.err[1]);
+}
+
 int
 main(void)
 {
@@ -483,5 +562,6 @@ main(void)
   test_exact();
   test_table_a1();
   test_failures();
+  test_ill_determined();
   return tap_done();
 }

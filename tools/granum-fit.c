@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "cli.h"
 #include <granum/gn_fit.h>
@@ -24,7 +25,8 @@ typedef struct {
   const char *xcol, *ycol, *zcol, *scol;
   const char *fix, *free_list, *start;
   long maxiter;
-  long curve; /* 0: at the data points */
+  double max_rel_err; /* 1; INFINITY: no check */
+  long curve;         /* 0: at the data points */
   int params_table;
   const char *input;
   cli_output out;
@@ -40,6 +42,7 @@ enum {
   O_FREE,
   O_START,
   O_MAXITER,
+  O_MAXREL,
   O_CURVE,
   O_PTABLE
 };
@@ -54,6 +57,7 @@ static const struct option longopts[]
         { "free", required_argument, NULL, O_FREE },
         { "start", required_argument, NULL, O_START },
         { "maxiter", required_argument, NULL, O_MAXITER },
+        { "max-rel-err", required_argument, NULL, O_MAXREL },
         { "curve", required_argument, NULL, O_CURVE },
         { "params-table", no_argument, NULL, O_PTABLE },
         CLI_OUTPUT_LONGOPTS,
@@ -97,6 +101,9 @@ help(void)
       "      --start N=V,...    starting values of free parameters "
       "[automatic]\n"
       "      --maxiter N        iterations of the nonlinear solver [200]\n"
+      "      --max-rel-err R    fail (exit 3) when a free parameter's "
+      "standard\n"
+      "                         error exceeds R x |value| (inf: never) [1]\n"
       "      --curve N          write the fitted law at N points over the "
       "data's\n"
       "                         x range instead of at the data points\n"
@@ -308,6 +315,7 @@ main_fit(int argc, char **argv)
   opts o;
   memset(&o, 0, sizeof o);
   o.maxiter = 200;
+  o.max_rel_err = 1.0;
   cli_output_init(&o.out);
   int opt;
   optind = 1;
@@ -351,6 +359,13 @@ main_fit(int argc, char **argv)
     case O_MAXITER:
       cli_option_long(&c, "maxiter", optarg, 1, LONG_MAX, &o.maxiter);
       break;
+    case O_MAXREL:
+      if (strcasecmp(optarg, "inf") == 0)
+        o.max_rel_err = INFINITY;
+      else
+        cli_option_double(&c, "max-rel-err", optarg, CLI_POSITIVE,
+                          &o.max_rel_err);
+      break;
     case O_CURVE:
       cli_option_long(&c, "curve", optarg, 2, 10000000, &o.curve);
       break;
@@ -369,6 +384,7 @@ main_fit(int argc, char **argv)
   if (o.have_law) {
     gn_fit_opts_init(o.law, &fo);
     fo.maxiter = (size_t)o.maxiter;
+    fo.max_rel_err = o.max_rel_err;
     if (o.free_list)
       parse_free(&c, o.free_list, o.law, &fo);
     if (o.fix)

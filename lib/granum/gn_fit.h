@@ -93,6 +93,10 @@ typedef struct {
   double gtol;    /* 1e-12: scaled gradient of convergence */
   int nonlinear;  /* 1: use the nonlinear solver even for a law linear in
                      its free parameters (cross-checks, benchmarks); 0 */
+  /* 1: a fit in which a free parameter's standard error exceeds
+   * max_rel_err x |value| is ill-determined and fails with GN_ESING (the
+   * data do not fix even its sign); INFINITY: no such check */
+  double max_rel_err;
 } gn_fit_opts;
 
 void gn_fit_opts_init(gn_fit_law law, gn_fit_opts *o);

@@ -115,4 +115,22 @@ printf 'step\tnu\tC\tp\tpnd\n0\t0.64\t6\t3.8\tnan\n1\t0.65\t6.2\t4.1\tnan\n2\t0.
 run "$GRANUM" fit --law pstar --y pnd "$TMPD/st-nok.tsv"
 [ $rc -eq 1 ] && oneline "$TMPD/err" "pstar fit failed (0 points; 4 rows skipped for a missing value, nan, in nu, pnd, C): too few points"
 ok $? "every row nan in pnd: exit 1, the message counts the 4 skipped rows and names the columns ($(cat "$TMPD/err"))"
+# an ill-determined fit (granum-fit(1), EXIT STATUS 3): 5 points of Eq. 11
+# within dw 1e-5, scatter 1e-5, exited 0 with nuc0 = 0.64 +- 2.13; the
+# error against the closed form of the line nuc = nuc_inf + (nuc0 -
+# nuc_inf) f, f = 3 w^-2 - 2 w^-3, at f = 1 (awk)
+awk 'BEGIN { print "w\tnuc"; for (i = 0; i < 5; i++) { w = 2 + 2.5e-6 * i; f = 3 / (w * w) - 2 / (w * w * w); printf "%.17g\t%.17g\n", w, 0.67 - 0.03 * f + (i % 2 ? -1e-5 : 1e-5) } }' > "$TMPD/narrow.tsv"
+run "$GRANUM" fit --law nuc-w "$TMPD/narrow.tsv"
+[ $rc -eq 3 ] && grep -q "do not determine parameter 'nuc0'" "$TMPD/err" && [ ! -s "$TMPD/out" ]
+ok $? "nuc-w on 5 points within dw 1e-5: exit 3, nuc0 named, no table"
+run "$GRANUM" fit --law nuc-w --max-rel-err inf --params-table --no-header "$TMPD/narrow.tsv"
+err0=$(awk 'NR > 1 { n++; y[n] = $2; f[n] = 3 / ($1 * $1) - 2 / ($1 * $1 * $1); fb += f[n]; yb += y[n] } END { fb /= n; yb /= n; for (i = 1; i <= n; i++) { sff += (f[i] - fb) ^ 2; sfy += (f[i] - fb) * (y[i] - yb) } b = sfy / sff; a = yb - b * fb; for (i = 1; i <= n; i++) rss += (y[i] - a - b * f[i]) ^ 2; printf "%.10g", sqrt(rss / (n - 2) * (1 / n + (1 - fb) ^ 2 / sff)) }' "$TMPD/narrow.tsv")
+[ $rc -eq 0 ] && near "$(cut -f 2 "$TMPD/out")" "$err0" 1e-6
+ok $? "... --max-rel-err inf: exit 0, nuc0_err $(cut -f 2 "$TMPD/out") = closed form $err0"
+run "$GRANUM" fit --law nuc-w --max-rel-err 0 "$TMPD/narrow.tsv"
+[ $rc -eq 2 ]; ok $? "--max-rel-err 0: exit 2"
+awk 'BEGIN { print "eps_dev\tsdev"; for (i = 0; i < 30; i++) { x = 0.3 * i / 29; printf "%.17g\t%.17g\n", x, 0.12 - 0.12 * exp(-25 * x) + 0.004 * sin(7.3 * i) } }' > "$TMPD/q0.tsv"
+run "$GRANUM" fit --law evolution --params-table --no-header "$TMPD/q0.tsv"
+[ $rc -eq 0 ] && awk '{ exit !($4 > ($3 < 0 ? -$3 : $3) && $4 < 0.01) }' "$TMPD/out"
+ok $? "evolution from Q0 = 0: exit 0 with Q0 = $(cut -f 3 "$TMPD/out") +- $(cut -f 4 "$TMPD/out") (small, seen on its own: not ill-determined)"
 done_testing
