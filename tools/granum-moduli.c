@@ -135,7 +135,9 @@ usage(void)
       "      --exact            linear: B1313_G exact in eps, not first order\n"
       "  -n, --points N         rose: angles from 0 to 2 pi per diagram [73]\n"
       "Stiffness:\n"
-      "      --model NAME       hertz or linear [hertz]\n"
+      "      --model NAME       hertz or linear [hertz; linear with "
+      "--legendre\n"
+      "                         unless --gamma or --state is given]\n"
       "      --state B,C        Hertz state (b, c) itself instead of --gamma\n"
       "                         (and --delta0)\n"
       "      --khat K           coordination number k-hat [6]\n"
@@ -145,7 +147,8 @@ usage(void)
       "      --matrix           print the 6x6 Voigt matrix of each state\n"
       "      --legendre E2,E4,E6  contact density 1 + E2 Y2 + E4 Y4 + E6 Y6\n"
       "                         (imole-2014 Eq. 25) instead of Eq. 21; with\n"
-      "                         --model hertz both anisotropies at once\n"
+      "                         --model hertz (needs --gamma or --state) both\n"
+      "                         anisotropies at once\n"
       "Output:\n" CLI_OUTPUT_HELP);
   return CLI_EXIT_OK;
 }
@@ -272,6 +275,11 @@ check_given(cli_ctx *c, const moduli_opts *o)
       && (g & G_EPS))
     cli_usage(c, "--eps is for --model linear (with --model hertz, "
                  "--legendre gives the density)");
+  if (o->mode == MODE_STIFFNESS && o->model == GN_MODULI_MODEL_HERTZ
+      && (g & G_LEGENDRE) && !(g & (G_GAMMA | G_STATE)))
+    cli_usage(c, "--legendre with --model hertz needs the Hertz state: give "
+                 "--gamma or --state (or --model linear for the fabric "
+                 "alone)");
   if (o->mode == MODE_STIFFNESS && o->model == GN_MODULI_MODEL_HERTZ
       && (g & G_STATE) && (g & G_DELTA0))
     cli_usage(c, "--delta0 is not used with --state");
@@ -441,6 +449,11 @@ parse(cli_ctx *c, moduli_opts *o, int argc, char **argv, int *done)
   if (o->mode != MODE_INTEGRALS && o->mode != MODE_NONE && o->ninputs > 0)
     cli_usage(c, "mode %s takes no FILE arguments ('%s')", mode_names[o->mode],
               o->inputs[0]);
+  /* a measured fabric (--legendre) alone is the linear model's: the
+   * Hertz default would add gamma/Delta0 = 0.2 of a strain nobody gave */
+  if (o->mode == MODE_STIFFNESS && o->have_legendre && !(o->given & G_MODEL)
+      && !(o->given & (G_GAMMA | G_STATE)))
+    o->model = GN_MODULI_MODEL_LINEAR;
   if (o->mode != MODE_NONE)
     check_given(c, o);
   return CLI_EXIT_OK;

@@ -167,4 +167,25 @@ run $G integrals -m simpson
 [ $rc -eq 2 ] && grep -q "Try 'granum moduli --help'" "$TMPD/err"; ok $? "an unknown method exits 2"
 run $G linear -o "$TMPD/dir/none/x.tsv"
 [ $rc -eq 1 ]; ok $? "an unwritable output exits 1"
+# stiffness --legendre of a measured fabric: the linear model unless a Hertz
+# state is given (the Hertz default added gamma/Delta0 = 0.2 of a strain
+# nobody measured: an isotropic fabric gave C33/C11 = 1.27).  Isotropy
+# (independent of either model's formulas): C33 = C11, C13 = C12,
+# C44 = C66 = (C11 - C12)/2; and the same row as --model linear -e 0
+run $G stiffness --legendre 0,0,0 --no-header
+c11=$(cut -f 7 "$TMPD/out") c33=$(cut -f 8 "$TMPD/out") c13=$(cut -f 9 "$TMPD/out")
+c44=$(cut -f 10 "$TMPD/out") c66=$(cut -f 11 "$TMPD/out") c12=$(cut -f 12 "$TMPD/out")
+[ $rc -eq 0 ] && near "$c33" "$c11" 1e-14 && near "$c13" "$c12" 1e-14 \
+  && near "$c44" "$(awk -v a="$c11" -v b="$c12" 'BEGIN { printf "%.17g", (a - b) / 2 }')" 1e-14 \
+  && near "$c66" "$c44" 1e-14
+ok $? "stiffness --legendre 0,0,0 (no --model): isotropic, C33 $c33 = C11 $c11"
+run $G stiffness --model linear -e 0 --no-header
+[ $rc -eq 0 ] && [ "$(cut -f 7-12 "$TMPD/out")" = "$(printf '%s\t' "$c11" "$c33" "$c13" "$c44" "$c66" | sed 's/\t$//')	$c12" ]
+ok $? "... the same stiffness as --model linear -e 0"
+run $G stiffness --legendre 0.1 -g 0.2 --no-header
+[ $rc -eq 0 ] && [ "$(cut -f 1 "$TMPD/out")" = 0.2 ]
+ok $? "--legendre with --gamma: the Hertz model at that state"
+run $G stiffness --legendre 0.1 --model hertz
+[ $rc -eq 2 ] && grep -q "needs the Hertz state" "$TMPD/err"
+ok $? "--legendre --model hertz without --gamma or --state: exit 2"
 done_testing
