@@ -62,6 +62,14 @@ gndatadir = $(pkgdatadir)/data
 dist_gndata_DATA =
 gnexamplesdir = $(pkgdatadir)/examples
 dist_gnexamples_DATA =
+# the YADE exporter's usage comment (mk/io.am's yadedir) names the
+# directory it is installed in, not the default prefix's
+install-data-hook:
+	@f='$(DESTDIR)$(yadedir)/granum_export.py'; \
+	sed 's|/usr/local/share/granum/yade|$(yadedir)|g' "$$f" > "$$f.tmp" \
+	  && mv "$$f.tmp" "$$f"
+# the installed data files (tests/tools/install.sh, TESTS below)
+GN_INSTALL_TESTS = tests/tools/install.sh
 
 # ---- tests (TAP: every assertion is counted) -------------------------------
 TEST_EXTENSIONS = .sh
@@ -115,6 +123,7 @@ TESTS = $(GN_TESTS_FIRST) $(GN_TESTS_LONG) tests/tools/numcheck.sh \
 	tests/tools/front.sh
 # the library contract: exported symbols = the headers; GSL never aborts
 TESTS += tests/tools/symbols.sh tests/test-gsl-handler tests/test-enum
+TESTS += $(GN_INSTALL_TESTS)
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md HACKING .ci/run .ci/install tests/install/extern.c \
 	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm

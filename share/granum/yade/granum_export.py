@@ -1,6 +1,8 @@
 """granum_export -- write a YADE simulation as a granum native dump.
 
-From a YADE script (or the YADE prompt):
+From a YADE script (or the YADE prompt), with the directory this file is
+installed in (make install writes it here; pkg-config --variable=yadedir
+granum prints it):
 
     import sys; sys.path.append("/usr/local/share/granum/yade")  # or PYTHONPATH
     from granum_export import write
