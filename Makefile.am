@@ -61,7 +61,19 @@ dist_man5_MANS =
 gndatadir = $(pkgdatadir)/data
 dist_gndata_DATA =
 gnexamplesdir = $(pkgdatadir)/examples
-dist_gnexamples_DATA =
+# the input files the man pages' EXAMPLES read (with the modules' own:
+# mk/tensor.am's stress-uniaxial.tsv) and the demo scripts, installed flat:
+# every example runs in a copy of $(gnexamplesdir) (granum(1), FILES), and
+# tests/tools/examples.sh runs them in a copy of what
+# make install-dist_gnexamplesDATA installs
+dist_gnexamples_DATA = tests/data/state-example.dump tests/data/state-random.dump \
+	tests/data/lammps/hooke-atoms.dump.gz tests/data/lammps/hooke-pairs.dump.gz \
+	tests/data/lammps/tri-atoms.0.dump.gz tests/data/lammps/tri-atoms.1.dump.gz \
+	tests/data/lammps/tri-pairs.0.dump.gz tests/data/lammps/tri-pairs.1.dump.gz \
+	tests/data/model/uniaxial-state.tsv tests/data/moduli-bc.tsv \
+	tests/data/poly-radii.tsv tests/data/tensor-example.tsv \
+	share/data/kumar2014-tableA1-uni.tsv share/examples/demo-dem.sh \
+	share/examples/demo-tensor.sh share/examples/demo-report.sh
 # the YADE exporter's usage comment (mk/io.am's yadedir) names the
 # directory it is installed in, not the default prefix's
 install-data-hook:

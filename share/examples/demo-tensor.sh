@@ -6,8 +6,10 @@
 set -e
 out=${1:?usage: demo-tensor.sh OUTDIR}
 : "${GRANUM:=granum}"
-: "${srcdir:=.}"
-in="$srcdir/share/examples/stress-uniaxial.tsv"
+# the source tree's input under make demo, else the installed one beside
+# this script (PKGDATADIR/examples)
+if [ -n "${srcdir-}" ]; then in="$srcdir/share/examples/stress-uniaxial.tsv"
+else in="$(dirname "$0")/stress-uniaxial.tsv"; fi
 mkdir -p "$out"
 "$GRANUM" tensor --keep time,strain --columns sxx,syy,szz,sxy,sxz,syz \
   --mode uniaxial --axis z "$in" -o "$out/tensor-stress-uniaxial.tsv"

@@ -18,9 +18,14 @@
 # examples run its C programs (built by mk/libexamples.am).
 . "$top_srcdir/tests/tools/lib.sh"
 work="$TMPD/work"
-mkdir -p "$work/tests"
-ln -s "$top_srcdir/share" "$work/share"
-ln -s "$top_srcdir/tests/data" "$work/tests/data"
+# the examples run in a copy of the installed examples directory, as the
+# pages tell a user to (granum(1), FILES): what make install puts in
+# $(pkgdatadir)/examples, installed here under $TMPD -- an input a page
+# names that is not installed fails its example
+(unset MAKEFLAGS MFLAGS MAKELEVEL; ${MAKE:-make} -s -C "$top_builddir" \
+  install-dist_gnexamplesDATA DESTDIR="$TMPD/inst" gnexamplesdir=/examples) > "$TMPD/inst.log" 2>&1
+ok $? "make install-dist_gnexamplesDATA: the examples' inputs install"
+cp -R "$TMPD/inst/examples" "$work"
 bindir=$(dirname "$GRANUM")
 
 # run_page PAGE NAME: the examples of one page
