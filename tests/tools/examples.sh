@@ -1,8 +1,8 @@
 #!/bin/sh
 # examples.sh -- the EXAMPLES of every command's man page are run and their
 # output compared with the page (the convention is HACKING's section 11):
-# inside .nf/.fi, a line "$ COMMAND" is run by sh from a scratch directory
-# that holds share/ and tests/data/ of the source tree (a command goes on
+# inside .nf/.fi, a line "$ COMMAND" is run by sh from a scratch directory,
+# a copy of the installed examples directory (below) (a command goes on
 # over lines that end in \e); the lines after it, up to the next "$ " line
 # or .fi, are what it prints -- standard output, then standard error --
 # compared by "numcheck output" (tests/tools/numcheck.c: fields, numbers
