@@ -91,7 +91,10 @@ TEST_EXTENSIONS = .sh
 # dash's forks and start-up are cheaper than bash's (state.sh 5.4 -> 3.8 s
 # of CPU, manpages.sh 5.4 -> 4.0 s; the same assertions, all pass).
 GN_TEST_SHELL = /bin/sh
-LOG_DRIVER = env AM_TAP_AWK='$(AWK)' $(GN_TEST_SHELL) $(top_srcdir)/build-aux/tap-driver.sh
+# make check GN_TIMELINE=FILE: each test's start, end and CPU time appended
+# to FILE (tests/timeline.sh around the driver; see below)
+GN_TIMELINE_WRAP = $(if $(GN_TIMELINE),$(GN_TEST_SHELL) $(top_srcdir)/tests/timeline.sh)
+LOG_DRIVER = $(GN_TIMELINE_WRAP) env AM_TAP_AWK='$(AWK)' $(GN_TEST_SHELL) $(top_srcdir)/build-aux/tap-driver.sh
 SH_LOG_DRIVER = $(LOG_DRIVER)
 SH_LOG_COMPILER = $(GN_TEST_SHELL)
 # OMP_WAIT_POLICY=passive: libgomp's idle threads sleep instead of spinning
@@ -100,8 +103,20 @@ SH_LOG_COMPILER = $(GN_TEST_SHELL)
 # instead of 10 s, the results bit for bit the same).  OMPI_MCA_ess_singleton_isolated=1: the
 # peers (Debian's lmp and liggghts are Open MPI builds) start as an MPI
 # singleton without forking an orted daemon (0.21 -> 0.10 s of CPU and
-# 1.3 -> 0.6 s of wall a start here; they run one process either way)
+# 1.3 -> 0.6 s of wall a start here; they run one process either way).
+# The tests' scratch files (lib.sh's $TMPD, testutil.h's directories,
+# Python's tempfile) go to $TMPDIR when it is set, else to /dev/shm when
+# it is a writable directory with 2 GB free (h5md.sh alone holds ~570 MB
+# there at its peak), else to /tmp.  tmpfs, not the disk: the h5md,
+# h5corrupt and inputs corpora are thousands of small files; h5md.sh,
+# h5corrupt.sh, inputs.sh and examples.sh took 8.5 -> 6.5 s of system CPU
+# (user unchanged) and 104/86 -> 57/61 s of wall at load 16 (the disk
+# shared with the other builds' writes).
+GN_TEST_TMPDIR := $(shell test -d /dev/shm && test -w /dev/shm \
+	&& df -Pk /dev/shm 2>/dev/null | awk 'NR == 2 && $$4 > 2097152 { print "/dev/shm" }')
 AM_TESTS_ENVIRONMENT = \
+	test -n "$${TMPDIR-}" || test -z '$(GN_TEST_TMPDIR)' \
+	  || { TMPDIR='$(GN_TEST_TMPDIR)'; export TMPDIR; }; \
 	GRANUM='$(abs_top_builddir)/tests/granum'; export GRANUM; \
 	top_srcdir='$(abs_top_srcdir)'; export top_srcdir; \
 	top_builddir='$(abs_top_builddir)'; export top_builddir; \
@@ -129,6 +144,18 @@ tests_tools_numcheck_LINK = $(GN_CHECKLINK)
 # to GN_TESTS_LONG, the others to TESTS; the longest of all
 # (report.sh: 12-16 s of CPU and of wall, chromium's and the signal cases'
 # waits) is GN_TESTS_FIRST.
+# make check's time (issue 8: under 40 s wall on an idle machine, as the
+# README's quick start runs it).  31cb989, idle (load < 0.3): the first
+# make -j2 check after make (it also builds the check programs) 41.6 s wall
+# (48.1 s user, 26.1 s sys), reruns 36.3 s (40.8 user, 22.1 sys).  Then the
+# scratch files moved to tmpfs (GN_TEST_TMPDIR, above): under load 20 the
+# whole make check took 89.6 -> 87.6 s of CPU; its idle wall not measured.
+# Measure in a fresh clone on an idle machine, TMPDIR unset:
+#   ./bootstrap && ./configure -q && make -j2 \
+#   && /usr/bin/time -f '%e s wall %U user %S sys' make -j2 check GN_TIMELINE=$PWD/tl.txt
+# (TMPDIR=/tmp make ... for the disk); tl.txt, sorted by its second column,
+# is the per-test timeline (tests/timeline.sh) whose critical path
+# and idle slots say where the wall time goes.
 GN_TESTS_FIRST =
 GN_TESTS_LONG = tests/tools/examples.sh tests/tools/manpages.sh tests/test-table
 TESTS = $(GN_TESTS_FIRST) $(GN_TESTS_LONG) tests/tools/numcheck.sh \
@@ -137,6 +164,7 @@ TESTS = $(GN_TESTS_FIRST) $(GN_TESTS_LONG) tests/tools/numcheck.sh \
 TESTS += tests/tools/symbols.sh tests/test-gsl-handler tests/test-enum
 TESTS += $(GN_INSTALL_TESTS)
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md HACKING .ci/run .ci/install tests/install/extern.c \
+	tests/timeline.sh \
 	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
 # The check programs are linked by the compiler itself against the static
