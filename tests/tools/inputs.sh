@@ -8,11 +8,11 @@
 # a native snapshot of three spheres in a row, two contacts (lib.sh's snap3)
 snap3 0 >"$TMPD/good.dump"
 # both (convert, state) on one input: statuses in $rc_c, $rc_s
-both() {
-  run "$GRANUM" convert "$@" -o "$TMPD/conv.dump"
-  rc_c=$rc; cp "$TMPD/err" "$TMPD/err_c"
-  run "$GRANUM" state "$@"
-  rc_s=$rc; cp "$TMPD/err" "$TMPD/err_s"; cp "$TMPD/out" "$TMPD/out_s"
+both() { # (stderr and stdout straight to their files: no cp)
+  "$GRANUM" convert "$@" -o "$TMPD/conv.dump" >"$TMPD/out" 2>"$TMPD/err_c"
+  rc_c=$?
+  "$GRANUM" state "$@" >"$TMPD/out_s" 2>"$TMPD/err_s"
+  rc_s=$?
 }
 # refused NAME PATTERN ARGS...: both exit 1, both name PATTERN, no output
 refused() {
