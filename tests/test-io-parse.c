@@ -438,6 +438,27 @@ main(void)
            "the random short fields mix numbers (%ld of %ld) and non-numbers",
            nnum, nrand);
   }
+  {
+    /* white space strtod skips, inside a field: a field of it before a
+     * blank is not the number after the blank (strtod would read "6" and
+     * end beyond the field), alone or in a row; before the digits of the
+     * same field it is what strtod says of the field alone (12.5) */
+    char a[32] = "\f 6", b[32] = "\v\t6", c[32] = "\v12.5 3", d[32] = "1 \r 6";
+    char *pa = a, *pb = b, *pc = c, *pd = d;
+    double va = 0, vb = 0, vc = 0, vd[2] = { 0, 0 };
+    int ra = gni_text_double_row(&pa, &va), rb = gni_text_double(&pb, &vb),
+        rc = gni_text_double_row(&pc, &vc);
+    static const int slot2[2] = { 0, 1 };
+    size_t col = 9;
+    int rd = gni_text_row(&pd, 2, slot2, vd, &col);
+    tap_ok(ra == GNI_TEXT_NOTNUM && pa == a && rb == GNI_TEXT_NOTNUM && pb == b
+               && rc == 0 && vc == 12.5 && pc == c + 5 && rd == GNI_TEXT_NOTNUM
+               && col == 1 && pd == d + 2,
+           "a field of \\f, \\v or \\r before a blank refused (%d, %d; the "
+           "row '1 \\r 6': %d at column %zu), \\v12.5 read as strtod reads "
+           "it (%d, %g)",
+           ra, rb, rd, col, rc, vc);
+  }
 
   nbad = nchecked = 0;
   for (int n = 0; n < 200000; n++) {

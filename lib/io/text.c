@@ -370,6 +370,12 @@ slow_double(char *start, char **pp, double *v)
   double d = strtod(start, &end);
   if (end == start || !is_end(*end))
     return GNI_TEXT_NOTNUM;
+  /* strtod skips leading white space: a field of it ('\f', '\v', '\r')
+   * before a blank would be read as the number after the blank, beyond
+   * the field's end (the row "1 \f 6" as the two numbers 1 and 6) */
+  for (const char *q = start; q < end; q++)
+    if (*q == ' ' || *q == '\t')
+      return GNI_TEXT_NOTNUM;
   *v = d;
   *pp = end;
   return isfinite(d) ? 0 : GNI_TEXT_NONFINITE;
