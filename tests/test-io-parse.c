@@ -740,6 +740,112 @@ main(void)
            got, nlines, wrong, first);
     tu_rmtree(dir);
   }
+  {
+    /* gni_text_fast_row against gni_text_line + gni_text_row on a 3 MB
+     * file of rows (across the 1 MB buffer's refills) of 1..8 columns:
+     * short fields mostly, with long ones (%.17g), exponents, "\r\n" ends,
+     * rows of a field fewer or more, a non-number, blank and ITEM: lines,
+     * leading and trailing blanks; read twice, once by gni_text_fast_row
+     * falling back to the pair where it gives 1, once by the pair alone:
+     * the same codes, values (bits), columns and line numbers on every
+     * line, and a fast row pushed back comes back NUL-terminated. */
+    char dir[512];
+    tu_scratch(dir, sizeof dir, "test-io-parse");
+    const char *path = tu_path(dir, "rows.txt");
+    FILE *f = fopen(path, "w");
+    if (!f)
+      return 99;
+    size_t total = 0, nrow = 0;
+    while (total < 3000000) {
+      char l[400];
+      int n = 0;
+      uint64_t kind = next() % 64;
+      if (kind == 0) {
+        n = sprintf(l, "ITEM: ATOMS id x");
+      } else if (kind == 1) {
+        n = sprintf(l, "%s", (next() & 1) ? "" : "   ");
+      } else {
+        size_t nf = 4 + (kind == 2) - (kind == 3);
+        for (size_t q = 0; q < nf; q++) {
+          uint64_t u = next() % 40;
+          double x = (double)(int64_t)next() / 9.2233720368547758e18
+                     * pow(10.0, (double)(next() % 12) - 6.0);
+          n += sprintf(l + n, "%s",
+                       q == 0         ? ((next() % 8) ? "" : "  ")
+                       : (next() % 4) ? " "
+                                      : "\t ");
+          if (u == 0)
+            n += sprintf(l + n, "%.17g", x);
+          else if (u == 1)
+            n += sprintf(l + n, "x%g", x);
+          else if (u < 20)
+            n += sprintf(l + n, "%ld", (long)(next() % 10000000));
+          else if (u < 30)
+            n += sprintf(l + n, "%.8f", x);
+          else
+            n += sprintf(l + n, "%g", x);
+        }
+        if (!(next() % 8))
+          n += sprintf(l + n, "  ");
+      }
+      fwrite(l, 1, (size_t)n, f);
+      fputs(next() % 16 ? "\n" : "\r\n", f);
+      total += (size_t)n + 1;
+      nrow++;
+    }
+    fclose(f);
+    static const int slot[4] = { 0, -1, 1, 2 };
+    gni_text *ta = NULL, *tb = NULL;
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    size_t nfast = 0, nlines = 0, wrong = 0, first = 0, nback = 0;
+    int ra = gni_text_open(&ta, path, &e), rb = gni_text_open(&tb, path, &e);
+    while (ra == GN_OK && rb == GN_OK) {
+      double va[3] = { -1, -1, -1 }, vb[3] = { -1, -1, -1 };
+      char *la, *lb, *pa, *pb;
+      size_t len, ca = 0, cb = 0;
+      int fa = -1, fb = -1, fast = 0;
+      if (gni_text_fast_row(ta, 4, slot, va, &la) == 0) {
+        fast = 1;
+        fa = 0;
+        nfast++;
+        if (nfast % 7 == 0) { /* pushed back, read again as a string */
+          gni_text_unget(ta);
+          char *again;
+          nback++;
+          if (gni_text_line(ta, &again, &len, &e) != GN_OK || again != la
+              || strlen(again) != len || strchr(again, '\n'))
+            fa = -9;
+        }
+      } else if ((ra = gni_text_line(ta, &la, &len, &e)) == GN_OK) {
+        pa = la;
+        fa = gni_text_row(&pa, 4, slot, va, &ca);
+      }
+      if ((rb = gni_text_line(tb, &lb, &len, &e)) == GN_OK) {
+        pb = lb;
+        fb = gni_text_row(&pb, 4, slot, vb, &cb);
+      }
+      if (ra != GN_OK || rb != GN_OK)
+        break;
+      nlines++;
+      /* a fast row is a row gni_text_row reads; its values the same */
+      int ok = fa == fb && gni_text_lineno(ta) == gni_text_lineno(tb)
+               && (fast ? fb == 0 : ca == cb)
+               && (fb != 0 || memcmp(va, vb, sizeof va) == 0);
+      if (!ok && !wrong++)
+        first = nlines;
+    }
+    gni_text_close(&ta);
+    gni_text_close(&tb);
+    tap_ok(ra == GN_EOF && rb == GN_EOF && nlines == nrow && wrong == 0
+               && nfast > nrow / 4 && nfast < nrow - nrow / 8 && nback > 0,
+           "gni_text_fast_row = gni_text_line + gni_text_row on %zu of %zu "
+           "lines (%zu fast, %zu of them pushed back; short, long, exponent, "
+           "CRLF, few, many, bad, blank, ITEM: rows): %zu differ (the first: "
+           "line %zu)",
+           nlines, nrow, nfast, nback, wrong, first);
+    tu_rmtree(dir);
+  }
   tap_ok(gni_text_count_fields("  a b\t c  ") == 3
              && gni_text_count_fields("") == 0,
          "field count");

@@ -602,6 +602,30 @@ parse_row(gni_text *t, char *line, const dhead *h, const int *slot,
                       (int)(end - p > 40 ? 40 : end - p), p);
 }
 
+/* Row r of piece pc by gni_text_fast_row, when it is one of the rows the
+ * header counts: 1 when read (into vals, *line its line).  Tried while it
+ * reads more rows of the snapshot than it misses, after 16 misses (a dump
+ * of %.17g fields has few short rows: its rows then go the usual way at
+ * once). */
+typedef struct {
+  int on;
+  size_t ok, miss;
+} fast_rows;
+static inline int
+fast_row(fast_rows *fr, gni_text *t, const dhead *h, size_t pc, size_t r,
+         const int *slot, double *vals, char **line)
+{
+  if (!fr->on || h->npiece[pc] == ROWS_BY_INDEX || r >= h->npiece[pc])
+    return 0;
+  if (gni_text_fast_row(t, h->ncol, slot, vals, line) == 0) {
+    fr->ok++;
+    return 1;
+  }
+  if (++fr->miss > 16 && fr->miss > fr->ok)
+    fr->on = 0;
+  return 0;
+}
+
 /* ------------------------------------------------------------ atoms */
 
 enum {
@@ -1400,9 +1424,10 @@ columns_changed(char **planned, const dhead *h, gn_errctx *e)
 /* Field `col` (0-based) of a data line as written: its start and length
  * (for messages that must show the field itself, not its double). */
 static int
-field_of(const char *line, int col, const char **f)
+field_of(char *line, int col, const char **f)
 {
-  char *p = gni_text_skip_blanks((char *)line);
+  gni_text_line_end(line); /* a row of gni_text_fast_row */
+  char *p = gni_text_skip_blanks(line);
   for (int c = 0; c < col && *p; c++)
     p = gni_text_skip_blanks(gni_text_skip_field(p));
   char *q = gni_text_skip_field(p);
@@ -1529,17 +1554,21 @@ read_atoms(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   int has_iflags
       = a->slot[A_IX] >= 0 && a->slot[A_IY] >= 0 && a->slot[A_IZ] >= 0;
   double v[A_N + WALL_COLS * WALL_SETS];
+  fast_rows fr = { 1, 0, 0 };
   for (size_t pc = 0; pc < L->atoms.npiece; pc++) {
     gni_text *t = L->atoms.piece[pc];
     for (size_t r = 0;; r++) {
       char *line;
-      rc = piece_row(&L->atoms, h, pc, r, s->n, &line, e);
-      if (rc == GN_EOF)
-        break;
-      if (rc != GN_OK)
-        return rc;
-      if ((rc = parse_row(t, line, h, L->aslot, v, e)) != GN_OK)
-        return rc;
+      /* the counted rows straight from the buffer when they can be */
+      if (!fast_row(&fr, t, h, pc, r, L->aslot, v, &line)) {
+        rc = piece_row(&L->atoms, h, pc, r, s->n, &line, e);
+        if (rc == GN_EOF)
+          break;
+        if (rc != GN_OK)
+          return rc;
+        if ((rc = parse_row(t, line, h, L->aslot, v, e)) != GN_OK)
+          return rc;
+      }
       /* ids are read as doubles (LIGGGHTS writes them so): exact below
        * 2^53 (a double 2^53 may be the field 2^53 + 1 rounded) */
       if (!(fabs(v[A_ID]) < 9007199254740992.0)) {
@@ -1690,17 +1719,20 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
    * the other forms) */
   int f_only = c->mode_f == 0 && c->slot[K_FTX] < 0 && c->slot[K_FNX] < 0;
   size_t nrows = 0; /* rows of the snapshot so far (kept or not) */
+  fast_rows fr = { 1, 0, 0 };
   for (size_t pc = 0; pc < L->contacts.npiece; pc++) {
     gni_text *t = L->contacts.piece[pc];
     for (size_t r = 0;; r++, nrows++) {
       char *line;
-      rc = piece_row(&L->contacts, h, pc, r, nrows, &line, e);
-      if (rc == GN_EOF)
-        break;
-      if (rc != GN_OK)
-        return rc;
-      if ((rc = parse_row(t, line, h, L->cslot, v, e)) != GN_OK)
-        return rc;
+      if (!fast_row(&fr, t, h, pc, r, L->cslot, v, &line)) {
+        rc = piece_row(&L->contacts, h, pc, r, nrows, &line, e);
+        if (rc == GN_EOF)
+          break;
+        if (rc != GN_OK)
+          return rc;
+        if ((rc = parse_row(t, line, h, L->cslot, v, e)) != GN_OK)
+          return rc;
+      }
       size_t ij[2];
       for (int q = 0; q < 2; q++) {
         double idv = v[K_ID1 + q];

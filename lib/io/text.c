@@ -33,7 +33,9 @@ struct gni_text {
   char *last; /* the last line handed out, for gni_text_unget */
   size_t last_len;
   int pushed;
-  off_t size; /* bytes of a regular file (0: a pipe, unknown) */
+  int last_raw;  /* last ends at its '\n', not NUL-terminated (fast_row) */
+  size_t lastnl; /* the last '\n' of buf[start, end), SIZE_MAX: none */
+  off_t size;    /* bytes of a regular file (0: a pipe, unknown) */
   char path[256];
 };
 
@@ -72,6 +74,7 @@ gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
   gzbuffer(t->gz, GNI_TEXT_GZBUF);
   t->cap = GNI_TEXT_BUF0;
   t->nul = SIZE_MAX;
+  t->lastnl = SIZE_MAX;
   t->buf = calloc(1, t->cap + GNI_TEXT_PAD);
   if (!t->buf) {
     gzclose(t->gz);
@@ -148,6 +151,9 @@ fill(gni_text *t, gn_errctx *e)
     t->end -= t->start;
     if (t->nul != SIZE_MAX)
       t->nul -= t->start;
+    t->lastnl = t->lastnl != SIZE_MAX && t->lastnl >= t->start
+                    ? t->lastnl - t->start
+                    : SIZE_MAX;
     t->start = 0;
   }
   if (t->end + 1 >= t->cap) {
@@ -186,6 +192,11 @@ fill(gni_text *t, gn_errctx *e)
     if (z)
       t->nul = (size_t)(z - t->buf);
   }
+  for (size_t k = (size_t)got; k-- > 0;) /* memrchr, which is GNU's */
+    if (t->buf[t->end + k] == '\n') {
+      t->lastnl = t->end + k;
+      break;
+    }
   t->end += (size_t)got;
   memset(t->buf + t->end, 0, GNI_TEXT_PAD);
   return GN_OK;
@@ -232,6 +243,10 @@ gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e)
     t->lineno++;
     *line = t->last;
     *len = t->last_len;
+    if (t->last_raw) { /* a row of gni_text_fast_row, now a string */
+      t->last[t->last_len] = '\0';
+      t->last_raw = 0;
+    }
     return GN_OK;
   }
   t->last = NULL;
@@ -242,6 +257,7 @@ gni_text_line(gni_text *t, char **line, size_t *len, gn_errctx *e)
       return nul_error(t, e);
     if (nl) {
       *nl = '\0';
+      t->last_raw = 0;
       t->start = (size_t)(nl - t->buf) + 1;
       *line = finish_line(t, s, (size_t)(nl - s), len);
       return GN_OK;
@@ -646,13 +662,18 @@ digits_n(const char *p, unsigned n)
 /* The bytes of x that end a field (NUL, blank, tab) as the low 16 bits'
  * mask, byte 0 the lowest. */
 static GNI_ALWAYS_INLINE unsigned
-field_end_mask(__m128i x)
+field_end_mask_at(__m128i x, char eol)
 {
   __m128i endb
-      = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(x, _mm_setzero_si128()),
+      = _mm_or_si128(_mm_or_si128(_mm_cmpeq_epi8(x, _mm_set1_epi8(eol)),
                                   _mm_cmpeq_epi8(x, _mm_set1_epi8(' '))),
                      _mm_cmpeq_epi8(x, _mm_set1_epi8('\t')));
   return (unsigned)_mm_movemask_epi8(endb);
+}
+static GNI_ALWAYS_INLINE unsigned
+field_end_mask(__m128i x)
+{
+  return field_end_mask_at(x, '\0');
 }
 
 /* The short fields of LAMMPS's %g and of fixed-point forms, [+-]digits
@@ -667,11 +688,11 @@ field_end_mask(__m128i x)
  * text_impl.h).  Returns 0 with *pp and *v set, or -1 when the field has
  * another form (nothing set).  Reads p[0..15]. */
 static GNI_ALWAYS_INLINE int
-short_double(char **pp, double *v)
+short_double_at(char **pp, double *v, char eol)
 {
   const char *p = *pp;
   __m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
-  unsigned endm = field_end_mask(x);
+  unsigned endm = field_end_mask_at(x, eol);
   /* bytes 0x80..0xff are negative here: not digits */
   __m128i dig = _mm_and_si128(_mm_cmpgt_epi8(x, _mm_set1_epi8('0' - 1)),
                               _mm_cmpgt_epi8(_mm_set1_epi8('9' + 1), x));
@@ -698,6 +719,11 @@ short_double(char **pp, double *v)
   *v = p[0] == '-' ? -y : y;
   *pp = (char *)p + len;
   return 0;
+}
+static GNI_ALWAYS_INLINE int
+short_double(char **pp, double *v)
+{
+  return short_double_at(pp, v, '\0');
 }
 #endif
 
@@ -801,6 +827,57 @@ gni_text_row(char **pp, size_t ncol, const int *slot, double *vals, size_t *col)
   *pp = p;
   *col = ncol;
   return *p ? GNI_TEXT_MANY : 0;
+}
+
+int
+gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
+                  char **line)
+{
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__       \
+    && defined(__SSE2__)                                                       \
+    && (!defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD == 0)
+  /* a whole line in the buffer, no NUL byte before its end, nothing
+   * pushed back */
+  if (t->pushed || t->lastnl == SIZE_MAX || t->lastnl < t->start
+      || (t->nul != SIZE_MAX && t->nul <= t->lastnl))
+    return 1;
+  char *s = t->buf + t->start, *p = gni_text_skip_blanks(s);
+  /* the fields end at a blank or the line's '\n' (which lies at or before
+   * lastnl: the 16-byte loads stay within the buffer and its zeros) */
+  for (size_t k = 0; k < ncol; k++) {
+    if (*p == '\n')
+      goto miss;
+    if (slot[k] >= 0) {
+      if (short_double_at(&p, &vals[slot[k]], '\n') != 0)
+        goto miss;
+    } else {
+      __m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
+      unsigned endm = field_end_mask_at(x, '\n');
+      if (!endm)
+        goto miss;
+      p += __builtin_ctz(endm);
+    }
+    p = gni_text_skip_blanks(p);
+  }
+  if (*p != '\n')
+    goto miss;
+  t->lineno++;
+  t->last = s;
+  t->last_len = (size_t)(p - s);
+  t->last_raw = 1;
+  t->start = (size_t)(p - t->buf) + 1;
+  *line = s;
+  return 0;
+miss:
+  return 1;
+#else
+  (void)t;
+  (void)ncol;
+  (void)slot;
+  (void)vals;
+  (void)line;
+  return 1;
+#endif
 }
 
 int

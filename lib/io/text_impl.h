@@ -104,6 +104,28 @@ int gni_text_double_row(char **p, double *v);
  * fields found) or GNI_TEXT_MANY (*p at the first field beyond ncol). */
 int gni_text_row(char **p, size_t ncol, const int *slot, double *vals,
                  size_t *col);
+/* gni_text_line and gni_text_row in one, for the rows of a dump: the next
+ * line parsed straight from t's buffer, without its line search, its NUL
+ * and the calls between -- when every field is a short one
+ * (gni_text_double_row's: %g and fixed-point forms) and the line ends in
+ * '\n' within the buffer, with no NUL before.  0: the row read into vals
+ * (the same bits as gni_text_row's), its line counted (gni_text_lineno)
+ * and *line its first byte; the line ends at its '\n', not a NUL (call
+ * gni_text_line_end to make it a string; gni_text_unget and gni_text_line
+ * give it back NUL-terminated).  1: not read, nothing consumed (vals may
+ * be written): read it with gni_text_line and gni_text_row, which give its
+ * values or its error as they always did. */
+int gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
+                      char **line);
+/* NUL-terminate a line of gni_text_fast_row at its '\n' (a line of
+ * gni_text_line: no change). */
+static inline void
+gni_text_line_end(char *line)
+{
+  while (*line && *line != '\n')
+    line++;
+  *line = '\0';
+}
 /* A long integer field: decimal digits with an optional sign, exact over
  * the whole range of long (beyond it: GNI_TEXT_NOTNUM); a field such as
  * "17.0" or "1.7e1" whose nearest double is an integer below 2^53 in
