@@ -417,6 +417,116 @@ line_integral(void)
   gn_snapshot_free(&s);
 }
 
+/* ---- the Gaussian's cell weights where the support spans a whole number
+ * of cells ------------------------------------------------------------------
+ * Non-periodic box [0,L]^3, 10^3 cells, the Gaussian of width 0.5 cut at
+ * 3 widths (2c = 3): L = 15 makes 2c exactly two cells, so that a point at
+ * x = 6 has both ends of its support on cell faces (4.5 and 7.5) and the
+ * count of faces inside it turns on rounding (gn_cg's per-point fallback);
+ * L = 16 for cells of 1.6.  A contact from x_i = (X0, 7.2, 7.9) along
+ * l = (1.7, 0, 0): sc_xx of cell (k, j, m) is f_x l_x W_k w_j w_m / V,
+ * w_j, w_m the fixed y and z cell weights (differences of
+ * gn_cg_kernel_cdf, libm's erf) and W_k = int_0^1 [cdf(e_{k+1} - x(s)) -
+ * cdf(e_k - x(s))] ds by composite Simpson with 2000 panels on each piece
+ * between the kinks (where a face crosses x(s) +- c; error < 1e-14 on the
+ * smooth pieces).  The default quadrature is documented within 1e-12 of
+ * the contact (the cdf table's 1e-13 included); the cells' sum is exactly
+ * f_x l_x / V up to round-off. */
+static double
+piece_simpson(const gn_cg_opts *o, double x0, double lx, double e0, double e1,
+              double s0, double s1)
+{
+  int n = 2000;
+  double h = (s1 - s0) / n, sum = 0;
+  for (int k = 0; k <= n; k++) {
+    double x = x0 - (s0 + k * h) * lx;
+    double v = gn_cg_kernel_cdf(o, e1 - x) - gn_cg_kernel_cdf(o, e0 - x);
+    sum += (k == 0 || k == n ? 1 : k % 2 ? 4 : 2) * v;
+  }
+  return sum * h / 3;
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static void
+whole_support(void)
+{
+  const double Ls[2] = { 15, 16 }, X0s[2] = { 6.0, 6.3 };
+  for (int t = 0; t < 4; t++) {
+    double L = Ls[t / 2], X0 = X0s[t % 2], h = L / 10, lx = 1.7;
+    gn_snapshot s;
+    gn_snapshot_init(&s);
+    for (int a = 0; a < 3; a++) {
+      s.box.lo[a] = 0;
+      s.box.hi[a] = L;
+    }
+    double xi[3] = { X0, 7.2, 7.9 }, xj[3] = { X0 - lx, 7.2, 7.9 };
+    double f[3] = { 2.3, 0.4, -0.1 };
+    gn_snapshot_add_particle(&s, 1, xi, 0.9);
+    gn_snapshot_add_particle(&s, 2, xj, 0.9);
+    gn_snapshot_add_contact(&s, 0, 1, f);
+    gn_cg_opts o;
+    gn_cg_opts_init(&o);
+    o.n[0] = o.n[1] = o.n[2] = 10;
+    o.width = 0.5;
+    gn_cg_grid g;
+    gn_errctx e;
+    int rc = gn_cg_grid_init(&g, &o, &s.box, &e);
+    if (rc == GN_OK)
+      rc = gn_cg_add(&g, &s, NULL, &e);
+    tap_ok(rc == GN_OK, "whole support L = %g x0 = %g: the grid (%d)", L, X0,
+           rc);
+    double c = o.width * o.cutoff, V = h * h * h, T = f[0] * lx / V;
+    double wy[10], wz[10], wx[10];
+    for (int k = 0; k < 10; k++) {
+      double e0 = k * h, e1 = (k + 1) * h;
+      wy[k] = gn_cg_kernel_cdf(&o, e1 - 7.2) - gn_cg_kernel_cdf(&o, e0 - 7.2);
+      wz[k] = gn_cg_kernel_cdf(&o, e1 - 7.9) - gn_cg_kernel_cdf(&o, e0 - 7.9);
+      /* kinks: s where a face e of cell k crosses x(s) +- c */
+      double brk[8] = { 0, 1 };
+      int nb = 2;
+      const double es[2] = { e0, e1 }, sg[2] = { -1, 1 };
+      for (int i = 0; i < 2; i++)
+        for (int q = 0; q < 2; q++) {
+          double sb = (X0 - es[i] + sg[q] * c) / lx;
+          if (sb > 0 && sb < 1)
+            brk[nb++] = sb;
+        }
+      qsort(brk, (size_t)nb, sizeof *brk, cmp_double);
+      wx[k] = 0;
+      for (int p = 0; p + 1 < nb; p++)
+        wx[k] += piece_simpson(&o, X0, lx, e0, e1, brk[p], brk[p + 1]);
+    }
+    double err = 0, sum = 0;
+    size_t nonzero = 0;
+    for (size_t m = 0; rc == GN_OK && m < 10; m++)
+      for (size_t j = 0; j < 10; j++)
+        for (size_t k = 0; k < 10; k++) {
+          gn_cg_cell cell;
+          gn_cg_cell_get(&g, k + 10 * (j + 10 * m), &cell);
+          double want = T * wx[k] * wy[j] * wz[m];
+          double d = fabs(cell.sc[0] - want);
+          err = !(d <= err) ? d : err; /* NaN sticks */
+          sum += cell.sc[0];
+          nonzero += cell.sc[0] != 0;
+        }
+    tap_ok(err <= 1e-12 * fabs(T) && nonzero >= 18,
+           "whole support L = %g x0 = %g: sc_xx of %zu cells within %.3g of "
+           "the contact (Simpson between the kinks; 1e-12 documented)",
+           L, X0, nonzero, err / fabs(T));
+    near(sum, T, 1e-14, 0,
+         "whole support L = %g x0 = %g: the cells' sc_xx sum to f_x l_x / V", L,
+         X0);
+    gn_cg_grid_free(&g);
+    gn_snapshot_free(&s);
+  }
+}
+
 /* ---- affine shear of a lattice --------------------------------------------
  * Simple cubic lattice, spacing 1, sites (i+1/2, j+1/2, k+1/2) in a box
  * periodic in x, y ([0,6)) and walled in z ([0,8]); v = (gamma z, 0, 0).
@@ -1183,6 +1293,7 @@ main(void)
   integrals();
   want_bits();
   line_integral();
+  whole_support();
   line_integral_grid();
   layout_widen();
   layout_widen_walls();

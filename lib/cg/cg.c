@@ -1,6 +1,7 @@
 /* cg.c -- coarse-grained fields on a profile or a grid (see gn_cg.h). */
 #include <config.h>
 
+#include <limits.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -277,7 +278,7 @@ static int
 gauss_table(gn_cg_grid *g)
 {
   double w = g->o.width, kc = g->o.cutoff, c = w * kc;
-  double *t = malloc((3 * (GTAB + 2) + 4 * GTAB) * sizeof *t);
+  double *t = malloc((3 * (GTAB + 2) + 4 * (GTAB + 1)) * sizeof *t);
   if (!t)
     return GN_ENOMEM;
   double gnorm = 1.0 / erf(kc / sqrt(2.0));
@@ -300,6 +301,9 @@ gauss_table(gn_cg_grid *g)
     P[4 * k + 2] = 3 * (y1 - y0) - 2 * d0 - d1;
     P[4 * k + 3] = 2 * (y0 - y1) + d0 + d1;
   }
+  /* interval GTAB: the constant 1 at and beyond +c (gcell_weights) */
+  P[4 * GTAB] = 1;
+  P[4 * GTAB + 1] = P[4 * GTAB + 2] = P[4 * GTAB + 3] = 0;
   g->gtab = t;
   return GN_OK;
 }
@@ -369,31 +373,88 @@ ax_weights(const cg_axis *ax, double x, long *k0p, double *w)
   return cell_weights(ax, x, k0, k1, w, 0);
 }
 
-/* ax_weights of a Gaussian cell-mean axis at the nn points x0 - s[k] l,
- * in one loop: weights at w + k mm, first raw cell k0[k], count m[k];
- * the lowest first cell and the highest last one into *lo, *hi. */
-static void
-gcell_weights(const cg_axis *ax, double x0, double l, const double *s,
-              size_t nn, int mm, double *w, long *k0, long *m, long *lo,
-              long *hi)
+/* gcell_weights' points with ne edges each (a constant at each call, so
+ * that the loop over the edges unrolls); returns whether every point had
+ * at most ne edges (else those by cell_weights, their counts in m) */
+static inline __attribute__((always_inline)) int
+gcell_points(const cg_axis *ax, double x0, double l, const double *s, size_t nn,
+             int mm, double *w, long *k0, long *m, long *lo, long *hi,
+             const int ne)
 {
-  long kl = 0, kh = -1;
-  const double c = ax->c, hinv = ax->hinv, base = ax->lo;
+  long kl = LONG_MAX, kh = LONG_MIN;
+  int uniform = 1;
+  const double c = ax->c, hinv = ax->hinv, base = ax->lo, h = ax->h;
+  const double tinv = ax->tinv, tmax = GTAB;
+  const double *ptab = ax->ptab;
   for (size_t k = 0; k < nn; k++) {
-    double x = x0 - s[k] * l;
+    double x = x0 - s[k] * l, *wk = w + k * (size_t)mm;
     long a = ifloor((x - c - base) * hinv);
     long b = ifloor((x + c - base) * hinv);
     if (b - a >= CG_MAXW)
       b = a + CG_MAXW - 1;
     k0[k] = a;
-    m[k] = cell_weights(ax, x, a, b, w + k * (size_t)mm, 1);
-    if (k == 0 || a < kl)
-      kl = a;
-    if (k == 0 || b > kh)
-      kh = b;
+    if (b - a > ne) {
+      m[k] = cell_weights(ax, x, a, b, wk, 1);
+      uniform = 0;
+    } else {
+      double prev = 0;
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+      for (int e = 0; e < ne; e++) {
+        double u = base + (double)(a + e + 1) * h - x;
+        double t = (u + c) * tinv;
+        t = t > 0 ? t : 0;
+        t = t < tmax ? t : tmax;
+        long q = (long)t;
+        double th = t - (double)q;
+        const double *P = ptab + 4 * q;
+        double next = ((P[3] * th + P[2]) * th + P[1]) * th + P[0];
+        wk[e] = next - prev;
+        prev = next;
+      }
+      wk[ne] = 1 - prev;
+      m[k] = ne + 1;
+      b = a + ne;
+    }
+    kl = a < kl ? a : kl;
+    kh = b > kh ? b : kh;
   }
-  *lo = kl;
-  *hi = kh;
+  *lo = nn > 0 ? kl : 0;
+  *hi = nn > 0 ? kh : -1;
+  return uniform;
+}
+
+/* ax_weights of a Gaussian cell-mean axis at the nn points x0 - s[k] l,
+ * in one loop: weights at w + k mm, first raw cell k0[k], count m[k];
+ * the lowest first cell and the highest last one into *lo, *hi.  Every
+ * point gets the same count mm - 1 of cells (mm = ax->mmax): the cdf at
+ * the mm - 2 edges above its first cell, without branches: the table's
+ * coordinate clamped to [0, GTAB], whose ends give 0 and 1 exactly (the
+ * table's interval GTAB is the constant 1), so that an edge beyond x + c
+ * gives a weight 0, the weights of the other cells are gauss_cdf_fast's,
+ * bit for bit (but for an edge within rounding of x + c, whose t rounds
+ * to GTAB: 1 here, the cubic of interval GTAB - 1 at th = 1 there), and
+ * they still telescope to 1.  A point spanning more edges (only when
+ * mm = CG_MAXW, or within rounding of a whole 2c / h) by cell_weights.
+ * Returns whether every point had mm - 1 cells. */
+static int
+gcell_weights(const cg_axis *ax, double x0, double l, const double *s,
+              size_t nn, int mm, double *w, long *k0, long *m, long *lo,
+              long *hi)
+{
+  switch (mm - 2) {
+  case 1:
+    return gcell_points(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, 1);
+  case 2:
+    return gcell_points(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, 2);
+  case 3:
+    return gcell_points(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, 3);
+  case 4:
+    return gcell_points(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, 4);
+  default:
+    return gcell_points(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, mm - 2);
+  }
 }
 
 /* Breakpoints of the weights of axis ax along x(s) = x0 - s l, s in (0,1),
@@ -753,6 +814,68 @@ grow(void **p, size_t *cap, size_t need, size_t size)
   return GN_OK;
 }
 
+/* The nodes of a segment (deposit_segment's pass 2): per axis the cell
+ * weights of each node (one set when the segment does not move along it),
+ * the first raw cell, the count; the block's lowest cell and size. */
+typedef struct {
+  size_t nn;
+  const double *nw;
+  const double *wa[3];
+  const long *k0a[3], *ma[3];
+  long kmin[3], nk[3];
+  int fixed[3], mm[3];
+} cg_nodes;
+
+/* The block's cell weights: sum over the nodes of the node's weight times
+ * the product of its three axes' cell weights.  cx > 0: every node has
+ * cx cells along x (a constant at each call: the inner loop unrolls);
+ * 0: each node's own count.  The same products and sums in the same order
+ * either way. */
+static inline __attribute__((always_inline)) void
+cg_contract(const cg_nodes *cn, double *blk, const long cx)
+{
+  const long nk0 = cn->nk[0], nk1 = cn->nk[1];
+  for (size_t k = 0; k < cn->nn; k++) {
+    size_t kx = cn->fixed[0] ? 0 : k, ky = cn->fixed[1] ? 0 : k,
+           kz = cn->fixed[2] ? 0 : k;
+    const double *restrict wx = cn->wa[0] + kx * (size_t)cn->mm[0],
+                           *restrict wy = cn->wa[1] + ky * (size_t)cn->mm[1],
+                           *restrict wz = cn->wa[2] + kz * (size_t)cn->mm[2];
+    long mx = cx > 0 ? cx : cn->ma[0][kx], my = cn->ma[1][ky],
+         mz = cn->ma[2][kz];
+    long ox = cn->k0a[0][kx] - cn->kmin[0], oy = cn->k0a[1][ky] - cn->kmin[1],
+         oz = cn->k0a[2][kz] - cn->kmin[2];
+    double wq = cn->nw[k];
+    for (long c = 0; c < mz; c++) {
+      double wzq = wq * wz[c];
+      double *row
+          = blk + ((size_t)(oz + c) * (size_t)nk1 + (size_t)oy) * (size_t)nk0
+            + ox;
+      for (long b = 0; b < my; b++, row += nk0) {
+        double wyz = wzq * wy[b];
+        long a = 0;
+#ifdef __SSE2__ /* two at a time: the same products and sums */
+        if (cx > 0) {
+          __m128d w2 = _mm_set1_pd(wyz);
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+          for (; a + 1 < cx; a += 2)
+            _mm_storeu_pd(row + a,
+                          _mm_add_pd(_mm_loadu_pd(row + a),
+                                     _mm_mul_pd(w2, _mm_loadu_pd(wx + a))));
+        }
+#endif
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 8
+#endif
+        for (; a < mx; a++)
+          row[a] += wyz * wx[a];
+      }
+    }
+  }
+}
+
 /* The line integral of contact tensor T (9) along x0 - s l into sacc at
  * off.  Three passes: the quadrature nodes of the pieces between the
  * breakpoints; per axis, the cell weights at every node (once: an axis
@@ -835,7 +958,7 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   /* pass 2: per axis the cells' weights at each node, and the block */
   double *wa[3];
   long *k0a[3], *ma[3], kmin[3], nk[3];
-  int fixed[3];
+  int fixed[3], uniform[3] = { 0, 0, 0 };
   size_t nblock = 1, nmap = 0;
   double *wp = nw + nn;
   for (int a = 0; a < 3; a++) {
@@ -848,8 +971,8 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
     size_t nq = fixed[a] ? (nn > 0) : nn;
     long lo = 0, hi = -1;
     if (ax[a].gcell)
-      gcell_weights(&ax[a], x0[a], l[a], ns, nq, mm, wa[a], k0a[a], ma[a], &lo,
-                    &hi);
+      uniform[a] = gcell_weights(&ax[a], x0[a], l[a], ns, nq, mm, wa[a], k0a[a],
+                                 ma[a], &lo, &hi);
     else
       for (size_t k = 0; k < nq; k++) {
         long k0;
@@ -878,27 +1001,32 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   }
   double *blk = g->seg;
   memset(blk, 0, nblock * sizeof *blk);
-  int mm0 = ax[0].mmax, mm1 = ax[1].mmax, mm2 = ax[2].mmax;
-  for (size_t k = 0; k < nn; k++) {
-    size_t kx = fixed[0] ? 0 : k, ky = fixed[1] ? 0 : k, kz = fixed[2] ? 0 : k;
-    const double *wx = wa[0] + kx * (size_t)mm0, *wy = wa[1] + ky * (size_t)mm1,
-                 *wz = wa[2] + kz * (size_t)mm2;
-    long mx = ma[0][kx], my = ma[1][ky], mz = ma[2][kz];
-    long ox = k0a[0][kx] - kmin[0], oy = k0a[1][ky] - kmin[1],
-         oz = k0a[2][kz] - kmin[2];
-    double wq = nw[k];
-    for (long c = 0; c < mz; c++) {
-      double wzq = wq * wz[c];
-      double *row
-          = blk
-            + ((size_t)(oz + c) * (size_t)nk[1] + (size_t)oy) * (size_t)nk[0]
-            + ox;
-      for (long b = 0; b < my; b++, row += nk[0]) {
-        double wyz = wzq * wy[b];
-        for (long a = 0; a < mx; a++)
-          row[a] += wyz * wx[a];
-      }
-    }
+  /* the x cells' count a constant of the loop when every node has the
+   * same (cg_contract) */
+  cg_nodes cn = { nn,
+                  nw,
+                  { wa[0], wa[1], wa[2] },
+                  { k0a[0], k0a[1], k0a[2] },
+                  { ma[0], ma[1], ma[2] },
+                  { kmin[0], kmin[1], kmin[2] },
+                  { nk[0], nk[1], nk[2] },
+                  { fixed[0], fixed[1], fixed[2] },
+                  { ax[0].mmax, ax[1].mmax, ax[2].mmax } };
+  switch (uniform[0] ? ax[0].mmax - 1 : 0) {
+  case 2:
+    cg_contract(&cn, blk, 2);
+    break;
+  case 3:
+    cg_contract(&cn, blk, 3);
+    break;
+  case 4:
+    cg_contract(&cn, blk, 4);
+    break;
+  case 5:
+    cg_contract(&cn, blk, 5);
+    break;
+  default:
+    cg_contract(&cn, blk, 0);
   }
   /* pass 3: the block into the grid */
   long *map[3];
