@@ -17,6 +17,7 @@ typedef struct {
   cli_loop loop; /* the dump options and FILE operands */
   gn_cg_particle_opts po;
   int sphere_volume; /* 1: V_p; 0: V_p / nu (the particle's share) */
+  double nu;         /* --nu: the nu of the share; NaN: the box's */
   int table;         /* --table: a granum table instead of the dump */
 } particles_cli;
 
@@ -44,6 +45,8 @@ usage(FILE *fp)
       "point]\n"
       "      --volume sphere|share  divide by the sphere volume V_p or by its\n"
       "                         share of the box V_p / nu [share]\n"
+      "      --nu X             the nu of that share: the packing's (granum\n"
+      "                         state --region) [the box's]\n"
       "      --tension-positive stress with tension positive [compression]\n"
       "      --table            a granum table (one block per snapshot)\n"
       "                         instead of the dump\n"
@@ -59,7 +62,8 @@ enum {
   OPT_HALF,
   OPT_VOLUME,
   OPT_TENSION,
-  OPT_TABLE
+  OPT_TABLE,
+  OPT_NU
 };
 
 static int
@@ -75,6 +79,7 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
           { "volume", required_argument, NULL, OPT_VOLUME },
           { "tension-positive", no_argument, NULL, OPT_TENSION },
           { "table", no_argument, NULL, OPT_TABLE },
+          { "nu", required_argument, NULL, OPT_NU },
           { NULL, 0, NULL, 0 } };
   int opt, done = -1;
   while ((opt = cli_dump_getopt(c, argc, argv, "ho:VF:", longopts, &o->out,
@@ -108,12 +113,18 @@ parse(cli_ctx *c, particles_cli *o, int argc, char **argv)
     case OPT_TABLE:
       o->table = 1;
       break;
+    case OPT_NU:
+      cli_option_double(c, "nu", optarg, CLI_FRACTION, &o->nu);
+      break;
     default: /* cli_getopt reported it */
       break;
     }
   }
   if (done >= 0)
     return done;
+  if (o->sphere_volume && !isnan(o->nu))
+    cli_usage(c, "--nu is the nu of the share V_p / nu: not with --volume "
+                 "sphere");
   return cli_loop_args(c, &o->loop, argc, argv);
 }
 
@@ -199,7 +210,9 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
   }
   for (size_t p = 0; p < s->n; p++) {
     double r = s->r[p], Vs = 4.0 * M_PI / 3.0 * r * r * r;
-    double Vp = o->sphere_volume ? Vs : V * Vs / vs; /* V_p / nu */
+    double Vp = o->sphere_volume ? Vs
+                : isnan(o->nu)   ? V * Vs / vs /* V_p / nu of the box */
+                                 : Vs / o->nu;
     const double *S = P->S + 9 * p;
     double S6[6] = { S[0],
                      S[4],
@@ -261,6 +274,7 @@ main_particles(int argc, char **argv)
   cli_output_init(&o.out);
   cli_loop_init(&o.loop);
   gn_cg_particle_opts_init(&o.po);
+  o.nu = NAN;
   int rc = parse(&c, &o, argc, argv);
   if (rc >= 0)
     return rc;
@@ -276,6 +290,8 @@ main_particles(int argc, char **argv)
                      o.sphere_volume ? "sphere V_p" : "V_p / nu",
                      o.po.tension_positive ? "tension positive"
                                            : "compression positive");
+    if (!isnan(o.nu))
+      gn_table_comment(w, "nu of V_p / nu: %.17g (--nu)", o.nu);
     gn_table_comment(w, "units: S force*length, s force/length^2");
     gn_table_columns(w, NCOL, cols);
   }
@@ -289,7 +305,7 @@ main_particles(int argc, char **argv)
    * a free surface (a bed: the box's nu 0.15 for a bed of 0.58) s is the
    * bed's stress times nu_box / nu_bed, as granum state's flag 256 says of
    * its box averages */
-  if (job.nbox && !o.sphere_volume) {
+  if (job.nbox && !o.sphere_volume && isnan(o.nu)) {
     char axes[4] = "";
     for (int a = 0; a < 3; a++)
       if (job.fixed[a])
@@ -298,8 +314,9 @@ main_particles(int argc, char **argv)
             "granum particles: warning: the box is not periodic along %s in "
             "%ld of %ld snapshots: s = S/(V_p/nu) takes nu of the whole box "
             "(%.6g at step %ld), empty space and walls included, not the "
-            "packing's; --volume sphere divides by the sphere's volume "
-            "(granum-particles(1))\n",
+            "packing's; give the packing's with --nu (granum state "
+            "--region measures it), or --volume sphere for the sphere's "
+            "volume (granum-particles(1))\n",
             axes, job.nbox, job.nsnap, job.nu0, job.step0);
   }
   gn_cg_particles_free(&job.P);

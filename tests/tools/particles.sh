@@ -80,4 +80,19 @@ run "$GRANUM" particles "$TMPD/ov.dump"
 ok $? "particles (dump, no comment lines): exit 3 naming step 1 and sxx, step 0's snapshot only, no inf ($(cat "$TMPD/err"))"
 run "$GRANUM" particles --table "$TMPD/ov.dump"
 ovcheck "particles --table: a stress that overflows" '^# block: step 0$'
+# --nu (trialA): the share V_p / nu with the packing's nu, not the box's
+# (the bed's box is 76 high for a bed of 12): s = S nu / V_p on every
+# particle (columns radius 5, Szz 10, szz 16), against awk's V_p = 4 pi r^3 / 3 from the dump's radii; no
+# warning; a usage error with --volume sphere or outside (0, 1)
+run "$GRANUM" particles --nu 0.58 --table --preset lammps-hooke --contacts "$TMPD/bed-pairs.dump" "$TMPD/bed-atoms.dump"
+[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ] && grep -q '^# nu of V_p / nu: 0.57999999999999996 (--nu)' "$TMPD/out"
+ok $? "--nu 0.58: no warning, the table says the nu it took"
+awk -F'\t' '/^#/ || NF == 0 || $1 == "id" { next } { n++; ref = $10 * 0.58 / (4 * atan2(0, -1) / 3 * $5 ^ 3)
+  d = $16 - ref; if (d < 0) d = -d; a = ref < 0 ? -ref : ref; if (!(d <= 1e-12 * a + 1e-300)) bad++ }
+  END { exit !(n == 950 && bad == 0) }' "$TMPD/out"
+ok $? "--nu 0.58: szz = Szz 0.58 / V_p on the 950 particles (1e-12)"
+run "$GRANUM" particles --nu 0.58 --volume sphere "$ex"
+[ $rc -eq 2 ] && grep -q -- '--nu is the nu of the share' "$TMPD/err"; ok $? "--nu with --volume sphere: usage error"
+run "$GRANUM" particles --nu 1.5 "$ex"
+[ $rc -eq 2 ] && grep -q -- "nu: '1.5'" "$TMPD/err"; ok $? "--nu 1.5: usage error"
 done_testing
