@@ -2147,23 +2147,31 @@ write_cg_summary(const report *R, const table *cg, const char *const *cols)
   if (!fp)
     return -1;
   fprintf(fp,
-          "# granum report: over the %zu slabs of cg.tsv, each column's "
-          "mean, min, max and spread = (max - min)/|mean| (0 when max = min)\n"
-          "quantity\tmean\tmin\tmax\tspread\n",
+          "# granum report: over the slabs of cg.tsv (%zu) where the column "
+          "is a number (slabs: how many; C is nan in a slab without "
+          "particles), its mean, min, max and spread = (max - min)/|mean| "
+          "(0 when max = min)\n"
+          "quantity\tmean\tmin\tmax\tspread\tslabs\n",
           cg->nrows);
   for (int k = 0; cols[k]; k++) {
     double sum = 0, lo = INFINITY, hi = -INFINITY;
+    size_t n = 0;
     for (size_t i = 0; i < cg->nrows; i++) {
       double v = table_get(cg, i, cols[k]);
-      sum += v; /* a nan cell makes the mean nan: it is not hidden */
+      if (isnan(v))
+        continue; /* counted out: the slabs column says how many */
+      sum += v;
+      n++;
       lo = fmin(lo, v);
       hi = fmax(hi, v);
     }
-    double mean = cg->nrows ? sum / (double)cg->nrows : NAN;
+    double mean = n ? sum / (double)n : NAN;
+    if (!n)
+      lo = hi = NAN;
     /* a profile that is exactly flat (C = 0 without contacts) has spread
      * 0, not 0/0 */
-    fprintf(fp, "%s\t%.17g\t%.17g\t%.17g\t%.17g\n", cols[k], mean, lo, hi,
-            hi == lo ? 0 : (hi - lo) / fabs(mean));
+    fprintf(fp, "%s\t%.17g\t%.17g\t%.17g\t%.17g\t%zu\n", cols[k], mean, lo, hi,
+            hi == lo ? 0 : (hi - lo) / fabs(mean), n);
   }
   return fclose(fp) == 0 ? 0 : -1;
 }
@@ -2309,8 +2317,8 @@ section_cg(report *R, const table *st, const gn_box *box)
          axc);
   if (sum_ok) {
     static const char *const h[]
-        = { "quantity", "column", "mean", "min", "max", "spread" };
-    numbers_begin(R, h, 6);
+        = { "quantity", "column", "mean", "min", "max", "spread", "slabs" };
+    numbers_begin(R, h, 7);
     static const char *const labels[]
         = { "volume fraction", "coordination number", "pressure",
             "normal stress" };
@@ -2321,6 +2329,7 @@ section_cg(report *R, const table *st, const gn_box *box)
       cell_num(R, "cg-summary.tsv", &sum, i, "min");
       cell_num(R, "cg-summary.tsv", &sum, i, "max");
       cell_num(R, "cg-summary.tsv", &sum, i, "spread");
+      cell_num(R, "cg-summary.tsv", &sum, i, "slabs");
       row_end(R);
     }
     numbers_end(R);

@@ -502,4 +502,11 @@ gt "$nlo" 0.5 && lt "$nhi" 1e-9; ok $? "that profile shows the bed: nu = $nlo in
 run "$GRANUM" report --preset lammps-hooke --contacts bedx-pairs.dump --section cg --cg-axis x bedx-atoms.dump -o repx
 [ $rc -eq 0 ] && [ "$(grep -v '^#' repx/cg.tsv | head -1 | cut -f1)" = x ] && grep -q 'along x (--cg-axis)' repx/index.html
 ok $? "--cg-axis x: along x"
+# cg-summary.tsv over the slabs where a column is a number (trialA): C is
+# nan above the bed's surface, its mean was nan; now the mean of the
+# others, and their number (awk over repz/cg.tsv)
+ref=$(awk -F'\t' '/^#/ { next } !h { h = 1; next } $3 != "nan" { s += $3; n++ } END { printf "%.17g %d", s / n, n }' repz/cg.tsv)
+cm=$(value mean 2 repz/cg-summary.tsv) cn=$(value slabs 2 repz/cg-summary.tsv)
+near "$cm" "${ref% *}" 1e-12 && [ "$cn" = "${ref#* }" ] && lt "$cn" "$(value slabs 1 repz/cg-summary.tsv)"
+ok $? "cg-summary: C's mean over the $cn slabs with particles ($cm; awk: $ref), nu's over all"
 done_testing
