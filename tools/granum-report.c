@@ -1309,16 +1309,34 @@ section_read(report *R, const table *st, const table *poly, int poly_ok)
     put_text(R, R->user_contacts[i]);
     fputs(R->format == FMT_HTML ? "</li>\n" : "\n", R->page);
   }
+  if (R->user_walls) {
+    fputs(R->format == FMT_HTML ? "<li>" : "- ", R->page);
+    put_text(R, "walls ");
+    put_text(R, R->user_walls);
+    fputs(R->format == FMT_HTML ? "</li>\n" : "\n", R->page);
+  }
   if (R->format == FMT_HTML)
     fputs("</ul>\n", R->page);
   else
     fputc('\n', R->page);
 
+  /* with --region or --volume, state.tsv's N, contacts and V are the
+   * region's (weighted) or V is the volume given */
   static const quantity q[]
       = { { "step", "step" },         { "particles", "N" },
           { "contacts", "contacts" }, { "box volume", "V" },
           { "mean radius", "rmean" }, { NULL, NULL } };
-  first_last(R, "symbol", "state.tsv", st, q);
+  static const quantity qr[] = { { "step", "step" },
+                                 { "particles in the region", "N" },
+                                 { "contacts in the region", "contacts" },
+                                 { "volume of the region", "V" },
+                                 { "mean radius", "rmean" },
+                                 { NULL, NULL } };
+  static const quantity qv[]
+      = { { "step", "step" },         { "particles", "N" },
+          { "contacts", "contacts" }, { "volume (--volume)", "V" },
+          { "mean radius", "rmean" }, { NULL, NULL } };
+  first_last(R, "symbol", "state.tsv", st, R->region ? qr : R->volume ? qv : q);
   para(R, "%zu snapshots.", st->nrows);
   if (poly_ok && poly->nrows > 0) {
     static const char *const h2[] = { "quantity", "symbol", "value" };

@@ -447,7 +447,7 @@ fi
 gzip -dc "$top_srcdir/tests/data/lammps/bed-atoms.dump.gz" > bed-atoms.dump
 gzip -dc "$top_srcdir/tests/data/lammps/bed-pairs.dump.gz" > bed-pairs.dump
 so="--cmin 2 --single-pass --normal branch --region :,:,3:12 --weight centre --external"
-run "$GRANUM" report --preset lammps-hooke --contacts bed-pairs.dump $so --section state,sizes,cg bed-atoms.dump -o repso
+run "$GRANUM" report --preset lammps-hooke --contacts bed-pairs.dump $so --section read,state,sizes,cg bed-atoms.dump -o repso
 ok $rc "report with --cmin --single-pass --normal --region --weight --external exits 0"
 "$GRANUM" state --preset lammps-hooke --contacts bed-pairs.dump $so bed-atoms.dump 2>/dev/null | grep -v '^#' > st-direct.tsv
 grep -v '^#' repso/state.tsv > st-rep.tsv
@@ -470,7 +470,7 @@ printf '%s\n' 'ITEM: TIMESTEP' 0 'ITEM: NUMBER OF ENTRIES' 1 'ITEM: BOX BOUNDS p
   'ITEM: ENTRIES c_w[1] c_w[2] c_w[3] c_w[4] c_w[5] c_w[6] c_w[7] c_w[8] c_w[9] c_w[10] c_w[11] c_w[12] c_w[13]' \
   '0.25 0 -0.375 0 0 0 0 0 1 0.5 0 1.5 0.125' > w1
 wk=pos,id,force,delta
-run "$GRANUM" report --walls w1 --walls-keys $wk --section state,polar,cg wex.dump -o repw
+run "$GRANUM" report --walls w1 --walls-keys $wk --section read,state,polar,cg wex.dump -o repw
 ok $rc "report --walls exits 0"
 "$GRANUM" state --walls w1 --walls-keys $wk wex.dump 2>/dev/null | grep -v '^#' > stw-direct.tsv
 grep -v '^#' repw/state.tsv > stw-rep.tsv
@@ -509,4 +509,9 @@ ref=$(awk -F'\t' '/^#/ { next } !h { h = 1; next } $3 != "nan" { s += $3; n++ } 
 cm=$(value mean 2 repz/cg-summary.tsv) cn=$(value slabs 2 repz/cg-summary.tsv)
 near "$cm" "${ref% *}" 1e-12 && [ "$cn" = "${ref#* }" ] && lt "$cn" "$(value slabs 1 repz/cg-summary.tsv)"
 ok $? "cg-summary: C's mean over the $cn slabs with particles ($cm; awk: $ref), nu's over all"
+# "What was read" with --region: the region's N and V (its rows say so),
+# the --walls file listed (trialA)
+grep -q 'volume of the region' repso/index.html && grep -q 'particles in the region' repso/index.html && ! grep -q 'box volume' repso/index.html
+ok $? "with --region the page's N and V rows are the region's"
+grep -q '<li>walls w1</li>' repw/index.html; ok $? "the page lists the --walls file"
 done_testing
