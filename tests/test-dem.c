@@ -1167,6 +1167,64 @@ state_diff(const gn_dem *a, const gn_dem *b, double L, double *dx, double *dv,
  * the unsorted run must stay near it, the sorted one (rows along the Z
  * curve of cells >= 2 r_max + skin, L/5 here: 0.19 L measured) below
  * half of it (the random order's mean has a standard error 0.008 L). */
+/* A run of many steps in one gn_dem_step call (the steps nobody observes
+ * leave their second half-kick to the next step's first half) against the
+ * same steps one call each (every step's kick done at once): the same state
+ * bit for bit, in granum's and LAMMPS's conventions (reference: the
+ * unfused step itself). */
+static void
+test_step_split(void)
+{
+  for (int lm = 0; lm < 2; lm++) {
+    gn_dem_params p;
+    gn_dem_params_init(&p);
+    p.mu = 0.5;
+    p.gn = 1000;
+    p.gbr = 50;
+    p.lammps = lm;
+    gn_dem *d[2] = { NULL, NULL };
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    gn_dem_gas g = { 400, 1.0, 1.5, NULL, 0.2, 0.2, 5 };
+    gn_dem_obs o[2];
+    if (!tap_ok(gn_dem_create_gas(&d[0], &p, &g, &e) == GN_OK
+                    && compress_hold(d[0], &o[0], &e) == GN_OK
+                    && gn_dem_clone(&d[1], d[0], &e) == GN_OK,
+                "lammps %d: compressed, held and cloned%s%s", lm,
+                e.msg[0] ? ": " : "", e.msg))
+      goto out;
+    int rc = gn_dem_step(d[0], 300, &e);
+    for (int k = 0; k < 300 && rc == GN_OK; k++)
+      rc = gn_dem_step(d[1], 1, &e);
+    if (!tap_ok(rc == GN_OK, "lammps %d: 300 steps both ways%s%s", lm,
+                e.msg[0] ? ": " : "", e.msg))
+      goto out;
+    gn_dem_observe(d[0], &o[0]);
+    gn_dem_observe(d[1], &o[1]);
+    size_t n = gn_dem_n(d[0]);
+    int same = n == gn_dem_n(d[1]) && o[0].contacts == o[1].contacts;
+    const double *(*view[4])(const gn_dem *)
+        = { gn_dem_x, gn_dem_v, gn_dem_omega, gn_dem_force };
+    double vmax = 0;
+    for (int q = 0; q < 4; q++)
+      same = same
+             && memcmp(view[q](d[0]), view[q](d[1]), 3 * n * sizeof(double))
+                    == 0;
+    for (size_t i = 0; i < 3 * n; i++)
+      vmax = tu_maxerr(vmax, fabs(gn_dem_omega(d[0])[i]));
+    tap_ok(o[0].contacts > 500 && vmax > 1e-4 && isfinite(vmax),
+           "lammps %d: the scene has contacts (%g) and spin (%.3g)", lm,
+           o[0].contacts, vmax);
+    tap_ok(same,
+           "lammps %d: 300 steps in one call = 300 calls of one step, bit "
+           "for bit (x, v, omega, f)",
+           lm);
+  out:
+    gn_dem_free(&d[0]);
+    gn_dem_free(&d[1]);
+  }
+}
+
 static void
 test_sort(void)
 {
@@ -1797,6 +1855,7 @@ main(void)
   test_stability();
   test_mass_damping();
   test_sort();
+  test_step_split();
   test_threads();
   test_control_strain();
   test_deviatoric();

@@ -68,8 +68,10 @@ struct gn_dem {
   double *khm, *khi;         /* the kicks' dt/(2 m_i), dt/(2 I_i) (n, n: the
                               * second with friction), of the step kick_dt */
   double kick_dt;
-  double *vp, *omp;        /* velocities used by the forces */
-  double *du;              /* fluctuating displacement since build */
+  int kick_pending; /* 1: the last step's second half-kick is not done yet:
+                     * the next step's first half does it (one_step) */
+  double *vp, *omp; /* velocities used by the forces */
+  double *du;       /* fluctuating displacement since build */
   double rmin, rmax, skin; /* skin in length units */
   long step;
   double time, dt;
@@ -2240,7 +2242,8 @@ __attribute__((always_inline))
 #endif
 static inline void
 kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
-             struct force_acc *out, const int FR, const int LM, const int SC)
+             struct force_acc *out, const int FR, const int LM, const int SC,
+             const int PK)
 {
   double dt = d->dt;
   double *restrict x = d->x, *restrict v = d->v, *restrict du = d->du;
@@ -2256,8 +2259,16 @@ kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
     double im = khm[i];
     double *xx = x + 3 * i, *vv = v + 3 * i, *uu = du + 3 * i;
     const double *ff = f + 3 * i;
-    double v0 = vv[0] + im * ff[0], v1 = vv[1] + im * ff[1],
-           v2 = vv[2] + im * ff[2];
+    double v0 = vv[0], v1 = vv[1], v2 = vv[2];
+    if (PK) {
+      /* the last step's second half-kick (kick_rows), the same operations */
+      v0 += im * ff[0];
+      v1 += im * ff[1];
+      v2 += im * ff[2];
+    }
+    v0 += im * ff[0];
+    v1 += im * ff[1];
+    v2 += im * ff[2];
     vv[0] = v0;
     vv[1] = v1;
     vv[2] = v2;
@@ -2296,8 +2307,15 @@ kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
       double ii = khi[i];
       double *oo = om + 3 * i;
       const double *tt = tq + 3 * i;
-      double o0 = oo[0] + ii * tt[0], o1 = oo[1] + ii * tt[1],
-             o2 = oo[2] + ii * tt[2];
+      double o0 = oo[0], o1 = oo[1], o2 = oo[2];
+      if (PK) {
+        o0 += ii * tt[0];
+        o1 += ii * tt[1];
+        o2 += ii * tt[2];
+      }
+      o0 += ii * tt[0];
+      o1 += ii * tt[1];
+      o2 += ii * tt[2];
       oo[0] = o0;
       oo[1] = o1;
       oo[2] = o2;
@@ -2315,38 +2333,36 @@ kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
 }
 
 /* The first half of a step over rows i0..i1-1 (the instance for the
- * flags). */
+ * flags; pk: the last step's second half-kick first, in the same loop). */
+#define KD(FR, LM, SC)                                                         \
+  (pk ? kick_drift_k(d, s, i0, i1, out, FR, LM, SC, 1)                         \
+      : kick_drift_k(d, s, i0, i1, out, FR, LM, SC, 0))
 static void
-kick_drift_rows(const gn_dem *d, const double s[6], int scale, size_t i0,
-                size_t i1, struct force_acc *out)
+kick_drift_rows(const gn_dem *d, const double s[6], int scale, int pk,
+                size_t i0, size_t i1, struct force_acc *out)
 {
   int fr = d->friction, lm = d->p.lammps;
   if (scale == 2) {
     /* a sheared map (rare: the shear stages) */
     if (fr)
-      lm ? kick_drift_k(d, s, i0, i1, out, 1, 1, 2)
-         : kick_drift_k(d, s, i0, i1, out, 1, 0, 2);
+      lm ? KD(1, 1, 2) : KD(1, 0, 2);
     else
-      lm ? kick_drift_k(d, s, i0, i1, out, 0, 1, 2)
-         : kick_drift_k(d, s, i0, i1, out, 0, 0, 2);
+      lm ? KD(0, 1, 2) : KD(0, 0, 2);
     return;
   }
   if (fr) {
     if (lm)
-      scale ? kick_drift_k(d, s, i0, i1, out, 1, 1, 1)
-            : kick_drift_k(d, s, i0, i1, out, 1, 1, 0);
+      scale ? KD(1, 1, 1) : KD(1, 1, 0);
     else
-      scale ? kick_drift_k(d, s, i0, i1, out, 1, 0, 1)
-            : kick_drift_k(d, s, i0, i1, out, 1, 0, 0);
+      scale ? KD(1, 0, 1) : KD(1, 0, 0);
   } else {
     if (lm)
-      scale ? kick_drift_k(d, s, i0, i1, out, 0, 1, 1)
-            : kick_drift_k(d, s, i0, i1, out, 0, 1, 0);
+      scale ? KD(0, 1, 1) : KD(0, 1, 0);
     else
-      scale ? kick_drift_k(d, s, i0, i1, out, 0, 0, 1)
-            : kick_drift_k(d, s, i0, i1, out, 0, 0, 0);
+      scale ? KD(0, 0, 1) : KD(0, 0, 0);
   }
 }
+#undef KD
 
 /* The second half: kick v += a dt/2. */
 static void
@@ -2368,6 +2384,23 @@ kick_rows(gn_dem *d, size_t i0, size_t i1)
       om[3 * i + 1] += ii * tq[3 * i + 1];
       om[3 * i + 2] += ii * tq[3 * i + 2];
     }
+}
+
+/* The second half-kick of the last step, done now (kick_pending). */
+static void
+kick_pending_flush(gn_dem *d)
+{
+  size_t n = d->n;
+  int nt = d->nthreads;
+  if (nt <= 1) {
+    kick_rows(d, 0, n);
+  } else {
+    PAR_FOR
+    for (int t = 0; t < nt; t++)
+      kick_rows(d, n * (size_t)t / (size_t)nt,
+                n * (size_t)(t + 1) / (size_t)nt);
+  }
+  d->kick_pending = 0;
 }
 
 /* The box's map x -> M x at the end of a step (lammps = 1): M diagonal
@@ -2543,15 +2576,20 @@ one_step(gn_dem *d, gn_errctx *e)
    * are those of the box before it */
   int lm = d->p.lammps, nt = d->nthreads;
   int scale_now = lm ? 0 : scale;
-  if (d->kick_dt != dt)
+  if (d->kick_dt != dt) {
+    if (d->kick_pending)
+      kick_pending_flush(d); /* by the constants of its own step */
     kick_consts(d);
+  }
   struct force_acc ka;
+  int pk = d->kick_pending;
+  d->kick_pending = 0;
   if (nt <= 1) {
-    kick_drift_rows(d, s, scale_now, 0, n, &ka);
+    kick_drift_rows(d, s, scale_now, pk, 0, n, &ka);
   } else {
     PAR_FOR
     for (int t = 0; t < nt; t++)
-      kick_drift_rows(d, s, scale_now, n * (size_t)t / (size_t)nt,
+      kick_drift_rows(d, s, scale_now, pk, n * (size_t)t / (size_t)nt,
                       n * (size_t)(t + 1) / (size_t)nt, &d->tacc[t]);
     ka = d->tacc[0];
     for (int t = 1; t < nt; t++) {
@@ -2619,14 +2657,14 @@ one_step(gn_dem *d, gn_errctx *e)
       return rc;
   }
   forces(d, 0);
-  if (nt <= 1) {
-    kick_rows(d, 0, n);
-  } else {
-    PAR_FOR
-    for (int t = 0; t < nt; t++)
-      kick_rows(d, n * (size_t)t / (size_t)nt,
-                n * (size_t)(t + 1) / (size_t)nt);
-  }
+  /* the second half-kick; on a step nobody observes (save_pairs = 0: the
+   * step loop goes on to another step at once) and without the servo
+   * (which reads v) it is left to the next step's first half, in its
+   * loop: one pass over the particles' rows a step instead of two (at
+   * large N a pass costs what it reads from memory) */
+  d->kick_pending = 1;
+  if (d->save_pairs || d->servo)
+    kick_pending_flush(d);
   if (lm && scale) {
     map_rows(d, s);
     memcpy(d->L, Lnew, sizeof d->L);
@@ -2634,13 +2672,16 @@ one_step(gn_dem *d, gn_errctx *e)
   }
   if (d->servo)
     servo_update(d);
-  if (d->p.max_overlap > 0 && d->max_delta > d->p.max_overlap * d->rmin)
+  if (d->p.max_overlap > 0 && d->max_delta > d->p.max_overlap * d->rmin) {
+    if (d->kick_pending)
+      kick_pending_flush(d);
     return gn_error_set(e, GN_EDOM, NULL, 0,
                         "step %ld: an overlap of %.6g = %.3g r_min exceeds "
                         "max_overlap %.3g r_min (time step too large, or "
                         "the loading too fast for k_n?)",
                         d->step, d->max_delta, d->max_delta / d->rmin,
                         d->p.max_overlap);
+  }
   return GN_OK;
 }
 
