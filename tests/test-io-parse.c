@@ -846,6 +846,50 @@ main(void)
            nlines, nrow, nfast, nback, wrong, first);
     tu_rmtree(dir);
   }
+  {
+    /* a CRLF row one field short whose last column is not read: "1 2 \r"
+     * is 2 fields for gni_text_row (the '\r' of the line's end is no
+     * field), so gni_text_fast_row must not take the '\r' for the third
+     * one (it read the row as complete); the whole rows around it are
+     * still read, fast or not, with their values (the first line is read
+     * by gni_text_line: nothing is in the buffer before) */
+    char dir[512];
+    tu_scratch(dir, sizeof dir, "test-io-parse-cr");
+    const char *path = tu_path(dir, "cr.txt");
+    FILE *f = fopen(path, "w");
+    if (!f)
+      return 99;
+    fputs("7 8 y\n1 2 \r\n5 6 x\n", f);
+    fclose(f);
+    static const int slot[3] = { 0, 1, -1 };
+    gni_text *t = NULL;
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    double v[2] = { -1, -1 };
+    int rows[3] = { -1, -1, -1 }, nfast = 0;
+    size_t col[3] = { 0, 0, 0 };
+    int rc = gni_text_open(&t, path, &e);
+    for (int r = 0; r < 3 && rc == GN_OK; r++) {
+      char *line, *p;
+      size_t len;
+      if (gni_text_fast_row(t, 3, slot, v, &line) == 0) {
+        rows[r] = 0;
+        col[r] = 3;
+        nfast++;
+      } else if ((rc = gni_text_line(t, &line, &len, &e)) == GN_OK) {
+        p = line;
+        rows[r] = gni_text_row(&p, 3, slot, v, &col[r]);
+      }
+    }
+    gni_text_close(&t);
+    tap_ok(rc == GN_OK && rows[0] == 0 && rows[1] == GNI_TEXT_FEW && col[1] == 2
+               && rows[2] == 0 && v[0] == 5 && v[1] == 6 && nfast == 1,
+           "a CRLF row \"1 2 \\r\" of 3 columns, the third not read: %d "
+           "(GNI_TEXT_FEW %d) after %zu fields; the rows around it %d %d, "
+           "the last %g %g; %d fast (the last)",
+           rows[1], GNI_TEXT_FEW, col[1], rows[0], rows[2], v[0], v[1], nfast);
+    tu_rmtree(dir);
+  }
   tap_ok(gni_text_count_fields("  a b\t c  ") == 3
              && gni_text_count_fields("") == 0,
          "field count");

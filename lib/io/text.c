@@ -859,7 +859,10 @@ gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
     }
     p = gni_text_skip_blanks(p);
   }
-  if (*p != '\n')
+  /* a '\r' before the '\n' is no field for gni_text_line, which drops it
+   * (a CRLF row one field short, "1 2 \r" of 3 columns whose last is not
+   * read, took the '\r' for that field) */
+  if (*p != '\n' || (p > s && p[-1] == '\r'))
     goto miss;
   t->lineno++;
   t->last = s;
