@@ -107,13 +107,18 @@ SH_LOG_COMPILER = $(GN_TEST_SHELL)
 # The tests' scratch files (lib.sh's $TMPD, testutil.h's directories,
 # Python's tempfile) go to $TMPDIR when it is set, else to /dev/shm when
 # it is a writable directory with 2 GB free (h5md.sh alone holds ~570 MB
-# there at its peak), else to /tmp.  tmpfs, not the disk: the h5md,
+# there at its peak) that runs programs (Docker mounts /dev/shm noexec:
+# report.sh runs a stand-in gnuplot from $TMPD), else to /tmp
+# (make check GN_SHM=DIR tries DIR instead of /dev/shm).  tmpfs, not the disk: the h5md,
 # h5corrupt and inputs corpora are thousands of small files; h5md.sh,
 # h5corrupt.sh, inputs.sh and examples.sh took 8.5 -> 6.5 s of system CPU
 # (user unchanged) and 104/86 -> 57/61 s of wall at load 16 (the disk
 # shared with the other builds' writes).
-GN_TEST_TMPDIR := $(shell test -d /dev/shm && test -w /dev/shm \
-	&& df -Pk /dev/shm 2>/dev/null | awk 'NR == 2 && $$4 > 2097152 { print "/dev/shm" }')
+GN_SHM = /dev/shm
+GN_TEST_TMPDIR := $(shell d=`mktemp -d '$(GN_SHM)/granum-check.XXXXXX' 2>/dev/null` \
+	|| exit 0; printf '\043!/bin/sh\n' > "$$d/x" && chmod +x "$$d/x" \
+	&& "$$d/x" 2>/dev/null && df -Pk '$(GN_SHM)' 2>/dev/null \
+	| awk 'NR == 2 && $$4 > 2097152 { print "$(GN_SHM)" }'; rm -rf "$$d")
 AM_TESTS_ENVIRONMENT = \
 	test -n "$${TMPDIR-}" || test -z '$(GN_TEST_TMPDIR)' \
 	  || { TMPDIR='$(GN_TEST_TMPDIR)'; export TMPDIR; }; \
