@@ -1240,6 +1240,25 @@ snapshot_index(void)
   }
 }
 
+/* n particles of radius r0 + dr (p mod 7) in a box of edge 4 from the
+ * origin (box() set by the caller): a coordinate is, one time in four, one
+ * of the edge cases below (0, -0, the box's faces and centre, outside it),
+ * else uniform in [0, 4). */
+static void
+edge_particles(gn_snapshot *a, uint64_t *rng, size_t n, double r0, double dr)
+{
+  static const double edge[] = { 0.0, -0.0, 2.0, 4.0, 0.5, 3.5, 6.0, -2.5 };
+  for (size_t p = 0; p < n; p++) {
+    double x[3];
+    for (int k = 0; k < 3; k++) {
+      uint64_t u = tu_xorshift64star(rng);
+      x[k] = (u & 3) == 0 ? edge[(u >> 2) % 8]
+                          : 4.0 * (double)(u >> 11) / 9007199254740992.0;
+    }
+    add_p(a, (long)p + 1, x[0], x[1], x[2], r0 + dr * (double)(p % 7));
+  }
+}
+
 /* The contact pass's minimum-image shortcut (state.c branch_near: the
  * difference of the centres itself when every component is non-zero and
  * within half a periodic edge) against gni_box_min_image's bits: each
@@ -1268,16 +1287,7 @@ near_images(void)
       a.box.yz = -0.25;
     }
     size_t n = 64;
-    static const double edge[] = { 0.0, -0.0, 2.0, 4.0, 0.5, 3.5, 6.0, -2.5 };
-    for (size_t p = 0; p < n; p++) {
-      double x[3];
-      for (int k = 0; k < 3; k++) {
-        uint64_t u = tu_xorshift64star(&rng);
-        x[k] = (u & 3) == 0 ? edge[(u >> 2) % 8]
-                            : 4.0 * (double)(u >> 11) / 9007199254740992.0;
-      }
-      add_p(&a, (long)p + 1, x[0], x[1], x[2], 0.3);
-    }
+    edge_particles(&a, &rng, n, 0.3, 0);
     for (size_t c = 0; c < 400; c++) {
       size_t i = tu_xorshift64star(&rng) % n, j = tu_xorshift64star(&rng) % n;
       if (i == j)
@@ -1339,16 +1349,7 @@ plain_pass(void)
     a.step = pm;
     box(&a, 0, 4, pm & 1, (pm >> 1) & 1, (pm >> 2) & 1);
     size_t n = 64;
-    static const double edge[] = { 0.0, -0.0, 2.0, 4.0, 0.5, 3.5, 6.0, -2.5 };
-    for (size_t p = 0; p < n; p++) {
-      double x[3];
-      for (int k = 0; k < 3; k++) {
-        uint64_t u = tu_xorshift64star(&rng);
-        x[k] = (u & 3) == 0 ? edge[(u >> 2) % 8]
-                            : 4.0 * (double)(u >> 11) / 9007199254740992.0;
-      }
-      add_p(&a, (long)p + 1, x[0], x[1], x[2], 0.2 + 0.01 * (double)(p % 7));
-    }
+    edge_particles(&a, &rng, n, 0.2, 0.01);
     for (size_t c = 0; c < 400; c++) {
       size_t i = tu_xorshift64star(&rng) % n, j = tu_xorshift64star(&rng) % n;
       if (i == j)
