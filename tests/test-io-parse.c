@@ -837,13 +837,16 @@ main(void)
     }
     gni_text_close(&ta);
     gni_text_close(&tb);
-    tap_ok(ra == GN_EOF && rb == GN_EOF && nlines == nrow && wrong == 0
-               && nfast > nrow / 4 && nfast < nrow - nrow / 8 && nback > 0,
-           "gni_text_fast_row = gni_text_line + gni_text_row on %zu of %zu "
-           "lines (%zu fast, %zu of them pushed back; short, long, exponent, "
-           "CRLF, few, many, bad, blank, ITEM: rows): %zu differ (the first: "
-           "line %zu)",
-           nlines, nrow, nfast, nback, wrong, first);
+    tap_ok(
+        ra == GN_EOF && rb == GN_EOF && nlines == nrow && wrong == 0
+            && (GNI_TEXT_FAST_ROW
+                    ? nfast > nrow / 4 && nfast < nrow - nrow / 8 && nback > 0
+                    : nfast == 0),
+        "gni_text_fast_row = gni_text_line + gni_text_row on %zu of %zu "
+        "lines (%zu fast, %zu of them pushed back; short, long, exponent, "
+        "CRLF, few, many, bad, blank, ITEM: rows): %zu differ (the first: "
+        "line %zu)",
+        nlines, nrow, nfast, nback, wrong, first);
     tu_rmtree(dir);
   }
   {
@@ -883,7 +886,8 @@ main(void)
     }
     gni_text_close(&t);
     tap_ok(rc == GN_OK && rows[0] == 0 && rows[1] == GNI_TEXT_FEW && col[1] == 2
-               && rows[2] == 0 && v[0] == 5 && v[1] == 6 && nfast == 1,
+               && rows[2] == 0 && v[0] == 5 && v[1] == 6
+               && nfast == GNI_TEXT_FAST_ROW,
            "a CRLF row \"1 2 \\r\" of 3 columns, the third not read: %d "
            "(GNI_TEXT_FEW %d) after %zu fields; the rows around it %d %d, "
            "the last %g %g; %d fast (the last)",

@@ -833,9 +833,7 @@ int
 gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
                   char **line)
 {
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__       \
-    && defined(__SSE2__)                                                       \
-    && (!defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD == 0)
+#if GNI_TEXT_FAST_ROW
   /* a whole line in the buffer, no NUL byte before its end, nothing
    * pushed back */
   if (t->pushed || t->lastnl == SIZE_MAX || t->lastnl < t->start

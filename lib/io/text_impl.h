@@ -41,6 +41,7 @@
 #ifndef GN_IO_TEXT_IMPL_H
 #define GN_IO_TEXT_IMPL_H
 
+#include <float.h>
 #include <stddef.h>
 #include <string.h>
 
@@ -114,7 +115,16 @@ int gni_text_row(char **p, size_t ncol, const int *slot, double *vals,
  * gni_text_line_end to make it a string; gni_text_unget and gni_text_line
  * give it back NUL-terminated).  1: not read, nothing consumed (vals may
  * be written): read it with gni_text_line and gni_text_row, which give its
- * values or its error as they always did. */
+ * values or its error as they always did.  Built where GNI_TEXT_FAST_ROW
+ * is 1 (little-endian, SSE2, double evaluation); elsewhere it always
+ * returns 1. */
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__       \
+    && defined(__SSE2__)                                                       \
+    && (!defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD == 0)
+#define GNI_TEXT_FAST_ROW 1
+#else
+#define GNI_TEXT_FAST_ROW 0
+#endif
 int gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
                       char **line);
 /* NUL-terminate a line of gni_text_fast_row at its '\n' (a line of
