@@ -3008,7 +3008,7 @@ main_report(int argc, char **argv)
       R.weight = optarg;
       break;
     case OPT_VOLUME:
-      cli_option_double(&R.c, "--volume", optarg, CLI_POSITIVE, &x);
+      cli_option_double(&R.c, "volume", optarg, CLI_POSITIVE, &x);
       R.volume = optarg;
       break;
     case OPT_EXTERNAL:
@@ -3042,15 +3042,15 @@ main_report(int argc, char **argv)
       R.theory = optarg;
       break;
     case OPT_W:
-      cli_option_double(&R.c, "--w", optarg, CLI_WIDTH, &wval);
+      cli_option_double(&R.c, "w", optarg, CLI_WIDTH, &wval);
       R.w_opt = optarg;
       break;
     case OPT_MU:
-      cli_option_double(&R.c, "--mu", optarg, CLI_NONNEG, &x);
+      cli_option_double(&R.c, "mu", optarg, CLI_NONNEG, &x);
       R.mu = optarg;
       break;
     case OPT_K:
-      cli_option_double(&R.c, "--k", optarg, CLI_POSITIVE, &x);
+      cli_option_double(&R.c, "k", optarg, CLI_POSITIVE, &x);
       R.k = optarg;
       break;
     case OPT_AXIS: {
@@ -3062,7 +3062,7 @@ main_report(int argc, char **argv)
       break;
     }
     case OPT_CG_WIDTH:
-      cli_option_double(&R.c, "--cg-width", optarg, CLI_POSITIVE, &x);
+      cli_option_double(&R.c, "cg-width", optarg, CLI_POSITIVE, &x);
       R.cg_width = optarg;
       break;
     case OPT_TITLE:

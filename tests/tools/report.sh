@@ -514,4 +514,11 @@ ok $? "cg-summary: C's mean over the $cn slabs with particles ($cm; awk: $ref), 
 grep -q 'volume of the region' repso/index.html && grep -q 'particles in the region' repso/index.html && ! grep -q 'box volume' repso/index.html
 ok $? "with --region the page's N and V rows are the region's"
 grep -q '<li>walls w1</li>' repw/index.html; ok $? "the page lists the --walls file"
+# a bad value names the option as given (report printed '----volume',
+# '----w', '----mu', '----k', '----cg-width')
+for a in "--volume -1" "--w 0.5" "--mu -1" "--k 0" "--cg-width 0"; do
+  run "$GRANUM" report -o rbad $a wex.dump
+  [ $rc -eq 2 ] && grep -q -- "^granum report: ${a% *}: '${a#* }' is not" "$TMPD/err" && [ ! -e rbad ]
+  ok $? "report $a: exit 2 naming ${a% *} ($(head -n 1 "$TMPD/err"))"
+done
 done_testing
