@@ -742,13 +742,40 @@ deposit(const gn_cg_grid *g, double *base, size_t stride, const cg_stencil *st,
 }
 
 /* deposit of the fields act[0..na) of val only (the others are zero),
- * field act[q] at slot[q] of a cell's acc_n */
+ * field act[q] at slot[q] of a cell's acc_n.  When the slots follow each
+ * other (always but when a later snapshot widened the record), the values
+ * are gathered once in slot order and each cell adds them in one run: the
+ * same products and sums. */
 static void
 deposit_sel(const gn_cg_grid *g, const cg_stencil *st, const double *val,
             const int *act, const int *slot, int na)
 {
   size_t an = (size_t)g->acc_n;
   size_t n0 = g->n[0], n1 = g->n[1];
+  int run = na > 0 && na <= A_KIN;
+  for (int q = 1; run && q < na; q++)
+    run = slot[q] == slot[0] + q;
+  if (run) {
+    double pv[A_KIN];
+    for (int q = 0; q < na; q++)
+      pv[q] = val[act[q]];
+    double *acc0 = g->acc + slot[0];
+    for (int c = 0; c < st->m[2]; c++) {
+      double wz = st->w[2][c];
+      size_t kz = (size_t)st->idx[2][c] * n1;
+      for (int b = 0; b < st->m[1]; b++) {
+        double wyz = wz * st->w[1][b];
+        size_t kyz = (kz + (size_t)st->idx[1][b]) * n0;
+        for (int a = 0; a < st->m[0]; a++) {
+          double ww = wyz * st->w[0][a];
+          double *p = acc0 + (kyz + (size_t)st->idx[0][a]) * an;
+          for (int q = 0; q < na; q++)
+            p[q] += ww * pv[q];
+        }
+      }
+    }
+    return;
+  }
   for (int c = 0; c < st->m[2]; c++) {
     double wz = st->w[2][c];
     size_t kz = (size_t)st->idx[2][c] * n1;
