@@ -298,15 +298,22 @@ put8(char *d, uint32_t x)
   memcpy(d + 6, two_digits + 2 * (lo % 100), 2);
 }
 
+/* buf must hold 40 bytes (every caller's): the digits go out in copies of a
+ * fixed 16 or 17 bytes, inlined instead of a call to memcpy of a variable
+ * length; what a copy writes past the number is overwritten or lies after
+ * its end. */
 static size_t
 put_g(char *buf, int neg, uint64_t N, int P, int X)
 {
-  /* N's P digits (P <= 17) right-aligned in 24: three groups of 8 */
-  char d24[24];
+  /* N's P digits (P <= 17) right-aligned in 24: three groups of 8, the
+   * first of them one digit (N < 10^17), then 24 zeros a fixed copy may
+   * read */
+  char d24[48];
+  memset(d24 + 24, '0', 24);
   put8(d24 + 16, (uint32_t)(N % 100000000));
   N /= 100000000;
   put8(d24 + 8, (uint32_t)(N % 100000000));
-  put8(d24, (uint32_t)(N / 100000000));
+  d24[7] = (char)('0' + N / 100000000);
   const char *dig = d24 + 24 - P;
   int nd = P;
   while (nd > 1 && dig[nd - 1] == '0')
@@ -316,28 +323,25 @@ put_g(char *buf, int neg, uint64_t N, int P, int X)
     *p++ = '-';
   if (X >= -4 && X < P) {
     if (X >= 0) {
+      /* X + 1 <= P digits: those past nd are the trimmed zeros */
+      memcpy(p, dig, 17);
+      p += X + 1;
       if (nd > X + 1) {
-        memcpy(p, dig, (size_t)X + 1);
-        p += X + 1;
         *p++ = '.';
-        memcpy(p, dig + X + 1, (size_t)(nd - X - 1));
+        memcpy(p, dig + X + 1, 16);
         p += nd - X - 1;
-      } else {
-        memcpy(p, dig, (size_t)nd);
-        memset(p + nd, '0', (size_t)(X + 1 - nd));
-        p += X + 1;
       }
     } else {
-      memcpy(p, "0.000", (size_t)(1 - X));
+      memcpy(p, "0.0000", 5);
       p += 1 - X;
-      memcpy(p, dig, (size_t)nd);
+      memcpy(p, dig, 17);
       p += nd;
     }
   } else {
     *p++ = dig[0];
     if (nd > 1) {
       *p++ = '.';
-      memcpy(p, dig + 1, (size_t)(nd - 1));
+      memcpy(p, dig + 1, 16);
       p += nd - 1;
     }
     *p++ = 'e';
@@ -520,8 +524,12 @@ format_double(char *buf, size_t len, double v, int digits)
     return strlen(buf);
   }
   if (v == 0) {
-    strcpy(buf, signbit(v) ? "-0" : "0");
-    return strlen(buf);
+    size_t z = 0;
+    if (signbit(v))
+      buf[z++] = '-';
+    buf[z++] = '0';
+    buf[z] = '\0';
+    return z;
   }
   if ((n = shortest_fast(buf, v)) > 0)
     return (size_t)n;
