@@ -743,7 +743,8 @@ main(void)
   {
     /* gni_text_fast_row against gni_text_line + gni_text_row on a 3 MB
      * file of rows (across the 1 MB buffer's refills) of 1..8 columns:
-     * short fields mostly, with long ones (%.17g), exponents, "\r\n" ends,
+     * short fields mostly, with long ones (%.17g), exponents, 9 to 14
+     * digits before or after a point, "\r\n" ends,
      * rows of a field fewer or more, a non-number, blank and ITEM: lines,
      * leading and trailing blanks; read twice, once by gni_text_fast_row
      * falling back to the pair where it gives 1, once by the pair alone:
@@ -778,6 +779,12 @@ main(void)
             n += sprintf(l + n, "%.17g", x);
           else if (u == 1)
             n += sprintf(l + n, "x%g", x);
+          else if (u == 2) /* 9 to 14 decimals: over 8 a side */
+            n += sprintf(l + n, "%.*f", 9 + (int)(next() % 6), fmod(x, 10.0));
+          else if (u == 3) /* 9 to 14 digits before the point */
+            n += sprintf(l + n, "%lld%s",
+                         (long long)(next() % 100000000000000u),
+                         (next() & 1) ? ".5" : "");
           else if (u < 20)
             n += sprintf(l + n, "%ld", (long)(next() % 10000000));
           else if (u < 30)

@@ -829,6 +829,110 @@ gni_text_row(char **pp, size_t ncol, const int *slot, double *vals, size_t *col)
   return *p ? GNI_TEXT_MANY : 0;
 }
 
+#if GNI_TEXT_FAST_ROW
+/* lt[n]: bytes 0..n-1 of 16 set (n <= 16) */
+static const unsigned char lt_bytes[32]
+    = { 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff,
+        0xff, 0xff, 0xff, 0xff, 0xff, 0,    0,    0,    0,    0,    0,
+        0,    0,    0,    0,    0,    0,    0,    0,    0,    0 };
+static GNI_ALWAYS_INLINE __m128i
+load_lt(unsigned n)
+{
+  return _mm_loadu_si128((const __m128i *)(const void *)(lt_bytes + 16 - n));
+}
+/* inv5[z] 5^z = 1 modulo 2^64 */
+static const uint64_t inv5[16] = {
+  UINT64_C(0x0000000000000001), UINT64_C(0xcccccccccccccccd),
+  UINT64_C(0x8f5c28f5c28f5c29), UINT64_C(0x1cac083126e978d5),
+  UINT64_C(0xd288ce703afb7e91), UINT64_C(0x5d4e8fb00bcbe61d),
+  UINT64_C(0x790fb65668c26139), UINT64_C(0xe5032477ae8d46a5),
+  UINT64_C(0xc767074b22e90e21), UINT64_C(0x8e47ce423a2e9c6d),
+  UINT64_C(0x4fa7f60d3ed61f49), UINT64_C(0x0fee64690c913975),
+  UINT64_C(0x3662e0e1cf503eb1), UINT64_C(0xa47a2cf9f6433fbd),
+  UINT64_C(0x54186f653140a659), UINT64_C(0x7738164770402145),
+};
+#endif
+
+#if GNI_TEXT_FAST_ROW
+/* A field of a row of gni_text_fast_row at p (not a blank): the number
+ * short_double_at(&p, v, '\n') reads (v NULL: a field skipped, any bytes
+ * up to a blank or the '\n'), then the blanks after it, all from one
+ * 16-byte load (the loop of gni_text_skip_blanks only for a run of blanks
+ * to the load's end).  0 with *pp after the blanks (at the next field or
+ * the '\n'), or -1 (nothing set) for a field short_double_at refuses, an
+ * empty one (p at the '\n') or a skipped one of 16 bytes or more.  Reads
+ * p[0..15]. */
+static GNI_ALWAYS_INLINE int
+row_field(char **pp, double *v)
+{
+  char *p = *pp;
+  __m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
+  unsigned blankm = (unsigned)_mm_movemask_epi8(
+      _mm_or_si128(_mm_cmpeq_epi8(x, _mm_set1_epi8(' ')),
+                   _mm_cmpeq_epi8(x, _mm_set1_epi8('\t'))));
+  unsigned endm
+      = blankm
+        | (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(x, _mm_set1_epi8('\n')));
+  if (endm == 0)
+    return -1; /* 16 bytes or more */
+  unsigned len = (unsigned)__builtin_ctz(endm), below = (1u << len) - 1;
+  if (v) { /* short_double_at's tests and sums */
+    __m128i dig = _mm_and_si128(_mm_cmpgt_epi8(x, _mm_set1_epi8('0' - 1)),
+                                _mm_cmpgt_epi8(_mm_set1_epi8('9' + 1), x));
+    unsigned digm = (unsigned)_mm_movemask_epi8(dig) & below;
+    unsigned dotm
+        = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(x, _mm_set1_epi8('.')))
+          & below;
+    char c0 = p[0];
+    unsigned sgn = c0 == '-' || c0 == '+';
+    if ((digm | dotm | sgn) != below || (dotm & (dotm - 1)) != 0 || digm == 0)
+      return -1;
+    /* at most 15 bytes: m < 10^15 < 2^53, exactly a double, nf <= 14 (no
+     * limit of 8 digits a side as in short_double_at: these are the bits
+     * of finish_double's m / 10^nf for the longer sides too) */
+    unsigned d = dotm ? (unsigned)__builtin_ctz(dotm) : len;
+    unsigned nf = dotm ? len - d - 1 : 0;
+    /* the digits of bytes 0..len-1 (the sign and the point 0), those
+     * after the point moved down a byte over it: 15 - z digit places with
+     * the last digit at byte 15 - z; V, bytes 0..15 read as a 16-digit
+     * number, is m 10^z, from pairs, quads and octets (pmaddwd) */
+    __m128i dv = _mm_and_si128(_mm_sub_epi8(x, _mm_set1_epi8('0')),
+                               _mm_and_si128(dig, load_lt(len)));
+    __m128i lt_d = load_lt(d);
+    dv = _mm_or_si128(_mm_and_si128(dv, lt_d),
+                      _mm_srli_si128(_mm_andnot_si128(lt_d, dv), 1));
+    unsigned z = 16 - len + (dotm != 0);
+    __m128i zero = _mm_setzero_si128();
+    const __m128i w10 = _mm_set1_epi32(0x0001000a),
+                  w100 = _mm_set1_epi32(0x00010064),
+                  w1e4 = _mm_set1_epi32(0x00012710);
+    __m128i q2
+        = _mm_packs_epi32(_mm_madd_epi16(_mm_unpacklo_epi8(dv, zero), w10),
+                          _mm_madd_epi16(_mm_unpackhi_epi8(dv, zero), w10));
+    __m128i q4 = _mm_madd_epi16(q2, w100);
+    __m128i q8 = _mm_madd_epi16(_mm_packs_epi32(q4, q4), w1e4);
+    uint64_t o8;
+    _mm_storel_epi64((__m128i *)(void *)&o8, q8);
+    uint64_t V = (o8 & 0xffffffffu) * 100000000u + (o8 >> 32);
+    /* m = V / 10^z, exactly (V is a multiple): V / 2^z times the inverse
+     * of 5^z modulo 2^64 */
+    uint64_t m = (V >> z) * inv5[z];
+    double y = (double)m / p10d[nf];
+    *v = c0 == '-' ? -y : y;
+  } else if (len == 0) {
+    return -1; /* at the '\n': a field missing */
+  }
+  /* the first byte from the field's end on that is not a blank (the
+   * '\n' is none; bits 16 up are set: at most 16) */
+  unsigned skip = (unsigned)__builtin_ctz(~blankm & ~below);
+  p += skip;
+  if (skip == 16)
+    p = gni_text_skip_blanks(p);
+  *pp = p;
+  return 0;
+}
+#endif
+
 int
 gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
                   char **line)
@@ -842,21 +946,9 @@ gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
   char *s = t->buf + t->start, *p = gni_text_skip_blanks(s);
   /* the fields end at a blank or the line's '\n' (which lies at or before
    * lastnl: the 16-byte loads stay within the buffer and its zeros) */
-  for (size_t k = 0; k < ncol; k++) {
-    if (*p == '\n')
+  for (size_t k = 0; k < ncol; k++)
+    if (row_field(&p, slot[k] >= 0 ? &vals[slot[k]] : NULL) != 0)
       goto miss;
-    if (slot[k] >= 0) {
-      if (short_double_at(&p, &vals[slot[k]], '\n') != 0)
-        goto miss;
-    } else {
-      __m128i x = _mm_loadu_si128((const __m128i *)(const void *)p);
-      unsigned endm = field_end_mask_at(x, '\n');
-      if (!endm)
-        goto miss;
-      p += __builtin_ctz(endm);
-    }
-    p = gni_text_skip_blanks(p);
-  }
   /* a '\r' before the '\n' is no field for gni_text_line, which drops it
    * (a CRLF row one field short, "1 2 \r" of 3 columns whose last is not
    * read, took the '\r' for that field) */
