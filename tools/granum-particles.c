@@ -143,6 +143,7 @@ typedef struct {
   int fixed[3];     /* the axes along which some box is not periodic */
   long step0;       /* the first of them */
   double nu0;       /* and its box's nu */
+  long nunread;     /* snapshots whose contacts were not read */
 } particles_job;
 
 static int
@@ -168,6 +169,8 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
   for (size_t p = 0; p < s->n; p++)
     vs += 4.0 * M_PI / 3.0 * s->r[p] * s->r[p] * s->r[p];
   job->nsnap++;
+  int unread = (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) != 0;
+  job->nunread += unread;
   if (!s->box.periodic[0] || !s->box.periodic[1] || !s->box.periodic[2]) {
     if (job->nbox++ == 0) {
       job->step0 = s->step;
@@ -235,13 +238,16 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
     v[20] = P->fsum[p];
     v[21] = P->mob_max[p];
     v[22] = P->mob_mean[p];
+    if (unread) /* unknown, not none: nan (the dump: C and rattler -1) */
+      for (size_t k = 5; k < NCOL; k++)
+        v[k] = NAN;
     for (size_t k = 1; k < NCOL && !inf; k++)
       if (isinf(v[k]))
         inf = cols[k];
     if (o->table) {
       gn_table_cell_long(w, s->id[p]);
       for (size_t k = 1; k < NCOL; k++)
-        if (k == 5 || k == 6)
+        if ((k == 5 || k == 6) && !unread)
           gn_table_cell_long(w, (long)v[k]);
         else
           gn_table_cell_double(w, v[k]);
@@ -250,7 +256,7 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
       fprintf(fp, "%ld", s->id[p]);
       for (size_t k = 1; k < NCOL; k++) {
         if (k == 5 || k == 6)
-          fprintf(fp, " %ld", (long)v[k]);
+          fprintf(fp, " %ld", unread ? -1L : (long)v[k]);
         else /* OVITO reads no nan: 0 for no contacts */
           fprintf(fp, " %.*g", prec, isnan(v[k]) ? 0.0 : v[k]);
       }
@@ -318,6 +324,21 @@ main_particles(int argc, char **argv)
             "--region measures it), or --volume sphere for the sphere's "
             "volume (granum-particles(1))\n",
             axes, job.nbox, job.nsnap, job.nu0, job.step0);
+  }
+  if (job.nunread) {
+    /* the dump has no '#' lines: the note on stderr */
+    char what[400];
+    snprintf(what, sizeof what,
+             "the contacts were not read (an atom dump without --contacts) "
+             "in %ld of %ld snapshots: C, rattler and the contact columns "
+             "are %s, no rattler analysis done; give the contact dump with "
+             "--contacts FILE for them",
+             job.nunread, job.nsnap,
+             o.table ? "nan" : "unknown (C and rattler -1, the others 0)");
+    if (o.table)
+      gn_table_comment(w, "note: %s", what);
+    else
+      fprintf(stderr, "granum particles: note: %s\n", what);
   }
   gn_cg_particles_free(&job.P);
   return cli_table_close(&c, &w, status);

@@ -273,6 +273,8 @@ typedef struct {
   long nsnap;          /* snapshots computed */
   long nall;           /* of which the rattler rule removed every particle */
   long first_step;     /* the step of the first of those */
+  long nunread;        /* snapshots whose contacts were not read (2048) */
+  long first_unread;   /* the step of the first of those */
   int have_ref;        /* the strain's reference box is known */
   gn_box ref;
   long ref_step; /* the step it came from */
@@ -392,6 +394,8 @@ state_emit(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
   if ((o->st.want & GN_STATE_WANT_RATTLERS)
       && (st->flags & GN_STATE_FLAG_NO_RATTLER_FREE) && job->nall++ == 0)
     job->first_step = s->step;
+  if ((st->flags & GN_STATE_FLAG_CONTACTS_UNREAD) && job->nunread++ == 0)
+    job->first_unread = s->step;
   if (st->flags & GN_STATE_FLAG_NONPERIODIC) {
     job->nbox++;
     for (int a = 0; a < 3; a++)
@@ -640,6 +644,15 @@ main_state(int argc, char **argv)
     gn_table_comment(w, "note: %s; %s", what, hint);
     fprintf(stderr, "granum state: warning: %s; %s\n", what, hint);
   }
+  if (job.nunread > 0)
+    gn_table_comment(
+        w,
+        "note: the contacts were not read (an atom dump without --contacts) "
+        "in %ld of %ld snapshots (the first at step %ld): every column that "
+        "needs them (M, C, the rattlers, the stress but pkin, fabric, "
+        "classes) is nan, no rattler analysis done (flag 2048); give the "
+        "contact dump with --contacts FILE for them",
+        job.nunread, job.nsnap, job.first_unread);
   if (job.nbox > 0)
     box_note(w, &job);
   return cli_table_close(&c, &w, status);

@@ -46,7 +46,11 @@ enum {
   GN_SNAPSHOT_HAS_TIME = 1u << 9,     /* `time` is set (else only `step`) */
   GN_SNAPSHOT_HAS_SPECIES = 1u << 10, /* particle species */
   GN_SNAPSHOT_HAS_NORMAL = 1u << 11,  /* the code's own contact normals */
-  GN_SNAPSHOT_HAS_FORCE = 1u << 12    /* total force on each particle */
+  GN_SNAPSHOT_HAS_FORCE = 1u << 12,   /* total force on each particle */
+  /* not a field: the contacts were not read (a LAMMPS atom dump without
+   * its contact dump), so m = 0 says nothing about the packing's contacts;
+   * gn_state gives nan for what needs them (GN_STATE_FLAG_CONTACTS_UNREAD) */
+  GN_SNAPSHOT_CONTACTS_UNREAD = 1u << 13
 };
 
 typedef struct {

@@ -137,19 +137,26 @@ enum {
   GN_STATE_FLAG_ZERO_BRANCH = 8, /* a contact with |l| = 0 (coincident centres):
                                left out of fabric and classes */
   GN_STATE_FLAG_NO_MU = 16,      /* sliding classes asked without mu: NaN */
-  GN_STATE_FLAG_NO_RATTLER_FREE = 32, /* every particle is a rattler: C* NaN */
-  GN_STATE_FLAG_SIGMA_DEGEN = 64,     /* two stress eigenvalues equal: their
-                                         angles NaN (gn_tensor.h) */
-  GN_STATE_FLAG_FABRIC_DEGEN = 128,   /* the same for the fabric of Eq. 16 */
-  GN_STATE_FLAG_NONPERIODIC = 256,    /* the box is not periodic along some
-                                         axis (LAMMPS ff, fm, fs, sm ...) and
-                                         the state is over the whole box:
-                                         V includes empty space, nu and the
-                                         stress are not bulk values */
-  GN_STATE_FLAG_REGION_EMPTY = 512,   /* no particle weighs in the region:
-                                         rmean, C, phi_r nan */
-  GN_STATE_FLAG_NO_FORCE = 1024       /* external asked, but the snapshot
-                                         has no per-particle forces */
+  GN_STATE_FLAG_NO_RATTLER_FREE = 32,  /* every particle is a rattler: C* NaN */
+  GN_STATE_FLAG_SIGMA_DEGEN = 64,      /* two stress eigenvalues equal: their
+                                          angles NaN (gn_tensor.h) */
+  GN_STATE_FLAG_FABRIC_DEGEN = 128,    /* the same for the fabric of Eq. 16 */
+  GN_STATE_FLAG_NONPERIODIC = 256,     /* the box is not periodic along some
+                                          axis (LAMMPS ff, fm, fs, sm ...) and
+                                          the state is over the whole box:
+                                          V includes empty space, nu and the
+                                          stress are not bulk values */
+  GN_STATE_FLAG_REGION_EMPTY = 512,    /* no particle weighs in the region:
+                                          rmean, C, phi_r nan */
+  GN_STATE_FLAG_NO_FORCE = 1024,       /* external asked, but the snapshot
+                                          has no per-particle forces */
+  GN_STATE_FLAG_CONTACTS_UNREAD = 2048 /* the snapshot's contacts were not
+                                          read (GN_SNAPSHOT_CONTACTS_UNREAD):
+                                          every column that needs them is
+                                          NaN (C, rattlers, stress but pkin,
+                                          fabric, classes), not the values of
+                                          a packing without contacts; flags
+                                          1 and 32 are not set */
 };
 
 enum { GN_STATE_NORMAL_BRANCH = 0, GN_STATE_NORMAL_DUMP = 1 };

@@ -1702,6 +1702,8 @@ h5md_next(void *st, gn_snapshot *s, gn_errctx *e)
   gni_h5_quiet_off(&q);
   if (rc)
     return gni_h5r_status(rc, r->path, r->where, "H5MD LAYOUT", e);
+  if (!r->has_contacts) /* LAMMPS's dump h5md: particles only */
+    s->has |= GN_SNAPSHOT_CONTACTS_UNREAD;
   r->next++;
   return GN_OK;
 }

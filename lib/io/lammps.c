@@ -1272,6 +1272,7 @@ typedef struct {
   gn_io_reader *owner; /* its block size and gni_io_flush */
   int omit_branch;     /* gn_io_reader_opts.omit_branch */
   int omit_species;    /* gn_io_reader_opts.omit_species */
+  int no_contacts;     /* no contact dump: GN_SNAPSHOT_CONTACTS_UNREAD */
 } lammps_state;
 
 /* Note that row k of a snapshot came from piece pc, line `line` of the
@@ -1829,6 +1830,7 @@ inner_next(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   int ra = gn_io_reader_next(L->inner, s, e);
   if (ra != GN_OK && ra != GN_EOF)
     return ra;
+  s->has &= ~(unsigned)GN_SNAPSHOT_CONTACTS_UNREAD; /* read here */
   if (ra == GN_EOF && rc == GN_EOF)
     return GN_EOF;
   if (ra == GN_EOF)
@@ -1863,6 +1865,24 @@ inner_next(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   return read_contacts(L, s, e);
 }
 
+/* The snapshot of an atom dump read without its contact dump: the
+ * particles, no contact, GN_SNAPSHOT_CONTACTS_UNREAD. */
+static int
+next_atoms_only(lammps_state *L, gn_snapshot *s, gn_errctx *e)
+{
+  gn_snapshot_clear(s);
+  s->step = L->ha.step;
+  s->box = L->ha.box;
+  if (L->ha.has_time) {
+    s->time = L->ha.time;
+    s->has |= GN_SNAPSHOT_HAS_TIME;
+  }
+  int rc = read_atoms(L, s, e);
+  if (rc == GN_OK)
+    s->has |= GN_SNAPSHOT_CONTACTS_UNREAD;
+  return rc;
+}
+
 static int
 lammps_next(void *st, gn_snapshot *s, gn_errctx *e)
 {
@@ -1872,6 +1892,8 @@ lammps_next(void *st, gn_snapshot *s, gn_errctx *e)
   int ra = read_header(&L->atoms, &L->ha, e);
   if (ra != GN_OK && ra != GN_EOF)
     return ra;
+  if (L->no_contacts)
+    return ra == GN_OK ? next_atoms_only(L, s, e) : ra;
   int rc = read_header(&L->contacts, &L->hc, e);
   if (rc != GN_OK && rc != GN_EOF)
     return rc;
@@ -1923,7 +1945,7 @@ lammps_progress(void *st, double *f)
     return 0;
   }
   const dstream *ds[2] = { &L->atoms, &L->contacts };
-  for (int q = 0; q < 2; q++)
+  for (int q = 0; q < (L->no_contacts ? 1 : 2); q++)
     for (size_t k = 0; k < ds[q]->npiece; k++) {
       double d, t;
       if (gni_text_bytes(ds[q]->piece[k], &d, &t) != 0)
@@ -1944,7 +1966,7 @@ static int
 open_common(gn_io_reader *r, const gn_io_reader_opts *o,
             const char *default_preset, gn_io_format particles, gn_errctx *e)
 {
-  if (!o->path || !o->path2)
+  if (!o->path || (!o->path2 && particles != GN_IO_FORMAT_AUTO))
     return gn_error_set(
         e, GN_EINVAL, o->path && strcmp(o->path, "-") ? o->path : "<stdin>", 0,
         "a LAMMPS/LIGGGHTS dump needs the atom dump and the "
@@ -1953,8 +1975,13 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
   if (!L)
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
   int rc = GN_OK;
+  /* an atom dump alone: its particles, the contacts not read
+   * (GN_SNAPSHOT_CONTACTS_UNREAD); a preset or --map is not needed */
+  L->no_contacts = !o->path2;
   const char *preset = o->preset ? o->preset : (o->map ? NULL : default_preset);
-  if (!preset && !o->map)
+  if (L->no_contacts)
+    preset = NULL;
+  if (!preset && !o->map && !L->no_contacts)
     rc = gn_error_set(e, GN_EINVAL, o->path2, 0,
                       "a dump local names no contact fields: give --preset "
                       "(lammps-hooke, lammps-granular, liggghts) or --map");
@@ -1977,6 +2004,12 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
   }
   if (rc == GN_OK && o->map)
     rc = parse_map(&L->map, o->map, "--map", e);
+  if (rc == GN_OK && L->no_contacts && L->map.wall
+      && strcmp(L->map.wall, "none"))
+    rc = gn_error_set(e, GN_EINVAL, o->path, 0,
+                      "--map wall=%s: an atom dump without --contacts is "
+                      "read without contacts (give the contact dump too)",
+                      L->map.wall);
   if (rc == GN_OK && particles != GN_IO_FORMAT_AUTO) {
     if (L->map.wall && strcmp(L->map.wall, "none"))
       rc = gn_error_set(e, GN_EINVAL, o->path, 0,
@@ -1994,7 +2027,7 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
   } else if (rc == GN_OK) {
     rc = stream_open(r, &L->atoms, o->path, "atoms", e);
   }
-  if (rc == GN_OK)
+  if (rc == GN_OK && !L->no_contacts)
     rc = stream_open(r, &L->contacts, o->path2, "contacts", e);
   if (rc != GN_OK) {
     lammps_close(L);

@@ -285,8 +285,8 @@ expect_item(native_reader *r, gn_errctx *e, const char *name, const char **rest)
                         "expected 'ITEM: %s', found '%.60s'%s", name, r->buf,
                         is_item(r->buf, rest)
                                 && gni_text_word_is(*rest, "NUMBER")
-                            ? " (a LAMMPS dump? read it with -F lammps and "
-                              "--contacts FILE)"
+                            ? " (a LAMMPS dump? read it with -F lammps, "
+                              "--contacts FILE for its contacts)"
                             : "");
   *rest += strlen(name);
   return GN_OK;
@@ -705,7 +705,7 @@ read_snapshot(native_reader *r, gn_snapshot *s, gn_errctx *e)
     if (gni_text_word_is(rest, "NUMBER"))
       return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                           "'ITEM: %.40s' belongs to a LAMMPS dump: read it "
-                          "with -F lammps and --contacts FILE",
+                          "with -F lammps (--contacts FILE for its contacts)",
                           rest);
     return gn_error_set(e, GN_EFORMAT, r->label, r->line,
                         "expected 'ITEM: TIMESTEP', found 'ITEM: %.40s'", rest);

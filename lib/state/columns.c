@@ -370,6 +370,12 @@ gn_state_column_value(const gn_state *st, size_t col)
 {
   if (col >= NCOLS || (columns[col].want & ~st->done))
     return NAN;
+  /* contacts not read: what needs them is unknown (the kinetic part of
+   * the stress needs only the particles) */
+  if ((st->flags & GN_STATE_FLAG_CONTACTS_UNREAD) && col != COL_pkin
+      && (columns[col].want
+          & ~(unsigned)(GN_STATE_WANT_NU | GN_STATE_WANT_STRAIN)))
+    return NAN;
   int done;
   double v = group_value(st, col, &done);
   if (done)

@@ -59,15 +59,16 @@ run sh -c "gzip -dc '$d/hooke-atoms.dump.gz' | '$GRANUM' state $only --no-header
 same "LAMMPS atoms on stdin"
 run sh -c "gzip -dc '$d/hooke-atoms.dump.gz' > '$TMPD/atoms.txt'; gzip -dc '$d/hooke-pairs.dump.gz' > '$TMPD/pairs.txt'; '$GRANUM' state $only --no-header --preset lammps-hooke --contacts '$TMPD/pairs.txt' '$TMPD/atoms.txt'"
 same "LAMMPS as .txt files"
-# a LAMMPS dump recognised as such: without its contact file, the LAMMPS
-# reader's message (the native reader would complain about ITEM: NUMBER)
-run sh -c "gzip -dc '$d/hooke-atoms.dump.gz' | '$GRANUM' state"
-[ $rc -ne 0 ] && grep -q '<stdin>: a LAMMPS/LIGGGHTS dump needs the atom dump and the contact dump' "$TMPD/err"
-ok $? "LAMMPS atoms on stdin without --contacts: the LAMMPS reader says what is missing ($(cat "$TMPD/err"))"
+# a LAMMPS dump recognised as such: without its contact file, read by the
+# LAMMPS reader without contacts (flag 2048; the native reader would
+# complain about ITEM: NUMBER)
+run sh -c "gzip -dc '$d/hooke-atoms.dump.gz' | '$GRANUM' state --only step,flags --no-header"
+[ $rc -eq 0 ] && [ "$(cat "$TMPD/out")" = "200	2048" ] && [ ! -s "$TMPD/err" ]
+ok $? "LAMMPS atoms on stdin without --contacts: read without contacts, flag 2048 ($(cat "$TMPD/out" "$TMPD/err"))"
 # ITEM: TIME and ITEM: UNITS before ITEM: TIMESTEP (dump_modify time/units yes)
 { printf 'ITEM: UNITS\nlj\nITEM: TIME\n0.5\n'; gzip -dc "$d/hooke-atoms.dump.gz"; } > "$TMPD/atoms-units.txt"
-run "$GRANUM" state --only step --no-header "$TMPD/atoms-units.txt"
-grep -q 'needs the atom dump and the contact dump' "$TMPD/err"; ok $? "LAMMPS with ITEM: UNITS first: recognised"
+run "$GRANUM" state --only step,flags --no-header "$TMPD/atoms-units.txt"
+[ $rc -eq 0 ] && [ "$(cat "$TMPD/out")" = "200	2048" ]; ok $? "LAMMPS with ITEM: UNITS first: recognised"
 
 # MercuryDPM under .txt names (a --contacts alone would have meant LAMMPS);
 # the reference without stderr: its box has walls, granum state warns (flag 256)

@@ -244,6 +244,11 @@ if [ $have_h5py = 1 ]; then
   ok $? "LAMMPS's layout: 4 steps, ids 1..10, positions and the velocities of steps 0 and 200 bit for bit"
   grep -q '^ITEM: BOX pp pp ff' "$TMPD/out" && [ "$(awk '/^ITEM: BOX/ { getline; print; exit }' "$TMPD/out")" = "0 4" ]
   ok $? "LAMMPS's layout: boundary periodic periodic none, box 0..4 from edges (no origin in H5MD)"
+  # no /granum/contacts (LAMMPS's dump h5md writes none): the contacts were
+  # not read, C nan and flag 2048, not C = 0 (the binary before: 0, flag 1)
+  run "$GRANUM" state --no-header --only step,C,flags "$TMPD/l-r.h5"
+  [ "$rc" -eq 0 ] && [ "$(awk '$2 == "nan" && $3 == 2048 + 256' "$TMPD/out" | wc -l)" -eq 4 ]
+  ok $? "LAMMPS's layout without contacts: C nan, flags 2048 + 256 in the 4 snapshots ($(head -n 1 "$TMPD/out"))"
   # the same written by h5py with libver='latest' and track_order=True
   # (dense link storage in particles/all, dense attributes on box): the
   # numbers h5py wrote (ll.ref), bit for bit

@@ -95,4 +95,17 @@ run "$GRANUM" particles --nu 0.58 --volume sphere "$ex"
 [ $rc -eq 2 ] && grep -q -- '--nu is the nu of the share' "$TMPD/err"; ok $? "--nu with --volume sphere: usage error"
 run "$GRANUM" particles --nu 1.5 "$ex"
 [ $rc -eq 2 ] && grep -q -- "nu: '1.5'" "$TMPD/err"; ok $? "--nu 1.5: usage error"
+# an atom dump without --contacts: the positions and radii as read, every
+# contact column unknown: nan in the table, C and rattler -1 (0 for the
+# others) in the dump, said by a note (the binary before refused the file)
+la="$top_srcdir/tests/data/lammps/hooke-atoms.dump.gz"
+run "$GRANUM" particles --table "$la"
+awk -F"\t" '/^#/ || /^id/ { next } NF == 23 { n++; for (k = 6; k <= 23; k++) if ($k != "nan") bad++ } END { exit !(n == 27 && !bad) }' "$TMPD/out" &&
+  grep -q "^# note: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots: C, rattler and the contact columns are nan" "$TMPD/out"
+ok $? "no --contacts, --table: 27 rows, C .. mobmean nan, a '# note' ($rc $(head -c 300 "$TMPD/err"))"
+x2=$(gzip -dc "$la" | awk '$1 == 2 && NF > 5 { print $2 }')
+run "$GRANUM" particles "$la"
+awk -v x="$x2" '$1 == 2 && NF == 23 { ok = ($2 == x && $6 == -1 && $7 == -1 && $8 == 0 && $23 == 0) } END { exit !ok }' "$TMPD/out" &&
+  oneline "$TMPD/err" "granum particles: note: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots: C, rattler and the contact columns are unknown (C and rattler -1, the others 0)"
+ok $? "no --contacts, the dump: particle 2 at x = $x2, C and rattler -1, a note on stderr ($(head -c 300 "$TMPD/err"))"
 done_testing

@@ -485,4 +485,28 @@ ok $? "--only p,nope: exit 2 naming nope ($(head -1 "$TMPD/err"))"
 run "$GRANUM" state --only "p,,nu" "$ex"
 [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum state: --only: 'p,,nu' is not a comma list of column names" "$TMPD/err"
 ok $? "--only p,,nu: exit 2 naming the list ($(head -1 "$TMPD/err"))"
+# An atom dump without --contacts (dump custom ... id type x y z radius vx vy
+# vz mass): read without contacts, flag 2048; nu and pkin from the particles
+# against awk on the dump (sum 4/3 pi r^3 / V; sum m |v|^2 / (3V), V = 27);
+# every contact column nan, not the 0 of a packing without contacts, and no
+# rattler warning (the analysis is not done).  The binary before this change
+# refused the file ("needs the atom dump and the contact dump").
+la="$top_srcdir/tests/data/lammps/hooke-atoms.dump.gz"
+ref=$(gzip -dc "$la" | awk 'NR > 9 { nu += 4 / 3 * 3.14159265358979324 * $5 ^ 3; pk += $9 * ($6 ^ 2 + $7 ^ 2 + $8 ^ 2) } END { printf "%.17g %.17g", nu / 27, pk / 81 }')
+run "$GRANUM" state --only step,nu,pkin,M,contacts,C,Cstar,phi_r,p,sxx,Fxx,fnmean,flags --no-header "$la"
+set -- $(cat "$TMPD/out")
+[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ] && [ "$1" = 200 ] && [ "${13}" = 2064 ]
+ok $? "no --contacts: exit 0, step 200, flags 2048 + 16 (fnmean without --mu), nothing on stderr ($(cat "$TMPD/out" "$TMPD/err"))"
+near "$2" "${ref% *}" 1e-14; ok $? "no --contacts: nu = sum V_p / V ($2, awk ${ref% *})"
+near "$3" "${ref#* }" 1e-14; ok $? "no --contacts: pkin = sum m v^2 / 3V ($3, awk ${ref#* })"
+[ "$4 $5 $6 $7 $8 $9 ${10} ${11} ${12}" = "nan nan nan nan nan nan nan nan nan" ]
+ok $? "no --contacts: M contacts C Cstar phi_r p sxx Fxx fnmean nan ($4 $5 $6 $7 $8 $9 ${10} ${11} ${12})"
+run "$GRANUM" state "$la"
+grep -q "^# note: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots (the first at step 200): .*(flag 2048)" "$TMPD/out" &&
+  ! grep -q "flag 32" "$TMPD/out" && [ ! -s "$TMPD/err" ]
+ok $? "no --contacts: a '# note' says why, no flag-32 note or warning"
+run "$GRANUM" state --map wall=f_w "$la"
+[ $rc -eq 2 ] || [ $rc -eq 1 ]; r1=$?
+oneline "$TMPD/err" "--map wall=f_w: an atom dump without --contacts is read without contacts"
+[ $? -eq 0 ] && [ $r1 -eq 0 ]; ok $? "no --contacts with --map wall=: refused in one line ($(cat "$TMPD/err"))"
 done_testing
