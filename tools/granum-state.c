@@ -273,6 +273,8 @@ typedef struct {
   long nsnap;          /* snapshots computed */
   long nall;           /* of which the rattler rule removed every particle */
   long first_step;     /* the step of the first of those */
+  long nall_none;      /* of those, snapshots without any contact (flag 1) */
+  long nbackbone;      /* snapshots where the rule left some particle */
   long nunread;        /* snapshots whose contacts were not read (2048) */
   long first_unread;   /* the step of the first of those */
   int have_ref;        /* the strain's reference box is known */
@@ -392,8 +394,15 @@ state_emit(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
     gn_state_strain(st, &job->ref, &o->st.tensor);
   job->nsnap++;
   if ((o->st.want & GN_STATE_WANT_RATTLERS)
-      && (st->flags & GN_STATE_FLAG_NO_RATTLER_FREE) && job->nall++ == 0)
-    job->first_step = s->step;
+      && (st->flags & GN_STATE_FLAG_NO_RATTLER_FREE)) {
+    if (job->nall++ == 0)
+      job->first_step = s->step;
+    if (st->flags & GN_STATE_FLAG_NO_CONTACTS)
+      job->nall_none++;
+  } else if ((o->st.want & GN_STATE_WANT_RATTLERS)
+             && !(st->flags & GN_STATE_FLAG_CONTACTS_UNREAD)) {
+    job->nbackbone++;
+  }
   if ((st->flags & GN_STATE_FLAG_CONTACTS_UNREAD) && job->nunread++ == 0)
     job->first_unread = s->step;
   if (st->flags & GN_STATE_FLAG_NONPERIODIC) {
@@ -469,6 +478,67 @@ box_note(gn_table_writer *w, const row_job *job)
                      "material (granum-state(1), Regions)";
   gn_table_comment(w, "note: %s; %s", what, hint);
   fprintf(stderr, "granum state: warning: %s; %s\n", what, hint);
+}
+
+/* The '# note:' of flag 32 (every particle a rattler), and its warning
+ * where that is not expected.  Expected: a snapshot with no contact at all
+ * (a gas, flag 1) has only rattlers under any rule; and when the rule
+ * leaves a backbone in other snapshots of the input, it suits the
+ * material, and the snapshots without one are states that have none under
+ * it (unjammed: the gas and the loose packing before a compression jams).
+ * The warning is for a rule that finds no backbone in any snapshot with
+ * contacts: a frictional packing under the frictionless rule. */
+static void
+rattler_note(gn_table_writer *w, const state_opts *o, const row_job *job)
+{
+  /* the default rule is the frictionless one (Kumar et al. 2014 sec. 2.1:
+   * a frictionless sphere is held by 4 contacts); a frictional packing
+   * (C near 4 or below) loses every particle to it */
+  char what[320];
+  snprintf(what, sizeof what,
+           "the rattler rule (fewer than %d contacts, %s) removed every "
+           "particle in %ld of %ld snapshots (the first at step %ld): Cstar "
+           "and nustar nan, phi_r 1 (flag 32)",
+           o->st.cmin, o->st.single_pass ? "single pass" : "iterated",
+           job->nall, job->nsnap, job->first_step);
+  long some = job->nall - job->nall_none; /* with some contacts */
+  char none[160] = "";
+  if (some == 0)
+    snprintf(none, sizeof none,
+             "; none of them has any contact (flag 1: a gas), where every "
+             "particle is a rattler under any rule");
+  else if (job->nall_none > 0)
+    snprintf(none, sizeof none,
+             "; %ld of them %s no contact at all (flag 1: a gas), where "
+             "every particle is a rattler under any rule",
+             job->nall_none, job->nall_none == 1 ? "has" : "have");
+  char other[200] = "";
+  if (some > 0 && job->nbackbone > 0)
+    snprintf(other, sizeof other,
+             "; the rule leaves a backbone in the %ld other snapshots, so "
+             "it suits the material: the %ld of these %ld with contacts are "
+             "states without one (unjammed: a gas or a loose packing)",
+             job->nbackbone, some, job->nall);
+  /* suggest only the part of YADE's rule not given already */
+  const char *hint;
+  if (some == 0 || job->nbackbone > 0)
+    hint = NULL;
+  else if (o->st.cmin > 2 && !o->st.single_pass)
+    hint = "for a frictional packing try --cmin 2 --single-pass (YADE's "
+           "skipFree convention; granum-state(1), DESCRIPTION)";
+  else if (o->st.cmin > 2)
+    hint = "for a frictional packing try --cmin 2 (with --single-pass: "
+           "YADE's skipFree convention; granum-state(1), DESCRIPTION)";
+  else if (!o->st.single_pass)
+    hint = "for a frictional packing try --single-pass (with --cmin 2: "
+           "YADE's skipFree convention; granum-state(1), DESCRIPTION)";
+  else
+    hint = "the particles have too few contacts even for this rule (a loose "
+           "or a dilute packing: see the C column)";
+  gn_table_comment(w, "note: %s%s%s%s%s", what, none, other, hint ? "; " : "",
+                   hint ? hint : "");
+  if (hint)
+    fprintf(stderr, "granum state: warning: %s%s; %s\n", what, none, hint);
 }
 
 int
@@ -627,23 +697,8 @@ main_state(int argc, char **argv)
                      o.ref_step, job.nsnap);
     status = CLI_EXIT_INPUT;
   }
-  if (job.nall > 0) {
-    /* the default rule is the frictionless one (Kumar et al. 2014 sec. 2.1:
-     * a frictionless sphere is held by 4 contacts); a frictional packing
-     * (C near 4 or below) loses every particle to it */
-    char what[256];
-    snprintf(what, sizeof what,
-             "the rattler rule (fewer than %d contacts, %s) removed every "
-             "particle in %ld of %ld snapshots (the first at step %ld): Cstar "
-             "and nustar nan, phi_r 1 (flag 32)",
-             o.st.cmin, o.st.single_pass ? "single pass" : "iterated", job.nall,
-             job.nsnap, job.first_step);
-    const char *hint = "for a frictional packing try --cmin 2 --single-pass "
-                       "(YADE's skipFree convention; granum-state(1), "
-                       "DESCRIPTION)";
-    gn_table_comment(w, "note: %s; %s", what, hint);
-    fprintf(stderr, "granum state: warning: %s; %s\n", what, hint);
-  }
+  if (job.nall > 0)
+    rattler_note(w, &o, &job);
   if (job.nunread > 0)
     gn_table_comment(
         w,

@@ -509,4 +509,44 @@ run "$GRANUM" state --map wall=f_w "$la"
 [ $rc -eq 2 ] || [ $rc -eq 1 ]; r1=$?
 oneline "$TMPD/err" "--map wall=f_w: an atom dump without --contacts is read without contacts"
 [ $? -eq 0 ] && [ $r1 -eq 0 ]; ok $? "no --contacts with --map wall=: refused in one line ($(cat "$TMPD/err"))"
+# the flag-32 note says what applies: the rule already given is not
+# suggested again.  Two snapshots of isolated pairs (every particle has 1
+# contact: a rattler under --cmin 2), then one with no contact at all (a
+# gas: all rattlers under any rule, expected, no warning)
+{ printf 'ITEM: FORMAT granum 1\n'
+  for t in 0 1; do
+    printf 'ITEM: TIMESTEP\n%s\nITEM: BOX pp pp pp\n0 10\n0 10\n0 10\n' $t
+    printf 'ITEM: PARTICLES 4 id x y z radius\n1 1 1 1 0.5\n2 2 1 1 0.5\n3 5 5 5 0.5\n4 6 5 5 0.5\n'
+    printf 'ITEM: CONTACTS 2 id1 id2 fx fy fz\n1 2 -1 0 0\n3 4 -1 0 0\n'
+  done
+  printf 'ITEM: TIMESTEP\n2\nITEM: BOX pp pp pp\n0 10\n0 10\n0 10\n'
+  printf 'ITEM: PARTICLES 4 id x y z radius\n1 1 1 1 0.4\n2 2 1 1 0.4\n3 5 5 5 0.4\n4 6 5 5 0.4\n'
+  printf 'ITEM: CONTACTS 0 id1 id2 fx fy fz\n'; } > "$TMPD/pairs.dump"
+run "$GRANUM" state --cmin 2 --single-pass --only step,C,Cstar,flags "$TMPD/pairs.dump"
+grep -q "^# note: the rattler rule (fewer than 2 contacts, single pass) removed every particle in 3 of 3 snapshots (the first at step 0): .*; 1 of them has no contact at all (flag 1: a gas)" "$TMPD/out" &&
+  ! grep -q "try --" "$TMPD/out" "$TMPD/err" && grep -q "too few contacts even for this rule" "$TMPD/err"
+ok $? "flag 32 under --cmin 2 --single-pass: no '--cmin 2 --single-pass' hint, the gas snapshot said ($(cat "$TMPD/err"))"
+run "$GRANUM" state --cmin 2 --only step,C,Cstar,flags "$TMPD/pairs.dump"
+grep -q "try --single-pass (with --cmin 2" "$TMPD/err" && ! grep -q "try --cmin" "$TMPD/err"
+ok $? "flag 32 under --cmin 2: only --single-pass suggested ($(cat "$TMPD/err"))"
+run "$GRANUM" state --cmin 7 "$ex"
+grep -q "try --cmin 2 --single-pass" "$TMPD/err"; ok $? "flag 32 under --cmin 7 (iterated): both suggested"
+# snapshots without any contact only (a gas): the note, no warning
+sed -n '1p;/^2$/,$p' "$TMPD/pairs.dump" | sed '2i ITEM: TIMESTEP' > "$TMPD/gas.dump"
+run "$GRANUM" state --only step,C,Cstar,flags --no-header "$TMPD/gas.dump"
+[ $rc -eq 0 ] && [ "$(cat "$TMPD/out")" = "2	0	nan	33" ] && [ ! -s "$TMPD/err" ]
+ok $? "a gas snapshot (no contact, flag 1 + 32): no warning on stderr ($(cat "$TMPD/out" "$TMPD/err"))"
+run "$GRANUM" state "$TMPD/gas.dump"
+grep -q "^# note: the rattler rule .* 1 of 1 snapshots .*; none of them has any contact (flag 1: a gas), where every particle is a rattler under any rule$" "$TMPD/out"
+ok $? "a gas snapshot: the '# note' says why, no hint"
+# a compression series (the demo's): snapshots without a backbone under the
+# rule (the pairs above, steps 200..202) and snapshots with one (the lattice,
+# C = 6, steps 0 and 100): expected states of an unjammed gas, the '# note'
+# says so, no warning on stderr (the binary before warned of the demo's 51
+# gas snapshots)
+{ cat "$ex"; sed '1d; s/^\([012]\)$/20\1/' "$TMPD/pairs.dump"; } > "$TMPD/series.dump"
+run "$GRANUM" state --only step,C,Cstar,flags "$TMPD/series.dump"
+[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ] &&
+  grep -q "^# note: the rattler rule (fewer than 4 contacts, iterated) removed every particle in 3 of 5 snapshots (the first at step 200): .*; the rule leaves a backbone in the 2 other snapshots, so it suits the material: the 2 of these 3 with contacts are states without one (unjammed: a gas or a loose packing)$" "$TMPD/out"
+ok $? "a series that jams: the note says the all-rattler states are unjammed ones, no warning ($(cat "$TMPD/err"))"
 done_testing
