@@ -86,8 +86,11 @@ run_page() {
     [ "$st" -eq "$want" ]
     ok $? "$name example $k exits $want: $line"
     [ "$st" -eq "$want" ] || diag "$ex.err"
-    cat "$ex.out" "$ex.err" > "$ex.got"
-    "$NUMCHECK" output "$tol" "$ex.exp" "$ex.got" $fold 2> "$ex.cmp"
+    # what it printed: stdout, then stderr (no cat when stderr is empty,
+    # as for most examples: one process fewer each)
+    got=$ex.out
+    if [ -s "$ex.err" ]; then cat "$ex.out" "$ex.err" > "$ex.got"; got=$ex.got; fi
+    "$NUMCHECK" output "$tol" "$ex.exp" "$got" $fold 2> "$ex.cmp"
     ok $? "$name example $k prints what the page shows"
     if [ -s "$ex.cmp" ]; then diag "$ex.cmp"; fi
   done
