@@ -817,16 +817,24 @@ cli_option_doubles(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
   return 0;
 }
 
+/* A missing argument is collected with the other usage errors; an unknown
+ * option ends the parsing at once (its one line and the hint, exit 2):
+ * what follows it cannot be read right (its argument, if it takes one,
+ * would be taken for a FILE and bring messages of its own). */
 static void
 getopt_error(cli_ctx *c, int opt, char *const *argv)
 {
   const char *arg = optind > 0 ? argv[optind - 1] : "";
-  if (opt == ':')
+  if (opt == ':') {
     cli_usage(c, "option '%s' needs an argument", arg);
-  else if (optopt && optopt < 128 && strncmp(arg, "--", 2) != 0)
+    return;
+  }
+  if (optopt && optopt < 128 && strncmp(arg, "--", 2) != 0)
     cli_usage(c, "unknown option '-%c'", optopt);
   else
     cli_usage(c, "unknown option '%s'", arg);
+  fflush(stdout);
+  exit(cli_usage_exit(c));
 }
 
 int

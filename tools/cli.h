@@ -275,10 +275,11 @@ int cli_option_vec3(cli_ctx *c, const char *opt, const char *arg,
 int cli_option_doubles(cli_ctx *c, const char *opt, const char *arg,
                        cli_domain d, double **v, size_t *n);
 /* getopt_long for every command: the next option, or -1 at the end.  An
- * unknown option or a missing argument is never returned: it is collected
- * as a usage error "granum CMD: unknown option '--x'" / "option '--x' needs
- * an argument" (getopt's own "CMD: unrecognized option" is switched off),
- * and the parsing goes on. */
+ * unknown option or a missing argument is never returned.  A missing
+ * argument is collected as a usage error "granum CMD: option '--x' needs
+ * an argument" and the parsing goes on; an unknown option prints "granum
+ * CMD: unknown option '--x'" and the --help hint and exits 2 at once (what
+ * follows it cannot be read right).  getopt's own messages are off. */
 int cli_getopt(cli_ctx *c, int argc, char *const *argv, const char *optstring,
                const struct option *longopts);
 /* The index of column `name` of an open table reader; else prints

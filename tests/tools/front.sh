@@ -74,4 +74,15 @@ EOF2
 run "$GRANUM" polar fit --alpha 1
 [ $rc -eq 2 ] && grep -qxF -- "granum polar: --alpha: '1' is not a number in (0, 1)" "$TMPD/err"
 ok $? "granum polar fit --alpha 1: exit 2, 'is not a number in (0, 1)' ($(head -n 1 "$TMPD/err"))"
+# an unknown option with an argument, beside --contacts: one line and the
+# --help hint, exit 2, nothing else (before: its argument was then read as
+# a FILE, and "2 particle files but 1 contact files" and the command's
+# other complaints followed; cg printed four lines)
+dl="$top_srcdir/tests/data/lammps"
+for cmd in state cg particles convert; do
+  run "$GRANUM" "$cmd" --contacts "$dl/hooke-pairs.dump.gz" --foo 3 "$dl/hooke-atoms.dump.gz"
+  [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && [ "$(cat "$TMPD/err")" = "granum $cmd: unknown option '--foo'
+Try 'granum $cmd --help'." ]
+  ok $? "granum $cmd --contacts P --foo 3 A: exit 2, exactly the unknown-option line and the hint ($rc: $(cat "$TMPD/err"))"
+done
 done_testing
