@@ -185,13 +185,31 @@ push(double **v, size_t *n, size_t *cap, double x)
 int
 cli_parse_doubles(const char *s, double **vp, size_t *np)
 {
+  return cli_parse_doubles_why(s, vp, np, NULL, 0);
+}
+
+/* *why (len bytes) gets what is wrong with an element (may be NULL). */
+int
+cli_parse_doubles_why(const char *s, double **vp, size_t *np, char *why,
+                      size_t len)
+{
   *vp = NULL;
   *np = 0;
-  if (!s || !*s)
+  char dummy[1];
+  if (!why) {
+    why = dummy;
+    len = sizeof dummy;
+  }
+  why[0] = '\0';
+  if (!s || !*s) {
+    snprintf(why, len, "empty");
     return -1;
+  }
   char *copy = strdup(s);
-  if (!copy)
+  if (!copy) {
+    snprintf(why, len, "out of memory");
     return -1;
+  }
   double *v = NULL;
   size_t n = 0, cap = 0;
   int rc = 0;
@@ -201,33 +219,60 @@ cli_parse_doubles(const char *s, double **vp, size_t *np)
     char *c1 = strchr(tok, ':');
     if (!c1) {
       double x;
-      rc = cli_parse_double(tok, &x) || push(&v, &n, &cap, x);
+      if ((rc = cli_parse_double(tok, &x)) != 0)
+        snprintf(why, len, "'%s' is not a number", tok);
+      else if ((rc = push(&v, &n, &cap, x)) != 0)
+        snprintf(why, len, "out of memory");
       continue;
     }
     char *c2 = strchr(c1 + 1, ':');
     if (!c2) {
+      snprintf(why, len, "'%s' is a range without its step (lo:hi:step)", tok);
       rc = -1;
       break;
     }
     *c1 = *c2 = '\0';
     double lo, hi, step;
-    if (cli_parse_double(tok, &lo) || cli_parse_double(c1 + 1, &hi)
-        || cli_parse_double(c2 + 1, &step) || !(step != 0.0) || !isfinite(lo)
-        || !isfinite(hi) || !isfinite(step) || (hi - lo) / step < -1e-9) {
-      rc = -1;
+    const char *bad = cli_parse_double(tok, &lo)        ? tok
+                      : cli_parse_double(c1 + 1, &hi)   ? c1 + 1
+                      : cli_parse_double(c2 + 1, &step) ? c2 + 1
+                                                        : NULL;
+    rc = -1;
+    if (bad)
+      snprintf(why, len, "'%s' (in range %s:%s:%s) is not a number", bad, tok,
+               c1 + 1, c2 + 1);
+    else if (!isfinite(lo) || !isfinite(hi) || !isfinite(step))
+      snprintf(why, len, "range %s:%s:%s: not finite", tok, c1 + 1, c2 + 1);
+    else if (!(step != 0.0))
+      snprintf(why, len, "range %s:%s:%s: the step is 0", tok, c1 + 1, c2 + 1);
+    else if ((hi - lo) / step < -1e-9)
+      snprintf(why, len,
+               "range %s:%s:%s: lo %s hi with a %s step (%s: "
+               "%s:%s:%s%s)",
+               tok, c1 + 1, c2 + 1, lo > hi ? ">" : "<",
+               step > 0 ? "positive" : "negative",
+               step > 0 ? "descending" : "ascending", tok, c1 + 1,
+               step > 0 ? "-" : "", c2 + 1 + (step < 0 && c2[1] == '-'));
+    else if (floor((hi - lo) / step + 1e-9) > 1e8)
+      snprintf(why, len, "range %s:%s:%s: more than 10^8 values", tok, c1 + 1,
+               c2 + 1);
+    else
+      rc = 0;
+    if (rc != 0)
       break;
-    }
     double count = floor((hi - lo) / step + 1e-9);
-    if (count > 1e8) {
-      rc = -1;
-      break;
-    }
     /* x_k = lo + k*step, computed by multiplication: no accumulated error */
     for (long k = 0; k <= (long)count && rc == 0; k++)
       rc = push(&v, &n, &cap, lo + (double)k * step);
+    if (rc != 0)
+      snprintf(why, len, "out of memory");
   }
   free(copy);
-  if (rc != 0 || n == 0) {
+  if (rc == 0 && n == 0) {
+    snprintf(why, len, "no value");
+    rc = -1;
+  }
+  if (rc != 0) {
     free(v);
     return -1;
   }
@@ -797,9 +842,10 @@ cli_option_doubles(cli_ctx *c, const char *opt, const char *arg, cli_domain d,
   *n = 0;
   double *x;
   size_t m;
-  if (cli_parse_doubles(arg, &x, &m) != 0) {
-    cli_usage(c, "--%s: '%s' is not a list a,b,c or a range lo:hi:step", opt,
-              arg ? arg : "");
+  char why[256];
+  if (cli_parse_doubles_why(arg, &x, &m, why, sizeof why) != 0) {
+    cli_usage(c, "--%s: '%s' is not a list a,b,c or a range lo:hi:step: %s",
+              opt, arg ? arg : "", why);
     return -1;
   }
   for (size_t k = 0; k < m; k++)

@@ -101,6 +101,11 @@ int cli_parse_long(const char *s, long *v);
 /* A list "a,b,c", a range "lo:hi:step" (hi included when within 1e-9 of a
  * step) or a mixture "1,2:5:1,10".  *v is malloc'ed.  0 on success. */
 int cli_parse_doubles(const char *s, double **v, size_t *n);
+/* The same; on failure why (len bytes, may be NULL) says what is wrong:
+ * "range 0.7:0.6:0.01: lo > hi with a positive step (descending:
+ * 0.7:0.6:-0.01)", "'x' is not a number", ... */
+int cli_parse_doubles_why(const char *s, double **v, size_t *n, char *why,
+                          size_t len);
 /* "a,b,c" split into malloc'ed strings (free with cli_free_names). */
 int cli_parse_names(const char *s, char ***names, size_t *n);
 void cli_free_names(char **names, size_t n);

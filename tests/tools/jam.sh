@@ -202,4 +202,19 @@ kumar2014-tableA1-iso.tsv gamma_p -q state -p kumar2014:iso --w 2 --nu 0.7
 imole2013-state.tsv phi_v -q state -p imole2013:iso --nu 0.7
 kumar2014-table3.tsv betas_Qv -q qlaws --qparams kumar2014 --w 3 --nu 0.7
 EOF2
+# a range that runs the wrong way names the problem and the form that is
+# accepted (before: only "is not a list a,b,c or a range lo:hi:step")
+run "$GRANUM" jam -q state --nuc 0.65 --nu 0.7:0.6:0.01
+[ $rc -eq 2 ] && grep -qxF "granum jam: --nu: '0.7:0.6:0.01' is not a list a,b,c or a range lo:hi:step: range 0.7:0.6:0.01: lo > hi with a positive step (descending: 0.7:0.6:-0.01)" "$TMPD/err"
+ok $? "--nu 0.7:0.6:0.01: lo > hi named, the descending form given ($(head -n 1 "$TMPD/err"))"
+run "$GRANUM" jam -q state --nuc 0.65 --nu 0.7:0.6:-0.01 --no-header
+first "$TMPD/out"; first=${first%%	*}
+[ $rc -eq 0 ] && [ "$(wc -l < "$TMPD/out")" -eq 11 ] && near "$first" 0.7 1e-15
+ok $? "--nu 0.7:0.6:-0.01: accepted, 11 rows from 0.7 ($rc, $first)"
+run "$GRANUM" jam -q state --nuc 0.65 --nu 0.6:0.7
+[ $rc -eq 2 ] && grep -qF "range without its step (lo:hi:step)" "$TMPD/err"
+ok $? "--nu 0.6:0.7: the missing step named ($(head -n 1 "$TMPD/err"))"
+run "$GRANUM" jam -q state --nuc 0.65 --nu 0.6:0.7:0
+[ $rc -eq 2 ] && grep -qF "range 0.6:0.7:0: the step is 0" "$TMPD/err"
+ok $? "--nu 0.6:0.7:0: the zero step named ($(head -n 1 "$TMPD/err"))"
 done_testing
