@@ -32,6 +32,7 @@
 #include "testutil.h"
 #include <granum/gn_cg.h>
 #include <granum/gn_state.h>
+#include "cg/cg_impl.h"
 
 /* tap_near with a printf-formatted name */
 #if defined(__GNUC__)
@@ -1286,6 +1287,94 @@ branch_inline(void)
   }
 }
 
+/* The deposit kernels' AVX2 paths (gcell_weights_avx2, cg_contract_avx2:
+ * chosen at run time) against their SSE2 and scalar paths (gni_cg_simd =
+ * 0): the contact stress of every cell bit for bit, on random branch
+ * vectors (many nodes a contact) with 3 to 8 cells a node along each axis
+ * (mm = 4 to 9: the x count 3 and 4 of cg_contract_avx2 and the general
+ * one) and a Gaussian of cut 3; on a processor without AVX2 both runs take
+ * the same path (said in a diagnostic). */
+static void
+simd_paths(void)
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (!__builtin_cpu_supports("avx2"))
+    tap_diag("simd: no AVX2 here, both runs take the SSE2 path");
+#endif
+  static const struct {
+    double w;
+    size_t n[3];
+  } cf[] = { { 0.3, { 4, 4, 5 } },    /* 2c / h = 1.44, 1.53, 1.87: mm 4 */
+             { 0.3, { 7, 7, 8 } },    /* mm 5 */
+             { 0.3, { 12, 11, 13 } }, /* mm 7 */
+             { 0.5, { 4, 7, 12 } } }; /* mm 5, 6, 9 */
+  for (size_t q = 0; q < sizeof cf / sizeof cf[0]; q++) {
+    double L[3] = { 5.0, 5.3, 5.6 };
+    gn_snapshot s;
+    random_snapshot(&s, 80, 400, 0, L);
+    gn_cg_opts o;
+    gn_cg_opts_init(&o);
+    o.width = cf[q].w;
+    for (int a = 0; a < 3; a++)
+      o.n[a] = cf[q].n[a];
+    o.want = GN_CG_WANT_CONTACT;
+    gn_cg_grid ga, gb;
+    gn_errctx e;
+    gni_cg_simd = 1;
+    int rc = gn_cg_grid_init(&ga, &o, &s.box, &e);
+    if (rc == GN_OK)
+      rc = gn_cg_add(&ga, &s, NULL, &e);
+    gni_cg_simd = 0;
+    if (rc == GN_OK)
+      rc = gn_cg_grid_init(&gb, &o, &s.box, &e);
+    if (rc == GN_OK)
+      rc = gn_cg_add(&gb, &s, NULL, &e);
+    gni_cg_simd = 1;
+    if (!tap_ok(rc == GN_OK, "simd: w %g, two grids", cf[q].w)) {
+      tap_diag("%s", e.msg);
+      gn_snapshot_free(&s);
+      continue;
+    }
+    size_t same = 0, bad = 0, nonzero = 0;
+    double sum[9] = { 0 };
+    for (size_t k = 0; k < ga.ncell; k++) {
+      gn_cg_cell a, b;
+      gn_cg_cell_get(&ga, k, &a);
+      gn_cg_cell_get(&gb, k, &b);
+      for (int t = 0; t < 9; t++) {
+        int ok = isfinite(b.sc[t]) && memcmp(&a.sc[t], &b.sc[t], 8) == 0;
+        same += ok;
+        bad += !ok;
+        nonzero += ok && b.sc[t] != 0;
+        sum[t] += a.sc[t];
+      }
+    }
+    tap_ok(bad == 0 && nonzero > ga.ncell,
+           "simd: w %g on %zux%zux%zu cells: the AVX2 paths' contact stress "
+           "= the SSE2 paths', %zu values bit for bit (%zu not 0), %zu differ",
+           cf[q].w, cf[q].n[0], cf[q].n[1], cf[q].n[2], same, nonzero, bad);
+    /* and the cells' mean is the global contact stress sum f l / V */
+    double ref[9] = { 0 }, V = L[0] * L[1] * L[2];
+    for (size_t c = 0; c < s.m; c++)
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++)
+          ref[3 * a + b] += s.f[3 * c + a] * s.branch[3 * c + b] / V;
+    double err = 0, big = 0;
+    for (int t = 0; t < 9; t++) {
+      double d = fabs(sum[t] / (double)ga.ncell - ref[t]);
+      err = isfinite(d) && d > err ? d : isfinite(d) ? err : INFINITY;
+      big = fabs(ref[t]) > big ? fabs(ref[t]) : big;
+    }
+    near(err, 0, 0, 1e-13 * big,
+         "simd: w %g: the cells' mean contact stress "
+         "= sum f l / V (%g of the largest)",
+         cf[q].w, err / big);
+    gn_cg_grid_free(&ga);
+    gn_cg_grid_free(&gb);
+    gn_snapshot_free(&s);
+  }
+}
+
 int
 main(void)
 {
@@ -1301,5 +1390,6 @@ main(void)
   shear();
   bad_input();
   particles();
+  simd_paths();
   return tap_done();
 }

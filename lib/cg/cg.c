@@ -9,12 +9,19 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define CG_AVX2 1 /* gcell_weights_avx2, cg_contract_avx2: at run time */
+#endif
+
+int gni_cg_simd = 1;
 
 #include <granum/gn_cg.h>
 #include <granum/gn_state.h>
 #include "core/box_impl.h"
 #include "core/util_impl.h"
 #include "core/enum_impl.h"
+#include "cg/cg_impl.h"
 
 #define GN_PI 3.14159265358979323846
 #define CG_MAXW 128 /* cells a kernel may span along one axis */
@@ -414,6 +421,7 @@ gcell_points(const cg_axis *ax, double x0, double l, const double *s, size_t nn,
         prev = next;
       }
       wk[ne] = 1 - prev;
+      wk[mm - 1] = 0; /* cg_contract_avx2's fourth lane when mm - 1 = 3 */
       m[k] = ne + 1;
       b = a + ne;
     }
@@ -424,6 +432,115 @@ gcell_points(const cg_axis *ax, double x0, double l, const double *s, size_t nn,
   *hi = nn > 0 ? kh : -1;
   return uniform;
 }
+
+#ifdef CG_AVX2
+static int cg_avx2(void);
+
+/* gcell_points four points at a time by AVX2: the same operations on each
+ * point in the same order, so the same bits (floor for ifloor, max and min
+ * for the clamps' conditionals, a truncation for the table's index; no
+ * fused multiply-add); four points of which one spans more than ne edges,
+ * and the last nn % 4, by gcell_points. */
+static inline __attribute__((always_inline, target("avx2"))) int
+gcell_points4(const cg_axis *ax, double x0, double l, const double *s,
+              size_t nn, int mm, double *w, long *k0, long *m, long *lo,
+              long *hi, const int ne)
+{
+  long kl = LONG_MAX, kh = LONG_MIN;
+  int uniform = 1;
+  const __m256d vx0 = _mm256_set1_pd(x0), vl = _mm256_set1_pd(l),
+                vc = _mm256_set1_pd(ax->c), vbase = _mm256_set1_pd(ax->lo),
+                vhinv = _mm256_set1_pd(ax->hinv), vh = _mm256_set1_pd(ax->h),
+                vtinv = _mm256_set1_pd(ax->tinv), vtmax = _mm256_set1_pd(GTAB),
+                zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1),
+                vne = _mm256_set1_pd(ne);
+  const double *ptab = ax->ptab;
+  double tmp[4 * CG_MAXW], fa4[4];
+  size_t k = 0;
+  for (; k + 4 <= nn; k += 4) {
+    long l4 = 0, h4 = -1;
+    __m256d x = _mm256_sub_pd(vx0, _mm256_mul_pd(_mm256_loadu_pd(s + k), vl));
+    __m256d fa = _mm256_floor_pd(
+        _mm256_mul_pd(_mm256_sub_pd(_mm256_sub_pd(x, vc), vbase), vhinv));
+    __m256d fb = _mm256_floor_pd(
+        _mm256_mul_pd(_mm256_sub_pd(_mm256_add_pd(x, vc), vbase), vhinv));
+    /* every point within ne edges (and no NaN) */
+    if (_mm256_movemask_pd(
+            _mm256_cmp_pd(_mm256_sub_pd(fb, fa), vne, _CMP_LE_OQ))
+        != 15) {
+      uniform &= gcell_points(ax, x0, l, s + k, 4, mm, w + k * (size_t)mm,
+                              k0 + k, m + k, &l4, &h4, ne);
+      kl = l4 < kl ? l4 : kl;
+      kh = h4 > kh ? h4 : kh;
+      continue;
+    }
+    __m256d prev = zero;
+    for (int e = 0; e < ne; e++) {
+      __m256d u = _mm256_sub_pd(
+          _mm256_add_pd(
+              vbase,
+              _mm256_mul_pd(_mm256_add_pd(fa, _mm256_set1_pd(e + 1)), vh)),
+          x);
+      __m256d t = _mm256_mul_pd(_mm256_add_pd(u, vc), vtinv);
+      t = _mm256_min_pd(_mm256_max_pd(t, zero), vtmax);
+      __m128i q = _mm256_cvttpd_epi32(t);
+      __m256d th = _mm256_sub_pd(t, _mm256_cvtepi32_pd(q));
+      __m128i i4 = _mm_slli_epi32(q, 2);
+      __m256d p0 = _mm256_i32gather_pd(ptab, i4, 8),
+              p1 = _mm256_i32gather_pd(ptab + 1, i4, 8),
+              p2 = _mm256_i32gather_pd(ptab + 2, i4, 8),
+              p3 = _mm256_i32gather_pd(ptab + 3, i4, 8);
+      __m256d next = _mm256_add_pd(
+          _mm256_mul_pd(
+              _mm256_add_pd(
+                  _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(p3, th), p2), th),
+                  p1),
+              th),
+          p0);
+      _mm256_storeu_pd(tmp + 4 * e, _mm256_sub_pd(next, prev));
+      prev = next;
+    }
+    _mm256_storeu_pd(tmp + 4 * ne, _mm256_sub_pd(one, prev));
+    _mm256_storeu_pd(fa4, fa);
+    for (int j = 0; j < 4; j++) {
+      double *wk = w + (k + (size_t)j) * (size_t)mm;
+      for (int e = 0; e <= ne; e++)
+        wk[e] = tmp[4 * e + j];
+      wk[mm - 1] = 0; /* as gcell_points */
+      long a = (long)fa4[j];
+      k0[k + (size_t)j] = a;
+      m[k + (size_t)j] = ne + 1;
+      kl = a < kl ? a : kl;
+      kh = a + ne > kh ? a + ne : kh;
+    }
+  }
+  if (k < nn) {
+    long l4 = 0, h4 = -1;
+    uniform &= gcell_points(ax, x0, l, s + k, nn - k, mm, w + k * (size_t)mm,
+                            k0 + k, m + k, &l4, &h4, ne);
+    kl = l4 < kl ? l4 : kl;
+    kh = h4 > kh ? h4 : kh;
+  }
+  *lo = nn > 0 ? kl : 0;
+  *hi = nn > 0 ? kh : -1;
+  return uniform;
+}
+
+static __attribute__((target("avx2"))) int
+gcell_weights_avx2(const cg_axis *ax, double x0, double l, const double *s,
+                   size_t nn, int mm, double *w, long *k0, long *m, long *lo,
+                   long *hi)
+{
+  switch (mm - 2) {
+  case 2:
+    return gcell_points4(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, 2);
+  case 3:
+    return gcell_points4(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, 3);
+  default:
+    return gcell_points4(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, mm - 2);
+  }
+}
+#endif
 
 /* ax_weights of a Gaussian cell-mean axis at the nn points x0 - s[k] l,
  * in one loop: weights at w + k mm, first raw cell k0[k], count m[k];
@@ -443,6 +560,10 @@ gcell_weights(const cg_axis *ax, double x0, double l, const double *s,
               size_t nn, int mm, double *w, long *k0, long *m, long *lo,
               long *hi)
 {
+#ifdef CG_AVX2
+  if (nn >= 4 && mm >= 4 && cg_avx2())
+    return gcell_weights_avx2(ax, x0, l, s, nn, mm, w, k0, m, lo, hi);
+#endif
   switch (mm - 2) {
   case 1:
     return gcell_points(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, 1);
@@ -843,7 +964,8 @@ grow(void **p, size_t *cap, size_t need, size_t size)
 
 /* The nodes of a segment (deposit_segment's pass 2): per axis the cell
  * weights of each node (one set when the segment does not move along it),
- * the first raw cell, the count; the block's lowest cell and size. */
+ * the first raw cell, the count; the block's lowest cell and size (nk[0]:
+ * the stride of its rows, one more than its x cells). */
 typedef struct {
   size_t nn;
   const double *nw;
@@ -902,6 +1024,56 @@ cg_contract(const cg_nodes *cn, double *blk, const long cx)
     }
   }
 }
+
+#ifdef CG_AVX2
+/* cg_contract with every node's 3 (cx = 3: the fourth weight of each node
+ * 0, read from its slot mm - 1 = 3) or 4 x cells, four at a time by AVX:
+ * the same products and sums in the same order, so the same bits as the
+ * SSE2 and scalar loops (a fourth lane adds wyz * 0 = +-0 to a cell of the
+ * block or its padding, which leaves every sum as it was: no sum is -0). */
+static inline __attribute__((always_inline, target("avx2"))) void
+cg_contract4(const cg_nodes *cn, double *blk)
+{
+  const long nk0 = cn->nk[0], nk1 = cn->nk[1];
+  for (size_t k = 0; k < cn->nn; k++) {
+    size_t kx = cn->fixed[0] ? 0 : k, ky = cn->fixed[1] ? 0 : k,
+           kz = cn->fixed[2] ? 0 : k;
+    const double *restrict wx = cn->wa[0] + kx * (size_t)cn->mm[0],
+                           *restrict wy = cn->wa[1] + ky * (size_t)cn->mm[1],
+                           *restrict wz = cn->wa[2] + kz * (size_t)cn->mm[2];
+    long my = cn->ma[1][ky], mz = cn->ma[2][kz];
+    long ox = cn->k0a[0][kx] - cn->kmin[0], oy = cn->k0a[1][ky] - cn->kmin[1],
+         oz = cn->k0a[2][kz] - cn->kmin[2];
+    double wq = cn->nw[k];
+    const __m256d x4 = _mm256_loadu_pd(wx);
+    for (long c = 0; c < mz; c++) {
+      double wzq = wq * wz[c];
+      double *row
+          = blk + ((size_t)(oz + c) * (size_t)nk1 + (size_t)oy) * (size_t)nk0
+            + ox;
+      for (long b = 0; b < my; b++, row += nk0) {
+        __m256d w4 = _mm256_set1_pd(wzq * wy[b]);
+        _mm256_storeu_pd(
+            row, _mm256_add_pd(_mm256_loadu_pd(row), _mm256_mul_pd(w4, x4)));
+      }
+    }
+  }
+}
+
+static __attribute__((target("avx2"))) void
+cg_contract_avx2(const cg_nodes *cn, double *blk)
+{
+  cg_contract4(cn, blk);
+}
+
+/* whether to run the AVX2 paths: the processor has AVX2 (libgcc's
+ * record, read at each call: no state of our own) and gni_cg_simd */
+static int
+cg_avx2(void)
+{
+  return gni_cg_simd && __builtin_cpu_supports("avx2");
+}
+#endif
 
 /* The line integral of contact tensor T (9) along x0 - s l into sacc at
  * off.  Three passes: the quadrature nodes of the pieces between the
@@ -1018,6 +1190,11 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   }
   if (nblock == 0)
     return GN_OK;
+  /* the block's rows one cell longer than its x cells, so that no row's
+   * four lanes in cg_contract_avx2 overlap the next row's (a load that
+   * overlaps the part of a store still in flight stalls) */
+  const long sx = nk[0] + 1;
+  nblock = (size_t)sx * (size_t)nk[1] * (size_t)nk[2];
   if (grow((void **)&g->seg, &g->segcap, nblock, sizeof *g->seg) != GN_OK
       || grow((void **)&g->ibuf, &g->icap, 6 * nn + nmap, sizeof *g->ibuf)
              != GN_OK)
@@ -1036,10 +1213,20 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
                   { k0a[0], k0a[1], k0a[2] },
                   { ma[0], ma[1], ma[2] },
                   { kmin[0], kmin[1], kmin[2] },
-                  { nk[0], nk[1], nk[2] },
+                  { sx, nk[1], nk[2] }, /* the row stride sx */
                   { fixed[0], fixed[1], fixed[2] },
                   { ax[0].mmax, ax[1].mmax, ax[2].mmax } };
-  switch (uniform[0] ? ax[0].mmax - 1 : 0) {
+  int cx = uniform[0] ? ax[0].mmax - 1 : 0;
+#ifdef CG_AVX2
+  if ((cx == 3 || cx == 4) && cg_avx2())
+    cx = -1;
+#endif
+  switch (cx) {
+#ifdef CG_AVX2
+  case -1:
+    cg_contract_avx2(&cn, blk);
+    break;
+#endif
   case 2:
     cg_contract(&cn, blk, 2);
     break;
@@ -1072,10 +1259,10 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   for (long c = 0; c < nk[2]; c++) {
     long kz = map[2][c];
     if (kz < 0) {
-      row += (size_t)nk[1] * (size_t)nk[0];
+      row += (size_t)nk[1] * (size_t)sx;
       continue;
     }
-    for (long b = 0; b < nk[1]; b++, row += nk[0]) {
+    for (long b = 0; b < nk[1]; b++, row += sx) {
       long ky = map[1][b];
       if (ky < 0)
         continue;
