@@ -890,7 +890,15 @@ deposit_sel(const gn_cg_grid *g, const cg_stencil *st, const double *val,
         for (int a = 0; a < st->m[0]; a++) {
           double ww = wyz * st->w[0][a];
           double *p = acc0 + (kyz + (size_t)st->idx[0][a]) * an;
-          for (int q = 0; q < na; q++)
+          int q = 0;
+#ifdef __SSE2__ /* two at a time: the same products and sums */
+          __m128d w2 = _mm_set1_pd(ww);
+          for (; q + 2 <= na; q += 2)
+            _mm_storeu_pd(p + q,
+                          _mm_add_pd(_mm_loadu_pd(p + q),
+                                     _mm_mul_pd(w2, _mm_loadu_pd(pv + q))));
+#endif
+          for (; q < na; q++)
             p[q] += ww * pv[q];
         }
       }
