@@ -403,6 +403,29 @@ decode(double v, decoded *d)
   return 1;
 }
 
+/* shortest_one at 17 - k digits (k10 = 10^k, a constant at each call, so
+ * that its division is a multiplication): q17 / k10 rounded half to even
+ * with the exact remainder r = (q17 mod k10) 2^t + rem, in *N; whether it
+ * reads back as v: 2 |N k10 2^t - Y| < 5^s (4 | | below a power of two
+ * when the decimal is below v), ties to the even mantissa.  Rounded up the
+ * decimal is above Y by k10 2^t - r, else below it by r. */
+static inline int
+round_at(const decoded *d, uint64_t q17, u128 rem, int t, u128 g, uint64_t k10,
+         uint64_t *N)
+{
+  uint64_t n = q17 / k10;
+  u128 r = ((u128)(q17 - n * k10) << t) + rem, half = (u128)k10 << (t - 1);
+  u128 d2;
+  if (r > half || (r == half && (n & 1))) {
+    n++;
+    d2 = (((u128)k10 << t) - r) << 1;
+  } else {
+    d2 = r << (r > 0 && d->lowgap ? 2 : 1);
+  }
+  *N = n;
+  return d2 < g || (d2 == g && !(d->m & 1));
+}
+
 /* The shortest of %.15g, %.16g, %.17g from one product: v 10^s = Y / 2^t
  * at 17 digits (s = 16 - e10), the 15 and 16 digits the quotients of its
  * floor by 100 and 10 rounded half to even with the exact remainder (as
@@ -428,26 +451,22 @@ shortest_one(char *buf, const decoded *d)
     e10 += q < pow10[16] ? -1 : 1;
   }
   u128 rem = Y - (q << t), g = pow5[s];
-  uint64_t q17 = (uint64_t)q;
-  static const uint64_t div[2] = { 100, 10 };
-  for (int P = 15; P <= 17; P++) {
-    uint64_t k10 = P < 17 ? div[P - 15] : 1, N = q17 / k10;
-    u128 r = ((u128)(q17 - N * k10) << t) + rem, half = (u128)k10 << (t - 1);
-    if (r > half || (r == half && (N & 1)))
-      N++;
-    u128 nt = ((u128)N * k10) << t;
-    int below = nt < Y;
-    u128 d2 = (below ? Y - nt : nt - Y) << (below && d->lowgap ? 2 : 1);
-    if (P == 17 || d2 < g || (d2 == g && !(d->m & 1))) {
-      int X = e10;
-      if (N == pow10[P]) {
-        N = pow10[P - 1];
-        X++;
-      }
-      return (int)put_g(buf, d->neg, N, P, X);
+  uint64_t q17 = (uint64_t)q, N;
+  int P = 15;
+  if (!round_at(d, q17, rem, t, g, 100, &N)) {
+    P = 16;
+    if (!round_at(d, q17, rem, t, g, 10, &N)) {
+      P = 17; /* always reads back: rounded half to even only */
+      u128 half = (u128)1 << (t - 1);
+      N = q17 + (rem > half || (rem == half && (q17 & 1)));
     }
   }
-  return 0;
+  int X = e10;
+  if (N == pow10[P]) {
+    N = pow10[P - 1];
+    X++;
+  }
+  return (int)put_g(buf, d->neg, N, P, X);
 }
 
 /* The shortest of %.15g, %.16g, %.17g reading back as v, without libc:
