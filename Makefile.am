@@ -263,7 +263,7 @@ include mk/libexamples.am
 EXTRA_PROGRAMS += $(GN_CHECK_TESTS)
 CLEANFILES += $(GN_CHECK_TESTS:=$(EXEEXT))
 tests/tools/h5md.log tests/tools/h5corrupt.log: tests/h5-open-ids$(EXEEXT)
-tests/fuzz/replay.log: tests/fuzz-replay$(EXEEXT)
+tests/tools/h5corrupt.log tests/fuzz/replay.log: tests/fuzz-replay$(EXEEXT)
 tests/tools/examples.log: tests/libex/g3$(EXEEXT) tests/libex/state$(EXEEXT)
 # the demo's last step holds the DEM run against the theory (after all the
 # steps the modules add)
