@@ -131,18 +131,8 @@ AM_TESTS_ENVIRONMENT = \
 	OMPI_MCA_ess_singleton_isolated=1; export OMPI_MCA_ess_singleton_isolated; \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
-# The C test programs (GN_CHECK_TESTS, each also in TESTS) are not
-# check_PROGRAMS, which automake's check-am builds all before the first
-# test starts (~7 s of wall, 11 s of CPU on 2 cores here): each is built
-# as a prerequisite of its own .log (automake's rule for a TESTS entry
-# that is a program), so that under make -jN the builds overlap the shell
-# tests already running (make check TESTS=... builds what it runs).  So are
-# the helpers that a few shell tests run (h5-open-ids, fuzz-replay, the
-# libgranum(3) examples: prerequisites of those tests' logs, below the
-# includes); tests/granum and numcheck, which every shell test runs, stay
-# check_PROGRAMS.
-check_PROGRAMS += tests/tools/numcheck
-GN_CHECK_TESTS = tests/test-table tests/test-gsl-handler tests/test-enum
+check_PROGRAMS += tests/test-table tests/tools/numcheck tests/test-gsl-handler \
+	tests/test-enum
 tests_test_enum_LDADD = $(GN_CHECKLIBS)
 tests_test_enum_LINK = $(GN_CHECKLINK)
 tests_test_gsl_handler_LDADD = $(GN_CHECKLIBS)
@@ -258,13 +248,6 @@ include mk/peers.am
 include mk/report.am
 include mk/cg.am
 include mk/libexamples.am
-# the C test programs: built by their tests' .log rules (see above); the
-# helpers of the shell tests by the logs of the tests that run them
-EXTRA_PROGRAMS += $(GN_CHECK_TESTS)
-CLEANFILES += $(GN_CHECK_TESTS:=$(EXEEXT))
-tests/tools/h5md.log tests/tools/h5corrupt.log: tests/h5-open-ids$(EXEEXT)
-tests/tools/h5corrupt.log tests/fuzz/replay.log: tests/fuzz-replay$(EXEEXT)
-tests/tools/examples.log: tests/libex/g3$(EXEEXT) tests/libex/state$(EXEEXT)
 # the demo's last step holds the DEM run against the theory (after all the
 # steps the modules add)
 DEMO_STEPS += share/examples/demo-report.sh
