@@ -355,6 +355,11 @@ gn_snapshot_residual(const gn_snapshot *s, const double g[3], double *res,
                         "snapshot %ld: no per-particle forces (fx fy fz) "
                         "for the external residual",
                         s->step);
+  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD)
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "snapshot %ld: the contacts were not read (no "
+                        "--contacts), so the external residual is unknown",
+                        s->step);
   int body = g && (g[0] != 0 || g[1] != 0 || g[2] != 0);
   if (body && !(s->has & GN_SNAPSHOT_HAS_MASS))
     return gn_error_set(e, GN_EINVAL, NULL, 0,

@@ -1675,7 +1675,9 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   }
   g->contacts += used;
-  if (want_contacts && used == 0)
+  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) /* unknown, not none */
+    g->flags |= GN_CG_FLAG_CONTACTS_UNREAD;
+  else if (want_contacts && used == 0)
     g->flags |= GN_CG_FLAG_NO_CONTACTS;
   /* the external forces as wall contacts at r_p along them */
   for (size_t pp = 0; want_fext && pp < n; pp++) {
@@ -1890,6 +1892,9 @@ gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c)
     c->fabric[q] = gni_overflowed(c->fabric[q]);
   }
   c->flags |= g->flags & ~(unsigned)GN_CG_FLAG_EMPTY;
+  if (g->flags & GN_CG_FLAG_CONTACTS_UNREAD) /* no contacts to sum */
+    want &= ~(unsigned)(GN_CG_WANT_COORD | GN_CG_WANT_FABRIC
+                        | GN_CG_WANT_CONTACT | GN_CG_WANT_BOUNDARY);
   if ((want & GN_CG_WANT_ALL) != GN_CG_WANT_ALL)
     not_wanted(want, c);
   return GN_OK;

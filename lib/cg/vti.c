@@ -94,18 +94,24 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
                         g->o.want);
   /* issue 9: before the file is opened, every value written is finite or
    * a documented nan (written as 0): a field of a cell without mass (its
-   * flags say so), C of a cell without particles (number 0); an infinite
+   * flags say so), C of a cell without particles (number 0), the contact
+   * fields of a grid whose contacts were not read; an infinite
    * value (an overflow) or any other nan is refused, never written as 0 */
   for (size_t k = 0; k < g->ncell; k++) {
     gn_cg_cell c;
     gn_cg_cell_get(g, k, &c);
     int massless = (c.flags & (GN_CG_FLAG_NO_MASS | GN_CG_FLAG_EMPTY)) != 0;
+    int unread = (c.flags & GN_CG_FLAG_CONTACTS_UNREAD) != 0;
     for (int f = 0; f < F_N; f++) {
       double tmp;
       const double *v = field(&c, f, &tmp);
+      int cfield = f == F_C || f == F_P || f == F_S || f == F_SC || f == F_SB
+                   || f == F_FAB;
       for (int q = 0; q < fcomp[f]; q++)
         if (!isfinite(v[q])
-            && !(isnan(v[q]) && (massless || (f == F_C && !(c.number > 0)))))
+            && !(isnan(v[q])
+                 && (massless || (f == F_C && !(c.number > 0))
+                     || (unread && cfield))))
           return gn_error_set(
               e, GN_ERANGE, path, 0,
               "cell %zu (%zu,%zu,%zu), %s: %s (%s); no file "

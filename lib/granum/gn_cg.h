@@ -133,16 +133,20 @@ typedef enum { GN_CG_SAMPLE_CELL = 0, GN_CG_SAMPLE_POINT } gn_cg_sample;
 
 /* Flag bits of gn_cg_grid.flags and gn_cg_cell.flags. */
 enum {
-  GN_CG_FLAG_NO_MASS = 1,     /* no masses or velocities in a snapshot:
-                                 rho, velocity, kinetic stress nan */
-  GN_CG_FLAG_EMPTY = 2,       /* (cell) no mass in the cell: velocity
-                                 nan; (grid) no particle weighs in the
-                                 region in some snapshot */
-  GN_CG_FLAG_WALL_NOGEOM = 4, /* a wall contact without branch or
-                                 contact point was left out */
-  GN_CG_FLAG_EDGE_LOSS = 8,   /* kernel mass fell outside a
-                                 non-periodic region face */
-  GN_CG_FLAG_NO_CONTACTS = 16 /* no closed contact in a snapshot */
+  GN_CG_FLAG_NO_MASS = 1,         /* no masses or velocities in a snapshot:
+                                     rho, velocity, kinetic stress nan */
+  GN_CG_FLAG_EMPTY = 2,           /* (cell) no mass in the cell: velocity
+                                     nan; (grid) no particle weighs in the
+                                     region in some snapshot */
+  GN_CG_FLAG_WALL_NOGEOM = 4,     /* a wall contact without branch or
+                                     contact point was left out */
+  GN_CG_FLAG_EDGE_LOSS = 8,       /* kernel mass fell outside a
+                                     non-periodic region face */
+  GN_CG_FLAG_NO_CONTACTS = 16,    /* no closed contact in a snapshot */
+  GN_CG_FLAG_CONTACTS_UNREAD = 32 /* a snapshot's contacts were not read
+                                     (GN_SNAPSHOT_CONTACTS_UNREAD: a LAMMPS
+                                     atom dump without --contacts): coord,
+                                     C, fabric, sc, sb and s nan */
 };
 
 /* What to compute (gn_cg_opts.want): the fields of gn_cg_cell that each

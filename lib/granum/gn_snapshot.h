@@ -133,8 +133,9 @@ int gn_snapshot_copy(gn_snapshot *dst, const gn_snapshot *src);
  * left out; f on i, -f on j), g the gravity (NULL or zero for none).  It
  * is the force of the walls and fixes the dump does not list as contacts:
  * gn_state's opts.external and granum cg --external use it.  GN_EINVAL
- * (message naming the step) without the total forces, or with a nonzero
- * gravity and no masses. */
+ * (message naming the step) without the total forces, with contacts not
+ * read (GN_SNAPSHOT_CONTACTS_UNREAD), or with a nonzero gravity and no
+ * masses. */
 int gn_snapshot_residual(const gn_snapshot *s, const double g[3], double *res,
                          gn_errctx *e);
 

@@ -282,4 +282,30 @@ for g in 0:2:1 1,2 1,2,nan; do
   [ $rc -eq 2 ] && grep -q "^granum cg: --gravity: '$g' is not three numbers GX,GY,GZ" "$TMPD/err"
   ok $? "--gravity $g: exit 2 naming it ($(head -1 "$TMPD/err"))"
 done
+# A LAMMPS atom dump without --contacts (id x y z radius vx vy vz mass) is
+# read without contacts: nu, rho and the kinetic stress computed (the mean
+# nu of the 8 Heaviside cells against awk's sum 4/3 pi r^3 / V, V = 27),
+# coord, C, the fabric and the contact and total stresses nan with flag 32
+# and a '# note', not the 0 of a packing without contacts (the binary
+# before this change printed C 0 and p = pk); --external refused in one
+# line naming the file and the snapshot; --vti writes the nan fields as 0
+la="$top_srcdir/tests/data/lammps/hooke-atoms.dump.gz"
+ref=$(gzip -dc "$la" | awk 'NR > 9 { nu += 4 / 3 * 3.14159265358979324 * $5 ^ 3 } END { printf "%.17g", nu / 27 }')
+run "$GRANUM" cg --kernel heaviside --grid 2,2,2 --only nu,pk,C,coord,p,scxx,sxx,Fvxx,flags --no-header "$la"
+good=$rc
+[ -s "$TMPD/err" ] && good=1
+[ "$(awk 'NF == 9 && $1 > 0 && $2 > 0 && $3 $4 $5 $6 $7 $8 == "nannannannannannan" && $9 == 32' "$TMPD/out" | wc -l)" -eq 8 ] || good=1
+ok $good "no --contacts: 8 cells with nu, pk > 0 and C coord p scxx sxx Fvxx nan, flags 32, nothing on stderr ($(head -1 "$TMPD/out"))"
+mnu=$(awk '{ s += $1 } END { if (NR) printf "%.17g", s / NR }' "$TMPD/out")
+near "$mnu" "$ref" 1e-13; ok $? "no --contacts: mean nu of the cells = sum V_p / V ($mnu, awk $ref)"
+run "$GRANUM" cg --kernel heaviside --grid 2,2,2 --only nu "$la"
+grep -q "^# note: the contacts were not read (an atom dump without --contacts): .*(flag 32)" "$TMPD/out"
+ok $? "no --contacts: a '# note' says why"
+ba="$top_srcdir/tests/data/lammps/bed-atoms.dump.gz"
+run "$GRANUM" cg --width 0.5 --profile z:4 --external --only nu "$ba"
+[ $rc -eq 1 ] && oneline "$TMPD/err" "$ba: snapshot 70000: the contacts were not read (no --contacts), so the external residual is unknown"
+ok $? "no --contacts with --external: exit 1, one line naming the file and snapshot ($(cat "$TMPD/err"))"
+run "$GRANUM" cg --width 0.5 --grid 3,3,3 --average : --vti "$TMPD/nc.vti" --only nu "$la"
+[ $rc -eq 0 ] && grep -q 'Name="contact_stress"' "$TMPD/nc.vti" && [ ! -s "$TMPD/err" ]
+ok $? "no --contacts: --vti writes the file, the contact fields as 0 ($(head -1 "$TMPD/err"))"
 done_testing
