@@ -351,7 +351,8 @@ gn_io_format_for_output(const char *path)
   return GN_IO_FORMAT_NATIVE;
 }
 
-/* Guess a format from the first bytes of the particle file, else from the
+/* Guess a format from the first bytes of the particle file (a name with '%'
+ * that is no file: LAMMPS's per-processor pieces), else from the
  * file names and options (the contents are checked by the format's own
  * reader, which reports a mismatch with file and line).  The input opened
  * to look into it is kept in r->sniffed for the reader.  GN_OK, or an
@@ -398,6 +399,11 @@ guess(gn_io_reader *r, const gn_io_reader_opts *o, gn_io_format *fmt,
     gni_text_close(&t);
     if (*fmt != GN_IO_FORMAT_AUTO)
       return GN_OK;
+  } else if (strchr(p, '%')) {
+    /* no such file: LAMMPS's per-processor mark (dump ... %), whose reader
+     * opens the pieces or says that none matches */
+    *fmt = GN_IO_FORMAT_LAMMPS;
+    return GN_OK;
   }
   for (size_t k = 0; k < NFORMATS; k++)
     if (ends_with_any(p, formats[k].info.suffixes)) {

@@ -164,5 +164,15 @@ run "$GRANUM" state --normal DUMP --only Fxx "$TMPD/nrm2.dump"
 printf 'ITEM: TIMESTEP\n1\nITEM: BOX pp pp pp\n0 1\n0 1\n0 1\nITEM: PARTICLES 2 id x y z radius\n1 .2 .5 .5 .2\n2 .5 .5 .5 .2\nITEM: CONTACTS 1 id1 id2 fx fy fz nx ny\n1 2 1 0 0 1 0\n' > "$TMPD/nrm-bad.dump"
 run "$GRANUM" state "$TMPD/nrm-bad.dump"
 [ $rc -eq 1 ] && grep -q "nrm-bad.dump:10: ITEM: CONTACTS: column 'nz' missing" "$TMPD/err"; ok $? "nx ny without nz: FILE:LINE error ($(cat "$TMPD/err"))"
+# -F auto and a name with '%' that is no file: LAMMPS's per-processor
+# pieces (dump ... %), read as the one dump they are, as with -F lammps;
+# before, the name went to the native reader ("cannot open")
+run "$GRANUM" state --only step,N,nu --no-header "$d/tri-atoms.%.dump.gz"
+ref=$("$GRANUM" state -F lammps --only step,N,nu --no-header "$d/tri-atoms.%.dump.gz" 2>/dev/null)
+[ $rc -eq 0 ] && [ -s "$TMPD/out" ] && [ "$(cat "$TMPD/out")" = "$ref" ] && [ "$(head -1 "$TMPD/out" | cut -f2)" = 90 ]
+ok $? "-F auto, tri-atoms.%.dump.gz: both pieces as one dump, N 90, as -F lammps ($(head -1 "$TMPD/out") $(head -1 "$TMPD/err"))"
+run "$GRANUM" state "$d/nope.%.dump.gz"
+[ $rc -eq 1 ] && oneline "$TMPD/err" "nope.%.dump.gz: no per-processor file (% replaced by 0, 1, ...)"
+ok $? "-F auto, a '%' name with no piece: exit 1, one line naming it ($(cat "$TMPD/err"))"
 
 done_testing
