@@ -389,6 +389,11 @@ typedef struct {
   char **walls_files;
   long nsnap;    /* out: snapshots the callback accepted */
   size_t merged; /* out: contact listings dropped (--dedup) */
+  /* internal: the first snapshot of the previous file (pieces_check) */
+  const char *cmd;
+  int pf_have, pf_warned;
+  long pf_step;
+  gn_box pf_box;
 } cli_loop;
 
 void cli_loop_init(cli_loop *L);

@@ -423,6 +423,73 @@ note_merged(cli_loop *L, const cli_loop_pos *pos, size_t merged)
                      pos->label, merged);
 }
 
+/* The start and end of the one run of digits in which a and b differ (the
+ * rest of the names equal), in a: 1, or 0 when they differ otherwise. */
+static int
+one_digit_run_apart(const char *a, const char *b, size_t *start, size_t *end)
+{
+  size_t i = 0, j = 0;
+  int n = 0;
+  while (a[i] && b[j]) {
+    if (is_digit(a[i]) && is_digit(b[j])) {
+      size_t i0 = i, j0 = j;
+      while (is_digit(a[i]))
+        i++;
+      while (is_digit(b[j]))
+        j++;
+      if (i - i0 != j - j0 || memcmp(a + i0, b + j0, i - i0) != 0) {
+        *start = i0;
+        *end = i;
+        n++;
+      }
+    } else if (a[i++] != b[j++])
+      return 0;
+  }
+  return !a[i] && !b[j] && n == 1;
+}
+
+/* Consecutive particle files whose first snapshots have the same step and
+ * box and whose names differ in one run of digits are likely the
+ * per-processor pieces of one LAMMPS dump (dump ... %) given as a shell
+ * glob: each is then read as a packing of its own holding part of the
+ * particles.  Said once, on stderr and in the table; not refused, since two
+ * runs of one protocol (run-1.dump, run-2.dump) look the same. */
+static void
+pieces_check(cli_loop *L, const gn_snapshot *s, const cli_loop_pos *pos)
+{
+  if (pos->file_index != 0 || L->nfiles < 2)
+    return;
+  int f = pos->file;
+  const gn_box *b = &s->box, *q = &L->pf_box;
+  int same = L->pf_have && f > 0 && s->step == L->pf_step && b->xy == q->xy
+             && b->xz == q->xz && b->yz == q->yz;
+  for (int a = 0; same && a < 3; a++)
+    same = b->lo[a] == q->lo[a] && b->hi[a] == q->hi[a];
+  size_t i0 = 0, i1 = 0;
+  if (same && !L->pf_warned
+      && one_digit_run_apart(L->files[f - 1], L->files[f], &i0, &i1)) {
+    const char *p = L->files[f - 1];
+    int n0 = (int)i0;
+    if (L->cmd)
+      fprintf(stderr,
+              "granum %s: warning: %s and %s both begin at step %ld in the "
+              "same box: read as separate inputs; if they are the "
+              "per-processor pieces of one LAMMPS dump, give them as one "
+              "name, %.*s%%%s\n",
+              L->cmd, p, L->files[f], s->step, n0, p, p + i1);
+    if (L->table)
+      gn_table_comment(L->table,
+                       "note: %s and %s both begin at step %ld in the same "
+                       "box: read as separate inputs (per-processor pieces "
+                       "of one LAMMPS dump are read as one with %.*s%%%s)",
+                       p, L->files[f], s->step, n0, p, p + i1);
+    L->pf_warned = 1;
+  }
+  L->pf_step = s->step;
+  L->pf_box = *b;
+  L->pf_have = 1;
+}
+
 /* Read one file to its end (or to the first error or stop): a status. */
 static int
 one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
@@ -441,6 +508,7 @@ one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
     pos->index = L->nsnap;
     if (wr && (rc = gn_io_walls_add(wr, s, e)) != GN_OK)
       break; /* e names the wall file and its line */
+    pieces_check(L, s, pos);
     rc = fn(user, s, pos, e);
     if (rc < 0) {
       if (!e->file[0])
@@ -479,6 +547,7 @@ cli_loop_run(const cli_ctx *c, cli_loop *L, cli_loop_fn fn, void *user)
   gn_errctx e;
   gn_errctx_clear(&e);
   L->nsnap = 0;
+  L->cmd = c->cmd;
   int rc = GN_OK, nf = L->nfiles ? L->nfiles : 1;
   if (L->nomatch) {
     rc = gn_error_set(&e, GN_EIO, L->nomatch, 0, "no file matches");
@@ -639,6 +708,7 @@ emit_upto(cli_loop *L, ring *r, long *nemit, long upto, cli_loop_emit_fn emit,
       *e = sl->e;
       return snap_error(rc, &sl->pos, e);
     }
+    pieces_check(L, &sl->s, &sl->pos);
     rc = emit(user, &sl->s, &sl->pos, sl->result, e);
     if (rc < 0)
       return snap_error(rc, &sl->pos, e);
@@ -905,6 +975,7 @@ run_files(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
       } else {
         sl->pos.index = L->nsnap;
         gn_errctx_clear(&e);
+        pieces_check(L, &sl->s, &sl->pos);
         int er = emit(user, &sl->s, &sl->pos, sl->result, &e);
         if (er >= 0) {
           L->nsnap++;
@@ -948,6 +1019,7 @@ cli_loop_run_jobs(const cli_ctx *c, cli_loop *L, int jobs, size_t result_size,
 {
   gn_errctx e;
   gn_errctx_clear(&e);
+  L->cmd = c->cmd;
   if (L->walls) /* one wall stream, read in step with the snapshots */
     jobs = 1;
   if (jobs > 1 && L->nfiles > 1 && !L->nomatch)
