@@ -344,18 +344,20 @@ cli_now(void)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* The progress of L's run, started now: on for --progress, or with
+/* Whether L's run shows progress: on for --progress, or with
  * CLI_PROGRESS_AUTO when stderr is a terminal. */
+static int
+progress_on(const cli_loop *L)
+{
+  return L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
+                                          : L->progress != 0;
+}
+
+/* The progress of L's run, started now. */
 static progress
 progress_start(const cli_ctx *c, const cli_loop *L)
 {
-  progress p = { c,
-                 L->progress == CLI_PROGRESS_AUTO ? isatty(STDERR_FILENO)
-                                                  : L->progress != 0,
-                 cli_now(),
-                 0,
-                 L->nfiles,
-                 0 };
+  progress p = { c, progress_on(L), cli_now(), 0, L->nfiles, 0 };
   return p;
 }
 
@@ -471,12 +473,13 @@ pieces_check(cli_loop *L, const gn_snapshot *s, const cli_loop_pos *pos)
     const char *p = L->files[f - 1];
     int n0 = (int)i0;
     if (L->cmd)
-      fprintf(stderr,
-              "granum %s: warning: %s and %s both begin at step %ld in the "
-              "same box: read as separate inputs; if they are the "
+      fprintf(stderr, /* after a progress line, on a line of its own */
+              "%sgranum %s: warning: %s and %s both begin at step %ld in "
+              "the same box: read as separate inputs; if they are the "
               "per-processor pieces of one LAMMPS dump, give them as one "
               "name, %.*s%%%s\n",
-              L->cmd, p, L->files[f], s->step, n0, p, p + i1);
+              progress_on(L) ? "\n" : "", L->cmd, p, L->files[f], s->step, n0,
+              p, p + i1);
     if (L->table)
       gn_table_comment(L->table,
                        "note: %s and %s both begin at step %ld in the same "
