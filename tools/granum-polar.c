@@ -773,6 +773,11 @@ polar_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
   (void)pos;
   job_t *j = user;
   unsigned sflags = 0;
+  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) /* unknown, not none */
+    return gn_error_set(e, GN_ENOTSUP, NULL, 0,
+                        "step %ld: read without contacts (a LAMMPS atom "
+                        "dump without --contacts): polar needs them",
+                        s->step);
   j->nsnap++;
   if (!(s->box.periodic[0] && s->box.periodic[1] && s->box.periodic[2])) {
     sflags |= GN_POLAR_FLAG_OPEN_BOX;

@@ -209,4 +209,14 @@ for r in "--cmin 5 --single-pass" "--cmin 5" "--single-pass"; do
   "$GRANUM" state $r --only N4 --no-header "$ex" > "$TMPD/st" 2>/dev/null
   [ -n "$n4" ] && [ "$n4" = "$(grep -v '^#' "$TMPD/st" | tr '\n' ' ')" ]; ok $? "sizes $r: the sum of N4 = granum state's N4 ($n4)"
 done
+# a LAMMPS atom dump without --contacts: its contacts unknown (not none),
+# every mode refuses it rather than print zero counts (granum-dump(5))
+for mode in rose sizes; do
+  run "$GRANUM" polar $mode -F lammps "$top_srcdir/tests/data/lammps/hooke-atoms.dump.gz"
+  last "$TMPD/out"
+  [ $rc -eq 1 ] && [ "$(grep -cv '^#' "$TMPD/out")" -eq 1 ] \
+    && case $last in "# incomplete: error after 0 snapshots: "*) true ;; *) false ;; esac \
+    && oneline "$TMPD/err" "hooke-atoms.dump.gz: step 200: read without contacts"
+  ok $? "$mode of an atom dump without --contacts: exit 1 naming the file and step, no row ($(head -1 "$TMPD/err"))"
+done
 done_testing
