@@ -8,7 +8,9 @@
  *                          file)
  *   GN_IO_FORMAT_LAMMPS    LAMMPS `dump custom` atoms + `dump local`
  *                          contacts (path = atoms, path2 = contacts,
- *                          `map`/`preset` give the contact columns)
+ *                          `map`/`preset` give the contact columns;
+ *                          path2 NULL: the atoms alone, their snapshots
+ *                          marked GN_SNAPSHOT_CONTACTS_UNREAD)
  *   GN_IO_FORMAT_LIGGGHTS  LIGGGHTS `dump custom` + `compute pair/gran/local`
  *   GN_IO_FORMAT_MERCURY   MercuryDPM .data (path) + .fstat (path2)
  *   GN_IO_FORMAT_HDF5      granum's HDF5 layout (one group per snapshot)
