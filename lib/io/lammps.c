@@ -1865,10 +1865,9 @@ inner_next(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   return read_contacts(L, s, e);
 }
 
-/* The snapshot of an atom dump read without its contact dump: the
- * particles, no contact, GN_SNAPSHOT_CONTACTS_UNREAD. */
-static int
-next_atoms_only(lammps_state *L, gn_snapshot *s, gn_errctx *e)
+/* s emptied, with the step, box and time of the atom dump's header */
+static void
+begin_snapshot(const lammps_state *L, gn_snapshot *s)
 {
   gn_snapshot_clear(s);
   s->step = L->ha.step;
@@ -1877,6 +1876,14 @@ next_atoms_only(lammps_state *L, gn_snapshot *s, gn_errctx *e)
     s->time = L->ha.time;
     s->has |= GN_SNAPSHOT_HAS_TIME;
   }
+}
+
+/* The snapshot of an atom dump read without its contact dump: the
+ * particles, no contact, GN_SNAPSHOT_CONTACTS_UNREAD. */
+static int
+next_atoms_only(lammps_state *L, gn_snapshot *s, gn_errctx *e)
+{
+  begin_snapshot(L, s);
   int rc = read_atoms(L, s, e);
   if (rc == GN_OK)
     s->has |= GN_SNAPSHOT_CONTACTS_UNREAD;
@@ -1915,13 +1922,7 @@ lammps_next(void *st, gn_snapshot *s, gn_errctx *e)
                         "timestep %ld, but the atom dump %s:%ld is at "
                         "timestep %ld",
                         L->hc.step, gni_text_path(ta), L->ha.line, L->ha.step);
-  gn_snapshot_clear(s);
-  s->step = L->ha.step;
-  s->box = L->ha.box;
-  if (L->ha.has_time) {
-    s->time = L->ha.time;
-    s->has |= GN_SNAPSHOT_HAS_TIME;
-  }
+  begin_snapshot(L, s);
   if ((rc = read_atoms(L, s, e)) != GN_OK)
     return rc;
   if ((rc = read_contacts(L, s, e)) != GN_OK)
