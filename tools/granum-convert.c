@@ -59,6 +59,7 @@ typedef struct {
   gn_io_writer *w;
   const char *out;     /* its name for messages */
   size_t npart, ncont; /* the totals for --verbose */
+  long nunread;        /* snapshots whose contacts were not read */
 } convert_job;
 
 /* Write one snapshot (a cli_loop_fn). */
@@ -72,6 +73,7 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
     snprintf(e->file, sizeof e->file, "%s", job->out);
   job->npart += s->n;
   job->ncont += s->m;
+  job->nunread += (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) != 0;
   return rc;
 }
 
@@ -172,7 +174,7 @@ main_convert(int argc, char **argv)
       return cli_exit_status(rc);
     }
   }
-  convert_job job = { w, o.output ? o.output : "<stdout>", 0, 0 };
+  convert_job job = { w, o.output ? o.output : "<stdout>", 0, 0, 0 };
   int status = cli_loop_run(&c, &o.loop, put, &job);
   gn_errctx ec;
   gn_errctx_clear(&ec);
@@ -181,6 +183,14 @@ main_convert(int argc, char **argv)
     cli_input_error(&c, &ec);
     status = cli_exit_status(rc);
   }
+  /* no output format can say "contacts not read": they read back as none */
+  if (status == CLI_EXIT_OK && job.nunread > 0)
+    fprintf(stderr,
+            "granum convert: note: the contacts of %ld of %ld snapshots were "
+            "not read (an atom dump without --contacts): written without "
+            "contacts, which reads back as a packing without any; give the "
+            "contact dump with --contacts FILE\n",
+            job.nunread, o.loop.nsnap);
   if (status == CLI_EXIT_OK && o.verbose) {
     fprintf(stderr,
             "granum convert: %ld snapshots, %zu particles, %zu contacts "

@@ -164,4 +164,10 @@ run "$GRANUM" convert $in --to xml -o "$TMPD/y"
 [ $rc -eq 2 ] && grep -q "not native or h5md or hdf5" "$TMPD/err"; ok $? "--to xml: exit 2"
 run "$GRANUM" convert --preset nosuch "$d/hooke-atoms.dump.gz" --contacts "$d/hooke-pairs.dump.gz" -o "$TMPD/z.txt"
 [ $rc -eq 2 ] && grep -q "unknown preset" "$TMPD/err" && [ ! -e "$TMPD/z.txt" ]; ok $? "unknown preset: exit 2 (usage), no output"
+# a LAMMPS atom dump without --contacts: written with no contacts, which
+# reads back as "none", not "unknown": a note on stderr says so
+run "$GRANUM" convert "$d/hooke-atoms.dump.gz" -o "$TMPD/u.txt"
+[ $rc -eq 0 ] && grep -q "^ITEM: CONTACTS 0 " "$TMPD/u.txt" \
+  && oneline "$TMPD/err" "granum convert: note: the contacts of 1 of 1 snapshots were not read"
+ok $? "an atom dump without --contacts: converted, a one-line note on stderr ($(head -c 200 "$TMPD/err"))"
 done_testing
