@@ -876,35 +876,10 @@ deposit_sel(const gn_cg_grid *g, const cg_stencil *st, const double *val,
   int run = na > 0 && na <= A_KIN;
   for (int q = 1; run && q < na; q++)
     run = slot[q] == slot[0] + q;
-  if (run) {
-    double pv[A_KIN];
-    for (int q = 0; q < na; q++)
-      pv[q] = val[act[q]];
-    double *acc0 = g->acc + slot[0];
-    for (int c = 0; c < st->m[2]; c++) {
-      double wz = st->w[2][c];
-      size_t kz = (size_t)st->idx[2][c] * n1;
-      for (int b = 0; b < st->m[1]; b++) {
-        double wyz = wz * st->w[1][b];
-        size_t kyz = (kz + (size_t)st->idx[1][b]) * n0;
-        for (int a = 0; a < st->m[0]; a++) {
-          double ww = wyz * st->w[0][a];
-          double *p = acc0 + (kyz + (size_t)st->idx[0][a]) * an;
-          int q = 0;
-#ifdef __SSE2__ /* two at a time: the same products and sums */
-          __m128d w2 = _mm_set1_pd(ww);
-          for (; q + 2 <= na; q += 2)
-            _mm_storeu_pd(p + q,
-                          _mm_add_pd(_mm_loadu_pd(p + q),
-                                     _mm_mul_pd(w2, _mm_loadu_pd(pv + q))));
-#endif
-          for (; q < na; q++)
-            p[q] += ww * pv[q];
-        }
-      }
-    }
-    return;
-  }
+  double pv[A_KIN];
+  for (int q = 0; run && q < na; q++)
+    pv[q] = val[act[q]];
+  double *acc0 = g->acc + (run ? slot[0] : 0);
   for (int c = 0; c < st->m[2]; c++) {
     double wz = st->w[2][c];
     size_t kz = (size_t)st->idx[2][c] * n1;
@@ -913,9 +888,22 @@ deposit_sel(const gn_cg_grid *g, const cg_stencil *st, const double *val,
       size_t kyz = (kz + (size_t)st->idx[1][b]) * n0;
       for (int a = 0; a < st->m[0]; a++) {
         double ww = wyz * st->w[0][a];
-        double *p = g->acc + (kyz + (size_t)st->idx[0][a]) * an;
-        for (int q = 0; q < na; q++)
-          p[slot[q]] += ww * val[act[q]];
+        double *p = acc0 + (kyz + (size_t)st->idx[0][a]) * an;
+        if (!run) {
+          for (int q = 0; q < na; q++)
+            p[slot[q]] += ww * val[act[q]];
+          continue;
+        }
+        int q = 0;
+#ifdef __SSE2__ /* two at a time: the same products and sums */
+        __m128d w2 = _mm_set1_pd(ww);
+        for (; q + 2 <= na; q += 2)
+          _mm_storeu_pd(p + q,
+                        _mm_add_pd(_mm_loadu_pd(p + q),
+                                   _mm_mul_pd(w2, _mm_loadu_pd(pv + q))));
+#endif
+        for (; q < na; q++)
+          p[q] += ww * pv[q];
       }
     }
   }
