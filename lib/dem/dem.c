@@ -2229,6 +2229,37 @@ kick_consts(gn_dem *d)
   d->kick_dt = d->dt;
 }
 
+/* A half-kick of one row's 3-vector w (v or omega) by k t (k = dt/2m or
+ * dt/2I, t the force or torque), after the last step's pending second
+ * half-kick when pk (kick_rows, the same operations in the same order);
+ * the new w in *w0..*w2 and, when pred is not NULL, the next half-kick's
+ * prediction w + k t in pred. */
+static inline void
+kick3(double *restrict w, const double *t, double k, int pk,
+      double *restrict pred, double *w0, double *w1, double *w2)
+{
+  double a = w[0], b = w[1], c = w[2];
+  if (pk) {
+    a += k * t[0];
+    b += k * t[1];
+    c += k * t[2];
+  }
+  a += k * t[0];
+  b += k * t[1];
+  c += k * t[2];
+  w[0] = a;
+  w[1] = b;
+  w[2] = c;
+  if (pred) {
+    pred[0] = a + k * t[0];
+    pred[1] = b + k * t[1];
+    pred[2] = c + k * t[2];
+  }
+  *w0 = a;
+  *w1 = b;
+  *w2 = c;
+}
+
 /* The first half of a step: kick v += a dt/2, drift x += v dt, the box's
  * affine map by s[a] (SC = 1 when some s[a] != 1), the predicted
  * velocities (vp = v + a dt/2; not with lammps), the displacement since
@@ -2259,19 +2290,8 @@ kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
     double im = khm[i];
     double *xx = x + 3 * i, *vv = v + 3 * i, *uu = du + 3 * i;
     const double *ff = f + 3 * i;
-    double v0 = vv[0], v1 = vv[1], v2 = vv[2];
-    if (PK) {
-      /* the last step's second half-kick (kick_rows), the same operations */
-      v0 += im * ff[0];
-      v1 += im * ff[1];
-      v2 += im * ff[2];
-    }
-    v0 += im * ff[0];
-    v1 += im * ff[1];
-    v2 += im * ff[2];
-    vv[0] = v0;
-    vv[1] = v1;
-    vv[2] = v2;
+    double v0, v1, v2;
+    kick3(vv, ff, im, PK, LM ? NULL : vp + 3 * i, &v0, &v1, &v2);
     double x0 = xx[0] + v0 * dt, x1 = xx[1] + v1 * dt, x2 = xx[2] + v2 * dt;
     if (SC == 2) {
       /* a sheared map: x -> M x, M upper triangular (s[3..5] = M01 M02
@@ -2293,11 +2313,6 @@ kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
     uu[2] = u2;
     acc += (x0 + x1 + x2) + (v0 + v1 + v2);
     double q = u0 * u0 + u1 * u1 + u2 * u2, w = v0 * v0 + v1 * v1 + v2 * v2;
-    if (!LM) {
-      vp[3 * i] = v0 + im * ff[0];
-      vp[3 * i + 1] = v1 + im * ff[1];
-      vp[3 * i + 2] = v2 + im * ff[2];
-    }
     fz[3 * i] = fz[3 * i + 1] = fz[3 * i + 2] = 0; /* for the forces */
     if (q > maxdu2)
       maxdu2 = q;
@@ -2307,23 +2322,8 @@ kick_drift_k(const gn_dem *d, const double s[6], size_t i0, size_t i1,
       double ii = khi[i];
       double *oo = om + 3 * i;
       const double *tt = tq + 3 * i;
-      double o0 = oo[0], o1 = oo[1], o2 = oo[2];
-      if (PK) {
-        o0 += ii * tt[0];
-        o1 += ii * tt[1];
-        o2 += ii * tt[2];
-      }
-      o0 += ii * tt[0];
-      o1 += ii * tt[1];
-      o2 += ii * tt[2];
-      oo[0] = o0;
-      oo[1] = o1;
-      oo[2] = o2;
-      if (!LM) {
-        omp[3 * i] = o0 + ii * tt[0];
-        omp[3 * i + 1] = o1 + ii * tt[1];
-        omp[3 * i + 2] = o2 + ii * tt[2];
-      }
+      double o0, o1, o2;
+      kick3(oo, tt, ii, PK, LM ? NULL : omp + 3 * i, &o0, &o1, &o2);
       tz[3 * i] = tz[3 * i + 1] = tz[3 * i + 2] = 0;
     }
   }
