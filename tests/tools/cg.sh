@@ -294,7 +294,7 @@ ref=$(gzip -dc "$la" | awk 'NR > 9 { nu += 4 / 3 * 3.14159265358979324 * $5 ^ 3 
 run "$GRANUM" cg --kernel heaviside --grid 2,2,2 --only nu,pk,C,coord,p,scxx,sxx,Fvxx,flags --no-header "$la"
 good=$rc
 [ -s "$TMPD/err" ] && good=1
-[ "$(awk 'NF == 9 && $1 > 0 && $2 > 0 && $3 $4 $5 $6 $7 $8 == "nannannannannannan" && $9 == 32' "$TMPD/out" | wc -l)" -eq 8 ] || good=1
+[ "$(awk 'NF == 9 && $1 ~ /^[0-9.e+-]+$/ && $2 ~ /^[0-9.e+-]+$/ && $1 > 0 && $2 > 0 && $3 $4 $5 $6 $7 $8 == "nannannannannannan" && $9 == 32' "$TMPD/out" | wc -l)" -eq 8 ] || good=1
 ok $good "no --contacts: 8 cells with nu, pk > 0 and C coord p scxx sxx Fvxx nan, flags 32, nothing on stderr ($(head -1 "$TMPD/out"))"
 mnu=$(awk '{ s += $1 } END { if (NR) printf "%.17g", s / NR }' "$TMPD/out")
 near "$mnu" "$ref" 1e-13; ok $? "no --contacts: mean nu of the cells = sum V_p / V ($mnu, awk $ref)"
