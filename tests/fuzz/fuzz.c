@@ -94,6 +94,25 @@ path_of(const char *name, char *buf, size_t len)
   return buf;
 }
 
+/* Remove the files the harnesses write and their directory (at the end of
+ * a replay, and at exit of a libFuzzer run, which ends through exit()
+ * after -max_total_time or -runs; a crash leaves the directory, with the
+ * input that crashed beside it in the fuzz/ folder anyway). */
+static void
+remove_tmpdir(void)
+{
+  static const char *names[]
+      = { "in.dump", "in.dump.gz", "atoms.dump", "pairs.dump",
+          "m.data",  "m.fstat",    "in.h5",      "out.dump",
+          "out.h5",  "out.h5md",   "in.tsv" };
+  char path[600];
+  if (!dir[0])
+    return;
+  for (size_t k = 0; k < sizeof names / sizeof *names; k++)
+    unlink(path_of(names[k], path, sizeof path));
+  rmdir(dir);
+}
+
 /* The input files stay open between executions (one descriptor a name):
  * each input is written over the last one and the file cut to its size,
  * instead of an fopen (O_TRUNC: every page of the file freed), a stdio
@@ -544,13 +563,7 @@ main(int argc, char **argv)
     free(buf);
     printf("ok %s\n", argv[k]);
   }
-  static const char *names[]
-      = { "in.dump", "in.dump.gz", "atoms.dump", "pairs.dump", "m.data",
-          "m.fstat", "in.h5",      "out.dump",   "out.h5",     "in.tsv" };
-  char path[600];
-  for (size_t k = 0; k < sizeof names / sizeof *names; k++)
-    unlink(path_of(names[k], path, sizeof path));
-  rmdir(tmpdir());
+  remove_tmpdir();
   return 0;
 }
 #else
@@ -565,6 +578,8 @@ LLVMFuzzerInitialize(int *argc, char ***argv)
 {
   (void)argc;
   (void)argv;
+  if (atexit(remove_tmpdir) != 0)
+    abort();
   /* the regular free lists hold up to 16 MB each, 64 MB in all (libhdf5
    * 1.10's defaults 64 KB and 1 MB: less than one metadata cache; see
    * the top); the array and block lists keep libhdf5's defaults */
