@@ -549,4 +549,20 @@ run "$GRANUM" state --only step,C,Cstar,flags "$TMPD/series.dump"
 [ $rc -eq 0 ] && [ ! -s "$TMPD/err" ] &&
   grep -q "^# note: the rattler rule (fewer than 4 contacts, iterated) removed every particle in 3 of 5 snapshots (the first at step 200): .*; the rule leaves a backbone in the 2 other snapshots, so it suits the material: the 2 of these 3 with contacts are states without one (unjammed: a gas or a loose packing)$" "$TMPD/out"
 ok $? "a series that jams: the note says the all-rattler states are unjammed ones, no warning ($(cat "$TMPD/err"))"
+# --external on an atom dump without --contacts: refused as by cg, exit 1 in
+# one line naming the file and the snapshot (its residual would be the whole
+# force); serial and --jobs 2.  The binary before this change printed pext nan
+# with exit 0 where the dump has no fx fy fz (hooke-atoms, flag 3072) and
+# exited 2, a usage error, where it has them (bed-atoms).
+ba="$top_srcdir/tests/data/lammps/bed-atoms.dump.gz"
+run "$GRANUM" state --external --only p,pext --no-header "$la"
+[ $rc -eq 1 ] && [ ! -s "$TMPD/out" ] && oneline "$TMPD/err" "granum state: $la: snapshot 200: the contacts were not read (no --contacts), so the external residual is unknown"
+ok $? "no --contacts with --external, no fx fy fz in the dump: exit 1 in one line ($rc: $(cat "$TMPD/out" "$TMPD/err"))"
+for j in 1 2; do
+  run "$GRANUM" state --external --jobs $j --only p,pext --no-header "$ba"
+  [ $rc -eq 1 ] && [ ! -s "$TMPD/out" ] && oneline "$TMPD/err" "granum state: $ba: snapshot 70000: the contacts were not read (no --contacts), so the external residual is unknown"
+  ok $? "no --contacts with --external (--jobs $j): exit 1, one line naming the file and snapshot ($rc: $(cat "$TMPD/err"))"
+done
+run "$GRANUM" state --external --only N,nu --no-header "$ba"
+[ $rc -eq 0 ] && [ "$(cut -f1 "$TMPD/out")" = 950 ]; ok $? "no --contacts, --external without a stress column (N nu): read, N 950 ($rc: $(cat "$TMPD/out"))"
 done_testing
