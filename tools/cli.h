@@ -397,6 +397,10 @@ typedef struct {
 } cli_loop;
 
 void cli_loop_init(cli_loop *L);
+/* "granum CMD: warning: " and the message on stderr, on a line of its own
+ * after a progress line (during cli_loop_run / cli_loop_run_jobs). */
+void cli_loop_warning(const cli_loop *L, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
 /* --walls, --walls-keys (CLI_WALLS_LONGOPTS): their help lines; 1 when
  * opt was one of them (kept in L). */
 void cli_walls_help(FILE *fp);

@@ -139,17 +139,17 @@ typedef struct {
   particles_cli *o;
   gn_table_writer *w;
   gn_cg_particles P;
-  long nsnap, nbox; /* snapshots; of which over a box not periodic */
-  int fixed[3];     /* the axes along which some box is not periodic */
-  long step0;       /* the first of them */
-  double nu0;       /* and its box's nu */
-  long nunread;     /* snapshots whose contacts were not read */
+  long nsnap, nbox;      /* snapshots; of which over a box not periodic */
+  int fixed[3];          /* the axes along which some box is not periodic */
+  long step0;            /* the first of them */
+  double nu0;            /* and its box's nu */
+  long nunread;          /* snapshots whose contacts were not read */
+  char unread_file[512]; /* the file of the first of those */
 } particles_job;
 
 static int
 put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
 {
-  (void)pos;
   particles_job *job = user;
   particles_cli *o = job->o;
   gn_table_writer *w = job->w;
@@ -170,7 +170,8 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
     vs += 4.0 * M_PI / 3.0 * s->r[p] * s->r[p] * s->r[p];
   job->nsnap++;
   int unread = (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) != 0;
-  job->nunread += unread;
+  if (unread && job->nunread++ == 0)
+    snprintf(job->unread_file, sizeof job->unread_file, "%s", pos->label);
   if (!s->box.periodic[0] || !s->box.periodic[1] || !s->box.periodic[2]) {
     if (job->nbox++ == 0) {
       job->step0 = s->step;
@@ -326,7 +327,8 @@ main_particles(int argc, char **argv)
             axes, job.nbox, job.nsnap, job.nu0, job.step0);
   }
   if (job.nunread) {
-    /* the dump has no '#' lines: the note on stderr */
+    /* on stderr (the dump has no '#' lines; the table's note comes at its
+     * end, unseen with --no-header or stdout in a file), in the table too */
     char what[400];
     snprintf(what, sizeof what,
              "the contacts were not read (an atom dump without --contacts) "
@@ -337,8 +339,8 @@ main_particles(int argc, char **argv)
              o.table ? "nan" : "unknown (C and rattler -1, the others 0)");
     if (o.table)
       gn_table_comment(w, "note: %s", what);
-    else
-      fprintf(stderr, "granum particles: note: %s\n", what);
+    fprintf(stderr, "granum particles: warning: %s: %s\n", job.unread_file,
+            what);
   }
   gn_cg_particles_free(&job.P);
   return cli_table_close(&c, &w, status);

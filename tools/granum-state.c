@@ -269,15 +269,16 @@ parse(cli_ctx *c, state_opts *o, int argc, char **argv)
 typedef struct {
   const state_opts *o;
   gn_table_writer *w;
-  gn_state_work *work; /* one per thread */
-  long nsnap;          /* snapshots computed */
-  long nall;           /* of which the rattler rule removed every particle */
-  long first_step;     /* the step of the first of those */
-  long nall_none;      /* of those, snapshots without any contact (flag 1) */
-  long nbackbone;      /* snapshots where the rule left some particle */
-  long nunread;        /* snapshots whose contacts were not read (2048) */
-  long first_unread;   /* the step of the first of those */
-  int have_ref;        /* the strain's reference box is known */
+  gn_state_work *work;  /* one per thread */
+  long nsnap;           /* snapshots computed */
+  long nall;            /* of which the rattler rule removed every particle */
+  long first_step;      /* the step of the first of those */
+  long nall_none;       /* of those, snapshots without any contact (flag 1) */
+  long nbackbone;       /* snapshots where the rule left some particle */
+  long nunread;         /* snapshots whose contacts were not read (2048) */
+  long first_unread;    /* the step of the first of those */
+  char unread_cols[96]; /* the columns asked that need the contacts */
+  int have_ref;         /* the strain's reference box is known */
   gn_box ref;
   long ref_step; /* the step it came from */
   /* --strain-ref STEP: the states read before that step, kept until it
@@ -384,7 +385,6 @@ static int
 state_emit(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
            void *result, gn_errctx *e)
 {
-  (void)pos;
   row_job *job = user;
   const state_opts *o = job->o;
   gn_state *st = result;
@@ -411,8 +411,17 @@ state_emit(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
              && !(st->flags & GN_STATE_FLAG_CONTACTS_UNREAD)) {
     job->nbackbone++;
   }
-  if ((st->flags & GN_STATE_FLAG_CONTACTS_UNREAD) && job->nunread++ == 0)
+  if ((st->flags & GN_STATE_FLAG_CONTACTS_UNREAD) && job->nunread++ == 0) {
     job->first_unread = s->step;
+    /* the '# note' is at the end of the table, unseen with --no-header or
+     * with stdout in a file: said once on stderr too */
+    if (job->unread_cols[0])
+      cli_loop_warning(&o->loop,
+                       "%s: the contacts were not read (an atom dump without "
+                       "--contacts): %s nan (flag 2048); give the contact "
+                       "dump with --contacts FILE",
+                       pos->label, job->unread_cols);
+  }
   if (st->flags & GN_STATE_FLAG_NONPERIODIC) {
     job->nbox++;
     for (int a = 0; a < 3; a++)
@@ -549,6 +558,40 @@ rattler_note(gn_table_writer *w, const state_opts *o, const row_job *job)
     fprintf(stderr, "granum state: warning: %s%s; %s\n", what, none, hint);
 }
 
+/* The columns asked that are nan when the contacts were not read (as
+ * gn_state_column_value: any want but nu and the strain, pkin aside) into
+ * buf: "M, C and p are", "p is", "" for none; "..." when they do not fit. */
+static void
+unread_columns(const state_opts *o, char *buf, size_t len)
+{
+  size_t n = 0, k0 = o->ncols, count = 0;
+  for (size_t k = 0; k < o->ncols; k++) {
+    const gn_state_column *col = gn_state_column_get(o->cols[k]);
+    if ((col->want & ~(unsigned)(GN_STATE_WANT_NU | GN_STATE_WANT_STRAIN))
+        && strcmp(col->name, "pkin"))
+      count++, k0 = k0 == o->ncols ? k : k0;
+  }
+  buf[0] = 0;
+  if (count == 0)
+    return;
+  size_t i = 0;
+  for (size_t k = k0; k < o->ncols; k++) {
+    const gn_state_column *col = gn_state_column_get(o->cols[k]);
+    if (!(col->want & ~(unsigned)(GN_STATE_WANT_NU | GN_STATE_WANT_STRAIN))
+        || !strcmp(col->name, "pkin"))
+      continue;
+    i++;
+    const char *sep = i == 1 ? "" : i == count ? " and " : ", ";
+    int m = snprintf(buf + n, len - n, "%s%s", sep, col->name);
+    if (m < 0 || (size_t)m >= len - n - 12) { /* room for ", ... are" */
+      snprintf(buf + n, len - n, ", ... are");
+      return;
+    }
+    n += (size_t)m;
+  }
+  snprintf(buf + n, len - n, count == 1 ? " is" : " are");
+}
+
 int
 main_state(int argc, char **argv)
 {
@@ -660,6 +703,7 @@ main_state(int argc, char **argv)
     job.ref = ref_box;
     job.have_ref = 1;
   }
+  unread_columns(&o, job.unread_cols, sizeof job.unread_cols);
   o.loop.table = w;
   /* the branch vectors a reader would derive from the centres are taken
    * by gn_state_branch from the centres, the same bits: 24 bytes a contact

@@ -5,6 +5,7 @@
 
 #include <glob.h>
 #include <pthread.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -277,6 +278,17 @@ static void cli_loop_files_pairs(cli_ctx *c, cli_loop *L, int nfiles,
 void
 cli_loop_files(cli_ctx *c, cli_loop *L, int nfiles, char **files)
 {
+  const char *const *given;
+  /* a column map names the columns of a contact dump: without one it has
+   * nothing to apply to, and the input would be read without contacts
+   * (nan) as if the option had not been given */
+  if ((L->in.map || L->in.preset) && !L->in.path2 && !cli_contacts(&given))
+    cli_usage(c,
+              "%s %s: a column map for reading the contacts, but no "
+              "--contacts FILE is given (an atom dump alone is read without "
+              "them)",
+              L->in.preset ? "--preset" : "--map",
+              L->in.preset ? L->in.preset : L->in.map);
   cli_loop_files_pairs(c, L, nfiles, files);
   if (!c->nerrors && !L->nomatch)
     walls_files(c, L);
@@ -448,6 +460,18 @@ one_digit_run_apart(const char *a, const char *b, size_t *start, size_t *end)
       return 0;
   }
   return !a[i] && !b[j] && n == 1;
+}
+
+void
+cli_loop_warning(const cli_loop *L, const char *fmt, ...)
+{
+  va_list ap;
+  va_start(ap, fmt);
+  fprintf(stderr, "%sgranum %s: warning: ", progress_on(L) ? "\n" : "",
+          L->cmd ? L->cmd : "?");
+  vfprintf(stderr, fmt, ap);
+  fputc('\n', stderr);
+  va_end(ap);
 }
 
 /* Consecutive particle files whose first snapshots have the same step and

@@ -106,6 +106,17 @@ ok $? "no --contacts, --table: 27 rows, C .. mobmean nan, a '# note' ($rc $(head
 x2=$(gzip -dc "$la" | awk '$1 == 2 && NF > 5 { print $2 }')
 run "$GRANUM" particles "$la"
 awk -v x="$x2" '$1 == 2 && NF == 23 { ok = ($2 == x && $6 == -1 && $7 == -1 && $8 == 0 && $23 == 0) } END { exit !ok }' "$TMPD/out" &&
-  oneline "$TMPD/err" "granum particles: note: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots: C, rattler and the contact columns are unknown (C and rattler -1, the others 0)"
+  oneline "$TMPD/err" "granum particles: warning: $la: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots: C, rattler and the contact columns are unknown (C and rattler -1, the others 0)"
 ok $? "no --contacts, the dump: particle 2 at x = $x2, C and rattler -1, a note on stderr ($(head -c 300 "$TMPD/err"))"
+# --table without --contacts: the note also on stderr, one line naming the
+# file (the table's '# note' is unseen with --no-header; the binary before
+# this change said nothing on stderr); --preset without --contacts is a usage
+# error (it was ignored)
+run "$GRANUM" particles --table --no-header "$la"
+[ $rc -eq 0 ] && [ "$(wc -l < "$TMPD/out")" -eq 27 ] &&
+  oneline "$TMPD/err" "granum particles: warning: $la: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots: C, rattler and the contact columns are nan"
+ok $? "no --contacts, --table --no-header: 27 rows, one warning naming the file ($rc: $(cat "$TMPD/err"))"
+run "$GRANUM" particles --preset lammps-hooke "$la"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum particles: --preset lammps-hooke: a column map for reading the contacts, but no --contacts FILE" "$TMPD/err"
+ok $? "--preset without --contacts: exit 2 ($rc: $(cat "$TMPD/err"))"
 done_testing

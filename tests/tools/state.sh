@@ -495,20 +495,22 @@ la="$top_srcdir/tests/data/lammps/hooke-atoms.dump.gz"
 ref=$(gzip -dc "$la" | awk 'NR > 9 { nu += 4 / 3 * 3.14159265358979324 * $5 ^ 3; pk += $9 * ($6 ^ 2 + $7 ^ 2 + $8 ^ 2) } END { printf "%.17g %.17g", nu / 27, pk / 81 }')
 run "$GRANUM" state --only step,nu,pkin,M,contacts,C,Cstar,phi_r,p,sxx,Fxx,fnmean,flags --no-header "$la"
 set -- $(cat "$TMPD/out")
-[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ] && [ "$1" = 200 ] && [ "${13}" = 2064 ]
-ok $? "no --contacts: exit 0, step 200, flags 2048 + 16 (fnmean without --mu), nothing on stderr ($(cat "$TMPD/out" "$TMPD/err"))"
+[ $rc -eq 0 ] && [ "$1" = 200 ] && [ "${13}" = 2064 ] &&
+  oneline "$TMPD/err" "granum state: warning: $la: the contacts were not read (an atom dump without --contacts): M, contacts, C, Cstar, phi_r, p, sxx, Fxx and fnmean are nan (flag 2048); give the contact dump with --contacts FILE"
+ok $? "no --contacts: exit 0, step 200, flags 2048 + 16 (fnmean without --mu), one warning on stderr naming the file and the nan columns ($(cat "$TMPD/out" "$TMPD/err"))"
 near "$2" "${ref% *}" 1e-14; ok $? "no --contacts: nu = sum V_p / V ($2, awk ${ref% *})"
 near "$3" "${ref#* }" 1e-14; ok $? "no --contacts: pkin = sum m v^2 / 3V ($3, awk ${ref#* })"
 [ "$4 $5 $6 $7 $8 $9 ${10} ${11} ${12}" = "nan nan nan nan nan nan nan nan nan" ]
 ok $? "no --contacts: M contacts C Cstar phi_r p sxx Fxx fnmean nan ($4 $5 $6 $7 $8 $9 ${10} ${11} ${12})"
 run "$GRANUM" state "$la"
 grep -q "^# note: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots (the first at step 200): .*(flag 2048)" "$TMPD/out" &&
-  ! grep -q "flag 32" "$TMPD/out" && [ ! -s "$TMPD/err" ]
-ok $? "no --contacts: a '# note' says why, no flag-32 note or warning"
+  ! grep -q "flag 32" "$TMPD/out" && oneline "$TMPD/err" "warning: $la: the contacts were not read"
+ok $? "no --contacts: a '# note' says why, the unread warning alone on stderr, no flag-32 note or warning"
+# a column map without --contacts is an option given in vain: a usage error
+# (exit 2) before anything is read
 run "$GRANUM" state --map wall=f_w "$la"
-[ $rc -eq 2 ] || [ $rc -eq 1 ]; r1=$?
-oneline "$TMPD/err" "--map wall=f_w: an atom dump without --contacts is read without contacts"
-[ $? -eq 0 ] && [ $r1 -eq 0 ]; ok $? "no --contacts with --map wall=: refused in one line ($(cat "$TMPD/err"))"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum state: --map wall=f_w: a column map for reading the contacts, but no --contacts FILE is given" "$TMPD/err"
+ok $? "no --contacts with --map wall=: a usage error, exit 2 ($rc: $(cat "$TMPD/err"))"
 # the flag-32 note says what applies: the rule already given is not
 # suggested again.  Two snapshots of isolated pairs (every particle has 1
 # contact: a rattler under --cmin 2), then one with no contact at all (a
@@ -565,4 +567,21 @@ for j in 1 2; do
 done
 run "$GRANUM" state --external --only N,nu --no-header "$ba"
 [ $rc -eq 0 ] && [ "$(cut -f1 "$TMPD/out")" = 950 ]; ok $? "no --contacts, --external without a stress column (N nu): read, N 950 ($rc: $(cat "$TMPD/out"))"
+# --preset or --map without --contacts: a usage error naming the option (the
+# binary before this change ignored them and printed nan with exit 0); the
+# unread warning is said once per run, naming the first file, also with
+# --jobs 2 and over two files; none when no column asked needs the contacts
+run "$GRANUM" state --preset lammps-hooke --no-header "$la"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum state: --preset lammps-hooke: a column map for reading the contacts, but no --contacts FILE is given (an atom dump alone is read without them)$" "$TMPD/err"
+ok $? "--preset without --contacts: exit 2 naming it ($rc: $(cat "$TMPD/err"))"
+run "$GRANUM" state --map id1=c_pp[1],id2=c_pp[2],fx=c_pl[3],fy=c_pl[4],fz=c_pl[5] --only nu "$la"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum state: --map id1=c_pp\[1\],.*: a column map for reading the contacts, but no --contacts FILE" "$TMPD/err"
+ok $? "--map without --contacts: exit 2 naming it ($rc: $(cat "$TMPD/err"))"
+cp "$la" "$TMPD/la2.dump.gz"
+run "$GRANUM" state --jobs 2 --only nu,p --no-header "$la" "$TMPD/la2.dump.gz"
+[ $rc -eq 0 ] && [ "$(wc -l < "$TMPD/out")" -eq 2 ] && oneline "$TMPD/err" "granum state: warning: $la: the contacts were not read (an atom dump without --contacts): p is nan (flag 2048)"
+ok $? "no --contacts, two files, --jobs 2: one warning naming the first ($(cat "$TMPD/err"))"
+run "$GRANUM" state --only step,N,nu,pkin,V --no-header "$la"
+[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ] && [ "$(cut -f2 "$TMPD/out")" = 27 ]
+ok $? "no --contacts, columns of the particles alone: no warning ($(cat "$TMPD/out" "$TMPD/err"))"
 done_testing
