@@ -226,12 +226,55 @@ bad(void)
   }
 }
 
+/* The .data without its .fstat (path2 NULL, the format from the name): the
+ * particles of each step as with it, no contact, every snapshot marked
+ * GN_SNAPSHOT_CONTACTS_UNREAD (the reader before this change refused the
+ * file: "needs the .data file and the .fstat file"); a .fstat that does
+ * not exist is still an error naming it. */
+static void
+no_fstat(void)
+{
+  tu_put(tmp("alone.data"), DATA1 DATA2);
+  gn_io_reader *r;
+  gn_errctx e;
+  gn_errctx_clear(&e);
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  int rc = open_m(&r, tmp("alone.data"), NULL, 1, &e);
+  tap_ok(rc == GN_OK, "no .fstat: opened (%s)", e.msg);
+  if (rc != GN_OK)
+    return;
+  int n = 0, good = 1;
+  while ((rc = gn_io_reader_next(r, &s, &e)) == GN_OK) {
+    good = good && s.n == 3 && s.m == 0 && s.step == n
+           && s.time == (n ? 1.0 : 0.5) && (s.has & GN_SNAPSHOT_CONTACTS_UNREAD)
+           && s.x[3] == (n ? 1.5 : 0.9) && s.id[2] == 2;
+    n++;
+  }
+  double f = -1;
+  int prc = gn_io_reader_progress(r, &f);
+  tap_ok(rc == GN_EOF && n == 2 && good,
+         "no .fstat: 2 steps, 3 particles each, x1 0.9 then 1.5, no "
+         "contact, marked unread (%d steps, rc %d: %s)",
+         n, rc, e.msg);
+  tap_ok(prc == 0 && f == 1, "no .fstat: progress 1 at the end (%g)", f);
+  gn_io_reader_close(&r);
+  gn_errctx_clear(&e);
+  rc = open_m(&r, tmp("alone.data"), tmp("nowhere.fstat"), 1, &e);
+  tap_ok(rc != GN_OK && strstr(e.file, "nowhere.fstat"),
+         "a missing .fstat: an error naming it (%s: %s)", e.file, e.msg);
+  if (rc == GN_OK)
+    gn_io_reader_close(&r);
+  gn_snapshot_free(&s);
+}
+
 int
 main(void)
 {
   tu_scratch(dir, sizeof dir, "test-io-mercury");
   good();
   bad();
+  no_fstat();
   if (tu_rmtree(dir))
     tap_diag("could not remove %s", dir);
   return tap_done();

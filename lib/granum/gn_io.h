@@ -12,7 +12,8 @@
  *                          path2 NULL: the atoms alone, their snapshots
  *                          marked GN_SNAPSHOT_CONTACTS_UNREAD)
  *   GN_IO_FORMAT_LIGGGHTS  LIGGGHTS `dump custom` + `compute pair/gran/local`
- *   GN_IO_FORMAT_MERCURY   MercuryDPM .data (path) + .fstat (path2)
+ *   GN_IO_FORMAT_MERCURY   MercuryDPM .data (path) + .fstat (path2;
+ *                          NULL: the particles alone, marked unread)
  *   GN_IO_FORMAT_HDF5      granum's HDF5 layout (one group per snapshot)
  *   GN_IO_FORMAT_H5MD      H5MD 1.1 (HDF5 for molecular data: LAMMPS
  *                          `dump h5md`, OVITO, MDAnalysis), granum's

@@ -27,6 +27,10 @@
  * is kept once, from the first line that names it (the format lists both
  * sides; gn_io_reader_opts.dedup is about pairs listed again beyond that and
  * does not apply here).  Steps are matched by time (relative 1e-9).
+ *
+ * The .data alone (no .fstat): its particles, each snapshot marked
+ * GN_SNAPSHOT_CONTACTS_UNREAD (the contacts unknown, not none), as a LAMMPS
+ * atom dump without its dump local.
  */
 #include <config.h>
 
@@ -54,7 +58,7 @@ static void
 mercury_locate(void *st, int what, size_t k, gni_io_loc *loc)
 {
   mercury_state *M = st;
-  if (what == GNI_LOC_CONTACT && k < M->cline_cap) {
+  if (what == GNI_LOC_CONTACT && M->fstat && k < M->cline_cap) {
     loc->file = gni_text_path(M->fstat);
     loc->line = M->cline[k];
   } else {
@@ -368,6 +372,13 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
   M->dline = dline;
   if (rd != GN_OK && rd != GN_EOF)
     return rd;
+  if (!M->fstat) { /* the .data alone: its particles, contacts not read */
+    if (rd == GN_EOF)
+      return GN_EOF;
+    s->has |= GN_SNAPSHOT_CONTACTS_UNREAD;
+    s->step = M->count++;
+    return GN_OK;
+  }
   double tf = 0;
   int rf = step_line(M->fstat, &line, &fline, e);
   if (rd == GN_EOF) {
@@ -404,8 +415,13 @@ mercury_progress(void *st, double *f)
 {
   mercury_state *M = st;
   double d1, t1, d2, t2;
-  if (gni_text_bytes(M->data, &d1, &t1) != 0
-      || gni_text_bytes(M->fstat, &d2, &t2) != 0)
+  if (gni_text_bytes(M->data, &d1, &t1) != 0)
+    return -1;
+  if (!M->fstat) {
+    *f = d1 / t1;
+    return 0;
+  }
+  if (gni_text_bytes(M->fstat, &d2, &t2) != 0)
     return -1;
   *f = (d1 + d2) / (t1 + t2);
   return 0;
@@ -414,16 +430,19 @@ mercury_progress(void *st, double *f)
 int
 gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
 {
-  if (!o->path || !o->path2)
-    return gn_error_set(e, GN_EINVAL, o->path, 0,
-                        "MercuryDPM needs the .data file and the .fstat file "
-                        "(--contacts FILE)");
+  /* the .data without its .fstat (path2 NULL): the particles, every
+   * snapshot marked GN_SNAPSHOT_CONTACTS_UNREAD (as a LAMMPS atom dump
+   * alone) */
+  if (!o->path)
+    return gn_error_set(e, GN_EINVAL, NULL, 0,
+                        "MercuryDPM needs the .data file (and the .fstat "
+                        "file, --contacts FILE, for the contacts)");
   mercury_state *M = calloc(1, sizeof *M);
   if (!M)
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
   M->dedup = 1; /* the format's two sides of a pair: one kept */
   int rc = gni_io_text_open(r, o->path, &M->data, e);
-  if (rc == GN_OK)
+  if (rc == GN_OK && o->path2)
     rc = gni_text_open(&M->fstat, o->path2, e);
   if (rc != GN_OK) {
     mercury_close(M);

@@ -198,4 +198,19 @@ run "$GRANUM" state -F lammps --only step,N "$d/series-atoms.0.dump.gz" "$d/seri
 [ $rc -eq 0 ] && ! grep -q 'both begin' "$TMPD/err" "$TMPD/out"
 ok $? "a series (steps 0, 50): no warning ($(head -1 "$TMPD/err"))"
 
+# A MercuryDPM .data without its .fstat: read without contacts as a LAMMPS
+# atom dump alone (flag 2048 + 256 for its walls), nu from the particles against awk on the file (sum 4/3 pi r^3 /
+# the header's box volume), C nan; also under a .txt name with -F mercury.
+# The binary before this change refused the file ("MercuryDPM needs the
+# .data file and the .fstat file").
+ref=$(awk 'NF == 8 { V = ($6 - $3) * ($7 - $4) * ($8 - $5); s = 0; next } NF == 14 { s += 4 / 3 * 3.14159265358979324 * $7 ^ 3 } END { printf "%.17g", s / V }' "$m/hand.data")
+run "$GRANUM" state --only step,N,nu,C,flags --no-header "$m/hand.data"
+set -- $(cat "$TMPD/out")
+[ $rc -eq 0 ] && [ $# -eq 10 ] && [ "$1 $2 $4 $5 $6 $7 $9 ${10}" = "0 3 nan 2304 1 3 nan 2304" ] &&
+  grep -q "^granum state: warning: $m/hand.data: the contacts were not read" "$TMPD/err"
+ok $? "MercuryDPM .data without .fstat: 2 snapshots of 3 particles, C nan, flag 2048 + 256 (2304), the warning ($rc: $(cat "$TMPD/out"))"
+near "$3" "$ref" 1e-14 && near "$8" "$ref" 1e-14; ok $? "MercuryDPM .data without .fstat: nu = sum V_p / V ($3 $8, awk $ref)"
+run "$GRANUM" state -F mercury --only step,N,flags --no-header "$TMPD/d.txt"
+[ $rc -eq 0 ] && [ "$(cat "$TMPD/out")" = "0	3	2304
+1	3	2304" ]; ok $? "MercuryDPM .data as .txt with -F mercury, no .fstat: read, flag 2048 ($rc: $(cat "$TMPD/out" "$TMPD/err"))"
 done_testing
