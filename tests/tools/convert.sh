@@ -170,4 +170,15 @@ run "$GRANUM" convert "$d/hooke-atoms.dump.gz" -o "$TMPD/u.txt"
 [ $rc -eq 0 ] && grep -q "^ITEM: CONTACTS 0 " "$TMPD/u.txt" \
   && oneline "$TMPD/err" "granum convert: note: the contacts of 1 of 1 snapshots were not read"
 ok $? "an atom dump without --contacts: converted, a one-line note on stderr ($(head -c 200 "$TMPD/err"))"
+# what granum-convert(1)'s EXIT STATUS now lists: --preset without --contacts
+# is a usage error with no output file (466565c converted the atoms alone);
+# a MercuryDPM .data without its .fstat is converted without contacts, with
+# the note (466565c refused it)
+run "$GRANUM" convert --preset lammps-hooke "$d/hooke-atoms.dump.gz" -o "$TMPD/p.txt"
+[ $rc -eq 2 ] && [ ! -e "$TMPD/p.txt" ] && grep -q "^granum convert: --preset lammps-hooke: a column map for reading the contacts, but no --contacts FILE" "$TMPD/err"
+ok $? "--preset without --contacts: exit 2, no output ($rc: $(head -1 "$TMPD/err"))"
+run "$GRANUM" convert "$m/hand.data" -o "$TMPD/md.txt"
+[ $rc -eq 0 ] && [ "$(grep -c "^ITEM: CONTACTS 0 " "$TMPD/md.txt")" -eq 2 ] \
+  && oneline "$TMPD/err" "granum convert: note: the contacts of 2 of 2 snapshots were not read"
+ok $? "a MercuryDPM .data without --contacts: converted, 2 snapshots without contacts, the note ($rc: $(head -c 200 "$TMPD/err"))"
 done_testing
