@@ -1941,6 +1941,18 @@ gn_cg_particles_compute(const gn_snapshot *s, const gn_cg_particle_opts *o,
     }
     out->cap = n;
   }
+  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) {
+    /* the contacts are unknown, not none: nan, no rattler test (0) */
+    out->flags = GN_CG_FLAG_CONTACTS_UNREAD;
+    for (size_t p = 0; p < n; p++) {
+      out->C[p] = out->fsum[p] = out->mob_max[p] = out->mob_mean[p] = NAN;
+      for (int k = 0; k < 9; k++)
+        out->S[9 * p + k] = NAN;
+    }
+    memset(out->rattler, 0, n);
+    out->n4 = out->m4 = NAN;
+    return GN_OK;
+  }
   out->flags = 0;
   memset(out->C, 0, n * sizeof *out->C);
   memset(out->S, 0, 9 * n * sizeof *out->S);

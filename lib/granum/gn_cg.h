@@ -347,7 +347,10 @@ typedef struct {
   double *fsum;               /* n */
   double *mob_max, *mob_mean; /* n */
   double n4, m4;              /* rattler-free particles and their contacts */
-  unsigned flags; /* GN_CG_FLAG_WALL_NOGEOM, GN_CG_FLAG_NO_CONTACTS */
+  unsigned flags; /* GN_CG_FLAG_WALL_NOGEOM, GN_CG_FLAG_NO_CONTACTS;
+                     GN_CG_FLAG_CONTACTS_UNREAD alone when the snapshot's
+                     contacts were not read (GN_SNAPSHOT_CONTACTS_UNREAD):
+                     C, S, fsum, mob_*, n4, m4 nan, rattler 0 */
 } gn_cg_particles;
 
 int gn_cg_particles_compute(const gn_snapshot *s, const gn_cg_particle_opts *o,
