@@ -252,7 +252,9 @@ cli_parse_doubles_why(const char *s, double **vp, size_t *np, char *why,
                tok, c1 + 1, c2 + 1, lo > hi ? ">" : "<",
                step > 0 ? "positive" : "negative",
                step > 0 ? "descending" : "ascending", tok, c1 + 1,
-               step > 0 ? "-" : "", c2 + 1 + (step < 0 && c2[1] == '-'));
+               /* the step's sign turned: "0.01" and "+0.01" give "-0.01",
+                * "-0.01" gives "0.01" */
+               step > 0 ? "-" : "", c2 + 1 + (c2[1] == '-' || c2[1] == '+'));
     else if (floor((hi - lo) / step + 1e-9) > 1e8)
       snprintf(why, len, "range %s:%s:%s: more than 10^8 values", tok, c1 + 1,
                c2 + 1);

@@ -217,4 +217,12 @@ ok $? "--nu 0.6:0.7: the missing step named ($(head -n 1 "$TMPD/err"))"
 run "$GRANUM" jam -q state --nuc 0.65 --nu 0.6:0.7:0
 [ $rc -eq 2 ] && grep -qF "range 0.6:0.7:0: the step is 0" "$TMPD/err"
 ok $? "--nu 0.6:0.7:0: the zero step named ($(head -n 1 "$TMPD/err"))"
+# a step written with its sign: the suggestion turns the sign, it does not
+# put one before it (the binary before suggested 0.7:0.6:-+0.01)
+run "$GRANUM" jam -q state --nuc 0.65 --nu 0.7:0.6:+0.01
+[ $rc -eq 2 ] && grep -qF "range 0.7:0.6:+0.01: lo > hi with a positive step (descending: 0.7:0.6:-0.01)" "$TMPD/err"
+ok $? "--nu 0.7:0.6:+0.01: the descending form 0.7:0.6:-0.01 ($(head -n 1 "$TMPD/err"))"
+run "$GRANUM" jam -q state --nuc 0.65 --nu 0.6:0.7:-0.01
+[ $rc -eq 2 ] && grep -qF "range 0.6:0.7:-0.01: lo < hi with a negative step (ascending: 0.6:0.7:0.01)" "$TMPD/err"
+ok $? "--nu 0.6:0.7:-0.01: the ascending form 0.6:0.7:0.01 ($(head -n 1 "$TMPD/err"))"
 done_testing
