@@ -529,7 +529,8 @@ rattler_note(gn_table_writer *w, const state_opts *o, const row_job *job)
              "; %ld of them %s no contact at all (flag 1: a gas), where "
              "every particle is a rattler under any rule",
              job->nall_none, job->nall_none == 1 ? "has" : "have");
-  char other[200] = "";
+  /* 168 characters of text and three longs of at most 20 */
+  char other[256] = "";
   if (some > 0 && job->nbackbone > 0)
     snprintf(other, sizeof other,
              "; the rule leaves a backbone in the %ld other snapshots, so "
