@@ -436,11 +436,27 @@ gcell_points(const cg_axis *ax, double x0, double l, const double *s, size_t nn,
 #ifdef CG_AVX2
 static int cg_avx2(void);
 
+/* The 4 x 4 transpose of rows r0..r3 (lane j of column c = row j's c). */
+static inline __attribute__((always_inline, target("avx2"))) void
+transpose4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, __m256d out[4])
+{
+  __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1),
+          t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  out[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+  out[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  out[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+  out[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
 /* gcell_points four points at a time by AVX2: the same operations on each
  * point in the same order, so the same bits (floor for ifloor, max and min
  * for the clamps' conditionals, a truncation for the table's index; no
- * fused multiply-add); four points of which one spans more than ne edges,
- * and the last nn % 4, by gcell_points. */
+ * fused multiply-add).  The four cubics of an edge are read as four rows
+ * of the table (one 32-byte load each, the cubic's coefficients side by
+ * side) and transposed; when ne + 1 is 3 or 4 the weights are transposed
+ * into the points' rows too.  The last nn % 4 points go as a group of four
+ * padded with copies of the last point (only the real ones stored); a
+ * group of which one point spans more than ne edges by gcell_points. */
 static inline __attribute__((always_inline, target("avx2"))) int
 gcell_points4(const cg_axis *ax, double x0, double l, const double *s,
               size_t nn, int mm, double *w, long *k0, long *m, long *lo,
@@ -455,11 +471,18 @@ gcell_points4(const cg_axis *ax, double x0, double l, const double *s,
                 zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1),
                 vne = _mm256_set1_pd(ne);
   const double *ptab = ax->ptab;
-  double tmp[4 * CG_MAXW], fa4[4];
-  size_t k = 0;
-  for (; k + 4 <= nn; k += 4) {
-    long l4 = 0, h4 = -1;
-    __m256d x = _mm256_sub_pd(vx0, _mm256_mul_pd(_mm256_loadu_pd(s + k), vl));
+  double tmp[4 * CG_MAXW], fa4[4], sp[4];
+  for (size_t k = 0; k < nn; k += 4) {
+    size_t nk = nn - k < 4 ? nn - k : 4;
+    __m256d sv;
+    if (nk == 4) {
+      sv = _mm256_loadu_pd(s + k);
+    } else {
+      for (size_t j = 0; j < 4; j++)
+        sp[j] = s[k + (j < nk ? j : nk - 1)];
+      sv = _mm256_loadu_pd(sp);
+    }
+    __m256d x = _mm256_sub_pd(vx0, _mm256_mul_pd(sv, vl));
     __m256d fa = _mm256_floor_pd(
         _mm256_mul_pd(_mm256_sub_pd(_mm256_sub_pd(x, vc), vbase), vhinv));
     __m256d fb = _mm256_floor_pd(
@@ -468,13 +491,14 @@ gcell_points4(const cg_axis *ax, double x0, double l, const double *s,
     if (_mm256_movemask_pd(
             _mm256_cmp_pd(_mm256_sub_pd(fb, fa), vne, _CMP_LE_OQ))
         != 15) {
-      uniform &= gcell_points(ax, x0, l, s + k, 4, mm, w + k * (size_t)mm,
+      long l4 = 0, h4 = -1;
+      uniform &= gcell_points(ax, x0, l, s + k, nk, mm, w + k * (size_t)mm,
                               k0 + k, m + k, &l4, &h4, ne);
       kl = l4 < kl ? l4 : kl;
       kh = h4 > kh ? h4 : kh;
       continue;
     }
-    __m256d prev = zero;
+    __m256d prev = zero, wv[4] = { zero, zero, zero, zero };
     for (int e = 0; e < ne; e++) {
       __m256d u = _mm256_sub_pd(
           _mm256_add_pd(
@@ -486,40 +510,53 @@ gcell_points4(const cg_axis *ax, double x0, double l, const double *s,
       __m128i q = _mm256_cvttpd_epi32(t);
       __m256d th = _mm256_sub_pd(t, _mm256_cvtepi32_pd(q));
       __m128i i4 = _mm_slli_epi32(q, 2);
-      __m256d p0 = _mm256_i32gather_pd(ptab, i4, 8),
-              p1 = _mm256_i32gather_pd(ptab + 1, i4, 8),
-              p2 = _mm256_i32gather_pd(ptab + 2, i4, 8),
-              p3 = _mm256_i32gather_pd(ptab + 3, i4, 8);
+      __m256d p[4];
+      transpose4(_mm256_loadu_pd(ptab + _mm_cvtsi128_si32(i4)),
+                 _mm256_loadu_pd(ptab + _mm_extract_epi32(i4, 1)),
+                 _mm256_loadu_pd(ptab + _mm_extract_epi32(i4, 2)),
+                 _mm256_loadu_pd(ptab + _mm_extract_epi32(i4, 3)), p);
       __m256d next = _mm256_add_pd(
           _mm256_mul_pd(
               _mm256_add_pd(
-                  _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(p3, th), p2), th),
-                  p1),
+                  _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(p[3], th), p[2]),
+                                th),
+                  p[1]),
               th),
-          p0);
-      _mm256_storeu_pd(tmp + 4 * e, _mm256_sub_pd(next, prev));
+          p[0]);
+      if (ne <= 3)
+        wv[e] = _mm256_sub_pd(next, prev);
+      else
+        _mm256_storeu_pd(tmp + 4 * e, _mm256_sub_pd(next, prev));
       prev = next;
     }
-    _mm256_storeu_pd(tmp + 4 * ne, _mm256_sub_pd(one, prev));
+    if (ne <= 3) {
+      /* the points' rows: ne + 1 weights, then 0 (slot mm - 1) */
+      __m256d r[4];
+      wv[ne] = _mm256_sub_pd(one, prev);
+      transpose4(wv[0], wv[1], wv[2], wv[3], r);
+      for (size_t j = 0; j < nk; j++) {
+        double *wk = w + (k + j) * (size_t)mm;
+        _mm256_storeu_pd(wk, r[j]);
+        if (ne == 3)
+          wk[4] = 0;
+      }
+    } else {
+      _mm256_storeu_pd(tmp + 4 * ne, _mm256_sub_pd(one, prev));
+      for (size_t j = 0; j < nk; j++) {
+        double *wk = w + (k + j) * (size_t)mm;
+        for (int e = 0; e <= ne; e++)
+          wk[e] = tmp[4 * e + j];
+        wk[mm - 1] = 0; /* as gcell_points */
+      }
+    }
     _mm256_storeu_pd(fa4, fa);
-    for (int j = 0; j < 4; j++) {
-      double *wk = w + (k + (size_t)j) * (size_t)mm;
-      for (int e = 0; e <= ne; e++)
-        wk[e] = tmp[4 * e + j];
-      wk[mm - 1] = 0; /* as gcell_points */
+    for (size_t j = 0; j < nk; j++) {
       long a = (long)fa4[j];
-      k0[k + (size_t)j] = a;
-      m[k + (size_t)j] = ne + 1;
+      k0[k + j] = a;
+      m[k + j] = ne + 1;
       kl = a < kl ? a : kl;
       kh = a + ne > kh ? a + ne : kh;
     }
-  }
-  if (k < nn) {
-    long l4 = 0, h4 = -1;
-    uniform &= gcell_points(ax, x0, l, s + k, nn - k, mm, w + k * (size_t)mm,
-                            k0 + k, m + k, &l4, &h4, ne);
-    kl = l4 < kl ? l4 : kl;
-    kh = h4 > kh ? h4 : kh;
   }
   *lo = nn > 0 ? kl : 0;
   *hi = nn > 0 ? kh : -1;
@@ -1056,10 +1093,81 @@ cg_contract4(const cg_nodes *cn, double *blk)
   }
 }
 
-static __attribute__((target("avx2"))) void
-cg_contract_avx2(const cg_nodes *cn, double *blk)
+/* cg_contract4 when every node also has my cells along y and mz along z
+ * (constants at each call): the nodes in runs of the same first cells
+ * (the nodes of a piece), each run's my * mz rows of the block held in
+ * registers while its nodes add to them, loaded before and stored after:
+ * the same products added to each cell in the same order (node by node),
+ * so the same bits as cg_contract4, without a store and a load of every
+ * row at every node. */
+static inline __attribute__((always_inline, target("avx2"))) void
+cg_contract_runs(const cg_nodes *cn, double *blk, const long my, const long mz)
 {
-  cg_contract4(cn, blk);
+  const size_t nk0 = (size_t)cn->nk[0], nk1 = (size_t)cn->nk[1], nn = cn->nn;
+  const size_t fx = !cn->fixed[0], fy = !cn->fixed[1], fz = !cn->fixed[2];
+  const size_t sx = fx * (size_t)cn->mm[0], sy = fy * (size_t)cn->mm[1],
+               sz = fz * (size_t)cn->mm[2];
+  const long *k0x = cn->k0a[0], *k0y = cn->k0a[1], *k0z = cn->k0a[2];
+  size_t k = 0;
+  while (k < nn) {
+    long ax0 = k0x[k * fx], ay0 = k0y[k * fy], az0 = k0z[k * fz];
+    size_t end = k + 1;
+    while (end < nn && k0x[end * fx] == ax0 && k0y[end * fy] == ay0
+           && k0z[end * fz] == az0)
+      end++;
+    double *row0
+        = blk
+          + ((size_t)(az0 - cn->kmin[2]) * nk1 + (size_t)(ay0 - cn->kmin[1]))
+                * nk0
+          + (size_t)(ax0 - cn->kmin[0]);
+    __m256d acc[4][4];
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+    for (long c = 0; c < mz; c++)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+      for (long b = 0; b < my; b++)
+        acc[c][b] = _mm256_loadu_pd(row0 + ((size_t)c * nk1 + (size_t)b) * nk0);
+    for (; k < end; k++) {
+      const double *wx = cn->wa[0] + k * sx, *wy = cn->wa[1] + k * sy,
+                   *wz = cn->wa[2] + k * sz;
+      const __m256d x4 = _mm256_loadu_pd(wx);
+      double wq = cn->nw[k];
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+      for (long c = 0; c < mz; c++) {
+        double wzq = wq * wz[c];
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+        for (long b = 0; b < my; b++)
+          acc[c][b] = _mm256_add_pd(
+              acc[c][b], _mm256_mul_pd(_mm256_set1_pd(wzq * wy[b]), x4));
+      }
+    }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+    for (long c = 0; c < mz; c++)
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+      for (long b = 0; b < my; b++)
+        _mm256_storeu_pd(row0 + ((size_t)c * nk1 + (size_t)b) * nk0, acc[c][b]);
+  }
+}
+
+/* yz3: every node has 3 cells along y and along z */
+static __attribute__((target("avx2"))) void
+cg_contract_avx2(const cg_nodes *cn, double *blk, int yz3)
+{
+  if (yz3)
+    cg_contract_runs(cn, blk, 3, 3);
+  else
+    cg_contract4(cn, blk);
 }
 
 /* whether to run the AVX2 paths: the processor has AVX2 (libgcc's
@@ -1220,7 +1328,9 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   switch (cx) {
 #ifdef CG_AVX2
   case -1:
-    cg_contract_avx2(&cn, blk);
+    cg_contract_avx2(&cn, blk,
+                     uniform[1] && uniform[2] && ax[1].mmax == 4
+                         && ax[2].mmax == 4);
     break;
 #endif
   case 2:
