@@ -534,12 +534,18 @@ gcell_points4(const cg_axis *ax, double x0, double l, const double *s,
       __m256d r[4];
       wv[ne] = _mm256_sub_pd(one, prev);
       transpose4(wv[0], wv[1], wv[2], wv[3], r);
-      for (size_t j = 0; j < nk; j++) {
-        double *wk = w + (k + j) * (size_t)mm;
-        _mm256_storeu_pd(wk, r[j]);
-        if (ne == 3)
-          wk[4] = 0;
-      }
+      /* one store a row, written out (a loop of them became a memcpy
+       * through the stack) */
+      double *wk = w + k * (size_t)mm;
+      _mm256_storeu_pd(wk, r[0]);
+      if (nk > 1)
+        _mm256_storeu_pd(wk + mm, r[1]);
+      if (nk > 2)
+        _mm256_storeu_pd(wk + 2 * mm, r[2]);
+      if (nk > 3)
+        _mm256_storeu_pd(wk + 3 * mm, r[3]);
+      for (size_t j = 0; ne == 3 && j < nk; j++)
+        wk[j * (size_t)mm + 4] = 0;
     } else {
       _mm256_storeu_pd(tmp + 4 * ne, _mm256_sub_pd(one, prev));
       for (size_t j = 0; j < nk; j++) {
@@ -551,12 +557,18 @@ gcell_points4(const cg_axis *ax, double x0, double l, const double *s,
     }
     _mm256_storeu_pd(fa4, fa);
     for (size_t j = 0; j < nk; j++) {
-      long a = (long)fa4[j];
-      k0[k + j] = a;
+      k0[k + j] = (long)fa4[j];
       m[k + j] = ne + 1;
-      kl = a < kl ? a : kl;
-      kh = a + ne > kh ? a + ne : kh;
     }
+    /* the lowest and highest first cell (the padding copies a real one) */
+    __m128d lo2
+        = _mm_min_pd(_mm256_castpd256_pd128(fa), _mm256_extractf128_pd(fa, 1)),
+        hi2
+        = _mm_max_pd(_mm256_castpd256_pd128(fa), _mm256_extractf128_pd(fa, 1));
+    long a0 = (long)_mm_cvtsd_f64(_mm_min_sd(lo2, _mm_unpackhi_pd(lo2, lo2)));
+    long a1 = (long)_mm_cvtsd_f64(_mm_max_sd(hi2, _mm_unpackhi_pd(hi2, hi2)));
+    kl = a0 < kl ? a0 : kl;
+    kh = a1 + ne > kh ? a1 + ne : kh;
   }
   *lo = nn > 0 ? kl : 0;
   *hi = nn > 0 ? kh : -1;
@@ -1179,6 +1191,67 @@ cg_avx2(void)
 }
 #endif
 
+/* four doubles (GCC's vector extension: two SSE2 halves, or one AVX
+ * register in a function for AVX2) */
+typedef double cg_v4d __attribute__((vector_size(32)));
+
+/* 4 doubles from p, unaligned (no vector argument or return: their ABI
+ * differs with AVX) */
+#define V4_LOAD(v, p) memcpy(&(v), (p), sizeof(cg_v4d))
+
+/* deposit_segment's pass 3: each nonzero cell ww of the block (rows of sx,
+ * nk[0] cells used) into the grid's cells map[][] (-1: outside), ww T
+ * added to the 9 sums at off, four at a time: the same products and sums
+ * in each lane whatever the vector width. */
+static inline __attribute__((always_inline)) void
+scatter_block(const gn_cg_grid *g, const double *blk, long *const map[3],
+              const long nk[3], long sx, const double T[9], int off)
+{
+  size_t n0 = g->n[0], n1 = g->n[1], sn = (size_t)g->sacc_n;
+  const double *row = blk;
+  cg_v4d t03, t47;
+  V4_LOAD(t03, T);
+  V4_LOAD(t47, T + 4);
+  for (long c = 0; c < nk[2]; c++) {
+    long kz = map[2][c];
+    if (kz < 0) {
+      row += (size_t)nk[1] * (size_t)sx;
+      continue;
+    }
+    for (long b = 0; b < nk[1]; b++, row += sx) {
+      long ky = map[1][b];
+      if (ky < 0)
+        continue;
+      double *base
+          = g->sacc + n0 * ((size_t)ky + n1 * (size_t)kz) * sn + (size_t)off;
+      for (long a = 0; a < nk[0]; a++) {
+        double ww = row[a];
+        long kx = map[0][a];
+        if (ww == 0 || kx < 0)
+          continue;
+        double *acc = base + (size_t)kx * sn;
+        cg_v4d a03, a47;
+        V4_LOAD(a03, acc);
+        V4_LOAD(a47, acc + 4);
+        a03 += ww * t03;
+        a47 += ww * t47;
+        memcpy(acc, &a03, sizeof a03);
+        memcpy(acc + 4, &a47, sizeof a47);
+        acc[8] += ww * T[8];
+      }
+    }
+  }
+}
+
+#ifdef CG_AVX2
+static __attribute__((target("avx2"))) void
+scatter_block_avx2(const gn_cg_grid *g, const double *blk, long *const map[3],
+                   const long nk[3], long sx, const double T[9], int off)
+{
+  scatter_block(g, blk, map, nk, sx, T, off);
+}
+#endif
+
 /* The line integral of contact tensor T (9) along x0 - s l into sacc at
  * off.  Three passes: the quadrature nodes of the pieces between the
  * breakpoints; per axis, the cell weights at every node (once: an axis
@@ -1356,47 +1429,13 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   for (int a = 0; a < 3; a++)
     for (long k = 0; k < nk[a]; k++)
       map[a][k] = ax_index(&ax[a], kmin[a] + k);
-  size_t n0 = g->n[0], n1 = g->n[1], sn = (size_t)g->sacc_n;
-  const double *row = blk;
-#ifdef __SSE2__
-  const __m128d t01 = _mm_loadu_pd(T), t23 = _mm_loadu_pd(T + 2),
-                t45 = _mm_loadu_pd(T + 4), t67 = _mm_loadu_pd(T + 6);
-#endif
-  for (long c = 0; c < nk[2]; c++) {
-    long kz = map[2][c];
-    if (kz < 0) {
-      row += (size_t)nk[1] * (size_t)sx;
-      continue;
-    }
-    for (long b = 0; b < nk[1]; b++, row += sx) {
-      long ky = map[1][b];
-      if (ky < 0)
-        continue;
-      double *base
-          = g->sacc + n0 * ((size_t)ky + n1 * (size_t)kz) * sn + (size_t)off;
-      for (long a = 0; a < nk[0]; a++) {
-        double ww = row[a];
-        long kx = map[0][a];
-        if (ww == 0 || kx < 0)
-          continue;
-        double *acc = base + (size_t)kx * sn;
-#ifdef __SSE2__ /* two at a time: the same products and sums */
-        __m128d w2 = _mm_set1_pd(ww);
-        _mm_storeu_pd(acc, _mm_add_pd(_mm_loadu_pd(acc), _mm_mul_pd(w2, t01)));
-        _mm_storeu_pd(acc + 2,
-                      _mm_add_pd(_mm_loadu_pd(acc + 2), _mm_mul_pd(w2, t23)));
-        _mm_storeu_pd(acc + 4,
-                      _mm_add_pd(_mm_loadu_pd(acc + 4), _mm_mul_pd(w2, t45)));
-        _mm_storeu_pd(acc + 6,
-                      _mm_add_pd(_mm_loadu_pd(acc + 6), _mm_mul_pd(w2, t67)));
-        acc[8] += ww * T[8];
-#else
-        for (int t = 0; t < 9; t++)
-          acc[t] += ww * T[t];
-#endif
-      }
-    }
+#ifdef CG_AVX2
+  if (cg_avx2()) {
+    scatter_block_avx2(g, blk, map, nk, sx, T, off);
+    return GN_OK;
   }
+#endif
+  scatter_block(g, blk, map, nk, sx, T, off);
   return GN_OK;
 }
 
