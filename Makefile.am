@@ -48,7 +48,7 @@ tools_granum_LDFLAGS = $(SAN_CFLAGS)
 check_PROGRAMS = tests/granum
 tests_granum_SOURCES = $(tools_granum_SOURCES)
 tests_granum_LDADD = $(GN_CHECKLIBS) -lpthread
-tests_granum_LINK = $(GN_CHECKLINK)
+tests_granum_LINK = $(GN_CHECKLINK_LIBS) 'gsl gslcblas z sundials_cvode sundials_nvecserial' $(GN_CHECKLINK_CMD)
 
 # ---- man pages, data -------------------------------------------------------
 dist_man1_MANS = man/granum.1
@@ -141,7 +141,7 @@ tests_test_table_LDADD = $(GN_CHECKLIBS)
 tests_test_table_LINK = $(GN_CHECKLINK)
 # the shell tests' numeric checks (near, lt, ... of tests/tools/lib.sh)
 tests_tools_numcheck_LDADD = -lm
-tests_tools_numcheck_LINK = $(GN_CHECKLINK)
+tests_tools_numcheck_LINK = $(GN_CHECKLINK_STATIC) $(GN_CHECKLINK_CMD)
 # make -jN starts the tests in the order of TESTS: the longest first, so
 # that none of them runs alone at the end.  A module adds its long ones
 # (more than ~1.5 s of CPU: gnuplot and chromium, a corpus of damaged
@@ -169,7 +169,7 @@ TESTS = $(GN_TESTS_FIRST) $(GN_TESTS_LONG) tests/tools/numcheck.sh \
 TESTS += tests/tools/symbols.sh tests/test-gsl-handler tests/test-enum
 TESTS += $(GN_INSTALL_TESTS)
 EXTRA_DIST = bootstrap deps.txt granum.pc.in README.md HACKING .ci/run .ci/install tests/install/extern.c \
-	tests/timeline.sh \
+	tests/timeline.sh tests/check-link.sh \
 	tests/tap.h tests/tools/lib.sh $(filter %.sh,$(TESTS))
 GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
 # The check programs are linked by the compiler itself against the static
@@ -181,6 +181,13 @@ GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
 # the shared library through libtool.
 GN_CHECKLIBS = lib/.libs/libgranum.a $(lib_libgranum_la_LIBADD) $(LAPACKE_LIBS)
 GN_CHECKLINK = $(CCLD) $(AM_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@
+# tests/granum and tests/tools/numcheck, which the shell tests start
+# thousands of times, are linked through tests/check-link.sh: numcheck
+# static, granum with GSL, zlib and SUNDIALS from their static archives
+# (each falls back to GN_CHECKLINK's link when that fails)
+GN_CHECKLINK_CMD = $(CCLD) $(AM_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@
+GN_CHECKLINK_STATIC = $(GN_TEST_SHELL) $(top_srcdir)/tests/check-link.sh --static
+GN_CHECKLINK_LIBS = $(GN_TEST_SHELL) $(top_srcdir)/tests/check-link.sh --static-libs
 # The check programs' own sources (tests/**/*.c: the test drivers and the
 # man page's example programs; the library and the tools they test keep
 # CFLAGS as given) are compiled with -Og after CFLAGS (the last -O wins):
