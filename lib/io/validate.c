@@ -539,6 +539,51 @@ pair_scan(const gn_snapshot *s, gni_io_check *c, unsigned char *dup,
     }
 }
 
+/* The common case without the counting sort: the pair contacts grouped
+ * by their first index i (i never decreasing in the order read, as dump
+ * writers list them particle by particle; the wall contacts aside).  A
+ * pair listed twice is then either twice (i, j) or twice (j, i), found by
+ * the stamps of group i, or once (a, b) and once (b, a), a < b: group a
+ * ended before group b began, and the scan of group a's contacts for
+ * partner b at the listing (b, a) finds it.  start[a] is the first
+ * contact of group a (start[a + 1] its end once group a + 1 or a later one
+ * began).  1: every pair once; 0: a pair listed twice, the contacts not so
+ * grouped, or the scans of earlier groups beyond m contacts in all (a
+ * particle with a long group and many partners listing it again): the
+ * counting sort's scan decides (and names the pair). */
+static int
+grouped_once(const gn_snapshot *s, gni_io_check *c)
+{
+  size_t n = s->n, m = s->m, next = 0, budget = m;
+  const size_t *si = s->i, *sj = s->j;
+  uint32_t *start = c->start, *stamp = c->stamp;
+  memset(stamp, 0xff, n * sizeof *stamp); /* no group yet */
+  for (size_t k = 0; k < m; k++) {
+    size_t i = si[k], j = sj[k];
+    if (j == GN_SNAPSHOT_NO_PARTICLE)
+      continue;
+    if (i >= next) { /* group i begins (the groups before it ended) */
+      for (; next <= i; next++)
+        start[next] = (uint32_t)k;
+    } else if (i + 1 != next) {
+      return 0; /* not grouped */
+    }
+    if (stamp[j] == i)
+      return 0;
+    stamp[j] = (uint32_t)i;
+    if (j < i) { /* group j ended: (j, i) in it? */
+      size_t q = start[j], end = start[j + 1];
+      if (end - q > budget)
+        return 0;
+      budget -= end - q;
+      for (; q < end; q++)
+        if (sj[q] == i)
+          return 0;
+    }
+  }
+  return 1;
+}
+
 static int
 check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 {
@@ -551,8 +596,11 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   if (n >= UINT32_MAX || m >= UINT32_MAX)
     return too_large(r, e, n >= UINT32_MAX ? "particles" : "contacts");
   int rc = reserve_starts(c, n);
-  if (rc == GN_OK)
-    rc = reserve((void **)&c->list, &c->list_cap, m, sizeof *c->list);
+  if (rc != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  if (grouped_once(s, c))
+    return GN_OK;
+  rc = reserve((void **)&c->list, &c->list_cap, m, sizeof *c->list);
   if (rc != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   uint32_t *start = c->start, *list = c->list, *first = c->first;
