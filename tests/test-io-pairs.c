@@ -13,10 +13,16 @@
  * group or as (b, a) in b's group (before or after a's), some lists
  * shuffled (not grouped), and one list of a long group with many partners
  * listing it again the other way round (the scan's budget; no pair
- * twice).
+ * twice).  Then the finite test of the values (validate.c all_finite,
+ * two values at a time and a tail): a writer given a snapshot of 3 or 4
+ * particles (9 or 12 coordinates) with a NaN, +inf or -inf at each place
+ * in turn refuses it (non-finite); with -0, DBL_MAX, DBL_MIN / 2 and
+ * 5e-324 there, which are finite, takes it.
  */
 #include <config.h>
 
+#include <float.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -213,6 +219,44 @@ main(void)
          "round (the scan's budget spent): read, and a pair twice after it "
          "refused: %s",
          why);
+  /* the finite test at each place of x */
+  long nwrong = 0, ntry = 0;
+  char firstbad[300] = "";
+  const double nonfin[3] = { NAN, INFINITY, -INFINITY },
+               fin[4] = { -0.0, DBL_MAX, DBL_MIN / 2, 5e-324 };
+  for (size_t n = 3; n <= 4; n++)
+    for (size_t k = 0; k < 3 * n; k++)
+      for (int q = 0; q < 7; q++) {
+        gn_snapshot s;
+        gn_snapshot_init(&s);
+        s.box.hi[0] = s.box.hi[1] = s.box.hi[2] = 10;
+        gn_snapshot_reserve_particles(&s, n, 0);
+        for (size_t p = 0; p < n; p++) {
+          double x[3] = { 1.0 + (double)p, 2, 3 };
+          gn_snapshot_add_particle(&s, (long)p + 1, x, 0.5);
+        }
+        s.x[k] = q < 3 ? nonfin[q] : fin[q - 3];
+        char path[600];
+        snprintf(path, sizeof path, "%s/w.dump", dir);
+        gn_io_writer *w = NULL;
+        gn_errctx e;
+        gn_errctx_clear(&e);
+        int rc = gn_io_writer_open(&w, GN_IO_FORMAT_NATIVE, path, &e);
+        if (rc == GN_OK)
+          rc = gn_io_writer_put(w, &s, &e);
+        gn_io_writer_close(&w, 0, &e);
+        int ok = q < 3 ? rc == GN_EINVAL && strstr(e.msg, "non-finite")
+                       : rc == GN_OK;
+        ntry++;
+        if (!ok && nwrong++ == 0)
+          snprintf(firstbad, sizeof firstbad, "n %zu, x[%zu] = %g: rc %d %s", n,
+                   k, s.x[k], rc, rc == GN_OK ? "" : e.msg);
+        gn_snapshot_free(&s);
+      }
+  tap_ok(nwrong == 0 && ntry == 7 * 21,
+         "a NaN or an inf at each of 9 and 12 coordinates refused, -0, "
+         "DBL_MAX and subnormals there taken: %ld of %ld wrong%s%s",
+         nwrong, ntry, nwrong ? ": " : "", firstbad);
   if (tu_rmtree(dir))
     tap_diag("could not remove %s", dir);
   return tap_done();

@@ -29,6 +29,10 @@
 #include "core/mem_impl.h"
 #include "io/io_impl.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 /* 2^53: above it a double does not hold every integer */
 #define ID_LIMIT 9007199254740992.0
 
@@ -111,17 +115,36 @@ bad_value(const double *v, size_t n)
   return -1;
 }
 
-/* 1 when every v[0..n) is finite: v - v is 0 for a finite v and NaN for
- * inf or NaN, so the sum is 0 exactly when all are finite (one pass
- * without a branch a value; the loops that name the offender run only
- * when it is not). */
+/* 1 when every v[0..n) is finite: the exponent field of an inf or NaN
+ * is all ones, and only then does adding 1 to it carry into the sign bit;
+ * an OR of those sums over the values (one pass without a branch a value
+ * nor the chain of floating-point additions a sum of v - v took; the
+ * loops that name the offender run only when it is not). */
 static int
 all_finite(const double *v, size_t n)
 {
-  double acc = 0;
-  for (size_t k = 0; k < n; k++)
-    acc += v[k] - v[k];
-  return acc == 0;
+  const uint64_t ex = UINT64_C(0x7ff0000000000000), one = UINT64_C(1) << 52;
+  uint64_t acc = 0;
+  size_t k = 0;
+#if defined(__SSE2__)
+  const __m128i vex = _mm_set1_epi64x((long long)ex),
+                vone = _mm_set1_epi64x((long long)one);
+  __m128i va = _mm_setzero_si128();
+  for (; k + 2 <= n; k += 2) /* two at a time */
+    va = _mm_or_si128(
+        va,
+        _mm_add_epi64(
+            _mm_and_si128(
+                _mm_loadu_si128((const __m128i *)(const void *)(v + k)), vex),
+            vone));
+  acc = _mm_movemask_pd(_mm_castsi128_pd(va)) ? UINT64_C(1) << 63 : 0;
+#endif
+  for (; k < n; k++) {
+    uint64_t u;
+    memcpy(&u, v + k, sizeof u);
+    acc |= (u & ex) + one;
+  }
+  return (acc >> 63) == 0;
 }
 
 static const char *
