@@ -744,7 +744,8 @@ main(void)
     /* gni_text_fast_row against gni_text_line + gni_text_row on a 3 MB
      * file of rows (across the 1 MB buffer's refills) of 1..8 columns:
      * short fields mostly, with long ones (%.17g), exponents, 9 to 14
-     * digits before or after a point, "\r\n" ends,
+     * digits before or after a point, integers of 1..9 digits with a sign
+     * or none and leading zeros (-0, +007), "\r\n" ends,
      * rows of a field fewer or more, a non-number, blank and ITEM: lines,
      * leading and trailing blanks; read twice, once by gni_text_fast_row
      * falling back to the pair where it gives 1, once by the pair alone:
@@ -785,7 +786,17 @@ main(void)
             n += sprintf(l + n, "%lld%s",
                          (long long)(next() % 100000000000000u),
                          (next() & 1) ? ".5" : "");
-          else if (u < 20)
+          else if (u < 8) { /* a sign or none, 1..9 digits (the 8-digit
+                             * integer path and one past it), leading
+                             * zeros likely: "-0", "+007" */
+            static const char dg[] = "0123456789000999";
+            uint64_t w = next();
+            if (w % 3)
+              l[n++] = w % 3 == 1 ? '-' : '+';
+            for (int nd = 1 + (int)(next() % 9); nd > 0; nd--)
+              l[n++] = dg[next() % (sizeof dg - 1)];
+            l[n] = '\0';
+          } else if (u < 20)
             n += sprintf(l + n, "%ld", (long)(next() % 10000000));
           else if (u < 30)
             n += sprintf(l + n, "%.8f", x);

@@ -887,6 +887,11 @@ row_field(char **pp, double *v)
     unsigned sgn = c0 == '-' || c0 == '+';
     if ((digm | dotm | sgn) != below || (dotm & (dotm - 1)) != 0 || digm == 0)
       return -1;
+    if (!dotm && len - sgn <= 8) { /* an integer of up to 8 digits (ids) */
+      double y = (double)digits_n(p + sgn, len - sgn);
+      *v = c0 == '-' ? -y : y;
+      goto blanks;
+    }
     /* at most 15 bytes: m < 10^15 < 2^53, exactly a double, nf <= 14 (no
      * limit of 8 digits a side as in short_double_at: these are the bits
      * of finish_double's m / 10^nf for the longer sides too) */
@@ -917,11 +922,14 @@ row_field(char **pp, double *v)
     /* m = V / 10^z, exactly (V is a multiple): V / 2^z times the inverse
      * of 5^z modulo 2^64 */
     uint64_t m = (V >> z) * inv5[z];
-    double y = (double)m / p10d[nf];
+    /* m < 2^53 converted as a signed integer (the same value: no test of
+     * the top bit as an unsigned conversion makes) */
+    double y = (double)(int64_t)m / p10d[nf];
     *v = c0 == '-' ? -y : y;
   } else if (len == 0) {
     return -1; /* at the '\n': a field missing */
   }
+blanks:;
   /* the first byte from the field's end on that is not a blank (the
    * '\n' is none; bits 16 up are set: at most 16) */
   unsigned skip = (unsigned)__builtin_ctz(~blankm & ~below);
