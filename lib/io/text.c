@@ -877,8 +877,10 @@ row_field(char **pp, double *v)
     return -1; /* 16 bytes or more */
   unsigned len = (unsigned)__builtin_ctz(endm), below = (1u << len) - 1;
   if (v) { /* short_double_at's tests and sums */
-    __m128i dig = _mm_and_si128(_mm_cmpgt_epi8(x, _mm_set1_epi8('0' - 1)),
-                                _mm_cmpgt_epi8(_mm_set1_epi8('9' + 1), x));
+    /* the digits: the bytes whose x - '0' (wrapping) is at most 9 as an
+     * unsigned byte, the one subtraction the sums below take too */
+    __m128i x0 = _mm_sub_epi8(x, _mm_set1_epi8('0'));
+    __m128i dig = _mm_cmpeq_epi8(_mm_min_epu8(x0, _mm_set1_epi8(9)), x0);
     unsigned digm = (unsigned)_mm_movemask_epi8(dig) & below;
     unsigned dotm
         = (unsigned)_mm_movemask_epi8(_mm_cmpeq_epi8(x, _mm_set1_epi8('.')))
@@ -901,8 +903,7 @@ row_field(char **pp, double *v)
      * after the point moved down a byte over it: 15 - z digit places with
      * the last digit at byte 15 - z; V, bytes 0..15 read as a 16-digit
      * number, is m 10^z, from pairs, quads and octets (pmaddwd) */
-    __m128i dv = _mm_and_si128(_mm_sub_epi8(x, _mm_set1_epi8('0')),
-                               _mm_and_si128(dig, load_lt(len)));
+    __m128i dv = _mm_and_si128(x0, _mm_and_si128(dig, load_lt(len)));
     __m128i lt_d = load_lt(d);
     dv = _mm_or_si128(_mm_and_si128(dv, lt_d),
                       _mm_srli_si128(_mm_andnot_si128(lt_d, dv), 1));
