@@ -854,6 +854,19 @@ static const uint64_t inv5[16] = {
 #endif
 
 #if GNI_TEXT_FAST_ROW
+/* -y when the field's first byte c0 is '-', else y (y >= 0, +0 too: -0
+ * for "-0"), by setting the sign bit: no branch on the sign, which is
+ * random in a force column (half the branches mispredicted) */
+static GNI_ALWAYS_INLINE double
+with_sign(double y, char c0)
+{
+  uint64_t u;
+  memcpy(&u, &y, sizeof u);
+  u |= (uint64_t)(c0 == '-') << 63;
+  memcpy(&y, &u, sizeof y);
+  return y;
+}
+
 /* A field of a row of gni_text_fast_row at p (not a blank): the number
  * short_double_at(&p, v, '\n') reads (v NULL: a field skipped, any bytes
  * up to a blank or the '\n'), then the blanks after it, all from one
@@ -890,8 +903,7 @@ row_field(char **pp, double *v)
     if ((digm | dotm | sgn) != below || (dotm & (dotm - 1)) != 0 || digm == 0)
       return -1;
     if (!dotm && len - sgn <= 8) { /* an integer of up to 8 digits (ids) */
-      double y = (double)digits_n(p + sgn, len - sgn);
-      *v = c0 == '-' ? -y : y;
+      *v = with_sign((double)digits_n(p + sgn, len - sgn), c0);
       goto blanks;
     }
     /* at most 15 bytes: m < 10^15 < 2^53, exactly a double, nf <= 14 (no
@@ -925,8 +937,7 @@ row_field(char **pp, double *v)
     uint64_t m = (V >> z) * inv5[z];
     /* m < 2^53 converted as a signed integer (the same value: no test of
      * the top bit as an unsigned conversion makes) */
-    double y = (double)(int64_t)m / p10d[nf];
-    *v = c0 == '-' ? -y : y;
+    *v = with_sign((double)(int64_t)m / p10d[nf], c0);
   } else if (len == 0) {
     return -1; /* at the '\n': a field missing */
   }
