@@ -98,6 +98,7 @@ typedef struct {
   int average;
   long first, last;
   const char *vti;
+  int image; /* -o FILE.vti: the image data alone (raw), no table */
   int external;
   double gravity[3];
   double *res; /* the residual forces (--external) */
@@ -153,13 +154,17 @@ usage(FILE *fp)
       "      --gravity GX,GY,GZ body force per mass taken out of that\n"
       "                         residual [0,0,0]\n"
       "      --vti FILE         also write the mean fields as VTK image data\n"
-      "                         (ParaView); needs --average; not for a\n"
-      "                         triclinic box\n"
+      "                         (ParaView, ASCII); needs --average; not for\n"
+      "                         a triclinic box\n"
       "      --only NAMES       print only these columns (comma list)\n"
       "      --list-columns     print the column names and exit\n"
       "      --progress         a progress line on stderr [when a terminal]\n"
       "\n"
-      "Output:\n" CLI_OUTPUT_HELP "\n"
+      "Output:\n" CLI_OUTPUT_HELP
+      "  -o FILE.vti            instead of the table, the fields as VTK image\n"
+      "                         data (binary, every field; one snapshot or\n"
+      "                         --average)\n"
+      "\n"
       "Columns, equations and the choice of the width: man granum-cg.\n",
       fp);
 }
@@ -442,11 +447,26 @@ parse(cli_ctx *c, cg_cli *o, int argc, char **argv)
     return done;
   cli_only_columns(c, o->only, find_col, NULL, NCOLS, " (see --list-columns)",
                    o->cols, NCOLS, &o->ncols);
+  const char *out = o->out.output;
+  size_t lo = out ? strlen(out) : 0;
+  o->image = lo > 4 && strcmp(out + lo - 4, ".vti") == 0;
+  if (o->image && o->only && !o->list)
+    cli_usage(c,
+              "-o %s: VTK image data holds every field; --only is for the "
+              "table",
+              out);
+  if (o->image
+      && (o->out.format != GN_TABLE_FORMAT_TSV || o->out.precision != 17
+          || !o->out.header))
+    cli_usage(c,
+              "-o %s: --format, --precision and --no-header are for the "
+              "table (the image data holds the doubles themselves)",
+              out);
   /* compute only what the columns print (the .vti file holds everything) */
   o->cg.want = 0;
   for (size_t k = 0; k < o->ncols; k++)
     o->cg.want |= column_want(o->cols[k]);
-  if (o->vti)
+  if (o->vti || o->image)
     o->cg.want = GN_CG_WANT_ALL;
   if (!o->list) {
     if (!o->have_geom)
@@ -665,12 +685,15 @@ grid_start(cg_job *job, const gn_snapshot *s, gn_errctx *e)
   if (rc != GN_OK) /* the options against the snapshot's box: bad input */
     return rc == GN_ENOMEM ? rc : GN_EFORMAT;
   job->have_grid = 1;
-  if (g->tilted && o->vti)
+  if (g->tilted && (o->vti || o->image))
     return gn_error_set(e, GN_EFORMAT, NULL, 0,
-                        "--vti: the box of step %ld is triclinic (xy %g, xz "
+                        "%s: the box of step %ld is triclinic (xy %g, xz "
                         "%g, yz %g) and VTK image data holds only an "
                         "orthogonal grid; nothing written",
-                        s->step, s->box.xy, s->box.xz, s->box.yz);
+                        o->vti ? "--vti" : o->out.output, s->step, s->box.xy,
+                        s->box.xz, s->box.yz);
+  if (!w) /* the image data alone: no table */
+    return GN_OK;
   const gn_cg_opts *go = &g->o;
   gn_table_comment(
       w, "kernel: %s%s; %s; %s %zux%zux%zu cells of %.17g x %.17g x %.17g",
@@ -738,6 +761,12 @@ add_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
   cg_cli *o = job->o;
   if (o->average && (s->step < o->first || s->step > o->last))
     return GN_OK;
+  if (o->image && !o->average && job->nused == 1)
+    return gn_error_set(e, GN_EFORMAT, NULL, 0,
+                        "step %ld: a second snapshot (after step %ld), and "
+                        "%s holds one grid: give --average FIRST:LAST (':' "
+                        "for the mean of them all); nothing written",
+                        s->step, job->step_hi, o->out.output);
   int rc;
   const double *fext = NULL;
   if (o->external) {
@@ -760,7 +789,7 @@ add_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
     job->step_lo = s->step;
   job->step_hi = s->step;
   job->nused++;
-  if (!o->average) {
+  if (!o->average && !o->image) {
     if ((rc = emit_grid(job, s->step, 1, e)) != GN_OK)
       return rc;
     gn_cg_grid_reset(&job->g);
@@ -786,8 +815,8 @@ main_cg(int argc, char **argv)
       printf("%s\n", columns[o.cols[k]].name);
     return fflush(stdout) == 0 ? CLI_EXIT_OK : CLI_EXIT_INPUT;
   }
-  gn_table_writer *w = cli_table_open(&c, &o.out);
-  if (!w)
+  gn_table_writer *w = NULL;
+  if (!o.image && !(w = cli_table_open(&c, &o.out)))
     return CLI_EXIT_INPUT;
   const char *names[NCOLS];
   for (size_t k = 0; k < o.ncols; k++)
@@ -805,7 +834,7 @@ main_cg(int argc, char **argv)
               o.last, o.loop.nsnap);
     status = CLI_EXIT_INPUT;
   }
-  if (status == CLI_EXIT_OK && o.average) {
+  if (status == CLI_EXIT_OK && o.average && w) {
     gn_table_comment(w, "averaged over %ld snapshots, steps %ld to %ld",
                      job.nused, job.step_lo, job.step_hi);
     gn_table_columns(w, o.ncols, names);
@@ -825,7 +854,15 @@ main_cg(int argc, char **argv)
       status = cli_exit_status(rc);
     }
   }
+  if (status == CLI_EXIT_OK && o.image) {
+    gn_errctx e;
+    gn_errctx_clear(&e);
+    if ((rc = gn_cg_write_vti_raw(&job.g, o.out.output, &e)) != GN_OK) {
+      cli_input_error(&c, &e);
+      status = cli_exit_status(rc);
+    }
+  }
   gn_cg_grid_free(&job.g);
   free(o.res);
-  return cli_table_close(&c, &w, status);
+  return w ? cli_table_close(&c, &w, status) : status;
 }

@@ -1,11 +1,15 @@
 /* vti.c -- the coarse-grained fields as VTK image data (see gn_cg.h).
  * Format: VTK's XML "ImageData" file (VTK User's Guide, "VTK File
- * Formats"), ASCII DataArrays, cell data. */
+ * Formats"), cell data: ASCII DataArrays (gn_cg_write_vti) or raw
+ * appended binary ones (gn_cg_write_vti_raw). */
 #include <config.h>
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
+#include <sys/types.h>
 #include <unistd.h>
 
 #include "core/outfile_impl.h"
@@ -77,8 +81,9 @@ field(const gn_cg_cell *c, int f, double *tmp)
   }
 }
 
-int
-gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
+/* The grid's refusals before anything is opened (both encodings). */
+static int
+vti_grid_check(const gn_cg_grid *g, const char *path, gn_errctx *e)
 {
   if (g->nsnap == 0)
     return gn_error_set(e, GN_EDOM, path, 0, "no snapshot added to the grid");
@@ -92,39 +97,58 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
                         "the grid has not every field (want 0x%x): the "
                         "image data holds them all, no file written",
                         g->o.want);
-  /* issue 9: before the file is opened, every value written is finite or
-   * a documented nan (written as 0): a field of a cell without mass (its
-   * flags say so), C of a cell without particles (number 0), the contact
-   * fields of a grid whose contacts were not read; an infinite
-   * value (an overflow) or any other nan is refused, never written as 0 */
+  return GN_OK;
+}
+
+/* issue 9: every value written is finite or a documented nan: a field of
+ * a cell without mass (its flags say so), C of a cell without particles
+ * (number 0), the contact fields of a grid whose contacts were not read;
+ * an infinite value (an overflow) or any other nan is refused, never
+ * written.  GN_OK, or GN_ERANGE naming cell k and the array. */
+static int
+vti_cell_check(const gn_cg_grid *g, size_t k, const gn_cg_cell *c,
+               const char *path, gn_errctx *e)
+{
+  int massless = (c->flags & (GN_CG_FLAG_NO_MASS | GN_CG_FLAG_EMPTY)) != 0;
+  int unread = (c->flags & GN_CG_FLAG_CONTACTS_UNREAD) != 0;
+  for (int f = 0; f < F_N; f++) {
+    double tmp;
+    const double *v = field(c, f, &tmp);
+    int cfield = f == F_C || f == F_P || f == F_S || f == F_SC || f == F_SB
+                 || f == F_FAB;
+    for (int q = 0; q < fcomp[f]; q++)
+      if (!isfinite(v[q])
+          && !(isnan(v[q])
+               && (massless || (f == F_C && !(c->number > 0))
+                   || (unread && cfield))))
+        return gn_error_set(
+            e, GN_ERANGE, path, 0,
+            "cell %zu (%zu,%zu,%zu), %s: %s (%s); no file "
+            "written",
+            k, k % g->n[0], k / g->n[0] % g->n[1], k / g->n[0] / g->n[1],
+            fname[f], isnan(v[q]) ? "nan" : "inf",
+            isnan(v[q]) ? "not finite where mass and particles are"
+                        : "overflows the range of a double");
+  }
+  return GN_OK;
+}
+
+int
+gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
+{
+  int rc = vti_grid_check(g, path, e);
+  if (rc != GN_OK)
+    return rc;
+  /* before the file is opened, every cell checked (vti_cell_check) */
   for (size_t k = 0; k < g->ncell; k++) {
     gn_cg_cell c;
     gn_cg_cell_get(g, k, &c);
-    int massless = (c.flags & (GN_CG_FLAG_NO_MASS | GN_CG_FLAG_EMPTY)) != 0;
-    int unread = (c.flags & GN_CG_FLAG_CONTACTS_UNREAD) != 0;
-    for (int f = 0; f < F_N; f++) {
-      double tmp;
-      const double *v = field(&c, f, &tmp);
-      int cfield = f == F_C || f == F_P || f == F_S || f == F_SC || f == F_SB
-                   || f == F_FAB;
-      for (int q = 0; q < fcomp[f]; q++)
-        if (!isfinite(v[q])
-            && !(isnan(v[q])
-                 && (massless || (f == F_C && !(c.number > 0))
-                     || (unread && cfield))))
-          return gn_error_set(
-              e, GN_ERANGE, path, 0,
-              "cell %zu (%zu,%zu,%zu), %s: %s (%s); no file "
-              "written",
-              k, k % g->n[0], k / g->n[0] % g->n[1], k / g->n[0] / g->n[1],
-              fname[f], isnan(v[q]) ? "nan" : "inf",
-              isnan(v[q]) ? "not finite where mass and particles are"
-                          : "overflows the range of a double");
-    }
+    if ((rc = vti_cell_check(g, k, &c, path, e)) != GN_OK)
+      return rc;
   }
   gni_outfile of;
   FILE *fp;
-  int rc = gni_outfile_fopen(&of, path, &fp, e);
+  rc = gni_outfile_fopen(&of, path, &fp, e);
   if (rc != GN_OK)
     return rc;
   fprintf(fp, "<?xml version=\"1.0\"?>\n"
@@ -161,6 +185,124 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
   int bad = ferror(fp) != 0;
   bad |= fclose(fp) != 0;
   rc = gni_outfile_finish(&of, !bad, e);
+  if (bad)
+    return gn_error_set(e, GN_EIO, path, 0, "write error");
+  return rc;
+}
+
+/* ---- raw appended data ---------------------------------------------------
+ * The same ImageData with every DataArray format="appended": after the XML
+ * an <AppendedData encoding="raw"> element whose content, after its '_',
+ * is for each array a UInt64 byte count and the array's Float64 values in
+ * the machine's byte order (byte_order says which), the array's offset
+ * attribute counting from the byte after the '_'.  The values are the
+ * doubles themselves: nothing formatted, nan kept (binary data, unlike
+ * VTK's ASCII reader, holds it). */
+
+/* cells gathered per write: 57 doubles each, 0.9 MB */
+#define RAW_CHUNK 2048
+
+static int
+is_little_endian(void)
+{
+  const uint16_t one = 1;
+  unsigned char b;
+  memcpy(&b, &one, 1);
+  return b == 1;
+}
+
+int
+gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, gn_errctx *e)
+{
+  int rc = vti_grid_check(g, path, e);
+  if (rc != GN_OK)
+    return rc;
+  size_t ncomp = 0, off[F_N], total = 0;
+  for (int f = 0; f < F_N; f++) {
+    off[f] = total;
+    total += 8 + g->ncell * (size_t)fcomp[f] * 8;
+    ncomp += (size_t)fcomp[f];
+  }
+  size_t nchunk = g->ncell < RAW_CHUNK ? g->ncell : RAW_CHUNK;
+  double *buf = malloc(ncomp * (nchunk ? nchunk : 1) * sizeof *buf);
+  if (!buf)
+    return gn_error_set(e, GN_ENOMEM, path, 0, "out of memory");
+  gni_outfile of;
+  FILE *fp;
+  if ((rc = gni_outfile_fopen(&of, path, &fp, e)) != GN_OK) {
+    free(buf);
+    return rc;
+  }
+  fprintf(fp,
+          "<?xml version=\"1.0\"?>\n"
+          "<VTKFile type=\"ImageData\" version=\"1.0\" "
+          "byte_order=\"%s\" header_type=\"UInt64\">\n",
+          is_little_endian() ? "LittleEndian" : "BigEndian");
+  fprintf(fp,
+          "  <ImageData WholeExtent=\"0 %zu 0 %zu 0 %zu\" "
+          "Origin=\"%.17g %.17g %.17g\" Spacing=\"%.17g %.17g %.17g\">\n",
+          g->n[0], g->n[1], g->n[2], g->lo[0], g->lo[1], g->lo[2], g->h[0],
+          g->h[1], g->h[2]);
+  fprintf(fp, "    <Piece Extent=\"0 %zu 0 %zu 0 %zu\">\n", g->n[0], g->n[1],
+          g->n[2]);
+  fprintf(fp, "      <CellData Scalars=\"rho\" Vectors=\"velocity\" "
+              "Tensors=\"stress\">\n");
+  for (int f = 0; f < F_N; f++)
+    fprintf(fp,
+            "        <DataArray type=\"Float64\" Name=\"%s\" "
+            "NumberOfComponents=\"%d\" format=\"appended\" "
+            "offset=\"%zu\"/>\n",
+            fname[f], fcomp[f], off[f]);
+  fprintf(fp, "      </CellData>\n    </Piece>\n  </ImageData>\n"
+              "  <AppendedData encoding=\"raw\">\n   _");
+  off_t base = ftello(fp);
+  int noseek = base < 0, bad = noseek;
+  /* the byte counts, then the arrays a chunk of cells at a time, each
+   * piece at its place in its array */
+  for (int f = 0; f < F_N && !bad; f++) {
+    uint64_t nb = (uint64_t)g->ncell * (uint64_t)fcomp[f] * 8;
+    noseek |= fseeko(fp, base + (off_t)off[f], SEEK_SET) != 0;
+    bad |= noseek || fwrite(&nb, sizeof nb, 1, fp) != 1;
+  }
+  for (size_t k0 = 0; k0 < g->ncell && !bad; k0 += nchunk) {
+    size_t m = g->ncell - k0 < nchunk ? g->ncell - k0 : nchunk;
+    for (size_t j = 0; j < m; j++) {
+      gn_cg_cell c;
+      gn_cg_cell_get(g, k0 + j, &c);
+      if ((rc = vti_cell_check(g, k0 + j, &c, path, e)) != GN_OK) {
+        fclose(fp);
+        gni_outfile_finish(&of, 0, NULL);
+        free(buf);
+        return rc;
+      }
+      double *p = buf;
+      for (int f = 0; f < F_N; f++) {
+        double tmp;
+        const double *v = field(&c, f, &tmp);
+        memcpy(p + j * (size_t)fcomp[f], v, (size_t)fcomp[f] * sizeof *v);
+        p += m * (size_t)fcomp[f];
+      }
+    }
+    const double *p = buf;
+    for (int f = 0; f < F_N && !bad; f++) {
+      size_t nv = m * (size_t)fcomp[f];
+      off_t at = base + (off_t)(off[f] + 8 + k0 * (size_t)fcomp[f] * 8);
+      bad |= fseeko(fp, at, SEEK_SET) != 0 || fwrite(p, 8, nv, fp) != nv;
+      p += nv;
+    }
+  }
+  free(buf);
+  if (!bad)
+    bad |= fseeko(fp, base + (off_t)total, SEEK_SET) != 0;
+  if (!bad)
+    fputs("\n  </AppendedData>\n</VTKFile>\n", fp);
+  bad |= ferror(fp) != 0;
+  bad |= fclose(fp) != 0;
+  rc = gni_outfile_finish(&of, !bad, e);
+  if (noseek)
+    return gn_error_set(e, GN_EIO, path, 0,
+                        "cannot seek: the appended data is written in "
+                        "place (a regular file or /dev/null, not a pipe)");
   if (bad)
     return gn_error_set(e, GN_EIO, path, 0, "write error");
   return rc;

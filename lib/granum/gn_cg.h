@@ -319,6 +319,14 @@ int gn_cg_cell_get(const gn_cg_grid *g, size_t cell, gn_cg_cell *c);
  * GN_CG_WANT_ALL (o.want). */
 int gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e);
 
+/* The same image data with the arrays as raw appended binary data (VTK
+ * XML file version 1.0, header_type UInt64, byte_order the machine's):
+ * every value the double itself, nothing formatted, the documented nan
+ * values kept as nan (binary data holds them; the flags say why), the
+ * other refusals as gn_cg_write_vti's.  The arrays are written in place,
+ * by seeking: a pipe is refused (GN_EIO, "cannot seek"). */
+int gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, gn_errctx *e);
+
 /* ---- per-particle quantities (granum particles) ----------------------
  * For each particle p: the number of closed contacts C_p; rattler (fewer
  * than cmin contacts, removed iteratively as in gn_state); the particle's

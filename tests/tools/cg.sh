@@ -308,4 +308,108 @@ ok $? "no --contacts with --external: exit 1, one line naming the file and snaps
 run "$GRANUM" cg --width 0.5 --grid 3,3,3 --average : --vti "$TMPD/nc.vti" --only nu "$la"
 [ $rc -eq 0 ] && grep -q 'Name="contact_stress"' "$TMPD/nc.vti" && [ ! -s "$TMPD/err" ]
 ok $? "no --contacts: --vti writes the file, the contact fields as 0 ($(head -1 "$TMPD/err"))"
+# -o FILE.vti: the VTK image data alone, its arrays raw appended Float64
+# (issue 13: a 3D-grid user pays for no table), no table written.  Every
+# array against the table of the same run printed at 17 digits (which
+# round-trips a double: equal, bit for bit), the stress tensors' symmetric
+# parts against the s.. columns; nan kept where the table prints nan (a
+# cell without mass, the contact fields without --contacts).  Before, -o
+# f.vti wrote the table into f.vti.
+if [ -n "$PY" ]; then
+  cat >"$TMPD/rawvti.py" <<'PY'
+import sys, struct, math, re
+def read_vti(path):
+    b = open(path, 'rb').read()
+    assert b.startswith(b'<?xml version="1.0"?>\n<VTKFile type="ImageData" version="1.0" '), b[:80]
+    i = b.index(b'<AppendedData encoding="raw">')
+    u = b.index(b'_', i) + 1
+    head = b[:u].decode()
+    e = '<' if re.search(r'byte_order="(\w+)"', head).group(1) == 'LittleEndian' else '>'
+    ext = [int(v) for v in re.search(r'WholeExtent="([^"]*)"', head).group(1).split()]
+    nc = (ext[1] - ext[0]) * (ext[3] - ext[2]) * (ext[5] - ext[4])
+    a, end = {}, 0
+    for m in re.finditer(r'<DataArray type="Float64" Name="(\w+)" NumberOfComponents="(\d+)" format="appended" offset="(\d+)"/>', head):
+        k, off = int(m.group(2)), int(m.group(3))
+        nb, = struct.unpack(e + 'Q', b[u + off:u + off + 8])
+        assert off == end and nb == nc * k * 8, (m.group(1), off, end, nb)
+        a[m.group(1)] = struct.unpack(e + '%dd' % (nb // 8), b[u + off + 8:u + off + 8 + nb])
+        end = off + 8 + nb
+    assert b[u + end:] == b'\n  </AppendedData>\n</VTKFile>\n', b[u + end:u + end + 60]
+    return nc, a
+nc, a = read_vti(sys.argv[1])
+rows = [l.rstrip('\n').split('\t') for l in open(sys.argv[2]) if not l.startswith('#')]
+cols, rows = rows[0], rows[1:]
+assert len(rows) == nc and nc > 0, (len(rows), nc)
+ci = {c: i for i, c in enumerate(cols)}
+def same(v, t):
+    t = float(t)
+    return v == t or (math.isnan(v) and math.isnan(t))
+nnan = nval = 0
+for k, r in enumerate(rows):
+    def chk(name, i, col):
+        global nnan, nval
+        v = a[name][i]
+        assert same(v, r[ci[col]]), (k, name, i, col, v, r[ci[col]])
+        nval += 1
+        nnan += math.isnan(v)
+    for name, col in (('rho', 'rho'), ('nu', 'nu'), ('number', 'n'), ('C', 'C'),
+                      ('p', 'p'), ('flags', 'flags')):
+        chk(name, k, col)
+    for q, x in enumerate('xyz'):
+        chk('velocity', 3 * k + q, 'v' + x)
+        chk('body_force', 3 * k + q, 'b' + x)
+    for name, pre in (('stress', 's'), ('kinetic_stress', 'sk'), ('contact_stress', 'sc'),
+                      ('boundary_stress', 'sb'), ('fabric', 'Fv')):
+        t = a[name][9 * k:9 * k + 9]
+        for c in ('xx', 'yy', 'zz', 'xy', 'xz', 'yz'):
+            i, j = 'xyz'.index(c[0]), 'xyz'.index(c[1])
+            v = 0.5 * (t[3 * i + j] + t[3 * j + i])
+            assert same(v, r[ci[pre + c]]), (k, name, c, v, r[ci[pre + c]])
+            nval += 1
+            nnan += math.isnan(v)
+print(nc, 'cells,', nval, 'values,', nnan, 'nan')
+assert nnan >= int(sys.argv[3]) and (nnan == 0) == (sys.argv[3] == '0'), nnan
+PY
+  for cs in "gauss|--width 0.7 --grid 3,4,2 --average 10:10|$rnd|0" \
+            "empty|--kernel heaviside --grid 1,1,2 --average 10:10 --region ,,4.0:4.4|$rnd|1" \
+            "nocontacts|--width 0.5 --grid 3,3,3|$la|27"; do
+    IFS='|' read -r name opts file nmin <<EOF
+$cs
+EOF
+    # shellcheck disable=SC2086
+    run "$GRANUM" cg $opts -o "$TMPD/r.vti" "$file"
+    good=$rc; [ -s "$TMPD/out" ] || [ -s "$TMPD/err" ] && good=1
+    # shellcheck disable=SC2086
+    [ $good -eq 0 ] && run "$GRANUM" cg $opts -o "$TMPD/r.tsv" "$file" && good=$rc
+    [ $good -eq 0 ] && "$PY" "$TMPD/rawvti.py" "$TMPD/r.vti" "$TMPD/r.tsv" "$nmin" >"$TMPD/py" 2>&1
+    good=$((good + $?))
+    ok $good "-o FILE.vti ($name: $opts): raw image data alone, every array = the table's 17 digits ($(tail -c 300 "$TMPD/py"))"
+  done
+else
+  skip "python3 not found"
+fi
+# several snapshots without --average: one grid does not hold them (exit
+# 1, one line, no file); --only and the table's format options refused
+run "$GRANUM" cg --width 0.7 --grid 2,2,2 -o "$TMPD/m.vti" "$rnd"
+[ $rc -eq 1 ] && oneline "$TMPD/err" "step 20: a second snapshot (after step 10), and $TMPD/m.vti holds one grid: give --average" \
+  && [ ! -e "$TMPD/m.vti" ] && [ ! -s "$TMPD/out" ]
+ok $? "-o FILE.vti, several snapshots, no --average: exit 1, one line, no file ($(cat "$TMPD/err"))"
+for bad in "--only nu" "--precision 6" "--format csv" "--no-header"; do
+  # shellcheck disable=SC2086
+  run "$GRANUM" cg --width 0.7 --grid 2,2,2 --average 10:10 $bad -o "$TMPD/m.vti" "$rnd"
+  [ $rc -eq 2 ] && grep -q "^granum cg: -o $TMPD/m.vti: " "$TMPD/err" && [ ! -e "$TMPD/m.vti" ]
+  ok $? "-o FILE.vti with $bad: exit 2 ($(head -1 "$TMPD/err"))"
+done
+# the arrays are written in place: a FIFO is refused in one line
+if mkfifo "$TMPD/p.vti" 2>/dev/null; then
+  cat "$TMPD/p.vti" >/dev/null &
+  cpid=$!
+  run "$GRANUM" cg --width 0.7 --grid 2,2,2 --average 10:10 -o "$TMPD/p.vti" "$rnd"
+  kill "$cpid" 2>/dev/null; wait "$cpid" 2>/dev/null
+  [ $rc -eq 1 ] && oneline "$TMPD/err" "p.vti: cannot seek: "
+  ok $? "-o FIFO.vti: exit 1, one line ($(cat "$TMPD/err"))"
+  rm -f "$TMPD/p.vti"
+else
+  skip "mkfifo failed"
+fi
 done_testing
