@@ -387,7 +387,7 @@ typedef struct {
   int e, lowgap, e10;
 } decoded;
 
-static int
+static inline int
 decode(double v, decoded *d)
 {
   uint64_t bits;
@@ -451,15 +451,28 @@ shortest_one(char *buf, const decoded *d)
     e10 += q < pow10[16] ? -1 : 1;
   }
   u128 rem = Y - (q << t), g = pow5[s];
-  uint64_t q17 = (uint64_t)q, N;
-  int P = 15;
-  if (!round_at(d, q17, rem, t, g, 100, &N)) {
+  uint64_t q17 = (uint64_t)q, N, N15;
+  int P;
+  /* 16 digits first: when the nearest 16-digit decimal does not read
+   * back, no 15-digit one does (it is a 16-digit decimal no nearer to v,
+   * and the half-gaps around v are the same on both sides), so a value
+   * of 17 digits costs one test, not two.  Below a power of two
+   * (lowgap) the gap under v is half the one above: a 15-digit decimal
+   * above v may read back where the nearest 16-digit one, below it, does
+   * not; there 15 is tried first. */
+  if (d->lowgap && round_at(d, q17, rem, t, g, 100, &N15)) {
+    P = 15;
+    N = N15;
+  } else if (round_at(d, q17, rem, t, g, 10, &N)) {
     P = 16;
-    if (!round_at(d, q17, rem, t, g, 10, &N)) {
-      P = 17; /* always reads back: rounded half to even only */
-      u128 half = (u128)1 << (t - 1);
-      N = q17 + (rem > half || (rem == half && (q17 & 1)));
+    if (!d->lowgap && round_at(d, q17, rem, t, g, 100, &N15)) {
+      P = 15;
+      N = N15;
     }
+  } else {
+    P = 17; /* always reads back: rounded half to even only */
+    u128 half = (u128)1 << (t - 1);
+    N = q17 + (rem > half || (rem == half && (q17 & 1)));
   }
   int X = e10;
   if (N == pow10[P]) {
