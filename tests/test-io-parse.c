@@ -115,7 +115,9 @@ check_in_row(const char *f, char *why, size_t whylen)
   snprintf(alone, sizeof alone, "%s", f);
   double ref = strtod(alone, &end);
   int hex = strpbrk(alone, "xX") != NULL;
-  int want = end == alone + n && n > 0 && !hex
+  /* a control character first is no number (strtod would skip it) */
+  int ctl = n > 0 && (unsigned char)alone[0] <= ' ';
+  int want = end == alone + n && n > 0 && !hex && !ctl
                  ? (isfinite(ref) ? 0 : GNI_TEXT_NONFINITE)
                  : GNI_TEXT_NOTNUM;
   char *p = line, *q = alone;
@@ -442,7 +444,8 @@ main(void)
     /* white space strtod skips, inside a field: a field of it before a
      * blank is not the number after the blank (strtod would read "6" and
      * end beyond the field), alone or in a row; before the digits of the
-     * same field it is what strtod says of the field alone (12.5) */
+     * same field it is no number either (strtod would say 12.5: numbers
+     * are decimal and start with a sign, a digit or a point) */
     char a[32] = "\f 6", b[32] = "\v\t6", c[32] = "\v12.5 3", d[32] = "1 \r 6";
     char *pa = a, *pb = b, *pc = c, *pd = d;
     double va = 0, vb = 0, vc = 0, vd[2] = { 0, 0 };
@@ -452,11 +455,10 @@ main(void)
     size_t col = 9;
     int rd = gni_text_row(&pd, 2, slot2, vd, &col);
     tap_ok(ra == GNI_TEXT_NOTNUM && pa == a && rb == GNI_TEXT_NOTNUM && pb == b
-               && rc == 0 && vc == 12.5 && pc == c + 5 && rd == GNI_TEXT_NOTNUM
+               && rc == GNI_TEXT_NOTNUM && pc == c && rd == GNI_TEXT_NOTNUM
                && col == 1 && pd == d + 2,
            "a field of \\f, \\v or \\r before a blank refused (%d, %d; the "
-           "row '1 \\r 6': %d at column %zu), \\v12.5 read as strtod reads "
-           "it (%d, %g)",
+           "row '1 \\r 6': %d at column %zu), \\v12.5 refused too (%d, %g)",
            ra, rb, rd, col, rc, vc);
   }
 

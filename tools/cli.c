@@ -139,10 +139,22 @@ cli_exit_status(int status)
   }
 }
 
+/* The project's numbers are decimal: strtod's hexadecimal forms ("0x10",
+ * "0x1p3") and a control character before the number ('\f', '\v', '\t',
+ * '\n', which strtod and strtol skip) are no number. */
+static int
+not_decimal(const char *s)
+{
+  if ((unsigned char)*s < ' ' || *s == 0x7f)
+    return 1;
+  const char *h = s + (*s == '-' || *s == '+');
+  return h[0] == '0' && (h[1] == 'x' || h[1] == 'X');
+}
+
 int
 cli_parse_double(const char *s, double *v)
 {
-  if (!s || !*s)
+  if (!s || !*s || not_decimal(s))
     return -1;
   char *end;
   errno = 0;
@@ -156,7 +168,7 @@ cli_parse_double(const char *s, double *v)
 int
 cli_parse_long(const char *s, long *v)
 {
-  if (!s || !*s)
+  if (!s || !*s || not_decimal(s))
     return -1;
   char *end;
   errno = 0;

@@ -1094,7 +1094,12 @@ gn_table_reader_next(gn_table_reader *r, double *row, gn_errctx *e)
                           "more than the %zu fields of the header", r->ncols);
     errno = 0;
     double v = strtod(s, &end);
-    if (end == s || (*end && *end != ' ' && *end != '\t' && *end != ',')) {
+    /* decimal only: no hexadecimal form, no control character that strtod
+     * would skip ("\f0x10" is not 16) */
+    const char *h = s + (*s == '-' || *s == '+');
+    if (end == s || (unsigned char)*s < ' ' || *s == 0x7f
+        || (h[0] == '0' && (h[1] == 'x' || h[1] == 'X'))
+        || (*end && *end != ' ' && *end != '\t' && *end != ',')) {
       char *q = s;
       while (*q && *q != ' ' && *q != '\t' && *q != ',')
         q++;

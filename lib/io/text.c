@@ -379,6 +379,10 @@ static int
 slow_double(char *start, char **pp, double *v)
 {
   char *end;
+  /* a control character first ('\f', '\v', '\r') is no number either:
+   * strtod would skip it ("\f0x10" read as 16 past the hex check) */
+  if ((unsigned char)*start <= ' ' || *start == 0x7f)
+    return GNI_TEXT_NOTNUM;
   const char *h = start + (*start == '-' || *start == '+');
   if (h[0] == '0' && (h[1] == 'x' || h[1] == 'X'))
     return GNI_TEXT_NOTNUM;

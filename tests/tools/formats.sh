@@ -213,4 +213,23 @@ near "$3" "$ref" 1e-14 && near "$8" "$ref" 1e-14; ok $? "MercuryDPM .data withou
 run "$GRANUM" state -F mercury --only step,N,flags --no-header "$TMPD/d.txt"
 [ $rc -eq 0 ] && [ "$(cat "$TMPD/out")" = "0	3	2304
 1	3	2304" ]; ok $? "MercuryDPM .data as .txt with -F mercury, no .fstat: read, flag 2048 ($rc: $(cat "$TMPD/out" "$TMPD/err"))"
+# numbers are decimal: a field that is a control character and then a hex
+# form ("\f0x10", which strtod reads as 16 after skipping the '\f': the
+# hex check looked before that) is refused in one line naming the file and
+# the line, in an atom dump (lib/io) and in a table (granum tensor's
+# reader); on the command line "0x10" and "\f0.5" are no number either.
+# The binaries before this change read 16 (and --nu 0x10 as 16).
+printf '\f0x10' > "$TMPD/ff"; ff=$(cat "$TMPD/ff")
+gzip -dc "$top_srcdir/tests/data/lammps/hooke-atoms.dump.gz" | awk -v f="$ff" 'NR == 10 { $3 = f } { print }' > "$TMPD/hex.dump"
+run "$GRANUM" state --only N,nu --no-header "$TMPD/hex.dump"
+[ $rc -eq 1 ] && [ ! -s "$TMPD/out" ] && oneline "$TMPD/err" "$TMPD/hex.dump:10:"
+ok $? "an atom dump field \\f0x10: refused, exit 1 naming the file and line 10 ($rc: $(cat "$TMPD/out" "$TMPD/err" | tr '\f' '?'))"
+printf 'xx\tyy\tzz\txy\txz\tyz\n1\t%s\t1\t0\t0\t0\n' "$ff" > "$TMPD/hex.tsv"
+run "$GRANUM" tensor "$TMPD/hex.tsv"
+[ $rc -eq 1 ] && grep -q "hex.tsv:2: field 2 (yy): .* is not a number" "$TMPD/err" && [ "$(wc -l < "$TMPD/err")" -eq 1 ]
+ok $? "a table field \\f0x10: refused in one line naming the file and line 2 ($rc: $(tr '\f' '?' < "$TMPD/err"))"
+run "$GRANUM" jam -q state --nuc 0.65 --nu 0x0.b
+[ $rc -eq 2 ] && grep -q "^granum jam: --nu: '0x0.b' is not a list" "$TMPD/err"; ok $? "--nu 0x0.b (0.6875 to strtod): a usage error ($rc: $(head -1 "$TMPD/err"))"
+run "$GRANUM" jam -q state --nuc 0.65 --nu "${ff%0x10}0.7"
+[ $rc -eq 2 ]; ok $? "--nu \\f0.7: a usage error ($rc)"
 done_testing
