@@ -355,7 +355,7 @@ gn_snapshot_residual(const gn_snapshot *s, const double g[3], double *res,
                         "snapshot %ld: no per-particle forces (fx fy fz) "
                         "for the external residual",
                         s->step);
-  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD)
+  if (s->has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD)
     return gn_error_set(e, GN_EINVAL, NULL, 0,
                         "snapshot %ld: the contacts were not read (no "
                         "--contacts), so the external residual is unknown",

@@ -228,7 +228,7 @@ bad(void)
 
 /* The .data without its .fstat (path2 NULL, the format from the name): the
  * particles of each step as with it, no contact, every snapshot marked
- * GN_SNAPSHOT_CONTACTS_UNREAD (the reader before this change refused the
+ * GN_SNAPSHOT_HAS_CONTACTS_UNREAD (the reader before this change refused the
  * file: "needs the .data file and the .fstat file"); a .fstat that does
  * not exist is still an error naming it. */
 static void
@@ -247,7 +247,8 @@ no_fstat(void)
   int n = 0, good = 1;
   while ((rc = gn_io_reader_next(r, &s, &e)) == GN_OK) {
     good = good && s.n == 3 && s.m == 0 && s.step == n
-           && s.time == (n ? 1.0 : 0.5) && (s.has & GN_SNAPSHOT_CONTACTS_UNREAD)
+           && s.time == (n ? 1.0 : 0.5)
+           && (s.has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD)
            && s.x[3] == (n ? 1.5 : 0.9) && s.id[2] == 2;
     n++;
   }
@@ -258,6 +259,11 @@ no_fstat(void)
          "contact, marked unread (%d steps, rc %d: %s)",
          n, rc, e.msg);
   tap_ok(prc == 0 && f == 1, "no .fstat: progress 1 at the end (%g)", f);
+  /* the HAS_ name (HACKING section 1) and the first one, kept: one bit */
+  tap_ok(GN_SNAPSHOT_HAS_CONTACTS_UNREAD == GN_SNAPSHOT_CONTACTS_UNREAD
+             && GN_SNAPSHOT_HAS_CONTACTS_UNREAD == 1u << 13,
+         "GN_SNAPSHOT_HAS_CONTACTS_UNREAD = GN_SNAPSHOT_CONTACTS_UNREAD = "
+         "2^13");
   gn_io_reader_close(&r);
   gn_errctx_clear(&e);
   rc = open_m(&r, tmp("alone.data"), tmp("nowhere.fstat"), 1, &e);

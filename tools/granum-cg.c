@@ -735,7 +735,7 @@ grid_start(cg_job *job, const gn_snapshot *s, gn_errctx *e)
                      "%.17g,%.17g,%.17g) as a boundary stress (branch r_i "
                      "along it from the surface) and the body force b",
                      o->gravity[0], o->gravity[1], o->gravity[2]);
-  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD)
+  if (s->has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD)
     gn_table_comment(w, "note: the contacts were not read (an atom dump "
                         "without --contacts): coord, C, the fabric and the "
                         "contact, boundary and total stresses are nan (flag "

@@ -73,7 +73,7 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
     snprintf(e->file, sizeof e->file, "%s", job->out);
   job->npart += s->n;
   job->ncont += s->m;
-  job->nunread += (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) != 0;
+  job->nunread += (s->has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD) != 0;
   return rc;
 }
 

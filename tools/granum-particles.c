@@ -169,7 +169,7 @@ put(void *user, const gn_snapshot *s, const cli_loop_pos *pos, gn_errctx *e)
   for (size_t p = 0; p < s->n; p++)
     vs += 4.0 * M_PI / 3.0 * s->r[p] * s->r[p] * s->r[p];
   job->nsnap++;
-  /* the library's flag (GN_SNAPSHOT_CONTACTS_UNREAD passed on) */
+  /* the library's flag (GN_SNAPSHOT_HAS_CONTACTS_UNREAD passed on) */
   int unread = (P->flags & GN_CG_FLAG_CONTACTS_UNREAD) != 0;
   if (unread && job->nunread++ == 0)
     snprintf(job->unread_file, sizeof job->unread_file, "%s", pos->label);

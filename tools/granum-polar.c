@@ -773,7 +773,7 @@ polar_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
   (void)pos;
   job_t *j = user;
   unsigned sflags = 0;
-  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) /* unknown, not none */
+  if (s->has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD) /* unknown, not none */
     return gn_error_set(e, GN_ENOTSUP, NULL, 0,
                         "step %ld: read without contacts (a LAMMPS atom "
                         "dump without --contacts): polar needs them",

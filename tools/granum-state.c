@@ -362,7 +362,7 @@ state_work(void *user, int worker, const gn_snapshot *s, void *result,
   /* as cg (gn_snapshot_residual): the residual of a snapshot whose
    * contacts were not read would be the whole force, not the external one */
   if (job->o->st.external && (job->o->st.want & GN_STATE_WANT_STRESS)
-      && (s->has & GN_SNAPSHOT_CONTACTS_UNREAD))
+      && (s->has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD))
     return gn_error_set(e, GN_EFORMAT, NULL, 0,
                         "snapshot %ld: the contacts were not read (no "
                         "--contacts), so the external residual is unknown",

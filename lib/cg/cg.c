@@ -1812,7 +1812,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
       return gn_error_set(e, rc, NULL, 0, "out of memory");
   }
   g->contacts += used;
-  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) /* unknown, not none */
+  if (s->has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD) /* unknown, not none */
     g->flags |= GN_CG_FLAG_CONTACTS_UNREAD;
   else if (want_contacts && used == 0)
     g->flags |= GN_CG_FLAG_NO_CONTACTS;
@@ -2090,7 +2090,7 @@ gn_cg_particles_compute(const gn_snapshot *s, const gn_cg_particle_opts *o,
     }
     out->cap = n;
   }
-  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD) {
+  if (s->has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD) {
     /* the contacts are unknown, not none: nan, no rattler test (0) */
     out->flags = GN_CG_FLAG_CONTACTS_UNREAD;
     for (size_t p = 0; p < n; p++) {

@@ -144,9 +144,9 @@ enum {
                                      non-periodic region face */
   GN_CG_FLAG_NO_CONTACTS = 16,    /* no closed contact in a snapshot */
   GN_CG_FLAG_CONTACTS_UNREAD = 32 /* a snapshot's contacts were not read
-                                     (GN_SNAPSHOT_CONTACTS_UNREAD: a LAMMPS
-                                     atom dump without --contacts): coord,
-                                     C, fabric, sc, sb and s nan */
+                                     (GN_SNAPSHOT_HAS_CONTACTS_UNREAD: a
+                                     LAMMPS atom dump without --contacts):
+                                     coord, C, fabric, sc, sb and s nan */
 };
 
 /* What to compute (gn_cg_opts.want): the fields of gn_cg_cell that each
@@ -355,10 +355,11 @@ typedef struct {
   double *fsum;               /* n */
   double *mob_max, *mob_mean; /* n */
   double n4, m4;              /* rattler-free particles and their contacts */
-  unsigned flags; /* GN_CG_FLAG_WALL_NOGEOM, GN_CG_FLAG_NO_CONTACTS;
-                     GN_CG_FLAG_CONTACTS_UNREAD alone when the snapshot's
-                     contacts were not read (GN_SNAPSHOT_CONTACTS_UNREAD):
-                     C, S, fsum, mob_*, n4, m4 nan, rattler 0 */
+  /* GN_CG_FLAG_WALL_NOGEOM, GN_CG_FLAG_NO_CONTACTS; GN_CG_FLAG_CONTACTS_UNREAD
+   * alone when the snapshot's contacts were not read
+   * (GN_SNAPSHOT_HAS_CONTACTS_UNREAD): C, S, fsum, mob_*, n4, m4 nan,
+   * rattler 0 */
+  unsigned flags;
 } gn_cg_particles;
 
 int gn_cg_particles_compute(const gn_snapshot *s, const gn_cg_particle_opts *o,

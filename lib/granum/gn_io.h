@@ -10,7 +10,7 @@
  *                          contacts (path = atoms, path2 = contacts,
  *                          `map`/`preset` give the contact columns;
  *                          path2 NULL: the atoms alone, their snapshots
- *                          marked GN_SNAPSHOT_CONTACTS_UNREAD)
+ *                          marked GN_SNAPSHOT_HAS_CONTACTS_UNREAD)
  *   GN_IO_FORMAT_LIGGGHTS  LIGGGHTS `dump custom` + `compute pair/gran/local`
  *   GN_IO_FORMAT_MERCURY   MercuryDPM .data (path) + .fstat (path2;
  *                          NULL: the particles alone, marked unread)

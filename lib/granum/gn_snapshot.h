@@ -48,9 +48,13 @@ enum {
   GN_SNAPSHOT_HAS_NORMAL = 1u << 11,  /* the code's own contact normals */
   GN_SNAPSHOT_HAS_FORCE = 1u << 12,   /* total force on each particle */
   /* not a field: the contacts were not read (a LAMMPS atom dump without
-   * its contact dump), so m = 0 says nothing about the packing's contacts;
-   * gn_state gives nan for what needs them (GN_STATE_FLAG_CONTACTS_UNREAD) */
-  GN_SNAPSHOT_CONTACTS_UNREAD = 1u << 13
+   * its contact dump, a MercuryDPM .data without its .fstat), so m = 0
+   * says nothing about the packing's contacts; gn_state gives nan for what
+   * needs them (GN_STATE_FLAG_CONTACTS_UNREAD) */
+  GN_SNAPSHOT_HAS_CONTACTS_UNREAD = 1u << 13,
+  /* its first name (before HAS_, HACKING section 1), kept for
+   * compatibility: the same bit */
+  GN_SNAPSHOT_CONTACTS_UNREAD = GN_SNAPSHOT_HAS_CONTACTS_UNREAD
 };
 
 typedef struct {
@@ -134,7 +138,7 @@ int gn_snapshot_copy(gn_snapshot *dst, const gn_snapshot *src);
  * is the force of the walls and fixes the dump does not list as contacts:
  * gn_state's opts.external and granum cg --external use it.  GN_EINVAL
  * (message naming the step) without the total forces, with contacts not
- * read (GN_SNAPSHOT_CONTACTS_UNREAD), or with a nonzero gravity and no
+ * read (GN_SNAPSHOT_HAS_CONTACTS_UNREAD), or with a nonzero gravity and no
  * masses. */
 int gn_snapshot_residual(const gn_snapshot *s, const double g[3], double *res,
                          gn_errctx *e);

@@ -151,7 +151,8 @@ enum {
   GN_STATE_FLAG_NO_FORCE = 1024,       /* external asked, but the snapshot
                                           has no per-particle forces */
   GN_STATE_FLAG_CONTACTS_UNREAD = 2048 /* the snapshot's contacts were not
-                                          read (GN_SNAPSHOT_CONTACTS_UNREAD):
+                                          read (the snapshot's bit
+                                          GN_SNAPSHOT_HAS_CONTACTS_UNREAD):
                                           every column that needs them is
                                           NaN (C, rattlers, stress but pkin,
                                           fabric, classes), not the values of

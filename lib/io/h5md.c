@@ -1703,7 +1703,7 @@ h5md_next(void *st, gn_snapshot *s, gn_errctx *e)
   if (rc)
     return gni_h5r_status(rc, r->path, r->where, "H5MD LAYOUT", e);
   if (!r->has_contacts) /* LAMMPS's dump h5md: particles only */
-    s->has |= GN_SNAPSHOT_CONTACTS_UNREAD;
+    s->has |= GN_SNAPSHOT_HAS_CONTACTS_UNREAD;
   r->next++;
   return GN_OK;
 }

@@ -1272,7 +1272,7 @@ typedef struct {
   gn_io_reader *owner; /* its block size and gni_io_flush */
   int omit_branch;     /* gn_io_reader_opts.omit_branch */
   int omit_species;    /* gn_io_reader_opts.omit_species */
-  int no_contacts;     /* no contact dump: GN_SNAPSHOT_CONTACTS_UNREAD */
+  int no_contacts;     /* no contact dump: GN_SNAPSHOT_HAS_CONTACTS_UNREAD */
 } lammps_state;
 
 /* Note that row k of a snapshot came from piece pc, line `line` of the
@@ -1830,7 +1830,7 @@ inner_next(lammps_state *L, gn_snapshot *s, gn_errctx *e)
   int ra = gn_io_reader_next(L->inner, s, e);
   if (ra != GN_OK && ra != GN_EOF)
     return ra;
-  s->has &= ~(unsigned)GN_SNAPSHOT_CONTACTS_UNREAD; /* read here */
+  s->has &= ~(unsigned)GN_SNAPSHOT_HAS_CONTACTS_UNREAD; /* read here */
   if (ra == GN_EOF && rc == GN_EOF)
     return GN_EOF;
   if (ra == GN_EOF)
@@ -1879,14 +1879,14 @@ begin_snapshot(const lammps_state *L, gn_snapshot *s)
 }
 
 /* The snapshot of an atom dump read without its contact dump: the
- * particles, no contact, GN_SNAPSHOT_CONTACTS_UNREAD. */
+ * particles, no contact, GN_SNAPSHOT_HAS_CONTACTS_UNREAD. */
 static int
 next_atoms_only(lammps_state *L, gn_snapshot *s, gn_errctx *e)
 {
   begin_snapshot(L, s);
   int rc = read_atoms(L, s, e);
   if (rc == GN_OK)
-    s->has |= GN_SNAPSHOT_CONTACTS_UNREAD;
+    s->has |= GN_SNAPSHOT_HAS_CONTACTS_UNREAD;
   return rc;
 }
 
@@ -1977,7 +1977,7 @@ open_common(gn_io_reader *r, const gn_io_reader_opts *o,
     return gn_error_set(e, GN_ENOMEM, o->path, 0, "out of memory");
   int rc = GN_OK;
   /* an atom dump alone: its particles, the contacts not read
-   * (GN_SNAPSHOT_CONTACTS_UNREAD); a preset or --map is not needed */
+   * (GN_SNAPSHOT_HAS_CONTACTS_UNREAD); a preset or --map is not needed */
   L->no_contacts = !o->path2;
   const char *preset = o->preset ? o->preset : (o->map ? NULL : default_preset);
   if (L->no_contacts)

@@ -29,7 +29,7 @@
  * does not apply here).  Steps are matched by time (relative 1e-9).
  *
  * The .data alone (no .fstat): its particles, each snapshot marked
- * GN_SNAPSHOT_CONTACTS_UNREAD (the contacts unknown, not none), as a LAMMPS
+ * GN_SNAPSHOT_HAS_CONTACTS_UNREAD (the contacts unknown, not none), as a LAMMPS
  * atom dump without its dump local.
  */
 #include <config.h>
@@ -375,7 +375,7 @@ mercury_next(void *st, gn_snapshot *s, gn_errctx *e)
   if (!M->fstat) { /* the .data alone: its particles, contacts not read */
     if (rd == GN_EOF)
       return GN_EOF;
-    s->has |= GN_SNAPSHOT_CONTACTS_UNREAD;
+    s->has |= GN_SNAPSHOT_HAS_CONTACTS_UNREAD;
     s->step = M->count++;
     return GN_OK;
   }
@@ -431,7 +431,7 @@ int
 gni_io_mercury_open(gn_io_reader *r, const gn_io_reader_opts *o, gn_errctx *e)
 {
   /* the .data without its .fstat (path2 NULL): the particles, every
-   * snapshot marked GN_SNAPSHOT_CONTACTS_UNREAD (as a LAMMPS atom dump
+   * snapshot marked GN_SNAPSHOT_HAS_CONTACTS_UNREAD (as a LAMMPS atom dump
    * alone) */
   if (!o->path)
     return gn_error_set(e, GN_EINVAL, NULL, 0,

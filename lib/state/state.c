@@ -1518,7 +1518,7 @@ finish(const gn_snapshot *s, const gn_snapshot *graph, const gn_state_opts *o,
     decompose(st->fabric_v, &o->tensor, 0, &st->fabric_v_dec, st);
   if (want & GN_STATE_WANT_STRAIN)
     gn_state_strain(st, o->strain_ref, &o->tensor); /* NaN without a ref */
-  if (s->has & GN_SNAPSHOT_CONTACTS_UNREAD)         /* unknown, not none */
+  if (s->has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD)     /* unknown, not none */
     st->flags = (st->flags
                  & ~(unsigned)(GN_STATE_FLAG_NO_CONTACTS
                                | GN_STATE_FLAG_NO_RATTLER_FREE))
