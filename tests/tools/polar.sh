@@ -219,4 +219,9 @@ for mode in rose sizes; do
     && oneline "$TMPD/err" "hooke-atoms.dump.gz: step 200: read without contacts"
   ok $? "$mode of an atom dump without --contacts: exit 1 naming the file and step, no row ($(head -1 "$TMPD/err"))"
 done
+# --preset or --map without --contacts names the columns of no file: a
+# usage error (exit 2), nothing on stdout (granum-polar(1), --preset)
+run "$GRANUM" polar rose -F lammps --preset lammps-hooke "$top_srcdir/tests/data/lammps/hooke-atoms.dump.gz"
+[ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q -- "--preset lammps-hooke: a column map for reading the contacts, but no --contacts FILE" "$TMPD/err"
+ok $? "rose --preset without --contacts: exit 2, no output ($(head -1 "$TMPD/err"))"
 done_testing
