@@ -133,6 +133,21 @@ vti_cell_check(const gn_cg_grid *g, size_t k, const gn_cg_cell *c,
   return GN_OK;
 }
 
+/* The grid's ImageData, Piece and CellData start tags (both encodings). */
+static void
+image_head(FILE *fp, const gn_cg_grid *g)
+{
+  fprintf(fp,
+          "  <ImageData WholeExtent=\"0 %zu 0 %zu 0 %zu\" "
+          "Origin=\"%.17g %.17g %.17g\" Spacing=\"%.17g %.17g %.17g\">\n",
+          g->n[0], g->n[1], g->n[2], g->lo[0], g->lo[1], g->lo[2], g->h[0],
+          g->h[1], g->h[2]);
+  fprintf(fp, "    <Piece Extent=\"0 %zu 0 %zu 0 %zu\">\n", g->n[0], g->n[1],
+          g->n[2]);
+  fprintf(fp, "      <CellData Scalars=\"rho\" Vectors=\"velocity\" "
+              "Tensors=\"stress\">\n");
+}
+
 int
 gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
 {
@@ -154,15 +169,7 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
   fprintf(fp, "<?xml version=\"1.0\"?>\n"
               "<VTKFile type=\"ImageData\" version=\"0.1\" "
               "byte_order=\"LittleEndian\">\n");
-  fprintf(fp,
-          "  <ImageData WholeExtent=\"0 %zu 0 %zu 0 %zu\" "
-          "Origin=\"%.17g %.17g %.17g\" Spacing=\"%.17g %.17g %.17g\">\n",
-          g->n[0], g->n[1], g->n[2], g->lo[0], g->lo[1], g->lo[2], g->h[0],
-          g->h[1], g->h[2]);
-  fprintf(fp, "    <Piece Extent=\"0 %zu 0 %zu 0 %zu\">\n", g->n[0], g->n[1],
-          g->n[2]);
-  fprintf(fp, "      <CellData Scalars=\"rho\" Vectors=\"velocity\" "
-              "Tensors=\"stress\">\n");
+  image_head(fp, g);
   for (int f = 0; f < F_N; f++) {
     fprintf(fp,
             "        <DataArray type=\"Float64\" Name=\"%s\" "
@@ -238,15 +245,7 @@ gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, gn_errctx *e)
           "<VTKFile type=\"ImageData\" version=\"1.0\" "
           "byte_order=\"%s\" header_type=\"UInt64\">\n",
           is_little_endian() ? "LittleEndian" : "BigEndian");
-  fprintf(fp,
-          "  <ImageData WholeExtent=\"0 %zu 0 %zu 0 %zu\" "
-          "Origin=\"%.17g %.17g %.17g\" Spacing=\"%.17g %.17g %.17g\">\n",
-          g->n[0], g->n[1], g->n[2], g->lo[0], g->lo[1], g->lo[2], g->h[0],
-          g->h[1], g->h[2]);
-  fprintf(fp, "    <Piece Extent=\"0 %zu 0 %zu 0 %zu\">\n", g->n[0], g->n[1],
-          g->n[2]);
-  fprintf(fp, "      <CellData Scalars=\"rho\" Vectors=\"velocity\" "
-              "Tensors=\"stress\">\n");
+  image_head(fp, g);
   for (int f = 0; f < F_N; f++)
     fprintf(fp,
             "        <DataArray type=\"Float64\" Name=\"%s\" "
