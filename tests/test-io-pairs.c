@@ -221,7 +221,7 @@ main(void)
          why);
   /* the finite test at each place of x */
   long nwrong = 0, ntry = 0;
-  char firstbad[300] = "";
+  char firstbad[700] = "";
   const double nonfin[3] = { NAN, INFINITY, -INFINITY },
                fin[4] = { -0.0, DBL_MAX, DBL_MIN / 2, 5e-324 };
   for (size_t n = 3; n <= 4; n++)
@@ -245,10 +245,10 @@ main(void)
         if (rc == GN_OK)
           rc = gn_io_writer_put(w, &s, &e);
         gn_io_writer_close(&w, 0, &e);
-        int ok = q < 3 ? rc == GN_EINVAL && strstr(e.msg, "non-finite")
-                       : rc == GN_OK;
+        int right = q < 3 ? rc == GN_EINVAL && strstr(e.msg, "non-finite")
+                          : rc == GN_OK;
         ntry++;
-        if (!ok && nwrong++ == 0)
+        if (!right && nwrong++ == 0)
           snprintf(firstbad, sizeof firstbad, "n %zu, x[%zu] = %g: rc %d %s", n,
                    k, s.x[k], rc, rc == GN_OK ? "" : e.msg);
         gn_snapshot_free(&s);
