@@ -985,8 +985,16 @@ state_notes(const report *R)
     if (bol && strncmp(line, "# note: ", 8) == 0) {
       if (whole)
         line[--len] = '\0';
-      fprintf(stderr, "granum report: warning: state.tsv: %s%s\n", line + 8,
-              whole ? "" : " ...");
+      /* on stderr only what granum state itself warns of: not a flag-32
+       * note of the expected kind, a gas (no contact in any of those
+       * snapshots) or a rule that leaves a backbone in other snapshots
+       * (rattler_note in granum-state.c; the page keeps every note) */
+      int expected = strstr(line, "removed every particle") != NULL
+                     && (strstr(line, "; none of them has any contact")
+                         || strstr(line, "so it suits the material"));
+      if (!expected)
+        fprintf(stderr, "granum report: warning: state.tsv: %s%s\n", line + 8,
+                whole ? "" : " ...");
       /* the options the notes advise (--cmin, --single-pass, --region,
        * --volume) are the report's too: it passes them to granum state */
       int advice = strstr(line, " --") != NULL && !R->from_state;

@@ -504,7 +504,10 @@ box_note(gn_table_writer *w, const row_job *job)
  * material, and the snapshots without one are states that have none under
  * it (unjammed: the gas and the loose packing before a compression jams).
  * The warning is for a rule that finds no backbone in any snapshot with
- * contacts: a frictional packing under the frictionless rule. */
+ * contacts: a frictional packing under the frictionless rule.  granum
+ * report tells the expected kinds by their words ("; none of them has any
+ * contact", "so it suits the material": state_notes in granum-report.c):
+ * change both together. */
 static void
 rattler_note(gn_table_writer *w, const state_opts *o, const row_job *job)
 {

@@ -21,6 +21,11 @@ ok $rc "granum dem makes the test run"
 
 run "$GRANUM" report --k 1e5 --mu 0.5 run.dump -o rep
 ok $rc "granum report exits 0"
+# the gas snapshots before the compression jams have every particle a
+# rattler (flag 32), the expected kind granum state does not warn of: the
+# note on the page, nothing on stderr (granum-report(1))
+[ ! -s "$TMPD/err" ] && grep -q 'Note (granum state, state.tsv): the rattler rule .* so it suits the material' rep/index.html
+ok $? "the expected flag-32 note on the page only, stderr empty ($(head -c 160 "$TMPD/err"))"
 [ "$(cat "$TMPD/out")" = "rep/index.html" ]; ok $? "it prints the page's path"
 for f in index.html state.tsv poly.tsv theory.tsv nuc.tsv report.log \
          coordination.svg coordination.png coordination.gp cstar.svg; do
