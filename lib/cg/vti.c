@@ -240,22 +240,29 @@ gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, gn_errctx *e)
     free(buf);
     return rc;
   }
-  fprintf(fp,
-          "<?xml version=\"1.0\"?>\n"
-          "<VTKFile type=\"ImageData\" version=\"1.0\" "
-          "byte_order=\"%s\" header_type=\"UInt64\">\n",
-          is_little_endian() ? "LittleEndian" : "BigEndian");
-  image_head(fp, g);
-  for (int f = 0; f < F_N; f++)
+  /* a pipe is refused before the XML goes into it (its reader would get
+   * a file cut short) */
+  off_t base = -1;
+  int noseek = lseek(fileno(fp), 0, SEEK_CUR) < 0;
+  if (!noseek) {
     fprintf(fp,
-            "        <DataArray type=\"Float64\" Name=\"%s\" "
-            "NumberOfComponents=\"%d\" format=\"appended\" "
-            "offset=\"%zu\"/>\n",
-            fname[f], fcomp[f], off[f]);
-  fprintf(fp, "      </CellData>\n    </Piece>\n  </ImageData>\n"
-              "  <AppendedData encoding=\"raw\">\n   _");
-  off_t base = ftello(fp);
-  int noseek = base < 0, bad = noseek;
+            "<?xml version=\"1.0\"?>\n"
+            "<VTKFile type=\"ImageData\" version=\"1.0\" "
+            "byte_order=\"%s\" header_type=\"UInt64\">\n",
+            is_little_endian() ? "LittleEndian" : "BigEndian");
+    image_head(fp, g);
+    for (int f = 0; f < F_N; f++)
+      fprintf(fp,
+              "        <DataArray type=\"Float64\" Name=\"%s\" "
+              "NumberOfComponents=\"%d\" format=\"appended\" "
+              "offset=\"%zu\"/>\n",
+              fname[f], fcomp[f], off[f]);
+    fprintf(fp, "      </CellData>\n    </Piece>\n  </ImageData>\n"
+                "  <AppendedData encoding=\"raw\">\n   _");
+    base = ftello(fp);
+    noseek = base < 0;
+  }
+  int bad = noseek;
   /* the byte counts, then the arrays a chunk of cells at a time, each
    * piece at its place in its array */
   for (int f = 0; f < F_N && !bad; f++) {

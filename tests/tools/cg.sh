@@ -400,14 +400,16 @@ for bad in "--only nu" "--precision 6" "--format csv" "--no-header"; do
   [ $rc -eq 2 ] && grep -q "^granum cg: -o $TMPD/m.vti: " "$TMPD/err" && [ ! -e "$TMPD/m.vti" ]
   ok $? "-o FILE.vti with $bad: exit 2 ($(head -1 "$TMPD/err"))"
 done
-# the arrays are written in place: a FIFO is refused in one line
+# the arrays are written in place: a FIFO is refused in one line, before
+# anything goes into it (the binary of 0e93792 wrote the XML, 1.8 kB of a
+# file cut short, then refused)
 if mkfifo "$TMPD/p.vti" 2>/dev/null; then
-  cat "$TMPD/p.vti" >/dev/null &
+  timeout 20 cat "$TMPD/p.vti" >"$TMPD/p.got" &
   cpid=$!
   run "$GRANUM" cg --width 0.7 --grid 2,2,2 --average 10:10 -o "$TMPD/p.vti" "$rnd"
-  kill "$cpid" 2>/dev/null; wait "$cpid" 2>/dev/null
-  [ $rc -eq 1 ] && oneline "$TMPD/err" "p.vti: cannot seek: "
-  ok $? "-o FIFO.vti: exit 1, one line ($(cat "$TMPD/err"))"
+  wait "$cpid" 2>/dev/null
+  [ $rc -eq 1 ] && oneline "$TMPD/err" "p.vti: cannot seek: " && [ -e "$TMPD/p.got" ] && [ ! -s "$TMPD/p.got" ]
+  ok $? "-o FIFO.vti: exit 1, one line, nothing written into the pipe ($(wc -c < "$TMPD/p.got") bytes; $(cat "$TMPD/err"))"
   rm -f "$TMPD/p.vti"
 else
   skip "mkfifo failed"
