@@ -369,8 +369,8 @@ grep -q '^granum report: 1/4 state (0% done, [0-9.]* s)' prog.lines &&
   [ "$(wc -l < prog.lines)" -eq 5 ]
 ok $? "--progress: stages 1/4 .. 4/4 at 0, 25, 50, 75 %, then done"; diag prog.lines
 run "$GRANUM" report --section read run.dump -o prog
-# (granum state's notes of the gas snapshots, every particle a rattler, are
-# warnings on stderr: granum-report(1))
+# (granum state's warnings about the whole table may stand on stderr:
+# granum-report(1); the run's expected flag-32 note no longer does, test 3)
 ! grep -v '^granum report: warning: state.tsv: ' "$TMPD/err" | grep -q .
 ok $? "no progress line when stderr is not a terminal"
 if command -v script >/dev/null 2>&1; then
