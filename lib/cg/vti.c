@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "core/outfile_impl.h"
+#include "core/util_impl.h"
 #include <granum/gn_cg.h>
 
 enum {
@@ -209,15 +210,6 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
 /* cells gathered per write: 57 doubles each, 0.9 MB */
 #define RAW_CHUNK 2048
 
-static int
-is_little_endian(void)
-{
-  const uint16_t one = 1;
-  unsigned char b;
-  memcpy(&b, &one, 1);
-  return b == 1;
-}
-
 int
 gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, gn_errctx *e)
 {
@@ -249,7 +241,7 @@ gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, gn_errctx *e)
             "<?xml version=\"1.0\"?>\n"
             "<VTKFile type=\"ImageData\" version=\"1.0\" "
             "byte_order=\"%s\" header_type=\"UInt64\">\n",
-            is_little_endian() ? "LittleEndian" : "BigEndian");
+            gni_host_little_endian() ? "LittleEndian" : "BigEndian");
     image_head(fp, g);
     for (int f = 0; f < F_N; f++)
       fprintf(fp,

@@ -6,6 +6,19 @@
 #define GN_UTIL_IMPL_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* 1 on a little-endian host (the .vti byte_order, HDF5's stored
+ * little-endian data) */
+static inline int
+gni_host_little_endian(void)
+{
+  const uint16_t one = 1;
+  unsigned char b;
+  memcpy(&b, &one, 1);
+  return b == 1;
+}
 
 /* a . b */
 static inline double

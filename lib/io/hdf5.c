@@ -40,6 +40,7 @@
 #include "io/hdf5_impl.h"
 #include "core/outfile_impl.h"
 #include "core/error_impl.h"
+#include "core/util_impl.h"
 
 #define LAYOUT_VERSION 1
 
@@ -476,15 +477,6 @@ read_attr(hid_t loc, const char *name, hid_t memtype, H5T_class_t cls,
              : 0;
 }
 
-static int
-host_is_le(void)
-{
-  const uint16_t one = 1;
-  unsigned char b;
-  memcpy(&b, &one, 1);
-  return b == 1;
-}
-
 /* bytes at `off` of the file into buf (elements of `size` bytes, stored
  * little-endian: swapped on a big-endian host).  0 or -1. */
 static int
@@ -498,7 +490,7 @@ read_raw(const h5r *r, uint64_t off, size_t bytes, size_t size, void *buf)
       return -1;
     got += (size_t)k;
   }
-  if (!host_is_le())
+  if (!gni_host_little_endian())
     for (size_t e = 0; e + size <= bytes; e += size)
       for (size_t i = 0; i < size / 2; i++) {
         unsigned char c = p[e + i];
