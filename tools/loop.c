@@ -497,13 +497,12 @@ pieces_check(cli_loop *L, const gn_snapshot *s, const cli_loop_pos *pos)
     const char *p = L->files[f - 1];
     int n0 = (int)i0;
     if (L->cmd)
-      fprintf(stderr, /* after a progress line, on a line of its own */
-              "%sgranum %s: warning: %s and %s both begin at step %ld in "
-              "the same box: read as separate inputs; if they are the "
-              "per-processor pieces of one LAMMPS dump, give them as one "
-              "name, %.*s%%%s\n",
-              progress_on(L) ? "\n" : "", L->cmd, p, L->files[f], s->step, n0,
-              p, p + i1);
+      cli_loop_warning(L,
+                       "%s and %s both begin at step %ld in the same box: "
+                       "read as separate inputs; if they are the "
+                       "per-processor pieces of one LAMMPS dump, give them "
+                       "as one name, %.*s%%%s",
+                       p, L->files[f], s->step, n0, p, p + i1);
     if (L->table)
       gn_table_comment(L->table,
                        "note: %s and %s both begin at step %ld in the same "
