@@ -68,7 +68,7 @@ enum { FMT_HTML, FMT_MD };
 
 /* ---- a table read back whole (the report's tables are small) -------------
  * Cells are kept as text: some tables have word columns (granum polar
- * fit's quantity and method); numbers are read with strtod when asked.
+ * fit's quantity and method); numbers are read (decimal only) when asked.
  * '#' lines and blank lines (block separators) are skipped; the first
  * other line names the columns. */
 typedef struct {
@@ -211,16 +211,14 @@ table_str(const table *t, size_t row, const char *name)
   return t->cells[row * t->ncols + (size_t)k];
 }
 
-/* The cell as a number (NaN when missing or not a number). */
+/* The cell as a number (NaN when missing or not a decimal number:
+ * cli_parse_double refuses strtod's hexadecimal forms, as every reader). */
 static double
 table_get(const table *t, size_t row, const char *name)
 {
   const char *s = table_str(t, row, name);
-  if (!s || !*s)
-    return NAN;
-  char *end;
-  double v = strtod(s, &end);
-  return *end ? NAN : v;
+  double v;
+  return s && cli_parse_double(s, &v) == 0 ? v : NAN;
 }
 
 /* The number of snapshot blocks of a table with a step column (gnuplot's
