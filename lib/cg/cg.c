@@ -21,6 +21,7 @@ int gni_cg_simd = 1;
 #include "core/box_impl.h"
 #include "core/util_impl.h"
 #include "core/enum_impl.h"
+#include "core/mem_impl.h"
 #include "cg/cg_impl.h"
 
 #define GN_PI 3.14159265358979323846
@@ -839,8 +840,10 @@ gn_cg_grid_init(gn_cg_grid *g, const gn_cg_opts *o, const gn_box *box,
   for (int q = 0; q < GN_CG_NACC; q++)
     g->acc_slot[q] = -1;
   g->sacc_slot[0] = g->sacc_slot[1] = -1;
-  g->cur = calloc(ncell * 4, sizeof *g->cur);
-  g->cur_zero = 1;
+  /* huge pages (core/mem_impl.h), cleared by the first gn_cg_add */
+  if (gni_mem_grow((void **)&g->cur, 0, ncell * 4 * sizeof *g->cur) != GN_OK)
+    g->cur = NULL;
+  g->cur_zero = 0;
   if (nq == 0 && (g->qtab = malloc(CG_QTAB * sizeof *g->qtab)) != NULL)
     for (int k = 1; k <= 10; k++)
       gni_gauss_legendre(k, g->qtab + k * (k - 1), g->qtab + k * k);
@@ -1588,9 +1591,12 @@ widen(gn_cg_grid *g, double **arr, int *slot, int *n, const int *want, int nw,
   if (add == 0)
     return GN_OK;
   size_t nn = (size_t)*n + (size_t)add * (size_t)width, ncell = g->ncell;
-  double *a = calloc(ncell * nn, sizeof *a);
-  if (!a)
+  /* in huge pages (core/mem_impl.h): 77 MB of a 64^3 grid faulted 4 KiB
+   * at a time were half of granum cg's page faults */
+  double *a = NULL;
+  if (gni_mem_grow((void **)&a, 0, ncell * nn * sizeof *a) != GN_OK)
     return GN_ENOMEM;
+  memset(a, 0, ncell * nn * sizeof *a);
   int next = *n;
   for (int k = 0; k < nw; k++)
     if (slot[want[k]] < 0) {
@@ -1637,13 +1643,14 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
                           g->hi[a], g->periodic[a] ? ", periodic" : "");
   }
   size_t n = s->n, m = s->m, ncell = g->ncell;
-  if (n > g->pcap) { /* calloc: the kernel's zero pages, no memset */
+  if (n > g->pcap) { /* huge pages (core/mem_impl.h), cleared below */
     free(g->pdata);
+    g->pdata = NULL;
     g->pcap = 0;
-    if (!(g->pdata = calloc(7 * n, sizeof *g->pdata)))
+    if (gni_mem_grow((void **)&g->pdata, 0, 7 * n * sizeof *g->pdata) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
     g->pcap = n;
-    g->pdata_zero = 1;
+    g->pdata_zero = 0;
   }
   if (g->stale) {
     if (g->acc)
@@ -1684,10 +1691,9 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
                         s->step, n, m, ncell);
   size_t need = 2 * n + m;
   if (need > g->ord_cap) {
-    uint32_t *o = realloc(g->ord, need * sizeof *o);
-    if (!o)
+    /* huge pages (core/mem_impl.h); the old orders are not kept */
+    if (gni_mem_grow((void **)&g->ord, 0, need * sizeof *g->ord) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    g->ord = o;
     g->ord_cap = need;
   }
   uint32_t *pkey = g->ord, *porder = pkey + n, *corder = porder + n;
@@ -1885,7 +1891,9 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
   if (want_kin) {
     /* velocity per cell in place of the momentum; ok = mass > 0 */
     unsigned char *ok = malloc(ncell);
-    double *vel = malloc(3 * ncell * sizeof *vel);
+    double *vel = NULL;
+    if (gni_mem_grow((void **)&vel, 0, 3 * ncell * sizeof *vel) != GN_OK)
+      vel = NULL;
     if (!ok || !vel) {
       free(ok);
       free(vel);
