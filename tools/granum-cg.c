@@ -4,6 +4,7 @@
 #include <config.h>
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -576,7 +577,46 @@ typedef struct {
   gn_cg_grid g;
   int have_grid;
   long nused, step_lo, step_hi;
+  char *notes; /* -o FILE.vti: the provenance lines, for its FieldData */
+  size_t nlen, ncap;
+  int nomem;
 } cg_job;
+
+/* A provenance line: a "# " comment of the table, or (-o FILE.vti, no
+ * table) a line of the image data's provenance (gn_cg_write_vti_raw). */
+static void
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    note(cg_job *job, const char *fmt, ...)
+{
+  va_list ap;
+  va_start(ap, fmt);
+  char line[8192];
+  int k = vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  if (k < 0)
+    return;
+  if (job->w) {
+    gn_table_comment(job->w, "%s", line);
+    return;
+  }
+  size_t len = strlen(line);
+  if (job->nlen + len + 2 > job->ncap) {
+    size_t cap = 2 * (job->nlen + len + 2);
+    char *q = realloc(job->notes, cap);
+    if (!q) {
+      job->nomem = 1;
+      return;
+    }
+    job->notes = q;
+    job->ncap = cap;
+  }
+  memcpy(job->notes + job->nlen, line, len);
+  job->nlen += len;
+  job->notes[job->nlen++] = '\n';
+  job->notes[job->nlen] = 0;
+}
 
 /* sqrt(3 J2) of the symmetric part of t9 (sigdev, Fvdev): NaN when
  * gn_tensor_decompose fails.  Its sdev is sqrt(3 j2) of the deviator
@@ -692,61 +732,56 @@ grid_start(cg_job *job, const gn_snapshot *s, gn_errctx *e)
                         "orthogonal grid; nothing written",
                         o->vti ? "--vti" : o->out.output, s->step, s->box.xy,
                         s->box.xz, s->box.yz);
-  if (!w) /* the image data alone: no table */
-    return GN_OK;
   const gn_cg_opts *go = &g->o;
-  gn_table_comment(
-      w, "kernel: %s%s; %s; %s %zux%zux%zu cells of %.17g x %.17g x %.17g",
-      gn_cg_kernel_name(go->kernel),
-      go->kernel == GN_CG_KERNEL_GAUSS ? " (cut, renormalised)" : "",
-      go->sample == GN_CG_SAMPLE_CELL ? "cell means"
-                                      : "values at the cell centres",
-      go->geom == GN_CG_GEOM_PROFILE ? "profile," : "grid,", g->n[0], g->n[1],
-      g->n[2], g->h[0], g->h[1], g->h[2]);
+  note(job, "kernel: %s%s; %s; %s %zux%zux%zu cells of %.17g x %.17g x %.17g",
+       gn_cg_kernel_name(go->kernel),
+       go->kernel == GN_CG_KERNEL_GAUSS ? " (cut, renormalised)" : "",
+       go->sample == GN_CG_SAMPLE_CELL ? "cell means"
+                                       : "values at the cell centres",
+       go->geom == GN_CG_GEOM_PROFILE ? "profile," : "grid,", g->n[0], g->n[1],
+       g->n[2], g->h[0], g->h[1], g->h[2]);
   if (go->kernel != GN_CG_KERNEL_HEAVISIDE && g->nq > 0)
-    gn_table_comment(
-        w,
-        "width: %.17g; %s%.17g; %d Gauss-Legendre nodes a piece "
-        "of a branch vector",
-        go->width, go->kernel == GN_CG_KERNEL_GAUSS ? "cutoff: " : "support: ",
-        go->kernel == GN_CG_KERNEL_GAUSS ? go->cutoff : go->width, g->nq);
+    note(job,
+         "width: %.17g; %s%.17g; %d Gauss-Legendre nodes a piece "
+         "of a branch vector",
+         go->width, go->kernel == GN_CG_KERNEL_GAUSS ? "cutoff: " : "support: ",
+         go->kernel == GN_CG_KERNEL_GAUSS ? go->cutoff : go->width, g->nq);
   else if (go->kernel != GN_CG_KERNEL_HEAVISIDE)
-    gn_table_comment(w,
-                     "width: %.17g; cutoff: %.17g; 3 to 10 Gauss-Legendre "
-                     "nodes a piece of a branch vector by its length (within "
-                     "1e-12 of the contact)",
-                     go->width, go->cutoff);
-  gn_table_comment(w,
-                   "region: %.17g:%.17g,%.17g:%.17g,%.17g:%.17g; periodic: "
-                   "%c%c%c",
-                   g->lo[0], g->hi[0], g->lo[1], g->hi[1], g->lo[2], g->hi[2],
-                   g->periodic[0] ? 'p' : 'f', g->periodic[1] ? 'p' : 'f',
-                   g->periodic[2] ? 'p' : 'f');
+    note(job,
+         "width: %.17g; cutoff: %.17g; 3 to 10 Gauss-Legendre "
+         "nodes a piece of a branch vector by its length (within "
+         "1e-12 of the contact)",
+         go->width, go->cutoff);
+  note(job,
+       "region: %.17g:%.17g,%.17g:%.17g,%.17g:%.17g; periodic: "
+       "%c%c%c",
+       g->lo[0], g->hi[0], g->lo[1], g->hi[1], g->lo[2], g->hi[2],
+       g->periodic[0] ? 'p' : 'f', g->periodic[1] ? 'p' : 'f',
+       g->periodic[2] ? 'p' : 'f');
   if (g->tilted)
-    gn_table_comment(w,
-                     "triclinic box: tilt xy %.17g, xz %.17g, yz %.17g; the "
-                     "grid, region and kernel in its lattice coordinates "
-                     "(parallelepiped cells of volume %.17g); x y z the "
-                     "Cartesian cell centres",
-                     g->tilt[0], g->tilt[1], g->tilt[2], g->cell_volume);
+    note(job,
+         "triclinic box: tilt xy %.17g, xz %.17g, yz %.17g; the "
+         "grid, region and kernel in its lattice coordinates "
+         "(parallelepiped cells of volume %.17g); x y z the "
+         "Cartesian cell centres",
+         g->tilt[0], g->tilt[1], g->tilt[2], g->cell_volume);
   if (o->external)
-    gn_table_comment(w,
-                     "external: the residual f_i - sum_c f_ic - m_i g (g = "
-                     "%.17g,%.17g,%.17g) as a boundary stress (branch r_i "
-                     "along it from the surface) and the body force b",
-                     o->gravity[0], o->gravity[1], o->gravity[2]);
+    note(job,
+         "external: the residual f_i - sum_c f_ic - m_i g (g = "
+         "%.17g,%.17g,%.17g) as a boundary stress (branch r_i "
+         "along it from the surface) and the body force b",
+         o->gravity[0], o->gravity[1], o->gravity[2]);
   if (s->has & GN_SNAPSHOT_HAS_CONTACTS_UNREAD)
-    gn_table_comment(w, "note: the contacts were not read (an atom dump "
-                        "without --contacts): coord, C, the fabric and the "
-                        "contact, boundary and total stresses are nan (flag "
-                        "32); give the contact dump with --contacts FILE for "
-                        "them");
-  gn_table_comment(w, "stress sign: %s",
-                   go->tension_positive ? "tension positive"
-                                        : "compression positive");
-  gn_table_comment(w, "units: lengths, masses, forces of the dump; n "
-                      "1/length^3, rho mass/length^3, stress force/length^2");
-  if (!o->average)
+    note(job, "note: the contacts were not read (an atom dump "
+              "without --contacts): coord, C, the fabric and the "
+              "contact, boundary and total stresses are nan (flag "
+              "32); give the contact dump with --contacts FILE for "
+              "them");
+  note(job, "stress sign: %s",
+       go->tension_positive ? "tension positive" : "compression positive");
+  note(job, "units: lengths, masses, forces of the dump; n "
+            "1/length^3, rho mass/length^3, stress force/length^2");
+  if (!o->average && w)
     gn_table_columns(w, o->ncols, job->names);
   return GN_OK;
 }
@@ -826,6 +861,10 @@ main_cg(int argc, char **argv)
   job.o = &o;
   job.w = w;
   job.names = names;
+  if (!w) { /* the table's first provenance lines (cli_table_open) */
+    note(&job, "granum %s %s", c.cmd, gn_version());
+    note(&job, "command: %s", c.cmdline);
+  }
   o.loop.table = w;
   o.loop.progress = o.progress ? 1 : CLI_PROGRESS_AUTO;
   int status = cli_loop_run(&c, &o.loop, add_snapshot, &job);
@@ -857,12 +896,23 @@ main_cg(int argc, char **argv)
   if (status == CLI_EXIT_OK && o.image) {
     gn_errctx e;
     gn_errctx_clear(&e);
-    if ((rc = gn_cg_write_vti_raw(&job.g, o.out.output, &e)) != GN_OK) {
+    /* the table's last provenance line: its block, or its average */
+    if (o.average)
+      note(&job, "averaged over %ld snapshots, steps %ld to %ld", job.nused,
+           job.step_lo, job.step_hi);
+    else
+      note(&job, "block: step %ld", job.step_hi);
+    if (job.nomem)
+      rc = gn_error_set(&e, GN_ENOMEM, o.out.output, 0, "out of memory");
+    else
+      rc = gn_cg_write_vti_raw(&job.g, o.out.output, job.notes, &e);
+    if (rc != GN_OK) {
       cli_input_error(&c, &e);
       status = cli_exit_status(rc);
     }
   }
   gn_cg_grid_free(&job.g);
+  free(job.notes);
   free(o.res);
   return w ? cli_table_close(&c, &w, status) : status;
 }

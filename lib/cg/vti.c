@@ -134,15 +134,49 @@ vti_cell_check(const gn_cg_grid *g, size_t k, const gn_cg_cell *c,
   return GN_OK;
 }
 
-/* The grid's ImageData, Piece and CellData start tags (both encodings). */
+/* The provenance lines (notes: lines ended by '\n', the last one's
+ * optional; NULL or empty: none) as the image's FieldData: one String
+ * array "provenance", a tuple a line, written as VTK writes a string
+ * array in ASCII (each byte's code, a 0 after each string). */
 static void
-image_head(FILE *fp, const gn_cg_grid *g)
+field_data(FILE *fp, const char *notes)
+{
+  if (!notes)
+    return;
+  size_t nl = 0;
+  for (const char *q = notes; *q; nl++) {
+    const char *eol = strchr(q, '\n');
+    q = eol ? eol + 1 : q + strlen(q);
+  }
+  if (nl == 0)
+    return;
+  fprintf(fp,
+          "    <FieldData>\n"
+          "      <DataArray type=\"String\" Name=\"provenance\" "
+          "NumberOfTuples=\"%zu\" format=\"ascii\">\n",
+          nl);
+  for (const char *q = notes; *q;) {
+    fputs("       ", fp);
+    for (; *q && *q != '\n'; q++)
+      fprintf(fp, " %u", (unsigned)(unsigned char)*q);
+    fputs(" 0\n", fp);
+    if (*q)
+      q++;
+  }
+  fputs("      </DataArray>\n    </FieldData>\n", fp);
+}
+
+/* The grid's ImageData, FieldData (the provenance), Piece and CellData
+ * start tags (both encodings). */
+static void
+image_head(FILE *fp, const gn_cg_grid *g, const char *notes)
 {
   fprintf(fp,
           "  <ImageData WholeExtent=\"0 %zu 0 %zu 0 %zu\" "
           "Origin=\"%.17g %.17g %.17g\" Spacing=\"%.17g %.17g %.17g\">\n",
           g->n[0], g->n[1], g->n[2], g->lo[0], g->lo[1], g->lo[2], g->h[0],
           g->h[1], g->h[2]);
+  field_data(fp, notes);
   fprintf(fp, "    <Piece Extent=\"0 %zu 0 %zu 0 %zu\">\n", g->n[0], g->n[1],
           g->n[2]);
   fprintf(fp, "      <CellData Scalars=\"rho\" Vectors=\"velocity\" "
@@ -170,7 +204,7 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
   fprintf(fp, "<?xml version=\"1.0\"?>\n"
               "<VTKFile type=\"ImageData\" version=\"0.1\" "
               "byte_order=\"LittleEndian\">\n");
-  image_head(fp, g);
+  image_head(fp, g, NULL);
   for (int f = 0; f < F_N; f++) {
     fprintf(fp,
             "        <DataArray type=\"Float64\" Name=\"%s\" "
@@ -211,7 +245,8 @@ gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e)
 #define RAW_CHUNK 2048
 
 int
-gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, gn_errctx *e)
+gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, const char *notes,
+                    gn_errctx *e)
 {
   int rc = vti_grid_check(g, path, e);
   if (rc != GN_OK)
@@ -242,7 +277,7 @@ gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, gn_errctx *e)
             "<VTKFile type=\"ImageData\" version=\"1.0\" "
             "byte_order=\"%s\" header_type=\"UInt64\">\n",
             gni_host_little_endian() ? "LittleEndian" : "BigEndian");
-    image_head(fp, g);
+    image_head(fp, g, notes);
     for (int f = 0; f < F_N; f++)
       fprintf(fp,
               "        <DataArray type=\"Float64\" Name=\"%s\" "

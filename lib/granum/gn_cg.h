@@ -324,8 +324,13 @@ int gn_cg_write_vti(const gn_cg_grid *g, const char *path, gn_errctx *e);
  * every value the double itself, nothing formatted, the documented nan
  * values kept as nan (binary data holds them; the flags say why), the
  * other refusals as gn_cg_write_vti's.  The arrays are written in place,
- * by seeking: a pipe is refused (GN_EIO, "cannot seek"). */
-int gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path, gn_errctx *e);
+ * by seeking: a pipe is refused (GN_EIO, "cannot seek").  notes (NULL:
+ * none): provenance lines, each ended by '\n' (the last one's optional),
+ * written as the image's FieldData, a String array "provenance" of a
+ * tuple a line (ParaView shows it among the field data; a reader that
+ * does not want it skips it). */
+int gn_cg_write_vti_raw(const gn_cg_grid *g, const char *path,
+                        const char *notes, gn_errctx *e);
 
 /* ---- per-particle quantities (granum particles) ----------------------
  * For each particle p: the number of closed contacts C_p; rattler (fewer

@@ -414,4 +414,52 @@ if mkfifo "$TMPD/p.vti" 2>/dev/null; then
 else
   skip "mkfifo failed"
 fi
+# -o FILE.vti carries the table's provenance (issue 13: before, none): the
+# "# " lines of the same run's table (its command line naming r.tsv for
+# r.vti), one a tuple of the image's FieldData String array "provenance";
+# VTK's own reader (python3-vtk9, when importable) reads the file back with
+# the 13 cell arrays and that array.  On 15f4073 the file had no FieldData.
+if [ -n "$PY" ]; then
+  cat >"$TMPD/prov.py" <<'PY'
+import sys, re
+b = open(sys.argv[1], 'rb').read()
+head = b[:b.index(b'<AppendedData')].decode()
+m = re.search(r'<FieldData>\s*<DataArray type="String" Name="provenance" NumberOfTuples="(\d+)" format="ascii">([^<]*)</DataArray>\s*</FieldData>\s*<Piece', head)
+assert m, head[:400]
+codes = [int(v) for v in m.group(2).split()]
+assert codes and codes[-1] == 0, codes[-5:]
+got = bytes(codes[:-1]).decode().split('\0')
+want = [l[2:].rstrip('\n').replace(sys.argv[3], sys.argv[1]) for l in open(sys.argv[2]) if l.startswith('# ')]
+assert len(got) == int(m.group(1)) and got == want and len(want) >= 7, (got, want)
+try:
+    from vtkmodules.vtkIOXML import vtkXMLImageDataReader
+except ImportError:
+    print(len(got), 'lines; vtk not importable'); sys.exit(0)
+r = vtkXMLImageDataReader(); r.SetFileName(sys.argv[1]); r.Update()
+d = r.GetOutput(); cd = d.GetCellData()
+a = d.GetFieldData().GetAbstractArray('provenance')
+names = sorted(cd.GetArrayName(i) for i in range(cd.GetNumberOfArrays()))
+assert cd.GetNumberOfArrays() == 13 and d.GetNumberOfCells() == int(sys.argv[4]), names
+assert [a.GetValue(i) for i in range(a.GetNumberOfValues())] == want
+print(len(got), 'lines; vtk read', d.GetNumberOfCells(), 'cells,', names)
+PY
+  sed -n '1,118p' "$ex" >"$TMPD/ex1.dump" # its first snapshot (step 0)
+  for cs in "average|--width 0.7 --grid 3,4,2 --average 10:10|$rnd|24" \
+            "one snapshot|--kernel heaviside --profile z:3|$TMPD/ex1.dump|3"; do
+    rm -f "$TMPD/py"
+    IFS='|' read -r name opts file nc <<EOF
+$cs
+EOF
+    # shellcheck disable=SC2086
+    run "$GRANUM" cg $opts -o "$TMPD/r.vti" "$file"
+    good=$rc
+    # shellcheck disable=SC2086
+    [ $good -eq 0 ] && run "$GRANUM" cg $opts -o "$TMPD/r.tsv" "$file" && good=$rc
+    [ $good -eq 0 ] && "$PY" "$TMPD/prov.py" "$TMPD/r.vti" "$TMPD/r.tsv" "$TMPD/r.tsv" "$nc" >"$TMPD/py" 2>&1
+    good=$((good + $?))
+    ok $good "-o FILE.vti ($name): the table's provenance lines as FieldData ($(tail -c 300 "$TMPD/py"))"
+  done
+else
+  skip "python3 not found"
+fi
 done_testing
