@@ -150,17 +150,44 @@ words_missing() {
 # 2 when a value is not a finite decimal number -- NaN, Inf, empty and
 # non-numeric values never pass.
 NUMCHECK=${NUMCHECK:-${top_builddir:?run through make check}/tests/tools/numcheck}
+# The checks go to one `numcheck serve` per test, started here (a fork
+# and exec cost ~2.5 ms of CPU here, and make check made ~840 of them):
+# numchk OP ARG... writes the request on fd 8 and reads the messages (echoed
+# on stderr) and the status from fd 9 -- the same code decides, with the
+# same status and messages as `numcheck OP ARG...`, which it runs instead
+# when an argument holds a newline (the protocol's separator) or the server
+# is not there.  The server runs outside the shell's jobs (a bare `wait`
+# does not wait for it) and ends when the last holder of fd 8 exits.
+nc_on=0
+if mkfifo "$TMPD/nc.in" "$TMPD/nc.out" 2>/dev/null; then
+  ("$NUMCHECK" serve <"$TMPD/nc.in" >"$TMPD/nc.out" 2>/dev/null &)
+  exec 8>"$TMPD/nc.in" 9<"$TMPD/nc.out" && nc_on=1
+fi
+nc_nl='
+'
+numchk() {
+  case $nc_on$* in 1*"$nc_nl"* | 0*) "$NUMCHECK" "$@"; return ;; esac
+  printf '%s\n' "$#" "$@" >&8
+  while IFS= read -r nc_l <&9; do
+    case $nc_l in
+      "status "*) return "${nc_l#status }" ;;
+      *) printf '%s\n' "$nc_l" >&2 ;;
+    esac
+  done
+  nc_on=0 # the server is gone (it never should): by itself from now on
+  "$NUMCHECK" "$@"
+}
 # near A B RELTOL: |A-B| <= RELTOL*max(|B|,1e-300)
-near() { "$NUMCHECK" near "$@"; }
+near() { numchk near "$@"; }
 # near_abs A B TOL: |A-B| <= TOL
-near_abs() { "$NUMCHECK" abs "$@"; }
+near_abs() { numchk abs "$@"; }
 # lt A B, le A B, gt A B, ge A B: A < B, A <= B, A > B, A >= B
-lt() { "$NUMCHECK" lt "$@"; }
-le() { "$NUMCHECK" le "$@"; }
-gt() { "$NUMCHECK" gt "$@"; }
-ge() { "$NUMCHECK" ge "$@"; }
+lt() { numchk lt "$@"; }
+le() { numchk le "$@"; }
+gt() { numchk gt "$@"; }
+ge() { numchk ge "$@"; }
 # finite A...: every A is a finite number
-finite() { "$NUMCHECK" finite "$@"; }
+finite() { numchk finite "$@"; }
 # near_rows RELTOL ABSTOL <PAIRS: at least one line, each "A B" (blank-
 # separated) with |A-B| <= RELTOL*|B| + ABSTOL
 near_rows() { "$NUMCHECK" rows "$@"; }

@@ -54,6 +54,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static int
 number(const char *s, double *x)
@@ -359,8 +360,8 @@ output(double rel, const char *exp_path, const char *got_path, int fold)
   return st;
 }
 
-int
-main(int argc, char **argv)
+static int
+check(int argc, char **argv)
 {
   double a, b, t;
   if (argc < 2)
@@ -441,4 +442,66 @@ main(int argc, char **argv)
     }
   }
   return 0;
+}
+
+/* numcheck serve: the checks of lib.sh, many in one process (lib.sh's
+ * nc: a fork and exec of numcheck cost ~2.5 ms of CPU here, ~840 of them a
+ * make check).  Requests on stdin, each a line holding N and then N lines,
+ * the arguments of one `numcheck ARG...` (a check, not rows or output:
+ * they read stdin and files); after each, its messages and then the line
+ * "status S" on stdout (S the exit status the command would have had).
+ * The fds above stderr are closed: the server holds no pipe of the test's
+ * driver.  It ends at the end of stdin (the test's shell exited). */
+static int
+serve(void)
+{
+  char *line = NULL, **args = NULL;
+  size_t cap = 0, nargs = 0;
+  for (int fd = 3; fd < 1024; fd++)
+    close(fd);
+  if (dup2(1, 2) < 0) /* the messages go with the status */
+    return 2;
+  for (;;) {
+    ssize_t k = getline(&line, &cap, stdin);
+    if (k <= 0)
+      break;
+    char *end;
+    long n = strtol(line, &end, 10);
+    if (end == line || *end != '\n' || n < 1 || n > 100000)
+      return 2; /* not the protocol: the client's fault, stop */
+    for (size_t i = 0; i < nargs; i++)
+      free(args[i + 1]);
+    char **na = realloc(args, (size_t)(n + 2) * sizeof *na);
+    if (!na)
+      return 2;
+    args = na;
+    args[0] = "numcheck";
+    nargs = 0;
+    for (long i = 0; i < n; i++) {
+      k = getline(&line, &cap, stdin);
+      if (k <= 0 || line[k - 1] != '\n')
+        return 2;
+      line[k - 1] = '\0';
+      if (!(args[i + 1] = strdup(line)))
+        return 2;
+      nargs++;
+    }
+    args[n + 1] = NULL;
+    int st = (strcmp(args[1], "rows") == 0 || strcmp(args[1], "output") == 0
+              || strcmp(args[1], "serve") == 0)
+                 ? usage()
+                 : check((int)n + 1, args);
+    printf("status %d\n", st);
+    if (fflush(stdout) != 0)
+      return 2;
+  }
+  return 0;
+}
+
+int
+main(int argc, char **argv)
+{
+  if (argc == 2 && strcmp(argv[1], "serve") == 0)
+    return serve();
+  return check(argc, argv);
 }
