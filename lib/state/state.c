@@ -1,6 +1,7 @@
 /* state.c -- the micro-macro state of a snapshot (see gn_state.h). */
 #include <config.h>
 
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -11,7 +12,261 @@
 #include "core/mem_impl.h"
 #include "core/util_impl.h"
 
+#if defined(__SSE2__) && (!defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD == 0)
+#include <emmintrin.h>
+#define GNI_STATE_SSE2 1
+#endif
+
 #define GN_PI 3.14159265358979323846
+
+/* ---- two doubles at a time, for the contact pass's tensor sums ---------
+ * SSE2's packed operations are the scalar IEEE operations two lanes at a
+ * time (no contraction, no other rounding), so a sum kept in pairs gets
+ * the same bits as element by element; elsewhere a pair of doubles. */
+#ifdef GNI_STATE_SSE2
+typedef __m128d v2;
+static inline v2
+v2_load(const double *p)
+{
+  return _mm_loadu_pd(p);
+}
+static inline v2
+v2_load1(const double *p)
+{
+  return _mm_load_sd(p);
+}
+static inline void
+v2_store(double *p, v2 a)
+{
+  _mm_storeu_pd(p, a);
+}
+static inline void
+v2_store1(double *p, v2 a)
+{
+  _mm_store_sd(p, a);
+}
+static inline v2
+v2_add(v2 a, v2 b)
+{
+  return _mm_add_pd(a, b);
+}
+static inline v2
+v2_sub(v2 a, v2 b)
+{
+  return _mm_sub_pd(a, b);
+}
+static inline v2
+v2_mul(v2 a, v2 b)
+{
+  return _mm_mul_pd(a, b);
+}
+static inline v2
+v2_add1(v2 a, v2 b)
+{
+  return _mm_add_sd(a, b);
+}
+static inline v2
+v2_sub1(v2 a, v2 b)
+{
+  return _mm_sub_sd(a, b);
+}
+static inline v2
+v2_mul1(v2 a, v2 b)
+{
+  return _mm_mul_sd(a, b);
+}
+/* (a.lo, b.lo), (a.hi, b.hi), (a.hi, b.lo) */
+static inline v2
+v2_lolo(v2 a, v2 b)
+{
+  return _mm_unpacklo_pd(a, b);
+}
+static inline v2
+v2_hihi(v2 a, v2 b)
+{
+  return _mm_unpackhi_pd(a, b);
+}
+static inline v2
+v2_hilo(v2 a, v2 b)
+{
+  return _mm_shuffle_pd(a, b, 1);
+}
+static inline double
+v2_lo(v2 a)
+{
+  return _mm_cvtsd_f64(a);
+}
+static inline v2
+v2_set1(double x)
+{
+  return _mm_set1_pd(x);
+}
+#else
+typedef struct {
+  double lo, hi;
+} v2;
+static inline v2
+v2_make(double lo, double hi)
+{
+  v2 r = { lo, hi };
+  return r;
+}
+static inline v2
+v2_load(const double *p)
+{
+  return v2_make(p[0], p[1]);
+}
+static inline v2
+v2_load1(const double *p)
+{
+  return v2_make(p[0], 0);
+}
+static inline void
+v2_store(double *p, v2 a)
+{
+  p[0] = a.lo;
+  p[1] = a.hi;
+}
+static inline void
+v2_store1(double *p, v2 a)
+{
+  p[0] = a.lo;
+}
+static inline v2
+v2_add(v2 a, v2 b)
+{
+  return v2_make(a.lo + b.lo, a.hi + b.hi);
+}
+static inline v2
+v2_sub(v2 a, v2 b)
+{
+  return v2_make(a.lo - b.lo, a.hi - b.hi);
+}
+static inline v2
+v2_mul(v2 a, v2 b)
+{
+  return v2_make(a.lo * b.lo, a.hi * b.hi);
+}
+static inline v2
+v2_add1(v2 a, v2 b)
+{
+  return v2_make(a.lo + b.lo, a.hi);
+}
+static inline v2
+v2_sub1(v2 a, v2 b)
+{
+  return v2_make(a.lo - b.lo, a.hi);
+}
+static inline v2
+v2_mul1(v2 a, v2 b)
+{
+  return v2_make(a.lo * b.lo, a.hi);
+}
+static inline v2
+v2_lolo(v2 a, v2 b)
+{
+  return v2_make(a.lo, b.lo);
+}
+static inline v2
+v2_hihi(v2 a, v2 b)
+{
+  return v2_make(a.hi, b.hi);
+}
+static inline v2
+v2_hilo(v2 a, v2 b)
+{
+  return v2_make(a.hi, b.lo);
+}
+static inline double
+v2_lo(v2 a)
+{
+  return a.lo;
+}
+static inline v2
+v2_set1(double x)
+{
+  return v2_make(x, x);
+}
+#endif
+static inline double
+v2_hi(v2 a)
+{
+  return v2_lo(v2_hihi(a, a));
+}
+
+/* 1 when both lanes of l are non-zero and twice their magnitude is at most
+ * lim's lane: the shortcut test of branch_near, two components at once
+ * (2|x| is |x| + |x| exactly; NaN fails it, as the scalar test). */
+static inline int
+v2_near(v2 l, v2 lim)
+{
+#ifdef GNI_STATE_SSE2
+  __m128d a = _mm_andnot_pd(_mm_set1_pd(-0.0), l);
+  __m128d ok = _mm_and_pd(_mm_cmpneq_pd(l, _mm_setzero_pd()),
+                          _mm_cmple_pd(_mm_add_pd(a, a), lim));
+  return _mm_movemask_pd(ok) == 3;
+#else
+  return l.lo != 0 && l.hi != 0 && 2 * fabs(l.lo) <= lim.lo
+         && 2 * fabs(l.hi) <= lim.hi;
+#endif
+}
+
+/* A tensor of 9 in pairs, row-major: (t0 t1) (t2 t3) (t4 t5) (t6 t7) t8
+ * (in q8's low lane); written out, no loops or arrays, so that the
+ * compiler keeps the pairs in registers. */
+typedef struct {
+  v2 q0, q2, q4, q6, q8;
+} v9;
+
+static inline v9
+v9_load(const double t[9])
+{
+  v9 r = { v2_load(t), v2_load(t + 2), v2_load(t + 4), v2_load(t + 6),
+           v2_load1(t + 8) };
+  return r;
+}
+
+static inline void
+v9_store(double t[9], v9 a)
+{
+  v2_store(t, a.q0);
+  v2_store(t + 2, a.q2);
+  v2_store(t + 4, a.q4);
+  v2_store(t + 6, a.q6);
+  v2_store1(t + 8, a.q8);
+}
+
+/* The products a[r] b[q] of a (x) b, a = (a01, a2), b = (b01, b2) (the
+ * pairs of elements 0 1 and the low lane 2): each the one multiplication
+ * outer_add(t, a, b, 1) and outer_nn make of it (a[r] b[q] and b[q] a[r]
+ * are one product). */
+static inline v9
+v9_outer(v2 a01, v2 a2, v2 b01, v2 b2)
+{
+  v9 r = {
+    v2_mul(v2_lolo(a01, a01), b01),              /* a0b0 a0b1 */
+    v2_mul(a01, v2_lolo(b2, b01)),               /* a0b2 a1b0 */
+    v2_mul(v2_hihi(a01, a01), v2_hilo(b01, b2)), /* a1b1 a1b2 */
+    v2_mul(v2_lolo(a2, a2), b01),                /* a2b0 a2b1 */
+    v2_mul1(a2, b2)                              /* a2b2 */
+  };
+  return r;
+}
+
+static inline v9
+v9_add(v9 t, v9 d)
+{
+  v9 r = { v2_add(t.q0, d.q0), v2_add(t.q2, d.q2), v2_add(t.q4, d.q4),
+           v2_add(t.q6, d.q6), v2_add1(t.q8, d.q8) };
+  return r;
+}
+
+/* t += d in memory */
+static inline void
+v9_add_to(double t[9], v9 d)
+{
+  v9_store(t, v9_add(v9_load(t), d));
+}
 
 void
 gn_state_opts_init(gn_state_opts *o)
@@ -837,11 +1092,15 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
   if (!R && !has_delta && !dump_normal && !rec && near && need_counts
       && (want & all) == all
       && !(s->has & (GN_SNAPSHOT_HAS_BRANCH | GN_SNAPSHOT_HAS_CPOINT))) {
+    /* in pairs (v9): the products of f (x) l and n (x) n made once for
+     * both their sums (sig and the bucket's, fab and the bucket's) */
     const size_t *si = s->i, *sj = s->j;
     const double *x = s->x, *r = s->r, *sf = s->f;
     size_t *count = w->count;
-    const double lx = lim[0], ly = lim[1], lz = lim[2];
-    int have_mu = fb->have_mu;
+    const v2 lxy = v2_load(lim);
+    const double lz = lim[2];
+    int have_mu = fb->have_mu, subnet = fb->subnet;
+    v9 vsig = v9_load(sig), vfab = v9_load(fab), vfabv = v9_load(fabv);
     for (; c < s->m; c++) {
       size_t i = si[c], j = sj[c];
       if (j == GN_SNAPSHOT_NO_PARTICLE)
@@ -851,37 +1110,74 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
       count[i]++;
       count[j]++;
       const double *a = x + 3 * i, *b = x + 3 * j;
-      double l[3] = { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
-      if (!(l[0] != 0 && l[1] != 0 && l[2] != 0 && 2 * fabs(l[0]) <= lx
-            && 2 * fabs(l[1]) <= ly && 2 * fabs(l[2]) <= lz))
+      v2 l01 = v2_sub(v2_load(a), v2_load(b));
+      v2 l2v = v2_sub1(v2_load1(a + 2), v2_load1(b + 2));
+      double l2 = v2_lo(l2v);
+      if (!(v2_near(l01, lxy) && l2 != 0 && 2 * fabs(l2) <= lz)) {
+        double l[3];
         gni_box_min_image(&s->box, a, b, l);
+        l01 = v2_load(l);
+        l2v = v2_load1(l + 2);
+        l2 = l[2];
+      }
+      double l0 = v2_lo(l01), l1 = v2_hi(l01);
       contacts++;
       const double *f = sf + 3 * c;
-      outer_add(sig, f, l, 1.0);
-      double l2 = gn_dot3(l, l); /* unit(), inline */
-      if (!(l2 > 0)) {
+      v2 f01 = v2_load(f), f2 = v2_load1(f + 2);
+      v9 fl = v9_outer(f01, f2, l01, l2v);
+      vsig = v9_add(vsig, fl);
+      double ll = l0 * l0 + l1 * l1 + l2 * l2; /* unit(), inline */
+      if (!(ll > 0)) {
         flags |= GN_STATE_FLAG_ZERO_BRANCH;
         continue;
       }
-      double inv = 1.0 / sqrt(l2);
-      double nv[3] = { l[0] * inv, l[1] * inv, l[2] * inv };
-      outer_nn(fab, nv);
+      double inv = 1.0 / sqrt(ll);
+      v2 vinv = v2_set1(inv);
+      v2 n01 = v2_mul(l01, vinv), n2 = v2_mul1(l2v, vinv);
+      v9 nn = v9_outer(n01, n2, n01, n2);
+      vfab = v9_add(vfab, nn);
       nfab += 1.0;
       double ri = r[i], rj = r[j];
-      outer_add(fabv, nv, nv, ri * ri * ri + rj * rj * rj);
-      double fn = gn_dot3(f, nv);
+      v2 rw = v2_set1(ri * ri * ri + rj * rj * rj);
+      vfabv
+          = v9_add(vfabv, v9_outer(v2_mul(rw, n01), v2_mul1(n2, rw), n01, n2));
+      v2 fn01 = v2_mul(f01, n01);
+      double fn = v2_lo(fn01) + v2_hi(fn01) + v2_lo(v2_mul1(f2, n2));
       fnsum += fn;
       nfn += 1.0;
-      double ftm
-          = have_mu ? ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL) : 0;
+      double ftm = 0;
+      if (have_mu) {
+        double nv[3];
+        v2_store(nv, n01);
+        v2_store1(nv + 2, n2);
+        ftm = ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL);
+      }
       unsigned k = fn_key(fn);
       fn_bucket *bk = fn_bucket_of(fb, k);
       if (!bk)
         return -1;
       if (key)
         key[c] = (uint16_t)k;
-      fn_add(fb, bk, fn, 1.0, ftm, f, l, nv);
+      /* fn_add(fb, bk, fn, 1.0, ftm, f, l, nv) */
+      bk->cnt++;
+      bk->w += 1.0;
+      bk->lo = fn < bk->lo ? fn : bk->lo;
+      bk->hi = fn > bk->hi ? fn : bk->hi;
+      bk->odd |= fn != fn;
+      if (subnet) {
+        v9_add_to(bk->s, fl);
+        v9_add_to(bk->f, nn);
+      }
+      if (have_mu) {
+        if (ftm >= fb->mu * fn * fb->thresh)
+          bk->wsl += 1.0;
+        else
+          bk->wst += 1.0;
+      }
     }
+    v9_store(sig, vsig);
+    v9_store(fab, vfab);
+    v9_store(fabv, vfabv);
   }
   for (; c < s->m; c++) {
     if (key)
