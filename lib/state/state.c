@@ -1522,8 +1522,34 @@ class_pass(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
   class_counts n = k->c; /* in registers: see class_counts */
   int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
   int has_delta = (s->has & GN_SNAPSHOT_HAS_DELTA) != 0;
+  const uint16_t *key = fb->key;
+#ifdef GNI_STATE_SSE2
+  /* the key of the odd bucket when there is one (the threshold's; with
+   * finite forces f_n is never NaN): the keys are scanned 8 at a time
+   * against it, the groups without it skipped; with more, one by one */
+  unsigned odd = FN_NONE, nodd = 0;
+  for (unsigned top = 0; top < FN_TOP && nodd < 2; top++) {
+    if (fb->map[top] < 0)
+      continue;
+    const fn_bucket *blk = fb->pool + (size_t)fb->map[top] * FN_SUB;
+    for (unsigned q = 0; q < FN_SUB; q++)
+      if (blk[q].odd && nodd++ == 0)
+        odd = (top << FN_SUB_BITS) | q;
+  }
+  const __m128i k0 = _mm_set1_epi16((short)odd);
+#endif
   for (size_t c = 0; c < s->m; c++) {
-    if (!fn_odd(fb, fb->key[c]))
+#ifdef GNI_STATE_SSE2
+    if (nodd == 1 && c % 8 == 0) {
+      while (c + 8 <= s->m
+             && !_mm_movemask_epi8(_mm_cmpeq_epi16(
+                 _mm_loadu_si128((const __m128i *)(key + c)), k0)))
+        c += 8;
+      if (c >= s->m)
+        break;
+    }
+#endif
+    if (!fn_odd(fb, key[c]))
       continue;
     if (has_delta && s->delta[c] < 0)
       continue;
