@@ -327,6 +327,26 @@ ax_index(const cg_axis *ax, long k)
   return k >= 0 && k < ax->n ? k : -1;
 }
 
+/* ax_index of the raw cells k0, k0 + 1, ..., k0 + n - 1 into map[0..n):
+ * one modulo for the first (the others step on from it), so the same
+ * indices without a division a cell. */
+static void
+ax_map(const cg_axis *ax, long k0, long n, long *map)
+{
+  if (n <= 0)
+    return;
+  if (!ax->wrap) {
+    for (long k = 0; k < n; k++)
+      map[k] = k0 + k >= 0 && k0 + k < ax->n ? k0 + k : -1;
+    return;
+  }
+  long r = ax_index(ax, k0);
+  for (long k = 0; k < n; k++) {
+    map[k] = r;
+    r = r + 1 == ax->n ? 0 : r + 1;
+  }
+}
+
 /* The cell-mean weights of axis ax at x between the raw cells k0..k1,
  * whose edges lo + k h lie within (x - c, x + c]: the outer edges' cdf are
  * 0 and 1 without evaluating them, so the weights telescope to 1 and cost
@@ -1430,8 +1450,7 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   map[1] = map[0] + nk[0];
   map[2] = map[1] + nk[1];
   for (int a = 0; a < 3; a++)
-    for (long k = 0; k < nk[a]; k++)
-      map[a][k] = ax_index(&ax[a], kmin[a] + k);
+    ax_map(&ax[a], kmin[a], nk[a], map[a]);
 #ifdef CG_AVX2
   if (cg_avx2()) {
     scatter_block_avx2(g, blk, map, nk, sx, T, off);
