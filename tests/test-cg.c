@@ -1287,19 +1287,24 @@ branch_inline(void)
   }
 }
 
-/* The deposit kernels' AVX2 paths (gcell_weights_avx2, cg_contract_avx2:
- * chosen at run time) against their SSE2 and scalar paths (gni_cg_simd =
- * 0): the contact stress of every cell bit for bit, on random branch
- * vectors (many nodes a contact) with 3 to 8 cells a node along each axis
- * (mm = 4 to 9: the x count 3 and 4 of cg_contract_avx2 and the general
- * one) and a Gaussian of cut 3; on a processor without AVX2 both runs take
- * the same path (said in a diagnostic). */
+/* The deposit kernels' AVX-512 and AVX2 paths (gcell_weights_avx512,
+ * gcell_weights_avx2, cg_contract_avx2: chosen at run time) against their
+ * SSE2 and scalar paths (gni_cg_simd = 2, 1 against 0): the contact stress
+ * of every cell bit for bit, on random branch vectors (many nodes a
+ * contact, groups of 8 and 4 nodes and the padded last ones) with 3 to 8
+ * cells a node along each axis (mm = 4 to 9: the x count 3 and 4 of
+ * cg_contract_avx2 and the general one) and a Gaussian of cut 3; on a
+ * processor without AVX-512 or AVX2 the runs take the paths it has (said
+ * in a diagnostic). */
 static void
 simd_paths(void)
 {
 #if defined(__x86_64__) && defined(__GNUC__)
   if (!__builtin_cpu_supports("avx2"))
-    tap_diag("simd: no AVX2 here, both runs take the SSE2 path");
+    tap_diag("simd: no AVX2 here, every run takes the SSE2 path");
+  else if (!__builtin_cpu_supports("avx512f")
+           || !__builtin_cpu_supports("avx512dq"))
+    tap_diag("simd: no AVX-512 F and DQ here, level 2 runs the AVX2 path");
 #endif
   static const struct {
     double w;
@@ -1308,19 +1313,21 @@ simd_paths(void)
              { 0.3, { 7, 7, 8 } },    /* mm 5 */
              { 0.3, { 12, 11, 13 } }, /* mm 7 */
              { 0.5, { 4, 7, 12 } } }; /* mm 5, 6, 9 */
-  for (size_t q = 0; q < sizeof cf / sizeof cf[0]; q++) {
+  for (size_t q = 0; q < 2 * (sizeof cf / sizeof cf[0]); q++) {
+    int level = q % 2 ? 1 : 2;
+    const char *path = level == 2 ? "AVX-512" : "AVX2";
     double L[3] = { 5.0, 5.3, 5.6 };
     gn_snapshot s;
     random_snapshot(&s, 80, 400, 0, L);
     gn_cg_opts o;
     gn_cg_opts_init(&o);
-    o.width = cf[q].w;
+    o.width = cf[q / 2].w;
     for (int a = 0; a < 3; a++)
-      o.n[a] = cf[q].n[a];
+      o.n[a] = cf[q / 2].n[a];
     o.want = GN_CG_WANT_CONTACT;
     gn_cg_grid ga, gb;
     gn_errctx e;
-    gni_cg_simd = 1;
+    gni_cg_simd = level;
     int rc = gn_cg_grid_init(&ga, &o, &s.box, &e);
     if (rc == GN_OK)
       rc = gn_cg_add(&ga, &s, NULL, &e);
@@ -1329,8 +1336,8 @@ simd_paths(void)
       rc = gn_cg_grid_init(&gb, &o, &s.box, &e);
     if (rc == GN_OK)
       rc = gn_cg_add(&gb, &s, NULL, &e);
-    gni_cg_simd = 1;
-    if (!tap_ok(rc == GN_OK, "simd: w %g, two grids", cf[q].w)) {
+    gni_cg_simd = 2;
+    if (!tap_ok(rc == GN_OK, "simd: %s, w %g, two grids", path, o.width)) {
       tap_diag("%s", e.msg);
       gn_snapshot_free(&s);
       continue;
@@ -1350,9 +1357,9 @@ simd_paths(void)
       }
     }
     tap_ok(bad == 0 && nonzero > ga.ncell,
-           "simd: w %g on %zux%zux%zu cells: the AVX2 paths' contact stress "
+           "simd: w %g on %zux%zux%zu cells: the %s paths' contact stress "
            "= the SSE2 paths', %zu values bit for bit (%zu not 0), %zu differ",
-           cf[q].w, cf[q].n[0], cf[q].n[1], cf[q].n[2], same, nonzero, bad);
+           o.width, o.n[0], o.n[1], o.n[2], path, same, nonzero, bad);
     /* and the cells' mean is the global contact stress sum f l / V */
     double ref[9] = { 0 }, V = L[0] * L[1] * L[2];
     for (size_t c = 0; c < s.m; c++)
@@ -1366,9 +1373,9 @@ simd_paths(void)
       big = fabs(ref[t]) > big ? fabs(ref[t]) : big;
     }
     near(err, 0, 0, 1e-13 * big,
-         "simd: w %g: the cells' mean contact stress "
+         "simd: %s, w %g: the cells' mean contact stress "
          "= sum f l / V (%g of the largest)",
-         cf[q].w, err / big);
+         path, o.width, err / big);
     gn_cg_grid_free(&ga);
     gn_cg_grid_free(&gb);
     gn_snapshot_free(&s);

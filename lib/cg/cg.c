@@ -11,10 +11,10 @@
 #endif
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
-#define CG_AVX2 1 /* gcell_weights_avx2, cg_contract_avx2: at run time */
+#define CG_AVX2 1 /* the AVX2 and AVX-512 kernels: chosen at run time */
 #endif
 
-int gni_cg_simd = 1;
+int gni_cg_simd = 2;
 
 #include <granum/gn_cg.h>
 #include <granum/gn_state.h>
@@ -456,6 +456,7 @@ gcell_points(const cg_axis *ax, double x0, double l, const double *s, size_t nn,
 
 #ifdef CG_AVX2
 static int cg_avx2(void);
+static int cg_avx512(void);
 
 /* The 4 x 4 transpose of rows r0..r3 (lane j of column c = row j's c). */
 static inline __attribute__((always_inline, target("avx2"))) void
@@ -610,6 +611,185 @@ gcell_weights_avx2(const cg_axis *ax, double x0, double l, const double *s,
     return gcell_points4(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, mm - 2);
   }
 }
+
+/* gcell_points4 eight points at a time by AVX-512 (F and DQ): the same
+ * operations on each point in the same order, so the same bits (floor by
+ * roundscale toward -inf, max and min for the clamps, a truncation for the
+ * table's index, no fused multiply-add).  The eight cubics of an edge are
+ * read as eight rows of the table (32 bytes each, two rows a register)
+ * and transposed; when ne + 1 is 3 or 4 the weights are transposed into
+ * the points' rows too (rows of 4 then 0 in slot mm - 1, as
+ * gcell_points4).  The last nn % 8 points go as a group of eight padded
+ * with copies of the last point (only the real ones stored); a group of
+ * which one point spans more than ne edges by gcell_points. */
+static inline __attribute__((always_inline, target("avx512f,avx512dq"))) int
+gcell_points8(const cg_axis *ax, double x0, double l, const double *s,
+              size_t nn, int mm, double *w, long *k0, long *m, long *lo,
+              long *hi, const int ne)
+{
+  long kl = LONG_MAX, kh = LONG_MIN;
+  int uniform = 1;
+  const __m512d vx0 = _mm512_set1_pd(x0), vl = _mm512_set1_pd(l),
+                vc = _mm512_set1_pd(ax->c), vbase = _mm512_set1_pd(ax->lo),
+                vhinv = _mm512_set1_pd(ax->hinv), vh = _mm512_set1_pd(ax->h),
+                vtinv = _mm512_set1_pd(ax->tinv), vtmax = _mm512_set1_pd(GTAB),
+                zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1),
+                vne = _mm512_set1_pd(ne);
+  /* the 4 x 4 transposes within each half (t0, t2 -> coefficient 0, 2) */
+  const __m512i lohalf = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0),
+                hihalf = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  /* four weight vectors to eight rows of 4: pairs, then rows two at a time */
+  const __m512i pair_lo = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0),
+                pair_hi = _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4),
+                rows_lo = _mm512_set_epi64(11, 10, 3, 2, 9, 8, 1, 0),
+                rows_hi = _mm512_set_epi64(15, 14, 7, 6, 13, 12, 5, 4);
+  const double *ptab = ax->ptab;
+  double tmp[8 * CG_MAXW], sp[8];
+  for (size_t k = 0; k < nn; k += 8) {
+    size_t nk = nn - k < 8 ? nn - k : 8;
+    __mmask8 live = (__mmask8)((1u << nk) - 1);
+    __m512d sv;
+    if (nk == 8) {
+      sv = _mm512_loadu_pd(s + k);
+    } else {
+      for (size_t j = 0; j < 8; j++)
+        sp[j] = s[k + (j < nk ? j : nk - 1)];
+      sv = _mm512_loadu_pd(sp);
+    }
+    __m512d x = _mm512_sub_pd(vx0, _mm512_mul_pd(sv, vl));
+    __m512d fa = _mm512_roundscale_pd(
+        _mm512_mul_pd(_mm512_sub_pd(_mm512_sub_pd(x, vc), vbase), vhinv),
+        _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    __m512d fb = _mm512_roundscale_pd(
+        _mm512_mul_pd(_mm512_sub_pd(_mm512_add_pd(x, vc), vbase), vhinv),
+        _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    /* every point within ne edges (and no NaN) */
+    if (_mm512_cmp_pd_mask(_mm512_sub_pd(fb, fa), vne, _CMP_LE_OQ) != 0xff) {
+      long l8 = 0, h8 = -1;
+      uniform &= gcell_points(ax, x0, l, s + k, nk, mm, w + k * (size_t)mm,
+                              k0 + k, m + k, &l8, &h8, ne);
+      kl = l8 < kl ? l8 : kl;
+      kh = h8 > kh ? h8 : kh;
+      continue;
+    }
+    __m512d prev = zero, wv[4] = { zero, zero, zero, zero };
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+    for (int e = 0; e < ne; e++) {
+      __m512d u = _mm512_sub_pd(
+          _mm512_add_pd(
+              vbase,
+              _mm512_mul_pd(_mm512_add_pd(fa, _mm512_set1_pd(e + 1)), vh)),
+          x);
+      __m512d t = _mm512_mul_pd(_mm512_add_pd(u, vc), vtinv);
+      t = _mm512_min_pd(_mm512_max_pd(t, zero), vtmax);
+      __m256i q = _mm512_cvttpd_epi32(t);
+      __m512d th = _mm512_sub_pd(t, _mm512_cvtepi32_pd(q));
+      __m256i i4 = _mm256_slli_epi32(q, 2);
+      __m128i ilo = _mm256_castsi256_si128(i4),
+              ihi = _mm256_extracti128_si256(i4, 1);
+      __m512d r0 = _mm512_insertf64x4(
+                  _mm512_castpd256_pd512(
+                      _mm256_loadu_pd(ptab + _mm_cvtsi128_si32(ilo))),
+                  _mm256_loadu_pd(ptab + _mm_cvtsi128_si32(ihi)), 1),
+              r1 = _mm512_insertf64x4(
+                  _mm512_castpd256_pd512(
+                      _mm256_loadu_pd(ptab + _mm_extract_epi32(ilo, 1))),
+                  _mm256_loadu_pd(ptab + _mm_extract_epi32(ihi, 1)), 1),
+              r2 = _mm512_insertf64x4(
+                  _mm512_castpd256_pd512(
+                      _mm256_loadu_pd(ptab + _mm_extract_epi32(ilo, 2))),
+                  _mm256_loadu_pd(ptab + _mm_extract_epi32(ihi, 2)), 1),
+              r3 = _mm512_insertf64x4(
+                  _mm512_castpd256_pd512(
+                      _mm256_loadu_pd(ptab + _mm_extract_epi32(ilo, 3))),
+                  _mm256_loadu_pd(ptab + _mm_extract_epi32(ihi, 3)), 1);
+      __m512d t0 = _mm512_unpacklo_pd(r0, r1), t1 = _mm512_unpackhi_pd(r0, r1),
+              t2 = _mm512_unpacklo_pd(r2, r3), t3 = _mm512_unpackhi_pd(r2, r3);
+      __m512d p0 = _mm512_permutex2var_pd(t0, lohalf, t2),
+              p1 = _mm512_permutex2var_pd(t1, lohalf, t3),
+              p2 = _mm512_permutex2var_pd(t0, hihalf, t2),
+              p3 = _mm512_permutex2var_pd(t1, hihalf, t3);
+      __m512d next = _mm512_add_pd(
+          _mm512_mul_pd(
+              _mm512_add_pd(
+                  _mm512_mul_pd(_mm512_add_pd(_mm512_mul_pd(p3, th), p2), th),
+                  p1),
+              th),
+          p0);
+      if (ne <= 3)
+        wv[e] = _mm512_sub_pd(next, prev);
+      else
+        _mm512_storeu_pd(tmp + 8 * e, _mm512_sub_pd(next, prev));
+      prev = next;
+    }
+    double *wk = w + k * (size_t)mm;
+    if (ne <= 3) {
+      /* the points' rows: ne + 1 weights, then 0 (slot mm - 1) */
+      wv[ne] = _mm512_sub_pd(one, prev);
+      __m512d a0 = _mm512_permutex2var_pd(wv[0], pair_lo, wv[1]),
+              b0 = _mm512_permutex2var_pd(wv[2], pair_lo, wv[3]),
+              a1 = _mm512_permutex2var_pd(wv[0], pair_hi, wv[1]),
+              b1 = _mm512_permutex2var_pd(wv[2], pair_hi, wv[3]);
+      __m512d r2[4] = { _mm512_permutex2var_pd(a0, rows_lo, b0),
+                        _mm512_permutex2var_pd(a0, rows_hi, b0),
+                        _mm512_permutex2var_pd(a1, rows_lo, b1),
+                        _mm512_permutex2var_pd(a1, rows_hi, b1) };
+      if (mm == 4 && nk == 8) { /* the eight rows side by side */
+        _mm512_storeu_pd(wk, r2[0]);
+        _mm512_storeu_pd(wk + 8, r2[1]);
+        _mm512_storeu_pd(wk + 16, r2[2]);
+        _mm512_storeu_pd(wk + 24, r2[3]);
+      } else {
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 8
+#endif
+        for (size_t j = 0; j < nk; j++) {
+          __m512d rr = r2[j >> 1];
+          _mm256_storeu_pd(wk + j * (size_t)mm,
+                           (j & 1) ? _mm512_extractf64x4_pd(rr, 1)
+                                   : _mm512_castpd512_pd256(rr));
+        }
+        for (size_t j = 0; ne == 3 && j < nk; j++)
+          wk[j * (size_t)mm + 4] = 0;
+      }
+    } else {
+      _mm512_storeu_pd(tmp + 8 * ne, _mm512_sub_pd(one, prev));
+      for (size_t j = 0; j < nk; j++) {
+        double *wj = wk + j * (size_t)mm;
+        for (int e = 0; e <= ne; e++)
+          wj[e] = tmp[8 * e + j];
+        wj[mm - 1] = 0; /* as gcell_points */
+      }
+    }
+    _mm512_mask_storeu_epi64(k0 + k, live, _mm512_cvttpd_epi64(fa));
+    _mm512_mask_storeu_epi64(m + k, live, _mm512_set1_epi64(ne + 1));
+    /* the lowest and highest first cell (the padding copies a real one) */
+    long a0 = (long)_mm512_reduce_min_pd(fa),
+         a1 = (long)_mm512_reduce_max_pd(fa);
+    kl = a0 < kl ? a0 : kl;
+    kh = a1 + ne > kh ? a1 + ne : kh;
+  }
+  *lo = nn > 0 ? kl : 0;
+  *hi = nn > 0 ? kh : -1;
+  return uniform;
+}
+
+static __attribute__((target("avx512f,avx512dq"))) int
+gcell_weights_avx512(const cg_axis *ax, double x0, double l, const double *s,
+                     size_t nn, int mm, double *w, long *k0, long *m, long *lo,
+                     long *hi)
+{
+  switch (mm - 2) {
+  case 2:
+    return gcell_points8(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, 2);
+  case 3:
+    return gcell_points8(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, 3);
+  default:
+    return gcell_points8(ax, x0, l, s, nn, mm, w, k0, m, lo, hi, mm - 2);
+  }
+}
 #endif
 
 /* ax_weights of a Gaussian cell-mean axis at the nn points x0 - s[k] l,
@@ -631,6 +811,8 @@ gcell_weights(const cg_axis *ax, double x0, double l, const double *s,
               long *hi)
 {
 #ifdef CG_AVX2
+  if (nn >= 4 && mm >= 4 && cg_avx512())
+    return gcell_weights_avx512(ax, x0, l, s, nn, mm, w, k0, m, lo, hi);
   if (nn >= 4 && mm >= 4 && cg_avx2())
     return gcell_weights_avx2(ax, x0, l, s, nn, mm, w, k0, m, lo, hi);
 #endif
@@ -1210,7 +1392,15 @@ cg_contract_avx2(const cg_nodes *cn, double *blk, int yz3)
 static int
 cg_avx2(void)
 {
-  return gni_cg_simd && __builtin_cpu_supports("avx2");
+  return gni_cg_simd >= 1 && __builtin_cpu_supports("avx2");
+}
+
+/* and the AVX-512 paths (F and DQ; gni_cg_simd 2) */
+static int
+cg_avx512(void)
+{
+  return gni_cg_simd >= 2 && __builtin_cpu_supports("avx512f")
+         && __builtin_cpu_supports("avx512dq");
 }
 #endif
 

@@ -2,9 +2,10 @@
 #ifndef GRANUM_CG_IMPL_H
 #define GRANUM_CG_IMPL_H
 
-/* 1 (the default): the deposit kernels run their AVX2 paths when the
- * processor has AVX2 (asked once, __builtin_cpu_supports); 0: the SSE2
- * and scalar paths only.  Both give the same bits (tests/test-cg.c). */
+/* 2 (the default): the deposit kernels run their AVX-512 paths when the
+ * processor has AVX-512 F and DQ, else their AVX2 paths when it has AVX2
+ * (__builtin_cpu_supports); 1: the AVX2 paths at most; 0: the SSE2 and
+ * scalar paths only.  All give the same bits (tests/test-cg.c). */
 extern int gni_cg_simd;
 
 #endif
