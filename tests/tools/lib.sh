@@ -177,6 +177,54 @@ numchk() {
   nc_on=0 # the server is gone (it never should): by itself from now on
   "$NUMCHECK" "$@"
 }
+# grep: `grep -q[FEvix] [-e] PATTERN FILE...` (FILEs regular files; x
+# only with F), ~650 of make check's 1217 greps, is decided by the server
+# (numcheck.c's grepq: glibc's regcomp, ASCII text only); any other form,
+# or one the server leaves to grep (status 3: a byte not ASCII, a NUL, an
+# empty or refused expression, a file over 4 MB), runs grep itself.
+# GN_GREP_VERIFY=FILE: both decide each such grep, and where they differ a
+# line is appended to FILE (grep's status is the one used).
+grep() {
+  gq_f= gq_p= gq_e= gq_dd=
+  while [ $# -gt 0 ]; do
+    case $1 in
+      --) gq_dd=1; shift; break ;;
+      -e) [ -z "$gq_e" ] && [ $# -ge 2 ] || break
+          gq_p=$2 gq_e=1; shift 2 ;;
+      -*[!qFEvix]* | -) break ;;
+      -?*) gq_f=$gq_f${1#-}; shift ;;
+      *) break ;;
+    esac
+  done
+  case $gq_dd$gq_e${1-} in
+    -*) # an option not decided here (or a second -e): grep with them all
+      if [ -n "$gq_e" ]; then command grep ${gq_f:+"-$gq_f"} -e "$gq_p" "$@"
+      else command grep ${gq_f:+"-$gq_f"} "$@"; fi
+      return ;;
+  esac
+  if [ -z "$gq_e" ]; then
+    [ $# -gt 0 ] || { command grep ${gq_f:+"-$gq_f"} ${gq_dd:+--}; return; }
+    gq_p=$1; shift
+  fi
+  gq_ok=$nc_on$#
+  case $gq_f in *q*) ;; *) gq_ok=0 ;; esac
+  case $gq_p in *"$nc_nl"*) gq_ok=0 ;; esac
+  for gq_a; do
+    case $gq_a in -*) gq_ok=0 ;; esac
+    [ -f "$gq_a" ] || gq_ok=0
+  done
+  case $gq_ok in
+    1[1-9]*)
+      numchk grepq "$gq_f" "$gq_p" "$@"; gq_st=$?
+      if [ "$gq_st" != 3 ] && [ -z "${GN_GREP_VERIFY-}" ]; then return "$gq_st"; fi ;;
+    *) gq_st=3 ;;
+  esac
+  command grep ${gq_f:+"-$gq_f"} -e "$gq_p" -- "$@"; gq_g=$?
+  [ "$gq_st" = 3 ] || [ "$gq_st" = "$gq_g" ] \
+    || printf '%s\n' "grep -$gq_f -e '$gq_p' $*: server $gq_st, grep $gq_g" >>"$GN_GREP_VERIFY"
+  return "$gq_g"
+}
+
 # near A B RELTOL: |A-B| <= RELTOL*max(|B|,1e-300)
 near() { numchk near "$@"; }
 # near_abs A B TOL: |A-B| <= TOL

@@ -55,6 +55,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <regex.h>
+#include <strings.h>
+#include <sys/stat.h>
 
 static int
 number(const char *s, double *x)
@@ -444,6 +447,110 @@ check(int argc, char **argv)
   return 0;
 }
 
+/* grepq FLAGS PATTERN FILE... (numcheck serve only): the status of
+ * `grep -q[FLAGS] PATTERN FILE...` (0 a line selected, 1 none) for what
+ * lib.sh's grep sends here: FLAGS among q F E v i x (x only with F), every
+ * FILE a regular file.  3: "not decided here, run grep" -- the text or the
+ * pattern has a byte that is not ASCII (grep's multibyte rules) or a NUL
+ * (its binary files), a file is larger than 4 MB or unreadable, the
+ * regular expression is empty or regcomp refuses it (grep's own rules for
+ * such patterns differ), or a flag is not one of these.  A line is what
+ * grep takes for one: the text between newlines, the last one without its
+ * newline too.  The expressions are glibc's regcomp BRE/ERE, the library
+ * GNU grep's matchers are specified by. */
+static int
+ascii_only(const char *p, size_t n)
+{
+  for (size_t i = 0; i < n; i++)
+    if (p[i] == '\0' || (unsigned char)p[i] >= 0x80)
+      return 0;
+  return 1;
+}
+
+static int
+grepq(const char *flags, const char *pat, char **files, int nfiles)
+{
+  int F = 0, E = 0, v = 0, icase = 0, x = 0;
+  for (const char *f = flags; *f; f++)
+    switch (*f) {
+    case 'q':
+      break;
+    case 'F':
+      F = 1;
+      break;
+    case 'E':
+      E = 1;
+      break;
+    case 'v':
+      v = 1;
+      break;
+    case 'i':
+      icase = 1;
+      break;
+    case 'x':
+      x = 1;
+      break;
+    default:
+      return 3;
+    }
+  size_t plen = strlen(pat);
+  if ((x && !F) || (!F && plen == 0) || !ascii_only(pat, plen) || nfiles < 1)
+    return 3;
+  regex_t re;
+  if (!F
+      && regcomp(&re, pat,
+                 (E ? REG_EXTENDED : 0) | (icase ? REG_ICASE : 0) | REG_NOSUB)
+             != 0)
+    return 3;
+  int st = 1;
+  char *buf = NULL;
+  for (int k = 0; k < nfiles && st == 1; k++) {
+    FILE *fp = fopen(files[k], "rb");
+    struct stat sb;
+    if (!fp || fstat(fileno(fp), &sb) != 0 || !S_ISREG(sb.st_mode)
+        || sb.st_size > 4 * 1024 * 1024) {
+      if (fp)
+        fclose(fp);
+      st = 3;
+      break;
+    }
+    size_t n = (size_t)sb.st_size;
+    free(buf);
+    buf = malloc(n + 1);
+    size_t got = buf ? fread(buf, 1, n, fp) : 0;
+    int more = buf && getc(fp) != EOF; /* it grew while read */
+    fclose(fp);
+    if (!buf || got != n || more || !ascii_only(buf, n)) {
+      st = 3;
+      break;
+    }
+    buf[n] = '\0';
+    for (char *l = buf; l < buf + n;) {
+      char *e = strchr(l, '\n');
+      if (e)
+        *e = '\0';
+      int m;
+      if (F && x)
+        m = (icase ? strcasecmp(l, pat) : strcmp(l, pat)) == 0;
+      else if (F)
+        m = (icase ? strcasestr(l, pat) : strstr(l, pat)) != NULL;
+      else
+        m = regexec(&re, l, 0, NULL, 0) == 0;
+      if (m != v) {
+        st = 0;
+        break;
+      }
+      if (!e)
+        break;
+      l = e + 1;
+    }
+  }
+  free(buf);
+  if (!F)
+    regfree(&re);
+  return st;
+}
+
 /* numcheck serve: the checks of lib.sh, many in one process (lib.sh's
  * nc: a fork and exec of numcheck cost ~2.5 ms of CPU here, ~840 of them a
  * make check).  Requests on stdin, each a line holding N and then N lines,
@@ -487,10 +594,14 @@ serve(void)
       nargs++;
     }
     args[n + 1] = NULL;
-    int st = (strcmp(args[1], "rows") == 0 || strcmp(args[1], "output") == 0
-              || strcmp(args[1], "serve") == 0)
-                 ? usage()
-                 : check((int)n + 1, args);
+    int st;
+    if (strcmp(args[1], "grepq") == 0)
+      st = n >= 4 ? grepq(args[2], args[3], args + 4, (int)n - 3) : 3;
+    else if (strcmp(args[1], "rows") == 0 || strcmp(args[1], "output") == 0
+             || strcmp(args[1], "serve") == 0)
+      st = usage();
+    else
+      st = check((int)n + 1, args);
     printf("status %d\n", st);
     if (fflush(stdout) != 0)
       return 2;
