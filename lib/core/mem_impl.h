@@ -14,8 +14,11 @@
 
 #include <stddef.h>
 
-/* From this size up, huge-page blocks (smaller: realloc). */
-#define GNI_MEM_BIG ((size_t)2 << 20)
+/* From this size up, huge-page blocks (smaller: realloc).  512 KiB: an
+ * array of 0.5 to 2 MiB (the validation's and gn_state's per-particle
+ * ones) took 128 to 512 faults, each some 10 us in a virtual machine
+ * (issue 15), for at most 1.5 MiB more memory a block. */
+#define GNI_MEM_BIG ((size_t)512 << 10)
 
 /* Resize the array *p of old_bytes (its contents, the first
  * min(old_bytes, new_bytes) bytes, kept) to new_bytes: GN_OK, or

@@ -22,6 +22,7 @@
 #include "io/text_impl.h"
 #include "core/gzin_impl.h"
 #include "core/error_impl.h"
+#include "core/mem_impl.h"
 
 struct gni_text {
   gzFile gz;
@@ -43,7 +44,10 @@ struct gni_text {
  * (tests/fuzz/run.sh) makes them small, which exercises the growth paths
  * and saves a large allocation per execution. */
 #ifndef GNI_TEXT_BUF0
-#define GNI_TEXT_BUF0 (1 << 20)
+/* with its pad, one 2 MiB block of gni_mem_grow: a huge page, one page
+ * fault where 4 KiB pages took 256 a MiB (some 10 us each in a virtual
+ * machine) */
+#define GNI_TEXT_BUF0 (((size_t)2 << 20) - GNI_TEXT_PAD)
 #endif
 #ifndef GNI_TEXT_GZBUF
 #define GNI_TEXT_GZBUF (1 << 18)
@@ -75,7 +79,12 @@ gni_text_open(gni_text **tp, const char *path, gn_errctx *e)
   t->cap = GNI_TEXT_BUF0;
   t->nul = SIZE_MAX;
   t->lastnl = SIZE_MAX;
-  t->buf = calloc(1, t->cap + GNI_TEXT_PAD);
+  void *b = NULL;
+  if (gni_mem_grow(&b, 0, t->cap + GNI_TEXT_PAD) != GN_OK)
+    b = NULL;
+  t->buf = b;
+  if (t->buf)
+    memset(t->buf, 0, GNI_TEXT_PAD); /* the pad after no data */
   if (!t->buf) {
     gzclose(t->gz);
     free(t);
@@ -160,8 +169,8 @@ fill(gni_text *t, gn_errctx *e)
     if (t->cap > SIZE_MAX / 2)
       return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
                           "line too long");
-    char *b = realloc(t->buf, 2 * t->cap + GNI_TEXT_PAD);
-    if (!b)
+    void *b = t->buf;
+    if (gni_mem_grow(&b, t->end, 2 * t->cap + GNI_TEXT_PAD) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, t->path, t->lineno + 1,
                           "out of memory");
     t->buf = b;
