@@ -742,176 +742,340 @@ main(void)
            got, nlines, wrong, first);
     tu_rmtree(dir);
   }
+  /* every row reader the processor has (gni_text_simd: 2 AVX-512, 1
+   * SSE2), each against gni_text_line + gni_text_row */
+  for (int lvl = 2; lvl >= 1; lvl--) {
+    int in_use = gni_text_simd(lvl);
+    printf("# row reader %d (asked %d)\n", in_use, lvl);
+    {
+      /* gni_text_fast_row against gni_text_line + gni_text_row on a 3 MB
+       * file of rows (across the 1 MB buffer's refills) of 1..8 columns:
+       * short fields mostly, with long ones (%.17g), exponents, 9 to 14
+       * digits before or after a point, integers of 1..9 digits with a sign
+       * or none and leading zeros (-0, +007), "\r\n" ends,
+       * rows of a field fewer or more, a non-number, blank and ITEM: lines,
+       * leading and trailing blanks; read twice, once by gni_text_fast_row
+       * falling back to the pair where it gives 1, once by the pair alone:
+       * the same codes, values (bits), columns and line numbers on every
+       * line, and a fast row pushed back comes back NUL-terminated. */
+      char dir[512];
+      tu_scratch(dir, sizeof dir, "test-io-parse");
+      const char *path = tu_path(dir, "rows.txt");
+      FILE *f = fopen(path, "w");
+      if (!f)
+        return 99;
+      size_t total = 0, nrow = 0;
+      while (total < 3000000) {
+        char l[400];
+        int n = 0;
+        uint64_t kind = next() % 64;
+        if (kind == 0) {
+          n = sprintf(l, "ITEM: ATOMS id x");
+        } else if (kind == 1) {
+          n = sprintf(l, "%s", (next() & 1) ? "" : "   ");
+        } else {
+          size_t nf = 4 + (kind == 2) - (kind == 3);
+          for (size_t q = 0; q < nf; q++) {
+            uint64_t u = next() % 40;
+            double x = (double)(int64_t)next() / 9.2233720368547758e18
+                       * pow(10.0, (double)(next() % 12) - 6.0);
+            n += sprintf(l + n, "%s",
+                         q == 0         ? ((next() % 8) ? "" : "  ")
+                         : (next() % 4) ? " "
+                                        : "\t ");
+            if (u == 0)
+              n += sprintf(l + n, "%.17g", x);
+            else if (u == 1)
+              n += sprintf(l + n, "x%g", x);
+            else if (u == 2) /* 9 to 14 decimals: over 8 a side */
+              n += sprintf(l + n, "%.*f", 9 + (int)(next() % 6), fmod(x, 10.0));
+            else if (u == 3) /* 9 to 14 digits before the point */
+              n += sprintf(l + n, "%lld%s",
+                           (long long)(next() % 100000000000000u),
+                           (next() & 1) ? ".5" : "");
+            else if (u < 8) { /* a sign or none, 1..9 digits (the 8-digit
+                               * integer path and one past it), leading
+                               * zeros likely: "-0", "+007" */
+              static const char dg[] = "0123456789000999";
+              uint64_t w = next();
+              if (w % 3)
+                l[n++] = w % 3 == 1 ? '-' : '+';
+              for (int nd = 1 + (int)(next() % 9); nd > 0; nd--)
+                l[n++] = dg[next() % (sizeof dg - 1)];
+              l[n] = '\0';
+            } else if (u < 20)
+              n += sprintf(l + n, "%ld", (long)(next() % 10000000));
+            else if (u < 30)
+              n += sprintf(l + n, "%.8f", x);
+            else
+              n += sprintf(l + n, "%g", x);
+          }
+          if (!(next() % 8))
+            n += sprintf(l + n, "  ");
+        }
+        fwrite(l, 1, (size_t)n, f);
+        fputs(next() % 16 ? "\n" : "\r\n", f);
+        total += (size_t)n + 1;
+        nrow++;
+      }
+      fclose(f);
+      static const int slot[4] = { 0, -1, 1, 2 };
+      gni_text *ta = NULL, *tb = NULL;
+      gn_errctx e;
+      gn_errctx_clear(&e);
+      size_t nfast = 0, nlines = 0, wrong = 0, first = 0, nback = 0;
+      int ra = gni_text_open(&ta, path, &e), rb = gni_text_open(&tb, path, &e);
+      while (ra == GN_OK && rb == GN_OK) {
+        double va[3] = { -1, -1, -1 }, vb[3] = { -1, -1, -1 };
+        char *la, *lb, *pa, *pb;
+        size_t len, ca = 0, cb = 0;
+        int fa = -1, fb = -1, fast = 0;
+        if (gni_text_fast_row(ta, 4, slot, va, &la) == 0) {
+          fast = 1;
+          fa = 0;
+          nfast++;
+          if (nfast % 7 == 0) { /* pushed back, read again as a string */
+            gni_text_unget(ta);
+            char *again;
+            nback++;
+            if (gni_text_line(ta, &again, &len, &e) != GN_OK || again != la
+                || strlen(again) != len || strchr(again, '\n'))
+              fa = -9;
+          }
+        } else if ((ra = gni_text_line(ta, &la, &len, &e)) == GN_OK) {
+          pa = la;
+          fa = gni_text_row(&pa, 4, slot, va, &ca);
+        }
+        if ((rb = gni_text_line(tb, &lb, &len, &e)) == GN_OK) {
+          pb = lb;
+          fb = gni_text_row(&pb, 4, slot, vb, &cb);
+        }
+        if (ra != GN_OK || rb != GN_OK)
+          break;
+        nlines++;
+        /* a fast row is a row gni_text_row reads; its values the same */
+        int ok = fa == fb && gni_text_lineno(ta) == gni_text_lineno(tb)
+                 && (fast ? fb == 0 : ca == cb)
+                 && (fb != 0 || memcmp(va, vb, sizeof va) == 0);
+        if (!ok && !wrong++)
+          first = nlines;
+      }
+      gni_text_close(&ta);
+      gni_text_close(&tb);
+      tap_ok(
+          ra == GN_EOF && rb == GN_EOF && nlines == nrow && wrong == 0
+              && (GNI_TEXT_FAST_ROW
+                      ? nfast > nrow / 4 && nfast < nrow - nrow / 8 && nback > 0
+                      : nfast == 0),
+          "gni_text_fast_row = gni_text_line + gni_text_row on %zu of %zu "
+          "lines (%zu fast, %zu of them pushed back; short, long, exponent, "
+          "CRLF, few, many, bad, blank, ITEM: rows): %zu differ (the first: "
+          "line %zu)",
+          nlines, nrow, nfast, nback, wrong, first);
+      tu_rmtree(dir);
+    }
+    {
+      /* a CRLF row one field short whose last column is not read: "1 2 \r"
+       * is 2 fields for gni_text_row (the '\r' of the line's end is no
+       * field), so gni_text_fast_row must not take the '\r' for the third
+       * one (it read the row as complete); the whole rows around it are
+       * still read, fast or not, with their values (the first line is read
+       * by gni_text_line: nothing is in the buffer before) */
+      char dir[512];
+      tu_scratch(dir, sizeof dir, "test-io-parse-cr");
+      const char *path = tu_path(dir, "cr.txt");
+      FILE *f = fopen(path, "w");
+      if (!f)
+        return 99;
+      /* rows after them: 64 bytes in the buffer from the CRLF row on,
+       * which the AVX-512 reader's load needs */
+      fputs("7 8 y\n1 2 \r\n5 6 x\n", f);
+      for (int r = 0; r < 16; r++)
+        fputs("5 6 x\n", f);
+      fclose(f);
+      static const int slot[3] = { 0, 1, -1 };
+      gni_text *t = NULL;
+      gn_errctx e;
+      gn_errctx_clear(&e);
+      double v[2] = { -1, -1 };
+      int rows[3] = { -1, -1, -1 }, nfast = 0;
+      size_t col[3] = { 0, 0, 0 };
+      int rc = gni_text_open(&t, path, &e);
+      for (int r = 0; r < 3 && rc == GN_OK; r++) {
+        char *line, *p;
+        size_t len;
+        if (gni_text_fast_row(t, 3, slot, v, &line) == 0) {
+          rows[r] = 0;
+          col[r] = 3;
+          nfast++;
+        } else if ((rc = gni_text_line(t, &line, &len, &e)) == GN_OK) {
+          p = line;
+          rows[r] = gni_text_row(&p, 3, slot, v, &col[r]);
+        }
+      }
+      gni_text_close(&t);
+      tap_ok(rc == GN_OK && rows[0] == 0 && rows[1] == GNI_TEXT_FEW
+                 && col[1] == 2 && rows[2] == 0 && v[0] == 5 && v[1] == 6
+                 && nfast == GNI_TEXT_FAST_ROW,
+             "a CRLF row \"1 2 \\r\" of 3 columns, the third not read: %d "
+             "(GNI_TEXT_FEW %d) after %zu fields; the rows around it %d %d, "
+             "the last %g %g; %d fast (the last)",
+             rows[1], GNI_TEXT_FEW, col[1], rows[0], rows[2], v[0], v[1],
+             nfast);
+      tu_rmtree(dir);
+    }
+  }
   {
-    /* gni_text_fast_row against gni_text_line + gni_text_row on a 3 MB
-     * file of rows (across the 1 MB buffer's refills) of 1..8 columns:
-     * short fields mostly, with long ones (%.17g), exponents, 9 to 14
-     * digits before or after a point, integers of 1..9 digits with a sign
-     * or none and leading zeros (-0, +007), "\r\n" ends,
-     * rows of a field fewer or more, a non-number, blank and ITEM: lines,
-     * leading and trailing blanks; read twice, once by gni_text_fast_row
-     * falling back to the pair where it gives 1, once by the pair alone:
-     * the same codes, values (bits), columns and line numbers on every
-     * line, and a fast row pushed back comes back NUL-terminated. */
+    /* rows of short fields of every shape ([+-], 0..15 digits around a
+     * point anywhere or none: ".5", "5.", "-0", "+007", leading and
+     * trailing zeros; one in 64 with a sign, point or letter inside,
+     * which makes the row an error), 1..12 columns, one or two blanks or tabs
+     * between, mostly under 64 bytes (the AVX-512 reader's load) and some over
+     * it, a skipped column of any bytes: read by gni_text_fast_row with each
+     * row reader (2 and 1 by turns on two readers of one file), every
+     * value against strtod on its field, bit for bit; the two readers
+     * also read the same rows fast or not (the same line numbers). */
     char dir[512];
-    tu_scratch(dir, sizeof dir, "test-io-parse");
-    const char *path = tu_path(dir, "rows.txt");
+    tu_scratch(dir, sizeof dir, "test-io-parse-512");
+    const char *path = tu_path(dir, "rows512.txt");
     FILE *f = fopen(path, "w");
     if (!f)
       return 99;
-    size_t total = 0, nrow = 0;
-    while (total < 3000000) {
-      char l[400];
-      int n = 0;
-      uint64_t kind = next() % 64;
-      if (kind == 0) {
-        n = sprintf(l, "ITEM: ATOMS id x");
-      } else if (kind == 1) {
-        n = sprintf(l, "%s", (next() & 1) ? "" : "   ");
-      } else {
-        size_t nf = 4 + (kind == 2) - (kind == 3);
-        for (size_t q = 0; q < nf; q++) {
-          uint64_t u = next() % 40;
-          double x = (double)(int64_t)next() / 9.2233720368547758e18
-                     * pow(10.0, (double)(next() % 12) - 6.0);
-          n += sprintf(l + n, "%s",
-                       q == 0         ? ((next() % 8) ? "" : "  ")
-                       : (next() % 4) ? " "
-                                      : "\t ");
-          if (u == 0)
-            n += sprintf(l + n, "%.17g", x);
-          else if (u == 1)
-            n += sprintf(l + n, "x%g", x);
-          else if (u == 2) /* 9 to 14 decimals: over 8 a side */
-            n += sprintf(l + n, "%.*f", 9 + (int)(next() % 6), fmod(x, 10.0));
-          else if (u == 3) /* 9 to 14 digits before the point */
-            n += sprintf(l + n, "%lld%s",
-                         (long long)(next() % 100000000000000u),
-                         (next() & 1) ? ".5" : "");
-          else if (u < 8) { /* a sign or none, 1..9 digits (the 8-digit
-                             * integer path and one past it), leading
-                             * zeros likely: "-0", "+007" */
-            static const char dg[] = "0123456789000999";
-            uint64_t w = next();
-            if (w % 3)
-              l[n++] = w % 3 == 1 ? '-' : '+';
-            for (int nd = 1 + (int)(next() % 9); nd > 0; nd--)
-              l[n++] = dg[next() % (sizeof dg - 1)];
-            l[n] = '\0';
-          } else if (u < 20)
-            n += sprintf(l + n, "%ld", (long)(next() % 10000000));
-          else if (u < 30)
-            n += sprintf(l + n, "%.8f", x);
-          else
-            n += sprintf(l + n, "%g", x);
+    enum { NROW = 40000, NCOL = 12 };
+    static char text[NROW][NCOL][24];
+    static int ncols[NROW];
+    for (int r = 0; r < NROW; r++) {
+      int nc = 1 + (int)(next() % NCOL), n = 0;
+      ncols[r] = nc;
+      char l[512];
+      if (next() % 4 == 0)
+        l[n++] = ' ';
+      for (int q = 0; q < nc; q++) {
+        char *fl = text[r][q];
+        int nb = 0;
+        if (q == 1 && nc > 2) { /* the skipped column: any bytes */
+          int w = 1 + (int)(next() % 5);
+          for (int z = 0; z < w; z++)
+            fl[nb++] = (char)(33 + next() % 94);
+        } else {
+          uint64_t w = next();
+          if (w % 3)
+            fl[nb++] = w % 3 == 1 ? '-' : '+';
+          int nd = (int)(next() % 16), pt = (int)(next() % (nd + 2)) - 1;
+          static const char dg[] = "01234567890000999";
+          if (nd == 0)
+            fl[nb++] = '0';
+          for (int z = 0; z < nd; z++) {
+            if (z == pt)
+              fl[nb++] = '.';
+            fl[nb++] = dg[next() % (sizeof dg - 1)];
+          }
+          if (pt == nd)
+            fl[nb++] = '.';
+          if (next() % 64 == 0) { /* a sign, point or letter inside */
+            static const char odd[] = "-+.e/:x";
+            fl[(nb > 1 ? 1 + next() % (uint64_t)(nb - 1) : 0)]
+                = odd[next() % (sizeof odd - 1)];
+          }
         }
-        if (!(next() % 8))
-          n += sprintf(l + n, "  ");
+        fl[nb] = '\0';
+        if (q > 0)
+          n += sprintf(l + n, "%s",
+                       (next() % 4)   ? " "
+                       : (next() & 1) ? "\t"
+                                      : "  ");
+        n += sprintf(l + n, "%s", fl);
       }
-      fwrite(l, 1, (size_t)n, f);
-      fputs(next() % 16 ? "\n" : "\r\n", f);
-      total += (size_t)n + 1;
-      nrow++;
+      if (next() % 8 == 0)
+        l[n++] = ' ';
+      l[n] = '\0';
+      fprintf(f, "%s\n", l);
     }
     fclose(f);
-    static const int slot[4] = { 0, -1, 1, 2 };
     gni_text *ta = NULL, *tb = NULL;
     gn_errctx e;
     gn_errctx_clear(&e);
-    size_t nfast = 0, nlines = 0, wrong = 0, first = 0, nback = 0;
+    size_t nfast[2] = { 0, 0 }, wrong = 0, first = 0, nvals = 0, nbadrow = 0;
     int ra = gni_text_open(&ta, path, &e), rb = gni_text_open(&tb, path, &e);
-    while (ra == GN_OK && rb == GN_OK) {
-      double va[3] = { -1, -1, -1 }, vb[3] = { -1, -1, -1 };
-      char *la, *lb, *pa, *pb;
-      size_t len, ca = 0, cb = 0;
-      int fa = -1, fb = -1, fast = 0;
-      if (gni_text_fast_row(ta, 4, slot, va, &la) == 0) {
-        fast = 1;
-        fa = 0;
-        nfast++;
-        if (nfast % 7 == 0) { /* pushed back, read again as a string */
-          gni_text_unget(ta);
-          char *again;
-          nback++;
-          if (gni_text_line(ta, &again, &len, &e) != GN_OK || again != la
-              || strlen(again) != len || strchr(again, '\n'))
-            fa = -9;
+    for (int r = 0; r < NROW && ra == GN_OK && rb == GN_OK; r++) {
+      int nc = ncols[r], slot[NCOL];
+      double va[NCOL], vb[NCOL];
+      for (int q = 0; q < nc; q++) {
+        slot[q] = q == 1 && nc > 2 ? -1 : q;
+        va[q] = vb[q] = -1;
+      }
+      char *la, *lb;
+      size_t len;
+      int rowbad = 0;
+      gni_text_simd(2);
+      int fa = gni_text_fast_row(ta, (size_t)nc, slot, va, &la);
+      gni_text_simd(1);
+      int fb = gni_text_fast_row(tb, (size_t)nc, slot, vb, &lb);
+      nfast[0] += fa == 0;
+      nfast[1] += fb == 0;
+      /* a row neither reads fast (a field of 16 bytes or more for the
+       * SSE2 one) is read by gni_text_row on both */
+      if (fa && (ra = gni_text_line(ta, &la, &len, &e)) == GN_OK) {
+        char *p = la;
+        size_t col;
+        fa = gni_text_row(&p, (size_t)nc, slot, va, &col);
+      }
+      if (fb && (rb = gni_text_line(tb, &lb, &len, &e)) == GN_OK) {
+        char *p = lb;
+        size_t col;
+        fb = gni_text_row(&p, (size_t)nc, slot, vb, &col);
+      }
+      /* a field strtod does not take whole (or at all: "e5" is no
+       * number, nor is "-" alone), or takes as inf ("3e048979857") or
+       * as hexadecimal ("+0x5.07", which the readers refuse), makes the
+       * row an error */
+      int numbers = 1;
+      for (int q = 0; q < nc; q++) {
+        char *end;
+        if (slot[q] >= 0) {
+          double x = strtod(text[r][q], &end);
+          if (*end || end == text[r][q] || !isfinite(x)
+              || !strpbrk(text[r][q], "0123456789")
+              || strchr(text[r][q], 'x')) /* hexadecimal: refused */
+            numbers = 0;
         }
-      } else if ((ra = gni_text_line(ta, &la, &len, &e)) == GN_OK) {
-        pa = la;
-        fa = gni_text_row(&pa, 4, slot, va, &ca);
       }
-      if ((rb = gni_text_line(tb, &lb, &len, &e)) == GN_OK) {
-        pb = lb;
-        fb = gni_text_row(&pb, 4, slot, vb, &cb);
+      if (ra != GN_OK || rb != GN_OK || gni_text_lineno(ta) != r + 1
+          || gni_text_lineno(tb) != r + 1 || fa != fb || (fa != 0) == numbers)
+        rowbad = 1;
+      nbadrow += !numbers;
+      for (int q = 0; q < nc && !rowbad && numbers; q++) {
+        if (slot[q] < 0)
+          continue;
+        char *end;
+        double ref = strtod(text[r][q], &end);
+        nvals++;
+        if (memcmp(&va[q], &ref, sizeof ref) != 0
+            || memcmp(&vb[q], &ref, sizeof ref) != 0)
+          rowbad = 1;
       }
-      if (ra != GN_OK || rb != GN_OK)
-        break;
-      nlines++;
-      /* a fast row is a row gni_text_row reads; its values the same */
-      int ok = fa == fb && gni_text_lineno(ta) == gni_text_lineno(tb)
-               && (fast ? fb == 0 : ca == cb)
-               && (fb != 0 || memcmp(va, vb, sizeof va) == 0);
-      if (!ok && !wrong++)
-        first = nlines;
+      if (rowbad && !wrong++) {
+        first = (size_t)r + 1;
+        printf("# line %d: codes %d %d, numbers %d:", r + 1, fa, fb, numbers);
+        for (int q = 0; q < nc; q++)
+          printf(" '%s' %.17g %.17g", text[r][q], slot[q] >= 0 ? va[q] : 0,
+                 slot[q] >= 0 ? vb[q] : 0);
+        printf("\n");
+      }
     }
     gni_text_close(&ta);
     gni_text_close(&tb);
+    int has512 = gni_text_simd(2) == 2;
     tap_ok(
-        ra == GN_EOF && rb == GN_EOF && nlines == nrow && wrong == 0
-            && (GNI_TEXT_FAST_ROW
-                    ? nfast > nrow / 4 && nfast < nrow - nrow / 8 && nback > 0
-                    : nfast == 0),
-        "gni_text_fast_row = gni_text_line + gni_text_row on %zu of %zu "
-        "lines (%zu fast, %zu of them pushed back; short, long, exponent, "
-        "CRLF, few, many, bad, blank, ITEM: rows): %zu differ (the first: "
-        "line %zu)",
-        nlines, nrow, nfast, nback, wrong, first);
-    tu_rmtree(dir);
-  }
-  {
-    /* a CRLF row one field short whose last column is not read: "1 2 \r"
-     * is 2 fields for gni_text_row (the '\r' of the line's end is no
-     * field), so gni_text_fast_row must not take the '\r' for the third
-     * one (it read the row as complete); the whole rows around it are
-     * still read, fast or not, with their values (the first line is read
-     * by gni_text_line: nothing is in the buffer before) */
-    char dir[512];
-    tu_scratch(dir, sizeof dir, "test-io-parse-cr");
-    const char *path = tu_path(dir, "cr.txt");
-    FILE *f = fopen(path, "w");
-    if (!f)
-      return 99;
-    fputs("7 8 y\n1 2 \r\n5 6 x\n", f);
-    fclose(f);
-    static const int slot[3] = { 0, 1, -1 };
-    gni_text *t = NULL;
-    gn_errctx e;
-    gn_errctx_clear(&e);
-    double v[2] = { -1, -1 };
-    int rows[3] = { -1, -1, -1 }, nfast = 0;
-    size_t col[3] = { 0, 0, 0 };
-    int rc = gni_text_open(&t, path, &e);
-    for (int r = 0; r < 3 && rc == GN_OK; r++) {
-      char *line, *p;
-      size_t len;
-      if (gni_text_fast_row(t, 3, slot, v, &line) == 0) {
-        rows[r] = 0;
-        col[r] = 3;
-        nfast++;
-      } else if ((rc = gni_text_line(t, &line, &len, &e)) == GN_OK) {
-        p = line;
-        rows[r] = gni_text_row(&p, 3, slot, v, &col[r]);
-      }
-    }
-    gni_text_close(&t);
-    tap_ok(rc == GN_OK && rows[0] == 0 && rows[1] == GNI_TEXT_FEW && col[1] == 2
-               && rows[2] == 0 && v[0] == 5 && v[1] == 6
-               && nfast == GNI_TEXT_FAST_ROW,
-           "a CRLF row \"1 2 \\r\" of 3 columns, the third not read: %d "
-           "(GNI_TEXT_FEW %d) after %zu fields; the rows around it %d %d, "
-           "the last %g %g; %d fast (the last)",
-           rows[1], GNI_TEXT_FEW, col[1], rows[0], rows[2], v[0], v[1], nfast);
+        ra == GN_OK && rb == GN_OK && wrong == 0 && nvals > NROW * 3
+            && nbadrow > NROW / 200
+            && (!GNI_TEXT_FAST_ROW
+                || (nfast[1] > NROW / 2 && (!has512 || nfast[0] > NROW / 2))),
+        "rows of short fields of every shape, 1..%d columns: %zu values "
+        "against strtod, %zu rows with a field that is none refused, "
+        "read fast %zu times by row reader %d and %zu by 1; %zu rows "
+        "wrong (the first: line %zu)",
+        NCOL, nvals, nbadrow, nfast[0], has512 ? 2 : 1, nfast[1], wrong, first);
     tu_rmtree(dir);
   }
   tap_ok(gni_text_count_fields("  a b\t c  ") == 3

@@ -18,6 +18,16 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#include "io/text_impl.h"
+/* the AVX-512 row reader (fast_row512), chosen at run time */
+#if GNI_TEXT_FAST_ROW && defined(__x86_64__)                                   \
+    && (defined(__clang__) && __clang_major__ >= 8                             \
+        || !defined(__clang__) && defined(__GNUC__) && __GNUC__ >= 8)
+#define GNI_TEXT_AVX512 1
+#include <immintrin.h>
+#else
+#define GNI_TEXT_AVX512 0
+#endif
 
 #include "io/text_impl.h"
 #include "core/gzin_impl.h"
@@ -966,6 +976,180 @@ blanks:;
 }
 #endif
 
+#if GNI_TEXT_AVX512
+/* The whole row from one 64-byte load (AVX-512: F, BW, DQ, VL, VBMI,
+ * VBMI2; chosen at run time, gni_text_simd): the blank, digit, point and
+ * sign masks of the row at once, the fields found by their bits, and the
+ * digits of up to four fields converted per register: the digits of the
+ * fields read compressed (vpcompressb, the points and signs dropped),
+ * each field's moved right-aligned into a 16-byte lane of its own
+ * (vpermb), read as a 16-digit number by pairs, quads and octets
+ * (pmaddubsw, pmaddwd) and converted exactly (m < 10^15 < 2^53: at most
+ * 15 digits a field), then m / 10^nf by one correctly rounded division
+ * of two exact doubles, the sign set by its bit: the same operations, so
+ * the same bits, as row_field's.  Fields of any length are taken (up to
+ * 15 digits, [+-]digits[.digits], "5." and ".5" too); the line, its '\n'
+ * included, must lie in the 64 bytes.  0 when the row is read (nothing
+ * done to t: the caller counts the line), 1 when it is not (vals may be
+ * written): the row then goes to row_field's loop. */
+#define GNI_AVX512_TARGET                                                      \
+  __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx512vbmi,"       \
+                        "avx512vbmi2,popcnt,bmi,bmi2")))
+GNI_AVX512_TARGET static int
+fast_row512(const char *s, size_t avail, size_t ncol, const int *slot,
+            double *vals, size_t *lenp)
+{
+  if (avail < 64 || ncol == 0 || ncol > 32)
+    return 1;
+  __m512i x = _mm512_loadu_si512((const void *)s);
+  uint64_t nl = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('\n'));
+  if (!nl)
+    return 1; /* a longer row */
+  unsigned L = (unsigned)__builtin_ctzll(nl);
+  /* a '\r' before the '\n' is no field (gni_text_line drops it) */
+  if (L > 0 && s[L - 1] == '\r')
+    return 1;
+  uint64_t valid = (UINT64_C(1) << L) - 1; /* L <= 63 */
+  uint64_t B = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8(' '))
+               | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('\t'));
+  __m512i x0 = _mm512_sub_epi8(x, _mm512_set1_epi8('0'));
+  uint64_t D = _mm512_cmple_epu8_mask(x0, _mm512_set1_epi8(9)) & valid;
+  uint64_t P = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('.'));
+  uint64_t S = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('-'))
+               | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('+'));
+  uint64_t NB = valid & ~B;
+  uint64_t FS = NB & ~(NB << 1), FE = NB & ~(NB >> 1); /* first, last */
+  if ((size_t)__builtin_popcountll(FS) != ncol)
+    return 1; /* a field fewer or more: gni_text_row's errors */
+  uint64_t starts = FS, R = 0;
+  unsigned nd[32], nf[32], nr = 0;
+  uint64_t neg[32];
+  int dst[32];
+  for (size_t k = 0; k < ncol; k++) {
+    unsigned st = (unsigned)__builtin_ctzll(FS),
+             en = (unsigned)__builtin_ctzll(FE) + 1;
+    FS &= FS - 1;
+    FE &= FE - 1;
+    if (slot[k] < 0)
+      continue;
+    uint64_t fm = ((UINT64_C(1) << en) - 1) & ~((UINT64_C(1) << st) - 1);
+    uint64_t fd = D & fm, fp = P & fm;
+    if (fd == 0 || (fp & (fp - 1)) != 0)
+      return 1;
+    unsigned n = (unsigned)__builtin_popcountll(fd);
+    if (n > 15)
+      return 1;
+    R |= fm;
+    nd[nr] = n;
+    nf[nr] = fp ? en - 1 - (unsigned)__builtin_ctzll(fp) : 0;
+    neg[nr] = (uint64_t)(s[st] == '-') << 63;
+    dst[nr] = slot[k];
+    nr++;
+  }
+  /* every byte of a field read is a digit, its point or a sign first */
+  if ((R & ~(D | P | (S & starts))) != 0)
+    return 1;
+  __m512i digs = _mm512_maskz_compress_epi8(D & R, x0);
+  const __m512i iota
+      = _mm512_set4_epi32(0x0f0e0d0c, 0x0b0a0908, 0x07060504, 0x03020100);
+  const uint64_t b1 = UINT64_C(0x0101010101010101);
+  unsigned c = 0; /* the first digit of the next field in digs */
+  for (unsigned g = 0; g < nr; g += 4) {
+    /* the four fields' values in scalars, not arrays: a vector load of
+     * four scalar stores waits for them (no store forwarding) */
+    uint64_t o0, o1, o2, o3, s0, s1, s2, s3, lanes = 0;
+    double d0, d1, d2, d3;
+    unsigned q4 = nr - g < 4 ? nr - g : 4;
+#define GNI_FIELD512(q, o, d, sgn)                                             \
+  do {                                                                         \
+    if ((q) < q4) {                                                            \
+      unsigned n = nd[g + (q)];                                                \
+      /* byte j >= 16 - n of lane q is digit c + j - (16 - n) */               \
+      o = (uint64_t)(uint8_t)(c + n - 16) * b1;                                \
+      lanes |= ((UINT64_C(0xffff) << (16 - n)) & 0xffff) << (16 * (q));        \
+      d = p10d[nf[g + (q)]];                                                   \
+      sgn = neg[g + (q)];                                                      \
+      c += n;                                                                  \
+    } else {                                                                   \
+      o = 0;                                                                   \
+      d = 1;                                                                   \
+      sgn = 0;                                                                 \
+    }                                                                          \
+  } while (0)
+    GNI_FIELD512(0, o0, d0, s0);
+    GNI_FIELD512(1, o1, d1, s1);
+    GNI_FIELD512(2, o2, d2, s2);
+    GNI_FIELD512(3, o3, d3, s3);
+#undef GNI_FIELD512
+    __m512i idx = _mm512_add_epi8(
+        iota, _mm512_set_epi64((long long)o3, (long long)o3, (long long)o2,
+                               (long long)o2, (long long)o1, (long long)o1,
+                               (long long)o0, (long long)o0));
+    __m512i dv = _mm512_maskz_permutexvar_epi8(lanes, idx, digs);
+    __m512i q2 = _mm512_maddubs_epi16(dv, _mm512_set1_epi16(0x010a));
+    __m512i q4v = _mm512_madd_epi16(q2, _mm512_set1_epi32(0x00010064));
+    __m512i q8 = _mm512_madd_epi16(_mm512_packus_epi32(q4v, q4v),
+                                   _mm512_set1_epi32(0x00012710));
+    /* per lane: digits 0..7 times 10^8 plus digits 8..15, in 64 bits */
+    __m512i V
+        = _mm512_add_epi64(_mm512_mul_epu32(q8, _mm512_set1_epi64(100000000)),
+                           _mm512_srli_epi64(q8, 32));
+    /* the four lanes' low halves, converted, divided, signed */
+    __m256i m4 = _mm512_castsi512_si256(
+        _mm512_permutexvar_epi64(_mm512_set_epi64(6, 4, 2, 0, 6, 4, 2, 0), V));
+    __m256d y
+        = _mm256_div_pd(_mm256_cvtepi64_pd(m4), _mm256_set_pd(d3, d2, d1, d0));
+    y = _mm256_or_pd(
+        y, _mm256_castsi256_pd(_mm256_set_epi64x(
+               (long long)s3, (long long)s2, (long long)s1, (long long)s0)));
+    __m128d lo = _mm256_castpd256_pd128(y), hi = _mm256_extractf128_pd(y, 1);
+    _mm_store_sd(&vals[dst[g]], lo);
+    if (q4 > 1)
+      _mm_storeh_pd(&vals[dst[g + 1]], lo);
+    if (q4 > 2)
+      _mm_store_sd(&vals[dst[g + 2]], hi);
+    if (q4 > 3)
+      _mm_storeh_pd(&vals[dst[g + 3]], hi);
+  }
+  *lenp = L;
+  return 0;
+}
+
+static int simd_level; /* 2: fast_row512 (set once, gni_text_simd_init) */
+__attribute__((constructor)) static void
+gni_text_simd_init(void)
+{
+  __builtin_cpu_init();
+  simd_level = __builtin_cpu_supports("avx512f")
+                       && __builtin_cpu_supports("avx512bw")
+                       && __builtin_cpu_supports("avx512dq")
+                       && __builtin_cpu_supports("avx512vl")
+                       && __builtin_cpu_supports("avx512vbmi")
+                       && __builtin_cpu_supports("avx512vbmi2")
+                       && __builtin_cpu_supports("popcnt")
+                       && __builtin_cpu_supports("bmi")
+                       && __builtin_cpu_supports("bmi2")
+                   ? 2
+                   : 1;
+}
+#endif
+
+int
+gni_text_simd(int level)
+{
+#if GNI_TEXT_AVX512
+  static int top = -1;
+  if (top < 0)
+    top = simd_level;
+  if (level >= 0)
+    simd_level = level < top ? level : top;
+  return simd_level;
+#else
+  (void)level;
+  return GNI_TEXT_FAST_ROW;
+#endif
+}
+
 int
 gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
                   char **line)
@@ -976,7 +1160,18 @@ gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
   if (t->pushed || t->lastnl == SIZE_MAX || t->lastnl < t->start
       || (t->nul != SIZE_MAX && t->nul <= t->lastnl))
     return 1;
-  char *s = t->buf + t->start, *p = gni_text_skip_blanks(s);
+  char *s = t->buf + t->start, *p;
+#if GNI_TEXT_AVX512
+  size_t len512;
+  if (simd_level == 2
+      && fast_row512(s, t->end + GNI_TEXT_PAD - t->start, ncol, slot, vals,
+                     &len512)
+             == 0) {
+    p = s + len512;
+    goto done;
+  }
+#endif
+  p = gni_text_skip_blanks(s);
   /* the fields end at a blank or the line's '\n' (which lies at or before
    * lastnl: the 16-byte loads stay within the buffer and its zeros) */
   for (size_t k = 0; k < ncol; k++)
@@ -987,6 +1182,9 @@ gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
    * read, took the '\r' for that field) */
   if (*p != '\n' || (p > s && p[-1] == '\r'))
     goto miss;
+#if GNI_TEXT_AVX512
+done:
+#endif
   t->lineno++;
   t->last = s;
   t->last_len = (size_t)(p - s);
