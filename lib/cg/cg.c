@@ -25,10 +25,11 @@ int gni_cg_simd = 2;
 #include "cg/cg_impl.h"
 
 #define GN_PI 3.14159265358979323846
-#define CG_MAXW 128 /* cells a kernel may span along one axis */
-#define CG_MAXQ 24  /* Gauss-Legendre nodes */
-#define GTAB 2048   /* intervals of the Gaussian's table on [-c, c] */
-#define CG_QTAB 110 /* rules of 1..10 nodes: x, w of k nodes at k(k-1) */
+#define CG_MAXW 128  /* cells a kernel may span along one axis */
+#define CG_MAXQ 24   /* Gauss-Legendre nodes */
+#define GTAB 2048    /* intervals of the Gaussian's table on [-c, c] */
+#define CG_QTAB 110  /* rules of 1..10 nodes: x, w of k nodes at k(k-1) */
+#define CG_PIECES 32 /* deposit_segment: pieces whose node counts it keeps */
 
 /* accumulator layout (per cell); symmetric tensors xx yy zz xy xz yz */
 enum {
@@ -1497,6 +1498,9 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   double lw = adapt ? sqrt(gn_dot3(l, l)) / g->o.width : 0;
   double lmax = gauss_bound[point][7];
   size_t nn = 0;
+  /* the first CG_PIECES pieces' node and part counts, kept for the nodes'
+   * loop below (a contact has a few pieces; more are counted again) */
+  int pnq[CG_PIECES], pnsub[CG_PIECES];
   for (size_t p = 0; p + 1 < nb; p++) {
     double ds = brk[p + 1] - brk[p];
     if (!(ds > 0))
@@ -1511,7 +1515,12 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
       nsub = (size_t)ceil(lam / lmax);
       lam /= (double)nsub;
     }
-    nn += nsub * (size_t)gauss_nodes(lam, point);
+    int nq = gauss_nodes(lam, point);
+    if (p < CG_PIECES) {
+      pnq[p] = nq;
+      pnsub[p] = (int)nsub;
+    }
+    nn += nsub * (size_t)nq;
   }
   size_t wn = 2 * nn;
   for (int a = 0; a < 3; a++)
@@ -1527,13 +1536,18 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
       continue;
     int nq = g->nq, nsub = 1;
     const double *gx = g->gx, *gw = g->gw;
-    if (adapt) {
+    if (adapt && p < CG_PIECES) {
+      nq = pnq[p];
+      nsub = pnsub[p];
+    } else if (adapt) {
       double lam = lw * ds;
       if (lam > lmax) {
         nsub = (int)ceil(lam / lmax);
         lam /= nsub;
       }
       nq = gauss_nodes(lam, point);
+    }
+    if (adapt) {
       gx = g->qtab + nq * (nq - 1);
       gw = gx + nq;
     }
