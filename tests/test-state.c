@@ -1329,6 +1329,69 @@ near_images(void)
          bad, cases);
 }
 
+/* The rattler test's adjacency offsets, taken from the contact counts
+ * when they are the pair contacts (state.c rattlers): a graph whose
+ * cascade outlasts the first sweep (so that the adjacency is built), with
+ * wall contacts, whole (the counts include the walls: counted again) and
+ * streamed (the stream's graph keeps the pairs only, its counts the walls
+ * too).  By hand, cmin 4: K6 on 0-5 (5 contacts each); a chain 6-7-8-9-10
+ * hung on 1 (10-1), 7 to 10 with two wall contacts each, so 6 has 1
+ * contact, 7 to 10 have 4 and 1 has 6.  6 goes, then 7 (3 left), 8, 9, 10
+ * in turn; 1 falls back to 5: N4 = 6, M4 = 30, C* = 5.  M = 2 (15 + 5) + 8
+ * = 48. */
+static void
+rattler_walls(void)
+{
+  gn_snapshot s;
+  gn_snapshot_init(&s);
+  s.step = 9;
+  box(&s, 0, 100, 0, 0, 0);
+  for (int p = 0; p < 11; p++)
+    add_p(&s, p + 1, 10 + 7 * p, 20 + 3 * p, 50 - 2 * p, 0.5);
+  for (size_t a = 0; a < 6; a++)
+    for (size_t b = a + 1; b < 6; b++)
+      add_c(&s, a, b, 1, 0, 0);
+  for (size_t p = 6; p < 10; p++)
+    add_c(&s, p, p + 1, 0, 1, 0);
+  add_c(&s, 10, 1, 0, 0, 1);
+  for (size_t p = 7; p < 11; p++) {
+    add_c(&s, p, GN_SNAPSHOT_NO_PARTICLE, 0, 0, 2);
+    add_c(&s, p, GN_SNAPSHOT_NO_PARTICLE, 0, 0, 3);
+  }
+  gn_state_opts o;
+  gn_state_opts_init(&o);
+  gn_state st;
+  compute(&s, &o, &st);
+  tap_ok(st.M == 48 && st.N4 == 6 && st.M4 == 30 && st.Cstar == 5,
+         "rattlers with wall contacts, whole: M = 48, N4 = 6, M4 = 30, "
+         "C* = 5 (%g %g %g %g)",
+         st.M, st.N4, st.M4, st.Cstar);
+  static const size_t blocks[] = { 1, 7, 28 };
+  for (size_t q = 0; q < sizeof blocks / sizeof blocks[0]; q++) {
+    gn_state_stream *ss = NULL;
+    gn_state b;
+    int rc = gn_state_stream_create(&ss, NULL);
+    if (rc == GN_OK)
+      rc = gn_state_begin(ss, &s, &o, NULL);
+    for (size_t k = 0; k < s.m && rc == GN_OK; k += blocks[q]) {
+      gn_snapshot v = s;
+      v.m = k + blocks[q] < s.m ? blocks[q] : s.m - k;
+      v.i = s.i + k;
+      v.j = s.j + k;
+      v.f = s.f + 3 * k;
+      rc = gn_state_add(ss, &v, NULL);
+    }
+    if (rc == GN_OK)
+      rc = gn_state_end(ss, &s, &b, NULL);
+    tap_ok(rc == GN_OK && b.M == 48 && b.N4 == 6 && b.M4 == 30 && b.Cstar == 5,
+           "rattlers with wall contacts, streamed in blocks of %zu: N4 = 6, "
+           "M4 = 30, C* = 5 (%g %g %g)",
+           blocks[q], b.N4, b.M4, b.Cstar);
+    gn_state_stream_free(&ss);
+  }
+  gn_snapshot_free(&s);
+}
+
 /* The contact pass's plain loop (every sum asked, no region, overlaps,
  * branches or dumped normals, a box without tilt: state.c) against its
  * general loop, which takes the same snapshot when one of the sums is not
@@ -1422,6 +1485,7 @@ main(void)
   snapshot_index();
   near_images();
   plain_pass();
+  rattler_walls();
   gn_state_work_free(&work);
   (void)tap_ulps;
   (void)tap_skip;

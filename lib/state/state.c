@@ -516,15 +516,18 @@ particle_pair(const gn_snapshot *s, const unsigned char *closed, size_t c)
  * PENDING; the particles pending now. */
 static size_t
 rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
-              size_t *count, unsigned char *gone)
+              size_t *count, unsigned char *gone, size_t *walls)
 {
   /* the arrays and the count in locals: a store to gone[] (unsigned char)
    * may alias *s, which would reload them every contact */
   const size_t *si = s->i, *sj = s->j, m = s->m;
+  size_t nw = 0; /* closed wall contacts */
   for (size_t c = 0; c < m; c++) {
     size_t i = si[c], j = sj[c];
-    if (j == GN_SNAPSHOT_NO_PARTICLE)
+    if (j == GN_SNAPSHOT_NO_PARTICLE) {
+      nw += !closed || closed[c];
       continue; /* particle_pair */
+    }
     unsigned gi = gone[i], gj = gone[j];
     if ((gi | gj) == ALIVE) /* ALIVE is 0: both alive, most contacts */
       continue;
@@ -547,6 +550,7 @@ rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
       pending++;
     }
   }
+  *walls = nw;
   return pending;
 }
 
@@ -564,35 +568,46 @@ rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
  * (csr_fits) the sweeps go on to the end. */
 static void
 rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
-         int single_pass, gn_state_work *w, unsigned char *gone, double *n4,
-         double *m4)
+         int single_pass, int own, gn_state_work *w, unsigned char *gone,
+         double *n4, double *m4)
 {
   size_t n = s->n;
   size_t cm = (size_t)cmin;
   size_t *count = w->count;
   size_t pending = 0;
+  int csr = csr_fits(n, s->m) && w->adj && w->mcap >= 2 * s->m + 1
+            && w->gcap >= n + 1;
+  /* the CSR offsets from the counts before the sweeps take any off: when
+   * they are the closed contacts of s itself (`own`; a stream's count its
+   * walls, which its graph does not keep) and s has no closed wall contact
+   * (the sweep counts them), they are the pair contacts the CSR holds */
+  uint32_t *start = csr ? w->start : NULL;
+  if (start)
+    start[0] = 0;
   for (size_t p = 0; p < n; p++) {
     gone[p] = count[p] < cm ? PENDING : ALIVE;
     pending += gone[p] == PENDING;
+    if (start && own)
+      start[p + 1] = start[p] + (uint32_t)count[p];
   }
-  int csr = csr_fits(n, s->m) && w->adj && w->mcap >= 2 * s->m + 1
-            && w->gcap >= n + 1;
-  size_t sweeps = csr ? RATTLER_SWEEPS : SIZE_MAX;
+  size_t sweeps = csr ? RATTLER_SWEEPS : SIZE_MAX, walls = SIZE_MAX;
   for (size_t k = 0; !single_pass && pending > 0 && k < sweeps; k++)
-    pending = rattler_sweep(s, closed, cm, count, gone);
+    pending = rattler_sweep(s, closed, cm, count, gone, &walls);
   if (!single_pass && pending > 0) {
     /* CSR adjacency of the pair contacts */
-    uint32_t *start = w->start, *adj = w->adj;
+    uint32_t *adj = w->adj;
     const size_t *si = s->i, *sj = s->j, m = s->m;
-    memset(start, 0, (n + 1) * sizeof *start);
-    for (size_t c = 0; c < m; c++) {
-      if (!particle_pair(s, closed, c))
-        continue;
-      start[si[c] + 1]++;
-      start[sj[c] + 1]++;
+    if (!own || walls != 0) { /* the offsets counted from the pairs */
+      memset(start, 0, (n + 1) * sizeof *start);
+      for (size_t c = 0; c < m; c++) {
+        if (!particle_pair(s, closed, c))
+          continue;
+        start[si[c] + 1]++;
+        start[sj[c] + 1]++;
+      }
+      for (size_t p = 0; p < n; p++)
+        start[p + 1] += start[p];
     }
-    for (size_t p = 0; p < n; p++)
-      start[p + 1] += start[p];
     uint32_t *fill = w->queue; /* reused as the fill pointer, then queue */
     memcpy(fill, start, n * sizeof *fill);
     for (size_t c = 0; c < m; c++) {
@@ -688,7 +703,7 @@ gn_state_rattlers(const gn_snapshot *s, int cmin, int single_pass,
   unsigned char *closed;
   if (closed_mask(s, &closed) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  rattlers(s, closed, cmin, single_pass, w, gone, n4, m4);
+  rattlers(s, closed, cmin, single_pass, 1, w, gone, n4, m4);
   free(closed);
   return GN_OK;
 }
@@ -1308,8 +1323,8 @@ rattler_group(const gn_snapshot *s, const gn_snapshot *graph, const double *pwt,
   unsigned char *closed;
   if (closed_mask(graph, &closed) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  rattlers(graph, closed, o->cmin, o->single_pass, w, w->gone, &st->N4,
-           &st->M4);
+  rattlers(graph, closed, o->cmin, o->single_pass, graph == s, w, w->gone,
+           &st->N4, &st->M4);
   free(closed);
   if (pwt) { /* the same over the particles weighted in the region */
     double a = 0, b = 0;
