@@ -73,6 +73,7 @@ skip() { tap_n=$((tap_n + 1)); echo "ok $tap_n # SKIP $1"; }
 done_testing() { echo "1..$tap_n"; [ "$tap_fail" -eq 0 ]; }
 # column NAME FILE: prints the values of the named column of a granum table
 column() {
+  nc_table "$1" 0 "$2" && return 0 || [ $? = 3 ] || return 1
   awk -F'\t' -v name="$1" '
     /^#/ || NF == 0 { next }
     !hdr { for (i = 1; i <= NF; i++) if ($i == name) c = i; hdr = 1;
@@ -82,11 +83,23 @@ column() {
 # value NAME ROW FILE: the value in row ROW (1-based) of the named column
 # (column's rule, in one process: a test looks up hundreds of values)
 value() {
+  case $2 in "" | *[!0-9]* | 0) ;; *) nc_table "$1" "$2" "$3" && return 0 || [ $? = 3 ] || return 1 ;; esac
   awk -F'\t' -v name="$1" -v row="$2" '
     /^#/ || NF == 0 { next }
     !hdr { for (i = 1; i <= NF; i++) if ($i == name) c = i; hdr = 1;
            if (!c) { print "no column " name > "/dev/stderr"; exit 1 } next }
     ++n == row { print $c; exit }' "$3"
+}
+# (column and value ask the numcheck server first, below: numcheck.c's
+# table, the same rule; status 3 when it leaves the file to awk -- one not
+# ASCII, over 4 MB, not a regular file -- or a NAME with a backslash, which
+# awk's -v would have read as an escape)
+nc_table() {
+  case $nc_on$1$2$3 in 0* | *\\* | *"$nc_nl"*) return 3 ;; esac
+  [ -f "$3" ] || return 3
+  nc_ask table "$1" "$2" "$3"
+  case $? in 0) return 0 ;; 1) return 1 ;; esac
+  return 3
 }
 # table_values FILE: reads the granum table FILE once (column's rule: the
 # header is the first line neither '#' nor empty, the rows the other such
@@ -153,7 +166,7 @@ NUMCHECK=${NUMCHECK:-${top_builddir:?run through make check}/tests/tools/numchec
 # The checks go to one `numcheck serve` per test, started here (a fork
 # and exec cost ~2.5 ms of CPU here, and make check made ~840 of them):
 # numchk OP ARG... writes the request on fd 8 and reads the messages (echoed
-# on stderr) and the status from fd 9 -- the same code decides, with the
+# on stderr) and the status from fd 9 (nc_ask) -- the same code decides, with the
 # same status and messages as `numcheck OP ARG...`, which it runs instead
 # when an argument holds a newline (the protocol's separator) or the server
 # is not there.  The server runs outside the shell's jobs (a bare `wait`
@@ -167,15 +180,37 @@ nc_nl='
 '
 numchk() {
   case $nc_on$* in 1*"$nc_nl"* | 0*) "$NUMCHECK" "$@"; return ;; esac
+  nc_ask "$@"
+  nc_s=$?
+  [ "$nc_s" != 4 ] || { "$NUMCHECK" "$@"; return; }
+  return "$nc_s"
+}
+# nc_ask ARG...: one request; the answer's lines: "|TEXT" TEXT on stdout,
+# "status S ARGS" the end (ARGS the request's, TAB-separated: an answer
+# left behind by a client killed while it read is skipped), the others on
+# stderr, all written once the status has come; the status S, 4 when the
+# server is gone
+nc_ask() {
+  if [ -n "${IFS+x}" ]; then nc_oifs=$IFS; IFS='	'; nc_tok="$*"; IFS=$nc_oifs
+  else IFS='	'; nc_tok="$*"; unset IFS; fi
   printf '%s\n' "$#" "$@" >&8
+  nc_err= nc_out=
   while IFS= read -r nc_l <&9; do
     case $nc_l in
-      "status "*) return "${nc_l#status }" ;;
-      *) printf '%s\n' "$nc_l" >&2 ;;
+      "status "*)
+        nc_r=${nc_l#status }; nc_s=${nc_r%% *}
+        if [ "$nc_r" = "$nc_s $nc_tok" ]; then
+          [ -z "$nc_err" ] || printf '%s' "$nc_err" >&2
+          [ -z "$nc_out" ] || printf '%s' "$nc_out"
+          return "$nc_s"
+        fi
+        nc_err= nc_out= ;; # another request's
+      "|"*) nc_out=$nc_out${nc_l#|}$nc_nl ;;
+      *) nc_err=$nc_err$nc_l$nc_nl ;;
     esac
   done
   nc_on=0 # the server is gone (it never should): by itself from now on
-  "$NUMCHECK" "$@"
+  return 4
 }
 # grep: `grep -q[FEvix] [-e] PATTERN FILE...` (FILEs regular files; x
 # only with F), ~650 of make check's 1217 greps, is decided by the server
@@ -215,7 +250,8 @@ grep() {
   done
   case $gq_ok in
     1[1-9]*)
-      numchk grepq "$gq_f" "$gq_p" "$@"; gq_st=$?
+      nc_ask grepq "$gq_f" "$gq_p" "$@"; gq_st=$?
+      case $gq_st in 0 | 1) ;; *) gq_st=3 ;; esac
       if [ "$gq_st" != 3 ] && [ -z "${GN_GREP_VERIFY-}" ]; then return "$gq_st"; fi ;;
     *) gq_st=3 ;;
   esac

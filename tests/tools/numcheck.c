@@ -51,13 +51,13 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <regex.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
-#include <regex.h>
 #include <strings.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 static int
 number(const char *s, double *x)
@@ -551,14 +551,103 @@ grepq(const char *flags, const char *pat, char **files, int nfiles)
   return st;
 }
 
+/* table NAME ROW FILE (numcheck serve only): lib.sh's value NAME ROW
+ * FILE (ROW >= 1) and column NAME FILE (ROW 0, every row), the rule of
+ * their awk: the lines that begin with '#' and the empty ones skipped, the
+ * first other line the header (the last field equal to NAME is the
+ * column; none: "no column NAME" and status 1), the others the rows, split
+ * at TABs (a row without that field: an empty value).  Each value on a
+ * line of its own after '|'.  3, nothing written: not decided here (ROW
+ * not a number, FILE not a regular ASCII file of at most 4 MB). */
+static int
+table(const char *name, const char *rowarg, const char *path)
+{
+  char *end;
+  long row = strtol(rowarg, &end, 10);
+  if (end == rowarg || *end != '\0' || row < 0)
+    return 3;
+  FILE *fp = fopen(path, "rb");
+  struct stat sb;
+  if (!fp || fstat(fileno(fp), &sb) != 0 || !S_ISREG(sb.st_mode)
+      || sb.st_size > 4 * 1024 * 1024) {
+    if (fp)
+      fclose(fp);
+    return 3;
+  }
+  size_t n = (size_t)sb.st_size;
+  char *buf = malloc(n + 1);
+  size_t got = buf ? fread(buf, 1, n, fp) : 0;
+  int more = buf && getc(fp) != EOF;
+  fclose(fp);
+  if (!buf || got != n || more || !ascii_only(buf, n)) {
+    free(buf);
+    return 3;
+  }
+  buf[n] = '\0';
+  if (row == 0) { /* a column: at most 256 rows here (the client holds
+                     them in a shell variable), awk does longer ones */
+    long lines = 0;
+    for (size_t i = 0; i < n; i++)
+      lines += buf[i] == '\n';
+    if (lines > 300) {
+      free(buf);
+      return 3;
+    }
+  }
+  long col = 0, k = 0; /* col: 1-based, 0 none yet */
+  int hdr = 0, st = 0;
+  for (char *l = buf; l < buf + n;) {
+    char *e = strchr(l, '\n');
+    if (e)
+      *e = '\0';
+    if (l[0] != '#' && l[0] != '\0') {
+      if (!hdr) {
+        hdr = 1;
+        long i = 1;
+        for (char *f = l;; i++) {
+          char *t = strchr(f, '\t');
+          size_t len = t ? (size_t)(t - f) : strlen(f);
+          if (len == strlen(name) && strncmp(f, name, len) == 0)
+            col = i;
+          if (!t)
+            break;
+          f = t + 1;
+        }
+        if (!col) {
+          printf("no column %s\n", name);
+          st = 1;
+          break;
+        }
+      } else if (row == 0 || ++k == row) {
+        char *f = l;
+        for (long i = 1; i < col && f; i++) {
+          f = strchr(f, '\t');
+          if (f)
+            f++;
+        }
+        size_t len = f ? strcspn(f, "\t") : 0;
+        printf("|%.*s\n", (int)len, f ? f : "");
+        if (row != 0)
+          break;
+      }
+    }
+    if (!e)
+      break;
+    l = e + 1;
+  }
+  free(buf);
+  return st;
+}
+
 /* numcheck serve: the checks of lib.sh, many in one process (lib.sh's
  * nc: a fork and exec of numcheck cost ~2.5 ms of CPU here, ~840 of them a
  * make check).  Requests on stdin, each a line holding N and then N lines,
  * the arguments of one `numcheck ARG...` (a check, not rows or output:
  * they read stdin and files); after each, its messages and then the line
- * "status S" on stdout (S the exit status the command would have had).
- * The fds above stderr are closed: the server holds no pipe of the test's
- * driver.  It ends at the end of stdin (the test's shell exited). */
+ * "status S ARGS" on stdout (ARGS its arguments, TAB-separated) (S the exit
+ * status the command would have had). The fds above stderr are closed: the
+ * server holds no pipe of the test's driver.  It ends at the end of stdin (the
+ * test's shell exited). */
 static int
 serve(void)
 {
@@ -595,14 +684,22 @@ serve(void)
     }
     args[n + 1] = NULL;
     int st;
-    if (strcmp(args[1], "grepq") == 0)
+    if (strcmp(args[1], "table") == 0)
+      st = n == 4 ? table(args[2], args[3], args[4]) : 3;
+    else if (strcmp(args[1], "grepq") == 0)
       st = n >= 4 ? grepq(args[2], args[3], args + 4, (int)n - 3) : 3;
     else if (strcmp(args[1], "rows") == 0 || strcmp(args[1], "output") == 0
              || strcmp(args[1], "serve") == 0)
       st = usage();
     else
       st = check((int)n + 1, args);
-    printf("status %d\n", st);
+    /* the request's arguments after the status, TAB-separated: the client
+       takes only its own, so that what a client killed while it read left
+       behind is never taken for the answer to another request */
+    printf("status %d ", st);
+    for (long i = 1; i <= n; i++)
+      printf("%s%s", i > 1 ? "\t" : "", args[i]);
+    putchar('\n');
     if (fflush(stdout) != 0)
       return 2;
   }
