@@ -194,7 +194,7 @@ nc_ask() {
   if [ -n "${IFS+x}" ]; then nc_oifs=$IFS; IFS='	'; nc_tok="$*"; IFS=$nc_oifs
   else IFS='	'; nc_tok="$*"; unset IFS; fi
   printf '%s\n' "$#" "$@" >&8
-  nc_err= nc_out=
+  nc_err='' nc_out=''
   while IFS= read -r nc_l <&9; do
     case $nc_l in
       "status "*)
@@ -204,7 +204,7 @@ nc_ask() {
           [ -z "$nc_out" ] || printf '%s' "$nc_out"
           return "$nc_s"
         fi
-        nc_err= nc_out= ;; # another request's
+        nc_err='' nc_out='' ;; # another request's
       "|"*) nc_out=$nc_out${nc_l#|}$nc_nl ;;
       *) nc_err=$nc_err$nc_l$nc_nl ;;
     esac
@@ -220,7 +220,7 @@ nc_ask() {
 # GN_GREP_VERIFY=FILE: both decide each such grep, and where they differ a
 # line is appended to FILE (grep's status is the one used).
 grep() {
-  gq_f= gq_p= gq_e= gq_dd=
+  gq_f='' gq_p='' gq_e='' gq_dd=''
   while [ $# -gt 0 ]; do
     case $1 in
       --) gq_dd=1; shift; break ;;
