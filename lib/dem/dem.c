@@ -84,7 +84,12 @@ struct gn_dem {
   size_t *nb_start, nb_cap, npairs;
   size_t pair_cap; /* capacity of pfn, xi, pft (pairs) */
   uint32_t *nb_j;
-  uint32_t *nb_i;   /* the row i of each pair (list_pairs) */
+  uint32_t *nb_i; /* the row i of each pair (list_pairs) */
+  /* the partners the force loop prefetches (PF_MIN_N particles on,
+   * prefetch_list): pf_j[pf_row[i]..pf_row[i+1]-1] those of row i's pairs
+   * (pf_cap words), pf_last scratch (n) */
+  uint32_t *pf_j, *pf_last;
+  size_t *pf_row, pf_cap;
   size_t row_max;   /* the most pairs of a row */
   double *geo;      /* GEO_N per contact of a block of pairs (forces_k) */
   uint32_t *geo_k;  /* each such contact's pair, its offset in the block,
@@ -919,10 +924,21 @@ out:
 #define GEO_ROWS 64
 /* the force loop's prefetches: from this many particles on (their
  * arrays beyond a core's L2 cache), what the contact laws and geometry
- * read and write of the partners of the pairs up to PF_LEAD past the
- * block (prefetch_partners) */
+ * read and write of the partners of the rows up to PF_ROWS past the
+ * block (prefetch_ahead), of the partners j > i + PF_NEAR of a row i
+ * (nearer ones: in the rows' own streams, which the hardware prefetches)
+ * not already a partner of one of the PF_AGAIN rows before (still in the
+ * cache; prefetch_list) */
 #define PF_MIN_N 32768
-#define PF_LEAD 128
+#ifndef PF_ROWS
+#define PF_ROWS 32
+#endif
+#ifndef PF_NEAR
+#define PF_NEAR 32
+#endif
+#ifndef PF_AGAIN
+#define PF_AGAIN 256
+#endif
 static int
 reserve_geo(gn_dem *d)
 {
@@ -944,6 +960,38 @@ reserve_geo(gn_dem *d)
   return GN_OK;
 }
 
+/* The partners the force loop prefetches (PF_MIN_N particles on): of
+ * each row i the partners j > i + PF_NEAR that none of the PF_AGAIN rows
+ * before had as a partner (nor the earlier pairs of the row), in pair
+ * order. */
+static int
+prefetch_list(gn_dem *d)
+{
+  size_t n = d->n;
+  if (n < PF_MIN_N)
+    return GN_OK;
+  if (grow_words(&d->pf_j, &d->pf_cap, d->npairs) != GN_OK)
+    return GN_ENOMEM;
+  if (!d->pf_row && !(d->pf_row = malloc((n + 1) * sizeof *d->pf_row)))
+    return GN_ENOMEM;
+  if (!d->pf_last && !(d->pf_last = malloc(n * sizeof *d->pf_last)))
+    return GN_ENOMEM;
+  uint32_t *last = d->pf_last; /* the last row (+ 1) with j as a partner */
+  memset(last, 0, n * sizeof *last);
+  size_t q = 0;
+  for (size_t i = 0; i < n; i++) {
+    d->pf_row[i] = q;
+    for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++) {
+      size_t j = NB_J(d->nb_j[k]);
+      if (j > i + PF_NEAR && (last[j] == 0 || last[j] + PF_AGAIN <= i + 1))
+        d->pf_j[q++] = (uint32_t)j;
+      last[j] = (uint32_t)(i + 1);
+    }
+  }
+  d->pf_row[n] = q;
+  return GN_OK;
+}
+
 /* What the force loop reads of each pair besides its word, once a list
  * (at each build and when a checkpoint's list is read): its row i, the
  * most pairs of a row and the block buffer for them, and the reduced
@@ -959,7 +1007,7 @@ list_pairs(gn_dem *d)
     for (size_t k = d->nb_start[i]; k < d->nb_start[i + 1]; k++)
       d->nb_i[k] = (uint32_t)i;
   }
-  if (reserve_geo(d) != GN_OK)
+  if (reserve_geo(d) != GN_OK || prefetch_list(d) != GN_OK)
     return GN_ENOMEM;
   if (d->p.damping != GN_DEM_DAMPING_MASS)
     return GN_OK;
@@ -1216,7 +1264,9 @@ geo_normals(double *restrict g, size_t cap, size_t ncb, double m)
 struct force_ctx {
   const gn_dem_params *p;
   const double *x, *r, *vp, *omp, *v, *om, *pme;
-  const uint32_t *nbi, *nbj;
+  const uint32_t *nbi, *nbj, *pfj;
+  const size_t *pfrow, *nbs;
+  size_t pq, pk; /* the next partner (pf_j) and pair to prefetch */
   double *f, *tq, *pfn, *pft, *hist;
   double dt;
   int stretch_half;
@@ -1232,28 +1282,30 @@ struct law_sums {
 };
 
 /* Software prefetches of what the force loop reads and writes of the
- * partners j of pairs kp..kt-1: position, radius, velocities, force and
- * torque (the pair's spring and reduced mass too), both ends of each 3-vector
- * (a 24-byte row crosses a cache line in one row of four).  A partner j > i is
+ * partners in pf_j (prefetch_list) of the rows up to ir: position, radius,
+ * velocities, force and torque, both ends of each 3-vector (a 24-byte row
+ * crosses a cache line in one row of four), and of their pairs' springs
+ * and reduced masses; c->pq and c->pk the next to prefetch.  A partner j > i is
  * often first touched in a step as the partner of an earlier row, ahead of the
  * hardware's prefetch of the rows' own streams (a cache miss each at large N);
- * issued for the pairs up to PF_LEAD past a block before its geometry, each
- * pair once, in a loop of its own (in the geometry loop the prefetches' base
- * pointers were spilled: measured, N 1000188, 119.4 -> 110.3 ns a
- * particle-step against the position and radius 16 pairs on and the rest
- * at the pair).  Returns kt. */
+ * issued for the rows up to PF_ROWS past a block before its geometry, in a loop
+ * of its own (in the geometry loop the prefetches' base pointers were
+ * spilled: measured, N 1000188, 119.4 -> 110.3 ns a particle-step against
+ * the position and radius 16 pairs on and the rest at the pair). */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
-static inline size_t
-prefetch_partners(const struct force_ctx *restrict c, size_t kp, size_t kt,
-                  const int FR, const int MD)
+static inline void
+prefetch_ahead(struct force_ctx *restrict c, size_t ir, const int FR,
+               const int MD)
 {
 #if defined(__GNUC__)
   const double *x = c->x, *r = c->r, *vp = c->vp, *omp = c->omp;
   double *f = c->f, *tq = c->tq;
-  for (; kp < kt; kp++) {
-    const size_t j3 = 3 * NB_J(c->nbj[kp]);
+  const uint32_t *pj = c->pfj;
+  size_t q = c->pq, qt = c->pfrow[ir];
+  for (; q < qt; q++) {
+    const size_t j3 = 3 * (size_t)pj[q];
     __builtin_prefetch(x + j3);
     __builtin_prefetch(x + j3 + 2);
     __builtin_prefetch(r + j3 / 3);
@@ -1267,20 +1319,26 @@ prefetch_partners(const struct force_ctx *restrict c, size_t kp, size_t kt,
       __builtin_prefetch(tq + j3, 1);
       __builtin_prefetch(tq + j3 + 2, 1);
     }
-    /* and the pair's own spring and reduced mass (streams, but one of
-     * many the hardware follows: 110.7 -> 107.1 ns at N 1000188) */
-    if (FR)
-      __builtin_prefetch(c->hist + 3 * kp, 1);
-    if (MD)
-      __builtin_prefetch(c->pme + kp);
   }
+  c->pq = qt;
+  /* the springs and reduced masses of the pairs, a cache line at a time
+   * (streams, but one of many the hardware follows: 110.7 -> 107.1 ns at
+   * N 1000188 when they were issued pair by pair) */
+  size_t kp = c->pk, kt = c->nbs[ir];
+  if (FR)
+    for (size_t b = 3 * kp * sizeof *c->hist; b < 3 * kt * sizeof *c->hist;
+         b += 64)
+      __builtin_prefetch((const char *)c->hist + b, 1);
+  if (MD)
+    for (size_t b = kp * sizeof *c->pme; b < kt * sizeof *c->pme; b += 64)
+      __builtin_prefetch((const char *)c->pme + b);
+  c->pk = kt;
 #else
   (void)c;
-  (void)kp;
+  (void)ir;
   (void)FR;
   (void)MD;
 #endif
-  return kt;
 }
 
 /* The geometry of pairs kb..ke-1 (a block): those in contact kept in
@@ -1465,7 +1523,7 @@ laws_block(const struct force_ctx *restrict c, size_t kb, size_t ib, size_t ncb,
  * too long for the processor to overlap two pairs of one loop).  The
  * contact laws in two copies, with and without the stores of the pair
  * forces (observed steps), so that the test is not in the loop; at large
- * N the partners' rows prefetched a block ahead (prefetch_partners). */
+ * N the partners' rows prefetched a block ahead (prefetch_ahead). */
 #if defined(__GNUC__)
 __attribute__((always_inline))
 #endif
@@ -1491,6 +1549,7 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
   c.pme = d->pmeff;
   c.nbi = d->nb_i;
   c.nbj = d->nb_j;
+  c.pfj = d->pf_j;
   c.f = f;
   c.tq = tq;
   c.pfn = d->pfn;
@@ -1522,10 +1581,12 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
   c.H12 = AF ? d->Eho[2] : 0.0;
   const int save = d->save_pairs;
   /* software prefetches when the particles outgrow the caches */
-  const int pf = d->n >= PF_MIN_N;
+  const int pf = d->n >= PF_MIN_N && d->pf_row;
   const size_t *restrict nbs = d->nb_start;
-  const size_t kall = nbs[i1];
-  size_t kp = nbs[i0]; /* the next pair to prefetch */
+  c.nbs = nbs;
+  c.pfrow = d->pf_row;
+  c.pk = nbs[i0];
+  c.pq = pf ? d->pf_row[i0] : 0;
   /* f and tq were zeroed by the first half of the step (kick_drift_k),
    * or are zero at the start (gn_dem_create) */
   size_t nc = 0;
@@ -1548,8 +1609,7 @@ forces_k(const gn_dem *d, double dt, size_t i0, size_t i1, double *restrict f,
         memset(c.pft + 3 * kb, 0, 3 * (ke - kb) * sizeof *c.pft);
     }
     if (pf)
-      kp = prefetch_partners(&c, kp, ke + PF_LEAD < kall ? ke + PF_LEAD : kall,
-                             FR, MD);
+      prefetch_ahead(&c, ie + PF_ROWS < i1 ? ie + PF_ROWS : i1, FR, MD);
     size_t ncb = geo_block(&c, kb, ke, gbuf, cap, gk, FR);
     /* the contacts' distance, normal and overlap (two at a time where
      * the processor has SSE2: the same roundings as one by one) */
@@ -1898,6 +1958,9 @@ gn_dem_free(gn_dem **dp)
   free(d->nb_start);
   free(d->nb_j);
   free(d->nb_i);
+  free(d->pf_j);
+  free(d->pf_row);
+  free(d->pf_last);
   free(d->geo);
   free(d->geo_k);
   free(d->pfn);
