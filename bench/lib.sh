@@ -6,12 +6,19 @@
 
 # bench_time CLOCK OUT CMD...: the seconds of one run of CMD, its stdout in
 # OUT (its stderr shown when it fails).  CLOCK cpu: user + system of the
-# process (GNU time, Debian package `time`; wall seconds when
-# /usr/bin/time is missing, as bench_clock says); wall: elapsed seconds.
+# process, from wait4 by bench/bench-time when $BENCH_TIME names it (make
+# bench sets it: microseconds), else GNU time (Debian package `time`, 10 ms
+# steps; wall seconds when /usr/bin/time is missing, as bench_clock says);
+# wall: elapsed seconds.
 bench_time() {
   bt_clock=$1 bt_out=$2
   shift 2
-  if [ "$bt_clock" = cpu ] && [ -x /usr/bin/time ]; then
+  if [ "$bt_clock" = cpu ] && [ -n "${BENCH_TIME:-}" ]; then
+    # one line: WALL CPU USER SYS RSS STATUS
+    "$BENCH_TIME" 1 "$bt_out" "$@" >"$W/time" 2>"$W/stderr" &&
+      awk 'NF == 6 && $6 == 0 { printf "%.3f", $2; ok = 1 } END { exit !ok }' "$W/time" ||
+      { cat "$W/stderr" >&2; return 1; }
+  elif [ "$bt_clock" = cpu ] && [ -x /usr/bin/time ]; then
     /usr/bin/time -f '%U %S' -o "$W/time" "$@" >"$bt_out" 2>"$W/stderr" || { cat "$W/stderr" >&2; return 1; }
     awk '{ printf "%.3f", $1 + $2 }' "$W/time"
   else
@@ -23,6 +30,7 @@ bench_time() {
 # bench_clock CLOCK: what bench_time CLOCK measures, for a table's header
 bench_clock() {
   if [ "$1" != cpu ]; then echo "wall seconds"
+  elif [ -n "${BENCH_TIME:-}" ]; then echo "CPU seconds (bench/bench-time: wait4 user + system)"
   elif [ -x /usr/bin/time ]; then echo "CPU seconds (GNU time)"
   else echo "wall seconds (no /usr/bin/time)"; fi
 }
