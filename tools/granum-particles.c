@@ -339,7 +339,7 @@ main_particles(int argc, char **argv)
              job.nunread, job.nsnap,
              o.table ? "nan" : "unknown (C and rattler -1, the others 0)");
     if (o.table)
-      gn_table_comment(w, "note: %s", what);
+      gn_table_comment(w, "warning: %s", what);
     fprintf(stderr, "granum particles: warning: %s: %s\n", job.unread_file,
             what);
   }

@@ -866,7 +866,7 @@ polar_notes(gn_table_writer *w, const job_t *j)
              "--normal dump: the dump has no contact normals (nx ny nz) in "
              "%ld of %ld snapshots: the branch direction was used there",
              j->nnonormal, j->nsnap);
-    gn_table_comment(w, "note: %s", what);
+    gn_table_comment(w, "warning: %s", what);
     fprintf(stderr, "granum polar: warning: %s\n", what);
   }
 }

@@ -960,10 +960,11 @@ missing(const report *R, const char *fmt, ...)
   fputs(R->format == FMT_HTML ? "</p>\n" : "\n\n", R->page);
 }
 
-/* granum state's warnings about the whole table -- the "# note:" lines at
- * its end (a box not periodic along some axis, flag 256: nu, C and the
- * stress are box averages; every particle a rattler, flag 32) -- repeated
- * on the page and on stderr: the state command's own stderr goes to
+/* granum state's notes and warnings about the whole table -- the "# note:"
+ * and "# warning:" lines at its end (a box not periodic along some axis,
+ * flag 256: nu, C and the stress are box averages; every particle a
+ * rattler, flag 32) -- repeated on the page, the warnings on stderr too:
+ * the state command's own stderr goes to
  * report.log, and a state table given with --from-state keeps its notes
  * in its text.  Without this a bed's nu of 0.15 (box average) stood on the
  * page as its volume fraction with no word. */
@@ -980,24 +981,23 @@ state_notes(const report *R)
   while (fgets(line, sizeof line, fp)) {
     size_t len = strlen(line);
     int whole = len > 0 && line[len - 1] == '\n';
-    if (bol && strncmp(line, "# note: ", 8) == 0) {
+    /* granum state's '# warning:' lines (what it warned of on stderr) and
+     * '# note:' lines (what a reader of the numbers should know, and the
+     * expected cases: granum(1) TABLES): the page has both, stderr the
+     * warnings */
+    int warn = bol && strncmp(line, "# warning: ", 11) == 0;
+    if (warn || (bol && strncmp(line, "# note: ", 8) == 0)) {
+      const char *text = line + (warn ? 11 : 8);
       if (whole)
         line[--len] = '\0';
-      /* on stderr only what granum state itself warns of: not a flag-32
-       * note of the expected kind, a gas (no contact in any of those
-       * snapshots) or a rule that leaves a backbone in other snapshots
-       * (rattler_note in granum-state.c; the page keeps every note) */
-      int expected = strstr(line, "removed every particle") != NULL
-                     && (strstr(line, "; none of them has any contact")
-                         || strstr(line, "so it suits the material"));
-      if (!expected)
-        fprintf(stderr, "granum report: warning: state.tsv: %s%s\n", line + 8,
+      if (warn)
+        fprintf(stderr, "granum report: warning: state.tsv: %s%s\n", text,
                 whole ? "" : " ...");
       /* the options the notes advise (--cmin, --single-pass, --region,
        * --volume) are the report's too: it passes them to granum state */
-      int advice = strstr(line, " --") != NULL && !R->from_state;
-      para(R, "Note (granum state, state.tsv): %s%s%s", line + 8,
-           whole ? "" : " ...",
+      int advice = strstr(text, " --") != NULL && !R->from_state;
+      para(R, "%s (granum state, state.tsv): %s%s%s", warn ? "Warning" : "Note",
+           text, whole ? "" : " ...",
            advice ? " Those options are granum report's too: it passes "
                     "them to granum state (granum-report(1), State)."
                   : "");

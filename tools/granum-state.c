@@ -475,8 +475,9 @@ read_ref(const cli_ctx *c, const state_opts *o, gn_box *box)
   return rc;
 }
 
-/* The '# note:' and the warning of flag 256: a box average over a box that
- * is not periodic (walls, a free surface) is not a bulk value. */
+/* The '# warning:' line and the stderr warning of flag 256: a box average
+ * over a box that is not periodic (walls, a free surface) is not a bulk
+ * value. */
 static void
 box_note(gn_table_writer *w, const row_job *job)
 {
@@ -493,21 +494,20 @@ box_note(gn_table_writer *w, const row_job *job)
            axes, job->nbox, job->nsnap);
   const char *hint = "give --region or --volume for the state of the "
                      "material (granum-state(1), Regions)";
-  gn_table_comment(w, "note: %s; %s", what, hint);
+  gn_table_comment(w, "warning: %s; %s", what, hint);
   fprintf(stderr, "granum state: warning: %s; %s\n", what, hint);
 }
 
-/* The '# note:' of flag 32 (every particle a rattler), and its warning
- * where that is not expected.  Expected: a snapshot with no contact at all
- * (a gas, flag 1) has only rattlers under any rule; and when the rule
- * leaves a backbone in other snapshots of the input, it suits the
+/* The '# note:' of flag 32 (every particle a rattler), a '# warning:' line
+ * and a warning on stderr where that is not expected.  Expected: a snapshot
+ * with no contact at all (a gas, flag 1) has only rattlers under any rule; and
+ * when the rule leaves a backbone in other snapshots of the input, it suits the
  * material, and the snapshots without one are states that have none under
  * it (unjammed: the gas and the loose packing before a compression jams).
  * The warning is for a rule that finds no backbone in any snapshot with
- * contacts: a frictional packing under the frictionless rule.  granum
- * report tells the expected kinds by their words ("; none of them has any
- * contact", "so it suits the material": state_notes in granum-report.c):
- * change both together. */
+ * contacts: a frictional packing under the frictionless rule.  The line's
+ * word says which ('# warning:' when stderr has it too): granum report
+ * repeats the warning lines on stderr, all on its page. */
 static void
 rattler_note(gn_table_writer *w, const state_opts *o, const row_job *job)
 {
@@ -556,8 +556,8 @@ rattler_note(gn_table_writer *w, const state_opts *o, const row_job *job)
   else
     hint = "the particles have too few contacts even for this rule (a loose "
            "or a dilute packing: see the C column)";
-  gn_table_comment(w, "note: %s%s%s%s%s", what, none, other, hint ? "; " : "",
-                   hint ? hint : "");
+  gn_table_comment(w, "%s: %s%s%s%s%s", hint ? "warning" : "note", what, none,
+                   other, hint ? "; " : "", hint ? hint : "");
   if (hint)
     fprintf(stderr, "granum state: warning: %s%s; %s\n", what, none, hint);
 }
@@ -755,15 +755,16 @@ main_state(int argc, char **argv)
   }
   if (job.nall > 0)
     rattler_note(w, &o, &job);
-  if (job.nunread > 0)
+  if (job.nunread > 0) /* a warning when a column asked needs them */
     gn_table_comment(
         w,
-        "note: the contacts were not read (an atom dump without --contacts) "
+        "%s: the contacts were not read (an atom dump without --contacts) "
         "in %ld of %ld snapshots (the first at step %ld): every column that "
         "needs them (M, C, the rattlers, the stress but pkin, fabric, "
         "classes) is nan, no rattler analysis done (flag 2048); give the "
         "contact dump with --contacts FILE for them",
-        job.nunread, job.nsnap, job.first_unread);
+        job.unread_cols[0] ? "warning" : "note", job.nunread, job.nsnap,
+        job.first_unread);
   if (job.nbox > 0)
     box_note(w, &job);
   return cli_table_close(&c, &w, status);

@@ -503,12 +503,13 @@ pieces_check(cli_loop *L, const gn_snapshot *s, const cli_loop_pos *pos)
                        "per-processor pieces of one LAMMPS dump, give them "
                        "as one name, %.*s%%%s",
                        p, L->files[f], s->step, n0, p, p + i1);
-    if (L->table)
+    if (L->table) /* '# warning:': said on stderr too (granum(1) TABLES) */
       gn_table_comment(L->table,
-                       "note: %s and %s both begin at step %ld in the same "
+                       "%s: %s and %s both begin at step %ld in the same "
                        "box: read as separate inputs (per-processor pieces "
                        "of one LAMMPS dump are read as one with %.*s%%%s)",
-                       p, L->files[f], s->step, n0, p, p + i1);
+                       L->cmd ? "warning" : "note", p, L->files[f], s->step, n0,
+                       p, p + i1);
     L->pf_warned = 1;
   }
   L->pf_step = s->step;

@@ -176,7 +176,7 @@ run "$GRANUM" state "$d/nope.%.dump.gz"
 ok $? "-F auto, a '%' name with no piece: exit 1, one line naming it ($(cat "$TMPD/err"))"
 # per-processor pieces given as a shell glob are separate inputs: the
 # first snapshots of tri-atoms.0 and .1 have the same step and box and the
-# names differ in one run of digits, so one warning line and a '# note'
+# names differ in one run of digits, so one warning line and a '# warning'
 # name the % form (the binary before this change read them silently, each
 # as a packing with part of the particles); the rows stay those of the two
 # files read alone; --jobs 2 warns the same once.  Names that differ
@@ -184,15 +184,15 @@ ok $? "-F auto, a '%' name with no piece: exit 1, one line naming it ($(cat "$TM
 run "$GRANUM" state -F lammps --only step,N "$d/tri-atoms.0.dump.gz" "$d/tri-atoms.1.dump.gz"
 ref=$(for k in 0 1; do "$GRANUM" state -F lammps --only step,N --no-header "$d/tri-atoms.$k.dump.gz"; done)
 [ $rc -eq 0 ] && oneline "$TMPD/err" "warning: $d/tri-atoms.0.dump.gz and $d/tri-atoms.1.dump.gz both begin at step 1000 in the same box: read as separate inputs; if they are the per-processor pieces of one LAMMPS dump, give them as one name, $d/tri-atoms.%.dump.gz" &&
-  grep -q "^# note: .*tri-atoms.0.dump.gz and .*tri-atoms.1.dump.gz both begin at step 1000 in the same box" "$TMPD/out" &&
+  grep -q "^# warning: .*tri-atoms.0.dump.gz and .*tri-atoms.1.dump.gz both begin at step 1000 in the same box" "$TMPD/out" &&
   [ "$(grep -v '^#' "$TMPD/out" | tail -n +2)" = "$ref" ]
-ok $? "pieces as a glob: one warning naming the % form, a note, the rows unchanged ($(cat "$TMPD/err"))"
+ok $? "pieces as a glob: one warning naming the % form, a '# warning' line, the rows unchanged ($(cat "$TMPD/err"))"
 run "$GRANUM" state -F lammps --jobs 2 --only step,N "$d/tri-atoms.0.dump.gz" "$d/tri-atoms.1.dump.gz"
 [ $rc -eq 0 ] && [ "$(grep -c 'warning: .*both begin at step 1000' "$TMPD/err")" -eq 1 ]
 ok $? "pieces as a glob, --jobs 2: the warning once ($(head -1 "$TMPD/err"))"
 cp "$d/tri-atoms.0.dump.gz" "$TMPD/left.dump.gz"; cp "$d/tri-atoms.1.dump.gz" "$TMPD/right.dump.gz"
 run "$GRANUM" state -F lammps --only step,N "$TMPD/left.dump.gz" "$TMPD/right.dump.gz"
-[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ] && ! grep -q '^# note: .*both begin' "$TMPD/out"
+[ $rc -eq 0 ] && [ ! -s "$TMPD/err" ] && ! grep -qE '^# (note|warning): .*both begin' "$TMPD/out"
 ok $? "the same files under names apart in letters: no warning ($(head -1 "$TMPD/err"))"
 run "$GRANUM" state -F lammps --only step,N "$d/series-atoms.0.dump.gz" "$d/series-atoms.50.dump.gz"
 [ $rc -eq 0 ] && ! grep -q 'both begin' "$TMPD/err" "$TMPD/out"

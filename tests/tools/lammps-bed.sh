@@ -53,7 +53,7 @@ g() { "$GRANUM" state --preset lammps-hooke --contacts "$pairs" "$@" "$atoms"; }
 run g --only N,V,nu,C,flags
 nu_box=$(value nu 1 "$TMPD/out")
 [ "$rc" -eq 0 ] && [ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 256 ] &&
-  lt "$nu_box" 0.2 && grep -q '^# note: the box is not periodic along z' "$TMPD/out"
+  lt "$nu_box" 0.2 && grep -q '^# warning: the box is not periodic along z' "$TMPD/out"
 ok $? "box average: nu = $nu_box (the box is 76 high), flag 256 and the note"
 
 top=$(awk -v h="$H" 'BEGIN { printf "%.17g", h - 3 }')

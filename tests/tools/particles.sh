@@ -101,8 +101,8 @@ run "$GRANUM" particles --nu 1.5 "$ex"
 la="$top_srcdir/tests/data/lammps/hooke-atoms.dump.gz"
 run "$GRANUM" particles --table "$la"
 awk -F"\t" '/^#/ || /^id/ { next } NF == 23 { n++; for (k = 6; k <= 23; k++) if ($k != "nan") bad++ } END { exit !(n == 27 && !bad) }' "$TMPD/out" &&
-  grep -q "^# note: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots: C, rattler and the contact columns are nan" "$TMPD/out"
-ok $? "no --contacts, --table: 27 rows, C .. mobmean nan, a '# note' ($rc $(head -c 300 "$TMPD/err"))"
+  grep -q "^# warning: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots: C, rattler and the contact columns are nan" "$TMPD/out"
+ok $? "no --contacts, --table: 27 rows, C .. mobmean nan, a '# warning' ($rc $(head -c 300 "$TMPD/err"))"
 x2=$(gzip -dc "$la" | awk '$1 == 2 && NF > 5 { print $2 }')
 run "$GRANUM" particles "$la"
 awk -v x="$x2" '$1 == 2 && NF == 23 { ok = ($2 == x && $6 == -1 && $7 == -1 && $8 == 0 && $23 == 0) } END { exit !ok }' "$TMPD/out" &&

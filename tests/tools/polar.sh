@@ -166,7 +166,7 @@ ref=$(awk '/^ITEM: CONTACTS/ { f = 1; next } f { z = $NF < 0 ? -$NF : $NF; if (z
 [ "$(grep -v '^#' "$TMPD/out" | sed -n 2p)" = "$ref" ]; ok $? "rose --normal dump: the first 45-degree bin holds the $ref normals with |nz| > cos 45"
 grep -q "^# contact normal: the dump's own" "$TMPD/out"; ok $? "--normal dump is said in the table"
 run "$GRANUM" polar pdf --normal dump "$ex"
-[ $rc -eq 0 ] && grep -q "^# note: --normal dump: the dump has no contact normals (nx ny nz) in 3 of 3 snapshots" "$TMPD/out" && grep -q 'warning: --normal dump' "$TMPD/err"
+[ $rc -eq 0 ] && grep -q "^# warning: --normal dump: the dump has no contact normals (nx ny nz) in 3 of 3 snapshots" "$TMPD/out" && grep -q 'warning: --normal dump' "$TMPD/err"
 ok $? "--normal dump on a dump without normals: the branch, a note and a warning"
 run "$GRANUM" polar fit --normal dumpp "$ex"
 [ $rc -eq 2 ] && grep -q "normal: 'dumpp' is not dump or branch" "$TMPD/err"; ok $? "--normal dumpp: usage error"

@@ -296,10 +296,10 @@ ok $? "a box not periodic along y: the profile along y, and the page says why"
 # only in report.log: now on the page below the command and on stderr,
 # with the route to the options it advises (--region: the report's own
 # options since trialA, passed to granum state)
-grep -q "Note (granum state, state.tsv): the box is not periodic along y .*(flag 256).*Those options are granum report's too: it passes them to granum state" cgw/index.html &&
+grep -q "Warning (granum state, state.tsv): the box is not periodic along y .*(flag 256).*Those options are granum report's too: it passes them to granum state" cgw/index.html &&
   grep -q '^granum report: warning: state.tsv: the box is not periodic along y ' "$TMPD/err"
 ok $? "  and granum state's note of it (flag 256) is on the page and on stderr"
-! grep -q 'Note (granum state, state.tsv): the box is not periodic' cgz/index.html; ok $? "  no such note for the periodic box"
+! grep -q '(granum state, state.tsv): the box is not periodic' cgz/index.html; ok $? "  no such note for the periodic box"
 run nognu "$GRANUM" report --section cg --cg-width 0.5 run.dump -o cgw2
 grep -q -- '--width 0.5 ' cgw2/cg.tsv && grep -q -- "--profile z:$(awk -v l="$lz" 'BEGIN { print int(l / 0.5) }') " cgw2/cg.tsv
 ok $? "--cg-width 0.5: that width, L/0.5 slabs"

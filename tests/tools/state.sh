@@ -226,7 +226,7 @@ run "$GRANUM" state --list-columns
 # contacts only (each particle in a periodic ring of three: 2 contacts, as a
 # frictional packing below C = 4 might have).  The default, iterated
 # four-contact rule removes every particle: C* nan, phi_r 1, flag 32, and a
-# '# note:' line and a stderr warning say so; --cmin 2 --single-pass
+# '# warning:' line and a stderr warning say so; --cmin 2 --single-pass
 # (YADE's skipFree) keeps them all: C* = 2, phi_r = 0 by counting.
 awk 'NR > 118 { exit } /^ITEM: CONTACTS/ { print "ITEM: CONTACTS 27 id1 id2 fx fy fz"; c = 1; next }
      c && $3 == 0 { next } { print }' "$ex" > "$TMPD/chains.dump"
@@ -236,17 +236,17 @@ run "$GRANUM" state --only N4,Cstar,phi_r,flags "$TMPD/chains.dump"
 [ "$(value Cstar 1 "$TMPD/out")" = nan ] && near "$(value phi_r 1 "$TMPD/out")" 1 0 &&
   [ $(( $(value flags 1 "$TMPD/out") & 32 )) -eq 32 ]
 ok $? "default rule on 2 contacts a particle: C* nan, phi_r 1, flag 32"
-grep -q '^# note: the rattler rule (fewer than 4 contacts, iterated) removed every particle in 1 of 1 snapshots (the first at step 0)' "$TMPD/out"
-ok $? "the table says so in a '# note:' line"
+grep -q '^# warning: the rattler rule (fewer than 4 contacts, iterated) removed every particle in 1 of 1 snapshots (the first at step 0)' "$TMPD/out"
+ok $? "the table says so in a '# warning:' line (warned of on stderr too)"
 grep -q -- '--cmin 2 --single-pass' "$TMPD/out"; ok $? "and names the frictional convention"
 grep -q '^granum state: warning: the rattler rule .* removed every particle' "$TMPD/err"
 ok $? "a warning on stderr"
 run "$GRANUM" state --cmin 2 --single-pass --only N4,Cstar,phi_r "$TMPD/chains.dump"
 [ "$(value N4 1 "$TMPD/out")" = 27 ] && near "$(value Cstar 1 "$TMPD/out")" 2 0 &&
-  near_abs "$(value phi_r 1 "$TMPD/out")" 0 0 && ! grep -q '^# note:' "$TMPD/out" && [ ! -s "$TMPD/err" ]
+  near_abs "$(value phi_r 1 "$TMPD/out")" 0 0 && ! grep -qE '^# (note|warning):' "$TMPD/out" && [ ! -s "$TMPD/err" ]
 ok $? "--cmin 2 --single-pass: N4 27, C* = 2, phi_r 0, no note, no warning"
 run "$GRANUM" state --only Cstar "$ex"
-! grep -q '^# note:' "$TMPD/out" && [ ! -s "$TMPD/err" ]; ok $? "no note where rattler-free particles are left"
+! grep -qE '^# (note|warning):' "$TMPD/out" && [ ! -s "$TMPD/err" ]; ok $? "no note where rattler-free particles are left"
 # ---- box and strain: boxes of known deformation (closed forms) ----------
 # Two spheres in a box deformed from 10 x 10 x 10: step 0 the reference,
 # 100 uniaxial along z to Lz = 9 (e_zz = ln(10/9)), 200 Lz = 8, 300 back to
@@ -321,7 +321,7 @@ run "$GRANUM" state --only step,Lz,p "$TMPD/box.dump"
 ! grep -q '^# strain:' "$TMPD/out"; ok $? "no strain column asked: no strain line"
 
 # a box that is not periodic along z (LAMMPS pp pp ff): flag 256, a
-# '# note:' naming the axis and a warning; the periodic example has neither
+# '# warning:' naming the axis and a warning; the periodic example has neither
 # (the test above: no note, empty stderr)
 fixed_dump="$TMPD/fixed.dump"
 sed 's/^ITEM: BOX pp pp pp$/ITEM: BOX pp pp ff/' "$ex" > "$fixed_dump"
@@ -329,8 +329,8 @@ run "$GRANUM" state --only nu,flags "$TMPD/fixed.dump"
 [ "$rc" -eq 0 ] && [ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 256 ] &&
   [ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 256 ]
 ok $? "box not periodic along z: flag 256 in every row"
-grep -q '^# note: the box is not periodic along z .* in 2 of 2 snapshots: V is the box volume' "$TMPD/out"
-ok $? "a '# note:' line names the axis and the snapshots"
+grep -q '^# warning: the box is not periodic along z .* in 2 of 2 snapshots: V is the box volume' "$TMPD/out"
+ok $? "a '# warning:' line names the axis and the snapshots"
 grep -q '^granum state: warning: the box is not periodic along z' "$TMPD/err"
 ok $? "and a warning on stderr"
 run "$GRANUM" state --only nu,flags "$ex"
@@ -380,10 +380,10 @@ near "$(value V 1 "$TMPD/out")" 54 0 && near "$(value nu 1 "$TMPD/out")" 0.26179
   near "$(value p 1 "$TMPD/out")" 0.66666666666666667 1e-12
 ok $? "--volume 54 (twice the box): V 54, nu pi/12, p 2/3"
 run "$GRANUM" state --volume 27 --only flags "$fixed_dump"
-[ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 0 ] && ! grep -q '^# note:' "$TMPD/out" && [ ! -s "$TMPD/err" ]
+[ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 0 ] && ! grep -qE '^# (note|warning):' "$TMPD/out" && [ ! -s "$TMPD/err" ]
 ok $? "--volume on a box with walls: no flag 256, no note, no warning"
 run "$GRANUM" state --region slab:z:0:2 --only flags "$fixed_dump"
-[ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 0 ] && ! grep -q '^# note:' "$TMPD/out"
+[ $(( $(value flags 1 "$TMPD/out") & 256 )) -eq 0 ] && ! grep -qE '^# (note|warning):' "$TMPD/out"
 ok $? "--region on a box with walls: no flag 256, no note"
 run "$GRANUM" state --region :,:,1:5 "$fixed_dump"
 [ "$rc" -eq 1 ] && grep -q 'not inside the box along z (1:5; the box 0:3)' "$TMPD/err"
@@ -503,9 +503,9 @@ near "$3" "${ref#* }" 1e-14; ok $? "no --contacts: pkin = sum m v^2 / 3V ($3, aw
 [ "$4 $5 $6 $7 $8 $9 ${10} ${11} ${12}" = "nan nan nan nan nan nan nan nan nan" ]
 ok $? "no --contacts: M contacts C Cstar phi_r p sxx Fxx fnmean nan ($4 $5 $6 $7 $8 $9 ${10} ${11} ${12})"
 run "$GRANUM" state "$la"
-grep -q "^# note: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots (the first at step 200): .*(flag 2048)" "$TMPD/out" &&
+grep -q "^# warning: the contacts were not read (an atom dump without --contacts) in 1 of 1 snapshots (the first at step 200): .*(flag 2048)" "$TMPD/out" &&
   ! grep -q "flag 32" "$TMPD/out" && oneline "$TMPD/err" "warning: $la: the contacts were not read"
-ok $? "no --contacts: a '# note' says why, the unread warning alone on stderr, no flag-32 note or warning"
+ok $? "no --contacts: a '# warning' says why (columns that need the contacts asked), the unread warning alone on stderr, no flag-32 note or warning"
 # a column map without --contacts is an option given in vain: a usage error
 # (exit 2) before anything is read
 run "$GRANUM" state --map wall=f_w "$la"
@@ -525,7 +525,7 @@ ok $? "no --contacts with --map wall=: a usage error, exit 2 ($rc: $(cat "$TMPD/
   printf 'ITEM: PARTICLES 4 id x y z radius\n1 1 1 1 0.4\n2 2 1 1 0.4\n3 5 5 5 0.4\n4 6 5 5 0.4\n'
   printf 'ITEM: CONTACTS 0 id1 id2 fx fy fz\n'; } > "$TMPD/pairs.dump"
 run "$GRANUM" state --cmin 2 --single-pass --only step,C,Cstar,flags "$TMPD/pairs.dump"
-grep -q "^# note: the rattler rule (fewer than 2 contacts, single pass) removed every particle in 3 of 3 snapshots (the first at step 0): .*; 1 of them has no contact at all (flag 1: a gas)" "$TMPD/out" &&
+grep -q "^# warning: the rattler rule (fewer than 2 contacts, single pass) removed every particle in 3 of 3 snapshots (the first at step 0): .*; 1 of them has no contact at all (flag 1: a gas)" "$TMPD/out" &&
   ! grep -q "try --" "$TMPD/out" "$TMPD/err" && grep -q "too few contacts even for this rule" "$TMPD/err"
 ok $? "flag 32 under --cmin 2 --single-pass: no '--cmin 2 --single-pass' hint, the gas snapshot said ($(cat "$TMPD/err"))"
 run "$GRANUM" state --cmin 2 --only step,C,Cstar,flags "$TMPD/pairs.dump"
