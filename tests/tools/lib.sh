@@ -170,11 +170,19 @@ NUMCHECK=${NUMCHECK:-${top_builddir:?run through make check}/tests/tools/numchec
 # same status and messages as `numcheck OP ARG...`, which it runs instead
 # when an argument holds a newline (the protocol's separator) or the server
 # is not there.  The server runs outside the shell's jobs (a bare `wait`
-# does not wait for it) and ends when the last holder of fd 8 exits.
+# does not wait for it) and ends when the last holder of fd 8 exits.  A
+# request holds the lock on fd 7 (a FIFO holding one empty line: read to
+# take it, written back to give it) from its request to its status, so
+# that checks made at once by two processes of a test (a background job,
+# the two sides of a pipeline) take turns: without it each read a part of
+# the other's answer and both waited for theirs forever.  A server gone
+# (killed) makes the next request's write end the test (SIGPIPE): a
+# failure, never a pass.
 nc_on=0
-if mkfifo "$TMPD/nc.in" "$TMPD/nc.out" 2>/dev/null; then
+if mkfifo "$TMPD/nc.in" "$TMPD/nc.out" "$TMPD/nc.lock" 2>/dev/null; then
   ("$NUMCHECK" serve <"$TMPD/nc.in" >"$TMPD/nc.out" 2>/dev/null &)
-  exec 8>"$TMPD/nc.in" 9<"$TMPD/nc.out" && nc_on=1
+  exec 8>"$TMPD/nc.in" 9<"$TMPD/nc.out" 7<>"$TMPD/nc.lock" && nc_on=1 \
+    && echo >&7
 fi
 nc_nl='
 '
@@ -193,6 +201,7 @@ numchk() {
 nc_ask() {
   if [ -n "${IFS+x}" ]; then nc_oifs=$IFS; IFS='	'; nc_tok="$*"; IFS=$nc_oifs
   else IFS='	'; nc_tok="$*"; unset IFS; fi
+  read -r nc_l <&7 # the lock
   printf '%s\n' "$#" "$@" >&8
   nc_err='' nc_out=''
   while IFS= read -r nc_l <&9; do
@@ -200,6 +209,7 @@ nc_ask() {
       "status "*)
         nc_r=${nc_l#status }; nc_s=${nc_r%% *}
         if [ "$nc_r" = "$nc_s $nc_tok" ]; then
+          echo >&7
           [ -z "$nc_err" ] || printf '%s' "$nc_err" >&2
           [ -z "$nc_out" ] || printf '%s' "$nc_out"
           return "$nc_s"
@@ -209,6 +219,7 @@ nc_ask() {
       *) nc_err=$nc_err$nc_l$nc_nl ;;
     esac
   done
+  echo >&7
   nc_on=0 # the server is gone (it never should): by itself from now on
   return 4
 }

@@ -129,4 +129,19 @@ table_values "$TMPD/tva.tsv"; tv p 2; tvp=$tv; tv q 1; tvq=$tv
 table_values "$TMPD/tvb.tsv"; tv p 2; tvp=$tv; tv q 1; tvq=$tv; tv q 2
 [ -z "$tvp" ] && [ "$tvq" = 7 ] && [ -z "$tv" ]
 ok $? "tv after a second table_values: p and row 2 gone, q = 7 ('$tvp', $tvq, '$tv')"
+# two processes of a test checking at once (a background job and the test
+# itself) take turns at the server (lib.sh's lock on fd 7): each gets its own
+# answers, failures included; without the lock both waited forever, so the
+# pair runs under timeout (which ends the whole group)
+cat >"$TMPD/two.sh" <<'EOF'
+. "$top_srcdir/tests/tools/lib.sh"
+(k=0; while [ $k -lt 40 ]; do
+  near 1 1 0 && ! near 1 2 0.1 2>/dev/null || exit 1; k=$((k + 1)); done) &
+bg=$!
+k=0; while [ $k -lt 40 ]; do
+  lt 1 2 && ! gt 1 2 || exit 1; k=$((k + 1)); done
+wait $bg
+EOF
+timeout 60 sh "$TMPD/two.sh"
+ok $? "two processes checking at once: both get their own answers (no hang)"
 done_testing
