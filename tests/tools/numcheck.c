@@ -584,7 +584,7 @@ table(const char *name, const char *rowarg, const char *path)
     return 3;
   }
   buf[n] = '\0';
-  if (row == 0) { /* a column: at most 256 rows here (the client holds
+  if (row == 0) { /* a column: at most 300 lines here (the client holds
                      them in a shell variable), awk does longer ones */
     long lines = 0;
     for (size_t i = 0; i < n; i++)
