@@ -126,7 +126,7 @@ main(void)
   tap_ok(strstr(gn_table_reader_comments(r), "# test 1") != NULL,
          "provenance comments kept");
   int same = 1, nrows = 0;
-  double row[COLS];
+  double row[COLS], row0[COLS] = { 0 };
   int rc;
   while ((rc = gn_table_reader_next(r, row, &e)) == GN_OK) {
     for (int k = 0; k < COLS; k++) {
@@ -140,6 +140,36 @@ main(void)
   tap_ok(same,
          "every double reads back bit for bit (incl. -0, subnormal, inf, nan)");
   gn_table_reader_close(&r);
+
+  /* 1b. a comment with newlines (a file name's, in the command line; and
+   * one longer than the writer's line buffer): every line of it a '#'
+   * line, so that the names stay the header */
+  {
+    char longname[3000], cpath[512];
+    snprintf(cpath, sizeof cpath, "%s/c.tsv", dir);
+    memset(longname, 'n', sizeof longname - 1);
+    longname[sizeof longname - 1] = '\0';
+    tap_ok(gn_table_writer_open(&w, cpath, GN_TABLE_FORMAT_TSV, &e) == GN_OK,
+           "writer opens %s", cpath);
+    gn_table_comment(w, "command: granum state 'x\ny.dump' '\n'");
+    gn_table_comment(w, "long %s\n%s", longname, longname);
+    gn_table_columns(w, COLS, names);
+    gn_table_row(w, COLS, vals[0]);
+    tap_ok(gn_table_writer_close(&w, 1, &e) == GN_OK, "committed");
+    tap_ok(gn_table_reader_open(&r, cpath, NULL, &e) == GN_OK
+               && gn_table_reader_names_line(r) == 6
+               && gn_table_reader_find(r, "b") == 1,
+           "a comment's newlines: the names on line 6, after 5 # lines");
+    const char *cm = r ? gn_table_reader_comments(r) : "";
+    tap_ok(strstr(cm, "# command: granum state 'x\n# y.dump' '\n# '\n")
+               && strstr(cm, "# long n") && strstr(cm, "nn\n# nnn")
+               && strlen(cm) > 2 * sizeof longname,
+           "the comment's lines kept whole, each after '# '");
+    tap_ok(r && gn_table_reader_next(r, row0, &e) == GN_OK && row0[0] == 0.005,
+           "its row read back (%g)", row0[0]);
+    gn_table_reader_close(&r);
+    unlink(cpath);
+  }
 
   /* 2. the shortest round-trip form is printed */
   FILE *fp = fopen(path, "r");

@@ -95,15 +95,39 @@ check(gn_table_writer *w, int rc)
   return w->failed ? GN_EIO : GN_OK;
 }
 
-/* One '#' line: prefix, the formatted text, a newline; < 0 on error. */
+/* One '#' line: prefix, the formatted text, a newline; < 0 on error.  A
+ * newline inside the text (a file name's, in the command line) goes on
+ * in another "# " line, so that every line of it stays a comment (the
+ * header is the first line that is not). */
 static int
 put_line(gn_table_writer *w, const char *prefix, const char *fmt, va_list ap)
 {
+  char buf[1024], *s = buf;
+  va_list aq;
+  va_copy(aq, ap);
+  int n = vsnprintf(buf, sizeof buf, fmt, aq);
+  va_end(aq);
+  if (n < 0)
+    return -1;
+  if ((size_t)n >= sizeof buf) {
+    if (!(s = malloc((size_t)n + 1)))
+      return -1;
+    vsnprintf(s, (size_t)n + 1, fmt, ap);
+  }
   int rc = fputs(prefix, w->fp);
-  if (rc >= 0)
-    rc = vfprintf(w->fp, fmt, ap);
+  for (const char *p = s; rc >= 0 && *p;) {
+    const char *nl = strchr(p, '\n');
+    size_t len = nl ? (size_t)(nl - p) : strlen(p);
+    if (fwrite(p, 1, len, w->fp) != len)
+      rc = -1;
+    else if (nl)
+      rc = fputs("\n# ", w->fp);
+    p += len + (nl != NULL);
+  }
   if (rc >= 0)
     rc = fputc('\n', w->fp);
+  if (s != buf)
+    free(s);
   return rc;
 }
 

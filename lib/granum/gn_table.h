@@ -43,7 +43,8 @@ int gn_table_writer_open(gn_table_writer **w, const char *path,
 void gn_table_writer_set_precision(gn_table_writer *w, int digits);
 /* header = 0: no comment lines and no column-name line (raw pipelines). */
 void gn_table_writer_set_header(gn_table_writer *w, int header);
-/* A provenance/comment line: "# " + text. */
+/* A provenance/comment line: "# " + text (a newline in the text begins
+ * another "# " line: every line of it a comment; gn_table_block too). */
 int gn_table_comment(gn_table_writer *w, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
