@@ -176,8 +176,8 @@ NUMCHECK=${NUMCHECK:-${top_builddir:?run through make check}/tests/tools/numchec
 # that checks made at once by two processes of a test (a background job,
 # the two sides of a pipeline) take turns: without it each read a part of
 # the other's answer and both waited for theirs forever.  A server gone
-# (killed) makes the next request's write end the test (SIGPIPE): a
-# failure, never a pass.
+# (killed) fails the next request's write: that check and the later ones
+# go to numcheck itself.
 nc_on=0
 if mkfifo "$TMPD/nc.in" "$TMPD/nc.out" "$TMPD/nc.lock" 2>/dev/null; then
   ("$NUMCHECK" serve <"$TMPD/nc.in" >"$TMPD/nc.out" 2>/dev/null &)
@@ -202,7 +202,14 @@ nc_ask() {
   if [ -n "${IFS+x}" ]; then nc_oifs=$IFS; IFS='	'; nc_tok="$*"; IFS=$nc_oifs
   else IFS='	'; nc_tok="$*"; unset IFS; fi
   read -r nc_l <&7 # the lock
-  printf '%s\n' "$#" "$@" >&8
+  # a server gone: the write fails (SIGPIPE ignored for it alone), which
+  # gives the lock back and the check to numcheck itself (not the death of
+  # a subshell holding the lock, which left the others waiting)
+  trap '' PIPE
+  if ! printf '%s\n' "$#" "$@" >&8 2>/dev/null; then
+    trap - PIPE; echo >&7; nc_on=0; return 4
+  fi
+  trap - PIPE
   nc_err='' nc_out=''
   while IFS= read -r nc_l <&9; do
     case $nc_l in

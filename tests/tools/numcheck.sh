@@ -144,4 +144,23 @@ wait $bg
 EOF
 timeout 60 sh "$TMPD/two.sh"
 ok $? "two processes checking at once: both get their own answers (no hang)"
+# a server gone after its first request (a numcheck whose serve reads
+# only that one): the later checks go to numcheck itself, with their own
+# answers, in the test and in a subshell alike (the write's SIGPIPE ended
+# the test, or a subshell holding the lock, which left the test waiting)
+cat >"$TMPD/once" <<EOF
+#!/bin/sh
+[ "\$1" = serve ] || exec "$NUMCHECK" "\$@"
+head -n 5 | "$NUMCHECK" serve
+EOF
+chmod +x "$TMPD/once"
+cat >"$TMPD/gone.sh" <<'EOF'
+. "$top_srcdir/tests/tools/lib.sh"
+near 1 1 0 || exit 1
+x=$(near 1 2 0.1 2>/dev/null; echo $?)
+[ "$x" = 1 ] || exit 1
+near 2 2 0 && ! gt 1 2 && lt 1 2 && [ "$nc_on" = 0 ]
+EOF
+NUMCHECK="$TMPD/once" timeout 60 sh "$TMPD/gone.sh"
+ok $? "a server gone: the later checks answered by numcheck itself"
 done_testing
