@@ -1228,26 +1228,13 @@ typedef struct {
 #define RESERVE_ROWS ((size_t)4096)
 
 /* The rows to reserve for a snapshot announcing h->n: all of them when the
- * stream's files could hold them (plain regular files: a row of ncol
- * fields takes at least 2 ncol bytes, so the files' sizes bound the rows
- * a count can make room for), else RESERVE_ROWS.  Reserving them all
- * saves the growth's copies (a tenth of the reading of 10^6 contacts);
- * pages not filled are never touched. */
+ * stream's files could hold them, else RESERVE_ROWS (gni_text_reserve_rows;
+ * pages not filled are never touched). */
 static size_t
 reserve_rows(const dstream *d, const dhead *h)
 {
-  if (h->n <= RESERVE_ROWS)
-    return h->n;
-  double bytes = 0;
-  for (size_t k = 0; k < d->npiece; k++) {
-    double done, total;
-    if (gni_text_compressed(d->piece[k])
-        || gni_text_bytes(d->piece[k], &done, &total) != 0)
-      return RESERVE_ROWS;
-    bytes += total;
-  }
-  double most = bytes / (2.0 * (double)(h->ncol ? h->ncol : 1));
-  return (double)h->n <= most ? h->n : RESERVE_ROWS;
+  return gni_text_reserve_rows(d->piece, d->npiece, h->n, h->ncol,
+                               RESERVE_ROWS);
 }
 
 typedef struct {

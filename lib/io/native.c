@@ -372,14 +372,16 @@ group(native_reader *r, gn_errctx *e, const char *what, unsigned present,
   return GN_OK;
 }
 
-/* What to reserve for a section of `count` rows: what the header
- * announces, but no more than a bounded first chunk (a wrong count must not
- * allocate memory the data do not fill; the arrays grow as rows come). */
+/* What to reserve for a section of `count` rows of ncols fields: what the
+ * header announces when the file could hold it (gni_text_reserve_rows: a
+ * wrong count must not allocate memory the data do not fill), else a
+ * bounded first chunk; the arrays grow as rows come.  (The chunk alone
+ * made 3e6 contacts grow twice, 2^20 -> 2^21 -> 2^22 rows, copying 3e6
+ * rows into fresh pages.) */
 static size_t
-first_chunk(long count)
+first_chunk(native_reader *r, long count, size_t ncols)
 {
-  const size_t chunk = (size_t)1 << 20;
-  return (size_t)count < chunk ? (size_t)count : chunk;
+  return gni_text_reserve_rows(&r->t, 1, (size_t)count, ncols, (size_t)1 << 20);
 }
 
 /* Row k (0-based) of a section of `count` rows announced at header_line,
@@ -452,7 +454,8 @@ read_particles(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
                         "empty snapshot: no particles");
   long header_line = r->line;
   unsigned has = has_bits(pr, pcol_has, NGROUPS(pcol_has));
-  if (gn_snapshot_reserve_particles(s, first_chunk(count), has) != GN_OK)
+  if (gn_snapshot_reserve_particles(s, first_chunk(r, count, ncols), has)
+      != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
   for (long k = 0; k < count; k++) {
@@ -599,7 +602,8 @@ read_contacts(native_reader *r, gn_snapshot *s, gn_errctx *e, char *rest)
     return rc;
   long header_line = r->line;
   unsigned has = has_bits(pr, ccol_has, NGROUPS(ccol_has));
-  if (gn_snapshot_reserve_contacts(s, first_chunk(count), has) != GN_OK)
+  if (gn_snapshot_reserve_contacts(s, first_chunk(r, count, ncols), has)
+      != GN_OK)
     return gn_error_set(e, GN_ENOMEM, r->label, r->line, "out of memory");
   char *tok[MAX_COLS];
   for (long k = 0; k < count; k++) {

@@ -339,6 +339,26 @@ gni_text_compressed(gni_text *t)
   return !gzdirect(t->gz);
 }
 
+size_t
+gni_text_reserve_rows(gni_text *const *piece, size_t npiece, size_t n,
+                      size_t ncol, size_t fallback)
+{
+  if (fallback > n)
+    fallback = n;
+  if (n <= fallback)
+    return n;
+  double bytes = 0;
+  for (size_t k = 0; k < npiece; k++) {
+    double done, total;
+    if (gni_text_compressed(piece[k])
+        || gni_text_bytes(piece[k], &done, &total) != 0)
+      return fallback;
+    bytes += total;
+  }
+  double most = bytes / (2.0 * (double)(ncol ? ncol : 1));
+  return (double)n <= most ? n : fallback;
+}
+
 /* ------------------------------------------------------------ numbers */
 
 #ifdef __SIZEOF_INT128__

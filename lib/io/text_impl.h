@@ -68,6 +68,15 @@ int gni_text_peek(gni_text *t, size_t want, const char **data, size_t *len,
 int gni_text_bytes(gni_text *t, double *done, double *total);
 /* 1 when the input is gzip'ed (after a peek or a line). */
 int gni_text_compressed(gni_text *t);
+/* The rows to reserve for a section announcing n rows of ncol fields read
+ * from the npiece inputs piece[]: n when those are plain regular files
+ * that could hold them (a row of ncol fields takes at least 2 ncol bytes,
+ * so the files' sizes bound the rows a count can make room for: a damaged
+ * count costs no memory the files cannot fill), else fallback (at most n).
+ * Reserving them all saves the arrays' growth copies and their fresh pages
+ * (a tenth of the reading of 10^6 contacts). */
+size_t gni_text_reserve_rows(gni_text *const *piece, size_t npiece, size_t n,
+                             size_t ncol, size_t fallback);
 /* Push the last line back: the next gni_text_line returns it again. */
 void gni_text_unget(gni_text *t);
 /* The 1-based number of the last line returned, and the file name. */
