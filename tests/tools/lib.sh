@@ -230,7 +230,7 @@ nc_ask() {
   nc_on=0 # the server is gone (it never should): by itself from now on
   return 4
 }
-# grep: `grep -q[FEvix] [-e] PATTERN FILE...` (FILEs regular files; x
+# grep: `grep -q[FEvix] [-e] PATTERN FILE...` (FILEs regular files, no newline in a name; x
 # only with F), ~650 of make check's 1217 greps, is decided by the server
 # (numcheck.c's grepq: glibc's regcomp, ASCII text only); any other form,
 # or one the server leaves to grep (status 3: a byte not ASCII, a NUL, an
@@ -262,8 +262,8 @@ grep() {
   gq_ok=$nc_on$#
   case $gq_f in *q*) ;; *) gq_ok=0 ;; esac
   case $gq_p in *"$nc_nl"*) gq_ok=0 ;; esac
-  for gq_a; do
-    case $gq_a in -*) gq_ok=0 ;; esac
+  for gq_a; do # (a newline in a name: the protocol's separator)
+    case $gq_a in -* | *"$nc_nl"*) gq_ok=0 ;; esac
     [ -f "$gq_a" ] || gq_ok=0
   done
   case $gq_ok in

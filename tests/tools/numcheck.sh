@@ -163,4 +163,17 @@ near 2 2 0 && ! gt 1 2 && lt 1 2 && [ "$nc_on" = 0 ]
 EOF
 NUMCHECK="$TMPD/once" timeout 60 sh "$TMPD/gone.sh"
 ok $? "a server gone: the later checks answered by numcheck itself"
+# a grep of a file whose name holds a newline (the protocol's separator)
+# is grep's own: sent to the server, the name's last line "1" was read as
+# the count of a next request, the server waited for its argument and the
+# test for its answer, forever
+cat >"$TMPD/nlgrep.sh" <<'EOF'
+. "$top_srcdir/tests/tools/lib.sh"
+f="$TMPD/g
+1"
+printf 'abc\n' >"$f"
+grep -q abc "$f" && ! grep -q xyz "$f" && near 1 1 0 && [ "$nc_on" = 1 ]
+EOF
+timeout 20 sh "$TMPD/nlgrep.sh"
+ok $? "grep of a file whose name has a newline: grep's answer, the server kept (no hang)"
 done_testing
