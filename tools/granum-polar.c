@@ -829,9 +829,9 @@ polar_snapshot(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
 }
 
 /* The '# note:' lines at the end of the table: a box not periodic along
- * some axis (flag 1024), the wall contacts counted, --normal dump on a
- * dump without normals (also a warning on stderr: what was asked for was
- * not done). */
+ * some axis (flag 1024), the wall contacts counted; a '# warning:' line
+ * for --normal dump on a dump without normals (a warning on stderr too:
+ * what was asked for was not done; granum(1) TABLES). */
 static void
 polar_notes(gn_table_writer *w, const job_t *j)
 {
