@@ -314,18 +314,21 @@ main_particles(int argc, char **argv)
    * bed's stress times nu_box / nu_bed, as granum state's flag 256 says of
    * its box averages */
   if (job.nbox && !o.sphere_volume && isnan(o.nu)) {
-    char axes[4] = "";
+    char axes[4] = "", what[512];
     for (int a = 0; a < 3; a++)
       if (job.fixed[a])
         strncat(axes, a == 0 ? "x" : a == 1 ? "y" : "z", 2);
-    fprintf(stderr,
-            "granum particles: warning: the box is not periodic along %s in "
-            "%ld of %ld snapshots: s = S/(V_p/nu) takes nu of the whole box "
-            "(%.6g at step %ld), empty space and walls included, not the "
-            "packing's; give the packing's with --nu (granum state "
-            "--region measures it), or --volume sphere for the sphere's "
-            "volume (granum-particles(1))\n",
-            axes, job.nbox, job.nsnap, job.nu0, job.step0);
+    snprintf(what, sizeof what,
+             "the box is not periodic along %s in %ld of %ld snapshots: s = "
+             "S/(V_p/nu) takes nu of the whole box (%.6g at step %ld), empty "
+             "space and walls included, not the packing's; give the "
+             "packing's with --nu (granum state --region measures it), or "
+             "--volume sphere for the sphere's volume (granum-particles(1))",
+             axes, job.nbox, job.nsnap, job.nu0, job.step0);
+    /* in the table too: '# warning:', said on stderr (granum(1) TABLES) */
+    if (o.table)
+      gn_table_comment(w, "warning: %s", what);
+    fprintf(stderr, "granum particles: warning: %s\n", what);
   }
   if (job.nunread) {
     /* on stderr (the dump has no '#' lines; the table's note comes at its

@@ -119,4 +119,11 @@ ok $? "no --contacts, --table --no-header: 27 rows, one warning naming the file 
 run "$GRANUM" particles --preset lammps-hooke "$la"
 [ $rc -eq 2 ] && [ ! -s "$TMPD/out" ] && grep -q "^granum particles: --preset lammps-hooke: a column map for reading the contacts, but no --contacts FILE" "$TMPD/err"
 ok $? "--preset without --contacts: exit 2 ($rc: $(cat "$TMPD/err"))"
+# --table on the bed (pp pp ff): the box warning of stderr is a
+# '# warning:' line at the end of the table too (granum(1) TABLES: a table
+# kept in a file carries its warnings)
+run "$GRANUM" particles --table --preset lammps-hooke --contacts "$TMPD/bed-pairs.dump" "$TMPD/bed-atoms.dump"
+[ $rc -eq 0 ] && tail -n 1 "$TMPD/out" | grep -q '^# warning: the box is not periodic along z in 1 of 1 snapshots: s = S/(V_p/nu) takes nu of the whole box' \
+  && oneline "$TMPD/err" "granum particles: warning: the box is not periodic along z in 1 of 1 snapshots"
+ok $? "--table, a box not periodic along z: the table's last line a '# warning:' saying so, as stderr"
 done_testing
