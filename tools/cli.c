@@ -140,11 +140,14 @@ cli_exit_status(int status)
 }
 
 /* The project's numbers are decimal: strtod's hexadecimal forms ("0x10",
- * "0x1p3") and a control character before the number ('\f', '\v', '\t',
- * '\n', which strtod and strtol skip) are no number. */
+ * "0x1p3", also after spaces: " 0x10") and a control character before the
+ * number ('\f', '\v', '\t', '\n', which strtod and strtol skip) are no
+ * number. */
 static int
 not_decimal(const char *s)
 {
+  while (*s == ' ') /* strtod skips them too */
+    s++;
   if ((unsigned char)*s < ' ' || *s == 0x7f)
     return 1;
   const char *h = s + (*s == '-' || *s == '+');

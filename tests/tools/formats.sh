@@ -232,4 +232,10 @@ run "$GRANUM" jam -q state --nuc 0.65 --nu 0x0.b
 [ $rc -eq 2 ] && grep -q "^granum jam: --nu: '0x0.b' is not a list" "$TMPD/err"; ok $? "--nu 0x0.b (0.6875 to strtod): a usage error ($rc: $(head -1 "$TMPD/err"))"
 run "$GRANUM" jam -q state --nuc 0.65 --nu "${ff%0x10}0.7"
 [ $rc -eq 2 ]; ok $? "--nu \\f0.7: a usage error ($rc)"
+# after spaces, which strtod skips, as well (the binary before read
+# ' 0x0.a' as 0.625; second reading)
+run "$GRANUM" jam -q state --nuc ' 0x0.a' --nu 0.6
+[ $rc -eq 2 ] && grep -q "^granum jam: --nuc" "$TMPD/err"; ok $? "--nuc ' 0x0.a': a usage error ($rc: $(head -1 "$TMPD/err"))"
+run "$GRANUM" jam -q state --nuc ' 0.65' --nu 0.6
+[ $rc -eq 0 ]; ok $? "--nuc ' 0.65' (decimal after a space) still read ($rc: $(head -1 "$TMPD/err"))"
 done_testing
