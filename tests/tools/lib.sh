@@ -7,6 +7,12 @@ tap_n=0
 tap_fail=0
 TMPD=$(mktemp -d "${TMPDIR:-/tmp}/granum-test.XXXXXX")
 trap 'rm -rf "$TMPD"' EXIT
+# a test killed by a signal (make check interrupted, a CI run stopped) ends
+# through exit, so that the EXIT trap removes TMPD: dash runs no EXIT trap
+# on a signal, and killed runs left granum-test.* in /dev/shm
+trap 'exit 129' HUP
+trap 'exit 130' INT
+trap 'exit 143' TERM
 
 ok() { # ok CONDITION-STATUS NAME
   tap_n=$((tap_n + 1))
