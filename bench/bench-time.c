@@ -15,6 +15,7 @@
  * script alternates the commands it compares and takes min/median/max. */
 #include <config.h>
 
+#include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -48,10 +49,13 @@ main(int argc, char **argv)
     }
     if (pid == 0) {
       int fd = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-      if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0)
+      if (fd < 0 || dup2(fd, STDOUT_FILENO) < 0) {
+        fprintf(stderr, "bench-time: %s: %s\n", out, strerror(errno));
         _exit(126);
+      }
       close(fd);
       execvp(argv[3], argv + 3);
+      fprintf(stderr, "bench-time: %s: %s\n", argv[3], strerror(errno));
       _exit(127);
     }
     int st;

@@ -16,7 +16,7 @@ bench_time() {
   if [ "$bt_clock" = cpu ] && [ -n "${BENCH_TIME:-}" ]; then
     # one line: WALL CPU USER SYS RSS STATUS
     "$BENCH_TIME" 1 "$bt_out" "$@" >"$W/time" 2>"$W/stderr" &&
-      awk 'NF == 6 && $6 == 0 { printf "%.3f", $2; ok = 1 } END { exit !ok }' "$W/time" ||
+      awk 'NF == 6 && $6 == 0 { printf "%.6f", $2; ok = 1 } END { exit !ok }' "$W/time" ||
       { cat "$W/stderr" >&2; return 1; }
   elif [ "$bt_clock" = cpu ] && [ -x /usr/bin/time ]; then
     /usr/bin/time -f '%U %S' -o "$W/time" "$@" >"$bt_out" 2>"$W/stderr" || { cat "$W/stderr" >&2; return 1; }
