@@ -75,10 +75,12 @@ dist_gnexamples_DATA = tests/data/state-example.dump tests/data/state-random.dum
 	share/data/kumar2014-tableA1-uni.tsv share/examples/demo-dem.sh \
 	share/examples/demo-tensor.sh share/examples/demo-report.sh
 # the YADE exporter's usage comment (mk/io.am's yadedir) names the
-# directory it is installed in, not the default prefix's
+# directory it is installed in, not the default prefix's (the directory's
+# \, & and | escaped for sed's replacement: a prefix may contain them)
 install-data-hook:
 	@f='$(DESTDIR)$(yadedir)/granum_export.py'; \
-	sed 's|/usr/local/share/granum/yade|$(yadedir)|g' "$$f" > "$$f.tmp" \
+	d=$$(printf '%s\n' '$(yadedir)' | sed 's/[\\&|]/\\&/g'); \
+	sed "s|/usr/local/share/granum/yade|$$d|g" "$$f" > "$$f.tmp" \
 	  && mv "$$f.tmp" "$$f"
 # the installed data files (tests/tools/install.sh, TESTS below)
 GN_INSTALL_TESTS = tests/tools/install.sh

@@ -4,16 +4,17 @@
 # the YADE exporter's usage comment names the directory it is installed in
 # (install-data-hook), granum.pc says where the data are, and the inputs of
 # the man pages' examples are installed (examples.sh runs the examples in a
-# copy of them).
+# copy of them).  The YADE directory has a & and a | (sed's replacement
+# and delimiter characters), which the hook escapes.
 . "$top_srcdir/tests/tools/lib.sh"
 (unset MAKEFLAGS MFLAGS MAKELEVEL; ${MAKE:-make} -s -C "$top_builddir" install-data \
-  DESTDIR="$TMPD/inst" yadedir=/opt/x/yade gnexamplesdir=/opt/x/examples) > "$TMPD/inst.log" 2>&1
-ok $? "make install-data DESTDIR=... yadedir=/opt/x/yade gnexamplesdir=/opt/x/examples"
+  DESTDIR="$TMPD/inst" yadedir='/opt/x&y|z/yade' gnexamplesdir=/opt/x/examples) > "$TMPD/inst.log" 2>&1
+ok $? "make install-data DESTDIR=... yadedir='/opt/x&y|z/yade' gnexamplesdir=/opt/x/examples"
 diag "$TMPD/inst.log"
-f="$TMPD/inst/opt/x/yade/granum_export.py"
-grep -q 'sys.path.append("/opt/x/yade")' "$f" && grep -q 'yade -n -x /opt/x/yade/granum_export.py' "$f" \
+f="$TMPD/inst/opt/x&y|z/yade/granum_export.py"
+grep -q -F 'sys.path.append("/opt/x&y|z/yade")' "$f" && grep -q -F 'yade -n -x /opt/x&y|z/yade/granum_export.py' "$f" \
   && ! grep -q /usr/local "$f"
-ok $? "the installed YADE exporter's usage names /opt/x/yade, not /usr/local"
+ok $? "the installed YADE exporter's usage names /opt/x&y|z/yade, not /usr/local"
 # granum.pc (of the build tree) says where the data go
 for v in pkgdatadir:granum examplesdir:granum/examples yadedir:granum/yade; do
   if command -v pkg-config > /dev/null 2>&1; then
