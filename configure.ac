@@ -11,6 +11,9 @@ AM_SILENT_RULES([yes])
 
 AC_PROG_CC
 AC_USE_SYSTEM_EXTENSIONS
+# 64-bit off_t on 32-bit systems too (the .vti writer seeks past 2 GiB;
+# the readers take files of any size); no public header uses off_t
+AC_SYS_LARGEFILE
 # OpenMP for the DEM kernel's threads (granum dem --threads, lib/dem/dem.c):
 # on where the compiler has it, --disable-openmp for a serial build (then
 # --threads accepts 1 only).  OPENMP_CFLAGS goes into AM_CFLAGS (compile and
