@@ -1416,12 +1416,18 @@ typedef double cg_v4d __attribute__((vector_size(32)));
 /* deposit_segment's pass 3: each nonzero cell ww of the block (rows of sx,
  * nk[0] cells used) into the grid's cells map[][] (-1: outside), ww T
  * added to the 9 sums at off, four at a time: the same products and sums
- * in each lane whatever the vector width. */
+ * in each lane whatever the vector width.  dense (every cell of the block
+ * in the grid, T finite): the cells of weight 0 too, without a test a
+ * cell: they add ww T = +-0, which leaves every sum as it was (a sum
+ * starts at +0 and is never -0: x + y is -0 only when both are), so the
+ * same bits as skipping them. */
 static inline __attribute__((always_inline)) void
 scatter_block(const gn_cg_grid *g, const double *blk, long *const map[3],
-              const long nk[3], long sx, const double T[9], int off)
+              const long nk[3], long sx, const double T[9], int off, int dense,
+              const long cx)
 {
   size_t n0 = g->n[0], n1 = g->n[1], sn = (size_t)g->sacc_n;
+  const long nx = cx > 0 ? cx : nk[0];
   const double *row = blk;
   cg_v4d t03, t47;
   V4_LOAD(t03, T);
@@ -1438,6 +1444,24 @@ scatter_block(const gn_cg_grid *g, const double *blk, long *const map[3],
         continue;
       double *base
           = g->sacc + n0 * ((size_t)ky + n1 * (size_t)kz) * sn + (size_t)off;
+      if (dense) { /* map[0] holds the x cells' offsets (kx sn) */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC unroll 4
+#endif
+        for (long a = 0; a < nx; a++) {
+          double ww = row[a];
+          double *acc = base + map[0][a];
+          cg_v4d a03, a47;
+          V4_LOAD(a03, acc);
+          V4_LOAD(a47, acc + 4);
+          a03 += ww * t03;
+          a47 += ww * t47;
+          memcpy(acc, &a03, sizeof a03);
+          memcpy(acc + 4, &a47, sizeof a47);
+          acc[8] += ww * T[8];
+        }
+        continue;
+      }
       for (long a = 0; a < nk[0]; a++) {
         double ww = row[a];
         long kx = map[0][a];
@@ -1460,9 +1484,17 @@ scatter_block(const gn_cg_grid *g, const double *blk, long *const map[3],
 #ifdef CG_AVX2
 static __attribute__((target("avx2"))) void
 scatter_block_avx2(const gn_cg_grid *g, const double *blk, long *const map[3],
-                   const long nk[3], long sx, const double T[9], int off)
+                   const long nk[3], long sx, const double T[9], int off,
+                   int dense)
 {
-  scatter_block(g, blk, map, nk, sx, T, off);
+  if (dense && nk[0] == 3)
+    scatter_block(g, blk, map, nk, sx, T, off, 1, 3);
+  else if (dense && nk[0] == 4)
+    scatter_block(g, blk, map, nk, sx, T, off, 1, 4);
+  else if (dense)
+    scatter_block(g, blk, map, nk, sx, T, off, 1, 0);
+  else
+    scatter_block(g, blk, map, nk, sx, T, off, 0, 0);
 }
 #endif
 
@@ -1653,15 +1685,28 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
   map[0] = g->ibuf + 6 * nn;
   map[1] = map[0] + nk[0];
   map[2] = map[1] + nk[1];
-  for (int a = 0; a < 3; a++)
+  /* dense: no cell of the block outside the grid, T finite */
+  int dense = 1;
+  for (int a = 0; a < 3; a++) {
     ax_map(&ax[a], kmin[a], nk[a], map[a]);
+    dense &= ax[a].wrap || (kmin[a] >= 0 && kmin[a] + nk[a] <= ax[a].n);
+  }
+  double tz = 0; /* 0 when every T is finite, else nan */
+  for (int t = 0; t < 9; t++)
+    tz += 0 * T[t];
+  dense &= tz == 0;
+  for (long a = 0; dense && a < nk[0]; a++)
+    map[0][a] *= (long)g->sacc_n;
 #ifdef CG_AVX2
   if (cg_avx2()) {
-    scatter_block_avx2(g, blk, map, nk, sx, T, off);
+    scatter_block_avx2(g, blk, map, nk, sx, T, off, dense);
     return GN_OK;
   }
 #endif
-  scatter_block(g, blk, map, nk, sx, T, off);
+  if (dense)
+    scatter_block(g, blk, map, nk, sx, T, off, 1, 0);
+  else
+    scatter_block(g, blk, map, nk, sx, T, off, 0, 0);
   return GN_OK;
 }
 
