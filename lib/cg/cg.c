@@ -839,7 +839,8 @@ ax_breaks(const cg_axis *ax, double x0, double l, double *brk)
   if (l == 0)
     return 0;
   double x1 = x0 - l, linv = 1.0 / l;
-  double ymin = fmin(x0, x1), ymax = fmax(x0, x1);
+  /* fmin and fmax without libm's calls (x0 is not nan) */
+  double ymin = x1 < x0 ? x1 : x0, ymax = x1 > x0 ? x1 : x0;
   double offs[3];
   int no = 0;
   double base = ax->lo;
