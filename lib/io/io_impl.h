@@ -98,6 +98,8 @@ struct gn_io_reader {
   gn_errctx deferred_err;
   uint32_t *key; /* the pairs read so far, 2 indices each */
   size_t key_cap;
+  size_t key_hint; /* the contacts the section announces (and the file
+                      could hold), or 0: the keys' first size */
   uint32_t *klist;
   size_t klist_cap;
   /* the input the format sniffer opened and looked into, handed to the

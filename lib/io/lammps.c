@@ -1692,6 +1692,7 @@ read_contacts(lammps_state *L, gn_snapshot *s, gn_errctx *e)
    * base on */
   size_t block = L->ap.nwall ? 0 : L->owner->block, base = 0;
   size_t want = reserve_rows(&L->contacts, h);
+  L->owner->key_hint = block ? want : 0;
   /* the minimum images of the centres left to gn_state_branch when asked
    * (omit_branch): 24 bytes a contact of fresh pages not cleared; wall
    * contacts, added after the pairs, need the array */

@@ -695,6 +695,40 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
  * need either a representation switch inside the per-contact loops of the
  * reader's hot path or a type-generic macro; the message is shared
  * (pair_twice). */
+/* grouped_once on the packed keys of a streamed snapshot (the same test,
+ * the same answer): 1 every pair once, 0 the counting sort decides. */
+static int
+grouped_once_keys(size_t n, size_t m, const uint32_t *key, gni_io_check *c)
+{
+  size_t next = 0, budget = m;
+  uint32_t *start = c->start, *stamp = c->stamp;
+  memset(stamp, 0xff, n * sizeof *stamp); /* no group yet */
+  for (size_t k = 0; k < m; k++) {
+    size_t i = key[2 * k], j = key[2 * k + 1];
+    if (j == UINT32_MAX)
+      continue;
+    if (i >= next) { /* group i begins (the groups before it ended) */
+      for (; next <= i; next++)
+        start[next] = (uint32_t)k;
+    } else if (i + 1 != next) {
+      return 0; /* not grouped */
+    }
+    if (stamp[j] == i)
+      return 0;
+    stamp[j] = (uint32_t)i;
+    if (j < i) { /* group j ended: (j, i) in it? */
+      size_t q = start[j], end = start[j + 1];
+      if (end - q > budget)
+        return 0;
+      budget -= end - q;
+      for (; q < end; q++)
+        if (key[2 * q + 1] == i)
+          return 0;
+    }
+  }
+  return 1;
+}
+
 static int
 check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
 {
@@ -704,8 +738,11 @@ check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
   if (m == 0)
     return GN_OK;
   int rc = reserve_starts(c, n);
-  if (rc == GN_OK)
-    rc = reserve((void **)&r->klist, &r->klist_cap, m, sizeof *r->klist);
+  if (rc != GN_OK)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  if (grouped_once_keys(n, m, key, c))
+    return GN_OK;
+  rc = reserve((void **)&r->klist, &r->klist_cap, m, sizeof *r->klist);
   if (rc != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   uint32_t *start = c->start, *stamp = c->stamp, *first = c->first;
@@ -778,6 +815,8 @@ gni_io_flush(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
                           "2^31 contacts or more: read the snapshot whole");
     if (2 * m > r->key_cap) { /* grown keeping the pairs read */
       size_t cap = r->key_cap ? r->key_cap : 8192;
+      if (cap < 2 * r->key_hint && r->key_hint < UINT32_MAX / 2)
+        cap = 2 * r->key_hint; /* once, not by doubling (copies) */
       while (cap < 2 * m)
         cap *= 2;
       void *p = r->key;
