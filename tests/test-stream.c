@@ -42,6 +42,13 @@ static char tmpdir[256];
  * sliding and sticking): the classes were exercised, not all NaN or 0 */
 static long split_both;
 static char data[512];
+/* compare()'s stream: its window (gn_state_stream_window), whether a
+ * GN_ELOSS end is accepted (the snapshot then not compared), the ends
+ * that were, the most records kept and the most contacts of a snapshot */
+static int g_window, g_loss_ok;
+static size_t g_sample;
+static long g_nloss;
+static size_t g_records, g_contacts;
 
 static const char *
 tmp(const char *name)
@@ -164,6 +171,7 @@ compare(const char *atoms, const char *pairs, const char *preset,
   memset(&w, 0, sizeof w);
   consumer c = { NULL, o, GN_OK, 0, 0, 0 };
   gn_state_stream_create(&c.ss, NULL);
+  gn_state_stream_window(c.ss, g_window, g_sample);
   int ok = 1, rc1, rc2;
   *nsnap = 0;
   *blocks = 0;
@@ -198,7 +206,15 @@ compare(const char *atoms, const char *pairs, const char *preset,
     gn_errctx_clear(&ce);
     int ca = gn_state_compute(&s1, o, &w, &a, &ce);
     int cb = c.rc == GN_OK ? gn_state_end(c.ss, &s2, &b, &ce) : c.rc;
+    size_t kept = gn_state_stream_records(c.ss);
+    g_records = kept > g_records ? kept : g_records;
+    g_contacts = s1.m > g_contacts ? s1.m : g_contacts;
     const char *what = "";
+    if (ca == GN_OK && cb == GN_ELOSS && g_loss_ok) {
+      g_nloss++; /* no state: the caller computes it whole */
+      (*nsnap)++;
+      continue;
+    }
     if (ca != GN_OK || cb != GN_OK || !same_state(&a, &b, &what)) {
       snprintf(msg, msglen, "snapshot %ld (step %ld): %s (rc %d %d)", *nsnap,
                s1.step, what, ca, cb);
@@ -329,9 +345,13 @@ generate(const char *atoms, const char *pairs, const char *fmt, int bad)
           a = j + 1;
           b = i + 1;
         }
-        double f[3];
+        double f[3], scale = 1;
+        if (bad == 9) /* f_n growing along the listing: 1x to 5x */
+          scale = 1 + 4.0 * i / GN_;
+        if (bad == 10) /* spread as an exponential law, in random order */
+          scale = -log(((double)(tu_xorshift64(&rng) >> 11) + 1) * 0x1p-53);
         for (int d = 0; d < 3; d++)
-          f[d] = (a == i + 1 ? 1 : -1) * 100 * l[d] / dist
+          f[d] = (a == i + 1 ? 1 : -1) * 100 * scale * l[d] / dist
                  + (double)(tu_xorshift64(&rng) >> 11) * 0x1p-53 - 0.5;
         char fx[64];
         snprintf(fx, sizeof fx, fmt, f[0]);
@@ -454,6 +474,77 @@ generated(void)
   gn_state_stream_free(&ss);
   gn_state_stream_free(&ss);
   tap_ok(ss == NULL, "gn_state_stream_free sets NULL, takes NULL");
+}
+
+/* The classes' window (gn_state_stream_window): records of the contacts
+ * near the threshold only, the same state bit for bit when it holds the
+ * threshold's bucket, GN_ELOSS (never a wrong state) when not. */
+static void
+windowed(void)
+{
+  gn_state_opts o;
+  streamable_opts(&o);
+  o.mu = 0.005;
+  static const size_t blocks[] = { 1, 64, 333 };
+  long n, nb;
+  char msg[2000];
+  /* forces spread as an exponential law (most buckets summed whole), in
+   * random order: the window holds, with a few of the records; blocks
+   * of 64 and 333 end mid-particle (the contacts are listed by particle) */
+  generate(tmp("wa.dump"), tmp("wp.dump"), "%.17g", 10);
+  g_sample = 200; /* the first 200 to 333 contacts (of ~650) estimate it */
+  for (size_t q = 0; q < sizeof blocks / sizeof blocks[0]; q++) {
+    g_window = 4;
+    g_nloss = 0;
+    g_records = g_contacts = 0;
+    int ok = compare(tmp("wa.dump"), tmp("wp.dump"), NULL, gmap, &o, blocks[q],
+                     &n, &nb, msg, sizeof msg);
+    tap_ok(ok && n == GSNAP && nb > 1 && g_nloss == 0 && g_records > 0
+               && 4 * g_records < 3 * g_contacts,
+           "window 4, sample 200, exponential forces, blocks of %zu: = whole "
+           "bit for bit, %zu records for up to %zu contacts %s",
+           blocks[q], g_records, g_contacts, msg);
+  }
+  /* no window: a record of every counted contact */
+  g_window = 0;
+  g_records = g_contacts = 0;
+  int ok = compare(tmp("wa.dump"), tmp("wp.dump"), NULL, gmap, &o, 64, &n, &nb,
+                   msg, sizeof msg);
+  tap_ok(ok && n == GSNAP && 2 * g_records > g_contacts,
+         "window 0: = whole, %zu records for up to %zu contacts %s", g_records,
+         g_contacts, msg);
+  /* f_n growing 5x along the listing: the first block's <f_n> is far
+   * from the snapshot's, the window misses, and the end says so */
+  generate(tmp("wa.dump"), tmp("wp.dump"), "%.17g", 10 - 1);
+  g_window = 2;
+  g_loss_ok = 1;
+  g_nloss = 0;
+  ok = compare(tmp("wa.dump"), tmp("wp.dump"), NULL, gmap, &o, 64, &n, &nb, msg,
+               sizeof msg);
+  tap_ok(ok && n == GSNAP && g_nloss == GSNAP,
+         "window 2, f_n growing along the listing: GN_ELOSS at every snapshot "
+         "(%ld of %ld) %s",
+         g_nloss, n, msg);
+  g_loss_ok = 0;
+  g_window = 0;
+  g_sample = 0;
+  ok = compare(tmp("wa.dump"), tmp("wp.dump"), NULL, gmap, &o, 64, &n, &nb, msg,
+               sizeof msg);
+  tap_ok(ok && n == GSNAP, "the same without a window: = whole %s", msg);
+  /* a whole snapshot in one block: its window is set on itself */
+  g_window = 2;
+  ok = compare(tmp("wa.dump"), tmp("wp.dump"), NULL, gmap, &o, 1000000, &n, &nb,
+               msg, sizeof msg);
+  tap_ok(ok && n == GSNAP, "window 2, one block a snapshot: = whole %s", msg);
+  g_window = 0;
+  gn_state_stream *ss = NULL;
+  gn_state_stream_create(&ss, NULL);
+  tap_ok(gn_state_stream_window(ss, -1, 0) == GN_EINVAL
+             && gn_state_stream_window(NULL, 2, 0) == GN_EINVAL
+             && gn_state_stream_window(ss, 0, 0) == GN_OK
+             && gn_state_stream_records(NULL) == 0,
+         "gn_state_stream_window refuses keys < 0 and NULL");
+  gn_state_stream_free(&ss);
 }
 
 /* ---- a snapshot in memory, added in pieces -------------------------- */
@@ -639,6 +730,7 @@ main(void)
   snprintf(data, sizeof data, "%s/tests/data/lammps", src && *src ? src : ".");
   real_data();
   generated();
+  windowed();
   in_memory();
   bad_inputs();
   if (tu_rmtree(tmpdir))

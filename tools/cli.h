@@ -347,7 +347,11 @@ typedef struct {
  * is reported as bad input, exit 1). */
 typedef int (*cli_loop_fn)(void *user, const gn_snapshot *s,
                            const cli_loop_pos *pos, gn_errctx *e);
-enum { CLI_LOOP_STOP = 2 };      /* not GN_OK (0) nor GN_EOF (1) */
+enum { CLI_LOOP_STOP = 2 }; /* not GN_OK (0) nor GN_EOF (1) */
+/* From a cli_loop_work_fn of a loop reading in blocks (cli_loop.block):
+ * read this snapshot again whole and call again; the loop reads every
+ * later snapshot whole (block 0).  Only when cli_loop_rereadable. */
+enum { CLI_LOOP_WHOLE = 3 };
 enum { CLI_PROGRESS_AUTO = -1 }; /* a progress line when stderr is a tty */
 /* The progress lines' clock: seconds of CLOCK_MONOTONIC. */
 double cli_now(void);
@@ -397,6 +401,10 @@ typedef struct {
 } cli_loop;
 
 void cli_loop_init(cli_loop *L);
+/* 1 when every input of L (its files and contact files) is a regular
+ * file, so that a snapshot can be read again (CLI_LOOP_WHOLE); 0 for
+ * stdin, a pipe, or a file that cannot be stat'ed. */
+int cli_loop_rereadable(const cli_loop *L);
 /* "granum CMD: warning: " and the message on stderr, on a line of its own
  * after a progress line (during cli_loop_run / cli_loop_run_jobs). */
 void cli_loop_warning(const cli_loop *L, const char *fmt, ...)

@@ -293,6 +293,10 @@ typedef struct {
   gn_state_stream *stream;
   int stream_rc;
   gn_errctx stream_err;
+  /* the classes stream with a window of kept contacts (STATE_WINDOW):
+   * when it misses, the snapshot is read again whole (CLI_LOOP_WHOLE) and
+   * so are the rest (`whole`) */
+  int window, whole;
 } row_job;
 
 /* The contacts streamed in blocks (gn_io_reader_next_blocks; the --jobs 1
@@ -314,9 +318,13 @@ state_block(void *user, const gn_snapshot *s, size_t first, gn_errctx *e)
   return GN_OK;
 }
 
-/* Contacts per block when they stream (--jobs 1, sums only): 64 Ki, a
- * few MB of arrays, reused from block to block. */
+/* Contacts per block when they stream (--jobs 1): 64 Ki, a few MB of
+ * arrays, reused from block to block. */
 #define STATE_BLOCK ((size_t)65536)
+/* The classes' window when they stream (gn_state_stream_window): the
+ * records of the contacts within this many f_n buckets (1/16 octave each)
+ * of the threshold estimated on the first block (STATE_BLOCK contacts) */
+#define STATE_WINDOW 2
 
 static int
 print_row(row_job *job, const gn_state *st, gn_errctx *e)
@@ -367,12 +375,18 @@ state_work(void *user, int worker, const gn_snapshot *s, void *result,
                         "snapshot %ld: the contacts were not read (no "
                         "--contacts), so the external residual is unknown",
                         s->step);
-  if (job->stream) {
+  if (job->stream && !job->whole) {
     if (job->stream_rc != GN_OK) {
       *e = job->stream_err;
       return job->stream_rc;
     }
-    return gn_state_end(job->stream, s, result, e);
+    int rc = gn_state_end(job->stream, s, result, e);
+    if (rc == GN_ELOSS && job->window) {
+      job->whole = 1;
+      gn_errctx_clear(e);
+      return CLI_LOOP_WHOLE;
+    }
+    return rc;
   }
   gn_state_opts so = job->o->st;
   so.strain_ref = NULL; /* state_emit adds it, in step order */
@@ -715,13 +729,17 @@ main_state(int argc, char **argv)
   o.loop.in.omit_branch = 1;
   /* no column uses the particle types: the type column is skipped */
   o.loop.in.omit_species = 1;
-  /* the classes and sub-networks could stream too (gn_state_streams), but
-   * their per-contact records (8 to 48 bytes) and the rattler graph kept
-   * beside them cost more fresh pages than the whole snapshot's arrays:
-   * 1.11x the CPU, +10 MiB at 2e6 contacts (farm-bench --vs, issue 15),
-   * so every column is read whole */
-  if (jobs == 1 && gn_state_streams(&o.st)
-      && !(o.st.want & (GN_STATE_WANT_CLASSES | GN_STATE_WANT_SUBNET))
+  /* the classes and sub-networks stream when a snapshot can be read
+   * again (files, not a pipe): their records are kept for the contacts
+   * near the threshold only (a window about the first block's <f_n>), and
+   * a snapshot whose threshold falls outside is read again whole.  Their
+   * records of every contact (8 to 48 bytes) cost more fresh pages than
+   * the whole snapshot's arrays (1.11x the CPU, +10 MiB at 2e6 contacts,
+   * issue 15), so without a second reading they are read whole. */
+  int classes
+      = (o.st.want & (GN_STATE_WANT_CLASSES | GN_STATE_WANT_SUBNET)) != 0;
+  int again = cli_loop_rereadable(&o.loop);
+  if (jobs == 1 && gn_state_streams(&o.st) && (!classes || again)
       && !o.loop.walls) {
     gn_errctx se;
     gn_errctx_clear(&se);
@@ -729,6 +747,10 @@ main_state(int argc, char **argv)
       cli_error(&c, "out of memory");
       free(work);
       return cli_table_close(&c, &w, CLI_EXIT_INPUT);
+    }
+    if (classes) {
+      gn_state_stream_window(job.stream, STATE_WINDOW, STATE_BLOCK);
+      job.window = 1;
     }
     o.loop.block = STATE_BLOCK;
     o.loop.block_fn = state_block;

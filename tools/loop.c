@@ -22,6 +22,27 @@ cli_loop_init(cli_loop *L)
   gn_io_reader_opts_init(&L->in);
 }
 
+static int
+regular(const char *path)
+{
+  struct stat sb;
+  return path && strcmp(path, "-") && stat(path, &sb) == 0
+         && S_ISREG(sb.st_mode);
+}
+
+int
+cli_loop_rereadable(const cli_loop *L)
+{
+  if (L->nfiles == 0 || L->nomatch)
+    return 0;
+  for (int f = 0; f < L->nfiles; f++)
+    if (!regular(L->files[f])
+        || (L->contacts ? !regular(L->contacts[f])
+                        : L->in.path2 && !regular(L->in.path2)))
+      return 0;
+  return 1;
+}
+
 /* Files for the whole run: the lists built here live until exit. */
 static char **held;
 static size_t nheld;
@@ -517,6 +538,23 @@ pieces_check(cli_loop *L, const gn_snapshot *s, const cli_loop_pos *pos)
   L->pf_have = 1;
 }
 
+/* The snapshot after the first `skip` of the input of `in` again, whole,
+ * into s, from a new reader that replaces *rd (CLI_LOOP_WHOLE). */
+static int
+reread(gn_io_reader_opts *in, long skip, gn_io_reader **rd, gn_snapshot *s,
+       gn_errctx *e)
+{
+  gn_io_reader_close(rd);
+  int rc = gn_io_reader_open(rd, in, e);
+  for (long k = 0; rc == GN_OK && k <= skip; k++)
+    rc = gn_io_reader_next(*rd, s, e);
+  if (rc == GN_EOF) /* the file changed under us */
+    rc = gn_error_set(e, GN_EIO, in->path, 0,
+                      "snapshot %ld of the file is gone when read again",
+                      skip + 1);
+  return rc;
+}
+
 /* Read one file to its end (or to the first error or stop): a status. */
 static int
 one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
@@ -537,6 +575,15 @@ one_file(cli_loop *L, gn_io_reader_opts *in, cli_loop_pos *pos, progress *pg,
       break; /* e names the wall file and its line */
     pieces_check(L, s, pos);
     rc = fn(user, s, pos, e);
+    if (rc == CLI_LOOP_WHOLE) { /* again whole, and the rest too */
+      L->block = 0;
+      rc = reread(in, pos->file_index, &rd, s, e);
+      if (rc == GN_OK)
+        rc = fn(user, s, pos, e);
+      if (rc == CLI_LOOP_WHOLE)
+        rc = gn_error_set(e, GN_EINVAL, NULL, 0,
+                          "internal: a whole snapshot asked for again");
+    }
     if (rc < 0) {
       if (!e->file[0])
         snprintf(e->file, sizeof e->file, "%s", pos->label);
@@ -760,7 +807,9 @@ serial_fn(void *user, const gn_snapshot *s, const cli_loop_pos *pos,
 {
   serial *z = user;
   int rc = z->work(z->user, 0, s, z->result, e);
-  return rc < 0 ? rc : z->emit(z->user, s, pos, z->result, e);
+  return rc < 0 || rc == CLI_LOOP_WHOLE
+             ? rc
+             : z->emit(z->user, s, pos, z->result, e);
 }
 
 /* ---- a file series on jobs threads ---------------------------------------

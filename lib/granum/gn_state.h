@@ -288,17 +288,43 @@ int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
  * bit for bit (the same sums in the same order).  opts.external (a
  * residual per particle after all the contacts) needs the whole snapshot;
  * gn_state_streams says whether o asks for it.  The rattler test keeps the
- * closed pair contacts' two particle indices (16 bytes a contact, unless
- * single_pass); the classes (GN_STATE_WANT_CLASSES: <f_n> first, then a
- * second pass) f_n, the weight and |f_t| of each contact they count (24
- * bytes), the sub-networks (_SUBNET) its force, branch and normal too (72
- * more); everything else is O(N).  The stream object holds its own workspace
- * and is reused across snapshots. */
+ * closed pair contacts' two particle indices (8 bytes a contact, unless
+ * single_pass; fewer than 2^32 - 1 particles, GN_ENOMEM else); the
+ * classes (GN_STATE_WANT_CLASSES: <f_n> first, then a second pass) a
+ * record of each contact they count, or of those near the threshold
+ * (gn_state_stream_window): f_n, the weight with a region, |f_t| with mu
+ * (8 to 24 bytes), with the sub-networks (_SUBNET) its force and branch
+ * instead of f_n (48) and the dump's normal with GN_STATE_NORMAL_DUMP (24
+ * more); and a 2-byte key a contact of the block being added; everything
+ * else is O(N).  The stream object holds its own workspace and is reused
+ * across snapshots. */
 typedef struct gn_state_stream gn_state_stream;
 
 /* 1 when the state o asks for can be computed from blocks of contacts
  * (o not NULL and no o->external). */
 int gn_state_streams(const gn_state_opts *o);
+/* Keep the classes' records of fewer contacts (set once, kept across
+ * snapshots): keys = 0 [default] keeps every counted contact's record, as
+ * above, and the end is always exact.  keys > 0: only the contacts whose
+ * f_n bucket (1/16 of an octave: the sign, exponent and first 4 mantissa
+ * bits of f_n) lies within `keys` buckets of the threshold's estimate
+ * <f_n> + strong_tol |<f_n>| over the first `sample` contacts counted (at
+ * the end of the block that reaches it, whose records are filtered too;
+ * every record is kept before; sample 0: the first block that counts
+ * one).  The buckets whose contacts
+ * are all strong or all weak are summed whole and need no record, so the
+ * end is the same bit for bit whenever the final threshold's bucket kept
+ * every record.  When it did not (contacts in an order far from random,
+ * whose first block's <f_n> is off by more than the window: sorted by
+ * force, or by depth under gravity), gn_state_end returns GN_ELOSS and no
+ * state: compute the snapshot whole (gn_state_compute, e.g. reading it
+ * again, as granum state does).  keys = 2 (5 buckets, about +-13 %) over
+ * a sample of 65536 kept 10 % of the records of issue 15's 10^6-contact
+ * packing.  GN_OK, or GN_EINVAL for keys < 0 or ss NULL. */
+int gn_state_stream_window(gn_state_stream *ss, int keys, size_t sample);
+/* The classes' records the stream keeps now (those of the snapshot begun
+ * last, or ended last): a measure of its memory, 8 to 80 bytes each. */
+size_t gn_state_stream_records(const gn_state_stream *ss);
 /* A stream object into *ss (GN_ENOMEM); freed by gn_state_stream_free,
  * which takes NULL and sets *ss = NULL. */
 int gn_state_stream_create(gn_state_stream **ss, gn_errctx *e);
@@ -313,7 +339,9 @@ int gn_state_begin(gn_state_stream *ss, const gn_snapshot *s,
  * same as at begin).  GN_OK, GN_ENOMEM, or GN_EINVAL without a begin. */
 int gn_state_add(gn_state_stream *ss, const gn_snapshot *s, gn_errctx *e);
 /* The state into *st (s: the particles of begin; its contacts are not
- * read); as gn_state_compute's return.  The next snapshot begins again. */
+ * read); as gn_state_compute's return, and GN_ELOSS when a window
+ * (gn_state_stream_window) missed the threshold.  The next snapshot
+ * begins again. */
 int gn_state_end(gn_state_stream *ss, const gn_snapshot *s, gn_state *st,
                  gn_errctx *e);
 

@@ -554,6 +554,37 @@ rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
   return pending;
 }
 
+/* rattler_sweep on a stream's closed pair contacts, pr[2c] and pr[2c +
+ * 1] (no wall, every one closed). */
+static size_t
+rattler_sweep_pairs(const uint32_t *pr, size_t m, size_t n, size_t cm,
+                    size_t *count, unsigned char *gone)
+{
+  for (size_t c = 0; c < m; c++) {
+    uint32_t i = pr[2 * c], j = pr[2 * c + 1];
+    unsigned gi = gone[i], gj = gone[j];
+    if ((gi | gj) == ALIVE)
+      continue;
+    if (gi == PENDING && gj == ALIVE) {
+      if (--count[j] < cm)
+        gone[j] = NEXT;
+    } else if (gj == PENDING && gi == ALIVE) {
+      if (--count[i] < cm)
+        gone[i] = NEXT;
+    }
+  }
+  size_t pending = 0;
+  for (size_t p = 0; p < n; p++) {
+    if (gone[p] == PENDING)
+      gone[p] = DONE;
+    else if (gone[p] == NEXT) {
+      gone[p] = PENDING;
+      pending++;
+    }
+  }
+  return pending;
+}
+
 /* Iterative (or single-pass) rattler removal on the counts in w->count:
  * gone[p] 1 for the particles removed, count[p] of the others their
  * contacts with the others.  The removal is the fixed point (the k-core
@@ -567,9 +598,9 @@ rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
  * each), the adjacency is built in about two such passes.  Beyond 32 bits
  * (csr_fits) the sweeps go on to the end. */
 static void
-rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
-         int single_pass, int own, gn_state_work *w, unsigned char *gone,
-         double *n4, double *m4)
+rattlers(const gn_snapshot *s, const uint32_t *pr, const unsigned char *closed,
+         int cmin, int single_pass, int own, gn_state_work *w,
+         unsigned char *gone, double *n4, double *m4)
 {
   size_t n = s->n;
   size_t cm = (size_t)cmin;
@@ -591,15 +622,25 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
       start[p + 1] = start[p] + (uint32_t)count[p];
   }
   size_t sweeps = csr ? RATTLER_SWEEPS : SIZE_MAX, walls = SIZE_MAX;
-  for (size_t k = 0; !single_pass && pending > 0 && k < sweeps; k++)
-    pending = rattler_sweep(s, closed, cm, count, gone, &walls);
+  for (size_t k = 0; !single_pass && pending > 0 && k < sweeps; k++) {
+    if (pr) { /* a stream's pairs: no wall */
+      pending = rattler_sweep_pairs(pr, s->m, n, cm, count, gone);
+      walls = 0;
+    } else {
+      pending = rattler_sweep(s, closed, cm, count, gone, &walls);
+    }
+  }
   if (!single_pass && pending > 0) {
     /* CSR adjacency of the pair contacts */
     uint32_t *adj = w->adj;
     const size_t *si = s->i, *sj = s->j, m = s->m;
     if (!own || walls != 0) { /* the offsets counted from the pairs */
       memset(start, 0, (n + 1) * sizeof *start);
-      for (size_t c = 0; c < m; c++) {
+      for (size_t c = 0; pr && c < m; c++) {
+        start[pr[2 * c] + 1]++;
+        start[pr[2 * c + 1] + 1]++;
+      }
+      for (size_t c = 0; !pr && c < m; c++) {
         if (!particle_pair(s, closed, c))
           continue;
         start[si[c] + 1]++;
@@ -610,7 +651,12 @@ rattlers(const gn_snapshot *s, const unsigned char *closed, int cmin,
     }
     uint32_t *fill = w->queue; /* reused as the fill pointer, then queue */
     memcpy(fill, start, n * sizeof *fill);
-    for (size_t c = 0; c < m; c++) {
+    for (size_t c = 0; pr && c < m; c++) {
+      uint32_t i = pr[2 * c], j = pr[2 * c + 1];
+      adj[fill[i]++] = j;
+      adj[fill[j]++] = i;
+    }
+    for (size_t c = 0; !pr && c < m; c++) {
       if (!particle_pair(s, closed, c))
         continue;
       size_t i = si[c], j = sj[c];
@@ -703,7 +749,7 @@ gn_state_rattlers(const gn_snapshot *s, int cmin, int single_pass,
   unsigned char *closed;
   if (closed_mask(s, &closed) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  rattlers(s, closed, cmin, single_pass, 1, w, gone, n4, m4);
+  rattlers(s, NULL, closed, cmin, single_pass, 1, w, gone, n4, m4);
   free(closed);
   return GN_OK;
 }
@@ -898,6 +944,13 @@ typedef struct {
   size_t nchunk, chunk_cap;
   size_t n, stride;
   int subnet, dump_normal, region, have_mu;
+  /* the keys of f_n whose contacts are recorded (gn_state_stream_window):
+   * all [0, FN_NONE) until the window is set, then the buckets within
+   * `window` keys of the threshold's estimate; a bucket that receives a
+   * contact outside them is marked norec */
+  unsigned klo, khi;
+  int window, win_set;
+  size_t sample; /* the contacts counted before the window is set */
 } class_rec;
 
 /* Records a chunk: a chunked list, not one array grown by doubling, so
@@ -938,6 +991,8 @@ typedef struct {
   double lo, hi;      /* the least and the largest f_n */
   size_t cnt;         /* contacts */
   int odd;            /* a NaN f_n, or the threshold inside: added one by one */
+  int norec; /* a stream kept no record of some of its contacts (outside
+                the window of gn_state_stream_window) */
 } fn_bucket;
 
 typedef struct gni_state_fnb {
@@ -1067,8 +1122,7 @@ fn_free(void *fnb)
  * contacts; -1: out of memory). */
 static int
 contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
-             int dump_normal, gn_state_work *w, gn_state *st, contact_sums *cs,
-             class_rec *rec)
+             int dump_normal, gn_state_work *w, gn_state *st, contact_sums *cs)
 {
   int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
   const double *pwt = R ? w->w : NULL;
@@ -1098,13 +1152,13 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
   const double *near = near_limits(&s->box, lim) ? lim : NULL;
   size_t c = 0;
   /* the plain case, every sum asked (granum state's default columns): no
-   * region, overlaps, dumped normals, branches or contact points, no
-   * record, a box without tilt; the loop below with its tests decided
+   * region, overlaps, dumped normals, branches or contact points, a
+   * box without tilt; the loop below with its tests decided
    * once, the same operations in the same order (the same bits).  It
    * stops at the first wall contact, which the loop below takes on. */
   const unsigned all = GN_STATE_WANT_STRESS | GN_STATE_WANT_FABRIC
                        | GN_STATE_WANT_FABRIC_V | GN_STATE_WANT_CLASSES;
-  if (!R && !has_delta && !dump_normal && !rec && near && need_counts
+  if (!R && !has_delta && !dump_normal && near && need_counts
       && (want & all) == all
       && !(s->has & (GN_SNAPSHOT_HAS_BRANCH | GN_SNAPSHOT_HAS_CPOINT))) {
     /* in pairs (v9): the products of f (x) l and n (x) n made once for
@@ -1256,7 +1310,7 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
       fnsum += wc * fn;
       nfn += wc;
       double ftm = 0;
-      if (wc > 0 && (fb->have_mu || (rec && rec->have_mu)))
+      if (wc > 0 && fb->have_mu)
         ftm = ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL);
       if (wc > 0) {
         unsigned k = fn_key(fn);
@@ -1266,25 +1320,6 @@ contact_pass(const gn_snapshot *s, const gn_region *R, unsigned want,
         if (key)
           key[c] = (uint16_t)k;
         fn_add(fb, b, fn, wc, ftm, f, l, nv);
-      }
-      if (rec && wc > 0) { /* room made by gn_state_add */
-        double *d = rec_at(rec, rec->n);
-        if (rec->subnet) {
-          memcpy(d, f, 3 * sizeof *d);
-          memcpy(d + 3, l, 3 * sizeof *d);
-          d += 6;
-          if (rec->dump_normal) {
-            memcpy(d, nv, 3 * sizeof *d);
-            d += 3;
-          }
-        } else {
-          *d++ = fn;
-        }
-        if (rec->region)
-          *d++ = wc;
-        if (rec->have_mu)
-          *d = ftm;
-        rec->n++;
       }
     }
   }
@@ -1315,15 +1350,15 @@ coordination(const gn_snapshot *s, const double *pwt, const gn_state_work *w,
 
 /* GN_STATE_WANT_RATTLERS: N4, M4, C*, phi_r, nu*. */
 static int
-rattler_group(const gn_snapshot *s, const gn_snapshot *graph, const double *pwt,
-              const gn_state_opts *o, gn_state_work *w, gn_state *st,
-              gn_errctx *e)
+rattler_group(const gn_snapshot *s, const gn_snapshot *graph,
+              const uint32_t *pr, const double *pwt, const gn_state_opts *o,
+              gn_state_work *w, gn_state *st, gn_errctx *e)
 {
   size_t n = s->n;
-  unsigned char *closed;
-  if (closed_mask(graph, &closed) != GN_OK)
+  unsigned char *closed = NULL;
+  if (!pr && closed_mask(graph, &closed) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  rattlers(graph, closed, o->cmin, o->single_pass, graph == s, w, w->gone,
+  rattlers(graph, pr, closed, o->cmin, o->single_pass, graph == s, w, w->gone,
            &st->N4, &st->M4);
   free(closed);
   if (pwt) { /* the same over the particles weighted in the region */
@@ -1596,8 +1631,20 @@ subnet_fabric(double out[9], const double sum[9], double count)
     fill9(out, NAN);
 }
 
-/* GN_STATE_WANT_CLASSES and GN_STATE_WANT_SUBNET (they need <f_n>). */
-static void
+/* 1 when a bucket added one by one lacks records of some of its contacts
+ * (a stream's window missed the threshold). */
+static int
+fn_odd_norec(const gni_state_fnb *fb)
+{
+  for (size_t b = 0; b < fb->nblock * FN_SUB; b++)
+    if (fb->pool[b].odd && fb->pool[b].norec)
+      return 1;
+  return 0;
+}
+
+/* GN_STATE_WANT_CLASSES and GN_STATE_WANT_SUBNET (they need <f_n>).
+ * GN_ELOSS when a stream kept too few records (its window). */
+static int
 classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
         unsigned want, gn_state_work *w, const contact_sums *cs,
         const class_rec *rec, double sgn, gn_state *st)
@@ -1613,7 +1660,7 @@ classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
       fill9(st->fabric_strong, NAN);
       fill9(st->fabric_weak, NAN);
     }
-    return;
+    return GN_OK;
   }
   st->fn_mean = cs->fnsum / cs->nfn;
   class_sums k;
@@ -1626,6 +1673,8 @@ classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
   if (!odd) {
     /* every bucket strong or weak whole */
   } else if (rec) { /* streamed: the records of the contacts, in order */
+    if (fn_odd_norec(fb))
+      return GN_ELOSS;
     class_counts n = k.c;
     for (size_t c = 0; c < rec->n; c++) {
       const double *d = rec_at(rec, c), *f = NULL, *l = NULL;
@@ -1673,6 +1722,7 @@ classes(const gn_snapshot *s, const gn_region *R, const gn_state_opts *o,
     subnet_fabric(st->fabric_strong, k.fs, k.c.ns);
     subnet_fabric(st->fabric_weak, k.fw, k.c.nw);
   }
+  return GN_OK;
 }
 
 /* The decomposition of the symmetric part of t (gn_tensor_decompose
@@ -1819,9 +1869,10 @@ setup(const gn_snapshot *s, const gn_state_opts *o, size_t m, gn_state_work *w,
  * whether it ran, m the snapshot's contacts); the rattler test on the
  * contacts of `graph` (s itself, or the closed pairs a stream kept). */
 static int
-finish(const gn_snapshot *s, const gn_snapshot *graph, const gn_state_opts *o,
-       const gn_region *R, int ran, size_t m, gn_state_work *w,
-       const contact_sums *cs, const class_rec *rec, gn_state *st, gn_errctx *e)
+finish(const gn_snapshot *s, const gn_snapshot *graph, const uint32_t *pr,
+       const gn_state_opts *o, const gn_region *R, int ran, size_t m,
+       gn_state_work *w, const contact_sums *cs, const class_rec *rec,
+       gn_state *st, gn_errctx *e)
 {
   unsigned want = closure(o->want);
   const double *pwt = R ? w->w : NULL;
@@ -1833,7 +1884,7 @@ finish(const gn_snapshot *s, const gn_snapshot *graph, const gn_state_opts *o,
   if (want & GN_STATE_WANT_COORD)
     coordination(s, pwt, w, st);
   if ((want & GN_STATE_WANT_RATTLERS)
-      && (rc = rattler_group(s, graph, pwt, o, w, st, e)) != GN_OK)
+      && (rc = rattler_group(s, graph, pr, pwt, o, w, st, e)) != GN_OK)
     return rc;
   double ext[9] = { 0 };
   st->ext = o->external != 0;
@@ -1843,8 +1894,13 @@ finish(const gn_snapshot *s, const gn_snapshot *graph, const gn_state_opts *o,
   if (want & GN_STATE_WANT_STRESS)
     stress(s, pwt, o, want, cs->sig, ext, sgn, st);
   fabrics(want, cs, st);
-  if (want & GN_STATE_WANT_CLASSES)
-    classes(s, R, o, want, w, cs, rec, sgn, st);
+  if ((want & GN_STATE_WANT_CLASSES)
+      && classes(s, R, o, want, w, cs, rec, sgn, st) != GN_OK)
+    return gn_error_set(e, GN_ELOSS, NULL, 0,
+                        "snapshot %ld: the threshold <f_n> = %g fell outside "
+                        "the streamed window of kept contacts (compute the "
+                        "snapshot whole)",
+                        s->step, st->fn_mean);
   if (want & GN_STATE_WANT_SIGMA_DEC)
     decompose(st->sigma, &o->tensor, GN_STATE_FLAG_SIGMA_DEGEN, &st->sigma_dec,
               st);
@@ -1881,10 +1937,10 @@ gn_state_compute(const gn_snapshot *s, const gn_state_opts *oin,
   memset(&cs, 0, sizeof cs);
   int dump_normal
       = o->normal == GN_STATE_NORMAL_DUMP && (s->has & GN_SNAPSHOT_HAS_NORMAL);
-  int ran = contact_pass(s, R, closure(o->want), dump_normal, w, st, &cs, NULL);
+  int ran = contact_pass(s, R, closure(o->want), dump_normal, w, st, &cs);
   if (ran < 0)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-  return finish(s, s, o, R, ran, s->m, w, &cs, NULL, st, e);
+  return finish(s, s, NULL, o, R, ran, s->m, w, &cs, NULL, st, e);
 }
 
 /* ---- the state of a snapshot whose contacts come in blocks ------------ */
@@ -1897,9 +1953,12 @@ struct gn_state_stream {
   gn_state st;
   int ran, dump_normal, begun;
   size_t m; /* contacts added */
-  /* the closed pair contacts, for the rattler test: graph.n, .m, .i, .j
-   * and nothing else (16 bytes a contact, only with the rattlers asked) */
+  /* the closed pair contacts, for the rattler test: graph.n, .m and the
+   * two particle indices of each in pr (8 bytes a contact, only with the
+   * rattlers asked; fewer than 2^32 particles: csr_fits) */
   gn_snapshot graph;
+  uint32_t *pr;
+  size_t pr_cap; /* pairs */
   /* the classes' second pass (8 to 80 bytes a counted contact) */
   class_rec rec;
 };
@@ -1942,6 +2001,83 @@ rec_reserve(class_rec *rec, size_t n)
   return GN_OK;
 }
 
+/* The keys of a block's contacts (contact_pass writes them): room for m. */
+static int
+fn_keys(gni_state_fnb *fb, size_t m)
+{
+  fb->use_key = 1;
+  if (m <= fb->keycap)
+    return GN_OK;
+  void *k = fb->key;
+  if (m > SIZE_MAX / sizeof *fb->key
+      || gni_mem_grow(&k, 0, m * sizeof *fb->key) != GN_OK)
+    return GN_ENOMEM;
+  fb->key = k;
+  fb->keycap = m;
+  return GN_OK;
+}
+
+/* The records of a block's counted contacts within the window (their keys
+ * from contact_pass), computed as class_pass computes them (the same
+ * bits); a bucket with a contact outside the window marked norec. */
+static void
+stream_records(gn_state_stream *ss, const gn_snapshot *s)
+{
+  class_rec *rec = &ss->rec;
+  gni_state_fnb *fb = ss->w.fnb;
+  const uint16_t *key = fb->key;
+  int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
+  for (size_t c = 0; c < s->m; c++) {
+    unsigned k = key[c];
+    if (k == FN_NONE)
+      continue;
+    if (k < rec->klo || k > rec->khi) {
+      fn_bucket_of(fb, k)->norec = 1; /* made by the pass */
+      continue;
+    }
+    double l[3], nv[3];
+    branch_of(s, c, l); /* counted: a branch, |l| > 0 */
+    unit(l, nv);
+    double wc = cw(s, ss->R, c, l);
+    if (ss->dump_normal)
+      memcpy(nv, s->normal + 3 * c, sizeof nv);
+    const double *f = s->f + 3 * c;
+    double fn = gn_dot3(f, nv);
+    double *d = rec_at(rec, rec->n++); /* room made by gn_state_add */
+    if (rec->subnet) {
+      memcpy(d, f, 3 * sizeof *d);
+      memcpy(d + 3, l, 3 * sizeof *d);
+      d += 6;
+      if (rec->dump_normal) {
+        memcpy(d, nv, 3 * sizeof *d);
+        d += 3;
+      }
+    } else {
+      *d++ = fn;
+    }
+    if (rec->region)
+      *d++ = wc;
+    if (rec->have_mu)
+      *d = ft_mag(f, nv, fn, has_ft ? s->ft + 3 * c : NULL);
+  }
+}
+
+size_t
+gn_state_stream_records(const gn_state_stream *ss)
+{
+  return ss ? ss->rec.n : 0;
+}
+
+int
+gn_state_stream_window(gn_state_stream *ss, int keys, size_t sample)
+{
+  if (!ss || keys < 0)
+    return GN_EINVAL;
+  ss->rec.window = keys;
+  ss->rec.sample = sample;
+  return GN_OK;
+}
+
 int
 gn_state_streams(const gn_state_opts *o)
 {
@@ -1964,8 +2100,7 @@ gn_state_stream_free(gn_state_stream **p)
   if (!p || !*p)
     return;
   gn_state_work_free(&(*p)->w);
-  free((*p)->graph.i);
-  free((*p)->graph.j);
+  free((*p)->pr);
   for (size_t k = 0; k < (*p)->rec.nchunk; k++)
     free((*p)->rec.chunk[k]);
   free((*p)->rec.chunk);
@@ -2003,6 +2138,9 @@ gn_state_begin(gn_state_stream *ss, const gn_snapshot *s,
   rec->have_mu = !isnan(o->mu);
   rec->stride = (rec->subnet ? 6 + 3 * (size_t)rec->dump_normal : 1)
                 + (size_t)rec->region + (size_t)rec->have_mu;
+  rec->klo = 0; /* every record until the window is set */
+  rec->khi = FN_NONE - 1;
+  rec->win_set = 0;
   ss->begun = 1;
   return GN_OK;
 }
@@ -2016,40 +2154,58 @@ gn_state_add(gn_state_stream *ss, const gn_snapshot *s, gn_errctx *e)
   class_rec *rec = NULL;
   if (want & GN_STATE_WANT_CLASSES) {
     rec = &ss->rec;
-    if (rec_reserve(rec, rec->n + s->m) != GN_OK)
+    if (rec_reserve(rec, rec->n + s->m) != GN_OK
+        || fn_keys(ss->w.fnb, s->m) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   }
-  int ran = contact_pass(s, ss->R, want, ss->dump_normal, &ss->w, &ss->st,
-                         &ss->cs, rec);
+  int ran
+      = contact_pass(s, ss->R, want, ss->dump_normal, &ss->w, &ss->st, &ss->cs);
   if (ran < 0)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
+  if (rec && ran) {
+    if (rec->window > 0 && !rec->win_set && ss->cs.nfn > 0
+        && ss->cs.nfn >= (double)rec->sample) {
+      /* the window about the threshold of the contacts so far (this
+       * block's with those before) */
+      double mean = ss->cs.fnsum / ss->cs.nfn;
+      unsigned kc = fn_key(mean + ss->o.strong_tol * fabs(mean));
+      unsigned kw = (unsigned)rec->window;
+      rec->klo = kc > kw ? kc - kw : 0;
+      rec->khi = kc + kw < FN_NONE ? kc + kw : FN_NONE - 1;
+      rec->win_set = 1;
+    }
+    stream_records(ss, s);
+  }
   ss->ran |= ran;
   ss->m += s->m;
   if (!(want & GN_STATE_WANT_RATTLERS) || ss->o.single_pass)
     return GN_OK;
   gn_snapshot *g = &ss->graph;
-  if (g->m + s->m > g->m_cap) {
-    size_t cap = g->m_cap ? g->m_cap : 4096;
+  if (s->n >= UINT32_MAX - 1)
+    return gn_error_set(e, GN_ENOMEM, NULL, 0,
+                        "2^32 particles or more: compute the snapshot whole");
+  if (g->m + s->m > ss->pr_cap) {
+    size_t cap = ss->pr_cap ? ss->pr_cap : 4096;
     while (cap < g->m + s->m)
       cap *= 2;
-    if (cap > SIZE_MAX / sizeof *g->i)
+    if (cap > SIZE_MAX / (2 * sizeof *ss->pr))
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    void *gi = g->i, *gj = g->j;
-    int rc = gni_mem_grow(&gi, g->m * sizeof *g->i, cap * sizeof *g->i);
-    g->i = gi;
-    if (rc == GN_OK)
-      rc = gni_mem_grow(&gj, g->m * sizeof *g->j, cap * sizeof *g->j);
-    g->j = gj;
-    if (rc != GN_OK)
+    void *q = ss->pr;
+    if (gni_mem_grow(&q, 2 * g->m * sizeof *ss->pr, 2 * cap * sizeof *ss->pr)
+        != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
-    g->m_cap = cap;
+    ss->pr = q;
+    ss->pr_cap = cap;
   }
+  uint32_t *pr = ss->pr + 2 * g->m;
+  size_t k = 0;
   for (size_t c = 0; c < s->m; c++)
     if (is_closed(s, c) && s->j[c] != GN_SNAPSHOT_NO_PARTICLE) {
-      g->i[g->m] = s->i[c];
-      g->j[g->m] = s->j[c];
-      g->m++;
+      pr[2 * k] = (uint32_t)s->i[c];
+      pr[2 * k + 1] = (uint32_t)s->j[c];
+      k++;
     }
+  g->m += k;
   return GN_OK;
 }
 
@@ -2065,8 +2221,9 @@ gn_state_end(gn_state_stream *ss, const gn_snapshot *s, gn_state *st,
       && work_reserve(&ss->w, s->n, ss->graph.m, 1) != GN_OK)
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
   ss->graph.n = s->n;
-  int rc = finish(s, &ss->graph, &ss->o, ss->R, ss->ran, ss->m, &ss->w, &ss->cs,
-                  (want & GN_STATE_WANT_CLASSES) ? &ss->rec : NULL, &ss->st, e);
+  int rc = finish(s, &ss->graph, ss->pr, &ss->o, ss->R, ss->ran, ss->m, &ss->w,
+                  &ss->cs, (want & GN_STATE_WANT_CLASSES) ? &ss->rec : NULL,
+                  &ss->st, e);
   *st = ss->st;
   return rc;
 }

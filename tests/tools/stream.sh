@@ -13,7 +13,8 @@
 
 # gen BAD: atoms to $TMPD/a.dump, contacts to $TMPD/p.dump; BAD 1: row
 # 70001 of step 100 repeats row 3 as (j, i); BAD 2: row 5 of step 100 a
-# self contact and row 70001 a field 1.2.3
+# self contact and row 70001 a field 1.2.3; BAD 3: the forces of the rows
+# after 65536 (the second block) 20 times larger
 gen() {
   awk -v bad="$1" -v A="$TMPD/a.dump" -v P="$TMPD/p.dump" 'BEGIN {
     n = 30; N = n * n * n; srand(7)
@@ -45,7 +46,9 @@ gen() {
           if (bad == 2 && s == 1 && row == 5) jj = k + 1
           fz = sprintf("%.17g", 10 + rand())
           if (bad == 2 && s == 1 && row == 70001) fz = "1.2.3"
-          printf "%d %d %d %.17g %.17g %s\n", row, k + 1, jj, 10 * rand(), rand() - 0.5, fz > P
+          sc = bad == 3 && row > 65536 ? 20 : 1
+          if (sc != 1) fz = sprintf("%.17g", sc * fz)
+          printf "%d %d %d %.17g %.17g %s\n", row, k + 1, jj, sc * 10 * rand(), sc * (rand() - 0.5), fz > P
         }
     }
   }'
@@ -64,7 +67,19 @@ near "$c" 6 1e-12; ok $? "C = 6 on the lattice ($c)"
 # every column (the classes): read whole either way, the same rows
 "$GRANUM" state --no-header --map id1=id1,id2=id2,fx=fx,fy=fy,fz=fz --contacts "$TMPD/p.dump" "$TMPD/a.dump" > "$TMPD/all1" 2>/dev/null
 "$GRANUM" state --no-header --jobs 2 --map id1=id1,id2=id2,fx=fx,fy=fy,fz=fz --contacts "$TMPD/p.dump" "$TMPD/a.dump" > "$TMPD/all2" 2>/dev/null
-[ -s "$TMPD/all1" ] && cmp -s "$TMPD/all1" "$TMPD/all2"; ok $? "every column: --jobs 1 = --jobs 2"
+[ -s "$TMPD/all1" ] && cmp -s "$TMPD/all1" "$TMPD/all2"; ok $? "every column streamed (the classes' window holds): --jobs 1 = --jobs 2"
+# the classes' threshold far from the first block's (forces 20x larger
+# after it): the window misses, each snapshot is read again whole; from
+# stdin (not to be read twice) they are read whole at once
+gen 3
+m="--map id1=id1,id2=id2,fx=fx,fy=fy,fz=fz"
+"$GRANUM" state --no-header $m --contacts "$TMPD/p.dump" "$TMPD/a.dump" > "$TMPD/all1" 2>"$TMPD/err1"
+rc1=$?
+"$GRANUM" state --no-header --jobs 2 $m --contacts "$TMPD/p.dump" "$TMPD/a.dump" > "$TMPD/all2" 2>/dev/null
+"$GRANUM" state --no-header $m --contacts "$TMPD/p.dump" - < "$TMPD/a.dump" > "$TMPD/all3" 2>/dev/null
+[ $rc1 -eq 0 ] && [ ! -s "$TMPD/err1" ] && [ "$(grep -c . "$TMPD/all1")" -eq 2 ] \
+  && cmp -s "$TMPD/all1" "$TMPD/all2" && cmp -s "$TMPD/all1" "$TMPD/all3"
+ok $? "every column, the window missed (read again whole): --jobs 1 = --jobs 2 = from stdin, 2 rows, exit 0, nothing on stderr"
 for bad in 1 2; do
   gen $bad
   run "$GRANUM" $st --jobs 2 --contacts "$TMPD/p.dump" "$TMPD/a.dump"
