@@ -744,7 +744,7 @@ main(void)
   }
   /* every row reader the processor has (gni_text_simd: 2 AVX-512, 1
    * SSE2), each against gni_text_line + gni_text_row */
-  for (int lvl = 2; lvl >= 1; lvl--) {
+  for (int lvl = 3; lvl >= 1; lvl--) {
     int in_use = gni_text_simd(lvl);
     printf("# row reader %d (asked %d)\n", in_use, lvl);
     {
@@ -928,21 +928,26 @@ main(void)
   {
     /* rows of short fields of every shape ([+-], 0..15 digits around a
      * point anywhere or none: ".5", "5.", "-0", "+007", leading and
-     * trailing zeros; one in 64 with a sign, point or letter inside,
-     * which makes the row an error), 1..12 columns, one or two blanks or tabs
-     * between, mostly under 64 bytes (the AVX-512 reader's load) and some over
-     * it, a skipped column of any bytes: read by gni_text_fast_row with each
-     * row reader (2 and 1 by turns on two readers of one file), every
-     * value against strtod on its field, bit for bit; the two readers
-     * also read the same rows fast or not (the same line numbers). */
+     * trailing zeros; one in 8 with 1..10 more leading zeros (up to 25
+     * digits, 15 significant: row reader 3 takes them, up to 15 after the
+     * point), one in 16 with 16..19 significant digits (no row reader's);
+     * one in 64 with a sign, point or letter inside, which makes the row
+     * an error), 1..18 columns (row reader 3 takes up to 16, of which up
+     * to 8 read; 2 the others), one or two blanks or tabs between, mostly
+     * under 64 bytes (the AVX-512 readers' load) and some over it, a
+     * skipped column of any bytes, the slots in the columns' order or
+     * reversed: read by gni_text_fast_row with each row reader (3, 2 and 1
+     * by turns on three readers of one file), every value against strtod
+     * on its field, bit for bit; the readers also read the same rows fast
+     * or not (the same line numbers). */
     char dir[512];
     tu_scratch(dir, sizeof dir, "test-io-parse-512");
     const char *path = tu_path(dir, "rows512.txt");
     FILE *f = fopen(path, "w");
     if (!f)
       return 99;
-    enum { NROW = 40000, NCOL = 12 };
-    static char text[NROW][NCOL][24];
+    enum { NROW = 40000, NCOL = 18 };
+    static char text[NROW][NCOL][32];
     static int ncols[NROW];
     for (int r = 0; r < NROW; r++) {
       int nc = 1 + (int)(next() % NCOL), n = 0;
@@ -961,16 +966,26 @@ main(void)
           uint64_t w = next();
           if (w % 3)
             fl[nb++] = w % 3 == 1 ? '-' : '+';
-          int nd = (int)(next() % 16), pt = (int)(next() % (nd + 2)) - 1;
+          int nd = (int)(next() % 16), lead = 0;
+          uint64_t shape = next() % 16;
+          if (shape < 2) /* more leading zeros */
+            lead = 1 + (int)(next() % 10);
+          else if (shape == 2) /* too many significant digits */
+            nd = 16 + (int)(next() % 4);
+          else if (nc > 12) /* many columns in 64 bytes */
+            nd %= 3;
+          int pt = (int)(next() % (nd + lead + 2)) - 1;
           static const char dg[] = "01234567890000999";
-          if (nd == 0)
+          if (nd + lead == 0)
             fl[nb++] = '0';
-          for (int z = 0; z < nd; z++) {
+          for (int z = 0; z < nd + lead; z++) {
             if (z == pt)
               fl[nb++] = '.';
-            fl[nb++] = dg[next() % (sizeof dg - 1)];
+            fl[nb++] = z < lead               ? '0'
+                       : shape == 2 && z == 0 ? '1' /* significant */
+                                              : dg[next() % (sizeof dg - 1)];
           }
-          if (pt == nd)
+          if (pt == nd + lead)
             fl[nb++] = '.';
           if (next() % 64 == 0) { /* a sign, point or letter inside */
             static const char odd[] = "-+.e/:x";
@@ -992,38 +1007,35 @@ main(void)
       fprintf(f, "%s\n", l);
     }
     fclose(f);
-    gni_text *ta = NULL, *tb = NULL;
+    gni_text *tx[3] = { NULL, NULL, NULL };
     gn_errctx e;
     gn_errctx_clear(&e);
-    size_t nfast[2] = { 0, 0 }, wrong = 0, first = 0, nvals = 0, nbadrow = 0;
-    int ra = gni_text_open(&ta, path, &e), rb = gni_text_open(&tb, path, &e);
-    for (int r = 0; r < NROW && ra == GN_OK && rb == GN_OK; r++) {
-      int nc = ncols[r], slot[NCOL];
-      double va[NCOL], vb[NCOL];
+    size_t nfast[3] = { 0, 0, 0 }, wrong = 0, first = 0, nvals = 0, nbadrow = 0;
+    int rx[3];
+    for (int i = 0; i < 3; i++)
+      rx[i] = gni_text_open(&tx[i], path, &e);
+    for (int r = 0;
+         r < NROW && rx[0] == GN_OK && rx[1] == GN_OK && rx[2] == GN_OK; r++) {
+      int nc = ncols[r], slot[NCOL], rev = r % 3 == 2;
+      double vx[3][NCOL];
       for (int q = 0; q < nc; q++) {
-        slot[q] = q == 1 && nc > 2 ? -1 : q;
-        va[q] = vb[q] = -1;
+        slot[q] = q == 1 && nc > 2 ? -1 : rev ? nc - 1 - q : q;
+        vx[0][q] = vx[1][q] = vx[2][q] = -1;
       }
-      char *la, *lb;
-      size_t len;
-      int rowbad = 0;
-      gni_text_simd(2);
-      int fa = gni_text_fast_row(ta, (size_t)nc, slot, va, &la);
-      gni_text_simd(1);
-      int fb = gni_text_fast_row(tb, (size_t)nc, slot, vb, &lb);
-      nfast[0] += fa == 0;
-      nfast[1] += fb == 0;
-      /* a row neither reads fast (a field of 16 bytes or more for the
-       * SSE2 one) is read by gni_text_row on both */
-      if (fa && (ra = gni_text_line(ta, &la, &len, &e)) == GN_OK) {
-        char *p = la;
-        size_t col;
-        fa = gni_text_row(&p, (size_t)nc, slot, va, &col);
-      }
-      if (fb && (rb = gni_text_line(tb, &lb, &len, &e)) == GN_OK) {
-        char *p = lb;
-        size_t col;
-        fb = gni_text_row(&p, (size_t)nc, slot, vb, &col);
+      int fx[3], rowbad = 0;
+      for (int i = 0; i < 3; i++) { /* row readers 3, 2, 1 */
+        char *l;
+        size_t len;
+        gni_text_simd(3 - i);
+        fx[i] = gni_text_fast_row(tx[i], (size_t)nc, slot, vx[i], &l);
+        nfast[i] += fx[i] == 0;
+        /* a row none reads fast (a field of 16 bytes or more for the
+         * SSE2 one) is read by gni_text_row on all */
+        if (fx[i] && (rx[i] = gni_text_line(tx[i], &l, &len, &e)) == GN_OK) {
+          char *p = l;
+          size_t col;
+          fx[i] = gni_text_row(&p, (size_t)nc, slot, vx[i], &col);
+        }
       }
       /* a field strtod does not take whole (or at all: "e5" is no
        * number, nor is "-" alone), or takes as inf ("3e048979857") or
@@ -1040,9 +1052,10 @@ main(void)
             numbers = 0;
         }
       }
-      if (ra != GN_OK || rb != GN_OK || gni_text_lineno(ta) != r + 1
-          || gni_text_lineno(tb) != r + 1 || fa != fb || (fa != 0) == numbers)
-        rowbad = 1;
+      for (int i = 0; i < 3; i++)
+        if (rx[i] != GN_OK || gni_text_lineno(tx[i]) != r + 1 || fx[i] != fx[0]
+            || (fx[i] != 0) == numbers)
+          rowbad = 1;
       nbadrow += !numbers;
       for (int q = 0; q < nc && !rowbad && numbers; q++) {
         if (slot[q] < 0)
@@ -1050,32 +1063,37 @@ main(void)
         char *end;
         double ref = strtod(text[r][q], &end);
         nvals++;
-        if (memcmp(&va[q], &ref, sizeof ref) != 0
-            || memcmp(&vb[q], &ref, sizeof ref) != 0)
-          rowbad = 1;
+        for (int i = 0; i < 3; i++)
+          if (memcmp(&vx[i][slot[q]], &ref, sizeof ref) != 0)
+            rowbad = 1;
       }
       if (rowbad && !wrong++) {
         first = (size_t)r + 1;
-        printf("# line %d: codes %d %d, numbers %d:", r + 1, fa, fb, numbers);
+        printf("# line %d: codes %d %d %d, numbers %d:", r + 1, fx[0], fx[1],
+               fx[2], numbers);
         for (int q = 0; q < nc; q++)
-          printf(" '%s' %.17g %.17g", text[r][q], slot[q] >= 0 ? va[q] : 0,
-                 slot[q] >= 0 ? vb[q] : 0);
+          if (slot[q] >= 0)
+            printf(" '%s' %.17g %.17g %.17g", text[r][q], vx[0][slot[q]],
+                   vx[1][slot[q]], vx[2][slot[q]]);
+          else
+            printf(" '%s' (skipped)", text[r][q]);
         printf("\n");
       }
     }
-    gni_text_close(&ta);
-    gni_text_close(&tb);
-    int has512 = gni_text_simd(2) == 2;
-    tap_ok(
-        ra == GN_OK && rb == GN_OK && wrong == 0 && nvals > NROW * 3
-            && nbadrow > NROW / 200
-            && (!GNI_TEXT_FAST_ROW
-                || (nfast[1] > NROW / 2 && (!has512 || nfast[0] > NROW / 2))),
-        "rows of short fields of every shape, 1..%d columns: %zu values "
-        "against strtod, %zu rows with a field that is none refused, "
-        "read fast %zu times by row reader %d and %zu by 1; %zu rows "
-        "wrong (the first: line %zu)",
-        NCOL, nvals, nbadrow, nfast[0], has512 ? 2 : 1, nfast[1], wrong, first);
+    for (int i = 0; i < 3; i++)
+      gni_text_close(&tx[i]);
+    int top = gni_text_simd(3);
+    tap_ok(rx[0] == GN_OK && rx[1] == GN_OK && rx[2] == GN_OK && wrong == 0
+               && nvals > NROW * 3 && nbadrow > NROW / 200
+               && (!GNI_TEXT_FAST_ROW
+                   || (nfast[2] > NROW / 5 && (top < 2 || nfast[1] > NROW / 5)
+                       && (top < 3 || nfast[0] > nfast[1]))),
+           "rows of short fields of every shape, 1..%d columns: %zu values "
+           "against strtod, %zu rows with a field that is none refused, "
+           "read fast %zu, %zu and %zu times by row readers 3, 2 and 1 (the "
+           "best here %d); %zu rows wrong (the first: line %zu)",
+           NCOL, nvals, nbadrow, nfast[0], nfast[1], nfast[2], top, wrong,
+           first);
     tu_rmtree(dir);
   }
   tap_ok(gni_text_count_fields("  a b\t c  ") == 3

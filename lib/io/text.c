@@ -19,7 +19,7 @@
 #include <emmintrin.h>
 #endif
 #include "io/text_impl.h"
-/* the AVX-512 row reader (fast_row512), chosen at run time */
+/* the AVX-512 row readers (fast_row512m, fast_row512), chosen at run time */
 #if GNI_TEXT_FAST_ROW && defined(__x86_64__)                                   \
     && (defined(__clang__) && __clang_major__ >= 8                             \
         || !defined(__clang__) && defined(__GNUC__) && __GNUC__ >= 8)
@@ -1135,7 +1135,169 @@ fast_row512(const char *s, size_t avail, size_t ncol, const int *slot,
   return 0;
 }
 
-static int simd_level; /* 2: fast_row512 (set once, gni_text_simd_init) */
+/* The row reader of level 3 (gni_text_simd): fast_row512's row, its
+ * fields found and checked by the bits of the row's masks alone, no loop
+ * over the fields: the fields read are picked from the field starts and
+ * ends by their columns (pdep), the points of the fields read removed
+ * (vpcompressb; pext moves the masks alike), then each field's last 8
+ * digits -- and, when some field has more significant ones, the 8 before
+ * them -- gathered right-aligned into a 64-bit lane of its own (vpermb,
+ * the indices from the compressed positions of the field ends), read as
+ * 8-digit numbers (pmaddubsw, pmaddwd, pmuludq), m = hi 10^8 + lo exactly
+ * (m < 10^15 < 2^53: at most 15 significant digits, leading zeros any),
+ * and m / 10^nf for all eight lanes by one correctly rounded division of
+ * exact doubles (nf <= 15, the digits after the point, 10^nf from a
+ * table by vpermt2pd): the same bits as fast_row512's and strtod's.  The
+ * signs set by their bits, the values stored one by one.  Up to 16 columns
+ * of which up to 8 read; a field read is [+-]digits[.digits] ("5." and
+ * ".5" too).  0 when the row is read (as fast_row512), 1 when it is not
+ * (vals untouched), 2 when it has more columns than this reader takes
+ * (fast_row512's then). */
+GNI_AVX512_TARGET static int
+fast_row512m(const char *s, size_t avail, size_t ncol, const int *slot,
+             double *vals, size_t *lenp)
+{
+  if (avail < 64)
+    return 1;
+  __m512i x = _mm512_loadu_si512((const void *)s);
+  uint64_t nl = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('\n'));
+  if (!nl)
+    return 1; /* a longer row */
+  if (ncol == 0 || ncol > 16)
+    return 2;
+  unsigned L = (unsigned)__builtin_ctzll(nl);
+  if (L > 0 && s[L - 1] == '\r')
+    return 1;
+  /* the columns read: bit k for slot[k] >= 0 */
+  __mmask16 cm = (__mmask16)((1u << ncol) - 1);
+  __m512i sl = _mm512_maskz_loadu_epi32(cm, slot);
+  uint64_t map = _mm512_mask_cmpge_epi32_mask(cm, sl, _mm512_setzero_si512());
+  unsigned nr = (unsigned)__builtin_popcountll(map);
+  if (nr == 0 || nr > 8)
+    return 2;
+  uint64_t valid = (UINT64_C(1) << L) - 1; /* L <= 63 */
+  uint64_t B = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8(' '))
+               | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('\t'));
+  __m512i x0 = _mm512_sub_epi8(x, _mm512_set1_epi8('0'));
+  uint64_t D = _mm512_cmple_epu8_mask(x0, _mm512_set1_epi8(9));
+  uint64_t Z = _mm512_cmpeq_epi8_mask(x0, _mm512_setzero_si512());
+  uint64_t P = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('.'));
+  uint64_t S = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('-'))
+               | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('+'));
+  uint64_t NB = valid & ~B;
+  uint64_t FS = NB & ~(NB << 1), FE = NB & ~(NB >> 1); /* first, last */
+  if ((size_t)__builtin_popcountll(FS) != ncol)
+    return 1; /* a field fewer or more: gni_text_row's errors */
+  uint64_t FSm = _pdep_u64(map, FS), FEm = _pdep_u64(map, FE);
+  uint64_t MB = (FEm << 1) - FSm; /* the bytes of the fields read */
+  uint64_t Pm = P & MB, M = MB & ~Pm;
+  /* every byte a digit, a point or a sign first; at most one point a
+   * field (the carry from after a point through the field's digits stops
+   * at its end, or at a second point); a digit in each field (its last
+   * byte, or the one before a point that ends it) */
+  uint64_t C = M + (Pm << 1);
+  uint64_t LE = (FEm & ~Pm) | ((FEm & Pm) >> 1);
+  if ((MB & ~(D | Pm | (S & FSm))) != 0 || (C & Pm) != 0
+      || (unsigned)__builtin_popcountll(LE & D) != nr)
+    return 1;
+  uint64_t AP = M & ~C; /* the digits after a point */
+  /* the same in the row without the points read (K's bytes) */
+  uint64_t K = ~Pm;
+  uint64_t Dc = _pext_u64(D & MB, K), APc = _pext_u64(AP, K);
+  uint64_t NZc = _pext_u64(D & ~Z & MB, K);
+  uint64_t LEc = Dc & ~(Dc >> 1), FDc = Dc & ~(Dc << 1);
+  /* where nf starts: the first digit after the point, or the byte after
+   * the field (nf 0) */
+  uint64_t STc = (APc & ~(APc << 1)) | ((LEc & ~APc) << 1);
+  /* the 8 and 15 bytes to a field's last digit: any significant digit
+   * beyond 8 needs the second lane, beyond 15 another reader */
+  uint64_t W = LEc | (LEc >> 1);
+  W |= W >> 2;
+  W |= W >> 4;
+  uint64_t W15 = W | (W >> 7);
+  if ((NZc & ~W15) != 0)
+    return 1;
+  int hi = (NZc & ~W) != 0;
+  __m512i xc = _mm512_maskz_compress_epi8(K, x0);
+  const __m512i iota = _mm512_set_epi64(0x3f3e3d3c3b3a3938, 0x3736353433323130,
+                                        0x2f2e2d2c2b2a2928, 0x2726252423222120,
+                                        0x1f1e1d1c1b1a1918, 0x1716151413121110,
+                                        0x0f0e0d0c0b0a0908, 0x0706050403020100);
+  __m512i posE = _mm512_maskz_compress_epi8(LEc, iota);
+  __m512i posS = _mm512_maskz_compress_epi8(FDc, iota);
+  __m512i posT = _mm512_maskz_compress_epi8(STc, iota);
+  /* nf = posE + 1 - posT, at most 15 */
+  __m128i nf16 = _mm_sub_epi8(
+      _mm_add_epi8(_mm512_castsi512_si128(posE), _mm_set1_epi8(1)),
+      _mm512_castsi512_si128(posT));
+  __mmask8 lanes8 = (__mmask8)((1u << nr) - 1);
+  if ((_mm_cmpgt_epu8_mask(nf16, _mm_set1_epi8(15)) & lanes8) != 0)
+    return 1;
+  /* byte p of lane j: the digit at posE[j] - 7 + p (- 8 for hi), when
+   * at or after the field's first digit */
+  const __m512i bidx = _mm512_set_epi64(0x0707070707070707, 0x0606060606060606,
+                                        0x0505050505050505, 0x0404040404040404,
+                                        0x0303030303030303, 0x0202020202020202,
+                                        0x0101010101010101, 0x0000000000000000);
+  const __m512i back = _mm512_set1_epi64((long long)0x00fffefdfcfbfaf9);
+  __m512i E8 = _mm512_permutexvar_epi8(bidx, posE);
+  __m512i S8 = _mm512_permutexvar_epi8(bidx, posS);
+  uint64_t lanes = nr == 8 ? ~UINT64_C(0) : (UINT64_C(1) << (8 * nr)) - 1;
+  const __m512i w2 = _mm512_set1_epi16(0x010a),
+                w4 = _mm512_set1_epi32(0x00010064),
+                w8 = _mm512_set1_epi64(10000);
+  __m512i src = _mm512_add_epi8(E8, back);
+  __m512i dv = _mm512_maskz_permutexvar_epi8(
+      _mm512_cmpge_epi8_mask(src, S8) & lanes, src, xc);
+  __m512i q4 = _mm512_madd_epi16(_mm512_maddubs_epi16(dv, w2), w4);
+  __m512i V
+      = _mm512_add_epi64(_mm512_mul_epu32(q4, w8), _mm512_srli_epi64(q4, 32));
+  __m512d m = _mm512_cvtepi64_pd(V);
+  if (hi) {
+    src = _mm512_sub_epi8(src, _mm512_set1_epi8(8));
+    dv = _mm512_maskz_permutexvar_epi8(_mm512_cmpge_epi8_mask(src, S8) & lanes,
+                                       src, xc);
+    q4 = _mm512_madd_epi16(_mm512_maddubs_epi16(dv, w2), w4);
+    V = _mm512_add_epi64(_mm512_mul_epu32(q4, w8), _mm512_srli_epi64(q4, 32));
+    /* hi 10^8 + lo: exact (below 10^15) */
+    m = _mm512_fmadd_pd(_mm512_cvtepi64_pd(V), _mm512_set1_pd(1e8), m);
+  }
+  const __m512d p10a = _mm512_set_pd(1e7, 1e6, 1e5, 1e4, 1e3, 1e2, 1e1, 1e0),
+                p10b
+                = _mm512_set_pd(1e15, 1e14, 1e13, 1e12, 1e11, 1e10, 1e9, 1e8);
+  __m512d y = _mm512_div_pd(
+      m, _mm512_permutex2var_pd(p10a, _mm512_cvtepu8_epi64(nf16), p10b));
+  /* the signs: the fields' first bytes */
+  __m128i c0 = _mm512_castsi512_si128(_mm512_maskz_compress_epi8(FSm, x));
+  __mmask8 neg = _mm_cmpeq_epi8_mask(c0, _mm_set1_epi8('-')) & lanes8;
+  y = _mm512_mask_xor_pd(y, neg, y, _mm512_set1_pd(-0.0));
+  /* the values by scalar stores (the caller's loads of them would wait
+   * for a masked vector store: no store forwarding from it), to the
+   * slots of the columns read in order */
+  __m128d y01 = _mm512_castpd512_pd128(y), y23 = _mm512_extractf64x2_pd(y, 1),
+          y45 = _mm512_extractf64x2_pd(y, 2),
+          y67 = _mm512_extractf64x2_pd(y, 3);
+  uint64_t mm = map;
+#define GNI_STORE512M(j, st, q)                                                \
+  if ((j) < nr) {                                                              \
+    st(&vals[slot[__builtin_ctzll(mm)]], q);                                   \
+    mm &= mm - 1;                                                              \
+  }
+  GNI_STORE512M(0, _mm_store_sd, y01)
+  GNI_STORE512M(1, _mm_storeh_pd, y01)
+  GNI_STORE512M(2, _mm_store_sd, y23)
+  GNI_STORE512M(3, _mm_storeh_pd, y23)
+  GNI_STORE512M(4, _mm_store_sd, y45)
+  GNI_STORE512M(5, _mm_storeh_pd, y45)
+  GNI_STORE512M(6, _mm_store_sd, y67)
+  GNI_STORE512M(7, _mm_storeh_pd, y67)
+#undef GNI_STORE512M
+  *lenp = L;
+  return 0;
+}
+
+static int simd_level; /* 3: fast_row512m, 2: fast_row512 (set once,
+                        * gni_text_simd_init) */
 __attribute__((constructor)) static void
 gni_text_simd_init(void)
 {
@@ -1149,7 +1311,7 @@ gni_text_simd_init(void)
                        && __builtin_cpu_supports("popcnt")
                        && __builtin_cpu_supports("bmi")
                        && __builtin_cpu_supports("bmi2")
-                   ? 2
+                   ? 3
                    : 1;
 }
 #endif
@@ -1183,12 +1345,16 @@ gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
   char *s = t->buf + t->start, *p;
 #if GNI_TEXT_AVX512
   size_t len512;
-  if (simd_level == 2
-      && fast_row512(s, t->end + GNI_TEXT_PAD - t->start, ncol, slot, vals,
-                     &len512)
-             == 0) {
-    p = s + len512;
-    goto done;
+  if (simd_level >= 2) {
+    size_t avail = t->end + GNI_TEXT_PAD - t->start;
+    int r = simd_level == 3 ? fast_row512m(s, avail, ncol, slot, vals, &len512)
+                            : 2;
+    if (r == 2)
+      r = fast_row512(s, avail, ncol, slot, vals, &len512);
+    if (r == 0) {
+      p = s + len512;
+      goto done;
+    }
   }
 #endif
   p = gni_text_skip_blanks(s);

@@ -136,11 +136,13 @@ int gni_text_row(char **p, size_t ncol, const int *slot, double *vals,
 #endif
 int gni_text_fast_row(gni_text *t, size_t ncol, const int *slot, double *vals,
                       char **line);
-/* The row reader gni_text_fast_row uses: 2 the AVX-512 one (a row of up
- * to 64 bytes from one load, its fields converted four per register;
- * where the processor has AVX-512 F, BW, DQ, VL, VBMI and VBMI2, asked
- * once at load time), 1 the SSE2 one (field by field), 0 none (a build
- * without GNI_TEXT_FAST_ROW).  level >= 0 asks for that one or the best
+/* The row reader gni_text_fast_row uses: 3 and 2 the AVX-512 ones (a row
+ * of up to 64 bytes from one load; 3: up to 16 columns, 8 of them read,
+ * found and checked by the row's bit masks alone and converted eight per
+ * register, 2 for the other rows; 2: its fields converted four per
+ * register; where the processor has AVX-512 F, BW, DQ, VL, VBMI and VBMI2,
+ * asked once at load time), 1 the SSE2 one (field by field), 0 none (a
+ * build without GNI_TEXT_FAST_ROW).  level >= 0 asks for that one or the best
  * below it that the processor has (the tests compare them); returns the
  * one in use.  Not thread-safe: for tests, before any reading. */
 int gni_text_simd(int level);
