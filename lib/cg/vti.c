@@ -5,12 +5,16 @@
 #include <config.h>
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/types.h>
 #include <unistd.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "core/outfile_impl.h"
 #include "core/util_impl.h"
@@ -101,6 +105,30 @@ vti_grid_check(const gn_cg_grid *g, const char *path, gn_errctx *e)
   return GN_OK;
 }
 
+/* Whether v[0..n) holds an infinity (*inf) or a nan (*nan): or-ed in,
+ * without a branch a value (two at a time by SSE2). */
+static inline void
+scan_values(const double *v, size_t n, int *inf, int *nan)
+{
+  size_t q = 0;
+#ifdef __SSE2__
+  const __m128d mag = _mm_castsi128_pd(_mm_set1_epi64x(INT64_MAX)),
+                pinf = _mm_set1_pd(INFINITY);
+  __m128d i2 = _mm_setzero_pd(), n2 = _mm_setzero_pd();
+  for (; q + 2 <= n; q += 2) {
+    __m128d x = _mm_loadu_pd(v + q);
+    i2 = _mm_or_pd(i2, _mm_cmpeq_pd(_mm_and_pd(x, mag), pinf));
+    n2 = _mm_or_pd(n2, _mm_cmpunord_pd(x, x));
+  }
+  *inf |= _mm_movemask_pd(i2) != 0;
+  *nan |= _mm_movemask_pd(n2) != 0;
+#endif
+  for (; q < n; q++) {
+    *inf |= fabs(v[q]) == INFINITY;
+    *nan |= v[q] != v[q];
+  }
+}
+
 /* issue 9: every value written is finite or a documented nan: a field of
  * a cell without mass (its flags say so), C of a cell without particles
  * (number 0), the contact fields of a grid whose contacts were not read;
@@ -112,6 +140,26 @@ vti_cell_check(const gn_cg_grid *g, size_t k, const gn_cg_cell *c,
 {
   int massless = (c->flags & (GN_CG_FLAG_NO_MASS | GN_CG_FLAG_EMPTY)) != 0;
   int unread = (c->flags & GN_CG_FLAG_CONTACTS_UNREAD) != 0;
+  /* first every value written (field()'s; flags an integer) in the
+   * cell's runs of them: no infinity, and no nan or a cell without mass
+   * (where every nan is documented), is nothing to refuse; else value by
+   * value below */
+  _Static_assert(offsetof(gn_cg_cell, nu)
+                         == offsetof(gn_cg_cell, number) + 2 * sizeof(double)
+                     && offsetof(gn_cg_cell, C)
+                            == offsetof(gn_cg_cell, v) + 3 * sizeof(double)
+                     && offsetof(gn_cg_cell, fabric)
+                            == offsetof(gn_cg_cell, sk) + 36 * sizeof(double),
+                 "gn_cg_cell's runs of written values");
+  double p = (c->s[0] + c->s[4] + c->s[8]) / 3; /* field(F_P) */
+  int inf = 0, nan = 0;
+  scan_values(&c->number, 3, &inf, &nan); /* number rho nu */
+  scan_values(c->v, 4, &inf, &nan);       /* v C */
+  scan_values(c->sk, 45, &inf, &nan);     /* sk sc sb s fabric */
+  scan_values(c->b, 3, &inf, &nan);
+  scan_values(&p, 1, &inf, &nan);
+  if (!inf && (!nan || massless))
+    return GN_OK;
   for (int f = 0; f < F_N; f++) {
     double tmp;
     const double *v = field(c, f, &tmp);
