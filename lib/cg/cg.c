@@ -1916,7 +1916,7 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     free(g->pdata);
     g->pdata = NULL;
     g->pcap = 0;
-    if (gni_mem_grow((void **)&g->pdata, 0, 7 * n * sizeof *g->pdata) != GN_OK)
+    if (gni_mem_grow((void **)&g->pdata, 0, 6 * n * sizeof *g->pdata) != GN_OK)
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
     g->pcap = n;
     g->pdata_zero = 0;
@@ -1958,6 +1958,12 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
                         "snapshot %ld: %zu particles, %zu contacts and %zu "
                         "cells: more than 2^32 - 3 of one",
                         s->step, n, m, ncell);
+  /* the particles' contact counts in 32 bits (a contact counts once at
+   * each end) */
+  if (m >= UINT32_MAX / 2)
+    return gn_error_set(e, GN_ERANGE, NULL, 0,
+                        "snapshot %ld: %zu contacts: more than 2^31 - 2",
+                        s->step, m);
   size_t need = 2 * n + m;
   if (need > g->ord_cap) {
     /* huge pages (core/mem_impl.h); the old orders are not kept */
@@ -2028,10 +2034,15 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
       || (want_contacts && sort_by_cell(g, pkey, s->i, m, corder) != GN_OK))
     return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");
 
-  /* ---- contacts: per-particle counts and sum n n; the stresses */
+  /* ---- contacts: per-particle counts and sum n n; the stresses.  The
+   * counts in pkey's place (no longer needed after the sorts: memory
+   * already touched, 8 MB less at 10^6 particles than a double each) */
   double *pd = g->pdata;
+  uint32_t *pcnt = pkey;
   if (want_pd && !g->pdata_zero)
-    memset(pd, 0, 7 * n * sizeof *pd);
+    memset(pd, 0, 6 * n * sizeof *pd);
+  if (want_pd)
+    memset(pcnt, 0, n * sizeof *pcnt);
   if (want_pd)
     g->pdata_zero = 0;
   size_t used = 0;
@@ -2048,9 +2059,9 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     if (wall)
       g->walls++;
     if (want_pd) {
-      pd[7 * i] += 1;
+      pcnt[i]++;
       if (!wall)
-        pd[7 * j] += 1;
+        pcnt[j]++;
     }
     double l[3];
     if (!cg_branch(s, c, i, j, l)) {
@@ -2063,9 +2074,9 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
       for (int q = 0; q < 6; q++)
         nn[q] = l[sym_a[q]] * l[sym_b[q]] * inv;
       for (int q = 0; q < 6; q++) {
-        pd[7 * i + 1 + q] += nn[q];
+        pd[6 * i + q] += nn[q];
         if (!wall)
-          pd[7 * j + 1 + q] += nn[q];
+          pd[6 * j + q] += nn[q];
       }
     }
     if (!(wall ? want_wall : want_pair))
@@ -2138,10 +2149,10 @@ gn_cg_add(gn_cg_grid *g, const gn_snapshot *s, const double *fext, gn_errctx *e)
     val[A_NUM] = 1;
     for (int q = 0; q < 3; q++)
       val[A_MOM + q] = has_mass ? mp * v[q] : 0;
-    val[A_COORD] = want_pd ? pd[7 * p] : 0;
+    val[A_COORD] = want_pd ? (double)pcnt[p] : 0;
     for (int q = 0; q < 6; q++) {
       val[A_FLUX + q] = has_mass ? sgn * mp * v[sym_a[q]] * v[sym_b[q]] : 0;
-      val[A_FAB + q] = want_pd ? Vp * pd[7 * p + 1 + q] : 0;
+      val[A_FAB + q] = want_pd ? Vp * pd[6 * p + q] : 0;
     }
     for (int q = 0; q < 3; q++)
       val[A_B + q] = fext ? fext[3 * p + q] : 0;
