@@ -1585,11 +1585,21 @@ deposit_segment(gn_cg_grid *g, const cg_axis ax[3], const double x0in[3],
       gw = gx + nq;
     }
     ds /= nsub;
-    for (int sub = 0; sub < nsub; sub++, s0 += ds)
-      for (int k = 0; k < nq; k++, q++) {
+    for (int sub = 0; sub < nsub; sub++, s0 += ds) {
+      int k = 0;
+#ifdef __SSE2__ /* two at a time: the same products and sums */
+      const __m128d s2 = _mm_set1_pd(s0), d2 = _mm_set1_pd(ds);
+      for (; k + 2 <= nq; k += 2, q += 2) {
+        _mm_storeu_pd(ns + q,
+                      _mm_add_pd(s2, _mm_mul_pd(d2, _mm_loadu_pd(gx + k))));
+        _mm_storeu_pd(nw + q, _mm_mul_pd(d2, _mm_loadu_pd(gw + k)));
+      }
+#endif
+      for (; k < nq; k++, q++) {
         ns[q] = s0 + ds * gx[k];
         nw[q] = ds * gw[k];
       }
+    }
   }
   /* pass 2: per axis the cells' weights at each node, and the block */
   double *wa[3];
