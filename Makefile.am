@@ -182,14 +182,29 @@ GN_TESTLIBS = lib/libgranum.la $(GSL_LIBS) $(LAPACKE_LIBS) -lm
 # (tests/libex, linked as a user's) and the benchmarks keep GN_TESTLIBS,
 # the shared library through libtool.
 GN_CHECKLIBS = lib/.libs/libgranum.a $(lib_libgranum_la_LIBADD) $(LAPACKE_LIBS)
-GN_CHECKLINK = $(CCLD) $(AM_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@
-# tests/granum and tests/tools/numcheck, which the shell tests start
-# thousands of times, are linked through tests/check-link.sh: numcheck
-# static, granum with GSL, zlib and SUNDIALS from their static archives
-# (each falls back to GN_CHECKLINK's link when that fails)
+# Every check program is linked through tests/check-link.sh, which adds
+# GN_CHECK_LDFAST and links again without it when that fails (no gold):
+# gold instead of ld.bfd, and no debug sections in the program (-S: the
+# library's objects are compiled with -g), 0.13 -> 0.07 s of CPU a link
+# (test-dem), 0.24 -> 0.13 s for tests/granum.  To debug a check program:
+# make check GN_CHECK_LDFAST= CFLAGS='-g -O0' (CFLAGS below).
+GN_CHECK_LDFAST = -fuse-ld=gold -Wl,-S
+GN_CHECKLINK_SH = $(GN_TEST_SHELL) $(top_srcdir)/tests/check-link.sh --fast '$(GN_CHECK_LDFAST)'
 GN_CHECKLINK_CMD = $(CCLD) $(AM_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@
-GN_CHECKLINK_STATIC = $(GN_TEST_SHELL) $(top_srcdir)/tests/check-link.sh --static
-GN_CHECKLINK_LIBS = $(GN_TEST_SHELL) $(top_srcdir)/tests/check-link.sh --static-libs
+GN_CHECKLINK = $(GN_CHECKLINK_SH) $(GN_CHECKLINK_CMD)
+# tests/granum and tests/tools/numcheck, which the shell tests start
+# thousands of times: numcheck static, granum with GSL, zlib and SUNDIALS
+# from their static archives (each falls back to GN_CHECKLINK's link when
+# that fails)
+GN_CHECKLINK_STATIC = $(GN_CHECKLINK_SH) --static
+GN_CHECKLINK_LIBS = $(GN_CHECKLINK_SH) --static-libs
+# The programs that link the shared library (the man page's examples,
+# linked as a user's; the HDF5 tests, mk/io.am) link it as libtool's
+# -no-install link does (lib/.libs/libgranum.so and an rpath to it), by
+# the compiler (GN_SHLINK) instead of libtool's script: 0.50 -> 0.07 s
+# of CPU a link.  Their _DEPENDENCIES name the library.
+GN_SHLIBS = -L$(top_builddir)/lib/.libs -lgranum $(GSL_LIBS) $(LAPACKE_LIBS) -lm
+GN_SHLINK = $(GN_CHECKLINK) -Wl,-rpath,$(abs_top_builddir)/lib/.libs
 # The check programs' own sources (tests/**/*.c: the test drivers and the
 # man page's example programs; the library and the tools they test keep
 # CFLAGS as given) are compiled with -Og after CFLAGS (the last -O wins):
@@ -197,8 +212,10 @@ GN_CHECKLINK_LIBS = $(GN_TEST_SHELL) $(top_srcdir)/tests/check-link.sh --static-
 # their run times are the same but test-cg's (its reference quadrature is
 # the test's own code: 0.42 -> 1.0 s), which keeps -O2.  -Og keeps the
 # warnings that need the optimiser (-Wmaybe-uninitialized; all compile
-# with -Werror).  CFLAGS given on make's command line is used as given.
-tests/%.o: CFLAGS += -Og
+# with -Werror).  They carry no debug information (-g0: the 29 objects
+# 7.96 -> 6.45 s of CPU at -Og).  CFLAGS given on make's command line is
+# used as given.
+tests/%.o: CFLAGS += -Og -g0
 tests/test-cg.o: CFLAGS += -O2
 # libtool writes the archive before the .la: given the .la's time, the
 # archive is up to date and this recipe does not run on every make (a
