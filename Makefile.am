@@ -93,6 +93,10 @@ TEST_EXTENSIONS = .sh
 # dash's forks and start-up are cheaper than bash's (state.sh 5.4 -> 3.8 s
 # of CPU, manpages.sh 5.4 -> 4.0 s; the same assertions, all pass).
 GN_TEST_SHELL = /bin/sh
+# automake's recipes that run the tests (one a test: its .log) and sum
+# them up (check-TESTS, test-suite.log) run under it too, not $(SHELL)
+# (bash): 67 -> 54 ms of CPU a test, 20 one-line tests timed
+%.log check-TESTS: SHELL = $(GN_TEST_SHELL)
 # make check GN_TIMELINE=FILE: each test's start, end and CPU time appended
 # to FILE (tests/timeline.sh around the driver; see below)
 GN_TIMELINE_WRAP = $(if $(GN_TIMELINE),$(GN_TEST_SHELL) $(top_srcdir)/tests/timeline.sh)
