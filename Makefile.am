@@ -110,6 +110,11 @@ SH_LOG_COMPILER = $(GN_TEST_SHELL)
 # peers (Debian's lmp and liggghts are Open MPI builds) start as an MPI
 # singleton without forking an orted daemon (0.21 -> 0.10 s of CPU and
 # 1.3 -> 0.6 s of wall a start here; they run one process either way).
+# OMPI_MCA_pml=ob1, OMPI_MCA_osc=^ucx: without UCX, which Open MPI's
+# default PML and one-sided layers start and probe at MPI_Init (a LAMMPS
+# start on an empty box: 0.54 -> 0.33 s of wall, 90 -> 82 ms of CPU; the
+# five peer tests' wall sum 30.7, 28.5 -> 23.9, 25.8 s at load 10, the
+# same 353 passes); one process uses no network either way.
 # The tests' scratch files (lib.sh's $TMPD, testutil.h's directories,
 # Python's tempfile) go to $TMPDIR when it is set, else to /dev/shm when
 # it is a writable directory with 2 GB free (h5md.sh alone holds ~570 MB
@@ -135,6 +140,7 @@ AM_TESTS_ENVIRONMENT = \
 	LMP='$(LMP)'; export LMP; \
 	OMP_WAIT_POLICY=passive; export OMP_WAIT_POLICY; \
 	OMPI_MCA_ess_singleton_isolated=1; export OMPI_MCA_ess_singleton_isolated; \
+	OMPI_MCA_pml=ob1; export OMPI_MCA_pml; OMPI_MCA_osc='^ucx'; export OMPI_MCA_osc; \
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0; export ASAN_OPTIONS; \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1; export UBSAN_OPTIONS;
 check_PROGRAMS += tests/test-table tests/tools/numcheck tests/test-gsl-handler \
