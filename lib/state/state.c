@@ -946,8 +946,8 @@ typedef struct {
   int subnet, dump_normal, region, have_mu;
   /* the keys of f_n whose contacts are recorded (gn_state_stream_window):
    * all [0, FN_NONE) until the window is set, then the buckets within
-   * `window` keys of the threshold's estimate; a bucket that receives a
-   * contact outside them is marked norec */
+   * `window` keys of the threshold's estimate; a bucket's records are
+   * counted in its nrec (all kept: nrec = cnt) */
   unsigned klo, khi;
   int window, win_set;
   size_t sample; /* the contacts counted before the window is set */
@@ -991,8 +991,8 @@ typedef struct {
   double lo, hi;      /* the least and the largest f_n */
   size_t cnt;         /* contacts */
   int odd;            /* a NaN f_n, or the threshold inside: added one by one */
-  int norec; /* a stream kept no record of some of its contacts (outside
-                the window of gn_state_stream_window) */
+  size_t nrec;        /* the records a stream kept of its contacts (fewer than
+                         cnt: some were outside gn_state_stream_window's window) */
 } fn_bucket;
 
 typedef struct gni_state_fnb {
@@ -1637,7 +1637,7 @@ static int
 fn_odd_norec(const gni_state_fnb *fb)
 {
   for (size_t b = 0; b < fb->nblock * FN_SUB; b++)
-    if (fb->pool[b].odd && fb->pool[b].norec)
+    if (fb->pool[b].odd && fb->pool[b].nrec != fb->pool[b].cnt)
       return 1;
   return 0;
 }
@@ -2019,7 +2019,7 @@ fn_keys(gni_state_fnb *fb, size_t m)
 
 /* The records of a block's counted contacts within the window (their keys
  * from contact_pass), computed as class_pass computes them (the same
- * bits); a bucket with a contact outside the window marked norec. */
+ * bits), counted in their bucket's nrec. */
 static void
 stream_records(gn_state_stream *ss, const gn_snapshot *s)
 {
@@ -2027,16 +2027,17 @@ stream_records(gn_state_stream *ss, const gn_snapshot *s)
   gni_state_fnb *fb = ss->w.fnb;
   const uint16_t *key = fb->key;
   int has_ft = (s->has & GN_SNAPSHOT_HAS_FT) != 0;
+  double lim[3];
+  const double *near = near_limits(&s->box, lim) ? lim : NULL;
   for (size_t c = 0; c < s->m; c++) {
     unsigned k = key[c];
     if (k == FN_NONE)
       continue;
-    if (k < rec->klo || k > rec->khi) {
-      fn_bucket_of(fb, k)->norec = 1; /* made by the pass */
+    if (k - rec->klo > rec->khi - rec->klo) /* outside [klo, khi] */
       continue;
-    }
+    fn_bucket_of(fb, k)->nrec++; /* made by the pass */
     double l[3], nv[3];
-    branch_of(s, c, l); /* counted: a branch, |l| > 0 */
+    branch_near(s, c, near, l); /* counted: a branch, |l| > 0 */
     unit(l, nv);
     double wc = cw(s, ss->R, c, l);
     if (ss->dump_normal)
@@ -2198,11 +2199,18 @@ gn_state_add(gn_state_stream *ss, const gn_snapshot *s, gn_errctx *e)
     ss->pr_cap = cap;
   }
   uint32_t *pr = ss->pr + 2 * g->m;
-  size_t k = 0;
-  for (size_t c = 0; c < s->m; c++)
-    if (is_closed(s, c) && s->j[c] != GN_SNAPSHOT_NO_PARTICLE) {
-      pr[2 * k] = (uint32_t)s->i[c];
-      pr[2 * k + 1] = (uint32_t)s->j[c];
+  const size_t *si = s->i, *sj = s->j;
+  size_t k = 0, c = 0;
+  if (!(s->has & GN_SNAPSHOT_HAS_DELTA)) /* every one closed: to a wall */
+    for (; c < s->m && sj[c] != GN_SNAPSHOT_NO_PARTICLE; c++) {
+      pr[2 * c] = (uint32_t)si[c];
+      pr[2 * c + 1] = (uint32_t)sj[c];
+    }
+  k = c;
+  for (; c < s->m; c++)
+    if (is_closed(s, c) && sj[c] != GN_SNAPSHOT_NO_PARTICLE) {
+      pr[2 * k] = (uint32_t)si[c];
+      pr[2 * k + 1] = (uint32_t)sj[c];
       k++;
     }
   g->m += k;
