@@ -29,6 +29,7 @@
 #include "core/gsl_impl.h"
 #include "core/error_impl.h"
 #include "core/enum_impl.h"
+#include "core/mem_impl.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -619,16 +620,41 @@ grow_words(uint32_t **a, size_t *cap, size_t need)
   size_t nc = *cap ? *cap : 256;
   while (nc < need)
     nc *= 2;
-  uint32_t *t = realloc(*a, nc * sizeof *t);
-  if (!t)
+  if (gni_mem_grow((void **)a, *cap * sizeof **a, nc * sizeof **a) != GN_OK)
     return GN_ENOMEM;
-  *a = t;
   *cap = nc;
   return GN_OK;
 }
 
+/* An array of elem-byte elements grown from old to nc of them, its
+ * contents kept: in huge pages from GNI_MEM_BIG bytes on (gni_mem_grow). */
+static int
+grow_array(void *a, size_t old, size_t nc, size_t elem)
+{
+  if (nc > SIZE_MAX / elem)
+    return GN_ENOMEM;
+  return gni_mem_grow((void **)a, old * elem, nc * elem);
+}
+
+/* A zeroed array of count elements (in huge pages when large: the
+ * particles' rows, reserve_pairs). */
+static void *
+dem_zalloc(size_t count, size_t elem)
+{
+  void *p = NULL;
+  if (count == 0)
+    count = 1;
+  if (grow_array(&p, 0, count, elem) != GN_OK)
+    return NULL;
+  memset(p, 0, count * elem);
+  return p;
+}
+
 /* Room for cap pairs: the list words (nb_cap) and the per-pair forces and
- * springs (pair_cap). */
+ * springs (pair_cap).  The pair and particle arrays are in 2 MiB pages
+ * when large (gni_mem_grow): the force loop reads some ten streams of
+ * them at once, and the partners' rows a few pages apart, far more 4 KiB
+ * pages than the processor's TLB holds at N 10^5 and more. */
 static int
 reserve_pairs(gn_dem *d, size_t cap)
 {
@@ -636,31 +662,17 @@ reserve_pairs(gn_dem *d, size_t cap)
     return GN_ENOMEM;
   if (cap <= d->pair_cap)
     return GN_OK;
-  size_t nc = d->pair_cap ? d->pair_cap : 256;
+  size_t nc = d->pair_cap ? d->pair_cap : 256, oc = d->pair_cap;
   while (nc < cap)
     nc *= 2;
-  double *fn = realloc(d->pfn, nc * sizeof *fn);
-  if (!fn)
+  if (grow_array(&d->pfn, oc, nc, sizeof *d->pfn) != GN_OK
+      || grow_array(&d->nb_i, oc, nc, sizeof *d->nb_i) != GN_OK
+      || grow_array(&d->pmeff, oc, nc, sizeof *d->pmeff) != GN_OK)
     return GN_ENOMEM;
-  d->pfn = fn;
-  uint32_t *ni = realloc(d->nb_i, nc * sizeof *ni);
-  if (!ni)
+  if (d->friction
+      && (grow_array(&d->xi, 3 * oc, 3 * nc, sizeof *d->xi) != GN_OK
+          || grow_array(&d->pft, 3 * oc, 3 * nc, sizeof *d->pft) != GN_OK))
     return GN_ENOMEM;
-  d->nb_i = ni;
-  double *pm = realloc(d->pmeff, nc * sizeof *pm);
-  if (!pm)
-    return GN_ENOMEM;
-  d->pmeff = pm;
-  if (d->friction) {
-    double *xi = realloc(d->xi, 3 * nc * sizeof *xi);
-    if (!xi)
-      return GN_ENOMEM;
-    d->xi = xi;
-    double *pft = realloc(d->pft, 3 * nc * sizeof *pft);
-    if (!pft)
-      return GN_ENOMEM;
-    d->pft = pft;
-  }
   d->pair_cap = nc;
   return GN_OK;
 }
@@ -972,7 +984,7 @@ prefetch_list(gn_dem *d)
     return GN_OK;
   if (grow_words(&d->pf_j, &d->pf_cap, d->npairs) != GN_OK)
     return GN_ENOMEM;
-  if (!d->pf_row && !(d->pf_row = malloc((n + 1) * sizeof *d->pf_row)))
+  if (!d->pf_row && !(d->pf_row = dem_zalloc(n + 1, sizeof *d->pf_row)))
     return GN_ENOMEM;
   if (!d->pf_last && !(d->pf_last = malloc(n * sizeof *d->pf_last)))
     return GN_ENOMEM;
@@ -1914,9 +1926,9 @@ gn_dem_set_threads(gn_dem *d, int nthreads, gn_errctx *e)
   d->tb_cap = calloc(nt, sizeof *d->tb_cap);
   d->trow = calloc(nt + 1, sizeof *d->trow);
   d->tacc = calloc(nt, sizeof *d->tacc);
-  d->tf = malloc((nt - 1) * n3 * sizeof *d->tf);
+  d->tf = dem_zalloc((nt - 1) * n3, sizeof *d->tf);
   if (d->friction)
-    d->ttq = malloc((nt - 1) * n3 * sizeof *d->ttq);
+    d->ttq = dem_zalloc((nt - 1) * n3, sizeof *d->ttq);
   if (!d->tb_j || !d->tb_cap || !d->trow || !d->tacc || !d->tf
       || (d->friction && !d->ttq)) {
     free_threads(d);
@@ -2026,7 +2038,7 @@ tilt_within(const double T[3], const double L[3])
 
 #define ALLOC(ptr, count)                                                      \
   do {                                                                         \
-    (ptr) = calloc((count) > 0 ? (count) : 1, sizeof *(ptr));                  \
+    (ptr) = dem_zalloc((count), sizeof *(ptr));                                \
     if (!(ptr)) {                                                              \
       gn_dem_free(&d);                                                         \
       return gn_error_set(e, GN_ENOMEM, NULL, 0, "out of memory");             \
