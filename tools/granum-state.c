@@ -297,7 +297,21 @@ typedef struct {
    * when it misses, the snapshot is read again whole (CLI_LOOP_WHOLE) and
    * so are the rest (`whole`) */
   int window, whole;
+  /* this snapshot came whole in one block larger than STATE_BLOCK (a
+   * reader that does not stream: native, HDF5, MercuryDPM, walls): its
+   * arrays are already in memory, and gn_state_compute reads them there
+   * instead of the stream's copies (the rattler pairs, the class records:
+   * +68 MB and more fresh pages on 3e6 contacts) */
+  int handed_whole;
 } row_job;
+
+/* Contacts per block when they stream (--jobs 1): 64 Ki, a few MB of
+ * arrays, reused from block to block. */
+#define STATE_BLOCK ((size_t)65536)
+/* The classes' window when they stream (gn_state_stream_window): the
+ * records of the contacts within this many f_n buckets (1/16 octave each)
+ * of the threshold estimated on the first block (STATE_BLOCK contacts) */
+#define STATE_WINDOW 2
 
 /* The contacts streamed in blocks (gn_io_reader_next_blocks; the --jobs 1
  * loop): a block into the state of its snapshot.  A computation's error
@@ -310,6 +324,9 @@ state_block(void *user, const gn_snapshot *s, size_t first, gn_errctx *e)
   gn_state_opts so = job->o->st;
   so.strain_ref = NULL; /* state_emit adds it, in step order */
   if (first == 0) {
+    job->handed_whole = s->m > STATE_BLOCK;
+    if (job->handed_whole)
+      return GN_OK; /* state_work computes it whole */
     gn_errctx_clear(&job->stream_err);
     job->stream_rc = gn_state_begin(job->stream, s, &so, &job->stream_err);
   }
@@ -317,14 +334,6 @@ state_block(void *user, const gn_snapshot *s, size_t first, gn_errctx *e)
     job->stream_rc = gn_state_add(job->stream, s, &job->stream_err);
   return GN_OK;
 }
-
-/* Contacts per block when they stream (--jobs 1): 64 Ki, a few MB of
- * arrays, reused from block to block. */
-#define STATE_BLOCK ((size_t)65536)
-/* The classes' window when they stream (gn_state_stream_window): the
- * records of the contacts within this many f_n buckets (1/16 octave each)
- * of the threshold estimated on the first block (STATE_BLOCK contacts) */
-#define STATE_WINDOW 2
 
 static int
 print_row(row_job *job, const gn_state *st, gn_errctx *e)
@@ -375,7 +384,7 @@ state_work(void *user, int worker, const gn_snapshot *s, void *result,
                         "snapshot %ld: the contacts were not read (no "
                         "--contacts), so the external residual is unknown",
                         s->step);
-  if (job->stream && !job->whole) {
+  if (job->stream && !job->whole && !job->handed_whole) {
     if (job->stream_rc != GN_OK) {
       *e = job->stream_err;
       return job->stream_rc;
