@@ -197,8 +197,10 @@ GN_CHECKLIBS = lib/.libs/libgranum.a $(lib_libgranum_la_LIBADD) $(LAPACKE_LIBS)
 # gold instead of ld.bfd, and no debug sections in the program (-S: the
 # library's objects are compiled with -g), 0.13 -> 0.07 s of CPU a link
 # (test-dem), 0.24 -> 0.13 s for tests/granum.  To debug a check program:
-# make check GN_CHECK_LDFAST= CFLAGS='-g -O0' (CFLAGS below).
-GN_CHECK_LDFAST = -fuse-ld=gold -Wl,-S
+# make check GN_CHECK_LDFAST= CFLAGS='-g -O0' (CFLAGS below).  A
+# sanitizer build (--enable-asan/--enable-ubsan) keeps the debug sections
+# and the tests' -g: its reports name the file and line of each frame.
+GN_CHECK_LDFAST = -fuse-ld=gold $(if $(SAN_CFLAGS),,-Wl,-S)
 GN_CHECKLINK_SH = $(GN_TEST_SHELL) $(top_srcdir)/tests/check-link.sh --fast '$(GN_CHECK_LDFAST)'
 GN_CHECKLINK_CMD = $(CCLD) $(AM_CFLAGS) $(CFLAGS) $(LDFLAGS) -o $@
 GN_CHECKLINK = $(GN_CHECKLINK_SH) $(GN_CHECKLINK_CMD)
@@ -225,7 +227,7 @@ GN_SHLINK = $(GN_CHECKLINK) -Wl,-rpath,$(abs_top_builddir)/lib/.libs
 # with -Werror).  They carry no debug information (-g0: the 29 objects
 # 7.96 -> 6.45 s of CPU at -Og).  CFLAGS given on make's command line is
 # used as given.
-tests/%.o: CFLAGS += -Og -g0
+tests/%.o: CFLAGS += -Og $(if $(SAN_CFLAGS),,-g0)
 tests/test-cg.o: CFLAGS += -O2
 # libtool writes the archive before the .la: given the .la's time, the
 # archive is up to date and this recipe does not run on every make (a
