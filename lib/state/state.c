@@ -1074,6 +1074,23 @@ fn_add(const gni_state_fnb *fb, fn_bucket *b, double fn, double wc, double ftm,
     b->wst += wc;
 }
 
+/* Room for the keys of m contacts, which contact_pass writes (a
+ * snapshot's for gn_state_compute, a stream's block's). */
+static int
+fn_keys(gni_state_fnb *fb, size_t m)
+{
+  fb->use_key = 1;
+  if (m <= fb->keycap)
+    return GN_OK;
+  void *k = fb->key;
+  if (m > SIZE_MAX / sizeof *fb->key
+      || gni_mem_grow(&k, 0, m * sizeof *fb->key) != GN_OK)
+    return GN_ENOMEM;
+  fb->key = k;
+  fb->keycap = m;
+  return GN_OK;
+}
+
 /* The buckets emptied for a snapshot of m contacts (keys kept for
  * gn_state_compute when use_key), with the options' mu and tolerance. */
 static int
@@ -1093,16 +1110,8 @@ fn_reset(gn_state_work *w, const gn_state_opts *o, unsigned want, size_t m,
   fb->have_mu = !isnan(o->mu);
   fb->mu = o->mu;
   fb->thresh = 1.0 - o->slide_tol;
-  fb->use_key = use_key;
-  if (use_key && m > fb->keycap) {
-    void *k = fb->key;
-    if (m > SIZE_MAX / sizeof *fb->key
-        || gni_mem_grow(&k, 0, m * sizeof *fb->key) != GN_OK)
-      return GN_ENOMEM;
-    fb->key = k;
-    fb->keycap = m;
-  }
-  return GN_OK;
+  fb->use_key = 0;
+  return use_key ? fn_keys(fb, m) : GN_OK;
 }
 
 static void
@@ -1998,22 +2007,6 @@ rec_reserve(class_rec *rec, size_t n)
     rec->chunk[k] = q;
     rec->chunk_len[k] = len;
   }
-  return GN_OK;
-}
-
-/* The keys of a block's contacts (contact_pass writes them): room for m. */
-static int
-fn_keys(gni_state_fnb *fb, size_t m)
-{
-  fb->use_key = 1;
-  if (m <= fb->keycap)
-    return GN_OK;
-  void *k = fb->key;
-  if (m > SIZE_MAX / sizeof *fb->key
-      || gni_mem_grow(&k, 0, m * sizeof *fb->key) != GN_OK)
-    return GN_ENOMEM;
-  fb->key = k;
-  fb->keycap = m;
   return GN_OK;
 }
 
