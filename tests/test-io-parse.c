@@ -742,7 +742,7 @@ main(void)
            got, nlines, wrong, first);
     tu_rmtree(dir);
   }
-  /* every row reader the processor has (gni_text_simd: 2 AVX-512, 1
+  /* every row reader the processor has (gni_text_simd: 3 and 2 AVX-512, 1
    * SSE2), each against gni_text_line + gni_text_row */
   for (int lvl = 3; lvl >= 1; lvl--) {
     int in_use = gni_text_simd(lvl);

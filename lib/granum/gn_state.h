@@ -289,7 +289,7 @@ int gn_state_compute(const gn_snapshot *s, const gn_state_opts *o,
  * residual per particle after all the contacts) needs the whole snapshot;
  * gn_state_streams says whether o asks for it.  The rattler test keeps the
  * closed pair contacts' two particle indices (8 bytes a contact, unless
- * single_pass; fewer than 2^32 - 1 particles, GN_ENOMEM else); the
+ * single_pass; fewer than 2^32 - 2 particles, GN_ENOMEM else); the
  * classes (GN_STATE_WANT_CLASSES: <f_n> first, then a second pass) a
  * record of each contact they count, or of those near the threshold
  * (gn_state_stream_window): f_n, the weight with a region, |f_t| with mu

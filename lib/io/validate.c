@@ -685,18 +685,9 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
   return GN_OK;
 }
 
-/* The pairs of a streamed snapshot, r->key[2k], r->key[2k + 1] for its
- * contacts k < m in the order read (a wall: UINT32_MAX): check_pairs's
- * test and message (no dedup: gn_io_reader_next_blocks reads a snapshot
- * whole when it is asked), on 12 bytes a contact.  Its three loops are
- * check_pairs's on the packed uint32 keys instead of the snapshot's
- * size_t i, j (and without its dedup): kept as a second body
- * on purpose (duplicates lists the pair), because one body for both would
- * need either a representation switch inside the per-contact loops of the
- * reader's hot path or a type-generic macro; the message is shared
- * (pair_twice). */
 /* grouped_once on the packed keys of a streamed snapshot (the same test,
- * the same answer): 1 every pair once, 0 the counting sort decides. */
+ * the same answer): 1 every pair once, 0 the counting sort decides.  A
+ * second body on purpose, as check_pair_keys's below. */
 static int
 grouped_once_keys(size_t n, size_t m, const uint32_t *key, gni_io_check *c)
 {
@@ -729,6 +720,16 @@ grouped_once_keys(size_t n, size_t m, const uint32_t *key, gni_io_check *c)
   return 1;
 }
 
+/* The pairs of a streamed snapshot, r->key[2k], r->key[2k + 1] for its
+ * contacts k < m in the order read (a wall: UINT32_MAX): check_pairs's
+ * test and message (no dedup: gn_io_reader_next_blocks reads a snapshot
+ * whole when it is asked), on 12 bytes a contact.  It and
+ * grouped_once_keys are check_pairs's and grouped_once's loops on the
+ * packed uint32 keys instead of the snapshot's size_t i, j (and without
+ * its dedup): kept as second bodies on purpose (duplicates lists the
+ * pairs), because one body for both would need either a representation
+ * switch inside the per-contact loops of the reader's hot path or a
+ * type-generic macro; the message is shared (pair_twice). */
 static int
 check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
 {

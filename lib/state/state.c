@@ -2176,8 +2176,9 @@ gn_state_add(gn_state_stream *ss, const gn_snapshot *s, gn_errctx *e)
     return GN_OK;
   gn_snapshot *g = &ss->graph;
   if (s->n >= UINT32_MAX - 1)
-    return gn_error_set(e, GN_ENOMEM, NULL, 0,
-                        "2^32 particles or more: compute the snapshot whole");
+    return gn_error_set(
+        e, GN_ENOMEM, NULL, 0,
+        "2^32 - 2 particles or more: compute the snapshot whole");
   if (g->m + s->m > ss->pr_cap) {
     size_t cap = ss->pr_cap ? ss->pr_cap : 4096;
     while (cap < g->m + s->m)
