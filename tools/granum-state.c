@@ -391,6 +391,10 @@ state_work(void *user, int worker, const gn_snapshot *s, void *result,
     }
     int rc = gn_state_end(job->stream, s, result, e);
     if (rc == GN_ELOSS && job->window) {
+      /* the stream is not used again: its arrays (the rattler pairs and
+       * their adjacency, 16 bytes a contact, the records, its workspace)
+       * freed before the snapshot is read whole */
+      gn_state_stream_free(&job->stream);
       job->whole = 1;
       gn_errctx_clear(e);
       return CLI_LOOP_WHOLE;
