@@ -323,7 +323,7 @@ int gn_state_streams(const gn_state_opts *o);
  * packing.  GN_OK, or GN_EINVAL for keys < 0 or ss NULL. */
 int gn_state_stream_window(gn_state_stream *ss, int keys, size_t sample);
 /* The classes' records the stream keeps now (those of the snapshot begun
- * last, or ended last): a measure of its memory, 8 to 80 bytes each. */
+ * last, or ended last): a measure of its memory, 8 to 88 bytes each. */
 size_t gn_state_stream_records(const gn_state_stream *ss);
 /* A stream object into *ss (GN_ENOMEM); freed by gn_state_stream_free,
  * which takes NULL and sets *ss = NULL. */

@@ -933,11 +933,12 @@ typedef struct {
 
 /* The second pass's inputs kept by a stream (gn_state_add), one record
  * of `stride` doubles a contact that the pass counts (closed, with a
- * branch, weight > 0), in the order read: with the sub-networks f and l
- * (n = l/|l| and f_n = f.n recomputed, the same bits), and n too with the
- * dump's normal; without them f_n; then the weight with a region, |f_t|
- * with mu.  Without a region or mu: 48 bytes a contact with the
- * sub-networks, 8 without. */
+ * branch, weight > 0) within the window of f_n buckets
+ * (gn_state_stream_window; every one without), in the order read: with
+ * the sub-networks f and l (n = l/|l| and f_n = f.n recomputed, the same
+ * bits), and n too with the dump's normal; without them f_n; then the
+ * weight with a region, |f_t| with mu.  Without a region or mu: 48 bytes
+ * a contact with the sub-networks, 8 without. */
 typedef struct {
   double **chunk;    /* REC_CHUNK records each, allocated as needed, kept */
   size_t *chunk_len; /* the doubles each holds */
@@ -1968,7 +1969,7 @@ struct gn_state_stream {
   gn_snapshot graph;
   uint32_t *pr;
   size_t pr_cap; /* pairs */
-  /* the classes' second pass (8 to 80 bytes a counted contact) */
+  /* the classes' second pass (8 to 88 bytes a record) */
   class_rec rec;
 };
 
