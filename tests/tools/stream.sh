@@ -14,7 +14,8 @@
 # gen BAD: atoms to $TMPD/a.dump, contacts to $TMPD/p.dump; BAD 1: row
 # 70001 of step 100 repeats row 3 as (j, i); BAD 2: row 5 of step 100 a
 # self contact and row 70001 a field 1.2.3; BAD 3: the forces of the rows
-# after 65536 (the second block) 20 times larger
+# after 65536 (the second block) 20 times larger; BAD 4: so in step 100
+# only
 gen() {
   awk -v bad="$1" -v A="$TMPD/a.dump" -v P="$TMPD/p.dump" 'BEGIN {
     n = 30; N = n * n * n; srand(7)
@@ -46,7 +47,7 @@ gen() {
           if (bad == 2 && s == 1 && row == 5) jj = k + 1
           fz = sprintf("%.17g", 10 + rand())
           if (bad == 2 && s == 1 && row == 70001) fz = "1.2.3"
-          sc = bad == 3 && row > 65536 ? 20 : 1
+          sc = (bad == 3 || bad == 4 && s == 1) && row > 65536 ? 20 : 1
           if (sc != 1) fz = sprintf("%.17g", sc * fz)
           printf "%d %d %d %.17g %.17g %s\n", row, k + 1, jj, sc * 10 * rand(), sc * (rand() - 0.5), fz > P
         }
@@ -93,4 +94,13 @@ for bad in 1 2; do
     && grep -q '^# incomplete: error after 1 snapshot' "$TMPD/out"
   ok $? "$what: streamed = whole (exit 1, one row, the same message and incomplete line: $(cat "$TMPD/err"))"
 done
+# the window holds at step 0 and misses at step 100: step 100 alone is
+# read again whole, by a new reader that skips step 0 first
+gen 4
+"$GRANUM" state --no-header $m --contacts "$TMPD/p.dump" "$TMPD/a.dump" > "$TMPD/all1" 2>"$TMPD/err1"
+rc1=$?
+"$GRANUM" state --no-header --jobs 2 $m --contacts "$TMPD/p.dump" "$TMPD/a.dump" > "$TMPD/all2" 2>/dev/null
+[ $rc1 -eq 0 ] && [ ! -s "$TMPD/err1" ] && [ "$(grep -c . "$TMPD/all1")" -eq 2 ] \
+  && [ "$(cut -f1 "$TMPD/all1" | tr '\n' ' ')" = "0 100 " ] && cmp -s "$TMPD/all1" "$TMPD/all2"
+ok $? "every column, the window missed in the second snapshot only (it alone read again): --jobs 1 = --jobs 2, steps 0 and 100, exit 0, nothing on stderr"
 done_testing
