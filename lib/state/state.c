@@ -509,6 +509,39 @@ particle_pair(const gn_snapshot *s, const unsigned char *closed, size_t c)
   return (!closed || closed[c]) && s->j[c] != GN_SNAPSHOT_NO_PARTICLE;
 }
 
+/* A sweep's step on the contact of i and j (gi, gj their gone[]): one
+ * contact taken off the alive one's count when the other is PENDING,
+ * which makes it NEXT when the count falls below cm (rattler_sweep). */
+static inline void
+sweep_pair(size_t i, size_t j, unsigned gi, unsigned gj, size_t cm,
+           size_t *count, unsigned char *gone)
+{
+  if (gi == PENDING && gj == ALIVE) {
+    if (--count[j] < cm)
+      gone[j] = NEXT;
+  } else if (gj == PENDING && gi == ALIVE) {
+    if (--count[i] < cm)
+      gone[i] = NEXT;
+  }
+}
+
+/* The end of a sweep: PENDING -> DONE, NEXT -> PENDING; the particles
+ * pending now. */
+static __attribute__((noinline)) size_t
+sweep_next(unsigned char *gone, size_t n)
+{
+  size_t pending = 0;
+  for (size_t p = 0; p < n; p++) {
+    if (gone[p] == PENDING)
+      gone[p] = DONE;
+    else if (gone[p] == NEXT) {
+      gone[p] = PENDING;
+      pending++;
+    }
+  }
+  return pending;
+}
+
 /* One sweep of the removal over the closed pair contacts: a contact of a
  * PENDING particle (removed, its contacts not yet taken off) with an ALIVE
  * one takes one off the alive one's count, which is NEXT (pending in the
@@ -533,23 +566,9 @@ rattler_sweep(const gn_snapshot *s, const unsigned char *closed, size_t cm,
       continue;
     if (closed && !closed[c])
       continue; /* particle_pair */
-    if (gi == PENDING && gj == ALIVE) {
-      if (--count[j] < cm)
-        gone[j] = NEXT;
-    } else if (gj == PENDING && gi == ALIVE) {
-      if (--count[i] < cm)
-        gone[i] = NEXT;
-    }
+    sweep_pair(i, j, gi, gj, cm, count, gone);
   }
-  size_t pending = 0, n = s->n;
-  for (size_t p = 0; p < n; p++) {
-    if (gone[p] == PENDING)
-      gone[p] = DONE;
-    else if (gone[p] == NEXT) {
-      gone[p] = PENDING;
-      pending++;
-    }
-  }
+  size_t pending = sweep_next(gone, s->n);
   *walls = nw;
   return pending;
 }
@@ -565,24 +584,9 @@ rattler_sweep_pairs(const uint32_t *pr, size_t m, size_t n, size_t cm,
     unsigned gi = gone[i], gj = gone[j];
     if ((gi | gj) == ALIVE)
       continue;
-    if (gi == PENDING && gj == ALIVE) {
-      if (--count[j] < cm)
-        gone[j] = NEXT;
-    } else if (gj == PENDING && gi == ALIVE) {
-      if (--count[i] < cm)
-        gone[i] = NEXT;
-    }
+    sweep_pair(i, j, gi, gj, cm, count, gone);
   }
-  size_t pending = 0;
-  for (size_t p = 0; p < n; p++) {
-    if (gone[p] == PENDING)
-      gone[p] = DONE;
-    else if (gone[p] == NEXT) {
-      gone[p] = PENDING;
-      pending++;
-    }
-  }
-  return pending;
+  return sweep_next(gone, n);
 }
 
 /* Iterative (or single-pass) rattler removal on the counts in w->count:
