@@ -1414,6 +1414,21 @@ typedef double cg_v4d __attribute__((vector_size(32)));
  * differs with AVX) */
 #define V4_LOAD(v, p) memcpy(&(v), (p), sizeof(cg_v4d))
 
+/* scatter_block's add of one cell: the 9 sums at acc += ww T, the first
+ * eight as two vectors (t03, t47: T's, loaded once a block) */
+#define SCATTER_ADD(accp, wwv)                                                 \
+  do {                                                                         \
+    double *acc_ = (accp), ww_ = (wwv);                                        \
+    cg_v4d a03_, a47_;                                                         \
+    V4_LOAD(a03_, acc_);                                                       \
+    V4_LOAD(a47_, acc_ + 4);                                                   \
+    a03_ += ww_ * t03;                                                         \
+    a47_ += ww_ * t47;                                                         \
+    memcpy(acc_, &a03_, sizeof a03_);                                          \
+    memcpy(acc_ + 4, &a47_, sizeof a47_);                                      \
+    acc_[8] += ww_ * T[8];                                                     \
+  } while (0)
+
 /* deposit_segment's pass 3: each nonzero cell ww of the block (rows of sx,
  * nk[0] cells used) into the grid's cells map[][] (-1: outside), ww T
  * added to the 9 sums at off, four at a time: the same products and sums
@@ -1450,16 +1465,7 @@ scatter_block(const gn_cg_grid *g, const double *blk, long *const map[3],
 #pragma GCC unroll 4
 #endif
         for (long a = 0; a < nx; a++) {
-          double ww = row[a];
-          double *acc = base + map[0][a];
-          cg_v4d a03, a47;
-          V4_LOAD(a03, acc);
-          V4_LOAD(a47, acc + 4);
-          a03 += ww * t03;
-          a47 += ww * t47;
-          memcpy(acc, &a03, sizeof a03);
-          memcpy(acc + 4, &a47, sizeof a47);
-          acc[8] += ww * T[8];
+          SCATTER_ADD(base + map[0][a], row[a]);
         }
         continue;
       }
@@ -1468,15 +1474,7 @@ scatter_block(const gn_cg_grid *g, const double *blk, long *const map[3],
         long kx = map[0][a];
         if (ww == 0 || kx < 0)
           continue;
-        double *acc = base + (size_t)kx * sn;
-        cg_v4d a03, a47;
-        V4_LOAD(a03, acc);
-        V4_LOAD(a47, acc + 4);
-        a03 += ww * t03;
-        a47 += ww * t47;
-        memcpy(acc, &a03, sizeof a03);
-        memcpy(acc + 4, &a47, sizeof a47);
-        acc[8] += ww * T[8];
+        SCATTER_ADD(base + (size_t)kx * sn, ww);
       }
     }
   }
