@@ -574,17 +574,24 @@ pair_scan(const gn_snapshot *s, gni_io_check *c, unsigned char *dup,
  * grouped, or the scans of earlier groups beyond m contacts in all (a
  * particle with a long group and many partners listing it again): the
  * counting sort's scan decides (and names the pair). */
-static int
-grouped_once(const gn_snapshot *s, gni_io_check *c)
+static inline __attribute__((always_inline)) int
+grouped_scan(size_t n, size_t m, const void *pi, const void *pj, int packed,
+             gni_io_check *c)
 {
-  size_t n = s->n, m = s->m, next = 0, budget = m;
-  const size_t *si = s->i, *sj = s->j;
+  /* the pairs' i and j as the snapshot's size_t arrays (packed 0) or a
+   * stream's packed uint32 keys, i at pi[2k] and j at pj[2k] (packed 1):
+   * one body, each caller's copy inlined with its representation fixed */
+#define GS_AT(p, k)                                                            \
+  (packed ? (size_t)((const uint32_t *)(p))[2 * (k)] : ((const size_t *)(p))[k])
+#define GS_I(k) GS_AT(pi, k)
+#define GS_J(k) GS_AT(pj, k)
+  size_t next = 0, budget = m;
   uint32_t *start = c->start, *stamp = c->stamp;
   memset(stamp, 0xff, n * sizeof *stamp); /* no group yet */
   for (size_t k = 0; k < m; k++) {
-    size_t i = si[k], j = sj[k];
-    if (j == GN_SNAPSHOT_NO_PARTICLE)
-      continue;
+    size_t i = GS_I(k), j = GS_J(k);
+    if (packed ? j == UINT32_MAX : j == GN_SNAPSHOT_NO_PARTICLE)
+      continue;      /* a wall contact */
     if (i >= next) { /* group i begins (the groups before it ended) */
       for (; next <= i; next++)
         start[next] = (uint32_t)k;
@@ -600,11 +607,20 @@ grouped_once(const gn_snapshot *s, gni_io_check *c)
         return 0;
       budget -= end - q;
       for (; q < end; q++)
-        if (sj[q] == i)
+        if (GS_J(q) == i)
           return 0;
     }
   }
   return 1;
+#undef GS_I
+#undef GS_J
+#undef GS_AT
+}
+
+static int
+grouped_once(const gn_snapshot *s, gni_io_check *c)
+{
+  return grouped_scan(s->n, s->m, s->i, s->j, 0, c);
 }
 
 static int
@@ -686,50 +702,23 @@ check_pairs(gn_io_reader *r, gn_snapshot *s, gn_errctx *e)
 }
 
 /* grouped_once on the packed keys of a streamed snapshot (the same test,
- * the same answer): 1 every pair once, 0 the counting sort decides.  A
- * second body on purpose, as check_pair_keys's below. */
+ * the same answer): 1 every pair once, 0 the counting sort decides. */
 static int
 grouped_once_keys(size_t n, size_t m, const uint32_t *key, gni_io_check *c)
 {
-  size_t next = 0, budget = m;
-  uint32_t *start = c->start, *stamp = c->stamp;
-  memset(stamp, 0xff, n * sizeof *stamp); /* no group yet */
-  for (size_t k = 0; k < m; k++) {
-    size_t i = key[2 * k], j = key[2 * k + 1];
-    if (j == UINT32_MAX)
-      continue;
-    if (i >= next) { /* group i begins (the groups before it ended) */
-      for (; next <= i; next++)
-        start[next] = (uint32_t)k;
-    } else if (i + 1 != next) {
-      return 0; /* not grouped */
-    }
-    if (stamp[j] == i)
-      return 0;
-    stamp[j] = (uint32_t)i;
-    if (j < i) { /* group j ended: (j, i) in it? */
-      size_t q = start[j], end = start[j + 1];
-      if (end - q > budget)
-        return 0;
-      budget -= end - q;
-      for (; q < end; q++)
-        if (key[2 * q + 1] == i)
-          return 0;
-    }
-  }
-  return 1;
+  return grouped_scan(n, m, key, key + 1, 1, c);
 }
 
 /* The pairs of a streamed snapshot, r->key[2k], r->key[2k + 1] for its
  * contacts k < m in the order read (a wall: UINT32_MAX): check_pairs's
  * test and message (no dedup: gn_io_reader_next_blocks reads a snapshot
- * whole when it is asked), on 12 bytes a contact.  It and
- * grouped_once_keys are check_pairs's and grouped_once's loops on the
- * packed uint32 keys instead of the snapshot's size_t i, j (and without
- * its dedup): kept as second bodies on purpose (duplicates lists the
- * pairs), because one body for both would need either a representation
- * switch inside the per-contact loops of the reader's hot path or a
- * type-generic macro; the message is shared (pair_twice). */
+ * whole when it is asked), on 12 bytes a contact.  Its counting sort is
+ * check_pairs's on the packed uint32 keys instead of the snapshot's size_t
+ * i, j (and without its dedup), a second body on purpose: one for both
+ * would need a representation switch inside the per-contact loops of the
+ * reader's hot path; the grouped test is one body (grouped_scan, inlined
+ * into each caller with its representation fixed) and the message is
+ * shared (pair_twice). */
 static int
 check_pair_keys(gn_io_reader *r, gn_snapshot *s, size_t m, gn_errctx *e)
 {
