@@ -1015,6 +1015,31 @@ blanks:;
 #define GNI_AVX512_TARGET                                                      \
   __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx512vbmi,"       \
                         "avx512vbmi2,popcnt,bmi,bmi2")))
+/* The byte masks of a row in x, its bytes before the '\n' in valid:
+ * digits D (all 64 bytes), points P, signs S, and the first and last
+ * bytes of its fields (runs of bytes other than ' ' and '\t' in valid),
+ * FS and FE: the two AVX-512 row readers' first step. */
+typedef struct {
+  uint64_t D, P, S, FS, FE;
+} row_masks;
+
+GNI_AVX512_TARGET static inline __attribute__((always_inline)) row_masks
+row_masks512(__m512i x, uint64_t valid)
+{
+  row_masks m;
+  uint64_t B = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8(' '))
+               | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('\t'));
+  __m512i x0 = _mm512_sub_epi8(x, _mm512_set1_epi8('0'));
+  m.D = _mm512_cmple_epu8_mask(x0, _mm512_set1_epi8(9));
+  m.P = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('.'));
+  m.S = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('-'))
+        | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('+'));
+  uint64_t NB = valid & ~B;
+  m.FS = NB & ~(NB << 1); /* first */
+  m.FE = NB & ~(NB >> 1); /* last */
+  return m;
+}
+
 GNI_AVX512_TARGET static int
 fast_row512(const char *s, size_t avail, size_t ncol, const int *slot,
             double *vals, size_t *lenp)
@@ -1030,15 +1055,9 @@ fast_row512(const char *s, size_t avail, size_t ncol, const int *slot,
   if (L > 0 && s[L - 1] == '\r')
     return 1;
   uint64_t valid = (UINT64_C(1) << L) - 1; /* L <= 63 */
-  uint64_t B = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8(' '))
-               | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('\t'));
-  __m512i x0 = _mm512_sub_epi8(x, _mm512_set1_epi8('0'));
-  uint64_t D = _mm512_cmple_epu8_mask(x0, _mm512_set1_epi8(9)) & valid;
-  uint64_t P = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('.'));
-  uint64_t S = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('-'))
-               | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('+'));
-  uint64_t NB = valid & ~B;
-  uint64_t FS = NB & ~(NB << 1), FE = NB & ~(NB >> 1); /* first, last */
+  row_masks rm = row_masks512(x, valid);
+  uint64_t D = rm.D & valid, P = rm.P, S = rm.S, FS = rm.FS, FE = rm.FE;
+  __m512i x0 = _mm512_sub_epi8(x, _mm512_set1_epi8('0')); /* the digits */
   if ((size_t)__builtin_popcountll(FS) != ncol)
     return 1; /* a field fewer or more: gni_text_row's errors */
   uint64_t starts = FS, R = 0;
@@ -1176,16 +1195,10 @@ fast_row512m(const char *s, size_t avail, size_t ncol, const int *slot,
   if (nr == 0 || nr > 8)
     return 2;
   uint64_t valid = (UINT64_C(1) << L) - 1; /* L <= 63 */
-  uint64_t B = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8(' '))
-               | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('\t'));
-  __m512i x0 = _mm512_sub_epi8(x, _mm512_set1_epi8('0'));
-  uint64_t D = _mm512_cmple_epu8_mask(x0, _mm512_set1_epi8(9));
+  row_masks rm = row_masks512(x, valid);
+  uint64_t D = rm.D, P = rm.P, S = rm.S, FS = rm.FS, FE = rm.FE;
+  __m512i x0 = _mm512_sub_epi8(x, _mm512_set1_epi8('0')); /* the digits */
   uint64_t Z = _mm512_cmpeq_epi8_mask(x0, _mm512_setzero_si512());
-  uint64_t P = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('.'));
-  uint64_t S = _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('-'))
-               | _mm512_cmpeq_epi8_mask(x, _mm512_set1_epi8('+'));
-  uint64_t NB = valid & ~B;
-  uint64_t FS = NB & ~(NB << 1), FE = NB & ~(NB >> 1); /* first, last */
   if ((size_t)__builtin_popcountll(FS) != ncol)
     return 1; /* a field fewer or more: gni_text_row's errors */
   uint64_t FSm = _pdep_u64(map, FS), FEm = _pdep_u64(map, FE);
