@@ -294,9 +294,9 @@ typedef struct {
   int stream_rc;
   gn_errctx stream_err;
   /* the classes stream with a window of kept contacts (STATE_WINDOW):
-   * when it misses, the snapshot is read again whole (CLI_LOOP_WHOLE) and
-   * so are the rest (`whole`) */
-  int window, whole;
+   * when it misses, the stream is freed (stream NULL) and the snapshot is
+   * read again whole (CLI_LOOP_WHOLE), and so are the rest */
+  int window;
   /* this snapshot came whole in one block larger than STATE_BLOCK (a
    * reader that does not stream: native, HDF5, MercuryDPM, walls): its
    * arrays are already in memory, and gn_state_compute reads them there
@@ -384,7 +384,7 @@ state_work(void *user, int worker, const gn_snapshot *s, void *result,
                         "snapshot %ld: the contacts were not read (no "
                         "--contacts), so the external residual is unknown",
                         s->step);
-  if (job->stream && !job->whole && !job->handed_whole) {
+  if (job->stream && !job->handed_whole) {
     if (job->stream_rc != GN_OK) {
       *e = job->stream_err;
       return job->stream_rc;
@@ -395,7 +395,6 @@ state_work(void *user, int worker, const gn_snapshot *s, void *result,
        * their adjacency, 16 bytes a contact, the records, its workspace)
        * freed before the snapshot is read whole */
       gn_state_stream_free(&job->stream);
-      job->whole = 1;
       gn_errctx_clear(e);
       return CLI_LOOP_WHOLE;
     }
