@@ -151,6 +151,9 @@ vti_cell_check(const gn_cg_grid *g, size_t k, const gn_cg_cell *c,
                      && offsetof(gn_cg_cell, fabric)
                             == offsetof(gn_cg_cell, sk) + 36 * sizeof(double),
                  "gn_cg_cell's runs of written values");
+  /* the scans below cover every field but F_FLAGS (an integer): 56 of
+   * fcomp's 57 values; a field added must join them */
+  _Static_assert(F_N == 13, "vti_cell_check's scans name every field");
   double p = (c->s[0] + c->s[4] + c->s[8]) / 3; /* field(F_P) */
   int inf = 0, nan = 0;
   scan_values(&c->number, 3, &inf, &nan); /* number rho nu */
